@@ -1,0 +1,301 @@
+//! Typed errors: what is wrong with a description, where, and what is accepted.
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// Where in a description a problem lies: a top-level key, a key of `[units]`, or a key of
+/// one link (numbered from 1, as a user counts them).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Place {
+    /// The link, 0-based, when the key belongs to a link.
+    pub link: Option<usize>,
+    /// The table the key sits in when it is neither top-level nor a link's (`"units"`).
+    pub table: Option<&'static str>,
+    /// The key.
+    pub key: String,
+}
+
+impl Place {
+    /// A top-level key.
+    pub fn top(key: impl Into<String>) -> Self {
+        Place {
+            link: None,
+            table: None,
+            key: key.into(),
+        }
+    }
+
+    /// A key of link `index` (0-based).
+    pub fn link(index: usize, key: impl Into<String>) -> Self {
+        Place {
+            link: Some(index),
+            table: None,
+            key: key.into(),
+        }
+    }
+
+    /// A key of a named sub-table such as `units`.
+    pub fn table(table: &'static str, key: impl Into<String>) -> Self {
+        Place {
+            link: None,
+            table: Some(table),
+            key: key.into(),
+        }
+    }
+}
+
+impl fmt::Display for Place {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.link, self.table) {
+            (Some(i), _) => write!(f, "link {}, key `{}`", i + 1, self.key),
+            (None, Some(t)) => write!(f, "key `{}.{}`", t, self.key),
+            (None, None) => write!(f, "key `{}`", self.key),
+        }
+    }
+}
+
+/// What is wrong. Every message says what is accepted.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Problem {
+    /// A key the description does not know.
+    #[error("unknown key `{key}`; accepted keys here: {accepted}")]
+    UnknownKey {
+        /// The key as written.
+        key: String,
+        /// The keys accepted at that place, comma-separated.
+        accepted: String,
+    },
+    /// A key given twice.
+    #[error("duplicate key `{key}`; each key may be given once")]
+    DuplicateKey {
+        /// The key as written.
+        key: String,
+    },
+    /// A required key that is absent.
+    #[error("missing key `{key}`; {accepted}")]
+    MissingKey {
+        /// The key.
+        key: &'static str,
+        /// What may be given.
+        accepted: &'static str,
+    },
+    /// A value of the wrong type.
+    #[error("expected {expected}, found {found}")]
+    WrongType {
+        /// What is accepted, e.g. "a number".
+        expected: &'static str,
+        /// What was given, e.g. "a string".
+        found: &'static str,
+    },
+    /// An array with the wrong number of elements.
+    #[error("expected {expected} numbers, found {found}")]
+    WrongLength {
+        /// The number of elements accepted.
+        expected: usize,
+        /// The number given.
+        found: usize,
+    },
+    /// NaN or an infinity.
+    #[error("{value} is not a finite number; accepted: finite numbers")]
+    NonFinite {
+        /// The value given.
+        value: f64,
+    },
+    /// A mass below zero.
+    #[error("negative mass {kilograms} kg; accepted: a mass >= 0 (0 or omitted: a massless link)")]
+    NegativeMass {
+        /// The mass, converted to kg.
+        kilograms: f64,
+    },
+    /// An inertia tensor with a negative eigenvalue.
+    #[error(
+        "inertia tensor is not positive semi-definite (smallest eigenvalue {min_eigenvalue:e} kg·m²); accepted: a symmetric tensor [ixx, iyy, izz, ixy, ixz, iyz] about the centre of mass with no negative eigenvalue"
+    )]
+    InertiaNotPsd {
+        /// The smallest eigenvalue (kg·m²).
+        min_eigenvalue: f64,
+    },
+    /// Principal-axis moments that no rigid body has.
+    #[error(
+        "inertia breaks the triangle inequality {inequality} ({lhs:e} < {rhs:e} kg·m²); a rigid body has ixx + iyy >= izz, iyy + izz >= ixx and izz + ixx >= iyy; accepted: such a tensor, or `lumped_inertia = true` on a link whose tensor knowingly lumps in other bodies (a motor rotor)"
+    )]
+    TriangleInequality {
+        /// The inequality broken.
+        inequality: &'static str,
+        /// Its left side (kg·m²).
+        lhs: f64,
+        /// Its right side (kg·m²).
+        rhs: f64,
+    },
+    /// `theta` given on a revolute joint, whose angle is the joint variable.
+    #[error(
+        "`theta` = {radians} rad would be ignored: a revolute joint's angle is q + offset; accepted: `offset` for a constant angle added to q, or `joint = \"prismatic\"` for a fixed theta"
+    )]
+    IgnoredTheta {
+        /// The value given (rad).
+        radians: f64,
+    },
+    /// `d` given on a prismatic joint, whose offset is the joint variable.
+    #[error(
+        "`d` = {metres} m would be ignored: a prismatic joint's d is q + offset; accepted: `offset` for a constant length added to q, or `joint = \"revolute\"` for a fixed d"
+    )]
+    IgnoredD {
+        /// The value given (m).
+        metres: f64,
+    },
+    /// A convention name not known.
+    #[error(
+        "unknown convention `{found}`; accepted: \"standard\" (distal) or \"modified\" (proximal, Craig)"
+    )]
+    UnknownConvention {
+        /// The name given.
+        found: String,
+    },
+    /// A unit name not known.
+    #[error("unknown {quantity} unit `{found}`; accepted: {accepted}")]
+    UnknownUnit {
+        /// "length", "mass" or "angle".
+        quantity: &'static str,
+        /// The name given.
+        found: String,
+        /// The names accepted.
+        accepted: &'static str,
+    },
+    /// A joint kind not known.
+    #[error("unknown joint `{found}`; accepted: \"revolute\" or \"prismatic\"")]
+    UnknownJoint {
+        /// The name given.
+        found: String,
+    },
+    /// A description without links.
+    #[error(
+        "the robot has no links; accepted: one or more links (`[[link]]` tables in TOML, `#[dh(link(...))]` attributes)"
+    )]
+    NoLinks,
+    /// A centre of mass implausibly far from its frame: almost always a unit slip.
+    #[error(
+        "centre of mass {metres} m from its link frame, beyond the plausible {limit} m (10 × the arm's reach + 1 m); check the length unit (`[units] length`), accepted: a centre of mass within that distance"
+    )]
+    ComTooFar {
+        /// The distance (m).
+        metres: f64,
+        /// The bound (m).
+        limit: f64,
+    },
+    /// Joint limits whose lower bound exceeds the upper.
+    #[error(
+        "limits [{lower}, {upper}] are out of order; accepted: [lower, upper] with lower <= upper"
+    )]
+    LimitsOutOfOrder {
+        /// The lower bound given.
+        lower: f64,
+        /// The upper bound given.
+        upper: f64,
+    },
+}
+
+/// A problem with the place it concerns and the source location `S` of the offending text
+/// (a byte range for TOML, a token span for derive attributes).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnostic<S> {
+    /// The key or link concerned.
+    pub place: Place,
+    /// What is wrong.
+    pub problem: Problem,
+    /// Where the offending text is.
+    pub span: S,
+}
+
+impl<S> fmt::Display for Diagnostic<S> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.place, self.problem)
+    }
+}
+
+/// A problem located in a TOML file or string.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Located {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column (in characters).
+    pub column: usize,
+    /// The key or link concerned.
+    pub place: Place,
+    /// What is wrong.
+    pub problem: Problem,
+}
+
+/// Why a description could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum SpecError {
+    /// The file could not be read.
+    #[error("{}: cannot read the spec file: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The text is not valid TOML.
+    #[error("{}:{line}:{column}: TOML syntax error: {message}", origin(file))]
+    Syntax {
+        /// The file, when read from one.
+        file: Option<PathBuf>,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The parser's message.
+        message: String,
+    },
+    /// The TOML is well-formed but the description is not valid; every problem is listed.
+    #[error("{}", render_invalid(file, problems))]
+    Invalid {
+        /// The file, when read from one.
+        file: Option<PathBuf>,
+        /// Every problem found, in source order.
+        problems: Vec<Located>,
+    },
+}
+
+impl SpecError {
+    /// The located problems of an invalid description (empty for I/O and syntax errors).
+    pub fn problems(&self) -> &[Located] {
+        match self {
+            SpecError::Invalid { problems, .. } => problems,
+            _ => &[],
+        }
+    }
+}
+
+fn origin(file: &Option<PathBuf>) -> String {
+    file.as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|| "<spec>".to_string())
+}
+
+fn render_invalid(file: &Option<PathBuf>, problems: &[Located]) -> String {
+    let origin = origin(file);
+    problems
+        .iter()
+        .map(|p| {
+            format!(
+                "{origin}:{}:{}: {}: {}",
+                p.line, p.column, p.place, p.problem
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Why a [`crate::NumericModel`] could not compute what was asked.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// The description failed validation.
+    #[error("invalid robot description: {}", .0.iter().map(|(p, e)| format!("{p}: {e}")).collect::<Vec<_>>().join("; "))]
+    InvalidSpec(Vec<(Place, Problem)>),
+    /// The mass matrix is not positive definite at this configuration (e.g. massless links
+    /// leave a joint without inertia), so forward dynamics has no unique solution.
+    #[error("the mass matrix is not positive definite at this configuration")]
+    SingularMassMatrix,
+}

@@ -1,0 +1,25 @@
+//! Robot descriptions and the numeric reference model of **dhrobot**.
+//!
+//! - [`RobotSpec`]: a Denavit–Hartenberg table and the links' inertia, parsed from TOML (or from
+//!   `#[derive(DhRobot)]` attributes through [`raw::parse_raw`]), converted to SI units and
+//!   validated with typed errors that name the place and say what is accepted.
+//! - [`NumericModel`]: forward kinematics, Jacobian, Newton–Euler, `M`, Christoffel `C`, `G`,
+//!   a Lagrangian by finite differences of the energies, forward dynamics: the reference that
+//!   generated code is checked against.
+//! - [`Robot`]: the trait the derive implements with straight-line code.
+//!
+//! `nalgebra` is re-exported, so a downstream crate needs no nalgebra of its own.
+
+pub mod error;
+pub mod numeric;
+pub mod raw;
+pub mod robot;
+pub mod spec;
+mod toml_source;
+
+pub use error::{Diagnostic, Located, ModelError, Place, Problem, SpecError};
+pub use nalgebra;
+pub use numeric::NumericModel;
+pub use robot::Robot;
+pub use spec::{Convention, JointKind, LinkSpec, RobotSpec, inertia_entries, inertia_from_entries};
+pub use toml_source::line_column;

@@ -1,0 +1,198 @@
+//! The numeric reference model: textbook algorithms, written for clarity and sharing no code
+//! with the code generator, so that it can judge it.
+//!
+//! Each algorithm has its module: [`kinematics`] (chained transforms), [`jacobian`] (cross
+//! products), [`rnea`] (recursive Newton–Euler), [`energy`] (energies and `M` from the link
+//! Jacobians), [`lagrangian`] (finite differences of `T - U`). Per-call allocations are
+//! accepted here: clarity first.
+
+pub mod energy;
+pub mod jacobian;
+pub mod kinematics;
+pub mod lagrangian;
+pub mod rnea;
+
+use nalgebra::{DMatrix, DVector, Matrix4, Vector3};
+
+use crate::error::ModelError;
+use crate::spec::RobotSpec;
+
+/// A validated robot and the reference algorithms over it (f64, dynamically sized).
+///
+/// Every method taking joint vectors panics if their length is not [`NumericModel::dof`]:
+/// that is a programming error, like indexing out of bounds.
+///
+/// ```
+/// let spec = dh_model::RobotSpec::from_toml_str(r#"
+///     name = "pendulum"
+///     convention = "standard"
+///     gravity = [0.0, -9.81, 0.0]
+///     [[link]]
+///     a = 1.0
+///     mass = 2.0
+/// "#).unwrap();
+/// let model = dh_model::NumericModel::new(&spec).unwrap();
+/// // A point mass of 2 kg at 1 m: M = m l², G = m g l cos(q).
+/// assert!((model.mass_matrix(&[0.3])[(0, 0)] - 2.0).abs() < 1e-12);
+/// assert!((model.gravity_torques(&[0.0])[0] - 2.0 * 9.81).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone)]
+pub struct NumericModel {
+    spec: RobotSpec,
+}
+
+impl NumericModel {
+    /// Validates `spec` and keeps a copy.
+    pub fn new(spec: &RobotSpec) -> Result<Self, ModelError> {
+        spec.validate().map_err(ModelError::InvalidSpec)?;
+        Ok(NumericModel { spec: spec.clone() })
+    }
+
+    /// The description.
+    pub fn spec(&self) -> &RobotSpec {
+        &self.spec
+    }
+
+    /// The number of joints.
+    pub fn dof(&self) -> usize {
+        self.spec.dof()
+    }
+
+    fn check(&self, name: &str, v: &[f64]) {
+        assert_eq!(
+            v.len(),
+            self.dof(),
+            "{name} has {} entries but the robot `{}` has {} joints",
+            v.len(),
+            self.spec.name,
+            self.dof()
+        );
+    }
+
+    /// The pose of the last link frame in the base frame.
+    pub fn forward_kinematics(&self, q: &[f64]) -> Matrix4<f64> {
+        self.check("q", q);
+        *kinematics::link_frames(&self.spec, q)
+            .last()
+            .expect("a validated spec has links")
+    }
+
+    /// The pose of every link frame in the base frame, base to tip.
+    pub fn link_frames(&self, q: &[f64]) -> Vec<Matrix4<f64>> {
+        self.check("q", q);
+        kinematics::link_frames(&self.spec, q)
+    }
+
+    /// The geometric Jacobian of the last frame's origin: 6 × n, rows `[v; w]`, base frame.
+    pub fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
+        self.check("q", q);
+        jacobian::jacobian(&self.spec, q)
+    }
+
+    /// Recursive Newton–Euler: `M qdd + C qd + G`.
+    pub fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
+        self.check("q", q);
+        self.check("qd", qd);
+        self.check("qdd", qdd);
+        rnea::rnea(&self.spec, q, qd, qdd, &self.spec.gravity)
+    }
+
+    /// Newton–Euler without gravity: the joint torques of the given motion alone.
+    fn rnea_no_gravity(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
+        rnea::rnea(&self.spec, q, qd, qdd, &Vector3::zeros())
+    }
+
+    /// `M(q)`, column `j` being Newton–Euler with `qdd = e_j`, no velocity, no gravity.
+    pub fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
+        self.check("q", q);
+        let n = self.dof();
+        let zero = vec![0.0; n];
+        let mut m = DMatrix::zeros(n, n);
+        for j in 0..n {
+            let mut e = zero.clone();
+            e[j] = 1.0;
+            m.set_column(j, &self.rnea_no_gravity(q, &zero, &e));
+        }
+        m
+    }
+
+    /// `M(q)` by the second route, `sum m Jvᵀ Jv + Jwᵀ I Jw` over the link Jacobians.
+    pub fn mass_matrix_from_jacobians(&self, q: &[f64]) -> DMatrix<f64> {
+        self.check("q", q);
+        energy::mass_matrix_from_jacobians(&self.spec, q)
+    }
+
+    /// `C(q, qd) qd`: the velocity torques, Newton–Euler with no acceleration and no gravity.
+    pub fn velocity_torques(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
+        self.check("q", q);
+        self.check("qd", qd);
+        self.rnea_no_gravity(q, qd, &vec![0.0; self.dof()])
+    }
+
+    /// The Christoffel-consistent `C(q, qd)`: `C_ij = sum_k Γ_ijk qd_k`, so `Ṁ - 2C` is skew.
+    ///
+    /// The velocity torques `h(v) = Σ_jk Γ_ijk v_j v_k` are a quadratic form whose symmetric
+    /// coefficients are the Christoffel symbols of the first kind, so column `j` of `C` is the
+    /// polarisation `(h(qd + s e_j) - h(qd - s e_j)) / 4s`, exact for any step `s`.
+    pub fn coriolis_matrix(&self, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
+        self.check("q", q);
+        self.check("qd", qd);
+        let n = self.dof();
+        let scale = qd.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+        let mut c = DMatrix::zeros(n, n);
+        for j in 0..n {
+            let (mut plus, mut minus) = (qd.to_vec(), qd.to_vec());
+            plus[j] += scale;
+            minus[j] -= scale;
+            let column = (self.velocity_torques(q, &plus) - self.velocity_torques(q, &minus))
+                / (4.0 * scale);
+            c.set_column(j, &column);
+        }
+        c
+    }
+
+    /// `G(q)`: the torques that hold the arm still.
+    pub fn gravity_torques(&self, q: &[f64]) -> DVector<f64> {
+        self.check("q", q);
+        let zero = vec![0.0; self.dof()];
+        rnea::rnea(&self.spec, q, &zero, &zero, &self.spec.gravity)
+    }
+
+    /// Inverse dynamics from `T - U` alone by finite differences; see [`lagrangian`] for the
+    /// steps and the error (about `1e-11` relative for arms of unit size).
+    pub fn lagrangian_inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
+        self.check("q", q);
+        self.check("qd", qd);
+        self.check("qdd", qdd);
+        lagrangian::lagrangian_inverse_dynamics(&self.spec, q, qd, qdd)
+    }
+
+    /// `qdd = M⁻¹ (tau - C qd - G)` by Cholesky; an error where `M` is not positive definite.
+    pub fn forward_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+    ) -> Result<DVector<f64>, ModelError> {
+        self.check("tau", tau);
+        let bias = self.inverse_dynamics(q, qd, &vec![0.0; self.dof()]);
+        let cholesky = self
+            .mass_matrix(q)
+            .cholesky()
+            .ok_or(ModelError::SingularMassMatrix)?;
+        Ok(cholesky.solve(&(DVector::from_column_slice(tau) - bias)))
+    }
+
+    /// `T = qdᵀ M qd / 2`, summed over the links' translational and rotational energy.
+    pub fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
+        self.check("q", q);
+        self.check("qd", qd);
+        energy::kinetic_energy(&self.spec, q, qd)
+    }
+
+    /// `U = -Σ m_i g · c_i`, relative to every centre of mass at the base origin.
+    pub fn potential_energy(&self, q: &[f64]) -> f64 {
+        self.check("q", q);
+        energy::potential_energy(&self.spec, q)
+    }
+}

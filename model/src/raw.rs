@@ -1,0 +1,542 @@
+//! The one parser both spellings of a description go through.
+//!
+//! TOML files and `#[derive(DhRobot)]` attributes are first turned into the same small tree of
+//! [`Raw`] values, each carrying the source location `S` of its text (a byte range for TOML, a
+//! token span in the derive). [`parse_raw`] turns that tree into a [`RobotSpec`] in SI units and
+//! validates it, so both spellings accept exactly the same keys and report the same problems.
+
+use nalgebra::Vector3;
+
+use crate::error::{Diagnostic, Place, Problem};
+use crate::spec::{Convention, JointKind, LinkSpec, RobotSpec, inertia_from_entries};
+
+/// A value of the description tree.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RawValue<S> {
+    /// A number (integer and float literals alike).
+    Number(f64),
+    /// A string.
+    Str(String),
+    /// A boolean.
+    Bool(bool),
+    /// An array.
+    Array(Vec<Raw<S>>),
+    /// A table, its entries in source order (duplicates kept, so they can be reported).
+    Table(Vec<RawEntry<S>>),
+    /// Anything else the source can spell (a TOML date, ...), by the name of its type.
+    Other(&'static str),
+}
+
+/// A value and where its text is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Raw<S> {
+    /// The value.
+    pub value: RawValue<S>,
+    /// Where it was written.
+    pub span: S,
+}
+
+/// One `key = value` of a table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RawEntry<S> {
+    /// The key.
+    pub key: String,
+    /// Where the key was written.
+    pub key_span: S,
+    /// The value.
+    pub value: Raw<S>,
+}
+
+impl<S> RawValue<S> {
+    /// The type's name as the error messages say it: "a number", "a string", ...
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            RawValue::Number(_) => "a number",
+            RawValue::Str(_) => "a string",
+            RawValue::Bool(_) => "a boolean",
+            RawValue::Array(_) => "an array",
+            RawValue::Table(_) => "a table",
+            RawValue::Other(name) => name,
+        }
+    }
+}
+
+/// The top-level keys of a description.
+pub const TOP_KEYS: &[&str] = &["name", "convention", "gravity", "units", "link"];
+/// The keys of `[units]`.
+pub const UNIT_KEYS: &[&str] = &["length", "mass", "angle"];
+/// The keys of a link.
+pub const LINK_KEYS: &[&str] = &[
+    "joint",
+    "a",
+    "alpha",
+    "d",
+    "theta",
+    "offset",
+    "mass",
+    "com",
+    "inertia",
+    "limits",
+    "lumped_inertia",
+];
+
+const LENGTH_UNITS: &[(&str, f64)] = &[("m", 1.0), ("mm", 1e-3), ("in", 0.0254)];
+const MASS_UNITS: &[(&str, f64)] = &[("kg", 1.0), ("g", 1e-3)];
+const ANGLE_UNITS: &[(&str, f64)] = &[("rad", 1.0), ("deg", std::f64::consts::PI / 180.0)];
+
+/// Scale factors from the description's units to SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Units {
+    /// Metres per length unit.
+    pub length: f64,
+    /// Kilograms per mass unit.
+    pub mass: f64,
+    /// Radians per angle unit.
+    pub angle: f64,
+}
+
+impl Default for Units {
+    fn default() -> Self {
+        Units {
+            length: 1.0,
+            mass: 1.0,
+            angle: 1.0,
+        }
+    }
+}
+
+struct Parser<S> {
+    diagnostics: Vec<Diagnostic<S>>,
+    /// Where each key was written, to locate the physics problems found after conversion.
+    spans: Vec<(Place, S)>,
+}
+
+impl<S: Clone> Parser<S> {
+    fn report(&mut self, place: Place, problem: Problem, span: &S) {
+        self.diagnostics.push(Diagnostic {
+            place,
+            problem,
+            span: span.clone(),
+        });
+    }
+
+    /// The entries of a table, each key once: unknown and duplicate keys are reported and
+    /// dropped.
+    fn entries<'t>(
+        &mut self,
+        entries: &'t [RawEntry<S>],
+        accepted: &[&str],
+        place: impl Fn(&str) -> Place,
+    ) -> Vec<&'t RawEntry<S>> {
+        let mut kept: Vec<&RawEntry<S>> = Vec::new();
+        for entry in entries {
+            if !accepted.contains(&entry.key.as_str()) {
+                self.report(
+                    place(&entry.key),
+                    Problem::UnknownKey {
+                        key: entry.key.clone(),
+                        accepted: accepted.join(", "),
+                    },
+                    &entry.key_span,
+                );
+            } else if kept.iter().any(|e| e.key == entry.key) {
+                self.report(
+                    place(&entry.key),
+                    Problem::DuplicateKey {
+                        key: entry.key.clone(),
+                    },
+                    &entry.key_span,
+                );
+            } else {
+                self.spans
+                    .push((place(&entry.key), entry.value.span.clone()));
+                kept.push(entry);
+            }
+        }
+        kept
+    }
+
+    fn number(&mut self, place: Place, raw: &Raw<S>) -> Option<f64> {
+        match raw.value {
+            RawValue::Number(v) if v.is_finite() => Some(v),
+            RawValue::Number(value) => {
+                self.report(place, Problem::NonFinite { value }, &raw.span);
+                None
+            }
+            ref other => {
+                self.report(
+                    place,
+                    Problem::WrongType {
+                        expected: "a number",
+                        found: other.type_name(),
+                    },
+                    &raw.span,
+                );
+                None
+            }
+        }
+    }
+
+    fn numbers<const K: usize>(&mut self, place: Place, raw: &Raw<S>) -> Option<[f64; K]> {
+        let RawValue::Array(items) = &raw.value else {
+            let expected = match K {
+                2 => "an array of 2 numbers",
+                3 => "an array of 3 numbers",
+                _ => "an array of 6 numbers",
+            };
+            self.report(
+                place,
+                Problem::WrongType {
+                    expected,
+                    found: raw.value.type_name(),
+                },
+                &raw.span,
+            );
+            return None;
+        };
+        if items.len() != K {
+            self.report(
+                place,
+                Problem::WrongLength {
+                    expected: K,
+                    found: items.len(),
+                },
+                &raw.span,
+            );
+            return None;
+        }
+        let mut out = [0.0; K];
+        let mut ok = true;
+        for (slot, item) in out.iter_mut().zip(items) {
+            match self.number(place.clone(), item) {
+                Some(v) => *slot = v,
+                None => ok = false,
+            }
+        }
+        ok.then_some(out)
+    }
+
+    fn string<'r>(&mut self, place: Place, raw: &'r Raw<S>) -> Option<&'r str> {
+        match &raw.value {
+            RawValue::Str(s) => Some(s),
+            other => {
+                self.report(
+                    place,
+                    Problem::WrongType {
+                        expected: "a string",
+                        found: other.type_name(),
+                    },
+                    &raw.span,
+                );
+                None
+            }
+        }
+    }
+
+    fn unit(
+        &mut self,
+        raw: &RawEntry<S>,
+        quantity: &'static str,
+        table: &[(&str, f64)],
+        accepted: &'static str,
+    ) -> Option<f64> {
+        let place = Place::table("units", quantity);
+        let name = self.string(place.clone(), &raw.value)?;
+        match table.iter().find(|(n, _)| *n == name) {
+            Some((_, factor)) => Some(*factor),
+            None => {
+                self.report(
+                    place,
+                    Problem::UnknownUnit {
+                        quantity,
+                        found: name.to_string(),
+                        accepted,
+                    },
+                    &raw.value.span,
+                );
+                None
+            }
+        }
+    }
+
+    fn units(&mut self, raw: &Raw<S>) -> Units {
+        let mut units = Units::default();
+        let RawValue::Table(entries) = &raw.value else {
+            self.report(
+                Place::top("units"),
+                Problem::WrongType {
+                    expected: "a table of `length`, `mass`, `angle`",
+                    found: raw.value.type_name(),
+                },
+                &raw.span,
+            );
+            return units;
+        };
+        for entry in self.entries(entries, UNIT_KEYS, |k| Place::table("units", k)) {
+            match entry.key.as_str() {
+                "length" => {
+                    if let Some(f) =
+                        self.unit(entry, "length", LENGTH_UNITS, "\"m\", \"mm\", \"in\"")
+                    {
+                        units.length = f;
+                    }
+                }
+                "mass" => {
+                    if let Some(f) = self.unit(entry, "mass", MASS_UNITS, "\"kg\", \"g\"") {
+                        units.mass = f;
+                    }
+                }
+                _ => {
+                    if let Some(f) = self.unit(entry, "angle", ANGLE_UNITS, "\"rad\", \"deg\"") {
+                        units.angle = f;
+                    }
+                }
+            }
+        }
+        units
+    }
+
+    fn link(&mut self, index: usize, raw: &Raw<S>, units: &Units) -> Option<LinkSpec> {
+        let RawValue::Table(entries) = &raw.value else {
+            self.report(
+                Place::top("link"),
+                Problem::WrongType {
+                    expected: "a table of link keys",
+                    found: raw.value.type_name(),
+                },
+                &raw.span,
+            );
+            return None;
+        };
+        let entries = self.entries(entries, LINK_KEYS, |k| Place::link(index, k));
+        let before = self.diagnostics.len();
+        let mut link = LinkSpec::default();
+        // The joint kind decides the unit of `offset` and `limits`, so it is read first.
+        if let Some(e) = entries.iter().find(|e| e.key == "joint") {
+            let place = Place::link(index, "joint");
+            if let Some(name) = self.string(place.clone(), &e.value) {
+                match name {
+                    "revolute" => link.joint = JointKind::Revolute,
+                    "prismatic" => link.joint = JointKind::Prismatic,
+                    other => self.report(
+                        place,
+                        Problem::UnknownJoint {
+                            found: other.to_string(),
+                        },
+                        &e.value.span,
+                    ),
+                }
+            }
+        }
+        let joint_unit = match link.joint {
+            JointKind::Revolute => units.angle,
+            JointKind::Prismatic => units.length,
+        };
+        for e in entries {
+            let place = Place::link(index, e.key.as_str());
+            let raw = &e.value;
+            match e.key.as_str() {
+                "joint" => {}
+                "lumped_inertia" => match raw.value {
+                    RawValue::Bool(b) => link.lumped_inertia = b,
+                    ref other => self.report(
+                        place,
+                        Problem::WrongType {
+                            expected: "a boolean",
+                            found: other.type_name(),
+                        },
+                        &raw.span,
+                    ),
+                },
+                "a" | "alpha" | "d" | "theta" | "offset" | "mass" => {
+                    let Some(v) = self.number(place, raw) else {
+                        continue;
+                    };
+                    match e.key.as_str() {
+                        "a" => link.a = v * units.length,
+                        "alpha" => link.alpha = v * units.angle,
+                        "d" => link.d = v * units.length,
+                        "theta" => link.theta = v * units.angle,
+                        "offset" => link.offset = v * joint_unit,
+                        _ => link.mass = v * units.mass,
+                    }
+                }
+                "com" => {
+                    if let Some(c) = self.numbers::<3>(place, raw) {
+                        link.com = Vector3::from(c) * units.length;
+                    }
+                }
+                "inertia" => {
+                    if let Some(i) = self.numbers::<6>(place, raw) {
+                        link.inertia =
+                            inertia_from_entries(i) * (units.mass * units.length * units.length);
+                    }
+                }
+                _ => {
+                    if let Some([lo, hi]) = self.numbers::<2>(place, raw) {
+                        link.limits = Some((lo * joint_unit, hi * joint_unit));
+                    }
+                }
+            }
+        }
+        (self.diagnostics.len() == before).then_some(link)
+    }
+
+    fn span_of(&self, place: &Place) -> Option<S> {
+        self.spans
+            .iter()
+            .find(|(p, _)| p == place)
+            .map(|(_, s)| s.clone())
+    }
+}
+
+/// Turns a description tree into a validated [`RobotSpec`] in SI units.
+///
+/// `root` is the top-level table's entries and `root_span` where the description as a whole is
+/// (used for problems with no better place, such as a missing key). Every problem found is
+/// returned, not only the first.
+///
+/// ```
+/// use dh_model::raw::{parse_raw, Raw, RawEntry, RawValue};
+/// let entry = |key: &str, value| RawEntry {
+///     key: key.into(),
+///     key_span: (),
+///     value: Raw { value, span: () },
+/// };
+/// let num = |v| Raw { value: RawValue::Number(v), span: () };
+/// let root = vec![
+///     entry("name", RawValue::Str("one".into())),
+///     entry("convention", RawValue::Str("standard".into())),
+///     entry("gravity", RawValue::Array(vec![num(0.0), num(0.0), num(-9.81)])),
+///     entry("units", RawValue::Table(vec![entry("length", RawValue::Str("mm".into()))])),
+///     entry("link", RawValue::Array(vec![Raw {
+///         value: RawValue::Table(vec![entry("a", RawValue::Number(250.0))]),
+///         span: (),
+///     }])),
+/// ];
+/// let spec = parse_raw(&root, ()).unwrap();
+/// assert_eq!(spec.links[0].a, 0.25);
+/// ```
+pub fn parse_raw<S: Clone>(
+    root: &[RawEntry<S>],
+    root_span: S,
+) -> Result<RobotSpec, Vec<Diagnostic<S>>> {
+    let mut p = Parser {
+        diagnostics: Vec::new(),
+        spans: Vec::new(),
+    };
+    let entries = p.entries(root, TOP_KEYS, |k| Place::top(k));
+    let get = |key: &str| entries.iter().find(|e| e.key == key).map(|e| &e.value);
+
+    let units = get("units").map(|raw| p.units(raw)).unwrap_or_default();
+
+    let name = match get("name") {
+        Some(raw) => p.string(Place::top("name"), raw).map(str::to_string),
+        None => {
+            p.report(
+                Place::top("name"),
+                Problem::MissingKey {
+                    key: "name",
+                    accepted: "give the robot a name, e.g. name = \"puma560\"",
+                },
+                &root_span,
+            );
+            None
+        }
+    };
+    let convention = match get("convention") {
+        Some(raw) => match p.string(Place::top("convention"), raw) {
+            Some("standard") => Some(Convention::Standard),
+            Some("modified") => Some(Convention::Modified),
+            Some(other) => {
+                p.report(
+                    Place::top("convention"),
+                    Problem::UnknownConvention {
+                        found: other.to_string(),
+                    },
+                    &raw.span,
+                );
+                None
+            }
+            None => None,
+        },
+        None => {
+            p.report(
+                Place::top("convention"),
+                Problem::MissingKey {
+                    key: "convention",
+                    accepted: "accepted: \"standard\" (distal) or \"modified\" (proximal, Craig)",
+                },
+                &root_span,
+            );
+            None
+        }
+    };
+    let gravity = match get("gravity") {
+        Some(raw) => p
+            .numbers::<3>(Place::top("gravity"), raw)
+            .map(Vector3::from),
+        None => {
+            p.report(
+                Place::top("gravity"),
+                Problem::MissingKey {
+                    key: "gravity",
+                    accepted: "give the gravitational acceleration in the base frame (m/s²), e.g. gravity = [0.0, 0.0, -9.81]",
+                },
+                &root_span,
+            );
+            None
+        }
+    };
+    let mut links = Vec::new();
+    let mut links_ok = true;
+    match get("link") {
+        Some(Raw {
+            value: RawValue::Array(items),
+            ..
+        }) => {
+            for (index, item) in items.iter().enumerate() {
+                match p.link(index, item, &units) {
+                    Some(link) => links.push(link),
+                    None => links_ok = false,
+                }
+            }
+        }
+        Some(raw) => {
+            p.report(
+                Place::top("link"),
+                Problem::WrongType {
+                    expected: "an array of link tables (`[[link]]`)",
+                    found: raw.value.type_name(),
+                },
+                &raw.span,
+            );
+            links_ok = false;
+        }
+        None => {}
+    }
+    let (Some(name), Some(convention), Some(gravity), true) = (name, convention, gravity, links_ok)
+    else {
+        return Err(p.diagnostics);
+    };
+    if !p.diagnostics.is_empty() {
+        return Err(p.diagnostics);
+    }
+    let spec = RobotSpec {
+        name,
+        convention,
+        gravity,
+        links,
+    };
+    if let Err(problems) = spec.validate() {
+        for (place, problem) in problems {
+            let span = p
+                .span_of(&place)
+                .or_else(|| p.span_of(&Place::top("link")))
+                .unwrap_or_else(|| root_span.clone());
+            p.report(place, problem, &span);
+        }
+        return Err(p.diagnostics);
+    }
+    Ok(spec)
+}

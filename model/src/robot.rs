@@ -1,0 +1,62 @@
+//! The trait `#[derive(DhRobot)]` implements: straight-line kinematics and dynamics of one robot,
+//! generic over the scalar.
+
+use nalgebra::{Matrix4, RealField, SMatrix, SVector};
+
+use crate::spec::RobotSpec;
+
+/// A serial robot with `N` joints, its kinematics and dynamics in closed form.
+///
+/// Sign conventions: `tau = M(q) qdd + C(q, qd) qd + G(q)`; `G` is the torque that holds the arm
+/// still; `C` is the Christoffel matrix, so `Ṁ - 2C` is skew-symmetric.
+pub trait Robot<const N: usize> {
+    /// The robot's name, as given in its description.
+    const NAME: &'static str;
+
+    /// The validated description, SI units.
+    fn spec(&self) -> RobotSpec;
+
+    /// The pose of the last link frame in the base frame.
+    fn forward_kinematics<T: RealField + Copy>(&self, q: &SVector<T, N>) -> Matrix4<T>;
+
+    /// The pose of every link frame in the base frame, base to tip.
+    fn link_frames<T: RealField + Copy>(&self, q: &SVector<T, N>) -> [Matrix4<T>; N];
+
+    /// The geometric Jacobian of the last frame's origin, rows `[v; w]`, base frame.
+    fn jacobian<T: RealField + Copy>(&self, q: &SVector<T, N>) -> SMatrix<T, 6, N>;
+
+    /// The joint-space inertia matrix `M(q)`.
+    fn mass_matrix<T: RealField + Copy>(&self, q: &SVector<T, N>) -> SMatrix<T, N, N>;
+
+    /// The Christoffel Coriolis/centrifugal matrix `C(q, qd)`.
+    fn coriolis_matrix<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+    ) -> SMatrix<T, N, N>;
+
+    /// The gravity torques `G(q)`.
+    fn gravity_torques<T: RealField + Copy>(&self, q: &SVector<T, N>) -> SVector<T, N>;
+
+    /// `tau = M qdd + C qd + G`.
+    fn inverse_dynamics<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        qdd: &SVector<T, N>,
+    ) -> SVector<T, N>;
+
+    /// `qdd = M⁻¹ (tau - C qd - G)`; `None` where `M` is singular.
+    fn forward_dynamics<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        tau: &SVector<T, N>,
+    ) -> Option<SVector<T, N>>;
+
+    /// `T = qdᵀ M qd / 2`.
+    fn kinetic_energy<T: RealField + Copy>(&self, q: &SVector<T, N>, qd: &SVector<T, N>) -> T;
+
+    /// `U = -Σ m g · c`.
+    fn potential_energy<T: RealField + Copy>(&self, q: &SVector<T, N>) -> T;
+}

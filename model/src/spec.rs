@@ -1,0 +1,306 @@
+//! The robot description: a Denavit–Hartenberg table with each link's inertia, in SI units.
+//!
+//! A [`RobotSpec`] is built by [`crate::raw::parse_raw`] from TOML or from derive attributes
+//! (both spellings go through the same code), or directly in code; [`RobotSpec::validate`]
+//! checks the physics either way.
+
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+
+use crate::error::{Place, Problem};
+
+/// The Denavit–Hartenberg convention of a table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Convention {
+    /// Standard (distal): `T_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`.
+    Standard,
+    /// Modified (proximal, Craig): `T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`.
+    Modified,
+}
+
+impl Convention {
+    /// The spelling used in specs: `"standard"` or `"modified"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Convention::Standard => "standard",
+            Convention::Modified => "modified",
+        }
+    }
+}
+
+/// The kind of a joint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum JointKind {
+    /// Rotation about the joint's z axis: `theta_i = q_i + offset`.
+    Revolute,
+    /// Translation along the joint's z axis: `d_i = q_i + offset`.
+    Prismatic,
+}
+
+impl JointKind {
+    /// The spelling used in specs: `"revolute"` or `"prismatic"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+        }
+    }
+}
+
+/// One row of the DH table and the inertia of the link it moves, in SI units.
+///
+/// With the standard convention `a`, `alpha` are `a_i`, `alpha_i`; with the modified one they are
+/// `a_{i-1}`, `alpha_{i-1}`. The centre of mass and the inertia are expressed in the link's own
+/// frame (frame `i`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkSpec {
+    /// Revolute or prismatic.
+    pub joint: JointKind,
+    /// Link length (m).
+    pub a: f64,
+    /// Link twist (rad).
+    pub alpha: f64,
+    /// Link offset (m); constant for revolute joints, must be 0 for prismatic ones.
+    pub d: f64,
+    /// Joint angle (rad); constant for prismatic joints, must be 0 for revolute ones.
+    pub theta: f64,
+    /// Added to the joint variable (rad for revolute, m for prismatic).
+    pub offset: f64,
+    /// Mass (kg); 0 for a massless link.
+    pub mass: f64,
+    /// Centre of mass in the link frame (m).
+    pub com: Vector3<f64>,
+    /// Inertia tensor about the centre of mass, link-frame axes (kg·m²), symmetric.
+    pub inertia: Matrix3<f64>,
+    /// Joint limits `(lower, upper)` (rad or m), if given.
+    pub limits: Option<(f64, f64)>,
+    /// The tensor lumps in more than this link's rigid body (a motor rotor's reflected inertia,
+    /// say), so the rigid-body triangle inequality is not required of it. It must still be
+    /// positive semi-definite.
+    pub lumped_inertia: bool,
+}
+
+impl Default for LinkSpec {
+    /// A massless revolute link with every length and angle zero, as the spec defaults say.
+    fn default() -> Self {
+        LinkSpec {
+            joint: JointKind::Revolute,
+            a: 0.0,
+            alpha: 0.0,
+            d: 0.0,
+            theta: 0.0,
+            offset: 0.0,
+            mass: 0.0,
+            com: Vector3::zeros(),
+            inertia: Matrix3::zeros(),
+            limits: None,
+            lumped_inertia: false,
+        }
+    }
+}
+
+/// A validated robot description, SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotSpec {
+    /// The robot's name.
+    pub name: String,
+    /// The DH convention of the table.
+    pub convention: Convention,
+    /// Gravitational acceleration in the base frame (m/s²), e.g. `[0, 0, -9.81]`.
+    pub gravity: Vector3<f64>,
+    /// The links, base to tip.
+    pub links: Vec<LinkSpec>,
+}
+
+/// Builds the symmetric inertia tensor from its six entries `[ixx, iyy, izz, ixy, ixz, iyz]`,
+/// where `ixy` is the tensor's (0, 1) entry, as URDF writes it.
+pub fn inertia_from_entries(e: [f64; 6]) -> Matrix3<f64> {
+    let [ixx, iyy, izz, ixy, ixz, iyz] = e;
+    Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
+}
+
+/// The six entries `[ixx, iyy, izz, ixy, ixz, iyz]` of a symmetric inertia tensor.
+pub fn inertia_entries(i: &Matrix3<f64>) -> [f64; 6] {
+    [
+        i[(0, 0)],
+        i[(1, 1)],
+        i[(2, 2)],
+        i[(0, 1)],
+        i[(0, 2)],
+        i[(1, 2)],
+    ]
+}
+
+impl RobotSpec {
+    /// The number of joints.
+    pub fn dof(&self) -> usize {
+        self.links.len()
+    }
+
+    /// The arm's reach bound: the sum of every |a| and |d| (m). Prismatic strokes are included
+    /// through their limits where given.
+    pub fn reach(&self) -> f64 {
+        self.links
+            .iter()
+            .map(|l| {
+                let stroke = match (l.joint, l.limits) {
+                    (JointKind::Prismatic, Some((lo, hi))) => lo.abs().max(hi.abs()),
+                    _ => 0.0,
+                };
+                l.a.abs() + l.d.abs() + stroke
+            })
+            .sum()
+    }
+
+    /// The farthest a centre of mass may lie from its link frame before it is taken for a
+    /// unit slip: 10 × the reach plus 1 m.
+    pub fn com_distance_limit(&self) -> f64 {
+        10.0 * self.reach() + 1.0
+    }
+
+    /// Checks the physics of a description: every number finite, masses non-negative,
+    /// inertias positive semi-definite and within the triangle inequalities, no constant that
+    /// the joint would ignore, plausible centres of mass, ordered limits, at least one link.
+    ///
+    /// Returns every problem found, each with the place it concerns.
+    ///
+    /// ```
+    /// use dh_model::{RobotSpec, LinkSpec, Convention};
+    /// let mut spec = RobotSpec {
+    ///     name: "one".into(),
+    ///     convention: Convention::Standard,
+    ///     gravity: [0.0, 0.0, -9.81].into(),
+    ///     links: vec![LinkSpec { a: 1.0, mass: -1.0, ..LinkSpec::default() }],
+    /// };
+    /// let problems = spec.validate().unwrap_err();
+    /// assert_eq!(problems[0].0.to_string(), "link 1, key `mass`");
+    /// spec.links[0].mass = 1.0;
+    /// assert!(spec.validate().is_ok());
+    /// ```
+    pub fn validate(&self) -> Result<(), Vec<(Place, Problem)>> {
+        let mut problems = Vec::new();
+        if self.links.is_empty() {
+            problems.push((Place::top("link"), Problem::NoLinks));
+        }
+        if let Some(&value) = self.gravity.iter().find(|g| !g.is_finite()) {
+            problems.push((Place::top("gravity"), Problem::NonFinite { value }));
+        }
+        let limit = self.com_distance_limit();
+        for (index, link) in self.links.iter().enumerate() {
+            validate_link(index, link, limit, &mut problems);
+        }
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(problems)
+        }
+    }
+}
+
+fn validate_link(
+    index: usize,
+    link: &LinkSpec,
+    com_limit: f64,
+    problems: &mut Vec<(Place, Problem)>,
+) {
+    let place = |key: &'static str| Place::link(index, key);
+    let scalars = [
+        ("a", link.a),
+        ("alpha", link.alpha),
+        ("d", link.d),
+        ("theta", link.theta),
+        ("offset", link.offset),
+        ("mass", link.mass),
+    ];
+    let mut finite = true;
+    for (key, value) in scalars {
+        if !value.is_finite() {
+            problems.push((place(key), Problem::NonFinite { value }));
+            finite = false;
+        }
+    }
+    for (key, values) in [
+        ("com", link.com.as_slice().to_vec()),
+        ("inertia", inertia_entries(&link.inertia).to_vec()),
+    ] {
+        if let Some(value) = values.iter().copied().find(|v| !v.is_finite()) {
+            problems.push((place(key), Problem::NonFinite { value }));
+            finite = false;
+        }
+    }
+    if let Some((lower, upper)) = link.limits {
+        if !lower.is_finite() || !upper.is_finite() {
+            let value = if lower.is_finite() { upper } else { lower };
+            problems.push((place("limits"), Problem::NonFinite { value }));
+        } else if lower > upper {
+            problems.push((place("limits"), Problem::LimitsOutOfOrder { lower, upper }));
+        }
+    }
+    if !finite {
+        return;
+    }
+    if link.mass < 0.0 {
+        problems.push((
+            place("mass"),
+            Problem::NegativeMass {
+                kilograms: link.mass,
+            },
+        ));
+    }
+    match link.joint {
+        JointKind::Revolute if link.theta != 0.0 => problems.push((
+            place("theta"),
+            Problem::IgnoredTheta {
+                radians: link.theta,
+            },
+        )),
+        JointKind::Prismatic if link.d != 0.0 => {
+            problems.push((place("d"), Problem::IgnoredD { metres: link.d }))
+        }
+        _ => {}
+    }
+    check_inertia(&link.inertia, link.lumped_inertia, &mut |p| {
+        problems.push((place("inertia"), p))
+    });
+    let distance = link.com.norm();
+    if distance > com_limit {
+        problems.push((
+            place("com"),
+            Problem::ComTooFar {
+                metres: distance,
+                limit: com_limit,
+            },
+        ));
+    }
+}
+
+/// Relative tolerance of the inertia checks, so that a tensor written with rounded entries
+/// (a thin rod, `Izz = 0`) is not rejected for rounding.
+const INERTIA_TOLERANCE: f64 = 1e-9;
+
+fn check_inertia(inertia: &Matrix3<f64>, lumped: bool, report: &mut dyn FnMut(Problem)) {
+    let scale = inertia.diagonal().abs().max().max(f64::MIN_POSITIVE);
+    let tol = INERTIA_TOLERANCE * scale;
+    let eigen = SymmetricEigen::new(*inertia);
+    let min_eigenvalue = eigen.eigenvalues.min();
+    if min_eigenvalue < -tol {
+        report(Problem::InertiaNotPsd { min_eigenvalue });
+        return;
+    }
+    if lumped {
+        return;
+    }
+    let (ixx, iyy, izz) = (inertia[(0, 0)], inertia[(1, 1)], inertia[(2, 2)]);
+    for (inequality, lhs, rhs) in [
+        ("ixx + iyy >= izz", ixx + iyy, izz),
+        ("iyy + izz >= ixx", iyy + izz, ixx),
+        ("izz + ixx >= iyy", izz + ixx, iyy),
+    ] {
+        if lhs < rhs - tol {
+            report(Problem::TriangleInequality {
+                inequality,
+                lhs,
+                rhs,
+            });
+        }
+    }
+}

@@ -1,0 +1,149 @@
+//! Reading a description from TOML: the text becomes a [`Raw`] tree with byte spans, then goes
+//! through [`parse_raw`] like any other spelling.
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
+
+use crate::error::{Located, SpecError};
+use crate::raw::{Raw, RawEntry, RawValue, parse_raw};
+use crate::spec::RobotSpec;
+
+/// 1-based line and column (in characters) of a byte offset.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..text.floor_char_boundary(offset)];
+    let line = before.matches('\n').count() + 1;
+    let column = before
+        .rsplit('\n')
+        .next()
+        .map(|l| l.chars().count())
+        .unwrap_or(0)
+        + 1;
+    (line, column)
+}
+
+fn parse_float(text: &str) -> f64 {
+    let cleaned: String = text.chars().filter(|c| *c != '_').collect();
+    match cleaned.as_str() {
+        "inf" | "+inf" => f64::INFINITY,
+        "-inf" => f64::NEG_INFINITY,
+        "nan" | "+nan" | "-nan" => f64::NAN,
+        // The TOML parser has already checked the syntax.
+        other => other.parse().unwrap_or(f64::NAN),
+    }
+}
+
+fn parse_integer(text: &str, radix: u32) -> f64 {
+    let cleaned: String = text.chars().filter(|c| *c != '_').collect();
+    let digits = cleaned
+        .trim_start_matches(['+'])
+        .trim_start_matches("0x")
+        .trim_start_matches("0o")
+        .trim_start_matches("0b");
+    i64::from_str_radix(digits, radix)
+        .map(|v| v as f64)
+        .or_else(|_| cleaned.parse::<f64>())
+        .unwrap_or(f64::NAN)
+}
+
+fn convert_value(value: &Spanned<DeValue<'_>>) -> Raw<Range<usize>> {
+    let span = value.span();
+    let value = match value.get_ref() {
+        DeValue::String(s) => RawValue::Str(s.to_string()),
+        DeValue::Integer(i) => RawValue::Number(parse_integer(i.as_str(), i.radix())),
+        DeValue::Float(f) => RawValue::Number(parse_float(f.as_str())),
+        DeValue::Boolean(b) => RawValue::Bool(*b),
+        DeValue::Datetime(_) => RawValue::Other("a date-time"),
+        DeValue::Array(items) => RawValue::Array(items.iter().map(convert_value).collect()),
+        DeValue::Table(table) => RawValue::Table(convert_table(table)),
+    };
+    Raw { value, span }
+}
+
+fn convert_table(table: &DeTable<'_>) -> Vec<RawEntry<Range<usize>>> {
+    table
+        .iter()
+        .map(|(key, value)| RawEntry {
+            key: key.get_ref().to_string(),
+            key_span: key.span(),
+            value: convert_value(value),
+        })
+        .collect()
+}
+
+/// Parses and validates a TOML description; `file` names it in errors.
+pub(crate) fn from_toml(text: &str, file: Option<&Path>) -> Result<RobotSpec, SpecError> {
+    let file_buf = file.map(Path::to_path_buf);
+    let table = DeTable::parse(text).map_err(|e| {
+        let (line, column) = line_column(text, e.span().map(|s| s.start).unwrap_or(0));
+        SpecError::Syntax {
+            file: file_buf.clone(),
+            line,
+            column,
+            message: e.message().trim().to_string(),
+        }
+    })?;
+    let root = convert_table(table.get_ref());
+    parse_raw(&root, 0..0).map_err(|diagnostics| {
+        let mut problems: Vec<(usize, Located)> = diagnostics
+            .into_iter()
+            .map(|d| {
+                let (line, column) = line_column(text, d.span.start);
+                (
+                    d.span.start,
+                    Located {
+                        line,
+                        column,
+                        place: d.place,
+                        problem: d.problem,
+                    },
+                )
+            })
+            .collect();
+        problems.sort_by_key(|(start, _)| *start);
+        SpecError::Invalid {
+            file: file_buf,
+            problems: problems.into_iter().map(|(_, p)| p).collect(),
+        }
+    })
+}
+
+impl RobotSpec {
+    /// Parses and validates a description written in TOML.
+    ///
+    /// ```
+    /// let spec = dh_model::RobotSpec::from_toml_str(r#"
+    ///     name = "pendulum"
+    ///     convention = "standard"
+    ///     gravity = [0.0, -9.81, 0.0]
+    ///     [units]
+    ///     length = "mm"
+    ///     mass = "g"
+    ///     [[link]]
+    ///     a = 500
+    ///     mass = 250
+    ///     com = [500, 0, 0]
+    /// "#).unwrap();
+    /// assert_eq!(spec.links[0].a, 0.5);
+    /// assert_eq!(spec.links[0].mass, 0.25);
+    ///
+    /// let err = dh_model::RobotSpec::from_toml_str("name = 1").unwrap_err();
+    /// assert!(err.to_string().contains("key `name`: expected a string, found a number"));
+    /// ```
+    pub fn from_toml_str(text: &str) -> Result<RobotSpec, SpecError> {
+        from_toml(text, None)
+    }
+
+    /// Reads, parses and validates a TOML description file; errors name the file.
+    pub fn from_toml_file(path: impl AsRef<Path>) -> Result<RobotSpec, SpecError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| SpecError::Io {
+            path: PathBuf::from(path),
+            source,
+        })?;
+        from_toml(&text, Some(path))
+    }
+}

@@ -1,0 +1,106 @@
+//! Helpers shared by the model's integration tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+use dh_model::nalgebra::{DMatrix, DVector};
+use dh_model::{Convention, JointKind, LinkSpec, RobotSpec};
+use serde_json::Value;
+
+/// The folder of the bundled robot specs.
+pub fn robots_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../generated/robots")
+}
+
+/// The project's copy of the reference data.
+pub fn reference() -> Value {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/rtb_reference.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// The bundled spec file for each robot of the reference data.
+pub const REFERENCE_ROBOTS: &[(&str, &str)] = &[
+    ("TwoLink", "twolink.toml"),
+    ("Puma560", "puma560.toml"),
+    ("Stanford", "stanford.toml"),
+    ("Panda", "panda.toml"),
+];
+
+pub fn vector(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+pub fn matrix(v: &Value) -> DMatrix<f64> {
+    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(vector).collect();
+    DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
+}
+
+pub fn dvector(v: &Value) -> DVector<f64> {
+    DVector::from_vec(vector(v))
+}
+
+/// A spec built straight from the reference data's link list (no TOML involved), with the
+/// lumped-inertia flag the bundled files declare, for comparison with those files.
+pub fn spec_from_reference(name: &str, robot: &Value) -> RobotSpec {
+    let links = robot["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| {
+            let joint = match l["joint"].as_str().unwrap() {
+                "revolute" => JointKind::Revolute,
+                _ => JointKind::Prismatic,
+            };
+            let inertia = matrix(&l["inertia"]);
+            let (ixx, iyy, izz) = (inertia[(0, 0)], inertia[(1, 1)], inertia[(2, 2)]);
+            LinkSpec {
+                joint,
+                a: l["a"].as_f64().unwrap(),
+                alpha: l["alpha"].as_f64().unwrap(),
+                d: l["d"].as_f64().unwrap(),
+                theta: l["theta"].as_f64().unwrap_or(0.0),
+                offset: l["offset"].as_f64().unwrap(),
+                mass: l["mass"].as_f64().unwrap(),
+                com: dh_model::nalgebra::Vector3::from_vec(vector(&l["com"])),
+                inertia: dh_model::nalgebra::Matrix3::from_iterator(
+                    inertia.transpose().iter().copied(),
+                ),
+                limits: l["qlim"]
+                    .as_array()
+                    .map(|q| (q[0].as_f64().unwrap(), q[1].as_f64().unwrap())),
+                lumped_inertia: ixx + iyy < izz || iyy + izz < ixx || izz + ixx < iyy,
+            }
+        })
+        .collect();
+    RobotSpec {
+        name: name.to_string(),
+        convention: match robot["convention"].as_str().unwrap() {
+            "standard" => Convention::Standard,
+            _ => Convention::Modified,
+        },
+        gravity: dh_model::nalgebra::Vector3::from_vec(vector(&robot["gravity"])),
+        links,
+    }
+}
+
+/// Largest absolute entry.
+pub fn scale(m: &DMatrix<f64>) -> f64 {
+    m.iter().fold(0.0_f64, |a, b| a.max(b.abs()))
+}
+
+/// `|got - want| <= rel * scale(want)` entrywise, with a floor on the scale so that exact
+/// zeros in the reference compare sensibly.
+#[track_caller]
+pub fn assert_close(what: &str, got: &DMatrix<f64>, want: &DMatrix<f64>, rel: f64) {
+    assert_eq!(got.shape(), want.shape(), "{what}: shape");
+    let tol = rel * scale(want).max(1e-3);
+    let err = scale(&(got - want));
+    assert!(
+        err <= tol,
+        "{what}: max error {err:e} exceeds {tol:e}\n got {got}\nwant {want}"
+    );
+}
