@@ -10,6 +10,10 @@
 //!
 //! `nalgebra` is re-exported, so a downstream crate needs no nalgebra of its own.
 
+#![warn(missing_docs)]
+
+#[cfg(feature = "arbitrary")]
+pub mod arbitrary;
 pub mod error;
 pub mod numeric;
 pub mod raw;

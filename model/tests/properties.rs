@@ -1,0 +1,128 @@
+//! Properties of the numeric model on random robots (1 to 8 joints, both conventions,
+//! prismatic joints, valid inertias): its routes agree with each other and with the physics.
+//! 256 cases each by default; `PROPTEST_CASES` changes that.
+
+use dh_model::NumericModel;
+use dh_model::arbitrary::robot_and_state;
+use dh_model::nalgebra::{DMatrix, DVector};
+use proptest::prelude::*;
+
+fn max_abs(m: &DMatrix<f64>) -> f64 {
+    m.iter().fold(0.0_f64, |a, b| a.max(b.abs()))
+}
+
+fn vmax(v: &DVector<f64>) -> f64 {
+    v.iter().fold(0.0_f64, |a, b| a.max(b.abs()))
+}
+
+fn shifted(x: &[f64], dir: &[f64], h: f64) -> Vec<f64> {
+    x.iter().zip(dir).map(|(a, b)| a + h * b).collect()
+}
+
+proptest! {
+    #[test]
+    fn mass_matrix_routes_agree_and_it_is_symmetric_positive_definite(
+        (spec, (q, _, _)) in robot_and_state(1..=8)
+    ) {
+        let model = NumericModel::new(&spec).unwrap();
+        let m = model.mass_matrix(&q);
+        let m2 = model.mass_matrix_from_jacobians(&q);
+        let scale = max_abs(&m);
+        prop_assert!(max_abs(&(&m - &m2)) <= 1e-11 * scale, "RNEA columns {m} vs link Jacobians {m2}");
+        prop_assert!(max_abs(&(&m - m.transpose())) <= 1e-12 * scale);
+        prop_assert!(m.clone().cholesky().is_some(), "not positive definite: {m}");
+    }
+
+    #[test]
+    fn mdot_minus_2c_is_skew_and_c_qd_is_the_velocity_torque(
+        (spec, (q, qd, _)) in robot_and_state(1..=8)
+    ) {
+        let model = NumericModel::new(&spec).unwrap();
+        // Ṁ along the motion, by a central difference in time (error ~ h² ≈ 1e-10 relative).
+        let h = 1e-5;
+        let mdot = (model.mass_matrix(&shifted(&q, &qd, h)) - model.mass_matrix(&shifted(&q, &qd, -h))) / (2.0 * h);
+        let c = model.coriolis_matrix(&q, &qd);
+        let s = &mdot - 2.0 * &c;
+        // Rounding in the difference is about ε |M| / h, so the scale is |M| |qd|.
+        let speed = qd.iter().fold(1.0_f64, |a, b| a.max(b.abs()));
+        let scale = max_abs(&mdot).max(max_abs(&c)).max(max_abs(&model.mass_matrix(&q)) * speed);
+        prop_assert!(max_abs(&(&s + s.transpose())) <= 1e-7 * scale, "Ṁ - 2C not skew: {s}");
+        let qdv = DVector::from_column_slice(&qd);
+        let h_rnea = model.velocity_torques(&q, &qd);
+        let torque_scale = vmax(&h_rnea).max(max_abs(&model.mass_matrix(&q)) * speed * speed);
+        prop_assert!(vmax(&(&c * &qdv - &h_rnea)) <= 1e-11 * torque_scale);
+    }
+
+    #[test]
+    fn newton_euler_equals_m_qdd_plus_c_qd_plus_g_and_the_lagrangian(
+        (spec, (q, qd, qdd)) in robot_and_state(1..=8)
+    ) {
+        let model = NumericModel::new(&spec).unwrap();
+        let tau = model.inverse_dynamics(&q, &qd, &qdd);
+        let (qdv, qddv) = (DVector::from_column_slice(&qd), DVector::from_column_slice(&qdd));
+        let assembled = model.mass_matrix(&q) * qddv + model.coriolis_matrix(&q, &qd) * qdv + model.gravity_torques(&q);
+        let scale = vmax(&tau).max(1e-6);
+        prop_assert!(vmax(&(&tau - assembled)) <= 1e-11 * scale);
+        let lagrange = model.lagrangian_inverse_dynamics(&q, &qd, &qdd);
+        prop_assert!(vmax(&(&tau - &lagrange)) <= 1e-6 * scale, "RNEA {tau} vs Lagrangian {lagrange}");
+    }
+
+    #[test]
+    fn forward_dynamics_inverts_inverse_dynamics(
+        (spec, (q, qd, qdd)) in robot_and_state(1..=8)
+    ) {
+        let model = NumericModel::new(&spec).unwrap();
+        let tau = model.inverse_dynamics(&q, &qd, &qdd);
+        let back = model.forward_dynamics(&q, &qd, tau.as_slice()).unwrap();
+        let m = model.mass_matrix(&q);
+        // The solve loses about cond(M) digits.
+        let eig = m.clone().symmetric_eigenvalues();
+        let cond = eig.max() / eig.min();
+        let err = vmax(&(back - DVector::from_column_slice(&qdd)));
+        prop_assert!(err <= 1e-13 * cond * 3.0, "error {err:e} with cond(M) = {cond:e}");
+    }
+
+    #[test]
+    fn energies_match_m_and_g(
+        (spec, (q, qd, _)) in robot_and_state(1..=8)
+    ) {
+        let model = NumericModel::new(&spec).unwrap();
+        let qdv = DVector::from_column_slice(&qd);
+        let t = model.kinetic_energy(&q, &qd);
+        let quad = 0.5 * qdv.dot(&(model.mass_matrix(&q) * &qdv));
+        prop_assert!((t - quad).abs() <= 1e-12 * t.abs().max(1e-9));
+        // G is the gradient of U (five-point differences, error ~ 1e-12).
+        let g = model.gravity_torques(&q);
+        let h = 1e-3;
+        for i in 0..q.len() {
+            let mut e = vec![0.0; q.len()];
+            e[i] = 1.0;
+            let u = |s: f64| model.potential_energy(&shifted(&q, &e, s));
+            let du = (-u(2.0 * h) + 8.0 * u(h) - 8.0 * u(-h) + u(-2.0 * h)) / (12.0 * h);
+            prop_assert!((du - g[i]).abs() <= 1e-8 * vmax(&g).max(1e-6), "dU/dq{i} = {du} vs G = {g}");
+        }
+    }
+
+    #[test]
+    fn jacobian_is_the_derivative_of_forward_kinematics(
+        (spec, (q, qd, _)) in robot_and_state(1..=8)
+    ) {
+        let model = NumericModel::new(&spec).unwrap();
+        let j = model.jacobian(&q);
+        let twist = &j * DVector::from_column_slice(&qd);
+        let h = 1e-5;
+        let (tp, tm, t0) = (
+            model.forward_kinematics(&shifted(&q, &qd, h)),
+            model.forward_kinematics(&shifted(&q, &qd, -h)),
+            model.forward_kinematics(&q),
+        );
+        let dt = (tp - tm) / (2.0 * h);
+        let v = dt.fixed_view::<3, 1>(0, 3).into_owned();
+        // Ṙ Rᵀ = [w]×.
+        let w_hat = dt.fixed_view::<3, 3>(0, 0) * t0.fixed_view::<3, 3>(0, 0).transpose();
+        let w = dh_model::nalgebra::Vector3::new(w_hat[(2, 1)], w_hat[(0, 2)], w_hat[(1, 0)]);
+        let scale = vmax(&twist).max(1e-6);
+        prop_assert!((v - twist.fixed_rows::<3>(0)).amax() <= 1e-8 * scale, "linear rows");
+        prop_assert!((w - twist.fixed_rows::<3>(3)).amax() <= 1e-8 * scale, "angular rows");
+    }
+}

@@ -1,0 +1,393 @@
+//! Every validation error, by its message: the place (line, link, key), the reason, and what
+//! is accepted. And units: the paper's Table 1 in mm/g is the same arm as in m/kg.
+
+mod common;
+
+use dh_model::{Problem, RobotSpec, SpecError};
+
+/// A valid one-link description; each test spoils one thing in it.
+const BASE: &str = r#"name = "probe"
+convention = "standard"
+gravity = [0.0, 0.0, -9.81]
+
+[[link]]
+a = 0.5
+mass = 1.0
+com = [0.25, 0.0, 0.0]
+inertia = [0.01, 0.02, 0.02, 0.0, 0.0, 0.0]
+"#;
+
+fn with_link_line(line: &str) -> String {
+    format!("{BASE}{line}\n")
+}
+
+/// The error's full message, after checking it is an `Invalid` one with one problem.
+fn invalid(text: &str) -> (String, Problem) {
+    match RobotSpec::from_toml_str(text) {
+        Err(e @ SpecError::Invalid { .. }) => {
+            assert_eq!(e.problems().len(), 1, "expected one problem, got: {e}");
+            (e.to_string(), e.problems()[0].problem.clone())
+        }
+        other => panic!("expected an invalid-spec error, got {other:?}"),
+    }
+}
+
+#[track_caller]
+fn assert_message(text: &str, parts: &[&str]) -> Problem {
+    let (message, problem) = invalid(text);
+    for part in parts {
+        assert!(message.contains(part), "message {message:?} lacks {part:?}");
+    }
+    problem
+}
+
+#[test]
+fn base_is_valid() {
+    RobotSpec::from_toml_str(BASE).unwrap();
+}
+
+#[test]
+fn unknown_key_lists_the_accepted_ones() {
+    let p = assert_message(
+        &with_link_line("masss = 2.0"),
+        &[
+            "<spec>:10:1: link 1, key `masss`: unknown key `masss`",
+            "accepted keys here: joint, a, alpha, d, theta, offset, mass, com, inertia, limits, lumped_inertia",
+        ],
+    );
+    assert!(matches!(p, Problem::UnknownKey { .. }));
+    assert_message(
+        &format!("colour = \"red\"\n{BASE}"),
+        &[
+            "<spec>:1:1: key `colour`: unknown key",
+            "name, convention, gravity, units, link",
+        ],
+    );
+    assert_message(
+        &format!("{BASE}[units]\ntime = \"s\"\n"),
+        &["key `units.time`: unknown key", "length, mass, angle"],
+    );
+}
+
+#[test]
+fn wrong_type() {
+    let p = assert_message(
+        &BASE.replace("mass = 1.0", "mass = \"heavy\""),
+        &["<spec>:7:8: link 1, key `mass`: expected a number, found a string"],
+    );
+    assert!(matches!(p, Problem::WrongType { .. }));
+    assert_message(
+        &BASE.replace("com = [0.25, 0.0, 0.0]", "com = [0.25, 0.0]"),
+        &["link 1, key `com`: expected 3 numbers, found 2"],
+    );
+    assert_message(
+        &BASE.replace("gravity = [0.0, 0.0, -9.81]", "gravity = -9.81"),
+        &["key `gravity`: expected an array of 3 numbers, found a number"],
+    );
+    assert_message(
+        &with_link_line("lumped_inertia = 1"),
+        &["expected a boolean, found a number"],
+    );
+}
+
+#[test]
+fn non_finite_number() {
+    let p = assert_message(
+        &BASE.replace("a = 0.5", "a = nan"),
+        &["<spec>:6:5: link 1, key `a`: NaN is not a finite number; accepted: finite numbers"],
+    );
+    assert!(matches!(p, Problem::NonFinite { .. }));
+    assert_message(
+        &BASE.replace("com = [0.25, 0.0, 0.0]", "com = [0.25, inf, 0.0]"),
+        &["key `com`: inf is not a finite number"],
+    );
+}
+
+#[test]
+fn negative_mass() {
+    let p = assert_message(
+        &BASE.replace("mass = 1.0", "mass = -1.5"),
+        &["<spec>:7:8: link 1, key `mass`: negative mass -1.5 kg; accepted: a mass >= 0"],
+    );
+    assert_eq!(p, Problem::NegativeMass { kilograms: -1.5 });
+}
+
+#[test]
+fn inertia_not_positive_semidefinite() {
+    // Eigenvalues of [[1, 2], [2, 1]] are 3 and -1.
+    let p = assert_message(
+        &BASE.replace(
+            "[0.01, 0.02, 0.02, 0.0, 0.0, 0.0]",
+            "[1.0, 1.0, 1.5, 2.0, 0.0, 0.0]",
+        ),
+        &[
+            "link 1, key `inertia`: inertia tensor is not positive semi-definite (smallest eigenvalue -1e0",
+            "no negative eigenvalue",
+        ],
+    );
+    assert!(matches!(p, Problem::InertiaNotPsd { .. }));
+}
+
+#[test]
+fn triangle_inequality_and_its_declared_exception() {
+    let bad = BASE.replace(
+        "[0.01, 0.02, 0.02, 0.0, 0.0, 0.0]",
+        "[0.01, 0.01, 0.05, 0.0, 0.0, 0.0]",
+    );
+    let p = assert_message(
+        &bad,
+        &[
+            "link 1, key `inertia`: inertia breaks the triangle inequality ixx + iyy >= izz (2e-2 < 5e-2 kg·m²)",
+            "`lumped_inertia = true`",
+        ],
+    );
+    assert!(matches!(
+        p,
+        Problem::TriangleInequality {
+            inequality: "ixx + iyy >= izz",
+            ..
+        }
+    ));
+    RobotSpec::from_toml_str(&format!("{bad}lumped_inertia = true\n")).unwrap();
+}
+
+#[test]
+fn the_reference_puma_without_its_declaration_is_rejected() {
+    let text = std::fs::read_to_string(common::robots_dir().join("puma560.toml")).unwrap();
+    let err = RobotSpec::from_toml_str(&text.replace("lumped_inertia = true", "")).unwrap_err();
+    let found: Vec<_> = err
+        .problems()
+        .iter()
+        .map(|p| (p.place.link, p.place.key.as_str()))
+        .collect();
+    assert_eq!(found, [(Some(0), "inertia"), (Some(2), "inertia")], "{err}");
+}
+
+#[test]
+fn ignored_theta_and_d() {
+    let p = assert_message(
+        &with_link_line("theta = 0.3"),
+        &[
+            "link 1, key `theta`: `theta` = 0.3 rad would be ignored",
+            "accepted: `offset` for a constant angle",
+        ],
+    );
+    assert_eq!(p, Problem::IgnoredTheta { radians: 0.3 });
+    let p = assert_message(
+        &with_link_line("joint = \"prismatic\"\nd = 0.2"),
+        &[
+            "link 1, key `d`: `d` = 0.2 m would be ignored",
+            "`offset` for a constant length",
+        ],
+    );
+    assert_eq!(p, Problem::IgnoredD { metres: 0.2 });
+    // The same constants are accepted where the joint uses them.
+    RobotSpec::from_toml_str(&with_link_line("d = 0.2")).unwrap();
+    RobotSpec::from_toml_str(&with_link_line("joint = \"prismatic\"\ntheta = 0.3")).unwrap();
+}
+
+#[test]
+fn unknown_convention_unit_and_joint() {
+    assert_message(
+        &BASE.replace("\"standard\"", "\"craig\""),
+        &[
+            "<spec>:2:14: key `convention`: unknown convention `craig`; accepted: \"standard\" (distal) or \"modified\" (proximal, Craig)",
+        ],
+    );
+    assert_message(
+        &format!("{BASE}[units]\nlength = \"cm\"\n"),
+        &["key `units.length`: unknown length unit `cm`; accepted: \"m\", \"mm\", \"in\""],
+    );
+    assert_message(
+        &format!("{BASE}[units]\nmass = \"lb\"\n"),
+        &["unknown mass unit `lb`; accepted: \"kg\", \"g\""],
+    );
+    assert_message(
+        &format!("{BASE}[units]\nangle = \"grad\"\n"),
+        &["unknown angle unit `grad`; accepted: \"rad\", \"deg\""],
+    );
+    assert_message(
+        &with_link_line("joint = \"spherical\""),
+        &[
+            "link 1, key `joint`: unknown joint `spherical`; accepted: \"revolute\" or \"prismatic\"",
+        ],
+    );
+}
+
+#[test]
+fn no_links_and_missing_keys() {
+    let head = "name = \"probe\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n";
+    let p = assert_message(
+        head,
+        &["key `link`: the robot has no links; accepted: one or more links"],
+    );
+    assert_eq!(p, Problem::NoLinks);
+    assert_message(
+        &BASE.replace("gravity = [0.0, 0.0, -9.81]\n", ""),
+        &[
+            "key `gravity`: missing key `gravity`",
+            "gravity = [0.0, 0.0, -9.81]",
+        ],
+    );
+    assert_message(
+        &BASE.replace("convention = \"standard\"\n", ""),
+        &["missing key `convention`"],
+    );
+    assert_message(
+        &BASE.replace("name = \"probe\"\n", ""),
+        &["missing key `name`"],
+    );
+}
+
+#[test]
+fn centre_of_mass_implausibly_far_is_a_unit_slip() {
+    // Reach 0.5 m: the bound is 10 × 0.5 + 1 = 6 m.
+    let p = assert_message(
+        &BASE.replace("com = [0.25, 0.0, 0.0]", "com = [250.0, 0.0, 0.0]"),
+        &[
+            "link 1, key `com`: centre of mass 250 m from its link frame, beyond the plausible 6 m",
+            "check the length unit",
+        ],
+    );
+    assert_eq!(
+        p,
+        Problem::ComTooFar {
+            metres: 250.0,
+            limit: 6.0
+        }
+    );
+    RobotSpec::from_toml_str(&BASE.replace("com = [0.25, 0.0, 0.0]", "com = [5.9, 0.0, 0.0]"))
+        .unwrap();
+}
+
+#[test]
+fn limits_out_of_order() {
+    assert_message(
+        &with_link_line("limits = [1.0, -1.0]"),
+        &["link 1, key `limits`: limits [1, -1] are out of order"],
+    );
+}
+
+#[test]
+fn syntax_error_names_the_line() {
+    let err = RobotSpec::from_toml_str("name = \"x\"\nconvention = = 3\n").unwrap_err();
+    assert!(matches!(err, SpecError::Syntax { line: 2, .. }), "{err:?}");
+    assert!(err.to_string().starts_with("<spec>:2:"), "{err}");
+    // TOML itself rejects a key given twice.
+    let err = RobotSpec::from_toml_str(&format!("{BASE}mass = 2.0\n")).unwrap_err();
+    assert!(matches!(err, SpecError::Syntax { line: 10, .. }), "{err:?}");
+}
+
+#[test]
+fn file_errors_name_the_file() {
+    let err = RobotSpec::from_toml_file("no/such/robot.toml").unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("no/such/robot.toml: cannot read the spec file"),
+        "{err}"
+    );
+    let dir = std::env::temp_dir().join(format!("dh-model-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, BASE.replace("mass = 1.0", "mass = -1.0")).unwrap();
+    let err = RobotSpec::from_toml_file(&file).unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with(&format!("{}:7:8: link 1, key `mass`", file.display())),
+        "{err}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn every_problem_is_reported_at_once_in_source_order() {
+    let text = BASE
+        .replace("a = 0.5", "a = \"long\"")
+        .replace("mass = 1.0", "mass = -1.0")
+        .replace("\"standard\"", "\"sideways\"");
+    let err = RobotSpec::from_toml_str(&text).unwrap_err();
+    let lines: Vec<usize> = err.problems().iter().map(|p| p.line).collect();
+    assert_eq!(lines, [2, 6], "{err}");
+    // A link with a type error is not checked for physics, so the negative mass waits.
+    let text = BASE
+        .replace("mass = 1.0", "mass = -1.0")
+        .replace("\"standard\"", "\"sideways\"");
+    let err = RobotSpec::from_toml_str(&text).unwrap_err();
+    assert_eq!(err.problems().len(), 1, "{err}");
+}
+
+#[test]
+fn units_degrees_and_lengths_convert_at_parse_time() {
+    let spec = RobotSpec::from_toml_str(
+        "name = \"u\"\nconvention = \"modified\"\ngravity = [0, 0, -9.81]\n[units]\nlength = \"in\"\nangle = \"deg\"\n\
+         [[link]]\nalpha = 90\noffset = 45\nlimits = [-90, 90]\n\
+         [[link]]\njoint = \"prismatic\"\na = 10\ntheta = 30\noffset = 2\nlimits = [0, 12]\n",
+    )
+    .unwrap();
+    let deg = std::f64::consts::PI / 180.0;
+    let [l1, l2] = [&spec.links[0], &spec.links[1]];
+    assert!((l1.alpha - 90.0 * deg).abs() < 1e-15 && (l1.offset - 45.0 * deg).abs() < 1e-15);
+    assert_eq!(l1.limits, Some((-90.0 * deg, 90.0 * deg)));
+    assert!((l2.a - 0.254).abs() < 1e-15 && (l2.theta - 30.0 * deg).abs() < 1e-15);
+    // A prismatic joint's offset and limits are lengths.
+    assert!((l2.offset - 0.0508).abs() < 1e-15);
+    assert_eq!(l2.limits, Some((0.0, 12.0 * 0.0254)));
+}
+
+#[test]
+fn paper_table_1_in_mm_and_g_is_the_same_arm_in_m_and_kg() {
+    let as_printed = RobotSpec::from_toml_file(common::robots_dir().join("paper-2r.toml")).unwrap();
+    let in_si = RobotSpec::from_toml_str(
+        r#"name = "paper-2r"
+convention = "standard"
+gravity = [0.0, -9.81, 0.0]
+[[link]]
+a = 0.200
+mass = 0.021
+com = [0.01934, -0.04781, 0.005]
+inertia = [50741.90e-9, 84572.0e-9, 133860.0e-9, 0.0, 0.0, 0.0]
+[[link]]
+a = 0.180
+mass = 0.040
+com = [0.00833, -0.04781, 0.005]
+inertia = [42309.72e-9, 52034.95e-9, 93132.93e-9, 0.0, 0.0, 0.0]
+"#,
+    )
+    .unwrap();
+    assert_eq!(as_printed.links.len(), 2);
+    for (a, b) in as_printed.links.iter().zip(&in_si.links) {
+        assert!((a.a - b.a).abs() < 1e-15);
+        assert!((a.mass - b.mass).abs() < 1e-15);
+        assert!((a.com - b.com).norm() < 1e-15);
+        assert!(
+            (a.inertia - b.inertia).norm() < 1e-18,
+            "{} vs {}",
+            a.inertia,
+            b.inertia
+        );
+    }
+    // And the dynamics agree.
+    let (ma, mb) = (
+        dh_model::NumericModel::new(&as_printed).unwrap(),
+        dh_model::NumericModel::new(&in_si).unwrap(),
+    );
+    let q = [0.4, -1.1];
+    assert!((ma.mass_matrix(&q) - mb.mass_matrix(&q)).norm() < 1e-15);
+    assert!((ma.gravity_torques(&q) - mb.gravity_torques(&q)).norm() < 1e-14);
+}
+
+#[test]
+fn the_readme_example_spec_is_valid_and_means_what_it_says() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();
+    let block = readme
+        .split("```toml\n")
+        .nth(1)
+        .and_then(|rest| rest.split("```").next())
+        .expect("README has a toml block");
+    let spec = RobotSpec::from_toml_str(block).unwrap();
+    let link = &spec.links[0];
+    assert_eq!((link.a, link.mass), (0.5, 0.25));
+    // A thin rod of 0.25 kg and 0.5 m about its centre: m l² / 12 ≈ 5.2e-3 kg·m².
+    assert!((link.inertia[(1, 1)] - 0.25 * 0.25 / 12.0).abs() < 1e-5);
+}
