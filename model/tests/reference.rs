@@ -94,3 +94,39 @@ fn every_reference_state_matches() {
     }
     assert_eq!(checked, 32, "four robots of eight states each");
 }
+
+#[test]
+fn forward_dynamics_recovers_the_reference_accelerations() {
+    let data = reference();
+    for (name, file) in REFERENCE_ROBOTS {
+        let model = NumericModel::new(&RobotSpec::from_toml_file(robots_dir().join(file)).unwrap())
+            .unwrap();
+        for state in data[name]["states"].as_array().unwrap() {
+            let (q, qd) = (vector(&state["q"]), vector(&state["qd"]));
+            let qdd = model
+                .forward_dynamics(&q, &qd, &vector(&state["tau"]))
+                .unwrap();
+            assert_close(
+                &format!("{name} qdd"),
+                &col(qdd),
+                &col(dvector(&state["qdd"])),
+                1e-7,
+            );
+        }
+    }
+}
+
+#[test]
+fn forward_dynamics_reports_a_singular_mass_matrix() {
+    // The second link has no mass and no inertia: nothing resists its joint.
+    let spec = RobotSpec::from_toml_str(
+        "name = \"limp\"\nconvention = \"standard\"\ngravity = [0, 0, -9.81]\n\
+         [[link]]\na = 1.0\nmass = 1.0\n[[link]]\na = 1.0\n",
+    )
+    .unwrap();
+    let model = NumericModel::new(&spec).unwrap();
+    assert_eq!(
+        model.forward_dynamics(&[0.1, 0.2], &[0.0, 0.0], &[1.0, 1.0]),
+        Err(dh_model::ModelError::SingularMassMatrix)
+    );
+}
