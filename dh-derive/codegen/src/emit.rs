@@ -1,0 +1,514 @@
+//! Emission: each function a chain of `let` bindings in topological order, then the return
+//! value. A node used once is written inline where it is used; a node used more than once, an
+//! output, a trigonometric atom and a pivot get a binding of their own. Constants are bound
+//! once at the top (`k0`, `k1`, ...), so formulas read like a textbook's.
+
+use std::collections::HashMap;
+
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+
+use crate::graph::{Graph, Id, Node, Num, VarKind};
+
+/// The shape of a function's return value.
+#[derive(Debug, Clone)]
+pub enum Shape {
+    /// A scalar.
+    Scalar,
+    /// A column vector of `n` entries.
+    Vector(usize),
+    /// A matrix, row-major.
+    Matrix(usize, usize),
+    /// `Matrix4`, row-major.
+    Matrix4,
+    /// An array of `Matrix4`, each row-major.
+    Matrix4Array(usize),
+    /// `Option` of a column vector; `None` unless every guard is positive.
+    GuardedVector(usize),
+}
+
+/// One function to emit: its own graph (compacted to what it needs), its outputs, the names
+/// they are given, and its guards.
+#[derive(Debug, Clone)]
+pub struct Function {
+    /// The trait method's name.
+    pub name: &'static str,
+    /// The parameters it takes, in order.
+    pub inputs: Vec<VarKind>,
+    /// The nodes of this function only.
+    pub graph: Graph,
+    /// The nodes returned, in the order of the shape.
+    pub outputs: Vec<Id>,
+    /// The name of each output's binding (empty: written inline in the return value).
+    pub output_names: Vec<String>,
+    /// Nodes that must be positive for the result to exist, with their names.
+    pub guards: Vec<(Id, String)>,
+    /// The return shape.
+    pub shape: Shape,
+}
+
+/// Operation counts of one function, as emitted. Negations are free; `trig` counts every
+/// sine and cosine (a `sin_cos` pair counts two).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct OpCount {
+    /// Additions and subtractions.
+    pub add: usize,
+    /// Multiplications.
+    pub mul: usize,
+    /// Divisions.
+    pub div: usize,
+    /// Square roots.
+    pub sqrt: usize,
+    /// Sines and cosines.
+    pub trig: usize,
+}
+
+/// Counts what the emitted code computes for `function`: every node it needs, once.
+pub fn count(function: &Function) -> OpCount {
+    let graph = &function.graph;
+    let mut roots = function.outputs.clone();
+    roots.extend(function.guards.iter().map(|g| g.0));
+    let mut ops = OpCount::default();
+    for id in graph.reachable(&roots) {
+        match graph.node(id) {
+            Node::Const(_) | Node::Var(_) => {}
+            Node::Sin(_) | Node::Cos(_) => ops.trig += 1,
+            Node::Sqrt(_) => ops.sqrt += 1,
+            Node::Div(..) => ops.div += 1,
+            Node::Prod(f) => ops.mul += f.len() - 1,
+            Node::Sum { terms, constant } => {
+                ops.add += terms.len() - 1 + usize::from(constant.get() != 0.0);
+                ops.mul += terms.iter().filter(|t| t.1.get().abs() != 1.0).count();
+            }
+        }
+    }
+    ops
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Prec {
+    Add,
+    Mul,
+    Atom,
+}
+
+struct Emitter<'g> {
+    graph: &'g Graph,
+    /// Names of bound nodes and inputs.
+    names: HashMap<Id, Ident>,
+    /// Constants by value, with their names.
+    constants: Vec<(Num, Ident)>,
+}
+
+fn index_suffix(indices: &[usize], dof: usize) -> String {
+    let one_based: Vec<String> = indices.iter().map(|i| (i + 1).to_string()).collect();
+    if dof >= 10 {
+        one_based.join("_")
+    } else {
+        one_based.concat()
+    }
+}
+
+impl<'g> Emitter<'g> {
+    fn constant_ident(&mut self, v: f64) -> Ident {
+        let num = Num::new(v);
+        if let Some((_, id)) = self.constants.iter().find(|(n, _)| *n == num) {
+            return id.clone();
+        }
+        let id = format_ident!("k{}", self.constants.len());
+        self.constants.push((num, id.clone()));
+        id
+    }
+
+    /// A number: `k3`, or `-k3` for a negative one, sharing the binding of its magnitude.
+    fn number(&mut self, v: f64) -> (TokenStream, Prec) {
+        let id = self.constant_ident(v.abs());
+        if v < 0.0 {
+            (quote!(-#id), Prec::Mul)
+        } else {
+            (quote!(#id), Prec::Atom)
+        }
+    }
+
+    fn operand(&mut self, id: Id, at_least: Prec) -> TokenStream {
+        let (tokens, prec) = self.expr(id);
+        if prec < at_least {
+            quote!((#tokens))
+        } else {
+            tokens
+        }
+    }
+
+    /// The expression of a node: its name if bound, else its operation written inline.
+    fn expr(&mut self, id: Id) -> (TokenStream, Prec) {
+        if let Some(name) = self.names.get(&id) {
+            return (quote!(#name), Prec::Atom);
+        }
+        match self.graph.node(id).clone() {
+            Node::Const(c) => self.number(c.get()),
+            Node::Var(_) => unreachable!("inputs are always bound"),
+            Node::Sin(a) => {
+                let a = self.operand(a, Prec::Atom);
+                (quote!(#a.sin()), Prec::Atom)
+            }
+            Node::Cos(a) => {
+                let a = self.operand(a, Prec::Atom);
+                (quote!(#a.cos()), Prec::Atom)
+            }
+            Node::Sqrt(a) => {
+                let a = self.operand(a, Prec::Atom);
+                (quote!(#a.sqrt()), Prec::Atom)
+            }
+            Node::Div(a, b) => {
+                let a = self.operand(a, Prec::Mul);
+                let b = self.operand(b, Prec::Atom);
+                (quote!(#a / #b), Prec::Mul)
+            }
+            Node::Prod(factors) => {
+                let parts: Vec<TokenStream> = factors
+                    .iter()
+                    .map(|&f| self.operand(f, Prec::Atom))
+                    .collect();
+                let mut out = parts[0].clone();
+                for p in &parts[1..] {
+                    out = quote!(#out * #p);
+                }
+                (out, Prec::Mul)
+            }
+            Node::Sum { terms, constant } => {
+                // Positive terms first, so that `b - a` is written rather than `-a + b`.
+                let mut ordered: Vec<(Id, f64)> = terms.iter().map(|t| (t.0, t.1.get())).collect();
+                ordered.sort_by_key(|t| t.1 < 0.0);
+                let mut out: Option<TokenStream> = None;
+                for (t, c) in ordered {
+                    let magnitude = c.abs();
+                    let term = if magnitude == 1.0 {
+                        // A later term of a sum needs no parentheses only if it is not a sum.
+                        let at = if out.is_none() && c > 0.0 {
+                            Prec::Add
+                        } else {
+                            Prec::Mul
+                        };
+                        self.operand(t, at)
+                    } else {
+                        let k = self.constant_ident(magnitude);
+                        let x = self.operand(t, Prec::Atom);
+                        quote!(#k * #x)
+                    };
+                    out = Some(match (out, c < 0.0) {
+                        (None, false) => term,
+                        (None, true) => quote!(-#term),
+                        (Some(o), false) => quote!(#o + #term),
+                        (Some(o), true) => quote!(#o - #term),
+                    });
+                }
+                let mut out = out.expect("a sum has terms");
+                let k = constant.get();
+                if k != 0.0 {
+                    let lit = self.constant_ident(k.abs());
+                    out = if k > 0.0 {
+                        quote!(#out + #lit)
+                    } else {
+                        quote!(#out - #lit)
+                    };
+                }
+                (out, Prec::Add)
+            }
+        }
+    }
+}
+
+/// A readable name for `sin`/`cos` of an angle: `c12` for `cos(q1 + q2)`, with `o` appended
+/// when the angle has a constant offset.
+fn trig_name(graph: &Graph, angle: Id, dof: usize) -> Option<String> {
+    let mut joints = Vec::new();
+    let mut offset = false;
+    match graph.node(angle) {
+        Node::Var(v) if v.kind == VarKind::Q => joints.push(v.index),
+        Node::Sum { terms, constant } => {
+            offset = constant.get() != 0.0;
+            for (t, c) in terms {
+                match graph.node(*t) {
+                    Node::Var(v) if v.kind == VarKind::Q && c.get() == 1.0 => joints.push(v.index),
+                    _ => return None,
+                }
+            }
+        }
+        _ => return None,
+    }
+    joints.sort();
+    Some(format!(
+        "{}{}",
+        index_suffix(&joints, dof),
+        if offset { "o" } else { "" }
+    ))
+}
+
+fn var_ident(kind: VarKind, index: usize) -> Ident {
+    let prefix = match kind {
+        VarKind::Q => "q",
+        VarKind::Qd => "qd",
+        VarKind::Qdd => "qdd",
+        VarKind::Tau => "tau",
+    };
+    format_ident!("{}{}", prefix, index + 1)
+}
+
+/// The trait method's parameter holding an input kind.
+pub fn parameter(kind: VarKind) -> Ident {
+    format_ident!(
+        "{}",
+        match kind {
+            VarKind::Q => "q",
+            VarKind::Qd => "qd",
+            VarKind::Qdd => "qdd",
+            VarKind::Tau => "tau",
+        }
+    )
+}
+
+fn literal(v: f64) -> TokenStream {
+    let lit = Literal::f64_suffixed(v.abs());
+    if v < 0.0 { quote!(-#lit) } else { quote!(#lit) }
+}
+
+/// The body of one trait method: bindings, guards and the return value.
+pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
+    let graph = &function.graph;
+    let mut roots = function.outputs.clone();
+    roots.extend(function.guards.iter().map(|g| g.0));
+    let nodes = graph.reachable(&roots);
+
+    // How often each node is used, counting the return value and the guards.
+    let mut uses: HashMap<Id, usize> = HashMap::new();
+    for &id in &nodes {
+        for op in graph.operands(id) {
+            *uses.entry(op).or_default() += 1;
+        }
+    }
+    for &r in &roots {
+        *uses.entry(r).or_default() += 1;
+    }
+
+    let mut em = Emitter {
+        graph,
+        names: HashMap::new(),
+        constants: Vec::new(),
+    };
+    let mut statements: Vec<TokenStream> = Vec::new();
+
+    // Inputs.
+    let mut input_reads = Vec::new();
+    for &id in &nodes {
+        if let Node::Var(v) = graph.node(id) {
+            let name = var_ident(v.kind, v.index);
+            let source = parameter(v.kind);
+            let index = Literal::usize_unsuffixed(v.index);
+            input_reads.push((v.kind, v.index, quote!(let #name = #source[#index];)));
+            em.names.insert(id, name);
+        }
+    }
+    input_reads.sort_by_key(|r| (r.0, r.1));
+
+    // Names of outputs and guards.
+    let mut wanted: HashMap<Id, String> = HashMap::new();
+    for (id, name) in function.outputs.iter().zip(&function.output_names) {
+        if !name.is_empty() && !matches!(graph.node(*id), Node::Const(_) | Node::Var(_)) {
+            wanted.entry(*id).or_insert_with(|| name.clone());
+        }
+    }
+    for (id, name) in &function.guards {
+        wanted.entry(*id).or_insert_with(|| name.clone());
+    }
+
+    let mut taken: HashMap<String, usize> = HashMap::new();
+    let mut fresh = |base: String| -> Ident {
+        let n = taken.entry(base.clone()).or_default();
+        *n += 1;
+        if *n == 1 {
+            format_ident!("{}", base)
+        } else {
+            format_ident!("{}_{}", base, n)
+        }
+    };
+    for r in &input_reads {
+        fresh(var_ident(r.0, r.1).to_string());
+    }
+
+    let mut counter = 0usize;
+    let mut done_trig: HashMap<Id, ()> = HashMap::new();
+    for &id in &nodes {
+        let node = graph.node(id).clone();
+        if matches!(node, Node::Const(_) | Node::Var(_)) || done_trig.contains_key(&id) {
+            continue;
+        }
+        let multi = uses.get(&id).copied().unwrap_or(0) > 1;
+        match node {
+            Node::Sin(a) | Node::Cos(a) => {
+                let suffix = trig_name(graph, a, dof);
+                let sin_id = graph_lookup(graph, &nodes, Node::Sin(a));
+                let cos_id = graph_lookup(graph, &nodes, Node::Cos(a));
+                let arg = em.operand(a, Prec::Atom);
+                let name_for =
+                    |prefix: &str, fresh: &mut dyn FnMut(String) -> Ident, counter: &mut usize| {
+                        match &suffix {
+                            Some(s) => fresh(format!("{prefix}{s}")),
+                            None => {
+                                *counter += 1;
+                                fresh(format!("{prefix}{}", *counter))
+                            }
+                        }
+                    };
+                match (sin_id, cos_id) {
+                    (Some(s), Some(c)) => {
+                        let sn = name_for("s", &mut fresh, &mut counter);
+                        let cn = name_for("c", &mut fresh, &mut counter);
+                        statements.push(quote!(let (#sn, #cn) = #arg.sin_cos();));
+                        em.names.insert(s, sn);
+                        em.names.insert(c, cn);
+                        done_trig.insert(s, ());
+                        done_trig.insert(c, ());
+                    }
+                    _ => {
+                        let is_sin = matches!(graph.node(id), Node::Sin(_));
+                        let name =
+                            name_for(if is_sin { "s" } else { "c" }, &mut fresh, &mut counter);
+                        let call = if is_sin {
+                            quote!(#arg.sin())
+                        } else {
+                            quote!(#arg.cos())
+                        };
+                        statements.push(quote!(let #name = #call;));
+                        em.names.insert(id, name);
+                    }
+                }
+            }
+            _ => {
+                let named = wanted.get(&id).cloned();
+                if named.is_none() && !multi {
+                    continue;
+                }
+                let (expr, _) = em.expr(id);
+                let name = match named {
+                    Some(n) => fresh(n),
+                    None => {
+                        counter += 1;
+                        fresh(format!("x{counter}"))
+                    }
+                };
+                statements.push(quote!(let #name = #expr;));
+                if function.guards.iter().any(|g| g.0 == id) {
+                    statements.push(quote! {
+                        if !(#name > ::dh_model::nalgebra::zero::<T>()) {
+                            return ::core::option::Option::None;
+                        }
+                    });
+                }
+                em.names.insert(id, name);
+            }
+        }
+    }
+
+    let outputs: Vec<TokenStream> = function
+        .outputs
+        .iter()
+        .map(|&o| match graph.node(o) {
+            Node::Const(c) if c.get() == 0.0 => quote!(::dh_model::nalgebra::zero::<T>()),
+            Node::Const(c) if c.get() == 1.0 => quote!(::dh_model::nalgebra::one::<T>()),
+            _ => em.expr(o).0,
+        })
+        .collect();
+    let lit = Literal::usize_unsuffixed;
+    let ret = match function.shape {
+        Shape::Scalar => quote!(#(#outputs)*),
+        Shape::Vector(n) => {
+            let n = lit(n);
+            quote!(::dh_model::nalgebra::SVector::<T, #n>::from_column_slice(&[#(#outputs),*]))
+        }
+        Shape::GuardedVector(n) => {
+            let n = lit(n);
+            quote!(::core::option::Option::Some(
+                ::dh_model::nalgebra::SVector::<T, #n>::from_column_slice(&[#(#outputs),*])
+            ))
+        }
+        Shape::Matrix(r, c) => {
+            let (r, c) = (lit(r), lit(c));
+            quote!(::dh_model::nalgebra::SMatrix::<T, #r, #c>::from_row_slice(&[#(#outputs),*]))
+        }
+        Shape::Matrix4 => quote!(::dh_model::nalgebra::Matrix4::new(#(#outputs),*)),
+        Shape::Matrix4Array(k) => {
+            let frames: Vec<TokenStream> = outputs
+                .chunks(16)
+                .map(|m| quote!(::dh_model::nalgebra::Matrix4::new(#(#m),*)))
+                .collect();
+            debug_assert_eq!(frames.len(), k);
+            quote!([#(#frames),*])
+        }
+    };
+    // A parameter the function does not read (G of an arm moving across gravity is
+    // constant, say) is named in `let _ = ..` so that the user sees no warning.
+    let unread: Vec<TokenStream> = function
+        .inputs
+        .iter()
+        .filter(|kind| !input_reads.iter().any(|r| r.0 == **kind))
+        .map(|kind| {
+            let name = parameter(*kind);
+            quote!(let _ = #name;)
+        })
+        .collect();
+    let reads: Vec<TokenStream> = input_reads.into_iter().map(|r| r.2).collect();
+    let constants: Vec<TokenStream> = em
+        .constants
+        .iter()
+        .map(|(v, name)| {
+            let lit = literal(v.get());
+            quote!(let #name: T = ::dh_model::nalgebra::convert(#lit);)
+        })
+        .collect();
+    let needs_trait = nodes
+        .iter()
+        .any(|&id| matches!(graph.node(id), Node::Sin(_) | Node::Cos(_) | Node::Sqrt(_)));
+    let trait_use = if needs_trait {
+        quote!(
+            use ::dh_model::nalgebra::ComplexField as _;
+        )
+    } else {
+        quote!()
+    };
+    quote! {
+        #trait_use
+        #(#unread)*
+        #(#reads)*
+        #(#constants)*
+        #(#statements)*
+        #ret
+    }
+}
+
+fn graph_lookup(graph: &Graph, nodes: &[Id], wanted: Node) -> Option<Id> {
+    nodes.iter().copied().find(|&id| *graph.node(id) == wanted)
+}
+
+/// Names `prefix{i}{j}` (1-based) for a matrix's entries, row-major.
+pub fn matrix_names(prefix: &str, rows: usize, cols: usize, dof: usize) -> Vec<String> {
+    let mut out = Vec::with_capacity(rows * cols);
+    for i in 0..rows {
+        for j in 0..cols {
+            out.push(format!("{prefix}{}", index_suffix(&[i, j], dof)));
+        }
+    }
+    out
+}
+
+/// Names `prefix{i}` (1-based) for a vector's entries.
+pub fn vector_names(prefix: &str, n: usize) -> Vec<String> {
+    (1..=n).map(|i| format!("{prefix}{i}")).collect()
+}
+
+/// A one-line summary of op counts, for doc comments.
+pub fn describe(ops: &OpCount) -> String {
+    format!(
+        "{} additions, {} multiplications, {} divisions, {} square roots, {} sines and cosines",
+        ops.add, ops.mul, ops.div, ops.sqrt, ops.trig
+    )
+}

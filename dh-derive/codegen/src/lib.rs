@@ -1,0 +1,340 @@
+//! The symbolic engine of **dhrobot**: a robot's kinematics and dynamics derived on a
+//! hash-consed expression DAG ([`graph`]), emitted as straight-line Rust ([`emit`]), counted,
+//! and evaluated without compiling ([`SymbolicModel`]).
+//!
+//! A plain library over `proc_macro2`, so that the derive macro, the command line, the
+//! snapshot tests and the benches all use one generator.
+//!
+//! ```
+//! let spec = dh_model::RobotSpec::from_toml_str(r#"
+//!     name = "pendulum"
+//!     convention = "standard"
+//!     gravity = [0.0, -9.81, 0.0]
+//!     [[link]]
+//!     a = 1.0
+//!     mass = 2.0
+//! "#).unwrap();
+//! let code = dh_codegen::expand_pretty(&spec, "Pendulum");
+//! assert!(code.contains("impl ::dh_model::Robot<1> for Pendulum"));
+//! let model = dh_codegen::SymbolicModel::new(&spec);
+//! assert!((model.mass_matrix(&[0.3])[(0, 0)] - 2.0).abs() < 1e-12);
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod derive;
+pub mod emit;
+mod evaluate;
+pub mod graph;
+pub mod vector;
+
+use dh_model::{Convention, JointKind, RobotSpec};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+pub use emit::{Function, OpCount, Shape};
+pub use evaluate::SymbolicModel;
+
+use derive::Derived;
+use emit::{matrix_names, vector_names};
+use graph::Id;
+
+/// A robot's derived functions, ready to emit, count or evaluate.
+#[derive(Debug, Clone)]
+pub struct Generated {
+    /// The derivations.
+    pub derived: Derived,
+    /// The trait methods, in the order the trait declares them.
+    pub functions: Vec<Function>,
+}
+
+impl Generated {
+    /// Derives every function of `spec`, which must be valid ([`RobotSpec::validate`]).
+    pub fn new(spec: &RobotSpec) -> Self {
+        use graph::VarKind::{Q, Qd, Qdd, Tau};
+        let d = derive::derive(spec);
+        let n = d.dof;
+        let function = |name,
+                        inputs: &[graph::VarKind],
+                        outputs: &[Id],
+                        names: Vec<String>,
+                        guards: &[(Id, String)],
+                        shape| {
+            let mut roots = outputs.to_vec();
+            roots.extend(guards.iter().map(|g| g.0));
+            let (graph, ids) = d.graph.compact(&roots);
+            let (outputs, guard_ids) = ids.split_at(outputs.len());
+            Function {
+                name,
+                inputs: inputs.to_vec(),
+                graph,
+                outputs: outputs.to_vec(),
+                output_names: names,
+                guards: guard_ids
+                    .iter()
+                    .zip(guards)
+                    .map(|(id, (_, name))| (*id, name.clone()))
+                    .collect(),
+                shape,
+            }
+        };
+        let unnamed = |k: usize| vec![String::new(); k];
+        let frames: Vec<Id> = d.link_frames.iter().flatten().copied().collect();
+        let pivots: Vec<(Id, String)> = d
+            .forward_dynamics_pivots
+            .iter()
+            .zip(vector_names("pivot", n))
+            .map(|(id, name)| (*id, name))
+            .collect();
+        let functions = vec![
+            function(
+                "forward_kinematics",
+                &[Q],
+                &d.forward_kinematics,
+                unnamed(16),
+                &[],
+                Shape::Matrix4,
+            ),
+            function(
+                "link_frames",
+                &[Q],
+                &frames,
+                unnamed(16 * n),
+                &[],
+                Shape::Matrix4Array(n),
+            ),
+            function(
+                "jacobian",
+                &[Q],
+                &d.jacobian,
+                unnamed(6 * n),
+                &[],
+                Shape::Matrix(6, n),
+            ),
+            function(
+                "mass_matrix",
+                &[Q],
+                &d.mass_matrix,
+                matrix_names("m", n, n, n),
+                &[],
+                Shape::Matrix(n, n),
+            ),
+            function(
+                "coriolis_matrix",
+                &[Q, Qd],
+                &d.coriolis_matrix,
+                matrix_names("cm", n, n, n),
+                &[],
+                Shape::Matrix(n, n),
+            ),
+            function(
+                "gravity_torques",
+                &[Q],
+                &d.gravity_torques,
+                vector_names("g", n),
+                &[],
+                Shape::Vector(n),
+            ),
+            function(
+                "inverse_dynamics",
+                &[Q, Qd, Qdd],
+                &d.inverse_dynamics,
+                vector_names("tau", n),
+                &[],
+                Shape::Vector(n),
+            ),
+            function(
+                "forward_dynamics",
+                &[Q, Qd, Tau],
+                &d.forward_dynamics,
+                vector_names("qdd", n),
+                &pivots,
+                Shape::GuardedVector(n),
+            ),
+            function(
+                "kinetic_energy",
+                &[Q, Qd],
+                &[d.kinetic_energy],
+                vec!["kinetic".into()],
+                &[],
+                Shape::Scalar,
+            ),
+            function(
+                "potential_energy",
+                &[Q],
+                &[d.potential_energy],
+                vec!["potential".into()],
+                &[],
+                Shape::Scalar,
+            ),
+        ];
+        Generated {
+            derived: d,
+            functions,
+        }
+    }
+
+    /// The operation count of every function, in trait order.
+    pub fn op_counts(&self) -> Vec<(&'static str, OpCount)> {
+        self.functions
+            .iter()
+            .map(|f| (f.name, emit::count(f)))
+            .collect()
+    }
+
+    /// The function called `name`.
+    pub fn function(&self, name: &str) -> Option<&Function> {
+        self.functions.iter().find(|f| f.name == name)
+    }
+}
+
+fn f64_literal(v: f64) -> TokenStream {
+    let lit = Literal::f64_suffixed(v.abs());
+    if v < 0.0 { quote!(-#lit) } else { quote!(#lit) }
+}
+
+/// The `spec()` method's body: the validated description, SI units, as a literal.
+fn spec_literal(spec: &RobotSpec) -> TokenStream {
+    let name = &spec.name;
+    let convention = match spec.convention {
+        Convention::Standard => quote!(::dh_model::Convention::Standard),
+        Convention::Modified => quote!(::dh_model::Convention::Modified),
+    };
+    let gravity: Vec<TokenStream> = spec.gravity.iter().map(|v| f64_literal(*v)).collect();
+    let links: Vec<TokenStream> = spec
+        .links
+        .iter()
+        .map(|l| {
+            let joint = match l.joint {
+                JointKind::Revolute => quote!(::dh_model::JointKind::Revolute),
+                JointKind::Prismatic => quote!(::dh_model::JointKind::Prismatic),
+            };
+            let [a, alpha, d, theta, offset, mass] =
+                [l.a, l.alpha, l.d, l.theta, l.offset, l.mass].map(f64_literal);
+            let com: Vec<TokenStream> = l.com.iter().map(|v| f64_literal(*v)).collect();
+            // Matrix3::new takes rows; nalgebra stores columns, so read the transpose.
+            let inertia: Vec<TokenStream> = l
+                .inertia
+                .transpose()
+                .iter()
+                .map(|v| f64_literal(*v))
+                .collect();
+            let limits = match l.limits {
+                Some((lo, hi)) => {
+                    let (lo, hi) = (f64_literal(lo), f64_literal(hi));
+                    quote!(::core::option::Option::Some((#lo, #hi)))
+                }
+                None => quote!(::core::option::Option::None),
+            };
+            let lumped = l.lumped_inertia;
+            quote! {
+                ::dh_model::LinkSpec {
+                    joint: #joint,
+                    a: #a,
+                    alpha: #alpha,
+                    d: #d,
+                    theta: #theta,
+                    offset: #offset,
+                    mass: #mass,
+                    com: ::dh_model::nalgebra::Vector3::new(#(#com),*),
+                    inertia: ::dh_model::nalgebra::Matrix3::new(#(#inertia),*),
+                    limits: #limits,
+                    lumped_inertia: #lumped,
+                }
+            }
+        })
+        .collect();
+    quote! {
+        ::dh_model::RobotSpec {
+            name: ::core::convert::From::from(#name),
+            convention: #convention,
+            gravity: ::dh_model::nalgebra::Vector3::new(#(#gravity),*),
+            links: ::core::convert::From::from([#(#links),*]),
+        }
+    }
+}
+
+/// The `impl dh_model::Robot<N> for <ty>` block for a valid `spec`.
+pub fn expand(spec: &RobotSpec, ty: &str) -> TokenStream {
+    let ident = format_ident!("{}", ty);
+    expand_for(spec, &quote!(#ident))
+}
+
+/// [`expand`] for a type given as tokens (the derive passes the struct's ident with its span
+/// and generics).
+pub fn expand_for(spec: &RobotSpec, ty: &TokenStream) -> TokenStream {
+    let generated = Generated::new(spec);
+    let n = Literal::usize_unsuffixed(spec.dof());
+    let name = &spec.name;
+    let real = quote!(T: ::dh_model::nalgebra::RealField + ::core::marker::Copy);
+    let vector = quote!(::dh_model::nalgebra::SVector<T, #n>);
+    let methods: Vec<TokenStream> = generated
+        .functions
+        .iter()
+        .map(|f| {
+            let body = emit::emit_body(f, spec.dof());
+            let ops = emit::count(f);
+            let doc = format!(" Straight-line code: {}.", emit::describe(&ops));
+            let ident = format_ident!("{}", f.name);
+            let (params, ret) = match f.name {
+                "forward_kinematics" => (
+                    quote!(q: &#vector),
+                    quote!(::dh_model::nalgebra::Matrix4<T>),
+                ),
+                "link_frames" => (
+                    quote!(q: &#vector),
+                    quote!([::dh_model::nalgebra::Matrix4<T>; #n]),
+                ),
+                "jacobian" => (
+                    quote!(q: &#vector),
+                    quote!(::dh_model::nalgebra::SMatrix<T, 6, #n>),
+                ),
+                "mass_matrix" => (
+                    quote!(q: &#vector),
+                    quote!(::dh_model::nalgebra::SMatrix<T, #n, #n>),
+                ),
+                "coriolis_matrix" => (
+                    quote!(q: &#vector, qd: &#vector),
+                    quote!(::dh_model::nalgebra::SMatrix<T, #n, #n>),
+                ),
+                "gravity_torques" => (quote!(q: &#vector), quote!(#vector)),
+                "inverse_dynamics" => (
+                    quote!(q: &#vector, qd: &#vector, qdd: &#vector),
+                    quote!(#vector),
+                ),
+                "forward_dynamics" => (
+                    quote!(q: &#vector, qd: &#vector, tau: &#vector),
+                    quote!(::core::option::Option<#vector>),
+                ),
+                "kinetic_energy" => (quote!(q: &#vector, qd: &#vector), quote!(T)),
+                "potential_energy" => (quote!(q: &#vector), quote!(T)),
+                other => unreachable!("no signature for {other}"),
+            };
+            quote! {
+                #[doc = #doc]
+                #[inline]
+                fn #ident<#real>(&self, #params) -> #ret {
+                    #body
+                }
+            }
+        })
+        .collect();
+    let spec_body = spec_literal(spec);
+    quote! {
+        #[automatically_derived]
+        impl ::dh_model::Robot<#n> for #ty {
+            const NAME: &'static str = #name;
+            fn spec(&self) -> ::dh_model::RobotSpec {
+                #spec_body
+            }
+            #(#methods)*
+        }
+    }
+}
+
+/// [`expand`], formatted by prettyplease: what a reviewer reads.
+pub fn expand_pretty(spec: &RobotSpec, ty: &str) -> String {
+    let tokens = expand(spec, ty);
+    let file: syn::File = syn::parse2(tokens).expect("the generator emits valid Rust");
+    prettyplease::unparse(&file)
+}

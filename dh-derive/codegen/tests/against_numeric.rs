@@ -1,0 +1,108 @@
+//! The symbolic model, evaluated from its graph, against the numeric reference model.
+
+use dh_codegen::SymbolicModel;
+use dh_model::arbitrary::robot_and_state;
+use dh_model::nalgebra::{DMatrix, DVector};
+use dh_model::{NumericModel, RobotSpec};
+use proptest::prelude::*;
+
+fn max_abs(m: &DMatrix<f64>) -> f64 {
+    m.iter().fold(0.0_f64, |a, b| a.max(b.abs()))
+}
+
+fn close(what: &str, got: &DMatrix<f64>, want: &DMatrix<f64>, floor: f64) -> Result<(), String> {
+    let tol = 1e-9 * max_abs(want).max(floor);
+    let err = max_abs(&(got - want));
+    if err <= tol {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what}: error {err:e} > {tol:e}\n got {got}\nwant {want}"
+        ))
+    }
+}
+
+fn col(v: DVector<f64>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(v.len(), 1, v.as_slice())
+}
+
+/// Every function of the symbolic model against the numeric one at one state.
+pub fn compare(spec: &RobotSpec, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(), String> {
+    let sym = SymbolicModel::new(spec);
+    let num = NumericModel::new(spec).unwrap();
+    let m = num.mass_matrix(q);
+    // Scales below which entries are rounding noise of the larger ones.
+    let torque = max_abs(&m).max(1.0) * 10.0;
+    let fk = |t: dh_model::nalgebra::Matrix4<f64>| DMatrix::from_column_slice(4, 4, t.as_slice());
+    close(
+        "T",
+        &fk(sym.forward_kinematics(q)),
+        &fk(num.forward_kinematics(q)),
+        1.0,
+    )?;
+    for (k, (a, b)) in sym
+        .link_frames(q)
+        .into_iter()
+        .zip(num.link_frames(q))
+        .enumerate()
+    {
+        close(&format!("frame {k}"), &fk(a), &fk(b), 1.0)?;
+    }
+    close("J", &sym.jacobian(q), &num.jacobian(q), 1.0)?;
+    close("M", &sym.mass_matrix(q), &m, 1.0)?;
+    close(
+        "C",
+        &sym.coriolis_matrix(q, qd),
+        &num.coriolis_matrix(q, qd),
+        torque,
+    )?;
+    close(
+        "G",
+        &col(sym.gravity_torques(q)),
+        &col(num.gravity_torques(q)),
+        torque,
+    )?;
+    let tau = num.inverse_dynamics(q, qd, qdd);
+    close(
+        "tau",
+        &col(sym.inverse_dynamics(q, qd, qdd)),
+        &col(tau.clone()),
+        torque,
+    )?;
+    let qdd_back = sym
+        .forward_dynamics(q, qd, tau.as_slice())
+        .ok_or("forward dynamics found M singular")?;
+    let want = DVector::from_column_slice(qdd);
+    let err = (qdd_back - &want).amax();
+    if err > 1e-6 * want.amax().max(1.0) {
+        return Err(format!("forward dynamics: error {err:e}"));
+    }
+    let (t, u) = (sym.kinetic_energy(q, qd), sym.potential_energy(q));
+    let (tn, un) = (num.kinetic_energy(q, qd), num.potential_energy(q));
+    if (t - tn).abs() > 1e-9 * tn.abs().max(1.0) || (u - un).abs() > 1e-9 * un.abs().max(1.0) {
+        return Err(format!("energies: T {t} vs {tn}, U {u} vs {un}"));
+    }
+    Ok(())
+}
+
+#[test]
+fn bundled_reference_robots_match_the_numeric_model() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../generated/robots");
+    for file in ["twolink", "puma560", "stanford", "panda", "paper-2r"] {
+        let spec = RobotSpec::from_toml_file(format!("{dir}/{file}.toml")).unwrap();
+        let n = spec.dof();
+        let q: Vec<f64> = (0..n).map(|i| 0.3 + 0.4 * i as f64).collect();
+        let qd: Vec<f64> = (0..n).map(|i| 0.7 - 0.3 * i as f64).collect();
+        let qdd: Vec<f64> = (0..n).map(|i| -0.5 + 0.2 * i as f64).collect();
+        if let Err(e) = compare(&spec, &q, &qd, &qdd) {
+            panic!("{file}: {e}");
+        }
+    }
+}
+
+proptest! {
+    #[test]
+    fn random_robots_match_the_numeric_model((spec, (q, qd, qdd)) in robot_and_state(1..=8)) {
+        compare(&spec, &q, &qd, &qdd).map_err(TestCaseError::fail)?;
+    }
+}
