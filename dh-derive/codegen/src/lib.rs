@@ -257,12 +257,17 @@ fn spec_literal(spec: &RobotSpec) -> TokenStream {
 /// The `impl dh_model::Robot<N> for <ty>` block for a valid `spec`.
 pub fn expand(spec: &RobotSpec, ty: &str) -> TokenStream {
     let ident = format_ident!("{}", ty);
-    expand_for(spec, &quote!(#ident))
+    expand_for(spec, &quote!(), &quote!(#ident), &quote!())
 }
 
-/// [`expand`] for a type given as tokens (the derive passes the struct's ident with its span
-/// and generics).
-pub fn expand_for(spec: &RobotSpec, ty: &TokenStream) -> TokenStream {
+/// [`expand`] for a type given as tokens, with the impl's generics and where clause (the derive
+/// passes the struct's own).
+pub fn expand_for(
+    spec: &RobotSpec,
+    impl_generics: &TokenStream,
+    ty: &TokenStream,
+    where_clause: &TokenStream,
+) -> TokenStream {
     let generated = Generated::new(spec);
     let n = Literal::usize_unsuffixed(spec.dof());
     let name = &spec.name;
@@ -322,7 +327,7 @@ pub fn expand_for(spec: &RobotSpec, ty: &TokenStream) -> TokenStream {
     let spec_body = spec_literal(spec);
     quote! {
         #[automatically_derived]
-        impl ::dh_model::Robot<#n> for #ty {
+        impl #impl_generics ::dh_model::Robot<#n> for #ty #where_clause {
             const NAME: &'static str = #name;
             fn spec(&self) -> ::dh_model::RobotSpec {
                 #spec_body

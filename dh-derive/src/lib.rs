@@ -1,0 +1,158 @@
+//! `#[derive(DhRobot)]`: implements [`dh_model::Robot`] for a struct from its robot
+//! description, with every method straight-line code.
+//!
+//! ```ignore
+//! use dh_derive::DhRobot;
+//!
+//! #[derive(DhRobot)]
+//! #[dh(name = "paper-2r", convention = "standard", gravity = [0.0, -9.81, 0.0])]
+//! #[dh(units(length = "mm", mass = "g"))]
+//! #[dh(link(a = 200.0, mass = 21.0, com = [19.34, -47.81, 5.0],
+//!           inertia = [50741.90, 84572.0, 133860.0, 0.0, 0.0, 0.0]))]
+//! #[dh(link(a = 180.0, mass = 40.0, com = [8.33, -47.81, 5.0],
+//!           inertia = [42309.72, 52034.95, 93132.93, 0.0, 0.0, 0.0]))]
+//! pub struct Paper2R;
+//!
+//! #[derive(DhRobot)]
+//! #[dh(spec = "robots/puma560.toml")] // relative to the crate's CARGO_MANIFEST_DIR
+//! pub struct Puma560;
+//! ```
+//!
+//! The keys are those of a TOML description (see dh-model), checked by the same code; every
+//! problem is reported at once, on the offending tokens, saying what is accepted. The
+//! generated code names `::dh_model`, so the crate using the derive depends on `dh-model`.
+
+mod attr;
+
+use dh_model::raw::{RawEntry, RawValue, parse_raw};
+use dh_model::{RobotSpec, SpecError};
+use proc_macro2::{Span, TokenStream};
+use quote::quote;
+use syn::spanned::Spanned;
+use syn::{Data, DeriveInput, parse_macro_input};
+
+/// Derives `dh_model::Robot<N>` from `#[dh(...)]` attributes or `#[dh(spec = "file.toml")]`.
+#[proc_macro_derive(DhRobot, attributes(dh))]
+pub fn derive_dh_robot(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
+    let input = parse_macro_input!(input as DeriveInput);
+    expand(&input)
+        .unwrap_or_else(syn::Error::into_compile_error)
+        .into()
+}
+
+fn combine(errors: impl IntoIterator<Item = syn::Error>) -> Option<syn::Error> {
+    errors.into_iter().reduce(|mut a, b| {
+        a.combine(b);
+        a
+    })
+}
+
+fn expand(input: &DeriveInput) -> syn::Result<TokenStream> {
+    match &input.data {
+        Data::Struct(_) => {}
+        Data::Enum(e) => {
+            return Err(syn::Error::new(
+                e.enum_token.span(),
+                "DhRobot can only be derived for a struct (a unit struct is enough: `pub struct MyArm;`), not an enum",
+            ));
+        }
+        Data::Union(u) => {
+            return Err(syn::Error::new(
+                u.union_token.span(),
+                "DhRobot can only be derived for a struct (a unit struct is enough: `pub struct MyArm;`), not a union",
+            ));
+        }
+    }
+    let entries = attr::parse_attributes(&input.attrs)?;
+    if entries.is_empty() {
+        return Err(syn::Error::new(
+            input.ident.span(),
+            "DhRobot needs a description: `#[dh(spec = \"robot.toml\")]`, or `#[dh(name = .., convention = .., gravity = [..])]` with one `#[dh(link(..))]` per link",
+        ));
+    }
+    let (spec, tracked) = match entries.iter().position(|e| e.key == "spec") {
+        Some(at) => from_file(&entries, at)?,
+        None => (from_attributes(&entries, input.ident.span())?, None),
+    };
+    let ident = &input.ident;
+    let (impl_generics, ty_generics, where_clause) = input.generics.split_for_impl();
+    let body = dh_codegen::expand_for(
+        &spec,
+        &quote!(#impl_generics),
+        &quote!(#ident #ty_generics),
+        &quote!(#where_clause),
+    );
+    let tracking = tracked.map(|path| {
+        quote! {
+            // Rebuild when the spec file changes.
+            const _: &[u8] = ::core::include_bytes!(#path);
+        }
+    });
+    Ok(quote! {
+        #tracking
+        #body
+    })
+}
+
+fn from_attributes(entries: &[RawEntry<Span>], root: Span) -> syn::Result<RobotSpec> {
+    parse_raw(entries, root).map_err(|diagnostics| {
+        combine(
+            diagnostics
+                .into_iter()
+                .map(|d| syn::Error::new(d.span, d.to_string())),
+        )
+        .expect("at least one problem")
+    })
+}
+
+fn from_file(entries: &[RawEntry<Span>], at: usize) -> syn::Result<(RobotSpec, Option<String>)> {
+    let entry = &entries[at];
+    let others: Vec<syn::Error> = entries
+        .iter()
+        .filter(|e| e.key != "spec")
+        .map(|e| {
+            syn::Error::new(
+                e.key_span,
+                format!(
+                    "`{}` cannot be given beside `spec = \"..\"`: the file holds the whole description; accepted: `spec` alone, or the keys without `spec`",
+                    e.key
+                ),
+            )
+        })
+        .collect();
+    if let Some(e) = combine(others) {
+        return Err(e);
+    }
+    let RawValue::Str(relative) = &entry.value.value else {
+        return Err(syn::Error::new(
+            entry.value.span,
+            format!(
+                "expected a string (a TOML file path relative to the crate's Cargo.toml), found {}",
+                entry.value.value.type_name()
+            ),
+        ));
+    };
+    let dir = std::env::var("CARGO_MANIFEST_DIR").map_err(|_| {
+        syn::Error::new(
+            entry.value.span,
+            "CARGO_MANIFEST_DIR is not set; build with cargo",
+        )
+    })?;
+    let path = std::path::Path::new(&dir).join(relative);
+    let span = entry.value.span;
+    match RobotSpec::from_toml_file(&path) {
+        Ok(spec) => Ok((spec, Some(path.display().to_string()))),
+        Err(SpecError::Io { source, .. }) => Err(syn::Error::new(
+            span,
+            format!(
+                "cannot read spec file `{}` ({source}); accepted: a TOML file path relative to the crate's Cargo.toml ({dir})",
+                relative
+            ),
+        )),
+        Err(e) => {
+            // Name the file as the user wrote it; every located problem on its own line.
+            let message = e.to_string().replace(&path.display().to_string(), relative);
+            Err(syn::Error::new(span, message))
+        }
+    }
+}
