@@ -267,9 +267,37 @@ pub fn parameter(kind: VarKind) -> Ident {
     )
 }
 
-fn literal(v: f64) -> TokenStream {
-    let lit = Literal::f64_suffixed(v.abs());
-    if v < 0.0 { quote!(-#lit) } else { quote!(#lit) }
+/// The constants of `core::f64::consts` a literal is written as when it equals one exactly,
+/// so that `alpha: FRAC_PI_2` reads as meant.
+const NAMED: &[(&str, f64)] = &[
+    ("PI", std::f64::consts::PI),
+    ("TAU", std::f64::consts::TAU),
+    ("FRAC_PI_2", std::f64::consts::FRAC_PI_2),
+    ("FRAC_PI_3", std::f64::consts::FRAC_PI_3),
+    ("FRAC_PI_4", std::f64::consts::FRAC_PI_4),
+    ("FRAC_PI_6", std::f64::consts::FRAC_PI_6),
+    ("FRAC_PI_8", std::f64::consts::FRAC_PI_8),
+    ("SQRT_2", std::f64::consts::SQRT_2),
+    ("FRAC_1_SQRT_2", std::f64::consts::FRAC_1_SQRT_2),
+];
+
+/// An `f64` literal that reads back to exactly `v`.
+pub fn literal(v: f64) -> TokenStream {
+    let magnitude = match NAMED.iter().find(|(_, c)| *c == v.abs()) {
+        Some((name, _)) => {
+            let name = format_ident!("{}", name);
+            quote!(::core::f64::consts::#name)
+        }
+        None => {
+            let lit = Literal::f64_suffixed(v.abs());
+            quote!(#lit)
+        }
+    };
+    if v < 0.0 {
+        quote!(-#magnitude)
+    } else {
+        magnitude
+    }
 }
 
 /// The body of one trait method: bindings, guards and the return value.

@@ -188,11 +188,6 @@ impl Generated {
     }
 }
 
-fn f64_literal(v: f64) -> TokenStream {
-    let lit = Literal::f64_suffixed(v.abs());
-    if v < 0.0 { quote!(-#lit) } else { quote!(#lit) }
-}
-
 /// The `spec()` method's body: the validated description, SI units, as a literal.
 fn spec_literal(spec: &RobotSpec) -> TokenStream {
     let name = &spec.name;
@@ -200,7 +195,7 @@ fn spec_literal(spec: &RobotSpec) -> TokenStream {
         Convention::Standard => quote!(::dh_model::Convention::Standard),
         Convention::Modified => quote!(::dh_model::Convention::Modified),
     };
-    let gravity: Vec<TokenStream> = spec.gravity.iter().map(|v| f64_literal(*v)).collect();
+    let gravity: Vec<TokenStream> = spec.gravity.iter().map(|v| emit::literal(*v)).collect();
     let links: Vec<TokenStream> = spec
         .links
         .iter()
@@ -210,18 +205,18 @@ fn spec_literal(spec: &RobotSpec) -> TokenStream {
                 JointKind::Prismatic => quote!(::dh_model::JointKind::Prismatic),
             };
             let [a, alpha, d, theta, offset, mass] =
-                [l.a, l.alpha, l.d, l.theta, l.offset, l.mass].map(f64_literal);
-            let com: Vec<TokenStream> = l.com.iter().map(|v| f64_literal(*v)).collect();
+                [l.a, l.alpha, l.d, l.theta, l.offset, l.mass].map(emit::literal);
+            let com: Vec<TokenStream> = l.com.iter().map(|v| emit::literal(*v)).collect();
             // Matrix3::new takes rows; nalgebra stores columns, so read the transpose.
             let inertia: Vec<TokenStream> = l
                 .inertia
                 .transpose()
                 .iter()
-                .map(|v| f64_literal(*v))
+                .map(|v| emit::literal(*v))
                 .collect();
             let limits = match l.limits {
                 Some((lo, hi)) => {
-                    let (lo, hi) = (f64_literal(lo), f64_literal(hi));
+                    let (lo, hi) = (emit::literal(lo), emit::literal(hi));
                     quote!(::core::option::Option::Some((#lo, #hi)))
                 }
                 None => quote!(::core::option::Option::None),
@@ -327,6 +322,8 @@ pub fn expand_for(
     let spec_body = spec_literal(spec);
     quote! {
         #[automatically_derived]
+        // Values the user wrote close to a named constant (alpha = 1.5708) are theirs to keep.
+        #[allow(clippy::approx_constant)]
         impl #impl_generics ::dh_model::Robot<#n> for #ty #where_clause {
             const NAME: &'static str = #name;
             fn spec(&self) -> ::dh_model::RobotSpec {
