@@ -427,7 +427,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
                 statements.push(quote!(let #name = #expr;));
                 if function.guards.iter().any(|g| g.0 == id) {
                     statements.push(quote! {
-                        if !(#name > ::dh_model::nalgebra::zero::<T>()) {
+                        if !(#name > ::dh_model::nalgebra::zero::<Real>()) {
                             return ::core::option::Option::None;
                         }
                     });
@@ -441,8 +441,8 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
         .outputs
         .iter()
         .map(|&o| match graph.node(o) {
-            Node::Const(c) if c.get() == 0.0 => quote!(::dh_model::nalgebra::zero::<T>()),
-            Node::Const(c) if c.get() == 1.0 => quote!(::dh_model::nalgebra::one::<T>()),
+            Node::Const(c) if c.get() == 0.0 => quote!(::dh_model::nalgebra::zero::<Real>()),
+            Node::Const(c) if c.get() == 1.0 => quote!(::dh_model::nalgebra::one::<Real>()),
             _ => em.expr(o).0,
         })
         .collect();
@@ -451,17 +451,17 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
         Shape::Scalar => quote!(#(#outputs)*),
         Shape::Vector(n) => {
             let n = lit(n);
-            quote!(::dh_model::nalgebra::SVector::<T, #n>::from_column_slice(&[#(#outputs),*]))
+            quote!(::dh_model::nalgebra::SVector::<Real, #n>::from_column_slice(&[#(#outputs),*]))
         }
         Shape::GuardedVector(n) => {
             let n = lit(n);
             quote!(::core::option::Option::Some(
-                ::dh_model::nalgebra::SVector::<T, #n>::from_column_slice(&[#(#outputs),*])
+                ::dh_model::nalgebra::SVector::<Real, #n>::from_column_slice(&[#(#outputs),*])
             ))
         }
         Shape::Matrix(r, c) => {
             let (r, c) = (lit(r), lit(c));
-            quote!(::dh_model::nalgebra::SMatrix::<T, #r, #c>::from_row_slice(&[#(#outputs),*]))
+            quote!(::dh_model::nalgebra::SMatrix::<Real, #r, #c>::from_row_slice(&[#(#outputs),*]))
         }
         Shape::Matrix4 => quote!(::dh_model::nalgebra::Matrix4::new(#(#outputs),*)),
         Shape::Matrix4Array(k) => {
@@ -490,7 +490,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
         .iter()
         .map(|(v, name)| {
             let lit = literal(v.get());
-            quote!(let #name: T = ::dh_model::nalgebra::convert(#lit);)
+            quote!(let #name: Real = ::dh_model::nalgebra::convert(#lit);)
         })
         .collect();
     let needs_trait = nodes

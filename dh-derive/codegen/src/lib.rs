@@ -256,7 +256,8 @@ pub fn expand(spec: &RobotSpec, ty: &str) -> TokenStream {
 }
 
 /// [`expand`] for a type given as tokens, with the impl's generics and where clause (the derive
-/// passes the struct's own).
+/// passes the struct's own). The methods' scalar parameter is named `Real`, not `T`, so that a
+/// struct generic over `T` does not collide with it.
 pub fn expand_for(
     spec: &RobotSpec,
     impl_generics: &TokenStream,
@@ -266,8 +267,8 @@ pub fn expand_for(
     let generated = Generated::new(spec);
     let n = Literal::usize_unsuffixed(spec.dof());
     let name = &spec.name;
-    let real = quote!(T: ::dh_model::nalgebra::RealField + ::core::marker::Copy);
-    let vector = quote!(::dh_model::nalgebra::SVector<T, #n>);
+    let real = quote!(Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy);
+    let vector = quote!(::dh_model::nalgebra::SVector<Real, #n>);
     let methods: Vec<TokenStream> = generated
         .functions
         .iter()
@@ -279,23 +280,23 @@ pub fn expand_for(
             let (params, ret) = match f.name {
                 "forward_kinematics" => (
                     quote!(q: &#vector),
-                    quote!(::dh_model::nalgebra::Matrix4<T>),
+                    quote!(::dh_model::nalgebra::Matrix4<Real>),
                 ),
                 "link_frames" => (
                     quote!(q: &#vector),
-                    quote!([::dh_model::nalgebra::Matrix4<T>; #n]),
+                    quote!([::dh_model::nalgebra::Matrix4<Real>; #n]),
                 ),
                 "jacobian" => (
                     quote!(q: &#vector),
-                    quote!(::dh_model::nalgebra::SMatrix<T, 6, #n>),
+                    quote!(::dh_model::nalgebra::SMatrix<Real, 6, #n>),
                 ),
                 "mass_matrix" => (
                     quote!(q: &#vector),
-                    quote!(::dh_model::nalgebra::SMatrix<T, #n, #n>),
+                    quote!(::dh_model::nalgebra::SMatrix<Real, #n, #n>),
                 ),
                 "coriolis_matrix" => (
                     quote!(q: &#vector, qd: &#vector),
-                    quote!(::dh_model::nalgebra::SMatrix<T, #n, #n>),
+                    quote!(::dh_model::nalgebra::SMatrix<Real, #n, #n>),
                 ),
                 "gravity_torques" => (quote!(q: &#vector), quote!(#vector)),
                 "inverse_dynamics" => (
@@ -306,8 +307,8 @@ pub fn expand_for(
                     quote!(q: &#vector, qd: &#vector, tau: &#vector),
                     quote!(::core::option::Option<#vector>),
                 ),
-                "kinetic_energy" => (quote!(q: &#vector, qd: &#vector), quote!(T)),
-                "potential_energy" => (quote!(q: &#vector), quote!(T)),
+                "kinetic_energy" => (quote!(q: &#vector, qd: &#vector), quote!(Real)),
+                "potential_energy" => (quote!(q: &#vector), quote!(Real)),
                 other => unreachable!("no signature for {other}"),
             };
             quote! {

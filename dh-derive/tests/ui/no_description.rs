@@ -1,0 +1,7 @@
+use dh_derive::DhRobot;
+
+
+#[derive(DhRobot)]
+struct Arm;
+
+fn main() {}
