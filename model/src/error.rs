@@ -1,6 +1,10 @@
 //! Typed errors: what is wrong with a description, where, and what is accepted.
 
-use std::fmt;
+use alloc::format;
+use alloc::string::String;
+use alloc::vec::Vec;
+use core::fmt;
+#[cfg(feature = "std")]
 use std::path::PathBuf;
 
 /// Where in a description a problem lies: a top-level key, a key of `[units]`, or a key of
@@ -226,6 +230,7 @@ pub struct Located {
 }
 
 /// Why a description could not be loaded.
+#[cfg(feature = "std")]
 #[derive(Debug, thiserror::Error)]
 pub enum SpecError {
     /// The file could not be read.
@@ -258,6 +263,7 @@ pub enum SpecError {
     },
 }
 
+#[cfg(feature = "std")]
 impl SpecError {
     /// The located problems of an invalid description (empty for I/O and syntax errors).
     pub fn problems(&self) -> &[Located] {
@@ -268,12 +274,15 @@ impl SpecError {
     }
 }
 
+#[cfg(feature = "std")]
 fn origin(file: &Option<PathBuf>) -> String {
+    use alloc::string::ToString;
     file.as_ref()
         .map(|p| p.display().to_string())
         .unwrap_or_else(|| "<spec>".to_string())
 }
 
+#[cfg(feature = "std")]
 fn render_invalid(file: &Option<PathBuf>, problems: &[Located]) -> String {
     let origin = origin(file);
     problems

@@ -10,20 +10,33 @@
 //!
 //! `nalgebra` is re-exported, so a downstream crate needs no nalgebra of its own.
 
+//!
+//! Without the default `std` feature the crate is `no_std` (with `alloc`): it keeps the trait,
+//! the description types and their validation, which is what generated code needs.
+
 #![warn(missing_docs)]
+#![cfg_attr(not(feature = "std"), no_std)]
+
+extern crate alloc;
 
 #[cfg(feature = "arbitrary")]
 pub mod arbitrary;
 pub mod error;
+#[cfg(feature = "std")]
 pub mod numeric;
 pub mod raw;
 pub mod robot;
 pub mod spec;
+#[cfg(feature = "std")]
 mod toml_source;
 
-pub use error::{Diagnostic, Located, ModelError, Place, Problem, SpecError};
+#[cfg(feature = "std")]
+pub use error::SpecError;
+pub use error::{Diagnostic, Located, ModelError, Place, Problem};
 pub use nalgebra;
+#[cfg(feature = "std")]
 pub use numeric::NumericModel;
 pub use robot::Robot;
 pub use spec::{Convention, JointKind, LinkSpec, RobotSpec, inertia_entries, inertia_from_entries};
+#[cfg(feature = "std")]
 pub use toml_source::line_column;

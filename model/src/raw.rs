@@ -5,6 +5,9 @@
 //! token span in the derive). [`parse_raw`] turns that tree into a [`RobotSpec`] in SI units and
 //! validates it, so both spellings accept exactly the same keys and report the same problems.
 
+use alloc::string::{String, ToString};
+use alloc::vec::Vec;
+
 use nalgebra::Vector3;
 
 use crate::error::{Diagnostic, Place, Problem};
@@ -82,7 +85,7 @@ pub const LINK_KEYS: &[&str] = &[
 
 const LENGTH_UNITS: &[(&str, f64)] = &[("m", 1.0), ("mm", 1e-3), ("in", 0.0254)];
 const MASS_UNITS: &[(&str, f64)] = &[("kg", 1.0), ("g", 1e-3)];
-const ANGLE_UNITS: &[(&str, f64)] = &[("rad", 1.0), ("deg", std::f64::consts::PI / 180.0)];
+const ANGLE_UNITS: &[(&str, f64)] = &[("rad", 1.0), ("deg", core::f64::consts::PI / 180.0)];
 
 /// Scale factors from the description's units to SI.
 #[derive(Debug, Clone, Copy, PartialEq)]

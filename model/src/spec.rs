@@ -4,6 +4,9 @@
 //! (both spellings go through the same code), or directly in code; [`RobotSpec::validate`]
 //! checks the physics either way.
 
+use alloc::string::String;
+use alloc::vec::Vec;
+
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use crate::error::{Place, Problem};
