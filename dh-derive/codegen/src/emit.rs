@@ -289,7 +289,7 @@ pub fn literal(v: f64) -> TokenStream {
             quote!(::core::f64::consts::#name)
         }
         None => {
-            let lit = Literal::f64_suffixed(v.abs());
+            let lit = Literal::f64_unsuffixed(v.abs());
             quote!(#lit)
         }
     };

@@ -206,14 +206,20 @@ fn spec_literal(spec: &RobotSpec) -> TokenStream {
             };
             let [a, alpha, d, theta, offset, mass] =
                 [l.a, l.alpha, l.d, l.theta, l.offset, l.mass].map(emit::literal);
-            let com: Vec<TokenStream> = l.com.iter().map(|v| emit::literal(*v)).collect();
-            // Matrix3::new takes rows; nalgebra stores columns, so read the transpose.
-            let inertia: Vec<TokenStream> = l
-                .inertia
-                .transpose()
-                .iter()
-                .map(|v| emit::literal(*v))
-                .collect();
+            let com = if l.com.iter().all(|v| *v == 0.0) {
+                quote!(::dh_model::nalgebra::Vector3::zeros())
+            } else {
+                let c = l.com.iter().map(|v| emit::literal(*v));
+                quote!(::dh_model::nalgebra::Vector3::new(#(#c),*))
+            };
+            let inertia = if l.inertia.iter().all(|v| *v == 0.0) {
+                quote!(::dh_model::nalgebra::Matrix3::zeros())
+            } else {
+                // Matrix3::new takes rows; nalgebra stores columns, so read the transpose.
+                let t = l.inertia.transpose();
+                let i = t.iter().map(|v| emit::literal(*v));
+                quote!(::dh_model::nalgebra::Matrix3::new(#(#i),*))
+            };
             let limits = match l.limits {
                 Some((lo, hi)) => {
                     let (lo, hi) = (emit::literal(lo), emit::literal(hi));
@@ -231,8 +237,8 @@ fn spec_literal(spec: &RobotSpec) -> TokenStream {
                     theta: #theta,
                     offset: #offset,
                     mass: #mass,
-                    com: ::dh_model::nalgebra::Vector3::new(#(#com),*),
-                    inertia: ::dh_model::nalgebra::Matrix3::new(#(#inertia),*),
+                    com: #com,
+                    inertia: #inertia,
                     limits: #limits,
                     lumped_inertia: #lumped,
                 }
