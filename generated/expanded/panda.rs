@@ -584,6 +584,159 @@ impl ::dh_model::Robot<7> for Panda {
             ],
         )
     }
+    /// Straight-line code: 68 additions, 111 multiplications, 0 divisions, 0 square roots, 14 sines and cosines.
+    #[inline]
+    fn forward_kinematics_and_jacobian<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 7>,
+    ) -> (
+        ::dh_model::nalgebra::Matrix4<Real>,
+        ::dh_model::nalgebra::SMatrix<Real, 6, 7>,
+    ) {
+        use ::dh_model::nalgebra::ComplexField as _;
+        let q1 = q[0];
+        let q2 = q[1];
+        let q3 = q[2];
+        let q4 = q[3];
+        let q5 = q[4];
+        let q6 = q[5];
+        let q7 = q[6];
+        let k0: Real = ::dh_model::nalgebra::convert(0.316);
+        let k1: Real = ::dh_model::nalgebra::convert(0.0825);
+        let k2: Real = ::dh_model::nalgebra::convert(0.333);
+        let k3: Real = ::dh_model::nalgebra::convert(0.384);
+        let k4: Real = ::dh_model::nalgebra::convert(0.088);
+        let k5: Real = ::dh_model::nalgebra::convert(0.107);
+        let (s1, c1) = q1.sin_cos();
+        let (s2, c2) = q2.sin_cos();
+        let (s3, c3) = q3.sin_cos();
+        let (s4, c4) = q4.sin_cos();
+        let (s5, c5) = q5.sin_cos();
+        let (s6, c6) = q6.sin_cos();
+        let (s7, c7) = q7.sin_cos();
+        let x1 = c1 * c2;
+        let x2 = c1 * s2;
+        let x3 = c2 * s1;
+        let x4 = s1 * s2;
+        let x5 = c3 * x1 - s1 * s3;
+        let x6 = -s3 * x1 - c3 * s1;
+        let x7 = c3 * x3 + c1 * s3;
+        let x8 = c1 * c3 - s3 * x3;
+        let x9 = c3 * s2;
+        let x10 = s2 * s3;
+        let x11 = k0 * x2 + k1 * x5;
+        let x12 = k0 * x4 + k1 * x7;
+        let x13 = k0 * c2 - k1 * x9 + k2;
+        let x14 = c4 * x5 + s4 * x2;
+        let x15 = c4 * x2 - s4 * x5;
+        let x16 = c4 * x7 + s4 * x4;
+        let x17 = c4 * x4 - s4 * x7;
+        let x18 = c2 * s4 - c4 * x9;
+        let x19 = s4 * x9 + c2 * c4;
+        let x20 = x11 + k3 * x15 - k1 * x14;
+        let x21 = x12 + k3 * x17 - k1 * x16;
+        let x22 = x13 + k3 * x19 - k1 * x18;
+        let x23 = c5 * x14 + s5 * x6;
+        let x24 = c5 * x6 - s5 * x14;
+        let x25 = c5 * x16 + s5 * x8;
+        let x26 = c5 * x8 - s5 * x16;
+        let x27 = c5 * x18 + s5 * x10;
+        let x28 = c5 * x10 - s5 * x18;
+        let x29 = c6 * x23 + s6 * x15;
+        let x30 = c6 * x15 - s6 * x23;
+        let x31 = c6 * x25 + s6 * x17;
+        let x32 = c6 * x17 - s6 * x25;
+        let x33 = c6 * x27 + s6 * x19;
+        let x34 = c6 * x19 - s6 * x27;
+        let x35 = x20 + k4 * x29 - k5 * x30;
+        let x36 = x21 + k4 * x31 - k5 * x32;
+        let x37 = x22 + k4 * x33 - k5 * x34;
+        let x38 = -x30;
+        let x39 = -x32;
+        let x40 = -x34;
+        let x41 = x37 - k2;
+        let x42 = x35 - k0 * x2;
+        let x43 = x36 - k0 * x4;
+        let x44 = x37 - k0 * c2 - k2;
+        let x45 = x35 - x11;
+        let x46 = x36 - x12;
+        let x47 = x37 - x13;
+        let x48 = x35 - x20;
+        let x49 = x36 - x21;
+        let x50 = x37 - x22;
+        (
+            ::dh_model::nalgebra::Matrix4::new(
+                c7 * x29 - s7 * x24,
+                -s7 * x29 - c7 * x24,
+                x38,
+                x35,
+                c7 * x31 - s7 * x26,
+                -s7 * x31 - c7 * x26,
+                x39,
+                x36,
+                c7 * x33 - s7 * x28,
+                -s7 * x33 - c7 * x28,
+                x40,
+                x37,
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            ),
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                7,
+            >::from_row_slice(
+                &[
+                    -x36,
+                    c1 * x41,
+                    x4 * x44 - c2 * x43,
+                    x10 * x46 - x8 * x47,
+                    x17 * x50 - x19 * x49,
+                    x28 * x49 - x26 * x50,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x35,
+                    s1 * x41,
+                    c2 * x42 - x2 * x44,
+                    x6 * x47 - x10 * x45,
+                    x19 * x48 - x15 * x50,
+                    x24 * x50 - x28 * x48,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    -s1 * x36 - c1 * x35,
+                    x2 * x43 - x4 * x42,
+                    x8 * x45 - x6 * x46,
+                    x15 * x49 - x17 * x48,
+                    x26 * x48 - x24 * x49,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    -s1,
+                    x2,
+                    -x6,
+                    x15,
+                    -x24,
+                    x38,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c1,
+                    x4,
+                    -x8,
+                    x17,
+                    -x26,
+                    x39,
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c2,
+                    -x10,
+                    x19,
+                    -x28,
+                    x40,
+                ],
+            ),
+        )
+    }
     /// Straight-line code: 216 additions, 264 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(

@@ -191,6 +191,68 @@ impl ::dh_model::Robot<2> for Paper2R {
             ],
         )
     }
+    /// Straight-line code: 5 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    #[inline]
+    fn forward_kinematics_and_jacobian<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> (
+        ::dh_model::nalgebra::Matrix4<Real>,
+        ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
+    ) {
+        use ::dh_model::nalgebra::ComplexField as _;
+        let q1 = q[0];
+        let q2 = q[1];
+        let k0: Real = ::dh_model::nalgebra::convert(0.2);
+        let k1: Real = ::dh_model::nalgebra::convert(0.18);
+        let (s1, c1) = q1.sin_cos();
+        let x1 = q1 + q2;
+        let (s12, c12) = x1.sin_cos();
+        let x2 = k0 * c1 + k1 * c12;
+        let x3 = k0 * s1 + k1 * s12;
+        (
+            ::dh_model::nalgebra::Matrix4::new(
+                c12,
+                -s12,
+                ::dh_model::nalgebra::zero::<Real>(),
+                x2,
+                s12,
+                c12,
+                ::dh_model::nalgebra::zero::<Real>(),
+                x3,
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            ),
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                2,
+            >::from_row_slice(
+                &[
+                    -x3,
+                    k0 * s1 - x3,
+                    x2,
+                    x2 - k0 * c1,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ],
+            ),
+        )
+    }
     /// Straight-line code: 3 additions, 4 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(

@@ -466,6 +466,124 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
+    /// Straight-line code: 33 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    #[inline]
+    fn forward_kinematics_and_jacobian<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> (
+        ::dh_model::nalgebra::Matrix4<Real>,
+        ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+    ) {
+        use ::dh_model::nalgebra::ComplexField as _;
+        let q1 = q[0];
+        let q2 = q[1];
+        let q3 = q[2];
+        let q4 = q[3];
+        let q5 = q[4];
+        let q6 = q[5];
+        let k0: Real = ::dh_model::nalgebra::convert(0.15005);
+        let k1: Real = ::dh_model::nalgebra::convert(0.4318);
+        let k2: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k3: Real = ::dh_model::nalgebra::convert(0.6718299999999999);
+        let (s1, c1) = q1.sin_cos();
+        let (s2, c2) = q2.sin_cos();
+        let (s4, c4) = q4.sin_cos();
+        let (s5, c5) = q5.sin_cos();
+        let (s6, c6) = q6.sin_cos();
+        let x1 = -c1;
+        let x2 = k0 * s1 + k1 * (c1 * c2);
+        let x3 = k1 * (c2 * s1) - k0 * c1;
+        let x4 = q2 + q3;
+        let (s23, c23) = x4.sin_cos();
+        let x5 = c1 * c23;
+        let x6 = c1 * s23;
+        let x7 = s1 * c23;
+        let x8 = s1 * s23;
+        let x9 = x2 + k2 * x5 - k1 * x6;
+        let x10 = x3 + k2 * x7 - k1 * x8;
+        let x11 = k2 * s23 + k1 * (s2 + c23) + k3;
+        let x12 = c4 * x5 - s1 * s4;
+        let x13 = -s4 * x5 - c4 * s1;
+        let x14 = c4 * x7 + c1 * s4;
+        let x15 = c1 * c4 - s4 * x7;
+        let x16 = c4 * s23;
+        let x17 = s4 * s23;
+        let x18 = c5 * x12 - s5 * x6;
+        let x19 = -s5 * x12 - c5 * x6;
+        let x20 = c5 * x14 - s5 * x8;
+        let x21 = -s5 * x14 - c5 * x8;
+        let x22 = c5 * x16 + s5 * c23;
+        let x23 = c5 * c23 - s5 * x16;
+        let x24 = x11 - k3;
+        let x25 = x11 - k1 * s2 - k3;
+        (
+            ::dh_model::nalgebra::Matrix4::new(
+                c6 * x18 + s6 * x13,
+                c6 * x13 - s6 * x18,
+                x19,
+                x9,
+                c6 * x20 + s6 * x15,
+                c6 * x15 - s6 * x20,
+                x21,
+                x10,
+                c6 * x22 - s6 * x17,
+                -s6 * x22 - c6 * x17,
+                x23,
+                x11,
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            ),
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                6,
+            >::from_row_slice(
+                &[
+                    -x10,
+                    -c1 * x24,
+                    -c1 * x25,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x9,
+                    -s1 * x24,
+                    -s1 * x25,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    s1 * x10 + c1 * x9,
+                    s1 * (x10 - x3) + c1 * (x9 - x2),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    s1,
+                    s1,
+                    -x6,
+                    -x13,
+                    x19,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x1,
+                    x1,
+                    -x8,
+                    -x15,
+                    x21,
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c23,
+                    x17,
+                    x23,
+                ],
+            ),
+        )
+    }
     /// Straight-line code: 99 additions, 136 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(

@@ -449,6 +449,118 @@ impl ::dh_model::Robot<6> for Stanford {
             ],
         )
     }
+    /// Straight-line code: 23 additions, 49 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    #[inline]
+    fn forward_kinematics_and_jacobian<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> (
+        ::dh_model::nalgebra::Matrix4<Real>,
+        ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+    ) {
+        use ::dh_model::nalgebra::ComplexField as _;
+        let q1 = q[0];
+        let q2 = q[1];
+        let q3 = q[2];
+        let q4 = q[3];
+        let q5 = q[4];
+        let q6 = q[5];
+        let k0: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
+        let k1: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
+        let k2: Real = ::dh_model::nalgebra::convert(0.412);
+        let k3: Real = ::dh_model::nalgebra::convert(0.154);
+        let (s1, c1) = q1.sin_cos();
+        let (s2, c2) = q2.sin_cos();
+        let (s5, c5) = q5.sin_cos();
+        let (s6, c6) = q6.sin_cos();
+        let x1 = c1 * c2;
+        let x2 = c1 * s2;
+        let x3 = c2 * s1;
+        let x4 = s1 * s2;
+        let x5 = q3 * c2;
+        let x6 = q3 * x2 - k0 * s1;
+        let x7 = k0 * c1 + q3 * x4;
+        let x8 = q4 - k1;
+        let (s4o, c4o) = x8.sin_cos();
+        let x9 = x1 * c4o - s1 * s4o;
+        let x10 = -x1 * s4o - s1 * c4o;
+        let x11 = x3 * c4o + c1 * s4o;
+        let x12 = c1 * c4o - x3 * s4o;
+        let x13 = s2 * c4o;
+        let x14 = s2 * s4o;
+        let x15 = c5 * x9 - s5 * x2;
+        let x16 = c5 * x11 - s5 * x4;
+        let x17 = -c5 * x13 - c2 * s5;
+        let x18 = s5 * x9 + c5 * x2;
+        let x19 = s5 * x11 + c5 * x4;
+        let x20 = c2 * c5 - s5 * x13;
+        (
+            ::dh_model::nalgebra::Matrix4::new(
+                c6 * x15 + s6 * x10,
+                c6 * x10 - s6 * x15,
+                x18,
+                x6,
+                c6 * x16 + s6 * x12,
+                c6 * x12 - s6 * x16,
+                x19,
+                x7,
+                c6 * x17 + s6 * x14,
+                c6 * x14 - s6 * x17,
+                x20,
+                x5 + k2,
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            ),
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                6,
+            >::from_row_slice(
+                &[
+                    -x7,
+                    c1 * x5,
+                    x2,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x6,
+                    s1 * x5,
+                    x4,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    -s1 * (x7 - k3 * c1) - c1 * (k3 * s1 + x6),
+                    c2,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    -s1,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x2,
+                    x10,
+                    x18,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c1,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x4,
+                    x12,
+                    x19,
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c2,
+                    x14,
+                    x20,
+                ],
+            ),
+        )
+    }
     /// Straight-line code: 67 additions, 102 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(

@@ -59,6 +59,9 @@ fn check<const N: usize, R: Robot<N>>(robot: R, name: &str) -> usize {
             dm(robot.jacobian(&q)),
             &matrix(&s["J0"]),
         );
+        let (pose, jac) = robot.forward_kinematics_and_jacobian(&q);
+        close(&format!("{at} T (with J)"), dm(pose), &matrix(&s["T"]));
+        close(&format!("{at} J0 (with T)"), dm(jac), &matrix(&s["J0"]));
         close(
             &format!("{at} M"),
             dm(robot.mass_matrix(&q)),

@@ -25,6 +25,13 @@ pub trait Robot<const N: usize> {
     /// The geometric Jacobian of the last frame's origin, rows `[v; w]`, base frame.
     fn jacobian<T: RealField + Copy>(&self, q: &SVector<T, N>) -> SMatrix<T, 6, N>;
 
+    /// The pose and the Jacobian together, sharing their trigonometry and subexpressions:
+    /// cheaper than calling [`Robot::forward_kinematics`] and [`Robot::jacobian`] apart.
+    fn forward_kinematics_and_jacobian<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, N>,
+    ) -> (Matrix4<T>, SMatrix<T, 6, N>);
+
     /// The joint-space inertia matrix `M(q)`.
     fn mass_matrix<T: RealField + Copy>(&self, q: &SVector<T, N>) -> SMatrix<T, N, N>;
 

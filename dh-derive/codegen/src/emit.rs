@@ -23,6 +23,8 @@ pub enum Shape {
     Matrix4,
     /// An array of `Matrix4`, each row-major.
     Matrix4Array(usize),
+    /// A `Matrix4` and a 6 × n matrix, both row-major, as a tuple.
+    PoseAndJacobian(usize),
     /// `Option` of a column vector; `None` unless every guard is positive.
     GuardedVector(usize),
 }
@@ -464,6 +466,14 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
             quote!(::dh_model::nalgebra::SMatrix::<Real, #r, #c>::from_row_slice(&[#(#outputs),*]))
         }
         Shape::Matrix4 => quote!(::dh_model::nalgebra::Matrix4::new(#(#outputs),*)),
+        Shape::PoseAndJacobian(n) => {
+            let (pose, jac) = outputs.split_at(16);
+            let n = lit(n);
+            quote!((
+                ::dh_model::nalgebra::Matrix4::new(#(#pose),*),
+                ::dh_model::nalgebra::SMatrix::<Real, 6, #n>::from_row_slice(&[#(#jac),*]),
+            ))
+        }
         Shape::Matrix4Array(k) => {
             let frames: Vec<TokenStream> = outputs
                 .chunks(16)

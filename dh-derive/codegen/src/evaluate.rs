@@ -72,6 +72,15 @@ impl SymbolicModel {
         DMatrix::from_row_slice(6, self.n(), &self.eval("jacobian", q, &[], &[], &[]))
     }
 
+    /// The pose and the Jacobian, from their shared function.
+    pub fn forward_kinematics_and_jacobian(&self, q: &[f64]) -> (Matrix4<f64>, DMatrix<f64>) {
+        let v = self.eval("forward_kinematics_and_jacobian", q, &[], &[], &[]);
+        (
+            Matrix4::from_row_slice(&v[..16]),
+            DMatrix::from_row_slice(6, self.n(), &v[16..]),
+        )
+    }
+
     /// `M(q)`.
     pub fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
         DMatrix::from_row_slice(

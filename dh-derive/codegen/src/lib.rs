@@ -112,6 +112,14 @@ impl Generated {
                 Shape::Matrix(6, n),
             ),
             function(
+                "forward_kinematics_and_jacobian",
+                &[Q],
+                &[d.forward_kinematics.to_vec(), d.jacobian.clone()].concat(),
+                unnamed(16 + 6 * n),
+                &[],
+                Shape::PoseAndJacobian(n),
+            ),
+            function(
                 "mass_matrix",
                 &[Q],
                 &d.mass_matrix,
@@ -295,6 +303,13 @@ pub fn expand_for(
                 "jacobian" => (
                     quote!(q: &#vector),
                     quote!(::dh_model::nalgebra::SMatrix<Real, 6, #n>),
+                ),
+                "forward_kinematics_and_jacobian" => (
+                    quote!(q: &#vector),
+                    quote!((
+                        ::dh_model::nalgebra::Matrix4<Real>,
+                        ::dh_model::nalgebra::SMatrix<Real, 6, #n>
+                    )),
                 ),
                 "mass_matrix" => (
                     quote!(q: &#vector),

@@ -49,6 +49,9 @@ pub fn compare(spec: &RobotSpec, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(
         close(&format!("frame {k}"), &fk(a), &fk(b), 1.0)?;
     }
     close("J", &sym.jacobian(q), &num.jacobian(q), 1.0)?;
+    let (pose, jac) = sym.forward_kinematics_and_jacobian(q);
+    close("T (with J)", &fk(pose), &fk(num.forward_kinematics(q)), 1.0)?;
+    close("J (with T)", &jac, &num.jacobian(q), 1.0)?;
     close("M", &sym.mass_matrix(q), &m, 1.0)?;
     close(
         "C",

@@ -1,0 +1,124 @@
+//! Generated code against the numeric reference model, per function and robot, over 256
+//! pre-drawn states (uniform in [-2, 2], as the Pinocchio anchor benchmark draws them).
+//!
+//! `cargo bench -p dh-verify --bench dynamics`; compare with Pinocchio only as ratios within one
+//! run on one machine (docs/performance.md).
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use dh_generated::{Panda, Puma560, Stanford, TwoLink};
+use dh_model::nalgebra::SVector;
+use dh_model::{NumericModel, Robot};
+
+const STATES: usize = 256;
+
+/// A small deterministic generator (xorshift), so every run times the same states.
+fn states<const N: usize>() -> Vec<[SVector<f64, N>; 3]> {
+    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut next = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+    };
+    (0..STATES)
+        .map(|_| [(); 3].map(|_| SVector::<f64, N>::from_fn(|_, _| next())))
+        .collect()
+}
+
+fn bench_robot<const N: usize, R: Robot<N>>(c: &mut Criterion, robot: R) {
+    let name = R::NAME;
+    let s = states::<N>();
+    let model = NumericModel::new(&robot.spec()).unwrap();
+    let mut group = c.benchmark_group(name);
+    let mut k = 0usize;
+    let mut pick = || {
+        k = (k + 1) & (STATES - 1);
+        &s[k]
+    };
+    group.bench_function("generated/inverse_dynamics", |b| {
+        b.iter(|| {
+            let [q, qd, qdd] = pick();
+            black_box(robot.inverse_dynamics(black_box(q), black_box(qd), black_box(qdd)))
+        })
+    });
+    group.bench_function("generated/mass_matrix", |b| {
+        b.iter(|| black_box(robot.mass_matrix(black_box(&pick()[0]))))
+    });
+    group.bench_function("generated/coriolis_matrix", |b| {
+        b.iter(|| {
+            let [q, qd, _] = pick();
+            black_box(robot.coriolis_matrix(black_box(q), black_box(qd)))
+        })
+    });
+    group.bench_function("generated/gravity_torques", |b| {
+        b.iter(|| black_box(robot.gravity_torques(black_box(&pick()[0]))))
+    });
+    group.bench_function("generated/fk_jacobian", |b| {
+        b.iter(|| {
+            let q = black_box(&pick()[0]);
+            black_box(robot.forward_kinematics_and_jacobian(q))
+        })
+    });
+    group.bench_function("generated/forward_dynamics", |b| {
+        b.iter(|| {
+            let [q, qd, tau] = pick();
+            black_box(robot.forward_dynamics(black_box(q), black_box(qd), black_box(tau)))
+        })
+    });
+    let sl = |v: &SVector<f64, N>| v.as_slice().to_vec();
+    let ns: Vec<[Vec<f64>; 3]> = s.iter().map(|[a, b, c]| [sl(a), sl(b), sl(c)]).collect();
+    let mut j = 0usize;
+    let mut pick_n = || {
+        j = (j + 1) & (STATES - 1);
+        &ns[j]
+    };
+    group.bench_function("numeric/inverse_dynamics", |b| {
+        b.iter(|| {
+            let [q, qd, qdd] = pick_n();
+            black_box(model.inverse_dynamics(q, qd, qdd))
+        })
+    });
+    group.bench_function("numeric/mass_matrix", |b| {
+        b.iter(|| black_box(model.mass_matrix(&pick_n()[0])))
+    });
+    group.bench_function("numeric/coriolis_matrix", |b| {
+        b.iter(|| {
+            let [q, qd, _] = pick_n();
+            black_box(model.coriolis_matrix(q, qd))
+        })
+    });
+    group.bench_function("numeric/gravity_torques", |b| {
+        b.iter(|| black_box(model.gravity_torques(&pick_n()[0])))
+    });
+    group.bench_function("numeric/fk_jacobian", |b| {
+        b.iter(|| {
+            let q = &pick_n()[0];
+            black_box((model.forward_kinematics(q), model.jacobian(q)))
+        })
+    });
+    group.bench_function("numeric/forward_dynamics", |b| {
+        b.iter(|| {
+            let [q, qd, tau] = pick_n();
+            black_box(model.forward_dynamics(q, qd, tau).ok())
+        })
+    });
+    group.finish();
+}
+
+fn dynamics(c: &mut Criterion) {
+    bench_robot(c, TwoLink);
+    bench_robot(c, Puma560);
+    bench_robot(c, Stanford);
+    bench_robot(c, Panda);
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .warm_up_time(std::time::Duration::from_millis(300))
+        .measurement_time(std::time::Duration::from_secs(1));
+    targets = dynamics
+}
+criterion_main!(benches);
