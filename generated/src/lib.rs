@@ -8,7 +8,7 @@ use dh_derive::DhRobot;
 
 /// The 2R arm of Biswal, Samnam and Mohanty (2020): Table 1 (the V-REP model) exactly as
 /// printed, in mm, g and g·mm², declared with attributes. Gravity along -y.
-#[derive(DhRobot)]
+#[derive(Debug, Clone, Copy, Default, DhRobot)]
 #[dh(name = "paper-2r", convention = "standard", gravity = [0.0, -9.81, 0.0])]
 #[dh(units(length = "mm", mass = "g"))]
 #[dh(link(a = 200.0, mass = 21.0, com = [19.34, -47.81, 5.0],
@@ -19,26 +19,26 @@ pub struct Paper2R;
 
 /// The model behind the paper's eq. (13)–(14): r1 = 8 in, r2 = 6.9 in (Table 3), the masses
 /// of Table 1 at the link ends, no link inertia.
-#[derive(DhRobot)]
+#[derive(Debug, Clone, Copy, Default, DhRobot)]
 #[dh(spec = "robots/paper-2r-point-mass.toml")]
 pub struct Paper2RPointMass;
 
 /// The Robotics Toolbox's planar two-link arm (unit links, point masses at their midpoints).
-#[derive(DhRobot)]
+#[derive(Debug, Clone, Copy, Default, DhRobot)]
 #[dh(spec = "robots/twolink.toml")]
 pub struct TwoLink;
 
 /// The Unimation Puma 560, standard DH.
-#[derive(DhRobot)]
+#[derive(Debug, Clone, Copy, Default, DhRobot)]
 #[dh(spec = "robots/puma560.toml")]
 pub struct Puma560;
 
 /// The Stanford arm: a prismatic third joint.
-#[derive(DhRobot)]
+#[derive(Debug, Clone, Copy, Default, DhRobot)]
 #[dh(spec = "robots/stanford.toml")]
 pub struct Stanford;
 
 /// The Franka Emika Panda, modified DH.
-#[derive(DhRobot)]
+#[derive(Debug, Clone, Copy, Default, DhRobot)]
 #[dh(spec = "robots/panda.toml")]
 pub struct Panda;

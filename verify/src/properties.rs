@@ -1,0 +1,453 @@
+//! The properties that make generated code trustworthy, checked at one state: agreement with
+//! the numeric reference (Newton–Euler and the finite-difference Lagrangian), and the physics'
+//! own invariants. Used by the test suites and by `dh-verify check` and `report`.
+
+use dh_codegen::SymbolicModel;
+use dh_model::nalgebra::{DMatrix, DVector, Matrix4, SVector};
+use dh_model::{NumericModel, Robot};
+
+/// A robot's generated functions over `f64` slices: the IR evaluator of any spec, or the
+/// compiled code of a derived type.
+pub trait Dynamics {
+    /// The number of joints.
+    fn dof(&self) -> usize;
+    /// The last link frame's pose.
+    fn forward_kinematics(&self, q: &[f64]) -> Matrix4<f64>;
+    /// Every link frame's pose.
+    fn link_frames(&self, q: &[f64]) -> Vec<Matrix4<f64>>;
+    /// The geometric Jacobian, 6 × n.
+    fn jacobian(&self, q: &[f64]) -> DMatrix<f64>;
+    /// `M(q)`.
+    fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64>;
+    /// `C(q, qd)`.
+    fn coriolis_matrix(&self, q: &[f64], qd: &[f64]) -> DMatrix<f64>;
+    /// `G(q)`.
+    fn gravity_torques(&self, q: &[f64]) -> DVector<f64>;
+    /// `tau`.
+    fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64>;
+    /// `qdd`, `None` where `M` is singular.
+    fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Option<DVector<f64>>;
+    /// `T`.
+    fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64;
+    /// `U`.
+    fn potential_energy(&self, q: &[f64]) -> f64;
+    /// `Ṁ` along `qd`, exactly, where the implementation can (dual numbers); `None` to have it
+    /// taken by finite differences.
+    fn mass_matrix_rate(&self, _q: &[f64], _qd: &[f64]) -> Option<DMatrix<f64>> {
+        None
+    }
+}
+
+impl Dynamics for SymbolicModel {
+    fn dof(&self) -> usize {
+        self.generated().derived.dof
+    }
+    fn forward_kinematics(&self, q: &[f64]) -> Matrix4<f64> {
+        SymbolicModel::forward_kinematics(self, q)
+    }
+    fn link_frames(&self, q: &[f64]) -> Vec<Matrix4<f64>> {
+        SymbolicModel::link_frames(self, q)
+    }
+    fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
+        SymbolicModel::jacobian(self, q)
+    }
+    fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
+        SymbolicModel::mass_matrix(self, q)
+    }
+    fn coriolis_matrix(&self, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
+        SymbolicModel::coriolis_matrix(self, q, qd)
+    }
+    fn gravity_torques(&self, q: &[f64]) -> DVector<f64> {
+        SymbolicModel::gravity_torques(self, q)
+    }
+    fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
+        SymbolicModel::inverse_dynamics(self, q, qd, qdd)
+    }
+    fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Option<DVector<f64>> {
+        SymbolicModel::forward_dynamics(self, q, qd, tau)
+    }
+    fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
+        SymbolicModel::kinetic_energy(self, q, qd)
+    }
+    fn potential_energy(&self, q: &[f64]) -> f64 {
+        SymbolicModel::potential_energy(self, q)
+    }
+}
+
+/// A derived robot type seen through [`Dynamics`].
+pub struct Compiled<R, const N: usize>(pub R);
+
+fn sv<const N: usize>(v: &[f64]) -> SVector<f64, N> {
+    SVector::<f64, N>::from_column_slice(v)
+}
+
+fn dm<const R: usize, const C: usize>(m: dh_model::nalgebra::SMatrix<f64, R, C>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(R, C, m.as_slice())
+}
+
+impl<R: Robot<N>, const N: usize> Dynamics for Compiled<R, N> {
+    fn dof(&self) -> usize {
+        N
+    }
+    fn forward_kinematics(&self, q: &[f64]) -> Matrix4<f64> {
+        self.0.forward_kinematics(&sv::<N>(q))
+    }
+    fn link_frames(&self, q: &[f64]) -> Vec<Matrix4<f64>> {
+        self.0.link_frames(&sv::<N>(q)).to_vec()
+    }
+    fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
+        dm(self.0.jacobian(&sv::<N>(q)))
+    }
+    fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
+        dm(self.0.mass_matrix(&sv::<N>(q)))
+    }
+    fn coriolis_matrix(&self, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
+        dm(self.0.coriolis_matrix(&sv::<N>(q), &sv::<N>(qd)))
+    }
+    fn gravity_torques(&self, q: &[f64]) -> DVector<f64> {
+        DVector::from_column_slice(self.0.gravity_torques(&sv::<N>(q)).as_slice())
+    }
+    fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
+        let tau = self
+            .0
+            .inverse_dynamics(&sv::<N>(q), &sv::<N>(qd), &sv::<N>(qdd));
+        DVector::from_column_slice(tau.as_slice())
+    }
+    fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Option<DVector<f64>> {
+        self.0
+            .forward_dynamics(&sv::<N>(q), &sv::<N>(qd), &sv::<N>(tau))
+            .map(|v| DVector::from_column_slice(v.as_slice()))
+    }
+    fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
+        self.0.kinetic_energy(&sv::<N>(q), &sv::<N>(qd))
+    }
+    fn potential_energy(&self, q: &[f64]) -> f64 {
+        self.0.potential_energy(&sv::<N>(q))
+    }
+    fn mass_matrix_rate(&self, q: &[f64], qd: &[f64]) -> Option<DMatrix<f64>> {
+        use num_dual::Dual64;
+        // M(q + ε qd) with ε² = 0: the dual part is exactly Ṁ.
+        let qdual = SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(q[i], qd[i]));
+        let m = self.0.mass_matrix(&qdual);
+        Some(DMatrix::from_fn(N, N, |i, j| m[(i, j)].eps))
+    }
+}
+
+fn max_abs(m: &DMatrix<f64>) -> f64 {
+    m.iter().fold(0.0_f64, |a, b| a.max(b.abs()))
+}
+
+fn col(v: &DVector<f64>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(v.len(), 1, v.as_slice())
+}
+
+fn shifted(x: &[f64], dir: &[f64], h: f64) -> Vec<f64> {
+    x.iter().zip(dir).map(|(a, b)| a + h * b).collect()
+}
+
+fn unit(n: usize, i: usize) -> Vec<f64> {
+    let mut e = vec![0.0; n];
+    e[i] = 1.0;
+    e
+}
+
+/// Five-point central difference of `f` at 0.
+fn five_point(f: impl Fn(f64) -> f64, h: f64) -> f64 {
+    (-f(2.0 * h) + 8.0 * f(h) - 8.0 * f(-h) + f(-2.0 * h)) / (12.0 * h)
+}
+
+/// The failures found at one state, each saying which property broke and by how much.
+#[derive(Debug, Default)]
+pub struct Report {
+    /// `(property, message)` for each property that did not hold.
+    pub failures: Vec<(&'static str, String)>,
+    /// How many properties were checked.
+    pub checked: usize,
+}
+
+impl Report {
+    fn expect(&mut self, property: &'static str, err: f64, tol: f64) {
+        self.checked += 1;
+        if !(err <= tol) {
+            self.failures
+                .push((property, format!("error {err:.3e} exceeds {tol:.3e}")));
+        }
+    }
+
+    fn close(&mut self, property: &'static str, got: &DMatrix<f64>, want: &DMatrix<f64>, tol: f64) {
+        let err = if got.shape() == want.shape() {
+            max_abs(&(got - want))
+        } else {
+            f64::INFINITY
+        };
+        self.expect(property, err, tol);
+    }
+
+    /// Whether every property held.
+    pub fn ok(&self) -> bool {
+        self.failures.is_empty()
+    }
+}
+
+/// Checks every property at `(q, qd, qdd)` against the numeric model of the same spec.
+pub fn check_state(
+    model: &dyn Dynamics,
+    numeric: &NumericModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> Report {
+    let n = model.dof();
+    let mut r = Report::default();
+    let rel = 1e-9;
+
+    // Kinematics.
+    let fk = model.forward_kinematics(q);
+    let as_dm = |t: Matrix4<f64>| DMatrix::from_column_slice(4, 4, t.as_slice());
+    let length = as_dm(fk).abs().max().max(1.0);
+    r.close(
+        "FK equals the numeric chain",
+        &as_dm(fk),
+        &as_dm(numeric.forward_kinematics(q)),
+        rel * length,
+    );
+    let frames = model.link_frames(q);
+    let last = frames.last().copied().unwrap_or_else(Matrix4::identity);
+    r.close(
+        "link_frames end in forward_kinematics",
+        &as_dm(last),
+        &as_dm(fk),
+        1e-12 * length,
+    );
+    let j = model.jacobian(q);
+    r.close(
+        "Jacobian equals the numeric one",
+        &j,
+        &numeric.jacobian(q),
+        rel * max_abs(&j).max(1.0),
+    );
+    {
+        // d T / dt along qd: linear rows from the origin, angular rows from Ṙ Rᵀ.
+        let h = 1e-6;
+        let dt = (model.forward_kinematics(&shifted(q, qd, h))
+            - model.forward_kinematics(&shifted(q, qd, -h)))
+            / (2.0 * h);
+        let v = dt.fixed_view::<3, 1>(0, 3).into_owned();
+        let w_hat = dt.fixed_view::<3, 3>(0, 0) * fk.fixed_view::<3, 3>(0, 0).transpose();
+        let twist = &j * DVector::from_column_slice(qd);
+        let scale = twist.amax().max(length * 1e-3);
+        let lin = (v - twist.fixed_rows::<3>(0)).amax();
+        let ang = (dh_model::nalgebra::Vector3::new(w_hat[(2, 1)], w_hat[(0, 2)], w_hat[(1, 0)])
+            - twist.fixed_rows::<3>(3))
+        .amax();
+        r.expect(
+            "Jacobian linear rows are the derivative of FK",
+            lin,
+            1e-6 * scale,
+        );
+        r.expect(
+            "Jacobian angular rows are the derivative of FK",
+            ang,
+            1e-6 * scale,
+        );
+    }
+
+    // Mass matrix.
+    let m = model.mass_matrix(q);
+    let ms = max_abs(&m).max(1e-12);
+    r.close(
+        "M equals the numeric M",
+        &m,
+        &numeric.mass_matrix(q),
+        rel * ms,
+    );
+    r.close("M is symmetric", &m, &m.transpose(), 1e-12 * ms);
+    r.checked += 1;
+    if m.clone().cholesky().is_none() {
+        r.failures.push((
+            "M is positive definite",
+            format!("Cholesky fails on {m:.3e}"),
+        ));
+    }
+    {
+        // T is quadratic in qd, so this second difference is exact up to rounding.
+        let t = |v: &[f64]| model.kinetic_energy(q, v);
+        let hess = DMatrix::from_fn(n, n, |a, b| {
+            let (ea, eb) = (unit(n, a), unit(n, b));
+            let pp = shifted(&shifted(qd, &ea, 1.0), &eb, 1.0);
+            let pm = shifted(&shifted(qd, &ea, 1.0), &eb, -1.0);
+            let mp = shifted(&shifted(qd, &ea, -1.0), &eb, 1.0);
+            let mm = shifted(&shifted(qd, &ea, -1.0), &eb, -1.0);
+            (t(&pp) - t(&pm) - t(&mp) + t(&mm)) / 4.0
+        });
+        let speed = qd.iter().fold(1.0_f64, |a, b| a.max(b.abs()));
+        r.close(
+            "M is the Hessian of the kinetic energy in qd",
+            &hess,
+            &m,
+            1e-9 * ms * speed * speed,
+        );
+    }
+
+    // Coriolis.
+    let c = model.coriolis_matrix(q, qd);
+    let qdv = DVector::from_column_slice(qd);
+    let qddv = DVector::from_column_slice(qdd);
+    let speed = qd.iter().fold(1.0_f64, |a, b| a.max(b.abs()));
+    let torque_scale = ms * (speed * speed + qddv.amax()) + numeric.gravity_torques(q).amax();
+    r.close(
+        "C qd equals the Newton-Euler velocity torques",
+        &col(&(&c * &qdv)),
+        &col(&numeric.velocity_torques(q, qd)),
+        rel * torque_scale,
+    );
+    r.close(
+        "C equals the Christoffel-symbol construction",
+        &c,
+        &numeric.coriolis_matrix(q, qd),
+        rel * ms * speed,
+    );
+    let (mdot, tol) = match model.mass_matrix_rate(q, qd) {
+        Some(exact) => (exact, 1e-10 * ms * speed),
+        None => {
+            let h = 1e-6;
+            let fd = (model.mass_matrix(&shifted(q, qd, h))
+                - model.mass_matrix(&shifted(q, qd, -h)))
+                / (2.0 * h);
+            (fd, 1e-6 * ms * speed)
+        }
+    };
+    let s = &mdot - 2.0 * &c;
+    r.close(
+        "Mdot - 2C is skew-symmetric",
+        &(&s + s.transpose()),
+        &DMatrix::zeros(n, n),
+        tol,
+    );
+
+    // Gravity.
+    let g = model.gravity_torques(q);
+    r.close(
+        "G equals the numeric G",
+        &col(&g),
+        &col(&numeric.gravity_torques(q)),
+        rel * torque_scale,
+    );
+    let grad = DVector::from_fn(n, |i, _| {
+        five_point(
+            |h| model.potential_energy(&shifted(q, &unit(n, i), h)),
+            1e-3,
+        )
+    });
+    r.close(
+        "G is the gradient of the potential energy",
+        &col(&grad),
+        &col(&g),
+        1e-8 * torque_scale,
+    );
+
+    // Inverse dynamics.
+    let tau = model.inverse_dynamics(q, qd, qdd);
+    r.close(
+        "inverse dynamics equals Newton-Euler",
+        &col(&tau),
+        &col(&numeric.inverse_dynamics(q, qd, qdd)),
+        rel * torque_scale,
+    );
+    r.close(
+        "inverse dynamics equals M qdd + C qd + G",
+        &col(&tau),
+        &col(&(&m * &qddv + &c * &qdv + &g)),
+        rel * torque_scale,
+    );
+    r.close(
+        "inverse dynamics equals the finite-difference Lagrangian",
+        &col(&tau),
+        &col(&numeric.lagrangian_inverse_dynamics(q, qd, qdd)),
+        1e-6 * torque_scale,
+    );
+
+    // Forward dynamics.
+    match model.forward_dynamics(q, qd, tau.as_slice()) {
+        Some(back) => {
+            let eig = m.clone().symmetric_eigenvalues();
+            let cond = (eig.max() / eig.min()).abs();
+            r.expect(
+                "forward dynamics inverts inverse dynamics",
+                (back - &qddv).amax(),
+                1e-12 * cond * qddv.amax().max(1.0),
+            );
+        }
+        None => {
+            r.checked += 1;
+            r.failures.push((
+                "forward dynamics inverts inverse dynamics",
+                "returned None".into(),
+            ));
+        }
+    }
+
+    // Energy.
+    let t = model.kinetic_energy(q, qd);
+    r.expect(
+        "kinetic energy is qdᵀ M qd / 2",
+        (t - 0.5 * qdv.dot(&(&m * &qdv))).abs(),
+        1e-12 * ms * speed * speed,
+    );
+    {
+        // Along q + qd t + qdd t²/2, d(T + U)/dt = qdᵀ tau.
+        let e = |s: f64| {
+            let qs: Vec<f64> = (0..n)
+                .map(|i| q[i] + qd[i] * s + 0.5 * qdd[i] * s * s)
+                .collect();
+            let qds: Vec<f64> = (0..n).map(|i| qd[i] + qdd[i] * s).collect();
+            model.kinetic_energy(&qs, &qds) + model.potential_energy(&qs)
+        };
+        let power = qdv.dot(&tau);
+        r.expect(
+            "power balance d(T + U)/dt = qdᵀ tau",
+            (five_point(e, 1e-3) - power).abs(),
+            1e-7 * torque_scale * speed,
+        );
+    }
+    r
+}
+
+/// Total energy `T + U` drift of a passive (`tau = 0`) RK4 simulation of `duration` seconds
+/// from `(q, qd)` with step `h`, or `None` where forward dynamics failed.
+pub fn rk4_energy_drift(
+    model: &dyn Dynamics,
+    q: &[f64],
+    qd: &[f64],
+    duration: f64,
+    h: f64,
+) -> Option<f64> {
+    let n = model.dof();
+    let zero = vec![0.0; n];
+    let energy = |q: &[f64], qd: &[f64]| model.kinetic_energy(q, qd) + model.potential_energy(q);
+    let accel = |q: &[f64], qd: &[f64]| {
+        model
+            .forward_dynamics(q, qd, &zero)
+            .map(|a| a.as_slice().to_vec())
+    };
+    let (mut x, mut v) = (q.to_vec(), qd.to_vec());
+    let e0 = energy(&x, &v);
+    let steps = (duration / h).round() as usize;
+    let add = |a: &[f64], b: &[f64], k: f64| -> Vec<f64> {
+        a.iter().zip(b).map(|(x, y)| x + k * y).collect()
+    };
+    for _ in 0..steps {
+        let a1 = accel(&x, &v)?;
+        let (x2, v2) = (add(&x, &v, h / 2.0), add(&v, &a1, h / 2.0));
+        let a2 = accel(&x2, &v2)?;
+        let (x3, v3) = (add(&x, &v2, h / 2.0), add(&v, &a2, h / 2.0));
+        let a3 = accel(&x3, &v3)?;
+        let (x4, v4) = (add(&x, &v3, h), add(&v, &a3, h));
+        let a4 = accel(&x4, &v4)?;
+        for i in 0..n {
+            x[i] += h / 6.0 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
+            v[i] += h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]);
+        }
+    }
+    Some((energy(&x, &v) - e0).abs())
+}
