@@ -168,7 +168,8 @@ pub struct Report {
 impl Report {
     fn expect(&mut self, property: &'static str, err: f64, tol: f64) {
         self.checked += 1;
-        if !(err <= tol) {
+        // A NaN error is a failure too.
+        if err.is_nan() || err > tol {
             self.failures
                 .push((property, format!("error {err:.3e} exceeds {tol:.3e}")));
         }
