@@ -9,7 +9,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         ::dh_model::RobotSpec {
             name: ::core::convert::From::from("paper-2r-point-mass"),
             convention: ::dh_model::Convention::Standard,
-            gravity: ::dh_model::nalgebra::Vector3::new(0.0, -9.81, 0.0),
+            gravity: ::dh_model::nalgebra::Vector3::new(9.81, 0.0, 0.0),
             links: ::core::convert::From::from([
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -284,10 +284,10 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let k3: Real = ::dh_model::nalgebra::convert(0.07973568);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = q2.sin_cos();
-        let x1 = c1 * c2 - s1 * s2;
+        let x1 = c2 * s1 + c1 * s2;
         let x2 = k0 * x1;
         let g2 = k1 * x2;
-        let g1 = k2 * c1 + k1 * x2 + k3 * (s2 * (c2 * s1 + c1 * s2) + c2 * x1);
+        let g1 = k2 * s1 + k1 * x2 + k3 * (s2 * (s1 * s2 - c1 * c2) + c2 * x1);
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[g1, g2])
     }
     /// Straight-line code: 13 additions, 21 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
@@ -314,13 +314,13 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let k6: Real = ::dh_model::nalgebra::convert(0.04);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = q2.sin_cos();
-        let x1 = k0 * s1 - k1 * (qd1 * qd1);
-        let x2 = k1 * qdd1 + k0 * c1;
+        let x1 = -k0 * c1 - k1 * (qd1 * qd1);
+        let x2 = k1 * qdd1 + k0 * s1;
         let x3 = c2 * x2 - s2 * x1;
         let x4 = qd1 + qd2;
         let x5 = qdd1 + qdd2;
         let tau2 = k2 * x3 + k3 * x5;
-        let tau1 = k4 * qdd1 + k5 * c1 + tau2
+        let tau1 = k4 * qdd1 + k5 * s1 + tau2
             + k1
                 * (s2 * (k6 * (c2 * x1 + s2 * x2) - k2 * (x4 * x4))
                     + c2 * (k6 * x3 + k2 * x5));
@@ -358,11 +358,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x1 = k2 * s1 - k3 * (qd1 * qd1);
+        let x1 = -k2 * c1 - k3 * (qd1 * qd1);
         let x2 = qd1 + qd2;
-        let x3 = k2 * (c1 * c2) - s2 * x1;
-        let x4 = tau1 - k4 * c1 - k5 * x3
-            - k3 * (s2 * (k6 * (c1 * s2) + k7 * (c2 * x1) - k5 * (x2 * x2)))
+        let x3 = k2 * (c2 * s1) - s2 * x1;
+        let x4 = tau1 - k4 * s1 - k5 * x3
+            - k3 * (s2 * (k6 * (s1 * s2) + k7 * (c2 * x1) - k5 * (x2 * x2)))
             - k8 * (c2 * x3);
         let x5 = (k9 * c2 + k10) / pivot1;
         let pivot2 = -x5 * (pivot1 * x5) + k10;
@@ -409,9 +409,9 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.121596912);
         let k1: Real = ::dh_model::nalgebra::convert(0.068772024);
-        let s1 = q1.sin();
-        let s12 = (q1 + q2).sin();
-        let potential = k0 * s1 + k1 * s12;
+        let c1 = q1.cos();
+        let c12 = (q1 + q2).cos();
+        let potential = -k0 * c1 - k1 * c12;
         potential
     }
 }

@@ -7,7 +7,8 @@
 use dh_derive::DhRobot;
 
 /// The 2R arm of Biswal, Samnam and Mohanty (2020): Table 1 (the V-REP model) exactly as
-/// printed, in mm, g and g·mm², declared with attributes. Gravity along -y.
+/// printed, in mm, g and g·mm², declared with attributes. Gravity along -y (the paper does not
+/// say; the arm is taken to move in a vertical plane, y up).
 #[derive(Debug, Clone, Copy, Default, DhRobot)]
 #[dh(name = "paper-2r", convention = "standard", gravity = [0.0, -9.81, 0.0])]
 #[dh(units(length = "mm", mass = "g"))]
@@ -18,7 +19,8 @@ use dh_derive::DhRobot;
 pub struct Paper2R;
 
 /// The model behind the paper's eq. (13)–(14): r1 = 8 in, r2 = 6.9 in (Table 3), the masses
-/// of Table 1 at the link ends, no link inertia.
+/// of Table 1 at the link ends, no link inertia, gravity along +x (the direction in which the
+/// printed gravity terms hold).
 #[derive(Debug, Clone, Copy, Default, DhRobot)]
 #[dh(spec = "robots/paper-2r-point-mass.toml")]
 pub struct Paper2RPointMass;
@@ -27,6 +29,11 @@ pub struct Paper2RPointMass;
 #[derive(Debug, Clone, Copy, Default, DhRobot)]
 #[dh(spec = "robots/twolink.toml")]
 pub struct TwoLink;
+
+/// A planar 3R arm: TwoLink's unit links and midpoint masses, three of them, gravity along -y.
+#[derive(Debug, Clone, Copy, Default, DhRobot)]
+#[dh(spec = "robots/planar-3r.toml")]
+pub struct Planar3R;
 
 /// The Unimation Puma 560, standard DH.
 #[derive(Debug, Clone, Copy, Default, DhRobot)]

@@ -10,6 +10,7 @@ const ROBOTS: &[(&str, &str)] = &[
     ("paper-2r", "Paper2R"),
     ("paper-2r-point-mass", "Paper2RPointMass"),
     ("twolink", "TwoLink"),
+    ("planar-3r", "Planar3R"),
     ("puma560", "Puma560"),
     ("stanford", "Stanford"),
     ("panda", "Panda"),

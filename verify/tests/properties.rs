@@ -4,7 +4,7 @@
 //! A failure prints the minimal spec and state, to replay.
 
 use dh_codegen::SymbolicModel;
-use dh_generated::{Panda, Paper2R, Paper2RPointMass, Puma560, Stanford, TwoLink};
+use dh_generated::{Panda, Paper2R, Paper2RPointMass, Planar3R, Puma560, Stanford, TwoLink};
 use dh_model::arbitrary::{robot_and_state, state};
 use dh_model::nalgebra::SVector;
 use dh_model::{NumericModel, Robot};
@@ -44,6 +44,10 @@ fn paper_2r_point_mass_properties() {
 #[test]
 fn twolink_properties() {
     compiled_properties(TwoLink);
+}
+#[test]
+fn planar_3r_properties() {
+    compiled_properties(Planar3R);
 }
 #[test]
 fn puma560_properties() {
@@ -98,6 +102,7 @@ fn passive_motion_conserves_energy() {
     }
     run(Paper2R);
     run(TwoLink);
+    run(Planar3R);
     run(Puma560);
     run(Stanford);
     run(Panda);
@@ -162,6 +167,7 @@ fn f32_agrees_with_f64() {
     }
     run(Paper2R);
     run(TwoLink);
+    run(Planar3R);
     run(Puma560);
     run(Stanford);
     run(Panda);
