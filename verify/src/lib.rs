@@ -1,6 +1,11 @@
 //! The verification suite of dhrobot: the properties generated code must have, checked
-//! against the numeric reference model and the physics ([`properties`]).
+//! against the numeric reference model and the physics ([`properties`]); the paper the
+//! project starts from, transcribed ([`paper`]), audited ([`audit`]) and reproduced
+//! ([`reproduce`]).
 
 #![warn(missing_docs)]
 
+pub mod audit;
+pub mod paper;
 pub mod properties;
+pub mod reproduce;

@@ -1,22 +1,48 @@
-//! `dh-verify`: the dhrobot command line.
+//! `dh-verify`: the dhrobot command line. With no arguments it runs `report`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand};
-use dh_model::RobotSpec;
+use dh_codegen::SymbolicModel;
+use dh_generated::{Panda, Paper2R, Paper2RPointMass, Planar3R, Puma560, Stanford, TwoLink};
+use dh_model::{JointKind, NumericModel, Robot, RobotSpec};
+use dh_verify::properties::{Compiled, Dynamics, Report, check_state};
+use indicatif::{ProgressBar, ProgressStyle};
 
-/// Expand robot descriptions into straight-line Rust, count its operations, check it.
+/// Check robot kinematics and dynamics generated from Denavit-Hartenberg tables, against an
+/// independent Newton-Euler model, a finite-difference Lagrangian and the physics' invariants.
+///
+/// Run with no command to check every bundled robot and reproduce the paper (`report`).
 #[derive(Parser)]
-#[command(name = "dh-verify", version, about)]
+#[command(name = "dh-verify", version, about, long_about)]
 struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand)]
 enum Command {
+    /// Check every bundled robot's generated code on random states, reproduce the paper into
+    /// target/dh-report/, print a summary; exit 0 only if everything holds.
+    Report {
+        /// Random states per robot.
+        #[arg(long, default_value_t = 2000)]
+        cases: usize,
+        /// Where the paper's reproduction goes.
+        #[arg(long, default_value = "target/dh-report")]
+        out: PathBuf,
+    },
+    /// Check any spec's symbolic model against the numeric reference, no compilation needed:
+    /// exit 0 if every property holds at every state, 1 if not, 2 if the spec is invalid.
+    Check {
+        /// The robot description (TOML).
+        spec: PathBuf,
+        /// Random states to check.
+        #[arg(long, default_value_t = 500)]
+        cases: usize,
+    },
     /// Print the formatted Rust that `#[derive(DhRobot)]` emits for a spec file.
     Expand {
         /// The robot description (TOML).
@@ -36,18 +62,197 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Reproduce the paper's experiments and its audit: SVG plots and report.md in DIR.
+    Paper {
+        /// The output folder.
+        #[arg(long, default_value = "target/dh-report")]
+        out: PathBuf,
+    },
 }
 
-fn load(path: &PathBuf) -> Result<RobotSpec, ExitCode> {
+fn load(path: &Path) -> Result<RobotSpec, ExitCode> {
     RobotSpec::from_toml_file(path).map_err(|e| {
         eprintln!("{e}");
         ExitCode::from(2)
     })
 }
 
+/// A deterministic generator of states (xorshift), so a failure can be rerun.
+struct States(u64);
+
+impl States {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn state(&mut self, spec: &RobotSpec) -> [Vec<f64>; 3] {
+        let mut q = Vec::new();
+        for link in &spec.links {
+            q.push(match link.joint {
+                JointKind::Revolute => (self.next() * 2.0 - 1.0) * std::f64::consts::PI,
+                JointKind::Prismatic => self.next() - 0.5,
+            });
+        }
+        let n = spec.dof();
+        let qd = (0..n).map(|_| self.next() * 4.0 - 2.0).collect();
+        let qdd = (0..n).map(|_| self.next() * 6.0 - 3.0).collect();
+        [q, qd, qdd]
+    }
+}
+
+fn progress(len: usize, label: &str) -> ProgressBar {
+    let bar = ProgressBar::new(len as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix:>20} [{bar:30}] {pos}/{len} {msg}")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(label.to_string());
+    // Shown only if the work lasts longer than a second.
+    bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    bar
+}
+
+/// The outcome of checking one model on many states.
+struct Outcome {
+    name: String,
+    dof: usize,
+    states: usize,
+    properties: usize,
+    failures: Vec<String>,
+    elapsed: Duration,
+}
+
+fn check_model(name: &str, model: &dyn Dynamics, spec: &RobotSpec, cases: usize) -> Outcome {
+    let numeric = NumericModel::new(spec).expect("a validated spec");
+    let mut states = States(0x2545_F491_4F6C_DD1D);
+    let start = Instant::now();
+    let bar = progress(cases, name);
+    let mut properties = 0;
+    let mut failures = Vec::new();
+    for k in 0..cases {
+        if start.elapsed() > Duration::from_secs(1) && bar.is_hidden() {
+            bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+        }
+        let [q, qd, qdd] = states.state(spec);
+        let r: Report = check_state(model, &numeric, &q, &qd, &qdd);
+        properties = properties.max(r.checked);
+        for (property, message) in r.failures {
+            if failures.len() < 5 {
+                failures.push(format!(
+                    "state {k} (q = {q:?}, qd = {qd:?}, qdd = {qdd:?}): {property}: {message}"
+                ));
+            }
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    Outcome {
+        name: name.to_string(),
+        dof: spec.dof(),
+        states: cases,
+        properties,
+        failures,
+        elapsed: start.elapsed(),
+    }
+}
+
+fn compiled<const N: usize, R: Robot<N>>(robot: R, cases: usize) -> Outcome {
+    let spec = robot.spec();
+    check_model(R::NAME, &Compiled::<R, N>(robot), &spec, cases)
+}
+
+fn print_outcomes(outcomes: &[Outcome]) -> bool {
+    println!(
+        "{:<22} {:>3} {:>7} {:>11} {:>9}  result",
+        "robot", "dof", "states", "properties", "time"
+    );
+    let mut ok = true;
+    for o in outcomes {
+        let pass = o.failures.is_empty();
+        ok &= pass;
+        println!(
+            "{:<22} {:>3} {:>7} {:>11} {:>8.2}s  {}",
+            o.name,
+            o.dof,
+            o.states,
+            o.properties,
+            o.elapsed.as_secs_f64(),
+            if pass { "all hold" } else { "FAILED" }
+        );
+        for f in &o.failures {
+            println!("    {f}");
+        }
+    }
+    ok
+}
+
+fn paper(out: &Path) -> Result<bool, ExitCode> {
+    match dh_verify::reproduce::write_report(out) {
+        Ok(summary) => {
+            println!(
+                "\nThe paper (Biswal, Samnam, Mohanty 2020), reproduced into {}:",
+                out.display()
+            );
+            for line in &summary.lines {
+                println!("  {line}");
+            }
+            println!(
+                "  {} of {} audited claims fail; details and numbers in {}",
+                summary.failing_claims,
+                summary.claims,
+                out.join("report.md").display()
+            );
+            Ok(true)
+        }
+        Err(e) => {
+            eprintln!("cannot write the paper's reproduction: {e}");
+            Err(ExitCode::from(1))
+        }
+    }
+}
+
+fn report(cases: usize, out: &Path) -> ExitCode {
+    println!("Checking every bundled robot's generated code on {cases} random states each:\n");
+    let outcomes = vec![
+        compiled(Paper2R, cases),
+        compiled(Paper2RPointMass, cases),
+        compiled(TwoLink, cases),
+        compiled(Planar3R, cases),
+        compiled(Puma560, cases),
+        compiled(Stanford, cases),
+        compiled(Panda, cases),
+    ];
+    let ok = print_outcomes(&outcomes);
+    match paper(out) {
+        Ok(_) if ok => ExitCode::SUCCESS,
+        Ok(_) => ExitCode::from(1),
+        Err(code) => code,
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
+    match cli.command.unwrap_or(Command::Report {
+        cases: 2000,
+        out: PathBuf::from("target/dh-report"),
+    }) {
+        Command::Report { cases, out } => report(cases, &out),
+        Command::Check { spec: path, cases } => {
+            let spec = match load(&path) {
+                Ok(s) => s,
+                Err(code) => return code,
+            };
+            let model = SymbolicModel::new(&spec);
+            let outcome = check_model(&spec.name, &model, &spec, cases);
+            if print_outcomes(&[outcome]) {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }
         Command::Expand {
             spec,
             type_name,
@@ -67,6 +272,7 @@ fn main() -> ExitCode {
                 );
             }
             print!("{code}");
+            ExitCode::SUCCESS
         }
         Command::Ops { spec, json } => {
             let spec = match load(&spec) {
@@ -90,17 +296,21 @@ fn main() -> ExitCode {
                 );
             } else {
                 println!(
-                    "{:<20} {:>6} {:>6} {:>5} {:>5} {:>5}",
+                    "{:<32} {:>6} {:>6} {:>5} {:>5} {:>5}",
                     "function", "add", "mul", "div", "sqrt", "trig"
                 );
                 for (name, o) in counts {
                     println!(
-                        "{name:<20} {:>6} {:>6} {:>5} {:>5} {:>5}",
+                        "{name:<32} {:>6} {:>6} {:>5} {:>5} {:>5}",
                         o.add, o.mul, o.div, o.sqrt, o.trig
                     );
                 }
             }
+            ExitCode::SUCCESS
         }
+        Command::Paper { out } => match paper(&out) {
+            Ok(_) => ExitCode::SUCCESS,
+            Err(code) => code,
+        },
     }
-    ExitCode::SUCCESS
 }

@@ -127,10 +127,9 @@ pub struct Derived {
     pub gravity_torques: Vec<Id>,
     /// Newton–Euler `tau`.
     pub inverse_dynamics: Vec<Id>,
-    /// `qdd` from `tau`.
-    pub forward_dynamics: Vec<Id>,
-    /// The pivots of the `L D Lᵀ` factorisation of `M`, each must be positive.
-    pub forward_dynamics_pivots: Vec<Id>,
+    /// `qdd` from `tau`, and the pivots of the `L D Lᵀ` factorisation of `M`, each of which
+    /// must be positive; `None` when `M` is singular at every configuration.
+    pub forward_dynamics: Option<(Vec<Id>, Vec<Id>)>,
     /// `T`.
     pub kinetic_energy: Id,
     /// `U`.
@@ -467,8 +466,10 @@ fn coriolis_matrix(g: &mut Graph, m: &[Id], q: &[Var], qd: &[Id]) -> Vec<Id> {
 }
 
 /// `qdd = M⁻¹ rhs` by an unrolled `L D Lᵀ` factorisation. Returns the solution and the pivots
-/// `D_j`, which must all be positive for `M` to be positive definite.
-fn solve_ldlt(g: &mut Graph, m: &[Id], rhs: &[Id]) -> (Vec<Id>, Vec<Id>) {
+/// `D_j`, which must all be positive for `M` to be positive definite; `None` when a pivot is
+/// a constant that is not positive, so that `M` is singular at every configuration (a joint
+/// that moves no mass and no inertia).
+fn solve_ldlt(g: &mut Graph, m: &[Id], rhs: &[Id]) -> Option<(Vec<Id>, Vec<Id>)> {
     let n = rhs.len();
     let mut l = vec![Id(0); n * n];
     let mut d = vec![Id(0); n];
@@ -479,6 +480,9 @@ fn solve_ldlt(g: &mut Graph, m: &[Id], rhs: &[Id]) -> (Vec<Id>, Vec<Id>) {
         for (k, &ujk) in u.iter().enumerate() {
             let t = g.mul(l[j * n + k], ujk);
             dj = g.sub(dj, t);
+        }
+        if g.as_const(dj).is_some_and(|v| v <= 0.0) {
+            return None;
         }
         d[j] = dj;
         for i in j + 1..n {
@@ -505,7 +509,7 @@ fn solve_ldlt(g: &mut Graph, m: &[Id], rhs: &[Id]) -> (Vec<Id>, Vec<Id>) {
             x[i] = g.sub(x[i], t);
         }
     }
-    (x, d)
+    Some((x, d))
 }
 
 /// Base-frame kinematics: each joint frame's rotation and origin, with rotations about
@@ -706,7 +710,7 @@ pub fn derive(spec: &RobotSpec) -> Derived {
     let inverse_dynamics = newton_euler(&mut g, &chain, &inputs.qd, &inputs.qdd, gravity);
     let bias = newton_euler(&mut g, &chain, &inputs.qd, &zeros, gravity);
     let rhs: Vec<Id> = (0..n).map(|i| g.sub(inputs.tau[i], bias[i])).collect();
-    let (forward_dynamics, forward_dynamics_pivots) = solve_ldlt(&mut g, &mass_matrix, &rhs);
+    let forward_dynamics = solve_ldlt(&mut g, &mass_matrix, &rhs);
     let kinetic_energy = kinetic_energy(&mut g, &chain, &inputs.qd);
     let potential_energy = potential_energy(&mut g, &chain, &poses, gravity);
     Derived {
@@ -718,7 +722,6 @@ pub fn derive(spec: &RobotSpec) -> Derived {
         gravity_torques,
         inverse_dynamics,
         forward_dynamics,
-        forward_dynamics_pivots,
         kinetic_energy,
         potential_energy,
         dof: n,

@@ -27,6 +27,9 @@ pub enum Shape {
     PoseAndJacobian(usize),
     /// `Option` of a column vector; `None` unless every guard is positive.
     GuardedVector(usize),
+    /// Always `None`: the result never exists (forward dynamics of a robot whose mass matrix
+    /// is singular at every configuration).
+    AlwaysNone,
 }
 
 /// One function to emit: its own graph (compacted to what it needs), its outputs, the names
@@ -461,6 +464,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
                 ::dh_model::nalgebra::SVector::<Real, #n>::from_column_slice(&[#(#outputs),*])
             ))
         }
+        Shape::AlwaysNone => quote!(::core::option::Option::None),
         Shape::Matrix(r, c) => {
             let (r, c) = (lit(r), lit(c));
             quote!(::dh_model::nalgebra::SMatrix::<Real, #r, #c>::from_row_slice(&[#(#outputs),*]))

@@ -80,8 +80,11 @@ impl Generated {
         };
         let unnamed = |k: usize| vec![String::new(); k];
         let frames: Vec<Id> = d.link_frames.iter().flatten().copied().collect();
-        let pivots: Vec<(Id, String)> = d
-            .forward_dynamics_pivots
+        let (fd_outputs, fd_pivots, fd_shape) = match &d.forward_dynamics {
+            Some((x, pivots)) => (x.clone(), pivots.clone(), Shape::GuardedVector(n)),
+            None => (vec![], vec![], Shape::AlwaysNone),
+        };
+        let pivots: Vec<(Id, String)> = fd_pivots
             .iter()
             .zip(vector_names("pivot", n))
             .map(|(id, name)| (*id, name))
@@ -154,10 +157,10 @@ impl Generated {
             function(
                 "forward_dynamics",
                 &[Q, Qd, Tau],
-                &d.forward_dynamics,
+                &fd_outputs,
                 vector_names("qdd", n),
                 &pivots,
-                Shape::GuardedVector(n),
+                fd_shape,
             ),
             function(
                 "kinetic_energy",
@@ -289,7 +292,10 @@ pub fn expand_for(
         .map(|f| {
             let body = emit::emit_body(f, spec.dof());
             let ops = emit::count(f);
-            let doc = format!(" Straight-line code: {}.", emit::describe(&ops));
+            let doc = match f.shape {
+                Shape::AlwaysNone => " Always `None`: the mass matrix is singular at every configuration (a joint moves no mass and no inertia).".to_string(),
+                _ => format!(" Straight-line code: {}.", emit::describe(&ops)),
+            };
             let ident = format_ident!("{}", f.name);
             let (params, ret) = match f.name {
                 "forward_kinematics" => (

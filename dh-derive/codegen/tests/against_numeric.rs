@@ -109,3 +109,24 @@ proptest! {
         compare(&spec, &q, &qd, &qdd).map_err(TestCaseError::fail)?;
     }
 }
+
+#[test]
+fn a_joint_that_moves_nothing_has_no_forward_dynamics() {
+    // Modified DH: link 2's point mass sits on joint 2's axis, so M22 = 0 at every q.
+    let spec = RobotSpec::from_toml_str(
+        "name = \"limp\"\nconvention = \"modified\"\ngravity = [9.81, 0.0, 0.0]\n\
+         [[link]]\nmass = 0.1\ncom = [0.1, 0.0, 0.0]\n[[link]]\na = 0.2\nmass = 0.04\n",
+    )
+    .unwrap();
+    let sym = SymbolicModel::new(&spec);
+    let num = NumericModel::new(&spec).unwrap();
+    for q in [[0.1, 0.2], [1.0, -2.0]] {
+        assert_eq!(sym.forward_dynamics(&q, &[0.0, 0.0], &[1.0, 1.0]), None);
+        assert!(num.forward_dynamics(&q, &[0.0, 0.0], &[1.0, 1.0]).is_err());
+        // M itself still agrees, and is singular as it should be.
+        let m = sym.mass_matrix(&q);
+        close("M", &m, &num.mass_matrix(&q), 1.0).unwrap();
+        assert_eq!(m[(1, 1)], 0.0);
+    }
+    assert!(dh_codegen::expand_pretty(&spec, "Limp").contains("Always `None`"));
+}

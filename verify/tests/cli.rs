@@ -1,0 +1,142 @@
+//! The command line as a user meets it: exit codes, messages, outputs.
+
+use std::process::Command;
+
+fn dh_verify(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_dh-verify"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn robot(stem: &str) -> String {
+    format!(
+        "{}/../generated/robots/{stem}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("dh-verify-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_bad_spec_is_rejected_with_file_line_key_and_reason_and_exit_2() {
+    let path = temp_file(
+        "bad.toml",
+        "name = \"bad\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n[[link]]\na = 1.0\nmass = -3.0\n",
+    );
+    for command in ["check", "expand", "ops"] {
+        let (code, _, err) = dh_verify(&[command, path.to_str().unwrap()]);
+        assert_eq!(code, 2, "{command}: {err}");
+        assert!(
+            err.contains(&format!(
+                "{}:6:8: link 1, key `mass`: negative mass -3 kg",
+                path.display()
+            )),
+            "{command}: {err}"
+        );
+    }
+    let (code, _, err) = dh_verify(&["check", "no/such.toml"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("no/such.toml: cannot read the spec file"),
+        "{err}"
+    );
+}
+
+#[test]
+fn check_passes_a_good_spec_through_the_ir_evaluator() {
+    let (code, out, err) = dh_verify(&["check", &robot("stanford"), "--cases", "40"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("stanford") && out.contains("all hold"),
+        "{out}"
+    );
+}
+
+#[test]
+fn ops_json_has_every_function_and_the_puma_targets() {
+    let (code, out, _) = dh_verify(&["ops", &robot("puma560"), "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for f in [
+        "forward_kinematics",
+        "link_frames",
+        "jacobian",
+        "forward_kinematics_and_jacobian",
+        "mass_matrix",
+        "coriolis_matrix",
+        "gravity_torques",
+        "inverse_dynamics",
+        "forward_dynamics",
+        "kinetic_energy",
+        "potential_energy",
+    ] {
+        for k in ["add", "mul", "div", "sqrt", "trig"] {
+            assert!(v[f][k].is_u64(), "{f}.{k} in {out}");
+        }
+    }
+    assert!(v["mass_matrix"]["mul"].as_u64().unwrap() <= 250);
+    assert!(v["coriolis_matrix"]["mul"].as_u64().unwrap() <= 1000);
+}
+
+#[test]
+fn paper_writes_the_report_and_the_plots() {
+    let dir = std::env::temp_dir().join(format!("dh-verify-paper-{}", std::process::id()));
+    let (code, out, err) = dh_verify(&["paper", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("8 of 13 audited claims fail"), "{out}");
+    for file in [
+        "report.md",
+        "workspace.svg",
+        "line_angles.svg",
+        "line_velocities.svg",
+        "line_torques.svg",
+    ] {
+        let text = std::fs::read_to_string(dir.join(file)).unwrap();
+        assert!(text.len() > 500, "{file} is nearly empty");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn help_explains_the_commands() {
+    let (code, out, _) = dh_verify(&["--help"]);
+    assert_eq!(code, 0);
+    for c in ["report", "check", "expand", "ops", "paper"] {
+        assert!(out.contains(c), "{out}");
+    }
+}
+
+#[test]
+fn report_checks_every_bundled_robot_and_exits_0() {
+    let dir = std::env::temp_dir().join(format!("dh-verify-report-{}", std::process::id()));
+    let (code, out, err) = dh_verify(&["report", "--cases", "20", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    for robot in [
+        "paper-2r",
+        "paper-2r-point-mass",
+        "twolink",
+        "planar-3r",
+        "puma560",
+        "stanford",
+        "panda",
+    ] {
+        assert!(
+            out.lines()
+                .any(|l| l.starts_with(robot) && l.ends_with("all hold")),
+            "{robot}: {out}"
+        );
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
