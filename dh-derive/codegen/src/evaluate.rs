@@ -109,9 +109,8 @@ impl SymbolicModel {
     /// `qdd`, or `None` where a pivot of `M`'s factorisation is not positive.
     pub fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Option<DVector<f64>> {
         let n = self.n();
-        if self.generated.derived.forward_dynamics.is_none() {
-            return None;
-        }
+        // M singular at every configuration: no function was emitted to evaluate.
+        self.generated.derived.forward_dynamics.as_ref()?;
         let v = self.eval("forward_dynamics", q, qd, &[], tau);
         v[n..]
             .iter()
