@@ -49,3 +49,12 @@ pub struct Stanford;
 #[derive(Debug, Clone, Copy, Default, DhRobot)]
 #[dh(spec = "robots/panda.toml")]
 pub struct Panda;
+
+/// The README's and the guide's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+mod documentation {
+    #[doc = include_str!("../../README.md")]
+    struct Readme;
+    #[doc = include_str!("../../docs/guide.md")]
+    struct Guide;
+}

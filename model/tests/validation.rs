@@ -377,17 +377,23 @@ inertia = [42309.72e-9, 52034.95e-9, 93132.93e-9, 0.0, 0.0, 0.0]
 }
 
 #[test]
-fn the_readme_example_spec_is_valid_and_means_what_it_says() {
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();
-    let block = readme
+fn the_guide_example_spec_is_valid_and_means_what_it_says() {
+    let guide =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/guide.md")).unwrap();
+    let block = guide
         .split("```toml\n")
         .nth(1)
         .and_then(|rest| rest.split("```").next())
-        .expect("README has a toml block");
+        .expect("the guide has a toml block");
     let spec = RobotSpec::from_toml_str(block).unwrap();
     let link = &spec.links[0];
-    assert_eq!((link.a, link.mass), (0.5, 0.25));
-    // A thin rod of 0.25 kg and 0.5 m about its centre: m l² / 12 ≈ 5.2e-3 kg·m².
-    assert!((link.inertia[(1, 1)] - 0.25 * 0.25 / 12.0).abs() < 1e-5);
+    assert_eq!(
+        (link.d, link.mass, link.limits),
+        (0.6718, 0.0, Some((-2.79, 2.79)))
+    );
+    assert!((link.alpha - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    // Puma's link 1: iyy = 0.35 with ixx = izz = 0 breaks the triangle inequality, so the
+    // block must declare it lumped, and does.
+    assert!(link.lumped_inertia);
+    assert_eq!(link.inertia[(1, 1)], 0.35);
 }

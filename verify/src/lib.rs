@@ -9,3 +9,4 @@ pub mod audit;
 pub mod paper;
 pub mod properties;
 pub mod reproduce;
+pub mod review;
