@@ -269,7 +269,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             2,
         >::from_row_slice(&[cm11, cm12, cm21, ::dh_model::nalgebra::zero::<Real>()])
     }
-    /// Straight-line code: 5 additions, 11 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 2 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -280,17 +280,15 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(9.81);
         let k1: Real = ::dh_model::nalgebra::convert(0.0070104);
-        let k2: Real = ::dh_model::nalgebra::convert(0.041861232000000005);
-        let k3: Real = ::dh_model::nalgebra::convert(0.07973568);
+        let k2: Real = ::dh_model::nalgebra::convert(0.12159691200000002);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = q2.sin_cos();
-        let x1 = c2 * s1 + c1 * s2;
-        let x2 = k0 * x1;
-        let g2 = k1 * x2;
-        let g1 = k2 * s1 + k1 * x2 + k3 * (s2 * (s1 * s2 - c1 * c2) + c2 * x1);
+        let x1 = k0 * (c2 * s1 + c1 * s2);
+        let g2 = k1 * x1;
+        let g1 = k2 * s1 + k1 * x1;
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[g1, g2])
     }
-    /// Straight-line code: 13 additions, 21 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 10 additions, 15 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -305,28 +303,23 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let qd2 = qd[1];
         let qdd1 = qdd[0];
         let qdd2 = qdd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(9.81);
+        let k0: Real = ::dh_model::nalgebra::convert(0.0070104);
         let k1: Real = ::dh_model::nalgebra::convert(0.2032);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0070104);
+        let k2: Real = ::dh_model::nalgebra::convert(9.81);
         let k3: Real = ::dh_model::nalgebra::convert(0.001228642704);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0008670950400000001);
-        let k5: Real = ::dh_model::nalgebra::convert(0.041861232000000005);
-        let k6: Real = ::dh_model::nalgebra::convert(0.04);
+        let k4: Real = ::dh_model::nalgebra::convert(0.00251870464);
+        let k5: Real = ::dh_model::nalgebra::convert(0.12159691200000002);
+        let k6: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = q2.sin_cos();
-        let x1 = -k0 * c1 - k1 * (qd1 * qd1);
-        let x2 = k1 * qdd1 + k0 * s1;
-        let x3 = c2 * x2 - s2 * x1;
-        let x4 = qd1 + qd2;
-        let x5 = qdd1 + qdd2;
-        let tau2 = k2 * x3 + k3 * x5;
-        let tau1 = k4 * qdd1 + k5 * s1 + tau2
-            + k1
-                * (s2 * (k6 * (c2 * x1 + s2 * x2) - k2 * (x4 * x4))
-                    + c2 * (k6 * x3 + k2 * x5));
+        let x1 = qd1 + qd2;
+        let x2 = qdd1 + qdd2;
+        let tau2 = k0 * (c2 * (k1 * qdd1 + k2 * s1) - s2 * (-k2 * c1 - k1 * (qd1 * qd1)))
+            + k3 * x2;
+        let tau1 = k4 * qdd1 + k5 * s1 + tau2 + k6 * (c2 * x2 - s2 * (x1 * x1));
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[tau1, tau2])
     }
-    /// Straight-line code: 15 additions, 25 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 12 additions, 18 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -345,32 +338,26 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let k1: Real = ::dh_model::nalgebra::convert(0.003747347344);
         let k2: Real = ::dh_model::nalgebra::convert(9.81);
         let k3: Real = ::dh_model::nalgebra::convert(0.2032);
-        let k4: Real = ::dh_model::nalgebra::convert(0.041861232000000005);
-        let k5: Real = ::dh_model::nalgebra::convert(0.0070104);
-        let k6: Real = ::dh_model::nalgebra::convert(0.3924);
-        let k7: Real = ::dh_model::nalgebra::convert(0.04);
-        let k8: Real = ::dh_model::nalgebra::convert(0.008128);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
-        let k10: Real = ::dh_model::nalgebra::convert(0.001228642704);
+        let k4: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
+        let k5: Real = ::dh_model::nalgebra::convert(0.12159691200000002);
+        let k6: Real = ::dh_model::nalgebra::convert(0.0070104);
+        let k7: Real = ::dh_model::nalgebra::convert(0.001228642704);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = q2.sin_cos();
         let pivot1 = k0 * c2 + k1;
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x1 = -k2 * c1 - k3 * (qd1 * qd1);
-        let x2 = qd1 + qd2;
-        let x3 = k2 * (c2 * s1) - s2 * x1;
-        let x4 = tau1 - k4 * s1 - k5 * x3
-            - k3 * (s2 * (k6 * (s1 * s2) + k7 * (c2 * x1) - k5 * (x2 * x2)))
-            - k8 * (c2 * x3);
-        let x5 = (k9 * c2 + k10) / pivot1;
-        let pivot2 = -x5 * (pivot1 * x5) + k10;
+        let x1 = qd1 + qd2;
+        let x2 = k2 * (c2 * s1) - s2 * (-k2 * c1 - k3 * (qd1 * qd1));
+        let x3 = tau1 + k4 * (s2 * (x1 * x1)) - k5 * s1 - k6 * x2;
+        let x4 = (k4 * c2 + k7) / pivot1;
+        let pivot2 = -x4 * (pivot1 * x4) + k7;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let qdd2 = (tau2 - k5 * x3 - x4 * x5) / pivot2;
-        let qdd1 = x4 / pivot1 - x5 * qdd2;
+        let qdd2 = (tau2 - k6 * x2 - x3 * x4) / pivot2;
+        let qdd1 = x3 / pivot1 - x4 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[qdd1, qdd2]),
         )

@@ -303,7 +303,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             2,
         >::from_row_slice(&[cm11, cm12, cm21, ::dh_model::nalgebra::zero::<Real>()])
     }
-    /// Straight-line code: 7 additions, 13 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 5 additions, 8 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -312,21 +312,17 @@ impl ::dh_model::Robot<2> for Paper2R {
         use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0019124000000000003);
-        let k1: Real = ::dh_model::nalgebra::convert(9.81);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0075332);
-        let k3: Real = ::dh_model::nalgebra::convert(0.04518623340000001);
-        let k4: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
-        let k5: Real = ::dh_model::nalgebra::convert(0.07848000000000001);
+        let k0: Real = ::dh_model::nalgebra::convert(0.018760644000000003);
+        let k1: Real = ::dh_model::nalgebra::convert(0.073900692);
+        let k2: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
+        let k3: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = q2.sin_cos();
-        let x1 = c2 * s1 + c1 * s2;
-        let x2 = c1 * c2 - s1 * s2;
-        let g2 = k0 * (k1 * x1) + k2 * (k1 * x2);
-        let g1 = k3 * c1 + k4 * s1 + g2 + k5 * (s2 * x1 + c2 * x2);
+        let g2 = k0 * (c2 * s1 + c1 * s2) + k1 * (c1 * c2 - s1 * s2);
+        let g1 = k2 * c1 + k3 * s1 + g2;
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[g1, g2])
     }
-    /// Straight-line code: 17 additions, 25 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 15 additions, 23 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -346,27 +342,22 @@ impl ::dh_model::Robot<2> for Paper2R {
         let k2: Real = ::dh_model::nalgebra::convert(0.0019124000000000003);
         let k3: Real = ::dh_model::nalgebra::convert(0.0075332);
         let k4: Real = ::dh_model::nalgebra::convert(0.00160329233);
-        let k5: Real = ::dh_model::nalgebra::convert(0.0011921724657);
-        let k6: Real = ::dh_model::nalgebra::convert(0.04518623340000001);
+        let k5: Real = ::dh_model::nalgebra::convert(0.0027921724657);
+        let k6: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
         let k7: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
-        let k8: Real = ::dh_model::nalgebra::convert(0.04);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = q2.sin_cos();
         let x1 = k0 * s1 - k1 * (qd1 * qd1);
         let x2 = k1 * qdd1 + k0 * c1;
-        let x3 = c2 * x1 + s2 * x2;
-        let x4 = c2 * x2 - s2 * x1;
-        let x5 = qd1 + qd2;
-        let x6 = qdd1 + qdd2;
-        let x7 = x5 * x5;
-        let tau2 = k2 * x3 + k3 * x4 + k4 * x6;
+        let x3 = qd1 + qd2;
+        let x4 = qdd1 + qdd2;
+        let x5 = x3 * x3;
+        let tau2 = k2 * (c2 * x1 + s2 * x2) + k3 * (c2 * x2 - s2 * x1) + k4 * x4;
         let tau1 = k5 * qdd1 + k6 * c1 + k7 * s1 + tau2
-            + k1
-                * (s2 * (k8 * x3 + k2 * x6 - k3 * x7)
-                    + c2 * (k8 * x4 + k3 * x6 + k2 * x7));
+            + k1 * (s2 * (k2 * x4 - k3 * x5) + c2 * (k3 * x4 + k2 * x5));
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[tau1, tau2])
     }
-    /// Straight-line code: 19 additions, 29 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 17 additions, 26 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -387,10 +378,13 @@ impl ::dh_model::Robot<2> for Paper2R {
         let k3: Real = ::dh_model::nalgebra::convert(0.004395464795700001);
         let k4: Real = ::dh_model::nalgebra::convert(9.81);
         let k5: Real = ::dh_model::nalgebra::convert(0.2);
-        let k6: Real = ::dh_model::nalgebra::convert(0.04518623340000001);
-        let k7: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
-        let k8: Real = ::dh_model::nalgebra::convert(0.04);
-        let k9: Real = ::dh_model::nalgebra::convert(0.00160329233);
+        let k6: Real = ::dh_model::nalgebra::convert(0.018760644000000003);
+        let k7: Real = ::dh_model::nalgebra::convert(0.073900692);
+        let k8: Real = ::dh_model::nalgebra::convert(0.00150664);
+        let k9: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
+        let k10: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
+        let k11: Real = ::dh_model::nalgebra::convert(0.0003824800000000001);
+        let k12: Real = ::dh_model::nalgebra::convert(0.00160329233);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = q2.sin_cos();
         let x1 = k0 * c2 + k1 * s2;
@@ -401,18 +395,15 @@ impl ::dh_model::Robot<2> for Paper2R {
         let x2 = k4 * s1 - k5 * (qd1 * qd1);
         let x3 = qd1 + qd2;
         let x4 = x3 * x3;
-        let x5 = k4 * (c1 * s2) + c2 * x2;
-        let x6 = k4 * (c1 * c2) - s2 * x2;
-        let x7 = k1 * x5 + k0 * x6;
-        let x8 = tau1 - k6 * c1 - k7 * s1 - x7
-            - k5 * (s2 * (k8 * x5 - k0 * x4) + c2 * (k1 * x4 + k8 * x6));
-        let x9 = (k5 * x1 + k9) / pivot1;
-        let pivot2 = -x9 * (pivot1 * x9) + k9;
+        let x5 = k6 * (c1 * s2) + k7 * (c1 * c2) + k1 * (c2 * x2) - k0 * (s2 * x2);
+        let x6 = tau1 + k8 * (s2 * x4) - k9 * c1 - k10 * s1 - x5 - k11 * (c2 * x4);
+        let x7 = (k5 * x1 + k12) / pivot1;
+        let pivot2 = -x7 * (pivot1 * x7) + k12;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let qdd2 = (tau2 - x7 - x8 * x9) / pivot2;
-        let qdd1 = x8 / pivot1 - x9 * qdd2;
+        let qdd2 = (tau2 - x5 - x6 * x7) / pivot2;
+        let qdd1 = x6 / pivot1 - x7 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[qdd1, qdd2]),
         )

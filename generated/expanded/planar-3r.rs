@@ -366,7 +366,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             ],
         )
     }
-    /// Straight-line code: 13 additions, 22 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 5 additions, 12 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -378,24 +378,19 @@ impl ::dh_model::Robot<3> for Planar3R {
         let q3 = q[2];
         let k0: Real = ::dh_model::nalgebra::convert(9.81);
         let k1: Real = ::dh_model::nalgebra::convert(0.5);
-        let k2: Real = ::dh_model::nalgebra::convert(4.905);
+        let k2: Real = ::dh_model::nalgebra::convert(1.5);
+        let k3: Real = ::dh_model::nalgebra::convert(24.525000000000002);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = q2.sin_cos();
         let (s3, c3) = q3.sin_cos();
-        let x1 = c2 * s1 + c1 * s2;
-        let x2 = c1 * c2 - s1 * s2;
-        let x3 = k0 * x2;
-        let x4 = c3 * x1 + s3 * x2;
-        let x5 = c3 * x2 - s3 * x1;
-        let x6 = k0 * x5;
-        let g3 = k1 * x6;
-        let x7 = k0 * (s3 * x4 + c3 * x5);
-        let g2 = x7 + k1 * (x3 + x6);
-        let g1 = k2 * c1 + g2 + s2 * (k0 * x1 + k0 * (c3 * x4 - s3 * x5))
-            + c2 * (x3 + x7);
+        let x1 = c1 * c2 - s1 * s2;
+        let x2 = k0 * (c3 * x1 - s3 * (c2 * s1 + c1 * s2));
+        let g3 = k1 * x2;
+        let g2 = k2 * (k0 * x1) + k1 * x2;
+        let g1 = k3 * c1 + g2;
         ::dh_model::nalgebra::SVector::<Real, 3>::from_column_slice(&[g1, g2, g3])
     }
-    /// Straight-line code: 28 additions, 29 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 23 additions, 27 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -416,32 +411,30 @@ impl ::dh_model::Robot<3> for Planar3R {
         let k0: Real = ::dh_model::nalgebra::convert(9.81);
         let k1: Real = ::dh_model::nalgebra::convert(0.5);
         let k2: Real = ::dh_model::nalgebra::convert(0.25);
-        let k3: Real = ::dh_model::nalgebra::convert(4.905);
+        let k3: Real = ::dh_model::nalgebra::convert(1.5);
+        let k4: Real = ::dh_model::nalgebra::convert(1.25);
+        let k5: Real = ::dh_model::nalgebra::convert(2.25);
+        let k6: Real = ::dh_model::nalgebra::convert(24.525000000000002);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = q2.sin_cos();
         let (s3, c3) = q3.sin_cos();
         let x1 = k0 * s1 - qd1 * qd1;
         let x2 = qdd1 + k0 * c1;
-        let x3 = c2 * x1 + s2 * x2;
-        let x4 = c2 * x2 - s2 * x1;
-        let x5 = qd1 + qd2;
-        let x6 = qdd1 + qdd2;
-        let x7 = x5 * x5;
-        let x8 = x3 - x7;
-        let x9 = x4 + x6;
-        let x10 = c3 * x9 - s3 * x8;
-        let x11 = qd3 + x5;
-        let x12 = qdd3 + x6;
-        let x13 = c3 * x8 + s3 * x9 - k1 * (x11 * x11);
-        let x14 = x10 + k1 * x12;
-        let tau3 = k1 * x10 + k2 * x12;
-        let x15 = s3 * x13 + c3 * x14;
-        let tau2 = k1 * x4 + k2 * x6 + tau3 + x15;
-        let tau1 = k2 * qdd1 + k3 * c1 + tau2 + s2 * (x3 + c3 * x13 - k1 * x7 - s3 * x14)
-            + c2 * (x4 + k1 * x6 + x15);
+        let x3 = c2 * x2 - s2 * x1;
+        let x4 = qd1 + qd2;
+        let x5 = qdd1 + qdd2;
+        let x6 = x4 * x4;
+        let x7 = qd3 + x4;
+        let x8 = qdd3 + x5;
+        let x9 = x7 * x7;
+        let tau3 = k1 * (c3 * (x3 + x5) - s3 * (c2 * x1 + s2 * x2 - x6)) + k2 * x8;
+        let x10 = k1 * (c3 * x8 - s3 * x9);
+        let tau2 = k3 * x3 + k4 * x5 + tau3 + x10;
+        let tau1 = k5 * qdd1 + k6 * c1 + tau2
+            + s2 * (k1 * (-c3 * x9 - s3 * x8) - k3 * x6) + c2 * (k3 * x5 + x10);
         ::dh_model::nalgebra::SVector::<Real, 3>::from_column_slice(&[tau1, tau2, tau3])
     }
-    /// Straight-line code: 43 additions, 46 multiplications, 6 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 37 additions, 44 multiplications, 6 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -464,7 +457,7 @@ impl ::dh_model::Robot<3> for Planar3R {
         let k2: Real = ::dh_model::nalgebra::convert(2.0);
         let k3: Real = ::dh_model::nalgebra::convert(3.75);
         let k4: Real = ::dh_model::nalgebra::convert(9.81);
-        let k5: Real = ::dh_model::nalgebra::convert(4.905);
+        let k5: Real = ::dh_model::nalgebra::convert(24.525000000000002);
         let k6: Real = ::dh_model::nalgebra::convert(0.25);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = q2.sin_cos();
@@ -479,31 +472,29 @@ impl ::dh_model::Robot<3> for Planar3R {
         let x4 = qd1 + qd2;
         let x5 = x4 * x4;
         let x6 = qd3 + x4;
-        let x7 = k4 * (c1 * s2) + c2 * x3;
-        let x8 = k4 * (c1 * c2) - s2 * x3;
-        let x9 = x7 - x5;
-        let x10 = c3 * x8 - s3 * x9;
-        let x11 = c3 * x9 + s3 * x8 - k0 * (x6 * x6);
-        let x12 = s3 * x11 + c3 * x10;
-        let x13 = x12 + k0 * (x8 + x10);
-        let x14 = tau1 - k5 * c1 - x13 - s2 * (x7 + c3 * x11 - k0 * x5 - s3 * x10)
-            - c2 * (x8 + x12);
-        let x15 = (c3 + x2 + k1) / pivot1;
-        let x16 = (k0 * (c3 + (c2 * c3 - x1)) + k6) / pivot1;
-        let x17 = pivot1 * x15;
-        let pivot2 = c3 - x15 * x17 + k1;
+        let x7 = x6 * x6;
+        let x8 = s3 * x7;
+        let x9 = k4 * (c1 * c2) - s2 * x3;
+        let x10 = c3 * x9 - s3 * (k4 * (c1 * s2) + c2 * x3 - x5);
+        let x11 = k1 * x9 + k0 * (x10 - x8);
+        let x12 = tau1 + k0 * (c2 * x8) - k5 * c1 - x11
+            - s2 * (-k1 * x5 - k0 * (c3 * x7));
+        let x13 = (c3 + x2 + k1) / pivot1;
+        let x14 = (k0 * (c3 + (c2 * c3 - x1)) + k6) / pivot1;
+        let x15 = pivot1 * x13;
+        let pivot2 = c3 - x13 * x15 + k1;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x18 = (k0 * c3 - x16 * x17 + k6) / pivot2;
-        let pivot3 = -x16 * (pivot1 * x16) - x18 * (pivot2 * x18) + k6;
+        let x16 = (k0 * c3 - x14 * x15 + k6) / pivot2;
+        let pivot3 = -x14 * (pivot1 * x14) - x16 * (pivot2 * x16) + k6;
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x19 = tau2 - x13 - x14 * x15;
-        let qdd3 = (tau3 - k0 * x10 - x14 * x16 - x18 * x19) / pivot3;
-        let qdd2 = x19 / pivot2 - x18 * qdd3;
-        let qdd1 = x14 / pivot1 - x15 * qdd2 - x16 * qdd3;
+        let x17 = tau2 - x11 - x12 * x13;
+        let qdd3 = (tau3 - k0 * x10 - x12 * x14 - x16 * x17) / pivot3;
+        let qdd2 = x17 / pivot2 - x16 * qdd3;
+        let qdd1 = x12 / pivot1 - x13 * qdd2 - x14 * qdd3;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,

@@ -584,7 +584,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ),
         )
     }
-    /// Straight-line code: 99 additions, 136 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 89 additions, 134 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -595,118 +595,103 @@ impl ::dh_model::Robot<6> for Puma560 {
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
-        let q6 = q[5];
         let k0: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k1: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0004);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0012435839999999998);
-        let k5: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
-        let k6: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k7: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k8: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
-        let k10: Real = ::dh_model::nalgebra::convert(0.00033999999999999997);
-        let k11: Real = ::dh_model::nalgebra::convert(0.00209602);
-        let k12: Real = ::dh_model::nalgebra::convert(0.0024960200000000003);
-        let k13: Real = ::dh_model::nalgebra::convert(0.0013);
+        let k1: Real = ::dh_model::nalgebra::convert(0.00064216);
+        let k2: Real = ::dh_model::nalgebra::convert(0.0012435839999999998);
+        let k3: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
+        let k4: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
+        let k5: Real = ::dh_model::nalgebra::convert(0.4318);
+        let k6: Real = ::dh_model::nalgebra::convert(0.15005);
+        let k7: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
+        let k8: Real = ::dh_model::nalgebra::convert(0.00024216);
+        let k9: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
+        let k10: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
+        let k11: Real = ::dh_model::nalgebra::convert(0.00020216);
+        let k12: Real = ::dh_model::nalgebra::convert(2.0);
+        let k13: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
         let k14: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
-        let k15: Real = ::dh_model::nalgebra::convert(0.006727444);
-        let k16: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
-        let k17: Real = ::dh_model::nalgebra::convert(2.0);
-        let k18: Real = ::dh_model::nalgebra::convert(0.23357916250000002);
-        let k19: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
-        let k20: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
-        let k21: Real = ::dh_model::nalgebra::convert(0.32353833800000004);
-        let k22: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
-        let k23: Real = ::dh_model::nalgebra::convert(0.0018145124999999988);
-        let k24: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k25: Real = ::dh_model::nalgebra::convert(0.10951999999999999);
-        let k26: Real = ::dh_model::nalgebra::convert(0.010155383999999998);
-        let k27: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k28: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k29: Real = ::dh_model::nalgebra::convert(1.8373232339999999);
-        let k30: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k31: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k32: Real = ::dh_model::nalgebra::convert(0.8636);
-        let k33: Real = ::dh_model::nalgebra::convert(1.1674009151249998);
-        let k34: Real = ::dh_model::nalgebra::convert(2.769262117125);
-        let k35: Real = ::dh_model::nalgebra::convert(0.35);
+        let k15: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
+        let k16: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
+        let k17: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
+        let k18: Real = ::dh_model::nalgebra::convert(0.011273199);
+        let k19: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
+        let k20: Real = ::dh_model::nalgebra::convert(0.0047376);
+        let k21: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
+        let k22: Real = ::dh_model::nalgebra::convert(0.0070992);
+        let k23: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
+        let k24: Real = ::dh_model::nalgebra::convert(2.1067640725);
+        let k25: Real = ::dh_model::nalgebra::convert(0.6903913435);
+        let k26: Real = ::dh_model::nalgebra::convert(0.023751);
+        let k27: Real = ::dh_model::nalgebra::convert(0.8636);
+        let k28: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
+        let k29: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
         let (s2, c2) = q2.sin_cos();
         let (s3, c3) = q3.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
         let m46 = k0 * c5;
         let x1 = c4 * s5;
         let x2 = s4 * s5;
         let m26 = k0 * x2;
         let m16 = k0 * (s2 * (-c3 * x1 - c5 * s3) + c2 * (c3 * c5 - s3 * x1));
-        let x3 = c6 * c6;
-        let x4 = s6 * s6;
-        let x5 = k1 * (-x3 - x4);
-        let x6 = k1 * (x3 + x4) + k2;
-        let m55 = -x5 + k3;
-        let x7 = x5 - k3;
-        let x8 = c4 * c5;
-        let x9 = c5 * s4;
-        let x10 = k4 * x9 - s4 * x7;
-        let m35 = k4 * x8 - k5 * s5 - c4 * x7;
-        let x11 = k6 * (-s3 * x8 - c3 * s5);
-        let m25 = m35 + k7 * x11;
-        let m15 = s2 * (c3 * x10 + k5 * (s3 * x9) - k8 * x11)
-            + c2 * (k9 * (s3 * s5 - c3 * x8) + s3 * x10 - k4 * x9 - k5 * (c3 * x9));
-        let x12 = c5 * x6;
-        let x13 = s5 * x12 - k10 * (c5 * s5);
-        let x14 = s5 * (s5 * x6) + k10 * (c5 * c5);
-        let x15 = c5 * x12 + k10 * (s5 * s5) + k11;
-        let x16 = -x5 + k12;
-        let m44 = x14 + k13;
-        let x17 = c4 * x13;
-        let x18 = k4 * x1 + x17;
-        let x19 = x14 - k5 * x1 + k13;
-        let m34 = -k4 * x2 - s4 * x13;
-        let x20 = s3 * x2;
-        let m24 = m34 + k4 * x20;
-        let m14 = s2 * (c3 * x18 - k9 * x20 - s3 * x19)
-            + c2 * (k9 * (c3 * x2) + s3 * x18 + c3 * x19 - k4 * x1);
-        let x21 = c4 * x15;
-        let x22 = s4 * x16;
-        let x23 = -k6 * x1 + k14;
-        let x24 = k4 * c5 - k5 * x1 + k15;
-        let x25 = k4 * x1 + x17 - k5 * c5 - k16;
-        let x26 = c4 * x22 - k5 * x2 - s4 * x21;
-        let x27 = s4 * (s4 * x15) + c4 * (c4 * x16) + k17 * x24 + k18;
-        let x28 = k6 * c5 + k19;
-        let x29 = k20 * x1 + c4 * x21 + s4 * x22 + k17 * x24 + k21;
-        let x30 = x14 + k17 * x24 - k22 * c5 + k23;
-        let x31 = m34 - k24;
-        let m33 = x27 + k25;
-        let x32 = -k6 * c5 - k19;
-        let x33 = s3 * x23;
-        let x34 = c3 * x23;
-        let x35 = s3 * x32 + x34;
-        let x36 = c3 * x26 - s3 * x31;
-        let x37 = s3 * x26 + c3 * x31;
-        let m23 = x27 + k7 * x35 + k25;
-        let m13 = s2 * (x36 - k8 * x35) + c2 * (k8 * (c3 * x32 - x33) + x37);
-        let x38 = x34 - s3 * x28;
-        let x39 = x33 + c3 * x28;
-        let x40 = s3 * x25;
-        let x41 = c3 * x25;
-        let x42 = c3 * x29 - x40;
-        let x43 = x41 - s3 * x30;
-        let x44 = k9 * x2 + k7 * x38 + k26;
-        let x45 = s3 * x42 + c3 * x43 - k7 * x39 - k27;
-        let m22 = x27 + k17 * x44 - k28 * x2 + k29;
-        let m12 = s2 * (x36 - k4 * x2 - k8 * x38 - k30) + c2 * (x37 - k8 * x39 - k31);
+        let x3 = c4 * c5;
+        let x4 = c5 * s4;
+        let x5 = k1 * s4 + k2 * x4;
+        let m35 = k1 * c4 + k2 * x3 - k3 * s5;
+        let x6 = k4 * (-s3 * x3 - c3 * s5);
+        let m25 = m35 + k5 * x6;
+        let m15 = s2 * (c3 * x5 + k3 * (s3 * x4) - k6 * x6)
+            + c2 * (k7 * (s3 * s5 - c3 * x3) + s3 * x5 - k2 * x4 - k3 * (c3 * x4));
+        let x7 = c5 * c5;
+        let x8 = s5 * s5;
+        let x9 = c5 * s5;
+        let x10 = k0 * x7 + k8 * x8;
+        let x11 = k8 * x7 + k0 * x8 + k9;
+        let m44 = x10 + k10;
+        let x12 = c4 * x9;
+        let x13 = k2 * x1 + k11 * x12;
+        let x14 = x10 - k3 * x1 + k10;
+        let m34 = -k2 * x2 - k11 * (s4 * x9);
+        let x15 = s3 * x2;
+        let m24 = m34 + k2 * x15;
+        let m14 = s2 * (c3 * x13 - k7 * x15 - s3 * x14)
+            + c2 * (k7 * (c3 * x2) + s3 * x13 + c3 * x14 - k2 * x1);
+        let x16 = c4 * x11;
+        let x17 = k2 * c5 - k3 * x1;
+        let x18 = k2 * x1 + k11 * x12 - k3 * c5;
+        let x19 = k1 * (c4 * s4) - k3 * x2 - s4 * x16;
+        let x20 = x10 + k12 * x17 - k13 * c5 + k10;
+        let x21 = s4 * (s4 * x11) + k1 * (c4 * c4) + k12 * x17;
+        let x22 = -k4 * x1 + k14;
+        let x23 = k4 * c5 + k15;
+        let x24 = k16 * x1 + c4 * x16 + k1 * (s4 * s4) + k12 * x17 + k17;
+        let x25 = x18 - k18;
+        let x26 = x18 - k19;
+        let x27 = m34 - k20;
+        let m33 = x21 + k21;
+        let x28 = -k4 * c5 - k15;
+        let x29 = s3 * x22;
+        let x30 = c3 * x22;
+        let x31 = s3 * x28 + x30;
+        let x32 = c3 * x19 - s3 * x27;
+        let x33 = s3 * x19 + c3 * x27;
+        let m23 = x21 + k5 * x31 + k21;
+        let m13 = s2 * (x32 - k6 * x31) + c2 * (k6 * (c3 * x28 - x29) + x33);
+        let x34 = x30 - s3 * x23;
+        let x35 = x29 + c3 * x23;
+        let x36 = c3 * x24 - s3 * x26;
+        let x37 = c3 * x25 - s3 * x20;
+        let x38 = k7 * x2 + k5 * x34;
+        let x39 = s3 * x36 + c3 * x37 - k5 * x35 - k22;
+        let m22 = x21 + k12 * x38 - k23 * x2 + k24;
+        let m12 = s2 * (x32 - k2 * x2 - k6 * x34 - k25) + c2 * (x33 - k6 * x35 - k26);
         let m11 = s2
-            * (s2 * (c3 * x42 + k17 * x44 - k32 * x38 - s3 * x43 + k33) + c2 * x45)
+            * (s2 * (c3 * x36 + k12 * x38 - k27 * x34 - s3 * x37 - k28) + c2 * x39)
             + c2
-                * (s2 * x45
+                * (s2 * x39
                     + c2
-                        * (s3 * (s3 * x29 + x41) + c3 * (x40 + c3 * x30) + k17 * x44
-                            + k34)) + k35;
+                        * (s3 * (s3 * x24 + c3 * x26) + c3 * (s3 * x25 + c3 * x20)
+                            + k12 * x38)) + k29;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -741,7 +726,7 @@ impl ::dh_model::Robot<6> for Puma560 {
                 m25,
                 m35,
                 ::dh_model::nalgebra::zero::<Real>(),
-                m55,
+                k1,
                 ::dh_model::nalgebra::zero::<Real>(),
                 m16,
                 m26,
@@ -752,7 +737,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 362 additions, 482 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 346 additions, 486 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -764,7 +749,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
-        let q6 = q[5];
         let qd1 = qd[0];
         let qd2 = qd[1];
         let qd3 = qd[2];
@@ -772,45 +756,40 @@ impl ::dh_model::Robot<6> for Puma560 {
         let qd5 = qd[4];
         let qd6 = qd[5];
         let k0: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k1: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0004);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0012435839999999998);
-        let k5: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
-        let k7: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k8: Real = ::dh_model::nalgebra::convert(0.00033999999999999997);
-        let k9: Real = ::dh_model::nalgebra::convert(0.00209602);
-        let k10: Real = ::dh_model::nalgebra::convert(0.0024960200000000003);
-        let k11: Real = ::dh_model::nalgebra::convert(0.0013);
-        let k12: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
+        let k1: Real = ::dh_model::nalgebra::convert(0.00064216);
+        let k2: Real = ::dh_model::nalgebra::convert(0.0012435839999999998);
+        let k3: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
+        let k4: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
+        let k5: Real = ::dh_model::nalgebra::convert(0.15005);
+        let k6: Real = ::dh_model::nalgebra::convert(0.00024216);
+        let k7: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
+        let k8: Real = ::dh_model::nalgebra::convert(0.00020216);
+        let k9: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
+        let k10: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
+        let k11: Real = ::dh_model::nalgebra::convert(2.0);
+        let k12: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
         let k13: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
-        let k14: Real = ::dh_model::nalgebra::convert(0.006727444);
-        let k15: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
-        let k16: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
-        let k17: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
-        let k18: Real = ::dh_model::nalgebra::convert(2.0);
-        let k19: Real = ::dh_model::nalgebra::convert(0.32353833800000004);
-        let k20: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
-        let k21: Real = ::dh_model::nalgebra::convert(0.0018145124999999988);
-        let k22: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k23: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k24: Real = ::dh_model::nalgebra::convert(0.010155383999999998);
-        let k25: Real = ::dh_model::nalgebra::convert(0.8636);
-        let k26: Real = ::dh_model::nalgebra::convert(1.1674009151249998);
-        let k27: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k28: Real = ::dh_model::nalgebra::convert(2.769262117125);
-        let k29: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k30: Real = ::dh_model::nalgebra::convert(0.0006799999999999999);
-        let k31: Real = ::dh_model::nalgebra::convert(0.5);
-        let k32: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k33: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k34: Real = ::dh_model::nalgebra::convert(0.00002);
+        let k14: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
+        let k15: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
+        let k16: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
+        let k17: Real = ::dh_model::nalgebra::convert(0.011273199);
+        let k18: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
+        let k19: Real = ::dh_model::nalgebra::convert(0.0047376);
+        let k20: Real = ::dh_model::nalgebra::convert(0.4318);
+        let k21: Real = ::dh_model::nalgebra::convert(0.8636);
+        let k22: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
+        let k23: Real = ::dh_model::nalgebra::convert(0.0070992);
+        let k24: Real = ::dh_model::nalgebra::convert(0.00128432);
+        let k25: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
+        let k26: Real = ::dh_model::nalgebra::convert(0.00040432);
+        let k27: Real = ::dh_model::nalgebra::convert(0.5);
+        let k28: Real = ::dh_model::nalgebra::convert(0.6903913435);
+        let k29: Real = ::dh_model::nalgebra::convert(0.023751);
+        let k30: Real = ::dh_model::nalgebra::convert(0.00002);
         let (s2, c2) = q2.sin_cos();
         let (s3, c3) = q3.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
         let x1 = c4 * s5;
         let x2 = s4 * s5;
         let x3 = c3 * x1;
@@ -819,266 +798,250 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x6 = c3 * c5;
         let x7 = k0 * (c2 * (-x3 - x4));
         let x8 = x7 - k0 * (s2 * (x6 - x5));
-        let x9 = c6 * c6;
-        let x10 = s6 * s6;
-        let x11 = k1 * (-x9 - x10);
-        let x12 = k1 * (x9 + x10) + k2;
-        let x13 = x11 - k3;
-        let x14 = c4 * c5;
-        let x15 = c5 * s4;
-        let x16 = s4 * x13;
-        let x17 = k4 * x15 - x16;
-        let x18 = c3 * x14;
-        let x19 = s3 * x14;
-        let x20 = c3 * s5;
-        let x21 = s3 * s5 - x18;
-        let x22 = k5 * x21;
-        let x23 = -x19 - x20;
-        let x24 = k5 * x23;
-        let x25 = s3 * x15;
-        let x26 = s3 * x17;
-        let x27 = c3 * x15;
-        let x28 = c3 * x17 + k6 * x25;
-        let x29 = c2 * (x28 - k7 * x24) - s2 * (k7 * x22 + x26 - k4 * x15 - k6 * x27);
-        let x30 = c5 * x12;
-        let x31 = s5 * x12;
-        let x32 = c5 * x30;
-        let x33 = s5 * s5;
-        let x34 = s5 * x30;
-        let x35 = c5 * s5;
-        let x36 = x34 - k8 * x35;
-        let x37 = c5 * x31;
-        let x38 = s5 * x31;
-        let x39 = c5 * c5;
-        let x40 = x38 + k8 * x39;
-        let x41 = x32 + k8 * x33 + k9;
-        let x42 = -x11 + k10;
-        let x43 = c4 * x36;
-        let x44 = k4 * x1 + x43;
-        let x45 = x40 - k6 * x1 + k11;
-        let x46 = -k4 * x2 - s4 * x36;
-        let x47 = c3 * x2;
-        let x48 = s3 * x2;
-        let x49 = s3 * x44;
-        let x50 = c3 * x45;
-        let x51 = c2 * (c3 * x44 - k12 * x48 - s3 * x45);
-        let x52 = x51 - s2 * (k12 * x47 + x49 + x50 - k4 * x1);
-        let x53 = c4 * x41;
-        let x54 = s4 * x41;
-        let x55 = s4 * x42;
-        let x56 = c4 * x42;
-        let x57 = c4 * x53;
-        let x58 = s4 * x55;
-        let x59 = s4 * x53;
-        let x60 = c4 * x55;
-        let x61 = c4 * x54;
-        let x62 = s4 * x56;
-        let x63 = -k5 * x1 + k13;
-        let x64 = k4 * c5 - k6 * x1 + k14;
-        let x65 = k4 * x1 + x43 - k6 * c5 - k15;
-        let x66 = x60 - k6 * x2 - x59;
-        let x67 = k5 * c5 + k16;
-        let x68 = k17 * x1 + x57 + x58 + k18 * x64 + k19;
-        let x69 = x40 + k18 * x64 - k20 * c5 + k21;
-        let x70 = x46 - k22;
-        let x71 = -k5 * c5 - k16;
-        let x72 = s3 * x63;
-        let x73 = s3 * x71;
-        let x74 = c3 * x63;
-        let x75 = c3 * x71 - x72;
-        let x76 = s3 * x66;
-        let x77 = c3 * x70;
-        let x78 = c3 * x66 - s3 * x70;
-        let x79 = x76 + x77;
-        let x80 = c2 * (x78 - k7 * (x73 + x74)) - s2 * (k7 * x75 + x79);
-        let x81 = c3 * x67;
-        let x82 = x74 - s3 * x67;
-        let x83 = x72 + x81;
-        let x84 = s3 * x65;
-        let x85 = s3 * x68;
-        let x86 = c3 * x65;
-        let x87 = c3 * x68 - x84;
-        let x88 = x85 + x86;
-        let x89 = c3 * x69;
-        let x90 = x86 - s3 * x69;
-        let x91 = x84 + x89;
-        let x92 = c3 * x87;
-        let x93 = s3 * x90;
-        let x94 = s3 * x87;
-        let x95 = c3 * x90;
-        let x96 = k12 * x2 + k23 * x82 + k24;
-        let x97 = x92 + k18 * x96 - k25 * x82 - x93 + k26;
-        let x98 = x94 + x95 - k23 * x83 - k27;
-        let x99 = s3 * x88 + c3 * x91 + k18 * x96 + k28;
-        let x100 = s2 * x98;
-        let x101 = c2 * x98;
-        let x102 = s2 * (c2 * x97 - x100) + c2 * (x101 - s2 * x99)
-            + c2 * (s2 * x97 + x101) - s2 * (x100 + c2 * x99);
-        let x103 = -x72 - x81;
-        let x104 = -x85 - x86;
-        let x105 = -x84 - x89;
-        let x106 = x92 + s3 * x104 + c3 * x105 - k23 * x82 - x93;
-        let x107 = s2 * (s2 * (c3 * x104 - x94 - x95 - s3 * x105) + c2 * x106)
-            + c2 * (s2 * x106 + c2 * (x94 + x95 + c3 * x88 + k25 * x103 - s3 * x91));
-        let x108 = -x76 - x77;
-        let x109 = s2 * (x108 - k7 * x103) + c2 * (x78 - k7 * x82);
-        let x110 = x51 + s2 * (-k12 * x47 - x49 - x50);
-        let x111 = k5 * (x19 + x20);
-        let x112 = s2 * (k6 * x27 - k7 * x22 - x26) + c2 * (x28 + k7 * x111);
-        let x113 = x5 - x6;
-        let x114 = x7 + k0 * (s2 * x113);
-        let x115 = k12 * x1 + k4 * x47;
-        let x116 = x60 + x62 - x59 - x61;
-        let x117 = s3 * x46;
-        let x118 = c3 * x116 - x117;
-        let x119 = c3 * x46;
-        let x120 = x119 - k17 * x48;
-        let x121 = s3 * x118 + c3 * x120 - k4 * x48;
-        let x122 = s2
-            * (s2 * (k18 * x115 + c3 * x118 - k20 * x47 - s3 * x120) + c2 * x121)
+        let x9 = c4 * c5;
+        let x10 = c5 * s4;
+        let x11 = k1 * s4 + k2 * x10;
+        let x12 = c3 * x9;
+        let x13 = s3 * x9;
+        let x14 = c3 * s5;
+        let x15 = s3 * s5 - x12;
+        let x16 = k3 * x15;
+        let x17 = -x13 - x14;
+        let x18 = k3 * x17;
+        let x19 = s3 * x10;
+        let x20 = s3 * x11;
+        let x21 = c3 * x10;
+        let x22 = c3 * x11 + k4 * x19;
+        let x23 = c2 * (x22 - k5 * x18) - s2 * (k5 * x16 + x20 - k2 * x10 - k4 * x21);
+        let x24 = c5 * c5;
+        let x25 = s5 * s5;
+        let x26 = c5 * s5;
+        let x27 = k0 * x24 + k6 * x25;
+        let x28 = k6 * x24 + k0 * x25 + k7;
+        let x29 = c4 * x26;
+        let x30 = s4 * x26;
+        let x31 = k2 * x1 + k8 * x29;
+        let x32 = x27 - k4 * x1 + k9;
+        let x33 = -k2 * x2 - k8 * x30;
+        let x34 = c3 * x2;
+        let x35 = s3 * x2;
+        let x36 = s3 * x31;
+        let x37 = c3 * x32;
+        let x38 = c2 * (c3 * x31 - k10 * x35 - s3 * x32);
+        let x39 = x38 - s2 * (k10 * x34 + x36 + x37 - k2 * x1);
+        let x40 = c4 * x28;
+        let x41 = s4 * x28;
+        let x42 = c4 * x40;
+        let x43 = s4 * s4;
+        let x44 = s4 * x40;
+        let x45 = c4 * s4;
+        let x46 = c4 * x41;
+        let x47 = k2 * c5 - k4 * x1;
+        let x48 = k2 * x1 + k8 * x29 - k4 * c5;
+        let x49 = k1 * x45 - k4 * x2 - x44;
+        let x50 = x27 + k11 * x47 - k12 * c5 + k9;
+        let x51 = -k3 * x1 + k13;
+        let x52 = k3 * c5 + k14;
+        let x53 = k15 * x1 + x42 + k1 * x43 + k11 * x47 + k16;
+        let x54 = x48 - k17;
+        let x55 = x48 - k18;
+        let x56 = x33 - k19;
+        let x57 = -k3 * c5 - k14;
+        let x58 = s3 * x51;
+        let x59 = s3 * x57;
+        let x60 = c3 * x51;
+        let x61 = c3 * x57 - x58;
+        let x62 = s3 * x49;
+        let x63 = c3 * x56;
+        let x64 = c3 * x49 - s3 * x56;
+        let x65 = x62 + x63;
+        let x66 = c2 * (x64 - k5 * (x59 + x60)) - s2 * (k5 * x61 + x65);
+        let x67 = c3 * x52;
+        let x68 = x60 - s3 * x52;
+        let x69 = x58 + x67;
+        let x70 = s3 * x53;
+        let x71 = c3 * x55;
+        let x72 = c3 * x53 - s3 * x55;
+        let x73 = x70 + x71;
+        let x74 = s3 * x54;
+        let x75 = c3 * x50;
+        let x76 = c3 * x54 - s3 * x50;
+        let x77 = x74 + x75;
+        let x78 = c3 * x72;
+        let x79 = s3 * x76;
+        let x80 = s3 * x72;
+        let x81 = c3 * x76;
+        let x82 = k10 * x2 + k20 * x68;
+        let x83 = s3 * x73 + c3 * x77 + k11 * x82;
+        let x84 = x78 + k11 * x82 - k21 * x68 - x79 - k22;
+        let x85 = x80 + x81 - k20 * x69 - k23;
+        let x86 = s2 * x85;
+        let x87 = c2 * x85;
+        let x88 = s2 * (c2 * x84 - x86) + c2 * (x87 - s2 * x83) + c2 * (s2 * x84 + x87)
+            - s2 * (x86 + c2 * x83);
+        let x89 = -x58 - x67;
+        let x90 = -x70 - x71;
+        let x91 = -x74 - x75;
+        let x92 = x78 + s3 * x90 + c3 * x91 - k20 * x68 - x79;
+        let x93 = s2 * (s2 * (c3 * x90 - x80 - x81 - s3 * x91) + c2 * x92)
+            + c2 * (s2 * x92 + c2 * (x80 + x81 + c3 * x73 + k21 * x89 - s3 * x77));
+        let x94 = -x62 - x63;
+        let x95 = s2 * (x94 - k5 * x89) + c2 * (x64 - k5 * x68);
+        let x96 = x38 + s2 * (-k10 * x34 - x36 - x37);
+        let x97 = k3 * (x13 + x14);
+        let x98 = s2 * (k4 * x21 - k5 * x16 - x20) + c2 * (x22 + k5 * x97);
+        let x99 = x5 - x6;
+        let x100 = x7 + k0 * (s2 * x99);
+        let x101 = k10 * x1 + k2 * x34;
+        let x102 = k24 * x45 - x44 - x46;
+        let x103 = s3 * x33;
+        let x104 = c3 * x102 - x103;
+        let x105 = c3 * x33;
+        let x106 = x105 - k15 * x35;
+        let x107 = s3 * x104 + c3 * x106 - k2 * x35;
+        let x108 = s2
+            * (s2 * (k11 * x101 + c3 * x104 - k12 * x34 - s3 * x106) + c2 * x107)
             + c2
-                * (s2 * x121
+                * (s2 * x107
                     + c2
-                        * (k18 * x115 + s3 * (x119 + s3 * x116)
-                            + c3 * (k17 * x47 + x117)));
-        let x123 = s4 * x54 + c4 * x56 - k6 * x1 - x57 - x58;
-        let x124 = -k4 * x1 - x43;
-        let x125 = c3 * x123 - s3 * x124;
-        let x126 = c2 * (s3 * x123 + c3 * x124 - k12 * x48);
-        let x127 = s2 * (x125 - k4 * x1 - k12 * x47) + x126;
-        let x128 = x126 + s2 * (x125 - k12 * x47);
-        let x129 = k4 * x14 - c4 * x13;
-        let x130 = k12 * x27 - k4 * x14;
-        let x131 = s2 * (k6 * x19 + c3 * x129 - k12 * x25)
-            + c2 * (s3 * x129 + x130 - k6 * x18);
-        let x132 = s2 * x47 + c2 * x48;
-        let x133 = k17 * x2 + x59 + x61 - x60 - x62;
-        let x134 = k18 * x115 + x133 - k29 * x1;
-        let x135 = k4 * x47 + x133;
-        let x136 = x16 - k4 * x15;
-        let x137 = k4 * x25 + x136;
-        let x138 = k12 * x15 + k23 * x22;
-        let x139 = -k4 * s5 - k6 * x14;
-        let x140 = k30 * x35 - x34 - x37;
-        let x141 = c4 * x140;
-        let x142 = k17 * x14 + k18 * x139 + c4 * x141;
-        let x143 = x32 - x38 - k8 * (x39 - x33);
-        let x144 = c4 * x143;
-        let x145 = k6 * s5 + k4 * x14 + x144;
-        let x146 = s3 * x145;
-        let x147 = c3 * x142 - x146;
-        let x148 = c3 * x145;
-        let x149 = x34 + x37 - k30 * x35;
-        let x150 = k20 * s5 + k18 * x139 + x149;
-        let x151 = x148 - s3 * x150;
-        let x152 = s3 * x147 + c3 * x151 - k23 * x24;
-        let x153 = s2
-            * (s2 * (k18 * x138 + c3 * x147 - k25 * x22 - s3 * x151) + c2 * x152)
+                        * (k11 * x101 + s3 * (x105 + s3 * x102)
+                            + c3 * (k15 * x34 + x103)));
+        let x109 = s4 * x41 + k1 * (c4 * c4 - x43) - k4 * x1 - x42;
+        let x110 = -k2 * x1 - k8 * x29;
+        let x111 = c3 * x109 - s3 * x110;
+        let x112 = c2 * (s3 * x109 + c3 * x110 - k10 * x35);
+        let x113 = s2 * (x111 - k2 * x1 - k10 * x34) + x112;
+        let x114 = x112 + s2 * (x111 - k10 * x34);
+        let x115 = k1 * c4 + k2 * x9;
+        let x116 = k10 * x21 - k2 * x9;
+        let x117 = s2 * (k4 * x13 + c3 * x115 - k10 * x19)
+            + c2 * (s3 * x115 + x116 - k4 * x12);
+        let x118 = s2 * x34 + c2 * x35;
+        let x119 = k15 * x2 + x44 + x46 - k24 * x45;
+        let x120 = k11 * x101 + x119 - k25 * x1;
+        let x121 = k2 * x34 + x119;
+        let x122 = -k1 * s4 - k2 * x10;
+        let x123 = k2 * x19 + x122;
+        let x124 = k10 * x10 + k20 * x16;
+        let x125 = -k2 * s5 - k4 * x9;
+        let x126 = k15 * x9 + k11 * x125 - k26 * (c4 * x29);
+        let x127 = x24 - x25;
+        let x128 = c4 * x127;
+        let x129 = k4 * s5 + k2 * x9 + k8 * x128;
+        let x130 = s3 * x129;
+        let x131 = c3 * x126 - x130;
+        let x132 = c3 * x129;
+        let x133 = k12 * s5 + k26 * x26 + k11 * x125;
+        let x134 = x132 - s3 * x133;
+        let x135 = s3 * x131 + c3 * x134 - k20 * x18;
+        let x136 = s2
+            * (s2 * (k11 * x124 + c3 * x131 - k21 * x16 - s3 * x134) + c2 * x135)
             + c2
-                * (s2 * x152
+                * (s2 * x135
                     + c2
-                        * (k18 * x138 + s3 * (x148 + s3 * x142)
-                            + c3 * (x146 + c3 * x150)));
-        let x154 = -k6 * x15 - s4 * x141;
-        let x155 = -k4 * x15 - s4 * x143;
-        let x156 = c3 * x154 - s3 * x155;
-        let x157 = s3 * x154 + c3 * x155;
-        let x158 = s2 * (x156 - k4 * x15 - k7 * x22) + c2 * (x157 - k7 * x24);
-        let x159 = s2 * (x156 - k7 * x22) + c2 * (k7 * x111 + x157);
-        let x160 = k4 * x14 + x144;
-        let x161 = x149 - k6 * x14;
-        let x162 = s2 * (c3 * x160 - k12 * x25 - s3 * x161)
-            + c2 * (x130 + s3 * x160 + c3 * x161);
-        let x163 = k5 * x113;
-        let x164 = s2 * x21 + c2 * x23;
-        let x165 = k18 * x139 + s4 * (s4 * x140);
-        let x166 = k18 * x138 + x165 - k29 * x15;
-        let x167 = k23 * x22 + x165;
-        let x168 = k4 * x25 + x155;
-        let x169 = -k6 * c5 - k4 * x1;
-        let cm11 = k31 * (qd2 * x102 + qd3 * x107 + qd4 * x122 + qd5 * x153);
-        let x170 = qd2
-            * (c2 * (x78 - k4 * x2 - k7 * x82 - k32) - s2 * (x79 - k7 * x83 - k33));
-        let x171 = x170 + qd3 * x109 + qd4 * x127 + qd5 * x158;
-        let x172 = x170 + qd1 * x102 + qd3 * x80 + qd4 * x52 + qd5 * x29 + qd6 * x8;
-        let cm12 = k31 * (x171 + x172);
-        let x173 = qd3 * (s2 * (x108 - k7 * x75) + c2 * (x78 + k7 * (-x73 - x74)));
-        let x174 = qd2 * x80 + x173 + qd4 * x128 + qd5 * x159;
-        let x175 = x173 + qd1 * x107 + qd2 * x109 + qd4 * x110 + qd5 * x112 + qd6 * x114;
-        let cm13 = k31 * (x174 + x175);
-        let x176 = qd4
-            * (s2 * (x119 - k12 * x5 - k6 * x48)
-                + c2 * (k4 * x2 + k12 * x3 + k6 * x47 + x117));
-        let x177 = qd2 * x52 + qd3 * x110 + x176 + qd5 * x162;
-        let x178 = x176 + qd1 * x122 + qd2 * x127 + qd3 * x128 + qd5 * x131
-            + k0 * (qd6 * x132);
-        let cm14 = k31 * (x177 + x178);
-        let x179 = qd5
-            * (s2 * (-k4 * x47 - k6 * x48 - k7 * x163)
-                + c2 * (k6 * x47 + k12 * (x3 + x4) + k4 * (x2 - x48)));
-        let x180 = qd2 * x29 + qd3 * x112 + qd4 * x131 + x179;
-        let x181 = x179 + qd1 * x153 + qd2 * x158 + qd3 * x159 + qd4 * x162
-            + k0 * (qd6 * x164);
-        let cm15 = k31 * (x180 + x181);
-        let cm16 = k31 * (qd2 * x8 + qd3 * x114 + k0 * (qd4 * x132 + qd5 * x164));
-        let cm21 = k31 * (x171 - x172);
-        let cm22 = k31 * (k25 * (qd3 * x103) + qd4 * x134 + qd5 * x166);
-        let x182 = qd3 * x75;
-        let x183 = k23 * x182 + qd4 * x135 + qd5 * x167;
-        let x184 = k23 * x182 + qd1 * x109 + k25 * (qd2 * x103)
-            + k4 * (qd4 * x47 + qd5 * x21);
-        let x185 = qd1 * x80;
-        let cm23 = k31 * (x183 + x184 - x185);
-        let x186 = qd4 * (k4 * x5 + x124);
-        let x187 = k4 * (qd3 * x47) + x186 + qd5 * x168;
-        let x188 = qd6 * x1;
-        let x189 = x186 + qd1 * x127 + qd2 * x134 + qd3 * x135 + qd5 * x137 + k0 * x188;
-        let x190 = qd1 * x52;
-        let cm24 = k31 * (x187 + x189 - x190);
-        let x191 = qd5 * (k23 * x163 + x169);
-        let x192 = k4 * (qd3 * x21) + qd4 * x137 + x191;
-        let x193 = qd6 * x15;
-        let x194 = x191 + qd1 * x158 + qd2 * x166 + qd3 * x167 + qd4 * x168 + k0 * x193;
-        let x195 = qd1 * x29;
-        let cm25 = k31 * (x192 + x194 - x195);
-        let x196 = k0 * (qd4 * x1 + qd5 * x15);
-        let x197 = qd1 * x8;
-        let cm26 = k31 * (x196 - x197);
-        let cm31 = k31 * (x174 - x175);
-        let cm32 = k31 * (x183 + x185 - x184);
-        let cm33 = k31 * (qd4 * x133 + qd5 * x165);
-        let x198 = qd4 * x124;
-        let x199 = x198 + qd5 * x155;
-        let x200 = k0 * x188 + x198 + qd1 * x128 + qd2 * x135 + qd3 * x133 + qd5 * x136;
-        let x201 = qd1 * x110 + k4 * (qd2 * x47);
-        let cm34 = k31 * (x199 + x200 - x201);
-        let x202 = qd5 * x169;
-        let x203 = qd4 * x136 + x202;
-        let x204 = k0 * x193 + x202 + qd1 * x159 + qd2 * x167 + qd3 * x165 + qd4 * x155;
-        let x205 = qd1 * x112 + k4 * (qd2 * x21);
-        let cm35 = k31 * (x203 + x204 - x205);
-        let x206 = qd1 * x114;
-        let cm36 = k31 * (x196 - x206);
-        let cm41 = k31 * (x177 - x178);
-        let cm42 = k31 * (x187 + x190 - x189);
-        let cm43 = k31 * (x199 + x201 - x200);
-        let cm44 = k31 * (qd5 * x149);
-        let x207 = qd1 * x162 + qd2 * x168 + qd3 * x155 + qd4 * x149 - k0 * (qd6 * s5);
-        let x208 = qd1 * x131 + qd2 * x137 + qd3 * x136;
-        let cm45 = k31 * (x207 - x208);
-        let x209 = qd5 * s5;
-        let x210 = k0 * (qd1 * x132 + qd2 * x1 + qd3 * x1);
-        let cm46 = -k34 * x209 - k31 * x210;
-        let cm51 = k31 * (x180 - x181);
-        let cm52 = k31 * (x192 + x195 - x194);
-        let cm53 = k31 * (x203 + x205 - x204);
-        let cm54 = k31 * (x208 - x207);
-        let x211 = k0 * (qd1 * x164 + qd2 * x15 + qd3 * x15 - qd4 * s5);
-        let cm56 = -k31 * x211;
-        let cm62 = k31 * (x196 + x197);
-        let cm63 = k31 * (x196 + x206);
-        let cm64 = k31 * x210 - k34 * x209;
-        let cm65 = k31 * x211;
+                        * (k11 * x124 + s3 * (x132 + s3 * x126)
+                            + c3 * (x130 + c3 * x133)));
+        let x137 = k26 * (s4 * x29) - k4 * x10;
+        let x138 = -k2 * x10 - k8 * (s4 * x127);
+        let x139 = c3 * x137 - s3 * x138;
+        let x140 = s3 * x137 + c3 * x138;
+        let x141 = s2 * (x139 - k2 * x10 - k5 * x16) + c2 * (x140 - k5 * x18);
+        let x142 = s2 * (x139 - k5 * x16) + c2 * (k5 * x97 + x140);
+        let x143 = k2 * x9 + k8 * x128;
+        let x144 = k26 * x26 - k4 * x9;
+        let x145 = s2 * (c3 * x143 - k10 * x19 - s3 * x144)
+            + c2 * (x116 + s3 * x143 + c3 * x144);
+        let x146 = k3 * x99;
+        let x147 = s2 * x15 + c2 * x17;
+        let x148 = k11 * x125 - k26 * (s4 * x30);
+        let x149 = k11 * x124 + x148 - k25 * x10;
+        let x150 = k20 * x16 + x148;
+        let x151 = k2 * x19 + x138;
+        let x152 = -k4 * c5 - k2 * x1;
+        let cm11 = k27 * (qd2 * x88 + qd3 * x93 + qd4 * x108 + qd5 * x136);
+        let x153 = qd2
+            * (c2 * (x64 - k2 * x2 - k5 * x68 - k28) - s2 * (x65 - k5 * x69 - k29));
+        let x154 = x153 + qd3 * x95 + qd4 * x113 + qd5 * x141;
+        let x155 = x153 + qd1 * x88 + qd3 * x66 + qd4 * x39 + qd5 * x23 + qd6 * x8;
+        let cm12 = k27 * (x154 + x155);
+        let x156 = qd3 * (s2 * (x94 - k5 * x61) + c2 * (x64 + k5 * (-x59 - x60)));
+        let x157 = qd2 * x66 + x156 + qd4 * x114 + qd5 * x142;
+        let x158 = x156 + qd1 * x93 + qd2 * x95 + qd4 * x96 + qd5 * x98 + qd6 * x100;
+        let cm13 = k27 * (x157 + x158);
+        let x159 = qd4
+            * (s2 * (x105 - k10 * x5 - k4 * x35)
+                + c2 * (k2 * x2 + k10 * x3 + k4 * x34 + x103));
+        let x160 = qd2 * x39 + qd3 * x96 + x159 + qd5 * x145;
+        let x161 = x159 + qd1 * x108 + qd2 * x113 + qd3 * x114 + qd5 * x117
+            + k0 * (qd6 * x118);
+        let cm14 = k27 * (x160 + x161);
+        let x162 = qd5
+            * (s2 * (-k2 * x34 - k4 * x35 - k5 * x146)
+                + c2 * (k4 * x34 + k10 * (x3 + x4) + k2 * (x2 - x35)));
+        let x163 = qd2 * x23 + qd3 * x98 + qd4 * x117 + x162;
+        let x164 = x162 + qd1 * x136 + qd2 * x141 + qd3 * x142 + qd4 * x145
+            + k0 * (qd6 * x147);
+        let cm15 = k27 * (x163 + x164);
+        let cm16 = k27 * (qd2 * x8 + qd3 * x100 + k0 * (qd4 * x118 + qd5 * x147));
+        let cm21 = k27 * (x154 - x155);
+        let cm22 = k27 * (k21 * (qd3 * x89) + qd4 * x120 + qd5 * x149);
+        let x165 = qd3 * x61;
+        let x166 = k20 * x165 + qd4 * x121 + qd5 * x150;
+        let x167 = k20 * x165 + qd1 * x95 + k21 * (qd2 * x89)
+            + k2 * (qd4 * x34 + qd5 * x15);
+        let x168 = qd1 * x66;
+        let cm23 = k27 * (x166 + x167 - x168);
+        let x169 = qd4 * (k2 * x5 + x110);
+        let x170 = k2 * (qd3 * x34) + x169 + qd5 * x151;
+        let x171 = qd6 * x1;
+        let x172 = x169 + qd1 * x113 + qd2 * x120 + qd3 * x121 + qd5 * x123 + k0 * x171;
+        let x173 = qd1 * x39;
+        let cm24 = k27 * (x170 + x172 - x173);
+        let x174 = qd5 * (k20 * x146 + x152);
+        let x175 = k2 * (qd3 * x15) + qd4 * x123 + x174;
+        let x176 = qd6 * x10;
+        let x177 = x174 + qd1 * x141 + qd2 * x149 + qd3 * x150 + qd4 * x151 + k0 * x176;
+        let x178 = qd1 * x23;
+        let cm25 = k27 * (x175 + x177 - x178);
+        let x179 = k0 * (qd4 * x1 + qd5 * x10);
+        let x180 = qd1 * x8;
+        let cm26 = k27 * (x179 - x180);
+        let cm31 = k27 * (x157 - x158);
+        let cm32 = k27 * (x166 + x168 - x167);
+        let cm33 = k27 * (qd4 * x119 + qd5 * x148);
+        let x181 = qd4 * x110;
+        let x182 = x181 + qd5 * x138;
+        let x183 = k0 * x171 + x181 + qd1 * x114 + qd2 * x121 + qd3 * x119 + qd5 * x122;
+        let x184 = qd1 * x96 + k2 * (qd2 * x34);
+        let cm34 = k27 * (x182 + x183 - x184);
+        let x185 = qd5 * x152;
+        let x186 = qd4 * x122 + x185;
+        let x187 = k0 * x176 + x185 + qd1 * x142 + qd2 * x150 + qd3 * x148 + qd4 * x138;
+        let x188 = qd1 * x98 + k2 * (qd2 * x15);
+        let cm35 = k27 * (x186 + x187 - x188);
+        let x189 = qd1 * x100;
+        let cm36 = k27 * (x179 - x189);
+        let cm41 = k27 * (x160 - x161);
+        let cm42 = k27 * (x170 + x173 - x172);
+        let cm43 = k27 * (x182 + x184 - x183);
+        let cm44 = k8 * (qd5 * x26);
+        let x190 = qd1 * x145 + qd2 * x151 + qd3 * x138 + k26 * (qd4 * x26)
+            - k0 * (qd6 * s5);
+        let x191 = qd1 * x117 + qd2 * x123 + qd3 * x122;
+        let cm45 = k27 * (x190 - x191);
+        let x192 = qd5 * s5;
+        let x193 = k0 * (qd1 * x118 + qd2 * x1 + qd3 * x1);
+        let cm46 = -k30 * x192 - k27 * x193;
+        let cm51 = k27 * (x163 - x164);
+        let cm52 = k27 * (x175 + x178 - x177);
+        let cm53 = k27 * (x186 + x188 - x187);
+        let cm54 = k27 * (x191 - x190);
+        let x194 = k0 * (qd1 * x147 + qd2 * x10 + qd3 * x10 - qd4 * s5);
+        let cm56 = -k27 * x194;
+        let cm62 = k27 * (x179 + x180);
+        let cm63 = k27 * (x179 + x189);
+        let cm64 = k27 * x193 - k30 * x192;
+        let cm65 = k27 * x194;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -1124,7 +1087,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 43 additions, 81 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 12 additions, 32 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1135,73 +1098,35 @@ impl ::dh_model::Robot<6> for Puma560 {
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
-        let q6 = q[5];
-        let k0: Real = ::dh_model::nalgebra::convert(9.81);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k2: Real = ::dh_model::nalgebra::convert(0.34);
-        let k3: Real = ::dh_model::nalgebra::convert(0.09);
-        let k4: Real = ::dh_model::nalgebra::convert(0.82);
-        let k5: Real = ::dh_model::nalgebra::convert(4.218300000000001);
-        let k6: Real = ::dh_model::nalgebra::convert(1.16);
-        let k7: Real = ::dh_model::nalgebra::convert(0.015579999999999998);
-        let k8: Real = ::dh_model::nalgebra::convert(4.8);
-        let k9: Real = ::dh_model::nalgebra::convert(0.06767999999999999);
-        let k10: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k11: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k12: Real = ::dh_model::nalgebra::convert(0.336);
-        let k13: Real = ::dh_model::nalgebra::convert(11.607192000000001);
-        let k14: Real = ::dh_model::nalgebra::convert(1.024164);
-        let k15: Real = ::dh_model::nalgebra::convert(38.832885000000005);
-        let k16: Real = ::dh_model::nalgebra::convert(0.15005);
+        let k0: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
+        let k1: Real = ::dh_model::nalgebra::convert(9.81);
+        let k2: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
+        let k3: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
+        let k4: Real = ::dh_model::nalgebra::convert(0.028252799999999998);
+        let k5: Real = ::dh_model::nalgebra::convert(37.2347379);
+        let k6: Real = ::dh_model::nalgebra::convert(1.024164);
         let (s2, c2) = q2.sin_cos();
         let (s3, c3) = q3.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
         let x1 = c3 * s2 + c2 * s3;
-        let x2 = k0 * x1;
-        let x3 = c2 * c3 - s2 * s3;
-        let x4 = k0 * x3;
-        let x5 = c4 * x1;
-        let x6 = k0 * x5;
-        let x7 = s4 * x1;
-        let x8 = k0 * x7;
-        let x9 = c5 * x5 + s5 * x3;
-        let x10 = c5 * x3 - s5 * x5;
-        let x11 = c6 * x9 - s6 * x7;
-        let x12 = -c6 * x7 - s6 * x9;
-        let x13 = k0 * (s6 * x11);
-        let x14 = k0 * (c6 * x12);
-        let x15 = k0 * (c6 * x11) - (k0 * (s6 * x12));
-        let x16 = -x13 - x14;
-        let x17 = k1 * x15;
-        let g5 = -x17;
-        let x18 = k2 * (k0 * x9) + k3 * x15;
-        let g4 = k1 * (s5 * x16);
-        let x19 = k4 * x6 + c5 * x18 - k5 * (s5 * x10);
-        let x20 = k3 * (x13 + x14) - k6 * x8;
-        let x21 = k4 * x4 + s5 * x18 + k5 * (c5 * x10);
-        let x22 = k7 * x8 + k1 * (c5 * x16);
-        let x23 = k7 * x6 + x17;
-        let x24 = c4 * x19 - s4 * x20;
-        let x25 = s4 * x19 + c4 * x20;
-        let x26 = k8 * x2 + x24;
-        let x27 = k8 * x4 + x21;
-        let x28 = c4 * x22 - k9 * x4 - k10 * x25 - s4 * x23;
-        let x29 = k9 * x2 + g4 + k11 * x25;
-        let g3 = k11 * x21 - k12 * x2 - k10 * x24 - s4 * x22 - c4 * x23;
-        let x30 = s3 * x26 + c3 * x27;
-        let g2 = k13 * c2 + g3 + k10 * x30 - k14 * s2;
-        let g1 = s2 * (c3 * x28 - k15 * c2 - k16 * x30 - s3 * x29)
-            + c2
-                * (k15 * s2 + k10 * x25 + k16 * (c3 * x26 - s3 * x27) + s3 * x28
-                    + c3 * x29);
+        let x2 = c2 * c3 - s2 * s3;
+        let x3 = s4 * x1;
+        let x4 = c5 * (c4 * x1) + s5 * x2;
+        let g5 = -k0 * (k1 * x4);
+        let x5 = c5 * x3;
+        let x6 = s5 * x3;
+        let g4 = k0 * (k1 * x6);
+        let x7 = c4 * x5 - s4 * x4;
+        let g3 = k2 * (k1 * x2) - k3 * (k1 * x1) - k4 * (s4 * x5 + c4 * x4);
+        let g2 = k5 * c2 + g3 - k6 * s2;
+        let g1 = k4 * (s2 * (c3 * x7 - s3 * x6) + c2 * (s3 * x7 + c3 * x6));
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
         >::from_column_slice(&[g1, g2, g3, g4, g5, ::dh_model::nalgebra::zero::<Real>()])
     }
-    /// Straight-line code: 177 additions, 228 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 143 additions, 194 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1227,46 +1152,35 @@ impl ::dh_model::Robot<6> for Puma560 {
         let qdd4 = qdd[3];
         let qdd5 = qdd[4];
         let qdd6 = qdd[5];
-        let k0: Real = ::dh_model::nalgebra::convert(1.0311851499999998);
-        let k1: Real = ::dh_model::nalgebra::convert(0.269178);
+        let k0: Real = ::dh_model::nalgebra::convert(0.6903913435);
+        let k1: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
         let k2: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k3: Real = ::dh_model::nalgebra::convert(1.50501635);
-        let k4: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k5: Real = ::dh_model::nalgebra::convert(0.620084);
-        let k6: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k7: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k8: Real = ::dh_model::nalgebra::convert(9.81);
-        let k9: Real = ::dh_model::nalgebra::convert(0.013454288);
-        let k10: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k11: Real = ::dh_model::nalgebra::convert(0.10951999999999999);
-        let k12: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k13: Real = ::dh_model::nalgebra::convert(0.09);
-        let k14: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k15: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k16: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k17: Real = ::dh_model::nalgebra::convert(0.00020216);
-        let k18: Real = ::dh_model::nalgebra::convert(0.34);
-        let k19: Real = ::dh_model::nalgebra::convert(0.43000000000000005);
-        let k20: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k21: Real = ::dh_model::nalgebra::convert(0.00010000000000000005);
-        let k22: Real = ::dh_model::nalgebra::convert(0.0004);
-        let k23: Real = ::dh_model::nalgebra::convert(0.82);
-        let k24: Real = ::dh_model::nalgebra::convert(0.015579999999999998);
-        let k25: Real = ::dh_model::nalgebra::convert(1.16);
-        let k26: Real = ::dh_model::nalgebra::convert(0.00209602);
-        let k27: Real = ::dh_model::nalgebra::convert(0.0007960200000000001);
-        let k28: Real = ::dh_model::nalgebra::convert(0.0013);
-        let k29: Real = ::dh_model::nalgebra::convert(4.8);
-        let k30: Real = ::dh_model::nalgebra::convert(0.336);
-        let k31: Real = ::dh_model::nalgebra::convert(0.06767999999999999);
-        let k32: Real = ::dh_model::nalgebra::convert(0.090474288);
-        let k33: Real = ::dh_model::nalgebra::convert(11.607192000000001);
-        let k34: Real = ::dh_model::nalgebra::convert(1.024164);
-        let k35: Real = ::dh_model::nalgebra::convert(0.35);
-        let k36: Real = ::dh_model::nalgebra::convert(38.832885000000005);
-        let k37: Real = ::dh_model::nalgebra::convert(0.029224223999999997);
-        let k38: Real = ::dh_model::nalgebra::convert(2.07264);
-        let k39: Real = ::dh_model::nalgebra::convert(0.1450848);
+        let k3: Real = ::dh_model::nalgebra::convert(0.023751);
+        let k4: Real = ::dh_model::nalgebra::convert(1.748114002);
+        let k5: Real = ::dh_model::nalgebra::convert(0.4318);
+        let k6: Real = ::dh_model::nalgebra::convert(0.15005);
+        let k7: Real = ::dh_model::nalgebra::convert(9.81);
+        let k8: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
+        let k9: Real = ::dh_model::nalgebra::convert(0.011273199);
+        let k10: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
+        let k11: Real = ::dh_model::nalgebra::convert(0.0047376);
+        let k12: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
+        let k13: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k14: Real = ::dh_model::nalgebra::convert(0.00004);
+        let k15: Real = ::dh_model::nalgebra::convert(0.00024216);
+        let k16: Real = ::dh_model::nalgebra::convert(0.00064216);
+        let k17: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
+        let k18: Real = ::dh_model::nalgebra::convert(0.0004);
+        let k19: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
+        let k20: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
+        let k21: Real = ::dh_model::nalgebra::convert(0.0013);
+        let k22: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
+        let k23: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
+        let k24: Real = ::dh_model::nalgebra::convert(37.2347379);
+        let k25: Real = ::dh_model::nalgebra::convert(1.024164);
+        let k26: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
+        let k27: Real = ::dh_model::nalgebra::convert(0.010956925);
+        let k28: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
         let (s2, c2) = q2.sin_cos();
         let (s3, c3) = q3.sin_cos();
         let (s4, c4) = q4.sin_cos();
@@ -1279,12 +1193,12 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x5 = qdd1 * s2 + x3;
         let x6 = qdd1 * c2 - x4;
         let x7 = x2 * x2;
-        let x8 = k0 * x1 - k1 * qd2 - k2 * x2;
-        let x9 = k3 * x2 - k4 * qd2 - k2 * x1;
-        let x10 = k5 * qd2 - k1 * x1 - k4 * x2;
-        let x11 = k6 * (x4 - x6) - k7 * (x1 * x1 + x7);
-        let x12 = k8 * s2 + k7 * (x4 + x6) - k6 * (x7 + qd2 * qd2);
-        let x13 = k8 * c2 + k6 * (qdd2 + x1 * x2) + k7 * (x3 - x5);
+        let x8 = -k0 * qd2 - k1 * x1 - k2 * x2;
+        let x9 = -k3 * qd2 - k2 * x1;
+        let x10 = k4 * qd2 - k0 * x1 - k3 * x2;
+        let x11 = k5 * (x4 - x6) - k6 * (x1 * x1 + x7);
+        let x12 = k7 * s2 + k6 * (x4 + x6) - k5 * (x7 + qd2 * qd2);
+        let x13 = k7 * c2 + k5 * (qdd2 + x1 * x2) + k6 * (x3 - x5);
         let x14 = c3 * x1 + s3 * x2;
         let x15 = c3 * x2 - s3 * x1;
         let x16 = c3 * x12 + s3 * x13;
@@ -1293,90 +1207,76 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x19 = c3 * x5 + s3 * x6 + qd3 * x15;
         let x20 = c3 * x6 - s3 * x5 - qd3 * x14;
         let x21 = qdd2 + qdd3;
-        let x22 = x14 * x14;
-        let x23 = x15 * x15;
-        let x24 = x18 * x18;
-        let x25 = x14 * x15;
-        let x26 = x14 * x18;
-        let x27 = x15 * x18;
-        let x28 = x25 - x21;
-        let x29 = x22 + x24;
-        let x30 = x19 + x27;
-        let x31 = k9 * x15 - k10 * x18;
-        let x32 = k11 * x18 - k10 * x15;
-        let x33 = x16 + k6 * x28 - k12 * (x23 + x24);
-        let x34 = x17 + k12 * (x21 + x25) - k6 * x29;
-        let x35 = x11 + k12 * (x26 - x20) + k6 * x30;
-        let x36 = c4 * x14 - s4 * x18;
-        let x37 = -c4 * x18 - s4 * x14;
-        let x38 = c4 * x33 - s4 * x35;
-        let x39 = -c4 * x35 - s4 * x33;
-        let x40 = qd4 + x15;
-        let x41 = c4 * x19 + qd4 * x37 - s4 * x21;
-        let x42 = -c4 * x21 - s4 * x19 - qd4 * x36;
-        let x43 = qdd4 + x20;
-        let x44 = x36 * x40;
-        let x45 = x37 * x40;
-        let x46 = c5 * x36 + s5 * x40;
-        let x47 = c5 * x40 - s5 * x36;
-        let x48 = c5 * x38 + s5 * x34;
-        let x49 = qd5 - x37;
-        let x50 = c5 * x41 + s5 * x43 + qd5 * x47;
-        let x51 = c5 * x43 - s5 * x41 - qd5 * x46;
-        let x52 = qdd5 - x42;
-        let x53 = c6 * x46 - s6 * x49;
-        let x54 = -c6 * x49 - s6 * x46;
-        let x55 = c6 * x48 + s6 * x39;
-        let x56 = c6 * x39 - s6 * x48;
-        let x57 = qd6 + x47;
-        let x58 = c6 * x50 + qd6 * x54 - s6 * x52;
-        let x59 = -c6 * x52 - s6 * x50 - qd6 * x53;
-        let x60 = qdd6 + x51;
-        let x61 = x53 * x57;
-        let x62 = x54 * x57;
-        let x63 = k13 * x55 + k14 * (x59 + x61);
-        let x64 = k13 * x56 + k14 * (x62 - x58);
-        let tau6 = k15 * x60;
-        let x65 = k16 * x58 - k14 * x56 - k17 * x62;
-        let x66 = k14 * x55 + k16 * x59 + k17 * x61;
-        let x67 = k18 * x48 + c6 * x63 - s6 * x64;
-        let x68 = k19 * (c5 * x34 - s5 * x38) - k14 * (x53 * x53 + x54 * x54);
-        let x69 = k20 * x50 + k21 * (x47 * x49) + c6 * x65 - s6 * x66;
-        let x70 = k20 * x51 + k15 * x60 - k21 * (x46 * x49);
-        let tau5 = k22 * x52 - s6 * x65 - c6 * x66;
-        let x71 = k23 * x38 + k24 * (x42 + x44) + c5 * x67 - s5 * x68;
-        let x72 = k25 * x39 + k24 * (x45 - x41) + s6 * x63 + c6 * x64;
-        let x73 = k23 * x34 + s5 * x67 + c5 * x68 - k24 * (x36 * x36 + x37 * x37);
-        let x74 = k26 * x41 + c5 * x69 - k24 * x39 - k27 * x45 - s5 * x70;
-        let x75 = k24 * x38 + k26 * x42 + k27 * x44 - tau5;
-        let tau4 = k28 * x43 + s5 * x69 + c5 * x70;
-        let x76 = c4 * x71 - s4 * x72;
-        let x77 = s4 * x71 + c4 * x72;
-        let x78 = k29 * x16 + k30 * x28 + k31 * (x20 + x26) + x76;
-        let x79 = k29 * x17 + k31 * (x27 - x19) + x73 - k30 * x29;
-        let x80 = k30 * x11 + k32 * x19 + x15 * x32 + c4 * x74 - k31 * x17 - x18 * x31
-            - k6 * x77 - s4 * x75;
-        let x81 = k31 * x16 + k9 * x20 + k32 * x26 + tau4 + k12 * x77 - k10 * x21
+        let x22 = x18 * x18;
+        let x23 = x14 * x15;
+        let x24 = x15 * x15 + x22;
+        let x25 = x23 - x21;
+        let x26 = x21 + x23;
+        let x27 = x14 * x14 + x22;
+        let x28 = x14 * x18 - x20;
+        let x29 = x19 + x15 * x18;
+        let x30 = k8 * x14 - k9 * x15;
+        let x31 = -k10 * x14 - k11 * x18;
+        let x32 = k12 * x18 - k11 * x15;
+        let x33 = x16 + k5 * x25 - k13 * x24;
+        let x34 = x11 + k13 * x28 + k5 * x29;
+        let x35 = c4 * x14 - s4 * x18;
+        let x36 = -c4 * x18 - s4 * x14;
+        let x37 = qd4 + x15;
+        let x38 = c4 * x19 + qd4 * x36 - s4 * x21;
+        let x39 = qdd4 + x20;
+        let x40 = c5 * x35 + s5 * x37;
+        let x41 = c5 * x37 - s5 * x35;
+        let x42 = qd5 - x36;
+        let x43 = c5 * x38 + s5 * x39 + qd5 * x41;
+        let x44 = qdd5 + c4 * x21 + s4 * x19 + qd4 * x35;
+        let x45 = x40 * x41;
+        let x46 = x41 * x42;
+        let x47 = x45 - x44;
+        let x48 = x40 * x40 + x42 * x42;
+        let x49 = x43 + x46;
+        let x50 = qd6 + x41;
+        let x51 = qdd6 + c5 * x39 - s5 * x38 - qd5 * x40;
+        let x52 = (c6 * x40 - s6 * x42) * x50;
+        let x53 = (-c6 * x42 - s6 * x40) * x50;
+        let tau6 = k14 * x51;
+        let x54 = k15 * x43 + k16 * x46 + k14 * (c6 * x53 + s6 * x52)
+            - k17 * (-c4 * x34 - s4 * x33);
+        let x55 = k14 * x51 - k18 * (x40 * x42);
+        let tau5 = k16 * x44
+            - k17 * (c5 * (c4 * x33 - s4 * x34) + s5 * (x17 + k13 * x26 - k5 * x27))
+            - k15 * x45 - k14 * (s6 * x53 - c6 * x52);
+        let x56 = c5 * x47 + s5 * x48;
+        let x57 = k17 * (s5 * x47 - c5 * x48);
+        let x58 = k19 * x38 + k20 * (x36 * x37) + c5 * x54 - s5 * x55;
+        let x59 = -k21 * (x35 * x37) - tau5;
+        let tau4 = k20 * x39 + s5 * x54 + c5 * x55 - k19 * (x35 * x36);
+        let x60 = k17 * (c4 * x56 + s4 * x49);
+        let x61 = k17 * (s4 * x56 - c4 * x49);
+        let x62 = k22 * x25 + x60 - k23 * x24;
+        let x63 = k23 * x26 + x57 - k22 * x27;
+        let x64 = k22 * x11 + k8 * x19 + x15 * x32 + c4 * x58 - k9 * x20 - x18 * x31
+            - k5 * x61 - s4 * x59;
+        let x65 = x18 * x30 + tau4 + k13 * x61 - k23 * x11 - k10 * x19 - k11 * x21
             - x14 * x32;
-        let tau3 = k11 * x21 + x14 * x31 + k12 * x73 - k30 * x16 - k10 * x20 - k32 * x25
-            - k6 * x76 - s4 * x74 - c4 * x75;
-        let x82 = s3 * x78 + c3 * x79;
-        let tau2 = k5 * qdd2 + k33 * c2 + x1 * x9 + tau3 + k6 * x82 - k34 * s2 - k1 * x5
-            - k4 * x6 - x2 * x8;
-        let tau1 = k35 * qdd1
+        let tau3 = k23 * x17 + k12 * x21 + x14 * x31 + k13 * x57 - k22 * x16 - k11 * x20
+            - x15 * x30 - k5 * x60 - s4 * x58 - c4 * x59;
+        let x66 = s3 * x62 + c3 * x63;
+        let tau2 = k4 * qdd2 + k24 * c2 + x1 * x9 + tau3 + k5 * x66 - k25 * s2 - k0 * x5
+            - k3 * x6 - x2 * x8;
+        let tau1 = k26 * qdd1
             + s2
-                * (k0 * x5 + x2 * x10 + c3 * x80 - k1 * qdd2 - k36 * c2 - k2 * x6
-                    - qd2 * x9 - k7 * x82 - s3 * x81)
+                * (x2 * x10 + c3 * x64 - k0 * qdd2 - k1 * x5 - k2 * x6 - qd2 * x9
+                    - k6 * x66 - s3 * x65)
             + c2
-                * (k36 * s2 + k3 * x6 + qd2 * x8 + k37 * (x22 + x23) + k6 * x77
-                    + k7 * (c3 * x78 - s3 * x79) + s3 * x80 + c3 * x81 - k4 * qdd2
-                    - k2 * x5 - x1 * x10 - k38 * x11 - k39 * x30);
+                * (qd2 * x8 + k5 * x61 + k6 * (c3 * x62 - s3 * x63) + s3 * x64 + c3 * x65
+                    - k3 * qdd2 - k2 * x5 - x1 * x10 - k27 * x28 - k28 * x29);
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
         >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6])
     }
-    /// Straight-line code: 322 additions, 432 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 279 additions, 397 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1402,68 +1302,45 @@ impl ::dh_model::Robot<6> for Puma560 {
         let tau4 = tau[3];
         let tau5 = tau[4];
         let tau6 = tau[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0004);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0012435839999999998);
-        let k4: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
-        let k5: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00033999999999999997);
-        let k7: Real = ::dh_model::nalgebra::convert(0.00209602);
-        let k8: Real = ::dh_model::nalgebra::convert(0.0024960200000000003);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0013);
-        let k10: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
-        let k11: Real = ::dh_model::nalgebra::convert(0.006727444);
-        let k12: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
-        let k13: Real = ::dh_model::nalgebra::convert(2.0);
-        let k14: Real = ::dh_model::nalgebra::convert(0.23357916250000002);
-        let k15: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
-        let k16: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
-        let k17: Real = ::dh_model::nalgebra::convert(0.32353833800000004);
-        let k18: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
-        let k19: Real = ::dh_model::nalgebra::convert(0.0018145124999999988);
-        let k20: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k21: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
-        let k22: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k23: Real = ::dh_model::nalgebra::convert(0.010155383999999998);
-        let k24: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k25: Real = ::dh_model::nalgebra::convert(0.8636);
-        let k26: Real = ::dh_model::nalgebra::convert(1.1674009151249998);
-        let k27: Real = ::dh_model::nalgebra::convert(2.769262117125);
-        let k28: Real = ::dh_model::nalgebra::convert(0.35);
-        let k29: Real = ::dh_model::nalgebra::convert(1.0311851499999998);
-        let k30: Real = ::dh_model::nalgebra::convert(0.269178);
-        let k31: Real = ::dh_model::nalgebra::convert(1.50501635);
-        let k32: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k33: Real = ::dh_model::nalgebra::convert(0.620084);
-        let k34: Real = ::dh_model::nalgebra::convert(0.013454288);
-        let k35: Real = ::dh_model::nalgebra::convert(0.10951999999999999);
-        let k36: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k37: Real = ::dh_model::nalgebra::convert(9.81);
-        let k38: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k39: Real = ::dh_model::nalgebra::convert(0.09);
-        let k40: Real = ::dh_model::nalgebra::convert(0.00020216);
-        let k41: Real = ::dh_model::nalgebra::convert(0.34);
-        let k42: Real = ::dh_model::nalgebra::convert(0.43000000000000005);
-        let k43: Real = ::dh_model::nalgebra::convert(0.00010000000000000005);
-        let k44: Real = ::dh_model::nalgebra::convert(0.82);
-        let k45: Real = ::dh_model::nalgebra::convert(0.015579999999999998);
-        let k46: Real = ::dh_model::nalgebra::convert(1.16);
-        let k47: Real = ::dh_model::nalgebra::convert(0.0007960200000000001);
-        let k48: Real = ::dh_model::nalgebra::convert(0.336);
-        let k49: Real = ::dh_model::nalgebra::convert(4.8);
-        let k50: Real = ::dh_model::nalgebra::convert(0.06767999999999999);
-        let k51: Real = ::dh_model::nalgebra::convert(0.090474288);
-        let k52: Real = ::dh_model::nalgebra::convert(38.832885000000005);
-        let k53: Real = ::dh_model::nalgebra::convert(0.029224223999999997);
-        let k54: Real = ::dh_model::nalgebra::convert(2.07264);
-        let k55: Real = ::dh_model::nalgebra::convert(0.1450848);
-        let k56: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k57: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k58: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k59: Real = ::dh_model::nalgebra::convert(1.8373232339999999);
-        let k60: Real = ::dh_model::nalgebra::convert(1.024164);
-        let k61: Real = ::dh_model::nalgebra::convert(11.607192000000001);
+        let k0: Real = ::dh_model::nalgebra::convert(0.00064216);
+        let k1: Real = ::dh_model::nalgebra::convert(0.0012435839999999998);
+        let k2: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
+        let k3: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
+        let k4: Real = ::dh_model::nalgebra::convert(0.00004);
+        let k5: Real = ::dh_model::nalgebra::convert(0.00024216);
+        let k6: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
+        let k7: Real = ::dh_model::nalgebra::convert(0.00020216);
+        let k8: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
+        let k9: Real = ::dh_model::nalgebra::convert(2.0);
+        let k10: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
+        let k11: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
+        let k12: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
+        let k13: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
+        let k14: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
+        let k15: Real = ::dh_model::nalgebra::convert(0.011273199);
+        let k16: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
+        let k17: Real = ::dh_model::nalgebra::convert(0.0047376);
+        let k18: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
+        let k19: Real = ::dh_model::nalgebra::convert(0.4318);
+        let k20: Real = ::dh_model::nalgebra::convert(0.0070992);
+        let k21: Real = ::dh_model::nalgebra::convert(0.8636);
+        let k22: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
+        let k23: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
+        let k24: Real = ::dh_model::nalgebra::convert(0.6903913435);
+        let k25: Real = ::dh_model::nalgebra::convert(0.023751);
+        let k26: Real = ::dh_model::nalgebra::convert(1.748114002);
+        let k27: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
+        let k28: Real = ::dh_model::nalgebra::convert(0.15005);
+        let k29: Real = ::dh_model::nalgebra::convert(9.81);
+        let k30: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k31: Real = ::dh_model::nalgebra::convert(0.0004);
+        let k32: Real = ::dh_model::nalgebra::convert(0.0013);
+        let k33: Real = ::dh_model::nalgebra::convert(0.010956925);
+        let k34: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
+        let k35: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
+        let k36: Real = ::dh_model::nalgebra::convert(2.1067640725);
+        let k37: Real = ::dh_model::nalgebra::convert(1.024164);
+        let k38: Real = ::dh_model::nalgebra::convert(37.2347379);
         let (s2, c2) = q2.sin_cos();
         let (s3, c3) = q3.sin_cos();
         let (s4, c4) = q4.sin_cos();
@@ -1471,215 +1348,195 @@ impl ::dh_model::Robot<6> for Puma560 {
         let (s6, c6) = q6.sin_cos();
         let x1 = c4 * s5;
         let x2 = s4 * s5;
-        let x3 = c6 * c6;
-        let x4 = s6 * s6;
-        let x5 = k0 * (-x3 - x4);
-        let x6 = k0 * (x3 + x4) + k1;
-        let x7 = x5 - k2;
-        let x8 = c4 * c5;
-        let x9 = c5 * s4;
-        let x10 = k3 * x9 - s4 * x7;
-        let x11 = k3 * x8 - k4 * s5 - c4 * x7;
-        let x12 = k5 * (-s3 * x8 - c3 * s5);
-        let x13 = c5 * x6;
-        let x14 = s5 * x13 - k6 * (c5 * s5);
-        let x15 = s5 * (s5 * x6) + k6 * (c5 * c5);
-        let x16 = c5 * x13 + k6 * (s5 * s5) + k7;
-        let x17 = -x5 + k8;
-        let x18 = c4 * x14;
-        let x19 = k3 * x1 + x18;
-        let x20 = x15 - k4 * x1 + k9;
-        let x21 = -k3 * x2 - s4 * x14;
-        let x22 = s3 * x2;
-        let x23 = c4 * x16;
-        let x24 = s4 * x17;
-        let x25 = -k5 * x1 + k10;
-        let x26 = k3 * c5 - k4 * x1 + k11;
-        let x27 = k3 * x1 + x18 - k4 * c5 - k12;
-        let x28 = c4 * x24 - k4 * x2 - s4 * x23;
-        let x29 = s4 * (s4 * x16) + c4 * (c4 * x17) + k13 * x26 + k14;
-        let x30 = k5 * c5 + k15;
-        let x31 = k16 * x1 + c4 * x23 + s4 * x24 + k13 * x26 + k17;
-        let x32 = x15 + k13 * x26 - k18 * c5 + k19;
-        let x33 = x21 - k20;
-        let x34 = -k5 * c5 - k15;
-        let x35 = s3 * x25;
-        let x36 = c3 * x25;
-        let x37 = s3 * x34 + x36;
-        let x38 = c3 * x28 - s3 * x33;
-        let x39 = s3 * x28 + c3 * x33;
-        let x40 = x36 - s3 * x30;
-        let x41 = x35 + c3 * x30;
-        let x42 = s3 * x27;
-        let x43 = c3 * x27;
-        let x44 = c3 * x31 - x42;
-        let x45 = x43 - s3 * x32;
-        let x46 = k21 * x2 + k22 * x40 + k23;
-        let x47 = s3 * x44 + c3 * x45 - k22 * x41 - k24;
+        let x3 = c4 * c5;
+        let x4 = c5 * s4;
+        let x5 = k0 * s4 + k1 * x4;
+        let x6 = k0 * c4 + k1 * x3 - k2 * s5;
+        let x7 = k3 * (-s3 * x3 - c3 * s5);
+        let x8 = c5 * c5;
+        let x9 = s5 * s5;
+        let x10 = c5 * s5;
+        let x11 = k4 * x8 + k5 * x9;
+        let x12 = k5 * x8 + k4 * x9 + k6;
+        let x13 = c4 * x10;
+        let x14 = k1 * x1 + k7 * x13;
+        let x15 = x11 - k2 * x1 + k8;
+        let x16 = -k1 * x2 - k7 * (s4 * x10);
+        let x17 = s3 * x2;
+        let x18 = c4 * x12;
+        let x19 = k1 * c5 - k2 * x1;
+        let x20 = k1 * x1 + k7 * x13 - k2 * c5;
+        let x21 = k0 * (c4 * s4) - k2 * x2 - s4 * x18;
+        let x22 = x11 + k9 * x19 - k10 * c5 + k8;
+        let x23 = s4 * (s4 * x12) + k0 * (c4 * c4) + k9 * x19;
+        let x24 = -k3 * x1 + k11;
+        let x25 = k3 * c5 + k12;
+        let x26 = k13 * x1 + c4 * x18 + k0 * (s4 * s4) + k9 * x19 + k14;
+        let x27 = x20 - k15;
+        let x28 = x20 - k16;
+        let x29 = x16 - k17;
+        let x30 = -k3 * c5 - k12;
+        let x31 = s3 * x24;
+        let x32 = c3 * x24;
+        let x33 = s3 * x30 + x32;
+        let x34 = c3 * x21 - s3 * x29;
+        let x35 = s3 * x21 + c3 * x29;
+        let x36 = x32 - s3 * x25;
+        let x37 = x31 + c3 * x25;
+        let x38 = c3 * x26 - s3 * x28;
+        let x39 = c3 * x27 - s3 * x22;
+        let x40 = k18 * x2 + k19 * x36;
+        let x41 = s3 * x38 + c3 * x39 - k19 * x37 - k20;
         let pivot1 = s2
-            * (s2 * (c3 * x44 + k13 * x46 - k25 * x40 - s3 * x45 + k26) + c2 * x47)
+            * (s2 * (c3 * x38 + k9 * x40 - k21 * x36 - s3 * x39 - k22) + c2 * x41)
             + c2
-                * (s2 * x47
+                * (s2 * x41
                     + c2
-                        * (s3 * (s3 * x31 + x43) + c3 * (x42 + c3 * x32) + k13 * x46
-                            + k27)) + k28;
+                        * (s3 * (s3 * x26 + c3 * x28) + c3 * (s3 * x27 + c3 * x22)
+                            + k9 * x40)) + k23;
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x48 = qd1 * s2;
-        let x49 = qd1 * c2;
-        let x50 = qd2 * x49;
-        let x51 = qd2 * x48;
-        let x52 = x49 * x49;
-        let x53 = k29 * x48 - k30 * qd2 - k24 * x49;
-        let x54 = k31 * x49 - k32 * qd2 - k24 * x48;
-        let x55 = k33 * qd2 - k30 * x48 - k32 * x49;
-        let x56 = c3 * x48 + s3 * x49;
-        let x57 = c3 * x49 - s3 * x48;
-        let x58 = qd2 + qd3;
-        let x59 = x56 * x56;
-        let x60 = x57 * x57;
-        let x61 = x58 * x58;
-        let x62 = x56 * x57;
-        let x63 = x56 * x58;
-        let x64 = x57 * x58;
-        let x65 = x59 + x61;
-        let x66 = k34 * x57 - k20 * x58;
-        let x67 = k35 * x58 - k20 * x57;
-        let x68 = c4 * x56 - s4 * x58;
-        let x69 = -c4 * x58 - s4 * x56;
-        let x70 = qd4 + x57;
-        let x71 = x68 * x70;
-        let x72 = x69 * x70;
-        let x73 = c5 * x68 + s5 * x70;
-        let x74 = c5 * x70 - s5 * x68;
-        let x75 = qd5 - x69;
-        let x76 = c6 * x73 - s6 * x75;
-        let x77 = -c6 * x75 - s6 * x73;
-        let x78 = qd6 + x74;
-        let x79 = x76 * x78;
-        let x80 = x77 * x78;
-        let x81 = k25 * x51 - k36 * (x48 * x48 + x52);
-        let x82 = k37 * s2 - k22 * (x52 + qd2 * qd2);
-        let x83 = k37 * c2 + k22 * (x48 * x49);
-        let x84 = c3 * x82 + s3 * x83;
-        let x85 = c3 * x83 - s3 * x82;
-        let x86 = qd3 * x57 + c3 * x50 - s3 * x51;
-        let x87 = -qd3 * x56 - c3 * x51 - s3 * x50;
-        let x88 = x64 + x86;
-        let x89 = k22 * x62 + x84 - k38 * (x60 + x61);
-        let x90 = k38 * x62 + x85 - k22 * x65;
-        let x91 = x81 + k38 * (x63 - x87) + k22 * x88;
-        let x92 = c4 * x89 - s4 * x91;
-        let x93 = -c4 * x91 - s4 * x89;
-        let x94 = qd4 * x69 + c4 * x86;
-        let x95 = -qd4 * x68 - s4 * x86;
-        let x96 = c5 * x92 + s5 * x90;
-        let x97 = qd5 * x74 + c5 * x94 + s5 * x87;
-        let x98 = c5 * x87 - qd5 * x73 - s5 * x94;
-        let x99 = c6 * x96 + s6 * x93;
-        let x100 = c6 * x93 - s6 * x96;
-        let x101 = qd6 * x77 + c6 * x97 + s6 * x95;
-        let x102 = c6 * x95 - qd6 * x76 - s6 * x97;
-        let x103 = k39 * x99 + k5 * (x79 + x102);
-        let x104 = k39 * x100 + k5 * (x80 - x101);
-        let x105 = k0 * x101 - k40 * x80 - k5 * x100;
-        let x106 = k40 * x79 + k5 * x99 + k0 * x102;
-        let x107 = k41 * x96 + c6 * x103 - s6 * x104;
-        let x108 = k42 * (c5 * x90 - s5 * x92) - k5 * (x76 * x76 + x77 * x77);
-        let x109 = k43 * (x74 * x75) + k1 * x97 + c6 * x105 - s6 * x106;
-        let x110 = k6 * x98 - k43 * (x73 * x75);
-        let x111 = -k2 * x95 - s6 * x105 - c6 * x106;
-        let x112 = k44 * x92 + k45 * (x71 + x95) + c5 * x107 - s5 * x108;
-        let x113 = k46 * x93 + k45 * (x72 - x94) + s6 * x103 + c6 * x104;
-        let x114 = k44 * x90 + s5 * x107 + c5 * x108 - k45 * (x68 * x68 + x69 * x69);
-        let x115 = k7 * x94 + c5 * x109 - k47 * x72 - k45 * x93 - s5 * x110;
-        let x116 = k47 * x71 + k45 * x92 + k7 * x95 - x111;
-        let x117 = k9 * x87 + s5 * x109 + c5 * x110;
-        let x118 = c4 * x112 - s4 * x113;
-        let x119 = s4 * x112 + c4 * x113;
-        let x120 = k48 * x62 + k49 * x84 + k50 * (x63 + x87) + x118;
-        let x121 = k49 * x85 + k50 * (x64 - x86) + x114 - k48 * x65;
-        let x122 = x57 * x67 + k48 * x81 + k51 * x86 + c4 * x115 - x58 * x66 - k50 * x85
-            - k22 * x119 - s4 * x116;
-        let x123 = k51 * x63 + k50 * x84 + k34 * x87 + x117 + k38 * x119 - x56 * x67;
-        let x124 = x56 * x66 + k38 * x114 - k51 * x62 - k48 * x84 - k20 * x87
-            - k22 * x118 - s4 * x115 - c4 * x116;
-        let x125 = s3 * x120 + c3 * x121;
-        let x126 = tau1
+        let x42 = qd1 * s2;
+        let x43 = qd1 * c2;
+        let x44 = qd2 * x43;
+        let x45 = qd2 * x42;
+        let x46 = x43 * x43;
+        let x47 = -k24 * qd2 - k22 * x42 - k20 * x43;
+        let x48 = -k25 * qd2 - k20 * x42;
+        let x49 = k26 * qd2 - k24 * x42 - k25 * x43;
+        let x50 = c3 * x42 + s3 * x43;
+        let x51 = c3 * x43 - s3 * x42;
+        let x52 = qd2 + qd3;
+        let x53 = x52 * x52;
+        let x54 = x50 * x51;
+        let x55 = x51 * x51 + x53;
+        let x56 = x50 * x50 + x53;
+        let x57 = k14 * x50 - k15 * x51;
+        let x58 = -k16 * x50 - k17 * x52;
+        let x59 = k27 * x52 - k17 * x51;
+        let x60 = c4 * x50 - s4 * x52;
+        let x61 = -c4 * x52 - s4 * x50;
+        let x62 = qd4 + x51;
+        let x63 = c5 * x60 + s5 * x62;
+        let x64 = c5 * x62 - s5 * x60;
+        let x65 = qd5 - x61;
+        let x66 = x63 * x64;
+        let x67 = x64 * x65;
+        let x68 = x63 * x63 + x65 * x65;
+        let x69 = qd6 + x64;
+        let x70 = (c6 * x63 - s6 * x65) * x69;
+        let x71 = (-c6 * x65 - s6 * x63) * x69;
+        let x72 = k21 * x45 - k28 * (x42 * x42 + x46);
+        let x73 = k29 * s2 - k19 * (x46 + qd2 * qd2);
+        let x74 = k29 * c2 + k19 * (x42 * x43);
+        let x75 = c3 * x73 + s3 * x74;
+        let x76 = c3 * x74 - s3 * x73;
+        let x77 = qd3 * x51 + c3 * x44 - s3 * x45;
+        let x78 = -qd3 * x50 - c3 * x45 - s3 * x44;
+        let x79 = x50 * x52 - x78;
+        let x80 = x51 * x52 + x77;
+        let x81 = k19 * x54 + x75 - k30 * x55;
+        let x82 = x72 + k30 * x79 + k19 * x80;
+        let x83 = qd4 * x61 + c4 * x77;
+        let x84 = -qd4 * x60 - s4 * x77;
+        let x85 = qd5 * x64 + c5 * x83 + s5 * x78;
+        let x86 = c5 * x78 - qd5 * x63 - s5 * x83;
+        let x87 = x66 + x84;
+        let x88 = x67 + x85;
+        let x89 = k0 * x67 + k4 * (c6 * x71 + s6 * x70) + k5 * x85
+            - k3 * (-c4 * x82 - s4 * x81);
+        let x90 = k4 * x86 - k31 * (x63 * x65);
+        let x91 = -k5 * x66 - k4 * (s6 * x71 - c6 * x70) - k0 * x84
+            - k3 * (c5 * (c4 * x81 - s4 * x82) + s5 * (k30 * x54 + x76 - k19 * x56));
+        let x92 = s5 * x68 + c5 * x87;
+        let x93 = k3 * (s5 * x87 - c5 * x68);
+        let x94 = k8 * (x61 * x62) + k6 * x83 + c5 * x89 - s5 * x90;
+        let x95 = -k32 * (x60 * x62) - x91;
+        let x96 = k8 * x78 + s5 * x89 + c5 * x90 - k6 * (x60 * x61);
+        let x97 = k3 * (c4 * x92 + s4 * x88);
+        let x98 = k3 * (s4 * x92 - c4 * x88);
+        let x99 = k12 * x54 + x97 - k11 * x55;
+        let x100 = k11 * x54 + x93 - k12 * x56;
+        let x101 = x51 * x59 + k12 * x72 + k14 * x77 + c4 * x94 - x52 * x58 - k15 * x78
+            - k19 * x98 - s4 * x95;
+        let x102 = x52 * x57 + x96 + k30 * x98 - x50 * x59 - k11 * x72 - k16 * x77;
+        let x103 = x50 * x58 + k11 * x76 + k30 * x93 - x51 * x57 - k12 * x75 - k17 * x78
+            - k19 * x97 - s4 * x94 - c4 * x95;
+        let x104 = s3 * x99 + c3 * x100;
+        let x105 = tau1
             - s2
-                * (k29 * x50 + k24 * x51 + x49 * x55 + c3 * x122 - k52 * c2 - qd2 * x54
-                    - k36 * x125 - s3 * x123)
+                * (k20 * x45 + x43 * x49 + c3 * x101 - k22 * x44 - qd2 * x48 - k28 * x104
+                    - s3 * x102)
             - c2
-                * (k52 * s2 + qd2 * x53 + k53 * (x59 + x60) + k22 * x119
-                    + k36 * (c3 * x120 - s3 * x121) + s3 * x122 + c3 * x123 - k24 * x50
-                    - k31 * x51 - x48 * x55 - k54 * x81 - k55 * x88);
-        let x127 = (s2 * (x38 - k3 * x2 - k36 * x40 - k56)
-            + c2 * (x39 - k36 * x41 - k32)) / pivot1;
-        let x128 = (s2 * (x38 - k36 * x37) + c2 * (k36 * (c3 * x34 - x35) + x39))
+                * (qd2 * x47 + k19 * x98 + k28 * (c3 * x99 - s3 * x100) + s3 * x101
+                    + c3 * x102 - k20 * x44 - x42 * x49 - k33 * x79 - k34 * x80);
+        let x106 = (s2 * (x34 - k1 * x2 - k28 * x36 - k24)
+            + c2 * (x35 - k28 * x37 - k25)) / pivot1;
+        let x107 = (s2 * (x34 - k28 * x33) + c2 * (k28 * (c3 * x30 - x31) + x35))
             / pivot1;
-        let x129 = (s2 * (c3 * x19 - k21 * x22 - s3 * x20)
-            + c2 * (k21 * (c3 * x2) + s3 * x19 + c3 * x20 - k3 * x1)) / pivot1;
-        let x130 = (s2 * (c3 * x10 + k4 * (s3 * x9) - k36 * x12)
-            + c2 * (k21 * (s3 * s5 - c3 * x8) + s3 * x10 - k3 * x9 - k4 * (c3 * x9)))
+        let x108 = (s2 * (c3 * x14 - k18 * x17 - s3 * x15)
+            + c2 * (k18 * (c3 * x2) + s3 * x14 + c3 * x15 - k1 * x1)) / pivot1;
+        let x109 = (s2 * (c3 * x5 + k2 * (s3 * x4) - k28 * x7)
+            + c2 * (k18 * (s3 * s5 - c3 * x3) + s3 * x5 - k1 * x4 - k2 * (c3 * x4)))
             / pivot1;
-        let x131 = (k57 * (s2 * (-c3 * x1 - c5 * s3) + c2 * (c3 * c5 - s3 * x1)))
+        let x110 = (k4 * (s2 * (-c3 * x1 - c5 * s3) + c2 * (c3 * c5 - s3 * x1)))
             / pivot1;
-        let x132 = pivot1 * x127;
-        let pivot2 = x29 + k13 * x46 - k58 * x2 - x127 * x132 + k59;
+        let x111 = pivot1 * x106;
+        let pivot2 = x23 + k9 * x40 - k35 * x2 - x106 * x111 + k36;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x133 = (x29 + k22 * x37 - x128 * x132 + k35) / pivot2;
-        let x134 = (x21 + k3 * x22 - x129 * x132) / pivot2;
-        let x135 = (x11 + k22 * x12 - x130 * x132) / pivot2;
-        let x136 = (k57 * x2 - x131 * x132) / pivot2;
-        let x137 = pivot1 * x128;
-        let x138 = pivot2 * x133;
-        let pivot3 = x29 - x128 * x137 - x133 * x138 + k35;
+        let x112 = (x23 + k19 * x33 - x107 * x111 + k27) / pivot2;
+        let x113 = (x16 + k1 * x17 - x108 * x111) / pivot2;
+        let x114 = (x6 + k19 * x7 - x109 * x111) / pivot2;
+        let x115 = (k4 * x2 - x110 * x111) / pivot2;
+        let x116 = pivot1 * x107;
+        let x117 = pivot2 * x112;
+        let pivot3 = x23 - x107 * x116 - x112 * x117 + k27;
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x139 = (x21 - x129 * x137 - x134 * x138) / pivot3;
-        let x140 = (x11 - x130 * x137 - x135 * x138) / pivot3;
-        let x141 = (k57 * x2 - x131 * x137 - x136 * x138) / pivot3;
-        let x142 = pivot1 * x129;
-        let x143 = pivot2 * x134;
-        let x144 = pivot3 * x139;
-        let pivot4 = x15 - x129 * x142 - x134 * x143 - x139 * x144 + k9;
+        let x118 = (x16 - x108 * x116 - x113 * x117) / pivot3;
+        let x119 = (x6 - x109 * x116 - x114 * x117) / pivot3;
+        let x120 = (k4 * x2 - x110 * x116 - x115 * x117) / pivot3;
+        let x121 = pivot1 * x108;
+        let x122 = pivot2 * x113;
+        let x123 = pivot3 * x118;
+        let pivot4 = x11 - x108 * x121 - x113 * x122 - x118 * x123 + k8;
         if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x145 = (-x130 * x142 - x135 * x143 - x140 * x144) / pivot4;
-        let x146 = (k57 * c5 - x131 * x142 - x136 * x143 - x141 * x144) / pivot4;
-        let x147 = pivot1 * x130;
-        let x148 = pivot2 * x135;
-        let x149 = pivot3 * x140;
-        let x150 = pivot4 * x145;
-        let pivot5 = -x5 - x130 * x147 - x135 * x148 - x140 * x149 - x145 * x150 + k2;
+        let x124 = (-x109 * x121 - x114 * x122 - x119 * x123) / pivot4;
+        let x125 = (k4 * c5 - x110 * x121 - x115 * x122 - x120 * x123) / pivot4;
+        let x126 = pivot1 * x109;
+        let x127 = pivot2 * x114;
+        let x128 = pivot3 * x119;
+        let x129 = pivot4 * x124;
+        let pivot5 = -x109 * x126 - x114 * x127 - x119 * x128 - x124 * x129 + k0;
         if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x151 = (-x131 * x147 - x136 * x148 - x141 * x149 - x146 * x150) / pivot5;
-        let pivot6 = -x131 * (pivot1 * x131) - x136 * (pivot2 * x136)
-            - x141 * (pivot3 * x141) - x146 * (pivot4 * x146) - x151 * (pivot5 * x151)
-            + k57;
+        let x130 = (-x110 * x126 - x115 * x127 - x120 * x128 - x125 * x129) / pivot5;
+        let pivot6 = -x110 * (pivot1 * x110) - x115 * (pivot2 * x115)
+            - x120 * (pivot3 * x120) - x125 * (pivot4 * x125) - x130 * (pivot5 * x130)
+            + k4;
         if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x152 = tau2 + k60 * s2 + k30 * x50 + x49 * x53 - k61 * c2 - k32 * x51
-            - x48 * x54 - x124 - k22 * x125 - x126 * x127;
-        let x153 = tau3 - x124 - x126 * x128 - x133 * x152;
-        let x154 = tau4 - x117 - x126 * x129 - x134 * x152 - x139 * x153;
-        let x155 = tau5 - x111 - x126 * x130 - x135 * x152 - x140 * x153 - x145 * x154;
-        let qdd6 = (tau6 - k57 * x98 - x126 * x131 - x136 * x152 - x141 * x153
-            - x146 * x154 - x151 * x155) / pivot6;
-        let qdd5 = x155 / pivot5 - x151 * qdd6;
-        let qdd4 = x154 / pivot4 - x145 * qdd5 - x146 * qdd6;
-        let qdd3 = x153 / pivot3 - x139 * qdd4 - x140 * qdd5 - x141 * qdd6;
-        let qdd2 = x152 / pivot2 - x133 * qdd3 - x134 * qdd4 - x135 * qdd5 - x136 * qdd6;
-        let qdd1 = x126 / pivot1 - x127 * qdd2 - x128 * qdd3 - x129 * qdd4 - x130 * qdd5
-            - x131 * qdd6;
+        let x131 = tau2 + k37 * s2 + k24 * x44 + x43 * x47 - k38 * c2 - k25 * x45
+            - x42 * x48 - x103 - k19 * x104 - x105 * x106;
+        let x132 = tau3 - x103 - x105 * x107 - x112 * x131;
+        let x133 = tau4 - x96 - x105 * x108 - x113 * x131 - x118 * x132;
+        let x134 = tau5 - x91 - x105 * x109 - x114 * x131 - x119 * x132 - x124 * x133;
+        let qdd6 = (tau6 - k4 * x86 - x105 * x110 - x115 * x131 - x120 * x132
+            - x125 * x133 - x130 * x134) / pivot6;
+        let qdd5 = x134 / pivot5 - x130 * qdd6;
+        let qdd4 = x133 / pivot4 - x124 * qdd5 - x125 * qdd6;
+        let qdd3 = x132 / pivot3 - x118 * qdd4 - x119 * qdd5 - x120 * qdd6;
+        let qdd2 = x131 / pivot2 - x112 * qdd3 - x113 * qdd4 - x114 * qdd5 - x115 * qdd6;
+        let qdd1 = x105 / pivot1 - x106 * qdd2 - x107 * qdd3 - x108 * qdd4 - x109 * qdd5
+            - x110 * qdd6;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,

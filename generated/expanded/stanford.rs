@@ -561,7 +561,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ),
         )
     }
-    /// Straight-line code: 67 additions, 102 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 60 additions, 93 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -572,86 +572,78 @@ impl ::dh_model::Robot<6> for Stanford {
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
-        let q6 = q[5];
         let k0: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k1: Real = ::dh_model::nalgebra::convert(1.2446071600000002);
-        let k2: Real = ::dh_model::nalgebra::convert(0.20482994999999993);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0004056699999999882);
-        let k4: Real = ::dh_model::nalgebra::convert(0.79443);
-        let k5: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k6: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
-        let k7: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
-        let k8: Real = ::dh_model::nalgebra::convert(0.20212427999999993);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0142904);
-        let k10: Real = ::dh_model::nalgebra::convert(0.010546789999999988);
-        let k11: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k12: Real = ::dh_model::nalgebra::convert(0.00414928);
-        let k13: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
-        let k14: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k15: Real = ::dh_model::nalgebra::convert(0.154);
-        let k16: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k17: Real = ::dh_model::nalgebra::convert(0.99638);
-        let k18: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k19: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k20: Real = ::dh_model::nalgebra::convert(2.0);
-        let k21: Real = ::dh_model::nalgebra::convert(179.17418825);
-        let k22: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k23: Real = ::dh_model::nalgebra::convert(0.0406);
-        let k24: Real = ::dh_model::nalgebra::convert(184.8325436323);
-        let k25: Real = ::dh_model::nalgebra::convert(5.678504662299989);
-        let k26: Real = ::dh_model::nalgebra::convert(0.308);
-        let k27: Real = ::dh_model::nalgebra::convert(1.0261664455000001);
+        let k1: Real = ::dh_model::nalgebra::convert(0.79443);
+        let k2: Real = ::dh_model::nalgebra::convert(0.00106974);
+        let k3: Real = ::dh_model::nalgebra::convert(1.24501283);
+        let k4: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
+        let k5: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
+        let k6: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
+        let k7: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
+        let k8: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
+        let k9: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
+        let k10: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
+        let k11: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k12: Real = ::dh_model::nalgebra::convert(0.154);
+        let k13: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
+        let k14: Real = ::dh_model::nalgebra::convert(0.99638);
+        let k15: Real = ::dh_model::nalgebra::convert(27.49911);
+        let k16: Real = ::dh_model::nalgebra::convert(6.470000000000001);
+        let k17: Real = ::dh_model::nalgebra::convert(2.0);
+        let k18: Real = ::dh_model::nalgebra::convert(179.18432936999997);
+        let k19: Real = ::dh_model::nalgebra::convert(0.558231933);
+        let k20: Real = ::dh_model::nalgebra::convert(0.0406);
+        let k21: Real = ::dh_model::nalgebra::convert(179.1769955923);
+        let k22: Real = ::dh_model::nalgebra::convert(0.21463978229998945);
+        let k23: Real = ::dh_model::nalgebra::convert(0.308);
+        let k24: Real = ::dh_model::nalgebra::convert(4.639522714499999);
         let (s2, c2) = q2.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
         let m46 = k0 * c5;
         let x1 = c4 * s5;
         let x2 = s4 * s5;
         let m26 = -k0 * x1;
         let m16 = -k0 * (s2 * x2 - c2 * c5);
-        let x3 = k1 * (c6 * c6 + s6 * s6);
-        let x4 = x3 + k2;
-        let m55 = x3 + k3;
-        let m35 = -k4 * s5;
-        let m45 = -k5 * c5;
-        let x5 = c5 * s4;
-        let m25 = k5 * x1 + s4 * m55 + k4 * (q3 * x5);
-        let m15 = c2 * (k6 * x5 - k5 * c5) - k7 * (c2 * x5 - s2 * s5)
-            - s2 * (k6 * s5 + c4 * m55 + k4 * (q3 * (c4 * c5)) - k5 * x2);
-        let x6 = c5 * x4;
-        let x7 = s5 * x6 - k8 * (c5 * s5);
-        let x8 = -s5 * (s5 * x4) - k8 * (c5 * c5);
-        let x9 = c5 * x6 + k8 * (s5 * s5) + k9;
-        let x10 = x3 + k10;
-        let x11 = -k5 * c5 - k11;
-        let m44 = -x8 + k12;
-        let x12 = k4 * x1 - k13 * s4;
-        let x13 = -c4 * x7 - s4 * x11;
-        let x14 = c4 * x11 - s4 * x7;
+        let m35 = -k1 * s5;
+        let m45 = -k2 * c5;
+        let x3 = c5 * s4;
+        let x4 = -k3 * s4 - k2 * x1;
+        let x5 = k3 * c4 - k2 * x2;
+        let m25 = k1 * (q3 * x3) - x4;
+        let m15 = c2 * (k4 * x3 - k2 * c5) - k5 * (c2 * x3 - s2 * s5)
+            - s2 * (k4 * s5 + x5 + k1 * (q3 * (c4 * c5)));
+        let x6 = c5 * c5;
+        let x7 = s5 * s5;
+        let x8 = c5 * s5;
+        let x9 = -k0 * x6 - k6 * x7;
+        let x10 = k6 * x6 + k0 * x7 + k7;
+        let x11 = -k2 * c5 - k8;
+        let m44 = -x9 + k7;
+        let x12 = k1 * x1 - k9 * s4;
+        let x13 = -k10 * (c4 * x8) - s4 * x11;
+        let x14 = c4 * x11 - k10 * (s4 * x8);
         let m24 = q3 * x12 - x13;
-        let m14 = c2 * (k14 * x12 - x8 + k12) - k15 * (c2 * x12)
-            - s2 * (x14 + q3 * (-k13 * c4 - k4 * x2));
-        let x15 = k13 * c4 + k4 * x2;
-        let x16 = k5 * x2 + c4 * x9;
-        let x17 = -k5 * x1 - s4 * x10;
-        let x18 = -x12 - k16;
+        let m14 = c2 * (k11 * x12 - x9 + k7) - k12 * (c2 * x12)
+            - s2 * (x14 + q3 * (-k9 * c4 - k1 * x2));
+        let x15 = k9 * c4 + k1 * x2;
+        let x16 = k2 * x2 + c4 * x10;
+        let x17 = -x12 - k13;
         let m23 = -x15;
-        let m13 = -k17 * s2 - s2 * x18;
-        let x19 = q3 * (-k4 * c5 + k18);
-        let x20 = q3 * q3;
-        let x21 = k19 * x20 - k20 * x19;
-        let x22 = q3 * x15 - x14;
-        let m22 = c4 * x16 + x21 - s4 * x17 + k21;
-        let m12 = s2 * (s4 * x16 + c4 * x17 - k14 * x15)
-            - k15 * (-c2 * (-k19 * q3 - k4 * c5 + k18) - s2 * x15)
-            - c2 * (x13 + q3 * x18 - k6 * c5 + k22);
+        let m13 = -k14 * s2 - s2 * x17;
+        let x18 = q3 * (-k1 * c5 + k15);
+        let x19 = q3 * q3;
+        let x20 = k16 * x19 - k17 * x18;
+        let x21 = q3 * x15 - x14;
+        let m22 = c4 * x16 + x20 - s4 * x4 + k18;
+        let m12 = s2 * (s4 * x16 + c4 * x4 - k11 * x15)
+            - k12 * (-c2 * (-k16 * q3 - k1 * c5 + k15) - s2 * x15)
+            - c2 * (x13 + q3 * x17 - k4 * c5 + k19);
         let m11 = s2
-            * (s2
-                * (k23 * x12 + s4 * (s4 * x9 - k5 * x1) + c4 * (c4 * x10 - k5 * x2) + x21
-                    + k24) + c2 * x22)
-            + c2 * (s2 * x22 + c2 * (k23 * x12 + k20 * x19 + x21 - x8 - k19 * x20 + k25))
-            - k26 * x12 - k27;
+            * (s2 * (k20 * x12 + s4 * (s4 * x10 - k2 * x1) + c4 * x5 + x20 + k21)
+                + c2 * x21)
+            + c2 * (s2 * x21 + c2 * (k20 * x12 + k17 * x18 + x20 - x9 - k16 * x19 + k22))
+            - k23 * x12 + k24;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -672,7 +664,7 @@ impl ::dh_model::Robot<6> for Stanford {
                 m26,
                 m13,
                 m23,
-                k19,
+                k16,
                 ::dh_model::nalgebra::zero::<Real>(),
                 m35,
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -686,7 +678,7 @@ impl ::dh_model::Robot<6> for Stanford {
                 m25,
                 m35,
                 m45,
-                m55,
+                k3,
                 ::dh_model::nalgebra::zero::<Real>(),
                 m16,
                 m26,
@@ -697,7 +689,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 242 additions, 337 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 230 additions, 331 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -709,236 +701,217 @@ impl ::dh_model::Robot<6> for Stanford {
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
-        let q6 = q[5];
         let qd1 = qd[0];
         let qd2 = qd[1];
         let qd3 = qd[2];
         let qd4 = qd[3];
         let qd5 = qd[4];
         let qd6 = qd[5];
-        let k0: Real = ::dh_model::nalgebra::convert(1.2446071600000002);
-        let k1: Real = ::dh_model::nalgebra::convert(0.20482994999999993);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0004056699999999882);
-        let k3: Real = ::dh_model::nalgebra::convert(0.20212427999999993);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0142904);
-        let k5: Real = ::dh_model::nalgebra::convert(0.010546789999999988);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k7: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k8: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
-        let k9: Real = ::dh_model::nalgebra::convert(0.79443);
-        let k10: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k11: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k12: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k13: Real = ::dh_model::nalgebra::convert(2.0);
-        let k14: Real = ::dh_model::nalgebra::convert(0.0406);
-        let k15: Real = ::dh_model::nalgebra::convert(184.8325436323);
-        let k16: Real = ::dh_model::nalgebra::convert(5.678504662299989);
-        let k17: Real = ::dh_model::nalgebra::convert(0.99638);
-        let k18: Real = ::dh_model::nalgebra::convert(0.154);
-        let k19: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k20: Real = ::dh_model::nalgebra::convert(0.00414928);
-        let k21: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
-        let k22: Real = ::dh_model::nalgebra::convert(12.940000000000001);
-        let k23: Real = ::dh_model::nalgebra::convert(1.58886);
-        let k24: Real = ::dh_model::nalgebra::convert(54.99822);
-        let k25: Real = ::dh_model::nalgebra::convert(0.308);
-        let k26: Real = ::dh_model::nalgebra::convert(0.10621529099999999);
-        let k27: Real = ::dh_model::nalgebra::convert(0.40424855999999987);
-        let k28: Real = ::dh_model::nalgebra::convert(0.032253857999999996);
-        let k29: Real = ::dh_model::nalgebra::convert(0.24468443999999998);
-        let k30: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
-        let k31: Real = ::dh_model::nalgebra::convert(0.5);
-        let k32: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k33: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k34: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
-        let k35: Real = ::dh_model::nalgebra::convert(0.00015);
+        let k0: Real = ::dh_model::nalgebra::convert(1.24501283);
+        let k1: Real = ::dh_model::nalgebra::convert(0.00106974);
+        let k2: Real = ::dh_model::nalgebra::convert(0.0003);
+        let k3: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
+        let k4: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
+        let k5: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
+        let k6: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
+        let k7: Real = ::dh_model::nalgebra::convert(0.79443);
+        let k8: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
+        let k9: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
+        let k10: Real = ::dh_model::nalgebra::convert(27.49911);
+        let k11: Real = ::dh_model::nalgebra::convert(6.470000000000001);
+        let k12: Real = ::dh_model::nalgebra::convert(2.0);
+        let k13: Real = ::dh_model::nalgebra::convert(0.0406);
+        let k14: Real = ::dh_model::nalgebra::convert(0.21463978229998945);
+        let k15: Real = ::dh_model::nalgebra::convert(179.1769955923);
+        let k16: Real = ::dh_model::nalgebra::convert(0.99638);
+        let k17: Real = ::dh_model::nalgebra::convert(0.154);
+        let k18: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k19: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
+        let k20: Real = ::dh_model::nalgebra::convert(12.940000000000001);
+        let k21: Real = ::dh_model::nalgebra::convert(1.58886);
+        let k22: Real = ::dh_model::nalgebra::convert(54.99822);
+        let k23: Real = ::dh_model::nalgebra::convert(0.308);
+        let k24: Real = ::dh_model::nalgebra::convert(0.10621529099999999);
+        let k25: Real = ::dh_model::nalgebra::convert(0.032253857999999996);
+        let k26: Real = ::dh_model::nalgebra::convert(2.4946256600000005);
+        let k27: Real = ::dh_model::nalgebra::convert(0.24468443999999998);
+        let k28: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
+        let k29: Real = ::dh_model::nalgebra::convert(0.5);
+        let k30: Real = ::dh_model::nalgebra::convert(0.558231933);
+        let k31: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
+        let k32: Real = ::dh_model::nalgebra::convert(0.00015);
         let (s2, c2) = q2.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
         let x1 = c2 * s5;
         let x2 = c4 * s5;
         let x3 = s4 * s5;
         let x4 = c2 * x3;
         let x5 = c5 * s2;
         let x6 = x4 + x5;
-        let x7 = k0 * (c6 * c6 + s6 * s6);
-        let x8 = x7 + k1;
-        let x9 = x7 + k2;
-        let x10 = c4 * c5;
-        let x11 = c5 * s4;
-        let x12 = c4 * x9;
-        let x13 = q3 * x10;
-        let x14 = q3 * x11;
-        let x15 = s2 * x11;
-        let x16 = c5 * x8;
-        let x17 = s5 * x8;
-        let x18 = c5 * x16;
-        let x19 = s5 * s5;
-        let x20 = s5 * x16;
-        let x21 = c5 * s5;
-        let x22 = x20 - k3 * x21;
-        let x23 = s5 * x17;
-        let x24 = c5 * c5;
-        let x25 = -x23 - k3 * x24;
-        let x26 = x18 + k3 * x19 + k4;
-        let x27 = x7 + k5;
-        let x28 = -k6 * c5 - k7;
-        let x29 = -k8 * c4 - k9 * x3;
-        let x30 = k9 * x2 - k8 * s4;
-        let x31 = s4 * x22;
-        let x32 = c4 * x28;
-        let x33 = -c4 * x22 - s4 * x28;
-        let x34 = x32 - x31;
-        let x35 = q3 * x29;
-        let x36 = q3 * x30 - x33;
-        let x37 = s2 * x30;
-        let x38 = k8 * c4 + k9 * x3;
-        let x39 = s4 * x26;
-        let x40 = k6 * x3 + c4 * x26;
-        let x41 = x39 - k6 * x2;
-        let x42 = c4 * x27;
-        let x43 = -k6 * x2 - s4 * x27;
-        let x44 = x42 - k6 * x3;
-        let x45 = s4 * x40;
-        let x46 = c4 * x43;
-        let x47 = -x30 - k10;
-        let x48 = q3 * (-k9 * c5 + k11);
-        let x49 = q3 * q3;
-        let x50 = k12 * x49 - k13 * x48;
-        let x51 = q3 * x38 - x34;
-        let x52 = k14 * x30 + s4 * x41 + c4 * x44 + x50 + k15;
-        let x53 = k14 * x30 + k13 * x48 + x50 - x25 - k12 * x49 + k16;
-        let x54 = c2 * x38;
-        let x55 = s2 * x51;
-        let x56 = c2 * x51;
-        let x57 = s2 * (x55 + c2 * x53) - s2 * (c2 * x52 - x55) - c2 * (x56 - s2 * x53)
-            - c2 * (s2 * x52 + x56);
-        let x58 = -k17 * c2 - c2 * x47;
-        let x59 = k18 * x37 - c2 * (x34 + x35) - s2 * (k19 * x30 - x25 + k20);
-        let x60 = k9 * (-x1 - x15);
-        let x61 = -c2 * (k21 * s5 + x12 + k9 * x13 - k6 * x3)
-            - s2 * (k21 * x11 - k6 * c5) - k18 * x60;
-        let x62 = k22 * q3 + k23 * c5 - k24;
-        let x63 = -s2 * (x54 + s2 * x62)
-            - c2 * (s2 * x38 + c2 * (x62 - k22 * q3 - k23 * c5 + k24));
-        let x64 = s2 * x29;
-        let x65 = s2 * x10;
-        let x66 = c2 * x29;
-        let x67 = s2 * (s2 * (k14 * x29 + x45 + x46 + c4 * x41 - s4 * x44) + c2 * x36)
-            + c2 * (s2 * x36 + k14 * x66) - k25 * x29;
-        let x68 = k6 * x2 - x39;
-        let x69 = k6 * x3 - x42;
-        let x70 = x31 - x32;
-        let x71 = k18 * x37
-            + s2 * (c4 * x40 + s4 * x68 + c4 * x69 - k19 * x30 - s4 * x43)
-            - c2 * (x70 - x35);
-        let x72 = c2 * x10;
-        let x73 = -k26 * x72 - s2 * (-k6 * x2 - s4 * x9 - k9 * x14);
-        let x74 = s2 * x2;
-        let x75 = c4 * x68 - x45 - x46 - s4 * x69;
-        let x76 = x12 + k9 * x13 - k6 * x3;
-        let x77 = k27 * x21 - x20 - c5 * x17;
-        let x78 = q3 * s5;
-        let x79 = x18 - x23 - k3 * (x24 - x19);
-        let x80 = k6 * x2 - s4 * x79;
-        let x81 = k9 * x14 - x80;
-        let x82 = s2
-            * (s2
-                * (k28 * x10 + s4 * (s4 * x77 - k6 * x10) - k6 * (c4 * x11) - k23 * x78)
-                + c2 * x81) + c2 * (s2 * x81 + c2 * (k28 * x10 - x77)) - k29 * x10;
-        let x83 = k6 * x11 + c4 * x77;
-        let x84 = -k6 * x3 - c4 * x79;
-        let x85 = s2 * (s4 * x83 - k21 * x11 - k6 * (c4 * x10)) - k18 * x60
-            - c2 * (k21 * s5 + x84 - k9 * x13);
-        let x86 = c2 * (k21 * x10 - x77) - k30 * x72 - s2 * (x80 - k9 * x14);
-        let x87 = x1 + x15;
-        let x88 = c4 * x83 + k6 * (s4 * x10) - k23 * x78;
-        let x89 = k9 * x13 - x84;
-        let cm11 = k31 * (qd4 * x67 + qd5 * x82 - qd2 * x57 - qd3 * x63);
-        let x90 = qd2
-            * (c2 * (x45 + x46 - k19 * x38) + s2 * (x33 + q3 * x47 - k21 * c5 + k32)
-                - k18 * (s2 * (-k12 * q3 - k9 * c5 + k11) - x54));
-        let x91 = qd3 * x58;
-        let x92 = x90 + x91 + qd4 * x71 + qd5 * x85;
-        let x93 = x90 + x91 + qd4 * x59 + qd5 * x61 - qd1 * x57 - k33 * (qd6 * x6);
-        let cm12 = k31 * (x92 + x93);
-        let x94 = qd2 * x58;
-        let x95 = qd4 * x64;
-        let x96 = qd5 * x65;
-        let x97 = x94 + x95 + k9 * x96;
-        let x98 = x94 - x95 - k9 * x96 - qd1 * x63;
-        let cm13 = k31 * (x97 + x98);
-        let x99 = qd3 * x64;
-        let x100 = qd4 * (-k34 * x66 - s2 * (x33 + q3 * (k8 * s4 - k9 * x2)));
-        let x101 = qd2 * x59 + x100 + qd5 * x86 - x99;
-        let x102 = x99 + x100 + qd1 * x67 + qd2 * x71 + qd5 * x73 - k33 * (qd6 * x74);
-        let cm14 = k31 * (x101 + x102);
-        let x103 = qd3 * x65;
-        let x104 = qd5
-            * (c2 * (k6 * s5 - k21 * x3) - k30 * (-x4 - x5)
-                - s2 * (k21 * c5 - k6 * x11 - k9 * (q3 * x2)));
-        let x105 = qd2 * x61 + qd4 * x73 + x104 - k9 * x103;
-        let x106 = k9 * x103 + x104 + qd1 * x82 + qd2 * x85 + qd4 * x86
-            - k33 * (qd6 * x87);
-        let cm15 = k31 * (x105 + x106);
-        let cm16 = k35 * (-qd2 * x6 - qd4 * x74 - qd5 * x87);
-        let cm21 = k31 * (x92 - x93);
-        let cm22 = k31 * (qd3 * x62 + qd4 * x75 + qd5 * x88);
-        let x107 = qd4 * x30;
-        let x108 = qd5 * x11;
-        let x109 = -x107 - k9 * x108;
-        let x110 = qd1 * x58;
-        let x111 = x107 + k9 * x108 + x110 + qd2 * x62;
-        let cm23 = k31 * (x109 + x111 - x110);
-        let x112 = qd3 * x30;
-        let x113 = qd4 * (x35 - x70);
-        let x114 = x112 + x113 + qd5 * x89;
-        let x115 = x113 + qd1 * x71 + qd2 * x75 + qd5 * x76 + k33 * (qd6 * x3) - x112;
-        let x116 = qd1 * x59;
-        let cm24 = k31 * (x114 + x115 - x116);
-        let x117 = qd3 * x11;
-        let x118 = qd5 * (k6 * x10 - k9 * (q3 * x3));
-        let x119 = k9 * x117 + qd4 * x76 + x118;
-        let x120 = x118 + qd1 * x85 + qd2 * x88 + qd4 * x89 - k9 * x117
-            - k33 * (qd6 * x10);
-        let x121 = qd1 * x61;
-        let cm25 = k31 * (x119 + x120 - x121);
-        let x122 = k33 * (qd4 * x3 - qd5 * x10);
-        let x123 = k33 * (qd1 * x6);
-        let cm26 = k31 * (x122 + x123);
-        let cm31 = k31 * (x97 - x98);
-        let cm32 = k31 * (x109 + x110 - x111);
-        let x124 = qd1 * x64;
-        let x125 = qd2 * x30;
-        let x126 = x124 - x125;
-        let x127 = x125 - x124;
-        let cm34 = k31 * (x126 - x127);
-        let x128 = qd5 * c5;
-        let x129 = qd1 * x65;
-        let x130 = qd2 * x11;
-        let x131 = k9 * (x129 - x128 - x130);
-        let x132 = k9 * (x130 - x129);
-        let cm35 = k31 * (x131 - k9 * x128 - x132);
-        let cm41 = k31 * (x101 - x102);
-        let cm42 = k31 * (x114 + x116 - x115);
-        let cm43 = k31 * (x127 - x126);
-        let cm44 = -k31 * (qd5 * x77);
-        let x133 = qd5 * s5;
-        let x134 = k6 * x133 + qd1 * x86 + qd2 * x89 - qd4 * x77 - k33 * (qd6 * s5);
-        let x135 = qd1 * x73 + qd2 * x76;
-        let cm45 = k31 * (k6 * x133 + x134 - x135);
-        let x136 = k33 * (qd2 * x3 - qd1 * x74);
-        let cm46 = -k35 * x133 - k31 * x136;
-        let cm51 = k31 * (x105 - x106);
-        let cm52 = k31 * (x119 + x121 - x120);
-        let cm53 = k31 * (x132 - k9 * x128 - x131);
-        let cm54 = k31 * (k6 * x133 + x135 - x134);
-        let x137 = k33 * (-qd4 * s5 - qd1 * x87 - qd2 * x10);
-        let cm56 = -k31 * x137;
-        let cm62 = k31 * (x122 - x123);
-        let cm64 = k31 * x136 - k35 * x133;
-        let cm65 = k31 * x137;
+        let x7 = c4 * c5;
+        let x8 = c5 * s4;
+        let x9 = -k0 * s4 - k1 * x2;
+        let x10 = k0 * c4 - k1 * x3;
+        let x11 = q3 * x7;
+        let x12 = q3 * x8;
+        let x13 = s2 * x8;
+        let x14 = c5 * c5;
+        let x15 = s5 * s5;
+        let x16 = c5 * s5;
+        let x17 = -k2 * x14 - k3 * x15;
+        let x18 = k3 * x14 + k2 * x15 + k4;
+        let x19 = -k1 * c5 - k5;
+        let x20 = -k6 * c4 - k7 * x3;
+        let x21 = k7 * x2 - k6 * s4;
+        let x22 = c4 * x16;
+        let x23 = s4 * x16;
+        let x24 = c4 * x19;
+        let x25 = -k8 * x22 - s4 * x19;
+        let x26 = x24 - k8 * x23;
+        let x27 = q3 * x20;
+        let x28 = q3 * x21 - x25;
+        let x29 = s2 * x21;
+        let x30 = k6 * c4 + k7 * x3;
+        let x31 = s4 * x18;
+        let x32 = k1 * x3 + c4 * x18;
+        let x33 = x31 - k1 * x2;
+        let x34 = s4 * x32;
+        let x35 = c4 * x9;
+        let x36 = -x21 - k9;
+        let x37 = q3 * (-k7 * c5 + k10);
+        let x38 = q3 * q3;
+        let x39 = k11 * x38 - k12 * x37;
+        let x40 = q3 * x30 - x26;
+        let x41 = k13 * x21 + k12 * x37 + x39 - x17 - k11 * x38 + k14;
+        let x42 = k13 * x21 + s4 * x33 + c4 * x10 + x39 + k15;
+        let x43 = c2 * x30;
+        let x44 = s2 * x40;
+        let x45 = c2 * x40;
+        let x46 = s2 * (x44 + c2 * x41) - s2 * (c2 * x42 - x44) - c2 * (x45 - s2 * x41)
+            - c2 * (s2 * x42 + x45);
+        let x47 = -k16 * c2 - c2 * x36;
+        let x48 = k17 * x29 - c2 * (x26 + x27) - s2 * (k18 * x21 - x17 + k4);
+        let x49 = k7 * (-x1 - x13);
+        let x50 = -c2 * (k19 * s5 + x10 + k7 * x11) - s2 * (k19 * x8 - k1 * c5)
+            - k17 * x49;
+        let x51 = k20 * q3 + k21 * c5 - k22;
+        let x52 = -s2 * (x43 + s2 * x51)
+            - c2 * (s2 * x30 + c2 * (x51 - k20 * q3 - k21 * c5 + k22));
+        let x53 = s2 * x20;
+        let x54 = s2 * x7;
+        let x55 = c2 * x20;
+        let x56 = s2 * (s2 * (k13 * x20 + x34 + x35 + c4 * x33 - s4 * x10) + c2 * x28)
+            + c2 * (s2 * x28 + k13 * x55) - k23 * x20;
+        let x57 = k1 * x2 - x31;
+        let x58 = k1 * x3 - k0 * c4;
+        let x59 = k8 * x23 - x24;
+        let x60 = k17 * x29 + s2 * (c4 * x32 + s4 * x57 + c4 * x58 - k18 * x21 - s4 * x9)
+            - c2 * (x59 - x27);
+        let x61 = c2 * x7;
+        let x62 = -k24 * x61 - s2 * (x9 - k7 * x12);
+        let x63 = s2 * x2;
+        let x64 = c4 * x57 - x34 - x35 - s4 * x58;
+        let x65 = k7 * x11 - x58;
+        let x66 = q3 * s5;
+        let x67 = x14 - x15;
+        let x68 = k1 * x2 - k8 * (s4 * x67);
+        let x69 = k7 * x12 - x68;
+        let x70 = s2
+            * (s2 * (k25 * x7 + s4 * (-k1 * x7 - k26 * x23) - k1 * (c4 * x8) - k21 * x66)
+                + c2 * x69) + c2 * (s2 * x69 + c2 * (k25 * x7 + k26 * x16)) - k27 * x7;
+        let x71 = k1 * x8 - k26 * x22;
+        let x72 = -k1 * x3 - k8 * (c4 * x67);
+        let x73 = s2 * (s4 * x71 - k19 * x8 - k1 * (c4 * x7)) - k17 * x49
+            - c2 * (k19 * s5 + x72 - k7 * x11);
+        let x74 = c2 * (k19 * x7 + k26 * x16) - k28 * x61 - s2 * (x68 - k7 * x12);
+        let x75 = x1 + x13;
+        let x76 = c4 * x71 + k1 * (s4 * x7) - k21 * x66;
+        let x77 = k7 * x11 - x72;
+        let cm11 = k29 * (qd4 * x56 + qd5 * x70 - qd2 * x46 - qd3 * x52);
+        let x78 = qd2
+            * (c2 * (x34 + x35 - k18 * x30) + s2 * (x25 + q3 * x36 - k19 * c5 + k30)
+                - k17 * (s2 * (-k11 * q3 - k7 * c5 + k10) - x43));
+        let x79 = qd3 * x47;
+        let x80 = x78 + x79 + qd4 * x60 + qd5 * x73;
+        let x81 = x78 + x79 + qd4 * x48 + qd5 * x50 - qd1 * x46 - k2 * (qd6 * x6);
+        let cm12 = k29 * (x80 + x81);
+        let x82 = qd2 * x47;
+        let x83 = qd4 * x53;
+        let x84 = qd5 * x54;
+        let x85 = x82 + x83 + k7 * x84;
+        let x86 = x82 - x83 - k7 * x84 - qd1 * x52;
+        let cm13 = k29 * (x85 + x86);
+        let x87 = qd3 * x53;
+        let x88 = qd4 * (-k31 * x55 - s2 * (x25 + q3 * (k6 * s4 - k7 * x2)));
+        let x89 = qd2 * x48 + x88 + qd5 * x74 - x87;
+        let x90 = x87 + x88 + qd1 * x56 + qd2 * x60 + qd5 * x62 - k2 * (qd6 * x63);
+        let cm14 = k29 * (x89 + x90);
+        let x91 = qd3 * x54;
+        let x92 = qd5
+            * (c2 * (k1 * s5 - k19 * x3) - k28 * (-x4 - x5)
+                - s2 * (k19 * c5 - k1 * x8 - k7 * (q3 * x2)));
+        let x93 = qd2 * x50 + qd4 * x62 + x92 - k7 * x91;
+        let x94 = k7 * x91 + x92 + qd1 * x70 + qd2 * x73 + qd4 * x74 - k2 * (qd6 * x75);
+        let cm15 = k29 * (x93 + x94);
+        let cm16 = k32 * (-qd2 * x6 - qd4 * x63 - qd5 * x75);
+        let cm21 = k29 * (x80 - x81);
+        let cm22 = k29 * (qd3 * x51 + qd4 * x64 + qd5 * x76);
+        let x95 = qd4 * x21;
+        let x96 = qd5 * x8;
+        let x97 = -x95 - k7 * x96;
+        let x98 = qd1 * x47;
+        let x99 = x95 + k7 * x96 + x98 + qd2 * x51;
+        let cm23 = k29 * (x97 + x99 - x98);
+        let x100 = qd3 * x21;
+        let x101 = qd4 * (x27 - x59);
+        let x102 = x100 + x101 + qd5 * x77;
+        let x103 = x101 + qd1 * x60 + qd2 * x64 + qd5 * x65 + k2 * (qd6 * x3) - x100;
+        let x104 = qd1 * x48;
+        let cm24 = k29 * (x102 + x103 - x104);
+        let x105 = qd3 * x8;
+        let x106 = qd5 * (k1 * x7 - k7 * (q3 * x3));
+        let x107 = k7 * x105 + qd4 * x65 + x106;
+        let x108 = x106 + qd1 * x73 + qd2 * x76 + qd4 * x77 - k7 * x105
+            - k2 * (qd6 * x7);
+        let x109 = qd1 * x50;
+        let cm25 = k29 * (x107 + x108 - x109);
+        let x110 = k2 * (qd4 * x3 - qd5 * x7);
+        let x111 = k2 * (qd1 * x6);
+        let cm26 = k29 * (x110 + x111);
+        let cm31 = k29 * (x85 - x86);
+        let cm32 = k29 * (x97 + x98 - x99);
+        let x112 = qd1 * x53;
+        let x113 = qd2 * x21;
+        let x114 = x112 - x113;
+        let x115 = x113 - x112;
+        let cm34 = k29 * (x114 - x115);
+        let x116 = qd5 * c5;
+        let x117 = qd1 * x54;
+        let x118 = qd2 * x8;
+        let x119 = k7 * (x117 - x116 - x118);
+        let x120 = k7 * (x118 - x117);
+        let cm35 = k29 * (x119 - k7 * x116 - x120);
+        let cm41 = k29 * (x89 - x90);
+        let cm42 = k29 * (x102 + x104 - x103);
+        let cm43 = k29 * (x115 - x114);
+        let cm44 = k8 * (qd5 * x16);
+        let x121 = qd5 * s5;
+        let x122 = k1 * x121 + qd1 * x74 + qd2 * x77 + k26 * (qd4 * x16)
+            - k2 * (qd6 * s5);
+        let x123 = qd1 * x62 + qd2 * x65;
+        let cm45 = k29 * (k1 * x121 + x122 - x123);
+        let x124 = k2 * (qd2 * x3 - qd1 * x63);
+        let cm46 = -k32 * x121 - k29 * x124;
+        let cm51 = k29 * (x93 - x94);
+        let cm52 = k29 * (x107 + x109 - x108);
+        let cm53 = k29 * (x120 - k7 * x116 - x119);
+        let cm54 = k29 * (k1 * x121 + x123 - x122);
+        let x125 = k2 * (-qd4 * s5 - qd1 * x75 - qd2 * x7);
+        let cm56 = -k29 * x125;
+        let cm62 = k29 * (x110 - x111);
+        let cm64 = k29 * x124 - k32 * x121;
+        let cm65 = k29 * x125;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -984,7 +957,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 40 additions, 71 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 10 additions, 26 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -995,63 +968,31 @@ impl ::dh_model::Robot<6> for Stanford {
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
-        let q6 = q[5];
-        let k0: Real = ::dh_model::nalgebra::convert(9.81);
-        let k1: Real = ::dh_model::nalgebra::convert(0.63);
-        let k2: Real = ::dh_model::nalgebra::convert(0.51);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0185409);
-        let k4: Real = ::dh_model::nalgebra::convert(0.79254);
-        let k5: Real = ::dh_model::nalgebra::convert(0.35657999999999995);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00189);
-        let k7: Real = ::dh_model::nalgebra::convert(10.594800000000001);
-        let k8: Real = ::dh_model::nalgebra::convert(11.183400000000002);
-        let k9: Real = ::dh_model::nalgebra::convert(16.775100000000002);
-        let k10: Real = ::dh_model::nalgebra::convert(0.5721192);
-        let k11: Real = ::dh_model::nalgebra::convert(0.9747216000000001);
-        let k12: Real = ::dh_model::nalgebra::convert(3.4980497999999995);
-        let k13: Real = ::dh_model::nalgebra::convert(41.6925);
-        let k14: Real = ::dh_model::nalgebra::convert(268.79154750000004);
-        let k15: Real = ::dh_model::nalgebra::convert(0.154);
-        let k16: Real = ::dh_model::nalgebra::convert(49.1481);
-        let k17: Real = ::dh_model::nalgebra::convert(52.64845515000001);
-        let k18: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k0: Real = ::dh_model::nalgebra::convert(63.47070000000001);
+        let k1: Real = ::dh_model::nalgebra::convert(0.79443);
+        let k2: Real = ::dh_model::nalgebra::convert(9.81);
+        let k3: Real = ::dh_model::nalgebra::convert(2.9259306);
+        let k4: Real = ::dh_model::nalgebra::convert(7.7933583);
+        let k5: Real = ::dh_model::nalgebra::convert(269.76626910000005);
+        let k6: Real = ::dh_model::nalgebra::convert(1.28845521);
         let (s2, c2) = q2.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
+        let g3 = k0 * c2;
         let x1 = s2 * s4;
         let x2 = c4 * s2;
         let x3 = -c2 * s5 - c5 * x1;
-        let x4 = k0 * x3;
-        let x5 = s5 * x1 - c2 * c5;
-        let x6 = c6 * x3 - s6 * x2;
-        let x7 = -c6 * x2 - s6 * x3;
-        let x8 = k0 * (s6 * x6);
-        let x9 = k0 * (c6 * x7);
-        let x10 = k0 * (c6 * x6) - (k0 * (s6 * x7));
-        let x11 = k1 * x4 + k2 * x10;
-        let x12 = k3 * x2 + k4 * (-x8 - x9) - k5 * (k0 * x5);
-        let g5 = k6 * x4 + k4 * x10;
-        let x13 = c5 * x11 - k7 * x1 - k8 * (s5 * x5);
-        let x14 = k2 * (x8 + x9) - k9 * x2;
-        let x15 = k7 * c2 - s5 * x11 - k8 * (c5 * x5);
-        let x16 = c5 * x12 - k10 * c2 - k11 * x2 - k12 * (s5 * x3);
-        let x17 = k11 * x1 + g5;
-        let g4 = -k10 * x1 - s5 * x12 - k12 * (c5 * x3);
-        let x18 = s4 * x13 + c4 * x14;
-        let x19 = x18 - k13 * s2;
-        let g3 = k13 * c2 + x15;
-        let g2 = k14 * s2 + s4 * x17 + q3 * x19 - c4 * x16;
-        let g1 = -k15 * (c2 * (x19 - k16 * s2) - s2 * (-k16 * c2 - g3))
-            - s2
-                * (s4 * x16 + c4 * x17 + q3 * (c4 * x13 - s4 * x14) - k17 * c2
-                    - k18 * x15) - c2 * (k17 * s2 - g4 - k18 * x18);
+        let g5 = k1 * (k2 * x3);
+        let x4 = k3 * c2 + k4 * (c5 * x2);
+        let g4 = k3 * x1 - k4 * (s5 * x2);
+        let g2 = k5 * s2 + k4 * (s4 * x3) - c4 * x4 - k0 * (q3 * s2);
+        let g1 = c2 * (g4 - k6 * s2) - s2 * (s4 * x4 + k4 * (c4 * x3) - k6 * c2);
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
         >::from_column_slice(&[g1, g2, g3, g4, g5, ::dh_model::nalgebra::zero::<Real>()])
     }
-    /// Straight-line code: 176 additions, 221 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 123 additions, 162 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1077,46 +1018,29 @@ impl ::dh_model::Robot<6> for Stanford {
         let qdd4 = qdd[3];
         let qdd5 = qdd[4];
         let qdd6 = qdd[5];
-        let k0: Real = ::dh_model::nalgebra::convert(9.81);
-        let k1: Real = ::dh_model::nalgebra::convert(0.154);
-        let k2: Real = ::dh_model::nalgebra::convert(2.0);
-        let k3: Real = ::dh_model::nalgebra::convert(0.5562149249999999);
-        let k4: Real = ::dh_model::nalgebra::convert(179.15618824999999);
-        let k5: Real = ::dh_model::nalgebra::convert(0.007751382499989518);
+        let k0: Real = ::dh_model::nalgebra::convert(0.154);
+        let k1: Real = ::dh_model::nalgebra::convert(2.0);
+        let k2: Real = ::dh_model::nalgebra::convert(9.81);
+        let k3: Real = ::dh_model::nalgebra::convert(0.558231933);
+        let k4: Real = ::dh_model::nalgebra::convert(179.16632936999997);
+        let k5: Real = ::dh_model::nalgebra::convert(0.008666222299989517);
         let k6: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k7: Real = ::dh_model::nalgebra::convert(0.01014112);
+        let k7: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
         let k8: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k9: Real = ::dh_model::nalgebra::convert(0.00414928);
-        let k10: Real = ::dh_model::nalgebra::convert(0.20182427999999994);
-        let k11: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k12: Real = ::dh_model::nalgebra::convert(0.0004056699999999882);
-        let k13: Real = ::dh_model::nalgebra::convert(0.51);
-        let k14: Real = ::dh_model::nalgebra::convert(0.79254);
-        let k15: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k16: Real = ::dh_model::nalgebra::convert(1.2446071600000002);
-        let k17: Real = ::dh_model::nalgebra::convert(1.2443071600000002);
-        let k18: Real = ::dh_model::nalgebra::convert(0.63);
-        let k19: Real = ::dh_model::nalgebra::convert(0.35657999999999995);
-        let k20: Real = ::dh_model::nalgebra::convert(0.00189);
-        let k21: Real = ::dh_model::nalgebra::convert(1.1400000000000001);
-        let k22: Real = ::dh_model::nalgebra::convert(0.20482994999999993);
-        let k23: Real = ::dh_model::nalgebra::convert(1.08);
-        let k24: Real = ::dh_model::nalgebra::convert(0.058320000000000004);
-        let k25: Real = ::dh_model::nalgebra::convert(0.09936);
-        let k26: Real = ::dh_model::nalgebra::convert(1.71);
-        let k27: Real = ::dh_model::nalgebra::convert(0.0142904);
-        let k28: Real = ::dh_model::nalgebra::convert(4.25);
-        let k29: Real = ::dh_model::nalgebra::convert(0.08627499999999999);
-        let k30: Real = ::dh_model::nalgebra::convert(27.39975);
-        let k31: Real = ::dh_model::nalgebra::convert(179.17418825);
-        let k32: Real = ::dh_model::nalgebra::convert(179.1659396325);
-        let k33: Real = ::dh_model::nalgebra::convert(0.3684332225);
-        let k34: Real = ::dh_model::nalgebra::convert(5.01);
-        let k35: Real = ::dh_model::nalgebra::convert(5.28054);
-        let k36: Real = ::dh_model::nalgebra::convert(5.64768916);
-        let k37: Real = ::dh_model::nalgebra::convert(184.8316287925);
-        let k38: Real = ::dh_model::nalgebra::convert(5.673440542499989);
-        let k39: Real = ::dh_model::nalgebra::convert(184.8136287925);
+        let k9: Real = ::dh_model::nalgebra::convert(0.00106974);
+        let k10: Real = ::dh_model::nalgebra::convert(1.24501283);
+        let k11: Real = ::dh_model::nalgebra::convert(0.0003);
+        let k12: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
+        let k13: Real = ::dh_model::nalgebra::convert(0.79443);
+        let k14: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
+        let k15: Real = ::dh_model::nalgebra::convert(6.470000000000001);
+        let k16: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
+        let k17: Real = ::dh_model::nalgebra::convert(27.49911);
+        let k18: Real = ::dh_model::nalgebra::convert(179.18432936999997);
+        let k19: Real = ::dh_model::nalgebra::convert(179.1769955923);
+        let k20: Real = ::dh_model::nalgebra::convert(4.5265332224999995);
+        let k21: Real = ::dh_model::nalgebra::convert(0.018);
+        let k22: Real = ::dh_model::nalgebra::convert(179.1589955923);
         let (s2, c2) = q2.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
@@ -1125,113 +1049,84 @@ impl ::dh_model::Robot<6> for Stanford {
         let x2 = qd1 * c2;
         let x3 = qdd1 * s2;
         let x4 = qdd1 * c2;
-        let x5 = -k0 * s2 - k1 * x4;
-        let x6 = k1 * x3 - k0 * c2;
-        let x7 = qd2 * x2;
-        let x8 = qd2 * x1;
-        let x9 = -x3 - x7;
-        let x10 = x8 - x4;
-        let x11 = x1 * x1;
-        let x12 = x1 * x2;
-        let x13 = x11 + qd2 * qd2;
-        let x14 = -x7 - x9;
-        let x15 = x9 - x7;
-        let x16 = x11 + x2 * x2;
-        let x17 = k1 * (qd1 * qd1) + q3 * x15 - k2 * (qd3 * x1);
-        let x18 = x5 + k2 * (qd2 * qd3) - q3 * (x12 - qdd2);
-        let x19 = qdd3 - x6 - q3 * x13;
-        let x20 = x8 - x10;
-        let x21 = k3 * x2 - k4 * qd2;
-        let x22 = k5 * x2 - k3 * qd2;
-        let x23 = x17 - k6 * x16;
-        let x24 = x18 + k6 * x20;
-        let x25 = k6 * x14 + x19;
-        let x26 = -qd2 * c4 - s4 * x1;
-        let x27 = qd2 * s4 - c4 * x1;
-        let x28 = c4 * x23 + s4 * x24;
-        let x29 = c4 * x24 - s4 * x23;
-        let x30 = qd4 + x2;
-        let x31 = s4 * x9 + qd4 * x27 - qdd2 * c4;
-        let x32 = c4 * x9 + qdd2 * s4 - qd4 * x26;
-        let x33 = qdd4 - x10;
-        let x34 = x26 * x26;
-        let x35 = x26 * x27;
-        let x36 = x26 * x30;
-        let x37 = x27 * x30;
-        let x38 = k7 * x27 - k8 * x30;
-        let x39 = k9 * x30 - k8 * x27;
-        let x40 = c5 * x26 - s5 * x30;
-        let x41 = -c5 * x30 - s5 * x26;
-        let x42 = c5 * x28 - s5 * x25;
-        let x43 = -c5 * x25 - s5 * x28;
-        let x44 = qd5 + x27;
-        let x45 = c5 * x31 + qd5 * x41 - s5 * x33;
-        let x46 = -c5 * x33 - s5 * x31 - qd5 * x40;
-        let x47 = qdd5 + x32;
-        let x48 = x40 * x40;
-        let x49 = x40 * x41;
-        let x50 = x40 * x44;
-        let x51 = x41 * x44;
-        let x52 = k10 * x41 + k11 * x44;
-        let x53 = k11 * x41 + k12 * x44;
-        let x54 = c6 * x40 + s6 * x44;
-        let x55 = c6 * x44 - s6 * x40;
-        let x56 = c6 * x42 + s6 * x29;
-        let x57 = c6 * x29 - s6 * x42;
-        let x58 = qd6 - x41;
-        let x59 = c6 * x45 + s6 * x47 + qd6 * x55;
-        let x60 = c6 * x47 - s6 * x45 - qd6 * x54;
-        let x61 = qdd6 - x46;
-        let x62 = x54 * x58;
-        let x63 = x55 * x58;
-        let x64 = k13 * x56 + k14 * (x60 + x62);
-        let x65 = k13 * x57 + k14 * (x63 - x59);
-        let tau6 = k15 * x61;
-        let x66 = k16 * x59 - k14 * x57 - k17 * x63;
-        let x67 = k14 * x56 + k16 * x60 + k17 * x62;
-        let x68 = k18 * x42 + k19 * (x46 + x50) + c6 * x64 - k20 * (x49 - x47)
-            - s6 * x65;
-        let x69 = k21 * x43 + k20 * (x48 + x44 * x44) + k19 * (x51 - x45)
-            + k14 * (x54 * x54 + x55 * x55);
-        let x70 = k22 * x45 + x41 * x53 + c6 * x66 - k20 * x29 - k19 * x43 - x44 * x52
-            - s6 * x67;
-        let x71 = k19 * x42 + k10 * x46 + k11 * x47 + k22 * x50 - x40 * x53 - k15 * x61;
-        let tau5 = k20 * x42 + k11 * x46 + k12 * x47 + x40 * x52 + s6 * x66 + c6 * x67
-            - k22 * x49;
-        let x72 = k23 * x28 + c5 * x68 - k24 * (x35 - x33) - k25 * (x32 + x36)
-            - s5 * x69;
-        let x73 = k26 * x29 + k24 * (x34 + x30 * x30) + s6 * x64 + c6 * x65
-            - k25 * (x37 - x31) - k20 * (x45 + x51) - k19 * (x48 + x41 * x41);
-        let x74 = k23 * x25 + k25 * (x34 + x27 * x27) - k24 * (x31 + x37) - s5 * x68
-            - c5 * x69;
-        let x75 = k25 * x29 + k27 * x31 + x27 * x39 + c5 * x70 - k24 * x25 - x30 * x38
-            - s5 * x71;
-        let x76 = k7 * x32 + k27 * x36 + tau5 - k25 * x28 - k8 * x33 - x26 * x39;
-        let tau4 = k24 * x28 + k9 * x33 + x26 * x38 - k8 * x32 - k27 * x35 - s5 * x70
-            - c5 * x71;
-        let x77 = s4 * x72 + c4 * x73;
-        let x78 = k28 * x18 + k29 * x20 + x77 - k30 * (qdd2 - x12);
-        let tau3 = k30 * x13 + k29 * x14 + k28 * x19 + x74;
-        let tau2 = k31 * qdd2 + k3 * x10 + x1 * x22 + s4 * x76 + q3 * x78 - k32 * x12
-            - k30 * x18 - c4 * x75;
-        let tau1 = k33 * qdd1
-            - k1
-                * (c2 * (k34 * x5 + x78 - k35 * (x10 - x8))
-                    - s2 * (k34 * x6 - k35 * x14 - tau3))
+        let x5 = qd2 * x2;
+        let x6 = qd2 * x1;
+        let x7 = -x3 - x5;
+        let x8 = x6 - x4;
+        let x9 = x1 * x1;
+        let x10 = x1 * x2;
+        let x11 = x9 + qd2 * qd2;
+        let x12 = -x5 - x7;
+        let x13 = x7 - x5;
+        let x14 = x9 + x2 * x2;
+        let x15 = k0 * (qd1 * qd1) + q3 * x13 - k1 * (qd3 * x1);
+        let x16 = k1 * (qd2 * qd3) - k2 * s2 - k0 * x4 - q3 * (x10 - qdd2);
+        let x17 = qdd3 + k2 * c2 - k0 * x3 - q3 * x11;
+        let x18 = x6 - x8;
+        let x19 = k3 * x2 - k4 * qd2;
+        let x20 = k5 * x2 - k3 * qd2;
+        let x21 = x15 - k6 * x14;
+        let x22 = x16 + k6 * x18;
+        let x23 = k6 * x12 + x17;
+        let x24 = -qd2 * c4 - s4 * x1;
+        let x25 = qd2 * s4 - c4 * x1;
+        let x26 = c4 * x21 + s4 * x22;
+        let x27 = qd4 + x2;
+        let x28 = s4 * x7 + qd4 * x25 - qdd2 * c4;
+        let x29 = c4 * x7 + qdd2 * s4 - qd4 * x24;
+        let x30 = qdd4 - x8;
+        let x31 = x27 * x27;
+        let x32 = x24 * x25;
+        let x33 = x24 * x27;
+        let x34 = k7 * x27 - k8 * x25;
+        let x35 = c5 * x24 - s5 * x27;
+        let x36 = -c5 * x27 - s5 * x24;
+        let x37 = qd5 + x25;
+        let x38 = c5 * x28 + qd5 * x36 - s5 * x30;
+        let x39 = -c5 * x30 - s5 * x28 - qd5 * x35;
+        let x40 = qdd5 + x29;
+        let x41 = x37 * x37;
+        let x42 = x35 * x36;
+        let x43 = x35 * x37;
+        let x44 = x42 - x40;
+        let x45 = x35 * x35 + x41;
+        let x46 = k9 * x36 + k10 * x37;
+        let x47 = qd6 - x36;
+        let x48 = qdd6 - x39;
+        let x49 = (c6 * x35 + s6 * x37) * x47;
+        let x50 = (c6 * x37 - s6 * x35) * x47;
+        let tau6 = k11 * x48;
+        let x51 = k12 * x38 + x36 * x46 + k11 * (c6 * x50 + s6 * x49)
+            - k13 * (c4 * x22 - s4 * x21) - k9 * x41;
+        let x52 = k9 * x40 + k12 * x43 - x35 * x46 - k11 * x48;
+        let tau5 = k13 * (c5 * x26 - s5 * x23) + k10 * x40 + k9 * (x39 + x43)
+            + k11 * (s6 * x50 - c6 * x49) - k12 * x42;
+        let x53 = k14 * (x32 - x30) + k13 * (-c5 * x44 - s5 * x45);
+        let x54 = -k14 * (x24 * x24 + x31) - k13 * (x38 + x36 * x37);
+        let x55 = k14 * (x28 + x25 * x27) - k13 * (c5 * x45 - s5 * x44);
+        let x56 = k14 * x23 + k7 * x28 + k8 * x31 + x25 * x34 + c5 * x51 - s5 * x52;
+        let x57 = k7 * x33 + tau5 - k8 * x30 - x24 * x34;
+        let tau4 = k8 * (-x29 - x33) + k7 * (x30 - x32) - k14 * x26 - s5 * x51
+            - c5 * x52;
+        let x58 = s4 * x53 + c4 * x54;
+        let x59 = k15 * x16 + k16 * x18 + x58 - k17 * (qdd2 - x10);
+        let tau3 = k17 * x11 + k16 * x12 + k15 * x17 + x55;
+        let tau2 = k18 * qdd2 + k3 * x8 + x1 * x20 + s4 * x57 + q3 * x59 - k19 * x10
+            - k17 * x16 - c4 * x56;
+        let tau1 = k20 * qdd1 - k0 * (c2 * x59 + s2 * tau3)
             - s2
-                * (k35 * x6 + k36 * x7 + k37 * x9 + x2 * x21 + qd2 * x22 + s4 * x75
-                    + c4 * x76
-                    + q3 * (k28 * x17 + c4 * x72 - k30 * x15 - k29 * x16 - s4 * x73)
-                    - k30 * x17 - k29 * x19 - k6 * x74)
+                * (k19 * x7 + x2 * x19 + qd2 * x20 + s4 * x56 + c4 * x57
+                    + q3 * (k15 * x15 + c4 * x53 - k17 * x13 - k16 * x14 - s4 * x54)
+                    - k21 * x5 - k17 * x15 - k16 * x17 - k6 * x55)
             - c2
-                * (k3 * qdd2 + k38 * x10 - k35 * x5 - k39 * x8 - k29 * x18 - x1 * x21
-                    - tau4 - k6 * x77);
+                * (k3 * qdd2 + k5 * x8 - k22 * x6 - k16 * x16 - x1 * x19 - tau4
+                    - k6 * x58);
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
         >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6])
     }
-    /// Straight-line code: 284 additions, 385 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 227 additions, 320 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1257,242 +1152,191 @@ impl ::dh_model::Robot<6> for Stanford {
         let tau4 = tau[3];
         let tau5 = tau[4];
         let tau6 = tau[5];
-        let k0: Real = ::dh_model::nalgebra::convert(1.2446071600000002);
-        let k1: Real = ::dh_model::nalgebra::convert(0.20482994999999993);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0004056699999999882);
-        let k3: Real = ::dh_model::nalgebra::convert(0.20212427999999993);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0142904);
-        let k5: Real = ::dh_model::nalgebra::convert(0.010546789999999988);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k7: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k8: Real = ::dh_model::nalgebra::convert(0.79443);
-        let k9: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
-        let k10: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k11: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k12: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k13: Real = ::dh_model::nalgebra::convert(2.0);
-        let k14: Real = ::dh_model::nalgebra::convert(0.0406);
-        let k15: Real = ::dh_model::nalgebra::convert(184.8325436323);
-        let k16: Real = ::dh_model::nalgebra::convert(5.678504662299989);
-        let k17: Real = ::dh_model::nalgebra::convert(0.308);
-        let k18: Real = ::dh_model::nalgebra::convert(1.0261664455000001);
-        let k19: Real = ::dh_model::nalgebra::convert(0.5562149249999999);
-        let k20: Real = ::dh_model::nalgebra::convert(179.15618824999999);
-        let k21: Real = ::dh_model::nalgebra::convert(0.007751382499989518);
-        let k22: Real = ::dh_model::nalgebra::convert(0.01014112);
-        let k23: Real = ::dh_model::nalgebra::convert(0.00414928);
-        let k24: Real = ::dh_model::nalgebra::convert(0.20182427999999994);
-        let k25: Real = ::dh_model::nalgebra::convert(9.81);
-        let k26: Real = ::dh_model::nalgebra::convert(0.154);
-        let k27: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k28: Real = ::dh_model::nalgebra::convert(0.51);
-        let k29: Real = ::dh_model::nalgebra::convert(0.79254);
-        let k30: Real = ::dh_model::nalgebra::convert(1.2443071600000002);
-        let k31: Real = ::dh_model::nalgebra::convert(0.63);
-        let k32: Real = ::dh_model::nalgebra::convert(0.35657999999999995);
-        let k33: Real = ::dh_model::nalgebra::convert(0.00189);
-        let k34: Real = ::dh_model::nalgebra::convert(1.1400000000000001);
-        let k35: Real = ::dh_model::nalgebra::convert(1.08);
-        let k36: Real = ::dh_model::nalgebra::convert(0.058320000000000004);
-        let k37: Real = ::dh_model::nalgebra::convert(0.09936);
-        let k38: Real = ::dh_model::nalgebra::convert(1.71);
-        let k39: Real = ::dh_model::nalgebra::convert(27.39975);
-        let k40: Real = ::dh_model::nalgebra::convert(4.25);
-        let k41: Real = ::dh_model::nalgebra::convert(49.1481);
-        let k42: Real = ::dh_model::nalgebra::convert(0.08627499999999999);
-        let k43: Real = ::dh_model::nalgebra::convert(54.7995);
-        let k44: Real = ::dh_model::nalgebra::convert(51.80209740000001);
-        let k45: Real = ::dh_model::nalgebra::convert(179.1839396325);
-        let k46: Real = ::dh_model::nalgebra::convert(179.14018825000002);
-        let k47: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
-        let k48: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k49: Real = ::dh_model::nalgebra::convert(0.99638);
-        let k50: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
-        let k51: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k52: Real = ::dh_model::nalgebra::convert(179.17418825);
-        let k53: Real = ::dh_model::nalgebra::convert(179.1659396325);
+        let k0: Real = ::dh_model::nalgebra::convert(1.24501283);
+        let k1: Real = ::dh_model::nalgebra::convert(0.00106974);
+        let k2: Real = ::dh_model::nalgebra::convert(0.0003);
+        let k3: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
+        let k4: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
+        let k5: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
+        let k6: Real = ::dh_model::nalgebra::convert(0.79443);
+        let k7: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
+        let k8: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
+        let k9: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
+        let k10: Real = ::dh_model::nalgebra::convert(27.49911);
+        let k11: Real = ::dh_model::nalgebra::convert(6.470000000000001);
+        let k12: Real = ::dh_model::nalgebra::convert(2.0);
+        let k13: Real = ::dh_model::nalgebra::convert(0.0406);
+        let k14: Real = ::dh_model::nalgebra::convert(179.1769955923);
+        let k15: Real = ::dh_model::nalgebra::convert(0.21463978229998945);
+        let k16: Real = ::dh_model::nalgebra::convert(0.308);
+        let k17: Real = ::dh_model::nalgebra::convert(4.639522714499999);
+        let k18: Real = ::dh_model::nalgebra::convert(0.558231933);
+        let k19: Real = ::dh_model::nalgebra::convert(179.16632936999997);
+        let k20: Real = ::dh_model::nalgebra::convert(0.008666222299989517);
+        let k21: Real = ::dh_model::nalgebra::convert(9.81);
+        let k22: Real = ::dh_model::nalgebra::convert(0.154);
+        let k23: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k24: Real = ::dh_model::nalgebra::convert(54.99822);
+        let k25: Real = ::dh_model::nalgebra::convert(179.1949955923);
+        let k26: Real = ::dh_model::nalgebra::convert(179.15032937);
+        let k27: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
+        let k28: Real = ::dh_model::nalgebra::convert(0.99638);
+        let k29: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
+        let k30: Real = ::dh_model::nalgebra::convert(179.18432936999997);
         let (s2, c2) = q2.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
         let (s6, c6) = q6.sin_cos();
         let x1 = c4 * s5;
         let x2 = s4 * s5;
-        let x3 = k0 * (c6 * c6 + s6 * s6);
-        let x4 = x3 + k1;
-        let x5 = x3 + k2;
-        let x6 = c5 * s4;
-        let x7 = c5 * x4;
-        let x8 = s5 * x7 - k3 * (c5 * s5);
-        let x9 = -s5 * (s5 * x4) - k3 * (c5 * c5);
-        let x10 = c5 * x7 + k3 * (s5 * s5) + k4;
-        let x11 = x3 + k5;
-        let x12 = -k6 * c5 - k7;
-        let x13 = k8 * x1 - k9 * s4;
-        let x14 = -c4 * x8 - s4 * x12;
-        let x15 = c4 * x12 - s4 * x8;
-        let x16 = k9 * c4 + k8 * x2;
-        let x17 = k6 * x2 + c4 * x10;
-        let x18 = -k6 * x1 - s4 * x11;
-        let x19 = -x13 - k10;
-        let x20 = q3 * (-k8 * c5 + k11);
-        let x21 = q3 * q3;
-        let x22 = k12 * x21 - k13 * x20;
-        let x23 = q3 * x16 - x15;
+        let x3 = c5 * s4;
+        let x4 = -k0 * s4 - k1 * x1;
+        let x5 = k0 * c4 - k1 * x2;
+        let x6 = c5 * c5;
+        let x7 = s5 * s5;
+        let x8 = c5 * s5;
+        let x9 = -k2 * x6 - k3 * x7;
+        let x10 = k3 * x6 + k2 * x7 + k4;
+        let x11 = -k1 * c5 - k5;
+        let x12 = k6 * x1 - k7 * s4;
+        let x13 = -k8 * (c4 * x8) - s4 * x11;
+        let x14 = c4 * x11 - k8 * (s4 * x8);
+        let x15 = k7 * c4 + k6 * x2;
+        let x16 = k1 * x2 + c4 * x10;
+        let x17 = -x12 - k9;
+        let x18 = q3 * (-k6 * c5 + k10);
+        let x19 = q3 * q3;
+        let x20 = k11 * x19 - k12 * x18;
+        let x21 = q3 * x15 - x14;
         let pivot1 = s2
-            * (s2
-                * (k14 * x13 + s4 * (s4 * x10 - k6 * x1) + c4 * (c4 * x11 - k6 * x2)
-                    + x22 + k15) + c2 * x23)
-            + c2 * (s2 * x23 + c2 * (k14 * x13 + k13 * x20 + x22 - x9 - k12 * x21 + k16))
-            - k17 * x13 - k18;
+            * (s2 * (k13 * x12 + s4 * (s4 * x10 - k1 * x1) + c4 * x5 + x20 + k14)
+                + c2 * x21)
+            + c2 * (s2 * x21 + c2 * (k13 * x12 + k12 * x18 + x20 - x9 - k11 * x19 + k15))
+            - k16 * x12 + k17;
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x24 = qd1 * s2;
-        let x25 = qd1 * c2;
-        let x26 = qd2 * x25;
-        let x27 = qd2 * x24;
-        let x28 = x24 * x24;
-        let x29 = x24 * x25;
-        let x30 = x28 + qd2 * qd2;
-        let x31 = x28 + x25 * x25;
-        let x32 = k19 * x25 - k20 * qd2;
-        let x33 = k21 * x25 - k19 * qd2;
-        let x34 = -qd2 * c4 - s4 * x24;
-        let x35 = qd2 * s4 - c4 * x24;
-        let x36 = qd4 + x25;
-        let x37 = x34 * x34;
-        let x38 = x34 * x35;
-        let x39 = x34 * x36;
-        let x40 = x35 * x36;
-        let x41 = k22 * x35 - k7 * x36;
-        let x42 = k23 * x36 - k7 * x35;
-        let x43 = c5 * x34 - s5 * x36;
-        let x44 = -c5 * x36 - s5 * x34;
-        let x45 = qd5 + x35;
-        let x46 = x43 * x43;
-        let x47 = x43 * x44;
-        let x48 = x43 * x45;
-        let x49 = x44 * x45;
-        let x50 = k24 * x44 + k6 * x45;
-        let x51 = k6 * x44 + k2 * x45;
-        let x52 = c6 * x43 + s6 * x45;
-        let x53 = c6 * x45 - s6 * x43;
-        let x54 = qd6 - x44;
-        let x55 = x52 * x54;
-        let x56 = x53 * x54;
-        let x57 = q3 * x30 - k25 * c2;
-        let x58 = k26 * (qd1 * qd1) + k13 * (-qd3 * x24 - q3 * x26);
-        let x59 = k13 * (qd2 * qd3) - k25 * s2 - q3 * x29;
-        let x60 = x58 - k27 * x31;
-        let x61 = c4 * x60 + s4 * x59;
-        let x62 = c4 * x59 - s4 * x60;
-        let x63 = qd4 * x35 - s4 * x26;
-        let x64 = -qd4 * x34 - c4 * x26;
-        let x65 = c5 * x61 + s5 * x57;
-        let x66 = c5 * x57 - s5 * x61;
-        let x67 = qd5 * x44 + c5 * x63 + s5 * x27;
-        let x68 = c5 * x27 - qd5 * x43 - s5 * x63;
-        let x69 = c6 * x65 + s6 * x62;
-        let x70 = c6 * x62 - s6 * x65;
-        let x71 = qd6 * x53 + c6 * x67 + s6 * x64;
-        let x72 = c6 * x64 - qd6 * x52 - s6 * x67;
-        let x73 = k28 * x69 + k29 * (x55 + x72);
-        let x74 = k28 * x70 + k29 * (x56 - x71);
-        let x75 = k0 * x71 - k30 * x56 - k29 * x70;
-        let x76 = k30 * x55 + k29 * x69 + k0 * x72;
-        let x77 = k31 * x65 + k32 * (x48 + x68) + c6 * x73 - k33 * (x47 - x64)
-            - s6 * x74;
-        let x78 = k33 * (x46 + x45 * x45) + k29 * (x52 * x52 + x53 * x53) + k34 * x66
-            + k32 * (x49 - x67);
-        let x79 = x44 * x51 + k1 * x67 + c6 * x75 - x45 * x50 - k33 * x62 - k32 * x66
-            - s6 * x76;
-        let x80 = k1 * x48 + k6 * x64 + k32 * x65 + k3 * x68 - x43 * x51;
-        let x81 = x43 * x50 + k2 * x64 + k33 * x65 + k6 * x68 + s6 * x75 + c6 * x76
-            - k1 * x47;
-        let x82 = k35 * x61 + c5 * x77 - k36 * (x27 + x38) - k37 * (x39 + x64)
-            - s5 * x78;
-        let x83 = k36 * (x37 + x36 * x36) + k38 * x62 + s6 * x73 + c6 * x74
-            - k32 * (x46 + x44 * x44) - k37 * (x40 - x63) - k33 * (x49 + x67);
-        let x84 = k37 * (x37 + x35 * x35) - k35 * x57 - k36 * (x40 + x63) - s5 * x77
-            - c5 * x78;
-        let x85 = x35 * x42 + k36 * x57 + k37 * x62 + k4 * x63 + c5 * x79 - x36 * x41
-            - s5 * x80;
-        let x86 = k7 * x27 + k4 * x39 + k22 * x64 + x81 - x34 * x42 - k37 * x61;
-        let x87 = x34 * x41 + k36 * x61 - k23 * x27 - k4 * x38 - k7 * x64 - s5 * x79
-            - c5 * x80;
-        let x88 = s4 * x82 + c4 * x83;
-        let x89 = k39 * x29 + k40 * x59 + x88;
-        let x90 = k39 * x30 + x84 - k40 * x57;
-        let x91 = tau1 + k26 * (c2 * (x89 - k41 * s2) - s2 * (-k41 * c2 - x90))
+        let x22 = qd1 * s2;
+        let x23 = qd1 * c2;
+        let x24 = qd2 * x23;
+        let x25 = qd2 * x22;
+        let x26 = x22 * x22;
+        let x27 = x22 * x23;
+        let x28 = x26 + qd2 * qd2;
+        let x29 = x26 + x23 * x23;
+        let x30 = k18 * x23 - k19 * qd2;
+        let x31 = k20 * x23 - k18 * qd2;
+        let x32 = -qd2 * c4 - s4 * x22;
+        let x33 = qd2 * s4 - c4 * x22;
+        let x34 = qd4 + x23;
+        let x35 = x34 * x34;
+        let x36 = x32 * x33;
+        let x37 = x32 * x34;
+        let x38 = k4 * x34 - k5 * x33;
+        let x39 = c5 * x32 - s5 * x34;
+        let x40 = -c5 * x34 - s5 * x32;
+        let x41 = qd5 + x33;
+        let x42 = x41 * x41;
+        let x43 = x39 * x40;
+        let x44 = x39 * x41;
+        let x45 = x39 * x39 + x42;
+        let x46 = k1 * x40 + k0 * x41;
+        let x47 = qd6 - x40;
+        let x48 = (c6 * x39 + s6 * x41) * x47;
+        let x49 = (c6 * x41 - s6 * x39) * x47;
+        let x50 = q3 * x28 - k21 * c2;
+        let x51 = k22 * (qd1 * qd1) + k12 * (-qd3 * x22 - q3 * x24);
+        let x52 = k12 * (qd2 * qd3) - k21 * s2 - q3 * x27;
+        let x53 = x51 - k23 * x29;
+        let x54 = c4 * x53 + s4 * x52;
+        let x55 = qd4 * x33 - s4 * x24;
+        let x56 = -qd4 * x32 - c4 * x24;
+        let x57 = qd5 * x40 + c5 * x55 + s5 * x25;
+        let x58 = c5 * x25 - qd5 * x39 - s5 * x55;
+        let x59 = x43 - x56;
+        let x60 = x40 * x46 + k2 * (c6 * x49 + s6 * x48) + k3 * x57 - k1 * x42
+            - k6 * (c4 * x52 - s4 * x53);
+        let x61 = k3 * x44 + k1 * x56 + k2 * x58 - x39 * x46;
+        let x62 = k2 * (s6 * x49 - c6 * x48) + k0 * x56 + k6 * (c5 * x54 + s5 * x50)
+            + k1 * (x44 + x58) - k3 * x43;
+        let x63 = k7 * (x25 + x36) + k6 * (-s5 * x45 - c5 * x59);
+        let x64 = -k7 * (x32 * x32 + x35) - k6 * (x40 * x41 + x57);
+        let x65 = k7 * (x33 * x34 + x55) - k6 * (c5 * x45 - s5 * x59);
+        let x66 = k5 * x35 + x33 * x38 + k4 * x55 + c5 * x60 - k7 * x50 - s5 * x61;
+        let x67 = k5 * x25 + k4 * x37 + x62 - x32 * x38;
+        let x68 = k4 * (-x25 - x36) + k5 * (-x37 - x56) - k7 * x54 - s5 * x60 - c5 * x61;
+        let x69 = s4 * x63 + c4 * x64;
+        let x70 = k10 * x27 + k11 * x52 + x69;
+        let x71 = k10 * x28 + x65 - k11 * x50;
+        let x72 = tau1 + k22 * (c2 * x70 + s2 * x71)
             + s2
-                * (x25 * x32 + qd2 * x33 + k42 * x57 + s4 * x85 + c4 * x86
-                    + q3 * (k43 * x26 + k40 * x58 + c4 * x82 - k42 * x31 - s4 * x83)
-                    - k44 * c2 - k45 * x26 - k39 * x58 - k27 * x84)
-            + c2 * (k44 * s2 - k46 * x27 - x24 * x32 - k42 * x59 - x87 - k27 * x88);
-        let x92 = (s2 * (s4 * x17 + c4 * x18 - k27 * x16)
-            - k26 * (-c2 * (-k12 * q3 - k8 * c5 + k11) - s2 * x16)
-            - c2 * (x14 + q3 * x19 - k47 * c5 + k48)) / pivot1;
-        let x93 = (-k49 * s2 - s2 * x19) / pivot1;
-        let x94 = (c2 * (k27 * x13 - x9 + k23) - k26 * (c2 * x13)
-            - s2 * (x15 + q3 * (-k9 * c4 - k8 * x2))) / pivot1;
-        let x95 = (c2 * (k47 * x6 - k6 * c5) - k50 * (c2 * x6 - s2 * s5)
-            - s2 * (k47 * s5 + c4 * x5 + k8 * (q3 * (c4 * c5)) - k6 * x2)) / pivot1;
-        let x96 = (-k51 * (s2 * x2 - c2 * c5)) / pivot1;
-        let x97 = pivot1 * x92;
-        let pivot2 = c4 * x17 + x22 - s4 * x18 - x92 * x97 + k52;
+                * (x23 * x30 + qd2 * x31 + k9 * x50 + s4 * x66 + c4 * x67
+                    + q3 * (k24 * x24 + k11 * x51 + c4 * x63 - k9 * x29 - s4 * x64)
+                    - k25 * x24 - k10 * x51 - k23 * x65)
+            + c2 * (-k26 * x25 - x22 * x30 - k9 * x52 - x68 - k23 * x69);
+        let x73 = (s2 * (s4 * x16 + c4 * x4 - k23 * x15)
+            - k22 * (-c2 * (-k11 * q3 - k6 * c5 + k10) - s2 * x15)
+            - c2 * (x13 + q3 * x17 - k27 * c5 + k18)) / pivot1;
+        let x74 = (-k28 * s2 - s2 * x17) / pivot1;
+        let x75 = (c2 * (k23 * x12 - x9 + k4) - k22 * (c2 * x12)
+            - s2 * (x14 + q3 * (-k7 * c4 - k6 * x2))) / pivot1;
+        let x76 = (c2 * (k27 * x3 - k1 * c5) - k29 * (c2 * x3 - s2 * s5)
+            - s2 * (k27 * s5 + x5 + k6 * (q3 * (c4 * c5)))) / pivot1;
+        let x77 = (-k2 * (s2 * x2 - c2 * c5)) / pivot1;
+        let x78 = pivot1 * x73;
+        let pivot2 = c4 * x16 + x20 - s4 * x4 - x73 * x78 + k30;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x98 = (-x16 - x93 * x97) / pivot2;
-        let x99 = (q3 * x13 - x14 - x94 * x97) / pivot2;
-        let x100 = (k6 * x1 + s4 * x5 + k8 * (q3 * x6) - x95 * x97) / pivot2;
-        let x101 = (-k51 * x1 - x96 * x97) / pivot2;
-        let x102 = pivot1 * x93;
-        let x103 = pivot2 * x98;
-        let pivot3 = -x93 * x102 - x98 * x103 + k12;
+        let x79 = (-x15 - x74 * x78) / pivot2;
+        let x80 = (q3 * x12 - x13 - x75 * x78) / pivot2;
+        let x81 = (k6 * (q3 * x3) - x4 - x76 * x78) / pivot2;
+        let x82 = (-k2 * x1 - x77 * x78) / pivot2;
+        let x83 = pivot1 * x74;
+        let x84 = pivot2 * x79;
+        let pivot3 = -x74 * x83 - x79 * x84 + k11;
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x104 = (-x94 * x102 - x99 * x103) / pivot3;
-        let x105 = (-k8 * s5 - x95 * x102 - x100 * x103) / pivot3;
-        let x106 = (-x96 * x102 - x101 * x103) / pivot3;
-        let x107 = pivot1 * x94;
-        let x108 = pivot2 * x99;
-        let x109 = pivot3 * x104;
-        let pivot4 = -x9 - x94 * x107 - x99 * x108 - x104 * x109 + k23;
+        let x85 = (-x75 * x83 - x80 * x84) / pivot3;
+        let x86 = (-k6 * s5 - x76 * x83 - x81 * x84) / pivot3;
+        let x87 = (-x77 * x83 - x82 * x84) / pivot3;
+        let x88 = pivot1 * x75;
+        let x89 = pivot2 * x80;
+        let x90 = pivot3 * x85;
+        let pivot4 = -x9 - x75 * x88 - x80 * x89 - x85 * x90 + k4;
         if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x110 = (-k6 * c5 - x95 * x107 - x100 * x108 - x105 * x109) / pivot4;
-        let x111 = (k51 * c5 - x96 * x107 - x101 * x108 - x106 * x109) / pivot4;
-        let x112 = pivot1 * x95;
-        let x113 = pivot2 * x100;
-        let x114 = pivot3 * x105;
-        let x115 = pivot4 * x110;
-        let pivot5 = x3 - x95 * x112 - x100 * x113 - x105 * x114 - x110 * x115 + k2;
+        let x91 = (-k1 * c5 - x76 * x88 - x81 * x89 - x86 * x90) / pivot4;
+        let x92 = (k2 * c5 - x77 * x88 - x82 * x89 - x87 * x90) / pivot4;
+        let x93 = pivot1 * x76;
+        let x94 = pivot2 * x81;
+        let x95 = pivot3 * x86;
+        let x96 = pivot4 * x91;
+        let pivot5 = -x76 * x93 - x81 * x94 - x86 * x95 - x91 * x96 + k0;
         if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x116 = (-x96 * x112 - x101 * x113 - x106 * x114 - x111 * x115) / pivot5;
-        let pivot6 = -x96 * (pivot1 * x96) - x101 * (pivot2 * x101)
-            - x106 * (pivot3 * x106) - x111 * (pivot4 * x111) - x116 * (pivot5 * x116)
-            + k51;
+        let x97 = (-x77 * x93 - x82 * x94 - x87 * x95 - x92 * x96) / pivot5;
+        let pivot6 = -x77 * (pivot1 * x77) - x82 * (pivot2 * x82) - x87 * (pivot3 * x87)
+            - x92 * (pivot4 * x92) - x97 * (pivot5 * x97) + k2;
         if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x117 = tau2 + k53 * x29 + k39 * x59 + c4 * x85 - k19 * x27 - x24 * x33
-            - s4 * x86 - q3 * x89 - x91 * x92;
-        let x118 = tau3 - x90 - x91 * x93 - x98 * x117;
-        let x119 = tau4 - x87 - x91 * x94 - x99 * x117 - x104 * x118;
-        let x120 = tau5 - x81 - x91 * x95 - x100 * x117 - x105 * x118 - x110 * x119;
-        let qdd6 = (tau6 + k51 * x68 - x91 * x96 - x101 * x117 - x106 * x118
-            - x111 * x119 - x116 * x120) / pivot6;
-        let qdd5 = x120 / pivot5 - x116 * qdd6;
-        let qdd4 = x119 / pivot4 - x110 * qdd5 - x111 * qdd6;
-        let qdd3 = x118 / pivot3 - x104 * qdd4 - x105 * qdd5 - x106 * qdd6;
-        let qdd2 = x117 / pivot2 - x98 * qdd3 - x99 * qdd4 - x100 * qdd5 - x101 * qdd6;
-        let qdd1 = x91 / pivot1 - x92 * qdd2 - x93 * qdd3 - x94 * qdd4 - x95 * qdd5
-            - x96 * qdd6;
+        let x98 = tau2 + k14 * x27 + k10 * x52 + c4 * x66 - k18 * x25 - x22 * x31
+            - s4 * x67 - q3 * x70 - x72 * x73;
+        let x99 = tau3 - x71 - x72 * x74 - x79 * x98;
+        let x100 = tau4 - x68 - x72 * x75 - x80 * x98 - x85 * x99;
+        let x101 = tau5 - x62 - x72 * x76 - x81 * x98 - x86 * x99 - x91 * x100;
+        let qdd6 = (tau6 + k2 * x58 - x72 * x77 - x82 * x98 - x87 * x99 - x92 * x100
+            - x97 * x101) / pivot6;
+        let qdd5 = x101 / pivot5 - x97 * qdd6;
+        let qdd4 = x100 / pivot4 - x91 * qdd5 - x92 * qdd6;
+        let qdd3 = x99 / pivot3 - x85 * qdd4 - x86 * qdd5 - x87 * qdd6;
+        let qdd2 = x98 / pivot2 - x79 * qdd3 - x80 * qdd4 - x81 * qdd5 - x82 * qdd6;
+        let qdd1 = x72 / pivot1 - x73 * qdd2 - x74 * qdd3 - x75 * qdd4 - x76 * qdd5
+            - x77 * qdd6;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,

@@ -272,7 +272,7 @@ impl ::dh_model::Robot<2> for TwoLink {
             &[::dh_model::nalgebra::zero::<Real>(), ::dh_model::nalgebra::zero::<Real>()],
         )
     }
-    /// Straight-line code: 10 additions, 13 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 7 additions, 10 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -288,17 +288,15 @@ impl ::dh_model::Robot<2> for TwoLink {
         let qdd2 = qdd[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.5);
         let k1: Real = ::dh_model::nalgebra::convert(0.25);
+        let k2: Real = ::dh_model::nalgebra::convert(1.25);
         let (s2, c2) = q2.sin_cos();
-        let x1 = qd1 * qd1;
-        let x2 = qdd1 * c2 + s2 * x1;
-        let x3 = qd1 + qd2;
-        let x4 = qdd1 + qdd2;
-        let tau2 = k0 * x2 + k1 * x4;
-        let tau1 = k1 * qdd1 + tau2 + s2 * (qdd1 * s2 - c2 * x1 - k0 * (x3 * x3))
-            + c2 * (x2 + k0 * x4);
+        let x1 = qd1 + qd2;
+        let x2 = qdd1 + qdd2;
+        let tau2 = k0 * (qdd1 * c2 + s2 * (qd1 * qd1)) + k1 * x2;
+        let tau1 = k2 * qdd1 + tau2 + k0 * (c2 * x2 - s2 * (x1 * x1));
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[tau1, tau2])
     }
-    /// Straight-line code: 11 additions, 14 multiplications, 3 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 9 additions, 11 multiplications, 3 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -320,17 +318,16 @@ impl ::dh_model::Robot<2> for TwoLink {
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x1 = qd1 * qd1;
-        let x2 = s2 * x1;
-        let x3 = qd1 + qd2;
-        let x4 = tau1 - k1 * x2 - s2 * (-c2 * x1 - k1 * (x3 * x3)) - c2 * x2;
-        let x5 = (k1 * c2 + k2) / pivot1;
-        let pivot2 = -x5 * (pivot1 * x5) + k2;
+        let x1 = s2 * (qd1 * qd1);
+        let x2 = qd1 + qd2;
+        let x3 = tau1 - k1 * (x1 - s2 * (x2 * x2));
+        let x4 = (k1 * c2 + k2) / pivot1;
+        let pivot2 = -x4 * (pivot1 * x4) + k2;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let qdd2 = (tau2 - k1 * x2 - x4 * x5) / pivot2;
-        let qdd1 = x4 / pivot1 - x5 * qdd2;
+        let qdd2 = (tau2 - k1 * x1 - x3 * x4) / pivot2;
+        let qdd1 = x3 / pivot1 - x4 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[qdd1, qdd2]),
         )

@@ -106,6 +106,67 @@ fn joints(spec: &RobotSpec) -> Vec<Joint> {
         .collect()
 }
 
+/// Moves, for every revolute joint `j` from the tip down, the part of link `j` that a rotation
+/// about joint `j`'s axis leaves unchanged onto link `j - 1`: the mass `M_j` (at the joint
+/// frame's origin), the first moment `MZ_j` along the axis and the inertia `YY_j diag(1, 1, 0)`
+/// (after which `XX_j` becomes `XX_j - YY_j` and `YY_j` zero). That part moves with link `j - 1`
+/// whatever `q_j` is, so carrying it there changes no energy and no torque; for joint 1 it moves
+/// with the base and drops out. These are the regrouped (base) inertial parameters of Khalil
+/// and Gautier, and they make many products in the dynamics vanish.
+///
+/// The energies are not invariant under dropping the base's share (it shifts `U` by a
+/// constant), so they keep the original parameters.
+fn regroup(joints: &[Joint]) -> Vec<Joint> {
+    let mut js = joints.to_vec();
+    for j in (0..js.len()).rev() {
+        if js[j].kind != JointKind::Revolute {
+            continue;
+        }
+        let m = js[j].mass;
+        let mz = js[j].first_moment[2];
+        let yy = js[j].inertia_origin[1][1];
+        js[j].mass = 0.0;
+        js[j].first_moment[2] = 0.0;
+        js[j].inertia_origin[0][0] -= yy;
+        js[j].inertia_origin[1][1] = 0.0;
+        if j == 0 {
+            continue;
+        }
+        // The part in joint frame j-1: rotation Rx(α') (it is symmetric about z_j, so θ_j does
+        // not matter) and origin p = (a', -sin α' d_j, cos α' d_j).
+        let (ca, sa, d) = (js[j].cos_alpha, js[j].sin_alpha, js[j].d);
+        let r = [[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]];
+        let p = [js[j].a, -sa * d, ca * d];
+        let h = [0.0, -sa * mz, ca * mz];
+        let inertia_local = [[yy, 0.0, 0.0], [0.0, yy, 0.0], [0.0, 0.0, 0.0]];
+        let mut rotated = [[0.0; 3]; 3];
+        for (a, row) in rotated.iter_mut().enumerate() {
+            for (b, e) in row.iter_mut().enumerate() {
+                *e = (0..3)
+                    .flat_map(|k| (0..3).map(move |l| (k, l)))
+                    .map(|(k, l)| r[a][k] * inertia_local[k][l] * r[b][l])
+                    .sum();
+            }
+        }
+        let ph: f64 = (0..3).map(|k| p[k] * h[k]).sum();
+        let pp: f64 = p.iter().map(|x| x * x).sum();
+        let parent = &mut js[j - 1];
+        parent.mass += m;
+        for k in 0..3 {
+            parent.first_moment[k] += h[k] + m * p[k];
+        }
+        // I_O = Ī - (h pᵀ + p hᵀ) + 2 (p·h) 1 - m (p pᵀ - |p|² 1)
+        for a in 0..3 {
+            for b in 0..3 {
+                let delta = if a == b { 2.0 * ph + m * pp } else { 0.0 };
+                parent.inertia_origin[a][b] +=
+                    rotated[a][b] - (h[a] * p[b] + p[a] * h[b]) - m * p[a] * p[b] + delta;
+            }
+        }
+    }
+    js
+}
+
 /// The nodes of every function the derive emits.
 #[derive(Debug, Clone)]
 pub struct Derived {
@@ -681,12 +742,21 @@ pub fn derive(spec: &RobotSpec) -> Derived {
     }
     let cos = theta.iter().map(|&t| g.cos(t)).collect();
     let sin = theta.iter().map(|&t| g.sin(t)).collect();
+    let grouped = regroup(&joints);
     let chain = Chain {
         joints,
         theta,
         d,
         cos,
         sin,
+    };
+    // The same joints and atoms, with regrouped inertial parameters, for the dynamics.
+    let dynamics = Chain {
+        joints: grouped,
+        theta: chain.theta.clone(),
+        d: chain.d.clone(),
+        cos: chain.cos.clone(),
+        sin: chain.sin.clone(),
     };
     let gravity: [f64; 3] = spec.gravity.into();
     let zeros = vec![g.constant(0.0); n];
@@ -698,7 +768,7 @@ pub fn derive(spec: &RobotSpec) -> Derived {
         .map(|(r, p)| homogeneous(&mut g, r, p))
         .collect();
     let jacobian = jacobian(&mut g, &chain, &poses);
-    let mass_matrix = mass_matrix(&mut g, &chain);
+    let mass_matrix = mass_matrix(&mut g, &dynamics);
     let q_vars: Vec<Var> = (0..n)
         .map(|index| Var {
             kind: VarKind::Q,
@@ -706,9 +776,9 @@ pub fn derive(spec: &RobotSpec) -> Derived {
         })
         .collect();
     let coriolis_matrix = coriolis_matrix(&mut g, &mass_matrix, &q_vars, &inputs.qd);
-    let gravity_torques = newton_euler(&mut g, &chain, &zeros, &zeros, gravity);
-    let inverse_dynamics = newton_euler(&mut g, &chain, &inputs.qd, &inputs.qdd, gravity);
-    let bias = newton_euler(&mut g, &chain, &inputs.qd, &zeros, gravity);
+    let gravity_torques = newton_euler(&mut g, &dynamics, &zeros, &zeros, gravity);
+    let inverse_dynamics = newton_euler(&mut g, &dynamics, &inputs.qd, &inputs.qdd, gravity);
+    let bias = newton_euler(&mut g, &dynamics, &inputs.qd, &zeros, gravity);
     let rhs: Vec<Id> = (0..n).map(|i| g.sub(inputs.tau[i], bias[i])).collect();
     let forward_dynamics = solve_ldlt(&mut g, &mass_matrix, &rhs);
     let kinetic_energy = kinetic_energy(&mut g, &chain, &inputs.qd);
