@@ -303,11 +303,34 @@ pub fn check_state(
         rel * torque_scale,
     );
     r.close(
-        "C equals the Christoffel-symbol construction",
+        "C equals the polarised Newton-Euler velocity terms",
         &c,
         &numeric.coriolis_matrix(q, qd),
         rel * ms * speed,
     );
+    {
+        // C_ij = Σ_k Γ_ijk qd_k, Γ_ijk = (∂_k M_ij + ∂_j M_ik - ∂_i M_jk) / 2, with ∂M from
+        // central differences of the numeric model's M (error ~ h² + ε/h ≈ 1e-8 relative).
+        let h = 1e-5;
+        let dm: Vec<DMatrix<f64>> = (0..n)
+            .map(|k| {
+                let e = unit(n, k);
+                (numeric.mass_matrix(&shifted(q, &e, h)) - numeric.mass_matrix(&shifted(q, &e, -h)))
+                    / (2.0 * h)
+            })
+            .collect();
+        let christoffel = DMatrix::from_fn(n, n, |i, j| {
+            (0..n)
+                .map(|k| 0.5 * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)]) * qd[k])
+                .sum::<f64>()
+        });
+        r.close(
+            "C equals the Christoffel-symbol construction",
+            &c,
+            &christoffel,
+            1e-6 * ms * speed,
+        );
+    }
     let (mdot, tol) = match model.mass_matrix_rate(q, qd) {
         Some(exact) => (exact, 1e-10 * ms * speed),
         None => {
