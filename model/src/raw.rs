@@ -262,17 +262,36 @@ impl<S: Clone> Parser<S> {
         }
     }
 
+    /// The entries of a value that must be a table, or a reported type error.
+    fn table<'r>(
+        &mut self,
+        place: Place,
+        raw: &'r Raw<S>,
+        expected: &'static str,
+    ) -> Option<&'r [RawEntry<S>]> {
+        match &raw.value {
+            RawValue::Table(entries) => Some(entries),
+            other => {
+                self.report(
+                    place,
+                    Problem::WrongType {
+                        expected,
+                        found: other.type_name(),
+                    },
+                    &raw.span,
+                );
+                None
+            }
+        }
+    }
+
     fn units(&mut self, raw: &Raw<S>) -> Units {
         let mut units = Units::default();
-        let RawValue::Table(entries) = &raw.value else {
-            self.report(
-                Place::top("units"),
-                Problem::WrongType {
-                    expected: "a table of `length`, `mass`, `angle`",
-                    found: raw.value.type_name(),
-                },
-                &raw.span,
-            );
+        let Some(entries) = self.table(
+            Place::top("units"),
+            raw,
+            "a table of `length`, `mass`, `angle`",
+        ) else {
             return units;
         };
         for entry in self.entries(entries, UNIT_KEYS, |k| Place::table("units", k)) {
@@ -300,17 +319,7 @@ impl<S: Clone> Parser<S> {
     }
 
     fn link(&mut self, index: usize, raw: &Raw<S>, units: &Units) -> Option<LinkSpec> {
-        let RawValue::Table(entries) = &raw.value else {
-            self.report(
-                Place::top("link"),
-                Problem::WrongType {
-                    expected: "a table of link keys",
-                    found: raw.value.type_name(),
-                },
-                &raw.span,
-            );
-            return None;
-        };
+        let entries = self.table(Place::top("link"), raw, "a table of link keys")?;
         let entries = self.entries(entries, LINK_KEYS, |k| Place::link(index, k));
         let before = self.diagnostics.len();
         let mut link = LinkSpec::default();
