@@ -584,7 +584,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ),
         )
     }
-    /// Straight-line code: 89 additions, 134 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 93 additions, 129 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -603,28 +603,30 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k5: Real = ::dh_model::nalgebra::convert(0.4318);
         let k6: Real = ::dh_model::nalgebra::convert(0.15005);
         let k7: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
-        let k8: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
-        let k10: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
-        let k11: Real = ::dh_model::nalgebra::convert(0.00020216);
-        let k12: Real = ::dh_model::nalgebra::convert(2.0);
-        let k13: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
-        let k14: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
-        let k15: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
-        let k16: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
-        let k17: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
-        let k18: Real = ::dh_model::nalgebra::convert(0.011273199);
-        let k19: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
+        let k8: Real = ::dh_model::nalgebra::convert(0.00010108);
+        let k9: Real = ::dh_model::nalgebra::convert(0.0017410799999999999);
+        let k10: Real = ::dh_model::nalgebra::convert(0.00020216);
+        let k11: Real = ::dh_model::nalgebra::convert(0.00005054);
+        let k12: Real = ::dh_model::nalgebra::convert(0.00010054000000000004);
+        let k13: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
+        let k14: Real = ::dh_model::nalgebra::convert(2.0);
+        let k15: Real = ::dh_model::nalgebra::convert(0.00054162);
+        let k16: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
+        let k17: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
+        let k18: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
+        let k19: Real = ::dh_model::nalgebra::convert(0.011273199);
         let k20: Real = ::dh_model::nalgebra::convert(0.0047376);
         let k21: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
-        let k22: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k23: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k24: Real = ::dh_model::nalgebra::convert(2.1067640725);
-        let k25: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k26: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k27: Real = ::dh_model::nalgebra::convert(0.8636);
-        let k28: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let k29: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
+        let k22: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
+        let k23: Real = ::dh_model::nalgebra::convert(0.5);
+        let k24: Real = ::dh_model::nalgebra::convert(0.8636);
+        let k25: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
+        let k26: Real = ::dh_model::nalgebra::convert(2.1067640725);
+        let k27: Real = ::dh_model::nalgebra::convert(0.6903913435);
+        let k28: Real = ::dh_model::nalgebra::convert(0.023751);
+        let k29: Real = ::dh_model::nalgebra::convert(0.0070992);
+        let k30: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
+        let k31: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
         let (s2, c2) = q2.sin_cos();
         let (s3, c3) = q3.sin_cos();
         let (s4, c4) = q4.sin_cos();
@@ -642,56 +644,51 @@ impl ::dh_model::Robot<6> for Puma560 {
         let m25 = m35 + k5 * x6;
         let m15 = s2 * (c3 * x5 + k3 * (s3 * x4) - k6 * x6)
             + c2 * (k7 * (s3 * s5 - c3 * x3) + s3 * x5 - k2 * x4 - k3 * (c3 * x4));
-        let x7 = c5 * c5;
-        let x8 = s5 * s5;
-        let x9 = c5 * s5;
-        let x10 = k0 * x7 + k8 * x8;
-        let x11 = k8 * x7 + k0 * x8 + k9;
-        let m44 = x10 + k10;
-        let x12 = c4 * x9;
-        let x13 = k2 * x1 + k11 * x12;
-        let x14 = x10 - k3 * x1 + k10;
-        let m34 = -k2 * x2 - k11 * (s4 * x9);
-        let x15 = s3 * x2;
-        let m24 = m34 + k2 * x15;
-        let m14 = s2 * (c3 * x13 - k7 * x15 - s3 * x14)
-            + c2 * (k7 * (c3 * x2) + s3 * x13 + c3 * x14 - k2 * x1);
-        let x16 = c4 * x11;
-        let x17 = k2 * c5 - k3 * x1;
-        let x18 = k2 * x1 + k11 * x12 - k3 * c5;
-        let x19 = k1 * (c4 * s4) - k3 * x2 - s4 * x16;
-        let x20 = x10 + k12 * x17 - k13 * c5 + k10;
-        let x21 = s4 * (s4 * x11) + k1 * (c4 * c4) + k12 * x17;
-        let x22 = -k4 * x1 + k14;
-        let x23 = k4 * c5 + k15;
-        let x24 = k16 * x1 + c4 * x16 + k1 * (s4 * s4) + k12 * x17 + k17;
-        let x25 = x18 - k18;
-        let x26 = x18 - k19;
-        let x27 = m34 - k20;
-        let m33 = x21 + k21;
-        let x28 = -k4 * c5 - k15;
-        let x29 = s3 * x22;
-        let x30 = c3 * x22;
-        let x31 = s3 * x28 + x30;
-        let x32 = c3 * x19 - s3 * x27;
-        let x33 = s3 * x19 + c3 * x27;
-        let m23 = x21 + k5 * x31 + k21;
-        let m13 = s2 * (x32 - k6 * x31) + c2 * (k6 * (c3 * x28 - x29) + x33);
-        let x34 = x30 - s3 * x23;
-        let x35 = x29 + c3 * x23;
-        let x36 = c3 * x24 - s3 * x26;
-        let x37 = c3 * x25 - s3 * x20;
-        let x38 = k7 * x2 + k5 * x34;
-        let x39 = s3 * x36 + c3 * x37 - k5 * x35 - k22;
-        let m22 = x21 + k12 * x38 - k23 * x2 + k24;
-        let m12 = s2 * (x32 - k2 * x2 - k6 * x34 - k25) + c2 * (x33 - k6 * x35 - k26);
-        let m11 = s2
-            * (s2 * (c3 * x36 + k12 * x38 - k27 * x34 - s3 * x37 - k28) + c2 * x39)
-            + c2
-                * (s2 * x39
-                    + c2
-                        * (s3 * (s3 * x24 + c3 * x26) + c3 * (s3 * x25 + c3 * x20)
-                            + k12 * x38)) + k29;
+        let x7 = c5 * c5 - s5 * s5;
+        let x8 = c5 * s5;
+        let m44 = -k8 * x7 + k9;
+        let x9 = c4 * x8;
+        let x10 = k2 * x1 + k10 * x9;
+        let x11 = -k3 * x1 - k8 * x7 + k9;
+        let m34 = -k2 * x2 - k10 * (s4 * x8);
+        let x12 = s3 * x2;
+        let m24 = m34 + k2 * x12;
+        let m14 = s2 * (c3 * x10 - k7 * x12 - s3 * x11)
+            + c2 * (k7 * (c3 * x2) + s3 * x10 + c3 * x11 - k2 * x1);
+        let x13 = k11 * x7 - k12;
+        let x14 = (c4 * c4 - s4 * s4) * x13;
+        let x15 = k2 * c5 - k3 * x1;
+        let x16 = k13 * x1 + k11 * x7 + x14 + k14 * x15 + k15;
+        let x17 = -k3 * x2 - k14 * ((c4 * s4) * x13);
+        let x18 = k14 * x15 - k16 * c5 - k8 * x7 + k9;
+        let x19 = k11 * x7 + k14 * x15 - x14 + k15;
+        let x20 = -k4 * x1 + k17;
+        let x21 = k4 * c5 + k18;
+        let x22 = k2 * x1 + k10 * x9 - k3 * c5 - k19;
+        let x23 = m34 - k20;
+        let m33 = x19 + k21;
+        let x24 = -k4 * c5 - k18;
+        let x25 = s3 * x20;
+        let x26 = c3 * x20;
+        let x27 = s3 * x24 + x26;
+        let x28 = c3 * x17 - s3 * x23;
+        let x29 = s3 * x17 + c3 * x23;
+        let m23 = x19 + k5 * x27 + k21;
+        let m13 = s2 * (x28 - k6 * x27) + c2 * (k6 * (c3 * x24 - x25) + x29);
+        let x30 = x26 - s3 * x21;
+        let x31 = x25 + c3 * x21;
+        let x32 = c3 * c3 - s3 * s3;
+        let x33 = c3 * s3;
+        let x34 = x16 + x18 + k22;
+        let x35 = x16 - x18 + k22;
+        let x36 = k23 * (x32 * x35) - k14 * (x22 * x33);
+        let x37 = k7 * x2 + k5 * x30;
+        let x38 = k23 * x34 + x36 + k14 * x37 - k24 * x30;
+        let x39 = k23 * x34 + k14 * x37 - x36;
+        let m22 = x19 + k14 * x37 - k25 * x2 + k26;
+        let m12 = s2 * (x28 - k2 * x2 - k6 * x30 - k27) + c2 * (x29 - k6 * x31 - k28);
+        let m11 = k14 * ((x33 * x35 + x22 * x32 - k5 * x31 - k29) * (c2 * s2))
+            + k23 * (x38 + x39 - k30 - (c2 * c2 - s2 * s2) * (x38 - x39 - k30)) + k31;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -737,7 +734,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 346 additions, 486 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 320 additions, 455 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -761,31 +758,32 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k3: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
         let k4: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
         let k5: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k7: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
-        let k8: Real = ::dh_model::nalgebra::convert(0.00020216);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
-        let k10: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
-        let k11: Real = ::dh_model::nalgebra::convert(2.0);
-        let k12: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
+        let k6: Real = ::dh_model::nalgebra::convert(0.00020216);
+        let k7: Real = ::dh_model::nalgebra::convert(0.00010108);
+        let k8: Real = ::dh_model::nalgebra::convert(0.0017410799999999999);
+        let k9: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
+        let k10: Real = ::dh_model::nalgebra::convert(0.00005054);
+        let k11: Real = ::dh_model::nalgebra::convert(0.00010054000000000004);
+        let k12: Real = ::dh_model::nalgebra::convert(2.0);
         let k13: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
         let k14: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
-        let k15: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
-        let k16: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
-        let k17: Real = ::dh_model::nalgebra::convert(0.011273199);
-        let k18: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
-        let k19: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k20: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k21: Real = ::dh_model::nalgebra::convert(0.8636);
-        let k22: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let k23: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k24: Real = ::dh_model::nalgebra::convert(0.00128432);
-        let k25: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k26: Real = ::dh_model::nalgebra::convert(0.00040432);
-        let k27: Real = ::dh_model::nalgebra::convert(0.5);
-        let k28: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k29: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k30: Real = ::dh_model::nalgebra::convert(0.00002);
+        let k15: Real = ::dh_model::nalgebra::convert(0.011273199);
+        let k16: Real = ::dh_model::nalgebra::convert(0.0047376);
+        let k17: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
+        let k18: Real = ::dh_model::nalgebra::convert(0.00054162);
+        let k19: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
+        let k20: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
+        let k21: Real = ::dh_model::nalgebra::convert(0.5);
+        let k22: Real = ::dh_model::nalgebra::convert(0.8636);
+        let k23: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
+        let k24: Real = ::dh_model::nalgebra::convert(0.4318);
+        let k25: Real = ::dh_model::nalgebra::convert(0.0070992);
+        let k26: Real = ::dh_model::nalgebra::convert(4.0);
+        let k27: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
+        let k28: Real = ::dh_model::nalgebra::convert(0.00040432);
+        let k29: Real = ::dh_model::nalgebra::convert(0.6903913435);
+        let k30: Real = ::dh_model::nalgebra::convert(0.023751);
+        let k31: Real = ::dh_model::nalgebra::convert(0.00002);
         let (s2, c2) = q2.sin_cos();
         let (s3, c3) = q3.sin_cos();
         let (s4, c4) = q4.sin_cos();
@@ -813,235 +811,207 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x21 = c3 * x10;
         let x22 = c3 * x11 + k4 * x19;
         let x23 = c2 * (x22 - k5 * x18) - s2 * (k5 * x16 + x20 - k2 * x10 - k4 * x21);
-        let x24 = c5 * c5;
-        let x25 = s5 * s5;
-        let x26 = c5 * s5;
-        let x27 = k0 * x24 + k6 * x25;
-        let x28 = k6 * x24 + k0 * x25 + k7;
-        let x29 = c4 * x26;
-        let x30 = s4 * x26;
-        let x31 = k2 * x1 + k8 * x29;
-        let x32 = x27 - k4 * x1 + k9;
-        let x33 = -k2 * x2 - k8 * x30;
-        let x34 = c3 * x2;
-        let x35 = s3 * x2;
-        let x36 = s3 * x31;
-        let x37 = c3 * x32;
-        let x38 = c2 * (c3 * x31 - k10 * x35 - s3 * x32);
-        let x39 = x38 - s2 * (k10 * x34 + x36 + x37 - k2 * x1);
-        let x40 = c4 * x28;
-        let x41 = s4 * x28;
-        let x42 = c4 * x40;
-        let x43 = s4 * s4;
-        let x44 = s4 * x40;
-        let x45 = c4 * s4;
-        let x46 = c4 * x41;
-        let x47 = k2 * c5 - k4 * x1;
-        let x48 = k2 * x1 + k8 * x29 - k4 * c5;
-        let x49 = k1 * x45 - k4 * x2 - x44;
-        let x50 = x27 + k11 * x47 - k12 * c5 + k9;
-        let x51 = -k3 * x1 + k13;
-        let x52 = k3 * c5 + k14;
-        let x53 = k15 * x1 + x42 + k1 * x43 + k11 * x47 + k16;
-        let x54 = x48 - k17;
-        let x55 = x48 - k18;
-        let x56 = x33 - k19;
-        let x57 = -k3 * c5 - k14;
-        let x58 = s3 * x51;
-        let x59 = s3 * x57;
-        let x60 = c3 * x51;
-        let x61 = c3 * x57 - x58;
-        let x62 = s3 * x49;
-        let x63 = c3 * x56;
-        let x64 = c3 * x49 - s3 * x56;
-        let x65 = x62 + x63;
-        let x66 = c2 * (x64 - k5 * (x59 + x60)) - s2 * (k5 * x61 + x65);
-        let x67 = c3 * x52;
-        let x68 = x60 - s3 * x52;
-        let x69 = x58 + x67;
-        let x70 = s3 * x53;
-        let x71 = c3 * x55;
-        let x72 = c3 * x53 - s3 * x55;
-        let x73 = x70 + x71;
-        let x74 = s3 * x54;
-        let x75 = c3 * x50;
-        let x76 = c3 * x54 - s3 * x50;
-        let x77 = x74 + x75;
-        let x78 = c3 * x72;
-        let x79 = s3 * x76;
-        let x80 = s3 * x72;
-        let x81 = c3 * x76;
-        let x82 = k10 * x2 + k20 * x68;
-        let x83 = s3 * x73 + c3 * x77 + k11 * x82;
-        let x84 = x78 + k11 * x82 - k21 * x68 - x79 - k22;
-        let x85 = x80 + x81 - k20 * x69 - k23;
-        let x86 = s2 * x85;
-        let x87 = c2 * x85;
-        let x88 = s2 * (c2 * x84 - x86) + c2 * (x87 - s2 * x83) + c2 * (s2 * x84 + x87)
-            - s2 * (x86 + c2 * x83);
-        let x89 = -x58 - x67;
-        let x90 = -x70 - x71;
-        let x91 = -x74 - x75;
-        let x92 = x78 + s3 * x90 + c3 * x91 - k20 * x68 - x79;
-        let x93 = s2 * (s2 * (c3 * x90 - x80 - x81 - s3 * x91) + c2 * x92)
-            + c2 * (s2 * x92 + c2 * (x80 + x81 + c3 * x73 + k21 * x89 - s3 * x77));
-        let x94 = -x62 - x63;
-        let x95 = s2 * (x94 - k5 * x89) + c2 * (x64 - k5 * x68);
-        let x96 = x38 + s2 * (-k10 * x34 - x36 - x37);
-        let x97 = k3 * (x13 + x14);
-        let x98 = s2 * (k4 * x21 - k5 * x16 - x20) + c2 * (x22 + k5 * x97);
-        let x99 = x5 - x6;
-        let x100 = x7 + k0 * (s2 * x99);
-        let x101 = k10 * x1 + k2 * x34;
-        let x102 = k24 * x45 - x44 - x46;
-        let x103 = s3 * x33;
-        let x104 = c3 * x102 - x103;
-        let x105 = c3 * x33;
-        let x106 = x105 - k15 * x35;
-        let x107 = s3 * x104 + c3 * x106 - k2 * x35;
-        let x108 = s2
-            * (s2 * (k11 * x101 + c3 * x104 - k12 * x34 - s3 * x106) + c2 * x107)
-            + c2
-                * (s2 * x107
-                    + c2
-                        * (k11 * x101 + s3 * (x105 + s3 * x102)
-                            + c3 * (k15 * x34 + x103)));
-        let x109 = s4 * x41 + k1 * (c4 * c4 - x43) - k4 * x1 - x42;
-        let x110 = -k2 * x1 - k8 * x29;
-        let x111 = c3 * x109 - s3 * x110;
-        let x112 = c2 * (s3 * x109 + c3 * x110 - k10 * x35);
-        let x113 = s2 * (x111 - k2 * x1 - k10 * x34) + x112;
-        let x114 = x112 + s2 * (x111 - k10 * x34);
-        let x115 = k1 * c4 + k2 * x9;
-        let x116 = k10 * x21 - k2 * x9;
-        let x117 = s2 * (k4 * x13 + c3 * x115 - k10 * x19)
-            + c2 * (s3 * x115 + x116 - k4 * x12);
-        let x118 = s2 * x34 + c2 * x35;
-        let x119 = k15 * x2 + x44 + x46 - k24 * x45;
-        let x120 = k11 * x101 + x119 - k25 * x1;
-        let x121 = k2 * x34 + x119;
-        let x122 = -k1 * s4 - k2 * x10;
-        let x123 = k2 * x19 + x122;
-        let x124 = k10 * x10 + k20 * x16;
-        let x125 = -k2 * s5 - k4 * x9;
-        let x126 = k15 * x9 + k11 * x125 - k26 * (c4 * x29);
-        let x127 = x24 - x25;
-        let x128 = c4 * x127;
-        let x129 = k4 * s5 + k2 * x9 + k8 * x128;
-        let x130 = s3 * x129;
-        let x131 = c3 * x126 - x130;
-        let x132 = c3 * x129;
-        let x133 = k12 * s5 + k26 * x26 + k11 * x125;
-        let x134 = x132 - s3 * x133;
-        let x135 = s3 * x131 + c3 * x134 - k20 * x18;
-        let x136 = s2
-            * (s2 * (k11 * x124 + c3 * x131 - k21 * x16 - s3 * x134) + c2 * x135)
-            + c2
-                * (s2 * x135
-                    + c2
-                        * (k11 * x124 + s3 * (x132 + s3 * x126)
-                            + c3 * (x130 + c3 * x133)));
-        let x137 = k26 * (s4 * x29) - k4 * x10;
-        let x138 = -k2 * x10 - k8 * (s4 * x127);
-        let x139 = c3 * x137 - s3 * x138;
-        let x140 = s3 * x137 + c3 * x138;
-        let x141 = s2 * (x139 - k2 * x10 - k5 * x16) + c2 * (x140 - k5 * x18);
-        let x142 = s2 * (x139 - k5 * x16) + c2 * (k5 * x97 + x140);
-        let x143 = k2 * x9 + k8 * x128;
-        let x144 = k26 * x26 - k4 * x9;
-        let x145 = s2 * (c3 * x143 - k10 * x19 - s3 * x144)
-            + c2 * (x116 + s3 * x143 + c3 * x144);
-        let x146 = k3 * x99;
-        let x147 = s2 * x15 + c2 * x17;
-        let x148 = k11 * x125 - k26 * (s4 * x30);
-        let x149 = k11 * x124 + x148 - k25 * x10;
-        let x150 = k20 * x16 + x148;
-        let x151 = k2 * x19 + x138;
-        let x152 = -k4 * c5 - k2 * x1;
-        let cm11 = k27 * (qd2 * x88 + qd3 * x93 + qd4 * x108 + qd5 * x136);
-        let x153 = qd2
-            * (c2 * (x64 - k2 * x2 - k5 * x68 - k28) - s2 * (x65 - k5 * x69 - k29));
-        let x154 = x153 + qd3 * x95 + qd4 * x113 + qd5 * x141;
-        let x155 = x153 + qd1 * x88 + qd3 * x66 + qd4 * x39 + qd5 * x23 + qd6 * x8;
-        let cm12 = k27 * (x154 + x155);
-        let x156 = qd3 * (s2 * (x94 - k5 * x61) + c2 * (x64 + k5 * (-x59 - x60)));
-        let x157 = qd2 * x66 + x156 + qd4 * x114 + qd5 * x142;
-        let x158 = x156 + qd1 * x93 + qd2 * x95 + qd4 * x96 + qd5 * x98 + qd6 * x100;
-        let cm13 = k27 * (x157 + x158);
-        let x159 = qd4
-            * (s2 * (x105 - k10 * x5 - k4 * x35)
-                + c2 * (k2 * x2 + k10 * x3 + k4 * x34 + x103));
-        let x160 = qd2 * x39 + qd3 * x96 + x159 + qd5 * x145;
-        let x161 = x159 + qd1 * x108 + qd2 * x113 + qd3 * x114 + qd5 * x117
-            + k0 * (qd6 * x118);
-        let cm14 = k27 * (x160 + x161);
-        let x162 = qd5
-            * (s2 * (-k2 * x34 - k4 * x35 - k5 * x146)
-                + c2 * (k4 * x34 + k10 * (x3 + x4) + k2 * (x2 - x35)));
-        let x163 = qd2 * x23 + qd3 * x98 + qd4 * x117 + x162;
-        let x164 = x162 + qd1 * x136 + qd2 * x141 + qd3 * x142 + qd4 * x145
-            + k0 * (qd6 * x147);
-        let cm15 = k27 * (x163 + x164);
-        let cm16 = k27 * (qd2 * x8 + qd3 * x100 + k0 * (qd4 * x118 + qd5 * x147));
-        let cm21 = k27 * (x154 - x155);
-        let cm22 = k27 * (k21 * (qd3 * x89) + qd4 * x120 + qd5 * x149);
-        let x165 = qd3 * x61;
-        let x166 = k20 * x165 + qd4 * x121 + qd5 * x150;
-        let x167 = k20 * x165 + qd1 * x95 + k21 * (qd2 * x89)
-            + k2 * (qd4 * x34 + qd5 * x15);
-        let x168 = qd1 * x66;
-        let cm23 = k27 * (x166 + x167 - x168);
-        let x169 = qd4 * (k2 * x5 + x110);
-        let x170 = k2 * (qd3 * x34) + x169 + qd5 * x151;
-        let x171 = qd6 * x1;
-        let x172 = x169 + qd1 * x113 + qd2 * x120 + qd3 * x121 + qd5 * x123 + k0 * x171;
-        let x173 = qd1 * x39;
-        let cm24 = k27 * (x170 + x172 - x173);
-        let x174 = qd5 * (k20 * x146 + x152);
-        let x175 = k2 * (qd3 * x15) + qd4 * x123 + x174;
-        let x176 = qd6 * x10;
-        let x177 = x174 + qd1 * x141 + qd2 * x149 + qd3 * x150 + qd4 * x151 + k0 * x176;
-        let x178 = qd1 * x23;
-        let cm25 = k27 * (x175 + x177 - x178);
-        let x179 = k0 * (qd4 * x1 + qd5 * x10);
-        let x180 = qd1 * x8;
-        let cm26 = k27 * (x179 - x180);
-        let cm31 = k27 * (x157 - x158);
-        let cm32 = k27 * (x166 + x168 - x167);
-        let cm33 = k27 * (qd4 * x119 + qd5 * x148);
-        let x181 = qd4 * x110;
-        let x182 = x181 + qd5 * x138;
-        let x183 = k0 * x171 + x181 + qd1 * x114 + qd2 * x121 + qd3 * x119 + qd5 * x122;
-        let x184 = qd1 * x96 + k2 * (qd2 * x34);
-        let cm34 = k27 * (x182 + x183 - x184);
-        let x185 = qd5 * x152;
-        let x186 = qd4 * x122 + x185;
-        let x187 = k0 * x176 + x185 + qd1 * x142 + qd2 * x150 + qd3 * x148 + qd4 * x138;
-        let x188 = qd1 * x98 + k2 * (qd2 * x15);
-        let cm35 = k27 * (x186 + x187 - x188);
-        let x189 = qd1 * x100;
-        let cm36 = k27 * (x179 - x189);
-        let cm41 = k27 * (x160 - x161);
-        let cm42 = k27 * (x170 + x173 - x172);
-        let cm43 = k27 * (x182 + x184 - x183);
-        let cm44 = k8 * (qd5 * x26);
-        let x190 = qd1 * x145 + qd2 * x151 + qd3 * x138 + k26 * (qd4 * x26)
+        let x24 = c5 * c5 - s5 * s5;
+        let x25 = c5 * s5;
+        let x26 = c4 * x25;
+        let x27 = k2 * x1 + k6 * x26;
+        let x28 = -k4 * x1 - k7 * x24 + k8;
+        let x29 = -k2 * x2 - k6 * (s4 * x25);
+        let x30 = c3 * x2;
+        let x31 = s3 * x2;
+        let x32 = s3 * x27;
+        let x33 = c3 * x28;
+        let x34 = c2 * (c3 * x27 - k9 * x31 - s3 * x28);
+        let x35 = x34 - s2 * (k9 * x30 + x32 + x33 - k2 * x1);
+        let x36 = c4 * c4 - s4 * s4;
+        let x37 = c4 * s4;
+        let x38 = k10 * x24 - k11;
+        let x39 = x36 * x38;
+        let x40 = x37 * x38;
+        let x41 = k2 * c5 - k4 * x1;
+        let x42 = -k4 * x2 - k12 * x40;
+        let x43 = -k3 * x1 + k13;
+        let x44 = k3 * c5 + k14;
+        let x45 = k2 * x1 + k6 * x26 - k4 * c5 - k15;
+        let x46 = x29 - k16;
+        let x47 = -k3 * c5 - k14;
+        let x48 = s3 * x43;
+        let x49 = s3 * x47;
+        let x50 = c3 * x43;
+        let x51 = c3 * x47 - x48;
+        let x52 = s3 * x42;
+        let x53 = c3 * x46;
+        let x54 = c3 * x42 - s3 * x46;
+        let x55 = x52 + x53;
+        let x56 = c2 * (x54 - k5 * (x49 + x50)) - s2 * (k5 * x51 + x55);
+        let x57 = c3 * x44;
+        let x58 = x50 - s3 * x44;
+        let x59 = x48 + x57;
+        let x60 = c3 * c3 - s3 * s3;
+        let x61 = c3 * s3;
+        let x62 = k17 * x1 + k10 * x24 + x39 + k12 * x41 + k18
+            - (k12 * x41 - k19 * c5 - k7 * x24 + k8) + k20;
+        let x63 = x60 * x62;
+        let x64 = x45 * x61;
+        let x65 = x61 * x62;
+        let x66 = x45 * x60;
+        let x67 = c2 * c2 - s2 * s2;
+        let x68 = c2 * s2;
+        let x69 = -x68 * (k12 * (k21 * x63 - k12 * x64) - k22 * x58 - k23)
+            - (x65 + x66 - k24 * x59 - k25) * x67;
+        let x70 = -x48 - x57;
+        let x71 = k12 * (-x65 - x66);
+        let x72 = k22 * x70 - x71;
+        let x73 = k12 * (x68 * (x63 - k24 * x58 - k26 * x64))
+            + k21 * (x71 + x72 - x67 * (x71 - x72));
+        let x74 = -x52 - x53;
+        let x75 = s2 * (x74 - k5 * x70) + c2 * (x54 - k5 * x58);
+        let x76 = x34 + s2 * (-k9 * x30 - x32 - x33);
+        let x77 = k3 * (x13 + x14);
+        let x78 = s2 * (k4 * x21 - k5 * x16 - x20) + c2 * (x22 + k5 * x77);
+        let x79 = x5 - x6;
+        let x80 = x7 + k0 * (s2 * x79);
+        let x81 = k9 * x1 + k2 * x30;
+        let x82 = -k26 * x40;
+        let x83 = k17 * x2 + x82;
+        let x84 = x82 - k17 * x2;
+        let x85 = k21 * (x60 * x84) - k12 * (x29 * x61);
+        let x86 = k12 * x81 + k21 * x83 + x85 - k19 * x30;
+        let x87 = k12 * x81 + k21 * x83 - x85;
+        let x88 = k12 * (x68 * (x61 * x84 + x29 * x60 - k2 * x31))
+            + k21 * (x86 + x87 - x67 * (x86 - x87));
+        let x89 = -k4 * x1 - k12 * x39;
+        let x90 = -k2 * x1 - k6 * x26;
+        let x91 = c3 * x89 - s3 * x90;
+        let x92 = c2 * (s3 * x89 + c3 * x90 - k9 * x31);
+        let x93 = s2 * (x91 - k2 * x1 - k9 * x30) + x92;
+        let x94 = x92 + s2 * (x91 - k9 * x30);
+        let x95 = k1 * c4 + k2 * x9;
+        let x96 = k9 * x21 - k2 * x9;
+        let x97 = s2 * (k4 * x13 + c3 * x95 - k9 * x19)
+            + c2 * (s3 * x95 + x96 - k4 * x12);
+        let x98 = s2 * x30 + c2 * x31;
+        let x99 = k17 * x2 + k26 * x40;
+        let x100 = k12 * x81 + x99 - k27 * x1;
+        let x101 = k2 * x30 + x99;
+        let x102 = -k1 * s4 - k2 * x10;
+        let x103 = k2 * x19 + x102;
+        let x104 = k9 * x10 + k24 * x16;
+        let x105 = -k2 * s5 - k4 * x9;
+        let x106 = x25 * x36;
+        let x107 = k17 * x9 + k12 * x105 + k6 * (-x25 - x106);
+        let x108 = k19 * s5 + k28 * x25 + k12 * x105;
+        let x109 = x107 + x108;
+        let x110 = x107 - x108;
+        let x111 = c4 * x24;
+        let x112 = k4 * s5 + k2 * x9 + k6 * x111;
+        let x113 = k21 * (x60 * x110) - k12 * (x61 * x112);
+        let x114 = k12 * x104 + k21 * x109 + x113 - k22 * x16;
+        let x115 = k12 * x104 + k21 * x109 - x113;
+        let x116 = k12 * (x68 * (x61 * x110 + x60 * x112 - k24 * x18))
+            + k21 * (x114 + x115 - x67 * (x114 - x115));
+        let x117 = k28 * (x25 * x37) - k4 * x10;
+        let x118 = -k2 * x10 - k6 * (s4 * x24);
+        let x119 = c3 * x117 - s3 * x118;
+        let x120 = s3 * x117 + c3 * x118;
+        let x121 = s2 * (x119 - k2 * x10 - k5 * x16) + c2 * (x120 - k5 * x18);
+        let x122 = s2 * (x119 - k5 * x16) + c2 * (k5 * x77 + x120);
+        let x123 = k2 * x9 + k6 * x111;
+        let x124 = k28 * x25 - k4 * x9;
+        let x125 = s2 * (c3 * x123 - k9 * x19 - s3 * x124)
+            + c2 * (x96 + s3 * x123 + c3 * x124);
+        let x126 = k3 * x79;
+        let x127 = s2 * x15 + c2 * x17;
+        let x128 = k12 * x105 + k6 * (x106 - x25);
+        let x129 = k12 * x104 + x128 - k27 * x10;
+        let x130 = k24 * x16 + x128;
+        let x131 = k2 * x19 + x118;
+        let x132 = -k4 * c5 - k2 * x1;
+        let cm11 = k21 * (qd3 * x73 + qd4 * x88 + qd5 * x116 - k12 * (qd2 * x69));
+        let x133 = qd2
+            * (c2 * (x54 - k2 * x2 - k5 * x58 - k29) - s2 * (x55 - k5 * x59 - k30));
+        let x134 = x133 + qd3 * x75 + qd4 * x93 + qd5 * x121;
+        let x135 = x133 + qd3 * x56 + qd4 * x35 + qd5 * x23 + qd6 * x8
+            - k12 * (qd1 * x69);
+        let cm12 = k21 * (x134 + x135);
+        let x136 = qd3 * (s2 * (x74 - k5 * x51) + c2 * (x54 + k5 * (-x49 - x50)));
+        let x137 = qd2 * x56 + x136 + qd4 * x94 + qd5 * x122;
+        let x138 = x136 + qd1 * x73 + qd2 * x75 + qd4 * x76 + qd5 * x78 + qd6 * x80;
+        let cm13 = k21 * (x137 + x138);
+        let x139 = qd4
+            * (s2 * (c3 * x29 - k9 * x5 - k4 * x31)
+                + c2 * (k2 * x2 + k9 * x3 + k4 * x30 + s3 * x29));
+        let x140 = qd2 * x35 + qd3 * x76 + x139 + qd5 * x125;
+        let x141 = x139 + qd1 * x88 + qd2 * x93 + qd3 * x94 + qd5 * x97
+            + k0 * (qd6 * x98);
+        let cm14 = k21 * (x140 + x141);
+        let x142 = qd5
+            * (s2 * (-k2 * x30 - k4 * x31 - k5 * x126)
+                + c2 * (k4 * x30 + k9 * (x3 + x4) + k2 * (x2 - x31)));
+        let x143 = qd2 * x23 + qd3 * x78 + qd4 * x97 + x142;
+        let x144 = x142 + qd1 * x116 + qd2 * x121 + qd3 * x122 + qd4 * x125
+            + k0 * (qd6 * x127);
+        let cm15 = k21 * (x143 + x144);
+        let cm16 = k21 * (qd2 * x8 + qd3 * x80 + k0 * (qd4 * x98 + qd5 * x127));
+        let cm21 = k21 * (x134 - x135);
+        let cm22 = k21 * (k22 * (qd3 * x70) + qd4 * x100 + qd5 * x129);
+        let x145 = qd3 * x51;
+        let x146 = k24 * x145 + qd4 * x101 + qd5 * x130;
+        let x147 = k24 * x145 + qd1 * x75 + k22 * (qd2 * x70)
+            + k2 * (qd4 * x30 + qd5 * x15);
+        let x148 = qd1 * x56;
+        let cm23 = k21 * (x146 + x147 - x148);
+        let x149 = qd4 * (k2 * x5 + x90);
+        let x150 = k2 * (qd3 * x30) + x149 + qd5 * x131;
+        let x151 = qd6 * x1;
+        let x152 = x149 + qd1 * x93 + qd2 * x100 + qd3 * x101 + qd5 * x103 + k0 * x151;
+        let x153 = qd1 * x35;
+        let cm24 = k21 * (x150 + x152 - x153);
+        let x154 = qd5 * (k24 * x126 + x132);
+        let x155 = k2 * (qd3 * x15) + qd4 * x103 + x154;
+        let x156 = qd6 * x10;
+        let x157 = x154 + qd1 * x121 + qd2 * x129 + qd3 * x130 + qd4 * x131 + k0 * x156;
+        let x158 = qd1 * x23;
+        let cm25 = k21 * (x155 + x157 - x158);
+        let x159 = k0 * (qd4 * x1 + qd5 * x10);
+        let x160 = qd1 * x8;
+        let cm26 = k21 * (x159 - x160);
+        let cm31 = k21 * (x137 - x138);
+        let cm32 = k21 * (x146 + x148 - x147);
+        let cm33 = k21 * (qd4 * x99 + qd5 * x128);
+        let x161 = qd4 * x90;
+        let x162 = x161 + qd5 * x118;
+        let x163 = k0 * x151 + x161 + qd1 * x94 + qd2 * x101 + qd3 * x99 + qd5 * x102;
+        let x164 = qd1 * x76 + k2 * (qd2 * x30);
+        let cm34 = k21 * (x162 + x163 - x164);
+        let x165 = qd5 * x132;
+        let x166 = qd4 * x102 + x165;
+        let x167 = k0 * x156 + x165 + qd1 * x122 + qd2 * x130 + qd3 * x128 + qd4 * x118;
+        let x168 = qd1 * x78 + k2 * (qd2 * x15);
+        let cm35 = k21 * (x166 + x167 - x168);
+        let x169 = qd1 * x80;
+        let cm36 = k21 * (x159 - x169);
+        let cm41 = k21 * (x140 - x141);
+        let cm42 = k21 * (x150 + x153 - x152);
+        let cm43 = k21 * (x162 + x164 - x163);
+        let cm44 = k6 * (qd5 * x25);
+        let x170 = qd1 * x125 + qd2 * x131 + qd3 * x118 + k28 * (qd4 * x25)
             - k0 * (qd6 * s5);
-        let x191 = qd1 * x117 + qd2 * x123 + qd3 * x122;
-        let cm45 = k27 * (x190 - x191);
-        let x192 = qd5 * s5;
-        let x193 = k0 * (qd1 * x118 + qd2 * x1 + qd3 * x1);
-        let cm46 = -k30 * x192 - k27 * x193;
-        let cm51 = k27 * (x163 - x164);
-        let cm52 = k27 * (x175 + x178 - x177);
-        let cm53 = k27 * (x186 + x188 - x187);
-        let cm54 = k27 * (x191 - x190);
-        let x194 = k0 * (qd1 * x147 + qd2 * x10 + qd3 * x10 - qd4 * s5);
-        let cm56 = -k27 * x194;
-        let cm62 = k27 * (x179 + x180);
-        let cm63 = k27 * (x179 + x189);
-        let cm64 = k27 * x193 - k30 * x192;
-        let cm65 = k27 * x194;
+        let x171 = qd1 * x97 + qd2 * x103 + qd3 * x102;
+        let cm45 = k21 * (x170 - x171);
+        let x172 = qd5 * s5;
+        let x173 = k0 * (qd1 * x98 + qd2 * x1 + qd3 * x1);
+        let cm46 = -k31 * x172 - k21 * x173;
+        let cm51 = k21 * (x143 - x144);
+        let cm52 = k21 * (x155 + x158 - x157);
+        let cm53 = k21 * (x166 + x168 - x167);
+        let cm54 = k21 * (x171 - x170);
+        let x174 = k0 * (qd1 * x127 + qd2 * x10 + qd3 * x10 - qd4 * s5);
+        let cm56 = -k21 * x174;
+        let cm62 = k21 * (x159 + x160);
+        let cm63 = k21 * (x159 + x169);
+        let cm64 = k21 * x173 - k31 * x172;
+        let cm65 = k21 * x174;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -1276,7 +1246,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             6,
         >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6])
     }
-    /// Straight-line code: 279 additions, 397 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 283 additions, 392 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1306,41 +1276,47 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k1: Real = ::dh_model::nalgebra::convert(0.0012435839999999998);
         let k2: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
         let k3: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k4: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k5: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k6: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
-        let k7: Real = ::dh_model::nalgebra::convert(0.00020216);
-        let k8: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
-        let k9: Real = ::dh_model::nalgebra::convert(2.0);
-        let k10: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
-        let k11: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
-        let k12: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
-        let k13: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
-        let k14: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
+        let k4: Real = ::dh_model::nalgebra::convert(0.00020216);
+        let k5: Real = ::dh_model::nalgebra::convert(0.00010108);
+        let k6: Real = ::dh_model::nalgebra::convert(0.0017410799999999999);
+        let k7: Real = ::dh_model::nalgebra::convert(0.00005054);
+        let k8: Real = ::dh_model::nalgebra::convert(0.00010054000000000004);
+        let k9: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
+        let k10: Real = ::dh_model::nalgebra::convert(2.0);
+        let k11: Real = ::dh_model::nalgebra::convert(0.00054162);
+        let k12: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
+        let k13: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
+        let k14: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
         let k15: Real = ::dh_model::nalgebra::convert(0.011273199);
-        let k16: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
-        let k17: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k18: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
-        let k19: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k20: Real = ::dh_model::nalgebra::convert(0.0070992);
+        let k16: Real = ::dh_model::nalgebra::convert(0.0047376);
+        let k17: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
+        let k18: Real = ::dh_model::nalgebra::convert(0.5);
+        let k19: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
+        let k20: Real = ::dh_model::nalgebra::convert(0.4318);
         let k21: Real = ::dh_model::nalgebra::convert(0.8636);
-        let k22: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let k23: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
-        let k24: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k25: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k26: Real = ::dh_model::nalgebra::convert(1.748114002);
-        let k27: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
-        let k28: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k29: Real = ::dh_model::nalgebra::convert(9.81);
-        let k30: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k31: Real = ::dh_model::nalgebra::convert(0.0004);
-        let k32: Real = ::dh_model::nalgebra::convert(0.0013);
-        let k33: Real = ::dh_model::nalgebra::convert(0.010956925);
-        let k34: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
-        let k35: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k36: Real = ::dh_model::nalgebra::convert(2.1067640725);
-        let k37: Real = ::dh_model::nalgebra::convert(1.024164);
-        let k38: Real = ::dh_model::nalgebra::convert(37.2347379);
+        let k22: Real = ::dh_model::nalgebra::convert(0.0070992);
+        let k23: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
+        let k24: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
+        let k25: Real = ::dh_model::nalgebra::convert(0.6903913435);
+        let k26: Real = ::dh_model::nalgebra::convert(0.023751);
+        let k27: Real = ::dh_model::nalgebra::convert(1.748114002);
+        let k28: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
+        let k29: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
+        let k30: Real = ::dh_model::nalgebra::convert(0.15005);
+        let k31: Real = ::dh_model::nalgebra::convert(9.81);
+        let k32: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k33: Real = ::dh_model::nalgebra::convert(0.00004);
+        let k34: Real = ::dh_model::nalgebra::convert(0.00024216);
+        let k35: Real = ::dh_model::nalgebra::convert(0.0004);
+        let k36: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
+        let k37: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
+        let k38: Real = ::dh_model::nalgebra::convert(0.0013);
+        let k39: Real = ::dh_model::nalgebra::convert(0.010956925);
+        let k40: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
+        let k41: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
+        let k42: Real = ::dh_model::nalgebra::convert(2.1067640725);
+        let k43: Real = ::dh_model::nalgebra::convert(1.024164);
+        let k44: Real = ::dh_model::nalgebra::convert(37.2347379);
         let (s2, c2) = q2.sin_cos();
         let (s3, c3) = q3.sin_cos();
         let (s4, c4) = q4.sin_cos();
@@ -1353,47 +1329,42 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x5 = k0 * s4 + k1 * x4;
         let x6 = k0 * c4 + k1 * x3 - k2 * s5;
         let x7 = k3 * (-s3 * x3 - c3 * s5);
-        let x8 = c5 * c5;
-        let x9 = s5 * s5;
-        let x10 = c5 * s5;
-        let x11 = k4 * x8 + k5 * x9;
-        let x12 = k5 * x8 + k4 * x9 + k6;
-        let x13 = c4 * x10;
-        let x14 = k1 * x1 + k7 * x13;
-        let x15 = x11 - k2 * x1 + k8;
-        let x16 = -k1 * x2 - k7 * (s4 * x10);
-        let x17 = s3 * x2;
-        let x18 = c4 * x12;
-        let x19 = k1 * c5 - k2 * x1;
-        let x20 = k1 * x1 + k7 * x13 - k2 * c5;
-        let x21 = k0 * (c4 * s4) - k2 * x2 - s4 * x18;
-        let x22 = x11 + k9 * x19 - k10 * c5 + k8;
-        let x23 = s4 * (s4 * x12) + k0 * (c4 * c4) + k9 * x19;
-        let x24 = -k3 * x1 + k11;
-        let x25 = k3 * c5 + k12;
-        let x26 = k13 * x1 + c4 * x18 + k0 * (s4 * s4) + k9 * x19 + k14;
-        let x27 = x20 - k15;
-        let x28 = x20 - k16;
-        let x29 = x16 - k17;
-        let x30 = -k3 * c5 - k12;
-        let x31 = s3 * x24;
-        let x32 = c3 * x24;
-        let x33 = s3 * x30 + x32;
-        let x34 = c3 * x21 - s3 * x29;
-        let x35 = s3 * x21 + c3 * x29;
-        let x36 = x32 - s3 * x25;
-        let x37 = x31 + c3 * x25;
-        let x38 = c3 * x26 - s3 * x28;
-        let x39 = c3 * x27 - s3 * x22;
-        let x40 = k18 * x2 + k19 * x36;
-        let x41 = s3 * x38 + c3 * x39 - k19 * x37 - k20;
-        let pivot1 = s2
-            * (s2 * (c3 * x38 + k9 * x40 - k21 * x36 - s3 * x39 - k22) + c2 * x41)
-            + c2
-                * (s2 * x41
-                    + c2
-                        * (s3 * (s3 * x26 + c3 * x28) + c3 * (s3 * x27 + c3 * x22)
-                            + k9 * x40)) + k23;
+        let x8 = c5 * c5 - s5 * s5;
+        let x9 = c5 * s5;
+        let x10 = c4 * x9;
+        let x11 = k1 * x1 + k4 * x10;
+        let x12 = -k2 * x1 - k5 * x8 + k6;
+        let x13 = -k1 * x2 - k4 * (s4 * x9);
+        let x14 = s3 * x2;
+        let x15 = k7 * x8 - k8;
+        let x16 = (c4 * c4 - s4 * s4) * x15;
+        let x17 = k1 * c5 - k2 * x1;
+        let x18 = k9 * x1 + k7 * x8 + x16 + k10 * x17 + k11;
+        let x19 = -k2 * x2 - k10 * ((c4 * s4) * x15);
+        let x20 = k10 * x17 - k12 * c5 - k5 * x8 + k6;
+        let x21 = k7 * x8 + k10 * x17 - x16 + k11;
+        let x22 = -k3 * x1 + k13;
+        let x23 = k3 * c5 + k14;
+        let x24 = k1 * x1 + k4 * x10 - k2 * c5 - k15;
+        let x25 = x13 - k16;
+        let x26 = -k3 * c5 - k14;
+        let x27 = s3 * x22;
+        let x28 = c3 * x22;
+        let x29 = s3 * x26 + x28;
+        let x30 = c3 * x19 - s3 * x25;
+        let x31 = s3 * x19 + c3 * x25;
+        let x32 = x28 - s3 * x23;
+        let x33 = x27 + c3 * x23;
+        let x34 = c3 * c3 - s3 * s3;
+        let x35 = c3 * s3;
+        let x36 = x18 + x20 + k17;
+        let x37 = x18 - x20 + k17;
+        let x38 = k18 * (x34 * x37) - k10 * (x24 * x35);
+        let x39 = k19 * x2 + k20 * x32;
+        let x40 = k18 * x36 + x38 + k10 * x39 - k21 * x32;
+        let x41 = k18 * x36 + k10 * x39 - x38;
+        let pivot1 = k10 * ((x35 * x37 + x24 * x34 - k20 * x33 - k22) * (c2 * s2))
+            + k18 * (x40 + x41 - k23 - (c2 * c2 - s2 * s2) * (x40 - x41 - k23)) + k24;
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
@@ -1402,9 +1373,9 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x44 = qd2 * x43;
         let x45 = qd2 * x42;
         let x46 = x43 * x43;
-        let x47 = -k24 * qd2 - k22 * x42 - k20 * x43;
-        let x48 = -k25 * qd2 - k20 * x42;
-        let x49 = k26 * qd2 - k24 * x42 - k25 * x43;
+        let x47 = -k25 * qd2 - k23 * x42 - k22 * x43;
+        let x48 = -k26 * qd2 - k22 * x42;
+        let x49 = k27 * qd2 - k25 * x42 - k26 * x43;
         let x50 = c3 * x42 + s3 * x43;
         let x51 = c3 * x43 - s3 * x42;
         let x52 = qd2 + qd3;
@@ -1412,9 +1383,9 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x54 = x50 * x51;
         let x55 = x51 * x51 + x53;
         let x56 = x50 * x50 + x53;
-        let x57 = k14 * x50 - k15 * x51;
-        let x58 = -k16 * x50 - k17 * x52;
-        let x59 = k27 * x52 - k17 * x51;
+        let x57 = k17 * x50 - k15 * x51;
+        let x58 = -k28 * x50 - k16 * x52;
+        let x59 = k29 * x52 - k16 * x51;
         let x60 = c4 * x50 - s4 * x52;
         let x61 = -c4 * x52 - s4 * x50;
         let x62 = qd4 + x51;
@@ -1427,88 +1398,88 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x69 = qd6 + x64;
         let x70 = (c6 * x63 - s6 * x65) * x69;
         let x71 = (-c6 * x65 - s6 * x63) * x69;
-        let x72 = k21 * x45 - k28 * (x42 * x42 + x46);
-        let x73 = k29 * s2 - k19 * (x46 + qd2 * qd2);
-        let x74 = k29 * c2 + k19 * (x42 * x43);
+        let x72 = k21 * x45 - k30 * (x42 * x42 + x46);
+        let x73 = k31 * s2 - k20 * (x46 + qd2 * qd2);
+        let x74 = k31 * c2 + k20 * (x42 * x43);
         let x75 = c3 * x73 + s3 * x74;
         let x76 = c3 * x74 - s3 * x73;
         let x77 = qd3 * x51 + c3 * x44 - s3 * x45;
         let x78 = -qd3 * x50 - c3 * x45 - s3 * x44;
         let x79 = x50 * x52 - x78;
         let x80 = x51 * x52 + x77;
-        let x81 = k19 * x54 + x75 - k30 * x55;
-        let x82 = x72 + k30 * x79 + k19 * x80;
+        let x81 = k20 * x54 + x75 - k32 * x55;
+        let x82 = x72 + k32 * x79 + k20 * x80;
         let x83 = qd4 * x61 + c4 * x77;
         let x84 = -qd4 * x60 - s4 * x77;
         let x85 = qd5 * x64 + c5 * x83 + s5 * x78;
         let x86 = c5 * x78 - qd5 * x63 - s5 * x83;
         let x87 = x66 + x84;
         let x88 = x67 + x85;
-        let x89 = k0 * x67 + k4 * (c6 * x71 + s6 * x70) + k5 * x85
+        let x89 = k0 * x67 + k33 * (c6 * x71 + s6 * x70) + k34 * x85
             - k3 * (-c4 * x82 - s4 * x81);
-        let x90 = k4 * x86 - k31 * (x63 * x65);
-        let x91 = -k5 * x66 - k4 * (s6 * x71 - c6 * x70) - k0 * x84
-            - k3 * (c5 * (c4 * x81 - s4 * x82) + s5 * (k30 * x54 + x76 - k19 * x56));
+        let x90 = k33 * x86 - k35 * (x63 * x65);
+        let x91 = -k34 * x66 - k33 * (s6 * x71 - c6 * x70) - k0 * x84
+            - k3 * (c5 * (c4 * x81 - s4 * x82) + s5 * (k32 * x54 + x76 - k20 * x56));
         let x92 = s5 * x68 + c5 * x87;
         let x93 = k3 * (s5 * x87 - c5 * x68);
-        let x94 = k8 * (x61 * x62) + k6 * x83 + c5 * x89 - s5 * x90;
-        let x95 = -k32 * (x60 * x62) - x91;
-        let x96 = k8 * x78 + s5 * x89 + c5 * x90 - k6 * (x60 * x61);
+        let x94 = k36 * (x61 * x62) + k37 * x83 + c5 * x89 - s5 * x90;
+        let x95 = -k38 * (x60 * x62) - x91;
+        let x96 = k36 * x78 + s5 * x89 + c5 * x90 - k37 * (x60 * x61);
         let x97 = k3 * (c4 * x92 + s4 * x88);
         let x98 = k3 * (s4 * x92 - c4 * x88);
-        let x99 = k12 * x54 + x97 - k11 * x55;
-        let x100 = k11 * x54 + x93 - k12 * x56;
-        let x101 = x51 * x59 + k12 * x72 + k14 * x77 + c4 * x94 - x52 * x58 - k15 * x78
-            - k19 * x98 - s4 * x95;
-        let x102 = x52 * x57 + x96 + k30 * x98 - x50 * x59 - k11 * x72 - k16 * x77;
-        let x103 = x50 * x58 + k11 * x76 + k30 * x93 - x51 * x57 - k12 * x75 - k17 * x78
-            - k19 * x97 - s4 * x94 - c4 * x95;
+        let x99 = k14 * x54 + x97 - k13 * x55;
+        let x100 = k13 * x54 + x93 - k14 * x56;
+        let x101 = x51 * x59 + k14 * x72 + k17 * x77 + c4 * x94 - x52 * x58 - k15 * x78
+            - k20 * x98 - s4 * x95;
+        let x102 = x52 * x57 + x96 + k32 * x98 - x50 * x59 - k13 * x72 - k28 * x77;
+        let x103 = x50 * x58 + k13 * x76 + k32 * x93 - x51 * x57 - k14 * x75 - k16 * x78
+            - k20 * x97 - s4 * x94 - c4 * x95;
         let x104 = s3 * x99 + c3 * x100;
         let x105 = tau1
             - s2
-                * (k20 * x45 + x43 * x49 + c3 * x101 - k22 * x44 - qd2 * x48 - k28 * x104
+                * (k22 * x45 + x43 * x49 + c3 * x101 - k23 * x44 - qd2 * x48 - k30 * x104
                     - s3 * x102)
             - c2
-                * (qd2 * x47 + k19 * x98 + k28 * (c3 * x99 - s3 * x100) + s3 * x101
-                    + c3 * x102 - k20 * x44 - x42 * x49 - k33 * x79 - k34 * x80);
-        let x106 = (s2 * (x34 - k1 * x2 - k28 * x36 - k24)
-            + c2 * (x35 - k28 * x37 - k25)) / pivot1;
-        let x107 = (s2 * (x34 - k28 * x33) + c2 * (k28 * (c3 * x30 - x31) + x35))
+                * (qd2 * x47 + k20 * x98 + k30 * (c3 * x99 - s3 * x100) + s3 * x101
+                    + c3 * x102 - k22 * x44 - x42 * x49 - k39 * x79 - k40 * x80);
+        let x106 = (s2 * (x30 - k1 * x2 - k30 * x32 - k25)
+            + c2 * (x31 - k30 * x33 - k26)) / pivot1;
+        let x107 = (s2 * (x30 - k30 * x29) + c2 * (k30 * (c3 * x26 - x27) + x31))
             / pivot1;
-        let x108 = (s2 * (c3 * x14 - k18 * x17 - s3 * x15)
-            + c2 * (k18 * (c3 * x2) + s3 * x14 + c3 * x15 - k1 * x1)) / pivot1;
-        let x109 = (s2 * (c3 * x5 + k2 * (s3 * x4) - k28 * x7)
-            + c2 * (k18 * (s3 * s5 - c3 * x3) + s3 * x5 - k1 * x4 - k2 * (c3 * x4)))
+        let x108 = (s2 * (c3 * x11 - k19 * x14 - s3 * x12)
+            + c2 * (k19 * (c3 * x2) + s3 * x11 + c3 * x12 - k1 * x1)) / pivot1;
+        let x109 = (s2 * (c3 * x5 + k2 * (s3 * x4) - k30 * x7)
+            + c2 * (k19 * (s3 * s5 - c3 * x3) + s3 * x5 - k1 * x4 - k2 * (c3 * x4)))
             / pivot1;
-        let x110 = (k4 * (s2 * (-c3 * x1 - c5 * s3) + c2 * (c3 * c5 - s3 * x1)))
+        let x110 = (k33 * (s2 * (-c3 * x1 - c5 * s3) + c2 * (c3 * c5 - s3 * x1)))
             / pivot1;
         let x111 = pivot1 * x106;
-        let pivot2 = x23 + k9 * x40 - k35 * x2 - x106 * x111 + k36;
+        let pivot2 = x21 + k10 * x39 - k41 * x2 - x106 * x111 + k42;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x112 = (x23 + k19 * x33 - x107 * x111 + k27) / pivot2;
-        let x113 = (x16 + k1 * x17 - x108 * x111) / pivot2;
-        let x114 = (x6 + k19 * x7 - x109 * x111) / pivot2;
-        let x115 = (k4 * x2 - x110 * x111) / pivot2;
+        let x112 = (x21 + k20 * x29 - x107 * x111 + k29) / pivot2;
+        let x113 = (x13 + k1 * x14 - x108 * x111) / pivot2;
+        let x114 = (x6 + k20 * x7 - x109 * x111) / pivot2;
+        let x115 = (k33 * x2 - x110 * x111) / pivot2;
         let x116 = pivot1 * x107;
         let x117 = pivot2 * x112;
-        let pivot3 = x23 - x107 * x116 - x112 * x117 + k27;
+        let pivot3 = x21 - x107 * x116 - x112 * x117 + k29;
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x118 = (x16 - x108 * x116 - x113 * x117) / pivot3;
+        let x118 = (x13 - x108 * x116 - x113 * x117) / pivot3;
         let x119 = (x6 - x109 * x116 - x114 * x117) / pivot3;
-        let x120 = (k4 * x2 - x110 * x116 - x115 * x117) / pivot3;
+        let x120 = (k33 * x2 - x110 * x116 - x115 * x117) / pivot3;
         let x121 = pivot1 * x108;
         let x122 = pivot2 * x113;
         let x123 = pivot3 * x118;
-        let pivot4 = x11 - x108 * x121 - x113 * x122 - x118 * x123 + k8;
+        let pivot4 = -k5 * x8 - x108 * x121 - x113 * x122 - x118 * x123 + k6;
         if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x124 = (-x109 * x121 - x114 * x122 - x119 * x123) / pivot4;
-        let x125 = (k4 * c5 - x110 * x121 - x115 * x122 - x120 * x123) / pivot4;
+        let x125 = (k33 * c5 - x110 * x121 - x115 * x122 - x120 * x123) / pivot4;
         let x126 = pivot1 * x109;
         let x127 = pivot2 * x114;
         let x128 = pivot3 * x119;
@@ -1520,16 +1491,16 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x130 = (-x110 * x126 - x115 * x127 - x120 * x128 - x125 * x129) / pivot5;
         let pivot6 = -x110 * (pivot1 * x110) - x115 * (pivot2 * x115)
             - x120 * (pivot3 * x120) - x125 * (pivot4 * x125) - x130 * (pivot5 * x130)
-            + k4;
+            + k33;
         if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x131 = tau2 + k37 * s2 + k24 * x44 + x43 * x47 - k38 * c2 - k25 * x45
-            - x42 * x48 - x103 - k19 * x104 - x105 * x106;
+        let x131 = tau2 + k43 * s2 + k25 * x44 + x43 * x47 - k44 * c2 - k26 * x45
+            - x42 * x48 - x103 - k20 * x104 - x105 * x106;
         let x132 = tau3 - x103 - x105 * x107 - x112 * x131;
         let x133 = tau4 - x96 - x105 * x108 - x113 * x131 - x118 * x132;
         let x134 = tau5 - x91 - x105 * x109 - x114 * x131 - x119 * x132 - x124 * x133;
-        let qdd6 = (tau6 - k4 * x86 - x105 * x110 - x115 * x131 - x120 * x132
+        let qdd6 = (tau6 - k33 * x86 - x105 * x110 - x115 * x131 - x120 * x132
             - x125 * x133 - x130 * x134) / pivot6;
         let qdd5 = x134 / pivot5 - x130 * qdd6;
         let qdd4 = x133 / pivot4 - x124 * qdd5 - x125 * qdd6;

@@ -561,7 +561,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ),
         )
     }
-    /// Straight-line code: 60 additions, 93 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 70 additions, 98 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -578,25 +578,32 @@ impl ::dh_model::Robot<6> for Stanford {
         let k3: Real = ::dh_model::nalgebra::convert(1.24501283);
         let k4: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
         let k5: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
-        let k6: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
-        let k7: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
-        let k8: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
+        let k6: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
+        let k7: Real = ::dh_model::nalgebra::convert(0.6236564150000001);
+        let k8: Real = ::dh_model::nalgebra::convert(0.829929975);
         let k9: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
         let k10: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
         let k11: Real = ::dh_model::nalgebra::convert(0.0203);
         let k12: Real = ::dh_model::nalgebra::convert(0.154);
-        let k13: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k14: Real = ::dh_model::nalgebra::convert(0.99638);
-        let k15: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k16: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k17: Real = ::dh_model::nalgebra::convert(2.0);
-        let k18: Real = ::dh_model::nalgebra::convert(179.18432936999997);
-        let k19: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k20: Real = ::dh_model::nalgebra::convert(0.0406);
-        let k21: Real = ::dh_model::nalgebra::convert(179.1769955923);
-        let k22: Real = ::dh_model::nalgebra::convert(0.21463978229998945);
-        let k23: Real = ::dh_model::nalgebra::convert(0.308);
-        let k24: Real = ::dh_model::nalgebra::convert(4.639522714499999);
+        let k13: Real = ::dh_model::nalgebra::convert(0.31182820750000007);
+        let k14: Real = ::dh_model::nalgebra::convert(0.20754142750000004);
+        let k15: Real = ::dh_model::nalgebra::convert(0.00213948);
+        let k16: Real = ::dh_model::nalgebra::convert(1.0374714025);
+        let k17: Real = ::dh_model::nalgebra::convert(0.0406);
+        let k18: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
+        let k19: Real = ::dh_model::nalgebra::convert(0.99638);
+        let k20: Real = ::dh_model::nalgebra::convert(358.3353249623);
+        let k21: Real = ::dh_model::nalgebra::convert(0.002666222300007348);
+        let k22: Real = ::dh_model::nalgebra::convert(27.49911);
+        let k23: Real = ::dh_model::nalgebra::convert(6.470000000000001);
+        let k24: Real = ::dh_model::nalgebra::convert(2.0);
+        let k25: Real = ::dh_model::nalgebra::convert(0.5);
+        let k26: Real = ::dh_model::nalgebra::convert(0.8385961972999895);
+        let k27: Real = ::dh_model::nalgebra::convert(0.018);
+        let k28: Real = ::dh_model::nalgebra::convert(0.558231933);
+        let k29: Real = ::dh_model::nalgebra::convert(0.008000000000000007);
+        let k30: Real = ::dh_model::nalgebra::convert(0.308);
+        let k31: Real = ::dh_model::nalgebra::convert(4.639522714499999);
         let (s2, c2) = q2.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
@@ -608,42 +615,43 @@ impl ::dh_model::Robot<6> for Stanford {
         let m35 = -k1 * s5;
         let m45 = -k2 * c5;
         let x3 = c5 * s4;
-        let x4 = -k3 * s4 - k2 * x1;
-        let x5 = k3 * c4 - k2 * x2;
-        let m25 = k1 * (q3 * x3) - x4;
+        let m25 = k3 * s4 + k2 * x1 + k1 * (q3 * x3);
         let m15 = c2 * (k4 * x3 - k2 * c5) - k5 * (c2 * x3 - s2 * s5)
-            - s2 * (k4 * s5 + x5 + k1 * (q3 * (c4 * c5)));
-        let x6 = c5 * c5;
-        let x7 = s5 * s5;
-        let x8 = c5 * s5;
-        let x9 = -k0 * x6 - k6 * x7;
-        let x10 = k6 * x6 + k0 * x7 + k7;
-        let x11 = -k2 * c5 - k8;
-        let m44 = -x9 + k7;
-        let x12 = k1 * x1 - k9 * s4;
-        let x13 = -k10 * (c4 * x8) - s4 * x11;
-        let x14 = c4 * x11 - k10 * (s4 * x8);
-        let m24 = q3 * x12 - x13;
-        let m14 = c2 * (k11 * x12 - x9 + k7) - k12 * (c2 * x12)
-            - s2 * (x14 + q3 * (-k9 * c4 - k1 * x2));
-        let x15 = k9 * c4 + k1 * x2;
-        let x16 = k2 * x2 + c4 * x10;
-        let x17 = -x12 - k13;
-        let m23 = -x15;
-        let m13 = -k14 * s2 - s2 * x17;
-        let x18 = q3 * (-k1 * c5 + k15);
-        let x19 = q3 * q3;
-        let x20 = k16 * x19 - k17 * x18;
-        let x21 = q3 * x15 - x14;
-        let m22 = c4 * x16 + x20 - s4 * x4 + k18;
-        let m12 = s2 * (s4 * x16 + c4 * x4 - k11 * x15)
-            - k12 * (-c2 * (-k16 * q3 - k1 * c5 + k15) - s2 * x15)
-            - c2 * (x13 + q3 * x17 - k4 * c5 + k19);
-        let m11 = s2
-            * (s2 * (k20 * x12 + s4 * (s4 * x10 - k2 * x1) + c4 * x5 + x20 + k21)
-                + c2 * x21)
-            + c2 * (s2 * x21 + c2 * (k20 * x12 + k17 * x18 + x20 - x9 - k16 * x19 + k22))
-            - k23 * x12 + k24;
+            - s2 * (k3 * c4 + k4 * s5 + k1 * (q3 * (c4 * c5)) - k2 * x2);
+        let x4 = c5 * c5 - s5 * s5;
+        let x5 = c5 * s5;
+        let x6 = -k2 * c5 - k6;
+        let m44 = -k7 * x4 + k8;
+        let x7 = k1 * x1 - k9 * s4;
+        let x8 = -k10 * (c4 * x5) - s4 * x6;
+        let x9 = c4 * x6 - k10 * (s4 * x5);
+        let m24 = q3 * x7 - x8;
+        let m14 = c2 * (k11 * x7 - k7 * x4 + k8) - k12 * (c2 * x7)
+            - s2 * (x9 + q3 * (-k9 * c4 - k1 * x2));
+        let x10 = k9 * c4 + k1 * x2;
+        let x11 = c4 * c4 - s4 * s4;
+        let x12 = c4 * s4;
+        let x13 = k13 * x4 - k14;
+        let x14 = x11 * x13 + k15 * (s5 * x12);
+        let x15 = k13 * x4 + x14 + k16;
+        let x16 = k13 * x4 + k17 * x7 - x14 + k16;
+        let x17 = -x7 - k18;
+        let m23 = -x10;
+        let m13 = -k19 * s2 - s2 * x17;
+        let x18 = x15 + x16 + k20;
+        let x19 = x15 - x16 - k21;
+        let x20 = q3 * (-k1 * c5 + k22);
+        let x21 = q3 * q3;
+        let x22 = k23 * x21 - k24 * x20;
+        let x23 = k25 * (x18 - x19) + x22;
+        let x24 = k17 * x7 + k24 * x20 + x22 - k7 * x4 - k23 * x21 + k26;
+        let m22 = k25 * (x18 + x19) + x22 + k27;
+        let m12 = s2 * (k24 * (x12 * x13) - k11 * x10 - k2 * (s5 * x11))
+            - k12 * (-c2 * (-k23 * q3 - k1 * c5 + k22) - s2 * x10)
+            - c2 * (x8 + q3 * x17 - k4 * c5 + k28);
+        let m11 = k24 * ((q3 * x10 - x9) * (c2 * s2))
+            + k25 * (x23 + x24 + k29 - (c2 * c2 - s2 * s2) * (x23 - x24 + k29))
+            - k30 * x7 + k31;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -664,7 +672,7 @@ impl ::dh_model::Robot<6> for Stanford {
                 m26,
                 m13,
                 m23,
-                k16,
+                k23,
                 ::dh_model::nalgebra::zero::<Real>(),
                 m35,
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -689,7 +697,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 230 additions, 331 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 229 additions, 323 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -707,39 +715,46 @@ impl ::dh_model::Robot<6> for Stanford {
         let qd4 = qd[3];
         let qd5 = qd[4];
         let qd6 = qd[5];
-        let k0: Real = ::dh_model::nalgebra::convert(1.24501283);
-        let k1: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k3: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
-        let k4: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
-        let k5: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k6: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
-        let k7: Real = ::dh_model::nalgebra::convert(0.79443);
-        let k8: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
-        let k9: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k10: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k11: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k12: Real = ::dh_model::nalgebra::convert(2.0);
-        let k13: Real = ::dh_model::nalgebra::convert(0.0406);
-        let k14: Real = ::dh_model::nalgebra::convert(0.21463978229998945);
-        let k15: Real = ::dh_model::nalgebra::convert(179.1769955923);
-        let k16: Real = ::dh_model::nalgebra::convert(0.99638);
-        let k17: Real = ::dh_model::nalgebra::convert(0.154);
-        let k18: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k19: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
-        let k20: Real = ::dh_model::nalgebra::convert(12.940000000000001);
-        let k21: Real = ::dh_model::nalgebra::convert(1.58886);
-        let k22: Real = ::dh_model::nalgebra::convert(54.99822);
-        let k23: Real = ::dh_model::nalgebra::convert(0.308);
-        let k24: Real = ::dh_model::nalgebra::convert(0.10621529099999999);
-        let k25: Real = ::dh_model::nalgebra::convert(0.032253857999999996);
-        let k26: Real = ::dh_model::nalgebra::convert(2.4946256600000005);
-        let k27: Real = ::dh_model::nalgebra::convert(0.24468443999999998);
-        let k28: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
-        let k29: Real = ::dh_model::nalgebra::convert(0.5);
-        let k30: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k31: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
-        let k32: Real = ::dh_model::nalgebra::convert(0.00015);
+        let k0: Real = ::dh_model::nalgebra::convert(0.00106974);
+        let k1: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
+        let k2: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
+        let k3: Real = ::dh_model::nalgebra::convert(0.79443);
+        let k4: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
+        let k5: Real = ::dh_model::nalgebra::convert(0.31182820750000007);
+        let k6: Real = ::dh_model::nalgebra::convert(0.20754142750000004);
+        let k7: Real = ::dh_model::nalgebra::convert(0.00213948);
+        let k8: Real = ::dh_model::nalgebra::convert(1.0374714025);
+        let k9: Real = ::dh_model::nalgebra::convert(0.0406);
+        let k10: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
+        let k11: Real = ::dh_model::nalgebra::convert(0.6236564150000001);
+        let k12: Real = ::dh_model::nalgebra::convert(0.5);
+        let k13: Real = ::dh_model::nalgebra::convert(358.3353249623);
+        let k14: Real = ::dh_model::nalgebra::convert(0.002666222300007348);
+        let k15: Real = ::dh_model::nalgebra::convert(6.470000000000001);
+        let k16: Real = ::dh_model::nalgebra::convert(2.0);
+        let k17: Real = ::dh_model::nalgebra::convert(27.49911);
+        let k18: Real = ::dh_model::nalgebra::convert(0.8305961972999895);
+        let k19: Real = ::dh_model::nalgebra::convert(0.99638);
+        let k20: Real = ::dh_model::nalgebra::convert(0.154);
+        let k21: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k22: Real = ::dh_model::nalgebra::convert(0.829929975);
+        let k23: Real = ::dh_model::nalgebra::convert(1.24501283);
+        let k24: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
+        let k25: Real = ::dh_model::nalgebra::convert(12.940000000000001);
+        let k26: Real = ::dh_model::nalgebra::convert(1.58886);
+        let k27: Real = ::dh_model::nalgebra::convert(54.99822);
+        let k28: Real = ::dh_model::nalgebra::convert(4.0);
+        let k29: Real = ::dh_model::nalgebra::convert(0.2877);
+        let k30: Real = ::dh_model::nalgebra::convert(0.00427896);
+        let k31: Real = ::dh_model::nalgebra::convert(0.10621529099999999);
+        let k32: Real = ::dh_model::nalgebra::convert(0.032253857999999996);
+        let k33: Real = ::dh_model::nalgebra::convert(2.4946256600000005);
+        let k34: Real = ::dh_model::nalgebra::convert(0.24468443999999998);
+        let k35: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
+        let k36: Real = ::dh_model::nalgebra::convert(0.558231933);
+        let k37: Real = ::dh_model::nalgebra::convert(0.0003);
+        let k38: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
+        let k39: Real = ::dh_model::nalgebra::convert(0.00015);
         let (s2, c2) = q2.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
@@ -751,167 +766,168 @@ impl ::dh_model::Robot<6> for Stanford {
         let x6 = x4 + x5;
         let x7 = c4 * c5;
         let x8 = c5 * s4;
-        let x9 = -k0 * s4 - k1 * x2;
-        let x10 = k0 * c4 - k1 * x3;
-        let x11 = q3 * x7;
-        let x12 = q3 * x8;
-        let x13 = s2 * x8;
-        let x14 = c5 * c5;
-        let x15 = s5 * s5;
-        let x16 = c5 * s5;
-        let x17 = -k2 * x14 - k3 * x15;
-        let x18 = k3 * x14 + k2 * x15 + k4;
-        let x19 = -k1 * c5 - k5;
-        let x20 = -k6 * c4 - k7 * x3;
-        let x21 = k7 * x2 - k6 * s4;
-        let x22 = c4 * x16;
-        let x23 = s4 * x16;
-        let x24 = c4 * x19;
-        let x25 = -k8 * x22 - s4 * x19;
-        let x26 = x24 - k8 * x23;
-        let x27 = q3 * x20;
-        let x28 = q3 * x21 - x25;
-        let x29 = s2 * x21;
-        let x30 = k6 * c4 + k7 * x3;
-        let x31 = s4 * x18;
-        let x32 = k1 * x3 + c4 * x18;
-        let x33 = x31 - k1 * x2;
-        let x34 = s4 * x32;
-        let x35 = c4 * x9;
-        let x36 = -x21 - k9;
-        let x37 = q3 * (-k7 * c5 + k10);
-        let x38 = q3 * q3;
-        let x39 = k11 * x38 - k12 * x37;
-        let x40 = q3 * x30 - x26;
-        let x41 = k13 * x21 + k12 * x37 + x39 - x17 - k11 * x38 + k14;
-        let x42 = k13 * x21 + s4 * x33 + c4 * x10 + x39 + k15;
-        let x43 = c2 * x30;
-        let x44 = s2 * x40;
-        let x45 = c2 * x40;
-        let x46 = s2 * (x44 + c2 * x41) - s2 * (c2 * x42 - x44) - c2 * (x45 - s2 * x41)
-            - c2 * (s2 * x42 + x45);
-        let x47 = -k16 * c2 - c2 * x36;
-        let x48 = k17 * x29 - c2 * (x26 + x27) - s2 * (k18 * x21 - x17 + k4);
-        let x49 = k7 * (-x1 - x13);
-        let x50 = -c2 * (k19 * s5 + x10 + k7 * x11) - s2 * (k19 * x8 - k1 * c5)
-            - k17 * x49;
-        let x51 = k20 * q3 + k21 * c5 - k22;
-        let x52 = -s2 * (x43 + s2 * x51)
-            - c2 * (s2 * x30 + c2 * (x51 - k20 * q3 - k21 * c5 + k22));
-        let x53 = s2 * x20;
-        let x54 = s2 * x7;
-        let x55 = c2 * x20;
-        let x56 = s2 * (s2 * (k13 * x20 + x34 + x35 + c4 * x33 - s4 * x10) + c2 * x28)
-            + c2 * (s2 * x28 + k13 * x55) - k23 * x20;
-        let x57 = k1 * x2 - x31;
-        let x58 = k1 * x3 - k0 * c4;
-        let x59 = k8 * x23 - x24;
-        let x60 = k17 * x29 + s2 * (c4 * x32 + s4 * x57 + c4 * x58 - k18 * x21 - s4 * x9)
-            - c2 * (x59 - x27);
-        let x61 = c2 * x7;
-        let x62 = -k24 * x61 - s2 * (x9 - k7 * x12);
-        let x63 = s2 * x2;
-        let x64 = c4 * x57 - x34 - x35 - s4 * x58;
-        let x65 = k7 * x11 - x58;
-        let x66 = q3 * s5;
-        let x67 = x14 - x15;
-        let x68 = k1 * x2 - k8 * (s4 * x67);
-        let x69 = k7 * x12 - x68;
-        let x70 = s2
-            * (s2 * (k25 * x7 + s4 * (-k1 * x7 - k26 * x23) - k1 * (c4 * x8) - k21 * x66)
-                + c2 * x69) + c2 * (s2 * x69 + c2 * (k25 * x7 + k26 * x16)) - k27 * x7;
-        let x71 = k1 * x8 - k26 * x22;
-        let x72 = -k1 * x3 - k8 * (c4 * x67);
-        let x73 = s2 * (s4 * x71 - k19 * x8 - k1 * (c4 * x7)) - k17 * x49
-            - c2 * (k19 * s5 + x72 - k7 * x11);
-        let x74 = c2 * (k19 * x7 + k26 * x16) - k28 * x61 - s2 * (x68 - k7 * x12);
-        let x75 = x1 + x13;
-        let x76 = c4 * x71 + k1 * (s4 * x7) - k21 * x66;
-        let x77 = k7 * x11 - x72;
-        let cm11 = k29 * (qd4 * x56 + qd5 * x70 - qd2 * x46 - qd3 * x52);
-        let x78 = qd2
-            * (c2 * (x34 + x35 - k18 * x30) + s2 * (x25 + q3 * x36 - k19 * c5 + k30)
-                - k17 * (s2 * (-k11 * q3 - k7 * c5 + k10) - x43));
-        let x79 = qd3 * x47;
-        let x80 = x78 + x79 + qd4 * x60 + qd5 * x73;
-        let x81 = x78 + x79 + qd4 * x48 + qd5 * x50 - qd1 * x46 - k2 * (qd6 * x6);
-        let cm12 = k29 * (x80 + x81);
-        let x82 = qd2 * x47;
-        let x83 = qd4 * x53;
-        let x84 = qd5 * x54;
-        let x85 = x82 + x83 + k7 * x84;
-        let x86 = x82 - x83 - k7 * x84 - qd1 * x52;
-        let cm13 = k29 * (x85 + x86);
-        let x87 = qd3 * x53;
-        let x88 = qd4 * (-k31 * x55 - s2 * (x25 + q3 * (k6 * s4 - k7 * x2)));
-        let x89 = qd2 * x48 + x88 + qd5 * x74 - x87;
-        let x90 = x87 + x88 + qd1 * x56 + qd2 * x60 + qd5 * x62 - k2 * (qd6 * x63);
-        let cm14 = k29 * (x89 + x90);
-        let x91 = qd3 * x54;
-        let x92 = qd5
-            * (c2 * (k1 * s5 - k19 * x3) - k28 * (-x4 - x5)
-                - s2 * (k19 * c5 - k1 * x8 - k7 * (q3 * x2)));
-        let x93 = qd2 * x50 + qd4 * x62 + x92 - k7 * x91;
-        let x94 = k7 * x91 + x92 + qd1 * x70 + qd2 * x73 + qd4 * x74 - k2 * (qd6 * x75);
-        let cm15 = k29 * (x93 + x94);
-        let cm16 = k32 * (-qd2 * x6 - qd4 * x63 - qd5 * x75);
-        let cm21 = k29 * (x80 - x81);
-        let cm22 = k29 * (qd3 * x51 + qd4 * x64 + qd5 * x76);
-        let x95 = qd4 * x21;
-        let x96 = qd5 * x8;
-        let x97 = -x95 - k7 * x96;
-        let x98 = qd1 * x47;
-        let x99 = x95 + k7 * x96 + x98 + qd2 * x51;
-        let cm23 = k29 * (x97 + x99 - x98);
-        let x100 = qd3 * x21;
-        let x101 = qd4 * (x27 - x59);
-        let x102 = x100 + x101 + qd5 * x77;
-        let x103 = x101 + qd1 * x60 + qd2 * x64 + qd5 * x65 + k2 * (qd6 * x3) - x100;
-        let x104 = qd1 * x48;
-        let cm24 = k29 * (x102 + x103 - x104);
-        let x105 = qd3 * x8;
-        let x106 = qd5 * (k1 * x7 - k7 * (q3 * x3));
-        let x107 = k7 * x105 + qd4 * x65 + x106;
-        let x108 = x106 + qd1 * x73 + qd2 * x76 + qd4 * x77 - k7 * x105
-            - k2 * (qd6 * x7);
-        let x109 = qd1 * x50;
-        let cm25 = k29 * (x107 + x108 - x109);
-        let x110 = k2 * (qd4 * x3 - qd5 * x7);
-        let x111 = k2 * (qd1 * x6);
-        let cm26 = k29 * (x110 + x111);
-        let cm31 = k29 * (x85 - x86);
-        let cm32 = k29 * (x97 + x98 - x99);
-        let x112 = qd1 * x53;
-        let x113 = qd2 * x21;
-        let x114 = x112 - x113;
-        let x115 = x113 - x112;
-        let cm34 = k29 * (x114 - x115);
-        let x116 = qd5 * c5;
-        let x117 = qd1 * x54;
-        let x118 = qd2 * x8;
-        let x119 = k7 * (x117 - x116 - x118);
-        let x120 = k7 * (x118 - x117);
-        let cm35 = k29 * (x119 - k7 * x116 - x120);
-        let cm41 = k29 * (x89 - x90);
-        let cm42 = k29 * (x102 + x104 - x103);
-        let cm43 = k29 * (x115 - x114);
-        let cm44 = k8 * (qd5 * x16);
-        let x121 = qd5 * s5;
-        let x122 = k1 * x121 + qd1 * x74 + qd2 * x77 + k26 * (qd4 * x16)
-            - k2 * (qd6 * s5);
-        let x123 = qd1 * x62 + qd2 * x65;
-        let cm45 = k29 * (k1 * x121 + x122 - x123);
-        let x124 = k2 * (qd2 * x3 - qd1 * x63);
-        let cm46 = -k32 * x121 - k29 * x124;
-        let cm51 = k29 * (x93 - x94);
-        let cm52 = k29 * (x107 + x109 - x108);
-        let cm53 = k29 * (x120 - k7 * x116 - x119);
-        let cm54 = k29 * (k1 * x121 + x123 - x122);
-        let x125 = k2 * (-qd4 * s5 - qd1 * x75 - qd2 * x7);
-        let cm56 = -k29 * x125;
-        let cm62 = k29 * (x110 - x111);
-        let cm64 = k29 * x124 - k32 * x121;
-        let cm65 = k29 * x125;
+        let x9 = q3 * x7;
+        let x10 = q3 * x8;
+        let x11 = s2 * x8;
+        let x12 = c5 * c5 - s5 * s5;
+        let x13 = c5 * s5;
+        let x14 = -k0 * c5 - k1;
+        let x15 = -k2 * c4 - k3 * x3;
+        let x16 = k3 * x2 - k2 * s4;
+        let x17 = s4 * x13;
+        let x18 = c4 * x14;
+        let x19 = -k4 * (c4 * x13) - s4 * x14;
+        let x20 = x18 - k4 * x17;
+        let x21 = q3 * x15;
+        let x22 = s2 * x16;
+        let x23 = k2 * c4 + k3 * x3;
+        let x24 = c4 * c4 - s4 * s4;
+        let x25 = c4 * s4;
+        let x26 = k5 * x12 - k6;
+        let x27 = x24 * x26;
+        let x28 = s5 * x25;
+        let x29 = x27 + k7 * x28;
+        let x30 = k5 * x12 + x29 + k8;
+        let x31 = x25 * x26;
+        let x32 = s5 * x24;
+        let x33 = k5 * x12 + k9 * x16 - x29 + k8;
+        let x34 = -x16 - k10;
+        let x35 = c2 * c2 - s2 * s2;
+        let x36 = c2 * s2;
+        let x37 = -x36
+            * (k11 * x12 + k12 * (x30 + x33 + k13 - (x30 - x33 - k14)) + k15 * (q3 * q3)
+                - k9 * x16 - k16 * (q3 * (-k3 * c5 + k17)) - k18)
+            - (q3 * x23 - x20) * x35;
+        let x38 = -k19 * c2 - c2 * x34;
+        let x39 = k20 * x22 - c2 * (x20 + x21) - s2 * (k21 * x16 - k11 * x12 + k22);
+        let x40 = k3 * (-x1 - x11);
+        let x41 = -c2 * (k23 * c4 + k24 * s5 + k3 * x9 - k0 * x3)
+            - s2 * (k24 * x8 - k0 * c5) - k20 * x40;
+        let x42 = k25 * q3 + k26 * c5 - k27;
+        let x43 = x42 - k25 * q3 - k26 * c5 + k27;
+        let x44 = k16 * (x23 * x36) + k12 * (x42 + x43 - x35 * (x42 - x43));
+        let x45 = s2 * x15;
+        let x46 = s2 * x7;
+        let x47 = k7 * x32 - k28 * x31;
+        let x48 = k9 * x15 - x47;
+        let x49 = x47 + x48;
+        let x50 = x47 - x48;
+        let x51 = k12 * (x49 - x50);
+        let x52 = k16 * ((q3 * x16 - x19) * x36) + k12 * (x51 - x35 * (x51 - k9 * x15))
+            - k29 * x15;
+        let x53 = k4 * x17 - x18;
+        let x54 = k20 * x22 + s2 * (k16 * x27 + k30 * x28 - k21 * x16)
+            - c2 * (x53 - x21);
+        let x55 = c2 * x7;
+        let x56 = -k31 * x55 - s2 * (-k23 * s4 - k0 * x2 - k3 * x10);
+        let x57 = s2 * x2;
+        let x58 = x49 + x50;
+        let x59 = k23 * c4 + k3 * x9 - k0 * x3;
+        let x60 = k7 * (c5 * x25) - k4 * (x13 * x24);
+        let x61 = x60 - k4 * x13;
+        let x62 = k32 * x7 - k4 * x13 - x60;
+        let x63 = x61 + x62;
+        let x64 = x61 - x62;
+        let x65 = q3 * s5;
+        let x66 = k12 * (x63 - x64) - k26 * x65;
+        let x67 = k32 * x7 + k33 * x13;
+        let x68 = k0 * x2 - k4 * (s4 * x12);
+        let x69 = k16 * (x36 * (k3 * x10 - x68)) + k12 * (x66 + x67 - x35 * (x66 - x67))
+            - k34 * x7;
+        let x70 = -k0 * x3 - k4 * (c4 * x12);
+        let x71 = s2 * (-k24 * x8 - k33 * (x13 * x25) - k0 * (c5 * x24)) - k20 * x40
+            - c2 * (k24 * s5 + x70 - k3 * x9);
+        let x72 = c2 * (k24 * x7 + k33 * x13) - k35 * x55 - s2 * (x68 - k3 * x10);
+        let x73 = x1 + x11;
+        let x74 = k12 * (x63 + x64) - k26 * x65;
+        let x75 = k3 * x9 - x70;
+        let cm11 = k12 * (qd3 * x44 + qd4 * x52 + qd5 * x69 - k16 * (qd2 * x37));
+        let x76 = qd2
+            * (c2 * (k16 * x31 - k21 * x23 - k0 * x32)
+                + s2 * (x19 + q3 * x34 - k24 * c5 + k36)
+                - k20 * (s2 * (-k15 * q3 - k3 * c5 + k17) - c2 * x23));
+        let x77 = qd3 * x38;
+        let x78 = x76 + x77 + qd4 * x54 + qd5 * x71;
+        let x79 = x76 + x77 + qd4 * x39 + qd5 * x41 - k16 * (qd1 * x37)
+            - k37 * (qd6 * x6);
+        let cm12 = k12 * (x78 + x79);
+        let x80 = qd2 * x38;
+        let x81 = qd4 * x45;
+        let x82 = qd5 * x46;
+        let x83 = x80 + x81 + k3 * x82;
+        let x84 = x80 + qd1 * x44 - x81 - k3 * x82;
+        let cm13 = k12 * (x83 + x84);
+        let x85 = qd3 * x45;
+        let x86 = qd4 * (-k38 * (c2 * x15) - s2 * (x19 + q3 * (k2 * s4 - k3 * x2)));
+        let x87 = qd2 * x39 + x86 + qd5 * x72 - x85;
+        let x88 = x85 + x86 + qd1 * x52 + qd2 * x54 + qd5 * x56 - k37 * (qd6 * x57);
+        let cm14 = k12 * (x87 + x88);
+        let x89 = qd3 * x46;
+        let x90 = qd5
+            * (c2 * (k0 * s5 - k24 * x3) - k35 * (-x4 - x5)
+                - s2 * (k24 * c5 - k0 * x8 - k3 * (q3 * x2)));
+        let x91 = qd2 * x41 + qd4 * x56 + x90 - k3 * x89;
+        let x92 = k3 * x89 + x90 + qd1 * x69 + qd2 * x71 + qd4 * x72 - k37 * (qd6 * x73);
+        let cm15 = k12 * (x91 + x92);
+        let cm16 = k39 * (-qd2 * x6 - qd4 * x57 - qd5 * x73);
+        let cm21 = k12 * (x78 - x79);
+        let cm22 = k12 * (qd3 * x42 + k12 * (qd4 * x58) + qd5 * x74);
+        let x93 = qd4 * x16;
+        let x94 = qd5 * x8;
+        let x95 = -x93 - k3 * x94;
+        let x96 = qd1 * x38;
+        let x97 = x93 + k3 * x94 + x96 + qd2 * x42;
+        let cm23 = k12 * (x95 + x97 - x96);
+        let x98 = qd3 * x16;
+        let x99 = qd4 * (x21 - x53);
+        let x100 = x98 + x99 + qd5 * x75;
+        let x101 = x99 + qd1 * x54 + k12 * (qd2 * x58) + qd5 * x59 + k37 * (qd6 * x3)
+            - x98;
+        let x102 = qd1 * x39;
+        let cm24 = k12 * (x100 + x101 - x102);
+        let x103 = qd3 * x8;
+        let x104 = qd5 * (k0 * x7 - k3 * (q3 * x3));
+        let x105 = k3 * x103 + qd4 * x59 + x104;
+        let x106 = x104 + qd1 * x71 + qd2 * x74 + qd4 * x75 - k3 * x103
+            - k37 * (qd6 * x7);
+        let x107 = qd1 * x41;
+        let cm25 = k12 * (x105 + x106 - x107);
+        let x108 = k37 * (qd4 * x3 - qd5 * x7);
+        let x109 = k37 * (qd1 * x6);
+        let cm26 = k12 * (x108 + x109);
+        let cm31 = k12 * (x83 - x84);
+        let cm32 = k12 * (x95 + x96 - x97);
+        let x110 = qd1 * x45;
+        let x111 = qd2 * x16;
+        let x112 = x110 - x111;
+        let x113 = x111 - x110;
+        let cm34 = k12 * (x112 - x113);
+        let x114 = qd5 * c5;
+        let x115 = qd1 * x46;
+        let x116 = qd2 * x8;
+        let x117 = k3 * (x115 - x114 - x116);
+        let x118 = k3 * (x116 - x115);
+        let cm35 = k12 * (x117 - k3 * x114 - x118);
+        let cm41 = k12 * (x87 - x88);
+        let cm42 = k12 * (x100 + x102 - x101);
+        let cm43 = k12 * (x113 - x112);
+        let cm44 = k4 * (qd5 * x13);
+        let x119 = qd5 * s5;
+        let x120 = k0 * x119 + qd1 * x72 + qd2 * x75 + k33 * (qd4 * x13)
+            - k37 * (qd6 * s5);
+        let x121 = qd1 * x56 + qd2 * x59;
+        let cm45 = k12 * (k0 * x119 + x120 - x121);
+        let x122 = k37 * (qd2 * x3 - qd1 * x57);
+        let cm46 = -k39 * x119 - k12 * x122;
+        let cm51 = k12 * (x91 - x92);
+        let cm52 = k12 * (x105 + x107 - x106);
+        let cm53 = k12 * (x118 - k3 * x114 - x117);
+        let cm54 = k12 * (k0 * x119 + x121 - x120);
+        let x123 = k37 * (-qd4 * s5 - qd1 * x73 - qd2 * x7);
+        let cm56 = -k12 * x123;
+        let cm62 = k12 * (x108 - x109);
+        let cm64 = k12 * x122 - k39 * x119;
+        let cm65 = k12 * x123;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -1126,7 +1142,7 @@ impl ::dh_model::Robot<6> for Stanford {
             6,
         >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6])
     }
-    /// Straight-line code: 227 additions, 320 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 237 additions, 325 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1152,37 +1168,47 @@ impl ::dh_model::Robot<6> for Stanford {
         let tau4 = tau[3];
         let tau5 = tau[4];
         let tau6 = tau[5];
-        let k0: Real = ::dh_model::nalgebra::convert(1.24501283);
-        let k1: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k3: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
-        let k4: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
-        let k5: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k6: Real = ::dh_model::nalgebra::convert(0.79443);
-        let k7: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
-        let k8: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
-        let k9: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k10: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k11: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k12: Real = ::dh_model::nalgebra::convert(2.0);
-        let k13: Real = ::dh_model::nalgebra::convert(0.0406);
-        let k14: Real = ::dh_model::nalgebra::convert(179.1769955923);
-        let k15: Real = ::dh_model::nalgebra::convert(0.21463978229998945);
-        let k16: Real = ::dh_model::nalgebra::convert(0.308);
-        let k17: Real = ::dh_model::nalgebra::convert(4.639522714499999);
-        let k18: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k19: Real = ::dh_model::nalgebra::convert(179.16632936999997);
-        let k20: Real = ::dh_model::nalgebra::convert(0.008666222299989517);
-        let k21: Real = ::dh_model::nalgebra::convert(9.81);
-        let k22: Real = ::dh_model::nalgebra::convert(0.154);
-        let k23: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k24: Real = ::dh_model::nalgebra::convert(54.99822);
-        let k25: Real = ::dh_model::nalgebra::convert(179.1949955923);
-        let k26: Real = ::dh_model::nalgebra::convert(179.15032937);
-        let k27: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
-        let k28: Real = ::dh_model::nalgebra::convert(0.99638);
-        let k29: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
-        let k30: Real = ::dh_model::nalgebra::convert(179.18432936999997);
+        let k0: Real = ::dh_model::nalgebra::convert(0.00106974);
+        let k1: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
+        let k2: Real = ::dh_model::nalgebra::convert(0.79443);
+        let k3: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
+        let k4: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
+        let k5: Real = ::dh_model::nalgebra::convert(0.31182820750000007);
+        let k6: Real = ::dh_model::nalgebra::convert(0.20754142750000004);
+        let k7: Real = ::dh_model::nalgebra::convert(0.00213948);
+        let k8: Real = ::dh_model::nalgebra::convert(1.0374714025);
+        let k9: Real = ::dh_model::nalgebra::convert(0.0406);
+        let k10: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
+        let k11: Real = ::dh_model::nalgebra::convert(358.3353249623);
+        let k12: Real = ::dh_model::nalgebra::convert(0.002666222300007348);
+        let k13: Real = ::dh_model::nalgebra::convert(27.49911);
+        let k14: Real = ::dh_model::nalgebra::convert(6.470000000000001);
+        let k15: Real = ::dh_model::nalgebra::convert(2.0);
+        let k16: Real = ::dh_model::nalgebra::convert(0.5);
+        let k17: Real = ::dh_model::nalgebra::convert(0.6236564150000001);
+        let k18: Real = ::dh_model::nalgebra::convert(0.8385961972999895);
+        let k19: Real = ::dh_model::nalgebra::convert(0.008000000000000007);
+        let k20: Real = ::dh_model::nalgebra::convert(0.308);
+        let k21: Real = ::dh_model::nalgebra::convert(4.639522714499999);
+        let k22: Real = ::dh_model::nalgebra::convert(0.558231933);
+        let k23: Real = ::dh_model::nalgebra::convert(179.16632936999997);
+        let k24: Real = ::dh_model::nalgebra::convert(0.008666222299989517);
+        let k25: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
+        let k26: Real = ::dh_model::nalgebra::convert(1.24501283);
+        let k27: Real = ::dh_model::nalgebra::convert(9.81);
+        let k28: Real = ::dh_model::nalgebra::convert(0.154);
+        let k29: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k30: Real = ::dh_model::nalgebra::convert(0.0003);
+        let k31: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
+        let k32: Real = ::dh_model::nalgebra::convert(54.99822);
+        let k33: Real = ::dh_model::nalgebra::convert(179.1949955923);
+        let k34: Real = ::dh_model::nalgebra::convert(179.15032937);
+        let k35: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
+        let k36: Real = ::dh_model::nalgebra::convert(0.99638);
+        let k37: Real = ::dh_model::nalgebra::convert(0.829929975);
+        let k38: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
+        let k39: Real = ::dh_model::nalgebra::convert(0.018);
+        let k40: Real = ::dh_model::nalgebra::convert(179.1769955923);
         let (s2, c2) = q2.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
@@ -1190,153 +1216,155 @@ impl ::dh_model::Robot<6> for Stanford {
         let x1 = c4 * s5;
         let x2 = s4 * s5;
         let x3 = c5 * s4;
-        let x4 = -k0 * s4 - k1 * x1;
-        let x5 = k0 * c4 - k1 * x2;
-        let x6 = c5 * c5;
-        let x7 = s5 * s5;
-        let x8 = c5 * s5;
-        let x9 = -k2 * x6 - k3 * x7;
-        let x10 = k3 * x6 + k2 * x7 + k4;
-        let x11 = -k1 * c5 - k5;
-        let x12 = k6 * x1 - k7 * s4;
-        let x13 = -k8 * (c4 * x8) - s4 * x11;
-        let x14 = c4 * x11 - k8 * (s4 * x8);
-        let x15 = k7 * c4 + k6 * x2;
-        let x16 = k1 * x2 + c4 * x10;
-        let x17 = -x12 - k9;
-        let x18 = q3 * (-k6 * c5 + k10);
-        let x19 = q3 * q3;
-        let x20 = k11 * x19 - k12 * x18;
-        let x21 = q3 * x15 - x14;
-        let pivot1 = s2
-            * (s2 * (k13 * x12 + s4 * (s4 * x10 - k1 * x1) + c4 * x5 + x20 + k14)
-                + c2 * x21)
-            + c2 * (s2 * x21 + c2 * (k13 * x12 + k12 * x18 + x20 - x9 - k11 * x19 + k15))
-            - k16 * x12 + k17;
+        let x4 = c5 * c5 - s5 * s5;
+        let x5 = c5 * s5;
+        let x6 = -k0 * c5 - k1;
+        let x7 = k2 * x1 - k3 * s4;
+        let x8 = -k4 * (c4 * x5) - s4 * x6;
+        let x9 = c4 * x6 - k4 * (s4 * x5);
+        let x10 = k3 * c4 + k2 * x2;
+        let x11 = c4 * c4 - s4 * s4;
+        let x12 = c4 * s4;
+        let x13 = k5 * x4 - k6;
+        let x14 = x11 * x13 + k7 * (s5 * x12);
+        let x15 = k5 * x4 + x14 + k8;
+        let x16 = k5 * x4 + k9 * x7 - x14 + k8;
+        let x17 = -x7 - k10;
+        let x18 = x15 + x16 + k11;
+        let x19 = x15 - x16 - k12;
+        let x20 = q3 * (-k2 * c5 + k13);
+        let x21 = q3 * q3;
+        let x22 = k14 * x21 - k15 * x20;
+        let x23 = k16 * (x18 - x19) + x22;
+        let x24 = k9 * x7 + k15 * x20 + x22 - k17 * x4 - k14 * x21 + k18;
+        let pivot1 = k15 * ((q3 * x10 - x9) * (c2 * s2))
+            + k16 * (x23 + x24 + k19 - (c2 * c2 - s2 * s2) * (x23 - x24 + k19))
+            - k20 * x7 + k21;
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x22 = qd1 * s2;
-        let x23 = qd1 * c2;
-        let x24 = qd2 * x23;
-        let x25 = qd2 * x22;
-        let x26 = x22 * x22;
-        let x27 = x22 * x23;
-        let x28 = x26 + qd2 * qd2;
-        let x29 = x26 + x23 * x23;
-        let x30 = k18 * x23 - k19 * qd2;
-        let x31 = k20 * x23 - k18 * qd2;
-        let x32 = -qd2 * c4 - s4 * x22;
-        let x33 = qd2 * s4 - c4 * x22;
-        let x34 = qd4 + x23;
-        let x35 = x34 * x34;
-        let x36 = x32 * x33;
-        let x37 = x32 * x34;
-        let x38 = k4 * x34 - k5 * x33;
-        let x39 = c5 * x32 - s5 * x34;
-        let x40 = -c5 * x34 - s5 * x32;
-        let x41 = qd5 + x33;
-        let x42 = x41 * x41;
-        let x43 = x39 * x40;
-        let x44 = x39 * x41;
-        let x45 = x39 * x39 + x42;
-        let x46 = k1 * x40 + k0 * x41;
-        let x47 = qd6 - x40;
-        let x48 = (c6 * x39 + s6 * x41) * x47;
-        let x49 = (c6 * x41 - s6 * x39) * x47;
-        let x50 = q3 * x28 - k21 * c2;
-        let x51 = k22 * (qd1 * qd1) + k12 * (-qd3 * x22 - q3 * x24);
-        let x52 = k12 * (qd2 * qd3) - k21 * s2 - q3 * x27;
-        let x53 = x51 - k23 * x29;
-        let x54 = c4 * x53 + s4 * x52;
-        let x55 = qd4 * x33 - s4 * x24;
-        let x56 = -qd4 * x32 - c4 * x24;
-        let x57 = qd5 * x40 + c5 * x55 + s5 * x25;
-        let x58 = c5 * x25 - qd5 * x39 - s5 * x55;
-        let x59 = x43 - x56;
-        let x60 = x40 * x46 + k2 * (c6 * x49 + s6 * x48) + k3 * x57 - k1 * x42
-            - k6 * (c4 * x52 - s4 * x53);
-        let x61 = k3 * x44 + k1 * x56 + k2 * x58 - x39 * x46;
-        let x62 = k2 * (s6 * x49 - c6 * x48) + k0 * x56 + k6 * (c5 * x54 + s5 * x50)
-            + k1 * (x44 + x58) - k3 * x43;
-        let x63 = k7 * (x25 + x36) + k6 * (-s5 * x45 - c5 * x59);
-        let x64 = -k7 * (x32 * x32 + x35) - k6 * (x40 * x41 + x57);
-        let x65 = k7 * (x33 * x34 + x55) - k6 * (c5 * x45 - s5 * x59);
-        let x66 = k5 * x35 + x33 * x38 + k4 * x55 + c5 * x60 - k7 * x50 - s5 * x61;
-        let x67 = k5 * x25 + k4 * x37 + x62 - x32 * x38;
-        let x68 = k4 * (-x25 - x36) + k5 * (-x37 - x56) - k7 * x54 - s5 * x60 - c5 * x61;
-        let x69 = s4 * x63 + c4 * x64;
-        let x70 = k10 * x27 + k11 * x52 + x69;
-        let x71 = k10 * x28 + x65 - k11 * x50;
-        let x72 = tau1 + k22 * (c2 * x70 + s2 * x71)
+        let x25 = qd1 * s2;
+        let x26 = qd1 * c2;
+        let x27 = qd2 * x26;
+        let x28 = qd2 * x25;
+        let x29 = x25 * x25;
+        let x30 = x25 * x26;
+        let x31 = x29 + qd2 * qd2;
+        let x32 = x29 + x26 * x26;
+        let x33 = k22 * x26 - k23 * qd2;
+        let x34 = k24 * x26 - k22 * qd2;
+        let x35 = -qd2 * c4 - s4 * x25;
+        let x36 = qd2 * s4 - c4 * x25;
+        let x37 = qd4 + x26;
+        let x38 = x37 * x37;
+        let x39 = x35 * x36;
+        let x40 = x35 * x37;
+        let x41 = k25 * x37 - k1 * x36;
+        let x42 = c5 * x35 - s5 * x37;
+        let x43 = -c5 * x37 - s5 * x35;
+        let x44 = qd5 + x36;
+        let x45 = x44 * x44;
+        let x46 = x42 * x43;
+        let x47 = x42 * x44;
+        let x48 = x42 * x42 + x45;
+        let x49 = k0 * x43 + k26 * x44;
+        let x50 = qd6 - x43;
+        let x51 = (c6 * x42 + s6 * x44) * x50;
+        let x52 = (c6 * x44 - s6 * x42) * x50;
+        let x53 = q3 * x31 - k27 * c2;
+        let x54 = k28 * (qd1 * qd1) + k15 * (-qd3 * x25 - q3 * x27);
+        let x55 = k15 * (qd2 * qd3) - k27 * s2 - q3 * x30;
+        let x56 = x54 - k29 * x32;
+        let x57 = c4 * x56 + s4 * x55;
+        let x58 = qd4 * x36 - s4 * x27;
+        let x59 = -qd4 * x35 - c4 * x27;
+        let x60 = qd5 * x43 + c5 * x58 + s5 * x28;
+        let x61 = c5 * x28 - qd5 * x42 - s5 * x58;
+        let x62 = x46 - x59;
+        let x63 = x43 * x49 + k30 * (c6 * x52 + s6 * x51) + k31 * x60 - k0 * x45
+            - k2 * (c4 * x55 - s4 * x56);
+        let x64 = k31 * x47 + k0 * x59 + k30 * x61 - x42 * x49;
+        let x65 = k30 * (s6 * x52 - c6 * x51) + k26 * x59 + k2 * (c5 * x57 + s5 * x53)
+            + k0 * (x47 + x61) - k31 * x46;
+        let x66 = k3 * (x28 + x39) + k2 * (-s5 * x48 - c5 * x62);
+        let x67 = -k3 * (x35 * x35 + x38) - k2 * (x43 * x44 + x60);
+        let x68 = k3 * (x36 * x37 + x58) - k2 * (c5 * x48 - s5 * x62);
+        let x69 = k1 * x38 + x36 * x41 + k25 * x58 + c5 * x63 - k3 * x53 - s5 * x64;
+        let x70 = k1 * x28 + k25 * x40 + x65 - x35 * x41;
+        let x71 = k25 * (-x28 - x39) + k1 * (-x40 - x59) - k3 * x57 - s5 * x63
+            - c5 * x64;
+        let x72 = s4 * x66 + c4 * x67;
+        let x73 = k13 * x30 + k14 * x55 + x72;
+        let x74 = k13 * x31 + x68 - k14 * x53;
+        let x75 = tau1 + k28 * (c2 * x73 + s2 * x74)
             + s2
-                * (x23 * x30 + qd2 * x31 + k9 * x50 + s4 * x66 + c4 * x67
-                    + q3 * (k24 * x24 + k11 * x51 + c4 * x63 - k9 * x29 - s4 * x64)
-                    - k25 * x24 - k10 * x51 - k23 * x65)
-            + c2 * (-k26 * x25 - x22 * x30 - k9 * x52 - x68 - k23 * x69);
-        let x73 = (s2 * (s4 * x16 + c4 * x4 - k23 * x15)
-            - k22 * (-c2 * (-k11 * q3 - k6 * c5 + k10) - s2 * x15)
-            - c2 * (x13 + q3 * x17 - k27 * c5 + k18)) / pivot1;
-        let x74 = (-k28 * s2 - s2 * x17) / pivot1;
-        let x75 = (c2 * (k23 * x12 - x9 + k4) - k22 * (c2 * x12)
-            - s2 * (x14 + q3 * (-k7 * c4 - k6 * x2))) / pivot1;
-        let x76 = (c2 * (k27 * x3 - k1 * c5) - k29 * (c2 * x3 - s2 * s5)
-            - s2 * (k27 * s5 + x5 + k6 * (q3 * (c4 * c5)))) / pivot1;
-        let x77 = (-k2 * (s2 * x2 - c2 * c5)) / pivot1;
-        let x78 = pivot1 * x73;
-        let pivot2 = c4 * x16 + x20 - s4 * x4 - x73 * x78 + k30;
+                * (x26 * x33 + qd2 * x34 + k10 * x53 + s4 * x69 + c4 * x70
+                    + q3 * (k32 * x27 + k14 * x54 + c4 * x66 - k10 * x32 - s4 * x67)
+                    - k33 * x27 - k13 * x54 - k29 * x68)
+            + c2 * (-k34 * x28 - x25 * x33 - k10 * x55 - x71 - k29 * x72);
+        let x76 = (s2 * (k15 * (x12 * x13) - k29 * x10 - k0 * (s5 * x11))
+            - k28 * (-c2 * (-k14 * q3 - k2 * c5 + k13) - s2 * x10)
+            - c2 * (x8 + q3 * x17 - k35 * c5 + k22)) / pivot1;
+        let x77 = (-k36 * s2 - s2 * x17) / pivot1;
+        let x78 = (c2 * (k29 * x7 - k17 * x4 + k37) - k28 * (c2 * x7)
+            - s2 * (x9 + q3 * (-k3 * c4 - k2 * x2))) / pivot1;
+        let x79 = (c2 * (k35 * x3 - k0 * c5) - k38 * (c2 * x3 - s2 * s5)
+            - s2 * (k26 * c4 + k35 * s5 + k2 * (q3 * (c4 * c5)) - k0 * x2)) / pivot1;
+        let x80 = (-k30 * (s2 * x2 - c2 * c5)) / pivot1;
+        let x81 = pivot1 * x76;
+        let pivot2 = k16 * (x18 + x19) + x22 - x76 * x81 + k39;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x79 = (-x15 - x74 * x78) / pivot2;
-        let x80 = (q3 * x12 - x13 - x75 * x78) / pivot2;
-        let x81 = (k6 * (q3 * x3) - x4 - x76 * x78) / pivot2;
-        let x82 = (-k2 * x1 - x77 * x78) / pivot2;
-        let x83 = pivot1 * x74;
-        let x84 = pivot2 * x79;
-        let pivot3 = -x74 * x83 - x79 * x84 + k11;
+        let x82 = (-x10 - x77 * x81) / pivot2;
+        let x83 = (q3 * x7 - x8 - x78 * x81) / pivot2;
+        let x84 = (k26 * s4 + k0 * x1 + k2 * (q3 * x3) - x79 * x81) / pivot2;
+        let x85 = (-k30 * x1 - x80 * x81) / pivot2;
+        let x86 = pivot1 * x77;
+        let x87 = pivot2 * x82;
+        let pivot3 = -x77 * x86 - x82 * x87 + k14;
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x85 = (-x75 * x83 - x80 * x84) / pivot3;
-        let x86 = (-k6 * s5 - x76 * x83 - x81 * x84) / pivot3;
-        let x87 = (-x77 * x83 - x82 * x84) / pivot3;
-        let x88 = pivot1 * x75;
-        let x89 = pivot2 * x80;
-        let x90 = pivot3 * x85;
-        let pivot4 = -x9 - x75 * x88 - x80 * x89 - x85 * x90 + k4;
+        let x88 = (-x78 * x86 - x83 * x87) / pivot3;
+        let x89 = (-k2 * s5 - x79 * x86 - x84 * x87) / pivot3;
+        let x90 = (-x80 * x86 - x85 * x87) / pivot3;
+        let x91 = pivot1 * x78;
+        let x92 = pivot2 * x83;
+        let x93 = pivot3 * x88;
+        let pivot4 = -k17 * x4 - x78 * x91 - x83 * x92 - x88 * x93 + k37;
         if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x91 = (-k1 * c5 - x76 * x88 - x81 * x89 - x86 * x90) / pivot4;
-        let x92 = (k2 * c5 - x77 * x88 - x82 * x89 - x87 * x90) / pivot4;
-        let x93 = pivot1 * x76;
-        let x94 = pivot2 * x81;
-        let x95 = pivot3 * x86;
-        let x96 = pivot4 * x91;
-        let pivot5 = -x76 * x93 - x81 * x94 - x86 * x95 - x91 * x96 + k0;
+        let x94 = (-k0 * c5 - x79 * x91 - x84 * x92 - x89 * x93) / pivot4;
+        let x95 = (k30 * c5 - x80 * x91 - x85 * x92 - x90 * x93) / pivot4;
+        let x96 = pivot1 * x79;
+        let x97 = pivot2 * x84;
+        let x98 = pivot3 * x89;
+        let x99 = pivot4 * x94;
+        let pivot5 = -x79 * x96 - x84 * x97 - x89 * x98 - x94 * x99 + k26;
         if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x97 = (-x77 * x93 - x82 * x94 - x87 * x95 - x92 * x96) / pivot5;
-        let pivot6 = -x77 * (pivot1 * x77) - x82 * (pivot2 * x82) - x87 * (pivot3 * x87)
-            - x92 * (pivot4 * x92) - x97 * (pivot5 * x97) + k2;
+        let x100 = (-x80 * x96 - x85 * x97 - x90 * x98 - x95 * x99) / pivot5;
+        let pivot6 = -x80 * (pivot1 * x80) - x85 * (pivot2 * x85) - x90 * (pivot3 * x90)
+            - x95 * (pivot4 * x95) - x100 * (pivot5 * x100) + k30;
         if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x98 = tau2 + k14 * x27 + k10 * x52 + c4 * x66 - k18 * x25 - x22 * x31
-            - s4 * x67 - q3 * x70 - x72 * x73;
-        let x99 = tau3 - x71 - x72 * x74 - x79 * x98;
-        let x100 = tau4 - x68 - x72 * x75 - x80 * x98 - x85 * x99;
-        let x101 = tau5 - x62 - x72 * x76 - x81 * x98 - x86 * x99 - x91 * x100;
-        let qdd6 = (tau6 + k2 * x58 - x72 * x77 - x82 * x98 - x87 * x99 - x92 * x100
-            - x97 * x101) / pivot6;
-        let qdd5 = x101 / pivot5 - x97 * qdd6;
-        let qdd4 = x100 / pivot4 - x91 * qdd5 - x92 * qdd6;
-        let qdd3 = x99 / pivot3 - x85 * qdd4 - x86 * qdd5 - x87 * qdd6;
-        let qdd2 = x98 / pivot2 - x79 * qdd3 - x80 * qdd4 - x81 * qdd5 - x82 * qdd6;
-        let qdd1 = x72 / pivot1 - x73 * qdd2 - x74 * qdd3 - x75 * qdd4 - x76 * qdd5
-            - x77 * qdd6;
+        let x101 = tau2 + k40 * x30 + k13 * x55 + c4 * x69 - k22 * x28 - x25 * x34
+            - s4 * x70 - q3 * x73 - x75 * x76;
+        let x102 = tau3 - x74 - x75 * x77 - x82 * x101;
+        let x103 = tau4 - x71 - x75 * x78 - x83 * x101 - x88 * x102;
+        let x104 = tau5 - x65 - x75 * x79 - x84 * x101 - x89 * x102 - x94 * x103;
+        let qdd6 = (tau6 + k30 * x61 - x75 * x80 - x85 * x101 - x90 * x102 - x95 * x103
+            - x100 * x104) / pivot6;
+        let qdd5 = x104 / pivot5 - x100 * qdd6;
+        let qdd4 = x103 / pivot4 - x94 * qdd5 - x95 * qdd6;
+        let qdd3 = x102 / pivot3 - x88 * qdd4 - x89 * qdd5 - x90 * qdd6;
+        let qdd2 = x101 / pivot2 - x82 * qdd3 - x83 * qdd4 - x84 * qdd5 - x85 * qdd6;
+        let qdd1 = x75 / pivot1 - x76 * qdd2 - x77 * qdd3 - x78 * qdd4 - x79 * qdd5
+            - x80 * qdd6;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,

@@ -382,25 +382,50 @@ fn newton_euler(g: &mut Graph, chain: &Chain, qd: &[Id], qdd: &[Id], gravity: [f
     tau
 }
 
-/// `R S Rᵀ` for a symmetric `S`, computing the upper triangle once and mirroring it.
+/// `R S Rᵀ` for a symmetric `S` and `R = Rx(α') Rz(θ_i)`, the rotation of joint frame `i` in
+/// joint frame `i - 1`. About z a symmetric tensor turns by the double angle: with
+/// `m = (Sxx + Syy) / 2`, `a = (Sxx - Syy) / 2`, `b = Sxy`,
+/// `Sxx' = m + (a cos 2θ - b sin 2θ)`, `Syy' = m - (a cos 2θ - b sin 2θ)`,
+/// `Sxy' = a sin 2θ + b cos 2θ`, while `(Sxz, Syz)` turn as a vector and `Szz` stays. The
+/// constant `Rx(α')` is then applied entry by entry (at right angles, a permutation).
 fn congruence(g: &mut Graph, chain: &Chain, i: usize, s: &M3) -> M3 {
-    // Columns of S, each moved to the parent: R S, then (R S) Rᵀ = R (R S)ᵀ.
-    let cols: Vec<V3> = (0..3)
-        .map(|c| chain.to_parent(g, i, [s[0][c], s[1][c], s[2][c]]))
-        .collect();
-    // rs[r][c] = (R S)[r][c]; (R S Rᵀ)[r][c] = R row c · (R S) row r = (R (R S)ᵀ)[c][r].
-    let rs_rows: Vec<V3> = (0..3)
-        .map(|r| [cols[0][r], cols[1][r], cols[2][r]])
-        .collect();
-    let mut out = [[Id(0); 3]; 3];
-    let moved: Vec<V3> = (0..3).map(|r| chain.to_parent(g, i, rs_rows[r])).collect();
-    for r in 0..3 {
-        for c in r..3 {
-            out[r][c] = moved[r][c];
-            out[c][r] = moved[r][c];
-        }
-    }
-    out
+    let (c, sn) = (chain.cos[i], chain.sin[i]);
+    let cc = g.mul(c, c);
+    let ss = g.mul(sn, sn);
+    let cos2 = g.sub(cc, ss);
+    let cs = g.mul(c, sn);
+    let sin2 = g.scale(2.0, cs);
+    let sum = g.add(s[0][0], s[1][1]);
+    let mean = g.scale(0.5, sum);
+    let diff = g.sub(s[0][0], s[1][1]);
+    let a = g.scale(0.5, diff);
+    let b = s[0][1];
+    let ac = g.mul(a, cos2);
+    let bs = g.mul(b, sin2);
+    let swing = g.sub(ac, bs);
+    let xx = g.add(mean, swing);
+    let yy = g.sub(mean, swing);
+    let as2 = g.mul(a, sin2);
+    let bc2 = g.mul(b, cos2);
+    let xy = g.add(as2, bc2);
+    let (cxz, syz) = (g.mul(c, s[0][2]), g.mul(sn, s[1][2]));
+    let xz = g.sub(cxz, syz);
+    let (sxz, cyz) = (g.mul(sn, s[0][2]), g.mul(c, s[1][2]));
+    let yz = g.add(sxz, cyz);
+    let zz = s[2][2];
+    // Then Rx(α') S Rx(α')ᵀ.
+    let j = &chain.joints[i];
+    let (ca, sa) = (j.cos_alpha, j.sin_alpha);
+    let lin = |g: &mut Graph, terms: &[(f64, Id)]| {
+        let parts: Vec<Id> = terms.iter().map(|&(k, x)| g.scale(k, x)).collect();
+        g.sum(&parts)
+    };
+    let oxy = lin(g, &[(ca, xy), (-sa, xz)]);
+    let oxz = lin(g, &[(sa, xy), (ca, xz)]);
+    let oyy = lin(g, &[(ca * ca, yy), (-2.0 * ca * sa, yz), (sa * sa, zz)]);
+    let ozz = lin(g, &[(sa * sa, yy), (2.0 * ca * sa, yz), (ca * ca, zz)]);
+    let oyz = lin(g, &[(ca * sa, yy), (-ca * sa, zz), (ca * ca - sa * sa, yz)]);
+    [[xx, oxy, oxz], [oxy, oyy, oyz], [oxz, oyz, ozz]]
 }
 
 /// The composite-rigid-body algorithm in joint frames: each joint's composite inertia
