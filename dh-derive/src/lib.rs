@@ -1,8 +1,10 @@
 //! `#[derive(DhRobot)]`: implements [`dh_model::Robot`] for a struct from its robot
 //! description, with every method straight-line code.
 //!
-//! ```ignore
+//! ```
 //! use dh_derive::DhRobot;
+//! use dh_model::Robot;
+//! use dh_model::nalgebra::Vector2;
 //!
 //! #[derive(DhRobot)]
 //! #[dh(name = "paper-2r", convention = "standard", gravity = [0.0, -9.81, 0.0])]
@@ -13,10 +15,15 @@
 //!           inertia = [42309.72, 52034.95, 93132.93, 0.0, 0.0, 0.0]))]
 //! pub struct Paper2R;
 //!
-//! #[derive(DhRobot)]
-//! #[dh(spec = "robots/puma560.toml")] // relative to the crate's CARGO_MANIFEST_DIR
-//! pub struct Puma560;
+//! let q = Vector2::new(0.3, 0.6);
+//! let m = Paper2R.mass_matrix(&q);
+//! assert!(m[(0, 0)] > m[(1, 1)] && m[(1, 1)] > 0.0);
+//! // Attributes are in mm and g; the description the type carries is SI.
+//! assert_eq!(Paper2R.spec().links[0].a, 0.2);
 //! ```
+//!
+//! A TOML file works the same way, relative to the crate's `Cargo.toml`, and edits to it rebuild
+//! the crate: `#[dh(spec = "robots/puma560.toml")]`.
 //!
 //! The keys are those of a TOML description (see dh-model), checked by the same code; every
 //! problem is reported at once, on the offending tokens, saying what is accepted. The
