@@ -269,7 +269,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             2,
         >::from_row_slice(&[cm11, cm12, cm21, ::dh_model::nalgebra::zero::<Real>()])
     }
-    /// Straight-line code: 2 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 2 additions, 3 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -278,14 +278,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(9.81);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0070104);
-        let k2: Real = ::dh_model::nalgebra::convert(0.12159691200000002);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let x1 = k0 * (c2 * s1 + c1 * s2);
-        let g2 = k1 * x1;
-        let g1 = k2 * s1 + k1 * x1;
+        let k0: Real = ::dh_model::nalgebra::convert(0.121596912);
+        let k1: Real = ::dh_model::nalgebra::convert(0.068772024);
+        let s1 = q1.sin();
+        let s12 = (q1 + q2).sin();
+        let g1 = k0 * s1 + k1 * s12;
+        let g2 = k1 * s12;
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[g1, g2])
     }
     /// Straight-line code: 10 additions, 15 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.

@@ -303,7 +303,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             2,
         >::from_row_slice(&[cm11, cm12, cm21, ::dh_model::nalgebra::zero::<Real>()])
     }
-    /// Straight-line code: 5 additions, 8 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 4 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -312,14 +312,17 @@ impl ::dh_model::Robot<2> for Paper2R {
         use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.018760644000000003);
-        let k1: Real = ::dh_model::nalgebra::convert(0.073900692);
+        let k0: Real = ::dh_model::nalgebra::convert(0.0075332);
+        let k1: Real = ::dh_model::nalgebra::convert(0.0019124000000000003);
         let k2: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
         let k3: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
+        let k4: Real = ::dh_model::nalgebra::convert(9.81);
         let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let g2 = k0 * (c2 * s1 + c1 * s2) + k1 * (c1 * c2 - s1 * s2);
-        let g1 = k2 * c1 + k3 * s1 + g2;
+        let x1 = q1 + q2;
+        let (s12, c12) = x1.sin_cos();
+        let x2 = k0 * c12 + k1 * s12;
+        let g1 = k2 * c1 + k3 * s1 + k4 * x2;
+        let g2 = k4 * x2;
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[g1, g2])
     }
     /// Straight-line code: 15 additions, 23 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.

@@ -366,7 +366,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             ],
         )
     }
-    /// Straight-line code: 5 additions, 12 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 5 additions, 6 multiplications, 0 divisions, 0 square roots, 3 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -376,18 +376,16 @@ impl ::dh_model::Robot<3> for Planar3R {
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
-        let k0: Real = ::dh_model::nalgebra::convert(9.81);
-        let k1: Real = ::dh_model::nalgebra::convert(0.5);
-        let k2: Real = ::dh_model::nalgebra::convert(1.5);
-        let k3: Real = ::dh_model::nalgebra::convert(24.525000000000002);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let x1 = c1 * c2 - s1 * s2;
-        let x2 = k0 * (c3 * x1 - s3 * (c2 * s1 + c1 * s2));
-        let g3 = k1 * x2;
-        let g2 = k2 * (k0 * x1) + k1 * x2;
-        let g1 = k3 * c1 + g2;
+        let k0: Real = ::dh_model::nalgebra::convert(24.525);
+        let k1: Real = ::dh_model::nalgebra::convert(14.715);
+        let k2: Real = ::dh_model::nalgebra::convert(4.905);
+        let c1 = q1.cos();
+        let x1 = q1 + q2;
+        let c12 = x1.cos();
+        let c2 = (q3 + x1).cos();
+        let g1 = k0 * c1 + k1 * c12 + k2 * c2;
+        let g2 = k1 * c12 + k2 * c2;
+        let g3 = k2 * c2;
         ::dh_model::nalgebra::SVector::<Real, 3>::from_column_slice(&[g1, g2, g3])
     }
     /// Straight-line code: 23 additions, 27 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.

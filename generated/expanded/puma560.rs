@@ -1057,7 +1057,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 12 additions, 32 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 11 additions, 21 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1068,33 +1068,37 @@ impl ::dh_model::Robot<6> for Puma560 {
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k1: Real = ::dh_model::nalgebra::convert(9.81);
-        let k2: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
-        let k3: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
+        let k0: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k1: Real = ::dh_model::nalgebra::convert(0.4318);
+        let k2: Real = ::dh_model::nalgebra::convert(31.9397904);
+        let k3: Real = ::dh_model::nalgebra::convert(12.2625);
         let k4: Real = ::dh_model::nalgebra::convert(0.028252799999999998);
-        let k5: Real = ::dh_model::nalgebra::convert(37.2347379);
-        let k6: Real = ::dh_model::nalgebra::convert(1.024164);
+        let k5: Real = ::dh_model::nalgebra::convert(1.024164);
+        let k6: Real = ::dh_model::nalgebra::convert(3.4489998000000006);
         let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
-        let x1 = c3 * s2 + c2 * s3;
-        let x2 = c2 * c3 - s2 * s3;
-        let x3 = s4 * x1;
-        let x4 = c5 * (c4 * x1) + s5 * x2;
-        let g5 = -k0 * (k1 * x4);
-        let x5 = c5 * x3;
-        let x6 = s5 * x3;
-        let g4 = k0 * (k1 * x6);
-        let x7 = c4 * x5 - s4 * x4;
-        let g3 = k2 * (k1 * x2) - k3 * (k1 * x1) - k4 * (s4 * x5 + c4 * x4);
-        let g2 = k5 * c2 + g3 - k6 * s2;
-        let g1 = k4 * (s2 * (c3 * x7 - s3 * x6) + c2 * (s3 * x7 + c3 * x6));
+        let x1 = q2 + q3;
+        let (s23, c23) = x1.sin_cos();
+        let x2 = k0 * c23 - k1 * s23;
+        let x3 = -s5 * (c4 * c23) - c5 * s23;
+        let g2 = k2 * c2 + k3 * (k1 * c2 + x2) + k4 * x3 - k5 * s2 - k6 * s23;
+        let g3 = k3 * x2 + k4 * x3 - k6 * s23;
+        let g4 = k4 * (s5 * (s4 * s23));
+        let g5 = k4 * (-c5 * (c4 * s23) - s5 * c23);
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
-        >::from_column_slice(&[g1, g2, g3, g4, g5, ::dh_model::nalgebra::zero::<Real>()])
+        >::from_column_slice(
+            &[
+                ::dh_model::nalgebra::zero::<Real>(),
+                g2,
+                g3,
+                g4,
+                g5,
+                ::dh_model::nalgebra::zero::<Real>(),
+            ],
+        )
     }
     /// Straight-line code: 143 additions, 194 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]

@@ -973,7 +973,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 10 additions, 26 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 7 additions, 18 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -984,29 +984,34 @@ impl ::dh_model::Robot<6> for Stanford {
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
-        let k0: Real = ::dh_model::nalgebra::convert(63.47070000000001);
-        let k1: Real = ::dh_model::nalgebra::convert(0.79443);
-        let k2: Real = ::dh_model::nalgebra::convert(9.81);
-        let k3: Real = ::dh_model::nalgebra::convert(2.9259306);
+        let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
+        let k1: Real = ::dh_model::nalgebra::convert(63.47070000000001);
+        let k2: Real = ::dh_model::nalgebra::convert(269.76626910000005);
+        let k3: Real = ::dh_model::nalgebra::convert(2.9259305999999996);
         let k4: Real = ::dh_model::nalgebra::convert(7.7933583);
-        let k5: Real = ::dh_model::nalgebra::convert(269.76626910000005);
-        let k6: Real = ::dh_model::nalgebra::convert(1.28845521);
         let (s2, c2) = q2.sin_cos();
-        let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
-        let g3 = k0 * c2;
-        let x1 = s2 * s4;
-        let x2 = c4 * s2;
-        let x3 = -c2 * s5 - c5 * x1;
-        let g5 = k1 * (k2 * x3);
-        let x4 = k3 * c2 + k4 * (c5 * x2);
-        let g4 = k3 * x1 - k4 * (s5 * x2);
-        let g2 = k5 * s2 + k4 * (s4 * x3) - c4 * x4 - k0 * (q3 * s2);
-        let g1 = c2 * (g4 - k6 * s2) - s2 * (s4 * x4 + k4 * (c4 * x3) - k6 * c2);
+        let x1 = q4 - k0;
+        let (s4o, c4o) = x1.sin_cos();
+        let x2 = s2 * c4o;
+        let g3 = k1 * c2;
+        let g2 = k2 * s2 + k3 * (c2 * s4o) - k1 * (q3 * s2)
+            - k4 * (c5 * s2 + s5 * (c2 * c4o));
+        let g4 = k3 * x2 + k4 * (s5 * (s2 * s4o));
+        let g5 = -k4 * (c5 * x2 + c2 * s5);
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
-        >::from_column_slice(&[g1, g2, g3, g4, g5, ::dh_model::nalgebra::zero::<Real>()])
+        >::from_column_slice(
+            &[
+                ::dh_model::nalgebra::zero::<Real>(),
+                g2,
+                g3,
+                g4,
+                g5,
+                ::dh_model::nalgebra::zero::<Real>(),
+            ],
+        )
     }
     /// Straight-line code: 123 additions, 162 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]

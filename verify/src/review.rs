@@ -122,14 +122,18 @@ pub fn page(stem: &str, ty: &str, spec: &RobotSpec) -> String {
              | (m1 + m2) r1² + m2 r2² | {:.12} | the constant of `m11` |\n\
              | 2 m2 r1 r2 | {:.12} | the factor of `c2` in `m11` |\n\
              | m2 r2² + m2 r1 r2 c2 | {:.12} + {:.12} c2 | `m12` |\n\
-             | m2 r2² | {:.12} | `m22` |\n\n\
+             | m2 r2² | {:.12} | `m22` |\n\
+             | (m1 + m2) g r1 | {:.12} | the factor of `s1` in `g1` |\n\
+             | m2 g r2 | {:.12} | the factor of `s12` in `g1` and `g2` |\n\n\
              The velocity terms are the Christoffel matrix's (see the audit's `matrix_form_coriolis` in `docs/paper-errata.md`); \
-             the gravity terms are the paper's with gravity along +x (`scalar_dynamics`). The whole expansion follows.\n",
+             the gravity torques `g1 = k s1 + k' s12`, `g2 = k' s12` are the paper's, with gravity along +x (`scalar_dynamics`). The whole expansion follows.\n",
             (m1 + m2) * r1 * r1 + m2 * r2 * r2,
             2.0 * m2 * r1 * r2,
             m2 * r2 * r2,
             m2 * r1 * r2,
-            m2 * r2 * r2
+            m2 * r2 * r2,
+            (m1 + m2) * arm.g * r1,
+            m2 * arm.g * r2
         );
         let _ = writeln!(md, "```rust,ignore\n{expansion}```");
     } else {

@@ -184,10 +184,15 @@ pub struct Derived {
     pub mass_matrix: Vec<Id>,
     /// Christoffel `C`, n × n row-major.
     pub coriolis_matrix: Vec<Id>,
-    /// `G`.
+    /// `G` by a gravity-only Newton–Euler pass.
     pub gravity_torques: Vec<Id>,
+    /// `G` as the gradient of the potential energy: another route to the same torques, which
+    /// the emitter prefers where it is cheaper (small planar arms).
+    pub gravity_from_potential: Vec<Id>,
     /// Newton–Euler `tau`.
     pub inverse_dynamics: Vec<Id>,
+    /// `M qdd + C qd + G`: the same torques assembled, which the emitter prefers where cheaper.
+    pub inverse_dynamics_assembled: Vec<Id>,
     /// `qdd` from `tau`, and the pivots of the `L D Lᵀ` factorisation of `M`, each of which
     /// must be positive; `None` when `M` is singular at every configuration.
     pub forward_dynamics: Option<(Vec<Id>, Vec<Id>)>,
@@ -808,6 +813,20 @@ pub fn derive(spec: &RobotSpec) -> Derived {
     let forward_dynamics = solve_ldlt(&mut g, &mass_matrix, &rhs);
     let kinetic_energy = kinetic_energy(&mut g, &chain, &inputs.qd);
     let potential_energy = potential_energy(&mut g, &chain, &poses, gravity);
+    let gravity_from_potential: Vec<Id> = q_vars
+        .iter()
+        .map(|v| g.derivative(potential_energy, Direction::Partial(*v)))
+        .collect();
+    let inverse_dynamics_assembled: Vec<Id> = (0..n)
+        .map(|i| {
+            let mut terms = vec![gravity_torques[i]];
+            for j in 0..n {
+                terms.push(g.mul(mass_matrix[i * n + j], inputs.qdd[j]));
+                terms.push(g.mul(coriolis_matrix[i * n + j], inputs.qd[j]));
+            }
+            g.sum(&terms)
+        })
+        .collect();
     Derived {
         forward_kinematics: link_frames[n - 1],
         link_frames,
@@ -815,7 +834,9 @@ pub fn derive(spec: &RobotSpec) -> Derived {
         mass_matrix,
         coriolis_matrix,
         gravity_torques,
+        gravity_from_potential,
         inverse_dynamics,
+        inverse_dynamics_assembled,
         forward_dynamics,
         kinetic_energy,
         potential_energy,

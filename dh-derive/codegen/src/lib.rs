@@ -78,6 +78,29 @@ impl Generated {
                 shape,
             }
         };
+        // Where the same function has two derivations, emit the cheaper (a sine or cosine
+        // counted as ten operations).
+        let cheaper = |a: &[Id], b: &[Id]| -> Vec<Id> {
+            let cost = |ids: &[Id]| {
+                let probe = function(
+                    "probe",
+                    &[],
+                    ids,
+                    vec![String::new(); ids.len()],
+                    &[],
+                    Shape::Scalar,
+                );
+                let o = emit::count(&probe);
+                o.add + o.mul + 10 * (o.trig + o.sqrt + o.div)
+            };
+            if cost(b) < cost(a) {
+                b.to_vec()
+            } else {
+                a.to_vec()
+            }
+        };
+        let gravity = cheaper(&d.gravity_torques, &d.gravity_from_potential);
+        let inverse = cheaper(&d.inverse_dynamics, &d.inverse_dynamics_assembled);
         let unnamed = |k: usize| vec![String::new(); k];
         let frames: Vec<Id> = d.link_frames.iter().flatten().copied().collect();
         let (fd_outputs, fd_pivots, fd_shape) = match &d.forward_dynamics {
@@ -141,7 +164,7 @@ impl Generated {
             function(
                 "gravity_torques",
                 &[Q],
-                &d.gravity_torques,
+                &gravity,
                 vector_names("g", n),
                 &[],
                 Shape::Vector(n),
@@ -149,7 +172,7 @@ impl Generated {
             function(
                 "inverse_dynamics",
                 &[Q, Qd, Qdd],
-                &d.inverse_dynamics,
+                &inverse,
                 vector_names("tau", n),
                 &[],
                 Shape::Vector(n),
