@@ -119,7 +119,10 @@ pub fn table2_convention() -> Finding {
     let standard = Paper2RPointMass.forward_kinematics(&Vector2::new(t1, t2)) / INCH;
     let mut modified_spec = Paper2RPointMass.spec();
     modified_spec.convention = Convention::Modified;
-    let modified = SymbolicModel::new(&modified_spec).forward_kinematics(&[t1, t2]) / INCH;
+    let modified = SymbolicModel::new(&modified_spec)
+        .expect("a valid spec")
+        .forward_kinematics(&[t1, t2])
+        / INCH;
     let pos = |m: &Matrix4<f64>| (m[(0, 3)], m[(1, 3)]);
     let (cx, cy) = pos(&chained);
     let (ex, ey) = pos(&eq2);
@@ -302,11 +305,9 @@ pub fn scalar_dynamics() -> Finding {
     // The same arm with gravity along -y, the usual picture of a vertical planar arm.
     let mut down = robot.spec();
     down.gravity = Vector3::new(0.0, -9.81, 0.0);
-    let down_tau = SymbolicModel::new(&down).inverse_dynamics(
-        &[th[0], th[1]],
-        &[thd[0], thd[1]],
-        &[thdd[0], thdd[1]],
-    );
+    let down_tau = SymbolicModel::new(&down)
+        .expect("a valid spec")
+        .inverse_dynamics(&[th[0], th[1]], &[thd[0], thd[1]], &[thdd[0], thdd[1]]);
     let along_y = (printed - Vector2::new(down_tau[0], down_tau[1])).amax();
     Finding {
         id: "scalar_dynamics",

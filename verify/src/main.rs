@@ -245,7 +245,7 @@ fn main() -> ExitCode {
                 Ok(s) => s,
                 Err(code) => return code,
             };
-            let model = SymbolicModel::new(&spec);
+            let model = SymbolicModel::new(&spec).expect("a valid spec");
             let outcome = check_model(&spec.name, &model, &spec, cases);
             if print_outcomes(&[outcome]) {
                 ExitCode::SUCCESS

@@ -66,7 +66,7 @@ proptest! {
     #[test]
     fn random_robot_properties((spec, (q, qd, qdd)) in robot_and_state(1..=8)) {
         let numeric = NumericModel::new(&spec).unwrap();
-        report(&SymbolicModel::new(&spec), &numeric, &q, &qd, &qdd)?;
+        report(&SymbolicModel::new(&spec).expect("a valid spec"), &numeric, &q, &qd, &qdd)?;
     }
 }
 
@@ -112,7 +112,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(ProptestConfig::default().cases / 16))]
     #[test]
     fn passive_motion_of_random_robots_conserves_energy((spec, (q, qd, _)) in robot_and_state(1..=4)) {
-        let model = SymbolicModel::new(&spec);
+        let model = SymbolicModel::new(&spec).expect("a valid spec");
         let scale = model.kinetic_energy(&q, &qd).abs() + model.potential_energy(&q).abs() + 1e-3;
         energy_is_conserved_to_the_integrators_order(&model, &q, &qd, scale);
     }

@@ -1,8 +1,8 @@
 //! The IR evaluator: the generated functions computed straight from the graph, so that any
 //! spec can be checked numerically without compiling its code.
 
-use dh_model::RobotSpec;
 use dh_model::nalgebra::{DMatrix, DVector, Matrix4};
+use dh_model::{ModelError, RobotSpec};
 
 use crate::Generated;
 use crate::graph::{Var, VarKind};
@@ -14,11 +14,12 @@ pub struct SymbolicModel {
 }
 
 impl SymbolicModel {
-    /// Derives the functions of a valid `spec`.
-    pub fn new(spec: &RobotSpec) -> Self {
-        SymbolicModel {
+    /// Validates `spec` and derives its functions.
+    pub fn new(spec: &RobotSpec) -> Result<Self, ModelError> {
+        spec.validate().map_err(ModelError::InvalidSpec)?;
+        Ok(SymbolicModel {
             generated: Generated::new(spec),
-        }
+        })
     }
 
     /// The derivations behind this model.

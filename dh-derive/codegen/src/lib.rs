@@ -16,7 +16,7 @@
 //! "#).unwrap();
 //! let code = dh_codegen::expand_pretty(&spec, "Pendulum");
 //! assert!(code.contains("impl ::dh_model::Robot<1> for Pendulum"));
-//! let model = dh_codegen::SymbolicModel::new(&spec);
+//! let model = dh_codegen::SymbolicModel::new(&spec).unwrap();
 //! assert!((model.mass_matrix(&[0.3])[(0, 0)] - 2.0).abs() < 1e-12);
 //! ```
 
@@ -49,7 +49,11 @@ pub struct Generated {
 }
 
 impl Generated {
-    /// Derives every function of `spec`, which must be valid ([`RobotSpec::validate`]).
+    /// Derives every function of `spec`, which must be valid ([`RobotSpec::validate`]; the
+    /// derive, the CLI and [`SymbolicModel::new`] check it first).
+    ///
+    /// # Panics
+    /// On a spec with non-finite numbers, which validation rejects.
     pub fn new(spec: &RobotSpec) -> Self {
         use graph::VarKind::{Q, Qd, Qdd, Tau};
         let d = derive::derive(spec);

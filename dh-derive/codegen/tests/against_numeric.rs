@@ -28,7 +28,7 @@ fn col(v: DVector<f64>) -> DMatrix<f64> {
 
 /// Every function of the symbolic model against the numeric one at one state.
 pub fn compare(spec: &RobotSpec, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(), String> {
-    let sym = SymbolicModel::new(spec);
+    let sym = SymbolicModel::new(spec).expect("a valid spec");
     let num = NumericModel::new(spec).unwrap();
     let m = num.mass_matrix(q);
     // Scales below which entries are rounding noise of the larger ones.
@@ -118,7 +118,7 @@ fn a_joint_that_moves_nothing_has_no_forward_dynamics() {
          [[link]]\nmass = 0.1\ncom = [0.1, 0.0, 0.0]\n[[link]]\na = 0.2\nmass = 0.04\n",
     )
     .unwrap();
-    let sym = SymbolicModel::new(&spec);
+    let sym = SymbolicModel::new(&spec).expect("a valid spec");
     let num = NumericModel::new(&spec).unwrap();
     for q in [[0.1, 0.2], [1.0, -2.0]] {
         assert_eq!(sym.forward_dynamics(&q, &[0.0, 0.0], &[1.0, 1.0]), None);
@@ -129,4 +129,20 @@ fn a_joint_that_moves_nothing_has_no_forward_dynamics() {
         assert_eq!(m[(1, 1)], 0.0);
     }
     assert!(dh_codegen::expand_pretty(&spec, "Limp").contains("Always `None`"));
+}
+
+#[test]
+fn an_invalid_spec_is_an_error_not_a_panic() {
+    let mut spec = RobotSpec::from_toml_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../generated/robots/twolink.toml"
+    ))
+    .unwrap();
+    spec.links[1].mass = f64::NAN;
+    let err = SymbolicModel::new(&spec).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("link 2, key `mass`: NaN is not a finite number"),
+        "{err}"
+    );
 }
