@@ -3,7 +3,7 @@
 //! output, a trigonometric atom and a pivot get a binding of their own. Constants are bound
 //! once at the top (`k0`, `k1`, ...), so formulas read like a textbook's.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -369,10 +369,10 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
     }
 
     let mut counter = 0usize;
-    let mut done_trig: HashMap<Id, ()> = HashMap::new();
+    let mut done_trig: HashSet<Id> = HashSet::new();
     for &id in &nodes {
         let node = graph.node(id).clone();
-        if matches!(node, Node::Const(_) | Node::Var(_)) || done_trig.contains_key(&id) {
+        if matches!(node, Node::Const(_) | Node::Var(_)) || done_trig.contains(&id) {
             continue;
         }
         let multi = uses.get(&id).copied().unwrap_or(0) > 1;
@@ -399,8 +399,8 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
                         statements.push(quote!(let (#sn, #cn) = #arg.sin_cos();));
                         em.names.insert(s, sn);
                         em.names.insert(c, cn);
-                        done_trig.insert(s, ());
-                        done_trig.insert(c, ());
+                        done_trig.insert(s);
+                        done_trig.insert(c);
                     }
                     _ => {
                         let is_sin = matches!(graph.node(id), Node::Sin(_));

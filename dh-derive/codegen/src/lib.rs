@@ -84,27 +84,13 @@ impl Generated {
         };
         // Where the same function has two derivations, emit the cheaper (a sine or cosine
         // counted as ten operations).
-        let cheaper = |a: &[Id], b: &[Id]| -> Vec<Id> {
-            let cost = |ids: &[Id]| {
-                let probe = function(
-                    "probe",
-                    &[],
-                    ids,
-                    vec![String::new(); ids.len()],
-                    &[],
-                    Shape::Scalar,
-                );
-                let o = emit::count(&probe);
+        let cheaper = |a: Function, b: Function| -> Function {
+            let cost = |f: &Function| {
+                let o = emit::count(f);
                 o.add + o.mul + 10 * (o.trig + o.sqrt + o.div)
             };
-            if cost(b) < cost(a) {
-                b.to_vec()
-            } else {
-                a.to_vec()
-            }
+            if cost(&b) < cost(&a) { b } else { a }
         };
-        let gravity = cheaper(&d.gravity_torques, &d.gravity_from_potential);
-        let inverse = cheaper(&d.inverse_dynamics, &d.inverse_dynamics_assembled);
         let unnamed = |k: usize| vec![String::new(); k];
         let frames: Vec<Id> = d.link_frames.iter().flatten().copied().collect();
         let (fd_outputs, fd_pivots, fd_shape) = match &d.forward_dynamics {
@@ -165,21 +151,41 @@ impl Generated {
                 &[],
                 Shape::Matrix(n, n),
             ),
-            function(
-                "gravity_torques",
-                &[Q],
-                &gravity,
-                vector_names("g", n),
-                &[],
-                Shape::Vector(n),
+            cheaper(
+                function(
+                    "gravity_torques",
+                    &[Q],
+                    &d.gravity_torques,
+                    vector_names("g", n),
+                    &[],
+                    Shape::Vector(n),
+                ),
+                function(
+                    "gravity_torques",
+                    &[Q],
+                    &d.gravity_from_potential,
+                    vector_names("g", n),
+                    &[],
+                    Shape::Vector(n),
+                ),
             ),
-            function(
-                "inverse_dynamics",
-                &[Q, Qd, Qdd],
-                &inverse,
-                vector_names("tau", n),
-                &[],
-                Shape::Vector(n),
+            cheaper(
+                function(
+                    "inverse_dynamics",
+                    &[Q, Qd, Qdd],
+                    &d.inverse_dynamics,
+                    vector_names("tau", n),
+                    &[],
+                    Shape::Vector(n),
+                ),
+                function(
+                    "inverse_dynamics",
+                    &[Q, Qd, Qdd],
+                    &d.inverse_dynamics_assembled,
+                    vector_names("tau", n),
+                    &[],
+                    Shape::Vector(n),
+                ),
             ),
             function(
                 "forward_dynamics",
