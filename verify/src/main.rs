@@ -125,7 +125,15 @@ struct Outcome {
     elapsed: Duration,
 }
 
-fn check_model(name: &str, model: &dyn Dynamics, spec: &RobotSpec, cases: usize) -> Outcome {
+/// Checks `model` on `cases` states; its progress bar shows once the command has run for more
+/// than a second (`since` is when it started).
+fn check_model(
+    name: &str,
+    model: &dyn Dynamics,
+    spec: &RobotSpec,
+    cases: usize,
+    since: Instant,
+) -> Outcome {
     let numeric = NumericModel::new(spec).expect("a validated spec");
     let mut states = States(0x2545_F491_4F6C_DD1D);
     let start = Instant::now();
@@ -133,7 +141,7 @@ fn check_model(name: &str, model: &dyn Dynamics, spec: &RobotSpec, cases: usize)
     let mut properties = 0;
     let mut failures = Vec::new();
     for k in 0..cases {
-        if start.elapsed() > Duration::from_secs(1) && bar.is_hidden() {
+        if since.elapsed() > Duration::from_secs(1) && bar.is_hidden() {
             bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
         }
         let [q, qd, qdd] = states.state(spec);
@@ -159,9 +167,9 @@ fn check_model(name: &str, model: &dyn Dynamics, spec: &RobotSpec, cases: usize)
     }
 }
 
-fn compiled<const N: usize, R: Robot<N>>(robot: R, cases: usize) -> Outcome {
+fn compiled<const N: usize, R: Robot<N>>(robot: R, cases: usize, since: Instant) -> Outcome {
     let spec = robot.spec();
-    check_model(R::NAME, &Compiled::<R, N>(robot), &spec, cases)
+    check_model(R::NAME, &Compiled::<R, N>(robot), &spec, cases, since)
 }
 
 fn print_outcomes(outcomes: &[Outcome]) -> bool {
@@ -215,15 +223,16 @@ fn paper(out: &Path) -> Result<bool, ExitCode> {
 }
 
 fn report(cases: usize, out: &Path) -> ExitCode {
+    let since = Instant::now();
     println!("Checking every bundled robot's generated code on {cases} random states each:\n");
     let outcomes = vec![
-        compiled(Paper2R, cases),
-        compiled(Paper2RPointMass, cases),
-        compiled(TwoLink, cases),
-        compiled(Planar3R, cases),
-        compiled(Puma560, cases),
-        compiled(Stanford, cases),
-        compiled(Panda, cases),
+        compiled(Paper2R, cases, since),
+        compiled(Paper2RPointMass, cases, since),
+        compiled(TwoLink, cases, since),
+        compiled(Planar3R, cases, since),
+        compiled(Puma560, cases, since),
+        compiled(Stanford, cases, since),
+        compiled(Panda, cases, since),
     ];
     let ok = print_outcomes(&outcomes);
     match paper(out) {
@@ -246,7 +255,7 @@ fn main() -> ExitCode {
                 Err(code) => return code,
             };
             let model = SymbolicModel::new(&spec).expect("a valid spec");
-            let outcome = check_model(&spec.name, &model, &spec, cases);
+            let outcome = check_model(&spec.name, &model, &spec, cases, Instant::now());
             if print_outcomes(&[outcome]) {
                 ExitCode::SUCCESS
             } else {
