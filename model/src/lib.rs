@@ -29,6 +29,7 @@ pub mod robot;
 pub mod spec;
 #[cfg(feature = "std")]
 mod toml_source;
+pub mod trig;
 
 #[cfg(feature = "std")]
 pub use error::SpecError;
