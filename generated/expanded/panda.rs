@@ -205,7 +205,6 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
@@ -219,54 +218,56 @@ impl ::dh_model::Robot<7> for Panda {
         let k3: Real = ::dh_model::nalgebra::convert(0.088);
         let k4: Real = ::dh_model::nalgebra::convert(0.107);
         let k5: Real = ::dh_model::nalgebra::convert(0.333);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let (s7, c7) = q7.sin_cos();
+        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+        ]);
         let x1 = c1 * c2;
         let x2 = c1 * s2;
         let x3 = c2 * s1;
         let x4 = s1 * s2;
         let x5 = c3 * x1 - s1 * s3;
-        let x6 = -s3 * x1 - c3 * s1;
-        let x7 = c3 * x3 + c1 * s3;
+        let x6 = -c3 * s1 - s3 * x1;
+        let x7 = c1 * s3 + c3 * x3;
         let x8 = c1 * c3 - s3 * x3;
         let x9 = c3 * s2;
         let x10 = s2 * s3;
-        let x11 = c4 * x5 + s4 * x2;
+        let x11 = s4 * x2 + c4 * x5;
         let x12 = c4 * x2 - s4 * x5;
-        let x13 = c4 * x7 + s4 * x4;
+        let x13 = s4 * x4 + c4 * x7;
         let x14 = c4 * x4 - s4 * x7;
         let x15 = c2 * s4 - c4 * x9;
-        let x16 = s4 * x9 + c2 * c4;
-        let x17 = c5 * x11 + s5 * x6;
+        let x16 = c2 * c4 + s4 * x9;
+        let x17 = s5 * x6 + c5 * x11;
         let x18 = c5 * x6 - s5 * x11;
-        let x19 = c5 * x13 + s5 * x8;
+        let x19 = s5 * x8 + c5 * x13;
         let x20 = c5 * x8 - s5 * x13;
-        let x21 = c5 * x15 + s5 * x10;
+        let x21 = s5 * x10 + c5 * x15;
         let x22 = c5 * x10 - s5 * x15;
-        let x23 = c6 * x17 + s6 * x12;
+        let x23 = s6 * x12 + c6 * x17;
         let x24 = c6 * x12 - s6 * x17;
-        let x25 = c6 * x19 + s6 * x14;
+        let x25 = s6 * x14 + c6 * x19;
         let x26 = c6 * x14 - s6 * x19;
-        let x27 = c6 * x21 + s6 * x16;
+        let x27 = s6 * x16 + c6 * x21;
         let x28 = c6 * x16 - s6 * x21;
         ::dh_model::nalgebra::Matrix4::new(
             c7 * x23 - s7 * x18,
-            -s7 * x23 - c7 * x18,
+            -c7 * x18 - s7 * x23,
             -x24,
             k0 * x2 + k1 * x12 + k2 * (x5 - x11) + k3 * x23 - k4 * x24,
             c7 * x25 - s7 * x20,
-            -s7 * x25 - c7 * x20,
+            -c7 * x20 - s7 * x25,
             -x26,
             k0 * x4 + k1 * x14 + k2 * (x7 - x13) + k3 * x25 - k4 * x26,
             c7 * x27 - s7 * x22,
-            -s7 * x27 - c7 * x22,
+            -c7 * x22 - s7 * x27,
             -x28,
-            k0 * c2 + k1 * x16 + k2 * (-x9 - x15) + k3 * x27 - k4 * x28 + k5,
+            k0 * c2 + k5 + k1 * x16 + k2 * (-x9 - x15) + k3 * x27 - k4 * x28,
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
@@ -279,7 +280,6 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 7] {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
@@ -293,47 +293,49 @@ impl ::dh_model::Robot<7> for Panda {
         let k3: Real = ::dh_model::nalgebra::convert(0.384);
         let k4: Real = ::dh_model::nalgebra::convert(0.088);
         let k5: Real = ::dh_model::nalgebra::convert(0.107);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let (s7, c7) = q7.sin_cos();
+        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+        ]);
         let x1 = -s1;
         let x2 = c1 * c2;
         let x3 = c1 * s2;
         let x4 = c2 * s1;
         let x5 = s1 * s2;
         let x6 = c3 * x2 - s1 * s3;
-        let x7 = -s3 * x2 - c3 * s1;
-        let x8 = c3 * x4 + c1 * s3;
+        let x7 = -c3 * s1 - s3 * x2;
+        let x8 = c1 * s3 + c3 * x4;
         let x9 = c1 * c3 - s3 * x4;
         let x10 = c3 * s2;
         let x11 = s2 * s3;
         let x12 = k0 * x3 + k1 * x6;
         let x13 = k0 * x5 + k1 * x8;
-        let x14 = k0 * c2 - k1 * x10 + k2;
-        let x15 = c4 * x6 + s4 * x3;
+        let x14 = k0 * c2 + k2 - k1 * x10;
+        let x15 = s4 * x3 + c4 * x6;
         let x16 = c4 * x3 - s4 * x6;
-        let x17 = c4 * x8 + s4 * x5;
+        let x17 = s4 * x5 + c4 * x8;
         let x18 = c4 * x5 - s4 * x8;
         let x19 = c2 * s4 - c4 * x10;
-        let x20 = s4 * x10 + c2 * c4;
+        let x20 = c2 * c4 + s4 * x10;
         let x21 = x12 + k3 * x16 - k1 * x15;
         let x22 = x13 + k3 * x18 - k1 * x17;
         let x23 = x14 + k3 * x20 - k1 * x19;
-        let x24 = c5 * x15 + s5 * x7;
+        let x24 = s5 * x7 + c5 * x15;
         let x25 = c5 * x7 - s5 * x15;
-        let x26 = c5 * x17 + s5 * x9;
+        let x26 = s5 * x9 + c5 * x17;
         let x27 = c5 * x9 - s5 * x17;
-        let x28 = c5 * x19 + s5 * x11;
+        let x28 = s5 * x11 + c5 * x19;
         let x29 = c5 * x11 - s5 * x19;
-        let x30 = c6 * x24 + s6 * x16;
+        let x30 = s6 * x16 + c6 * x24;
         let x31 = c6 * x16 - s6 * x24;
-        let x32 = c6 * x26 + s6 * x18;
+        let x32 = s6 * x18 + c6 * x26;
         let x33 = c6 * x18 - s6 * x26;
-        let x34 = c6 * x28 + s6 * x20;
+        let x34 = s6 * x20 + c6 * x28;
         let x35 = c6 * x20 - s6 * x28;
         [
             ::dh_model::nalgebra::Matrix4::new(
@@ -446,15 +448,15 @@ impl ::dh_model::Robot<7> for Panda {
             ),
             ::dh_model::nalgebra::Matrix4::new(
                 c7 * x30 - s7 * x25,
-                -s7 * x30 - c7 * x25,
+                -c7 * x25 - s7 * x30,
                 -x31,
                 x21 + k4 * x30 - k5 * x31,
                 c7 * x32 - s7 * x27,
-                -s7 * x32 - c7 * x27,
+                -c7 * x27 - s7 * x32,
                 -x33,
                 x22 + k4 * x32 - k5 * x33,
                 c7 * x34 - s7 * x29,
-                -s7 * x34 - c7 * x29,
+                -c7 * x29 - s7 * x34,
                 -x35,
                 x23 + k4 * x34 - k5 * x35,
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -470,7 +472,6 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 7> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
@@ -483,50 +484,52 @@ impl ::dh_model::Robot<7> for Panda {
         let k3: Real = ::dh_model::nalgebra::convert(0.384);
         let k4: Real = ::dh_model::nalgebra::convert(0.088);
         let k5: Real = ::dh_model::nalgebra::convert(0.107);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
+        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+        ]);
         let x1 = c1 * c2;
         let x2 = c1 * s2;
         let x3 = c2 * s1;
         let x4 = s1 * s2;
         let x5 = c3 * x1 - s1 * s3;
-        let x6 = -s3 * x1 - c3 * s1;
-        let x7 = c3 * x3 + c1 * s3;
+        let x6 = -c3 * s1 - s3 * x1;
+        let x7 = c1 * s3 + c3 * x3;
         let x8 = c1 * c3 - s3 * x3;
         let x9 = c3 * s2;
         let x10 = s2 * s3;
         let x11 = k0 * x2 + k1 * x5;
         let x12 = k0 * x4 + k1 * x7;
-        let x13 = k0 * c2 - k1 * x9 + k2;
-        let x14 = c4 * x5 + s4 * x2;
+        let x13 = k0 * c2 + k2 - k1 * x9;
+        let x14 = s4 * x2 + c4 * x5;
         let x15 = c4 * x2 - s4 * x5;
-        let x16 = c4 * x7 + s4 * x4;
+        let x16 = s4 * x4 + c4 * x7;
         let x17 = c4 * x4 - s4 * x7;
         let x18 = c2 * s4 - c4 * x9;
-        let x19 = s4 * x9 + c2 * c4;
+        let x19 = c2 * c4 + s4 * x9;
         let x20 = x11 + k3 * x15 - k1 * x14;
         let x21 = x12 + k3 * x17 - k1 * x16;
         let x22 = x13 + k3 * x19 - k1 * x18;
-        let x23 = c5 * x14 + s5 * x6;
+        let x23 = s5 * x6 + c5 * x14;
         let x24 = c5 * x6 - s5 * x14;
-        let x25 = c5 * x16 + s5 * x8;
+        let x25 = s5 * x8 + c5 * x16;
         let x26 = c5 * x8 - s5 * x16;
-        let x27 = c5 * x18 + s5 * x10;
+        let x27 = s5 * x10 + c5 * x18;
         let x28 = c5 * x10 - s5 * x18;
         let x29 = c6 * x15 - s6 * x23;
         let x30 = c6 * x17 - s6 * x25;
         let x31 = c6 * x19 - s6 * x27;
-        let x32 = x20 + k4 * (c6 * x23 + s6 * x15) - k5 * x29;
-        let x33 = x21 + k4 * (c6 * x25 + s6 * x17) - k5 * x30;
-        let x34 = x22 + k4 * (c6 * x27 + s6 * x19) - k5 * x31;
+        let x32 = x20 + k4 * (s6 * x15 + c6 * x23) - k5 * x29;
+        let x33 = x21 + k4 * (s6 * x17 + c6 * x25) - k5 * x30;
+        let x34 = x22 + k4 * (s6 * x19 + c6 * x27) - k5 * x31;
         let x35 = x34 - k2;
         let x36 = x32 - k0 * x2;
         let x37 = x33 - k0 * x4;
-        let x38 = x34 - k0 * c2 - k2;
+        let x38 = x34 - k2 - k0 * c2;
         let x39 = x32 - x11;
         let x40 = x33 - x12;
         let x41 = x34 - x13;
@@ -595,7 +598,6 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 7>,
     ) {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
@@ -609,46 +611,48 @@ impl ::dh_model::Robot<7> for Panda {
         let k3: Real = ::dh_model::nalgebra::convert(0.384);
         let k4: Real = ::dh_model::nalgebra::convert(0.088);
         let k5: Real = ::dh_model::nalgebra::convert(0.107);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let (s7, c7) = q7.sin_cos();
+        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+        ]);
         let x1 = c1 * c2;
         let x2 = c1 * s2;
         let x3 = c2 * s1;
         let x4 = s1 * s2;
         let x5 = c3 * x1 - s1 * s3;
-        let x6 = -s3 * x1 - c3 * s1;
-        let x7 = c3 * x3 + c1 * s3;
+        let x6 = -c3 * s1 - s3 * x1;
+        let x7 = c1 * s3 + c3 * x3;
         let x8 = c1 * c3 - s3 * x3;
         let x9 = c3 * s2;
         let x10 = s2 * s3;
         let x11 = k0 * x2 + k1 * x5;
         let x12 = k0 * x4 + k1 * x7;
-        let x13 = k0 * c2 - k1 * x9 + k2;
-        let x14 = c4 * x5 + s4 * x2;
+        let x13 = k0 * c2 + k2 - k1 * x9;
+        let x14 = s4 * x2 + c4 * x5;
         let x15 = c4 * x2 - s4 * x5;
-        let x16 = c4 * x7 + s4 * x4;
+        let x16 = s4 * x4 + c4 * x7;
         let x17 = c4 * x4 - s4 * x7;
         let x18 = c2 * s4 - c4 * x9;
-        let x19 = s4 * x9 + c2 * c4;
+        let x19 = c2 * c4 + s4 * x9;
         let x20 = x11 + k3 * x15 - k1 * x14;
         let x21 = x12 + k3 * x17 - k1 * x16;
         let x22 = x13 + k3 * x19 - k1 * x18;
-        let x23 = c5 * x14 + s5 * x6;
+        let x23 = s5 * x6 + c5 * x14;
         let x24 = c5 * x6 - s5 * x14;
-        let x25 = c5 * x16 + s5 * x8;
+        let x25 = s5 * x8 + c5 * x16;
         let x26 = c5 * x8 - s5 * x16;
-        let x27 = c5 * x18 + s5 * x10;
+        let x27 = s5 * x10 + c5 * x18;
         let x28 = c5 * x10 - s5 * x18;
-        let x29 = c6 * x23 + s6 * x15;
+        let x29 = s6 * x15 + c6 * x23;
         let x30 = c6 * x15 - s6 * x23;
-        let x31 = c6 * x25 + s6 * x17;
+        let x31 = s6 * x17 + c6 * x25;
         let x32 = c6 * x17 - s6 * x25;
-        let x33 = c6 * x27 + s6 * x19;
+        let x33 = s6 * x19 + c6 * x27;
         let x34 = c6 * x19 - s6 * x27;
         let x35 = x20 + k4 * x29 - k5 * x30;
         let x36 = x21 + k4 * x31 - k5 * x32;
@@ -659,7 +663,7 @@ impl ::dh_model::Robot<7> for Panda {
         let x41 = x37 - k2;
         let x42 = x35 - k0 * x2;
         let x43 = x36 - k0 * x4;
-        let x44 = x37 - k0 * c2 - k2;
+        let x44 = x37 - k2 - k0 * c2;
         let x45 = x35 - x11;
         let x46 = x36 - x12;
         let x47 = x37 - x13;
@@ -669,15 +673,15 @@ impl ::dh_model::Robot<7> for Panda {
         (
             ::dh_model::nalgebra::Matrix4::new(
                 c7 * x29 - s7 * x24,
-                -s7 * x29 - c7 * x24,
+                -c7 * x24 - s7 * x29,
                 x38,
                 x35,
                 c7 * x31 - s7 * x26,
-                -s7 * x31 - c7 * x26,
+                -c7 * x26 - s7 * x31,
                 x39,
                 x36,
                 c7 * x33 - s7 * x28,
-                -s7 * x33 - c7 * x28,
+                -c7 * x28 - s7 * x33,
                 x40,
                 x37,
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -743,7 +747,6 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -760,14 +763,14 @@ impl ::dh_model::Robot<7> for Panda {
         let k7: Real = ::dh_model::nalgebra::convert(0.384);
         let k8: Real = ::dh_model::nalgebra::convert(0.0825);
         let k9: Real = ::dh_model::nalgebra::convert(0.316);
-        let k10: Real = ::dh_model::nalgebra::convert(0.001210471889260615);
-        let k11: Real = ::dh_model::nalgebra::convert(0.000790217436631504);
+        let k10: Real = ::dh_model::nalgebra::convert(0.000790217436631504);
+        let k11: Real = ::dh_model::nalgebra::convert(0.001210471889260615);
         let k12: Real = ::dh_model::nalgebra::convert(0.176);
         let k13: Real = ::dh_model::nalgebra::convert(0.16496755269500002);
         let k14: Real = ::dh_model::nalgebra::convert(0.005511034382675315);
         let k15: Real = ::dh_model::nalgebra::convert(0.00242094377852123);
-        let k16: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
-        let k17: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
+        let k16: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
+        let k17: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
         let k18: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
         let k19: Real = ::dh_model::nalgebra::convert(0.030389507210667303);
         let k20: Real = ::dh_model::nalgebra::convert(0.06883270556900001);
@@ -801,49 +804,51 @@ impl ::dh_model::Robot<7> for Panda {
         let k48: Real = ::dh_model::nalgebra::convert(0.011595864095166067);
         let k49: Real = ::dh_model::nalgebra::convert(0.632);
         let k50: Real = ::dh_model::nalgebra::convert(1.0357790547533403);
-        let k51: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
-        let k52: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
+        let k51: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
+        let k52: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
         let k53: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
-        let k54: Real = ::dh_model::nalgebra::convert(0.9896232897634765);
-        let k55: Real = ::dh_model::nalgebra::convert(0.0373374484894064);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let (s7, c7) = q7.sin_cos();
+        let k54: Real = ::dh_model::nalgebra::convert(0.0373374484894064);
+        let k55: Real = ::dh_model::nalgebra::convert(0.9896232897634765);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+        ]);
         let x1 = k0 * c7 - k1 * s7;
         let x2 = k1 * c7 + k0 * s7;
         let x3 = k2 * s7 - k3 * c7;
         let x4 = -k2 * c7 - k3 * s7;
         let x5 = x3 - k4 * x2;
         let x6 = -k5 * x2 - k6;
-        let m67 = k4 * x1 + x4;
+        let m67 = x4 + k4 * x1;
         let x7 = c6 * x1;
         let x8 = s6 * x1;
         let x9 = c6 * x5 - s6 * x6;
         let m57 = s6 * x5 + c6 * x6;
-        let x10 = c5 * x7 + s5 * x2;
+        let x10 = s5 * x2 + c5 * x7;
         let x11 = s5 * x7 - c5 * x2;
-        let x12 = c5 * x9 + s5 * m67 - k7 * x11;
+        let x12 = s5 * m67 - k7 * x11 + c5 * x9;
         let x13 = m57 - k8 * x11;
         let m47 = c5 * m67 - k8 * x8 - k7 * x10 - s5 * x9;
         let x14 = c4 * x10 - s4 * x8;
         let x15 = c4 * x12 - s4 * x13;
-        let x16 = -m47 - k8 * (s4 * x10 + c4 * x8);
-        let m37 = k8 * x11 + s4 * x12 + c4 * x13;
-        let m27 = k9 * (c3 * x14 - s3 * x11) + s3 * x15 + c3 * x16;
-        let m17 = c2 * m37 - s2 * (c3 * x15 - k9 * (s3 * x14 + c3 * x11) - s3 * x16);
+        let x16 = -m47 - k8 * (c4 * x8 + s4 * x10);
+        let m37 = k8 * x11 + c4 * x13 + s4 * x12;
+        let m27 = k9 * (c3 * x14 - s3 * x11) + c3 * x16 + s3 * x15;
+        let m17 = c2 * m37 - s2 * (-k9 * (c3 * x11 + s3 * x14) - s3 * x16 + c3 * x15);
         let x17 = k1 * s7 - k0 * c7;
         let x18 = c7 * c7 - s7 * s7;
         let x19 = c7 * s7;
-        let x20 = k10 * x18 + k11 * x19;
-        let x21 = x20 + k10;
-        let x22 = k12 * x2 - x20 + k10;
+        let x20 = k10 * x19 + k11 * x18;
+        let x21 = x20 + k11;
+        let x22 = k12 * x2 + k11 - x20;
         let x23 = x2 + k13;
-        let x24 = k4 * x2 - x3 + k14;
-        let x25 = k15 * x19 - k5 * x17 - k16 * x18 - k17;
-        let x26 = k4 * x17 - x4 + k18;
+        let x24 = k4 * x2 + k14 - x3;
+        let x25 = k15 * x19 - k16 - k5 * x17 - k17 * x18;
+        let x26 = k4 * x17 + k18 - x4;
         let m66 = x22 + k19;
         let x27 = s6 * x23;
         let x28 = k20 * c6 - x27;
@@ -853,27 +858,27 @@ impl ::dh_model::Robot<7> for Panda {
         let x31 = -x22 - k19;
         let x32 = c5 * x28;
         let x33 = s5 * x28;
-        let x34 = c5 * x30 - k7 * x33 - s5 * x31;
+        let x34 = -k7 * x33 - s5 * x31 + c5 * x30;
         let x35 = m56 - k8 * x33;
-        let m46 = -k8 * x29 - k7 * x32 - s5 * x30 - c5 * x31;
+        let m46 = -k8 * x29 - k7 * x32 - c5 * x31 - s5 * x30;
         let x36 = c4 * x32 - s4 * x29;
         let x37 = c4 * x34 - s4 * x35;
-        let x38 = -m46 - k8 * (s4 * x32 + c4 * x29);
-        let m36 = k8 * x33 + s4 * x34 + c4 * x35;
+        let x38 = -k8 * (c4 * x29 + s4 * x32) - m46;
+        let m36 = k8 * x33 + c4 * x35 + s4 * x34;
         let m26 = k9 * (c3 * x36 - s3 * x33) + s3 * x37 + c3 * x38;
-        let m16 = c2 * m36 - s2 * (c3 * x37 - k9 * (s3 * x36 + c3 * x33) - s3 * x38);
+        let m16 = c2 * m36 - s2 * (c3 * x37 - k9 * (c3 * x33 + s3 * x36) - s3 * x38);
         let x39 = x27 - k20 * c6;
         let x40 = c6 * c6 - s6 * s6;
         let x41 = c6 * s6;
-        let x42 = k12 * x2 + x21 + k21;
-        let x43 = x21 - k12 * x2 - k22;
-        let x44 = k23 * (x40 * x43) - k24 * (x24 * x41);
+        let x42 = k12 * x2 + k21 + x21;
+        let x43 = x21 - k22 - k12 * x2;
+        let x44 = k23 * (x40 * x43) - k24 * (x41 * x24);
         let x45 = k23 * x42 + x44;
         let x46 = k23 * x42 - x44;
         let x47 = x29 - k25;
         let x48 = -x17 + k26;
         let x49 = -x30 - k27;
-        let x50 = x41 * x43 + x24 * x40 - k28;
+        let x50 = x40 * x24 - k28 + x41 * x43;
         let x51 = -m56 + k29;
         let m55 = x46 + k30;
         let x52 = x17 - k26;
@@ -882,76 +887,76 @@ impl ::dh_model::Robot<7> for Panda {
         let x55 = c5 * x52 - x53;
         let x56 = s5 * x52 + x54;
         let x57 = c5 * x50 - s5 * x51;
-        let x58 = s5 * x50 + c5 * x51;
+        let x58 = c5 * x51 + s5 * x50;
         let x59 = x57 - k7 * x56;
-        let x60 = x46 - k8 * x56 + k30;
+        let x60 = x46 + k30 - k8 * x56;
         let m45 = -k7 * x55 - x58;
         let x61 = c4 * x55;
         let x62 = c4 * x59 - s4 * x60;
-        let x63 = -m45 - k8 * (s4 * x55);
+        let x63 = -k8 * (s4 * x55) - m45;
         let m35 = k8 * x56 + s4 * x59 + c4 * x60;
-        let m25 = k9 * (c3 * x61 - s3 * x56) + s3 * x62 + c3 * x63;
-        let m15 = c2 * m35 - s2 * (c3 * x62 - k9 * (s3 * x61 + c3 * x56) - s3 * x63);
+        let m25 = k9 * (c3 * x61 - s3 * x56) + c3 * x63 + s3 * x62;
+        let m15 = c2 * m35 - s2 * (-k9 * (c3 * x56 + s3 * x61) - s3 * x63 + c3 * x62);
         let x64 = x54 - s5 * x48;
-        let x65 = x53 + c5 * x48;
+        let x65 = c5 * x48 + x53;
         let x66 = c5 * c5 - s5 * s5;
         let x67 = c5 * s5;
-        let x68 = x22 + x45 + k31;
-        let x69 = x45 - x22 - k32;
-        let x70 = k23 * (x66 * x69) - k24 * (x49 * x67);
+        let x68 = x22 + k31 + x45;
+        let x69 = x45 - k32 - x22;
+        let x70 = k23 * (x66 * x69) - k24 * (x67 * x49);
         let x71 = k7 * x39 - k8 * x64;
-        let x72 = k33 * x64 + k23 * x68 + x70 + k24 * x71;
-        let x73 = x46 + k24 * x71 - k34 * x39 + k30;
-        let x74 = k23 * x68 + k24 * x71 - x70;
+        let x72 = k33 * x64 + k24 * x71 + k23 * x68 + x70;
+        let x73 = x46 + k30 - k34 * x39 + k24 * x71;
+        let x74 = k24 * x71 + k23 * x68 - x70;
         let x75 = x64 - k35;
         let x76 = x39 + k36;
-        let x77 = k8 * x39 + x57 - k7 * x64 + k37;
-        let x78 = -k8 * x65 - x67 * x69 - x49 * x66 + k38;
-        let x79 = k7 * x65 - x58 - k39;
+        let x77 = k8 * x39 + k37 - k7 * x64 + x57;
+        let x78 = -k8 * x65 + k38 - x66 * x49 - x67 * x69;
+        let x79 = k7 * x65 - k39 - x58;
         let m44 = x74 + k40;
         let x80 = -x39 - k36;
         let x81 = s4 * x75;
         let x82 = c4 * x75;
         let x83 = c4 * x80 - x81;
         let x84 = c4 * x78 - s4 * x79;
-        let m34 = s4 * x78 + c4 * x79;
-        let x85 = -x74 - k8 * (s4 * x80 + x82) - k40;
+        let m34 = c4 * x79 + s4 * x78;
+        let x85 = -k8 * (s4 * x80 + x82) - k40 - x74;
         let m24 = k9 * (c3 * x83) + s3 * x84 + c3 * x85;
         let m14 = c2 * m34 - s2 * (c3 * x84 - k9 * (s3 * x83) - s3 * x85);
         let x86 = x82 - s4 * x76;
-        let x87 = x81 + c4 * x76;
+        let x87 = c4 * x76 + x81;
         let x88 = c4 * c4 - s4 * s4;
         let x89 = c4 * s4;
-        let x90 = x72 + x73 + k41;
-        let x91 = x72 - x73 + k41;
-        let x92 = k23 * (x88 * x91) - k24 * (x77 * x89);
+        let x90 = x73 + k41 + x72;
+        let x91 = x72 + k41 - x73;
+        let x92 = k23 * (x88 * x91) - k24 * (x89 * x77);
         let x93 = k23 * x90 + x92;
-        let x94 = x74 + k33 * x86 + k40;
+        let x94 = k33 * x86 + k40 + x74;
         let x95 = k33 * x86 + k23 * x90 - x92;
         let x96 = x86 + k42;
         let x97 = x65 + k43;
-        let x98 = -k8 * x65 - x84 - k44;
-        let x99 = x89 * x91 + x77 * x88 - k8 * x87 - k45;
+        let x98 = -k8 * x65 - k44 - x84;
+        let x99 = x88 * x77 - k45 - k8 * x87 + x89 * x91;
         let x100 = -m34 - k46;
         let m33 = x95 + k47;
         let x101 = -x65 - k43;
         let x102 = s3 * x96;
         let x103 = c3 * x96;
         let x104 = c3 * x99 - s3 * x100;
-        let x105 = s3 * x99 + c3 * x100;
+        let x105 = c3 * x100 + s3 * x99;
         let m23 = k9 * (c3 * x101 - x102) + x105;
         let m13 = -s2 * (x104 - k9 * (s3 * x101 + x103)) - c2 * (-x95 - k47);
         let x106 = c3 * c3 - s3 * s3;
         let x107 = c3 * s3;
-        let x108 = x93 + x94 + k48;
-        let x109 = x93 - x94 + k48;
-        let x110 = k23 * (x106 * x109) - k24 * (x98 * x107);
+        let x108 = x94 + k48 + x93;
+        let x109 = x93 + k48 - x94;
+        let x110 = k23 * (x106 * x109) - k24 * (x107 * x98);
         let x111 = k49 * x87 + k23 * x108 + x110;
-        let m22 = k49 * x87 + k23 * x108 - x110 + k50;
-        let m12 = -s2 * (x107 * x109 + x98 * x106 + k51)
-            - c2 * (k9 * (x102 + c3 * x97) - x105 + k52);
-        let m11 = k24 * ((k9 * (x103 - s3 * x97) - x104 - k53) * (c2 * s2))
-            + k23 * (m33 + x111 + k54 - (c2 * c2 - s2 * s2) * (x111 - m33 + k54)) + k55;
+        let m22 = k49 * x87 + k50 + k23 * x108 - x110;
+        let m12 = -c2 * (k9 * (c3 * x97 + x102) + k51 - x105)
+            - s2 * (x106 * x98 + k52 + x107 * x109);
+        let m11 = k24 * ((c2 * s2) * (k9 * (x103 - s3 * x97) - k53 - x104)) + k54
+            + k23 * (m33 + k55 + x111 - (c2 * c2 - s2 * s2) * (x111 + k55 - m33));
         ::dh_model::nalgebra::SMatrix::<
             Real,
             7,
@@ -1017,7 +1022,6 @@ impl ::dh_model::Robot<7> for Panda {
         q: &::dh_model::nalgebra::SVector<Real, 7>,
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -1041,14 +1045,14 @@ impl ::dh_model::Robot<7> for Panda {
         let k7: Real = ::dh_model::nalgebra::convert(0.384);
         let k8: Real = ::dh_model::nalgebra::convert(0.0825);
         let k9: Real = ::dh_model::nalgebra::convert(0.316);
-        let k10: Real = ::dh_model::nalgebra::convert(0.001210471889260615);
-        let k11: Real = ::dh_model::nalgebra::convert(0.000790217436631504);
+        let k10: Real = ::dh_model::nalgebra::convert(0.000790217436631504);
+        let k11: Real = ::dh_model::nalgebra::convert(0.001210471889260615);
         let k12: Real = ::dh_model::nalgebra::convert(0.176);
         let k13: Real = ::dh_model::nalgebra::convert(0.16496755269500002);
         let k14: Real = ::dh_model::nalgebra::convert(0.005511034382675315);
         let k15: Real = ::dh_model::nalgebra::convert(0.00242094377852123);
-        let k16: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
-        let k17: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
+        let k16: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
+        let k17: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
         let k18: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
         let k19: Real = ::dh_model::nalgebra::convert(0.06883270556900001);
         let k20: Real = ::dh_model::nalgebra::convert(0.030389507210667303);
@@ -1080,27 +1084,29 @@ impl ::dh_model::Robot<7> for Panda {
         let k46: Real = ::dh_model::nalgebra::convert(0.004377257121839584);
         let k47: Real = ::dh_model::nalgebra::convert(0.12445520614822148);
         let k48: Real = ::dh_model::nalgebra::convert(0.011595864095166067);
-        let k49: Real = ::dh_model::nalgebra::convert(0.632);
-        let k50: Real = ::dh_model::nalgebra::convert(0.865168083615255);
-        let k51: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
+        let k49: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
+        let k50: Real = ::dh_model::nalgebra::convert(0.632);
+        let k51: Real = ::dh_model::nalgebra::convert(0.865168083615255);
         let k52: Real = ::dh_model::nalgebra::convert(4.0);
         let k53: Real = ::dh_model::nalgebra::convert(0.00484188755704246);
         let k54: Real = ::dh_model::nalgebra::convert(0.001580434873263008);
         let k55: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
         let k56: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let (s7, c7) = q7.sin_cos();
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+        ]);
         let x1 = k0 * c7 - k1 * s7;
         let x2 = k1 * c7 + k0 * s7;
         let x3 = k2 * s7 - k3 * c7;
         let x4 = -k2 * c7 - k3 * s7;
         let x5 = x3 - k4 * x2;
         let x6 = -k5 * x2 - k6;
-        let x7 = k4 * x1 + x4;
+        let x7 = x4 + k4 * x1;
         let x8 = c6 * x1;
         let x9 = s6 * x1;
         let x10 = s6 * x5;
@@ -1108,40 +1114,40 @@ impl ::dh_model::Robot<7> for Panda {
         let x12 = c6 * x5 - s6 * x6;
         let x13 = s5 * x8;
         let x14 = c5 * x2;
-        let x15 = c5 * x8 + s5 * x2;
+        let x15 = s5 * x2 + c5 * x8;
         let x16 = x13 - x14;
         let x17 = s5 * x12;
         let x18 = c5 * x7;
-        let x19 = c5 * x12 + s5 * x7;
+        let x19 = s5 * x7 + c5 * x12;
         let x20 = x19 - k7 * x16;
         let x21 = x10 + x11 - k8 * x16;
         let x22 = c4 * x15;
         let x23 = s4 * x15;
         let x24 = c4 * x9;
         let x25 = x22 - s4 * x9;
-        let x26 = x23 + x24;
+        let x26 = x24 + x23;
         let x27 = s4 * x20;
         let x28 = c4 * x21;
         let x29 = c4 * x20 - s4 * x21;
-        let x30 = k7 * x15 + x17 + k8 * (x9 - x26) - x18;
+        let x30 = k7 * x15 - x18 + x17 + k8 * (x9 - x26);
         let x31 = c3 * x25;
         let x32 = s3 * x25;
         let x33 = c3 * x16;
         let x34 = x31 - s3 * x16;
-        let x35 = x32 + x33;
+        let x35 = x33 + x32;
         let x36 = c3 * x29 - s3 * x30;
-        let x37 = c2 * (x36 - k9 * x35) + s2 * (k8 * x16 + x27 + x28);
+        let x37 = s2 * (k8 * x16 + x28 + x27) + c2 * (x36 - k9 * x35);
         let x38 = k1 * s7 - k0 * c7;
         let x39 = c7 * c7 - s7 * s7;
         let x40 = c7 * s7;
-        let x41 = k10 * x39 + k11 * x40;
-        let x42 = x41 + k10;
+        let x41 = k10 * x40 + k11 * x39;
+        let x42 = x41 + k11;
         let x43 = k4 * x2 - x3;
-        let x44 = k12 * x2 - x41 + k10;
+        let x44 = k12 * x2 + k11 - x41;
         let x45 = x2 + k13;
         let x46 = x43 + k14;
-        let x47 = k15 * x40 - k5 * x38 - k16 * x39 - k17;
-        let x48 = k4 * x38 - x4 + k18;
+        let x47 = k15 * x40 - k16 - k5 * x38 - k17 * x39;
+        let x48 = k4 * x38 + k18 - x4;
         let x49 = s6 * x45;
         let x50 = c6 * x45;
         let x51 = k19 * c6 - x49;
@@ -1163,34 +1169,34 @@ impl ::dh_model::Robot<7> for Panda {
         let x67 = s4 * x58;
         let x68 = c4 * x52;
         let x69 = x66 - s4 * x52;
-        let x70 = x67 + x68;
+        let x70 = x68 + x67;
         let x71 = s4 * x64;
         let x72 = c4 * x65;
         let x73 = c4 * x64 - s4 * x65;
-        let x74 = k7 * x58 + x61 + x62 + k8 * (x52 - x70);
+        let x74 = k7 * x58 + x62 + x61 + k8 * (x52 - x70);
         let x75 = c3 * x69;
         let x76 = s3 * x69;
         let x77 = c3 * x59;
         let x78 = x75 - s3 * x59;
-        let x79 = x76 + x77;
+        let x79 = x77 + x76;
         let x80 = c3 * x73 - s3 * x74;
-        let x81 = c2 * (x80 - k9 * x79) + s2 * (k8 * x59 + x71 + x72);
+        let x81 = s2 * (k8 * x59 + x72 + x71) + c2 * (x80 - k9 * x79);
         let x82 = x49 - k19 * c6;
         let x83 = c6 * c6 - s6 * s6;
         let x84 = c6 * s6;
-        let x85 = k12 * x2 + x42 + k21;
-        let x86 = x42 - k12 * x2 - k22;
+        let x85 = k12 * x2 + k21 + x42;
+        let x86 = x42 - k22 - k12 * x2;
         let x87 = x83 * x86;
-        let x88 = x46 * x84;
+        let x88 = x84 * x46;
         let x89 = k23 * x87 - k24 * x88;
         let x90 = k23 * x85 + x89;
         let x91 = k23 * x85 - x89;
         let x92 = x84 * x86;
-        let x93 = x46 * x83;
+        let x93 = x83 * x46;
         let x94 = x52 - k25;
         let x95 = -x38 + k26;
         let x96 = -x55 - k27;
-        let x97 = x92 + x93 - k28;
+        let x97 = x93 - k28 + x92;
         let x98 = -x56 + k29;
         let x99 = x38 - k26;
         let x100 = s5 * x94;
@@ -1201,41 +1207,41 @@ impl ::dh_model::Robot<7> for Panda {
         let x105 = s5 * x97;
         let x106 = c5 * x98;
         let x107 = c5 * x97 - s5 * x98;
-        let x108 = x105 + x106;
+        let x108 = x106 + x105;
         let x109 = x107 - k7 * x104;
-        let x110 = x91 - k8 * x104 + k30;
+        let x110 = x91 + k30 - k8 * x104;
         let x111 = c4 * x103;
         let x112 = s4 * x103;
         let x113 = s4 * x109;
         let x114 = c4 * x110;
         let x115 = c4 * x109 - s4 * x110;
-        let x116 = k7 * x103 + x108 - k8 * x112;
+        let x116 = k7 * x103 - k8 * x112 + x108;
         let x117 = c3 * x111;
         let x118 = s3 * x111;
         let x119 = c3 * x104;
         let x120 = c3 * x115 - s3 * x116;
-        let x121 = c2 * (x120 - k9 * (x118 + x119)) + s2 * (k8 * x104 + x113 + x114);
+        let x121 = s2 * (k8 * x104 + x113 + x114) + c2 * (x120 - k9 * (x119 + x118));
         let x122 = c5 * x95;
         let x123 = x102 - s5 * x95;
-        let x124 = x100 + x122;
+        let x124 = x122 + x100;
         let x125 = c5 * c5 - s5 * s5;
         let x126 = c5 * s5;
-        let x127 = x44 + x90 + k31;
-        let x128 = x90 - x44 - k32;
+        let x127 = x44 + k31 + x90;
+        let x128 = x90 - k32 - x44;
         let x129 = x125 * x128;
-        let x130 = x96 * x126;
+        let x130 = x126 * x96;
         let x131 = k23 * x129 - k24 * x130;
         let x132 = x126 * x128;
-        let x133 = x96 * x125;
+        let x133 = x125 * x96;
         let x134 = k7 * x82 - k8 * x123;
-        let x135 = k33 * x123 + k23 * x127 + x131 + k24 * x134;
-        let x136 = x91 + k24 * x134 - k34 * x82 + k30;
-        let x137 = k23 * x127 + k24 * x134 - x131;
+        let x135 = k33 * x123 + k24 * x134 + k23 * x127 + x131;
+        let x136 = x91 + k30 - k34 * x82 + k24 * x134;
+        let x137 = k24 * x134 + k23 * x127 - x131;
         let x138 = x123 - k35;
         let x139 = x82 + k36;
-        let x140 = k8 * x82 + x107 - k7 * x123 + k37;
-        let x141 = -k8 * x124 - x132 - x133 + k38;
-        let x142 = k7 * x124 - x108 - k39;
+        let x140 = k8 * x82 + k37 - k7 * x123 + x107;
+        let x141 = -k8 * x124 + k38 - x133 - x132;
+        let x142 = k7 * x124 - k39 - x108;
         let x143 = -x82 - k36;
         let x144 = s4 * x138;
         let x145 = s4 * x143;
@@ -1244,33 +1250,33 @@ impl ::dh_model::Robot<7> for Panda {
         let x148 = s4 * x141;
         let x149 = c4 * x142;
         let x150 = c4 * x141 - s4 * x142;
-        let x151 = x148 + x149;
-        let x152 = -x137 - k8 * (x145 + x146) - k40;
+        let x151 = x149 + x148;
+        let x152 = -k8 * (x145 + x146) - k40 - x137;
         let x153 = c3 * x147;
         let x154 = s3 * x147;
         let x155 = c3 * x150;
         let x156 = s3 * x150;
         let x157 = x155 - k9 * x154 - s3 * x152;
-        let x158 = c2 * x157 + s2 * x151;
+        let x158 = s2 * x151 + c2 * x157;
         let x159 = c4 * x139;
         let x160 = x146 - s4 * x139;
-        let x161 = x144 + x159;
+        let x161 = x159 + x144;
         let x162 = c4 * c4 - s4 * s4;
         let x163 = c4 * s4;
-        let x164 = x135 + x136 + k41;
-        let x165 = x135 - x136 + k41;
+        let x164 = x136 + k41 + x135;
+        let x165 = x135 + k41 - x136;
         let x166 = x162 * x165;
-        let x167 = x140 * x163;
+        let x167 = x163 * x140;
         let x168 = k23 * x166 - k24 * x167;
         let x169 = k23 * x164 + x168;
         let x170 = x163 * x165;
-        let x171 = x140 * x162;
-        let x172 = x137 + k33 * x160 + k40;
+        let x171 = x162 * x140;
+        let x172 = k33 * x160 + k40 + x137;
         let x173 = k33 * x160 + k23 * x164 - x168;
         let x174 = x160 + k42;
         let x175 = x124 + k43;
-        let x176 = -k8 * x124 - x150 - k44;
-        let x177 = x170 + x171 - k8 * x161 - k45;
+        let x176 = -k8 * x124 - k44 - x150;
+        let x177 = x171 - k45 - k8 * x161 + x170;
         let x178 = -x151 - k46;
         let x179 = -x124 - k43;
         let x180 = s3 * x174;
@@ -1283,97 +1289,98 @@ impl ::dh_model::Robot<7> for Panda {
         let x187 = c3 * x175;
         let x188 = c3 * c3 - s3 * s3;
         let x189 = c3 * s3;
-        let x190 = x169 - x172 + k48;
+        let x190 = x169 + k48 - x172;
         let x191 = x188 * x190;
-        let x192 = x176 * x189;
+        let x192 = x189 * x176;
         let x193 = x189 * x190;
-        let x194 = x176 * x188;
+        let x194 = x188 * x176;
         let x195 = k9 * (x182 - s3 * x175) - x185;
         let x196 = c2 * c2 - s2 * s2;
         let x197 = c2 * s2;
-        let x198 = -x197
-            * (k49 * x161 + k23 * (x169 + x172 + k48 + x191) - x173 - k24 * x192 + k50)
-            - (x195 - k51) * x196;
-        let x199 = -x193 - x194;
-        let x200 = -x183 - x184;
-        let x201 = k23 * (k24 * x199) + k24 * (x197 * (k9 * (-x180 - x187) - x200))
-            - x196 * x199;
-        let x202 = s2 * (x191 - k52 * x192) + c2 * x195;
+        let x198 = -x196 * (x195 - k49)
+            - x197
+                * (k50 * x161 + k51 - k24 * x192 - x173
+                    + k23 * (x172 + k48 + x169 + x191));
+        let x199 = -x194 - x193;
+        let x200 = -x184 - x183;
+        let x201 = k24 * (x197 * (k9 * (-x187 - x180) - x200)) - x196 * x199
+            + k23 * (k24 * x199);
+        let x202 = c2 * x195 + s2 * (x191 - k52 * x192);
         let x203 = s2 * (-k9 * x153 - x156 - c3 * x152);
-        let x204 = s2 * (-k9 * (x117 - s3 * x104) - s3 * x115 - c3 * x116);
-        let x205 = s2 * (-k9 * x78 - s3 * x73 - c3 * x74);
-        let x206 = s2 * (-k9 * x34 - s3 * x29 - c3 * x30);
-        let x207 = x120 + k9 * (-x118 - x119);
-        let x208 = -x76 - x77;
-        let x209 = x80 + k9 * x208;
-        let x210 = -x32 - x33;
-        let x211 = x36 + k9 * x210;
-        let x212 = -x144 - x159;
-        let x213 = k24 * (-x170 - x171);
+        let x204 = s2 * (-k9 * (x117 - s3 * x104) - c3 * x116 - s3 * x115);
+        let x205 = s2 * (-k9 * x78 - c3 * x74 - s3 * x73);
+        let x206 = s2 * (-k9 * x34 - c3 * x30 - s3 * x29);
+        let x207 = k9 * (-x119 - x118) + x120;
+        let x208 = -x77 - x76;
+        let x209 = k9 * x208 + x80;
+        let x210 = -x33 - x32;
+        let x211 = k9 * x210 + x36;
+        let x212 = -x159 - x144;
+        let x213 = k24 * (-x171 - x170);
         let x214 = x213 - k33 * x212;
         let x215 = k33 * x212 + x213;
-        let x216 = -x148 - x149;
-        let x217 = k23 * (x188 * x214) + k24 * (x189 * x216);
-        let x218 = k49 * x160 + k23 * x215 + x217;
+        let x216 = -x149 - x148;
+        let x217 = k24 * (x189 * x216) + k23 * (x188 * x214);
+        let x218 = k50 * x160 + k23 * x215 + x217;
         let x219 = k33 * x212 - x213;
-        let x220 = x166 - k8 * x160 - k52 * x167;
+        let x220 = -k8 * x160 - k52 * x167 + x166;
         let x221 = x156 + c3 * x220;
         let x222 = c3 * x212;
         let x223 = k24 * (x197 * (k9 * x222 - x221))
-            + k23 * (x218 + x219 - x196 * (x218 - x219));
+            + k23 * (x219 + x218 - x196 * (x218 - x219));
         let x224 = s3 * x220 - x155;
         let x225 = s3 * x212;
-        let x226 = s2 * (x189 * x214 - x188 * x216) + c2 * (k9 * x225 - x224);
+        let x226 = c2 * (k9 * x225 - x224) + s2 * (x189 * x214 - x188 * x216);
         let x227 = s2 * (x221 - k9 * x222) - c2 * x219;
         let x228 = -x145 - x146;
         let x229 = -x113 - x114;
         let x230 = s2 * (k8 * x118 + k9 * (s3 * x112) + c3 * x229) - c2 * x115;
-        let x231 = -x67 - x68;
+        let x231 = -x68 - x67;
         let x232 = s3 * x231;
-        let x233 = -x71 - x72;
-        let x234 = s2 * (k8 * x76 + c3 * x233 - k9 * x232) - c2 * x73;
-        let x235 = -x23 - x24;
+        let x233 = -x72 - x71;
+        let x234 = s2 * (k8 * x76 - k9 * x232 + c3 * x233) - c2 * x73;
+        let x235 = -x24 - x23;
         let x236 = s3 * x235;
-        let x237 = -x27 - x28;
-        let x238 = s2 * (k8 * x32 + c3 * x237 - k9 * x236) - c2 * x29;
-        let x239 = k49 * x160 + k23 * x215 - x217;
+        let x237 = -x28 - x27;
+        let x238 = s2 * (k8 * x32 - k9 * x236 + c3 * x237) - c2 * x29;
+        let x239 = k50 * x160 + k23 * x215 - x217;
         let x240 = x224 - k9 * x225;
-        let x241 = s3 * x229 - k8 * x117 - k9 * (c3 * x112);
+        let x241 = -k8 * x117 - k9 * (c3 * x112) + s3 * x229;
         let x242 = c3 * x231;
-        let x243 = k9 * x242 + s3 * x233 - k8 * x75;
+        let x243 = k9 * x242 - k8 * x75 + s3 * x233;
         let x244 = c3 * x235;
-        let x245 = k9 * x244 + s3 * x237 - k8 * x31;
-        let x246 = -x100 - x122;
+        let x245 = k9 * x244 - k8 * x31 + s3 * x237;
+        let x246 = -x122 - x100;
         let x247 = s4 * x246;
         let x248 = c4 * x246;
-        let x249 = k24 * (-x132 - x133);
+        let x249 = k24 * (-x133 - x132);
         let x250 = k33 * x246 + x249;
         let x251 = x249 - k33 * x246;
-        let x252 = -x105 - x106;
+        let x252 = -x106 - x105;
         let x253 = x252 - k7 * x246;
         let x254 = k23 * (x162 * x250) - k24 * (x163 * x253);
         let x255 = k23 * x251 + x254;
         let x256 = -k33 * x246 - x249;
         let x257 = k33 * x248 + x256;
-        let x258 = x255 + x257;
+        let x258 = x257 + x255;
         let x259 = x255 - x257;
         let x260 = k52 * x130 - k8 * x123 - x129;
         let x261 = k7 * x123 - x107;
         let x262 = c4 * x260 - s4 * x261;
         let x263 = -k8 * x123 - x262;
         let x264 = k23 * (x188 * x259) - k24 * (x189 * x263);
-        let x265 = k49 * x247 + k23 * x258 + x264;
+        let x265 = k50 * x247 + k23 * x258 + x264;
         let x266 = k33 * x248 + k23 * x251 - x254;
-        let x267 = x163 * x250 + x162 * x253 - k8 * x247;
-        let x268 = s4 * x260 + c4 * x261;
-        let x269 = c3 * x267 + s3 * x268;
+        let x267 = x162 * x253 - k8 * x247 + x163 * x250;
+        let x268 = c4 * x261 + s4 * x260;
+        let x269 = s3 * x268 + c3 * x267;
         let x270 = c3 * x248 - s3 * x123;
         let x271 = k24 * (x197 * (k9 * x270 - x269))
-            + k23 * (x265 + x266 - x196 * (x265 - x266));
+            + k23 * (x266 + x265 - x196 * (x265 - x266));
         let x272 = s3 * x267 - c3 * x268;
         let x273 = s3 * x248;
         let x274 = c3 * x123;
-        let x275 = s2 * (x189 * x259 + x188 * x263) + c2 * (k9 * (x273 + x274) - x272);
+        let x275 = c2 * (k9 * (x274 + x273) - x272) + s2 * (x188 * x263 + x189 * x259);
         let x276 = s2 * (x269 - k9 * x270) - c2 * x266;
         let x277 = -k8 * x248 - x256;
         let x278 = s2 * (k9 * (s3 * x247) + c3 * x262 - s3 * x277) - c2 * x268;
@@ -1381,67 +1388,67 @@ impl ::dh_model::Robot<7> for Panda {
         let x280 = c4 * x279;
         let x281 = x252 - k7 * x103;
         let x282 = k8 * x112 + c4 * x281;
-        let x283 = -x107 - k7 * x279;
-        let x284 = -x283 - k8 * (s4 * x279);
-        let x285 = s4 * x281 + k8 * (x103 - x111);
+        let x283 = -k7 * x279 - x107;
+        let x284 = -k8 * (s4 * x279) - x283;
+        let x285 = k8 * (x103 - x111) + s4 * x281;
         let x286 = c4 * x59;
         let x287 = c3 * x58 - s3 * x286;
-        let x288 = -k7 * x58 - x61 - x62;
+        let x288 = -k7 * x58 - x62 - x61;
         let x289 = k8 * x67 + c4 * x288;
         let x290 = k7 * x59 - x63;
         let x291 = s4 * x59;
         let x292 = k8 * x291 - x290;
-        let x293 = s4 * x288 + k8 * (x58 - x66);
+        let x293 = k8 * (x58 - x66) + s4 * x288;
         let x294 = s2 * (c3 * x289 - k9 * x287 - s3 * x292) - c2 * x293;
         let x295 = x14 - x13;
         let x296 = c4 * x295;
-        let x297 = s3 * x296 + c3 * x15;
+        let x297 = c3 * x15 + s3 * x296;
         let x298 = x18 - k7 * x15 - x17;
         let x299 = k8 * x23 + c4 * x298;
-        let x300 = -x19 - k7 * x295;
+        let x300 = -k7 * x295 - x19;
         let x301 = s4 * x295;
-        let x302 = -x300 - k8 * x301;
-        let x303 = s4 * x298 + k8 * (x15 - x22);
+        let x302 = -k8 * x301 - x300;
+        let x303 = k8 * (x15 - x22) + s4 * x298;
         let x304 = s2 * (c3 * x299 - k9 * x297 - s3 * x302) - c2 * x303;
-        let x305 = k49 * x247 + k23 * x258 - x264;
-        let x306 = x272 + k9 * (-x273 - x274);
-        let x307 = s3 * x262 + c3 * x277 - k9 * (c3 * x247);
-        let x308 = -c3 * x286 - s3 * x58;
+        let x305 = k50 * x247 + k23 * x258 - x264;
+        let x306 = k9 * (-x274 - x273) + x272;
+        let x307 = s3 * x262 - k9 * (c3 * x247) + c3 * x277;
+        let x308 = -s3 * x58 - c3 * x286;
         let x309 = k9 * x308 + s3 * x289 + c3 * x292;
         let x310 = c3 * x296 - s3 * x15;
         let x311 = k9 * x310 + s3 * x299 + c3 * x302;
         let x312 = k7 * x52 - k8 * x58;
-        let x313 = -x92 - x93;
+        let x313 = -x93 - x92;
         let x314 = k24 * x313;
         let x315 = -x53 - x54;
-        let x316 = x125 * x313 + k24 * (x126 * x315);
+        let x316 = k24 * (x126 * x315) + x125 * x313;
         let x317 = k33 * x58 + k24 * x312 + k23 * x314 + x316;
         let x318 = k24 * x312 - k34 * x52 - x314;
-        let x319 = x317 + x318;
+        let x319 = x318 + x317;
         let x320 = x317 - x318;
         let x321 = x87 - k52 * x88;
         let x322 = x61 + c5 * x321;
-        let x323 = k8 * x52 + x322 - k7 * x58;
+        let x323 = k8 * x52 - k7 * x58 + x322;
         let x324 = k23 * (x162 * x320) - k24 * (x163 * x323);
         let x325 = k23 * x319 + x324;
         let x326 = k24 * x312 + k23 * x314 - x316;
         let x327 = k33 * x69 + x326;
-        let x328 = x325 + x327;
+        let x328 = x327 + x325;
         let x329 = x325 - x327;
         let x330 = x125 * x315 - k8 * x59 - k24 * (x126 * x313);
         let x331 = k7 * x59 + x60 - s5 * x321;
         let x332 = c4 * x330 - s4 * x331;
         let x333 = -k8 * x59 - x332;
         let x334 = k23 * (x188 * x329) - k24 * (x189 * x333);
-        let x335 = k49 * x70 + k23 * x328 + x334;
+        let x335 = k50 * x70 + k23 * x328 + x334;
         let x336 = k33 * x69 + k23 * x319 - x324;
-        let x337 = x163 * x320 + x162 * x323 - k8 * x70;
-        let x338 = s4 * x330 + c4 * x331;
-        let x339 = c3 * x337 + s3 * x338;
+        let x337 = x162 * x323 - k8 * x70 + x163 * x320;
+        let x338 = c4 * x331 + s4 * x330;
+        let x339 = s3 * x338 + c3 * x337;
         let x340 = k24 * (x197 * (k9 * x78 - x339))
-            + k23 * (x335 + x336 - x196 * (x335 - x336));
+            + k23 * (x336 + x335 - x196 * (x335 - x336));
         let x341 = s3 * x337 - c3 * x338;
-        let x342 = s2 * (x189 * x329 + x188 * x333) + c2 * (k9 * x79 - x341);
+        let x342 = c2 * (k9 * x79 - x341) + s2 * (x188 * x333 + x189 * x329);
         let x343 = s2 * (x339 - k9 * x78) - c2 * x336;
         let x344 = -k8 * x69 - x326;
         let x345 = s2 * (c3 * x332 - k9 * x232 - s3 * x344) - c2 * x338;
@@ -1449,8 +1456,8 @@ impl ::dh_model::Robot<7> for Panda {
         let x347 = -k8 * x58 - x314;
         let x348 = c4 * x346 - s4 * x347;
         let x349 = k8 * x291 - x331;
-        let x350 = k8 * x58 + s4 * x346 + c4 * x347;
-        let x351 = s2 * (c3 * x348 - k9 * x287 - s3 * x349) - c2 * x350;
+        let x350 = k8 * x58 + c4 * x347 + s4 * x346;
+        let x351 = s2 * (-k9 * x287 - s3 * x349 + c3 * x348) - c2 * x350;
         let x352 = -k19 * s6 - x50;
         let x353 = c5 * x352;
         let x354 = c4 * x353 - s4 * x51;
@@ -1459,30 +1466,30 @@ impl ::dh_model::Robot<7> for Panda {
         let x357 = x55 - k8 * x355;
         let x358 = c4 * x356 - s4 * x357;
         let x359 = -k8 * x51 - k7 * x353 - s5 * x315;
-        let x360 = -x359 - k8 * (s4 * x353 + c4 * x51);
-        let x361 = k8 * x355 + s4 * x356 + c4 * x357;
+        let x360 = -x359 - k8 * (c4 * x51 + s4 * x353);
+        let x361 = k8 * x355 + c4 * x357 + s4 * x356;
         let x362 = c5 * x9;
-        let x363 = -c4 * x362 - s4 * x8;
+        let x363 = -s4 * x8 - c4 * x362;
         let x364 = s5 * x9;
         let x365 = s3 * x363 - c3 * x364;
         let x366 = -x10 - x11;
         let x367 = k7 * x364 + c5 * x366;
-        let x368 = x12 + k8 * x364;
+        let x368 = k8 * x364 + x12;
         let x369 = c4 * x367 - s4 * x368;
         let x370 = k7 * x362 - k8 * x8;
         let x371 = x370 - s5 * x366;
         let x372 = c4 * x8 - s4 * x362;
-        let x373 = -x371 - k8 * x372;
-        let x374 = s4 * x367 + c4 * x368 - k8 * x364;
-        let x375 = s2 * (c3 * x369 - k9 * x365 - s3 * x373) - c2 * x374;
-        let x376 = k49 * x70 + k23 * x328 - x334;
+        let x373 = -k8 * x372 - x371;
+        let x374 = c4 * x368 - k8 * x364 + s4 * x367;
+        let x375 = s2 * (-k9 * x365 - s3 * x373 + c3 * x369) - c2 * x374;
+        let x376 = k50 * x70 + k23 * x328 - x334;
         let x377 = k9 * x208 + x341;
         let x378 = k9 * x242 + s3 * x332 + c3 * x344;
-        let x379 = k9 * x308 + s3 * x348 + c3 * x349;
-        let x380 = c3 * x363 + s3 * x364;
-        let x381 = k9 * x380 + s3 * x369 + c3 * x373;
+        let x379 = k9 * x308 + c3 * x349 + s3 * x348;
+        let x380 = s3 * x364 + c3 * x363;
+        let x381 = k9 * x380 + c3 * x373 + s3 * x369;
         let x382 = k7 * x9 - k8 * x15;
-        let x383 = k11 * x39 - k53 * x40;
+        let x383 = k10 * x39 - k53 * x40;
         let x384 = k12 * x1 - x383;
         let x385 = x383 - k12 * x1;
         let x386 = k12 * x1 + x383;
@@ -1492,23 +1499,23 @@ impl ::dh_model::Robot<7> for Panda {
         let x390 = k23 * x386 + x389;
         let x391 = x384 + x390;
         let x392 = x390 - x384;
-        let x393 = k15 * x39 + k54 * x40 - k5 * x2;
+        let x393 = k54 * x40 + k15 * x39 - k5 * x2;
         let x394 = c6 * x393 - s6 * x43;
-        let x395 = k23 * (x125 * x392) + k24 * (x126 * x394);
+        let x395 = k24 * (x126 * x394) + k23 * (x125 * x392);
         let x396 = k33 * x15 + k24 * x382 + k23 * x391 + x395;
         let x397 = k23 * x386 - x389;
-        let x398 = k24 * x382 + x397 - k34 * x9;
-        let x399 = x396 + x398;
+        let x398 = k24 * x382 - k34 * x9 + x397;
+        let x399 = x398 + x396;
         let x400 = x396 - x398;
-        let x401 = x84 * x385 + x83 * x388;
-        let x402 = s6 * x393 + c6 * x43;
+        let x401 = x83 * x388 + x84 * x385;
+        let x402 = c6 * x43 + s6 * x393;
         let x403 = c5 * x401 + s5 * x402;
-        let x404 = k8 * x9 + x403 - k7 * x15;
+        let x404 = k8 * x9 - k7 * x15 + x403;
         let x405 = k23 * (x162 * x400) - k24 * (x163 * x404);
         let x406 = k23 * x399 + x405;
         let x407 = k24 * x382 + k23 * x391 - x395;
         let x408 = k33 * x25 + x407;
-        let x409 = x406 + x408;
+        let x409 = x408 + x406;
         let x410 = x406 - x408;
         let x411 = x125 * x394 - k8 * x16 - x126 * x392;
         let x412 = s5 * x401 - c5 * x402;
@@ -1516,15 +1523,15 @@ impl ::dh_model::Robot<7> for Panda {
         let x414 = c4 * x411 - s4 * x413;
         let x415 = -k8 * x16 - x414;
         let x416 = k23 * (x188 * x410) - k24 * (x189 * x415);
-        let x417 = k49 * x26 + k23 * x409 + x416;
+        let x417 = k50 * x26 + k23 * x409 + x416;
         let x418 = k33 * x25 + k23 * x399 - x405;
-        let x419 = x163 * x400 + x162 * x404 - k8 * x26;
-        let x420 = s4 * x411 + c4 * x413;
-        let x421 = c3 * x419 + s3 * x420;
+        let x419 = x162 * x404 - k8 * x26 + x163 * x400;
+        let x420 = c4 * x413 + s4 * x411;
+        let x421 = s3 * x420 + c3 * x419;
         let x422 = k24 * (x197 * (k9 * x34 - x421))
-            + k23 * (x417 + x418 - x196 * (x417 - x418));
+            + k23 * (x418 + x417 - x196 * (x417 - x418));
         let x423 = s3 * x419 - c3 * x420;
-        let x424 = s2 * (x189 * x410 + x188 * x415) + c2 * (k9 * x35 - x423);
+        let x424 = c2 * (k9 * x35 - x423) + s2 * (x188 * x415 + x189 * x410);
         let x425 = s2 * (x421 - k9 * x34) - c2 * x418;
         let x426 = -k8 * x25 - x407;
         let x427 = s2 * (c3 * x414 - k9 * x236 - s3 * x426) - c2 * x420;
@@ -1534,188 +1541,188 @@ impl ::dh_model::Robot<7> for Panda {
         let x431 = -k7 * x295 - x412;
         let x432 = -k8 * x301 - x431;
         let x433 = k8 * x15 + s4 * x428 + c4 * x429;
-        let x434 = s2 * (c3 * x430 - k9 * x297 - s3 * x432) - c2 * x433;
-        let x435 = k7 * x364 + c5 * x394 + s5 * x384;
+        let x434 = s2 * (-k9 * x297 - s3 * x432 + c3 * x430) - c2 * x433;
+        let x435 = k7 * x364 + s5 * x384 + c5 * x394;
         let x436 = k8 * x364 + x402;
         let x437 = c4 * x435 - s4 * x436;
         let x438 = x370 + c5 * x384 - s5 * x394;
         let x439 = -k8 * x372 - x438;
-        let x440 = s4 * x435 + c4 * x436 - k8 * x364;
-        let x441 = s2 * (c3 * x437 - k9 * x365 - s3 * x439) - c2 * x440;
+        let x440 = c4 * x436 - k8 * x364 + s4 * x435;
+        let x441 = s2 * (-k9 * x365 - s3 * x439 + c3 * x437) - c2 * x440;
         let x442 = -k1 * c7 - k0 * s7;
         let x443 = c6 * x442;
-        let x444 = c5 * x443 + s5 * x1;
+        let x444 = s5 * x1 + c5 * x443;
         let x445 = s6 * x442;
         let x446 = c4 * x444 - s4 * x445;
         let x447 = s5 * x443 - c5 * x1;
         let x448 = x387 - k4 * x1;
         let x449 = k5 * x9 + c6 * x448;
         let x450 = x3 + k4 * x442;
-        let x451 = c5 * x449 + s5 * x450 - k7 * x447;
+        let x451 = s5 * x450 - k7 * x447 + c5 * x449;
         let x452 = s6 * x448 - k5 * x8;
         let x453 = x452 - k8 * x447;
         let x454 = c4 * x451 - s4 * x453;
-        let x455 = c5 * x450 - k7 * x444 - k8 * x445 - s5 * x449;
-        let x456 = -x455 - k8 * (s4 * x444 + c4 * x445);
-        let x457 = k8 * x447 + s4 * x451 + c4 * x453;
-        let x458 = k49 * x26 + k23 * x409 - x416;
+        let x455 = c5 * x450 - k8 * x445 - k7 * x444 - s5 * x449;
+        let x456 = -x455 - k8 * (c4 * x445 + s4 * x444);
+        let x457 = k8 * x447 + c4 * x453 + s4 * x451;
+        let x458 = k50 * x26 + k23 * x409 - x416;
         let x459 = k9 * x210 + x423;
         let x460 = k9 * x244 + s3 * x414 + c3 * x426;
-        let x461 = k9 * x310 + s3 * x430 + c3 * x432;
-        let x462 = k9 * x380 + s3 * x437 + c3 * x439;
+        let x461 = k9 * x310 + c3 * x432 + s3 * x430;
+        let x462 = k9 * x380 + c3 * x439 + s3 * x437;
         let cm11 = k23
-            * (qd3 * x201 + qd4 * x223 + qd5 * x271 + qd6 * x340 + qd7 * x422
+            * (qd6 * x340 + qd7 * x422 + qd3 * x201 + qd5 * x271 + qd4 * x223
                 - k24 * (qd2 * x198));
         let x463 = qd2
-            * (c2 * (x193 + x194 + k55) - s2 * (k9 * (x180 + x187) - x183 - x184 + k56));
-        let x464 = -x463 - qd3 * x202 - qd4 * x226 - qd5 * x275 - qd6 * x342
-            - qd7 * x424;
-        let x465 = -x463 - k24 * (qd1 * x198) - qd3 * x186 - qd4 * x158 - qd5 * x121
-            - qd6 * x81 - qd7 * x37;
+            * (c2 * (x194 + k55 + x193) - s2 * (k9 * (x187 + x180) + k56 - x184 - x183));
+        let x464 = -qd6 * x342 - qd7 * x424 - qd5 * x275 - qd4 * x226 - x463
+            - qd3 * x202;
+        let x465 = -qd7 * x37 - qd6 * x81 - qd5 * x121 - qd4 * x158 - qd3 * x186 - x463
+            - k24 * (qd1 * x198);
         let cm12 = k23 * (x464 + x465);
         let x466 = qd3 * (s2 * (x200 - k9 * (c3 * x179 - x180)));
-        let x467 = -qd2 * x186 - x466 - qd4 * x227 - qd5 * x276 - qd6 * x343
-            - qd7 * x425;
-        let x468 = qd1 * x201 - x466 - qd2 * x202 - qd4 * x203 - qd5 * x204 - qd6 * x205
-            - qd7 * x206;
+        let x467 = -qd6 * x343 - qd7 * x425 - qd5 * x276 - x466 - qd2 * x186
+            - qd4 * x227;
+        let x468 = -qd7 * x206 - qd6 * x205 - qd5 * x204 - qd4 * x203 - x466 - qd2 * x202
+            + qd1 * x201;
         let cm13 = k23 * (x467 + x468);
-        let x469 = qd4 * (s2 * (k8 * x154 + c3 * x216 - k9 * (s3 * x228)) - c2 * x150);
-        let x470 = -qd2 * x158 - qd3 * x203 - x469 - qd5 * x278 - qd6 * x345
-            - qd7 * x427;
-        let x471 = qd1 * x223 - x469 - qd2 * x226 - qd3 * x227 - qd5 * x230 - qd6 * x234
-            - qd7 * x238;
+        let x469 = qd4 * (s2 * (k8 * x154 - k9 * (s3 * x228) + c3 * x216) - c2 * x150);
+        let x470 = -qd6 * x345 - qd7 * x427 - qd3 * x203 - x469 - qd2 * x158
+            - qd5 * x278;
+        let x471 = -qd7 * x238 - qd6 * x234 - qd5 * x230 - x469 - qd3 * x227 - qd2 * x226
+            + qd1 * x223;
         let cm14 = k23 * (x470 + x471);
         let x472 = qd5
-            * (s2 * (c3 * x282 - k9 * (s3 * x280 + c3 * x103) - s3 * x284) - c2 * x285);
-        let x473 = -qd2 * x121 - qd3 * x204 - qd4 * x230 - x472 - qd6 * x351
-            - qd7 * x434;
-        let x474 = qd1 * x271 - x472 - qd2 * x275 - qd3 * x276 - qd4 * x278 - qd6 * x294
-            - qd7 * x304;
+            * (s2 * (-k9 * (c3 * x103 + s3 * x280) - s3 * x284 + c3 * x282) - c2 * x285);
+        let x473 = -qd7 * x434 - qd3 * x204 - x472 - qd6 * x351 - qd4 * x230
+            - qd2 * x121;
+        let x474 = -qd7 * x304 - qd6 * x294 - x472 - qd4 * x278 - qd3 * x276 - qd2 * x275
+            + qd1 * x271;
         let cm15 = k23 * (x473 + x474);
         let x475 = qd6
-            * (s2 * (c3 * x358 - k9 * (s3 * x354 + c3 * x355) - s3 * x360) - c2 * x361);
-        let x476 = -qd2 * x81 - qd3 * x205 - qd4 * x234 - qd5 * x294 - x475 - qd7 * x441;
-        let x477 = qd1 * x340 - x475 - qd2 * x342 - qd3 * x343 - qd4 * x345 - qd5 * x351
-            - qd7 * x375;
+            * (s2 * (-k9 * (c3 * x355 + s3 * x354) - s3 * x360 + c3 * x358) - c2 * x361);
+        let x476 = -qd3 * x205 - x475 - qd7 * x441 - qd4 * x234 - qd5 * x294 - qd2 * x81;
+        let x477 = -qd7 * x375 - x475 - qd5 * x351 - qd4 * x345 - qd3 * x343 - qd2 * x342
+            + qd1 * x340;
         let cm16 = k23 * (x476 + x477);
         let x478 = qd7
-            * (s2 * (c3 * x454 - k9 * (s3 * x446 + c3 * x447) - s3 * x456) - c2 * x457);
-        let x479 = -qd2 * x37 - qd3 * x206 - qd4 * x238 - qd5 * x304 - qd6 * x375 - x478;
-        let x480 = qd1 * x422 - x478 - qd2 * x424 - qd3 * x425 - qd4 * x427 - qd5 * x434
-            - qd6 * x441;
+            * (s2 * (-k9 * (c3 * x447 + s3 * x446) - s3 * x456 + c3 * x454) - c2 * x457);
+        let x479 = -qd3 * x206 - qd6 * x375 - x478 - qd4 * x238 - qd5 * x304 - qd2 * x37;
+        let x480 = -x478 - qd6 * x441 - qd5 * x434 - qd4 * x427 - qd3 * x425 - qd2 * x424
+            + qd1 * x422;
         let cm17 = k23 * (x479 + x480);
         let cm21 = k23 * (x464 - x465);
         let cm22 = k23
-            * (qd4 * x239 + qd5 * x305 + qd6 * x376 + qd7 * x458 - k24 * (qd3 * x199));
-        let x481 = qd3 * (x185 + k9 * (-x181 - x182));
-        let x482 = x481 + qd4 * x240 + qd5 * x306 + qd6 * x377 + qd7 * x459;
-        let x483 = x481 + qd4 * x157 + qd5 * x207 + qd6 * x209 + qd7 * x211 - qd1 * x202
-            - k24 * (qd2 * x199);
+            * (qd6 * x376 + qd7 * x458 + qd5 * x305 + qd4 * x239 - k24 * (qd3 * x199));
+        let x481 = qd3 * (k9 * (-x181 - x182) + x185);
+        let x482 = qd6 * x377 + qd7 * x459 + qd5 * x306 + x481 + qd4 * x240;
+        let x483 = qd7 * x211 + qd6 * x209 + qd5 * x207 + qd4 * x157 + x481
+            - k24 * (qd2 * x199) - qd1 * x202;
         let x484 = qd1 * x186;
-        let cm23 = k23 * (x482 + x483 + x484);
-        let x485 = qd4 * (k9 * (c3 * x228) + s3 * x216 - k8 * x153);
-        let x486 = qd3 * x157 + x485 + qd5 * x307 + qd6 * x378 + qd7 * x460;
-        let x487 = x485 + qd2 * x239 + qd3 * x240 + qd5 * x241 + qd6 * x243 + qd7 * x245
+        let cm23 = k23 * (x482 + x484 + x483);
+        let x485 = qd4 * (k9 * (c3 * x228) - k8 * x153 + s3 * x216);
+        let x486 = qd6 * x378 + qd7 * x460 + x485 + qd3 * x157 + qd5 * x307;
+        let x487 = qd7 * x245 + qd6 * x243 + qd5 * x241 + x485 + qd3 * x240 + qd2 * x239
             - qd1 * x226;
         let x488 = qd1 * x158;
-        let cm24 = k23 * (x486 + x487 + x488);
-        let x489 = qd5 * (k9 * (c3 * x280 - s3 * x103) + s3 * x282 + c3 * x284);
-        let x490 = qd3 * x207 + qd4 * x241 + x489 + qd6 * x379 + qd7 * x461;
-        let x491 = x489 + qd2 * x305 + qd3 * x306 + qd4 * x307 + qd6 * x309 + qd7 * x311
+        let cm24 = k23 * (x486 + x488 + x487);
+        let x489 = qd5 * (k9 * (c3 * x280 - s3 * x103) + c3 * x284 + s3 * x282);
+        let x490 = qd7 * x461 + x489 + qd6 * x379 + qd4 * x241 + qd3 * x207;
+        let x491 = qd7 * x311 + qd6 * x309 + x489 + qd4 * x307 + qd3 * x306 + qd2 * x305
             - qd1 * x275;
         let x492 = qd1 * x121;
-        let cm25 = k23 * (x490 + x491 + x492);
-        let x493 = qd6 * (k9 * (c3 * x354 - s3 * x355) + s3 * x358 + c3 * x360);
-        let x494 = qd3 * x209 + qd4 * x243 + qd5 * x309 + x493 + qd7 * x462;
-        let x495 = x493 + qd2 * x376 + qd3 * x377 + qd4 * x378 + qd5 * x379 + qd7 * x381
+        let cm25 = k23 * (x490 + x492 + x491);
+        let x493 = qd6 * (k9 * (c3 * x354 - s3 * x355) + c3 * x360 + s3 * x358);
+        let x494 = x493 + qd7 * x462 + qd4 * x243 + qd5 * x309 + qd3 * x209;
+        let x495 = qd7 * x381 + x493 + qd5 * x379 + qd4 * x378 + qd3 * x377 + qd2 * x376
             - qd1 * x342;
         let x496 = qd1 * x81;
-        let cm26 = k23 * (x494 + x495 + x496);
-        let x497 = qd7 * (k9 * (c3 * x446 - s3 * x447) + s3 * x454 + c3 * x456);
-        let x498 = qd3 * x211 + qd4 * x245 + qd5 * x311 + qd6 * x381 + x497;
-        let x499 = x497 + qd2 * x458 + qd3 * x459 + qd4 * x460 + qd5 * x461 + qd6 * x462
+        let cm26 = k23 * (x494 + x496 + x495);
+        let x497 = qd7 * (k9 * (c3 * x446 - s3 * x447) + c3 * x456 + s3 * x454);
+        let x498 = qd6 * x381 + x497 + qd4 * x245 + qd5 * x311 + qd3 * x211;
+        let x499 = x497 + qd6 * x462 + qd5 * x461 + qd4 * x460 + qd3 * x459 + qd2 * x458
             - qd1 * x424;
         let x500 = qd1 * x37;
-        let cm27 = k23 * (x498 + x499 + x500);
+        let cm27 = k23 * (x498 + x500 + x499);
         let cm31 = k23 * (x467 - x468);
-        let cm32 = k23 * (x482 - x483 - x484);
-        let cm33 = k23 * (qd4 * x219 + qd5 * x266 + qd6 * x336 + qd7 * x418);
+        let cm32 = k23 * (x482 - x484 - x483);
+        let cm33 = k23 * (qd6 * x336 + qd7 * x418 + qd5 * x266 + qd4 * x219);
         let x501 = qd4 * x150;
-        let x502 = x501 + qd5 * x268 + qd6 * x338 + qd7 * x420;
-        let x503 = x501 + qd2 * x240 + qd3 * x219 + qd5 * x115 + qd6 * x73 + qd7 * x29
+        let x502 = qd6 * x338 + qd7 * x420 + x501 + qd5 * x268;
+        let x503 = qd7 * x29 + qd6 * x73 + qd5 * x115 + x501 + qd3 * x219 + qd2 * x240
             - qd1 * x227;
         let x504 = qd2 * x157 - qd1 * x203;
-        let cm34 = k23 * (x502 + x503 - x504);
+        let cm34 = k23 * (x502 - x504 + x503);
         let x505 = qd5 * x285;
-        let x506 = qd4 * x115 + x505 + qd6 * x350 + qd7 * x433;
-        let x507 = x505 + qd2 * x306 + qd3 * x266 + qd4 * x268 + qd6 * x293 + qd7 * x303
+        let x506 = qd7 * x433 + x505 + qd6 * x350 + qd4 * x115;
+        let x507 = qd7 * x303 + qd6 * x293 + x505 + qd4 * x268 + qd3 * x266 + qd2 * x306
             - qd1 * x276;
         let x508 = qd2 * x207 - qd1 * x204;
-        let cm35 = k23 * (x506 + x507 - x508);
+        let cm35 = k23 * (x506 - x508 + x507);
         let x509 = qd6 * x361;
-        let x510 = qd4 * x73 + qd5 * x293 + x509 + qd7 * x440;
-        let x511 = x509 + qd2 * x377 + qd3 * x336 + qd4 * x338 + qd5 * x350 + qd7 * x374
+        let x510 = qd5 * x293 + x509 + qd7 * x440 + qd4 * x73;
+        let x511 = qd7 * x374 + x509 + qd4 * x338 + qd5 * x350 + qd3 * x336 + qd2 * x377
             - qd1 * x343;
         let x512 = qd2 * x209 - qd1 * x205;
-        let cm36 = k23 * (x510 + x511 - x512);
+        let cm36 = k23 * (x510 - x512 + x511);
         let x513 = qd7 * x457;
-        let x514 = qd4 * x29 + qd5 * x303 + qd6 * x374 + x513;
-        let x515 = x513 + qd2 * x459 + qd3 * x418 + qd4 * x420 + qd5 * x433 + qd6 * x440
+        let x514 = qd5 * x303 + qd6 * x374 + x513 + qd4 * x29;
+        let x515 = x513 + qd6 * x440 + qd5 * x433 + qd4 * x420 + qd3 * x418 + qd2 * x459
             - qd1 * x425;
         let x516 = qd2 * x211 - qd1 * x206;
-        let cm37 = k23 * (x514 + x515 - x516);
+        let cm37 = k23 * (x514 - x516 + x515);
         let cm41 = k23 * (x470 - x471);
-        let cm42 = k23 * (x486 - x487 - x488);
+        let cm42 = k23 * (x486 - x488 - x487);
         let cm43 = k23 * (x502 + x504 - x503);
-        let cm44 = k23 * (qd5 * x256 + qd6 * x326 + qd7 * x407);
+        let cm44 = k23 * (qd6 * x326 + qd7 * x407 + qd5 * x256);
         let x517 = qd5 * x283;
-        let x518 = x517 + qd6 * x331 + qd7 * x431;
-        let x519 = x517 + qd2 * x307 + qd3 * x268 + qd4 * x256 + qd6 * x290 + qd7 * x300
+        let x518 = qd7 * x431 + qd6 * x331 + x517;
+        let x519 = qd7 * x300 + qd6 * x290 + x517 + qd3 * x268 + qd4 * x256 + qd2 * x307
             - qd1 * x278;
-        let x520 = qd2 * x241 + qd3 * x115 - qd1 * x230;
-        let cm45 = k23 * (x518 + x519 - x520);
+        let x520 = qd3 * x115 + qd2 * x241 - qd1 * x230;
+        let cm45 = k23 * (x518 - x520 + x519);
         let x521 = qd6 * x359;
-        let x522 = qd5 * x290 + x521 + qd7 * x438;
-        let x523 = x521 + qd2 * x378 + qd3 * x338 + qd4 * x326 + qd5 * x331 + qd7 * x371
+        let x522 = x521 + qd7 * x438 + qd5 * x290;
+        let x523 = qd7 * x371 + x521 + qd5 * x331 + qd4 * x326 + qd3 * x338 + qd2 * x378
             - qd1 * x345;
-        let x524 = qd2 * x243 + qd3 * x73 - qd1 * x234;
-        let cm46 = k23 * (x522 + x523 - x524);
+        let x524 = qd3 * x73 + qd2 * x243 - qd1 * x234;
+        let cm46 = k23 * (x522 - x524 + x523);
         let x525 = qd7 * x455;
-        let x526 = qd5 * x300 + qd6 * x371 + x525;
-        let x527 = x525 + qd2 * x460 + qd3 * x420 + qd4 * x407 + qd5 * x431 + qd6 * x438
+        let x526 = qd6 * x371 + x525 + qd5 * x300;
+        let x527 = x525 + qd6 * x438 + qd5 * x431 + qd3 * x420 + qd4 * x407 + qd2 * x460
             - qd1 * x427;
-        let x528 = qd2 * x245 + qd3 * x29 - qd1 * x238;
-        let cm47 = k23 * (x526 + x527 - x528);
+        let x528 = qd3 * x29 + qd2 * x245 - qd1 * x238;
+        let cm47 = k23 * (x526 - x528 + x527);
         let cm51 = k23 * (x473 - x474);
-        let cm52 = k23 * (x490 - x491 - x492);
+        let cm52 = k23 * (x490 - x492 - x491);
         let cm53 = k23 * (x506 + x508 - x507);
         let cm54 = k23 * (x518 + x520 - x519);
         let cm55 = k23 * (qd7 * x397) - qd6 * x313;
         let x529 = qd6 * x55;
         let x530 = x529 + qd7 * x402;
-        let x531 = x529 + qd2 * x379 + qd3 * x350 + qd4 * x331 + qd7 * x12 - qd1 * x351
-            - k24 * (qd5 * x313);
-        let x532 = qd2 * x309 + qd3 * x293 + qd4 * x290 - qd1 * x294;
-        let cm56 = k23 * (x530 + x531 - x532);
+        let x531 = qd7 * x12 + x529 - k24 * (qd5 * x313) + qd4 * x331 + qd3 * x350
+            + qd2 * x379 - qd1 * x351;
+        let x532 = qd4 * x290 + qd3 * x293 + qd2 * x309 - qd1 * x294;
+        let cm56 = k23 * (x530 - x532 + x531);
         let x533 = qd7 * x452;
         let x534 = qd6 * x12 + x533;
-        let x535 = x533 + qd2 * x461 + qd3 * x433 + qd4 * x431 + qd5 * x397 + qd6 * x402
+        let x535 = x533 + qd6 * x402 + qd5 * x397 + qd4 * x431 + qd3 * x433 + qd2 * x461
             - qd1 * x434;
-        let x536 = qd2 * x311 + qd3 * x303 + qd4 * x300 - qd1 * x304;
-        let cm57 = k23 * (x534 + x535 - x536);
+        let x536 = qd4 * x300 + qd3 * x303 + qd2 * x311 - qd1 * x304;
+        let cm57 = k23 * (x534 - x536 + x535);
         let cm61 = k23 * (x476 - x477);
-        let cm62 = k23 * (x494 - x495 - x496);
+        let cm62 = k23 * (x494 - x496 - x495);
         let cm63 = k23 * (x510 + x512 - x511);
         let cm64 = k23 * (x522 + x524 - x523);
         let cm65 = k23 * (x530 + x532 - x531);
         let cm66 = k23 * (qd7 * x384);
         let x537 = qd7 * x450;
-        let x538 = x537 + qd2 * x462 + qd3 * x440 + qd4 * x438 + qd5 * x402 + qd6 * x384
+        let x538 = x537 + qd6 * x384 + qd5 * x402 + qd4 * x438 + qd3 * x440 + qd2 * x462
             - qd1 * x441;
-        let x539 = qd2 * x381 + qd3 * x374 + qd4 * x371 + qd5 * x12 - qd1 * x375;
-        let cm67 = k23 * (x537 + x538 - x539);
+        let x539 = qd5 * x12 + qd4 * x371 + qd3 * x374 + qd2 * x381 - qd1 * x375;
+        let cm67 = k23 * (x537 - x539 + x538);
         let cm71 = k23 * (x479 - x480);
-        let cm72 = k23 * (x498 - x499 - x500);
+        let cm72 = k23 * (x498 - x500 - x499);
         let cm73 = k23 * (x514 + x516 - x515);
         let cm74 = k23 * (x526 + x528 - x527);
         let cm75 = k23 * (x534 + x536 - x535);
@@ -1784,7 +1791,6 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SVector<Real, 7> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -1808,21 +1814,23 @@ impl ::dh_model::Robot<7> for Panda {
         let k14: Real = ::dh_model::nalgebra::convert(6.711589586344321);
         let k15: Real = ::dh_model::nalgebra::convert(0.01993386669246);
         let k16: Real = ::dh_model::nalgebra::convert(30.453575826852717);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let (s7, c7) = q7.sin_cos();
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+        ]);
         let x1 = c3 * s2;
         let x2 = s2 * s3;
         let x3 = c2 * s4 - c4 * x1;
-        let x4 = s4 * x1 + c2 * c4;
+        let x4 = c2 * c4 + s4 * x1;
         let x5 = k0 * x4;
         let x6 = s5 * x2 + c5 * x3;
         let x7 = c5 * x2 - s5 * x3;
         let x8 = k0 * x7;
-        let x9 = c6 * x6 + s6 * x4;
+        let x9 = s6 * x4 + c6 * x6;
         let x10 = c6 * x4 - s6 * x6;
         let g7 = k1 * (c7 * x9 - s7 * x7) + k2 * (-c7 * x7 - s7 * x9);
         let x11 = k0 * (c7 * x10);
@@ -1832,14 +1840,14 @@ impl ::dh_model::Robot<7> for Panda {
         let g6 = k3 * (k0 * x9) + k6 * (k0 * x10) + k5 * x11 + k4 * x12;
         let x15 = k7 * x5 + c6 * x13 - s6 * x14;
         let x16 = k8 * x5 - g6;
-        let g5 = s6 * x13 + c6 * x14 - k7 * (k0 * x6) - k8 * x8;
-        let x17 = c5 * x15 - k9 * x2 - s5 * x16;
+        let g5 = -k7 * (k0 * x6) - k8 * x8 + s6 * x13 + c6 * x14;
+        let x17 = -k9 * x2 - s5 * x16 + c5 * x15;
         let x18 = g5 - k10 * x2;
-        let g4 = -k11 * (k0 * x3) - k12 * x5 - s5 * x15 - c5 * x16;
-        let x19 = k13 * c2 + c4 * x17 - s4 * x18;
+        let g4 = -k11 * (k0 * x3) - k12 * x5 - c5 * x16 - s5 * x15;
+        let x19 = k13 * c2 - s4 * x18 + c4 * x17;
         let x20 = -k14 * c2 - g4;
-        let g3 = k13 * x1 + k14 * x2 + s4 * x17 + c4 * x18;
-        let g2 = k15 * c2 + s3 * x19 + c3 * x20 - k16 * s2;
+        let g3 = k13 * x1 + k14 * x2 + c4 * x18 + s4 * x17;
+        let g2 = k15 * c2 - k16 * s2 + c3 * x20 + s3 * x19;
         let g1 = c2 * g3 - s2 * (c3 * x19 - s3 * x20);
         ::dh_model::nalgebra::SVector::<
             Real,
@@ -1854,7 +1862,6 @@ impl ::dh_model::Robot<7> for Panda {
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
         qdd: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SVector<Real, 7> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -1883,25 +1890,25 @@ impl ::dh_model::Robot<7> for Panda {
         let k5: Real = ::dh_model::nalgebra::convert(9.81);
         let k6: Real = ::dh_model::nalgebra::convert(0.316);
         let k7: Real = ::dh_model::nalgebra::convert(0.011595864095166067);
-        let k8: Real = ::dh_model::nalgebra::convert(0.00012191242095074308);
-        let k9: Real = ::dh_model::nalgebra::convert(0.005487648106562256);
+        let k8: Real = ::dh_model::nalgebra::convert(0.005487648106562256);
+        let k9: Real = ::dh_model::nalgebra::convert(0.00012191242095074308);
         let k10: Real = ::dh_model::nalgebra::convert(0.004377257121839584);
         let k11: Real = ::dh_model::nalgebra::convert(0.12445520614822148);
         let k12: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k13: Real = ::dh_model::nalgebra::convert(0.540829284939183);
-        let k14: Real = ::dh_model::nalgebra::convert(0.13876407268546087);
-        let k15: Real = ::dh_model::nalgebra::convert(0.0039053550262761003);
+        let k13: Real = ::dh_model::nalgebra::convert(0.0039053550262761003);
+        let k14: Real = ::dh_model::nalgebra::convert(0.540829284939183);
+        let k15: Real = ::dh_model::nalgebra::convert(0.13876407268546087);
         let k16: Real = ::dh_model::nalgebra::convert(0.0016444875773692705);
         let k17: Real = ::dh_model::nalgebra::convert(0.6325240572528141);
         let k18: Real = ::dh_model::nalgebra::convert(0.384);
         let k19: Real = ::dh_model::nalgebra::convert(0.02423084713388208);
-        let k20: Real = ::dh_model::nalgebra::convert(0.0015152444733270301);
-        let k21: Real = ::dh_model::nalgebra::convert(0.004600245517563105);
+        let k20: Real = ::dh_model::nalgebra::convert(0.004600245517563105);
+        let k21: Real = ::dh_model::nalgebra::convert(0.0015152444733270301);
         let k22: Real = ::dh_model::nalgebra::convert(0.0021640520520981297);
         let k23: Real = ::dh_model::nalgebra::convert(0.02713315926393551);
         let k24: Real = ::dh_model::nalgebra::convert(0.005511034382675315);
-        let k25: Real = ::dh_model::nalgebra::convert(0.0008841235305078014);
-        let k26: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
+        let k25: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
+        let k26: Real = ::dh_model::nalgebra::convert(0.0008841235305078014);
         let k27: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
         let k28: Real = ::dh_model::nalgebra::convert(0.030389507210667303);
         let k29: Real = ::dh_model::nalgebra::convert(0.088);
@@ -1909,8 +1916,8 @@ impl ::dh_model::Robot<7> for Panda {
         let k31: Real = ::dh_model::nalgebra::convert(0.007735484874);
         let k32: Real = ::dh_model::nalgebra::convert(0.0031274395439999996);
         let k33: Real = ::dh_model::nalgebra::convert(0.00242094377852123);
-        let k34: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
-        let k35: Real = ::dh_model::nalgebra::convert(0.000844785780265778);
+        let k34: Real = ::dh_model::nalgebra::convert(0.000844785780265778);
+        let k35: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
         let k36: Real = ::dh_model::nalgebra::convert(0.000882995137616232);
         let k37: Real = ::dh_model::nalgebra::convert(0.004909651967360946);
         let k38: Real = ::dh_model::nalgebra::convert(0.16496755269500002);
@@ -1924,12 +1931,14 @@ impl ::dh_model::Robot<7> for Panda {
         let k46: Real = ::dh_model::nalgebra::convert(0.01993386669246);
         let k47: Real = ::dh_model::nalgebra::convert(30.453575826852717);
         let k48: Real = ::dh_model::nalgebra::convert(0.0373374484894064);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let (s7, c7) = q7.sin_cos();
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+        ]);
         let x1 = qd1 * s2;
         let x2 = qd1 * c2;
         let x3 = qd2 * x2;
@@ -1940,147 +1949,146 @@ impl ::dh_model::Robot<7> for Panda {
         let x8 = k3 * qd2 + k1 * x1;
         let x9 = k4 * qd2 - k0 * x1 - k3 * x2;
         let x10 = -k5 * s2 - k6 * (x1 * x2 - qdd2);
-        let x11 = k6 * (x1 * x1 + qd2 * qd2) - k5 * c2;
+        let x11 = k6 * (qd2 * qd2 + x1 * x1) - k5 * c2;
         let x12 = qd2 * s3 - c3 * x1;
         let x13 = qd2 * c3 + s3 * x1;
         let x14 = c3 * x10 - k6 * (s3 * x6);
         let x15 = -k6 * (c3 * x6) - s3 * x10;
         let x16 = qd3 + x2;
-        let x17 = c3 * x4 + qdd2 * s3 + qd3 * x13;
+        let x17 = qdd2 * s3 + c3 * x4 + qd3 * x13;
         let x18 = qdd2 * c3 - s3 * x4 - qd3 * x12;
         let x19 = qdd3 - x5;
         let x20 = x16 * x16;
         let x21 = x12 * x13;
-        let x22 = x13 * x13 + x20;
+        let x22 = x20 + x13 * x13;
         let x23 = x19 + x21;
-        let x24 = k7 * x12 - k8 * x13 - k9 * x16;
-        let x25 = -k8 * x12 - k10 * x16;
-        let x26 = k11 * x16 - k9 * x12 - k10 * x13;
+        let x24 = k7 * x12 - k8 * x16 - k9 * x13;
+        let x25 = -k10 * x16 - k9 * x12;
+        let x26 = k11 * x16 - k8 * x12 - k10 * x13;
         let x27 = x14 - k12 * x22;
-        let x28 = x15 + k12 * x23;
-        let x29 = k12 * (x12 * x16 - x18) - x11;
-        let x30 = c4 * x12 + s4 * x16;
+        let x28 = k12 * x23 + x15;
+        let x29 = k12 * (x16 * x12 - x18) - x11;
+        let x30 = s4 * x16 + c4 * x12;
         let x31 = c4 * x16 - s4 * x12;
         let x32 = c4 * x27 + s4 * x29;
         let x33 = c4 * x29 - s4 * x27;
         let x34 = qd4 - x13;
-        let x35 = c4 * x17 + s4 * x19 + qd4 * x31;
-        let x36 = c4 * x19 - s4 * x17 - qd4 * x30;
+        let x35 = s4 * x19 + qd4 * x31 + c4 * x17;
+        let x36 = c4 * x19 - qd4 * x30 - s4 * x17;
         let x37 = qdd4 - x18;
         let x38 = x34 * x34;
         let x39 = x30 * x31;
-        let x40 = x31 * x31 + x38;
+        let x40 = x38 + x31 * x31;
         let x41 = x39 - x37;
-        let x42 = x37 + x39;
-        let x43 = x30 * x30 + x38;
-        let x44 = x30 * x34 - x36;
-        let x45 = x35 + x31 * x34;
-        let x46 = k13 * x30 + k14 * x31 + k15 * x34;
-        let x47 = k14 * x30 - k16 * x34;
-        let x48 = k15 * x30 + k17 * x34 - k16 * x31;
-        let x49 = x32 + k12 * x40 + k18 * x41;
-        let x50 = x33 - k12 * x42 - k18 * x43;
+        let x42 = x39 + x37;
+        let x43 = x38 + x30 * x30;
+        let x44 = x34 * x30 - x36;
+        let x45 = x34 * x31 + x35;
+        let x46 = k13 * x34 + k14 * x30 + k15 * x31;
+        let x47 = k15 * x30 - k16 * x34;
+        let x48 = k17 * x34 + k13 * x30 - k16 * x31;
+        let x49 = k12 * x40 + k18 * x41 + x32;
+        let x50 = -k18 * x43 - k12 * x42 + x33;
         let x51 = k18 * x45 - x28 - k12 * x44;
         let x52 = c5 * x30 - s5 * x34;
         let x53 = -c5 * x34 - s5 * x30;
         let x54 = c5 * x49 - s5 * x51;
         let x55 = -c5 * x51 - s5 * x49;
         let x56 = qd5 + x31;
-        let x57 = c5 * x35 + qd5 * x53 - s5 * x37;
-        let x58 = -c5 * x37 - s5 * x35 - qd5 * x52;
+        let x57 = qd5 * x53 - s5 * x37 + c5 * x35;
+        let x58 = -c5 * x37 - qd5 * x52 - s5 * x35;
         let x59 = qdd5 + x36;
         let x60 = x56 * x56;
         let x61 = x52 * x53;
-        let x62 = k19 * x52 - k20 * x53 - k21 * x56;
-        let x63 = k22 * x56 - k20 * x52;
-        let x64 = k22 * x53 + k23 * x56 - k21 * x52;
-        let x65 = c6 * x52 + s6 * x56;
+        let x62 = k19 * x52 - k20 * x56 - k21 * x53;
+        let x63 = k22 * x56 - k21 * x52;
+        let x64 = k23 * x56 + k22 * x53 - k20 * x52;
+        let x65 = s6 * x56 + c6 * x52;
         let x66 = c6 * x56 - s6 * x52;
-        let x67 = c6 * x54 + s6 * x50;
+        let x67 = s6 * x50 + c6 * x54;
         let x68 = c6 * x50 - s6 * x54;
         let x69 = qd6 - x53;
-        let x70 = c6 * x57 + s6 * x59 + qd6 * x66;
-        let x71 = c6 * x59 - s6 * x57 - qd6 * x65;
+        let x70 = s6 * x59 + qd6 * x66 + c6 * x57;
+        let x71 = c6 * x59 - qd6 * x65 - s6 * x57;
         let x72 = qdd6 - x58;
         let x73 = x69 * x69;
         let x74 = x65 * x66;
-        let x75 = x66 * x66 + x73;
+        let x75 = x73 + x66 * x66;
         let x76 = x74 - x72;
-        let x77 = x72 + x74;
-        let x78 = x65 * x65 + x73;
-        let x79 = x65 * x69 - x71;
-        let x80 = x70 + x66 * x69;
-        let x81 = k24 * x66 - k25 * x65 - k26 * x69;
-        let x82 = k24 * x65 + k27 * x69;
-        let x83 = k27 * x66 + k28 * x69 - k26 * x65;
-        let x84 = x67 - k29 * x75 - k30 * x76;
-        let x85 = x68 + k29 * x77 + k30 * x78;
+        let x77 = x74 + x72;
+        let x78 = x73 + x65 * x65;
+        let x79 = x69 * x65 - x71;
+        let x80 = x69 * x66 + x70;
+        let x81 = k24 * x66 - k25 * x69 - k26 * x65;
+        let x82 = k27 * x69 + k24 * x65;
+        let x83 = k28 * x69 + k27 * x66 - k25 * x65;
+        let x84 = -k29 * x75 - k30 * x76 + x67;
+        let x85 = k30 * x78 + k29 * x77 + x68;
         let x86 = k29 * x79 - x55 - k30 * x80;
-        let x87 = c7 * x65 + s7 * x69;
+        let x87 = s7 * x69 + c7 * x65;
         let x88 = c7 * x69 - s7 * x65;
         let x89 = qd7 - x66;
-        let x90 = c7 * x70 + s7 * x72 + qd7 * x88;
-        let x91 = c7 * x72 - s7 * x70 - qd7 * x87;
+        let x90 = s7 * x72 + qd7 * x88 + c7 * x70;
+        let x91 = c7 * x72 - qd7 * x87 - s7 * x70;
         let x92 = qdd7 - x71;
         let x93 = x89 * x89;
         let x94 = x87 * x88;
-        let x95 = -k31 * (x88 * x88 + x93) - k32 * (x94 - x92);
-        let x96 = k31 * (x92 + x94) + k32 * (x87 * x87 + x93);
-        let x97 = k31 * (x87 * x89 - x91) - k32 * (x90 + x88 * x89);
-        let x98 = k33 * x87 - k34 * x88 - k35 * x89;
-        let x99 = -k34 * x87 - k36 * x89;
-        let x100 = k37 * x89 - k35 * x87 - k36 * x88;
-        let x101 = k32 * x85 + k33 * x90 + x88 * x100 - k34 * x91 - k35 * x92
-            - x89 * x99;
-        let x102 = k31 * x85 + x89 * x98 - k34 * x90 - k36 * x92 - x87 * x100;
-        let tau7 = k32 * (c7 * x84 + s7 * x86) + k31 * (c7 * x86 - s7 * x84) + k37 * x92
-            + x87 * x99 - k35 * x90 - k36 * x91 - x88 * x98;
+        let x95 = -k31 * (x93 + x88 * x88) - k32 * (x94 - x92);
+        let x96 = k32 * (x93 + x87 * x87) + k31 * (x94 + x92);
+        let x97 = k31 * (x89 * x87 - x91) - k32 * (x89 * x88 + x90);
+        let x98 = k33 * x87 - k34 * x89 - k35 * x88;
+        let x99 = -k36 * x89 - k35 * x87;
+        let x100 = k37 * x89 - k34 * x87 - k36 * x88;
+        let x101 = -k34 * x92 - x89 * x99 + k33 * x90 + x88 * x100 - k35 * x91
+            + k32 * x85;
+        let x102 = x89 * x98 - k36 * x92 - k35 * x90 - x87 * x100 + k31 * x85;
+        let tau7 = k37 * x92 + x87 * x99 - k34 * x90 - k36 * x91 - x88 * x98
+            + k32 * (s7 * x86 + c7 * x84) + k31 * (c7 * x86 - s7 * x84);
         let x103 = c7 * x95 - s7 * x96;
         let x104 = s7 * x95 + c7 * x96;
-        let x105 = x103 - k38 * x75 - k39 * x76;
-        let x106 = k38 * x77 + k39 * x78 - x97;
-        let x107 = k39 * x55 + k24 * x71 + x66 * x83 + c7 * x101 - k25 * x70 - k26 * x72
-            - x69 * x82 - k30 * x104 - s7 * x102;
-        let x108 = k38 * x55 + k24 * x70 + k27 * x72 + x69 * x81 - x65 * x83 - tau7
-            - k29 * x104;
-        let tau6 = k39 * x67 + k38 * x68 + k27 * x71 + k28 * x72 + x65 * x82 + k30 * x103
-            + s7 * x101 + c7 * x102 - k26 * x70 - x66 * x81 - k29 * x97;
-        let x109 = k40 * (x53 * x53 + x60) + k41 * (x61 - x59) + c6 * x105 - s6 * x106;
-        let x110 = k39 * x80 - k40 * (x59 + x61) - k41 * (x52 * x52 + x60) - k38 * x79
+        let x105 = -k38 * x75 - k39 * x76 + x103;
+        let x106 = k39 * x78 + k38 * x77 - x97;
+        let x107 = -k25 * x72 - x69 * x82 + k24 * x71 + x66 * x83 - k26 * x70 + k39 * x55
+            - k30 * x104 + c7 * x101 - s7 * x102;
+        let x108 = k27 * x72 + k24 * x70 + x69 * x81 - x65 * x83 + k38 * x55 - k29 * x104
+            - tau7;
+        let tau6 = k28 * x72 + x65 * x82 + k27 * x71 - k25 * x70 - x66 * x81 + k39 * x67
+            + k38 * x68 - k29 * x97 + k30 * x103 + s7 * x101 + c7 * x102;
+        let x109 = k40 * (x60 + x53 * x53) + k41 * (x61 - x59) - s6 * x106 + c6 * x105;
+        let x110 = -k41 * (x60 + x52 * x52) - k40 * (x61 + x59) + k39 * x80 - k38 * x79
             - x104;
-        let x111 = k41 * (x57 + x53 * x56) + s6 * x105 + c6 * x106
-            - k40 * (x52 * x56 - x58);
-        let x112 = k41 * x50 + k19 * x57 + x53 * x64 + c6 * x107 - k20 * x58 - k21 * x59
-            - x56 * x63 - s6 * x108;
-        let x113 = k40 * x50 + k22 * x59 + x56 * x62 - k20 * x57 - x52 * x64 - tau6;
-        let tau5 = k22 * x58 + k23 * x59 + x52 * x63 + s6 * x107 + c6 * x108 - k41 * x54
-            - k40 * x55 - k21 * x57 - x53 * x62;
+        let x111 = k41 * (x56 * x53 + x57) - k40 * (x56 * x52 - x58) + c6 * x106
+            + s6 * x105;
+        let x112 = -k20 * x59 - x56 * x63 + k19 * x57 + x53 * x64 - k21 * x58 + k41 * x50
+            + c6 * x107 - s6 * x108;
+        let x113 = k22 * x59 + x56 * x62 - k21 * x57 - x52 * x64 + k40 * x50 - tau6;
+        let tau5 = k23 * x59 + x52 * x63 + k22 * x58 - k20 * x57 - x53 * x62 - k41 * x54
+            - k40 * x55 + s6 * x107 + c6 * x108;
         let x114 = c5 * x109 - s5 * x110;
-        let x115 = s5 * x109 + c5 * x110;
+        let x115 = c5 * x110 + s5 * x109;
         let x116 = k42 * x40 + k43 * x41 + x114;
-        let x117 = x111 - k42 * x42 - k43 * x43;
+        let x117 = -k43 * x43 - k42 * x42 + x111;
         let x118 = k43 * x45 - k42 * x44 - x115;
-        let x119 = k13 * x35 + k14 * x36 + k15 * x37 + x31 * x48 + c5 * x112 - k43 * x28
-            - x34 * x47 - k18 * x115 - s5 * x113;
-        let x120 = k14 * x35 + x34 * x46 + tau5 - k42 * x28 - k16 * x37 - x30 * x48
-            - k12 * x115;
-        let tau4 = k15 * x35 + k17 * x37 + x30 * x47 - k43 * x32 - k42 * x33 - k16 * x36
-            - x31 * x46 - k12 * x111 - k18 * x114 - s5 * x112 - c5 * x113;
-        let x121 = k44 * (x21 - x19) + c4 * x116 - k45 * x22 - s4 * x117;
-        let x122 = k45 * x23 - k44 * (x12 * x12 + x20) - x118;
-        let x123 = k7 * x17 + x13 * x26 + c4 * x119 - k44 * x11 - k8 * x18 - k9 * x19
-            - x16 * x25 - s4 * x120;
-        let x124 = k45 * x11 + x16 * x24 - k8 * x17 - k10 * x19 - x12 * x26 - tau4
-            - k12 * (s4 * x116 + c4 * x117);
-        let tau3 = k45 * x15 + k11 * x19 + x12 * x25 + s4 * x119 + c4 * x120 - k44 * x14
-            - k9 * x17 - k10 * x18 - x13 * x24 - k12 * x118;
-        let tau2 = k4 * qdd2 + k46 * c2 + k0 * x4 + k3 * x5 + x2 * x7
-            + k6 * (c3 * x121 - s3 * x122) + s3 * x123 + c3 * x124 - k47 * s2 - x1 * x8;
-        let tau1 = k48 * qdd1
+        let x119 = k13 * x37 - x34 * x47 + k14 * x35 + k15 * x36 + x31 * x48 - k43 * x28
+            - k18 * x115 - s5 * x113 + c5 * x112;
+        let x120 = k15 * x35 - k16 * x37 + x34 * x46 - k42 * x28 - x30 * x48 - k12 * x115
+            + tau5;
+        let tau4 = k17 * x37 + x30 * x47 + k13 * x35 - k16 * x36 - x31 * x46 - k43 * x32
+            - k42 * x33 - k12 * x111 - k18 * x114 - c5 * x113 - s5 * x112;
+        let x121 = k44 * (x21 - x19) - k45 * x22 - s4 * x117 + c4 * x116;
+        let x122 = k45 * x23 - k44 * (x20 + x12 * x12) - x118;
+        let x123 = -k8 * x19 - k44 * x11 - x16 * x25 + k7 * x17 + x13 * x26 - k9 * x18
+            - s4 * x120 + c4 * x119;
+        let x124 = k45 * x11 - k10 * x19 + x16 * x24 - k9 * x17 - x12 * x26 - tau4
+            - k12 * (c4 * x117 + s4 * x116);
+        let tau3 = k11 * x19 + x12 * x25 - k8 * x17 - k10 * x18 - x13 * x24 + k45 * x15
+            - k44 * x14 - k12 * x118 + c4 * x120 + s4 * x119;
+        let tau2 = k4 * qdd2 + k46 * c2 - k47 * s2 + k0 * x4 + k3 * x5 - x1 * x8
+            + x2 * x7 + k6 * (c3 * x121 - s3 * x122) + s3 * x123 + c3 * x124;
+        let tau1 = k48 * qdd1 - c2 * (k3 * qdd2 - k1 * x4 + qd2 * x7 + x1 * x9 - tau3)
             - s2
-                * (k0 * qdd2 + k2 * x4 + c3 * x123 - k1 * x5 - x2 * x9 - qd2 * x8
-                    - k6 * (s3 * x121 + c3 * x122) - s3 * x124)
-            - c2 * (k3 * qdd2 + qd2 * x7 + x1 * x9 - k1 * x4 - tau3);
+                * (k0 * qdd2 + k2 * x4 - k1 * x5 - qd2 * x8 - x2 * x9
+                    - k6 * (c3 * x122 + s3 * x121) + c3 * x123 - s3 * x124);
         ::dh_model::nalgebra::SVector::<
             Real,
             7,
@@ -2094,7 +2102,6 @@ impl ::dh_model::Robot<7> for Panda {
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
         tau: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 7>> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -2124,14 +2131,14 @@ impl ::dh_model::Robot<7> for Panda {
         let k6: Real = ::dh_model::nalgebra::convert(0.004909651967360946);
         let k7: Real = ::dh_model::nalgebra::convert(0.384);
         let k8: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k9: Real = ::dh_model::nalgebra::convert(0.001210471889260615);
-        let k10: Real = ::dh_model::nalgebra::convert(0.000790217436631504);
+        let k9: Real = ::dh_model::nalgebra::convert(0.000790217436631504);
+        let k10: Real = ::dh_model::nalgebra::convert(0.001210471889260615);
         let k11: Real = ::dh_model::nalgebra::convert(0.176);
         let k12: Real = ::dh_model::nalgebra::convert(0.16496755269500002);
         let k13: Real = ::dh_model::nalgebra::convert(0.005511034382675315);
         let k14: Real = ::dh_model::nalgebra::convert(0.00242094377852123);
-        let k15: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
-        let k16: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
+        let k15: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
+        let k16: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
         let k17: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
         let k18: Real = ::dh_model::nalgebra::convert(0.06883270556900001);
         let k19: Real = ::dh_model::nalgebra::convert(0.030389507210667303);
@@ -2166,8 +2173,8 @@ impl ::dh_model::Robot<7> for Panda {
         let k48: Real = ::dh_model::nalgebra::convert(0.12445520614822148);
         let k49: Real = ::dh_model::nalgebra::convert(0.316);
         let k50: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
-        let k51: Real = ::dh_model::nalgebra::convert(0.9896232897634765);
-        let k52: Real = ::dh_model::nalgebra::convert(0.0373374484894064);
+        let k51: Real = ::dh_model::nalgebra::convert(0.0373374484894064);
+        let k52: Real = ::dh_model::nalgebra::convert(0.9896232897634765);
         let k53: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
         let k54: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
         let k55: Real = ::dh_model::nalgebra::convert(1.0357790547533403);
@@ -2176,42 +2183,44 @@ impl ::dh_model::Robot<7> for Panda {
         let k58: Real = ::dh_model::nalgebra::convert(0.0008841235305078014);
         let k59: Real = ::dh_model::nalgebra::convert(30.453575826852717);
         let k60: Real = ::dh_model::nalgebra::convert(0.01993386669246);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let (s7, c7) = q7.sin_cos();
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+        ]);
         let x1 = k0 * c7 - k1 * s7;
         let x2 = k1 * c7 + k0 * s7;
         let x3 = k2 * s7 - k3 * c7;
         let x4 = -k2 * c7 - k3 * s7;
         let x5 = x3 - k4 * x2;
         let x6 = -k5 * x2 - k6;
-        let x7 = k4 * x1 + x4;
+        let x7 = x4 + k4 * x1;
         let x8 = c6 * x1;
         let x9 = s6 * x1;
         let x10 = c6 * x5 - s6 * x6;
         let x11 = s6 * x5 + c6 * x6;
-        let x12 = c5 * x8 + s5 * x2;
+        let x12 = s5 * x2 + c5 * x8;
         let x13 = s5 * x8 - c5 * x2;
-        let x14 = c5 * x10 + s5 * x7 - k7 * x13;
+        let x14 = s5 * x7 - k7 * x13 + c5 * x10;
         let x15 = x11 - k8 * x13;
         let x16 = c5 * x7 - k8 * x9 - k7 * x12 - s5 * x10;
         let x17 = c4 * x12 - s4 * x9;
         let x18 = c4 * x14 - s4 * x15;
-        let x19 = -x16 - k8 * (s4 * x12 + c4 * x9);
-        let x20 = k8 * x13 + s4 * x14 + c4 * x15;
+        let x19 = -x16 - k8 * (c4 * x9 + s4 * x12);
+        let x20 = k8 * x13 + c4 * x15 + s4 * x14;
         let x21 = k1 * s7 - k0 * c7;
         let x22 = c7 * c7 - s7 * s7;
         let x23 = c7 * s7;
-        let x24 = k9 * x22 + k10 * x23;
-        let x25 = x24 + k9;
-        let x26 = k11 * x2 - x24 + k9;
+        let x24 = k9 * x23 + k10 * x22;
+        let x25 = x24 + k10;
+        let x26 = k11 * x2 + k10 - x24;
         let x27 = x2 + k12;
-        let x28 = k4 * x2 - x3 + k13;
-        let x29 = k14 * x23 - k5 * x21 - k15 * x22 - k16;
-        let x30 = k4 * x21 - x4 + k17;
+        let x28 = k4 * x2 + k13 - x3;
+        let x29 = k14 * x23 - k15 - k5 * x21 - k16 * x22;
+        let x30 = k4 * x21 + k17 - x4;
         let x31 = s6 * x27;
         let x32 = k18 * c6 - x31;
         let x33 = k18 * s6 + c6 * x27;
@@ -2220,25 +2229,25 @@ impl ::dh_model::Robot<7> for Panda {
         let x36 = -x26 - k19;
         let x37 = c5 * x32;
         let x38 = s5 * x32;
-        let x39 = c5 * x34 - k7 * x38 - s5 * x36;
+        let x39 = -k7 * x38 - s5 * x36 + c5 * x34;
         let x40 = x35 - k8 * x38;
-        let x41 = -k8 * x33 - k7 * x37 - s5 * x34 - c5 * x36;
+        let x41 = -k8 * x33 - k7 * x37 - c5 * x36 - s5 * x34;
         let x42 = c4 * x37 - s4 * x33;
         let x43 = c4 * x39 - s4 * x40;
-        let x44 = -x41 - k8 * (s4 * x37 + c4 * x33);
-        let x45 = k8 * x38 + s4 * x39 + c4 * x40;
+        let x44 = -k8 * (c4 * x33 + s4 * x37) - x41;
+        let x45 = k8 * x38 + c4 * x40 + s4 * x39;
         let x46 = x31 - k18 * c6;
         let x47 = c6 * c6 - s6 * s6;
         let x48 = c6 * s6;
-        let x49 = k11 * x2 + x25 + k20;
-        let x50 = x25 - k11 * x2 - k21;
-        let x51 = k22 * (x47 * x50) - k23 * (x28 * x48);
+        let x49 = k11 * x2 + k20 + x25;
+        let x50 = x25 - k21 - k11 * x2;
+        let x51 = k22 * (x47 * x50) - k23 * (x48 * x28);
         let x52 = k22 * x49 + x51;
         let x53 = k22 * x49 - x51;
         let x54 = x33 - k24;
         let x55 = -x21 + k25;
         let x56 = -x34 - k26;
-        let x57 = x48 * x50 + x28 * x47 - k27;
+        let x57 = x47 * x28 - k27 + x48 * x50;
         let x58 = -x35 + k28;
         let x59 = x21 - k25;
         let x60 = s5 * x54;
@@ -2246,67 +2255,66 @@ impl ::dh_model::Robot<7> for Panda {
         let x62 = c5 * x59 - x60;
         let x63 = s5 * x59 + x61;
         let x64 = c5 * x57 - s5 * x58;
-        let x65 = s5 * x57 + c5 * x58;
+        let x65 = c5 * x58 + s5 * x57;
         let x66 = x64 - k7 * x63;
-        let x67 = x53 - k8 * x63 + k29;
+        let x67 = x53 + k29 - k8 * x63;
         let x68 = -k7 * x62 - x65;
         let x69 = c4 * x62;
         let x70 = c4 * x66 - s4 * x67;
-        let x71 = -x68 - k8 * (s4 * x62);
+        let x71 = -k8 * (s4 * x62) - x68;
         let x72 = k8 * x63 + s4 * x66 + c4 * x67;
         let x73 = x61 - s5 * x55;
-        let x74 = x60 + c5 * x55;
+        let x74 = c5 * x55 + x60;
         let x75 = c5 * c5 - s5 * s5;
         let x76 = c5 * s5;
-        let x77 = x26 + x52 + k30;
-        let x78 = x52 - x26 - k31;
-        let x79 = k22 * (x75 * x78) - k23 * (x56 * x76);
+        let x77 = x26 + k30 + x52;
+        let x78 = x52 - k31 - x26;
+        let x79 = k22 * (x75 * x78) - k23 * (x76 * x56);
         let x80 = k7 * x46 - k8 * x73;
-        let x81 = k32 * x73 + k22 * x77 + x79 + k23 * x80;
-        let x82 = x53 + k23 * x80 - k33 * x46 + k29;
-        let x83 = k22 * x77 + k23 * x80 - x79;
+        let x81 = k32 * x73 + k23 * x80 + k22 * x77 + x79;
+        let x82 = x53 + k29 - k33 * x46 + k23 * x80;
+        let x83 = k23 * x80 + k22 * x77 - x79;
         let x84 = x73 - k34;
         let x85 = x46 + k35;
-        let x86 = k8 * x46 + x64 - k7 * x73 + k36;
-        let x87 = -k8 * x74 - x76 * x78 - x56 * x75 + k37;
-        let x88 = k7 * x74 - x65 - k38;
+        let x86 = k8 * x46 + k36 - k7 * x73 + x64;
+        let x87 = -k8 * x74 + k37 - x75 * x56 - x76 * x78;
+        let x88 = k7 * x74 - k38 - x65;
         let x89 = -x46 - k35;
         let x90 = s4 * x84;
         let x91 = c4 * x84;
         let x92 = c4 * x89 - x90;
         let x93 = c4 * x87 - s4 * x88;
-        let x94 = s4 * x87 + c4 * x88;
-        let x95 = -x83 - k8 * (s4 * x89 + x91) - k39;
+        let x94 = c4 * x88 + s4 * x87;
+        let x95 = -k8 * (s4 * x89 + x91) - k39 - x83;
         let x96 = x91 - s4 * x85;
-        let x97 = x90 + c4 * x85;
+        let x97 = c4 * x85 + x90;
         let x98 = c4 * c4 - s4 * s4;
         let x99 = c4 * s4;
-        let x100 = x81 + x82 + k40;
-        let x101 = x81 - x82 + k40;
-        let x102 = k22 * (x98 * x101) - k23 * (x86 * x99);
+        let x100 = x82 + k40 + x81;
+        let x101 = x81 + k40 - x82;
+        let x102 = k22 * (x98 * x101) - k23 * (x99 * x86);
         let x103 = k22 * x100 + x102;
-        let x104 = x83 + k32 * x96 + k39;
+        let x104 = k32 * x96 + k39 + x83;
         let x105 = k32 * x96 + k22 * x100 - x102;
         let x106 = x96 + k41;
         let x107 = x74 + k42;
-        let x108 = -k8 * x74 - x93 - k43;
-        let x109 = x99 * x101 + x86 * x98 - k8 * x97 - k44;
+        let x108 = -k8 * x74 - k43 - x93;
+        let x109 = x98 * x86 - k44 - k8 * x97 + x99 * x101;
         let x110 = -x94 - k45;
         let x111 = -x74 - k42;
         let x112 = s3 * x106;
         let x113 = c3 * x106;
         let x114 = c3 * x109 - s3 * x110;
-        let x115 = s3 * x109 + c3 * x110;
+        let x115 = c3 * x110 + s3 * x109;
         let x116 = c3 * c3 - s3 * s3;
         let x117 = c3 * s3;
-        let x118 = x103 + x104 + k46;
-        let x119 = x103 - x104 + k46;
-        let x120 = k22 * (x116 * x119) - k23 * (x108 * x117);
+        let x118 = x104 + k46 + x103;
+        let x119 = x103 + k46 - x104;
+        let x120 = k22 * (x116 * x119) - k23 * (x117 * x108);
         let x121 = k47 * x97 + k22 * x118 + x120;
         let x122 = x105 + k48;
-        let pivot1 = k23 * ((k49 * (x113 - s3 * x107) - x114 - k50) * (c2 * s2))
-            + k22 * (x121 + x122 + k51 - (c2 * c2 - s2 * s2) * (x121 - x122 + k51))
-            + k52;
+        let pivot1 = k23 * ((c2 * s2) * (k49 * (x113 - s3 * x107) - k50 - x114)) + k51
+            + k22 * (x122 + k52 + x121 - (c2 * c2 - s2 * s2) * (x121 + k52 - x122));
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
@@ -2314,54 +2322,54 @@ impl ::dh_model::Robot<7> for Panda {
         let x124 = qd1 * c2;
         let x125 = qd2 * x124;
         let x126 = qd2 * x123;
-        let x127 = k53 * qd2 + k50 * x124 - k51 * x123;
+        let x127 = k53 * qd2 + k50 * x124 - k52 * x123;
         let x128 = k54 * qd2 + k50 * x123;
         let x129 = k55 * qd2 - k53 * x123 - k54 * x124;
-        let x130 = k49 * (x123 * x123 + qd2 * qd2) - k56 * c2;
+        let x130 = k49 * (qd2 * qd2 + x123 * x123) - k56 * c2;
         let x131 = qd2 * s3 - c3 * x123;
         let x132 = qd2 * c3 + s3 * x123;
         let x133 = qd3 + x124;
         let x134 = x133 * x133;
         let x135 = x131 * x132;
-        let x136 = x132 * x132 + x134;
-        let x137 = k46 * x131 - k43 * x132 - k44 * x133;
-        let x138 = -k43 * x131 - k45 * x133;
+        let x136 = x134 + x132 * x132;
+        let x137 = k46 * x131 - k44 * x133 - k43 * x132;
+        let x138 = -k45 * x133 - k43 * x131;
         let x139 = k48 * x133 - k44 * x131 - k45 * x132;
-        let x140 = c4 * x131 + s4 * x133;
+        let x140 = s4 * x133 + c4 * x131;
         let x141 = c4 * x133 - s4 * x131;
         let x142 = qd4 - x132;
         let x143 = x142 * x142;
         let x144 = x140 * x141;
-        let x145 = x141 * x141 + x143;
-        let x146 = x140 * x140 + x143;
-        let x147 = k40 * x140 + k36 * x141 + k37 * x142;
+        let x145 = x143 + x141 * x141;
+        let x146 = x143 + x140 * x140;
+        let x147 = k37 * x142 + k40 * x140 + k36 * x141;
         let x148 = k36 * x140 - k38 * x142;
-        let x149 = k37 * x140 + k39 * x142 - k38 * x141;
+        let x149 = k39 * x142 + k37 * x140 - k38 * x141;
         let x150 = c5 * x140 - s5 * x142;
         let x151 = -c5 * x142 - s5 * x140;
         let x152 = qd5 + x141;
         let x153 = x152 * x152;
         let x154 = x150 * x151;
-        let x155 = k57 * x150 - k26 * x151 - k27 * x152;
+        let x155 = k57 * x150 - k27 * x152 - k26 * x151;
         let x156 = k28 * x152 - k26 * x150;
-        let x157 = k28 * x151 + k29 * x152 - k27 * x150;
-        let x158 = c6 * x150 + s6 * x152;
+        let x157 = k29 * x152 + k28 * x151 - k27 * x150;
+        let x158 = s6 * x152 + c6 * x150;
         let x159 = c6 * x152 - s6 * x150;
         let x160 = qd6 - x151;
         let x161 = x160 * x160;
         let x162 = x158 * x159;
-        let x163 = x159 * x159 + x161;
-        let x164 = x158 * x158 + x161;
-        let x165 = k13 * x159 - k58 * x158 - k16 * x160;
-        let x166 = k13 * x158 + k17 * x160;
-        let x167 = k17 * x159 + k19 * x160 - k16 * x158;
-        let x168 = c7 * x158 + s7 * x160;
+        let x163 = x161 + x159 * x159;
+        let x164 = x161 + x158 * x158;
+        let x165 = k13 * x159 - k15 * x160 - k58 * x158;
+        let x166 = k17 * x160 + k13 * x158;
+        let x167 = k19 * x160 + k17 * x159 - k15 * x158;
+        let x168 = s7 * x160 + c7 * x158;
         let x169 = c7 * x160 - s7 * x158;
         let x170 = qd7 - x159;
         let x171 = x170 * x170;
         let x172 = x168 * x169;
-        let x173 = k14 * x168 - k15 * x169 - k3 * x170;
-        let x174 = -k15 * x168 - k2 * x170;
+        let x173 = k14 * x168 - k3 * x170 - k16 * x169;
+        let x174 = -k2 * x170 - k16 * x168;
         let x175 = k6 * x170 - k3 * x168 - k2 * x169;
         let x176 = -k56 * s2 - k49 * (x123 * x124);
         let x177 = c3 * x125;
@@ -2373,117 +2381,115 @@ impl ::dh_model::Robot<7> for Panda {
         let x183 = x135 - x126;
         let x184 = x179 - k8 * x136;
         let x185 = x180 + k8 * x183;
-        let x186 = k8 * (x131 * x133 - x182) - x130;
+        let x186 = k8 * (x133 * x131 - x182) - x130;
         let x187 = c4 * x184 + s4 * x186;
         let x188 = c4 * x186 - s4 * x184;
-        let x189 = qd4 * x141 + c4 * x181 - s4 * x126;
-        let x190 = -qd4 * x140 - c4 * x126 - s4 * x181;
-        let x191 = x144 + x182;
+        let x189 = qd4 * x141 - s4 * x126 + c4 * x181;
+        let x190 = -c4 * x126 - qd4 * x140 - s4 * x181;
+        let x191 = x182 + x144;
         let x192 = x144 - x182;
-        let x193 = x140 * x142 - x190;
-        let x194 = x141 * x142 + x189;
-        let x195 = k8 * x145 + x187 + k7 * x191;
-        let x196 = x188 - k7 * x146 - k8 * x192;
+        let x193 = x142 * x140 - x190;
+        let x194 = x142 * x141 + x189;
+        let x195 = k8 * x145 + k7 * x191 + x187;
+        let x196 = -k7 * x146 - k8 * x192 + x188;
         let x197 = k7 * x194 - x185 - k8 * x193;
         let x198 = c5 * x195 - s5 * x197;
-        let x199 = -c5 * x197 - s5 * x195;
-        let x200 = qd5 * x151 + c5 * x189 + s5 * x182;
+        let x199 = -s5 * x195 - c5 * x197;
+        let x200 = s5 * x182 + qd5 * x151 + c5 * x189;
         let x201 = c5 * x182 - qd5 * x150 - s5 * x189;
-        let x202 = c6 * x198 + s6 * x196;
+        let x202 = s6 * x196 + c6 * x198;
         let x203 = c6 * x196 - s6 * x198;
-        let x204 = qd6 * x159 + c6 * x200 + s6 * x190;
+        let x204 = s6 * x190 + qd6 * x159 + c6 * x200;
         let x205 = c6 * x190 - qd6 * x158 - s6 * x200;
         let x206 = x162 + x201;
         let x207 = x162 - x201;
-        let x208 = x158 * x160 - x205;
-        let x209 = x159 * x160 + x204;
-        let x210 = x202 - k5 * x163 - k4 * x206;
-        let x211 = k4 * x164 + x203 + k5 * x207;
+        let x208 = x160 * x158 - x205;
+        let x209 = x160 * x159 + x204;
+        let x210 = -k5 * x163 - k4 * x206 + x202;
+        let x211 = k4 * x164 + k5 * x207 + x203;
         let x212 = k5 * x208 - x199 - k4 * x209;
-        let x213 = qd7 * x169 + c7 * x204 - s7 * x201;
-        let x214 = -qd7 * x168 - c7 * x201 - s7 * x204;
-        let x215 = -k1 * (x169 * x169 + x171) - k0 * (x172 + x205);
-        let x216 = k0 * (x168 * x168 + x171) + k1 * (x172 - x205);
-        let x217 = k1 * (x168 * x170 - x214) - k0 * (x169 * x170 + x213);
-        let x218 = x169 * x175 + k3 * x205 + k0 * x211 + k14 * x213 - x170 * x174
-            - k15 * x214;
-        let x219 = x170 * x173 + k2 * x205 + k1 * x211 - x168 * x175 - k15 * x213;
-        let x220 = x168 * x174 + k0 * (c7 * x210 + s7 * x212)
-            + k1 * (c7 * x212 - s7 * x210) - x169 * x173 - k6 * x205 - k3 * x213
-            - k2 * x214;
+        let x213 = qd7 * x169 - s7 * x201 + c7 * x204;
+        let x214 = -c7 * x201 - qd7 * x168 - s7 * x204;
+        let x215 = -k1 * (x171 + x169 * x169) - k0 * (x172 + x205);
+        let x216 = k0 * (x171 + x168 * x168) + k1 * (x172 - x205);
+        let x217 = k1 * (x170 * x168 - x214) - k0 * (x170 * x169 + x213);
+        let x218 = k3 * x205 - x170 * x174 + x169 * x175 + k14 * x213 - k16 * x214
+            + k0 * x211;
+        let x219 = k2 * x205 + x170 * x173 - x168 * x175 - k16 * x213 + k1 * x211;
+        let x220 = x168 * x174 - k6 * x205 - x169 * x173 - k3 * x213 - k2 * x214
+            + k0 * (s7 * x212 + c7 * x210) + k1 * (c7 * x212 - s7 * x210);
         let x221 = c7 * x215 - s7 * x216;
         let x222 = s7 * x215 + c7 * x216;
-        let x223 = x221 - k12 * x163 - k18 * x206;
+        let x223 = -k12 * x163 - k18 * x206 + x221;
         let x224 = k18 * x164 + k12 * x207 - x217;
-        let x225 = x159 * x167 + k18 * x199 + k16 * x201 + k13 * x205 + c7 * x218
-            - x160 * x166 - k58 * x204 - k4 * x222 - s7 * x219;
-        let x226 = x160 * x165 + k12 * x199 + k13 * x204 - x158 * x167 - k17 * x201
-            - x220 - k5 * x222;
-        let x227 = x158 * x166 + k18 * x202 + k12 * x203 + k17 * x205 + k4 * x221
-            + s7 * x218 + c7 * x219 - x159 * x165 - k19 * x201 - k16 * x204 - k5 * x217;
-        let x228 = k24 * (x151 * x151 + x153) + k25 * (x154 - x190) + c6 * x223
+        let x225 = k15 * x201 - x160 * x166 + x159 * x167 + k13 * x205 - k58 * x204
+            + k18 * x199 - k4 * x222 + c7 * x218 - s7 * x219;
+        let x226 = x160 * x165 - k17 * x201 + k13 * x204 - x158 * x167 + k12 * x199
+            - k5 * x222 - x220;
+        let x227 = x158 * x166 - k19 * x201 + k17 * x205 - x159 * x165 - k15 * x204
+            + k18 * x202 + k12 * x203 + k4 * x221 - k5 * x217 + s7 * x218 + c7 * x219;
+        let x228 = k24 * (x153 + x151 * x151) + k25 * (x154 - x190) + c6 * x223
             - s6 * x224;
-        let x229 = k18 * x209 - k25 * (x150 * x150 + x153) - k24 * (x154 + x190)
+        let x229 = -k25 * (x153 + x150 * x150) - k24 * (x154 + x190) + k18 * x209
             - k12 * x208 - x222;
-        let x230 = k25 * (x151 * x152 + x200) + s6 * x223 + c6 * x224
-            - k24 * (x150 * x152 - x201);
-        let x231 = x151 * x157 + k25 * x196 + k57 * x200 + c6 * x225 - x152 * x156
-            - k27 * x190 - k26 * x201 - s6 * x226;
-        let x232 = x152 * x155 + k28 * x190 + k24 * x196 - x150 * x157 - k26 * x200
+        let x230 = k25 * (x152 * x151 + x200) - k24 * (x152 * x150 - x201) + s6 * x223
+            + c6 * x224;
+        let x231 = -k27 * x190 - x152 * x156 + x151 * x157 + k57 * x200 - k26 * x201
+            + k25 * x196 + c6 * x225 - s6 * x226;
+        let x232 = k28 * x190 + x152 * x155 - x150 * x157 - k26 * x200 + k24 * x196
             - x227;
-        let x233 = x150 * x156 + k29 * x190 + k28 * x201 + s6 * x225 + c6 * x226
-            - x151 * x155 - k25 * x198 - k24 * x199 - k27 * x200;
+        let x233 = k29 * x190 + x150 * x156 + k28 * x201 - x151 * x155 - k27 * x200
+            - k25 * x198 - k24 * x199 + s6 * x225 + c6 * x226;
         let x234 = c5 * x228 - s5 * x229;
-        let x235 = s5 * x228 + c5 * x229;
+        let x235 = c5 * x229 + s5 * x228;
         let x236 = k34 * x145 + k35 * x191 + x234;
-        let x237 = x230 - k35 * x146 - k34 * x192;
+        let x237 = -k35 * x146 - k34 * x192 + x230;
         let x238 = k35 * x194 - k34 * x193 - x235;
-        let x239 = x141 * x149 + k40 * x189 + k36 * x190 + c5 * x231 - x142 * x148
-            - k37 * x182 - k35 * x185 - k7 * x235 - s5 * x232;
-        let x240 = x142 * x147 + k38 * x182 + k36 * x189 + x233 - x140 * x149
-            - k34 * x185 - k8 * x235;
-        let x241 = x140 * x148 + k37 * x189 - x141 * x147 - k39 * x182 - k35 * x187
-            - k34 * x188 - k38 * x190 - k8 * x230 - k7 * x234 - s5 * x231 - c5 * x232;
-        let x242 = k42 * (x126 + x135) + c4 * x236 - k41 * x136 - s4 * x237;
-        let x243 = k41 * x183 - k42 * (x131 * x131 + x134) - x238;
-        let x244 = k44 * x126 + x132 * x139 + k46 * x181 + c4 * x239 - k42 * x130
-            - x133 * x138 - k43 * x182 - s4 * x240;
-        let x245 = k45 * x126 + k41 * x130 + x133 * x137 - x131 * x139 - k43 * x181
-            - x241 - k8 * (s4 * x236 + c4 * x237);
-        let x246 = x131 * x138 + k41 * x180 + s4 * x239 + c4 * x240 - k48 * x126
-            - x132 * x137 - k42 * x179 - k44 * x181 - k45 * x182 - k8 * x238;
-        let x247 = tau1
+        let x239 = -k37 * x182 - x142 * x148 - k35 * x185 + x141 * x149 + k40 * x189
+            + k36 * x190 - k7 * x235 - s5 * x232 + c5 * x231;
+        let x240 = k38 * x182 - k34 * x185 + x142 * x147 + k36 * x189 - x140 * x149
+            - k8 * x235 + x233;
+        let x241 = x140 * x148 - k39 * x182 + k37 * x189 - x141 * x147 - k38 * x190
+            - k35 * x187 - k34 * x188 - k8 * x230 - k7 * x234 - c5 * x232 - s5 * x231;
+        let x242 = k42 * (x126 + x135) - k41 * x136 - s4 * x237 + c4 * x236;
+        let x243 = k41 * x183 - k42 * (x134 + x131 * x131) - x238;
+        let x244 = k44 * x126 + k46 * x181 - k42 * x130 - x133 * x138 - k43 * x182
+            + x132 * x139 - s4 * x240 + c4 * x239;
+        let x245 = k45 * x126 + k41 * x130 - k43 * x181 + x133 * x137 - x131 * x139
+            - x241 - k8 * (c4 * x237 + s4 * x236);
+        let x246 = x131 * x138 - k48 * x126 - k44 * x181 - k45 * x182 + k41 * x180
+            - x132 * x137 - k42 * x179 - k8 * x238 + c4 * x240 + s4 * x239;
+        let x247 = tau1 + c2 * (k50 * x125 + qd2 * x127 + x123 * x129 - x246)
             + s2
-                * (c3 * x244 - k51 * x125 - k50 * x126 - x124 * x129 - qd2 * x128
-                    - k49 * (s3 * x242 + c3 * x243) - s3 * x245)
-            + c2 * (k50 * x125 + qd2 * x127 + x123 * x129 - x246);
-        let x248 = (-s2 * (x117 * x119 + x108 * x116 + k53)
-            - c2 * (k49 * (x112 + c3 * x107) - x115 + k54)) / pivot1;
+                * (-k52 * x125 - k50 * x126 - qd2 * x128 - x124 * x129
+                    - k49 * (c3 * x243 + s3 * x242) + c3 * x244 - s3 * x245);
+        let x248 = (-c2 * (k49 * (c3 * x107 + x112) + k54 - x115)
+            - s2 * (x116 * x108 + k53 + x117 * x119)) / pivot1;
         let x249 = (-s2 * (x114 - k49 * (s3 * x111 + x113)) - c2 * (-x105 - k48))
             / pivot1;
         let x250 = (c2 * x94 - s2 * (c3 * x93 - k49 * (s3 * x92) - s3 * x95)) / pivot1;
-        let x251 = (c2 * x72 - s2 * (c3 * x70 - k49 * (s3 * x69 + c3 * x63) - s3 * x71))
+        let x251 = (c2 * x72 - s2 * (-k49 * (c3 * x63 + s3 * x69) - s3 * x71 + c3 * x70))
             / pivot1;
-        let x252 = (c2 * x45 - s2 * (c3 * x43 - k49 * (s3 * x42 + c3 * x38) - s3 * x44))
+        let x252 = (c2 * x45 - s2 * (c3 * x43 - k49 * (c3 * x38 + s3 * x42) - s3 * x44))
             / pivot1;
-        let x253 = (c2 * x20 - s2 * (c3 * x18 - k49 * (s3 * x17 + c3 * x13) - s3 * x19))
+        let x253 = (c2 * x20 - s2 * (-k49 * (c3 * x13 + s3 * x17) - s3 * x19 + c3 * x18))
             / pivot1;
         let x254 = pivot1 * x248;
-        let pivot2 = k47 * x97 + k22 * x118 - x120 - x248 * x254 + k55;
+        let pivot2 = k47 * x97 + k55 + k22 * x118 - x120 - x248 * x254;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x255 = (k49 * (c3 * x111 - x112) + x115 - x249 * x254) / pivot2;
         let x256 = (k49 * (c3 * x92) + s3 * x93 + c3 * x95 - x250 * x254) / pivot2;
-        let x257 = (k49 * (c3 * x69 - s3 * x63) + s3 * x70 + c3 * x71 - x251 * x254)
+        let x257 = (k49 * (c3 * x69 - s3 * x63) + c3 * x71 + s3 * x70 - x251 * x254)
             / pivot2;
         let x258 = (k49 * (c3 * x42 - s3 * x38) + s3 * x43 + c3 * x44 - x252 * x254)
             / pivot2;
-        let x259 = (k49 * (c3 * x17 - s3 * x13) + s3 * x18 + c3 * x19 - x253 * x254)
+        let x259 = (k49 * (c3 * x17 - s3 * x13) + c3 * x19 + s3 * x18 - x253 * x254)
             / pivot2;
         let x260 = pivot1 * x249;
         let x261 = pivot2 * x255;
-        let pivot3 = x105 - x249 * x260 - x255 * x261 + k48;
+        let pivot3 = x105 + k48 - x249 * x260 - x255 * x261;
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
@@ -2494,7 +2500,7 @@ impl ::dh_model::Robot<7> for Panda {
         let x266 = pivot1 * x250;
         let x267 = pivot2 * x256;
         let x268 = pivot3 * x262;
-        let pivot4 = x83 - x250 * x266 - x256 * x267 - x262 * x268 + k39;
+        let pivot4 = x83 + k39 - x250 * x266 - x256 * x267 - x262 * x268;
         if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
@@ -2505,7 +2511,7 @@ impl ::dh_model::Robot<7> for Panda {
         let x273 = pivot2 * x257;
         let x274 = pivot3 * x263;
         let x275 = pivot4 * x269;
-        let pivot5 = x53 - x251 * x272 - x257 * x273 - x263 * x274 - x269 * x275 + k29;
+        let pivot5 = x53 + k29 - x251 * x272 - x257 * x273 - x263 * x274 - x269 * x275;
         if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
@@ -2518,37 +2524,37 @@ impl ::dh_model::Robot<7> for Panda {
         let x280 = pivot3 * x264;
         let x281 = pivot4 * x270;
         let x282 = pivot5 * x276;
-        let pivot6 = x26 - x252 * x278 - x258 * x279 - x264 * x280 - x270 * x281
-            - x276 * x282 + k19;
+        let pivot6 = x26 + k19 - x252 * x278 - x258 * x279 - x264 * x280 - x270 * x281
+            - x276 * x282;
         if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x283 = (x7 - x253 * x278 - x259 * x279 - x265 * x280 - x271 * x281
             - x277 * x282) / pivot6;
-        let pivot7 = -x253 * (pivot1 * x253) - x259 * (pivot2 * x259)
+        let pivot7 = -x253 * (pivot1 * x253) + k6 - x259 * (pivot2 * x259)
             - x265 * (pivot3 * x265) - x271 * (pivot4 * x271) - x277 * (pivot5 * x277)
-            - x283 * (pivot6 * x283) + k6;
+            - x283 * (pivot6 * x283);
         if !(pivot7 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x284 = tau2 + k59 * s2 + k53 * x125 + x123 * x128 - k60 * c2 - k54 * x126
+        let x284 = tau2 + k59 * s2 - k60 * c2 + k53 * x125 - k54 * x126 + x123 * x128
             - x124 * x127 - k49 * (c3 * x242 - s3 * x243) - s3 * x244 - c3 * x245
             - x247 * x248;
-        let x285 = tau3 - x246 - x247 * x249 - x255 * x284;
-        let x286 = tau4 - x241 - x247 * x250 - x256 * x284 - x262 * x285;
-        let x287 = tau5 - x233 - x247 * x251 - x257 * x284 - x263 * x285 - x269 * x286;
-        let x288 = tau6 - x227 - x247 * x252 - x258 * x284 - x264 * x285 - x270 * x286
-            - x276 * x287;
-        let qdd7 = (tau7 - x220 - x247 * x253 - x259 * x284 - x265 * x285 - x271 * x286
-            - x277 * x287 - x283 * x288) / pivot7;
+        let x285 = tau3 - x246 - x247 * x249 - x284 * x255;
+        let x286 = tau4 - x241 - x247 * x250 - x284 * x256 - x285 * x262;
+        let x287 = tau5 - x233 - x247 * x251 - x284 * x257 - x285 * x263 - x286 * x269;
+        let x288 = tau6 - x227 - x247 * x252 - x284 * x258 - x285 * x264 - x286 * x270
+            - x287 * x276;
+        let qdd7 = (tau7 - x220 - x247 * x253 - x284 * x259 - x285 * x265 - x286 * x271
+            - x287 * x277 - x288 * x283) / pivot7;
         let qdd6 = x288 / pivot6 - x283 * qdd7;
-        let qdd5 = x287 / pivot5 - x276 * qdd6 - x277 * qdd7;
-        let qdd4 = x286 / pivot4 - x269 * qdd5 - x270 * qdd6 - x271 * qdd7;
-        let qdd3 = x285 / pivot3 - x262 * qdd4 - x263 * qdd5 - x264 * qdd6 - x265 * qdd7;
-        let qdd2 = x284 / pivot2 - x255 * qdd3 - x256 * qdd4 - x257 * qdd5 - x258 * qdd6
-            - x259 * qdd7;
-        let qdd1 = x247 / pivot1 - x248 * qdd2 - x249 * qdd3 - x250 * qdd4 - x251 * qdd5
-            - x252 * qdd6 - x253 * qdd7;
+        let qdd5 = x287 / pivot5 - x277 * qdd7 - x276 * qdd6;
+        let qdd4 = x286 / pivot4 - x271 * qdd7 - x270 * qdd6 - x269 * qdd5;
+        let qdd3 = x285 / pivot3 - x265 * qdd7 - x264 * qdd6 - x263 * qdd5 - x262 * qdd4;
+        let qdd2 = x284 / pivot2 - x259 * qdd7 - x258 * qdd6 - x257 * qdd5 - x256 * qdd4
+            - x255 * qdd3;
+        let qdd1 = x247 / pivot1 - x253 * qdd7 - x252 * qdd6 - x251 * qdd5 - x250 * qdd4
+            - x249 * qdd3 - x248 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,
@@ -2563,7 +2569,6 @@ impl ::dh_model::Robot<7> for Panda {
         q: &::dh_model::nalgebra::SVector<Real, 7>,
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -2584,25 +2589,25 @@ impl ::dh_model::Robot<7> for Panda {
         let k4: Real = ::dh_model::nalgebra::convert(0.088);
         let k5: Real = ::dh_model::nalgebra::convert(0.004606581888605612);
         let k6: Real = ::dh_model::nalgebra::convert(0.161197740512);
-        let k7: Real = ::dh_model::nalgebra::convert(0.214708623208);
-        let k8: Real = ::dh_model::nalgebra::convert(0.126729164208);
+        let k7: Real = ::dh_model::nalgebra::convert(0.126729164208);
+        let k8: Real = ::dh_model::nalgebra::convert(0.214708623208);
         let k9: Real = ::dh_model::nalgebra::convert(0.088844724872);
-        let k10: Real = ::dh_model::nalgebra::convert(1.7939475);
-        let k11: Real = ::dh_model::nalgebra::convert(0.09850206933);
-        let k12: Real = ::dh_model::nalgebra::convert(0.374644408005);
-        let k13: Real = ::dh_model::nalgebra::convert(0.19076837715);
-        let k14: Real = ::dh_model::nalgebra::convert(0.612973);
-        let k15: Real = ::dh_model::nalgebra::convert(0.047121686402);
-        let k16: Real = ::dh_model::nalgebra::convert(0.05034347249);
-        let k17: Real = ::dh_model::nalgebra::convert(0.014653732538);
-        let k18: Real = ::dh_model::nalgebra::convert(0.8332775);
-        let k19: Real = ::dh_model::nalgebra::convert(0.023526756935);
-        let k20: Real = ::dh_model::nalgebra::convert(0.017527158935000002);
-        let k21: Real = ::dh_model::nalgebra::convert(0.10024161669500001);
-        let k22: Real = ::dh_model::nalgebra::convert(0.367761);
-        let k23: Real = ::dh_model::nalgebra::convert(0.0031274395439999996);
+        let k10: Real = ::dh_model::nalgebra::convert(0.09850206933);
+        let k11: Real = ::dh_model::nalgebra::convert(0.374644408005);
+        let k12: Real = ::dh_model::nalgebra::convert(0.19076837715);
+        let k13: Real = ::dh_model::nalgebra::convert(1.7939475);
+        let k14: Real = ::dh_model::nalgebra::convert(0.05034347249);
+        let k15: Real = ::dh_model::nalgebra::convert(0.014653732538);
+        let k16: Real = ::dh_model::nalgebra::convert(0.047121686402);
+        let k17: Real = ::dh_model::nalgebra::convert(0.023526756935);
+        let k18: Real = ::dh_model::nalgebra::convert(0.10024161669500001);
+        let k19: Real = ::dh_model::nalgebra::convert(0.017527158935000002);
+        let k20: Real = ::dh_model::nalgebra::convert(0.612973);
+        let k21: Real = ::dh_model::nalgebra::convert(0.0031274395439999996);
+        let k22: Real = ::dh_model::nalgebra::convert(0.007735484874);
+        let k23: Real = ::dh_model::nalgebra::convert(0.8332775);
         let k24: Real = ::dh_model::nalgebra::convert(0.033394905366);
-        let k25: Real = ::dh_model::nalgebra::convert(0.007735484874);
+        let k25: Real = ::dh_model::nalgebra::convert(0.367761);
         let k26: Real = ::dh_model::nalgebra::convert(0.5);
         let k27: Real = ::dh_model::nalgebra::convert(0.026534991901690206);
         let k28: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
@@ -2611,41 +2616,43 @@ impl ::dh_model::Robot<7> for Panda {
         let k31: Real = ::dh_model::nalgebra::convert(0.00850351162402155);
         let k32: Real = ::dh_model::nalgebra::convert(0.028124284712194955);
         let k33: Real = ::dh_model::nalgebra::convert(0.05649492601407083);
-        let k34: Real = ::dh_model::nalgebra::convert(0.008248333140675744);
-        let k35: Real = ::dh_model::nalgebra::convert(0.005487648106562256);
+        let k34: Real = ::dh_model::nalgebra::convert(0.005487648106562256);
+        let k35: Real = ::dh_model::nalgebra::convert(0.008248333140675744);
         let k36: Real = ::dh_model::nalgebra::convert(0.05287838199960611);
         let k37: Real = ::dh_model::nalgebra::convert(0.004377257121839584);
         let k38: Real = ::dh_model::nalgebra::convert(0.01824920229252011);
-        let k39: Real = ::dh_model::nalgebra::convert(0.06767727025085991);
-        let k40: Real = ::dh_model::nalgebra::convert(0.02771584317362585);
-        let k41: Real = ::dh_model::nalgebra::convert(0.0039053550262761003);
-        let k42: Real = ::dh_model::nalgebra::convert(0.03239943042445132);
-        let k43: Real = ::dh_model::nalgebra::convert(0.0016444875773692705);
+        let k39: Real = ::dh_model::nalgebra::convert(0.0039053550262761003);
+        let k40: Real = ::dh_model::nalgebra::convert(0.06767727025085991);
+        let k41: Real = ::dh_model::nalgebra::convert(0.02771584317362585);
+        let k42: Real = ::dh_model::nalgebra::convert(0.0016444875773692705);
+        let k43: Real = ::dh_model::nalgebra::convert(0.03239943042445132);
         let k44: Real = ::dh_model::nalgebra::convert(0.0775861490525396);
         let k45: Real = ::dh_model::nalgebra::convert(0.03942757095803552);
-        let k46: Real = ::dh_model::nalgebra::convert(0.0015152444733270301);
-        let k47: Real = ::dh_model::nalgebra::convert(0.004600245517563105);
-        let k48: Real = ::dh_model::nalgebra::convert(0.03146037232526039);
-        let k49: Real = ::dh_model::nalgebra::convert(0.0021640520520981297);
+        let k46: Real = ::dh_model::nalgebra::convert(0.004600245517563105);
+        let k47: Real = ::dh_model::nalgebra::convert(0.0015152444733270301);
+        let k48: Real = ::dh_model::nalgebra::convert(0.0021640520520981297);
+        let k49: Real = ::dh_model::nalgebra::convert(0.03146037232526039);
         let k50: Real = ::dh_model::nalgebra::convert(0.010869510762828563);
         let k51: Real = ::dh_model::nalgebra::convert(0.0024804603581707893);
-        let k52: Real = ::dh_model::nalgebra::convert(0.001524110902883315);
-        let k53: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
-        let k54: Real = ::dh_model::nalgebra::convert(0.01056776613310695);
-        let k55: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
+        let k52: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
+        let k53: Real = ::dh_model::nalgebra::convert(0.001524110902883315);
+        let k54: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
+        let k55: Real = ::dh_model::nalgebra::convert(0.01056776613310695);
         let k56: Real = ::dh_model::nalgebra::convert(0.011794560230238949);
         let k57: Real = ::dh_model::nalgebra::convert(0.014045526761273585);
-        let k58: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
-        let k59: Real = ::dh_model::nalgebra::convert(0.000844785780265778);
+        let k58: Real = ::dh_model::nalgebra::convert(0.000844785780265778);
+        let k59: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
         let k60: Real = ::dh_model::nalgebra::convert(0.011624582982752355);
         let k61: Real = ::dh_model::nalgebra::convert(0.000882995137616232);
         let k62: Real = ::dh_model::nalgebra::convert(0.004909651967360946);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let (s7, c7) = q7.sin_cos();
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+        ]);
         let x1 = qd1 * s2;
         let x2 = qd1 * c2;
         let x3 = c3 * x1;
@@ -2653,16 +2660,16 @@ impl ::dh_model::Robot<7> for Panda {
         let x5 = x4 - x3;
         let x6 = qd2 * c3 + s3 * x1;
         let x7 = qd3 + x2;
-        let x8 = c4 * x5 + s4 * x7;
+        let x8 = s4 * x7 + c4 * x5;
         let x9 = c4 * x7 - s4 * x5;
         let x10 = qd4 - x6;
         let x11 = c5 * x8 - s5 * x10;
         let x12 = -c5 * x10 - s5 * x8;
         let x13 = qd5 + x9;
-        let x14 = c6 * x11 + s6 * x13;
+        let x14 = s6 * x13 + c6 * x11;
         let x15 = c6 * x13 - s6 * x11;
         let x16 = qd6 - x12;
-        let x17 = c7 * x14 + s7 * x16;
+        let x17 = s7 * x16 + c7 * x14;
         let x18 = c7 * x16 - s7 * x14;
         let x19 = qd7 - x15;
         let x20 = x3 - x4;
@@ -2673,47 +2680,46 @@ impl ::dh_model::Robot<7> for Panda {
         let x25 = -k0 * x22 - k1 * x23;
         let x26 = x24 - k2 * x10;
         let x27 = x25 - k0 * x10;
-        let x28 = k2 * x8 + k0 * x9 - x21;
+        let x28 = k2 * x8 - x21 + k0 * x9;
         let x29 = c5 * x26 - s5 * x28;
-        let x30 = -c5 * x28 - s5 * x26;
+        let x30 = -s5 * x26 - c5 * x28;
         let x31 = x30 * x30;
-        let x32 = c6 * x29 + s6 * x27;
+        let x32 = s6 * x27 + c6 * x29;
         let x33 = c6 * x27 - s6 * x29;
         let x34 = k3 * x16 + x32;
         let x35 = k4 * x16 + x33;
         let x36 = -k3 * x14 - k4 * x15 - x30;
-        let x37 = c7 * x34 + s7 * x36;
+        let x37 = s7 * x36 + c7 * x34;
         let x38 = c7 * x36 - s7 * x34;
         let kinetic = k5 * (qd1 * qd1) + k6 * (x6 * x6 + x20 * x20)
-            + k1 * (x6 * (-k7 * x6 - k8 * x7) + x20 * (k7 * x5 + k9 * x7))
-            + k10 * (x24 * x24 + x25 * x25 + x21 * x21) + x24 * (k11 * x9 - k12 * x10)
-            + x25 * (-k11 * x8 - k13 * x10) + k14 * (x29 * x29 + x31 + x27 * x27)
-            + x29 * (-k15 * x12 - k16 * x13) + x30 * (k15 * x11 - k17 * x13)
-            + x27 * (k16 * x11 + k17 * x12) + k18 * (x31 + x32 * x32 + x33 * x33)
-            + x32 * (k19 * x16 - k20 * x15) + x33 * (k20 * x14 + k21 * x16)
-            + k22 * (x37 * x37 + x38 * x38 + x35 * x35) + x37 * (k23 * x19 - k24 * x18)
-            + x38 * (k24 * x17 + k25 * x19)
+            + k1 * (x6 * (-k7 * x7 - k8 * x6) + x20 * (k9 * x7 + k8 * x5))
+            + x24 * (k10 * x9 - k11 * x10) + x25 * (-k12 * x10 - k10 * x8)
+            - x21 * (k11 * x8 + k12 * x9) + k13 * (x21 * x21 + x24 * x24 + x25 * x25)
+            + x27 * (k14 * x11 + k15 * x12) + (-k14 * x13 - k16 * x12) * x29
+            + (k16 * x11 - k15 * x13) * x30 - x30 * (-k17 * x14 - k18 * x15)
+            + (k17 * x16 - k19 * x15) * x32 + (k18 * x16 + k19 * x14) * x33
+            + k20 * (x27 * x27 + x29 * x29 + x31) - x35 * (-k21 * x17 - k22 * x18)
+            + k23 * (x31 + x32 * x32 + x33 * x33) + (k21 * x19 - k24 * x18) * x37
+            + (k22 * x19 + k24 * x17) * x38 + k25 * (x35 * x35 + x37 * x37 + x38 * x38)
             + k26
                 * (qd2 * (k27 * qd2 - k28 * x1 - k29 * x2)
                     - x1 * (k28 * qd2 + k30 * x2 - k31 * x1)
                     - x2 * (k29 * qd2 + k30 * x1 - k32 * x2)
-                    + (x5 * (k33 * x5 - k34 * x6 - k35 * x7)
-                        + x6 * (k36 * x6 - k34 * x5 - k37 * x7)
-                        + x7 * (k38 * x7 - k35 * x5 - k37 * x6))
-                    + (x8 * (k39 * x8 + k40 * x9 + k41 * x10)
-                        + x9 * (k40 * x8 + k42 * x9 - k43 * x10)
-                        + x10 * (k41 * x8 + k44 * x10 - k43 * x9))
-                    + (x11 * (k45 * x11 - k46 * x12 - k47 * x13)
-                        + x12 * (k48 * x12 + k49 * x13 - k46 * x11)
-                        + x13 * (k49 * x12 + k50 * x13 - k47 * x11))
-                    + (x14 * (k51 * x14 + k52 * x15 - k53 * x16)
-                        + x15 * (k52 * x14 + k54 * x15 + k55 * x16)
-                        + x16 * (k55 * x15 + k56 * x16 - k53 * x14))
-                    + (x17 * (k57 * x17 - k58 * x18 - k59 * x19)
-                        + x18 * (k60 * x18 - k58 * x17 - k61 * x19)
-                        + x19 * (k62 * x19 - k59 * x17 - k61 * x18)))
-            - x21 * (k12 * x8 + k13 * x9) - x30 * (-k19 * x14 - k21 * x15)
-            - x35 * (-k23 * x17 - k25 * x18);
+                    + (x5 * (k33 * x5 - k34 * x7 - k35 * x6)
+                        + x6 * (k36 * x6 - k37 * x7 - k35 * x5)
+                        + x7 * (k38 * x7 - k34 * x5 - k37 * x6))
+                    + (x8 * (k39 * x10 + k40 * x8 + k41 * x9)
+                        + x9 * (k41 * x8 - k42 * x10 + k43 * x9)
+                        + x10 * (k44 * x10 + k39 * x8 - k42 * x9))
+                    + (x11 * (k45 * x11 - k46 * x13 - k47 * x12)
+                        + x12 * (k48 * x13 + k49 * x12 - k47 * x11)
+                        + x13 * (k50 * x13 + k48 * x12 - k46 * x11))
+                    + (x14 * (k51 * x14 - k52 * x16 + k53 * x15)
+                        + x15 * (k54 * x16 + k53 * x14 + k55 * x15)
+                        + x16 * (k56 * x16 + k54 * x15 - k52 * x14))
+                    + (x17 * (k57 * x17 - k58 * x19 - k59 * x18)
+                        + x18 * (k60 * x18 - k61 * x19 - k59 * x17)
+                        + x19 * (k62 * x19 - k58 * x17 - k61 * x18)));
         kinetic
     }
     /// Straight-line code: 26 additions, 36 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
@@ -2722,7 +2728,6 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -2730,42 +2735,44 @@ impl ::dh_model::Robot<7> for Panda {
         let q6 = q[5];
         let q7 = q[6];
         let k0: Real = ::dh_model::nalgebra::convert(0.316);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k2: Real = ::dh_model::nalgebra::convert(0.333);
+        let k1: Real = ::dh_model::nalgebra::convert(0.333);
+        let k2: Real = ::dh_model::nalgebra::convert(0.0825);
         let k3: Real = ::dh_model::nalgebra::convert(8.08451866357272);
-        let k4: Real = ::dh_model::nalgebra::convert(0.01993386669246);
-        let k5: Real = ::dh_model::nalgebra::convert(0.2769078007531801);
-        let k6: Real = ::dh_model::nalgebra::convert(35.19724995);
-        let k7: Real = ::dh_model::nalgebra::convert(3.2129978989254298);
-        let k8: Real = ::dh_model::nalgebra::convert(35.59090563);
-        let k9: Real = ::dh_model::nalgebra::convert(0.384);
-        let k10: Real = ::dh_model::nalgebra::convert(0.66581089427925);
-        let k11: Real = ::dh_model::nalgebra::convert(1.61833169193795);
-        let k12: Real = ::dh_model::nalgebra::convert(0.07588510661394);
-        let k13: Real = ::dh_model::nalgebra::convert(0.87156675099432);
-        let k14: Real = ::dh_model::nalgebra::convert(1.8714377798415);
-        let k15: Real = ::dh_model::nalgebra::convert(0.14375311619778);
+        let k4: Real = ::dh_model::nalgebra::convert(28.898192660219998);
+        let k5: Real = ::dh_model::nalgebra::convert(0.01993386669246);
+        let k6: Real = ::dh_model::nalgebra::convert(0.2769078007531801);
+        let k7: Real = ::dh_model::nalgebra::convert(0.87156675099432);
+        let k8: Real = ::dh_model::nalgebra::convert(35.19724995);
+        let k9: Real = ::dh_model::nalgebra::convert(3.2129978989254298);
+        let k10: Real = ::dh_model::nalgebra::convert(1.8714377798415);
+        let k11: Real = ::dh_model::nalgebra::convert(0.66581089427925);
+        let k12: Real = ::dh_model::nalgebra::convert(0.14375311619778);
+        let k13: Real = ::dh_model::nalgebra::convert(35.59090563);
+        let k14: Real = ::dh_model::nalgebra::convert(0.384);
+        let k15: Real = ::dh_model::nalgebra::convert(1.61833169193795);
         let k16: Real = ::dh_model::nalgebra::convert(0.67524884163189);
-        let k17: Real = ::dh_model::nalgebra::convert(0.030680181926639998);
-        let k18: Real = ::dh_model::nalgebra::convert(28.898192660219998);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let (s7, c7) = q7.sin_cos();
+        let k17: Real = ::dh_model::nalgebra::convert(0.07588510661394);
+        let k18: Real = ::dh_model::nalgebra::convert(0.030680181926639998);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+        ]);
         let x1 = c3 * s2;
         let x2 = s2 * s3;
-        let x3 = k0 * c2 - k1 * x1 + k2;
+        let x3 = k0 * c2 + k1 - k2 * x1;
         let x4 = c2 * s4 - c4 * x1;
-        let x5 = s4 * x1 + c2 * c4;
-        let x6 = c5 * x4 + s5 * x2;
+        let x5 = c2 * c4 + s4 * x1;
+        let x6 = s5 * x2 + c5 * x4;
         let x7 = c5 * x2 - s5 * x4;
-        let x8 = c6 * x6 + s6 * x5;
-        let potential = k3 * c2 + k4 * s2 + k5 * x2 + k6 * x3 + k7 * x5
-            + k8 * (x3 + k9 * x5 - k1 * x4) + k10 * x7 + k11 * x8
-            + k12 * (c7 * x8 - s7 * x7) - k13 * x1 - k14 * x4 - k15 * x6
-            - k16 * (c6 * x5 - s6 * x6) - k17 * (-s7 * x8 - c7 * x7) + k18;
+        let x8 = s6 * x5 + c6 * x6;
+        let potential = k3 * c2 + k4 + k5 * s2 + k6 * x2 - k7 * x1 + k8 * x3 + k9 * x5
+            - k10 * x4 + k11 * x7 - k12 * x6 + k13 * (x3 + k14 * x5 - k2 * x4) + k15 * x8
+            - k16 * (c6 * x5 - s6 * x6) + k17 * (c7 * x8 - s7 * x7)
+            - k18 * (-c7 * x7 - s7 * x8);
         potential
     }
 }

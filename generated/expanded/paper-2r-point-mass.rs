@@ -46,14 +46,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.2032);
         let k1: Real = ::dh_model::nalgebra::convert(0.17526);
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         ::dh_model::nalgebra::Matrix4::new(
             c12,
             -s12,
@@ -79,14 +77,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.2032);
         let k1: Real = ::dh_model::nalgebra::convert(0.17526);
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         [
             ::dh_model::nalgebra::Matrix4::new(
                 c1,
@@ -132,14 +128,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.2032);
         let k1: Real = ::dh_model::nalgebra::convert(0.17526);
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         let x2 = k0 * c1 + k1 * c12;
         let x3 = k0 * s1 + k1 * s12;
         ::dh_model::nalgebra::SMatrix::<
@@ -174,14 +168,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.2032);
         let k1: Real = ::dh_model::nalgebra::convert(0.17526);
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         let x2 = k0 * c1 + k1 * c12;
         let x3 = k0 * s1 + k1 * s12;
         (
@@ -275,13 +267,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.121596912);
         let k1: Real = ::dh_model::nalgebra::convert(0.068772024);
-        let s1 = q1.sin();
-        let s12 = (q1 + q2).sin();
+        let [(s1, _), (s12, _)] = ::dh_model::trig::sin_cos([q1, q1 + q2]);
         let g1 = k0 * s1 + k1 * s12;
         let g2 = k1 * s12;
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[g1, g2])
@@ -294,27 +284,25 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         qdd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let qd1 = qd[0];
         let qd2 = qd[1];
         let qdd1 = qdd[0];
         let qdd2 = qdd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0070104);
-        let k1: Real = ::dh_model::nalgebra::convert(0.2032);
-        let k2: Real = ::dh_model::nalgebra::convert(9.81);
-        let k3: Real = ::dh_model::nalgebra::convert(0.001228642704);
+        let k0: Real = ::dh_model::nalgebra::convert(0.001228642704);
+        let k1: Real = ::dh_model::nalgebra::convert(0.0070104);
+        let k2: Real = ::dh_model::nalgebra::convert(0.2032);
+        let k3: Real = ::dh_model::nalgebra::convert(9.81);
         let k4: Real = ::dh_model::nalgebra::convert(0.00251870464);
         let k5: Real = ::dh_model::nalgebra::convert(0.12159691200000002);
         let k6: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
+        let [(s1, c1), (s2, c2)] = ::dh_model::trig::sin_cos([q1, q2]);
         let x1 = qd1 + qd2;
         let x2 = qdd1 + qdd2;
-        let tau2 = k0 * (c2 * (k1 * qdd1 + k2 * s1) - s2 * (-k2 * c1 - k1 * (qd1 * qd1)))
-            + k3 * x2;
-        let tau1 = k4 * qdd1 + k5 * s1 + tau2 + k6 * (c2 * x2 - s2 * (x1 * x1));
+        let tau2 = k0 * x2
+            + k1 * (c2 * (k2 * qdd1 + k3 * s1) - s2 * (-k2 * (qd1 * qd1) - k3 * c1));
+        let tau1 = k4 * qdd1 + k5 * s1 + k6 * (x2 * c2 - (x1 * x1) * s2) + tau2;
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[tau1, tau2])
     }
     /// Straight-line code: 12 additions, 18 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
@@ -325,7 +313,6 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         tau: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let qd1 = qd[0];
@@ -336,25 +323,24 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let k1: Real = ::dh_model::nalgebra::convert(0.003747347344);
         let k2: Real = ::dh_model::nalgebra::convert(9.81);
         let k3: Real = ::dh_model::nalgebra::convert(0.2032);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
-        let k5: Real = ::dh_model::nalgebra::convert(0.12159691200000002);
+        let k4: Real = ::dh_model::nalgebra::convert(0.12159691200000002);
+        let k5: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
         let k6: Real = ::dh_model::nalgebra::convert(0.0070104);
         let k7: Real = ::dh_model::nalgebra::convert(0.001228642704);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
+        let [(s1, c1), (s2, c2)] = ::dh_model::trig::sin_cos([q1, q2]);
         let pivot1 = k0 * c2 + k1;
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x1 = qd1 + qd2;
-        let x2 = k2 * (c2 * s1) - s2 * (-k2 * c1 - k3 * (qd1 * qd1));
-        let x3 = tau1 + k4 * (s2 * (x1 * x1)) - k5 * s1 - k6 * x2;
-        let x4 = (k4 * c2 + k7) / pivot1;
+        let x2 = k2 * (c2 * s1) - s2 * (-k3 * (qd1 * qd1) - k2 * c1);
+        let x3 = tau1 - k4 * s1 + k5 * ((x1 * x1) * s2) - k6 * x2;
+        let x4 = (k5 * c2 + k7) / pivot1;
         let pivot2 = -x4 * (pivot1 * x4) + k7;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let qdd2 = (tau2 - k6 * x2 - x3 * x4) / pivot2;
+        let qdd2 = (tau2 - k6 * x2 - x4 * x3) / pivot2;
         let qdd1 = x3 / pivot1 - x4 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[qdd1, qdd2]),
@@ -373,14 +359,14 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let qd2 = qd[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.00043354752000000004);
         let k1: Real = ::dh_model::nalgebra::convert(0.000614321352);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0008258048);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
+        let k2: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
+        let k3: Real = ::dh_model::nalgebra::convert(0.0008258048);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 * s2;
         let x2 = qd1 + qd2;
         let x3 = qd1 * c2;
-        let kinetic = k0 * (qd1 * qd1) + k1 * (x2 * x2) + k2 * (x1 * x1 + x3 * x3)
-            + k3 * (x2 * x3);
+        let kinetic = k0 * (qd1 * qd1) + k1 * (x2 * x2) + k2 * (x2 * x3)
+            + k3 * (x1 * x1 + x3 * x3);
         kinetic
     }
     /// Straight-line code: 2 additions, 2 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
@@ -389,13 +375,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.121596912);
         let k1: Real = ::dh_model::nalgebra::convert(0.068772024);
-        let c1 = q1.cos();
-        let c12 = (q1 + q2).cos();
+        let [(_, c1), (_, c12)] = ::dh_model::trig::sin_cos([q1, q1 + q2]);
         let potential = -k0 * c1 - k1 * c12;
         potential
     }

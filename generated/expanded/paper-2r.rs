@@ -74,14 +74,12 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.2);
         let k1: Real = ::dh_model::nalgebra::convert(0.18);
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         ::dh_model::nalgebra::Matrix4::new(
             c12,
             -s12,
@@ -107,14 +105,12 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.2);
         let k1: Real = ::dh_model::nalgebra::convert(0.18);
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         [
             ::dh_model::nalgebra::Matrix4::new(
                 c1,
@@ -160,14 +156,12 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.2);
         let k1: Real = ::dh_model::nalgebra::convert(0.18);
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         let x2 = k0 * c1 + k1 * c12;
         let x3 = k0 * s1 + k1 * s12;
         ::dh_model::nalgebra::SMatrix::<
@@ -202,14 +196,12 @@ impl ::dh_model::Robot<2> for Paper2R {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.2);
         let k1: Real = ::dh_model::nalgebra::convert(0.18);
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         let x2 = k0 * c1 + k1 * c12;
         let x3 = k0 * s1 + k1 * s12;
         (
@@ -309,7 +301,6 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.0075332);
@@ -317,9 +308,8 @@ impl ::dh_model::Robot<2> for Paper2R {
         let k2: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
         let k3: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
         let k4: Real = ::dh_model::nalgebra::convert(9.81);
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         let x2 = k0 * c12 + k1 * s12;
         let g1 = k2 * c1 + k3 * s1 + k4 * x2;
         let g2 = k4 * x2;
@@ -333,7 +323,6 @@ impl ::dh_model::Robot<2> for Paper2R {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         qdd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let qd1 = qd[0];
@@ -342,22 +331,21 @@ impl ::dh_model::Robot<2> for Paper2R {
         let qdd2 = qdd[1];
         let k0: Real = ::dh_model::nalgebra::convert(9.81);
         let k1: Real = ::dh_model::nalgebra::convert(0.2);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0019124000000000003);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0075332);
-        let k4: Real = ::dh_model::nalgebra::convert(0.00160329233);
+        let k2: Real = ::dh_model::nalgebra::convert(0.00160329233);
+        let k3: Real = ::dh_model::nalgebra::convert(0.0019124000000000003);
+        let k4: Real = ::dh_model::nalgebra::convert(0.0075332);
         let k5: Real = ::dh_model::nalgebra::convert(0.0027921724657);
         let k6: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
         let k7: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
+        let [(s1, c1), (s2, c2)] = ::dh_model::trig::sin_cos([q1, q2]);
         let x1 = k0 * s1 - k1 * (qd1 * qd1);
         let x2 = k1 * qdd1 + k0 * c1;
         let x3 = qd1 + qd2;
         let x4 = qdd1 + qdd2;
         let x5 = x3 * x3;
-        let tau2 = k2 * (c2 * x1 + s2 * x2) + k3 * (c2 * x2 - s2 * x1) + k4 * x4;
-        let tau1 = k5 * qdd1 + k6 * c1 + k7 * s1 + tau2
-            + k1 * (s2 * (k2 * x4 - k3 * x5) + c2 * (k3 * x4 + k2 * x5));
+        let tau2 = k2 * x4 + k3 * (c2 * x1 + s2 * x2) + k4 * (c2 * x2 - s2 * x1);
+        let tau1 = k5 * qdd1 + k6 * c1 + k7 * s1
+            + k1 * ((k3 * x4 - k4 * x5) * s2 + (k4 * x4 + k3 * x5) * c2) + tau2;
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[tau1, tau2])
     }
     /// Straight-line code: 17 additions, 26 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
@@ -368,7 +356,6 @@ impl ::dh_model::Robot<2> for Paper2R {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         tau: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let qd1 = qd[0];
@@ -383,13 +370,12 @@ impl ::dh_model::Robot<2> for Paper2R {
         let k5: Real = ::dh_model::nalgebra::convert(0.2);
         let k6: Real = ::dh_model::nalgebra::convert(0.018760644000000003);
         let k7: Real = ::dh_model::nalgebra::convert(0.073900692);
-        let k8: Real = ::dh_model::nalgebra::convert(0.00150664);
-        let k9: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
-        let k10: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
+        let k8: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
+        let k9: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
+        let k10: Real = ::dh_model::nalgebra::convert(0.00150664);
         let k11: Real = ::dh_model::nalgebra::convert(0.0003824800000000001);
         let k12: Real = ::dh_model::nalgebra::convert(0.00160329233);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
+        let [(s1, c1), (s2, c2)] = ::dh_model::trig::sin_cos([q1, q2]);
         let x1 = k0 * c2 + k1 * s2;
         let pivot1 = k2 * x1 + k3;
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
@@ -399,7 +385,7 @@ impl ::dh_model::Robot<2> for Paper2R {
         let x3 = qd1 + qd2;
         let x4 = x3 * x3;
         let x5 = k6 * (c1 * s2) + k7 * (c1 * c2) + k1 * (c2 * x2) - k0 * (s2 * x2);
-        let x6 = tau1 + k8 * (s2 * x4) - k9 * c1 - k10 * s1 - x5 - k11 * (c2 * x4);
+        let x6 = tau1 - k8 * c1 - k9 * s1 + k10 * (x4 * s2) - k11 * (x4 * c2) - x5;
         let x7 = (k5 * x1 + k12) / pivot1;
         let pivot2 = -x7 * (pivot1 * x7) + k12;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
@@ -424,15 +410,15 @@ impl ::dh_model::Robot<2> for Paper2R {
         let qd2 = qd[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.00059608623285);
         let k1: Real = ::dh_model::nalgebra::convert(0.000801646165);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0008000000000000001);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0003824800000000001);
-        let k4: Real = ::dh_model::nalgebra::convert(0.00150664);
+        let k2: Real = ::dh_model::nalgebra::convert(0.0003824800000000001);
+        let k3: Real = ::dh_model::nalgebra::convert(0.00150664);
+        let k4: Real = ::dh_model::nalgebra::convert(0.0008000000000000001);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 + qd2;
         let x2 = qd1 * s2;
         let x3 = qd1 * c2;
-        let kinetic = k0 * (qd1 * qd1) + k1 * (x1 * x1) + k2 * (x2 * x2 + x3 * x3)
-            + k3 * (x1 * x2) + k4 * (x1 * x3);
+        let kinetic = k0 * (qd1 * qd1) + k1 * (x1 * x1) + k2 * (x1 * x2) + k3 * (x1 * x3)
+            + k4 * (x2 * x2 + x3 * x3);
         kinetic
     }
     /// Straight-line code: 4 additions, 4 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
@@ -441,17 +427,15 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let k0: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
-        let k1: Real = ::dh_model::nalgebra::convert(0.073900692);
-        let k2: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
+        let k1: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
+        let k2: Real = ::dh_model::nalgebra::convert(0.073900692);
         let k3: Real = ::dh_model::nalgebra::convert(0.018760644000000003);
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
-        let potential = k0 * s1 + k1 * s12 - k2 * c1 - k3 * c12;
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let potential = k0 * s1 - k1 * c1 + k2 * s12 - k3 * c12;
         potential
     }
 }

@@ -59,15 +59,12 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
         let x2 = q3 + x1;
-        let (s3, c4) = x2.sin_cos();
+        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::trig::sin_cos([q1, x1, x2]);
         ::dh_model::nalgebra::Matrix4::new(
             c4,
             -s3,
@@ -93,17 +90,14 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 3] {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
-        let x2 = c1 + c12;
-        let x3 = s1 + s12;
-        let x4 = q3 + x1;
-        let (s5, c6) = x4.sin_cos();
+        let x2 = q3 + x1;
+        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::trig::sin_cos([q1, x1, x2]);
+        let x5 = c1 + c12;
+        let x6 = s1 + s12;
         [
             ::dh_model::nalgebra::Matrix4::new(
                 c1,
@@ -127,11 +121,11 @@ impl ::dh_model::Robot<3> for Planar3R {
                 c12,
                 -s12,
                 ::dh_model::nalgebra::zero::<Real>(),
-                x2,
+                x5,
                 s12,
                 c12,
                 ::dh_model::nalgebra::zero::<Real>(),
-                x3,
+                x6,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -142,14 +136,14 @@ impl ::dh_model::Robot<3> for Planar3R {
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                c6,
-                -s5,
+                c4,
+                -s3,
                 ::dh_model::nalgebra::zero::<Real>(),
-                x2 + c6,
-                s5,
-                c6,
+                x5 + c4,
+                s3,
+                c4,
                 ::dh_model::nalgebra::zero::<Real>(),
-                x3 + s5,
+                x6 + s3,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -167,19 +161,16 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 3> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
-        let x2 = c1 + c12;
-        let x3 = s1 + s12;
-        let x4 = q3 + x1;
-        let (s5, c6) = x4.sin_cos();
-        let x7 = x2 + c6;
-        let x8 = x3 + s5;
+        let x2 = q3 + x1;
+        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::trig::sin_cos([q1, x1, x2]);
+        let x5 = c1 + c12;
+        let x6 = s1 + s12;
+        let x7 = x5 + c4;
+        let x8 = x6 + s3;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -188,10 +179,10 @@ impl ::dh_model::Robot<3> for Planar3R {
             &[
                 -x8,
                 s1 - x8,
-                x3 - x8,
+                x6 - x8,
                 x7,
                 x7 - c1,
-                x7 - x2,
+                x7 - x5,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -218,27 +209,24 @@ impl ::dh_model::Robot<3> for Planar3R {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 3>,
     ) {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
-        let x2 = c1 + c12;
-        let x3 = s1 + s12;
-        let x4 = q3 + x1;
-        let (s5, c6) = x4.sin_cos();
-        let x7 = x2 + c6;
-        let x8 = x3 + s5;
+        let x2 = q3 + x1;
+        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::trig::sin_cos([q1, x1, x2]);
+        let x5 = c1 + c12;
+        let x6 = s1 + s12;
+        let x7 = x5 + c4;
+        let x8 = x6 + s3;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                c6,
-                -s5,
+                c4,
+                -s3,
                 ::dh_model::nalgebra::zero::<Real>(),
                 x7,
-                s5,
-                c6,
+                s3,
+                c4,
                 ::dh_model::nalgebra::zero::<Real>(),
                 x8,
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -258,10 +246,10 @@ impl ::dh_model::Robot<3> for Planar3R {
                 &[
                     -x8,
                     s1 - x8,
-                    x3 - x8,
+                    x6 - x8,
                     x7,
                     x7 - c1,
-                    x7 - x2,
+                    x7 - x5,
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -284,23 +272,21 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let k0: Real = ::dh_model::nalgebra::convert(0.5);
         let k1: Real = ::dh_model::nalgebra::convert(0.25);
         let k2: Real = ::dh_model::nalgebra::convert(1.5);
-        let k3: Real = ::dh_model::nalgebra::convert(2.0);
-        let k4: Real = ::dh_model::nalgebra::convert(3.75);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
+        let k3: Real = ::dh_model::nalgebra::convert(3.75);
+        let k4: Real = ::dh_model::nalgebra::convert(2.0);
+        let [(s2, c2), (s3, c3)] = ::dh_model::trig::sin_cos([q2, q3]);
         let m23 = k0 * c3 + k1;
         let x1 = s2 * s3;
         let m13 = k0 * (c3 + (c2 * c3 - x1)) + k1;
         let m22 = c3 + k2;
         let x2 = c2 * (k0 * c3 + k2) - k0 * x1;
-        let m12 = c3 + x2 + k2;
-        let m11 = c3 + k3 * x2 + k4;
+        let m12 = c3 + k2 + x2;
+        let m11 = c3 + k3 + k4 * x2;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             3,
@@ -314,7 +300,6 @@ impl ::dh_model::Robot<3> for Planar3R {
         q: &::dh_model::nalgebra::SVector<Real, 3>,
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let qd1 = qd[0];
@@ -323,8 +308,7 @@ impl ::dh_model::Robot<3> for Planar3R {
         let k0: Real = ::dh_model::nalgebra::convert(0.5);
         let k1: Real = ::dh_model::nalgebra::convert(1.5);
         let k2: Real = ::dh_model::nalgebra::convert(2.0);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
+        let [(s2, c2), (s3, c3)] = ::dh_model::trig::sin_cos([q2, q3]);
         let x1 = c2 * s3;
         let x2 = -x1 - c3 * s2;
         let x3 = k0 * x2;
@@ -334,18 +318,18 @@ impl ::dh_model::Robot<3> for Planar3R {
         let x7 = qd2 * x4;
         let cm11 = x7 + k0 * (qd3 * x5);
         let x8 = x7 + qd3 * x6;
-        let x9 = x7 + k2 * (qd1 * x4) + k0 * (qd3 * x2);
+        let x9 = k0 * (qd3 * x2) + x7 + k2 * (qd1 * x4);
         let cm12 = k0 * (x8 + x9);
         let x10 = qd3 * (x3 - k0 * s3);
         let x11 = k0 * (qd2 * x2) + x10;
-        let x12 = x10 + qd1 * x5 + qd2 * x6;
+        let x12 = x10 + qd2 * x6 + qd1 * x5;
         let cm13 = k0 * (x11 + x12);
         let cm21 = k0 * (x8 - x9);
         let x13 = qd3 * s3;
         let cm22 = -k0 * x13;
-        let x14 = qd1 * x6 - k0 * x13 - qd2 * s3;
+        let x14 = -qd2 * s3 - k0 * x13 + qd1 * x6;
         let x15 = k0 * (qd1 * x2);
-        let cm23 = k0 * (x14 - k0 * x13 - x15);
+        let cm23 = k0 * (-k0 * x13 - x15 + x14);
         let cm31 = k0 * (x11 - x12);
         let cm32 = k0 * (x15 - k0 * x13 - x14);
         ::dh_model::nalgebra::SMatrix::<
@@ -372,17 +356,14 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SVector<Real, 3> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
         let k0: Real = ::dh_model::nalgebra::convert(24.525);
         let k1: Real = ::dh_model::nalgebra::convert(14.715);
         let k2: Real = ::dh_model::nalgebra::convert(4.905);
-        let c1 = q1.cos();
         let x1 = q1 + q2;
-        let c12 = x1.cos();
-        let c2 = (q3 + x1).cos();
+        let [(_, c1), (_, c12), (_, c2)] = ::dh_model::trig::sin_cos([q1, x1, q3 + x1]);
         let g1 = k0 * c1 + k1 * c12 + k2 * c2;
         let g2 = k1 * c12 + k2 * c2;
         let g3 = k2 * c2;
@@ -396,7 +377,6 @@ impl ::dh_model::Robot<3> for Planar3R {
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
         qdd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SVector<Real, 3> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
@@ -407,15 +387,13 @@ impl ::dh_model::Robot<3> for Planar3R {
         let qdd2 = qdd[1];
         let qdd3 = qdd[2];
         let k0: Real = ::dh_model::nalgebra::convert(9.81);
-        let k1: Real = ::dh_model::nalgebra::convert(0.5);
-        let k2: Real = ::dh_model::nalgebra::convert(0.25);
-        let k3: Real = ::dh_model::nalgebra::convert(1.5);
-        let k4: Real = ::dh_model::nalgebra::convert(1.25);
+        let k1: Real = ::dh_model::nalgebra::convert(0.25);
+        let k2: Real = ::dh_model::nalgebra::convert(0.5);
+        let k3: Real = ::dh_model::nalgebra::convert(1.25);
+        let k4: Real = ::dh_model::nalgebra::convert(1.5);
         let k5: Real = ::dh_model::nalgebra::convert(2.25);
         let k6: Real = ::dh_model::nalgebra::convert(24.525000000000002);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
+        let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::trig::sin_cos([q1, q2, q3]);
         let x1 = k0 * s1 - qd1 * qd1;
         let x2 = qdd1 + k0 * c1;
         let x3 = c2 * x2 - s2 * x1;
@@ -425,11 +403,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         let x7 = qd3 + x4;
         let x8 = qdd3 + x5;
         let x9 = x7 * x7;
-        let tau3 = k1 * (c3 * (x3 + x5) - s3 * (c2 * x1 + s2 * x2 - x6)) + k2 * x8;
-        let x10 = k1 * (c3 * x8 - s3 * x9);
-        let tau2 = k3 * x3 + k4 * x5 + tau3 + x10;
-        let tau1 = k5 * qdd1 + k6 * c1 + tau2
-            + s2 * (k1 * (-c3 * x9 - s3 * x8) - k3 * x6) + c2 * (k3 * x5 + x10);
+        let tau3 = k1 * x8 + k2 * (c3 * (x5 + x3) - s3 * (c2 * x1 - x6 + s2 * x2));
+        let x10 = k2 * (x8 * c3 - x9 * s3);
+        let tau2 = k3 * x5 + x10 + k4 * x3 + tau3;
+        let tau1 = k5 * qdd1 + k6 * c1 + s2 * (k2 * (-x9 * c3 - x8 * s3) - k4 * x6)
+            + c2 * (k4 * x5 + x10) + tau2;
         ::dh_model::nalgebra::SVector::<Real, 3>::from_column_slice(&[tau1, tau2, tau3])
     }
     /// Straight-line code: 37 additions, 44 multiplications, 6 divisions, 0 square roots, 6 sines and cosines.
@@ -440,7 +418,6 @@ impl ::dh_model::Robot<3> for Planar3R {
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
         tau: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 3>> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
@@ -452,17 +429,15 @@ impl ::dh_model::Robot<3> for Planar3R {
         let tau3 = tau[2];
         let k0: Real = ::dh_model::nalgebra::convert(0.5);
         let k1: Real = ::dh_model::nalgebra::convert(1.5);
-        let k2: Real = ::dh_model::nalgebra::convert(2.0);
-        let k3: Real = ::dh_model::nalgebra::convert(3.75);
+        let k2: Real = ::dh_model::nalgebra::convert(3.75);
+        let k3: Real = ::dh_model::nalgebra::convert(2.0);
         let k4: Real = ::dh_model::nalgebra::convert(9.81);
         let k5: Real = ::dh_model::nalgebra::convert(24.525000000000002);
         let k6: Real = ::dh_model::nalgebra::convert(0.25);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
+        let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::trig::sin_cos([q1, q2, q3]);
         let x1 = s2 * s3;
         let x2 = c2 * (k0 * c3 + k1) - k0 * x1;
-        let pivot1 = c3 + k2 * x2 + k3;
+        let pivot1 = c3 + k2 + k3 * x2;
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
@@ -471,28 +446,28 @@ impl ::dh_model::Robot<3> for Planar3R {
         let x5 = x4 * x4;
         let x6 = qd3 + x4;
         let x7 = x6 * x6;
-        let x8 = s3 * x7;
+        let x8 = x7 * s3;
         let x9 = k4 * (c1 * c2) - s2 * x3;
-        let x10 = c3 * x9 - s3 * (k4 * (c1 * s2) + c2 * x3 - x5);
+        let x10 = c3 * x9 - s3 * (k4 * (c1 * s2) - x5 + c2 * x3);
         let x11 = k1 * x9 + k0 * (x10 - x8);
-        let x12 = tau1 + k0 * (c2 * x8) - k5 * c1 - x11
-            - s2 * (-k1 * x5 - k0 * (c3 * x7));
-        let x13 = (c3 + x2 + k1) / pivot1;
+        let x12 = tau1 - k5 * c1 + k0 * (c2 * x8) - s2 * (-k1 * x5 - k0 * (x7 * c3))
+            - x11;
+        let x13 = (c3 + k1 + x2) / pivot1;
         let x14 = (k0 * (c3 + (c2 * c3 - x1)) + k6) / pivot1;
         let x15 = pivot1 * x13;
-        let pivot2 = c3 - x13 * x15 + k1;
+        let pivot2 = c3 + k1 - x13 * x15;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x16 = (k0 * c3 - x14 * x15 + k6) / pivot2;
-        let pivot3 = -x14 * (pivot1 * x14) - x16 * (pivot2 * x16) + k6;
+        let x16 = (k0 * c3 + k6 - x14 * x15) / pivot2;
+        let pivot3 = -x14 * (pivot1 * x14) + k6 - x16 * (pivot2 * x16);
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x17 = tau2 - x11 - x12 * x13;
-        let qdd3 = (tau3 - k0 * x10 - x12 * x14 - x16 * x17) / pivot3;
+        let x17 = tau2 - x11 - x13 * x12;
+        let qdd3 = (tau3 - k0 * x10 - x14 * x12 - x17 * x16) / pivot3;
         let qdd2 = x17 / pivot2 - x16 * qdd3;
-        let qdd1 = x12 / pivot1 - x13 * qdd2 - x14 * qdd3;
+        let qdd1 = x12 / pivot1 - x14 * qdd3 - x13 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,
@@ -507,7 +482,6 @@ impl ::dh_model::Robot<3> for Planar3R {
         q: &::dh_model::nalgebra::SVector<Real, 3>,
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let qd1 = qd[0];
@@ -515,8 +489,7 @@ impl ::dh_model::Robot<3> for Planar3R {
         let qd3 = qd[2];
         let k0: Real = ::dh_model::nalgebra::convert(0.125);
         let k1: Real = ::dh_model::nalgebra::convert(0.5);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
+        let [(s2, c2), (s3, c3)] = ::dh_model::trig::sin_cos([q2, q3]);
         let x1 = qd1 + qd2;
         let x2 = qd3 + x1;
         let x3 = qd1 * s2;
@@ -525,7 +498,7 @@ impl ::dh_model::Robot<3> for Planar3R {
         let x6 = c3 * x3 + s3 * x5;
         let x7 = c3 * x5 - s3 * x3;
         let kinetic = k0 * (qd1 * qd1 + x1 * x1 + x2 * x2)
-            + k1 * (x3 * x3 + x4 * x4 + x1 * x4 + (x6 * x6 + x7 * x7) + x2 * x7);
+            + k1 * (x1 * x4 + (x3 * x3 + x4 * x4) + x2 * x7 + (x6 * x6 + x7 * x7));
         kinetic
     }
     /// Straight-line code: 4 additions, 3 multiplications, 0 divisions, 0 square roots, 3 sines and cosines.
@@ -534,17 +507,14 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
         let k0: Real = ::dh_model::nalgebra::convert(24.525);
         let k1: Real = ::dh_model::nalgebra::convert(14.715);
         let k2: Real = ::dh_model::nalgebra::convert(4.905);
-        let s1 = q1.sin();
         let x1 = q1 + q2;
-        let s12 = x1.sin();
-        let s2 = (q3 + x1).sin();
+        let [(s1, _), (s12, _), (s2, _)] = ::dh_model::trig::sin_cos([q1, x1, q3 + x1]);
         let potential = k0 * s1 + k1 * s12 + k2 * s2;
         potential
     }

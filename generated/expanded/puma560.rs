@@ -176,7 +176,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
@@ -187,39 +186,41 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k1: Real = ::dh_model::nalgebra::convert(0.0203);
         let k2: Real = ::dh_model::nalgebra::convert(0.4318);
         let k3: Real = ::dh_model::nalgebra::convert(0.6718299999999999);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
         let x1 = q2 + q3;
-        let (s23, c23) = x1.sin_cos();
+        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q4,
+            q5,
+            q6,
+            x1,
+        ]);
         let x2 = c1 * c23;
         let x3 = c1 * s23;
         let x4 = s1 * c23;
         let x5 = s1 * s23;
         let x6 = c4 * x2 - s1 * s4;
-        let x7 = -s4 * x2 - c4 * s1;
-        let x8 = c4 * x4 + c1 * s4;
+        let x7 = -c4 * s1 - s4 * x2;
+        let x8 = c1 * s4 + c4 * x4;
         let x9 = c1 * c4 - s4 * x4;
         let x10 = c4 * s23;
         let x11 = s4 * s23;
         let x12 = c5 * x6 - s5 * x3;
         let x13 = c5 * x8 - s5 * x5;
-        let x14 = c5 * x10 + s5 * c23;
+        let x14 = s5 * c23 + c5 * x10;
         ::dh_model::nalgebra::Matrix4::new(
-            c6 * x12 + s6 * x7,
+            s6 * x7 + c6 * x12,
             c6 * x7 - s6 * x12,
-            -s5 * x6 - c5 * x3,
+            -c5 * x3 - s5 * x6,
             k0 * s1 + k1 * x2 + k2 * (c1 * c2 - x3),
-            c6 * x13 + s6 * x9,
+            s6 * x9 + c6 * x13,
             c6 * x9 - s6 * x13,
-            -s5 * x8 - c5 * x5,
-            k1 * x4 + k2 * (c2 * s1 - x5) - k0 * c1,
+            -c5 * x5 - s5 * x8,
+            k1 * x4 - k0 * c1 + k2 * (c2 * s1 - x5),
             c6 * x14 - s6 * x11,
-            -s6 * x14 - c6 * x11,
+            -c6 * x11 - s6 * x14,
             c5 * c23 - s5 * x10,
-            k1 * s23 + k2 * (s2 + c23) + k3,
+            k1 * s23 + k3 + k2 * (s2 + c23),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
@@ -232,7 +233,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 6] {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
@@ -243,38 +243,40 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k1: Real = ::dh_model::nalgebra::convert(0.4318);
         let k2: Real = ::dh_model::nalgebra::convert(0.0203);
         let k3: Real = ::dh_model::nalgebra::convert(0.6718299999999999);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let x1 = -c1;
-        let x2 = c1 * c2;
-        let x3 = c2 * s1;
-        let x4 = k0 * s1 + k1 * x2;
-        let x5 = k1 * x3 - k0 * c1;
-        let x6 = q2 + q3;
-        let (s23, c23) = x6.sin_cos();
+        let x1 = q2 + q3;
+        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q4,
+            q5,
+            q6,
+            x1,
+        ]);
+        let x2 = -c1;
+        let x3 = c1 * c2;
+        let x4 = c2 * s1;
+        let x5 = k0 * s1 + k1 * x3;
+        let x6 = k1 * x4 - k0 * c1;
         let x7 = c1 * c23;
         let x8 = c1 * s23;
         let x9 = -x8;
         let x10 = s1 * c23;
         let x11 = s1 * s23;
         let x12 = -x11;
-        let x13 = x4 + k2 * x7 - k1 * x8;
-        let x14 = x5 + k2 * x10 - k1 * x11;
-        let x15 = k2 * s23 + k1 * (s2 + c23) + k3;
+        let x13 = x5 + k2 * x7 - k1 * x8;
+        let x14 = x6 + k2 * x10 - k1 * x11;
+        let x15 = k2 * s23 + k3 + k1 * (s2 + c23);
         let x16 = c4 * x7 - s1 * s4;
-        let x17 = -s4 * x7 - c4 * s1;
-        let x18 = c4 * x10 + c1 * s4;
+        let x17 = -c4 * s1 - s4 * x7;
+        let x18 = c1 * s4 + c4 * x10;
         let x19 = c1 * c4 - s4 * x10;
         let x20 = c4 * s23;
         let x21 = s4 * s23;
         let x22 = c5 * x16 - s5 * x8;
-        let x23 = -s5 * x16 - c5 * x8;
+        let x23 = -c5 * x8 - s5 * x16;
         let x24 = c5 * x18 - s5 * x11;
-        let x25 = -s5 * x18 - c5 * x11;
-        let x26 = c5 * x20 + s5 * c23;
+        let x25 = -c5 * x11 - s5 * x18;
+        let x26 = s5 * c23 + c5 * x20;
         let x27 = c5 * c23 - s5 * x20;
         [
             ::dh_model::nalgebra::Matrix4::new(
@@ -284,7 +286,7 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ::dh_model::nalgebra::zero::<Real>(),
                 s1,
                 ::dh_model::nalgebra::zero::<Real>(),
-                x1,
+                x2,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -296,14 +298,14 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                x2,
+                x3,
                 -c1 * s2,
                 s1,
-                k1 * x2,
-                x3,
-                -s1 * s2,
-                x1,
                 k1 * x3,
+                x4,
+                -s1 * s2,
+                x2,
+                k1 * x4,
                 s2,
                 c2,
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -317,15 +319,15 @@ impl ::dh_model::Robot<6> for Puma560 {
                 x7,
                 -s1,
                 x9,
-                x4 + k2 * x7,
+                x5 + k2 * x7,
                 x10,
                 c1,
                 x12,
-                x5 + k2 * x10,
+                x6 + k2 * x10,
                 s23,
                 ::dh_model::nalgebra::zero::<Real>(),
                 c23,
-                k1 * s2 + k2 * s23 + k3,
+                k1 * s2 + k3 + k2 * s23,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -368,16 +370,16 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                c6 * x22 + s6 * x17,
+                s6 * x17 + c6 * x22,
                 c6 * x17 - s6 * x22,
                 x23,
                 x13,
-                c6 * x24 + s6 * x19,
+                s6 * x19 + c6 * x24,
                 c6 * x19 - s6 * x24,
                 x25,
                 x14,
                 c6 * x26 - s6 * x21,
-                -s6 * x26 - c6 * x21,
+                -c6 * x21 - s6 * x26,
                 x27,
                 x15,
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -393,7 +395,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
@@ -403,24 +404,26 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k1: Real = ::dh_model::nalgebra::convert(0.4318);
         let k2: Real = ::dh_model::nalgebra::convert(0.0203);
         let k3: Real = ::dh_model::nalgebra::convert(0.6718299999999999);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let x1 = -c1;
-        let x2 = k0 * s1 + k1 * (c1 * c2);
-        let x3 = k1 * (c2 * s1) - k0 * c1;
-        let x4 = q2 + q3;
-        let (s23, c23) = x4.sin_cos();
+        let x1 = q2 + q3;
+        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q4,
+            q5,
+            x1,
+        ]);
+        let x2 = -c1;
+        let x3 = k0 * s1 + k1 * (c1 * c2);
+        let x4 = k1 * (c2 * s1) - k0 * c1;
         let x5 = c1 * c23;
         let x6 = c1 * s23;
         let x7 = s1 * c23;
         let x8 = s1 * s23;
-        let x9 = x2 + k2 * x5 - k1 * x6;
-        let x10 = x3 + k2 * x7 - k1 * x8;
-        let x11 = k2 * s23 + k1 * (s2 + c23) + k3;
+        let x9 = x3 + k2 * x5 - k1 * x6;
+        let x10 = x4 + k2 * x7 - k1 * x8;
+        let x11 = k2 * s23 + k3 + k1 * (s2 + c23);
         let x12 = x11 - k3;
-        let x13 = x11 - k1 * s2 - k3;
+        let x13 = x11 - k3 - k1 * s2;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -441,7 +444,7 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 s1 * x10 + c1 * x9,
-                s1 * (x10 - x3) + c1 * (x9 - x2),
+                s1 * (x10 - x4) + c1 * (x9 - x3),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -449,14 +452,14 @@ impl ::dh_model::Robot<6> for Puma560 {
                 s1,
                 s1,
                 -x6,
-                s4 * x5 + c4 * s1,
-                -s5 * (c4 * x5 - s1 * s4) - c5 * x6,
+                c4 * s1 + s4 * x5,
+                -c5 * x6 - s5 * (c4 * x5 - s1 * s4),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x1,
-                x1,
+                x2,
+                x2,
                 -x8,
                 s4 * x7 - c1 * c4,
-                -s5 * (c4 * x7 + c1 * s4) - c5 * x8,
+                -c5 * x8 - s5 * (c1 * s4 + c4 * x7),
                 ::dh_model::nalgebra::one::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -477,7 +480,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
     ) {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
@@ -488,49 +490,51 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k1: Real = ::dh_model::nalgebra::convert(0.4318);
         let k2: Real = ::dh_model::nalgebra::convert(0.0203);
         let k3: Real = ::dh_model::nalgebra::convert(0.6718299999999999);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let x1 = -c1;
-        let x2 = k0 * s1 + k1 * (c1 * c2);
-        let x3 = k1 * (c2 * s1) - k0 * c1;
-        let x4 = q2 + q3;
-        let (s23, c23) = x4.sin_cos();
+        let x1 = q2 + q3;
+        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q4,
+            q5,
+            q6,
+            x1,
+        ]);
+        let x2 = -c1;
+        let x3 = k0 * s1 + k1 * (c1 * c2);
+        let x4 = k1 * (c2 * s1) - k0 * c1;
         let x5 = c1 * c23;
         let x6 = c1 * s23;
         let x7 = s1 * c23;
         let x8 = s1 * s23;
-        let x9 = x2 + k2 * x5 - k1 * x6;
-        let x10 = x3 + k2 * x7 - k1 * x8;
-        let x11 = k2 * s23 + k1 * (s2 + c23) + k3;
+        let x9 = x3 + k2 * x5 - k1 * x6;
+        let x10 = x4 + k2 * x7 - k1 * x8;
+        let x11 = k2 * s23 + k3 + k1 * (s2 + c23);
         let x12 = c4 * x5 - s1 * s4;
-        let x13 = -s4 * x5 - c4 * s1;
-        let x14 = c4 * x7 + c1 * s4;
+        let x13 = -c4 * s1 - s4 * x5;
+        let x14 = c1 * s4 + c4 * x7;
         let x15 = c1 * c4 - s4 * x7;
         let x16 = c4 * s23;
         let x17 = s4 * s23;
         let x18 = c5 * x12 - s5 * x6;
-        let x19 = -s5 * x12 - c5 * x6;
+        let x19 = -c5 * x6 - s5 * x12;
         let x20 = c5 * x14 - s5 * x8;
-        let x21 = -s5 * x14 - c5 * x8;
-        let x22 = c5 * x16 + s5 * c23;
+        let x21 = -c5 * x8 - s5 * x14;
+        let x22 = s5 * c23 + c5 * x16;
         let x23 = c5 * c23 - s5 * x16;
         let x24 = x11 - k3;
-        let x25 = x11 - k1 * s2 - k3;
+        let x25 = x11 - k3 - k1 * s2;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                c6 * x18 + s6 * x13,
+                s6 * x13 + c6 * x18,
                 c6 * x13 - s6 * x18,
                 x19,
                 x9,
-                c6 * x20 + s6 * x15,
+                s6 * x15 + c6 * x20,
                 c6 * x15 - s6 * x20,
                 x21,
                 x10,
                 c6 * x22 - s6 * x17,
-                -s6 * x22 - c6 * x17,
+                -c6 * x17 - s6 * x22,
                 x23,
                 x11,
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -558,7 +562,7 @@ impl ::dh_model::Robot<6> for Puma560 {
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     s1 * x10 + c1 * x9,
-                    s1 * (x10 - x3) + c1 * (x9 - x2),
+                    s1 * (x10 - x4) + c1 * (x9 - x3),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -569,8 +573,8 @@ impl ::dh_model::Robot<6> for Puma560 {
                     -x13,
                     x19,
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x1,
-                    x1,
+                    x2,
+                    x2,
                     -x8,
                     -x15,
                     x21,
@@ -590,7 +594,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -609,8 +612,8 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k11: Real = ::dh_model::nalgebra::convert(0.00005054);
         let k12: Real = ::dh_model::nalgebra::convert(0.00010054000000000004);
         let k13: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
-        let k14: Real = ::dh_model::nalgebra::convert(2.0);
-        let k15: Real = ::dh_model::nalgebra::convert(0.00054162);
+        let k14: Real = ::dh_model::nalgebra::convert(0.00054162);
+        let k15: Real = ::dh_model::nalgebra::convert(2.0);
         let k16: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
         let k17: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
         let k18: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
@@ -620,51 +623,53 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k22: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
         let k23: Real = ::dh_model::nalgebra::convert(0.5);
         let k24: Real = ::dh_model::nalgebra::convert(0.8636);
-        let k25: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k26: Real = ::dh_model::nalgebra::convert(2.1067640725);
+        let k25: Real = ::dh_model::nalgebra::convert(2.1067640725);
+        let k26: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
         let k27: Real = ::dh_model::nalgebra::convert(0.6903913435);
         let k28: Real = ::dh_model::nalgebra::convert(0.023751);
         let k29: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k30: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let k31: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
+        let k30: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
+        let k31: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+        ]);
         let m46 = k0 * c5;
         let x1 = c4 * s5;
         let x2 = s4 * s5;
         let m26 = k0 * x2;
-        let m16 = k0 * (s2 * (-c3 * x1 - c5 * s3) + c2 * (c3 * c5 - s3 * x1));
+        let m16 = k0 * (s2 * (-c5 * s3 - c3 * x1) + c2 * (c3 * c5 - s3 * x1));
         let x3 = c4 * c5;
         let x4 = c5 * s4;
         let x5 = k1 * s4 + k2 * x4;
-        let m35 = k1 * c4 + k2 * x3 - k3 * s5;
-        let x6 = k4 * (-s3 * x3 - c3 * s5);
+        let m35 = k1 * c4 - k3 * s5 + k2 * x3;
+        let x6 = k4 * (-c3 * s5 - s3 * x3);
         let m25 = m35 + k5 * x6;
-        let m15 = s2 * (c3 * x5 + k3 * (s3 * x4) - k6 * x6)
-            + c2 * (k7 * (s3 * s5 - c3 * x3) + s3 * x5 - k2 * x4 - k3 * (c3 * x4));
+        let m15 = s2 * (k3 * (s3 * x4) + c3 * x5 - k6 * x6)
+            + c2 * (-k2 * x4 - k3 * (c3 * x4) + k7 * (s3 * s5 - c3 * x3) + s3 * x5);
         let x7 = c5 * c5 - s5 * s5;
         let x8 = c5 * s5;
         let m44 = -k8 * x7 + k9;
         let x9 = c4 * x8;
         let x10 = k2 * x1 + k10 * x9;
-        let x11 = -k3 * x1 - k8 * x7 + k9;
+        let x11 = -k3 * x1 + k9 - k8 * x7;
         let m34 = -k2 * x2 - k10 * (s4 * x8);
         let x12 = s3 * x2;
-        let m24 = m34 + k2 * x12;
+        let m24 = k2 * x12 + m34;
         let m14 = s2 * (c3 * x10 - k7 * x12 - s3 * x11)
-            + c2 * (k7 * (c3 * x2) + s3 * x10 + c3 * x11 - k2 * x1);
+            + c2 * (k7 * (c3 * x2) - k2 * x1 + s3 * x10 + c3 * x11);
         let x13 = k11 * x7 - k12;
         let x14 = (c4 * c4 - s4 * s4) * x13;
         let x15 = k2 * c5 - k3 * x1;
-        let x16 = k13 * x1 + k11 * x7 + x14 + k14 * x15 + k15;
-        let x17 = -k3 * x2 - k14 * ((c4 * s4) * x13);
-        let x18 = k14 * x15 - k16 * c5 - k8 * x7 + k9;
-        let x19 = k11 * x7 + k14 * x15 - x14 + k15;
+        let x16 = k13 * x1 + k14 + k11 * x7 + k15 * x15 + x14;
+        let x17 = -k3 * x2 - k15 * ((c4 * s4) * x13);
+        let x18 = -k16 * c5 + k9 - k8 * x7 + k15 * x15;
+        let x19 = k11 * x7 + k14 + k15 * x15 - x14;
         let x20 = -k4 * x1 + k17;
         let x21 = k4 * c5 + k18;
-        let x22 = k2 * x1 + k10 * x9 - k3 * c5 - k19;
+        let x22 = k2 * x1 - k19 - k3 * c5 + k10 * x9;
         let x23 = m34 - k20;
         let m33 = x19 + k21;
         let x24 = -k4 * c5 - k18;
@@ -672,23 +677,23 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x26 = c3 * x20;
         let x27 = s3 * x24 + x26;
         let x28 = c3 * x17 - s3 * x23;
-        let x29 = s3 * x17 + c3 * x23;
-        let m23 = x19 + k5 * x27 + k21;
+        let x29 = c3 * x23 + s3 * x17;
+        let m23 = x19 + k21 + k5 * x27;
         let m13 = s2 * (x28 - k6 * x27) + c2 * (k6 * (c3 * x24 - x25) + x29);
         let x30 = x26 - s3 * x21;
-        let x31 = x25 + c3 * x21;
+        let x31 = c3 * x21 + x25;
         let x32 = c3 * c3 - s3 * s3;
         let x33 = c3 * s3;
-        let x34 = x16 + x18 + k22;
-        let x35 = x16 - x18 + k22;
-        let x36 = k23 * (x32 * x35) - k14 * (x22 * x33);
+        let x34 = x18 + k22 + x16;
+        let x35 = x16 + k22 - x18;
+        let x36 = k23 * (x32 * x35) - k15 * (x33 * x22);
         let x37 = k7 * x2 + k5 * x30;
-        let x38 = k23 * x34 + x36 + k14 * x37 - k24 * x30;
-        let x39 = k23 * x34 + k14 * x37 - x36;
-        let m22 = x19 + k14 * x37 - k25 * x2 + k26;
-        let m12 = s2 * (x28 - k2 * x2 - k6 * x30 - k27) + c2 * (x29 - k6 * x31 - k28);
-        let m11 = k14 * ((x33 * x35 + x22 * x32 - k5 * x31 - k29) * (c2 * s2))
-            + k23 * (x38 + x39 - k30 - (c2 * c2 - s2 * s2) * (x38 - x39 - k30)) + k31;
+        let x38 = k23 * x34 - k24 * x30 + k15 * x37 + x36;
+        let x39 = k23 * x34 + k15 * x37 - x36;
+        let m22 = x19 + k25 - k26 * x2 + k15 * x37;
+        let m12 = s2 * (-k2 * x2 - k27 - k6 * x30 + x28) + c2 * (x29 - k28 - k6 * x31);
+        let m11 = k15 * ((c2 * s2) * (x32 * x22 - k29 - k5 * x31 + x33 * x35)) + k30
+            + k23 * (x38 - k31 + x39 - (c2 * c2 - s2 * s2) * (x38 - k31 - x39));
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -741,7 +746,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -759,8 +763,8 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k4: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
         let k5: Real = ::dh_model::nalgebra::convert(0.15005);
         let k6: Real = ::dh_model::nalgebra::convert(0.00020216);
-        let k7: Real = ::dh_model::nalgebra::convert(0.00010108);
-        let k8: Real = ::dh_model::nalgebra::convert(0.0017410799999999999);
+        let k7: Real = ::dh_model::nalgebra::convert(0.0017410799999999999);
+        let k8: Real = ::dh_model::nalgebra::convert(0.00010108);
         let k9: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
         let k10: Real = ::dh_model::nalgebra::convert(0.00005054);
         let k11: Real = ::dh_model::nalgebra::convert(0.00010054000000000004);
@@ -771,30 +775,32 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k16: Real = ::dh_model::nalgebra::convert(0.0047376);
         let k17: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
         let k18: Real = ::dh_model::nalgebra::convert(0.00054162);
-        let k19: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
-        let k20: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
-        let k21: Real = ::dh_model::nalgebra::convert(0.5);
-        let k22: Real = ::dh_model::nalgebra::convert(0.8636);
-        let k23: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let k24: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k25: Real = ::dh_model::nalgebra::convert(0.0070992);
+        let k19: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
+        let k20: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
+        let k21: Real = ::dh_model::nalgebra::convert(0.0070992);
+        let k22: Real = ::dh_model::nalgebra::convert(0.4318);
+        let k23: Real = ::dh_model::nalgebra::convert(0.5);
+        let k24: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
+        let k25: Real = ::dh_model::nalgebra::convert(0.8636);
         let k26: Real = ::dh_model::nalgebra::convert(4.0);
         let k27: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
         let k28: Real = ::dh_model::nalgebra::convert(0.00040432);
         let k29: Real = ::dh_model::nalgebra::convert(0.6903913435);
         let k30: Real = ::dh_model::nalgebra::convert(0.023751);
         let k31: Real = ::dh_model::nalgebra::convert(0.00002);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+        ]);
         let x1 = c4 * s5;
         let x2 = s4 * s5;
         let x3 = c3 * x1;
         let x4 = c5 * s3;
         let x5 = s3 * x1;
         let x6 = c3 * c5;
-        let x7 = k0 * (c2 * (-x3 - x4));
+        let x7 = k0 * (c2 * (-x4 - x3));
         let x8 = x7 - k0 * (s2 * (x6 - x5));
         let x9 = c4 * c5;
         let x10 = c5 * s4;
@@ -804,25 +810,25 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x14 = c3 * s5;
         let x15 = s3 * s5 - x12;
         let x16 = k3 * x15;
-        let x17 = -x13 - x14;
+        let x17 = -x14 - x13;
         let x18 = k3 * x17;
         let x19 = s3 * x10;
         let x20 = s3 * x11;
         let x21 = c3 * x10;
-        let x22 = c3 * x11 + k4 * x19;
-        let x23 = c2 * (x22 - k5 * x18) - s2 * (k5 * x16 + x20 - k2 * x10 - k4 * x21);
+        let x22 = k4 * x19 + c3 * x11;
+        let x23 = c2 * (x22 - k5 * x18) - s2 * (-k2 * x10 - k4 * x21 + x20 + k5 * x16);
         let x24 = c5 * c5 - s5 * s5;
         let x25 = c5 * s5;
         let x26 = c4 * x25;
         let x27 = k2 * x1 + k6 * x26;
-        let x28 = -k4 * x1 - k7 * x24 + k8;
+        let x28 = -k4 * x1 + k7 - k8 * x24;
         let x29 = -k2 * x2 - k6 * (s4 * x25);
         let x30 = c3 * x2;
         let x31 = s3 * x2;
         let x32 = s3 * x27;
         let x33 = c3 * x28;
         let x34 = c2 * (c3 * x27 - k9 * x31 - s3 * x28);
-        let x35 = x34 - s2 * (k9 * x30 + x32 + x33 - k2 * x1);
+        let x35 = x34 - s2 * (k9 * x30 - k2 * x1 + x32 + x33);
         let x36 = c4 * c4 - s4 * s4;
         let x37 = c4 * s4;
         let x38 = k10 * x24 - k11;
@@ -832,7 +838,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x42 = -k4 * x2 - k12 * x40;
         let x43 = -k3 * x1 + k13;
         let x44 = k3 * c5 + k14;
-        let x45 = k2 * x1 + k6 * x26 - k4 * c5 - k15;
+        let x45 = k2 * x1 - k15 - k4 * c5 + k6 * x26;
         let x46 = x29 - k16;
         let x47 = -k3 * c5 - k14;
         let x48 = s3 * x43;
@@ -842,176 +848,176 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x52 = s3 * x42;
         let x53 = c3 * x46;
         let x54 = c3 * x42 - s3 * x46;
-        let x55 = x52 + x53;
+        let x55 = x53 + x52;
         let x56 = c2 * (x54 - k5 * (x49 + x50)) - s2 * (k5 * x51 + x55);
         let x57 = c3 * x44;
         let x58 = x50 - s3 * x44;
-        let x59 = x48 + x57;
+        let x59 = x57 + x48;
         let x60 = c3 * c3 - s3 * s3;
         let x61 = c3 * s3;
-        let x62 = k17 * x1 + k10 * x24 + x39 + k12 * x41 + k18
-            - (k12 * x41 - k19 * c5 - k7 * x24 + k8) + k20;
+        let x62 = k17 * x1 + k18 + k10 * x24 + k12 * x41 + x39 + k19
+            - (-k20 * c5 + k7 - k8 * x24 + k12 * x41);
         let x63 = x60 * x62;
-        let x64 = x45 * x61;
+        let x64 = x61 * x45;
         let x65 = x61 * x62;
-        let x66 = x45 * x60;
+        let x66 = x60 * x45;
         let x67 = c2 * c2 - s2 * s2;
         let x68 = c2 * s2;
-        let x69 = -x68 * (k12 * (k21 * x63 - k12 * x64) - k22 * x58 - k23)
-            - (x65 + x66 - k24 * x59 - k25) * x67;
-        let x70 = -x48 - x57;
-        let x71 = k12 * (-x65 - x66);
-        let x72 = k22 * x70 - x71;
-        let x73 = k12 * (x68 * (x63 - k24 * x58 - k26 * x64))
-            + k21 * (x71 + x72 - x67 * (x71 - x72));
-        let x74 = -x52 - x53;
+        let x69 = -x67 * (x66 - k21 - k22 * x59 + x65)
+            - x68 * (k12 * (k23 * x63 - k12 * x64) - k24 - k25 * x58);
+        let x70 = -x57 - x48;
+        let x71 = k12 * (-x66 - x65);
+        let x72 = k25 * x70 - x71;
+        let x73 = k12 * (x68 * (-k22 * x58 - k26 * x64 + x63))
+            + k23 * (x71 + x72 - x67 * (x71 - x72));
+        let x74 = -x53 - x52;
         let x75 = s2 * (x74 - k5 * x70) + c2 * (x54 - k5 * x58);
         let x76 = x34 + s2 * (-k9 * x30 - x32 - x33);
-        let x77 = k3 * (x13 + x14);
-        let x78 = s2 * (k4 * x21 - k5 * x16 - x20) + c2 * (x22 + k5 * x77);
+        let x77 = k3 * (x14 + x13);
+        let x78 = s2 * (k4 * x21 - x20 - k5 * x16) + c2 * (x22 + k5 * x77);
         let x79 = x5 - x6;
         let x80 = x7 + k0 * (s2 * x79);
         let x81 = k9 * x1 + k2 * x30;
         let x82 = -k26 * x40;
         let x83 = k17 * x2 + x82;
         let x84 = x82 - k17 * x2;
-        let x85 = k21 * (x60 * x84) - k12 * (x29 * x61);
-        let x86 = k12 * x81 + k21 * x83 + x85 - k19 * x30;
-        let x87 = k12 * x81 + k21 * x83 - x85;
-        let x88 = k12 * (x68 * (x61 * x84 + x29 * x60 - k2 * x31))
-            + k21 * (x86 + x87 - x67 * (x86 - x87));
+        let x85 = k23 * (x60 * x84) - k12 * (x61 * x29);
+        let x86 = k12 * x81 - k20 * x30 + k23 * x83 + x85;
+        let x87 = k12 * x81 + k23 * x83 - x85;
+        let x88 = k12 * (x68 * (x60 * x29 - k2 * x31 + x61 * x84))
+            + k23 * (x86 + x87 - x67 * (x86 - x87));
         let x89 = -k4 * x1 - k12 * x39;
         let x90 = -k2 * x1 - k6 * x26;
         let x91 = c3 * x89 - s3 * x90;
-        let x92 = c2 * (s3 * x89 + c3 * x90 - k9 * x31);
-        let x93 = s2 * (x91 - k2 * x1 - k9 * x30) + x92;
+        let x92 = c2 * (c3 * x90 - k9 * x31 + s3 * x89);
+        let x93 = x92 + s2 * (-k2 * x1 - k9 * x30 + x91);
         let x94 = x92 + s2 * (x91 - k9 * x30);
         let x95 = k1 * c4 + k2 * x9;
         let x96 = k9 * x21 - k2 * x9;
-        let x97 = s2 * (k4 * x13 + c3 * x95 - k9 * x19)
-            + c2 * (s3 * x95 + x96 - k4 * x12);
+        let x97 = s2 * (k4 * x13 - k9 * x19 + c3 * x95)
+            + c2 * (s3 * x95 - k4 * x12 + x96);
         let x98 = s2 * x30 + c2 * x31;
         let x99 = k17 * x2 + k26 * x40;
-        let x100 = k12 * x81 + x99 - k27 * x1;
+        let x100 = k12 * x81 - k27 * x1 + x99;
         let x101 = k2 * x30 + x99;
         let x102 = -k1 * s4 - k2 * x10;
         let x103 = k2 * x19 + x102;
-        let x104 = k9 * x10 + k24 * x16;
+        let x104 = k9 * x10 + k22 * x16;
         let x105 = -k2 * s5 - k4 * x9;
         let x106 = x25 * x36;
         let x107 = k17 * x9 + k12 * x105 + k6 * (-x25 - x106);
-        let x108 = k19 * s5 + k28 * x25 + k12 * x105;
-        let x109 = x107 + x108;
+        let x108 = k20 * s5 + k28 * x25 + k12 * x105;
+        let x109 = x108 + x107;
         let x110 = x107 - x108;
         let x111 = c4 * x24;
         let x112 = k4 * s5 + k2 * x9 + k6 * x111;
-        let x113 = k21 * (x60 * x110) - k12 * (x61 * x112);
-        let x114 = k12 * x104 + k21 * x109 + x113 - k22 * x16;
-        let x115 = k12 * x104 + k21 * x109 - x113;
-        let x116 = k12 * (x68 * (x61 * x110 + x60 * x112 - k24 * x18))
-            + k21 * (x114 + x115 - x67 * (x114 - x115));
+        let x113 = k23 * (x60 * x110) - k12 * (x61 * x112);
+        let x114 = k12 * x104 - k25 * x16 + k23 * x109 + x113;
+        let x115 = k12 * x104 + k23 * x109 - x113;
+        let x116 = k12 * (x68 * (x60 * x112 - k22 * x18 + x61 * x110))
+            + k23 * (x114 + x115 - x67 * (x114 - x115));
         let x117 = k28 * (x25 * x37) - k4 * x10;
         let x118 = -k2 * x10 - k6 * (s4 * x24);
         let x119 = c3 * x117 - s3 * x118;
         let x120 = s3 * x117 + c3 * x118;
-        let x121 = s2 * (x119 - k2 * x10 - k5 * x16) + c2 * (x120 - k5 * x18);
+        let x121 = s2 * (-k2 * x10 - k5 * x16 + x119) + c2 * (x120 - k5 * x18);
         let x122 = s2 * (x119 - k5 * x16) + c2 * (k5 * x77 + x120);
         let x123 = k2 * x9 + k6 * x111;
         let x124 = k28 * x25 - k4 * x9;
-        let x125 = s2 * (c3 * x123 - k9 * x19 - s3 * x124)
-            + c2 * (x96 + s3 * x123 + c3 * x124);
+        let x125 = s2 * (-k9 * x19 - s3 * x124 + c3 * x123)
+            + c2 * (x96 + c3 * x124 + s3 * x123);
         let x126 = k3 * x79;
         let x127 = s2 * x15 + c2 * x17;
         let x128 = k12 * x105 + k6 * (x106 - x25);
-        let x129 = k12 * x104 + x128 - k27 * x10;
-        let x130 = k24 * x16 + x128;
+        let x129 = x128 - k27 * x10 + k12 * x104;
+        let x130 = k22 * x16 + x128;
         let x131 = k2 * x19 + x118;
         let x132 = -k4 * c5 - k2 * x1;
-        let cm11 = k21 * (qd3 * x73 + qd4 * x88 + qd5 * x116 - k12 * (qd2 * x69));
+        let cm11 = k23 * (qd4 * x88 + qd5 * x116 + qd3 * x73 - k12 * (qd2 * x69));
         let x133 = qd2
-            * (c2 * (x54 - k2 * x2 - k5 * x58 - k29) - s2 * (x55 - k5 * x59 - k30));
-        let x134 = x133 + qd3 * x75 + qd4 * x93 + qd5 * x121;
-        let x135 = x133 + qd3 * x56 + qd4 * x35 + qd5 * x23 + qd6 * x8
+            * (c2 * (-k2 * x2 - k29 - k5 * x58 + x54) - s2 * (x55 - k30 - k5 * x59));
+        let x134 = qd5 * x121 + qd3 * x75 + qd4 * x93 + x133;
+        let x135 = qd6 * x8 + qd5 * x23 + qd4 * x35 + qd3 * x56 + x133
             - k12 * (qd1 * x69);
-        let cm12 = k21 * (x134 + x135);
-        let x136 = qd3 * (s2 * (x74 - k5 * x51) + c2 * (x54 + k5 * (-x49 - x50)));
-        let x137 = qd2 * x56 + x136 + qd4 * x94 + qd5 * x122;
-        let x138 = x136 + qd1 * x73 + qd2 * x75 + qd4 * x76 + qd5 * x78 + qd6 * x80;
-        let cm13 = k21 * (x137 + x138);
+        let cm12 = k23 * (x134 + x135);
+        let x136 = qd3 * (s2 * (x74 - k5 * x51) + c2 * (k5 * (-x49 - x50) + x54));
+        let x137 = qd5 * x122 + qd2 * x56 + x136 + qd4 * x94;
+        let x138 = qd6 * x80 + qd5 * x78 + qd4 * x76 + x136 + qd2 * x75 + qd1 * x73;
+        let cm13 = k23 * (x137 + x138);
         let x139 = qd4
-            * (s2 * (c3 * x29 - k9 * x5 - k4 * x31)
+            * (s2 * (-k9 * x5 - k4 * x31 + c3 * x29)
                 + c2 * (k2 * x2 + k9 * x3 + k4 * x30 + s3 * x29));
-        let x140 = qd2 * x35 + qd3 * x76 + x139 + qd5 * x125;
-        let x141 = x139 + qd1 * x88 + qd2 * x93 + qd3 * x94 + qd5 * x97
-            + k0 * (qd6 * x98);
-        let cm14 = k21 * (x140 + x141);
+        let x140 = x139 + qd2 * x35 + qd3 * x76 + qd5 * x125;
+        let x141 = k0 * (qd6 * x98) + x139 + qd5 * x97 + qd2 * x93 + qd3 * x94
+            + qd1 * x88;
+        let cm14 = k23 * (x140 + x141);
         let x142 = qd5
             * (s2 * (-k2 * x30 - k4 * x31 - k5 * x126)
-                + c2 * (k4 * x30 + k9 * (x3 + x4) + k2 * (x2 - x31)));
+                + c2 * (k4 * x30 + k9 * (x4 + x3) + k2 * (x2 - x31)));
         let x143 = qd2 * x23 + qd3 * x78 + qd4 * x97 + x142;
-        let x144 = x142 + qd1 * x116 + qd2 * x121 + qd3 * x122 + qd4 * x125
-            + k0 * (qd6 * x127);
-        let cm15 = k21 * (x143 + x144);
-        let cm16 = k21 * (qd2 * x8 + qd3 * x80 + k0 * (qd4 * x98 + qd5 * x127));
-        let cm21 = k21 * (x134 - x135);
-        let cm22 = k21 * (k22 * (qd3 * x70) + qd4 * x100 + qd5 * x129);
+        let x144 = k0 * (qd6 * x127) + x142 + qd4 * x125 + qd2 * x121 + qd3 * x122
+            + qd1 * x116;
+        let cm15 = k23 * (x143 + x144);
+        let cm16 = k23 * (qd2 * x8 + qd3 * x80 + k0 * (qd4 * x98 + qd5 * x127));
+        let cm21 = k23 * (x134 - x135);
+        let cm22 = k23 * (k25 * (qd3 * x70) + qd4 * x100 + qd5 * x129);
         let x145 = qd3 * x51;
-        let x146 = k24 * x145 + qd4 * x101 + qd5 * x130;
-        let x147 = k24 * x145 + qd1 * x75 + k22 * (qd2 * x70)
-            + k2 * (qd4 * x30 + qd5 * x15);
+        let x146 = k22 * x145 + qd5 * x130 + qd4 * x101;
+        let x147 = k2 * (qd4 * x30 + qd5 * x15) + k22 * x145 + k25 * (qd2 * x70)
+            + qd1 * x75;
         let x148 = qd1 * x56;
-        let cm23 = k21 * (x146 + x147 - x148);
+        let cm23 = k23 * (x146 - x148 + x147);
         let x149 = qd4 * (k2 * x5 + x90);
         let x150 = k2 * (qd3 * x30) + x149 + qd5 * x131;
         let x151 = qd6 * x1;
-        let x152 = x149 + qd1 * x93 + qd2 * x100 + qd3 * x101 + qd5 * x103 + k0 * x151;
+        let x152 = k0 * x151 + qd5 * x103 + x149 + qd2 * x100 + qd3 * x101 + qd1 * x93;
         let x153 = qd1 * x35;
-        let cm24 = k21 * (x150 + x152 - x153);
-        let x154 = qd5 * (k24 * x126 + x132);
+        let cm24 = k23 * (x150 - x153 + x152);
+        let x154 = qd5 * (x132 + k22 * x126);
         let x155 = k2 * (qd3 * x15) + qd4 * x103 + x154;
         let x156 = qd6 * x10;
-        let x157 = x154 + qd1 * x121 + qd2 * x129 + qd3 * x130 + qd4 * x131 + k0 * x156;
+        let x157 = k0 * x156 + x154 + qd4 * x131 + qd3 * x130 + qd2 * x129 + qd1 * x121;
         let x158 = qd1 * x23;
-        let cm25 = k21 * (x155 + x157 - x158);
+        let cm25 = k23 * (x155 - x158 + x157);
         let x159 = k0 * (qd4 * x1 + qd5 * x10);
         let x160 = qd1 * x8;
-        let cm26 = k21 * (x159 - x160);
-        let cm31 = k21 * (x137 - x138);
-        let cm32 = k21 * (x146 + x148 - x147);
-        let cm33 = k21 * (qd4 * x99 + qd5 * x128);
+        let cm26 = k23 * (x159 - x160);
+        let cm31 = k23 * (x137 - x138);
+        let cm32 = k23 * (x146 + x148 - x147);
+        let cm33 = k23 * (qd5 * x128 + qd4 * x99);
         let x161 = qd4 * x90;
         let x162 = x161 + qd5 * x118;
-        let x163 = k0 * x151 + x161 + qd1 * x94 + qd2 * x101 + qd3 * x99 + qd5 * x102;
-        let x164 = qd1 * x76 + k2 * (qd2 * x30);
-        let cm34 = k21 * (x162 + x163 - x164);
+        let x163 = k0 * x151 + qd5 * x102 + x161 + qd3 * x99 + qd2 * x101 + qd1 * x94;
+        let x164 = k2 * (qd2 * x30) + qd1 * x76;
+        let cm34 = k23 * (x162 - x164 + x163);
         let x165 = qd5 * x132;
         let x166 = qd4 * x102 + x165;
-        let x167 = k0 * x156 + x165 + qd1 * x122 + qd2 * x130 + qd3 * x128 + qd4 * x118;
-        let x168 = qd1 * x78 + k2 * (qd2 * x15);
-        let cm35 = k21 * (x166 + x167 - x168);
+        let x167 = k0 * x156 + x165 + qd4 * x118 + qd3 * x128 + qd2 * x130 + qd1 * x122;
+        let x168 = k2 * (qd2 * x15) + qd1 * x78;
+        let cm35 = k23 * (x166 - x168 + x167);
         let x169 = qd1 * x80;
-        let cm36 = k21 * (x159 - x169);
-        let cm41 = k21 * (x140 - x141);
-        let cm42 = k21 * (x150 + x153 - x152);
-        let cm43 = k21 * (x162 + x164 - x163);
+        let cm36 = k23 * (x159 - x169);
+        let cm41 = k23 * (x140 - x141);
+        let cm42 = k23 * (x150 + x153 - x152);
+        let cm43 = k23 * (x162 + x164 - x163);
         let cm44 = k6 * (qd5 * x25);
-        let x170 = qd1 * x125 + qd2 * x131 + qd3 * x118 + k28 * (qd4 * x25)
-            - k0 * (qd6 * s5);
-        let x171 = qd1 * x97 + qd2 * x103 + qd3 * x102;
-        let cm45 = k21 * (x170 - x171);
+        let x170 = k28 * (qd4 * x25) - k0 * (qd6 * s5) + qd3 * x118 + qd2 * x131
+            + qd1 * x125;
+        let x171 = qd3 * x102 + qd2 * x103 + qd1 * x97;
+        let cm45 = k23 * (x170 - x171);
         let x172 = qd5 * s5;
-        let x173 = k0 * (qd1 * x98 + qd2 * x1 + qd3 * x1);
-        let cm46 = -k31 * x172 - k21 * x173;
-        let cm51 = k21 * (x143 - x144);
-        let cm52 = k21 * (x155 + x158 - x157);
-        let cm53 = k21 * (x166 + x168 - x167);
-        let cm54 = k21 * (x171 - x170);
-        let x174 = k0 * (qd1 * x127 + qd2 * x10 + qd3 * x10 - qd4 * s5);
-        let cm56 = -k21 * x174;
-        let cm62 = k21 * (x159 + x160);
-        let cm63 = k21 * (x159 + x169);
-        let cm64 = k21 * x173 - k31 * x172;
-        let cm65 = k21 * x174;
+        let x173 = k0 * (qd2 * x1 + qd3 * x1 + qd1 * x98);
+        let cm46 = -k31 * x172 - k23 * x173;
+        let cm51 = k23 * (x143 - x144);
+        let cm52 = k23 * (x155 + x158 - x157);
+        let cm53 = k23 * (x166 + x168 - x167);
+        let cm54 = k23 * (x171 - x170);
+        let x174 = k0 * (qd2 * x10 - qd4 * s5 + qd3 * x10 + qd1 * x127);
+        let cm56 = -k23 * x174;
+        let cm62 = k23 * (x159 + x160);
+        let cm63 = k23 * (x159 + x169);
+        let cm64 = k23 * x173 - k31 * x172;
+        let cm65 = k23 * x174;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -1063,7 +1069,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -1071,21 +1076,23 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k0: Real = ::dh_model::nalgebra::convert(0.0203);
         let k1: Real = ::dh_model::nalgebra::convert(0.4318);
         let k2: Real = ::dh_model::nalgebra::convert(31.9397904);
-        let k3: Real = ::dh_model::nalgebra::convert(12.2625);
-        let k4: Real = ::dh_model::nalgebra::convert(0.028252799999999998);
-        let k5: Real = ::dh_model::nalgebra::convert(1.024164);
-        let k6: Real = ::dh_model::nalgebra::convert(3.4489998000000006);
-        let (s2, c2) = q2.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
+        let k3: Real = ::dh_model::nalgebra::convert(1.024164);
+        let k4: Real = ::dh_model::nalgebra::convert(3.4489998000000006);
+        let k5: Real = ::dh_model::nalgebra::convert(12.2625);
+        let k6: Real = ::dh_model::nalgebra::convert(0.028252799999999998);
         let x1 = q2 + q3;
-        let (s23, c23) = x1.sin_cos();
+        let [(s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::trig::sin_cos([
+            q2,
+            q4,
+            q5,
+            x1,
+        ]);
         let x2 = k0 * c23 - k1 * s23;
-        let x3 = -s5 * (c4 * c23) - c5 * s23;
-        let g2 = k2 * c2 + k3 * (k1 * c2 + x2) + k4 * x3 - k5 * s2 - k6 * s23;
-        let g3 = k3 * x2 + k4 * x3 - k6 * s23;
-        let g4 = k4 * (s5 * (s4 * s23));
-        let g5 = k4 * (-c5 * (c4 * s23) - s5 * c23);
+        let x3 = -c5 * s23 - s5 * (c4 * c23);
+        let g2 = k2 * c2 - k3 * s2 - k4 * s23 + k5 * (k1 * c2 + x2) + k6 * x3;
+        let g3 = k5 * x2 - k4 * s23 + k6 * x3;
+        let g4 = k6 * (s5 * (s4 * s23));
+        let g5 = k6 * (-s5 * c23 - c5 * (c4 * s23));
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
@@ -1108,7 +1115,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         qdd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -1136,17 +1142,17 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k7: Real = ::dh_model::nalgebra::convert(9.81);
         let k8: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
         let k9: Real = ::dh_model::nalgebra::convert(0.011273199);
-        let k10: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
-        let k11: Real = ::dh_model::nalgebra::convert(0.0047376);
+        let k10: Real = ::dh_model::nalgebra::convert(0.0047376);
+        let k11: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
         let k12: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
         let k13: Real = ::dh_model::nalgebra::convert(0.0203);
         let k14: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k15: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k16: Real = ::dh_model::nalgebra::convert(0.00064216);
+        let k15: Real = ::dh_model::nalgebra::convert(0.00064216);
+        let k16: Real = ::dh_model::nalgebra::convert(0.00024216);
         let k17: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
         let k18: Real = ::dh_model::nalgebra::convert(0.0004);
-        let k19: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
-        let k20: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
+        let k19: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
+        let k20: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
         let k21: Real = ::dh_model::nalgebra::convert(0.0013);
         let k22: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
         let k23: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
@@ -1155,11 +1161,13 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k26: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
         let k27: Real = ::dh_model::nalgebra::convert(0.010956925);
         let k28: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+        ]);
         let x1 = qd1 * s2;
         let x2 = qd1 * c2;
         let x3 = qd2 * x2;
@@ -1171,7 +1179,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x9 = -k3 * qd2 - k2 * x1;
         let x10 = k4 * qd2 - k0 * x1 - k3 * x2;
         let x11 = k5 * (x4 - x6) - k6 * (x1 * x1 + x7);
-        let x12 = k7 * s2 + k6 * (x4 + x6) - k5 * (x7 + qd2 * qd2);
+        let x12 = k7 * s2 - k5 * (qd2 * qd2 + x7) + k6 * (x4 + x6);
         let x13 = k7 * c2 + k5 * (qdd2 + x1 * x2) + k6 * (x3 - x5);
         let x14 = c3 * x1 + s3 * x2;
         let x15 = c3 * x2 - s3 * x1;
@@ -1183,68 +1191,67 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x21 = qdd2 + qdd3;
         let x22 = x18 * x18;
         let x23 = x14 * x15;
-        let x24 = x15 * x15 + x22;
+        let x24 = x22 + x15 * x15;
         let x25 = x23 - x21;
         let x26 = x21 + x23;
-        let x27 = x14 * x14 + x22;
-        let x28 = x14 * x18 - x20;
-        let x29 = x19 + x15 * x18;
+        let x27 = x22 + x14 * x14;
+        let x28 = x18 * x14 - x20;
+        let x29 = x18 * x15 + x19;
         let x30 = k8 * x14 - k9 * x15;
-        let x31 = -k10 * x14 - k11 * x18;
-        let x32 = k12 * x18 - k11 * x15;
-        let x33 = x16 + k5 * x25 - k13 * x24;
+        let x31 = -k10 * x18 - k11 * x14;
+        let x32 = k12 * x18 - k10 * x15;
+        let x33 = k5 * x25 - k13 * x24 + x16;
         let x34 = x11 + k13 * x28 + k5 * x29;
-        let x35 = c4 * x14 - s4 * x18;
-        let x36 = -c4 * x18 - s4 * x14;
+        let x35 = c4 * x14 - x18 * s4;
+        let x36 = -x18 * c4 - s4 * x14;
         let x37 = qd4 + x15;
-        let x38 = c4 * x19 + qd4 * x36 - s4 * x21;
+        let x38 = qd4 * x36 - x21 * s4 + c4 * x19;
         let x39 = qdd4 + x20;
-        let x40 = c5 * x35 + s5 * x37;
+        let x40 = s5 * x37 + c5 * x35;
         let x41 = c5 * x37 - s5 * x35;
         let x42 = qd5 - x36;
-        let x43 = c5 * x38 + s5 * x39 + qd5 * x41;
-        let x44 = qdd5 + c4 * x21 + s4 * x19 + qd4 * x35;
+        let x43 = s5 * x39 + qd5 * x41 + c5 * x38;
+        let x44 = qdd5 + x21 * c4 + qd4 * x35 + s4 * x19;
         let x45 = x40 * x41;
-        let x46 = x41 * x42;
+        let x46 = x42 * x41;
         let x47 = x45 - x44;
-        let x48 = x40 * x40 + x42 * x42;
-        let x49 = x43 + x46;
+        let x48 = x42 * x42 + x40 * x40;
+        let x49 = x46 + x43;
         let x50 = qd6 + x41;
-        let x51 = qdd6 + c5 * x39 - s5 * x38 - qd5 * x40;
-        let x52 = (c6 * x40 - s6 * x42) * x50;
-        let x53 = (-c6 * x42 - s6 * x40) * x50;
+        let x51 = qdd6 + c5 * x39 - qd5 * x40 - s5 * x38;
+        let x52 = x50 * (c6 * x40 - s6 * x42);
+        let x53 = x50 * (-c6 * x42 - s6 * x40);
         let tau6 = k14 * x51;
-        let x54 = k15 * x43 + k16 * x46 + k14 * (c6 * x53 + s6 * x52)
-            - k17 * (-c4 * x34 - s4 * x33);
-        let x55 = k14 * x51 - k18 * (x40 * x42);
-        let tau5 = k16 * x44
-            - k17 * (c5 * (c4 * x33 - s4 * x34) + s5 * (x17 + k13 * x26 - k5 * x27))
-            - k15 * x45 - k14 * (s6 * x53 - c6 * x52);
+        let x54 = k15 * x46 + k16 * x43 + k14 * (c6 * x53 + s6 * x52)
+            - k17 * (-s4 * x33 - c4 * x34);
+        let x55 = k14 * x51 - k18 * (x42 * x40);
+        let tau5 = k15 * x44 - k16 * x45 - k14 * (s6 * x53 - c6 * x52)
+            - k17 * (s5 * (k13 * x26 - k5 * x27 + x17) + c5 * (c4 * x33 - s4 * x34));
         let x56 = c5 * x47 + s5 * x48;
         let x57 = k17 * (s5 * x47 - c5 * x48);
-        let x58 = k19 * x38 + k20 * (x36 * x37) + c5 * x54 - s5 * x55;
-        let x59 = -k21 * (x35 * x37) - tau5;
-        let tau4 = k20 * x39 + s5 * x54 + c5 * x55 - k19 * (x35 * x36);
+        let x58 = k19 * (x37 * x36) + k20 * x38 - s5 * x55 + c5 * x54;
+        let x59 = -k21 * (x37 * x35) - tau5;
+        let tau4 = k19 * x39 - k20 * (x35 * x36) + c5 * x55 + s5 * x54;
         let x60 = k17 * (c4 * x56 + s4 * x49);
         let x61 = k17 * (s4 * x56 - c4 * x49);
-        let x62 = k22 * x25 + x60 - k23 * x24;
-        let x63 = k23 * x26 + x57 - k22 * x27;
-        let x64 = k22 * x11 + k8 * x19 + x15 * x32 + c4 * x58 - k9 * x20 - x18 * x31
-            - k5 * x61 - s4 * x59;
-        let x65 = x18 * x30 + tau4 + k13 * x61 - k23 * x11 - k10 * x19 - k11 * x21
-            - x14 * x32;
-        let tau3 = k23 * x17 + k12 * x21 + x14 * x31 + k13 * x57 - k22 * x16 - k11 * x20
-            - x15 * x30 - k5 * x60 - s4 * x58 - c4 * x59;
-        let x66 = s3 * x62 + c3 * x63;
-        let tau2 = k4 * qdd2 + k24 * c2 + x1 * x9 + tau3 + k5 * x66 - k25 * s2 - k0 * x5
-            - k3 * x6 - x2 * x8;
+        let x62 = k22 * x25 - k23 * x24 + x60;
+        let x63 = k23 * x26 - k22 * x27 + x57;
+        let x64 = x15 * x32 - x18 * x31 + k22 * x11 + k8 * x19 - k9 * x20 - k5 * x61
+            + c4 * x58 - s4 * x59;
+        let x65 = x18 * x30 - k10 * x21 - x14 * x32 - k23 * x11 - k11 * x19 + k13 * x61
+            + tau4;
+        let tau3 = k12 * x21 + x14 * x31 - x15 * x30 - k10 * x20 + k23 * x17 - k22 * x16
+            + k13 * x57 - k5 * x60 - s4 * x58 - c4 * x59;
+        let x66 = c3 * x63 + s3 * x62;
+        let tau2 = k4 * qdd2 + k24 * c2 - k25 * s2 + x1 * x9 - k0 * x5 - k3 * x6
+            - x2 * x8 + k5 * x66 + tau3;
         let tau1 = k26 * qdd1
             + s2
-                * (x2 * x10 + c3 * x64 - k0 * qdd2 - k1 * x5 - k2 * x6 - qd2 * x9
-                    - k6 * x66 - s3 * x65)
+                * (-k0 * qdd2 - k1 * x5 - k2 * x6 - qd2 * x9 + x2 * x10 - k6 * x66
+                    - s3 * x65 + c3 * x64)
             + c2
-                * (qd2 * x8 + k5 * x61 + k6 * (c3 * x62 - s3 * x63) + s3 * x64 + c3 * x65
-                    - k3 * qdd2 - k2 * x5 - x1 * x10 - k27 * x28 - k28 * x29);
+                * (-k3 * qdd2 - k2 * x5 + qd2 * x8 - x1 * x10 - k27 * x28 - k28 * x29
+                    + k5 * x61 + k6 * (c3 * x62 - s3 * x63) + c3 * x65 + s3 * x64);
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
@@ -1258,7 +1265,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         tau: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -1281,13 +1287,13 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k2: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
         let k3: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
         let k4: Real = ::dh_model::nalgebra::convert(0.00020216);
-        let k5: Real = ::dh_model::nalgebra::convert(0.00010108);
-        let k6: Real = ::dh_model::nalgebra::convert(0.0017410799999999999);
+        let k5: Real = ::dh_model::nalgebra::convert(0.0017410799999999999);
+        let k6: Real = ::dh_model::nalgebra::convert(0.00010108);
         let k7: Real = ::dh_model::nalgebra::convert(0.00005054);
         let k8: Real = ::dh_model::nalgebra::convert(0.00010054000000000004);
         let k9: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
-        let k10: Real = ::dh_model::nalgebra::convert(2.0);
-        let k11: Real = ::dh_model::nalgebra::convert(0.00054162);
+        let k10: Real = ::dh_model::nalgebra::convert(0.00054162);
+        let k11: Real = ::dh_model::nalgebra::convert(2.0);
         let k12: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
         let k13: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
         let k14: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
@@ -1299,8 +1305,8 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k20: Real = ::dh_model::nalgebra::convert(0.4318);
         let k21: Real = ::dh_model::nalgebra::convert(0.8636);
         let k22: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k23: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let k24: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
+        let k23: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
+        let k24: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
         let k25: Real = ::dh_model::nalgebra::convert(0.6903913435);
         let k26: Real = ::dh_model::nalgebra::convert(0.023751);
         let k27: Real = ::dh_model::nalgebra::convert(1.748114002);
@@ -1309,66 +1315,68 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k30: Real = ::dh_model::nalgebra::convert(0.15005);
         let k31: Real = ::dh_model::nalgebra::convert(9.81);
         let k32: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k33: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k34: Real = ::dh_model::nalgebra::convert(0.00024216);
+        let k33: Real = ::dh_model::nalgebra::convert(0.00024216);
+        let k34: Real = ::dh_model::nalgebra::convert(0.00004);
         let k35: Real = ::dh_model::nalgebra::convert(0.0004);
         let k36: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
         let k37: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
         let k38: Real = ::dh_model::nalgebra::convert(0.0013);
         let k39: Real = ::dh_model::nalgebra::convert(0.010956925);
         let k40: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
-        let k41: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k42: Real = ::dh_model::nalgebra::convert(2.1067640725);
+        let k41: Real = ::dh_model::nalgebra::convert(2.1067640725);
+        let k42: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
         let k43: Real = ::dh_model::nalgebra::convert(1.024164);
         let k44: Real = ::dh_model::nalgebra::convert(37.2347379);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+        ]);
         let x1 = c4 * s5;
         let x2 = s4 * s5;
         let x3 = c4 * c5;
         let x4 = c5 * s4;
         let x5 = k0 * s4 + k1 * x4;
-        let x6 = k0 * c4 + k1 * x3 - k2 * s5;
-        let x7 = k3 * (-s3 * x3 - c3 * s5);
+        let x6 = k0 * c4 - k2 * s5 + k1 * x3;
+        let x7 = k3 * (-c3 * s5 - s3 * x3);
         let x8 = c5 * c5 - s5 * s5;
         let x9 = c5 * s5;
         let x10 = c4 * x9;
         let x11 = k1 * x1 + k4 * x10;
-        let x12 = -k2 * x1 - k5 * x8 + k6;
+        let x12 = -k2 * x1 + k5 - k6 * x8;
         let x13 = -k1 * x2 - k4 * (s4 * x9);
         let x14 = s3 * x2;
         let x15 = k7 * x8 - k8;
         let x16 = (c4 * c4 - s4 * s4) * x15;
         let x17 = k1 * c5 - k2 * x1;
-        let x18 = k9 * x1 + k7 * x8 + x16 + k10 * x17 + k11;
-        let x19 = -k2 * x2 - k10 * ((c4 * s4) * x15);
-        let x20 = k10 * x17 - k12 * c5 - k5 * x8 + k6;
-        let x21 = k7 * x8 + k10 * x17 - x16 + k11;
+        let x18 = k9 * x1 + k10 + k7 * x8 + k11 * x17 + x16;
+        let x19 = -k2 * x2 - k11 * ((c4 * s4) * x15);
+        let x20 = -k12 * c5 + k5 - k6 * x8 + k11 * x17;
+        let x21 = k7 * x8 + k10 + k11 * x17 - x16;
         let x22 = -k3 * x1 + k13;
         let x23 = k3 * c5 + k14;
-        let x24 = k1 * x1 + k4 * x10 - k2 * c5 - k15;
+        let x24 = k1 * x1 - k15 - k2 * c5 + k4 * x10;
         let x25 = x13 - k16;
         let x26 = -k3 * c5 - k14;
         let x27 = s3 * x22;
         let x28 = c3 * x22;
         let x29 = s3 * x26 + x28;
         let x30 = c3 * x19 - s3 * x25;
-        let x31 = s3 * x19 + c3 * x25;
+        let x31 = c3 * x25 + s3 * x19;
         let x32 = x28 - s3 * x23;
-        let x33 = x27 + c3 * x23;
+        let x33 = c3 * x23 + x27;
         let x34 = c3 * c3 - s3 * s3;
         let x35 = c3 * s3;
-        let x36 = x18 + x20 + k17;
-        let x37 = x18 - x20 + k17;
-        let x38 = k18 * (x34 * x37) - k10 * (x24 * x35);
+        let x36 = x20 + k17 + x18;
+        let x37 = x18 + k17 - x20;
+        let x38 = k18 * (x34 * x37) - k11 * (x35 * x24);
         let x39 = k19 * x2 + k20 * x32;
-        let x40 = k18 * x36 + x38 + k10 * x39 - k21 * x32;
-        let x41 = k18 * x36 + k10 * x39 - x38;
-        let pivot1 = k10 * ((x35 * x37 + x24 * x34 - k20 * x33 - k22) * (c2 * s2))
-            + k18 * (x40 + x41 - k23 - (c2 * c2 - s2 * s2) * (x40 - x41 - k23)) + k24;
+        let x40 = k18 * x36 - k21 * x32 + k11 * x39 + x38;
+        let x41 = k18 * x36 + k11 * x39 - x38;
+        let pivot1 = k11 * ((c2 * s2) * (x34 * x24 - k22 - k20 * x33 + x35 * x37)) + k23
+            + k18 * (x40 - k24 + x41 - (c2 * c2 - s2 * s2) * (x40 - k24 - x41));
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
@@ -1377,7 +1385,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x44 = qd2 * x43;
         let x45 = qd2 * x42;
         let x46 = x43 * x43;
-        let x47 = -k25 * qd2 - k23 * x42 - k22 * x43;
+        let x47 = -k25 * qd2 - k24 * x42 - k22 * x43;
         let x48 = -k26 * qd2 - k22 * x42;
         let x49 = k27 * qd2 - k25 * x42 - k26 * x43;
         let x50 = c3 * x42 + s3 * x43;
@@ -1385,133 +1393,132 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x52 = qd2 + qd3;
         let x53 = x52 * x52;
         let x54 = x50 * x51;
-        let x55 = x51 * x51 + x53;
-        let x56 = x50 * x50 + x53;
+        let x55 = x53 + x51 * x51;
+        let x56 = x53 + x50 * x50;
         let x57 = k17 * x50 - k15 * x51;
-        let x58 = -k28 * x50 - k16 * x52;
+        let x58 = -k16 * x52 - k28 * x50;
         let x59 = k29 * x52 - k16 * x51;
-        let x60 = c4 * x50 - s4 * x52;
-        let x61 = -c4 * x52 - s4 * x50;
+        let x60 = c4 * x50 - x52 * s4;
+        let x61 = -x52 * c4 - s4 * x50;
         let x62 = qd4 + x51;
-        let x63 = c5 * x60 + s5 * x62;
+        let x63 = s5 * x62 + c5 * x60;
         let x64 = c5 * x62 - s5 * x60;
         let x65 = qd5 - x61;
         let x66 = x63 * x64;
-        let x67 = x64 * x65;
-        let x68 = x63 * x63 + x65 * x65;
+        let x67 = x65 * x64;
+        let x68 = x65 * x65 + x63 * x63;
         let x69 = qd6 + x64;
-        let x70 = (c6 * x63 - s6 * x65) * x69;
-        let x71 = (-c6 * x65 - s6 * x63) * x69;
+        let x70 = x69 * (c6 * x63 - s6 * x65);
+        let x71 = x69 * (-c6 * x65 - s6 * x63);
         let x72 = k21 * x45 - k30 * (x42 * x42 + x46);
-        let x73 = k31 * s2 - k20 * (x46 + qd2 * qd2);
+        let x73 = k31 * s2 - k20 * (qd2 * qd2 + x46);
         let x74 = k31 * c2 + k20 * (x42 * x43);
-        let x75 = c3 * x73 + s3 * x74;
+        let x75 = s3 * x74 + c3 * x73;
         let x76 = c3 * x74 - s3 * x73;
-        let x77 = qd3 * x51 + c3 * x44 - s3 * x45;
-        let x78 = -qd3 * x50 - c3 * x45 - s3 * x44;
-        let x79 = x50 * x52 - x78;
-        let x80 = x51 * x52 + x77;
-        let x81 = k20 * x54 + x75 - k32 * x55;
+        let x77 = c3 * x44 - s3 * x45 + qd3 * x51;
+        let x78 = -c3 * x45 - s3 * x44 - qd3 * x50;
+        let x79 = x52 * x50 - x78;
+        let x80 = x52 * x51 + x77;
+        let x81 = k20 * x54 - k32 * x55 + x75;
         let x82 = x72 + k32 * x79 + k20 * x80;
         let x83 = qd4 * x61 + c4 * x77;
         let x84 = -qd4 * x60 - s4 * x77;
-        let x85 = qd5 * x64 + c5 * x83 + s5 * x78;
+        let x85 = s5 * x78 + qd5 * x64 + c5 * x83;
         let x86 = c5 * x78 - qd5 * x63 - s5 * x83;
-        let x87 = x66 + x84;
+        let x87 = x84 + x66;
         let x88 = x67 + x85;
-        let x89 = k0 * x67 + k33 * (c6 * x71 + s6 * x70) + k34 * x85
-            - k3 * (-c4 * x82 - s4 * x81);
-        let x90 = k33 * x86 - k35 * (x63 * x65);
-        let x91 = -k34 * x66 - k33 * (s6 * x71 - c6 * x70) - k0 * x84
-            - k3 * (c5 * (c4 * x81 - s4 * x82) + s5 * (k32 * x54 + x76 - k20 * x56));
+        let x89 = k0 * x67 + k33 * x85 - k3 * (-s4 * x81 - c4 * x82)
+            + k34 * (c6 * x71 + s6 * x70);
+        let x90 = k34 * x86 - k35 * (x65 * x63);
+        let x91 = -k0 * x84 - k33 * x66 - k34 * (s6 * x71 - c6 * x70)
+            - k3 * (s5 * (k32 * x54 - k20 * x56 + x76) + c5 * (c4 * x81 - s4 * x82));
         let x92 = s5 * x68 + c5 * x87;
         let x93 = k3 * (s5 * x87 - c5 * x68);
-        let x94 = k36 * (x61 * x62) + k37 * x83 + c5 * x89 - s5 * x90;
-        let x95 = -k38 * (x60 * x62) - x91;
-        let x96 = k36 * x78 + s5 * x89 + c5 * x90 - k37 * (x60 * x61);
+        let x94 = k36 * (x62 * x61) + k37 * x83 - s5 * x90 + c5 * x89;
+        let x95 = -k38 * (x62 * x60) - x91;
+        let x96 = k36 * x78 - k37 * (x60 * x61) + c5 * x90 + s5 * x89;
         let x97 = k3 * (c4 * x92 + s4 * x88);
         let x98 = k3 * (s4 * x92 - c4 * x88);
-        let x99 = k14 * x54 + x97 - k13 * x55;
-        let x100 = k13 * x54 + x93 - k14 * x56;
-        let x101 = x51 * x59 + k14 * x72 + k17 * x77 + c4 * x94 - x52 * x58 - k15 * x78
-            - k20 * x98 - s4 * x95;
-        let x102 = x52 * x57 + x96 + k32 * x98 - x50 * x59 - k13 * x72 - k28 * x77;
-        let x103 = x50 * x58 + k13 * x76 + k32 * x93 - x51 * x57 - k14 * x75 - k16 * x78
+        let x99 = k14 * x54 - k13 * x55 + x97;
+        let x100 = k13 * x54 - k14 * x56 + x93;
+        let x101 = x51 * x59 + k14 * x72 + k17 * x77 - x52 * x58 - k15 * x78 - k20 * x98
+            + c4 * x94 - s4 * x95;
+        let x102 = x52 * x57 - x50 * x59 - k13 * x72 - k28 * x77 + k32 * x98 + x96;
+        let x103 = x50 * x58 - x51 * x57 - k16 * x78 + k13 * x76 - k14 * x75 + k32 * x93
             - k20 * x97 - s4 * x94 - c4 * x95;
-        let x104 = s3 * x99 + c3 * x100;
+        let x104 = c3 * x100 + s3 * x99;
         let x105 = tau1
             - s2
-                * (k22 * x45 + x43 * x49 + c3 * x101 - k23 * x44 - qd2 * x48 - k30 * x104
-                    - s3 * x102)
+                * (k22 * x45 - k24 * x44 - qd2 * x48 + x43 * x49 - k30 * x104 - s3 * x102
+                    + c3 * x101)
             - c2
-                * (qd2 * x47 + k20 * x98 + k30 * (c3 * x99 - s3 * x100) + s3 * x101
-                    + c3 * x102 - k22 * x44 - x42 * x49 - k39 * x79 - k40 * x80);
-        let x106 = (s2 * (x30 - k1 * x2 - k30 * x32 - k25)
-            + c2 * (x31 - k30 * x33 - k26)) / pivot1;
+                * (qd2 * x47 - k22 * x44 - x42 * x49 - k39 * x79 - k40 * x80 + k20 * x98
+                    + k30 * (c3 * x99 - s3 * x100) + c3 * x102 + s3 * x101);
+        let x106 = (s2 * (-k1 * x2 - k25 - k30 * x32 + x30)
+            + c2 * (x31 - k26 - k30 * x33)) / pivot1;
         let x107 = (s2 * (x30 - k30 * x29) + c2 * (k30 * (c3 * x26 - x27) + x31))
             / pivot1;
         let x108 = (s2 * (c3 * x11 - k19 * x14 - s3 * x12)
-            + c2 * (k19 * (c3 * x2) + s3 * x11 + c3 * x12 - k1 * x1)) / pivot1;
-        let x109 = (s2 * (c3 * x5 + k2 * (s3 * x4) - k30 * x7)
-            + c2 * (k19 * (s3 * s5 - c3 * x3) + s3 * x5 - k1 * x4 - k2 * (c3 * x4)))
+            + c2 * (k19 * (c3 * x2) - k1 * x1 + s3 * x11 + c3 * x12)) / pivot1;
+        let x109 = (s2 * (k2 * (s3 * x4) + c3 * x5 - k30 * x7)
+            + c2 * (-k1 * x4 - k2 * (c3 * x4) + k19 * (s3 * s5 - c3 * x3) + s3 * x5))
             / pivot1;
-        let x110 = (k33 * (s2 * (-c3 * x1 - c5 * s3) + c2 * (c3 * c5 - s3 * x1)))
+        let x110 = (k34 * (s2 * (-c5 * s3 - c3 * x1) + c2 * (c3 * c5 - s3 * x1)))
             / pivot1;
         let x111 = pivot1 * x106;
-        let pivot2 = x21 + k10 * x39 - k41 * x2 - x106 * x111 + k42;
+        let pivot2 = x21 + k41 - k42 * x2 + k11 * x39 - x106 * x111;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x112 = (x21 + k20 * x29 - x107 * x111 + k29) / pivot2;
-        let x113 = (x13 + k1 * x14 - x108 * x111) / pivot2;
+        let x112 = (x21 + k29 + k20 * x29 - x107 * x111) / pivot2;
+        let x113 = (k1 * x14 + x13 - x108 * x111) / pivot2;
         let x114 = (x6 + k20 * x7 - x109 * x111) / pivot2;
-        let x115 = (k33 * x2 - x110 * x111) / pivot2;
+        let x115 = (k34 * x2 - x110 * x111) / pivot2;
         let x116 = pivot1 * x107;
         let x117 = pivot2 * x112;
-        let pivot3 = x21 - x107 * x116 - x112 * x117 + k29;
+        let pivot3 = x21 + k29 - x107 * x116 - x112 * x117;
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x118 = (x13 - x108 * x116 - x113 * x117) / pivot3;
         let x119 = (x6 - x109 * x116 - x114 * x117) / pivot3;
-        let x120 = (k33 * x2 - x110 * x116 - x115 * x117) / pivot3;
+        let x120 = (k34 * x2 - x110 * x116 - x115 * x117) / pivot3;
         let x121 = pivot1 * x108;
         let x122 = pivot2 * x113;
         let x123 = pivot3 * x118;
-        let pivot4 = -k5 * x8 - x108 * x121 - x113 * x122 - x118 * x123 + k6;
+        let pivot4 = -k6 * x8 + k5 - x108 * x121 - x113 * x122 - x118 * x123;
         if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x124 = (-x109 * x121 - x114 * x122 - x119 * x123) / pivot4;
-        let x125 = (k33 * c5 - x110 * x121 - x115 * x122 - x120 * x123) / pivot4;
+        let x125 = (k34 * c5 - x110 * x121 - x115 * x122 - x120 * x123) / pivot4;
         let x126 = pivot1 * x109;
         let x127 = pivot2 * x114;
         let x128 = pivot3 * x119;
         let x129 = pivot4 * x124;
-        let pivot5 = -x109 * x126 - x114 * x127 - x119 * x128 - x124 * x129 + k0;
+        let pivot5 = -x109 * x126 + k0 - x114 * x127 - x119 * x128 - x124 * x129;
         if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x130 = (-x110 * x126 - x115 * x127 - x120 * x128 - x125 * x129) / pivot5;
-        let pivot6 = -x110 * (pivot1 * x110) - x115 * (pivot2 * x115)
-            - x120 * (pivot3 * x120) - x125 * (pivot4 * x125) - x130 * (pivot5 * x130)
-            + k33;
+        let pivot6 = -x110 * (pivot1 * x110) + k34 - x115 * (pivot2 * x115)
+            - x120 * (pivot3 * x120) - x125 * (pivot4 * x125) - x130 * (pivot5 * x130);
         if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x131 = tau2 + k43 * s2 + k25 * x44 + x43 * x47 - k44 * c2 - k26 * x45
-            - x42 * x48 - x103 - k20 * x104 - x105 * x106;
-        let x132 = tau3 - x103 - x105 * x107 - x112 * x131;
-        let x133 = tau4 - x96 - x105 * x108 - x113 * x131 - x118 * x132;
-        let x134 = tau5 - x91 - x105 * x109 - x114 * x131 - x119 * x132 - x124 * x133;
-        let qdd6 = (tau6 - k33 * x86 - x105 * x110 - x115 * x131 - x120 * x132
-            - x125 * x133 - x130 * x134) / pivot6;
+        let x131 = tau2 + k43 * s2 - k44 * c2 + k25 * x44 - k26 * x45 - x42 * x48
+            + x43 * x47 - k20 * x104 - x103 - x106 * x105;
+        let x132 = tau3 - x103 - x107 * x105 - x131 * x112;
+        let x133 = tau4 - x96 - x108 * x105 - x131 * x113 - x132 * x118;
+        let x134 = tau5 - x91 - x109 * x105 - x131 * x114 - x132 * x119 - x133 * x124;
+        let qdd6 = (tau6 - k34 * x86 - x110 * x105 - x131 * x115 - x132 * x120
+            - x133 * x125 - x134 * x130) / pivot6;
         let qdd5 = x134 / pivot5 - x130 * qdd6;
-        let qdd4 = x133 / pivot4 - x124 * qdd5 - x125 * qdd6;
-        let qdd3 = x132 / pivot3 - x118 * qdd4 - x119 * qdd5 - x120 * qdd6;
-        let qdd2 = x131 / pivot2 - x112 * qdd3 - x113 * qdd4 - x114 * qdd5 - x115 * qdd6;
-        let qdd1 = x105 / pivot1 - x106 * qdd2 - x107 * qdd3 - x108 * qdd4 - x109 * qdd5
-            - x110 * qdd6;
+        let qdd4 = x133 / pivot4 - x125 * qdd6 - x124 * qdd5;
+        let qdd3 = x132 / pivot3 - x120 * qdd6 - x119 * qdd5 - x118 * qdd4;
+        let qdd2 = x131 / pivot2 - x115 * qdd6 - x114 * qdd5 - x113 * qdd4 - x112 * qdd3;
+        let qdd1 = x105 / pivot1 - x110 * qdd6 - x109 * qdd5 - x108 * qdd4 - x107 * qdd3
+            - x106 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,
@@ -1526,7 +1533,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -1542,38 +1548,40 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k1: Real = ::dh_model::nalgebra::convert(0.15005);
         let k2: Real = ::dh_model::nalgebra::convert(0.0203);
         let k3: Real = ::dh_model::nalgebra::convert(0.175);
-        let k4: Real = ::dh_model::nalgebra::convert(0.00065);
-        let k5: Real = ::dh_model::nalgebra::convert(0.0002);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00002);
-        let k7: Real = ::dh_model::nalgebra::convert(2.4);
-        let k8: Real = ::dh_model::nalgebra::convert(0.18645124000000002);
-        let k9: Real = ::dh_model::nalgebra::convert(0.06767999999999999);
-        let k10: Real = ::dh_model::nalgebra::convert(0.336);
-        let k11: Real = ::dh_model::nalgebra::convert(0.41);
-        let k12: Real = ::dh_model::nalgebra::convert(0.015579999999999998);
-        let k13: Real = ::dh_model::nalgebra::convert(0.00104801);
-        let k14: Real = ::dh_model::nalgebra::convert(0.17);
-        let k15: Real = ::dh_model::nalgebra::convert(0.00015);
-        let k16: Real = ::dh_model::nalgebra::convert(0.045);
-        let k17: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k18: Real = ::dh_model::nalgebra::convert(0.00012108);
-        let k19: Real = ::dh_model::nalgebra::convert(0.5);
-        let k20: Real = ::dh_model::nalgebra::convert(1.0311851499999998);
-        let k21: Real = ::dh_model::nalgebra::convert(0.269178);
-        let k22: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k23: Real = ::dh_model::nalgebra::convert(1.50501635);
-        let k24: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k25: Real = ::dh_model::nalgebra::convert(0.620084);
-        let k26: Real = ::dh_model::nalgebra::convert(0.090474288);
-        let k27: Real = ::dh_model::nalgebra::convert(0.013454288);
-        let k28: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k29: Real = ::dh_model::nalgebra::convert(0.10951999999999999);
-        let k30: Real = ::dh_model::nalgebra::convert(0.1450848);
-        let (s2, c2) = q2.sin_cos();
-        let (s3, c3) = q3.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
+        let k4: Real = ::dh_model::nalgebra::convert(0.1450848);
+        let k5: Real = ::dh_model::nalgebra::convert(0.00065);
+        let k6: Real = ::dh_model::nalgebra::convert(0.06767999999999999);
+        let k7: Real = ::dh_model::nalgebra::convert(0.336);
+        let k8: Real = ::dh_model::nalgebra::convert(0.0002);
+        let k9: Real = ::dh_model::nalgebra::convert(0.00104801);
+        let k10: Real = ::dh_model::nalgebra::convert(2.4);
+        let k11: Real = ::dh_model::nalgebra::convert(0.18645124000000002);
+        let k12: Real = ::dh_model::nalgebra::convert(0.00002);
+        let k13: Real = ::dh_model::nalgebra::convert(0.00015);
+        let k14: Real = ::dh_model::nalgebra::convert(0.5);
+        let k15: Real = ::dh_model::nalgebra::convert(1.0311851499999998);
+        let k16: Real = ::dh_model::nalgebra::convert(0.269178);
+        let k17: Real = ::dh_model::nalgebra::convert(0.0070992);
+        let k18: Real = ::dh_model::nalgebra::convert(1.50501635);
+        let k19: Real = ::dh_model::nalgebra::convert(0.023751);
+        let k20: Real = ::dh_model::nalgebra::convert(0.620084);
+        let k21: Real = ::dh_model::nalgebra::convert(0.090474288);
+        let k22: Real = ::dh_model::nalgebra::convert(0.013454288);
+        let k23: Real = ::dh_model::nalgebra::convert(0.0047376);
+        let k24: Real = ::dh_model::nalgebra::convert(0.10951999999999999);
+        let k25: Real = ::dh_model::nalgebra::convert(0.015579999999999998);
+        let k26: Real = ::dh_model::nalgebra::convert(0.41);
+        let k27: Real = ::dh_model::nalgebra::convert(0.00012108);
+        let k28: Real = ::dh_model::nalgebra::convert(0.17);
+        let k29: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
+        let k30: Real = ::dh_model::nalgebra::convert(0.045);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+            q2,
+            q3,
+            q4,
+            q5,
+            q6,
+        ]);
         let x1 = qd1 * s2;
         let x2 = qd1 * c2;
         let x3 = s3 * x2;
@@ -1581,10 +1589,10 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x5 = c3 * x1 + x3;
         let x6 = x4 - s3 * x1;
         let x7 = qd2 + qd3;
-        let x8 = c4 * x5 - s4 * x7;
-        let x9 = -c4 * x7 - s4 * x5;
+        let x8 = c4 * x5 - x7 * s4;
+        let x9 = -x7 * c4 - s4 * x5;
         let x10 = qd4 + x6;
-        let x11 = c5 * x8 + s5 * x10;
+        let x11 = s5 * x10 + c5 * x8;
         let x12 = c5 * x10 - s5 * x8;
         let x13 = qd5 - x9;
         let x14 = c6 * x11 - s6 * x13;
@@ -1599,25 +1607,24 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x23 = c4 * x20 - s4 * x22;
         let x24 = -c4 * x22 - s4 * x20;
         let x25 = x24 * x24;
-        let x26 = c5 * x23 + s5 * x21;
+        let x26 = s5 * x21 + c5 * x23;
         let x27 = c5 * x21 - s5 * x23;
         let x28 = x27 * x27;
-        let x29 = c6 * x26 + s6 * x24;
+        let x29 = s6 * x24 + c6 * x26;
         let x30 = c6 * x24 - s6 * x26;
-        let kinetic = k3 * (qd1 * qd1) + k4 * (x10 * x10) + k5 * (x13 * x13)
-            + k6 * (x16 * x16) + k7 * (k8 * (x2 * x2) + x18 * x18 + x19 * x19)
-            + x18 * (k9 * x6 - k10 * x7) + k11 * (x23 * x23 + x25 + x21 * x21)
-            + k12 * (x9 * x23 - x8 * x24) + k13 * (x8 * x8 + x9 * x9)
-            + k14 * (x25 + x26 * x26 + x28) + k15 * (x11 * x11 + x12 * x12)
-            + k16 * (x28 + x29 * x29 + x30 * x30) + k17 * (x15 * x29 - x14 * x30)
-            + k18 * (x14 * x14 + x15 * x15)
-            + k19
-                * (x1 * (k20 * x1 - k21 * qd2 - k22 * x2)
-                    + x2 * (k23 * x2 - k24 * qd2 - k22 * x1)
-                    + qd2 * (k25 * qd2 - k21 * x1 - k24 * x2)
-                    + (k26 * (x5 * x5) + x6 * (k27 * x6 - k28 * x7)
-                        + x7 * (k29 * x7 - k28 * x6))) - k9 * (x5 * x19)
-            - k30 * (x2 * x5);
+        let kinetic = k3 * (qd1 * qd1) - k4 * (x2 * x5) + k5 * (x10 * x10)
+            + x18 * (k6 * x6 - k7 * x7) - k6 * (x5 * x19) + k8 * (x13 * x13)
+            + k9 * (x8 * x8 + x9 * x9) + k10 * (k11 * (x2 * x2) + x18 * x18 + x19 * x19)
+            + k12 * (x16 * x16) + k13 * (x11 * x11 + x12 * x12)
+            + k14
+                * (x1 * (k15 * x1 - k16 * qd2 - k17 * x2)
+                    + x2 * (k18 * x2 - k19 * qd2 - k17 * x1)
+                    + qd2 * (k20 * qd2 - k16 * x1 - k19 * x2)
+                    + (k21 * (x5 * x5) + x6 * (k22 * x6 - k23 * x7)
+                        + x7 * (k24 * x7 - k23 * x6))) + k25 * (x9 * x23 - x8 * x24)
+            + k26 * (x21 * x21 + x23 * x23 + x25) + k27 * (x14 * x14 + x15 * x15)
+            + k28 * (x25 + x26 * x26 + x28) + k29 * (x15 * x29 - x14 * x30)
+            + k30 * (x28 + x29 * x29 + x30 * x30);
         kinetic
     }
     /// Straight-line code: 10 additions, 10 multiplications, 0 divisions, 0 square roots, 7 sines and cosines.
@@ -1626,28 +1633,28 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
         let k0: Real = ::dh_model::nalgebra::convert(1.024164);
-        let k1: Real = ::dh_model::nalgebra::convert(31.9397904);
-        let k2: Real = ::dh_model::nalgebra::convert(3.4489998000000006);
-        let k3: Real = ::dh_model::nalgebra::convert(12.2625);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k5: Real = ::dh_model::nalgebra::convert(0.4318);
+        let k1: Real = ::dh_model::nalgebra::convert(146.31248105999998);
+        let k2: Real = ::dh_model::nalgebra::convert(31.9397904);
+        let k3: Real = ::dh_model::nalgebra::convert(3.4489998000000006);
+        let k4: Real = ::dh_model::nalgebra::convert(12.2625);
+        let k5: Real = ::dh_model::nalgebra::convert(0.0203);
         let k6: Real = ::dh_model::nalgebra::convert(0.6718299999999999);
-        let k7: Real = ::dh_model::nalgebra::convert(0.028252799999999998);
-        let k8: Real = ::dh_model::nalgebra::convert(146.31248105999998);
-        let (s2, c2) = q2.sin_cos();
-        let c4 = q4.cos();
-        let (s5, c5) = q5.sin_cos();
+        let k7: Real = ::dh_model::nalgebra::convert(0.4318);
+        let k8: Real = ::dh_model::nalgebra::convert(0.028252799999999998);
         let x1 = q2 + q3;
-        let (s23, c23) = x1.sin_cos();
-        let potential = k0 * c2 + k1 * s2 + k2 * c23
-            + k3 * (k4 * s23 + k5 * (s2 + c23) + k6) + k7 * (c5 * c23 - s5 * (c4 * s23))
-            + k8;
+        let [(s2, c2), (_, c4), (s5, c5), (s23, c23)] = ::dh_model::trig::sin_cos([
+            q2,
+            q4,
+            q5,
+            x1,
+        ]);
+        let potential = k0 * c2 + k1 + k2 * s2 + k3 * c23
+            + k4 * (k5 * s23 + k6 + k7 * (s2 + c23)) + k8 * (c5 * c23 - s5 * (c4 * s23));
         potential
     }
 }

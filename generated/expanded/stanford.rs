@@ -173,7 +173,6 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
@@ -183,35 +182,37 @@ impl ::dh_model::Robot<6> for Stanford {
         let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
         let k1: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
         let k2: Real = ::dh_model::nalgebra::convert(0.412);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let x1 = c1 * c2;
-        let x2 = c1 * s2;
-        let x3 = c2 * s1;
-        let x4 = s1 * s2;
-        let x5 = q4 - k0;
-        let (s4o, c4o) = x5.sin_cos();
-        let x6 = x1 * c4o - s1 * s4o;
-        let x7 = -x1 * s4o - s1 * c4o;
-        let x8 = x3 * c4o + c1 * s4o;
-        let x9 = c1 * c4o - x3 * s4o;
+        let x1 = q4 - k0;
+        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q5,
+            q6,
+            x1,
+        ]);
+        let x2 = c1 * c2;
+        let x3 = c1 * s2;
+        let x4 = c2 * s1;
+        let x5 = s1 * s2;
+        let x6 = x2 * c4o - s1 * s4o;
+        let x7 = -x2 * s4o - s1 * c4o;
+        let x8 = x4 * c4o + c1 * s4o;
+        let x9 = c1 * c4o - x4 * s4o;
         let x10 = s2 * c4o;
         let x11 = s2 * s4o;
-        let x12 = c5 * x6 - s5 * x2;
-        let x13 = c5 * x8 - s5 * x4;
-        let x14 = -c5 * x10 - c2 * s5;
+        let x12 = c5 * x6 - s5 * x3;
+        let x13 = c5 * x8 - s5 * x5;
+        let x14 = -c2 * s5 - c5 * x10;
         ::dh_model::nalgebra::Matrix4::new(
-            c6 * x12 + s6 * x7,
+            s6 * x7 + c6 * x12,
             c6 * x7 - s6 * x12,
-            s5 * x6 + c5 * x2,
-            q3 * x2 - k1 * s1,
-            c6 * x13 + s6 * x9,
+            c5 * x3 + s5 * x6,
+            q3 * x3 - k1 * s1,
+            s6 * x9 + c6 * x13,
             c6 * x9 - s6 * x13,
-            s5 * x8 + c5 * x4,
-            k1 * c1 + q3 * x4,
-            c6 * x14 + s6 * x11,
+            c5 * x5 + s5 * x8,
+            k1 * c1 + q3 * x5,
+            s6 * x11 + c6 * x14,
             c6 * x11 - s6 * x14,
             c2 * c5 - s5 * x10,
             q3 * c2 + k2,
@@ -227,50 +228,51 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 6] {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
         let q6 = q[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.412);
-        let k1: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
-        let k2: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
+        let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
+        let k1: Real = ::dh_model::nalgebra::convert(0.412);
+        let k2: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
         let k3: Real = ::dh_model::nalgebra::convert(1.0);
         let k4: Real = ::dh_model::nalgebra::convert(0.154);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let x1 = -s1;
-        let x2 = -s2;
-        let x3 = c1 * c2;
-        let x4 = c1 * s2;
-        let x5 = c2 * s1;
-        let x6 = s1 * s2;
-        let x7 = q3 * c2 + k0;
-        let x8 = q3 * x4 - k1 * s1;
-        let x9 = k1 * c1 + q3 * x6;
-        let x10 = q4 - k2;
-        let (s4o, c4o) = x10.sin_cos();
-        let x11 = x3 * c4o - s1 * s4o;
-        let x12 = -x3 * s4o - s1 * c4o;
-        let x13 = x5 * c4o + c1 * s4o;
-        let x14 = c1 * c4o - x5 * s4o;
+        let x1 = q4 - k0;
+        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q5,
+            q6,
+            x1,
+        ]);
+        let x2 = -s1;
+        let x3 = -s2;
+        let x4 = c1 * c2;
+        let x5 = c1 * s2;
+        let x6 = c2 * s1;
+        let x7 = s1 * s2;
+        let x8 = q3 * c2 + k1;
+        let x9 = q3 * x5 - k2 * s1;
+        let x10 = k2 * c1 + q3 * x7;
+        let x11 = x4 * c4o - s1 * s4o;
+        let x12 = -x4 * s4o - s1 * c4o;
+        let x13 = x6 * c4o + c1 * s4o;
+        let x14 = c1 * c4o - x6 * s4o;
         let x15 = s2 * c4o;
         let x16 = s2 * s4o;
-        let x17 = c5 * x11 - s5 * x4;
-        let x18 = c5 * x13 - s5 * x6;
-        let x19 = -c5 * x15 - c2 * s5;
-        let x20 = s5 * x11 + c5 * x4;
-        let x21 = s5 * x13 + c5 * x6;
+        let x17 = c5 * x11 - s5 * x5;
+        let x18 = c5 * x13 - s5 * x7;
+        let x19 = -c2 * s5 - c5 * x15;
+        let x20 = c5 * x5 + s5 * x11;
+        let x21 = c5 * x7 + s5 * x13;
         let x22 = c2 * c5 - s5 * x15;
         [
             ::dh_model::nalgebra::Matrix4::new(
                 c1,
                 ::dh_model::nalgebra::zero::<Real>(),
-                x1,
+                x2,
                 ::dh_model::nalgebra::zero::<Real>(),
                 s1,
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -279,25 +281,25 @@ impl ::dh_model::Robot<6> for Stanford {
                 ::dh_model::nalgebra::zero::<Real>(),
                 -k3,
                 ::dh_model::nalgebra::zero::<Real>(),
-                k0,
+                k1,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                x3,
-                x1,
                 x4,
-                -k4 * s1,
-                x5,
-                c1,
-                x6,
-                k4 * c1,
                 x2,
+                x5,
+                -k4 * s1,
+                x6,
+                c1,
+                x7,
+                k4 * c1,
+                x3,
                 ::dh_model::nalgebra::zero::<Real>(),
                 c2,
-                k0,
+                k1,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -305,17 +307,17 @@ impl ::dh_model::Robot<6> for Stanford {
             ),
             ::dh_model::nalgebra::Matrix4::new(
                 s1,
-                x3,
                 x4,
-                x8,
-                -c1,
                 x5,
-                x6,
                 x9,
-                ::dh_model::nalgebra::zero::<Real>(),
-                x2,
-                c2,
+                -c1,
+                x6,
                 x7,
+                x10,
+                ::dh_model::nalgebra::zero::<Real>(),
+                x3,
+                c2,
+                x8,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -323,17 +325,17 @@ impl ::dh_model::Robot<6> for Stanford {
             ),
             ::dh_model::nalgebra::Matrix4::new(
                 x11,
-                -x4,
+                -x5,
                 x12,
-                x8,
-                x13,
-                -x6,
-                x14,
                 x9,
+                x13,
+                -x7,
+                x14,
+                x10,
                 -x15,
                 -c2,
                 x16,
-                x7,
+                x8,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -343,33 +345,33 @@ impl ::dh_model::Robot<6> for Stanford {
                 x17,
                 x12,
                 x20,
-                x8,
+                x9,
                 x18,
                 x14,
                 x21,
-                x9,
+                x10,
                 x19,
                 x16,
                 x22,
-                x7,
+                x8,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                c6 * x17 + s6 * x12,
+                s6 * x12 + c6 * x17,
                 c6 * x12 - s6 * x17,
                 x20,
-                x8,
-                c6 * x18 + s6 * x14,
+                x9,
+                s6 * x14 + c6 * x18,
                 c6 * x14 - s6 * x18,
                 x21,
-                x9,
-                c6 * x19 + s6 * x16,
+                x10,
+                s6 * x16 + c6 * x19,
                 c6 * x16 - s6 * x19,
                 x22,
-                x7,
+                x8,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -383,47 +385,48 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
-        let k0: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
-        let k1: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
+        let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
+        let k1: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
         let k2: Real = ::dh_model::nalgebra::convert(0.154);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let x1 = c1 * c2;
-        let x2 = c1 * s2;
-        let x3 = c2 * s1;
-        let x4 = s1 * s2;
-        let x5 = q3 * c2;
-        let x6 = q3 * x2 - k0 * s1;
-        let x7 = k0 * c1 + q3 * x4;
-        let x8 = q4 - k1;
-        let (s4o, c4o) = x8.sin_cos();
+        let x1 = q4 - k0;
+        let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q5,
+            x1,
+        ]);
+        let x2 = c1 * c2;
+        let x3 = c1 * s2;
+        let x4 = c2 * s1;
+        let x5 = s1 * s2;
+        let x6 = q3 * c2;
+        let x7 = q3 * x3 - k1 * s1;
+        let x8 = k1 * c1 + q3 * x5;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
             6,
         >::from_row_slice(
             &[
-                -x7,
-                c1 * x5,
-                x2,
+                -x8,
+                c1 * x6,
+                x3,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x6,
-                s1 * x5,
-                x4,
+                x7,
+                s1 * x6,
+                x5,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                -s1 * (x7 - k2 * c1) - c1 * (k2 * s1 + x6),
+                -s1 * (x8 - k2 * c1) - c1 * (k2 * s1 + x7),
                 c2,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -431,15 +434,15 @@ impl ::dh_model::Robot<6> for Stanford {
                 ::dh_model::nalgebra::zero::<Real>(),
                 -s1,
                 ::dh_model::nalgebra::zero::<Real>(),
-                x2,
-                -x1 * s4o - s1 * c4o,
-                s5 * (x1 * c4o - s1 * s4o) + c5 * x2,
+                x3,
+                -x2 * s4o - s1 * c4o,
+                c5 * x3 + s5 * (x2 * c4o - s1 * s4o),
                 ::dh_model::nalgebra::zero::<Real>(),
                 c1,
                 ::dh_model::nalgebra::zero::<Real>(),
-                x4,
-                c1 * c4o - x3 * s4o,
-                s5 * (x3 * c4o + c1 * s4o) + c5 * x4,
+                x5,
+                c1 * c4o - x4 * s4o,
+                c5 * x5 + s5 * (x4 * c4o + c1 * s4o),
                 ::dh_model::nalgebra::one::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -460,56 +463,57 @@ impl ::dh_model::Robot<6> for Stanford {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
     ) {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
         let q6 = q[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
-        let k1: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
+        let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
+        let k1: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
         let k2: Real = ::dh_model::nalgebra::convert(0.412);
         let k3: Real = ::dh_model::nalgebra::convert(0.154);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
-        let x1 = c1 * c2;
-        let x2 = c1 * s2;
-        let x3 = c2 * s1;
-        let x4 = s1 * s2;
-        let x5 = q3 * c2;
-        let x6 = q3 * x2 - k0 * s1;
-        let x7 = k0 * c1 + q3 * x4;
-        let x8 = q4 - k1;
-        let (s4o, c4o) = x8.sin_cos();
-        let x9 = x1 * c4o - s1 * s4o;
-        let x10 = -x1 * s4o - s1 * c4o;
-        let x11 = x3 * c4o + c1 * s4o;
-        let x12 = c1 * c4o - x3 * s4o;
+        let x1 = q4 - k0;
+        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::trig::sin_cos([
+            q1,
+            q2,
+            q5,
+            q6,
+            x1,
+        ]);
+        let x2 = c1 * c2;
+        let x3 = c1 * s2;
+        let x4 = c2 * s1;
+        let x5 = s1 * s2;
+        let x6 = q3 * c2;
+        let x7 = q3 * x3 - k1 * s1;
+        let x8 = k1 * c1 + q3 * x5;
+        let x9 = x2 * c4o - s1 * s4o;
+        let x10 = -x2 * s4o - s1 * c4o;
+        let x11 = x4 * c4o + c1 * s4o;
+        let x12 = c1 * c4o - x4 * s4o;
         let x13 = s2 * c4o;
         let x14 = s2 * s4o;
-        let x15 = c5 * x9 - s5 * x2;
-        let x16 = c5 * x11 - s5 * x4;
-        let x17 = -c5 * x13 - c2 * s5;
-        let x18 = s5 * x9 + c5 * x2;
-        let x19 = s5 * x11 + c5 * x4;
+        let x15 = c5 * x9 - s5 * x3;
+        let x16 = c5 * x11 - s5 * x5;
+        let x17 = -c2 * s5 - c5 * x13;
+        let x18 = c5 * x3 + s5 * x9;
+        let x19 = c5 * x5 + s5 * x11;
         let x20 = c2 * c5 - s5 * x13;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                c6 * x15 + s6 * x10,
+                s6 * x10 + c6 * x15,
                 c6 * x10 - s6 * x15,
                 x18,
-                x6,
-                c6 * x16 + s6 * x12,
+                x7,
+                s6 * x12 + c6 * x16,
                 c6 * x12 - s6 * x16,
                 x19,
-                x7,
-                c6 * x17 + s6 * x14,
+                x8,
+                s6 * x14 + c6 * x17,
                 c6 * x14 - s6 * x17,
                 x20,
-                x5 + k2,
+                x6 + k2,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -521,20 +525,20 @@ impl ::dh_model::Robot<6> for Stanford {
                 6,
             >::from_row_slice(
                 &[
-                    -x7,
-                    c1 * x5,
-                    x2,
+                    -x8,
+                    c1 * x6,
+                    x3,
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x6,
-                    s1 * x5,
-                    x4,
+                    x7,
+                    s1 * x6,
+                    x5,
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    -s1 * (x7 - k3 * c1) - c1 * (k3 * s1 + x6),
+                    -s1 * (x8 - k3 * c1) - c1 * (k3 * s1 + x7),
                     c2,
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -542,13 +546,13 @@ impl ::dh_model::Robot<6> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     -s1,
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x2,
+                    x3,
                     x10,
                     x18,
                     ::dh_model::nalgebra::zero::<Real>(),
                     c1,
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x4,
+                    x5,
                     x12,
                     x19,
                     ::dh_model::nalgebra::one::<Real>(),
@@ -567,7 +571,6 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -583,8 +586,8 @@ impl ::dh_model::Robot<6> for Stanford {
         let k8: Real = ::dh_model::nalgebra::convert(0.829929975);
         let k9: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
         let k10: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
-        let k11: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k12: Real = ::dh_model::nalgebra::convert(0.154);
+        let k11: Real = ::dh_model::nalgebra::convert(0.154);
+        let k12: Real = ::dh_model::nalgebra::convert(0.0203);
         let k13: Real = ::dh_model::nalgebra::convert(0.31182820750000007);
         let k14: Real = ::dh_model::nalgebra::convert(0.20754142750000004);
         let k15: Real = ::dh_model::nalgebra::convert(0.00213948);
@@ -601,12 +604,10 @@ impl ::dh_model::Robot<6> for Stanford {
         let k26: Real = ::dh_model::nalgebra::convert(0.8385961972999895);
         let k27: Real = ::dh_model::nalgebra::convert(0.018);
         let k28: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k29: Real = ::dh_model::nalgebra::convert(0.008000000000000007);
+        let k29: Real = ::dh_model::nalgebra::convert(4.639522714499999);
         let k30: Real = ::dh_model::nalgebra::convert(0.308);
-        let k31: Real = ::dh_model::nalgebra::convert(4.639522714499999);
-        let (s2, c2) = q2.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
+        let k31: Real = ::dh_model::nalgebra::convert(0.008000000000000007);
+        let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::trig::sin_cos([q2, q4, q5]);
         let m46 = k0 * c5;
         let x1 = c4 * s5;
         let x2 = s4 * s5;
@@ -617,7 +618,7 @@ impl ::dh_model::Robot<6> for Stanford {
         let x3 = c5 * s4;
         let m25 = k3 * s4 + k2 * x1 + k1 * (q3 * x3);
         let m15 = c2 * (k4 * x3 - k2 * c5) - k5 * (c2 * x3 - s2 * s5)
-            - s2 * (k3 * c4 + k4 * s5 + k1 * (q3 * (c4 * c5)) - k2 * x2);
+            - s2 * (k3 * c4 + k4 * s5 - k2 * x2 + k1 * (q3 * (c4 * c5)));
         let x4 = c5 * c5 - s5 * s5;
         let x5 = c5 * s5;
         let x6 = -k2 * c5 - k6;
@@ -626,32 +627,31 @@ impl ::dh_model::Robot<6> for Stanford {
         let x8 = -k10 * (c4 * x5) - s4 * x6;
         let x9 = c4 * x6 - k10 * (s4 * x5);
         let m24 = q3 * x7 - x8;
-        let m14 = c2 * (k11 * x7 - k7 * x4 + k8) - k12 * (c2 * x7)
-            - s2 * (x9 + q3 * (-k9 * c4 - k1 * x2));
+        let m14 = -k11 * (c2 * x7) - s2 * (x9 + q3 * (-k9 * c4 - k1 * x2))
+            + c2 * (k12 * x7 + k8 - k7 * x4);
         let x10 = k9 * c4 + k1 * x2;
         let x11 = c4 * c4 - s4 * s4;
         let x12 = c4 * s4;
         let x13 = k13 * x4 - k14;
-        let x14 = x11 * x13 + k15 * (s5 * x12);
-        let x15 = k13 * x4 + x14 + k16;
-        let x16 = k13 * x4 + k17 * x7 - x14 + k16;
+        let x14 = k15 * (s5 * x12) + x11 * x13;
+        let x15 = k13 * x4 + k16 + x14;
+        let x16 = k13 * x4 + k16 + k17 * x7 - x14;
         let x17 = -x7 - k18;
         let m23 = -x10;
         let m13 = -k19 * s2 - s2 * x17;
-        let x18 = x15 + x16 + k20;
-        let x19 = x15 - x16 - k21;
+        let x18 = x15 + k20 + x16;
+        let x19 = x15 - k21 - x16;
         let x20 = q3 * (-k1 * c5 + k22);
         let x21 = q3 * q3;
         let x22 = k23 * x21 - k24 * x20;
-        let x23 = k25 * (x18 - x19) + x22;
-        let x24 = k17 * x7 + k24 * x20 + x22 - k7 * x4 - k23 * x21 + k26;
-        let m22 = k25 * (x18 + x19) + x22 + k27;
-        let m12 = s2 * (k24 * (x12 * x13) - k11 * x10 - k2 * (s5 * x11))
-            - k12 * (-c2 * (-k23 * q3 - k1 * c5 + k22) - s2 * x10)
-            - c2 * (x8 + q3 * x17 - k4 * c5 + k28);
-        let m11 = k24 * ((q3 * x10 - x9) * (c2 * s2))
-            + k25 * (x23 + x24 + k29 - (c2 * c2 - s2 * s2) * (x23 - x24 + k29))
-            - k30 * x7 + k31;
+        let x23 = x22 + k25 * (x18 - x19);
+        let x24 = -k23 * x21 + k26 - k7 * x4 + k17 * x7 + k24 * x20 + x22;
+        let m22 = x22 + k27 + k25 * (x18 + x19);
+        let m12 = s2 * (-k12 * x10 - k2 * (s5 * x11) + k24 * (x12 * x13))
+            - k11 * (-c2 * (-k23 * q3 + k22 - k1 * c5) - s2 * x10)
+            - c2 * (x8 + k28 - k4 * c5 + q3 * x17);
+        let m11 = k24 * ((c2 * s2) * (q3 * x10 - x9)) + k29 - k30 * x7
+            + k25 * (x24 + k31 + x23 - (c2 * c2 - s2 * s2) * (x23 + k31 - x24));
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -704,7 +704,6 @@ impl ::dh_model::Robot<6> for Stanford {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -726,23 +725,23 @@ impl ::dh_model::Robot<6> for Stanford {
         let k8: Real = ::dh_model::nalgebra::convert(1.0374714025);
         let k9: Real = ::dh_model::nalgebra::convert(0.0406);
         let k10: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k11: Real = ::dh_model::nalgebra::convert(0.6236564150000001);
-        let k12: Real = ::dh_model::nalgebra::convert(0.5);
-        let k13: Real = ::dh_model::nalgebra::convert(358.3353249623);
-        let k14: Real = ::dh_model::nalgebra::convert(0.002666222300007348);
-        let k15: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k16: Real = ::dh_model::nalgebra::convert(2.0);
-        let k17: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k18: Real = ::dh_model::nalgebra::convert(0.8305961972999895);
+        let k11: Real = ::dh_model::nalgebra::convert(6.470000000000001);
+        let k12: Real = ::dh_model::nalgebra::convert(0.8305961972999895);
+        let k13: Real = ::dh_model::nalgebra::convert(0.6236564150000001);
+        let k14: Real = ::dh_model::nalgebra::convert(2.0);
+        let k15: Real = ::dh_model::nalgebra::convert(27.49911);
+        let k16: Real = ::dh_model::nalgebra::convert(0.5);
+        let k17: Real = ::dh_model::nalgebra::convert(358.3353249623);
+        let k18: Real = ::dh_model::nalgebra::convert(0.002666222300007348);
         let k19: Real = ::dh_model::nalgebra::convert(0.99638);
         let k20: Real = ::dh_model::nalgebra::convert(0.154);
         let k21: Real = ::dh_model::nalgebra::convert(0.0203);
         let k22: Real = ::dh_model::nalgebra::convert(0.829929975);
-        let k23: Real = ::dh_model::nalgebra::convert(1.24501283);
-        let k24: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
+        let k23: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
+        let k24: Real = ::dh_model::nalgebra::convert(1.24501283);
         let k25: Real = ::dh_model::nalgebra::convert(12.940000000000001);
-        let k26: Real = ::dh_model::nalgebra::convert(1.58886);
-        let k27: Real = ::dh_model::nalgebra::convert(54.99822);
+        let k26: Real = ::dh_model::nalgebra::convert(54.99822);
+        let k27: Real = ::dh_model::nalgebra::convert(1.58886);
         let k28: Real = ::dh_model::nalgebra::convert(4.0);
         let k29: Real = ::dh_model::nalgebra::convert(0.2877);
         let k30: Real = ::dh_model::nalgebra::convert(0.00427896);
@@ -755,15 +754,13 @@ impl ::dh_model::Robot<6> for Stanford {
         let k37: Real = ::dh_model::nalgebra::convert(0.0003);
         let k38: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
         let k39: Real = ::dh_model::nalgebra::convert(0.00015);
-        let (s2, c2) = q2.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
+        let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::trig::sin_cos([q2, q4, q5]);
         let x1 = c2 * s5;
         let x2 = c4 * s5;
         let x3 = s4 * s5;
         let x4 = c2 * x3;
         let x5 = c5 * s2;
-        let x6 = x4 + x5;
+        let x6 = x5 + x4;
         let x7 = c4 * c5;
         let x8 = c5 * s4;
         let x9 = q3 * x7;
@@ -786,148 +783,149 @@ impl ::dh_model::Robot<6> for Stanford {
         let x26 = k5 * x12 - k6;
         let x27 = x24 * x26;
         let x28 = s5 * x25;
-        let x29 = x27 + k7 * x28;
-        let x30 = k5 * x12 + x29 + k8;
+        let x29 = k7 * x28 + x27;
+        let x30 = k5 * x12 + k8 + x29;
         let x31 = x25 * x26;
         let x32 = s5 * x24;
-        let x33 = k5 * x12 + k9 * x16 - x29 + k8;
+        let x33 = k5 * x12 + k8 + k9 * x16 - x29;
         let x34 = -x16 - k10;
         let x35 = c2 * c2 - s2 * s2;
         let x36 = c2 * s2;
-        let x37 = -x36
-            * (k11 * x12 + k12 * (x30 + x33 + k13 - (x30 - x33 - k14)) + k15 * (q3 * q3)
-                - k9 * x16 - k16 * (q3 * (-k3 * c5 + k17)) - k18)
-            - (q3 * x23 - x20) * x35;
+        let x37 = -x35 * (q3 * x23 - x20)
+            - x36
+                * (k11 * (q3 * q3) - k12 + k13 * x12 - k9 * x16
+                    - k14 * (q3 * (-k3 * c5 + k15))
+                    + k16 * (x30 + k17 + x33 - (x30 - k18 - x33)));
         let x38 = -k19 * c2 - c2 * x34;
-        let x39 = k20 * x22 - c2 * (x20 + x21) - s2 * (k21 * x16 - k11 * x12 + k22);
+        let x39 = k20 * x22 - c2 * (x20 + x21) - s2 * (k21 * x16 + k22 - k13 * x12);
         let x40 = k3 * (-x1 - x11);
-        let x41 = -c2 * (k23 * c4 + k24 * s5 + k3 * x9 - k0 * x3)
-            - s2 * (k24 * x8 - k0 * c5) - k20 * x40;
-        let x42 = k25 * q3 + k26 * c5 - k27;
-        let x43 = x42 - k25 * q3 - k26 * c5 + k27;
-        let x44 = k16 * (x23 * x36) + k12 * (x42 + x43 - x35 * (x42 - x43));
+        let x41 = -s2 * (k23 * x8 - k0 * c5)
+            - c2 * (k24 * c4 + k23 * s5 - k0 * x3 + k3 * x9) - k20 * x40;
+        let x42 = k25 * q3 - k26 + k27 * c5;
+        let x43 = -k25 * q3 + k26 - k27 * c5 + x42;
+        let x44 = k14 * (x36 * x23) + k16 * (x42 + x43 - x35 * (x42 - x43));
         let x45 = s2 * x15;
         let x46 = s2 * x7;
         let x47 = k7 * x32 - k28 * x31;
         let x48 = k9 * x15 - x47;
         let x49 = x47 + x48;
         let x50 = x47 - x48;
-        let x51 = k12 * (x49 - x50);
-        let x52 = k16 * ((q3 * x16 - x19) * x36) + k12 * (x51 - x35 * (x51 - k9 * x15))
-            - k29 * x15;
+        let x51 = k16 * (x49 - x50);
+        let x52 = k14 * (x36 * (q3 * x16 - x19)) - k29 * x15
+            + k16 * (x51 - x35 * (x51 - k9 * x15));
         let x53 = k4 * x17 - x18;
-        let x54 = k20 * x22 + s2 * (k16 * x27 + k30 * x28 - k21 * x16)
-            - c2 * (x53 - x21);
+        let x54 = k20 * x22 - c2 * (x53 - x21)
+            + s2 * (k30 * x28 - k21 * x16 + k14 * x27);
         let x55 = c2 * x7;
-        let x56 = -k31 * x55 - s2 * (-k23 * s4 - k0 * x2 - k3 * x10);
+        let x56 = -k31 * x55 - s2 * (-k24 * s4 - k0 * x2 - k3 * x10);
         let x57 = s2 * x2;
         let x58 = x49 + x50;
-        let x59 = k23 * c4 + k3 * x9 - k0 * x3;
+        let x59 = k24 * c4 - k0 * x3 + k3 * x9;
         let x60 = k7 * (c5 * x25) - k4 * (x13 * x24);
         let x61 = x60 - k4 * x13;
         let x62 = k32 * x7 - k4 * x13 - x60;
         let x63 = x61 + x62;
         let x64 = x61 - x62;
         let x65 = q3 * s5;
-        let x66 = k12 * (x63 - x64) - k26 * x65;
+        let x66 = k16 * (x63 - x64) - k27 * x65;
         let x67 = k32 * x7 + k33 * x13;
         let x68 = k0 * x2 - k4 * (s4 * x12);
-        let x69 = k16 * (x36 * (k3 * x10 - x68)) + k12 * (x66 + x67 - x35 * (x66 - x67))
-            - k34 * x7;
+        let x69 = k14 * (x36 * (k3 * x10 - x68)) - k34 * x7
+            + k16 * (x67 + x66 - x35 * (x66 - x67));
         let x70 = -k0 * x3 - k4 * (c4 * x12);
-        let x71 = s2 * (-k24 * x8 - k33 * (x13 * x25) - k0 * (c5 * x24)) - k20 * x40
-            - c2 * (k24 * s5 + x70 - k3 * x9);
-        let x72 = c2 * (k24 * x7 + k33 * x13) - k35 * x55 - s2 * (x68 - k3 * x10);
+        let x71 = s2 * (-k23 * x8 - k33 * (x13 * x25) - k0 * (c5 * x24)) - k20 * x40
+            - c2 * (k23 * s5 - k3 * x9 + x70);
+        let x72 = c2 * (k23 * x7 + k33 * x13) - k35 * x55 - s2 * (x68 - k3 * x10);
         let x73 = x1 + x11;
-        let x74 = k12 * (x63 + x64) - k26 * x65;
+        let x74 = k16 * (x63 + x64) - k27 * x65;
         let x75 = k3 * x9 - x70;
-        let cm11 = k12 * (qd3 * x44 + qd4 * x52 + qd5 * x69 - k16 * (qd2 * x37));
+        let cm11 = k16 * (qd3 * x44 + qd5 * x69 - k14 * (qd2 * x37) + qd4 * x52);
         let x76 = qd2
-            * (c2 * (k16 * x31 - k21 * x23 - k0 * x32)
-                + s2 * (x19 + q3 * x34 - k24 * c5 + k36)
-                - k20 * (s2 * (-k15 * q3 - k3 * c5 + k17) - c2 * x23));
+            * (c2 * (-k21 * x23 - k0 * x32 + k14 * x31)
+                - k20 * (s2 * (-k11 * q3 + k15 - k3 * c5) - c2 * x23)
+                + s2 * (x19 + k36 - k23 * c5 + q3 * x34));
         let x77 = qd3 * x38;
-        let x78 = x76 + x77 + qd4 * x54 + qd5 * x71;
-        let x79 = x76 + x77 + qd4 * x39 + qd5 * x41 - k16 * (qd1 * x37)
-            - k37 * (qd6 * x6);
-        let cm12 = k12 * (x78 + x79);
+        let x78 = x77 + qd5 * x71 + qd4 * x54 + x76;
+        let x79 = x77 - k37 * (qd6 * x6) + qd5 * x41 + qd4 * x39 + x76
+            - k14 * (qd1 * x37);
+        let cm12 = k16 * (x78 + x79);
         let x80 = qd2 * x38;
         let x81 = qd4 * x45;
         let x82 = qd5 * x46;
-        let x83 = x80 + x81 + k3 * x82;
-        let x84 = x80 + qd1 * x44 - x81 - k3 * x82;
-        let cm13 = k12 * (x83 + x84);
+        let x83 = k3 * x82 + x81 + x80;
+        let x84 = -k3 * x82 - x81 + x80 + qd1 * x44;
+        let cm13 = k16 * (x83 + x84);
         let x85 = qd3 * x45;
         let x86 = qd4 * (-k38 * (c2 * x15) - s2 * (x19 + q3 * (k2 * s4 - k3 * x2)));
-        let x87 = qd2 * x39 + x86 + qd5 * x72 - x85;
-        let x88 = x85 + x86 + qd1 * x52 + qd2 * x54 + qd5 * x56 - k37 * (qd6 * x57);
-        let cm14 = k12 * (x87 + x88);
+        let x87 = x86 - x85 + qd2 * x39 + qd5 * x72;
+        let x88 = x85 - k37 * (qd6 * x57) + qd5 * x56 + x86 + qd2 * x54 + qd1 * x52;
+        let cm14 = k16 * (x87 + x88);
         let x89 = qd3 * x46;
         let x90 = qd5
-            * (c2 * (k0 * s5 - k24 * x3) - k35 * (-x4 - x5)
-                - s2 * (k24 * c5 - k0 * x8 - k3 * (q3 * x2)));
-        let x91 = qd2 * x41 + qd4 * x56 + x90 - k3 * x89;
-        let x92 = k3 * x89 + x90 + qd1 * x69 + qd2 * x71 + qd4 * x72 - k37 * (qd6 * x73);
-        let cm15 = k12 * (x91 + x92);
-        let cm16 = k39 * (-qd2 * x6 - qd4 * x57 - qd5 * x73);
-        let cm21 = k12 * (x78 - x79);
-        let cm22 = k12 * (qd3 * x42 + k12 * (qd4 * x58) + qd5 * x74);
+            * (c2 * (k0 * s5 - k23 * x3) - k35 * (-x5 - x4)
+                - s2 * (k23 * c5 - k0 * x8 - k3 * (q3 * x2)));
+        let x91 = qd4 * x56 - k3 * x89 + x90 + qd2 * x41;
+        let x92 = k3 * x89 - k37 * (qd6 * x73) + x90 + qd2 * x71 + qd4 * x72 + qd1 * x69;
+        let cm15 = k16 * (x91 + x92);
+        let cm16 = k39 * (-qd4 * x57 - qd2 * x6 - qd5 * x73);
+        let cm21 = k16 * (x78 - x79);
+        let cm22 = k16 * (qd3 * x42 + qd5 * x74 + k16 * (qd4 * x58));
         let x93 = qd4 * x16;
         let x94 = qd5 * x8;
-        let x95 = -x93 - k3 * x94;
+        let x95 = -k3 * x94 - x93;
         let x96 = qd1 * x38;
-        let x97 = x93 + k3 * x94 + x96 + qd2 * x42;
-        let cm23 = k12 * (x95 + x97 - x96);
+        let x97 = k3 * x94 + qd2 * x42 + x93 + x96;
+        let cm23 = k16 * (x95 - x96 + x97);
         let x98 = qd3 * x16;
         let x99 = qd4 * (x21 - x53);
         let x100 = x98 + x99 + qd5 * x75;
-        let x101 = x99 + qd1 * x54 + k12 * (qd2 * x58) + qd5 * x59 + k37 * (qd6 * x3)
-            - x98;
+        let x101 = k37 * (qd6 * x3) - x98 + qd5 * x59 + x99 + qd1 * x54
+            + k16 * (qd2 * x58);
         let x102 = qd1 * x39;
-        let cm24 = k12 * (x100 + x101 - x102);
+        let cm24 = k16 * (x100 - x102 + x101);
         let x103 = qd3 * x8;
         let x104 = qd5 * (k0 * x7 - k3 * (q3 * x3));
         let x105 = k3 * x103 + qd4 * x59 + x104;
-        let x106 = x104 + qd1 * x71 + qd2 * x74 + qd4 * x75 - k3 * x103
-            - k37 * (qd6 * x7);
+        let x106 = -k3 * x103 - k37 * (qd6 * x7) + x104 + qd4 * x75 + qd1 * x71
+            + qd2 * x74;
         let x107 = qd1 * x41;
-        let cm25 = k12 * (x105 + x106 - x107);
+        let cm25 = k16 * (x105 - x107 + x106);
         let x108 = k37 * (qd4 * x3 - qd5 * x7);
         let x109 = k37 * (qd1 * x6);
-        let cm26 = k12 * (x108 + x109);
-        let cm31 = k12 * (x83 - x84);
-        let cm32 = k12 * (x95 + x96 - x97);
+        let cm26 = k16 * (x108 + x109);
+        let cm31 = k16 * (x83 - x84);
+        let cm32 = k16 * (x95 + x96 - x97);
         let x110 = qd1 * x45;
         let x111 = qd2 * x16;
         let x112 = x110 - x111;
         let x113 = x111 - x110;
-        let cm34 = k12 * (x112 - x113);
+        let cm34 = k16 * (x112 - x113);
         let x114 = qd5 * c5;
         let x115 = qd1 * x46;
         let x116 = qd2 * x8;
-        let x117 = k3 * (x115 - x114 - x116);
+        let x117 = k3 * (-x114 - x116 + x115);
         let x118 = k3 * (x116 - x115);
-        let cm35 = k12 * (x117 - k3 * x114 - x118);
-        let cm41 = k12 * (x87 - x88);
-        let cm42 = k12 * (x100 + x102 - x101);
-        let cm43 = k12 * (x113 - x112);
+        let cm35 = k16 * (x117 - k3 * x114 - x118);
+        let cm41 = k16 * (x87 - x88);
+        let cm42 = k16 * (x100 + x102 - x101);
+        let cm43 = k16 * (x113 - x112);
         let cm44 = k4 * (qd5 * x13);
         let x119 = qd5 * s5;
-        let x120 = k0 * x119 + qd1 * x72 + qd2 * x75 + k33 * (qd4 * x13)
-            - k37 * (qd6 * s5);
-        let x121 = qd1 * x56 + qd2 * x59;
-        let cm45 = k12 * (k0 * x119 + x120 - x121);
+        let x120 = k0 * x119 - k37 * (qd6 * s5) + k33 * (qd4 * x13) + qd2 * x75
+            + qd1 * x72;
+        let x121 = qd2 * x59 + qd1 * x56;
+        let cm45 = k16 * (k0 * x119 - x121 + x120);
         let x122 = k37 * (qd2 * x3 - qd1 * x57);
-        let cm46 = -k39 * x119 - k12 * x122;
-        let cm51 = k12 * (x91 - x92);
-        let cm52 = k12 * (x105 + x107 - x106);
-        let cm53 = k12 * (x118 - k3 * x114 - x117);
-        let cm54 = k12 * (k0 * x119 + x121 - x120);
-        let x123 = k37 * (-qd4 * s5 - qd1 * x73 - qd2 * x7);
-        let cm56 = -k12 * x123;
-        let cm62 = k12 * (x108 - x109);
-        let cm64 = k12 * x122 - k39 * x119;
-        let cm65 = k12 * x123;
+        let cm46 = -k39 * x119 - k16 * x122;
+        let cm51 = k16 * (x91 - x92);
+        let cm52 = k16 * (x105 + x107 - x106);
+        let cm53 = k16 * (x118 - k3 * x114 - x117);
+        let cm54 = k16 * (k0 * x119 + x121 - x120);
+        let x123 = k37 * (-qd4 * s5 - qd2 * x7 - qd1 * x73);
+        let cm56 = -k16 * x123;
+        let cm62 = k16 * (x108 - x109);
+        let cm64 = k16 * x122 - k39 * x119;
+        let cm65 = k16 * x123;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -979,7 +977,6 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -989,16 +986,14 @@ impl ::dh_model::Robot<6> for Stanford {
         let k2: Real = ::dh_model::nalgebra::convert(269.76626910000005);
         let k3: Real = ::dh_model::nalgebra::convert(2.9259305999999996);
         let k4: Real = ::dh_model::nalgebra::convert(7.7933583);
-        let (s2, c2) = q2.sin_cos();
-        let (s5, c5) = q5.sin_cos();
         let x1 = q4 - k0;
-        let (s4o, c4o) = x1.sin_cos();
+        let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::trig::sin_cos([q2, q5, x1]);
         let x2 = s2 * c4o;
         let g3 = k1 * c2;
-        let g2 = k2 * s2 + k3 * (c2 * s4o) - k1 * (q3 * s2)
+        let g2 = k2 * s2 - k1 * (q3 * s2) + k3 * (c2 * s4o)
             - k4 * (c5 * s2 + s5 * (c2 * c4o));
         let g4 = k3 * x2 + k4 * (s5 * (s2 * s4o));
-        let g5 = -k4 * (c5 * x2 + c2 * s5);
+        let g5 = -k4 * (c2 * s5 + c5 * x2);
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
@@ -1021,7 +1016,6 @@ impl ::dh_model::Robot<6> for Stanford {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         qdd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -1048,24 +1042,26 @@ impl ::dh_model::Robot<6> for Stanford {
         let k6: Real = ::dh_model::nalgebra::convert(0.0203);
         let k7: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
         let k8: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k9: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k10: Real = ::dh_model::nalgebra::convert(1.24501283);
+        let k9: Real = ::dh_model::nalgebra::convert(1.24501283);
+        let k10: Real = ::dh_model::nalgebra::convert(0.00106974);
         let k11: Real = ::dh_model::nalgebra::convert(0.0003);
         let k12: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
         let k13: Real = ::dh_model::nalgebra::convert(0.79443);
         let k14: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
-        let k15: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k16: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k17: Real = ::dh_model::nalgebra::convert(27.49911);
+        let k15: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
+        let k16: Real = ::dh_model::nalgebra::convert(27.49911);
+        let k17: Real = ::dh_model::nalgebra::convert(6.470000000000001);
         let k18: Real = ::dh_model::nalgebra::convert(179.18432936999997);
         let k19: Real = ::dh_model::nalgebra::convert(179.1769955923);
         let k20: Real = ::dh_model::nalgebra::convert(4.5265332224999995);
-        let k21: Real = ::dh_model::nalgebra::convert(0.018);
-        let k22: Real = ::dh_model::nalgebra::convert(179.1589955923);
-        let (s2, c2) = q2.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
+        let k21: Real = ::dh_model::nalgebra::convert(179.1589955923);
+        let k22: Real = ::dh_model::nalgebra::convert(0.018);
+        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+            q2,
+            q4,
+            q5,
+            q6,
+        ]);
         let x1 = qd1 * s2;
         let x2 = qd1 * c2;
         let x3 = qdd1 * s2;
@@ -1076,11 +1072,11 @@ impl ::dh_model::Robot<6> for Stanford {
         let x8 = x6 - x4;
         let x9 = x1 * x1;
         let x10 = x1 * x2;
-        let x11 = x9 + qd2 * qd2;
+        let x11 = qd2 * qd2 + x9;
         let x12 = -x5 - x7;
         let x13 = x7 - x5;
         let x14 = x9 + x2 * x2;
-        let x15 = k0 * (qd1 * qd1) + q3 * x13 - k1 * (qd3 * x1);
+        let x15 = k0 * (qd1 * qd1) - k1 * (qd3 * x1) + q3 * x13;
         let x16 = k1 * (qd2 * qd3) - k2 * s2 - k0 * x4 - q3 * (x10 - qdd2);
         let x17 = qdd3 + k2 * c2 - k0 * x3 - q3 * x11;
         let x18 = x6 - x8;
@@ -1091,57 +1087,57 @@ impl ::dh_model::Robot<6> for Stanford {
         let x23 = k6 * x12 + x17;
         let x24 = -qd2 * c4 - s4 * x1;
         let x25 = qd2 * s4 - c4 * x1;
-        let x26 = c4 * x21 + s4 * x22;
+        let x26 = s4 * x22 + c4 * x21;
         let x27 = qd4 + x2;
-        let x28 = s4 * x7 + qd4 * x25 - qdd2 * c4;
-        let x29 = c4 * x7 + qdd2 * s4 - qd4 * x24;
+        let x28 = s4 * x7 - qdd2 * c4 + qd4 * x25;
+        let x29 = qdd2 * s4 + c4 * x7 - qd4 * x24;
         let x30 = qdd4 - x8;
         let x31 = x27 * x27;
         let x32 = x24 * x25;
-        let x33 = x24 * x27;
+        let x33 = x27 * x24;
         let x34 = k7 * x27 - k8 * x25;
         let x35 = c5 * x24 - s5 * x27;
         let x36 = -c5 * x27 - s5 * x24;
         let x37 = qd5 + x25;
-        let x38 = c5 * x28 + qd5 * x36 - s5 * x30;
-        let x39 = -c5 * x30 - s5 * x28 - qd5 * x35;
+        let x38 = qd5 * x36 - s5 * x30 + c5 * x28;
+        let x39 = -c5 * x30 - qd5 * x35 - s5 * x28;
         let x40 = qdd5 + x29;
         let x41 = x37 * x37;
         let x42 = x35 * x36;
-        let x43 = x35 * x37;
+        let x43 = x37 * x35;
         let x44 = x42 - x40;
-        let x45 = x35 * x35 + x41;
-        let x46 = k9 * x36 + k10 * x37;
+        let x45 = x41 + x35 * x35;
+        let x46 = k9 * x37 + k10 * x36;
         let x47 = qd6 - x36;
         let x48 = qdd6 - x39;
-        let x49 = (c6 * x35 + s6 * x37) * x47;
-        let x50 = (c6 * x37 - s6 * x35) * x47;
+        let x49 = x47 * (s6 * x37 + c6 * x35);
+        let x50 = x47 * (c6 * x37 - s6 * x35);
         let tau6 = k11 * x48;
-        let x51 = k12 * x38 + x36 * x46 + k11 * (c6 * x50 + s6 * x49)
-            - k13 * (c4 * x22 - s4 * x21) - k9 * x41;
-        let x52 = k9 * x40 + k12 * x43 - x35 * x46 - k11 * x48;
-        let tau5 = k13 * (c5 * x26 - s5 * x23) + k10 * x40 + k9 * (x39 + x43)
-            + k11 * (s6 * x50 - c6 * x49) - k12 * x42;
-        let x53 = k14 * (x32 - x30) + k13 * (-c5 * x44 - s5 * x45);
-        let x54 = -k14 * (x24 * x24 + x31) - k13 * (x38 + x36 * x37);
-        let x55 = k14 * (x28 + x25 * x27) - k13 * (c5 * x45 - s5 * x44);
-        let x56 = k14 * x23 + k7 * x28 + k8 * x31 + x25 * x34 + c5 * x51 - s5 * x52;
-        let x57 = k7 * x33 + tau5 - k8 * x30 - x24 * x34;
-        let tau4 = k8 * (-x29 - x33) + k7 * (x30 - x32) - k14 * x26 - s5 * x51
-            - c5 * x52;
-        let x58 = s4 * x53 + c4 * x54;
-        let x59 = k15 * x16 + k16 * x18 + x58 - k17 * (qdd2 - x10);
-        let tau3 = k17 * x11 + k16 * x12 + k15 * x17 + x55;
-        let tau2 = k18 * qdd2 + k3 * x8 + x1 * x20 + s4 * x57 + q3 * x59 - k19 * x10
-            - k17 * x16 - c4 * x56;
-        let tau1 = k20 * qdd1 - k0 * (c2 * x59 + s2 * tau3)
-            - s2
-                * (k19 * x7 + x2 * x19 + qd2 * x20 + s4 * x56 + c4 * x57
-                    + q3 * (k15 * x15 + c4 * x53 - k17 * x13 - k16 * x14 - s4 * x54)
-                    - k21 * x5 - k17 * x15 - k16 * x17 - k6 * x55)
+        let x51 = x36 * x46 - k10 * x41 + k12 * x38 - k13 * (c4 * x22 - s4 * x21)
+            + k11 * (c6 * x50 + s6 * x49);
+        let x52 = k12 * x43 + k10 * x40 - x35 * x46 - k11 * x48;
+        let tau5 = k9 * x40 - k12 * x42 + k10 * (x43 + x39) + k11 * (s6 * x50 - c6 * x49)
+            + k13 * (c5 * x26 - s5 * x23);
+        let x53 = k14 * (x32 - x30) + k13 * (-s5 * x45 - c5 * x44);
+        let x54 = -k14 * (x31 + x24 * x24) - k13 * (x37 * x36 + x38);
+        let x55 = k14 * (x27 * x25 + x28) - k13 * (c5 * x45 - s5 * x44);
+        let x56 = k8 * x31 + x25 * x34 + k14 * x23 + k7 * x28 - s5 * x52 + c5 * x51;
+        let x57 = k7 * x33 - k8 * x30 - x24 * x34 + tau5;
+        let tau4 = k7 * (x30 - x32) + k8 * (-x33 - x29) - k14 * x26 - c5 * x52
+            - s5 * x51;
+        let x58 = c4 * x54 + s4 * x53;
+        let x59 = k15 * x18 - k16 * (qdd2 - x10) + k17 * x16 + x58;
+        let tau3 = k16 * x11 + k15 * x12 + k17 * x17 + x55;
+        let tau2 = k18 * qdd2 - k19 * x10 + k3 * x8 + x1 * x20 - k16 * x16 + s4 * x57
+            - c4 * x56 + q3 * x59;
+        let tau1 = k20 * qdd1
             - c2
-                * (k3 * qdd2 + k5 * x8 - k22 * x6 - k16 * x16 - x1 * x19 - tau4
-                    - k6 * x58);
+                * (k3 * qdd2 - k21 * x6 + k5 * x8 - x1 * x19 - k15 * x16 - tau4
+                    - k6 * x58) - k0 * (s2 * tau3 + c2 * x59)
+            - s2
+                * (k19 * x7 - k22 * x5 + x2 * x19 + qd2 * x20 - k15 * x17 - k16 * x15
+                    - k6 * x55 + s4 * x56 + c4 * x57
+                    + q3 * (-k15 * x14 - k16 * x13 + k17 * x15 - s4 * x54 + c4 * x53));
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
@@ -1155,7 +1151,6 @@ impl ::dh_model::Robot<6> for Stanford {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         tau: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -1190,11 +1185,11 @@ impl ::dh_model::Robot<6> for Stanford {
         let k14: Real = ::dh_model::nalgebra::convert(6.470000000000001);
         let k15: Real = ::dh_model::nalgebra::convert(2.0);
         let k16: Real = ::dh_model::nalgebra::convert(0.5);
-        let k17: Real = ::dh_model::nalgebra::convert(0.6236564150000001);
-        let k18: Real = ::dh_model::nalgebra::convert(0.8385961972999895);
-        let k19: Real = ::dh_model::nalgebra::convert(0.008000000000000007);
+        let k17: Real = ::dh_model::nalgebra::convert(0.8385961972999895);
+        let k18: Real = ::dh_model::nalgebra::convert(0.6236564150000001);
+        let k19: Real = ::dh_model::nalgebra::convert(4.639522714499999);
         let k20: Real = ::dh_model::nalgebra::convert(0.308);
-        let k21: Real = ::dh_model::nalgebra::convert(4.639522714499999);
+        let k21: Real = ::dh_model::nalgebra::convert(0.008000000000000007);
         let k22: Real = ::dh_model::nalgebra::convert(0.558231933);
         let k23: Real = ::dh_model::nalgebra::convert(179.16632936999997);
         let k24: Real = ::dh_model::nalgebra::convert(0.008666222299989517);
@@ -1203,21 +1198,23 @@ impl ::dh_model::Robot<6> for Stanford {
         let k27: Real = ::dh_model::nalgebra::convert(9.81);
         let k28: Real = ::dh_model::nalgebra::convert(0.154);
         let k29: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k30: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k31: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
-        let k32: Real = ::dh_model::nalgebra::convert(54.99822);
+        let k30: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
+        let k31: Real = ::dh_model::nalgebra::convert(0.0003);
+        let k32: Real = ::dh_model::nalgebra::convert(179.15032937);
         let k33: Real = ::dh_model::nalgebra::convert(179.1949955923);
-        let k34: Real = ::dh_model::nalgebra::convert(179.15032937);
+        let k34: Real = ::dh_model::nalgebra::convert(54.99822);
         let k35: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
         let k36: Real = ::dh_model::nalgebra::convert(0.99638);
         let k37: Real = ::dh_model::nalgebra::convert(0.829929975);
         let k38: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
         let k39: Real = ::dh_model::nalgebra::convert(0.018);
         let k40: Real = ::dh_model::nalgebra::convert(179.1769955923);
-        let (s2, c2) = q2.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
+        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+            q2,
+            q4,
+            q5,
+            q6,
+        ]);
         let x1 = c4 * s5;
         let x2 = s4 * s5;
         let x3 = c5 * s4;
@@ -1231,20 +1228,19 @@ impl ::dh_model::Robot<6> for Stanford {
         let x11 = c4 * c4 - s4 * s4;
         let x12 = c4 * s4;
         let x13 = k5 * x4 - k6;
-        let x14 = x11 * x13 + k7 * (s5 * x12);
-        let x15 = k5 * x4 + x14 + k8;
-        let x16 = k5 * x4 + k9 * x7 - x14 + k8;
+        let x14 = k7 * (s5 * x12) + x11 * x13;
+        let x15 = k5 * x4 + k8 + x14;
+        let x16 = k5 * x4 + k8 + k9 * x7 - x14;
         let x17 = -x7 - k10;
-        let x18 = x15 + x16 + k11;
-        let x19 = x15 - x16 - k12;
+        let x18 = x15 + k11 + x16;
+        let x19 = x15 - k12 - x16;
         let x20 = q3 * (-k2 * c5 + k13);
         let x21 = q3 * q3;
         let x22 = k14 * x21 - k15 * x20;
-        let x23 = k16 * (x18 - x19) + x22;
-        let x24 = k9 * x7 + k15 * x20 + x22 - k17 * x4 - k14 * x21 + k18;
-        let pivot1 = k15 * ((q3 * x10 - x9) * (c2 * s2))
-            + k16 * (x23 + x24 + k19 - (c2 * c2 - s2 * s2) * (x23 - x24 + k19))
-            - k20 * x7 + k21;
+        let x23 = x22 + k16 * (x18 - x19);
+        let x24 = -k14 * x21 + k17 - k18 * x4 + k9 * x7 + k15 * x20 + x22;
+        let pivot1 = k15 * ((c2 * s2) * (q3 * x10 - x9)) + k19 - k20 * x7
+            + k16 * (x24 + k21 + x23 - (c2 * c2 - s2 * s2) * (x23 + k21 - x24));
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
@@ -1254,7 +1250,7 @@ impl ::dh_model::Robot<6> for Stanford {
         let x28 = qd2 * x25;
         let x29 = x25 * x25;
         let x30 = x25 * x26;
-        let x31 = x29 + qd2 * qd2;
+        let x31 = qd2 * qd2 + x29;
         let x32 = x29 + x26 * x26;
         let x33 = k22 * x26 - k23 * qd2;
         let x34 = k24 * x26 - k22 * qd2;
@@ -1263,71 +1259,71 @@ impl ::dh_model::Robot<6> for Stanford {
         let x37 = qd4 + x26;
         let x38 = x37 * x37;
         let x39 = x35 * x36;
-        let x40 = x35 * x37;
+        let x40 = x37 * x35;
         let x41 = k25 * x37 - k1 * x36;
         let x42 = c5 * x35 - s5 * x37;
         let x43 = -c5 * x37 - s5 * x35;
         let x44 = qd5 + x36;
         let x45 = x44 * x44;
         let x46 = x42 * x43;
-        let x47 = x42 * x44;
-        let x48 = x42 * x42 + x45;
-        let x49 = k0 * x43 + k26 * x44;
+        let x47 = x44 * x42;
+        let x48 = x45 + x42 * x42;
+        let x49 = k26 * x44 + k0 * x43;
         let x50 = qd6 - x43;
-        let x51 = (c6 * x42 + s6 * x44) * x50;
-        let x52 = (c6 * x44 - s6 * x42) * x50;
+        let x51 = x50 * (s6 * x44 + c6 * x42);
+        let x52 = x50 * (c6 * x44 - s6 * x42);
         let x53 = q3 * x31 - k27 * c2;
         let x54 = k28 * (qd1 * qd1) + k15 * (-qd3 * x25 - q3 * x27);
         let x55 = k15 * (qd2 * qd3) - k27 * s2 - q3 * x30;
         let x56 = x54 - k29 * x32;
-        let x57 = c4 * x56 + s4 * x55;
+        let x57 = s4 * x55 + c4 * x56;
         let x58 = qd4 * x36 - s4 * x27;
-        let x59 = -qd4 * x35 - c4 * x27;
-        let x60 = qd5 * x43 + c5 * x58 + s5 * x28;
+        let x59 = -c4 * x27 - qd4 * x35;
+        let x60 = s5 * x28 + qd5 * x43 + c5 * x58;
         let x61 = c5 * x28 - qd5 * x42 - s5 * x58;
         let x62 = x46 - x59;
-        let x63 = x43 * x49 + k30 * (c6 * x52 + s6 * x51) + k31 * x60 - k0 * x45
-            - k2 * (c4 * x55 - s4 * x56);
-        let x64 = k31 * x47 + k0 * x59 + k30 * x61 - x42 * x49;
-        let x65 = k30 * (s6 * x52 - c6 * x51) + k26 * x59 + k2 * (c5 * x57 + s5 * x53)
-            + k0 * (x47 + x61) - k31 * x46;
+        let x63 = x43 * x49 - k0 * x45 + k30 * x60 - k2 * (c4 * x55 - s4 * x56)
+            + k31 * (c6 * x52 + s6 * x51);
+        let x64 = k0 * x59 + k30 * x47 - x42 * x49 + k31 * x61;
+        let x65 = k26 * x59 - k30 * x46 + k0 * (x47 + x61) + k31 * (s6 * x52 - c6 * x51)
+            + k2 * (s5 * x53 + c5 * x57);
         let x66 = k3 * (x28 + x39) + k2 * (-s5 * x48 - c5 * x62);
-        let x67 = -k3 * (x35 * x35 + x38) - k2 * (x43 * x44 + x60);
-        let x68 = k3 * (x36 * x37 + x58) - k2 * (c5 * x48 - s5 * x62);
-        let x69 = k1 * x38 + x36 * x41 + k25 * x58 + c5 * x63 - k3 * x53 - s5 * x64;
-        let x70 = k1 * x28 + k25 * x40 + x65 - x35 * x41;
-        let x71 = k25 * (-x28 - x39) + k1 * (-x40 - x59) - k3 * x57 - s5 * x63
-            - c5 * x64;
+        let x67 = -k3 * (x38 + x35 * x35) - k2 * (x44 * x43 + x60);
+        let x68 = k3 * (x37 * x36 + x58) - k2 * (c5 * x48 - s5 * x62);
+        let x69 = k1 * x38 + x36 * x41 + k25 * x58 - k3 * x53 - s5 * x64 + c5 * x63;
+        let x70 = k1 * x28 + k25 * x40 - x35 * x41 + x65;
+        let x71 = k25 * (-x28 - x39) + k1 * (-x40 - x59) - k3 * x57 - c5 * x64
+            - s5 * x63;
         let x72 = s4 * x66 + c4 * x67;
         let x73 = k13 * x30 + k14 * x55 + x72;
-        let x74 = k13 * x31 + x68 - k14 * x53;
-        let x75 = tau1 + k28 * (c2 * x73 + s2 * x74)
+        let x74 = k13 * x31 - k14 * x53 + x68;
+        let x75 = tau1 + k28 * (s2 * x74 + c2 * x73)
+            + c2 * (-k32 * x28 - x25 * x33 - k10 * x55 - x71 - k29 * x72)
             + s2
-                * (x26 * x33 + qd2 * x34 + k10 * x53 + s4 * x69 + c4 * x70
-                    + q3 * (k32 * x27 + k14 * x54 + c4 * x66 - k10 * x32 - s4 * x67)
-                    - k33 * x27 - k13 * x54 - k29 * x68)
-            + c2 * (-k34 * x28 - x25 * x33 - k10 * x55 - x71 - k29 * x72);
-        let x76 = (s2 * (k15 * (x12 * x13) - k29 * x10 - k0 * (s5 * x11))
-            - k28 * (-c2 * (-k14 * q3 - k2 * c5 + k13) - s2 * x10)
-            - c2 * (x8 + q3 * x17 - k35 * c5 + k22)) / pivot1;
+                * (x26 * x33 - k33 * x27 + qd2 * x34 + k10 * x53 - k13 * x54 - k29 * x68
+                    + s4 * x69 + c4 * x70
+                    + q3 * (k34 * x27 - k10 * x32 + k14 * x54 + c4 * x66 - s4 * x67));
+        let x76 = (s2 * (-k29 * x10 - k0 * (s5 * x11) + k15 * (x12 * x13))
+            - k28 * (-c2 * (-k14 * q3 + k13 - k2 * c5) - s2 * x10)
+            - c2 * (x8 + k22 - k35 * c5 + q3 * x17)) / pivot1;
         let x77 = (-k36 * s2 - s2 * x17) / pivot1;
-        let x78 = (c2 * (k29 * x7 - k17 * x4 + k37) - k28 * (c2 * x7)
-            - s2 * (x9 + q3 * (-k3 * c4 - k2 * x2))) / pivot1;
+        let x78 = (-k28 * (c2 * x7) - s2 * (x9 + q3 * (-k3 * c4 - k2 * x2))
+            + c2 * (k29 * x7 + k37 - k18 * x4)) / pivot1;
         let x79 = (c2 * (k35 * x3 - k0 * c5) - k38 * (c2 * x3 - s2 * s5)
-            - s2 * (k26 * c4 + k35 * s5 + k2 * (q3 * (c4 * c5)) - k0 * x2)) / pivot1;
-        let x80 = (-k30 * (s2 * x2 - c2 * c5)) / pivot1;
+            - s2 * (k26 * c4 + k35 * s5 - k0 * x2 + k2 * (q3 * (c4 * c5)))) / pivot1;
+        let x80 = (-k31 * (s2 * x2 - c2 * c5)) / pivot1;
         let x81 = pivot1 * x76;
-        let pivot2 = k16 * (x18 + x19) + x22 - x76 * x81 + k39;
+        let pivot2 = x22 + k39 + k16 * (x18 + x19) - x76 * x81;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x82 = (-x10 - x77 * x81) / pivot2;
         let x83 = (q3 * x7 - x8 - x78 * x81) / pivot2;
         let x84 = (k26 * s4 + k0 * x1 + k2 * (q3 * x3) - x79 * x81) / pivot2;
-        let x85 = (-k30 * x1 - x80 * x81) / pivot2;
+        let x85 = (-k31 * x1 - x80 * x81) / pivot2;
         let x86 = pivot1 * x77;
         let x87 = pivot2 * x82;
-        let pivot3 = -x77 * x86 - x82 * x87 + k14;
+        let pivot3 = -x77 * x86 + k14 - x82 * x87;
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
@@ -1337,39 +1333,39 @@ impl ::dh_model::Robot<6> for Stanford {
         let x91 = pivot1 * x78;
         let x92 = pivot2 * x83;
         let x93 = pivot3 * x88;
-        let pivot4 = -k17 * x4 - x78 * x91 - x83 * x92 - x88 * x93 + k37;
+        let pivot4 = -k18 * x4 + k37 - x78 * x91 - x83 * x92 - x88 * x93;
         if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x94 = (-k0 * c5 - x79 * x91 - x84 * x92 - x89 * x93) / pivot4;
-        let x95 = (k30 * c5 - x80 * x91 - x85 * x92 - x90 * x93) / pivot4;
+        let x95 = (k31 * c5 - x80 * x91 - x85 * x92 - x90 * x93) / pivot4;
         let x96 = pivot1 * x79;
         let x97 = pivot2 * x84;
         let x98 = pivot3 * x89;
         let x99 = pivot4 * x94;
-        let pivot5 = -x79 * x96 - x84 * x97 - x89 * x98 - x94 * x99 + k26;
+        let pivot5 = -x79 * x96 + k26 - x84 * x97 - x89 * x98 - x94 * x99;
         if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x100 = (-x80 * x96 - x85 * x97 - x90 * x98 - x95 * x99) / pivot5;
-        let pivot6 = -x80 * (pivot1 * x80) - x85 * (pivot2 * x85) - x90 * (pivot3 * x90)
-            - x95 * (pivot4 * x95) - x100 * (pivot5 * x100) + k30;
+        let pivot6 = -x80 * (pivot1 * x80) + k31 - x85 * (pivot2 * x85)
+            - x90 * (pivot3 * x90) - x95 * (pivot4 * x95) - x100 * (pivot5 * x100);
         if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x101 = tau2 + k40 * x30 + k13 * x55 + c4 * x69 - k22 * x28 - x25 * x34
+        let x101 = tau2 + k40 * x30 - k22 * x28 - x25 * x34 + k13 * x55 + c4 * x69
             - s4 * x70 - q3 * x73 - x75 * x76;
-        let x102 = tau3 - x74 - x75 * x77 - x82 * x101;
-        let x103 = tau4 - x71 - x75 * x78 - x83 * x101 - x88 * x102;
-        let x104 = tau5 - x65 - x75 * x79 - x84 * x101 - x89 * x102 - x94 * x103;
-        let qdd6 = (tau6 + k30 * x61 - x75 * x80 - x85 * x101 - x90 * x102 - x95 * x103
-            - x100 * x104) / pivot6;
+        let x102 = tau3 - x74 - x75 * x77 - x101 * x82;
+        let x103 = tau4 - x71 - x75 * x78 - x101 * x83 - x102 * x88;
+        let x104 = tau5 - x65 - x75 * x79 - x101 * x84 - x102 * x89 - x103 * x94;
+        let qdd6 = (tau6 + k31 * x61 - x75 * x80 - x101 * x85 - x102 * x90 - x103 * x95
+            - x104 * x100) / pivot6;
         let qdd5 = x104 / pivot5 - x100 * qdd6;
-        let qdd4 = x103 / pivot4 - x94 * qdd5 - x95 * qdd6;
-        let qdd3 = x102 / pivot3 - x88 * qdd4 - x89 * qdd5 - x90 * qdd6;
-        let qdd2 = x101 / pivot2 - x82 * qdd3 - x83 * qdd4 - x84 * qdd5 - x85 * qdd6;
-        let qdd1 = x75 / pivot1 - x76 * qdd2 - x77 * qdd3 - x78 * qdd4 - x79 * qdd5
-            - x80 * qdd6;
+        let qdd4 = x103 / pivot4 - x95 * qdd6 - x94 * qdd5;
+        let qdd3 = x102 / pivot3 - x90 * qdd6 - x89 * qdd5 - x88 * qdd4;
+        let qdd2 = x101 / pivot2 - x85 * qdd6 - x84 * qdd5 - x83 * qdd4 - x82 * qdd3;
+        let qdd1 = x75 / pivot1 - x80 * qdd6 - x79 * qdd5 - x78 * qdd4 - x77 * qdd3
+            - x76 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,
@@ -1384,7 +1380,6 @@ impl ::dh_model::Robot<6> for Stanford {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
@@ -1399,40 +1394,42 @@ impl ::dh_model::Robot<6> for Stanford {
         let k0: Real = ::dh_model::nalgebra::convert(0.154);
         let k1: Real = ::dh_model::nalgebra::convert(0.0203);
         let k2: Real = ::dh_model::nalgebra::convert(0.18421661125);
-        let k3: Real = ::dh_model::nalgebra::convert(92.41581439625);
-        let k4: Real = ::dh_model::nalgebra::convert(2.8328445799999997);
-        let k5: Real = ::dh_model::nalgebra::convert(0.009);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00015);
-        let k7: Real = ::dh_model::nalgebra::convert(0.05940858);
-        let k8: Real = ::dh_model::nalgebra::convert(0.81320316);
-        let k9: Real = ::dh_model::nalgebra::convert(2.125);
-        let k10: Real = ::dh_model::nalgebra::convert(0.08627499999999999);
-        let k11: Real = ::dh_model::nalgebra::convert(27.39975);
-        let k12: Real = ::dh_model::nalgebra::convert(0.54);
-        let k13: Real = ::dh_model::nalgebra::convert(0.058320000000000004);
-        let k14: Real = ::dh_model::nalgebra::convert(0.09936);
-        let k15: Real = ::dh_model::nalgebra::convert(0.315);
-        let k16: Real = ::dh_model::nalgebra::convert(0.35657999999999995);
-        let k17: Real = ::dh_model::nalgebra::convert(0.00189);
-        let k18: Real = ::dh_model::nalgebra::convert(0.255);
-        let k19: Real = ::dh_model::nalgebra::convert(0.79254);
-        let k20: Real = ::dh_model::nalgebra::convert(0.6223035800000001);
-        let k21: Real = ::dh_model::nalgebra::convert(0.5);
-        let k22: Real = ::dh_model::nalgebra::convert(0.007751382499989518);
-        let k23: Real = ::dh_model::nalgebra::convert(0.5562149249999999);
-        let k24: Real = ::dh_model::nalgebra::convert(0.0142904);
-        let k25: Real = ::dh_model::nalgebra::convert(0.01014112);
-        let k26: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k27: Real = ::dh_model::nalgebra::convert(0.00414928);
-        let k28: Real = ::dh_model::nalgebra::convert(0.20482994999999993);
+        let k3: Real = ::dh_model::nalgebra::convert(0.009);
+        let k4: Real = ::dh_model::nalgebra::convert(92.41581439625);
+        let k5: Real = ::dh_model::nalgebra::convert(2.8328445799999997);
+        let k6: Real = ::dh_model::nalgebra::convert(0.05940858);
+        let k7: Real = ::dh_model::nalgebra::convert(0.81320316);
+        let k8: Real = ::dh_model::nalgebra::convert(0.08627499999999999);
+        let k9: Real = ::dh_model::nalgebra::convert(27.39975);
+        let k10: Real = ::dh_model::nalgebra::convert(0.058320000000000004);
+        let k11: Real = ::dh_model::nalgebra::convert(2.125);
+        let k12: Real = ::dh_model::nalgebra::convert(0.09936);
+        let k13: Real = ::dh_model::nalgebra::convert(0.00015);
+        let k14: Real = ::dh_model::nalgebra::convert(0.00189);
+        let k15: Real = ::dh_model::nalgebra::convert(0.35657999999999995);
+        let k16: Real = ::dh_model::nalgebra::convert(0.54);
+        let k17: Real = ::dh_model::nalgebra::convert(0.6223035800000001);
+        let k18: Real = ::dh_model::nalgebra::convert(0.315);
+        let k19: Real = ::dh_model::nalgebra::convert(0.5);
+        let k20: Real = ::dh_model::nalgebra::convert(0.007751382499989518);
+        let k21: Real = ::dh_model::nalgebra::convert(0.5562149249999999);
+        let k22: Real = ::dh_model::nalgebra::convert(179.15618824999999);
+        let k23: Real = ::dh_model::nalgebra::convert(0.0142904);
+        let k24: Real = ::dh_model::nalgebra::convert(0.01014112);
+        let k25: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
+        let k26: Real = ::dh_model::nalgebra::convert(0.00414928);
+        let k27: Real = ::dh_model::nalgebra::convert(0.20482994999999993);
+        let k28: Real = ::dh_model::nalgebra::convert(0.00106974);
         let k29: Real = ::dh_model::nalgebra::convert(0.20182427999999994);
-        let k30: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k31: Real = ::dh_model::nalgebra::convert(0.0004056699999999882);
-        let k32: Real = ::dh_model::nalgebra::convert(179.15618824999999);
-        let (s2, c2) = q2.sin_cos();
-        let (s4, c4) = q4.sin_cos();
-        let (s5, c5) = q5.sin_cos();
-        let (s6, c6) = q6.sin_cos();
+        let k30: Real = ::dh_model::nalgebra::convert(0.0004056699999999882);
+        let k31: Real = ::dh_model::nalgebra::convert(0.79254);
+        let k32: Real = ::dh_model::nalgebra::convert(0.255);
+        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+            q2,
+            q4,
+            q5,
+            q6,
+        ]);
         let x1 = qd1 * s2;
         let x2 = qd1 * c2;
         let x3 = x1 * x1;
@@ -1443,7 +1440,7 @@ impl ::dh_model::Robot<6> for Stanford {
         let x8 = c5 * x5 - s5 * x7;
         let x9 = -c5 * x7 - s5 * x5;
         let x10 = qd5 + x6;
-        let x11 = c6 * x8 + s6 * x10;
+        let x11 = s6 * x10 + c6 * x8;
         let x12 = c6 * x10 - s6 * x8;
         let x13 = qd6 - x9;
         let x14 = q3 * x1;
@@ -1452,28 +1449,28 @@ impl ::dh_model::Robot<6> for Stanford {
         let x17 = k1 * x2 + x15;
         let x18 = k1 * x1 + x16;
         let x19 = s4 * x17 - c4 * x14;
-        let x20 = c4 * x17 + s4 * x14;
+        let x20 = s4 * x14 + c4 * x17;
         let x21 = x20 * x20;
         let x22 = c5 * x19 - s5 * x18;
         let x23 = -c5 * x18 - s5 * x19;
         let x24 = x23 * x23;
-        let x25 = c6 * x22 + s6 * x20;
+        let x25 = s6 * x20 + c6 * x22;
         let x26 = c6 * x20 - s6 * x22;
-        let kinetic = k2 * (qd1 * qd1) + k3 * x3 + k4 * x4 + k5 * (qd2 * qd2)
-            + k6 * (x13 * x13) + k7 * (x3 + x4) + k8 * (-x3 - x4)
-            + k9 * (x14 * x14 + x15 * x15 + x16 * x16) + x15 * (k10 * x2 - k11 * qd2)
-            + k10 * (x1 * x16) + k12 * (x19 * x19 + x21 + x18 * x18)
-            + x19 * (k13 * x7 - k14 * x6) + k14 * (x5 * x20)
-            + k15 * (x21 + x22 * x22 + x24) + x22 * (k16 * x9 + k17 * x10)
-            + k18 * (x24 + x25 * x25 + x26 * x26) + k19 * (x12 * x25 - x11 * x26)
-            + k20 * (x11 * x11 + x12 * x12)
-            + k21
-                * (x2 * (k22 * x2 - k23 * qd2)
-                    + (k24 * (x5 * x5) + x6 * (k25 * x6 - k26 * x7)
-                        + x7 * (k27 * x7 - k26 * x6))
-                    + (k28 * (x8 * x8) + x9 * (k29 * x9 + k30 * x10)
-                        + x10 * (k30 * x9 + k31 * x10)) - qd2 * (k23 * x2 - k32 * qd2))
-            - k11 * (x1 * x14) - k13 * (x5 * x18) - k16 * (x8 * x23) - k17 * (x8 * x20);
+        let kinetic = k2 * (qd1 * qd1) + k3 * (qd2 * qd2) + k4 * x3 + k5 * x4
+            + k6 * (x3 + x4) + k7 * (-x3 - x4) + x15 * (k8 * x2 - k9 * qd2)
+            - k9 * (x1 * x14) + k8 * (x1 * x16) - k10 * (x5 * x18)
+            + k11 * (x14 * x14 + x15 * x15 + x16 * x16) + (k10 * x7 - k12 * x6) * x19
+            + k13 * (x13 * x13) + k12 * (x5 * x20) - k14 * (x8 * x20)
+            + (k14 * x10 + k15 * x9) * x22 + k16 * (x18 * x18 + x19 * x19 + x21)
+            + k17 * (x11 * x11 + x12 * x12) - k15 * (x8 * x23)
+            + k18 * (x21 + x22 * x22 + x24)
+            + k19
+                * (x2 * (k20 * x2 - k21 * qd2) - qd2 * (k21 * x2 - k22 * qd2)
+                    + (k23 * (x5 * x5) + x6 * (k24 * x6 - k25 * x7)
+                        + x7 * (k26 * x7 - k25 * x6))
+                    + (k27 * (x8 * x8) + x9 * (k28 * x10 + k29 * x9)
+                        + x10 * (k30 * x10 + k28 * x9))) + k31 * (x12 * x25 - x11 * x26)
+            + k32 * (x24 + x25 * x25 + x26 * x26);
         kinetic
     }
     /// Straight-line code: 6 additions, 9 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
@@ -1482,23 +1479,20 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q2 = q[1];
         let q3 = q[2];
         let q4 = q[3];
         let q5 = q[4];
         let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
         let k1: Real = ::dh_model::nalgebra::convert(63.47070000000001);
-        let k2: Real = ::dh_model::nalgebra::convert(2.9259305999999996);
+        let k2: Real = ::dh_model::nalgebra::convert(82.35166364999999);
         let k3: Real = ::dh_model::nalgebra::convert(269.76626910000005);
-        let k4: Real = ::dh_model::nalgebra::convert(7.7933583);
-        let k5: Real = ::dh_model::nalgebra::convert(82.35166364999999);
-        let (s2, c2) = q2.sin_cos();
-        let (s5, c5) = q5.sin_cos();
+        let k4: Real = ::dh_model::nalgebra::convert(2.9259305999999996);
+        let k5: Real = ::dh_model::nalgebra::convert(7.7933583);
         let x1 = q4 - k0;
-        let (s4o, c4o) = x1.sin_cos();
-        let potential = k1 * (q3 * c2) + k2 * (s2 * s4o) - k3 * c2
-            - k4 * (s5 * (s2 * c4o) - c2 * c5) + k5;
+        let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::trig::sin_cos([q2, q5, x1]);
+        let potential = k1 * (q3 * c2) + k2 - k3 * c2 + k4 * (s2 * s4o)
+            - k5 * (s5 * (s2 * c4o) - c2 * c5);
         potential
     }
 }

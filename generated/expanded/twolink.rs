@@ -46,12 +46,10 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         ::dh_model::nalgebra::Matrix4::new(
             c12,
             -s12,
@@ -77,12 +75,10 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         [
             ::dh_model::nalgebra::Matrix4::new(
                 c1,
@@ -128,12 +124,10 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         let x2 = c1 + c12;
         let x3 = s1 + s12;
         ::dh_model::nalgebra::SMatrix::<
@@ -168,12 +162,10 @@ impl ::dh_model::Robot<2> for TwoLink {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
-        use ::dh_model::nalgebra::ComplexField as _;
         let q1 = q[0];
         let q2 = q[1];
-        let (s1, c1) = q1.sin_cos();
         let x1 = q1 + q2;
-        let (s12, c12) = x1.sin_cos();
+        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
         let x2 = c1 + c12;
         let x3 = s1 + s12;
         (
@@ -249,7 +241,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         let s2 = q2.sin();
         let x1 = qd2 * s2;
         let cm11 = -k0 * x1;
-        let x2 = -k0 * x1 - qd1 * s2;
+        let x2 = -qd1 * s2 - k0 * x1;
         let cm12 = k0 * x2 - k1 * x1;
         let cm21 = -k1 * x1 - k0 * x2;
         ::dh_model::nalgebra::SMatrix::<
@@ -286,14 +278,14 @@ impl ::dh_model::Robot<2> for TwoLink {
         let qd2 = qd[1];
         let qdd1 = qdd[0];
         let qdd2 = qdd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.5);
-        let k1: Real = ::dh_model::nalgebra::convert(0.25);
+        let k0: Real = ::dh_model::nalgebra::convert(0.25);
+        let k1: Real = ::dh_model::nalgebra::convert(0.5);
         let k2: Real = ::dh_model::nalgebra::convert(1.25);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 + qd2;
         let x2 = qdd1 + qdd2;
-        let tau2 = k0 * (qdd1 * c2 + s2 * (qd1 * qd1)) + k1 * x2;
-        let tau1 = k2 * qdd1 + tau2 + k0 * (c2 * x2 - s2 * (x1 * x1));
+        let tau2 = k0 * x2 + k1 * (qdd1 * c2 + (qd1 * qd1) * s2);
+        let tau1 = k2 * qdd1 + k1 * (x2 * c2 - (x1 * x1) * s2) + tau2;
         ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[tau1, tau2])
     }
     /// Straight-line code: 9 additions, 11 multiplications, 3 divisions, 0 square roots, 2 sines and cosines.
@@ -318,9 +310,9 @@ impl ::dh_model::Robot<2> for TwoLink {
         if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x1 = s2 * (qd1 * qd1);
+        let x1 = (qd1 * qd1) * s2;
         let x2 = qd1 + qd2;
-        let x3 = tau1 - k1 * (x1 - s2 * (x2 * x2));
+        let x3 = tau1 - k1 * (x1 - (x2 * x2) * s2);
         let x4 = (k1 * c2 + k2) / pivot1;
         let pivot2 = -x4 * (pivot1 * x4) + k2;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
@@ -349,7 +341,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         let x1 = qd1 * s2;
         let x2 = qd1 + qd2;
         let x3 = qd1 * c2;
-        let kinetic = k0 * (qd1 * qd1 + x2 * x2) + k1 * (x1 * x1 + x3 * x3 + x2 * x3);
+        let kinetic = k0 * (qd1 * qd1 + x2 * x2) + k1 * (x2 * x3 + (x1 * x1 + x3 * x3));
         kinetic
     }
     /// Straight-line code: 0 additions, 0 multiplications, 0 divisions, 0 square roots, 0 sines and cosines.

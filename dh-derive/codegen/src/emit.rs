@@ -103,7 +103,17 @@ struct Emitter<'g> {
     names: HashMap<Id, Ident>,
     /// Constants by value, with their names.
     constants: Vec<(Num, Ident)>,
+    /// Memo of [`Emitter::ready`].
+    ready: HashMap<Id, u32>,
 }
+
+/// Estimated latencies in cycles, for ordering the operands of sums and products (only their
+/// ratios matter): a floating-point add or multiply, a divide, a square root, and one block of
+/// sines and cosines.
+const LATENCY_ARITH: u32 = 4;
+const LATENCY_DIV: u32 = 14;
+const LATENCY_SQRT: u32 = 18;
+const LATENCY_TRIG: u32 = 40;
 
 fn index_suffix(indices: &[usize], dof: usize) -> String {
     let one_based: Vec<String> = indices.iter().map(|i| (i + 1).to_string()).collect();
@@ -115,6 +125,64 @@ fn index_suffix(indices: &[usize], dof: usize) -> String {
 }
 
 impl<'g> Emitter<'g> {
+    /// When the value of a node is ready, in cycles from the start, if each sum and product
+    /// is evaluated left to right in the order [`Emitter::expr`] writes it: the earliest-ready
+    /// operands first, so that the latest arrival waits for one operation, not a chain.
+    fn ready(&mut self, id: Id) -> u32 {
+        if let Some(&r) = self.ready.get(&id) {
+            return r;
+        }
+        let r = match self.graph.node(id).clone() {
+            Node::Const(_) | Node::Var(_) => 0,
+            Node::Sin(a) | Node::Cos(a) => self.ready(a) + LATENCY_TRIG,
+            Node::Sqrt(a) => self.ready(a) + LATENCY_SQRT,
+            Node::Div(a, b) => self.ready(a).max(self.ready(b)) + LATENCY_DIV,
+            Node::Prod(factors) => {
+                let times: Vec<u32> = self.by_readiness(&factors).iter().map(|f| f.1).collect();
+                chain(&times)
+            }
+            Node::Sum { terms, constant } => {
+                let mut times: Vec<u32> = self.sum_order(&terms).iter().map(|t| t.2).collect();
+                if constant.get() != 0.0 {
+                    times.insert(1.min(times.len()), 0);
+                }
+                chain(&times)
+            }
+        };
+        self.ready.insert(id, r);
+        r
+    }
+
+    /// Factors with their ready times, earliest first (ties in canonical order).
+    fn by_readiness(&mut self, factors: &[Id]) -> Vec<(Id, u32)> {
+        let mut out: Vec<(Id, u32)> = factors.iter().map(|&f| (f, self.ready(f))).collect();
+        out.sort_by_key(|f| f.1);
+        out
+    }
+
+    /// A sum's terms `(term, coefficient, ready time of coefficient * term)` in the order they
+    /// are written: earliest ready first, except that a positive term leads when that costs no
+    /// latency, so that `b - a` is written rather than `-a + b`.
+    fn sum_order(&mut self, terms: &[(Id, Num)]) -> Vec<(Id, f64, u32)> {
+        let mut out: Vec<(Id, f64, u32)> = terms
+            .iter()
+            .map(|&(t, c)| {
+                let c = c.get();
+                let mul = if c.abs() == 1.0 { 0 } else { LATENCY_ARITH };
+                (t, c, self.ready(t) + mul)
+            })
+            .collect();
+        out.sort_by_key(|t| (t.2, t.1 < 0.0));
+        if out[0].1 < 0.0
+            && let Some(p) = out.iter().position(|t| t.1 > 0.0)
+            && (p == 1 || out[p].2 <= out[1].2)
+        {
+            let positive = out.remove(p);
+            out.insert(0, positive);
+        }
+        out
+    }
+
     fn constant_ident(&mut self, v: f64) -> Ident {
         let num = Num::new(v);
         if let Some((_, id)) = self.constants.iter().find(|(n, _)| *n == num) {
@@ -170,9 +238,10 @@ impl<'g> Emitter<'g> {
                 (quote!(#a / #b), Prec::Mul)
             }
             Node::Prod(factors) => {
-                let parts: Vec<TokenStream> = factors
+                let ordered = self.by_readiness(&factors);
+                let parts: Vec<TokenStream> = ordered
                     .iter()
-                    .map(|&f| self.operand(f, Prec::Atom))
+                    .map(|&(f, _)| self.operand(f, Prec::Atom))
                     .collect();
                 let mut out = parts[0].clone();
                 for p in &parts[1..] {
@@ -181,11 +250,11 @@ impl<'g> Emitter<'g> {
                 (out, Prec::Mul)
             }
             Node::Sum { terms, constant } => {
-                // Positive terms first, so that `b - a` is written rather than `-a + b`.
-                let mut ordered: Vec<(Id, f64)> = terms.iter().map(|t| (t.0, t.1.get())).collect();
-                ordered.sort_by_key(|t| t.1 < 0.0);
+                let ordered = self.sum_order(&terms);
                 let mut out: Option<TokenStream> = None;
-                for (t, c) in ordered {
+                let k = constant.get();
+                let mut constant_written = k == 0.0;
+                for (t, c, _) in ordered {
                     let magnitude = c.abs();
                     let term = if magnitude == 1.0 {
                         // A later term of a sum needs no parentheses only if it is not a sum.
@@ -206,21 +275,32 @@ impl<'g> Emitter<'g> {
                         (Some(o), false) => quote!(#o + #term),
                         (Some(o), true) => quote!(#o - #term),
                     });
+                    // The constant is ready from the start: it joins the first term.
+                    if !constant_written {
+                        let lit = self.constant_ident(k.abs());
+                        let o = out.take().expect("a term was just written");
+                        out = Some(if k > 0.0 {
+                            quote!(#o + #lit)
+                        } else {
+                            quote!(#o - #lit)
+                        });
+                        constant_written = true;
+                    }
                 }
-                let mut out = out.expect("a sum has terms");
-                let k = constant.get();
-                if k != 0.0 {
-                    let lit = self.constant_ident(k.abs());
-                    out = if k > 0.0 {
-                        quote!(#out + #lit)
-                    } else {
-                        quote!(#out - #lit)
-                    };
-                }
+                let out = out.expect("a sum has terms");
                 (out, Prec::Add)
             }
         }
     }
+}
+
+/// The ready time of a left-to-right chain of operations on operands ready at `times`.
+fn chain(times: &[u32]) -> u32 {
+    let mut t = times[0];
+    for &next in &times[1..] {
+        t = t.max(next) + LATENCY_ARITH;
+    }
+    t
 }
 
 /// A readable name for `sin`/`cos` of an angle: `c12` for `cos(q1 + q2)`, with `o` appended
@@ -327,6 +407,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
         graph,
         names: HashMap::new(),
         constants: Vec::new(),
+        ready: HashMap::new(),
     };
     let mut statements: Vec<TokenStream> = Vec::new();
 
@@ -368,77 +449,96 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
         fresh(var_ident(r.0, r.1).to_string());
     }
 
-    let mut counter = 0usize;
-    let mut done_trig: HashSet<Id> = HashSet::new();
+    // Every angle whose sine or cosine is used, in order of first use. They are evaluated
+    // together by one `::dh_model::trig::sin_cos` call, after the statements their angles
+    // need (angle sums, never anything trigonometric) and before everything else.
+    let mut angles: Vec<Id> = Vec::new();
     for &id in &nodes {
-        let node = graph.node(id).clone();
-        if matches!(node, Node::Const(_) | Node::Var(_)) || done_trig.contains(&id) {
-            continue;
+        if let Node::Sin(a) | Node::Cos(a) = *graph.node(id)
+            && !angles.contains(&a)
+        {
+            angles.push(a);
         }
-        let multi = uses.get(&id).copied().unwrap_or(0) > 1;
-        match node {
-            Node::Sin(a) | Node::Cos(a) => {
+    }
+    let before_trig: HashSet<Id> = graph.reachable(&angles).into_iter().collect();
+
+    let mut counter = 0usize;
+    for pass in [Pass::Angles, Pass::Rest] {
+        if pass == Pass::Rest && !angles.is_empty() {
+            let mut pairs = Vec::new();
+            let mut args = Vec::new();
+            for &a in &angles {
                 let suffix = trig_name(graph, a, dof);
-                let sin_id = graph_lookup(graph, &nodes, Node::Sin(a));
-                let cos_id = graph_lookup(graph, &nodes, Node::Cos(a));
-                let arg = em.operand(a, Prec::Atom);
-                let name_for =
-                    |prefix: &str, fresh: &mut dyn FnMut(String) -> Ident, counter: &mut usize| {
-                        match &suffix {
-                            Some(s) => fresh(format!("{prefix}{s}")),
-                            None => {
-                                *counter += 1;
-                                fresh(format!("{prefix}{}", *counter))
-                            }
+                let mut name_for = |prefix: &str, wanted: Node| -> Option<Ident> {
+                    let id = graph_lookup(graph, &nodes, wanted)?;
+                    let name = match &suffix {
+                        Some(s) => fresh(format!("{prefix}{s}")),
+                        None => {
+                            counter += 1;
+                            fresh(format!("{prefix}{counter}"))
                         }
                     };
-                match (sin_id, cos_id) {
-                    (Some(s), Some(c)) => {
-                        let sn = name_for("s", &mut fresh, &mut counter);
-                        let cn = name_for("c", &mut fresh, &mut counter);
-                        statements.push(quote!(let (#sn, #cn) = #arg.sin_cos();));
-                        em.names.insert(s, sn);
-                        em.names.insert(c, cn);
-                        done_trig.insert(s);
-                        done_trig.insert(c);
-                    }
-                    _ => {
-                        let is_sin = matches!(graph.node(id), Node::Sin(_));
-                        let name =
-                            name_for(if is_sin { "s" } else { "c" }, &mut fresh, &mut counter);
-                        let call = if is_sin {
-                            quote!(#arg.sin())
-                        } else {
-                            quote!(#arg.cos())
-                        };
-                        statements.push(quote!(let #name = #call;));
-                        em.names.insert(id, name);
-                    }
-                }
-            }
-            _ => {
-                let named = wanted.get(&id).cloned();
-                if named.is_none() && !multi {
-                    continue;
-                }
-                let (expr, _) = em.expr(id);
-                let name = match named {
-                    Some(n) => fresh(n),
-                    None => {
-                        counter += 1;
-                        fresh(format!("x{counter}"))
-                    }
+                    em.names.insert(id, name.clone());
+                    Some(name)
                 };
-                statements.push(quote!(let #name = #expr;));
-                if function.guards.iter().any(|g| g.0 == id) {
-                    statements.push(quote! {
-                        if !(#name > ::dh_model::nalgebra::zero::<Real>()) {
-                            return ::core::option::Option::None;
-                        }
-                    });
-                }
-                em.names.insert(id, name);
+                let sn = name_for("s", Node::Sin(a));
+                let cn = name_for("c", Node::Cos(a));
+                pairs.push((sn, cn));
+                // Alone it is the receiver of a method call; in the batch an array element.
+                let at = if angles.len() == 1 {
+                    Prec::Atom
+                } else {
+                    Prec::Add
+                };
+                args.push(em.operand(a, at));
             }
+            // One angle: the platform's own functions, as fast alone as the batched kernel.
+            // More: one batched call.
+            statements.push(match (&pairs[..], &args[..]) {
+                ([(Some(sn), Some(cn))], [arg]) => quote!(let (#sn, #cn) = #arg.sin_cos();),
+                ([(Some(sn), None)], [arg]) => quote!(let #sn = #arg.sin();),
+                ([(None, Some(cn))], [arg]) => quote!(let #cn = #arg.cos();),
+                _ => {
+                    let pairs = pairs.iter().map(|(s, c)| {
+                        let s = s.as_ref().map_or_else(|| quote!(_), |s| quote!(#s));
+                        let c = c.as_ref().map_or_else(|| quote!(_), |c| quote!(#c));
+                        quote!((#s, #c))
+                    });
+                    quote!(let [#(#pairs),*] = ::dh_model::trig::sin_cos([#(#args),*]);)
+                }
+            });
+        }
+        for &id in &nodes {
+            let node = graph.node(id);
+            if matches!(
+                node,
+                Node::Const(_) | Node::Var(_) | Node::Sin(_) | Node::Cos(_)
+            ) || before_trig.contains(&id) != (pass == Pass::Angles)
+            {
+                continue;
+            }
+            let multi = uses.get(&id).copied().unwrap_or(0) > 1;
+            let named = wanted.get(&id).cloned();
+            if named.is_none() && !multi {
+                continue;
+            }
+            let (expr, _) = em.expr(id);
+            let name = match named {
+                Some(n) => fresh(n),
+                None => {
+                    counter += 1;
+                    fresh(format!("x{counter}"))
+                }
+            };
+            statements.push(quote!(let #name = #expr;));
+            if function.guards.iter().any(|g| g.0 == id) {
+                statements.push(quote! {
+                    if !(#name > ::dh_model::nalgebra::zero::<Real>()) {
+                        return ::core::option::Option::None;
+                    }
+                });
+            }
+            em.names.insert(id, name);
         }
     }
 
@@ -507,9 +607,10 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
             quote!(let #name: Real = ::dh_model::nalgebra::convert(#lit);)
         })
         .collect();
-    let needs_trait = nodes
-        .iter()
-        .any(|&id| matches!(graph.node(id), Node::Sin(_) | Node::Cos(_) | Node::Sqrt(_)));
+    let needs_trait = angles.len() == 1
+        || nodes
+            .iter()
+            .any(|&id| matches!(graph.node(id), Node::Sqrt(_)));
     let trait_use = if needs_trait {
         quote!(
             use ::dh_model::nalgebra::ComplexField as _;
@@ -525,6 +626,13 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
         #(#statements)*
         #ret
     }
+}
+
+/// The two passes over a function's nodes: the angles of its trigonometry first, then the rest.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Pass {
+    Angles,
+    Rest,
 }
 
 fn graph_lookup(graph: &Graph, nodes: &[Id], wanted: Node) -> Option<Id> {
