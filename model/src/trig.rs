@@ -45,7 +45,7 @@ pub const FAST_PATH_LIMIT: f64 = 1.0e5;
 /// assert!((s - 0.5_f64.sin()).abs() < 1e-16 && (c - 0.5_f64.cos()).abs() < 1e-16);
 /// assert!((s2 - (-3.0_f64).sin()).abs() < 1e-16 && (c2 - (-3.0_f64).cos()).abs() < 1e-16);
 /// ```
-#[inline]
+#[inline(always)]
 pub fn sin_cos<T: RealField + Copy, const K: usize>(angles: [T; K]) -> [(T, T); K] {
     if let Some(x) = (&angles as &dyn Any).downcast_ref::<[f64; K]>() {
         let out = sin_cos_f64(*x);
@@ -58,7 +58,7 @@ pub fn sin_cos<T: RealField + Copy, const K: usize>(angles: [T; K]) -> [(T, T); 
 
 /// [`sin_cos`] for `f64`: the kernel when every angle is within [`FAST_PATH_LIMIT`], otherwise
 /// [`ComplexField::sin_cos`] for each.
-#[inline]
+#[inline(always)]
 pub fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
     let mut fast = true;
     for a in angles {

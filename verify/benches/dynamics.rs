@@ -37,34 +37,42 @@ fn bench_robot<const N: usize, R: Robot<N>>(c: &mut Criterion, robot: R) {
         k = (k + 1) & (STATES - 1);
         &s[k]
     };
+    // The generated functions return their matrices by value; `black_box(&result)` keeps each
+    // result alive in place, as a caller using it would. `black_box(result)` would add a
+    // copy of the whole matrix (a memmove call for the 6×6 and larger: 30 ns for the Puma's M
+    // here) that no caller pays.
     group.bench_function("generated/inverse_dynamics", |b| {
         b.iter(|| {
             let [q, qd, qdd] = pick();
-            black_box(robot.inverse_dynamics(black_box(q), black_box(qd), black_box(qdd)))
+            black_box(&robot.inverse_dynamics(black_box(q), black_box(qd), black_box(qdd)));
         })
     });
     group.bench_function("generated/mass_matrix", |b| {
-        b.iter(|| black_box(robot.mass_matrix(black_box(&pick()[0]))))
+        b.iter(|| {
+            black_box(&robot.mass_matrix(black_box(&pick()[0])));
+        })
     });
     group.bench_function("generated/coriolis_matrix", |b| {
         b.iter(|| {
             let [q, qd, _] = pick();
-            black_box(robot.coriolis_matrix(black_box(q), black_box(qd)))
+            black_box(&robot.coriolis_matrix(black_box(q), black_box(qd)));
         })
     });
     group.bench_function("generated/gravity_torques", |b| {
-        b.iter(|| black_box(robot.gravity_torques(black_box(&pick()[0]))))
+        b.iter(|| {
+            black_box(&robot.gravity_torques(black_box(&pick()[0])));
+        })
     });
     group.bench_function("generated/fk_jacobian", |b| {
         b.iter(|| {
             let q = black_box(&pick()[0]);
-            black_box(robot.forward_kinematics_and_jacobian(q))
+            black_box(&robot.forward_kinematics_and_jacobian(q));
         })
     });
     group.bench_function("generated/forward_dynamics", |b| {
         b.iter(|| {
             let [q, qd, tau] = pick();
-            black_box(robot.forward_dynamics(black_box(q), black_box(qd), black_box(tau)))
+            black_box(&robot.forward_dynamics(black_box(q), black_box(qd), black_box(tau)));
         })
     });
     let sl = |v: &SVector<f64, N>| v.as_slice().to_vec();
