@@ -68,9 +68,16 @@ pub fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
     if !fast {
         return angles.map(ComplexField::sin_cos);
     }
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
     {
-        sse2::sin_cos(angles)
+        // SAFETY: the crate is being built for processors with AVX2.
+        unsafe { avx2::sin_cos(angles) }
+    }
+    #[cfg(all(target_arch = "x86_64", not(target_feature = "avx2")))]
+    {
+        let mut out = [(0.0, 0.0); K];
+        sse2::sin_cos_from(&angles, 0, &mut out);
+        out
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -154,26 +161,97 @@ fn kernel(x: f64) -> (f64, f64) {
     )
 }
 
-/// The kernel two lanes at a time, in SSE2 (part of every x86-64 processor), instruction for
-/// instruction the operations of [`kernel`], so the bits are the same.
+/// The body of [`kernel`] over a SIMD vector, written once for SSE2 (two lanes) and AVX2 (four).
+/// The names it uses are imported at each use under the same aliases; the operations are those
+/// of [`kernel`], one for one, so every lane gives the scalar kernel's bits.
+#[cfg(target_arch = "x86_64")]
+macro_rules! simd_kernel {
+    () => {
+        /// [`super::kernel`] on every lane of `x`.
+        ///
+        /// # Safety
+        /// Needs the module's instruction set.
+        #[inline(always)]
+        unsafe fn kernel(x: V) -> (V, V) {
+            use super::{
+                C1, C2, C3, C4, C5, C6, INV_PIO2, PIO2_1, PIO2_2, PIO2_2T, S1, S2, S3, S4, S5, S6,
+                TO_INT,
+            };
+            unsafe {
+                let k = |v: f64| set1_pd(v);
+                let t = add_pd(mul_pd(x, k(INV_PIO2)), k(TO_INT));
+                let n = sub_pd(t, k(TO_INT));
+                let quadrant = castpd_si(t);
+                let r = sub_pd(
+                    sub_pd(sub_pd(x, mul_pd(n, k(PIO2_1))), mul_pd(n, k(PIO2_2))),
+                    mul_pd(n, k(PIO2_2T)),
+                );
+                let z = mul_pd(r, r);
+                let w = mul_pd(z, z);
+                let sp = add_pd(
+                    add_pd(k(S1), mul_pd(z, k(S2))),
+                    mul_pd(
+                        w,
+                        add_pd(
+                            add_pd(k(S3), mul_pd(z, k(S4))),
+                            mul_pd(w, add_pd(k(S5), mul_pd(z, k(S6)))),
+                        ),
+                    ),
+                );
+                let sign = castsi_pd(set1_epi64x(i64::MIN));
+                let sin_r = or_pd(
+                    andnot_pd(sign, add_pd(r, mul_pd(mul_pd(z, r), sp))),
+                    and_pd(sign, r),
+                );
+                let cp = add_pd(
+                    mul_pd(z, add_pd(k(C1), mul_pd(z, add_pd(k(C2), mul_pd(z, k(C3)))))),
+                    mul_pd(
+                        mul_pd(w, w),
+                        add_pd(k(C4), mul_pd(z, add_pd(k(C5), mul_pd(z, k(C6))))),
+                    ),
+                );
+                let hz = mul_pd(k(0.5), z);
+                let one_minus_hz = sub_pd(k(1.0), hz);
+                let cos_r = add_pd(
+                    one_minus_hz,
+                    add_pd(sub_pd(sub_pd(k(1.0), one_minus_hz), hz), mul_pd(z, cp)),
+                );
+                let one = set1_epi64x(1);
+                let two = set1_epi64x(2);
+                // All ones in the lanes of an odd quadrant.
+                let odd = castsi_pd(sub_epi64(setzero_si(), and_si(quadrant, one)));
+                let a = or_pd(and_pd(odd, cos_r), andnot_pd(odd, sin_r));
+                let b = or_pd(and_pd(odd, sin_r), andnot_pd(odd, cos_r));
+                let sin_sign = castsi_pd(slli_epi64::<62>(and_si(quadrant, two)));
+                let cos_sign = castsi_pd(slli_epi64::<62>(and_si(add_epi64(quadrant, one), two)));
+                (xor_pd(a, sin_sign), xor_pd(b, cos_sign))
+            }
+        }
+    };
+}
+
+/// The kernel two lanes at a time, in SSE2 (part of every x86-64 processor).
 #[cfg(target_arch = "x86_64")]
 mod sse2 {
     use core::arch::x86_64::{
-        __m128d, _mm_add_epi64, _mm_add_pd, _mm_and_pd, _mm_and_si128, _mm_andnot_pd,
-        _mm_castpd_si128, _mm_castsi128_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_or_pd, _mm_set_pd,
-        _mm_set1_epi64x, _mm_set1_pd, _mm_setzero_si128, _mm_slli_epi64, _mm_sub_epi64, _mm_sub_pd,
-        _mm_unpackhi_pd, _mm_xor_pd,
+        __m128d as V, _mm_add_epi64 as add_epi64, _mm_add_pd as add_pd, _mm_and_pd as and_pd,
+        _mm_and_si128 as and_si, _mm_andnot_pd as andnot_pd, _mm_castpd_si128 as castpd_si,
+        _mm_castsi128_pd as castsi_pd, _mm_cvtsd_f64, _mm_mul_pd as mul_pd, _mm_or_pd as or_pd,
+        _mm_set_pd, _mm_set1_epi64x as set1_epi64x, _mm_set1_pd as set1_pd,
+        _mm_setzero_si128 as setzero_si, _mm_slli_epi64 as slli_epi64, _mm_sub_epi64 as sub_epi64,
+        _mm_sub_pd as sub_pd, _mm_unpackhi_pd, _mm_xor_pd as xor_pd,
     };
 
-    use super::{
-        C1, C2, C3, C4, C5, C6, INV_PIO2, PIO2_1, PIO2_2, PIO2_2T, S1, S2, S3, S4, S5, S6, TO_INT,
-    };
+    simd_kernel!();
 
-    /// All angles, two by two (the last alone in the low lane when K is odd).
+    /// Angles `from..K` (at most two), the second lane empty when one is left.
     #[inline(always)]
-    pub(super) fn sin_cos<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
-        let mut out = [(0.0, 0.0); K];
-        let mut i = 0;
+    pub(super) fn sin_cos_from<const K: usize>(
+        angles: &[f64; K],
+        from: usize,
+        out: &mut [(f64, f64); K],
+    ) {
+        let mut i = from;
         while i < K {
             let high = if i + 1 < K { angles[i + 1] } else { 0.0 };
             // SAFETY: SSE2 is part of the x86-64 baseline, so every x86-64 processor has it; the
@@ -190,69 +268,55 @@ mod sse2 {
             }
             i += 2;
         }
-        out
     }
+}
 
-    /// [`super::kernel`] on both lanes of `x`.
+/// The kernel four lanes at a time, in AVX2: used when the crate is built for a processor that
+/// has it (`-C target-cpu=native` on most x86-64 machines since 2013), and tested wherever the
+/// machine running the tests has it.
+#[cfg(target_arch = "x86_64")]
+#[cfg_attr(not(target_feature = "avx2"), allow(dead_code))]
+mod avx2 {
+    use core::arch::x86_64::{
+        __m256d as V, _mm256_add_epi64 as add_epi64, _mm256_add_pd as add_pd,
+        _mm256_and_pd as and_pd, _mm256_and_si256 as and_si, _mm256_andnot_pd as andnot_pd,
+        _mm256_castpd_si256 as castpd_si, _mm256_castsi256_pd as castsi_pd, _mm256_loadu_pd,
+        _mm256_mul_pd as mul_pd, _mm256_or_pd as or_pd, _mm256_set1_epi64x as set1_epi64x,
+        _mm256_set1_pd as set1_pd, _mm256_setzero_si256 as setzero_si,
+        _mm256_slli_epi64 as slli_epi64, _mm256_storeu_pd, _mm256_sub_epi64 as sub_epi64,
+        _mm256_sub_pd as sub_pd, _mm256_xor_pd as xor_pd,
+    };
+
+    simd_kernel!();
+
+    /// Every angle: four at a time while more than two are left, the rest in SSE2.
     ///
     /// # Safety
-    /// Needs SSE2, which every x86-64 processor has.
-    #[inline(always)]
-    unsafe fn kernel(x: __m128d) -> (__m128d, __m128d) {
-        unsafe {
-            let k = |v: f64| _mm_set1_pd(v);
-            let (add, sub, mul) = (
-                |a, b| _mm_add_pd(a, b),
-                |a, b| _mm_sub_pd(a, b),
-                |a, b| _mm_mul_pd(a, b),
-            );
-            let t = add(mul(x, k(INV_PIO2)), k(TO_INT));
-            let n = sub(t, k(TO_INT));
-            let quadrant = _mm_castpd_si128(t);
-            let r = sub(
-                sub(sub(x, mul(n, k(PIO2_1))), mul(n, k(PIO2_2))),
-                mul(n, k(PIO2_2T)),
-            );
-            let z = mul(r, r);
-            let w = mul(z, z);
-            let sp = add(
-                add(k(S1), mul(z, k(S2))),
-                mul(
-                    w,
-                    add(add(k(S3), mul(z, k(S4))), mul(w, add(k(S5), mul(z, k(S6))))),
-                ),
-            );
-            let sign = _mm_castsi128_pd(_mm_set1_epi64x(i64::MIN));
-            let sin_r = _mm_or_pd(
-                _mm_andnot_pd(sign, add(r, mul(mul(z, r), sp))),
-                _mm_and_pd(sign, r),
-            );
-            let cp = add(
-                mul(z, add(k(C1), mul(z, add(k(C2), mul(z, k(C3)))))),
-                mul(mul(w, w), add(k(C4), mul(z, add(k(C5), mul(z, k(C6)))))),
-            );
-            let hz = mul(k(0.5), z);
-            let one_minus_hz = sub(k(1.0), hz);
-            let cos_r = add(
-                one_minus_hz,
-                add(sub(sub(k(1.0), one_minus_hz), hz), mul(z, cp)),
-            );
-            let one = _mm_set1_epi64x(1);
-            let two = _mm_set1_epi64x(2);
-            // All ones in the lanes of an odd quadrant.
-            let odd = _mm_castsi128_pd(_mm_sub_epi64(
-                _mm_setzero_si128(),
-                _mm_and_si128(quadrant, one),
-            ));
-            let a = _mm_or_pd(_mm_and_pd(odd, cos_r), _mm_andnot_pd(odd, sin_r));
-            let b = _mm_or_pd(_mm_and_pd(odd, sin_r), _mm_andnot_pd(odd, cos_r));
-            let sin_sign = _mm_castsi128_pd(_mm_slli_epi64(_mm_and_si128(quadrant, two), 62));
-            let cos_sign = _mm_castsi128_pd(_mm_slli_epi64(
-                _mm_and_si128(_mm_add_epi64(quadrant, one), two),
-                62,
-            ));
-            (_mm_xor_pd(a, sin_sign), _mm_xor_pd(b, cos_sign))
+    /// The processor must have AVX2.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn sin_cos<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
+        let mut out = [(0.0, 0.0); K];
+        let mut i = 0;
+        while i + 2 < K {
+            let mut x = [0.0; 4];
+            let lanes = (K - i).min(4);
+            x[..lanes].copy_from_slice(&angles[i..i + lanes]);
+            let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+            // SAFETY: the caller guarantees AVX2; the loads and stores are of four-element
+            // local arrays.
+            unsafe {
+                let (sv, cv) = kernel(_mm256_loadu_pd(x.as_ptr()));
+                _mm256_storeu_pd(s.as_mut_ptr(), sv);
+                _mm256_storeu_pd(c.as_mut_ptr(), cv);
+            }
+            for l in 0..lanes {
+                out[i + l] = (s[l], c[l]);
+            }
+            i += 4;
         }
+        super::sse2::sin_cos_from(&angles, i, &mut out);
+        out
     }
 }
 
@@ -335,6 +399,39 @@ mod tests {
                     "{a}"
                 );
             }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_lanes_give_the_scalar_kernel_bits() {
+        if !std::is_x86_feature_detected!("avx2") {
+            eprintln!("no AVX2 on this machine: its kernel is not tested here");
+            return;
+        }
+        let mut state: u64 = 0xD1B5_4A32_D192_ED03;
+        for _ in 0..20_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let x = ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 50.0;
+            // Seven angles: one full block of four, then three more (a block with an empty lane).
+            let angles = [x, -x * 0.37, x + 1.0, 3.0 * x, -x, x * 1e-3, x - 2.0];
+            // SAFETY: AVX2 was detected above.
+            let got = unsafe { avx2::sin_cos(angles) };
+            for (a, (s, c)) in angles.into_iter().zip(got) {
+                let (s0, c0) = kernel(a);
+                assert_eq!(
+                    (s.to_bits(), c.to_bits()),
+                    (s0.to_bits(), c0.to_bits()),
+                    "{a}"
+                );
+            }
+            // Six: a block of four and an SSE2 pair.
+            let six: [f64; 6] = core::array::from_fn(|i| angles[i]);
+            // SAFETY: as above.
+            let got = unsafe { avx2::sin_cos(six) };
+            assert_eq!(got, core::array::from_fn(|i| kernel(six[i])));
         }
     }
 
