@@ -1854,7 +1854,7 @@ impl ::dh_model::Robot<7> for Panda {
             7,
         >::from_column_slice(&[g1, g2, g3, g4, g5, g6, g7])
     }
-    /// Straight-line code: 293 additions, 366 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 296 additions, 320 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1882,55 +1882,61 @@ impl ::dh_model::Robot<7> for Panda {
         let qdd5 = qdd[4];
         let qdd6 = qdd[5];
         let qdd7 = qdd[6];
-        let k0: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
-        let k1: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
-        let k2: Real = ::dh_model::nalgebra::convert(0.9896232897634765);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
-        let k4: Real = ::dh_model::nalgebra::convert(1.0357790547533403);
-        let k5: Real = ::dh_model::nalgebra::convert(9.81);
-        let k6: Real = ::dh_model::nalgebra::convert(0.316);
-        let k7: Real = ::dh_model::nalgebra::convert(0.011595864095166067);
-        let k8: Real = ::dh_model::nalgebra::convert(0.005487648106562256);
-        let k9: Real = ::dh_model::nalgebra::convert(0.00012191242095074308);
-        let k10: Real = ::dh_model::nalgebra::convert(0.004377257121839584);
-        let k11: Real = ::dh_model::nalgebra::convert(0.12445520614822148);
-        let k12: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k13: Real = ::dh_model::nalgebra::convert(0.0039053550262761003);
-        let k14: Real = ::dh_model::nalgebra::convert(0.540829284939183);
-        let k15: Real = ::dh_model::nalgebra::convert(0.13876407268546087);
-        let k16: Real = ::dh_model::nalgebra::convert(0.0016444875773692705);
-        let k17: Real = ::dh_model::nalgebra::convert(0.6325240572528141);
-        let k18: Real = ::dh_model::nalgebra::convert(0.384);
-        let k19: Real = ::dh_model::nalgebra::convert(0.02423084713388208);
-        let k20: Real = ::dh_model::nalgebra::convert(0.004600245517563105);
-        let k21: Real = ::dh_model::nalgebra::convert(0.0015152444733270301);
-        let k22: Real = ::dh_model::nalgebra::convert(0.0021640520520981297);
-        let k23: Real = ::dh_model::nalgebra::convert(0.02713315926393551);
-        let k24: Real = ::dh_model::nalgebra::convert(0.005511034382675315);
-        let k25: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
-        let k26: Real = ::dh_model::nalgebra::convert(0.0008841235305078014);
-        let k27: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
-        let k28: Real = ::dh_model::nalgebra::convert(0.030389507210667303);
-        let k29: Real = ::dh_model::nalgebra::convert(0.088);
-        let k30: Real = ::dh_model::nalgebra::convert(0.107);
-        let k31: Real = ::dh_model::nalgebra::convert(0.007735484874);
-        let k32: Real = ::dh_model::nalgebra::convert(0.0031274395439999996);
-        let k33: Real = ::dh_model::nalgebra::convert(0.00242094377852123);
-        let k34: Real = ::dh_model::nalgebra::convert(0.000844785780265778);
-        let k35: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
-        let k36: Real = ::dh_model::nalgebra::convert(0.000882995137616232);
-        let k37: Real = ::dh_model::nalgebra::convert(0.004909651967360946);
-        let k38: Real = ::dh_model::nalgebra::convert(0.16496755269500002);
-        let k39: Real = ::dh_model::nalgebra::convert(0.06883270556900001);
-        let k40: Real = ::dh_model::nalgebra::convert(0.014653732538);
-        let k41: Real = ::dh_model::nalgebra::convert(0.067870631425);
-        let k42: Real = ::dh_model::nalgebra::convert(0.49008027465000004);
-        let k43: Real = ::dh_model::nalgebra::convert(1.720683553603);
-        let k44: Real = ::dh_model::nalgebra::convert(0.028227094878000014);
-        let k45: Real = ::dh_model::nalgebra::convert(0.684157959872);
-        let k46: Real = ::dh_model::nalgebra::convert(0.01993386669246);
-        let k47: Real = ::dh_model::nalgebra::convert(30.453575826852717);
-        let k48: Real = ::dh_model::nalgebra::convert(0.0373374484894064);
+        let k0: Real = ::dh_model::nalgebra::convert(9.81);
+        let k1: Real = ::dh_model::nalgebra::convert(0.316);
+        let k2: Real = ::dh_model::nalgebra::convert(0.0825);
+        let k3: Real = ::dh_model::nalgebra::convert(0.384);
+        let k4: Real = ::dh_model::nalgebra::convert(0.088);
+        let k5: Real = ::dh_model::nalgebra::convert(0.107);
+        let k6: Real = ::dh_model::nalgebra::convert(0.007735484874);
+        let k7: Real = ::dh_model::nalgebra::convert(0.0031274395439999996);
+        let k8: Real = ::dh_model::nalgebra::convert(0.004909651967360946);
+        let k9: Real = ::dh_model::nalgebra::convert(0.000882995137616232);
+        let k10: Real = ::dh_model::nalgebra::convert(0.00242094377852123);
+        let k11: Real = ::dh_model::nalgebra::convert(0.000844785780265778);
+        let k12: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
+        let k13: Real = ::dh_model::nalgebra::convert(0.0024887081888397156);
+        let k14: Real = ::dh_model::nalgebra::convert(0.16496755269500002);
+        let k15: Real = ::dh_model::nalgebra::convert(0.06883270556900001);
+        let k16: Real = ::dh_model::nalgebra::convert(0.030389507210667303);
+        let k17: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
+        let k18: Real = ::dh_model::nalgebra::convert(0.0008841235305078014);
+        let k19: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
+        let k20: Real = ::dh_model::nalgebra::convert(0.005511034382675315);
+        let k21: Real = ::dh_model::nalgebra::convert(0.031273630741175104);
+        let k22: Real = ::dh_model::nalgebra::convert(0.014653732538);
+        let k23: Real = ::dh_model::nalgebra::convert(0.067870631425);
+        let k24: Real = ::dh_model::nalgebra::convert(0.02713315926393551);
+        let k25: Real = ::dh_model::nalgebra::convert(0.0021640520520981297);
+        let k26: Real = ::dh_model::nalgebra::convert(0.02423084713388208);
+        let k27: Real = ::dh_model::nalgebra::convert(0.004600245517563105);
+        let k28: Real = ::dh_model::nalgebra::convert(0.0015152444733270301);
+        let k29: Real = ::dh_model::nalgebra::convert(0.0029023121300534305);
+        let k30: Real = ::dh_model::nalgebra::convert(0.49008027465000004);
+        let k31: Real = ::dh_model::nalgebra::convert(1.720683553603);
+        let k32: Real = ::dh_model::nalgebra::convert(0.6325240572528141);
+        let k33: Real = ::dh_model::nalgebra::convert(0.0016444875773692705);
+        let k34: Real = ::dh_model::nalgebra::convert(0.540829284939183);
+        let k35: Real = ::dh_model::nalgebra::convert(0.0039053550262761003);
+        let k36: Real = ::dh_model::nalgebra::convert(0.13876407268546087);
+        let k37: Real = ::dh_model::nalgebra::convert(0.0916947723136311);
+        let k38: Real = ::dh_model::nalgebra::convert(0.028227094878000014);
+        let k39: Real = ::dh_model::nalgebra::convert(0.684157959872);
+        let k40: Real = ::dh_model::nalgebra::convert(0.12445520614822148);
+        let k41: Real = ::dh_model::nalgebra::convert(0.005487648106562256);
+        let k42: Real = ::dh_model::nalgebra::convert(0.004377257121839584);
+        let k43: Real = ::dh_model::nalgebra::convert(0.011595864095166067);
+        let k44: Real = ::dh_model::nalgebra::convert(0.00012191242095074308);
+        let k45: Real = ::dh_model::nalgebra::convert(0.11285934205305541);
+        let k46: Real = ::dh_model::nalgebra::convert(1.0357790547533403);
+        let k47: Real = ::dh_model::nalgebra::convert(0.01993386669246);
+        let k48: Real = ::dh_model::nalgebra::convert(30.453575826852717);
+        let k49: Real = ::dh_model::nalgebra::convert(0.9896232897634765);
+        let k50: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
+        let k51: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
+        let k52: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
+        let k53: Real = ::dh_model::nalgebra::convert(0.0373374484894064);
+        let k54: Real = ::dh_model::nalgebra::convert(0.046155764989863846);
         let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
             q2,
             q3,
@@ -1942,159 +1948,183 @@ impl ::dh_model::Robot<7> for Panda {
         let x1 = qd1 * s2;
         let x2 = qd1 * c2;
         let x3 = qd2 * x2;
-        let x4 = -qdd1 * s2 - x3;
-        let x5 = qd2 * x1 - qdd1 * c2;
-        let x6 = x4 - x3;
-        let x7 = k0 * qd2 + k1 * x2 - k2 * x1;
-        let x8 = k3 * qd2 + k1 * x1;
-        let x9 = k4 * qd2 - k0 * x1 - k3 * x2;
-        let x10 = -k5 * s2 - k6 * (x1 * x2 - qdd2);
-        let x11 = k6 * (qd2 * qd2 + x1 * x1) - k5 * c2;
-        let x12 = qd2 * s3 - c3 * x1;
-        let x13 = qd2 * c3 + s3 * x1;
-        let x14 = c3 * x10 - k6 * (s3 * x6);
-        let x15 = -k6 * (c3 * x6) - s3 * x10;
-        let x16 = qd3 + x2;
-        let x17 = qdd2 * s3 + c3 * x4 + qd3 * x13;
-        let x18 = qdd2 * c3 - s3 * x4 - qd3 * x12;
-        let x19 = qdd3 - x5;
-        let x20 = x16 * x16;
-        let x21 = x12 * x13;
-        let x22 = x20 + x13 * x13;
-        let x23 = x19 + x21;
-        let x24 = k7 * x12 - k8 * x16 - k9 * x13;
-        let x25 = -k10 * x16 - k9 * x12;
-        let x26 = k11 * x16 - k8 * x12 - k10 * x13;
-        let x27 = x14 - k12 * x22;
-        let x28 = k12 * x23 + x15;
-        let x29 = k12 * (x16 * x12 - x18) - x11;
-        let x30 = s4 * x16 + c4 * x12;
-        let x31 = c4 * x16 - s4 * x12;
-        let x32 = c4 * x27 + s4 * x29;
-        let x33 = c4 * x29 - s4 * x27;
-        let x34 = qd4 - x13;
-        let x35 = s4 * x19 + qd4 * x31 + c4 * x17;
-        let x36 = c4 * x19 - qd4 * x30 - s4 * x17;
-        let x37 = qdd4 - x18;
-        let x38 = x34 * x34;
-        let x39 = x30 * x31;
-        let x40 = x38 + x31 * x31;
-        let x41 = x39 - x37;
-        let x42 = x39 + x37;
-        let x43 = x38 + x30 * x30;
-        let x44 = x34 * x30 - x36;
-        let x45 = x34 * x31 + x35;
-        let x46 = k13 * x34 + k14 * x30 + k15 * x31;
-        let x47 = k15 * x30 - k16 * x34;
-        let x48 = k17 * x34 + k13 * x30 - k16 * x31;
-        let x49 = k12 * x40 + k18 * x41 + x32;
-        let x50 = -k18 * x43 - k12 * x42 + x33;
-        let x51 = k18 * x45 - x28 - k12 * x44;
-        let x52 = c5 * x30 - s5 * x34;
-        let x53 = -c5 * x34 - s5 * x30;
-        let x54 = c5 * x49 - s5 * x51;
-        let x55 = -c5 * x51 - s5 * x49;
-        let x56 = qd5 + x31;
-        let x57 = qd5 * x53 - s5 * x37 + c5 * x35;
-        let x58 = -c5 * x37 - qd5 * x52 - s5 * x35;
-        let x59 = qdd5 + x36;
-        let x60 = x56 * x56;
-        let x61 = x52 * x53;
-        let x62 = k19 * x52 - k20 * x56 - k21 * x53;
-        let x63 = k22 * x56 - k21 * x52;
-        let x64 = k23 * x56 + k22 * x53 - k20 * x52;
-        let x65 = s6 * x56 + c6 * x52;
-        let x66 = c6 * x56 - s6 * x52;
-        let x67 = s6 * x50 + c6 * x54;
-        let x68 = c6 * x50 - s6 * x54;
-        let x69 = qd6 - x53;
-        let x70 = s6 * x59 + qd6 * x66 + c6 * x57;
-        let x71 = c6 * x59 - qd6 * x65 - s6 * x57;
-        let x72 = qdd6 - x58;
-        let x73 = x69 * x69;
-        let x74 = x65 * x66;
-        let x75 = x73 + x66 * x66;
-        let x76 = x74 - x72;
-        let x77 = x74 + x72;
-        let x78 = x73 + x65 * x65;
-        let x79 = x69 * x65 - x71;
-        let x80 = x69 * x66 + x70;
-        let x81 = k24 * x66 - k25 * x69 - k26 * x65;
-        let x82 = k27 * x69 + k24 * x65;
-        let x83 = k28 * x69 + k27 * x66 - k25 * x65;
-        let x84 = -k29 * x75 - k30 * x76 + x67;
-        let x85 = k30 * x78 + k29 * x77 + x68;
-        let x86 = k29 * x79 - x55 - k30 * x80;
-        let x87 = s7 * x69 + c7 * x65;
-        let x88 = c7 * x69 - s7 * x65;
-        let x89 = qd7 - x66;
-        let x90 = s7 * x72 + qd7 * x88 + c7 * x70;
-        let x91 = c7 * x72 - qd7 * x87 - s7 * x70;
-        let x92 = qdd7 - x71;
-        let x93 = x89 * x89;
-        let x94 = x87 * x88;
-        let x95 = -k31 * (x93 + x88 * x88) - k32 * (x94 - x92);
-        let x96 = k32 * (x93 + x87 * x87) + k31 * (x94 + x92);
-        let x97 = k31 * (x89 * x87 - x91) - k32 * (x89 * x88 + x90);
-        let x98 = k33 * x87 - k34 * x89 - k35 * x88;
-        let x99 = -k36 * x89 - k35 * x87;
-        let x100 = k37 * x89 - k34 * x87 - k36 * x88;
-        let x101 = -k34 * x92 - x89 * x99 + k33 * x90 + x88 * x100 - k35 * x91
-            + k32 * x85;
-        let x102 = x89 * x98 - k36 * x92 - k35 * x90 - x87 * x100 + k31 * x85;
-        let tau7 = k37 * x92 + x87 * x99 - k34 * x90 - k36 * x91 - x88 * x98
-            + k32 * (s7 * x86 + c7 * x84) + k31 * (c7 * x86 - s7 * x84);
-        let x103 = c7 * x95 - s7 * x96;
-        let x104 = s7 * x95 + c7 * x96;
-        let x105 = -k38 * x75 - k39 * x76 + x103;
-        let x106 = k39 * x78 + k38 * x77 - x97;
-        let x107 = -k25 * x72 - x69 * x82 + k24 * x71 + x66 * x83 - k26 * x70 + k39 * x55
-            - k30 * x104 + c7 * x101 - s7 * x102;
-        let x108 = k27 * x72 + k24 * x70 + x69 * x81 - x65 * x83 + k38 * x55 - k29 * x104
-            - tau7;
-        let tau6 = k28 * x72 + x65 * x82 + k27 * x71 - k25 * x70 - x66 * x81 + k39 * x67
-            + k38 * x68 - k29 * x97 + k30 * x103 + s7 * x101 + c7 * x102;
-        let x109 = k40 * (x60 + x53 * x53) + k41 * (x61 - x59) - s6 * x106 + c6 * x105;
-        let x110 = -k41 * (x60 + x52 * x52) - k40 * (x61 + x59) + k39 * x80 - k38 * x79
-            - x104;
-        let x111 = k41 * (x56 * x53 + x57) - k40 * (x56 * x52 - x58) + c6 * x106
-            + s6 * x105;
-        let x112 = -k20 * x59 - x56 * x63 + k19 * x57 + x53 * x64 - k21 * x58 + k41 * x50
-            + c6 * x107 - s6 * x108;
-        let x113 = k22 * x59 + x56 * x62 - k21 * x57 - x52 * x64 + k40 * x50 - tau6;
-        let tau5 = k23 * x59 + x52 * x63 + k22 * x58 - k20 * x57 - x53 * x62 - k41 * x54
-            - k40 * x55 + s6 * x107 + c6 * x108;
-        let x114 = c5 * x109 - s5 * x110;
-        let x115 = c5 * x110 + s5 * x109;
-        let x116 = k42 * x40 + k43 * x41 + x114;
-        let x117 = -k43 * x43 - k42 * x42 + x111;
-        let x118 = k43 * x45 - k42 * x44 - x115;
-        let x119 = k13 * x37 - x34 * x47 + k14 * x35 + k15 * x36 + x31 * x48 - k43 * x28
-            - k18 * x115 - s5 * x113 + c5 * x112;
-        let x120 = k15 * x35 - k16 * x37 + x34 * x46 - k42 * x28 - x30 * x48 - k12 * x115
-            + tau5;
-        let tau4 = k17 * x37 + x30 * x47 + k13 * x35 - k16 * x36 - x31 * x46 - k43 * x32
-            - k42 * x33 - k12 * x111 - k18 * x114 - c5 * x113 - s5 * x112;
-        let x121 = k44 * (x21 - x19) - k45 * x22 - s4 * x117 + c4 * x116;
-        let x122 = k45 * x23 - k44 * (x20 + x12 * x12) - x118;
-        let x123 = -k8 * x19 - k44 * x11 - x16 * x25 + k7 * x17 + x13 * x26 - k9 * x18
-            - s4 * x120 + c4 * x119;
-        let x124 = k45 * x11 - k10 * x19 + x16 * x24 - k9 * x17 - x12 * x26 - tau4
-            - k12 * (c4 * x117 + s4 * x116);
-        let tau3 = k11 * x19 + x12 * x25 - k8 * x17 - k10 * x18 - x13 * x24 + k45 * x15
-            - k44 * x14 - k12 * x118 + c4 * x120 + s4 * x119;
-        let tau2 = k4 * qdd2 + k46 * c2 - k47 * s2 + k0 * x4 + k3 * x5 - x1 * x8
-            + x2 * x7 + k6 * (c3 * x121 - s3 * x122) + s3 * x123 + c3 * x124;
-        let tau1 = k48 * qdd1 - c2 * (k3 * qdd2 - k1 * x4 + qd2 * x7 + x1 * x9 - tau3)
+        let x4 = qd2 * x1;
+        let x5 = -qdd1 * s2 - x3;
+        let x6 = x4 - qdd1 * c2;
+        let x7 = x1 * x1;
+        let x8 = x2 * x2;
+        let x9 = qd2 * qd2;
+        let x10 = x1 * x2;
+        let x11 = x10 - qdd2;
+        let x12 = x5 - x3;
+        let x13 = -k0 * s2 - k1 * x11;
+        let x14 = k1 * (x9 + x7) - k0 * c2;
+        let x15 = qd2 * s3 - c3 * x1;
+        let x16 = qd2 * c3 + s3 * x1;
+        let x17 = c3 * x13 - k1 * (s3 * x12);
+        let x18 = -k1 * (c3 * x12) - s3 * x13;
+        let x19 = qd3 + x2;
+        let x20 = qdd2 * s3 + c3 * x5 + qd3 * x16;
+        let x21 = qdd2 * c3 - s3 * x5 - qd3 * x15;
+        let x22 = qdd3 - x6;
+        let x23 = x15 * x15;
+        let x24 = x16 * x16;
+        let x25 = x19 * x19;
+        let x26 = x15 * x16;
+        let x27 = x19 * x15;
+        let x28 = x19 * x16;
+        let x29 = x25 + x24;
+        let x30 = x26 - x22;
+        let x31 = x22 + x26;
+        let x32 = x27 - x21;
+        let x33 = x17 - k2 * x29;
+        let x34 = k2 * x31 + x18;
+        let x35 = k2 * x32 - x14;
+        let x36 = s4 * x19 + c4 * x15;
+        let x37 = c4 * x19 - s4 * x15;
+        let x38 = c4 * x33 + s4 * x35;
+        let x39 = c4 * x35 - s4 * x33;
+        let x40 = qd4 - x16;
+        let x41 = s4 * x22 + qd4 * x37 + c4 * x20;
+        let x42 = c4 * x22 - qd4 * x36 - s4 * x20;
+        let x43 = qdd4 - x21;
+        let x44 = x36 * x36;
+        let x45 = x37 * x37;
+        let x46 = x40 * x40;
+        let x47 = x36 * x37;
+        let x48 = x40 * x36;
+        let x49 = x40 * x37;
+        let x50 = x46 + x45;
+        let x51 = x47 - x43;
+        let x52 = x47 + x43;
+        let x53 = x46 + x44;
+        let x54 = x48 - x42;
+        let x55 = x49 + x41;
+        let x56 = k2 * x50 + k3 * x51 + x38;
+        let x57 = -k3 * x53 - k2 * x52 + x39;
+        let x58 = k3 * x55 - x34 - k2 * x54;
+        let x59 = c5 * x36 - s5 * x40;
+        let x60 = -c5 * x40 - s5 * x36;
+        let x61 = c5 * x56 - s5 * x58;
+        let x62 = -c5 * x58 - s5 * x56;
+        let x63 = qd5 + x37;
+        let x64 = qd5 * x60 - s5 * x43 + c5 * x41;
+        let x65 = -c5 * x43 - qd5 * x59 - s5 * x41;
+        let x66 = qdd5 + x42;
+        let x67 = x59 * x59;
+        let x68 = x60 * x60;
+        let x69 = x63 * x63;
+        let x70 = x59 * x60;
+        let x71 = x63 * x59;
+        let x72 = x63 * x60;
+        let x73 = x70 - x66;
+        let x74 = x70 + x66;
+        let x75 = x71 - x65;
+        let x76 = x72 + x64;
+        let x77 = s6 * x63 + c6 * x59;
+        let x78 = c6 * x63 - s6 * x59;
+        let x79 = s6 * x57 + c6 * x61;
+        let x80 = c6 * x57 - s6 * x61;
+        let x81 = qd6 - x60;
+        let x82 = s6 * x66 + qd6 * x78 + c6 * x64;
+        let x83 = c6 * x66 - qd6 * x77 - s6 * x64;
+        let x84 = qdd6 - x65;
+        let x85 = x77 * x77;
+        let x86 = x78 * x78;
+        let x87 = x81 * x81;
+        let x88 = x77 * x78;
+        let x89 = x81 * x77;
+        let x90 = x81 * x78;
+        let x91 = x87 + x86;
+        let x92 = x88 - x84;
+        let x93 = x88 + x84;
+        let x94 = x87 + x85;
+        let x95 = x89 - x83;
+        let x96 = x90 + x82;
+        let x97 = -k4 * x91 - k5 * x92 + x79;
+        let x98 = k5 * x94 + k4 * x93 + x80;
+        let x99 = k4 * x95 - x62 - k5 * x96;
+        let x100 = s7 * x81 + c7 * x77;
+        let x101 = c7 * x81 - s7 * x77;
+        let x102 = qd7 - x78;
+        let x103 = s7 * x84 + qd7 * x101 + c7 * x82;
+        let x104 = c7 * x84 - qd7 * x100 - s7 * x82;
+        let x105 = qdd7 - x83;
+        let x106 = x100 * x100;
+        let x107 = x101 * x101;
+        let x108 = x102 * x102;
+        let x109 = x100 * x101;
+        let x110 = x102 * x100;
+        let x111 = x102 * x101;
+        let x112 = x109 - x105;
+        let x113 = x109 + x105;
+        let x114 = x110 - x104;
+        let x115 = x111 + x103;
+        let x116 = -k6 * (x108 + x107) - k7 * x112;
+        let x117 = k7 * (x108 + x106) + k6 * x113;
+        let x118 = k6 * x114 - k7 * x115;
+        let x119 = k8 * x111 - k9 * (x107 - x108) + k10 * x103 - k11 * x113 + k12 * x114
+            + k7 * x98;
+        let x120 = -k13 * x110 - k11 * (x108 - x106) + k9 * x112 - k12 * x115 + k6 * x98;
+        let tau7 = k8 * x105 - k10 * x109 - k12 * (x106 - x107) + k11 * (x111 - x103)
+            - k9 * (x110 + x104) + k7 * (s7 * x99 + c7 * x97)
+            + k6 * (c7 * x99 - s7 * x97);
+        let x121 = c7 * x116 - s7 * x117;
+        let x122 = s7 * x116 + c7 * x117;
+        let x123 = -k14 * x91 - k15 * x92 + x121;
+        let x124 = k15 * x94 + k14 * x93 - x118;
+        let x125 = k16 * x90 + k17 * (x86 - x87) - k18 * x82 - k19 * x93 - k20 * x95
+            + k15 * x62 - k5 * x122 + c7 * x119 - s7 * x120;
+        let x126 = -k21 * x89 - k19 * (x87 - x85) - k17 * x92 + k20 * x96 + k14 * x62
+            - k4 * x122 - tau7;
+        let tau6 = k18 * x88 + k16 * x84 + k20 * (x85 - x86) + k17 * (x89 + x83)
+            + k19 * (x90 - x82) + k15 * x79 + k14 * x80 - k4 * x118 + k5 * x121
+            + s7 * x119 + c7 * x120;
+        let x127 = k22 * (x69 + x68) + k23 * x73 - s6 * x124 + c6 * x123;
+        let x128 = -k23 * (x69 + x67) - k22 * x74 + k15 * x96 - k14 * x95 - x122;
+        let x129 = k23 * x76 - k22 * x75 + c6 * x124 + s6 * x123;
+        let x130 = k24 * x72 + k25 * (x68 - x69) + k26 * x64 - k27 * x74 + k28 * x75
+            + k23 * x57 + c6 * x125 - s6 * x126;
+        let x131 = -k29 * x71 - k27 * (x69 - x67) - k25 * x73 - k28 * x76 + k22 * x57
+            - tau6;
+        let tau5 = k24 * x66 - k26 * x70 - k28 * (x67 - x68) + k25 * (x71 + x65)
+            + k27 * (x72 - x64) - k23 * x61 - k22 * x62 + s6 * x125 + c6 * x126;
+        let x132 = c5 * x127 - s5 * x128;
+        let x133 = c5 * x128 + s5 * x127;
+        let x134 = k30 * x50 + k31 * x51 + x132;
+        let x135 = -k31 * x53 - k30 * x52 + x129;
+        let x136 = k31 * x55 - k30 * x54 - x133;
+        let x137 = k32 * x49 - k33 * (x45 - x46) + k34 * x41 + k35 * x52 - k31 * x34
+            - k36 * x54 - k3 * x133 - s5 * x131 + c5 * x130;
+        let x138 = k35 * (x46 - x44) - k37 * x48 + k33 * x51 - k30 * x34 + k36 * x55
+            - k2 * x133 + tau5;
+        let tau4 = k32 * x43 - k34 * x47 + k36 * (x44 - x45) - k33 * (x48 + x42)
+            - k35 * (x49 - x41) - k31 * x38 - k30 * x39 - k2 * x129 - k3 * x132
+            - c5 * x131 - s5 * x130;
+        let x139 = k38 * x30 - k39 * x29 - s4 * x135 + c4 * x134;
+        let x140 = k39 * x31 - k38 * (x25 + x23) - x136;
+        let x141 = k40 * x28 - k38 * x14 - k41 * x31 - k42 * (x24 - x25) + k43 * x20
+            + k44 * x32 - s4 * x138 + c4 * x137;
+        let x142 = k39 * x14 - k45 * x27 + k42 * x30 - k41 * (x25 - x23)
+            - k44 * (x28 + x20) - tau4 - k2 * (c4 * x135 + s4 * x134);
+        let tau3 = k40 * x22 - k43 * x26 - k44 * (x23 - x24) + k39 * x18
+            + k41 * (x28 - x20) - k38 * x17 - k42 * (x27 + x21) - k2 * x136 + c4 * x138
+            + s4 * x137;
+        let tau2 = k46 * qdd2 + k47 * c2 - k48 * s2 - k49 * x10 - k50 * (x7 - x8)
+            + k51 * (x6 - x4) - k52 * (-x3 - x5) + k1 * (c3 * x139 - s3 * x140)
+            + s3 * x141 + c3 * x142;
+        let tau1 = k53 * qdd1
+            - c2 * (k54 * x4 + k52 * (x9 - x7) - k51 * x11 - k50 * x12 - tau3)
             - s2
-                * (k0 * qdd2 + k2 * x4 - k1 * x5 - qd2 * x8 - x2 * x9
-                    - k6 * (c3 * x122 + s3 * x121) + c3 * x123 - s3 * x124);
+                * (k49 * x5 - k46 * x3 + k52 * (qdd2 + x10) + k51 * (x8 - x9)
+                    + k50 * (-x4 - x6) - k1 * (c3 * x140 + s3 * x139) + c3 * x141
+                    - s3 * x142);
         ::dh_model::nalgebra::SVector::<
             Real,
             7,
         >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6, tau7])
     }
-    /// Straight-line code: 588 additions, 722 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 586 additions, 675 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -2175,14 +2205,22 @@ impl ::dh_model::Robot<7> for Panda {
         let k50: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
         let k51: Real = ::dh_model::nalgebra::convert(0.0373374484894064);
         let k52: Real = ::dh_model::nalgebra::convert(0.9896232897634765);
-        let k53: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
-        let k54: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
-        let k55: Real = ::dh_model::nalgebra::convert(1.0357790547533403);
-        let k56: Real = ::dh_model::nalgebra::convert(9.81);
+        let k53: Real = ::dh_model::nalgebra::convert(9.81);
+        let k54: Real = ::dh_model::nalgebra::convert(0.0024887081888397156);
+        let k55: Real = ::dh_model::nalgebra::convert(0.0008841235305078014);
+        let k56: Real = ::dh_model::nalgebra::convert(0.031273630741175104);
         let k57: Real = ::dh_model::nalgebra::convert(0.02423084713388208);
-        let k58: Real = ::dh_model::nalgebra::convert(0.0008841235305078014);
-        let k59: Real = ::dh_model::nalgebra::convert(30.453575826852717);
-        let k60: Real = ::dh_model::nalgebra::convert(0.01993386669246);
+        let k58: Real = ::dh_model::nalgebra::convert(0.0029023121300534305);
+        let k59: Real = ::dh_model::nalgebra::convert(0.0916947723136311);
+        let k60: Real = ::dh_model::nalgebra::convert(0.11285934205305541);
+        let k61: Real = ::dh_model::nalgebra::convert(0.00796671776787104);
+        let k62: Real = ::dh_model::nalgebra::convert(0.046155764989863846);
+        let k63: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
+        let k64: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
+        let k65: Real = ::dh_model::nalgebra::convert(2.0254023445168166);
+        let k66: Real = ::dh_model::nalgebra::convert(1.0357790547533403);
+        let k67: Real = ::dh_model::nalgebra::convert(30.453575826852717);
+        let k68: Real = ::dh_model::nalgebra::convert(0.01993386669246);
         let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
             q2,
             q3,
@@ -2322,239 +2360,256 @@ impl ::dh_model::Robot<7> for Panda {
         let x124 = qd1 * c2;
         let x125 = qd2 * x124;
         let x126 = qd2 * x123;
-        let x127 = k53 * qd2 + k50 * x124 - k52 * x123;
-        let x128 = k54 * qd2 + k50 * x123;
-        let x129 = k55 * qd2 - k53 * x123 - k54 * x124;
-        let x130 = k49 * (qd2 * qd2 + x123 * x123) - k56 * c2;
-        let x131 = qd2 * s3 - c3 * x123;
-        let x132 = qd2 * c3 + s3 * x123;
-        let x133 = qd3 + x124;
-        let x134 = x133 * x133;
-        let x135 = x131 * x132;
-        let x136 = x134 + x132 * x132;
-        let x137 = k46 * x131 - k44 * x133 - k43 * x132;
-        let x138 = -k45 * x133 - k43 * x131;
-        let x139 = k48 * x133 - k44 * x131 - k45 * x132;
-        let x140 = s4 * x133 + c4 * x131;
-        let x141 = c4 * x133 - s4 * x131;
-        let x142 = qd4 - x132;
-        let x143 = x142 * x142;
-        let x144 = x140 * x141;
-        let x145 = x143 + x141 * x141;
-        let x146 = x143 + x140 * x140;
-        let x147 = k37 * x142 + k40 * x140 + k36 * x141;
-        let x148 = k36 * x140 - k38 * x142;
-        let x149 = k39 * x142 + k37 * x140 - k38 * x141;
-        let x150 = c5 * x140 - s5 * x142;
-        let x151 = -c5 * x142 - s5 * x140;
-        let x152 = qd5 + x141;
-        let x153 = x152 * x152;
-        let x154 = x150 * x151;
-        let x155 = k57 * x150 - k27 * x152 - k26 * x151;
-        let x156 = k28 * x152 - k26 * x150;
-        let x157 = k29 * x152 + k28 * x151 - k27 * x150;
-        let x158 = s6 * x152 + c6 * x150;
-        let x159 = c6 * x152 - s6 * x150;
-        let x160 = qd6 - x151;
-        let x161 = x160 * x160;
-        let x162 = x158 * x159;
-        let x163 = x161 + x159 * x159;
-        let x164 = x161 + x158 * x158;
-        let x165 = k13 * x159 - k15 * x160 - k58 * x158;
-        let x166 = k17 * x160 + k13 * x158;
-        let x167 = k19 * x160 + k17 * x159 - k15 * x158;
-        let x168 = s7 * x160 + c7 * x158;
-        let x169 = c7 * x160 - s7 * x158;
-        let x170 = qd7 - x159;
-        let x171 = x170 * x170;
-        let x172 = x168 * x169;
-        let x173 = k14 * x168 - k3 * x170 - k16 * x169;
-        let x174 = -k2 * x170 - k16 * x168;
-        let x175 = k6 * x170 - k3 * x168 - k2 * x169;
-        let x176 = -k56 * s2 - k49 * (x123 * x124);
-        let x177 = c3 * x125;
-        let x178 = s3 * x125;
-        let x179 = k47 * x178 + c3 * x176;
-        let x180 = k47 * x177 - s3 * x176;
-        let x181 = qd3 * x132 - x177;
-        let x182 = x178 - qd3 * x131;
-        let x183 = x135 - x126;
-        let x184 = x179 - k8 * x136;
-        let x185 = x180 + k8 * x183;
-        let x186 = k8 * (x133 * x131 - x182) - x130;
-        let x187 = c4 * x184 + s4 * x186;
-        let x188 = c4 * x186 - s4 * x184;
-        let x189 = qd4 * x141 - s4 * x126 + c4 * x181;
-        let x190 = -c4 * x126 - qd4 * x140 - s4 * x181;
-        let x191 = x182 + x144;
-        let x192 = x144 - x182;
-        let x193 = x142 * x140 - x190;
-        let x194 = x142 * x141 + x189;
-        let x195 = k8 * x145 + k7 * x191 + x187;
-        let x196 = -k7 * x146 - k8 * x192 + x188;
-        let x197 = k7 * x194 - x185 - k8 * x193;
-        let x198 = c5 * x195 - s5 * x197;
-        let x199 = -s5 * x195 - c5 * x197;
-        let x200 = s5 * x182 + qd5 * x151 + c5 * x189;
-        let x201 = c5 * x182 - qd5 * x150 - s5 * x189;
-        let x202 = s6 * x196 + c6 * x198;
-        let x203 = c6 * x196 - s6 * x198;
-        let x204 = s6 * x190 + qd6 * x159 + c6 * x200;
-        let x205 = c6 * x190 - qd6 * x158 - s6 * x200;
-        let x206 = x162 + x201;
-        let x207 = x162 - x201;
-        let x208 = x160 * x158 - x205;
-        let x209 = x160 * x159 + x204;
-        let x210 = -k5 * x163 - k4 * x206 + x202;
-        let x211 = k4 * x164 + k5 * x207 + x203;
-        let x212 = k5 * x208 - x199 - k4 * x209;
-        let x213 = qd7 * x169 - s7 * x201 + c7 * x204;
-        let x214 = -c7 * x201 - qd7 * x168 - s7 * x204;
-        let x215 = -k1 * (x171 + x169 * x169) - k0 * (x172 + x205);
-        let x216 = k0 * (x171 + x168 * x168) + k1 * (x172 - x205);
-        let x217 = k1 * (x170 * x168 - x214) - k0 * (x170 * x169 + x213);
-        let x218 = k3 * x205 - x170 * x174 + x169 * x175 + k14 * x213 - k16 * x214
-            + k0 * x211;
-        let x219 = k2 * x205 + x170 * x173 - x168 * x175 - k16 * x213 + k1 * x211;
-        let x220 = x168 * x174 - k6 * x205 - x169 * x173 - k3 * x213 - k2 * x214
-            + k0 * (s7 * x212 + c7 * x210) + k1 * (c7 * x212 - s7 * x210);
-        let x221 = c7 * x215 - s7 * x216;
-        let x222 = s7 * x215 + c7 * x216;
-        let x223 = -k12 * x163 - k18 * x206 + x221;
-        let x224 = k18 * x164 + k12 * x207 - x217;
-        let x225 = k15 * x201 - x160 * x166 + x159 * x167 + k13 * x205 - k58 * x204
-            + k18 * x199 - k4 * x222 + c7 * x218 - s7 * x219;
-        let x226 = x160 * x165 - k17 * x201 + k13 * x204 - x158 * x167 + k12 * x199
-            - k5 * x222 - x220;
-        let x227 = x158 * x166 - k19 * x201 + k17 * x205 - x159 * x165 - k15 * x204
-            + k18 * x202 + k12 * x203 + k4 * x221 - k5 * x217 + s7 * x218 + c7 * x219;
-        let x228 = k24 * (x153 + x151 * x151) + k25 * (x154 - x190) + c6 * x223
-            - s6 * x224;
-        let x229 = -k25 * (x153 + x150 * x150) - k24 * (x154 + x190) + k18 * x209
-            - k12 * x208 - x222;
-        let x230 = k25 * (x152 * x151 + x200) - k24 * (x152 * x150 - x201) + s6 * x223
-            + c6 * x224;
-        let x231 = -k27 * x190 - x152 * x156 + x151 * x157 + k57 * x200 - k26 * x201
-            + k25 * x196 + c6 * x225 - s6 * x226;
-        let x232 = k28 * x190 + x152 * x155 - x150 * x157 - k26 * x200 + k24 * x196
-            - x227;
-        let x233 = k29 * x190 + x150 * x156 + k28 * x201 - x151 * x155 - k27 * x200
-            - k25 * x198 - k24 * x199 + s6 * x225 + c6 * x226;
-        let x234 = c5 * x228 - s5 * x229;
-        let x235 = c5 * x229 + s5 * x228;
-        let x236 = k34 * x145 + k35 * x191 + x234;
-        let x237 = -k35 * x146 - k34 * x192 + x230;
-        let x238 = k35 * x194 - k34 * x193 - x235;
-        let x239 = -k37 * x182 - x142 * x148 - k35 * x185 + x141 * x149 + k40 * x189
-            + k36 * x190 - k7 * x235 - s5 * x232 + c5 * x231;
-        let x240 = k38 * x182 - k34 * x185 + x142 * x147 + k36 * x189 - x140 * x149
-            - k8 * x235 + x233;
-        let x241 = x140 * x148 - k39 * x182 + k37 * x189 - x141 * x147 - k38 * x190
-            - k35 * x187 - k34 * x188 - k8 * x230 - k7 * x234 - c5 * x232 - s5 * x231;
-        let x242 = k42 * (x126 + x135) - k41 * x136 - s4 * x237 + c4 * x236;
-        let x243 = k41 * x183 - k42 * (x134 + x131 * x131) - x238;
-        let x244 = k44 * x126 + k46 * x181 - k42 * x130 - x133 * x138 - k43 * x182
-            + x132 * x139 - s4 * x240 + c4 * x239;
-        let x245 = k45 * x126 + k41 * x130 - k43 * x181 + x133 * x137 - x131 * x139
-            - x241 - k8 * (c4 * x237 + s4 * x236);
-        let x246 = x131 * x138 - k48 * x126 - k44 * x181 - k45 * x182 + k41 * x180
-            - x132 * x137 - k42 * x179 - k8 * x238 + c4 * x240 + s4 * x239;
-        let x247 = tau1 + c2 * (k50 * x125 + qd2 * x127 + x123 * x129 - x246)
+        let x127 = x123 * x123;
+        let x128 = x124 * x124;
+        let x129 = qd2 * qd2;
+        let x130 = x123 * x124;
+        let x131 = k49 * (x129 + x127) - k53 * c2;
+        let x132 = qd2 * s3 - c3 * x123;
+        let x133 = qd2 * c3 + s3 * x123;
+        let x134 = qd3 + x124;
+        let x135 = x132 * x132;
+        let x136 = x133 * x133;
+        let x137 = x134 * x134;
+        let x138 = x132 * x133;
+        let x139 = x134 * x132;
+        let x140 = x134 * x133;
+        let x141 = x137 + x136;
+        let x142 = s4 * x134 + c4 * x132;
+        let x143 = c4 * x134 - s4 * x132;
+        let x144 = qd4 - x133;
+        let x145 = x142 * x142;
+        let x146 = x143 * x143;
+        let x147 = x144 * x144;
+        let x148 = x142 * x143;
+        let x149 = x144 * x142;
+        let x150 = x144 * x143;
+        let x151 = x147 + x146;
+        let x152 = x147 + x145;
+        let x153 = c5 * x142 - s5 * x144;
+        let x154 = -c5 * x144 - s5 * x142;
+        let x155 = qd5 + x143;
+        let x156 = x153 * x153;
+        let x157 = x154 * x154;
+        let x158 = x155 * x155;
+        let x159 = x153 * x154;
+        let x160 = x155 * x153;
+        let x161 = x155 * x154;
+        let x162 = s6 * x155 + c6 * x153;
+        let x163 = c6 * x155 - s6 * x153;
+        let x164 = qd6 - x154;
+        let x165 = x162 * x162;
+        let x166 = x163 * x163;
+        let x167 = x164 * x164;
+        let x168 = x162 * x163;
+        let x169 = x164 * x162;
+        let x170 = x164 * x163;
+        let x171 = x167 + x166;
+        let x172 = x167 + x165;
+        let x173 = s7 * x164 + c7 * x162;
+        let x174 = c7 * x164 - s7 * x162;
+        let x175 = qd7 - x163;
+        let x176 = x173 * x173;
+        let x177 = x174 * x174;
+        let x178 = x175 * x175;
+        let x179 = x173 * x174;
+        let x180 = x175 * x173;
+        let x181 = x175 * x174;
+        let x182 = -k53 * s2 - k49 * x130;
+        let x183 = c3 * x125;
+        let x184 = s3 * x125;
+        let x185 = k47 * x184 + c3 * x182;
+        let x186 = k47 * x183 - s3 * x182;
+        let x187 = qd3 * x133 - x183;
+        let x188 = x184 - qd3 * x132;
+        let x189 = x126 + x138;
+        let x190 = x138 - x126;
+        let x191 = x139 - x188;
+        let x192 = x185 - k8 * x141;
+        let x193 = x186 + k8 * x190;
+        let x194 = k8 * x191 - x131;
+        let x195 = c4 * x192 + s4 * x194;
+        let x196 = c4 * x194 - s4 * x192;
+        let x197 = qd4 * x143 - s4 * x126 + c4 * x187;
+        let x198 = -c4 * x126 - qd4 * x142 - s4 * x187;
+        let x199 = x188 + x148;
+        let x200 = x148 - x188;
+        let x201 = x149 - x198;
+        let x202 = x150 + x197;
+        let x203 = k8 * x151 + k7 * x199 + x195;
+        let x204 = -k7 * x152 - k8 * x200 + x196;
+        let x205 = k7 * x202 - x193 - k8 * x201;
+        let x206 = c5 * x203 - s5 * x205;
+        let x207 = -s5 * x203 - c5 * x205;
+        let x208 = s5 * x188 + qd5 * x154 + c5 * x197;
+        let x209 = c5 * x188 - qd5 * x153 - s5 * x197;
+        let x210 = x159 - x198;
+        let x211 = x159 + x198;
+        let x212 = x160 - x209;
+        let x213 = x161 + x208;
+        let x214 = s6 * x204 + c6 * x206;
+        let x215 = c6 * x204 - s6 * x206;
+        let x216 = s6 * x198 + qd6 * x163 + c6 * x208;
+        let x217 = c6 * x198 - qd6 * x162 - s6 * x208;
+        let x218 = x168 + x209;
+        let x219 = x168 - x209;
+        let x220 = x169 - x217;
+        let x221 = x170 + x216;
+        let x222 = -k5 * x171 - k4 * x218 + x214;
+        let x223 = k4 * x172 + k5 * x219 + x215;
+        let x224 = k5 * x220 - x207 - k4 * x221;
+        let x225 = qd7 * x174 - s7 * x209 + c7 * x216;
+        let x226 = -c7 * x209 - qd7 * x173 - s7 * x216;
+        let x227 = x179 + x217;
+        let x228 = x179 - x217;
+        let x229 = x180 - x226;
+        let x230 = x181 + x225;
+        let x231 = -k1 * (x178 + x177) - k0 * x227;
+        let x232 = k0 * (x178 + x176) + k1 * x228;
+        let x233 = k1 * x229 - k0 * x230;
+        let x234 = k6 * x181 - k2 * (x177 - x178) - k3 * x228 + k14 * x225 + k16 * x229
+            + k0 * x223;
+        let x235 = k2 * x227 - k54 * x180 - k3 * (x178 - x176) - k16 * x230 + k1 * x223;
+        let x236 = -k14 * x179 - k6 * x217 - k16 * (x176 - x177) + k3 * (x181 - x225)
+            - k2 * (x180 + x226) + k0 * (s7 * x224 + c7 * x222)
+            + k1 * (c7 * x224 - s7 * x222);
+        let x237 = c7 * x231 - s7 * x232;
+        let x238 = s7 * x231 + c7 * x232;
+        let x239 = -k12 * x171 - k18 * x218 + x237;
+        let x240 = k18 * x172 + k12 * x219 - x233;
+        let x241 = k19 * x170 + k17 * (x166 - x167) - k15 * x219 - k55 * x216
+            - k13 * x220 + k18 * x207 - k4 * x238 + c7 * x234 - s7 * x235;
+        let x242 = -k56 * x169 - k15 * (x167 - x165) - k17 * x218 + k13 * x221
+            + k12 * x207 - k5 * x238 - x236;
+        let x243 = k55 * x168 - k19 * x209 + k13 * (x165 - x166) + k17 * (x169 + x217)
+            + k15 * (x170 - x216) + k18 * x214 + k12 * x215 + k4 * x237 - k5 * x233
+            + s7 * x234 + c7 * x235;
+        let x244 = k24 * (x158 + x157) + k25 * x210 + c6 * x239 - s6 * x240;
+        let x245 = -k25 * (x158 + x156) - k24 * x211 + k18 * x221 - k12 * x220 - x238;
+        let x246 = k25 * x213 - k24 * x212 + s6 * x239 + c6 * x240;
+        let x247 = k29 * x161 + k28 * (x157 - x158) - k27 * x211 + k57 * x208
+            + k25 * x204 + k26 * x212 + c6 * x241 - s6 * x242;
+        let x248 = -k58 * x160 - k27 * (x158 - x156) - k28 * x210 + k24 * x204
+            - k26 * x213 - x243;
+        let x249 = k29 * x198 - k57 * x159 - k26 * (x156 - x157) + k28 * (x160 + x209)
+            + k27 * (x161 - x208) - k25 * x206 - k24 * x207 + s6 * x241 + c6 * x242;
+        let x250 = c5 * x244 - s5 * x245;
+        let x251 = c5 * x245 + s5 * x244;
+        let x252 = k34 * x151 + k35 * x199 + x250;
+        let x253 = -k35 * x152 - k34 * x200 + x246;
+        let x254 = k35 * x202 - k34 * x201 - x251;
+        let x255 = k39 * x150 + k37 * x200 - k38 * (x146 - x147) - k35 * x193
+            + k40 * x197 - k36 * x201 - k7 * x251 - s5 * x248 + c5 * x247;
+        let x256 = k37 * (x147 - x145) - k59 * x149 + k38 * x199 - k34 * x193
+            + k36 * x202 - k8 * x251 + x249;
+        let x257 = -k39 * x188 - k40 * x148 + k36 * (x145 - x146) - k38 * (x149 + x198)
+            - k37 * (x150 - x197) - k35 * x195 - k34 * x196 - k8 * x246 - k7 * x250
+            - c5 * x248 - s5 * x247;
+        let x258 = k42 * x189 - k41 * x141 - s4 * x253 + c4 * x252;
+        let x259 = k41 * x190 - k42 * (x137 + x135) - x254;
+        let x260 = k48 * x140 + k46 * x187 - k42 * x131 - k45 * (x136 - x137)
+            - k44 * x190 + k43 * x191 - s4 * x256 + c4 * x255;
+        let x261 = k41 * x131 - k60 * x139 + k45 * x189 - k44 * (x137 - x135)
+            - k43 * (x140 + x187) - x257 - k8 * (c4 * x253 + s4 * x252);
+        let x262 = -k48 * x126 - k46 * x138 - k43 * (x135 - x136) + k41 * x186
+            + k44 * (x140 - x187) - k42 * x185 - k45 * (x139 + x188) - k8 * x254
+            + c4 * x256 + s4 * x255;
+        let x263 = tau1
+            + c2 * (k61 * x125 + k62 * x126 - k63 * x130 + k64 * (x129 - x127) - x262)
             + s2
-                * (-k52 * x125 - k50 * x126 - qd2 * x128 - x124 * x129
-                    - k49 * (c3 * x243 + s3 * x242) + c3 * x244 - s3 * x245);
-        let x248 = (-c2 * (k49 * (c3 * x107 + x112) + k54 - x115)
-            - s2 * (x116 * x108 + k53 + x117 * x119)) / pivot1;
-        let x249 = (-s2 * (x114 - k49 * (s3 * x111 + x113)) - c2 * (-x105 - k48))
+                * (k64 * x130 - k65 * x125 - k61 * x126 + k63 * (x128 - x129)
+                    - k49 * (c3 * x259 + s3 * x258) + c3 * x260 - s3 * x261);
+        let x264 = (-c2 * (k49 * (c3 * x107 + x112) + k63 - x115)
+            - s2 * (x116 * x108 + k64 + x117 * x119)) / pivot1;
+        let x265 = (-s2 * (x114 - k49 * (s3 * x111 + x113)) - c2 * (-x105 - k48))
             / pivot1;
-        let x250 = (c2 * x94 - s2 * (c3 * x93 - k49 * (s3 * x92) - s3 * x95)) / pivot1;
-        let x251 = (c2 * x72 - s2 * (-k49 * (c3 * x63 + s3 * x69) - s3 * x71 + c3 * x70))
+        let x266 = (c2 * x94 - s2 * (c3 * x93 - k49 * (s3 * x92) - s3 * x95)) / pivot1;
+        let x267 = (c2 * x72 - s2 * (-k49 * (c3 * x63 + s3 * x69) - s3 * x71 + c3 * x70))
             / pivot1;
-        let x252 = (c2 * x45 - s2 * (c3 * x43 - k49 * (c3 * x38 + s3 * x42) - s3 * x44))
+        let x268 = (c2 * x45 - s2 * (c3 * x43 - k49 * (c3 * x38 + s3 * x42) - s3 * x44))
             / pivot1;
-        let x253 = (c2 * x20 - s2 * (-k49 * (c3 * x13 + s3 * x17) - s3 * x19 + c3 * x18))
+        let x269 = (c2 * x20 - s2 * (-k49 * (c3 * x13 + s3 * x17) - s3 * x19 + c3 * x18))
             / pivot1;
-        let x254 = pivot1 * x248;
-        let pivot2 = k47 * x97 + k55 + k22 * x118 - x120 - x248 * x254;
+        let x270 = pivot1 * x264;
+        let pivot2 = k47 * x97 + k66 + k22 * x118 - x120 - x264 * x270;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x255 = (k49 * (c3 * x111 - x112) + x115 - x249 * x254) / pivot2;
-        let x256 = (k49 * (c3 * x92) + s3 * x93 + c3 * x95 - x250 * x254) / pivot2;
-        let x257 = (k49 * (c3 * x69 - s3 * x63) + c3 * x71 + s3 * x70 - x251 * x254)
+        let x271 = (k49 * (c3 * x111 - x112) + x115 - x265 * x270) / pivot2;
+        let x272 = (k49 * (c3 * x92) + s3 * x93 + c3 * x95 - x266 * x270) / pivot2;
+        let x273 = (k49 * (c3 * x69 - s3 * x63) + c3 * x71 + s3 * x70 - x267 * x270)
             / pivot2;
-        let x258 = (k49 * (c3 * x42 - s3 * x38) + s3 * x43 + c3 * x44 - x252 * x254)
+        let x274 = (k49 * (c3 * x42 - s3 * x38) + s3 * x43 + c3 * x44 - x268 * x270)
             / pivot2;
-        let x259 = (k49 * (c3 * x17 - s3 * x13) + c3 * x19 + s3 * x18 - x253 * x254)
+        let x275 = (k49 * (c3 * x17 - s3 * x13) + c3 * x19 + s3 * x18 - x269 * x270)
             / pivot2;
-        let x260 = pivot1 * x249;
-        let x261 = pivot2 * x255;
-        let pivot3 = x105 + k48 - x249 * x260 - x255 * x261;
+        let x276 = pivot1 * x265;
+        let x277 = pivot2 * x271;
+        let pivot3 = x105 + k48 - x265 * x276 - x271 * x277;
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x262 = (x94 - x250 * x260 - x256 * x261) / pivot3;
-        let x263 = (x72 - x251 * x260 - x257 * x261) / pivot3;
-        let x264 = (x45 - x252 * x260 - x258 * x261) / pivot3;
-        let x265 = (x20 - x253 * x260 - x259 * x261) / pivot3;
-        let x266 = pivot1 * x250;
-        let x267 = pivot2 * x256;
-        let x268 = pivot3 * x262;
-        let pivot4 = x83 + k39 - x250 * x266 - x256 * x267 - x262 * x268;
+        let x278 = (x94 - x266 * x276 - x272 * x277) / pivot3;
+        let x279 = (x72 - x267 * x276 - x273 * x277) / pivot3;
+        let x280 = (x45 - x268 * x276 - x274 * x277) / pivot3;
+        let x281 = (x20 - x269 * x276 - x275 * x277) / pivot3;
+        let x282 = pivot1 * x266;
+        let x283 = pivot2 * x272;
+        let x284 = pivot3 * x278;
+        let pivot4 = x83 + k39 - x266 * x282 - x272 * x283 - x278 * x284;
         if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x269 = (x68 - x251 * x266 - x257 * x267 - x263 * x268) / pivot4;
-        let x270 = (x41 - x252 * x266 - x258 * x267 - x264 * x268) / pivot4;
-        let x271 = (x16 - x253 * x266 - x259 * x267 - x265 * x268) / pivot4;
-        let x272 = pivot1 * x251;
-        let x273 = pivot2 * x257;
-        let x274 = pivot3 * x263;
-        let x275 = pivot4 * x269;
-        let pivot5 = x53 + k29 - x251 * x272 - x257 * x273 - x263 * x274 - x269 * x275;
+        let x285 = (x68 - x267 * x282 - x273 * x283 - x279 * x284) / pivot4;
+        let x286 = (x41 - x268 * x282 - x274 * x283 - x280 * x284) / pivot4;
+        let x287 = (x16 - x269 * x282 - x275 * x283 - x281 * x284) / pivot4;
+        let x288 = pivot1 * x267;
+        let x289 = pivot2 * x273;
+        let x290 = pivot3 * x279;
+        let x291 = pivot4 * x285;
+        let pivot5 = x53 + k29 - x267 * x288 - x273 * x289 - x279 * x290 - x285 * x291;
         if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x276 = (x35 - x252 * x272 - x258 * x273 - x264 * x274 - x270 * x275)
+        let x292 = (x35 - x268 * x288 - x274 * x289 - x280 * x290 - x286 * x291)
             / pivot5;
-        let x277 = (x11 - x253 * x272 - x259 * x273 - x265 * x274 - x271 * x275)
+        let x293 = (x11 - x269 * x288 - x275 * x289 - x281 * x290 - x287 * x291)
             / pivot5;
-        let x278 = pivot1 * x252;
-        let x279 = pivot2 * x258;
-        let x280 = pivot3 * x264;
-        let x281 = pivot4 * x270;
-        let x282 = pivot5 * x276;
-        let pivot6 = x26 + k19 - x252 * x278 - x258 * x279 - x264 * x280 - x270 * x281
-            - x276 * x282;
+        let x294 = pivot1 * x268;
+        let x295 = pivot2 * x274;
+        let x296 = pivot3 * x280;
+        let x297 = pivot4 * x286;
+        let x298 = pivot5 * x292;
+        let pivot6 = x26 + k19 - x268 * x294 - x274 * x295 - x280 * x296 - x286 * x297
+            - x292 * x298;
         if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x283 = (x7 - x253 * x278 - x259 * x279 - x265 * x280 - x271 * x281
-            - x277 * x282) / pivot6;
-        let pivot7 = -x253 * (pivot1 * x253) + k6 - x259 * (pivot2 * x259)
-            - x265 * (pivot3 * x265) - x271 * (pivot4 * x271) - x277 * (pivot5 * x277)
-            - x283 * (pivot6 * x283);
+        let x299 = (x7 - x269 * x294 - x275 * x295 - x281 * x296 - x287 * x297
+            - x293 * x298) / pivot6;
+        let pivot7 = -x269 * (pivot1 * x269) + k6 - x275 * (pivot2 * x275)
+            - x281 * (pivot3 * x281) - x287 * (pivot4 * x287) - x293 * (pivot5 * x293)
+            - x299 * (pivot6 * x299);
         if !(pivot7 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x284 = tau2 + k59 * s2 - k60 * c2 + k53 * x125 - k54 * x126 + x123 * x128
-            - x124 * x127 - k49 * (c3 * x242 - s3 * x243) - s3 * x244 - c3 * x245
-            - x247 * x248;
-        let x285 = tau3 - x246 - x247 * x249 - x284 * x255;
-        let x286 = tau4 - x241 - x247 * x250 - x284 * x256 - x285 * x262;
-        let x287 = tau5 - x233 - x247 * x251 - x284 * x257 - x285 * x263 - x286 * x269;
-        let x288 = tau6 - x227 - x247 * x252 - x284 * x258 - x285 * x264 - x286 * x270
-            - x287 * x276;
-        let qdd7 = (tau7 - x220 - x247 * x253 - x284 * x259 - x285 * x265 - x286 * x271
-            - x287 * x277 - x288 * x283) / pivot7;
-        let qdd6 = x288 / pivot6 - x283 * qdd7;
-        let qdd5 = x287 / pivot5 - x277 * qdd7 - x276 * qdd6;
-        let qdd4 = x286 / pivot4 - x271 * qdd7 - x270 * qdd6 - x269 * qdd5;
-        let qdd3 = x285 / pivot3 - x265 * qdd7 - x264 * qdd6 - x263 * qdd5 - x262 * qdd4;
-        let qdd2 = x284 / pivot2 - x259 * qdd7 - x258 * qdd6 - x257 * qdd5 - x256 * qdd4
-            - x255 * qdd3;
-        let qdd1 = x247 / pivot1 - x253 * qdd7 - x252 * qdd6 - x251 * qdd5 - x250 * qdd4
-            - x249 * qdd3 - x248 * qdd2;
+        let x300 = tau2 + k67 * s2 - k68 * c2 + k52 * x130 + k50 * (x127 - x128)
+            - k49 * (c3 * x258 - s3 * x259) - s3 * x260 - c3 * x261 - x263 * x264;
+        let x301 = tau3 - x262 - x263 * x265 - x300 * x271;
+        let x302 = tau4 - x257 - x263 * x266 - x300 * x272 - x301 * x278;
+        let x303 = tau5 - x249 - x263 * x267 - x300 * x273 - x301 * x279 - x302 * x285;
+        let x304 = tau6 - x243 - x263 * x268 - x300 * x274 - x301 * x280 - x302 * x286
+            - x303 * x292;
+        let qdd7 = (tau7 - x236 - x263 * x269 - x300 * x275 - x301 * x281 - x302 * x287
+            - x303 * x293 - x304 * x299) / pivot7;
+        let qdd6 = x304 / pivot6 - x299 * qdd7;
+        let qdd5 = x303 / pivot5 - x293 * qdd7 - x292 * qdd6;
+        let qdd4 = x302 / pivot4 - x287 * qdd7 - x286 * qdd6 - x285 * qdd5;
+        let qdd3 = x301 / pivot3 - x281 * qdd7 - x280 * qdd6 - x279 * qdd5 - x278 * qdd4;
+        let qdd2 = x300 / pivot2 - x275 * qdd7 - x274 * qdd6 - x273 * qdd5 - x272 * qdd4
+            - x271 * qdd3;
+        let qdd1 = x263 / pivot1 - x269 * qdd7 - x268 * qdd6 - x267 * qdd5 - x266 * qdd4
+            - x265 * qdd3 - x264 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,

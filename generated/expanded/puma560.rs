@@ -1107,7 +1107,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 143 additions, 194 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 142 additions, 179 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1132,35 +1132,36 @@ impl ::dh_model::Robot<6> for Puma560 {
         let qdd4 = qdd[3];
         let qdd5 = qdd[4];
         let qdd6 = qdd[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k1: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k3: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k4: Real = ::dh_model::nalgebra::convert(1.748114002);
-        let k5: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k6: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k7: Real = ::dh_model::nalgebra::convert(9.81);
-        let k8: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
-        let k9: Real = ::dh_model::nalgebra::convert(0.011273199);
-        let k10: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k11: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
-        let k12: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
-        let k13: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k14: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k15: Real = ::dh_model::nalgebra::convert(0.00064216);
-        let k16: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k17: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k18: Real = ::dh_model::nalgebra::convert(0.0004);
-        let k19: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
-        let k20: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
-        let k21: Real = ::dh_model::nalgebra::convert(0.0013);
-        let k22: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
-        let k23: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
-        let k24: Real = ::dh_model::nalgebra::convert(37.2347379);
-        let k25: Real = ::dh_model::nalgebra::convert(1.024164);
+        let k0: Real = ::dh_model::nalgebra::convert(0.4318);
+        let k1: Real = ::dh_model::nalgebra::convert(0.15005);
+        let k2: Real = ::dh_model::nalgebra::convert(9.81);
+        let k3: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k4: Real = ::dh_model::nalgebra::convert(0.00004);
+        let k5: Real = ::dh_model::nalgebra::convert(0.00064216);
+        let k6: Real = ::dh_model::nalgebra::convert(0.00024216);
+        let k7: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
+        let k8: Real = ::dh_model::nalgebra::convert(0.0004);
+        let k9: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
+        let k10: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
+        let k11: Real = ::dh_model::nalgebra::convert(0.0013);
+        let k12: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
+        let k13: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
+        let k14: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
+        let k15: Real = ::dh_model::nalgebra::convert(0.0047376);
+        let k16: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
+        let k17: Real = ::dh_model::nalgebra::convert(0.011273199);
+        let k18: Real = ::dh_model::nalgebra::convert(0.03353022499999997);
+        let k19: Real = ::dh_model::nalgebra::convert(1.748114002);
+        let k20: Real = ::dh_model::nalgebra::convert(37.2347379);
+        let k21: Real = ::dh_model::nalgebra::convert(1.024164);
+        let k22: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
+        let k23: Real = ::dh_model::nalgebra::convert(0.0070992);
+        let k24: Real = ::dh_model::nalgebra::convert(0.6903913435);
+        let k25: Real = ::dh_model::nalgebra::convert(0.023751);
         let k26: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
-        let k27: Real = ::dh_model::nalgebra::convert(0.010956925);
-        let k28: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
+        let k27: Real = ::dh_model::nalgebra::convert(3.3499752040000006);
+        let k28: Real = ::dh_model::nalgebra::convert(0.010956925);
+        let k29: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
         let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
             q2,
             q3,
@@ -1174,90 +1175,95 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x4 = qd2 * x1;
         let x5 = qdd1 * s2 + x3;
         let x6 = qdd1 * c2 - x4;
-        let x7 = x2 * x2;
-        let x8 = -k0 * qd2 - k1 * x1 - k2 * x2;
-        let x9 = -k3 * qd2 - k2 * x1;
-        let x10 = k4 * qd2 - k0 * x1 - k3 * x2;
-        let x11 = k5 * (x4 - x6) - k6 * (x1 * x1 + x7);
-        let x12 = k7 * s2 - k5 * (qd2 * qd2 + x7) + k6 * (x4 + x6);
-        let x13 = k7 * c2 + k5 * (qdd2 + x1 * x2) + k6 * (x3 - x5);
-        let x14 = c3 * x1 + s3 * x2;
-        let x15 = c3 * x2 - s3 * x1;
-        let x16 = c3 * x12 + s3 * x13;
-        let x17 = c3 * x13 - s3 * x12;
-        let x18 = qd2 + qd3;
-        let x19 = c3 * x5 + s3 * x6 + qd3 * x15;
-        let x20 = c3 * x6 - s3 * x5 - qd3 * x14;
-        let x21 = qdd2 + qdd3;
-        let x22 = x18 * x18;
-        let x23 = x14 * x15;
-        let x24 = x22 + x15 * x15;
-        let x25 = x23 - x21;
-        let x26 = x21 + x23;
-        let x27 = x22 + x14 * x14;
-        let x28 = x18 * x14 - x20;
-        let x29 = x18 * x15 + x19;
-        let x30 = k8 * x14 - k9 * x15;
-        let x31 = -k10 * x18 - k11 * x14;
-        let x32 = k12 * x18 - k10 * x15;
-        let x33 = k5 * x25 - k13 * x24 + x16;
-        let x34 = x11 + k13 * x28 + k5 * x29;
-        let x35 = c4 * x14 - x18 * s4;
-        let x36 = -x18 * c4 - s4 * x14;
-        let x37 = qd4 + x15;
-        let x38 = qd4 * x36 - x21 * s4 + c4 * x19;
-        let x39 = qdd4 + x20;
-        let x40 = s5 * x37 + c5 * x35;
-        let x41 = c5 * x37 - s5 * x35;
-        let x42 = qd5 - x36;
-        let x43 = s5 * x39 + qd5 * x41 + c5 * x38;
-        let x44 = qdd5 + x21 * c4 + qd4 * x35 + s4 * x19;
-        let x45 = x40 * x41;
-        let x46 = x42 * x41;
-        let x47 = x45 - x44;
-        let x48 = x42 * x42 + x40 * x40;
-        let x49 = x46 + x43;
-        let x50 = qd6 + x41;
-        let x51 = qdd6 + c5 * x39 - qd5 * x40 - s5 * x38;
-        let x52 = x50 * (c6 * x40 - s6 * x42);
-        let x53 = x50 * (-c6 * x42 - s6 * x40);
-        let tau6 = k14 * x51;
-        let x54 = k15 * x46 + k16 * x43 + k14 * (c6 * x53 + s6 * x52)
-            - k17 * (-s4 * x33 - c4 * x34);
-        let x55 = k14 * x51 - k18 * (x42 * x40);
-        let tau5 = k15 * x44 - k16 * x45 - k14 * (s6 * x53 - c6 * x52)
-            - k17 * (s5 * (k13 * x26 - k5 * x27 + x17) + c5 * (c4 * x33 - s4 * x34));
-        let x56 = c5 * x47 + s5 * x48;
-        let x57 = k17 * (s5 * x47 - c5 * x48);
-        let x58 = k19 * (x37 * x36) + k20 * x38 - s5 * x55 + c5 * x54;
-        let x59 = -k21 * (x37 * x35) - tau5;
-        let tau4 = k19 * x39 - k20 * (x35 * x36) + c5 * x55 + s5 * x54;
-        let x60 = k17 * (c4 * x56 + s4 * x49);
-        let x61 = k17 * (s4 * x56 - c4 * x49);
-        let x62 = k22 * x25 - k23 * x24 + x60;
-        let x63 = k23 * x26 - k22 * x27 + x57;
-        let x64 = x15 * x32 - x18 * x31 + k22 * x11 + k8 * x19 - k9 * x20 - k5 * x61
-            + c4 * x58 - s4 * x59;
-        let x65 = x18 * x30 - k10 * x21 - x14 * x32 - k23 * x11 - k11 * x19 + k13 * x61
-            + tau4;
-        let tau3 = k12 * x21 + x14 * x31 - x15 * x30 - k10 * x20 + k23 * x17 - k22 * x16
-            + k13 * x57 - k5 * x60 - s4 * x58 - c4 * x59;
-        let x66 = c3 * x63 + s3 * x62;
-        let tau2 = k4 * qdd2 + k24 * c2 - k25 * s2 + x1 * x9 - k0 * x5 - k3 * x6
-            - x2 * x8 + k5 * x66 + tau3;
+        let x7 = x1 * x1;
+        let x8 = x2 * x2;
+        let x9 = qd2 * qd2;
+        let x10 = x1 * x2;
+        let x11 = x4 + x6;
+        let x12 = qdd2 + x10;
+        let x13 = x3 - x5;
+        let x14 = x4 - x6;
+        let x15 = k0 * x14 - k1 * (x7 + x8);
+        let x16 = k2 * s2 - k0 * (x9 + x8) + k1 * x11;
+        let x17 = k2 * c2 + k0 * x12 + k1 * x13;
+        let x18 = c3 * x1 + s3 * x2;
+        let x19 = c3 * x2 - s3 * x1;
+        let x20 = c3 * x16 + s3 * x17;
+        let x21 = c3 * x17 - s3 * x16;
+        let x22 = qd2 + qd3;
+        let x23 = c3 * x5 + s3 * x6 + qd3 * x19;
+        let x24 = c3 * x6 - s3 * x5 - qd3 * x18;
+        let x25 = qdd2 + qdd3;
+        let x26 = x18 * x18;
+        let x27 = x19 * x19;
+        let x28 = x22 * x22;
+        let x29 = x18 * x19;
+        let x30 = x22 * x18;
+        let x31 = x22 * x19;
+        let x32 = x28 + x27;
+        let x33 = x29 - x25;
+        let x34 = x25 + x29;
+        let x35 = x28 + x26;
+        let x36 = x30 - x24;
+        let x37 = x31 + x23;
+        let x38 = k0 * x33 - k3 * x32 + x20;
+        let x39 = x15 + k3 * x36 + k0 * x37;
+        let x40 = c4 * x18 - x22 * s4;
+        let x41 = -x22 * c4 - s4 * x18;
+        let x42 = qd4 + x19;
+        let x43 = qd4 * x41 - x25 * s4 + c4 * x23;
+        let x44 = qdd4 + x24;
+        let x45 = s5 * x42 + c5 * x40;
+        let x46 = c5 * x42 - s5 * x40;
+        let x47 = qd5 - x41;
+        let x48 = s5 * x44 + qd5 * x46 + c5 * x43;
+        let x49 = qdd5 + x25 * c4 + qd4 * x40 + s4 * x23;
+        let x50 = x45 * x46;
+        let x51 = x47 * x46;
+        let x52 = x50 - x49;
+        let x53 = x47 * x47 + x45 * x45;
+        let x54 = x51 + x48;
+        let x55 = qd6 + x46;
+        let x56 = qdd6 + c5 * x44 - qd5 * x45 - s5 * x43;
+        let x57 = x55 * (c6 * x45 - s6 * x47);
+        let x58 = x55 * (-c6 * x47 - s6 * x45);
+        let tau6 = k4 * x56;
+        let x59 = k5 * x51 + k6 * x48 + k4 * (c6 * x58 + s6 * x57)
+            - k7 * (-s4 * x38 - c4 * x39);
+        let x60 = k4 * x56 - k8 * (x47 * x45);
+        let tau5 = k5 * x49 - k6 * x50 - k4 * (s6 * x58 - c6 * x57)
+            - k7 * (s5 * (k3 * x34 - k0 * x35 + x21) + c5 * (c4 * x38 - s4 * x39));
+        let x61 = c5 * x52 + s5 * x53;
+        let x62 = k7 * (s5 * x52 - c5 * x53);
+        let x63 = k9 * (x42 * x41) + k10 * x43 - s5 * x60 + c5 * x59;
+        let x64 = -k11 * (x42 * x40) - tau5;
+        let tau4 = k9 * x44 - k10 * (x40 * x41) + c5 * x60 + s5 * x59;
+        let x65 = k7 * (c4 * x61 + s4 * x54);
+        let x66 = k7 * (s4 * x61 - c4 * x54);
+        let x67 = k12 * x33 - k13 * x32 + x65;
+        let x68 = k13 * x34 - k12 * x35 + x62;
+        let x69 = k14 * x31 - k15 * (x27 - x28) + k12 * x15 + k16 * x23 + k17 * x36
+            - k0 * x66 + c4 * x63 - s4 * x64;
+        let x70 = k15 * x33 - k18 * x30 - k13 * x15 - k17 * x37 + k3 * x66 + tau4;
+        let tau3 = k14 * x25 - k16 * x29 - k17 * (x26 - x27) - k15 * (x30 + x24)
+            + k13 * x21 - k12 * x20 + k3 * x62 - k0 * x65 - s4 * x63 - c4 * x64;
+        let x71 = c3 * x68 + s3 * x67;
+        let tau2 = k19 * qdd2 + k20 * c2 - k21 * s2 + k22 * x10 - k23 * (x7 - x8)
+            + k24 * x13 - k25 * x11 + k0 * x71 + tau3;
         let tau1 = k26 * qdd1
             + s2
-                * (-k0 * qdd2 - k1 * x5 - k2 * x6 - qd2 * x9 + x2 * x10 - k6 * x66
-                    - s3 * x65 + c3 * x64)
+                * (k19 * x3 - k22 * x5 - k24 * x12 - k25 * (x8 - x9) + k23 * x14
+                    - k1 * x71 - s3 * x70 + c3 * x69)
             + c2
-                * (-k3 * qdd2 - k2 * x5 + qd2 * x8 - x1 * x10 - k27 * x28 - k28 * x29
-                    + k5 * x61 + k6 * (c3 * x62 - s3 * x63) + c3 * x65 + s3 * x64);
+                * (k25 * (x10 - qdd2) - k27 * x4 - k24 * (x9 - x7) - k23 * (x3 + x5)
+                    - k28 * x36 - k29 * x37 + k0 * x66 + k1 * (c3 * x67 - s3 * x68)
+                    + c3 * x70 + s3 * x69);
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
         >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6])
     }
-    /// Straight-line code: 283 additions, 392 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 280 additions, 377 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1307,26 +1313,28 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k22: Real = ::dh_model::nalgebra::convert(0.0070992);
         let k23: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
         let k24: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let k25: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k26: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k27: Real = ::dh_model::nalgebra::convert(1.748114002);
-        let k28: Real = ::dh_model::nalgebra::convert(0.011273199000000001);
-        let k29: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
-        let k30: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k31: Real = ::dh_model::nalgebra::convert(9.81);
-        let k32: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k33: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k34: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k35: Real = ::dh_model::nalgebra::convert(0.0004);
-        let k36: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
-        let k37: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
-        let k38: Real = ::dh_model::nalgebra::convert(0.0013);
-        let k39: Real = ::dh_model::nalgebra::convert(0.010956925);
-        let k40: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
-        let k41: Real = ::dh_model::nalgebra::convert(2.1067640725);
-        let k42: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k43: Real = ::dh_model::nalgebra::convert(1.024164);
-        let k44: Real = ::dh_model::nalgebra::convert(37.2347379);
+        let k25: Real = ::dh_model::nalgebra::convert(0.15005);
+        let k26: Real = ::dh_model::nalgebra::convert(9.81);
+        let k27: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k28: Real = ::dh_model::nalgebra::convert(0.00024216);
+        let k29: Real = ::dh_model::nalgebra::convert(0.00004);
+        let k30: Real = ::dh_model::nalgebra::convert(0.0004);
+        let k31: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
+        let k32: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
+        let k33: Real = ::dh_model::nalgebra::convert(0.0013);
+        let k34: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
+        let k35: Real = ::dh_model::nalgebra::convert(0.03353022499999997);
+        let k36: Real = ::dh_model::nalgebra::convert(0.1462527999999994);
+        let k37: Real = ::dh_model::nalgebra::convert(0.0141984);
+        let k38: Real = ::dh_model::nalgebra::convert(0.6903913435);
+        let k39: Real = ::dh_model::nalgebra::convert(0.023751);
+        let k40: Real = ::dh_model::nalgebra::convert(3.3499752040000006);
+        let k41: Real = ::dh_model::nalgebra::convert(0.010956925);
+        let k42: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
+        let k43: Real = ::dh_model::nalgebra::convert(2.1067640725);
+        let k44: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
+        let k45: Real = ::dh_model::nalgebra::convert(1.024164);
+        let k46: Real = ::dh_model::nalgebra::convert(37.2347379);
         let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
             q2,
             q3,
@@ -1384,141 +1392,143 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x43 = qd1 * c2;
         let x44 = qd2 * x43;
         let x45 = qd2 * x42;
-        let x46 = x43 * x43;
-        let x47 = -k25 * qd2 - k24 * x42 - k22 * x43;
-        let x48 = -k26 * qd2 - k22 * x42;
-        let x49 = k27 * qd2 - k25 * x42 - k26 * x43;
+        let x46 = x42 * x42;
+        let x47 = x43 * x43;
+        let x48 = qd2 * qd2;
+        let x49 = x42 * x43;
         let x50 = c3 * x42 + s3 * x43;
         let x51 = c3 * x43 - s3 * x42;
         let x52 = qd2 + qd3;
-        let x53 = x52 * x52;
-        let x54 = x50 * x51;
-        let x55 = x53 + x51 * x51;
-        let x56 = x53 + x50 * x50;
-        let x57 = k17 * x50 - k15 * x51;
-        let x58 = -k16 * x52 - k28 * x50;
-        let x59 = k29 * x52 - k16 * x51;
-        let x60 = c4 * x50 - x52 * s4;
-        let x61 = -x52 * c4 - s4 * x50;
-        let x62 = qd4 + x51;
-        let x63 = s5 * x62 + c5 * x60;
-        let x64 = c5 * x62 - s5 * x60;
-        let x65 = qd5 - x61;
-        let x66 = x63 * x64;
-        let x67 = x65 * x64;
-        let x68 = x65 * x65 + x63 * x63;
-        let x69 = qd6 + x64;
-        let x70 = x69 * (c6 * x63 - s6 * x65);
-        let x71 = x69 * (-c6 * x65 - s6 * x63);
-        let x72 = k21 * x45 - k30 * (x42 * x42 + x46);
-        let x73 = k31 * s2 - k20 * (qd2 * qd2 + x46);
-        let x74 = k31 * c2 + k20 * (x42 * x43);
-        let x75 = s3 * x74 + c3 * x73;
-        let x76 = c3 * x74 - s3 * x73;
-        let x77 = c3 * x44 - s3 * x45 + qd3 * x51;
-        let x78 = -c3 * x45 - s3 * x44 - qd3 * x50;
-        let x79 = x52 * x50 - x78;
-        let x80 = x52 * x51 + x77;
-        let x81 = k20 * x54 - k32 * x55 + x75;
-        let x82 = x72 + k32 * x79 + k20 * x80;
-        let x83 = qd4 * x61 + c4 * x77;
-        let x84 = -qd4 * x60 - s4 * x77;
-        let x85 = s5 * x78 + qd5 * x64 + c5 * x83;
-        let x86 = c5 * x78 - qd5 * x63 - s5 * x83;
-        let x87 = x84 + x66;
-        let x88 = x67 + x85;
-        let x89 = k0 * x67 + k33 * x85 - k3 * (-s4 * x81 - c4 * x82)
-            + k34 * (c6 * x71 + s6 * x70);
-        let x90 = k34 * x86 - k35 * (x65 * x63);
-        let x91 = -k0 * x84 - k33 * x66 - k34 * (s6 * x71 - c6 * x70)
-            - k3 * (s5 * (k32 * x54 - k20 * x56 + x76) + c5 * (c4 * x81 - s4 * x82));
-        let x92 = s5 * x68 + c5 * x87;
-        let x93 = k3 * (s5 * x87 - c5 * x68);
-        let x94 = k36 * (x62 * x61) + k37 * x83 - s5 * x90 + c5 * x89;
-        let x95 = -k38 * (x62 * x60) - x91;
-        let x96 = k36 * x78 - k37 * (x60 * x61) + c5 * x90 + s5 * x89;
-        let x97 = k3 * (c4 * x92 + s4 * x88);
-        let x98 = k3 * (s4 * x92 - c4 * x88);
-        let x99 = k14 * x54 - k13 * x55 + x97;
-        let x100 = k13 * x54 - k14 * x56 + x93;
-        let x101 = x51 * x59 + k14 * x72 + k17 * x77 - x52 * x58 - k15 * x78 - k20 * x98
-            + c4 * x94 - s4 * x95;
-        let x102 = x52 * x57 - x50 * x59 - k13 * x72 - k28 * x77 + k32 * x98 + x96;
-        let x103 = x50 * x58 - x51 * x57 - k16 * x78 + k13 * x76 - k14 * x75 + k32 * x93
-            - k20 * x97 - s4 * x94 - c4 * x95;
-        let x104 = c3 * x100 + s3 * x99;
-        let x105 = tau1
+        let x53 = x50 * x50;
+        let x54 = x51 * x51;
+        let x55 = x52 * x52;
+        let x56 = x50 * x51;
+        let x57 = x52 * x50;
+        let x58 = x52 * x51;
+        let x59 = x55 + x54;
+        let x60 = x55 + x53;
+        let x61 = c4 * x50 - x52 * s4;
+        let x62 = -x52 * c4 - s4 * x50;
+        let x63 = qd4 + x51;
+        let x64 = s5 * x63 + c5 * x61;
+        let x65 = c5 * x63 - s5 * x61;
+        let x66 = qd5 - x62;
+        let x67 = x64 * x65;
+        let x68 = x66 * x65;
+        let x69 = x66 * x66 + x64 * x64;
+        let x70 = qd6 + x65;
+        let x71 = x70 * (c6 * x64 - s6 * x66);
+        let x72 = x70 * (-c6 * x66 - s6 * x64);
+        let x73 = k21 * x45 - k25 * (x46 + x47);
+        let x74 = k26 * s2 - k20 * (x48 + x47);
+        let x75 = k26 * c2 + k20 * x49;
+        let x76 = s3 * x75 + c3 * x74;
+        let x77 = c3 * x75 - s3 * x74;
+        let x78 = c3 * x44 - s3 * x45 + qd3 * x51;
+        let x79 = -c3 * x45 - s3 * x44 - qd3 * x50;
+        let x80 = x57 - x79;
+        let x81 = x58 + x78;
+        let x82 = k20 * x56 - k27 * x59 + x76;
+        let x83 = x73 + k27 * x80 + k20 * x81;
+        let x84 = qd4 * x62 + c4 * x78;
+        let x85 = -qd4 * x61 - s4 * x78;
+        let x86 = s5 * x79 + qd5 * x65 + c5 * x84;
+        let x87 = c5 * x79 - qd5 * x64 - s5 * x84;
+        let x88 = x85 + x67;
+        let x89 = x68 + x86;
+        let x90 = k0 * x68 + k28 * x86 - k3 * (-s4 * x82 - c4 * x83)
+            + k29 * (c6 * x72 + s6 * x71);
+        let x91 = k29 * x87 - k30 * (x66 * x64);
+        let x92 = -k0 * x85 - k28 * x67 - k29 * (s6 * x72 - c6 * x71)
+            - k3 * (s5 * (k27 * x56 - k20 * x60 + x77) + c5 * (c4 * x82 - s4 * x83));
+        let x93 = s5 * x69 + c5 * x88;
+        let x94 = k3 * (s5 * x88 - c5 * x69);
+        let x95 = k31 * (x63 * x62) + k32 * x84 - s5 * x91 + c5 * x90;
+        let x96 = -k33 * (x63 * x61) - x92;
+        let x97 = k31 * x79 - k32 * (x61 * x62) + c5 * x91 + s5 * x90;
+        let x98 = k3 * (c4 * x93 + s4 * x89);
+        let x99 = k3 * (s4 * x93 - c4 * x89);
+        let x100 = k14 * x56 - k13 * x59 + x98;
+        let x101 = k13 * x56 - k14 * x60 + x94;
+        let x102 = k34 * x58 + k14 * x73 + k17 * x78 - k16 * (x54 - x55) + k15 * x80
+            - k20 * x99 + c4 * x95 - s4 * x96;
+        let x103 = k16 * x56 - k35 * x57 - k13 * x73 - k15 * x81 + k27 * x99 + x97;
+        let x104 = -k17 * x56 - k15 * (x53 - x54) - k16 * (x57 + x79) + k13 * x77
+            - k14 * x76 + k27 * x94 - k20 * x98 - s4 * x95 - c4 * x96;
+        let x105 = c3 * x101 + s3 * x100;
+        let x106 = tau1
             - s2
-                * (k22 * x45 - k24 * x44 - qd2 * x48 + x43 * x49 - k30 * x104 - s3 * x102
-                    + c3 * x101)
+                * (k36 * x44 + k37 * x45 - k38 * x49 - k39 * (x47 - x48) - k25 * x105
+                    - s3 * x103 + c3 * x102)
             - c2
-                * (qd2 * x47 - k22 * x44 - x42 * x49 - k39 * x79 - k40 * x80 + k20 * x98
-                    + k30 * (c3 * x99 - s3 * x100) + c3 * x102 + s3 * x101);
-        let x106 = (s2 * (-k1 * x2 - k25 - k30 * x32 + x30)
-            + c2 * (x31 - k26 - k30 * x33)) / pivot1;
-        let x107 = (s2 * (x30 - k30 * x29) + c2 * (k30 * (c3 * x26 - x27) + x31))
+                * (k39 * x49 - k37 * x44 - k40 * x45 - k38 * (x48 - x46) - k41 * x80
+                    - k42 * x81 + k20 * x99 + k25 * (c3 * x100 - s3 * x101) + c3 * x103
+                    + s3 * x102);
+        let x107 = (s2 * (-k1 * x2 - k38 - k25 * x32 + x30)
+            + c2 * (x31 - k39 - k25 * x33)) / pivot1;
+        let x108 = (s2 * (x30 - k25 * x29) + c2 * (k25 * (c3 * x26 - x27) + x31))
             / pivot1;
-        let x108 = (s2 * (c3 * x11 - k19 * x14 - s3 * x12)
+        let x109 = (s2 * (c3 * x11 - k19 * x14 - s3 * x12)
             + c2 * (k19 * (c3 * x2) - k1 * x1 + s3 * x11 + c3 * x12)) / pivot1;
-        let x109 = (s2 * (k2 * (s3 * x4) + c3 * x5 - k30 * x7)
+        let x110 = (s2 * (k2 * (s3 * x4) + c3 * x5 - k25 * x7)
             + c2 * (-k1 * x4 - k2 * (c3 * x4) + k19 * (s3 * s5 - c3 * x3) + s3 * x5))
             / pivot1;
-        let x110 = (k34 * (s2 * (-c5 * s3 - c3 * x1) + c2 * (c3 * c5 - s3 * x1)))
+        let x111 = (k29 * (s2 * (-c5 * s3 - c3 * x1) + c2 * (c3 * c5 - s3 * x1)))
             / pivot1;
-        let x111 = pivot1 * x106;
-        let pivot2 = x21 + k41 - k42 * x2 + k11 * x39 - x106 * x111;
+        let x112 = pivot1 * x107;
+        let pivot2 = x21 + k43 - k44 * x2 + k11 * x39 - x107 * x112;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x112 = (x21 + k29 + k20 * x29 - x107 * x111) / pivot2;
-        let x113 = (k1 * x14 + x13 - x108 * x111) / pivot2;
-        let x114 = (x6 + k20 * x7 - x109 * x111) / pivot2;
-        let x115 = (k34 * x2 - x110 * x111) / pivot2;
-        let x116 = pivot1 * x107;
-        let x117 = pivot2 * x112;
-        let pivot3 = x21 + k29 - x107 * x116 - x112 * x117;
+        let x113 = (x21 + k34 + k20 * x29 - x108 * x112) / pivot2;
+        let x114 = (k1 * x14 + x13 - x109 * x112) / pivot2;
+        let x115 = (x6 + k20 * x7 - x110 * x112) / pivot2;
+        let x116 = (k29 * x2 - x111 * x112) / pivot2;
+        let x117 = pivot1 * x108;
+        let x118 = pivot2 * x113;
+        let pivot3 = x21 + k34 - x108 * x117 - x113 * x118;
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x118 = (x13 - x108 * x116 - x113 * x117) / pivot3;
-        let x119 = (x6 - x109 * x116 - x114 * x117) / pivot3;
-        let x120 = (k34 * x2 - x110 * x116 - x115 * x117) / pivot3;
-        let x121 = pivot1 * x108;
-        let x122 = pivot2 * x113;
-        let x123 = pivot3 * x118;
-        let pivot4 = -k6 * x8 + k5 - x108 * x121 - x113 * x122 - x118 * x123;
+        let x119 = (x13 - x109 * x117 - x114 * x118) / pivot3;
+        let x120 = (x6 - x110 * x117 - x115 * x118) / pivot3;
+        let x121 = (k29 * x2 - x111 * x117 - x116 * x118) / pivot3;
+        let x122 = pivot1 * x109;
+        let x123 = pivot2 * x114;
+        let x124 = pivot3 * x119;
+        let pivot4 = -k6 * x8 + k5 - x109 * x122 - x114 * x123 - x119 * x124;
         if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x124 = (-x109 * x121 - x114 * x122 - x119 * x123) / pivot4;
-        let x125 = (k34 * c5 - x110 * x121 - x115 * x122 - x120 * x123) / pivot4;
-        let x126 = pivot1 * x109;
-        let x127 = pivot2 * x114;
-        let x128 = pivot3 * x119;
-        let x129 = pivot4 * x124;
-        let pivot5 = -x109 * x126 + k0 - x114 * x127 - x119 * x128 - x124 * x129;
+        let x125 = (-x110 * x122 - x115 * x123 - x120 * x124) / pivot4;
+        let x126 = (k29 * c5 - x111 * x122 - x116 * x123 - x121 * x124) / pivot4;
+        let x127 = pivot1 * x110;
+        let x128 = pivot2 * x115;
+        let x129 = pivot3 * x120;
+        let x130 = pivot4 * x125;
+        let pivot5 = -x110 * x127 + k0 - x115 * x128 - x120 * x129 - x125 * x130;
         if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x130 = (-x110 * x126 - x115 * x127 - x120 * x128 - x125 * x129) / pivot5;
-        let pivot6 = -x110 * (pivot1 * x110) + k34 - x115 * (pivot2 * x115)
-            - x120 * (pivot3 * x120) - x125 * (pivot4 * x125) - x130 * (pivot5 * x130);
+        let x131 = (-x111 * x127 - x116 * x128 - x121 * x129 - x126 * x130) / pivot5;
+        let pivot6 = -x111 * (pivot1 * x111) + k29 - x116 * (pivot2 * x116)
+            - x121 * (pivot3 * x121) - x126 * (pivot4 * x126) - x131 * (pivot5 * x131);
         if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x131 = tau2 + k43 * s2 - k44 * c2 + k25 * x44 - k26 * x45 - x42 * x48
-            + x43 * x47 - k20 * x104 - x103 - x106 * x105;
-        let x132 = tau3 - x103 - x107 * x105 - x131 * x112;
-        let x133 = tau4 - x96 - x108 * x105 - x131 * x113 - x132 * x118;
-        let x134 = tau5 - x91 - x109 * x105 - x131 * x114 - x132 * x119 - x133 * x124;
-        let qdd6 = (tau6 - k34 * x86 - x110 * x105 - x131 * x115 - x132 * x120
-            - x133 * x125 - x134 * x130) / pivot6;
-        let qdd5 = x134 / pivot5 - x130 * qdd6;
-        let qdd4 = x133 / pivot4 - x125 * qdd6 - x124 * qdd5;
-        let qdd3 = x132 / pivot3 - x120 * qdd6 - x119 * qdd5 - x118 * qdd4;
-        let qdd2 = x131 / pivot2 - x115 * qdd6 - x114 * qdd5 - x113 * qdd4 - x112 * qdd3;
-        let qdd1 = x105 / pivot1 - x110 * qdd6 - x109 * qdd5 - x108 * qdd4 - x107 * qdd3
-            - x106 * qdd2;
+        let x132 = tau2 + k45 * s2 - k46 * c2 - k24 * x49 + k22 * (x46 - x47)
+            - k20 * x105 - x104 - x107 * x106;
+        let x133 = tau3 - x104 - x108 * x106 - x132 * x113;
+        let x134 = tau4 - x97 - x109 * x106 - x132 * x114 - x133 * x119;
+        let x135 = tau5 - x92 - x110 * x106 - x132 * x115 - x133 * x120 - x134 * x125;
+        let qdd6 = (tau6 - k29 * x87 - x111 * x106 - x132 * x116 - x133 * x121
+            - x134 * x126 - x135 * x131) / pivot6;
+        let qdd5 = x135 / pivot5 - x131 * qdd6;
+        let qdd4 = x134 / pivot4 - x126 * qdd6 - x125 * qdd5;
+        let qdd3 = x133 / pivot3 - x121 * qdd6 - x120 * qdd5 - x119 * qdd4;
+        let qdd2 = x132 / pivot2 - x116 * qdd6 - x115 * qdd5 - x114 * qdd4 - x113 * qdd3;
+        let qdd1 = x106 / pivot1 - x111 * qdd6 - x110 * qdd5 - x109 * qdd4 - x108 * qdd3
+            - x107 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,

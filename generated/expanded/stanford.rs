@@ -1008,7 +1008,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 123 additions, 162 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 115 additions, 149 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1036,26 +1036,27 @@ impl ::dh_model::Robot<6> for Stanford {
         let k0: Real = ::dh_model::nalgebra::convert(0.154);
         let k1: Real = ::dh_model::nalgebra::convert(2.0);
         let k2: Real = ::dh_model::nalgebra::convert(9.81);
-        let k3: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k4: Real = ::dh_model::nalgebra::convert(179.16632936999997);
-        let k5: Real = ::dh_model::nalgebra::convert(0.008666222299989517);
-        let k6: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k7: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
-        let k8: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k9: Real = ::dh_model::nalgebra::convert(1.24501283);
-        let k10: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k11: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k12: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
-        let k13: Real = ::dh_model::nalgebra::convert(0.79443);
-        let k14: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
-        let k15: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k16: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k17: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k18: Real = ::dh_model::nalgebra::convert(179.18432936999997);
-        let k19: Real = ::dh_model::nalgebra::convert(179.1769955923);
-        let k20: Real = ::dh_model::nalgebra::convert(4.5265332224999995);
-        let k21: Real = ::dh_model::nalgebra::convert(179.1589955923);
-        let k22: Real = ::dh_model::nalgebra::convert(0.018);
+        let k3: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k4: Real = ::dh_model::nalgebra::convert(0.0003);
+        let k5: Real = ::dh_model::nalgebra::convert(1.24501283);
+        let k6: Real = ::dh_model::nalgebra::convert(0.00106974);
+        let k7: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
+        let k8: Real = ::dh_model::nalgebra::convert(0.79443);
+        let k9: Real = ::dh_model::nalgebra::convert(0.0026000000000001577);
+        let k10: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
+        let k11: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
+        let k12: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
+        let k13: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
+        let k14: Real = ::dh_model::nalgebra::convert(27.49911);
+        let k15: Real = ::dh_model::nalgebra::convert(6.470000000000001);
+        let k16: Real = ::dh_model::nalgebra::convert(179.18432936999997);
+        let k17: Real = ::dh_model::nalgebra::convert(179.16832937);
+        let k18: Real = ::dh_model::nalgebra::convert(0.558231933);
+        let k19: Real = ::dh_model::nalgebra::convert(4.5265332224999995);
+        let k20: Real = ::dh_model::nalgebra::convert(0.007333777699992643);
+        let k21: Real = ::dh_model::nalgebra::convert(0.008666222299989517);
+        let k22: Real = ::dh_model::nalgebra::convert(179.1769955923);
+        let k23: Real = ::dh_model::nalgebra::convert(179.1756631477);
         let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
             q2,
             q4,
@@ -1071,79 +1072,79 @@ impl ::dh_model::Robot<6> for Stanford {
         let x7 = -x3 - x5;
         let x8 = x6 - x4;
         let x9 = x1 * x1;
-        let x10 = x1 * x2;
-        let x11 = qd2 * qd2 + x9;
-        let x12 = -x5 - x7;
-        let x13 = x7 - x5;
-        let x14 = x9 + x2 * x2;
-        let x15 = k0 * (qd1 * qd1) - k1 * (qd3 * x1) + q3 * x13;
-        let x16 = k1 * (qd2 * qd3) - k2 * s2 - k0 * x4 - q3 * (x10 - qdd2);
-        let x17 = qdd3 + k2 * c2 - k0 * x3 - q3 * x11;
-        let x18 = x6 - x8;
-        let x19 = k3 * x2 - k4 * qd2;
-        let x20 = k5 * x2 - k3 * qd2;
-        let x21 = x15 - k6 * x14;
-        let x22 = x16 + k6 * x18;
-        let x23 = k6 * x12 + x17;
-        let x24 = -qd2 * c4 - s4 * x1;
-        let x25 = qd2 * s4 - c4 * x1;
-        let x26 = s4 * x22 + c4 * x21;
-        let x27 = qd4 + x2;
-        let x28 = s4 * x7 - qdd2 * c4 + qd4 * x25;
-        let x29 = qdd2 * s4 + c4 * x7 - qd4 * x24;
-        let x30 = qdd4 - x8;
-        let x31 = x27 * x27;
-        let x32 = x24 * x25;
-        let x33 = x27 * x24;
-        let x34 = k7 * x27 - k8 * x25;
-        let x35 = c5 * x24 - s5 * x27;
-        let x36 = -c5 * x27 - s5 * x24;
-        let x37 = qd5 + x25;
-        let x38 = qd5 * x36 - s5 * x30 + c5 * x28;
-        let x39 = -c5 * x30 - qd5 * x35 - s5 * x28;
-        let x40 = qdd5 + x29;
-        let x41 = x37 * x37;
-        let x42 = x35 * x36;
-        let x43 = x37 * x35;
-        let x44 = x42 - x40;
-        let x45 = x41 + x35 * x35;
-        let x46 = k9 * x37 + k10 * x36;
-        let x47 = qd6 - x36;
-        let x48 = qdd6 - x39;
-        let x49 = x47 * (s6 * x37 + c6 * x35);
-        let x50 = x47 * (c6 * x37 - s6 * x35);
-        let tau6 = k11 * x48;
-        let x51 = x36 * x46 - k10 * x41 + k12 * x38 - k13 * (c4 * x22 - s4 * x21)
-            + k11 * (c6 * x50 + s6 * x49);
-        let x52 = k12 * x43 + k10 * x40 - x35 * x46 - k11 * x48;
-        let tau5 = k9 * x40 - k12 * x42 + k10 * (x43 + x39) + k11 * (s6 * x50 - c6 * x49)
-            + k13 * (c5 * x26 - s5 * x23);
-        let x53 = k14 * (x32 - x30) + k13 * (-s5 * x45 - c5 * x44);
-        let x54 = -k14 * (x31 + x24 * x24) - k13 * (x37 * x36 + x38);
-        let x55 = k14 * (x27 * x25 + x28) - k13 * (c5 * x45 - s5 * x44);
-        let x56 = k8 * x31 + x25 * x34 + k14 * x23 + k7 * x28 - s5 * x52 + c5 * x51;
-        let x57 = k7 * x33 - k8 * x30 - x24 * x34 + tau5;
-        let tau4 = k7 * (x30 - x32) + k8 * (-x33 - x29) - k14 * x26 - c5 * x52
-            - s5 * x51;
-        let x58 = c4 * x54 + s4 * x53;
-        let x59 = k15 * x18 - k16 * (qdd2 - x10) + k17 * x16 + x58;
-        let tau3 = k16 * x11 + k15 * x12 + k17 * x17 + x55;
-        let tau2 = k18 * qdd2 - k19 * x10 + k3 * x8 + x1 * x20 - k16 * x16 + s4 * x57
-            - c4 * x56 + q3 * x59;
-        let tau1 = k20 * qdd1
-            - c2
-                * (k3 * qdd2 - k21 * x6 + k5 * x8 - x1 * x19 - k15 * x16 - tau4
-                    - k6 * x58) - k0 * (s2 * tau3 + c2 * x59)
+        let x10 = x2 * x2;
+        let x11 = qd2 * qd2;
+        let x12 = x1 * x2;
+        let x13 = x11 + x9;
+        let x14 = -x5 - x7;
+        let x15 = x7 - x5;
+        let x16 = x9 + x10;
+        let x17 = k0 * (qd1 * qd1) - k1 * (qd3 * x1) + q3 * x15;
+        let x18 = k1 * (qd2 * qd3) - k2 * s2 - k0 * x4 - q3 * (x12 - qdd2);
+        let x19 = qdd3 + k2 * c2 - k0 * x3 - q3 * x13;
+        let x20 = x6 - x8;
+        let x21 = qdd2 - x12;
+        let x22 = x17 - k3 * x16;
+        let x23 = x18 + k3 * x20;
+        let x24 = k3 * x14 + x19;
+        let x25 = -qd2 * c4 - s4 * x1;
+        let x26 = qd2 * s4 - c4 * x1;
+        let x27 = s4 * x23 + c4 * x22;
+        let x28 = qd4 + x2;
+        let x29 = s4 * x7 - qdd2 * c4 + qd4 * x26;
+        let x30 = qdd2 * s4 + c4 * x7 - qd4 * x25;
+        let x31 = qdd4 - x8;
+        let x32 = x28 * x28;
+        let x33 = x25 * x26;
+        let x34 = x33 - x31;
+        let x35 = x28 * x26 + x29;
+        let x36 = c5 * x25 - s5 * x28;
+        let x37 = -c5 * x28 - s5 * x25;
+        let x38 = qd5 + x26;
+        let x39 = qd5 * x37 - s5 * x31 + c5 * x29;
+        let x40 = -c5 * x31 - qd5 * x36 - s5 * x29;
+        let x41 = qdd5 + x30;
+        let x42 = x38 * x38;
+        let x43 = x36 * x37;
+        let x44 = x38 * x36;
+        let x45 = x38 * x37;
+        let x46 = x43 - x41;
+        let x47 = x42 + x36 * x36;
+        let x48 = qd6 - x37;
+        let x49 = qdd6 - x40;
+        let x50 = x48 * (s6 * x38 + c6 * x36);
+        let x51 = x48 * (c6 * x38 - s6 * x36);
+        let tau6 = k4 * x49;
+        let x52 = k5 * x45 + k6 * (x37 * x37 - x42) + k7 * x39
+            - k8 * (c4 * x23 - s4 * x22) + k4 * (c6 * x51 + s6 * x50);
+        let x53 = k9 * x44 - k6 * x46 - k4 * x49;
+        let tau5 = k5 * x41 - k7 * x43 + k6 * (x44 + x40) + k4 * (s6 * x51 - c6 * x50)
+            + k8 * (c5 * x27 - s5 * x24);
+        let x54 = k10 * x34 + k8 * (-s5 * x47 - c5 * x46);
+        let x55 = -k10 * (x32 + x25 * x25) - k8 * (x45 + x39);
+        let x56 = k10 * x35 - k8 * (c5 * x47 - s5 * x46);
+        let x57 = k10 * x24 - k11 * (x26 * x26 - x32) + k12 * x35 - s5 * x53 + c5 * x52;
+        let x58 = k11 * x34 + tau5;
+        let tau4 = k12 * (x31 - x33) - k11 * (x28 * x25 + x30) - k10 * x27 - c5 * x53
+            - s5 * x52;
+        let x59 = c4 * x55 + s4 * x54;
+        let x60 = k13 * x20 - k14 * x21 + k15 * x18 + x59;
+        let tau3 = k14 * x13 + k13 * x14 + k15 * x19 + x56;
+        let tau2 = k16 * qdd2 - k17 * x12 - k18 * x20 - k14 * x18 + s4 * x58 - c4 * x57
+            + q3 * x60;
+        let tau1 = k19 * qdd1
+            - c2 * (k20 * x6 + k21 * x8 + k18 * x21 - k13 * x18 - tau4 - k3 * x59)
+            - k0 * (s2 * tau3 + c2 * x60)
             - s2
-                * (k19 * x7 - k22 * x5 + x2 * x19 + qd2 * x20 - k15 * x17 - k16 * x15
-                    - k6 * x55 + s4 * x56 + c4 * x57
-                    + q3 * (-k15 * x14 - k16 * x13 + k17 * x15 - s4 * x54 + c4 * x53));
+                * (k22 * x7 - k23 * x5 + k18 * (x10 - x11) - k13 * x19 - k14 * x17
+                    - k3 * x56 + s4 * x57 + c4 * x58
+                    + q3 * (-k13 * x16 - k14 * x15 + k15 * x17 - s4 * x55 + c4 * x54));
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
         >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6])
     }
-    /// Straight-line code: 237 additions, 325 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 229 additions, 312 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1190,25 +1191,24 @@ impl ::dh_model::Robot<6> for Stanford {
         let k19: Real = ::dh_model::nalgebra::convert(4.639522714499999);
         let k20: Real = ::dh_model::nalgebra::convert(0.308);
         let k21: Real = ::dh_model::nalgebra::convert(0.008000000000000007);
-        let k22: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k23: Real = ::dh_model::nalgebra::convert(179.16632936999997);
-        let k24: Real = ::dh_model::nalgebra::convert(0.008666222299989517);
-        let k25: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
-        let k26: Real = ::dh_model::nalgebra::convert(1.24501283);
-        let k27: Real = ::dh_model::nalgebra::convert(9.81);
-        let k28: Real = ::dh_model::nalgebra::convert(0.154);
-        let k29: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k30: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
-        let k31: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k32: Real = ::dh_model::nalgebra::convert(179.15032937);
-        let k33: Real = ::dh_model::nalgebra::convert(179.1949955923);
-        let k34: Real = ::dh_model::nalgebra::convert(54.99822);
-        let k35: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
-        let k36: Real = ::dh_model::nalgebra::convert(0.99638);
-        let k37: Real = ::dh_model::nalgebra::convert(0.829929975);
-        let k38: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
-        let k39: Real = ::dh_model::nalgebra::convert(0.018);
-        let k40: Real = ::dh_model::nalgebra::convert(179.1769955923);
+        let k22: Real = ::dh_model::nalgebra::convert(9.81);
+        let k23: Real = ::dh_model::nalgebra::convert(0.154);
+        let k24: Real = ::dh_model::nalgebra::convert(0.0203);
+        let k25: Real = ::dh_model::nalgebra::convert(1.24501283);
+        let k26: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
+        let k27: Real = ::dh_model::nalgebra::convert(0.0003);
+        let k28: Real = ::dh_model::nalgebra::convert(0.0026000000000001577);
+        let k29: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
+        let k30: Real = ::dh_model::nalgebra::convert(0.01599999999998216);
+        let k31: Real = ::dh_model::nalgebra::convert(0.558231933);
+        let k32: Real = ::dh_model::nalgebra::convert(358.35265874);
+        let k33: Real = ::dh_model::nalgebra::convert(54.99822);
+        let k34: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
+        let k35: Real = ::dh_model::nalgebra::convert(0.99638);
+        let k36: Real = ::dh_model::nalgebra::convert(0.829929975);
+        let k37: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
+        let k38: Real = ::dh_model::nalgebra::convert(0.018);
+        let k39: Real = ::dh_model::nalgebra::convert(179.16832937);
         let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
             q2,
             q4,
@@ -1249,78 +1249,78 @@ impl ::dh_model::Robot<6> for Stanford {
         let x27 = qd2 * x26;
         let x28 = qd2 * x25;
         let x29 = x25 * x25;
-        let x30 = x25 * x26;
-        let x31 = qd2 * qd2 + x29;
-        let x32 = x29 + x26 * x26;
-        let x33 = k22 * x26 - k23 * qd2;
-        let x34 = k24 * x26 - k22 * qd2;
+        let x30 = x26 * x26;
+        let x31 = qd2 * qd2;
+        let x32 = x25 * x26;
+        let x33 = x31 + x29;
+        let x34 = x29 + x30;
         let x35 = -qd2 * c4 - s4 * x25;
         let x36 = qd2 * s4 - c4 * x25;
         let x37 = qd4 + x26;
         let x38 = x37 * x37;
         let x39 = x35 * x36;
-        let x40 = x37 * x35;
-        let x41 = k25 * x37 - k1 * x36;
-        let x42 = c5 * x35 - s5 * x37;
-        let x43 = -c5 * x37 - s5 * x35;
-        let x44 = qd5 + x36;
-        let x45 = x44 * x44;
-        let x46 = x42 * x43;
-        let x47 = x44 * x42;
-        let x48 = x45 + x42 * x42;
-        let x49 = k26 * x44 + k0 * x43;
-        let x50 = qd6 - x43;
-        let x51 = x50 * (s6 * x44 + c6 * x42);
-        let x52 = x50 * (c6 * x44 - s6 * x42);
-        let x53 = q3 * x31 - k27 * c2;
-        let x54 = k28 * (qd1 * qd1) + k15 * (-qd3 * x25 - q3 * x27);
-        let x55 = k15 * (qd2 * qd3) - k27 * s2 - q3 * x30;
-        let x56 = x54 - k29 * x32;
-        let x57 = s4 * x55 + c4 * x56;
-        let x58 = qd4 * x36 - s4 * x27;
-        let x59 = -c4 * x27 - qd4 * x35;
-        let x60 = s5 * x28 + qd5 * x43 + c5 * x58;
-        let x61 = c5 * x28 - qd5 * x42 - s5 * x58;
-        let x62 = x46 - x59;
-        let x63 = x43 * x49 - k0 * x45 + k30 * x60 - k2 * (c4 * x55 - s4 * x56)
-            + k31 * (c6 * x52 + s6 * x51);
-        let x64 = k0 * x59 + k30 * x47 - x42 * x49 + k31 * x61;
-        let x65 = k26 * x59 - k30 * x46 + k0 * (x47 + x61) + k31 * (s6 * x52 - c6 * x51)
-            + k2 * (s5 * x53 + c5 * x57);
-        let x66 = k3 * (x28 + x39) + k2 * (-s5 * x48 - c5 * x62);
-        let x67 = -k3 * (x38 + x35 * x35) - k2 * (x44 * x43 + x60);
-        let x68 = k3 * (x37 * x36 + x58) - k2 * (c5 * x48 - s5 * x62);
-        let x69 = k1 * x38 + x36 * x41 + k25 * x58 - k3 * x53 - s5 * x64 + c5 * x63;
-        let x70 = k1 * x28 + k25 * x40 - x35 * x41 + x65;
-        let x71 = k25 * (-x28 - x39) + k1 * (-x40 - x59) - k3 * x57 - c5 * x64
+        let x40 = c5 * x35 - s5 * x37;
+        let x41 = -c5 * x37 - s5 * x35;
+        let x42 = qd5 + x36;
+        let x43 = x42 * x42;
+        let x44 = x40 * x41;
+        let x45 = x42 * x40;
+        let x46 = x42 * x41;
+        let x47 = x43 + x40 * x40;
+        let x48 = qd6 - x41;
+        let x49 = x48 * (s6 * x42 + c6 * x40);
+        let x50 = x48 * (c6 * x42 - s6 * x40);
+        let x51 = q3 * x33 - k22 * c2;
+        let x52 = k23 * (qd1 * qd1) + k15 * (-qd3 * x25 - q3 * x27);
+        let x53 = k15 * (qd2 * qd3) - k22 * s2 - q3 * x32;
+        let x54 = x52 - k24 * x34;
+        let x55 = s4 * x53 + c4 * x54;
+        let x56 = qd4 * x36 - s4 * x27;
+        let x57 = -c4 * x27 - qd4 * x35;
+        let x58 = x28 + x39;
+        let x59 = x37 * x36 + x56;
+        let x60 = s5 * x28 + qd5 * x41 + c5 * x56;
+        let x61 = c5 * x28 - qd5 * x40 - s5 * x56;
+        let x62 = x44 - x57;
+        let x63 = k25 * x46 + k0 * (x41 * x41 - x43) + k26 * x60
+            - k2 * (c4 * x53 - s4 * x54) + k27 * (c6 * x50 + s6 * x49);
+        let x64 = k28 * x45 - k0 * x62 + k27 * x61;
+        let x65 = k25 * x57 - k26 * x44 + k0 * (x45 + x61) + k27 * (s6 * x50 - c6 * x49)
+            + k2 * (s5 * x51 + c5 * x55);
+        let x66 = k3 * x58 + k2 * (-s5 * x47 - c5 * x62);
+        let x67 = -k3 * (x38 + x35 * x35) - k2 * (x46 + x60);
+        let x68 = k3 * x59 - k2 * (c5 * x47 - s5 * x62);
+        let x69 = -k1 * (x36 * x36 - x38) - k3 * x51 + k29 * x59 - s5 * x64 + c5 * x63;
+        let x70 = k1 * x58 + x65;
+        let x71 = k29 * (-x28 - x39) - k1 * (x37 * x35 + x57) - k3 * x55 - c5 * x64
             - s5 * x63;
         let x72 = s4 * x66 + c4 * x67;
-        let x73 = k13 * x30 + k14 * x55 + x72;
-        let x74 = k13 * x31 - k14 * x53 + x68;
-        let x75 = tau1 + k28 * (s2 * x74 + c2 * x73)
-            + c2 * (-k32 * x28 - x25 * x33 - k10 * x55 - x71 - k29 * x72)
+        let x73 = k13 * x32 + k14 * x53 + x72;
+        let x74 = k13 * x33 - k14 * x51 + x68;
+        let x75 = tau1 + k23 * (s2 * x74 + c2 * x73)
+            + c2 * (k30 * x28 - k31 * x32 - k10 * x53 - x71 - k24 * x72)
             + s2
-                * (x26 * x33 - k33 * x27 + qd2 * x34 + k10 * x53 - k13 * x54 - k29 * x68
+                * (k31 * (x30 - x31) - k32 * x27 + k10 * x51 - k13 * x52 - k24 * x68
                     + s4 * x69 + c4 * x70
-                    + q3 * (k34 * x27 - k10 * x32 + k14 * x54 + c4 * x66 - s4 * x67));
-        let x76 = (s2 * (-k29 * x10 - k0 * (s5 * x11) + k15 * (x12 * x13))
-            - k28 * (-c2 * (-k14 * q3 + k13 - k2 * c5) - s2 * x10)
-            - c2 * (x8 + k22 - k35 * c5 + q3 * x17)) / pivot1;
-        let x77 = (-k36 * s2 - s2 * x17) / pivot1;
-        let x78 = (-k28 * (c2 * x7) - s2 * (x9 + q3 * (-k3 * c4 - k2 * x2))
-            + c2 * (k29 * x7 + k37 - k18 * x4)) / pivot1;
-        let x79 = (c2 * (k35 * x3 - k0 * c5) - k38 * (c2 * x3 - s2 * s5)
-            - s2 * (k26 * c4 + k35 * s5 - k0 * x2 + k2 * (q3 * (c4 * c5)))) / pivot1;
-        let x80 = (-k31 * (s2 * x2 - c2 * c5)) / pivot1;
+                    + q3 * (k33 * x27 - k10 * x34 + k14 * x52 + c4 * x66 - s4 * x67));
+        let x76 = (s2 * (-k24 * x10 - k0 * (s5 * x11) + k15 * (x12 * x13))
+            - k23 * (-c2 * (-k14 * q3 + k13 - k2 * c5) - s2 * x10)
+            - c2 * (x8 + k31 - k34 * c5 + q3 * x17)) / pivot1;
+        let x77 = (-k35 * s2 - s2 * x17) / pivot1;
+        let x78 = (-k23 * (c2 * x7) - s2 * (x9 + q3 * (-k3 * c4 - k2 * x2))
+            + c2 * (k24 * x7 + k36 - k18 * x4)) / pivot1;
+        let x79 = (c2 * (k34 * x3 - k0 * c5) - k37 * (c2 * x3 - s2 * s5)
+            - s2 * (k25 * c4 + k34 * s5 - k0 * x2 + k2 * (q3 * (c4 * c5)))) / pivot1;
+        let x80 = (-k27 * (s2 * x2 - c2 * c5)) / pivot1;
         let x81 = pivot1 * x76;
-        let pivot2 = x22 + k39 + k16 * (x18 + x19) - x76 * x81;
+        let pivot2 = x22 + k38 + k16 * (x18 + x19) - x76 * x81;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x82 = (-x10 - x77 * x81) / pivot2;
         let x83 = (q3 * x7 - x8 - x78 * x81) / pivot2;
-        let x84 = (k26 * s4 + k0 * x1 + k2 * (q3 * x3) - x79 * x81) / pivot2;
-        let x85 = (-k31 * x1 - x80 * x81) / pivot2;
+        let x84 = (k25 * s4 + k0 * x1 + k2 * (q3 * x3) - x79 * x81) / pivot2;
+        let x85 = (-k27 * x1 - x80 * x81) / pivot2;
         let x86 = pivot1 * x77;
         let x87 = pivot2 * x82;
         let pivot3 = -x77 * x86 + k14 - x82 * x87;
@@ -1333,32 +1333,32 @@ impl ::dh_model::Robot<6> for Stanford {
         let x91 = pivot1 * x78;
         let x92 = pivot2 * x83;
         let x93 = pivot3 * x88;
-        let pivot4 = -k18 * x4 + k37 - x78 * x91 - x83 * x92 - x88 * x93;
+        let pivot4 = -k18 * x4 + k36 - x78 * x91 - x83 * x92 - x88 * x93;
         if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x94 = (-k0 * c5 - x79 * x91 - x84 * x92 - x89 * x93) / pivot4;
-        let x95 = (k31 * c5 - x80 * x91 - x85 * x92 - x90 * x93) / pivot4;
+        let x95 = (k27 * c5 - x80 * x91 - x85 * x92 - x90 * x93) / pivot4;
         let x96 = pivot1 * x79;
         let x97 = pivot2 * x84;
         let x98 = pivot3 * x89;
         let x99 = pivot4 * x94;
-        let pivot5 = -x79 * x96 + k26 - x84 * x97 - x89 * x98 - x94 * x99;
+        let pivot5 = -x79 * x96 + k25 - x84 * x97 - x89 * x98 - x94 * x99;
         if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x100 = (-x80 * x96 - x85 * x97 - x90 * x98 - x95 * x99) / pivot5;
-        let pivot6 = -x80 * (pivot1 * x80) + k31 - x85 * (pivot2 * x85)
+        let pivot6 = -x80 * (pivot1 * x80) + k27 - x85 * (pivot2 * x85)
             - x90 * (pivot3 * x90) - x95 * (pivot4 * x95) - x100 * (pivot5 * x100);
         if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x101 = tau2 + k40 * x30 - k22 * x28 - x25 * x34 + k13 * x55 + c4 * x69
-            - s4 * x70 - q3 * x73 - x75 * x76;
+        let x101 = tau2 + k39 * x32 + k13 * x53 + c4 * x69 - s4 * x70 - q3 * x73
+            - x75 * x76;
         let x102 = tau3 - x74 - x75 * x77 - x101 * x82;
         let x103 = tau4 - x71 - x75 * x78 - x101 * x83 - x102 * x88;
         let x104 = tau5 - x65 - x75 * x79 - x101 * x84 - x102 * x89 - x103 * x94;
-        let qdd6 = (tau6 + k31 * x61 - x75 * x80 - x101 * x85 - x102 * x90 - x103 * x95
+        let qdd6 = (tau6 + k27 * x61 - x75 * x80 - x101 * x85 - x102 * x90 - x103 * x95
             - x104 * x100) / pivot6;
         let qdd5 = x104 / pivot5 - x100 * qdd6;
         let qdd4 = x103 / pivot4 - x95 * qdd6 - x94 * qdd5;

@@ -308,6 +308,59 @@ fn u_matrix(g: &mut Graph, w: V3, dw: V3) -> M3 {
     ]
 }
 
+/// Euler's `Io ω̇ + ω × (Io ω)` in Khalil's form: each component is five products of an inertia
+/// entry (or a difference of two) with an entry of `U` or a product of `ω`'s components, all
+/// of which `U` has already formed. Written out as matrix products it is 24 multiplications and
+/// 21 additions for a full tensor; this is 15 and 15.
+fn euler(g: &mut Graph, io: &M3, w: V3, dw: V3, u: &M3) -> V3 {
+    let sq = [0, 1, 2].map(|i| g.mul(w[i], w[i]));
+    let (w01, w02, w12) = (g.mul(w[0], w[1]), g.mul(w[0], w[2]), g.mul(w[1], w[2]));
+    let (xx, yy, zz) = (io[0][0], io[1][1], io[2][2]);
+    let (xy, xz, yz) = (io[0][1], io[0][2], io[1][2]);
+    let combine = |g: &mut Graph, terms: [(Id, Id); 5]| {
+        let products: Vec<Id> = terms.iter().map(|&(k, x)| g.mul(k, x)).collect();
+        g.sum(&products)
+    };
+    // ω̇_y − ω_x ω_z = −U₂₀, ω̇_z + ω_x ω_y = U₁₀, and so on round the axes.
+    let (m_u20, m_u01, m_u12) = (g.neg(u[2][0]), g.neg(u[0][1]), g.neg(u[1][2]));
+    let d12 = g.sub(sq[1], sq[2]);
+    let d20 = g.sub(sq[2], sq[0]);
+    let d01 = g.sub(sq[0], sq[1]);
+    let (zz_yy, xx_zz, yy_xx) = (g.sub(zz, yy), g.sub(xx, zz), g.sub(yy, xx));
+    [
+        combine(
+            g,
+            [
+                (xx, dw[0]),
+                (xy, m_u20),
+                (xz, u[1][0]),
+                (yz, d12),
+                (zz_yy, w12),
+            ],
+        ),
+        combine(
+            g,
+            [
+                (xy, u[2][1]),
+                (yy, dw[1]),
+                (yz, m_u01),
+                (xz, d20),
+                (xx_zz, w02),
+            ],
+        ),
+        combine(
+            g,
+            [
+                (xz, m_u12),
+                (yz, u[0][2]),
+                (zz, dw[2]),
+                (xy, d01),
+                (yy_xx, w01),
+            ],
+        ),
+    ]
+}
+
 /// Newton–Euler, outward then inward, in joint frames. `qd`, `qdd` may be constant zeros and
 /// `gravity` zero: the graph then folds away what does not contribute.
 fn newton_euler(g: &mut Graph, chain: &Chain, qd: &[Id], qdd: &[Id], gravity: [f64; 3]) -> Vec<Id> {
@@ -353,14 +406,9 @@ fn newton_euler(g: &mut Graph, chain: &Chain, qd: &[Id], qdd: &[Id], gravity: [f
         let ma = g.vscale(m, a);
         let uh = g.mv(&u, h);
         let f = g.vadd(ma, uh);
-        let iodw = g.mv(&io, dw);
-        let iow = g.mv(&io, w);
-        let wiow = g.cross(w, iow);
+        let euler = euler(g, &io, w, dw, &u);
         let ha = g.cross(h, a);
-        let nn = {
-            let s = g.vadd(iodw, wiow);
-            g.vadd(s, ha)
-        };
+        let nn = g.vadd(euler, ha);
         forces.push((f, nn));
     }
     let mut tau = vec![Id(0); n];
