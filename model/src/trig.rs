@@ -324,6 +324,26 @@ mod avx2 {
 mod tests {
     use super::*;
 
+    /// A deterministic uniform number in [0, 1) (xorshift).
+    fn uniform(state: &mut u64) -> f64 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Each of `got` is the scalar kernel's result for its angle, bit for bit.
+    fn assert_kernel_bits(angles: &[f64], got: &[(f64, f64)]) {
+        for (&a, &(s, c)) in angles.iter().zip(got) {
+            let (s0, c0) = kernel(a);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (s0.to_bits(), c0.to_bits()),
+                "{a}"
+            );
+        }
+    }
+
     /// The difference in units of the last place of `reference` (its spacing at that magnitude).
     fn ulps(got: f64, reference: f64) -> f64 {
         let spacing = if reference == 0.0 {
@@ -356,10 +376,7 @@ mod tests {
         // A deterministic spread over [-1e5, 1e5], dense near zero where the joints live.
         let mut state: u64 = 0x2545_F491_4F6C_DD1D;
         for i in 0..400_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let u = uniform(&mut state);
             let scale = [4.0, 40.0, 4.0e3, FAST_PATH_LIMIT][i % 4];
             check((2.0 * u - 1.0) * scale);
         }
@@ -385,20 +402,9 @@ mod tests {
     fn both_lanes_give_the_scalar_kernel_bits() {
         let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
         for _ in 0..20_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let x = ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 50.0;
+            let x = (uniform(&mut state) - 0.5) * 50.0;
             let angles = [x, -x * 0.37, x + 1.0];
-            let got = sin_cos_f64(angles);
-            for (a, (s, c)) in angles.into_iter().zip(got) {
-                let (s0, c0) = kernel(a);
-                assert_eq!(
-                    (s.to_bits(), c.to_bits()),
-                    (s0.to_bits(), c0.to_bits()),
-                    "{a}"
-                );
-            }
+            assert_kernel_bits(&angles, &sin_cos_f64(angles));
         }
     }
 
@@ -411,27 +417,15 @@ mod tests {
         }
         let mut state: u64 = 0xD1B5_4A32_D192_ED03;
         for _ in 0..20_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let x = ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 50.0;
+            let x = (uniform(&mut state) - 0.5) * 50.0;
             // Seven angles: one full block of four, then three more (a block with an empty lane).
             let angles = [x, -x * 0.37, x + 1.0, 3.0 * x, -x, x * 1e-3, x - 2.0];
             // SAFETY: AVX2 was detected above.
-            let got = unsafe { avx2::sin_cos(angles) };
-            for (a, (s, c)) in angles.into_iter().zip(got) {
-                let (s0, c0) = kernel(a);
-                assert_eq!(
-                    (s.to_bits(), c.to_bits()),
-                    (s0.to_bits(), c0.to_bits()),
-                    "{a}"
-                );
-            }
+            assert_kernel_bits(&angles, &unsafe { avx2::sin_cos(angles) });
             // Six: a block of four and an SSE2 pair.
             let six: [f64; 6] = core::array::from_fn(|i| angles[i]);
             // SAFETY: as above.
-            let got = unsafe { avx2::sin_cos(six) };
-            assert_eq!(got, core::array::from_fn(|i| kernel(six[i])));
+            assert_kernel_bits(&six, &unsafe { avx2::sin_cos(six) });
         }
     }
 
