@@ -1854,7 +1854,7 @@ impl ::dh_model::Robot<7> for Panda {
             7,
         >::from_column_slice(&[g1, g2, g3, g4, g5, g6, g7])
     }
-    /// Straight-line code: 296 additions, 320 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 307 additions, 320 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1955,176 +1955,169 @@ impl ::dh_model::Robot<7> for Panda {
         let x8 = x2 * x2;
         let x9 = qd2 * qd2;
         let x10 = x1 * x2;
-        let x11 = x10 - qdd2;
-        let x12 = x5 - x3;
-        let x13 = -k0 * s2 - k1 * x11;
-        let x14 = k1 * (x9 + x7) - k0 * c2;
-        let x15 = qd2 * s3 - c3 * x1;
-        let x16 = qd2 * c3 + s3 * x1;
-        let x17 = c3 * x13 - k1 * (s3 * x12);
-        let x18 = -k1 * (c3 * x12) - s3 * x13;
-        let x19 = qd3 + x2;
-        let x20 = qdd2 * s3 + c3 * x5 + qd3 * x16;
-        let x21 = qdd2 * c3 - s3 * x5 - qd3 * x15;
-        let x22 = qdd3 - x6;
+        let x11 = x5 - x3;
+        let x12 = -k0 * s2 - k1 * (x10 - qdd2);
+        let x13 = k1 * (x9 + x7) - k0 * c2;
+        let x14 = qd2 * s3 - c3 * x1;
+        let x15 = qd2 * c3 + s3 * x1;
+        let x16 = c3 * x12 - k1 * (s3 * x11);
+        let x17 = -k1 * (c3 * x11) - s3 * x12;
+        let x18 = qd3 + x2;
+        let x19 = qdd2 * s3 + c3 * x5 + qd3 * x15;
+        let x20 = qdd2 * c3 - s3 * x5 - qd3 * x14;
+        let x21 = qdd3 - x6;
+        let x22 = x14 * x14;
         let x23 = x15 * x15;
-        let x24 = x16 * x16;
-        let x25 = x19 * x19;
-        let x26 = x15 * x16;
-        let x27 = x19 * x15;
-        let x28 = x19 * x16;
-        let x29 = x25 + x24;
-        let x30 = x26 - x22;
-        let x31 = x22 + x26;
-        let x32 = x27 - x21;
-        let x33 = x17 - k2 * x29;
-        let x34 = k2 * x31 + x18;
-        let x35 = k2 * x32 - x14;
-        let x36 = s4 * x19 + c4 * x15;
-        let x37 = c4 * x19 - s4 * x15;
-        let x38 = c4 * x33 + s4 * x35;
-        let x39 = c4 * x35 - s4 * x33;
-        let x40 = qd4 - x16;
-        let x41 = s4 * x22 + qd4 * x37 + c4 * x20;
-        let x42 = c4 * x22 - qd4 * x36 - s4 * x20;
-        let x43 = qdd4 - x21;
-        let x44 = x36 * x36;
-        let x45 = x37 * x37;
-        let x46 = x40 * x40;
-        let x47 = x36 * x37;
-        let x48 = x40 * x36;
-        let x49 = x40 * x37;
-        let x50 = x46 + x45;
-        let x51 = x47 - x43;
-        let x52 = x47 + x43;
-        let x53 = x46 + x44;
-        let x54 = x48 - x42;
-        let x55 = x49 + x41;
-        let x56 = k2 * x50 + k3 * x51 + x38;
-        let x57 = -k3 * x53 - k2 * x52 + x39;
-        let x58 = k3 * x55 - x34 - k2 * x54;
-        let x59 = c5 * x36 - s5 * x40;
-        let x60 = -c5 * x40 - s5 * x36;
-        let x61 = c5 * x56 - s5 * x58;
-        let x62 = -c5 * x58 - s5 * x56;
-        let x63 = qd5 + x37;
-        let x64 = qd5 * x60 - s5 * x43 + c5 * x41;
-        let x65 = -c5 * x43 - qd5 * x59 - s5 * x41;
-        let x66 = qdd5 + x42;
-        let x67 = x59 * x59;
-        let x68 = x60 * x60;
-        let x69 = x63 * x63;
-        let x70 = x59 * x60;
-        let x71 = x63 * x59;
-        let x72 = x63 * x60;
-        let x73 = x70 - x66;
-        let x74 = x70 + x66;
-        let x75 = x71 - x65;
-        let x76 = x72 + x64;
-        let x77 = s6 * x63 + c6 * x59;
-        let x78 = c6 * x63 - s6 * x59;
-        let x79 = s6 * x57 + c6 * x61;
-        let x80 = c6 * x57 - s6 * x61;
-        let x81 = qd6 - x60;
-        let x82 = s6 * x66 + qd6 * x78 + c6 * x64;
-        let x83 = c6 * x66 - qd6 * x77 - s6 * x64;
-        let x84 = qdd6 - x65;
-        let x85 = x77 * x77;
-        let x86 = x78 * x78;
-        let x87 = x81 * x81;
-        let x88 = x77 * x78;
-        let x89 = x81 * x77;
-        let x90 = x81 * x78;
-        let x91 = x87 + x86;
-        let x92 = x88 - x84;
-        let x93 = x88 + x84;
-        let x94 = x87 + x85;
-        let x95 = x89 - x83;
-        let x96 = x90 + x82;
-        let x97 = -k4 * x91 - k5 * x92 + x79;
-        let x98 = k5 * x94 + k4 * x93 + x80;
-        let x99 = k4 * x95 - x62 - k5 * x96;
-        let x100 = s7 * x81 + c7 * x77;
-        let x101 = c7 * x81 - s7 * x77;
-        let x102 = qd7 - x78;
-        let x103 = s7 * x84 + qd7 * x101 + c7 * x82;
-        let x104 = c7 * x84 - qd7 * x100 - s7 * x82;
-        let x105 = qdd7 - x83;
-        let x106 = x100 * x100;
-        let x107 = x101 * x101;
-        let x108 = x102 * x102;
-        let x109 = x100 * x101;
-        let x110 = x102 * x100;
-        let x111 = x102 * x101;
-        let x112 = x109 - x105;
-        let x113 = x109 + x105;
-        let x114 = x110 - x104;
-        let x115 = x111 + x103;
-        let x116 = -k6 * (x108 + x107) - k7 * x112;
-        let x117 = k7 * (x108 + x106) + k6 * x113;
-        let x118 = k6 * x114 - k7 * x115;
-        let x119 = k8 * x111 - k9 * (x107 - x108) + k10 * x103 - k11 * x113 + k12 * x114
-            + k7 * x98;
-        let x120 = -k13 * x110 - k11 * (x108 - x106) + k9 * x112 - k12 * x115 + k6 * x98;
-        let tau7 = k8 * x105 - k10 * x109 - k12 * (x106 - x107) + k11 * (x111 - x103)
-            - k9 * (x110 + x104) + k7 * (s7 * x99 + c7 * x97)
-            + k6 * (c7 * x99 - s7 * x97);
-        let x121 = c7 * x116 - s7 * x117;
-        let x122 = s7 * x116 + c7 * x117;
-        let x123 = -k14 * x91 - k15 * x92 + x121;
-        let x124 = k15 * x94 + k14 * x93 - x118;
-        let x125 = k16 * x90 + k17 * (x86 - x87) - k18 * x82 - k19 * x93 - k20 * x95
-            + k15 * x62 - k5 * x122 + c7 * x119 - s7 * x120;
-        let x126 = -k21 * x89 - k19 * (x87 - x85) - k17 * x92 + k20 * x96 + k14 * x62
-            - k4 * x122 - tau7;
-        let tau6 = k18 * x88 + k16 * x84 + k20 * (x85 - x86) + k17 * (x89 + x83)
-            + k19 * (x90 - x82) + k15 * x79 + k14 * x80 - k4 * x118 + k5 * x121
-            + s7 * x119 + c7 * x120;
-        let x127 = k22 * (x69 + x68) + k23 * x73 - s6 * x124 + c6 * x123;
-        let x128 = -k23 * (x69 + x67) - k22 * x74 + k15 * x96 - k14 * x95 - x122;
-        let x129 = k23 * x76 - k22 * x75 + c6 * x124 + s6 * x123;
-        let x130 = k24 * x72 + k25 * (x68 - x69) + k26 * x64 - k27 * x74 + k28 * x75
-            + k23 * x57 + c6 * x125 - s6 * x126;
-        let x131 = -k29 * x71 - k27 * (x69 - x67) - k25 * x73 - k28 * x76 + k22 * x57
-            - tau6;
-        let tau5 = k24 * x66 - k26 * x70 - k28 * (x67 - x68) + k25 * (x71 + x65)
-            + k27 * (x72 - x64) - k23 * x61 - k22 * x62 + s6 * x125 + c6 * x126;
-        let x132 = c5 * x127 - s5 * x128;
-        let x133 = c5 * x128 + s5 * x127;
-        let x134 = k30 * x50 + k31 * x51 + x132;
-        let x135 = -k31 * x53 - k30 * x52 + x129;
-        let x136 = k31 * x55 - k30 * x54 - x133;
-        let x137 = k32 * x49 - k33 * (x45 - x46) + k34 * x41 + k35 * x52 - k31 * x34
-            - k36 * x54 - k3 * x133 - s5 * x131 + c5 * x130;
-        let x138 = k35 * (x46 - x44) - k37 * x48 + k33 * x51 - k30 * x34 + k36 * x55
-            - k2 * x133 + tau5;
-        let tau4 = k32 * x43 - k34 * x47 + k36 * (x44 - x45) - k33 * (x48 + x42)
-            - k35 * (x49 - x41) - k31 * x38 - k30 * x39 - k2 * x129 - k3 * x132
-            - c5 * x131 - s5 * x130;
-        let x139 = k38 * x30 - k39 * x29 - s4 * x135 + c4 * x134;
-        let x140 = k39 * x31 - k38 * (x25 + x23) - x136;
-        let x141 = k40 * x28 - k38 * x14 - k41 * x31 - k42 * (x24 - x25) + k43 * x20
-            + k44 * x32 - s4 * x138 + c4 * x137;
-        let x142 = k39 * x14 - k45 * x27 + k42 * x30 - k41 * (x25 - x23)
-            - k44 * (x28 + x20) - tau4 - k2 * (c4 * x135 + s4 * x134);
-        let tau3 = k40 * x22 - k43 * x26 - k44 * (x23 - x24) + k39 * x18
-            + k41 * (x28 - x20) - k38 * x17 - k42 * (x27 + x21) - k2 * x136 + c4 * x138
-            + s4 * x137;
+        let x24 = x18 * x18;
+        let x25 = x14 * x15;
+        let x26 = x18 * x14;
+        let x27 = x18 * x15;
+        let x28 = x24 + x23;
+        let x29 = x21 + x25;
+        let x30 = x16 - k2 * x28;
+        let x31 = k2 * x29 + x17;
+        let x32 = k2 * (x26 - x20) - x13;
+        let x33 = s4 * x18 + c4 * x14;
+        let x34 = c4 * x18 - s4 * x14;
+        let x35 = c4 * x30 + s4 * x32;
+        let x36 = c4 * x32 - s4 * x30;
+        let x37 = qd4 - x15;
+        let x38 = s4 * x21 + qd4 * x34 + c4 * x19;
+        let x39 = c4 * x21 - qd4 * x33 - s4 * x19;
+        let x40 = qdd4 - x20;
+        let x41 = x33 * x33;
+        let x42 = x34 * x34;
+        let x43 = x37 * x37;
+        let x44 = x33 * x34;
+        let x45 = x37 * x33;
+        let x46 = x37 * x34;
+        let x47 = x43 + x42;
+        let x48 = x44 - x40;
+        let x49 = x44 + x40;
+        let x50 = x43 + x41;
+        let x51 = x45 - x39;
+        let x52 = x46 + x38;
+        let x53 = k2 * x47 + k3 * x48 + x35;
+        let x54 = -k3 * x50 - k2 * x49 + x36;
+        let x55 = k3 * x52 - x31 - k2 * x51;
+        let x56 = c5 * x33 - s5 * x37;
+        let x57 = -c5 * x37 - s5 * x33;
+        let x58 = c5 * x53 - s5 * x55;
+        let x59 = -c5 * x55 - s5 * x53;
+        let x60 = qd5 + x34;
+        let x61 = qd5 * x57 - s5 * x40 + c5 * x38;
+        let x62 = -c5 * x40 - qd5 * x56 - s5 * x38;
+        let x63 = qdd5 + x39;
+        let x64 = x56 * x56;
+        let x65 = x57 * x57;
+        let x66 = x60 * x60;
+        let x67 = x56 * x57;
+        let x68 = x60 * x56;
+        let x69 = x60 * x57;
+        let x70 = x67 + x63;
+        let x71 = x69 + x61;
+        let x72 = s6 * x60 + c6 * x56;
+        let x73 = c6 * x60 - s6 * x56;
+        let x74 = s6 * x54 + c6 * x58;
+        let x75 = c6 * x54 - s6 * x58;
+        let x76 = qd6 - x57;
+        let x77 = s6 * x63 + qd6 * x73 + c6 * x61;
+        let x78 = c6 * x63 - qd6 * x72 - s6 * x61;
+        let x79 = qdd6 - x62;
+        let x80 = x72 * x72;
+        let x81 = x73 * x73;
+        let x82 = x76 * x76;
+        let x83 = x72 * x73;
+        let x84 = x76 * x72;
+        let x85 = x76 * x73;
+        let x86 = x82 + x81;
+        let x87 = x83 - x79;
+        let x88 = x83 + x79;
+        let x89 = x82 + x80;
+        let x90 = x84 - x78;
+        let x91 = x85 + x77;
+        let x92 = -k4 * x86 - k5 * x87 + x74;
+        let x93 = k5 * x89 + k4 * x88 + x75;
+        let x94 = k4 * x90 - x59 - k5 * x91;
+        let x95 = s7 * x76 + c7 * x72;
+        let x96 = c7 * x76 - s7 * x72;
+        let x97 = qd7 - x73;
+        let x98 = s7 * x79 + qd7 * x96 + c7 * x77;
+        let x99 = c7 * x79 - qd7 * x95 - s7 * x77;
+        let x100 = qdd7 - x78;
+        let x101 = x95 * x95;
+        let x102 = x96 * x96;
+        let x103 = x97 * x97;
+        let x104 = x95 * x96;
+        let x105 = x97 * x95;
+        let x106 = x97 * x96;
+        let x107 = x104 + x100;
+        let x108 = x106 + x98;
+        let x109 = -k6 * (x103 + x102) - k7 * (x104 - x100);
+        let x110 = k7 * (x103 + x101) + k6 * x107;
+        let x111 = k6 * (x105 - x99) - k7 * x108;
+        let x112 = k8 * x106 - k9 * (x102 - x103) + k10 * x98 - k11 * x107
+            - k12 * (x99 - x105) + k7 * x93;
+        let x113 = -k13 * x105 - k11 * (x103 - x101) - k9 * (x100 - x104) - k12 * x108
+            + k6 * x93;
+        let tau7 = k8 * x100 - k10 * x104 - k12 * (x101 - x102) - k9 * (x105 + x99)
+            - k11 * (x98 - x106) + k7 * (s7 * x94 + c7 * x92)
+            + k6 * (c7 * x94 - s7 * x92);
+        let x114 = c7 * x109 - s7 * x110;
+        let x115 = s7 * x109 + c7 * x110;
+        let x116 = -k14 * x86 - k15 * x87 + x114;
+        let x117 = k15 * x89 + k14 * x88 - x111;
+        let x118 = k16 * x85 + k17 * (x81 - x82) - k18 * x77 - k19 * x88
+            + k20 * (x78 - x84) + k15 * x59 - k5 * x115 + c7 * x112 - s7 * x113;
+        let x119 = -k21 * x84 - k19 * (x82 - x80) + k17 * (x79 - x83) + k20 * x91
+            + k14 * x59 - k4 * x115 - tau7;
+        let tau6 = k18 * x83 + k16 * x79 + k20 * (x80 - x81) + k17 * (x84 + x78)
+            - k19 * (x77 - x85) + k15 * x74 + k14 * x75 - k4 * x111 + k5 * x114
+            + s7 * x112 + c7 * x113;
+        let x120 = k22 * (x66 + x65) + k23 * (x67 - x63) - s6 * x117 + c6 * x116;
+        let x121 = -k23 * (x66 + x64) - k22 * x70 + k15 * x91 - k14 * x90 - x115;
+        let x122 = k23 * x71 - k22 * (x68 - x62) + c6 * x117 + s6 * x116;
+        let x123 = k24 * x69 + k25 * (x65 - x66) + k26 * x61 - k27 * x70
+            - k28 * (x62 - x68) + k23 * x54 + c6 * x118 - s6 * x119;
+        let x124 = -k29 * x68 - k27 * (x66 - x64) + k25 * (x63 - x67) - k28 * x71
+            + k22 * x54 - tau6;
+        let tau5 = k24 * x63 - k26 * x67 - k28 * (x64 - x65) + k25 * (x68 + x62)
+            - k27 * (x61 - x69) - k23 * x58 - k22 * x59 + s6 * x118 + c6 * x119;
+        let x125 = c5 * x120 - s5 * x121;
+        let x126 = c5 * x121 + s5 * x120;
+        let x127 = k30 * x47 + k31 * x48 + x125;
+        let x128 = -k31 * x50 - k30 * x49 + x122;
+        let x129 = k31 * x52 - k30 * x51 - x126;
+        let x130 = k32 * x46 - k33 * (x42 - x43) + k34 * x38 + k35 * x49 - k31 * x31
+            + k36 * (x39 - x45) - k3 * x126 - s5 * x124 + c5 * x123;
+        let x131 = k35 * (x43 - x41) - k37 * x45 - k30 * x31 - k33 * (x40 - x44)
+            + k36 * x52 - k2 * x126 + tau5;
+        let tau4 = k32 * x40 - k34 * x44 + k36 * (x41 - x42) + k35 * (x38 - x46)
+            - k33 * (x45 + x39) - k31 * x35 - k30 * x36 - k2 * x122 - k3 * x125
+            - c5 * x124 - s5 * x123;
+        let x132 = k38 * (x25 - x21) - k39 * x28 - s4 * x128 + c4 * x127;
+        let x133 = k39 * x29 - k38 * (x24 + x22) - x129;
+        let x134 = k40 * x27 - k38 * x13 - k41 * x29 - k42 * (x23 - x24) + k43 * x19
+            - k44 * (x20 - x26) - s4 * x131 + c4 * x130;
+        let x135 = k39 * x13 - k45 * x26 - k42 * (x21 - x25) - k41 * (x24 - x22)
+            - k44 * (x27 + x19) - tau4 - k2 * (c4 * x128 + s4 * x127);
+        let tau3 = k40 * x21 - k43 * x25 - k44 * (x22 - x23) + k39 * x17 - k38 * x16
+            - k42 * (x26 + x20) - k41 * (x19 - x27) - k2 * x129 + c4 * x131 + s4 * x130;
         let tau2 = k46 * qdd2 + k47 * c2 - k48 * s2 - k49 * x10 - k50 * (x7 - x8)
-            + k51 * (x6 - x4) - k52 * (-x3 - x5) + k1 * (c3 * x139 - s3 * x140)
-            + s3 * x141 + c3 * x142;
+            + k51 * (x6 - x4) + k52 * (x3 + x5) + k1 * (c3 * x132 - s3 * x133)
+            + s3 * x134 + c3 * x135;
         let tau1 = k53 * qdd1
-            - c2 * (k54 * x4 + k52 * (x9 - x7) - k51 * x11 - k50 * x12 - tau3)
+            - c2 * (k54 * x4 + k51 * (qdd2 - x10) + k52 * (x9 - x7) - k50 * x11 - tau3)
             - s2
                 * (k49 * x5 - k46 * x3 + k52 * (qdd2 + x10) + k51 * (x8 - x9)
-                    + k50 * (-x4 - x6) - k1 * (c3 * x140 + s3 * x139) + c3 * x141
-                    - s3 * x142);
+                    - k50 * (x4 + x6) - k1 * (c3 * x133 + s3 * x132) + c3 * x134
+                    - s3 * x135);
         ::dh_model::nalgebra::SVector::<
             Real,
             7,
         >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6, tau7])
     }
-    /// Straight-line code: 586 additions, 675 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 596 additions, 675 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -2422,194 +2415,189 @@ impl ::dh_model::Robot<7> for Panda {
         let x186 = k47 * x183 - s3 * x182;
         let x187 = qd3 * x133 - x183;
         let x188 = x184 - qd3 * x132;
-        let x189 = x126 + x138;
-        let x190 = x138 - x126;
-        let x191 = x139 - x188;
-        let x192 = x185 - k8 * x141;
-        let x193 = x186 + k8 * x190;
-        let x194 = k8 * x191 - x131;
-        let x195 = c4 * x192 + s4 * x194;
-        let x196 = c4 * x194 - s4 * x192;
-        let x197 = qd4 * x143 - s4 * x126 + c4 * x187;
-        let x198 = -c4 * x126 - qd4 * x142 - s4 * x187;
-        let x199 = x188 + x148;
-        let x200 = x148 - x188;
-        let x201 = x149 - x198;
-        let x202 = x150 + x197;
-        let x203 = k8 * x151 + k7 * x199 + x195;
-        let x204 = -k7 * x152 - k8 * x200 + x196;
-        let x205 = k7 * x202 - x193 - k8 * x201;
-        let x206 = c5 * x203 - s5 * x205;
-        let x207 = -s5 * x203 - c5 * x205;
-        let x208 = s5 * x188 + qd5 * x154 + c5 * x197;
-        let x209 = c5 * x188 - qd5 * x153 - s5 * x197;
-        let x210 = x159 - x198;
-        let x211 = x159 + x198;
-        let x212 = x160 - x209;
-        let x213 = x161 + x208;
-        let x214 = s6 * x204 + c6 * x206;
-        let x215 = c6 * x204 - s6 * x206;
-        let x216 = s6 * x198 + qd6 * x163 + c6 * x208;
-        let x217 = c6 * x198 - qd6 * x162 - s6 * x208;
-        let x218 = x168 + x209;
-        let x219 = x168 - x209;
-        let x220 = x169 - x217;
-        let x221 = x170 + x216;
-        let x222 = -k5 * x171 - k4 * x218 + x214;
-        let x223 = k4 * x172 + k5 * x219 + x215;
-        let x224 = k5 * x220 - x207 - k4 * x221;
-        let x225 = qd7 * x174 - s7 * x209 + c7 * x216;
-        let x226 = -c7 * x209 - qd7 * x173 - s7 * x216;
-        let x227 = x179 + x217;
-        let x228 = x179 - x217;
-        let x229 = x180 - x226;
-        let x230 = x181 + x225;
-        let x231 = -k1 * (x178 + x177) - k0 * x227;
-        let x232 = k0 * (x178 + x176) + k1 * x228;
-        let x233 = k1 * x229 - k0 * x230;
-        let x234 = k6 * x181 - k2 * (x177 - x178) - k3 * x228 + k14 * x225 + k16 * x229
-            + k0 * x223;
-        let x235 = k2 * x227 - k54 * x180 - k3 * (x178 - x176) - k16 * x230 + k1 * x223;
-        let x236 = -k14 * x179 - k6 * x217 - k16 * (x176 - x177) + k3 * (x181 - x225)
-            - k2 * (x180 + x226) + k0 * (s7 * x224 + c7 * x222)
-            + k1 * (c7 * x224 - s7 * x222);
-        let x237 = c7 * x231 - s7 * x232;
-        let x238 = s7 * x231 + c7 * x232;
-        let x239 = -k12 * x171 - k18 * x218 + x237;
-        let x240 = k18 * x172 + k12 * x219 - x233;
-        let x241 = k19 * x170 + k17 * (x166 - x167) - k15 * x219 - k55 * x216
-            - k13 * x220 + k18 * x207 - k4 * x238 + c7 * x234 - s7 * x235;
-        let x242 = -k56 * x169 - k15 * (x167 - x165) - k17 * x218 + k13 * x221
-            + k12 * x207 - k5 * x238 - x236;
-        let x243 = k55 * x168 - k19 * x209 + k13 * (x165 - x166) + k17 * (x169 + x217)
-            + k15 * (x170 - x216) + k18 * x214 + k12 * x215 + k4 * x237 - k5 * x233
-            + s7 * x234 + c7 * x235;
-        let x244 = k24 * (x158 + x157) + k25 * x210 + c6 * x239 - s6 * x240;
-        let x245 = -k25 * (x158 + x156) - k24 * x211 + k18 * x221 - k12 * x220 - x238;
-        let x246 = k25 * x213 - k24 * x212 + s6 * x239 + c6 * x240;
-        let x247 = k29 * x161 + k28 * (x157 - x158) - k27 * x211 + k57 * x208
-            + k25 * x204 + k26 * x212 + c6 * x241 - s6 * x242;
-        let x248 = -k58 * x160 - k27 * (x158 - x156) - k28 * x210 + k24 * x204
-            - k26 * x213 - x243;
-        let x249 = k29 * x198 - k57 * x159 - k26 * (x156 - x157) + k28 * (x160 + x209)
-            + k27 * (x161 - x208) - k25 * x206 - k24 * x207 + s6 * x241 + c6 * x242;
-        let x250 = c5 * x244 - s5 * x245;
-        let x251 = c5 * x245 + s5 * x244;
-        let x252 = k34 * x151 + k35 * x199 + x250;
-        let x253 = -k35 * x152 - k34 * x200 + x246;
-        let x254 = k35 * x202 - k34 * x201 - x251;
-        let x255 = k39 * x150 + k37 * x200 - k38 * (x146 - x147) - k35 * x193
-            + k40 * x197 - k36 * x201 - k7 * x251 - s5 * x248 + c5 * x247;
-        let x256 = k37 * (x147 - x145) - k59 * x149 + k38 * x199 - k34 * x193
-            + k36 * x202 - k8 * x251 + x249;
-        let x257 = -k39 * x188 - k40 * x148 + k36 * (x145 - x146) - k38 * (x149 + x198)
-            - k37 * (x150 - x197) - k35 * x195 - k34 * x196 - k8 * x246 - k7 * x250
-            - c5 * x248 - s5 * x247;
-        let x258 = k42 * x189 - k41 * x141 - s4 * x253 + c4 * x252;
-        let x259 = k41 * x190 - k42 * (x137 + x135) - x254;
-        let x260 = k48 * x140 + k46 * x187 - k42 * x131 - k45 * (x136 - x137)
-            - k44 * x190 + k43 * x191 - s4 * x256 + c4 * x255;
-        let x261 = k41 * x131 - k60 * x139 + k45 * x189 - k44 * (x137 - x135)
-            - k43 * (x140 + x187) - x257 - k8 * (c4 * x253 + s4 * x252);
-        let x262 = -k48 * x126 - k46 * x138 - k43 * (x135 - x136) + k41 * x186
-            + k44 * (x140 - x187) - k42 * x185 - k45 * (x139 + x188) - k8 * x254
-            + c4 * x256 + s4 * x255;
-        let x263 = tau1
-            + c2 * (k61 * x125 + k62 * x126 - k63 * x130 + k64 * (x129 - x127) - x262)
+        let x189 = x138 - x126;
+        let x190 = x185 - k8 * x141;
+        let x191 = x186 + k8 * x189;
+        let x192 = k8 * (x139 - x188) - x131;
+        let x193 = c4 * x190 + s4 * x192;
+        let x194 = c4 * x192 - s4 * x190;
+        let x195 = qd4 * x143 - s4 * x126 + c4 * x187;
+        let x196 = -c4 * x126 - qd4 * x142 - s4 * x187;
+        let x197 = x188 + x148;
+        let x198 = x148 - x188;
+        let x199 = x149 - x196;
+        let x200 = x150 + x195;
+        let x201 = k8 * x151 + k7 * x197 + x193;
+        let x202 = -k7 * x152 - k8 * x198 + x194;
+        let x203 = k7 * x200 - x191 - k8 * x199;
+        let x204 = c5 * x201 - s5 * x203;
+        let x205 = -s5 * x201 - c5 * x203;
+        let x206 = s5 * x188 + qd5 * x154 + c5 * x195;
+        let x207 = c5 * x188 - qd5 * x153 - s5 * x195;
+        let x208 = x159 + x196;
+        let x209 = x161 + x206;
+        let x210 = s6 * x202 + c6 * x204;
+        let x211 = c6 * x202 - s6 * x204;
+        let x212 = s6 * x196 + qd6 * x163 + c6 * x206;
+        let x213 = c6 * x196 - qd6 * x162 - s6 * x206;
+        let x214 = x168 + x207;
+        let x215 = x168 - x207;
+        let x216 = x169 - x213;
+        let x217 = x170 + x212;
+        let x218 = -k5 * x171 - k4 * x214 + x210;
+        let x219 = k4 * x172 + k5 * x215 + x211;
+        let x220 = k5 * x216 - x205 - k4 * x217;
+        let x221 = qd7 * x174 - s7 * x207 + c7 * x212;
+        let x222 = -c7 * x207 - qd7 * x173 - s7 * x212;
+        let x223 = x179 - x213;
+        let x224 = x181 + x221;
+        let x225 = -k1 * (x178 + x177) - k0 * (x179 + x213);
+        let x226 = k0 * (x178 + x176) + k1 * x223;
+        let x227 = k1 * (x180 - x222) - k0 * x224;
+        let x228 = k6 * x181 - k2 * (x177 - x178) - k3 * x223 + k14 * x221
+            - k16 * (x222 - x180) + k0 * x219;
+        let x229 = -k54 * x180 - k3 * (x178 - x176) - k2 * (-x179 - x213) - k16 * x224
+            + k1 * x219;
+        let x230 = -k14 * x179 - k6 * x213 - k16 * (x176 - x177) - k2 * (x180 + x222)
+            - k3 * (x221 - x181) + k0 * (s7 * x220 + c7 * x218)
+            + k1 * (c7 * x220 - s7 * x218);
+        let x231 = c7 * x225 - s7 * x226;
+        let x232 = s7 * x225 + c7 * x226;
+        let x233 = -k12 * x171 - k18 * x214 + x231;
+        let x234 = k18 * x172 + k12 * x215 - x227;
+        let x235 = k19 * x170 + k17 * (x166 - x167) - k15 * x215 - k55 * x212
+            + k13 * (x213 - x169) + k18 * x205 - k4 * x232 + c7 * x228 - s7 * x229;
+        let x236 = k17 * (-x168 - x207) - k56 * x169 - k15 * (x167 - x165) + k13 * x217
+            + k12 * x205 - k5 * x232 - x230;
+        let x237 = k55 * x168 - k19 * x207 + k13 * (x165 - x166) + k17 * (x169 + x213)
+            - k15 * (x212 - x170) + k18 * x210 + k12 * x211 + k4 * x231 - k5 * x227
+            + s7 * x228 + c7 * x229;
+        let x238 = k24 * (x158 + x157) + k25 * (x159 - x196) + c6 * x233 - s6 * x234;
+        let x239 = -k25 * (x158 + x156) - k24 * x208 + k18 * x217 - k12 * x216 - x232;
+        let x240 = k25 * x209 - k24 * (x160 - x207) + s6 * x233 + c6 * x234;
+        let x241 = k29 * x161 + k28 * (x157 - x158) - k27 * x208 + k57 * x206
+            + k25 * x202 - k26 * (x207 - x160) + c6 * x235 - s6 * x236;
+        let x242 = k28 * (x196 - x159) - k58 * x160 - k27 * (x158 - x156) + k24 * x202
+            - k26 * x209 - x237;
+        let x243 = k29 * x196 - k57 * x159 - k26 * (x156 - x157) + k28 * (x160 + x207)
+            - k27 * (x206 - x161) - k25 * x204 - k24 * x205 + s6 * x235 + c6 * x236;
+        let x244 = c5 * x238 - s5 * x239;
+        let x245 = c5 * x239 + s5 * x238;
+        let x246 = k34 * x151 + k35 * x197 + x244;
+        let x247 = -k35 * x152 - k34 * x198 + x240;
+        let x248 = k35 * x200 - k34 * x199 - x245;
+        let x249 = k39 * x150 + k37 * x198 - k38 * (x146 - x147) - k35 * x191
+            + k40 * x195 + k36 * (x196 - x149) - k7 * x245 - s5 * x242 + c5 * x241;
+        let x250 = k37 * (x147 - x145) - k59 * x149 - k34 * x191 - k38 * (-x188 - x148)
+            + k36 * x200 - k8 * x245 + x243;
+        let x251 = -k39 * x188 - k40 * x148 + k36 * (x145 - x146) + k37 * (x195 - x150)
+            - k38 * (x149 + x196) - k35 * x193 - k34 * x194 - k8 * x240 - k7 * x244
+            - c5 * x242 - s5 * x241;
+        let x252 = k42 * (x126 + x138) - k41 * x141 - s4 * x247 + c4 * x246;
+        let x253 = k41 * x189 - k42 * (x137 + x135) - x248;
+        let x254 = k48 * x140 + k46 * x187 - k42 * x131 - k45 * (x136 - x137)
+            - k44 * x189 - k43 * (x188 - x139) - s4 * x250 + c4 * x249;
+        let x255 = k41 * x131 - k60 * x139 - k44 * (x137 - x135) - k45 * (-x126 - x138)
+            - k43 * (x140 + x187) - x251 - k8 * (c4 * x247 + s4 * x246);
+        let x256 = -k48 * x126 - k46 * x138 - k43 * (x135 - x136) + k41 * x186
+            - k42 * x185 - k45 * (x139 + x188) - k44 * (x187 - x140) - k8 * x248
+            + c4 * x250 + s4 * x249;
+        let x257 = tau1
+            + c2 * (k61 * x125 + k62 * x126 - k63 * x130 + k64 * (x129 - x127) - x256)
             + s2
                 * (k64 * x130 - k65 * x125 - k61 * x126 + k63 * (x128 - x129)
-                    - k49 * (c3 * x259 + s3 * x258) + c3 * x260 - s3 * x261);
-        let x264 = (-c2 * (k49 * (c3 * x107 + x112) + k63 - x115)
+                    - k49 * (c3 * x253 + s3 * x252) + c3 * x254 - s3 * x255);
+        let x258 = (-c2 * (k49 * (c3 * x107 + x112) + k63 - x115)
             - s2 * (x116 * x108 + k64 + x117 * x119)) / pivot1;
-        let x265 = (-s2 * (x114 - k49 * (s3 * x111 + x113)) - c2 * (-x105 - k48))
+        let x259 = (-s2 * (x114 - k49 * (s3 * x111 + x113)) - c2 * (-x105 - k48))
             / pivot1;
-        let x266 = (c2 * x94 - s2 * (c3 * x93 - k49 * (s3 * x92) - s3 * x95)) / pivot1;
-        let x267 = (c2 * x72 - s2 * (-k49 * (c3 * x63 + s3 * x69) - s3 * x71 + c3 * x70))
+        let x260 = (c2 * x94 - s2 * (c3 * x93 - k49 * (s3 * x92) - s3 * x95)) / pivot1;
+        let x261 = (c2 * x72 - s2 * (-k49 * (c3 * x63 + s3 * x69) - s3 * x71 + c3 * x70))
             / pivot1;
-        let x268 = (c2 * x45 - s2 * (c3 * x43 - k49 * (c3 * x38 + s3 * x42) - s3 * x44))
+        let x262 = (c2 * x45 - s2 * (c3 * x43 - k49 * (c3 * x38 + s3 * x42) - s3 * x44))
             / pivot1;
-        let x269 = (c2 * x20 - s2 * (-k49 * (c3 * x13 + s3 * x17) - s3 * x19 + c3 * x18))
+        let x263 = (c2 * x20 - s2 * (-k49 * (c3 * x13 + s3 * x17) - s3 * x19 + c3 * x18))
             / pivot1;
-        let x270 = pivot1 * x264;
-        let pivot2 = k47 * x97 + k66 + k22 * x118 - x120 - x264 * x270;
+        let x264 = pivot1 * x258;
+        let pivot2 = k47 * x97 + k66 + k22 * x118 - x120 - x258 * x264;
         if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x271 = (k49 * (c3 * x111 - x112) + x115 - x265 * x270) / pivot2;
-        let x272 = (k49 * (c3 * x92) + s3 * x93 + c3 * x95 - x266 * x270) / pivot2;
-        let x273 = (k49 * (c3 * x69 - s3 * x63) + c3 * x71 + s3 * x70 - x267 * x270)
+        let x265 = (k49 * (c3 * x111 - x112) + x115 - x259 * x264) / pivot2;
+        let x266 = (k49 * (c3 * x92) + s3 * x93 + c3 * x95 - x260 * x264) / pivot2;
+        let x267 = (k49 * (c3 * x69 - s3 * x63) + c3 * x71 + s3 * x70 - x261 * x264)
             / pivot2;
-        let x274 = (k49 * (c3 * x42 - s3 * x38) + s3 * x43 + c3 * x44 - x268 * x270)
+        let x268 = (k49 * (c3 * x42 - s3 * x38) + s3 * x43 + c3 * x44 - x262 * x264)
             / pivot2;
-        let x275 = (k49 * (c3 * x17 - s3 * x13) + c3 * x19 + s3 * x18 - x269 * x270)
+        let x269 = (k49 * (c3 * x17 - s3 * x13) + c3 * x19 + s3 * x18 - x263 * x264)
             / pivot2;
-        let x276 = pivot1 * x265;
-        let x277 = pivot2 * x271;
-        let pivot3 = x105 + k48 - x265 * x276 - x271 * x277;
+        let x270 = pivot1 * x259;
+        let x271 = pivot2 * x265;
+        let pivot3 = x105 + k48 - x259 * x270 - x265 * x271;
         if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x278 = (x94 - x266 * x276 - x272 * x277) / pivot3;
-        let x279 = (x72 - x267 * x276 - x273 * x277) / pivot3;
-        let x280 = (x45 - x268 * x276 - x274 * x277) / pivot3;
-        let x281 = (x20 - x269 * x276 - x275 * x277) / pivot3;
-        let x282 = pivot1 * x266;
-        let x283 = pivot2 * x272;
-        let x284 = pivot3 * x278;
-        let pivot4 = x83 + k39 - x266 * x282 - x272 * x283 - x278 * x284;
+        let x272 = (x94 - x260 * x270 - x266 * x271) / pivot3;
+        let x273 = (x72 - x261 * x270 - x267 * x271) / pivot3;
+        let x274 = (x45 - x262 * x270 - x268 * x271) / pivot3;
+        let x275 = (x20 - x263 * x270 - x269 * x271) / pivot3;
+        let x276 = pivot1 * x260;
+        let x277 = pivot2 * x266;
+        let x278 = pivot3 * x272;
+        let pivot4 = x83 + k39 - x260 * x276 - x266 * x277 - x272 * x278;
         if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x285 = (x68 - x267 * x282 - x273 * x283 - x279 * x284) / pivot4;
-        let x286 = (x41 - x268 * x282 - x274 * x283 - x280 * x284) / pivot4;
-        let x287 = (x16 - x269 * x282 - x275 * x283 - x281 * x284) / pivot4;
-        let x288 = pivot1 * x267;
-        let x289 = pivot2 * x273;
-        let x290 = pivot3 * x279;
-        let x291 = pivot4 * x285;
-        let pivot5 = x53 + k29 - x267 * x288 - x273 * x289 - x279 * x290 - x285 * x291;
+        let x279 = (x68 - x261 * x276 - x267 * x277 - x273 * x278) / pivot4;
+        let x280 = (x41 - x262 * x276 - x268 * x277 - x274 * x278) / pivot4;
+        let x281 = (x16 - x263 * x276 - x269 * x277 - x275 * x278) / pivot4;
+        let x282 = pivot1 * x261;
+        let x283 = pivot2 * x267;
+        let x284 = pivot3 * x273;
+        let x285 = pivot4 * x279;
+        let pivot5 = x53 + k29 - x261 * x282 - x267 * x283 - x273 * x284 - x279 * x285;
         if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x292 = (x35 - x268 * x288 - x274 * x289 - x280 * x290 - x286 * x291)
+        let x286 = (x35 - x262 * x282 - x268 * x283 - x274 * x284 - x280 * x285)
             / pivot5;
-        let x293 = (x11 - x269 * x288 - x275 * x289 - x281 * x290 - x287 * x291)
+        let x287 = (x11 - x263 * x282 - x269 * x283 - x275 * x284 - x281 * x285)
             / pivot5;
-        let x294 = pivot1 * x268;
-        let x295 = pivot2 * x274;
-        let x296 = pivot3 * x280;
-        let x297 = pivot4 * x286;
-        let x298 = pivot5 * x292;
-        let pivot6 = x26 + k19 - x268 * x294 - x274 * x295 - x280 * x296 - x286 * x297
-            - x292 * x298;
+        let x288 = pivot1 * x262;
+        let x289 = pivot2 * x268;
+        let x290 = pivot3 * x274;
+        let x291 = pivot4 * x280;
+        let x292 = pivot5 * x286;
+        let pivot6 = x26 + k19 - x262 * x288 - x268 * x289 - x274 * x290 - x280 * x291
+            - x286 * x292;
         if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x299 = (x7 - x269 * x294 - x275 * x295 - x281 * x296 - x287 * x297
-            - x293 * x298) / pivot6;
-        let pivot7 = -x269 * (pivot1 * x269) + k6 - x275 * (pivot2 * x275)
-            - x281 * (pivot3 * x281) - x287 * (pivot4 * x287) - x293 * (pivot5 * x293)
-            - x299 * (pivot6 * x299);
+        let x293 = (x7 - x263 * x288 - x269 * x289 - x275 * x290 - x281 * x291
+            - x287 * x292) / pivot6;
+        let pivot7 = -x263 * (pivot1 * x263) + k6 - x269 * (pivot2 * x269)
+            - x275 * (pivot3 * x275) - x281 * (pivot4 * x281) - x287 * (pivot5 * x287)
+            - x293 * (pivot6 * x293);
         if !(pivot7 > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x300 = tau2 + k67 * s2 - k68 * c2 + k52 * x130 + k50 * (x127 - x128)
-            - k49 * (c3 * x258 - s3 * x259) - s3 * x260 - c3 * x261 - x263 * x264;
-        let x301 = tau3 - x262 - x263 * x265 - x300 * x271;
-        let x302 = tau4 - x257 - x263 * x266 - x300 * x272 - x301 * x278;
-        let x303 = tau5 - x249 - x263 * x267 - x300 * x273 - x301 * x279 - x302 * x285;
-        let x304 = tau6 - x243 - x263 * x268 - x300 * x274 - x301 * x280 - x302 * x286
-            - x303 * x292;
-        let qdd7 = (tau7 - x236 - x263 * x269 - x300 * x275 - x301 * x281 - x302 * x287
-            - x303 * x293 - x304 * x299) / pivot7;
-        let qdd6 = x304 / pivot6 - x299 * qdd7;
-        let qdd5 = x303 / pivot5 - x293 * qdd7 - x292 * qdd6;
-        let qdd4 = x302 / pivot4 - x287 * qdd7 - x286 * qdd6 - x285 * qdd5;
-        let qdd3 = x301 / pivot3 - x281 * qdd7 - x280 * qdd6 - x279 * qdd5 - x278 * qdd4;
-        let qdd2 = x300 / pivot2 - x275 * qdd7 - x274 * qdd6 - x273 * qdd5 - x272 * qdd4
-            - x271 * qdd3;
-        let qdd1 = x263 / pivot1 - x269 * qdd7 - x268 * qdd6 - x267 * qdd5 - x266 * qdd4
-            - x265 * qdd3 - x264 * qdd2;
+        let x294 = tau2 + k67 * s2 - k68 * c2 + k52 * x130 + k50 * (x127 - x128)
+            - k49 * (c3 * x252 - s3 * x253) - s3 * x254 - c3 * x255 - x257 * x258;
+        let x295 = tau3 - x256 - x257 * x259 - x294 * x265;
+        let x296 = tau4 - x251 - x257 * x260 - x294 * x266 - x295 * x272;
+        let x297 = tau5 - x243 - x257 * x261 - x294 * x267 - x295 * x273 - x296 * x279;
+        let x298 = tau6 - x237 - x257 * x262 - x294 * x268 - x295 * x274 - x296 * x280
+            - x297 * x286;
+        let qdd7 = (tau7 - x230 - x257 * x263 - x294 * x269 - x295 * x275 - x296 * x281
+            - x297 * x287 - x298 * x293) / pivot7;
+        let qdd6 = x298 / pivot6 - x293 * qdd7;
+        let qdd5 = x297 / pivot5 - x287 * qdd7 - x286 * qdd6;
+        let qdd4 = x296 / pivot4 - x281 * qdd7 - x280 * qdd6 - x279 * qdd5;
+        let qdd3 = x295 / pivot3 - x275 * qdd7 - x274 * qdd6 - x273 * qdd5 - x272 * qdd4;
+        let qdd2 = x294 / pivot2 - x269 * qdd7 - x268 * qdd6 - x267 * qdd5 - x266 * qdd4
+            - x265 * qdd3;
+        let qdd1 = x257 / pivot1 - x263 * qdd7 - x262 * qdd6 - x261 * qdd5 - x260 * qdd4
+            - x259 * qdd3 - x258 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,

@@ -1107,7 +1107,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 142 additions, 179 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 146 additions, 179 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1156,8 +1156,8 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k21: Real = ::dh_model::nalgebra::convert(1.024164);
         let k22: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
         let k23: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k24: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k25: Real = ::dh_model::nalgebra::convert(0.023751);
+        let k24: Real = ::dh_model::nalgebra::convert(0.023751);
+        let k25: Real = ::dh_model::nalgebra::convert(0.6903913435);
         let k26: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
         let k27: Real = ::dh_model::nalgebra::convert(3.3499752040000006);
         let k28: Real = ::dh_model::nalgebra::convert(0.010956925);
@@ -1181,89 +1181,88 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x10 = x1 * x2;
         let x11 = x4 + x6;
         let x12 = qdd2 + x10;
-        let x13 = x3 - x5;
-        let x14 = x4 - x6;
-        let x15 = k0 * x14 - k1 * (x7 + x8);
-        let x16 = k2 * s2 - k0 * (x9 + x8) + k1 * x11;
-        let x17 = k2 * c2 + k0 * x12 + k1 * x13;
-        let x18 = c3 * x1 + s3 * x2;
-        let x19 = c3 * x2 - s3 * x1;
-        let x20 = c3 * x16 + s3 * x17;
-        let x21 = c3 * x17 - s3 * x16;
-        let x22 = qd2 + qd3;
-        let x23 = c3 * x5 + s3 * x6 + qd3 * x19;
-        let x24 = c3 * x6 - s3 * x5 - qd3 * x18;
-        let x25 = qdd2 + qdd3;
-        let x26 = x18 * x18;
-        let x27 = x19 * x19;
-        let x28 = x22 * x22;
-        let x29 = x18 * x19;
-        let x30 = x22 * x18;
-        let x31 = x22 * x19;
-        let x32 = x28 + x27;
-        let x33 = x29 - x25;
-        let x34 = x25 + x29;
-        let x35 = x28 + x26;
-        let x36 = x30 - x24;
-        let x37 = x31 + x23;
-        let x38 = k0 * x33 - k3 * x32 + x20;
-        let x39 = x15 + k3 * x36 + k0 * x37;
-        let x40 = c4 * x18 - x22 * s4;
-        let x41 = -x22 * c4 - s4 * x18;
-        let x42 = qd4 + x19;
-        let x43 = qd4 * x41 - x25 * s4 + c4 * x23;
-        let x44 = qdd4 + x24;
-        let x45 = s5 * x42 + c5 * x40;
-        let x46 = c5 * x42 - s5 * x40;
-        let x47 = qd5 - x41;
-        let x48 = s5 * x44 + qd5 * x46 + c5 * x43;
-        let x49 = qdd5 + x25 * c4 + qd4 * x40 + s4 * x23;
-        let x50 = x45 * x46;
-        let x51 = x47 * x46;
-        let x52 = x50 - x49;
-        let x53 = x47 * x47 + x45 * x45;
-        let x54 = x51 + x48;
-        let x55 = qd6 + x46;
-        let x56 = qdd6 + c5 * x44 - qd5 * x45 - s5 * x43;
-        let x57 = x55 * (c6 * x45 - s6 * x47);
-        let x58 = x55 * (-c6 * x47 - s6 * x45);
-        let tau6 = k4 * x56;
-        let x59 = k5 * x51 + k6 * x48 + k4 * (c6 * x58 + s6 * x57)
-            - k7 * (-s4 * x38 - c4 * x39);
-        let x60 = k4 * x56 - k8 * (x47 * x45);
-        let tau5 = k5 * x49 - k6 * x50 - k4 * (s6 * x58 - c6 * x57)
-            - k7 * (s5 * (k3 * x34 - k0 * x35 + x21) + c5 * (c4 * x38 - s4 * x39));
-        let x61 = c5 * x52 + s5 * x53;
-        let x62 = k7 * (s5 * x52 - c5 * x53);
-        let x63 = k9 * (x42 * x41) + k10 * x43 - s5 * x60 + c5 * x59;
-        let x64 = -k11 * (x42 * x40) - tau5;
-        let tau4 = k9 * x44 - k10 * (x40 * x41) + c5 * x60 + s5 * x59;
-        let x65 = k7 * (c4 * x61 + s4 * x54);
-        let x66 = k7 * (s4 * x61 - c4 * x54);
-        let x67 = k12 * x33 - k13 * x32 + x65;
-        let x68 = k13 * x34 - k12 * x35 + x62;
-        let x69 = k14 * x31 - k15 * (x27 - x28) + k12 * x15 + k16 * x23 + k17 * x36
-            - k0 * x66 + c4 * x63 - s4 * x64;
-        let x70 = k15 * x33 - k18 * x30 - k13 * x15 - k17 * x37 + k3 * x66 + tau4;
-        let tau3 = k14 * x25 - k16 * x29 - k17 * (x26 - x27) - k15 * (x30 + x24)
-            + k13 * x21 - k12 * x20 + k3 * x62 - k0 * x65 - s4 * x63 - c4 * x64;
-        let x71 = c3 * x68 + s3 * x67;
+        let x13 = k0 * (x4 - x6) - k1 * (x7 + x8);
+        let x14 = k2 * s2 - k0 * (x9 + x8) + k1 * x11;
+        let x15 = k2 * c2 + k0 * x12 + k1 * (x3 - x5);
+        let x16 = c3 * x1 + s3 * x2;
+        let x17 = c3 * x2 - s3 * x1;
+        let x18 = c3 * x14 + s3 * x15;
+        let x19 = c3 * x15 - s3 * x14;
+        let x20 = qd2 + qd3;
+        let x21 = c3 * x5 + s3 * x6 + qd3 * x17;
+        let x22 = c3 * x6 - s3 * x5 - qd3 * x16;
+        let x23 = qdd2 + qdd3;
+        let x24 = x16 * x16;
+        let x25 = x17 * x17;
+        let x26 = x20 * x20;
+        let x27 = x16 * x17;
+        let x28 = x20 * x16;
+        let x29 = x20 * x17;
+        let x30 = x26 + x25;
+        let x31 = x27 - x23;
+        let x32 = x23 + x27;
+        let x33 = x26 + x24;
+        let x34 = x28 - x22;
+        let x35 = x29 + x21;
+        let x36 = k0 * x31 - k3 * x30 + x18;
+        let x37 = x13 + k3 * x34 + k0 * x35;
+        let x38 = c4 * x16 - x20 * s4;
+        let x39 = -x20 * c4 - s4 * x16;
+        let x40 = qd4 + x17;
+        let x41 = qd4 * x39 - x23 * s4 + c4 * x21;
+        let x42 = qdd4 + x22;
+        let x43 = s5 * x40 + c5 * x38;
+        let x44 = c5 * x40 - s5 * x38;
+        let x45 = qd5 - x39;
+        let x46 = s5 * x42 + qd5 * x44 + c5 * x41;
+        let x47 = qdd5 + x23 * c4 + qd4 * x38 + s4 * x21;
+        let x48 = x43 * x44;
+        let x49 = x45 * x44;
+        let x50 = x48 - x47;
+        let x51 = x45 * x45 + x43 * x43;
+        let x52 = x49 + x46;
+        let x53 = qd6 + x44;
+        let x54 = qdd6 + c5 * x42 - qd5 * x43 - s5 * x41;
+        let x55 = x53 * (c6 * x43 - s6 * x45);
+        let x56 = x53 * (-c6 * x45 - s6 * x43);
+        let tau6 = k4 * x54;
+        let x57 = k5 * x49 + k6 * x46 + k4 * (c6 * x56 + s6 * x55)
+            - k7 * (-s4 * x36 - c4 * x37);
+        let x58 = k4 * x54 - k8 * (x45 * x43);
+        let tau5 = k5 * x47 - k6 * x48 - k4 * (s6 * x56 - c6 * x55)
+            - k7 * (s5 * (k3 * x32 - k0 * x33 + x19) + c5 * (c4 * x36 - s4 * x37));
+        let x59 = c5 * x50 + s5 * x51;
+        let x60 = k7 * (s5 * x50 - c5 * x51);
+        let x61 = k9 * (x40 * x39) + k10 * x41 - s5 * x58 + c5 * x57;
+        let x62 = -k11 * (x40 * x38) - tau5;
+        let tau4 = k9 * x42 - k10 * (x38 * x39) + c5 * x58 + s5 * x57;
+        let x63 = k7 * (c4 * x59 + s4 * x52);
+        let x64 = k7 * (s4 * x59 - c4 * x52);
+        let x65 = k12 * x31 - k13 * x30 + x63;
+        let x66 = k13 * x32 - k12 * x33 + x60;
+        let x67 = k14 * x29 - k15 * (x25 - x26) + k12 * x13 + k16 * x21
+            - k17 * (x22 - x28) - k0 * x64 + c4 * x61 - s4 * x62;
+        let x68 = -k18 * x28 - k15 * (x23 - x27) - k13 * x13 - k17 * x35 + k3 * x64
+            + tau4;
+        let tau3 = k14 * x23 - k16 * x27 - k17 * (x24 - x25) - k15 * (x28 + x22)
+            + k13 * x19 - k12 * x18 + k3 * x60 - k0 * x63 - s4 * x61 - c4 * x62;
+        let x69 = c3 * x66 + s3 * x65;
         let tau2 = k19 * qdd2 + k20 * c2 - k21 * s2 + k22 * x10 - k23 * (x7 - x8)
-            + k24 * x13 - k25 * x11 + k0 * x71 + tau3;
+            - k24 * x11 - k25 * (x5 - x3) + k0 * x69 + tau3;
         let tau1 = k26 * qdd1
             + s2
-                * (k19 * x3 - k22 * x5 - k24 * x12 - k25 * (x8 - x9) + k23 * x14
-                    - k1 * x71 - s3 * x70 + c3 * x69)
+                * (k19 * x3 - k22 * x5 - k25 * x12 - k24 * (x8 - x9) - k23 * (x6 - x4)
+                    - k1 * x69 - s3 * x68 + c3 * x67)
             + c2
-                * (k25 * (x10 - qdd2) - k27 * x4 - k24 * (x9 - x7) - k23 * (x3 + x5)
-                    - k28 * x36 - k29 * x37 + k0 * x66 + k1 * (c3 * x67 - s3 * x68)
-                    + c3 * x70 + s3 * x69);
+                * (-k27 * x4 - k24 * (qdd2 - x10) - k25 * (x9 - x7) - k23 * (x3 + x5)
+                    - k28 * x34 - k29 * x35 + k0 * x64 + k1 * (c3 * x65 - s3 * x66)
+                    + c3 * x68 + s3 * x67);
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
         >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6])
     }
-    /// Straight-line code: 280 additions, 377 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 281 additions, 377 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1450,8 +1449,8 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x99 = k3 * (s4 * x93 - c4 * x89);
         let x100 = k14 * x56 - k13 * x59 + x98;
         let x101 = k13 * x56 - k14 * x60 + x94;
-        let x102 = k34 * x58 + k14 * x73 + k17 * x78 - k16 * (x54 - x55) + k15 * x80
-            - k20 * x99 + c4 * x95 - s4 * x96;
+        let x102 = k34 * x58 + k14 * x73 + k17 * x78 - k16 * (x54 - x55)
+            - k15 * (x79 - x57) - k20 * x99 + c4 * x95 - s4 * x96;
         let x103 = k16 * x56 - k35 * x57 - k13 * x73 - k15 * x81 + k27 * x99 + x97;
         let x104 = -k17 * x56 - k15 * (x53 - x54) - k16 * (x57 + x79) + k13 * x77
             - k14 * x76 + k27 * x94 - k20 * x98 - s4 * x95 - c4 * x96;

@@ -1008,7 +1008,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 115 additions, 149 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 116 additions, 149 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1075,18 +1075,18 @@ impl ::dh_model::Robot<6> for Stanford {
         let x10 = x2 * x2;
         let x11 = qd2 * qd2;
         let x12 = x1 * x2;
-        let x13 = x11 + x9;
-        let x14 = -x5 - x7;
-        let x15 = x7 - x5;
-        let x16 = x9 + x10;
-        let x17 = k0 * (qd1 * qd1) - k1 * (qd3 * x1) + q3 * x15;
-        let x18 = k1 * (qd2 * qd3) - k2 * s2 - k0 * x4 - q3 * (x12 - qdd2);
-        let x19 = qdd3 + k2 * c2 - k0 * x3 - q3 * x13;
-        let x20 = x6 - x8;
-        let x21 = qdd2 - x12;
-        let x22 = x17 - k3 * x16;
-        let x23 = x18 + k3 * x20;
-        let x24 = k3 * x14 + x19;
+        let x13 = x12 - qdd2;
+        let x14 = x11 + x9;
+        let x15 = -x5 - x7;
+        let x16 = x7 - x5;
+        let x17 = x9 + x10;
+        let x18 = k0 * (qd1 * qd1) - k1 * (qd3 * x1) + q3 * x16;
+        let x19 = k1 * (qd2 * qd3) - k2 * s2 - k0 * x4 - q3 * x13;
+        let x20 = qdd3 + k2 * c2 - k0 * x3 - q3 * x14;
+        let x21 = x6 - x8;
+        let x22 = x18 - k3 * x17;
+        let x23 = x19 + k3 * x21;
+        let x24 = k3 * x15 + x20;
         let x25 = -qd2 * c4 - s4 * x1;
         let x26 = qd2 * s4 - c4 * x1;
         let x27 = s4 * x23 + c4 * x22;
@@ -1096,8 +1096,8 @@ impl ::dh_model::Robot<6> for Stanford {
         let x31 = qdd4 - x8;
         let x32 = x28 * x28;
         let x33 = x25 * x26;
-        let x34 = x33 - x31;
-        let x35 = x28 * x26 + x29;
+        let x34 = x28 * x26 + x29;
+        let x35 = x31 - x33;
         let x36 = c5 * x25 - s5 * x28;
         let x37 = -c5 * x28 - s5 * x25;
         let x38 = qd5 + x26;
@@ -1117,34 +1117,33 @@ impl ::dh_model::Robot<6> for Stanford {
         let tau6 = k4 * x49;
         let x52 = k5 * x45 + k6 * (x37 * x37 - x42) + k7 * x39
             - k8 * (c4 * x23 - s4 * x22) + k4 * (c6 * x51 + s6 * x50);
-        let x53 = k9 * x44 - k6 * x46 - k4 * x49;
+        let x53 = k9 * x44 + k6 * (x41 - x43) - k4 * x49;
         let tau5 = k5 * x41 - k7 * x43 + k6 * (x44 + x40) + k4 * (s6 * x51 - c6 * x50)
             + k8 * (c5 * x27 - s5 * x24);
-        let x54 = k10 * x34 + k8 * (-s5 * x47 - c5 * x46);
+        let x54 = k10 * (x33 - x31) + k8 * (-s5 * x47 - c5 * x46);
         let x55 = -k10 * (x32 + x25 * x25) - k8 * (x45 + x39);
-        let x56 = k10 * x35 - k8 * (c5 * x47 - s5 * x46);
-        let x57 = k10 * x24 - k11 * (x26 * x26 - x32) + k12 * x35 - s5 * x53 + c5 * x52;
-        let x58 = k11 * x34 + tau5;
-        let tau4 = k12 * (x31 - x33) - k11 * (x28 * x25 + x30) - k10 * x27 - c5 * x53
-            - s5 * x52;
+        let x56 = k10 * x34 - k8 * (c5 * x47 - s5 * x46);
+        let x57 = k10 * x24 - k11 * (x26 * x26 - x32) + k12 * x34 - s5 * x53 + c5 * x52;
+        let x58 = tau5 - k11 * x35;
+        let tau4 = k12 * x35 - k11 * (x28 * x25 + x30) - k10 * x27 - c5 * x53 - s5 * x52;
         let x59 = c4 * x55 + s4 * x54;
-        let x60 = k13 * x20 - k14 * x21 + k15 * x18 + x59;
-        let tau3 = k14 * x13 + k13 * x14 + k15 * x19 + x56;
-        let tau2 = k16 * qdd2 - k17 * x12 - k18 * x20 - k14 * x18 + s4 * x58 - c4 * x57
+        let x60 = k13 * x21 - k14 * (qdd2 - x12) + k15 * x19 + x59;
+        let tau3 = k14 * x14 + k13 * x15 + k15 * x20 + x56;
+        let tau2 = k16 * qdd2 - k17 * x12 - k18 * x21 - k14 * x19 + s4 * x58 - c4 * x57
             + q3 * x60;
         let tau1 = k19 * qdd1
-            - c2 * (k20 * x6 + k21 * x8 + k18 * x21 - k13 * x18 - tau4 - k3 * x59)
+            - c2 * (k20 * x6 + k21 * x8 - k18 * x13 - k13 * x19 - tau4 - k3 * x59)
             - k0 * (s2 * tau3 + c2 * x60)
             - s2
-                * (k22 * x7 - k23 * x5 + k18 * (x10 - x11) - k13 * x19 - k14 * x17
+                * (k22 * x7 - k23 * x5 + k18 * (x10 - x11) - k13 * x20 - k14 * x18
                     - k3 * x56 + s4 * x57 + c4 * x58
-                    + q3 * (-k13 * x16 - k14 * x15 + k15 * x17 - s4 * x55 + c4 * x54));
+                    + q3 * (-k13 * x17 - k14 * x16 + k15 * x18 - s4 * x55 + c4 * x54));
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
         >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6])
     }
-    /// Straight-line code: 229 additions, 312 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 230 additions, 312 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1277,23 +1276,22 @@ impl ::dh_model::Robot<6> for Stanford {
         let x55 = s4 * x53 + c4 * x54;
         let x56 = qd4 * x36 - s4 * x27;
         let x57 = -c4 * x27 - qd4 * x35;
-        let x58 = x28 + x39;
-        let x59 = x37 * x36 + x56;
+        let x58 = x37 * x36 + x56;
+        let x59 = -x28 - x39;
         let x60 = s5 * x28 + qd5 * x41 + c5 * x56;
         let x61 = c5 * x28 - qd5 * x40 - s5 * x56;
         let x62 = x44 - x57;
         let x63 = k25 * x46 + k0 * (x41 * x41 - x43) + k26 * x60
             - k2 * (c4 * x53 - s4 * x54) + k27 * (c6 * x50 + s6 * x49);
-        let x64 = k28 * x45 - k0 * x62 + k27 * x61;
+        let x64 = k28 * x45 + k0 * (x57 - x44) + k27 * x61;
         let x65 = k25 * x57 - k26 * x44 + k0 * (x45 + x61) + k27 * (s6 * x50 - c6 * x49)
             + k2 * (s5 * x51 + c5 * x55);
-        let x66 = k3 * x58 + k2 * (-s5 * x47 - c5 * x62);
+        let x66 = k3 * (x28 + x39) + k2 * (-s5 * x47 - c5 * x62);
         let x67 = -k3 * (x38 + x35 * x35) - k2 * (x46 + x60);
-        let x68 = k3 * x59 - k2 * (c5 * x47 - s5 * x62);
-        let x69 = -k1 * (x36 * x36 - x38) - k3 * x51 + k29 * x59 - s5 * x64 + c5 * x63;
-        let x70 = k1 * x58 + x65;
-        let x71 = k29 * (-x28 - x39) - k1 * (x37 * x35 + x57) - k3 * x55 - c5 * x64
-            - s5 * x63;
+        let x68 = k3 * x58 - k2 * (c5 * x47 - s5 * x62);
+        let x69 = -k1 * (x36 * x36 - x38) - k3 * x51 + k29 * x58 - s5 * x64 + c5 * x63;
+        let x70 = x65 - k1 * x59;
+        let x71 = k29 * x59 - k1 * (x37 * x35 + x57) - k3 * x55 - c5 * x64 - s5 * x63;
         let x72 = s4 * x66 + c4 * x67;
         let x73 = k13 * x32 + k14 * x53 + x72;
         let x74 = k13 * x33 - k14 * x51 + x68;

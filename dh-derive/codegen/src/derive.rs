@@ -309,10 +309,10 @@ fn u_matrix(g: &mut Graph, w: V3, dw: V3) -> M3 {
 }
 
 /// Euler's `Io ω̇ + ω × (Io ω)` in Khalil's form: each component is five products of an inertia
-/// entry (or a difference of two) with an entry of `U` or a product of `ω`'s components, all
-/// of which `U` has already formed. Written out as matrix products it is 24 multiplications and
-/// 21 additions for a full tensor; this is 15 and 15.
-fn euler(g: &mut Graph, io: &M3, w: V3, dw: V3, u: &M3) -> V3 {
+/// entry (or a difference of two) with `ω̇_i ± ω_j ω_k`, `ω_j² − ω_k²` or `ω_j ω_k`, whose
+/// products `U` has already formed. Written out as matrix products it is 24 multiplications and
+/// 21 additions for a full tensor; this is 15 and 18.
+fn euler(g: &mut Graph, io: &M3, w: V3, dw: V3) -> V3 {
     let sq = [0, 1, 2].map(|i| g.mul(w[i], w[i]));
     let (w01, w02, w12) = (g.mul(w[0], w[1]), g.mul(w[0], w[2]), g.mul(w[1], w[2]));
     let (xx, yy, zz) = (io[0][0], io[1][1], io[2][2]);
@@ -321,8 +321,11 @@ fn euler(g: &mut Graph, io: &M3, w: V3, dw: V3, u: &M3) -> V3 {
         let products: Vec<Id> = terms.iter().map(|&(k, x)| g.mul(k, x)).collect();
         g.sum(&products)
     };
-    // ω̇_y − ω_x ω_z = −U₂₀, ω̇_z + ω_x ω_y = U₁₀, and so on round the axes.
-    let (m_u20, m_u01, m_u12) = (g.neg(u[2][0]), g.neg(u[0][1]), g.neg(u[1][2]));
+    // The sums of an angular acceleration and a product of ω: those with a plus are entries of U
+    // (the same nodes); those with a minus are U's entries negated, kept as their own
+    // differences (negating U's would make the same number of operations, but timed slower).
+    let (dy_xz, dz_xy, dx_yz) = (g.sub(dw[1], w02), g.sub(dw[2], w01), g.sub(dw[0], w12));
+    let (dz_pxy, dx_pyz, dy_pxz) = (g.add(dw[2], w01), g.add(dw[0], w12), g.add(dw[1], w02));
     let d12 = g.sub(sq[1], sq[2]);
     let d20 = g.sub(sq[2], sq[0]);
     let d01 = g.sub(sq[0], sq[1]);
@@ -332,8 +335,8 @@ fn euler(g: &mut Graph, io: &M3, w: V3, dw: V3, u: &M3) -> V3 {
             g,
             [
                 (xx, dw[0]),
-                (xy, m_u20),
-                (xz, u[1][0]),
+                (xy, dy_xz),
+                (xz, dz_pxy),
                 (yz, d12),
                 (zz_yy, w12),
             ],
@@ -341,9 +344,9 @@ fn euler(g: &mut Graph, io: &M3, w: V3, dw: V3, u: &M3) -> V3 {
         combine(
             g,
             [
-                (xy, u[2][1]),
+                (xy, dx_pyz),
                 (yy, dw[1]),
-                (yz, m_u01),
+                (yz, dz_xy),
                 (xz, d20),
                 (xx_zz, w02),
             ],
@@ -351,8 +354,8 @@ fn euler(g: &mut Graph, io: &M3, w: V3, dw: V3, u: &M3) -> V3 {
         combine(
             g,
             [
-                (xz, m_u12),
-                (yz, u[0][2]),
+                (xz, dx_yz),
+                (yz, dy_pxz),
                 (zz, dw[2]),
                 (xy, d01),
                 (yy_xx, w01),
@@ -406,7 +409,7 @@ fn newton_euler(g: &mut Graph, chain: &Chain, qd: &[Id], qdd: &[Id], gravity: [f
         let ma = g.vscale(m, a);
         let uh = g.mv(&u, h);
         let f = g.vadd(ma, uh);
-        let euler = euler(g, &io, w, dw, &u);
+        let euler = euler(g, &io, w, dw);
         let ha = g.cross(h, a);
         let nn = g.vadd(euler, ha);
         forces.push((f, nn));
