@@ -6,6 +6,18 @@
 
 use dh_derive::DhRobot;
 
+/// Every bundled robot: the stem of its file in `robots/` and the name of its type here. The
+/// expansion snapshots and the review pages both iterate this one list.
+pub const BUNDLED: &[(&str, &str)] = &[
+    ("paper-2r", "Paper2R"),
+    ("paper-2r-point-mass", "Paper2RPointMass"),
+    ("twolink", "TwoLink"),
+    ("planar-3r", "Planar3R"),
+    ("puma560", "Puma560"),
+    ("stanford", "Stanford"),
+    ("panda", "Panda"),
+];
+
 /// The 2R arm of Biswal, Samnam and Mohanty (2020): Table 1 (the V-REP model) exactly as
 /// printed, in mm, g and g·mm², declared with attributes. Gravity along -y (the paper does not
 /// say; the arm is taken to move in a vertical plane, y up).

@@ -3,18 +3,8 @@
 //! Regenerate them with `DH_UPDATE_EXPANDED=1 cargo test -p dh-generated --test expanded`, then
 //! review the diff: it is the change in the code users get.
 
+use dh_generated::BUNDLED;
 use dh_model::RobotSpec;
-
-/// Each bundled robot: its spec file stem and the type the derive implements it for.
-const ROBOTS: &[(&str, &str)] = &[
-    ("paper-2r", "Paper2R"),
-    ("paper-2r-point-mass", "Paper2RPointMass"),
-    ("twolink", "TwoLink"),
-    ("planar-3r", "Planar3R"),
-    ("puma560", "Puma560"),
-    ("stanford", "Stanford"),
-    ("panda", "Panda"),
-];
 
 fn header(stem: &str) -> String {
     format!(
@@ -28,7 +18,7 @@ fn expansions_are_fresh() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let update = std::env::var_os("DH_UPDATE_EXPANDED").is_some();
     let mut stale = Vec::new();
-    for (stem, ty) in ROBOTS {
+    for (stem, ty) in BUNDLED {
         let spec = RobotSpec::from_toml_file(dir.join(format!("robots/{stem}.toml"))).unwrap();
         let code = header(stem) + &dh_codegen::expand_pretty(&spec, ty);
         let path = dir.join(format!("expanded/{stem}.rs"));
@@ -54,7 +44,7 @@ fn every_bundled_spec_has_an_expansion() {
         let name = entry.unwrap().file_name().into_string().unwrap();
         let stem = name.trim_end_matches(".toml");
         assert!(
-            ROBOTS.iter().any(|(s, _)| *s == stem),
+            BUNDLED.iter().any(|(s, _)| *s == stem),
             "robots/{name} has no expansion"
         );
     }

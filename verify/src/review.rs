@@ -10,15 +10,7 @@ use dh_model::{Convention, JointKind, RobotSpec};
 use crate::paper::PointMassArm;
 
 /// The bundled robots: spec file stem and the `dh_generated` type.
-pub const BUNDLED: &[(&str, &str)] = &[
-    ("paper-2r", "Paper2R"),
-    ("paper-2r-point-mass", "Paper2RPointMass"),
-    ("twolink", "TwoLink"),
-    ("planar-3r", "Planar3R"),
-    ("puma560", "Puma560"),
-    ("stanford", "Stanford"),
-    ("panda", "Panda"),
-];
+pub use dh_generated::BUNDLED;
 
 /// The text of one method in a formatted expansion, from its `fn` line to its closing brace.
 pub fn method(expansion: &str, name: &str) -> Option<String> {
