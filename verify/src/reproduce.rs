@@ -9,6 +9,7 @@ use std::path::Path;
 use dh_generated::{Paper2R, Paper2RPointMass};
 use dh_model::Robot;
 use dh_model::nalgebra::Vector2;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::audit::{self, Verdict};
@@ -155,14 +156,7 @@ fn plot_lines(
         .draw()
         .map_err(|e| e.to_string())?;
     for (k, (name, pts)) in series.iter().enumerate() {
-        let color = Palette99::pick(k).to_rgba();
-        chart
-            .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
-            .map_err(|e| e.to_string())?
-            .label(name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+        draw_labelled_line(&mut chart, name, pts.iter().copied(), Palette99::pick(k))?;
     }
     chart
         .configure_series_labels()
@@ -171,6 +165,22 @@ fn plot_lines(
         .draw()
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())
+}
+
+/// One line series, two pixels wide, with its entry in the legend.
+fn draw_labelled_line(
+    chart: &mut ChartContext<'_, SVGBackend<'_>, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    name: &str,
+    points: impl IntoIterator<Item = (f64, f64)>,
+    color: PaletteColor<Palette99>,
+) -> Result<(), String> {
+    let color = color.to_rgba();
+    chart
+        .draw_series(LineSeries::new(points, color.stroke_width(2)))
+        .map_err(|e| e.to_string())?
+        .label(name)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    Ok(())
 }
 
 fn plot_workspace(path: &Path, cloud: &[(f64, f64)], shapes: &[Series]) -> Result<(), String> {
@@ -201,18 +211,12 @@ fn plot_workspace(path: &Path, cloud: &[(f64, f64)], shapes: &[Series]) -> Resul
         )
         .map_err(|e| e.to_string())?;
     for (k, (name, pts)) in shapes.iter().enumerate() {
-        let color = Palette99::pick(k + 1).to_rgba();
+        let color = Palette99::pick(k + 1);
         let mut closed = pts.clone();
         if name != "line" {
             closed.push(pts[0]);
         }
-        chart
-            .draw_series(LineSeries::new(closed, color.stroke_width(2)))
-            .map_err(|e| e.to_string())?
-            .label(name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+        draw_labelled_line(&mut chart, name, closed, color)?;
     }
     chart
         .configure_series_labels()
