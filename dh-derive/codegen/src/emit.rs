@@ -253,8 +253,7 @@ impl<'g> Emitter<'g> {
                 let ordered = self.sum_order(&terms);
                 let mut out: Option<TokenStream> = None;
                 let k = constant.get();
-                let mut constant_written = k == 0.0;
-                for (t, c, _) in ordered {
+                for (i, (t, c, _)) in ordered.into_iter().enumerate() {
                     let magnitude = c.abs();
                     let term = if magnitude == 1.0 {
                         // A later term of a sum needs no parentheses only if it is not a sum.
@@ -276,7 +275,7 @@ impl<'g> Emitter<'g> {
                         (Some(o), true) => quote!(#o - #term),
                     });
                     // The constant is ready from the start: it joins the first term.
-                    if !constant_written {
+                    if i == 0 && k != 0.0 {
                         let lit = self.constant_ident(k.abs());
                         let o = out.take().expect("a term was just written");
                         out = Some(if k > 0.0 {
@@ -284,7 +283,6 @@ impl<'g> Emitter<'g> {
                         } else {
                             quote!(#o - #lit)
                         });
-                        constant_written = true;
                     }
                 }
                 let out = out.expect("a sum has terms");
