@@ -60,8 +60,14 @@ proptest! {
         let model = NumericModel::new(&spec).unwrap();
         let tau = model.inverse_dynamics(&q, &qd, &qdd);
         let (qdv, qddv) = (DVector::from_column_slice(&qd), DVector::from_column_slice(&qdd));
-        let assembled = model.mass_matrix(&q) * qddv + model.coriolis_matrix(&q, &qd) * qdv + model.gravity_torques(&q);
-        let scale = vmax(&tau).max(1e-6);
+        let (m, c, g) = (model.mass_matrix(&q), model.coriolis_matrix(&q, &qd), model.gravity_torques(&q));
+        // Rounding follows the terms' sizes, not their sum: inertia and gravity can cancel.
+        let scale = vmax(&tau)
+            .max(max_abs(&m) * vmax(&qddv))
+            .max(max_abs(&c) * vmax(&qdv))
+            .max(vmax(&g))
+            .max(1e-6);
+        let assembled = m * qddv + c * qdv + g;
         prop_assert!(vmax(&(&tau - assembled)) <= 1e-11 * scale);
         let lagrange = model.lagrangian_inverse_dynamics(&q, &qd, &qdd);
         prop_assert!(vmax(&(&tau - &lagrange)) <= 1e-6 * scale, "RNEA {tau} vs Lagrangian {lagrange}");
@@ -121,8 +127,11 @@ proptest! {
         // Ṙ Rᵀ = [w]×.
         let w_hat = dt.fixed_view::<3, 3>(0, 0) * t0.fixed_view::<3, 3>(0, 0).transpose();
         let w = dh_model::nalgebra::Vector3::new(w_hat[(2, 1)], w_hat[(0, 2)], w_hat[(1, 0)]);
-        let scale = vmax(&twist).max(1e-6);
-        prop_assert!((v - twist.fixed_rows::<3>(0)).amax() <= 1e-8 * scale, "linear rows");
-        prop_assert!((w - twist.fixed_rows::<3>(3)).amax() <= 1e-8 * scale, "angular rows");
+        // Truncation is ~h² of the twist; rounding in the difference is ~ε |T| / h ≈ 2e-11 |T|,
+        // which decides when the robot barely moves.
+        let rounding = 1e-9 * t0.amax().max(1.0);
+        let tol = 1e-8 * vmax(&twist) + rounding;
+        prop_assert!((v - twist.fixed_rows::<3>(0)).amax() <= tol, "linear rows");
+        prop_assert!((w - twist.fixed_rows::<3>(3)).amax() <= tol, "angular rows");
     }
 }
