@@ -437,8 +437,13 @@ pub fn check_state(
     r
 }
 
-/// Total energy `T + U` drift of a passive (`tau = 0`) RK4 simulation of `duration` seconds
-/// from `(q, qd)` with step `h`, or `None` where forward dynamics failed.
+/// Largest total-energy error `|T + U − E₀|` over the steps of a passive (`tau = 0`) RK4
+/// simulation of `duration` seconds from `(q, qd)` with step `h`, or `None` where forward
+/// dynamics failed.
+///
+/// The largest error along the run, not the error at its end, is what falls as `h⁴`
+/// robustly: the error at one instant has a coefficient that can pass through zero there,
+/// and then the next order decides how it scales with `h`.
 pub fn rk4_energy_drift(
     model: &dyn Dynamics,
     q: &[f64],
@@ -456,6 +461,7 @@ pub fn rk4_energy_drift(
     };
     let (mut x, mut v) = (q.to_vec(), qd.to_vec());
     let e0 = energy(&x, &v);
+    let mut worst: f64 = 0.0;
     let steps = (duration / h).round() as usize;
     let add = |a: &[f64], b: &[f64], k: f64| -> Vec<f64> {
         a.iter().zip(b).map(|(x, y)| x + k * y).collect()
@@ -472,6 +478,7 @@ pub fn rk4_energy_drift(
             x[i] += h / 6.0 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
             v[i] += h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]);
         }
+        worst = worst.max((energy(&x, &v) - e0).abs());
     }
-    Some((energy(&x, &v) - e0).abs())
+    Some(worst)
 }

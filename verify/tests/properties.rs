@@ -71,22 +71,33 @@ proptest! {
 }
 
 /// RK4's energy error falls as h⁴: halving the step divides the drift by about 16.
+///
+/// The step starts at 4 ms and is halved while the largest energy error of a half-second run
+/// exceeds 1e-7 of the energy scale, down to 1/8 ms: a robot with light links moves fast, and
+/// the h⁴ law only holds once the step resolves its motion. Wrong dynamics do not conserve
+/// energy at any step, so they fail here. Below 1e-11 of the scale, round-off decides and
+/// the ratio is not checked.
 fn energy_is_conserved_to_the_integrators_order(
     model: &dyn Dynamics,
     q: &[f64],
     qd: &[f64],
     scale: f64,
 ) {
-    let coarse = rk4_energy_drift(model, q, qd, 0.5, 4e-3).expect("M stays positive definite");
-    let fine = rk4_energy_drift(model, q, qd, 0.5, 2e-3).expect("M stays positive definite");
+    let drift = |h: f64| rk4_energy_drift(model, q, qd, 0.5, h).expect("M stays positive definite");
+    let (mut h, mut coarse) = (4e-3, drift(4e-3));
+    while coarse > 1e-7 * scale && h > 1.25e-4 {
+        h /= 2.0;
+        coarse = drift(h);
+    }
     assert!(
-        fine <= 1e-6 * scale,
-        "drift {fine:e} at h = 2e-3 (energy scale {scale:e})"
+        coarse <= 1e-7 * scale,
+        "drift {coarse:e} at h = {h:e} (energy scale {scale:e})"
     );
+    let fine = drift(h / 2.0);
     if coarse > 1e-11 * scale {
         assert!(
             coarse / fine > 8.0,
-            "drift {coarse:e} -> {fine:e}: not fourth order"
+            "drift {coarse:e} at h = {h:e} -> {fine:e} at h/2: not fourth order"
         );
     }
 }
