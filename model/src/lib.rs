@@ -22,6 +22,7 @@ extern crate alloc;
 #[cfg(feature = "arbitrary")]
 pub mod arbitrary;
 pub mod error;
+pub mod fused;
 #[cfg(feature = "std")]
 pub mod numeric;
 pub mod raw;
