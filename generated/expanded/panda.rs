@@ -205,20 +205,21 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let q7 = q[6];
-        let k0: Real = ::dh_model::nalgebra::convert(0.316);
-        let k1: Real = ::dh_model::nalgebra::convert(0.384);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k3: Real = ::dh_model::nalgebra::convert(0.088);
-        let k4: Real = ::dh_model::nalgebra::convert(0.107);
-        let k5: Real = ::dh_model::nalgebra::convert(0.333);
-        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let q7 = Value(q[6]);
+        let k0: Value<Real> = Value::constant(0.316);
+        let k1: Value<Real> = Value::constant(0.384);
+        let k2: Value<Real> = Value::constant(0.0825);
+        let k3: Value<Real> = Value::constant(0.088);
+        let k4: Value<Real> = Value::constant(0.107);
+        let k5: Value<Real> = Value::constant(0.333);
+        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q3,
@@ -256,18 +257,18 @@ impl ::dh_model::Robot<7> for Panda {
         let x27 = s6 * x16 + c6 * x21;
         let x28 = c6 * x16 - s6 * x21;
         ::dh_model::nalgebra::Matrix4::new(
-            c7 * x23 - s7 * x18,
-            -c7 * x18 - s7 * x23,
-            -x24,
-            k0 * x2 + k1 * x12 + k2 * (x5 - x11) + k3 * x23 - k4 * x24,
-            c7 * x25 - s7 * x20,
-            -c7 * x20 - s7 * x25,
-            -x26,
-            k0 * x4 + k1 * x14 + k2 * (x7 - x13) + k3 * x25 - k4 * x26,
-            c7 * x27 - s7 * x22,
-            -c7 * x22 - s7 * x27,
-            -x28,
-            k0 * c2 + k5 + k1 * x16 + k2 * (-x9 - x15) + k3 * x27 - k4 * x28,
+            (c7 * x23 - s7 * x18).get(),
+            (-c7 * x18 - s7 * x23).get(),
+            (-x24).get(),
+            (k0 * x2 + k1 * x12 + k2 * (x5 - x11) + k3 * x23 - k4 * x24).get(),
+            (c7 * x25 - s7 * x20).get(),
+            (-c7 * x20 - s7 * x25).get(),
+            (-x26).get(),
+            (k0 * x4 + k1 * x14 + k2 * (x7 - x13) + k3 * x25 - k4 * x26).get(),
+            (c7 * x27 - s7 * x22).get(),
+            (-c7 * x22 - s7 * x27).get(),
+            (-x28).get(),
+            (k0 * c2 + k5 + k1 * x16 + k2 * (-x9 - x15) + k3 * x27 - k4 * x28).get(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
@@ -280,20 +281,21 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 7] {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let q7 = q[6];
-        let k0: Real = ::dh_model::nalgebra::convert(0.316);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k2: Real = ::dh_model::nalgebra::convert(0.333);
-        let k3: Real = ::dh_model::nalgebra::convert(0.384);
-        let k4: Real = ::dh_model::nalgebra::convert(0.088);
-        let k5: Real = ::dh_model::nalgebra::convert(0.107);
-        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let q7 = Value(q[6]);
+        let k0: Value<Real> = Value::constant(0.316);
+        let k1: Value<Real> = Value::constant(0.0825);
+        let k2: Value<Real> = Value::constant(0.333);
+        let k3: Value<Real> = Value::constant(0.384);
+        let k4: Value<Real> = Value::constant(0.088);
+        let k5: Value<Real> = Value::constant(0.107);
+        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q3,
@@ -339,126 +341,126 @@ impl ::dh_model::Robot<7> for Panda {
         let x35 = c6 * x20 - s6 * x28;
         [
             ::dh_model::nalgebra::Matrix4::new(
-                c1,
-                x1,
+                c1.get(),
+                x1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                s1,
-                c1,
+                s1.get(),
+                c1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                k2,
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x2,
-                -x3,
-                x1,
-                ::dh_model::nalgebra::zero::<Real>(),
-                x4,
-                -x5,
-                c1,
-                ::dh_model::nalgebra::zero::<Real>(),
-                -s2,
-                -c2,
-                ::dh_model::nalgebra::zero::<Real>(),
-                k2,
+                k2.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                x6,
-                x7,
-                x3,
-                k0 * x3,
-                x8,
-                x9,
-                x5,
-                k0 * x5,
-                -x10,
-                x11,
-                c2,
-                k0 * c2 + k2,
+                x2.get(),
+                (-x3).get(),
+                x1.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                x4.get(),
+                (-x5).get(),
+                c1.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                (-s2).get(),
+                (-c2).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                k2.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                x15,
-                x16,
-                -x7,
-                x12,
-                x17,
-                x18,
-                -x9,
-                x13,
-                x19,
-                x20,
-                -x11,
-                x14,
+                x6.get(),
+                x7.get(),
+                x3.get(),
+                (k0 * x3).get(),
+                x8.get(),
+                x9.get(),
+                x5.get(),
+                (k0 * x5).get(),
+                (-x10).get(),
+                x11.get(),
+                c2.get(),
+                (k0 * c2 + k2).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                x24,
-                x25,
-                x16,
-                x21,
-                x26,
-                x27,
-                x18,
-                x22,
-                x28,
-                x29,
-                x20,
-                x23,
+                x15.get(),
+                x16.get(),
+                (-x7).get(),
+                x12.get(),
+                x17.get(),
+                x18.get(),
+                (-x9).get(),
+                x13.get(),
+                x19.get(),
+                x20.get(),
+                (-x11).get(),
+                x14.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                x30,
-                x31,
-                -x25,
-                x21,
-                x32,
-                x33,
-                -x27,
-                x22,
-                x34,
-                x35,
-                -x29,
-                x23,
+                x24.get(),
+                x25.get(),
+                x16.get(),
+                x21.get(),
+                x26.get(),
+                x27.get(),
+                x18.get(),
+                x22.get(),
+                x28.get(),
+                x29.get(),
+                x20.get(),
+                x23.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                c7 * x30 - s7 * x25,
-                -c7 * x25 - s7 * x30,
-                -x31,
-                x21 + k4 * x30 - k5 * x31,
-                c7 * x32 - s7 * x27,
-                -c7 * x27 - s7 * x32,
-                -x33,
-                x22 + k4 * x32 - k5 * x33,
-                c7 * x34 - s7 * x29,
-                -c7 * x29 - s7 * x34,
-                -x35,
-                x23 + k4 * x34 - k5 * x35,
+                x30.get(),
+                x31.get(),
+                (-x25).get(),
+                x21.get(),
+                x32.get(),
+                x33.get(),
+                (-x27).get(),
+                x22.get(),
+                x34.get(),
+                x35.get(),
+                (-x29).get(),
+                x23.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            ),
+            ::dh_model::nalgebra::Matrix4::new(
+                (c7 * x30 - s7 * x25).get(),
+                (-c7 * x25 - s7 * x30).get(),
+                (-x31).get(),
+                (x21 + k4 * x30 - k5 * x31).get(),
+                (c7 * x32 - s7 * x27).get(),
+                (-c7 * x27 - s7 * x32).get(),
+                (-x33).get(),
+                (x22 + k4 * x32 - k5 * x33).get(),
+                (c7 * x34 - s7 * x29).get(),
+                (-c7 * x29 - s7 * x34).get(),
+                (-x35).get(),
+                (x23 + k4 * x34 - k5 * x35).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -472,19 +474,20 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 7> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.316);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k2: Real = ::dh_model::nalgebra::convert(0.333);
-        let k3: Real = ::dh_model::nalgebra::convert(0.384);
-        let k4: Real = ::dh_model::nalgebra::convert(0.088);
-        let k5: Real = ::dh_model::nalgebra::convert(0.107);
-        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let k0: Value<Real> = Value::constant(0.316);
+        let k1: Value<Real> = Value::constant(0.0825);
+        let k2: Value<Real> = Value::constant(0.333);
+        let k3: Value<Real> = Value::constant(0.384);
+        let k4: Value<Real> = Value::constant(0.088);
+        let k5: Value<Real> = Value::constant(0.107);
+        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q3,
@@ -542,48 +545,48 @@ impl ::dh_model::Robot<7> for Panda {
             7,
         >::from_row_slice(
             &[
-                -x33,
-                c1 * x35,
-                x4 * x38 - c2 * x37,
-                x10 * x40 - x8 * x41,
-                x17 * x44 - x19 * x43,
-                x28 * x43 - x26 * x44,
+                (-x33).get(),
+                (c1 * x35).get(),
+                (x4 * x38 - c2 * x37).get(),
+                (x10 * x40 - x8 * x41).get(),
+                (x17 * x44 - x19 * x43).get(),
+                (x28 * x43 - x26 * x44).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x32,
-                s1 * x35,
-                c2 * x36 - x2 * x38,
-                x6 * x41 - x10 * x39,
-                x19 * x42 - x15 * x44,
-                x24 * x44 - x28 * x42,
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                -s1 * x33 - c1 * x32,
-                x2 * x37 - x4 * x36,
-                x8 * x39 - x6 * x40,
-                x15 * x43 - x17 * x42,
-                x26 * x42 - x24 * x43,
+                x32.get(),
+                (s1 * x35).get(),
+                (c2 * x36 - x2 * x38).get(),
+                (x6 * x41 - x10 * x39).get(),
+                (x19 * x42 - x15 * x44).get(),
+                (x24 * x44 - x28 * x42).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                -s1,
-                x2,
-                -x6,
-                x15,
-                -x24,
-                -x29,
+                (-s1 * x33 - c1 * x32).get(),
+                (x2 * x37 - x4 * x36).get(),
+                (x8 * x39 - x6 * x40).get(),
+                (x15 * x43 - x17 * x42).get(),
+                (x26 * x42 - x24 * x43).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                c1,
-                x4,
-                -x8,
-                x17,
-                -x26,
-                -x30,
+                ::dh_model::nalgebra::zero::<Real>(),
+                (-s1).get(),
+                x2.get(),
+                (-x6).get(),
+                x15.get(),
+                (-x24).get(),
+                (-x29).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                c1.get(),
+                x4.get(),
+                (-x8).get(),
+                x17.get(),
+                (-x26).get(),
+                (-x30).get(),
                 ::dh_model::nalgebra::one::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                c2,
-                -x10,
-                x19,
-                -x28,
-                -x31,
+                c2.get(),
+                (-x10).get(),
+                x19.get(),
+                (-x28).get(),
+                (-x31).get(),
             ],
         )
     }
@@ -598,20 +601,21 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 7>,
     ) {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let q7 = q[6];
-        let k0: Real = ::dh_model::nalgebra::convert(0.316);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k2: Real = ::dh_model::nalgebra::convert(0.333);
-        let k3: Real = ::dh_model::nalgebra::convert(0.384);
-        let k4: Real = ::dh_model::nalgebra::convert(0.088);
-        let k5: Real = ::dh_model::nalgebra::convert(0.107);
-        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let q7 = Value(q[6]);
+        let k0: Value<Real> = Value::constant(0.316);
+        let k1: Value<Real> = Value::constant(0.0825);
+        let k2: Value<Real> = Value::constant(0.333);
+        let k3: Value<Real> = Value::constant(0.384);
+        let k4: Value<Real> = Value::constant(0.088);
+        let k5: Value<Real> = Value::constant(0.107);
+        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q3,
@@ -672,18 +676,18 @@ impl ::dh_model::Robot<7> for Panda {
         let x50 = x37 - x22;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                c7 * x29 - s7 * x24,
-                -c7 * x24 - s7 * x29,
-                x38,
-                x35,
-                c7 * x31 - s7 * x26,
-                -c7 * x26 - s7 * x31,
-                x39,
-                x36,
-                c7 * x33 - s7 * x28,
-                -c7 * x28 - s7 * x33,
-                x40,
-                x37,
+                (c7 * x29 - s7 * x24).get(),
+                (-c7 * x24 - s7 * x29).get(),
+                x38.get(),
+                x35.get(),
+                (c7 * x31 - s7 * x26).get(),
+                (-c7 * x26 - s7 * x31).get(),
+                x39.get(),
+                x36.get(),
+                (c7 * x33 - s7 * x28).get(),
+                (-c7 * x28 - s7 * x33).get(),
+                x40.get(),
+                x37.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -695,48 +699,48 @@ impl ::dh_model::Robot<7> for Panda {
                 7,
             >::from_row_slice(
                 &[
-                    -x36,
-                    c1 * x41,
-                    x4 * x44 - c2 * x43,
-                    x10 * x46 - x8 * x47,
-                    x17 * x50 - x19 * x49,
-                    x28 * x49 - x26 * x50,
+                    (-x36).get(),
+                    (c1 * x41).get(),
+                    (x4 * x44 - c2 * x43).get(),
+                    (x10 * x46 - x8 * x47).get(),
+                    (x17 * x50 - x19 * x49).get(),
+                    (x28 * x49 - x26 * x50).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x35,
-                    s1 * x41,
-                    c2 * x42 - x2 * x44,
-                    x6 * x47 - x10 * x45,
-                    x19 * x48 - x15 * x50,
-                    x24 * x50 - x28 * x48,
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    -s1 * x36 - c1 * x35,
-                    x2 * x43 - x4 * x42,
-                    x8 * x45 - x6 * x46,
-                    x15 * x49 - x17 * x48,
-                    x26 * x48 - x24 * x49,
+                    x35.get(),
+                    (s1 * x41).get(),
+                    (c2 * x42 - x2 * x44).get(),
+                    (x6 * x47 - x10 * x45).get(),
+                    (x19 * x48 - x15 * x50).get(),
+                    (x24 * x50 - x28 * x48).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    -s1,
-                    x2,
-                    -x6,
-                    x15,
-                    -x24,
-                    x38,
+                    (-s1 * x36 - c1 * x35).get(),
+                    (x2 * x43 - x4 * x42).get(),
+                    (x8 * x45 - x6 * x46).get(),
+                    (x15 * x49 - x17 * x48).get(),
+                    (x26 * x48 - x24 * x49).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    c1,
-                    x4,
-                    -x8,
-                    x17,
-                    -x26,
-                    x39,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-s1).get(),
+                    x2.get(),
+                    (-x6).get(),
+                    x15.get(),
+                    (-x24).get(),
+                    x38.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c1.get(),
+                    x4.get(),
+                    (-x8).get(),
+                    x17.get(),
+                    (-x26).get(),
+                    x39.get(),
                     ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    c2,
-                    -x10,
-                    x19,
-                    -x28,
-                    x40,
+                    c2.get(),
+                    (-x10).get(),
+                    x19.get(),
+                    (-x28).get(),
+                    x40.get(),
                 ],
             ),
         )
@@ -747,69 +751,70 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let q7 = q[6];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0031274395439999996);
-        let k1: Real = ::dh_model::nalgebra::convert(0.007735484874);
-        let k2: Real = ::dh_model::nalgebra::convert(0.000882995137616232);
-        let k3: Real = ::dh_model::nalgebra::convert(0.000844785780265778);
-        let k4: Real = ::dh_model::nalgebra::convert(0.107);
-        let k5: Real = ::dh_model::nalgebra::convert(0.088);
-        let k6: Real = ::dh_model::nalgebra::convert(0.004909651967360946);
-        let k7: Real = ::dh_model::nalgebra::convert(0.384);
-        let k8: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k9: Real = ::dh_model::nalgebra::convert(0.316);
-        let k10: Real = ::dh_model::nalgebra::convert(0.000790217436631504);
-        let k11: Real = ::dh_model::nalgebra::convert(0.001210471889260615);
-        let k12: Real = ::dh_model::nalgebra::convert(0.176);
-        let k13: Real = ::dh_model::nalgebra::convert(0.16496755269500002);
-        let k14: Real = ::dh_model::nalgebra::convert(0.005511034382675315);
-        let k15: Real = ::dh_model::nalgebra::convert(0.00242094377852123);
-        let k16: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
-        let k17: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
-        let k18: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
-        let k19: Real = ::dh_model::nalgebra::convert(0.030389507210667303);
-        let k20: Real = ::dh_model::nalgebra::convert(0.06883270556900001);
-        let k21: Real = ::dh_model::nalgebra::convert(0.004025528436853144);
-        let k22: Real = ::dh_model::nalgebra::convert(0.005793775497868747);
-        let k23: Real = ::dh_model::nalgebra::convert(0.5);
-        let k24: Real = ::dh_model::nalgebra::convert(2.0);
-        let k25: Real = ::dh_model::nalgebra::convert(0.014653732538);
-        let k26: Real = ::dh_model::nalgebra::convert(0.067870631425);
-        let k27: Real = ::dh_model::nalgebra::convert(0.0015152444733270301);
-        let k28: Real = ::dh_model::nalgebra::convert(0.004600245517563105);
-        let k29: Real = ::dh_model::nalgebra::convert(0.0021640520520981297);
-        let k30: Real = ::dh_model::nalgebra::convert(0.02713315926393551);
-        let k31: Real = ::dh_model::nalgebra::convert(0.054620354344549385);
-        let k32: Real = ::dh_model::nalgebra::convert(0.006158660076785224);
-        let k33: Real = ::dh_model::nalgebra::convert(0.165);
-        let k34: Real = ::dh_model::nalgebra::convert(0.768);
-        let k35: Real = ::dh_model::nalgebra::convert(0.49008027465000004);
-        let k36: Real = ::dh_model::nalgebra::convert(1.720683553603);
-        let k37: Real = ::dh_model::nalgebra::convert(0.13876407268546087);
-        let k38: Real = ::dh_model::nalgebra::convert(0.0039053550262761003);
-        let k39: Real = ::dh_model::nalgebra::convert(0.0016444875773692705);
-        let k40: Real = ::dh_model::nalgebra::convert(0.6325240572528141);
-        let k41: Real = ::dh_model::nalgebra::convert(0.540829284939183);
-        let k42: Real = ::dh_model::nalgebra::convert(0.684157959872);
-        let k43: Real = ::dh_model::nalgebra::convert(0.028227094878000014);
-        let k44: Real = ::dh_model::nalgebra::convert(0.00012191242095074308);
-        let k45: Real = ::dh_model::nalgebra::convert(0.005487648106562256);
-        let k46: Real = ::dh_model::nalgebra::convert(0.004377257121839584);
-        let k47: Real = ::dh_model::nalgebra::convert(0.12445520614822148);
-        let k48: Real = ::dh_model::nalgebra::convert(0.011595864095166067);
-        let k49: Real = ::dh_model::nalgebra::convert(0.632);
-        let k50: Real = ::dh_model::nalgebra::convert(1.0357790547533403);
-        let k51: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
-        let k52: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
-        let k53: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
-        let k54: Real = ::dh_model::nalgebra::convert(0.0373374484894064);
-        let k55: Real = ::dh_model::nalgebra::convert(0.9896232897634765);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let q7 = Value(q[6]);
+        let k0: Value<Real> = Value::constant(0.0031274395439999996);
+        let k1: Value<Real> = Value::constant(0.007735484874);
+        let k2: Value<Real> = Value::constant(0.000882995137616232);
+        let k3: Value<Real> = Value::constant(0.000844785780265778);
+        let k4: Value<Real> = Value::constant(0.107);
+        let k5: Value<Real> = Value::constant(0.088);
+        let k6: Value<Real> = Value::constant(0.004909651967360946);
+        let k7: Value<Real> = Value::constant(0.384);
+        let k8: Value<Real> = Value::constant(0.0825);
+        let k9: Value<Real> = Value::constant(0.316);
+        let k10: Value<Real> = Value::constant(0.000790217436631504);
+        let k11: Value<Real> = Value::constant(0.001210471889260615);
+        let k12: Value<Real> = Value::constant(0.176);
+        let k13: Value<Real> = Value::constant(0.16496755269500002);
+        let k14: Value<Real> = Value::constant(0.005511034382675315);
+        let k15: Value<Real> = Value::constant(0.00242094377852123);
+        let k16: Value<Real> = Value::constant(0.00010375891721868492);
+        let k17: Value<Real> = Value::constant(0.000395108718315752);
+        let k18: Value<Real> = Value::constant(0.000093569097314605);
+        let k19: Value<Real> = Value::constant(0.030389507210667303);
+        let k20: Value<Real> = Value::constant(0.06883270556900001);
+        let k21: Value<Real> = Value::constant(0.004025528436853144);
+        let k22: Value<Real> = Value::constant(0.005793775497868747);
+        let k23: Value<Real> = Value::constant(0.5);
+        let k24: Value<Real> = Value::constant(2.0);
+        let k25: Value<Real> = Value::constant(0.014653732538);
+        let k26: Value<Real> = Value::constant(0.067870631425);
+        let k27: Value<Real> = Value::constant(0.0015152444733270301);
+        let k28: Value<Real> = Value::constant(0.004600245517563105);
+        let k29: Value<Real> = Value::constant(0.0021640520520981297);
+        let k30: Value<Real> = Value::constant(0.02713315926393551);
+        let k31: Value<Real> = Value::constant(0.054620354344549385);
+        let k32: Value<Real> = Value::constant(0.006158660076785224);
+        let k33: Value<Real> = Value::constant(0.165);
+        let k34: Value<Real> = Value::constant(0.768);
+        let k35: Value<Real> = Value::constant(0.49008027465000004);
+        let k36: Value<Real> = Value::constant(1.720683553603);
+        let k37: Value<Real> = Value::constant(0.13876407268546087);
+        let k38: Value<Real> = Value::constant(0.0039053550262761003);
+        let k39: Value<Real> = Value::constant(0.0016444875773692705);
+        let k40: Value<Real> = Value::constant(0.6325240572528141);
+        let k41: Value<Real> = Value::constant(0.540829284939183);
+        let k42: Value<Real> = Value::constant(0.684157959872);
+        let k43: Value<Real> = Value::constant(0.028227094878000014);
+        let k44: Value<Real> = Value::constant(0.00012191242095074308);
+        let k45: Value<Real> = Value::constant(0.005487648106562256);
+        let k46: Value<Real> = Value::constant(0.004377257121839584);
+        let k47: Value<Real> = Value::constant(0.12445520614822148);
+        let k48: Value<Real> = Value::constant(0.011595864095166067);
+        let k49: Value<Real> = Value::constant(0.632);
+        let k50: Value<Real> = Value::constant(1.0357790547533403);
+        let k51: Value<Real> = Value::constant(0.0007689361029464);
+        let k52: Value<Real> = Value::constant(0.01026110182100817);
+        let k53: Value<Real> = Value::constant(0.00398335888393552);
+        let k54: Value<Real> = Value::constant(0.0373374484894064);
+        let k55: Value<Real> = Value::constant(0.9896232897634765);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -963,55 +968,55 @@ impl ::dh_model::Robot<7> for Panda {
             7,
         >::from_row_slice(
             &[
-                m11,
-                m12,
-                m13,
-                m14,
-                m15,
-                m16,
-                m17,
-                m12,
-                m22,
-                m23,
-                m24,
-                m25,
-                m26,
-                m27,
-                m13,
-                m23,
-                m33,
-                m34,
-                m35,
-                m36,
-                m37,
-                m14,
-                m24,
-                m34,
-                m44,
-                m45,
-                m46,
-                m47,
-                m15,
-                m25,
-                m35,
-                m45,
-                m55,
-                m56,
-                m57,
-                m16,
-                m26,
-                m36,
-                m46,
-                m56,
-                m66,
-                m67,
-                m17,
-                m27,
-                m37,
-                m47,
-                m57,
-                m67,
-                k6,
+                m11.get(),
+                m12.get(),
+                m13.get(),
+                m14.get(),
+                m15.get(),
+                m16.get(),
+                m17.get(),
+                m12.get(),
+                m22.get(),
+                m23.get(),
+                m24.get(),
+                m25.get(),
+                m26.get(),
+                m27.get(),
+                m13.get(),
+                m23.get(),
+                m33.get(),
+                m34.get(),
+                m35.get(),
+                m36.get(),
+                m37.get(),
+                m14.get(),
+                m24.get(),
+                m34.get(),
+                m44.get(),
+                m45.get(),
+                m46.get(),
+                m47.get(),
+                m15.get(),
+                m25.get(),
+                m35.get(),
+                m45.get(),
+                m55.get(),
+                m56.get(),
+                m57.get(),
+                m16.get(),
+                m26.get(),
+                m36.get(),
+                m46.get(),
+                m56.get(),
+                m66.get(),
+                m67.get(),
+                m17.get(),
+                m27.get(),
+                m37.get(),
+                m47.get(),
+                m57.get(),
+                m67.get(),
+                k6.get(),
             ],
         )
     }
@@ -1022,77 +1027,78 @@ impl ::dh_model::Robot<7> for Panda {
         q: &::dh_model::nalgebra::SVector<Real, 7>,
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let q7 = q[6];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let qd7 = qd[6];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0031274395439999996);
-        let k1: Real = ::dh_model::nalgebra::convert(0.007735484874);
-        let k2: Real = ::dh_model::nalgebra::convert(0.000882995137616232);
-        let k3: Real = ::dh_model::nalgebra::convert(0.000844785780265778);
-        let k4: Real = ::dh_model::nalgebra::convert(0.107);
-        let k5: Real = ::dh_model::nalgebra::convert(0.088);
-        let k6: Real = ::dh_model::nalgebra::convert(0.004909651967360946);
-        let k7: Real = ::dh_model::nalgebra::convert(0.384);
-        let k8: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k9: Real = ::dh_model::nalgebra::convert(0.316);
-        let k10: Real = ::dh_model::nalgebra::convert(0.000790217436631504);
-        let k11: Real = ::dh_model::nalgebra::convert(0.001210471889260615);
-        let k12: Real = ::dh_model::nalgebra::convert(0.176);
-        let k13: Real = ::dh_model::nalgebra::convert(0.16496755269500002);
-        let k14: Real = ::dh_model::nalgebra::convert(0.005511034382675315);
-        let k15: Real = ::dh_model::nalgebra::convert(0.00242094377852123);
-        let k16: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
-        let k17: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
-        let k18: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
-        let k19: Real = ::dh_model::nalgebra::convert(0.06883270556900001);
-        let k20: Real = ::dh_model::nalgebra::convert(0.030389507210667303);
-        let k21: Real = ::dh_model::nalgebra::convert(0.004025528436853144);
-        let k22: Real = ::dh_model::nalgebra::convert(0.005793775497868747);
-        let k23: Real = ::dh_model::nalgebra::convert(0.5);
-        let k24: Real = ::dh_model::nalgebra::convert(2.0);
-        let k25: Real = ::dh_model::nalgebra::convert(0.014653732538);
-        let k26: Real = ::dh_model::nalgebra::convert(0.067870631425);
-        let k27: Real = ::dh_model::nalgebra::convert(0.0015152444733270301);
-        let k28: Real = ::dh_model::nalgebra::convert(0.004600245517563105);
-        let k29: Real = ::dh_model::nalgebra::convert(0.0021640520520981297);
-        let k30: Real = ::dh_model::nalgebra::convert(0.02713315926393551);
-        let k31: Real = ::dh_model::nalgebra::convert(0.054620354344549385);
-        let k32: Real = ::dh_model::nalgebra::convert(0.006158660076785224);
-        let k33: Real = ::dh_model::nalgebra::convert(0.165);
-        let k34: Real = ::dh_model::nalgebra::convert(0.768);
-        let k35: Real = ::dh_model::nalgebra::convert(0.49008027465000004);
-        let k36: Real = ::dh_model::nalgebra::convert(1.720683553603);
-        let k37: Real = ::dh_model::nalgebra::convert(0.13876407268546087);
-        let k38: Real = ::dh_model::nalgebra::convert(0.0039053550262761003);
-        let k39: Real = ::dh_model::nalgebra::convert(0.0016444875773692705);
-        let k40: Real = ::dh_model::nalgebra::convert(0.6325240572528141);
-        let k41: Real = ::dh_model::nalgebra::convert(0.540829284939183);
-        let k42: Real = ::dh_model::nalgebra::convert(0.684157959872);
-        let k43: Real = ::dh_model::nalgebra::convert(0.028227094878000014);
-        let k44: Real = ::dh_model::nalgebra::convert(0.00012191242095074308);
-        let k45: Real = ::dh_model::nalgebra::convert(0.005487648106562256);
-        let k46: Real = ::dh_model::nalgebra::convert(0.004377257121839584);
-        let k47: Real = ::dh_model::nalgebra::convert(0.12445520614822148);
-        let k48: Real = ::dh_model::nalgebra::convert(0.011595864095166067);
-        let k49: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
-        let k50: Real = ::dh_model::nalgebra::convert(0.632);
-        let k51: Real = ::dh_model::nalgebra::convert(0.865168083615255);
-        let k52: Real = ::dh_model::nalgebra::convert(4.0);
-        let k53: Real = ::dh_model::nalgebra::convert(0.00484188755704246);
-        let k54: Real = ::dh_model::nalgebra::convert(0.001580434873263008);
-        let k55: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
-        let k56: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let q7 = Value(q[6]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let qd7 = Value(qd[6]);
+        let k0: Value<Real> = Value::constant(0.0031274395439999996);
+        let k1: Value<Real> = Value::constant(0.007735484874);
+        let k2: Value<Real> = Value::constant(0.000882995137616232);
+        let k3: Value<Real> = Value::constant(0.000844785780265778);
+        let k4: Value<Real> = Value::constant(0.107);
+        let k5: Value<Real> = Value::constant(0.088);
+        let k6: Value<Real> = Value::constant(0.004909651967360946);
+        let k7: Value<Real> = Value::constant(0.384);
+        let k8: Value<Real> = Value::constant(0.0825);
+        let k9: Value<Real> = Value::constant(0.316);
+        let k10: Value<Real> = Value::constant(0.000790217436631504);
+        let k11: Value<Real> = Value::constant(0.001210471889260615);
+        let k12: Value<Real> = Value::constant(0.176);
+        let k13: Value<Real> = Value::constant(0.16496755269500002);
+        let k14: Value<Real> = Value::constant(0.005511034382675315);
+        let k15: Value<Real> = Value::constant(0.00242094377852123);
+        let k16: Value<Real> = Value::constant(0.00010375891721868492);
+        let k17: Value<Real> = Value::constant(0.000395108718315752);
+        let k18: Value<Real> = Value::constant(0.000093569097314605);
+        let k19: Value<Real> = Value::constant(0.06883270556900001);
+        let k20: Value<Real> = Value::constant(0.030389507210667303);
+        let k21: Value<Real> = Value::constant(0.004025528436853144);
+        let k22: Value<Real> = Value::constant(0.005793775497868747);
+        let k23: Value<Real> = Value::constant(0.5);
+        let k24: Value<Real> = Value::constant(2.0);
+        let k25: Value<Real> = Value::constant(0.014653732538);
+        let k26: Value<Real> = Value::constant(0.067870631425);
+        let k27: Value<Real> = Value::constant(0.0015152444733270301);
+        let k28: Value<Real> = Value::constant(0.004600245517563105);
+        let k29: Value<Real> = Value::constant(0.0021640520520981297);
+        let k30: Value<Real> = Value::constant(0.02713315926393551);
+        let k31: Value<Real> = Value::constant(0.054620354344549385);
+        let k32: Value<Real> = Value::constant(0.006158660076785224);
+        let k33: Value<Real> = Value::constant(0.165);
+        let k34: Value<Real> = Value::constant(0.768);
+        let k35: Value<Real> = Value::constant(0.49008027465000004);
+        let k36: Value<Real> = Value::constant(1.720683553603);
+        let k37: Value<Real> = Value::constant(0.13876407268546087);
+        let k38: Value<Real> = Value::constant(0.0039053550262761003);
+        let k39: Value<Real> = Value::constant(0.0016444875773692705);
+        let k40: Value<Real> = Value::constant(0.6325240572528141);
+        let k41: Value<Real> = Value::constant(0.540829284939183);
+        let k42: Value<Real> = Value::constant(0.684157959872);
+        let k43: Value<Real> = Value::constant(0.028227094878000014);
+        let k44: Value<Real> = Value::constant(0.00012191242095074308);
+        let k45: Value<Real> = Value::constant(0.005487648106562256);
+        let k46: Value<Real> = Value::constant(0.004377257121839584);
+        let k47: Value<Real> = Value::constant(0.12445520614822148);
+        let k48: Value<Real> = Value::constant(0.011595864095166067);
+        let k49: Value<Real> = Value::constant(0.00398335888393552);
+        let k50: Value<Real> = Value::constant(0.632);
+        let k51: Value<Real> = Value::constant(0.865168083615255);
+        let k52: Value<Real> = Value::constant(4.0);
+        let k53: Value<Real> = Value::constant(0.00484188755704246);
+        let k54: Value<Real> = Value::constant(0.001580434873263008);
+        let k55: Value<Real> = Value::constant(0.01026110182100817);
+        let k56: Value<Real> = Value::constant(0.0007689361029464);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -1733,54 +1739,54 @@ impl ::dh_model::Robot<7> for Panda {
             7,
         >::from_row_slice(
             &[
-                cm11,
-                cm12,
-                cm13,
-                cm14,
-                cm15,
-                cm16,
-                cm17,
-                cm21,
-                cm22,
-                cm23,
-                cm24,
-                cm25,
-                cm26,
-                cm27,
-                cm31,
-                cm32,
-                cm33,
-                cm34,
-                cm35,
-                cm36,
-                cm37,
-                cm41,
-                cm42,
-                cm43,
-                cm44,
-                cm45,
-                cm46,
-                cm47,
-                cm51,
-                cm52,
-                cm53,
-                cm54,
-                cm55,
-                cm56,
-                cm57,
-                cm61,
-                cm62,
-                cm63,
-                cm64,
-                cm65,
-                cm66,
-                cm67,
-                cm71,
-                cm72,
-                cm73,
-                cm74,
-                cm75,
-                cm76,
+                cm11.get(),
+                cm12.get(),
+                cm13.get(),
+                cm14.get(),
+                cm15.get(),
+                cm16.get(),
+                cm17.get(),
+                cm21.get(),
+                cm22.get(),
+                cm23.get(),
+                cm24.get(),
+                cm25.get(),
+                cm26.get(),
+                cm27.get(),
+                cm31.get(),
+                cm32.get(),
+                cm33.get(),
+                cm34.get(),
+                cm35.get(),
+                cm36.get(),
+                cm37.get(),
+                cm41.get(),
+                cm42.get(),
+                cm43.get(),
+                cm44.get(),
+                cm45.get(),
+                cm46.get(),
+                cm47.get(),
+                cm51.get(),
+                cm52.get(),
+                cm53.get(),
+                cm54.get(),
+                cm55.get(),
+                cm56.get(),
+                cm57.get(),
+                cm61.get(),
+                cm62.get(),
+                cm63.get(),
+                cm64.get(),
+                cm65.get(),
+                cm66.get(),
+                cm67.get(),
+                cm71.get(),
+                cm72.get(),
+                cm73.get(),
+                cm74.get(),
+                cm75.get(),
+                cm76.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
             ],
         )
@@ -1791,30 +1797,31 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SVector<Real, 7> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let q7 = q[6];
-        let k0: Real = ::dh_model::nalgebra::convert(9.81);
-        let k1: Real = ::dh_model::nalgebra::convert(0.030680181926639998);
-        let k2: Real = ::dh_model::nalgebra::convert(0.07588510661394);
-        let k3: Real = ::dh_model::nalgebra::convert(0.06883270556900001);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0031274395439999996);
-        let k5: Real = ::dh_model::nalgebra::convert(0.007735484874);
-        let k6: Real = ::dh_model::nalgebra::convert(0.16496755269500002);
-        let k7: Real = ::dh_model::nalgebra::convert(0.067870631425);
-        let k8: Real = ::dh_model::nalgebra::convert(0.014653732538);
-        let k9: Real = ::dh_model::nalgebra::convert(16.87990566084543);
-        let k10: Real = ::dh_model::nalgebra::convert(4.8076874943165);
-        let k11: Real = ::dh_model::nalgebra::convert(1.720683553603);
-        let k12: Real = ::dh_model::nalgebra::convert(0.49008027465000004);
-        let k13: Real = ::dh_model::nalgebra::convert(0.27690780075318017);
-        let k14: Real = ::dh_model::nalgebra::convert(6.711589586344321);
-        let k15: Real = ::dh_model::nalgebra::convert(0.01993386669246);
-        let k16: Real = ::dh_model::nalgebra::convert(30.453575826852717);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let q7 = Value(q[6]);
+        let k0: Value<Real> = Value::constant(9.81);
+        let k1: Value<Real> = Value::constant(0.030680181926639998);
+        let k2: Value<Real> = Value::constant(0.07588510661394);
+        let k3: Value<Real> = Value::constant(0.06883270556900001);
+        let k4: Value<Real> = Value::constant(0.0031274395439999996);
+        let k5: Value<Real> = Value::constant(0.007735484874);
+        let k6: Value<Real> = Value::constant(0.16496755269500002);
+        let k7: Value<Real> = Value::constant(0.067870631425);
+        let k8: Value<Real> = Value::constant(0.014653732538);
+        let k9: Value<Real> = Value::constant(16.87990566084543);
+        let k10: Value<Real> = Value::constant(4.8076874943165);
+        let k11: Value<Real> = Value::constant(1.720683553603);
+        let k12: Value<Real> = Value::constant(0.49008027465000004);
+        let k13: Value<Real> = Value::constant(0.27690780075318017);
+        let k14: Value<Real> = Value::constant(6.711589586344321);
+        let k15: Value<Real> = Value::constant(0.01993386669246);
+        let k16: Value<Real> = Value::constant(30.453575826852717);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -1852,7 +1859,9 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::nalgebra::SVector::<
             Real,
             7,
-        >::from_column_slice(&[g1, g2, g3, g4, g5, g6, g7])
+        >::from_column_slice(
+            &[g1.get(), g2.get(), g3.get(), g4.get(), g5.get(), g6.get(), g7.get()],
+        )
     }
     /// Straight-line code: 307 additions, 320 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -1862,82 +1871,83 @@ impl ::dh_model::Robot<7> for Panda {
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
         qdd: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SVector<Real, 7> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let q7 = q[6];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let qd7 = qd[6];
-        let qdd1 = qdd[0];
-        let qdd2 = qdd[1];
-        let qdd3 = qdd[2];
-        let qdd4 = qdd[3];
-        let qdd5 = qdd[4];
-        let qdd6 = qdd[5];
-        let qdd7 = qdd[6];
-        let k0: Real = ::dh_model::nalgebra::convert(9.81);
-        let k1: Real = ::dh_model::nalgebra::convert(0.316);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k3: Real = ::dh_model::nalgebra::convert(0.384);
-        let k4: Real = ::dh_model::nalgebra::convert(0.088);
-        let k5: Real = ::dh_model::nalgebra::convert(0.107);
-        let k6: Real = ::dh_model::nalgebra::convert(0.007735484874);
-        let k7: Real = ::dh_model::nalgebra::convert(0.0031274395439999996);
-        let k8: Real = ::dh_model::nalgebra::convert(0.004909651967360946);
-        let k9: Real = ::dh_model::nalgebra::convert(0.000882995137616232);
-        let k10: Real = ::dh_model::nalgebra::convert(0.00242094377852123);
-        let k11: Real = ::dh_model::nalgebra::convert(0.000844785780265778);
-        let k12: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
-        let k13: Real = ::dh_model::nalgebra::convert(0.0024887081888397156);
-        let k14: Real = ::dh_model::nalgebra::convert(0.16496755269500002);
-        let k15: Real = ::dh_model::nalgebra::convert(0.06883270556900001);
-        let k16: Real = ::dh_model::nalgebra::convert(0.030389507210667303);
-        let k17: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
-        let k18: Real = ::dh_model::nalgebra::convert(0.0008841235305078014);
-        let k19: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
-        let k20: Real = ::dh_model::nalgebra::convert(0.005511034382675315);
-        let k21: Real = ::dh_model::nalgebra::convert(0.031273630741175104);
-        let k22: Real = ::dh_model::nalgebra::convert(0.014653732538);
-        let k23: Real = ::dh_model::nalgebra::convert(0.067870631425);
-        let k24: Real = ::dh_model::nalgebra::convert(0.02713315926393551);
-        let k25: Real = ::dh_model::nalgebra::convert(0.0021640520520981297);
-        let k26: Real = ::dh_model::nalgebra::convert(0.02423084713388208);
-        let k27: Real = ::dh_model::nalgebra::convert(0.004600245517563105);
-        let k28: Real = ::dh_model::nalgebra::convert(0.0015152444733270301);
-        let k29: Real = ::dh_model::nalgebra::convert(0.0029023121300534305);
-        let k30: Real = ::dh_model::nalgebra::convert(0.49008027465000004);
-        let k31: Real = ::dh_model::nalgebra::convert(1.720683553603);
-        let k32: Real = ::dh_model::nalgebra::convert(0.6325240572528141);
-        let k33: Real = ::dh_model::nalgebra::convert(0.0016444875773692705);
-        let k34: Real = ::dh_model::nalgebra::convert(0.540829284939183);
-        let k35: Real = ::dh_model::nalgebra::convert(0.0039053550262761003);
-        let k36: Real = ::dh_model::nalgebra::convert(0.13876407268546087);
-        let k37: Real = ::dh_model::nalgebra::convert(0.0916947723136311);
-        let k38: Real = ::dh_model::nalgebra::convert(0.028227094878000014);
-        let k39: Real = ::dh_model::nalgebra::convert(0.684157959872);
-        let k40: Real = ::dh_model::nalgebra::convert(0.12445520614822148);
-        let k41: Real = ::dh_model::nalgebra::convert(0.005487648106562256);
-        let k42: Real = ::dh_model::nalgebra::convert(0.004377257121839584);
-        let k43: Real = ::dh_model::nalgebra::convert(0.011595864095166067);
-        let k44: Real = ::dh_model::nalgebra::convert(0.00012191242095074308);
-        let k45: Real = ::dh_model::nalgebra::convert(0.11285934205305541);
-        let k46: Real = ::dh_model::nalgebra::convert(1.0357790547533403);
-        let k47: Real = ::dh_model::nalgebra::convert(0.01993386669246);
-        let k48: Real = ::dh_model::nalgebra::convert(30.453575826852717);
-        let k49: Real = ::dh_model::nalgebra::convert(0.9896232897634765);
-        let k50: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
-        let k51: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
-        let k52: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
-        let k53: Real = ::dh_model::nalgebra::convert(0.0373374484894064);
-        let k54: Real = ::dh_model::nalgebra::convert(0.046155764989863846);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let q7 = Value(q[6]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let qd7 = Value(qd[6]);
+        let qdd1 = Value(qdd[0]);
+        let qdd2 = Value(qdd[1]);
+        let qdd3 = Value(qdd[2]);
+        let qdd4 = Value(qdd[3]);
+        let qdd5 = Value(qdd[4]);
+        let qdd6 = Value(qdd[5]);
+        let qdd7 = Value(qdd[6]);
+        let k0: Value<Real> = Value::constant(9.81);
+        let k1: Value<Real> = Value::constant(0.316);
+        let k2: Value<Real> = Value::constant(0.0825);
+        let k3: Value<Real> = Value::constant(0.384);
+        let k4: Value<Real> = Value::constant(0.088);
+        let k5: Value<Real> = Value::constant(0.107);
+        let k6: Value<Real> = Value::constant(0.007735484874);
+        let k7: Value<Real> = Value::constant(0.0031274395439999996);
+        let k8: Value<Real> = Value::constant(0.004909651967360946);
+        let k9: Value<Real> = Value::constant(0.000882995137616232);
+        let k10: Value<Real> = Value::constant(0.00242094377852123);
+        let k11: Value<Real> = Value::constant(0.000844785780265778);
+        let k12: Value<Real> = Value::constant(0.000395108718315752);
+        let k13: Value<Real> = Value::constant(0.0024887081888397156);
+        let k14: Value<Real> = Value::constant(0.16496755269500002);
+        let k15: Value<Real> = Value::constant(0.06883270556900001);
+        let k16: Value<Real> = Value::constant(0.030389507210667303);
+        let k17: Value<Real> = Value::constant(0.000093569097314605);
+        let k18: Value<Real> = Value::constant(0.0008841235305078014);
+        let k19: Value<Real> = Value::constant(0.00010375891721868492);
+        let k20: Value<Real> = Value::constant(0.005511034382675315);
+        let k21: Value<Real> = Value::constant(0.031273630741175104);
+        let k22: Value<Real> = Value::constant(0.014653732538);
+        let k23: Value<Real> = Value::constant(0.067870631425);
+        let k24: Value<Real> = Value::constant(0.02713315926393551);
+        let k25: Value<Real> = Value::constant(0.0021640520520981297);
+        let k26: Value<Real> = Value::constant(0.02423084713388208);
+        let k27: Value<Real> = Value::constant(0.004600245517563105);
+        let k28: Value<Real> = Value::constant(0.0015152444733270301);
+        let k29: Value<Real> = Value::constant(0.0029023121300534305);
+        let k30: Value<Real> = Value::constant(0.49008027465000004);
+        let k31: Value<Real> = Value::constant(1.720683553603);
+        let k32: Value<Real> = Value::constant(0.6325240572528141);
+        let k33: Value<Real> = Value::constant(0.0016444875773692705);
+        let k34: Value<Real> = Value::constant(0.540829284939183);
+        let k35: Value<Real> = Value::constant(0.0039053550262761003);
+        let k36: Value<Real> = Value::constant(0.13876407268546087);
+        let k37: Value<Real> = Value::constant(0.0916947723136311);
+        let k38: Value<Real> = Value::constant(0.028227094878000014);
+        let k39: Value<Real> = Value::constant(0.684157959872);
+        let k40: Value<Real> = Value::constant(0.12445520614822148);
+        let k41: Value<Real> = Value::constant(0.005487648106562256);
+        let k42: Value<Real> = Value::constant(0.004377257121839584);
+        let k43: Value<Real> = Value::constant(0.011595864095166067);
+        let k44: Value<Real> = Value::constant(0.00012191242095074308);
+        let k45: Value<Real> = Value::constant(0.11285934205305541);
+        let k46: Value<Real> = Value::constant(1.0357790547533403);
+        let k47: Value<Real> = Value::constant(0.01993386669246);
+        let k48: Value<Real> = Value::constant(30.453575826852717);
+        let k49: Value<Real> = Value::constant(0.9896232897634765);
+        let k50: Value<Real> = Value::constant(0.00398335888393552);
+        let k51: Value<Real> = Value::constant(0.0007689361029464);
+        let k52: Value<Real> = Value::constant(0.01026110182100817);
+        let k53: Value<Real> = Value::constant(0.0373374484894064);
+        let k54: Value<Real> = Value::constant(0.046155764989863846);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -2115,7 +2125,17 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::nalgebra::SVector::<
             Real,
             7,
-        >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6, tau7])
+        >::from_column_slice(
+            &[
+                tau1.get(),
+                tau2.get(),
+                tau3.get(),
+                tau4.get(),
+                tau5.get(),
+                tau6.get(),
+                tau7.get(),
+            ],
+        )
     }
     /// Straight-line code: 596 additions, 675 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -2125,96 +2145,97 @@ impl ::dh_model::Robot<7> for Panda {
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
         tau: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 7>> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let q7 = q[6];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let qd7 = qd[6];
-        let tau1 = tau[0];
-        let tau2 = tau[1];
-        let tau3 = tau[2];
-        let tau4 = tau[3];
-        let tau5 = tau[4];
-        let tau6 = tau[5];
-        let tau7 = tau[6];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0031274395439999996);
-        let k1: Real = ::dh_model::nalgebra::convert(0.007735484874);
-        let k2: Real = ::dh_model::nalgebra::convert(0.000882995137616232);
-        let k3: Real = ::dh_model::nalgebra::convert(0.000844785780265778);
-        let k4: Real = ::dh_model::nalgebra::convert(0.107);
-        let k5: Real = ::dh_model::nalgebra::convert(0.088);
-        let k6: Real = ::dh_model::nalgebra::convert(0.004909651967360946);
-        let k7: Real = ::dh_model::nalgebra::convert(0.384);
-        let k8: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k9: Real = ::dh_model::nalgebra::convert(0.000790217436631504);
-        let k10: Real = ::dh_model::nalgebra::convert(0.001210471889260615);
-        let k11: Real = ::dh_model::nalgebra::convert(0.176);
-        let k12: Real = ::dh_model::nalgebra::convert(0.16496755269500002);
-        let k13: Real = ::dh_model::nalgebra::convert(0.005511034382675315);
-        let k14: Real = ::dh_model::nalgebra::convert(0.00242094377852123);
-        let k15: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
-        let k16: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
-        let k17: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
-        let k18: Real = ::dh_model::nalgebra::convert(0.06883270556900001);
-        let k19: Real = ::dh_model::nalgebra::convert(0.030389507210667303);
-        let k20: Real = ::dh_model::nalgebra::convert(0.004025528436853144);
-        let k21: Real = ::dh_model::nalgebra::convert(0.005793775497868747);
-        let k22: Real = ::dh_model::nalgebra::convert(0.5);
-        let k23: Real = ::dh_model::nalgebra::convert(2.0);
-        let k24: Real = ::dh_model::nalgebra::convert(0.014653732538);
-        let k25: Real = ::dh_model::nalgebra::convert(0.067870631425);
-        let k26: Real = ::dh_model::nalgebra::convert(0.0015152444733270301);
-        let k27: Real = ::dh_model::nalgebra::convert(0.004600245517563105);
-        let k28: Real = ::dh_model::nalgebra::convert(0.0021640520520981297);
-        let k29: Real = ::dh_model::nalgebra::convert(0.02713315926393551);
-        let k30: Real = ::dh_model::nalgebra::convert(0.054620354344549385);
-        let k31: Real = ::dh_model::nalgebra::convert(0.006158660076785224);
-        let k32: Real = ::dh_model::nalgebra::convert(0.165);
-        let k33: Real = ::dh_model::nalgebra::convert(0.768);
-        let k34: Real = ::dh_model::nalgebra::convert(0.49008027465000004);
-        let k35: Real = ::dh_model::nalgebra::convert(1.720683553603);
-        let k36: Real = ::dh_model::nalgebra::convert(0.13876407268546087);
-        let k37: Real = ::dh_model::nalgebra::convert(0.0039053550262761003);
-        let k38: Real = ::dh_model::nalgebra::convert(0.0016444875773692705);
-        let k39: Real = ::dh_model::nalgebra::convert(0.6325240572528141);
-        let k40: Real = ::dh_model::nalgebra::convert(0.540829284939183);
-        let k41: Real = ::dh_model::nalgebra::convert(0.684157959872);
-        let k42: Real = ::dh_model::nalgebra::convert(0.028227094878000014);
-        let k43: Real = ::dh_model::nalgebra::convert(0.00012191242095074308);
-        let k44: Real = ::dh_model::nalgebra::convert(0.005487648106562256);
-        let k45: Real = ::dh_model::nalgebra::convert(0.004377257121839584);
-        let k46: Real = ::dh_model::nalgebra::convert(0.011595864095166067);
-        let k47: Real = ::dh_model::nalgebra::convert(0.632);
-        let k48: Real = ::dh_model::nalgebra::convert(0.12445520614822148);
-        let k49: Real = ::dh_model::nalgebra::convert(0.316);
-        let k50: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
-        let k51: Real = ::dh_model::nalgebra::convert(0.0373374484894064);
-        let k52: Real = ::dh_model::nalgebra::convert(0.9896232897634765);
-        let k53: Real = ::dh_model::nalgebra::convert(9.81);
-        let k54: Real = ::dh_model::nalgebra::convert(0.0024887081888397156);
-        let k55: Real = ::dh_model::nalgebra::convert(0.0008841235305078014);
-        let k56: Real = ::dh_model::nalgebra::convert(0.031273630741175104);
-        let k57: Real = ::dh_model::nalgebra::convert(0.02423084713388208);
-        let k58: Real = ::dh_model::nalgebra::convert(0.0029023121300534305);
-        let k59: Real = ::dh_model::nalgebra::convert(0.0916947723136311);
-        let k60: Real = ::dh_model::nalgebra::convert(0.11285934205305541);
-        let k61: Real = ::dh_model::nalgebra::convert(0.00796671776787104);
-        let k62: Real = ::dh_model::nalgebra::convert(0.046155764989863846);
-        let k63: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
-        let k64: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
-        let k65: Real = ::dh_model::nalgebra::convert(2.0254023445168166);
-        let k66: Real = ::dh_model::nalgebra::convert(1.0357790547533403);
-        let k67: Real = ::dh_model::nalgebra::convert(30.453575826852717);
-        let k68: Real = ::dh_model::nalgebra::convert(0.01993386669246);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let q7 = Value(q[6]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let qd7 = Value(qd[6]);
+        let tau1 = Value(tau[0]);
+        let tau2 = Value(tau[1]);
+        let tau3 = Value(tau[2]);
+        let tau4 = Value(tau[3]);
+        let tau5 = Value(tau[4]);
+        let tau6 = Value(tau[5]);
+        let tau7 = Value(tau[6]);
+        let k0: Value<Real> = Value::constant(0.0031274395439999996);
+        let k1: Value<Real> = Value::constant(0.007735484874);
+        let k2: Value<Real> = Value::constant(0.000882995137616232);
+        let k3: Value<Real> = Value::constant(0.000844785780265778);
+        let k4: Value<Real> = Value::constant(0.107);
+        let k5: Value<Real> = Value::constant(0.088);
+        let k6: Value<Real> = Value::constant(0.004909651967360946);
+        let k7: Value<Real> = Value::constant(0.384);
+        let k8: Value<Real> = Value::constant(0.0825);
+        let k9: Value<Real> = Value::constant(0.000790217436631504);
+        let k10: Value<Real> = Value::constant(0.001210471889260615);
+        let k11: Value<Real> = Value::constant(0.176);
+        let k12: Value<Real> = Value::constant(0.16496755269500002);
+        let k13: Value<Real> = Value::constant(0.005511034382675315);
+        let k14: Value<Real> = Value::constant(0.00242094377852123);
+        let k15: Value<Real> = Value::constant(0.00010375891721868492);
+        let k16: Value<Real> = Value::constant(0.000395108718315752);
+        let k17: Value<Real> = Value::constant(0.000093569097314605);
+        let k18: Value<Real> = Value::constant(0.06883270556900001);
+        let k19: Value<Real> = Value::constant(0.030389507210667303);
+        let k20: Value<Real> = Value::constant(0.004025528436853144);
+        let k21: Value<Real> = Value::constant(0.005793775497868747);
+        let k22: Value<Real> = Value::constant(0.5);
+        let k23: Value<Real> = Value::constant(2.0);
+        let k24: Value<Real> = Value::constant(0.014653732538);
+        let k25: Value<Real> = Value::constant(0.067870631425);
+        let k26: Value<Real> = Value::constant(0.0015152444733270301);
+        let k27: Value<Real> = Value::constant(0.004600245517563105);
+        let k28: Value<Real> = Value::constant(0.0021640520520981297);
+        let k29: Value<Real> = Value::constant(0.02713315926393551);
+        let k30: Value<Real> = Value::constant(0.054620354344549385);
+        let k31: Value<Real> = Value::constant(0.006158660076785224);
+        let k32: Value<Real> = Value::constant(0.165);
+        let k33: Value<Real> = Value::constant(0.768);
+        let k34: Value<Real> = Value::constant(0.49008027465000004);
+        let k35: Value<Real> = Value::constant(1.720683553603);
+        let k36: Value<Real> = Value::constant(0.13876407268546087);
+        let k37: Value<Real> = Value::constant(0.0039053550262761003);
+        let k38: Value<Real> = Value::constant(0.0016444875773692705);
+        let k39: Value<Real> = Value::constant(0.6325240572528141);
+        let k40: Value<Real> = Value::constant(0.540829284939183);
+        let k41: Value<Real> = Value::constant(0.684157959872);
+        let k42: Value<Real> = Value::constant(0.028227094878000014);
+        let k43: Value<Real> = Value::constant(0.00012191242095074308);
+        let k44: Value<Real> = Value::constant(0.005487648106562256);
+        let k45: Value<Real> = Value::constant(0.004377257121839584);
+        let k46: Value<Real> = Value::constant(0.011595864095166067);
+        let k47: Value<Real> = Value::constant(0.632);
+        let k48: Value<Real> = Value::constant(0.12445520614822148);
+        let k49: Value<Real> = Value::constant(0.316);
+        let k50: Value<Real> = Value::constant(0.00398335888393552);
+        let k51: Value<Real> = Value::constant(0.0373374484894064);
+        let k52: Value<Real> = Value::constant(0.9896232897634765);
+        let k53: Value<Real> = Value::constant(9.81);
+        let k54: Value<Real> = Value::constant(0.0024887081888397156);
+        let k55: Value<Real> = Value::constant(0.0008841235305078014);
+        let k56: Value<Real> = Value::constant(0.031273630741175104);
+        let k57: Value<Real> = Value::constant(0.02423084713388208);
+        let k58: Value<Real> = Value::constant(0.0029023121300534305);
+        let k59: Value<Real> = Value::constant(0.0916947723136311);
+        let k60: Value<Real> = Value::constant(0.11285934205305541);
+        let k61: Value<Real> = Value::constant(0.00796671776787104);
+        let k62: Value<Real> = Value::constant(0.046155764989863846);
+        let k63: Value<Real> = Value::constant(0.0007689361029464);
+        let k64: Value<Real> = Value::constant(0.01026110182100817);
+        let k65: Value<Real> = Value::constant(2.0254023445168166);
+        let k66: Value<Real> = Value::constant(1.0357790547533403);
+        let k67: Value<Real> = Value::constant(30.453575826852717);
+        let k68: Value<Real> = Value::constant(0.01993386669246);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -2346,7 +2367,7 @@ impl ::dh_model::Robot<7> for Panda {
         let x122 = x105 + k48;
         let pivot1 = k23 * ((c2 * s2) * (k49 * (x113 - s3 * x107) - k50 - x114)) + k51
             + k22 * (x122 + k52 + x121 - (c2 * c2 - s2 * s2) * (x121 + k52 - x122));
-        if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x123 = qd1 * s2;
@@ -2520,7 +2541,7 @@ impl ::dh_model::Robot<7> for Panda {
             / pivot1;
         let x264 = pivot1 * x258;
         let pivot2 = k47 * x97 + k66 + k22 * x118 - x120 - x258 * x264;
-        if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x265 = (k49 * (c3 * x111 - x112) + x115 - x259 * x264) / pivot2;
@@ -2534,7 +2555,7 @@ impl ::dh_model::Robot<7> for Panda {
         let x270 = pivot1 * x259;
         let x271 = pivot2 * x265;
         let pivot3 = x105 + k48 - x259 * x270 - x265 * x271;
-        if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x272 = (x94 - x260 * x270 - x266 * x271) / pivot3;
@@ -2545,7 +2566,7 @@ impl ::dh_model::Robot<7> for Panda {
         let x277 = pivot2 * x266;
         let x278 = pivot3 * x272;
         let pivot4 = x83 + k39 - x260 * x276 - x266 * x277 - x272 * x278;
-        if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x279 = (x68 - x261 * x276 - x267 * x277 - x273 * x278) / pivot4;
@@ -2556,7 +2577,7 @@ impl ::dh_model::Robot<7> for Panda {
         let x284 = pivot3 * x273;
         let x285 = pivot4 * x279;
         let pivot5 = x53 + k29 - x261 * x282 - x267 * x283 - x273 * x284 - x279 * x285;
-        if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x286 = (x35 - x262 * x282 - x268 * x283 - x274 * x284 - x280 * x285)
@@ -2570,7 +2591,7 @@ impl ::dh_model::Robot<7> for Panda {
         let x292 = pivot5 * x286;
         let pivot6 = x26 + k19 - x262 * x288 - x268 * x289 - x274 * x290 - x280 * x291
             - x286 * x292;
-        if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x293 = (x7 - x263 * x288 - x269 * x289 - x275 * x290 - x281 * x291
@@ -2578,7 +2599,7 @@ impl ::dh_model::Robot<7> for Panda {
         let pivot7 = -x263 * (pivot1 * x263) + k6 - x269 * (pivot2 * x269)
             - x275 * (pivot3 * x275) - x281 * (pivot4 * x281) - x287 * (pivot5 * x287)
             - x293 * (pivot6 * x293);
-        if !(pivot7 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot7.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x294 = tau2 + k67 * s2 - k68 * c2 + k52 * x130 + k50 * (x127 - x128)
@@ -2602,7 +2623,17 @@ impl ::dh_model::Robot<7> for Panda {
             ::dh_model::nalgebra::SVector::<
                 Real,
                 7,
-            >::from_column_slice(&[qdd1, qdd2, qdd3, qdd4, qdd5, qdd6, qdd7]),
+            >::from_column_slice(
+                &[
+                    qdd1.get(),
+                    qdd2.get(),
+                    qdd3.get(),
+                    qdd4.get(),
+                    qdd5.get(),
+                    qdd6.get(),
+                    qdd7.get(),
+                ],
+            ),
         )
     }
     /// Straight-line code: 129 additions, 186 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
@@ -2612,83 +2643,84 @@ impl ::dh_model::Robot<7> for Panda {
         q: &::dh_model::nalgebra::SVector<Real, 7>,
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> Real {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let q7 = q[6];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let qd7 = qd[6];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k1: Real = ::dh_model::nalgebra::convert(0.316);
-        let k2: Real = ::dh_model::nalgebra::convert(0.384);
-        let k3: Real = ::dh_model::nalgebra::convert(0.107);
-        let k4: Real = ::dh_model::nalgebra::convert(0.088);
-        let k5: Real = ::dh_model::nalgebra::convert(0.004606581888605612);
-        let k6: Real = ::dh_model::nalgebra::convert(0.161197740512);
-        let k7: Real = ::dh_model::nalgebra::convert(0.126729164208);
-        let k8: Real = ::dh_model::nalgebra::convert(0.214708623208);
-        let k9: Real = ::dh_model::nalgebra::convert(0.088844724872);
-        let k10: Real = ::dh_model::nalgebra::convert(0.09850206933);
-        let k11: Real = ::dh_model::nalgebra::convert(0.374644408005);
-        let k12: Real = ::dh_model::nalgebra::convert(0.19076837715);
-        let k13: Real = ::dh_model::nalgebra::convert(1.7939475);
-        let k14: Real = ::dh_model::nalgebra::convert(0.05034347249);
-        let k15: Real = ::dh_model::nalgebra::convert(0.014653732538);
-        let k16: Real = ::dh_model::nalgebra::convert(0.047121686402);
-        let k17: Real = ::dh_model::nalgebra::convert(0.023526756935);
-        let k18: Real = ::dh_model::nalgebra::convert(0.10024161669500001);
-        let k19: Real = ::dh_model::nalgebra::convert(0.017527158935000002);
-        let k20: Real = ::dh_model::nalgebra::convert(0.612973);
-        let k21: Real = ::dh_model::nalgebra::convert(0.0031274395439999996);
-        let k22: Real = ::dh_model::nalgebra::convert(0.007735484874);
-        let k23: Real = ::dh_model::nalgebra::convert(0.8332775);
-        let k24: Real = ::dh_model::nalgebra::convert(0.033394905366);
-        let k25: Real = ::dh_model::nalgebra::convert(0.367761);
-        let k26: Real = ::dh_model::nalgebra::convert(0.5);
-        let k27: Real = ::dh_model::nalgebra::convert(0.026534991901690206);
-        let k28: Real = ::dh_model::nalgebra::convert(0.01026110182100817);
-        let k29: Real = ::dh_model::nalgebra::convert(0.0007689361029464);
-        let k30: Real = ::dh_model::nalgebra::convert(0.00398335888393552);
-        let k31: Real = ::dh_model::nalgebra::convert(0.00850351162402155);
-        let k32: Real = ::dh_model::nalgebra::convert(0.028124284712194955);
-        let k33: Real = ::dh_model::nalgebra::convert(0.05649492601407083);
-        let k34: Real = ::dh_model::nalgebra::convert(0.005487648106562256);
-        let k35: Real = ::dh_model::nalgebra::convert(0.008248333140675744);
-        let k36: Real = ::dh_model::nalgebra::convert(0.05287838199960611);
-        let k37: Real = ::dh_model::nalgebra::convert(0.004377257121839584);
-        let k38: Real = ::dh_model::nalgebra::convert(0.01824920229252011);
-        let k39: Real = ::dh_model::nalgebra::convert(0.0039053550262761003);
-        let k40: Real = ::dh_model::nalgebra::convert(0.06767727025085991);
-        let k41: Real = ::dh_model::nalgebra::convert(0.02771584317362585);
-        let k42: Real = ::dh_model::nalgebra::convert(0.0016444875773692705);
-        let k43: Real = ::dh_model::nalgebra::convert(0.03239943042445132);
-        let k44: Real = ::dh_model::nalgebra::convert(0.0775861490525396);
-        let k45: Real = ::dh_model::nalgebra::convert(0.03942757095803552);
-        let k46: Real = ::dh_model::nalgebra::convert(0.004600245517563105);
-        let k47: Real = ::dh_model::nalgebra::convert(0.0015152444733270301);
-        let k48: Real = ::dh_model::nalgebra::convert(0.0021640520520981297);
-        let k49: Real = ::dh_model::nalgebra::convert(0.03146037232526039);
-        let k50: Real = ::dh_model::nalgebra::convert(0.010869510762828563);
-        let k51: Real = ::dh_model::nalgebra::convert(0.0024804603581707893);
-        let k52: Real = ::dh_model::nalgebra::convert(0.00010375891721868492);
-        let k53: Real = ::dh_model::nalgebra::convert(0.001524110902883315);
-        let k54: Real = ::dh_model::nalgebra::convert(0.000093569097314605);
-        let k55: Real = ::dh_model::nalgebra::convert(0.01056776613310695);
-        let k56: Real = ::dh_model::nalgebra::convert(0.011794560230238949);
-        let k57: Real = ::dh_model::nalgebra::convert(0.014045526761273585);
-        let k58: Real = ::dh_model::nalgebra::convert(0.000844785780265778);
-        let k59: Real = ::dh_model::nalgebra::convert(0.000395108718315752);
-        let k60: Real = ::dh_model::nalgebra::convert(0.011624582982752355);
-        let k61: Real = ::dh_model::nalgebra::convert(0.000882995137616232);
-        let k62: Real = ::dh_model::nalgebra::convert(0.004909651967360946);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let q7 = Value(q[6]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let qd7 = Value(qd[6]);
+        let k0: Value<Real> = Value::constant(0.0825);
+        let k1: Value<Real> = Value::constant(0.316);
+        let k2: Value<Real> = Value::constant(0.384);
+        let k3: Value<Real> = Value::constant(0.107);
+        let k4: Value<Real> = Value::constant(0.088);
+        let k5: Value<Real> = Value::constant(0.004606581888605612);
+        let k6: Value<Real> = Value::constant(0.161197740512);
+        let k7: Value<Real> = Value::constant(0.126729164208);
+        let k8: Value<Real> = Value::constant(0.214708623208);
+        let k9: Value<Real> = Value::constant(0.088844724872);
+        let k10: Value<Real> = Value::constant(0.09850206933);
+        let k11: Value<Real> = Value::constant(0.374644408005);
+        let k12: Value<Real> = Value::constant(0.19076837715);
+        let k13: Value<Real> = Value::constant(1.7939475);
+        let k14: Value<Real> = Value::constant(0.05034347249);
+        let k15: Value<Real> = Value::constant(0.014653732538);
+        let k16: Value<Real> = Value::constant(0.047121686402);
+        let k17: Value<Real> = Value::constant(0.023526756935);
+        let k18: Value<Real> = Value::constant(0.10024161669500001);
+        let k19: Value<Real> = Value::constant(0.017527158935000002);
+        let k20: Value<Real> = Value::constant(0.612973);
+        let k21: Value<Real> = Value::constant(0.0031274395439999996);
+        let k22: Value<Real> = Value::constant(0.007735484874);
+        let k23: Value<Real> = Value::constant(0.8332775);
+        let k24: Value<Real> = Value::constant(0.033394905366);
+        let k25: Value<Real> = Value::constant(0.367761);
+        let k26: Value<Real> = Value::constant(0.5);
+        let k27: Value<Real> = Value::constant(0.026534991901690206);
+        let k28: Value<Real> = Value::constant(0.01026110182100817);
+        let k29: Value<Real> = Value::constant(0.0007689361029464);
+        let k30: Value<Real> = Value::constant(0.00398335888393552);
+        let k31: Value<Real> = Value::constant(0.00850351162402155);
+        let k32: Value<Real> = Value::constant(0.028124284712194955);
+        let k33: Value<Real> = Value::constant(0.05649492601407083);
+        let k34: Value<Real> = Value::constant(0.005487648106562256);
+        let k35: Value<Real> = Value::constant(0.008248333140675744);
+        let k36: Value<Real> = Value::constant(0.05287838199960611);
+        let k37: Value<Real> = Value::constant(0.004377257121839584);
+        let k38: Value<Real> = Value::constant(0.01824920229252011);
+        let k39: Value<Real> = Value::constant(0.0039053550262761003);
+        let k40: Value<Real> = Value::constant(0.06767727025085991);
+        let k41: Value<Real> = Value::constant(0.02771584317362585);
+        let k42: Value<Real> = Value::constant(0.0016444875773692705);
+        let k43: Value<Real> = Value::constant(0.03239943042445132);
+        let k44: Value<Real> = Value::constant(0.0775861490525396);
+        let k45: Value<Real> = Value::constant(0.03942757095803552);
+        let k46: Value<Real> = Value::constant(0.004600245517563105);
+        let k47: Value<Real> = Value::constant(0.0015152444733270301);
+        let k48: Value<Real> = Value::constant(0.0021640520520981297);
+        let k49: Value<Real> = Value::constant(0.03146037232526039);
+        let k50: Value<Real> = Value::constant(0.010869510762828563);
+        let k51: Value<Real> = Value::constant(0.0024804603581707893);
+        let k52: Value<Real> = Value::constant(0.00010375891721868492);
+        let k53: Value<Real> = Value::constant(0.001524110902883315);
+        let k54: Value<Real> = Value::constant(0.000093569097314605);
+        let k55: Value<Real> = Value::constant(0.01056776613310695);
+        let k56: Value<Real> = Value::constant(0.011794560230238949);
+        let k57: Value<Real> = Value::constant(0.014045526761273585);
+        let k58: Value<Real> = Value::constant(0.000844785780265778);
+        let k59: Value<Real> = Value::constant(0.000395108718315752);
+        let k60: Value<Real> = Value::constant(0.011624582982752355);
+        let k61: Value<Real> = Value::constant(0.000882995137616232);
+        let k62: Value<Real> = Value::constant(0.004909651967360946);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -2763,7 +2795,7 @@ impl ::dh_model::Robot<7> for Panda {
                     + (x17 * (k57 * x17 - k58 * x19 - k59 * x18)
                         + x18 * (k60 * x18 - k61 * x19 - k59 * x17)
                         + x19 * (k62 * x19 - k58 * x17 - k61 * x18)));
-        kinetic
+        kinetic.get()
     }
     /// Straight-line code: 26 additions, 36 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -2771,32 +2803,33 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> Real {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let q7 = q[6];
-        let k0: Real = ::dh_model::nalgebra::convert(0.316);
-        let k1: Real = ::dh_model::nalgebra::convert(0.333);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0825);
-        let k3: Real = ::dh_model::nalgebra::convert(8.08451866357272);
-        let k4: Real = ::dh_model::nalgebra::convert(28.898192660219998);
-        let k5: Real = ::dh_model::nalgebra::convert(0.01993386669246);
-        let k6: Real = ::dh_model::nalgebra::convert(0.2769078007531801);
-        let k7: Real = ::dh_model::nalgebra::convert(0.87156675099432);
-        let k8: Real = ::dh_model::nalgebra::convert(35.19724995);
-        let k9: Real = ::dh_model::nalgebra::convert(3.2129978989254298);
-        let k10: Real = ::dh_model::nalgebra::convert(1.8714377798415);
-        let k11: Real = ::dh_model::nalgebra::convert(0.66581089427925);
-        let k12: Real = ::dh_model::nalgebra::convert(0.14375311619778);
-        let k13: Real = ::dh_model::nalgebra::convert(35.59090563);
-        let k14: Real = ::dh_model::nalgebra::convert(0.384);
-        let k15: Real = ::dh_model::nalgebra::convert(1.61833169193795);
-        let k16: Real = ::dh_model::nalgebra::convert(0.67524884163189);
-        let k17: Real = ::dh_model::nalgebra::convert(0.07588510661394);
-        let k18: Real = ::dh_model::nalgebra::convert(0.030680181926639998);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let q7 = Value(q[6]);
+        let k0: Value<Real> = Value::constant(0.316);
+        let k1: Value<Real> = Value::constant(0.333);
+        let k2: Value<Real> = Value::constant(0.0825);
+        let k3: Value<Real> = Value::constant(8.08451866357272);
+        let k4: Value<Real> = Value::constant(28.898192660219998);
+        let k5: Value<Real> = Value::constant(0.01993386669246);
+        let k6: Value<Real> = Value::constant(0.2769078007531801);
+        let k7: Value<Real> = Value::constant(0.87156675099432);
+        let k8: Value<Real> = Value::constant(35.19724995);
+        let k9: Value<Real> = Value::constant(3.2129978989254298);
+        let k10: Value<Real> = Value::constant(1.8714377798415);
+        let k11: Value<Real> = Value::constant(0.66581089427925);
+        let k12: Value<Real> = Value::constant(0.14375311619778);
+        let k13: Value<Real> = Value::constant(35.59090563);
+        let k14: Value<Real> = Value::constant(0.384);
+        let k15: Value<Real> = Value::constant(1.61833169193795);
+        let k16: Value<Real> = Value::constant(0.67524884163189);
+        let k17: Value<Real> = Value::constant(0.07588510661394);
+        let k18: Value<Real> = Value::constant(0.030680181926639998);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -2816,6 +2849,6 @@ impl ::dh_model::Robot<7> for Panda {
             - k10 * x4 + k11 * x7 - k12 * x6 + k13 * (x3 + k14 * x5 - k2 * x4) + k15 * x8
             - k16 * (c6 * x5 - s6 * x6) + k17 * (c7 * x8 - s7 * x7)
             - k18 * (-c7 * x7 - s7 * x8);
-        potential
+        potential.get()
     }
 }

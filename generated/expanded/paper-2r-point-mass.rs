@@ -46,21 +46,22 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.2032);
-        let k1: Real = ::dh_model::nalgebra::convert(0.17526);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.2032);
+        let k1: Value<Real> = Value::constant(0.17526);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         ::dh_model::nalgebra::Matrix4::new(
-            c12,
-            -s12,
+            c12.get(),
+            (-s12).get(),
             ::dh_model::nalgebra::zero::<Real>(),
-            k0 * c1 + k1 * c12,
-            s12,
-            c12,
+            (k0 * c1 + k1 * c12).get(),
+            s12.get(),
+            c12.get(),
             ::dh_model::nalgebra::zero::<Real>(),
-            k0 * s1 + k1 * s12,
+            (k0 * s1 + k1 * s12).get(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::one::<Real>(),
@@ -77,22 +78,23 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.2032);
-        let k1: Real = ::dh_model::nalgebra::convert(0.17526);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.2032);
+        let k1: Value<Real> = Value::constant(0.17526);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         [
             ::dh_model::nalgebra::Matrix4::new(
-                c1,
-                -s1,
+                c1.get(),
+                (-s1).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                k0 * c1,
-                s1,
-                c1,
+                (k0 * c1).get(),
+                s1.get(),
+                c1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                k0 * s1,
+                (k0 * s1).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -103,14 +105,14 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                c12,
-                -s12,
+                c12.get(),
+                (-s12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                k0 * c1 + k1 * c12,
-                s12,
-                c12,
+                (k0 * c1 + k1 * c12).get(),
+                s12.get(),
+                c12.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                k0 * s1 + k1 * s12,
+                (k0 * s1 + k1 * s12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -128,12 +130,13 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.2032);
-        let k1: Real = ::dh_model::nalgebra::convert(0.17526);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.2032);
+        let k1: Value<Real> = Value::constant(0.17526);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let x2 = k0 * c1 + k1 * c12;
         let x3 = k0 * s1 + k1 * s12;
         ::dh_model::nalgebra::SMatrix::<
@@ -142,10 +145,10 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             2,
         >::from_row_slice(
             &[
-                -x3,
-                k0 * s1 - x3,
-                x2,
-                x2 - k0 * c1,
+                (-x3).get(),
+                (k0 * s1 - x3).get(),
+                x2.get(),
+                (x2 - k0 * c1).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -168,24 +171,25 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.2032);
-        let k1: Real = ::dh_model::nalgebra::convert(0.17526);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.2032);
+        let k1: Value<Real> = Value::constant(0.17526);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let x2 = k0 * c1 + k1 * c12;
         let x3 = k0 * s1 + k1 * s12;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                c12,
-                -s12,
+                c12.get(),
+                (-s12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x2,
-                s12,
-                c12,
+                x2.get(),
+                s12.get(),
+                c12.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x3,
+                x3.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -201,10 +205,10 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
                 2,
             >::from_row_slice(
                 &[
-                    -x3,
-                    k0 * s1 - x3,
-                    x2,
-                    x2 - k0 * c1,
+                    (-x3).get(),
+                    (k0 * s1 - x3).get(),
+                    x2.get(),
+                    (x2 - k0 * c1).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -223,16 +227,20 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
-        let k1: Real = ::dh_model::nalgebra::convert(0.001228642704);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0028490265599999997);
-        let k3: Real = ::dh_model::nalgebra::convert(0.003747347344);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.0014245132799999998);
+        let k1: Value<Real> = Value::constant(0.001228642704);
+        let k2: Value<Real> = Value::constant(0.0028490265599999997);
+        let k3: Value<Real> = Value::constant(0.003747347344);
         let c2 = q2.cos();
         let m12 = k0 * c2 + k1;
         let m11 = k2 * c2 + k3;
-        ::dh_model::nalgebra::SMatrix::<Real, 2, 2>::from_row_slice(&[m11, m12, m12, k1])
+        ::dh_model::nalgebra::SMatrix::<
+            Real,
+            2,
+            2,
+        >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k1.get()])
     }
     /// Straight-line code: 3 additions, 9 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
@@ -241,14 +249,14 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0028490265599999997);
-        let k2: Real = ::dh_model::nalgebra::convert(0.5);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0007122566399999999);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let k0: Value<Real> = Value::constant(0.0014245132799999998);
+        let k1: Value<Real> = Value::constant(0.0028490265599999997);
+        let k2: Value<Real> = Value::constant(0.5);
+        let k3: Value<Real> = Value::constant(0.0007122566399999999);
         let s2 = q2.sin();
         let x1 = qd2 * s2;
         let cm11 = -k0 * x1;
@@ -259,7 +267,9 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             Real,
             2,
             2,
-        >::from_row_slice(&[cm11, cm12, cm21, ::dh_model::nalgebra::zero::<Real>()])
+        >::from_row_slice(
+            &[cm11.get(), cm12.get(), cm21.get(), ::dh_model::nalgebra::zero::<Real>()],
+        )
     }
     /// Straight-line code: 2 additions, 3 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
@@ -267,14 +277,18 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.121596912);
-        let k1: Real = ::dh_model::nalgebra::convert(0.068772024);
-        let [(s1, _), (s12, _)] = ::dh_model::trig::sin_cos([q1, q1 + q2]);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.121596912);
+        let k1: Value<Real> = Value::constant(0.068772024);
+        let [(s1, _), (s12, _)] = ::dh_model::fused::sin_cos([q1, q1 + q2]);
         let g1 = k0 * s1 + k1 * s12;
         let g2 = k1 * s12;
-        ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[g1, g2])
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            2,
+        >::from_column_slice(&[g1.get(), g2.get()])
     }
     /// Straight-line code: 10 additions, 15 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -284,26 +298,30 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         qdd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qdd1 = qdd[0];
-        let qdd2 = qdd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.001228642704);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0070104);
-        let k2: Real = ::dh_model::nalgebra::convert(0.2032);
-        let k3: Real = ::dh_model::nalgebra::convert(9.81);
-        let k4: Real = ::dh_model::nalgebra::convert(0.00251870464);
-        let k5: Real = ::dh_model::nalgebra::convert(0.12159691200000002);
-        let k6: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
-        let [(s1, c1), (s2, c2)] = ::dh_model::trig::sin_cos([q1, q2]);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qdd1 = Value(qdd[0]);
+        let qdd2 = Value(qdd[1]);
+        let k0: Value<Real> = Value::constant(0.001228642704);
+        let k1: Value<Real> = Value::constant(0.0070104);
+        let k2: Value<Real> = Value::constant(0.2032);
+        let k3: Value<Real> = Value::constant(9.81);
+        let k4: Value<Real> = Value::constant(0.00251870464);
+        let k5: Value<Real> = Value::constant(0.12159691200000002);
+        let k6: Value<Real> = Value::constant(0.0014245132799999998);
+        let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
         let x1 = qd1 + qd2;
         let x2 = qdd1 + qdd2;
         let tau2 = k0 * x2
             + k1 * (c2 * (k2 * qdd1 + k3 * s1) - s2 * (-k2 * (qd1 * qd1) - k3 * c1));
         let tau1 = k4 * qdd1 + k5 * s1 + k6 * (x2 * c2 - (x1 * x1) * s2) + tau2;
-        ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[tau1, tau2])
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            2,
+        >::from_column_slice(&[tau1.get(), tau2.get()])
     }
     /// Straight-line code: 12 additions, 18 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -313,23 +331,24 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         tau: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let tau1 = tau[0];
-        let tau2 = tau[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0028490265599999997);
-        let k1: Real = ::dh_model::nalgebra::convert(0.003747347344);
-        let k2: Real = ::dh_model::nalgebra::convert(9.81);
-        let k3: Real = ::dh_model::nalgebra::convert(0.2032);
-        let k4: Real = ::dh_model::nalgebra::convert(0.12159691200000002);
-        let k5: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
-        let k6: Real = ::dh_model::nalgebra::convert(0.0070104);
-        let k7: Real = ::dh_model::nalgebra::convert(0.001228642704);
-        let [(s1, c1), (s2, c2)] = ::dh_model::trig::sin_cos([q1, q2]);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let tau1 = Value(tau[0]);
+        let tau2 = Value(tau[1]);
+        let k0: Value<Real> = Value::constant(0.0028490265599999997);
+        let k1: Value<Real> = Value::constant(0.003747347344);
+        let k2: Value<Real> = Value::constant(9.81);
+        let k3: Value<Real> = Value::constant(0.2032);
+        let k4: Value<Real> = Value::constant(0.12159691200000002);
+        let k5: Value<Real> = Value::constant(0.0014245132799999998);
+        let k6: Value<Real> = Value::constant(0.0070104);
+        let k7: Value<Real> = Value::constant(0.001228642704);
+        let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
         let pivot1 = k0 * c2 + k1;
-        if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x1 = qd1 + qd2;
@@ -337,13 +356,16 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let x3 = tau1 - k4 * s1 + k5 * ((x1 * x1) * s2) - k6 * x2;
         let x4 = (k5 * c2 + k7) / pivot1;
         let pivot2 = -x4 * (pivot1 * x4) + k7;
-        if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let qdd2 = (tau2 - k6 * x2 - x4 * x3) / pivot2;
         let qdd1 = x3 / pivot1 - x4 * qdd2;
         ::core::option::Option::Some(
-            ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[qdd1, qdd2]),
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                2,
+            >::from_column_slice(&[qdd1.get(), qdd2.get()]),
         )
     }
     /// Straight-line code: 5 additions, 11 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
@@ -353,21 +375,21 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.00043354752000000004);
-        let k1: Real = ::dh_model::nalgebra::convert(0.000614321352);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0014245132799999998);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0008258048);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let k0: Value<Real> = Value::constant(0.00043354752000000004);
+        let k1: Value<Real> = Value::constant(0.000614321352);
+        let k2: Value<Real> = Value::constant(0.0014245132799999998);
+        let k3: Value<Real> = Value::constant(0.0008258048);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 * s2;
         let x2 = qd1 + qd2;
         let x3 = qd1 * c2;
         let kinetic = k0 * (qd1 * qd1) + k1 * (x2 * x2) + k2 * (x2 * x3)
             + k3 * (x1 * x1 + x3 * x3);
-        kinetic
+        kinetic.get()
     }
     /// Straight-line code: 2 additions, 2 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
@@ -375,12 +397,13 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.121596912);
-        let k1: Real = ::dh_model::nalgebra::convert(0.068772024);
-        let [(_, c1), (_, c12)] = ::dh_model::trig::sin_cos([q1, q1 + q2]);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.121596912);
+        let k1: Value<Real> = Value::constant(0.068772024);
+        let [(_, c1), (_, c12)] = ::dh_model::fused::sin_cos([q1, q1 + q2]);
         let potential = -k0 * c1 - k1 * c12;
-        potential
+        potential.get()
     }
 }

@@ -74,21 +74,22 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.2);
-        let k1: Real = ::dh_model::nalgebra::convert(0.18);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.2);
+        let k1: Value<Real> = Value::constant(0.18);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         ::dh_model::nalgebra::Matrix4::new(
-            c12,
-            -s12,
+            c12.get(),
+            (-s12).get(),
             ::dh_model::nalgebra::zero::<Real>(),
-            k0 * c1 + k1 * c12,
-            s12,
-            c12,
+            (k0 * c1 + k1 * c12).get(),
+            s12.get(),
+            c12.get(),
             ::dh_model::nalgebra::zero::<Real>(),
-            k0 * s1 + k1 * s12,
+            (k0 * s1 + k1 * s12).get(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::one::<Real>(),
@@ -105,22 +106,23 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.2);
-        let k1: Real = ::dh_model::nalgebra::convert(0.18);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.2);
+        let k1: Value<Real> = Value::constant(0.18);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         [
             ::dh_model::nalgebra::Matrix4::new(
-                c1,
-                -s1,
+                c1.get(),
+                (-s1).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                k0 * c1,
-                s1,
-                c1,
+                (k0 * c1).get(),
+                s1.get(),
+                c1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                k0 * s1,
+                (k0 * s1).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -131,14 +133,14 @@ impl ::dh_model::Robot<2> for Paper2R {
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                c12,
-                -s12,
+                c12.get(),
+                (-s12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                k0 * c1 + k1 * c12,
-                s12,
-                c12,
+                (k0 * c1 + k1 * c12).get(),
+                s12.get(),
+                c12.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                k0 * s1 + k1 * s12,
+                (k0 * s1 + k1 * s12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -156,12 +158,13 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.2);
-        let k1: Real = ::dh_model::nalgebra::convert(0.18);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.2);
+        let k1: Value<Real> = Value::constant(0.18);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let x2 = k0 * c1 + k1 * c12;
         let x3 = k0 * s1 + k1 * s12;
         ::dh_model::nalgebra::SMatrix::<
@@ -170,10 +173,10 @@ impl ::dh_model::Robot<2> for Paper2R {
             2,
         >::from_row_slice(
             &[
-                -x3,
-                k0 * s1 - x3,
-                x2,
-                x2 - k0 * c1,
+                (-x3).get(),
+                (k0 * s1 - x3).get(),
+                x2.get(),
+                (x2 - k0 * c1).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -196,24 +199,25 @@ impl ::dh_model::Robot<2> for Paper2R {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.2);
-        let k1: Real = ::dh_model::nalgebra::convert(0.18);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.2);
+        let k1: Value<Real> = Value::constant(0.18);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let x2 = k0 * c1 + k1 * c12;
         let x3 = k0 * s1 + k1 * s12;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                c12,
-                -s12,
+                c12.get(),
+                (-s12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x2,
-                s12,
-                c12,
+                x2.get(),
+                s12.get(),
+                c12.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x3,
+                x3.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -229,10 +233,10 @@ impl ::dh_model::Robot<2> for Paper2R {
                 2,
             >::from_row_slice(
                 &[
-                    -x3,
-                    k0 * s1 - x3,
-                    x2,
-                    x2 - k0 * c1,
+                    (-x3).get(),
+                    (k0 * s1 - x3).get(),
+                    x2.get(),
+                    (x2 - k0 * c1).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -251,19 +255,23 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0075332);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0019124000000000003);
-        let k2: Real = ::dh_model::nalgebra::convert(0.2);
-        let k3: Real = ::dh_model::nalgebra::convert(0.00160329233);
-        let k4: Real = ::dh_model::nalgebra::convert(0.4);
-        let k5: Real = ::dh_model::nalgebra::convert(0.004395464795700001);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.0075332);
+        let k1: Value<Real> = Value::constant(0.0019124000000000003);
+        let k2: Value<Real> = Value::constant(0.2);
+        let k3: Value<Real> = Value::constant(0.00160329233);
+        let k4: Value<Real> = Value::constant(0.4);
+        let k5: Value<Real> = Value::constant(0.004395464795700001);
         let (s2, c2) = q2.sin_cos();
         let x1 = k0 * c2 + k1 * s2;
         let m12 = k2 * x1 + k3;
         let m11 = k4 * x1 + k5;
-        ::dh_model::nalgebra::SMatrix::<Real, 2, 2>::from_row_slice(&[m11, m12, m12, k3])
+        ::dh_model::nalgebra::SMatrix::<
+            Real,
+            2,
+            2,
+        >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k3.get()])
     }
     /// Straight-line code: 4 additions, 11 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
@@ -272,16 +280,16 @@ impl ::dh_model::Robot<2> for Paper2R {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0019124000000000003);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0075332);
-        let k2: Real = ::dh_model::nalgebra::convert(0.2);
-        let k3: Real = ::dh_model::nalgebra::convert(0.4);
-        let k4: Real = ::dh_model::nalgebra::convert(0.1);
-        let k5: Real = ::dh_model::nalgebra::convert(0.5);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let k0: Value<Real> = Value::constant(0.0019124000000000003);
+        let k1: Value<Real> = Value::constant(0.0075332);
+        let k2: Value<Real> = Value::constant(0.2);
+        let k3: Value<Real> = Value::constant(0.4);
+        let k4: Value<Real> = Value::constant(0.1);
+        let k5: Value<Real> = Value::constant(0.5);
         let (s2, c2) = q2.sin_cos();
         let x1 = k0 * c2 - k1 * s2;
         let x2 = qd2 * x1;
@@ -293,7 +301,9 @@ impl ::dh_model::Robot<2> for Paper2R {
             Real,
             2,
             2,
-        >::from_row_slice(&[cm11, cm12, cm21, ::dh_model::nalgebra::zero::<Real>()])
+        >::from_row_slice(
+            &[cm11.get(), cm12.get(), cm21.get(), ::dh_model::nalgebra::zero::<Real>()],
+        )
     }
     /// Straight-line code: 4 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -301,19 +311,23 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0075332);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0019124000000000003);
-        let k2: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
-        let k3: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
-        let k4: Real = ::dh_model::nalgebra::convert(9.81);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.0075332);
+        let k1: Value<Real> = Value::constant(0.0019124000000000003);
+        let k2: Value<Real> = Value::constant(0.12366623340000002);
+        let k3: Value<Real> = Value::constant(0.009849338100000004);
+        let k4: Value<Real> = Value::constant(9.81);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let x2 = k0 * c12 + k1 * s12;
         let g1 = k2 * c1 + k3 * s1 + k4 * x2;
         let g2 = k4 * x2;
-        ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[g1, g2])
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            2,
+        >::from_column_slice(&[g1.get(), g2.get()])
     }
     /// Straight-line code: 15 additions, 23 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -323,21 +337,22 @@ impl ::dh_model::Robot<2> for Paper2R {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         qdd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qdd1 = qdd[0];
-        let qdd2 = qdd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(9.81);
-        let k1: Real = ::dh_model::nalgebra::convert(0.2);
-        let k2: Real = ::dh_model::nalgebra::convert(0.00160329233);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0019124000000000003);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0075332);
-        let k5: Real = ::dh_model::nalgebra::convert(0.0027921724657);
-        let k6: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
-        let k7: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
-        let [(s1, c1), (s2, c2)] = ::dh_model::trig::sin_cos([q1, q2]);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qdd1 = Value(qdd[0]);
+        let qdd2 = Value(qdd[1]);
+        let k0: Value<Real> = Value::constant(9.81);
+        let k1: Value<Real> = Value::constant(0.2);
+        let k2: Value<Real> = Value::constant(0.00160329233);
+        let k3: Value<Real> = Value::constant(0.0019124000000000003);
+        let k4: Value<Real> = Value::constant(0.0075332);
+        let k5: Value<Real> = Value::constant(0.0027921724657);
+        let k6: Value<Real> = Value::constant(0.12366623340000002);
+        let k7: Value<Real> = Value::constant(0.009849338100000004);
+        let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
         let x1 = k0 * s1 - k1 * (qd1 * qd1);
         let x2 = k1 * qdd1 + k0 * c1;
         let x3 = qd1 + qd2;
@@ -346,7 +361,10 @@ impl ::dh_model::Robot<2> for Paper2R {
         let tau2 = k2 * x4 + k3 * (c2 * x1 + s2 * x2) + k4 * (c2 * x2 - s2 * x1);
         let tau1 = k5 * qdd1 + k6 * c1 + k7 * s1
             + k1 * ((k3 * x4 - k4 * x5) * s2 + (k4 * x4 + k3 * x5) * c2) + tau2;
-        ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[tau1, tau2])
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            2,
+        >::from_column_slice(&[tau1.get(), tau2.get()])
     }
     /// Straight-line code: 17 additions, 26 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -356,29 +374,30 @@ impl ::dh_model::Robot<2> for Paper2R {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         tau: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let tau1 = tau[0];
-        let tau2 = tau[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0075332);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0019124000000000003);
-        let k2: Real = ::dh_model::nalgebra::convert(0.4);
-        let k3: Real = ::dh_model::nalgebra::convert(0.004395464795700001);
-        let k4: Real = ::dh_model::nalgebra::convert(9.81);
-        let k5: Real = ::dh_model::nalgebra::convert(0.2);
-        let k6: Real = ::dh_model::nalgebra::convert(0.018760644000000003);
-        let k7: Real = ::dh_model::nalgebra::convert(0.073900692);
-        let k8: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
-        let k9: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
-        let k10: Real = ::dh_model::nalgebra::convert(0.00150664);
-        let k11: Real = ::dh_model::nalgebra::convert(0.0003824800000000001);
-        let k12: Real = ::dh_model::nalgebra::convert(0.00160329233);
-        let [(s1, c1), (s2, c2)] = ::dh_model::trig::sin_cos([q1, q2]);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let tau1 = Value(tau[0]);
+        let tau2 = Value(tau[1]);
+        let k0: Value<Real> = Value::constant(0.0075332);
+        let k1: Value<Real> = Value::constant(0.0019124000000000003);
+        let k2: Value<Real> = Value::constant(0.4);
+        let k3: Value<Real> = Value::constant(0.004395464795700001);
+        let k4: Value<Real> = Value::constant(9.81);
+        let k5: Value<Real> = Value::constant(0.2);
+        let k6: Value<Real> = Value::constant(0.018760644000000003);
+        let k7: Value<Real> = Value::constant(0.073900692);
+        let k8: Value<Real> = Value::constant(0.12366623340000002);
+        let k9: Value<Real> = Value::constant(0.009849338100000004);
+        let k10: Value<Real> = Value::constant(0.00150664);
+        let k11: Value<Real> = Value::constant(0.0003824800000000001);
+        let k12: Value<Real> = Value::constant(0.00160329233);
+        let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
         let x1 = k0 * c2 + k1 * s2;
         let pivot1 = k2 * x1 + k3;
-        if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x2 = k4 * s1 - k5 * (qd1 * qd1);
@@ -388,13 +407,16 @@ impl ::dh_model::Robot<2> for Paper2R {
         let x6 = tau1 - k8 * c1 - k9 * s1 + k10 * (x4 * s2) - k11 * (x4 * c2) - x5;
         let x7 = (k5 * x1 + k12) / pivot1;
         let pivot2 = -x7 * (pivot1 * x7) + k12;
-        if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let qdd2 = (tau2 - x5 - x6 * x7) / pivot2;
         let qdd1 = x6 / pivot1 - x7 * qdd2;
         ::core::option::Option::Some(
-            ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[qdd1, qdd2]),
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                2,
+            >::from_column_slice(&[qdd1.get(), qdd2.get()]),
         )
     }
     /// Straight-line code: 6 additions, 13 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
@@ -404,22 +426,22 @@ impl ::dh_model::Robot<2> for Paper2R {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.00059608623285);
-        let k1: Real = ::dh_model::nalgebra::convert(0.000801646165);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0003824800000000001);
-        let k3: Real = ::dh_model::nalgebra::convert(0.00150664);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0008000000000000001);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let k0: Value<Real> = Value::constant(0.00059608623285);
+        let k1: Value<Real> = Value::constant(0.000801646165);
+        let k2: Value<Real> = Value::constant(0.0003824800000000001);
+        let k3: Value<Real> = Value::constant(0.00150664);
+        let k4: Value<Real> = Value::constant(0.0008000000000000001);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 + qd2;
         let x2 = qd1 * s2;
         let x3 = qd1 * c2;
         let kinetic = k0 * (qd1 * qd1) + k1 * (x1 * x1) + k2 * (x1 * x2) + k3 * (x1 * x3)
             + k4 * (x2 * x2 + x3 * x3);
-        kinetic
+        kinetic.get()
     }
     /// Straight-line code: 4 additions, 4 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -427,15 +449,16 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        let q1 = q[0];
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.12366623340000002);
-        let k1: Real = ::dh_model::nalgebra::convert(0.009849338100000004);
-        let k2: Real = ::dh_model::nalgebra::convert(0.073900692);
-        let k3: Real = ::dh_model::nalgebra::convert(0.018760644000000003);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.12366623340000002);
+        let k1: Value<Real> = Value::constant(0.009849338100000004);
+        let k2: Value<Real> = Value::constant(0.073900692);
+        let k3: Value<Real> = Value::constant(0.018760644000000003);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let potential = k0 * s1 - k1 * c1 + k2 * s12 - k3 * c12;
-        potential
+        potential.get()
     }
 }

@@ -59,21 +59,22 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
         let x1 = q1 + q2;
         let x2 = q3 + x1;
-        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::trig::sin_cos([q1, x1, x2]);
+        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
         ::dh_model::nalgebra::Matrix4::new(
-            c4,
-            -s3,
+            c4.get(),
+            (-s3).get(),
             ::dh_model::nalgebra::zero::<Real>(),
-            c1 + c12 + c4,
-            s3,
-            c4,
+            (c1 + c12 + c4).get(),
+            s3.get(),
+            c4.get(),
             ::dh_model::nalgebra::zero::<Real>(),
-            s1 + s12 + s3,
+            (s1 + s12 + s3).get(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::one::<Real>(),
@@ -90,42 +91,25 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 3] {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
         let x1 = q1 + q2;
         let x2 = q3 + x1;
-        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::trig::sin_cos([q1, x1, x2]);
+        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
         let x5 = c1 + c12;
         let x6 = s1 + s12;
         [
             ::dh_model::nalgebra::Matrix4::new(
-                c1,
-                -s1,
+                c1.get(),
+                (-s1).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                c1,
-                s1,
-                c1,
+                c1.get(),
+                s1.get(),
+                c1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                s1,
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                c12,
-                -s12,
-                ::dh_model::nalgebra::zero::<Real>(),
-                x5,
-                s12,
-                c12,
-                ::dh_model::nalgebra::zero::<Real>(),
-                x6,
+                s1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -136,14 +120,32 @@ impl ::dh_model::Robot<3> for Planar3R {
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                c4,
-                -s3,
+                c12.get(),
+                (-s12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x5 + c4,
-                s3,
-                c4,
+                x5.get(),
+                s12.get(),
+                c12.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x6 + s3,
+                x6.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            ),
+            ::dh_model::nalgebra::Matrix4::new(
+                c4.get(),
+                (-s3).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                (x5 + c4).get(),
+                s3.get(),
+                c4.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                (x6 + s3).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -161,12 +163,13 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 3> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
         let x1 = q1 + q2;
         let x2 = q3 + x1;
-        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::trig::sin_cos([q1, x1, x2]);
+        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
         let x5 = c1 + c12;
         let x6 = s1 + s12;
         let x7 = x5 + c4;
@@ -177,12 +180,12 @@ impl ::dh_model::Robot<3> for Planar3R {
             3,
         >::from_row_slice(
             &[
-                -x8,
-                s1 - x8,
-                x6 - x8,
-                x7,
-                x7 - c1,
-                x7 - x5,
+                (-x8).get(),
+                (s1 - x8).get(),
+                (x6 - x8).get(),
+                x7.get(),
+                (x7 - c1).get(),
+                (x7 - x5).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -209,26 +212,27 @@ impl ::dh_model::Robot<3> for Planar3R {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 3>,
     ) {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
         let x1 = q1 + q2;
         let x2 = q3 + x1;
-        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::trig::sin_cos([q1, x1, x2]);
+        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
         let x5 = c1 + c12;
         let x6 = s1 + s12;
         let x7 = x5 + c4;
         let x8 = x6 + s3;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                c4,
-                -s3,
+                c4.get(),
+                (-s3).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x7,
-                s3,
-                c4,
+                x7.get(),
+                s3.get(),
+                c4.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x8,
+                x8.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -244,12 +248,12 @@ impl ::dh_model::Robot<3> for Planar3R {
                 3,
             >::from_row_slice(
                 &[
-                    -x8,
-                    s1 - x8,
-                    x6 - x8,
-                    x7,
-                    x7 - c1,
-                    x7 - x5,
+                    (-x8).get(),
+                    (s1 - x8).get(),
+                    (x6 - x8).get(),
+                    x7.get(),
+                    (x7 - c1).get(),
+                    (x7 - x5).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -272,14 +276,15 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let k0: Real = ::dh_model::nalgebra::convert(0.5);
-        let k1: Real = ::dh_model::nalgebra::convert(0.25);
-        let k2: Real = ::dh_model::nalgebra::convert(1.5);
-        let k3: Real = ::dh_model::nalgebra::convert(3.75);
-        let k4: Real = ::dh_model::nalgebra::convert(2.0);
-        let [(s2, c2), (s3, c3)] = ::dh_model::trig::sin_cos([q2, q3]);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let k0: Value<Real> = Value::constant(0.5);
+        let k1: Value<Real> = Value::constant(0.25);
+        let k2: Value<Real> = Value::constant(1.5);
+        let k3: Value<Real> = Value::constant(3.75);
+        let k4: Value<Real> = Value::constant(2.0);
+        let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
         let m23 = k0 * c3 + k1;
         let x1 = s2 * s3;
         let m13 = k0 * (c3 + (c2 * c3 - x1)) + k1;
@@ -291,7 +296,19 @@ impl ::dh_model::Robot<3> for Planar3R {
             Real,
             3,
             3,
-        >::from_row_slice(&[m11, m12, m13, m12, m22, m23, m13, m23, k1])
+        >::from_row_slice(
+            &[
+                m11.get(),
+                m12.get(),
+                m13.get(),
+                m12.get(),
+                m22.get(),
+                m23.get(),
+                m13.get(),
+                m23.get(),
+                k1.get(),
+            ],
+        )
     }
     /// Straight-line code: 23 additions, 36 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -300,15 +317,16 @@ impl ::dh_model::Robot<3> for Planar3R {
         q: &::dh_model::nalgebra::SVector<Real, 3>,
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let k0: Real = ::dh_model::nalgebra::convert(0.5);
-        let k1: Real = ::dh_model::nalgebra::convert(1.5);
-        let k2: Real = ::dh_model::nalgebra::convert(2.0);
-        let [(s2, c2), (s3, c3)] = ::dh_model::trig::sin_cos([q2, q3]);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let k0: Value<Real> = Value::constant(0.5);
+        let k1: Value<Real> = Value::constant(1.5);
+        let k2: Value<Real> = Value::constant(2.0);
+        let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
         let x1 = c2 * s3;
         let x2 = -x1 - c3 * s2;
         let x3 = k0 * x2;
@@ -338,14 +356,14 @@ impl ::dh_model::Robot<3> for Planar3R {
             3,
         >::from_row_slice(
             &[
-                cm11,
-                cm12,
-                cm13,
-                cm21,
-                cm22,
-                cm23,
-                cm31,
-                cm32,
+                cm11.get(),
+                cm12.get(),
+                cm13.get(),
+                cm21.get(),
+                cm22.get(),
+                cm23.get(),
+                cm31.get(),
+                cm32.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
             ],
         )
@@ -356,18 +374,22 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SVector<Real, 3> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let k0: Real = ::dh_model::nalgebra::convert(24.525);
-        let k1: Real = ::dh_model::nalgebra::convert(14.715);
-        let k2: Real = ::dh_model::nalgebra::convert(4.905);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let k0: Value<Real> = Value::constant(24.525);
+        let k1: Value<Real> = Value::constant(14.715);
+        let k2: Value<Real> = Value::constant(4.905);
         let x1 = q1 + q2;
-        let [(_, c1), (_, c12), (_, c2)] = ::dh_model::trig::sin_cos([q1, x1, q3 + x1]);
+        let [(_, c1), (_, c12), (_, c2)] = ::dh_model::fused::sin_cos([q1, x1, q3 + x1]);
         let g1 = k0 * c1 + k1 * c12 + k2 * c2;
         let g2 = k1 * c12 + k2 * c2;
         let g3 = k2 * c2;
-        ::dh_model::nalgebra::SVector::<Real, 3>::from_column_slice(&[g1, g2, g3])
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            3,
+        >::from_column_slice(&[g1.get(), g2.get(), g3.get()])
     }
     /// Straight-line code: 23 additions, 27 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -377,23 +399,24 @@ impl ::dh_model::Robot<3> for Planar3R {
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
         qdd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SVector<Real, 3> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qdd1 = qdd[0];
-        let qdd2 = qdd[1];
-        let qdd3 = qdd[2];
-        let k0: Real = ::dh_model::nalgebra::convert(9.81);
-        let k1: Real = ::dh_model::nalgebra::convert(0.25);
-        let k2: Real = ::dh_model::nalgebra::convert(0.5);
-        let k3: Real = ::dh_model::nalgebra::convert(1.25);
-        let k4: Real = ::dh_model::nalgebra::convert(1.5);
-        let k5: Real = ::dh_model::nalgebra::convert(2.25);
-        let k6: Real = ::dh_model::nalgebra::convert(24.525000000000002);
-        let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::trig::sin_cos([q1, q2, q3]);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qdd1 = Value(qdd[0]);
+        let qdd2 = Value(qdd[1]);
+        let qdd3 = Value(qdd[2]);
+        let k0: Value<Real> = Value::constant(9.81);
+        let k1: Value<Real> = Value::constant(0.25);
+        let k2: Value<Real> = Value::constant(0.5);
+        let k3: Value<Real> = Value::constant(1.25);
+        let k4: Value<Real> = Value::constant(1.5);
+        let k5: Value<Real> = Value::constant(2.25);
+        let k6: Value<Real> = Value::constant(24.525000000000002);
+        let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q1, q2, q3]);
         let x1 = k0 * s1 - qd1 * qd1;
         let x2 = qdd1 + k0 * c1;
         let x3 = c2 * x2 - s2 * x1;
@@ -408,7 +431,10 @@ impl ::dh_model::Robot<3> for Planar3R {
         let tau2 = k3 * x5 + x10 + k4 * x3 + tau3;
         let tau1 = k5 * qdd1 + k6 * c1 + s2 * (k2 * (-x9 * c3 - x8 * s3) - k4 * x6)
             + c2 * (k4 * x5 + x10) + tau2;
-        ::dh_model::nalgebra::SVector::<Real, 3>::from_column_slice(&[tau1, tau2, tau3])
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            3,
+        >::from_column_slice(&[tau1.get(), tau2.get(), tau3.get()])
     }
     /// Straight-line code: 37 additions, 44 multiplications, 6 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -418,27 +444,28 @@ impl ::dh_model::Robot<3> for Planar3R {
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
         tau: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 3>> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let tau1 = tau[0];
-        let tau2 = tau[1];
-        let tau3 = tau[2];
-        let k0: Real = ::dh_model::nalgebra::convert(0.5);
-        let k1: Real = ::dh_model::nalgebra::convert(1.5);
-        let k2: Real = ::dh_model::nalgebra::convert(3.75);
-        let k3: Real = ::dh_model::nalgebra::convert(2.0);
-        let k4: Real = ::dh_model::nalgebra::convert(9.81);
-        let k5: Real = ::dh_model::nalgebra::convert(24.525000000000002);
-        let k6: Real = ::dh_model::nalgebra::convert(0.25);
-        let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::trig::sin_cos([q1, q2, q3]);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let tau1 = Value(tau[0]);
+        let tau2 = Value(tau[1]);
+        let tau3 = Value(tau[2]);
+        let k0: Value<Real> = Value::constant(0.5);
+        let k1: Value<Real> = Value::constant(1.5);
+        let k2: Value<Real> = Value::constant(3.75);
+        let k3: Value<Real> = Value::constant(2.0);
+        let k4: Value<Real> = Value::constant(9.81);
+        let k5: Value<Real> = Value::constant(24.525000000000002);
+        let k6: Value<Real> = Value::constant(0.25);
+        let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q1, q2, q3]);
         let x1 = s2 * s3;
         let x2 = c2 * (k0 * c3 + k1) - k0 * x1;
         let pivot1 = c3 + k2 + k3 * x2;
-        if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x3 = k4 * s1 - qd1 * qd1;
@@ -456,12 +483,12 @@ impl ::dh_model::Robot<3> for Planar3R {
         let x14 = (k0 * (c3 + (c2 * c3 - x1)) + k6) / pivot1;
         let x15 = pivot1 * x13;
         let pivot2 = c3 + k1 - x13 * x15;
-        if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x16 = (k0 * c3 + k6 - x14 * x15) / pivot2;
         let pivot3 = -x14 * (pivot1 * x14) + k6 - x16 * (pivot2 * x16);
-        if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x17 = tau2 - x11 - x13 * x12;
@@ -472,7 +499,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             ::dh_model::nalgebra::SVector::<
                 Real,
                 3,
-            >::from_column_slice(&[qdd1, qdd2, qdd3]),
+            >::from_column_slice(&[qdd1.get(), qdd2.get(), qdd3.get()]),
         )
     }
     /// Straight-line code: 13 additions, 17 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
@@ -482,14 +509,15 @@ impl ::dh_model::Robot<3> for Planar3R {
         q: &::dh_model::nalgebra::SVector<Real, 3>,
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> Real {
-        let q2 = q[1];
-        let q3 = q[2];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let k0: Real = ::dh_model::nalgebra::convert(0.125);
-        let k1: Real = ::dh_model::nalgebra::convert(0.5);
-        let [(s2, c2), (s3, c3)] = ::dh_model::trig::sin_cos([q2, q3]);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let k0: Value<Real> = Value::constant(0.125);
+        let k1: Value<Real> = Value::constant(0.5);
+        let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
         let x1 = qd1 + qd2;
         let x2 = qd3 + x1;
         let x3 = qd1 * s2;
@@ -499,7 +527,7 @@ impl ::dh_model::Robot<3> for Planar3R {
         let x7 = c3 * x5 - s3 * x3;
         let kinetic = k0 * (qd1 * qd1 + x1 * x1 + x2 * x2)
             + k1 * (x1 * x4 + (x3 * x3 + x4 * x4) + x2 * x7 + (x6 * x6 + x7 * x7));
-        kinetic
+        kinetic.get()
     }
     /// Straight-line code: 4 additions, 3 multiplications, 0 divisions, 0 square roots, 3 sines and cosines.
     #[inline]
@@ -507,15 +535,16 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> Real {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let k0: Real = ::dh_model::nalgebra::convert(24.525);
-        let k1: Real = ::dh_model::nalgebra::convert(14.715);
-        let k2: Real = ::dh_model::nalgebra::convert(4.905);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let k0: Value<Real> = Value::constant(24.525);
+        let k1: Value<Real> = Value::constant(14.715);
+        let k2: Value<Real> = Value::constant(4.905);
         let x1 = q1 + q2;
-        let [(s1, _), (s12, _), (s2, _)] = ::dh_model::trig::sin_cos([q1, x1, q3 + x1]);
+        let [(s1, _), (s12, _), (s2, _)] = ::dh_model::fused::sin_cos([q1, x1, q3 + x1]);
         let potential = k0 * s1 + k1 * s12 + k2 * s2;
-        potential
+        potential.get()
     }
 }

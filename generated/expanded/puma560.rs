@@ -176,18 +176,19 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k2: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k3: Real = ::dh_model::nalgebra::convert(0.6718299999999999);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let k0: Value<Real> = Value::constant(0.15005);
+        let k1: Value<Real> = Value::constant(0.0203);
+        let k2: Value<Real> = Value::constant(0.4318);
+        let k3: Value<Real> = Value::constant(0.6718299999999999);
         let x1 = q2 + q3;
-        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::trig::sin_cos([
+        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q4,
@@ -209,18 +210,18 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x13 = c5 * x8 - s5 * x5;
         let x14 = s5 * c23 + c5 * x10;
         ::dh_model::nalgebra::Matrix4::new(
-            s6 * x7 + c6 * x12,
-            c6 * x7 - s6 * x12,
-            -c5 * x3 - s5 * x6,
-            k0 * s1 + k1 * x2 + k2 * (c1 * c2 - x3),
-            s6 * x9 + c6 * x13,
-            c6 * x9 - s6 * x13,
-            -c5 * x5 - s5 * x8,
-            k1 * x4 - k0 * c1 + k2 * (c2 * s1 - x5),
-            c6 * x14 - s6 * x11,
-            -c6 * x11 - s6 * x14,
-            c5 * c23 - s5 * x10,
-            k1 * s23 + k3 + k2 * (s2 + c23),
+            (s6 * x7 + c6 * x12).get(),
+            (c6 * x7 - s6 * x12).get(),
+            (-c5 * x3 - s5 * x6).get(),
+            (k0 * s1 + k1 * x2 + k2 * (c1 * c2 - x3)).get(),
+            (s6 * x9 + c6 * x13).get(),
+            (c6 * x9 - s6 * x13).get(),
+            (-c5 * x5 - s5 * x8).get(),
+            (k1 * x4 - k0 * c1 + k2 * (c2 * s1 - x5)).get(),
+            (c6 * x14 - s6 * x11).get(),
+            (-c6 * x11 - s6 * x14).get(),
+            (c5 * c23 - s5 * x10).get(),
+            (k1 * s23 + k3 + k2 * (s2 + c23)).get(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
@@ -233,18 +234,19 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 6] {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k1: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k3: Real = ::dh_model::nalgebra::convert(0.6718299999999999);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let k0: Value<Real> = Value::constant(0.15005);
+        let k1: Value<Real> = Value::constant(0.4318);
+        let k2: Value<Real> = Value::constant(0.0203);
+        let k3: Value<Real> = Value::constant(0.6718299999999999);
         let x1 = q2 + q3;
-        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::trig::sin_cos([
+        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q4,
@@ -280,108 +282,108 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x27 = c5 * c23 - s5 * x20;
         [
             ::dh_model::nalgebra::Matrix4::new(
-                c1,
+                c1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                s1,
+                s1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                s1,
+                s1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x2,
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                k3,
-                ::dh_model::nalgebra::zero::<Real>(),
+                x2.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x3,
-                -c1 * s2,
-                s1,
-                k1 * x3,
-                x4,
-                -s1 * s2,
-                x2,
-                k1 * x4,
-                s2,
-                c2,
                 ::dh_model::nalgebra::zero::<Real>(),
-                k1 * s2 + k3,
+                k3.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                x7,
-                -s1,
-                x9,
-                x5 + k2 * x7,
-                x10,
-                c1,
-                x12,
-                x6 + k2 * x10,
-                s23,
+                x3.get(),
+                (-c1 * s2).get(),
+                s1.get(),
+                (k1 * x3).get(),
+                x4.get(),
+                (-s1 * s2).get(),
+                x2.get(),
+                (k1 * x4).get(),
+                s2.get(),
+                c2.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                c23,
-                k1 * s2 + k3 + k2 * s23,
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x16,
-                x9,
-                -x17,
-                x13,
-                x18,
-                x12,
-                -x19,
-                x14,
-                x20,
-                c23,
-                x21,
-                x15,
+                (k1 * s2 + k3).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                x22,
-                x17,
-                x23,
-                x13,
-                x24,
-                x19,
-                x25,
-                x14,
-                x26,
-                -x21,
-                x27,
-                x15,
+                x7.get(),
+                (-s1).get(),
+                x9.get(),
+                (x5 + k2 * x7).get(),
+                x10.get(),
+                c1.get(),
+                x12.get(),
+                (x6 + k2 * x10).get(),
+                s23.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                c23.get(),
+                (k1 * s2 + k3 + k2 * s23).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                s6 * x17 + c6 * x22,
-                c6 * x17 - s6 * x22,
-                x23,
-                x13,
-                s6 * x19 + c6 * x24,
-                c6 * x19 - s6 * x24,
-                x25,
-                x14,
-                c6 * x26 - s6 * x21,
-                -c6 * x21 - s6 * x26,
-                x27,
-                x15,
+                x16.get(),
+                x9.get(),
+                (-x17).get(),
+                x13.get(),
+                x18.get(),
+                x12.get(),
+                (-x19).get(),
+                x14.get(),
+                x20.get(),
+                c23.get(),
+                x21.get(),
+                x15.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            ),
+            ::dh_model::nalgebra::Matrix4::new(
+                x22.get(),
+                x17.get(),
+                x23.get(),
+                x13.get(),
+                x24.get(),
+                x19.get(),
+                x25.get(),
+                x14.get(),
+                x26.get(),
+                (-x21).get(),
+                x27.get(),
+                x15.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            ),
+            ::dh_model::nalgebra::Matrix4::new(
+                (s6 * x17 + c6 * x22).get(),
+                (c6 * x17 - s6 * x22).get(),
+                x23.get(),
+                x13.get(),
+                (s6 * x19 + c6 * x24).get(),
+                (c6 * x19 - s6 * x24).get(),
+                x25.get(),
+                x14.get(),
+                (c6 * x26 - s6 * x21).get(),
+                (-c6 * x21 - s6 * x26).get(),
+                x27.get(),
+                x15.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -395,17 +397,18 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let k0: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k1: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k3: Real = ::dh_model::nalgebra::convert(0.6718299999999999);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let k0: Value<Real> = Value::constant(0.15005);
+        let k1: Value<Real> = Value::constant(0.4318);
+        let k2: Value<Real> = Value::constant(0.0203);
+        let k3: Value<Real> = Value::constant(0.6718299999999999);
         let x1 = q2 + q3;
-        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::trig::sin_cos([
+        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q4,
@@ -430,42 +433,42 @@ impl ::dh_model::Robot<6> for Puma560 {
             6,
         >::from_row_slice(
             &[
-                -x10,
-                -c1 * x12,
-                -c1 * x13,
+                (-x10).get(),
+                (-c1 * x12).get(),
+                (-c1 * x13).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x9,
-                -s1 * x12,
-                -s1 * x13,
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                s1 * x10 + c1 * x9,
-                s1 * (x10 - x4) + c1 * (x9 - x3),
+                x9.get(),
+                (-s1 * x12).get(),
+                (-s1 * x13).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                s1,
-                s1,
-                -x6,
-                c4 * s1 + s4 * x5,
-                -c5 * x6 - s5 * (c4 * x5 - s1 * s4),
+                (s1 * x10 + c1 * x9).get(),
+                (s1 * (x10 - x4) + c1 * (x9 - x3)).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x2,
-                x2,
-                -x8,
-                s4 * x7 - c1 * c4,
-                -c5 * x8 - s5 * (c1 * s4 + c4 * x7),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                s1.get(),
+                s1.get(),
+                (-x6).get(),
+                (c4 * s1 + s4 * x5).get(),
+                (-c5 * x6 - s5 * (c4 * x5 - s1 * s4)).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                x2.get(),
+                x2.get(),
+                (-x8).get(),
+                (s4 * x7 - c1 * c4).get(),
+                (-c5 * x8 - s5 * (c1 * s4 + c4 * x7)).get(),
                 ::dh_model::nalgebra::one::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                c23,
-                s4 * s23,
-                c5 * c23 - s5 * (c4 * s23),
+                c23.get(),
+                (s4 * s23).get(),
+                (c5 * c23 - s5 * (c4 * s23)).get(),
             ],
         )
     }
@@ -480,18 +483,19 @@ impl ::dh_model::Robot<6> for Puma560 {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
     ) {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k1: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k3: Real = ::dh_model::nalgebra::convert(0.6718299999999999);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let k0: Value<Real> = Value::constant(0.15005);
+        let k1: Value<Real> = Value::constant(0.4318);
+        let k2: Value<Real> = Value::constant(0.0203);
+        let k3: Value<Real> = Value::constant(0.6718299999999999);
         let x1 = q2 + q3;
-        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::trig::sin_cos([
+        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q4,
@@ -525,18 +529,18 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x25 = x11 - k3 - k1 * s2;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                s6 * x13 + c6 * x18,
-                c6 * x13 - s6 * x18,
-                x19,
-                x9,
-                s6 * x15 + c6 * x20,
-                c6 * x15 - s6 * x20,
-                x21,
-                x10,
-                c6 * x22 - s6 * x17,
-                -c6 * x17 - s6 * x22,
-                x23,
-                x11,
+                (s6 * x13 + c6 * x18).get(),
+                (c6 * x13 - s6 * x18).get(),
+                x19.get(),
+                x9.get(),
+                (s6 * x15 + c6 * x20).get(),
+                (c6 * x15 - s6 * x20).get(),
+                x21.get(),
+                x10.get(),
+                (c6 * x22 - s6 * x17).get(),
+                (-c6 * x17 - s6 * x22).get(),
+                x23.get(),
+                x11.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -548,42 +552,42 @@ impl ::dh_model::Robot<6> for Puma560 {
                 6,
             >::from_row_slice(
                 &[
-                    -x10,
-                    -c1 * x24,
-                    -c1 * x25,
+                    (-x10).get(),
+                    (-c1 * x24).get(),
+                    (-c1 * x25).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x9,
-                    -s1 * x24,
-                    -s1 * x25,
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    s1 * x10 + c1 * x9,
-                    s1 * (x10 - x4) + c1 * (x9 - x3),
+                    x9.get(),
+                    (-s1 * x24).get(),
+                    (-s1 * x25).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    s1,
-                    s1,
-                    -x6,
-                    -x13,
-                    x19,
+                    (s1 * x10 + c1 * x9).get(),
+                    (s1 * (x10 - x4) + c1 * (x9 - x3)).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x2,
-                    x2,
-                    -x8,
-                    -x15,
-                    x21,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    s1.get(),
+                    s1.get(),
+                    (-x6).get(),
+                    (-x13).get(),
+                    x19.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x2.get(),
+                    x2.get(),
+                    (-x8).get(),
+                    (-x15).get(),
+                    x21.get(),
                     ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    c23,
-                    x17,
-                    x23,
+                    c23.get(),
+                    x17.get(),
+                    x23.get(),
                 ],
             ),
         )
@@ -594,43 +598,44 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let k0: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k1: Real = ::dh_model::nalgebra::convert(0.00064216);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0012435839999999998);
-        let k3: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k5: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k6: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k7: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
-        let k8: Real = ::dh_model::nalgebra::convert(0.00010108);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0017410799999999999);
-        let k10: Real = ::dh_model::nalgebra::convert(0.00020216);
-        let k11: Real = ::dh_model::nalgebra::convert(0.00005054);
-        let k12: Real = ::dh_model::nalgebra::convert(0.00010054000000000004);
-        let k13: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
-        let k14: Real = ::dh_model::nalgebra::convert(0.00054162);
-        let k15: Real = ::dh_model::nalgebra::convert(2.0);
-        let k16: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
-        let k17: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
-        let k18: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
-        let k19: Real = ::dh_model::nalgebra::convert(0.011273199);
-        let k20: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k21: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
-        let k22: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
-        let k23: Real = ::dh_model::nalgebra::convert(0.5);
-        let k24: Real = ::dh_model::nalgebra::convert(0.8636);
-        let k25: Real = ::dh_model::nalgebra::convert(2.1067640725);
-        let k26: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k27: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k28: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k29: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k30: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
-        let k31: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let k0: Value<Real> = Value::constant(0.00004);
+        let k1: Value<Real> = Value::constant(0.00064216);
+        let k2: Value<Real> = Value::constant(0.0012435839999999998);
+        let k3: Value<Real> = Value::constant(0.00005846399999999999);
+        let k4: Value<Real> = Value::constant(0.0028799999999999997);
+        let k5: Value<Real> = Value::constant(0.4318);
+        let k6: Value<Real> = Value::constant(0.15005);
+        let k7: Value<Real> = Value::constant(0.0004321439999999999);
+        let k8: Value<Real> = Value::constant(0.00010108);
+        let k9: Value<Real> = Value::constant(0.0017410799999999999);
+        let k10: Value<Real> = Value::constant(0.00020216);
+        let k11: Value<Real> = Value::constant(0.00005054);
+        let k12: Value<Real> = Value::constant(0.00010054000000000004);
+        let k13: Value<Real> = Value::constant(0.00011692799999999998);
+        let k14: Value<Real> = Value::constant(0.00054162);
+        let k15: Value<Real> = Value::constant(2.0);
+        let k16: Value<Real> = Value::constant(0.0024871679999999997);
+        let k17: Value<Real> = Value::constant(0.025374999999999998);
+        let k18: Value<Real> = Value::constant(0.8913300000000002);
+        let k19: Value<Real> = Value::constant(0.011273199);
+        let k20: Value<Real> = Value::constant(0.0047376);
+        let k21: Value<Real> = Value::constant(0.35865007050000003);
+        let k22: Value<Real> = Value::constant(0.32511984550000006);
+        let k23: Value<Real> = Value::constant(0.5);
+        let k24: Value<Real> = Value::constant(0.8636);
+        let k25: Value<Real> = Value::constant(2.1067640725);
+        let k26: Value<Real> = Value::constant(0.0008642879999999998);
+        let k27: Value<Real> = Value::constant(0.6903913435);
+        let k28: Value<Real> = Value::constant(0.023751);
+        let k29: Value<Real> = Value::constant(0.0070992);
+        let k30: Value<Real> = Value::constant(3.1535422856250004);
+        let k31: Value<Real> = Value::constant(1.6018612020000005);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -700,42 +705,42 @@ impl ::dh_model::Robot<6> for Puma560 {
             6,
         >::from_row_slice(
             &[
-                m11,
-                m12,
-                m13,
-                m14,
-                m15,
-                m16,
-                m12,
-                m22,
-                m23,
-                m24,
-                m25,
-                m26,
-                m13,
-                m23,
-                m33,
-                m34,
-                m35,
-                m26,
-                m14,
-                m24,
-                m34,
-                m44,
+                m11.get(),
+                m12.get(),
+                m13.get(),
+                m14.get(),
+                m15.get(),
+                m16.get(),
+                m12.get(),
+                m22.get(),
+                m23.get(),
+                m24.get(),
+                m25.get(),
+                m26.get(),
+                m13.get(),
+                m23.get(),
+                m33.get(),
+                m34.get(),
+                m35.get(),
+                m26.get(),
+                m14.get(),
+                m24.get(),
+                m34.get(),
+                m44.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                m46,
-                m15,
-                m25,
-                m35,
+                m46.get(),
+                m15.get(),
+                m25.get(),
+                m35.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                k1,
+                k1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                m16,
-                m26,
-                m26,
-                m46,
+                m16.get(),
+                m26.get(),
+                m26.get(),
+                m46.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                k0,
+                k0.get(),
             ],
         )
     }
@@ -746,49 +751,50 @@ impl ::dh_model::Robot<6> for Puma560 {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k1: Real = ::dh_model::nalgebra::convert(0.00064216);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0012435839999999998);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k4: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
-        let k5: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00020216);
-        let k7: Real = ::dh_model::nalgebra::convert(0.0017410799999999999);
-        let k8: Real = ::dh_model::nalgebra::convert(0.00010108);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
-        let k10: Real = ::dh_model::nalgebra::convert(0.00005054);
-        let k11: Real = ::dh_model::nalgebra::convert(0.00010054000000000004);
-        let k12: Real = ::dh_model::nalgebra::convert(2.0);
-        let k13: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
-        let k14: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
-        let k15: Real = ::dh_model::nalgebra::convert(0.011273199);
-        let k16: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k17: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
-        let k18: Real = ::dh_model::nalgebra::convert(0.00054162);
-        let k19: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
-        let k20: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
-        let k21: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k22: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k23: Real = ::dh_model::nalgebra::convert(0.5);
-        let k24: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let k25: Real = ::dh_model::nalgebra::convert(0.8636);
-        let k26: Real = ::dh_model::nalgebra::convert(4.0);
-        let k27: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k28: Real = ::dh_model::nalgebra::convert(0.00040432);
-        let k29: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k30: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k31: Real = ::dh_model::nalgebra::convert(0.00002);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let k0: Value<Real> = Value::constant(0.00004);
+        let k1: Value<Real> = Value::constant(0.00064216);
+        let k2: Value<Real> = Value::constant(0.0012435839999999998);
+        let k3: Value<Real> = Value::constant(0.0028799999999999997);
+        let k4: Value<Real> = Value::constant(0.00005846399999999999);
+        let k5: Value<Real> = Value::constant(0.15005);
+        let k6: Value<Real> = Value::constant(0.00020216);
+        let k7: Value<Real> = Value::constant(0.0017410799999999999);
+        let k8: Value<Real> = Value::constant(0.00010108);
+        let k9: Value<Real> = Value::constant(0.0004321439999999999);
+        let k10: Value<Real> = Value::constant(0.00005054);
+        let k11: Value<Real> = Value::constant(0.00010054000000000004);
+        let k12: Value<Real> = Value::constant(2.0);
+        let k13: Value<Real> = Value::constant(0.025374999999999998);
+        let k14: Value<Real> = Value::constant(0.8913300000000002);
+        let k15: Value<Real> = Value::constant(0.011273199);
+        let k16: Value<Real> = Value::constant(0.0047376);
+        let k17: Value<Real> = Value::constant(0.00011692799999999998);
+        let k18: Value<Real> = Value::constant(0.00054162);
+        let k19: Value<Real> = Value::constant(0.32511984550000006);
+        let k20: Value<Real> = Value::constant(0.0024871679999999997);
+        let k21: Value<Real> = Value::constant(0.0070992);
+        let k22: Value<Real> = Value::constant(0.4318);
+        let k23: Value<Real> = Value::constant(0.5);
+        let k24: Value<Real> = Value::constant(1.6018612020000005);
+        let k25: Value<Real> = Value::constant(0.8636);
+        let k26: Value<Real> = Value::constant(4.0);
+        let k27: Value<Real> = Value::constant(0.0008642879999999998);
+        let k28: Value<Real> = Value::constant(0.00040432);
+        let k29: Value<Real> = Value::constant(0.6903913435);
+        let k30: Value<Real> = Value::constant(0.023751);
+        let k31: Value<Real> = Value::constant(0.00002);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -1024,41 +1030,41 @@ impl ::dh_model::Robot<6> for Puma560 {
             6,
         >::from_row_slice(
             &[
-                cm11,
-                cm12,
-                cm13,
-                cm14,
-                cm15,
-                cm16,
-                cm21,
-                cm22,
-                cm23,
-                cm24,
-                cm25,
-                cm26,
-                cm31,
-                cm32,
-                cm33,
-                cm34,
-                cm35,
-                cm36,
-                cm41,
-                cm42,
-                cm43,
-                cm44,
-                cm45,
-                cm46,
-                cm51,
-                cm52,
-                cm53,
-                cm54,
+                cm11.get(),
+                cm12.get(),
+                cm13.get(),
+                cm14.get(),
+                cm15.get(),
+                cm16.get(),
+                cm21.get(),
+                cm22.get(),
+                cm23.get(),
+                cm24.get(),
+                cm25.get(),
+                cm26.get(),
+                cm31.get(),
+                cm32.get(),
+                cm33.get(),
+                cm34.get(),
+                cm35.get(),
+                cm36.get(),
+                cm41.get(),
+                cm42.get(),
+                cm43.get(),
+                cm44.get(),
+                cm45.get(),
+                cm46.get(),
+                cm51.get(),
+                cm52.get(),
+                cm53.get(),
+                cm54.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                cm56,
-                cm16,
-                cm62,
-                cm63,
-                cm64,
-                cm65,
+                cm56.get(),
+                cm16.get(),
+                cm62.get(),
+                cm63.get(),
+                cm64.get(),
+                cm65.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
             ],
         )
@@ -1069,19 +1075,20 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k1: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k2: Real = ::dh_model::nalgebra::convert(31.9397904);
-        let k3: Real = ::dh_model::nalgebra::convert(1.024164);
-        let k4: Real = ::dh_model::nalgebra::convert(3.4489998000000006);
-        let k5: Real = ::dh_model::nalgebra::convert(12.2625);
-        let k6: Real = ::dh_model::nalgebra::convert(0.028252799999999998);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let k0: Value<Real> = Value::constant(0.0203);
+        let k1: Value<Real> = Value::constant(0.4318);
+        let k2: Value<Real> = Value::constant(31.9397904);
+        let k3: Value<Real> = Value::constant(1.024164);
+        let k4: Value<Real> = Value::constant(3.4489998000000006);
+        let k5: Value<Real> = Value::constant(12.2625);
+        let k6: Value<Real> = Value::constant(0.028252799999999998);
         let x1 = q2 + q3;
-        let [(s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::trig::sin_cos([
+        let [(s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
             q2,
             q4,
             q5,
@@ -1099,10 +1106,10 @@ impl ::dh_model::Robot<6> for Puma560 {
         >::from_column_slice(
             &[
                 ::dh_model::nalgebra::zero::<Real>(),
-                g2,
-                g3,
-                g4,
-                g5,
+                g2.get(),
+                g3.get(),
+                g4.get(),
+                g5.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
             ],
         )
@@ -1115,54 +1122,55 @@ impl ::dh_model::Robot<6> for Puma560 {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         qdd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let qdd1 = qdd[0];
-        let qdd2 = qdd[1];
-        let qdd3 = qdd[2];
-        let qdd4 = qdd[3];
-        let qdd5 = qdd[4];
-        let qdd6 = qdd[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k1: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k2: Real = ::dh_model::nalgebra::convert(9.81);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k4: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k5: Real = ::dh_model::nalgebra::convert(0.00064216);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k7: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k8: Real = ::dh_model::nalgebra::convert(0.0004);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
-        let k10: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
-        let k11: Real = ::dh_model::nalgebra::convert(0.0013);
-        let k12: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
-        let k13: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
-        let k14: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
-        let k15: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k16: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
-        let k17: Real = ::dh_model::nalgebra::convert(0.011273199);
-        let k18: Real = ::dh_model::nalgebra::convert(0.03353022499999997);
-        let k19: Real = ::dh_model::nalgebra::convert(1.748114002);
-        let k20: Real = ::dh_model::nalgebra::convert(37.2347379);
-        let k21: Real = ::dh_model::nalgebra::convert(1.024164);
-        let k22: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let k23: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k24: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k25: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k26: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
-        let k27: Real = ::dh_model::nalgebra::convert(3.3499752040000006);
-        let k28: Real = ::dh_model::nalgebra::convert(0.010956925);
-        let k29: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let qdd1 = Value(qdd[0]);
+        let qdd2 = Value(qdd[1]);
+        let qdd3 = Value(qdd[2]);
+        let qdd4 = Value(qdd[3]);
+        let qdd5 = Value(qdd[4]);
+        let qdd6 = Value(qdd[5]);
+        let k0: Value<Real> = Value::constant(0.4318);
+        let k1: Value<Real> = Value::constant(0.15005);
+        let k2: Value<Real> = Value::constant(9.81);
+        let k3: Value<Real> = Value::constant(0.0203);
+        let k4: Value<Real> = Value::constant(0.00004);
+        let k5: Value<Real> = Value::constant(0.00064216);
+        let k6: Value<Real> = Value::constant(0.00024216);
+        let k7: Value<Real> = Value::constant(0.0028799999999999997);
+        let k8: Value<Real> = Value::constant(0.0004);
+        let k9: Value<Real> = Value::constant(0.0015999999999999999);
+        let k10: Value<Real> = Value::constant(0.0002999999999999999);
+        let k11: Value<Real> = Value::constant(0.0013);
+        let k12: Value<Real> = Value::constant(0.8913300000000002);
+        let k13: Value<Real> = Value::constant(0.025374999999999998);
+        let k14: Value<Real> = Value::constant(0.35865007050000003);
+        let k15: Value<Real> = Value::constant(0.0047376);
+        let k16: Value<Real> = Value::constant(0.32511984550000006);
+        let k17: Value<Real> = Value::constant(0.011273199);
+        let k18: Value<Real> = Value::constant(0.03353022499999997);
+        let k19: Value<Real> = Value::constant(1.748114002);
+        let k20: Value<Real> = Value::constant(37.2347379);
+        let k21: Value<Real> = Value::constant(1.024164);
+        let k22: Value<Real> = Value::constant(1.6018612020000005);
+        let k23: Value<Real> = Value::constant(0.0070992);
+        let k24: Value<Real> = Value::constant(0.023751);
+        let k25: Value<Real> = Value::constant(0.6903913435);
+        let k26: Value<Real> = Value::constant(3.1535422856250004);
+        let k27: Value<Real> = Value::constant(3.3499752040000006);
+        let k28: Value<Real> = Value::constant(0.010956925);
+        let k29: Value<Real> = Value::constant(0.3848762940000001);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -1260,7 +1268,9 @@ impl ::dh_model::Robot<6> for Puma560 {
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
-        >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6])
+        >::from_column_slice(
+            &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
+        )
     }
     /// Straight-line code: 281 additions, 377 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -1270,71 +1280,72 @@ impl ::dh_model::Robot<6> for Puma560 {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         tau: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let tau1 = tau[0];
-        let tau2 = tau[1];
-        let tau3 = tau[2];
-        let tau4 = tau[3];
-        let tau5 = tau[4];
-        let tau6 = tau[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.00064216);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0012435839999999998);
-        let k2: Real = ::dh_model::nalgebra::convert(0.00005846399999999999);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k4: Real = ::dh_model::nalgebra::convert(0.00020216);
-        let k5: Real = ::dh_model::nalgebra::convert(0.0017410799999999999);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00010108);
-        let k7: Real = ::dh_model::nalgebra::convert(0.00005054);
-        let k8: Real = ::dh_model::nalgebra::convert(0.00010054000000000004);
-        let k9: Real = ::dh_model::nalgebra::convert(0.00011692799999999998);
-        let k10: Real = ::dh_model::nalgebra::convert(0.00054162);
-        let k11: Real = ::dh_model::nalgebra::convert(2.0);
-        let k12: Real = ::dh_model::nalgebra::convert(0.0024871679999999997);
-        let k13: Real = ::dh_model::nalgebra::convert(0.025374999999999998);
-        let k14: Real = ::dh_model::nalgebra::convert(0.8913300000000002);
-        let k15: Real = ::dh_model::nalgebra::convert(0.011273199);
-        let k16: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k17: Real = ::dh_model::nalgebra::convert(0.32511984550000006);
-        let k18: Real = ::dh_model::nalgebra::convert(0.5);
-        let k19: Real = ::dh_model::nalgebra::convert(0.0004321439999999999);
-        let k20: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k21: Real = ::dh_model::nalgebra::convert(0.8636);
-        let k22: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k23: Real = ::dh_model::nalgebra::convert(3.1535422856250004);
-        let k24: Real = ::dh_model::nalgebra::convert(1.6018612020000005);
-        let k25: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k26: Real = ::dh_model::nalgebra::convert(9.81);
-        let k27: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k28: Real = ::dh_model::nalgebra::convert(0.00024216);
-        let k29: Real = ::dh_model::nalgebra::convert(0.00004);
-        let k30: Real = ::dh_model::nalgebra::convert(0.0004);
-        let k31: Real = ::dh_model::nalgebra::convert(0.0015999999999999999);
-        let k32: Real = ::dh_model::nalgebra::convert(0.0002999999999999999);
-        let k33: Real = ::dh_model::nalgebra::convert(0.0013);
-        let k34: Real = ::dh_model::nalgebra::convert(0.35865007050000003);
-        let k35: Real = ::dh_model::nalgebra::convert(0.03353022499999997);
-        let k36: Real = ::dh_model::nalgebra::convert(0.1462527999999994);
-        let k37: Real = ::dh_model::nalgebra::convert(0.0141984);
-        let k38: Real = ::dh_model::nalgebra::convert(0.6903913435);
-        let k39: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k40: Real = ::dh_model::nalgebra::convert(3.3499752040000006);
-        let k41: Real = ::dh_model::nalgebra::convert(0.010956925);
-        let k42: Real = ::dh_model::nalgebra::convert(0.3848762940000001);
-        let k43: Real = ::dh_model::nalgebra::convert(2.1067640725);
-        let k44: Real = ::dh_model::nalgebra::convert(0.0008642879999999998);
-        let k45: Real = ::dh_model::nalgebra::convert(1.024164);
-        let k46: Real = ::dh_model::nalgebra::convert(37.2347379);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let tau1 = Value(tau[0]);
+        let tau2 = Value(tau[1]);
+        let tau3 = Value(tau[2]);
+        let tau4 = Value(tau[3]);
+        let tau5 = Value(tau[4]);
+        let tau6 = Value(tau[5]);
+        let k0: Value<Real> = Value::constant(0.00064216);
+        let k1: Value<Real> = Value::constant(0.0012435839999999998);
+        let k2: Value<Real> = Value::constant(0.00005846399999999999);
+        let k3: Value<Real> = Value::constant(0.0028799999999999997);
+        let k4: Value<Real> = Value::constant(0.00020216);
+        let k5: Value<Real> = Value::constant(0.0017410799999999999);
+        let k6: Value<Real> = Value::constant(0.00010108);
+        let k7: Value<Real> = Value::constant(0.00005054);
+        let k8: Value<Real> = Value::constant(0.00010054000000000004);
+        let k9: Value<Real> = Value::constant(0.00011692799999999998);
+        let k10: Value<Real> = Value::constant(0.00054162);
+        let k11: Value<Real> = Value::constant(2.0);
+        let k12: Value<Real> = Value::constant(0.0024871679999999997);
+        let k13: Value<Real> = Value::constant(0.025374999999999998);
+        let k14: Value<Real> = Value::constant(0.8913300000000002);
+        let k15: Value<Real> = Value::constant(0.011273199);
+        let k16: Value<Real> = Value::constant(0.0047376);
+        let k17: Value<Real> = Value::constant(0.32511984550000006);
+        let k18: Value<Real> = Value::constant(0.5);
+        let k19: Value<Real> = Value::constant(0.0004321439999999999);
+        let k20: Value<Real> = Value::constant(0.4318);
+        let k21: Value<Real> = Value::constant(0.8636);
+        let k22: Value<Real> = Value::constant(0.0070992);
+        let k23: Value<Real> = Value::constant(3.1535422856250004);
+        let k24: Value<Real> = Value::constant(1.6018612020000005);
+        let k25: Value<Real> = Value::constant(0.15005);
+        let k26: Value<Real> = Value::constant(9.81);
+        let k27: Value<Real> = Value::constant(0.0203);
+        let k28: Value<Real> = Value::constant(0.00024216);
+        let k29: Value<Real> = Value::constant(0.00004);
+        let k30: Value<Real> = Value::constant(0.0004);
+        let k31: Value<Real> = Value::constant(0.0015999999999999999);
+        let k32: Value<Real> = Value::constant(0.0002999999999999999);
+        let k33: Value<Real> = Value::constant(0.0013);
+        let k34: Value<Real> = Value::constant(0.35865007050000003);
+        let k35: Value<Real> = Value::constant(0.03353022499999997);
+        let k36: Value<Real> = Value::constant(0.1462527999999994);
+        let k37: Value<Real> = Value::constant(0.0141984);
+        let k38: Value<Real> = Value::constant(0.6903913435);
+        let k39: Value<Real> = Value::constant(0.023751);
+        let k40: Value<Real> = Value::constant(3.3499752040000006);
+        let k41: Value<Real> = Value::constant(0.010956925);
+        let k42: Value<Real> = Value::constant(0.3848762940000001);
+        let k43: Value<Real> = Value::constant(2.1067640725);
+        let k44: Value<Real> = Value::constant(0.0008642879999999998);
+        let k45: Value<Real> = Value::constant(1.024164);
+        let k46: Value<Real> = Value::constant(37.2347379);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -1384,7 +1395,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x41 = k18 * x36 + k11 * x39 - x38;
         let pivot1 = k11 * ((c2 * s2) * (x34 * x24 - k22 - k20 * x33 + x35 * x37)) + k23
             + k18 * (x40 - k24 + x41 - (c2 * c2 - s2 * s2) * (x40 - k24 - x41));
-        if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x42 = qd1 * s2;
@@ -1476,7 +1487,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             / pivot1;
         let x112 = pivot1 * x107;
         let pivot2 = x21 + k43 - k44 * x2 + k11 * x39 - x107 * x112;
-        if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x113 = (x21 + k34 + k20 * x29 - x108 * x112) / pivot2;
@@ -1486,7 +1497,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x117 = pivot1 * x108;
         let x118 = pivot2 * x113;
         let pivot3 = x21 + k34 - x108 * x117 - x113 * x118;
-        if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x119 = (x13 - x109 * x117 - x114 * x118) / pivot3;
@@ -1496,7 +1507,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x123 = pivot2 * x114;
         let x124 = pivot3 * x119;
         let pivot4 = -k6 * x8 + k5 - x109 * x122 - x114 * x123 - x119 * x124;
-        if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x125 = (-x110 * x122 - x115 * x123 - x120 * x124) / pivot4;
@@ -1506,13 +1517,13 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x129 = pivot3 * x120;
         let x130 = pivot4 * x125;
         let pivot5 = -x110 * x127 + k0 - x115 * x128 - x120 * x129 - x125 * x130;
-        if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x131 = (-x111 * x127 - x116 * x128 - x121 * x129 - x126 * x130) / pivot5;
         let pivot6 = -x111 * (pivot1 * x111) + k29 - x116 * (pivot2 * x116)
             - x121 * (pivot3 * x121) - x126 * (pivot4 * x126) - x131 * (pivot5 * x131);
-        if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x132 = tau2 + k45 * s2 - k46 * c2 - k24 * x49 + k22 * (x46 - x47)
@@ -1532,7 +1543,9 @@ impl ::dh_model::Robot<6> for Puma560 {
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
-            >::from_column_slice(&[qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]),
+            >::from_column_slice(
+                &[qdd1.get(), qdd2.get(), qdd3.get(), qdd4.get(), qdd5.get(), qdd6.get()],
+            ),
         )
     }
     /// Straight-line code: 68 additions, 106 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
@@ -1542,49 +1555,50 @@ impl ::dh_model::Robot<6> for Puma560 {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k1: Real = ::dh_model::nalgebra::convert(0.15005);
-        let k2: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k3: Real = ::dh_model::nalgebra::convert(0.175);
-        let k4: Real = ::dh_model::nalgebra::convert(0.1450848);
-        let k5: Real = ::dh_model::nalgebra::convert(0.00065);
-        let k6: Real = ::dh_model::nalgebra::convert(0.06767999999999999);
-        let k7: Real = ::dh_model::nalgebra::convert(0.336);
-        let k8: Real = ::dh_model::nalgebra::convert(0.0002);
-        let k9: Real = ::dh_model::nalgebra::convert(0.00104801);
-        let k10: Real = ::dh_model::nalgebra::convert(2.4);
-        let k11: Real = ::dh_model::nalgebra::convert(0.18645124000000002);
-        let k12: Real = ::dh_model::nalgebra::convert(0.00002);
-        let k13: Real = ::dh_model::nalgebra::convert(0.00015);
-        let k14: Real = ::dh_model::nalgebra::convert(0.5);
-        let k15: Real = ::dh_model::nalgebra::convert(1.0311851499999998);
-        let k16: Real = ::dh_model::nalgebra::convert(0.269178);
-        let k17: Real = ::dh_model::nalgebra::convert(0.0070992);
-        let k18: Real = ::dh_model::nalgebra::convert(1.50501635);
-        let k19: Real = ::dh_model::nalgebra::convert(0.023751);
-        let k20: Real = ::dh_model::nalgebra::convert(0.620084);
-        let k21: Real = ::dh_model::nalgebra::convert(0.090474288);
-        let k22: Real = ::dh_model::nalgebra::convert(0.013454288);
-        let k23: Real = ::dh_model::nalgebra::convert(0.0047376);
-        let k24: Real = ::dh_model::nalgebra::convert(0.10951999999999999);
-        let k25: Real = ::dh_model::nalgebra::convert(0.015579999999999998);
-        let k26: Real = ::dh_model::nalgebra::convert(0.41);
-        let k27: Real = ::dh_model::nalgebra::convert(0.00012108);
-        let k28: Real = ::dh_model::nalgebra::convert(0.17);
-        let k29: Real = ::dh_model::nalgebra::convert(0.0028799999999999997);
-        let k30: Real = ::dh_model::nalgebra::convert(0.045);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let k0: Value<Real> = Value::constant(0.4318);
+        let k1: Value<Real> = Value::constant(0.15005);
+        let k2: Value<Real> = Value::constant(0.0203);
+        let k3: Value<Real> = Value::constant(0.175);
+        let k4: Value<Real> = Value::constant(0.1450848);
+        let k5: Value<Real> = Value::constant(0.00065);
+        let k6: Value<Real> = Value::constant(0.06767999999999999);
+        let k7: Value<Real> = Value::constant(0.336);
+        let k8: Value<Real> = Value::constant(0.0002);
+        let k9: Value<Real> = Value::constant(0.00104801);
+        let k10: Value<Real> = Value::constant(2.4);
+        let k11: Value<Real> = Value::constant(0.18645124000000002);
+        let k12: Value<Real> = Value::constant(0.00002);
+        let k13: Value<Real> = Value::constant(0.00015);
+        let k14: Value<Real> = Value::constant(0.5);
+        let k15: Value<Real> = Value::constant(1.0311851499999998);
+        let k16: Value<Real> = Value::constant(0.269178);
+        let k17: Value<Real> = Value::constant(0.0070992);
+        let k18: Value<Real> = Value::constant(1.50501635);
+        let k19: Value<Real> = Value::constant(0.023751);
+        let k20: Value<Real> = Value::constant(0.620084);
+        let k21: Value<Real> = Value::constant(0.090474288);
+        let k22: Value<Real> = Value::constant(0.013454288);
+        let k23: Value<Real> = Value::constant(0.0047376);
+        let k24: Value<Real> = Value::constant(0.10951999999999999);
+        let k25: Value<Real> = Value::constant(0.015579999999999998);
+        let k26: Value<Real> = Value::constant(0.41);
+        let k27: Value<Real> = Value::constant(0.00012108);
+        let k28: Value<Real> = Value::constant(0.17);
+        let k29: Value<Real> = Value::constant(0.0028799999999999997);
+        let k30: Value<Real> = Value::constant(0.045);
+        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
             q4,
@@ -1634,7 +1648,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             + k26 * (x21 * x21 + x23 * x23 + x25) + k27 * (x14 * x14 + x15 * x15)
             + k28 * (x25 + x26 * x26 + x28) + k29 * (x15 * x29 - x14 * x30)
             + k30 * (x28 + x29 * x29 + x30 * x30);
-        kinetic
+        kinetic.get()
     }
     /// Straight-line code: 10 additions, 10 multiplications, 0 divisions, 0 square roots, 7 sines and cosines.
     #[inline]
@@ -1642,21 +1656,22 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let k0: Real = ::dh_model::nalgebra::convert(1.024164);
-        let k1: Real = ::dh_model::nalgebra::convert(146.31248105999998);
-        let k2: Real = ::dh_model::nalgebra::convert(31.9397904);
-        let k3: Real = ::dh_model::nalgebra::convert(3.4489998000000006);
-        let k4: Real = ::dh_model::nalgebra::convert(12.2625);
-        let k5: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k6: Real = ::dh_model::nalgebra::convert(0.6718299999999999);
-        let k7: Real = ::dh_model::nalgebra::convert(0.4318);
-        let k8: Real = ::dh_model::nalgebra::convert(0.028252799999999998);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let k0: Value<Real> = Value::constant(1.024164);
+        let k1: Value<Real> = Value::constant(146.31248105999998);
+        let k2: Value<Real> = Value::constant(31.9397904);
+        let k3: Value<Real> = Value::constant(3.4489998000000006);
+        let k4: Value<Real> = Value::constant(12.2625);
+        let k5: Value<Real> = Value::constant(0.0203);
+        let k6: Value<Real> = Value::constant(0.6718299999999999);
+        let k7: Value<Real> = Value::constant(0.4318);
+        let k8: Value<Real> = Value::constant(0.028252799999999998);
         let x1 = q2 + q3;
-        let [(s2, c2), (_, c4), (s5, c5), (s23, c23)] = ::dh_model::trig::sin_cos([
+        let [(s2, c2), (_, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
             q2,
             q4,
             q5,
@@ -1664,6 +1679,6 @@ impl ::dh_model::Robot<6> for Puma560 {
         ]);
         let potential = k0 * c2 + k1 + k2 * s2 + k3 * c23
             + k4 * (k5 * s23 + k6 + k7 * (s2 + c23)) + k8 * (c5 * c23 - s5 * (c4 * s23));
-        potential
+        potential.get()
     }
 }

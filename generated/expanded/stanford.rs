@@ -173,17 +173,18 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
-        let k1: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
-        let k2: Real = ::dh_model::nalgebra::convert(0.412);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
+        let k1: Value<Real> = Value::constant(0.13369999999999999);
+        let k2: Value<Real> = Value::constant(0.412);
         let x1 = q4 - k0;
-        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::trig::sin_cos([
+        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q5,
@@ -204,18 +205,18 @@ impl ::dh_model::Robot<6> for Stanford {
         let x13 = c5 * x8 - s5 * x5;
         let x14 = -c2 * s5 - c5 * x10;
         ::dh_model::nalgebra::Matrix4::new(
-            s6 * x7 + c6 * x12,
-            c6 * x7 - s6 * x12,
-            c5 * x3 + s5 * x6,
-            q3 * x3 - k1 * s1,
-            s6 * x9 + c6 * x13,
-            c6 * x9 - s6 * x13,
-            c5 * x5 + s5 * x8,
-            k1 * c1 + q3 * x5,
-            s6 * x11 + c6 * x14,
-            c6 * x11 - s6 * x14,
-            c2 * c5 - s5 * x10,
-            q3 * c2 + k2,
+            (s6 * x7 + c6 * x12).get(),
+            (c6 * x7 - s6 * x12).get(),
+            (c5 * x3 + s5 * x6).get(),
+            (q3 * x3 - k1 * s1).get(),
+            (s6 * x9 + c6 * x13).get(),
+            (c6 * x9 - s6 * x13).get(),
+            (c5 * x5 + s5 * x8).get(),
+            (k1 * c1 + q3 * x5).get(),
+            (s6 * x11 + c6 * x14).get(),
+            (c6 * x11 - s6 * x14).get(),
+            (c2 * c5 - s5 * x10).get(),
+            (q3 * c2 + k2).get(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
@@ -228,19 +229,20 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 6] {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
-        let k1: Real = ::dh_model::nalgebra::convert(0.412);
-        let k2: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
-        let k3: Real = ::dh_model::nalgebra::convert(1.0);
-        let k4: Real = ::dh_model::nalgebra::convert(0.154);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
+        let k1: Value<Real> = Value::constant(0.412);
+        let k2: Value<Real> = Value::constant(0.13369999999999999);
+        let k3: Value<Real> = Value::constant(1.0);
+        let k4: Value<Real> = Value::constant(0.154);
         let x1 = q4 - k0;
-        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::trig::sin_cos([
+        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q5,
@@ -270,108 +272,108 @@ impl ::dh_model::Robot<6> for Stanford {
         let x22 = c2 * c5 - s5 * x15;
         [
             ::dh_model::nalgebra::Matrix4::new(
-                c1,
+                c1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x2,
+                x2.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                s1,
+                s1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                c1,
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                -k3,
-                ::dh_model::nalgebra::zero::<Real>(),
-                k1,
+                c1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
+                (-k3).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x4,
-                x2,
-                x5,
-                -k4 * s1,
-                x6,
-                c1,
-                x7,
-                k4 * c1,
-                x3,
-                ::dh_model::nalgebra::zero::<Real>(),
-                c2,
-                k1,
+                k1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                s1,
-                x4,
-                x5,
-                x9,
-                -c1,
-                x6,
-                x7,
-                x10,
+                x4.get(),
+                x2.get(),
+                x5.get(),
+                (-k4 * s1).get(),
+                x6.get(),
+                c1.get(),
+                x7.get(),
+                (k4 * c1).get(),
+                x3.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x3,
-                c2,
-                x8,
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x11,
-                -x5,
-                x12,
-                x9,
-                x13,
-                -x7,
-                x14,
-                x10,
-                -x15,
-                -c2,
-                x16,
-                x8,
+                c2.get(),
+                k1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                x17,
-                x12,
-                x20,
-                x9,
-                x18,
-                x14,
-                x21,
-                x10,
-                x19,
-                x16,
-                x22,
-                x8,
+                s1.get(),
+                x4.get(),
+                x5.get(),
+                x9.get(),
+                (-c1).get(),
+                x6.get(),
+                x7.get(),
+                x10.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                x3.get(),
+                c2.get(),
+                x8.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                s6 * x12 + c6 * x17,
-                c6 * x12 - s6 * x17,
-                x20,
-                x9,
-                s6 * x14 + c6 * x18,
-                c6 * x14 - s6 * x18,
-                x21,
-                x10,
-                s6 * x16 + c6 * x19,
-                c6 * x16 - s6 * x19,
-                x22,
-                x8,
+                x11.get(),
+                (-x5).get(),
+                x12.get(),
+                x9.get(),
+                x13.get(),
+                (-x7).get(),
+                x14.get(),
+                x10.get(),
+                (-x15).get(),
+                (-c2).get(),
+                x16.get(),
+                x8.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            ),
+            ::dh_model::nalgebra::Matrix4::new(
+                x17.get(),
+                x12.get(),
+                x20.get(),
+                x9.get(),
+                x18.get(),
+                x14.get(),
+                x21.get(),
+                x10.get(),
+                x19.get(),
+                x16.get(),
+                x22.get(),
+                x8.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            ),
+            ::dh_model::nalgebra::Matrix4::new(
+                (s6 * x12 + c6 * x17).get(),
+                (c6 * x12 - s6 * x17).get(),
+                x20.get(),
+                x9.get(),
+                (s6 * x14 + c6 * x18).get(),
+                (c6 * x14 - s6 * x18).get(),
+                x21.get(),
+                x10.get(),
+                (s6 * x16 + c6 * x19).get(),
+                (c6 * x16 - s6 * x19).get(),
+                x22.get(),
+                x8.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -385,16 +387,17 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
-        let k1: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
-        let k2: Real = ::dh_model::nalgebra::convert(0.154);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
+        let k1: Value<Real> = Value::constant(0.13369999999999999);
+        let k2: Value<Real> = Value::constant(0.154);
         let x1 = q4 - k0;
-        let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::trig::sin_cos([
+        let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q5,
@@ -413,42 +416,42 @@ impl ::dh_model::Robot<6> for Stanford {
             6,
         >::from_row_slice(
             &[
-                -x8,
-                c1 * x6,
-                x3,
+                (-x8).get(),
+                (c1 * x6).get(),
+                x3.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x7,
-                s1 * x6,
-                x5,
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                -s1 * (x8 - k2 * c1) - c1 * (k2 * s1 + x7),
-                c2,
+                x7.get(),
+                (s1 * x6).get(),
+                x5.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                -s1,
+                (-s1 * (x8 - k2 * c1) - c1 * (k2 * s1 + x7)).get(),
+                c2.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x3,
-                -x2 * s4o - s1 * c4o,
-                c5 * x3 + s5 * (x2 * c4o - s1 * s4o),
                 ::dh_model::nalgebra::zero::<Real>(),
-                c1,
                 ::dh_model::nalgebra::zero::<Real>(),
-                x5,
-                c1 * c4o - x4 * s4o,
-                c5 * x5 + s5 * (x4 * c4o + c1 * s4o),
+                ::dh_model::nalgebra::zero::<Real>(),
+                (-s1).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                x3.get(),
+                (-x2 * s4o - s1 * c4o).get(),
+                (c5 * x3 + s5 * (x2 * c4o - s1 * s4o)).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                c1.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                x5.get(),
+                (c1 * c4o - x4 * s4o).get(),
+                (c5 * x5 + s5 * (x4 * c4o + c1 * s4o)).get(),
                 ::dh_model::nalgebra::one::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                c2,
-                s2 * s4o,
-                c2 * c5 - s5 * (s2 * c4o),
+                c2.get(),
+                (s2 * s4o).get(),
+                (c2 * c5 - s5 * (s2 * c4o)).get(),
             ],
         )
     }
@@ -463,18 +466,19 @@ impl ::dh_model::Robot<6> for Stanford {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
     ) {
-        let q1 = q[0];
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
-        let k1: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
-        let k2: Real = ::dh_model::nalgebra::convert(0.412);
-        let k3: Real = ::dh_model::nalgebra::convert(0.154);
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
+        let k1: Value<Real> = Value::constant(0.13369999999999999);
+        let k2: Value<Real> = Value::constant(0.412);
+        let k3: Value<Real> = Value::constant(0.154);
         let x1 = q4 - k0;
-        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::trig::sin_cos([
+        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
             q1,
             q2,
             q5,
@@ -502,18 +506,18 @@ impl ::dh_model::Robot<6> for Stanford {
         let x20 = c2 * c5 - s5 * x13;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                s6 * x10 + c6 * x15,
-                c6 * x10 - s6 * x15,
-                x18,
-                x7,
-                s6 * x12 + c6 * x16,
-                c6 * x12 - s6 * x16,
-                x19,
-                x8,
-                s6 * x14 + c6 * x17,
-                c6 * x14 - s6 * x17,
-                x20,
-                x6 + k2,
+                (s6 * x10 + c6 * x15).get(),
+                (c6 * x10 - s6 * x15).get(),
+                x18.get(),
+                x7.get(),
+                (s6 * x12 + c6 * x16).get(),
+                (c6 * x12 - s6 * x16).get(),
+                x19.get(),
+                x8.get(),
+                (s6 * x14 + c6 * x17).get(),
+                (c6 * x14 - s6 * x17).get(),
+                x20.get(),
+                (x6 + k2).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -525,42 +529,42 @@ impl ::dh_model::Robot<6> for Stanford {
                 6,
             >::from_row_slice(
                 &[
-                    -x8,
-                    c1 * x6,
-                    x3,
+                    (-x8).get(),
+                    (c1 * x6).get(),
+                    x3.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x7,
-                    s1 * x6,
-                    x5,
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    -s1 * (x8 - k3 * c1) - c1 * (k3 * s1 + x7),
-                    c2,
+                    x7.get(),
+                    (s1 * x6).get(),
+                    x5.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    -s1,
+                    (-s1 * (x8 - k3 * c1) - c1 * (k3 * s1 + x7)).get(),
+                    c2.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x3,
-                    x10,
-                    x18,
                     ::dh_model::nalgebra::zero::<Real>(),
-                    c1,
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x5,
-                    x12,
-                    x19,
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-s1).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x3.get(),
+                    x10.get(),
+                    x18.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x5.get(),
+                    x12.get(),
+                    x19.get(),
                     ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    c2,
-                    x14,
-                    x20,
+                    c2.get(),
+                    x14.get(),
+                    x20.get(),
                 ],
             ),
         )
@@ -571,43 +575,44 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let k0: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k1: Real = ::dh_model::nalgebra::convert(0.79443);
-        let k2: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k3: Real = ::dh_model::nalgebra::convert(1.24501283);
-        let k4: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
-        let k5: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
-        let k6: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k7: Real = ::dh_model::nalgebra::convert(0.6236564150000001);
-        let k8: Real = ::dh_model::nalgebra::convert(0.829929975);
-        let k9: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
-        let k10: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
-        let k11: Real = ::dh_model::nalgebra::convert(0.154);
-        let k12: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k13: Real = ::dh_model::nalgebra::convert(0.31182820750000007);
-        let k14: Real = ::dh_model::nalgebra::convert(0.20754142750000004);
-        let k15: Real = ::dh_model::nalgebra::convert(0.00213948);
-        let k16: Real = ::dh_model::nalgebra::convert(1.0374714025);
-        let k17: Real = ::dh_model::nalgebra::convert(0.0406);
-        let k18: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k19: Real = ::dh_model::nalgebra::convert(0.99638);
-        let k20: Real = ::dh_model::nalgebra::convert(358.3353249623);
-        let k21: Real = ::dh_model::nalgebra::convert(0.002666222300007348);
-        let k22: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k23: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k24: Real = ::dh_model::nalgebra::convert(2.0);
-        let k25: Real = ::dh_model::nalgebra::convert(0.5);
-        let k26: Real = ::dh_model::nalgebra::convert(0.8385961972999895);
-        let k27: Real = ::dh_model::nalgebra::convert(0.018);
-        let k28: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k29: Real = ::dh_model::nalgebra::convert(4.639522714499999);
-        let k30: Real = ::dh_model::nalgebra::convert(0.308);
-        let k31: Real = ::dh_model::nalgebra::convert(0.008000000000000007);
-        let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::trig::sin_cos([q2, q4, q5]);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let k0: Value<Real> = Value::constant(0.0003);
+        let k1: Value<Real> = Value::constant(0.79443);
+        let k2: Value<Real> = Value::constant(0.00106974);
+        let k3: Value<Real> = Value::constant(1.24501283);
+        let k4: Value<Real> = Value::constant(0.016126928999999998);
+        let k5: Value<Real> = Value::constant(0.12234221999999999);
+        let k6: Value<Real> = Value::constant(0.005365440000000001);
+        let k7: Value<Real> = Value::constant(0.6236564150000001);
+        let k8: Value<Real> = Value::constant(0.829929975);
+        let k9: Value<Real> = Value::constant(0.29825999999999997);
+        let k10: Value<Real> = Value::constant(1.2473128300000003);
+        let k11: Value<Real> = Value::constant(0.154);
+        let k12: Value<Real> = Value::constant(0.0203);
+        let k13: Value<Real> = Value::constant(0.31182820750000007);
+        let k14: Value<Real> = Value::constant(0.20754142750000004);
+        let k15: Value<Real> = Value::constant(0.00213948);
+        let k16: Value<Real> = Value::constant(1.0374714025);
+        let k17: Value<Real> = Value::constant(0.0406);
+        let k18: Value<Real> = Value::constant(0.13134099999999999);
+        let k19: Value<Real> = Value::constant(0.99638);
+        let k20: Value<Real> = Value::constant(358.3353249623);
+        let k21: Value<Real> = Value::constant(0.002666222300007348);
+        let k22: Value<Real> = Value::constant(27.49911);
+        let k23: Value<Real> = Value::constant(6.470000000000001);
+        let k24: Value<Real> = Value::constant(2.0);
+        let k25: Value<Real> = Value::constant(0.5);
+        let k26: Value<Real> = Value::constant(0.8385961972999895);
+        let k27: Value<Real> = Value::constant(0.018);
+        let k28: Value<Real> = Value::constant(0.558231933);
+        let k29: Value<Real> = Value::constant(4.639522714499999);
+        let k30: Value<Real> = Value::constant(0.308);
+        let k31: Value<Real> = Value::constant(0.008000000000000007);
+        let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([q2, q4, q5]);
         let m46 = k0 * c5;
         let x1 = c4 * s5;
         let x2 = s4 * s5;
@@ -658,42 +663,42 @@ impl ::dh_model::Robot<6> for Stanford {
             6,
         >::from_row_slice(
             &[
-                m11,
-                m12,
-                m13,
-                m14,
-                m15,
-                m16,
-                m12,
-                m22,
-                m23,
-                m24,
-                m25,
-                m26,
-                m13,
-                m23,
-                k23,
+                m11.get(),
+                m12.get(),
+                m13.get(),
+                m14.get(),
+                m15.get(),
+                m16.get(),
+                m12.get(),
+                m22.get(),
+                m23.get(),
+                m24.get(),
+                m25.get(),
+                m26.get(),
+                m13.get(),
+                m23.get(),
+                k23.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                m35,
+                m35.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                m14,
-                m24,
+                m14.get(),
+                m24.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                m44,
-                m45,
-                m46,
-                m15,
-                m25,
-                m35,
-                m45,
-                k3,
+                m44.get(),
+                m45.get(),
+                m46.get(),
+                m15.get(),
+                m25.get(),
+                m35.get(),
+                m45.get(),
+                k3.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                m16,
-                m26,
+                m16.get(),
+                m26.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                m46,
+                m46.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                k0,
+                k0.get(),
             ],
         )
     }
@@ -704,57 +709,58 @@ impl ::dh_model::Robot<6> for Stanford {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k1: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k2: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
-        let k3: Real = ::dh_model::nalgebra::convert(0.79443);
-        let k4: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
-        let k5: Real = ::dh_model::nalgebra::convert(0.31182820750000007);
-        let k6: Real = ::dh_model::nalgebra::convert(0.20754142750000004);
-        let k7: Real = ::dh_model::nalgebra::convert(0.00213948);
-        let k8: Real = ::dh_model::nalgebra::convert(1.0374714025);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0406);
-        let k10: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k11: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k12: Real = ::dh_model::nalgebra::convert(0.8305961972999895);
-        let k13: Real = ::dh_model::nalgebra::convert(0.6236564150000001);
-        let k14: Real = ::dh_model::nalgebra::convert(2.0);
-        let k15: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k16: Real = ::dh_model::nalgebra::convert(0.5);
-        let k17: Real = ::dh_model::nalgebra::convert(358.3353249623);
-        let k18: Real = ::dh_model::nalgebra::convert(0.002666222300007348);
-        let k19: Real = ::dh_model::nalgebra::convert(0.99638);
-        let k20: Real = ::dh_model::nalgebra::convert(0.154);
-        let k21: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k22: Real = ::dh_model::nalgebra::convert(0.829929975);
-        let k23: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
-        let k24: Real = ::dh_model::nalgebra::convert(1.24501283);
-        let k25: Real = ::dh_model::nalgebra::convert(12.940000000000001);
-        let k26: Real = ::dh_model::nalgebra::convert(54.99822);
-        let k27: Real = ::dh_model::nalgebra::convert(1.58886);
-        let k28: Real = ::dh_model::nalgebra::convert(4.0);
-        let k29: Real = ::dh_model::nalgebra::convert(0.2877);
-        let k30: Real = ::dh_model::nalgebra::convert(0.00427896);
-        let k31: Real = ::dh_model::nalgebra::convert(0.10621529099999999);
-        let k32: Real = ::dh_model::nalgebra::convert(0.032253857999999996);
-        let k33: Real = ::dh_model::nalgebra::convert(2.4946256600000005);
-        let k34: Real = ::dh_model::nalgebra::convert(0.24468443999999998);
-        let k35: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
-        let k36: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k37: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k38: Real = ::dh_model::nalgebra::convert(0.13369999999999999);
-        let k39: Real = ::dh_model::nalgebra::convert(0.00015);
-        let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::trig::sin_cos([q2, q4, q5]);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let k0: Value<Real> = Value::constant(0.00106974);
+        let k1: Value<Real> = Value::constant(0.005365440000000001);
+        let k2: Value<Real> = Value::constant(0.29825999999999997);
+        let k3: Value<Real> = Value::constant(0.79443);
+        let k4: Value<Real> = Value::constant(1.2473128300000003);
+        let k5: Value<Real> = Value::constant(0.31182820750000007);
+        let k6: Value<Real> = Value::constant(0.20754142750000004);
+        let k7: Value<Real> = Value::constant(0.00213948);
+        let k8: Value<Real> = Value::constant(1.0374714025);
+        let k9: Value<Real> = Value::constant(0.0406);
+        let k10: Value<Real> = Value::constant(0.13134099999999999);
+        let k11: Value<Real> = Value::constant(6.470000000000001);
+        let k12: Value<Real> = Value::constant(0.8305961972999895);
+        let k13: Value<Real> = Value::constant(0.6236564150000001);
+        let k14: Value<Real> = Value::constant(2.0);
+        let k15: Value<Real> = Value::constant(27.49911);
+        let k16: Value<Real> = Value::constant(0.5);
+        let k17: Value<Real> = Value::constant(358.3353249623);
+        let k18: Value<Real> = Value::constant(0.002666222300007348);
+        let k19: Value<Real> = Value::constant(0.99638);
+        let k20: Value<Real> = Value::constant(0.154);
+        let k21: Value<Real> = Value::constant(0.0203);
+        let k22: Value<Real> = Value::constant(0.829929975);
+        let k23: Value<Real> = Value::constant(0.016126928999999998);
+        let k24: Value<Real> = Value::constant(1.24501283);
+        let k25: Value<Real> = Value::constant(12.940000000000001);
+        let k26: Value<Real> = Value::constant(54.99822);
+        let k27: Value<Real> = Value::constant(1.58886);
+        let k28: Value<Real> = Value::constant(4.0);
+        let k29: Value<Real> = Value::constant(0.2877);
+        let k30: Value<Real> = Value::constant(0.00427896);
+        let k31: Value<Real> = Value::constant(0.10621529099999999);
+        let k32: Value<Real> = Value::constant(0.032253857999999996);
+        let k33: Value<Real> = Value::constant(2.4946256600000005);
+        let k34: Value<Real> = Value::constant(0.24468443999999998);
+        let k35: Value<Real> = Value::constant(0.12234221999999999);
+        let k36: Value<Real> = Value::constant(0.558231933);
+        let k37: Value<Real> = Value::constant(0.0003);
+        let k38: Value<Real> = Value::constant(0.13369999999999999);
+        let k39: Value<Real> = Value::constant(0.00015);
+        let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([q2, q4, q5]);
         let x1 = c2 * s5;
         let x2 = c4 * s5;
         let x3 = s4 * s5;
@@ -932,41 +938,41 @@ impl ::dh_model::Robot<6> for Stanford {
             6,
         >::from_row_slice(
             &[
-                cm11,
-                cm12,
-                cm13,
-                cm14,
-                cm15,
-                cm16,
-                cm21,
-                cm22,
-                cm23,
-                cm24,
-                cm25,
-                cm26,
-                cm31,
-                cm32,
+                cm11.get(),
+                cm12.get(),
+                cm13.get(),
+                cm14.get(),
+                cm15.get(),
+                cm16.get(),
+                cm21.get(),
+                cm22.get(),
+                cm23.get(),
+                cm24.get(),
+                cm25.get(),
+                cm26.get(),
+                cm31.get(),
+                cm32.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                cm34,
-                cm35,
+                cm34.get(),
+                cm35.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                cm41,
-                cm42,
-                cm43,
-                cm44,
-                cm45,
-                cm46,
-                cm51,
-                cm52,
-                cm53,
-                cm54,
+                cm41.get(),
+                cm42.get(),
+                cm43.get(),
+                cm44.get(),
+                cm45.get(),
+                cm46.get(),
+                cm51.get(),
+                cm52.get(),
+                cm53.get(),
+                cm54.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                cm56,
-                cm16,
-                cm62,
+                cm56.get(),
+                cm16.get(),
+                cm62.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                cm64,
-                cm65,
+                cm64.get(),
+                cm65.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
             ],
         )
@@ -977,17 +983,18 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
-        let k1: Real = ::dh_model::nalgebra::convert(63.47070000000001);
-        let k2: Real = ::dh_model::nalgebra::convert(269.76626910000005);
-        let k3: Real = ::dh_model::nalgebra::convert(2.9259305999999996);
-        let k4: Real = ::dh_model::nalgebra::convert(7.7933583);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
+        let k1: Value<Real> = Value::constant(63.47070000000001);
+        let k2: Value<Real> = Value::constant(269.76626910000005);
+        let k3: Value<Real> = Value::constant(2.9259305999999996);
+        let k4: Value<Real> = Value::constant(7.7933583);
         let x1 = q4 - k0;
-        let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::trig::sin_cos([q2, q5, x1]);
+        let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([q2, q5, x1]);
         let x2 = s2 * c4o;
         let g3 = k1 * c2;
         let g2 = k2 * s2 - k1 * (q3 * s2) + k3 * (c2 * s4o)
@@ -1000,10 +1007,10 @@ impl ::dh_model::Robot<6> for Stanford {
         >::from_column_slice(
             &[
                 ::dh_model::nalgebra::zero::<Real>(),
-                g2,
-                g3,
-                g4,
-                g5,
+                g2.get(),
+                g3.get(),
+                g4.get(),
+                g5.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
             ],
         )
@@ -1016,48 +1023,49 @@ impl ::dh_model::Robot<6> for Stanford {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         qdd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let qdd1 = qdd[0];
-        let qdd2 = qdd[1];
-        let qdd3 = qdd[2];
-        let qdd4 = qdd[3];
-        let qdd5 = qdd[4];
-        let qdd6 = qdd[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.154);
-        let k1: Real = ::dh_model::nalgebra::convert(2.0);
-        let k2: Real = ::dh_model::nalgebra::convert(9.81);
-        let k3: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k4: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k5: Real = ::dh_model::nalgebra::convert(1.24501283);
-        let k6: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k7: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
-        let k8: Real = ::dh_model::nalgebra::convert(0.79443);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0026000000000001577);
-        let k10: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
-        let k11: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k12: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
-        let k13: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k14: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k15: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k16: Real = ::dh_model::nalgebra::convert(179.18432936999997);
-        let k17: Real = ::dh_model::nalgebra::convert(179.16832937);
-        let k18: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k19: Real = ::dh_model::nalgebra::convert(4.5265332224999995);
-        let k20: Real = ::dh_model::nalgebra::convert(0.007333777699992643);
-        let k21: Real = ::dh_model::nalgebra::convert(0.008666222299989517);
-        let k22: Real = ::dh_model::nalgebra::convert(179.1769955923);
-        let k23: Real = ::dh_model::nalgebra::convert(179.1756631477);
-        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let qdd1 = Value(qdd[0]);
+        let qdd2 = Value(qdd[1]);
+        let qdd3 = Value(qdd[2]);
+        let qdd4 = Value(qdd[3]);
+        let qdd5 = Value(qdd[4]);
+        let qdd6 = Value(qdd[5]);
+        let k0: Value<Real> = Value::constant(0.154);
+        let k1: Value<Real> = Value::constant(2.0);
+        let k2: Value<Real> = Value::constant(9.81);
+        let k3: Value<Real> = Value::constant(0.0203);
+        let k4: Value<Real> = Value::constant(0.0003);
+        let k5: Value<Real> = Value::constant(1.24501283);
+        let k6: Value<Real> = Value::constant(0.00106974);
+        let k7: Value<Real> = Value::constant(1.2476128300000002);
+        let k8: Value<Real> = Value::constant(0.79443);
+        let k9: Value<Real> = Value::constant(0.0026000000000001577);
+        let k10: Value<Real> = Value::constant(0.29825999999999997);
+        let k11: Value<Real> = Value::constant(0.005365440000000001);
+        let k12: Value<Real> = Value::constant(0.20597355999999994);
+        let k13: Value<Real> = Value::constant(0.13134099999999999);
+        let k14: Value<Real> = Value::constant(27.49911);
+        let k15: Value<Real> = Value::constant(6.470000000000001);
+        let k16: Value<Real> = Value::constant(179.18432936999997);
+        let k17: Value<Real> = Value::constant(179.16832937);
+        let k18: Value<Real> = Value::constant(0.558231933);
+        let k19: Value<Real> = Value::constant(4.5265332224999995);
+        let k20: Value<Real> = Value::constant(0.007333777699992643);
+        let k21: Value<Real> = Value::constant(0.008666222299989517);
+        let k22: Value<Real> = Value::constant(179.1769955923);
+        let k23: Value<Real> = Value::constant(179.1756631477);
+        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
             q2,
             q4,
             q5,
@@ -1141,7 +1149,9 @@ impl ::dh_model::Robot<6> for Stanford {
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
-        >::from_column_slice(&[tau1, tau2, tau3, tau4, tau5, tau6])
+        >::from_column_slice(
+            &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
+        )
     }
     /// Straight-line code: 230 additions, 312 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -1151,64 +1161,65 @@ impl ::dh_model::Robot<6> for Stanford {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         tau: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let tau1 = tau[0];
-        let tau2 = tau[1];
-        let tau3 = tau[2];
-        let tau4 = tau[3];
-        let tau5 = tau[4];
-        let tau6 = tau[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k1: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k2: Real = ::dh_model::nalgebra::convert(0.79443);
-        let k3: Real = ::dh_model::nalgebra::convert(0.29825999999999997);
-        let k4: Real = ::dh_model::nalgebra::convert(1.2473128300000003);
-        let k5: Real = ::dh_model::nalgebra::convert(0.31182820750000007);
-        let k6: Real = ::dh_model::nalgebra::convert(0.20754142750000004);
-        let k7: Real = ::dh_model::nalgebra::convert(0.00213948);
-        let k8: Real = ::dh_model::nalgebra::convert(1.0374714025);
-        let k9: Real = ::dh_model::nalgebra::convert(0.0406);
-        let k10: Real = ::dh_model::nalgebra::convert(0.13134099999999999);
-        let k11: Real = ::dh_model::nalgebra::convert(358.3353249623);
-        let k12: Real = ::dh_model::nalgebra::convert(0.002666222300007348);
-        let k13: Real = ::dh_model::nalgebra::convert(27.49911);
-        let k14: Real = ::dh_model::nalgebra::convert(6.470000000000001);
-        let k15: Real = ::dh_model::nalgebra::convert(2.0);
-        let k16: Real = ::dh_model::nalgebra::convert(0.5);
-        let k17: Real = ::dh_model::nalgebra::convert(0.8385961972999895);
-        let k18: Real = ::dh_model::nalgebra::convert(0.6236564150000001);
-        let k19: Real = ::dh_model::nalgebra::convert(4.639522714499999);
-        let k20: Real = ::dh_model::nalgebra::convert(0.308);
-        let k21: Real = ::dh_model::nalgebra::convert(0.008000000000000007);
-        let k22: Real = ::dh_model::nalgebra::convert(9.81);
-        let k23: Real = ::dh_model::nalgebra::convert(0.154);
-        let k24: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k25: Real = ::dh_model::nalgebra::convert(1.24501283);
-        let k26: Real = ::dh_model::nalgebra::convert(1.2476128300000002);
-        let k27: Real = ::dh_model::nalgebra::convert(0.0003);
-        let k28: Real = ::dh_model::nalgebra::convert(0.0026000000000001577);
-        let k29: Real = ::dh_model::nalgebra::convert(0.20597355999999994);
-        let k30: Real = ::dh_model::nalgebra::convert(0.01599999999998216);
-        let k31: Real = ::dh_model::nalgebra::convert(0.558231933);
-        let k32: Real = ::dh_model::nalgebra::convert(358.35265874);
-        let k33: Real = ::dh_model::nalgebra::convert(54.99822);
-        let k34: Real = ::dh_model::nalgebra::convert(0.016126928999999998);
-        let k35: Real = ::dh_model::nalgebra::convert(0.99638);
-        let k36: Real = ::dh_model::nalgebra::convert(0.829929975);
-        let k37: Real = ::dh_model::nalgebra::convert(0.12234221999999999);
-        let k38: Real = ::dh_model::nalgebra::convert(0.018);
-        let k39: Real = ::dh_model::nalgebra::convert(179.16832937);
-        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let tau1 = Value(tau[0]);
+        let tau2 = Value(tau[1]);
+        let tau3 = Value(tau[2]);
+        let tau4 = Value(tau[3]);
+        let tau5 = Value(tau[4]);
+        let tau6 = Value(tau[5]);
+        let k0: Value<Real> = Value::constant(0.00106974);
+        let k1: Value<Real> = Value::constant(0.005365440000000001);
+        let k2: Value<Real> = Value::constant(0.79443);
+        let k3: Value<Real> = Value::constant(0.29825999999999997);
+        let k4: Value<Real> = Value::constant(1.2473128300000003);
+        let k5: Value<Real> = Value::constant(0.31182820750000007);
+        let k6: Value<Real> = Value::constant(0.20754142750000004);
+        let k7: Value<Real> = Value::constant(0.00213948);
+        let k8: Value<Real> = Value::constant(1.0374714025);
+        let k9: Value<Real> = Value::constant(0.0406);
+        let k10: Value<Real> = Value::constant(0.13134099999999999);
+        let k11: Value<Real> = Value::constant(358.3353249623);
+        let k12: Value<Real> = Value::constant(0.002666222300007348);
+        let k13: Value<Real> = Value::constant(27.49911);
+        let k14: Value<Real> = Value::constant(6.470000000000001);
+        let k15: Value<Real> = Value::constant(2.0);
+        let k16: Value<Real> = Value::constant(0.5);
+        let k17: Value<Real> = Value::constant(0.8385961972999895);
+        let k18: Value<Real> = Value::constant(0.6236564150000001);
+        let k19: Value<Real> = Value::constant(4.639522714499999);
+        let k20: Value<Real> = Value::constant(0.308);
+        let k21: Value<Real> = Value::constant(0.008000000000000007);
+        let k22: Value<Real> = Value::constant(9.81);
+        let k23: Value<Real> = Value::constant(0.154);
+        let k24: Value<Real> = Value::constant(0.0203);
+        let k25: Value<Real> = Value::constant(1.24501283);
+        let k26: Value<Real> = Value::constant(1.2476128300000002);
+        let k27: Value<Real> = Value::constant(0.0003);
+        let k28: Value<Real> = Value::constant(0.0026000000000001577);
+        let k29: Value<Real> = Value::constant(0.20597355999999994);
+        let k30: Value<Real> = Value::constant(0.01599999999998216);
+        let k31: Value<Real> = Value::constant(0.558231933);
+        let k32: Value<Real> = Value::constant(358.35265874);
+        let k33: Value<Real> = Value::constant(54.99822);
+        let k34: Value<Real> = Value::constant(0.016126928999999998);
+        let k35: Value<Real> = Value::constant(0.99638);
+        let k36: Value<Real> = Value::constant(0.829929975);
+        let k37: Value<Real> = Value::constant(0.12234221999999999);
+        let k38: Value<Real> = Value::constant(0.018);
+        let k39: Value<Real> = Value::constant(179.16832937);
+        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
             q2,
             q4,
             q5,
@@ -1240,7 +1251,7 @@ impl ::dh_model::Robot<6> for Stanford {
         let x24 = -k14 * x21 + k17 - k18 * x4 + k9 * x7 + k15 * x20 + x22;
         let pivot1 = k15 * ((c2 * s2) * (q3 * x10 - x9)) + k19 - k20 * x7
             + k16 * (x24 + k21 + x23 - (c2 * c2 - s2 * s2) * (x23 + k21 - x24));
-        if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x25 = qd1 * s2;
@@ -1312,7 +1323,7 @@ impl ::dh_model::Robot<6> for Stanford {
         let x80 = (-k27 * (s2 * x2 - c2 * c5)) / pivot1;
         let x81 = pivot1 * x76;
         let pivot2 = x22 + k38 + k16 * (x18 + x19) - x76 * x81;
-        if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x82 = (-x10 - x77 * x81) / pivot2;
@@ -1322,7 +1333,7 @@ impl ::dh_model::Robot<6> for Stanford {
         let x86 = pivot1 * x77;
         let x87 = pivot2 * x82;
         let pivot3 = -x77 * x86 + k14 - x82 * x87;
-        if !(pivot3 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x88 = (-x78 * x86 - x83 * x87) / pivot3;
@@ -1332,7 +1343,7 @@ impl ::dh_model::Robot<6> for Stanford {
         let x92 = pivot2 * x83;
         let x93 = pivot3 * x88;
         let pivot4 = -k18 * x4 + k36 - x78 * x91 - x83 * x92 - x88 * x93;
-        if !(pivot4 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x94 = (-k0 * c5 - x79 * x91 - x84 * x92 - x89 * x93) / pivot4;
@@ -1342,13 +1353,13 @@ impl ::dh_model::Robot<6> for Stanford {
         let x98 = pivot3 * x89;
         let x99 = pivot4 * x94;
         let pivot5 = -x79 * x96 + k25 - x84 * x97 - x89 * x98 - x94 * x99;
-        if !(pivot5 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x100 = (-x80 * x96 - x85 * x97 - x90 * x98 - x95 * x99) / pivot5;
         let pivot6 = -x80 * (pivot1 * x80) + k27 - x85 * (pivot2 * x85)
             - x90 * (pivot3 * x90) - x95 * (pivot4 * x95) - x100 * (pivot5 * x100);
-        if !(pivot6 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x101 = tau2 + k39 * x32 + k13 * x53 + c4 * x69 - s4 * x70 - q3 * x73
@@ -1368,7 +1379,9 @@ impl ::dh_model::Robot<6> for Stanford {
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
-            >::from_column_slice(&[qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]),
+            >::from_column_slice(
+                &[qdd1.get(), qdd2.get(), qdd3.get(), qdd4.get(), qdd5.get(), qdd6.get()],
+            ),
         )
     }
     /// Straight-line code: 69 additions, 108 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
@@ -1378,51 +1391,52 @@ impl ::dh_model::Robot<6> for Stanford {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let q6 = q[5];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qd3 = qd[2];
-        let qd4 = qd[3];
-        let qd5 = qd[4];
-        let qd6 = qd[5];
-        let k0: Real = ::dh_model::nalgebra::convert(0.154);
-        let k1: Real = ::dh_model::nalgebra::convert(0.0203);
-        let k2: Real = ::dh_model::nalgebra::convert(0.18421661125);
-        let k3: Real = ::dh_model::nalgebra::convert(0.009);
-        let k4: Real = ::dh_model::nalgebra::convert(92.41581439625);
-        let k5: Real = ::dh_model::nalgebra::convert(2.8328445799999997);
-        let k6: Real = ::dh_model::nalgebra::convert(0.05940858);
-        let k7: Real = ::dh_model::nalgebra::convert(0.81320316);
-        let k8: Real = ::dh_model::nalgebra::convert(0.08627499999999999);
-        let k9: Real = ::dh_model::nalgebra::convert(27.39975);
-        let k10: Real = ::dh_model::nalgebra::convert(0.058320000000000004);
-        let k11: Real = ::dh_model::nalgebra::convert(2.125);
-        let k12: Real = ::dh_model::nalgebra::convert(0.09936);
-        let k13: Real = ::dh_model::nalgebra::convert(0.00015);
-        let k14: Real = ::dh_model::nalgebra::convert(0.00189);
-        let k15: Real = ::dh_model::nalgebra::convert(0.35657999999999995);
-        let k16: Real = ::dh_model::nalgebra::convert(0.54);
-        let k17: Real = ::dh_model::nalgebra::convert(0.6223035800000001);
-        let k18: Real = ::dh_model::nalgebra::convert(0.315);
-        let k19: Real = ::dh_model::nalgebra::convert(0.5);
-        let k20: Real = ::dh_model::nalgebra::convert(0.007751382499989518);
-        let k21: Real = ::dh_model::nalgebra::convert(0.5562149249999999);
-        let k22: Real = ::dh_model::nalgebra::convert(179.15618824999999);
-        let k23: Real = ::dh_model::nalgebra::convert(0.0142904);
-        let k24: Real = ::dh_model::nalgebra::convert(0.01014112);
-        let k25: Real = ::dh_model::nalgebra::convert(0.005365440000000001);
-        let k26: Real = ::dh_model::nalgebra::convert(0.00414928);
-        let k27: Real = ::dh_model::nalgebra::convert(0.20482994999999993);
-        let k28: Real = ::dh_model::nalgebra::convert(0.00106974);
-        let k29: Real = ::dh_model::nalgebra::convert(0.20182427999999994);
-        let k30: Real = ::dh_model::nalgebra::convert(0.0004056699999999882);
-        let k31: Real = ::dh_model::nalgebra::convert(0.79254);
-        let k32: Real = ::dh_model::nalgebra::convert(0.255);
-        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::trig::sin_cos([
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let q6 = Value(q[5]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qd3 = Value(qd[2]);
+        let qd4 = Value(qd[3]);
+        let qd5 = Value(qd[4]);
+        let qd6 = Value(qd[5]);
+        let k0: Value<Real> = Value::constant(0.154);
+        let k1: Value<Real> = Value::constant(0.0203);
+        let k2: Value<Real> = Value::constant(0.18421661125);
+        let k3: Value<Real> = Value::constant(0.009);
+        let k4: Value<Real> = Value::constant(92.41581439625);
+        let k5: Value<Real> = Value::constant(2.8328445799999997);
+        let k6: Value<Real> = Value::constant(0.05940858);
+        let k7: Value<Real> = Value::constant(0.81320316);
+        let k8: Value<Real> = Value::constant(0.08627499999999999);
+        let k9: Value<Real> = Value::constant(27.39975);
+        let k10: Value<Real> = Value::constant(0.058320000000000004);
+        let k11: Value<Real> = Value::constant(2.125);
+        let k12: Value<Real> = Value::constant(0.09936);
+        let k13: Value<Real> = Value::constant(0.00015);
+        let k14: Value<Real> = Value::constant(0.00189);
+        let k15: Value<Real> = Value::constant(0.35657999999999995);
+        let k16: Value<Real> = Value::constant(0.54);
+        let k17: Value<Real> = Value::constant(0.6223035800000001);
+        let k18: Value<Real> = Value::constant(0.315);
+        let k19: Value<Real> = Value::constant(0.5);
+        let k20: Value<Real> = Value::constant(0.007751382499989518);
+        let k21: Value<Real> = Value::constant(0.5562149249999999);
+        let k22: Value<Real> = Value::constant(179.15618824999999);
+        let k23: Value<Real> = Value::constant(0.0142904);
+        let k24: Value<Real> = Value::constant(0.01014112);
+        let k25: Value<Real> = Value::constant(0.005365440000000001);
+        let k26: Value<Real> = Value::constant(0.00414928);
+        let k27: Value<Real> = Value::constant(0.20482994999999993);
+        let k28: Value<Real> = Value::constant(0.00106974);
+        let k29: Value<Real> = Value::constant(0.20182427999999994);
+        let k30: Value<Real> = Value::constant(0.0004056699999999882);
+        let k31: Value<Real> = Value::constant(0.79254);
+        let k32: Value<Real> = Value::constant(0.255);
+        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
             q2,
             q4,
             q5,
@@ -1469,7 +1483,7 @@ impl ::dh_model::Robot<6> for Stanford {
                     + (k27 * (x8 * x8) + x9 * (k28 * x10 + k29 * x9)
                         + x10 * (k30 * x10 + k28 * x9))) + k31 * (x12 * x25 - x11 * x26)
             + k32 * (x24 + x25 * x25 + x26 * x26);
-        kinetic
+        kinetic.get()
     }
     /// Straight-line code: 6 additions, 9 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -1477,20 +1491,21 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        let q2 = q[1];
-        let q3 = q[2];
-        let q4 = q[3];
-        let q5 = q[4];
-        let k0: Real = ::dh_model::nalgebra::convert(::core::f64::consts::FRAC_PI_2);
-        let k1: Real = ::dh_model::nalgebra::convert(63.47070000000001);
-        let k2: Real = ::dh_model::nalgebra::convert(82.35166364999999);
-        let k3: Real = ::dh_model::nalgebra::convert(269.76626910000005);
-        let k4: Real = ::dh_model::nalgebra::convert(2.9259305999999996);
-        let k5: Real = ::dh_model::nalgebra::convert(7.7933583);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let q3 = Value(q[2]);
+        let q4 = Value(q[3]);
+        let q5 = Value(q[4]);
+        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
+        let k1: Value<Real> = Value::constant(63.47070000000001);
+        let k2: Value<Real> = Value::constant(82.35166364999999);
+        let k3: Value<Real> = Value::constant(269.76626910000005);
+        let k4: Value<Real> = Value::constant(2.9259305999999996);
+        let k5: Value<Real> = Value::constant(7.7933583);
         let x1 = q4 - k0;
-        let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::trig::sin_cos([q2, q5, x1]);
+        let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([q2, q5, x1]);
         let potential = k1 * (q3 * c2) + k2 - k3 * c2 + k4 * (s2 * s4o)
             - k5 * (s5 * (s2 * c4o) - c2 * c5);
-        potential
+        potential.get()
     }
 }

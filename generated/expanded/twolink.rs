@@ -46,19 +46,20 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        let q1 = q[0];
-        let q2 = q[1];
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         ::dh_model::nalgebra::Matrix4::new(
-            c12,
-            -s12,
+            c12.get(),
+            (-s12).get(),
             ::dh_model::nalgebra::zero::<Real>(),
-            c1 + c12,
-            s12,
-            c12,
+            (c1 + c12).get(),
+            s12.get(),
+            c12.get(),
             ::dh_model::nalgebra::zero::<Real>(),
-            s1 + s12,
+            (s1 + s12).get(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::zero::<Real>(),
             ::dh_model::nalgebra::one::<Real>(),
@@ -75,20 +76,21 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-        let q1 = q[0];
-        let q2 = q[1];
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         [
             ::dh_model::nalgebra::Matrix4::new(
-                c1,
-                -s1,
+                c1.get(),
+                (-s1).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                c1,
-                s1,
-                c1,
+                c1.get(),
+                s1.get(),
+                c1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                s1,
+                s1.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -99,14 +101,14 @@ impl ::dh_model::Robot<2> for TwoLink {
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                c12,
-                -s12,
+                c12.get(),
+                (-s12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                c1 + c12,
-                s12,
-                c12,
+                (c1 + c12).get(),
+                s12.get(),
+                c12.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                s1 + s12,
+                (s1 + s12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -124,10 +126,11 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-        let q1 = q[0];
-        let q2 = q[1];
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let x2 = c1 + c12;
         let x3 = s1 + s12;
         ::dh_model::nalgebra::SMatrix::<
@@ -136,10 +139,10 @@ impl ::dh_model::Robot<2> for TwoLink {
             2,
         >::from_row_slice(
             &[
-                -x3,
-                s1 - x3,
-                x2,
-                x2 - c1,
+                (-x3).get(),
+                (s1 - x3).get(),
+                x2.get(),
+                (x2 - c1).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -162,22 +165,23 @@ impl ::dh_model::Robot<2> for TwoLink {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
-        let q1 = q[0];
-        let q2 = q[1];
+        use ::dh_model::fused::Value;
+        let q1 = Value(q[0]);
+        let q2 = Value(q[1]);
         let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::trig::sin_cos([q1, x1]);
+        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let x2 = c1 + c12;
         let x3 = s1 + s12;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                c12,
-                -s12,
+                c12.get(),
+                (-s12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x2,
-                s12,
-                c12,
+                x2.get(),
+                s12.get(),
+                c12.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x3,
+                x3.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -193,10 +197,10 @@ impl ::dh_model::Robot<2> for TwoLink {
                 2,
             >::from_row_slice(
                 &[
-                    -x3,
-                    s1 - x3,
-                    x2,
-                    x2 - c1,
+                    (-x3).get(),
+                    (s1 - x3).get(),
+                    x2.get(),
+                    (x2 - c1).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -215,15 +219,19 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
-        let q2 = q[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.5);
-        let k1: Real = ::dh_model::nalgebra::convert(0.25);
-        let k2: Real = ::dh_model::nalgebra::convert(1.5);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let k0: Value<Real> = Value::constant(0.5);
+        let k1: Value<Real> = Value::constant(0.25);
+        let k2: Value<Real> = Value::constant(1.5);
         let c2 = q2.cos();
         let m12 = k0 * c2 + k1;
         let m11 = c2 + k2;
-        ::dh_model::nalgebra::SMatrix::<Real, 2, 2>::from_row_slice(&[m11, m12, m12, k1])
+        ::dh_model::nalgebra::SMatrix::<
+            Real,
+            2,
+            2,
+        >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k1.get()])
     }
     /// Straight-line code: 3 additions, 8 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
@@ -232,12 +240,12 @@ impl ::dh_model::Robot<2> for TwoLink {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.5);
-        let k1: Real = ::dh_model::nalgebra::convert(0.25);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let k0: Value<Real> = Value::constant(0.5);
+        let k1: Value<Real> = Value::constant(0.25);
         let s2 = q2.sin();
         let x1 = qd2 * s2;
         let cm11 = -k0 * x1;
@@ -248,7 +256,9 @@ impl ::dh_model::Robot<2> for TwoLink {
             Real,
             2,
             2,
-        >::from_row_slice(&[cm11, cm12, cm21, ::dh_model::nalgebra::zero::<Real>()])
+        >::from_row_slice(
+            &[cm11.get(), cm12.get(), cm21.get(), ::dh_model::nalgebra::zero::<Real>()],
+        )
     }
     /// Straight-line code: 0 additions, 0 multiplications, 0 divisions, 0 square roots, 0 sines and cosines.
     #[inline]
@@ -272,21 +282,24 @@ impl ::dh_model::Robot<2> for TwoLink {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         qdd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        use ::dh_model::nalgebra::ComplexField as _;
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let qdd1 = qdd[0];
-        let qdd2 = qdd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.25);
-        let k1: Real = ::dh_model::nalgebra::convert(0.5);
-        let k2: Real = ::dh_model::nalgebra::convert(1.25);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let qdd1 = Value(qdd[0]);
+        let qdd2 = Value(qdd[1]);
+        let k0: Value<Real> = Value::constant(0.25);
+        let k1: Value<Real> = Value::constant(0.5);
+        let k2: Value<Real> = Value::constant(1.25);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 + qd2;
         let x2 = qdd1 + qdd2;
         let tau2 = k0 * x2 + k1 * (qdd1 * c2 + (qd1 * qd1) * s2);
         let tau1 = k2 * qdd1 + k1 * (x2 * c2 - (x1 * x1) * s2) + tau2;
-        ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[tau1, tau2])
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            2,
+        >::from_column_slice(&[tau1.get(), tau2.get()])
     }
     /// Straight-line code: 9 additions, 11 multiplications, 3 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
@@ -296,18 +309,18 @@ impl ::dh_model::Robot<2> for TwoLink {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         tau: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
-        use ::dh_model::nalgebra::ComplexField as _;
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let tau1 = tau[0];
-        let tau2 = tau[1];
-        let k0: Real = ::dh_model::nalgebra::convert(1.5);
-        let k1: Real = ::dh_model::nalgebra::convert(0.5);
-        let k2: Real = ::dh_model::nalgebra::convert(0.25);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let tau1 = Value(tau[0]);
+        let tau2 = Value(tau[1]);
+        let k0: Value<Real> = Value::constant(1.5);
+        let k1: Value<Real> = Value::constant(0.5);
+        let k2: Value<Real> = Value::constant(0.25);
         let (s2, c2) = q2.sin_cos();
         let pivot1 = c2 + k0;
-        if !(pivot1 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let x1 = (qd1 * qd1) * s2;
@@ -315,13 +328,16 @@ impl ::dh_model::Robot<2> for TwoLink {
         let x3 = tau1 - k1 * (x1 - (x2 * x2) * s2);
         let x4 = (k1 * c2 + k2) / pivot1;
         let pivot2 = -x4 * (pivot1 * x4) + k2;
-        if !(pivot2 > ::dh_model::nalgebra::zero::<Real>()) {
+        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
         let qdd2 = (tau2 - k1 * x1 - x3 * x4) / pivot2;
         let qdd1 = x3 / pivot1 - x4 * qdd2;
         ::core::option::Option::Some(
-            ::dh_model::nalgebra::SVector::<Real, 2>::from_column_slice(&[qdd1, qdd2]),
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                2,
+            >::from_column_slice(&[qdd1.get(), qdd2.get()]),
         )
     }
     /// Straight-line code: 5 additions, 9 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
@@ -331,18 +347,18 @@ impl ::dh_model::Robot<2> for TwoLink {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        use ::dh_model::nalgebra::ComplexField as _;
-        let q2 = q[1];
-        let qd1 = qd[0];
-        let qd2 = qd[1];
-        let k0: Real = ::dh_model::nalgebra::convert(0.125);
-        let k1: Real = ::dh_model::nalgebra::convert(0.5);
+        use ::dh_model::fused::Value;
+        let q2 = Value(q[1]);
+        let qd1 = Value(qd[0]);
+        let qd2 = Value(qd[1]);
+        let k0: Value<Real> = Value::constant(0.125);
+        let k1: Value<Real> = Value::constant(0.5);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 * s2;
         let x2 = qd1 + qd2;
         let x3 = qd1 * c2;
         let kinetic = k0 * (qd1 * qd1 + x2 * x2) + k1 * (x2 * x3 + (x1 * x1 + x3 * x3));
-        kinetic
+        kinetic.get()
     }
     /// Straight-line code: 0 additions, 0 multiplications, 0 divisions, 0 square roots, 0 sines and cosines.
     #[inline]

@@ -2,6 +2,11 @@
 //! value. A node used once is written inline where it is used; a node used more than once, an
 //! output, a trigonometric atom and a pivot get a binding of their own. Constants are bound
 //! once at the top (`k0`, `k1`, ...), so formulas read like a textbook's.
+//!
+//! The arithmetic is on `::dh_model::fused::Value`: inputs and constants are wrapped, outputs
+//! unwrapped with `.get()`. A multiplication gives a `Product`, which the addition that takes it
+//! fuses into one multiply–add where the target has one. So that the emitter knows where a
+//! `Value` is required (an angle of the batched `sin_cos`), it tracks each expression's kind.
 
 use std::collections::{HashMap, HashSet};
 
@@ -90,6 +95,14 @@ pub fn count(function: &Function) -> OpCount {
     ops
 }
 
+/// The type of an emitted expression: `::dh_model::fused::Value`, or `Product` for one whose
+/// last operation is a multiplication (which an addition then fuses).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Value,
+    Product,
+}
+
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Prec {
     Add,
@@ -101,6 +114,8 @@ struct Emitter<'g> {
     graph: &'g Graph,
     /// Names of bound nodes and inputs.
     names: HashMap<Id, Ident>,
+    /// The bound nodes whose expression is a [`Kind::Product`].
+    products: HashSet<Id>,
     /// Constants by value, with their names.
     constants: Vec<(Num, Ident)>,
     /// Memo of [`Emitter::ready`].
@@ -194,48 +209,68 @@ impl<'g> Emitter<'g> {
     }
 
     /// A number: `k3`, or `-k3` for a negative one, sharing the binding of its magnitude.
-    fn number(&mut self, v: f64) -> (TokenStream, Prec) {
+    fn number(&mut self, v: f64) -> (TokenStream, Prec, Kind) {
         let id = self.constant_ident(v.abs());
         if v < 0.0 {
-            (quote!(-#id), Prec::Mul)
+            (quote!(-#id), Prec::Mul, Kind::Value)
         } else {
-            (quote!(#id), Prec::Atom)
+            (quote!(#id), Prec::Atom, Kind::Value)
         }
     }
 
     fn operand(&mut self, id: Id, at_least: Prec) -> TokenStream {
-        let (tokens, prec) = self.expr(id);
+        self.operand_kind(id, at_least).0
+    }
+
+    fn operand_kind(&mut self, id: Id, at_least: Prec) -> (TokenStream, Kind) {
+        let (tokens, prec, kind) = self.expr(id);
         if prec < at_least {
-            quote!((#tokens))
+            (quote!((#tokens)), kind)
         } else {
-            tokens
+            (tokens, kind)
+        }
+    }
+
+    /// A node as a `Value`: `x.value()` where its expression is a `Product`.
+    fn value_operand(&mut self, id: Id, at_least: Prec) -> TokenStream {
+        match self.operand_kind(id, at_least) {
+            (tokens, Kind::Value) => tokens,
+            (_, Kind::Product) => {
+                let tokens = self.operand(id, Prec::Atom);
+                quote!(#tokens.value())
+            }
         }
     }
 
     /// The expression of a node: its name if bound, else its operation written inline.
-    fn expr(&mut self, id: Id) -> (TokenStream, Prec) {
+    fn expr(&mut self, id: Id) -> (TokenStream, Prec, Kind) {
         if let Some(name) = self.names.get(&id) {
-            return (quote!(#name), Prec::Atom);
+            let kind = if self.products.contains(&id) {
+                Kind::Product
+            } else {
+                Kind::Value
+            };
+            return (quote!(#name), Prec::Atom, kind);
         }
         match self.graph.node(id).clone() {
             Node::Const(c) => self.number(c.get()),
             Node::Var(_) => unreachable!("inputs are always bound"),
             Node::Sin(a) => {
                 let a = self.operand(a, Prec::Atom);
-                (quote!(#a.sin()), Prec::Atom)
+                (quote!(#a.sin()), Prec::Atom, Kind::Value)
             }
             Node::Cos(a) => {
                 let a = self.operand(a, Prec::Atom);
-                (quote!(#a.cos()), Prec::Atom)
+                (quote!(#a.cos()), Prec::Atom, Kind::Value)
             }
             Node::Sqrt(a) => {
                 let a = self.operand(a, Prec::Atom);
-                (quote!(#a.sqrt()), Prec::Atom)
+                (quote!(#a.sqrt()), Prec::Atom, Kind::Value)
             }
             Node::Div(a, b) => {
                 let a = self.operand(a, Prec::Mul);
                 let b = self.operand(b, Prec::Atom);
-                (quote!(#a / #b), Prec::Mul)
+                (quote!(#a / #b), Prec::Mul, Kind::Value)
             }
             Node::Prod(factors) => {
                 let ordered = self.by_readiness(&factors);
@@ -247,12 +282,14 @@ impl<'g> Emitter<'g> {
                 for p in &parts[1..] {
                     out = quote!(#out * #p);
                 }
-                (out, Prec::Mul)
+                (out, Prec::Mul, Kind::Product)
             }
             Node::Sum { terms, constant } => {
                 let ordered = self.sum_order(&terms);
                 let mut out: Option<TokenStream> = None;
                 let k = constant.get();
+                // One term and no constant adds nothing: the kind is the term's.
+                let mut kind = Kind::Value;
                 for (i, (t, c, _)) in ordered.into_iter().enumerate() {
                     let magnitude = c.abs();
                     let term = if magnitude == 1.0 {
@@ -262,10 +299,13 @@ impl<'g> Emitter<'g> {
                         } else {
                             Prec::Mul
                         };
-                        self.operand(t, at)
+                        let (tokens, k) = self.operand_kind(t, at);
+                        kind = k;
+                        tokens
                     } else {
                         let k = self.constant_ident(magnitude);
                         let x = self.operand(t, Prec::Atom);
+                        kind = Kind::Product;
                         quote!(#k * #x)
                     };
                     out = Some(match (out, c < 0.0) {
@@ -286,7 +326,10 @@ impl<'g> Emitter<'g> {
                     }
                 }
                 let out = out.expect("a sum has terms");
-                (out, Prec::Add)
+                if terms.len() > 1 || k != 0.0 {
+                    kind = Kind::Value;
+                }
+                (out, Prec::Add, kind)
             }
         }
     }
@@ -404,6 +447,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
     let mut em = Emitter {
         graph,
         names: HashMap::new(),
+        products: HashSet::new(),
         constants: Vec::new(),
         ready: HashMap::new(),
     };
@@ -416,7 +460,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
             let name = var_ident(v.kind, v.index);
             let source = parameter(v.kind);
             let index = Literal::usize_unsuffixed(v.index);
-            input_reads.push((v.kind, v.index, quote!(let #name = #source[#index];)));
+            input_reads.push((v.kind, v.index, quote!(let #name = Value(#source[#index]);)));
             em.names.insert(id, name);
         }
     }
@@ -483,12 +527,11 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
                 let cn = name_for("c", Node::Cos(a));
                 pairs.push((sn, cn));
                 // Alone it is the receiver of a method call; in the batch an array element.
-                let at = if angles.len() == 1 {
-                    Prec::Atom
+                args.push(if angles.len() == 1 {
+                    em.operand(a, Prec::Atom)
                 } else {
-                    Prec::Add
-                };
-                args.push(em.operand(a, at));
+                    em.value_operand(a, Prec::Add)
+                });
             }
             // One angle: the platform's own functions, as fast alone as the batched kernel.
             // More: one batched call.
@@ -502,7 +545,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
                         let c = c.as_ref().map_or_else(|| quote!(_), |c| quote!(#c));
                         quote!((#s, #c))
                     });
-                    quote!(let [#(#pairs),*] = ::dh_model::trig::sin_cos([#(#args),*]);)
+                    quote!(let [#(#pairs),*] = ::dh_model::fused::sin_cos([#(#args),*]);)
                 }
             });
         }
@@ -520,7 +563,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
             if named.is_none() && !multi {
                 continue;
             }
-            let (expr, _) = em.expr(id);
+            let (expr, _, kind) = em.expr(id);
             let name = match named {
                 Some(n) => fresh(n),
                 None => {
@@ -531,12 +574,15 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
             statements.push(quote!(let #name = #expr;));
             if function.guards.iter().any(|g| g.0 == id) {
                 statements.push(quote! {
-                    if !(#name > ::dh_model::nalgebra::zero::<Real>()) {
+                    if !(#name.get() > ::dh_model::nalgebra::zero::<Real>()) {
                         return ::core::option::Option::None;
                     }
                 });
             }
             em.names.insert(id, name);
+            if kind == Kind::Product {
+                em.products.insert(id);
+            }
         }
     }
 
@@ -546,7 +592,10 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
         .map(|&o| match graph.node(o) {
             Node::Const(c) if c.get() == 0.0 => quote!(::dh_model::nalgebra::zero::<Real>()),
             Node::Const(c) if c.get() == 1.0 => quote!(::dh_model::nalgebra::one::<Real>()),
-            _ => em.expr(o).0,
+            _ => {
+                let tokens = em.operand(o, Prec::Atom);
+                quote!(#tokens.get())
+            }
         })
         .collect();
     let lit = Literal::usize_unsuffixed;
@@ -602,22 +651,20 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
         .iter()
         .map(|(v, name)| {
             let lit = literal(v.get());
-            quote!(let #name: Real = ::dh_model::nalgebra::convert(#lit);)
+            quote!(let #name: Value<Real> = Value::constant(#lit);)
         })
         .collect();
-    let needs_trait = angles.len() == 1
-        || nodes
-            .iter()
-            .any(|&id| matches!(graph.node(id), Node::Sqrt(_)));
-    let trait_use = if needs_trait {
-        quote!(
-            use ::dh_model::nalgebra::ComplexField as _;
-        )
-    } else {
+    // Arithmetic on `Value` and `Product` fuses each product into the addition that takes
+    // it where the target can (see `dh_model::fused`); it reads as plain arithmetic.
+    let value_use = if reads.is_empty() && constants.is_empty() {
         quote!()
+    } else {
+        quote!(
+            use ::dh_model::fused::Value;
+        )
     };
     quote! {
-        #trait_use
+        #value_use
         #(#unread)*
         #(#reads)*
         #(#constants)*
