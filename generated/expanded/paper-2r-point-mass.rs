@@ -124,7 +124,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             ),
         ]
     }
-    /// Straight-line code: 5 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn jacobian<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -137,18 +137,16 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let k1: Value<Real> = Value::constant(0.17526);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        let x2 = k0 * c1 + k1 * c12;
-        let x3 = k0 * s1 + k1 * s12;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
             2,
         >::from_row_slice(
             &[
-                (-x3).get(),
-                (k0 * s1 - x3).get(),
-                x2.get(),
-                (x2 - k0 * c1).get(),
+                (-k0 * s1 - k1 * s12).get(),
+                (-k1 * s12).get(),
+                (k0 * c1 + k1 * c12).get(),
+                (k1 * c12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -160,7 +158,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             ],
         )
     }
-    /// Straight-line code: 5 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_kinematics_and_jacobian<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -206,9 +204,9 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             >::from_row_slice(
                 &[
                     (-x3).get(),
-                    (k0 * s1 - x3).get(),
+                    (-k1 * s12).get(),
                     x2.get(),
-                    (x2 - k0 * c1).get(),
+                    (k1 * c12).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -242,7 +240,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             2,
         >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k1.get()])
     }
-    /// Straight-line code: 3 additions, 9 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
+    /// Straight-line code: 2 additions, 8 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -254,15 +252,15 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let qd1 = Value(qd[0]);
         let qd2 = Value(qd[1]);
         let k0: Value<Real> = Value::constant(0.0014245132799999998);
-        let k1: Value<Real> = Value::constant(0.0028490265599999997);
+        let k1: Value<Real> = Value::constant(0.0007122566399999999);
         let k2: Value<Real> = Value::constant(0.5);
-        let k3: Value<Real> = Value::constant(0.0007122566399999999);
+        let k3: Value<Real> = Value::constant(0.0028490265599999997);
         let s2 = q2.sin();
         let x1 = qd2 * s2;
         let cm11 = -k0 * x1;
-        let x2 = -k0 * x1 - k1 * (qd1 * s2);
-        let cm12 = k2 * x2 - k3 * x1;
-        let cm21 = -k3 * x1 - k2 * x2;
+        let x2 = qd1 * s2;
+        let cm12 = -k1 * x1 - k2 * (k0 * x1 + k3 * x2);
+        let cm21 = k0 * x2;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             2,
@@ -316,8 +314,8 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let x1 = qd1 + qd2;
         let x2 = qdd1 + qdd2;
         let tau2 = k0 * x2
-            + k1 * (c2 * (k2 * qdd1 + k3 * s1) - s2 * (-k2 * (qd1 * qd1) - k3 * c1));
-        let tau1 = k4 * qdd1 + k5 * s1 + k6 * (x2 * c2 - (x1 * x1) * s2) + tau2;
+            + k1 * (c2 * (k2 * qdd1 + k3 * s1) + s2 * (k2 * (qd1 * qd1) + k3 * c1));
+        let tau1 = k4 * qdd1 + k5 * s1 - k6 * ((x1 * x1) * s2 - x2 * c2) + tau2;
         ::dh_model::nalgebra::SVector::<
             Real,
             2,
@@ -352,7 +350,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             return ::core::option::Option::None;
         }
         let x1 = qd1 + qd2;
-        let x2 = k2 * (c2 * s1) - s2 * (-k3 * (qd1 * qd1) - k2 * c1);
+        let x2 = k2 * (c2 * s1) + s2 * (k3 * (qd1 * qd1) + k2 * c1);
         let x3 = tau1 - k4 * s1 + k5 * ((x1 * x1) * s2) - k6 * x2;
         let x4 = (k5 * c2 + k7) / pivot1;
         let pivot2 = -x4 * (pivot1 * x4) + k7;

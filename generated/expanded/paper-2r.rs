@@ -152,7 +152,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             ),
         ]
     }
-    /// Straight-line code: 5 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn jacobian<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -165,18 +165,16 @@ impl ::dh_model::Robot<2> for Paper2R {
         let k1: Value<Real> = Value::constant(0.18);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        let x2 = k0 * c1 + k1 * c12;
-        let x3 = k0 * s1 + k1 * s12;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
             2,
         >::from_row_slice(
             &[
-                (-x3).get(),
-                (k0 * s1 - x3).get(),
-                x2.get(),
-                (x2 - k0 * c1).get(),
+                (-k0 * s1 - k1 * s12).get(),
+                (-k1 * s12).get(),
+                (k0 * c1 + k1 * c12).get(),
+                (k1 * c12).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -188,7 +186,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             ],
         )
     }
-    /// Straight-line code: 5 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_kinematics_and_jacobian<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -234,9 +232,9 @@ impl ::dh_model::Robot<2> for Paper2R {
             >::from_row_slice(
                 &[
                     (-x3).get(),
-                    (k0 * s1 - x3).get(),
+                    (-k1 * s12).get(),
                     x2.get(),
-                    (x2 - k0 * c1).get(),
+                    (k1 * c12).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -273,7 +271,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             2,
         >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k3.get()])
     }
-    /// Straight-line code: 4 additions, 11 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 3 additions, 10 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -287,16 +285,16 @@ impl ::dh_model::Robot<2> for Paper2R {
         let k0: Value<Real> = Value::constant(0.0019124000000000003);
         let k1: Value<Real> = Value::constant(0.0075332);
         let k2: Value<Real> = Value::constant(0.2);
-        let k3: Value<Real> = Value::constant(0.4);
-        let k4: Value<Real> = Value::constant(0.1);
-        let k5: Value<Real> = Value::constant(0.5);
+        let k3: Value<Real> = Value::constant(0.1);
+        let k4: Value<Real> = Value::constant(0.5);
+        let k5: Value<Real> = Value::constant(0.4);
         let (s2, c2) = q2.sin_cos();
         let x1 = k0 * c2 - k1 * s2;
         let x2 = qd2 * x1;
         let cm11 = k2 * x2;
-        let x3 = k2 * x2 + k3 * (qd1 * x1);
-        let cm12 = k4 * x2 + k5 * x3;
-        let cm21 = k4 * x2 - k5 * x3;
+        let x3 = qd1 * x1;
+        let cm12 = k3 * x2 + k4 * (k2 * x2 + k5 * x3);
+        let cm21 = -k2 * x3;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             2,

@@ -157,7 +157,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             ),
         ]
     }
-    /// Straight-line code: 10 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 8 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn jacobian<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -170,22 +170,20 @@ impl ::dh_model::Robot<3> for Planar3R {
         let x1 = q1 + q2;
         let x2 = q3 + x1;
         let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
-        let x5 = c1 + c12;
-        let x6 = s1 + s12;
-        let x7 = x5 + c4;
-        let x8 = x6 + s3;
+        let x5 = c1 + c12 + c4;
+        let x6 = s1 + s12 + s3;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
             3,
         >::from_row_slice(
             &[
-                (-x8).get(),
-                (s1 - x8).get(),
-                (x6 - x8).get(),
-                x7.get(),
-                (x7 - c1).get(),
-                (x7 - x5).get(),
+                (-x6).get(),
+                (s1 - x6).get(),
+                (-s3).get(),
+                x5.get(),
+                (x5 - c1).get(),
+                c4.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -201,7 +199,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             ],
         )
     }
-    /// Straight-line code: 10 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 8 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn forward_kinematics_and_jacobian<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -219,20 +217,19 @@ impl ::dh_model::Robot<3> for Planar3R {
         let x1 = q1 + q2;
         let x2 = q3 + x1;
         let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
-        let x5 = c1 + c12;
-        let x6 = s1 + s12;
-        let x7 = x5 + c4;
-        let x8 = x6 + s3;
+        let x5 = -s3;
+        let x6 = c1 + c12 + c4;
+        let x7 = s1 + s12 + s3;
         (
             ::dh_model::nalgebra::Matrix4::new(
                 c4.get(),
-                (-s3).get(),
+                x5.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x7.get(),
+                x6.get(),
                 s3.get(),
                 c4.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x8.get(),
+                x7.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -248,12 +245,12 @@ impl ::dh_model::Robot<3> for Planar3R {
                 3,
             >::from_row_slice(
                 &[
-                    (-x8).get(),
-                    (s1 - x8).get(),
-                    (x6 - x8).get(),
-                    x7.get(),
-                    (x7 - c1).get(),
-                    (x7 - x5).get(),
+                    (-x7).get(),
+                    (s1 - x7).get(),
+                    x5.get(),
+                    x6.get(),
+                    (x6 - c1).get(),
+                    c4.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -287,11 +284,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
         let m23 = k0 * c3 + k1;
         let x1 = s2 * s3;
-        let m13 = k0 * (c3 + (c2 * c3 - x1)) + k1;
+        let m13 = k0 * (c3 - (x1 - c2 * c3)) + k1;
         let m22 = c3 + k2;
-        let x2 = c2 * (k0 * c3 + k2) - k0 * x1;
-        let m12 = c3 + k2 + x2;
-        let m11 = c3 + k3 + k4 * x2;
+        let x2 = k0 * x1 - c2 * (k0 * c3 + k2);
+        let m12 = c3 + k2 - x2;
+        let m11 = c3 + k3 - k4 * x2;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             3,
@@ -310,7 +307,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             ],
         )
     }
-    /// Straight-line code: 23 additions, 36 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 22 additions, 34 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -326,30 +323,30 @@ impl ::dh_model::Robot<3> for Planar3R {
         let k0: Value<Real> = Value::constant(0.5);
         let k1: Value<Real> = Value::constant(1.5);
         let k2: Value<Real> = Value::constant(2.0);
+        let k3: Value<Real> = Value::constant(0.25);
         let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
         let x1 = c2 * s3;
-        let x2 = -x1 - c3 * s2;
-        let x3 = k0 * x2;
-        let x4 = -k0 * x1 - s2 * (k0 * c3 + k1);
-        let x5 = k2 * x3 - s3;
-        let x6 = x3 - s3;
-        let x7 = qd2 * x4;
-        let cm11 = x7 + k0 * (qd3 * x5);
-        let x8 = x7 + qd3 * x6;
-        let x9 = k0 * (qd3 * x2) + x7 + k2 * (qd1 * x4);
-        let cm12 = k0 * (x8 + x9);
-        let x10 = qd3 * (x3 - k0 * s3);
-        let x11 = k0 * (qd2 * x2) + x10;
-        let x12 = x10 + qd2 * x6 + qd1 * x5;
-        let cm13 = k0 * (x11 + x12);
-        let cm21 = k0 * (x8 - x9);
-        let x13 = qd3 * s3;
-        let cm22 = -k0 * x13;
-        let x14 = -qd2 * s3 - k0 * x13 + qd1 * x6;
-        let x15 = k0 * (qd1 * x2);
-        let cm23 = k0 * (-k0 * x13 - x15 + x14);
-        let cm31 = k0 * (x11 - x12);
-        let cm32 = k0 * (x15 - k0 * x13 - x14);
+        let x2 = x1 + c3 * s2;
+        let x3 = k0 * x1 + s2 * (k0 * c3 + k1);
+        let x4 = s3 + x2;
+        let x5 = s3 + k0 * x2;
+        let x6 = qd2 * x3;
+        let x7 = qd3 * x4;
+        let cm11 = -x6 - k0 * x7;
+        let x8 = x6 + qd3 * x5;
+        let x9 = k0 * (qd3 * x2) + x6 + k2 * (qd1 * x3);
+        let cm12 = -k0 * (x8 + x9);
+        let x10 = qd2 * x2 + x7;
+        let x11 = qd1 * x4 + k0 * x7 + qd2 * x5;
+        let cm13 = -k3 * x10 - k0 * x11;
+        let cm21 = -k0 * (x8 - x9);
+        let x12 = qd3 * s3;
+        let cm22 = -k0 * x12;
+        let x13 = qd2 * s3 + k0 * x12 + qd1 * x5;
+        let x14 = qd1 * x2;
+        let cm23 = -k3 * (x12 - x14) - k0 * x13;
+        let cm31 = k0 * x11 - k3 * x10;
+        let cm32 = k0 * x13 - k3 * (x12 + x14);
         ::dh_model::nalgebra::SMatrix::<
             Real,
             3,
@@ -391,7 +388,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             3,
         >::from_column_slice(&[g1.get(), g2.get(), g3.get()])
     }
-    /// Straight-line code: 23 additions, 27 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 23 additions, 28 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -427,10 +424,10 @@ impl ::dh_model::Robot<3> for Planar3R {
         let x8 = qdd3 + x5;
         let x9 = x7 * x7;
         let tau3 = k1 * x8 + k2 * (c3 * (x5 + x3) - s3 * (c2 * x1 - x6 + s2 * x2));
-        let x10 = k2 * (x8 * c3 - x9 * s3);
-        let tau2 = k3 * x5 + x10 + k4 * x3 + tau3;
-        let tau1 = k5 * qdd1 + k6 * c1 + s2 * (k2 * (-x9 * c3 - x8 * s3) - k4 * x6)
-            + c2 * (k4 * x5 + x10) + tau2;
+        let x10 = x9 * s3 - x8 * c3;
+        let tau2 = k3 * x5 - k2 * x10 + k4 * x3 + tau3;
+        let tau1 = k5 * qdd1 + k6 * c1 + c2 * (k4 * x5 - k2 * x10)
+            - s2 * (k4 * x6 + k2 * (x9 * c3 + x8 * s3)) + tau2;
         ::dh_model::nalgebra::SVector::<
             Real,
             3,
@@ -463,8 +460,8 @@ impl ::dh_model::Robot<3> for Planar3R {
         let k6: Value<Real> = Value::constant(0.25);
         let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q1, q2, q3]);
         let x1 = s2 * s3;
-        let x2 = c2 * (k0 * c3 + k1) - k0 * x1;
-        let pivot1 = c3 + k2 + k3 * x2;
+        let x2 = k0 * x1 - c2 * (k0 * c3 + k1);
+        let pivot1 = c3 + k2 - k3 * x2;
         if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
@@ -476,11 +473,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         let x8 = x7 * s3;
         let x9 = k4 * (c1 * c2) - s2 * x3;
         let x10 = c3 * x9 - s3 * (k4 * (c1 * s2) - x5 + c2 * x3);
-        let x11 = k1 * x9 + k0 * (x10 - x8);
-        let x12 = tau1 - k5 * c1 + k0 * (c2 * x8) - s2 * (-k1 * x5 - k0 * (x7 * c3))
+        let x11 = k1 * x9 - k0 * (x8 - x10);
+        let x12 = tau1 - k5 * c1 + k0 * (c2 * x8) + s2 * (k1 * x5 + k0 * (x7 * c3))
             - x11;
-        let x13 = (c3 + k1 + x2) / pivot1;
-        let x14 = (k0 * (c3 + (c2 * c3 - x1)) + k6) / pivot1;
+        let x13 = (c3 + k1 - x2) / pivot1;
+        let x14 = (k0 * (c3 - (x1 - c2 * c3)) + k6) / pivot1;
         let x15 = pivot1 * x13;
         let pivot2 = c3 + k1 - x13 * x15;
         if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {

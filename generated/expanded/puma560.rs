@@ -201,21 +201,21 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x4 = s1 * c23;
         let x5 = s1 * s23;
         let x6 = c4 * x2 - s1 * s4;
-        let x7 = -c4 * s1 - s4 * x2;
+        let x7 = c4 * s1 + s4 * x2;
         let x8 = c1 * s4 + c4 * x4;
-        let x9 = c1 * c4 - s4 * x4;
+        let x9 = s4 * x4 - c1 * c4;
         let x10 = c4 * s23;
         let x11 = s4 * s23;
         let x12 = c5 * x6 - s5 * x3;
         let x13 = c5 * x8 - s5 * x5;
         let x14 = s5 * c23 + c5 * x10;
         ::dh_model::nalgebra::Matrix4::new(
-            (s6 * x7 + c6 * x12).get(),
-            (c6 * x7 - s6 * x12).get(),
+            (c6 * x12 - s6 * x7).get(),
+            (-c6 * x7 - s6 * x12).get(),
             (-c5 * x3 - s5 * x6).get(),
             (k0 * s1 + k1 * x2 + k2 * (c1 * c2 - x3)).get(),
-            (s6 * x9 + c6 * x13).get(),
-            (c6 * x9 - s6 * x13).get(),
+            (c6 * x13 - s6 * x9).get(),
+            (-c6 * x9 - s6 * x13).get(),
             (-c5 * x5 - s5 * x8).get(),
             (k1 * x4 - k0 * c1 + k2 * (c2 * s1 - x5)).get(),
             (c6 * x14 - s6 * x11).get(),
@@ -258,7 +258,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x3 = c1 * c2;
         let x4 = c2 * s1;
         let x5 = k0 * s1 + k1 * x3;
-        let x6 = k1 * x4 - k0 * c1;
+        let x6 = k0 * c1 - k1 * x4;
         let x7 = c1 * c23;
         let x8 = c1 * s23;
         let x9 = -x8;
@@ -266,12 +266,12 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x11 = s1 * s23;
         let x12 = -x11;
         let x13 = x5 + k2 * x7 - k1 * x8;
-        let x14 = x6 + k2 * x10 - k1 * x11;
+        let x14 = k2 * x10 - x6 - k1 * x11;
         let x15 = k2 * s23 + k3 + k1 * (s2 + c23);
         let x16 = c4 * x7 - s1 * s4;
-        let x17 = -c4 * s1 - s4 * x7;
+        let x17 = c4 * s1 + s4 * x7;
         let x18 = c1 * s4 + c4 * x10;
-        let x19 = c1 * c4 - s4 * x10;
+        let x19 = s4 * x10 - c1 * c4;
         let x20 = c4 * s23;
         let x21 = s4 * s23;
         let x22 = c5 * x16 - s5 * x8;
@@ -325,7 +325,7 @@ impl ::dh_model::Robot<6> for Puma560 {
                 x10.get(),
                 c1.get(),
                 x12.get(),
-                (x6 + k2 * x10).get(),
+                (k2 * x10 - x6).get(),
                 s23.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 c23.get(),
@@ -338,11 +338,11 @@ impl ::dh_model::Robot<6> for Puma560 {
             ::dh_model::nalgebra::Matrix4::new(
                 x16.get(),
                 x9.get(),
-                (-x17).get(),
+                x17.get(),
                 x13.get(),
                 x18.get(),
                 x12.get(),
-                (-x19).get(),
+                x19.get(),
                 x14.get(),
                 x20.get(),
                 c23.get(),
@@ -355,11 +355,11 @@ impl ::dh_model::Robot<6> for Puma560 {
             ),
             ::dh_model::nalgebra::Matrix4::new(
                 x22.get(),
-                x17.get(),
+                (-x17).get(),
                 x23.get(),
                 x13.get(),
                 x24.get(),
-                x19.get(),
+                (-x19).get(),
                 x25.get(),
                 x14.get(),
                 x26.get(),
@@ -372,12 +372,12 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                (s6 * x17 + c6 * x22).get(),
-                (c6 * x17 - s6 * x22).get(),
+                (c6 * x22 - s6 * x17).get(),
+                (-c6 * x17 - s6 * x22).get(),
                 x23.get(),
                 x13.get(),
-                (s6 * x19 + c6 * x24).get(),
-                (c6 * x19 - s6 * x24).get(),
+                (c6 * x24 - s6 * x19).get(),
+                (-c6 * x19 - s6 * x24).get(),
                 x25.get(),
                 x14.get(),
                 (c6 * x26 - s6 * x21).get(),
@@ -417,37 +417,37 @@ impl ::dh_model::Robot<6> for Puma560 {
         ]);
         let x2 = -c1;
         let x3 = k0 * s1 + k1 * (c1 * c2);
-        let x4 = k1 * (c2 * s1) - k0 * c1;
+        let x4 = k0 * c1 - k1 * (c2 * s1);
         let x5 = c1 * c23;
         let x6 = c1 * s23;
         let x7 = s1 * c23;
         let x8 = s1 * s23;
         let x9 = x3 + k2 * x5 - k1 * x6;
-        let x10 = x4 + k2 * x7 - k1 * x8;
+        let x10 = x4 + k1 * x8 - k2 * x7;
         let x11 = k2 * s23 + k3 + k1 * (s2 + c23);
         let x12 = x11 - k3;
-        let x13 = x11 - k3 - k1 * s2;
+        let x13 = k1 * s2 + k3 - x11;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
             6,
         >::from_row_slice(
             &[
-                (-x10).get(),
+                x10.get(),
                 (-c1 * x12).get(),
-                (-c1 * x13).get(),
+                (c1 * x13).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 x9.get(),
                 (-s1 * x12).get(),
-                (-s1 * x13).get(),
+                (s1 * x13).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                (s1 * x10 + c1 * x9).get(),
-                (s1 * (x10 - x4) + c1 * (x9 - x3)).get(),
+                (c1 * x9 - s1 * x10).get(),
+                (s1 * (x4 - x10) - c1 * (x3 - x9)).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -505,18 +505,18 @@ impl ::dh_model::Robot<6> for Puma560 {
         ]);
         let x2 = -c1;
         let x3 = k0 * s1 + k1 * (c1 * c2);
-        let x4 = k1 * (c2 * s1) - k0 * c1;
+        let x4 = k0 * c1 - k1 * (c2 * s1);
         let x5 = c1 * c23;
         let x6 = c1 * s23;
         let x7 = s1 * c23;
         let x8 = s1 * s23;
         let x9 = x3 + k2 * x5 - k1 * x6;
-        let x10 = x4 + k2 * x7 - k1 * x8;
+        let x10 = x4 + k1 * x8 - k2 * x7;
         let x11 = k2 * s23 + k3 + k1 * (s2 + c23);
         let x12 = c4 * x5 - s1 * s4;
-        let x13 = -c4 * s1 - s4 * x5;
+        let x13 = c4 * s1 + s4 * x5;
         let x14 = c1 * s4 + c4 * x7;
-        let x15 = c1 * c4 - s4 * x7;
+        let x15 = s4 * x7 - c1 * c4;
         let x16 = c4 * s23;
         let x17 = s4 * s23;
         let x18 = c5 * x12 - s5 * x6;
@@ -526,17 +526,17 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x22 = s5 * c23 + c5 * x16;
         let x23 = c5 * c23 - s5 * x16;
         let x24 = x11 - k3;
-        let x25 = x11 - k3 - k1 * s2;
+        let x25 = k1 * s2 + k3 - x11;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                (s6 * x13 + c6 * x18).get(),
-                (c6 * x13 - s6 * x18).get(),
+                (c6 * x18 - s6 * x13).get(),
+                (-c6 * x13 - s6 * x18).get(),
                 x19.get(),
                 x9.get(),
-                (s6 * x15 + c6 * x20).get(),
-                (c6 * x15 - s6 * x20).get(),
+                (c6 * x20 - s6 * x15).get(),
+                (-c6 * x15 - s6 * x20).get(),
                 x21.get(),
-                x10.get(),
+                (-x10).get(),
                 (c6 * x22 - s6 * x17).get(),
                 (-c6 * x17 - s6 * x22).get(),
                 x23.get(),
@@ -552,21 +552,21 @@ impl ::dh_model::Robot<6> for Puma560 {
                 6,
             >::from_row_slice(
                 &[
-                    (-x10).get(),
+                    x10.get(),
                     (-c1 * x24).get(),
-                    (-c1 * x25).get(),
+                    (c1 * x25).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     x9.get(),
                     (-s1 * x24).get(),
-                    (-s1 * x25).get(),
+                    (s1 * x25).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (s1 * x10 + c1 * x9).get(),
-                    (s1 * (x10 - x4) + c1 * (x9 - x3)).get(),
+                    (c1 * x9 - s1 * x10).get(),
+                    (s1 * (x4 - x10) - c1 * (x3 - x9)).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -574,13 +574,13 @@ impl ::dh_model::Robot<6> for Puma560 {
                     s1.get(),
                     s1.get(),
                     (-x6).get(),
-                    (-x13).get(),
+                    x13.get(),
                     x19.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     x2.get(),
                     x2.get(),
                     (-x8).get(),
-                    (-x15).get(),
+                    x15.get(),
                     x21.get(),
                     ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -592,7 +592,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ),
         )
     }
-    /// Straight-line code: 93 additions, 129 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 87 additions, 122 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -607,24 +607,24 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k1: Value<Real> = Value::constant(0.00064216);
         let k2: Value<Real> = Value::constant(0.0012435839999999998);
         let k3: Value<Real> = Value::constant(0.00005846399999999999);
-        let k4: Value<Real> = Value::constant(0.0028799999999999997);
-        let k5: Value<Real> = Value::constant(0.4318);
-        let k6: Value<Real> = Value::constant(0.15005);
-        let k7: Value<Real> = Value::constant(0.0004321439999999999);
-        let k8: Value<Real> = Value::constant(0.00010108);
-        let k9: Value<Real> = Value::constant(0.0017410799999999999);
-        let k10: Value<Real> = Value::constant(0.00020216);
-        let k11: Value<Real> = Value::constant(0.00005054);
-        let k12: Value<Real> = Value::constant(0.00010054000000000004);
-        let k13: Value<Real> = Value::constant(0.00011692799999999998);
-        let k14: Value<Real> = Value::constant(0.00054162);
-        let k15: Value<Real> = Value::constant(2.0);
-        let k16: Value<Real> = Value::constant(0.0024871679999999997);
-        let k17: Value<Real> = Value::constant(0.025374999999999998);
-        let k18: Value<Real> = Value::constant(0.8913300000000002);
-        let k19: Value<Real> = Value::constant(0.011273199);
-        let k20: Value<Real> = Value::constant(0.0047376);
-        let k21: Value<Real> = Value::constant(0.35865007050000003);
+        let k4: Value<Real> = Value::constant(0.0004321439999999999);
+        let k5: Value<Real> = Value::constant(0.00010108);
+        let k6: Value<Real> = Value::constant(0.0017410799999999999);
+        let k7: Value<Real> = Value::constant(0.00020216);
+        let k8: Value<Real> = Value::constant(0.00005054);
+        let k9: Value<Real> = Value::constant(0.00010054000000000004);
+        let k10: Value<Real> = Value::constant(0.00011692799999999998);
+        let k11: Value<Real> = Value::constant(0.00054162);
+        let k12: Value<Real> = Value::constant(2.0);
+        let k13: Value<Real> = Value::constant(0.0024871679999999997);
+        let k14: Value<Real> = Value::constant(0.0028799999999999997);
+        let k15: Value<Real> = Value::constant(0.025374999999999998);
+        let k16: Value<Real> = Value::constant(0.8913300000000002);
+        let k17: Value<Real> = Value::constant(0.011273199);
+        let k18: Value<Real> = Value::constant(0.0047376);
+        let k19: Value<Real> = Value::constant(0.35865007050000003);
+        let k20: Value<Real> = Value::constant(0.15005);
+        let k21: Value<Real> = Value::constant(0.4318);
         let k22: Value<Real> = Value::constant(0.32511984550000006);
         let k23: Value<Real> = Value::constant(0.5);
         let k24: Value<Real> = Value::constant(0.8636);
@@ -632,9 +632,9 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k26: Value<Real> = Value::constant(0.0008642879999999998);
         let k27: Value<Real> = Value::constant(0.6903913435);
         let k28: Value<Real> = Value::constant(0.023751);
-        let k29: Value<Real> = Value::constant(0.0070992);
+        let k29: Value<Real> = Value::constant(1.6018612020000005);
         let k30: Value<Real> = Value::constant(3.1535422856250004);
-        let k31: Value<Real> = Value::constant(1.6018612020000005);
+        let k31: Value<Real> = Value::constant(0.0070992);
         let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
@@ -645,60 +645,58 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x1 = c4 * s5;
         let x2 = s4 * s5;
         let m26 = k0 * x2;
-        let m16 = k0 * (s2 * (-c5 * s3 - c3 * x1) + c2 * (c3 * c5 - s3 * x1));
+        let m16 = -k0 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5));
         let x3 = c4 * c5;
         let x4 = c5 * s4;
         let x5 = k1 * s4 + k2 * x4;
         let m35 = k1 * c4 - k3 * s5 + k2 * x3;
-        let x6 = k4 * (-c3 * s5 - s3 * x3);
-        let m25 = m35 + k5 * x6;
-        let m15 = s2 * (k3 * (s3 * x4) + c3 * x5 - k6 * x6)
-            + c2 * (-k2 * x4 - k3 * (c3 * x4) + k7 * (s3 * s5 - c3 * x3) + s3 * x5);
+        let x6 = c3 * s5 + s3 * x3;
+        let m25 = m35 - k2 * x6;
+        let m15 = s2 * (k3 * (s3 * x4) + k4 * x6 + c3 * x5)
+            - c2 * (k2 * x4 + k3 * (c3 * x4) + k4 * (c3 * x3 - s3 * s5) - s3 * x5);
         let x7 = c5 * c5 - s5 * s5;
         let x8 = c5 * s5;
-        let m44 = -k8 * x7 + k9;
-        let x9 = c4 * x8;
-        let x10 = k2 * x1 + k10 * x9;
-        let x11 = -k3 * x1 + k9 - k8 * x7;
-        let m34 = -k2 * x2 - k10 * (s4 * x8);
-        let x12 = s3 * x2;
-        let m24 = k2 * x12 + m34;
-        let m14 = s2 * (c3 * x10 - k7 * x12 - s3 * x11)
-            + c2 * (k7 * (c3 * x2) - k2 * x1 + s3 * x10 + c3 * x11);
-        let x13 = k11 * x7 - k12;
-        let x14 = (c4 * c4 - s4 * s4) * x13;
-        let x15 = k2 * c5 - k3 * x1;
-        let x16 = k13 * x1 + k14 + k11 * x7 + k15 * x15 + x14;
-        let x17 = -k3 * x2 - k15 * ((c4 * s4) * x13);
-        let x18 = -k16 * c5 + k9 - k8 * x7 + k15 * x15;
-        let x19 = k11 * x7 + k14 + k15 * x15 - x14;
-        let x20 = -k4 * x1 + k17;
-        let x21 = k4 * c5 + k18;
-        let x22 = k2 * x1 - k19 - k3 * c5 + k10 * x9;
-        let x23 = m34 - k20;
-        let m33 = x19 + k21;
-        let x24 = -k4 * c5 - k18;
-        let x25 = s3 * x20;
-        let x26 = c3 * x20;
-        let x27 = s3 * x24 + x26;
-        let x28 = c3 * x17 - s3 * x23;
-        let x29 = c3 * x23 + s3 * x17;
-        let m23 = x19 + k21 + k5 * x27;
-        let m13 = s2 * (x28 - k6 * x27) + c2 * (k6 * (c3 * x24 - x25) + x29);
-        let x30 = x26 - s3 * x21;
-        let x31 = c3 * x21 + x25;
-        let x32 = c3 * c3 - s3 * s3;
-        let x33 = c3 * s3;
-        let x34 = x18 + k22 + x16;
-        let x35 = x16 + k22 - x18;
-        let x36 = k23 * (x32 * x35) - k15 * (x33 * x22);
-        let x37 = k7 * x2 + k5 * x30;
-        let x38 = k23 * x34 - k24 * x30 + k15 * x37 + x36;
-        let x39 = k23 * x34 + k15 * x37 - x36;
-        let m22 = x19 + k25 - k26 * x2 + k15 * x37;
-        let m12 = s2 * (-k2 * x2 - k27 - k6 * x30 + x28) + c2 * (x29 - k28 - k6 * x31);
-        let m11 = k15 * ((c2 * s2) * (x32 * x22 - k29 - k5 * x31 + x33 * x35)) + k30
-            + k23 * (x38 - k31 + x39 - (c2 * c2 - s2 * s2) * (x38 - k31 - x39));
+        let x9 = k5 * x7 - k6;
+        let m44 = -x9;
+        let x10 = c4 * x8;
+        let x11 = k2 * x1 + k7 * x10;
+        let x12 = k3 * x1 + x9;
+        let x13 = k2 * x2 + k7 * (s4 * x8);
+        let m34 = -x13;
+        let x14 = s3 * x2;
+        let m24 = k2 * x14 - x13;
+        let m14 = -s2 * (k4 * x14 - c3 * x11 - s3 * x12)
+            - c2 * (k2 * x1 - k4 * (c3 * x2) - s3 * x11 + c3 * x12);
+        let x15 = k8 * x7 - k9;
+        let x16 = (c4 * c4 - s4 * s4) * x15;
+        let x17 = k2 * c5 - k3 * x1;
+        let x18 = k10 * x1 + k11 + k8 * x7 + k12 * x17 + x16;
+        let x19 = k3 * x2 + k12 * ((c4 * s4) * x15);
+        let x20 = k13 * c5 + x9 - k12 * x17;
+        let x21 = k8 * x7 + k11 + k12 * x17 - x16;
+        let x22 = k14 * x1 - k15;
+        let x23 = k14 * c5 + k16;
+        let x24 = k3 * c5 + k17 - k2 * x1 - k7 * x10;
+        let x25 = x13 + k18;
+        let m33 = x21 + k19;
+        let x26 = c3 * x23 - s3 * x22;
+        let x27 = s3 * x23 + c3 * x22;
+        let x28 = c3 * x19 - s3 * x25;
+        let x29 = k20 * x26 + c3 * x25 + s3 * x19;
+        let m23 = x21 + k19 - k21 * x27;
+        let m13 = s2 * (k20 * x27 - x28) - c2 * x29;
+        let x30 = c3 * c3 - s3 * s3;
+        let x31 = c3 * s3;
+        let x32 = x18 + k22 - x20;
+        let x33 = x18 + k22 + x20;
+        let x34 = k12 * (x31 * x24) + k23 * (x30 * x33);
+        let x35 = k4 * x2 - k21 * x27;
+        let x36 = k24 * x27 + k12 * x35 + k23 * x32 + x34;
+        let x37 = k12 * x35 + k23 * x32 - x34;
+        let m22 = x21 + k25 - k26 * x2 + k12 * x35;
+        let m12 = -s2 * (k2 * x2 + k27 - k20 * x27 + x28) - c2 * (x29 + k28);
+        let m11 = k23 * (x36 - k29 + x37 - (c2 * c2 - s2 * s2) * (x36 - k29 - x37)) + k30
+            - k12 * ((c2 * s2) * (x30 * x24 + k31 + k21 * x26 - x31 * x33));
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -744,7 +742,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 320 additions, 455 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 292 additions, 410 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -762,37 +760,37 @@ impl ::dh_model::Robot<6> for Puma560 {
         let qd4 = Value(qd[3]);
         let qd5 = Value(qd[4]);
         let qd6 = Value(qd[5]);
-        let k0: Value<Real> = Value::constant(0.00004);
-        let k1: Value<Real> = Value::constant(0.00064216);
-        let k2: Value<Real> = Value::constant(0.0012435839999999998);
-        let k3: Value<Real> = Value::constant(0.0028799999999999997);
-        let k4: Value<Real> = Value::constant(0.00005846399999999999);
-        let k5: Value<Real> = Value::constant(0.15005);
+        let k0: Value<Real> = Value::constant(0.00064216);
+        let k1: Value<Real> = Value::constant(0.0012435839999999998);
+        let k2: Value<Real> = Value::constant(0.00005846399999999999);
+        let k3: Value<Real> = Value::constant(0.0004321439999999999);
+        let k4: Value<Real> = Value::constant(0.00010108);
+        let k5: Value<Real> = Value::constant(0.0017410799999999999);
         let k6: Value<Real> = Value::constant(0.00020216);
-        let k7: Value<Real> = Value::constant(0.0017410799999999999);
-        let k8: Value<Real> = Value::constant(0.00010108);
-        let k9: Value<Real> = Value::constant(0.0004321439999999999);
-        let k10: Value<Real> = Value::constant(0.00005054);
-        let k11: Value<Real> = Value::constant(0.00010054000000000004);
-        let k12: Value<Real> = Value::constant(2.0);
-        let k13: Value<Real> = Value::constant(0.025374999999999998);
-        let k14: Value<Real> = Value::constant(0.8913300000000002);
-        let k15: Value<Real> = Value::constant(0.011273199);
-        let k16: Value<Real> = Value::constant(0.0047376);
-        let k17: Value<Real> = Value::constant(0.00011692799999999998);
-        let k18: Value<Real> = Value::constant(0.00054162);
-        let k19: Value<Real> = Value::constant(0.32511984550000006);
-        let k20: Value<Real> = Value::constant(0.0024871679999999997);
-        let k21: Value<Real> = Value::constant(0.0070992);
-        let k22: Value<Real> = Value::constant(0.4318);
-        let k23: Value<Real> = Value::constant(0.5);
-        let k24: Value<Real> = Value::constant(1.6018612020000005);
-        let k25: Value<Real> = Value::constant(0.8636);
-        let k26: Value<Real> = Value::constant(4.0);
-        let k27: Value<Real> = Value::constant(0.0008642879999999998);
-        let k28: Value<Real> = Value::constant(0.00040432);
-        let k29: Value<Real> = Value::constant(0.6903913435);
-        let k30: Value<Real> = Value::constant(0.023751);
+        let k7: Value<Real> = Value::constant(0.00005054);
+        let k8: Value<Real> = Value::constant(0.00010054000000000004);
+        let k9: Value<Real> = Value::constant(2.0);
+        let k10: Value<Real> = Value::constant(0.0028799999999999997);
+        let k11: Value<Real> = Value::constant(0.025374999999999998);
+        let k12: Value<Real> = Value::constant(0.8913300000000002);
+        let k13: Value<Real> = Value::constant(0.011273199);
+        let k14: Value<Real> = Value::constant(0.0047376);
+        let k15: Value<Real> = Value::constant(0.15005);
+        let k16: Value<Real> = Value::constant(0.00011692799999999998);
+        let k17: Value<Real> = Value::constant(0.00054162);
+        let k18: Value<Real> = Value::constant(0.32511984550000006);
+        let k19: Value<Real> = Value::constant(0.0024871679999999997);
+        let k20: Value<Real> = Value::constant(0.8636);
+        let k21: Value<Real> = Value::constant(1.6018612020000005);
+        let k22: Value<Real> = Value::constant(0.5);
+        let k23: Value<Real> = Value::constant(0.0070992);
+        let k24: Value<Real> = Value::constant(0.4318);
+        let k25: Value<Real> = Value::constant(4.0);
+        let k26: Value<Real> = Value::constant(0.0008642879999999998);
+        let k27: Value<Real> = Value::constant(0.00040432);
+        let k28: Value<Real> = Value::constant(0.6903913435);
+        let k29: Value<Real> = Value::constant(0.023751);
+        let k30: Value<Real> = Value::constant(0.00004);
         let k31: Value<Real> = Value::constant(0.00002);
         let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
             q2,
@@ -803,227 +801,201 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x1 = c4 * s5;
         let x2 = s4 * s5;
         let x3 = c3 * x1;
-        let x4 = c5 * s3;
-        let x5 = s3 * x1;
-        let x6 = c3 * c5;
-        let x7 = k0 * (c2 * (-x4 - x3));
-        let x8 = x7 - k0 * (s2 * (x6 - x5));
-        let x9 = c4 * c5;
-        let x10 = c5 * s4;
-        let x11 = k1 * s4 + k2 * x10;
-        let x12 = c3 * x9;
-        let x13 = s3 * x9;
-        let x14 = c3 * s5;
-        let x15 = s3 * s5 - x12;
-        let x16 = k3 * x15;
-        let x17 = -x14 - x13;
-        let x18 = k3 * x17;
-        let x19 = s3 * x10;
-        let x20 = s3 * x11;
-        let x21 = c3 * x10;
-        let x22 = k4 * x19 + c3 * x11;
-        let x23 = c2 * (x22 - k5 * x18) - s2 * (-k2 * x10 - k4 * x21 + x20 + k5 * x16);
-        let x24 = c5 * c5 - s5 * s5;
-        let x25 = c5 * s5;
-        let x26 = c4 * x25;
-        let x27 = k2 * x1 + k6 * x26;
-        let x28 = -k4 * x1 + k7 - k8 * x24;
-        let x29 = -k2 * x2 - k6 * (s4 * x25);
-        let x30 = c3 * x2;
-        let x31 = s3 * x2;
-        let x32 = s3 * x27;
-        let x33 = c3 * x28;
-        let x34 = c2 * (c3 * x27 - k9 * x31 - s3 * x28);
-        let x35 = x34 - s2 * (k9 * x30 - k2 * x1 + x32 + x33);
-        let x36 = c4 * c4 - s4 * s4;
-        let x37 = c4 * s4;
-        let x38 = k10 * x24 - k11;
-        let x39 = x36 * x38;
-        let x40 = x37 * x38;
-        let x41 = k2 * c5 - k4 * x1;
-        let x42 = -k4 * x2 - k12 * x40;
-        let x43 = -k3 * x1 + k13;
-        let x44 = k3 * c5 + k14;
-        let x45 = k2 * x1 - k15 - k4 * c5 + k6 * x26;
-        let x46 = x29 - k16;
-        let x47 = -k3 * c5 - k14;
-        let x48 = s3 * x43;
-        let x49 = s3 * x47;
-        let x50 = c3 * x43;
-        let x51 = c3 * x47 - x48;
-        let x52 = s3 * x42;
-        let x53 = c3 * x46;
-        let x54 = c3 * x42 - s3 * x46;
-        let x55 = x53 + x52;
-        let x56 = c2 * (x54 - k5 * (x49 + x50)) - s2 * (k5 * x51 + x55);
-        let x57 = c3 * x44;
-        let x58 = x50 - s3 * x44;
-        let x59 = x57 + x48;
-        let x60 = c3 * c3 - s3 * s3;
-        let x61 = c3 * s3;
-        let x62 = k17 * x1 + k18 + k10 * x24 + k12 * x41 + x39 + k19
-            - (-k20 * c5 + k7 - k8 * x24 + k12 * x41);
-        let x63 = x60 * x62;
-        let x64 = x61 * x45;
-        let x65 = x61 * x62;
-        let x66 = x60 * x45;
-        let x67 = c2 * c2 - s2 * s2;
-        let x68 = c2 * s2;
-        let x69 = -x67 * (x66 - k21 - k22 * x59 + x65)
-            - x68 * (k12 * (k23 * x63 - k12 * x64) - k24 - k25 * x58);
-        let x70 = -x57 - x48;
-        let x71 = k12 * (-x66 - x65);
-        let x72 = k25 * x70 - x71;
-        let x73 = k12 * (x68 * (-k22 * x58 - k26 * x64 + x63))
-            + k23 * (x71 + x72 - x67 * (x71 - x72));
-        let x74 = -x53 - x52;
-        let x75 = s2 * (x74 - k5 * x70) + c2 * (x54 - k5 * x58);
-        let x76 = x34 + s2 * (-k9 * x30 - x32 - x33);
-        let x77 = k3 * (x14 + x13);
-        let x78 = s2 * (k4 * x21 - x20 - k5 * x16) + c2 * (x22 + k5 * x77);
-        let x79 = x5 - x6;
-        let x80 = x7 + k0 * (s2 * x79);
-        let x81 = k9 * x1 + k2 * x30;
-        let x82 = -k26 * x40;
-        let x83 = k17 * x2 + x82;
-        let x84 = x82 - k17 * x2;
-        let x85 = k23 * (x60 * x84) - k12 * (x61 * x29);
-        let x86 = k12 * x81 - k20 * x30 + k23 * x83 + x85;
-        let x87 = k12 * x81 + k23 * x83 - x85;
-        let x88 = k12 * (x68 * (x60 * x29 - k2 * x31 + x61 * x84))
-            + k23 * (x86 + x87 - x67 * (x86 - x87));
-        let x89 = -k4 * x1 - k12 * x39;
-        let x90 = -k2 * x1 - k6 * x26;
-        let x91 = c3 * x89 - s3 * x90;
-        let x92 = c2 * (c3 * x90 - k9 * x31 + s3 * x89);
-        let x93 = x92 + s2 * (-k2 * x1 - k9 * x30 + x91);
-        let x94 = x92 + s2 * (x91 - k9 * x30);
-        let x95 = k1 * c4 + k2 * x9;
-        let x96 = k9 * x21 - k2 * x9;
-        let x97 = s2 * (k4 * x13 - k9 * x19 + c3 * x95)
-            + c2 * (s3 * x95 - k4 * x12 + x96);
-        let x98 = s2 * x30 + c2 * x31;
-        let x99 = k17 * x2 + k26 * x40;
-        let x100 = k12 * x81 - k27 * x1 + x99;
-        let x101 = k2 * x30 + x99;
-        let x102 = -k1 * s4 - k2 * x10;
-        let x103 = k2 * x19 + x102;
-        let x104 = k9 * x10 + k22 * x16;
-        let x105 = -k2 * s5 - k4 * x9;
-        let x106 = x25 * x36;
-        let x107 = k17 * x9 + k12 * x105 + k6 * (-x25 - x106);
-        let x108 = k20 * s5 + k28 * x25 + k12 * x105;
-        let x109 = x108 + x107;
-        let x110 = x107 - x108;
-        let x111 = c4 * x24;
-        let x112 = k4 * s5 + k2 * x9 + k6 * x111;
-        let x113 = k23 * (x60 * x110) - k12 * (x61 * x112);
-        let x114 = k12 * x104 - k25 * x16 + k23 * x109 + x113;
-        let x115 = k12 * x104 + k23 * x109 - x113;
-        let x116 = k12 * (x68 * (x60 * x112 - k22 * x18 + x61 * x110))
-            + k23 * (x114 + x115 - x67 * (x114 - x115));
-        let x117 = k28 * (x25 * x37) - k4 * x10;
-        let x118 = -k2 * x10 - k6 * (s4 * x24);
-        let x119 = c3 * x117 - s3 * x118;
-        let x120 = s3 * x117 + c3 * x118;
-        let x121 = s2 * (-k2 * x10 - k5 * x16 + x119) + c2 * (x120 - k5 * x18);
-        let x122 = s2 * (x119 - k5 * x16) + c2 * (k5 * x77 + x120);
-        let x123 = k2 * x9 + k6 * x111;
-        let x124 = k28 * x25 - k4 * x9;
-        let x125 = s2 * (-k9 * x19 - s3 * x124 + c3 * x123)
-            + c2 * (x96 + c3 * x124 + s3 * x123);
-        let x126 = k3 * x79;
-        let x127 = s2 * x15 + c2 * x17;
-        let x128 = k12 * x105 + k6 * (x106 - x25);
-        let x129 = x128 - k27 * x10 + k12 * x104;
-        let x130 = k22 * x16 + x128;
-        let x131 = k2 * x19 + x118;
-        let x132 = -k4 * c5 - k2 * x1;
-        let cm11 = k23 * (qd4 * x88 + qd5 * x116 + qd3 * x73 - k12 * (qd2 * x69));
-        let x133 = qd2
-            * (c2 * (-k2 * x2 - k29 - k5 * x58 + x54) - s2 * (x55 - k30 - k5 * x59));
-        let x134 = qd5 * x121 + qd3 * x75 + qd4 * x93 + x133;
-        let x135 = qd6 * x8 + qd5 * x23 + qd4 * x35 + qd3 * x56 + x133
-            - k12 * (qd1 * x69);
-        let cm12 = k23 * (x134 + x135);
-        let x136 = qd3 * (s2 * (x74 - k5 * x51) + c2 * (k5 * (-x49 - x50) + x54));
-        let x137 = qd5 * x122 + qd2 * x56 + x136 + qd4 * x94;
-        let x138 = qd6 * x80 + qd5 * x78 + qd4 * x76 + x136 + qd2 * x75 + qd1 * x73;
-        let cm13 = k23 * (x137 + x138);
-        let x139 = qd4
-            * (s2 * (-k9 * x5 - k4 * x31 + c3 * x29)
-                + c2 * (k2 * x2 + k9 * x3 + k4 * x30 + s3 * x29));
-        let x140 = x139 + qd2 * x35 + qd3 * x76 + qd5 * x125;
-        let x141 = k0 * (qd6 * x98) + x139 + qd5 * x97 + qd2 * x93 + qd3 * x94
-            + qd1 * x88;
-        let cm14 = k23 * (x140 + x141);
-        let x142 = qd5
-            * (s2 * (-k2 * x30 - k4 * x31 - k5 * x126)
-                + c2 * (k4 * x30 + k9 * (x4 + x3) + k2 * (x2 - x31)));
-        let x143 = qd2 * x23 + qd3 * x78 + qd4 * x97 + x142;
-        let x144 = k0 * (qd6 * x127) + x142 + qd4 * x125 + qd2 * x121 + qd3 * x122
-            + qd1 * x116;
-        let cm15 = k23 * (x143 + x144);
-        let cm16 = k23 * (qd2 * x8 + qd3 * x80 + k0 * (qd4 * x98 + qd5 * x127));
-        let cm21 = k23 * (x134 - x135);
-        let cm22 = k23 * (k25 * (qd3 * x70) + qd4 * x100 + qd5 * x129);
-        let x145 = qd3 * x51;
-        let x146 = k22 * x145 + qd5 * x130 + qd4 * x101;
-        let x147 = k2 * (qd4 * x30 + qd5 * x15) + k22 * x145 + k25 * (qd2 * x70)
-            + qd1 * x75;
-        let x148 = qd1 * x56;
-        let cm23 = k23 * (x146 - x148 + x147);
-        let x149 = qd4 * (k2 * x5 + x90);
-        let x150 = k2 * (qd3 * x30) + x149 + qd5 * x131;
-        let x151 = qd6 * x1;
-        let x152 = k0 * x151 + qd5 * x103 + x149 + qd2 * x100 + qd3 * x101 + qd1 * x93;
-        let x153 = qd1 * x35;
-        let cm24 = k23 * (x150 - x153 + x152);
-        let x154 = qd5 * (x132 + k22 * x126);
-        let x155 = k2 * (qd3 * x15) + qd4 * x103 + x154;
-        let x156 = qd6 * x10;
-        let x157 = k0 * x156 + x154 + qd4 * x131 + qd3 * x130 + qd2 * x129 + qd1 * x121;
-        let x158 = qd1 * x23;
-        let cm25 = k23 * (x155 - x158 + x157);
-        let x159 = k0 * (qd4 * x1 + qd5 * x10);
-        let x160 = qd1 * x8;
-        let cm26 = k23 * (x159 - x160);
-        let cm31 = k23 * (x137 - x138);
-        let cm32 = k23 * (x146 + x148 - x147);
-        let cm33 = k23 * (qd5 * x128 + qd4 * x99);
-        let x161 = qd4 * x90;
-        let x162 = x161 + qd5 * x118;
-        let x163 = k0 * x151 + qd5 * x102 + x161 + qd3 * x99 + qd2 * x101 + qd1 * x94;
-        let x164 = k2 * (qd2 * x30) + qd1 * x76;
-        let cm34 = k23 * (x162 - x164 + x163);
-        let x165 = qd5 * x132;
-        let x166 = qd4 * x102 + x165;
-        let x167 = k0 * x156 + x165 + qd4 * x118 + qd3 * x128 + qd2 * x130 + qd1 * x122;
-        let x168 = k2 * (qd2 * x15) + qd1 * x78;
-        let cm35 = k23 * (x166 - x168 + x167);
-        let x169 = qd1 * x80;
-        let cm36 = k23 * (x159 - x169);
-        let cm41 = k23 * (x140 - x141);
-        let cm42 = k23 * (x150 + x153 - x152);
-        let cm43 = k23 * (x162 + x164 - x163);
-        let cm44 = k6 * (qd5 * x25);
-        let x170 = k28 * (qd4 * x25) - k0 * (qd6 * s5) + qd3 * x118 + qd2 * x131
-            + qd1 * x125;
-        let x171 = qd3 * x102 + qd2 * x103 + qd1 * x97;
-        let cm45 = k23 * (x170 - x171);
-        let x172 = qd5 * s5;
-        let x173 = k0 * (qd2 * x1 + qd3 * x1 + qd1 * x98);
-        let cm46 = -k31 * x172 - k23 * x173;
-        let cm51 = k23 * (x143 - x144);
-        let cm52 = k23 * (x155 + x158 - x157);
-        let cm53 = k23 * (x166 + x168 - x167);
-        let cm54 = k23 * (x171 - x170);
-        let x174 = k0 * (qd2 * x10 - qd4 * s5 + qd3 * x10 + qd1 * x127);
-        let cm56 = -k23 * x174;
-        let cm62 = k23 * (x159 + x160);
-        let cm63 = k23 * (x159 + x169);
-        let cm64 = k23 * x173 - k31 * x172;
-        let cm65 = k23 * x174;
+        let x4 = s3 * x1;
+        let x5 = c5 * s3 + x3;
+        let x6 = x4 - c3 * c5;
+        let x7 = c2 * x5 - s2 * x6;
+        let x8 = c4 * c5;
+        let x9 = c5 * s4;
+        let x10 = k0 * s4 + k1 * x9;
+        let x11 = c3 * x8;
+        let x12 = s3 * x8;
+        let x13 = x11 - s3 * s5;
+        let x14 = c3 * s5 + x12;
+        let x15 = s3 * x9;
+        let x16 = c3 * x9;
+        let x17 = s3 * x10 - k2 * x16;
+        let x18 = c2 * (k2 * x15 + k3 * x14 + c3 * x10);
+        let x19 = x18 + s2 * (k1 * x9 + k3 * x13 - x17);
+        let x20 = c5 * c5 - s5 * s5;
+        let x21 = c5 * s5;
+        let x22 = k4 * x20 - k5;
+        let x23 = c4 * x21;
+        let x24 = k1 * x1 + k6 * x23;
+        let x25 = k2 * x1 + x22;
+        let x26 = k1 * x2 + k6 * (s4 * x21);
+        let x27 = c3 * x2;
+        let x28 = s3 * x2;
+        let x29 = c3 * x24;
+        let x30 = s3 * x24;
+        let x31 = x30 - c3 * x25;
+        let x32 = c2 * (k3 * x28 - x29 - s3 * x25);
+        let x33 = x32 - s2 * (k1 * x1 - k3 * x27 - x31);
+        let x34 = c4 * c4 - s4 * s4;
+        let x35 = c4 * s4;
+        let x36 = k7 * x20 - k8;
+        let x37 = x34 * x36;
+        let x38 = x35 * x36;
+        let x39 = k1 * c5 - k2 * x1;
+        let x40 = k2 * x2 + k9 * x38;
+        let x41 = k10 * x1 - k11;
+        let x42 = k10 * c5 + k12;
+        let x43 = k2 * c5 + k13 - k1 * x1 - k6 * x23;
+        let x44 = x26 + k14;
+        let x45 = c3 * x42 - s3 * x41;
+        let x46 = s3 * x42 + c3 * x41;
+        let x47 = c3 * x40 - s3 * x44;
+        let x48 = k15 * x45 + c3 * x44 + s3 * x40;
+        let x49 = s2 * x48 + c2 * (k15 * x46 - x47);
+        let x50 = c3 * c3 - s3 * s3;
+        let x51 = c3 * s3;
+        let x52 = k16 * x1 + k17 + k7 * x20 + k9 * x39 + x37 + k18
+            + (k19 * c5 + x22 - k9 * x39);
+        let x53 = x50 * x52;
+        let x54 = x51 * x43;
+        let x55 = x51 * x52;
+        let x56 = x50 * x43;
+        let x57 = x55 - x56;
+        let x58 = c2 * c2 - s2 * s2;
+        let x59 = c2 * s2;
+        let x60 = x59 * (k20 * x46 - k21 + k9 * (k9 * x54 + k22 * x53))
+            - x58 * (x56 + k23 + k24 * x45 - x55);
+        let x61 = k20 * x45 - k9 * x57;
+        let x62 = x57 - k9 * (x59 * (k24 * x46 + k25 * x54 + x53))
+            + k22 * (x61 - x58 * (k9 * x57 - x61));
+        let x63 = x32 + s2 * (k3 * x27 + x31);
+        let x64 = x18 + s2 * (k3 * x13 - x17);
+        let x65 = k3 * x1 + k1 * x27;
+        let x66 = k16 * x2 + k25 * x38;
+        let x67 = k16 * x2 - k25 * x38;
+        let x68 = k22 * (x50 * x66) - k9 * (x51 * x26);
+        let x69 = k19 * x27 - k9 * x65 - k22 * x67 + x68;
+        let x70 = k9 * x65 + k22 * x67 + x68;
+        let x71 = k9 * (x59 * (k1 * x28 + x50 * x26 + x51 * x66))
+            + k22 * (x69 - x70 - x58 * (x69 + x70));
+        let x72 = k2 * x1 + k9 * x37;
+        let x73 = x30 - c3 * x72;
+        let x74 = c2 * (k3 * x28 + x29 + s3 * x72);
+        let x75 = x74 + s2 * (k1 * x1 + k3 * x27 - x73);
+        let x76 = x74 + s2 * (k3 * x27 - x73);
+        let x77 = k0 * c4 + k1 * x8;
+        let x78 = k1 * x8 - k3 * x16;
+        let x79 = s2 * (k2 * x12 - k3 * x15 + c3 * x77)
+            - c2 * (k2 * x11 + x78 - s3 * x77);
+        let x80 = s2 * x27 + c2 * x28;
+        let x81 = k26 * x1 - k9 * x65 - x66;
+        let x82 = k1 * x27 + x66;
+        let x83 = x10 - k1 * x15;
+        let x84 = k3 * x9 - k1 * x13;
+        let x85 = k1 * s5 + k2 * x8;
+        let x86 = x21 * x34;
+        let x87 = k16 * x8 - k9 * x85 - k6 * (x21 + x86);
+        let x88 = k19 * s5 + k27 * x21 - k9 * x85;
+        let x89 = x88 + x87;
+        let x90 = x87 - x88;
+        let x91 = c4 * x20;
+        let x92 = k2 * s5 + k1 * x8 + k6 * x91;
+        let x93 = k22 * (x50 * x90) - k9 * (x51 * x92);
+        let x94 = k19 * x13 + k9 * x84 + k22 * x89 + x93;
+        let x95 = k9 * x84 + k22 * x89 - x93;
+        let x96 = k9 * (x59 * (k1 * x14 + x50 * x92 + x51 * x90))
+            + k22 * (x94 + x95 - x58 * (x94 - x95));
+        let x97 = k2 * x9 - k27 * (x21 * x35);
+        let x98 = k1 * x9 + k6 * (s4 * x20);
+        let x99 = c3 * x97 - s3 * x98;
+        let x100 = c2 * (k3 * x14 - s3 * x97 - c3 * x98);
+        let x101 = s2 * (k1 * x9 - k3 * x13 + x99) - x100;
+        let x102 = x100 + s2 * (k3 * x13 - x99);
+        let x103 = k1 * x8 + k6 * x91;
+        let x104 = k2 * x8 - k27 * x21;
+        let x105 = s2 * (k3 * x15 - s3 * x104 - c3 * x103)
+            + c2 * (x78 + c3 * x104 - s3 * x103);
+        let x106 = s2 * x13 + c2 * x14;
+        let x107 = k9 * x85 + k6 * (x21 - x86);
+        let x108 = k26 * x9 + x107 - k9 * x84;
+        let x109 = k1 * x13 + x107;
+        let x110 = k1 * x15 - x98;
+        let x111 = k2 * c5 + k1 * x1;
+        let cm11 = k22 * (k9 * (qd2 * x60) + qd5 * x96 - qd4 * x71 - qd3 * x62);
+        let x112 = qd2 * (c2 * (k1 * x2 + k28 - k15 * x46 + x47) - s2 * (x48 + k29));
+        let x113 = qd3 * x49;
+        let x114 = qd5 * x101 + x112 + qd4 * x75 - x113;
+        let x115 = qd6 * x7;
+        let x116 = k30 * x115 - qd5 * x19 + qd4 * x33 + x112 - x113 - k9 * (qd1 * x60);
+        let cm12 = -k22 * (x114 + x116);
+        let x117 = qd2 * x49;
+        let x118 = qd5 * x102 + x113 + x117 - qd4 * x76;
+        let x119 = qd5 * x64 - k30 * x115 - qd4 * x63 + x113 + x117 - qd1 * x62;
+        let cm13 = k22 * (x118 + x119);
+        let x120 = qd4
+            * (s2 * (k3 * x4 + k2 * x28 + c3 * x26)
+                - c2 * (k1 * x2 + k3 * x3 + k2 * x27 - s3 * x26));
+        let x121 = x120 + qd5 * x105 + qd2 * x33 + qd3 * x63;
+        let x122 = x120 - k30 * (qd6 * x80) - qd5 * x79 + qd2 * x75 + qd3 * x76
+            + qd1 * x71;
+        let cm14 = -k22 * (x121 + x122);
+        let x123 = qd5
+            * (s2 * (k1 * x27 + k2 * x28 + k3 * x6)
+                - c2 * (k2 * x27 + k3 * x5 + k1 * (x2 - x28)));
+        let x124 = qd2 * x19 + qd3 * x64 + qd4 * x79 - x123;
+        let x125 = k30 * (qd6 * x106) + x123 + qd4 * x105 + qd2 * x101 - qd3 * x102
+            - qd1 * x96;
+        let cm15 = k22 * (x124 - x125);
+        let cm16 = -k31 * (qd2 * x7 - qd4 * x80 + qd3 * x7 + qd5 * x106);
+        let cm21 = -k22 * (x114 - x116);
+        let x126 = qd3 * x45;
+        let cm22 = -k22 * (k20 * x126 + qd4 * x81 + qd5 * x108);
+        let x127 = k24 * x126 + qd5 * x109 - qd4 * x82;
+        let x128 = qd1 * x49;
+        let x129 = k24 * x126 - k1 * (qd4 * x27 - qd5 * x13) + k20 * (qd2 * x45) - x128;
+        let cm23 = -k22 * (x127 + x128 + x129);
+        let x130 = qd4 * (k1 * x4 - x24);
+        let x131 = k1 * (qd3 * x27) + x130 + qd5 * x110;
+        let x132 = qd6 * x1;
+        let x133 = k30 * x132 - qd5 * x83 + x130 + qd3 * x82 - qd2 * x81 - qd1 * x75;
+        let x134 = qd1 * x33;
+        let cm24 = k22 * (x131 + x134 + x133);
+        let x135 = qd5 * (k1 * x6 - x111);
+        let x136 = k1 * (qd3 * x13) + qd4 * x83 - x135;
+        let x137 = qd6 * x9;
+        let x138 = k30 * x137 + x135 + qd4 * x110 - qd3 * x109 - qd2 * x108 - qd1 * x101;
+        let x139 = qd1 * x19;
+        let cm25 = -k22 * (x136 + x139 - x138);
+        let x140 = qd4 * x1 + qd5 * x9;
+        let x141 = qd1 * x7;
+        let cm26 = k31 * (x140 + x141);
+        let cm31 = k22 * (x118 - x119);
+        let cm32 = -k22 * (x127 - x128 - x129);
+        let cm33 = k22 * (qd4 * x66 - qd5 * x107);
+        let x142 = qd4 * x24;
+        let x143 = x142 + qd5 * x98;
+        let x144 = k30 * x132 - qd5 * x10 - x142 + qd3 * x66 + qd2 * x82 - qd1 * x76;
+        let x145 = qd1 * x63 - k1 * (qd2 * x27);
+        let cm34 = -k22 * (x143 - x145 - x144);
+        let x146 = qd5 * x111;
+        let x147 = qd4 * x10 + x146;
+        let x148 = k30 * x137 - x146 - qd4 * x98 - qd3 * x107 - qd2 * x109 + qd1 * x102;
+        let x149 = qd1 * x64 - k1 * (qd2 * x13);
+        let cm35 = -k22 * (x147 + x149 - x148);
+        let cm41 = -k22 * (x121 - x122);
+        let cm42 = k22 * (x131 - x134 - x133);
+        let cm43 = -k22 * (x143 + x145 + x144);
+        let cm44 = k6 * (qd5 * x21);
+        let x150 = k30 * (qd6 * s5) - k27 * (qd4 * x21) - qd3 * x10 - qd2 * x83
+            + qd3 * x98 - qd2 * x110 + qd1 * x79 + qd1 * x105;
+        let cm45 = -k22 * x150;
+        let x151 = qd5 * s5;
+        let x152 = qd2 * x1 + qd3 * x1 + qd1 * x80;
+        let cm46 = -k31 * (x151 + x152);
+        let cm51 = k22 * (x124 + x125);
+        let cm52 = -k22 * (x136 - x139 + x138);
+        let cm53 = -k22 * (x147 - x149 + x148);
+        let cm54 = k22 * x150;
+        let x153 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x106;
+        let cm56 = k31 * x153;
+        let cm62 = k31 * (x140 - x141);
+        let cm64 = -k31 * (x151 - x152);
+        let cm65 = -k31 * x153;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -1047,7 +1019,7 @@ impl ::dh_model::Robot<6> for Puma560 {
                 cm33.get(),
                 cm34.get(),
                 cm35.get(),
-                cm36.get(),
+                cm26.get(),
                 cm41.get(),
                 cm42.get(),
                 cm43.get(),
@@ -1062,7 +1034,7 @@ impl ::dh_model::Robot<6> for Puma560 {
                 cm56.get(),
                 cm16.get(),
                 cm62.get(),
-                cm63.get(),
+                cm62.get(),
                 cm64.get(),
                 cm65.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -1095,11 +1067,11 @@ impl ::dh_model::Robot<6> for Puma560 {
             x1,
         ]);
         let x2 = k0 * c23 - k1 * s23;
-        let x3 = -c5 * s23 - s5 * (c4 * c23);
-        let g2 = k2 * c2 - k3 * s2 - k4 * s23 + k5 * (k1 * c2 + x2) + k6 * x3;
-        let g3 = k5 * x2 - k4 * s23 + k6 * x3;
+        let x3 = c5 * s23 + s5 * (c4 * c23);
+        let g2 = k2 * c2 - k3 * s2 - k4 * s23 + k5 * (k1 * c2 + x2) - k6 * x3;
+        let g3 = k5 * x2 - k4 * s23 - k6 * x3;
         let g4 = k6 * (s5 * (s4 * s23));
-        let g5 = k6 * (-s5 * c23 - c5 * (c4 * s23));
+        let g5 = -k6 * (s5 * c23 + c5 * (c4 * s23));
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
@@ -1114,7 +1086,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 146 additions, 179 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 140 additions, 178 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1149,27 +1121,29 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k6: Value<Real> = Value::constant(0.00024216);
         let k7: Value<Real> = Value::constant(0.0028799999999999997);
         let k8: Value<Real> = Value::constant(0.0004);
-        let k9: Value<Real> = Value::constant(0.0015999999999999999);
-        let k10: Value<Real> = Value::constant(0.0002999999999999999);
+        let k9: Value<Real> = Value::constant(0.0002999999999999999);
+        let k10: Value<Real> = Value::constant(0.0015999999999999999);
         let k11: Value<Real> = Value::constant(0.0013);
-        let k12: Value<Real> = Value::constant(0.8913300000000002);
-        let k13: Value<Real> = Value::constant(0.025374999999999998);
+        let k12: Value<Real> = Value::constant(0.025374999999999998);
+        let k13: Value<Real> = Value::constant(0.8913300000000002);
         let k14: Value<Real> = Value::constant(0.35865007050000003);
         let k15: Value<Real> = Value::constant(0.0047376);
         let k16: Value<Real> = Value::constant(0.32511984550000006);
         let k17: Value<Real> = Value::constant(0.011273199);
-        let k18: Value<Real> = Value::constant(0.03353022499999997);
-        let k19: Value<Real> = Value::constant(1.748114002);
-        let k20: Value<Real> = Value::constant(37.2347379);
-        let k21: Value<Real> = Value::constant(1.024164);
-        let k22: Value<Real> = Value::constant(1.6018612020000005);
-        let k23: Value<Real> = Value::constant(0.0070992);
-        let k24: Value<Real> = Value::constant(0.023751);
-        let k25: Value<Real> = Value::constant(0.6903913435);
-        let k26: Value<Real> = Value::constant(3.1535422856250004);
-        let k27: Value<Real> = Value::constant(3.3499752040000006);
-        let k28: Value<Real> = Value::constant(0.010956925);
-        let k29: Value<Real> = Value::constant(0.3848762940000001);
+        let k18: Value<Real> = Value::constant(0.0012435839999999998);
+        let k19: Value<Real> = Value::constant(0.03353022499999997);
+        let k20: Value<Real> = Value::constant(0.00005846399999999999);
+        let k21: Value<Real> = Value::constant(1.748114002);
+        let k22: Value<Real> = Value::constant(37.2347379);
+        let k23: Value<Real> = Value::constant(1.024164);
+        let k24: Value<Real> = Value::constant(0.6903913435);
+        let k25: Value<Real> = Value::constant(0.023751);
+        let k26: Value<Real> = Value::constant(1.6018612020000005);
+        let k27: Value<Real> = Value::constant(0.0070992);
+        let k28: Value<Real> = Value::constant(3.1535422856250004);
+        let k29: Value<Real> = Value::constant(3.3499752040000006);
+        let k30: Value<Real> = Value::constant(0.3848762940000001);
+        let k31: Value<Real> = Value::constant(0.010956925);
         let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
             q2,
             q3,
@@ -1179,92 +1153,96 @@ impl ::dh_model::Robot<6> for Puma560 {
         ]);
         let x1 = qd1 * s2;
         let x2 = qd1 * c2;
-        let x3 = qd2 * x2;
-        let x4 = qd2 * x1;
-        let x5 = qdd1 * s2 + x3;
-        let x6 = qdd1 * c2 - x4;
-        let x7 = x1 * x1;
-        let x8 = x2 * x2;
-        let x9 = qd2 * qd2;
-        let x10 = x1 * x2;
-        let x11 = x4 + x6;
-        let x12 = qdd2 + x10;
-        let x13 = k0 * (x4 - x6) - k1 * (x7 + x8);
-        let x14 = k2 * s2 - k0 * (x9 + x8) + k1 * x11;
-        let x15 = k2 * c2 + k0 * x12 + k1 * (x3 - x5);
-        let x16 = c3 * x1 + s3 * x2;
-        let x17 = c3 * x2 - s3 * x1;
-        let x18 = c3 * x14 + s3 * x15;
-        let x19 = c3 * x15 - s3 * x14;
-        let x20 = qd2 + qd3;
-        let x21 = c3 * x5 + s3 * x6 + qd3 * x17;
-        let x22 = c3 * x6 - s3 * x5 - qd3 * x16;
-        let x23 = qdd2 + qdd3;
-        let x24 = x16 * x16;
-        let x25 = x17 * x17;
-        let x26 = x20 * x20;
-        let x27 = x16 * x17;
-        let x28 = x20 * x16;
-        let x29 = x20 * x17;
-        let x30 = x26 + x25;
-        let x31 = x27 - x23;
-        let x32 = x23 + x27;
-        let x33 = x26 + x24;
-        let x34 = x28 - x22;
-        let x35 = x29 + x21;
-        let x36 = k0 * x31 - k3 * x30 + x18;
-        let x37 = x13 + k3 * x34 + k0 * x35;
-        let x38 = c4 * x16 - x20 * s4;
-        let x39 = -x20 * c4 - s4 * x16;
-        let x40 = qd4 + x17;
-        let x41 = qd4 * x39 - x23 * s4 + c4 * x21;
-        let x42 = qdd4 + x22;
-        let x43 = s5 * x40 + c5 * x38;
-        let x44 = c5 * x40 - s5 * x38;
-        let x45 = qd5 - x39;
-        let x46 = s5 * x42 + qd5 * x44 + c5 * x41;
-        let x47 = qdd5 + x23 * c4 + qd4 * x38 + s4 * x21;
-        let x48 = x43 * x44;
-        let x49 = x45 * x44;
-        let x50 = x48 - x47;
-        let x51 = x45 * x45 + x43 * x43;
-        let x52 = x49 + x46;
-        let x53 = qd6 + x44;
-        let x54 = qdd6 + c5 * x42 - qd5 * x43 - s5 * x41;
-        let x55 = x53 * (c6 * x43 - s6 * x45);
-        let x56 = x53 * (-c6 * x45 - s6 * x43);
-        let tau6 = k4 * x54;
-        let x57 = k5 * x49 + k6 * x46 + k4 * (c6 * x56 + s6 * x55)
-            - k7 * (-s4 * x36 - c4 * x37);
-        let x58 = k4 * x54 - k8 * (x45 * x43);
-        let tau5 = k5 * x47 - k6 * x48 - k4 * (s6 * x56 - c6 * x55)
-            - k7 * (s5 * (k3 * x32 - k0 * x33 + x19) + c5 * (c4 * x36 - s4 * x37));
-        let x59 = c5 * x50 + s5 * x51;
-        let x60 = k7 * (s5 * x50 - c5 * x51);
-        let x61 = k9 * (x40 * x39) + k10 * x41 - s5 * x58 + c5 * x57;
-        let x62 = -k11 * (x40 * x38) - tau5;
-        let tau4 = k9 * x42 - k10 * (x38 * x39) + c5 * x58 + s5 * x57;
-        let x63 = k7 * (c4 * x59 + s4 * x52);
-        let x64 = k7 * (s4 * x59 - c4 * x52);
-        let x65 = k12 * x31 - k13 * x30 + x63;
-        let x66 = k13 * x32 - k12 * x33 + x60;
-        let x67 = k14 * x29 - k15 * (x25 - x26) + k12 * x13 + k16 * x21
-            - k17 * (x22 - x28) - k0 * x64 + c4 * x61 - s4 * x62;
-        let x68 = -k18 * x28 - k15 * (x23 - x27) - k13 * x13 - k17 * x35 + k3 * x64
-            + tau4;
-        let tau3 = k14 * x23 - k16 * x27 - k17 * (x24 - x25) - k15 * (x28 + x22)
-            + k13 * x19 - k12 * x18 + k3 * x60 - k0 * x63 - s4 * x61 - c4 * x62;
-        let x69 = c3 * x66 + s3 * x65;
-        let tau2 = k19 * qdd2 + k20 * c2 - k21 * s2 + k22 * x10 - k23 * (x7 - x8)
-            - k24 * x11 - k25 * (x5 - x3) + k0 * x69 + tau3;
-        let tau1 = k26 * qdd1
+        let x3 = qdd1 * s2;
+        let x4 = qdd1 * c2;
+        let x5 = qd2 * x2;
+        let x6 = qd2 * x1;
+        let x7 = x3 + x5;
+        let x8 = x4 - x6;
+        let x9 = x1 * x1;
+        let x10 = x2 * x2;
+        let x11 = qd2 * qd2;
+        let x12 = x1 * x2;
+        let x13 = qdd2 + x12;
+        let x14 = x6 - x8;
+        let x15 = k0 * x14 - k1 * (x9 + x10);
+        let x16 = k2 * s2 + k1 * x4 - k0 * (x11 + x10);
+        let x17 = k2 * c2 - k1 * x3 + k0 * x13;
+        let x18 = c3 * x1 + s3 * x2;
+        let x19 = c3 * x2 - s3 * x1;
+        let x20 = c3 * x16 + s3 * x17;
+        let x21 = c3 * x17 - s3 * x16;
+        let x22 = qd2 + qd3;
+        let x23 = c3 * x7 + s3 * x8 + qd3 * x19;
+        let x24 = c3 * x8 - s3 * x7 - qd3 * x18;
+        let x25 = qdd2 + qdd3;
+        let x26 = x18 * x18;
+        let x27 = x19 * x19;
+        let x28 = x22 * x22;
+        let x29 = x18 * x19;
+        let x30 = x22 * x18;
+        let x31 = x22 * x19;
+        let x32 = x28 + x27;
+        let x33 = x25 - x29;
+        let x34 = x25 + x29;
+        let x35 = x28 + x26;
+        let x36 = x24 - x30;
+        let x37 = x31 + x23;
+        let x38 = -k3 * x32 - k0 * x33 + x20;
+        let x39 = x15 + k0 * x37 - k3 * x36;
+        let x40 = c4 * x18 - x22 * s4;
+        let x41 = x22 * c4 + s4 * x18;
+        let x42 = qd4 + x19;
+        let x43 = -x25 * s4 - qd4 * x41 + c4 * x23;
+        let x44 = qdd4 + x24;
+        let x45 = s5 * x42 + c5 * x40;
+        let x46 = c5 * x42 - s5 * x40;
+        let x47 = qd5 + x41;
+        let x48 = s5 * x44 + qd5 * x46 + c5 * x43;
+        let x49 = qdd5 + x25 * c4 + qd4 * x40 + s4 * x23;
+        let x50 = x45 * x46;
+        let x51 = x47 * x46;
+        let x52 = x49 - x50;
+        let x53 = x47 * x47 + x45 * x45;
+        let x54 = x51 + x48;
+        let x55 = qd6 + x46;
+        let x56 = qdd6 + c5 * x44 - qd5 * x45 - s5 * x43;
+        let x57 = x55 * (c6 * x45 - s6 * x47);
+        let x58 = x55 * (c6 * x47 + s6 * x45);
+        let tau6 = k4 * x56;
+        let x59 = k5 * x51 + k6 * x48 + k7 * (s4 * x38 + c4 * x39)
+            - k4 * (c6 * x58 - s6 * x57);
+        let x60 = k8 * (x47 * x45) - k4 * x56;
+        let x61 = k6 * x50 - k5 * x49 - k4 * (s6 * x58 + c6 * x57)
+            + k7 * (s5 * (k3 * x34 - k0 * x35 + x21) + c5 * (c4 * x38 - s4 * x39));
+        let tau5 = -x61;
+        let x62 = c5 * x52 - s5 * x53;
+        let x63 = s5 * x52 + c5 * x53;
+        let x64 = k9 * x43 - k10 * (x42 * x41) + s5 * x60 + c5 * x59;
+        let x65 = k11 * (x42 * x40) - x61;
+        let tau4 = k9 * (x40 * x41) + k10 * x44 - c5 * x60 + s5 * x59;
+        let x66 = c4 * x62 - s4 * x54;
+        let x67 = s4 * x62 + c4 * x54;
+        let x68 = k12 * x32 + k13 * x33 + k7 * x66;
+        let x69 = k12 * x34 - k13 * x35 - k7 * x63;
+        let x70 = k14 * x31 - k15 * (x27 - x28) + k13 * x15 + k16 * x23 - k17 * x36
+            + k18 * x67 + c4 * x64 + s4 * x65;
+        let x71 = k19 * x30 + k15 * x33 + k12 * x15 + k17 * x37 + k20 * x67 - tau4;
+        let x72 = k16 * x29 - k14 * x25 + k17 * (x26 - x27) + k13 * x20
+            + k15 * (x30 + x24) - k12 * x21 + k20 * x63 - k18 * x66 + s4 * x64
+            - c4 * x65;
+        let tau3 = -x72;
+        let x73 = s3 * x68 - c3 * x69;
+        let tau2 = k21 * qdd2 + k22 * c2 - k23 * s2 - k24 * x3 - k25 * x4 + k26 * x12
+            - k27 * (x9 - x10) - k0 * x73 - x72;
+        let tau1 = k28 * qdd1
             + s2
-                * (k19 * x3 - k22 * x5 - k25 * x12 - k24 * (x8 - x9) - k23 * (x6 - x4)
-                    - k1 * x69 - s3 * x68 + c3 * x67)
-            + c2
-                * (-k27 * x4 - k24 * (qdd2 - x10) - k25 * (x9 - x7) - k23 * (x3 + x5)
-                    - k28 * x34 - k29 * x35 + k0 * x64 + k1 * (c3 * x65 - s3 * x66)
-                    + c3 * x68 + s3 * x67);
+                * (k21 * x5 - k26 * x7 - k24 * x13 - k25 * (x10 - x11) + k27 * x14
+                    + k1 * x73 + s3 * x71 + c3 * x70)
+            - c2
+                * (k29 * x6 + k25 * (qdd2 - x12) - k24 * (x9 - x11) + k27 * (x5 + x7)
+                    + k30 * x37 - k31 * x36 + k18 * x67 + k1 * (s3 * x69 + c3 * x68)
+                    + c3 * x71 - s3 * x70);
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
@@ -1272,7 +1250,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
         )
     }
-    /// Straight-line code: 281 additions, 377 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 274 additions, 369 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1301,29 +1279,29 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k0: Value<Real> = Value::constant(0.00064216);
         let k1: Value<Real> = Value::constant(0.0012435839999999998);
         let k2: Value<Real> = Value::constant(0.00005846399999999999);
-        let k3: Value<Real> = Value::constant(0.0028799999999999997);
-        let k4: Value<Real> = Value::constant(0.00020216);
-        let k5: Value<Real> = Value::constant(0.0017410799999999999);
-        let k6: Value<Real> = Value::constant(0.00010108);
-        let k7: Value<Real> = Value::constant(0.00005054);
-        let k8: Value<Real> = Value::constant(0.00010054000000000004);
-        let k9: Value<Real> = Value::constant(0.00011692799999999998);
-        let k10: Value<Real> = Value::constant(0.00054162);
-        let k11: Value<Real> = Value::constant(2.0);
-        let k12: Value<Real> = Value::constant(0.0024871679999999997);
+        let k3: Value<Real> = Value::constant(0.00010108);
+        let k4: Value<Real> = Value::constant(0.0017410799999999999);
+        let k5: Value<Real> = Value::constant(0.00020216);
+        let k6: Value<Real> = Value::constant(0.00005054);
+        let k7: Value<Real> = Value::constant(0.00010054000000000004);
+        let k8: Value<Real> = Value::constant(0.00011692799999999998);
+        let k9: Value<Real> = Value::constant(0.00054162);
+        let k10: Value<Real> = Value::constant(2.0);
+        let k11: Value<Real> = Value::constant(0.0024871679999999997);
+        let k12: Value<Real> = Value::constant(0.0028799999999999997);
         let k13: Value<Real> = Value::constant(0.025374999999999998);
         let k14: Value<Real> = Value::constant(0.8913300000000002);
         let k15: Value<Real> = Value::constant(0.011273199);
         let k16: Value<Real> = Value::constant(0.0047376);
-        let k17: Value<Real> = Value::constant(0.32511984550000006);
-        let k18: Value<Real> = Value::constant(0.5);
-        let k19: Value<Real> = Value::constant(0.0004321439999999999);
-        let k20: Value<Real> = Value::constant(0.4318);
-        let k21: Value<Real> = Value::constant(0.8636);
-        let k22: Value<Real> = Value::constant(0.0070992);
-        let k23: Value<Real> = Value::constant(3.1535422856250004);
-        let k24: Value<Real> = Value::constant(1.6018612020000005);
-        let k25: Value<Real> = Value::constant(0.15005);
+        let k17: Value<Real> = Value::constant(0.15005);
+        let k18: Value<Real> = Value::constant(0.32511984550000006);
+        let k19: Value<Real> = Value::constant(0.5);
+        let k20: Value<Real> = Value::constant(0.0004321439999999999);
+        let k21: Value<Real> = Value::constant(0.4318);
+        let k22: Value<Real> = Value::constant(0.8636);
+        let k23: Value<Real> = Value::constant(0.0070992);
+        let k24: Value<Real> = Value::constant(3.1535422856250004);
+        let k25: Value<Real> = Value::constant(1.6018612020000005);
         let k26: Value<Real> = Value::constant(9.81);
         let k27: Value<Real> = Value::constant(0.0203);
         let k28: Value<Real> = Value::constant(0.00024216);
@@ -1334,15 +1312,15 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k33: Value<Real> = Value::constant(0.0013);
         let k34: Value<Real> = Value::constant(0.35865007050000003);
         let k35: Value<Real> = Value::constant(0.03353022499999997);
-        let k36: Value<Real> = Value::constant(0.1462527999999994);
-        let k37: Value<Real> = Value::constant(0.0141984);
-        let k38: Value<Real> = Value::constant(0.6903913435);
-        let k39: Value<Real> = Value::constant(0.023751);
-        let k40: Value<Real> = Value::constant(3.3499752040000006);
-        let k41: Value<Real> = Value::constant(0.010956925);
-        let k42: Value<Real> = Value::constant(0.3848762940000001);
-        let k43: Value<Real> = Value::constant(2.1067640725);
-        let k44: Value<Real> = Value::constant(0.0008642879999999998);
+        let k36: Value<Real> = Value::constant(0.0141984);
+        let k37: Value<Real> = Value::constant(3.3499752040000006);
+        let k38: Value<Real> = Value::constant(0.023751);
+        let k39: Value<Real> = Value::constant(0.6903913435);
+        let k40: Value<Real> = Value::constant(0.010956925);
+        let k41: Value<Real> = Value::constant(0.3848762940000001);
+        let k42: Value<Real> = Value::constant(0.1462527999999994);
+        let k43: Value<Real> = Value::constant(0.0008642879999999998);
+        let k44: Value<Real> = Value::constant(2.1067640725);
         let k45: Value<Real> = Value::constant(1.024164);
         let k46: Value<Real> = Value::constant(37.2347379);
         let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
@@ -1358,187 +1336,185 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x4 = c5 * s4;
         let x5 = k0 * s4 + k1 * x4;
         let x6 = k0 * c4 - k2 * s5 + k1 * x3;
-        let x7 = k3 * (-c3 * s5 - s3 * x3);
+        let x7 = c3 * s5 + s3 * x3;
         let x8 = c5 * c5 - s5 * s5;
         let x9 = c5 * s5;
-        let x10 = c4 * x9;
-        let x11 = k1 * x1 + k4 * x10;
-        let x12 = -k2 * x1 + k5 - k6 * x8;
-        let x13 = -k1 * x2 - k4 * (s4 * x9);
-        let x14 = s3 * x2;
-        let x15 = k7 * x8 - k8;
-        let x16 = (c4 * c4 - s4 * s4) * x15;
-        let x17 = k1 * c5 - k2 * x1;
-        let x18 = k9 * x1 + k10 + k7 * x8 + k11 * x17 + x16;
-        let x19 = -k2 * x2 - k11 * ((c4 * s4) * x15);
-        let x20 = -k12 * c5 + k5 - k6 * x8 + k11 * x17;
-        let x21 = k7 * x8 + k10 + k11 * x17 - x16;
-        let x22 = -k3 * x1 + k13;
-        let x23 = k3 * c5 + k14;
-        let x24 = k1 * x1 - k15 - k2 * c5 + k4 * x10;
-        let x25 = x13 - k16;
-        let x26 = -k3 * c5 - k14;
-        let x27 = s3 * x22;
-        let x28 = c3 * x22;
-        let x29 = s3 * x26 + x28;
-        let x30 = c3 * x19 - s3 * x25;
-        let x31 = c3 * x25 + s3 * x19;
-        let x32 = x28 - s3 * x23;
-        let x33 = c3 * x23 + x27;
-        let x34 = c3 * c3 - s3 * s3;
-        let x35 = c3 * s3;
-        let x36 = x20 + k17 + x18;
-        let x37 = x18 + k17 - x20;
-        let x38 = k18 * (x34 * x37) - k11 * (x35 * x24);
-        let x39 = k19 * x2 + k20 * x32;
-        let x40 = k18 * x36 - k21 * x32 + k11 * x39 + x38;
-        let x41 = k18 * x36 + k11 * x39 - x38;
-        let pivot1 = k11 * ((c2 * s2) * (x34 * x24 - k22 - k20 * x33 + x35 * x37)) + k23
-            + k18 * (x40 - k24 + x41 - (c2 * c2 - s2 * s2) * (x40 - k24 - x41));
+        let x10 = k3 * x8 - k4;
+        let x11 = c4 * x9;
+        let x12 = k1 * x1 + k5 * x11;
+        let x13 = k2 * x1 + x10;
+        let x14 = k1 * x2 + k5 * (s4 * x9);
+        let x15 = s3 * x2;
+        let x16 = k6 * x8 - k7;
+        let x17 = (c4 * c4 - s4 * s4) * x16;
+        let x18 = k1 * c5 - k2 * x1;
+        let x19 = k8 * x1 + k9 + k6 * x8 + k10 * x18 + x17;
+        let x20 = k2 * x2 + k10 * ((c4 * s4) * x16);
+        let x21 = k11 * c5 + x10 - k10 * x18;
+        let x22 = k6 * x8 + k9 + k10 * x18 - x17;
+        let x23 = k12 * x1 - k13;
+        let x24 = k12 * c5 + k14;
+        let x25 = k2 * c5 + k15 - k1 * x1 - k5 * x11;
+        let x26 = x14 + k16;
+        let x27 = c3 * x24 - s3 * x23;
+        let x28 = s3 * x24 + c3 * x23;
+        let x29 = c3 * x20 - s3 * x26;
+        let x30 = k17 * x27 + c3 * x26 + s3 * x20;
+        let x31 = c3 * c3 - s3 * s3;
+        let x32 = c3 * s3;
+        let x33 = x19 + k18 - x21;
+        let x34 = x19 + k18 + x21;
+        let x35 = k10 * (x32 * x25) + k19 * (x31 * x34);
+        let x36 = k20 * x2 - k21 * x28;
+        let x37 = k22 * x28 + k10 * x36 + k19 * x33 + x35;
+        let x38 = k10 * x36 + k19 * x33 - x35;
+        let x39 = k10 * ((c2 * s2) * (x31 * x25 + k23 + k21 * x27 - x32 * x34)) - k24
+            - k19 * (x37 - k25 + x38 - (c2 * c2 - s2 * s2) * (x37 - k25 - x38));
+        let pivot1 = -x39;
         if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x42 = qd1 * s2;
-        let x43 = qd1 * c2;
-        let x44 = qd2 * x43;
-        let x45 = qd2 * x42;
-        let x46 = x42 * x42;
-        let x47 = x43 * x43;
-        let x48 = qd2 * qd2;
-        let x49 = x42 * x43;
-        let x50 = c3 * x42 + s3 * x43;
-        let x51 = c3 * x43 - s3 * x42;
-        let x52 = qd2 + qd3;
+        let x40 = qd1 * s2;
+        let x41 = qd1 * c2;
+        let x42 = qd2 * x41;
+        let x43 = qd2 * x40;
+        let x44 = x40 * x40;
+        let x45 = x41 * x41;
+        let x46 = qd2 * qd2;
+        let x47 = x40 * x41;
+        let x48 = c3 * x40 + s3 * x41;
+        let x49 = c3 * x41 - s3 * x40;
+        let x50 = qd2 + qd3;
+        let x51 = x48 * x48;
+        let x52 = x49 * x49;
         let x53 = x50 * x50;
-        let x54 = x51 * x51;
-        let x55 = x52 * x52;
-        let x56 = x50 * x51;
-        let x57 = x52 * x50;
-        let x58 = x52 * x51;
-        let x59 = x55 + x54;
-        let x60 = x55 + x53;
-        let x61 = c4 * x50 - x52 * s4;
-        let x62 = -x52 * c4 - s4 * x50;
-        let x63 = qd4 + x51;
-        let x64 = s5 * x63 + c5 * x61;
-        let x65 = c5 * x63 - s5 * x61;
-        let x66 = qd5 - x62;
-        let x67 = x64 * x65;
-        let x68 = x66 * x65;
-        let x69 = x66 * x66 + x64 * x64;
-        let x70 = qd6 + x65;
-        let x71 = x70 * (c6 * x64 - s6 * x66);
-        let x72 = x70 * (-c6 * x66 - s6 * x64);
-        let x73 = k21 * x45 - k25 * (x46 + x47);
-        let x74 = k26 * s2 - k20 * (x48 + x47);
-        let x75 = k26 * c2 + k20 * x49;
-        let x76 = s3 * x75 + c3 * x74;
-        let x77 = c3 * x75 - s3 * x74;
-        let x78 = c3 * x44 - s3 * x45 + qd3 * x51;
-        let x79 = -c3 * x45 - s3 * x44 - qd3 * x50;
-        let x80 = x57 - x79;
-        let x81 = x58 + x78;
-        let x82 = k20 * x56 - k27 * x59 + x76;
-        let x83 = x73 + k27 * x80 + k20 * x81;
-        let x84 = qd4 * x62 + c4 * x78;
-        let x85 = -qd4 * x61 - s4 * x78;
-        let x86 = s5 * x79 + qd5 * x65 + c5 * x84;
-        let x87 = c5 * x79 - qd5 * x64 - s5 * x84;
-        let x88 = x85 + x67;
-        let x89 = x68 + x86;
-        let x90 = k0 * x68 + k28 * x86 - k3 * (-s4 * x82 - c4 * x83)
-            + k29 * (c6 * x72 + s6 * x71);
-        let x91 = k29 * x87 - k30 * (x66 * x64);
-        let x92 = -k0 * x85 - k28 * x67 - k29 * (s6 * x72 - c6 * x71)
-            - k3 * (s5 * (k27 * x56 - k20 * x60 + x77) + c5 * (c4 * x82 - s4 * x83));
-        let x93 = s5 * x69 + c5 * x88;
-        let x94 = k3 * (s5 * x88 - c5 * x69);
-        let x95 = k31 * (x63 * x62) + k32 * x84 - s5 * x91 + c5 * x90;
-        let x96 = -k33 * (x63 * x61) - x92;
-        let x97 = k31 * x79 - k32 * (x61 * x62) + c5 * x91 + s5 * x90;
-        let x98 = k3 * (c4 * x93 + s4 * x89);
-        let x99 = k3 * (s4 * x93 - c4 * x89);
-        let x100 = k14 * x56 - k13 * x59 + x98;
-        let x101 = k13 * x56 - k14 * x60 + x94;
-        let x102 = k34 * x58 + k14 * x73 + k17 * x78 - k16 * (x54 - x55)
-            - k15 * (x79 - x57) - k20 * x99 + c4 * x95 - s4 * x96;
-        let x103 = k16 * x56 - k35 * x57 - k13 * x73 - k15 * x81 + k27 * x99 + x97;
-        let x104 = -k17 * x56 - k15 * (x53 - x54) - k16 * (x57 + x79) + k13 * x77
-            - k14 * x76 + k27 * x94 - k20 * x98 - s4 * x95 - c4 * x96;
-        let x105 = c3 * x101 + s3 * x100;
-        let x106 = tau1
+        let x54 = x48 * x49;
+        let x55 = x50 * x48;
+        let x56 = x50 * x49;
+        let x57 = x53 + x52;
+        let x58 = x53 + x51;
+        let x59 = c4 * x48 - x50 * s4;
+        let x60 = x50 * c4 + s4 * x48;
+        let x61 = qd4 + x49;
+        let x62 = s5 * x61 + c5 * x59;
+        let x63 = c5 * x61 - s5 * x59;
+        let x64 = qd5 + x60;
+        let x65 = x62 * x63;
+        let x66 = x64 * x63;
+        let x67 = x64 * x64 + x62 * x62;
+        let x68 = qd6 + x63;
+        let x69 = x68 * (c6 * x62 - s6 * x64);
+        let x70 = x68 * (c6 * x64 + s6 * x62);
+        let x71 = k22 * x43 - k17 * (x44 + x45);
+        let x72 = k26 * s2 - k21 * (x46 + x45);
+        let x73 = k26 * c2 + k21 * x47;
+        let x74 = s3 * x73 + c3 * x72;
+        let x75 = c3 * x73 - s3 * x72;
+        let x76 = c3 * x42 - s3 * x43 + qd3 * x49;
+        let x77 = c3 * x43 + s3 * x42 + qd3 * x48;
+        let x78 = x55 + x77;
+        let x79 = x56 + x76;
+        let x80 = k21 * x54 - k27 * x57 + x74;
+        let x81 = x71 + k27 * x78 + k21 * x79;
+        let x82 = qd4 * x60 - c4 * x76;
+        let x83 = qd4 * x59 + s4 * x76;
+        let x84 = qd5 * x63 - s5 * x77 - c5 * x82;
+        let x85 = c5 * x77 + qd5 * x62 - s5 * x82;
+        let x86 = x65 - x83;
+        let x87 = x66 + x84;
+        let x88 = k0 * x66 + k28 * x84 + k12 * (s4 * x80 + c4 * x81)
+            - k29 * (c6 * x70 - s6 * x69);
+        let x89 = k30 * (x64 * x62) + k29 * x85;
+        let x90 = k28 * x65 - k0 * x83 - k29 * (s6 * x70 + c6 * x69)
+            + k12 * (s5 * (k27 * x54 - k21 * x58 + x75) + c5 * (c4 * x80 - s4 * x81));
+        let x91 = s5 * x67 + c5 * x86;
+        let x92 = c5 * x67 - s5 * x86;
+        let x93 = k31 * (x61 * x60) + k32 * x82 - s5 * x89 - c5 * x88;
+        let x94 = k33 * (x61 * x59) - x90;
+        let x95 = k32 * (x59 * x60) - k31 * x77 - c5 * x89 + s5 * x88;
+        let x96 = c4 * x91 + s4 * x87;
+        let x97 = s4 * x91 - c4 * x87;
+        let x98 = k14 * x54 - k13 * x57 + k12 * x96;
+        let x99 = k13 * x54 - k14 * x58 - k12 * x92;
+        let x100 = k34 * x56 + k14 * x71 + k18 * x76 - k16 * (x52 - x53) + k15 * x78
+            - k1 * x97 + s4 * x94 - c4 * x93;
+        let x101 = k16 * x54 - k35 * x55 - k13 * x71 - k15 * x79 + k2 * x97 + x95;
+        let x102 = k18 * x54 + k15 * (x51 - x52) + k16 * (x55 - x77) + k14 * x74
+            - k13 * x75 + k2 * x92 + k1 * x96 - s4 * x93 - c4 * x94;
+        let x103 = c3 * x99 + s3 * x98;
+        let x104 = tau1
+            + c2
+                * (k36 * x42 + k37 * x43 - k38 * x47 - k39 * (x44 - x46) + k40 * x78
+                    + k41 * x79 - k1 * x97 - k17 * (c3 * x98 - s3 * x99) - c3 * x101
+                    - s3 * x100)
             - s2
-                * (k36 * x44 + k37 * x45 - k38 * x49 - k39 * (x47 - x48) - k25 * x105
-                    - s3 * x103 + c3 * x102)
-            - c2
-                * (k39 * x49 - k37 * x44 - k40 * x45 - k38 * (x48 - x46) - k41 * x80
-                    - k42 * x81 + k20 * x99 + k25 * (c3 * x100 - s3 * x101) + c3 * x103
-                    + s3 * x102);
-        let x107 = (s2 * (-k1 * x2 - k38 - k25 * x32 + x30)
-            + c2 * (x31 - k39 - k25 * x33)) / pivot1;
-        let x108 = (s2 * (x30 - k25 * x29) + c2 * (k25 * (c3 * x26 - x27) + x31))
+                * (k42 * x42 + k36 * x43 - k39 * x47 - k38 * (x45 - x46) - k17 * x103
+                    - s3 * x101 + c3 * x100);
+        let x105 = (-s2 * (k1 * x2 + k39 - k17 * x28 + x29) - c2 * (x30 + k38)) / pivot1;
+        let x106 = (s2 * (k17 * x28 - x29) - c2 * x30) / pivot1;
+        let x107 = (-s2 * (k20 * x15 - c3 * x12 - s3 * x13)
+            - c2 * (k1 * x1 - k20 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
+        let x108 = (s2 * (k2 * (s3 * x4) + k20 * x7 + c3 * x5)
+            - c2 * (k1 * x4 + k2 * (c3 * x4) + k20 * (c3 * x3 - s3 * s5) - s3 * x5))
             / pivot1;
-        let x109 = (s2 * (c3 * x11 - k19 * x14 - s3 * x12)
-            + c2 * (k19 * (c3 * x2) - k1 * x1 + s3 * x11 + c3 * x12)) / pivot1;
-        let x110 = (s2 * (k2 * (s3 * x4) + c3 * x5 - k25 * x7)
-            + c2 * (-k1 * x4 - k2 * (c3 * x4) + k19 * (s3 * s5 - c3 * x3) + s3 * x5))
+        let x109 = (-k29 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
             / pivot1;
-        let x111 = (k29 * (s2 * (-c5 * s3 - c3 * x1) + c2 * (c3 * c5 - s3 * x1)))
-            / pivot1;
-        let x112 = pivot1 * x107;
-        let pivot2 = x21 + k43 - k44 * x2 + k11 * x39 - x107 * x112;
+        let x110 = x39 * x105;
+        let x111 = k43 * x2 - k44 - x22 - k10 * x36 - x105 * x110;
+        let pivot2 = -x111;
         if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x113 = (x21 + k34 + k20 * x29 - x108 * x112) / pivot2;
-        let x114 = (k1 * x14 + x13 - x109 * x112) / pivot2;
-        let x115 = (x6 + k20 * x7 - x110 * x112) / pivot2;
-        let x116 = (k29 * x2 - x111 * x112) / pivot2;
-        let x117 = pivot1 * x108;
-        let x118 = pivot2 * x113;
-        let pivot3 = x21 + k34 - x108 * x117 - x113 * x118;
+        let x112 = (x22 + k34 - k21 * x28 + x106 * x110) / pivot2;
+        let x113 = (k1 * x15 - x14 + x107 * x110) / pivot2;
+        let x114 = (x6 - k1 * x7 + x108 * x110) / pivot2;
+        let x115 = (k29 * x2 + x109 * x110) / pivot2;
+        let x116 = x39 * x106;
+        let x117 = x111 * x112;
+        let pivot3 = x22 + k34 + x106 * x116 + x112 * x117;
         if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x119 = (x13 - x109 * x117 - x114 * x118) / pivot3;
-        let x120 = (x6 - x110 * x117 - x115 * x118) / pivot3;
-        let x121 = (k29 * x2 - x111 * x117 - x116 * x118) / pivot3;
-        let x122 = pivot1 * x109;
-        let x123 = pivot2 * x114;
-        let x124 = pivot3 * x119;
-        let pivot4 = -k6 * x8 + k5 - x109 * x122 - x114 * x123 - x119 * x124;
+        let x118 = (x107 * x116 - x14 + x113 * x117) / pivot3;
+        let x119 = (x6 + x108 * x116 + x114 * x117) / pivot3;
+        let x120 = (k29 * x2 + x109 * x116 + x115 * x117) / pivot3;
+        let x121 = x39 * x107;
+        let x122 = x111 * x113;
+        let x123 = pivot3 * x118;
+        let x124 = x10 - x107 * x121 - x113 * x122 + x118 * x123;
+        let pivot4 = -x124;
         if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x125 = (-x110 * x122 - x115 * x123 - x120 * x124) / pivot4;
-        let x126 = (k29 * c5 - x111 * x122 - x116 * x123 - x121 * x124) / pivot4;
-        let x127 = pivot1 * x110;
-        let x128 = pivot2 * x115;
-        let x129 = pivot3 * x120;
-        let x130 = pivot4 * x125;
-        let pivot5 = -x110 * x127 + k0 - x115 * x128 - x120 * x129 - x125 * x130;
+        let x125 = (x108 * x121 + x114 * x122 - x119 * x123) / pivot4;
+        let x126 = (k29 * c5 + x109 * x121 + x115 * x122 - x120 * x123) / pivot4;
+        let x127 = x39 * x108;
+        let x128 = x111 * x114;
+        let x129 = pivot3 * x119;
+        let x130 = x124 * x125;
+        let pivot5 = x108 * x127 + k0 + x114 * x128 - x119 * x129 + x125 * x130;
         if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x131 = (-x111 * x127 - x116 * x128 - x121 * x129 - x126 * x130) / pivot5;
-        let pivot6 = -x111 * (pivot1 * x111) + k29 - x116 * (pivot2 * x116)
-            - x121 * (pivot3 * x121) - x126 * (pivot4 * x126) - x131 * (pivot5 * x131);
+        let x131 = (x109 * x127 + x115 * x128 - x120 * x129 + x126 * x130) / pivot5;
+        let pivot6 = x109 * (x39 * x109) + k29 + x115 * (x111 * x115)
+            - x120 * (pivot3 * x120) + x126 * (x124 * x126) - x131 * (pivot5 * x131);
         if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x132 = tau2 + k45 * s2 - k46 * c2 - k24 * x49 + k22 * (x46 - x47)
-            - k20 * x105 - x104 - x107 * x106;
-        let x133 = tau3 - x104 - x108 * x106 - x132 * x113;
-        let x134 = tau4 - x97 - x109 * x106 - x132 * x114 - x133 * x119;
-        let x135 = tau5 - x92 - x110 * x106 - x132 * x115 - x133 * x120 - x134 * x125;
-        let qdd6 = (tau6 - k29 * x87 - x111 * x106 - x132 * x116 - x133 * x121
+        let x132 = tau2 + k45 * s2 - k46 * c2 - k25 * x47 + k23 * (x44 - x45)
+            - k21 * x103 + x102 - x105 * x104;
+        let x133 = tau3 + x102 - x106 * x104 - x132 * x112;
+        let x134 = tau4 - x95 - x107 * x104 - x132 * x113 - x133 * x118;
+        let x135 = tau5 + x90 - x108 * x104 - x132 * x114 - x133 * x119 - x134 * x125;
+        let qdd6 = (tau6 + k29 * x85 - x109 * x104 - x132 * x115 - x133 * x120
             - x134 * x126 - x135 * x131) / pivot6;
         let qdd5 = x135 / pivot5 - x131 * qdd6;
         let qdd4 = x134 / pivot4 - x126 * qdd6 - x125 * qdd5;
-        let qdd3 = x133 / pivot3 - x121 * qdd6 - x120 * qdd5 - x119 * qdd4;
-        let qdd2 = x132 / pivot2 - x116 * qdd6 - x115 * qdd5 - x114 * qdd4 - x113 * qdd3;
-        let qdd1 = x106 / pivot1 - x111 * qdd6 - x110 * qdd5 - x109 * qdd4 - x108 * qdd3
-            - x107 * qdd2;
+        let qdd3 = x133 / pivot3 - x120 * qdd6 - x119 * qdd5 - x118 * qdd4;
+        let qdd2 = x132 / pivot2 - x115 * qdd6 - x114 * qdd5 - x113 * qdd4 - x112 * qdd3;
+        let qdd1 = x104 / pivot1 - x109 * qdd6 - x108 * qdd5 - x107 * qdd4 - x106 * qdd3
+            - x105 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,
@@ -1582,11 +1558,11 @@ impl ::dh_model::Robot<6> for Puma560 {
         let k12: Value<Real> = Value::constant(0.00002);
         let k13: Value<Real> = Value::constant(0.00015);
         let k14: Value<Real> = Value::constant(0.5);
-        let k15: Value<Real> = Value::constant(1.0311851499999998);
-        let k16: Value<Real> = Value::constant(0.269178);
-        let k17: Value<Real> = Value::constant(0.0070992);
-        let k18: Value<Real> = Value::constant(1.50501635);
-        let k19: Value<Real> = Value::constant(0.023751);
+        let k15: Value<Real> = Value::constant(0.269178);
+        let k16: Value<Real> = Value::constant(0.0070992);
+        let k17: Value<Real> = Value::constant(1.0311851499999998);
+        let k18: Value<Real> = Value::constant(0.023751);
+        let k19: Value<Real> = Value::constant(1.50501635);
         let k20: Value<Real> = Value::constant(0.620084);
         let k21: Value<Real> = Value::constant(0.090474288);
         let k22: Value<Real> = Value::constant(0.013454288);
@@ -1613,38 +1589,38 @@ impl ::dh_model::Robot<6> for Puma560 {
         let x6 = x4 - s3 * x1;
         let x7 = qd2 + qd3;
         let x8 = c4 * x5 - x7 * s4;
-        let x9 = -x7 * c4 - s4 * x5;
+        let x9 = x7 * c4 + s4 * x5;
         let x10 = qd4 + x6;
         let x11 = s5 * x10 + c5 * x8;
         let x12 = c5 * x10 - s5 * x8;
-        let x13 = qd5 - x9;
+        let x13 = qd5 + x9;
         let x14 = c6 * x11 - s6 * x13;
-        let x15 = -c6 * x13 - s6 * x11;
+        let x15 = c6 * x13 + s6 * x11;
         let x16 = qd6 + x12;
         let x17 = k0 * qd2 - k1 * x1;
         let x18 = k1 * x4 + s3 * x17;
-        let x19 = c3 * x17 - k1 * x3;
-        let x20 = x18 - k0 * x7;
-        let x21 = k2 * x7 + x19;
-        let x22 = k0 * (x5 - x2) - k2 * x6;
+        let x19 = k1 * x3 - c3 * x17;
+        let x20 = k0 * x7 - x18;
+        let x21 = k2 * x7 - x19;
+        let x22 = k2 * x6 + k0 * (x2 - x5);
         let x23 = c4 * x20 - s4 * x22;
-        let x24 = -c4 * x22 - s4 * x20;
+        let x24 = c4 * x22 + s4 * x20;
         let x25 = x24 * x24;
-        let x26 = s5 * x21 + c5 * x23;
-        let x27 = c5 * x21 - s5 * x23;
+        let x26 = c5 * x23 - s5 * x21;
+        let x27 = c5 * x21 + s5 * x23;
         let x28 = x27 * x27;
-        let x29 = s6 * x24 + c6 * x26;
-        let x30 = c6 * x24 - s6 * x26;
+        let x29 = c6 * x26 - s6 * x24;
+        let x30 = c6 * x24 + s6 * x26;
         let kinetic = k3 * (qd1 * qd1) - k4 * (x2 * x5) + k5 * (x10 * x10)
-            + x18 * (k6 * x6 - k7 * x7) - k6 * (x5 * x19) + k8 * (x13 * x13)
+            + x18 * (k6 * x6 - k7 * x7) + k6 * (x5 * x19) + k8 * (x13 * x13)
             + k9 * (x8 * x8 + x9 * x9) + k10 * (k11 * (x2 * x2) + x18 * x18 + x19 * x19)
             + k12 * (x16 * x16) + k13 * (x11 * x11 + x12 * x12)
-            + k14
-                * (x1 * (k15 * x1 - k16 * qd2 - k17 * x2)
-                    + x2 * (k18 * x2 - k19 * qd2 - k17 * x1)
-                    + qd2 * (k20 * qd2 - k16 * x1 - k19 * x2)
-                    + (k21 * (x5 * x5) + x6 * (k22 * x6 - k23 * x7)
-                        + x7 * (k24 * x7 - k23 * x6))) + k25 * (x9 * x23 - x8 * x24)
+            - k14
+                * (x1 * (k15 * qd2 + k16 * x2 - k17 * x1)
+                    + x2 * (k18 * qd2 + k16 * x1 - k19 * x2)
+                    - qd2 * (k20 * qd2 - k15 * x1 - k18 * x2)
+                    - (k21 * (x5 * x5) + x6 * (k22 * x6 - k23 * x7)
+                        - x7 * (k23 * x6 - k24 * x7))) + k25 * (x9 * x23 - x8 * x24)
             + k26 * (x21 * x21 + x23 * x23 + x25) + k27 * (x14 * x14 + x15 * x15)
             + k28 * (x25 + x26 * x26 + x28) + k29 * (x15 * x29 - x14 * x30)
             + k30 * (x28 + x29 * x29 + x30 * x30);
@@ -1678,7 +1654,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             x1,
         ]);
         let potential = k0 * c2 + k1 + k2 * s2 + k3 * c23
-            + k4 * (k5 * s23 + k6 + k7 * (s2 + c23)) + k8 * (c5 * c23 - s5 * (c4 * s23));
+            + k4 * (k5 * s23 + k6 + k7 * (s2 + c23)) - k8 * (s5 * (c4 * s23) - c5 * c23);
         potential.get()
     }
 }

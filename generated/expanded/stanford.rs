@@ -196,25 +196,25 @@ impl ::dh_model::Robot<6> for Stanford {
         let x4 = c2 * s1;
         let x5 = s1 * s2;
         let x6 = x2 * c4o - s1 * s4o;
-        let x7 = -x2 * s4o - s1 * c4o;
+        let x7 = x2 * s4o + s1 * c4o;
         let x8 = x4 * c4o + c1 * s4o;
-        let x9 = c1 * c4o - x4 * s4o;
+        let x9 = x4 * s4o - c1 * c4o;
         let x10 = s2 * c4o;
         let x11 = s2 * s4o;
         let x12 = c5 * x6 - s5 * x3;
         let x13 = c5 * x8 - s5 * x5;
-        let x14 = -c2 * s5 - c5 * x10;
+        let x14 = c2 * s5 + c5 * x10;
         ::dh_model::nalgebra::Matrix4::new(
-            (s6 * x7 + c6 * x12).get(),
-            (c6 * x7 - s6 * x12).get(),
+            (c6 * x12 - s6 * x7).get(),
+            (-c6 * x7 - s6 * x12).get(),
             (c5 * x3 + s5 * x6).get(),
             (q3 * x3 - k1 * s1).get(),
-            (s6 * x9 + c6 * x13).get(),
-            (c6 * x9 - s6 * x13).get(),
+            (c6 * x13 - s6 * x9).get(),
+            (-c6 * x9 - s6 * x13).get(),
             (c5 * x5 + s5 * x8).get(),
             (k1 * c1 + q3 * x5).get(),
-            (s6 * x11 + c6 * x14).get(),
-            (c6 * x11 - s6 * x14).get(),
+            (s6 * x11 - c6 * x14).get(),
+            (c6 * x11 + s6 * x14).get(),
             (c2 * c5 - s5 * x10).get(),
             (q3 * c2 + k2).get(),
             ::dh_model::nalgebra::zero::<Real>(),
@@ -259,17 +259,19 @@ impl ::dh_model::Robot<6> for Stanford {
         let x9 = q3 * x5 - k2 * s1;
         let x10 = k2 * c1 + q3 * x7;
         let x11 = x4 * c4o - s1 * s4o;
-        let x12 = -x4 * s4o - s1 * c4o;
-        let x13 = x6 * c4o + c1 * s4o;
-        let x14 = c1 * c4o - x6 * s4o;
-        let x15 = s2 * c4o;
-        let x16 = s2 * s4o;
-        let x17 = c5 * x11 - s5 * x5;
-        let x18 = c5 * x13 - s5 * x7;
-        let x19 = -c2 * s5 - c5 * x15;
+        let x12 = x4 * s4o + s1 * c4o;
+        let x13 = -x12;
+        let x14 = x6 * c4o + c1 * s4o;
+        let x15 = x6 * s4o - c1 * c4o;
+        let x16 = -x15;
+        let x17 = s2 * c4o;
+        let x18 = s2 * s4o;
+        let x19 = c5 * x11 - s5 * x5;
         let x20 = c5 * x5 + s5 * x11;
-        let x21 = c5 * x7 + s5 * x13;
-        let x22 = c2 * c5 - s5 * x15;
+        let x21 = c5 * x14 - s5 * x7;
+        let x22 = c5 * x7 + s5 * x14;
+        let x23 = c2 * s5 + c5 * x17;
+        let x24 = c2 * c5 - s5 * x17;
         [
             ::dh_model::nalgebra::Matrix4::new(
                 c1.get(),
@@ -328,33 +330,15 @@ impl ::dh_model::Robot<6> for Stanford {
             ::dh_model::nalgebra::Matrix4::new(
                 x11.get(),
                 (-x5).get(),
-                x12.get(),
-                x9.get(),
                 x13.get(),
+                x9.get(),
+                x14.get(),
                 (-x7).get(),
-                x14.get(),
+                x16.get(),
                 x10.get(),
-                (-x15).get(),
+                (-x17).get(),
                 (-c2).get(),
-                x16.get(),
-                x8.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x17.get(),
-                x12.get(),
-                x20.get(),
-                x9.get(),
                 x18.get(),
-                x14.get(),
-                x21.get(),
-                x10.get(),
-                x19.get(),
-                x16.get(),
-                x22.get(),
                 x8.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -362,17 +346,35 @@ impl ::dh_model::Robot<6> for Stanford {
                 ::dh_model::nalgebra::one::<Real>(),
             ),
             ::dh_model::nalgebra::Matrix4::new(
-                (s6 * x12 + c6 * x17).get(),
-                (c6 * x12 - s6 * x17).get(),
+                x19.get(),
+                x13.get(),
                 x20.get(),
                 x9.get(),
-                (s6 * x14 + c6 * x18).get(),
-                (c6 * x14 - s6 * x18).get(),
                 x21.get(),
-                x10.get(),
-                (s6 * x16 + c6 * x19).get(),
-                (c6 * x16 - s6 * x19).get(),
+                x16.get(),
                 x22.get(),
+                x10.get(),
+                (-x23).get(),
+                x18.get(),
+                x24.get(),
+                x8.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            ),
+            ::dh_model::nalgebra::Matrix4::new(
+                (c6 * x19 - s6 * x12).get(),
+                (-c6 * x12 - s6 * x19).get(),
+                x20.get(),
+                x9.get(),
+                (c6 * x21 - s6 * x15).get(),
+                (-c6 * x15 - s6 * x21).get(),
+                x22.get(),
+                x10.get(),
+                (s6 * x18 - c6 * x23).get(),
+                (c6 * x18 + s6 * x23).get(),
+                x24.get(),
                 x8.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -395,7 +397,8 @@ impl ::dh_model::Robot<6> for Stanford {
         let q5 = Value(q[4]);
         let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
         let k1: Value<Real> = Value::constant(0.13369999999999999);
-        let k2: Value<Real> = Value::constant(0.154);
+        let k2: Value<Real> = Value::constant(0.0);
+        let k3: Value<Real> = Value::constant(0.154);
         let x1 = q4 - k0;
         let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([
             q1,
@@ -408,8 +411,9 @@ impl ::dh_model::Robot<6> for Stanford {
         let x4 = c2 * s1;
         let x5 = s1 * s2;
         let x6 = q3 * c2;
-        let x7 = q3 * x3 - k1 * s1;
+        let x7 = k1 * s1 - q3 * x3;
         let x8 = k1 * c1 + q3 * x5;
+        let x9 = -k2;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -420,16 +424,16 @@ impl ::dh_model::Robot<6> for Stanford {
                 (c1 * x6).get(),
                 x3.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
+                x9.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x7.get(),
+                (-x7).get(),
                 (s1 * x6).get(),
                 x5.get(),
+                x9.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
+                x9.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (-s1 * (x8 - k2 * c1) - c1 * (k2 * s1 + x7)).get(),
+                (s1 * (k3 * c1 - x8) - c1 * (k3 * s1 - x7)).get(),
                 c2.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -475,8 +479,9 @@ impl ::dh_model::Robot<6> for Stanford {
         let q6 = Value(q[5]);
         let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
         let k1: Value<Real> = Value::constant(0.13369999999999999);
-        let k2: Value<Real> = Value::constant(0.412);
-        let k3: Value<Real> = Value::constant(0.154);
+        let k2: Value<Real> = Value::constant(0.0);
+        let k3: Value<Real> = Value::constant(0.412);
+        let k4: Value<Real> = Value::constant(0.154);
         let x1 = q4 - k0;
         let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
             q1,
@@ -490,34 +495,36 @@ impl ::dh_model::Robot<6> for Stanford {
         let x4 = c2 * s1;
         let x5 = s1 * s2;
         let x6 = q3 * c2;
-        let x7 = q3 * x3 - k1 * s1;
-        let x8 = k1 * c1 + q3 * x5;
-        let x9 = x2 * c4o - s1 * s4o;
-        let x10 = -x2 * s4o - s1 * c4o;
-        let x11 = x4 * c4o + c1 * s4o;
-        let x12 = c1 * c4o - x4 * s4o;
-        let x13 = s2 * c4o;
-        let x14 = s2 * s4o;
-        let x15 = c5 * x9 - s5 * x3;
-        let x16 = c5 * x11 - s5 * x5;
-        let x17 = -c2 * s5 - c5 * x13;
-        let x18 = c5 * x3 + s5 * x9;
-        let x19 = c5 * x5 + s5 * x11;
-        let x20 = c2 * c5 - s5 * x13;
+        let x7 = k1 * s1 - q3 * x3;
+        let x8 = -x7;
+        let x9 = k1 * c1 + q3 * x5;
+        let x10 = x2 * c4o - s1 * s4o;
+        let x11 = x2 * s4o + s1 * c4o;
+        let x12 = x4 * c4o + c1 * s4o;
+        let x13 = x4 * s4o - c1 * c4o;
+        let x14 = s2 * c4o;
+        let x15 = s2 * s4o;
+        let x16 = c5 * x10 - s5 * x3;
+        let x17 = c5 * x3 + s5 * x10;
+        let x18 = c5 * x12 - s5 * x5;
+        let x19 = c5 * x5 + s5 * x12;
+        let x20 = c2 * s5 + c5 * x14;
+        let x21 = c2 * c5 - s5 * x14;
+        let x22 = -k2;
         (
             ::dh_model::nalgebra::Matrix4::new(
-                (s6 * x10 + c6 * x15).get(),
-                (c6 * x10 - s6 * x15).get(),
-                x18.get(),
-                x7.get(),
-                (s6 * x12 + c6 * x16).get(),
-                (c6 * x12 - s6 * x16).get(),
-                x19.get(),
+                (c6 * x16 - s6 * x11).get(),
+                (-c6 * x11 - s6 * x16).get(),
+                x17.get(),
                 x8.get(),
-                (s6 * x14 + c6 * x17).get(),
-                (c6 * x14 - s6 * x17).get(),
-                x20.get(),
-                (x6 + k2).get(),
+                (c6 * x18 - s6 * x13).get(),
+                (-c6 * x13 - s6 * x18).get(),
+                x19.get(),
+                x9.get(),
+                (s6 * x15 - c6 * x20).get(),
+                (c6 * x15 + s6 * x20).get(),
+                x21.get(),
+                (x6 + k3).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -529,20 +536,20 @@ impl ::dh_model::Robot<6> for Stanford {
                 6,
             >::from_row_slice(
                 &[
-                    (-x8).get(),
+                    (-x9).get(),
                     (c1 * x6).get(),
                     x3.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
+                    x22.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    x7.get(),
+                    x8.get(),
                     (s1 * x6).get(),
                     x5.get(),
+                    x22.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
+                    x22.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    (-s1 * (x8 - k3 * c1) - c1 * (k3 * s1 + x7)).get(),
+                    (s1 * (k4 * c1 - x9) - c1 * (k4 * s1 - x7)).get(),
                     c2.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -551,25 +558,25 @@ impl ::dh_model::Robot<6> for Stanford {
                     (-s1).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     x3.get(),
-                    x10.get(),
-                    x18.get(),
+                    (-x11).get(),
+                    x17.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     c1.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     x5.get(),
-                    x12.get(),
+                    (-x13).get(),
                     x19.get(),
                     ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     c2.get(),
-                    x14.get(),
-                    x20.get(),
+                    x15.get(),
+                    x21.get(),
                 ],
             ),
         )
     }
-    /// Straight-line code: 70 additions, 98 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 65 additions, 92 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -584,8 +591,8 @@ impl ::dh_model::Robot<6> for Stanford {
         let k1: Value<Real> = Value::constant(0.79443);
         let k2: Value<Real> = Value::constant(0.00106974);
         let k3: Value<Real> = Value::constant(1.24501283);
-        let k4: Value<Real> = Value::constant(0.016126928999999998);
-        let k5: Value<Real> = Value::constant(0.12234221999999999);
+        let k4: Value<Real> = Value::constant(0.12234221999999999);
+        let k5: Value<Real> = Value::constant(0.016126928999999998);
         let k6: Value<Real> = Value::constant(0.005365440000000001);
         let k7: Value<Real> = Value::constant(0.6236564150000001);
         let k8: Value<Real> = Value::constant(0.829929975);
@@ -599,64 +606,65 @@ impl ::dh_model::Robot<6> for Stanford {
         let k16: Value<Real> = Value::constant(1.0374714025);
         let k17: Value<Real> = Value::constant(0.0406);
         let k18: Value<Real> = Value::constant(0.13134099999999999);
-        let k19: Value<Real> = Value::constant(0.99638);
-        let k20: Value<Real> = Value::constant(358.3353249623);
-        let k21: Value<Real> = Value::constant(0.002666222300007348);
-        let k22: Value<Real> = Value::constant(27.49911);
+        let k19: Value<Real> = Value::constant(27.49911);
+        let k20: Value<Real> = Value::constant(180.20380077249996);
+        let k21: Value<Real> = Value::constant(0.99638);
+        let k22: Value<Real> = Value::constant(179.16899559229998);
         let k23: Value<Real> = Value::constant(6.470000000000001);
         let k24: Value<Real> = Value::constant(2.0);
-        let k25: Value<Real> = Value::constant(0.5);
-        let k26: Value<Real> = Value::constant(0.8385961972999895);
-        let k27: Value<Real> = Value::constant(0.018);
-        let k28: Value<Real> = Value::constant(0.558231933);
-        let k29: Value<Real> = Value::constant(4.639522714499999);
+        let k25: Value<Real> = Value::constant(0.008666222299989517);
+        let k26: Value<Real> = Value::constant(0.008000000000000007);
+        let k27: Value<Real> = Value::constant(0.5);
+        let k28: Value<Real> = Value::constant(0.018);
+        let k29: Value<Real> = Value::constant(0.558231933);
         let k30: Value<Real> = Value::constant(0.308);
-        let k31: Value<Real> = Value::constant(0.008000000000000007);
+        let k31: Value<Real> = Value::constant(4.639522714499999);
         let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([q2, q4, q5]);
         let m46 = k0 * c5;
         let x1 = c4 * s5;
         let x2 = s4 * s5;
         let m26 = -k0 * x1;
-        let m16 = -k0 * (s2 * x2 - c2 * c5);
+        let m16 = k0 * (c2 * c5 - s2 * x2);
         let m35 = -k1 * s5;
         let m45 = -k2 * c5;
         let x3 = c5 * s4;
         let m25 = k3 * s4 + k2 * x1 + k1 * (q3 * x3);
-        let m15 = c2 * (k4 * x3 - k2 * c5) - k5 * (c2 * x3 - s2 * s5)
-            - s2 * (k3 * c4 + k4 * s5 - k2 * x2 + k1 * (q3 * (c4 * c5)));
+        let m15 = -k4 * (c2 * x3 - s2 * s5) - c2 * (k2 * c5 - k5 * x3)
+            - s2 * (k3 * c4 + k5 * s5 - k2 * x2 + k1 * (q3 * (c4 * c5)));
         let x4 = c5 * c5 - s5 * s5;
         let x5 = c5 * s5;
-        let x6 = -k2 * c5 - k6;
-        let m44 = -k7 * x4 + k8;
-        let x7 = k1 * x1 - k9 * s4;
-        let x8 = -k10 * (c4 * x5) - s4 * x6;
-        let x9 = c4 * x6 - k10 * (s4 * x5);
-        let m24 = q3 * x7 - x8;
-        let m14 = -k11 * (c2 * x7) - s2 * (x9 + q3 * (-k9 * c4 - k1 * x2))
-            + c2 * (k12 * x7 + k8 - k7 * x4);
-        let x10 = k9 * c4 + k1 * x2;
-        let x11 = c4 * c4 - s4 * s4;
-        let x12 = c4 * s4;
-        let x13 = k13 * x4 - k14;
-        let x14 = k15 * (s5 * x12) + x11 * x13;
-        let x15 = k13 * x4 + k16 + x14;
-        let x16 = k13 * x4 + k16 + k17 * x7 - x14;
-        let x17 = -x7 - k18;
-        let m23 = -x10;
-        let m13 = -k19 * s2 - s2 * x17;
-        let x18 = x15 + k20 + x16;
-        let x19 = x15 - k21 - x16;
-        let x20 = q3 * (-k1 * c5 + k22);
-        let x21 = q3 * q3;
-        let x22 = k23 * x21 - k24 * x20;
-        let x23 = x22 + k25 * (x18 - x19);
-        let x24 = -k23 * x21 + k26 - k7 * x4 + k17 * x7 + k24 * x20 + x22;
-        let m22 = x22 + k27 + k25 * (x18 + x19);
-        let m12 = s2 * (-k12 * x10 - k2 * (s5 * x11) + k24 * (x12 * x13))
-            - k11 * (-c2 * (-k23 * q3 + k22 - k1 * c5) - s2 * x10)
-            - c2 * (x8 + k28 - k4 * c5 + q3 * x17);
-        let m11 = k24 * ((c2 * s2) * (q3 * x10 - x9)) + k29 - k30 * x7
-            + k25 * (x24 + k31 + x23 - (c2 * c2 - s2 * s2) * (x23 + k31 - x24));
+        let x6 = k2 * c5 + k6;
+        let x7 = k7 * x4 - k8;
+        let m44 = -x7;
+        let x8 = k9 * c4 + k1 * x2;
+        let m23 = -x8;
+        let x9 = k9 * s4 - k1 * x1;
+        let x10 = k10 * (c4 * x5) - s4 * x6;
+        let x11 = k10 * (s4 * x5) + c4 * x6 + q3 * x8;
+        let m24 = x10 - q3 * x9;
+        let m14 = k11 * (c2 * x9) + s2 * x11 - c2 * (x7 + k12 * x9);
+        let x12 = c4 * c4 - s4 * s4;
+        let x13 = c4 * s4;
+        let x14 = k13 * x4 - k14;
+        let x15 = k15 * (s5 * x13) + x12 * x14;
+        let x16 = k13 * x4 + k16 - k17 * x9 - x15;
+        let x17 = x9 - k18;
+        let x18 = k1 * c5 - k19;
+        let x19 = k13 * x4 + k20 + x15;
+        let m13 = -k21 * s2 - s2 * x17;
+        let x20 = x16 + k22 + x19;
+        let x21 = x16 + k22 - x19;
+        let x22 = q3 * x18;
+        let x23 = q3 * q3;
+        let x24 = k23 * x23 + k24 * x22;
+        let x25 = k23 * x23 - k25 + x7 + k17 * x9 + k24 * x22 - x24;
+        let x26 = x24 + k26 + k27 * (x20 + x21);
+        let m22 = x24 + k28 + k27 * (x20 - x21);
+        let m12 = c2 * (k5 * c5 - k29 + x10 - q3 * x17)
+            - k11 * (c2 * (k23 * q3 + x18) - s2 * x8)
+            - s2 * (k12 * x8 + k2 * (s5 * x12) - k24 * (x13 * x14));
+        let m11 = k30 * x9 + k31 + k24 * ((c2 * s2) * x11)
+            - k27 * (x25 - x26 + (c2 * c2 - s2 * s2) * (x25 + x26));
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -702,7 +710,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 229 additions, 323 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 210 additions, 296 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -720,218 +728,206 @@ impl ::dh_model::Robot<6> for Stanford {
         let qd4 = Value(qd[3]);
         let qd5 = Value(qd[4]);
         let qd6 = Value(qd[5]);
-        let k0: Value<Real> = Value::constant(0.00106974);
-        let k1: Value<Real> = Value::constant(0.005365440000000001);
-        let k2: Value<Real> = Value::constant(0.29825999999999997);
-        let k3: Value<Real> = Value::constant(0.79443);
-        let k4: Value<Real> = Value::constant(1.2473128300000003);
-        let k5: Value<Real> = Value::constant(0.31182820750000007);
-        let k6: Value<Real> = Value::constant(0.20754142750000004);
-        let k7: Value<Real> = Value::constant(0.00213948);
-        let k8: Value<Real> = Value::constant(1.0374714025);
-        let k9: Value<Real> = Value::constant(0.0406);
-        let k10: Value<Real> = Value::constant(0.13134099999999999);
-        let k11: Value<Real> = Value::constant(6.470000000000001);
-        let k12: Value<Real> = Value::constant(0.8305961972999895);
-        let k13: Value<Real> = Value::constant(0.6236564150000001);
-        let k14: Value<Real> = Value::constant(2.0);
-        let k15: Value<Real> = Value::constant(27.49911);
-        let k16: Value<Real> = Value::constant(0.5);
-        let k17: Value<Real> = Value::constant(358.3353249623);
-        let k18: Value<Real> = Value::constant(0.002666222300007348);
-        let k19: Value<Real> = Value::constant(0.99638);
-        let k20: Value<Real> = Value::constant(0.154);
-        let k21: Value<Real> = Value::constant(0.0203);
-        let k22: Value<Real> = Value::constant(0.829929975);
-        let k23: Value<Real> = Value::constant(0.016126928999999998);
-        let k24: Value<Real> = Value::constant(1.24501283);
-        let k25: Value<Real> = Value::constant(12.940000000000001);
-        let k26: Value<Real> = Value::constant(54.99822);
-        let k27: Value<Real> = Value::constant(1.58886);
-        let k28: Value<Real> = Value::constant(4.0);
-        let k29: Value<Real> = Value::constant(0.2877);
-        let k30: Value<Real> = Value::constant(0.00427896);
-        let k31: Value<Real> = Value::constant(0.10621529099999999);
-        let k32: Value<Real> = Value::constant(0.032253857999999996);
-        let k33: Value<Real> = Value::constant(2.4946256600000005);
-        let k34: Value<Real> = Value::constant(0.24468443999999998);
-        let k35: Value<Real> = Value::constant(0.12234221999999999);
-        let k36: Value<Real> = Value::constant(0.558231933);
-        let k37: Value<Real> = Value::constant(0.0003);
-        let k38: Value<Real> = Value::constant(0.13369999999999999);
-        let k39: Value<Real> = Value::constant(0.00015);
+        let k0: Value<Real> = Value::constant(1.24501283);
+        let k1: Value<Real> = Value::constant(0.00106974);
+        let k2: Value<Real> = Value::constant(0.12234221999999999);
+        let k3: Value<Real> = Value::constant(0.016126928999999998);
+        let k4: Value<Real> = Value::constant(0.79443);
+        let k5: Value<Real> = Value::constant(0.005365440000000001);
+        let k6: Value<Real> = Value::constant(0.6236564150000001);
+        let k7: Value<Real> = Value::constant(0.829929975);
+        let k8: Value<Real> = Value::constant(0.29825999999999997);
+        let k9: Value<Real> = Value::constant(1.2473128300000003);
+        let k10: Value<Real> = Value::constant(0.154);
+        let k11: Value<Real> = Value::constant(0.0203);
+        let k12: Value<Real> = Value::constant(0.31182820750000007);
+        let k13: Value<Real> = Value::constant(0.20754142750000004);
+        let k14: Value<Real> = Value::constant(0.00213948);
+        let k15: Value<Real> = Value::constant(1.0374714025);
+        let k16: Value<Real> = Value::constant(0.0406);
+        let k17: Value<Real> = Value::constant(0.13134099999999999);
+        let k18: Value<Real> = Value::constant(27.49911);
+        let k19: Value<Real> = Value::constant(180.20380077249996);
+        let k20: Value<Real> = Value::constant(0.99638);
+        let k21: Value<Real> = Value::constant(6.470000000000001);
+        let k22: Value<Real> = Value::constant(0.00066622229998951);
+        let k23: Value<Real> = Value::constant(2.0);
+        let k24: Value<Real> = Value::constant(0.5);
+        let k25: Value<Real> = Value::constant(179.16899559229998);
+        let k26: Value<Real> = Value::constant(12.940000000000001);
+        let k27: Value<Real> = Value::constant(54.99822);
+        let k28: Value<Real> = Value::constant(1.58886);
+        let k29: Value<Real> = Value::constant(4.0);
+        let k30: Value<Real> = Value::constant(0.2877);
+        let k31: Value<Real> = Value::constant(0.25);
+        let k32: Value<Real> = Value::constant(0.00427896);
+        let k33: Value<Real> = Value::constant(0.10621529099999999);
+        let k34: Value<Real> = Value::constant(0.032253857999999996);
+        let k35: Value<Real> = Value::constant(2.4946256600000005);
+        let k36: Value<Real> = Value::constant(0.24468443999999998);
+        let k37: Value<Real> = Value::constant(0.558231933);
+        let k38: Value<Real> = Value::constant(0.0003);
+        let k39: Value<Real> = Value::constant(0.13369999999999999);
+        let k40: Value<Real> = Value::constant(0.00015);
+        let k41: Value<Real> = Value::constant(0.397215);
         let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([q2, q4, q5]);
-        let x1 = c2 * s5;
-        let x2 = c4 * s5;
-        let x3 = s4 * s5;
-        let x4 = c2 * x3;
-        let x5 = c5 * s2;
-        let x6 = x5 + x4;
-        let x7 = c4 * c5;
-        let x8 = c5 * s4;
-        let x9 = q3 * x7;
-        let x10 = q3 * x8;
-        let x11 = s2 * x8;
-        let x12 = c5 * c5 - s5 * s5;
-        let x13 = c5 * s5;
-        let x14 = -k0 * c5 - k1;
-        let x15 = -k2 * c4 - k3 * x3;
-        let x16 = k3 * x2 - k2 * s4;
-        let x17 = s4 * x13;
-        let x18 = c4 * x14;
-        let x19 = -k4 * (c4 * x13) - s4 * x14;
-        let x20 = x18 - k4 * x17;
-        let x21 = q3 * x15;
-        let x22 = s2 * x16;
-        let x23 = k2 * c4 + k3 * x3;
-        let x24 = c4 * c4 - s4 * s4;
-        let x25 = c4 * s4;
-        let x26 = k5 * x12 - k6;
-        let x27 = x24 * x26;
-        let x28 = s5 * x25;
-        let x29 = k7 * x28 + x27;
-        let x30 = k5 * x12 + k8 + x29;
-        let x31 = x25 * x26;
-        let x32 = s5 * x24;
-        let x33 = k5 * x12 + k8 + k9 * x16 - x29;
-        let x34 = -x16 - k10;
-        let x35 = c2 * c2 - s2 * s2;
-        let x36 = c2 * s2;
-        let x37 = -x35 * (q3 * x23 - x20)
-            - x36
-                * (k11 * (q3 * q3) - k12 + k13 * x12 - k9 * x16
-                    - k14 * (q3 * (-k3 * c5 + k15))
-                    + k16 * (x30 + k17 + x33 - (x30 - k18 - x33)));
-        let x38 = -k19 * c2 - c2 * x34;
-        let x39 = k20 * x22 - c2 * (x20 + x21) - s2 * (k21 * x16 + k22 - k13 * x12);
-        let x40 = k3 * (-x1 - x11);
-        let x41 = -s2 * (k23 * x8 - k0 * c5)
-            - c2 * (k24 * c4 + k23 * s5 - k0 * x3 + k3 * x9) - k20 * x40;
-        let x42 = k25 * q3 - k26 + k27 * c5;
-        let x43 = -k25 * q3 + k26 - k27 * c5 + x42;
-        let x44 = k14 * (x36 * x23) + k16 * (x42 + x43 - x35 * (x42 - x43));
-        let x45 = s2 * x15;
-        let x46 = s2 * x7;
-        let x47 = k7 * x32 - k28 * x31;
-        let x48 = k9 * x15 - x47;
-        let x49 = x47 + x48;
-        let x50 = x47 - x48;
-        let x51 = k16 * (x49 - x50);
-        let x52 = k14 * (x36 * (q3 * x16 - x19)) - k29 * x15
-            + k16 * (x51 - x35 * (x51 - k9 * x15));
-        let x53 = k4 * x17 - x18;
-        let x54 = k20 * x22 - c2 * (x53 - x21)
-            + s2 * (k30 * x28 - k21 * x16 + k14 * x27);
-        let x55 = c2 * x7;
-        let x56 = -k31 * x55 - s2 * (-k24 * s4 - k0 * x2 - k3 * x10);
-        let x57 = s2 * x2;
-        let x58 = x49 + x50;
-        let x59 = k24 * c4 - k0 * x3 + k3 * x9;
-        let x60 = k7 * (c5 * x25) - k4 * (x13 * x24);
-        let x61 = x60 - k4 * x13;
-        let x62 = k32 * x7 - k4 * x13 - x60;
-        let x63 = x61 + x62;
-        let x64 = x61 - x62;
-        let x65 = q3 * s5;
-        let x66 = k16 * (x63 - x64) - k27 * x65;
-        let x67 = k32 * x7 + k33 * x13;
-        let x68 = k0 * x2 - k4 * (s4 * x12);
-        let x69 = k14 * (x36 * (k3 * x10 - x68)) - k34 * x7
-            + k16 * (x67 + x66 - x35 * (x66 - x67));
-        let x70 = -k0 * x3 - k4 * (c4 * x12);
-        let x71 = s2 * (-k23 * x8 - k33 * (x13 * x25) - k0 * (c5 * x24)) - k20 * x40
-            - c2 * (k23 * s5 - k3 * x9 + x70);
-        let x72 = c2 * (k23 * x7 + k33 * x13) - k35 * x55 - s2 * (x68 - k3 * x10);
-        let x73 = x1 + x11;
-        let x74 = k16 * (x63 + x64) - k27 * x65;
-        let x75 = k3 * x9 - x70;
-        let cm11 = k16 * (qd3 * x44 + qd5 * x69 - k14 * (qd2 * x37) + qd4 * x52);
-        let x76 = qd2
-            * (c2 * (-k21 * x23 - k0 * x32 + k14 * x31)
-                - k20 * (s2 * (-k11 * q3 + k15 - k3 * c5) - c2 * x23)
-                + s2 * (x19 + k36 - k23 * c5 + q3 * x34));
-        let x77 = qd3 * x38;
-        let x78 = x77 + qd5 * x71 + qd4 * x54 + x76;
-        let x79 = x77 - k37 * (qd6 * x6) + qd5 * x41 + qd4 * x39 + x76
-            - k14 * (qd1 * x37);
-        let cm12 = k16 * (x78 + x79);
-        let x80 = qd2 * x38;
-        let x81 = qd4 * x45;
-        let x82 = qd5 * x46;
-        let x83 = k3 * x82 + x81 + x80;
-        let x84 = -k3 * x82 - x81 + x80 + qd1 * x44;
-        let cm13 = k16 * (x83 + x84);
-        let x85 = qd3 * x45;
-        let x86 = qd4 * (-k38 * (c2 * x15) - s2 * (x19 + q3 * (k2 * s4 - k3 * x2)));
-        let x87 = x86 - x85 + qd2 * x39 + qd5 * x72;
-        let x88 = x85 - k37 * (qd6 * x57) + qd5 * x56 + x86 + qd2 * x54 + qd1 * x52;
-        let cm14 = k16 * (x87 + x88);
-        let x89 = qd3 * x46;
-        let x90 = qd5
-            * (c2 * (k0 * s5 - k23 * x3) - k35 * (-x5 - x4)
-                - s2 * (k23 * c5 - k0 * x8 - k3 * (q3 * x2)));
-        let x91 = qd4 * x56 - k3 * x89 + x90 + qd2 * x41;
-        let x92 = k3 * x89 - k37 * (qd6 * x73) + x90 + qd2 * x71 + qd4 * x72 + qd1 * x69;
-        let cm15 = k16 * (x91 + x92);
-        let cm16 = k39 * (-qd4 * x57 - qd2 * x6 - qd5 * x73);
-        let cm21 = k16 * (x78 - x79);
-        let cm22 = k16 * (qd3 * x42 + qd5 * x74 + k16 * (qd4 * x58));
-        let x93 = qd4 * x16;
-        let x94 = qd5 * x8;
-        let x95 = -k3 * x94 - x93;
-        let x96 = qd1 * x38;
-        let x97 = k3 * x94 + qd2 * x42 + x93 + x96;
-        let cm23 = k16 * (x95 - x96 + x97);
-        let x98 = qd3 * x16;
-        let x99 = qd4 * (x21 - x53);
-        let x100 = x98 + x99 + qd5 * x75;
-        let x101 = k37 * (qd6 * x3) - x98 + qd5 * x59 + x99 + qd1 * x54
-            + k16 * (qd2 * x58);
-        let x102 = qd1 * x39;
-        let cm24 = k16 * (x100 - x102 + x101);
-        let x103 = qd3 * x8;
-        let x104 = qd5 * (k0 * x7 - k3 * (q3 * x3));
-        let x105 = k3 * x103 + qd4 * x59 + x104;
-        let x106 = -k3 * x103 - k37 * (qd6 * x7) + x104 + qd4 * x75 + qd1 * x71
-            + qd2 * x74;
-        let x107 = qd1 * x41;
-        let cm25 = k16 * (x105 - x107 + x106);
-        let x108 = k37 * (qd4 * x3 - qd5 * x7);
-        let x109 = k37 * (qd1 * x6);
-        let cm26 = k16 * (x108 + x109);
-        let cm31 = k16 * (x83 - x84);
-        let cm32 = k16 * (x95 + x96 - x97);
-        let x110 = qd1 * x45;
-        let x111 = qd2 * x16;
-        let x112 = x110 - x111;
-        let x113 = x111 - x110;
-        let cm34 = k16 * (x112 - x113);
-        let x114 = qd5 * c5;
-        let x115 = qd1 * x46;
-        let x116 = qd2 * x8;
-        let x117 = k3 * (-x114 - x116 + x115);
-        let x118 = k3 * (x116 - x115);
-        let cm35 = k16 * (x117 - k3 * x114 - x118);
-        let cm41 = k16 * (x87 - x88);
-        let cm42 = k16 * (x100 + x102 - x101);
-        let cm43 = k16 * (x113 - x112);
-        let cm44 = k4 * (qd5 * x13);
-        let x119 = qd5 * s5;
-        let x120 = k0 * x119 - k37 * (qd6 * s5) + k33 * (qd4 * x13) + qd2 * x75
-            + qd1 * x72;
-        let x121 = qd2 * x59 + qd1 * x56;
-        let cm45 = k16 * (k0 * x119 - x121 + x120);
-        let x122 = k37 * (qd2 * x3 - qd1 * x57);
-        let cm46 = -k39 * x119 - k16 * x122;
-        let cm51 = k16 * (x91 - x92);
-        let cm52 = k16 * (x105 + x107 - x106);
-        let cm53 = k16 * (x118 - k3 * x114 - x117);
-        let cm54 = k16 * (k0 * x119 + x121 - x120);
-        let x123 = k37 * (-qd4 * s5 - qd2 * x7 - qd1 * x73);
-        let cm56 = -k16 * x123;
-        let cm62 = k16 * (x108 - x109);
-        let cm64 = k16 * x122 - k39 * x119;
-        let cm65 = k16 * x123;
+        let x1 = c4 * s5;
+        let x2 = s4 * s5;
+        let x3 = c5 * s2 + c2 * x2;
+        let x4 = c4 * c5;
+        let x5 = c5 * s4;
+        let x6 = k0 * c4 - k1 * x2;
+        let x7 = q3 * x4;
+        let x8 = q3 * x5;
+        let x9 = c2 * s5 + s2 * x5;
+        let x10 = k2 * x9 + s2 * (k1 * c5 - k3 * x5) - c2 * (k3 * s5 + x6 + k4 * x7);
+        let x11 = c5 * c5 - s5 * s5;
+        let x12 = c5 * s5;
+        let x13 = k1 * c5 + k5;
+        let x14 = k6 * x11 - k7;
+        let x15 = k8 * c4 + k4 * x2;
+        let x16 = k8 * s4 - k4 * x1;
+        let x17 = k9 * (c4 * x12) - s4 * x13;
+        let x18 = k9 * (s4 * x12) + c4 * x13 + q3 * x15;
+        let x19 = x17 - q3 * x16;
+        let x20 = s2 * x16;
+        let x21 = c2 * x18;
+        let x22 = k10 * x20 - x21 - s2 * (x14 + k11 * x16);
+        let x23 = c4 * c4 - s4 * s4;
+        let x24 = c4 * s4;
+        let x25 = k12 * x11 - k13;
+        let x26 = x23 * x25;
+        let x27 = s5 * x24;
+        let x28 = k14 * x27 + x26;
+        let x29 = x24 * x25;
+        let x30 = s5 * x23;
+        let x31 = k12 * x11 + k15 - k16 * x16 - x28;
+        let x32 = x16 - k17;
+        let x33 = k4 * c5 - k18;
+        let x34 = k12 * x11 + k19 + x28;
+        let x35 = k20 * c2 + c2 * x32;
+        let x36 = s2 * x15;
+        let x37 = c2 * x15;
+        let x38 = c2 * c2 - s2 * s2;
+        let x39 = c2 * s2;
+        let x40 = x38 * x18
+            + x39
+                * (k21 * (q3 * q3) - k22 + x14 + k16 * x16 + k23 * (q3 * x33)
+                    + k24 * (x31 + k25 + x34 + (x31 + k25 - x34)));
+        let x41 = k26 * q3 - k27 + k28 * c5;
+        let x42 = k23 * (x39 * x15) + k24 * (x41 - x38 * x41);
+        let x43 = s2 * x4;
+        let x44 = k16 * x15 + k14 * x30 - k29 * x29;
+        let x45 = k16 * x15 - x44;
+        let x46 = x44 + x45;
+        let x47 = x44 - x45;
+        let x48 = x46 + x47;
+        let x49 = k30 * x15 + k23 * (x39 * x19) - k31 * x48
+            - k24 * (x38 * (k16 * x15 - k24 * x48));
+        let x50 = k10 * x20 + x21 - s2 * (k32 * x27 + k11 * x16 + k23 * x26);
+        let x51 = c2 * x4;
+        let x52 = k33 * x51 - s2 * (k0 * s4 + k1 * x1 + k4 * x8);
+        let x53 = s2 * x1;
+        let x54 = x46 - x47;
+        let x55 = x6 + k4 * x7;
+        let x56 = q3 * s5;
+        let x57 = k34 * x4 + k35 * x12;
+        let x58 = k9 * (x12 * x23) - k14 * (c5 * x24);
+        let x59 = k9 * x12 + x58;
+        let x60 = k34 * x4 - k9 * x12 + x58;
+        let x61 = x59 - x60;
+        let x62 = x59 + x60;
+        let x63 = k28 * x56 + k24 * (x61 - x62);
+        let x64 = k1 * x1 - k4 * x8 - k9 * (s4 * x11);
+        let x65 = k36 * x4 + k23 * (x39 * x64) - k24 * (x57 - x63 + x38 * (x57 + x63));
+        let x66 = k1 * x2 + k9 * (c4 * x11);
+        let x67 = k2 * x9 - s2 * (k3 * x5 + k35 * (x12 * x24) + k1 * (c5 * x23))
+            - c2 * (k3 * s5 - k4 * x7 - x66);
+        let x68 = k2 * x51 - c2 * (k3 * x4 + k35 * x12) + s2 * x64;
+        let x69 = k28 * x56 + k24 * (x61 + x62);
+        let x70 = k4 * x7 + x66;
+        let cm11 = k24 * (qd3 * x42 + k23 * (qd2 * x40) + qd4 * x49 - qd5 * x65);
+        let x71 = qd2
+            * (k10 * (s2 * (k21 * q3 + x33) + x37)
+                - s2 * (k3 * c5 - k37 + x17 - q3 * x32)
+                - c2 * (k11 * x15 + k1 * x30 - k23 * x29));
+        let x72 = qd3 * x35;
+        let x73 = qd5 * x67 - x72 + x71 - qd4 * x50;
+        let x74 = -k38 * (qd6 * x3) - x72 + qd5 * x10 - qd4 * x22 + x71
+            + k23 * (qd1 * x40);
+        let cm12 = k24 * (x73 + x74);
+        let x75 = qd2 * x35;
+        let x76 = qd4 * x36;
+        let x77 = qd5 * x43;
+        let x78 = x76 - k4 * x77 + x75;
+        let x79 = k4 * x77 - x76 + x75 - qd1 * x42;
+        let cm13 = -k24 * (x78 + x79);
+        let x80 = qd3 * x36;
+        let x81 = qd4 * (k39 * x37 + s2 * x19);
+        let x82 = qd5 * x68 - x80 - x81 + qd2 * x22;
+        let x83 = k38 * (qd6 * x53) + x80 + qd5 * x52 - x81 + qd2 * x50 - qd1 * x49;
+        let cm14 = -k24 * (x82 + x83);
+        let x84 = qd3 * x43;
+        let x85 = qd5
+            * (k2 * x3 + c2 * (k1 * s5 - k3 * x2)
+                - s2 * (k3 * c5 - k1 * x5 - k4 * (q3 * x1)));
+        let x86 = x85 - k4 * x84 - qd4 * x52 + qd2 * x10;
+        let x87 = k4 * x84 - k38 * (qd6 * x9) + x85 - qd4 * x68 + qd2 * x67 - qd1 * x65;
+        let cm15 = k24 * (x86 + x87);
+        let cm16 = -k40 * (qd4 * x53 + qd2 * x3 + qd5 * x9);
+        let cm21 = k24 * (x73 - x74);
+        let cm22 = k24 * (qd3 * x41 - qd5 * x69 - k24 * (qd4 * x54));
+        let x88 = qd4 * x16;
+        let x89 = qd5 * x5;
+        let x90 = x88 - k4 * x89;
+        let x91 = qd1 * x35;
+        let x92 = -k4 * x89 - qd2 * x41 + x88 + x91;
+        let cm23 = k24 * (x90 + x91 - x92);
+        let x93 = qd3 * x16;
+        let x94 = qd4 * x18;
+        let x95 = x93 + x94 - qd5 * x70;
+        let x96 = k38 * (qd6 * x2) + x93 + qd5 * x55 - x94 - qd1 * x50
+            - k24 * (qd2 * x54);
+        let x97 = qd1 * x22;
+        let cm24 = -k24 * (x95 - x97 - x96);
+        let x98 = qd3 * x5;
+        let x99 = qd5 * (k1 * x4 - k4 * (q3 * x2));
+        let x100 = k4 * x98 + qd4 * x55 + x99;
+        let x101 = k4 * x98 + k38 * (qd6 * x4) - x99 - qd4 * x70 - qd1 * x67 + qd2 * x69;
+        let x102 = qd1 * x10;
+        let cm25 = k24 * (x100 - x102 - x101);
+        let x103 = qd4 * x2 - qd5 * x4;
+        let x104 = qd1 * x3;
+        let cm26 = k40 * (x103 + x104);
+        let cm31 = -k24 * (x78 - x79);
+        let cm32 = k24 * (x90 - x91 + x92);
+        let cm43 = qd1 * x36 - qd2 * x16;
+        let cm34 = -cm43;
+        let x105 = qd5 * c5;
+        let x106 = qd1 * x43;
+        let x107 = qd2 * x5;
+        let x108 = x105 + x107 - x106;
+        let x109 = x106 - x107;
+        let cm35 = k41 * (x109 - (x105 + x108));
+        let cm41 = -k24 * (x82 - x83);
+        let cm42 = -k24 * (x95 + x97 + x96);
+        let cm44 = k9 * (qd5 * x12);
+        let x110 = qd5 * s5;
+        let x111 = k1 * x110 - k38 * (qd6 * s5) + k35 * (qd4 * x12) + qd2 * x70
+            - qd1 * x68;
+        let x112 = qd1 * x52 - qd2 * x55;
+        let cm45 = k24 * (k1 * x110 + x112 + x111);
+        let x113 = qd1 * x53 - qd2 * x2;
+        let cm46 = -k40 * (x110 - x113);
+        let cm51 = k24 * (x86 - x87);
+        let cm52 = k24 * (x100 + x102 + x101);
+        let cm53 = k41 * (x108 - (x105 + x109));
+        let cm54 = k24 * (k1 * x110 - x112 - x111);
+        let x114 = qd4 * s5 + qd2 * x4 + qd1 * x9;
+        let cm56 = k40 * x114;
+        let cm62 = k40 * (x103 - x104);
+        let cm64 = -k40 * (x110 + x113);
+        let cm65 = -k40 * x114;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
@@ -1015,7 +1011,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 116 additions, 149 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 111 additions, 149 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1058,13 +1054,13 @@ impl ::dh_model::Robot<6> for Stanford {
         let k14: Value<Real> = Value::constant(27.49911);
         let k15: Value<Real> = Value::constant(6.470000000000001);
         let k16: Value<Real> = Value::constant(179.18432936999997);
-        let k17: Value<Real> = Value::constant(179.16832937);
-        let k18: Value<Real> = Value::constant(0.558231933);
+        let k17: Value<Real> = Value::constant(0.558231933);
+        let k18: Value<Real> = Value::constant(179.16832937);
         let k19: Value<Real> = Value::constant(4.5265332224999995);
         let k20: Value<Real> = Value::constant(0.007333777699992643);
         let k21: Value<Real> = Value::constant(0.008666222299989517);
-        let k22: Value<Real> = Value::constant(179.1769955923);
-        let k23: Value<Real> = Value::constant(179.1756631477);
+        let k22: Value<Real> = Value::constant(179.1756631477);
+        let k23: Value<Real> = Value::constant(179.1769955923);
         let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
             q2,
             q4,
@@ -1077,75 +1073,73 @@ impl ::dh_model::Robot<6> for Stanford {
         let x4 = qdd1 * c2;
         let x5 = qd2 * x2;
         let x6 = qd2 * x1;
-        let x7 = -x3 - x5;
-        let x8 = x6 - x4;
+        let x7 = x3 + x5;
+        let x8 = x4 - x6;
         let x9 = x1 * x1;
         let x10 = x2 * x2;
         let x11 = qd2 * qd2;
         let x12 = x1 * x2;
-        let x13 = x12 - qdd2;
+        let x13 = qdd2 - x12;
         let x14 = x11 + x9;
-        let x15 = -x5 - x7;
-        let x16 = x7 - x5;
-        let x17 = x9 + x10;
-        let x18 = k0 * (qd1 * qd1) - k1 * (qd3 * x1) + q3 * x16;
-        let x19 = k1 * (qd2 * qd3) - k2 * s2 - k0 * x4 - q3 * x13;
-        let x20 = qdd3 + k2 * c2 - k0 * x3 - q3 * x14;
-        let x21 = x6 - x8;
-        let x22 = x18 - k3 * x17;
-        let x23 = x19 + k3 * x21;
-        let x24 = k3 * x15 + x20;
-        let x25 = -qd2 * c4 - s4 * x1;
-        let x26 = qd2 * s4 - c4 * x1;
-        let x27 = s4 * x23 + c4 * x22;
-        let x28 = qd4 + x2;
-        let x29 = s4 * x7 - qdd2 * c4 + qd4 * x26;
-        let x30 = qdd2 * s4 + c4 * x7 - qd4 * x25;
-        let x31 = qdd4 - x8;
-        let x32 = x28 * x28;
-        let x33 = x25 * x26;
-        let x34 = x28 * x26 + x29;
-        let x35 = x31 - x33;
-        let x36 = c5 * x25 - s5 * x28;
-        let x37 = -c5 * x28 - s5 * x25;
-        let x38 = qd5 + x26;
-        let x39 = qd5 * x37 - s5 * x31 + c5 * x29;
-        let x40 = -c5 * x31 - qd5 * x36 - s5 * x29;
-        let x41 = qdd5 + x30;
-        let x42 = x38 * x38;
-        let x43 = x36 * x37;
-        let x44 = x38 * x36;
-        let x45 = x38 * x37;
-        let x46 = x43 - x41;
-        let x47 = x42 + x36 * x36;
-        let x48 = qd6 - x37;
-        let x49 = qdd6 - x40;
-        let x50 = x48 * (s6 * x38 + c6 * x36);
-        let x51 = x48 * (c6 * x38 - s6 * x36);
-        let tau6 = k4 * x49;
-        let x52 = k5 * x45 + k6 * (x37 * x37 - x42) + k7 * x39
-            - k8 * (c4 * x23 - s4 * x22) + k4 * (c6 * x51 + s6 * x50);
-        let x53 = k9 * x44 + k6 * (x41 - x43) - k4 * x49;
-        let tau5 = k5 * x41 - k7 * x43 + k6 * (x44 + x40) + k4 * (s6 * x51 - c6 * x50)
-            + k8 * (c5 * x27 - s5 * x24);
-        let x54 = k10 * (x33 - x31) + k8 * (-s5 * x47 - c5 * x46);
-        let x55 = -k10 * (x32 + x25 * x25) - k8 * (x45 + x39);
-        let x56 = k10 * x34 - k8 * (c5 * x47 - s5 * x46);
-        let x57 = k10 * x24 - k11 * (x26 * x26 - x32) + k12 * x34 - s5 * x53 + c5 * x52;
-        let x58 = tau5 - k11 * x35;
-        let tau4 = k12 * x35 - k11 * (x28 * x25 + x30) - k10 * x27 - c5 * x53 - s5 * x52;
-        let x59 = c4 * x55 + s4 * x54;
-        let x60 = k13 * x21 - k14 * (qdd2 - x12) + k15 * x19 + x59;
-        let tau3 = k14 * x14 + k13 * x15 + k15 * x20 + x56;
-        let tau2 = k16 * qdd2 - k17 * x12 - k18 * x21 - k14 * x19 + s4 * x58 - c4 * x57
-            + q3 * x60;
+        let x15 = x5 + x7;
+        let x16 = x9 + x10;
+        let x17 = k0 * (qd1 * qd1) - k1 * (qd3 * x1) - q3 * x15;
+        let x18 = k2 * s2 - k1 * (qd2 * qd3) + k0 * x4 - q3 * x13;
+        let x19 = qdd3 + k2 * c2 - k0 * x3 - q3 * x14;
+        let x20 = k3 * x16 - x17;
+        let x21 = k3 * x4 - x18;
+        let x22 = k3 * x3 + x19;
+        let x23 = qd2 * c4 + s4 * x1;
+        let x24 = c4 * x1 - qd2 * s4;
+        let x25 = c4 * x20 - s4 * x21;
+        let x26 = qd4 + x2;
+        let x27 = qdd2 * c4 + s4 * x7 + qd4 * x24;
+        let x28 = c4 * x7 - qdd2 * s4 - qd4 * x23;
+        let x29 = qdd4 + x8;
+        let x30 = x26 * x26;
+        let x31 = x29 - x23 * x24;
+        let x32 = x26 * x24 + x27;
+        let x33 = s5 * x26 + c5 * x23;
+        let x34 = c5 * x26 - s5 * x23;
+        let x35 = qd5 - x24;
+        let x36 = s5 * x29 + qd5 * x34 + c5 * x27;
+        let x37 = c5 * x29 - qd5 * x33 - s5 * x27;
+        let x38 = qdd5 - x28;
+        let x39 = x35 * x35;
+        let x40 = x33 * x34;
+        let x41 = x35 * x33;
+        let x42 = x35 * x34;
+        let x43 = x38 - x40;
+        let x44 = x39 + x33 * x33;
+        let x45 = qd6 + x34;
+        let x46 = qdd6 + x37;
+        let x47 = x45 * (c6 * x33 - s6 * x35);
+        let x48 = x45 * (c6 * x35 + s6 * x33);
+        let tau6 = k4 * x46;
+        let x49 = k5 * x42 - k6 * (x34 * x34 - x39) + k7 * x36
+            + k8 * (c4 * x21 + s4 * x20) - k4 * (c6 * x48 - s6 * x47);
+        let x50 = k9 * x41 - k6 * x43 + k4 * x46;
+        let x51 = k7 * x40 - k5 * x38 + k6 * (x41 + x37) - k4 * (s6 * x48 + c6 * x47)
+            + k8 * (s5 * x22 + c5 * x25);
+        let tau5 = -x51;
+        let x52 = k10 * x31 - k8 * (c5 * x43 - s5 * x44);
+        let x53 = k10 * (x30 + x23 * x23) - k8 * (x42 + x36);
+        let x54 = k10 * x32 + k8 * (c5 * x44 + s5 * x43);
+        let x55 = k10 * x22 - k11 * (x24 * x24 - x30) - k12 * x32 + s5 * x50 - c5 * x49;
+        let x56 = k11 * x31 + x51;
+        let tau4 = k12 * x31 + k11 * (x26 * x23 + x28) + k10 * x25 + c5 * x50 + s5 * x49;
+        let x57 = c4 * x53 + s4 * x52;
+        let x58 = k13 * x4 - k14 * x13 - k15 * x18 - x57;
+        let tau3 = k13 * x3 + k14 * x14 + k15 * x19 - x54;
+        let tau2 = k16 * qdd2 - k17 * x4 - k18 * x12 + k14 * x18 - c4 * x55 - s4 * x56
+            + q3 * x58;
         let tau1 = k19 * qdd1
-            - c2 * (k20 * x6 + k21 * x8 - k18 * x13 - k13 * x19 - tau4 - k3 * x59)
-            - k0 * (s2 * tau3 + c2 * x60)
-            - s2
-                * (k22 * x7 - k23 * x5 + k18 * (x10 - x11) - k13 * x20 - k14 * x18
-                    - k3 * x56 + s4 * x57 + c4 * x58
-                    + q3 * (-k13 * x17 - k14 * x16 + k15 * x18 - s4 * x55 + c4 * x54));
+            - c2 * (k20 * x6 + k17 * x13 - k21 * x8 + k13 * x18 - tau4 + k3 * x57)
+            - k0 * (s2 * tau3 + c2 * x58)
+            + s2
+                * (k22 * x5 + k23 * x7 - k17 * (x10 - x11) + k13 * x19 + k14 * x17
+                    - k3 * x54 + c4 * x56 - s4 * x55
+                    - q3 * (k14 * x15 - k13 * x16 + k15 * x17 + s4 * x53 - c4 * x52));
         ::dh_model::nalgebra::SVector::<
             Real,
             6,
@@ -1153,7 +1147,7 @@ impl ::dh_model::Robot<6> for Stanford {
             &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
         )
     }
-    /// Straight-line code: 230 additions, 312 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 223 additions, 306 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1181,41 +1175,41 @@ impl ::dh_model::Robot<6> for Stanford {
         let tau6 = Value(tau[5]);
         let k0: Value<Real> = Value::constant(0.00106974);
         let k1: Value<Real> = Value::constant(0.005365440000000001);
-        let k2: Value<Real> = Value::constant(0.79443);
-        let k3: Value<Real> = Value::constant(0.29825999999999997);
-        let k4: Value<Real> = Value::constant(1.2473128300000003);
-        let k5: Value<Real> = Value::constant(0.31182820750000007);
-        let k6: Value<Real> = Value::constant(0.20754142750000004);
-        let k7: Value<Real> = Value::constant(0.00213948);
-        let k8: Value<Real> = Value::constant(1.0374714025);
-        let k9: Value<Real> = Value::constant(0.0406);
-        let k10: Value<Real> = Value::constant(0.13134099999999999);
-        let k11: Value<Real> = Value::constant(358.3353249623);
-        let k12: Value<Real> = Value::constant(0.002666222300007348);
+        let k2: Value<Real> = Value::constant(0.6236564150000001);
+        let k3: Value<Real> = Value::constant(0.829929975);
+        let k4: Value<Real> = Value::constant(0.29825999999999997);
+        let k5: Value<Real> = Value::constant(0.79443);
+        let k6: Value<Real> = Value::constant(1.2473128300000003);
+        let k7: Value<Real> = Value::constant(0.31182820750000007);
+        let k8: Value<Real> = Value::constant(0.20754142750000004);
+        let k9: Value<Real> = Value::constant(0.00213948);
+        let k10: Value<Real> = Value::constant(1.0374714025);
+        let k11: Value<Real> = Value::constant(0.0406);
+        let k12: Value<Real> = Value::constant(0.13134099999999999);
         let k13: Value<Real> = Value::constant(27.49911);
-        let k14: Value<Real> = Value::constant(6.470000000000001);
-        let k15: Value<Real> = Value::constant(2.0);
-        let k16: Value<Real> = Value::constant(0.5);
-        let k17: Value<Real> = Value::constant(0.8385961972999895);
-        let k18: Value<Real> = Value::constant(0.6236564150000001);
-        let k19: Value<Real> = Value::constant(4.639522714499999);
-        let k20: Value<Real> = Value::constant(0.308);
-        let k21: Value<Real> = Value::constant(0.008000000000000007);
-        let k22: Value<Real> = Value::constant(9.81);
-        let k23: Value<Real> = Value::constant(0.154);
-        let k24: Value<Real> = Value::constant(0.0203);
-        let k25: Value<Real> = Value::constant(1.24501283);
-        let k26: Value<Real> = Value::constant(1.2476128300000002);
-        let k27: Value<Real> = Value::constant(0.0003);
-        let k28: Value<Real> = Value::constant(0.0026000000000001577);
-        let k29: Value<Real> = Value::constant(0.20597355999999994);
-        let k30: Value<Real> = Value::constant(0.01599999999998216);
-        let k31: Value<Real> = Value::constant(0.558231933);
-        let k32: Value<Real> = Value::constant(358.35265874);
-        let k33: Value<Real> = Value::constant(54.99822);
-        let k34: Value<Real> = Value::constant(0.016126928999999998);
-        let k35: Value<Real> = Value::constant(0.99638);
-        let k36: Value<Real> = Value::constant(0.829929975);
+        let k14: Value<Real> = Value::constant(180.20380077249996);
+        let k15: Value<Real> = Value::constant(179.16899559229998);
+        let k16: Value<Real> = Value::constant(6.470000000000001);
+        let k17: Value<Real> = Value::constant(2.0);
+        let k18: Value<Real> = Value::constant(0.008666222299989517);
+        let k19: Value<Real> = Value::constant(0.008000000000000007);
+        let k20: Value<Real> = Value::constant(0.5);
+        let k21: Value<Real> = Value::constant(0.308);
+        let k22: Value<Real> = Value::constant(4.639522714499999);
+        let k23: Value<Real> = Value::constant(9.81);
+        let k24: Value<Real> = Value::constant(0.154);
+        let k25: Value<Real> = Value::constant(0.0203);
+        let k26: Value<Real> = Value::constant(1.24501283);
+        let k27: Value<Real> = Value::constant(1.2476128300000002);
+        let k28: Value<Real> = Value::constant(0.0003);
+        let k29: Value<Real> = Value::constant(0.0026000000000001577);
+        let k30: Value<Real> = Value::constant(0.20597355999999994);
+        let k31: Value<Real> = Value::constant(0.01599999999998216);
+        let k32: Value<Real> = Value::constant(0.558231933);
+        let k33: Value<Real> = Value::constant(358.35265874);
+        let k34: Value<Real> = Value::constant(54.99822);
+        let k35: Value<Real> = Value::constant(0.016126928999999998);
+        let k36: Value<Real> = Value::constant(0.99638);
         let k37: Value<Real> = Value::constant(0.12234221999999999);
         let k38: Value<Real> = Value::constant(0.018);
         let k39: Value<Real> = Value::constant(179.16832937);
@@ -1230,151 +1224,154 @@ impl ::dh_model::Robot<6> for Stanford {
         let x3 = c5 * s4;
         let x4 = c5 * c5 - s5 * s5;
         let x5 = c5 * s5;
-        let x6 = -k0 * c5 - k1;
-        let x7 = k2 * x1 - k3 * s4;
-        let x8 = -k4 * (c4 * x5) - s4 * x6;
-        let x9 = c4 * x6 - k4 * (s4 * x5);
-        let x10 = k3 * c4 + k2 * x2;
-        let x11 = c4 * c4 - s4 * s4;
-        let x12 = c4 * s4;
-        let x13 = k5 * x4 - k6;
-        let x14 = k7 * (s5 * x12) + x11 * x13;
-        let x15 = k5 * x4 + k8 + x14;
-        let x16 = k5 * x4 + k8 + k9 * x7 - x14;
-        let x17 = -x7 - k10;
-        let x18 = x15 + k11 + x16;
-        let x19 = x15 - k12 - x16;
-        let x20 = q3 * (-k2 * c5 + k13);
-        let x21 = q3 * q3;
-        let x22 = k14 * x21 - k15 * x20;
-        let x23 = x22 + k16 * (x18 - x19);
-        let x24 = -k14 * x21 + k17 - k18 * x4 + k9 * x7 + k15 * x20 + x22;
-        let pivot1 = k15 * ((c2 * s2) * (q3 * x10 - x9)) + k19 - k20 * x7
-            + k16 * (x24 + k21 + x23 - (c2 * c2 - s2 * s2) * (x23 + k21 - x24));
+        let x6 = k0 * c5 + k1;
+        let x7 = k2 * x4 - k3;
+        let x8 = k4 * c4 + k5 * x2;
+        let x9 = k4 * s4 - k5 * x1;
+        let x10 = k6 * (c4 * x5) - s4 * x6;
+        let x11 = k6 * (s4 * x5) + c4 * x6 + q3 * x8;
+        let x12 = c4 * c4 - s4 * s4;
+        let x13 = c4 * s4;
+        let x14 = k7 * x4 - k8;
+        let x15 = k9 * (s5 * x13) + x12 * x14;
+        let x16 = k7 * x4 + k10 - k11 * x9 - x15;
+        let x17 = x9 - k12;
+        let x18 = k5 * c5 - k13;
+        let x19 = k7 * x4 + k14 + x15;
+        let x20 = x16 + k15 + x19;
+        let x21 = x16 + k15 - x19;
+        let x22 = q3 * x18;
+        let x23 = q3 * q3;
+        let x24 = k16 * x23 + k17 * x22;
+        let x25 = k16 * x23 - k18 + x7 + k11 * x9 + k17 * x22 - x24;
+        let x26 = x24 + k19 + k20 * (x20 + x21);
+        let pivot1 = k21 * x9 + k22 + k17 * ((c2 * s2) * x11)
+            - k20 * (x25 - x26 + (c2 * c2 - s2 * s2) * (x25 + x26));
         if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x25 = qd1 * s2;
-        let x26 = qd1 * c2;
-        let x27 = qd2 * x26;
-        let x28 = qd2 * x25;
-        let x29 = x25 * x25;
-        let x30 = x26 * x26;
-        let x31 = qd2 * qd2;
-        let x32 = x25 * x26;
-        let x33 = x31 + x29;
-        let x34 = x29 + x30;
-        let x35 = -qd2 * c4 - s4 * x25;
-        let x36 = qd2 * s4 - c4 * x25;
-        let x37 = qd4 + x26;
-        let x38 = x37 * x37;
-        let x39 = x35 * x36;
-        let x40 = c5 * x35 - s5 * x37;
-        let x41 = -c5 * x37 - s5 * x35;
-        let x42 = qd5 + x36;
-        let x43 = x42 * x42;
-        let x44 = x40 * x41;
-        let x45 = x42 * x40;
-        let x46 = x42 * x41;
-        let x47 = x43 + x40 * x40;
-        let x48 = qd6 - x41;
-        let x49 = x48 * (s6 * x42 + c6 * x40);
-        let x50 = x48 * (c6 * x42 - s6 * x40);
-        let x51 = q3 * x33 - k22 * c2;
-        let x52 = k23 * (qd1 * qd1) + k15 * (-qd3 * x25 - q3 * x27);
-        let x53 = k15 * (qd2 * qd3) - k22 * s2 - q3 * x32;
-        let x54 = x52 - k24 * x34;
-        let x55 = s4 * x53 + c4 * x54;
-        let x56 = qd4 * x36 - s4 * x27;
-        let x57 = -c4 * x27 - qd4 * x35;
-        let x58 = x37 * x36 + x56;
-        let x59 = -x28 - x39;
-        let x60 = s5 * x28 + qd5 * x41 + c5 * x56;
-        let x61 = c5 * x28 - qd5 * x40 - s5 * x56;
-        let x62 = x44 - x57;
-        let x63 = k25 * x46 + k0 * (x41 * x41 - x43) + k26 * x60
-            - k2 * (c4 * x53 - s4 * x54) + k27 * (c6 * x50 + s6 * x49);
-        let x64 = k28 * x45 + k0 * (x57 - x44) + k27 * x61;
-        let x65 = k25 * x57 - k26 * x44 + k0 * (x45 + x61) + k27 * (s6 * x50 - c6 * x49)
-            + k2 * (s5 * x51 + c5 * x55);
-        let x66 = k3 * (x28 + x39) + k2 * (-s5 * x47 - c5 * x62);
-        let x67 = -k3 * (x38 + x35 * x35) - k2 * (x46 + x60);
-        let x68 = k3 * x58 - k2 * (c5 * x47 - s5 * x62);
-        let x69 = -k1 * (x36 * x36 - x38) - k3 * x51 + k29 * x58 - s5 * x64 + c5 * x63;
-        let x70 = x65 - k1 * x59;
-        let x71 = k29 * x59 - k1 * (x37 * x35 + x57) - k3 * x55 - c5 * x64 - s5 * x63;
-        let x72 = s4 * x66 + c4 * x67;
-        let x73 = k13 * x32 + k14 * x53 + x72;
-        let x74 = k13 * x33 - k14 * x51 + x68;
-        let x75 = tau1 + k23 * (s2 * x74 + c2 * x73)
-            + c2 * (k30 * x28 - k31 * x32 - k10 * x53 - x71 - k24 * x72)
-            + s2
-                * (k31 * (x30 - x31) - k32 * x27 + k10 * x51 - k13 * x52 - k24 * x68
-                    + s4 * x69 + c4 * x70
-                    + q3 * (k33 * x27 - k10 * x34 + k14 * x52 + c4 * x66 - s4 * x67));
-        let x76 = (s2 * (-k24 * x10 - k0 * (s5 * x11) + k15 * (x12 * x13))
-            - k23 * (-c2 * (-k14 * q3 + k13 - k2 * c5) - s2 * x10)
-            - c2 * (x8 + k31 - k34 * c5 + q3 * x17)) / pivot1;
-        let x77 = (-k35 * s2 - s2 * x17) / pivot1;
-        let x78 = (-k23 * (c2 * x7) - s2 * (x9 + q3 * (-k3 * c4 - k2 * x2))
-            + c2 * (k24 * x7 + k36 - k18 * x4)) / pivot1;
-        let x79 = (c2 * (k34 * x3 - k0 * c5) - k37 * (c2 * x3 - s2 * s5)
-            - s2 * (k25 * c4 + k34 * s5 - k0 * x2 + k2 * (q3 * (c4 * c5)))) / pivot1;
-        let x80 = (-k27 * (s2 * x2 - c2 * c5)) / pivot1;
-        let x81 = pivot1 * x76;
-        let pivot2 = x22 + k38 + k16 * (x18 + x19) - x76 * x81;
+        let x27 = qd1 * s2;
+        let x28 = qd1 * c2;
+        let x29 = qd2 * x28;
+        let x30 = qd2 * x27;
+        let x31 = x27 * x27;
+        let x32 = x28 * x28;
+        let x33 = qd2 * qd2;
+        let x34 = x27 * x28;
+        let x35 = x33 + x31;
+        let x36 = x31 + x32;
+        let x37 = qd2 * c4 + s4 * x27;
+        let x38 = c4 * x27 - qd2 * s4;
+        let x39 = qd4 + x28;
+        let x40 = x39 * x39;
+        let x41 = s5 * x39 + c5 * x37;
+        let x42 = c5 * x39 - s5 * x37;
+        let x43 = qd5 - x38;
+        let x44 = x43 * x43;
+        let x45 = x41 * x42;
+        let x46 = x43 * x41;
+        let x47 = x43 * x42;
+        let x48 = x44 + x41 * x41;
+        let x49 = qd6 + x42;
+        let x50 = x49 * (c6 * x41 - s6 * x43);
+        let x51 = x49 * (c6 * x43 + s6 * x41);
+        let x52 = k23 * c2 - q3 * x35;
+        let x53 = k24 * (qd1 * qd1) - k17 * (qd3 * x27 + q3 * x29);
+        let x54 = k23 * s2 - k17 * (qd2 * qd3) + q3 * x34;
+        let x55 = k25 * x36 - x53;
+        let x56 = s4 * x54 + c4 * x55;
+        let x57 = s4 * x29 + qd4 * x38;
+        let x58 = qd4 * x37 - c4 * x29;
+        let x59 = x30 + x37 * x38;
+        let x60 = x39 * x38 + x57;
+        let x61 = qd5 * x42 - s5 * x30 + c5 * x57;
+        let x62 = c5 * x30 + qd5 * x41 + s5 * x57;
+        let x63 = x45 - x58;
+        let x64 = k26 * x47 - k0 * (x42 * x42 - x44) + k27 * x61
+            - k5 * (c4 * x54 - s4 * x55) - k28 * (c6 * x51 - s6 * x50);
+        let x65 = k29 * x46 + k0 * x63 - k28 * x62;
+        let x66 = k27 * x45 - k26 * x58 + k0 * (x46 - x62) - k28 * (s6 * x51 + c6 * x50)
+            + k5 * (s5 * x52 + c5 * x56);
+        let x67 = k4 * x59 - k5 * (s5 * x48 + c5 * x63);
+        let x68 = k4 * (x40 + x37 * x37) - k5 * (x47 + x61);
+        let x69 = k4 * x60 + k5 * (c5 * x48 - s5 * x63);
+        let x70 = k1 * (x38 * x38 - x40) - k4 * x52 + k30 * x60 - s5 * x65 + c5 * x64;
+        let x71 = k1 * x59 - x66;
+        let x72 = k1 * (x39 * x37 - x58) - k30 * x59 + k4 * x56 + c5 * x65 + s5 * x64;
+        let x73 = s4 * x67 - c4 * x68;
+        let x74 = k13 * x34 - k16 * x54 + x73;
+        let x75 = k13 * x35 + k16 * x52 - x69;
+        let x76 = tau1 + k24 * (s2 * x75 + c2 * x74)
+            + c2 * (k31 * x30 - k32 * x34 + k12 * x54 - x72 - k25 * x73)
+            - s2
+                * (k33 * x29 - k32 * (x32 - x33) + k12 * x52 + k13 * x53 - k25 * x69
+                    + s4 * x70 - c4 * x71
+                    - q3 * (k34 * x29 - k12 * x36 + k16 * x53 + c4 * x67 + s4 * x68));
+        let x77 = (c2 * (k35 * c5 - k32 + x10 - q3 * x17)
+            - k24 * (c2 * (k16 * q3 + x18) - s2 * x8)
+            - s2 * (k25 * x8 + k0 * (s5 * x12) - k17 * (x13 * x14))) / pivot1;
+        let x78 = (-k36 * s2 - s2 * x17) / pivot1;
+        let x79 = (k24 * (c2 * x9) + s2 * x11 - c2 * (x7 + k25 * x9)) / pivot1;
+        let x80 = (-k37 * (c2 * x3 - s2 * s5) - c2 * (k0 * c5 - k35 * x3)
+            - s2 * (k26 * c4 + k35 * s5 - k0 * x2 + k5 * (q3 * (c4 * c5)))) / pivot1;
+        let x81 = (k28 * (c2 * c5 - s2 * x2)) / pivot1;
+        let x82 = pivot1 * x77;
+        let pivot2 = x24 + k38 + k20 * (x20 - x21) - x77 * x82;
         if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x82 = (-x10 - x77 * x81) / pivot2;
-        let x83 = (q3 * x7 - x8 - x78 * x81) / pivot2;
-        let x84 = (k25 * s4 + k0 * x1 + k2 * (q3 * x3) - x79 * x81) / pivot2;
-        let x85 = (-k27 * x1 - x80 * x81) / pivot2;
-        let x86 = pivot1 * x77;
-        let x87 = pivot2 * x82;
-        let pivot3 = -x77 * x86 + k14 - x82 * x87;
+        let x83 = (-x8 - x78 * x82) / pivot2;
+        let x84 = (x10 - q3 * x9 - x79 * x82) / pivot2;
+        let x85 = (k26 * s4 + k0 * x1 + k5 * (q3 * x3) - x80 * x82) / pivot2;
+        let x86 = (-k28 * x1 - x81 * x82) / pivot2;
+        let x87 = pivot1 * x78;
+        let x88 = pivot2 * x83;
+        let x89 = x78 * x87 - k16 + x83 * x88;
+        let pivot3 = -x89;
         if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x88 = (-x78 * x86 - x83 * x87) / pivot3;
-        let x89 = (-k2 * s5 - x79 * x86 - x84 * x87) / pivot3;
-        let x90 = (-x80 * x86 - x85 * x87) / pivot3;
-        let x91 = pivot1 * x78;
-        let x92 = pivot2 * x83;
-        let x93 = pivot3 * x88;
-        let pivot4 = -k18 * x4 + k36 - x78 * x91 - x83 * x92 - x88 * x93;
+        let x90 = (-x79 * x87 - x84 * x88) / pivot3;
+        let x91 = (-k5 * s5 - x80 * x87 - x85 * x88) / pivot3;
+        let x92 = (-x81 * x87 - x86 * x88) / pivot3;
+        let x93 = pivot1 * x79;
+        let x94 = pivot2 * x84;
+        let x95 = x89 * x90;
+        let x96 = x7 + x79 * x93 + x84 * x94 - x90 * x95;
+        let pivot4 = -x96;
         if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x94 = (-k0 * c5 - x79 * x91 - x84 * x92 - x89 * x93) / pivot4;
-        let x95 = (k27 * c5 - x80 * x91 - x85 * x92 - x90 * x93) / pivot4;
-        let x96 = pivot1 * x79;
-        let x97 = pivot2 * x84;
-        let x98 = pivot3 * x89;
-        let x99 = pivot4 * x94;
-        let pivot5 = -x79 * x96 + k25 - x84 * x97 - x89 * x98 - x94 * x99;
+        let x97 = (-k0 * c5 - x80 * x93 - x85 * x94 + x91 * x95) / pivot4;
+        let x98 = (k28 * c5 - x81 * x93 - x86 * x94 + x92 * x95) / pivot4;
+        let x99 = pivot1 * x80;
+        let x100 = pivot2 * x85;
+        let x101 = x89 * x91;
+        let x102 = x96 * x97;
+        let x103 = x80 * x99 - k26 + x85 * x100 - x91 * x101 - x97 * x102;
+        let pivot5 = -x103;
         if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x100 = (-x80 * x96 - x85 * x97 - x90 * x98 - x95 * x99) / pivot5;
-        let pivot6 = -x80 * (pivot1 * x80) + k27 - x85 * (pivot2 * x85)
-            - x90 * (pivot3 * x90) - x95 * (pivot4 * x95) - x100 * (pivot5 * x100);
+        let x104 = (-x81 * x99 - x86 * x100 + x92 * x101 + x98 * x102) / pivot5;
+        let pivot6 = -x81 * (pivot1 * x81) + k28 - x86 * (pivot2 * x86)
+            + x92 * (x89 * x92) + x98 * (x96 * x98) + x104 * (x103 * x104);
         if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
             return ::core::option::Option::None;
         }
-        let x101 = tau2 + k39 * x32 + k13 * x53 + c4 * x69 - s4 * x70 - q3 * x73
-            - x75 * x76;
-        let x102 = tau3 - x74 - x75 * x77 - x101 * x82;
-        let x103 = tau4 - x71 - x75 * x78 - x101 * x83 - x102 * x88;
-        let x104 = tau5 - x65 - x75 * x79 - x101 * x84 - x102 * x89 - x103 * x94;
-        let qdd6 = (tau6 + k27 * x61 - x75 * x80 - x101 * x85 - x102 * x90 - x103 * x95
-            - x104 * x100) / pivot6;
-        let qdd5 = x104 / pivot5 - x100 * qdd6;
-        let qdd4 = x103 / pivot4 - x95 * qdd6 - x94 * qdd5;
-        let qdd3 = x102 / pivot3 - x90 * qdd6 - x89 * qdd5 - x88 * qdd4;
-        let qdd2 = x101 / pivot2 - x85 * qdd6 - x84 * qdd5 - x83 * qdd4 - x82 * qdd3;
-        let qdd1 = x75 / pivot1 - x80 * qdd6 - x79 * qdd5 - x78 * qdd4 - x77 * qdd3
-            - x76 * qdd2;
+        let x105 = tau2 + k39 * x34 - k13 * x54 - c4 * x70 - s4 * x71 - q3 * x74
+            - x76 * x77;
+        let x106 = tau3 - x75 - x76 * x78 - x105 * x83;
+        let x107 = tau4 - x72 - x76 * x79 - x105 * x84 - x106 * x90;
+        let x108 = tau5 + x66 - x76 * x80 - x105 * x85 - x106 * x91 - x107 * x97;
+        let qdd6 = (tau6 + k28 * x62 - x76 * x81 - x105 * x86 - x106 * x92 - x107 * x98
+            - x108 * x104) / pivot6;
+        let qdd5 = x108 / pivot5 - x104 * qdd6;
+        let qdd4 = x107 / pivot4 - x98 * qdd6 - x97 * qdd5;
+        let qdd3 = x106 / pivot3 - x92 * qdd6 - x91 * qdd5 - x90 * qdd4;
+        let qdd2 = x105 / pivot2 - x86 * qdd6 - x85 * qdd5 - x84 * qdd4 - x83 * qdd3;
+        let qdd1 = x76 / pivot1 - x81 * qdd6 - x80 * qdd5 - x79 * qdd4 - x78 * qdd3
+            - x77 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,
@@ -1384,7 +1381,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ),
         )
     }
-    /// Straight-line code: 69 additions, 108 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 67 additions, 107 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1409,33 +1406,32 @@ impl ::dh_model::Robot<6> for Stanford {
         let k3: Value<Real> = Value::constant(0.009);
         let k4: Value<Real> = Value::constant(92.41581439625);
         let k5: Value<Real> = Value::constant(2.8328445799999997);
-        let k6: Value<Real> = Value::constant(0.05940858);
-        let k7: Value<Real> = Value::constant(0.81320316);
-        let k8: Value<Real> = Value::constant(0.08627499999999999);
-        let k9: Value<Real> = Value::constant(27.39975);
-        let k10: Value<Real> = Value::constant(0.058320000000000004);
-        let k11: Value<Real> = Value::constant(2.125);
-        let k12: Value<Real> = Value::constant(0.09936);
-        let k13: Value<Real> = Value::constant(0.00015);
-        let k14: Value<Real> = Value::constant(0.00189);
-        let k15: Value<Real> = Value::constant(0.35657999999999995);
-        let k16: Value<Real> = Value::constant(0.54);
-        let k17: Value<Real> = Value::constant(0.6223035800000001);
-        let k18: Value<Real> = Value::constant(0.315);
-        let k19: Value<Real> = Value::constant(0.5);
-        let k20: Value<Real> = Value::constant(0.007751382499989518);
-        let k21: Value<Real> = Value::constant(0.5562149249999999);
-        let k22: Value<Real> = Value::constant(179.15618824999999);
-        let k23: Value<Real> = Value::constant(0.0142904);
+        let k6: Value<Real> = Value::constant(27.39975);
+        let k7: Value<Real> = Value::constant(0.08627499999999999);
+        let k8: Value<Real> = Value::constant(0.75379458);
+        let k9: Value<Real> = Value::constant(0.058320000000000004);
+        let k10: Value<Real> = Value::constant(2.125);
+        let k11: Value<Real> = Value::constant(0.09936);
+        let k12: Value<Real> = Value::constant(0.00015);
+        let k13: Value<Real> = Value::constant(0.00189);
+        let k14: Value<Real> = Value::constant(0.35657999999999995);
+        let k15: Value<Real> = Value::constant(0.54);
+        let k16: Value<Real> = Value::constant(0.6223035800000001);
+        let k17: Value<Real> = Value::constant(0.315);
+        let k18: Value<Real> = Value::constant(0.5);
+        let k19: Value<Real> = Value::constant(179.15618824999999);
+        let k20: Value<Real> = Value::constant(0.5562149249999999);
+        let k21: Value<Real> = Value::constant(0.007751382499989518);
+        let k22: Value<Real> = Value::constant(0.0142904);
+        let k23: Value<Real> = Value::constant(0.005365440000000001);
         let k24: Value<Real> = Value::constant(0.01014112);
-        let k25: Value<Real> = Value::constant(0.005365440000000001);
-        let k26: Value<Real> = Value::constant(0.00414928);
-        let k27: Value<Real> = Value::constant(0.20482994999999993);
+        let k25: Value<Real> = Value::constant(0.00414928);
+        let k26: Value<Real> = Value::constant(0.20482994999999993);
+        let k27: Value<Real> = Value::constant(0.20182427999999994);
         let k28: Value<Real> = Value::constant(0.00106974);
-        let k29: Value<Real> = Value::constant(0.20182427999999994);
-        let k30: Value<Real> = Value::constant(0.0004056699999999882);
-        let k31: Value<Real> = Value::constant(0.79254);
-        let k32: Value<Real> = Value::constant(0.255);
+        let k29: Value<Real> = Value::constant(0.0004056699999999882);
+        let k30: Value<Real> = Value::constant(0.79254);
+        let k31: Value<Real> = Value::constant(0.255);
         let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
             q2,
             q4,
@@ -1446,43 +1442,43 @@ impl ::dh_model::Robot<6> for Stanford {
         let x2 = qd1 * c2;
         let x3 = x1 * x1;
         let x4 = x2 * x2;
-        let x5 = -qd2 * c4 - s4 * x1;
-        let x6 = qd2 * s4 - c4 * x1;
+        let x5 = qd2 * c4 + s4 * x1;
+        let x6 = c4 * x1 - qd2 * s4;
         let x7 = qd4 + x2;
-        let x8 = c5 * x5 - s5 * x7;
-        let x9 = -c5 * x7 - s5 * x5;
-        let x10 = qd5 + x6;
-        let x11 = s6 * x10 + c6 * x8;
-        let x12 = c6 * x10 - s6 * x8;
-        let x13 = qd6 - x9;
+        let x8 = s5 * x7 + c5 * x5;
+        let x9 = c5 * x7 - s5 * x5;
+        let x10 = qd5 - x6;
+        let x11 = c6 * x8 - s6 * x10;
+        let x12 = c6 * x10 + s6 * x8;
+        let x13 = qd6 + x9;
         let x14 = q3 * x1;
-        let x15 = q3 * qd2 - k0 * x2;
+        let x15 = k0 * x2 - q3 * qd2;
         let x16 = qd3 - k0 * x1;
-        let x17 = k1 * x2 + x15;
+        let x17 = k1 * x2 - x15;
         let x18 = k1 * x1 + x16;
-        let x19 = s4 * x17 - c4 * x14;
+        let x19 = c4 * x14 - s4 * x17;
         let x20 = s4 * x14 + c4 * x17;
         let x21 = x20 * x20;
-        let x22 = c5 * x19 - s5 * x18;
-        let x23 = -c5 * x18 - s5 * x19;
+        let x22 = s5 * x18 + c5 * x19;
+        let x23 = c5 * x18 - s5 * x19;
         let x24 = x23 * x23;
-        let x25 = s6 * x20 + c6 * x22;
-        let x26 = c6 * x20 - s6 * x22;
+        let x25 = c6 * x22 - s6 * x20;
+        let x26 = c6 * x20 + s6 * x22;
         let kinetic = k2 * (qd1 * qd1) + k3 * (qd2 * qd2) + k4 * x3 + k5 * x4
-            + k6 * (x3 + x4) + k7 * (-x3 - x4) + x15 * (k8 * x2 - k9 * qd2)
-            - k9 * (x1 * x14) + k8 * (x1 * x16) - k10 * (x5 * x18)
-            + k11 * (x14 * x14 + x15 * x15 + x16 * x16) + (k10 * x7 - k12 * x6) * x19
-            + k13 * (x13 * x13) + k12 * (x5 * x20) - k14 * (x8 * x20)
-            + (k14 * x10 + k15 * x9) * x22 + k16 * (x18 * x18 + x19 * x19 + x21)
-            + k17 * (x11 * x11 + x12 * x12) - k15 * (x8 * x23)
-            + k18 * (x21 + x22 * x22 + x24)
-            + k19
-                * (x2 * (k20 * x2 - k21 * qd2) - qd2 * (k21 * x2 - k22 * qd2)
-                    + (k23 * (x5 * x5) + x6 * (k24 * x6 - k25 * x7)
-                        + x7 * (k26 * x7 - k25 * x6))
-                    + (k27 * (x8 * x8) + x9 * (k28 * x10 + k29 * x9)
-                        + x10 * (k30 * x10 + k28 * x9))) + k31 * (x12 * x25 - x11 * x26)
-            + k32 * (x24 + x25 * x25 + x26 * x26);
+            + x15 * (k6 * qd2 - k7 * x2) - k8 * (x3 + x4) - k6 * (x1 * x14)
+            + k7 * (x1 * x16) + k9 * (x5 * x18)
+            + k10 * (x14 * x14 + x15 * x15 + x16 * x16) - (k9 * x7 + k11 * x6) * x19
+            + k12 * (x13 * x13) + k13 * (x8 * x20) - k11 * (x5 * x20)
+            + (k14 * x9 - k13 * x10) * x22 + k15 * (x18 * x18 + x19 * x19 + x21)
+            + k16 * (x11 * x11 + x12 * x12) - k14 * (x8 * x23)
+            + k17 * (x21 + x22 * x22 + x24)
+            + k18
+                * (qd2 * (k19 * qd2 - k20 * x2) - x2 * (k20 * qd2 - k21 * x2)
+                    + (k22 * (x5 * x5) + x6 * (k23 * x7 + k24 * x6)
+                        + x7 * (k25 * x7 + k23 * x6))
+                    + (k26 * (x8 * x8) + x9 * (k27 * x9 - k28 * x10)
+                        - x10 * (k28 * x9 - k29 * x10))) - k30 * (x12 * x25 - x11 * x26)
+            + k31 * (x24 + x25 * x25 + x26 * x26);
         kinetic.get()
     }
     /// Straight-line code: 6 additions, 9 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.

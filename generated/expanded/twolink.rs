@@ -120,7 +120,7 @@ impl ::dh_model::Robot<2> for TwoLink {
             ),
         ]
     }
-    /// Straight-line code: 5 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn jacobian<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -131,18 +131,16 @@ impl ::dh_model::Robot<2> for TwoLink {
         let q2 = Value(q[1]);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        let x2 = c1 + c12;
-        let x3 = s1 + s12;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             6,
             2,
         >::from_row_slice(
             &[
-                (-x3).get(),
-                (s1 - x3).get(),
-                x2.get(),
-                (x2 - c1).get(),
+                (-s1 - s12).get(),
+                (-s12).get(),
+                (c1 + c12).get(),
+                c12.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -154,7 +152,7 @@ impl ::dh_model::Robot<2> for TwoLink {
             ],
         )
     }
-    /// Straight-line code: 5 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_kinematics_and_jacobian<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -170,18 +168,19 @@ impl ::dh_model::Robot<2> for TwoLink {
         let q2 = Value(q[1]);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        let x2 = c1 + c12;
-        let x3 = s1 + s12;
+        let x2 = -s12;
+        let x3 = c1 + c12;
+        let x4 = s1 + s12;
         (
             ::dh_model::nalgebra::Matrix4::new(
                 c12.get(),
-                (-s12).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
                 x2.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                x3.get(),
                 s12.get(),
                 c12.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
-                x3.get(),
+                x4.get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
@@ -197,10 +196,10 @@ impl ::dh_model::Robot<2> for TwoLink {
                 2,
             >::from_row_slice(
                 &[
-                    (-x3).get(),
-                    (s1 - x3).get(),
+                    (-x4).get(),
                     x2.get(),
-                    (x2 - c1).get(),
+                    x3.get(),
+                    c12.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -233,7 +232,7 @@ impl ::dh_model::Robot<2> for TwoLink {
             2,
         >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k1.get()])
     }
-    /// Straight-line code: 3 additions, 8 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
+    /// Straight-line code: 1 additions, 5 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -245,13 +244,12 @@ impl ::dh_model::Robot<2> for TwoLink {
         let qd1 = Value(qd[0]);
         let qd2 = Value(qd[1]);
         let k0: Value<Real> = Value::constant(0.5);
-        let k1: Value<Real> = Value::constant(0.25);
         let s2 = q2.sin();
         let x1 = qd2 * s2;
         let cm11 = -k0 * x1;
-        let x2 = -qd1 * s2 - k0 * x1;
-        let cm12 = k0 * x2 - k1 * x1;
-        let cm21 = -k1 * x1 - k0 * x2;
+        let x2 = qd1 * s2;
+        let cm12 = -k0 * (x1 + x2);
+        let cm21 = k0 * x2;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             2,
@@ -295,7 +293,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         let x1 = qd1 + qd2;
         let x2 = qdd1 + qdd2;
         let tau2 = k0 * x2 + k1 * (qdd1 * c2 + (qd1 * qd1) * s2);
-        let tau1 = k2 * qdd1 + k1 * (x2 * c2 - (x1 * x1) * s2) + tau2;
+        let tau1 = k2 * qdd1 - k1 * ((x1 * x1) * s2 - x2 * c2) + tau2;
         ::dh_model::nalgebra::SVector::<
             Real,
             2,

@@ -285,6 +285,30 @@ impl<'g> Emitter<'g> {
                 (out, Prec::Mul, Kind::Product)
             }
             Node::Sum { terms, constant } => {
+                // The negation of a sum written here is that sum with its signs turned:
+                // `c5 * c23 - s5 * x10`, not `-(s5 * x10 - c5 * c23)`.
+                let (terms, constant) = match terms.as_slice() {
+                    [(t, c)]
+                        if c.get() == -1.0
+                            && constant.get() == 0.0
+                            && !self.names.contains_key(t) =>
+                    {
+                        match self.graph.node(*t) {
+                            Node::Sum {
+                                terms: inner,
+                                constant: k,
+                            } => (
+                                inner
+                                    .iter()
+                                    .map(|&(x, c)| (x, Num::new(-c.get())))
+                                    .collect(),
+                                Num::new(-k.get()),
+                            ),
+                            _ => (terms, constant),
+                        }
+                    }
+                    _ => (terms, constant),
+                };
                 let ordered = self.sum_order(&terms);
                 let mut out: Option<TokenStream> = None;
                 let k = constant.get();

@@ -175,6 +175,21 @@ impl Graph {
         match merged.as_slice() {
             [] => self.constant(constant),
             [(t, c)] if *c == 1.0 && constant == 0.0 => *t,
+            // A sum and its negation are one node: a sum is stored with its first term
+            // positive, and one that would start negative is the negation (a scaled term, free)
+            // of one that does. So `a - b` and `b - a`, `x + k` and `-x - k`, share their
+            // additions.
+            [(_, c), ..] if *c < 0.0 && (merged.len() > 1 || constant != 0.0) => {
+                let terms = merged.into_iter().map(|(t, c)| (t, Num::new(-c))).collect();
+                let positive = self.intern(Node::Sum {
+                    terms,
+                    constant: Num::new(-constant),
+                });
+                self.intern(Node::Sum {
+                    terms: vec![(positive, Num::new(-1.0))],
+                    constant: Num::new(0.0),
+                })
+            }
             _ => {
                 let terms = merged.into_iter().map(|(t, c)| (t, Num::new(c))).collect();
                 self.intern(Node::Sum {
@@ -207,10 +222,22 @@ impl Graph {
                 rest.push((members[0].0, m * members[0].1));
             } else {
                 let inner = self.make_sum(0.0, members);
-                rest.push((inner, m));
+                let (inner, sign) = self.scaled_term(inner);
+                rest.push((inner, m * sign));
             }
         }
         self.make_sum(constant, rest)
+    }
+
+    /// A scaled term `k * t` (the negation of a sum, say) as `(t, k)`; any other node as
+    /// `(id, 1)`.
+    fn scaled_term(&self, id: Id) -> (Id, f64) {
+        match self.node(id) {
+            Node::Sum { terms, constant } if terms.len() == 1 && constant.get() == 0.0 => {
+                (terms[0].0, terms[0].1.get())
+            }
+            _ => (id, 1.0),
+        }
     }
 
     /// `Σ items`.
@@ -469,18 +496,20 @@ impl Graph {
                     let mut k = constant.get();
                     let mut merged: Vec<(Id, f64)> = Vec::new();
                     for (t, c) in terms {
-                        let c = c.get();
-                        let nt = map[&t];
+                        let (nt, factor) = out.scaled_term(map[&t]);
+                        let c = c.get() * factor;
                         let inner = match out.node(nt) {
                             Node::Sum {
                                 terms: inner,
                                 constant: ic,
-                            } if uses.get(&t) == Some(&1) => Some((inner.clone(), ic.get())),
+                            } => Some((inner.clone(), ic.get())),
                             _ => None,
                         };
-                        // Merge a sum used only here when that is no dearer than computing
-                        // it apart: spreading c over its terms may cost multiplications,
-                        // collecting like terms may save some.
+                        // Merge a sum into this one when that is no dearer than computing it
+                        // apart: spreading c over its terms may cost multiplications,
+                        // collecting like terms may save some. A sum used only here is
+                        // then not computed at all; one used elsewhere too still is, so it
+                        // is merged only where that alone saves work here.
                         if let Some((inner, ic)) = inner {
                             let mut with = merged.clone();
                             with.extend(inner.iter().map(|(x, ci)| (*x, c * ci.get())));
@@ -489,8 +518,12 @@ impl Graph {
                             let inner_terms: Vec<(Id, f64)> =
                                 inner.iter().map(|(x, ci)| (*x, ci.get())).collect();
                             let cost_with = sum_cost(k + c * ic, &with);
-                            let cost_apart = sum_cost(k, &apart) + sum_cost(ic, &inner_terms);
-                            if cost_with <= cost_apart {
+                            let merge = if uses.get(&t) == Some(&1) {
+                                cost_with <= sum_cost(k, &apart) + sum_cost(ic, &inner_terms)
+                            } else {
+                                cost_with < sum_cost(k, &apart)
+                            };
+                            if merge {
                                 merged = with;
                                 k += c * ic;
                                 continue;
@@ -622,6 +655,16 @@ mod tests {
         // (-x)(-y) = xy.
         let (nx, ny) = (g.neg(x), g.neg(y));
         assert_eq!(g.mul(nx, ny), xy);
+        // A sum and its negation share one node: y - x is -(x - y), and -x - 3 is -(x + 3).
+        let (xmy, ymx) = (g.sub(x, y), g.sub(y, x));
+        assert_eq!(ymx, g.neg(xmy));
+        assert_eq!(g.neg(ymx), xmy);
+        let three = g.constant(3.0);
+        let xp3 = g.add(x, three);
+        let nxm3 = g.sub(nx, three);
+        assert_eq!(nxm3, g.neg(xp3));
+        let v = |id| g.evaluate(&[id], &|var: Var| if var.index == 0 { 2.0 } else { 5.0 })[0];
+        assert_eq!((v(ymx), v(xmy), v(nxm3)), (3.0, -3.0, -5.0));
     }
 
     #[test]
