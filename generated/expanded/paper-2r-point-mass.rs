@@ -269,7 +269,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             &[cm11.get(), cm12.get(), cm21.get(), ::dh_model::nalgebra::zero::<Real>()],
         )
     }
-    /// Straight-line code: 2 additions, 3 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 2 additions, 3 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -389,7 +389,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             + k3 * (x1 * x1 + x3 * x3);
         kinetic.get()
     }
-    /// Straight-line code: 2 additions, 2 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 2 additions, 2 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn potential_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,

@@ -365,7 +365,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             ],
         )
     }
-    /// Straight-line code: 5 additions, 6 multiplications, 0 divisions, 0 square roots, 3 sines and cosines.
+    /// Straight-line code: 5 additions, 6 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -526,7 +526,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             + k1 * (x1 * x4 + (x3 * x3 + x4 * x4) + x2 * x7 + (x6 * x6 + x7 * x7));
         kinetic.get()
     }
-    /// Straight-line code: 4 additions, 3 multiplications, 0 divisions, 0 square roots, 3 sines and cosines.
+    /// Straight-line code: 4 additions, 3 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn potential_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,

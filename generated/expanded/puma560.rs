@@ -1626,7 +1626,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             + k30 * (x28 + x29 * x29 + x30 * x30);
         kinetic.get()
     }
-    /// Straight-line code: 10 additions, 10 multiplications, 0 divisions, 0 square roots, 7 sines and cosines.
+    /// Straight-line code: 10 additions, 10 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn potential_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,

@@ -58,7 +58,8 @@ pub struct Function {
 }
 
 /// Operation counts of one function, as emitted. Negations are free; `trig` counts every
-/// sine and cosine (a `sin_cos` pair counts two).
+/// sine and cosine computed: two per angle where a function has several angles (the batched
+/// `sin_cos` computes both, used or not), else those used (a `sin_cos` pair counts two).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct OpCount {
     /// Additions and subtractions.
@@ -79,10 +80,14 @@ pub fn count(function: &Function) -> OpCount {
     let mut roots = function.outputs.clone();
     roots.extend(function.guards.iter().map(|g| g.0));
     let mut ops = OpCount::default();
+    let mut angles = HashSet::new();
     for id in graph.reachable(&roots) {
         match graph.node(id) {
             Node::Const(_) | Node::Var(_) => {}
-            Node::Sin(_) | Node::Cos(_) => ops.trig += 1,
+            Node::Sin(a) | Node::Cos(a) => {
+                ops.trig += 1;
+                angles.insert(*a);
+            }
             Node::Sqrt(_) => ops.sqrt += 1,
             Node::Div(..) => ops.div += 1,
             Node::Prod(f) => ops.mul += f.len() - 1,
@@ -91,6 +96,9 @@ pub fn count(function: &Function) -> OpCount {
                 ops.mul += terms.iter().filter(|t| t.1.get().abs() != 1.0).count();
             }
         }
+    }
+    if angles.len() > 1 {
+        ops.trig = 2 * angles.len();
     }
     ops
 }
