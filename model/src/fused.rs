@@ -89,6 +89,13 @@ impl<T: RealField + Copy> Value<T> {
         self.0
     }
 
+    /// Itself, as [`Product::value`] is the rounded product: either can stand where a
+    /// `Value` is required.
+    #[inline(always)]
+    pub fn value(self) -> Value<T> {
+        self
+    }
+
     /// A constant, converted from `f64` as `nalgebra::convert` does.
     #[inline(always)]
     pub fn constant(x: f64) -> Self {
@@ -417,6 +424,7 @@ mod tests {
             assert!(same((-a).get(), -w[0]));
             assert!(same((a * b).sqrt().get(), (w[0] * w[1]).sqrt()));
             assert!(same(Value::from(a * b).get(), w[0] * w[1]));
+            assert!(same((a * b).value().get(), w[0] * w[1]) && same(a.value().get(), w[0]));
         }
     }
 
