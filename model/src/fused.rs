@@ -3,16 +3,17 @@
 //! Generated code is mostly sums of products, `k0 * x1 - c2 * x3 + …`. Where the target has a
 //! fused multiply–add instruction (x86-64 built with the `fma` feature, e.g. `-C target-cpu=native`
 //! on any recent processor, and every AArch64 processor), one instruction can do each product and
-//! its addition, with one rounding instead of two: about a third fewer floating-point
-//! instructions for a typical dynamics function.
+//! its addition, with one rounding instead of two. The Panda's inverse dynamics, for one, needs
+//! 29% fewer floating-point instructions.
 //!
 //! Rust never fuses `a * b + c` by itself, so generated code computes with two wrapper types:
-//! [`Value`], a rounded value, and [`Product`], a product `a * b` not yet evaluated. Multiplying
-//! gives a `Product`; adding a `Product` to anything gives a `Value` through one fused
-//! multiply–add. The source still reads `k0 + k1 * c2`. Where nothing is fused — targets
-//! without the instruction, builds without `std`, scalars other than `f64` and `f32` (dual
-//! numbers, say) — every operation is the plain one in the order written, so the results are the
-//! same bits as ordinary arithmetic on `T`.
+//! [`Value`], a rounded value, and [`Product`], a product `a * b` that keeps its factors.
+//! Multiplying gives a `Product`; adding a `Product` to anything gives a `Value` through one
+//! fused multiply–add. The source still reads `k0 + k1 * c2`. Where nothing is fused, every
+//! operation is the plain one in the order written, so the results are the same bits as ordinary
+//! arithmetic on `T`. That is so on targets without the instruction, in builds without `std`
+//! (`core` has no `mul_add`, and a library's would be done in software), and for scalars other
+//! than `f64` and `f32` (dual numbers, say).
 //!
 //! ```
 //! use dh_model::fused::Value;
