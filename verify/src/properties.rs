@@ -4,6 +4,7 @@
 
 use dh_codegen::SymbolicModel;
 use dh_model::nalgebra::{DMatrix, DVector, Matrix4, SVector};
+use dh_model::numeric::lagrangian::five_point;
 use dh_model::{NumericModel, Robot};
 
 /// A robot's generated functions over `f64` slices: the IR evaluator of any spec, or the
@@ -149,11 +150,6 @@ fn unit(n: usize, i: usize) -> Vec<f64> {
     let mut e = vec![0.0; n];
     e[i] = 1.0;
     e
-}
-
-/// Five-point central difference of `f` at 0.
-fn five_point(f: impl Fn(f64) -> f64, h: f64) -> f64 {
-    (-f(2.0 * h) + 8.0 * f(h) - 8.0 * f(-h) + f(-2.0 * h)) / (12.0 * h)
 }
 
 /// The failures found at one state, each saying which property broke and by how much.

@@ -22,7 +22,9 @@ pub const STENCIL_STEP: f64 = 1e-3;
 /// The step of the central difference in the joint velocities (exact for a quadratic).
 pub const VELOCITY_STEP: f64 = 1.0;
 
-fn five_point(f: impl Fn(f64) -> f64, h: f64) -> f64 {
+/// `f'(0)` by the five-point central difference with step `h`: error `h⁴ f⁽⁵⁾ / 30` plus
+/// rounding of about `ε |f| / h`.
+pub fn five_point(f: impl Fn(f64) -> f64, h: f64) -> f64 {
     (-f(2.0 * h) + 8.0 * f(h) - 8.0 * f(-h) + f(-2.0 * h)) / (12.0 * h)
 }
 
