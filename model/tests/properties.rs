@@ -5,6 +5,7 @@
 use dh_model::NumericModel;
 use dh_model::arbitrary::robot_and_state;
 use dh_model::nalgebra::{DMatrix, DVector};
+use dh_model::numeric::lagrangian::five_point;
 use proptest::prelude::*;
 
 fn max_abs(m: &DMatrix<f64>) -> f64 {
@@ -103,8 +104,7 @@ proptest! {
         for i in 0..q.len() {
             let mut e = vec![0.0; q.len()];
             e[i] = 1.0;
-            let u = |s: f64| model.potential_energy(&shifted(&q, &e, s));
-            let du = (-u(2.0 * h) + 8.0 * u(h) - 8.0 * u(-h) + u(-2.0 * h)) / (12.0 * h);
+            let du = five_point(|s| model.potential_energy(&shifted(&q, &e, s)), h);
             prop_assert!((du - g[i]).abs() <= 1e-8 * vmax(&g).max(1e-6), "dU/dq{i} = {du} vs G = {g}");
         }
     }
