@@ -63,7 +63,7 @@ pub fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
     let mut fast = true;
     for a in angles {
         // False for a NaN, so NaN and the infinities take the slow path.
-        fast &= abs(a) <= FAST_PATH_LIMIT;
+        fast &= a.abs() <= FAST_PATH_LIMIT;
     }
     if !fast {
         return angles.map(ComplexField::sin_cos);
@@ -83,19 +83,6 @@ pub fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
     {
         angles.map(kernel)
     }
-}
-
-const SIGN: u64 = 1 << 63;
-
-fn abs(x: f64) -> f64 {
-    f64::from_bits(x.to_bits() & !SIGN)
-}
-
-// On x86-64 the SSE2 lanes are used; the scalar kernel stays as their reference in the tests.
-#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
-#[inline(always)]
-fn with_sign_of(magnitude: f64, sign: f64) -> f64 {
-    f64::from_bits((magnitude.to_bits() & !SIGN) | (sign.to_bits() & SIGN))
 }
 
 // The constants below are fdlibm's (e_rem_pio2.c, k_sin.c, k_cos.c), under its notice:
@@ -143,7 +130,7 @@ fn kernel(x: f64) -> (f64, f64) {
     // The sine polynomial by Estrin's scheme (a shorter dependency chain than Horner's).
     let sp = (S1 + z * S2) + w * ((S3 + z * S4) + w * (S5 + z * S6));
     // sin r has the sign of r on [-π/4, π/4]; setting it keeps sin(−0) = −0.
-    let sin_r = with_sign_of(r + (z * r) * sp, r);
+    let sin_r = (r + (z * r) * sp).copysign(r);
     // The cosine as fdlibm writes it, 1 − z/2 split so its rounding error is carried.
     let cp = z * (C1 + z * (C2 + z * C3)) + (w * w) * (C4 + z * (C5 + z * C6));
     let hz = 0.5 * z;
