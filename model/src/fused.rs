@@ -343,12 +343,7 @@ mod tests {
 
     fn numbers() -> impl Iterator<Item = f64> {
         let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-        core::iter::repeat_with(move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 8.0
-        })
+        core::iter::repeat_with(move || (crate::trig::tests::uniform(&mut x) - 0.5) * 8.0)
     }
 
     fn same(x: f64, y: f64) -> bool {

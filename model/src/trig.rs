@@ -308,11 +308,11 @@ mod avx2 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    /// A deterministic uniform number in [0, 1) (xorshift).
-    fn uniform(state: &mut u64) -> f64 {
+    /// A deterministic uniform number in [0, 1) (xorshift); the crate's other tests draw from it too.
+    pub(crate) fn uniform(state: &mut u64) -> f64 {
         *state ^= *state << 13;
         *state ^= *state >> 7;
         *state ^= *state << 17;
