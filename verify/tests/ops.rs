@@ -1,7 +1,9 @@
-//! `ops` counts what the emitted code computes: checked against the text of the expansion.
+//! `ops` counts what the emitted code computes: checked against the text of each bundled
+//! robot's expansion.
 
 use dh_codegen::{Generated, expand_pretty};
 use dh_model::RobotSpec;
+use dh_verify::review::{BUNDLED, method};
 
 /// The sines and cosines a method's text computes: two for each angle of a batched
 /// `sin_cos([..])` (both are computed, used or not) or a `.sin_cos()`, one for `.sin()` or `.cos()`.
@@ -19,19 +21,15 @@ fn trig_in(body: &str) -> usize {
 
 #[test]
 fn trig_counts_match_the_emitted_text() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../generated/robots");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let mut checked = 0;
-    for entry in std::fs::read_dir(dir).expect("the bundled specs") {
-        let path = entry.expect("a directory entry").path();
-        let spec = RobotSpec::from_toml_file(&path).expect("a valid bundled spec");
-        let text = expand_pretty(&spec, "Robot");
+    for (stem, ty) in BUNDLED {
+        let spec =
+            RobotSpec::from_toml_file(root.join(format!("generated/robots/{stem}.toml"))).unwrap();
+        let text = expand_pretty(&spec, ty);
         for (name, ops) in Generated::new(&spec).op_counts() {
-            let start = text
-                .find(&format!("fn {name}<"))
-                .unwrap_or_else(|| panic!("{}: no method {name}", path.display()));
-            let body = &text[start..];
-            let body = &body[..body[1..].find("\n    fn ").map_or(body.len(), |e| e + 1)];
-            assert_eq!(ops.trig, trig_in(body), "{}: {name}", path.display());
+            let body = method(&text, name).unwrap_or_else(|| panic!("{stem}: no method {name}"));
+            assert_eq!(ops.trig, trig_in(&body), "{stem}: {name}");
             checked += 1;
         }
     }
