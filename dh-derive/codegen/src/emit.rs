@@ -241,12 +241,12 @@ impl<'g> Emitter<'g> {
 
     /// A node as a `Value`: `x.value()` where its expression is a `Product`.
     fn value_operand(&mut self, id: Id, at_least: Prec) -> TokenStream {
-        match self.operand_kind(id, at_least) {
-            (tokens, Kind::Value) => tokens,
-            (_, Kind::Product) => {
-                let tokens = self.operand(id, Prec::Atom);
-                quote!(#tokens.value())
-            }
+        let (tokens, prec, kind) = self.expr(id);
+        match kind {
+            Kind::Value if prec < at_least => quote!((#tokens)),
+            Kind::Value => tokens,
+            Kind::Product if prec < Prec::Atom => quote!((#tokens).value()),
+            Kind::Product => quote!(#tokens.value()),
         }
     }
 
@@ -295,33 +295,27 @@ impl<'g> Emitter<'g> {
             Node::Sum { terms, constant } => {
                 // The negation of a sum written here is that sum with its signs turned:
                 // `c5 * c23 - s5 * x10`, not `-(s5 * x10 - c5 * c23)`.
-                let (terms, constant) = match terms.as_slice() {
-                    [(t, c)]
-                        if c.get() == -1.0
-                            && constant.get() == 0.0
-                            && !self.names.contains_key(t) =>
-                    {
-                        match self.graph.node(*t) {
-                            Node::Sum {
-                                terms: inner,
-                                constant: k,
-                            } => (
-                                inner
-                                    .iter()
-                                    .map(|&(x, c)| (x, Num::new(-c.get())))
-                                    .collect(),
-                                Num::new(-k.get()),
-                            ),
-                            _ => (terms, constant),
-                        }
-                    }
+                let (t, factor) = self.graph.scaled_term(id);
+                let (terms, constant) = match self.graph.node(t) {
+                    Node::Sum {
+                        terms: inner,
+                        constant: k,
+                    } if t != id && factor == -1.0 && !self.names.contains_key(&t) => (
+                        inner
+                            .iter()
+                            .map(|&(x, c)| (x, Num::new(-c.get())))
+                            .collect(),
+                        Num::new(-k.get()),
+                    ),
                     _ => (terms, constant),
                 };
                 let ordered = self.sum_order(&terms);
                 let mut out: Option<TokenStream> = None;
                 let k = constant.get();
-                // One term and no constant adds nothing: the kind is the term's.
+                // One term and no constant adds nothing: the kind is the term's. Any
+                // addition makes a `Value`.
                 let mut kind = Kind::Value;
+                let single = terms.len() == 1 && k == 0.0;
                 for (i, (t, c, _)) in ordered.into_iter().enumerate() {
                     let magnitude = c.abs();
                     let term = if magnitude == 1.0 {
@@ -331,13 +325,17 @@ impl<'g> Emitter<'g> {
                         } else {
                             Prec::Mul
                         };
-                        let (tokens, k) = self.operand_kind(t, at);
-                        kind = k;
+                        let (tokens, term_kind) = self.operand_kind(t, at);
+                        if single {
+                            kind = term_kind;
+                        }
                         tokens
                     } else {
                         let k = self.constant_ident(magnitude);
                         let x = self.operand(t, Prec::Atom);
-                        kind = Kind::Product;
+                        if single {
+                            kind = Kind::Product;
+                        }
                         quote!(#k * #x)
                     };
                     out = Some(match (out, c < 0.0) {
@@ -357,11 +355,7 @@ impl<'g> Emitter<'g> {
                         });
                     }
                 }
-                let out = out.expect("a sum has terms");
-                if terms.len() > 1 || k != 0.0 {
-                    kind = Kind::Value;
-                }
-                (out, Prec::Add, kind)
+                (out.expect("a sum has terms"), Prec::Add, kind)
             }
         }
     }
@@ -524,7 +518,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
     }
 
     // Every angle whose sine or cosine is used, in order of first use. They are evaluated
-    // together by one `::dh_model::trig::sin_cos` call, after the statements their angles
+    // together by one `::dh_model::fused::sin_cos` call, after the statements their angles
     // need (angle sums, never anything trigonometric) and before everything else.
     let mut angles: Vec<Id> = Vec::new();
     for &id in &nodes {

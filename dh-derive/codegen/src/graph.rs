@@ -231,7 +231,7 @@ impl Graph {
 
     /// A scaled term `k * t` (the negation of a sum, say) as `(t, k)`; any other node as
     /// `(id, 1)`.
-    fn scaled_term(&self, id: Id) -> (Id, f64) {
+    pub(crate) fn scaled_term(&self, id: Id) -> (Id, f64) {
         match self.node(id) {
             Node::Sum { terms, constant } if terms.len() == 1 && constant.get() == 0.0 => {
                 (terms[0].0, terms[0].1.get())
