@@ -4,6 +4,8 @@
 //! `cargo bench -p dh-verify --bench dynamics`; compare with Pinocchio only as ratios within one
 //! run on one machine (docs/performance.md).
 
+mod common;
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -13,17 +15,11 @@ use dh_model::{NumericModel, Robot};
 
 const STATES: usize = 256;
 
-/// A small deterministic generator (xorshift), so every run times the same states.
+/// The states timed, the same in every run.
 fn states<const N: usize>() -> Vec<[SVector<f64, N>; 3]> {
     let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut next = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-    };
     (0..STATES)
-        .map(|_| [(); 3].map(|_| SVector::<f64, N>::from_fn(|_, _| next())))
+        .map(|_| [(); 3].map(|_| SVector::<f64, N>::from_fn(|_, _| common::uniform(&mut x))))
         .collect()
 }
 

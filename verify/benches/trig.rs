@@ -3,6 +3,8 @@
 //!
 //! `cargo bench -p dh-verify --bench trig`.
 
+mod common;
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -12,14 +14,7 @@ const STATES: usize = 256;
 fn angles<const K: usize>() -> Vec<[f64; K]> {
     let mut x: u64 = 0x2545_F491_4F6C_DD1D;
     (0..STATES)
-        .map(|_| {
-            core::array::from_fn(|_| {
-                x ^= x << 13;
-                x ^= x >> 7;
-                x ^= x << 17;
-                (x >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-            })
-        })
+        .map(|_| core::array::from_fn(|_| common::uniform(&mut x)))
         .collect()
 }
 
