@@ -19,9 +19,13 @@
 //! angle of the call goes to [`ComplexField::sin_cos`]: nothing is reduced carelessly and no
 //! input gives a silently wrong result.
 //!
-//! The kernel uses only IEEE-754 additions, multiplications and bit operations (no fused
-//! multiply-add), the SSE2 lanes the same operations in the same order as the scalar version, so
-//! its results are the same bits on every platform and with every `target-cpu`.
+//! The kernel uses only IEEE-754 additions, multiplications, fused multiply–adds and bit
+//! operations. A multiply–add is fused where the build targets x86-64 processors with FMA
+//! (`-C target-cpu=native` on most since 2013): one rounding instead of two, and a shorter chain
+//! of dependent operations, which matters because every generated function waits for its sines
+//! before anything else. Elsewhere it is a multiplication and an addition. The SIMD lanes run
+//! the same operations in the same order as the scalar kernel, so within one build every lane
+//! gives the scalar kernel's bits, and every build without FMA gives the same bits.
 
 // The kernel's constants are written with fdlibm's digits, so they can be checked against it;
 // each parses to the same f64 as its shortest form.
@@ -115,27 +119,54 @@ const C4: f64 = -2.755_731_435_139_066_330_35e-07;
 const C5: f64 = 2.087_572_321_298_174_827_90e-09;
 const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 
+/// `a * b + c`: one fused multiply–add where the build targets processors with FMA, else a
+/// multiplication and an addition. The SIMD kernels' `madd` is the same choice, lane by lane.
+#[cfg_attr(all(target_arch = "x86_64", not(test)), allow(dead_code))]
+#[inline(always)]
+fn madd(a: f64, b: f64, c: f64) -> f64 {
+    #[cfg(all(target_arch = "x86_64", target_feature = "fma"))]
+    {
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
+        // SAFETY: the crate is being built for processors with FMA; no memory is touched.
+        unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c))) }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "fma")))]
+    {
+        a * b + c
+    }
+}
+
 /// sin and cos of `x`, `|x| ≤ FAST_PATH_LIMIT`, without branches.
 #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 #[inline(always)]
 fn kernel(x: f64) -> (f64, f64) {
     // x = n π/2 + r, |r| ≤ π/4 (a little more at ties, which the polynomials still cover).
-    let t = x * INV_PIO2 + TO_INT;
+    let t = madd(x, INV_PIO2, TO_INT);
     let n = t - TO_INT;
     let quadrant = t.to_bits();
-    let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_2T;
+    let r = madd(n, -PIO2_2T, madd(n, -PIO2_2, madd(n, -PIO2_1, x)));
 
     let z = r * r;
     let w = z * z;
-    // The sine polynomial by Estrin's scheme (a shorter dependency chain than Horner's).
-    let sp = (S1 + z * S2) + w * ((S3 + z * S4) + w * (S5 + z * S6));
+    // The sine polynomial by Estrin's scheme (a shorter dependency chain than Horner's):
+    // (S1 + z S2) + w ((S3 + z S4) + w (S5 + z S6)).
+    let sp = madd(
+        w,
+        madd(w, madd(z, S6, S5), madd(z, S4, S3)),
+        madd(z, S2, S1),
+    );
     // sin r has the sign of r on [-π/4, π/4]; setting it keeps sin(−0) = −0.
-    let sin_r = (r + (z * r) * sp).copysign(r);
-    // The cosine as fdlibm writes it, 1 − z/2 split so its rounding error is carried.
-    let cp = z * (C1 + z * (C2 + z * C3)) + (w * w) * (C4 + z * (C5 + z * C6));
+    let sin_r = madd(z * r, sp, r).copysign(r);
+    // The cosine as fdlibm writes it, 1 − z/2 split so its rounding error is carried:
+    // z (C1 + z (C2 + z C3)) + w² (C4 + z (C5 + z C6)).
+    let cp = madd(
+        w * w,
+        madd(z, madd(z, C6, C5), C4),
+        z * madd(z, madd(z, C3, C2), C1),
+    );
     let hz = 0.5 * z;
     let one_minus_hz = 1.0 - hz;
-    let cos_r = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * cp);
+    let cos_r = one_minus_hz + madd(z, cp, (1.0 - one_minus_hz) - hz);
 
     // Quadrant n mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s).
     let odd = quadrant & 1 != 0;
@@ -166,42 +197,29 @@ macro_rules! simd_kernel {
             };
             unsafe {
                 let k = |v: f64| set1_pd(v);
-                let t = add_pd(mul_pd(x, k(INV_PIO2)), k(TO_INT));
+                let t = madd(x, k(INV_PIO2), k(TO_INT));
                 let n = sub_pd(t, k(TO_INT));
                 let quadrant = castpd_si(t);
-                let r = sub_pd(
-                    sub_pd(sub_pd(x, mul_pd(n, k(PIO2_1))), mul_pd(n, k(PIO2_2))),
-                    mul_pd(n, k(PIO2_2T)),
-                );
+                let r = madd(n, k(-PIO2_2T), madd(n, k(-PIO2_2), madd(n, k(-PIO2_1), x)));
                 let z = mul_pd(r, r);
                 let w = mul_pd(z, z);
-                let sp = add_pd(
-                    add_pd(k(S1), mul_pd(z, k(S2))),
-                    mul_pd(
-                        w,
-                        add_pd(
-                            add_pd(k(S3), mul_pd(z, k(S4))),
-                            mul_pd(w, add_pd(k(S5), mul_pd(z, k(S6)))),
-                        ),
-                    ),
+                let sp = madd(
+                    w,
+                    madd(w, madd(z, k(S6), k(S5)), madd(z, k(S4), k(S3))),
+                    madd(z, k(S2), k(S1)),
                 );
                 let sign = castsi_pd(set1_epi64x(i64::MIN));
-                let sin_r = or_pd(
-                    andnot_pd(sign, add_pd(r, mul_pd(mul_pd(z, r), sp))),
-                    and_pd(sign, r),
-                );
-                let cp = add_pd(
-                    mul_pd(z, add_pd(k(C1), mul_pd(z, add_pd(k(C2), mul_pd(z, k(C3)))))),
-                    mul_pd(
-                        mul_pd(w, w),
-                        add_pd(k(C4), mul_pd(z, add_pd(k(C5), mul_pd(z, k(C6))))),
-                    ),
+                let sin_r = or_pd(andnot_pd(sign, madd(mul_pd(z, r), sp, r)), and_pd(sign, r));
+                let cp = madd(
+                    mul_pd(w, w),
+                    madd(z, madd(z, k(C6), k(C5)), k(C4)),
+                    mul_pd(z, madd(z, madd(z, k(C3), k(C2)), k(C1))),
                 );
                 let hz = mul_pd(k(0.5), z);
                 let one_minus_hz = sub_pd(k(1.0), hz);
                 let cos_r = add_pd(
                     one_minus_hz,
-                    add_pd(sub_pd(sub_pd(k(1.0), one_minus_hz), hz), mul_pd(z, cp)),
+                    madd(z, cp, sub_pd(sub_pd(k(1.0), one_minus_hz), hz)),
                 );
                 let one = set1_epi64x(1);
                 let two = set1_epi64x(2);
@@ -228,6 +246,24 @@ mod sse2 {
         _mm_setzero_si128 as setzero_si, _mm_slli_epi64 as slli_epi64, _mm_sub_epi64 as sub_epi64,
         _mm_sub_pd as sub_pd, _mm_unpackhi_pd, _mm_xor_pd as xor_pd,
     };
+
+    /// `a * b + c` in each lane: fused where the build targets processors with FMA.
+    ///
+    /// # Safety
+    /// Needs SSE2, and FMA where the build targets it.
+    #[inline(always)]
+    unsafe fn madd(a: V, b: V, c: V) -> V {
+        #[cfg(target_feature = "fma")]
+        // SAFETY: the crate is being built for processors with FMA.
+        unsafe {
+            core::arch::x86_64::_mm_fmadd_pd(a, b, c)
+        }
+        #[cfg(not(target_feature = "fma"))]
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe {
+            add_pd(mul_pd(a, b), c)
+        }
+    }
 
     simd_kernel!();
 
@@ -273,6 +309,24 @@ mod avx2 {
         _mm256_slli_epi64 as slli_epi64, _mm256_storeu_pd, _mm256_sub_epi64 as sub_epi64,
         _mm256_sub_pd as sub_pd, _mm256_xor_pd as xor_pd,
     };
+
+    /// `a * b + c` in each lane: fused where the build targets processors with FMA.
+    ///
+    /// # Safety
+    /// Needs AVX2, and FMA where the build targets it.
+    #[inline(always)]
+    unsafe fn madd(a: V, b: V, c: V) -> V {
+        #[cfg(target_feature = "fma")]
+        // SAFETY: the crate is being built for processors with FMA; the caller guarantees AVX.
+        unsafe {
+            core::arch::x86_64::_mm256_fmadd_pd(a, b, c)
+        }
+        #[cfg(not(target_feature = "fma"))]
+        // SAFETY: the caller guarantees AVX2.
+        unsafe {
+            add_pd(mul_pd(a, b), c)
+        }
+    }
 
     simd_kernel!();
 
@@ -414,6 +468,26 @@ pub(crate) mod tests {
             // SAFETY: as above.
             assert_kernel_bits(&six, &unsafe { avx2::sin_cos(six) });
         }
+    }
+
+    /// `madd` is the build's choice: fused exactly where the build targets FMA.
+    #[test]
+    fn madd_fuses_where_the_build_has_fma() {
+        let fused = cfg!(all(target_arch = "x86_64", target_feature = "fma"));
+        let mut state: u64 = 0x6A09_E667_F3BC_C909;
+        let mut differ = 0;
+        for _ in 0..10_000 {
+            let (a, b, c) = (
+                uniform(&mut state) - 0.5,
+                uniform(&mut state) * 3.0,
+                uniform(&mut state) - 0.5,
+            );
+            let expected = if fused { a.mul_add(b, c) } else { a * b + c };
+            assert_eq!(madd(a, b, c).to_bits(), expected.to_bits());
+            differ += usize::from(a.mul_add(b, c) != a * b + c);
+        }
+        // Inputs where fusing changes the result, so the check above tells the two apart.
+        assert!(differ > 100, "{differ}");
     }
 
     #[test]
