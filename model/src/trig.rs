@@ -158,15 +158,16 @@ fn kernel(x: f64) -> (f64, f64) {
     // sin r has the sign of r on [-π/4, π/4]; setting it keeps sin(−0) = −0.
     let sin_r = madd(z * r, sp, r).copysign(r);
     // The cosine as fdlibm writes it, 1 − z/2 split so its rounding error is carried:
-    // z (C1 + z (C2 + z C3)) + w² (C4 + z (C5 + z C6)).
-    let cp = madd(
+    // (1 − z/2) + (e + w Pc), with e the rounding error of 1 − z/2 (exact, as 1 − (1 − z/2)
+    // and z/2 are) and Pc = C1 + z C2 + … + z⁵ C6 by Estrin's scheme.
+    let one_minus_hz = madd(-0.5, z, 1.0);
+    let e = madd(-0.5, z, 1.0 - one_minus_hz);
+    let pc = madd(
         w * w,
-        madd(z, madd(z, C6, C5), C4),
-        z * madd(z, madd(z, C3, C2), C1),
+        madd(z, C6, C5),
+        madd(w, madd(z, C4, C3), madd(z, C2, C1)),
     );
-    let hz = 0.5 * z;
-    let one_minus_hz = 1.0 - hz;
-    let cos_r = one_minus_hz + madd(z, cp, (1.0 - one_minus_hz) - hz);
+    let cos_r = one_minus_hz + madd(w, pc, e);
 
     // Quadrant n mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s).
     let odd = quadrant & 1 != 0;
@@ -210,17 +211,14 @@ macro_rules! simd_kernel {
                 );
                 let sign = castsi_pd(set1_epi64x(i64::MIN));
                 let sin_r = or_pd(andnot_pd(sign, madd(mul_pd(z, r), sp, r)), and_pd(sign, r));
-                let cp = madd(
+                let one_minus_hz = madd(k(-0.5), z, k(1.0));
+                let e = madd(k(-0.5), z, sub_pd(k(1.0), one_minus_hz));
+                let pc = madd(
                     mul_pd(w, w),
-                    madd(z, madd(z, k(C6), k(C5)), k(C4)),
-                    mul_pd(z, madd(z, madd(z, k(C3), k(C2)), k(C1))),
+                    madd(z, k(C6), k(C5)),
+                    madd(w, madd(z, k(C4), k(C3)), madd(z, k(C2), k(C1))),
                 );
-                let hz = mul_pd(k(0.5), z);
-                let one_minus_hz = sub_pd(k(1.0), hz);
-                let cos_r = add_pd(
-                    one_minus_hz,
-                    madd(z, cp, sub_pd(sub_pd(k(1.0), one_minus_hz), hz)),
-                );
+                let cos_r = add_pd(one_minus_hz, madd(w, pc, e));
                 let one = set1_epi64x(1);
                 let two = set1_epi64x(2);
                 // All ones in the lanes of an odd quadrant.
