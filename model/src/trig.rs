@@ -70,6 +70,9 @@ pub fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
         fast &= a.abs() <= FAST_PATH_LIMIT;
     }
     if !fast {
+        // Marked cold, the calls' register saves go here rather than around the kernel, where
+        // they delayed the first use of its results.
+        core::hint::cold_path();
         return angles.map(ComplexField::sin_cos);
     }
     #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
