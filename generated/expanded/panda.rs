@@ -205,75 +205,87 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let q7 = Value(q[6]);
-        let k0: Value<Real> = Value::constant(0.316);
-        let k1: Value<Real> = Value::constant(0.384);
-        let k2: Value<Real> = Value::constant(0.0825);
-        let k3: Value<Real> = Value::constant(0.088);
-        let k4: Value<Real> = Value::constant(0.107);
-        let k5: Value<Real> = Value::constant(0.333);
-        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-            q7,
-        ]);
-        let x1 = c1 * c2;
-        let x2 = c1 * s2;
-        let x3 = c2 * s1;
-        let x4 = s1 * s2;
-        let x5 = c3 * x1 - s1 * s3;
-        let x6 = c3 * s1 + s3 * x1;
-        let x7 = c1 * s3 + c3 * x3;
-        let x8 = s3 * x3 - c1 * c3;
-        let x9 = c3 * s2;
-        let x10 = s2 * s3;
-        let x11 = s4 * x2 + c4 * x5;
-        let x12 = s4 * x5 - c4 * x2;
-        let x13 = s4 * x4 + c4 * x7;
-        let x14 = s4 * x7 - c4 * x4;
-        let x15 = c4 * x9 - c2 * s4;
-        let x16 = c2 * c4 + s4 * x9;
-        let x17 = c5 * x11 - s5 * x6;
-        let x18 = c5 * x6 + s5 * x11;
-        let x19 = c5 * x13 - s5 * x8;
-        let x20 = c5 * x8 + s5 * x13;
-        let x21 = c5 * x15 - s5 * x10;
-        let x22 = c5 * x10 + s5 * x15;
-        let x23 = c6 * x17 - s6 * x12;
-        let x24 = c6 * x12 + s6 * x17;
-        let x25 = c6 * x19 - s6 * x14;
-        let x26 = c6 * x14 + s6 * x19;
-        let x27 = c6 * x21 - s6 * x16;
-        let x28 = c6 * x16 + s6 * x21;
-        ::dh_model::nalgebra::Matrix4::new(
-            (s7 * x18 + c7 * x23).get(),
-            (c7 * x18 - s7 * x23).get(),
-            x24.get(),
-            (k0 * x2 - k1 * x12 + k2 * (x5 - x11) + k3 * x23 + k4 * x24).get(),
-            (s7 * x20 + c7 * x25).get(),
-            (c7 * x20 - s7 * x25).get(),
-            x26.get(),
-            (k0 * x4 - k1 * x14 + k2 * (x7 - x13) + k3 * x25 + k4 * x26).get(),
-            (-s7 * x22 - c7 * x27).get(),
-            (s7 * x27 - c7 * x22).get(),
-            (-x28).get(),
-            (k0 * c2 + k5 + k1 * x16 - k2 * (x9 - x15) - k3 * x27 - k4 * x28).get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::one::<Real>(),
-        )
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> ::dh_model::nalgebra::Matrix4<Real> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let k0: Value<Real, F> = Value::constant(0.316);
+            let k1: Value<Real, F> = Value::constant(0.384);
+            let k2: Value<Real, F> = Value::constant(0.0825);
+            let k3: Value<Real, F> = Value::constant(0.088);
+            let k4: Value<Real, F> = Value::constant(0.107);
+            let k5: Value<Real, F> = Value::constant(0.333);
+            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = c1 * c2;
+            let x2 = c1 * s2;
+            let x3 = c2 * s1;
+            let x4 = s1 * s2;
+            let x5 = c3 * x1 - s1 * s3;
+            let x6 = c3 * s1 + s3 * x1;
+            let x7 = c1 * s3 + c3 * x3;
+            let x8 = s3 * x3 - c1 * c3;
+            let x9 = c3 * s2;
+            let x10 = s2 * s3;
+            let x11 = s4 * x2 + c4 * x5;
+            let x12 = s4 * x5 - c4 * x2;
+            let x13 = s4 * x4 + c4 * x7;
+            let x14 = s4 * x7 - c4 * x4;
+            let x15 = c4 * x9 - c2 * s4;
+            let x16 = c2 * c4 + s4 * x9;
+            let x17 = c5 * x11 - s5 * x6;
+            let x18 = c5 * x6 + s5 * x11;
+            let x19 = c5 * x13 - s5 * x8;
+            let x20 = c5 * x8 + s5 * x13;
+            let x21 = c5 * x15 - s5 * x10;
+            let x22 = c5 * x10 + s5 * x15;
+            let x23 = c6 * x17 - s6 * x12;
+            let x24 = c6 * x12 + s6 * x17;
+            let x25 = c6 * x19 - s6 * x14;
+            let x26 = c6 * x14 + s6 * x19;
+            let x27 = c6 * x21 - s6 * x16;
+            let x28 = c6 * x16 + s6 * x21;
+            ::dh_model::nalgebra::Matrix4::new(
+                (s7 * x18 + c7 * x23).get(),
+                (c7 * x18 - s7 * x23).get(),
+                x24.get(),
+                (k0 * x2 - k1 * x12 + k2 * (x5 - x11) + k3 * x23 + k4 * x24).get(),
+                (s7 * x20 + c7 * x25).get(),
+                (c7 * x20 - s7 * x25).get(),
+                x26.get(),
+                (k0 * x4 - k1 * x14 + k2 * (x7 - x13) + k3 * x25 + k4 * x26).get(),
+                (-s7 * x22 - c7 * x27).get(),
+                (s7 * x27 - c7 * x22).get(),
+                (-x28).get(),
+                (k0 * c2 + k5 + k1 * x16 - k2 * (x9 - x15) - k3 * x27 - k4 * x28).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 45 additions, 83 multiplications, 0 divisions, 0 square roots, 14 sines and cosines.
     #[inline]
@@ -281,194 +293,206 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 7] {
-        use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let q7 = Value(q[6]);
-        let k0: Value<Real> = Value::constant(0.316);
-        let k1: Value<Real> = Value::constant(0.0825);
-        let k2: Value<Real> = Value::constant(0.333);
-        let k3: Value<Real> = Value::constant(0.384);
-        let k4: Value<Real> = Value::constant(0.088);
-        let k5: Value<Real> = Value::constant(0.107);
-        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-            q7,
-        ]);
-        let x1 = -s1;
-        let x2 = c1 * c2;
-        let x3 = c1 * s2;
-        let x4 = c2 * s1;
-        let x5 = s1 * s2;
-        let x6 = c3 * x2 - s1 * s3;
-        let x7 = c3 * s1 + s3 * x2;
-        let x8 = c1 * s3 + c3 * x4;
-        let x9 = s3 * x4 - c1 * c3;
-        let x10 = c3 * s2;
-        let x11 = s2 * s3;
-        let x12 = k0 * x3 + k1 * x6;
-        let x13 = k0 * x5 + k1 * x8;
-        let x14 = k0 * c2 + k2 - k1 * x10;
-        let x15 = s4 * x3 + c4 * x6;
-        let x16 = s4 * x6 - c4 * x3;
-        let x17 = -x16;
-        let x18 = s4 * x5 + c4 * x8;
-        let x19 = s4 * x8 - c4 * x5;
-        let x20 = -x19;
-        let x21 = c4 * x10 - c2 * s4;
-        let x22 = c2 * c4 + s4 * x10;
-        let x23 = x12 - k1 * x15 - k3 * x16;
-        let x24 = x13 - k1 * x18 - k3 * x19;
-        let x25 = x14 + k1 * x21 + k3 * x22;
-        let x26 = c5 * x15 - s5 * x7;
-        let x27 = c5 * x7 + s5 * x15;
-        let x28 = c5 * x18 - s5 * x9;
-        let x29 = c5 * x9 + s5 * x18;
-        let x30 = c5 * x21 - s5 * x11;
-        let x31 = c5 * x11 + s5 * x21;
-        let x32 = c6 * x26 - s6 * x16;
-        let x33 = c6 * x16 + s6 * x26;
-        let x34 = c6 * x28 - s6 * x19;
-        let x35 = c6 * x19 + s6 * x28;
-        let x36 = c6 * x30 - s6 * x22;
-        let x37 = c6 * x22 + s6 * x30;
-        [
-            ::dh_model::nalgebra::Matrix4::new(
-                c1.get(),
-                x1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                s1.get(),
-                c1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                k2.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x2.get(),
-                (-x3).get(),
-                x1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x4.get(),
-                (-x5).get(),
-                c1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (-s2).get(),
-                (-c2).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                k2.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x6.get(),
-                (-x7).get(),
-                x3.get(),
-                (k0 * x3).get(),
-                x8.get(),
-                (-x9).get(),
-                x5.get(),
-                (k0 * x5).get(),
-                (-x10).get(),
-                x11.get(),
-                c2.get(),
-                (k0 * c2 + k2).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x15.get(),
-                x17.get(),
-                x7.get(),
-                x12.get(),
-                x18.get(),
-                x20.get(),
-                x9.get(),
-                x13.get(),
-                (-x21).get(),
-                x22.get(),
-                (-x11).get(),
-                x14.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x26.get(),
-                (-x27).get(),
-                x17.get(),
-                x23.get(),
-                x28.get(),
-                (-x29).get(),
-                x20.get(),
-                x24.get(),
-                (-x30).get(),
-                x31.get(),
-                x22.get(),
-                x25.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x32.get(),
-                (-x33).get(),
-                x27.get(),
-                x23.get(),
-                x34.get(),
-                (-x35).get(),
-                x29.get(),
-                x24.get(),
-                (-x36).get(),
-                x37.get(),
-                (-x31).get(),
-                x25.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                (s7 * x27 + c7 * x32).get(),
-                (c7 * x27 - s7 * x32).get(),
-                x33.get(),
-                (x23 + k4 * x32 + k5 * x33).get(),
-                (s7 * x29 + c7 * x34).get(),
-                (c7 * x29 - s7 * x34).get(),
-                x35.get(),
-                (x24 + k4 * x34 + k5 * x35).get(),
-                (-s7 * x31 - c7 * x36).get(),
-                (s7 * x36 - c7 * x31).get(),
-                (-x37).get(),
-                (x25 - k4 * x36 - k5 * x37).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-        ]
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> [::dh_model::nalgebra::Matrix4<Real>; 7] {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let k0: Value<Real, F> = Value::constant(0.316);
+            let k1: Value<Real, F> = Value::constant(0.0825);
+            let k2: Value<Real, F> = Value::constant(0.333);
+            let k3: Value<Real, F> = Value::constant(0.384);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.107);
+            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = -s1;
+            let x2 = c1 * c2;
+            let x3 = c1 * s2;
+            let x4 = c2 * s1;
+            let x5 = s1 * s2;
+            let x6 = c3 * x2 - s1 * s3;
+            let x7 = c3 * s1 + s3 * x2;
+            let x8 = c1 * s3 + c3 * x4;
+            let x9 = s3 * x4 - c1 * c3;
+            let x10 = c3 * s2;
+            let x11 = s2 * s3;
+            let x12 = k0 * x3 + k1 * x6;
+            let x13 = k0 * x5 + k1 * x8;
+            let x14 = k0 * c2 + k2 - k1 * x10;
+            let x15 = s4 * x3 + c4 * x6;
+            let x16 = s4 * x6 - c4 * x3;
+            let x17 = -x16;
+            let x18 = s4 * x5 + c4 * x8;
+            let x19 = s4 * x8 - c4 * x5;
+            let x20 = -x19;
+            let x21 = c4 * x10 - c2 * s4;
+            let x22 = c2 * c4 + s4 * x10;
+            let x23 = x12 - k1 * x15 - k3 * x16;
+            let x24 = x13 - k1 * x18 - k3 * x19;
+            let x25 = x14 + k1 * x21 + k3 * x22;
+            let x26 = c5 * x15 - s5 * x7;
+            let x27 = c5 * x7 + s5 * x15;
+            let x28 = c5 * x18 - s5 * x9;
+            let x29 = c5 * x9 + s5 * x18;
+            let x30 = c5 * x21 - s5 * x11;
+            let x31 = c5 * x11 + s5 * x21;
+            let x32 = c6 * x26 - s6 * x16;
+            let x33 = c6 * x16 + s6 * x26;
+            let x34 = c6 * x28 - s6 * x19;
+            let x35 = c6 * x19 + s6 * x28;
+            let x36 = c6 * x30 - s6 * x22;
+            let x37 = c6 * x22 + s6 * x30;
+            [
+                ::dh_model::nalgebra::Matrix4::new(
+                    c1.get(),
+                    x1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    s1.get(),
+                    c1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    k2.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x2.get(),
+                    (-x3).get(),
+                    x1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x4.get(),
+                    (-x5).get(),
+                    c1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-s2).get(),
+                    (-c2).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    k2.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x6.get(),
+                    (-x7).get(),
+                    x3.get(),
+                    (k0 * x3).get(),
+                    x8.get(),
+                    (-x9).get(),
+                    x5.get(),
+                    (k0 * x5).get(),
+                    (-x10).get(),
+                    x11.get(),
+                    c2.get(),
+                    (k0 * c2 + k2).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x15.get(),
+                    x17.get(),
+                    x7.get(),
+                    x12.get(),
+                    x18.get(),
+                    x20.get(),
+                    x9.get(),
+                    x13.get(),
+                    (-x21).get(),
+                    x22.get(),
+                    (-x11).get(),
+                    x14.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x26.get(),
+                    (-x27).get(),
+                    x17.get(),
+                    x23.get(),
+                    x28.get(),
+                    (-x29).get(),
+                    x20.get(),
+                    x24.get(),
+                    (-x30).get(),
+                    x31.get(),
+                    x22.get(),
+                    x25.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x32.get(),
+                    (-x33).get(),
+                    x27.get(),
+                    x23.get(),
+                    x34.get(),
+                    (-x35).get(),
+                    x29.get(),
+                    x24.get(),
+                    (-x36).get(),
+                    x37.get(),
+                    (-x31).get(),
+                    x25.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    (s7 * x27 + c7 * x32).get(),
+                    (c7 * x27 - s7 * x32).get(),
+                    x33.get(),
+                    (x23 + k4 * x32 + k5 * x33).get(),
+                    (s7 * x29 + c7 * x34).get(),
+                    (c7 * x29 - s7 * x34).get(),
+                    x35.get(),
+                    (x24 + k4 * x34 + k5 * x35).get(),
+                    (-s7 * x31 - c7 * x36).get(),
+                    (s7 * x36 - c7 * x31).get(),
+                    (-x37).get(),
+                    (x25 - k4 * x36 - k5 * x37).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+            ]
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 62 additions, 99 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -476,121 +500,133 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 7> {
-        use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let k0: Value<Real> = Value::constant(0.316);
-        let k1: Value<Real> = Value::constant(0.0825);
-        let k2: Value<Real> = Value::constant(0.333);
-        let k3: Value<Real> = Value::constant(0.384);
-        let k4: Value<Real> = Value::constant(0.088);
-        let k5: Value<Real> = Value::constant(0.107);
-        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-        ]);
-        let x1 = c1 * c2;
-        let x2 = c1 * s2;
-        let x3 = c2 * s1;
-        let x4 = s1 * s2;
-        let x5 = c3 * x1 - s1 * s3;
-        let x6 = c3 * s1 + s3 * x1;
-        let x7 = c1 * s3 + c3 * x3;
-        let x8 = s3 * x3 - c1 * c3;
-        let x9 = c3 * s2;
-        let x10 = s2 * s3;
-        let x11 = k0 * x2 + k1 * x5;
-        let x12 = k0 * x4 + k1 * x7;
-        let x13 = k0 * c2 + k2 - k1 * x9;
-        let x14 = s4 * x2 + c4 * x5;
-        let x15 = s4 * x5 - c4 * x2;
-        let x16 = s4 * x4 + c4 * x7;
-        let x17 = s4 * x7 - c4 * x4;
-        let x18 = c4 * x9 - c2 * s4;
-        let x19 = c2 * c4 + s4 * x9;
-        let x20 = x11 - k1 * x14 - k3 * x15;
-        let x21 = x12 - k1 * x16 - k3 * x17;
-        let x22 = x13 + k1 * x18 + k3 * x19;
-        let x23 = c5 * x14 - s5 * x6;
-        let x24 = c5 * x6 + s5 * x14;
-        let x25 = c5 * x16 - s5 * x8;
-        let x26 = c5 * x8 + s5 * x16;
-        let x27 = c5 * x18 - s5 * x10;
-        let x28 = c5 * x10 + s5 * x18;
-        let x29 = c6 * x15 + s6 * x23;
-        let x30 = c6 * x17 + s6 * x25;
-        let x31 = c6 * x19 + s6 * x27;
-        let x32 = x20 + k4 * (c6 * x23 - s6 * x15) + k5 * x29;
-        let x33 = x21 + k4 * (c6 * x25 - s6 * x17) + k5 * x30;
-        let x34 = x22 - k4 * (c6 * x27 - s6 * x19) - k5 * x31;
-        let x35 = x34 - k2;
-        let x36 = k0 * x2 - x32;
-        let x37 = k0 * x4 - x33;
-        let x38 = k0 * c2 + k2 - x34;
-        let x39 = x11 - x32;
-        let x40 = x12 - x33;
-        let x41 = x13 - x34;
-        let x42 = x20 - x32;
-        let x43 = x21 - x33;
-        let x44 = x22 - x34;
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 7> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let k0: Value<Real, F> = Value::constant(0.316);
+            let k1: Value<Real, F> = Value::constant(0.0825);
+            let k2: Value<Real, F> = Value::constant(0.333);
+            let k3: Value<Real, F> = Value::constant(0.384);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.107);
+            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = c1 * c2;
+            let x2 = c1 * s2;
+            let x3 = c2 * s1;
+            let x4 = s1 * s2;
+            let x5 = c3 * x1 - s1 * s3;
+            let x6 = c3 * s1 + s3 * x1;
+            let x7 = c1 * s3 + c3 * x3;
+            let x8 = s3 * x3 - c1 * c3;
+            let x9 = c3 * s2;
+            let x10 = s2 * s3;
+            let x11 = k0 * x2 + k1 * x5;
+            let x12 = k0 * x4 + k1 * x7;
+            let x13 = k0 * c2 + k2 - k1 * x9;
+            let x14 = s4 * x2 + c4 * x5;
+            let x15 = s4 * x5 - c4 * x2;
+            let x16 = s4 * x4 + c4 * x7;
+            let x17 = s4 * x7 - c4 * x4;
+            let x18 = c4 * x9 - c2 * s4;
+            let x19 = c2 * c4 + s4 * x9;
+            let x20 = x11 - k1 * x14 - k3 * x15;
+            let x21 = x12 - k1 * x16 - k3 * x17;
+            let x22 = x13 + k1 * x18 + k3 * x19;
+            let x23 = c5 * x14 - s5 * x6;
+            let x24 = c5 * x6 + s5 * x14;
+            let x25 = c5 * x16 - s5 * x8;
+            let x26 = c5 * x8 + s5 * x16;
+            let x27 = c5 * x18 - s5 * x10;
+            let x28 = c5 * x10 + s5 * x18;
+            let x29 = c6 * x15 + s6 * x23;
+            let x30 = c6 * x17 + s6 * x25;
+            let x31 = c6 * x19 + s6 * x27;
+            let x32 = x20 + k4 * (c6 * x23 - s6 * x15) + k5 * x29;
+            let x33 = x21 + k4 * (c6 * x25 - s6 * x17) + k5 * x30;
+            let x34 = x22 - k4 * (c6 * x27 - s6 * x19) - k5 * x31;
+            let x35 = x34 - k2;
+            let x36 = k0 * x2 - x32;
+            let x37 = k0 * x4 - x33;
+            let x38 = k0 * c2 + k2 - x34;
+            let x39 = x11 - x32;
+            let x40 = x12 - x33;
+            let x41 = x13 - x34;
+            let x42 = x20 - x32;
+            let x43 = x21 - x33;
+            let x44 = x22 - x34;
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                7,
+            >::from_row_slice(
+                &[
+                    (-x33).get(),
+                    (c1 * x35).get(),
+                    (c2 * x37 - x4 * x38).get(),
+                    (-x8 * x41 - x10 * x40).get(),
+                    (x17 * x44 + x19 * x43).get(),
+                    (-x26 * x44 - x28 * x43).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x32.get(),
+                    (s1 * x35).get(),
+                    (x2 * x38 - c2 * x36).get(),
+                    (x6 * x41 + x10 * x39).get(),
+                    (-x15 * x44 - x19 * x42).get(),
+                    (x24 * x44 + x28 * x42).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-s1 * x33 - c1 * x32).get(),
+                    (x4 * x36 - x2 * x37).get(),
+                    (x8 * x39 - x6 * x40).get(),
+                    (x15 * x43 - x17 * x42).get(),
+                    (x26 * x42 - x24 * x43).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-s1).get(),
+                    x2.get(),
+                    x6.get(),
+                    (-x15).get(),
+                    x24.get(),
+                    x29.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c1.get(),
+                    x4.get(),
+                    x8.get(),
+                    (-x17).get(),
+                    x26.get(),
+                    x30.get(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c2.get(),
+                    (-x10).get(),
+                    x19.get(),
+                    (-x28).get(),
+                    (-x31).get(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-            7,
-        >::from_row_slice(
-            &[
-                (-x33).get(),
-                (c1 * x35).get(),
-                (c2 * x37 - x4 * x38).get(),
-                (-x8 * x41 - x10 * x40).get(),
-                (x17 * x44 + x19 * x43).get(),
-                (-x26 * x44 - x28 * x43).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x32.get(),
-                (s1 * x35).get(),
-                (x2 * x38 - c2 * x36).get(),
-                (x6 * x41 + x10 * x39).get(),
-                (-x15 * x44 - x19 * x42).get(),
-                (x24 * x44 + x28 * x42).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (-s1 * x33 - c1 * x32).get(),
-                (x4 * x36 - x2 * x37).get(),
-                (x8 * x39 - x6 * x40).get(),
-                (x15 * x43 - x17 * x42).get(),
-                (x26 * x42 - x24 * x43).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (-s1).get(),
-                x2.get(),
-                x6.get(),
-                (-x15).get(),
-                x24.get(),
-                x29.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                c1.get(),
-                x4.get(),
-                x8.get(),
-                (-x17).get(),
-                x26.get(),
-                x30.get(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                c2.get(),
-                (-x10).get(),
-                x19.get(),
-                (-x28).get(),
-                (-x31).get(),
-            ],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 68 additions, 111 multiplications, 0 divisions, 0 square roots, 14 sines and cosines.
     #[inline]
@@ -603,147 +639,162 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 7>,
     ) {
-        use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let q7 = Value(q[6]);
-        let k0: Value<Real> = Value::constant(0.316);
-        let k1: Value<Real> = Value::constant(0.0825);
-        let k2: Value<Real> = Value::constant(0.333);
-        let k3: Value<Real> = Value::constant(0.384);
-        let k4: Value<Real> = Value::constant(0.088);
-        let k5: Value<Real> = Value::constant(0.107);
-        let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-            q7,
-        ]);
-        let x1 = c1 * c2;
-        let x2 = c1 * s2;
-        let x3 = c2 * s1;
-        let x4 = s1 * s2;
-        let x5 = c3 * x1 - s1 * s3;
-        let x6 = c3 * s1 + s3 * x1;
-        let x7 = c1 * s3 + c3 * x3;
-        let x8 = s3 * x3 - c1 * c3;
-        let x9 = c3 * s2;
-        let x10 = s2 * s3;
-        let x11 = k0 * x2 + k1 * x5;
-        let x12 = k0 * x4 + k1 * x7;
-        let x13 = k0 * c2 + k2 - k1 * x9;
-        let x14 = s4 * x2 + c4 * x5;
-        let x15 = s4 * x5 - c4 * x2;
-        let x16 = s4 * x4 + c4 * x7;
-        let x17 = s4 * x7 - c4 * x4;
-        let x18 = c4 * x9 - c2 * s4;
-        let x19 = c2 * c4 + s4 * x9;
-        let x20 = x11 - k1 * x14 - k3 * x15;
-        let x21 = x12 - k1 * x16 - k3 * x17;
-        let x22 = x13 + k1 * x18 + k3 * x19;
-        let x23 = c5 * x14 - s5 * x6;
-        let x24 = c5 * x6 + s5 * x14;
-        let x25 = c5 * x16 - s5 * x8;
-        let x26 = c5 * x8 + s5 * x16;
-        let x27 = c5 * x18 - s5 * x10;
-        let x28 = c5 * x10 + s5 * x18;
-        let x29 = c6 * x23 - s6 * x15;
-        let x30 = c6 * x15 + s6 * x23;
-        let x31 = c6 * x25 - s6 * x17;
-        let x32 = c6 * x17 + s6 * x25;
-        let x33 = c6 * x27 - s6 * x19;
-        let x34 = c6 * x19 + s6 * x27;
-        let x35 = x20 + k4 * x29 + k5 * x30;
-        let x36 = x21 + k4 * x31 + k5 * x32;
-        let x37 = x22 - k4 * x33 - k5 * x34;
-        let x38 = -x34;
-        let x39 = x37 - k2;
-        let x40 = k0 * x2 - x35;
-        let x41 = k0 * x4 - x36;
-        let x42 = k0 * c2 + k2 - x37;
-        let x43 = x11 - x35;
-        let x44 = x12 - x36;
-        let x45 = x13 - x37;
-        let x46 = x20 - x35;
-        let x47 = x21 - x36;
-        let x48 = x22 - x37;
-        (
-            ::dh_model::nalgebra::Matrix4::new(
-                (s7 * x24 + c7 * x29).get(),
-                (c7 * x24 - s7 * x29).get(),
-                x30.get(),
-                x35.get(),
-                (s7 * x26 + c7 * x31).get(),
-                (c7 * x26 - s7 * x31).get(),
-                x32.get(),
-                x36.get(),
-                (-s7 * x28 - c7 * x33).get(),
-                (s7 * x33 - c7 * x28).get(),
-                x38.get(),
-                x37.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::SMatrix::<
-                Real,
-                6,
-                7,
-            >::from_row_slice(
-                &[
-                    (-x36).get(),
-                    (c1 * x39).get(),
-                    (c2 * x41 - x4 * x42).get(),
-                    (-x8 * x45 - x10 * x44).get(),
-                    (x17 * x48 + x19 * x47).get(),
-                    (-x26 * x48 - x28 * x47).get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    x35.get(),
-                    (s1 * x39).get(),
-                    (x2 * x42 - c2 * x40).get(),
-                    (x6 * x45 + x10 * x43).get(),
-                    (-x15 * x48 - x19 * x46).get(),
-                    (x24 * x48 + x28 * x46).get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    (-s1 * x36 - c1 * x35).get(),
-                    (x4 * x40 - x2 * x41).get(),
-                    (x8 * x43 - x6 * x44).get(),
-                    (x15 * x47 - x17 * x46).get(),
-                    (x26 * x46 - x24 * x47).get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    (-s1).get(),
-                    x2.get(),
-                    x6.get(),
-                    (-x15).get(),
-                    x24.get(),
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> (
+            ::dh_model::nalgebra::Matrix4<Real>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 7>,
+        ) {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let k0: Value<Real, F> = Value::constant(0.316);
+            let k1: Value<Real, F> = Value::constant(0.0825);
+            let k2: Value<Real, F> = Value::constant(0.333);
+            let k3: Value<Real, F> = Value::constant(0.384);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.107);
+            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = c1 * c2;
+            let x2 = c1 * s2;
+            let x3 = c2 * s1;
+            let x4 = s1 * s2;
+            let x5 = c3 * x1 - s1 * s3;
+            let x6 = c3 * s1 + s3 * x1;
+            let x7 = c1 * s3 + c3 * x3;
+            let x8 = s3 * x3 - c1 * c3;
+            let x9 = c3 * s2;
+            let x10 = s2 * s3;
+            let x11 = k0 * x2 + k1 * x5;
+            let x12 = k0 * x4 + k1 * x7;
+            let x13 = k0 * c2 + k2 - k1 * x9;
+            let x14 = s4 * x2 + c4 * x5;
+            let x15 = s4 * x5 - c4 * x2;
+            let x16 = s4 * x4 + c4 * x7;
+            let x17 = s4 * x7 - c4 * x4;
+            let x18 = c4 * x9 - c2 * s4;
+            let x19 = c2 * c4 + s4 * x9;
+            let x20 = x11 - k1 * x14 - k3 * x15;
+            let x21 = x12 - k1 * x16 - k3 * x17;
+            let x22 = x13 + k1 * x18 + k3 * x19;
+            let x23 = c5 * x14 - s5 * x6;
+            let x24 = c5 * x6 + s5 * x14;
+            let x25 = c5 * x16 - s5 * x8;
+            let x26 = c5 * x8 + s5 * x16;
+            let x27 = c5 * x18 - s5 * x10;
+            let x28 = c5 * x10 + s5 * x18;
+            let x29 = c6 * x23 - s6 * x15;
+            let x30 = c6 * x15 + s6 * x23;
+            let x31 = c6 * x25 - s6 * x17;
+            let x32 = c6 * x17 + s6 * x25;
+            let x33 = c6 * x27 - s6 * x19;
+            let x34 = c6 * x19 + s6 * x27;
+            let x35 = x20 + k4 * x29 + k5 * x30;
+            let x36 = x21 + k4 * x31 + k5 * x32;
+            let x37 = x22 - k4 * x33 - k5 * x34;
+            let x38 = -x34;
+            let x39 = x37 - k2;
+            let x40 = k0 * x2 - x35;
+            let x41 = k0 * x4 - x36;
+            let x42 = k0 * c2 + k2 - x37;
+            let x43 = x11 - x35;
+            let x44 = x12 - x36;
+            let x45 = x13 - x37;
+            let x46 = x20 - x35;
+            let x47 = x21 - x36;
+            let x48 = x22 - x37;
+            (
+                ::dh_model::nalgebra::Matrix4::new(
+                    (s7 * x24 + c7 * x29).get(),
+                    (c7 * x24 - s7 * x29).get(),
                     x30.get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    c1.get(),
-                    x4.get(),
-                    x8.get(),
-                    (-x17).get(),
-                    x26.get(),
+                    x35.get(),
+                    (s7 * x26 + c7 * x31).get(),
+                    (c7 * x26 - s7 * x31).get(),
                     x32.get(),
-                    ::dh_model::nalgebra::one::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    c2.get(),
-                    (-x10).get(),
-                    x19.get(),
-                    (-x28).get(),
+                    x36.get(),
+                    (-s7 * x28 - c7 * x33).get(),
+                    (s7 * x33 - c7 * x28).get(),
                     x38.get(),
-                ],
-            ),
-        )
+                    x37.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    7,
+                >::from_row_slice(
+                    &[
+                        (-x36).get(),
+                        (c1 * x39).get(),
+                        (c2 * x41 - x4 * x42).get(),
+                        (-x8 * x45 - x10 * x44).get(),
+                        (x17 * x48 + x19 * x47).get(),
+                        (-x26 * x48 - x28 * x47).get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        x35.get(),
+                        (s1 * x39).get(),
+                        (x2 * x42 - c2 * x40).get(),
+                        (x6 * x45 + x10 * x43).get(),
+                        (-x15 * x48 - x19 * x46).get(),
+                        (x24 * x48 + x28 * x46).get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        (-s1 * x36 - c1 * x35).get(),
+                        (x4 * x40 - x2 * x41).get(),
+                        (x8 * x43 - x6 * x44).get(),
+                        (x15 * x47 - x17 * x46).get(),
+                        (x26 * x46 - x24 * x47).get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        (-s1).get(),
+                        x2.get(),
+                        x6.get(),
+                        (-x15).get(),
+                        x24.get(),
+                        x30.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        c1.get(),
+                        x4.get(),
+                        x8.get(),
+                        (-x17).get(),
+                        x26.get(),
+                        x32.get(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        c2.get(),
+                        (-x10).get(),
+                        x19.get(),
+                        (-x28).get(),
+                        x38.get(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 183 additions, 233 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -751,259 +802,272 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let q7 = Value(q[6]);
-        let k0: Value<Real> = Value::constant(0.0031274395439999996);
-        let k1: Value<Real> = Value::constant(0.007735484874);
-        let k2: Value<Real> = Value::constant(0.000844785780265778);
-        let k3: Value<Real> = Value::constant(0.000882995137616232);
-        let k4: Value<Real> = Value::constant(0.107);
-        let k5: Value<Real> = Value::constant(0.088);
-        let k6: Value<Real> = Value::constant(0.004909651967360946);
-        let k7: Value<Real> = Value::constant(0.384);
-        let k8: Value<Real> = Value::constant(0.0825);
-        let k9: Value<Real> = Value::constant(0.316);
-        let k10: Value<Real> = Value::constant(0.000790217436631504);
-        let k11: Value<Real> = Value::constant(0.001210471889260615);
-        let k12: Value<Real> = Value::constant(0.176);
-        let k13: Value<Real> = Value::constant(0.16496755269500002);
-        let k14: Value<Real> = Value::constant(0.005511034382675315);
-        let k15: Value<Real> = Value::constant(0.00242094377852123);
-        let k16: Value<Real> = Value::constant(0.00010375891721868492);
-        let k17: Value<Real> = Value::constant(0.000395108718315752);
-        let k18: Value<Real> = Value::constant(0.000093569097314605);
-        let k19: Value<Real> = Value::constant(0.030389507210667303);
-        let k20: Value<Real> = Value::constant(0.06883270556900001);
-        let k21: Value<Real> = Value::constant(0.004025528436853144);
-        let k22: Value<Real> = Value::constant(0.005793775497868747);
-        let k23: Value<Real> = Value::constant(2.0);
-        let k24: Value<Real> = Value::constant(0.5);
-        let k25: Value<Real> = Value::constant(0.014653732538);
-        let k26: Value<Real> = Value::constant(0.067870631425);
-        let k27: Value<Real> = Value::constant(0.0015152444733270301);
-        let k28: Value<Real> = Value::constant(0.004600245517563105);
-        let k29: Value<Real> = Value::constant(0.0021640520520981297);
-        let k30: Value<Real> = Value::constant(0.02713315926393551);
-        let k31: Value<Real> = Value::constant(0.054620354344549385);
-        let k32: Value<Real> = Value::constant(0.02423084713388208);
-        let k33: Value<Real> = Value::constant(0.768);
-        let k34: Value<Real> = Value::constant(0.49008027465000004);
-        let k35: Value<Real> = Value::constant(1.720683553603);
-        let k36: Value<Real> = Value::constant(0.165);
-        let k37: Value<Real> = Value::constant(0.540829284939183);
-        let k38: Value<Real> = Value::constant(0.13876407268546087);
-        let k39: Value<Real> = Value::constant(0.0039053550262761003);
-        let k40: Value<Real> = Value::constant(0.0016444875773692705);
-        let k41: Value<Real> = Value::constant(0.6325240572528141);
-        let k42: Value<Real> = Value::constant(0.684157959872);
-        let k43: Value<Real> = Value::constant(0.028227094878000014);
-        let k44: Value<Real> = Value::constant(0.00012191242095074308);
-        let k45: Value<Real> = Value::constant(0.005487648106562256);
-        let k46: Value<Real> = Value::constant(0.004377257121839584);
-        let k47: Value<Real> = Value::constant(0.12445520614822148);
-        let k48: Value<Real> = Value::constant(0.011595864095166067);
-        let k49: Value<Real> = Value::constant(0.632);
-        let k50: Value<Real> = Value::constant(0.9896232897634765);
-        let k51: Value<Real> = Value::constant(1.0357790547533403);
-        let k52: Value<Real> = Value::constant(0.0007689361029464);
-        let k53: Value<Real> = Value::constant(0.01026110182100817);
-        let k54: Value<Real> = Value::constant(0.0373374484894064);
-        let k55: Value<Real> = Value::constant(0.00398335888393552);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-            q7,
-        ]);
-        let x1 = k0 * c7 - k1 * s7;
-        let x2 = k1 * c7 + k0 * s7;
-        let x3 = k2 * c7 - k3 * s7 + k4 * x2;
-        let x4 = k5 * x2 + k6;
-        let x5 = k3 * c7 + k2 * s7 - k4 * x1;
-        let m67 = -x5;
-        let x6 = c6 * x1;
-        let x7 = s6 * x1;
-        let x8 = c6 * x3 - s6 * x4;
-        let x9 = s6 * x3 + c6 * x4;
-        let m57 = -x9;
-        let x10 = s5 * x2 + c5 * x6;
-        let x11 = s5 * x6 - c5 * x2;
-        let x12 = s5 * x5 + k7 * x11 + c5 * x8;
-        let x13 = x9 + k8 * x11;
-        let x14 = k8 * x7 + c5 * x5 + k7 * x10 - s5 * x8;
-        let m47 = -x14;
-        let x15 = c4 * x10 - s4 * x7;
-        let x16 = c4 * x12 - s4 * x13;
-        let x17 = x14 - k8 * (c4 * x7 + s4 * x10);
-        let m37 = k8 * x11 - c4 * x13 - s4 * x12;
-        let m27 = k9 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16;
-        let m17 = c2 * m37 + s2 * (k9 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16);
-        let x18 = c7 * c7 - s7 * s7;
-        let x19 = c7 * s7;
-        let x20 = k10 * x19 + k11 * x18;
-        let x21 = x20 + k11;
-        let x22 = k12 * x2 + k11 - x20;
-        let x23 = x2 + k13;
-        let x24 = x3 + k14;
-        let x25 = k15 * x19 - k16 + k5 * x1 - k17 * x18;
-        let x26 = x5 + k18;
-        let m66 = x22 + k19;
-        let x27 = k20 * c6 - s6 * x23;
-        let x28 = k20 * s6 + c6 * x23;
-        let x29 = c6 * x25 - s6 * x26;
-        let m56 = s6 * x25 + c6 * x26;
-        let x30 = c5 * x27;
-        let x31 = s5 * x27;
-        let x32 = k7 * x31 - s5 * m66 - c5 * x29;
-        let x33 = m56 - k8 * x31;
-        let x34 = k8 * x28 + k7 * x30 - c5 * m66 + s5 * x29;
-        let m46 = -x34;
-        let x35 = c4 * x30 - s4 * x28;
-        let x36 = s4 * x33 + c4 * x32;
-        let x37 = x34 - k8 * (c4 * x28 + s4 * x30);
-        let m36 = k8 * x31 + c4 * x33 - s4 * x32;
-        let m26 = k9 * (c3 * x35 - s3 * x31) + c3 * x37 - s3 * x36;
-        let m16 = c2 * m36 + s2 * (k9 * (c3 * x31 + s3 * x35) + c3 * x36 + s3 * x37);
-        let x38 = c6 * c6 - s6 * s6;
-        let x39 = c6 * s6;
-        let x40 = k12 * x2 + k21 + x21;
-        let x41 = k12 * x2 + k22 - x21;
-        let x42 = k23 * (x39 * x24) + k24 * (x38 * x41);
-        let x43 = k24 * x40 - x42;
-        let x44 = k24 * x40 + x42;
-        let x45 = x28 - k25;
-        let x46 = x1 + k26;
-        let x47 = x29 + k27;
-        let x48 = x39 * x41 + k28 - x38 * x24;
-        let x49 = m56 - k29;
-        let m55 = x44 + k30;
-        let x50 = c5 * x46 + s5 * x45;
-        let x51 = s5 * x46 - c5 * x45;
-        let x52 = c5 * x48 - s5 * x49;
-        let x53 = k7 * x51 - x52;
-        let x54 = k8 * x51 + k30 + x44;
-        let m45 = k7 * x50 + c5 * x49 + s5 * x48;
-        let x55 = c4 * x50;
-        let x56 = c4 * x53 - s4 * x54;
-        let x57 = m45 - k8 * (s4 * x50);
-        let x58 = k8 * x51 - c4 * x54 - s4 * x53;
-        let m35 = -x58;
-        let m25 = -k9 * (c3 * x55 - s3 * x51) - c3 * x57 + s3 * x56;
-        let m15 = -c2 * x58 - s2 * (k9 * (c3 * x51 + s3 * x55) + s3 * x57 + c3 * x56);
-        let x59 = c5 * c5 - s5 * s5;
-        let x60 = c5 * s5;
-        let x61 = x22 + k31 + x43;
-        let x62 = m66 - k32 - x43;
-        let x63 = k24 * (x59 * x62) - k23 * (x60 * x47);
-        let x64 = k7 * x27 - k8 * x51;
-        let x65 = k33 * x27 + k30 + x44 - k23 * x64;
-        let x66 = k24 * x61 - k23 * x64 + x63;
-        let x67 = x51 + k34;
-        let x68 = x27 - k35;
-        let x69 = k36 * x51 - k37 + k23 * x64 - k24 * x61 + x63;
-        let x70 = k8 * x27 - k38 - k7 * x51 + x52;
-        let x71 = k8 * x50 - k39 - x59 * x47 - x60 * x62;
-        let x72 = m45 - k40;
-        let m44 = x66 + k41;
-        let x73 = c4 * x68 + s4 * x67;
-        let x74 = s4 * x68 - c4 * x67;
-        let x75 = s4 * x72 + c4 * x71;
-        let x76 = s4 * x71 - c4 * x72;
-        let m34 = -x76;
-        let x77 = k8 * x74 + m44;
-        let m24 = k9 * (c3 * x73) - s3 * x75 - c3 * x77;
-        let m14 = s2 * (k9 * (s3 * x73) + c3 * x75 - s3 * x77) - c2 * x76;
-        let x78 = c4 * c4 - s4 * s4;
-        let x79 = c4 * s4;
-        let x80 = x65 - x69;
-        let x81 = x65 + x69;
-        let x82 = k24 * (x78 * x81) - k23 * (x79 * x70);
-        let x83 = k24 * x80 - x82;
-        let x84 = k36 * x74 + k41 + x66;
-        let x85 = x74 + k42;
-        let x86 = x50 + k43;
-        let x87 = k8 * x50 + k44 - x75;
-        let x88 = k8 * x73 - k45 - x78 * x70 - x79 * x81;
-        let x89 = x76 - k46;
-        let m33 = k36 * x74 + k24 * x80 + x82 + k47;
-        let x90 = k9 * (s3 * x86 - c3 * x85) - s3 * x89 + c3 * x88;
-        let x91 = k9 * (c3 * x86 + s3 * x85) - c3 * x89 - s3 * x88;
-        let m23 = -x91;
-        let m13 = c2 * m33 - s2 * x90;
-        let x92 = c3 * c3 - s3 * s3;
-        let x93 = c3 * s3;
-        let x94 = x84 + k48 + x83;
-        let x95 = x83 + k48 - x84;
-        let x96 = k23 * (x93 * x87) + k24 * (x92 * x95);
-        let x97 = k49 * x73 - k50 - k24 * x94 - x96;
-        let m22 = k24 * x94 + k51 - k49 * x73 - x96;
-        let m12 = -c2 * (x91 + k52) - s2 * (x93 * x95 + k53 - x92 * x87);
-        let m11 = k24 * (m33 - x97 + (c2 * c2 - s2 * s2) * (m33 + x97)) + k54
-            - k23 * ((c2 * s2) * (x90 + k55));
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let k0: Value<Real, F> = Value::constant(0.0031274395439999996);
+            let k1: Value<Real, F> = Value::constant(0.007735484874);
+            let k2: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k3: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k4: Value<Real, F> = Value::constant(0.107);
+            let k5: Value<Real, F> = Value::constant(0.088);
+            let k6: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k7: Value<Real, F> = Value::constant(0.384);
+            let k8: Value<Real, F> = Value::constant(0.0825);
+            let k9: Value<Real, F> = Value::constant(0.316);
+            let k10: Value<Real, F> = Value::constant(0.000790217436631504);
+            let k11: Value<Real, F> = Value::constant(0.001210471889260615);
+            let k12: Value<Real, F> = Value::constant(0.176);
+            let k13: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k14: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k15: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k16: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k17: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k18: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k19: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k20: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k21: Value<Real, F> = Value::constant(0.004025528436853144);
+            let k22: Value<Real, F> = Value::constant(0.005793775497868747);
+            let k23: Value<Real, F> = Value::constant(2.0);
+            let k24: Value<Real, F> = Value::constant(0.5);
+            let k25: Value<Real, F> = Value::constant(0.014653732538);
+            let k26: Value<Real, F> = Value::constant(0.067870631425);
+            let k27: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k28: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k29: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k30: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k31: Value<Real, F> = Value::constant(0.054620354344549385);
+            let k32: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k33: Value<Real, F> = Value::constant(0.768);
+            let k34: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k35: Value<Real, F> = Value::constant(1.720683553603);
+            let k36: Value<Real, F> = Value::constant(0.165);
+            let k37: Value<Real, F> = Value::constant(0.540829284939183);
+            let k38: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k39: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k40: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k41: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k42: Value<Real, F> = Value::constant(0.684157959872);
+            let k43: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k44: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k45: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k46: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k47: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k48: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k49: Value<Real, F> = Value::constant(0.632);
+            let k50: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k51: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k52: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k53: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k54: Value<Real, F> = Value::constant(0.0373374484894064);
+            let k55: Value<Real, F> = Value::constant(0.00398335888393552);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = k0 * c7 - k1 * s7;
+            let x2 = k1 * c7 + k0 * s7;
+            let x3 = k2 * c7 - k3 * s7 + k4 * x2;
+            let x4 = k5 * x2 + k6;
+            let x5 = k3 * c7 + k2 * s7 - k4 * x1;
+            let m67 = -x5;
+            let x6 = c6 * x1;
+            let x7 = s6 * x1;
+            let x8 = c6 * x3 - s6 * x4;
+            let x9 = s6 * x3 + c6 * x4;
+            let m57 = -x9;
+            let x10 = s5 * x2 + c5 * x6;
+            let x11 = s5 * x6 - c5 * x2;
+            let x12 = s5 * x5 + k7 * x11 + c5 * x8;
+            let x13 = x9 + k8 * x11;
+            let x14 = k8 * x7 + c5 * x5 + k7 * x10 - s5 * x8;
+            let m47 = -x14;
+            let x15 = c4 * x10 - s4 * x7;
+            let x16 = c4 * x12 - s4 * x13;
+            let x17 = x14 - k8 * (c4 * x7 + s4 * x10);
+            let m37 = k8 * x11 - c4 * x13 - s4 * x12;
+            let m27 = k9 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16;
+            let m17 = c2 * m37 + s2 * (k9 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16);
+            let x18 = c7 * c7 - s7 * s7;
+            let x19 = c7 * s7;
+            let x20 = k10 * x19 + k11 * x18;
+            let x21 = x20 + k11;
+            let x22 = k12 * x2 + k11 - x20;
+            let x23 = x2 + k13;
+            let x24 = x3 + k14;
+            let x25 = k15 * x19 - k16 + k5 * x1 - k17 * x18;
+            let x26 = x5 + k18;
+            let m66 = x22 + k19;
+            let x27 = k20 * c6 - s6 * x23;
+            let x28 = k20 * s6 + c6 * x23;
+            let x29 = c6 * x25 - s6 * x26;
+            let m56 = s6 * x25 + c6 * x26;
+            let x30 = c5 * x27;
+            let x31 = s5 * x27;
+            let x32 = k7 * x31 - s5 * m66 - c5 * x29;
+            let x33 = m56 - k8 * x31;
+            let x34 = k8 * x28 + k7 * x30 - c5 * m66 + s5 * x29;
+            let m46 = -x34;
+            let x35 = c4 * x30 - s4 * x28;
+            let x36 = s4 * x33 + c4 * x32;
+            let x37 = x34 - k8 * (c4 * x28 + s4 * x30);
+            let m36 = k8 * x31 + c4 * x33 - s4 * x32;
+            let m26 = k9 * (c3 * x35 - s3 * x31) + c3 * x37 - s3 * x36;
+            let m16 = c2 * m36 + s2 * (k9 * (c3 * x31 + s3 * x35) + c3 * x36 + s3 * x37);
+            let x38 = c6 * c6 - s6 * s6;
+            let x39 = c6 * s6;
+            let x40 = k12 * x2 + k21 + x21;
+            let x41 = k12 * x2 + k22 - x21;
+            let x42 = k23 * (x39 * x24) + k24 * (x38 * x41);
+            let x43 = k24 * x40 - x42;
+            let x44 = k24 * x40 + x42;
+            let x45 = x28 - k25;
+            let x46 = x1 + k26;
+            let x47 = x29 + k27;
+            let x48 = x39 * x41 + k28 - x38 * x24;
+            let x49 = m56 - k29;
+            let m55 = x44 + k30;
+            let x50 = c5 * x46 + s5 * x45;
+            let x51 = s5 * x46 - c5 * x45;
+            let x52 = c5 * x48 - s5 * x49;
+            let x53 = k7 * x51 - x52;
+            let x54 = k8 * x51 + k30 + x44;
+            let m45 = k7 * x50 + c5 * x49 + s5 * x48;
+            let x55 = c4 * x50;
+            let x56 = c4 * x53 - s4 * x54;
+            let x57 = m45 - k8 * (s4 * x50);
+            let x58 = k8 * x51 - c4 * x54 - s4 * x53;
+            let m35 = -x58;
+            let m25 = -k9 * (c3 * x55 - s3 * x51) - c3 * x57 + s3 * x56;
+            let m15 = -c2 * x58
+                - s2 * (k9 * (c3 * x51 + s3 * x55) + s3 * x57 + c3 * x56);
+            let x59 = c5 * c5 - s5 * s5;
+            let x60 = c5 * s5;
+            let x61 = x22 + k31 + x43;
+            let x62 = m66 - k32 - x43;
+            let x63 = k24 * (x59 * x62) - k23 * (x60 * x47);
+            let x64 = k7 * x27 - k8 * x51;
+            let x65 = k33 * x27 + k30 + x44 - k23 * x64;
+            let x66 = k24 * x61 - k23 * x64 + x63;
+            let x67 = x51 + k34;
+            let x68 = x27 - k35;
+            let x69 = k36 * x51 - k37 + k23 * x64 - k24 * x61 + x63;
+            let x70 = k8 * x27 - k38 - k7 * x51 + x52;
+            let x71 = k8 * x50 - k39 - x59 * x47 - x60 * x62;
+            let x72 = m45 - k40;
+            let m44 = x66 + k41;
+            let x73 = c4 * x68 + s4 * x67;
+            let x74 = s4 * x68 - c4 * x67;
+            let x75 = s4 * x72 + c4 * x71;
+            let x76 = s4 * x71 - c4 * x72;
+            let m34 = -x76;
+            let x77 = k8 * x74 + m44;
+            let m24 = k9 * (c3 * x73) - s3 * x75 - c3 * x77;
+            let m14 = s2 * (k9 * (s3 * x73) + c3 * x75 - s3 * x77) - c2 * x76;
+            let x78 = c4 * c4 - s4 * s4;
+            let x79 = c4 * s4;
+            let x80 = x65 - x69;
+            let x81 = x65 + x69;
+            let x82 = k24 * (x78 * x81) - k23 * (x79 * x70);
+            let x83 = k24 * x80 - x82;
+            let x84 = k36 * x74 + k41 + x66;
+            let x85 = x74 + k42;
+            let x86 = x50 + k43;
+            let x87 = k8 * x50 + k44 - x75;
+            let x88 = k8 * x73 - k45 - x78 * x70 - x79 * x81;
+            let x89 = x76 - k46;
+            let m33 = k36 * x74 + k24 * x80 + x82 + k47;
+            let x90 = k9 * (s3 * x86 - c3 * x85) - s3 * x89 + c3 * x88;
+            let x91 = k9 * (c3 * x86 + s3 * x85) - c3 * x89 - s3 * x88;
+            let m23 = -x91;
+            let m13 = c2 * m33 - s2 * x90;
+            let x92 = c3 * c3 - s3 * s3;
+            let x93 = c3 * s3;
+            let x94 = x84 + k48 + x83;
+            let x95 = x83 + k48 - x84;
+            let x96 = k23 * (x93 * x87) + k24 * (x92 * x95);
+            let x97 = k49 * x73 - k50 - k24 * x94 - x96;
+            let m22 = k24 * x94 + k51 - k49 * x73 - x96;
+            let m12 = -c2 * (x91 + k52) - s2 * (x93 * x95 + k53 - x92 * x87);
+            let m11 = k24 * (m33 - x97 + (c2 * c2 - s2 * s2) * (m33 + x97)) + k54
+                - k23 * ((c2 * s2) * (x90 + k55));
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                7,
+                7,
+            >::from_row_slice(
+                &[
+                    m11.get(),
+                    m12.get(),
+                    m13.get(),
+                    m14.get(),
+                    m15.get(),
+                    m16.get(),
+                    m17.get(),
+                    m12.get(),
+                    m22.get(),
+                    m23.get(),
+                    m24.get(),
+                    m25.get(),
+                    m26.get(),
+                    m27.get(),
+                    m13.get(),
+                    m23.get(),
+                    m33.get(),
+                    m34.get(),
+                    m35.get(),
+                    m36.get(),
+                    m37.get(),
+                    m14.get(),
+                    m24.get(),
+                    m34.get(),
+                    m44.get(),
+                    m45.get(),
+                    m46.get(),
+                    m47.get(),
+                    m15.get(),
+                    m25.get(),
+                    m35.get(),
+                    m45.get(),
+                    m55.get(),
+                    m56.get(),
+                    m57.get(),
+                    m16.get(),
+                    m26.get(),
+                    m36.get(),
+                    m46.get(),
+                    m56.get(),
+                    m66.get(),
+                    m67.get(),
+                    m17.get(),
+                    m27.get(),
+                    m37.get(),
+                    m47.get(),
+                    m57.get(),
+                    m67.get(),
+                    k6.get(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            7,
-            7,
-        >::from_row_slice(
-            &[
-                m11.get(),
-                m12.get(),
-                m13.get(),
-                m14.get(),
-                m15.get(),
-                m16.get(),
-                m17.get(),
-                m12.get(),
-                m22.get(),
-                m23.get(),
-                m24.get(),
-                m25.get(),
-                m26.get(),
-                m27.get(),
-                m13.get(),
-                m23.get(),
-                m33.get(),
-                m34.get(),
-                m35.get(),
-                m36.get(),
-                m37.get(),
-                m14.get(),
-                m24.get(),
-                m34.get(),
-                m44.get(),
-                m45.get(),
-                m46.get(),
-                m47.get(),
-                m15.get(),
-                m25.get(),
-                m35.get(),
-                m45.get(),
-                m55.get(),
-                m56.get(),
-                m57.get(),
-                m16.get(),
-                m26.get(),
-                m36.get(),
-                m46.get(),
-                m56.get(),
-                m66.get(),
-                m67.get(),
-                m17.get(),
-                m27.get(),
-                m37.get(),
-                m47.get(),
-                m57.get(),
-                m67.get(),
-                k6.get(),
-            ],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 812 additions, 1054 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -1012,670 +1076,697 @@ impl ::dh_model::Robot<7> for Panda {
         q: &::dh_model::nalgebra::SVector<Real, 7>,
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let q7 = Value(q[6]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let qd7 = Value(qd[6]);
-        let k0: Value<Real> = Value::constant(0.0031274395439999996);
-        let k1: Value<Real> = Value::constant(0.007735484874);
-        let k2: Value<Real> = Value::constant(0.000844785780265778);
-        let k3: Value<Real> = Value::constant(0.000882995137616232);
-        let k4: Value<Real> = Value::constant(0.107);
-        let k5: Value<Real> = Value::constant(0.088);
-        let k6: Value<Real> = Value::constant(0.004909651967360946);
-        let k7: Value<Real> = Value::constant(0.384);
-        let k8: Value<Real> = Value::constant(0.0825);
-        let k9: Value<Real> = Value::constant(0.316);
-        let k10: Value<Real> = Value::constant(0.000790217436631504);
-        let k11: Value<Real> = Value::constant(0.001210471889260615);
-        let k12: Value<Real> = Value::constant(0.176);
-        let k13: Value<Real> = Value::constant(0.16496755269500002);
-        let k14: Value<Real> = Value::constant(0.005511034382675315);
-        let k15: Value<Real> = Value::constant(0.00242094377852123);
-        let k16: Value<Real> = Value::constant(0.00010375891721868492);
-        let k17: Value<Real> = Value::constant(0.000395108718315752);
-        let k18: Value<Real> = Value::constant(0.000093569097314605);
-        let k19: Value<Real> = Value::constant(0.030389507210667303);
-        let k20: Value<Real> = Value::constant(0.06883270556900001);
-        let k21: Value<Real> = Value::constant(0.004025528436853144);
-        let k22: Value<Real> = Value::constant(0.005793775497868747);
-        let k23: Value<Real> = Value::constant(2.0);
-        let k24: Value<Real> = Value::constant(0.5);
-        let k25: Value<Real> = Value::constant(0.014653732538);
-        let k26: Value<Real> = Value::constant(0.067870631425);
-        let k27: Value<Real> = Value::constant(0.0015152444733270301);
-        let k28: Value<Real> = Value::constant(0.004600245517563105);
-        let k29: Value<Real> = Value::constant(0.0021640520520981297);
-        let k30: Value<Real> = Value::constant(0.02713315926393551);
-        let k31: Value<Real> = Value::constant(0.054620354344549385);
-        let k32: Value<Real> = Value::constant(0.02423084713388208);
-        let k33: Value<Real> = Value::constant(0.768);
-        let k34: Value<Real> = Value::constant(0.49008027465000004);
-        let k35: Value<Real> = Value::constant(1.720683553603);
-        let k36: Value<Real> = Value::constant(0.165);
-        let k37: Value<Real> = Value::constant(0.540829284939183);
-        let k38: Value<Real> = Value::constant(0.13876407268546087);
-        let k39: Value<Real> = Value::constant(0.0039053550262761003);
-        let k40: Value<Real> = Value::constant(0.0016444875773692705);
-        let k41: Value<Real> = Value::constant(0.6325240572528141);
-        let k42: Value<Real> = Value::constant(0.684157959872);
-        let k43: Value<Real> = Value::constant(0.028227094878000014);
-        let k44: Value<Real> = Value::constant(0.00012191242095074308);
-        let k45: Value<Real> = Value::constant(0.005487648106562256);
-        let k46: Value<Real> = Value::constant(0.004377257121839584);
-        let k47: Value<Real> = Value::constant(0.12445520614822148);
-        let k48: Value<Real> = Value::constant(0.011595864095166067);
-        let k49: Value<Real> = Value::constant(0.00398335888393552);
-        let k50: Value<Real> = Value::constant(0.632);
-        let k51: Value<Real> = Value::constant(0.865168083615255);
-        let k52: Value<Real> = Value::constant(4.0);
-        let k53: Value<Real> = Value::constant(0.00484188755704246);
-        let k54: Value<Real> = Value::constant(0.001580434873263008);
-        let k55: Value<Real> = Value::constant(0.01026110182100817);
-        let k56: Value<Real> = Value::constant(0.0007689361029464);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-            q7,
-        ]);
-        let x1 = k0 * c7 - k1 * s7;
-        let x2 = k1 * c7 + k0 * s7;
-        let x3 = k2 * c7 - k3 * s7 + k4 * x2;
-        let x4 = k5 * x2 + k6;
-        let x5 = k3 * c7 + k2 * s7 - k4 * x1;
-        let x6 = c6 * x1;
-        let x7 = s6 * x1;
-        let x8 = c6 * x3;
-        let x9 = s6 * x3;
-        let x10 = x8 - s6 * x4;
-        let x11 = x9 + c6 * x4;
-        let x12 = s5 * x2 + c5 * x6;
-        let x13 = s5 * x6 - c5 * x2;
-        let x14 = s5 * x10 - c5 * x5;
-        let x15 = s5 * x5 + k7 * x13 + c5 * x10;
-        let x16 = x11 + k8 * x13;
-        let x17 = c4 * x12;
-        let x18 = s4 * x12;
-        let x19 = x17 - s4 * x7;
-        let x20 = c4 * x7 + x18;
-        let x21 = c4 * x15 - s4 * x16;
-        let x22 = c4 * x16 + s4 * x15;
-        let x23 = k7 * x12 - x14 + k8 * (x7 - x20);
-        let x24 = c3 * x19;
-        let x25 = s3 * x19;
-        let x26 = x24 - s3 * x13;
-        let x27 = c3 * x13 + x25;
-        let x28 = k9 * x27 + c3 * x21 + s3 * x23;
-        let x29 = c2 * x28 - s2 * (k8 * x13 - x22);
-        let x30 = c7 * c7 - s7 * s7;
-        let x31 = c7 * s7;
-        let x32 = k10 * x31 + k11 * x30;
-        let x33 = x32 + k11;
-        let x34 = k12 * x2 + k11 - x32;
-        let x35 = x2 + k13;
-        let x36 = x3 + k14;
-        let x37 = k15 * x31 - k16 + k5 * x1 - k17 * x30;
-        let x38 = x5 + k18;
-        let x39 = x34 + k19;
-        let x40 = k20 * c6 - s6 * x35;
-        let x41 = k20 * s6 + c6 * x35;
-        let x42 = c6 * x37 - s6 * x38;
-        let x43 = s6 * x37 + c6 * x38;
-        let x44 = c5 * x40;
-        let x45 = s5 * x40;
-        let x46 = c5 * x42;
-        let x47 = s5 * x42;
-        let x48 = x47 - c5 * x39;
-        let x49 = k7 * x45 - s5 * x39 - x46;
-        let x50 = x43 - k8 * x45;
-        let x51 = c4 * x44;
-        let x52 = s4 * x44;
-        let x53 = x51 - s4 * x41;
-        let x54 = c4 * x41 + x52;
-        let x55 = s4 * x50 + c4 * x49;
-        let x56 = s4 * x49 - c4 * x50;
-        let x57 = k7 * x44 + x48 + k8 * (x41 - x54);
-        let x58 = c3 * x53;
-        let x59 = s3 * x53;
-        let x60 = x58 - s3 * x45;
-        let x61 = c3 * x45 + x59;
-        let x62 = k9 * x61 + c3 * x55 + s3 * x57;
-        let x63 = c2 * x62 - s2 * (k8 * x45 - x56);
-        let x64 = c6 * c6 - s6 * s6;
-        let x65 = c6 * s6;
-        let x66 = k12 * x2 + k21 + x33;
-        let x67 = k12 * x2 + k22 - x33;
-        let x68 = x64 * x67;
-        let x69 = x65 * x36;
-        let x70 = k23 * x69 + k24 * x68;
-        let x71 = k24 * x66 - x70;
-        let x72 = k24 * x66 + x70;
-        let x73 = x65 * x67;
-        let x74 = x64 * x36;
-        let x75 = x73 - x74;
-        let x76 = x41 - k25;
-        let x77 = x1 + k26;
-        let x78 = x42 + k27;
-        let x79 = x73 + k28 - x74;
-        let x80 = x43 - k29;
-        let x81 = c5 * x77 + s5 * x76;
-        let x82 = s5 * x77 - c5 * x76;
-        let x83 = c5 * x79 - s5 * x80;
-        let x84 = k7 * x82 - x83;
-        let x85 = k8 * x82 + k30 + x72;
-        let x86 = k7 * x81 + c5 * x80 + s5 * x79;
-        let x87 = c4 * x81;
-        let x88 = s4 * x81;
-        let x89 = c4 * x84;
-        let x90 = s4 * x84;
-        let x91 = x89 - s4 * x85;
-        let x92 = c4 * x85 + x90;
-        let x93 = x86 - k8 * x88;
-        let x94 = c3 * x87;
-        let x95 = s3 * x87;
-        let x96 = x94 - s3 * x82;
-        let x97 = c3 * x82 + x95;
-        let x98 = k9 * x97 + s3 * x93 + c3 * x91;
-        let x99 = c2 * x98 - s2 * (k8 * x82 - x92);
-        let x100 = c5 * c5 - s5 * s5;
-        let x101 = c5 * s5;
-        let x102 = x34 + k31 + x71;
-        let x103 = x39 - k32 - x71;
-        let x104 = x100 * x103;
-        let x105 = x101 * x78;
-        let x106 = k24 * x104 - k23 * x105;
-        let x107 = x101 * x103;
-        let x108 = x100 * x78;
-        let x109 = x108 + x107;
-        let x110 = k7 * x40 - k8 * x82;
-        let x111 = k33 * x40 + k30 + x72 - k23 * x110;
-        let x112 = k24 * x102 - k23 * x110 + x106;
-        let x113 = x82 + k34;
-        let x114 = x40 - k35;
-        let x115 = k36 * x82 - k37 + k23 * x110 - k24 * x102 + x106;
-        let x116 = k8 * x40 - k38 - k7 * x82 + x83;
-        let x117 = k8 * x81 - k39 - x108 - x107;
-        let x118 = x86 - k40;
-        let x119 = c4 * x114 + s4 * x113;
-        let x120 = s4 * x114 - c4 * x113;
-        let x121 = s4 * x118 + c4 * x117;
-        let x122 = s4 * x117 - c4 * x118;
-        let x123 = k8 * x120 + k41 + x112;
-        let x124 = c3 * x119;
-        let x125 = s3 * x119;
-        let x126 = c3 * x121;
-        let x127 = s3 * x121;
-        let x128 = k9 * x125 + x126 - s3 * x123;
-        let x129 = s2 * x122 + c2 * x128;
-        let x130 = c4 * c4 - s4 * s4;
-        let x131 = c4 * s4;
-        let x132 = x111 - x115;
-        let x133 = x111 + x115;
-        let x134 = x130 * x133;
-        let x135 = x131 * x116;
-        let x136 = k24 * x134 - k23 * x135;
-        let x137 = k24 * x132 - x136;
-        let x138 = x131 * x133;
-        let x139 = x130 * x116;
-        let x140 = x139 + x138;
-        let x141 = k36 * x120 + k41 + x112;
-        let x142 = k36 * x120 + k24 * x132 + x136;
-        let x143 = x120 + k42;
-        let x144 = x81 + k43;
-        let x145 = k8 * x81 + k44 - x121;
-        let x146 = k8 * x119 - k45 - x139 - x138;
-        let x147 = x122 - k46;
-        let x148 = k9 * (s3 * x144 - c3 * x143) - s3 * x147 + c3 * x146;
-        let x149 = k9 * (c3 * x144 + s3 * x143) - c3 * x147 - s3 * x146;
-        let x150 = c2 * x148;
-        let x151 = x150 + s2 * (x142 + k47);
-        let x152 = c3 * c3 - s3 * s3;
-        let x153 = c3 * s3;
-        let x154 = x137 + k48 - x141;
-        let x155 = x152 * x154;
-        let x156 = x153 * x145;
-        let x157 = x153 * x154;
-        let x158 = x152 * x145;
-        let x159 = x157 - x158;
-        let x160 = c2 * c2 - s2 * s2;
-        let x161 = c2 * s2;
-        let x162 = x160 * (x148 + k49)
-            + x161
-                * (k50 * x119 - k51 - k23 * x156 + x142
-                    - k24 * (x141 + k48 + x137 + x155));
-        let x163 = k23 * (x161 * x149) + x159 - x160 * x159;
-        let x164 = x150 - s2 * (k52 * x156 + x155);
-        let x165 = s2 * (k9 * x124 - x127 - c3 * x123);
-        let x166 = s2 * (k9 * x96 + c3 * x93 - s3 * x91);
-        let x167 = s2 * (k9 * x60 + c3 * x57 - s3 * x55);
-        let x168 = s2 * (k9 * x26 + c3 * x23 - s3 * x21);
-        let x169 = k36 * x119 - k23 * x140;
-        let x170 = k36 * x119 + k23 * x140;
-        let x171 = k24 * (x152 * x169) - k23 * (x153 * x122);
-        let x172 = k50 * x120 + k24 * x170 - x171;
-        let x173 = k8 * x120 - k52 * x135 + x134;
-        let x174 = k9 * x124 + x127 + c3 * x173;
-        let x175 = k23 * (x161 * x174) + k24 * (x169 + x172 + x160 * (x169 - x172));
-        let x176 = k9 * x125 - x126 + s3 * x173;
-        let x177 = s2 * (x152 * x122 + x153 * x169) - c2 * x176;
-        let x178 = s2 * x174 + c2 * x169;
-        let x179 = s3 * x88;
-        let x180 = c2 * x91 + s2 * (k8 * x95 + k9 * x179 + c3 * x92);
-        let x181 = s3 * x54;
-        let x182 = c2 * x55 + s2 * (k8 * x59 + k9 * x181 + c3 * x56);
-        let x183 = s3 * x20;
-        let x184 = c2 * x21 + s2 * (k8 * x25 + k9 * x183 + c3 * x22);
-        let x185 = k50 * x120 + k24 * x170 + x171;
-        let x186 = c3 * x88;
-        let x187 = k8 * x94 + k9 * x186 - s3 * x92;
-        let x188 = c3 * x54;
-        let x189 = k8 * x58 + k9 * x188 - s3 * x56;
-        let x190 = c3 * x20;
-        let x191 = k8 * x24 + k9 * x190 - s3 * x22;
-        let x192 = k36 * x81 - k23 * x109;
-        let x193 = k36 * x81 + k23 * x109;
-        let x194 = k23 * (x131 * x86) + k24 * (x130 * x192);
-        let x195 = k36 * x87 - k24 * x193 - x194;
-        let x196 = k24 * x193 - x194;
-        let x197 = k36 * x87 - x192;
-        let x198 = x196 - x197;
-        let x199 = x197 + x196;
-        let x200 = k8 * x82 - k52 * x105 + x104;
-        let x201 = x90 + c4 * x200;
-        let x202 = k8 * x82 - x201;
-        let x203 = k24 * (x152 * x199) - k23 * (x153 * x202);
-        let x204 = k50 * x88 - k24 * x198 - x203;
-        let x205 = k8 * x88 + x130 * x86 - x131 * x192;
-        let x206 = x89 - s4 * x200;
-        let x207 = k9 * x96 - s3 * x206 + c3 * x205;
-        let x208 = k23 * (x161 * x207) + k24 * (x195 + x204 + x160 * (x195 - x204));
-        let x209 = k9 * x97 + c3 * x206 + s3 * x205;
-        let x210 = s2 * (x152 * x202 + x153 * x199) - c2 * x209;
-        let x211 = s2 * x207 + c2 * x195;
-        let x212 = k8 * x87 - x192;
-        let x213 = s2 * (k9 * x179 - c3 * x201 + s3 * x212) - c2 * x206;
-        let x214 = c4 * x82;
-        let x215 = k8 * x88 - c4 * x86;
-        let x216 = x84 - k8 * (s4 * x82);
-        let x217 = s4 * x86 - k8 * (x81 - x87);
-        let x218 = c4 * x45;
-        let x219 = s3 * x218 - c3 * x44;
-        let x220 = k7 * x44 + x48;
-        let x221 = k8 * x52 - c4 * x220;
-        let x222 = s4 * x45;
-        let x223 = x49 - k8 * x222;
-        let x224 = s4 * x220 - k8 * (x44 - x51);
-        let x225 = c2 * x224 + s2 * (k9 * x219 + s3 * x223 + c3 * x221);
-        let x226 = c4 * x13;
-        let x227 = s3 * x226 - c3 * x12;
-        let x228 = k7 * x12 - x14;
-        let x229 = k8 * x18 - c4 * x228;
-        let x230 = s4 * x13;
-        let x231 = x15 - k8 * x230;
-        let x232 = s4 * x228 - k8 * (x12 - x17);
-        let x233 = c2 * x232 + s2 * (k9 * x227 + s3 * x231 + c3 * x229);
-        let x234 = k50 * x88 - k24 * x198 + x203;
-        let x235 = k9 * x186 + s3 * x201 + c3 * x212;
-        let x236 = s3 * x44 + c3 * x218;
-        let x237 = k9 * x236 + c3 * x223 - s3 * x221;
-        let x238 = s3 * x12 + c3 * x226;
-        let x239 = k9 * x238 + c3 * x231 - s3 * x229;
-        let x240 = k7 * x41 - k8 * x44;
-        let x241 = k33 * x41 + k23 * (x75 - x240);
-        let x242 = x100 * x75 - k23 * (x101 * x43);
-        let x243 = k36 * x44 + x75 + k23 * x240 + x242;
-        let x244 = x241 - x243;
-        let x245 = x241 + x243;
-        let x246 = x68 + k52 * x69;
-        let x247 = x47 - c5 * x246;
-        let x248 = k8 * x41 - k7 * x44 + x247;
-        let x249 = k24 * (x130 * x245) - k23 * (x131 * x248);
-        let x250 = k36 * x53 - k24 * x244 - x249;
-        let x251 = k24 * x244 - x249;
-        let x252 = x75 + k23 * x240 - x242;
-        let x253 = k36 * x53 + x252;
-        let x254 = x251 - x253;
-        let x255 = x253 + x251;
-        let x256 = k8 * x45 + x100 * x43 + k23 * (x101 * x75);
-        let x257 = k7 * x45 + x46 + s5 * x246;
-        let x258 = s4 * x257 + c4 * x256;
-        let x259 = k8 * x45 - x258;
-        let x260 = k24 * (x152 * x255) - k23 * (x153 * x259);
-        let x261 = k50 * x54 - k24 * x254 - x260;
-        let x262 = k8 * x54 - x130 * x248 - x131 * x245;
-        let x263 = s4 * x256 - c4 * x257;
-        let x264 = k9 * x60 + s3 * x263 + c3 * x262;
-        let x265 = k23 * (x161 * x264) + k24 * (x250 + x261 + x160 * (x250 - x261));
-        let x266 = k9 * x61 - c3 * x263 + s3 * x262;
-        let x267 = s2 * (x152 * x259 + x153 * x255) - c2 * x266;
-        let x268 = s2 * x264 + c2 * x250;
-        let x269 = k8 * x53 + x252;
-        let x270 = c2 * x263 + s2 * (k9 * x181 + s3 * x269 - c3 * x258);
-        let x271 = k7 * x44 - x247;
-        let x272 = k8 * x44 + k23 * x75;
-        let x273 = c4 * x271 - s4 * x272;
-        let x274 = k8 * x222 - x257;
-        let x275 = k8 * x44 - c4 * x272 - s4 * x271;
-        let x276 = s2 * (k9 * x219 - s3 * x274 - c3 * x273) - c2 * x275;
-        let x277 = c5 * x41;
-        let x278 = s4 * x40 + c4 * x277;
-        let x279 = s5 * x41;
-        let x280 = k7 * x279 - c5 * x43;
-        let x281 = x42 + k8 * x279;
-        let x282 = c4 * x280 - s4 * x281;
-        let x283 = k8 * x40 - k7 * x277 - s5 * x43;
-        let x284 = x283 + k8 * (s4 * x277 - c4 * x40);
-        let x285 = k8 * x279 - c4 * x281 - s4 * x280;
-        let x286 = c5 * x7;
-        let x287 = s4 * x6 + c4 * x286;
-        let x288 = s5 * x7;
-        let x289 = c3 * x288 + s3 * x287;
-        let x290 = k7 * x288 + c5 * x11;
-        let x291 = x10 - k8 * x288;
-        let x292 = s4 * x291 + c4 * x290;
-        let x293 = k8 * x6 - k7 * x286;
-        let x294 = x293 + s5 * x11;
-        let x295 = s4 * x286 - c4 * x6;
-        let x296 = k8 * x295 + x294;
-        let x297 = k8 * x288 + c4 * x291 - s4 * x290;
-        let x298 = c2 * x297 + s2 * (k9 * x289 - s3 * x296 + c3 * x292);
-        let x299 = k50 * x54 - k24 * x254 + x260;
-        let x300 = k9 * x188 + c3 * x269 + s3 * x258;
-        let x301 = k9 * x236 - c3 * x274 + s3 * x273;
-        let x302 = c3 * x287 - s3 * x288;
-        let x303 = k9 * x302 - c3 * x296 - s3 * x292;
-        let x304 = k7 * x7 - k8 * x12;
-        let x305 = k53 * x31 + k12 * x1 - k10 * x30;
-        let x306 = k12 * x1 + (k12 * x1 - x305);
-        let x307 = k24 * (x64 * x305) - k23 * (x65 * x5);
-        let x308 = k24 * x306 + x307;
-        let x309 = k33 * x7 - k23 * x304 - x308;
-        let x310 = k24 * x306 - x307;
-        let x311 = x305 + x310;
-        let x312 = x305 - x310;
-        let x313 = k5 * x2 - k54 * x31 - k15 * x30;
-        let x314 = x9 + c6 * x313;
-        let x315 = k23 * (x101 * x314) + k24 * (x100 * x312);
-        let x316 = k36 * x12 + k23 * x304 + k24 * x311 - x315;
-        let x317 = x309 - x316;
-        let x318 = x309 + x316;
-        let x319 = x64 * x5 + x65 * x305;
-        let x320 = x8 - s6 * x313;
-        let x321 = c5 * x319 - s5 * x320;
-        let x322 = k8 * x7 - k7 * x12 - x321;
-        let x323 = k24 * (x130 * x318) - k23 * (x131 * x322);
-        let x324 = k36 * x19 - k24 * x317 - x323;
-        let x325 = k24 * x317 - x323;
-        let x326 = k23 * x304 + k24 * x311 + x315;
-        let x327 = k36 * x19 + x326;
-        let x328 = x325 - x327;
-        let x329 = x327 + x325;
-        let x330 = k8 * x13 + x100 * x314 - x101 * x312;
-        let x331 = k7 * x13 + s5 * x319 + c5 * x320;
-        let x332 = s4 * x331 + c4 * x330;
-        let x333 = k8 * x13 - x332;
-        let x334 = k24 * (x152 * x329) - k23 * (x153 * x333);
-        let x335 = k50 * x20 - k24 * x328 - x334;
-        let x336 = k8 * x20 - x130 * x322 - x131 * x318;
-        let x337 = s4 * x330 - c4 * x331;
-        let x338 = k9 * x26 + s3 * x337 + c3 * x336;
-        let x339 = k23 * (x161 * x338) + k24 * (x324 + x335 + x160 * (x324 - x335));
-        let x340 = k9 * x27 - c3 * x337 + s3 * x336;
-        let x341 = s2 * (x152 * x333 + x153 * x329) - c2 * x340;
-        let x342 = s2 * x338 + c2 * x324;
-        let x343 = k8 * x19 + x326;
-        let x344 = c2 * x337 + s2 * (k9 * x183 - c3 * x332 + s3 * x343);
-        let x345 = k7 * x12 + x321;
-        let x346 = k8 * x12 - x308;
-        let x347 = c4 * x345 - s4 * x346;
-        let x348 = k8 * x230 - x331;
-        let x349 = k8 * x12 - s4 * x345 - c4 * x346;
-        let x350 = s2 * (k9 * x227 - s3 * x348 - c3 * x347) - c2 * x349;
-        let x351 = k7 * x288 + s5 * x305 - c5 * x314;
-        let x352 = k8 * x288 + x320;
-        let x353 = c4 * x351 - s4 * x352;
-        let x354 = x293 - c5 * x305 - s5 * x314;
-        let x355 = k8 * x295 + x354;
-        let x356 = k8 * x288 - c4 * x352 - s4 * x351;
-        let x357 = c2 * x356 + s2 * (k9 * x289 - s3 * x355 + c3 * x353);
-        let x358 = c6 * x2;
-        let x359 = c5 * x358 - s5 * x1;
-        let x360 = s6 * x2;
-        let x361 = c4 * x359 - s4 * x360;
-        let x362 = c5 * x1 + s5 * x358;
-        let x363 = k5 * x7 + c6 * x5;
-        let x364 = k7 * x362 - s5 * x3 + c5 * x363;
-        let x365 = k5 * x6 - s6 * x5;
-        let x366 = k8 * x362 - x365;
-        let x367 = c4 * x364 - s4 * x366;
-        let x368 = k8 * x360 - c5 * x3 + k7 * x359 - s5 * x363;
-        let x369 = x368 - k8 * (c4 * x360 + s4 * x359);
-        let x370 = k8 * x362 - c4 * x366 - s4 * x364;
-        let x371 = k50 * x20 - k24 * x328 + x334;
-        let x372 = k9 * x190 + s3 * x332 + c3 * x343;
-        let x373 = k9 * x238 - c3 * x348 + s3 * x347;
-        let x374 = k9 * x302 - c3 * x355 - s3 * x353;
-        let cm11 = -k24
-            * (qd3 * x163 - qd6 * x265 + k23 * (qd2 * x162) + qd5 * x208 - qd4 * x175
-                - qd7 * x339);
-        let x375 = qd2 * (c2 * (x157 + k55 - x158) - s2 * (x149 + k56));
-        let x376 = qd5 * x210 - qd6 * x267 - qd4 * x177 - qd7 * x341 - qd3 * x164 + x375;
-        let x377 = -qd7 * x29 - qd6 * x63 + qd5 * x99 - qd4 * x129 + qd3 * x151 + x375
-            + k23 * (qd1 * x162);
-        let cm12 = -k24 * (x376 + x377);
-        let x378 = qd3 * (s2 * x149);
-        let x379 = x378 - qd6 * x268 + qd5 * x211 - qd7 * x342 - qd4 * x178 + qd2 * x151;
-        let x380 = -qd7 * x168 - qd6 * x167 + qd5 * x166 - qd4 * x165 + x378 + qd1 * x163
-            - qd2 * x164;
-        let cm13 = -k24 * (x379 + x380);
-        let x381 = qd4 * (c2 * x121 + s2 * (k8 * x125 + k9 * (s3 * x120) + c3 * x122));
-        let x382 = qd3 * x165 - qd6 * x270 - x381 - qd7 * x344 + qd2 * x129 + qd5 * x213;
-        let x383 = qd7 * x184 + qd6 * x182 - qd5 * x180 + x381 - qd3 * x178 - qd2 * x177
-            - qd1 * x175;
-        let cm14 = k24 * (x382 - x383);
-        let x384 = qd5
-            * (c2 * x217 + s2 * (k9 * (s3 * x214 - c3 * x81) + c3 * x215 + s3 * x216));
-        let x385 = qd7 * x350 + qd3 * x166 + qd6 * x276 + qd2 * x99 - qd4 * x180 - x384;
-        let x386 = -qd7 * x233 - qd6 * x225 + x384 + qd4 * x213 - qd3 * x211 - qd2 * x210
-            - qd1 * x208;
-        let cm15 = -k24 * (x385 - x386);
-        let x387 = qd6
-            * (c2 * x285 + s2 * (k9 * (c3 * x279 + s3 * x278) - s3 * x284 + c3 * x282));
-        let x388 = qd3 * x167 - qd4 * x182 - x387 - qd7 * x357 + qd2 * x63 - qd5 * x225;
-        let x389 = qd7 * x298 + x387 + qd4 * x270 + qd5 * x276 - qd3 * x268 - qd2 * x267
-            - qd1 * x265;
-        let cm16 = k24 * (x388 - x389);
-        let x390 = qd7
-            * (c2 * x370 + s2 * (k9 * (c3 * x362 + s3 * x361) + s3 * x369 + c3 * x367));
-        let x391 = qd3 * x168 - qd4 * x184 - qd6 * x298 - x390 + qd2 * x29 - qd5 * x233;
-        let x392 = x390 + qd6 * x357 + qd5 * x350 + qd4 * x344 - qd3 * x342 - qd2 * x341
-            - qd1 * x339;
-        let cm17 = k24 * (x391 - x392);
-        let cm21 = -k24 * (x376 - x377);
-        let cm22 = k24
-            * (qd6 * x299 + qd4 * x185 + qd7 * x371 - qd5 * x234 + k23 * (qd3 * x159));
-        let x393 = qd3 * x148;
-        let x394 = qd5 * x209 - qd6 * x266 - qd7 * x340 + x393 - qd4 * x176;
-        let x395 = -qd7 * x28 - qd6 * x62 + qd5 * x98 - qd4 * x128 + x393
-            + k23 * (qd2 * x159) + qd1 * x164;
-        let x396 = qd1 * x151;
-        let cm23 = k24 * (x394 + x396 + x395);
-        let x397 = qd4 * (k8 * x124 + k9 * (c3 * x120) - s3 * x122);
-        let x398 = qd6 * x300 + x397 + qd7 * x372 + qd3 * x128 - qd5 * x235;
-        let x399 = qd7 * x191 + qd6 * x189 - qd5 * x187 + x397 + qd3 * x176 - qd1 * x177
-            - qd2 * x185;
-        let x400 = qd1 * x129;
-        let cm24 = -k24 * (x400 + x398 + x399);
-        let x401 = qd5 * (k9 * (s3 * x81 + c3 * x214) + c3 * x216 - s3 * x215);
-        let x402 = -qd7 * x373 - qd6 * x301 + qd3 * x98 + qd4 * x187 + x401;
-        let x403 = -qd7 * x239 - qd6 * x237 + x401 + qd4 * x235 + qd3 * x209 - qd1 * x210
-            - qd2 * x234;
-        let x404 = qd1 * x99;
-        let cm25 = k24 * (x404 + x402 + x403);
-        let x405 = qd6 * (k9 * (c3 * x278 - s3 * x279) - c3 * x284 - s3 * x282);
-        let x406 = qd4 * x189 + x405 + qd7 * x374 + qd3 * x62 + qd5 * x237;
-        let x407 = qd7 * x303 + x405 + qd4 * x300 + qd5 * x301 + qd3 * x266 - qd1 * x267
-            - qd2 * x299;
-        let x408 = qd1 * x63;
-        let cm26 = -k24 * (x408 + x406 + x407);
-        let x409 = qd7 * (k9 * (c3 * x361 - s3 * x362) + c3 * x369 - s3 * x367);
-        let x410 = qd4 * x191 + qd6 * x303 + x409 + qd3 * x28 + qd5 * x239;
-        let x411 = x409 + qd6 * x374 + qd5 * x373 + qd4 * x372 + qd3 * x340 - qd1 * x341
-            - qd2 * x371;
-        let x412 = qd1 * x29;
-        let cm27 = -k24 * (x412 + x410 + x411);
-        let cm31 = -k24 * (x379 - x380);
-        let cm32 = k24 * (x394 - x396 - x395);
-        let cm33 = k24 * (qd6 * x250 + qd7 * x324 - qd5 * x195 + qd4 * x169);
-        let x413 = qd4 * x121;
-        let x414 = qd6 * x263 + qd7 * x337 + x413 + qd5 * x206;
-        let x415 = qd7 * x21 + qd6 * x55 - qd5 * x91 + x413 + qd2 * x176 - qd3 * x169
-            - qd1 * x178;
-        let x416 = qd1 * x165 - qd2 * x128;
-        let cm34 = -k24 * (x414 + x416 + x415);
-        let x417 = qd5 * x217;
-        let x418 = x417 + qd6 * x275 + qd7 * x349 + qd4 * x91;
-        let x419 = -qd7 * x232 - qd6 * x224 + x417 - qd4 * x206 + qd2 * x209 - qd3 * x195
-            - qd1 * x211;
-        let x420 = qd1 * x166 - qd2 * x98;
-        let cm35 = k24 * (x418 + x420 + x419);
-        let x421 = qd6 * x285;
-        let x422 = qd4 * x55 + x421 + qd7 * x356 + qd5 * x224;
-        let x423 = qd7 * x297 + x421 + qd4 * x263 - qd5 * x275 + qd2 * x266 - qd3 * x250
-            - qd1 * x268;
-        let x424 = qd1 * x167 - qd2 * x62;
-        let cm36 = -k24 * (x422 + x424 + x423);
-        let x425 = qd7 * x370;
-        let x426 = qd4 * x21 + qd6 * x297 + x425 + qd5 * x232;
-        let x427 = x425 + qd6 * x356 - qd5 * x349 + qd4 * x337 + qd2 * x340 - qd3 * x324
-            - qd1 * x342;
-        let x428 = qd1 * x168 - qd2 * x28;
-        let cm37 = -k24 * (x426 + x428 + x427);
-        let cm41 = k24 * (x382 + x383);
-        let cm42 = -k24 * (x398 - x400 - x399);
-        let cm43 = -k24 * (x414 - x416 - x415);
-        let cm44 = k24 * (qd6 * x252 + qd7 * x326 + qd5 * x192);
-        let x429 = qd5 * x84;
-        let x430 = -qd6 * x257 - qd7 * x331 + x429;
-        let x431 = -qd7 * x15 - qd6 * x49 + x429 + qd3 * x206 - qd4 * x192 - qd2 * x235
-            - qd1 * x213;
-        let x432 = qd3 * x91 + qd2 * x187 + qd1 * x180;
-        let cm45 = -k24 * (x430 + x432 + x431);
-        let x433 = qd6 * x283;
-        let x434 = qd5 * x49 - x433 - qd7 * x354;
-        let x435 = qd7 * x294 + x433 - qd5 * x257 - qd4 * x252 + qd3 * x263 + qd2 * x300
-            + qd1 * x270;
-        let x436 = qd3 * x55 + qd2 * x189 + qd1 * x182;
-        let cm46 = k24 * (x434 + x436 - x435);
-        let x437 = qd7 * x368;
-        let x438 = qd5 * x15 + x437 - qd6 * x294;
-        let x439 = x437 - qd6 * x354 + qd5 * x331 + qd4 * x326 - qd3 * x337 - qd2 * x372
-            - qd1 * x344;
-        let x440 = qd3 * x21 + qd2 * x191 + qd1 * x184;
-        let cm47 = k24 * (x438 + x440 + x439);
-        let cm51 = -k24 * (x385 + x386);
-        let cm52 = k24 * (x402 - x404 - x403);
-        let cm53 = k24 * (x418 - x420 - x419);
-        let cm54 = -k24 * (x430 - x432 - x431);
-        let cm55 = k24 * (qd7 * x308) - qd6 * x75;
-        let x441 = qd6 * x42;
-        let x442 = x441 + qd7 * x320;
-        let x443 = x441 - qd7 * x10 - k23 * (qd5 * x75) + qd4 * x257 + qd3 * x275
-            - qd2 * x301 - qd1 * x276;
-        let x444 = qd3 * x224 - qd4 * x49 + qd2 * x237 + qd1 * x225;
-        let cm56 = k24 * (x442 + x444 + x443);
-        let x445 = qd7 * x365;
-        let x446 = qd6 * x10 + x445;
-        let x447 = x445 - qd6 * x320 - qd5 * x308 - qd4 * x331 - qd3 * x349 + qd2 * x373
-            + qd1 * x350;
-        let x448 = qd3 * x232 - qd4 * x15 + qd2 * x239 + qd1 * x233;
-        let cm57 = -k24 * (x446 - x448 + x447);
-        let cm61 = k24 * (x388 + x389);
-        let cm62 = -k24 * (x406 - x408 - x407);
-        let cm63 = -k24 * (x422 - x424 - x423);
-        let cm64 = k24 * (x434 - x436 + x435);
-        let cm65 = k24 * (x442 - x444 - x443);
-        let cm66 = k24 * (qd7 * x305);
-        let x449 = qd7 * x3;
-        let x450 = x449 - qd6 * x305 - qd5 * x320 + qd4 * x354 + qd3 * x356 + qd2 * x374
-            + qd1 * x357;
-        let x451 = qd5 * x10 + qd4 * x294 + qd3 * x297 + qd2 * x303 + qd1 * x298;
-        let cm67 = -k24 * (x449 - x451 + x450);
-        let cm71 = k24 * (x391 + x392);
-        let cm72 = -k24 * (x410 - x412 - x411);
-        let cm73 = -k24 * (x426 - x428 - x427);
-        let cm74 = k24 * (x438 - x440 - x439);
-        let cm75 = -k24 * (x446 + x448 - x447);
-        let cm76 = -k24 * (x449 + x451 - x450);
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            qd: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qd7: Value<Real, F> = Value(qd[6]);
+            let k0: Value<Real, F> = Value::constant(0.0031274395439999996);
+            let k1: Value<Real, F> = Value::constant(0.007735484874);
+            let k2: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k3: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k4: Value<Real, F> = Value::constant(0.107);
+            let k5: Value<Real, F> = Value::constant(0.088);
+            let k6: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k7: Value<Real, F> = Value::constant(0.384);
+            let k8: Value<Real, F> = Value::constant(0.0825);
+            let k9: Value<Real, F> = Value::constant(0.316);
+            let k10: Value<Real, F> = Value::constant(0.000790217436631504);
+            let k11: Value<Real, F> = Value::constant(0.001210471889260615);
+            let k12: Value<Real, F> = Value::constant(0.176);
+            let k13: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k14: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k15: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k16: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k17: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k18: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k19: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k20: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k21: Value<Real, F> = Value::constant(0.004025528436853144);
+            let k22: Value<Real, F> = Value::constant(0.005793775497868747);
+            let k23: Value<Real, F> = Value::constant(2.0);
+            let k24: Value<Real, F> = Value::constant(0.5);
+            let k25: Value<Real, F> = Value::constant(0.014653732538);
+            let k26: Value<Real, F> = Value::constant(0.067870631425);
+            let k27: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k28: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k29: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k30: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k31: Value<Real, F> = Value::constant(0.054620354344549385);
+            let k32: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k33: Value<Real, F> = Value::constant(0.768);
+            let k34: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k35: Value<Real, F> = Value::constant(1.720683553603);
+            let k36: Value<Real, F> = Value::constant(0.165);
+            let k37: Value<Real, F> = Value::constant(0.540829284939183);
+            let k38: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k39: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k40: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k41: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k42: Value<Real, F> = Value::constant(0.684157959872);
+            let k43: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k44: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k45: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k46: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k47: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k48: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k49: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k50: Value<Real, F> = Value::constant(0.632);
+            let k51: Value<Real, F> = Value::constant(0.865168083615255);
+            let k52: Value<Real, F> = Value::constant(4.0);
+            let k53: Value<Real, F> = Value::constant(0.00484188755704246);
+            let k54: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k55: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k56: Value<Real, F> = Value::constant(0.0007689361029464);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = k0 * c7 - k1 * s7;
+            let x2 = k1 * c7 + k0 * s7;
+            let x3 = k2 * c7 - k3 * s7 + k4 * x2;
+            let x4 = k5 * x2 + k6;
+            let x5 = k3 * c7 + k2 * s7 - k4 * x1;
+            let x6 = c6 * x1;
+            let x7 = s6 * x1;
+            let x8 = c6 * x3;
+            let x9 = s6 * x3;
+            let x10 = x8 - s6 * x4;
+            let x11 = x9 + c6 * x4;
+            let x12 = s5 * x2 + c5 * x6;
+            let x13 = s5 * x6 - c5 * x2;
+            let x14 = s5 * x10 - c5 * x5;
+            let x15 = s5 * x5 + k7 * x13 + c5 * x10;
+            let x16 = x11 + k8 * x13;
+            let x17 = c4 * x12;
+            let x18 = s4 * x12;
+            let x19 = x17 - s4 * x7;
+            let x20 = c4 * x7 + x18;
+            let x21 = c4 * x15 - s4 * x16;
+            let x22 = c4 * x16 + s4 * x15;
+            let x23 = k7 * x12 - x14 + k8 * (x7 - x20);
+            let x24 = c3 * x19;
+            let x25 = s3 * x19;
+            let x26 = x24 - s3 * x13;
+            let x27 = c3 * x13 + x25;
+            let x28 = k9 * x27 + c3 * x21 + s3 * x23;
+            let x29 = c2 * x28 - s2 * (k8 * x13 - x22);
+            let x30 = c7 * c7 - s7 * s7;
+            let x31 = c7 * s7;
+            let x32 = k10 * x31 + k11 * x30;
+            let x33 = x32 + k11;
+            let x34 = k12 * x2 + k11 - x32;
+            let x35 = x2 + k13;
+            let x36 = x3 + k14;
+            let x37 = k15 * x31 - k16 + k5 * x1 - k17 * x30;
+            let x38 = x5 + k18;
+            let x39 = x34 + k19;
+            let x40 = k20 * c6 - s6 * x35;
+            let x41 = k20 * s6 + c6 * x35;
+            let x42 = c6 * x37 - s6 * x38;
+            let x43 = s6 * x37 + c6 * x38;
+            let x44 = c5 * x40;
+            let x45 = s5 * x40;
+            let x46 = c5 * x42;
+            let x47 = s5 * x42;
+            let x48 = x47 - c5 * x39;
+            let x49 = k7 * x45 - s5 * x39 - x46;
+            let x50 = x43 - k8 * x45;
+            let x51 = c4 * x44;
+            let x52 = s4 * x44;
+            let x53 = x51 - s4 * x41;
+            let x54 = c4 * x41 + x52;
+            let x55 = s4 * x50 + c4 * x49;
+            let x56 = s4 * x49 - c4 * x50;
+            let x57 = k7 * x44 + x48 + k8 * (x41 - x54);
+            let x58 = c3 * x53;
+            let x59 = s3 * x53;
+            let x60 = x58 - s3 * x45;
+            let x61 = c3 * x45 + x59;
+            let x62 = k9 * x61 + c3 * x55 + s3 * x57;
+            let x63 = c2 * x62 - s2 * (k8 * x45 - x56);
+            let x64 = c6 * c6 - s6 * s6;
+            let x65 = c6 * s6;
+            let x66 = k12 * x2 + k21 + x33;
+            let x67 = k12 * x2 + k22 - x33;
+            let x68 = x64 * x67;
+            let x69 = x65 * x36;
+            let x70 = k23 * x69 + k24 * x68;
+            let x71 = k24 * x66 - x70;
+            let x72 = k24 * x66 + x70;
+            let x73 = x65 * x67;
+            let x74 = x64 * x36;
+            let x75 = x73 - x74;
+            let x76 = x41 - k25;
+            let x77 = x1 + k26;
+            let x78 = x42 + k27;
+            let x79 = x73 + k28 - x74;
+            let x80 = x43 - k29;
+            let x81 = c5 * x77 + s5 * x76;
+            let x82 = s5 * x77 - c5 * x76;
+            let x83 = c5 * x79 - s5 * x80;
+            let x84 = k7 * x82 - x83;
+            let x85 = k8 * x82 + k30 + x72;
+            let x86 = k7 * x81 + c5 * x80 + s5 * x79;
+            let x87 = c4 * x81;
+            let x88 = s4 * x81;
+            let x89 = c4 * x84;
+            let x90 = s4 * x84;
+            let x91 = x89 - s4 * x85;
+            let x92 = c4 * x85 + x90;
+            let x93 = x86 - k8 * x88;
+            let x94 = c3 * x87;
+            let x95 = s3 * x87;
+            let x96 = x94 - s3 * x82;
+            let x97 = c3 * x82 + x95;
+            let x98 = k9 * x97 + s3 * x93 + c3 * x91;
+            let x99 = c2 * x98 - s2 * (k8 * x82 - x92);
+            let x100 = c5 * c5 - s5 * s5;
+            let x101 = c5 * s5;
+            let x102 = x34 + k31 + x71;
+            let x103 = x39 - k32 - x71;
+            let x104 = x100 * x103;
+            let x105 = x101 * x78;
+            let x106 = k24 * x104 - k23 * x105;
+            let x107 = x101 * x103;
+            let x108 = x100 * x78;
+            let x109 = x108 + x107;
+            let x110 = k7 * x40 - k8 * x82;
+            let x111 = k33 * x40 + k30 + x72 - k23 * x110;
+            let x112 = k24 * x102 - k23 * x110 + x106;
+            let x113 = x82 + k34;
+            let x114 = x40 - k35;
+            let x115 = k36 * x82 - k37 + k23 * x110 - k24 * x102 + x106;
+            let x116 = k8 * x40 - k38 - k7 * x82 + x83;
+            let x117 = k8 * x81 - k39 - x108 - x107;
+            let x118 = x86 - k40;
+            let x119 = c4 * x114 + s4 * x113;
+            let x120 = s4 * x114 - c4 * x113;
+            let x121 = s4 * x118 + c4 * x117;
+            let x122 = s4 * x117 - c4 * x118;
+            let x123 = k8 * x120 + k41 + x112;
+            let x124 = c3 * x119;
+            let x125 = s3 * x119;
+            let x126 = c3 * x121;
+            let x127 = s3 * x121;
+            let x128 = k9 * x125 + x126 - s3 * x123;
+            let x129 = s2 * x122 + c2 * x128;
+            let x130 = c4 * c4 - s4 * s4;
+            let x131 = c4 * s4;
+            let x132 = x111 - x115;
+            let x133 = x111 + x115;
+            let x134 = x130 * x133;
+            let x135 = x131 * x116;
+            let x136 = k24 * x134 - k23 * x135;
+            let x137 = k24 * x132 - x136;
+            let x138 = x131 * x133;
+            let x139 = x130 * x116;
+            let x140 = x139 + x138;
+            let x141 = k36 * x120 + k41 + x112;
+            let x142 = k36 * x120 + k24 * x132 + x136;
+            let x143 = x120 + k42;
+            let x144 = x81 + k43;
+            let x145 = k8 * x81 + k44 - x121;
+            let x146 = k8 * x119 - k45 - x139 - x138;
+            let x147 = x122 - k46;
+            let x148 = k9 * (s3 * x144 - c3 * x143) - s3 * x147 + c3 * x146;
+            let x149 = k9 * (c3 * x144 + s3 * x143) - c3 * x147 - s3 * x146;
+            let x150 = c2 * x148;
+            let x151 = x150 + s2 * (x142 + k47);
+            let x152 = c3 * c3 - s3 * s3;
+            let x153 = c3 * s3;
+            let x154 = x137 + k48 - x141;
+            let x155 = x152 * x154;
+            let x156 = x153 * x145;
+            let x157 = x153 * x154;
+            let x158 = x152 * x145;
+            let x159 = x157 - x158;
+            let x160 = c2 * c2 - s2 * s2;
+            let x161 = c2 * s2;
+            let x162 = x160 * (x148 + k49)
+                + x161
+                    * (k50 * x119 - k51 - k23 * x156 + x142
+                        - k24 * (x141 + k48 + x137 + x155));
+            let x163 = k23 * (x161 * x149) + x159 - x160 * x159;
+            let x164 = x150 - s2 * (k52 * x156 + x155);
+            let x165 = s2 * (k9 * x124 - x127 - c3 * x123);
+            let x166 = s2 * (k9 * x96 + c3 * x93 - s3 * x91);
+            let x167 = s2 * (k9 * x60 + c3 * x57 - s3 * x55);
+            let x168 = s2 * (k9 * x26 + c3 * x23 - s3 * x21);
+            let x169 = k36 * x119 - k23 * x140;
+            let x170 = k36 * x119 + k23 * x140;
+            let x171 = k24 * (x152 * x169) - k23 * (x153 * x122);
+            let x172 = k50 * x120 + k24 * x170 - x171;
+            let x173 = k8 * x120 - k52 * x135 + x134;
+            let x174 = k9 * x124 + x127 + c3 * x173;
+            let x175 = k23 * (x161 * x174) + k24 * (x169 + x172 + x160 * (x169 - x172));
+            let x176 = k9 * x125 - x126 + s3 * x173;
+            let x177 = s2 * (x152 * x122 + x153 * x169) - c2 * x176;
+            let x178 = s2 * x174 + c2 * x169;
+            let x179 = s3 * x88;
+            let x180 = c2 * x91 + s2 * (k8 * x95 + k9 * x179 + c3 * x92);
+            let x181 = s3 * x54;
+            let x182 = c2 * x55 + s2 * (k8 * x59 + k9 * x181 + c3 * x56);
+            let x183 = s3 * x20;
+            let x184 = c2 * x21 + s2 * (k8 * x25 + k9 * x183 + c3 * x22);
+            let x185 = k50 * x120 + k24 * x170 + x171;
+            let x186 = c3 * x88;
+            let x187 = k8 * x94 + k9 * x186 - s3 * x92;
+            let x188 = c3 * x54;
+            let x189 = k8 * x58 + k9 * x188 - s3 * x56;
+            let x190 = c3 * x20;
+            let x191 = k8 * x24 + k9 * x190 - s3 * x22;
+            let x192 = k36 * x81 - k23 * x109;
+            let x193 = k36 * x81 + k23 * x109;
+            let x194 = k23 * (x131 * x86) + k24 * (x130 * x192);
+            let x195 = k36 * x87 - k24 * x193 - x194;
+            let x196 = k24 * x193 - x194;
+            let x197 = k36 * x87 - x192;
+            let x198 = x196 - x197;
+            let x199 = x197 + x196;
+            let x200 = k8 * x82 - k52 * x105 + x104;
+            let x201 = x90 + c4 * x200;
+            let x202 = k8 * x82 - x201;
+            let x203 = k24 * (x152 * x199) - k23 * (x153 * x202);
+            let x204 = k50 * x88 - k24 * x198 - x203;
+            let x205 = k8 * x88 + x130 * x86 - x131 * x192;
+            let x206 = x89 - s4 * x200;
+            let x207 = k9 * x96 - s3 * x206 + c3 * x205;
+            let x208 = k23 * (x161 * x207) + k24 * (x195 + x204 + x160 * (x195 - x204));
+            let x209 = k9 * x97 + c3 * x206 + s3 * x205;
+            let x210 = s2 * (x152 * x202 + x153 * x199) - c2 * x209;
+            let x211 = s2 * x207 + c2 * x195;
+            let x212 = k8 * x87 - x192;
+            let x213 = s2 * (k9 * x179 - c3 * x201 + s3 * x212) - c2 * x206;
+            let x214 = c4 * x82;
+            let x215 = k8 * x88 - c4 * x86;
+            let x216 = x84 - k8 * (s4 * x82);
+            let x217 = s4 * x86 - k8 * (x81 - x87);
+            let x218 = c4 * x45;
+            let x219 = s3 * x218 - c3 * x44;
+            let x220 = k7 * x44 + x48;
+            let x221 = k8 * x52 - c4 * x220;
+            let x222 = s4 * x45;
+            let x223 = x49 - k8 * x222;
+            let x224 = s4 * x220 - k8 * (x44 - x51);
+            let x225 = c2 * x224 + s2 * (k9 * x219 + s3 * x223 + c3 * x221);
+            let x226 = c4 * x13;
+            let x227 = s3 * x226 - c3 * x12;
+            let x228 = k7 * x12 - x14;
+            let x229 = k8 * x18 - c4 * x228;
+            let x230 = s4 * x13;
+            let x231 = x15 - k8 * x230;
+            let x232 = s4 * x228 - k8 * (x12 - x17);
+            let x233 = c2 * x232 + s2 * (k9 * x227 + s3 * x231 + c3 * x229);
+            let x234 = k50 * x88 - k24 * x198 + x203;
+            let x235 = k9 * x186 + s3 * x201 + c3 * x212;
+            let x236 = s3 * x44 + c3 * x218;
+            let x237 = k9 * x236 + c3 * x223 - s3 * x221;
+            let x238 = s3 * x12 + c3 * x226;
+            let x239 = k9 * x238 + c3 * x231 - s3 * x229;
+            let x240 = k7 * x41 - k8 * x44;
+            let x241 = k33 * x41 + k23 * (x75 - x240);
+            let x242 = x100 * x75 - k23 * (x101 * x43);
+            let x243 = k36 * x44 + x75 + k23 * x240 + x242;
+            let x244 = x241 - x243;
+            let x245 = x241 + x243;
+            let x246 = x68 + k52 * x69;
+            let x247 = x47 - c5 * x246;
+            let x248 = k8 * x41 - k7 * x44 + x247;
+            let x249 = k24 * (x130 * x245) - k23 * (x131 * x248);
+            let x250 = k36 * x53 - k24 * x244 - x249;
+            let x251 = k24 * x244 - x249;
+            let x252 = x75 + k23 * x240 - x242;
+            let x253 = k36 * x53 + x252;
+            let x254 = x251 - x253;
+            let x255 = x253 + x251;
+            let x256 = k8 * x45 + x100 * x43 + k23 * (x101 * x75);
+            let x257 = k7 * x45 + x46 + s5 * x246;
+            let x258 = s4 * x257 + c4 * x256;
+            let x259 = k8 * x45 - x258;
+            let x260 = k24 * (x152 * x255) - k23 * (x153 * x259);
+            let x261 = k50 * x54 - k24 * x254 - x260;
+            let x262 = k8 * x54 - x130 * x248 - x131 * x245;
+            let x263 = s4 * x256 - c4 * x257;
+            let x264 = k9 * x60 + s3 * x263 + c3 * x262;
+            let x265 = k23 * (x161 * x264) + k24 * (x250 + x261 + x160 * (x250 - x261));
+            let x266 = k9 * x61 - c3 * x263 + s3 * x262;
+            let x267 = s2 * (x152 * x259 + x153 * x255) - c2 * x266;
+            let x268 = s2 * x264 + c2 * x250;
+            let x269 = k8 * x53 + x252;
+            let x270 = c2 * x263 + s2 * (k9 * x181 + s3 * x269 - c3 * x258);
+            let x271 = k7 * x44 - x247;
+            let x272 = k8 * x44 + k23 * x75;
+            let x273 = c4 * x271 - s4 * x272;
+            let x274 = k8 * x222 - x257;
+            let x275 = k8 * x44 - c4 * x272 - s4 * x271;
+            let x276 = s2 * (k9 * x219 - s3 * x274 - c3 * x273) - c2 * x275;
+            let x277 = c5 * x41;
+            let x278 = s4 * x40 + c4 * x277;
+            let x279 = s5 * x41;
+            let x280 = k7 * x279 - c5 * x43;
+            let x281 = x42 + k8 * x279;
+            let x282 = c4 * x280 - s4 * x281;
+            let x283 = k8 * x40 - k7 * x277 - s5 * x43;
+            let x284 = x283 + k8 * (s4 * x277 - c4 * x40);
+            let x285 = k8 * x279 - c4 * x281 - s4 * x280;
+            let x286 = c5 * x7;
+            let x287 = s4 * x6 + c4 * x286;
+            let x288 = s5 * x7;
+            let x289 = c3 * x288 + s3 * x287;
+            let x290 = k7 * x288 + c5 * x11;
+            let x291 = x10 - k8 * x288;
+            let x292 = s4 * x291 + c4 * x290;
+            let x293 = k8 * x6 - k7 * x286;
+            let x294 = x293 + s5 * x11;
+            let x295 = s4 * x286 - c4 * x6;
+            let x296 = k8 * x295 + x294;
+            let x297 = k8 * x288 + c4 * x291 - s4 * x290;
+            let x298 = c2 * x297 + s2 * (k9 * x289 - s3 * x296 + c3 * x292);
+            let x299 = k50 * x54 - k24 * x254 + x260;
+            let x300 = k9 * x188 + c3 * x269 + s3 * x258;
+            let x301 = k9 * x236 - c3 * x274 + s3 * x273;
+            let x302 = c3 * x287 - s3 * x288;
+            let x303 = k9 * x302 - c3 * x296 - s3 * x292;
+            let x304 = k7 * x7 - k8 * x12;
+            let x305 = k53 * x31 + k12 * x1 - k10 * x30;
+            let x306 = k12 * x1 + (k12 * x1 - x305);
+            let x307 = k24 * (x64 * x305) - k23 * (x65 * x5);
+            let x308 = k24 * x306 + x307;
+            let x309 = k33 * x7 - k23 * x304 - x308;
+            let x310 = k24 * x306 - x307;
+            let x311 = x305 + x310;
+            let x312 = x305 - x310;
+            let x313 = k5 * x2 - k54 * x31 - k15 * x30;
+            let x314 = x9 + c6 * x313;
+            let x315 = k23 * (x101 * x314) + k24 * (x100 * x312);
+            let x316 = k36 * x12 + k23 * x304 + k24 * x311 - x315;
+            let x317 = x309 - x316;
+            let x318 = x309 + x316;
+            let x319 = x64 * x5 + x65 * x305;
+            let x320 = x8 - s6 * x313;
+            let x321 = c5 * x319 - s5 * x320;
+            let x322 = k8 * x7 - k7 * x12 - x321;
+            let x323 = k24 * (x130 * x318) - k23 * (x131 * x322);
+            let x324 = k36 * x19 - k24 * x317 - x323;
+            let x325 = k24 * x317 - x323;
+            let x326 = k23 * x304 + k24 * x311 + x315;
+            let x327 = k36 * x19 + x326;
+            let x328 = x325 - x327;
+            let x329 = x327 + x325;
+            let x330 = k8 * x13 + x100 * x314 - x101 * x312;
+            let x331 = k7 * x13 + s5 * x319 + c5 * x320;
+            let x332 = s4 * x331 + c4 * x330;
+            let x333 = k8 * x13 - x332;
+            let x334 = k24 * (x152 * x329) - k23 * (x153 * x333);
+            let x335 = k50 * x20 - k24 * x328 - x334;
+            let x336 = k8 * x20 - x130 * x322 - x131 * x318;
+            let x337 = s4 * x330 - c4 * x331;
+            let x338 = k9 * x26 + s3 * x337 + c3 * x336;
+            let x339 = k23 * (x161 * x338) + k24 * (x324 + x335 + x160 * (x324 - x335));
+            let x340 = k9 * x27 - c3 * x337 + s3 * x336;
+            let x341 = s2 * (x152 * x333 + x153 * x329) - c2 * x340;
+            let x342 = s2 * x338 + c2 * x324;
+            let x343 = k8 * x19 + x326;
+            let x344 = c2 * x337 + s2 * (k9 * x183 - c3 * x332 + s3 * x343);
+            let x345 = k7 * x12 + x321;
+            let x346 = k8 * x12 - x308;
+            let x347 = c4 * x345 - s4 * x346;
+            let x348 = k8 * x230 - x331;
+            let x349 = k8 * x12 - s4 * x345 - c4 * x346;
+            let x350 = s2 * (k9 * x227 - s3 * x348 - c3 * x347) - c2 * x349;
+            let x351 = k7 * x288 + s5 * x305 - c5 * x314;
+            let x352 = k8 * x288 + x320;
+            let x353 = c4 * x351 - s4 * x352;
+            let x354 = x293 - c5 * x305 - s5 * x314;
+            let x355 = k8 * x295 + x354;
+            let x356 = k8 * x288 - c4 * x352 - s4 * x351;
+            let x357 = c2 * x356 + s2 * (k9 * x289 - s3 * x355 + c3 * x353);
+            let x358 = c6 * x2;
+            let x359 = c5 * x358 - s5 * x1;
+            let x360 = s6 * x2;
+            let x361 = c4 * x359 - s4 * x360;
+            let x362 = c5 * x1 + s5 * x358;
+            let x363 = k5 * x7 + c6 * x5;
+            let x364 = k7 * x362 - s5 * x3 + c5 * x363;
+            let x365 = k5 * x6 - s6 * x5;
+            let x366 = k8 * x362 - x365;
+            let x367 = c4 * x364 - s4 * x366;
+            let x368 = k8 * x360 - c5 * x3 + k7 * x359 - s5 * x363;
+            let x369 = x368 - k8 * (c4 * x360 + s4 * x359);
+            let x370 = k8 * x362 - c4 * x366 - s4 * x364;
+            let x371 = k50 * x20 - k24 * x328 + x334;
+            let x372 = k9 * x190 + s3 * x332 + c3 * x343;
+            let x373 = k9 * x238 - c3 * x348 + s3 * x347;
+            let x374 = k9 * x302 - c3 * x355 - s3 * x353;
+            let cm11 = -k24
+                * (qd3 * x163 - qd6 * x265 + k23 * (qd2 * x162) + qd5 * x208 - qd4 * x175
+                    - qd7 * x339);
+            let x375 = qd2 * (c2 * (x157 + k55 - x158) - s2 * (x149 + k56));
+            let x376 = qd5 * x210 - qd6 * x267 - qd4 * x177 - qd7 * x341 - qd3 * x164
+                + x375;
+            let x377 = -qd7 * x29 - qd6 * x63 + qd5 * x99 - qd4 * x129 + qd3 * x151
+                + x375 + k23 * (qd1 * x162);
+            let cm12 = -k24 * (x376 + x377);
+            let x378 = qd3 * (s2 * x149);
+            let x379 = x378 - qd6 * x268 + qd5 * x211 - qd7 * x342 - qd4 * x178
+                + qd2 * x151;
+            let x380 = -qd7 * x168 - qd6 * x167 + qd5 * x166 - qd4 * x165 + x378
+                + qd1 * x163 - qd2 * x164;
+            let cm13 = -k24 * (x379 + x380);
+            let x381 = qd4
+                * (c2 * x121 + s2 * (k8 * x125 + k9 * (s3 * x120) + c3 * x122));
+            let x382 = qd3 * x165 - qd6 * x270 - x381 - qd7 * x344 + qd2 * x129
+                + qd5 * x213;
+            let x383 = qd7 * x184 + qd6 * x182 - qd5 * x180 + x381 - qd3 * x178
+                - qd2 * x177 - qd1 * x175;
+            let cm14 = k24 * (x382 - x383);
+            let x384 = qd5
+                * (c2 * x217
+                    + s2 * (k9 * (s3 * x214 - c3 * x81) + c3 * x215 + s3 * x216));
+            let x385 = qd7 * x350 + qd3 * x166 + qd6 * x276 + qd2 * x99 - qd4 * x180
+                - x384;
+            let x386 = -qd7 * x233 - qd6 * x225 + x384 + qd4 * x213 - qd3 * x211
+                - qd2 * x210 - qd1 * x208;
+            let cm15 = -k24 * (x385 - x386);
+            let x387 = qd6
+                * (c2 * x285
+                    + s2 * (k9 * (c3 * x279 + s3 * x278) - s3 * x284 + c3 * x282));
+            let x388 = qd3 * x167 - qd4 * x182 - x387 - qd7 * x357 + qd2 * x63
+                - qd5 * x225;
+            let x389 = qd7 * x298 + x387 + qd4 * x270 + qd5 * x276 - qd3 * x268
+                - qd2 * x267 - qd1 * x265;
+            let cm16 = k24 * (x388 - x389);
+            let x390 = qd7
+                * (c2 * x370
+                    + s2 * (k9 * (c3 * x362 + s3 * x361) + s3 * x369 + c3 * x367));
+            let x391 = qd3 * x168 - qd4 * x184 - qd6 * x298 - x390 + qd2 * x29
+                - qd5 * x233;
+            let x392 = x390 + qd6 * x357 + qd5 * x350 + qd4 * x344 - qd3 * x342
+                - qd2 * x341 - qd1 * x339;
+            let cm17 = k24 * (x391 - x392);
+            let cm21 = -k24 * (x376 - x377);
+            let cm22 = k24
+                * (qd6 * x299 + qd4 * x185 + qd7 * x371 - qd5 * x234
+                    + k23 * (qd3 * x159));
+            let x393 = qd3 * x148;
+            let x394 = qd5 * x209 - qd6 * x266 - qd7 * x340 + x393 - qd4 * x176;
+            let x395 = -qd7 * x28 - qd6 * x62 + qd5 * x98 - qd4 * x128 + x393
+                + k23 * (qd2 * x159) + qd1 * x164;
+            let x396 = qd1 * x151;
+            let cm23 = k24 * (x394 + x396 + x395);
+            let x397 = qd4 * (k8 * x124 + k9 * (c3 * x120) - s3 * x122);
+            let x398 = qd6 * x300 + x397 + qd7 * x372 + qd3 * x128 - qd5 * x235;
+            let x399 = qd7 * x191 + qd6 * x189 - qd5 * x187 + x397 + qd3 * x176
+                - qd1 * x177 - qd2 * x185;
+            let x400 = qd1 * x129;
+            let cm24 = -k24 * (x400 + x398 + x399);
+            let x401 = qd5 * (k9 * (s3 * x81 + c3 * x214) + c3 * x216 - s3 * x215);
+            let x402 = -qd7 * x373 - qd6 * x301 + qd3 * x98 + qd4 * x187 + x401;
+            let x403 = -qd7 * x239 - qd6 * x237 + x401 + qd4 * x235 + qd3 * x209
+                - qd1 * x210 - qd2 * x234;
+            let x404 = qd1 * x99;
+            let cm25 = k24 * (x404 + x402 + x403);
+            let x405 = qd6 * (k9 * (c3 * x278 - s3 * x279) - c3 * x284 - s3 * x282);
+            let x406 = qd4 * x189 + x405 + qd7 * x374 + qd3 * x62 + qd5 * x237;
+            let x407 = qd7 * x303 + x405 + qd4 * x300 + qd5 * x301 + qd3 * x266
+                - qd1 * x267 - qd2 * x299;
+            let x408 = qd1 * x63;
+            let cm26 = -k24 * (x408 + x406 + x407);
+            let x409 = qd7 * (k9 * (c3 * x361 - s3 * x362) + c3 * x369 - s3 * x367);
+            let x410 = qd4 * x191 + qd6 * x303 + x409 + qd3 * x28 + qd5 * x239;
+            let x411 = x409 + qd6 * x374 + qd5 * x373 + qd4 * x372 + qd3 * x340
+                - qd1 * x341 - qd2 * x371;
+            let x412 = qd1 * x29;
+            let cm27 = -k24 * (x412 + x410 + x411);
+            let cm31 = -k24 * (x379 - x380);
+            let cm32 = k24 * (x394 - x396 - x395);
+            let cm33 = k24 * (qd6 * x250 + qd7 * x324 - qd5 * x195 + qd4 * x169);
+            let x413 = qd4 * x121;
+            let x414 = qd6 * x263 + qd7 * x337 + x413 + qd5 * x206;
+            let x415 = qd7 * x21 + qd6 * x55 - qd5 * x91 + x413 + qd2 * x176 - qd3 * x169
+                - qd1 * x178;
+            let x416 = qd1 * x165 - qd2 * x128;
+            let cm34 = -k24 * (x414 + x416 + x415);
+            let x417 = qd5 * x217;
+            let x418 = x417 + qd6 * x275 + qd7 * x349 + qd4 * x91;
+            let x419 = -qd7 * x232 - qd6 * x224 + x417 - qd4 * x206 + qd2 * x209
+                - qd3 * x195 - qd1 * x211;
+            let x420 = qd1 * x166 - qd2 * x98;
+            let cm35 = k24 * (x418 + x420 + x419);
+            let x421 = qd6 * x285;
+            let x422 = qd4 * x55 + x421 + qd7 * x356 + qd5 * x224;
+            let x423 = qd7 * x297 + x421 + qd4 * x263 - qd5 * x275 + qd2 * x266
+                - qd3 * x250 - qd1 * x268;
+            let x424 = qd1 * x167 - qd2 * x62;
+            let cm36 = -k24 * (x422 + x424 + x423);
+            let x425 = qd7 * x370;
+            let x426 = qd4 * x21 + qd6 * x297 + x425 + qd5 * x232;
+            let x427 = x425 + qd6 * x356 - qd5 * x349 + qd4 * x337 + qd2 * x340
+                - qd3 * x324 - qd1 * x342;
+            let x428 = qd1 * x168 - qd2 * x28;
+            let cm37 = -k24 * (x426 + x428 + x427);
+            let cm41 = k24 * (x382 + x383);
+            let cm42 = -k24 * (x398 - x400 - x399);
+            let cm43 = -k24 * (x414 - x416 - x415);
+            let cm44 = k24 * (qd6 * x252 + qd7 * x326 + qd5 * x192);
+            let x429 = qd5 * x84;
+            let x430 = -qd6 * x257 - qd7 * x331 + x429;
+            let x431 = -qd7 * x15 - qd6 * x49 + x429 + qd3 * x206 - qd4 * x192
+                - qd2 * x235 - qd1 * x213;
+            let x432 = qd3 * x91 + qd2 * x187 + qd1 * x180;
+            let cm45 = -k24 * (x430 + x432 + x431);
+            let x433 = qd6 * x283;
+            let x434 = qd5 * x49 - x433 - qd7 * x354;
+            let x435 = qd7 * x294 + x433 - qd5 * x257 - qd4 * x252 + qd3 * x263
+                + qd2 * x300 + qd1 * x270;
+            let x436 = qd3 * x55 + qd2 * x189 + qd1 * x182;
+            let cm46 = k24 * (x434 + x436 - x435);
+            let x437 = qd7 * x368;
+            let x438 = qd5 * x15 + x437 - qd6 * x294;
+            let x439 = x437 - qd6 * x354 + qd5 * x331 + qd4 * x326 - qd3 * x337
+                - qd2 * x372 - qd1 * x344;
+            let x440 = qd3 * x21 + qd2 * x191 + qd1 * x184;
+            let cm47 = k24 * (x438 + x440 + x439);
+            let cm51 = -k24 * (x385 + x386);
+            let cm52 = k24 * (x402 - x404 - x403);
+            let cm53 = k24 * (x418 - x420 - x419);
+            let cm54 = -k24 * (x430 - x432 - x431);
+            let cm55 = k24 * (qd7 * x308) - qd6 * x75;
+            let x441 = qd6 * x42;
+            let x442 = x441 + qd7 * x320;
+            let x443 = x441 - qd7 * x10 - k23 * (qd5 * x75) + qd4 * x257 + qd3 * x275
+                - qd2 * x301 - qd1 * x276;
+            let x444 = qd3 * x224 - qd4 * x49 + qd2 * x237 + qd1 * x225;
+            let cm56 = k24 * (x442 + x444 + x443);
+            let x445 = qd7 * x365;
+            let x446 = qd6 * x10 + x445;
+            let x447 = x445 - qd6 * x320 - qd5 * x308 - qd4 * x331 - qd3 * x349
+                + qd2 * x373 + qd1 * x350;
+            let x448 = qd3 * x232 - qd4 * x15 + qd2 * x239 + qd1 * x233;
+            let cm57 = -k24 * (x446 - x448 + x447);
+            let cm61 = k24 * (x388 + x389);
+            let cm62 = -k24 * (x406 - x408 - x407);
+            let cm63 = -k24 * (x422 - x424 - x423);
+            let cm64 = k24 * (x434 - x436 + x435);
+            let cm65 = k24 * (x442 - x444 - x443);
+            let cm66 = k24 * (qd7 * x305);
+            let x449 = qd7 * x3;
+            let x450 = x449 - qd6 * x305 - qd5 * x320 + qd4 * x354 + qd3 * x356
+                + qd2 * x374 + qd1 * x357;
+            let x451 = qd5 * x10 + qd4 * x294 + qd3 * x297 + qd2 * x303 + qd1 * x298;
+            let cm67 = -k24 * (x449 - x451 + x450);
+            let cm71 = k24 * (x391 + x392);
+            let cm72 = -k24 * (x410 - x412 - x411);
+            let cm73 = -k24 * (x426 - x428 - x427);
+            let cm74 = k24 * (x438 - x440 - x439);
+            let cm75 = -k24 * (x446 + x448 - x447);
+            let cm76 = -k24 * (x449 + x451 - x450);
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                7,
+                7,
+            >::from_row_slice(
+                &[
+                    cm11.get(),
+                    cm12.get(),
+                    cm13.get(),
+                    cm14.get(),
+                    cm15.get(),
+                    cm16.get(),
+                    cm17.get(),
+                    cm21.get(),
+                    cm22.get(),
+                    cm23.get(),
+                    cm24.get(),
+                    cm25.get(),
+                    cm26.get(),
+                    cm27.get(),
+                    cm31.get(),
+                    cm32.get(),
+                    cm33.get(),
+                    cm34.get(),
+                    cm35.get(),
+                    cm36.get(),
+                    cm37.get(),
+                    cm41.get(),
+                    cm42.get(),
+                    cm43.get(),
+                    cm44.get(),
+                    cm45.get(),
+                    cm46.get(),
+                    cm47.get(),
+                    cm51.get(),
+                    cm52.get(),
+                    cm53.get(),
+                    cm54.get(),
+                    cm55.get(),
+                    cm56.get(),
+                    cm57.get(),
+                    cm61.get(),
+                    cm62.get(),
+                    cm63.get(),
+                    cm64.get(),
+                    cm65.get(),
+                    cm66.get(),
+                    cm67.get(),
+                    cm71.get(),
+                    cm72.get(),
+                    cm73.get(),
+                    cm74.get(),
+                    cm75.get(),
+                    cm76.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            7,
-            7,
-        >::from_row_slice(
-            &[
-                cm11.get(),
-                cm12.get(),
-                cm13.get(),
-                cm14.get(),
-                cm15.get(),
-                cm16.get(),
-                cm17.get(),
-                cm21.get(),
-                cm22.get(),
-                cm23.get(),
-                cm24.get(),
-                cm25.get(),
-                cm26.get(),
-                cm27.get(),
-                cm31.get(),
-                cm32.get(),
-                cm33.get(),
-                cm34.get(),
-                cm35.get(),
-                cm36.get(),
-                cm37.get(),
-                cm41.get(),
-                cm42.get(),
-                cm43.get(),
-                cm44.get(),
-                cm45.get(),
-                cm46.get(),
-                cm47.get(),
-                cm51.get(),
-                cm52.get(),
-                cm53.get(),
-                cm54.get(),
-                cm55.get(),
-                cm56.get(),
-                cm57.get(),
-                cm61.get(),
-                cm62.get(),
-                cm63.get(),
-                cm64.get(),
-                cm65.get(),
-                cm66.get(),
-                cm67.get(),
-                cm71.get(),
-                cm72.get(),
-                cm73.get(),
-                cm74.get(),
-                cm75.get(),
-                cm76.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-            ],
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
         )
     }
     /// Straight-line code: 38 additions, 62 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
@@ -1684,65 +1775,77 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SVector<Real, 7> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let q7 = Value(q[6]);
-        let k0: Value<Real> = Value::constant(0.030680181926639998);
-        let k1: Value<Real> = Value::constant(0.07588510661394);
-        let k2: Value<Real> = Value::constant(0.6752488416318901);
-        let k3: Value<Real> = Value::constant(1.6183316919379502);
-        let k4: Value<Real> = Value::constant(0.66581089427925);
-        let k5: Value<Real> = Value::constant(0.14375311619778);
-        let k6: Value<Real> = Value::constant(16.87990566084543);
-        let k7: Value<Real> = Value::constant(4.8076874943165);
-        let k8: Value<Real> = Value::constant(0.27690780075318017);
-        let k9: Value<Real> = Value::constant(6.711589586344321);
-        let k10: Value<Real> = Value::constant(0.01993386669246);
-        let k11: Value<Real> = Value::constant(30.453575826852717);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-            q7,
-        ]);
-        let x1 = c3 * s2;
-        let x2 = s2 * s3;
-        let x3 = c4 * x1 - c2 * s4;
-        let x4 = c2 * c4 + s4 * x1;
-        let x5 = s5 * x2 - c5 * x3;
-        let x6 = c5 * x2 + s5 * x3;
-        let x7 = s6 * x4 + c6 * x5;
-        let x8 = c6 * x4 - s6 * x5;
-        let g7 = k0 * (c7 * x7 - s7 * x6) - k1 * (c7 * x6 + s7 * x7);
-        let x9 = c7 * x8;
-        let x10 = s7 * x8;
-        let x11 = k2 * x6 + k0 * x9 - k1 * x10;
-        let x12 = k3 * x6 - g7;
-        let g6 = k2 * x7 + k3 * x8 + k1 * x9 + k0 * x10;
-        let x13 = k4 * x4 + c6 * x11 - s6 * x12;
-        let x14 = k5 * x4 - g6;
-        let x15 = k4 * x5 + k5 * x6 - s6 * x11 - c6 * x12;
-        let g5 = -x15;
-        let x16 = k6 * x2 + s5 * x14 - c5 * x13;
-        let x17 = k7 * x2 + x15;
-        let g4 = k6 * x3 - k7 * x4 - c5 * x14 - s5 * x13;
-        let x18 = k8 * c2 + s4 * x17 - c4 * x16;
-        let x19 = k9 * c2 + g4;
-        let g3 = k8 * x1 + k9 * x2 - c4 * x17 - s4 * x16;
-        let g2 = k10 * c2 - k11 * s2 - c3 * x19 + s3 * x18;
-        let g1 = c2 * g3 - s2 * (s3 * x19 + c3 * x18);
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 7> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let k0: Value<Real, F> = Value::constant(0.030680181926639998);
+            let k1: Value<Real, F> = Value::constant(0.07588510661394);
+            let k2: Value<Real, F> = Value::constant(0.6752488416318901);
+            let k3: Value<Real, F> = Value::constant(1.6183316919379502);
+            let k4: Value<Real, F> = Value::constant(0.66581089427925);
+            let k5: Value<Real, F> = Value::constant(0.14375311619778);
+            let k6: Value<Real, F> = Value::constant(16.87990566084543);
+            let k7: Value<Real, F> = Value::constant(4.8076874943165);
+            let k8: Value<Real, F> = Value::constant(0.27690780075318017);
+            let k9: Value<Real, F> = Value::constant(6.711589586344321);
+            let k10: Value<Real, F> = Value::constant(0.01993386669246);
+            let k11: Value<Real, F> = Value::constant(30.453575826852717);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = c3 * s2;
+            let x2 = s2 * s3;
+            let x3 = c4 * x1 - c2 * s4;
+            let x4 = c2 * c4 + s4 * x1;
+            let x5 = s5 * x2 - c5 * x3;
+            let x6 = c5 * x2 + s5 * x3;
+            let x7 = s6 * x4 + c6 * x5;
+            let x8 = c6 * x4 - s6 * x5;
+            let g7 = k0 * (c7 * x7 - s7 * x6) - k1 * (c7 * x6 + s7 * x7);
+            let x9 = c7 * x8;
+            let x10 = s7 * x8;
+            let x11 = k2 * x6 + k0 * x9 - k1 * x10;
+            let x12 = k3 * x6 - g7;
+            let g6 = k2 * x7 + k3 * x8 + k1 * x9 + k0 * x10;
+            let x13 = k4 * x4 + c6 * x11 - s6 * x12;
+            let x14 = k5 * x4 - g6;
+            let x15 = k4 * x5 + k5 * x6 - s6 * x11 - c6 * x12;
+            let g5 = -x15;
+            let x16 = k6 * x2 + s5 * x14 - c5 * x13;
+            let x17 = k7 * x2 + x15;
+            let g4 = k6 * x3 - k7 * x4 - c5 * x14 - s5 * x13;
+            let x18 = k8 * c2 + s4 * x17 - c4 * x16;
+            let x19 = k9 * c2 + g4;
+            let g3 = k8 * x1 + k9 * x2 - c4 * x17 - s4 * x16;
+            let g2 = k10 * c2 - k11 * s2 - c3 * x19 + s3 * x18;
+            let g1 = c2 * g3 - s2 * (s3 * x19 + c3 * x18);
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                7,
+            >::from_column_slice(
+                &[g1.get(), g2.get(), g3.get(), g4.get(), g5.get(), g6.get(), g7.get()],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            7,
-        >::from_column_slice(
-            &[g1.get(), g2.get(), g3.get(), g4.get(), g5.get(), g6.get(), g7.get()],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 294 additions, 320 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -1752,279 +1855,299 @@ impl ::dh_model::Robot<7> for Panda {
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
         qdd: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::dh_model::nalgebra::SVector<Real, 7> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let q7 = Value(q[6]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let qd7 = Value(qd[6]);
-        let qdd1 = Value(qdd[0]);
-        let qdd2 = Value(qdd[1]);
-        let qdd3 = Value(qdd[2]);
-        let qdd4 = Value(qdd[3]);
-        let qdd5 = Value(qdd[4]);
-        let qdd6 = Value(qdd[5]);
-        let qdd7 = Value(qdd[6]);
-        let k0: Value<Real> = Value::constant(9.81);
-        let k1: Value<Real> = Value::constant(0.316);
-        let k2: Value<Real> = Value::constant(0.0825);
-        let k3: Value<Real> = Value::constant(0.384);
-        let k4: Value<Real> = Value::constant(0.088);
-        let k5: Value<Real> = Value::constant(0.107);
-        let k6: Value<Real> = Value::constant(0.007735484874);
-        let k7: Value<Real> = Value::constant(0.0031274395439999996);
-        let k8: Value<Real> = Value::constant(0.004909651967360946);
-        let k9: Value<Real> = Value::constant(0.000882995137616232);
-        let k10: Value<Real> = Value::constant(0.00242094377852123);
-        let k11: Value<Real> = Value::constant(0.000844785780265778);
-        let k12: Value<Real> = Value::constant(0.000395108718315752);
-        let k13: Value<Real> = Value::constant(0.0024887081888397156);
-        let k14: Value<Real> = Value::constant(0.16496755269500002);
-        let k15: Value<Real> = Value::constant(0.06883270556900001);
-        let k16: Value<Real> = Value::constant(0.030389507210667303);
-        let k17: Value<Real> = Value::constant(0.000093569097314605);
-        let k18: Value<Real> = Value::constant(0.0008841235305078014);
-        let k19: Value<Real> = Value::constant(0.00010375891721868492);
-        let k20: Value<Real> = Value::constant(0.005511034382675315);
-        let k21: Value<Real> = Value::constant(0.031273630741175104);
-        let k22: Value<Real> = Value::constant(0.014653732538);
-        let k23: Value<Real> = Value::constant(0.067870631425);
-        let k24: Value<Real> = Value::constant(0.0021640520520981297);
-        let k25: Value<Real> = Value::constant(0.02713315926393551);
-        let k26: Value<Real> = Value::constant(0.02423084713388208);
-        let k27: Value<Real> = Value::constant(0.004600245517563105);
-        let k28: Value<Real> = Value::constant(0.0015152444733270301);
-        let k29: Value<Real> = Value::constant(0.0029023121300534305);
-        let k30: Value<Real> = Value::constant(0.49008027465000004);
-        let k31: Value<Real> = Value::constant(1.720683553603);
-        let k32: Value<Real> = Value::constant(0.0016444875773692705);
-        let k33: Value<Real> = Value::constant(0.6325240572528141);
-        let k34: Value<Real> = Value::constant(0.540829284939183);
-        let k35: Value<Real> = Value::constant(0.0039053550262761003);
-        let k36: Value<Real> = Value::constant(0.13876407268546087);
-        let k37: Value<Real> = Value::constant(0.0916947723136311);
-        let k38: Value<Real> = Value::constant(0.684157959872);
-        let k39: Value<Real> = Value::constant(0.028227094878000014);
-        let k40: Value<Real> = Value::constant(0.12445520614822148);
-        let k41: Value<Real> = Value::constant(0.005487648106562256);
-        let k42: Value<Real> = Value::constant(0.004377257121839584);
-        let k43: Value<Real> = Value::constant(0.011595864095166067);
-        let k44: Value<Real> = Value::constant(0.00012191242095074308);
-        let k45: Value<Real> = Value::constant(0.11285934205305541);
-        let k46: Value<Real> = Value::constant(1.0357790547533403);
-        let k47: Value<Real> = Value::constant(0.01993386669246);
-        let k48: Value<Real> = Value::constant(30.453575826852717);
-        let k49: Value<Real> = Value::constant(0.01026110182100817);
-        let k50: Value<Real> = Value::constant(0.0007689361029464);
-        let k51: Value<Real> = Value::constant(0.9896232897634765);
-        let k52: Value<Real> = Value::constant(0.00398335888393552);
-        let k53: Value<Real> = Value::constant(0.0373374484894064);
-        let k54: Value<Real> = Value::constant(0.046155764989863846);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-            q7,
-        ]);
-        let x1 = qd1 * s2;
-        let x2 = qd1 * c2;
-        let x3 = qdd1 * s2;
-        let x4 = qdd1 * c2;
-        let x5 = qd2 * x2;
-        let x6 = qd2 * x1;
-        let x7 = x3 + x5;
-        let x8 = x4 - x6;
-        let x9 = x1 * x1;
-        let x10 = x2 * x2;
-        let x11 = qd2 * qd2;
-        let x12 = x1 * x2;
-        let x13 = qdd2 - x12;
-        let x14 = x5 + x7;
-        let x15 = k0 * s2 - k1 * x13;
-        let x16 = k0 * c2 - k1 * (x11 + x9);
-        let x17 = c3 * x1 - qd2 * s3;
-        let x18 = qd2 * c3 + s3 * x1;
-        let x19 = c3 * x15 - k1 * (s3 * x14);
-        let x20 = k1 * (c3 * x14) + s3 * x15;
-        let x21 = qd3 + x2;
-        let x22 = c3 * x7 - qdd2 * s3 - qd3 * x18;
-        let x23 = qdd2 * c3 + s3 * x7 + qd3 * x17;
-        let x24 = qdd3 + x8;
-        let x25 = x17 * x17;
-        let x26 = x18 * x18;
-        let x27 = x21 * x21;
-        let x28 = x17 * x18;
-        let x29 = x21 * x17;
-        let x30 = x21 * x18;
-        let x31 = x27 + x26;
-        let x32 = x24 + x28;
-        let x33 = x24 - x28;
-        let x34 = x29 + x23;
-        let x35 = k2 * x31 + x19;
-        let x36 = k2 * x33 + x20;
-        let x37 = x16 - k2 * x34;
-        let x38 = c4 * x17 - s4 * x21;
-        let x39 = c4 * x21 + s4 * x17;
-        let x40 = c4 * x35 - s4 * x37;
-        let x41 = s4 * x35 + c4 * x37;
-        let x42 = qd4 - x18;
-        let x43 = -s4 * x24 - qd4 * x39 + c4 * x22;
-        let x44 = c4 * x24 + qd4 * x38 + s4 * x22;
-        let x45 = qdd4 - x23;
-        let x46 = x38 * x38;
-        let x47 = x39 * x39;
-        let x48 = x42 * x42;
-        let x49 = x38 * x39;
-        let x50 = x42 * x38;
-        let x51 = x42 * x39;
-        let x52 = x48 + x47;
-        let x53 = x49 + x45;
-        let x54 = x45 - x49;
-        let x55 = x48 + x46;
-        let x56 = x50 + x44;
-        let x57 = x43 - x51;
-        let x58 = k3 * x53 - k2 * x52 + x40;
-        let x59 = -k3 * x55 - k2 * x54 + x41;
-        let x60 = x36 + k3 * x57 - k2 * x56;
-        let x61 = s5 * x42 + c5 * x38;
-        let x62 = c5 * x42 - s5 * x38;
-        let x63 = c5 * x58 - s5 * x60;
-        let x64 = c5 * x60 + s5 * x58;
-        let x65 = qd5 + x39;
-        let x66 = s5 * x45 + qd5 * x62 + c5 * x43;
-        let x67 = c5 * x45 - qd5 * x61 - s5 * x43;
-        let x68 = qdd5 + x44;
-        let x69 = x61 * x61;
-        let x70 = x62 * x62;
-        let x71 = x65 * x65;
-        let x72 = x61 * x62;
-        let x73 = x65 * x61;
-        let x74 = x65 * x62;
-        let x75 = x68 - x72;
-        let x76 = x72 + x68;
-        let x77 = x67 - x73;
-        let x78 = x74 + x66;
-        let x79 = c6 * x61 - s6 * x65;
-        let x80 = c6 * x65 + s6 * x61;
-        let x81 = c6 * x63 - s6 * x59;
-        let x82 = c6 * x59 + s6 * x63;
-        let x83 = qd6 + x62;
-        let x84 = -s6 * x68 - qd6 * x80 + c6 * x66;
-        let x85 = c6 * x68 + qd6 * x79 + s6 * x66;
-        let x86 = qdd6 + x67;
-        let x87 = x79 * x79;
-        let x88 = x80 * x80;
-        let x89 = x83 * x83;
-        let x90 = x79 * x80;
-        let x91 = x83 * x79;
-        let x92 = x83 * x80;
-        let x93 = x89 + x88;
-        let x94 = x90 + x86;
-        let x95 = x86 - x90;
-        let x96 = x89 + x87;
-        let x97 = x91 + x85;
-        let x98 = x84 - x92;
-        let x99 = k4 * x93 - k5 * x94 + x81;
-        let x100 = k5 * x96 + k4 * x95 + x82;
-        let x101 = x64 + k4 * x97 - k5 * x98;
-        let x102 = c7 * x79 - s7 * x83;
-        let x103 = c7 * x83 + s7 * x79;
-        let x104 = qd7 - x80;
-        let x105 = -s7 * x86 - qd7 * x103 + c7 * x84;
-        let x106 = c7 * x86 + qd7 * x102 + s7 * x84;
-        let x107 = qdd7 - x85;
-        let x108 = x102 * x102;
-        let x109 = x103 * x103;
-        let x110 = x104 * x104;
-        let x111 = x102 * x103;
-        let x112 = x104 * x102;
-        let x113 = x104 * x103;
-        let x114 = x111 + x107;
-        let x115 = x107 - x111;
-        let x116 = x112 + x106;
-        let x117 = x105 - x113;
-        let x118 = k6 * (x110 + x109) - k7 * x114;
-        let x119 = k7 * (x110 + x108) + k6 * x115;
-        let x120 = k6 * x116 - k7 * x117;
-        let x121 = k8 * x113 - k9 * (x109 - x110) - k10 * x105 - k11 * x115 - k12 * x116
-            + k7 * x100;
-        let x122 = k13 * x112 + k11 * (x108 - x110) - k9 * x114 + k12 * x117 + k6 * x100;
-        let x123 = k12 * (x108 - x109) - k10 * x111 - k8 * x107 + k9 * (x106 - x112)
-            - k11 * (x113 + x105) + k7 * (s7 * x101 + c7 * x99)
-            + k6 * (c7 * x101 - s7 * x99);
-        let tau7 = -x123;
-        let x124 = c7 * x118 + s7 * x119;
-        let x125 = s7 * x118 - c7 * x119;
-        let x126 = k14 * x93 - k15 * x94 + x124;
-        let x127 = k15 * x96 + k14 * x95 + x120;
-        let x128 = k16 * x92 + k17 * (x88 - x89) + k18 * x84 - k19 * x95 + k20 * x97
-            + k15 * x64 + k5 * x125 + c7 * x121 - s7 * x122;
-        let x129 = k21 * x91 + k19 * (x87 - x89) + k17 * x94 - k20 * x98 + k14 * x64
-            + k4 * x125 + x123;
-        let x130 = k18 * x90 - k16 * x86 - k20 * (x87 - x88) - k17 * (x85 - x91)
-            - k19 * (x92 + x84) + k15 * x81 - k14 * x82 - k4 * x120 + k5 * x124
-            - s7 * x121 - c7 * x122;
-        let tau6 = -x130;
-        let x131 = k22 * (x71 + x70) - k23 * x75 - s6 * x127 - c6 * x126;
-        let x132 = k23 * (x71 + x69) + k22 * x76 + k15 * x98 - k14 * x97 - x125;
-        let x133 = k22 * x77 + k23 * x78 - c6 * x127 + s6 * x126;
-        let x134 = k24 * (x70 - x71) - k25 * x74 - k26 * x66 - k27 * x76 + k28 * x77
-            + k23 * x59 + c6 * x128 - s6 * x129;
-        let x135 = k29 * x73 + k27 * (x69 - x71) + k24 * x75 + k28 * x78 + k22 * x59
-            + x130;
-        let tau5 = k25 * x68 - k26 * x72 - k28 * (x69 - x70) + k27 * (x66 - x74)
-            - k24 * (x73 + x67) + k23 * x63 - k22 * x64 + s6 * x128 + c6 * x129;
-        let x136 = s5 * x132 + c5 * x131;
-        let x137 = s5 * x131 - c5 * x132;
-        let x138 = k30 * x52 - k31 * x53 + x136;
-        let x139 = k31 * x55 + k30 * x54 + x133;
-        let x140 = k30 * x56 - k31 * x57 - x137;
-        let x141 = k32 * (x47 - x48) - k33 * x51 + k31 * x36 + k34 * x43 - k35 * x54
-            - k36 * x56 + k3 * x137 + s5 * x135 - c5 * x134;
-        let x142 = k35 * (x46 - x48) - k37 * x50 + k30 * x36 + k32 * x53 + k36 * x57
-            + k2 * x137 - tau5;
-        let tau4 = k34 * x49 + k33 * x45 + k36 * (x46 - x47) - k32 * (x44 - x50)
-            - k35 * (x51 + x43) + k31 * x40 - k30 * x41 + k2 * x133 - k3 * x136
-            - c5 * x135 - s5 * x134;
-        let x143 = k38 * x31 + k39 * x32 - s4 * x139 - c4 * x138;
-        let x144 = k38 * x33 - k39 * (x27 + x25) - x140;
-        let x145 = k40 * x30 + k39 * x16 - k41 * x33 - k42 * (x26 - x27) - k43 * x22
-            - k44 * x34 + s4 * x142 - c4 * x141;
-        let x146 = k38 * x16 - k45 * x29 + k42 * x32 - k41 * (x25 - x27)
-            - k44 * (x22 - x30) + tau4 + k2 * (s4 * x138 - c4 * x139);
-        let tau3 = k40 * x24 + k43 * x28 - k44 * (x25 - x26) + k39 * x19 + k38 * x20
-            + k41 * (x30 + x22) - k42 * (x23 - x29) - k2 * x140 - c4 * x142 - s4 * x141;
-        let tau2 = k46 * qdd2 + k47 * c2 - k48 * s2 - k49 * x3 - k50 * x4 - k51 * x12
-            - k52 * (x9 - x10) - k1 * (s3 * x144 + c3 * x143) + s3 * x145 - c3 * x146;
-        let tau1 = k53 * qdd1
-            - c2 * (k54 * x6 + k50 * x13 - k49 * (x9 - x11) + k52 * x14 - tau3)
-            + s2
-                * (k46 * x5 + k51 * x7 - k49 * (qdd2 + x12) - k50 * (x10 - x11)
-                    + k52 * (x6 - x8) - k1 * (s3 * x143 - c3 * x144) - c3 * x145
-                    - s3 * x146);
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            qd: &::dh_model::nalgebra::SVector<Real, 7>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 7> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qd7: Value<Real, F> = Value(qd[6]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let qdd7: Value<Real, F> = Value(qdd[6]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.316);
+            let k2: Value<Real, F> = Value::constant(0.0825);
+            let k3: Value<Real, F> = Value::constant(0.384);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.107);
+            let k6: Value<Real, F> = Value::constant(0.007735484874);
+            let k7: Value<Real, F> = Value::constant(0.0031274395439999996);
+            let k8: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k9: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k10: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k11: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k12: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k13: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k14: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k15: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k16: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k17: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k18: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k19: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k20: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k21: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k22: Value<Real, F> = Value::constant(0.014653732538);
+            let k23: Value<Real, F> = Value::constant(0.067870631425);
+            let k24: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k25: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k26: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k28: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k29: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k30: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k31: Value<Real, F> = Value::constant(1.720683553603);
+            let k32: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k33: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k34: Value<Real, F> = Value::constant(0.540829284939183);
+            let k35: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k36: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k37: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k38: Value<Real, F> = Value::constant(0.684157959872);
+            let k39: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k40: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k41: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k42: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k43: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k44: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k45: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k46: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k47: Value<Real, F> = Value::constant(0.01993386669246);
+            let k48: Value<Real, F> = Value::constant(30.453575826852717);
+            let k49: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k50: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k51: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k52: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k53: Value<Real, F> = Value::constant(0.0373374484894064);
+            let k54: Value<Real, F> = Value::constant(0.046155764989863846);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = qdd1 * s2;
+            let x4 = qdd1 * c2;
+            let x5 = qd2 * x2;
+            let x6 = qd2 * x1;
+            let x7 = x3 + x5;
+            let x8 = x4 - x6;
+            let x9 = x1 * x1;
+            let x10 = x2 * x2;
+            let x11 = qd2 * qd2;
+            let x12 = x1 * x2;
+            let x13 = qdd2 - x12;
+            let x14 = x5 + x7;
+            let x15 = k0 * s2 - k1 * x13;
+            let x16 = k0 * c2 - k1 * (x11 + x9);
+            let x17 = c3 * x1 - qd2 * s3;
+            let x18 = qd2 * c3 + s3 * x1;
+            let x19 = c3 * x15 - k1 * (s3 * x14);
+            let x20 = k1 * (c3 * x14) + s3 * x15;
+            let x21 = qd3 + x2;
+            let x22 = c3 * x7 - qdd2 * s3 - qd3 * x18;
+            let x23 = qdd2 * c3 + s3 * x7 + qd3 * x17;
+            let x24 = qdd3 + x8;
+            let x25 = x17 * x17;
+            let x26 = x18 * x18;
+            let x27 = x21 * x21;
+            let x28 = x17 * x18;
+            let x29 = x21 * x17;
+            let x30 = x21 * x18;
+            let x31 = x27 + x26;
+            let x32 = x24 + x28;
+            let x33 = x24 - x28;
+            let x34 = x29 + x23;
+            let x35 = k2 * x31 + x19;
+            let x36 = k2 * x33 + x20;
+            let x37 = x16 - k2 * x34;
+            let x38 = c4 * x17 - s4 * x21;
+            let x39 = c4 * x21 + s4 * x17;
+            let x40 = c4 * x35 - s4 * x37;
+            let x41 = s4 * x35 + c4 * x37;
+            let x42 = qd4 - x18;
+            let x43 = -s4 * x24 - qd4 * x39 + c4 * x22;
+            let x44 = c4 * x24 + qd4 * x38 + s4 * x22;
+            let x45 = qdd4 - x23;
+            let x46 = x38 * x38;
+            let x47 = x39 * x39;
+            let x48 = x42 * x42;
+            let x49 = x38 * x39;
+            let x50 = x42 * x38;
+            let x51 = x42 * x39;
+            let x52 = x48 + x47;
+            let x53 = x49 + x45;
+            let x54 = x45 - x49;
+            let x55 = x48 + x46;
+            let x56 = x50 + x44;
+            let x57 = x43 - x51;
+            let x58 = k3 * x53 - k2 * x52 + x40;
+            let x59 = -k3 * x55 - k2 * x54 + x41;
+            let x60 = x36 + k3 * x57 - k2 * x56;
+            let x61 = s5 * x42 + c5 * x38;
+            let x62 = c5 * x42 - s5 * x38;
+            let x63 = c5 * x58 - s5 * x60;
+            let x64 = c5 * x60 + s5 * x58;
+            let x65 = qd5 + x39;
+            let x66 = s5 * x45 + qd5 * x62 + c5 * x43;
+            let x67 = c5 * x45 - qd5 * x61 - s5 * x43;
+            let x68 = qdd5 + x44;
+            let x69 = x61 * x61;
+            let x70 = x62 * x62;
+            let x71 = x65 * x65;
+            let x72 = x61 * x62;
+            let x73 = x65 * x61;
+            let x74 = x65 * x62;
+            let x75 = x68 - x72;
+            let x76 = x72 + x68;
+            let x77 = x67 - x73;
+            let x78 = x74 + x66;
+            let x79 = c6 * x61 - s6 * x65;
+            let x80 = c6 * x65 + s6 * x61;
+            let x81 = c6 * x63 - s6 * x59;
+            let x82 = c6 * x59 + s6 * x63;
+            let x83 = qd6 + x62;
+            let x84 = -s6 * x68 - qd6 * x80 + c6 * x66;
+            let x85 = c6 * x68 + qd6 * x79 + s6 * x66;
+            let x86 = qdd6 + x67;
+            let x87 = x79 * x79;
+            let x88 = x80 * x80;
+            let x89 = x83 * x83;
+            let x90 = x79 * x80;
+            let x91 = x83 * x79;
+            let x92 = x83 * x80;
+            let x93 = x89 + x88;
+            let x94 = x90 + x86;
+            let x95 = x86 - x90;
+            let x96 = x89 + x87;
+            let x97 = x91 + x85;
+            let x98 = x84 - x92;
+            let x99 = k4 * x93 - k5 * x94 + x81;
+            let x100 = k5 * x96 + k4 * x95 + x82;
+            let x101 = x64 + k4 * x97 - k5 * x98;
+            let x102 = c7 * x79 - s7 * x83;
+            let x103 = c7 * x83 + s7 * x79;
+            let x104 = qd7 - x80;
+            let x105 = -s7 * x86 - qd7 * x103 + c7 * x84;
+            let x106 = c7 * x86 + qd7 * x102 + s7 * x84;
+            let x107 = qdd7 - x85;
+            let x108 = x102 * x102;
+            let x109 = x103 * x103;
+            let x110 = x104 * x104;
+            let x111 = x102 * x103;
+            let x112 = x104 * x102;
+            let x113 = x104 * x103;
+            let x114 = x111 + x107;
+            let x115 = x107 - x111;
+            let x116 = x112 + x106;
+            let x117 = x105 - x113;
+            let x118 = k6 * (x110 + x109) - k7 * x114;
+            let x119 = k7 * (x110 + x108) + k6 * x115;
+            let x120 = k6 * x116 - k7 * x117;
+            let x121 = k8 * x113 - k9 * (x109 - x110) - k10 * x105 - k11 * x115
+                - k12 * x116 + k7 * x100;
+            let x122 = k13 * x112 + k11 * (x108 - x110) - k9 * x114 + k12 * x117
+                + k6 * x100;
+            let x123 = k12 * (x108 - x109) - k10 * x111 - k8 * x107 + k9 * (x106 - x112)
+                - k11 * (x113 + x105) + k7 * (s7 * x101 + c7 * x99)
+                + k6 * (c7 * x101 - s7 * x99);
+            let tau7 = -x123;
+            let x124 = c7 * x118 + s7 * x119;
+            let x125 = s7 * x118 - c7 * x119;
+            let x126 = k14 * x93 - k15 * x94 + x124;
+            let x127 = k15 * x96 + k14 * x95 + x120;
+            let x128 = k16 * x92 + k17 * (x88 - x89) + k18 * x84 - k19 * x95 + k20 * x97
+                + k15 * x64 + k5 * x125 + c7 * x121 - s7 * x122;
+            let x129 = k21 * x91 + k19 * (x87 - x89) + k17 * x94 - k20 * x98 + k14 * x64
+                + k4 * x125 + x123;
+            let x130 = k18 * x90 - k16 * x86 - k20 * (x87 - x88) - k17 * (x85 - x91)
+                - k19 * (x92 + x84) + k15 * x81 - k14 * x82 - k4 * x120 + k5 * x124
+                - s7 * x121 - c7 * x122;
+            let tau6 = -x130;
+            let x131 = k22 * (x71 + x70) - k23 * x75 - s6 * x127 - c6 * x126;
+            let x132 = k23 * (x71 + x69) + k22 * x76 + k15 * x98 - k14 * x97 - x125;
+            let x133 = k22 * x77 + k23 * x78 - c6 * x127 + s6 * x126;
+            let x134 = k24 * (x70 - x71) - k25 * x74 - k26 * x66 - k27 * x76 + k28 * x77
+                + k23 * x59 + c6 * x128 - s6 * x129;
+            let x135 = k29 * x73 + k27 * (x69 - x71) + k24 * x75 + k28 * x78 + k22 * x59
+                + x130;
+            let tau5 = k25 * x68 - k26 * x72 - k28 * (x69 - x70) + k27 * (x66 - x74)
+                - k24 * (x73 + x67) + k23 * x63 - k22 * x64 + s6 * x128 + c6 * x129;
+            let x136 = s5 * x132 + c5 * x131;
+            let x137 = s5 * x131 - c5 * x132;
+            let x138 = k30 * x52 - k31 * x53 + x136;
+            let x139 = k31 * x55 + k30 * x54 + x133;
+            let x140 = k30 * x56 - k31 * x57 - x137;
+            let x141 = k32 * (x47 - x48) - k33 * x51 + k31 * x36 + k34 * x43 - k35 * x54
+                - k36 * x56 + k3 * x137 + s5 * x135 - c5 * x134;
+            let x142 = k35 * (x46 - x48) - k37 * x50 + k30 * x36 + k32 * x53 + k36 * x57
+                + k2 * x137 - tau5;
+            let tau4 = k34 * x49 + k33 * x45 + k36 * (x46 - x47) - k32 * (x44 - x50)
+                - k35 * (x51 + x43) + k31 * x40 - k30 * x41 + k2 * x133 - k3 * x136
+                - c5 * x135 - s5 * x134;
+            let x143 = k38 * x31 + k39 * x32 - s4 * x139 - c4 * x138;
+            let x144 = k38 * x33 - k39 * (x27 + x25) - x140;
+            let x145 = k40 * x30 + k39 * x16 - k41 * x33 - k42 * (x26 - x27) - k43 * x22
+                - k44 * x34 + s4 * x142 - c4 * x141;
+            let x146 = k38 * x16 - k45 * x29 + k42 * x32 - k41 * (x25 - x27)
+                - k44 * (x22 - x30) + tau4 + k2 * (s4 * x138 - c4 * x139);
+            let tau3 = k40 * x24 + k43 * x28 - k44 * (x25 - x26) + k39 * x19 + k38 * x20
+                + k41 * (x30 + x22) - k42 * (x23 - x29) - k2 * x140 - c4 * x142
+                - s4 * x141;
+            let tau2 = k46 * qdd2 + k47 * c2 - k48 * s2 - k49 * x3 - k50 * x4 - k51 * x12
+                - k52 * (x9 - x10) - k1 * (s3 * x144 + c3 * x143) + s3 * x145
+                - c3 * x146;
+            let tau1 = k53 * qdd1
+                - c2 * (k54 * x6 + k50 * x13 - k49 * (x9 - x11) + k52 * x14 - tau3)
+                + s2
+                    * (k46 * x5 + k51 * x7 - k49 * (qdd2 + x12) - k50 * (x10 - x11)
+                        + k52 * (x6 - x8) - k1 * (s3 * x143 - c3 * x144) - c3 * x145
+                        - s3 * x146);
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                7,
+            >::from_column_slice(
+                &[
+                    tau1.get(),
+                    tau2.get(),
+                    tau3.get(),
+                    tau4.get(),
+                    tau5.get(),
+                    tau6.get(),
+                    tau7.get(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            7,
-        >::from_column_slice(
-            &[
-                tau1.get(),
-                tau2.get(),
-                tau3.get(),
-                tau4.get(),
-                tau5.get(),
-                tau6.get(),
-                tau7.get(),
-            ],
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
         )
     }
     /// Straight-line code: 567 additions, 661 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
@@ -2035,480 +2158,506 @@ impl ::dh_model::Robot<7> for Panda {
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
         tau: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 7>> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let q7 = Value(q[6]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let qd7 = Value(qd[6]);
-        let tau1 = Value(tau[0]);
-        let tau2 = Value(tau[1]);
-        let tau3 = Value(tau[2]);
-        let tau4 = Value(tau[3]);
-        let tau5 = Value(tau[4]);
-        let tau6 = Value(tau[5]);
-        let tau7 = Value(tau[6]);
-        let k0: Value<Real> = Value::constant(0.0031274395439999996);
-        let k1: Value<Real> = Value::constant(0.007735484874);
-        let k2: Value<Real> = Value::constant(0.000844785780265778);
-        let k3: Value<Real> = Value::constant(0.000882995137616232);
-        let k4: Value<Real> = Value::constant(0.107);
-        let k5: Value<Real> = Value::constant(0.088);
-        let k6: Value<Real> = Value::constant(0.004909651967360946);
-        let k7: Value<Real> = Value::constant(0.384);
-        let k8: Value<Real> = Value::constant(0.0825);
-        let k9: Value<Real> = Value::constant(0.000790217436631504);
-        let k10: Value<Real> = Value::constant(0.001210471889260615);
-        let k11: Value<Real> = Value::constant(0.176);
-        let k12: Value<Real> = Value::constant(0.16496755269500002);
-        let k13: Value<Real> = Value::constant(0.005511034382675315);
-        let k14: Value<Real> = Value::constant(0.00242094377852123);
-        let k15: Value<Real> = Value::constant(0.00010375891721868492);
-        let k16: Value<Real> = Value::constant(0.000395108718315752);
-        let k17: Value<Real> = Value::constant(0.000093569097314605);
-        let k18: Value<Real> = Value::constant(0.030389507210667303);
-        let k19: Value<Real> = Value::constant(0.06883270556900001);
-        let k20: Value<Real> = Value::constant(0.004025528436853144);
-        let k21: Value<Real> = Value::constant(0.005793775497868747);
-        let k22: Value<Real> = Value::constant(2.0);
-        let k23: Value<Real> = Value::constant(0.5);
-        let k24: Value<Real> = Value::constant(0.014653732538);
-        let k25: Value<Real> = Value::constant(0.067870631425);
-        let k26: Value<Real> = Value::constant(0.0015152444733270301);
-        let k27: Value<Real> = Value::constant(0.004600245517563105);
-        let k28: Value<Real> = Value::constant(0.0021640520520981297);
-        let k29: Value<Real> = Value::constant(0.02713315926393551);
-        let k30: Value<Real> = Value::constant(0.054620354344549385);
-        let k31: Value<Real> = Value::constant(0.02423084713388208);
-        let k32: Value<Real> = Value::constant(0.768);
-        let k33: Value<Real> = Value::constant(0.49008027465000004);
-        let k34: Value<Real> = Value::constant(1.720683553603);
-        let k35: Value<Real> = Value::constant(0.165);
-        let k36: Value<Real> = Value::constant(0.540829284939183);
-        let k37: Value<Real> = Value::constant(0.13876407268546087);
-        let k38: Value<Real> = Value::constant(0.0039053550262761003);
-        let k39: Value<Real> = Value::constant(0.0016444875773692705);
-        let k40: Value<Real> = Value::constant(0.6325240572528141);
-        let k41: Value<Real> = Value::constant(0.684157959872);
-        let k42: Value<Real> = Value::constant(0.028227094878000014);
-        let k43: Value<Real> = Value::constant(0.00012191242095074308);
-        let k44: Value<Real> = Value::constant(0.005487648106562256);
-        let k45: Value<Real> = Value::constant(0.004377257121839584);
-        let k46: Value<Real> = Value::constant(0.12445520614822148);
-        let k47: Value<Real> = Value::constant(0.316);
-        let k48: Value<Real> = Value::constant(0.011595864095166067);
-        let k49: Value<Real> = Value::constant(0.632);
-        let k50: Value<Real> = Value::constant(0.9896232897634765);
-        let k51: Value<Real> = Value::constant(0.00398335888393552);
-        let k52: Value<Real> = Value::constant(0.0373374484894064);
-        let k53: Value<Real> = Value::constant(9.81);
-        let k54: Value<Real> = Value::constant(0.0024887081888397156);
-        let k55: Value<Real> = Value::constant(0.0008841235305078014);
-        let k56: Value<Real> = Value::constant(0.031273630741175104);
-        let k57: Value<Real> = Value::constant(0.0029023121300534305);
-        let k58: Value<Real> = Value::constant(0.0916947723136311);
-        let k59: Value<Real> = Value::constant(0.11285934205305541);
-        let k60: Value<Real> = Value::constant(0.00796671776787104);
-        let k61: Value<Real> = Value::constant(0.046155764989863846);
-        let k62: Value<Real> = Value::constant(0.0007689361029464);
-        let k63: Value<Real> = Value::constant(0.01026110182100817);
-        let k64: Value<Real> = Value::constant(2.0254023445168166);
-        let k65: Value<Real> = Value::constant(1.0357790547533403);
-        let k66: Value<Real> = Value::constant(30.453575826852717);
-        let k67: Value<Real> = Value::constant(0.01993386669246);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-            q7,
-        ]);
-        let x1 = k0 * c7 - k1 * s7;
-        let x2 = k1 * c7 + k0 * s7;
-        let x3 = k2 * c7 - k3 * s7 + k4 * x2;
-        let x4 = k5 * x2 + k6;
-        let x5 = k3 * c7 + k2 * s7 - k4 * x1;
-        let x6 = c6 * x1;
-        let x7 = s6 * x1;
-        let x8 = c6 * x3 - s6 * x4;
-        let x9 = s6 * x3 + c6 * x4;
-        let x10 = s5 * x2 + c5 * x6;
-        let x11 = s5 * x6 - c5 * x2;
-        let x12 = s5 * x5 + k7 * x11 + c5 * x8;
-        let x13 = x9 + k8 * x11;
-        let x14 = k8 * x7 + c5 * x5 + k7 * x10 - s5 * x8;
-        let x15 = c4 * x10 - s4 * x7;
-        let x16 = c4 * x12 - s4 * x13;
-        let x17 = x14 - k8 * (c4 * x7 + s4 * x10);
-        let x18 = k8 * x11 - c4 * x13 - s4 * x12;
-        let x19 = c7 * c7 - s7 * s7;
-        let x20 = c7 * s7;
-        let x21 = k9 * x20 + k10 * x19;
-        let x22 = x21 + k10;
-        let x23 = k11 * x2 + k10 - x21;
-        let x24 = x2 + k12;
-        let x25 = x3 + k13;
-        let x26 = k14 * x20 - k15 + k5 * x1 - k16 * x19;
-        let x27 = x5 + k17;
-        let x28 = x23 + k18;
-        let x29 = k19 * c6 - s6 * x24;
-        let x30 = k19 * s6 + c6 * x24;
-        let x31 = c6 * x26 - s6 * x27;
-        let x32 = s6 * x26 + c6 * x27;
-        let x33 = c5 * x29;
-        let x34 = s5 * x29;
-        let x35 = k7 * x34 - s5 * x28 - c5 * x31;
-        let x36 = x32 - k8 * x34;
-        let x37 = k8 * x30 + k7 * x33 - c5 * x28 + s5 * x31;
-        let x38 = c4 * x33 - s4 * x30;
-        let x39 = s4 * x36 + c4 * x35;
-        let x40 = x37 - k8 * (c4 * x30 + s4 * x33);
-        let x41 = k8 * x34 + c4 * x36 - s4 * x35;
-        let x42 = c6 * c6 - s6 * s6;
-        let x43 = c6 * s6;
-        let x44 = k11 * x2 + k20 + x22;
-        let x45 = k11 * x2 + k21 - x22;
-        let x46 = k22 * (x43 * x25) + k23 * (x42 * x45);
-        let x47 = k23 * x44 - x46;
-        let x48 = k23 * x44 + x46;
-        let x49 = x30 - k24;
-        let x50 = x1 + k25;
-        let x51 = x31 + k26;
-        let x52 = x43 * x45 + k27 - x42 * x25;
-        let x53 = x32 - k28;
-        let x54 = c5 * x50 + s5 * x49;
-        let x55 = s5 * x50 - c5 * x49;
-        let x56 = c5 * x52 - s5 * x53;
-        let x57 = k7 * x55 - x56;
-        let x58 = k8 * x55 + k29 + x48;
-        let x59 = k7 * x54 + c5 * x53 + s5 * x52;
-        let x60 = c4 * x54;
-        let x61 = c4 * x57 - s4 * x58;
-        let x62 = x59 - k8 * (s4 * x54);
-        let x63 = k8 * x55 - c4 * x58 - s4 * x57;
-        let x64 = c5 * c5 - s5 * s5;
-        let x65 = c5 * s5;
-        let x66 = x23 + k30 + x47;
-        let x67 = x28 - k31 - x47;
-        let x68 = k23 * (x64 * x67) - k22 * (x65 * x51);
-        let x69 = k7 * x29 - k8 * x55;
-        let x70 = k32 * x29 + k29 + x48 - k22 * x69;
-        let x71 = k23 * x66 - k22 * x69 + x68;
-        let x72 = x55 + k33;
-        let x73 = x29 - k34;
-        let x74 = k35 * x55 - k36 + k22 * x69 - k23 * x66 + x68;
-        let x75 = k8 * x29 - k37 - k7 * x55 + x56;
-        let x76 = k8 * x54 - k38 - x64 * x51 - x65 * x67;
-        let x77 = x59 - k39;
-        let x78 = c4 * x73 + s4 * x72;
-        let x79 = s4 * x73 - c4 * x72;
-        let x80 = s4 * x77 + c4 * x76;
-        let x81 = s4 * x76 - c4 * x77;
-        let x82 = k8 * x79 + k40 + x71;
-        let x83 = c4 * c4 - s4 * s4;
-        let x84 = c4 * s4;
-        let x85 = x70 - x74;
-        let x86 = x70 + x74;
-        let x87 = k23 * (x83 * x86) - k22 * (x84 * x75);
-        let x88 = k23 * x85 - x87;
-        let x89 = k35 * x79 + k40 + x71;
-        let x90 = k35 * x79 + k23 * x85 + x87;
-        let x91 = x79 + k41;
-        let x92 = x54 + k42;
-        let x93 = k8 * x54 + k43 - x80;
-        let x94 = k8 * x78 - k44 - x83 * x75 - x84 * x86;
-        let x95 = x81 - k45;
-        let x96 = x90 + k46;
-        let x97 = k47 * (s3 * x92 - c3 * x91) - s3 * x95 + c3 * x94;
-        let x98 = k47 * (c3 * x92 + s3 * x91) - c3 * x95 - s3 * x94;
-        let x99 = c3 * c3 - s3 * s3;
-        let x100 = c3 * s3;
-        let x101 = x89 + k48 + x88;
-        let x102 = x88 + k48 - x89;
-        let x103 = k22 * (x100 * x93) + k23 * (x99 * x102);
-        let x104 = k49 * x78 - k50 - k23 * x101 - x103;
-        let x105 = k22 * ((c2 * s2) * (x97 + k51)) - k52
-            - k23 * (x96 - x104 + (c2 * c2 - s2 * s2) * (x96 + x104));
-        let pivot1 = -x105;
-        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            qd: &::dh_model::nalgebra::SVector<Real, 7>,
+            tau: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 7>> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qd7: Value<Real, F> = Value(qd[6]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let tau3: Value<Real, F> = Value(tau[2]);
+            let tau4: Value<Real, F> = Value(tau[3]);
+            let tau5: Value<Real, F> = Value(tau[4]);
+            let tau6: Value<Real, F> = Value(tau[5]);
+            let tau7: Value<Real, F> = Value(tau[6]);
+            let k0: Value<Real, F> = Value::constant(0.0031274395439999996);
+            let k1: Value<Real, F> = Value::constant(0.007735484874);
+            let k2: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k3: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k4: Value<Real, F> = Value::constant(0.107);
+            let k5: Value<Real, F> = Value::constant(0.088);
+            let k6: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k7: Value<Real, F> = Value::constant(0.384);
+            let k8: Value<Real, F> = Value::constant(0.0825);
+            let k9: Value<Real, F> = Value::constant(0.000790217436631504);
+            let k10: Value<Real, F> = Value::constant(0.001210471889260615);
+            let k11: Value<Real, F> = Value::constant(0.176);
+            let k12: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k13: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k14: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k15: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k16: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k17: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k18: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k19: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k20: Value<Real, F> = Value::constant(0.004025528436853144);
+            let k21: Value<Real, F> = Value::constant(0.005793775497868747);
+            let k22: Value<Real, F> = Value::constant(2.0);
+            let k23: Value<Real, F> = Value::constant(0.5);
+            let k24: Value<Real, F> = Value::constant(0.014653732538);
+            let k25: Value<Real, F> = Value::constant(0.067870631425);
+            let k26: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k28: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k29: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k30: Value<Real, F> = Value::constant(0.054620354344549385);
+            let k31: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k32: Value<Real, F> = Value::constant(0.768);
+            let k33: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k34: Value<Real, F> = Value::constant(1.720683553603);
+            let k35: Value<Real, F> = Value::constant(0.165);
+            let k36: Value<Real, F> = Value::constant(0.540829284939183);
+            let k37: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k38: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k39: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k40: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k41: Value<Real, F> = Value::constant(0.684157959872);
+            let k42: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k43: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k44: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k45: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k46: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k47: Value<Real, F> = Value::constant(0.316);
+            let k48: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k49: Value<Real, F> = Value::constant(0.632);
+            let k50: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k51: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k52: Value<Real, F> = Value::constant(0.0373374484894064);
+            let k53: Value<Real, F> = Value::constant(9.81);
+            let k54: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k55: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k56: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k57: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k58: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k59: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k60: Value<Real, F> = Value::constant(0.00796671776787104);
+            let k61: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k62: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k63: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k64: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k65: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k66: Value<Real, F> = Value::constant(30.453575826852717);
+            let k67: Value<Real, F> = Value::constant(0.01993386669246);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = k0 * c7 - k1 * s7;
+            let x2 = k1 * c7 + k0 * s7;
+            let x3 = k2 * c7 - k3 * s7 + k4 * x2;
+            let x4 = k5 * x2 + k6;
+            let x5 = k3 * c7 + k2 * s7 - k4 * x1;
+            let x6 = c6 * x1;
+            let x7 = s6 * x1;
+            let x8 = c6 * x3 - s6 * x4;
+            let x9 = s6 * x3 + c6 * x4;
+            let x10 = s5 * x2 + c5 * x6;
+            let x11 = s5 * x6 - c5 * x2;
+            let x12 = s5 * x5 + k7 * x11 + c5 * x8;
+            let x13 = x9 + k8 * x11;
+            let x14 = k8 * x7 + c5 * x5 + k7 * x10 - s5 * x8;
+            let x15 = c4 * x10 - s4 * x7;
+            let x16 = c4 * x12 - s4 * x13;
+            let x17 = x14 - k8 * (c4 * x7 + s4 * x10);
+            let x18 = k8 * x11 - c4 * x13 - s4 * x12;
+            let x19 = c7 * c7 - s7 * s7;
+            let x20 = c7 * s7;
+            let x21 = k9 * x20 + k10 * x19;
+            let x22 = x21 + k10;
+            let x23 = k11 * x2 + k10 - x21;
+            let x24 = x2 + k12;
+            let x25 = x3 + k13;
+            let x26 = k14 * x20 - k15 + k5 * x1 - k16 * x19;
+            let x27 = x5 + k17;
+            let x28 = x23 + k18;
+            let x29 = k19 * c6 - s6 * x24;
+            let x30 = k19 * s6 + c6 * x24;
+            let x31 = c6 * x26 - s6 * x27;
+            let x32 = s6 * x26 + c6 * x27;
+            let x33 = c5 * x29;
+            let x34 = s5 * x29;
+            let x35 = k7 * x34 - s5 * x28 - c5 * x31;
+            let x36 = x32 - k8 * x34;
+            let x37 = k8 * x30 + k7 * x33 - c5 * x28 + s5 * x31;
+            let x38 = c4 * x33 - s4 * x30;
+            let x39 = s4 * x36 + c4 * x35;
+            let x40 = x37 - k8 * (c4 * x30 + s4 * x33);
+            let x41 = k8 * x34 + c4 * x36 - s4 * x35;
+            let x42 = c6 * c6 - s6 * s6;
+            let x43 = c6 * s6;
+            let x44 = k11 * x2 + k20 + x22;
+            let x45 = k11 * x2 + k21 - x22;
+            let x46 = k22 * (x43 * x25) + k23 * (x42 * x45);
+            let x47 = k23 * x44 - x46;
+            let x48 = k23 * x44 + x46;
+            let x49 = x30 - k24;
+            let x50 = x1 + k25;
+            let x51 = x31 + k26;
+            let x52 = x43 * x45 + k27 - x42 * x25;
+            let x53 = x32 - k28;
+            let x54 = c5 * x50 + s5 * x49;
+            let x55 = s5 * x50 - c5 * x49;
+            let x56 = c5 * x52 - s5 * x53;
+            let x57 = k7 * x55 - x56;
+            let x58 = k8 * x55 + k29 + x48;
+            let x59 = k7 * x54 + c5 * x53 + s5 * x52;
+            let x60 = c4 * x54;
+            let x61 = c4 * x57 - s4 * x58;
+            let x62 = x59 - k8 * (s4 * x54);
+            let x63 = k8 * x55 - c4 * x58 - s4 * x57;
+            let x64 = c5 * c5 - s5 * s5;
+            let x65 = c5 * s5;
+            let x66 = x23 + k30 + x47;
+            let x67 = x28 - k31 - x47;
+            let x68 = k23 * (x64 * x67) - k22 * (x65 * x51);
+            let x69 = k7 * x29 - k8 * x55;
+            let x70 = k32 * x29 + k29 + x48 - k22 * x69;
+            let x71 = k23 * x66 - k22 * x69 + x68;
+            let x72 = x55 + k33;
+            let x73 = x29 - k34;
+            let x74 = k35 * x55 - k36 + k22 * x69 - k23 * x66 + x68;
+            let x75 = k8 * x29 - k37 - k7 * x55 + x56;
+            let x76 = k8 * x54 - k38 - x64 * x51 - x65 * x67;
+            let x77 = x59 - k39;
+            let x78 = c4 * x73 + s4 * x72;
+            let x79 = s4 * x73 - c4 * x72;
+            let x80 = s4 * x77 + c4 * x76;
+            let x81 = s4 * x76 - c4 * x77;
+            let x82 = k8 * x79 + k40 + x71;
+            let x83 = c4 * c4 - s4 * s4;
+            let x84 = c4 * s4;
+            let x85 = x70 - x74;
+            let x86 = x70 + x74;
+            let x87 = k23 * (x83 * x86) - k22 * (x84 * x75);
+            let x88 = k23 * x85 - x87;
+            let x89 = k35 * x79 + k40 + x71;
+            let x90 = k35 * x79 + k23 * x85 + x87;
+            let x91 = x79 + k41;
+            let x92 = x54 + k42;
+            let x93 = k8 * x54 + k43 - x80;
+            let x94 = k8 * x78 - k44 - x83 * x75 - x84 * x86;
+            let x95 = x81 - k45;
+            let x96 = x90 + k46;
+            let x97 = k47 * (s3 * x92 - c3 * x91) - s3 * x95 + c3 * x94;
+            let x98 = k47 * (c3 * x92 + s3 * x91) - c3 * x95 - s3 * x94;
+            let x99 = c3 * c3 - s3 * s3;
+            let x100 = c3 * s3;
+            let x101 = x89 + k48 + x88;
+            let x102 = x88 + k48 - x89;
+            let x103 = k22 * (x100 * x93) + k23 * (x99 * x102);
+            let x104 = k49 * x78 - k50 - k23 * x101 - x103;
+            let x105 = k22 * ((c2 * s2) * (x97 + k51)) - k52
+                - k23 * (x96 - x104 + (c2 * c2 - s2 * s2) * (x96 + x104));
+            let pivot1 = -x105;
+            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x106 = qd1 * s2;
+            let x107 = qd1 * c2;
+            let x108 = qd2 * x107;
+            let x109 = qd2 * x106;
+            let x110 = x106 * x106;
+            let x111 = x107 * x107;
+            let x112 = qd2 * qd2;
+            let x113 = x106 * x107;
+            let x114 = k53 * c2 - k47 * (x112 + x110);
+            let x115 = c3 * x106 - qd2 * s3;
+            let x116 = qd2 * c3 + s3 * x106;
+            let x117 = qd3 + x107;
+            let x118 = x115 * x115;
+            let x119 = x116 * x116;
+            let x120 = x117 * x117;
+            let x121 = x115 * x116;
+            let x122 = x117 * x115;
+            let x123 = x117 * x116;
+            let x124 = x120 + x119;
+            let x125 = c4 * x115 - s4 * x117;
+            let x126 = c4 * x117 + s4 * x115;
+            let x127 = qd4 - x116;
+            let x128 = x125 * x125;
+            let x129 = x126 * x126;
+            let x130 = x127 * x127;
+            let x131 = x125 * x126;
+            let x132 = x127 * x125;
+            let x133 = x127 * x126;
+            let x134 = x130 + x129;
+            let x135 = x130 + x128;
+            let x136 = s5 * x127 + c5 * x125;
+            let x137 = c5 * x127 - s5 * x125;
+            let x138 = qd5 + x126;
+            let x139 = x136 * x136;
+            let x140 = x137 * x137;
+            let x141 = x138 * x138;
+            let x142 = x136 * x137;
+            let x143 = x138 * x136;
+            let x144 = x138 * x137;
+            let x145 = c6 * x136 - s6 * x138;
+            let x146 = c6 * x138 + s6 * x136;
+            let x147 = qd6 + x137;
+            let x148 = x145 * x145;
+            let x149 = x146 * x146;
+            let x150 = x147 * x147;
+            let x151 = x145 * x146;
+            let x152 = x147 * x145;
+            let x153 = x147 * x146;
+            let x154 = x150 + x149;
+            let x155 = x150 + x148;
+            let x156 = c7 * x145 - s7 * x147;
+            let x157 = c7 * x147 + s7 * x145;
+            let x158 = qd7 - x146;
+            let x159 = x156 * x156;
+            let x160 = x157 * x157;
+            let x161 = x158 * x158;
+            let x162 = x156 * x157;
+            let x163 = x158 * x156;
+            let x164 = x158 * x157;
+            let x165 = k53 * s2 + k47 * x113;
+            let x166 = c3 * x108;
+            let x167 = s3 * x108;
+            let x168 = k49 * x167 - c3 * x165;
+            let x169 = k49 * x166 + s3 * x165;
+            let x170 = qd3 * x116 - x166;
+            let x171 = x167 + qd3 * x115;
+            let x172 = x109 - x121;
+            let x173 = x109 + x121;
+            let x174 = x122 + x171;
+            let x175 = k8 * x124 - x168;
+            let x176 = x169 - k8 * x173;
+            let x177 = x114 - k8 * x174;
+            let x178 = c4 * x175 - s4 * x177;
+            let x179 = s4 * x175 + c4 * x177;
+            let x180 = qd4 * x126 - s4 * x109 + c4 * x170;
+            let x181 = qd4 * x125 - c4 * x109 - s4 * x170;
+            let x182 = x131 - x171;
+            let x183 = x171 + x131;
+            let x184 = x132 + x181;
+            let x185 = x133 + x180;
+            let x186 = k8 * x134 - k7 * x182 - x178;
+            let x187 = k7 * x135 - k8 * x183 - x179;
+            let x188 = x176 - k8 * x184 - k7 * x185;
+            let x189 = c5 * x186 + s5 * x188;
+            let x190 = c5 * x188 - s5 * x186;
+            let x191 = qd5 * x137 - s5 * x171 - c5 * x180;
+            let x192 = c5 * x171 + qd5 * x136 - s5 * x180;
+            let x193 = x142 - x181;
+            let x194 = x142 + x181;
+            let x195 = x143 + x192;
+            let x196 = x144 + x191;
+            let x197 = c6 * x189 - s6 * x187;
+            let x198 = c6 * x187 + s6 * x189;
+            let x199 = s6 * x181 + qd6 * x146 - c6 * x191;
+            let x200 = c6 * x181 + qd6 * x145 + s6 * x191;
+            let x201 = x151 - x192;
+            let x202 = x151 + x192;
+            let x203 = x152 + x200;
+            let x204 = x153 + x199;
+            let x205 = k5 * x154 - k4 * x201 - x197;
+            let x206 = k4 * x155 - k5 * x202 - x198;
+            let x207 = x190 + k5 * x203 + k4 * x204;
+            let x208 = qd7 * x157 - s7 * x192 + c7 * x199;
+            let x209 = qd7 * x156 - c7 * x192 - s7 * x199;
+            let x210 = x162 - x200;
+            let x211 = x162 + x200;
+            let x212 = x163 + x209;
+            let x213 = x164 + x208;
+            let x214 = k1 * (x161 + x160) - k0 * x210;
+            let x215 = k0 * (x161 + x159) - k1 * x211;
+            let x216 = k1 * x212 + k0 * x213;
+            let x217 = k6 * x164 + k2 * x211 - k3 * (x160 - x161) + k14 * x208
+                - k16 * x212 + k0 * x206;
+            let x218 = k54 * x163 + k2 * (x159 - x161) - k3 * x210 - k16 * x213
+                + k1 * x206;
+            let x219 = k14 * x162 - k6 * x200 - k16 * (x159 - x160) + k3 * (x163 - x209)
+                + k2 * (x164 - x208) - k0 * (s7 * x207 + c7 * x205)
+                - k1 * (c7 * x207 - s7 * x205);
+            let x220 = c7 * x214 + s7 * x215;
+            let x221 = s7 * x214 - c7 * x215;
+            let x222 = k12 * x154 - k19 * x201 + x220;
+            let x223 = k19 * x155 - k12 * x202 + x216;
+            let x224 = k18 * x153 + k17 * (x149 - x150) + k15 * x202 - k55 * x199
+                + k13 * x203 + k19 * x190 + k4 * x221 + c7 * x217 - s7 * x218;
+            let x225 = k56 * x152 + k15 * (x148 - x150) + k17 * x201 + k13 * x204
+                + k12 * x190 + k5 * x221 - x219;
+            let x226 = k55 * x151 + k18 * x192 - k13 * (x148 - x149)
+                + k17 * (x152 - x200) - k15 * (x153 - x199) + k12 * x198 - k19 * x197
+                + k4 * x220 - k5 * x216 - s7 * x217 - c7 * x218;
+            let x227 = k24 * (x141 + x140) + k25 * x193 - c6 * x222 - s6 * x223;
+            let x228 = k25 * (x141 + x139) + k24 * x194 - k12 * x203 - k19 * x204 - x221;
+            let x229 = k24 * x195 - k25 * x196 + c6 * x223 - s6 * x222;
+            let x230 = k29 * x144 + k27 * x194 - k28 * (x140 - x141) + k31 * x191
+                + k25 * x187 + k26 * x195 - c6 * x224 + s6 * x225;
+            let x231 = k57 * x143 + k27 * (x139 - x141) - k28 * x193 + k26 * x196
+                - k24 * x187 + x226;
+            let x232 = k31 * x142 - k29 * x181 + k26 * (x139 - x140)
+                + k28 * (x143 - x192) + k27 * (x144 - x191) + k25 * x189 + k24 * x190
+                - s6 * x224 - c6 * x225;
+            let x233 = s5 * x228 + c5 * x227;
+            let x234 = s5 * x227 - c5 * x228;
+            let x235 = k33 * x134 - k34 * x182 + x233;
+            let x236 = k34 * x135 - k33 * x183 - x229;
+            let x237 = k33 * x184 + k34 * x185 - x234;
+            let x238 = k40 * x133 - k39 * (x129 - x130) - k34 * x176 - k38 * x183
+                + k36 * x180 + k37 * x184 - k7 * x234 - s5 * x231 - c5 * x230;
+            let x239 = k58 * x132 - k38 * (x128 - x130) - k33 * x176 - k39 * x182
+                + k37 * x185 - k8 * x234 - x232;
+            let x240 = k36 * x131 - k40 * x171 + k37 * (x128 - x129)
+                + k39 * (x132 - x181) - k38 * (x133 - x180) + k34 * x178 - k33 * x179
+                - k8 * x229 - k7 * x233 - c5 * x231 + s5 * x230;
+            let x241 = k41 * x124 - k42 * x172 - s4 * x236 - c4 * x235;
+            let x242 = k42 * (x120 + x118) + k41 * x173 + x237;
+            let x243 = k46 * x123 + k42 * x114 + k48 * x170 + k44 * x173
+                - k45 * (x119 - x120) - k43 * x174 - s4 * x239 + c4 * x238;
+            let x244 = k41 * x114 - k59 * x122 - k44 * (x118 - x120) - k45 * x172
+                + k43 * (x123 + x170) + x240 + k8 * (s4 * x235 - c4 * x236);
+            let x245 = k46 * x109 - k48 * x121 + k43 * (x118 - x119) + k42 * x168
+                - k41 * x169 - k45 * (x122 - x171) - k44 * (x123 - x170) + k8 * x237
+                - c4 * x239 - s4 * x238;
+            let x246 = tau1
+                + c2
+                    * (k60 * x108 + k61 * x109 - k62 * x113 - k63 * (x110 - x112) + x245)
+                - s2
+                    * (k64 * x108 + k60 * x109 - k63 * x113 - k62 * (x111 - x112)
+                        - k47 * (c3 * x242 + s3 * x241) - c3 * x243 - s3 * x244);
+            let x247 = (-c2 * (x98 + k62) - s2 * (x100 * x102 + k63 - x99 * x93))
+                / pivot1;
+            let x248 = (c2 * x96 - s2 * x97) / pivot1;
+            let x249 = (s2 * (k47 * (s3 * x78) + c3 * x80 - s3 * x82) - c2 * x81)
+                / pivot1;
+            let x250 = (-c2 * x63
+                - s2 * (k47 * (c3 * x55 + s3 * x60) + s3 * x62 + c3 * x61)) / pivot1;
+            let x251 = (c2 * x41
+                + s2 * (k47 * (c3 * x34 + s3 * x38) + c3 * x39 + s3 * x40)) / pivot1;
+            let x252 = (c2 * x18
+                + s2 * (k47 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16)) / pivot1;
+            let x253 = x105 * x247;
+            let x254 = k49 * x78 - k65 - k23 * x101 + x103 - x247 * x253;
+            let pivot2 = -x254;
+            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x255 = (x248 * x253 - x98) / pivot2;
+            let x256 = (k47 * (c3 * x78) - s3 * x80 - c3 * x82 + x249 * x253) / pivot2;
+            let x257 = (-k47 * (c3 * x60 - s3 * x55) - c3 * x62 + s3 * x61 + x250 * x253)
+                / pivot2;
+            let x258 = (k47 * (c3 * x38 - s3 * x34) + c3 * x40 - s3 * x39 + x251 * x253)
+                / pivot2;
+            let x259 = (k47 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16 + x252 * x253)
+                / pivot2;
+            let x260 = x105 * x248;
+            let x261 = x254 * x255;
+            let pivot3 = x90 + k46 + x248 * x260 + x255 * x261;
+            if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x262 = (x249 * x260 - x81 + x256 * x261) / pivot3;
+            let x263 = (x250 * x260 - x63 + x257 * x261) / pivot3;
+            let x264 = (x41 + x251 * x260 + x258 * x261) / pivot3;
+            let x265 = (x18 + x252 * x260 + x259 * x261) / pivot3;
+            let x266 = x105 * x249;
+            let x267 = x254 * x256;
+            let x268 = pivot3 * x262;
+            let pivot4 = x71 + k40 + x249 * x266 + x256 * x267 - x262 * x268;
+            if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x269 = (x59 + x250 * x266 + x257 * x267 - x263 * x268) / pivot4;
+            let x270 = (x251 * x266 - x37 + x258 * x267 - x264 * x268) / pivot4;
+            let x271 = (x252 * x266 - x14 + x259 * x267 - x265 * x268) / pivot4;
+            let x272 = x105 * x250;
+            let x273 = x254 * x257;
+            let x274 = pivot3 * x263;
+            let x275 = pivot4 * x269;
+            let pivot5 = x48 + k29 + x250 * x272 + x257 * x273 - x263 * x274
+                - x269 * x275;
+            if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x276 = (x32 + x251 * x272 + x258 * x273 - x264 * x274 - x270 * x275)
+                / pivot5;
+            let x277 = (x252 * x272 - x9 + x259 * x273 - x265 * x274 - x271 * x275)
+                / pivot5;
+            let x278 = x105 * x251;
+            let x279 = x254 * x258;
+            let x280 = pivot3 * x264;
+            let x281 = pivot4 * x270;
+            let x282 = pivot5 * x276;
+            let pivot6 = x23 + k18 + x251 * x278 + x258 * x279 - x264 * x280
+                - x270 * x281 - x276 * x282;
+            if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x283 = (x252 * x278 - x5 + x259 * x279 - x265 * x280 - x271 * x281
+                - x277 * x282) / pivot6;
+            let pivot7 = x252 * (x105 * x252) + k6 + x259 * (x254 * x259)
+                - x265 * (pivot3 * x265) - x271 * (pivot4 * x271)
+                - x277 * (pivot5 * x277) - x283 * (pivot6 * x283);
+            if !(pivot7.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x284 = tau2 + k66 * s2 - k67 * c2 + k50 * x113 + k51 * (x110 - x111)
+                + k47 * (c3 * x241 - s3 * x242) + c3 * x244 - s3 * x243 - x246 * x247;
+            let x285 = tau3 + x245 - x246 * x248 - x284 * x255;
+            let x286 = tau4 - x240 - x246 * x249 - x284 * x256 - x285 * x262;
+            let x287 = tau5 + x232 - x246 * x250 - x284 * x257 - x285 * x263
+                - x286 * x269;
+            let x288 = tau6 + x226 - x246 * x251 - x284 * x258 - x285 * x264
+                - x286 * x270 - x287 * x276;
+            let qdd7 = (tau7 - x219 - x246 * x252 - x284 * x259 - x285 * x265
+                - x286 * x271 - x287 * x277 - x288 * x283) / pivot7;
+            let qdd6 = x288 / pivot6 - x283 * qdd7;
+            let qdd5 = x287 / pivot5 - x277 * qdd7 - x276 * qdd6;
+            let qdd4 = x286 / pivot4 - x271 * qdd7 - x270 * qdd6 - x269 * qdd5;
+            let qdd3 = x285 / pivot3 - x265 * qdd7 - x264 * qdd6 - x263 * qdd5
+                - x262 * qdd4;
+            let qdd2 = x284 / pivot2 - x259 * qdd7 - x258 * qdd6 - x257 * qdd5
+                - x256 * qdd4 - x255 * qdd3;
+            let qdd1 = x246 / pivot1 - x252 * qdd7 - x251 * qdd6 - x250 * qdd5
+                - x249 * qdd4 - x248 * qdd3 - x247 * qdd2;
+            ::core::option::Option::Some(
+                ::dh_model::nalgebra::SVector::<
+                    Real,
+                    7,
+                >::from_column_slice(
+                    &[
+                        qdd1.get(),
+                        qdd2.get(),
+                        qdd3.get(),
+                        qdd4.get(),
+                        qdd5.get(),
+                        qdd6.get(),
+                        qdd7.get(),
+                    ],
+                ),
+            )
         }
-        let x106 = qd1 * s2;
-        let x107 = qd1 * c2;
-        let x108 = qd2 * x107;
-        let x109 = qd2 * x106;
-        let x110 = x106 * x106;
-        let x111 = x107 * x107;
-        let x112 = qd2 * qd2;
-        let x113 = x106 * x107;
-        let x114 = k53 * c2 - k47 * (x112 + x110);
-        let x115 = c3 * x106 - qd2 * s3;
-        let x116 = qd2 * c3 + s3 * x106;
-        let x117 = qd3 + x107;
-        let x118 = x115 * x115;
-        let x119 = x116 * x116;
-        let x120 = x117 * x117;
-        let x121 = x115 * x116;
-        let x122 = x117 * x115;
-        let x123 = x117 * x116;
-        let x124 = x120 + x119;
-        let x125 = c4 * x115 - s4 * x117;
-        let x126 = c4 * x117 + s4 * x115;
-        let x127 = qd4 - x116;
-        let x128 = x125 * x125;
-        let x129 = x126 * x126;
-        let x130 = x127 * x127;
-        let x131 = x125 * x126;
-        let x132 = x127 * x125;
-        let x133 = x127 * x126;
-        let x134 = x130 + x129;
-        let x135 = x130 + x128;
-        let x136 = s5 * x127 + c5 * x125;
-        let x137 = c5 * x127 - s5 * x125;
-        let x138 = qd5 + x126;
-        let x139 = x136 * x136;
-        let x140 = x137 * x137;
-        let x141 = x138 * x138;
-        let x142 = x136 * x137;
-        let x143 = x138 * x136;
-        let x144 = x138 * x137;
-        let x145 = c6 * x136 - s6 * x138;
-        let x146 = c6 * x138 + s6 * x136;
-        let x147 = qd6 + x137;
-        let x148 = x145 * x145;
-        let x149 = x146 * x146;
-        let x150 = x147 * x147;
-        let x151 = x145 * x146;
-        let x152 = x147 * x145;
-        let x153 = x147 * x146;
-        let x154 = x150 + x149;
-        let x155 = x150 + x148;
-        let x156 = c7 * x145 - s7 * x147;
-        let x157 = c7 * x147 + s7 * x145;
-        let x158 = qd7 - x146;
-        let x159 = x156 * x156;
-        let x160 = x157 * x157;
-        let x161 = x158 * x158;
-        let x162 = x156 * x157;
-        let x163 = x158 * x156;
-        let x164 = x158 * x157;
-        let x165 = k53 * s2 + k47 * x113;
-        let x166 = c3 * x108;
-        let x167 = s3 * x108;
-        let x168 = k49 * x167 - c3 * x165;
-        let x169 = k49 * x166 + s3 * x165;
-        let x170 = qd3 * x116 - x166;
-        let x171 = x167 + qd3 * x115;
-        let x172 = x109 - x121;
-        let x173 = x109 + x121;
-        let x174 = x122 + x171;
-        let x175 = k8 * x124 - x168;
-        let x176 = x169 - k8 * x173;
-        let x177 = x114 - k8 * x174;
-        let x178 = c4 * x175 - s4 * x177;
-        let x179 = s4 * x175 + c4 * x177;
-        let x180 = qd4 * x126 - s4 * x109 + c4 * x170;
-        let x181 = qd4 * x125 - c4 * x109 - s4 * x170;
-        let x182 = x131 - x171;
-        let x183 = x171 + x131;
-        let x184 = x132 + x181;
-        let x185 = x133 + x180;
-        let x186 = k8 * x134 - k7 * x182 - x178;
-        let x187 = k7 * x135 - k8 * x183 - x179;
-        let x188 = x176 - k8 * x184 - k7 * x185;
-        let x189 = c5 * x186 + s5 * x188;
-        let x190 = c5 * x188 - s5 * x186;
-        let x191 = qd5 * x137 - s5 * x171 - c5 * x180;
-        let x192 = c5 * x171 + qd5 * x136 - s5 * x180;
-        let x193 = x142 - x181;
-        let x194 = x142 + x181;
-        let x195 = x143 + x192;
-        let x196 = x144 + x191;
-        let x197 = c6 * x189 - s6 * x187;
-        let x198 = c6 * x187 + s6 * x189;
-        let x199 = s6 * x181 + qd6 * x146 - c6 * x191;
-        let x200 = c6 * x181 + qd6 * x145 + s6 * x191;
-        let x201 = x151 - x192;
-        let x202 = x151 + x192;
-        let x203 = x152 + x200;
-        let x204 = x153 + x199;
-        let x205 = k5 * x154 - k4 * x201 - x197;
-        let x206 = k4 * x155 - k5 * x202 - x198;
-        let x207 = x190 + k5 * x203 + k4 * x204;
-        let x208 = qd7 * x157 - s7 * x192 + c7 * x199;
-        let x209 = qd7 * x156 - c7 * x192 - s7 * x199;
-        let x210 = x162 - x200;
-        let x211 = x162 + x200;
-        let x212 = x163 + x209;
-        let x213 = x164 + x208;
-        let x214 = k1 * (x161 + x160) - k0 * x210;
-        let x215 = k0 * (x161 + x159) - k1 * x211;
-        let x216 = k1 * x212 + k0 * x213;
-        let x217 = k6 * x164 + k2 * x211 - k3 * (x160 - x161) + k14 * x208 - k16 * x212
-            + k0 * x206;
-        let x218 = k54 * x163 + k2 * (x159 - x161) - k3 * x210 - k16 * x213 + k1 * x206;
-        let x219 = k14 * x162 - k6 * x200 - k16 * (x159 - x160) + k3 * (x163 - x209)
-            + k2 * (x164 - x208) - k0 * (s7 * x207 + c7 * x205)
-            - k1 * (c7 * x207 - s7 * x205);
-        let x220 = c7 * x214 + s7 * x215;
-        let x221 = s7 * x214 - c7 * x215;
-        let x222 = k12 * x154 - k19 * x201 + x220;
-        let x223 = k19 * x155 - k12 * x202 + x216;
-        let x224 = k18 * x153 + k17 * (x149 - x150) + k15 * x202 - k55 * x199
-            + k13 * x203 + k19 * x190 + k4 * x221 + c7 * x217 - s7 * x218;
-        let x225 = k56 * x152 + k15 * (x148 - x150) + k17 * x201 + k13 * x204
-            + k12 * x190 + k5 * x221 - x219;
-        let x226 = k55 * x151 + k18 * x192 - k13 * (x148 - x149) + k17 * (x152 - x200)
-            - k15 * (x153 - x199) + k12 * x198 - k19 * x197 + k4 * x220 - k5 * x216
-            - s7 * x217 - c7 * x218;
-        let x227 = k24 * (x141 + x140) + k25 * x193 - c6 * x222 - s6 * x223;
-        let x228 = k25 * (x141 + x139) + k24 * x194 - k12 * x203 - k19 * x204 - x221;
-        let x229 = k24 * x195 - k25 * x196 + c6 * x223 - s6 * x222;
-        let x230 = k29 * x144 + k27 * x194 - k28 * (x140 - x141) + k31 * x191
-            + k25 * x187 + k26 * x195 - c6 * x224 + s6 * x225;
-        let x231 = k57 * x143 + k27 * (x139 - x141) - k28 * x193 + k26 * x196
-            - k24 * x187 + x226;
-        let x232 = k31 * x142 - k29 * x181 + k26 * (x139 - x140) + k28 * (x143 - x192)
-            + k27 * (x144 - x191) + k25 * x189 + k24 * x190 - s6 * x224 - c6 * x225;
-        let x233 = s5 * x228 + c5 * x227;
-        let x234 = s5 * x227 - c5 * x228;
-        let x235 = k33 * x134 - k34 * x182 + x233;
-        let x236 = k34 * x135 - k33 * x183 - x229;
-        let x237 = k33 * x184 + k34 * x185 - x234;
-        let x238 = k40 * x133 - k39 * (x129 - x130) - k34 * x176 - k38 * x183
-            + k36 * x180 + k37 * x184 - k7 * x234 - s5 * x231 - c5 * x230;
-        let x239 = k58 * x132 - k38 * (x128 - x130) - k33 * x176 - k39 * x182
-            + k37 * x185 - k8 * x234 - x232;
-        let x240 = k36 * x131 - k40 * x171 + k37 * (x128 - x129) + k39 * (x132 - x181)
-            - k38 * (x133 - x180) + k34 * x178 - k33 * x179 - k8 * x229 - k7 * x233
-            - c5 * x231 + s5 * x230;
-        let x241 = k41 * x124 - k42 * x172 - s4 * x236 - c4 * x235;
-        let x242 = k42 * (x120 + x118) + k41 * x173 + x237;
-        let x243 = k46 * x123 + k42 * x114 + k48 * x170 + k44 * x173
-            - k45 * (x119 - x120) - k43 * x174 - s4 * x239 + c4 * x238;
-        let x244 = k41 * x114 - k59 * x122 - k44 * (x118 - x120) - k45 * x172
-            + k43 * (x123 + x170) + x240 + k8 * (s4 * x235 - c4 * x236);
-        let x245 = k46 * x109 - k48 * x121 + k43 * (x118 - x119) + k42 * x168
-            - k41 * x169 - k45 * (x122 - x171) - k44 * (x123 - x170) + k8 * x237
-            - c4 * x239 - s4 * x238;
-        let x246 = tau1
-            + c2 * (k60 * x108 + k61 * x109 - k62 * x113 - k63 * (x110 - x112) + x245)
-            - s2
-                * (k64 * x108 + k60 * x109 - k63 * x113 - k62 * (x111 - x112)
-                    - k47 * (c3 * x242 + s3 * x241) - c3 * x243 - s3 * x244);
-        let x247 = (-c2 * (x98 + k62) - s2 * (x100 * x102 + k63 - x99 * x93)) / pivot1;
-        let x248 = (c2 * x96 - s2 * x97) / pivot1;
-        let x249 = (s2 * (k47 * (s3 * x78) + c3 * x80 - s3 * x82) - c2 * x81) / pivot1;
-        let x250 = (-c2 * x63 - s2 * (k47 * (c3 * x55 + s3 * x60) + s3 * x62 + c3 * x61))
-            / pivot1;
-        let x251 = (c2 * x41 + s2 * (k47 * (c3 * x34 + s3 * x38) + c3 * x39 + s3 * x40))
-            / pivot1;
-        let x252 = (c2 * x18 + s2 * (k47 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16))
-            / pivot1;
-        let x253 = x105 * x247;
-        let x254 = k49 * x78 - k65 - k23 * x101 + x103 - x247 * x253;
-        let pivot2 = -x254;
-        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x255 = (x248 * x253 - x98) / pivot2;
-        let x256 = (k47 * (c3 * x78) - s3 * x80 - c3 * x82 + x249 * x253) / pivot2;
-        let x257 = (-k47 * (c3 * x60 - s3 * x55) - c3 * x62 + s3 * x61 + x250 * x253)
-            / pivot2;
-        let x258 = (k47 * (c3 * x38 - s3 * x34) + c3 * x40 - s3 * x39 + x251 * x253)
-            / pivot2;
-        let x259 = (k47 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16 + x252 * x253)
-            / pivot2;
-        let x260 = x105 * x248;
-        let x261 = x254 * x255;
-        let pivot3 = x90 + k46 + x248 * x260 + x255 * x261;
-        if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x262 = (x249 * x260 - x81 + x256 * x261) / pivot3;
-        let x263 = (x250 * x260 - x63 + x257 * x261) / pivot3;
-        let x264 = (x41 + x251 * x260 + x258 * x261) / pivot3;
-        let x265 = (x18 + x252 * x260 + x259 * x261) / pivot3;
-        let x266 = x105 * x249;
-        let x267 = x254 * x256;
-        let x268 = pivot3 * x262;
-        let pivot4 = x71 + k40 + x249 * x266 + x256 * x267 - x262 * x268;
-        if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x269 = (x59 + x250 * x266 + x257 * x267 - x263 * x268) / pivot4;
-        let x270 = (x251 * x266 - x37 + x258 * x267 - x264 * x268) / pivot4;
-        let x271 = (x252 * x266 - x14 + x259 * x267 - x265 * x268) / pivot4;
-        let x272 = x105 * x250;
-        let x273 = x254 * x257;
-        let x274 = pivot3 * x263;
-        let x275 = pivot4 * x269;
-        let pivot5 = x48 + k29 + x250 * x272 + x257 * x273 - x263 * x274 - x269 * x275;
-        if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x276 = (x32 + x251 * x272 + x258 * x273 - x264 * x274 - x270 * x275)
-            / pivot5;
-        let x277 = (x252 * x272 - x9 + x259 * x273 - x265 * x274 - x271 * x275) / pivot5;
-        let x278 = x105 * x251;
-        let x279 = x254 * x258;
-        let x280 = pivot3 * x264;
-        let x281 = pivot4 * x270;
-        let x282 = pivot5 * x276;
-        let pivot6 = x23 + k18 + x251 * x278 + x258 * x279 - x264 * x280 - x270 * x281
-            - x276 * x282;
-        if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x283 = (x252 * x278 - x5 + x259 * x279 - x265 * x280 - x271 * x281
-            - x277 * x282) / pivot6;
-        let pivot7 = x252 * (x105 * x252) + k6 + x259 * (x254 * x259)
-            - x265 * (pivot3 * x265) - x271 * (pivot4 * x271) - x277 * (pivot5 * x277)
-            - x283 * (pivot6 * x283);
-        if !(pivot7.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x284 = tau2 + k66 * s2 - k67 * c2 + k50 * x113 + k51 * (x110 - x111)
-            + k47 * (c3 * x241 - s3 * x242) + c3 * x244 - s3 * x243 - x246 * x247;
-        let x285 = tau3 + x245 - x246 * x248 - x284 * x255;
-        let x286 = tau4 - x240 - x246 * x249 - x284 * x256 - x285 * x262;
-        let x287 = tau5 + x232 - x246 * x250 - x284 * x257 - x285 * x263 - x286 * x269;
-        let x288 = tau6 + x226 - x246 * x251 - x284 * x258 - x285 * x264 - x286 * x270
-            - x287 * x276;
-        let qdd7 = (tau7 - x219 - x246 * x252 - x284 * x259 - x285 * x265 - x286 * x271
-            - x287 * x277 - x288 * x283) / pivot7;
-        let qdd6 = x288 / pivot6 - x283 * qdd7;
-        let qdd5 = x287 / pivot5 - x277 * qdd7 - x276 * qdd6;
-        let qdd4 = x286 / pivot4 - x271 * qdd7 - x270 * qdd6 - x269 * qdd5;
-        let qdd3 = x285 / pivot3 - x265 * qdd7 - x264 * qdd6 - x263 * qdd5 - x262 * qdd4;
-        let qdd2 = x284 / pivot2 - x259 * qdd7 - x258 * qdd6 - x257 * qdd5 - x256 * qdd4
-            - x255 * qdd3;
-        let qdd1 = x246 / pivot1 - x252 * qdd7 - x251 * qdd6 - x250 * qdd5 - x249 * qdd4
-            - x248 * qdd3 - x247 * qdd2;
-        ::core::option::Option::Some(
-            ::dh_model::nalgebra::SVector::<
-                Real,
-                7,
-            >::from_column_slice(
-                &[
-                    qdd1.get(),
-                    qdd2.get(),
-                    qdd3.get(),
-                    qdd4.get(),
-                    qdd5.get(),
-                    qdd6.get(),
-                    qdd7.get(),
-                ],
-            ),
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, true>(q, qd, tau),
         )
     }
     /// Straight-line code: 128 additions, 186 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
@@ -2518,156 +2667,173 @@ impl ::dh_model::Robot<7> for Panda {
         q: &::dh_model::nalgebra::SVector<Real, 7>,
         qd: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> Real {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let q7 = Value(q[6]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let qd7 = Value(qd[6]);
-        let k0: Value<Real> = Value::constant(0.0825);
-        let k1: Value<Real> = Value::constant(0.316);
-        let k2: Value<Real> = Value::constant(0.384);
-        let k3: Value<Real> = Value::constant(0.107);
-        let k4: Value<Real> = Value::constant(0.088);
-        let k5: Value<Real> = Value::constant(0.004606581888605612);
-        let k6: Value<Real> = Value::constant(0.161197740512);
-        let k7: Value<Real> = Value::constant(0.09850206933);
-        let k8: Value<Real> = Value::constant(0.374644408005);
-        let k9: Value<Real> = Value::constant(0.19076837715);
-        let k10: Value<Real> = Value::constant(0.126729164208);
-        let k11: Value<Real> = Value::constant(0.214708623208);
-        let k12: Value<Real> = Value::constant(0.088844724872);
-        let k13: Value<Real> = Value::constant(1.7939475);
-        let k14: Value<Real> = Value::constant(0.05034347249);
-        let k15: Value<Real> = Value::constant(0.014653732538);
-        let k16: Value<Real> = Value::constant(0.047121686402);
-        let k17: Value<Real> = Value::constant(0.023526756935);
-        let k18: Value<Real> = Value::constant(0.10024161669500001);
-        let k19: Value<Real> = Value::constant(0.017527158935000002);
-        let k20: Value<Real> = Value::constant(0.612973);
-        let k21: Value<Real> = Value::constant(0.0031274395439999996);
-        let k22: Value<Real> = Value::constant(0.007735484874);
-        let k23: Value<Real> = Value::constant(0.8332775);
-        let k24: Value<Real> = Value::constant(0.033394905366);
-        let k25: Value<Real> = Value::constant(0.367761);
-        let k26: Value<Real> = Value::constant(0.5);
-        let k27: Value<Real> = Value::constant(0.01026110182100817);
-        let k28: Value<Real> = Value::constant(0.00398335888393552);
-        let k29: Value<Real> = Value::constant(0.00850351162402155);
-        let k30: Value<Real> = Value::constant(0.0007689361029464);
-        let k31: Value<Real> = Value::constant(0.028124284712194955);
-        let k32: Value<Real> = Value::constant(0.026534991901690206);
-        let k33: Value<Real> = Value::constant(0.005487648106562256);
-        let k34: Value<Real> = Value::constant(0.05649492601407083);
-        let k35: Value<Real> = Value::constant(0.008248333140675744);
-        let k36: Value<Real> = Value::constant(0.004377257121839584);
-        let k37: Value<Real> = Value::constant(0.05287838199960611);
-        let k38: Value<Real> = Value::constant(0.01824920229252011);
-        let k39: Value<Real> = Value::constant(0.06767727025085991);
-        let k40: Value<Real> = Value::constant(0.0039053550262761003);
-        let k41: Value<Real> = Value::constant(0.02771584317362585);
-        let k42: Value<Real> = Value::constant(0.0016444875773692705);
-        let k43: Value<Real> = Value::constant(0.03239943042445132);
-        let k44: Value<Real> = Value::constant(0.0775861490525396);
-        let k45: Value<Real> = Value::constant(0.004600245517563105);
-        let k46: Value<Real> = Value::constant(0.03942757095803552);
-        let k47: Value<Real> = Value::constant(0.0015152444733270301);
-        let k48: Value<Real> = Value::constant(0.010869510762828563);
-        let k49: Value<Real> = Value::constant(0.0021640520520981297);
-        let k50: Value<Real> = Value::constant(0.03146037232526039);
-        let k51: Value<Real> = Value::constant(0.00010375891721868492);
-        let k52: Value<Real> = Value::constant(0.0024804603581707893);
-        let k53: Value<Real> = Value::constant(0.001524110902883315);
-        let k54: Value<Real> = Value::constant(0.011794560230238949);
-        let k55: Value<Real> = Value::constant(0.000093569097314605);
-        let k56: Value<Real> = Value::constant(0.01056776613310695);
-        let k57: Value<Real> = Value::constant(0.000844785780265778);
-        let k58: Value<Real> = Value::constant(0.014045526761273585);
-        let k59: Value<Real> = Value::constant(0.000395108718315752);
-        let k60: Value<Real> = Value::constant(0.000882995137616232);
-        let k61: Value<Real> = Value::constant(0.011624582982752355);
-        let k62: Value<Real> = Value::constant(0.004909651967360946);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-            q7,
-        ]);
-        let x1 = qd1 * s2;
-        let x2 = qd1 * c2;
-        let x3 = c3 * x1 - qd2 * s3;
-        let x4 = qd2 * c3 + s3 * x1;
-        let x5 = qd3 + x2;
-        let x6 = c4 * x3 - s4 * x5;
-        let x7 = c4 * x5 + s4 * x3;
-        let x8 = qd4 - x4;
-        let x9 = s5 * x8 + c5 * x6;
-        let x10 = c5 * x8 - s5 * x6;
-        let x11 = qd5 + x7;
-        let x12 = c6 * x9 - s6 * x11;
-        let x13 = c6 * x11 + s6 * x9;
-        let x14 = qd6 + x10;
-        let x15 = c7 * x12 - s7 * x14;
-        let x16 = c7 * x14 + s7 * x12;
-        let x17 = qd7 - x13;
-        let x18 = k0 * x5 + k1 * x3;
-        let x19 = c4 * x4;
-        let x20 = s4 * x4;
-        let x21 = k1 * x19 - k0 * x20;
-        let x22 = k0 * x19 + k1 * x20;
-        let x23 = k2 * x8 - x21;
-        let x24 = k0 * x8 + x22;
-        let x25 = x18 + k2 * x6 - k0 * x7;
-        let x26 = c5 * x23 - s5 * x25;
-        let x27 = s5 * x23 + c5 * x25;
-        let x28 = x27 * x27;
-        let x29 = s6 * x24 + c6 * x26;
-        let x30 = c6 * x24 - s6 * x26;
-        let x31 = k3 * x14 - x29;
-        let x32 = k4 * x14 - x30;
-        let x33 = k3 * x12 - k4 * x13 - x27;
-        let x34 = s7 * x33 + c7 * x31;
-        let x35 = c7 * x33 - s7 * x31;
-        let kinetic = k5 * (qd1 * qd1) + k6 * (x4 * x4 + x3 * x3)
-            + x21 * (k7 * x7 - k8 * x8) + x18 * (k8 * x6 - k9 * x7)
-            - k1 * (x4 * (k10 * x5 + k11 * x4) + x3 * (k11 * x3 - k12 * x5))
-            - x22 * (k7 * x6 - k9 * x8) + k13 * (x18 * x18 + x21 * x21 + x22 * x22)
-            + x24 * (k14 * x9 + k15 * x10) - (k16 * x10 - k14 * x11) * x26
-            - (k15 * x11 + k16 * x9) * x27 - x27 * (k17 * x12 - k18 * x13)
-            + (k19 * x13 - k17 * x14) * x29 + (k19 * x12 - k18 * x14) * x30
-            + k20 * (x24 * x24 + x26 * x26 + x28) - x32 * (k21 * x15 - k22 * x16)
-            + k23 * (x28 + x29 * x29 + x30 * x30) - (k24 * x16 - k21 * x17) * x34
-            - (k24 * x15 - k22 * x17) * x35 + k25 * (x32 * x32 + x34 * x34 + x35 * x35)
-            - k26
-                * (x1 * (k27 * qd2 + k28 * x2 - k29 * x1)
-                    + x2 * (k30 * qd2 + k28 * x1 - k31 * x2)
-                    - qd2 * (k32 * qd2 - k27 * x1 - k30 * x2)
-                    - (x3 * (k33 * x5 + k34 * x3 + k35 * x4)
-                        + x4 * (k35 * x3 - k36 * x5 + k37 * x4)
-                        + x5 * (k38 * x5 + k33 * x3 - k36 * x4))
-                    - (x6 * (k39 * x6 - k40 * x8 - k41 * x7)
-                        - x7 * (k42 * x8 + k41 * x6 - k43 * x7)
-                        - x8 * (k40 * x6 - k44 * x8 + k42 * x7))
-                    - (x9 * (k45 * x11 + k46 * x9 - k47 * x10)
-                        + x11 * (k48 * x11 + k45 * x9 - k49 * x10)
-                        - x10 * (k49 * x11 + k47 * x9 - k50 * x10))
-                    - (x12 * (k51 * x14 + k52 * x12 - k53 * x13)
-                        + x14 * (k54 * x14 + k51 * x12 + k55 * x13)
-                        - x13 * (k53 * x12 - k55 * x14 - k56 * x13))
-                    - (x15 * (k57 * x17 + k58 * x15 + k59 * x16)
-                        + x16 * (k59 * x15 - k60 * x17 + k61 * x16)
-                        + x17 * (k62 * x17 + k57 * x15 - k60 * x16)));
-        kinetic.get()
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            qd: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> Real {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qd7: Value<Real, F> = Value(qd[6]);
+            let k0: Value<Real, F> = Value::constant(0.0825);
+            let k1: Value<Real, F> = Value::constant(0.316);
+            let k2: Value<Real, F> = Value::constant(0.384);
+            let k3: Value<Real, F> = Value::constant(0.107);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.004606581888605612);
+            let k6: Value<Real, F> = Value::constant(0.161197740512);
+            let k7: Value<Real, F> = Value::constant(0.09850206933);
+            let k8: Value<Real, F> = Value::constant(0.374644408005);
+            let k9: Value<Real, F> = Value::constant(0.19076837715);
+            let k10: Value<Real, F> = Value::constant(0.126729164208);
+            let k11: Value<Real, F> = Value::constant(0.214708623208);
+            let k12: Value<Real, F> = Value::constant(0.088844724872);
+            let k13: Value<Real, F> = Value::constant(1.7939475);
+            let k14: Value<Real, F> = Value::constant(0.05034347249);
+            let k15: Value<Real, F> = Value::constant(0.014653732538);
+            let k16: Value<Real, F> = Value::constant(0.047121686402);
+            let k17: Value<Real, F> = Value::constant(0.023526756935);
+            let k18: Value<Real, F> = Value::constant(0.10024161669500001);
+            let k19: Value<Real, F> = Value::constant(0.017527158935000002);
+            let k20: Value<Real, F> = Value::constant(0.612973);
+            let k21: Value<Real, F> = Value::constant(0.0031274395439999996);
+            let k22: Value<Real, F> = Value::constant(0.007735484874);
+            let k23: Value<Real, F> = Value::constant(0.8332775);
+            let k24: Value<Real, F> = Value::constant(0.033394905366);
+            let k25: Value<Real, F> = Value::constant(0.367761);
+            let k26: Value<Real, F> = Value::constant(0.5);
+            let k27: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k28: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k29: Value<Real, F> = Value::constant(0.00850351162402155);
+            let k30: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k31: Value<Real, F> = Value::constant(0.028124284712194955);
+            let k32: Value<Real, F> = Value::constant(0.026534991901690206);
+            let k33: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k34: Value<Real, F> = Value::constant(0.05649492601407083);
+            let k35: Value<Real, F> = Value::constant(0.008248333140675744);
+            let k36: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k37: Value<Real, F> = Value::constant(0.05287838199960611);
+            let k38: Value<Real, F> = Value::constant(0.01824920229252011);
+            let k39: Value<Real, F> = Value::constant(0.06767727025085991);
+            let k40: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k41: Value<Real, F> = Value::constant(0.02771584317362585);
+            let k42: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k43: Value<Real, F> = Value::constant(0.03239943042445132);
+            let k44: Value<Real, F> = Value::constant(0.0775861490525396);
+            let k45: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k46: Value<Real, F> = Value::constant(0.03942757095803552);
+            let k47: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k48: Value<Real, F> = Value::constant(0.010869510762828563);
+            let k49: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k50: Value<Real, F> = Value::constant(0.03146037232526039);
+            let k51: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k52: Value<Real, F> = Value::constant(0.0024804603581707893);
+            let k53: Value<Real, F> = Value::constant(0.001524110902883315);
+            let k54: Value<Real, F> = Value::constant(0.011794560230238949);
+            let k55: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k56: Value<Real, F> = Value::constant(0.01056776613310695);
+            let k57: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k58: Value<Real, F> = Value::constant(0.014045526761273585);
+            let k59: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k60: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k61: Value<Real, F> = Value::constant(0.011624582982752355);
+            let k62: Value<Real, F> = Value::constant(0.004909651967360946);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = c3 * x1 - qd2 * s3;
+            let x4 = qd2 * c3 + s3 * x1;
+            let x5 = qd3 + x2;
+            let x6 = c4 * x3 - s4 * x5;
+            let x7 = c4 * x5 + s4 * x3;
+            let x8 = qd4 - x4;
+            let x9 = s5 * x8 + c5 * x6;
+            let x10 = c5 * x8 - s5 * x6;
+            let x11 = qd5 + x7;
+            let x12 = c6 * x9 - s6 * x11;
+            let x13 = c6 * x11 + s6 * x9;
+            let x14 = qd6 + x10;
+            let x15 = c7 * x12 - s7 * x14;
+            let x16 = c7 * x14 + s7 * x12;
+            let x17 = qd7 - x13;
+            let x18 = k0 * x5 + k1 * x3;
+            let x19 = c4 * x4;
+            let x20 = s4 * x4;
+            let x21 = k1 * x19 - k0 * x20;
+            let x22 = k0 * x19 + k1 * x20;
+            let x23 = k2 * x8 - x21;
+            let x24 = k0 * x8 + x22;
+            let x25 = x18 + k2 * x6 - k0 * x7;
+            let x26 = c5 * x23 - s5 * x25;
+            let x27 = s5 * x23 + c5 * x25;
+            let x28 = x27 * x27;
+            let x29 = s6 * x24 + c6 * x26;
+            let x30 = c6 * x24 - s6 * x26;
+            let x31 = k3 * x14 - x29;
+            let x32 = k4 * x14 - x30;
+            let x33 = k3 * x12 - k4 * x13 - x27;
+            let x34 = s7 * x33 + c7 * x31;
+            let x35 = c7 * x33 - s7 * x31;
+            let kinetic = k5 * (qd1 * qd1) + k6 * (x4 * x4 + x3 * x3)
+                + x21 * (k7 * x7 - k8 * x8) + x18 * (k8 * x6 - k9 * x7)
+                - k1 * (x4 * (k10 * x5 + k11 * x4) + x3 * (k11 * x3 - k12 * x5))
+                - x22 * (k7 * x6 - k9 * x8) + k13 * (x18 * x18 + x21 * x21 + x22 * x22)
+                + x24 * (k14 * x9 + k15 * x10) - (k16 * x10 - k14 * x11) * x26
+                - (k15 * x11 + k16 * x9) * x27 - x27 * (k17 * x12 - k18 * x13)
+                + (k19 * x13 - k17 * x14) * x29 + (k19 * x12 - k18 * x14) * x30
+                + k20 * (x24 * x24 + x26 * x26 + x28) - x32 * (k21 * x15 - k22 * x16)
+                + k23 * (x28 + x29 * x29 + x30 * x30) - (k24 * x16 - k21 * x17) * x34
+                - (k24 * x15 - k22 * x17) * x35
+                + k25 * (x32 * x32 + x34 * x34 + x35 * x35)
+                - k26
+                    * (x1 * (k27 * qd2 + k28 * x2 - k29 * x1)
+                        + x2 * (k30 * qd2 + k28 * x1 - k31 * x2)
+                        - qd2 * (k32 * qd2 - k27 * x1 - k30 * x2)
+                        - (x3 * (k33 * x5 + k34 * x3 + k35 * x4)
+                            + x4 * (k35 * x3 - k36 * x5 + k37 * x4)
+                            + x5 * (k38 * x5 + k33 * x3 - k36 * x4))
+                        - (x6 * (k39 * x6 - k40 * x8 - k41 * x7)
+                            - x7 * (k42 * x8 + k41 * x6 - k43 * x7)
+                            - x8 * (k40 * x6 - k44 * x8 + k42 * x7))
+                        - (x9 * (k45 * x11 + k46 * x9 - k47 * x10)
+                            + x11 * (k48 * x11 + k45 * x9 - k49 * x10)
+                            - x10 * (k49 * x11 + k47 * x9 - k50 * x10))
+                        - (x12 * (k51 * x14 + k52 * x12 - k53 * x13)
+                            + x14 * (k54 * x14 + k51 * x12 + k55 * x13)
+                            - x13 * (k53 * x12 - k55 * x14 - k56 * x13))
+                        - (x15 * (k57 * x17 + k58 * x15 + k59 * x16)
+                            + x16 * (k59 * x15 - k60 * x17 + k61 * x16)
+                            + x17 * (k62 * x17 + k57 * x15 - k60 * x16)));
+            kinetic.get()
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
+        )
     }
     /// Straight-line code: 26 additions, 36 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -2675,32 +2841,33 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> Real {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let q7 = Value(q[6]);
-        let k0: Value<Real> = Value::constant(0.316);
-        let k1: Value<Real> = Value::constant(0.333);
-        let k2: Value<Real> = Value::constant(0.0825);
-        let k3: Value<Real> = Value::constant(8.08451866357272);
-        let k4: Value<Real> = Value::constant(28.898192660219998);
-        let k5: Value<Real> = Value::constant(0.01993386669246);
-        let k6: Value<Real> = Value::constant(0.2769078007531801);
-        let k7: Value<Real> = Value::constant(0.87156675099432);
-        let k8: Value<Real> = Value::constant(35.19724995);
-        let k9: Value<Real> = Value::constant(1.8714377798415);
-        let k10: Value<Real> = Value::constant(3.2129978989254298);
-        let k11: Value<Real> = Value::constant(0.14375311619778);
-        let k12: Value<Real> = Value::constant(0.66581089427925);
-        let k13: Value<Real> = Value::constant(35.59090563);
-        let k14: Value<Real> = Value::constant(0.384);
-        let k15: Value<Real> = Value::constant(1.61833169193795);
-        let k16: Value<Real> = Value::constant(0.67524884163189);
-        let k17: Value<Real> = Value::constant(0.07588510661394);
-        let k18: Value<Real> = Value::constant(0.030680181926639998);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let q4: Value<Real, F> = Value(q[3]);
+        let q5: Value<Real, F> = Value(q[4]);
+        let q6: Value<Real, F> = Value(q[5]);
+        let q7: Value<Real, F> = Value(q[6]);
+        let k0: Value<Real, F> = Value::constant(0.316);
+        let k1: Value<Real, F> = Value::constant(0.333);
+        let k2: Value<Real, F> = Value::constant(0.0825);
+        let k3: Value<Real, F> = Value::constant(8.08451866357272);
+        let k4: Value<Real, F> = Value::constant(28.898192660219998);
+        let k5: Value<Real, F> = Value::constant(0.01993386669246);
+        let k6: Value<Real, F> = Value::constant(0.2769078007531801);
+        let k7: Value<Real, F> = Value::constant(0.87156675099432);
+        let k8: Value<Real, F> = Value::constant(35.19724995);
+        let k9: Value<Real, F> = Value::constant(1.8714377798415);
+        let k10: Value<Real, F> = Value::constant(3.2129978989254298);
+        let k11: Value<Real, F> = Value::constant(0.14375311619778);
+        let k12: Value<Real, F> = Value::constant(0.66581089427925);
+        let k13: Value<Real, F> = Value::constant(35.59090563);
+        let k14: Value<Real, F> = Value::constant(0.384);
+        let k15: Value<Real, F> = Value::constant(1.61833169193795);
+        let k16: Value<Real, F> = Value::constant(0.67524884163189);
+        let k17: Value<Real, F> = Value::constant(0.07588510661394);
+        let k18: Value<Real, F> = Value::constant(0.030680181926639998);
         let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
             q2,
             q3,

@@ -46,11 +46,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.2032);
-        let k1: Value<Real> = Value::constant(0.17526);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.2032);
+        let k1: Value<Real, F> = Value::constant(0.17526);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         ::dh_model::nalgebra::Matrix4::new(
@@ -78,11 +79,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.2032);
-        let k1: Value<Real> = Value::constant(0.17526);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.2032);
+        let k1: Value<Real, F> = Value::constant(0.17526);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         [
@@ -130,11 +132,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.2032);
-        let k1: Value<Real> = Value::constant(0.17526);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.2032);
+        let k1: Value<Real, F> = Value::constant(0.17526);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         ::dh_model::nalgebra::SMatrix::<
@@ -169,11 +172,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.2032);
-        let k1: Value<Real> = Value::constant(0.17526);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.2032);
+        let k1: Value<Real, F> = Value::constant(0.17526);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let x2 = k0 * c1 + k1 * c12;
@@ -225,12 +229,13 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.0014245132799999998);
-        let k1: Value<Real> = Value::constant(0.001228642704);
-        let k2: Value<Real> = Value::constant(0.0028490265599999997);
-        let k3: Value<Real> = Value::constant(0.003747347344);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.0014245132799999998);
+        let k1: Value<Real, F> = Value::constant(0.001228642704);
+        let k2: Value<Real, F> = Value::constant(0.0028490265599999997);
+        let k3: Value<Real, F> = Value::constant(0.003747347344);
         let c2 = q2.cos();
         let m12 = k0 * c2 + k1;
         let m11 = k2 * c2 + k3;
@@ -247,14 +252,15 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let k0: Value<Real> = Value::constant(0.0014245132799999998);
-        let k1: Value<Real> = Value::constant(0.0007122566399999999);
-        let k2: Value<Real> = Value::constant(0.5);
-        let k3: Value<Real> = Value::constant(0.0028490265599999997);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let k0: Value<Real, F> = Value::constant(0.0014245132799999998);
+        let k1: Value<Real, F> = Value::constant(0.0007122566399999999);
+        let k2: Value<Real, F> = Value::constant(0.5);
+        let k3: Value<Real, F> = Value::constant(0.0028490265599999997);
         let s2 = q2.sin();
         let x1 = qd2 * s2;
         let cm11 = -k0 * x1;
@@ -275,11 +281,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.121596912);
-        let k1: Value<Real> = Value::constant(0.068772024);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.121596912);
+        let k1: Value<Real, F> = Value::constant(0.068772024);
         let [(s1, _), (s12, _)] = ::dh_model::fused::sin_cos([q1, q1 + q2]);
         let g1 = k0 * s1 + k1 * s12;
         let g2 = k1 * s12;
@@ -296,20 +303,21 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         qdd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qdd1 = Value(qdd[0]);
-        let qdd2 = Value(qdd[1]);
-        let k0: Value<Real> = Value::constant(0.001228642704);
-        let k1: Value<Real> = Value::constant(0.0070104);
-        let k2: Value<Real> = Value::constant(0.2032);
-        let k3: Value<Real> = Value::constant(9.81);
-        let k4: Value<Real> = Value::constant(0.00251870464);
-        let k5: Value<Real> = Value::constant(0.12159691200000002);
-        let k6: Value<Real> = Value::constant(0.0014245132799999998);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let qdd1: Value<Real, F> = Value(qdd[0]);
+        let qdd2: Value<Real, F> = Value(qdd[1]);
+        let k0: Value<Real, F> = Value::constant(0.001228642704);
+        let k1: Value<Real, F> = Value::constant(0.0070104);
+        let k2: Value<Real, F> = Value::constant(0.2032);
+        let k3: Value<Real, F> = Value::constant(9.81);
+        let k4: Value<Real, F> = Value::constant(0.00251870464);
+        let k5: Value<Real, F> = Value::constant(0.12159691200000002);
+        let k6: Value<Real, F> = Value::constant(0.0014245132799999998);
         let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
         let x1 = qd1 + qd2;
         let x2 = qdd1 + qdd2;
@@ -329,21 +337,22 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         tau: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let tau1 = Value(tau[0]);
-        let tau2 = Value(tau[1]);
-        let k0: Value<Real> = Value::constant(0.0028490265599999997);
-        let k1: Value<Real> = Value::constant(0.003747347344);
-        let k2: Value<Real> = Value::constant(9.81);
-        let k3: Value<Real> = Value::constant(0.2032);
-        let k4: Value<Real> = Value::constant(0.12159691200000002);
-        let k5: Value<Real> = Value::constant(0.0014245132799999998);
-        let k6: Value<Real> = Value::constant(0.0070104);
-        let k7: Value<Real> = Value::constant(0.001228642704);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let tau1: Value<Real, F> = Value(tau[0]);
+        let tau2: Value<Real, F> = Value(tau[1]);
+        let k0: Value<Real, F> = Value::constant(0.0028490265599999997);
+        let k1: Value<Real, F> = Value::constant(0.003747347344);
+        let k2: Value<Real, F> = Value::constant(9.81);
+        let k3: Value<Real, F> = Value::constant(0.2032);
+        let k4: Value<Real, F> = Value::constant(0.12159691200000002);
+        let k5: Value<Real, F> = Value::constant(0.0014245132799999998);
+        let k6: Value<Real, F> = Value::constant(0.0070104);
+        let k7: Value<Real, F> = Value::constant(0.001228642704);
         let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
         let pivot1 = k0 * c2 + k1;
         if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
@@ -373,14 +382,15 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let k0: Value<Real> = Value::constant(0.00043354752000000004);
-        let k1: Value<Real> = Value::constant(0.000614321352);
-        let k2: Value<Real> = Value::constant(0.0014245132799999998);
-        let k3: Value<Real> = Value::constant(0.0008258048);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let k0: Value<Real, F> = Value::constant(0.00043354752000000004);
+        let k1: Value<Real, F> = Value::constant(0.000614321352);
+        let k2: Value<Real, F> = Value::constant(0.0014245132799999998);
+        let k3: Value<Real, F> = Value::constant(0.0008258048);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 * s2;
         let x2 = qd1 + qd2;
@@ -395,11 +405,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.121596912);
-        let k1: Value<Real> = Value::constant(0.068772024);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.121596912);
+        let k1: Value<Real, F> = Value::constant(0.068772024);
         let [(_, c1), (_, c12)] = ::dh_model::fused::sin_cos([q1, q1 + q2]);
         let potential = -k0 * c1 - k1 * c12;
         potential.get()

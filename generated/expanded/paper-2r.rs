@@ -74,11 +74,12 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.2);
-        let k1: Value<Real> = Value::constant(0.18);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.2);
+        let k1: Value<Real, F> = Value::constant(0.18);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         ::dh_model::nalgebra::Matrix4::new(
@@ -106,11 +107,12 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.2);
-        let k1: Value<Real> = Value::constant(0.18);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.2);
+        let k1: Value<Real, F> = Value::constant(0.18);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         [
@@ -158,11 +160,12 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.2);
-        let k1: Value<Real> = Value::constant(0.18);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.2);
+        let k1: Value<Real, F> = Value::constant(0.18);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         ::dh_model::nalgebra::SMatrix::<
@@ -197,11 +200,12 @@ impl ::dh_model::Robot<2> for Paper2R {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.2);
-        let k1: Value<Real> = Value::constant(0.18);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.2);
+        let k1: Value<Real, F> = Value::constant(0.18);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let x2 = k0 * c1 + k1 * c12;
@@ -253,14 +257,15 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.0075332);
-        let k1: Value<Real> = Value::constant(0.0019124000000000003);
-        let k2: Value<Real> = Value::constant(0.2);
-        let k3: Value<Real> = Value::constant(0.00160329233);
-        let k4: Value<Real> = Value::constant(0.4);
-        let k5: Value<Real> = Value::constant(0.004395464795700001);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.0075332);
+        let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
+        let k2: Value<Real, F> = Value::constant(0.2);
+        let k3: Value<Real, F> = Value::constant(0.00160329233);
+        let k4: Value<Real, F> = Value::constant(0.4);
+        let k5: Value<Real, F> = Value::constant(0.004395464795700001);
         let (s2, c2) = q2.sin_cos();
         let x1 = k0 * c2 + k1 * s2;
         let m12 = k2 * x1 + k3;
@@ -278,16 +283,17 @@ impl ::dh_model::Robot<2> for Paper2R {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let k0: Value<Real> = Value::constant(0.0019124000000000003);
-        let k1: Value<Real> = Value::constant(0.0075332);
-        let k2: Value<Real> = Value::constant(0.2);
-        let k3: Value<Real> = Value::constant(0.1);
-        let k4: Value<Real> = Value::constant(0.5);
-        let k5: Value<Real> = Value::constant(0.4);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let k0: Value<Real, F> = Value::constant(0.0019124000000000003);
+        let k1: Value<Real, F> = Value::constant(0.0075332);
+        let k2: Value<Real, F> = Value::constant(0.2);
+        let k3: Value<Real, F> = Value::constant(0.1);
+        let k4: Value<Real, F> = Value::constant(0.5);
+        let k5: Value<Real, F> = Value::constant(0.4);
         let (s2, c2) = q2.sin_cos();
         let x1 = k0 * c2 - k1 * s2;
         let x2 = qd2 * x1;
@@ -309,14 +315,15 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.0075332);
-        let k1: Value<Real> = Value::constant(0.0019124000000000003);
-        let k2: Value<Real> = Value::constant(0.12366623340000002);
-        let k3: Value<Real> = Value::constant(0.009849338100000004);
-        let k4: Value<Real> = Value::constant(9.81);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.0075332);
+        let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
+        let k2: Value<Real, F> = Value::constant(0.12366623340000002);
+        let k3: Value<Real, F> = Value::constant(0.009849338100000004);
+        let k4: Value<Real, F> = Value::constant(9.81);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let x2 = k0 * c12 + k1 * s12;
@@ -335,21 +342,22 @@ impl ::dh_model::Robot<2> for Paper2R {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         qdd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qdd1 = Value(qdd[0]);
-        let qdd2 = Value(qdd[1]);
-        let k0: Value<Real> = Value::constant(9.81);
-        let k1: Value<Real> = Value::constant(0.2);
-        let k2: Value<Real> = Value::constant(0.00160329233);
-        let k3: Value<Real> = Value::constant(0.0019124000000000003);
-        let k4: Value<Real> = Value::constant(0.0075332);
-        let k5: Value<Real> = Value::constant(0.0027921724657);
-        let k6: Value<Real> = Value::constant(0.12366623340000002);
-        let k7: Value<Real> = Value::constant(0.009849338100000004);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let qdd1: Value<Real, F> = Value(qdd[0]);
+        let qdd2: Value<Real, F> = Value(qdd[1]);
+        let k0: Value<Real, F> = Value::constant(9.81);
+        let k1: Value<Real, F> = Value::constant(0.2);
+        let k2: Value<Real, F> = Value::constant(0.00160329233);
+        let k3: Value<Real, F> = Value::constant(0.0019124000000000003);
+        let k4: Value<Real, F> = Value::constant(0.0075332);
+        let k5: Value<Real, F> = Value::constant(0.0027921724657);
+        let k6: Value<Real, F> = Value::constant(0.12366623340000002);
+        let k7: Value<Real, F> = Value::constant(0.009849338100000004);
         let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
         let x1 = k0 * s1 - k1 * (qd1 * qd1);
         let x2 = k1 * qdd1 + k0 * c1;
@@ -372,26 +380,27 @@ impl ::dh_model::Robot<2> for Paper2R {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         tau: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let tau1 = Value(tau[0]);
-        let tau2 = Value(tau[1]);
-        let k0: Value<Real> = Value::constant(0.0075332);
-        let k1: Value<Real> = Value::constant(0.0019124000000000003);
-        let k2: Value<Real> = Value::constant(0.4);
-        let k3: Value<Real> = Value::constant(0.004395464795700001);
-        let k4: Value<Real> = Value::constant(9.81);
-        let k5: Value<Real> = Value::constant(0.2);
-        let k6: Value<Real> = Value::constant(0.018760644000000003);
-        let k7: Value<Real> = Value::constant(0.073900692);
-        let k8: Value<Real> = Value::constant(0.12366623340000002);
-        let k9: Value<Real> = Value::constant(0.009849338100000004);
-        let k10: Value<Real> = Value::constant(0.00150664);
-        let k11: Value<Real> = Value::constant(0.0003824800000000001);
-        let k12: Value<Real> = Value::constant(0.00160329233);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let tau1: Value<Real, F> = Value(tau[0]);
+        let tau2: Value<Real, F> = Value(tau[1]);
+        let k0: Value<Real, F> = Value::constant(0.0075332);
+        let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
+        let k2: Value<Real, F> = Value::constant(0.4);
+        let k3: Value<Real, F> = Value::constant(0.004395464795700001);
+        let k4: Value<Real, F> = Value::constant(9.81);
+        let k5: Value<Real, F> = Value::constant(0.2);
+        let k6: Value<Real, F> = Value::constant(0.018760644000000003);
+        let k7: Value<Real, F> = Value::constant(0.073900692);
+        let k8: Value<Real, F> = Value::constant(0.12366623340000002);
+        let k9: Value<Real, F> = Value::constant(0.009849338100000004);
+        let k10: Value<Real, F> = Value::constant(0.00150664);
+        let k11: Value<Real, F> = Value::constant(0.0003824800000000001);
+        let k12: Value<Real, F> = Value::constant(0.00160329233);
         let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
         let x1 = k0 * c2 + k1 * s2;
         let pivot1 = k2 * x1 + k3;
@@ -424,15 +433,16 @@ impl ::dh_model::Robot<2> for Paper2R {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let k0: Value<Real> = Value::constant(0.00059608623285);
-        let k1: Value<Real> = Value::constant(0.000801646165);
-        let k2: Value<Real> = Value::constant(0.0003824800000000001);
-        let k3: Value<Real> = Value::constant(0.00150664);
-        let k4: Value<Real> = Value::constant(0.0008000000000000001);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let k0: Value<Real, F> = Value::constant(0.00059608623285);
+        let k1: Value<Real, F> = Value::constant(0.000801646165);
+        let k2: Value<Real, F> = Value::constant(0.0003824800000000001);
+        let k3: Value<Real, F> = Value::constant(0.00150664);
+        let k4: Value<Real, F> = Value::constant(0.0008000000000000001);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 + qd2;
         let x2 = qd1 * s2;
@@ -447,13 +457,14 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.12366623340000002);
-        let k1: Value<Real> = Value::constant(0.009849338100000004);
-        let k2: Value<Real> = Value::constant(0.073900692);
-        let k3: Value<Real> = Value::constant(0.018760644000000003);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.12366623340000002);
+        let k1: Value<Real, F> = Value::constant(0.009849338100000004);
+        let k2: Value<Real, F> = Value::constant(0.073900692);
+        let k3: Value<Real, F> = Value::constant(0.018760644000000003);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let potential = k0 * s1 - k1 * c1 + k2 * s12 - k3 * c12;

@@ -59,10 +59,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
         let x1 = q1 + q2;
         let x2 = q3 + x1;
         let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
@@ -91,10 +92,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 3] {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
         let x1 = q1 + q2;
         let x2 = q3 + x1;
         let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
@@ -163,10 +165,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 3> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
         let x1 = q1 + q2;
         let x2 = q3 + x1;
         let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
@@ -210,10 +213,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 3>,
     ) {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
         let x1 = q1 + q2;
         let x2 = q3 + x1;
         let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
@@ -273,14 +277,15 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let k0: Value<Real> = Value::constant(0.5);
-        let k1: Value<Real> = Value::constant(0.25);
-        let k2: Value<Real> = Value::constant(1.5);
-        let k3: Value<Real> = Value::constant(3.75);
-        let k4: Value<Real> = Value::constant(2.0);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let k0: Value<Real, F> = Value::constant(0.5);
+        let k1: Value<Real, F> = Value::constant(0.25);
+        let k2: Value<Real, F> = Value::constant(1.5);
+        let k3: Value<Real, F> = Value::constant(3.75);
+        let k4: Value<Real, F> = Value::constant(2.0);
         let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
         let m23 = k0 * c3 + k1;
         let x1 = s2 * s3;
@@ -314,16 +319,17 @@ impl ::dh_model::Robot<3> for Planar3R {
         q: &::dh_model::nalgebra::SVector<Real, 3>,
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let k0: Value<Real> = Value::constant(0.5);
-        let k1: Value<Real> = Value::constant(1.5);
-        let k2: Value<Real> = Value::constant(2.0);
-        let k3: Value<Real> = Value::constant(0.25);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let qd3: Value<Real, F> = Value(qd[2]);
+        let k0: Value<Real, F> = Value::constant(0.5);
+        let k1: Value<Real, F> = Value::constant(1.5);
+        let k2: Value<Real, F> = Value::constant(2.0);
+        let k3: Value<Real, F> = Value::constant(0.25);
         let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
         let x1 = c2 * s3;
         let x2 = x1 + c3 * s2;
@@ -371,13 +377,14 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SVector<Real, 3> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let k0: Value<Real> = Value::constant(24.525);
-        let k1: Value<Real> = Value::constant(14.715);
-        let k2: Value<Real> = Value::constant(4.905);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let k0: Value<Real, F> = Value::constant(24.525);
+        let k1: Value<Real, F> = Value::constant(14.715);
+        let k2: Value<Real, F> = Value::constant(4.905);
         let x1 = q1 + q2;
         let [(_, c1), (_, c12), (_, c2)] = ::dh_model::fused::sin_cos([q1, x1, q3 + x1]);
         let g1 = k0 * c1 + k1 * c12 + k2 * c2;
@@ -396,23 +403,24 @@ impl ::dh_model::Robot<3> for Planar3R {
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
         qdd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SVector<Real, 3> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qdd1 = Value(qdd[0]);
-        let qdd2 = Value(qdd[1]);
-        let qdd3 = Value(qdd[2]);
-        let k0: Value<Real> = Value::constant(9.81);
-        let k1: Value<Real> = Value::constant(0.25);
-        let k2: Value<Real> = Value::constant(0.5);
-        let k3: Value<Real> = Value::constant(1.25);
-        let k4: Value<Real> = Value::constant(1.5);
-        let k5: Value<Real> = Value::constant(2.25);
-        let k6: Value<Real> = Value::constant(24.525000000000002);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let qd3: Value<Real, F> = Value(qd[2]);
+        let qdd1: Value<Real, F> = Value(qdd[0]);
+        let qdd2: Value<Real, F> = Value(qdd[1]);
+        let qdd3: Value<Real, F> = Value(qdd[2]);
+        let k0: Value<Real, F> = Value::constant(9.81);
+        let k1: Value<Real, F> = Value::constant(0.25);
+        let k2: Value<Real, F> = Value::constant(0.5);
+        let k3: Value<Real, F> = Value::constant(1.25);
+        let k4: Value<Real, F> = Value::constant(1.5);
+        let k5: Value<Real, F> = Value::constant(2.25);
+        let k6: Value<Real, F> = Value::constant(24.525000000000002);
         let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q1, q2, q3]);
         let x1 = k0 * s1 - qd1 * qd1;
         let x2 = qdd1 + k0 * c1;
@@ -441,62 +449,83 @@ impl ::dh_model::Robot<3> for Planar3R {
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
         tau: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 3>> {
-        use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let tau1 = Value(tau[0]);
-        let tau2 = Value(tau[1]);
-        let tau3 = Value(tau[2]);
-        let k0: Value<Real> = Value::constant(0.5);
-        let k1: Value<Real> = Value::constant(1.5);
-        let k2: Value<Real> = Value::constant(3.75);
-        let k3: Value<Real> = Value::constant(2.0);
-        let k4: Value<Real> = Value::constant(9.81);
-        let k5: Value<Real> = Value::constant(24.525000000000002);
-        let k6: Value<Real> = Value::constant(0.25);
-        let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q1, q2, q3]);
-        let x1 = s2 * s3;
-        let x2 = k0 * x1 - c2 * (k0 * c3 + k1);
-        let pivot1 = c3 + k2 - k3 * x2;
-        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            qd: &::dh_model::nalgebra::SVector<Real, 3>,
+            tau: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 3>> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let tau3: Value<Real, F> = Value(tau[2]);
+            let k0: Value<Real, F> = Value::constant(0.5);
+            let k1: Value<Real, F> = Value::constant(1.5);
+            let k2: Value<Real, F> = Value::constant(3.75);
+            let k3: Value<Real, F> = Value::constant(2.0);
+            let k4: Value<Real, F> = Value::constant(9.81);
+            let k5: Value<Real, F> = Value::constant(24.525000000000002);
+            let k6: Value<Real, F> = Value::constant(0.25);
+            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q3,
+            ]);
+            let x1 = s2 * s3;
+            let x2 = k0 * x1 - c2 * (k0 * c3 + k1);
+            let pivot1 = c3 + k2 - k3 * x2;
+            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x3 = k4 * s1 - qd1 * qd1;
+            let x4 = qd1 + qd2;
+            let x5 = x4 * x4;
+            let x6 = qd3 + x4;
+            let x7 = x6 * x6;
+            let x8 = x7 * s3;
+            let x9 = k4 * (c1 * c2) - s2 * x3;
+            let x10 = c3 * x9 - s3 * (k4 * (c1 * s2) - x5 + c2 * x3);
+            let x11 = k1 * x9 - k0 * (x8 - x10);
+            let x12 = tau1 - k5 * c1 + k0 * (c2 * x8) + s2 * (k1 * x5 + k0 * (x7 * c3))
+                - x11;
+            let x13 = (c3 + k1 - x2) / pivot1;
+            let x14 = (k0 * (c3 - (x1 - c2 * c3)) + k6) / pivot1;
+            let x15 = pivot1 * x13;
+            let pivot2 = c3 + k1 - x13 * x15;
+            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x16 = (k0 * c3 + k6 - x14 * x15) / pivot2;
+            let pivot3 = -x14 * (pivot1 * x14) + k6 - x16 * (pivot2 * x16);
+            if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x17 = tau2 - x11 - x13 * x12;
+            let qdd3 = (tau3 - k0 * x10 - x14 * x12 - x17 * x16) / pivot3;
+            let qdd2 = x17 / pivot2 - x16 * qdd3;
+            let qdd1 = x12 / pivot1 - x14 * qdd3 - x13 * qdd2;
+            ::core::option::Option::Some(
+                ::dh_model::nalgebra::SVector::<
+                    Real,
+                    3,
+                >::from_column_slice(&[qdd1.get(), qdd2.get(), qdd3.get()]),
+            )
         }
-        let x3 = k4 * s1 - qd1 * qd1;
-        let x4 = qd1 + qd2;
-        let x5 = x4 * x4;
-        let x6 = qd3 + x4;
-        let x7 = x6 * x6;
-        let x8 = x7 * s3;
-        let x9 = k4 * (c1 * c2) - s2 * x3;
-        let x10 = c3 * x9 - s3 * (k4 * (c1 * s2) - x5 + c2 * x3);
-        let x11 = k1 * x9 - k0 * (x8 - x10);
-        let x12 = tau1 - k5 * c1 + k0 * (c2 * x8) + s2 * (k1 * x5 + k0 * (x7 * c3))
-            - x11;
-        let x13 = (c3 + k1 - x2) / pivot1;
-        let x14 = (k0 * (c3 - (x1 - c2 * c3)) + k6) / pivot1;
-        let x15 = pivot1 * x13;
-        let pivot2 = c3 + k1 - x13 * x15;
-        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x16 = (k0 * c3 + k6 - x14 * x15) / pivot2;
-        let pivot3 = -x14 * (pivot1 * x14) + k6 - x16 * (pivot2 * x16);
-        if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x17 = tau2 - x11 - x13 * x12;
-        let qdd3 = (tau3 - k0 * x10 - x14 * x12 - x17 * x16) / pivot3;
-        let qdd2 = x17 / pivot2 - x16 * qdd3;
-        let qdd1 = x12 / pivot1 - x14 * qdd3 - x13 * qdd2;
-        ::core::option::Option::Some(
-            ::dh_model::nalgebra::SVector::<
-                Real,
-                3,
-            >::from_column_slice(&[qdd1.get(), qdd2.get(), qdd3.get()]),
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, true>(q, qd, tau),
         )
     }
     /// Straight-line code: 13 additions, 17 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
@@ -506,14 +535,15 @@ impl ::dh_model::Robot<3> for Planar3R {
         q: &::dh_model::nalgebra::SVector<Real, 3>,
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> Real {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let k0: Value<Real> = Value::constant(0.125);
-        let k1: Value<Real> = Value::constant(0.5);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let qd3: Value<Real, F> = Value(qd[2]);
+        let k0: Value<Real, F> = Value::constant(0.125);
+        let k1: Value<Real, F> = Value::constant(0.5);
         let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
         let x1 = qd1 + qd2;
         let x2 = qd3 + x1;
@@ -532,13 +562,14 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> Real {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let k0: Value<Real> = Value::constant(24.525);
-        let k1: Value<Real> = Value::constant(14.715);
-        let k2: Value<Real> = Value::constant(4.905);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let k0: Value<Real, F> = Value::constant(24.525);
+        let k1: Value<Real, F> = Value::constant(14.715);
+        let k2: Value<Real, F> = Value::constant(4.905);
         let x1 = q1 + q2;
         let [(s1, _), (s12, _), (s2, _)] = ::dh_model::fused::sin_cos([q1, x1, q3 + x1]);
         let potential = k0 * s1 + k1 * s12 + k2 * s2;

@@ -176,57 +176,69 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let k0: Value<Real> = Value::constant(0.15005);
-        let k1: Value<Real> = Value::constant(0.0203);
-        let k2: Value<Real> = Value::constant(0.4318);
-        let k3: Value<Real> = Value::constant(0.6718299999999999);
-        let x1 = q2 + q3;
-        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q4,
-            q5,
-            q6,
-            x1,
-        ]);
-        let x2 = c1 * c23;
-        let x3 = c1 * s23;
-        let x4 = s1 * c23;
-        let x5 = s1 * s23;
-        let x6 = c4 * x2 - s1 * s4;
-        let x7 = c4 * s1 + s4 * x2;
-        let x8 = c1 * s4 + c4 * x4;
-        let x9 = s4 * x4 - c1 * c4;
-        let x10 = c4 * s23;
-        let x11 = s4 * s23;
-        let x12 = c5 * x6 - s5 * x3;
-        let x13 = c5 * x8 - s5 * x5;
-        let x14 = s5 * c23 + c5 * x10;
-        ::dh_model::nalgebra::Matrix4::new(
-            (c6 * x12 - s6 * x7).get(),
-            (-c6 * x7 - s6 * x12).get(),
-            (-c5 * x3 - s5 * x6).get(),
-            (k0 * s1 + k1 * x2 + k2 * (c1 * c2 - x3)).get(),
-            (c6 * x13 - s6 * x9).get(),
-            (-c6 * x9 - s6 * x13).get(),
-            (-c5 * x5 - s5 * x8).get(),
-            (k1 * x4 - k0 * c1 + k2 * (c2 * s1 - x5)).get(),
-            (c6 * x14 - s6 * x11).get(),
-            (-c6 * x11 - s6 * x14).get(),
-            (c5 * c23 - s5 * x10).get(),
-            (k1 * s23 + k3 + k2 * (s2 + c23)).get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::one::<Real>(),
-        )
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::Matrix4<Real> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let k0: Value<Real, F> = Value::constant(0.15005);
+            let k1: Value<Real, F> = Value::constant(0.0203);
+            let k2: Value<Real, F> = Value::constant(0.4318);
+            let k3: Value<Real, F> = Value::constant(0.6718299999999999);
+            let x1 = q2 + q3;
+            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q4,
+                q5,
+                q6,
+                x1,
+            ]);
+            let x2 = c1 * c23;
+            let x3 = c1 * s23;
+            let x4 = s1 * c23;
+            let x5 = s1 * s23;
+            let x6 = c4 * x2 - s1 * s4;
+            let x7 = c4 * s1 + s4 * x2;
+            let x8 = c1 * s4 + c4 * x4;
+            let x9 = s4 * x4 - c1 * c4;
+            let x10 = c4 * s23;
+            let x11 = s4 * s23;
+            let x12 = c5 * x6 - s5 * x3;
+            let x13 = c5 * x8 - s5 * x5;
+            let x14 = s5 * c23 + c5 * x10;
+            ::dh_model::nalgebra::Matrix4::new(
+                (c6 * x12 - s6 * x7).get(),
+                (-c6 * x7 - s6 * x12).get(),
+                (-c5 * x3 - s5 * x6).get(),
+                (k0 * s1 + k1 * x2 + k2 * (c1 * c2 - x3)).get(),
+                (c6 * x13 - s6 * x9).get(),
+                (-c6 * x9 - s6 * x13).get(),
+                (-c5 * x5 - s5 * x8).get(),
+                (k1 * x4 - k0 * c1 + k2 * (c2 * s1 - x5)).get(),
+                (c6 * x14 - s6 * x11).get(),
+                (-c6 * x11 - s6 * x14).get(),
+                (c5 * c23 - s5 * x10).get(),
+                (k1 * s23 + k3 + k2 * (s2 + c23)).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 31 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -234,162 +246,174 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 6] {
-        use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let k0: Value<Real> = Value::constant(0.15005);
-        let k1: Value<Real> = Value::constant(0.4318);
-        let k2: Value<Real> = Value::constant(0.0203);
-        let k3: Value<Real> = Value::constant(0.6718299999999999);
-        let x1 = q2 + q3;
-        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q4,
-            q5,
-            q6,
-            x1,
-        ]);
-        let x2 = -c1;
-        let x3 = c1 * c2;
-        let x4 = c2 * s1;
-        let x5 = k0 * s1 + k1 * x3;
-        let x6 = k0 * c1 - k1 * x4;
-        let x7 = c1 * c23;
-        let x8 = c1 * s23;
-        let x9 = -x8;
-        let x10 = s1 * c23;
-        let x11 = s1 * s23;
-        let x12 = -x11;
-        let x13 = x5 + k2 * x7 - k1 * x8;
-        let x14 = k2 * x10 - x6 - k1 * x11;
-        let x15 = k2 * s23 + k3 + k1 * (s2 + c23);
-        let x16 = c4 * x7 - s1 * s4;
-        let x17 = c4 * s1 + s4 * x7;
-        let x18 = c1 * s4 + c4 * x10;
-        let x19 = s4 * x10 - c1 * c4;
-        let x20 = c4 * s23;
-        let x21 = s4 * s23;
-        let x22 = c5 * x16 - s5 * x8;
-        let x23 = -c5 * x8 - s5 * x16;
-        let x24 = c5 * x18 - s5 * x11;
-        let x25 = -c5 * x11 - s5 * x18;
-        let x26 = s5 * c23 + c5 * x20;
-        let x27 = c5 * c23 - s5 * x20;
-        [
-            ::dh_model::nalgebra::Matrix4::new(
-                c1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                s1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                s1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x2.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                k3.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x3.get(),
-                (-c1 * s2).get(),
-                s1.get(),
-                (k1 * x3).get(),
-                x4.get(),
-                (-s1 * s2).get(),
-                x2.get(),
-                (k1 * x4).get(),
-                s2.get(),
-                c2.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (k1 * s2 + k3).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x7.get(),
-                (-s1).get(),
-                x9.get(),
-                (x5 + k2 * x7).get(),
-                x10.get(),
-                c1.get(),
-                x12.get(),
-                (k2 * x10 - x6).get(),
-                s23.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                c23.get(),
-                (k1 * s2 + k3 + k2 * s23).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x16.get(),
-                x9.get(),
-                x17.get(),
-                x13.get(),
-                x18.get(),
-                x12.get(),
-                x19.get(),
-                x14.get(),
-                x20.get(),
-                c23.get(),
-                x21.get(),
-                x15.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x22.get(),
-                (-x17).get(),
-                x23.get(),
-                x13.get(),
-                x24.get(),
-                (-x19).get(),
-                x25.get(),
-                x14.get(),
-                x26.get(),
-                (-x21).get(),
-                x27.get(),
-                x15.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                (c6 * x22 - s6 * x17).get(),
-                (-c6 * x17 - s6 * x22).get(),
-                x23.get(),
-                x13.get(),
-                (c6 * x24 - s6 * x19).get(),
-                (-c6 * x19 - s6 * x24).get(),
-                x25.get(),
-                x14.get(),
-                (c6 * x26 - s6 * x21).get(),
-                (-c6 * x21 - s6 * x26).get(),
-                x27.get(),
-                x15.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-        ]
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> [::dh_model::nalgebra::Matrix4<Real>; 6] {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let k0: Value<Real, F> = Value::constant(0.15005);
+            let k1: Value<Real, F> = Value::constant(0.4318);
+            let k2: Value<Real, F> = Value::constant(0.0203);
+            let k3: Value<Real, F> = Value::constant(0.6718299999999999);
+            let x1 = q2 + q3;
+            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q4,
+                q5,
+                q6,
+                x1,
+            ]);
+            let x2 = -c1;
+            let x3 = c1 * c2;
+            let x4 = c2 * s1;
+            let x5 = k0 * s1 + k1 * x3;
+            let x6 = k0 * c1 - k1 * x4;
+            let x7 = c1 * c23;
+            let x8 = c1 * s23;
+            let x9 = -x8;
+            let x10 = s1 * c23;
+            let x11 = s1 * s23;
+            let x12 = -x11;
+            let x13 = x5 + k2 * x7 - k1 * x8;
+            let x14 = k2 * x10 - x6 - k1 * x11;
+            let x15 = k2 * s23 + k3 + k1 * (s2 + c23);
+            let x16 = c4 * x7 - s1 * s4;
+            let x17 = c4 * s1 + s4 * x7;
+            let x18 = c1 * s4 + c4 * x10;
+            let x19 = s4 * x10 - c1 * c4;
+            let x20 = c4 * s23;
+            let x21 = s4 * s23;
+            let x22 = c5 * x16 - s5 * x8;
+            let x23 = -c5 * x8 - s5 * x16;
+            let x24 = c5 * x18 - s5 * x11;
+            let x25 = -c5 * x11 - s5 * x18;
+            let x26 = s5 * c23 + c5 * x20;
+            let x27 = c5 * c23 - s5 * x20;
+            [
+                ::dh_model::nalgebra::Matrix4::new(
+                    c1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    s1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    s1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x2.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    k3.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x3.get(),
+                    (-c1 * s2).get(),
+                    s1.get(),
+                    (k1 * x3).get(),
+                    x4.get(),
+                    (-s1 * s2).get(),
+                    x2.get(),
+                    (k1 * x4).get(),
+                    s2.get(),
+                    c2.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (k1 * s2 + k3).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x7.get(),
+                    (-s1).get(),
+                    x9.get(),
+                    (x5 + k2 * x7).get(),
+                    x10.get(),
+                    c1.get(),
+                    x12.get(),
+                    (k2 * x10 - x6).get(),
+                    s23.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c23.get(),
+                    (k1 * s2 + k3 + k2 * s23).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x16.get(),
+                    x9.get(),
+                    x17.get(),
+                    x13.get(),
+                    x18.get(),
+                    x12.get(),
+                    x19.get(),
+                    x14.get(),
+                    x20.get(),
+                    c23.get(),
+                    x21.get(),
+                    x15.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x22.get(),
+                    (-x17).get(),
+                    x23.get(),
+                    x13.get(),
+                    x24.get(),
+                    (-x19).get(),
+                    x25.get(),
+                    x14.get(),
+                    x26.get(),
+                    (-x21).get(),
+                    x27.get(),
+                    x15.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    (c6 * x22 - s6 * x17).get(),
+                    (-c6 * x17 - s6 * x22).get(),
+                    x23.get(),
+                    x13.get(),
+                    (c6 * x24 - s6 * x19).get(),
+                    (-c6 * x19 - s6 * x24).get(),
+                    x25.get(),
+                    x14.get(),
+                    (c6 * x26 - s6 * x21).get(),
+                    (-c6 * x21 - s6 * x26).get(),
+                    x27.get(),
+                    x15.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+            ]
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 24 additions, 41 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -397,155 +421,43 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let k0: Value<Real> = Value::constant(0.15005);
-        let k1: Value<Real> = Value::constant(0.4318);
-        let k2: Value<Real> = Value::constant(0.0203);
-        let k3: Value<Real> = Value::constant(0.6718299999999999);
-        let x1 = q2 + q3;
-        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q4,
-            q5,
-            x1,
-        ]);
-        let x2 = -c1;
-        let x3 = k0 * s1 + k1 * (c1 * c2);
-        let x4 = k0 * c1 - k1 * (c2 * s1);
-        let x5 = c1 * c23;
-        let x6 = c1 * s23;
-        let x7 = s1 * c23;
-        let x8 = s1 * s23;
-        let x9 = x3 + k2 * x5 - k1 * x6;
-        let x10 = x4 + k1 * x8 - k2 * x7;
-        let x11 = k2 * s23 + k3 + k1 * (s2 + c23);
-        let x12 = x11 - k3;
-        let x13 = k1 * s2 + k3 - x11;
-        ::dh_model::nalgebra::SMatrix::<
-            Real,
-            6,
-            6,
-        >::from_row_slice(
-            &[
-                x10.get(),
-                (-c1 * x12).get(),
-                (c1 * x13).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x9.get(),
-                (-s1 * x12).get(),
-                (s1 * x13).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (c1 * x9 - s1 * x10).get(),
-                (s1 * (x4 - x10) - c1 * (x3 - x9)).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                s1.get(),
-                s1.get(),
-                (-x6).get(),
-                (c4 * s1 + s4 * x5).get(),
-                (-c5 * x6 - s5 * (c4 * x5 - s1 * s4)).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x2.get(),
-                x2.get(),
-                (-x8).get(),
-                (s4 * x7 - c1 * c4).get(),
-                (-c5 * x8 - s5 * (c1 * s4 + c4 * x7)).get(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                c23.get(),
-                (s4 * s23).get(),
-                (c5 * c23 - s5 * (c4 * s23)).get(),
-            ],
-        )
-    }
-    /// Straight-line code: 33 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
-    #[inline]
-    fn forward_kinematics_and_jacobian<
-        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
-    >(
-        &self,
-        q: &::dh_model::nalgebra::SVector<Real, 6>,
-    ) -> (
-        ::dh_model::nalgebra::Matrix4<Real>,
-        ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
-    ) {
-        use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let k0: Value<Real> = Value::constant(0.15005);
-        let k1: Value<Real> = Value::constant(0.4318);
-        let k2: Value<Real> = Value::constant(0.0203);
-        let k3: Value<Real> = Value::constant(0.6718299999999999);
-        let x1 = q2 + q3;
-        let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q4,
-            q5,
-            q6,
-            x1,
-        ]);
-        let x2 = -c1;
-        let x3 = k0 * s1 + k1 * (c1 * c2);
-        let x4 = k0 * c1 - k1 * (c2 * s1);
-        let x5 = c1 * c23;
-        let x6 = c1 * s23;
-        let x7 = s1 * c23;
-        let x8 = s1 * s23;
-        let x9 = x3 + k2 * x5 - k1 * x6;
-        let x10 = x4 + k1 * x8 - k2 * x7;
-        let x11 = k2 * s23 + k3 + k1 * (s2 + c23);
-        let x12 = c4 * x5 - s1 * s4;
-        let x13 = c4 * s1 + s4 * x5;
-        let x14 = c1 * s4 + c4 * x7;
-        let x15 = s4 * x7 - c1 * c4;
-        let x16 = c4 * s23;
-        let x17 = s4 * s23;
-        let x18 = c5 * x12 - s5 * x6;
-        let x19 = -c5 * x6 - s5 * x12;
-        let x20 = c5 * x14 - s5 * x8;
-        let x21 = -c5 * x8 - s5 * x14;
-        let x22 = s5 * c23 + c5 * x16;
-        let x23 = c5 * c23 - s5 * x16;
-        let x24 = x11 - k3;
-        let x25 = k1 * s2 + k3 - x11;
-        (
-            ::dh_model::nalgebra::Matrix4::new(
-                (c6 * x18 - s6 * x13).get(),
-                (-c6 * x13 - s6 * x18).get(),
-                x19.get(),
-                x9.get(),
-                (c6 * x20 - s6 * x15).get(),
-                (-c6 * x15 - s6 * x20).get(),
-                x21.get(),
-                (-x10).get(),
-                (c6 * x22 - s6 * x17).get(),
-                (-c6 * x17 - s6 * x22).get(),
-                x23.get(),
-                x11.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let k0: Value<Real, F> = Value::constant(0.15005);
+            let k1: Value<Real, F> = Value::constant(0.4318);
+            let k2: Value<Real, F> = Value::constant(0.0203);
+            let k3: Value<Real, F> = Value::constant(0.6718299999999999);
+            let x1 = q2 + q3;
+            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q4,
+                q5,
+                x1,
+            ]);
+            let x2 = -c1;
+            let x3 = k0 * s1 + k1 * (c1 * c2);
+            let x4 = k0 * c1 - k1 * (c2 * s1);
+            let x5 = c1 * c23;
+            let x6 = c1 * s23;
+            let x7 = s1 * c23;
+            let x8 = s1 * s23;
+            let x9 = x3 + k2 * x5 - k1 * x6;
+            let x10 = x4 + k1 * x8 - k2 * x7;
+            let x11 = k2 * s23 + k3 + k1 * (s2 + c23);
+            let x12 = x11 - k3;
+            let x13 = k1 * s2 + k3 - x11;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -553,14 +465,14 @@ impl ::dh_model::Robot<6> for Puma560 {
             >::from_row_slice(
                 &[
                     x10.get(),
-                    (-c1 * x24).get(),
-                    (c1 * x25).get(),
+                    (-c1 * x12).get(),
+                    (c1 * x13).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     x9.get(),
-                    (-s1 * x24).get(),
-                    (s1 * x25).get(),
+                    (-s1 * x12).get(),
+                    (s1 * x13).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -574,23 +486,162 @@ impl ::dh_model::Robot<6> for Puma560 {
                     s1.get(),
                     s1.get(),
                     (-x6).get(),
-                    x13.get(),
-                    x19.get(),
+                    (c4 * s1 + s4 * x5).get(),
+                    (-c5 * x6 - s5 * (c4 * x5 - s1 * s4)).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     x2.get(),
                     x2.get(),
                     (-x8).get(),
-                    x15.get(),
-                    x21.get(),
+                    (s4 * x7 - c1 * c4).get(),
+                    (-c5 * x8 - s5 * (c1 * s4 + c4 * x7)).get(),
                     ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     c23.get(),
-                    x17.get(),
-                    x23.get(),
+                    (s4 * s23).get(),
+                    (c5 * c23 - s5 * (c4 * s23)).get(),
                 ],
-            ),
-        )
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+    }
+    /// Straight-line code: 33 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    #[inline]
+    fn forward_kinematics_and_jacobian<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> (
+        ::dh_model::nalgebra::Matrix4<Real>,
+        ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+    ) {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> (
+            ::dh_model::nalgebra::Matrix4<Real>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+        ) {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let k0: Value<Real, F> = Value::constant(0.15005);
+            let k1: Value<Real, F> = Value::constant(0.4318);
+            let k2: Value<Real, F> = Value::constant(0.0203);
+            let k3: Value<Real, F> = Value::constant(0.6718299999999999);
+            let x1 = q2 + q3;
+            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q4,
+                q5,
+                q6,
+                x1,
+            ]);
+            let x2 = -c1;
+            let x3 = k0 * s1 + k1 * (c1 * c2);
+            let x4 = k0 * c1 - k1 * (c2 * s1);
+            let x5 = c1 * c23;
+            let x6 = c1 * s23;
+            let x7 = s1 * c23;
+            let x8 = s1 * s23;
+            let x9 = x3 + k2 * x5 - k1 * x6;
+            let x10 = x4 + k1 * x8 - k2 * x7;
+            let x11 = k2 * s23 + k3 + k1 * (s2 + c23);
+            let x12 = c4 * x5 - s1 * s4;
+            let x13 = c4 * s1 + s4 * x5;
+            let x14 = c1 * s4 + c4 * x7;
+            let x15 = s4 * x7 - c1 * c4;
+            let x16 = c4 * s23;
+            let x17 = s4 * s23;
+            let x18 = c5 * x12 - s5 * x6;
+            let x19 = -c5 * x6 - s5 * x12;
+            let x20 = c5 * x14 - s5 * x8;
+            let x21 = -c5 * x8 - s5 * x14;
+            let x22 = s5 * c23 + c5 * x16;
+            let x23 = c5 * c23 - s5 * x16;
+            let x24 = x11 - k3;
+            let x25 = k1 * s2 + k3 - x11;
+            (
+                ::dh_model::nalgebra::Matrix4::new(
+                    (c6 * x18 - s6 * x13).get(),
+                    (-c6 * x13 - s6 * x18).get(),
+                    x19.get(),
+                    x9.get(),
+                    (c6 * x20 - s6 * x15).get(),
+                    (-c6 * x15 - s6 * x20).get(),
+                    x21.get(),
+                    (-x10).get(),
+                    (c6 * x22 - s6 * x17).get(),
+                    (-c6 * x17 - s6 * x22).get(),
+                    x23.get(),
+                    x11.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        x10.get(),
+                        (-c1 * x24).get(),
+                        (c1 * x25).get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        x9.get(),
+                        (-s1 * x24).get(),
+                        (s1 * x25).get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        (c1 * x9 - s1 * x10).get(),
+                        (s1 * (x4 - x10) - c1 * (x3 - x9)).get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        s1.get(),
+                        s1.get(),
+                        (-x6).get(),
+                        x13.get(),
+                        x19.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        x2.get(),
+                        x2.get(),
+                        (-x8).get(),
+                        x15.get(),
+                        x21.get(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        c23.get(),
+                        x17.get(),
+                        x23.get(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 87 additions, 122 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -598,149 +649,161 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let k0: Value<Real> = Value::constant(0.00004);
-        let k1: Value<Real> = Value::constant(0.00064216);
-        let k2: Value<Real> = Value::constant(0.0012435839999999998);
-        let k3: Value<Real> = Value::constant(0.00005846399999999999);
-        let k4: Value<Real> = Value::constant(0.0004321439999999999);
-        let k5: Value<Real> = Value::constant(0.00010108);
-        let k6: Value<Real> = Value::constant(0.0017410799999999999);
-        let k7: Value<Real> = Value::constant(0.00020216);
-        let k8: Value<Real> = Value::constant(0.00005054);
-        let k9: Value<Real> = Value::constant(0.00010054000000000004);
-        let k10: Value<Real> = Value::constant(0.00011692799999999998);
-        let k11: Value<Real> = Value::constant(0.00054162);
-        let k12: Value<Real> = Value::constant(2.0);
-        let k13: Value<Real> = Value::constant(0.0024871679999999997);
-        let k14: Value<Real> = Value::constant(0.0028799999999999997);
-        let k15: Value<Real> = Value::constant(0.025374999999999998);
-        let k16: Value<Real> = Value::constant(0.8913300000000002);
-        let k17: Value<Real> = Value::constant(0.011273199);
-        let k18: Value<Real> = Value::constant(0.0047376);
-        let k19: Value<Real> = Value::constant(0.35865007050000003);
-        let k20: Value<Real> = Value::constant(0.15005);
-        let k21: Value<Real> = Value::constant(0.4318);
-        let k22: Value<Real> = Value::constant(0.32511984550000006);
-        let k23: Value<Real> = Value::constant(0.5);
-        let k24: Value<Real> = Value::constant(0.8636);
-        let k25: Value<Real> = Value::constant(2.1067640725);
-        let k26: Value<Real> = Value::constant(0.0008642879999999998);
-        let k27: Value<Real> = Value::constant(0.6903913435);
-        let k28: Value<Real> = Value::constant(0.023751);
-        let k29: Value<Real> = Value::constant(1.6018612020000005);
-        let k30: Value<Real> = Value::constant(3.1535422856250004);
-        let k31: Value<Real> = Value::constant(0.0070992);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-        ]);
-        let m46 = k0 * c5;
-        let x1 = c4 * s5;
-        let x2 = s4 * s5;
-        let m26 = k0 * x2;
-        let m16 = -k0 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5));
-        let x3 = c4 * c5;
-        let x4 = c5 * s4;
-        let x5 = k1 * s4 + k2 * x4;
-        let m35 = k1 * c4 - k3 * s5 + k2 * x3;
-        let x6 = c3 * s5 + s3 * x3;
-        let m25 = m35 - k2 * x6;
-        let m15 = s2 * (k3 * (s3 * x4) + k4 * x6 + c3 * x5)
-            - c2 * (k2 * x4 + k3 * (c3 * x4) + k4 * (c3 * x3 - s3 * s5) - s3 * x5);
-        let x7 = c5 * c5 - s5 * s5;
-        let x8 = c5 * s5;
-        let x9 = k5 * x7 - k6;
-        let m44 = -x9;
-        let x10 = c4 * x8;
-        let x11 = k2 * x1 + k7 * x10;
-        let x12 = k3 * x1 + x9;
-        let x13 = k2 * x2 + k7 * (s4 * x8);
-        let m34 = -x13;
-        let x14 = s3 * x2;
-        let m24 = k2 * x14 - x13;
-        let m14 = -s2 * (k4 * x14 - c3 * x11 - s3 * x12)
-            - c2 * (k2 * x1 - k4 * (c3 * x2) - s3 * x11 + c3 * x12);
-        let x15 = k8 * x7 - k9;
-        let x16 = (c4 * c4 - s4 * s4) * x15;
-        let x17 = k2 * c5 - k3 * x1;
-        let x18 = k10 * x1 + k11 + k8 * x7 + k12 * x17 + x16;
-        let x19 = k3 * x2 + k12 * ((c4 * s4) * x15);
-        let x20 = k13 * c5 + x9 - k12 * x17;
-        let x21 = k8 * x7 + k11 + k12 * x17 - x16;
-        let x22 = k14 * x1 - k15;
-        let x23 = k14 * c5 + k16;
-        let x24 = k3 * c5 + k17 - k2 * x1 - k7 * x10;
-        let x25 = x13 + k18;
-        let m33 = x21 + k19;
-        let x26 = c3 * x23 - s3 * x22;
-        let x27 = s3 * x23 + c3 * x22;
-        let x28 = c3 * x19 - s3 * x25;
-        let x29 = k20 * x26 + c3 * x25 + s3 * x19;
-        let m23 = x21 + k19 - k21 * x27;
-        let m13 = s2 * (k20 * x27 - x28) - c2 * x29;
-        let x30 = c3 * c3 - s3 * s3;
-        let x31 = c3 * s3;
-        let x32 = x18 + k22 - x20;
-        let x33 = x18 + k22 + x20;
-        let x34 = k12 * (x31 * x24) + k23 * (x30 * x33);
-        let x35 = k4 * x2 - k21 * x27;
-        let x36 = k24 * x27 + k12 * x35 + k23 * x32 + x34;
-        let x37 = k12 * x35 + k23 * x32 - x34;
-        let m22 = x21 + k25 - k26 * x2 + k12 * x35;
-        let m12 = -s2 * (k2 * x2 + k27 - k20 * x27 + x28) - c2 * (x29 + k28);
-        let m11 = k23 * (x36 - k29 + x37 - (c2 * c2 - s2 * s2) * (x36 - k29 - x37)) + k30
-            - k12 * ((c2 * s2) * (x30 * x24 + k31 + k21 * x26 - x31 * x33));
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let k0: Value<Real, F> = Value::constant(0.00004);
+            let k1: Value<Real, F> = Value::constant(0.00064216);
+            let k2: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k3: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k4: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k5: Value<Real, F> = Value::constant(0.00010108);
+            let k6: Value<Real, F> = Value::constant(0.0017410799999999999);
+            let k7: Value<Real, F> = Value::constant(0.00020216);
+            let k8: Value<Real, F> = Value::constant(0.00005054);
+            let k9: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k10: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k11: Value<Real, F> = Value::constant(0.00054162);
+            let k12: Value<Real, F> = Value::constant(2.0);
+            let k13: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k14: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k15: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k16: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k17: Value<Real, F> = Value::constant(0.011273199);
+            let k18: Value<Real, F> = Value::constant(0.0047376);
+            let k19: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k20: Value<Real, F> = Value::constant(0.15005);
+            let k21: Value<Real, F> = Value::constant(0.4318);
+            let k22: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k23: Value<Real, F> = Value::constant(0.5);
+            let k24: Value<Real, F> = Value::constant(0.8636);
+            let k25: Value<Real, F> = Value::constant(2.1067640725);
+            let k26: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k27: Value<Real, F> = Value::constant(0.6903913435);
+            let k28: Value<Real, F> = Value::constant(0.023751);
+            let k29: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k30: Value<Real, F> = Value::constant(3.1535422856250004);
+            let k31: Value<Real, F> = Value::constant(0.0070992);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+            ]);
+            let m46 = k0 * c5;
+            let x1 = c4 * s5;
+            let x2 = s4 * s5;
+            let m26 = k0 * x2;
+            let m16 = -k0 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5));
+            let x3 = c4 * c5;
+            let x4 = c5 * s4;
+            let x5 = k1 * s4 + k2 * x4;
+            let m35 = k1 * c4 - k3 * s5 + k2 * x3;
+            let x6 = c3 * s5 + s3 * x3;
+            let m25 = m35 - k2 * x6;
+            let m15 = s2 * (k3 * (s3 * x4) + k4 * x6 + c3 * x5)
+                - c2 * (k2 * x4 + k3 * (c3 * x4) + k4 * (c3 * x3 - s3 * s5) - s3 * x5);
+            let x7 = c5 * c5 - s5 * s5;
+            let x8 = c5 * s5;
+            let x9 = k5 * x7 - k6;
+            let m44 = -x9;
+            let x10 = c4 * x8;
+            let x11 = k2 * x1 + k7 * x10;
+            let x12 = k3 * x1 + x9;
+            let x13 = k2 * x2 + k7 * (s4 * x8);
+            let m34 = -x13;
+            let x14 = s3 * x2;
+            let m24 = k2 * x14 - x13;
+            let m14 = -s2 * (k4 * x14 - c3 * x11 - s3 * x12)
+                - c2 * (k2 * x1 - k4 * (c3 * x2) - s3 * x11 + c3 * x12);
+            let x15 = k8 * x7 - k9;
+            let x16 = (c4 * c4 - s4 * s4) * x15;
+            let x17 = k2 * c5 - k3 * x1;
+            let x18 = k10 * x1 + k11 + k8 * x7 + k12 * x17 + x16;
+            let x19 = k3 * x2 + k12 * ((c4 * s4) * x15);
+            let x20 = k13 * c5 + x9 - k12 * x17;
+            let x21 = k8 * x7 + k11 + k12 * x17 - x16;
+            let x22 = k14 * x1 - k15;
+            let x23 = k14 * c5 + k16;
+            let x24 = k3 * c5 + k17 - k2 * x1 - k7 * x10;
+            let x25 = x13 + k18;
+            let m33 = x21 + k19;
+            let x26 = c3 * x23 - s3 * x22;
+            let x27 = s3 * x23 + c3 * x22;
+            let x28 = c3 * x19 - s3 * x25;
+            let x29 = k20 * x26 + c3 * x25 + s3 * x19;
+            let m23 = x21 + k19 - k21 * x27;
+            let m13 = s2 * (k20 * x27 - x28) - c2 * x29;
+            let x30 = c3 * c3 - s3 * s3;
+            let x31 = c3 * s3;
+            let x32 = x18 + k22 - x20;
+            let x33 = x18 + k22 + x20;
+            let x34 = k12 * (x31 * x24) + k23 * (x30 * x33);
+            let x35 = k4 * x2 - k21 * x27;
+            let x36 = k24 * x27 + k12 * x35 + k23 * x32 + x34;
+            let x37 = k12 * x35 + k23 * x32 - x34;
+            let m22 = x21 + k25 - k26 * x2 + k12 * x35;
+            let m12 = -s2 * (k2 * x2 + k27 - k20 * x27 + x28) - c2 * (x29 + k28);
+            let m11 = k23 * (x36 - k29 + x37 - (c2 * c2 - s2 * s2) * (x36 - k29 - x37))
+                + k30 - k12 * ((c2 * s2) * (x30 * x24 + k31 + k21 * x26 - x31 * x33));
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                6,
+            >::from_row_slice(
+                &[
+                    m11.get(),
+                    m12.get(),
+                    m13.get(),
+                    m14.get(),
+                    m15.get(),
+                    m16.get(),
+                    m12.get(),
+                    m22.get(),
+                    m23.get(),
+                    m24.get(),
+                    m25.get(),
+                    m26.get(),
+                    m13.get(),
+                    m23.get(),
+                    m33.get(),
+                    m34.get(),
+                    m35.get(),
+                    m26.get(),
+                    m14.get(),
+                    m24.get(),
+                    m34.get(),
+                    m44.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    m46.get(),
+                    m15.get(),
+                    m25.get(),
+                    m35.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    k1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    m16.get(),
+                    m26.get(),
+                    m26.get(),
+                    m46.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    k0.get(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-            6,
-        >::from_row_slice(
-            &[
-                m11.get(),
-                m12.get(),
-                m13.get(),
-                m14.get(),
-                m15.get(),
-                m16.get(),
-                m12.get(),
-                m22.get(),
-                m23.get(),
-                m24.get(),
-                m25.get(),
-                m26.get(),
-                m13.get(),
-                m23.get(),
-                m33.get(),
-                m34.get(),
-                m35.get(),
-                m26.get(),
-                m14.get(),
-                m24.get(),
-                m34.get(),
-                m44.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                m46.get(),
-                m15.get(),
-                m25.get(),
-                m35.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                k1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                m16.get(),
-                m26.get(),
-                m26.get(),
-                m46.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                k0.get(),
-            ],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 292 additions, 410 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -749,296 +812,316 @@ impl ::dh_model::Robot<6> for Puma560 {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let k0: Value<Real> = Value::constant(0.00064216);
-        let k1: Value<Real> = Value::constant(0.0012435839999999998);
-        let k2: Value<Real> = Value::constant(0.00005846399999999999);
-        let k3: Value<Real> = Value::constant(0.0004321439999999999);
-        let k4: Value<Real> = Value::constant(0.00010108);
-        let k5: Value<Real> = Value::constant(0.0017410799999999999);
-        let k6: Value<Real> = Value::constant(0.00020216);
-        let k7: Value<Real> = Value::constant(0.00005054);
-        let k8: Value<Real> = Value::constant(0.00010054000000000004);
-        let k9: Value<Real> = Value::constant(2.0);
-        let k10: Value<Real> = Value::constant(0.0028799999999999997);
-        let k11: Value<Real> = Value::constant(0.025374999999999998);
-        let k12: Value<Real> = Value::constant(0.8913300000000002);
-        let k13: Value<Real> = Value::constant(0.011273199);
-        let k14: Value<Real> = Value::constant(0.0047376);
-        let k15: Value<Real> = Value::constant(0.15005);
-        let k16: Value<Real> = Value::constant(0.00011692799999999998);
-        let k17: Value<Real> = Value::constant(0.00054162);
-        let k18: Value<Real> = Value::constant(0.32511984550000006);
-        let k19: Value<Real> = Value::constant(0.0024871679999999997);
-        let k20: Value<Real> = Value::constant(0.8636);
-        let k21: Value<Real> = Value::constant(1.6018612020000005);
-        let k22: Value<Real> = Value::constant(0.5);
-        let k23: Value<Real> = Value::constant(0.0070992);
-        let k24: Value<Real> = Value::constant(0.4318);
-        let k25: Value<Real> = Value::constant(4.0);
-        let k26: Value<Real> = Value::constant(0.0008642879999999998);
-        let k27: Value<Real> = Value::constant(0.00040432);
-        let k28: Value<Real> = Value::constant(0.6903913435);
-        let k29: Value<Real> = Value::constant(0.023751);
-        let k30: Value<Real> = Value::constant(0.00004);
-        let k31: Value<Real> = Value::constant(0.00002);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-        ]);
-        let x1 = c4 * s5;
-        let x2 = s4 * s5;
-        let x3 = c3 * x1;
-        let x4 = s3 * x1;
-        let x5 = c5 * s3 + x3;
-        let x6 = x4 - c3 * c5;
-        let x7 = c2 * x5 - s2 * x6;
-        let x8 = c4 * c5;
-        let x9 = c5 * s4;
-        let x10 = k0 * s4 + k1 * x9;
-        let x11 = c3 * x8;
-        let x12 = s3 * x8;
-        let x13 = x11 - s3 * s5;
-        let x14 = c3 * s5 + x12;
-        let x15 = s3 * x9;
-        let x16 = c3 * x9;
-        let x17 = s3 * x10 - k2 * x16;
-        let x18 = c2 * (k2 * x15 + k3 * x14 + c3 * x10);
-        let x19 = x18 + s2 * (k1 * x9 + k3 * x13 - x17);
-        let x20 = c5 * c5 - s5 * s5;
-        let x21 = c5 * s5;
-        let x22 = k4 * x20 - k5;
-        let x23 = c4 * x21;
-        let x24 = k1 * x1 + k6 * x23;
-        let x25 = k2 * x1 + x22;
-        let x26 = k1 * x2 + k6 * (s4 * x21);
-        let x27 = c3 * x2;
-        let x28 = s3 * x2;
-        let x29 = c3 * x24;
-        let x30 = s3 * x24;
-        let x31 = x30 - c3 * x25;
-        let x32 = c2 * (k3 * x28 - x29 - s3 * x25);
-        let x33 = x32 - s2 * (k1 * x1 - k3 * x27 - x31);
-        let x34 = c4 * c4 - s4 * s4;
-        let x35 = c4 * s4;
-        let x36 = k7 * x20 - k8;
-        let x37 = x34 * x36;
-        let x38 = x35 * x36;
-        let x39 = k1 * c5 - k2 * x1;
-        let x40 = k2 * x2 + k9 * x38;
-        let x41 = k10 * x1 - k11;
-        let x42 = k10 * c5 + k12;
-        let x43 = k2 * c5 + k13 - k1 * x1 - k6 * x23;
-        let x44 = x26 + k14;
-        let x45 = c3 * x42 - s3 * x41;
-        let x46 = s3 * x42 + c3 * x41;
-        let x47 = c3 * x40 - s3 * x44;
-        let x48 = k15 * x45 + c3 * x44 + s3 * x40;
-        let x49 = s2 * x48 + c2 * (k15 * x46 - x47);
-        let x50 = c3 * c3 - s3 * s3;
-        let x51 = c3 * s3;
-        let x52 = k16 * x1 + k17 + k7 * x20 + k9 * x39 + x37 + k18
-            + (k19 * c5 + x22 - k9 * x39);
-        let x53 = x50 * x52;
-        let x54 = x51 * x43;
-        let x55 = x51 * x52;
-        let x56 = x50 * x43;
-        let x57 = x55 - x56;
-        let x58 = c2 * c2 - s2 * s2;
-        let x59 = c2 * s2;
-        let x60 = x59 * (k20 * x46 - k21 + k9 * (k9 * x54 + k22 * x53))
-            - x58 * (x56 + k23 + k24 * x45 - x55);
-        let x61 = k20 * x45 - k9 * x57;
-        let x62 = x57 - k9 * (x59 * (k24 * x46 + k25 * x54 + x53))
-            + k22 * (x61 - x58 * (k9 * x57 - x61));
-        let x63 = x32 + s2 * (k3 * x27 + x31);
-        let x64 = x18 + s2 * (k3 * x13 - x17);
-        let x65 = k3 * x1 + k1 * x27;
-        let x66 = k16 * x2 + k25 * x38;
-        let x67 = k16 * x2 - k25 * x38;
-        let x68 = k22 * (x50 * x66) - k9 * (x51 * x26);
-        let x69 = k19 * x27 - k9 * x65 - k22 * x67 + x68;
-        let x70 = k9 * x65 + k22 * x67 + x68;
-        let x71 = k9 * (x59 * (k1 * x28 + x50 * x26 + x51 * x66))
-            + k22 * (x69 - x70 - x58 * (x69 + x70));
-        let x72 = k2 * x1 + k9 * x37;
-        let x73 = x30 - c3 * x72;
-        let x74 = c2 * (k3 * x28 + x29 + s3 * x72);
-        let x75 = x74 + s2 * (k1 * x1 + k3 * x27 - x73);
-        let x76 = x74 + s2 * (k3 * x27 - x73);
-        let x77 = k0 * c4 + k1 * x8;
-        let x78 = k1 * x8 - k3 * x16;
-        let x79 = s2 * (k2 * x12 - k3 * x15 + c3 * x77)
-            - c2 * (k2 * x11 + x78 - s3 * x77);
-        let x80 = s2 * x27 + c2 * x28;
-        let x81 = k26 * x1 - k9 * x65 - x66;
-        let x82 = k1 * x27 + x66;
-        let x83 = x10 - k1 * x15;
-        let x84 = k3 * x9 - k1 * x13;
-        let x85 = k1 * s5 + k2 * x8;
-        let x86 = x21 * x34;
-        let x87 = k16 * x8 - k9 * x85 - k6 * (x21 + x86);
-        let x88 = k19 * s5 + k27 * x21 - k9 * x85;
-        let x89 = x88 + x87;
-        let x90 = x87 - x88;
-        let x91 = c4 * x20;
-        let x92 = k2 * s5 + k1 * x8 + k6 * x91;
-        let x93 = k22 * (x50 * x90) - k9 * (x51 * x92);
-        let x94 = k19 * x13 + k9 * x84 + k22 * x89 + x93;
-        let x95 = k9 * x84 + k22 * x89 - x93;
-        let x96 = k9 * (x59 * (k1 * x14 + x50 * x92 + x51 * x90))
-            + k22 * (x94 + x95 - x58 * (x94 - x95));
-        let x97 = k2 * x9 - k27 * (x21 * x35);
-        let x98 = k1 * x9 + k6 * (s4 * x20);
-        let x99 = c3 * x97 - s3 * x98;
-        let x100 = c2 * (k3 * x14 - s3 * x97 - c3 * x98);
-        let x101 = s2 * (k1 * x9 - k3 * x13 + x99) - x100;
-        let x102 = x100 + s2 * (k3 * x13 - x99);
-        let x103 = k1 * x8 + k6 * x91;
-        let x104 = k2 * x8 - k27 * x21;
-        let x105 = s2 * (k3 * x15 - s3 * x104 - c3 * x103)
-            + c2 * (x78 + c3 * x104 - s3 * x103);
-        let x106 = s2 * x13 + c2 * x14;
-        let x107 = k9 * x85 + k6 * (x21 - x86);
-        let x108 = k26 * x9 + x107 - k9 * x84;
-        let x109 = k1 * x13 + x107;
-        let x110 = k1 * x15 - x98;
-        let x111 = k2 * c5 + k1 * x1;
-        let cm11 = k22 * (k9 * (qd2 * x60) + qd5 * x96 - qd4 * x71 - qd3 * x62);
-        let x112 = qd2 * (c2 * (k1 * x2 + k28 - k15 * x46 + x47) - s2 * (x48 + k29));
-        let x113 = qd3 * x49;
-        let x114 = qd5 * x101 + x112 + qd4 * x75 - x113;
-        let x115 = qd6 * x7;
-        let x116 = k30 * x115 - qd5 * x19 + qd4 * x33 + x112 - x113 - k9 * (qd1 * x60);
-        let cm12 = -k22 * (x114 + x116);
-        let x117 = qd2 * x49;
-        let x118 = qd5 * x102 + x113 + x117 - qd4 * x76;
-        let x119 = qd5 * x64 - k30 * x115 - qd4 * x63 + x113 + x117 - qd1 * x62;
-        let cm13 = k22 * (x118 + x119);
-        let x120 = qd4
-            * (s2 * (k3 * x4 + k2 * x28 + c3 * x26)
-                - c2 * (k1 * x2 + k3 * x3 + k2 * x27 - s3 * x26));
-        let x121 = x120 + qd5 * x105 + qd2 * x33 + qd3 * x63;
-        let x122 = x120 - k30 * (qd6 * x80) - qd5 * x79 + qd2 * x75 + qd3 * x76
-            + qd1 * x71;
-        let cm14 = -k22 * (x121 + x122);
-        let x123 = qd5
-            * (s2 * (k1 * x27 + k2 * x28 + k3 * x6)
-                - c2 * (k2 * x27 + k3 * x5 + k1 * (x2 - x28)));
-        let x124 = qd2 * x19 + qd3 * x64 + qd4 * x79 - x123;
-        let x125 = k30 * (qd6 * x106) + x123 + qd4 * x105 + qd2 * x101 - qd3 * x102
-            - qd1 * x96;
-        let cm15 = k22 * (x124 - x125);
-        let cm16 = -k31 * (qd2 * x7 - qd4 * x80 + qd3 * x7 + qd5 * x106);
-        let cm21 = -k22 * (x114 - x116);
-        let x126 = qd3 * x45;
-        let cm22 = -k22 * (k20 * x126 + qd4 * x81 + qd5 * x108);
-        let x127 = k24 * x126 + qd5 * x109 - qd4 * x82;
-        let x128 = qd1 * x49;
-        let x129 = k24 * x126 - k1 * (qd4 * x27 - qd5 * x13) + k20 * (qd2 * x45) - x128;
-        let cm23 = -k22 * (x127 + x128 + x129);
-        let x130 = qd4 * (k1 * x4 - x24);
-        let x131 = k1 * (qd3 * x27) + x130 + qd5 * x110;
-        let x132 = qd6 * x1;
-        let x133 = k30 * x132 - qd5 * x83 + x130 + qd3 * x82 - qd2 * x81 - qd1 * x75;
-        let x134 = qd1 * x33;
-        let cm24 = k22 * (x131 + x134 + x133);
-        let x135 = qd5 * (k1 * x6 - x111);
-        let x136 = k1 * (qd3 * x13) + qd4 * x83 - x135;
-        let x137 = qd6 * x9;
-        let x138 = k30 * x137 + x135 + qd4 * x110 - qd3 * x109 - qd2 * x108 - qd1 * x101;
-        let x139 = qd1 * x19;
-        let cm25 = -k22 * (x136 + x139 - x138);
-        let x140 = qd4 * x1 + qd5 * x9;
-        let x141 = qd1 * x7;
-        let cm26 = k31 * (x140 + x141);
-        let cm31 = k22 * (x118 - x119);
-        let cm32 = -k22 * (x127 - x128 - x129);
-        let cm33 = k22 * (qd4 * x66 - qd5 * x107);
-        let x142 = qd4 * x24;
-        let x143 = x142 + qd5 * x98;
-        let x144 = k30 * x132 - qd5 * x10 - x142 + qd3 * x66 + qd2 * x82 - qd1 * x76;
-        let x145 = qd1 * x63 - k1 * (qd2 * x27);
-        let cm34 = -k22 * (x143 - x145 - x144);
-        let x146 = qd5 * x111;
-        let x147 = qd4 * x10 + x146;
-        let x148 = k30 * x137 - x146 - qd4 * x98 - qd3 * x107 - qd2 * x109 + qd1 * x102;
-        let x149 = qd1 * x64 - k1 * (qd2 * x13);
-        let cm35 = -k22 * (x147 + x149 - x148);
-        let cm41 = -k22 * (x121 - x122);
-        let cm42 = k22 * (x131 - x134 - x133);
-        let cm43 = -k22 * (x143 + x145 + x144);
-        let cm44 = k6 * (qd5 * x21);
-        let x150 = k30 * (qd6 * s5) - k27 * (qd4 * x21) - qd3 * x10 - qd2 * x83
-            + qd3 * x98 - qd2 * x110 + qd1 * x79 + qd1 * x105;
-        let cm45 = -k22 * x150;
-        let x151 = qd5 * s5;
-        let x152 = qd2 * x1 + qd3 * x1 + qd1 * x80;
-        let cm46 = -k31 * (x151 + x152);
-        let cm51 = k22 * (x124 + x125);
-        let cm52 = -k22 * (x136 - x139 + x138);
-        let cm53 = -k22 * (x147 - x149 + x148);
-        let cm54 = k22 * x150;
-        let x153 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x106;
-        let cm56 = k31 * x153;
-        let cm62 = k31 * (x140 - x141);
-        let cm64 = -k31 * (x151 - x152);
-        let cm65 = -k31 * x153;
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let k0: Value<Real, F> = Value::constant(0.00064216);
+            let k1: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k2: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k3: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k4: Value<Real, F> = Value::constant(0.00010108);
+            let k5: Value<Real, F> = Value::constant(0.0017410799999999999);
+            let k6: Value<Real, F> = Value::constant(0.00020216);
+            let k7: Value<Real, F> = Value::constant(0.00005054);
+            let k8: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k9: Value<Real, F> = Value::constant(2.0);
+            let k10: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k11: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k12: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k13: Value<Real, F> = Value::constant(0.011273199);
+            let k14: Value<Real, F> = Value::constant(0.0047376);
+            let k15: Value<Real, F> = Value::constant(0.15005);
+            let k16: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k17: Value<Real, F> = Value::constant(0.00054162);
+            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k19: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k20: Value<Real, F> = Value::constant(0.8636);
+            let k21: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k22: Value<Real, F> = Value::constant(0.5);
+            let k23: Value<Real, F> = Value::constant(0.0070992);
+            let k24: Value<Real, F> = Value::constant(0.4318);
+            let k25: Value<Real, F> = Value::constant(4.0);
+            let k26: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k27: Value<Real, F> = Value::constant(0.00040432);
+            let k28: Value<Real, F> = Value::constant(0.6903913435);
+            let k29: Value<Real, F> = Value::constant(0.023751);
+            let k30: Value<Real, F> = Value::constant(0.00004);
+            let k31: Value<Real, F> = Value::constant(0.00002);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+            ]);
+            let x1 = c4 * s5;
+            let x2 = s4 * s5;
+            let x3 = c3 * x1;
+            let x4 = s3 * x1;
+            let x5 = c5 * s3 + x3;
+            let x6 = x4 - c3 * c5;
+            let x7 = c2 * x5 - s2 * x6;
+            let x8 = c4 * c5;
+            let x9 = c5 * s4;
+            let x10 = k0 * s4 + k1 * x9;
+            let x11 = c3 * x8;
+            let x12 = s3 * x8;
+            let x13 = x11 - s3 * s5;
+            let x14 = c3 * s5 + x12;
+            let x15 = s3 * x9;
+            let x16 = c3 * x9;
+            let x17 = s3 * x10 - k2 * x16;
+            let x18 = c2 * (k2 * x15 + k3 * x14 + c3 * x10);
+            let x19 = x18 + s2 * (k1 * x9 + k3 * x13 - x17);
+            let x20 = c5 * c5 - s5 * s5;
+            let x21 = c5 * s5;
+            let x22 = k4 * x20 - k5;
+            let x23 = c4 * x21;
+            let x24 = k1 * x1 + k6 * x23;
+            let x25 = k2 * x1 + x22;
+            let x26 = k1 * x2 + k6 * (s4 * x21);
+            let x27 = c3 * x2;
+            let x28 = s3 * x2;
+            let x29 = c3 * x24;
+            let x30 = s3 * x24;
+            let x31 = x30 - c3 * x25;
+            let x32 = c2 * (k3 * x28 - x29 - s3 * x25);
+            let x33 = x32 - s2 * (k1 * x1 - k3 * x27 - x31);
+            let x34 = c4 * c4 - s4 * s4;
+            let x35 = c4 * s4;
+            let x36 = k7 * x20 - k8;
+            let x37 = x34 * x36;
+            let x38 = x35 * x36;
+            let x39 = k1 * c5 - k2 * x1;
+            let x40 = k2 * x2 + k9 * x38;
+            let x41 = k10 * x1 - k11;
+            let x42 = k10 * c5 + k12;
+            let x43 = k2 * c5 + k13 - k1 * x1 - k6 * x23;
+            let x44 = x26 + k14;
+            let x45 = c3 * x42 - s3 * x41;
+            let x46 = s3 * x42 + c3 * x41;
+            let x47 = c3 * x40 - s3 * x44;
+            let x48 = k15 * x45 + c3 * x44 + s3 * x40;
+            let x49 = s2 * x48 + c2 * (k15 * x46 - x47);
+            let x50 = c3 * c3 - s3 * s3;
+            let x51 = c3 * s3;
+            let x52 = k16 * x1 + k17 + k7 * x20 + k9 * x39 + x37 + k18
+                + (k19 * c5 + x22 - k9 * x39);
+            let x53 = x50 * x52;
+            let x54 = x51 * x43;
+            let x55 = x51 * x52;
+            let x56 = x50 * x43;
+            let x57 = x55 - x56;
+            let x58 = c2 * c2 - s2 * s2;
+            let x59 = c2 * s2;
+            let x60 = x59 * (k20 * x46 - k21 + k9 * (k9 * x54 + k22 * x53))
+                - x58 * (x56 + k23 + k24 * x45 - x55);
+            let x61 = k20 * x45 - k9 * x57;
+            let x62 = x57 - k9 * (x59 * (k24 * x46 + k25 * x54 + x53))
+                + k22 * (x61 - x58 * (k9 * x57 - x61));
+            let x63 = x32 + s2 * (k3 * x27 + x31);
+            let x64 = x18 + s2 * (k3 * x13 - x17);
+            let x65 = k3 * x1 + k1 * x27;
+            let x66 = k16 * x2 + k25 * x38;
+            let x67 = k16 * x2 - k25 * x38;
+            let x68 = k22 * (x50 * x66) - k9 * (x51 * x26);
+            let x69 = k19 * x27 - k9 * x65 - k22 * x67 + x68;
+            let x70 = k9 * x65 + k22 * x67 + x68;
+            let x71 = k9 * (x59 * (k1 * x28 + x50 * x26 + x51 * x66))
+                + k22 * (x69 - x70 - x58 * (x69 + x70));
+            let x72 = k2 * x1 + k9 * x37;
+            let x73 = x30 - c3 * x72;
+            let x74 = c2 * (k3 * x28 + x29 + s3 * x72);
+            let x75 = x74 + s2 * (k1 * x1 + k3 * x27 - x73);
+            let x76 = x74 + s2 * (k3 * x27 - x73);
+            let x77 = k0 * c4 + k1 * x8;
+            let x78 = k1 * x8 - k3 * x16;
+            let x79 = s2 * (k2 * x12 - k3 * x15 + c3 * x77)
+                - c2 * (k2 * x11 + x78 - s3 * x77);
+            let x80 = s2 * x27 + c2 * x28;
+            let x81 = k26 * x1 - k9 * x65 - x66;
+            let x82 = k1 * x27 + x66;
+            let x83 = x10 - k1 * x15;
+            let x84 = k3 * x9 - k1 * x13;
+            let x85 = k1 * s5 + k2 * x8;
+            let x86 = x21 * x34;
+            let x87 = k16 * x8 - k9 * x85 - k6 * (x21 + x86);
+            let x88 = k19 * s5 + k27 * x21 - k9 * x85;
+            let x89 = x88 + x87;
+            let x90 = x87 - x88;
+            let x91 = c4 * x20;
+            let x92 = k2 * s5 + k1 * x8 + k6 * x91;
+            let x93 = k22 * (x50 * x90) - k9 * (x51 * x92);
+            let x94 = k19 * x13 + k9 * x84 + k22 * x89 + x93;
+            let x95 = k9 * x84 + k22 * x89 - x93;
+            let x96 = k9 * (x59 * (k1 * x14 + x50 * x92 + x51 * x90))
+                + k22 * (x94 + x95 - x58 * (x94 - x95));
+            let x97 = k2 * x9 - k27 * (x21 * x35);
+            let x98 = k1 * x9 + k6 * (s4 * x20);
+            let x99 = c3 * x97 - s3 * x98;
+            let x100 = c2 * (k3 * x14 - s3 * x97 - c3 * x98);
+            let x101 = s2 * (k1 * x9 - k3 * x13 + x99) - x100;
+            let x102 = x100 + s2 * (k3 * x13 - x99);
+            let x103 = k1 * x8 + k6 * x91;
+            let x104 = k2 * x8 - k27 * x21;
+            let x105 = s2 * (k3 * x15 - s3 * x104 - c3 * x103)
+                + c2 * (x78 + c3 * x104 - s3 * x103);
+            let x106 = s2 * x13 + c2 * x14;
+            let x107 = k9 * x85 + k6 * (x21 - x86);
+            let x108 = k26 * x9 + x107 - k9 * x84;
+            let x109 = k1 * x13 + x107;
+            let x110 = k1 * x15 - x98;
+            let x111 = k2 * c5 + k1 * x1;
+            let cm11 = k22 * (k9 * (qd2 * x60) + qd5 * x96 - qd4 * x71 - qd3 * x62);
+            let x112 = qd2 * (c2 * (k1 * x2 + k28 - k15 * x46 + x47) - s2 * (x48 + k29));
+            let x113 = qd3 * x49;
+            let x114 = qd5 * x101 + x112 + qd4 * x75 - x113;
+            let x115 = qd6 * x7;
+            let x116 = k30 * x115 - qd5 * x19 + qd4 * x33 + x112 - x113
+                - k9 * (qd1 * x60);
+            let cm12 = -k22 * (x114 + x116);
+            let x117 = qd2 * x49;
+            let x118 = qd5 * x102 + x113 + x117 - qd4 * x76;
+            let x119 = qd5 * x64 - k30 * x115 - qd4 * x63 + x113 + x117 - qd1 * x62;
+            let cm13 = k22 * (x118 + x119);
+            let x120 = qd4
+                * (s2 * (k3 * x4 + k2 * x28 + c3 * x26)
+                    - c2 * (k1 * x2 + k3 * x3 + k2 * x27 - s3 * x26));
+            let x121 = x120 + qd5 * x105 + qd2 * x33 + qd3 * x63;
+            let x122 = x120 - k30 * (qd6 * x80) - qd5 * x79 + qd2 * x75 + qd3 * x76
+                + qd1 * x71;
+            let cm14 = -k22 * (x121 + x122);
+            let x123 = qd5
+                * (s2 * (k1 * x27 + k2 * x28 + k3 * x6)
+                    - c2 * (k2 * x27 + k3 * x5 + k1 * (x2 - x28)));
+            let x124 = qd2 * x19 + qd3 * x64 + qd4 * x79 - x123;
+            let x125 = k30 * (qd6 * x106) + x123 + qd4 * x105 + qd2 * x101 - qd3 * x102
+                - qd1 * x96;
+            let cm15 = k22 * (x124 - x125);
+            let cm16 = -k31 * (qd2 * x7 - qd4 * x80 + qd3 * x7 + qd5 * x106);
+            let cm21 = -k22 * (x114 - x116);
+            let x126 = qd3 * x45;
+            let cm22 = -k22 * (k20 * x126 + qd4 * x81 + qd5 * x108);
+            let x127 = k24 * x126 + qd5 * x109 - qd4 * x82;
+            let x128 = qd1 * x49;
+            let x129 = k24 * x126 - k1 * (qd4 * x27 - qd5 * x13) + k20 * (qd2 * x45)
+                - x128;
+            let cm23 = -k22 * (x127 + x128 + x129);
+            let x130 = qd4 * (k1 * x4 - x24);
+            let x131 = k1 * (qd3 * x27) + x130 + qd5 * x110;
+            let x132 = qd6 * x1;
+            let x133 = k30 * x132 - qd5 * x83 + x130 + qd3 * x82 - qd2 * x81 - qd1 * x75;
+            let x134 = qd1 * x33;
+            let cm24 = k22 * (x131 + x134 + x133);
+            let x135 = qd5 * (k1 * x6 - x111);
+            let x136 = k1 * (qd3 * x13) + qd4 * x83 - x135;
+            let x137 = qd6 * x9;
+            let x138 = k30 * x137 + x135 + qd4 * x110 - qd3 * x109 - qd2 * x108
+                - qd1 * x101;
+            let x139 = qd1 * x19;
+            let cm25 = -k22 * (x136 + x139 - x138);
+            let x140 = qd4 * x1 + qd5 * x9;
+            let x141 = qd1 * x7;
+            let cm26 = k31 * (x140 + x141);
+            let cm31 = k22 * (x118 - x119);
+            let cm32 = -k22 * (x127 - x128 - x129);
+            let cm33 = k22 * (qd4 * x66 - qd5 * x107);
+            let x142 = qd4 * x24;
+            let x143 = x142 + qd5 * x98;
+            let x144 = k30 * x132 - qd5 * x10 - x142 + qd3 * x66 + qd2 * x82 - qd1 * x76;
+            let x145 = qd1 * x63 - k1 * (qd2 * x27);
+            let cm34 = -k22 * (x143 - x145 - x144);
+            let x146 = qd5 * x111;
+            let x147 = qd4 * x10 + x146;
+            let x148 = k30 * x137 - x146 - qd4 * x98 - qd3 * x107 - qd2 * x109
+                + qd1 * x102;
+            let x149 = qd1 * x64 - k1 * (qd2 * x13);
+            let cm35 = -k22 * (x147 + x149 - x148);
+            let cm41 = -k22 * (x121 - x122);
+            let cm42 = k22 * (x131 - x134 - x133);
+            let cm43 = -k22 * (x143 + x145 + x144);
+            let cm44 = k6 * (qd5 * x21);
+            let x150 = k30 * (qd6 * s5) - k27 * (qd4 * x21) - qd3 * x10 - qd2 * x83
+                + qd3 * x98 - qd2 * x110 + qd1 * x79 + qd1 * x105;
+            let cm45 = -k22 * x150;
+            let x151 = qd5 * s5;
+            let x152 = qd2 * x1 + qd3 * x1 + qd1 * x80;
+            let cm46 = -k31 * (x151 + x152);
+            let cm51 = k22 * (x124 + x125);
+            let cm52 = -k22 * (x136 - x139 + x138);
+            let cm53 = -k22 * (x147 - x149 + x148);
+            let cm54 = k22 * x150;
+            let x153 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x106;
+            let cm56 = k31 * x153;
+            let cm62 = k31 * (x140 - x141);
+            let cm64 = -k31 * (x151 - x152);
+            let cm65 = -k31 * x153;
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                6,
+            >::from_row_slice(
+                &[
+                    cm11.get(),
+                    cm12.get(),
+                    cm13.get(),
+                    cm14.get(),
+                    cm15.get(),
+                    cm16.get(),
+                    cm21.get(),
+                    cm22.get(),
+                    cm23.get(),
+                    cm24.get(),
+                    cm25.get(),
+                    cm26.get(),
+                    cm31.get(),
+                    cm32.get(),
+                    cm33.get(),
+                    cm34.get(),
+                    cm35.get(),
+                    cm26.get(),
+                    cm41.get(),
+                    cm42.get(),
+                    cm43.get(),
+                    cm44.get(),
+                    cm45.get(),
+                    cm46.get(),
+                    cm51.get(),
+                    cm52.get(),
+                    cm53.get(),
+                    cm54.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    cm56.get(),
+                    cm16.get(),
+                    cm62.get(),
+                    cm62.get(),
+                    cm64.get(),
+                    cm65.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-            6,
-        >::from_row_slice(
-            &[
-                cm11.get(),
-                cm12.get(),
-                cm13.get(),
-                cm14.get(),
-                cm15.get(),
-                cm16.get(),
-                cm21.get(),
-                cm22.get(),
-                cm23.get(),
-                cm24.get(),
-                cm25.get(),
-                cm26.get(),
-                cm31.get(),
-                cm32.get(),
-                cm33.get(),
-                cm34.get(),
-                cm35.get(),
-                cm26.get(),
-                cm41.get(),
-                cm42.get(),
-                cm43.get(),
-                cm44.get(),
-                cm45.get(),
-                cm46.get(),
-                cm51.get(),
-                cm52.get(),
-                cm53.get(),
-                cm54.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                cm56.get(),
-                cm16.get(),
-                cm62.get(),
-                cm62.get(),
-                cm64.get(),
-                cm65.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-            ],
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
         )
     }
     /// Straight-line code: 11 additions, 21 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
@@ -1047,18 +1130,19 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let k0: Value<Real> = Value::constant(0.0203);
-        let k1: Value<Real> = Value::constant(0.4318);
-        let k2: Value<Real> = Value::constant(31.9397904);
-        let k3: Value<Real> = Value::constant(1.024164);
-        let k4: Value<Real> = Value::constant(3.4489998000000006);
-        let k5: Value<Real> = Value::constant(12.2625);
-        let k6: Value<Real> = Value::constant(0.028252799999999998);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let q4: Value<Real, F> = Value(q[3]);
+        let q5: Value<Real, F> = Value(q[4]);
+        let k0: Value<Real, F> = Value::constant(0.0203);
+        let k1: Value<Real, F> = Value::constant(0.4318);
+        let k2: Value<Real, F> = Value::constant(31.9397904);
+        let k3: Value<Real, F> = Value::constant(1.024164);
+        let k4: Value<Real, F> = Value::constant(3.4489998000000006);
+        let k5: Value<Real, F> = Value::constant(12.2625);
+        let k6: Value<Real, F> = Value::constant(0.028252799999999998);
         let x1 = q2 + q3;
         let [(s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
             q2,
@@ -1094,160 +1178,177 @@ impl ::dh_model::Robot<6> for Puma560 {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         qdd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let qdd1 = Value(qdd[0]);
-        let qdd2 = Value(qdd[1]);
-        let qdd3 = Value(qdd[2]);
-        let qdd4 = Value(qdd[3]);
-        let qdd5 = Value(qdd[4]);
-        let qdd6 = Value(qdd[5]);
-        let k0: Value<Real> = Value::constant(0.4318);
-        let k1: Value<Real> = Value::constant(0.15005);
-        let k2: Value<Real> = Value::constant(9.81);
-        let k3: Value<Real> = Value::constant(0.0203);
-        let k4: Value<Real> = Value::constant(0.00004);
-        let k5: Value<Real> = Value::constant(0.00064216);
-        let k6: Value<Real> = Value::constant(0.00024216);
-        let k7: Value<Real> = Value::constant(0.0028799999999999997);
-        let k8: Value<Real> = Value::constant(0.0004);
-        let k9: Value<Real> = Value::constant(0.0002999999999999999);
-        let k10: Value<Real> = Value::constant(0.0015999999999999999);
-        let k11: Value<Real> = Value::constant(0.0013);
-        let k12: Value<Real> = Value::constant(0.025374999999999998);
-        let k13: Value<Real> = Value::constant(0.8913300000000002);
-        let k14: Value<Real> = Value::constant(0.35865007050000003);
-        let k15: Value<Real> = Value::constant(0.0047376);
-        let k16: Value<Real> = Value::constant(0.32511984550000006);
-        let k17: Value<Real> = Value::constant(0.011273199);
-        let k18: Value<Real> = Value::constant(0.0012435839999999998);
-        let k19: Value<Real> = Value::constant(0.03353022499999997);
-        let k20: Value<Real> = Value::constant(0.00005846399999999999);
-        let k21: Value<Real> = Value::constant(1.748114002);
-        let k22: Value<Real> = Value::constant(37.2347379);
-        let k23: Value<Real> = Value::constant(1.024164);
-        let k24: Value<Real> = Value::constant(0.6903913435);
-        let k25: Value<Real> = Value::constant(0.023751);
-        let k26: Value<Real> = Value::constant(1.6018612020000005);
-        let k27: Value<Real> = Value::constant(0.0070992);
-        let k28: Value<Real> = Value::constant(3.1535422856250004);
-        let k29: Value<Real> = Value::constant(3.3499752040000006);
-        let k30: Value<Real> = Value::constant(0.3848762940000001);
-        let k31: Value<Real> = Value::constant(0.010956925);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-        ]);
-        let x1 = qd1 * s2;
-        let x2 = qd1 * c2;
-        let x3 = qdd1 * s2;
-        let x4 = qdd1 * c2;
-        let x5 = qd2 * x2;
-        let x6 = qd2 * x1;
-        let x7 = x3 + x5;
-        let x8 = x4 - x6;
-        let x9 = x1 * x1;
-        let x10 = x2 * x2;
-        let x11 = qd2 * qd2;
-        let x12 = x1 * x2;
-        let x13 = qdd2 + x12;
-        let x14 = x6 - x8;
-        let x15 = k0 * x14 - k1 * (x9 + x10);
-        let x16 = k2 * s2 + k1 * x4 - k0 * (x11 + x10);
-        let x17 = k2 * c2 - k1 * x3 + k0 * x13;
-        let x18 = c3 * x1 + s3 * x2;
-        let x19 = c3 * x2 - s3 * x1;
-        let x20 = c3 * x16 + s3 * x17;
-        let x21 = c3 * x17 - s3 * x16;
-        let x22 = qd2 + qd3;
-        let x23 = c3 * x7 + s3 * x8 + qd3 * x19;
-        let x24 = c3 * x8 - s3 * x7 - qd3 * x18;
-        let x25 = qdd2 + qdd3;
-        let x26 = x18 * x18;
-        let x27 = x19 * x19;
-        let x28 = x22 * x22;
-        let x29 = x18 * x19;
-        let x30 = x22 * x18;
-        let x31 = x22 * x19;
-        let x32 = x28 + x27;
-        let x33 = x25 - x29;
-        let x34 = x25 + x29;
-        let x35 = x28 + x26;
-        let x36 = x24 - x30;
-        let x37 = x31 + x23;
-        let x38 = -k3 * x32 - k0 * x33 + x20;
-        let x39 = x15 + k0 * x37 - k3 * x36;
-        let x40 = c4 * x18 - x22 * s4;
-        let x41 = x22 * c4 + s4 * x18;
-        let x42 = qd4 + x19;
-        let x43 = -x25 * s4 - qd4 * x41 + c4 * x23;
-        let x44 = qdd4 + x24;
-        let x45 = s5 * x42 + c5 * x40;
-        let x46 = c5 * x42 - s5 * x40;
-        let x47 = qd5 + x41;
-        let x48 = s5 * x44 + qd5 * x46 + c5 * x43;
-        let x49 = qdd5 + x25 * c4 + qd4 * x40 + s4 * x23;
-        let x50 = x45 * x46;
-        let x51 = x47 * x46;
-        let x52 = x49 - x50;
-        let x53 = x47 * x47 + x45 * x45;
-        let x54 = x51 + x48;
-        let x55 = qd6 + x46;
-        let x56 = qdd6 + c5 * x44 - qd5 * x45 - s5 * x43;
-        let x57 = x55 * (c6 * x45 - s6 * x47);
-        let x58 = x55 * (c6 * x47 + s6 * x45);
-        let tau6 = k4 * x56;
-        let x59 = k5 * x51 + k6 * x48 + k7 * (s4 * x38 + c4 * x39)
-            - k4 * (c6 * x58 - s6 * x57);
-        let x60 = k8 * (x47 * x45) - k4 * x56;
-        let x61 = k6 * x50 - k5 * x49 - k4 * (s6 * x58 + c6 * x57)
-            + k7 * (s5 * (k3 * x34 - k0 * x35 + x21) + c5 * (c4 * x38 - s4 * x39));
-        let tau5 = -x61;
-        let x62 = c5 * x52 - s5 * x53;
-        let x63 = s5 * x52 + c5 * x53;
-        let x64 = k9 * x43 - k10 * (x42 * x41) + s5 * x60 + c5 * x59;
-        let x65 = k11 * (x42 * x40) - x61;
-        let tau4 = k9 * (x40 * x41) + k10 * x44 - c5 * x60 + s5 * x59;
-        let x66 = c4 * x62 - s4 * x54;
-        let x67 = s4 * x62 + c4 * x54;
-        let x68 = k12 * x32 + k13 * x33 + k7 * x66;
-        let x69 = k12 * x34 - k13 * x35 - k7 * x63;
-        let x70 = k14 * x31 - k15 * (x27 - x28) + k13 * x15 + k16 * x23 - k17 * x36
-            + k18 * x67 + c4 * x64 + s4 * x65;
-        let x71 = k19 * x30 + k15 * x33 + k12 * x15 + k17 * x37 + k20 * x67 - tau4;
-        let x72 = k16 * x29 - k14 * x25 + k17 * (x26 - x27) + k13 * x20
-            + k15 * (x30 + x24) - k12 * x21 + k20 * x63 - k18 * x66 + s4 * x64
-            - c4 * x65;
-        let tau3 = -x72;
-        let x73 = s3 * x68 - c3 * x69;
-        let tau2 = k21 * qdd2 + k22 * c2 - k23 * s2 - k24 * x3 - k25 * x4 + k26 * x12
-            - k27 * (x9 - x10) - k0 * x73 - x72;
-        let tau1 = k28 * qdd1
-            + s2
-                * (k21 * x5 - k26 * x7 - k24 * x13 - k25 * (x10 - x11) + k27 * x14
-                    + k1 * x73 + s3 * x71 + c3 * x70)
-            - c2
-                * (k29 * x6 + k25 * (qdd2 - x12) - k24 * (x9 - x11) + k27 * (x5 + x7)
-                    + k30 * x37 - k31 * x36 + k18 * x67 + k1 * (s3 * x69 + c3 * x68)
-                    + c3 * x71 - s3 * x70);
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.15005);
+            let k2: Value<Real, F> = Value::constant(9.81);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.00004);
+            let k5: Value<Real, F> = Value::constant(0.00064216);
+            let k6: Value<Real, F> = Value::constant(0.00024216);
+            let k7: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k8: Value<Real, F> = Value::constant(0.0004);
+            let k9: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k10: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k11: Value<Real, F> = Value::constant(0.0013);
+            let k12: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k13: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k14: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k15: Value<Real, F> = Value::constant(0.0047376);
+            let k16: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k17: Value<Real, F> = Value::constant(0.011273199);
+            let k18: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k19: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k20: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k21: Value<Real, F> = Value::constant(1.748114002);
+            let k22: Value<Real, F> = Value::constant(37.2347379);
+            let k23: Value<Real, F> = Value::constant(1.024164);
+            let k24: Value<Real, F> = Value::constant(0.6903913435);
+            let k25: Value<Real, F> = Value::constant(0.023751);
+            let k26: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k27: Value<Real, F> = Value::constant(0.0070992);
+            let k28: Value<Real, F> = Value::constant(3.1535422856250004);
+            let k29: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k30: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k31: Value<Real, F> = Value::constant(0.010956925);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = qdd1 * s2;
+            let x4 = qdd1 * c2;
+            let x5 = qd2 * x2;
+            let x6 = qd2 * x1;
+            let x7 = x3 + x5;
+            let x8 = x4 - x6;
+            let x9 = x1 * x1;
+            let x10 = x2 * x2;
+            let x11 = qd2 * qd2;
+            let x12 = x1 * x2;
+            let x13 = qdd2 + x12;
+            let x14 = x6 - x8;
+            let x15 = k0 * x14 - k1 * (x9 + x10);
+            let x16 = k2 * s2 + k1 * x4 - k0 * (x11 + x10);
+            let x17 = k2 * c2 - k1 * x3 + k0 * x13;
+            let x18 = c3 * x1 + s3 * x2;
+            let x19 = c3 * x2 - s3 * x1;
+            let x20 = c3 * x16 + s3 * x17;
+            let x21 = c3 * x17 - s3 * x16;
+            let x22 = qd2 + qd3;
+            let x23 = c3 * x7 + s3 * x8 + qd3 * x19;
+            let x24 = c3 * x8 - s3 * x7 - qd3 * x18;
+            let x25 = qdd2 + qdd3;
+            let x26 = x18 * x18;
+            let x27 = x19 * x19;
+            let x28 = x22 * x22;
+            let x29 = x18 * x19;
+            let x30 = x22 * x18;
+            let x31 = x22 * x19;
+            let x32 = x28 + x27;
+            let x33 = x25 - x29;
+            let x34 = x25 + x29;
+            let x35 = x28 + x26;
+            let x36 = x24 - x30;
+            let x37 = x31 + x23;
+            let x38 = -k3 * x32 - k0 * x33 + x20;
+            let x39 = x15 + k0 * x37 - k3 * x36;
+            let x40 = c4 * x18 - x22 * s4;
+            let x41 = x22 * c4 + s4 * x18;
+            let x42 = qd4 + x19;
+            let x43 = -x25 * s4 - qd4 * x41 + c4 * x23;
+            let x44 = qdd4 + x24;
+            let x45 = s5 * x42 + c5 * x40;
+            let x46 = c5 * x42 - s5 * x40;
+            let x47 = qd5 + x41;
+            let x48 = s5 * x44 + qd5 * x46 + c5 * x43;
+            let x49 = qdd5 + x25 * c4 + qd4 * x40 + s4 * x23;
+            let x50 = x45 * x46;
+            let x51 = x47 * x46;
+            let x52 = x49 - x50;
+            let x53 = x47 * x47 + x45 * x45;
+            let x54 = x51 + x48;
+            let x55 = qd6 + x46;
+            let x56 = qdd6 + c5 * x44 - qd5 * x45 - s5 * x43;
+            let x57 = x55 * (c6 * x45 - s6 * x47);
+            let x58 = x55 * (c6 * x47 + s6 * x45);
+            let tau6 = k4 * x56;
+            let x59 = k5 * x51 + k6 * x48 + k7 * (s4 * x38 + c4 * x39)
+                - k4 * (c6 * x58 - s6 * x57);
+            let x60 = k8 * (x47 * x45) - k4 * x56;
+            let x61 = k6 * x50 - k5 * x49 - k4 * (s6 * x58 + c6 * x57)
+                + k7 * (s5 * (k3 * x34 - k0 * x35 + x21) + c5 * (c4 * x38 - s4 * x39));
+            let tau5 = -x61;
+            let x62 = c5 * x52 - s5 * x53;
+            let x63 = s5 * x52 + c5 * x53;
+            let x64 = k9 * x43 - k10 * (x42 * x41) + s5 * x60 + c5 * x59;
+            let x65 = k11 * (x42 * x40) - x61;
+            let tau4 = k9 * (x40 * x41) + k10 * x44 - c5 * x60 + s5 * x59;
+            let x66 = c4 * x62 - s4 * x54;
+            let x67 = s4 * x62 + c4 * x54;
+            let x68 = k12 * x32 + k13 * x33 + k7 * x66;
+            let x69 = k12 * x34 - k13 * x35 - k7 * x63;
+            let x70 = k14 * x31 - k15 * (x27 - x28) + k13 * x15 + k16 * x23 - k17 * x36
+                + k18 * x67 + c4 * x64 + s4 * x65;
+            let x71 = k19 * x30 + k15 * x33 + k12 * x15 + k17 * x37 + k20 * x67 - tau4;
+            let x72 = k16 * x29 - k14 * x25 + k17 * (x26 - x27) + k13 * x20
+                + k15 * (x30 + x24) - k12 * x21 + k20 * x63 - k18 * x66 + s4 * x64
+                - c4 * x65;
+            let tau3 = -x72;
+            let x73 = s3 * x68 - c3 * x69;
+            let tau2 = k21 * qdd2 + k22 * c2 - k23 * s2 - k24 * x3 - k25 * x4 + k26 * x12
+                - k27 * (x9 - x10) - k0 * x73 - x72;
+            let tau1 = k28 * qdd1
+                + s2
+                    * (k21 * x5 - k26 * x7 - k24 * x13 - k25 * (x10 - x11) + k27 * x14
+                        + k1 * x73 + s3 * x71 + c3 * x70)
+                - c2
+                    * (k29 * x6 + k25 * (qdd2 - x12) - k24 * (x9 - x11) + k27 * (x5 + x7)
+                        + k30 * x37 - k31 * x36 + k18 * x67 + k1 * (s3 * x69 + c3 * x68)
+                        + c3 * x71 - s3 * x70);
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-        >::from_column_slice(
-            &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
         )
     }
     /// Straight-line code: 274 additions, 369 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
@@ -1258,270 +1359,298 @@ impl ::dh_model::Robot<6> for Puma560 {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         tau: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let tau1 = Value(tau[0]);
-        let tau2 = Value(tau[1]);
-        let tau3 = Value(tau[2]);
-        let tau4 = Value(tau[3]);
-        let tau5 = Value(tau[4]);
-        let tau6 = Value(tau[5]);
-        let k0: Value<Real> = Value::constant(0.00064216);
-        let k1: Value<Real> = Value::constant(0.0012435839999999998);
-        let k2: Value<Real> = Value::constant(0.00005846399999999999);
-        let k3: Value<Real> = Value::constant(0.00010108);
-        let k4: Value<Real> = Value::constant(0.0017410799999999999);
-        let k5: Value<Real> = Value::constant(0.00020216);
-        let k6: Value<Real> = Value::constant(0.00005054);
-        let k7: Value<Real> = Value::constant(0.00010054000000000004);
-        let k8: Value<Real> = Value::constant(0.00011692799999999998);
-        let k9: Value<Real> = Value::constant(0.00054162);
-        let k10: Value<Real> = Value::constant(2.0);
-        let k11: Value<Real> = Value::constant(0.0024871679999999997);
-        let k12: Value<Real> = Value::constant(0.0028799999999999997);
-        let k13: Value<Real> = Value::constant(0.025374999999999998);
-        let k14: Value<Real> = Value::constant(0.8913300000000002);
-        let k15: Value<Real> = Value::constant(0.011273199);
-        let k16: Value<Real> = Value::constant(0.0047376);
-        let k17: Value<Real> = Value::constant(0.15005);
-        let k18: Value<Real> = Value::constant(0.32511984550000006);
-        let k19: Value<Real> = Value::constant(0.5);
-        let k20: Value<Real> = Value::constant(0.0004321439999999999);
-        let k21: Value<Real> = Value::constant(0.4318);
-        let k22: Value<Real> = Value::constant(0.8636);
-        let k23: Value<Real> = Value::constant(0.0070992);
-        let k24: Value<Real> = Value::constant(3.1535422856250004);
-        let k25: Value<Real> = Value::constant(1.6018612020000005);
-        let k26: Value<Real> = Value::constant(9.81);
-        let k27: Value<Real> = Value::constant(0.0203);
-        let k28: Value<Real> = Value::constant(0.00024216);
-        let k29: Value<Real> = Value::constant(0.00004);
-        let k30: Value<Real> = Value::constant(0.0004);
-        let k31: Value<Real> = Value::constant(0.0015999999999999999);
-        let k32: Value<Real> = Value::constant(0.0002999999999999999);
-        let k33: Value<Real> = Value::constant(0.0013);
-        let k34: Value<Real> = Value::constant(0.35865007050000003);
-        let k35: Value<Real> = Value::constant(0.03353022499999997);
-        let k36: Value<Real> = Value::constant(0.0141984);
-        let k37: Value<Real> = Value::constant(3.3499752040000006);
-        let k38: Value<Real> = Value::constant(0.023751);
-        let k39: Value<Real> = Value::constant(0.6903913435);
-        let k40: Value<Real> = Value::constant(0.010956925);
-        let k41: Value<Real> = Value::constant(0.3848762940000001);
-        let k42: Value<Real> = Value::constant(0.1462527999999994);
-        let k43: Value<Real> = Value::constant(0.0008642879999999998);
-        let k44: Value<Real> = Value::constant(2.1067640725);
-        let k45: Value<Real> = Value::constant(1.024164);
-        let k46: Value<Real> = Value::constant(37.2347379);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-        ]);
-        let x1 = c4 * s5;
-        let x2 = s4 * s5;
-        let x3 = c4 * c5;
-        let x4 = c5 * s4;
-        let x5 = k0 * s4 + k1 * x4;
-        let x6 = k0 * c4 - k2 * s5 + k1 * x3;
-        let x7 = c3 * s5 + s3 * x3;
-        let x8 = c5 * c5 - s5 * s5;
-        let x9 = c5 * s5;
-        let x10 = k3 * x8 - k4;
-        let x11 = c4 * x9;
-        let x12 = k1 * x1 + k5 * x11;
-        let x13 = k2 * x1 + x10;
-        let x14 = k1 * x2 + k5 * (s4 * x9);
-        let x15 = s3 * x2;
-        let x16 = k6 * x8 - k7;
-        let x17 = (c4 * c4 - s4 * s4) * x16;
-        let x18 = k1 * c5 - k2 * x1;
-        let x19 = k8 * x1 + k9 + k6 * x8 + k10 * x18 + x17;
-        let x20 = k2 * x2 + k10 * ((c4 * s4) * x16);
-        let x21 = k11 * c5 + x10 - k10 * x18;
-        let x22 = k6 * x8 + k9 + k10 * x18 - x17;
-        let x23 = k12 * x1 - k13;
-        let x24 = k12 * c5 + k14;
-        let x25 = k2 * c5 + k15 - k1 * x1 - k5 * x11;
-        let x26 = x14 + k16;
-        let x27 = c3 * x24 - s3 * x23;
-        let x28 = s3 * x24 + c3 * x23;
-        let x29 = c3 * x20 - s3 * x26;
-        let x30 = k17 * x27 + c3 * x26 + s3 * x20;
-        let x31 = c3 * c3 - s3 * s3;
-        let x32 = c3 * s3;
-        let x33 = x19 + k18 - x21;
-        let x34 = x19 + k18 + x21;
-        let x35 = k10 * (x32 * x25) + k19 * (x31 * x34);
-        let x36 = k20 * x2 - k21 * x28;
-        let x37 = k22 * x28 + k10 * x36 + k19 * x33 + x35;
-        let x38 = k10 * x36 + k19 * x33 - x35;
-        let x39 = k10 * ((c2 * s2) * (x31 * x25 + k23 + k21 * x27 - x32 * x34)) - k24
-            - k19 * (x37 - k25 + x38 - (c2 * c2 - s2 * s2) * (x37 - k25 - x38));
-        let pivot1 = -x39;
-        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            tau: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let tau3: Value<Real, F> = Value(tau[2]);
+            let tau4: Value<Real, F> = Value(tau[3]);
+            let tau5: Value<Real, F> = Value(tau[4]);
+            let tau6: Value<Real, F> = Value(tau[5]);
+            let k0: Value<Real, F> = Value::constant(0.00064216);
+            let k1: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k2: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k3: Value<Real, F> = Value::constant(0.00010108);
+            let k4: Value<Real, F> = Value::constant(0.0017410799999999999);
+            let k5: Value<Real, F> = Value::constant(0.00020216);
+            let k6: Value<Real, F> = Value::constant(0.00005054);
+            let k7: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k8: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k9: Value<Real, F> = Value::constant(0.00054162);
+            let k10: Value<Real, F> = Value::constant(2.0);
+            let k11: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k12: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k13: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k14: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k15: Value<Real, F> = Value::constant(0.011273199);
+            let k16: Value<Real, F> = Value::constant(0.0047376);
+            let k17: Value<Real, F> = Value::constant(0.15005);
+            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k19: Value<Real, F> = Value::constant(0.5);
+            let k20: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k21: Value<Real, F> = Value::constant(0.4318);
+            let k22: Value<Real, F> = Value::constant(0.8636);
+            let k23: Value<Real, F> = Value::constant(0.0070992);
+            let k24: Value<Real, F> = Value::constant(3.1535422856250004);
+            let k25: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k26: Value<Real, F> = Value::constant(9.81);
+            let k27: Value<Real, F> = Value::constant(0.0203);
+            let k28: Value<Real, F> = Value::constant(0.00024216);
+            let k29: Value<Real, F> = Value::constant(0.00004);
+            let k30: Value<Real, F> = Value::constant(0.0004);
+            let k31: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k32: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k33: Value<Real, F> = Value::constant(0.0013);
+            let k34: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k35: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k36: Value<Real, F> = Value::constant(0.0141984);
+            let k37: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k38: Value<Real, F> = Value::constant(0.023751);
+            let k39: Value<Real, F> = Value::constant(0.6903913435);
+            let k40: Value<Real, F> = Value::constant(0.010956925);
+            let k41: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k42: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k43: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k44: Value<Real, F> = Value::constant(2.1067640725);
+            let k45: Value<Real, F> = Value::constant(1.024164);
+            let k46: Value<Real, F> = Value::constant(37.2347379);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = c4 * s5;
+            let x2 = s4 * s5;
+            let x3 = c4 * c5;
+            let x4 = c5 * s4;
+            let x5 = k0 * s4 + k1 * x4;
+            let x6 = k0 * c4 - k2 * s5 + k1 * x3;
+            let x7 = c3 * s5 + s3 * x3;
+            let x8 = c5 * c5 - s5 * s5;
+            let x9 = c5 * s5;
+            let x10 = k3 * x8 - k4;
+            let x11 = c4 * x9;
+            let x12 = k1 * x1 + k5 * x11;
+            let x13 = k2 * x1 + x10;
+            let x14 = k1 * x2 + k5 * (s4 * x9);
+            let x15 = s3 * x2;
+            let x16 = k6 * x8 - k7;
+            let x17 = (c4 * c4 - s4 * s4) * x16;
+            let x18 = k1 * c5 - k2 * x1;
+            let x19 = k8 * x1 + k9 + k6 * x8 + k10 * x18 + x17;
+            let x20 = k2 * x2 + k10 * ((c4 * s4) * x16);
+            let x21 = k11 * c5 + x10 - k10 * x18;
+            let x22 = k6 * x8 + k9 + k10 * x18 - x17;
+            let x23 = k12 * x1 - k13;
+            let x24 = k12 * c5 + k14;
+            let x25 = k2 * c5 + k15 - k1 * x1 - k5 * x11;
+            let x26 = x14 + k16;
+            let x27 = c3 * x24 - s3 * x23;
+            let x28 = s3 * x24 + c3 * x23;
+            let x29 = c3 * x20 - s3 * x26;
+            let x30 = k17 * x27 + c3 * x26 + s3 * x20;
+            let x31 = c3 * c3 - s3 * s3;
+            let x32 = c3 * s3;
+            let x33 = x19 + k18 - x21;
+            let x34 = x19 + k18 + x21;
+            let x35 = k10 * (x32 * x25) + k19 * (x31 * x34);
+            let x36 = k20 * x2 - k21 * x28;
+            let x37 = k22 * x28 + k10 * x36 + k19 * x33 + x35;
+            let x38 = k10 * x36 + k19 * x33 - x35;
+            let x39 = k10 * ((c2 * s2) * (x31 * x25 + k23 + k21 * x27 - x32 * x34)) - k24
+                - k19 * (x37 - k25 + x38 - (c2 * c2 - s2 * s2) * (x37 - k25 - x38));
+            let pivot1 = -x39;
+            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x40 = qd1 * s2;
+            let x41 = qd1 * c2;
+            let x42 = qd2 * x41;
+            let x43 = qd2 * x40;
+            let x44 = x40 * x40;
+            let x45 = x41 * x41;
+            let x46 = qd2 * qd2;
+            let x47 = x40 * x41;
+            let x48 = c3 * x40 + s3 * x41;
+            let x49 = c3 * x41 - s3 * x40;
+            let x50 = qd2 + qd3;
+            let x51 = x48 * x48;
+            let x52 = x49 * x49;
+            let x53 = x50 * x50;
+            let x54 = x48 * x49;
+            let x55 = x50 * x48;
+            let x56 = x50 * x49;
+            let x57 = x53 + x52;
+            let x58 = x53 + x51;
+            let x59 = c4 * x48 - x50 * s4;
+            let x60 = x50 * c4 + s4 * x48;
+            let x61 = qd4 + x49;
+            let x62 = s5 * x61 + c5 * x59;
+            let x63 = c5 * x61 - s5 * x59;
+            let x64 = qd5 + x60;
+            let x65 = x62 * x63;
+            let x66 = x64 * x63;
+            let x67 = x64 * x64 + x62 * x62;
+            let x68 = qd6 + x63;
+            let x69 = x68 * (c6 * x62 - s6 * x64);
+            let x70 = x68 * (c6 * x64 + s6 * x62);
+            let x71 = k22 * x43 - k17 * (x44 + x45);
+            let x72 = k26 * s2 - k21 * (x46 + x45);
+            let x73 = k26 * c2 + k21 * x47;
+            let x74 = s3 * x73 + c3 * x72;
+            let x75 = c3 * x73 - s3 * x72;
+            let x76 = c3 * x42 - s3 * x43 + qd3 * x49;
+            let x77 = c3 * x43 + s3 * x42 + qd3 * x48;
+            let x78 = x55 + x77;
+            let x79 = x56 + x76;
+            let x80 = k21 * x54 - k27 * x57 + x74;
+            let x81 = x71 + k27 * x78 + k21 * x79;
+            let x82 = qd4 * x60 - c4 * x76;
+            let x83 = qd4 * x59 + s4 * x76;
+            let x84 = qd5 * x63 - s5 * x77 - c5 * x82;
+            let x85 = c5 * x77 + qd5 * x62 - s5 * x82;
+            let x86 = x65 - x83;
+            let x87 = x66 + x84;
+            let x88 = k0 * x66 + k28 * x84 + k12 * (s4 * x80 + c4 * x81)
+                - k29 * (c6 * x70 - s6 * x69);
+            let x89 = k30 * (x64 * x62) + k29 * x85;
+            let x90 = k28 * x65 - k0 * x83 - k29 * (s6 * x70 + c6 * x69)
+                + k12
+                    * (s5 * (k27 * x54 - k21 * x58 + x75) + c5 * (c4 * x80 - s4 * x81));
+            let x91 = s5 * x67 + c5 * x86;
+            let x92 = c5 * x67 - s5 * x86;
+            let x93 = k31 * (x61 * x60) + k32 * x82 - s5 * x89 - c5 * x88;
+            let x94 = k33 * (x61 * x59) - x90;
+            let x95 = k32 * (x59 * x60) - k31 * x77 - c5 * x89 + s5 * x88;
+            let x96 = c4 * x91 + s4 * x87;
+            let x97 = s4 * x91 - c4 * x87;
+            let x98 = k14 * x54 - k13 * x57 + k12 * x96;
+            let x99 = k13 * x54 - k14 * x58 - k12 * x92;
+            let x100 = k34 * x56 + k14 * x71 + k18 * x76 - k16 * (x52 - x53) + k15 * x78
+                - k1 * x97 + s4 * x94 - c4 * x93;
+            let x101 = k16 * x54 - k35 * x55 - k13 * x71 - k15 * x79 + k2 * x97 + x95;
+            let x102 = k18 * x54 + k15 * (x51 - x52) + k16 * (x55 - x77) + k14 * x74
+                - k13 * x75 + k2 * x92 + k1 * x96 - s4 * x93 - c4 * x94;
+            let x103 = c3 * x99 + s3 * x98;
+            let x104 = tau1
+                + c2
+                    * (k36 * x42 + k37 * x43 - k38 * x47 - k39 * (x44 - x46) + k40 * x78
+                        + k41 * x79 - k1 * x97 - k17 * (c3 * x98 - s3 * x99) - c3 * x101
+                        - s3 * x100)
+                - s2
+                    * (k42 * x42 + k36 * x43 - k39 * x47 - k38 * (x45 - x46) - k17 * x103
+                        - s3 * x101 + c3 * x100);
+            let x105 = (-s2 * (k1 * x2 + k39 - k17 * x28 + x29) - c2 * (x30 + k38))
+                / pivot1;
+            let x106 = (s2 * (k17 * x28 - x29) - c2 * x30) / pivot1;
+            let x107 = (-s2 * (k20 * x15 - c3 * x12 - s3 * x13)
+                - c2 * (k1 * x1 - k20 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
+            let x108 = (s2 * (k2 * (s3 * x4) + k20 * x7 + c3 * x5)
+                - c2 * (k1 * x4 + k2 * (c3 * x4) + k20 * (c3 * x3 - s3 * s5) - s3 * x5))
+                / pivot1;
+            let x109 = (-k29 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
+                / pivot1;
+            let x110 = x39 * x105;
+            let x111 = k43 * x2 - k44 - x22 - k10 * x36 - x105 * x110;
+            let pivot2 = -x111;
+            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x112 = (x22 + k34 - k21 * x28 + x106 * x110) / pivot2;
+            let x113 = (k1 * x15 - x14 + x107 * x110) / pivot2;
+            let x114 = (x6 - k1 * x7 + x108 * x110) / pivot2;
+            let x115 = (k29 * x2 + x109 * x110) / pivot2;
+            let x116 = x39 * x106;
+            let x117 = x111 * x112;
+            let pivot3 = x22 + k34 + x106 * x116 + x112 * x117;
+            if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x118 = (x107 * x116 - x14 + x113 * x117) / pivot3;
+            let x119 = (x6 + x108 * x116 + x114 * x117) / pivot3;
+            let x120 = (k29 * x2 + x109 * x116 + x115 * x117) / pivot3;
+            let x121 = x39 * x107;
+            let x122 = x111 * x113;
+            let x123 = pivot3 * x118;
+            let x124 = x10 - x107 * x121 - x113 * x122 + x118 * x123;
+            let pivot4 = -x124;
+            if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x125 = (x108 * x121 + x114 * x122 - x119 * x123) / pivot4;
+            let x126 = (k29 * c5 + x109 * x121 + x115 * x122 - x120 * x123) / pivot4;
+            let x127 = x39 * x108;
+            let x128 = x111 * x114;
+            let x129 = pivot3 * x119;
+            let x130 = x124 * x125;
+            let pivot5 = x108 * x127 + k0 + x114 * x128 - x119 * x129 + x125 * x130;
+            if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x131 = (x109 * x127 + x115 * x128 - x120 * x129 + x126 * x130) / pivot5;
+            let pivot6 = x109 * (x39 * x109) + k29 + x115 * (x111 * x115)
+                - x120 * (pivot3 * x120) + x126 * (x124 * x126) - x131 * (pivot5 * x131);
+            if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x132 = tau2 + k45 * s2 - k46 * c2 - k25 * x47 + k23 * (x44 - x45)
+                - k21 * x103 + x102 - x105 * x104;
+            let x133 = tau3 + x102 - x106 * x104 - x132 * x112;
+            let x134 = tau4 - x95 - x107 * x104 - x132 * x113 - x133 * x118;
+            let x135 = tau5 + x90 - x108 * x104 - x132 * x114 - x133 * x119
+                - x134 * x125;
+            let qdd6 = (tau6 + k29 * x85 - x109 * x104 - x132 * x115 - x133 * x120
+                - x134 * x126 - x135 * x131) / pivot6;
+            let qdd5 = x135 / pivot5 - x131 * qdd6;
+            let qdd4 = x134 / pivot4 - x126 * qdd6 - x125 * qdd5;
+            let qdd3 = x133 / pivot3 - x120 * qdd6 - x119 * qdd5 - x118 * qdd4;
+            let qdd2 = x132 / pivot2 - x115 * qdd6 - x114 * qdd5 - x113 * qdd4
+                - x112 * qdd3;
+            let qdd1 = x104 / pivot1 - x109 * qdd6 - x108 * qdd5 - x107 * qdd4
+                - x106 * qdd3 - x105 * qdd2;
+            ::core::option::Option::Some(
+                ::dh_model::nalgebra::SVector::<
+                    Real,
+                    6,
+                >::from_column_slice(
+                    &[
+                        qdd1.get(),
+                        qdd2.get(),
+                        qdd3.get(),
+                        qdd4.get(),
+                        qdd5.get(),
+                        qdd6.get(),
+                    ],
+                ),
+            )
         }
-        let x40 = qd1 * s2;
-        let x41 = qd1 * c2;
-        let x42 = qd2 * x41;
-        let x43 = qd2 * x40;
-        let x44 = x40 * x40;
-        let x45 = x41 * x41;
-        let x46 = qd2 * qd2;
-        let x47 = x40 * x41;
-        let x48 = c3 * x40 + s3 * x41;
-        let x49 = c3 * x41 - s3 * x40;
-        let x50 = qd2 + qd3;
-        let x51 = x48 * x48;
-        let x52 = x49 * x49;
-        let x53 = x50 * x50;
-        let x54 = x48 * x49;
-        let x55 = x50 * x48;
-        let x56 = x50 * x49;
-        let x57 = x53 + x52;
-        let x58 = x53 + x51;
-        let x59 = c4 * x48 - x50 * s4;
-        let x60 = x50 * c4 + s4 * x48;
-        let x61 = qd4 + x49;
-        let x62 = s5 * x61 + c5 * x59;
-        let x63 = c5 * x61 - s5 * x59;
-        let x64 = qd5 + x60;
-        let x65 = x62 * x63;
-        let x66 = x64 * x63;
-        let x67 = x64 * x64 + x62 * x62;
-        let x68 = qd6 + x63;
-        let x69 = x68 * (c6 * x62 - s6 * x64);
-        let x70 = x68 * (c6 * x64 + s6 * x62);
-        let x71 = k22 * x43 - k17 * (x44 + x45);
-        let x72 = k26 * s2 - k21 * (x46 + x45);
-        let x73 = k26 * c2 + k21 * x47;
-        let x74 = s3 * x73 + c3 * x72;
-        let x75 = c3 * x73 - s3 * x72;
-        let x76 = c3 * x42 - s3 * x43 + qd3 * x49;
-        let x77 = c3 * x43 + s3 * x42 + qd3 * x48;
-        let x78 = x55 + x77;
-        let x79 = x56 + x76;
-        let x80 = k21 * x54 - k27 * x57 + x74;
-        let x81 = x71 + k27 * x78 + k21 * x79;
-        let x82 = qd4 * x60 - c4 * x76;
-        let x83 = qd4 * x59 + s4 * x76;
-        let x84 = qd5 * x63 - s5 * x77 - c5 * x82;
-        let x85 = c5 * x77 + qd5 * x62 - s5 * x82;
-        let x86 = x65 - x83;
-        let x87 = x66 + x84;
-        let x88 = k0 * x66 + k28 * x84 + k12 * (s4 * x80 + c4 * x81)
-            - k29 * (c6 * x70 - s6 * x69);
-        let x89 = k30 * (x64 * x62) + k29 * x85;
-        let x90 = k28 * x65 - k0 * x83 - k29 * (s6 * x70 + c6 * x69)
-            + k12 * (s5 * (k27 * x54 - k21 * x58 + x75) + c5 * (c4 * x80 - s4 * x81));
-        let x91 = s5 * x67 + c5 * x86;
-        let x92 = c5 * x67 - s5 * x86;
-        let x93 = k31 * (x61 * x60) + k32 * x82 - s5 * x89 - c5 * x88;
-        let x94 = k33 * (x61 * x59) - x90;
-        let x95 = k32 * (x59 * x60) - k31 * x77 - c5 * x89 + s5 * x88;
-        let x96 = c4 * x91 + s4 * x87;
-        let x97 = s4 * x91 - c4 * x87;
-        let x98 = k14 * x54 - k13 * x57 + k12 * x96;
-        let x99 = k13 * x54 - k14 * x58 - k12 * x92;
-        let x100 = k34 * x56 + k14 * x71 + k18 * x76 - k16 * (x52 - x53) + k15 * x78
-            - k1 * x97 + s4 * x94 - c4 * x93;
-        let x101 = k16 * x54 - k35 * x55 - k13 * x71 - k15 * x79 + k2 * x97 + x95;
-        let x102 = k18 * x54 + k15 * (x51 - x52) + k16 * (x55 - x77) + k14 * x74
-            - k13 * x75 + k2 * x92 + k1 * x96 - s4 * x93 - c4 * x94;
-        let x103 = c3 * x99 + s3 * x98;
-        let x104 = tau1
-            + c2
-                * (k36 * x42 + k37 * x43 - k38 * x47 - k39 * (x44 - x46) + k40 * x78
-                    + k41 * x79 - k1 * x97 - k17 * (c3 * x98 - s3 * x99) - c3 * x101
-                    - s3 * x100)
-            - s2
-                * (k42 * x42 + k36 * x43 - k39 * x47 - k38 * (x45 - x46) - k17 * x103
-                    - s3 * x101 + c3 * x100);
-        let x105 = (-s2 * (k1 * x2 + k39 - k17 * x28 + x29) - c2 * (x30 + k38)) / pivot1;
-        let x106 = (s2 * (k17 * x28 - x29) - c2 * x30) / pivot1;
-        let x107 = (-s2 * (k20 * x15 - c3 * x12 - s3 * x13)
-            - c2 * (k1 * x1 - k20 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
-        let x108 = (s2 * (k2 * (s3 * x4) + k20 * x7 + c3 * x5)
-            - c2 * (k1 * x4 + k2 * (c3 * x4) + k20 * (c3 * x3 - s3 * s5) - s3 * x5))
-            / pivot1;
-        let x109 = (-k29 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
-            / pivot1;
-        let x110 = x39 * x105;
-        let x111 = k43 * x2 - k44 - x22 - k10 * x36 - x105 * x110;
-        let pivot2 = -x111;
-        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x112 = (x22 + k34 - k21 * x28 + x106 * x110) / pivot2;
-        let x113 = (k1 * x15 - x14 + x107 * x110) / pivot2;
-        let x114 = (x6 - k1 * x7 + x108 * x110) / pivot2;
-        let x115 = (k29 * x2 + x109 * x110) / pivot2;
-        let x116 = x39 * x106;
-        let x117 = x111 * x112;
-        let pivot3 = x22 + k34 + x106 * x116 + x112 * x117;
-        if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x118 = (x107 * x116 - x14 + x113 * x117) / pivot3;
-        let x119 = (x6 + x108 * x116 + x114 * x117) / pivot3;
-        let x120 = (k29 * x2 + x109 * x116 + x115 * x117) / pivot3;
-        let x121 = x39 * x107;
-        let x122 = x111 * x113;
-        let x123 = pivot3 * x118;
-        let x124 = x10 - x107 * x121 - x113 * x122 + x118 * x123;
-        let pivot4 = -x124;
-        if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x125 = (x108 * x121 + x114 * x122 - x119 * x123) / pivot4;
-        let x126 = (k29 * c5 + x109 * x121 + x115 * x122 - x120 * x123) / pivot4;
-        let x127 = x39 * x108;
-        let x128 = x111 * x114;
-        let x129 = pivot3 * x119;
-        let x130 = x124 * x125;
-        let pivot5 = x108 * x127 + k0 + x114 * x128 - x119 * x129 + x125 * x130;
-        if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x131 = (x109 * x127 + x115 * x128 - x120 * x129 + x126 * x130) / pivot5;
-        let pivot6 = x109 * (x39 * x109) + k29 + x115 * (x111 * x115)
-            - x120 * (pivot3 * x120) + x126 * (x124 * x126) - x131 * (pivot5 * x131);
-        if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x132 = tau2 + k45 * s2 - k46 * c2 - k25 * x47 + k23 * (x44 - x45)
-            - k21 * x103 + x102 - x105 * x104;
-        let x133 = tau3 + x102 - x106 * x104 - x132 * x112;
-        let x134 = tau4 - x95 - x107 * x104 - x132 * x113 - x133 * x118;
-        let x135 = tau5 + x90 - x108 * x104 - x132 * x114 - x133 * x119 - x134 * x125;
-        let qdd6 = (tau6 + k29 * x85 - x109 * x104 - x132 * x115 - x133 * x120
-            - x134 * x126 - x135 * x131) / pivot6;
-        let qdd5 = x135 / pivot5 - x131 * qdd6;
-        let qdd4 = x134 / pivot4 - x126 * qdd6 - x125 * qdd5;
-        let qdd3 = x133 / pivot3 - x120 * qdd6 - x119 * qdd5 - x118 * qdd4;
-        let qdd2 = x132 / pivot2 - x115 * qdd6 - x114 * qdd5 - x113 * qdd4 - x112 * qdd3;
-        let qdd1 = x104 / pivot1 - x109 * qdd6 - x108 * qdd5 - x107 * qdd4 - x106 * qdd3
-            - x105 * qdd2;
-        ::core::option::Option::Some(
-            ::dh_model::nalgebra::SVector::<
-                Real,
-                6,
-            >::from_column_slice(
-                &[qdd1.get(), qdd2.get(), qdd3.get(), qdd4.get(), qdd5.get(), qdd6.get()],
-            ),
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, true>(q, qd, tau),
         )
     }
     /// Straight-line code: 68 additions, 106 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
@@ -1531,100 +1660,117 @@ impl ::dh_model::Robot<6> for Puma560 {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let k0: Value<Real> = Value::constant(0.4318);
-        let k1: Value<Real> = Value::constant(0.15005);
-        let k2: Value<Real> = Value::constant(0.0203);
-        let k3: Value<Real> = Value::constant(0.175);
-        let k4: Value<Real> = Value::constant(0.1450848);
-        let k5: Value<Real> = Value::constant(0.00065);
-        let k6: Value<Real> = Value::constant(0.06767999999999999);
-        let k7: Value<Real> = Value::constant(0.336);
-        let k8: Value<Real> = Value::constant(0.0002);
-        let k9: Value<Real> = Value::constant(0.00104801);
-        let k10: Value<Real> = Value::constant(2.4);
-        let k11: Value<Real> = Value::constant(0.18645124000000002);
-        let k12: Value<Real> = Value::constant(0.00002);
-        let k13: Value<Real> = Value::constant(0.00015);
-        let k14: Value<Real> = Value::constant(0.5);
-        let k15: Value<Real> = Value::constant(0.269178);
-        let k16: Value<Real> = Value::constant(0.0070992);
-        let k17: Value<Real> = Value::constant(1.0311851499999998);
-        let k18: Value<Real> = Value::constant(0.023751);
-        let k19: Value<Real> = Value::constant(1.50501635);
-        let k20: Value<Real> = Value::constant(0.620084);
-        let k21: Value<Real> = Value::constant(0.090474288);
-        let k22: Value<Real> = Value::constant(0.013454288);
-        let k23: Value<Real> = Value::constant(0.0047376);
-        let k24: Value<Real> = Value::constant(0.10951999999999999);
-        let k25: Value<Real> = Value::constant(0.015579999999999998);
-        let k26: Value<Real> = Value::constant(0.41);
-        let k27: Value<Real> = Value::constant(0.00012108);
-        let k28: Value<Real> = Value::constant(0.17);
-        let k29: Value<Real> = Value::constant(0.0028799999999999997);
-        let k30: Value<Real> = Value::constant(0.045);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-        ]);
-        let x1 = qd1 * s2;
-        let x2 = qd1 * c2;
-        let x3 = s3 * x2;
-        let x4 = c3 * x2;
-        let x5 = c3 * x1 + x3;
-        let x6 = x4 - s3 * x1;
-        let x7 = qd2 + qd3;
-        let x8 = c4 * x5 - x7 * s4;
-        let x9 = x7 * c4 + s4 * x5;
-        let x10 = qd4 + x6;
-        let x11 = s5 * x10 + c5 * x8;
-        let x12 = c5 * x10 - s5 * x8;
-        let x13 = qd5 + x9;
-        let x14 = c6 * x11 - s6 * x13;
-        let x15 = c6 * x13 + s6 * x11;
-        let x16 = qd6 + x12;
-        let x17 = k0 * qd2 - k1 * x1;
-        let x18 = k1 * x4 + s3 * x17;
-        let x19 = k1 * x3 - c3 * x17;
-        let x20 = k0 * x7 - x18;
-        let x21 = k2 * x7 - x19;
-        let x22 = k2 * x6 + k0 * (x2 - x5);
-        let x23 = c4 * x20 - s4 * x22;
-        let x24 = c4 * x22 + s4 * x20;
-        let x25 = x24 * x24;
-        let x26 = c5 * x23 - s5 * x21;
-        let x27 = c5 * x21 + s5 * x23;
-        let x28 = x27 * x27;
-        let x29 = c6 * x26 - s6 * x24;
-        let x30 = c6 * x24 + s6 * x26;
-        let kinetic = k3 * (qd1 * qd1) - k4 * (x2 * x5) + k5 * (x10 * x10)
-            + x18 * (k6 * x6 - k7 * x7) + k6 * (x5 * x19) + k8 * (x13 * x13)
-            + k9 * (x8 * x8 + x9 * x9) + k10 * (k11 * (x2 * x2) + x18 * x18 + x19 * x19)
-            + k12 * (x16 * x16) + k13 * (x11 * x11 + x12 * x12)
-            - k14
-                * (x1 * (k15 * qd2 + k16 * x2 - k17 * x1)
-                    + x2 * (k18 * qd2 + k16 * x1 - k19 * x2)
-                    - qd2 * (k20 * qd2 - k15 * x1 - k18 * x2)
-                    - (k21 * (x5 * x5) + x6 * (k22 * x6 - k23 * x7)
-                        - x7 * (k23 * x6 - k24 * x7))) + k25 * (x9 * x23 - x8 * x24)
-            + k26 * (x21 * x21 + x23 * x23 + x25) + k27 * (x14 * x14 + x15 * x15)
-            + k28 * (x25 + x26 * x26 + x28) + k29 * (x15 * x29 - x14 * x30)
-            + k30 * (x28 + x29 * x29 + x30 * x30);
-        kinetic.get()
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> Real {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.15005);
+            let k2: Value<Real, F> = Value::constant(0.0203);
+            let k3: Value<Real, F> = Value::constant(0.175);
+            let k4: Value<Real, F> = Value::constant(0.1450848);
+            let k5: Value<Real, F> = Value::constant(0.00065);
+            let k6: Value<Real, F> = Value::constant(0.06767999999999999);
+            let k7: Value<Real, F> = Value::constant(0.336);
+            let k8: Value<Real, F> = Value::constant(0.0002);
+            let k9: Value<Real, F> = Value::constant(0.00104801);
+            let k10: Value<Real, F> = Value::constant(2.4);
+            let k11: Value<Real, F> = Value::constant(0.18645124000000002);
+            let k12: Value<Real, F> = Value::constant(0.00002);
+            let k13: Value<Real, F> = Value::constant(0.00015);
+            let k14: Value<Real, F> = Value::constant(0.5);
+            let k15: Value<Real, F> = Value::constant(0.269178);
+            let k16: Value<Real, F> = Value::constant(0.0070992);
+            let k17: Value<Real, F> = Value::constant(1.0311851499999998);
+            let k18: Value<Real, F> = Value::constant(0.023751);
+            let k19: Value<Real, F> = Value::constant(1.50501635);
+            let k20: Value<Real, F> = Value::constant(0.620084);
+            let k21: Value<Real, F> = Value::constant(0.090474288);
+            let k22: Value<Real, F> = Value::constant(0.013454288);
+            let k23: Value<Real, F> = Value::constant(0.0047376);
+            let k24: Value<Real, F> = Value::constant(0.10951999999999999);
+            let k25: Value<Real, F> = Value::constant(0.015579999999999998);
+            let k26: Value<Real, F> = Value::constant(0.41);
+            let k27: Value<Real, F> = Value::constant(0.00012108);
+            let k28: Value<Real, F> = Value::constant(0.17);
+            let k29: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k30: Value<Real, F> = Value::constant(0.045);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = s3 * x2;
+            let x4 = c3 * x2;
+            let x5 = c3 * x1 + x3;
+            let x6 = x4 - s3 * x1;
+            let x7 = qd2 + qd3;
+            let x8 = c4 * x5 - x7 * s4;
+            let x9 = x7 * c4 + s4 * x5;
+            let x10 = qd4 + x6;
+            let x11 = s5 * x10 + c5 * x8;
+            let x12 = c5 * x10 - s5 * x8;
+            let x13 = qd5 + x9;
+            let x14 = c6 * x11 - s6 * x13;
+            let x15 = c6 * x13 + s6 * x11;
+            let x16 = qd6 + x12;
+            let x17 = k0 * qd2 - k1 * x1;
+            let x18 = k1 * x4 + s3 * x17;
+            let x19 = k1 * x3 - c3 * x17;
+            let x20 = k0 * x7 - x18;
+            let x21 = k2 * x7 - x19;
+            let x22 = k2 * x6 + k0 * (x2 - x5);
+            let x23 = c4 * x20 - s4 * x22;
+            let x24 = c4 * x22 + s4 * x20;
+            let x25 = x24 * x24;
+            let x26 = c5 * x23 - s5 * x21;
+            let x27 = c5 * x21 + s5 * x23;
+            let x28 = x27 * x27;
+            let x29 = c6 * x26 - s6 * x24;
+            let x30 = c6 * x24 + s6 * x26;
+            let kinetic = k3 * (qd1 * qd1) - k4 * (x2 * x5) + k5 * (x10 * x10)
+                + x18 * (k6 * x6 - k7 * x7) + k6 * (x5 * x19) + k8 * (x13 * x13)
+                + k9 * (x8 * x8 + x9 * x9)
+                + k10 * (k11 * (x2 * x2) + x18 * x18 + x19 * x19) + k12 * (x16 * x16)
+                + k13 * (x11 * x11 + x12 * x12)
+                - k14
+                    * (x1 * (k15 * qd2 + k16 * x2 - k17 * x1)
+                        + x2 * (k18 * qd2 + k16 * x1 - k19 * x2)
+                        - qd2 * (k20 * qd2 - k15 * x1 - k18 * x2)
+                        - (k21 * (x5 * x5) + x6 * (k22 * x6 - k23 * x7)
+                            - x7 * (k23 * x6 - k24 * x7))) + k25 * (x9 * x23 - x8 * x24)
+                + k26 * (x21 * x21 + x23 * x23 + x25) + k27 * (x14 * x14 + x15 * x15)
+                + k28 * (x25 + x26 * x26 + x28) + k29 * (x15 * x29 - x14 * x30)
+                + k30 * (x28 + x29 * x29 + x30 * x30);
+            kinetic.get()
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
+        )
     }
     /// Straight-line code: 10 additions, 10 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -1632,20 +1778,21 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let k0: Value<Real> = Value::constant(1.024164);
-        let k1: Value<Real> = Value::constant(146.31248105999998);
-        let k2: Value<Real> = Value::constant(31.9397904);
-        let k3: Value<Real> = Value::constant(3.4489998000000006);
-        let k4: Value<Real> = Value::constant(12.2625);
-        let k5: Value<Real> = Value::constant(0.0203);
-        let k6: Value<Real> = Value::constant(0.6718299999999999);
-        let k7: Value<Real> = Value::constant(0.4318);
-        let k8: Value<Real> = Value::constant(0.028252799999999998);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let q4: Value<Real, F> = Value(q[3]);
+        let q5: Value<Real, F> = Value(q[4]);
+        let k0: Value<Real, F> = Value::constant(1.024164);
+        let k1: Value<Real, F> = Value::constant(146.31248105999998);
+        let k2: Value<Real, F> = Value::constant(31.9397904);
+        let k3: Value<Real, F> = Value::constant(3.4489998000000006);
+        let k4: Value<Real, F> = Value::constant(12.2625);
+        let k5: Value<Real, F> = Value::constant(0.0203);
+        let k6: Value<Real, F> = Value::constant(0.6718299999999999);
+        let k7: Value<Real, F> = Value::constant(0.4318);
+        let k8: Value<Real, F> = Value::constant(0.028252799999999998);
         let x1 = q2 + q3;
         let [(s2, c2), (_, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
             q2,

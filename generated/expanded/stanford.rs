@@ -173,16 +173,17 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
-        let k1: Value<Real> = Value::constant(0.13369999999999999);
-        let k2: Value<Real> = Value::constant(0.412);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let q4: Value<Real, F> = Value(q[3]);
+        let q5: Value<Real, F> = Value(q[4]);
+        let q6: Value<Real, F> = Value(q[5]);
+        let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
+        let k1: Value<Real, F> = Value::constant(0.13369999999999999);
+        let k2: Value<Real, F> = Value::constant(0.412);
         let x1 = q4 - k0;
         let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
             q1,
@@ -229,159 +230,171 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 6] {
-        use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
-        let k1: Value<Real> = Value::constant(0.412);
-        let k2: Value<Real> = Value::constant(0.13369999999999999);
-        let k3: Value<Real> = Value::constant(1.0);
-        let k4: Value<Real> = Value::constant(0.154);
-        let x1 = q4 - k0;
-        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q5,
-            q6,
-            x1,
-        ]);
-        let x2 = -s1;
-        let x3 = -s2;
-        let x4 = c1 * c2;
-        let x5 = c1 * s2;
-        let x6 = c2 * s1;
-        let x7 = s1 * s2;
-        let x8 = q3 * c2 + k1;
-        let x9 = q3 * x5 - k2 * s1;
-        let x10 = k2 * c1 + q3 * x7;
-        let x11 = x4 * c4o - s1 * s4o;
-        let x12 = x4 * s4o + s1 * c4o;
-        let x13 = -x12;
-        let x14 = x6 * c4o + c1 * s4o;
-        let x15 = x6 * s4o - c1 * c4o;
-        let x16 = -x15;
-        let x17 = s2 * c4o;
-        let x18 = s2 * s4o;
-        let x19 = c5 * x11 - s5 * x5;
-        let x20 = c5 * x5 + s5 * x11;
-        let x21 = c5 * x14 - s5 * x7;
-        let x22 = c5 * x7 + s5 * x14;
-        let x23 = c2 * s5 + c5 * x17;
-        let x24 = c2 * c5 - s5 * x17;
-        [
-            ::dh_model::nalgebra::Matrix4::new(
-                c1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x2.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                s1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                c1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (-k3).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                k1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x4.get(),
-                x2.get(),
-                x5.get(),
-                (-k4 * s1).get(),
-                x6.get(),
-                c1.get(),
-                x7.get(),
-                (k4 * c1).get(),
-                x3.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                c2.get(),
-                k1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                s1.get(),
-                x4.get(),
-                x5.get(),
-                x9.get(),
-                (-c1).get(),
-                x6.get(),
-                x7.get(),
-                x10.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x3.get(),
-                c2.get(),
-                x8.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x11.get(),
-                (-x5).get(),
-                x13.get(),
-                x9.get(),
-                x14.get(),
-                (-x7).get(),
-                x16.get(),
-                x10.get(),
-                (-x17).get(),
-                (-c2).get(),
-                x18.get(),
-                x8.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                x19.get(),
-                x13.get(),
-                x20.get(),
-                x9.get(),
-                x21.get(),
-                x16.get(),
-                x22.get(),
-                x10.get(),
-                (-x23).get(),
-                x18.get(),
-                x24.get(),
-                x8.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                (c6 * x19 - s6 * x12).get(),
-                (-c6 * x12 - s6 * x19).get(),
-                x20.get(),
-                x9.get(),
-                (c6 * x21 - s6 * x15).get(),
-                (-c6 * x15 - s6 * x21).get(),
-                x22.get(),
-                x10.get(),
-                (s6 * x18 - c6 * x23).get(),
-                (c6 * x18 + s6 * x23).get(),
-                x24.get(),
-                x8.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-        ]
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> [::dh_model::nalgebra::Matrix4<Real>; 6] {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
+            let k1: Value<Real, F> = Value::constant(0.412);
+            let k2: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k3: Value<Real, F> = Value::constant(1.0);
+            let k4: Value<Real, F> = Value::constant(0.154);
+            let x1 = q4 - k0;
+            let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q5,
+                q6,
+                x1,
+            ]);
+            let x2 = -s1;
+            let x3 = -s2;
+            let x4 = c1 * c2;
+            let x5 = c1 * s2;
+            let x6 = c2 * s1;
+            let x7 = s1 * s2;
+            let x8 = q3 * c2 + k1;
+            let x9 = q3 * x5 - k2 * s1;
+            let x10 = k2 * c1 + q3 * x7;
+            let x11 = x4 * c4o - s1 * s4o;
+            let x12 = x4 * s4o + s1 * c4o;
+            let x13 = -x12;
+            let x14 = x6 * c4o + c1 * s4o;
+            let x15 = x6 * s4o - c1 * c4o;
+            let x16 = -x15;
+            let x17 = s2 * c4o;
+            let x18 = s2 * s4o;
+            let x19 = c5 * x11 - s5 * x5;
+            let x20 = c5 * x5 + s5 * x11;
+            let x21 = c5 * x14 - s5 * x7;
+            let x22 = c5 * x7 + s5 * x14;
+            let x23 = c2 * s5 + c5 * x17;
+            let x24 = c2 * c5 - s5 * x17;
+            [
+                ::dh_model::nalgebra::Matrix4::new(
+                    c1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x2.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    s1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-k3).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    k1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x4.get(),
+                    x2.get(),
+                    x5.get(),
+                    (-k4 * s1).get(),
+                    x6.get(),
+                    c1.get(),
+                    x7.get(),
+                    (k4 * c1).get(),
+                    x3.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c2.get(),
+                    k1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    s1.get(),
+                    x4.get(),
+                    x5.get(),
+                    x9.get(),
+                    (-c1).get(),
+                    x6.get(),
+                    x7.get(),
+                    x10.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x3.get(),
+                    c2.get(),
+                    x8.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x11.get(),
+                    (-x5).get(),
+                    x13.get(),
+                    x9.get(),
+                    x14.get(),
+                    (-x7).get(),
+                    x16.get(),
+                    x10.get(),
+                    (-x17).get(),
+                    (-c2).get(),
+                    x18.get(),
+                    x8.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    x19.get(),
+                    x13.get(),
+                    x20.get(),
+                    x9.get(),
+                    x21.get(),
+                    x16.get(),
+                    x22.get(),
+                    x10.get(),
+                    (-x23).get(),
+                    x18.get(),
+                    x24.get(),
+                    x8.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    (c6 * x19 - s6 * x12).get(),
+                    (-c6 * x12 - s6 * x19).get(),
+                    x20.get(),
+                    x9.get(),
+                    (c6 * x21 - s6 * x15).get(),
+                    (-c6 * x15 - s6 * x21).get(),
+                    x22.get(),
+                    x10.get(),
+                    (s6 * x18 - c6 * x23).get(),
+                    (c6 * x18 + s6 * x23).get(),
+                    x24.get(),
+                    x8.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+            ]
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 13 additions, 31 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -389,16 +402,17 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
-        let k1: Value<Real> = Value::constant(0.13369999999999999);
-        let k2: Value<Real> = Value::constant(0.0);
-        let k3: Value<Real> = Value::constant(0.154);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let q4: Value<Real, F> = Value(q[3]);
+        let q5: Value<Real, F> = Value(q[4]);
+        let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
+        let k1: Value<Real, F> = Value::constant(0.13369999999999999);
+        let k2: Value<Real, F> = Value::constant(0.0);
+        let k3: Value<Real, F> = Value::constant(0.154);
         let x1 = q4 - k0;
         let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([
             q1,
@@ -470,111 +484,126 @@ impl ::dh_model::Robot<6> for Stanford {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
     ) {
-        use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
-        let k1: Value<Real> = Value::constant(0.13369999999999999);
-        let k2: Value<Real> = Value::constant(0.0);
-        let k3: Value<Real> = Value::constant(0.412);
-        let k4: Value<Real> = Value::constant(0.154);
-        let x1 = q4 - k0;
-        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q5,
-            q6,
-            x1,
-        ]);
-        let x2 = c1 * c2;
-        let x3 = c1 * s2;
-        let x4 = c2 * s1;
-        let x5 = s1 * s2;
-        let x6 = q3 * c2;
-        let x7 = k1 * s1 - q3 * x3;
-        let x8 = -x7;
-        let x9 = k1 * c1 + q3 * x5;
-        let x10 = x2 * c4o - s1 * s4o;
-        let x11 = x2 * s4o + s1 * c4o;
-        let x12 = x4 * c4o + c1 * s4o;
-        let x13 = x4 * s4o - c1 * c4o;
-        let x14 = s2 * c4o;
-        let x15 = s2 * s4o;
-        let x16 = c5 * x10 - s5 * x3;
-        let x17 = c5 * x3 + s5 * x10;
-        let x18 = c5 * x12 - s5 * x5;
-        let x19 = c5 * x5 + s5 * x12;
-        let x20 = c2 * s5 + c5 * x14;
-        let x21 = c2 * c5 - s5 * x14;
-        let x22 = -k2;
-        (
-            ::dh_model::nalgebra::Matrix4::new(
-                (c6 * x16 - s6 * x11).get(),
-                (-c6 * x11 - s6 * x16).get(),
-                x17.get(),
-                x8.get(),
-                (c6 * x18 - s6 * x13).get(),
-                (-c6 * x13 - s6 * x18).get(),
-                x19.get(),
-                x9.get(),
-                (s6 * x15 - c6 * x20).get(),
-                (c6 * x15 + s6 * x20).get(),
-                x21.get(),
-                (x6 + k3).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::SMatrix::<
-                Real,
-                6,
-                6,
-            >::from_row_slice(
-                &[
-                    (-x9).get(),
-                    (c1 * x6).get(),
-                    x3.get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    x22.get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    x8.get(),
-                    (s1 * x6).get(),
-                    x5.get(),
-                    x22.get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    x22.get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    (s1 * (k4 * c1 - x9) - c1 * (k4 * s1 - x7)).get(),
-                    c2.get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    (-s1).get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    x3.get(),
-                    (-x11).get(),
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> (
+            ::dh_model::nalgebra::Matrix4<Real>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+        ) {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
+            let k1: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k2: Value<Real, F> = Value::constant(0.0);
+            let k3: Value<Real, F> = Value::constant(0.412);
+            let k4: Value<Real, F> = Value::constant(0.154);
+            let x1 = q4 - k0;
+            let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q5,
+                q6,
+                x1,
+            ]);
+            let x2 = c1 * c2;
+            let x3 = c1 * s2;
+            let x4 = c2 * s1;
+            let x5 = s1 * s2;
+            let x6 = q3 * c2;
+            let x7 = k1 * s1 - q3 * x3;
+            let x8 = -x7;
+            let x9 = k1 * c1 + q3 * x5;
+            let x10 = x2 * c4o - s1 * s4o;
+            let x11 = x2 * s4o + s1 * c4o;
+            let x12 = x4 * c4o + c1 * s4o;
+            let x13 = x4 * s4o - c1 * c4o;
+            let x14 = s2 * c4o;
+            let x15 = s2 * s4o;
+            let x16 = c5 * x10 - s5 * x3;
+            let x17 = c5 * x3 + s5 * x10;
+            let x18 = c5 * x12 - s5 * x5;
+            let x19 = c5 * x5 + s5 * x12;
+            let x20 = c2 * s5 + c5 * x14;
+            let x21 = c2 * c5 - s5 * x14;
+            let x22 = -k2;
+            (
+                ::dh_model::nalgebra::Matrix4::new(
+                    (c6 * x16 - s6 * x11).get(),
+                    (-c6 * x11 - s6 * x16).get(),
                     x17.get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    c1.get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    x5.get(),
-                    (-x13).get(),
+                    x8.get(),
+                    (c6 * x18 - s6 * x13).get(),
+                    (-c6 * x13 - s6 * x18).get(),
                     x19.get(),
-                    ::dh_model::nalgebra::one::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    c2.get(),
-                    x15.get(),
+                    x9.get(),
+                    (s6 * x15 - c6 * x20).get(),
+                    (c6 * x15 + s6 * x20).get(),
                     x21.get(),
-                ],
-            ),
-        )
+                    (x6 + k3).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        (-x9).get(),
+                        (c1 * x6).get(),
+                        x3.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        x22.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        x8.get(),
+                        (s1 * x6).get(),
+                        x5.get(),
+                        x22.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        x22.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        (s1 * (k4 * c1 - x9) - c1 * (k4 * s1 - x7)).get(),
+                        c2.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        (-s1).get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        x3.get(),
+                        (-x11).get(),
+                        x17.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        c1.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        x5.get(),
+                        (-x13).get(),
+                        x19.get(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        c2.get(),
+                        x15.get(),
+                        x21.get(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 65 additions, 92 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -582,133 +611,149 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let k0: Value<Real> = Value::constant(0.0003);
-        let k1: Value<Real> = Value::constant(0.79443);
-        let k2: Value<Real> = Value::constant(0.00106974);
-        let k3: Value<Real> = Value::constant(1.24501283);
-        let k4: Value<Real> = Value::constant(0.12234221999999999);
-        let k5: Value<Real> = Value::constant(0.016126928999999998);
-        let k6: Value<Real> = Value::constant(0.005365440000000001);
-        let k7: Value<Real> = Value::constant(0.6236564150000001);
-        let k8: Value<Real> = Value::constant(0.829929975);
-        let k9: Value<Real> = Value::constant(0.29825999999999997);
-        let k10: Value<Real> = Value::constant(1.2473128300000003);
-        let k11: Value<Real> = Value::constant(0.154);
-        let k12: Value<Real> = Value::constant(0.0203);
-        let k13: Value<Real> = Value::constant(0.31182820750000007);
-        let k14: Value<Real> = Value::constant(0.20754142750000004);
-        let k15: Value<Real> = Value::constant(0.00213948);
-        let k16: Value<Real> = Value::constant(1.0374714025);
-        let k17: Value<Real> = Value::constant(0.0406);
-        let k18: Value<Real> = Value::constant(0.13134099999999999);
-        let k19: Value<Real> = Value::constant(27.49911);
-        let k20: Value<Real> = Value::constant(180.20380077249996);
-        let k21: Value<Real> = Value::constant(0.99638);
-        let k22: Value<Real> = Value::constant(179.16899559229998);
-        let k23: Value<Real> = Value::constant(6.470000000000001);
-        let k24: Value<Real> = Value::constant(2.0);
-        let k25: Value<Real> = Value::constant(0.008666222299989517);
-        let k26: Value<Real> = Value::constant(0.008000000000000007);
-        let k27: Value<Real> = Value::constant(0.5);
-        let k28: Value<Real> = Value::constant(0.018);
-        let k29: Value<Real> = Value::constant(0.558231933);
-        let k30: Value<Real> = Value::constant(0.308);
-        let k31: Value<Real> = Value::constant(4.639522714499999);
-        let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([q2, q4, q5]);
-        let m46 = k0 * c5;
-        let x1 = c4 * s5;
-        let x2 = s4 * s5;
-        let m26 = -k0 * x1;
-        let m16 = k0 * (c2 * c5 - s2 * x2);
-        let m35 = -k1 * s5;
-        let m45 = -k2 * c5;
-        let x3 = c5 * s4;
-        let m25 = k3 * s4 + k2 * x1 + k1 * (q3 * x3);
-        let m15 = -k4 * (c2 * x3 - s2 * s5) - c2 * (k2 * c5 - k5 * x3)
-            - s2 * (k3 * c4 + k5 * s5 - k2 * x2 + k1 * (q3 * (c4 * c5)));
-        let x4 = c5 * c5 - s5 * s5;
-        let x5 = c5 * s5;
-        let x6 = k2 * c5 + k6;
-        let x7 = k7 * x4 - k8;
-        let m44 = -x7;
-        let x8 = k9 * c4 + k1 * x2;
-        let m23 = -x8;
-        let x9 = k9 * s4 - k1 * x1;
-        let x10 = k10 * (c4 * x5) - s4 * x6;
-        let x11 = k10 * (s4 * x5) + c4 * x6 + q3 * x8;
-        let m24 = x10 - q3 * x9;
-        let m14 = k11 * (c2 * x9) + s2 * x11 - c2 * (x7 + k12 * x9);
-        let x12 = c4 * c4 - s4 * s4;
-        let x13 = c4 * s4;
-        let x14 = k13 * x4 - k14;
-        let x15 = k15 * (s5 * x13) + x12 * x14;
-        let x16 = k13 * x4 + k16 - k17 * x9 - x15;
-        let x17 = x9 - k18;
-        let x18 = k1 * c5 - k19;
-        let x19 = k13 * x4 + k20 + x15;
-        let m13 = -k21 * s2 - s2 * x17;
-        let x20 = x16 + k22 + x19;
-        let x21 = x16 + k22 - x19;
-        let x22 = q3 * x18;
-        let x23 = q3 * q3;
-        let x24 = k23 * x23 + k24 * x22;
-        let x25 = k23 * x23 - k25 + x7 + k17 * x9 + k24 * x22 - x24;
-        let x26 = x24 + k26 + k27 * (x20 + x21);
-        let m22 = x24 + k28 + k27 * (x20 - x21);
-        let m12 = c2 * (k5 * c5 - k29 + x10 - q3 * x17)
-            - k11 * (c2 * (k23 * q3 + x18) - s2 * x8)
-            - s2 * (k12 * x8 + k2 * (s5 * x12) - k24 * (x13 * x14));
-        let m11 = k30 * x9 + k31 + k24 * ((c2 * s2) * x11)
-            - k27 * (x25 - x26 + (c2 * c2 - s2 * s2) * (x25 + x26));
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let k0: Value<Real, F> = Value::constant(0.0003);
+            let k1: Value<Real, F> = Value::constant(0.79443);
+            let k2: Value<Real, F> = Value::constant(0.00106974);
+            let k3: Value<Real, F> = Value::constant(1.24501283);
+            let k4: Value<Real, F> = Value::constant(0.12234221999999999);
+            let k5: Value<Real, F> = Value::constant(0.016126928999999998);
+            let k6: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k7: Value<Real, F> = Value::constant(0.6236564150000001);
+            let k8: Value<Real, F> = Value::constant(0.829929975);
+            let k9: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k10: Value<Real, F> = Value::constant(1.2473128300000003);
+            let k11: Value<Real, F> = Value::constant(0.154);
+            let k12: Value<Real, F> = Value::constant(0.0203);
+            let k13: Value<Real, F> = Value::constant(0.31182820750000007);
+            let k14: Value<Real, F> = Value::constant(0.20754142750000004);
+            let k15: Value<Real, F> = Value::constant(0.00213948);
+            let k16: Value<Real, F> = Value::constant(1.0374714025);
+            let k17: Value<Real, F> = Value::constant(0.0406);
+            let k18: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k19: Value<Real, F> = Value::constant(27.49911);
+            let k20: Value<Real, F> = Value::constant(180.20380077249996);
+            let k21: Value<Real, F> = Value::constant(0.99638);
+            let k22: Value<Real, F> = Value::constant(179.16899559229998);
+            let k23: Value<Real, F> = Value::constant(6.470000000000001);
+            let k24: Value<Real, F> = Value::constant(2.0);
+            let k25: Value<Real, F> = Value::constant(0.008666222299989517);
+            let k26: Value<Real, F> = Value::constant(0.008000000000000007);
+            let k27: Value<Real, F> = Value::constant(0.5);
+            let k28: Value<Real, F> = Value::constant(0.018);
+            let k29: Value<Real, F> = Value::constant(0.558231933);
+            let k30: Value<Real, F> = Value::constant(0.308);
+            let k31: Value<Real, F> = Value::constant(4.639522714499999);
+            let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
+                q2,
+                q4,
+                q5,
+            ]);
+            let m46 = k0 * c5;
+            let x1 = c4 * s5;
+            let x2 = s4 * s5;
+            let m26 = -k0 * x1;
+            let m16 = k0 * (c2 * c5 - s2 * x2);
+            let m35 = -k1 * s5;
+            let m45 = -k2 * c5;
+            let x3 = c5 * s4;
+            let m25 = k3 * s4 + k2 * x1 + k1 * (q3 * x3);
+            let m15 = -k4 * (c2 * x3 - s2 * s5) - c2 * (k2 * c5 - k5 * x3)
+                - s2 * (k3 * c4 + k5 * s5 - k2 * x2 + k1 * (q3 * (c4 * c5)));
+            let x4 = c5 * c5 - s5 * s5;
+            let x5 = c5 * s5;
+            let x6 = k2 * c5 + k6;
+            let x7 = k7 * x4 - k8;
+            let m44 = -x7;
+            let x8 = k9 * c4 + k1 * x2;
+            let m23 = -x8;
+            let x9 = k9 * s4 - k1 * x1;
+            let x10 = k10 * (c4 * x5) - s4 * x6;
+            let x11 = k10 * (s4 * x5) + c4 * x6 + q3 * x8;
+            let m24 = x10 - q3 * x9;
+            let m14 = k11 * (c2 * x9) + s2 * x11 - c2 * (x7 + k12 * x9);
+            let x12 = c4 * c4 - s4 * s4;
+            let x13 = c4 * s4;
+            let x14 = k13 * x4 - k14;
+            let x15 = k15 * (s5 * x13) + x12 * x14;
+            let x16 = k13 * x4 + k16 - k17 * x9 - x15;
+            let x17 = x9 - k18;
+            let x18 = k1 * c5 - k19;
+            let x19 = k13 * x4 + k20 + x15;
+            let m13 = -k21 * s2 - s2 * x17;
+            let x20 = x16 + k22 + x19;
+            let x21 = x16 + k22 - x19;
+            let x22 = q3 * x18;
+            let x23 = q3 * q3;
+            let x24 = k23 * x23 + k24 * x22;
+            let x25 = k23 * x23 - k25 + x7 + k17 * x9 + k24 * x22 - x24;
+            let x26 = x24 + k26 + k27 * (x20 + x21);
+            let m22 = x24 + k28 + k27 * (x20 - x21);
+            let m12 = c2 * (k5 * c5 - k29 + x10 - q3 * x17)
+                - k11 * (c2 * (k23 * q3 + x18) - s2 * x8)
+                - s2 * (k12 * x8 + k2 * (s5 * x12) - k24 * (x13 * x14));
+            let m11 = k30 * x9 + k31 + k24 * ((c2 * s2) * x11)
+                - k27 * (x25 - x26 + (c2 * c2 - s2 * s2) * (x25 + x26));
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                6,
+            >::from_row_slice(
+                &[
+                    m11.get(),
+                    m12.get(),
+                    m13.get(),
+                    m14.get(),
+                    m15.get(),
+                    m16.get(),
+                    m12.get(),
+                    m22.get(),
+                    m23.get(),
+                    m24.get(),
+                    m25.get(),
+                    m26.get(),
+                    m13.get(),
+                    m23.get(),
+                    k23.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    m35.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    m14.get(),
+                    m24.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    m44.get(),
+                    m45.get(),
+                    m46.get(),
+                    m15.get(),
+                    m25.get(),
+                    m35.get(),
+                    m45.get(),
+                    k3.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    m16.get(),
+                    m26.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    m46.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    k0.get(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-            6,
-        >::from_row_slice(
-            &[
-                m11.get(),
-                m12.get(),
-                m13.get(),
-                m14.get(),
-                m15.get(),
-                m16.get(),
-                m12.get(),
-                m22.get(),
-                m23.get(),
-                m24.get(),
-                m25.get(),
-                m26.get(),
-                m13.get(),
-                m23.get(),
-                k23.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                m35.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                m14.get(),
-                m24.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                m44.get(),
-                m45.get(),
-                m46.get(),
-                m15.get(),
-                m25.get(),
-                m35.get(),
-                m45.get(),
-                k3.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                m16.get(),
-                m26.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                m46.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                k0.get(),
-            ],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 210 additions, 296 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -717,260 +762,283 @@ impl ::dh_model::Robot<6> for Stanford {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let k0: Value<Real> = Value::constant(1.24501283);
-        let k1: Value<Real> = Value::constant(0.00106974);
-        let k2: Value<Real> = Value::constant(0.12234221999999999);
-        let k3: Value<Real> = Value::constant(0.016126928999999998);
-        let k4: Value<Real> = Value::constant(0.79443);
-        let k5: Value<Real> = Value::constant(0.005365440000000001);
-        let k6: Value<Real> = Value::constant(0.6236564150000001);
-        let k7: Value<Real> = Value::constant(0.829929975);
-        let k8: Value<Real> = Value::constant(0.29825999999999997);
-        let k9: Value<Real> = Value::constant(1.2473128300000003);
-        let k10: Value<Real> = Value::constant(0.154);
-        let k11: Value<Real> = Value::constant(0.0203);
-        let k12: Value<Real> = Value::constant(0.31182820750000007);
-        let k13: Value<Real> = Value::constant(0.20754142750000004);
-        let k14: Value<Real> = Value::constant(0.00213948);
-        let k15: Value<Real> = Value::constant(1.0374714025);
-        let k16: Value<Real> = Value::constant(0.0406);
-        let k17: Value<Real> = Value::constant(0.13134099999999999);
-        let k18: Value<Real> = Value::constant(27.49911);
-        let k19: Value<Real> = Value::constant(180.20380077249996);
-        let k20: Value<Real> = Value::constant(0.99638);
-        let k21: Value<Real> = Value::constant(6.470000000000001);
-        let k22: Value<Real> = Value::constant(0.00066622229998951);
-        let k23: Value<Real> = Value::constant(2.0);
-        let k24: Value<Real> = Value::constant(0.5);
-        let k25: Value<Real> = Value::constant(179.16899559229998);
-        let k26: Value<Real> = Value::constant(12.940000000000001);
-        let k27: Value<Real> = Value::constant(54.99822);
-        let k28: Value<Real> = Value::constant(1.58886);
-        let k29: Value<Real> = Value::constant(4.0);
-        let k30: Value<Real> = Value::constant(0.2877);
-        let k31: Value<Real> = Value::constant(0.25);
-        let k32: Value<Real> = Value::constant(0.00427896);
-        let k33: Value<Real> = Value::constant(0.10621529099999999);
-        let k34: Value<Real> = Value::constant(0.032253857999999996);
-        let k35: Value<Real> = Value::constant(2.4946256600000005);
-        let k36: Value<Real> = Value::constant(0.24468443999999998);
-        let k37: Value<Real> = Value::constant(0.558231933);
-        let k38: Value<Real> = Value::constant(0.0003);
-        let k39: Value<Real> = Value::constant(0.13369999999999999);
-        let k40: Value<Real> = Value::constant(0.00015);
-        let k41: Value<Real> = Value::constant(0.397215);
-        let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([q2, q4, q5]);
-        let x1 = c4 * s5;
-        let x2 = s4 * s5;
-        let x3 = c5 * s2 + c2 * x2;
-        let x4 = c4 * c5;
-        let x5 = c5 * s4;
-        let x6 = k0 * c4 - k1 * x2;
-        let x7 = q3 * x4;
-        let x8 = q3 * x5;
-        let x9 = c2 * s5 + s2 * x5;
-        let x10 = k2 * x9 + s2 * (k1 * c5 - k3 * x5) - c2 * (k3 * s5 + x6 + k4 * x7);
-        let x11 = c5 * c5 - s5 * s5;
-        let x12 = c5 * s5;
-        let x13 = k1 * c5 + k5;
-        let x14 = k6 * x11 - k7;
-        let x15 = k8 * c4 + k4 * x2;
-        let x16 = k8 * s4 - k4 * x1;
-        let x17 = k9 * (c4 * x12) - s4 * x13;
-        let x18 = k9 * (s4 * x12) + c4 * x13 + q3 * x15;
-        let x19 = x17 - q3 * x16;
-        let x20 = s2 * x16;
-        let x21 = c2 * x18;
-        let x22 = k10 * x20 - x21 - s2 * (x14 + k11 * x16);
-        let x23 = c4 * c4 - s4 * s4;
-        let x24 = c4 * s4;
-        let x25 = k12 * x11 - k13;
-        let x26 = x23 * x25;
-        let x27 = s5 * x24;
-        let x28 = k14 * x27 + x26;
-        let x29 = x24 * x25;
-        let x30 = s5 * x23;
-        let x31 = k12 * x11 + k15 - k16 * x16 - x28;
-        let x32 = x16 - k17;
-        let x33 = k4 * c5 - k18;
-        let x34 = k12 * x11 + k19 + x28;
-        let x35 = k20 * c2 + c2 * x32;
-        let x36 = s2 * x15;
-        let x37 = c2 * x15;
-        let x38 = c2 * c2 - s2 * s2;
-        let x39 = c2 * s2;
-        let x40 = x38 * x18
-            + x39
-                * (k21 * (q3 * q3) - k22 + x14 + k16 * x16 + k23 * (q3 * x33)
-                    + k24 * (x31 + k25 + x34 + (x31 + k25 - x34)));
-        let x41 = k26 * q3 - k27 + k28 * c5;
-        let x42 = k23 * (x39 * x15) + k24 * (x41 - x38 * x41);
-        let x43 = s2 * x4;
-        let x44 = k16 * x15 + k14 * x30 - k29 * x29;
-        let x45 = k16 * x15 - x44;
-        let x46 = x44 + x45;
-        let x47 = x44 - x45;
-        let x48 = x46 + x47;
-        let x49 = k30 * x15 + k23 * (x39 * x19) - k31 * x48
-            - k24 * (x38 * (k16 * x15 - k24 * x48));
-        let x50 = k10 * x20 + x21 - s2 * (k32 * x27 + k11 * x16 + k23 * x26);
-        let x51 = c2 * x4;
-        let x52 = k33 * x51 - s2 * (k0 * s4 + k1 * x1 + k4 * x8);
-        let x53 = s2 * x1;
-        let x54 = x46 - x47;
-        let x55 = x6 + k4 * x7;
-        let x56 = q3 * s5;
-        let x57 = k34 * x4 + k35 * x12;
-        let x58 = k9 * (x12 * x23) - k14 * (c5 * x24);
-        let x59 = k9 * x12 + x58;
-        let x60 = k34 * x4 - k9 * x12 + x58;
-        let x61 = x59 - x60;
-        let x62 = x59 + x60;
-        let x63 = k28 * x56 + k24 * (x61 - x62);
-        let x64 = k1 * x1 - k4 * x8 - k9 * (s4 * x11);
-        let x65 = k36 * x4 + k23 * (x39 * x64) - k24 * (x57 - x63 + x38 * (x57 + x63));
-        let x66 = k1 * x2 + k9 * (c4 * x11);
-        let x67 = k2 * x9 - s2 * (k3 * x5 + k35 * (x12 * x24) + k1 * (c5 * x23))
-            - c2 * (k3 * s5 - k4 * x7 - x66);
-        let x68 = k2 * x51 - c2 * (k3 * x4 + k35 * x12) + s2 * x64;
-        let x69 = k28 * x56 + k24 * (x61 + x62);
-        let x70 = k4 * x7 + x66;
-        let cm11 = k24 * (qd3 * x42 + k23 * (qd2 * x40) + qd4 * x49 - qd5 * x65);
-        let x71 = qd2
-            * (k10 * (s2 * (k21 * q3 + x33) + x37)
-                - s2 * (k3 * c5 - k37 + x17 - q3 * x32)
-                - c2 * (k11 * x15 + k1 * x30 - k23 * x29));
-        let x72 = qd3 * x35;
-        let x73 = qd5 * x67 - x72 + x71 - qd4 * x50;
-        let x74 = -k38 * (qd6 * x3) - x72 + qd5 * x10 - qd4 * x22 + x71
-            + k23 * (qd1 * x40);
-        let cm12 = k24 * (x73 + x74);
-        let x75 = qd2 * x35;
-        let x76 = qd4 * x36;
-        let x77 = qd5 * x43;
-        let x78 = x76 - k4 * x77 + x75;
-        let x79 = k4 * x77 - x76 + x75 - qd1 * x42;
-        let cm13 = -k24 * (x78 + x79);
-        let x80 = qd3 * x36;
-        let x81 = qd4 * (k39 * x37 + s2 * x19);
-        let x82 = qd5 * x68 - x80 - x81 + qd2 * x22;
-        let x83 = k38 * (qd6 * x53) + x80 + qd5 * x52 - x81 + qd2 * x50 - qd1 * x49;
-        let cm14 = -k24 * (x82 + x83);
-        let x84 = qd3 * x43;
-        let x85 = qd5
-            * (k2 * x3 + c2 * (k1 * s5 - k3 * x2)
-                - s2 * (k3 * c5 - k1 * x5 - k4 * (q3 * x1)));
-        let x86 = x85 - k4 * x84 - qd4 * x52 + qd2 * x10;
-        let x87 = k4 * x84 - k38 * (qd6 * x9) + x85 - qd4 * x68 + qd2 * x67 - qd1 * x65;
-        let cm15 = k24 * (x86 + x87);
-        let cm16 = -k40 * (qd4 * x53 + qd2 * x3 + qd5 * x9);
-        let cm21 = k24 * (x73 - x74);
-        let cm22 = k24 * (qd3 * x41 - qd5 * x69 - k24 * (qd4 * x54));
-        let x88 = qd4 * x16;
-        let x89 = qd5 * x5;
-        let x90 = x88 - k4 * x89;
-        let x91 = qd1 * x35;
-        let x92 = -k4 * x89 - qd2 * x41 + x88 + x91;
-        let cm23 = k24 * (x90 + x91 - x92);
-        let x93 = qd3 * x16;
-        let x94 = qd4 * x18;
-        let x95 = x93 + x94 - qd5 * x70;
-        let x96 = k38 * (qd6 * x2) + x93 + qd5 * x55 - x94 - qd1 * x50
-            - k24 * (qd2 * x54);
-        let x97 = qd1 * x22;
-        let cm24 = -k24 * (x95 - x97 - x96);
-        let x98 = qd3 * x5;
-        let x99 = qd5 * (k1 * x4 - k4 * (q3 * x2));
-        let x100 = k4 * x98 + qd4 * x55 + x99;
-        let x101 = k4 * x98 + k38 * (qd6 * x4) - x99 - qd4 * x70 - qd1 * x67 + qd2 * x69;
-        let x102 = qd1 * x10;
-        let cm25 = k24 * (x100 - x102 - x101);
-        let x103 = qd4 * x2 - qd5 * x4;
-        let x104 = qd1 * x3;
-        let cm26 = k40 * (x103 + x104);
-        let cm31 = -k24 * (x78 - x79);
-        let cm32 = k24 * (x90 - x91 + x92);
-        let cm43 = qd1 * x36 - qd2 * x16;
-        let cm34 = -cm43;
-        let x105 = qd5 * c5;
-        let x106 = qd1 * x43;
-        let x107 = qd2 * x5;
-        let x108 = x105 + x107 - x106;
-        let x109 = x106 - x107;
-        let cm35 = k41 * (x109 - (x105 + x108));
-        let cm41 = -k24 * (x82 - x83);
-        let cm42 = -k24 * (x95 + x97 + x96);
-        let cm44 = k9 * (qd5 * x12);
-        let x110 = qd5 * s5;
-        let x111 = k1 * x110 - k38 * (qd6 * s5) + k35 * (qd4 * x12) + qd2 * x70
-            - qd1 * x68;
-        let x112 = qd1 * x52 - qd2 * x55;
-        let cm45 = k24 * (k1 * x110 + x112 + x111);
-        let x113 = qd1 * x53 - qd2 * x2;
-        let cm46 = -k40 * (x110 - x113);
-        let cm51 = k24 * (x86 - x87);
-        let cm52 = k24 * (x100 + x102 + x101);
-        let cm53 = k41 * (x108 - (x105 + x109));
-        let cm54 = k24 * (k1 * x110 - x112 - x111);
-        let x114 = qd4 * s5 + qd2 * x4 + qd1 * x9;
-        let cm56 = k40 * x114;
-        let cm62 = k40 * (x103 - x104);
-        let cm64 = -k40 * (x110 + x113);
-        let cm65 = -k40 * x114;
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let k0: Value<Real, F> = Value::constant(1.24501283);
+            let k1: Value<Real, F> = Value::constant(0.00106974);
+            let k2: Value<Real, F> = Value::constant(0.12234221999999999);
+            let k3: Value<Real, F> = Value::constant(0.016126928999999998);
+            let k4: Value<Real, F> = Value::constant(0.79443);
+            let k5: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k6: Value<Real, F> = Value::constant(0.6236564150000001);
+            let k7: Value<Real, F> = Value::constant(0.829929975);
+            let k8: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k9: Value<Real, F> = Value::constant(1.2473128300000003);
+            let k10: Value<Real, F> = Value::constant(0.154);
+            let k11: Value<Real, F> = Value::constant(0.0203);
+            let k12: Value<Real, F> = Value::constant(0.31182820750000007);
+            let k13: Value<Real, F> = Value::constant(0.20754142750000004);
+            let k14: Value<Real, F> = Value::constant(0.00213948);
+            let k15: Value<Real, F> = Value::constant(1.0374714025);
+            let k16: Value<Real, F> = Value::constant(0.0406);
+            let k17: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k18: Value<Real, F> = Value::constant(27.49911);
+            let k19: Value<Real, F> = Value::constant(180.20380077249996);
+            let k20: Value<Real, F> = Value::constant(0.99638);
+            let k21: Value<Real, F> = Value::constant(6.470000000000001);
+            let k22: Value<Real, F> = Value::constant(0.00066622229998951);
+            let k23: Value<Real, F> = Value::constant(2.0);
+            let k24: Value<Real, F> = Value::constant(0.5);
+            let k25: Value<Real, F> = Value::constant(179.16899559229998);
+            let k26: Value<Real, F> = Value::constant(12.940000000000001);
+            let k27: Value<Real, F> = Value::constant(54.99822);
+            let k28: Value<Real, F> = Value::constant(1.58886);
+            let k29: Value<Real, F> = Value::constant(4.0);
+            let k30: Value<Real, F> = Value::constant(0.2877);
+            let k31: Value<Real, F> = Value::constant(0.25);
+            let k32: Value<Real, F> = Value::constant(0.00427896);
+            let k33: Value<Real, F> = Value::constant(0.10621529099999999);
+            let k34: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k35: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k36: Value<Real, F> = Value::constant(0.24468443999999998);
+            let k37: Value<Real, F> = Value::constant(0.558231933);
+            let k38: Value<Real, F> = Value::constant(0.0003);
+            let k39: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k40: Value<Real, F> = Value::constant(0.00015);
+            let k41: Value<Real, F> = Value::constant(0.397215);
+            let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
+                q2,
+                q4,
+                q5,
+            ]);
+            let x1 = c4 * s5;
+            let x2 = s4 * s5;
+            let x3 = c5 * s2 + c2 * x2;
+            let x4 = c4 * c5;
+            let x5 = c5 * s4;
+            let x6 = k0 * c4 - k1 * x2;
+            let x7 = q3 * x4;
+            let x8 = q3 * x5;
+            let x9 = c2 * s5 + s2 * x5;
+            let x10 = k2 * x9 + s2 * (k1 * c5 - k3 * x5) - c2 * (k3 * s5 + x6 + k4 * x7);
+            let x11 = c5 * c5 - s5 * s5;
+            let x12 = c5 * s5;
+            let x13 = k1 * c5 + k5;
+            let x14 = k6 * x11 - k7;
+            let x15 = k8 * c4 + k4 * x2;
+            let x16 = k8 * s4 - k4 * x1;
+            let x17 = k9 * (c4 * x12) - s4 * x13;
+            let x18 = k9 * (s4 * x12) + c4 * x13 + q3 * x15;
+            let x19 = x17 - q3 * x16;
+            let x20 = s2 * x16;
+            let x21 = c2 * x18;
+            let x22 = k10 * x20 - x21 - s2 * (x14 + k11 * x16);
+            let x23 = c4 * c4 - s4 * s4;
+            let x24 = c4 * s4;
+            let x25 = k12 * x11 - k13;
+            let x26 = x23 * x25;
+            let x27 = s5 * x24;
+            let x28 = k14 * x27 + x26;
+            let x29 = x24 * x25;
+            let x30 = s5 * x23;
+            let x31 = k12 * x11 + k15 - k16 * x16 - x28;
+            let x32 = x16 - k17;
+            let x33 = k4 * c5 - k18;
+            let x34 = k12 * x11 + k19 + x28;
+            let x35 = k20 * c2 + c2 * x32;
+            let x36 = s2 * x15;
+            let x37 = c2 * x15;
+            let x38 = c2 * c2 - s2 * s2;
+            let x39 = c2 * s2;
+            let x40 = x38 * x18
+                + x39
+                    * (k21 * (q3 * q3) - k22 + x14 + k16 * x16 + k23 * (q3 * x33)
+                        + k24 * (x31 + k25 + x34 + (x31 + k25 - x34)));
+            let x41 = k26 * q3 - k27 + k28 * c5;
+            let x42 = k23 * (x39 * x15) + k24 * (x41 - x38 * x41);
+            let x43 = s2 * x4;
+            let x44 = k16 * x15 + k14 * x30 - k29 * x29;
+            let x45 = k16 * x15 - x44;
+            let x46 = x44 + x45;
+            let x47 = x44 - x45;
+            let x48 = x46 + x47;
+            let x49 = k30 * x15 + k23 * (x39 * x19) - k31 * x48
+                - k24 * (x38 * (k16 * x15 - k24 * x48));
+            let x50 = k10 * x20 + x21 - s2 * (k32 * x27 + k11 * x16 + k23 * x26);
+            let x51 = c2 * x4;
+            let x52 = k33 * x51 - s2 * (k0 * s4 + k1 * x1 + k4 * x8);
+            let x53 = s2 * x1;
+            let x54 = x46 - x47;
+            let x55 = x6 + k4 * x7;
+            let x56 = q3 * s5;
+            let x57 = k34 * x4 + k35 * x12;
+            let x58 = k9 * (x12 * x23) - k14 * (c5 * x24);
+            let x59 = k9 * x12 + x58;
+            let x60 = k34 * x4 - k9 * x12 + x58;
+            let x61 = x59 - x60;
+            let x62 = x59 + x60;
+            let x63 = k28 * x56 + k24 * (x61 - x62);
+            let x64 = k1 * x1 - k4 * x8 - k9 * (s4 * x11);
+            let x65 = k36 * x4 + k23 * (x39 * x64)
+                - k24 * (x57 - x63 + x38 * (x57 + x63));
+            let x66 = k1 * x2 + k9 * (c4 * x11);
+            let x67 = k2 * x9 - s2 * (k3 * x5 + k35 * (x12 * x24) + k1 * (c5 * x23))
+                - c2 * (k3 * s5 - k4 * x7 - x66);
+            let x68 = k2 * x51 - c2 * (k3 * x4 + k35 * x12) + s2 * x64;
+            let x69 = k28 * x56 + k24 * (x61 + x62);
+            let x70 = k4 * x7 + x66;
+            let cm11 = k24 * (qd3 * x42 + k23 * (qd2 * x40) + qd4 * x49 - qd5 * x65);
+            let x71 = qd2
+                * (k10 * (s2 * (k21 * q3 + x33) + x37)
+                    - s2 * (k3 * c5 - k37 + x17 - q3 * x32)
+                    - c2 * (k11 * x15 + k1 * x30 - k23 * x29));
+            let x72 = qd3 * x35;
+            let x73 = qd5 * x67 - x72 + x71 - qd4 * x50;
+            let x74 = -k38 * (qd6 * x3) - x72 + qd5 * x10 - qd4 * x22 + x71
+                + k23 * (qd1 * x40);
+            let cm12 = k24 * (x73 + x74);
+            let x75 = qd2 * x35;
+            let x76 = qd4 * x36;
+            let x77 = qd5 * x43;
+            let x78 = x76 - k4 * x77 + x75;
+            let x79 = k4 * x77 - x76 + x75 - qd1 * x42;
+            let cm13 = -k24 * (x78 + x79);
+            let x80 = qd3 * x36;
+            let x81 = qd4 * (k39 * x37 + s2 * x19);
+            let x82 = qd5 * x68 - x80 - x81 + qd2 * x22;
+            let x83 = k38 * (qd6 * x53) + x80 + qd5 * x52 - x81 + qd2 * x50 - qd1 * x49;
+            let cm14 = -k24 * (x82 + x83);
+            let x84 = qd3 * x43;
+            let x85 = qd5
+                * (k2 * x3 + c2 * (k1 * s5 - k3 * x2)
+                    - s2 * (k3 * c5 - k1 * x5 - k4 * (q3 * x1)));
+            let x86 = x85 - k4 * x84 - qd4 * x52 + qd2 * x10;
+            let x87 = k4 * x84 - k38 * (qd6 * x9) + x85 - qd4 * x68 + qd2 * x67
+                - qd1 * x65;
+            let cm15 = k24 * (x86 + x87);
+            let cm16 = -k40 * (qd4 * x53 + qd2 * x3 + qd5 * x9);
+            let cm21 = k24 * (x73 - x74);
+            let cm22 = k24 * (qd3 * x41 - qd5 * x69 - k24 * (qd4 * x54));
+            let x88 = qd4 * x16;
+            let x89 = qd5 * x5;
+            let x90 = x88 - k4 * x89;
+            let x91 = qd1 * x35;
+            let x92 = -k4 * x89 - qd2 * x41 + x88 + x91;
+            let cm23 = k24 * (x90 + x91 - x92);
+            let x93 = qd3 * x16;
+            let x94 = qd4 * x18;
+            let x95 = x93 + x94 - qd5 * x70;
+            let x96 = k38 * (qd6 * x2) + x93 + qd5 * x55 - x94 - qd1 * x50
+                - k24 * (qd2 * x54);
+            let x97 = qd1 * x22;
+            let cm24 = -k24 * (x95 - x97 - x96);
+            let x98 = qd3 * x5;
+            let x99 = qd5 * (k1 * x4 - k4 * (q3 * x2));
+            let x100 = k4 * x98 + qd4 * x55 + x99;
+            let x101 = k4 * x98 + k38 * (qd6 * x4) - x99 - qd4 * x70 - qd1 * x67
+                + qd2 * x69;
+            let x102 = qd1 * x10;
+            let cm25 = k24 * (x100 - x102 - x101);
+            let x103 = qd4 * x2 - qd5 * x4;
+            let x104 = qd1 * x3;
+            let cm26 = k40 * (x103 + x104);
+            let cm31 = -k24 * (x78 - x79);
+            let cm32 = k24 * (x90 - x91 + x92);
+            let cm43 = qd1 * x36 - qd2 * x16;
+            let cm34 = -cm43;
+            let x105 = qd5 * c5;
+            let x106 = qd1 * x43;
+            let x107 = qd2 * x5;
+            let x108 = x105 + x107 - x106;
+            let x109 = x106 - x107;
+            let cm35 = k41 * (x109 - (x105 + x108));
+            let cm41 = -k24 * (x82 - x83);
+            let cm42 = -k24 * (x95 + x97 + x96);
+            let cm44 = k9 * (qd5 * x12);
+            let x110 = qd5 * s5;
+            let x111 = k1 * x110 - k38 * (qd6 * s5) + k35 * (qd4 * x12) + qd2 * x70
+                - qd1 * x68;
+            let x112 = qd1 * x52 - qd2 * x55;
+            let cm45 = k24 * (k1 * x110 + x112 + x111);
+            let x113 = qd1 * x53 - qd2 * x2;
+            let cm46 = -k40 * (x110 - x113);
+            let cm51 = k24 * (x86 - x87);
+            let cm52 = k24 * (x100 + x102 + x101);
+            let cm53 = k41 * (x108 - (x105 + x109));
+            let cm54 = k24 * (k1 * x110 - x112 - x111);
+            let x114 = qd4 * s5 + qd2 * x4 + qd1 * x9;
+            let cm56 = k40 * x114;
+            let cm62 = k40 * (x103 - x104);
+            let cm64 = -k40 * (x110 + x113);
+            let cm65 = -k40 * x114;
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                6,
+            >::from_row_slice(
+                &[
+                    cm11.get(),
+                    cm12.get(),
+                    cm13.get(),
+                    cm14.get(),
+                    cm15.get(),
+                    cm16.get(),
+                    cm21.get(),
+                    cm22.get(),
+                    cm23.get(),
+                    cm24.get(),
+                    cm25.get(),
+                    cm26.get(),
+                    cm31.get(),
+                    cm32.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    cm34.get(),
+                    cm35.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    cm41.get(),
+                    cm42.get(),
+                    cm43.get(),
+                    cm44.get(),
+                    cm45.get(),
+                    cm46.get(),
+                    cm51.get(),
+                    cm52.get(),
+                    cm53.get(),
+                    cm54.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    cm56.get(),
+                    cm16.get(),
+                    cm62.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    cm64.get(),
+                    cm65.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-            6,
-        >::from_row_slice(
-            &[
-                cm11.get(),
-                cm12.get(),
-                cm13.get(),
-                cm14.get(),
-                cm15.get(),
-                cm16.get(),
-                cm21.get(),
-                cm22.get(),
-                cm23.get(),
-                cm24.get(),
-                cm25.get(),
-                cm26.get(),
-                cm31.get(),
-                cm32.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                cm34.get(),
-                cm35.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                cm41.get(),
-                cm42.get(),
-                cm43.get(),
-                cm44.get(),
-                cm45.get(),
-                cm46.get(),
-                cm51.get(),
-                cm52.get(),
-                cm53.get(),
-                cm54.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                cm56.get(),
-                cm16.get(),
-                cm62.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                cm64.get(),
-                cm65.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-            ],
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
         )
     }
     /// Straight-line code: 7 additions, 18 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
@@ -979,16 +1047,17 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
-        let k1: Value<Real> = Value::constant(63.47070000000001);
-        let k2: Value<Real> = Value::constant(269.76626910000005);
-        let k3: Value<Real> = Value::constant(2.9259305999999996);
-        let k4: Value<Real> = Value::constant(7.7933583);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let q4: Value<Real, F> = Value(q[3]);
+        let q5: Value<Real, F> = Value(q[4]);
+        let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
+        let k1: Value<Real, F> = Value::constant(63.47070000000001);
+        let k2: Value<Real, F> = Value::constant(269.76626910000005);
+        let k3: Value<Real, F> = Value::constant(2.9259305999999996);
+        let k4: Value<Real, F> = Value::constant(7.7933583);
         let x1 = q4 - k0;
         let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([q2, q5, x1]);
         let x2 = s2 * c4o;
@@ -1019,132 +1088,152 @@ impl ::dh_model::Robot<6> for Stanford {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         qdd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let qdd1 = Value(qdd[0]);
-        let qdd2 = Value(qdd[1]);
-        let qdd3 = Value(qdd[2]);
-        let qdd4 = Value(qdd[3]);
-        let qdd5 = Value(qdd[4]);
-        let qdd6 = Value(qdd[5]);
-        let k0: Value<Real> = Value::constant(0.154);
-        let k1: Value<Real> = Value::constant(2.0);
-        let k2: Value<Real> = Value::constant(9.81);
-        let k3: Value<Real> = Value::constant(0.0203);
-        let k4: Value<Real> = Value::constant(0.0003);
-        let k5: Value<Real> = Value::constant(1.24501283);
-        let k6: Value<Real> = Value::constant(0.00106974);
-        let k7: Value<Real> = Value::constant(1.2476128300000002);
-        let k8: Value<Real> = Value::constant(0.79443);
-        let k9: Value<Real> = Value::constant(0.0026000000000001577);
-        let k10: Value<Real> = Value::constant(0.29825999999999997);
-        let k11: Value<Real> = Value::constant(0.005365440000000001);
-        let k12: Value<Real> = Value::constant(0.20597355999999994);
-        let k13: Value<Real> = Value::constant(0.13134099999999999);
-        let k14: Value<Real> = Value::constant(27.49911);
-        let k15: Value<Real> = Value::constant(6.470000000000001);
-        let k16: Value<Real> = Value::constant(179.18432936999997);
-        let k17: Value<Real> = Value::constant(0.558231933);
-        let k18: Value<Real> = Value::constant(179.16832937);
-        let k19: Value<Real> = Value::constant(4.5265332224999995);
-        let k20: Value<Real> = Value::constant(0.007333777699992643);
-        let k21: Value<Real> = Value::constant(0.008666222299989517);
-        let k22: Value<Real> = Value::constant(179.1756631477);
-        let k23: Value<Real> = Value::constant(179.1769955923);
-        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
-            q2,
-            q4,
-            q5,
-            q6,
-        ]);
-        let x1 = qd1 * s2;
-        let x2 = qd1 * c2;
-        let x3 = qdd1 * s2;
-        let x4 = qdd1 * c2;
-        let x5 = qd2 * x2;
-        let x6 = qd2 * x1;
-        let x7 = x3 + x5;
-        let x8 = x4 - x6;
-        let x9 = x1 * x1;
-        let x10 = x2 * x2;
-        let x11 = qd2 * qd2;
-        let x12 = x1 * x2;
-        let x13 = qdd2 - x12;
-        let x14 = x11 + x9;
-        let x15 = x5 + x7;
-        let x16 = x9 + x10;
-        let x17 = k0 * (qd1 * qd1) - k1 * (qd3 * x1) - q3 * x15;
-        let x18 = k2 * s2 - k1 * (qd2 * qd3) + k0 * x4 - q3 * x13;
-        let x19 = qdd3 + k2 * c2 - k0 * x3 - q3 * x14;
-        let x20 = k3 * x16 - x17;
-        let x21 = k3 * x4 - x18;
-        let x22 = k3 * x3 + x19;
-        let x23 = qd2 * c4 + s4 * x1;
-        let x24 = c4 * x1 - qd2 * s4;
-        let x25 = c4 * x20 - s4 * x21;
-        let x26 = qd4 + x2;
-        let x27 = qdd2 * c4 + s4 * x7 + qd4 * x24;
-        let x28 = c4 * x7 - qdd2 * s4 - qd4 * x23;
-        let x29 = qdd4 + x8;
-        let x30 = x26 * x26;
-        let x31 = x29 - x23 * x24;
-        let x32 = x26 * x24 + x27;
-        let x33 = s5 * x26 + c5 * x23;
-        let x34 = c5 * x26 - s5 * x23;
-        let x35 = qd5 - x24;
-        let x36 = s5 * x29 + qd5 * x34 + c5 * x27;
-        let x37 = c5 * x29 - qd5 * x33 - s5 * x27;
-        let x38 = qdd5 - x28;
-        let x39 = x35 * x35;
-        let x40 = x33 * x34;
-        let x41 = x35 * x33;
-        let x42 = x35 * x34;
-        let x43 = x38 - x40;
-        let x44 = x39 + x33 * x33;
-        let x45 = qd6 + x34;
-        let x46 = qdd6 + x37;
-        let x47 = x45 * (c6 * x33 - s6 * x35);
-        let x48 = x45 * (c6 * x35 + s6 * x33);
-        let tau6 = k4 * x46;
-        let x49 = k5 * x42 - k6 * (x34 * x34 - x39) + k7 * x36
-            + k8 * (c4 * x21 + s4 * x20) - k4 * (c6 * x48 - s6 * x47);
-        let x50 = k9 * x41 - k6 * x43 + k4 * x46;
-        let x51 = k7 * x40 - k5 * x38 + k6 * (x41 + x37) - k4 * (s6 * x48 + c6 * x47)
-            + k8 * (s5 * x22 + c5 * x25);
-        let tau5 = -x51;
-        let x52 = k10 * x31 - k8 * (c5 * x43 - s5 * x44);
-        let x53 = k10 * (x30 + x23 * x23) - k8 * (x42 + x36);
-        let x54 = k10 * x32 + k8 * (c5 * x44 + s5 * x43);
-        let x55 = k10 * x22 - k11 * (x24 * x24 - x30) - k12 * x32 + s5 * x50 - c5 * x49;
-        let x56 = k11 * x31 + x51;
-        let tau4 = k12 * x31 + k11 * (x26 * x23 + x28) + k10 * x25 + c5 * x50 + s5 * x49;
-        let x57 = c4 * x53 + s4 * x52;
-        let x58 = k13 * x4 - k14 * x13 - k15 * x18 - x57;
-        let tau3 = k13 * x3 + k14 * x14 + k15 * x19 - x54;
-        let tau2 = k16 * qdd2 - k17 * x4 - k18 * x12 + k14 * x18 - c4 * x55 - s4 * x56
-            + q3 * x58;
-        let tau1 = k19 * qdd1
-            - c2 * (k20 * x6 + k17 * x13 - k21 * x8 + k13 * x18 - tau4 + k3 * x57)
-            - k0 * (s2 * tau3 + c2 * x58)
-            + s2
-                * (k22 * x5 + k23 * x7 - k17 * (x10 - x11) + k13 * x19 + k14 * x17
-                    - k3 * x54 + c4 * x56 - s4 * x55
-                    - q3 * (k14 * x15 - k13 * x16 + k15 * x17 + s4 * x53 - c4 * x52));
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let k0: Value<Real, F> = Value::constant(0.154);
+            let k1: Value<Real, F> = Value::constant(2.0);
+            let k2: Value<Real, F> = Value::constant(9.81);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.0003);
+            let k5: Value<Real, F> = Value::constant(1.24501283);
+            let k6: Value<Real, F> = Value::constant(0.00106974);
+            let k7: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k8: Value<Real, F> = Value::constant(0.79443);
+            let k9: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k10: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k11: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k12: Value<Real, F> = Value::constant(0.20597355999999994);
+            let k13: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k14: Value<Real, F> = Value::constant(27.49911);
+            let k15: Value<Real, F> = Value::constant(6.470000000000001);
+            let k16: Value<Real, F> = Value::constant(179.18432936999997);
+            let k17: Value<Real, F> = Value::constant(0.558231933);
+            let k18: Value<Real, F> = Value::constant(179.16832937);
+            let k19: Value<Real, F> = Value::constant(4.5265332224999995);
+            let k20: Value<Real, F> = Value::constant(0.007333777699992643);
+            let k21: Value<Real, F> = Value::constant(0.008666222299989517);
+            let k22: Value<Real, F> = Value::constant(179.1756631477);
+            let k23: Value<Real, F> = Value::constant(179.1769955923);
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+                q2,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = qdd1 * s2;
+            let x4 = qdd1 * c2;
+            let x5 = qd2 * x2;
+            let x6 = qd2 * x1;
+            let x7 = x3 + x5;
+            let x8 = x4 - x6;
+            let x9 = x1 * x1;
+            let x10 = x2 * x2;
+            let x11 = qd2 * qd2;
+            let x12 = x1 * x2;
+            let x13 = qdd2 - x12;
+            let x14 = x11 + x9;
+            let x15 = x5 + x7;
+            let x16 = x9 + x10;
+            let x17 = k0 * (qd1 * qd1) - k1 * (qd3 * x1) - q3 * x15;
+            let x18 = k2 * s2 - k1 * (qd2 * qd3) + k0 * x4 - q3 * x13;
+            let x19 = qdd3 + k2 * c2 - k0 * x3 - q3 * x14;
+            let x20 = k3 * x16 - x17;
+            let x21 = k3 * x4 - x18;
+            let x22 = k3 * x3 + x19;
+            let x23 = qd2 * c4 + s4 * x1;
+            let x24 = c4 * x1 - qd2 * s4;
+            let x25 = c4 * x20 - s4 * x21;
+            let x26 = qd4 + x2;
+            let x27 = qdd2 * c4 + s4 * x7 + qd4 * x24;
+            let x28 = c4 * x7 - qdd2 * s4 - qd4 * x23;
+            let x29 = qdd4 + x8;
+            let x30 = x26 * x26;
+            let x31 = x29 - x23 * x24;
+            let x32 = x26 * x24 + x27;
+            let x33 = s5 * x26 + c5 * x23;
+            let x34 = c5 * x26 - s5 * x23;
+            let x35 = qd5 - x24;
+            let x36 = s5 * x29 + qd5 * x34 + c5 * x27;
+            let x37 = c5 * x29 - qd5 * x33 - s5 * x27;
+            let x38 = qdd5 - x28;
+            let x39 = x35 * x35;
+            let x40 = x33 * x34;
+            let x41 = x35 * x33;
+            let x42 = x35 * x34;
+            let x43 = x38 - x40;
+            let x44 = x39 + x33 * x33;
+            let x45 = qd6 + x34;
+            let x46 = qdd6 + x37;
+            let x47 = x45 * (c6 * x33 - s6 * x35);
+            let x48 = x45 * (c6 * x35 + s6 * x33);
+            let tau6 = k4 * x46;
+            let x49 = k5 * x42 - k6 * (x34 * x34 - x39) + k7 * x36
+                + k8 * (c4 * x21 + s4 * x20) - k4 * (c6 * x48 - s6 * x47);
+            let x50 = k9 * x41 - k6 * x43 + k4 * x46;
+            let x51 = k7 * x40 - k5 * x38 + k6 * (x41 + x37) - k4 * (s6 * x48 + c6 * x47)
+                + k8 * (s5 * x22 + c5 * x25);
+            let tau5 = -x51;
+            let x52 = k10 * x31 - k8 * (c5 * x43 - s5 * x44);
+            let x53 = k10 * (x30 + x23 * x23) - k8 * (x42 + x36);
+            let x54 = k10 * x32 + k8 * (c5 * x44 + s5 * x43);
+            let x55 = k10 * x22 - k11 * (x24 * x24 - x30) - k12 * x32 + s5 * x50
+                - c5 * x49;
+            let x56 = k11 * x31 + x51;
+            let tau4 = k12 * x31 + k11 * (x26 * x23 + x28) + k10 * x25 + c5 * x50
+                + s5 * x49;
+            let x57 = c4 * x53 + s4 * x52;
+            let x58 = k13 * x4 - k14 * x13 - k15 * x18 - x57;
+            let tau3 = k13 * x3 + k14 * x14 + k15 * x19 - x54;
+            let tau2 = k16 * qdd2 - k17 * x4 - k18 * x12 + k14 * x18 - c4 * x55
+                - s4 * x56 + q3 * x58;
+            let tau1 = k19 * qdd1
+                - c2 * (k20 * x6 + k17 * x13 - k21 * x8 + k13 * x18 - tau4 + k3 * x57)
+                - k0 * (s2 * tau3 + c2 * x58)
+                + s2
+                    * (k22 * x5 + k23 * x7 - k17 * (x10 - x11) + k13 * x19 + k14 * x17
+                        - k3 * x54 + c4 * x56 - s4 * x55
+                        - q3
+                            * (k14 * x15 - k13 * x16 + k15 * x17 + s4 * x53 - c4 * x52));
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-        >::from_column_slice(
-            &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
         )
     }
     /// Straight-line code: 223 additions, 306 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
@@ -1155,230 +1244,257 @@ impl ::dh_model::Robot<6> for Stanford {
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
         tau: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let tau1 = Value(tau[0]);
-        let tau2 = Value(tau[1]);
-        let tau3 = Value(tau[2]);
-        let tau4 = Value(tau[3]);
-        let tau5 = Value(tau[4]);
-        let tau6 = Value(tau[5]);
-        let k0: Value<Real> = Value::constant(0.00106974);
-        let k1: Value<Real> = Value::constant(0.005365440000000001);
-        let k2: Value<Real> = Value::constant(0.6236564150000001);
-        let k3: Value<Real> = Value::constant(0.829929975);
-        let k4: Value<Real> = Value::constant(0.29825999999999997);
-        let k5: Value<Real> = Value::constant(0.79443);
-        let k6: Value<Real> = Value::constant(1.2473128300000003);
-        let k7: Value<Real> = Value::constant(0.31182820750000007);
-        let k8: Value<Real> = Value::constant(0.20754142750000004);
-        let k9: Value<Real> = Value::constant(0.00213948);
-        let k10: Value<Real> = Value::constant(1.0374714025);
-        let k11: Value<Real> = Value::constant(0.0406);
-        let k12: Value<Real> = Value::constant(0.13134099999999999);
-        let k13: Value<Real> = Value::constant(27.49911);
-        let k14: Value<Real> = Value::constant(180.20380077249996);
-        let k15: Value<Real> = Value::constant(179.16899559229998);
-        let k16: Value<Real> = Value::constant(6.470000000000001);
-        let k17: Value<Real> = Value::constant(2.0);
-        let k18: Value<Real> = Value::constant(0.008666222299989517);
-        let k19: Value<Real> = Value::constant(0.008000000000000007);
-        let k20: Value<Real> = Value::constant(0.5);
-        let k21: Value<Real> = Value::constant(0.308);
-        let k22: Value<Real> = Value::constant(4.639522714499999);
-        let k23: Value<Real> = Value::constant(9.81);
-        let k24: Value<Real> = Value::constant(0.154);
-        let k25: Value<Real> = Value::constant(0.0203);
-        let k26: Value<Real> = Value::constant(1.24501283);
-        let k27: Value<Real> = Value::constant(1.2476128300000002);
-        let k28: Value<Real> = Value::constant(0.0003);
-        let k29: Value<Real> = Value::constant(0.0026000000000001577);
-        let k30: Value<Real> = Value::constant(0.20597355999999994);
-        let k31: Value<Real> = Value::constant(0.01599999999998216);
-        let k32: Value<Real> = Value::constant(0.558231933);
-        let k33: Value<Real> = Value::constant(358.35265874);
-        let k34: Value<Real> = Value::constant(54.99822);
-        let k35: Value<Real> = Value::constant(0.016126928999999998);
-        let k36: Value<Real> = Value::constant(0.99638);
-        let k37: Value<Real> = Value::constant(0.12234221999999999);
-        let k38: Value<Real> = Value::constant(0.018);
-        let k39: Value<Real> = Value::constant(179.16832937);
-        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
-            q2,
-            q4,
-            q5,
-            q6,
-        ]);
-        let x1 = c4 * s5;
-        let x2 = s4 * s5;
-        let x3 = c5 * s4;
-        let x4 = c5 * c5 - s5 * s5;
-        let x5 = c5 * s5;
-        let x6 = k0 * c5 + k1;
-        let x7 = k2 * x4 - k3;
-        let x8 = k4 * c4 + k5 * x2;
-        let x9 = k4 * s4 - k5 * x1;
-        let x10 = k6 * (c4 * x5) - s4 * x6;
-        let x11 = k6 * (s4 * x5) + c4 * x6 + q3 * x8;
-        let x12 = c4 * c4 - s4 * s4;
-        let x13 = c4 * s4;
-        let x14 = k7 * x4 - k8;
-        let x15 = k9 * (s5 * x13) + x12 * x14;
-        let x16 = k7 * x4 + k10 - k11 * x9 - x15;
-        let x17 = x9 - k12;
-        let x18 = k5 * c5 - k13;
-        let x19 = k7 * x4 + k14 + x15;
-        let x20 = x16 + k15 + x19;
-        let x21 = x16 + k15 - x19;
-        let x22 = q3 * x18;
-        let x23 = q3 * q3;
-        let x24 = k16 * x23 + k17 * x22;
-        let x25 = k16 * x23 - k18 + x7 + k11 * x9 + k17 * x22 - x24;
-        let x26 = x24 + k19 + k20 * (x20 + x21);
-        let pivot1 = k21 * x9 + k22 + k17 * ((c2 * s2) * x11)
-            - k20 * (x25 - x26 + (c2 * c2 - s2 * s2) * (x25 + x26));
-        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            tau: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let tau3: Value<Real, F> = Value(tau[2]);
+            let tau4: Value<Real, F> = Value(tau[3]);
+            let tau5: Value<Real, F> = Value(tau[4]);
+            let tau6: Value<Real, F> = Value(tau[5]);
+            let k0: Value<Real, F> = Value::constant(0.00106974);
+            let k1: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k2: Value<Real, F> = Value::constant(0.6236564150000001);
+            let k3: Value<Real, F> = Value::constant(0.829929975);
+            let k4: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k5: Value<Real, F> = Value::constant(0.79443);
+            let k6: Value<Real, F> = Value::constant(1.2473128300000003);
+            let k7: Value<Real, F> = Value::constant(0.31182820750000007);
+            let k8: Value<Real, F> = Value::constant(0.20754142750000004);
+            let k9: Value<Real, F> = Value::constant(0.00213948);
+            let k10: Value<Real, F> = Value::constant(1.0374714025);
+            let k11: Value<Real, F> = Value::constant(0.0406);
+            let k12: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k13: Value<Real, F> = Value::constant(27.49911);
+            let k14: Value<Real, F> = Value::constant(180.20380077249996);
+            let k15: Value<Real, F> = Value::constant(179.16899559229998);
+            let k16: Value<Real, F> = Value::constant(6.470000000000001);
+            let k17: Value<Real, F> = Value::constant(2.0);
+            let k18: Value<Real, F> = Value::constant(0.008666222299989517);
+            let k19: Value<Real, F> = Value::constant(0.008000000000000007);
+            let k20: Value<Real, F> = Value::constant(0.5);
+            let k21: Value<Real, F> = Value::constant(0.308);
+            let k22: Value<Real, F> = Value::constant(4.639522714499999);
+            let k23: Value<Real, F> = Value::constant(9.81);
+            let k24: Value<Real, F> = Value::constant(0.154);
+            let k25: Value<Real, F> = Value::constant(0.0203);
+            let k26: Value<Real, F> = Value::constant(1.24501283);
+            let k27: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k28: Value<Real, F> = Value::constant(0.0003);
+            let k29: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k30: Value<Real, F> = Value::constant(0.20597355999999994);
+            let k31: Value<Real, F> = Value::constant(0.01599999999998216);
+            let k32: Value<Real, F> = Value::constant(0.558231933);
+            let k33: Value<Real, F> = Value::constant(358.35265874);
+            let k34: Value<Real, F> = Value::constant(54.99822);
+            let k35: Value<Real, F> = Value::constant(0.016126928999999998);
+            let k36: Value<Real, F> = Value::constant(0.99638);
+            let k37: Value<Real, F> = Value::constant(0.12234221999999999);
+            let k38: Value<Real, F> = Value::constant(0.018);
+            let k39: Value<Real, F> = Value::constant(179.16832937);
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+                q2,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = c4 * s5;
+            let x2 = s4 * s5;
+            let x3 = c5 * s4;
+            let x4 = c5 * c5 - s5 * s5;
+            let x5 = c5 * s5;
+            let x6 = k0 * c5 + k1;
+            let x7 = k2 * x4 - k3;
+            let x8 = k4 * c4 + k5 * x2;
+            let x9 = k4 * s4 - k5 * x1;
+            let x10 = k6 * (c4 * x5) - s4 * x6;
+            let x11 = k6 * (s4 * x5) + c4 * x6 + q3 * x8;
+            let x12 = c4 * c4 - s4 * s4;
+            let x13 = c4 * s4;
+            let x14 = k7 * x4 - k8;
+            let x15 = k9 * (s5 * x13) + x12 * x14;
+            let x16 = k7 * x4 + k10 - k11 * x9 - x15;
+            let x17 = x9 - k12;
+            let x18 = k5 * c5 - k13;
+            let x19 = k7 * x4 + k14 + x15;
+            let x20 = x16 + k15 + x19;
+            let x21 = x16 + k15 - x19;
+            let x22 = q3 * x18;
+            let x23 = q3 * q3;
+            let x24 = k16 * x23 + k17 * x22;
+            let x25 = k16 * x23 - k18 + x7 + k11 * x9 + k17 * x22 - x24;
+            let x26 = x24 + k19 + k20 * (x20 + x21);
+            let pivot1 = k21 * x9 + k22 + k17 * ((c2 * s2) * x11)
+                - k20 * (x25 - x26 + (c2 * c2 - s2 * s2) * (x25 + x26));
+            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x27 = qd1 * s2;
+            let x28 = qd1 * c2;
+            let x29 = qd2 * x28;
+            let x30 = qd2 * x27;
+            let x31 = x27 * x27;
+            let x32 = x28 * x28;
+            let x33 = qd2 * qd2;
+            let x34 = x27 * x28;
+            let x35 = x33 + x31;
+            let x36 = x31 + x32;
+            let x37 = qd2 * c4 + s4 * x27;
+            let x38 = c4 * x27 - qd2 * s4;
+            let x39 = qd4 + x28;
+            let x40 = x39 * x39;
+            let x41 = s5 * x39 + c5 * x37;
+            let x42 = c5 * x39 - s5 * x37;
+            let x43 = qd5 - x38;
+            let x44 = x43 * x43;
+            let x45 = x41 * x42;
+            let x46 = x43 * x41;
+            let x47 = x43 * x42;
+            let x48 = x44 + x41 * x41;
+            let x49 = qd6 + x42;
+            let x50 = x49 * (c6 * x41 - s6 * x43);
+            let x51 = x49 * (c6 * x43 + s6 * x41);
+            let x52 = k23 * c2 - q3 * x35;
+            let x53 = k24 * (qd1 * qd1) - k17 * (qd3 * x27 + q3 * x29);
+            let x54 = k23 * s2 - k17 * (qd2 * qd3) + q3 * x34;
+            let x55 = k25 * x36 - x53;
+            let x56 = s4 * x54 + c4 * x55;
+            let x57 = s4 * x29 + qd4 * x38;
+            let x58 = qd4 * x37 - c4 * x29;
+            let x59 = x30 + x37 * x38;
+            let x60 = x39 * x38 + x57;
+            let x61 = qd5 * x42 - s5 * x30 + c5 * x57;
+            let x62 = c5 * x30 + qd5 * x41 + s5 * x57;
+            let x63 = x45 - x58;
+            let x64 = k26 * x47 - k0 * (x42 * x42 - x44) + k27 * x61
+                - k5 * (c4 * x54 - s4 * x55) - k28 * (c6 * x51 - s6 * x50);
+            let x65 = k29 * x46 + k0 * x63 - k28 * x62;
+            let x66 = k27 * x45 - k26 * x58 + k0 * (x46 - x62)
+                - k28 * (s6 * x51 + c6 * x50) + k5 * (s5 * x52 + c5 * x56);
+            let x67 = k4 * x59 - k5 * (s5 * x48 + c5 * x63);
+            let x68 = k4 * (x40 + x37 * x37) - k5 * (x47 + x61);
+            let x69 = k4 * x60 + k5 * (c5 * x48 - s5 * x63);
+            let x70 = k1 * (x38 * x38 - x40) - k4 * x52 + k30 * x60 - s5 * x65
+                + c5 * x64;
+            let x71 = k1 * x59 - x66;
+            let x72 = k1 * (x39 * x37 - x58) - k30 * x59 + k4 * x56 + c5 * x65
+                + s5 * x64;
+            let x73 = s4 * x67 - c4 * x68;
+            let x74 = k13 * x34 - k16 * x54 + x73;
+            let x75 = k13 * x35 + k16 * x52 - x69;
+            let x76 = tau1 + k24 * (s2 * x75 + c2 * x74)
+                + c2 * (k31 * x30 - k32 * x34 + k12 * x54 - x72 - k25 * x73)
+                - s2
+                    * (k33 * x29 - k32 * (x32 - x33) + k12 * x52 + k13 * x53 - k25 * x69
+                        + s4 * x70 - c4 * x71
+                        - q3
+                            * (k34 * x29 - k12 * x36 + k16 * x53 + c4 * x67 + s4 * x68));
+            let x77 = (c2 * (k35 * c5 - k32 + x10 - q3 * x17)
+                - k24 * (c2 * (k16 * q3 + x18) - s2 * x8)
+                - s2 * (k25 * x8 + k0 * (s5 * x12) - k17 * (x13 * x14))) / pivot1;
+            let x78 = (-k36 * s2 - s2 * x17) / pivot1;
+            let x79 = (k24 * (c2 * x9) + s2 * x11 - c2 * (x7 + k25 * x9)) / pivot1;
+            let x80 = (-k37 * (c2 * x3 - s2 * s5) - c2 * (k0 * c5 - k35 * x3)
+                - s2 * (k26 * c4 + k35 * s5 - k0 * x2 + k5 * (q3 * (c4 * c5)))) / pivot1;
+            let x81 = (k28 * (c2 * c5 - s2 * x2)) / pivot1;
+            let x82 = pivot1 * x77;
+            let pivot2 = x24 + k38 + k20 * (x20 - x21) - x77 * x82;
+            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x83 = (-x8 - x78 * x82) / pivot2;
+            let x84 = (x10 - q3 * x9 - x79 * x82) / pivot2;
+            let x85 = (k26 * s4 + k0 * x1 + k5 * (q3 * x3) - x80 * x82) / pivot2;
+            let x86 = (-k28 * x1 - x81 * x82) / pivot2;
+            let x87 = pivot1 * x78;
+            let x88 = pivot2 * x83;
+            let x89 = x78 * x87 - k16 + x83 * x88;
+            let pivot3 = -x89;
+            if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x90 = (-x79 * x87 - x84 * x88) / pivot3;
+            let x91 = (-k5 * s5 - x80 * x87 - x85 * x88) / pivot3;
+            let x92 = (-x81 * x87 - x86 * x88) / pivot3;
+            let x93 = pivot1 * x79;
+            let x94 = pivot2 * x84;
+            let x95 = x89 * x90;
+            let x96 = x7 + x79 * x93 + x84 * x94 - x90 * x95;
+            let pivot4 = -x96;
+            if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x97 = (-k0 * c5 - x80 * x93 - x85 * x94 + x91 * x95) / pivot4;
+            let x98 = (k28 * c5 - x81 * x93 - x86 * x94 + x92 * x95) / pivot4;
+            let x99 = pivot1 * x80;
+            let x100 = pivot2 * x85;
+            let x101 = x89 * x91;
+            let x102 = x96 * x97;
+            let x103 = x80 * x99 - k26 + x85 * x100 - x91 * x101 - x97 * x102;
+            let pivot5 = -x103;
+            if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x104 = (-x81 * x99 - x86 * x100 + x92 * x101 + x98 * x102) / pivot5;
+            let pivot6 = -x81 * (pivot1 * x81) + k28 - x86 * (pivot2 * x86)
+                + x92 * (x89 * x92) + x98 * (x96 * x98) + x104 * (x103 * x104);
+            if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x105 = tau2 + k39 * x34 - k13 * x54 - c4 * x70 - s4 * x71 - q3 * x74
+                - x76 * x77;
+            let x106 = tau3 - x75 - x76 * x78 - x105 * x83;
+            let x107 = tau4 - x72 - x76 * x79 - x105 * x84 - x106 * x90;
+            let x108 = tau5 + x66 - x76 * x80 - x105 * x85 - x106 * x91 - x107 * x97;
+            let qdd6 = (tau6 + k28 * x62 - x76 * x81 - x105 * x86 - x106 * x92
+                - x107 * x98 - x108 * x104) / pivot6;
+            let qdd5 = x108 / pivot5 - x104 * qdd6;
+            let qdd4 = x107 / pivot4 - x98 * qdd6 - x97 * qdd5;
+            let qdd3 = x106 / pivot3 - x92 * qdd6 - x91 * qdd5 - x90 * qdd4;
+            let qdd2 = x105 / pivot2 - x86 * qdd6 - x85 * qdd5 - x84 * qdd4 - x83 * qdd3;
+            let qdd1 = x76 / pivot1 - x81 * qdd6 - x80 * qdd5 - x79 * qdd4 - x78 * qdd3
+                - x77 * qdd2;
+            ::core::option::Option::Some(
+                ::dh_model::nalgebra::SVector::<
+                    Real,
+                    6,
+                >::from_column_slice(
+                    &[
+                        qdd1.get(),
+                        qdd2.get(),
+                        qdd3.get(),
+                        qdd4.get(),
+                        qdd5.get(),
+                        qdd6.get(),
+                    ],
+                ),
+            )
         }
-        let x27 = qd1 * s2;
-        let x28 = qd1 * c2;
-        let x29 = qd2 * x28;
-        let x30 = qd2 * x27;
-        let x31 = x27 * x27;
-        let x32 = x28 * x28;
-        let x33 = qd2 * qd2;
-        let x34 = x27 * x28;
-        let x35 = x33 + x31;
-        let x36 = x31 + x32;
-        let x37 = qd2 * c4 + s4 * x27;
-        let x38 = c4 * x27 - qd2 * s4;
-        let x39 = qd4 + x28;
-        let x40 = x39 * x39;
-        let x41 = s5 * x39 + c5 * x37;
-        let x42 = c5 * x39 - s5 * x37;
-        let x43 = qd5 - x38;
-        let x44 = x43 * x43;
-        let x45 = x41 * x42;
-        let x46 = x43 * x41;
-        let x47 = x43 * x42;
-        let x48 = x44 + x41 * x41;
-        let x49 = qd6 + x42;
-        let x50 = x49 * (c6 * x41 - s6 * x43);
-        let x51 = x49 * (c6 * x43 + s6 * x41);
-        let x52 = k23 * c2 - q3 * x35;
-        let x53 = k24 * (qd1 * qd1) - k17 * (qd3 * x27 + q3 * x29);
-        let x54 = k23 * s2 - k17 * (qd2 * qd3) + q3 * x34;
-        let x55 = k25 * x36 - x53;
-        let x56 = s4 * x54 + c4 * x55;
-        let x57 = s4 * x29 + qd4 * x38;
-        let x58 = qd4 * x37 - c4 * x29;
-        let x59 = x30 + x37 * x38;
-        let x60 = x39 * x38 + x57;
-        let x61 = qd5 * x42 - s5 * x30 + c5 * x57;
-        let x62 = c5 * x30 + qd5 * x41 + s5 * x57;
-        let x63 = x45 - x58;
-        let x64 = k26 * x47 - k0 * (x42 * x42 - x44) + k27 * x61
-            - k5 * (c4 * x54 - s4 * x55) - k28 * (c6 * x51 - s6 * x50);
-        let x65 = k29 * x46 + k0 * x63 - k28 * x62;
-        let x66 = k27 * x45 - k26 * x58 + k0 * (x46 - x62) - k28 * (s6 * x51 + c6 * x50)
-            + k5 * (s5 * x52 + c5 * x56);
-        let x67 = k4 * x59 - k5 * (s5 * x48 + c5 * x63);
-        let x68 = k4 * (x40 + x37 * x37) - k5 * (x47 + x61);
-        let x69 = k4 * x60 + k5 * (c5 * x48 - s5 * x63);
-        let x70 = k1 * (x38 * x38 - x40) - k4 * x52 + k30 * x60 - s5 * x65 + c5 * x64;
-        let x71 = k1 * x59 - x66;
-        let x72 = k1 * (x39 * x37 - x58) - k30 * x59 + k4 * x56 + c5 * x65 + s5 * x64;
-        let x73 = s4 * x67 - c4 * x68;
-        let x74 = k13 * x34 - k16 * x54 + x73;
-        let x75 = k13 * x35 + k16 * x52 - x69;
-        let x76 = tau1 + k24 * (s2 * x75 + c2 * x74)
-            + c2 * (k31 * x30 - k32 * x34 + k12 * x54 - x72 - k25 * x73)
-            - s2
-                * (k33 * x29 - k32 * (x32 - x33) + k12 * x52 + k13 * x53 - k25 * x69
-                    + s4 * x70 - c4 * x71
-                    - q3 * (k34 * x29 - k12 * x36 + k16 * x53 + c4 * x67 + s4 * x68));
-        let x77 = (c2 * (k35 * c5 - k32 + x10 - q3 * x17)
-            - k24 * (c2 * (k16 * q3 + x18) - s2 * x8)
-            - s2 * (k25 * x8 + k0 * (s5 * x12) - k17 * (x13 * x14))) / pivot1;
-        let x78 = (-k36 * s2 - s2 * x17) / pivot1;
-        let x79 = (k24 * (c2 * x9) + s2 * x11 - c2 * (x7 + k25 * x9)) / pivot1;
-        let x80 = (-k37 * (c2 * x3 - s2 * s5) - c2 * (k0 * c5 - k35 * x3)
-            - s2 * (k26 * c4 + k35 * s5 - k0 * x2 + k5 * (q3 * (c4 * c5)))) / pivot1;
-        let x81 = (k28 * (c2 * c5 - s2 * x2)) / pivot1;
-        let x82 = pivot1 * x77;
-        let pivot2 = x24 + k38 + k20 * (x20 - x21) - x77 * x82;
-        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x83 = (-x8 - x78 * x82) / pivot2;
-        let x84 = (x10 - q3 * x9 - x79 * x82) / pivot2;
-        let x85 = (k26 * s4 + k0 * x1 + k5 * (q3 * x3) - x80 * x82) / pivot2;
-        let x86 = (-k28 * x1 - x81 * x82) / pivot2;
-        let x87 = pivot1 * x78;
-        let x88 = pivot2 * x83;
-        let x89 = x78 * x87 - k16 + x83 * x88;
-        let pivot3 = -x89;
-        if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x90 = (-x79 * x87 - x84 * x88) / pivot3;
-        let x91 = (-k5 * s5 - x80 * x87 - x85 * x88) / pivot3;
-        let x92 = (-x81 * x87 - x86 * x88) / pivot3;
-        let x93 = pivot1 * x79;
-        let x94 = pivot2 * x84;
-        let x95 = x89 * x90;
-        let x96 = x7 + x79 * x93 + x84 * x94 - x90 * x95;
-        let pivot4 = -x96;
-        if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x97 = (-k0 * c5 - x80 * x93 - x85 * x94 + x91 * x95) / pivot4;
-        let x98 = (k28 * c5 - x81 * x93 - x86 * x94 + x92 * x95) / pivot4;
-        let x99 = pivot1 * x80;
-        let x100 = pivot2 * x85;
-        let x101 = x89 * x91;
-        let x102 = x96 * x97;
-        let x103 = x80 * x99 - k26 + x85 * x100 - x91 * x101 - x97 * x102;
-        let pivot5 = -x103;
-        if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x104 = (-x81 * x99 - x86 * x100 + x92 * x101 + x98 * x102) / pivot5;
-        let pivot6 = -x81 * (pivot1 * x81) + k28 - x86 * (pivot2 * x86)
-            + x92 * (x89 * x92) + x98 * (x96 * x98) + x104 * (x103 * x104);
-        if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let x105 = tau2 + k39 * x34 - k13 * x54 - c4 * x70 - s4 * x71 - q3 * x74
-            - x76 * x77;
-        let x106 = tau3 - x75 - x76 * x78 - x105 * x83;
-        let x107 = tau4 - x72 - x76 * x79 - x105 * x84 - x106 * x90;
-        let x108 = tau5 + x66 - x76 * x80 - x105 * x85 - x106 * x91 - x107 * x97;
-        let qdd6 = (tau6 + k28 * x62 - x76 * x81 - x105 * x86 - x106 * x92 - x107 * x98
-            - x108 * x104) / pivot6;
-        let qdd5 = x108 / pivot5 - x104 * qdd6;
-        let qdd4 = x107 / pivot4 - x98 * qdd6 - x97 * qdd5;
-        let qdd3 = x106 / pivot3 - x92 * qdd6 - x91 * qdd5 - x90 * qdd4;
-        let qdd2 = x105 / pivot2 - x86 * qdd6 - x85 * qdd5 - x84 * qdd4 - x83 * qdd3;
-        let qdd1 = x76 / pivot1 - x81 * qdd6 - x80 * qdd5 - x79 * qdd4 - x78 * qdd3
-            - x77 * qdd2;
-        ::core::option::Option::Some(
-            ::dh_model::nalgebra::SVector::<
-                Real,
-                6,
-            >::from_column_slice(
-                &[qdd1.get(), qdd2.get(), qdd3.get(), qdd4.get(), qdd5.get(), qdd6.get()],
-            ),
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, true>(q, qd, tau),
         )
     }
     /// Straight-line code: 67 additions, 107 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
@@ -1388,98 +1504,114 @@ impl ::dh_model::Robot<6> for Stanford {
         q: &::dh_model::nalgebra::SVector<Real, 6>,
         qd: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let q6 = Value(q[5]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qd3 = Value(qd[2]);
-        let qd4 = Value(qd[3]);
-        let qd5 = Value(qd[4]);
-        let qd6 = Value(qd[5]);
-        let k0: Value<Real> = Value::constant(0.154);
-        let k1: Value<Real> = Value::constant(0.0203);
-        let k2: Value<Real> = Value::constant(0.18421661125);
-        let k3: Value<Real> = Value::constant(0.009);
-        let k4: Value<Real> = Value::constant(92.41581439625);
-        let k5: Value<Real> = Value::constant(2.8328445799999997);
-        let k6: Value<Real> = Value::constant(27.39975);
-        let k7: Value<Real> = Value::constant(0.08627499999999999);
-        let k8: Value<Real> = Value::constant(0.75379458);
-        let k9: Value<Real> = Value::constant(0.058320000000000004);
-        let k10: Value<Real> = Value::constant(2.125);
-        let k11: Value<Real> = Value::constant(0.09936);
-        let k12: Value<Real> = Value::constant(0.00015);
-        let k13: Value<Real> = Value::constant(0.00189);
-        let k14: Value<Real> = Value::constant(0.35657999999999995);
-        let k15: Value<Real> = Value::constant(0.54);
-        let k16: Value<Real> = Value::constant(0.6223035800000001);
-        let k17: Value<Real> = Value::constant(0.315);
-        let k18: Value<Real> = Value::constant(0.5);
-        let k19: Value<Real> = Value::constant(179.15618824999999);
-        let k20: Value<Real> = Value::constant(0.5562149249999999);
-        let k21: Value<Real> = Value::constant(0.007751382499989518);
-        let k22: Value<Real> = Value::constant(0.0142904);
-        let k23: Value<Real> = Value::constant(0.005365440000000001);
-        let k24: Value<Real> = Value::constant(0.01014112);
-        let k25: Value<Real> = Value::constant(0.00414928);
-        let k26: Value<Real> = Value::constant(0.20482994999999993);
-        let k27: Value<Real> = Value::constant(0.20182427999999994);
-        let k28: Value<Real> = Value::constant(0.00106974);
-        let k29: Value<Real> = Value::constant(0.0004056699999999882);
-        let k30: Value<Real> = Value::constant(0.79254);
-        let k31: Value<Real> = Value::constant(0.255);
-        let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
-            q2,
-            q4,
-            q5,
-            q6,
-        ]);
-        let x1 = qd1 * s2;
-        let x2 = qd1 * c2;
-        let x3 = x1 * x1;
-        let x4 = x2 * x2;
-        let x5 = qd2 * c4 + s4 * x1;
-        let x6 = c4 * x1 - qd2 * s4;
-        let x7 = qd4 + x2;
-        let x8 = s5 * x7 + c5 * x5;
-        let x9 = c5 * x7 - s5 * x5;
-        let x10 = qd5 - x6;
-        let x11 = c6 * x8 - s6 * x10;
-        let x12 = c6 * x10 + s6 * x8;
-        let x13 = qd6 + x9;
-        let x14 = q3 * x1;
-        let x15 = k0 * x2 - q3 * qd2;
-        let x16 = qd3 - k0 * x1;
-        let x17 = k1 * x2 - x15;
-        let x18 = k1 * x1 + x16;
-        let x19 = c4 * x14 - s4 * x17;
-        let x20 = s4 * x14 + c4 * x17;
-        let x21 = x20 * x20;
-        let x22 = s5 * x18 + c5 * x19;
-        let x23 = c5 * x18 - s5 * x19;
-        let x24 = x23 * x23;
-        let x25 = c6 * x22 - s6 * x20;
-        let x26 = c6 * x20 + s6 * x22;
-        let kinetic = k2 * (qd1 * qd1) + k3 * (qd2 * qd2) + k4 * x3 + k5 * x4
-            + x15 * (k6 * qd2 - k7 * x2) - k8 * (x3 + x4) - k6 * (x1 * x14)
-            + k7 * (x1 * x16) + k9 * (x5 * x18)
-            + k10 * (x14 * x14 + x15 * x15 + x16 * x16) - (k9 * x7 + k11 * x6) * x19
-            + k12 * (x13 * x13) + k13 * (x8 * x20) - k11 * (x5 * x20)
-            + (k14 * x9 - k13 * x10) * x22 + k15 * (x18 * x18 + x19 * x19 + x21)
-            + k16 * (x11 * x11 + x12 * x12) - k14 * (x8 * x23)
-            + k17 * (x21 + x22 * x22 + x24)
-            + k18
-                * (qd2 * (k19 * qd2 - k20 * x2) - x2 * (k20 * qd2 - k21 * x2)
-                    + (k22 * (x5 * x5) + x6 * (k23 * x7 + k24 * x6)
-                        + x7 * (k25 * x7 + k23 * x6))
-                    + (k26 * (x8 * x8) + x9 * (k27 * x9 - k28 * x10)
-                        - x10 * (k28 * x9 - k29 * x10))) - k30 * (x12 * x25 - x11 * x26)
-            + k31 * (x24 + x25 * x25 + x26 * x26);
-        kinetic.get()
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> Real {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let k0: Value<Real, F> = Value::constant(0.154);
+            let k1: Value<Real, F> = Value::constant(0.0203);
+            let k2: Value<Real, F> = Value::constant(0.18421661125);
+            let k3: Value<Real, F> = Value::constant(0.009);
+            let k4: Value<Real, F> = Value::constant(92.41581439625);
+            let k5: Value<Real, F> = Value::constant(2.8328445799999997);
+            let k6: Value<Real, F> = Value::constant(27.39975);
+            let k7: Value<Real, F> = Value::constant(0.08627499999999999);
+            let k8: Value<Real, F> = Value::constant(0.75379458);
+            let k9: Value<Real, F> = Value::constant(0.058320000000000004);
+            let k10: Value<Real, F> = Value::constant(2.125);
+            let k11: Value<Real, F> = Value::constant(0.09936);
+            let k12: Value<Real, F> = Value::constant(0.00015);
+            let k13: Value<Real, F> = Value::constant(0.00189);
+            let k14: Value<Real, F> = Value::constant(0.35657999999999995);
+            let k15: Value<Real, F> = Value::constant(0.54);
+            let k16: Value<Real, F> = Value::constant(0.6223035800000001);
+            let k17: Value<Real, F> = Value::constant(0.315);
+            let k18: Value<Real, F> = Value::constant(0.5);
+            let k19: Value<Real, F> = Value::constant(179.15618824999999);
+            let k20: Value<Real, F> = Value::constant(0.5562149249999999);
+            let k21: Value<Real, F> = Value::constant(0.007751382499989518);
+            let k22: Value<Real, F> = Value::constant(0.0142904);
+            let k23: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k24: Value<Real, F> = Value::constant(0.01014112);
+            let k25: Value<Real, F> = Value::constant(0.00414928);
+            let k26: Value<Real, F> = Value::constant(0.20482994999999993);
+            let k27: Value<Real, F> = Value::constant(0.20182427999999994);
+            let k28: Value<Real, F> = Value::constant(0.00106974);
+            let k29: Value<Real, F> = Value::constant(0.0004056699999999882);
+            let k30: Value<Real, F> = Value::constant(0.79254);
+            let k31: Value<Real, F> = Value::constant(0.255);
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+                q2,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = x1 * x1;
+            let x4 = x2 * x2;
+            let x5 = qd2 * c4 + s4 * x1;
+            let x6 = c4 * x1 - qd2 * s4;
+            let x7 = qd4 + x2;
+            let x8 = s5 * x7 + c5 * x5;
+            let x9 = c5 * x7 - s5 * x5;
+            let x10 = qd5 - x6;
+            let x11 = c6 * x8 - s6 * x10;
+            let x12 = c6 * x10 + s6 * x8;
+            let x13 = qd6 + x9;
+            let x14 = q3 * x1;
+            let x15 = k0 * x2 - q3 * qd2;
+            let x16 = qd3 - k0 * x1;
+            let x17 = k1 * x2 - x15;
+            let x18 = k1 * x1 + x16;
+            let x19 = c4 * x14 - s4 * x17;
+            let x20 = s4 * x14 + c4 * x17;
+            let x21 = x20 * x20;
+            let x22 = s5 * x18 + c5 * x19;
+            let x23 = c5 * x18 - s5 * x19;
+            let x24 = x23 * x23;
+            let x25 = c6 * x22 - s6 * x20;
+            let x26 = c6 * x20 + s6 * x22;
+            let kinetic = k2 * (qd1 * qd1) + k3 * (qd2 * qd2) + k4 * x3 + k5 * x4
+                + x15 * (k6 * qd2 - k7 * x2) - k8 * (x3 + x4) - k6 * (x1 * x14)
+                + k7 * (x1 * x16) + k9 * (x5 * x18)
+                + k10 * (x14 * x14 + x15 * x15 + x16 * x16) - (k9 * x7 + k11 * x6) * x19
+                + k12 * (x13 * x13) + k13 * (x8 * x20) - k11 * (x5 * x20)
+                + (k14 * x9 - k13 * x10) * x22 + k15 * (x18 * x18 + x19 * x19 + x21)
+                + k16 * (x11 * x11 + x12 * x12) - k14 * (x8 * x23)
+                + k17 * (x21 + x22 * x22 + x24)
+                + k18
+                    * (qd2 * (k19 * qd2 - k20 * x2) - x2 * (k20 * qd2 - k21 * x2)
+                        + (k22 * (x5 * x5) + x6 * (k23 * x7 + k24 * x6)
+                            + x7 * (k25 * x7 + k23 * x6))
+                        + (k26 * (x8 * x8) + x9 * (k27 * x9 - k28 * x10)
+                            - x10 * (k28 * x9 - k29 * x10)))
+                - k30 * (x12 * x25 - x11 * x26) + k31 * (x24 + x25 * x25 + x26 * x26);
+            kinetic.get()
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
+        )
     }
     /// Straight-line code: 6 additions, 9 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -1487,17 +1619,18 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let q3 = Value(q[2]);
-        let q4 = Value(q[3]);
-        let q5 = Value(q[4]);
-        let k0: Value<Real> = Value::constant(::core::f64::consts::FRAC_PI_2);
-        let k1: Value<Real> = Value::constant(63.47070000000001);
-        let k2: Value<Real> = Value::constant(82.35166364999999);
-        let k3: Value<Real> = Value::constant(269.76626910000005);
-        let k4: Value<Real> = Value::constant(2.9259305999999996);
-        let k5: Value<Real> = Value::constant(7.7933583);
+        let q2: Value<Real, F> = Value(q[1]);
+        let q3: Value<Real, F> = Value(q[2]);
+        let q4: Value<Real, F> = Value(q[3]);
+        let q5: Value<Real, F> = Value(q[4]);
+        let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
+        let k1: Value<Real, F> = Value::constant(63.47070000000001);
+        let k2: Value<Real, F> = Value::constant(82.35166364999999);
+        let k3: Value<Real, F> = Value::constant(269.76626910000005);
+        let k4: Value<Real, F> = Value::constant(2.9259305999999996);
+        let k5: Value<Real, F> = Value::constant(7.7933583);
         let x1 = q4 - k0;
         let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([q2, q5, x1]);
         let potential = k1 * (q3 * c2) + k2 - k3 * c2 + k4 * (s2 * s4o)

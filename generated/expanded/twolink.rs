@@ -46,9 +46,10 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         ::dh_model::nalgebra::Matrix4::new(
@@ -76,9 +77,10 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         [
@@ -126,9 +128,10 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         ::dh_model::nalgebra::SMatrix::<
@@ -163,9 +166,10 @@ impl ::dh_model::Robot<2> for TwoLink {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q1 = Value(q[0]);
-        let q2 = Value(q[1]);
+        let q1: Value<Real, F> = Value(q[0]);
+        let q2: Value<Real, F> = Value(q[1]);
         let x1 = q1 + q2;
         let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
         let x2 = -s12;
@@ -218,11 +222,12 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let k0: Value<Real> = Value::constant(0.5);
-        let k1: Value<Real> = Value::constant(0.25);
-        let k2: Value<Real> = Value::constant(1.5);
+        let q2: Value<Real, F> = Value(q[1]);
+        let k0: Value<Real, F> = Value::constant(0.5);
+        let k1: Value<Real, F> = Value::constant(0.25);
+        let k2: Value<Real, F> = Value::constant(1.5);
         let c2 = q2.cos();
         let m12 = k0 * c2 + k1;
         let m11 = c2 + k2;
@@ -239,11 +244,12 @@ impl ::dh_model::Robot<2> for TwoLink {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let k0: Value<Real> = Value::constant(0.5);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let k0: Value<Real, F> = Value::constant(0.5);
         let s2 = q2.sin();
         let x1 = qd2 * s2;
         let cm11 = -k0 * x1;
@@ -264,6 +270,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         let _ = q;
         ::dh_model::nalgebra::SVector::<
             Real,
@@ -280,15 +287,16 @@ impl ::dh_model::Robot<2> for TwoLink {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         qdd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let qdd1 = Value(qdd[0]);
-        let qdd2 = Value(qdd[1]);
-        let k0: Value<Real> = Value::constant(0.25);
-        let k1: Value<Real> = Value::constant(0.5);
-        let k2: Value<Real> = Value::constant(1.25);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let qdd1: Value<Real, F> = Value(qdd[0]);
+        let qdd2: Value<Real, F> = Value(qdd[1]);
+        let k0: Value<Real, F> = Value::constant(0.25);
+        let k1: Value<Real, F> = Value::constant(0.5);
+        let k2: Value<Real, F> = Value::constant(1.25);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 + qd2;
         let x2 = qdd1 + qdd2;
@@ -307,15 +315,16 @@ impl ::dh_model::Robot<2> for TwoLink {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         tau: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let tau1 = Value(tau[0]);
-        let tau2 = Value(tau[1]);
-        let k0: Value<Real> = Value::constant(1.5);
-        let k1: Value<Real> = Value::constant(0.5);
-        let k2: Value<Real> = Value::constant(0.25);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let tau1: Value<Real, F> = Value(tau[0]);
+        let tau2: Value<Real, F> = Value(tau[1]);
+        let k0: Value<Real, F> = Value::constant(1.5);
+        let k1: Value<Real, F> = Value::constant(0.5);
+        let k2: Value<Real, F> = Value::constant(0.25);
         let (s2, c2) = q2.sin_cos();
         let pivot1 = c2 + k0;
         if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
@@ -345,12 +354,13 @@ impl ::dh_model::Robot<2> for TwoLink {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
+        const F: bool = ::dh_model::fused::FUSED;
         use ::dh_model::fused::Value;
-        let q2 = Value(q[1]);
-        let qd1 = Value(qd[0]);
-        let qd2 = Value(qd[1]);
-        let k0: Value<Real> = Value::constant(0.125);
-        let k1: Value<Real> = Value::constant(0.5);
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let k0: Value<Real, F> = Value::constant(0.125);
+        let k1: Value<Real, F> = Value::constant(0.5);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 * s2;
         let x2 = qd1 + qd2;
@@ -364,6 +374,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
+        const F: bool = ::dh_model::fused::FUSED;
         let _ = q;
         ::dh_model::nalgebra::zero::<Real>()
     }

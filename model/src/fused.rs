@@ -15,9 +15,18 @@
 //! (`core` has no `mul_add`, and a library's would be done in software), and for scalars other
 //! than `f64` and `f32` (dual numbers, say).
 //!
+//! Whether a `Value` fuses is its parameter `F`: by default [`FUSED`], the build's own choice.
+//! Generated code writes each function's body once, generic over `F`, and calls it through
+//! [`dispatch`]: where the build does not assume FMA (a default x86-64 build targets the SSE2
+//! baseline) but the processor running it has AVX2 and FMA, the body runs as an instance with
+//! `F = true` compiled for those instructions, fused arithmetic and the four-lane sine kernel
+//! included. On this project's test machine that takes the Panda's inverse dynamics in a
+//! default build from 119 to 89 ns, what `-C target-cpu=native` gives. [`set_dispatch`] turns
+//! the choice off, for results that are the same bits on every processor.
+//!
 //! ```
 //! use dh_model::fused::Value;
-//! let (a, b, c) = (Value(0.5_f64), Value(3.0), Value(-1.0));
+//! let (a, b, c) = (Value::<f64>(0.5), Value(3.0), Value(-1.0));
 //! let r = (c + a * b).get();
 //! assert_eq!(r, 0.5);
 //! ```
@@ -27,15 +36,86 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use nalgebra::RealField;
 
-/// Whether products are fused into additions, for `f64` and `f32`, in this build.
+/// Whether products are fused into additions, for `f64` and `f32`, in code compiled for this
+/// build's target: the default of [`Value`]'s `F`. (The instances [`dispatch`] picks at run
+/// time fuse regardless.)
 pub const FUSED: bool = cfg!(all(
     feature = "std",
     any(target_feature = "fma", target_arch = "aarch64")
 ));
 
-/// A rounded value in generated arithmetic.
+/// Whether generated code may run its variant compiled for AVX2 and FMA; see [`dispatch`].
+#[cfg(all(target_arch = "x86_64", feature = "std"))]
+static DISPATCH: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(true);
+
+/// Turns the run-time choice of [`dispatch`] on (the default) or off. Off, every generated
+/// function runs the code of the build's own target, so that its results are the same bits on
+/// every processor the build runs on. It takes effect for calls that start after it.
+pub fn set_dispatch(on: bool) {
+    #[cfg(all(target_arch = "x86_64", feature = "std"))]
+    DISPATCH.store(on, core::sync::atomic::Ordering::Relaxed);
+    #[cfg(not(all(target_arch = "x86_64", feature = "std")))]
+    let _ = on;
+}
+
+/// Runs `fused` or `plain`, two instances of one generated body: `fused` compiled for AVX2 and
+/// FMA, with [`Value`]s that fuse, where this build does not assume those instructions but the
+/// processor running it has them (as most x86-64 processors since 2013 do); `plain` everywhere
+/// else. So a default x86-64 build, which targets the SSE2 baseline, still runs fused
+/// arithmetic and the four-lane sine kernel on such a processor.
+///
+/// Only for `f64` and `f32`, with `std` (which detects the processor's features, once), on
+/// x86-64, and while [`set_dispatch`] has not turned it off. The detection costs a load and a
+/// test per call; the fused instance is a call that is not inlined.
+#[inline(always)]
+pub fn dispatch<T: 'static, R>(plain: impl FnOnce() -> R, fused: impl FnOnce() -> R) -> R {
+    #[cfg(all(target_arch = "x86_64", feature = "std"))]
+    if dispatches::<T>() {
+        // SAFETY: `dispatches` is true only where the processor has AVX2 and FMA.
+        return unsafe { with_avx2_fma(fused) };
+    }
+    let _ = fused;
+    plain()
+}
+
+/// Whether [`dispatch`] runs the fused instance for `T`, here and now.
+#[inline(always)]
+pub fn dispatches<T: 'static>() -> bool {
+    #[cfg(all(
+        target_arch = "x86_64",
+        feature = "std",
+        not(all(target_feature = "avx2", target_feature = "fma"))
+    ))]
+    {
+        fuses::<T, true>()
+            && DISPATCH.load(core::sync::atomic::Ordering::Relaxed)
+            && crate::trig::detected_avx2_fma()
+    }
+    #[cfg(not(all(
+        target_arch = "x86_64",
+        feature = "std",
+        not(all(target_feature = "avx2", target_feature = "fma"))
+    )))]
+    {
+        false
+    }
+}
+
+/// `f()`, compiled for processors with AVX2 and FMA (with it the body `f` inlines).
+///
+/// # Safety
+/// The processor must have AVX2 and FMA.
+#[cfg(all(target_arch = "x86_64", feature = "std"))]
+#[cfg_attr(all(target_feature = "avx2", target_feature = "fma"), allow(dead_code))]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn with_avx2_fma<R>(f: impl FnOnce() -> R) -> R {
+    f()
+}
+
+/// A rounded value in generated arithmetic, fused into additions where `F` (by default, where
+/// [`FUSED`]) for `f64` and `f32`.
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
-pub struct Value<T>(pub T);
+pub struct Value<T, const F: bool = FUSED>(pub T);
 
 /// The product `a * b` of two values. Added to anything it becomes one fused multiply–add
 /// where [`FUSED`]; used any other way it is the rounded product.
@@ -44,15 +124,15 @@ pub struct Value<T>(pub T);
 /// where a fused addition makes it unused), so unfused code runs the same operations in the
 /// same order as plain arithmetic.
 #[derive(Clone, Copy, Debug)]
-pub struct Product<T> {
+pub struct Product<T, const F: bool = FUSED> {
     a: T,
     b: T,
     ab: T,
 }
 
 #[inline(always)]
-fn fuses<T: 'static>() -> bool {
-    FUSED && (TypeId::of::<T>() == TypeId::of::<f64>() || TypeId::of::<T>() == TypeId::of::<f32>())
+fn fuses<T: 'static, const F: bool>() -> bool {
+    F && (TypeId::of::<T>() == TypeId::of::<f64>() || TypeId::of::<T>() == TypeId::of::<f32>())
 }
 
 // The four ways a product meets an addition, with the decision to fuse as a parameter so that
@@ -60,22 +140,22 @@ fn fuses<T: 'static>() -> bool {
 // operands in the order written: two-operand SSE code is scheduled by that order, and the
 // bits are the same as plain arithmetic's.
 #[inline(always)]
-fn product_plus<T: RealField + Copy>(fuse: bool, p: Product<T>, c: T) -> T {
+fn product_plus<T: RealField + Copy, const F: bool>(fuse: bool, p: Product<T, F>, c: T) -> T {
     if fuse { p.a.mul_add(p.b, c) } else { p.ab + c }
 }
 
 #[inline(always)]
-fn product_minus<T: RealField + Copy>(fuse: bool, p: Product<T>, c: T) -> T {
+fn product_minus<T: RealField + Copy, const F: bool>(fuse: bool, p: Product<T, F>, c: T) -> T {
     if fuse { p.a.mul_add(p.b, -c) } else { p.ab - c }
 }
 
 #[inline(always)]
-fn plus_product<T: RealField + Copy>(fuse: bool, c: T, p: Product<T>) -> T {
+fn plus_product<T: RealField + Copy, const F: bool>(fuse: bool, c: T, p: Product<T, F>) -> T {
     if fuse { p.a.mul_add(p.b, c) } else { c + p.ab }
 }
 
 #[inline(always)]
-fn minus_product<T: RealField + Copy>(fuse: bool, c: T, p: Product<T>) -> T {
+fn minus_product<T: RealField + Copy, const F: bool>(fuse: bool, c: T, p: Product<T, F>) -> T {
     if fuse {
         (-p.a).mul_add(p.b, c)
     } else {
@@ -83,7 +163,7 @@ fn minus_product<T: RealField + Copy>(fuse: bool, c: T, p: Product<T>) -> T {
     }
 }
 
-impl<T: RealField + Copy> Value<T> {
+impl<T: RealField + Copy, const F: bool> Value<T, F> {
     /// The wrapped value.
     #[inline(always)]
     pub fn get(self) -> T {
@@ -93,7 +173,7 @@ impl<T: RealField + Copy> Value<T> {
     /// Itself, as [`Product::value`] is the rounded product: either can stand where a
     /// `Value` is required.
     #[inline(always)]
-    pub fn value(self) -> Value<T> {
+    pub fn value(self) -> Value<T, F> {
         self
     }
 
@@ -129,7 +209,7 @@ impl<T: RealField + Copy> Value<T> {
     }
 }
 
-impl<T: RealField + Copy> Product<T> {
+impl<T: RealField + Copy, const F: bool> Product<T, F> {
     /// The product, rounded.
     #[inline(always)]
     pub fn get(self) -> T {
@@ -138,67 +218,68 @@ impl<T: RealField + Copy> Product<T> {
 
     /// The rounded product as a [`Value`].
     #[inline(always)]
-    pub fn value(self) -> Value<T> {
+    pub fn value(self) -> Value<T, F> {
         Value(self.ab)
     }
 
     /// The square root of the product.
     #[inline(always)]
-    pub fn sqrt(self) -> Value<T> {
+    pub fn sqrt(self) -> Value<T, F> {
         self.value().sqrt()
     }
 
     /// The sine of the product.
     #[inline(always)]
-    pub fn sin(self) -> Value<T> {
+    pub fn sin(self) -> Value<T, F> {
         self.value().sin()
     }
 
     /// The cosine of the product.
     #[inline(always)]
-    pub fn cos(self) -> Value<T> {
+    pub fn cos(self) -> Value<T, F> {
         self.value().cos()
     }
 
     /// The sine and the cosine of the product.
     #[inline(always)]
-    pub fn sin_cos(self) -> (Value<T>, Value<T>) {
+    pub fn sin_cos(self) -> (Value<T, F>, Value<T, F>) {
         self.value().sin_cos()
     }
 }
 
-impl<T: RealField + Copy> From<Product<T>> for Value<T> {
+impl<T: RealField + Copy, const F: bool> From<Product<T, F>> for Value<T, F> {
     #[inline(always)]
-    fn from(p: Product<T>) -> Self {
+    fn from(p: Product<T, F>) -> Self {
         p.value()
     }
 }
 
-/// The sine and cosine of each angle, by [`crate::trig::sin_cos`].
+/// The sine and cosine of each angle, by [`crate::trig::sin_cos`]; its kernel with fused
+/// multiply–adds where `F`.
 #[inline(always)]
-pub fn sin_cos<T: RealField + Copy, const K: usize>(
-    angles: [Value<T>; K],
-) -> [(Value<T>, Value<T>); K] {
-    crate::trig::sin_cos(angles.map(Value::get)).map(|(s, c)| (Value(s), Value(c)))
+pub fn sin_cos<T: RealField + Copy, const K: usize, const F: bool>(
+    angles: [Value<T, F>; K],
+) -> [(Value<T, F>, Value<T, F>); K] {
+    crate::trig::sin_cos_with::<T, K, F>(angles.map(Value::get)).map(|(s, c)| (Value(s), Value(c)))
 }
 
 #[inline(always)]
-fn product<T: RealField + Copy>(a: T, b: T) -> Product<T> {
+fn product<T: RealField + Copy, const F: bool>(a: T, b: T) -> Product<T, F> {
     Product { a, b, ab: a * b }
 }
 
-impl<T: RealField + Copy> Neg for Value<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Neg for Value<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn neg(self) -> Value<T> {
+    fn neg(self) -> Value<T, F> {
         Value(-self.0)
     }
 }
 
-impl<T: RealField + Copy> Neg for Product<T> {
-    type Output = Product<T>;
+impl<T: RealField + Copy, const F: bool> Neg for Product<T, F> {
+    type Output = Product<T, F>;
     #[inline(always)]
-    fn neg(self) -> Product<T> {
+    fn neg(self) -> Product<T, F> {
         Product {
             a: -self.a,
             b: self.b,
@@ -207,132 +288,132 @@ impl<T: RealField + Copy> Neg for Product<T> {
     }
 }
 
-impl<T: RealField + Copy> Add for Value<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Add for Value<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn add(self, r: Value<T>) -> Value<T> {
+    fn add(self, r: Value<T, F>) -> Value<T, F> {
         Value(self.0 + r.0)
     }
 }
 
-impl<T: RealField + Copy> Sub for Value<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Sub for Value<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn sub(self, r: Value<T>) -> Value<T> {
+    fn sub(self, r: Value<T, F>) -> Value<T, F> {
         Value(self.0 - r.0)
     }
 }
 
-impl<T: RealField + Copy> Add<Value<T>> for Product<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Add<Value<T, F>> for Product<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn add(self, r: Value<T>) -> Value<T> {
-        Value(product_plus(fuses::<T>(), self, r.0))
+    fn add(self, r: Value<T, F>) -> Value<T, F> {
+        Value(product_plus(fuses::<T, F>(), self, r.0))
     }
 }
 
-impl<T: RealField + Copy> Sub<Value<T>> for Product<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Sub<Value<T, F>> for Product<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn sub(self, r: Value<T>) -> Value<T> {
-        Value(product_minus(fuses::<T>(), self, r.0))
+    fn sub(self, r: Value<T, F>) -> Value<T, F> {
+        Value(product_minus(fuses::<T, F>(), self, r.0))
     }
 }
 
-impl<T: RealField + Copy> Add<Product<T>> for Value<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Add<Product<T, F>> for Value<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn add(self, r: Product<T>) -> Value<T> {
-        Value(plus_product(fuses::<T>(), self.0, r))
+    fn add(self, r: Product<T, F>) -> Value<T, F> {
+        Value(plus_product(fuses::<T, F>(), self.0, r))
     }
 }
 
-impl<T: RealField + Copy> Sub<Product<T>> for Value<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Sub<Product<T, F>> for Value<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn sub(self, r: Product<T>) -> Value<T> {
-        Value(minus_product(fuses::<T>(), self.0, r))
+    fn sub(self, r: Product<T, F>) -> Value<T, F> {
+        Value(minus_product(fuses::<T, F>(), self.0, r))
     }
 }
 
 /// The left product, written first, is rounded; the right one is fused into the sum. Generated
 /// sums list their terms earliest-ready first, so the left one can be rounded early.
-impl<T: RealField + Copy> Add for Product<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Add for Product<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn add(self, r: Product<T>) -> Value<T> {
+    fn add(self, r: Product<T, F>) -> Value<T, F> {
         self.value() + r
     }
 }
 
-impl<T: RealField + Copy> Sub for Product<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Sub for Product<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn sub(self, r: Product<T>) -> Value<T> {
+    fn sub(self, r: Product<T, F>) -> Value<T, F> {
         self.value() - r
     }
 }
 
-impl<T: RealField + Copy> Mul for Value<T> {
-    type Output = Product<T>;
+impl<T: RealField + Copy, const F: bool> Mul for Value<T, F> {
+    type Output = Product<T, F>;
     #[inline(always)]
-    fn mul(self, r: Value<T>) -> Product<T> {
+    fn mul(self, r: Value<T, F>) -> Product<T, F> {
         product(self.0, r.0)
     }
 }
 
-impl<T: RealField + Copy> Mul<Value<T>> for Product<T> {
-    type Output = Product<T>;
+impl<T: RealField + Copy, const F: bool> Mul<Value<T, F>> for Product<T, F> {
+    type Output = Product<T, F>;
     #[inline(always)]
-    fn mul(self, r: Value<T>) -> Product<T> {
+    fn mul(self, r: Value<T, F>) -> Product<T, F> {
         product(self.ab, r.0)
     }
 }
 
-impl<T: RealField + Copy> Mul<Product<T>> for Value<T> {
-    type Output = Product<T>;
+impl<T: RealField + Copy, const F: bool> Mul<Product<T, F>> for Value<T, F> {
+    type Output = Product<T, F>;
     #[inline(always)]
-    fn mul(self, r: Product<T>) -> Product<T> {
+    fn mul(self, r: Product<T, F>) -> Product<T, F> {
         product(self.0, r.ab)
     }
 }
 
-impl<T: RealField + Copy> Mul for Product<T> {
-    type Output = Product<T>;
+impl<T: RealField + Copy, const F: bool> Mul for Product<T, F> {
+    type Output = Product<T, F>;
     #[inline(always)]
-    fn mul(self, r: Product<T>) -> Product<T> {
+    fn mul(self, r: Product<T, F>) -> Product<T, F> {
         product(self.ab, r.ab)
     }
 }
 
-impl<T: RealField + Copy> Div for Value<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Div for Value<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn div(self, r: Value<T>) -> Value<T> {
+    fn div(self, r: Value<T, F>) -> Value<T, F> {
         Value(self.0 / r.0)
     }
 }
 
-impl<T: RealField + Copy> Div<Value<T>> for Product<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Div<Value<T, F>> for Product<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn div(self, r: Value<T>) -> Value<T> {
+    fn div(self, r: Value<T, F>) -> Value<T, F> {
         Value(self.ab / r.0)
     }
 }
 
-impl<T: RealField + Copy> Div<Product<T>> for Value<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Div<Product<T, F>> for Value<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn div(self, r: Product<T>) -> Value<T> {
+    fn div(self, r: Product<T, F>) -> Value<T, F> {
         Value(self.0 / r.ab)
     }
 }
 
-impl<T: RealField + Copy> Div for Product<T> {
-    type Output = Value<T>;
+impl<T: RealField + Copy, const F: bool> Div for Product<T, F> {
+    type Output = Value<T, F>;
     #[inline(always)]
-    fn div(self, r: Product<T>) -> Value<T> {
+    fn div(self, r: Product<T, F>) -> Value<T, F> {
         Value(self.ab / r.ab)
     }
 }
@@ -355,7 +436,7 @@ mod tests {
         let v: Vec<f64> = numbers().take(3 * 4000).collect();
         for w in v.chunks(3) {
             let (a, b, c) = (w[0], w[1], w[2]);
-            let p = product(a, b);
+            let p = product::<f64, FUSED>(a, b);
             assert!(same(product_plus(false, p, c), a * b + c));
             assert!(same(product_minus(false, p, c), a * b - c));
             assert!(same(plus_product(false, c, p), c + a * b));
@@ -369,7 +450,7 @@ mod tests {
         let v: Vec<f64> = numbers().take(3 * 4000).collect();
         for w in v.chunks(3) {
             let (a, b, c) = (w[0], w[1], w[2]);
-            let p = product(a, b);
+            let p = product::<f64, FUSED>(a, b);
             assert!(same(product_plus(true, p, c), a.mul_add(b, c)));
             assert!(same(product_minus(true, p, c), a.mul_add(b, -c)));
             assert!(same(plus_product(true, c, p), a.mul_add(b, c)));
@@ -378,7 +459,7 @@ mod tests {
         }
         // (1 + 2⁻³⁰)(1 − 2⁻³⁰) − 1 = −2⁻⁶⁰ exactly; rounding the product first gives 0.
         let e = 2f64.powi(-30);
-        let p = product(1.0 + e, 1.0 - e);
+        let p = product::<f64, FUSED>(1.0 + e, 1.0 - e);
         let tiny = 2f64.powi(-60);
         assert_eq!(product_minus(true, p, 1.0), -tiny);
         assert_eq!(product_plus(true, p, -1.0), -tiny);
@@ -390,12 +471,20 @@ mod tests {
     /// The operators apply the rules with this build's choice, for every pairing of operands.
     #[test]
     fn operators_follow_the_rules() {
-        let f = fuses::<f64>();
+        let f = fuses::<f64, FUSED>();
         assert_eq!(f, FUSED);
         let v: Vec<f64> = numbers().take(4 * 2000).collect();
         for w in v.chunks(4) {
-            let (a, b, c, d) = (Value(w[0]), Value(w[1]), Value(w[2]), Value(w[3]));
-            let (pab, pcd) = (product(w[0], w[1]), product(w[2], w[3]));
+            let (a, b, c, d) = (
+                Value::<f64>(w[0]),
+                Value::<f64>(w[1]),
+                Value::<f64>(w[2]),
+                Value::<f64>(w[3]),
+            );
+            let (pab, pcd) = (
+                product::<f64, FUSED>(w[0], w[1]),
+                product::<f64, FUSED>(w[2], w[3]),
+            );
             assert!(same((a * b + c).get(), product_plus(f, pab, w[2])));
             assert!(same((c + a * b).get(), plus_product(f, w[2], pab)));
             assert!(same((a * b - c).get(), product_minus(f, pab, w[2])));
@@ -428,26 +517,58 @@ mod tests {
     /// numbers, say) is: theirs would be a software fused multiply–add, or none.
     #[test]
     fn f32_is_fused_as_f64_is() {
-        assert_eq!(fuses::<f32>(), FUSED);
+        assert_eq!(fuses::<f32, FUSED>(), FUSED);
         let e = 2f32.powi(-13);
-        let (a, b, c) = (Value(1.0 + e), Value(1.0 - e), Value(-1.0f32));
+        let (a, b, c) = (
+            Value::<f32>(1.0 + e),
+            Value::<f32>(1.0 - e),
+            Value::<f32>(-1.0),
+        );
         let expected = if FUSED { -e * e } else { 0.0 };
         assert_eq!((a * b + c).get(), expected);
+    }
+
+    /// The only test of this binary that sets the switch, so no other sees it change.
+    #[test]
+    fn dispatch_picks_the_fused_instance_where_the_processor_fuses() {
+        #[cfg(target_arch = "x86_64")]
+        let expected = !cfg!(all(target_feature = "avx2", target_feature = "fma"))
+            && crate::trig::detected_avx2_fma();
+        #[cfg(not(target_arch = "x86_64"))]
+        let expected = false;
+        assert_eq!(dispatches::<f64>(), expected);
+        assert_eq!(dispatches::<f32>(), expected);
+        assert!(!dispatches::<i64>());
+        // (1 + 2⁻³⁰)(1 − 2⁻³⁰) − 1: −2⁻⁶⁰ with one rounding, 0 with two.
+        let e = 2f64.powi(-30);
+        let run = || {
+            dispatch::<f64, _>(
+                || (Value::<f64>(1.0 + e) * Value(1.0 - e) - Value(1.0)).get(),
+                || (Value::<f64, true>(1.0 + e) * Value(1.0 - e) - Value(1.0)).get(),
+            )
+        };
+        let fused = FUSED || expected;
+        assert_eq!(run(), if fused { -(2f64.powi(-60)) } else { 0.0 });
+        set_dispatch(false);
+        assert!(!dispatches::<f64>());
+        assert_eq!(run(), if FUSED { -(2f64.powi(-60)) } else { 0.0 });
+        set_dispatch(true);
+        assert_eq!(dispatches::<f64>(), expected);
     }
 
     #[test]
     fn sines_and_cosines_match_the_trig_module() {
         let angles = [0.3, -1.2, 2.5];
-        let wrapped = sin_cos(angles.map(Value));
+        let wrapped = sin_cos(angles.map(Value::<f64>));
         let plain = crate::trig::sin_cos(angles);
         for (w, p) in wrapped.iter().zip(&plain) {
             assert!(same(w.0.get(), p.0) && same(w.1.get(), p.1));
         }
-        let (s, c) = Value(0.7_f64).sin_cos();
+        let (s, c) = Value::<f64>(0.7_f64).sin_cos();
         assert!(same(s.get(), 0.7_f64.sin()) && same(c.get(), 0.7_f64.cos()));
-        assert!(same(Value(0.7_f64).sin().get(), 0.7_f64.sin()));
+        assert!(same(Value::<f64>(0.7_f64).sin().get(), 0.7_f64.sin()));
         assert!(same(
-            (Value(0.5_f64) * Value(3.0)).cos().get(),
+            (Value::<f64>(0.5_f64) * Value::<f64>(3.0)).cos().get(),
             1.5_f64.cos()
         ));
         assert!(same(Value::<f64>::constant(9.81).get(), 9.81));

@@ -5,8 +5,9 @@
 //! platform's `sin` and `cos` each reduce the argument and evaluate a polynomial on their own,
 //! one angle at a time, behind a call the compiler cannot see into. [`sin_cos`] takes the
 //! function's angles together and, for `f64`, evaluates one branch-free kernel over all of them,
-//! inlined: two angles at a time in SSE2 on x86-64 (every x86-64 processor has it), one at a
-//! time elsewhere. Any other scalar (`f32`, dual numbers, …) goes to its own
+//! inlined: four angles at a time in AVX2 where the build targets it (or the fused instance of
+//! generated code runs), else two at a time in SSE2 on x86-64 (every x86-64 processor has it),
+//! one at a time elsewhere. Any other scalar (`f32`, dual numbers, …) goes to its own
 //! [`ComplexField::sin_cos`], unchanged.
 //!
 //! # Accuracy
@@ -20,12 +21,13 @@
 //! input gives a silently wrong result.
 //!
 //! The kernel uses only IEEE-754 additions, multiplications, fused multiply–adds and bit
-//! operations. A multiply–add is fused where the build targets x86-64 processors with FMA
-//! (`-C target-cpu=native` on most since 2013): one rounding instead of two, and a shorter chain
+//! operations. A multiply–add is fused where the build targets x86-64 processors with AVX2 and
+//! FMA (`-C target-cpu=native` on most since 2013), and in the instances of generated code that
+//! `fused::dispatch` runs on such processors: one rounding instead of two, and a shorter chain
 //! of dependent operations, which matters because every generated function waits for its sines
 //! before anything else. Elsewhere it is a multiplication and an addition. The SIMD lanes run
-//! the same operations in the same order as the scalar kernel, so within one build every lane
-//! gives the scalar kernel's bits, and every build without FMA gives the same bits.
+//! the same operations in the same order as the scalar kernel, so every lane gives the scalar
+//! kernel's bits (fused or not), and the unfused kernel gives the same bits on every platform.
 
 // The kernel's constants are written with fdlibm's digits, so they can be checked against it;
 // each parses to the same f64 as its shortest form.
@@ -51,8 +53,31 @@ pub const FAST_PATH_LIMIT: f64 = 1.0e5;
 /// ```
 #[inline(always)]
 pub fn sin_cos<T: RealField + Copy, const K: usize>(angles: [T; K]) -> [(T, T); K] {
+    sin_cos_with::<T, K, BUILD_FMA>(angles)
+}
+
+/// [`sin_cos`] for `f64`: the kernel when every angle is within [`FAST_PATH_LIMIT`], otherwise
+/// [`ComplexField::sin_cos`] for each.
+#[inline(always)]
+pub fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
+    sin_cos_f64_with::<K, BUILD_FMA>(angles)
+}
+
+/// Whether this build targets x86-64 processors with AVX2 and FMA: then [`sin_cos`] fuses.
+const BUILD_FMA: bool = cfg!(all(
+    target_arch = "x86_64",
+    target_feature = "avx2",
+    target_feature = "fma"
+));
+
+/// [`sin_cos`], with fused multiply–adds in the kernel where `F` and the processor has AVX2 and
+/// FMA: known at build time, or detected at run time with `std`.
+#[inline(always)]
+pub(crate) fn sin_cos_with<T: RealField + Copy, const K: usize, const F: bool>(
+    angles: [T; K],
+) -> [(T, T); K] {
     if let Some(x) = (&angles as &dyn Any).downcast_ref::<[f64; K]>() {
-        let out = sin_cos_f64(*x);
+        let out = sin_cos_f64_with::<K, F>(*x);
         if let Some(out) = (&out as &dyn Any).downcast_ref::<[(T, T); K]>() {
             return *out;
         }
@@ -60,10 +85,23 @@ pub fn sin_cos<T: RealField + Copy, const K: usize>(angles: [T; K]) -> [(T, T); 
     angles.map(|a| a.sin_cos())
 }
 
-/// [`sin_cos`] for `f64`: the kernel when every angle is within [`FAST_PATH_LIMIT`], otherwise
-/// [`ComplexField::sin_cos`] for each.
+/// Whether the processor running this has AVX2 and FMA (always false without `std`, which
+/// detects them).
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
-pub fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
+pub(crate) fn detected_avx2_fma() -> bool {
+    #[cfg(feature = "std")]
+    {
+        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        false
+    }
+}
+
+#[inline(always)]
+fn sin_cos_f64_with<const K: usize, const F: bool>(angles: [f64; K]) -> [(f64, f64); K] {
     let mut fast = true;
     for a in angles {
         // False for a NaN, so NaN and the infinities take the slow path.
@@ -75,16 +113,24 @@ pub fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
         core::hint::cold_path();
         return angles.map(ComplexField::sin_cos);
     }
-    #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+    #[cfg(target_arch = "x86_64")]
     {
-        // SAFETY: the crate is being built for processors with AVX2.
-        unsafe { avx2::sin_cos(angles) }
-    }
-    #[cfg(all(target_arch = "x86_64", not(target_feature = "avx2")))]
-    {
-        let mut out = [(0.0, 0.0); K];
-        sse2::sin_cos_from(&angles, 0, &mut out);
-        out
+        if F && (BUILD_FMA || detected_avx2_fma()) {
+            // SAFETY: the processor has AVX2 and FMA, by the build's target or as detected.
+            return unsafe { avx2::sin_cos_fma(angles) };
+        }
+        #[cfg(target_feature = "avx2")]
+        {
+            // SAFETY: the crate is being built for processors with AVX2.
+            unsafe { avx2::sin_cos(angles) }
+        }
+        #[cfg(not(target_feature = "avx2"))]
+        {
+            let mut out = [(0.0, 0.0); K];
+            // SAFETY: unfused, the kernel needs only SSE2.
+            unsafe { sse2::sin_cos_from::<K, false>(&angles, 0, &mut out) };
+            out
+        }
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -127,13 +173,21 @@ const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 #[cfg_attr(all(target_arch = "x86_64", not(test)), allow(dead_code))]
 #[inline(always)]
 fn madd(a: f64, b: f64, c: f64) -> f64 {
-    #[cfg(all(target_arch = "x86_64", target_feature = "fma"))]
+    #[cfg(all(
+        target_arch = "x86_64",
+        target_feature = "avx2",
+        target_feature = "fma"
+    ))]
     {
         use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
         // SAFETY: the crate is being built for processors with FMA; no memory is touched.
         unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c))) }
     }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "fma")))]
+    #[cfg(not(all(
+        target_arch = "x86_64",
+        target_feature = "avx2",
+        target_feature = "fma"
+    )))]
     {
         a * b + c
     }
@@ -143,6 +197,14 @@ fn madd(a: f64, b: f64, c: f64) -> f64 {
 #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 #[inline(always)]
 fn kernel(x: f64) -> (f64, f64) {
+    kernel_by(x, madd)
+}
+
+/// [`kernel`] with `madd(a, b, c)` for each `a * b + c`: the build's [`madd`], or (for tests of
+/// the fused lanes in any build) `f64::mul_add`.
+#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
+#[inline(always)]
+fn kernel_by(x: f64, madd: impl Fn(f64, f64, f64) -> f64) -> (f64, f64) {
     // x = n π/2 + r, |r| ≤ π/4 (a little more at ties, which the polynomials still cover).
     let t = madd(x, INV_PIO2, TO_INT);
     let n = t - TO_INT;
@@ -192,36 +254,43 @@ macro_rules! simd_kernel {
         /// [`super::kernel`] on every lane of `x`.
         ///
         /// # Safety
-        /// Needs the module's instruction set.
+        /// Needs the module's instruction set, and FMA where `F`.
         #[inline(always)]
-        unsafe fn kernel(x: V) -> (V, V) {
+        unsafe fn kernel<const F: bool>(x: V) -> (V, V) {
             use super::{
                 C1, C2, C3, C4, C5, C6, INV_PIO2, PIO2_1, PIO2_2, PIO2_2T, S1, S2, S3, S4, S5, S6,
                 TO_INT,
             };
             unsafe {
                 let k = |v: f64| set1_pd(v);
-                let t = madd(x, k(INV_PIO2), k(TO_INT));
+                let t = madd::<F>(x, k(INV_PIO2), k(TO_INT));
                 let n = sub_pd(t, k(TO_INT));
                 let quadrant = castpd_si(t);
-                let r = madd(n, k(-PIO2_2T), madd(n, k(-PIO2_2), madd(n, k(-PIO2_1), x)));
+                let r = madd::<F>(
+                    n,
+                    k(-PIO2_2T),
+                    madd::<F>(n, k(-PIO2_2), madd::<F>(n, k(-PIO2_1), x)),
+                );
                 let z = mul_pd(r, r);
                 let w = mul_pd(z, z);
-                let sp = madd(
+                let sp = madd::<F>(
                     w,
-                    madd(w, madd(z, k(S6), k(S5)), madd(z, k(S4), k(S3))),
-                    madd(z, k(S2), k(S1)),
+                    madd::<F>(w, madd::<F>(z, k(S6), k(S5)), madd::<F>(z, k(S4), k(S3))),
+                    madd::<F>(z, k(S2), k(S1)),
                 );
                 let sign = castsi_pd(set1_epi64x(i64::MIN));
-                let sin_r = or_pd(andnot_pd(sign, madd(mul_pd(z, r), sp, r)), and_pd(sign, r));
-                let one_minus_hz = madd(k(-0.5), z, k(1.0));
-                let e = madd(k(-0.5), z, sub_pd(k(1.0), one_minus_hz));
-                let pc = madd(
-                    mul_pd(w, w),
-                    madd(z, k(C6), k(C5)),
-                    madd(w, madd(z, k(C4), k(C3)), madd(z, k(C2), k(C1))),
+                let sin_r = or_pd(
+                    andnot_pd(sign, madd::<F>(mul_pd(z, r), sp, r)),
+                    and_pd(sign, r),
                 );
-                let cos_r = add_pd(one_minus_hz, madd(w, pc, e));
+                let one_minus_hz = madd::<F>(k(-0.5), z, k(1.0));
+                let e = madd::<F>(k(-0.5), z, sub_pd(k(1.0), one_minus_hz));
+                let pc = madd::<F>(
+                    mul_pd(w, w),
+                    madd::<F>(z, k(C6), k(C5)),
+                    madd::<F>(w, madd::<F>(z, k(C4), k(C3)), madd::<F>(z, k(C2), k(C1))),
+                );
+                let cos_r = add_pd(one_minus_hz, madd::<F>(w, pc, e));
                 let one = set1_epi64x(1);
                 let two = set1_epi64x(2);
                 // All ones in the lanes of an odd quadrant.
@@ -248,29 +317,29 @@ mod sse2 {
         _mm_sub_pd as sub_pd, _mm_unpackhi_pd, _mm_xor_pd as xor_pd,
     };
 
-    /// `a * b + c` in each lane: fused where the build targets processors with FMA.
+    /// `a * b + c` in each lane: one fused multiply–add where `F`.
     ///
     /// # Safety
-    /// Needs SSE2, and FMA where the build targets it.
+    /// With `F`, the processor must have FMA.
     #[inline(always)]
-    unsafe fn madd(a: V, b: V, c: V) -> V {
-        #[cfg(target_feature = "fma")]
-        // SAFETY: the crate is being built for processors with FMA.
-        unsafe {
-            core::arch::x86_64::_mm_fmadd_pd(a, b, c)
-        }
-        #[cfg(not(target_feature = "fma"))]
-        // SAFETY: SSE2 is part of the x86-64 baseline.
-        unsafe {
-            add_pd(mul_pd(a, b), c)
+    unsafe fn madd<const F: bool>(a: V, b: V, c: V) -> V {
+        if F {
+            // SAFETY: the caller guarantees FMA.
+            unsafe { core::arch::x86_64::_mm_fmadd_pd(a, b, c) }
+        } else {
+            // SAFETY: SSE2 is part of the x86-64 baseline.
+            unsafe { add_pd(mul_pd(a, b), c) }
         }
     }
 
     simd_kernel!();
 
-    /// Angles `from..K` (at most two), the second lane empty when one is left.
+    /// Angles `from..K`, two at a time, the second lane empty when one is left; fused where `F`.
+    ///
+    /// # Safety
+    /// With `F`, the processor must have FMA. (SSE2 is part of the x86-64 baseline.)
     #[inline(always)]
-    pub(super) fn sin_cos_from<const K: usize>(
+    pub(super) unsafe fn sin_cos_from<const K: usize, const F: bool>(
         angles: &[f64; K],
         from: usize,
         out: &mut [(f64, f64); K],
@@ -278,10 +347,10 @@ mod sse2 {
         let mut i = from;
         while i < K {
             let high = if i + 1 < K { angles[i + 1] } else { 0.0 };
-            // SAFETY: SSE2 is part of the x86-64 baseline, so every x86-64 processor has it; the
+            // SAFETY: SSE2 is part of the x86-64 baseline, FMA is the caller's guarantee; the
             // intrinsics touch no memory.
             unsafe {
-                let (s, c) = kernel(_mm_set_pd(high, angles[i]));
+                let (s, c) = kernel::<F>(_mm_set_pd(high, angles[i]));
                 out[i] = (_mm_cvtsd_f64(s), _mm_cvtsd_f64(c));
                 if i + 1 < K {
                     out[i + 1] = (
@@ -311,33 +380,50 @@ mod avx2 {
         _mm256_sub_pd as sub_pd, _mm256_xor_pd as xor_pd,
     };
 
-    /// `a * b + c` in each lane: fused where the build targets processors with FMA.
+    /// `a * b + c` in each lane: one fused multiply–add where `F`.
     ///
     /// # Safety
-    /// Needs AVX2, and FMA where the build targets it.
+    /// Needs AVX2, and FMA where `F`.
     #[inline(always)]
-    unsafe fn madd(a: V, b: V, c: V) -> V {
-        #[cfg(target_feature = "fma")]
-        // SAFETY: the crate is being built for processors with FMA; the caller guarantees AVX.
-        unsafe {
-            core::arch::x86_64::_mm256_fmadd_pd(a, b, c)
-        }
-        #[cfg(not(target_feature = "fma"))]
-        // SAFETY: the caller guarantees AVX2.
-        unsafe {
-            add_pd(mul_pd(a, b), c)
+    unsafe fn madd<const F: bool>(a: V, b: V, c: V) -> V {
+        if F {
+            // SAFETY: the caller guarantees AVX2 and FMA.
+            unsafe { core::arch::x86_64::_mm256_fmadd_pd(a, b, c) }
+        } else {
+            // SAFETY: the caller guarantees AVX2.
+            unsafe { add_pd(mul_pd(a, b), c) }
         }
     }
 
     simd_kernel!();
 
-    /// Every angle: four at a time while more than two are left, the rest in SSE2.
+    /// Every angle: four at a time while more than two are left, the rest in SSE2; unfused.
     ///
     /// # Safety
     /// The processor must have AVX2.
+    #[cfg_attr(not(target_feature = "avx2"), allow(dead_code))]
     #[inline]
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn sin_cos<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
+        // SAFETY: the caller guarantees AVX2.
+        unsafe { blocks::<K, false>(angles) }
+    }
+
+    /// [`sin_cos`] with fused multiply–adds.
+    ///
+    /// # Safety
+    /// The processor must have AVX2 and FMA.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn sin_cos_fma<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
+        // SAFETY: the caller guarantees AVX2 and FMA.
+        unsafe { blocks::<K, true>(angles) }
+    }
+
+    /// # Safety
+    /// The processor must have AVX2, and FMA where `F`.
+    #[inline(always)]
+    unsafe fn blocks<const K: usize, const F: bool>(angles: [f64; K]) -> [(f64, f64); K] {
         let mut out = [(0.0, 0.0); K];
         let mut i = 0;
         while i + 2 < K {
@@ -345,10 +431,10 @@ mod avx2 {
             let lanes = (K - i).min(4);
             x[..lanes].copy_from_slice(&angles[i..i + lanes]);
             let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
-            // SAFETY: the caller guarantees AVX2; the loads and stores are of four-element
-            // local arrays.
+            // SAFETY: the caller guarantees AVX2 (and FMA where `F`); the loads and stores are
+            // of four-element local arrays.
             unsafe {
-                let (sv, cv) = kernel(_mm256_loadu_pd(x.as_ptr()));
+                let (sv, cv) = kernel::<F>(_mm256_loadu_pd(x.as_ptr()));
                 _mm256_storeu_pd(s.as_mut_ptr(), sv);
                 _mm256_storeu_pd(c.as_mut_ptr(), cv);
             }
@@ -357,7 +443,8 @@ mod avx2 {
             }
             i += 4;
         }
-        super::sse2::sin_cos_from(&angles, i, &mut out);
+        // SAFETY: as above.
+        unsafe { super::sse2::sin_cos_from::<K, F>(&angles, i, &mut out) };
         out
     }
 }
@@ -474,7 +561,7 @@ pub(crate) mod tests {
     /// `madd` is the build's choice: fused exactly where the build targets FMA.
     #[test]
     fn madd_fuses_where_the_build_has_fma() {
-        let fused = cfg!(all(target_arch = "x86_64", target_feature = "fma"));
+        let fused = BUILD_FMA;
         let mut state: u64 = 0x6A09_E667_F3BC_C909;
         let mut differ = 0;
         for _ in 0..10_000 {
@@ -489,6 +576,51 @@ pub(crate) mod tests {
         }
         // Inputs where fusing changes the result, so the check above tells the two apart.
         assert!(differ > 100, "{differ}");
+    }
+
+    /// Each of `got` is the kernel's result with `madd` for its angle, bit for bit.
+    fn assert_kernel_by_bits(
+        angles: &[f64],
+        got: &[(f64, f64)],
+        madd: impl Fn(f64, f64, f64) -> f64 + Copy,
+    ) {
+        for (&a, &(s, c)) in angles.iter().zip(got) {
+            let (s0, c0) = kernel_by(a, madd);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (s0.to_bits(), c0.to_bits()),
+                "{a}"
+            );
+        }
+    }
+
+    /// Asked to fuse (as generated code compiled for AVX2 and FMA at run time is), the kernel
+    /// fuses exactly where the processor has both, in any build; asked not to, it does not.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn fused_and_unfused_kernels_on_request() {
+        let can_fuse = detected_avx2_fma();
+        if !can_fuse {
+            eprintln!("no AVX2 and FMA on this machine: the fused kernel is not tested here");
+        }
+        let fused = |a: f64, b: f64, c: f64| if can_fuse { a.mul_add(b, c) } else { a * b + c };
+        let plain = |a: f64, b: f64, c: f64| a * b + c;
+        let mut state: u64 = 0x3C6E_F372_FE94_F82B;
+        for _ in 0..20_000 {
+            let x = (uniform(&mut state) - 0.5) * 50.0;
+            let seven = [x, -x * 0.37, x + 1.0, 3.0 * x, -x, x * 1e-3, x - 2.0];
+            let six: [f64; 6] = core::array::from_fn(|i| seven[i]);
+            assert_kernel_by_bits(&seven, &sin_cos_f64_with::<7, true>(seven), fused);
+            assert_kernel_by_bits(&six, &sin_cos_f64_with::<6, true>(six), fused);
+            assert_kernel_by_bits(&seven, &sin_cos_f64_with::<7, false>(seven), plain);
+        }
+        // And the fused kernel is as accurate as the plain one.
+        for i in 0..100_000 {
+            let u = uniform(&mut state);
+            let x = (2.0 * u - 1.0) * [4.0, 40.0, 4.0e3, FAST_PATH_LIMIT][i % 4];
+            let [(s, c)] = sin_cos_f64_with::<1, true>([x]);
+            assert!(ulps(s, x.sin()) <= 2.0 && ulps(c, x.cos()) <= 2.0, "{x:e}");
+        }
     }
 
     #[test]

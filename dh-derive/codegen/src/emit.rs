@@ -486,7 +486,11 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
             let name = var_ident(v.kind, v.index);
             let source = parameter(v.kind);
             let index = Literal::usize_unsuffixed(v.index);
-            input_reads.push((v.kind, v.index, quote!(let #name = Value(#source[#index]);)));
+            input_reads.push((
+                v.kind,
+                v.index,
+                quote!(let #name: Value<Real, F> = Value(#source[#index]);),
+            ));
             em.names.insert(id, name);
         }
     }
@@ -677,7 +681,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
         .iter()
         .map(|(v, name)| {
             let lit = literal(v.get());
-            quote!(let #name: Value<Real> = Value::constant(#lit);)
+            quote!(let #name: Value<Real, F> = Value::constant(#lit);)
         })
         .collect();
     // Arithmetic on `Value` and `Product` fuses each product into the addition that takes

@@ -29,7 +29,7 @@ pub mod graph;
 pub mod vector;
 
 use dh_model::{Convention, JointKind, RobotSpec};
-use proc_macro2::{Literal, TokenStream};
+use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
 pub use emit::{Function, OpCount, Shape};
@@ -371,11 +371,32 @@ pub fn expand_for(
                 "potential_energy" => (quote!(q: &#vector), quote!(Real)),
                 other => unreachable!("no signature for {other}"),
             };
+            let args: Vec<Ident> = f.inputs.iter().map(|&kind| emit::parameter(kind)).collect();
+            if ops.add + ops.mul < DISPATCH_MIN_OPS {
+                return quote! {
+                    #[doc = #doc]
+                    #[inline]
+                    fn #ident<#real>(&self, #params) -> #ret {
+                        const F: bool = ::dh_model::fused::FUSED;
+                        #body
+                    }
+                };
+            }
+            // The body once, generic over whether its arithmetic fuses: `dispatch` runs it
+            // compiled for AVX2 and FMA where the processor has them and the build does not
+            // assume them, else as the build targets.
             quote! {
                 #[doc = #doc]
                 #[inline]
                 fn #ident<#real>(&self, #params) -> #ret {
-                    #body
+                    #[inline(always)]
+                    fn body<#real, const F: bool>(#params) -> #ret {
+                        #body
+                    }
+                    ::dh_model::fused::dispatch::<Real, _>(
+                        || body::<Real, { ::dh_model::fused::FUSED }>(#(#args),*),
+                        || body::<Real, true>(#(#args),*),
+                    )
                 }
             }
         })
@@ -394,6 +415,10 @@ pub fn expand_for(
         }
     }
 }
+
+/// Functions of fewer additions and multiplications than this run as the build targets, never
+/// through `dh_model::fused::dispatch`: its call would cost about what fusing saves.
+const DISPATCH_MIN_OPS: usize = 64;
 
 /// [`expand`], formatted by prettyplease: what a reviewer reads.
 pub fn expand_pretty(spec: &RobotSpec, ty: &str) -> String {
