@@ -549,12 +549,18 @@ pub(crate) mod tests {
             let x = (uniform(&mut state) - 0.5) * 50.0;
             // Seven angles: one full block of four, then three more (a block with an empty lane).
             let angles = [x, -x * 0.37, x + 1.0, 3.0 * x, -x, x * 1e-3, x - 2.0];
+            let plain = |a: f64, b: f64, c: f64| a * b + c;
             // SAFETY: AVX2 was detected above.
-            assert_kernel_bits(&angles, &unsafe { avx2::sin_cos(angles) });
+            assert_kernel_by_bits(&angles, &unsafe { avx2::sin_cos(angles) }, plain);
             // Six: a block of four and an SSE2 pair.
             let six: [f64; 6] = core::array::from_fn(|i| angles[i]);
             // SAFETY: as above.
-            assert_kernel_bits(&six, &unsafe { avx2::sin_cos(six) });
+            assert_kernel_by_bits(&six, &unsafe { avx2::sin_cos(six) }, plain);
+            if std::is_x86_feature_detected!("fma") {
+                // SAFETY: AVX2 and FMA were detected.
+                let fused = unsafe { avx2::sin_cos_fma(angles) };
+                assert_kernel_by_bits(&angles, &fused, f64::mul_add);
+            }
         }
     }
 
