@@ -372,7 +372,7 @@ pub fn expand_for(
                 other => unreachable!("no signature for {other}"),
             };
             let args: Vec<Ident> = f.inputs.iter().map(|&kind| emit::parameter(kind)).collect();
-            if ops.add + ops.mul < DISPATCH_MIN_OPS && ops.trig <= 2 {
+            if ops.add + ops.mul < DISPATCH_MIN_OPS {
                 return quote! {
                     #[doc = #doc]
                     #[inline]
@@ -416,10 +416,8 @@ pub fn expand_for(
     }
 }
 
-/// Functions of fewer additions and multiplications than this, and at most one angle (so no
-/// batched sine kernel, whose four-lane fused form is most of what the fused instance gains on
-/// a small function), run as the build targets, never through `dh_model::fused::dispatch`: its
-/// call would cost about what fusing saves.
+/// Functions of fewer additions and multiplications than this run as the build targets, never
+/// through `dh_model::fused::dispatch`: its call would cost about what fusing saves.
 const DISPATCH_MIN_OPS: usize = 64;
 
 /// [`expand`], formatted by prettyplease: what a reviewer reads.
