@@ -2,7 +2,8 @@
 //! pre-drawn states (uniform in [-2, 2], as the Pinocchio anchor benchmark draws them).
 //!
 //! `cargo bench -p dh-verify --bench dynamics`; compare with Pinocchio only as ratios within one
-//! run on one machine (docs/performance.md).
+//! run on one machine (docs/performance.md). `DH_DISPATCH=0` times each generated function's
+//! instance for the build's own target, without the run-time dispatch.
 
 mod common;
 
@@ -112,6 +113,16 @@ fn bench_robot<const N: usize, R: Robot<N>>(c: &mut Criterion, robot: R) {
 }
 
 fn dynamics(c: &mut Criterion) {
+    // `DH_DISPATCH=0` times the build's own instance of each generated function, without the
+    // run-time choice of `dh_model::fused::dispatch`.
+    match std::env::var("DH_DISPATCH").as_deref() {
+        Err(_) | Ok("1") => {}
+        Ok("0") => dh_model::fused::set_dispatch(false),
+        Ok(other) => panic!(
+            "DH_DISPATCH={other:?}: accepted are 0 (the build's own instance) and 1 (the \
+             run-time dispatch, the default)"
+        ),
+    }
     bench_robot(c, TwoLink);
     bench_robot(c, Puma560);
     bench_robot(c, Stanford);
