@@ -81,21 +81,15 @@ pub fn dispatch<T: 'static, R>(plain: impl FnOnce() -> R, fused: impl FnOnce() -
 /// Whether [`dispatch`] runs the fused instance for `T`, here and now.
 #[inline(always)]
 pub fn dispatches<T: 'static>() -> bool {
-    #[cfg(all(
-        target_arch = "x86_64",
-        feature = "std",
-        not(all(target_feature = "avx2", target_feature = "fma"))
-    ))]
+    #[cfg(all(target_arch = "x86_64", feature = "std"))]
     {
-        fuses::<T, true>()
+        // A build that targets AVX2 and FMA already runs the fused instance as its own.
+        !crate::trig::BUILD_FMA
+            && fuses::<T, true>()
             && DISPATCH.load(core::sync::atomic::Ordering::Relaxed)
             && crate::trig::detected_avx2_fma()
     }
-    #[cfg(not(all(
-        target_arch = "x86_64",
-        feature = "std",
-        not(all(target_feature = "avx2", target_feature = "fma"))
-    )))]
+    #[cfg(not(all(target_arch = "x86_64", feature = "std")))]
     {
         false
     }
@@ -106,7 +100,6 @@ pub fn dispatches<T: 'static>() -> bool {
 /// # Safety
 /// The processor must have AVX2 and FMA.
 #[cfg(all(target_arch = "x86_64", feature = "std"))]
-#[cfg_attr(all(target_feature = "avx2", target_feature = "fma"), allow(dead_code))]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn with_avx2_fma<R>(f: impl FnOnce() -> R) -> R {
     f()
@@ -532,8 +525,7 @@ mod tests {
     #[test]
     fn dispatch_picks_the_fused_instance_where_the_processor_fuses() {
         #[cfg(target_arch = "x86_64")]
-        let expected = !cfg!(all(target_feature = "avx2", target_feature = "fma"))
-            && crate::trig::detected_avx2_fma();
+        let expected = !crate::trig::BUILD_FMA && crate::trig::detected_avx2_fma();
         #[cfg(not(target_arch = "x86_64"))]
         let expected = false;
         assert_eq!(dispatches::<f64>(), expected);

@@ -64,7 +64,7 @@ pub fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
 }
 
 /// Whether this build targets x86-64 processors with AVX2 and FMA: then [`sin_cos`] fuses.
-const BUILD_FMA: bool = cfg!(all(
+pub(crate) const BUILD_FMA: bool = cfg!(all(
     target_arch = "x86_64",
     target_feature = "avx2",
     target_feature = "fma"
@@ -173,24 +173,14 @@ const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 #[cfg_attr(all(target_arch = "x86_64", not(test)), allow(dead_code))]
 #[inline(always)]
 fn madd(a: f64, b: f64, c: f64) -> f64 {
-    #[cfg(all(
-        target_arch = "x86_64",
-        target_feature = "avx2",
-        target_feature = "fma"
-    ))]
-    {
+    #[cfg(target_arch = "x86_64")]
+    if BUILD_FMA {
         use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
-        // SAFETY: the crate is being built for processors with FMA; no memory is touched.
-        unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c))) }
+        // SAFETY: with BUILD_FMA the crate is being built for processors with FMA; no memory
+        // is touched.
+        return unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c))) };
     }
-    #[cfg(not(all(
-        target_arch = "x86_64",
-        target_feature = "avx2",
-        target_feature = "fma"
-    )))]
-    {
-        a * b + c
-    }
+    a * b + c
 }
 
 /// sin and cos of `x`, `|x| ≤ FAST_PATH_LIMIT`, without branches.
@@ -461,18 +451,6 @@ pub(crate) mod tests {
         (*state >> 11) as f64 / (1u64 << 53) as f64
     }
 
-    /// Each of `got` is the scalar kernel's result for its angle, bit for bit.
-    fn assert_kernel_bits(angles: &[f64], got: &[(f64, f64)]) {
-        for (&a, &(s, c)) in angles.iter().zip(got) {
-            let (s0, c0) = kernel(a);
-            assert_eq!(
-                (s.to_bits(), c.to_bits()),
-                (s0.to_bits(), c0.to_bits()),
-                "{a}"
-            );
-        }
-    }
-
     /// The difference in units of the last place of `reference` (its spacing at that magnitude).
     fn ulps(got: f64, reference: f64) -> f64 {
         let spacing = if reference == 0.0 {
@@ -533,7 +511,7 @@ pub(crate) mod tests {
         for _ in 0..20_000 {
             let x = (uniform(&mut state) - 0.5) * 50.0;
             let angles = [x, -x * 0.37, x + 1.0];
-            assert_kernel_bits(&angles, &sin_cos_f64(angles));
+            assert_kernel_by_bits(&angles, &sin_cos_f64(angles), madd);
         }
     }
 
