@@ -372,23 +372,16 @@ pub fn expand_for(
                 other => unreachable!("no signature for {other}"),
             };
             let args: Vec<Ident> = f.inputs.iter().map(|&kind| emit::parameter(kind)).collect();
-            if ops.add + ops.mul < DISPATCH_MIN_OPS {
-                return quote! {
-                    #[doc = #doc]
-                    #[inline]
-                    fn #ident<#real>(&self, #params) -> #ret {
-                        const F: bool = ::dh_model::fused::FUSED;
-                        #body
-                    }
-                };
-            }
-            // The body once, generic over whether its arithmetic fuses: `dispatch` runs it
-            // compiled for AVX2 and FMA where the processor has them and the build does not
-            // assume them, else as the build targets.
-            quote! {
-                #[doc = #doc]
-                #[inline]
-                fn #ident<#real>(&self, #params) -> #ret {
+            let inner = if ops.add + ops.mul < DISPATCH_MIN_OPS {
+                quote! {
+                    const F: bool = ::dh_model::fused::FUSED;
+                    #body
+                }
+            } else {
+                // The body once, generic over whether its arithmetic fuses: `dispatch` runs it
+                // compiled for AVX2 and FMA where the processor has them and the build does not
+                // assume them, else as the build targets.
+                quote! {
                     #[inline(always)]
                     fn body<#real, const F: bool>(#params) -> #ret {
                         #body
@@ -397,6 +390,13 @@ pub fn expand_for(
                         || body::<Real, { ::dh_model::fused::FUSED }>(#(#args),*),
                         || body::<Real, true>(#(#args),*),
                     )
+                }
+            };
+            quote! {
+                #[doc = #doc]
+                #[inline]
+                fn #ident<#real>(&self, #params) -> #ret {
+                    #inner
                 }
             }
         })
