@@ -726,7 +726,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let m14 = -s2 * (k4 * x14 - c3 * x11 - s3 * x12)
                 - c2 * (k2 * x1 - k4 * (c3 * x2) - s3 * x11 + c3 * x12);
             let x15 = k8 * x7 - k9;
-            let x16 = (c4 * c4 - s4 * s4) * x15;
+            let x16 = ((c4 * c4 - s4 * s4) * x15).value();
             let x17 = k2 * c5 - k3 * x1;
             let x18 = k10 * x1 + k11 + k8 * x7 + k12 * x17 + x16;
             let x19 = k3 * x2 + k12 * ((c4 * s4) * x15);
@@ -924,8 +924,8 @@ impl ::dh_model::Robot<6> for Puma560 {
                 + (k19 * c5 + x22 - k9 * x39);
             let x53 = x50 * x52;
             let x54 = x51 * x43;
-            let x55 = x51 * x52;
-            let x56 = x50 * x43;
+            let x55 = (x51 * x52).value();
+            let x56 = (x50 * x43).value();
             let x57 = x55 - x56;
             let x58 = c2 * c2 - s2 * s2;
             let x59 = c2 * s2;
@@ -959,7 +959,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x83 = x10 - k1 * x15;
             let x84 = k3 * x9 - k1 * x13;
             let x85 = k1 * s5 + k2 * x8;
-            let x86 = x21 * x34;
+            let x86 = (x21 * x34).value();
             let x87 = k16 * x8 - k9 * x85 - k6 * (x21 + x86);
             let x88 = k19 * s5 + k27 * x21 - k9 * x85;
             let x89 = x88 + x87;
@@ -1252,10 +1252,10 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x6 = qd2 * x1;
             let x7 = x3 + x5;
             let x8 = x4 - x6;
-            let x9 = x1 * x1;
-            let x10 = x2 * x2;
+            let x9 = (x1 * x1).value();
+            let x10 = (x2 * x2).value();
             let x11 = qd2 * qd2;
-            let x12 = x1 * x2;
+            let x12 = (x1 * x2).value();
             let x13 = qdd2 + x12;
             let x14 = x6 - x8;
             let x15 = k0 * x14 - k1 * (x9 + x10);
@@ -1269,11 +1269,11 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x23 = c3 * x7 + s3 * x8 + qd3 * x19;
             let x24 = c3 * x8 - s3 * x7 - qd3 * x18;
             let x25 = qdd2 + qdd3;
-            let x26 = x18 * x18;
-            let x27 = x19 * x19;
-            let x28 = x22 * x22;
-            let x29 = x18 * x19;
-            let x30 = x22 * x18;
+            let x26 = (x18 * x18).value();
+            let x27 = (x19 * x19).value();
+            let x28 = (x22 * x22).value();
+            let x29 = (x18 * x19).value();
+            let x30 = (x22 * x18).value();
             let x31 = x22 * x19;
             let x32 = x28 + x27;
             let x33 = x25 - x29;
@@ -1456,7 +1456,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x14 = k1 * x2 + k5 * (s4 * x9);
             let x15 = s3 * x2;
             let x16 = k6 * x8 - k7;
-            let x17 = (c4 * c4 - s4 * s4) * x16;
+            let x17 = ((c4 * c4 - s4 * s4) * x16).value();
             let x18 = k1 * c5 - k2 * x1;
             let x19 = k8 * x1 + k9 + k6 * x8 + k10 * x18 + x17;
             let x20 = k2 * x2 + k10 * ((c4 * s4) * x16);
@@ -1488,18 +1488,18 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x41 = qd1 * c2;
             let x42 = qd2 * x41;
             let x43 = qd2 * x40;
-            let x44 = x40 * x40;
-            let x45 = x41 * x41;
+            let x44 = (x40 * x40).value();
+            let x45 = (x41 * x41).value();
             let x46 = qd2 * qd2;
             let x47 = x40 * x41;
             let x48 = c3 * x40 + s3 * x41;
             let x49 = c3 * x41 - s3 * x40;
             let x50 = qd2 + qd3;
-            let x51 = x48 * x48;
-            let x52 = x49 * x49;
-            let x53 = x50 * x50;
+            let x51 = (x48 * x48).value();
+            let x52 = (x49 * x49).value();
+            let x53 = (x50 * x50).value();
             let x54 = x48 * x49;
-            let x55 = x50 * x48;
+            let x55 = (x50 * x48).value();
             let x56 = x50 * x49;
             let x57 = x53 + x52;
             let x58 = x53 + x51;
@@ -1742,10 +1742,10 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x22 = k2 * x6 + k0 * (x2 - x5);
             let x23 = c4 * x20 - s4 * x22;
             let x24 = c4 * x22 + s4 * x20;
-            let x25 = x24 * x24;
+            let x25 = (x24 * x24).value();
             let x26 = c5 * x23 - s5 * x21;
             let x27 = c5 * x21 + s5 * x23;
-            let x28 = x27 * x27;
+            let x28 = (x27 * x27).value();
             let x29 = c6 * x26 - s6 * x24;
             let x30 = c6 * x24 + s6 * x26;
             let kinetic = k3 * (qd1 * qd1) - k4 * (x2 * x5) + k5 * (x10 * x10)

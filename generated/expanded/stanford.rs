@@ -1153,8 +1153,8 @@ impl ::dh_model::Robot<6> for Stanford {
             let x6 = qd2 * x1;
             let x7 = x3 + x5;
             let x8 = x4 - x6;
-            let x9 = x1 * x1;
-            let x10 = x2 * x2;
+            let x9 = (x1 * x1).value();
+            let x10 = (x2 * x2).value();
             let x11 = qd2 * qd2;
             let x12 = x1 * x2;
             let x13 = qdd2 - x12;
@@ -1174,7 +1174,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let x27 = qdd2 * c4 + s4 * x7 + qd4 * x24;
             let x28 = c4 * x7 - qdd2 * s4 - qd4 * x23;
             let x29 = qdd4 + x8;
-            let x30 = x26 * x26;
+            let x30 = (x26 * x26).value();
             let x31 = x29 - x23 * x24;
             let x32 = x26 * x24 + x27;
             let x33 = s5 * x26 + c5 * x23;
@@ -1183,7 +1183,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let x36 = s5 * x29 + qd5 * x34 + c5 * x27;
             let x37 = c5 * x29 - qd5 * x33 - s5 * x27;
             let x38 = qdd5 - x28;
-            let x39 = x35 * x35;
+            let x39 = (x35 * x35).value();
             let x40 = x33 * x34;
             let x41 = x35 * x33;
             let x42 = x35 * x34;
@@ -1352,8 +1352,8 @@ impl ::dh_model::Robot<6> for Stanford {
             let x28 = qd1 * c2;
             let x29 = qd2 * x28;
             let x30 = qd2 * x27;
-            let x31 = x27 * x27;
-            let x32 = x28 * x28;
+            let x31 = (x27 * x27).value();
+            let x32 = (x28 * x28).value();
             let x33 = qd2 * qd2;
             let x34 = x27 * x28;
             let x35 = x33 + x31;
@@ -1361,11 +1361,11 @@ impl ::dh_model::Robot<6> for Stanford {
             let x37 = qd2 * c4 + s4 * x27;
             let x38 = c4 * x27 - qd2 * s4;
             let x39 = qd4 + x28;
-            let x40 = x39 * x39;
+            let x40 = (x39 * x39).value();
             let x41 = s5 * x39 + c5 * x37;
             let x42 = c5 * x39 - s5 * x37;
             let x43 = qd5 - x38;
-            let x44 = x43 * x43;
+            let x44 = (x43 * x43).value();
             let x45 = x41 * x42;
             let x46 = x43 * x41;
             let x47 = x43 * x42;
@@ -1582,10 +1582,10 @@ impl ::dh_model::Robot<6> for Stanford {
             let x18 = k1 * x1 + x16;
             let x19 = c4 * x14 - s4 * x17;
             let x20 = s4 * x14 + c4 * x17;
-            let x21 = x20 * x20;
+            let x21 = (x20 * x20).value();
             let x22 = s5 * x18 + c5 * x19;
             let x23 = c5 * x18 - s5 * x19;
-            let x24 = x23 * x23;
+            let x24 = (x23 * x23).value();
             let x25 = c6 * x22 - s6 * x20;
             let x26 = c6 * x20 + s6 * x22;
             let kinetic = k2 * (qd1 * qd1) + k3 * (qd2 * qd2) + k4 * x3 + k5 * x4

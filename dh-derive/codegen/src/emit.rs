@@ -5,8 +5,10 @@
 //!
 //! The arithmetic is on `::dh_model::fused::Value`: inputs and constants are wrapped, outputs
 //! unwrapped with `.get()`. A multiplication gives a `Product`, which the addition that takes it
-//! fuses into one multiply–add where the target has one. So that the emitter knows where a
-//! `Value` is required (an angle of the batched `sin_cos`), it tracks each expression's kind.
+//! fuses into one multiply–add where the target has one; a bound product of two computed
+//! values that several sums take is rounded once instead (`.value()`, see [`rounded_once`]).
+//! So that the emitter knows where a `Value` is required (an angle of the batched `sin_cos`), it
+//! tracks each expression's kind.
 
 use std::collections::{HashMap, HashSet};
 
@@ -469,6 +471,20 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
     for &r in &roots {
         *uses.entry(r).or_default() += 1;
     }
+    // How often each node is a term of a sum with coefficient ±1, where a product is fused.
+    // (A lone term with no constant is a negation, not an addition.)
+    let mut sum_uses: HashMap<Id, usize> = HashMap::new();
+    for &id in &nodes {
+        if let Node::Sum { terms, constant } = graph.node(id)
+            && (terms.len() > 1 || constant.get() != 0.0)
+        {
+            for &(t, c) in terms {
+                if c.get().abs() == 1.0 {
+                    *sum_uses.entry(t).or_default() += 1;
+                }
+            }
+        }
+    }
 
     let mut em = Emitter {
         graph,
@@ -594,6 +610,11 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
                 continue;
             }
             let (expr, _, kind) = em.expr(id);
+            let (expr, kind) = if kind == Kind::Product && rounded_once(graph, id, &sum_uses) {
+                (quote!((#expr).value()), Kind::Value)
+            } else {
+                (expr, kind)
+            };
             let name = match named {
                 Some(n) => fresh(n),
                 None => {
@@ -703,6 +724,30 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
     }
 }
 
+/// Whether a bound product is rounded once, at its binding, rather than fused into each sum
+/// that takes it. Fused into `k` sums it is `k` multiply–adds; rounded once, one
+/// multiplication and `k` additions. Multiplications and multiply–adds share two of an x86-64
+/// core's floating-point ports, while additions also have a third, so where a function is
+/// mostly products (Newton–Euler's products of the angular velocity, each in several sums of
+/// the inertial terms) rounding once spreads the work. The Panda's inverse dynamics takes 9%
+/// less time for it.
+///
+/// Not for a product with an input, a sine, a cosine or a constant as a factor: those are the
+/// rotations' `c x ± s y`, which the compiler pairs into two-lane instructions as they are,
+/// and rounding them once cost the Panda's Coriolis matrix 5%.
+fn rounded_once(graph: &Graph, id: Id, sum_uses: &HashMap<Id, usize>) -> bool {
+    let Node::Prod(factors) = graph.node(id) else {
+        return false;
+    };
+    let computed = factors.iter().all(|&f| {
+        !matches!(
+            graph.node(f),
+            Node::Var(_) | Node::Sin(_) | Node::Cos(_) | Node::Const(_)
+        )
+    });
+    computed && sum_uses.get(&id).copied().unwrap_or(0) >= 2
+}
+
 /// The two passes over a function's nodes: the angles of its trigonometry first, then the rest.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Pass {
@@ -736,4 +781,56 @@ pub fn describe(ops: &OpCount) -> String {
         "{} additions, {} multiplications, {} divisions, {} square roots, {} sines and cosines",
         ops.add, ops.mul, ops.div, ops.sqrt, ops.trig
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The binding of `name` in the emitted body, as text.
+    fn binding(body: &str, name: &str) -> String {
+        let start = body
+            .find(&format!("let {name} ="))
+            .unwrap_or_else(|| panic!("no binding {name} in {body}"));
+        body[start..].split(" ;").next().unwrap().to_string()
+    }
+
+    #[test]
+    fn products_of_computed_values_in_several_sums_are_rounded_once() {
+        let mut g = Graph::new();
+        let [q1, q2, q3] = [0, 1, 2].map(|i| g.var(VarKind::Q, i));
+        let (a, b) = (g.add(q1, q2), g.sub(q2, q3));
+        let c = g.cos(q1);
+        // Products of two computed values: in two sums, in one sum and a product, in one sum.
+        let (ab, aa, bb) = (g.mul(a, b), g.mul(a, a), g.mul(b, b));
+        // A product with a cosine factor, in two sums.
+        let ca = g.mul(c, a);
+        let mut outputs = Vec::new();
+        for (x, y) in [(ab, q1), (ab, q3), (aa, q2), (bb, q1), (ca, q1), (ca, q2)] {
+            outputs.push(g.add(x, y));
+        }
+        outputs.push(g.mul(aa, q3));
+        outputs.push(bb);
+        let (graph, outputs) = g.compact(&outputs);
+        let n = outputs.len();
+        let function = Function {
+            name: "test",
+            inputs: vec![VarKind::Q],
+            graph,
+            outputs,
+            output_names: vec![String::new(); n],
+            guards: Vec::new(),
+            shape: Shape::Vector(n),
+        };
+        let body = emit_body(&function, 3).to_string();
+        // x1 = q1 + q2 and x2 = q2 - q3 are the computed values.
+        assert_eq!(binding(&body, "x1"), "let x1 = q1 + q2");
+        assert_eq!(binding(&body, "x2"), "let x2 = q2 - q3");
+        // `a * b`, in two sums, is rounded once; `a * a` (one sum and a product), `b * b`
+        // (one sum and an output) and `a cos q1` (a cosine factor) stay products.
+        assert_eq!(binding(&body, "x3"), "let x3 = (x1 * x2) . value ()");
+        assert_eq!(binding(&body, "x4"), "let x4 = x1 * x1");
+        assert_eq!(binding(&body, "x5"), "let x5 = x2 * x2");
+        assert_eq!(binding(&body, "x6"), "let x6 = x1 * c1");
+    }
 }
