@@ -6,7 +6,7 @@
 //! The arithmetic is on `::dh_model::fused::Value`: inputs and constants are wrapped, outputs
 //! unwrapped with `.get()`. A multiplication gives a `Product`, which the addition that takes it
 //! fuses into one multiply–add where the target has one; a bound product of two computed
-//! values that several sums take is rounded once instead (`.value()`, see [`rounded_once`]).
+//! values that several sums take is rounded once instead (`.value()`; see `rounded_once`).
 //! So that the emitter knows where a `Value` is required (an angle of the batched `sin_cos`), it
 //! tracks each expression's kind.
 
@@ -726,11 +726,12 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
 
 /// Whether a bound product is rounded once, at its binding, rather than fused into each sum
 /// that takes it. Fused into `k` sums it is `k` multiply–adds; rounded once, one
-/// multiplication and `k` additions. Multiplications and multiply–adds share two of an x86-64
-/// core's floating-point ports, while additions also have a third, so where a function is
-/// mostly products (Newton–Euler's products of the angular velocity, each in several sums of
-/// the inertial terms) rounding once spreads the work. The Panda's inverse dynamics takes 9%
-/// less time for it.
+/// multiplication and `k` additions. On recent x86-64 cores (Intel's since Golden Cove, AMD's
+/// Zen) multiplications and multiply–adds issue on two floating-point ports while additions
+/// also have another, so where a function is mostly products (Newton–Euler's products of the
+/// angular velocity, each in several sums of the inertial terms) rounding once spreads the
+/// work: the Panda's inverse dynamics takes 9% less time on the project's test machine. (On a
+/// core whose additions share the multipliers' ports it is one operation more.)
 ///
 /// Not for a product with an input, a sine, a cosine or a constant as a factor: those are the
 /// rotations' `c x ± s y`, which the compiler pairs into two-lane instructions as they are,
