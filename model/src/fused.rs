@@ -248,7 +248,7 @@ impl<T: RealField + Copy, const F: bool> From<Product<T, F>> for Value<T, F> {
 }
 
 /// The sine and cosine of each angle, by [`crate::trig::sin_cos`]; its kernel with fused
-/// multiply–adds where `F`.
+/// multiply–adds where `F` and the processor has AVX2 and FMA.
 #[inline(always)]
 pub fn sin_cos<T: RealField + Copy, const K: usize, const F: bool>(
     angles: [Value<T, F>; K],

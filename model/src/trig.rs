@@ -71,7 +71,11 @@ pub(crate) const BUILD_FMA: bool = cfg!(all(
 ));
 
 /// [`sin_cos`], with fused multiply–adds in the kernel where `F` and the processor has AVX2 and
-/// FMA: known at build time, or detected at run time with `std`.
+/// FMA: known at build time, or detected at run time with `std`. Asked to fuse on a processor
+/// without them (which `fused::dispatch` never does: only code that makes `Value<f64, true>`
+/// itself can), it runs the unfused kernel out of line. So the instance that `dispatch` runs
+/// carries one kernel inlined, not a second for a case it never meets: inlined, that second
+/// kernel made the Puma's gravity torques twice as slow.
 #[inline(always)]
 pub(crate) fn sin_cos_with<T: RealField + Copy, const K: usize, const F: bool>(
     angles: [T; K],
@@ -115,9 +119,12 @@ fn sin_cos_f64_with<const K: usize, const F: bool>(angles: [f64; K]) -> [(f64, f
     }
     #[cfg(target_arch = "x86_64")]
     {
-        if F && (BUILD_FMA || detected_avx2_fma()) {
-            // SAFETY: the processor has AVX2 and FMA, by the build's target or as detected.
-            return unsafe { avx2::sin_cos_fma(angles) };
+        if F {
+            if BUILD_FMA || detected_avx2_fma() {
+                // SAFETY: the processor has AVX2 and FMA, by the build's target or as detected.
+                return unsafe { avx2::sin_cos_fma(angles) };
+            }
+            return unfused_out_of_line(angles);
         }
         #[cfg(target_feature = "avx2")]
         {
@@ -136,6 +143,18 @@ fn sin_cos_f64_with<const K: usize, const F: bool>(angles: [f64; K]) -> [(f64, f
     {
         angles.map(kernel)
     }
+}
+
+/// The unfused two-lane kernel, out of line: for a call that asks to fuse on a processor
+/// without AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[cold]
+#[inline(never)]
+fn unfused_out_of_line<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
+    let mut out = [(0.0, 0.0); K];
+    // SAFETY: unfused, the kernel needs only SSE2, part of the x86-64 baseline.
+    unsafe { sse2::sin_cos_from::<K, false>(&angles, 0, &mut out) };
+    out
 }
 
 // The constants below are fdlibm's (e_rem_pio2.c, k_sin.c, k_cos.c), under its notice:
@@ -598,6 +617,10 @@ pub(crate) mod tests {
             assert_kernel_by_bits(&six, &sin_cos_f64_with::<6, true>(six), fused);
             assert_kernel_by_bits(&seven, &sin_cos_f64_with::<7, false>(seven), plain);
         }
+        // The out-of-line path that a request to fuse takes without AVX2 and FMA, on any
+        // machine: the unfused kernel.
+        let seven = [0.3, -1.2, 2.9, 7.0, -40.0, 1e-3, 3.0];
+        assert_kernel_by_bits(&seven, &unfused_out_of_line(seven), plain);
         // And the fused kernel is as accurate as the plain one.
         for i in 0..100_000 {
             let u = uniform(&mut state);
