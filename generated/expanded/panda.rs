@@ -2841,53 +2841,62 @@ impl ::dh_model::Robot<7> for Panda {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 7>,
     ) -> Real {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let q4: Value<Real, F> = Value(q[3]);
-        let q5: Value<Real, F> = Value(q[4]);
-        let q6: Value<Real, F> = Value(q[5]);
-        let q7: Value<Real, F> = Value(q[6]);
-        let k0: Value<Real, F> = Value::constant(0.316);
-        let k1: Value<Real, F> = Value::constant(0.333);
-        let k2: Value<Real, F> = Value::constant(0.0825);
-        let k3: Value<Real, F> = Value::constant(8.08451866357272);
-        let k4: Value<Real, F> = Value::constant(28.898192660219998);
-        let k5: Value<Real, F> = Value::constant(0.01993386669246);
-        let k6: Value<Real, F> = Value::constant(0.2769078007531801);
-        let k7: Value<Real, F> = Value::constant(0.87156675099432);
-        let k8: Value<Real, F> = Value::constant(35.19724995);
-        let k9: Value<Real, F> = Value::constant(1.8714377798415);
-        let k10: Value<Real, F> = Value::constant(3.2129978989254298);
-        let k11: Value<Real, F> = Value::constant(0.14375311619778);
-        let k12: Value<Real, F> = Value::constant(0.66581089427925);
-        let k13: Value<Real, F> = Value::constant(35.59090563);
-        let k14: Value<Real, F> = Value::constant(0.384);
-        let k15: Value<Real, F> = Value::constant(1.61833169193795);
-        let k16: Value<Real, F> = Value::constant(0.67524884163189);
-        let k17: Value<Real, F> = Value::constant(0.07588510661394);
-        let k18: Value<Real, F> = Value::constant(0.030680181926639998);
-        let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
-            q2,
-            q3,
-            q4,
-            q5,
-            q6,
-            q7,
-        ]);
-        let x1 = c3 * s2;
-        let x2 = s2 * s3;
-        let x3 = k0 * c2 + k1 - k2 * x1;
-        let x4 = c4 * x1 - c2 * s4;
-        let x5 = c2 * c4 + s4 * x1;
-        let x6 = c5 * x4 - s5 * x2;
-        let x7 = c5 * x2 + s5 * x4;
-        let x8 = c6 * x6 - s6 * x5;
-        let potential = k3 * c2 + k4 + k5 * s2 + k6 * x2 - k7 * x1 + k8 * x3 + k9 * x4
-            + k10 * x5 + k11 * x6 + k12 * x7 + k13 * (x3 + k2 * x4 + k14 * x5) - k15 * x8
-            - k16 * (c6 * x5 + s6 * x6) - k17 * (s7 * x7 + c7 * x8)
-            - k18 * (s7 * x8 - c7 * x7);
-        potential.get()
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(q: &::dh_model::nalgebra::SVector<Real, 7>) -> Real {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let k0: Value<Real, F> = Value::constant(0.316);
+            let k1: Value<Real, F> = Value::constant(0.333);
+            let k2: Value<Real, F> = Value::constant(0.0825);
+            let k3: Value<Real, F> = Value::constant(8.08451866357272);
+            let k4: Value<Real, F> = Value::constant(28.898192660219998);
+            let k5: Value<Real, F> = Value::constant(0.01993386669246);
+            let k6: Value<Real, F> = Value::constant(0.2769078007531801);
+            let k7: Value<Real, F> = Value::constant(0.87156675099432);
+            let k8: Value<Real, F> = Value::constant(35.19724995);
+            let k9: Value<Real, F> = Value::constant(1.8714377798415);
+            let k10: Value<Real, F> = Value::constant(3.2129978989254298);
+            let k11: Value<Real, F> = Value::constant(0.14375311619778);
+            let k12: Value<Real, F> = Value::constant(0.66581089427925);
+            let k13: Value<Real, F> = Value::constant(35.59090563);
+            let k14: Value<Real, F> = Value::constant(0.384);
+            let k15: Value<Real, F> = Value::constant(1.61833169193795);
+            let k16: Value<Real, F> = Value::constant(0.67524884163189);
+            let k17: Value<Real, F> = Value::constant(0.07588510661394);
+            let k18: Value<Real, F> = Value::constant(0.030680181926639998);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = c3 * s2;
+            let x2 = s2 * s3;
+            let x3 = k0 * c2 + k1 - k2 * x1;
+            let x4 = c4 * x1 - c2 * s4;
+            let x5 = c2 * c4 + s4 * x1;
+            let x6 = c5 * x4 - s5 * x2;
+            let x7 = c5 * x2 + s5 * x4;
+            let x8 = c6 * x6 - s6 * x5;
+            let potential = k3 * c2 + k4 + k5 * s2 + k6 * x2 - k7 * x1 + k8 * x3
+                + k9 * x4 + k10 * x5 + k11 * x6 + k12 * x7
+                + k13 * (x3 + k2 * x4 + k14 * x5) - k15 * x8 - k16 * (c6 * x5 + s6 * x6)
+                - k17 * (s7 * x7 + c7 * x8) - k18 * (s7 * x8 - c7 * x7);
+            potential.get()
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
 }

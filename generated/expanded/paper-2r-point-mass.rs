@@ -46,66 +46,20 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.2032);
-        let k1: Value<Real, F> = Value::constant(0.17526);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        ::dh_model::nalgebra::Matrix4::new(
-            c12.get(),
-            (-s12).get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            (k0 * c1 + k1 * c12).get(),
-            s12.get(),
-            c12.get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            (k0 * s1 + k1 * s12).get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::one::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::one::<Real>(),
-        )
-    }
-    /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
-    #[inline]
-    fn link_frames<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
-        &self,
-        q: &::dh_model::nalgebra::SVector<Real, 2>,
-    ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.2032);
-        let k1: Value<Real, F> = Value::constant(0.17526);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        [
-            ::dh_model::nalgebra::Matrix4::new(
-                c1.get(),
-                (-s1).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (k0 * c1).get(),
-                s1.get(),
-                c1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (k0 * s1).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::Matrix4<Real> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.2032);
+            let k1: Value<Real, F> = Value::constant(0.17526);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
             ::dh_model::nalgebra::Matrix4::new(
                 c12.get(),
                 (-s12).get(),
@@ -123,8 +77,76 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
-            ),
-        ]
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+    }
+    /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    #[inline]
+    fn link_frames<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.2032);
+            let k1: Value<Real, F> = Value::constant(0.17526);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            [
+                ::dh_model::nalgebra::Matrix4::new(
+                    c1.get(),
+                    (-s1).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (k0 * c1).get(),
+                    s1.get(),
+                    c1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (k0 * s1).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    c12.get(),
+                    (-s12).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (k0 * c1 + k1 * c12).get(),
+                    s12.get(),
+                    c12.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (k0 * s1 + k1 * s12).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+            ]
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -132,34 +154,45 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.2032);
-        let k1: Value<Real, F> = Value::constant(0.17526);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.2032);
+            let k1: Value<Real, F> = Value::constant(0.17526);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                2,
+            >::from_row_slice(
+                &[
+                    (-k0 * s1 - k1 * s12).get(),
+                    (-k1 * s12).get(),
+                    (k0 * c1 + k1 * c12).get(),
+                    (k1 * c12).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-            2,
-        >::from_row_slice(
-            &[
-                (-k0 * s1 - k1 * s12).get(),
-                (-k1 * s12).get(),
-                (k0 * c1 + k1 * c12).get(),
-                (k1 * c12).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -172,56 +205,70 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.2032);
-        let k1: Value<Real, F> = Value::constant(0.17526);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        let x2 = k0 * c1 + k1 * c12;
-        let x3 = k0 * s1 + k1 * s12;
-        (
-            ::dh_model::nalgebra::Matrix4::new(
-                c12.get(),
-                (-s12).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x2.get(),
-                s12.get(),
-                c12.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x3.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::SMatrix::<
-                Real,
-                6,
-                2,
-            >::from_row_slice(
-                &[
-                    (-x3).get(),
-                    (-k1 * s12).get(),
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> (
+            ::dh_model::nalgebra::Matrix4<Real>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
+        ) {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.2032);
+            let k1: Value<Real, F> = Value::constant(0.17526);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let x2 = k0 * c1 + k1 * c12;
+            let x3 = k0 * s1 + k1 * s12;
+            (
+                ::dh_model::nalgebra::Matrix4::new(
+                    c12.get(),
+                    (-s12).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
                     x2.get(),
-                    (k1 * c12).get(),
+                    s12.get(),
+                    c12.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x3.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::one::<Real>(),
-                    ::dh_model::nalgebra::one::<Real>(),
-                ],
-            ),
-        )
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    2,
+                >::from_row_slice(
+                    &[
+                        (-x3).get(),
+                        (-k1 * s12).get(),
+                        x2.get(),
+                        (k1 * c12).get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 2 additions, 2 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
@@ -281,19 +328,30 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.121596912);
-        let k1: Value<Real, F> = Value::constant(0.068772024);
-        let [(s1, _), (s12, _)] = ::dh_model::fused::sin_cos([q1, q1 + q2]);
-        let g1 = k0 * s1 + k1 * s12;
-        let g2 = k1 * s12;
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.121596912);
+            let k1: Value<Real, F> = Value::constant(0.068772024);
+            let [(s1, _), (s12, _)] = ::dh_model::fused::sin_cos([q1, q1 + q2]);
+            let g1 = k0 * s1 + k1 * s12;
+            let g2 = k1 * s12;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                2,
+            >::from_column_slice(&[g1.get(), g2.get()])
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            2,
-        >::from_column_slice(&[g1.get(), g2.get()])
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 10 additions, 15 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -303,31 +361,47 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         qdd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let qd1: Value<Real, F> = Value(qd[0]);
-        let qd2: Value<Real, F> = Value(qd[1]);
-        let qdd1: Value<Real, F> = Value(qdd[0]);
-        let qdd2: Value<Real, F> = Value(qdd[1]);
-        let k0: Value<Real, F> = Value::constant(0.001228642704);
-        let k1: Value<Real, F> = Value::constant(0.0070104);
-        let k2: Value<Real, F> = Value::constant(0.2032);
-        let k3: Value<Real, F> = Value::constant(9.81);
-        let k4: Value<Real, F> = Value::constant(0.00251870464);
-        let k5: Value<Real, F> = Value::constant(0.12159691200000002);
-        let k6: Value<Real, F> = Value::constant(0.0014245132799999998);
-        let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
-        let x1 = qd1 + qd2;
-        let x2 = qdd1 + qdd2;
-        let tau2 = k0 * x2
-            + k1 * (c2 * (k2 * qdd1 + k3 * s1) + s2 * (k2 * (qd1 * qd1) + k3 * c1));
-        let tau1 = k4 * qdd1 + k5 * s1 - k6 * ((x1 * x1) * s2 - x2 * c2) + tau2;
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let k0: Value<Real, F> = Value::constant(0.001228642704);
+            let k1: Value<Real, F> = Value::constant(0.0070104);
+            let k2: Value<Real, F> = Value::constant(0.2032);
+            let k3: Value<Real, F> = Value::constant(9.81);
+            let k4: Value<Real, F> = Value::constant(0.00251870464);
+            let k5: Value<Real, F> = Value::constant(0.12159691200000002);
+            let k6: Value<Real, F> = Value::constant(0.0014245132799999998);
+            let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
+            let x1 = qd1 + qd2;
+            let x2 = qdd1 + qdd2;
+            let tau2 = k0 * x2
+                + k1 * (c2 * (k2 * qdd1 + k3 * s1) + s2 * (k2 * (qd1 * qd1) + k3 * c1));
+            let tau1 = k4 * qdd1 + k5 * s1 - k6 * ((x1 * x1) * s2 - x2 * c2) + tau2;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                2,
+            >::from_column_slice(&[tau1.get(), tau2.get()])
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            2,
-        >::from_column_slice(&[tau1.get(), tau2.get()])
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
     }
     /// Straight-line code: 12 additions, 18 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -337,42 +411,58 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         tau: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let qd1: Value<Real, F> = Value(qd[0]);
-        let qd2: Value<Real, F> = Value(qd[1]);
-        let tau1: Value<Real, F> = Value(tau[0]);
-        let tau2: Value<Real, F> = Value(tau[1]);
-        let k0: Value<Real, F> = Value::constant(0.0028490265599999997);
-        let k1: Value<Real, F> = Value::constant(0.003747347344);
-        let k2: Value<Real, F> = Value::constant(9.81);
-        let k3: Value<Real, F> = Value::constant(0.2032);
-        let k4: Value<Real, F> = Value::constant(0.12159691200000002);
-        let k5: Value<Real, F> = Value::constant(0.0014245132799999998);
-        let k6: Value<Real, F> = Value::constant(0.0070104);
-        let k7: Value<Real, F> = Value::constant(0.001228642704);
-        let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
-        let pivot1 = k0 * c2 + k1;
-        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+            tau: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let k0: Value<Real, F> = Value::constant(0.0028490265599999997);
+            let k1: Value<Real, F> = Value::constant(0.003747347344);
+            let k2: Value<Real, F> = Value::constant(9.81);
+            let k3: Value<Real, F> = Value::constant(0.2032);
+            let k4: Value<Real, F> = Value::constant(0.12159691200000002);
+            let k5: Value<Real, F> = Value::constant(0.0014245132799999998);
+            let k6: Value<Real, F> = Value::constant(0.0070104);
+            let k7: Value<Real, F> = Value::constant(0.001228642704);
+            let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
+            let pivot1 = k0 * c2 + k1;
+            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x1 = qd1 + qd2;
+            let x2 = k2 * (c2 * s1) + s2 * (k3 * (qd1 * qd1) + k2 * c1);
+            let x3 = tau1 - k4 * s1 + k5 * ((x1 * x1) * s2) - k6 * x2;
+            let x4 = (k5 * c2 + k7) / pivot1;
+            let pivot2 = -x4 * (pivot1 * x4) + k7;
+            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let qdd2 = (tau2 - k6 * x2 - x4 * x3) / pivot2;
+            let qdd1 = x3 / pivot1 - x4 * qdd2;
+            ::core::option::Option::Some(
+                ::dh_model::nalgebra::SVector::<
+                    Real,
+                    2,
+                >::from_column_slice(&[qdd1.get(), qdd2.get()]),
+            )
         }
-        let x1 = qd1 + qd2;
-        let x2 = k2 * (c2 * s1) + s2 * (k3 * (qd1 * qd1) + k2 * c1);
-        let x3 = tau1 - k4 * s1 + k5 * ((x1 * x1) * s2) - k6 * x2;
-        let x4 = (k5 * c2 + k7) / pivot1;
-        let pivot2 = -x4 * (pivot1 * x4) + k7;
-        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let qdd2 = (tau2 - k6 * x2 - x4 * x3) / pivot2;
-        let qdd1 = x3 / pivot1 - x4 * qdd2;
-        ::core::option::Option::Some(
-            ::dh_model::nalgebra::SVector::<
-                Real,
-                2,
-            >::from_column_slice(&[qdd1.get(), qdd2.get()]),
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, true>(q, qd, tau),
         )
     }
     /// Straight-line code: 5 additions, 11 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
@@ -405,14 +495,23 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.121596912);
-        let k1: Value<Real, F> = Value::constant(0.068772024);
-        let [(_, c1), (_, c12)] = ::dh_model::fused::sin_cos([q1, q1 + q2]);
-        let potential = -k0 * c1 - k1 * c12;
-        potential.get()
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(q: &::dh_model::nalgebra::SVector<Real, 2>) -> Real {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.121596912);
+            let k1: Value<Real, F> = Value::constant(0.068772024);
+            let [(_, c1), (_, c12)] = ::dh_model::fused::sin_cos([q1, q1 + q2]);
+            let potential = -k0 * c1 - k1 * c12;
+            potential.get()
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
 }

@@ -74,66 +74,20 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.2);
-        let k1: Value<Real, F> = Value::constant(0.18);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        ::dh_model::nalgebra::Matrix4::new(
-            c12.get(),
-            (-s12).get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            (k0 * c1 + k1 * c12).get(),
-            s12.get(),
-            c12.get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            (k0 * s1 + k1 * s12).get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::one::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::one::<Real>(),
-        )
-    }
-    /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
-    #[inline]
-    fn link_frames<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
-        &self,
-        q: &::dh_model::nalgebra::SVector<Real, 2>,
-    ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.2);
-        let k1: Value<Real, F> = Value::constant(0.18);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        [
-            ::dh_model::nalgebra::Matrix4::new(
-                c1.get(),
-                (-s1).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (k0 * c1).get(),
-                s1.get(),
-                c1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (k0 * s1).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::Matrix4<Real> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.2);
+            let k1: Value<Real, F> = Value::constant(0.18);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
             ::dh_model::nalgebra::Matrix4::new(
                 c12.get(),
                 (-s12).get(),
@@ -151,8 +105,76 @@ impl ::dh_model::Robot<2> for Paper2R {
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
-            ),
-        ]
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+    }
+    /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    #[inline]
+    fn link_frames<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.2);
+            let k1: Value<Real, F> = Value::constant(0.18);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            [
+                ::dh_model::nalgebra::Matrix4::new(
+                    c1.get(),
+                    (-s1).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (k0 * c1).get(),
+                    s1.get(),
+                    c1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (k0 * s1).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    c12.get(),
+                    (-s12).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (k0 * c1 + k1 * c12).get(),
+                    s12.get(),
+                    c12.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (k0 * s1 + k1 * s12).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+            ]
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -160,34 +182,45 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.2);
-        let k1: Value<Real, F> = Value::constant(0.18);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.2);
+            let k1: Value<Real, F> = Value::constant(0.18);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                2,
+            >::from_row_slice(
+                &[
+                    (-k0 * s1 - k1 * s12).get(),
+                    (-k1 * s12).get(),
+                    (k0 * c1 + k1 * c12).get(),
+                    (k1 * c12).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-            2,
-        >::from_row_slice(
-            &[
-                (-k0 * s1 - k1 * s12).get(),
-                (-k1 * s12).get(),
-                (k0 * c1 + k1 * c12).get(),
-                (k1 * c12).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -200,56 +233,70 @@ impl ::dh_model::Robot<2> for Paper2R {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.2);
-        let k1: Value<Real, F> = Value::constant(0.18);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        let x2 = k0 * c1 + k1 * c12;
-        let x3 = k0 * s1 + k1 * s12;
-        (
-            ::dh_model::nalgebra::Matrix4::new(
-                c12.get(),
-                (-s12).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x2.get(),
-                s12.get(),
-                c12.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x3.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::SMatrix::<
-                Real,
-                6,
-                2,
-            >::from_row_slice(
-                &[
-                    (-x3).get(),
-                    (-k1 * s12).get(),
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> (
+            ::dh_model::nalgebra::Matrix4<Real>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
+        ) {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.2);
+            let k1: Value<Real, F> = Value::constant(0.18);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let x2 = k0 * c1 + k1 * c12;
+            let x3 = k0 * s1 + k1 * s12;
+            (
+                ::dh_model::nalgebra::Matrix4::new(
+                    c12.get(),
+                    (-s12).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
                     x2.get(),
-                    (k1 * c12).get(),
+                    s12.get(),
+                    c12.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x3.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::one::<Real>(),
-                    ::dh_model::nalgebra::one::<Real>(),
-                ],
-            ),
-        )
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    2,
+                >::from_row_slice(
+                    &[
+                        (-x3).get(),
+                        (-k1 * s12).get(),
+                        x2.get(),
+                        (k1 * c12).get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 4 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
@@ -315,24 +362,35 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.0075332);
-        let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
-        let k2: Value<Real, F> = Value::constant(0.12366623340000002);
-        let k3: Value<Real, F> = Value::constant(0.009849338100000004);
-        let k4: Value<Real, F> = Value::constant(9.81);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        let x2 = k0 * c12 + k1 * s12;
-        let g1 = k2 * c1 + k3 * s1 + k4 * x2;
-        let g2 = k4 * x2;
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.0075332);
+            let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
+            let k2: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k3: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k4: Value<Real, F> = Value::constant(9.81);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let x2 = k0 * c12 + k1 * s12;
+            let g1 = k2 * c1 + k3 * s1 + k4 * x2;
+            let g2 = k4 * x2;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                2,
+            >::from_column_slice(&[g1.get(), g2.get()])
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            2,
-        >::from_column_slice(&[g1.get(), g2.get()])
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 15 additions, 23 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -342,35 +400,51 @@ impl ::dh_model::Robot<2> for Paper2R {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         qdd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let qd1: Value<Real, F> = Value(qd[0]);
-        let qd2: Value<Real, F> = Value(qd[1]);
-        let qdd1: Value<Real, F> = Value(qdd[0]);
-        let qdd2: Value<Real, F> = Value(qdd[1]);
-        let k0: Value<Real, F> = Value::constant(9.81);
-        let k1: Value<Real, F> = Value::constant(0.2);
-        let k2: Value<Real, F> = Value::constant(0.00160329233);
-        let k3: Value<Real, F> = Value::constant(0.0019124000000000003);
-        let k4: Value<Real, F> = Value::constant(0.0075332);
-        let k5: Value<Real, F> = Value::constant(0.0027921724657);
-        let k6: Value<Real, F> = Value::constant(0.12366623340000002);
-        let k7: Value<Real, F> = Value::constant(0.009849338100000004);
-        let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
-        let x1 = k0 * s1 - k1 * (qd1 * qd1);
-        let x2 = k1 * qdd1 + k0 * c1;
-        let x3 = qd1 + qd2;
-        let x4 = qdd1 + qdd2;
-        let x5 = x3 * x3;
-        let tau2 = k2 * x4 + k3 * (c2 * x1 + s2 * x2) + k4 * (c2 * x2 - s2 * x1);
-        let tau1 = k5 * qdd1 + k6 * c1 + k7 * s1
-            + k1 * ((k3 * x4 - k4 * x5) * s2 + (k4 * x4 + k3 * x5) * c2) + tau2;
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.2);
+            let k2: Value<Real, F> = Value::constant(0.00160329233);
+            let k3: Value<Real, F> = Value::constant(0.0019124000000000003);
+            let k4: Value<Real, F> = Value::constant(0.0075332);
+            let k5: Value<Real, F> = Value::constant(0.0027921724657);
+            let k6: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k7: Value<Real, F> = Value::constant(0.009849338100000004);
+            let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
+            let x1 = k0 * s1 - k1 * (qd1 * qd1);
+            let x2 = k1 * qdd1 + k0 * c1;
+            let x3 = qd1 + qd2;
+            let x4 = qdd1 + qdd2;
+            let x5 = x3 * x3;
+            let tau2 = k2 * x4 + k3 * (c2 * x1 + s2 * x2) + k4 * (c2 * x2 - s2 * x1);
+            let tau1 = k5 * qdd1 + k6 * c1 + k7 * s1
+                + k1 * ((k3 * x4 - k4 * x5) * s2 + (k4 * x4 + k3 * x5) * c2) + tau2;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                2,
+            >::from_column_slice(&[tau1.get(), tau2.get()])
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            2,
-        >::from_column_slice(&[tau1.get(), tau2.get()])
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
     }
     /// Straight-line code: 17 additions, 26 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -380,50 +454,66 @@ impl ::dh_model::Robot<2> for Paper2R {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         tau: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let qd1: Value<Real, F> = Value(qd[0]);
-        let qd2: Value<Real, F> = Value(qd[1]);
-        let tau1: Value<Real, F> = Value(tau[0]);
-        let tau2: Value<Real, F> = Value(tau[1]);
-        let k0: Value<Real, F> = Value::constant(0.0075332);
-        let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
-        let k2: Value<Real, F> = Value::constant(0.4);
-        let k3: Value<Real, F> = Value::constant(0.004395464795700001);
-        let k4: Value<Real, F> = Value::constant(9.81);
-        let k5: Value<Real, F> = Value::constant(0.2);
-        let k6: Value<Real, F> = Value::constant(0.018760644000000003);
-        let k7: Value<Real, F> = Value::constant(0.073900692);
-        let k8: Value<Real, F> = Value::constant(0.12366623340000002);
-        let k9: Value<Real, F> = Value::constant(0.009849338100000004);
-        let k10: Value<Real, F> = Value::constant(0.00150664);
-        let k11: Value<Real, F> = Value::constant(0.0003824800000000001);
-        let k12: Value<Real, F> = Value::constant(0.00160329233);
-        let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
-        let x1 = k0 * c2 + k1 * s2;
-        let pivot1 = k2 * x1 + k3;
-        if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+            tau: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let k0: Value<Real, F> = Value::constant(0.0075332);
+            let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
+            let k2: Value<Real, F> = Value::constant(0.4);
+            let k3: Value<Real, F> = Value::constant(0.004395464795700001);
+            let k4: Value<Real, F> = Value::constant(9.81);
+            let k5: Value<Real, F> = Value::constant(0.2);
+            let k6: Value<Real, F> = Value::constant(0.018760644000000003);
+            let k7: Value<Real, F> = Value::constant(0.073900692);
+            let k8: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k9: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k10: Value<Real, F> = Value::constant(0.00150664);
+            let k11: Value<Real, F> = Value::constant(0.0003824800000000001);
+            let k12: Value<Real, F> = Value::constant(0.00160329233);
+            let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
+            let x1 = k0 * c2 + k1 * s2;
+            let pivot1 = k2 * x1 + k3;
+            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let x2 = k4 * s1 - k5 * (qd1 * qd1);
+            let x3 = qd1 + qd2;
+            let x4 = x3 * x3;
+            let x5 = k6 * (c1 * s2) + k7 * (c1 * c2) + k1 * (c2 * x2) - k0 * (s2 * x2);
+            let x6 = tau1 - k8 * c1 - k9 * s1 + k10 * (x4 * s2) - k11 * (x4 * c2) - x5;
+            let x7 = (k5 * x1 + k12) / pivot1;
+            let pivot2 = -x7 * (pivot1 * x7) + k12;
+            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+            let qdd2 = (tau2 - x5 - x6 * x7) / pivot2;
+            let qdd1 = x6 / pivot1 - x7 * qdd2;
+            ::core::option::Option::Some(
+                ::dh_model::nalgebra::SVector::<
+                    Real,
+                    2,
+                >::from_column_slice(&[qdd1.get(), qdd2.get()]),
+            )
         }
-        let x2 = k4 * s1 - k5 * (qd1 * qd1);
-        let x3 = qd1 + qd2;
-        let x4 = x3 * x3;
-        let x5 = k6 * (c1 * s2) + k7 * (c1 * c2) + k1 * (c2 * x2) - k0 * (s2 * x2);
-        let x6 = tau1 - k8 * c1 - k9 * s1 + k10 * (x4 * s2) - k11 * (x4 * c2) - x5;
-        let x7 = (k5 * x1 + k12) / pivot1;
-        let pivot2 = -x7 * (pivot1 * x7) + k12;
-        if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
-            return ::core::option::Option::None;
-        }
-        let qdd2 = (tau2 - x5 - x6 * x7) / pivot2;
-        let qdd1 = x6 / pivot1 - x7 * qdd2;
-        ::core::option::Option::Some(
-            ::dh_model::nalgebra::SVector::<
-                Real,
-                2,
-            >::from_column_slice(&[qdd1.get(), qdd2.get()]),
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, true>(q, qd, tau),
         )
     }
     /// Straight-line code: 6 additions, 13 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
@@ -457,17 +547,26 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.12366623340000002);
-        let k1: Value<Real, F> = Value::constant(0.009849338100000004);
-        let k2: Value<Real, F> = Value::constant(0.073900692);
-        let k3: Value<Real, F> = Value::constant(0.018760644000000003);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        let potential = k0 * s1 - k1 * c1 + k2 * s12 - k3 * c12;
-        potential.get()
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(q: &::dh_model::nalgebra::SVector<Real, 2>) -> Real {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let k0: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k1: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k2: Value<Real, F> = Value::constant(0.073900692);
+            let k3: Value<Real, F> = Value::constant(0.018760644000000003);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let potential = k0 * s1 - k1 * c1 + k2 * s12 - k3 * c12;
+            potential.get()
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
 }

@@ -59,32 +59,47 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let x1 = q1 + q2;
-        let x2 = q3 + x1;
-        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
-        ::dh_model::nalgebra::Matrix4::new(
-            c4.get(),
-            (-s3).get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            (c1 + c12 + c4).get(),
-            s3.get(),
-            c4.get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            (s1 + s12 + s3).get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::one::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::one::<Real>(),
-        )
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> ::dh_model::nalgebra::Matrix4<Real> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let x1 = q1 + q2;
+            let x2 = q3 + x1;
+            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([
+                q1,
+                x1,
+                x2,
+            ]);
+            ::dh_model::nalgebra::Matrix4::new(
+                c4.get(),
+                (-s3).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                (c1 + c12 + c4).get(),
+                s3.get(),
+                c4.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                (s1 + s12 + s3).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 6 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -92,72 +107,87 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> [::dh_model::nalgebra::Matrix4<Real>; 3] {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let x1 = q1 + q2;
-        let x2 = q3 + x1;
-        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
-        let x5 = c1 + c12;
-        let x6 = s1 + s12;
-        [
-            ::dh_model::nalgebra::Matrix4::new(
-                c1.get(),
-                (-s1).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                c1.get(),
-                s1.get(),
-                c1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                s1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                c12.get(),
-                (-s12).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x5.get(),
-                s12.get(),
-                c12.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x6.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::Matrix4::new(
-                c4.get(),
-                (-s3).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (x5 + c4).get(),
-                s3.get(),
-                c4.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (x6 + s3).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-        ]
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> [::dh_model::nalgebra::Matrix4<Real>; 3] {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let x1 = q1 + q2;
+            let x2 = q3 + x1;
+            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([
+                q1,
+                x1,
+                x2,
+            ]);
+            let x5 = c1 + c12;
+            let x6 = s1 + s12;
+            [
+                ::dh_model::nalgebra::Matrix4::new(
+                    c1.get(),
+                    (-s1).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c1.get(),
+                    s1.get(),
+                    c1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    s1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    c12.get(),
+                    (-s12).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x5.get(),
+                    s12.get(),
+                    c12.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x6.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    c4.get(),
+                    (-s3).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (x5 + c4).get(),
+                    s3.get(),
+                    c4.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (x6 + s3).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+            ]
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 8 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -165,95 +195,37 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 3> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let x1 = q1 + q2;
-        let x2 = q3 + x1;
-        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
-        let x5 = c1 + c12 + c4;
-        let x6 = s1 + s12 + s3;
-        ::dh_model::nalgebra::SMatrix::<
-            Real,
-            6,
-            3,
-        >::from_row_slice(
-            &[
-                (-x6).get(),
-                (s1 - x6).get(),
-                (-s3).get(),
-                x5.get(),
-                (x5 - c1).get(),
-                c4.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ],
-        )
-    }
-    /// Straight-line code: 8 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
-    #[inline]
-    fn forward_kinematics_and_jacobian<
-        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
-    >(
-        &self,
-        q: &::dh_model::nalgebra::SVector<Real, 3>,
-    ) -> (
-        ::dh_model::nalgebra::Matrix4<Real>,
-        ::dh_model::nalgebra::SMatrix<Real, 6, 3>,
-    ) {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let x1 = q1 + q2;
-        let x2 = q3 + x1;
-        let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([q1, x1, x2]);
-        let x5 = -s3;
-        let x6 = c1 + c12 + c4;
-        let x7 = s1 + s12 + s3;
-        (
-            ::dh_model::nalgebra::Matrix4::new(
-                c4.get(),
-                x5.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x6.get(),
-                s3.get(),
-                c4.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x7.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 3> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let x1 = q1 + q2;
+            let x2 = q3 + x1;
+            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([
+                q1,
+                x1,
+                x2,
+            ]);
+            let x5 = c1 + c12 + c4;
+            let x6 = s1 + s12 + s3;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
                 3,
             >::from_row_slice(
                 &[
-                    (-x7).get(),
-                    (s1 - x7).get(),
+                    (-x6).get(),
+                    (s1 - x6).get(),
+                    (-s3).get(),
                     x5.get(),
-                    x6.get(),
-                    (x6 - c1).get(),
+                    (x5 - c1).get(),
                     c4.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -268,8 +240,99 @@ impl ::dh_model::Robot<3> for Planar3R {
                     ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::one::<Real>(),
                 ],
-            ),
-        )
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+    }
+    /// Straight-line code: 8 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    #[inline]
+    fn forward_kinematics_and_jacobian<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 3>,
+    ) -> (
+        ::dh_model::nalgebra::Matrix4<Real>,
+        ::dh_model::nalgebra::SMatrix<Real, 6, 3>,
+    ) {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> (
+            ::dh_model::nalgebra::Matrix4<Real>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 3>,
+        ) {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let x1 = q1 + q2;
+            let x2 = q3 + x1;
+            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([
+                q1,
+                x1,
+                x2,
+            ]);
+            let x5 = -s3;
+            let x6 = c1 + c12 + c4;
+            let x7 = s1 + s12 + s3;
+            (
+                ::dh_model::nalgebra::Matrix4::new(
+                    c4.get(),
+                    x5.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x6.get(),
+                    s3.get(),
+                    c4.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x7.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    3,
+                >::from_row_slice(
+                    &[
+                        (-x7).get(),
+                        (s1 - x7).get(),
+                        x5.get(),
+                        x6.get(),
+                        (x6 - c1).get(),
+                        c4.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 11 additions, 8 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -277,40 +340,51 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let k0: Value<Real, F> = Value::constant(0.5);
-        let k1: Value<Real, F> = Value::constant(0.25);
-        let k2: Value<Real, F> = Value::constant(1.5);
-        let k3: Value<Real, F> = Value::constant(3.75);
-        let k4: Value<Real, F> = Value::constant(2.0);
-        let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
-        let m23 = k0 * c3 + k1;
-        let x1 = s2 * s3;
-        let m13 = k0 * (c3 - (x1 - c2 * c3)) + k1;
-        let m22 = c3 + k2;
-        let x2 = k0 * x1 - c2 * (k0 * c3 + k2);
-        let m12 = c3 + k2 - x2;
-        let m11 = c3 + k3 - k4 * x2;
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let k0: Value<Real, F> = Value::constant(0.5);
+            let k1: Value<Real, F> = Value::constant(0.25);
+            let k2: Value<Real, F> = Value::constant(1.5);
+            let k3: Value<Real, F> = Value::constant(3.75);
+            let k4: Value<Real, F> = Value::constant(2.0);
+            let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
+            let m23 = k0 * c3 + k1;
+            let x1 = s2 * s3;
+            let m13 = k0 * (c3 - (x1 - c2 * c3)) + k1;
+            let m22 = c3 + k2;
+            let x2 = k0 * x1 - c2 * (k0 * c3 + k2);
+            let m12 = c3 + k2 - x2;
+            let m11 = c3 + k3 - k4 * x2;
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                3,
+                3,
+            >::from_row_slice(
+                &[
+                    m11.get(),
+                    m12.get(),
+                    m13.get(),
+                    m12.get(),
+                    m22.get(),
+                    m23.get(),
+                    m13.get(),
+                    m23.get(),
+                    k1.get(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            3,
-            3,
-        >::from_row_slice(
-            &[
-                m11.get(),
-                m12.get(),
-                m13.get(),
-                m12.get(),
-                m22.get(),
-                m23.get(),
-                m13.get(),
-                m23.get(),
-                k1.get(),
-            ],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 22 additions, 34 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -319,56 +393,71 @@ impl ::dh_model::Robot<3> for Planar3R {
         q: &::dh_model::nalgebra::SVector<Real, 3>,
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let qd1: Value<Real, F> = Value(qd[0]);
-        let qd2: Value<Real, F> = Value(qd[1]);
-        let qd3: Value<Real, F> = Value(qd[2]);
-        let k0: Value<Real, F> = Value::constant(0.5);
-        let k1: Value<Real, F> = Value::constant(1.5);
-        let k2: Value<Real, F> = Value::constant(2.0);
-        let k3: Value<Real, F> = Value::constant(0.25);
-        let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
-        let x1 = c2 * s3;
-        let x2 = x1 + c3 * s2;
-        let x3 = k0 * x1 + s2 * (k0 * c3 + k1);
-        let x4 = s3 + x2;
-        let x5 = s3 + k0 * x2;
-        let x6 = qd2 * x3;
-        let x7 = qd3 * x4;
-        let cm11 = -x6 - k0 * x7;
-        let x8 = x6 + qd3 * x5;
-        let x9 = k0 * (qd3 * x2) + x6 + k2 * (qd1 * x3);
-        let cm12 = -k0 * (x8 + x9);
-        let x10 = qd2 * x2 + x7;
-        let x11 = qd1 * x4 + k0 * x7 + qd2 * x5;
-        let cm13 = -k3 * x10 - k0 * x11;
-        let cm21 = -k0 * (x8 - x9);
-        let x12 = qd3 * s3;
-        let cm22 = -k0 * x12;
-        let x13 = qd2 * s3 + k0 * x12 + qd1 * x5;
-        let x14 = qd1 * x2;
-        let cm23 = -k3 * (x12 - x14) - k0 * x13;
-        let cm31 = k0 * x11 - k3 * x10;
-        let cm32 = k0 * x13 - k3 * (x12 + x14);
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            qd: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let k0: Value<Real, F> = Value::constant(0.5);
+            let k1: Value<Real, F> = Value::constant(1.5);
+            let k2: Value<Real, F> = Value::constant(2.0);
+            let k3: Value<Real, F> = Value::constant(0.25);
+            let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
+            let x1 = c2 * s3;
+            let x2 = x1 + c3 * s2;
+            let x3 = k0 * x1 + s2 * (k0 * c3 + k1);
+            let x4 = s3 + x2;
+            let x5 = s3 + k0 * x2;
+            let x6 = qd2 * x3;
+            let x7 = qd3 * x4;
+            let cm11 = -x6 - k0 * x7;
+            let x8 = x6 + qd3 * x5;
+            let x9 = k0 * (qd3 * x2) + x6 + k2 * (qd1 * x3);
+            let cm12 = -k0 * (x8 + x9);
+            let x10 = qd2 * x2 + x7;
+            let x11 = qd1 * x4 + k0 * x7 + qd2 * x5;
+            let cm13 = -k3 * x10 - k0 * x11;
+            let cm21 = -k0 * (x8 - x9);
+            let x12 = qd3 * s3;
+            let cm22 = -k0 * x12;
+            let x13 = qd2 * s3 + k0 * x12 + qd1 * x5;
+            let x14 = qd1 * x2;
+            let cm23 = -k3 * (x12 - x14) - k0 * x13;
+            let cm31 = k0 * x11 - k3 * x10;
+            let cm32 = k0 * x13 - k3 * (x12 + x14);
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                3,
+                3,
+            >::from_row_slice(
+                &[
+                    cm11.get(),
+                    cm12.get(),
+                    cm13.get(),
+                    cm21.get(),
+                    cm22.get(),
+                    cm23.get(),
+                    cm31.get(),
+                    cm32.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            3,
-            3,
-        >::from_row_slice(
-            &[
-                cm11.get(),
-                cm12.get(),
-                cm13.get(),
-                cm21.get(),
-                cm22.get(),
-                cm23.get(),
-                cm31.get(),
-                cm32.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-            ],
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
         )
     }
     /// Straight-line code: 5 additions, 6 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
@@ -377,23 +466,38 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SVector<Real, 3> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let k0: Value<Real, F> = Value::constant(24.525);
-        let k1: Value<Real, F> = Value::constant(14.715);
-        let k2: Value<Real, F> = Value::constant(4.905);
-        let x1 = q1 + q2;
-        let [(_, c1), (_, c12), (_, c2)] = ::dh_model::fused::sin_cos([q1, x1, q3 + x1]);
-        let g1 = k0 * c1 + k1 * c12 + k2 * c2;
-        let g2 = k1 * c12 + k2 * c2;
-        let g3 = k2 * c2;
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 3> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let k0: Value<Real, F> = Value::constant(24.525);
+            let k1: Value<Real, F> = Value::constant(14.715);
+            let k2: Value<Real, F> = Value::constant(4.905);
+            let x1 = q1 + q2;
+            let [(_, c1), (_, c12), (_, c2)] = ::dh_model::fused::sin_cos([
+                q1,
+                x1,
+                q3 + x1,
+            ]);
+            let g1 = k0 * c1 + k1 * c12 + k2 * c2;
+            let g2 = k1 * c12 + k2 * c2;
+            let g3 = k2 * c2;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                3,
+            >::from_column_slice(&[g1.get(), g2.get(), g3.get()])
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            3,
-        >::from_column_slice(&[g1.get(), g2.get(), g3.get()])
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 23 additions, 28 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -403,43 +507,63 @@ impl ::dh_model::Robot<3> for Planar3R {
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
         qdd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> ::dh_model::nalgebra::SVector<Real, 3> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let qd1: Value<Real, F> = Value(qd[0]);
-        let qd2: Value<Real, F> = Value(qd[1]);
-        let qd3: Value<Real, F> = Value(qd[2]);
-        let qdd1: Value<Real, F> = Value(qdd[0]);
-        let qdd2: Value<Real, F> = Value(qdd[1]);
-        let qdd3: Value<Real, F> = Value(qdd[2]);
-        let k0: Value<Real, F> = Value::constant(9.81);
-        let k1: Value<Real, F> = Value::constant(0.25);
-        let k2: Value<Real, F> = Value::constant(0.5);
-        let k3: Value<Real, F> = Value::constant(1.25);
-        let k4: Value<Real, F> = Value::constant(1.5);
-        let k5: Value<Real, F> = Value::constant(2.25);
-        let k6: Value<Real, F> = Value::constant(24.525000000000002);
-        let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q1, q2, q3]);
-        let x1 = k0 * s1 - qd1 * qd1;
-        let x2 = qdd1 + k0 * c1;
-        let x3 = c2 * x2 - s2 * x1;
-        let x4 = qd1 + qd2;
-        let x5 = qdd1 + qdd2;
-        let x6 = x4 * x4;
-        let x7 = qd3 + x4;
-        let x8 = qdd3 + x5;
-        let x9 = x7 * x7;
-        let tau3 = k1 * x8 + k2 * (c3 * (x5 + x3) - s3 * (c2 * x1 - x6 + s2 * x2));
-        let x10 = x9 * s3 - x8 * c3;
-        let tau2 = k3 * x5 - k2 * x10 + k4 * x3 + tau3;
-        let tau1 = k5 * qdd1 + k6 * c1 + c2 * (k4 * x5 - k2 * x10)
-            - s2 * (k4 * x6 + k2 * (x9 * c3 + x8 * s3)) + tau2;
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            qd: &::dh_model::nalgebra::SVector<Real, 3>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 3> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.25);
+            let k2: Value<Real, F> = Value::constant(0.5);
+            let k3: Value<Real, F> = Value::constant(1.25);
+            let k4: Value<Real, F> = Value::constant(1.5);
+            let k5: Value<Real, F> = Value::constant(2.25);
+            let k6: Value<Real, F> = Value::constant(24.525000000000002);
+            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q3,
+            ]);
+            let x1 = k0 * s1 - qd1 * qd1;
+            let x2 = qdd1 + k0 * c1;
+            let x3 = c2 * x2 - s2 * x1;
+            let x4 = qd1 + qd2;
+            let x5 = qdd1 + qdd2;
+            let x6 = x4 * x4;
+            let x7 = qd3 + x4;
+            let x8 = qdd3 + x5;
+            let x9 = x7 * x7;
+            let tau3 = k1 * x8 + k2 * (c3 * (x5 + x3) - s3 * (c2 * x1 - x6 + s2 * x2));
+            let x10 = x9 * s3 - x8 * c3;
+            let tau2 = k3 * x5 - k2 * x10 + k4 * x3 + tau3;
+            let tau1 = k5 * qdd1 + k6 * c1 + c2 * (k4 * x5 - k2 * x10)
+                - s2 * (k4 * x6 + k2 * (x9 * c3 + x8 * s3)) + tau2;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                3,
+            >::from_column_slice(&[tau1.get(), tau2.get(), tau3.get()])
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            3,
-        >::from_column_slice(&[tau1.get(), tau2.get(), tau3.get()])
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
     }
     /// Straight-line code: 37 additions, 44 multiplications, 6 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -535,26 +659,41 @@ impl ::dh_model::Robot<3> for Planar3R {
         q: &::dh_model::nalgebra::SVector<Real, 3>,
         qd: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> Real {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let qd1: Value<Real, F> = Value(qd[0]);
-        let qd2: Value<Real, F> = Value(qd[1]);
-        let qd3: Value<Real, F> = Value(qd[2]);
-        let k0: Value<Real, F> = Value::constant(0.125);
-        let k1: Value<Real, F> = Value::constant(0.5);
-        let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
-        let x1 = qd1 + qd2;
-        let x2 = qd3 + x1;
-        let x3 = qd1 * s2;
-        let x4 = qd1 * c2;
-        let x5 = x1 + x4;
-        let x6 = c3 * x3 + s3 * x5;
-        let x7 = c3 * x5 - s3 * x3;
-        let kinetic = k0 * (qd1 * qd1 + x1 * x1 + x2 * x2)
-            + k1 * (x1 * x4 + (x3 * x3 + x4 * x4) + x2 * x7 + (x6 * x6 + x7 * x7));
-        kinetic.get()
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            qd: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> Real {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let k0: Value<Real, F> = Value::constant(0.125);
+            let k1: Value<Real, F> = Value::constant(0.5);
+            let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
+            let x1 = qd1 + qd2;
+            let x2 = qd3 + x1;
+            let x3 = qd1 * s2;
+            let x4 = qd1 * c2;
+            let x5 = x1 + x4;
+            let x6 = c3 * x3 + s3 * x5;
+            let x7 = c3 * x5 - s3 * x3;
+            let kinetic = k0 * (qd1 * qd1 + x1 * x1 + x2 * x2)
+                + k1 * (x1 * x4 + (x3 * x3 + x4 * x4) + x2 * x7 + (x6 * x6 + x7 * x7));
+            kinetic.get()
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
+        )
     }
     /// Straight-line code: 4 additions, 3 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -562,17 +701,30 @@ impl ::dh_model::Robot<3> for Planar3R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 3>,
     ) -> Real {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let k0: Value<Real, F> = Value::constant(24.525);
-        let k1: Value<Real, F> = Value::constant(14.715);
-        let k2: Value<Real, F> = Value::constant(4.905);
-        let x1 = q1 + q2;
-        let [(s1, _), (s12, _), (s2, _)] = ::dh_model::fused::sin_cos([q1, x1, q3 + x1]);
-        let potential = k0 * s1 + k1 * s12 + k2 * s2;
-        potential.get()
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(q: &::dh_model::nalgebra::SVector<Real, 3>) -> Real {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let k0: Value<Real, F> = Value::constant(24.525);
+            let k1: Value<Real, F> = Value::constant(14.715);
+            let k2: Value<Real, F> = Value::constant(4.905);
+            let x1 = q1 + q2;
+            let [(s1, _), (s12, _), (s2, _)] = ::dh_model::fused::sin_cos([
+                q1,
+                x1,
+                q3 + x1,
+            ]);
+            let potential = k0 * s1 + k1 * s12 + k2 * s2;
+            potential.get()
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
 }

@@ -1130,45 +1130,56 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let q4: Value<Real, F> = Value(q[3]);
-        let q5: Value<Real, F> = Value(q[4]);
-        let k0: Value<Real, F> = Value::constant(0.0203);
-        let k1: Value<Real, F> = Value::constant(0.4318);
-        let k2: Value<Real, F> = Value::constant(31.9397904);
-        let k3: Value<Real, F> = Value::constant(1.024164);
-        let k4: Value<Real, F> = Value::constant(3.4489998000000006);
-        let k5: Value<Real, F> = Value::constant(12.2625);
-        let k6: Value<Real, F> = Value::constant(0.028252799999999998);
-        let x1 = q2 + q3;
-        let [(s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
-            q2,
-            q4,
-            q5,
-            x1,
-        ]);
-        let x2 = k0 * c23 - k1 * s23;
-        let x3 = c5 * s23 + s5 * (c4 * c23);
-        let g2 = k2 * c2 - k3 * s2 - k4 * s23 + k5 * (k1 * c2 + x2) - k6 * x3;
-        let g3 = k5 * x2 - k4 * s23 - k6 * x3;
-        let g4 = k6 * (s5 * (s4 * s23));
-        let g5 = -k6 * (s5 * c23 + c5 * (c4 * s23));
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let k0: Value<Real, F> = Value::constant(0.0203);
+            let k1: Value<Real, F> = Value::constant(0.4318);
+            let k2: Value<Real, F> = Value::constant(31.9397904);
+            let k3: Value<Real, F> = Value::constant(1.024164);
+            let k4: Value<Real, F> = Value::constant(3.4489998000000006);
+            let k5: Value<Real, F> = Value::constant(12.2625);
+            let k6: Value<Real, F> = Value::constant(0.028252799999999998);
+            let x1 = q2 + q3;
+            let [(s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
+                q2,
+                q4,
+                q5,
+                x1,
+            ]);
+            let x2 = k0 * c23 - k1 * s23;
+            let x3 = c5 * s23 + s5 * (c4 * c23);
+            let g2 = k2 * c2 - k3 * s2 - k4 * s23 + k5 * (k1 * c2 + x2) - k6 * x3;
+            let g3 = k5 * x2 - k4 * s23 - k6 * x3;
+            let g4 = k6 * (s5 * (s4 * s23));
+            let g5 = -k6 * (s5 * c23 + c5 * (c4 * s23));
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    g2.get(),
+                    g3.get(),
+                    g4.get(),
+                    g5.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-        >::from_column_slice(
-            &[
-                ::dh_model::nalgebra::zero::<Real>(),
-                g2.get(),
-                g3.get(),
-                g4.get(),
-                g5.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-            ],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 140 additions, 178 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -1778,30 +1789,40 @@ impl ::dh_model::Robot<6> for Puma560 {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let q4: Value<Real, F> = Value(q[3]);
-        let q5: Value<Real, F> = Value(q[4]);
-        let k0: Value<Real, F> = Value::constant(1.024164);
-        let k1: Value<Real, F> = Value::constant(146.31248105999998);
-        let k2: Value<Real, F> = Value::constant(31.9397904);
-        let k3: Value<Real, F> = Value::constant(3.4489998000000006);
-        let k4: Value<Real, F> = Value::constant(12.2625);
-        let k5: Value<Real, F> = Value::constant(0.0203);
-        let k6: Value<Real, F> = Value::constant(0.6718299999999999);
-        let k7: Value<Real, F> = Value::constant(0.4318);
-        let k8: Value<Real, F> = Value::constant(0.028252799999999998);
-        let x1 = q2 + q3;
-        let [(s2, c2), (_, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
-            q2,
-            q4,
-            q5,
-            x1,
-        ]);
-        let potential = k0 * c2 + k1 + k2 * s2 + k3 * c23
-            + k4 * (k5 * s23 + k6 + k7 * (s2 + c23)) - k8 * (s5 * (c4 * s23) - c5 * c23);
-        potential.get()
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(q: &::dh_model::nalgebra::SVector<Real, 6>) -> Real {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let k0: Value<Real, F> = Value::constant(1.024164);
+            let k1: Value<Real, F> = Value::constant(146.31248105999998);
+            let k2: Value<Real, F> = Value::constant(31.9397904);
+            let k3: Value<Real, F> = Value::constant(3.4489998000000006);
+            let k4: Value<Real, F> = Value::constant(12.2625);
+            let k5: Value<Real, F> = Value::constant(0.0203);
+            let k6: Value<Real, F> = Value::constant(0.6718299999999999);
+            let k7: Value<Real, F> = Value::constant(0.4318);
+            let k8: Value<Real, F> = Value::constant(0.028252799999999998);
+            let x1 = q2 + q3;
+            let [(s2, c2), (_, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
+                q2,
+                q4,
+                q5,
+                x1,
+            ]);
+            let potential = k0 * c2 + k1 + k2 * s2 + k3 * c23
+                + k4 * (k5 * s23 + k6 + k7 * (s2 + c23))
+                - k8 * (s5 * (c4 * s23) - c5 * c23);
+            potential.get()
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
 }

@@ -173,56 +173,67 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let q4: Value<Real, F> = Value(q[3]);
-        let q5: Value<Real, F> = Value(q[4]);
-        let q6: Value<Real, F> = Value(q[5]);
-        let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
-        let k1: Value<Real, F> = Value::constant(0.13369999999999999);
-        let k2: Value<Real, F> = Value::constant(0.412);
-        let x1 = q4 - k0;
-        let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q5,
-            q6,
-            x1,
-        ]);
-        let x2 = c1 * c2;
-        let x3 = c1 * s2;
-        let x4 = c2 * s1;
-        let x5 = s1 * s2;
-        let x6 = x2 * c4o - s1 * s4o;
-        let x7 = x2 * s4o + s1 * c4o;
-        let x8 = x4 * c4o + c1 * s4o;
-        let x9 = x4 * s4o - c1 * c4o;
-        let x10 = s2 * c4o;
-        let x11 = s2 * s4o;
-        let x12 = c5 * x6 - s5 * x3;
-        let x13 = c5 * x8 - s5 * x5;
-        let x14 = c2 * s5 + c5 * x10;
-        ::dh_model::nalgebra::Matrix4::new(
-            (c6 * x12 - s6 * x7).get(),
-            (-c6 * x7 - s6 * x12).get(),
-            (c5 * x3 + s5 * x6).get(),
-            (q3 * x3 - k1 * s1).get(),
-            (c6 * x13 - s6 * x9).get(),
-            (-c6 * x9 - s6 * x13).get(),
-            (c5 * x5 + s5 * x8).get(),
-            (k1 * c1 + q3 * x5).get(),
-            (s6 * x11 - c6 * x14).get(),
-            (c6 * x11 + s6 * x14).get(),
-            (c2 * c5 - s5 * x10).get(),
-            (q3 * c2 + k2).get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::one::<Real>(),
-        )
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::Matrix4<Real> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
+            let k1: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k2: Value<Real, F> = Value::constant(0.412);
+            let x1 = q4 - k0;
+            let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q5,
+                q6,
+                x1,
+            ]);
+            let x2 = c1 * c2;
+            let x3 = c1 * s2;
+            let x4 = c2 * s1;
+            let x5 = s1 * s2;
+            let x6 = x2 * c4o - s1 * s4o;
+            let x7 = x2 * s4o + s1 * c4o;
+            let x8 = x4 * c4o + c1 * s4o;
+            let x9 = x4 * s4o - c1 * c4o;
+            let x10 = s2 * c4o;
+            let x11 = s2 * s4o;
+            let x12 = c5 * x6 - s5 * x3;
+            let x13 = c5 * x8 - s5 * x5;
+            let x14 = c2 * s5 + c5 * x10;
+            ::dh_model::nalgebra::Matrix4::new(
+                (c6 * x12 - s6 * x7).get(),
+                (-c6 * x7 - s6 * x12).get(),
+                (c5 * x3 + s5 * x6).get(),
+                (q3 * x3 - k1 * s1).get(),
+                (c6 * x13 - s6 * x9).get(),
+                (-c6 * x9 - s6 * x13).get(),
+                (c5 * x5 + s5 * x8).get(),
+                (k1 * c1 + q3 * x5).get(),
+                (s6 * x11 - c6 * x14).get(),
+                (c6 * x11 + s6 * x14).get(),
+                (c2 * c5 - s5 * x10).get(),
+                (q3 * c2 + k2).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::one::<Real>(),
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 20 additions, 45 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -402,76 +413,87 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let q4: Value<Real, F> = Value(q[3]);
-        let q5: Value<Real, F> = Value(q[4]);
-        let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
-        let k1: Value<Real, F> = Value::constant(0.13369999999999999);
-        let k2: Value<Real, F> = Value::constant(0.0);
-        let k3: Value<Real, F> = Value::constant(0.154);
-        let x1 = q4 - k0;
-        let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([
-            q1,
-            q2,
-            q5,
-            x1,
-        ]);
-        let x2 = c1 * c2;
-        let x3 = c1 * s2;
-        let x4 = c2 * s1;
-        let x5 = s1 * s2;
-        let x6 = q3 * c2;
-        let x7 = k1 * s1 - q3 * x3;
-        let x8 = k1 * c1 + q3 * x5;
-        let x9 = -k2;
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
+            let k1: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k2: Value<Real, F> = Value::constant(0.0);
+            let k3: Value<Real, F> = Value::constant(0.154);
+            let x1 = q4 - k0;
+            let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+                q1,
+                q2,
+                q5,
+                x1,
+            ]);
+            let x2 = c1 * c2;
+            let x3 = c1 * s2;
+            let x4 = c2 * s1;
+            let x5 = s1 * s2;
+            let x6 = q3 * c2;
+            let x7 = k1 * s1 - q3 * x3;
+            let x8 = k1 * c1 + q3 * x5;
+            let x9 = -k2;
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                6,
+            >::from_row_slice(
+                &[
+                    (-x8).get(),
+                    (c1 * x6).get(),
+                    x3.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x9.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x7).get(),
+                    (s1 * x6).get(),
+                    x5.get(),
+                    x9.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x9.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s1 * (k3 * c1 - x8) - c1 * (k3 * s1 - x7)).get(),
+                    c2.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-s1).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x3.get(),
+                    (-x2 * s4o - s1 * c4o).get(),
+                    (c5 * x3 + s5 * (x2 * c4o - s1 * s4o)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x5.get(),
+                    (c1 * c4o - x4 * s4o).get(),
+                    (c5 * x5 + s5 * (x4 * c4o + c1 * s4o)).get(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c2.get(),
+                    (s2 * s4o).get(),
+                    (c2 * c5 - s5 * (s2 * c4o)).get(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-            6,
-        >::from_row_slice(
-            &[
-                (-x8).get(),
-                (c1 * x6).get(),
-                x3.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x9.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (-x7).get(),
-                (s1 * x6).get(),
-                x5.get(),
-                x9.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x9.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (s1 * (k3 * c1 - x8) - c1 * (k3 * s1 - x7)).get(),
-                c2.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                (-s1).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x3.get(),
-                (-x2 * s4o - s1 * c4o).get(),
-                (c5 * x3 + s5 * (x2 * c4o - s1 * s4o)).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                c1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x5.get(),
-                (c1 * c4o - x4 * s4o).get(),
-                (c5 * x5 + s5 * (x4 * c4o + c1 * s4o)).get(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                c2.get(),
-                (s2 * s4o).get(),
-                (c2 * c5 - s5 * (s2 * c4o)).get(),
-            ],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 23 additions, 49 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -1047,38 +1069,53 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let q4: Value<Real, F> = Value(q[3]);
-        let q5: Value<Real, F> = Value(q[4]);
-        let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
-        let k1: Value<Real, F> = Value::constant(63.47070000000001);
-        let k2: Value<Real, F> = Value::constant(269.76626910000005);
-        let k3: Value<Real, F> = Value::constant(2.9259305999999996);
-        let k4: Value<Real, F> = Value::constant(7.7933583);
-        let x1 = q4 - k0;
-        let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([q2, q5, x1]);
-        let x2 = s2 * c4o;
-        let g3 = k1 * c2;
-        let g2 = k2 * s2 - k1 * (q3 * s2) + k3 * (c2 * s4o)
-            - k4 * (c5 * s2 + s5 * (c2 * c4o));
-        let g4 = k3 * x2 + k4 * (s5 * (s2 * s4o));
-        let g5 = -k4 * (c2 * s5 + c5 * x2);
-        ::dh_model::nalgebra::SVector::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
+            let k1: Value<Real, F> = Value::constant(63.47070000000001);
+            let k2: Value<Real, F> = Value::constant(269.76626910000005);
+            let k3: Value<Real, F> = Value::constant(2.9259305999999996);
+            let k4: Value<Real, F> = Value::constant(7.7933583);
+            let x1 = q4 - k0;
+            let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+                q2,
+                q5,
+                x1,
+            ]);
+            let x2 = s2 * c4o;
+            let g3 = k1 * c2;
+            let g2 = k2 * s2 - k1 * (q3 * s2) + k3 * (c2 * s4o)
+                - k4 * (c5 * s2 + s5 * (c2 * c4o));
+            let g4 = k3 * x2 + k4 * (s5 * (s2 * s4o));
+            let g5 = -k4 * (c2 * s5 + c5 * x2);
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    g2.get(),
+                    g3.get(),
+                    g4.get(),
+                    g5.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-        >::from_column_slice(
-            &[
-                ::dh_model::nalgebra::zero::<Real>(),
-                g2.get(),
-                g3.get(),
-                g4.get(),
-                g5.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-            ],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 111 additions, 149 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -1619,22 +1656,35 @@ impl ::dh_model::Robot<6> for Stanford {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 6>,
     ) -> Real {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q2: Value<Real, F> = Value(q[1]);
-        let q3: Value<Real, F> = Value(q[2]);
-        let q4: Value<Real, F> = Value(q[3]);
-        let q5: Value<Real, F> = Value(q[4]);
-        let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
-        let k1: Value<Real, F> = Value::constant(63.47070000000001);
-        let k2: Value<Real, F> = Value::constant(82.35166364999999);
-        let k3: Value<Real, F> = Value::constant(269.76626910000005);
-        let k4: Value<Real, F> = Value::constant(2.9259305999999996);
-        let k5: Value<Real, F> = Value::constant(7.7933583);
-        let x1 = q4 - k0;
-        let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([q2, q5, x1]);
-        let potential = k1 * (q3 * c2) + k2 - k3 * c2 + k4 * (s2 * s4o)
-            - k5 * (s5 * (s2 * c4o) - c2 * c5);
-        potential.get()
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(q: &::dh_model::nalgebra::SVector<Real, 6>) -> Real {
+            use ::dh_model::fused::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
+            let k1: Value<Real, F> = Value::constant(63.47070000000001);
+            let k2: Value<Real, F> = Value::constant(82.35166364999999);
+            let k3: Value<Real, F> = Value::constant(269.76626910000005);
+            let k4: Value<Real, F> = Value::constant(2.9259305999999996);
+            let k5: Value<Real, F> = Value::constant(7.7933583);
+            let x1 = q4 - k0;
+            let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+                q2,
+                q5,
+                x1,
+            ]);
+            let potential = k1 * (q3 * c2) + k2 - k3 * c2 + k4 * (s2 * s4o)
+                - k5 * (s5 * (s2 * c4o) - c2 * c5);
+            potential.get()
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
 }

@@ -46,62 +46,18 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::Matrix4<Real> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        ::dh_model::nalgebra::Matrix4::new(
-            c12.get(),
-            (-s12).get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            (c1 + c12).get(),
-            s12.get(),
-            c12.get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            (s1 + s12).get(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::one::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::zero::<Real>(),
-            ::dh_model::nalgebra::one::<Real>(),
-        )
-    }
-    /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
-    #[inline]
-    fn link_frames<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
-        &self,
-        q: &::dh_model::nalgebra::SVector<Real, 2>,
-    ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        [
-            ::dh_model::nalgebra::Matrix4::new(
-                c1.get(),
-                (-s1).get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                c1.get(),
-                s1.get(),
-                c1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                s1.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::Matrix4<Real> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
             ::dh_model::nalgebra::Matrix4::new(
                 c12.get(),
                 (-s12).get(),
@@ -119,8 +75,74 @@ impl ::dh_model::Robot<2> for TwoLink {
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::one::<Real>(),
-            ),
-        ]
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+    }
+    /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    #[inline]
+    fn link_frames<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            [
+                ::dh_model::nalgebra::Matrix4::new(
+                    c1.get(),
+                    (-s1).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    c1.get(),
+                    s1.get(),
+                    c1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    s1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    c12.get(),
+                    (-s12).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (c1 + c12).get(),
+                    s12.get(),
+                    c12.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s1 + s12).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+            ]
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -128,32 +150,43 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        ::dh_model::nalgebra::SMatrix::<
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                2,
+            >::from_row_slice(
+                &[
+                    (-s1 - s12).get(),
+                    (-s12).get(),
+                    (c1 + c12).get(),
+                    c12.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::fused::dispatch::<
             Real,
-            6,
-            2,
-        >::from_row_slice(
-            &[
-                (-s1 - s12).get(),
-                (-s12).get(),
-                (c1 + c12).get(),
-                c12.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ],
-        )
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -166,55 +199,69 @@ impl ::dh_model::Robot<2> for TwoLink {
         ::dh_model::nalgebra::Matrix4<Real>,
         ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
     ) {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
-        let q1: Value<Real, F> = Value(q[0]);
-        let q2: Value<Real, F> = Value(q[1]);
-        let x1 = q1 + q2;
-        let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
-        let x2 = -s12;
-        let x3 = c1 + c12;
-        let x4 = s1 + s12;
-        (
-            ::dh_model::nalgebra::Matrix4::new(
-                c12.get(),
-                x2.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x3.get(),
-                s12.get(),
-                c12.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                x4.get(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::zero::<Real>(),
-                ::dh_model::nalgebra::one::<Real>(),
-            ),
-            ::dh_model::nalgebra::SMatrix::<
-                Real,
-                6,
-                2,
-            >::from_row_slice(
-                &[
-                    (-x4).get(),
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> (
+            ::dh_model::nalgebra::Matrix4<Real>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
+        ) {
+            use ::dh_model::fused::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let x2 = -s12;
+            let x3 = c1 + c12;
+            let x4 = s1 + s12;
+            (
+                ::dh_model::nalgebra::Matrix4::new(
+                    c12.get(),
                     x2.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
                     x3.get(),
+                    s12.get(),
                     c12.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
+                    x4.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::one::<Real>(),
-                    ::dh_model::nalgebra::one::<Real>(),
-                ],
-            ),
-        )
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    2,
+                >::from_row_slice(
+                    &[
+                        (-x4).get(),
+                        x2.get(),
+                        x3.get(),
+                        c12.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                        ::dh_model::nalgebra::one::<Real>(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::fused::dispatch::<
+            Real,
+            _,
+        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 2 additions, 1 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]

@@ -79,17 +79,11 @@ pub struct OpCount {
 /// Counts what the emitted code computes for `function`: every node it needs, once.
 pub fn count(function: &Function) -> OpCount {
     let graph = &function.graph;
-    let mut roots = function.outputs.clone();
-    roots.extend(function.guards.iter().map(|g| g.0));
     let mut ops = OpCount::default();
-    let mut angles = HashSet::new();
-    for id in graph.reachable(&roots) {
+    for id in graph.reachable(&roots(function)) {
         match graph.node(id) {
             Node::Const(_) | Node::Var(_) => {}
-            Node::Sin(a) | Node::Cos(a) => {
-                ops.trig += 1;
-                angles.insert(*a);
-            }
+            Node::Sin(_) | Node::Cos(_) => ops.trig += 1,
             Node::Sqrt(_) => ops.sqrt += 1,
             Node::Div(..) => ops.div += 1,
             Node::Prod(f) => ops.mul += f.len() - 1,
@@ -99,10 +93,38 @@ pub fn count(function: &Function) -> OpCount {
             }
         }
     }
-    if angles.len() > 1 {
-        ops.trig = 2 * angles.len();
+    let angles = angles(function);
+    if angles > 1 {
+        ops.trig = 2 * angles;
     }
     ops
+}
+
+/// Whether `function` takes its sines and cosines in one batched `sin_cos` call: it has more
+/// than one angle.
+pub fn batches_trig(function: &Function) -> bool {
+    angles(function) > 1
+}
+
+/// The number of angles whose sine or cosine `function` uses.
+fn angles(function: &Function) -> usize {
+    let graph = &function.graph;
+    let angles: HashSet<Id> = graph
+        .reachable(&roots(function))
+        .into_iter()
+        .filter_map(|id| match graph.node(id) {
+            Node::Sin(a) | Node::Cos(a) => Some(*a),
+            _ => None,
+        })
+        .collect();
+    angles.len()
+}
+
+/// What a function must compute: its outputs and its guards.
+fn roots(function: &Function) -> Vec<Id> {
+    let mut roots = function.outputs.clone();
+    roots.extend(function.guards.iter().map(|g| g.0));
+    roots
 }
 
 /// The type of an emitted expression: `::dh_model::fused::Value`, or `Product` for one whose
@@ -457,8 +479,7 @@ pub fn literal(v: f64) -> TokenStream {
 /// The body of one trait method: bindings, guards and the return value.
 pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
     let graph = &function.graph;
-    let mut roots = function.outputs.clone();
-    roots.extend(function.guards.iter().map(|g| g.0));
+    let roots = roots(function);
     let nodes = graph.reachable(&roots);
 
     // How often each node is used, counting the return value and the guards.

@@ -372,7 +372,7 @@ pub fn expand_for(
                 other => unreachable!("no signature for {other}"),
             };
             let args: Vec<Ident> = f.inputs.iter().map(|&kind| emit::parameter(kind)).collect();
-            let inner = if ops.add + ops.mul < DISPATCH_MIN_OPS {
+            let inner = if ops.add + ops.mul < DISPATCH_MIN_OPS && !emit::batches_trig(f) {
                 quote! {
                     const F: bool = ::dh_model::fused::FUSED;
                     #body
@@ -416,8 +416,12 @@ pub fn expand_for(
     }
 }
 
-/// Functions of fewer additions and multiplications than this run as the build targets, never
-/// through `dh_model::fused::dispatch`: its call would cost about what fusing saves.
+/// Functions of fewer additions and multiplications than this, and without a batched
+/// `sin_cos`, run as the build targets, never through `dh_model::fused::dispatch`: its call
+/// would cost about what fusing saves (the TwoLink's one-angle mass matrix took 7.1 ns
+/// dispatched against 6.4 ns). A batched `sin_cos` is worth the call at any size: dispatched,
+/// it is the four-lane fused kernel instead of two lanes unfused (the Puma's gravity torques,
+/// 32 operations, 27 → 15 ns in a default build).
 const DISPATCH_MIN_OPS: usize = 64;
 
 /// [`expand`], formatted by prettyplease: what a reviewer reads.
