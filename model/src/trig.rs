@@ -133,10 +133,7 @@ fn sin_cos_f64_with<const K: usize, const F: bool>(angles: [f64; K]) -> [(f64, f
         }
         #[cfg(not(target_feature = "avx2"))]
         {
-            let mut out = [(0.0, 0.0); K];
-            // SAFETY: unfused, the kernel needs only SSE2.
-            unsafe { sse2::sin_cos_from::<K, false>(&angles, 0, &mut out) };
-            out
+            unfused_sse2(angles)
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
@@ -151,6 +148,13 @@ fn sin_cos_f64_with<const K: usize, const F: bool>(angles: [f64; K]) -> [(f64, f
 #[cold]
 #[inline(never)]
 fn unfused_out_of_line<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
+    unfused_sse2(angles)
+}
+
+/// Every angle by the unfused kernel, two at a time in SSE2.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn unfused_sse2<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
     let mut out = [(0.0, 0.0); K];
     // SAFETY: unfused, the kernel needs only SSE2, part of the x86-64 baseline.
     unsafe { sse2::sin_cos_from::<K, false>(&angles, 0, &mut out) };
