@@ -482,20 +482,15 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
     let roots = roots(function);
     let nodes = graph.reachable(&roots);
 
-    // How often each node is used, counting the return value and the guards.
+    // How often each node is used, counting the return value and the guards; and how often as
+    // a term of a sum with coefficient ±1, where a product is fused (a lone term with no
+    // constant is a negation, not an addition).
     let mut uses: HashMap<Id, usize> = HashMap::new();
+    let mut sum_uses: HashMap<Id, usize> = HashMap::new();
     for &id in &nodes {
         for op in graph.operands(id) {
             *uses.entry(op).or_default() += 1;
         }
-    }
-    for &r in &roots {
-        *uses.entry(r).or_default() += 1;
-    }
-    // How often each node is a term of a sum with coefficient ±1, where a product is fused.
-    // (A lone term with no constant is a negation, not an addition.)
-    let mut sum_uses: HashMap<Id, usize> = HashMap::new();
-    for &id in &nodes {
         if let Node::Sum { terms, constant } = graph.node(id)
             && (terms.len() > 1 || constant.get() != 0.0)
         {
@@ -505,6 +500,9 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
                 }
             }
         }
+    }
+    for &r in &roots {
+        *uses.entry(r).or_default() += 1;
     }
 
     let mut em = Emitter {
