@@ -111,7 +111,7 @@ unsafe fn with_avx2_fma<R>(f: impl FnOnce() -> R) -> R {
 pub struct Value<T, const F: bool = FUSED>(pub T);
 
 /// The product `a * b` of two values. Added to anything it becomes one fused multiply–add
-/// where [`FUSED`]; used any other way it is the rounded product.
+/// where `F` (by default, where [`FUSED`]); used any other way it is the rounded product.
 ///
 /// The rounded product is computed where the product is written (and dropped by the compiler
 /// where a fused addition makes it unused), so unfused code runs the same operations in the
