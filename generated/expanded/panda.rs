@@ -212,7 +212,7 @@ impl ::dh_model::Robot<7> for Panda {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 7>,
         ) -> ::dh_model::nalgebra::Matrix4<Real> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -226,7 +226,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k3: Value<Real, F> = Value::constant(0.088);
             let k4: Value<Real, F> = Value::constant(0.107);
             let k5: Value<Real, F> = Value::constant(0.333);
-            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q3,
@@ -282,10 +282,10 @@ impl ::dh_model::Robot<7> for Panda {
                 ::dh_model::nalgebra::one::<Real>(),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 45 additions, 83 multiplications, 0 divisions, 0 square roots, 14 sines and cosines.
     #[inline]
@@ -300,7 +300,7 @@ impl ::dh_model::Robot<7> for Panda {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 7>,
         ) -> [::dh_model::nalgebra::Matrix4<Real>; 7] {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -314,7 +314,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k3: Value<Real, F> = Value::constant(0.384);
             let k4: Value<Real, F> = Value::constant(0.088);
             let k5: Value<Real, F> = Value::constant(0.107);
-            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q3,
@@ -489,10 +489,10 @@ impl ::dh_model::Robot<7> for Panda {
                 ),
             ]
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 62 additions, 99 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -507,7 +507,7 @@ impl ::dh_model::Robot<7> for Panda {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 7>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 7> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -520,7 +520,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k3: Value<Real, F> = Value::constant(0.384);
             let k4: Value<Real, F> = Value::constant(0.088);
             let k5: Value<Real, F> = Value::constant(0.107);
-            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q3,
@@ -623,10 +623,10 @@ impl ::dh_model::Robot<7> for Panda {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 68 additions, 111 multiplications, 0 divisions, 0 square roots, 14 sines and cosines.
     #[inline]
@@ -649,7 +649,7 @@ impl ::dh_model::Robot<7> for Panda {
             ::dh_model::nalgebra::Matrix4<Real>,
             ::dh_model::nalgebra::SMatrix<Real, 6, 7>,
         ) {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -663,7 +663,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k3: Value<Real, F> = Value::constant(0.384);
             let k4: Value<Real, F> = Value::constant(0.088);
             let k5: Value<Real, F> = Value::constant(0.107);
-            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q3,
@@ -791,10 +791,10 @@ impl ::dh_model::Robot<7> for Panda {
                 ),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 183 additions, 233 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -809,7 +809,7 @@ impl ::dh_model::Robot<7> for Panda {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 7>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -872,7 +872,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k53: Value<Real, F> = Value::constant(0.01026110182100817);
             let k54: Value<Real, F> = Value::constant(0.0373374484894064);
             let k55: Value<Real, F> = Value::constant(0.00398335888393552);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -1064,10 +1064,10 @@ impl ::dh_model::Robot<7> for Panda {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 812 additions, 1054 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -1084,7 +1084,7 @@ impl ::dh_model::Robot<7> for Panda {
             q: &::dh_model::nalgebra::SVector<Real, 7>,
             qd: &::dh_model::nalgebra::SVector<Real, 7>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1155,7 +1155,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k54: Value<Real, F> = Value::constant(0.001580434873263008);
             let k55: Value<Real, F> = Value::constant(0.01026110182100817);
             let k56: Value<Real, F> = Value::constant(0.0007689361029464);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -1761,11 +1761,11 @@ impl ::dh_model::Robot<7> for Panda {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
         )
     }
@@ -1782,7 +1782,7 @@ impl ::dh_model::Robot<7> for Panda {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 7>,
         ) -> ::dh_model::nalgebra::SVector<Real, 7> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1801,7 +1801,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k9: Value<Real, F> = Value::constant(6.711589586344321);
             let k10: Value<Real, F> = Value::constant(0.01993386669246);
             let k11: Value<Real, F> = Value::constant(30.453575826852717);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -1842,10 +1842,10 @@ impl ::dh_model::Robot<7> for Panda {
                 &[g1.get(), g2.get(), g3.get(), g4.get(), g5.get(), g6.get(), g7.get()],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 294 additions, 320 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -1864,7 +1864,7 @@ impl ::dh_model::Robot<7> for Panda {
             qd: &::dh_model::nalgebra::SVector<Real, 7>,
             qdd: &::dh_model::nalgebra::SVector<Real, 7>,
         ) -> ::dh_model::nalgebra::SVector<Real, 7> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1940,7 +1940,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k52: Value<Real, F> = Value::constant(0.00398335888393552);
             let k53: Value<Real, F> = Value::constant(0.0373374484894064);
             let k54: Value<Real, F> = Value::constant(0.046155764989863846);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -2142,11 +2142,11 @@ impl ::dh_model::Robot<7> for Panda {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -2167,7 +2167,7 @@ impl ::dh_model::Robot<7> for Panda {
             qd: &::dh_model::nalgebra::SVector<Real, 7>,
             tau: &::dh_model::nalgebra::SVector<Real, 7>,
         ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 7>> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -2256,7 +2256,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k65: Value<Real, F> = Value::constant(1.0357790547533403);
             let k66: Value<Real, F> = Value::constant(30.453575826852717);
             let k67: Value<Real, F> = Value::constant(0.01993386669246);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -2652,11 +2652,11 @@ impl ::dh_model::Robot<7> for Panda {
                 ),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -2675,7 +2675,7 @@ impl ::dh_model::Robot<7> for Panda {
             q: &::dh_model::nalgebra::SVector<Real, 7>,
             qd: &::dh_model::nalgebra::SVector<Real, 7>,
         ) -> Real {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -2752,7 +2752,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k60: Value<Real, F> = Value::constant(0.000882995137616232);
             let k61: Value<Real, F> = Value::constant(0.011624582982752355);
             let k62: Value<Real, F> = Value::constant(0.004909651967360946);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -2827,11 +2827,11 @@ impl ::dh_model::Robot<7> for Panda {
                             + x17 * (k62 * x17 + k57 * x15 - k60 * x16)));
             kinetic.get()
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
         )
     }
@@ -2846,7 +2846,7 @@ impl ::dh_model::Robot<7> for Panda {
             Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
             const F: bool,
         >(q: &::dh_model::nalgebra::SVector<Real, 7>) -> Real {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -2872,7 +2872,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k16: Value<Real, F> = Value::constant(0.67524884163189);
             let k17: Value<Real, F> = Value::constant(0.07588510661394);
             let k18: Value<Real, F> = Value::constant(0.030680181926639998);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -2894,9 +2894,9 @@ impl ::dh_model::Robot<7> for Panda {
                 - k17 * (s7 * x7 + c7 * x8) - k18 * (s7 * x8 - c7 * x7);
             potential.get()
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
 }

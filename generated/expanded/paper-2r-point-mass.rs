@@ -53,13 +53,13 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::dh_model::nalgebra::Matrix4<Real> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.2032);
             let k1: Value<Real, F> = Value::constant(0.17526);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             ::dh_model::nalgebra::Matrix4::new(
                 c12.get(),
                 (-s12).get(),
@@ -79,10 +79,10 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
                 ::dh_model::nalgebra::one::<Real>(),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -97,13 +97,13 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.2032);
             let k1: Value<Real, F> = Value::constant(0.17526);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             [
                 ::dh_model::nalgebra::Matrix4::new(
                     c1.get(),
@@ -143,10 +143,10 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
                 ),
             ]
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -161,13 +161,13 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.2032);
             let k1: Value<Real, F> = Value::constant(0.17526);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -189,10 +189,10 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -215,13 +215,13 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             ::dh_model::nalgebra::Matrix4<Real>,
             ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
         ) {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.2032);
             let k1: Value<Real, F> = Value::constant(0.17526);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             let x2 = k0 * c1 + k1 * c12;
             let x3 = k0 * s1 + k1 * s12;
             (
@@ -265,10 +265,10 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
                 ),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 2 additions, 2 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
@@ -276,8 +276,8 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
         let k0: Value<Real, F> = Value::constant(0.0014245132799999998);
         let k1: Value<Real, F> = Value::constant(0.001228642704);
@@ -299,8 +299,8 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
@@ -335,12 +335,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.121596912);
             let k1: Value<Real, F> = Value::constant(0.068772024);
-            let [(s1, _), (s12, _)] = ::dh_model::fused::sin_cos([q1, q1 + q2]);
+            let [(s1, _), (s12, _)] = ::dh_model::__private::sin_cos([q1, q1 + q2]);
             let g1 = k0 * s1 + k1 * s12;
             let g2 = k1 * s12;
             ::dh_model::nalgebra::SVector::<
@@ -348,10 +348,10 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
                 2,
             >::from_column_slice(&[g1.get(), g2.get()])
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 10 additions, 15 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -370,7 +370,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             qd: &::dh_model::nalgebra::SVector<Real, 2>,
             qdd: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let qd1: Value<Real, F> = Value(qd[0]);
@@ -384,7 +384,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let k4: Value<Real, F> = Value::constant(0.00251870464);
             let k5: Value<Real, F> = Value::constant(0.12159691200000002);
             let k6: Value<Real, F> = Value::constant(0.0014245132799999998);
-            let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = qd1 + qd2;
             let x2 = qdd1 + qdd2;
             let tau2 = k0 * x2
@@ -395,11 +395,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
                 2,
             >::from_column_slice(&[tau1.get(), tau2.get()])
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -420,7 +420,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             qd: &::dh_model::nalgebra::SVector<Real, 2>,
             tau: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let qd1: Value<Real, F> = Value(qd[0]);
@@ -435,7 +435,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let k5: Value<Real, F> = Value::constant(0.0014245132799999998);
             let k6: Value<Real, F> = Value::constant(0.0070104);
             let k7: Value<Real, F> = Value::constant(0.001228642704);
-            let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let pivot1 = k0 * c2 + k1;
             if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
                 return ::core::option::Option::None;
@@ -457,11 +457,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
                 >::from_column_slice(&[qdd1.get(), qdd2.get()]),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -472,8 +472,8 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
@@ -500,18 +500,18 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
             const F: bool,
         >(q: &::dh_model::nalgebra::SVector<Real, 2>) -> Real {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.121596912);
             let k1: Value<Real, F> = Value::constant(0.068772024);
-            let [(_, c1), (_, c12)] = ::dh_model::fused::sin_cos([q1, q1 + q2]);
+            let [(_, c1), (_, c12)] = ::dh_model::__private::sin_cos([q1, q1 + q2]);
             let potential = -k0 * c1 - k1 * c12;
             potential.get()
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
 }

@@ -81,13 +81,13 @@ impl ::dh_model::Robot<2> for Paper2R {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::dh_model::nalgebra::Matrix4<Real> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.2);
             let k1: Value<Real, F> = Value::constant(0.18);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             ::dh_model::nalgebra::Matrix4::new(
                 c12.get(),
                 (-s12).get(),
@@ -107,10 +107,10 @@ impl ::dh_model::Robot<2> for Paper2R {
                 ::dh_model::nalgebra::one::<Real>(),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -125,13 +125,13 @@ impl ::dh_model::Robot<2> for Paper2R {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.2);
             let k1: Value<Real, F> = Value::constant(0.18);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             [
                 ::dh_model::nalgebra::Matrix4::new(
                     c1.get(),
@@ -171,10 +171,10 @@ impl ::dh_model::Robot<2> for Paper2R {
                 ),
             ]
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -189,13 +189,13 @@ impl ::dh_model::Robot<2> for Paper2R {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.2);
             let k1: Value<Real, F> = Value::constant(0.18);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -217,10 +217,10 @@ impl ::dh_model::Robot<2> for Paper2R {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -243,13 +243,13 @@ impl ::dh_model::Robot<2> for Paper2R {
             ::dh_model::nalgebra::Matrix4<Real>,
             ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
         ) {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.2);
             let k1: Value<Real, F> = Value::constant(0.18);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             let x2 = k0 * c1 + k1 * c12;
             let x3 = k0 * s1 + k1 * s12;
             (
@@ -293,10 +293,10 @@ impl ::dh_model::Robot<2> for Paper2R {
                 ),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 4 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
@@ -304,8 +304,8 @@ impl ::dh_model::Robot<2> for Paper2R {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
         let k0: Value<Real, F> = Value::constant(0.0075332);
         let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
@@ -330,8 +330,8 @@ impl ::dh_model::Robot<2> for Paper2R {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
@@ -369,7 +369,7 @@ impl ::dh_model::Robot<2> for Paper2R {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.0075332);
@@ -378,7 +378,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k3: Value<Real, F> = Value::constant(0.009849338100000004);
             let k4: Value<Real, F> = Value::constant(9.81);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             let x2 = k0 * c12 + k1 * s12;
             let g1 = k2 * c1 + k3 * s1 + k4 * x2;
             let g2 = k4 * x2;
@@ -387,10 +387,10 @@ impl ::dh_model::Robot<2> for Paper2R {
                 2,
             >::from_column_slice(&[g1.get(), g2.get()])
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 15 additions, 23 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -409,7 +409,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             qd: &::dh_model::nalgebra::SVector<Real, 2>,
             qdd: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let qd1: Value<Real, F> = Value(qd[0]);
@@ -424,7 +424,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k5: Value<Real, F> = Value::constant(0.0027921724657);
             let k6: Value<Real, F> = Value::constant(0.12366623340000002);
             let k7: Value<Real, F> = Value::constant(0.009849338100000004);
-            let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * s1 - k1 * (qd1 * qd1);
             let x2 = k1 * qdd1 + k0 * c1;
             let x3 = qd1 + qd2;
@@ -438,11 +438,11 @@ impl ::dh_model::Robot<2> for Paper2R {
                 2,
             >::from_column_slice(&[tau1.get(), tau2.get()])
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -463,7 +463,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             qd: &::dh_model::nalgebra::SVector<Real, 2>,
             tau: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let qd1: Value<Real, F> = Value(qd[0]);
@@ -483,7 +483,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k10: Value<Real, F> = Value::constant(0.00150664);
             let k11: Value<Real, F> = Value::constant(0.0003824800000000001);
             let k12: Value<Real, F> = Value::constant(0.00160329233);
-            let [(s1, c1), (s2, c2)] = ::dh_model::fused::sin_cos([q1, q2]);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * c2 + k1 * s2;
             let pivot1 = k2 * x1 + k3;
             if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
@@ -508,11 +508,11 @@ impl ::dh_model::Robot<2> for Paper2R {
                 >::from_column_slice(&[qdd1.get(), qdd2.get()]),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -523,8 +523,8 @@ impl ::dh_model::Robot<2> for Paper2R {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
@@ -552,7 +552,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
             const F: bool,
         >(q: &::dh_model::nalgebra::SVector<Real, 2>) -> Real {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let k0: Value<Real, F> = Value::constant(0.12366623340000002);
@@ -560,13 +560,13 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k2: Value<Real, F> = Value::constant(0.073900692);
             let k3: Value<Real, F> = Value::constant(0.018760644000000003);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             let potential = k0 * s1 - k1 * c1 + k2 * s12 - k3 * c12;
             potential.get()
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
 }

@@ -66,13 +66,13 @@ impl ::dh_model::Robot<3> for Planar3R {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 3>,
         ) -> ::dh_model::nalgebra::Matrix4<Real> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let x1 = q1 + q2;
             let x2 = q3 + x1;
-            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::__private::sin_cos([
                 q1,
                 x1,
                 x2,
@@ -96,10 +96,10 @@ impl ::dh_model::Robot<3> for Planar3R {
                 ::dh_model::nalgebra::one::<Real>(),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 6 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -114,13 +114,13 @@ impl ::dh_model::Robot<3> for Planar3R {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 3>,
         ) -> [::dh_model::nalgebra::Matrix4<Real>; 3] {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let x1 = q1 + q2;
             let x2 = q3 + x1;
-            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::__private::sin_cos([
                 q1,
                 x1,
                 x2,
@@ -184,10 +184,10 @@ impl ::dh_model::Robot<3> for Planar3R {
                 ),
             ]
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 8 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -202,13 +202,13 @@ impl ::dh_model::Robot<3> for Planar3R {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 3>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 3> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let x1 = q1 + q2;
             let x2 = q3 + x1;
-            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::__private::sin_cos([
                 q1,
                 x1,
                 x2,
@@ -242,10 +242,10 @@ impl ::dh_model::Robot<3> for Planar3R {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 8 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -268,13 +268,13 @@ impl ::dh_model::Robot<3> for Planar3R {
             ::dh_model::nalgebra::Matrix4<Real>,
             ::dh_model::nalgebra::SMatrix<Real, 6, 3>,
         ) {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let x1 = q1 + q2;
             let x2 = q3 + x1;
-            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::__private::sin_cos([
                 q1,
                 x1,
                 x2,
@@ -329,10 +329,10 @@ impl ::dh_model::Robot<3> for Planar3R {
                 ),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 11 additions, 8 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -347,7 +347,7 @@ impl ::dh_model::Robot<3> for Planar3R {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 3>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let k0: Value<Real, F> = Value::constant(0.5);
@@ -355,7 +355,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             let k2: Value<Real, F> = Value::constant(1.5);
             let k3: Value<Real, F> = Value::constant(3.75);
             let k4: Value<Real, F> = Value::constant(2.0);
-            let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
+            let [(s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([q2, q3]);
             let m23 = k0 * c3 + k1;
             let x1 = s2 * s3;
             let m13 = k0 * (c3 - (x1 - c2 * c3)) + k1;
@@ -381,10 +381,10 @@ impl ::dh_model::Robot<3> for Planar3R {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 22 additions, 34 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -401,7 +401,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             q: &::dh_model::nalgebra::SVector<Real, 3>,
             qd: &::dh_model::nalgebra::SVector<Real, 3>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let qd1: Value<Real, F> = Value(qd[0]);
@@ -411,7 +411,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             let k1: Value<Real, F> = Value::constant(1.5);
             let k2: Value<Real, F> = Value::constant(2.0);
             let k3: Value<Real, F> = Value::constant(0.25);
-            let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
+            let [(s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([q2, q3]);
             let x1 = c2 * s3;
             let x2 = x1 + c3 * s2;
             let x3 = k0 * x1 + s2 * (k0 * c3 + k1);
@@ -452,11 +452,11 @@ impl ::dh_model::Robot<3> for Planar3R {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
         )
     }
@@ -473,7 +473,7 @@ impl ::dh_model::Robot<3> for Planar3R {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 3>,
         ) -> ::dh_model::nalgebra::SVector<Real, 3> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -481,7 +481,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             let k1: Value<Real, F> = Value::constant(14.715);
             let k2: Value<Real, F> = Value::constant(4.905);
             let x1 = q1 + q2;
-            let [(_, c1), (_, c12), (_, c2)] = ::dh_model::fused::sin_cos([
+            let [(_, c1), (_, c12), (_, c2)] = ::dh_model::__private::sin_cos([
                 q1,
                 x1,
                 q3 + x1,
@@ -494,10 +494,10 @@ impl ::dh_model::Robot<3> for Planar3R {
                 3,
             >::from_column_slice(&[g1.get(), g2.get(), g3.get()])
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 23 additions, 28 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -516,7 +516,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             qd: &::dh_model::nalgebra::SVector<Real, 3>,
             qdd: &::dh_model::nalgebra::SVector<Real, 3>,
         ) -> ::dh_model::nalgebra::SVector<Real, 3> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -533,7 +533,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             let k4: Value<Real, F> = Value::constant(1.5);
             let k5: Value<Real, F> = Value::constant(2.25);
             let k6: Value<Real, F> = Value::constant(24.525000000000002);
-            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q3,
@@ -557,11 +557,11 @@ impl ::dh_model::Robot<3> for Planar3R {
                 3,
             >::from_column_slice(&[tau1.get(), tau2.get(), tau3.get()])
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -582,7 +582,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             qd: &::dh_model::nalgebra::SVector<Real, 3>,
             tau: &::dh_model::nalgebra::SVector<Real, 3>,
         ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 3>> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -599,7 +599,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             let k4: Value<Real, F> = Value::constant(9.81);
             let k5: Value<Real, F> = Value::constant(24.525000000000002);
             let k6: Value<Real, F> = Value::constant(0.25);
-            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q3,
@@ -644,11 +644,11 @@ impl ::dh_model::Robot<3> for Planar3R {
                 >::from_column_slice(&[qdd1.get(), qdd2.get(), qdd3.get()]),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -667,7 +667,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             q: &::dh_model::nalgebra::SVector<Real, 3>,
             qd: &::dh_model::nalgebra::SVector<Real, 3>,
         ) -> Real {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let qd1: Value<Real, F> = Value(qd[0]);
@@ -675,7 +675,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             let qd3: Value<Real, F> = Value(qd[2]);
             let k0: Value<Real, F> = Value::constant(0.125);
             let k1: Value<Real, F> = Value::constant(0.5);
-            let [(s2, c2), (s3, c3)] = ::dh_model::fused::sin_cos([q2, q3]);
+            let [(s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([q2, q3]);
             let x1 = qd1 + qd2;
             let x2 = qd3 + x1;
             let x3 = qd1 * s2;
@@ -687,11 +687,11 @@ impl ::dh_model::Robot<3> for Planar3R {
                 + k1 * (x1 * x4 + (x3 * x3 + x4 * x4) + x2 * x7 + (x6 * x6 + x7 * x7));
             kinetic.get()
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
         )
     }
@@ -706,7 +706,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
             const F: bool,
         >(q: &::dh_model::nalgebra::SVector<Real, 3>) -> Real {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -714,7 +714,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             let k1: Value<Real, F> = Value::constant(14.715);
             let k2: Value<Real, F> = Value::constant(4.905);
             let x1 = q1 + q2;
-            let [(s1, _), (s12, _), (s2, _)] = ::dh_model::fused::sin_cos([
+            let [(s1, _), (s12, _), (s2, _)] = ::dh_model::__private::sin_cos([
                 q1,
                 x1,
                 q3 + x1,
@@ -722,9 +722,9 @@ impl ::dh_model::Robot<3> for Planar3R {
             let potential = k0 * s1 + k1 * s12 + k2 * s2;
             potential.get()
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
 }

@@ -183,7 +183,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::Matrix4<Real> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -195,7 +195,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k2: Value<Real, F> = Value::constant(0.4318);
             let k3: Value<Real, F> = Value::constant(0.6718299999999999);
             let x1 = q2 + q3;
-            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q4,
@@ -235,10 +235,10 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ::dh_model::nalgebra::one::<Real>(),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 31 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -253,7 +253,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> [::dh_model::nalgebra::Matrix4<Real>; 6] {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -265,7 +265,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k2: Value<Real, F> = Value::constant(0.0203);
             let k3: Value<Real, F> = Value::constant(0.6718299999999999);
             let x1 = q2 + q3;
-            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q4,
@@ -410,10 +410,10 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ),
             ]
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 24 additions, 41 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -428,7 +428,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -439,7 +439,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k2: Value<Real, F> = Value::constant(0.0203);
             let k3: Value<Real, F> = Value::constant(0.6718299999999999);
             let x1 = q2 + q3;
-            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q4,
@@ -503,10 +503,10 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 33 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -529,7 +529,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ::dh_model::nalgebra::Matrix4<Real>,
             ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
         ) {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -541,7 +541,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k2: Value<Real, F> = Value::constant(0.0203);
             let k3: Value<Real, F> = Value::constant(0.6718299999999999);
             let x1 = q2 + q3;
-            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q4,
@@ -638,10 +638,10 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 87 additions, 122 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -656,7 +656,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -693,7 +693,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k29: Value<Real, F> = Value::constant(1.6018612020000005);
             let k30: Value<Real, F> = Value::constant(3.1535422856250004);
             let k31: Value<Real, F> = Value::constant(0.0070992);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -800,10 +800,10 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 292 additions, 410 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -820,7 +820,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             q: &::dh_model::nalgebra::SVector<Real, 6>,
             qd: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -863,7 +863,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k29: Value<Real, F> = Value::constant(0.023751);
             let k30: Value<Real, F> = Value::constant(0.00004);
             let k31: Value<Real, F> = Value::constant(0.00002);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -1116,11 +1116,11 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
         )
     }
@@ -1137,7 +1137,7 @@ impl ::dh_model::Robot<6> for Puma560 {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1150,7 +1150,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k5: Value<Real, F> = Value::constant(12.2625);
             let k6: Value<Real, F> = Value::constant(0.028252799999999998);
             let x1 = q2 + q3;
-            let [(s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
                 q5,
@@ -1176,10 +1176,10 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 140 additions, 178 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -1198,7 +1198,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             qd: &::dh_model::nalgebra::SVector<Real, 6>,
             qdd: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1248,7 +1248,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k29: Value<Real, F> = Value::constant(3.3499752040000006);
             let k30: Value<Real, F> = Value::constant(0.3848762940000001);
             let k31: Value<Real, F> = Value::constant(0.010956925);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -1354,11 +1354,11 @@ impl ::dh_model::Robot<6> for Puma560 {
                 &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -1379,7 +1379,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             qd: &::dh_model::nalgebra::SVector<Real, 6>,
             tau: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1444,7 +1444,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k44: Value<Real, F> = Value::constant(2.1067640725);
             let k45: Value<Real, F> = Value::constant(1.024164);
             let k46: Value<Real, F> = Value::constant(37.2347379);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -1656,11 +1656,11 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -1679,7 +1679,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             q: &::dh_model::nalgebra::SVector<Real, 6>,
             qd: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> Real {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1722,7 +1722,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k28: Value<Real, F> = Value::constant(0.17);
             let k29: Value<Real, F> = Value::constant(0.0028799999999999997);
             let k30: Value<Real, F> = Value::constant(0.045);
-            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
                 q4,
@@ -1775,11 +1775,11 @@ impl ::dh_model::Robot<6> for Puma560 {
                 + k30 * (x28 + x29 * x29 + x30 * x30);
             kinetic.get()
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
         )
     }
@@ -1794,7 +1794,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
             const F: bool,
         >(q: &::dh_model::nalgebra::SVector<Real, 6>) -> Real {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1809,7 +1809,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k7: Value<Real, F> = Value::constant(0.4318);
             let k8: Value<Real, F> = Value::constant(0.028252799999999998);
             let x1 = q2 + q3;
-            let [(s2, c2), (_, c4), (s5, c5), (s23, c23)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (_, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
                 q5,
@@ -1820,9 +1820,9 @@ impl ::dh_model::Robot<6> for Puma560 {
                 - k8 * (s5 * (c4 * s23) - c5 * c23);
             potential.get()
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
 }

@@ -180,7 +180,7 @@ impl ::dh_model::Robot<6> for Stanford {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::Matrix4<Real> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -191,7 +191,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let k1: Value<Real, F> = Value::constant(0.13369999999999999);
             let k2: Value<Real, F> = Value::constant(0.412);
             let x1 = q4 - k0;
-            let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q5,
@@ -230,10 +230,10 @@ impl ::dh_model::Robot<6> for Stanford {
                 ::dh_model::nalgebra::one::<Real>(),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 20 additions, 45 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -248,7 +248,7 @@ impl ::dh_model::Robot<6> for Stanford {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> [::dh_model::nalgebra::Matrix4<Real>; 6] {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -261,7 +261,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let k3: Value<Real, F> = Value::constant(1.0);
             let k4: Value<Real, F> = Value::constant(0.154);
             let x1 = q4 - k0;
-            let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q5,
@@ -402,10 +402,10 @@ impl ::dh_model::Robot<6> for Stanford {
                 ),
             ]
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 13 additions, 31 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -420,7 +420,7 @@ impl ::dh_model::Robot<6> for Stanford {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -431,7 +431,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let k2: Value<Real, F> = Value::constant(0.0);
             let k3: Value<Real, F> = Value::constant(0.154);
             let x1 = q4 - k0;
-            let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q5,
@@ -490,10 +490,10 @@ impl ::dh_model::Robot<6> for Stanford {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 23 additions, 49 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -516,7 +516,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ::dh_model::nalgebra::Matrix4<Real>,
             ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
         ) {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
@@ -529,7 +529,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let k3: Value<Real, F> = Value::constant(0.412);
             let k4: Value<Real, F> = Value::constant(0.154);
             let x1 = q4 - k0;
-            let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+            let [(s1, c1), (s2, c2), (s5, c5), (s6, c6), (s4o, c4o)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q5,
@@ -622,10 +622,10 @@ impl ::dh_model::Robot<6> for Stanford {
                 ),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 65 additions, 92 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -640,7 +640,7 @@ impl ::dh_model::Robot<6> for Stanford {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -677,7 +677,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let k29: Value<Real, F> = Value::constant(0.558231933);
             let k30: Value<Real, F> = Value::constant(0.308);
             let k31: Value<Real, F> = Value::constant(4.639522714499999);
-            let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
                 q5,
@@ -772,10 +772,10 @@ impl ::dh_model::Robot<6> for Stanford {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 210 additions, 296 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -792,7 +792,7 @@ impl ::dh_model::Robot<6> for Stanford {
             q: &::dh_model::nalgebra::SVector<Real, 6>,
             qd: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -845,7 +845,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let k39: Value<Real, F> = Value::constant(0.13369999999999999);
             let k40: Value<Real, F> = Value::constant(0.00015);
             let k41: Value<Real, F> = Value::constant(0.397215);
-            let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
                 q5,
@@ -1055,11 +1055,11 @@ impl ::dh_model::Robot<6> for Stanford {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
         )
     }
@@ -1076,7 +1076,7 @@ impl ::dh_model::Robot<6> for Stanford {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1087,7 +1087,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let k3: Value<Real, F> = Value::constant(2.9259305999999996);
             let k4: Value<Real, F> = Value::constant(7.7933583);
             let x1 = q4 - k0;
-            let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::__private::sin_cos([
                 q2,
                 q5,
                 x1,
@@ -1112,10 +1112,10 @@ impl ::dh_model::Robot<6> for Stanford {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 111 additions, 149 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -1134,7 +1134,7 @@ impl ::dh_model::Robot<6> for Stanford {
             qd: &::dh_model::nalgebra::SVector<Real, 6>,
             qdd: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::dh_model::nalgebra::SVector<Real, 6> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1176,7 +1176,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let k21: Value<Real, F> = Value::constant(0.008666222299989517);
             let k22: Value<Real, F> = Value::constant(179.1756631477);
             let k23: Value<Real, F> = Value::constant(179.1769955923);
-            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
                 q5,
@@ -1265,11 +1265,11 @@ impl ::dh_model::Robot<6> for Stanford {
                 &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, qdd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -1290,7 +1290,7 @@ impl ::dh_model::Robot<6> for Stanford {
             qd: &::dh_model::nalgebra::SVector<Real, 6>,
             tau: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1348,7 +1348,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let k37: Value<Real, F> = Value::constant(0.12234221999999999);
             let k38: Value<Real, F> = Value::constant(0.018);
             let k39: Value<Real, F> = Value::constant(179.16832937);
-            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
                 q5,
@@ -1526,11 +1526,11 @@ impl ::dh_model::Robot<6> for Stanford {
                 ),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd, tau),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -1549,7 +1549,7 @@ impl ::dh_model::Robot<6> for Stanford {
             q: &::dh_model::nalgebra::SVector<Real, 6>,
             qd: &::dh_model::nalgebra::SVector<Real, 6>,
         ) -> Real {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1593,7 +1593,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let k29: Value<Real, F> = Value::constant(0.0004056699999999882);
             let k30: Value<Real, F> = Value::constant(0.79254);
             let k31: Value<Real, F> = Value::constant(0.255);
-            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
                 q5,
@@ -1642,11 +1642,11 @@ impl ::dh_model::Robot<6> for Stanford {
                 - k30 * (x12 * x25 - x11 * x26) + k31 * (x24 + x25 * x25 + x26 * x26);
             kinetic.get()
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
         >(
-            || body::<Real, { ::dh_model::fused::FUSED }>(q, qd),
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
         )
     }
@@ -1661,7 +1661,7 @@ impl ::dh_model::Robot<6> for Stanford {
             Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
             const F: bool,
         >(q: &::dh_model::nalgebra::SVector<Real, 6>) -> Real {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q2: Value<Real, F> = Value(q[1]);
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
@@ -1673,7 +1673,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let k4: Value<Real, F> = Value::constant(2.9259305999999996);
             let k5: Value<Real, F> = Value::constant(7.7933583);
             let x1 = q4 - k0;
-            let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::fused::sin_cos([
+            let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::__private::sin_cos([
                 q2,
                 q5,
                 x1,
@@ -1682,9 +1682,9 @@ impl ::dh_model::Robot<6> for Stanford {
                 - k5 * (s5 * (s2 * c4o) - c2 * c5);
             potential.get()
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
 }

@@ -53,11 +53,11 @@ impl ::dh_model::Robot<2> for TwoLink {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::dh_model::nalgebra::Matrix4<Real> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             ::dh_model::nalgebra::Matrix4::new(
                 c12.get(),
                 (-s12).get(),
@@ -77,10 +77,10 @@ impl ::dh_model::Robot<2> for TwoLink {
                 ::dh_model::nalgebra::one::<Real>(),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -95,11 +95,11 @@ impl ::dh_model::Robot<2> for TwoLink {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> [::dh_model::nalgebra::Matrix4<Real>; 2] {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             [
                 ::dh_model::nalgebra::Matrix4::new(
                     c1.get(),
@@ -139,10 +139,10 @@ impl ::dh_model::Robot<2> for TwoLink {
                 ),
             ]
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -157,11 +157,11 @@ impl ::dh_model::Robot<2> for TwoLink {
         >(
             q: &::dh_model::nalgebra::SVector<Real, 2>,
         ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 2> {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -183,10 +183,10 @@ impl ::dh_model::Robot<2> for TwoLink {
                 ],
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -209,11 +209,11 @@ impl ::dh_model::Robot<2> for TwoLink {
             ::dh_model::nalgebra::Matrix4<Real>,
             ::dh_model::nalgebra::SMatrix<Real, 6, 2>,
         ) {
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
             let x1 = q1 + q2;
-            let [(s1, c1), (s12, c12)] = ::dh_model::fused::sin_cos([q1, x1]);
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
             let x2 = -s12;
             let x3 = c1 + c12;
             let x4 = s1 + s12;
@@ -258,10 +258,10 @@ impl ::dh_model::Robot<2> for TwoLink {
                 ),
             )
         }
-        ::dh_model::fused::dispatch::<
+        ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::fused::FUSED }>(q), || body::<Real, true>(q))
+        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
     /// Straight-line code: 2 additions, 1 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
@@ -269,8 +269,8 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
         let k0: Value<Real, F> = Value::constant(0.5);
         let k1: Value<Real, F> = Value::constant(0.25);
@@ -291,8 +291,8 @@ impl ::dh_model::Robot<2> for TwoLink {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
@@ -317,7 +317,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
+        const F: bool = ::dh_model::__private::FUSED;
         let _ = q;
         ::dh_model::nalgebra::SVector::<
             Real,
@@ -334,8 +334,8 @@ impl ::dh_model::Robot<2> for TwoLink {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         qdd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::dh_model::nalgebra::SVector<Real, 2> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
@@ -362,8 +362,8 @@ impl ::dh_model::Robot<2> for TwoLink {
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
         tau: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
@@ -401,8 +401,8 @@ impl ::dh_model::Robot<2> for TwoLink {
         q: &::dh_model::nalgebra::SVector<Real, 2>,
         qd: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        const F: bool = ::dh_model::fused::FUSED;
-        use ::dh_model::fused::Value;
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
@@ -421,7 +421,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         &self,
         q: &::dh_model::nalgebra::SVector<Real, 2>,
     ) -> Real {
-        const F: bool = ::dh_model::fused::FUSED;
+        const F: bool = ::dh_model::__private::FUSED;
         let _ = q;
         ::dh_model::nalgebra::zero::<Real>()
     }

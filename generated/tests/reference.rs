@@ -98,18 +98,18 @@ fn check<const N: usize, R: Robot<N>>(robot: R, name: &str) -> usize {
     states.len()
 }
 
-/// Both instances of every generated function: the one `dh_model::fused::dispatch` picks here
+/// Both instances of every generated function: the one `dh_model::__private::dispatch` (dh-runtime) picks here
 /// (fused, where the processor has AVX2 and FMA and the build does not assume them), and the
 /// one the build targets. The only test of this binary that sets the switch; the others pass
 /// with either instance.
 #[test]
 fn derived_robots_match_the_reference_data_in_both_instances() {
-    let dispatched = dh_model::fused::dispatches::<f64>();
+    let dispatched = dh_model::dispatches::<f64>();
     let q = SVector::<f64, 7>::from_fn(|i, _| 0.4 * i as f64 - 1.1);
     let qd = SVector::<f64, 7>::from_fn(|i, _| 0.7 - 0.3 * i as f64);
     let fused_c = Panda.coriolis_matrix(&q, &qd);
     for on in [false, true] {
-        dh_model::fused::set_dispatch(on);
+        dh_model::set_dispatch(on);
         let checked = check(TwoLink, "TwoLink")
             + check(Puma560, "Puma560")
             + check(Stanford, "Stanford")
@@ -118,9 +118,9 @@ fn derived_robots_match_the_reference_data_in_both_instances() {
     }
     // The instances are really two: where one fuses and the other does not, the Panda's
     // Coriolis matrix (over a thousand products) differs in some bits.
-    dh_model::fused::set_dispatch(false);
+    dh_model::set_dispatch(false);
     let plain_c = Panda.coriolis_matrix(&q, &qd);
-    dh_model::fused::set_dispatch(true);
+    dh_model::set_dispatch(true);
     let differ = fused_c
         .iter()
         .zip(plain_c.iter())

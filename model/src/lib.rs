@@ -22,7 +22,6 @@ extern crate alloc;
 #[cfg(feature = "arbitrary")]
 pub mod arbitrary;
 pub mod error;
-pub mod fused;
 #[cfg(feature = "std")]
 pub mod numeric;
 pub mod raw;
@@ -30,8 +29,8 @@ pub mod robot;
 pub mod spec;
 #[cfg(feature = "std")]
 mod toml_source;
-pub mod trig;
 
+pub use dh_runtime::{dispatches, set_dispatch};
 #[cfg(feature = "std")]
 pub use error::SpecError;
 pub use error::{Diagnostic, Located, ModelError, Place, Problem};
@@ -42,3 +41,10 @@ pub use robot::Robot;
 pub use spec::{Convention, JointKind, LinkSpec, RobotSpec, inertia_entries, inertia_from_entries};
 #[cfg(feature = "std")]
 pub use toml_source::line_column;
+
+/// What generated code names at run time (dh-runtime's arithmetic, sines and dispatch): not
+/// part of the documented API, free to change in any release.
+#[doc(hidden)]
+pub mod __private {
+    pub use dh_runtime::__private::*;
+}

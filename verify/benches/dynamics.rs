@@ -114,10 +114,10 @@ fn bench_robot<const N: usize, R: Robot<N>>(c: &mut Criterion, robot: R) {
 
 fn dynamics(c: &mut Criterion) {
     // `DH_DISPATCH=0` times the build's own instance of each generated function, without the
-    // run-time choice of `dh_model::fused::dispatch`.
+    // run-time choice of `dh_model::__private::dispatch` (dh-runtime).
     match std::env::var("DH_DISPATCH").as_deref() {
         Err(_) | Ok("1") => {}
-        Ok("0") => dh_model::fused::set_dispatch(false),
+        Ok("0") => dh_model::set_dispatch(false),
         Ok(other) => panic!(
             "DH_DISPATCH={other:?}: accepted are 0 (the build's own instance) and 1 (the \
              run-time dispatch, the default)"

@@ -1,4 +1,4 @@
-//! The batched sines and cosines of generated code (`dh_model::trig::sin_cos`) against the
+//! The batched sines and cosines of generated code (`dh_runtime::trig::sin_cos`) against the
 //! platform's `sin_cos` called once per angle, for 1 to 8 angles in [-2, 2].
 //!
 //! `cargo bench -p dh-verify --bench trig`.
@@ -22,10 +22,10 @@ fn bench_k<const K: usize>(c: &mut Criterion) {
     let a = angles::<K>();
     let mut group = c.benchmark_group(format!("trig/{K}"));
     let mut i = 0usize;
-    group.bench_function("dh_model::trig::sin_cos", |b| {
+    group.bench_function("dh_runtime::trig::sin_cos", |b| {
         b.iter(|| {
             i = (i + 1) & (STATES - 1);
-            black_box(&dh_model::trig::sin_cos(*black_box(&a[i])));
+            black_box(&dh_runtime::trig::sin_cos(*black_box(&a[i])));
         })
     });
     let mut j = 0usize;

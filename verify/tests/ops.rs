@@ -9,7 +9,7 @@ use dh_verify::review::{BUNDLED, method};
 /// `sin_cos([..])` (both are computed, used or not) or a `.sin_cos()`, one for `.sin()` or `.cos()`.
 fn trig_in(body: &str) -> usize {
     let mut n = 0;
-    if let Some(start) = body.find("::dh_model::fused::sin_cos([") {
+    if let Some(start) = body.find("::dh_model::__private::sin_cos([") {
         let args = &body[start..];
         let args = &args[..args.find("])").expect("a closed batch")];
         n += 2 * (args.matches(',').count() + 1 - usize::from(args.trim_end().ends_with(',')));

@@ -3,7 +3,7 @@
 //! output, a trigonometric atom and a pivot get a binding of their own. Constants are bound
 //! once at the top (`k0`, `k1`, ...), so formulas read like a textbook's.
 //!
-//! The arithmetic is on `::dh_model::fused::Value`: inputs and constants are wrapped, outputs
+//! The arithmetic is on `::dh_model::__private::Value`: inputs and constants are wrapped, outputs
 //! unwrapped with `.get()`. A multiplication gives a `Product`, which the addition that takes it
 //! fuses into one multiply–add where the target has one; a bound product of two computed
 //! values that several sums take is rounded once instead (`.value()`; see `rounded_once`).
@@ -127,7 +127,7 @@ fn roots(function: &Function) -> Vec<Id> {
     roots
 }
 
-/// The type of an emitted expression: `::dh_model::fused::Value`, or `Product` for one whose
+/// The type of an emitted expression: `::dh_model::__private::Value`, or `Product` for one whose
 /// last operation is a multiplication (which an addition then fuses).
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Kind {
@@ -557,7 +557,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
     }
 
     // Every angle whose sine or cosine is used, in order of first use. They are evaluated
-    // together by one `::dh_model::fused::sin_cos` call, after the statements their angles
+    // together by one `::dh_model::__private::sin_cos` call, after the statements their angles
     // need (angle sums, never anything trigonometric) and before everything else.
     let mut angles: Vec<Id> = Vec::new();
     for &id in &nodes {
@@ -610,7 +610,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
                         let c = c.as_ref().map_or_else(|| quote!(_), |c| quote!(#c));
                         quote!((#s, #c))
                     });
-                    quote!(let [#(#pairs),*] = ::dh_model::fused::sin_cos([#(#args),*]);)
+                    quote!(let [#(#pairs),*] = ::dh_model::__private::sin_cos([#(#args),*]);)
                 }
             });
         }
@@ -730,7 +730,7 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
         quote!()
     } else {
         quote!(
-            use ::dh_model::fused::Value;
+            use ::dh_model::__private::Value;
         )
     };
     quote! {

@@ -374,7 +374,7 @@ pub fn expand_for(
             let args: Vec<Ident> = f.inputs.iter().map(|&kind| emit::parameter(kind)).collect();
             let inner = if ops.add + ops.mul < DISPATCH_MIN_OPS && !emit::batches_trig(f) {
                 quote! {
-                    const F: bool = ::dh_model::fused::FUSED;
+                    const F: bool = ::dh_model::__private::FUSED;
                     #body
                 }
             } else {
@@ -386,8 +386,8 @@ pub fn expand_for(
                     fn body<#real, const F: bool>(#params) -> #ret {
                         #body
                     }
-                    ::dh_model::fused::dispatch::<Real, _>(
-                        || body::<Real, { ::dh_model::fused::FUSED }>(#(#args),*),
+                    ::dh_model::__private::dispatch::<Real, _>(
+                        || body::<Real, { ::dh_model::__private::FUSED }>(#(#args),*),
                         || body::<Real, true>(#(#args),*),
                     )
                 }

@@ -11,21 +11,20 @@
 //! Multiplying gives a `Product`; adding a `Product` to anything gives a `Value` through one
 //! fused multiply–add. The source still reads `k0 + k1 * c2`. Where nothing is fused, every
 //! operation is the plain one in the order written, so the results are the same bits as ordinary
-//! arithmetic on `T`. That is so on targets without the instruction, in builds without `std`
-//! (`core` has no `mul_add`, and a library's would be done in software), and for scalars other
-//! than `f64` and `f32` (dual numbers, say).
+//! arithmetic on `T`. That is so on targets without the instruction and for scalars other than
+//! `f64` and `f32` (dual numbers, say, whose multiply–add would be done in software).
 //!
-//! Whether a `Value` fuses is its parameter `F`: by default [`FUSED`], the build's own choice.
+//! Whether a `Value` fuses is its parameter `F`: by default [`FUSED`](crate::cpu::FUSED), the build's own choice
+//! (its target's, never a feature's).
 //! Generated code writes each function's body once, generic over `F`, and calls it through
-//! [`dispatch`]: where the build does not assume FMA (a default x86-64 build targets the SSE2
+//! [`dispatch`](crate::cpu::dispatch): where the build does not assume FMA (a default x86-64 build targets the SSE2
 //! baseline) but the processor running it has AVX2 and FMA, the body runs as an instance with
 //! `F = true` compiled for those instructions, fused arithmetic and the four-lane sine kernel
-//! included. On this project's test machine that takes the Panda's inverse dynamics in a
-//! default build from 119 to 89 ns, what `-C target-cpu=native` gives. [`set_dispatch`] turns
-//! the choice off, for results that are the same bits on every processor.
+//! included, what `-C target-cpu=native` gives (measured in `docs/performance.md`).
+//! [`set_dispatch`](crate::set_dispatch) turns the choice off, for results that are the same bits on every processor.
 //!
 //! ```
-//! use dh_model::fused::Value;
+//! use dh_runtime::__private::Value;
 //! let (a, b, c) = (Value::<f64>(0.5), Value(3.0), Value(-1.0));
 //! let r = (c + a * b).get();
 //! assert_eq!(r, 0.5);
@@ -36,82 +35,15 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use nalgebra::RealField;
 
-/// Whether products are fused into additions, for `f64` and `f32`, in code compiled for this
-/// build's target: the default of [`Value`]'s `F`. (The instances [`dispatch`] picks at run
-/// time fuse regardless.)
-pub const FUSED: bool = cfg!(all(
-    feature = "std",
-    any(target_feature = "fma", target_arch = "aarch64")
-));
-
-/// Whether generated code may run its variant compiled for AVX2 and FMA; see [`dispatch`].
-#[cfg(all(target_arch = "x86_64", feature = "std"))]
-static DISPATCH: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(true);
-
-/// Turns the run-time choice of [`dispatch`] on (the default) or off. Off, every generated
-/// function runs the code of the build's own target, so that its results are the same bits on
-/// every processor the build runs on. It takes effect for calls that start after it.
-pub fn set_dispatch(on: bool) {
-    #[cfg(all(target_arch = "x86_64", feature = "std"))]
-    DISPATCH.store(on, core::sync::atomic::Ordering::Relaxed);
-    #[cfg(not(all(target_arch = "x86_64", feature = "std")))]
-    let _ = on;
-}
-
-/// Runs `fused` or `plain`, two instances of one generated body: `fused` compiled for AVX2 and
-/// FMA, with [`Value`]s that fuse, where this build does not assume those instructions but the
-/// processor running it has them (as most x86-64 processors since 2013 do); `plain` everywhere
-/// else. So a default x86-64 build, which targets the SSE2 baseline, still runs fused
-/// arithmetic and the four-lane sine kernel on such a processor.
-///
-/// Only for `f64` and `f32`, with `std` (which detects the processor's features, once), on
-/// x86-64, and while [`set_dispatch`] has not turned it off. The detection costs a load and a
-/// test per call; the fused instance is a call that is not inlined.
-#[inline(always)]
-pub fn dispatch<T: 'static, R>(plain: impl FnOnce() -> R, fused: impl FnOnce() -> R) -> R {
-    #[cfg(all(target_arch = "x86_64", feature = "std"))]
-    if dispatches::<T>() {
-        // SAFETY: `dispatches` is true only where the processor has AVX2 and FMA.
-        return unsafe { with_avx2_fma(fused) };
-    }
-    let _ = fused;
-    plain()
-}
-
-/// Whether [`dispatch`] runs the fused instance for `T`, here and now.
-#[inline(always)]
-pub fn dispatches<T: 'static>() -> bool {
-    #[cfg(all(target_arch = "x86_64", feature = "std"))]
-    {
-        // A build that targets AVX2 and FMA already runs the fused instance as its own.
-        !crate::trig::BUILD_FMA
-            && fuses::<T, true>()
-            && DISPATCH.load(core::sync::atomic::Ordering::Relaxed)
-            && crate::trig::detected_avx2_fma()
-    }
-    #[cfg(not(all(target_arch = "x86_64", feature = "std")))]
-    {
-        false
-    }
-}
-
-/// `f()`, compiled for processors with AVX2 and FMA (with it the body `f` inlines).
-///
-/// # Safety
-/// The processor must have AVX2 and FMA.
-#[cfg(all(target_arch = "x86_64", feature = "std"))]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn with_avx2_fma<R>(f: impl FnOnce() -> R) -> R {
-    f()
-}
+use crate::cpu::FUSED;
 
 /// A rounded value in generated arithmetic, fused into additions where `F` (by default, where
-/// [`FUSED`]) for `f64` and `f32`.
+/// [`FUSED`](crate::cpu::FUSED)) for `f64` and `f32`.
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
 pub struct Value<T, const F: bool = FUSED>(pub T);
 
 /// The product `a * b` of two values. Added to anything it becomes one fused multiply–add
-/// where `F` (by default, where [`FUSED`]); used any other way it is the rounded product.
+/// where `F` (by default, where [`FUSED`](crate::cpu::FUSED)); used any other way it is the rounded product.
 ///
 /// The rounded product is computed where the product is written (and dropped by the compiler
 /// where a fused addition makes it unused), so unfused code runs the same operations in the
@@ -124,7 +56,7 @@ pub struct Product<T, const F: bool = FUSED> {
 }
 
 #[inline(always)]
-fn fuses<T: 'static, const F: bool>() -> bool {
+pub(crate) fn fuses<T: 'static, const F: bool>() -> bool {
     F && (TypeId::of::<T>() == TypeId::of::<f64>() || TypeId::of::<T>() == TypeId::of::<f32>())
 }
 
@@ -281,143 +213,56 @@ impl<T: RealField + Copy, const F: bool> Neg for Product<T, F> {
     }
 }
 
-impl<T: RealField + Copy, const F: bool> Add for Value<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn add(self, r: Value<T, F>) -> Value<T, F> {
-        Value(self.0 + r.0)
-    }
+/// `impl Op<R> for L`, its body an expression of the operands `l` and `r`.
+macro_rules! binary {
+    ($op:ident, $method:ident, $left:ident, $right:ident => $out:ident, |$l:ident, $r:ident| $body:expr) => {
+        impl<T: RealField + Copy, const F: bool> $op<$right<T, F>> for $left<T, F> {
+            type Output = $out<T, F>;
+            #[inline(always)]
+            fn $method(self, r: $right<T, F>) -> $out<T, F> {
+                let ($l, $r) = (self, r);
+                $body
+            }
+        }
+    };
 }
 
-impl<T: RealField + Copy, const F: bool> Sub for Value<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn sub(self, r: Value<T, F>) -> Value<T, F> {
-        Value(self.0 - r.0)
-    }
+/// [`binary!`] for the four pairings of `Value` and `Product`, with one body: where an
+/// operation does not fuse, each operand is its rounded value (`get`).
+macro_rules! every_pairing {
+    ($op:ident, $method:ident => $out:ident, |$l:ident, $r:ident| $body:expr) => {
+        binary!($op, $method, Value, Value => $out, |$l, $r| $body);
+        binary!($op, $method, Product, Value => $out, |$l, $r| $body);
+        binary!($op, $method, Value, Product => $out, |$l, $r| $body);
+        binary!($op, $method, Product, Product => $out, |$l, $r| $body);
+    };
 }
 
-impl<T: RealField + Copy, const F: bool> Add<Value<T, F>> for Product<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn add(self, r: Value<T, F>) -> Value<T, F> {
-        Value(product_plus(fuses::<T, F>(), self, r.0))
-    }
-}
+// Additions: a product on either side is fused into it.
+binary!(Add, add, Value, Value => Value, |l, r| Value(l.0 + r.0));
+binary!(Sub, sub, Value, Value => Value, |l, r| Value(l.0 - r.0));
+binary!(Add, add, Product, Value => Value, |l, r| Value(product_plus(fuses::<T, F>(), l, r.0)));
+binary!(Sub, sub, Product, Value => Value, |l, r| Value(product_minus(fuses::<T, F>(), l, r.0)));
+binary!(Add, add, Value, Product => Value, |l, r| Value(plus_product(fuses::<T, F>(), l.0, r)));
+binary!(Sub, sub, Value, Product => Value, |l, r| Value(minus_product(fuses::<T, F>(), l.0, r)));
+// Of two products the left one, written first, is rounded and the right one fused into the
+// sum: generated sums list their terms earliest-ready first, so the left one can be rounded
+// early.
+binary!(Add, add, Product, Product => Value, |l, r| l.value() + r);
+binary!(Sub, sub, Product, Product => Value, |l, r| l.value() - r);
 
-impl<T: RealField + Copy, const F: bool> Sub<Value<T, F>> for Product<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn sub(self, r: Value<T, F>) -> Value<T, F> {
-        Value(product_minus(fuses::<T, F>(), self, r.0))
-    }
-}
-
-impl<T: RealField + Copy, const F: bool> Add<Product<T, F>> for Value<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn add(self, r: Product<T, F>) -> Value<T, F> {
-        Value(plus_product(fuses::<T, F>(), self.0, r))
-    }
-}
-
-impl<T: RealField + Copy, const F: bool> Sub<Product<T, F>> for Value<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn sub(self, r: Product<T, F>) -> Value<T, F> {
-        Value(minus_product(fuses::<T, F>(), self.0, r))
-    }
-}
-
-/// The left product, written first, is rounded; the right one is fused into the sum. Generated
-/// sums list their terms earliest-ready first, so the left one can be rounded early.
-impl<T: RealField + Copy, const F: bool> Add for Product<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn add(self, r: Product<T, F>) -> Value<T, F> {
-        self.value() + r
-    }
-}
-
-impl<T: RealField + Copy, const F: bool> Sub for Product<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn sub(self, r: Product<T, F>) -> Value<T, F> {
-        self.value() - r
-    }
-}
-
-impl<T: RealField + Copy, const F: bool> Mul for Value<T, F> {
-    type Output = Product<T, F>;
-    #[inline(always)]
-    fn mul(self, r: Value<T, F>) -> Product<T, F> {
-        product(self.0, r.0)
-    }
-}
-
-impl<T: RealField + Copy, const F: bool> Mul<Value<T, F>> for Product<T, F> {
-    type Output = Product<T, F>;
-    #[inline(always)]
-    fn mul(self, r: Value<T, F>) -> Product<T, F> {
-        product(self.ab, r.0)
-    }
-}
-
-impl<T: RealField + Copy, const F: bool> Mul<Product<T, F>> for Value<T, F> {
-    type Output = Product<T, F>;
-    #[inline(always)]
-    fn mul(self, r: Product<T, F>) -> Product<T, F> {
-        product(self.0, r.ab)
-    }
-}
-
-impl<T: RealField + Copy, const F: bool> Mul for Product<T, F> {
-    type Output = Product<T, F>;
-    #[inline(always)]
-    fn mul(self, r: Product<T, F>) -> Product<T, F> {
-        product(self.ab, r.ab)
-    }
-}
-
-impl<T: RealField + Copy, const F: bool> Div for Value<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn div(self, r: Value<T, F>) -> Value<T, F> {
-        Value(self.0 / r.0)
-    }
-}
-
-impl<T: RealField + Copy, const F: bool> Div<Value<T, F>> for Product<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn div(self, r: Value<T, F>) -> Value<T, F> {
-        Value(self.ab / r.0)
-    }
-}
-
-impl<T: RealField + Copy, const F: bool> Div<Product<T, F>> for Value<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn div(self, r: Product<T, F>) -> Value<T, F> {
-        Value(self.0 / r.ab)
-    }
-}
-
-impl<T: RealField + Copy, const F: bool> Div for Product<T, F> {
-    type Output = Value<T, F>;
-    #[inline(always)]
-    fn div(self, r: Product<T, F>) -> Value<T, F> {
-        Value(self.ab / r.ab)
-    }
-}
+// A product of anything is a product of the rounded operands; a quotient is rounded.
+every_pairing!(Mul, mul => Product, |l, r| product(l.get(), r.get()));
+every_pairing!(Div, div => Value, |l, r| Value(l.get() / r.get()));
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::vec::Vec;
 
     fn numbers() -> impl Iterator<Item = f64> {
         let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-        core::iter::repeat_with(move || (crate::trig::tests::uniform(&mut x) - 0.5) * 8.0)
+        core::iter::repeat_with(move || (crate::testing::uniform(&mut x) - 0.5) * 8.0)
     }
 
     fn same(x: f64, y: f64) -> bool {
@@ -519,33 +364,6 @@ mod tests {
         );
         let expected = if FUSED { -e * e } else { 0.0 };
         assert_eq!((a * b + c).get(), expected);
-    }
-
-    /// The only test of this binary that sets the switch, so no other sees it change.
-    #[test]
-    fn dispatch_picks_the_fused_instance_where_the_processor_fuses() {
-        #[cfg(target_arch = "x86_64")]
-        let expected = !crate::trig::BUILD_FMA && crate::trig::detected_avx2_fma();
-        #[cfg(not(target_arch = "x86_64"))]
-        let expected = false;
-        assert_eq!(dispatches::<f64>(), expected);
-        assert_eq!(dispatches::<f32>(), expected);
-        assert!(!dispatches::<i64>());
-        // (1 + 2⁻³⁰)(1 − 2⁻³⁰) − 1: −2⁻⁶⁰ with one rounding, 0 with two.
-        let e = 2f64.powi(-30);
-        let run = || {
-            dispatch::<f64, _>(
-                || (Value::<f64>(1.0 + e) * Value(1.0 - e) - Value(1.0)).get(),
-                || (Value::<f64, true>(1.0 + e) * Value(1.0 - e) - Value(1.0)).get(),
-            )
-        };
-        let fused = FUSED || expected;
-        assert_eq!(run(), if fused { -(2f64.powi(-60)) } else { 0.0 });
-        set_dispatch(false);
-        assert!(!dispatches::<f64>());
-        assert_eq!(run(), if FUSED { -(2f64.powi(-60)) } else { 0.0 });
-        set_dispatch(true);
-        assert_eq!(dispatches::<f64>(), expected);
     }
 
     #[test]

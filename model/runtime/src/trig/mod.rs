@@ -1,0 +1,145 @@
+//! The sines and cosines of generated code, all joints in one call.
+//!
+//! Every generated function starts with the sine and cosine of each joint angle (and of sums of
+//! angles about parallel axes), and for `f64` those calls are a large share of its time: the
+//! platform's `sin` and `cos` each reduce the argument and evaluate a polynomial on their own,
+//! one angle at a time, behind a call the compiler cannot see into. [`sin_cos`] takes the
+//! function's angles together and, for `f64`, evaluates one branch-free kernel over all of them,
+//! inlined: four angles at a time in AVX2 where the build targets it (or the fused instance of
+//! generated code runs), else two at a time in SSE2 on x86-64 (every x86-64 processor has it),
+//! one at a time elsewhere. Any other scalar (`f32`, dual numbers, …) goes to its own
+//! [`ComplexField::sin_cos`], unchanged.
+//!
+//! # Accuracy
+//!
+//! The kernel is the classic one of fdlibm (Sun Microsystems, freely redistributable): the
+//! argument is reduced by `π/2` in three parts (Cody–Waite), then the minimax polynomials of
+//! fdlibm's `__kernel_sin` and `__kernel_cos` are evaluated on `[-π/4, π/4]`. Its error is within
+//! about one unit in the last place of the exact value for `|x| ≤ 10⁵` rad, which the tests check
+//! against the platform's functions. Outside that range, and for a NaN or an infinity, every
+//! angle of the call goes to [`ComplexField::sin_cos`]: nothing is reduced carelessly and no
+//! input gives a silently wrong result.
+//!
+//! The kernel uses only IEEE-754 additions, multiplications, fused multiply–adds and bit
+//! operations. A multiply–add is fused where the build targets x86-64 processors with AVX2 and
+//! FMA (`-C target-cpu=native` on most since 2013), and in the instances of generated code that
+//! [`dispatch`](crate::__private::dispatch) runs on such processors: one rounding instead of two, and a shorter chain
+//! of dependent operations, which matters because every generated function waits for its sines
+//! before anything else. Elsewhere it is a multiplication and an addition. The SIMD lanes run
+//! the same operations in the same order as the scalar kernel, so every lane gives the scalar
+//! kernel's bits (fused or not), and the unfused kernel gives the same bits on every platform.
+
+use core::any::Any;
+
+use nalgebra::{ComplexField, RealField};
+
+use crate::cpu::{BUILD_FMA, detected_avx2_fma};
+
+mod kernel;
+#[cfg(test)]
+mod tests;
+#[cfg(target_arch = "x86_64")]
+mod x86;
+
+/// Beyond this magnitude the fast path is not used (the three-part reduction is exact for
+/// quotients below 2²⁰, far above this).
+pub const FAST_PATH_LIMIT: f64 = 1.0e5;
+
+/// The sine and cosine of each angle, `[(sin a, cos a), …]`, in the order given.
+///
+/// For `f64` this is the vectorisable kernel described in the [module documentation](self);
+/// for any other scalar it is `a.sin_cos()` for each angle.
+///
+/// ```
+/// let [(s, c), (s2, c2)] = dh_runtime::trig::sin_cos([0.5_f64, -3.0]);
+/// assert!((s - 0.5_f64.sin()).abs() < 1e-16 && (c - 0.5_f64.cos()).abs() < 1e-16);
+/// assert!((s2 - (-3.0_f64).sin()).abs() < 1e-16 && (c2 - (-3.0_f64).cos()).abs() < 1e-16);
+/// ```
+#[inline(always)]
+pub fn sin_cos<T: RealField + Copy, const K: usize>(angles: [T; K]) -> [(T, T); K] {
+    sin_cos_with::<T, K, BUILD_FMA>(angles)
+}
+
+/// [`sin_cos`] for `f64`: the kernel when every angle is within [`FAST_PATH_LIMIT`], otherwise
+/// [`ComplexField::sin_cos`] for each.
+#[cfg(test)]
+#[inline(always)]
+pub(crate) fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
+    sin_cos_f64_with::<K, BUILD_FMA>(angles)
+}
+
+/// [`sin_cos`], with fused multiply–adds in the kernel where `F` and the processor has AVX2 and
+/// FMA: known at build time, or detected at run time with `std`. Asked to fuse on a processor
+/// without them (which [`dispatch`](crate::__private::dispatch) never does: only code that makes `Value<f64, true>`
+/// itself can), it runs the unfused kernel out of line. So the instance that `dispatch` runs
+/// carries one kernel inlined, not a second for a case it never meets: inlined, that second
+/// kernel made the Puma's gravity torques twice as slow.
+#[inline(always)]
+pub(crate) fn sin_cos_with<T: RealField + Copy, const K: usize, const F: bool>(
+    angles: [T; K],
+) -> [(T, T); K] {
+    if let Some(x) = (&angles as &dyn Any).downcast_ref::<[f64; K]>() {
+        let out = sin_cos_f64_with::<K, F>(*x);
+        if let Some(out) = (&out as &dyn Any).downcast_ref::<[(T, T); K]>() {
+            return *out;
+        }
+    }
+    angles.map(|a| a.sin_cos())
+}
+
+#[inline(always)]
+fn sin_cos_f64_with<const K: usize, const F: bool>(angles: [f64; K]) -> [(f64, f64); K] {
+    let mut fast = true;
+    for a in angles {
+        // False for a NaN, so NaN and the infinities take the slow path.
+        fast &= a.abs() <= FAST_PATH_LIMIT;
+    }
+    if !fast {
+        // Marked cold, the calls' register saves go here rather than around the kernel, where
+        // they delayed the first use of its results.
+        core::hint::cold_path();
+        return angles.map(ComplexField::sin_cos);
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        if F {
+            if BUILD_FMA || detected_avx2_fma() {
+                // SAFETY: the processor has AVX2 and FMA, by the build's target or as detected.
+                return unsafe { x86::avx2::sin_cos_fma(angles) };
+            }
+            return unfused_out_of_line(angles);
+        }
+        #[cfg(target_feature = "avx2")]
+        {
+            // SAFETY: the crate is being built for processors with AVX2.
+            unsafe { x86::avx2::sin_cos(angles) }
+        }
+        #[cfg(not(target_feature = "avx2"))]
+        {
+            unfused_sse2(angles)
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        angles.map(kernel::kernel)
+    }
+}
+
+/// The unfused two-lane kernel, out of line: for a call that asks to fuse on a processor
+/// without AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[cold]
+#[inline(never)]
+fn unfused_out_of_line<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
+    unfused_sse2(angles)
+}
+
+/// Every angle by the unfused kernel, two at a time in SSE2.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn unfused_sse2<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
+    let mut out = [(0.0, 0.0); K];
+    // SAFETY: unfused, the kernel needs only SSE2, part of the x86-64 baseline.
+    unsafe { x86::sse2::sin_cos_from::<K, false>(&angles, 0, &mut out) };
+    out
+}
