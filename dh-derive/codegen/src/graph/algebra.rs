@@ -1,0 +1,263 @@
+//! Local algebra at construction: each constructor folds constants, drops zeros and unit
+//! factors, orders commutative operands canonically and collects like terms.
+
+use super::{Graph, Id, Node, Num};
+
+impl Graph {
+    /// `id` as a linear combination: its constant and its terms with their coefficients.
+    /// A scaled term `c * t` is unwrapped to `(t, c)`; any other sum stays one term, so that
+    /// a shared partial sum is not recomputed inside every sum that uses it.
+    pub(super) fn linear_parts(&self, id: Id) -> (f64, Vec<(Id, f64)>) {
+        match self.node(id) {
+            Node::Const(c) => (c.get(), vec![]),
+            Node::Sum { terms, constant } if terms.len() == 1 => {
+                (constant.get(), vec![(terms[0].0, terms[0].1.get())])
+            }
+            _ => (0.0, vec![(id, 1.0)]),
+        }
+    }
+
+    /// Builds the canonical node for `constant + Σ coeff * term`.
+    pub(super) fn make_sum(&mut self, constant: f64, terms: Vec<(Id, f64)>) -> Id {
+        let merged = collect_terms(terms);
+        match merged.as_slice() {
+            [] => self.constant(constant),
+            [(t, c)] if *c == 1.0 && constant == 0.0 => *t,
+            // A sum and its negation are one node: a sum is stored with its first term
+            // positive, and one that would start negative is the negation (a scaled term, free)
+            // of one that does. So `a - b` and `b - a`, `x + k` and `-x - k`, share their
+            // additions.
+            [(_, c), ..] if *c < 0.0 && (merged.len() > 1 || constant != 0.0) => {
+                let terms = merged.into_iter().map(|(t, c)| (t, Num::new(-c))).collect();
+                let positive = self.intern(Node::Sum {
+                    terms,
+                    constant: Num::new(-constant),
+                });
+                self.intern(Node::Sum {
+                    terms: vec![(positive, Num::new(-1.0))],
+                    constant: Num::new(0.0),
+                })
+            }
+            _ => {
+                let terms = merged.into_iter().map(|(t, c)| (t, Num::new(c))).collect();
+                self.intern(Node::Sum {
+                    terms,
+                    constant: Num::new(constant),
+                })
+            }
+        }
+    }
+
+    /// `constant + Σ coeff * term` with terms sharing a coefficient magnitude other than 1
+    /// grouped: `k a + k b - k c` becomes `k (a + b - c)`, one multiplication instead of three.
+    pub(super) fn factored_sum(&mut self, constant: f64, terms: Vec<(Id, f64)>) -> Id {
+        let collected = collect_terms(terms);
+        let mut groups: Vec<(f64, Vec<(Id, f64)>)> = Vec::new();
+        let mut rest = Vec::new();
+        for (t, c) in collected {
+            let m = c.abs();
+            if m == 1.0 {
+                rest.push((t, c));
+                continue;
+            }
+            match groups.iter_mut().find(|g| g.0 == m) {
+                Some(g) => g.1.push((t, c.signum())),
+                None => groups.push((m, vec![(t, c.signum())])),
+            }
+        }
+        for (m, members) in groups {
+            if members.len() == 1 {
+                rest.push((members[0].0, m * members[0].1));
+            } else {
+                let inner = self.make_sum(0.0, members);
+                let (inner, sign) = self.scaled_term(inner);
+                rest.push((inner, m * sign));
+            }
+        }
+        self.make_sum(constant, rest)
+    }
+
+    /// A scaled term `k * t` (the negation of a sum, say) as `(t, k)`; any other node as
+    /// `(id, 1)`.
+    pub(crate) fn scaled_term(&self, id: Id) -> (Id, f64) {
+        match self.node(id) {
+            Node::Sum { terms, constant } if terms.len() == 1 && constant.get() == 0.0 => {
+                (terms[0].0, terms[0].1.get())
+            }
+            _ => (id, 1.0),
+        }
+    }
+
+    /// `Σ items`.
+    pub fn sum(&mut self, items: &[Id]) -> Id {
+        let mut constant = 0.0;
+        let mut terms = Vec::new();
+        for &item in items {
+            let (c, t) = self.linear_parts(item);
+            constant += c;
+            terms.extend(t);
+        }
+        self.make_sum(constant, terms)
+    }
+
+    /// `a + b`.
+    pub fn add(&mut self, a: Id, b: Id) -> Id {
+        self.sum(&[a, b])
+    }
+
+    /// `a - b`.
+    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+        let nb = self.neg(b);
+        self.sum(&[a, nb])
+    }
+
+    /// `-a`.
+    pub fn neg(&mut self, a: Id) -> Id {
+        self.scale(-1.0, a)
+    }
+
+    /// `k * a` for a number `k`.
+    pub fn scale(&mut self, k: f64, a: Id) -> Id {
+        if k == 0.0 {
+            return self.constant(0.0);
+        }
+        match self.node(a).clone() {
+            Node::Const(c) => self.constant(k * c.get()),
+            // A scaled term stays a scaled term; a longer sum becomes one scaled term.
+            Node::Sum { terms, constant } if terms.len() == 1 => {
+                self.make_sum(k * constant.get(), vec![(terms[0].0, k * terms[0].1.get())])
+            }
+            _ => self.make_sum(0.0, vec![(a, k)]),
+        }
+    }
+
+    /// The coefficient and the factors of `id` as a product.
+    pub(super) fn product_parts(&self, id: Id) -> (f64, Vec<Id>) {
+        match self.node(id) {
+            Node::Const(c) => (c.get(), vec![]),
+            Node::Sum { terms, constant } if terms.len() == 1 && constant.get() == 0.0 => {
+                let (k, f) = self.product_parts(terms[0].0);
+                (k * terms[0].1.get(), f)
+            }
+            _ => (1.0, vec![id]),
+        }
+    }
+
+    /// `Π items`.
+    pub fn product(&mut self, items: &[Id]) -> Id {
+        let mut k = 1.0;
+        let mut factors = Vec::new();
+        for &item in items {
+            let (c, f) = self.product_parts(item);
+            k *= c;
+            factors.extend(f);
+        }
+        if k == 0.0 {
+            return self.constant(0.0);
+        }
+        factors.sort();
+        let core = match factors.len() {
+            0 => return self.constant(k),
+            1 => factors[0],
+            _ => self.intern(Node::Prod(factors)),
+        };
+        self.scale(k, core)
+    }
+
+    /// `a * b`.
+    pub fn mul(&mut self, a: Id, b: Id) -> Id {
+        self.product(&[a, b])
+    }
+
+    /// `a / b`.
+    pub fn div(&mut self, a: Id, b: Id) -> Id {
+        if let Some(d) = self.as_const(b) {
+            return self.scale(1.0 / d, a);
+        }
+        if a == b {
+            return self.constant(1.0);
+        }
+        if self.is(a, 0.0) {
+            return a;
+        }
+        self.intern(Node::Div(a, b))
+    }
+
+    /// `sqrt(a)`.
+    pub fn sqrt(&mut self, a: Id) -> Id {
+        match self.as_const(a) {
+            Some(v) => self.constant(v.sqrt()),
+            None => self.intern(Node::Sqrt(a)),
+        }
+    }
+
+    /// `sin(a)`.
+    pub fn sin(&mut self, a: Id) -> Id {
+        match self.as_const(a) {
+            Some(v) => self.constant(exact_sin(v)),
+            None => self.intern(Node::Sin(a)),
+        }
+    }
+
+    /// `cos(a)`.
+    pub fn cos(&mut self, a: Id) -> Id {
+        match self.as_const(a) {
+            Some(v) => self.constant(exact_cos(v)),
+            None => self.intern(Node::Cos(a)),
+        }
+    }
+}
+
+/// Like terms collected: sorted by term, coefficients of a repeated term added, zeros dropped.
+pub(super) fn collect_terms(mut terms: Vec<(Id, f64)>) -> Vec<(Id, f64)> {
+    terms.sort_by_key(|t| t.0);
+    let mut merged: Vec<(Id, f64)> = Vec::with_capacity(terms.len());
+    for (t, c) in terms {
+        match merged.last_mut() {
+            Some((last, lc)) if *last == t => *lc += c,
+            _ => merged.push((t, c)),
+        }
+    }
+    merged.retain(|(_, c)| *c != 0.0);
+    merged
+}
+
+/// What a sum costs as emitted: additions plus multiplications by coefficients other than ±1.
+pub(super) fn sum_cost(constant: f64, terms: &[(Id, f64)]) -> usize {
+    let terms = collect_terms(terms.to_vec());
+    if terms.is_empty() {
+        return 0;
+    }
+    terms.len() - 1
+        + usize::from(constant != 0.0)
+        + terms.iter().filter(|t| t.1.abs() != 1.0).count()
+}
+
+/// Angles within this of a multiple of π/2 are taken to be exactly that multiple, so that
+/// `cos(π/2)` is 0 rather than the 6e-17 left by rounding π/2 to an `f64`.
+pub const RIGHT_ANGLE_SNAP: f64 = 1e-12;
+
+fn quarter_turns(v: f64) -> Option<i64> {
+    let k = (v / std::f64::consts::FRAC_PI_2).round();
+    ((v - k * std::f64::consts::FRAC_PI_2).abs() < RIGHT_ANGLE_SNAP).then_some(k as i64)
+}
+
+/// `sin(v)`, exact at multiples of π/2.
+pub fn exact_sin(v: f64) -> f64 {
+    match quarter_turns(v).map(|k| k.rem_euclid(4)) {
+        Some(0) | Some(2) => 0.0,
+        Some(1) => 1.0,
+        Some(3) => -1.0,
+        _ => v.sin(),
+    }
+}
+
+/// `cos(v)`, exact at multiples of π/2.
+pub fn exact_cos(v: f64) -> f64 {
+    match quarter_turns(v).map(|k| k.rem_euclid(4)) {
+        Some(1) | Some(3) => 0.0,
+        Some(0) => 1.0,
+        Some(2) => -1.0,
+        _ => v.cos(),
+    }
+}

@@ -1,0 +1,89 @@
+//! Compaction: a function's nodes copied into a graph of their own, sums used once merged into
+//! their user.
+
+use std::collections::HashMap;
+
+use super::algebra::sum_cost;
+use super::{Graph, Id, Node};
+
+impl Graph {
+    /// A new graph holding only what `outputs` need, with every sum that is used once merged
+    /// into the sum that uses it and like terms collected again: `a x + (b x + y)` becomes
+    /// `(a + b) x + y`. Returns the graph and the outputs' ids in it.
+    ///
+    /// Merging a sum used once, with coefficient ±1, costs no operation (its additions move
+    /// into its user), so the pass only ever removes work. It is done per function, because what is used once depends
+    /// on which outputs are emitted together.
+    pub fn compact(&self, outputs: &[Id]) -> (Graph, Vec<Id>) {
+        let nodes = self.reachable(outputs);
+        let mut uses: HashMap<Id, usize> = HashMap::new();
+        for &id in &nodes {
+            for op in self.operands(id) {
+                *uses.entry(op).or_default() += 1;
+            }
+        }
+        for &o in outputs {
+            *uses.entry(o).or_default() += 1;
+        }
+        let mut out = Graph::new();
+        let mut map: HashMap<Id, Id> = HashMap::new();
+        for &id in &nodes {
+            let new = match self.node(id).clone() {
+                Node::Const(c) => out.constant(c.get()),
+                Node::Var(v) => out.var(v.kind, v.index),
+                Node::Sin(a) => out.sin(map[&a]),
+                Node::Cos(a) => out.cos(map[&a]),
+                Node::Sqrt(a) => out.sqrt(map[&a]),
+                Node::Div(a, b) => out.div(map[&a], map[&b]),
+                Node::Prod(f) => {
+                    let f: Vec<Id> = f.iter().map(|x| map[x]).collect();
+                    out.product(&f)
+                }
+                Node::Sum { terms, constant } => {
+                    let mut k = constant.get();
+                    let mut merged: Vec<(Id, f64)> = Vec::new();
+                    for (t, c) in terms {
+                        let (nt, factor) = out.scaled_term(map[&t]);
+                        let c = c.get() * factor;
+                        let inner = match out.node(nt) {
+                            Node::Sum {
+                                terms: inner,
+                                constant: ic,
+                            } => Some((inner.clone(), ic.get())),
+                            _ => None,
+                        };
+                        // Merge a sum into this one when that is no dearer than computing it
+                        // apart: spreading c over its terms may cost multiplications,
+                        // collecting like terms may save some. A sum used only here is
+                        // then not computed at all; one used elsewhere too still is, so it
+                        // is merged only where that alone saves work here.
+                        if let Some((inner, ic)) = inner {
+                            let mut with = merged.clone();
+                            with.extend(inner.iter().map(|(x, ci)| (*x, c * ci.get())));
+                            let mut apart = merged.clone();
+                            apart.push((nt, c));
+                            let inner_terms: Vec<(Id, f64)> =
+                                inner.iter().map(|(x, ci)| (*x, ci.get())).collect();
+                            let cost_with = sum_cost(k + c * ic, &with);
+                            let merge = if uses.get(&t) == Some(&1) {
+                                cost_with <= sum_cost(k, &apart) + sum_cost(ic, &inner_terms)
+                            } else {
+                                cost_with < sum_cost(k, &apart)
+                            };
+                            if merge {
+                                merged = with;
+                                k += c * ic;
+                                continue;
+                            }
+                        }
+                        merged.push((nt, c));
+                    }
+                    out.factored_sum(k, merged)
+                }
+            };
+            map.insert(id, new);
+        }
+        let outputs = outputs.iter().map(|o| map[o]).collect();
+        (out, outputs)
+    }
+}

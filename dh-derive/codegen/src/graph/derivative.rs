@@ -1,0 +1,92 @@
+//! Symbolic differentiation on the graph, memoised, so that the derivatives of shared
+//! subexpressions stay shared.
+
+use super::{Graph, Id, Node, Var, VarKind};
+
+/// A direction of differentiation: `∂/∂var`, or the time derivative along the joint motion
+/// (`dq/dt = qd`, `dqd/dt = qdd`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Direction {
+    /// The partial derivative in one variable.
+    Partial(Var),
+    /// `d/dt` with `dq_i/dt = qd_i` and `dqd_i/dt = qdd_i`.
+    Time,
+}
+
+impl Graph {
+    /// The derivative of `id` in direction `dir`, memoised on the graph.
+    pub fn derivative(&mut self, id: Id, dir: Direction) -> Id {
+        if let Some(&d) = self.derivatives.get(&(id, dir)) {
+            return d;
+        }
+        let d = match self.node(id).clone() {
+            Node::Const(_) => self.constant(0.0),
+            Node::Var(v) => match dir {
+                Direction::Partial(w) if w == v => self.constant(1.0),
+                Direction::Partial(_) => self.constant(0.0),
+                Direction::Time => match v.kind {
+                    VarKind::Q => self.var(VarKind::Qd, v.index),
+                    VarKind::Qd => self.var(VarKind::Qdd, v.index),
+                    // Accelerations and torques are held constant.
+                    VarKind::Qdd | VarKind::Tau => self.constant(0.0),
+                },
+            },
+            Node::Sin(a) => {
+                let da = self.derivative(a, dir);
+                let c = self.cos(a);
+                self.mul(c, da)
+            }
+            Node::Cos(a) => {
+                let da = self.derivative(a, dir);
+                let s = self.sin(a);
+                let p = self.mul(s, da);
+                self.neg(p)
+            }
+            Node::Sum { terms, .. } => {
+                let parts: Vec<Id> = terms
+                    .iter()
+                    .map(|&(t, c)| {
+                        let dt = self.derivative(t, dir);
+                        self.scale(c.get(), dt)
+                    })
+                    .collect();
+                self.sum(&parts)
+            }
+            Node::Prod(factors) => {
+                let mut parts = Vec::new();
+                for i in 0..factors.len() {
+                    // Repeated factors: differentiate each occurrence once, the rest unchanged.
+                    let df = self.derivative(factors[i], dir);
+                    if self.is(df, 0.0) {
+                        continue;
+                    }
+                    let mut rest: Vec<Id> = factors
+                        .iter()
+                        .enumerate()
+                        .filter(|&(j, _)| j != i)
+                        .map(|(_, &f)| f)
+                        .collect();
+                    rest.push(df);
+                    parts.push(self.product(&rest));
+                }
+                self.sum(&parts)
+            }
+            Node::Div(a, b) => {
+                let (da, db) = (self.derivative(a, dir), self.derivative(b, dir));
+                // (da b - a db) / b² = da / b - (a / b) (db / b)
+                let q = self.div(a, b);
+                let t1 = self.div(da, b);
+                let r = self.div(db, b);
+                let t2 = self.mul(q, r);
+                self.sub(t1, t2)
+            }
+            Node::Sqrt(a) => {
+                let da = self.derivative(a, dir);
+                let two_root = self.scale(2.0, id);
+                self.div(da, two_root)
+            }
+        };
+        self.derivatives.insert((id, dir), d);
+        d
+    }
+}

@@ -1,0 +1,209 @@
+//! The expression DAG: an arena of hash-consed nodes, one per distinct subexpression.
+//!
+//! Nodes are built only through [`Graph`]'s constructors, which apply local algebra as they go:
+//! constant folding, `0`/`1`/`-1` elimination, canonical operand order for sums and products,
+//! and collection of like terms (`x + 2x = 3x`, `x - x = 0`). Because a node is created only
+//! after its operands, ids are a topological order: evaluation and emission walk them upward.
+//!
+//! Sums are linear combinations `c0 + Σ c_k t_k` of distinct terms; a sum used as an operand of
+//! another sum is not flattened into it, so a partial sum shared by several expressions is
+//! computed once. Products are flattened (they are cheap and flattening finds more sharing).
+
+use std::collections::HashMap;
+
+mod algebra;
+mod compact;
+mod derivative;
+#[cfg(test)]
+mod tests;
+
+pub use algebra::{RIGHT_ANGLE_SNAP, exact_cos, exact_sin};
+pub use derivative::Direction;
+
+/// A node's index in its graph.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Id(pub u32);
+
+/// The kind of an input variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum VarKind {
+    /// Joint position `q`.
+    Q,
+    /// Joint velocity `qd`.
+    Qd,
+    /// Joint acceleration `qdd`.
+    Qdd,
+    /// Joint torque `tau`.
+    Tau,
+}
+
+/// An input variable: a kind and a joint index (0-based).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Var {
+    /// The kind.
+    pub kind: VarKind,
+    /// The joint (0-based).
+    pub index: usize,
+}
+
+/// A finite `f64` held by its bits, so nodes can be hashed; `-0.0` is stored as `0.0`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Num(u64);
+
+impl Num {
+    /// Wraps a finite value.
+    pub fn new(v: f64) -> Num {
+        debug_assert!(v.is_finite(), "non-finite constant {v}");
+        Num(if v == 0.0 {
+            0.0f64.to_bits()
+        } else {
+            v.to_bits()
+        })
+    }
+    /// The value.
+    pub fn get(self) -> f64 {
+        f64::from_bits(self.0)
+    }
+}
+
+/// One distinct subexpression.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum Node {
+    /// A number.
+    Const(Num),
+    /// An input.
+    Var(Var),
+    /// `sin` of an angle expression.
+    Sin(Id),
+    /// `cos` of an angle expression.
+    Cos(Id),
+    /// `constant + Σ coeff * term`: at least one term, terms distinct and sorted, no zero
+    /// coefficient, and not a lone term with coefficient 1 and no constant.
+    Sum {
+        /// `(term, coefficient)`, sorted by term.
+        terms: Vec<(Id, Num)>,
+        /// The constant part.
+        constant: Num,
+    },
+    /// A product of two or more non-constant, non-product factors, sorted, repeats kept.
+    Prod(Vec<Id>),
+    /// `numerator / denominator`.
+    Div(Id, Id),
+    /// Square root.
+    Sqrt(Id),
+}
+
+/// The arena.
+#[derive(Debug, Default, Clone)]
+pub struct Graph {
+    nodes: Vec<Node>,
+    index: HashMap<Node, Id>,
+    derivatives: HashMap<(Id, Direction), Id>,
+}
+
+impl Graph {
+    /// An empty graph.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The number of nodes.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Whether there are no nodes.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// The node behind an id.
+    pub fn node(&self, id: Id) -> &Node {
+        &self.nodes[id.0 as usize]
+    }
+
+    pub(crate) fn intern(&mut self, node: Node) -> Id {
+        if let Some(&id) = self.index.get(&node) {
+            return id;
+        }
+        let id = Id(u32::try_from(self.nodes.len()).expect("fewer than 2^32 nodes"));
+        self.nodes.push(node.clone());
+        self.index.insert(node, id);
+        id
+    }
+
+    /// A constant.
+    pub fn constant(&mut self, v: f64) -> Id {
+        self.intern(Node::Const(Num::new(v)))
+    }
+
+    /// An input variable.
+    pub fn var(&mut self, kind: VarKind, index: usize) -> Id {
+        self.intern(Node::Var(Var { kind, index }))
+    }
+
+    /// The value of a constant node.
+    pub fn as_const(&self, id: Id) -> Option<f64> {
+        match self.node(id) {
+            Node::Const(n) => Some(n.get()),
+            _ => None,
+        }
+    }
+
+    /// Whether `id` is the constant `v`.
+    pub fn is(&self, id: Id, v: f64) -> bool {
+        self.as_const(id) == Some(v)
+    }
+
+    /// Evaluates `outputs` (and only the nodes they depend on) with the inputs given by
+    /// `input`.
+    pub fn evaluate(&self, outputs: &[Id], input: &dyn Fn(Var) -> f64) -> Vec<f64> {
+        let upto = outputs.iter().map(|i| i.0 as usize + 1).max().unwrap_or(0);
+        let mut values = vec![f64::NAN; upto];
+        for Id(k) in self.reachable(outputs) {
+            let k = k as usize;
+            values[k] = match &self.nodes[k] {
+                Node::Const(c) => c.get(),
+                Node::Var(v) => input(*v),
+                Node::Sin(a) => values[a.0 as usize].sin(),
+                Node::Cos(a) => values[a.0 as usize].cos(),
+                Node::Sum { terms, constant } => {
+                    terms.iter().fold(constant.get(), |acc, (t, c)| {
+                        acc + c.get() * values[t.0 as usize]
+                    })
+                }
+                Node::Prod(f) => f.iter().map(|t| values[t.0 as usize]).product(),
+                Node::Div(a, b) => values[a.0 as usize] / values[b.0 as usize],
+                Node::Sqrt(a) => values[a.0 as usize].sqrt(),
+            };
+        }
+        outputs.iter().map(|o| values[o.0 as usize]).collect()
+    }
+
+    /// Every node `outputs` depend on, in topological (id) order.
+    pub fn reachable(&self, outputs: &[Id]) -> Vec<Id> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack: Vec<Id> = outputs.to_vec();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut seen[id.0 as usize], true) {
+                continue;
+            }
+            stack.extend(self.operands(id));
+        }
+        (0..self.nodes.len())
+            .filter(|&k| seen[k])
+            .map(|k| Id(k as u32))
+            .collect()
+    }
+
+    /// The direct operands of a node.
+    pub fn operands(&self, id: Id) -> Vec<Id> {
+        match self.node(id) {
+            Node::Const(_) | Node::Var(_) => vec![],
+            Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) => vec![*a],
+            Node::Sum { terms, .. } => terms.iter().map(|t| t.0).collect(),
+            Node::Prod(f) => f.clone(),
+            Node::Div(a, b) => vec![*a, *b],
+        }
+    }
+}

@@ -1,0 +1,76 @@
+//! The local algebra, exact right angles and derivatives against finite differences.
+
+use super::*;
+
+#[test]
+fn local_algebra() {
+    let mut g = Graph::new();
+    let x = g.var(VarKind::Q, 0);
+    let y = g.var(VarKind::Q, 1);
+    let zero = g.constant(0.0);
+    let one = g.constant(1.0);
+    assert_eq!(g.add(x, zero), x);
+    assert_eq!(g.mul(x, one), x);
+    let x0 = g.mul(x, zero);
+    assert!(g.is(x0, 0.0));
+    let xmx = g.sub(x, x);
+    assert!(g.is(xmx, 0.0));
+    // Canonical order: x + y and y + x are one node; x*y and y*x too.
+    let (xpy, ypx) = (g.add(x, y), g.add(y, x));
+    assert_eq!(xpy, ypx);
+    let xy = g.mul(x, y);
+    assert_eq!(xy, g.mul(y, x));
+    // Like terms: x + 2x = 3x.
+    let two_x = g.scale(2.0, x);
+    let three_x = g.add(x, two_x);
+    assert_eq!(three_x, g.scale(3.0, x));
+    // Constant folding.
+    let (a, b) = (g.constant(2.0), g.constant(3.5));
+    let ab = g.mul(a, b);
+    assert!(g.is(ab, 7.0));
+    // (-x)(-y) = xy.
+    let (nx, ny) = (g.neg(x), g.neg(y));
+    assert_eq!(g.mul(nx, ny), xy);
+    // A sum and its negation share one node: y - x is -(x - y), and -x - 3 is -(x + 3).
+    let (xmy, ymx) = (g.sub(x, y), g.sub(y, x));
+    assert_eq!(ymx, g.neg(xmy));
+    assert_eq!(g.neg(ymx), xmy);
+    let three = g.constant(3.0);
+    let xp3 = g.add(x, three);
+    let nxm3 = g.sub(nx, three);
+    assert_eq!(nxm3, g.neg(xp3));
+    let v = |id| g.evaluate(&[id], &|var: Var| if var.index == 0 { 2.0 } else { 5.0 })[0];
+    assert_eq!((v(ymx), v(xmy), v(nxm3)), (3.0, -3.0, -5.0));
+}
+
+#[test]
+fn right_angles_are_exact() {
+    assert_eq!(exact_cos(std::f64::consts::FRAC_PI_2), 0.0);
+    assert_eq!(exact_sin(-std::f64::consts::FRAC_PI_2), -1.0);
+    assert_eq!(exact_cos(std::f64::consts::PI), -1.0);
+    assert_eq!(exact_sin(0.3), 0.3f64.sin());
+}
+
+#[test]
+fn derivatives_match_finite_differences() {
+    let mut g = Graph::new();
+    let (x, y) = (g.var(VarKind::Q, 0), g.var(VarKind::Q, 1));
+    let s = g.add(x, y);
+    let sin = g.sin(s);
+    let xy = g.mul(x, sin);
+    let root = g.sqrt(xy);
+    let f = g.div(root, y);
+    let dfx = g.derivative(
+        f,
+        Direction::Partial(Var {
+            kind: VarKind::Q,
+            index: 0,
+        }),
+    );
+    let at = |x0: f64, y0: f64| move |v: Var| if v.index == 0 { x0 } else { y0 };
+    let h = 1e-6;
+    let fd = (g.evaluate(&[f], &at(0.4 + h, 0.7))[0] - g.evaluate(&[f], &at(0.4 - h, 0.7))[0])
+        / (2.0 * h);
+    let exact = g.evaluate(&[dfx], &at(0.4, 0.7))[0];
+    assert!((fd - exact).abs() < 1e-8, "{fd} vs {exact}");
+}
