@@ -292,9 +292,9 @@ fn main() -> ExitCode {
             if json {
                 let map: serde_json::Map<String, serde_json::Value> = counts
                     .iter()
-                    .map(|(name, o)| {
+                    .map(|(method, o)| {
                         (
-                            name.to_string(),
+                            method.name().to_string(),
                             serde_json::json!({"add": o.add, "mul": o.mul, "div": o.div, "sqrt": o.sqrt, "trig": o.trig}),
                         )
                     })
@@ -308,7 +308,8 @@ fn main() -> ExitCode {
                     "{:<32} {:>6} {:>6} {:>5} {:>5} {:>5}",
                     "function", "add", "mul", "div", "sqrt", "trig"
                 );
-                for (name, o) in counts {
+                for (method, o) in counts {
+                    let name = method.name();
                     println!(
                         "{name:<32} {:>6} {:>6} {:>5} {:>5} {:>5}",
                         o.add, o.mul, o.div, o.sqrt, o.trig

@@ -5,20 +5,13 @@
 
 use std::fmt::Write as _;
 
+use dh_codegen::Method;
 use dh_model::{Convention, JointKind, RobotSpec};
 
 use crate::paper::PointMassArm;
 
 /// The bundled robots: spec file stem and the `dh_generated` type.
 pub use dh_generated::BUNDLED;
-
-/// The text of one method in a formatted expansion, from its `fn` line to its closing brace.
-pub fn method(expansion: &str, name: &str) -> Option<String> {
-    let start = expansion.find(&format!("    fn {name}<"))?;
-    let doc_start = expansion[..start].rfind("    /// ").unwrap_or(start);
-    let end = expansion[start..].find("\n    }\n")? + start + 7;
-    Some(expansion[doc_start..end].to_string())
-}
 
 fn number(v: f64) -> String {
     if v == 0.0 {
@@ -95,7 +88,8 @@ pub fn page(stem: &str, ty: &str, spec: &RobotSpec) -> String {
         md,
         "| function | add | mul | div | sqrt | trig |\n| --- | --- | --- | --- | --- | --- |"
     );
-    for (name, o) in generated.op_counts() {
+    for (method, o) in generated.op_counts() {
+        let name = method.name();
         let _ = writeln!(
             md,
             "| `{name}` | {} | {} | {} | {} | {} |",
@@ -142,10 +136,9 @@ pub fn page(stem: &str, ty: &str, spec: &RobotSpec) -> String {
             md,
             "\n## Key lines\n\nThe mass matrix and the gravity torques as emitted:\n"
         );
-        for name in ["mass_matrix", "gravity_torques"] {
-            if let Some(text) = method(&expansion, name) {
-                let _ = writeln!(md, "```rust,ignore\n{text}```\n");
-            }
+        for method in [Method::MassMatrix, Method::GravityTorques] {
+            let text = generated.method_pretty(method);
+            let _ = writeln!(md, "```rust,ignore\n{text}```\n");
         }
     }
     md

@@ -1,9 +1,9 @@
 //! `ops` counts what the emitted code computes: checked against the text of each bundled
 //! robot's expansion.
 
-use dh_codegen::{Generated, expand_pretty};
+use dh_codegen::Generated;
 use dh_model::RobotSpec;
-use dh_verify::review::{BUNDLED, method};
+use dh_verify::review::BUNDLED;
 
 /// The sines and cosines a method's text computes: two for each angle of a batched
 /// `sin_cos([..])` (both are computed, used or not) or a `.sin_cos()`, one for `.sin()` or `.cos()`.
@@ -26,10 +26,10 @@ fn trig_counts_match_the_emitted_text() {
     for (stem, ty) in BUNDLED {
         let spec =
             RobotSpec::from_toml_file(root.join(format!("generated/robots/{stem}.toml"))).unwrap();
-        let text = expand_pretty(&spec, ty);
-        for (name, ops) in Generated::new(&spec).op_counts() {
-            let body = method(&text, name).unwrap_or_else(|| panic!("{stem}: no method {name}"));
-            assert_eq!(ops.trig, trig_in(&body), "{stem}: {name}");
+        let generated = Generated::new(&spec);
+        for (method, ops) in generated.op_counts() {
+            let body = generated.method_pretty(method);
+            assert_eq!(ops.trig, trig_in(&body), "{stem} ({ty}): {}", method.name());
             checked += 1;
         }
     }

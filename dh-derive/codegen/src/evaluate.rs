@@ -4,8 +4,8 @@
 use dh_model::nalgebra::{DMatrix, DVector, Matrix4};
 use dh_model::{ModelError, RobotSpec};
 
-use crate::Generated;
-use crate::graph::{Var, VarKind};
+use crate::graph::Var;
+use crate::{Generated, Method, Shape};
 
 /// A robot's generated functions, evaluated in `f64` from the expression graph.
 #[derive(Debug, Clone)]
@@ -28,41 +28,46 @@ impl SymbolicModel {
     }
 
     fn n(&self) -> usize {
-        self.generated.derived.dof
+        self.generated.dof
     }
 
-    /// Evaluates the emitted function `name`'s graph: its outputs, then its guards.
-    fn eval(&self, name: &str, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
+    /// Evaluates `method`'s graph at `inputs`, one slice of joint values per entry of
+    /// [`Method::inputs`] in its order: its outputs in the order of its shape, then its guards.
+    ///
+    /// # Panics
+    /// If the inputs are not one slice of `n` values per input of the method.
+    pub fn evaluate(&self, method: Method, inputs: &[&[f64]]) -> Vec<f64> {
         let n = self.n();
-        for v in [q, qd, qdd, tau] {
-            assert!(
-                v.is_empty() || v.len() == n,
-                "expected {n} joint values, got {}",
-                v.len()
-            );
+        let kinds = method.inputs();
+        assert_eq!(
+            inputs.len(),
+            kinds.len(),
+            "{} takes {kinds:?}",
+            method.name()
+        );
+        for v in inputs {
+            assert_eq!(v.len(), n, "expected {n} joint values, got {}", v.len());
         }
-        let f = self.generated.function(name).expect("a generated function");
+        let f = self.generated.function(method);
         let mut roots = f.outputs.clone();
         roots.extend(f.guards.iter().map(|g| g.0));
         f.graph.evaluate(&roots, &|v: Var| {
-            let source = match v.kind {
-                VarKind::Q => q,
-                VarKind::Qd => qd,
-                VarKind::Qdd => qdd,
-                VarKind::Tau => tau,
-            };
-            source[v.index]
+            let k = kinds
+                .iter()
+                .position(|&kind| kind == v.kind)
+                .expect("a function reads only its own inputs");
+            inputs[k][v.index]
         })
     }
 
     /// The last link frame's pose.
     pub fn forward_kinematics(&self, q: &[f64]) -> Matrix4<f64> {
-        Matrix4::from_row_slice(&self.eval("forward_kinematics", q, &[], &[], &[]))
+        Matrix4::from_row_slice(&self.evaluate(Method::ForwardKinematics, &[q]))
     }
 
     /// Every link frame's pose.
     pub fn link_frames(&self, q: &[f64]) -> Vec<Matrix4<f64>> {
-        self.eval("link_frames", q, &[], &[], &[])
+        self.evaluate(Method::LinkFrames, &[q])
             .chunks(16)
             .map(Matrix4::from_row_slice)
             .collect()
@@ -70,12 +75,12 @@ impl SymbolicModel {
 
     /// The geometric Jacobian, 6 × n.
     pub fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
-        DMatrix::from_row_slice(6, self.n(), &self.eval("jacobian", q, &[], &[], &[]))
+        DMatrix::from_row_slice(6, self.n(), &self.evaluate(Method::Jacobian, &[q]))
     }
 
     /// The pose and the Jacobian, from their shared function.
     pub fn forward_kinematics_and_jacobian(&self, q: &[f64]) -> (Matrix4<f64>, DMatrix<f64>) {
-        let v = self.eval("forward_kinematics_and_jacobian", q, &[], &[], &[]);
+        let v = self.evaluate(Method::ForwardKinematicsAndJacobian, &[q]);
         (
             Matrix4::from_row_slice(&v[..16]),
             DMatrix::from_row_slice(6, self.n(), &v[16..]),
@@ -84,35 +89,33 @@ impl SymbolicModel {
 
     /// `M(q)`.
     pub fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
-        DMatrix::from_row_slice(
-            self.n(),
-            self.n(),
-            &self.eval("mass_matrix", q, &[], &[], &[]),
-        )
+        DMatrix::from_row_slice(self.n(), self.n(), &self.evaluate(Method::MassMatrix, &[q]))
     }
 
     /// `C(q, qd)`.
     pub fn coriolis_matrix(&self, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
-        let v = self.eval("coriolis_matrix", q, qd, &[], &[]);
+        let v = self.evaluate(Method::CoriolisMatrix, &[q, qd]);
         DMatrix::from_row_slice(self.n(), self.n(), &v)
     }
 
     /// `G(q)`.
     pub fn gravity_torques(&self, q: &[f64]) -> DVector<f64> {
-        DVector::from_vec(self.eval("gravity_torques", q, &[], &[], &[]))
+        DVector::from_vec(self.evaluate(Method::GravityTorques, &[q]))
     }
 
     /// Newton–Euler `tau`.
     pub fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
-        DVector::from_vec(self.eval("inverse_dynamics", q, qd, qdd, &[]))
+        DVector::from_vec(self.evaluate(Method::InverseDynamics, &[q, qd, qdd]))
     }
 
     /// `qdd`, or `None` where a pivot of `M`'s factorisation is not positive.
     pub fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Option<DVector<f64>> {
         let n = self.n();
-        // M singular at every configuration: no function was emitted to evaluate.
-        self.generated.derived.forward_dynamics.as_ref()?;
-        let v = self.eval("forward_dynamics", q, qd, &[], tau);
+        // M singular at every configuration: the method always returns `None`.
+        if let Shape::AlwaysNone = self.generated.function(Method::ForwardDynamics).shape {
+            return None;
+        }
+        let v = self.evaluate(Method::ForwardDynamics, &[q, qd, tau]);
         v[n..]
             .iter()
             .all(|p| *p > 0.0)
@@ -121,11 +124,11 @@ impl SymbolicModel {
 
     /// `T`.
     pub fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
-        self.eval("kinetic_energy", q, qd, &[], &[])[0]
+        self.evaluate(Method::KineticEnergy, &[q, qd])[0]
     }
 
     /// `U`.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
-        self.eval("potential_energy", q, &[], &[], &[])[0]
+        self.evaluate(Method::PotentialEnergy, &[q])[0]
     }
 }

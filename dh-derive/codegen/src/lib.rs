@@ -22,10 +22,12 @@
 
 #![warn(missing_docs)]
 
-pub mod derive;
+pub mod derivation;
 pub mod emit;
 mod evaluate;
 pub mod graph;
+mod method;
+mod tuning;
 pub mod vector;
 
 use dh_model::{Convention, JointKind, RobotSpec};
@@ -34,201 +36,97 @@ use quote::{format_ident, quote};
 
 pub use emit::{Function, OpCount, Shape};
 pub use evaluate::SymbolicModel;
+pub use method::Method;
 
-use derive::Derived;
-use emit::{matrix_names, vector_names};
-use graph::Id;
+use derivation::{Derivation, Model};
 
 /// A robot's derived functions, ready to emit, count or evaluate.
 #[derive(Debug, Clone)]
 pub struct Generated {
-    /// The derivations.
-    pub derived: Derived,
-    /// The trait methods, in the order the trait declares them.
+    /// The number of joints.
+    pub dof: usize,
+    /// The trait methods, in the order the trait declares them ([`Method::ALL`]).
     pub functions: Vec<Function>,
 }
 
 impl Generated {
-    /// Derives every function of `spec`, which must be valid ([`RobotSpec::validate`]; the
+    /// Derives every method of `spec`, which must be valid ([`RobotSpec::validate`]; the
     /// derive, the CLI and [`SymbolicModel::new`] check it first).
     ///
     /// # Panics
     /// On a spec with non-finite numbers, which validation rejects.
     pub fn new(spec: &RobotSpec) -> Self {
-        use graph::VarKind::{Q, Qd, Qdd, Tau};
-        let d = derive::derive(spec);
-        let n = d.dof;
-        let function = |name,
-                        inputs: &[graph::VarKind],
-                        outputs: &[Id],
-                        names: Vec<String>,
-                        guards: &[(Id, String)],
-                        shape| {
-            let mut roots = outputs.to_vec();
-            roots.extend(guards.iter().map(|g| g.0));
-            let (graph, ids) = d.graph.compact(&roots);
-            let (outputs, guard_ids) = ids.split_at(outputs.len());
-            Function {
-                name,
-                inputs: inputs.to_vec(),
-                graph,
-                outputs: outputs.to_vec(),
-                output_names: names,
-                guards: guard_ids
-                    .iter()
-                    .zip(guards)
-                    .map(|(id, (_, name))| (*id, name.clone()))
-                    .collect(),
-                shape,
-            }
-        };
-        // Where the same function has two derivations, emit the cheaper (a sine or cosine
-        // counted as ten operations).
-        let cheaper = |a: Function, b: Function| -> Function {
-            let cost = |f: &Function| {
-                let o = emit::count(f);
-                o.add + o.mul + 10 * (o.trig + o.sqrt + o.div)
-            };
-            if cost(&b) < cost(&a) { b } else { a }
-        };
-        let unnamed = |k: usize| vec![String::new(); k];
-        let frames: Vec<Id> = d.link_frames.iter().flatten().copied().collect();
-        let (fd_outputs, fd_pivots, fd_shape) = match &d.forward_dynamics {
-            Some((x, pivots)) => (x.clone(), pivots.clone(), Shape::GuardedVector(n)),
-            None => (vec![], vec![], Shape::AlwaysNone),
-        };
-        let pivots: Vec<(Id, String)> = fd_pivots
+        let mut model = Model::new(spec);
+        let n = model.dof;
+        let first: Vec<Option<Derivation>> =
+            Method::ALL.iter().map(|m| m.derive(&mut model)).collect();
+        let functions = Method::ALL
             .iter()
-            .zip(vector_names("pivot", n))
-            .map(|(id, name)| (*id, name))
+            .zip(first)
+            .map(|(&method, first)| {
+                let Some(first) = first else {
+                    return function(&model, method, &Derivation::default(), Shape::AlwaysNone);
+                };
+                let shape = method.shape(n);
+                let mut best = function(&model, method, &first, shape.clone());
+                for other in method.alternatives(&mut model) {
+                    let candidate = function(&model, method, &other, shape.clone());
+                    if tuning::cost(&emit::count(&candidate)) < tuning::cost(&emit::count(&best)) {
+                        best = candidate;
+                    }
+                }
+                best
+            })
             .collect();
-        let functions = vec![
-            function(
-                "forward_kinematics",
-                &[Q],
-                &d.forward_kinematics,
-                unnamed(16),
-                &[],
-                Shape::Matrix4,
-            ),
-            function(
-                "link_frames",
-                &[Q],
-                &frames,
-                unnamed(16 * n),
-                &[],
-                Shape::Matrix4Array(n),
-            ),
-            function(
-                "jacobian",
-                &[Q],
-                &d.jacobian,
-                unnamed(6 * n),
-                &[],
-                Shape::Matrix(6, n),
-            ),
-            function(
-                "forward_kinematics_and_jacobian",
-                &[Q],
-                &[d.forward_kinematics.to_vec(), d.jacobian.clone()].concat(),
-                unnamed(16 + 6 * n),
-                &[],
-                Shape::PoseAndJacobian(n),
-            ),
-            function(
-                "mass_matrix",
-                &[Q],
-                &d.mass_matrix,
-                matrix_names("m", n, n, n),
-                &[],
-                Shape::Matrix(n, n),
-            ),
-            function(
-                "coriolis_matrix",
-                &[Q, Qd],
-                &d.coriolis_matrix,
-                matrix_names("cm", n, n, n),
-                &[],
-                Shape::Matrix(n, n),
-            ),
-            cheaper(
-                function(
-                    "gravity_torques",
-                    &[Q],
-                    &d.gravity_torques,
-                    vector_names("g", n),
-                    &[],
-                    Shape::Vector(n),
-                ),
-                function(
-                    "gravity_torques",
-                    &[Q],
-                    &d.gravity_from_potential,
-                    vector_names("g", n),
-                    &[],
-                    Shape::Vector(n),
-                ),
-            ),
-            cheaper(
-                function(
-                    "inverse_dynamics",
-                    &[Q, Qd, Qdd],
-                    &d.inverse_dynamics,
-                    vector_names("tau", n),
-                    &[],
-                    Shape::Vector(n),
-                ),
-                function(
-                    "inverse_dynamics",
-                    &[Q, Qd, Qdd],
-                    &d.inverse_dynamics_assembled,
-                    vector_names("tau", n),
-                    &[],
-                    Shape::Vector(n),
-                ),
-            ),
-            function(
-                "forward_dynamics",
-                &[Q, Qd, Tau],
-                &fd_outputs,
-                vector_names("qdd", n),
-                &pivots,
-                fd_shape,
-            ),
-            function(
-                "kinetic_energy",
-                &[Q, Qd],
-                &[d.kinetic_energy],
-                vec!["kinetic".into()],
-                &[],
-                Shape::Scalar,
-            ),
-            function(
-                "potential_energy",
-                &[Q],
-                &[d.potential_energy],
-                vec!["potential".into()],
-                &[],
-                Shape::Scalar,
-            ),
-        ];
-        Generated {
-            derived: d,
-            functions,
-        }
+        Generated { dof: n, functions }
     }
 
-    /// The operation count of every function, in trait order.
-    pub fn op_counts(&self) -> Vec<(&'static str, OpCount)> {
+    /// The operation count of every method, in trait order.
+    pub fn op_counts(&self) -> Vec<(Method, OpCount)> {
         self.functions
             .iter()
-            .map(|f| (f.name, emit::count(f)))
+            .map(|f| (f.method, emit::count(f)))
             .collect()
     }
 
-    /// The function called `name`.
-    pub fn function(&self, name: &str) -> Option<&Function> {
-        self.functions.iter().find(|f| f.name == name)
+    /// One method as [`expand_pretty`] formats it, indented as there, from its doc line to its
+    /// closing brace: what a review page or a test reads of one method.
+    pub fn method_pretty(&self, method: Method) -> String {
+        let tokens = method_tokens(self.function(method), self.dof, &scalar_bound());
+        let file: syn::File =
+            syn::parse2(quote!(impl Robot { #tokens })).expect("the generator emits valid Rust");
+        let text = prettyplease::unparse(&file);
+        let body: Vec<&str> = text.lines().skip(1).take_while(|l| *l != "}").collect();
+        body.join("\n") + "\n"
+    }
+
+    /// The function of `method`.
+    pub fn function(&self, method: Method) -> &Function {
+        self.functions
+            .iter()
+            .find(|f| f.method == method)
+            .expect("every method is derived")
+    }
+}
+
+/// One method's function: its derivation's nodes compacted into a graph of their own, named.
+fn function(model: &Model, method: Method, derivation: &Derivation, shape: Shape) -> Function {
+    let n = model.dof;
+    let mut roots = derivation.outputs.clone();
+    roots.extend(&derivation.guards);
+    let (graph, ids) = model.graph.compact(&roots);
+    let (outputs, guards) = ids.split_at(derivation.outputs.len());
+    Function {
+        method,
+        graph,
+        outputs: outputs.to_vec(),
+        output_names: if outputs.is_empty() {
+            Vec::new()
+        } else {
+            method.output_names(n)
+        },
+        guards: guards.iter().copied().zip(method.guard_names(n)).collect(),
+        shape,
     }
 }
 
@@ -317,89 +215,11 @@ pub fn expand_for(
     let generated = Generated::new(spec);
     let n = Literal::usize_unsuffixed(spec.dof());
     let name = &spec.name;
-    let real = quote!(Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy);
-    let vector = quote!(::dh_model::nalgebra::SVector<Real, #n>);
+    let real = scalar_bound();
     let methods: Vec<TokenStream> = generated
         .functions
         .iter()
-        .map(|f| {
-            let body = emit::emit_body(f, spec.dof());
-            let ops = emit::count(f);
-            let doc = match f.shape {
-                Shape::AlwaysNone => " Always `None`: the mass matrix is singular at every configuration (a joint moves no mass and no inertia).".to_string(),
-                _ => format!(" Straight-line code: {}.", emit::describe(&ops)),
-            };
-            let ident = format_ident!("{}", f.name);
-            let (params, ret) = match f.name {
-                "forward_kinematics" => (
-                    quote!(q: &#vector),
-                    quote!(::dh_model::nalgebra::Matrix4<Real>),
-                ),
-                "link_frames" => (
-                    quote!(q: &#vector),
-                    quote!([::dh_model::nalgebra::Matrix4<Real>; #n]),
-                ),
-                "jacobian" => (
-                    quote!(q: &#vector),
-                    quote!(::dh_model::nalgebra::SMatrix<Real, 6, #n>),
-                ),
-                "forward_kinematics_and_jacobian" => (
-                    quote!(q: &#vector),
-                    quote!((
-                        ::dh_model::nalgebra::Matrix4<Real>,
-                        ::dh_model::nalgebra::SMatrix<Real, 6, #n>
-                    )),
-                ),
-                "mass_matrix" => (
-                    quote!(q: &#vector),
-                    quote!(::dh_model::nalgebra::SMatrix<Real, #n, #n>),
-                ),
-                "coriolis_matrix" => (
-                    quote!(q: &#vector, qd: &#vector),
-                    quote!(::dh_model::nalgebra::SMatrix<Real, #n, #n>),
-                ),
-                "gravity_torques" => (quote!(q: &#vector), quote!(#vector)),
-                "inverse_dynamics" => (
-                    quote!(q: &#vector, qd: &#vector, qdd: &#vector),
-                    quote!(#vector),
-                ),
-                "forward_dynamics" => (
-                    quote!(q: &#vector, qd: &#vector, tau: &#vector),
-                    quote!(::core::option::Option<#vector>),
-                ),
-                "kinetic_energy" => (quote!(q: &#vector, qd: &#vector), quote!(Real)),
-                "potential_energy" => (quote!(q: &#vector), quote!(Real)),
-                other => unreachable!("no signature for {other}"),
-            };
-            let args: Vec<Ident> = f.inputs.iter().map(|&kind| emit::parameter(kind)).collect();
-            let inner = if ops.add + ops.mul < DISPATCH_MIN_OPS && !emit::batches_trig(f) {
-                quote! {
-                    const F: bool = ::dh_model::__private::FUSED;
-                    #body
-                }
-            } else {
-                // The body once, generic over whether its arithmetic fuses: `dispatch` runs it
-                // compiled for AVX2 and FMA where the processor has them and the build does not
-                // assume them, else as the build targets.
-                quote! {
-                    #[inline(always)]
-                    fn body<#real, const F: bool>(#params) -> #ret {
-                        #body
-                    }
-                    ::dh_model::__private::dispatch::<Real, _>(
-                        || body::<Real, { ::dh_model::__private::FUSED }>(#(#args),*),
-                        || body::<Real, true>(#(#args),*),
-                    )
-                }
-            };
-            quote! {
-                #[doc = #doc]
-                #[inline]
-                fn #ident<#real>(&self, #params) -> #ret {
-                    #inner
-                }
-            }
-        })
+        .map(|f| method_tokens(f, spec.dof(), &real))
         .collect();
     let spec_body = spec_literal(spec);
     quote! {
@@ -416,13 +236,61 @@ pub fn expand_for(
     }
 }
 
-/// Functions of fewer additions and multiplications than this, and without a batched
-/// `sin_cos`, run as the build targets, never through `dh_model::fused::dispatch`: its call
-/// would cost about what fusing saves (the TwoLink's one-angle mass matrix took 7.1 ns
-/// dispatched against 6.4 ns). A batched `sin_cos` is worth the call at any size: dispatched,
-/// it is the four-lane fused kernel instead of two lanes unfused (the Puma's gravity torques,
-/// 32 operations, 27 → 15 ns in a default build).
-const DISPATCH_MIN_OPS: usize = 64;
+/// The generated methods' scalar parameter and its bounds.
+fn scalar_bound() -> TokenStream {
+    quote!(Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy)
+}
+
+/// One trait method: its doc line, signature and body, run through
+/// `::dh_model::__private::dispatch` where [`tuning::dispatched`] says so.
+fn method_tokens(f: &Function, dof: usize, real: &TokenStream) -> TokenStream {
+    let n = Literal::usize_unsuffixed(dof);
+    let vector = quote!(::dh_model::nalgebra::SVector<Real, #n>);
+    let body = emit::emit_body(f, dof);
+    let ops = emit::count(f);
+    let doc = match f.shape {
+        Shape::AlwaysNone => " Always `None`: the mass matrix is singular at every configuration (a joint moves no mass and no inertia).".to_string(),
+        _ => format!(" Straight-line code: {}.", emit::describe(&ops)),
+    };
+    let ident = format_ident!("{}", f.method.name());
+    let inputs = f.method.inputs();
+    let params: Vec<TokenStream> = inputs
+        .iter()
+        .map(|&kind| {
+            let p = emit::parameter(kind);
+            quote!(#p: &#vector)
+        })
+        .collect();
+    let ret = f.method.return_type(dof);
+    let args: Vec<Ident> = inputs.iter().map(|&kind| emit::parameter(kind)).collect();
+    let inner = if !tuning::dispatched(&ops, emit::batches_trig(f)) {
+        quote! {
+            const F: bool = ::dh_model::__private::FUSED;
+            #body
+        }
+    } else {
+        // The body once, generic over whether its arithmetic fuses: `dispatch` runs it
+        // compiled for AVX2 and FMA where the processor has them and the build does not
+        // assume them, else as the build targets.
+        quote! {
+            #[inline(always)]
+            fn body<#real, const F: bool>(#(#params),*) -> #ret {
+                #body
+            }
+            ::dh_model::__private::dispatch::<Real, _>(
+                || body::<Real, { ::dh_model::__private::FUSED }>(#(#args),*),
+                || body::<Real, true>(#(#args),*),
+            )
+        }
+    };
+    quote! {
+        #[doc = #doc]
+        #[inline]
+        fn #ident<#real>(&self, #(#params),*) -> #ret {
+            #inner
+        }
+    }
+}
 
 /// [`expand`], formatted by prettyplease: what a reviewer reads.
 pub fn expand_pretty(spec: &RobotSpec, ty: &str) -> String {

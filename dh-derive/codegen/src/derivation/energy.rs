@@ -1,0 +1,87 @@
+//! The kinetic and potential energies, with the spec's own (not regrouped) parameters, and the
+//! gravity torques as the potential's gradient.
+
+use dh_model::JointKind;
+
+use super::Model;
+use super::chain::{Chain, Poses};
+use super::newton_euler::ez_times;
+use crate::graph::{Direction, Graph, Id, Var, VarKind};
+use crate::vector::VectorAlgebra;
+
+impl Model {
+    /// `T(q, q̇)`.
+    pub fn kinetic_energy(&mut self) -> Id {
+        kinetic_energy(&mut self.graph, &self.chain, &self.inputs.qd)
+    }
+
+    /// `U(q)`.
+    pub fn potential_energy(&mut self) -> Id {
+        if self.potential_energy.is_none() {
+            let poses = self.poses();
+            let u = potential_energy(&mut self.graph, &self.chain, &poses, self.gravity);
+            self.potential_energy = Some(u);
+        }
+        self.potential_energy.expect("derived above")
+    }
+
+    /// `G = ∂U/∂q`: another route to the gravity torques, cheaper for small planar arms.
+    pub fn gravity_from_potential(&mut self) -> Vec<Id> {
+        let u = self.potential_energy();
+        (0..self.dof)
+            .map(|index| {
+                let var = Var {
+                    kind: VarKind::Q,
+                    index,
+                };
+                self.graph.derivative(u, Direction::Partial(var))
+            })
+            .collect()
+    }
+}
+
+/// `T = Σ m v·v / 2 + v·(ω × h) + ω·I_o ω / 2`, with the velocities of each joint frame's
+/// origin from an outward pass.
+fn kinetic_energy(g: &mut Graph, chain: &Chain, qd: &[Id]) -> Id {
+    let zero3 = g.v3([0.0; 3]);
+    let (mut w, mut v) = (zero3, zero3);
+    let mut total = Vec::new();
+    for (i, &qd_i) in qd.iter().enumerate() {
+        let p = chain.origin_in_parent(g, i);
+        let wp = g.cross(w, p);
+        let vo = g.vadd(v, wp);
+        let wc = chain.to_child(g, i, w);
+        let vc = chain.to_child(g, i, vo);
+        let z_qd = ez_times(g, qd_i);
+        match chain.joints[i].kind {
+            JointKind::Revolute => (w, v) = (g.vadd(wc, z_qd), vc),
+            JointKind::Prismatic => (w, v) = (wc, g.vadd(vc, z_qd)),
+        }
+        let h = chain.first_moment(g, i);
+        let io = chain.inertia(g, i);
+        let vv = g.dot(v, v);
+        let half_m = g.constant(0.5 * chain.joints[i].mass);
+        total.push(g.mul(half_m, vv));
+        let wh = g.cross(w, h);
+        total.push(g.dot(v, wh));
+        let iow = g.mv(&io, w);
+        let wiw = g.dot(w, iow);
+        total.push(g.scale(0.5, wiw));
+    }
+    g.sum(&total)
+}
+
+/// `U = -g · Σ (m p_i + R_i h_i)` over the joint frames' base-frame poses.
+fn potential_energy(g: &mut Graph, chain: &Chain, poses: &Poses, gravity: [f64; 3]) -> Id {
+    let mut total = Vec::new();
+    for (i, (r, p)) in poses.joint.iter().enumerate() {
+        let h = chain.first_moment(g, i);
+        let rh = g.mv(r, h);
+        let m = g.constant(chain.joints[i].mass);
+        let mp = g.vscale(m, *p);
+        let moment = g.vadd(mp, rh);
+        let gv = g.v3(gravity.map(|x| -x));
+        total.push(g.dot(gv, moment));
+    }
+    g.sum(&total)
+}

@@ -1,0 +1,350 @@
+//! One method's body: its inputs read, its constants bound, its sines and cosines in one batch,
+//! its shared nodes bound in topological order, its guards checked and its result returned.
+
+use std::collections::{HashMap, HashSet};
+
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+
+use super::count::roots;
+use super::expr::{Emitter, Kind, Prec};
+use super::naming::{literal, parameter, trig_name, var_ident};
+use super::{Function, Shape};
+use crate::graph::{Graph, Id, Node, VarKind};
+use crate::tuning;
+
+/// The body of one trait method: bindings, guards and the return value.
+pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
+    let graph = &function.graph;
+    let roots = roots(function);
+    let nodes = graph.reachable(&roots);
+    let uses = Uses::count(graph, &nodes, &roots);
+    let mut em = Emitter {
+        graph,
+        names: HashMap::new(),
+        products: HashSet::new(),
+        constants: Vec::new(),
+        ready: HashMap::new(),
+    };
+    let mut names = Names::default();
+    let reads = read_inputs(&mut em, &nodes, &mut names);
+    let wanted = wanted_names(function);
+
+    // The angles of every sine and cosine, in order of first use. They are evaluated together
+    // by one `sin_cos` call, after the statements their angles need (angle sums, never anything
+    // trigonometric) and before everything else.
+    let mut angles: Vec<Id> = Vec::new();
+    for &id in &nodes {
+        if let Node::Sin(a) | Node::Cos(a) = *graph.node(id)
+            && !angles.contains(&a)
+        {
+            angles.push(a);
+        }
+    }
+    let before_trig: HashSet<Id> = graph.reachable(&angles).into_iter().collect();
+    let mut statements = Vec::new();
+    let bind = |em: &mut Emitter, names: &mut Names, statements: &mut Vec<_>, angles: bool| {
+        for &id in nodes.iter().filter(|id| before_trig.contains(id) == angles) {
+            if let Some(s) = bind_node(em, names, function, &uses, &wanted, id) {
+                statements.extend(s);
+            }
+        }
+    };
+    bind(&mut em, &mut names, &mut statements, true);
+    if !angles.is_empty() {
+        statements.push(trig_statement(&mut em, &mut names, &nodes, &angles, dof));
+    }
+    bind(&mut em, &mut names, &mut statements, false);
+
+    let ret = return_value(&mut em, function);
+    // A parameter the function does not read (G of an arm moving across gravity is
+    // constant, say) is named in `let _ = ..` so that the user sees no warning.
+    let unread: Vec<TokenStream> = function
+        .method
+        .inputs()
+        .iter()
+        .filter(|kind| !reads.iter().any(|r| r.0 == **kind))
+        .map(|kind| {
+            let name = parameter(*kind);
+            quote!(let _ = #name;)
+        })
+        .collect();
+    let reads: Vec<TokenStream> = reads.into_iter().map(|r| r.2).collect();
+    let constants: Vec<TokenStream> = em
+        .constants
+        .iter()
+        .map(|(v, name)| {
+            let lit = literal(v.get());
+            quote!(let #name: Value<Real, F> = Value::constant(#lit);)
+        })
+        .collect();
+    // Arithmetic on `Value` and `Product` fuses each product into the addition that takes
+    // it where the target can (see dh-runtime); it reads as plain arithmetic.
+    let value_use = if reads.is_empty() && constants.is_empty() {
+        quote!()
+    } else {
+        quote!(
+            use ::dh_model::__private::Value;
+        )
+    };
+    quote! {
+        #value_use
+        #(#unread)*
+        #(#reads)*
+        #(#constants)*
+        #(#statements)*
+        #ret
+    }
+}
+
+/// How often each node is used, counting the return value and the guards; and how often as a
+/// term of a sum with coefficient ±1, where a product is fused (a lone term with no constant is
+/// a negation, not an addition).
+struct Uses {
+    all: HashMap<Id, usize>,
+    in_sums: HashMap<Id, usize>,
+}
+
+impl Uses {
+    fn count(graph: &Graph, nodes: &[Id], roots: &[Id]) -> Uses {
+        let mut all: HashMap<Id, usize> = HashMap::new();
+        let mut in_sums: HashMap<Id, usize> = HashMap::new();
+        for &id in nodes {
+            for op in graph.operands(id) {
+                *all.entry(op).or_default() += 1;
+            }
+            if let Node::Sum { terms, constant } = graph.node(id)
+                && (terms.len() > 1 || constant.get() != 0.0)
+            {
+                for &(t, c) in terms {
+                    if c.get().abs() == 1.0 {
+                        *in_sums.entry(t).or_default() += 1;
+                    }
+                }
+            }
+        }
+        for &r in roots {
+            *all.entry(r).or_default() += 1;
+        }
+        Uses { all, in_sums }
+    }
+}
+
+/// Fresh binding names: a base name the first time, `base_2`, `base_3`… after; and the
+/// counter of the numbered ones (`x1`, `s1`, …).
+#[derive(Default)]
+struct Names {
+    taken: HashMap<String, usize>,
+    counter: usize,
+}
+
+impl Names {
+    fn fresh(&mut self, base: String) -> Ident {
+        let n = self.taken.entry(base.clone()).or_default();
+        *n += 1;
+        if *n == 1 {
+            format_ident!("{}", base)
+        } else {
+            format_ident!("{}_{}", base, n)
+        }
+    }
+
+    fn numbered(&mut self, prefix: &str) -> Ident {
+        self.counter += 1;
+        self.fresh(format!("{prefix}{}", self.counter))
+    }
+}
+
+/// Binds every input the function reads (`let q1: Value<Real, F> = Value(q[0]);`), in the
+/// order of kind and joint: `(kind, joint, statement)`.
+fn read_inputs(
+    em: &mut Emitter,
+    nodes: &[Id],
+    names: &mut Names,
+) -> Vec<(VarKind, usize, TokenStream)> {
+    let mut reads = Vec::new();
+    for &id in nodes {
+        if let Node::Var(v) = em.graph.node(id) {
+            let name = var_ident(v.kind, v.index);
+            let source = parameter(v.kind);
+            let index = Literal::usize_unsuffixed(v.index);
+            reads.push((
+                v.kind,
+                v.index,
+                quote!(let #name: Value<Real, F> = Value(#source[#index]);),
+            ));
+            em.names.insert(id, name);
+        }
+    }
+    reads.sort_by_key(|r| (r.0, r.1));
+    for r in &reads {
+        names.fresh(var_ident(r.0, r.1).to_string());
+    }
+    reads
+}
+
+/// The names the outputs and the guards are bound under (`m12`, `pivot1`), where they are
+/// computed (not a constant or an input).
+fn wanted_names(function: &Function) -> HashMap<Id, String> {
+    let mut wanted: HashMap<Id, String> = HashMap::new();
+    for (id, name) in function.outputs.iter().zip(&function.output_names) {
+        if !name.is_empty() && !matches!(function.graph.node(*id), Node::Const(_) | Node::Var(_)) {
+            wanted.entry(*id).or_insert_with(|| name.clone());
+        }
+    }
+    for (id, name) in &function.guards {
+        wanted.entry(*id).or_insert_with(|| name.clone());
+    }
+    wanted
+}
+
+/// The binding of one node, where it gets one (it is used more than once, or is an output or a
+/// guard), with the guard's check after it; `None` for a node written inline where it is used.
+fn bind_node(
+    em: &mut Emitter,
+    names: &mut Names,
+    function: &Function,
+    uses: &Uses,
+    wanted: &HashMap<Id, String>,
+    id: Id,
+) -> Option<Vec<TokenStream>> {
+    let graph = em.graph;
+    if matches!(
+        graph.node(id),
+        Node::Const(_) | Node::Var(_) | Node::Sin(_) | Node::Cos(_)
+    ) {
+        return None;
+    }
+    let multi = uses.all.get(&id).copied().unwrap_or(0) > 1;
+    let named = wanted.get(&id).cloned();
+    if named.is_none() && !multi {
+        return None;
+    }
+    let (expr, _, kind) = em.expr(id);
+    let (expr, kind) = if kind == Kind::Product && tuning::rounded_once(graph, id, &uses.in_sums) {
+        (quote!((#expr).value()), Kind::Value)
+    } else {
+        (expr, kind)
+    };
+    let name = match named {
+        Some(n) => names.fresh(n),
+        None => names.numbered("x"),
+    };
+    let mut statements = vec![quote!(let #name = #expr;)];
+    if function.guards.iter().any(|g| g.0 == id) {
+        statements.push(quote! {
+            if !(#name.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                return ::core::option::Option::None;
+            }
+        });
+    }
+    em.names.insert(id, name);
+    if kind == Kind::Product {
+        em.products.insert(id);
+    }
+    Some(statements)
+}
+
+/// The sines and cosines of every angle: the platform's own functions for one angle (as fast
+/// alone as the batched kernel), one batched `sin_cos` call for more. Each is bound as
+/// `s12`/`c12` after the joints its angle sums, or numbered where the angle is not a joint sum.
+fn trig_statement(
+    em: &mut Emitter,
+    names: &mut Names,
+    nodes: &[Id],
+    angles: &[Id],
+    dof: usize,
+) -> TokenStream {
+    let graph = em.graph;
+    let mut pairs = Vec::new();
+    let mut args = Vec::new();
+    for &a in angles {
+        let suffix = trig_name(graph, a, dof);
+        let mut name_for = |prefix: &str, wanted: Node| -> Option<Ident> {
+            let id = nodes
+                .iter()
+                .copied()
+                .find(|&id| *graph.node(id) == wanted)?;
+            let name = match &suffix {
+                Some(s) => names.fresh(format!("{prefix}{s}")),
+                None => names.numbered(prefix),
+            };
+            em.names.insert(id, name.clone());
+            Some(name)
+        };
+        let sn = name_for("s", Node::Sin(a));
+        let cn = name_for("c", Node::Cos(a));
+        pairs.push((sn, cn));
+        // Alone it is the receiver of a method call; in the batch an array element.
+        args.push(if angles.len() == 1 {
+            em.operand(a, Prec::Atom)
+        } else {
+            em.value_operand(a, Prec::Add)
+        });
+    }
+    match (&pairs[..], &args[..]) {
+        ([(Some(sn), Some(cn))], [arg]) => quote!(let (#sn, #cn) = #arg.sin_cos();),
+        ([(Some(sn), None)], [arg]) => quote!(let #sn = #arg.sin();),
+        ([(None, Some(cn))], [arg]) => quote!(let #cn = #arg.cos();),
+        _ => {
+            let pairs = pairs.iter().map(|(s, c)| {
+                let s = s.as_ref().map_or_else(|| quote!(_), |s| quote!(#s));
+                let c = c.as_ref().map_or_else(|| quote!(_), |c| quote!(#c));
+                quote!((#s, #c))
+            });
+            quote!(let [#(#pairs),*] = ::dh_model::__private::sin_cos([#(#args),*]);)
+        }
+    }
+}
+
+/// The result in the method's shape, each output unwrapped with `.get()`.
+fn return_value(em: &mut Emitter, function: &Function) -> TokenStream {
+    let outputs: Vec<TokenStream> = function
+        .outputs
+        .iter()
+        .map(|&o| match em.graph.node(o) {
+            Node::Const(c) if c.get() == 0.0 => quote!(::dh_model::nalgebra::zero::<Real>()),
+            Node::Const(c) if c.get() == 1.0 => quote!(::dh_model::nalgebra::one::<Real>()),
+            _ => {
+                let tokens = em.operand(o, Prec::Atom);
+                quote!(#tokens.get())
+            }
+        })
+        .collect();
+    let lit = Literal::usize_unsuffixed;
+    match function.shape {
+        Shape::Scalar => quote!(#(#outputs)*),
+        Shape::Vector(n) => {
+            let n = lit(n);
+            quote!(::dh_model::nalgebra::SVector::<Real, #n>::from_column_slice(&[#(#outputs),*]))
+        }
+        Shape::GuardedVector(n) => {
+            let n = lit(n);
+            quote!(::core::option::Option::Some(
+                ::dh_model::nalgebra::SVector::<Real, #n>::from_column_slice(&[#(#outputs),*])
+            ))
+        }
+        Shape::AlwaysNone => quote!(::core::option::Option::None),
+        Shape::Matrix(r, c) => {
+            let (r, c) = (lit(r), lit(c));
+            quote!(::dh_model::nalgebra::SMatrix::<Real, #r, #c>::from_row_slice(&[#(#outputs),*]))
+        }
+        Shape::Matrix4 => quote!(::dh_model::nalgebra::Matrix4::new(#(#outputs),*)),
+        Shape::PoseAndJacobian(n) => {
+            let (pose, jac) = outputs.split_at(16);
+            let n = lit(n);
+            quote!((
+                ::dh_model::nalgebra::Matrix4::new(#(#pose),*),
+                ::dh_model::nalgebra::SMatrix::<Real, 6, #n>::from_row_slice(&[#(#jac),*]),
+            ))
+        }
+        Shape::Matrix4Array(k) => {
+            let frames: Vec<TokenStream> = outputs
+                .chunks(16)
+                .map(|m| quote!(::dh_model::nalgebra::Matrix4::new(#(#m),*)))
+                .collect();
+            debug_assert_eq!(frames.len(), k);
+            quote!([#(#frames),*])
+        }
+    }
+}

@@ -1,0 +1,82 @@
+//! Operation counts of a function as emitted.
+
+use std::collections::HashSet;
+
+use super::Function;
+use crate::graph::{Id, Node};
+
+/// Operation counts of one function, as emitted. Negations are free; `trig` counts every
+/// sine and cosine computed: two per angle where a function has several angles (the batched
+/// `sin_cos` computes both, used or not), else those used (a `sin_cos` pair counts two).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct OpCount {
+    /// Additions and subtractions.
+    pub add: usize,
+    /// Multiplications.
+    pub mul: usize,
+    /// Divisions.
+    pub div: usize,
+    /// Square roots.
+    pub sqrt: usize,
+    /// Sines and cosines.
+    pub trig: usize,
+}
+
+/// Counts what the emitted code computes for `function`: every node it needs, once.
+pub fn count(function: &Function) -> OpCount {
+    let graph = &function.graph;
+    let mut ops = OpCount::default();
+    for id in graph.reachable(&roots(function)) {
+        match graph.node(id) {
+            Node::Const(_) | Node::Var(_) => {}
+            Node::Sin(_) | Node::Cos(_) => ops.trig += 1,
+            Node::Sqrt(_) => ops.sqrt += 1,
+            Node::Div(..) => ops.div += 1,
+            Node::Prod(f) => ops.mul += f.len() - 1,
+            Node::Sum { terms, constant } => {
+                ops.add += terms.len() - 1 + usize::from(constant.get() != 0.0);
+                ops.mul += terms.iter().filter(|t| t.1.get().abs() != 1.0).count();
+            }
+        }
+    }
+    let angles = angles(function);
+    if angles > 1 {
+        ops.trig = 2 * angles;
+    }
+    ops
+}
+
+/// Whether `function` takes its sines and cosines in one batched `sin_cos` call: it has more
+/// than one angle.
+pub fn batches_trig(function: &Function) -> bool {
+    angles(function) > 1
+}
+
+/// The number of angles whose sine or cosine `function` uses.
+fn angles(function: &Function) -> usize {
+    let graph = &function.graph;
+    let angles: HashSet<Id> = graph
+        .reachable(&roots(function))
+        .into_iter()
+        .filter_map(|id| match graph.node(id) {
+            Node::Sin(a) | Node::Cos(a) => Some(*a),
+            _ => None,
+        })
+        .collect();
+    angles.len()
+}
+
+/// What a function must compute: its outputs and its guards.
+pub(super) fn roots(function: &Function) -> Vec<Id> {
+    let mut roots = function.outputs.clone();
+    roots.extend(function.guards.iter().map(|g| g.0));
+    roots
+}
+
+/// A one-line summary of op counts, for doc comments.
+pub fn describe(ops: &OpCount) -> String {
+    format!(
+        "{} additions, {} multiplications, {} divisions, {} square roots, {} sines and cosines",
+        ops.add, ops.mul, ops.div, ops.sqrt, ops.trig
+    )
+}

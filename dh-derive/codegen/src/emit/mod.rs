@@ -1,0 +1,66 @@
+//! Emission: each function a chain of `let` bindings in topological order, then the return
+//! value. A node used once is written inline where it is used; a node used more than once, an
+//! output, a trigonometric atom and a pivot get a binding of their own. Constants are bound
+//! once at the top (`k0`, `k1`, ...), so formulas read like a textbook's.
+//!
+//! The arithmetic is on `::dh_model::__private::Value`: inputs and constants are wrapped, outputs
+//! unwrapped with `.get()`. A multiplication gives a `Product`, which the addition that takes it
+//! fuses into one multiply–add where the target has one; a bound product of two computed
+//! values that several sums take is rounded once instead (`.value()`; see `tuning::rounded_once`).
+//! So that the emitter knows where a `Value` is required (an angle of the batched `sin_cos`), it
+//! tracks each expression's kind.
+
+mod body;
+mod count;
+mod expr;
+mod naming;
+mod schedule;
+#[cfg(test)]
+mod tests;
+
+pub use body::emit_body;
+pub use count::{OpCount, batches_trig, count, describe};
+pub use naming::{literal, matrix_names, parameter, vector_names};
+
+use crate::Method;
+use crate::graph::{Graph, Id};
+
+/// The shape of a function's return value.
+#[derive(Debug, Clone)]
+pub enum Shape {
+    /// A scalar.
+    Scalar,
+    /// A column vector of `n` entries.
+    Vector(usize),
+    /// A matrix, row-major.
+    Matrix(usize, usize),
+    /// `Matrix4`, row-major.
+    Matrix4,
+    /// An array of `Matrix4`, each row-major.
+    Matrix4Array(usize),
+    /// A `Matrix4` and a 6 × n matrix, both row-major, as a tuple.
+    PoseAndJacobian(usize),
+    /// `Option` of a column vector; `None` unless every guard is positive.
+    GuardedVector(usize),
+    /// Always `None`: the result never exists (forward dynamics of a robot whose mass matrix
+    /// is singular at every configuration).
+    AlwaysNone,
+}
+
+/// One function to emit: its own graph (compacted to what it needs), its outputs, the names
+/// they are given, and its guards.
+#[derive(Debug, Clone)]
+pub struct Function {
+    /// The trait method it implements.
+    pub method: Method,
+    /// The nodes of this function only.
+    pub graph: Graph,
+    /// The nodes returned, in the order of the shape.
+    pub outputs: Vec<Id>,
+    /// The name of each output's binding (empty: written inline in the return value).
+    pub output_names: Vec<String>,
+    /// Nodes that must be positive for the result to exist, with their names.
+    pub guards: Vec<(Id, String)>,
+    /// The return shape.
+    pub shape: Shape,
+}

@@ -1,0 +1,79 @@
+//! The order operands are written in: earliest ready first, by the latencies of
+//! [`crate::tuning::latency`], so that the latest arrival waits for one operation, not a chain.
+
+use super::expr::Emitter;
+use crate::graph::{Id, Node, Num};
+use crate::tuning::{Op, latency};
+
+impl<'g> Emitter<'g> {
+    /// When the value of a node is ready, in cycles from the start, if each sum and product
+    /// is evaluated left to right in the order [`Emitter::expr`] writes it: the earliest-ready
+    /// operands first, so that the latest arrival waits for one operation, not a chain.
+    pub(super) fn ready(&mut self, id: Id) -> u32 {
+        if let Some(&r) = self.ready.get(&id) {
+            return r;
+        }
+        let r = match self.graph.node(id).clone() {
+            Node::Const(_) | Node::Var(_) => 0,
+            Node::Sin(a) | Node::Cos(a) => self.ready(a) + latency(Op::Trig),
+            Node::Sqrt(a) => self.ready(a) + latency(Op::Sqrt),
+            Node::Div(a, b) => self.ready(a).max(self.ready(b)) + latency(Op::Div),
+            Node::Prod(factors) => {
+                let times: Vec<u32> = self.by_readiness(&factors).iter().map(|f| f.1).collect();
+                chain(&times)
+            }
+            Node::Sum { terms, constant } => {
+                let mut times: Vec<u32> = self.sum_order(&terms).iter().map(|t| t.2).collect();
+                if constant.get() != 0.0 {
+                    times.insert(1.min(times.len()), 0);
+                }
+                chain(&times)
+            }
+        };
+        self.ready.insert(id, r);
+        r
+    }
+
+    /// Factors with their ready times, earliest first (ties in canonical order).
+    pub(super) fn by_readiness(&mut self, factors: &[Id]) -> Vec<(Id, u32)> {
+        let mut out: Vec<(Id, u32)> = factors.iter().map(|&f| (f, self.ready(f))).collect();
+        out.sort_by_key(|f| f.1);
+        out
+    }
+
+    /// A sum's terms `(term, coefficient, ready time of coefficient * term)` in the order they
+    /// are written: earliest ready first, except that a positive term leads when that costs no
+    /// latency, so that `b - a` is written rather than `-a + b`.
+    pub(super) fn sum_order(&mut self, terms: &[(Id, Num)]) -> Vec<(Id, f64, u32)> {
+        let mut out: Vec<(Id, f64, u32)> = terms
+            .iter()
+            .map(|&(t, c)| {
+                let c = c.get();
+                let mul = if c.abs() == 1.0 {
+                    0
+                } else {
+                    latency(Op::Arith)
+                };
+                (t, c, self.ready(t) + mul)
+            })
+            .collect();
+        out.sort_by_key(|t| (t.2, t.1 < 0.0));
+        if out[0].1 < 0.0
+            && let Some(p) = out.iter().position(|t| t.1 > 0.0)
+            && (p == 1 || out[p].2 <= out[1].2)
+        {
+            let positive = out.remove(p);
+            out.insert(0, positive);
+        }
+        out
+    }
+}
+
+/// The ready time of a left-to-right chain of operations on operands ready at `times`.
+fn chain(times: &[u32]) -> u32 {
+    let mut t = times[0];
+    for &next in &times[1..] {
+        t = t.max(next) + latency(Op::Arith);
+    }
+    t
+}

@@ -1,0 +1,50 @@
+//! Emission choices that the expansions alone would not pin down.
+
+use super::*;
+use crate::graph::{Graph, VarKind};
+
+/// The binding of `name` in the emitted body, as text.
+fn binding(body: &str, name: &str) -> String {
+    let start = body
+        .find(&format!("let {name} ="))
+        .unwrap_or_else(|| panic!("no binding {name} in {body}"));
+    body[start..].split(" ;").next().unwrap().to_string()
+}
+
+#[test]
+fn products_of_computed_values_in_several_sums_are_rounded_once() {
+    let mut g = Graph::new();
+    let [q1, q2, q3] = [0, 1, 2].map(|i| g.var(VarKind::Q, i));
+    let (a, b) = (g.add(q1, q2), g.sub(q2, q3));
+    let c = g.cos(q1);
+    // Products of two computed values: in two sums, in one sum and a product, in one sum.
+    let (ab, aa, bb) = (g.mul(a, b), g.mul(a, a), g.mul(b, b));
+    // A product with a cosine factor, in two sums.
+    let ca = g.mul(c, a);
+    let mut outputs = Vec::new();
+    for (x, y) in [(ab, q1), (ab, q3), (aa, q2), (bb, q1), (ca, q1), (ca, q2)] {
+        outputs.push(g.add(x, y));
+    }
+    outputs.push(g.mul(aa, q3));
+    outputs.push(bb);
+    let (graph, outputs) = g.compact(&outputs);
+    let n = outputs.len();
+    let function = Function {
+        method: Method::GravityTorques,
+        graph,
+        outputs,
+        output_names: vec![String::new(); n],
+        guards: Vec::new(),
+        shape: Shape::Vector(n),
+    };
+    let body = emit_body(&function, 3).to_string();
+    // x1 = q1 + q2 and x2 = q2 - q3 are the computed values.
+    assert_eq!(binding(&body, "x1"), "let x1 = q1 + q2");
+    assert_eq!(binding(&body, "x2"), "let x2 = q2 - q3");
+    // `a * b`, in two sums, is rounded once; `a * a` (one sum and a product), `b * b`
+    // (one sum and an output) and `a cos q1` (a cosine factor) stay products.
+    assert_eq!(binding(&body, "x3"), "let x3 = (x1 * x2) . value ()");
+    assert_eq!(binding(&body, "x4"), "let x4 = x1 * x1");
+    assert_eq!(binding(&body, "x5"), "let x5 = x2 * x2");
+    assert_eq!(binding(&body, "x6"), "let x6 = x1 * c1");
+}

@@ -1,0 +1,184 @@
+//! The table of emitted methods: each one's name, inputs, return shape, signature, output
+//! names and derivations. Emission, counting, the IR evaluator, the review pages and the
+//! command line all read it; adding a method is a variant here and its derivation file.
+
+use proc_macro2::{Literal, TokenStream};
+use quote::quote;
+
+use crate::derivation::{Derivation, Model};
+use crate::emit::{Shape, matrix_names, vector_names};
+use crate::graph::VarKind::{self, Q, Qd, Qdd, Tau};
+
+/// A method of `dh_model::Robot<N>` that the derive emits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// The last link frame's pose.
+    ForwardKinematics,
+    /// Every link frame's pose.
+    LinkFrames,
+    /// The geometric Jacobian of the last link frame's origin.
+    Jacobian,
+    /// The pose and the Jacobian, sharing their work.
+    ForwardKinematicsAndJacobian,
+    /// `M(q)`.
+    MassMatrix,
+    /// Christoffel `C(q, q̇)`.
+    CoriolisMatrix,
+    /// `G(q)`.
+    GravityTorques,
+    /// `τ(q, q̇, q̈)`.
+    InverseDynamics,
+    /// `q̈(q, q̇, τ)`, `None` where `M` is not positive definite.
+    ForwardDynamics,
+    /// `T(q, q̇)`.
+    KineticEnergy,
+    /// `U(q)`.
+    PotentialEnergy,
+}
+
+impl Method {
+    /// Every method, in the order the trait declares them (and the expansion lists them).
+    pub const ALL: [Method; 11] = [
+        Method::ForwardKinematics,
+        Method::LinkFrames,
+        Method::Jacobian,
+        Method::ForwardKinematicsAndJacobian,
+        Method::MassMatrix,
+        Method::CoriolisMatrix,
+        Method::GravityTorques,
+        Method::InverseDynamics,
+        Method::ForwardDynamics,
+        Method::KineticEnergy,
+        Method::PotentialEnergy,
+    ];
+
+    /// The trait method's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::ForwardKinematics => "forward_kinematics",
+            Method::LinkFrames => "link_frames",
+            Method::Jacobian => "jacobian",
+            Method::ForwardKinematicsAndJacobian => "forward_kinematics_and_jacobian",
+            Method::MassMatrix => "mass_matrix",
+            Method::CoriolisMatrix => "coriolis_matrix",
+            Method::GravityTorques => "gravity_torques",
+            Method::InverseDynamics => "inverse_dynamics",
+            Method::ForwardDynamics => "forward_dynamics",
+            Method::KineticEnergy => "kinetic_energy",
+            Method::PotentialEnergy => "potential_energy",
+        }
+    }
+
+    /// The method called `name`.
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The vectors it takes, in order, each `N` joint values.
+    pub fn inputs(self) -> &'static [VarKind] {
+        match self {
+            Method::ForwardKinematics
+            | Method::LinkFrames
+            | Method::Jacobian
+            | Method::ForwardKinematicsAndJacobian
+            | Method::MassMatrix
+            | Method::GravityTorques
+            | Method::PotentialEnergy => &[Q],
+            Method::CoriolisMatrix | Method::KineticEnergy => &[Q, Qd],
+            Method::InverseDynamics => &[Q, Qd, Qdd],
+            Method::ForwardDynamics => &[Q, Qd, Tau],
+        }
+    }
+
+    /// The shape of its result for `n` joints.
+    pub fn shape(self, n: usize) -> Shape {
+        match self {
+            Method::ForwardKinematics => Shape::Matrix4,
+            Method::LinkFrames => Shape::Matrix4Array(n),
+            Method::Jacobian => Shape::Matrix(6, n),
+            Method::ForwardKinematicsAndJacobian => Shape::PoseAndJacobian(n),
+            Method::MassMatrix | Method::CoriolisMatrix => Shape::Matrix(n, n),
+            Method::GravityTorques | Method::InverseDynamics => Shape::Vector(n),
+            Method::ForwardDynamics => Shape::GuardedVector(n),
+            Method::KineticEnergy | Method::PotentialEnergy => Shape::Scalar,
+        }
+    }
+
+    /// The names of its outputs' bindings, in the order of the shape (empty: written inline
+    /// in the return value), and the prefix of its guards' names.
+    pub(crate) fn output_names(self, n: usize) -> Vec<String> {
+        match self {
+            Method::ForwardKinematics => vec![String::new(); 16],
+            Method::LinkFrames => vec![String::new(); 16 * n],
+            Method::Jacobian => vec![String::new(); 6 * n],
+            Method::ForwardKinematicsAndJacobian => vec![String::new(); 16 + 6 * n],
+            Method::MassMatrix => matrix_names("m", n, n, n),
+            Method::CoriolisMatrix => matrix_names("cm", n, n, n),
+            Method::GravityTorques => vector_names("g", n),
+            Method::InverseDynamics => vector_names("tau", n),
+            Method::ForwardDynamics => vector_names("qdd", n),
+            Method::KineticEnergy => vec!["kinetic".into()],
+            Method::PotentialEnergy => vec!["potential".into()],
+        }
+    }
+
+    /// The names of its guards' bindings.
+    pub(crate) fn guard_names(self, n: usize) -> Vec<String> {
+        match self {
+            Method::ForwardDynamics => vector_names("pivot", n),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The return type, in terms of the scalar `Real`, for `n` joints.
+    pub(crate) fn return_type(self, n: usize) -> TokenStream {
+        let n = Literal::usize_unsuffixed(n);
+        let vector = quote!(::dh_model::nalgebra::SVector<Real, #n>);
+        match self {
+            Method::ForwardKinematics => quote!(::dh_model::nalgebra::Matrix4<Real>),
+            Method::LinkFrames => quote!([::dh_model::nalgebra::Matrix4<Real>; #n]),
+            Method::Jacobian => quote!(::dh_model::nalgebra::SMatrix<Real, 6, #n>),
+            Method::ForwardKinematicsAndJacobian => quote!((
+                ::dh_model::nalgebra::Matrix4<Real>,
+                ::dh_model::nalgebra::SMatrix<Real, 6, #n>
+            )),
+            Method::MassMatrix | Method::CoriolisMatrix => {
+                quote!(::dh_model::nalgebra::SMatrix<Real, #n, #n>)
+            }
+            Method::GravityTorques | Method::InverseDynamics => vector,
+            Method::ForwardDynamics => quote!(::core::option::Option<#vector>),
+            Method::KineticEnergy | Method::PotentialEnergy => quote!(Real),
+        }
+    }
+
+    /// Its derivation: `None` where the result never exists (forward dynamics of a robot whose
+    /// mass matrix is singular at every configuration).
+    pub(crate) fn derive(self, model: &mut Model) -> Option<Derivation> {
+        Some(match self {
+            Method::ForwardKinematics => model.forward_kinematics().into(),
+            Method::LinkFrames => model.link_frames().concat().into(),
+            Method::Jacobian => model.jacobian().into(),
+            Method::ForwardKinematicsAndJacobian => [model.forward_kinematics(), model.jacobian()]
+                .concat()
+                .into(),
+            Method::MassMatrix => model.mass_matrix().into(),
+            Method::CoriolisMatrix => model.coriolis_matrix().into(),
+            Method::GravityTorques => model.gravity_torques().into(),
+            Method::InverseDynamics => model.inverse_dynamics(),
+            Method::ForwardDynamics => return model.forward_dynamics(),
+            Method::KineticEnergy => vec![model.kinetic_energy()].into(),
+            Method::PotentialEnergy => vec![model.potential_energy()].into(),
+        })
+    }
+
+    /// Other derivations of the same result, of which the emitter takes the cheapest. They are
+    /// derived after every method's first derivation, so that an alternative added later does
+    /// not renumber the nodes (and reorder the text) of the methods before it.
+    pub(crate) fn alternatives(self, model: &mut Model) -> Vec<Derivation> {
+        match self {
+            Method::GravityTorques => vec![model.gravity_from_potential().into()],
+            Method::InverseDynamics => vec![model.inverse_dynamics_assembled().into()],
+            _ => Vec::new(),
+        }
+    }
+}
