@@ -32,7 +32,7 @@
 mod attr;
 
 use dh_model::raw::{RawEntry, RawValue, parse_raw};
-use dh_model::{RobotSpec, SpecError};
+use dh_model::{SpecError, ValidSpec};
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 use syn::spanned::Spanned;
@@ -101,7 +101,7 @@ fn expand(input: &DeriveInput) -> syn::Result<TokenStream> {
     })
 }
 
-fn from_attributes(entries: &[RawEntry<Span>], root: Span) -> syn::Result<RobotSpec> {
+fn from_attributes(entries: &[RawEntry<Span>], root: Span) -> syn::Result<ValidSpec> {
     parse_raw(entries, root).map_err(|diagnostics| {
         combine(
             diagnostics
@@ -112,7 +112,7 @@ fn from_attributes(entries: &[RawEntry<Span>], root: Span) -> syn::Result<RobotS
     })
 }
 
-fn from_file(entries: &[RawEntry<Span>], at: usize) -> syn::Result<(RobotSpec, Option<String>)> {
+fn from_file(entries: &[RawEntry<Span>], at: usize) -> syn::Result<(ValidSpec, Option<String>)> {
     let entry = &entries[at];
     let others: Vec<syn::Error> = entries
         .iter()
@@ -147,7 +147,7 @@ fn from_file(entries: &[RawEntry<Span>], at: usize) -> syn::Result<(RobotSpec, O
     })?;
     let path = std::path::Path::new(&dir).join(relative);
     let span = entry.value.span;
-    match RobotSpec::from_toml_file(&path) {
+    match ValidSpec::from_toml_file(&path) {
         Ok(spec) => Ok((spec, Some(path.display().to_string()))),
         Err(SpecError::Io { source, .. }) => Err(syn::Error::new(
             span,

@@ -4,7 +4,7 @@
 //! review the diff: it is the change in the code users get.
 
 use dh_generated::BUNDLED;
-use dh_model::RobotSpec;
+use dh_model::ValidSpec;
 
 fn header(stem: &str) -> String {
     format!(
@@ -19,7 +19,7 @@ fn expansions_are_fresh() {
     let update = std::env::var_os("DH_UPDATE_EXPANDED").is_some();
     let mut stale = Vec::new();
     for (stem, ty) in BUNDLED {
-        let spec = RobotSpec::from_toml_file(dir.join(format!("robots/{stem}.toml"))).unwrap();
+        let spec = ValidSpec::from_toml_file(dir.join(format!("robots/{stem}.toml"))).unwrap();
         let code = header(stem) + &dh_codegen::expand_pretty(&spec, ty);
         let path = dir.join(format!("expanded/{stem}.rs"));
         let current = std::fs::read_to_string(&path).unwrap_or_default();

@@ -216,18 +216,26 @@ impl<S> fmt::Display for Diagnostic<S> {
     }
 }
 
-/// A problem located in a TOML file or string.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Located {
+/// A place in a text: 1-based line and column (in characters).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub struct LineColumn {
     /// 1-based line.
     pub line: usize,
     /// 1-based column (in characters).
     pub column: usize,
-    /// The key or link concerned.
-    pub place: Place,
-    /// What is wrong.
-    pub problem: Problem,
 }
+
+impl fmt::Display for LineColumn {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.line, self.column)
+    }
+}
+
+/// A problem located in a TOML file or string.
+pub type Located = Diagnostic<LineColumn>;
+
+/// A problem found by validation, which knows the place but not where its text is.
+pub type Unlocated = Diagnostic<()>;
 
 /// Why a description could not be loaded.
 #[cfg(feature = "std")]
@@ -287,12 +295,7 @@ fn render_invalid(file: &Option<PathBuf>, problems: &[Located]) -> String {
     let origin = origin(file);
     problems
         .iter()
-        .map(|p| {
-            format!(
-                "{origin}:{}:{}: {}: {}",
-                p.line, p.column, p.place, p.problem
-            )
-        })
+        .map(|p| format!("{origin}:{}: {}: {}", p.span, p.place, p.problem))
         .collect::<Vec<_>>()
         .join("\n")
 }
@@ -301,8 +304,8 @@ fn render_invalid(file: &Option<PathBuf>, problems: &[Located]) -> String {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {
     /// The description failed validation.
-    #[error("invalid robot description: {}", .0.iter().map(|(p, e)| format!("{p}: {e}")).collect::<Vec<_>>().join("; "))]
-    InvalidSpec(Vec<(Place, Problem)>),
+    #[error("invalid robot description: {}", .0.iter().map(|d| format!("{d}")).collect::<Vec<_>>().join("; "))]
+    InvalidSpec(Vec<Unlocated>),
     /// The mass matrix is not positive definite at this configuration (e.g. massless links
     /// leave a joint without inertia), so forward dynamics has no unique solution.
     #[error("the mass matrix is not positive definite at this configuration")]

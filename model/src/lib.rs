@@ -33,14 +33,14 @@ mod toml_source;
 pub use dh_runtime::{dispatches, set_dispatch};
 #[cfg(feature = "std")]
 pub use error::SpecError;
-pub use error::{Diagnostic, Located, ModelError, Place, Problem};
+pub use error::{Diagnostic, LineColumn, Located, ModelError, Place, Problem, Unlocated};
 pub use nalgebra;
 #[cfg(feature = "std")]
 pub use numeric::NumericModel;
 pub use robot::Robot;
-pub use spec::{Convention, JointKind, LinkSpec, RobotSpec, inertia_entries, inertia_from_entries};
-#[cfg(feature = "std")]
-pub use toml_source::line_column;
+pub use spec::{
+    Convention, JointKind, LinkSpec, RobotSpec, ValidSpec, inertia_entries, inertia_from_entries,
+};
 
 /// What generated code names at run time (dh-runtime's arithmetic, sines and dispatch): not
 /// part of the documented API, free to change in any release.

@@ -11,7 +11,7 @@ use alloc::vec::Vec;
 use nalgebra::Vector3;
 
 use crate::error::{Diagnostic, Place, Problem};
-use crate::spec::{Convention, JointKind, LinkSpec, RobotSpec, inertia_from_entries};
+use crate::spec::{Convention, JointKind, LinkSpec, RobotSpec, ValidSpec, inertia_from_entries};
 
 /// A value of the description tree.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,24 +64,71 @@ impl<S> RawValue<S> {
     }
 }
 
-/// The top-level keys of a description.
-pub const TOP_KEYS: &[&str] = &["name", "convention", "gravity", "units", "link"];
-/// The keys of `[units]`.
-pub const UNIT_KEYS: &[&str] = &["length", "mass", "angle"];
-/// The keys of a link.
-pub const LINK_KEYS: &[&str] = &[
-    "joint",
-    "a",
-    "alpha",
-    "d",
-    "theta",
-    "offset",
-    "mass",
-    "com",
-    "inertia",
-    "limits",
-    "lumped_inertia",
-];
+/// A closed set of keys: each table's accepted keys are an enum, so that every key is matched
+/// exhaustively and a key added later cannot fall into another key's arm.
+trait Key: Copy + 'static {
+    /// Every key, in the order the messages list them.
+    const ALL: &'static [Self];
+    /// The key as written.
+    fn name(self) -> &'static str;
+}
+
+/// An enum of keys and their spellings, with its [`Key`] impl.
+macro_rules! keys {
+    ($(#[$doc:meta])* enum $ty:ident { $($variant:ident = $name:literal),+ $(,)? }) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        enum $ty {
+            $($variant),+
+        }
+
+        impl Key for $ty {
+            const ALL: &'static [Self] = &[$($ty::$variant),+];
+            fn name(self) -> &'static str {
+                match self {
+                    $($ty::$variant => $name),+
+                }
+            }
+        }
+    };
+}
+
+keys! {
+    /// The top-level keys of a description.
+    enum TopKey {
+        Name = "name",
+        Convention = "convention",
+        Gravity = "gravity",
+        Units = "units",
+        Link = "link",
+    }
+}
+
+keys! {
+    /// The keys of `[units]`.
+    enum UnitKey {
+        Length = "length",
+        Mass = "mass",
+        Angle = "angle",
+    }
+}
+
+keys! {
+    /// The keys of a link.
+    enum LinkKey {
+        Joint = "joint",
+        A = "a",
+        Alpha = "alpha",
+        D = "d",
+        Theta = "theta",
+        Offset = "offset",
+        Mass = "mass",
+        Com = "com",
+        Inertia = "inertia",
+        Limits = "limits",
+        LumpedInertia = "lumped_inertia",
+    }
+}
 
 const LENGTH_UNITS: &[(&str, f64)] = &[("m", 1.0), ("mm", 1e-3), ("in", 0.0254)];
 const MASS_UNITS: &[(&str, f64)] = &[("kg", 1.0), ("g", 1e-3)];
@@ -123,37 +170,39 @@ impl<S: Clone> Parser<S> {
         });
     }
 
-    /// The entries of a table, each key once: unknown and duplicate keys are reported and
-    /// dropped.
-    fn entries<'t>(
+    /// The entries of a table, each key once, with the key they are: unknown and duplicate
+    /// keys are reported and dropped.
+    fn entries<'t, K: Key + PartialEq>(
         &mut self,
         entries: &'t [RawEntry<S>],
-        accepted: &[&str],
         place: impl Fn(&str) -> Place,
-    ) -> Vec<&'t RawEntry<S>> {
-        let mut kept: Vec<&RawEntry<S>> = Vec::new();
+    ) -> Vec<(K, &'t RawEntry<S>)> {
+        let mut kept: Vec<(K, &RawEntry<S>)> = Vec::new();
         for entry in entries {
-            if !accepted.contains(&entry.key.as_str()) {
-                self.report(
-                    place(&entry.key),
-                    Problem::UnknownKey {
-                        key: entry.key.clone(),
-                        accepted: accepted.join(", "),
-                    },
-                    &entry.key_span,
-                );
-            } else if kept.iter().any(|e| e.key == entry.key) {
-                self.report(
+            match K::ALL.iter().copied().find(|k| k.name() == entry.key) {
+                None => {
+                    let accepted: Vec<&str> = K::ALL.iter().map(|k| k.name()).collect();
+                    self.report(
+                        place(&entry.key),
+                        Problem::UnknownKey {
+                            key: entry.key.clone(),
+                            accepted: accepted.join(", "),
+                        },
+                        &entry.key_span,
+                    );
+                }
+                Some(key) if kept.iter().any(|(k, _)| *k == key) => self.report(
                     place(&entry.key),
                     Problem::DuplicateKey {
                         key: entry.key.clone(),
                     },
                     &entry.key_span,
-                );
-            } else {
-                self.spans
-                    .push((place(&entry.key), entry.value.span.clone()));
-                kept.push(entry);
+                ),
+                Some(key) => {
+                    self.spans
+                        .push((place(&entry.key), entry.value.span.clone()));
+                    kept.push((key, entry));
+                }
             }
         }
         kept
@@ -177,6 +226,13 @@ impl<S: Clone> Parser<S> {
                 );
                 None
             }
+        }
+    }
+
+    /// A number in the description's `unit`, stored in SI into `slot`.
+    fn scalar(&mut self, place: Place, raw: &Raw<S>, unit: f64, slot: &mut f64) {
+        if let Some(v) = self.number(place, raw) {
+            *slot = v * unit;
         }
     }
 
@@ -294,21 +350,21 @@ impl<S: Clone> Parser<S> {
         ) else {
             return units;
         };
-        for entry in self.entries(entries, UNIT_KEYS, |k| Place::table("units", k)) {
-            match entry.key.as_str() {
-                "length" => {
+        for (key, entry) in self.entries(entries, |k| Place::table("units", k)) {
+            match key {
+                UnitKey::Length => {
                     if let Some(f) =
                         self.unit(entry, "length", LENGTH_UNITS, "\"m\", \"mm\", \"in\"")
                     {
                         units.length = f;
                     }
                 }
-                "mass" => {
+                UnitKey::Mass => {
                     if let Some(f) = self.unit(entry, "mass", MASS_UNITS, "\"kg\", \"g\"") {
                         units.mass = f;
                     }
                 }
-                _ => {
+                UnitKey::Angle => {
                     if let Some(f) = self.unit(entry, "angle", ANGLE_UNITS, "\"rad\", \"deg\"") {
                         units.angle = f;
                     }
@@ -320,11 +376,11 @@ impl<S: Clone> Parser<S> {
 
     fn link(&mut self, index: usize, raw: &Raw<S>, units: &Units) -> Option<LinkSpec> {
         let entries = self.table(Place::top("link"), raw, "a table of link keys")?;
-        let entries = self.entries(entries, LINK_KEYS, |k| Place::link(index, k));
+        let entries = self.entries::<LinkKey>(entries, |k| Place::link(index, k));
         let before = self.diagnostics.len();
         let mut link = LinkSpec::default();
         // The joint kind decides the unit of `offset` and `limits`, so it is read first.
-        if let Some(e) = entries.iter().find(|e| e.key == "joint") {
+        if let Some((_, e)) = entries.iter().find(|(k, _)| *k == LinkKey::Joint) {
             let place = Place::link(index, "joint");
             if let Some(name) = self.string(place.clone(), &e.value) {
                 match name {
@@ -344,12 +400,12 @@ impl<S: Clone> Parser<S> {
             JointKind::Revolute => units.angle,
             JointKind::Prismatic => units.length,
         };
-        for e in entries {
-            let place = Place::link(index, e.key.as_str());
+        for (key, e) in entries {
+            let place = Place::link(index, key.name());
             let raw = &e.value;
-            match e.key.as_str() {
-                "joint" => {}
-                "lumped_inertia" => match raw.value {
+            match key {
+                LinkKey::Joint => {}
+                LinkKey::LumpedInertia => match raw.value {
                     RawValue::Bool(b) => link.lumped_inertia = b,
                     ref other => self.report(
                         place,
@@ -360,31 +416,24 @@ impl<S: Clone> Parser<S> {
                         &raw.span,
                     ),
                 },
-                "a" | "alpha" | "d" | "theta" | "offset" | "mass" => {
-                    let Some(v) = self.number(place, raw) else {
-                        continue;
-                    };
-                    match e.key.as_str() {
-                        "a" => link.a = v * units.length,
-                        "alpha" => link.alpha = v * units.angle,
-                        "d" => link.d = v * units.length,
-                        "theta" => link.theta = v * units.angle,
-                        "offset" => link.offset = v * joint_unit,
-                        _ => link.mass = v * units.mass,
-                    }
-                }
-                "com" => {
+                LinkKey::A => self.scalar(place, raw, units.length, &mut link.a),
+                LinkKey::Alpha => self.scalar(place, raw, units.angle, &mut link.alpha),
+                LinkKey::D => self.scalar(place, raw, units.length, &mut link.d),
+                LinkKey::Theta => self.scalar(place, raw, units.angle, &mut link.theta),
+                LinkKey::Offset => self.scalar(place, raw, joint_unit, &mut link.offset),
+                LinkKey::Mass => self.scalar(place, raw, units.mass, &mut link.mass),
+                LinkKey::Com => {
                     if let Some(c) = self.numbers::<3>(place, raw) {
                         link.com = Vector3::from(c) * units.length;
                     }
                 }
-                "inertia" => {
+                LinkKey::Inertia => {
                     if let Some(i) = self.numbers::<6>(place, raw) {
                         link.inertia =
                             inertia_from_entries(i) * (units.mass * units.length * units.length);
                     }
                 }
-                _ => {
+                LinkKey::Limits => {
                     if let Some([lo, hi]) = self.numbers::<2>(place, raw) {
                         link.limits = Some((lo * joint_unit, hi * joint_unit));
                     }
@@ -402,7 +451,7 @@ impl<S: Clone> Parser<S> {
     }
 }
 
-/// Turns a description tree into a validated [`RobotSpec`] in SI units.
+/// Turns a description tree into a validated [`RobotSpec`] in SI units ([`ValidSpec`]).
 ///
 /// `root` is the top-level table's entries and `root_span` where the description as a whole is
 /// (used for problems with no better place, such as a missing key). Every problem found is
@@ -432,17 +481,24 @@ impl<S: Clone> Parser<S> {
 pub fn parse_raw<S: Clone>(
     root: &[RawEntry<S>],
     root_span: S,
-) -> Result<RobotSpec, Vec<Diagnostic<S>>> {
+) -> Result<ValidSpec, Vec<Diagnostic<S>>> {
     let mut p = Parser {
         diagnostics: Vec::new(),
         spans: Vec::new(),
     };
-    let entries = p.entries(root, TOP_KEYS, |k| Place::top(k));
-    let get = |key: &str| entries.iter().find(|e| e.key == key).map(|e| &e.value);
+    let entries = p.entries::<TopKey>(root, |k| Place::top(k));
+    let get = |key: TopKey| {
+        entries
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, e)| &e.value)
+    };
 
-    let units = get("units").map(|raw| p.units(raw)).unwrap_or_default();
+    let units = get(TopKey::Units)
+        .map(|raw| p.units(raw))
+        .unwrap_or_default();
 
-    let name = match get("name") {
+    let name = match get(TopKey::Name) {
         Some(raw) => p.string(Place::top("name"), raw).map(str::to_string),
         None => {
             p.report(
@@ -456,7 +512,7 @@ pub fn parse_raw<S: Clone>(
             None
         }
     };
-    let convention = match get("convention") {
+    let convention = match get(TopKey::Convention) {
         Some(raw) => match p.string(Place::top("convention"), raw) {
             Some("standard") => Some(Convention::Standard),
             Some("modified") => Some(Convention::Modified),
@@ -484,7 +540,7 @@ pub fn parse_raw<S: Clone>(
             None
         }
     };
-    let gravity = match get("gravity") {
+    let gravity = match get(TopKey::Gravity) {
         Some(raw) => p
             .numbers::<3>(Place::top("gravity"), raw)
             .map(Vector3::from),
@@ -502,7 +558,7 @@ pub fn parse_raw<S: Clone>(
     };
     let mut links = Vec::new();
     let mut links_ok = true;
-    match get("link") {
+    match get(TopKey::Link) {
         Some(Raw {
             value: RawValue::Array(items),
             ..
@@ -540,15 +596,17 @@ pub fn parse_raw<S: Clone>(
         gravity,
         links,
     };
-    if let Err(problems) = spec.validate() {
-        for (place, problem) in problems {
-            let span = p
-                .span_of(&place)
-                .or_else(|| p.span_of(&Place::top("link")))
-                .unwrap_or_else(|| root_span.clone());
-            p.report(place, problem, &span);
+    match spec.validated() {
+        Ok(valid) => Ok(valid),
+        Err(problems) => {
+            for Diagnostic { place, problem, .. } in problems {
+                let span = p
+                    .span_of(&place)
+                    .or_else(|| p.span_of(&Place::top("link")))
+                    .unwrap_or_else(|| root_span.clone());
+                p.report(place, problem, &span);
+            }
+            Err(p.diagnostics)
         }
-        return Err(p.diagnostics);
     }
-    Ok(spec)
 }

@@ -9,7 +9,7 @@ use alloc::vec::Vec;
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
-use crate::error::{Place, Problem};
+use crate::error::{Diagnostic, Place, Problem, Unlocated};
 
 /// The Denavit–Hartenberg convention of a table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -160,6 +160,12 @@ impl RobotSpec {
         10.0 * self.reach() + 1.0
     }
 
+    /// The description as a [`ValidSpec`], if it passes [`RobotSpec::validate`].
+    pub fn validated(self) -> Result<ValidSpec, Vec<Unlocated>> {
+        self.validate()?;
+        Ok(ValidSpec(self))
+    }
+
     /// Checks the physics of a description: every number finite, masses non-negative,
     /// inertias positive semi-definite and within the triangle inequalities, no constant that
     /// the joint would ignore, plausible centres of mass, ordered limits, at least one link.
@@ -175,11 +181,11 @@ impl RobotSpec {
     ///     links: vec![LinkSpec { a: 1.0, mass: -1.0, ..LinkSpec::default() }],
     /// };
     /// let problems = spec.validate().unwrap_err();
-    /// assert_eq!(problems[0].0.to_string(), "link 1, key `mass`");
+    /// assert_eq!(problems[0].place.to_string(), "link 1, key `mass`");
     /// spec.links[0].mass = 1.0;
     /// assert!(spec.validate().is_ok());
     /// ```
-    pub fn validate(&self) -> Result<(), Vec<(Place, Problem)>> {
+    pub fn validate(&self) -> Result<(), Vec<Unlocated>> {
         let mut problems = Vec::new();
         if self.links.is_empty() {
             problems.push((Place::top("link"), Problem::NoLinks));
@@ -194,7 +200,14 @@ impl RobotSpec {
         if problems.is_empty() {
             Ok(())
         } else {
-            Err(problems)
+            Err(problems
+                .into_iter()
+                .map(|(place, problem)| Diagnostic {
+                    place,
+                    problem,
+                    span: (),
+                })
+                .collect())
         }
     }
 }
@@ -305,5 +318,50 @@ fn check_inertia(inertia: &Matrix3<f64>, lumped: bool, report: &mut dyn FnMut(Pr
                 rhs,
             });
         }
+    }
+}
+
+/// A description that passed [`RobotSpec::validate`]: what the code generator takes, so that
+/// it never sees a description it would have to reject. Made by [`RobotSpec::validated`];
+/// reads as the [`RobotSpec`] it holds.
+///
+/// ```
+/// let spec = dh_model::RobotSpec::from_toml_str(r#"
+///     name = "pendulum"
+///     convention = "standard"
+///     gravity = [0.0, -9.81, 0.0]
+///     [[link]]
+///     a = 1.0
+///     mass = 2.0
+/// "#).unwrap();
+/// let valid = spec.validated().unwrap();
+/// assert_eq!(valid.dof(), 1);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidSpec(RobotSpec);
+
+impl ValidSpec {
+    /// The description.
+    pub fn spec(&self) -> &RobotSpec {
+        &self.0
+    }
+
+    /// The description, given back.
+    pub fn into_inner(self) -> RobotSpec {
+        self.0
+    }
+}
+
+impl core::ops::Deref for ValidSpec {
+    type Target = RobotSpec;
+    fn deref(&self) -> &RobotSpec {
+        &self.0
+    }
+}
+
+impl TryFrom<RobotSpec> for ValidSpec {
+    type Error = Vec<Unlocated>;
+    fn try_from(spec: RobotSpec) -> Result<Self, Self::Error> {
+        spec.validated()
     }
 }

@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use crate::error::{Located, SpecError};
+use crate::error::{LineColumn, Located, SpecError};
 use crate::raw::{Raw, RawEntry, RawValue, parse_raw};
-use crate::spec::RobotSpec;
+use crate::spec::{RobotSpec, ValidSpec};
 
 /// 1-based line and column (in characters) of a byte offset.
 pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
@@ -75,7 +75,7 @@ fn convert_table(table: &DeTable<'_>) -> Vec<RawEntry<Range<usize>>> {
 }
 
 /// Parses and validates a TOML description; `file` names it in errors.
-pub(crate) fn from_toml(text: &str, file: Option<&Path>) -> Result<RobotSpec, SpecError> {
+pub(crate) fn from_toml(text: &str, file: Option<&Path>) -> Result<ValidSpec, SpecError> {
     let file_buf = file.map(Path::to_path_buf);
     let table = DeTable::parse(text).map_err(|e| {
         let (line, column) = line_column(text, e.span().map(|s| s.start).unwrap_or(0));
@@ -95,8 +95,7 @@ pub(crate) fn from_toml(text: &str, file: Option<&Path>) -> Result<RobotSpec, Sp
                 (
                     d.span.start,
                     Located {
-                        line,
-                        column,
+                        span: LineColumn { line, column },
                         place: d.place,
                         problem: d.problem,
                     },
@@ -134,11 +133,23 @@ impl RobotSpec {
     /// assert!(err.to_string().contains("key `name`: expected a string, found a number"));
     /// ```
     pub fn from_toml_str(text: &str) -> Result<RobotSpec, SpecError> {
-        from_toml(text, None)
+        from_toml(text, None).map(ValidSpec::into_inner)
     }
 
     /// Reads, parses and validates a TOML description file; errors name the file.
     pub fn from_toml_file(path: impl AsRef<Path>) -> Result<RobotSpec, SpecError> {
+        ValidSpec::from_toml_file(path).map(ValidSpec::into_inner)
+    }
+}
+
+impl ValidSpec {
+    /// [`RobotSpec::from_toml_str`], kept as the validated description it is.
+    pub fn from_toml_str(text: &str) -> Result<ValidSpec, SpecError> {
+        from_toml(text, None)
+    }
+
+    /// [`RobotSpec::from_toml_file`], kept as the validated description it is.
+    pub fn from_toml_file(path: impl AsRef<Path>) -> Result<ValidSpec, SpecError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|source| SpecError::Io {
             path: PathBuf::from(path),

@@ -306,7 +306,7 @@ fn every_problem_is_reported_at_once_in_source_order() {
         .replace("mass = 1.0", "mass = -1.0")
         .replace("\"standard\"", "\"sideways\"");
     let err = RobotSpec::from_toml_str(&text).unwrap_err();
-    let lines: Vec<usize> = err.problems().iter().map(|p| p.line).collect();
+    let lines: Vec<usize> = err.problems().iter().map(|p| p.span.line).collect();
     assert_eq!(lines, [2, 6], "{err}");
     // A link with a type error is not checked for physics, so the negative mass waits.
     let text = BASE

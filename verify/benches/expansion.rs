@@ -6,10 +6,10 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use dh_model::RobotSpec;
+use dh_model::ValidSpec;
 
 /// A planar chain of `n` unit links with point-ish masses and small inertias.
-fn planar_chain(n: usize) -> RobotSpec {
+fn planar_chain(n: usize) -> ValidSpec {
     let mut text =
         String::from("name = \"planar\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n");
     for i in 0..n {
@@ -19,7 +19,7 @@ fn planar_chain(n: usize) -> RobotSpec {
             1.0 + 0.1 * i as f64
         );
     }
-    RobotSpec::from_toml_str(&text).expect("a valid chain")
+    ValidSpec::from_toml_str(&text).expect("a valid chain")
 }
 
 fn expansion(c: &mut Criterion) {
@@ -32,7 +32,7 @@ fn expansion(c: &mut Criterion) {
         });
     }
     group.finish();
-    let panda = RobotSpec::from_toml_file(concat!(
+    let panda = ValidSpec::from_toml_file(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../generated/robots/panda.toml"
     ))

@@ -11,7 +11,7 @@ use dh_model::nalgebra::{Matrix2, Matrix4, Vector2, Vector3};
 use dh_model::{Convention, Robot, RobotSpec};
 
 use crate::paper::{self, MatlabError, PointMassArm, R1, R2};
-use crate::reproduce;
+use crate::trajectory;
 
 /// Whether a claim holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -426,7 +426,7 @@ pub fn coriolis_readings(arm: &PointMassArm, th: [f64; 2], thd: [f64; 2]) -> Vec
 
 /// Fig. 12's peak torques against Table 1's masses.
 pub fn fig12_torques() -> Finding {
-    let trace = reproduce::line_trajectory(200);
+    let trace = trajectory::line_trajectory(200);
     let mut peak = [0.0_f64; 2];
     for s in &trace {
         let tau = Paper2R.inverse_dynamics(&v2(s.q), &v2(s.qd), &v2(s.qdd));

@@ -1,7 +1,7 @@
 //! The verification suite of dhrobot: the properties generated code must have, checked
 //! against the numeric reference model and the physics ([`properties`]); the paper the
 //! project starts from, transcribed ([`paper`]), audited ([`audit`]) and reproduced
-//! ([`reproduce`]).
+//! ([`reproduce`]) along its line trace ([`trajectory`]).
 
 #![warn(missing_docs)]
 
@@ -10,3 +10,4 @@ pub mod paper;
 pub mod properties;
 pub mod reproduce;
 pub mod review;
+pub mod trajectory;

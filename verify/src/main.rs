@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use clap::{Parser, Subcommand};
 use dh_codegen::SymbolicModel;
 use dh_generated::{Panda, Paper2R, Paper2RPointMass, Planar3R, Puma560, Stanford, TwoLink};
-use dh_model::{JointKind, NumericModel, Robot, RobotSpec};
+use dh_model::{JointKind, NumericModel, Robot, RobotSpec, ValidSpec};
 use dh_verify::properties::{Compiled, Dynamics, Report, check_state};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -70,8 +70,8 @@ enum Command {
     },
 }
 
-fn load(path: &Path) -> Result<RobotSpec, ExitCode> {
-    RobotSpec::from_toml_file(path).map_err(|e| {
+fn load(path: &Path) -> Result<ValidSpec, ExitCode> {
+    ValidSpec::from_toml_file(path).map_err(|e| {
         eprintln!("{e}");
         ExitCode::from(2)
     })

@@ -41,7 +41,7 @@ pub trait Dynamics {
 
 impl Dynamics for SymbolicModel {
     fn dof(&self) -> usize {
-        self.generated().dof
+        self.generated().dof()
     }
     fn forward_kinematics(&self, q: &[f64]) -> Matrix4<f64> {
         SymbolicModel::forward_kinematics(self, q)

@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 
 use dh_codegen::Method;
-use dh_model::{Convention, JointKind, RobotSpec};
+use dh_model::{Convention, JointKind, ValidSpec};
 
 use crate::paper::PointMassArm;
 
@@ -25,7 +25,7 @@ fn number(v: f64) -> String {
 }
 
 /// The review page of `spec`, whose derive type is `ty` and spec file `robots/<stem>.toml`.
-pub fn page(stem: &str, ty: &str, spec: &RobotSpec) -> String {
+pub fn page(stem: &str, ty: &str, spec: &ValidSpec) -> String {
     let generated = dh_codegen::Generated::new(spec);
     let expansion = dh_codegen::expand_pretty(spec, ty);
     let mut md = String::new();

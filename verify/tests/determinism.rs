@@ -15,7 +15,7 @@ fn spec_path(stem: &str) -> String {
 #[test]
 fn expansion_is_byte_identical_across_runs_and_processes() {
     for stem in ROBOTS {
-        let spec = dh_model::RobotSpec::from_toml_file(spec_path(stem)).unwrap();
+        let spec = dh_model::ValidSpec::from_toml_file(spec_path(stem)).unwrap();
         let first = dh_codegen::expand_pretty(&spec, "Robot");
         assert_eq!(
             first,

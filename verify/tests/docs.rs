@@ -2,7 +2,7 @@
 //!
 //! Regenerate with `DH_UPDATE_DOCS=1 cargo test -p dh-verify --test docs`, then review the diff.
 
-use dh_model::RobotSpec;
+use dh_model::ValidSpec;
 use dh_verify::review::{BUNDLED, page};
 
 #[test]
@@ -13,7 +13,7 @@ fn review_pages_are_fresh() {
     let mut stale = Vec::new();
     for (stem, ty) in BUNDLED {
         let spec =
-            RobotSpec::from_toml_file(root.join(format!("generated/robots/{stem}.toml"))).unwrap();
+            ValidSpec::from_toml_file(root.join(format!("generated/robots/{stem}.toml"))).unwrap();
         let text = page(stem, ty, &spec);
         let path = root.join(format!("docs/review/{stem}.md"));
         if std::fs::read_to_string(&path).unwrap_or_default() != text {
@@ -32,7 +32,7 @@ fn review_pages_are_fresh() {
 
 #[test]
 fn the_point_mass_review_shows_the_paper_coefficients_in_the_code() {
-    let spec = RobotSpec::from_toml_file(concat!(
+    let spec = ValidSpec::from_toml_file(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../generated/robots/paper-2r-point-mass.toml"
     ))

@@ -2,7 +2,7 @@
 //! robot's expansion.
 
 use dh_codegen::Generated;
-use dh_model::RobotSpec;
+use dh_model::ValidSpec;
 use dh_verify::review::BUNDLED;
 
 /// The sines and cosines a method's text computes: two for each angle of a batched
@@ -25,7 +25,7 @@ fn trig_counts_match_the_emitted_text() {
     let mut checked = 0;
     for (stem, ty) in BUNDLED {
         let spec =
-            RobotSpec::from_toml_file(root.join(format!("generated/robots/{stem}.toml"))).unwrap();
+            ValidSpec::from_toml_file(root.join(format!("generated/robots/{stem}.toml"))).unwrap();
         let generated = Generated::new(&spec);
         for (method, ops) in generated.op_counts() {
             let body = generated.method_pretty(method);

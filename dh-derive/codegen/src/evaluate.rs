@@ -16,9 +16,9 @@ pub struct SymbolicModel {
 impl SymbolicModel {
     /// Validates `spec` and derives its functions.
     pub fn new(spec: &RobotSpec) -> Result<Self, ModelError> {
-        spec.validate().map_err(ModelError::InvalidSpec)?;
+        let spec = spec.clone().validated().map_err(ModelError::InvalidSpec)?;
         Ok(SymbolicModel {
-            generated: Generated::new(spec),
+            generated: Generated::new(&spec),
         })
     }
 

@@ -1,5 +1,6 @@
 //! The symbolic engine of **dhrobot**: a robot's kinematics and dynamics derived on a
-//! hash-consed expression DAG ([`graph`]), emitted as straight-line Rust ([`emit`]), counted,
+//! hash-consed expression DAG, one derivation file per algorithm, each method of one table
+//! ([`Method`]), emitted as straight-line Rust ([`expand`]), counted ([`Generated::op_counts`])
 //! and evaluated without compiling ([`SymbolicModel`]).
 //!
 //! A plain library over `proc_macro2`, so that the derive macro, the command line, the
@@ -13,7 +14,7 @@
 //!     [[link]]
 //!     a = 1.0
 //!     mass = 2.0
-//! "#).unwrap();
+//! "#).unwrap().validated().unwrap();
 //! let code = dh_codegen::expand_pretty(&spec, "Pendulum");
 //! assert!(code.contains("impl ::dh_model::Robot<1> for Pendulum"));
 //! let model = dh_codegen::SymbolicModel::new(&spec).unwrap();
@@ -22,40 +23,36 @@
 
 #![warn(missing_docs)]
 
-pub mod derivation;
-pub mod emit;
+mod derivation;
+mod emit;
 mod evaluate;
-pub mod graph;
+mod graph;
 mod method;
 mod tuning;
-pub mod vector;
+mod vector;
 
-use dh_model::{Convention, JointKind, RobotSpec};
+use dh_model::{Convention, JointKind, RobotSpec, ValidSpec};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
-pub use emit::{Function, OpCount, Shape};
+pub use emit::OpCount;
 pub use evaluate::SymbolicModel;
 pub use method::Method;
 
 use derivation::{Derivation, Model};
+use emit::{Function, Shape};
 
 /// A robot's derived functions, ready to emit, count or evaluate.
 #[derive(Debug, Clone)]
 pub struct Generated {
-    /// The number of joints.
-    pub dof: usize,
+    dof: usize,
     /// The trait methods, in the order the trait declares them ([`Method::ALL`]).
-    pub functions: Vec<Function>,
+    functions: Vec<Function>,
 }
 
 impl Generated {
-    /// Derives every method of `spec`, which must be valid ([`RobotSpec::validate`]; the
-    /// derive, the CLI and [`SymbolicModel::new`] check it first).
-    ///
-    /// # Panics
-    /// On a spec with non-finite numbers, which validation rejects.
-    pub fn new(spec: &RobotSpec) -> Self {
+    /// Derives every method of `spec`.
+    pub fn new(spec: &ValidSpec) -> Self {
         let mut model = Model::new(spec);
         let n = model.dof;
         let first: Vec<Option<Derivation>> =
@@ -81,6 +78,11 @@ impl Generated {
         Generated { dof: n, functions }
     }
 
+    /// The number of joints.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
     /// The operation count of every method, in trait order.
     pub fn op_counts(&self) -> Vec<(Method, OpCount)> {
         self.functions
@@ -101,7 +103,7 @@ impl Generated {
     }
 
     /// The function of `method`.
-    pub fn function(&self, method: Method) -> &Function {
+    pub(crate) fn function(&self, method: Method) -> &Function {
         self.functions
             .iter()
             .find(|f| f.method == method)
@@ -197,8 +199,8 @@ fn spec_literal(spec: &RobotSpec) -> TokenStream {
     }
 }
 
-/// The `impl dh_model::Robot<N> for <ty>` block for a valid `spec`.
-pub fn expand(spec: &RobotSpec, ty: &str) -> TokenStream {
+/// The `impl dh_model::Robot<N> for <ty>` block.
+pub fn expand(spec: &ValidSpec, ty: &str) -> TokenStream {
     let ident = format_ident!("{}", ty);
     expand_for(spec, &quote!(), &quote!(#ident), &quote!())
 }
@@ -207,7 +209,7 @@ pub fn expand(spec: &RobotSpec, ty: &str) -> TokenStream {
 /// passes the struct's own). The methods' scalar parameter is named `Real`, not `T`, so that a
 /// struct generic over `T` does not collide with it.
 pub fn expand_for(
-    spec: &RobotSpec,
+    spec: &ValidSpec,
     impl_generics: &TokenStream,
     ty: &TokenStream,
     where_clause: &TokenStream,
@@ -293,7 +295,7 @@ fn method_tokens(f: &Function, dof: usize, real: &TokenStream) -> TokenStream {
 }
 
 /// [`expand`], formatted by prettyplease: what a reviewer reads.
-pub fn expand_pretty(spec: &RobotSpec, ty: &str) -> String {
+pub fn expand_pretty(spec: &ValidSpec, ty: &str) -> String {
     let tokens = expand(spec, ty);
     let file: syn::File = syn::parse2(tokens).expect("the generator emits valid Rust");
     prettyplease::unparse(&file)

@@ -25,8 +25,6 @@ pub trait VectorAlgebra {
     fn cross(&mut self, a: V3, b: V3) -> V3;
     /// `m a`.
     fn mv(&mut self, m: &M3, a: V3) -> V3;
-    /// `mᵀ a`.
-    fn mtv(&mut self, m: &M3, a: V3) -> V3;
     /// `a b`.
     fn mm(&mut self, a: &M3, b: &M3) -> M3;
 }
@@ -60,12 +58,6 @@ impl VectorAlgebra for Graph {
     }
     fn mv(&mut self, m: &M3, a: V3) -> V3 {
         [0, 1, 2].map(|i| self.dot(m[i], a))
-    }
-    fn mtv(&mut self, m: &M3, a: V3) -> V3 {
-        [0, 1, 2].map(|i| {
-            let col = [m[0][i], m[1][i], m[2][i]];
-            self.dot(col, a)
-        })
     }
     fn mm(&mut self, a: &M3, b: &M3) -> M3 {
         [0, 1, 2].map(|i| {

@@ -128,7 +128,10 @@ fn a_joint_that_moves_nothing_has_no_forward_dynamics() {
         close("M", &m, &num.mass_matrix(&q), 1.0).unwrap();
         assert_eq!(m[(1, 1)], 0.0);
     }
-    assert!(dh_codegen::expand_pretty(&spec, "Limp").contains("Always `None`"));
+    assert!(
+        dh_codegen::expand_pretty(&spec.clone().validated().unwrap(), "Limp")
+            .contains("Always `None`")
+    );
 }
 
 #[test]

@@ -1,16 +1,13 @@
 //! Symbolic differentiation on the graph, memoised, so that the derivatives of shared
 //! subexpressions stay shared.
 
-use super::{Graph, Id, Node, Var, VarKind};
+use super::{Graph, Id, Node, Var};
 
-/// A direction of differentiation: `∂/∂var`, or the time derivative along the joint motion
-/// (`dq/dt = qd`, `dqd/dt = qdd`).
+/// A direction of differentiation: `∂/∂var`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Direction {
     /// The partial derivative in one variable.
     Partial(Var),
-    /// `d/dt` with `dq_i/dt = qd_i` and `dqd_i/dt = qdd_i`.
-    Time,
 }
 
 impl Graph {
@@ -24,12 +21,6 @@ impl Graph {
             Node::Var(v) => match dir {
                 Direction::Partial(w) if w == v => self.constant(1.0),
                 Direction::Partial(_) => self.constant(0.0),
-                Direction::Time => match v.kind {
-                    VarKind::Q => self.var(VarKind::Qd, v.index),
-                    VarKind::Qd => self.var(VarKind::Qdd, v.index),
-                    // Accelerations and torques are held constant.
-                    VarKind::Qdd | VarKind::Tau => self.constant(0.0),
-                },
             },
             Node::Sin(a) => {
                 let da = self.derivative(a, dir);

@@ -17,7 +17,7 @@ mod derivative;
 #[cfg(test)]
 mod tests;
 
-pub use algebra::{RIGHT_ANGLE_SNAP, exact_cos, exact_sin};
+pub use algebra::{exact_cos, exact_sin};
 pub use derivative::Direction;
 
 /// A node's index in its graph.
@@ -105,16 +105,6 @@ impl Graph {
     /// An empty graph.
     pub fn new() -> Self {
         Self::default()
-    }
-
-    /// The number of nodes.
-    pub fn len(&self) -> usize {
-        self.nodes.len()
-    }
-
-    /// Whether there are no nodes.
-    pub fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
     }
 
     /// The node behind an id.
