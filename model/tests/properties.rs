@@ -4,17 +4,10 @@
 
 use dh_model::NumericModel;
 use dh_model::arbitrary::robot_and_state;
-use dh_model::nalgebra::{DMatrix, DVector};
+use dh_model::nalgebra::DVector;
 use dh_model::numeric::lagrangian::five_point;
+use dh_model::numeric::max_abs;
 use proptest::prelude::*;
-
-fn max_abs(m: &DMatrix<f64>) -> f64 {
-    m.iter().fold(0.0_f64, |a, b| a.max(b.abs()))
-}
-
-fn vmax(v: &DVector<f64>) -> f64 {
-    v.iter().fold(0.0_f64, |a, b| a.max(b.abs()))
-}
 
 fn shifted(x: &[f64], dir: &[f64], h: f64) -> Vec<f64> {
     x.iter().zip(dir).map(|(a, b)| a + h * b).collect()
@@ -50,8 +43,8 @@ proptest! {
         prop_assert!(max_abs(&(&s + s.transpose())) <= 1e-7 * scale, "Ṁ - 2C not skew: {s}");
         let qdv = DVector::from_column_slice(&qd);
         let h_rnea = model.velocity_torques(&q, &qd);
-        let torque_scale = vmax(&h_rnea).max(max_abs(&model.mass_matrix(&q)) * speed * speed);
-        prop_assert!(vmax(&(&c * &qdv - &h_rnea)) <= 1e-11 * torque_scale);
+        let torque_scale = max_abs(&h_rnea).max(max_abs(&model.mass_matrix(&q)) * speed * speed);
+        prop_assert!(max_abs(&(&c * &qdv - &h_rnea)) <= 1e-11 * torque_scale);
     }
 
     #[test]
@@ -63,15 +56,15 @@ proptest! {
         let (qdv, qddv) = (DVector::from_column_slice(&qd), DVector::from_column_slice(&qdd));
         let (m, c, g) = (model.mass_matrix(&q), model.coriolis_matrix(&q, &qd), model.gravity_torques(&q));
         // Rounding follows the terms' sizes, not their sum: inertia and gravity can cancel.
-        let scale = vmax(&tau)
-            .max(max_abs(&m) * vmax(&qddv))
-            .max(max_abs(&c) * vmax(&qdv))
-            .max(vmax(&g))
+        let scale = max_abs(&tau)
+            .max(max_abs(&m) * max_abs(&qddv))
+            .max(max_abs(&c) * max_abs(&qdv))
+            .max(max_abs(&g))
             .max(1e-6);
         let assembled = m * qddv + c * qdv + g;
-        prop_assert!(vmax(&(&tau - assembled)) <= 1e-11 * scale);
+        prop_assert!(max_abs(&(&tau - assembled)) <= 1e-11 * scale);
         let lagrange = model.lagrangian_inverse_dynamics(&q, &qd, &qdd);
-        prop_assert!(vmax(&(&tau - &lagrange)) <= 1e-6 * scale, "RNEA {tau} vs Lagrangian {lagrange}");
+        prop_assert!(max_abs(&(&tau - &lagrange)) <= 1e-6 * scale, "RNEA {tau} vs Lagrangian {lagrange}");
     }
 
     #[test]
@@ -85,7 +78,7 @@ proptest! {
         // The solve loses about cond(M) digits.
         let eig = m.clone().symmetric_eigenvalues();
         let cond = eig.max() / eig.min();
-        let err = vmax(&(back - DVector::from_column_slice(&qdd)));
+        let err = max_abs(&(&back - DVector::from_column_slice(&qdd)));
         prop_assert!(err <= 1e-13 * cond * 3.0, "error {err:e} with cond(M) = {cond:e}");
     }
 
@@ -105,7 +98,7 @@ proptest! {
             let mut e = vec![0.0; q.len()];
             e[i] = 1.0;
             let du = five_point(|s| model.potential_energy(&shifted(&q, &e, s)), h);
-            prop_assert!((du - g[i]).abs() <= 1e-8 * vmax(&g).max(1e-6), "dU/dq{i} = {du} vs G = {g}");
+            prop_assert!((du - g[i]).abs() <= 1e-8 * max_abs(&g).max(1e-6), "dU/dq{i} = {du} vs G = {g}");
         }
     }
 
@@ -129,9 +122,9 @@ proptest! {
         let w = dh_model::nalgebra::Vector3::new(w_hat[(2, 1)], w_hat[(0, 2)], w_hat[(1, 0)]);
         // Truncation is ~h² of the twist; rounding in the difference is ~ε |T| / h ≈ 2e-11 |T|,
         // which decides when the robot barely moves.
-        let rounding = 1e-9 * t0.amax().max(1.0);
-        let tol = 1e-8 * vmax(&twist) + rounding;
-        prop_assert!((v - twist.fixed_rows::<3>(0)).amax() <= tol, "linear rows");
-        prop_assert!((w - twist.fixed_rows::<3>(3)).amax() <= tol, "angular rows");
+        let rounding = 1e-9 * max_abs(&t0).max(1.0);
+        let tol = 1e-8 * max_abs(&twist) + rounding;
+        prop_assert!(max_abs(&(v - twist.fixed_rows::<3>(0))) <= tol, "linear rows");
+        prop_assert!(max_abs(&(w - twist.fixed_rows::<3>(3))) <= tol, "angular rows");
     }
 }

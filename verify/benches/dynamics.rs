@@ -5,22 +5,21 @@
 //! run on one machine (docs/performance.md). `DH_DISPATCH=0` times each generated function's
 //! instance for the build's own target, without the run-time dispatch.
 
-mod common;
-
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dh_generated::{Panda, Puma560, Stanford, TwoLink};
 use dh_model::nalgebra::SVector;
 use dh_model::{NumericModel, Robot};
+use dh_verify::states::States;
 
 const STATES: usize = 256;
 
 /// The states timed, the same in every run.
 fn states<const N: usize>() -> Vec<[SVector<f64, N>; 3]> {
-    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut x = States(0x9E37_79B9_7F4A_7C15);
     (0..STATES)
-        .map(|_| [(); 3].map(|_| SVector::<f64, N>::from_fn(|_, _| common::uniform(&mut x))))
+        .map(|_| [(); 3].map(|_| SVector::<f64, N>::from_fn(|_, _| x.uniform() * 4.0 - 2.0)))
         .collect()
 }
 

@@ -3,18 +3,17 @@
 //!
 //! `cargo bench -p dh-verify --bench trig`.
 
-mod common;
-
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use dh_verify::states::States;
 
 const STATES: usize = 256;
 
 fn angles<const K: usize>() -> Vec<[f64; K]> {
-    let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+    let mut x = States(0x2545_F491_4F6C_DD1D);
     (0..STATES)
-        .map(|_| core::array::from_fn(|_| common::uniform(&mut x)))
+        .map(|_| core::array::from_fn(|_| x.uniform() * 4.0 - 2.0))
         .collect()
 }
 

@@ -10,4 +10,5 @@ pub mod paper;
 pub mod properties;
 pub mod reproduce;
 pub mod review;
+pub mod states;
 pub mod trajectory;

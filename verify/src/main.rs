@@ -7,8 +7,9 @@ use std::time::{Duration, Instant};
 use clap::{Parser, Subcommand};
 use dh_codegen::SymbolicModel;
 use dh_generated::{Panda, Paper2R, Paper2RPointMass, Planar3R, Puma560, Stanford, TwoLink};
-use dh_model::{JointKind, NumericModel, Robot, RobotSpec, ValidSpec};
+use dh_model::{NumericModel, Robot, RobotSpec, ValidSpec};
 use dh_verify::properties::{Compiled, Dynamics, Report, check_state};
+use dh_verify::states::States;
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// Check robot kinematics and dynamics generated from Denavit-Hartenberg tables, against an
@@ -75,31 +76,6 @@ fn load(path: &Path) -> Result<ValidSpec, ExitCode> {
         eprintln!("{e}");
         ExitCode::from(2)
     })
-}
-
-/// A deterministic generator of states (xorshift), so a failure can be rerun.
-struct States(u64);
-
-impl States {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn state(&mut self, spec: &RobotSpec) -> [Vec<f64>; 3] {
-        let mut q = Vec::new();
-        for link in &spec.links {
-            q.push(match link.joint {
-                JointKind::Revolute => (self.next() * 2.0 - 1.0) * std::f64::consts::PI,
-                JointKind::Prismatic => self.next() - 0.5,
-            });
-        }
-        let n = spec.dof();
-        let qd = (0..n).map(|_| self.next() * 4.0 - 2.0).collect();
-        let qdd = (0..n).map(|_| self.next() * 6.0 - 3.0).collect();
-        [q, qd, qdd]
-    }
 }
 
 fn progress(len: usize, label: &str) -> ProgressBar {

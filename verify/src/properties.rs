@@ -5,6 +5,7 @@
 use dh_codegen::SymbolicModel;
 use dh_model::nalgebra::{DMatrix, DVector, Matrix4, SVector};
 use dh_model::numeric::lagrangian::five_point;
+use dh_model::numeric::max_abs;
 use dh_model::{NumericModel, Robot};
 
 /// A robot's generated functions over `f64` slices: the IR evaluator of any spec, or the
@@ -134,10 +135,6 @@ impl<R: Robot<N>, const N: usize> Dynamics for Compiled<R, N> {
     }
 }
 
-fn max_abs(m: &DMatrix<f64>) -> f64 {
-    m.iter().fold(0.0_f64, |a, b| a.max(b.abs()))
-}
-
 fn col(v: &DVector<f64>) -> DMatrix<f64> {
     DMatrix::from_column_slice(v.len(), 1, v.as_slice())
 }
@@ -232,11 +229,12 @@ pub fn check_state(
         let v = dt.fixed_view::<3, 1>(0, 3).into_owned();
         let w_hat = dt.fixed_view::<3, 3>(0, 0) * fk.fixed_view::<3, 3>(0, 0).transpose();
         let twist = &j * DVector::from_column_slice(qd);
-        let scale = twist.amax().max(length * 1e-3);
-        let lin = (v - twist.fixed_rows::<3>(0)).amax();
-        let ang = (dh_model::nalgebra::Vector3::new(w_hat[(2, 1)], w_hat[(0, 2)], w_hat[(1, 0)])
-            - twist.fixed_rows::<3>(3))
-        .amax();
+        let scale = max_abs(&twist).max(length * 1e-3);
+        let lin = max_abs(&(v - twist.fixed_rows::<3>(0)));
+        let ang = max_abs(
+            &(dh_model::nalgebra::Vector3::new(w_hat[(2, 1)], w_hat[(0, 2)], w_hat[(1, 0)])
+                - twist.fixed_rows::<3>(3)),
+        );
         r.expect(
             "Jacobian linear rows are the derivative of FK",
             lin,
@@ -291,7 +289,7 @@ pub fn check_state(
     let qdv = DVector::from_column_slice(qd);
     let qddv = DVector::from_column_slice(qdd);
     let speed = qd.iter().fold(1.0_f64, |a, b| a.max(b.abs()));
-    let torque_scale = ms * (speed * speed + qddv.amax()) + numeric.gravity_torques(q).amax();
+    let torque_scale = ms * (speed * speed + max_abs(&qddv)) + max_abs(&numeric.gravity_torques(q));
     r.close(
         "C qd equals the Newton-Euler velocity torques",
         &col(&(&c * &qdv)),
@@ -394,8 +392,8 @@ pub fn check_state(
             let cond = (eig.max() / eig.min()).abs();
             r.expect(
                 "forward dynamics inverts inverse dynamics",
-                (back - &qddv).amax(),
-                1e-12 * cond * qddv.amax().max(1.0),
+                max_abs(&(&back - &qddv)),
+                1e-12 * cond * max_abs(&qddv).max(1.0),
             );
         }
         None => {

@@ -10,11 +10,15 @@ fn review_pages_are_fresh() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let update = std::env::var_os("DH_UPDATE_DOCS").is_some();
     std::fs::create_dir_all(root.join("docs/review")).unwrap();
+    let reference: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(root.join("model/tests/data/rtb_reference.json")).unwrap(),
+    )
+    .unwrap();
     let mut stale = Vec::new();
     for (stem, ty) in BUNDLED {
         let spec =
             ValidSpec::from_toml_file(root.join(format!("generated/robots/{stem}.toml"))).unwrap();
-        let text = page(stem, ty, &spec);
+        let text = page(stem, ty, &spec, reference.get(ty));
         let path = root.join(format!("docs/review/{stem}.md"));
         if std::fs::read_to_string(&path).unwrap_or_default() != text {
             if update {

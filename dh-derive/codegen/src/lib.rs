@@ -35,6 +35,7 @@ use dh_model::{Convention, JointKind, RobotSpec, ValidSpec};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
+pub use derivation::{INERTIAL_NAMES, InertialParameters};
 pub use emit::OpCount;
 pub use evaluate::SymbolicModel;
 pub use method::Method;
@@ -100,6 +101,12 @@ impl Generated {
         let text = prettyplease::unparse(&file);
         let body: Vec<&str> = text.lines().skip(1).take_while(|l| *l != "}").collect();
         body.join("\n") + "\n"
+    }
+
+    /// The constants `method`'s body binds, `k0`, `k1`, … in order: positive numbers, which
+    /// the body writes negated where a term needs.
+    pub fn constants(&self, method: Method) -> Vec<f64> {
+        emit::emit_body_and_constants(self.function(method), self.dof).1
     }
 
     /// The function of `method`.

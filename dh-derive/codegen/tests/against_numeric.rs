@@ -3,12 +3,9 @@
 use dh_codegen::SymbolicModel;
 use dh_model::arbitrary::robot_and_state;
 use dh_model::nalgebra::{DMatrix, DVector};
+use dh_model::numeric::max_abs;
 use dh_model::{NumericModel, RobotSpec};
 use proptest::prelude::*;
-
-fn max_abs(m: &DMatrix<f64>) -> f64 {
-    m.iter().fold(0.0_f64, |a, b| a.max(b.abs()))
-}
 
 fn close(what: &str, got: &DMatrix<f64>, want: &DMatrix<f64>, floor: f64) -> Result<(), String> {
     let tol = 1e-9 * max_abs(want).max(floor);
@@ -76,8 +73,8 @@ pub fn compare(spec: &RobotSpec, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(
         .forward_dynamics(q, qd, tau.as_slice())
         .ok_or("forward dynamics found M singular")?;
     let want = DVector::from_column_slice(qdd);
-    let err = (qdd_back - &want).amax();
-    if err > 1e-6 * want.amax().max(1.0) {
+    let err = max_abs(&(&qdd_back - &want));
+    if err > 1e-6 * max_abs(&want).max(1.0) {
         return Err(format!("forward dynamics: error {err:e}"));
     }
     let (t, u) = (sym.kinetic_energy(q, qd), sym.potential_energy(q));

@@ -196,3 +196,26 @@ impl NumericModel {
         energy::potential_energy(&self.spec, q)
     }
 }
+
+/// The largest magnitude among the entries of `m`, or NaN if any entry is NaN: what a test
+/// compares with its tolerance, so that a NaN fails the comparison. (nalgebra's `amax`, like
+/// `f64::max`, passes over a NaN, so a NaN result would compare as a small error.)
+///
+/// ```
+/// use dh_model::nalgebra::DMatrix;
+/// let m = DMatrix::from_row_slice(1, 3, &[1.0, -3.0, 2.0]);
+/// assert_eq!(dh_model::numeric::max_abs(&m), 3.0);
+/// let bad = DMatrix::from_row_slice(1, 2, &[1.0, f64::NAN]);
+/// assert!(!(dh_model::numeric::max_abs(&bad) <= 1e9));
+/// ```
+pub fn max_abs<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, R, C>>(
+    m: &nalgebra::Matrix<f64, R, C, S>,
+) -> f64 {
+    m.iter().fold(0.0, |a: f64, &b| {
+        if a.is_nan() || b.is_nan() {
+            f64::NAN
+        } else {
+            a.max(b.abs())
+        }
+    })
+}

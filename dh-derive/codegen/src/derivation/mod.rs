@@ -32,6 +32,7 @@ use dh_model::{JointKind, RobotSpec};
 
 use crate::graph::{Graph, Id, VarKind};
 use chain::{Chain, Poses};
+pub use parameters::{INERTIAL_NAMES, InertialParameters};
 
 /// What one derivation of a method gives: the nodes it returns, in the order of the method's
 /// shape, and the nodes that must be positive for the result to exist.

@@ -125,3 +125,117 @@ pub(super) fn regroup(joints: &[Joint]) -> Vec<Joint> {
     }
     js
 }
+
+/// The names of one joint frame's ten inertial parameters, in the order SYMORO and Khalil's
+/// book list them: the inertia about the frame's origin, the first moment `m c`, the mass.
+pub const INERTIAL_NAMES: [&str; 10] = ["XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"];
+
+/// One joint's ten inertial parameters in the order of [`INERTIAL_NAMES`].
+fn inertial(joint: &Joint) -> [f64; 10] {
+    let (i, h) = (&joint.inertia_origin, &joint.first_moment);
+    [
+        i[(0, 0)],
+        i[(0, 1)],
+        i[(0, 2)],
+        i[(1, 1)],
+        i[(1, 2)],
+        i[(2, 2)],
+        h[0],
+        h[1],
+        h[2],
+        joint.mass,
+    ]
+}
+
+/// `joint` with the ten inertial parameters `p` (in the order of [`INERTIAL_NAMES`]).
+fn with_inertial(joint: &Joint, p: [f64; 10]) -> Joint {
+    Joint {
+        inertia_origin: Matrix3::new(p[0], p[1], p[2], p[1], p[3], p[4], p[2], p[4], p[5]),
+        first_moment: Vector3::new(p[6], p[7], p[8]),
+        mass: p[9],
+        ..joint.clone()
+    }
+}
+
+/// The inertial parameters of every joint frame (joint `i`'s frame `J_i`, about its origin),
+/// as the spec gives them and as the dynamics use them after regrouping, with each regrouped
+/// parameter's expression in the given ones.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InertialParameters {
+    /// Per joint, the ten parameters in the order of [`INERTIAL_NAMES`].
+    pub original: Vec<[f64; 10]>,
+    /// Per joint, the ten regrouped parameters.
+    pub regrouped: Vec<[f64; 10]>,
+    /// Per joint and parameter, the regrouped parameter as `Σ coefficient · original[joint][k]`:
+    /// `(joint, k, coefficient)`, zero coefficients left out.
+    pub regrouping: Vec<[Vec<(usize, usize, f64)>; 10]>,
+}
+
+impl InertialParameters {
+    /// The parameters of a validated robot.
+    pub fn new(spec: &dh_model::ValidSpec) -> Self {
+        let joints = joints(spec);
+        let original: Vec<[f64; 10]> = joints.iter().map(inertial).collect();
+        let regrouped = regroup(&joints).iter().map(inertial).collect();
+        // Regrouping is linear in the inertial parameters (its coefficients are the DH
+        // constants), so its coefficients are its results for unit parameters.
+        let zero: Vec<Joint> = joints.iter().map(|j| with_inertial(j, [0.0; 10])).collect();
+        let mut regrouping: Vec<[Vec<(usize, usize, f64)>; 10]> =
+            (0..joints.len()).map(|_| Default::default()).collect();
+        for j in 0..joints.len() {
+            for k in 0..10 {
+                let mut unit = zero.clone();
+                let mut p = [0.0; 10];
+                p[k] = 1.0;
+                unit[j] = with_inertial(&zero[j], p);
+                for (row, joint) in regroup(&unit).iter().enumerate() {
+                    for (q, c) in inertial(joint).into_iter().enumerate() {
+                        if c != 0.0 {
+                            regrouping[row][q].push((j, k, c));
+                        }
+                    }
+                }
+            }
+        }
+        InertialParameters {
+            original,
+            regrouped,
+            regrouping,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Each regrouped parameter is its expression in the given ones (the coefficients are
+        /// read off unit parameters, so this checks that regrouping is linear), and Khalil's
+        /// rules hold: a revolute joint keeps `XX - YY` and loses `YY`, `MZ` and `M`.
+        #[test]
+        fn regrouped_parameters_are_their_expressions(spec in dh_model::arbitrary::robot_spec(1..=7)) {
+            let spec = spec.validated().unwrap();
+            let p = InertialParameters::new(&spec);
+            for (j, link) in spec.links.iter().enumerate() {
+                for k in 0..10 {
+                    let sum: f64 = p.regrouping[j][k].iter().map(|&(i, q, c)| c * p.original[i][q]).sum();
+                    let scale = p.original.iter().flatten().fold(1e-9_f64, |a, b| a.max(b.abs()));
+                    prop_assert!((sum - p.regrouped[j][k]).abs() <= 1e-12 * scale * 100.0,
+                        "joint {j} parameter {k}: {sum} vs {}", p.regrouped[j][k]);
+                }
+                if link.joint == JointKind::Revolute {
+                    // YY, MZ and M (indices 3, 8, 9) are carried away entirely.
+                    for k in [3, 8, 9] {
+                        prop_assert!(p.regrouping[j][k].iter().all(|&(i, _, _)| i > j));
+                    }
+                    prop_assert!(p.regrouping[j][0].contains(&(j, 0, 1.0)));
+                    prop_assert!(p.regrouping[j][0].contains(&(j, 3, -1.0)));
+                }
+            }
+        }
+    }
+}

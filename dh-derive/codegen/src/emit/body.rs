@@ -15,6 +15,11 @@ use crate::tuning;
 
 /// The body of one trait method: bindings, guards and the return value.
 pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
+    emit_body_and_constants(function, dof).0
+}
+
+/// [`emit_body`], and the constants it binds, `k0`, `k1`, … in order.
+pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream, Vec<f64>) {
     let graph = &function.graph;
     let roots = roots(function);
     let nodes = graph.reachable(&roots);
@@ -87,14 +92,15 @@ pub fn emit_body(function: &Function, dof: usize) -> TokenStream {
             use ::dh_model::__private::Value;
         )
     };
-    quote! {
+    let body = quote! {
         #value_use
         #(#unread)*
         #(#reads)*
         #(#constants)*
         #(#statements)*
         #ret
-    }
+    };
+    (body, em.constants.iter().map(|(v, _)| v.get()).collect())
 }
 
 /// How often each node is used, counting the return value and the guards; and how often as a

@@ -18,7 +18,7 @@ mod schedule;
 #[cfg(test)]
 mod tests;
 
-pub use body::emit_body;
+pub use body::{emit_body, emit_body_and_constants};
 pub use count::{OpCount, batches_trig, count, describe};
 pub use naming::{literal, matrix_names, parameter, vector_names};
 

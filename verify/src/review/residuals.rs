@@ -1,0 +1,203 @@
+//! How far each generated function is from the reference data (the Robotics Toolbox's values,
+//! cross-checked with Pinocchio) and from the numeric model, evaluated from the emitted graph
+//! (the IR evaluator, in `f64`) at the reference states and at deterministic random states.
+
+use dh_codegen::{Method, SymbolicModel};
+use dh_model::nalgebra::{DMatrix, DVector, Matrix4};
+use dh_model::numeric::max_abs;
+use dh_model::{NumericModel, ValidSpec};
+use serde_json::Value;
+
+use crate::states::States;
+
+/// The number of random states each function is compared at.
+pub const STATES: usize = 64;
+
+/// The largest error relative to the reference's scale (at least 1e-3, as the reference
+/// tests take it), over some states.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Residual {
+    /// The largest `max |got - want| / max(max |want|, 1e-3)`.
+    pub relative: f64,
+}
+
+impl Residual {
+    fn add(&mut self, got: &DMatrix<f64>, want: &DMatrix<f64>) {
+        let scale = max_abs(want).max(1e-3);
+        let err = if got.shape() == want.shape() {
+            max_abs(&(got - want)) / scale
+        } else {
+            f64::INFINITY
+        };
+        // A NaN is the worst residual there is.
+        self.relative = if err.is_nan() || self.relative.is_nan() {
+            f64::NAN
+        } else {
+            self.relative.max(err)
+        };
+    }
+
+    /// The residual as the page prints it: below the next power of ten, so that the page
+    /// reads the same whatever the last bit of the platform's sine.
+    pub fn bound(&self) -> String {
+        match self.relative {
+            r if r.is_nan() => "NaN".into(),
+            0.0 => "0 (exact)".into(),
+            r => format!("< 1e{}", r.log10().floor() as i32 + 1),
+        }
+    }
+}
+
+fn dynamic(m: &Matrix4<f64>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(4, 4, m.as_slice())
+}
+
+fn column(v: &DVector<f64>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(v.len(), 1, v.as_slice())
+}
+
+fn scalar(v: f64) -> DMatrix<f64> {
+    DMatrix::from_element(1, 1, v)
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .map(|a| a.iter().filter_map(Value::as_f64).collect())
+        .unwrap_or_default()
+}
+
+fn matrix(v: &Value) -> DMatrix<f64> {
+    let rows: Vec<Vec<f64>> = v
+        .as_array()
+        .map(|a| a.iter().map(numbers).collect())
+        .unwrap_or_default();
+    let cols = rows.first().map_or(0, Vec::len);
+    DMatrix::from_fn(rows.len(), cols, |i, j| rows[i][j])
+}
+
+/// Each method's residual against a robot's reference states (`robot` is its entry of
+/// `rtb_reference.json`): the functions the reference has values for.
+pub fn against_reference(model: &SymbolicModel, robot: &Value) -> Vec<(Method, Residual)> {
+    let mut out: Vec<(Method, Residual)> = [
+        Method::ForwardKinematics,
+        Method::Jacobian,
+        Method::MassMatrix,
+        Method::CoriolisMatrix,
+        Method::GravityTorques,
+        Method::InverseDynamics,
+        Method::ForwardDynamics,
+    ]
+    .into_iter()
+    .map(|m| (m, Residual::default()))
+    .collect();
+    for state in robot["states"].as_array().into_iter().flatten() {
+        let (q, qd, qdd) = (
+            numbers(&state["q"]),
+            numbers(&state["qd"]),
+            numbers(&state["qdd"]),
+        );
+        let tau = numbers(&state["tau"]);
+        for (method, residual) in &mut out {
+            let (got, want) = match method {
+                Method::ForwardKinematics => {
+                    (dynamic(&model.forward_kinematics(&q)), matrix(&state["T"]))
+                }
+                Method::Jacobian => (model.jacobian(&q), matrix(&state["J0"])),
+                Method::MassMatrix => (model.mass_matrix(&q), matrix(&state["M"])),
+                Method::CoriolisMatrix => (model.coriolis_matrix(&q, &qd), matrix(&state["C"])),
+                Method::GravityTorques => (
+                    column(&model.gravity_torques(&q)),
+                    column(&DVector::from_vec(numbers(&state["G"]))),
+                ),
+                Method::InverseDynamics => (
+                    column(&model.inverse_dynamics(&q, &qd, &qdd)),
+                    column(&DVector::from_vec(tau.clone())),
+                ),
+                _ => (
+                    model
+                        .forward_dynamics(&q, &qd, &tau)
+                        .map_or_else(|| scalar(f64::NAN), |v| column(&v)),
+                    column(&DVector::from_vec(qdd.clone())),
+                ),
+            };
+            residual.add(&got, &want);
+        }
+    }
+    out
+}
+
+/// Every method's residual against the numeric model at [`STATES`] deterministic states.
+pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, Residual)> {
+    let numeric = NumericModel::new(spec).expect("a valid spec");
+    let mut states = States(0x6A09_E667_F3BC_C909);
+    let mut out: Vec<(Method, Residual)> = Method::ALL
+        .iter()
+        .map(|&m| (m, Residual::default()))
+        .collect();
+    for _ in 0..STATES {
+        let [q, qd, qdd] = states.state(spec);
+        let tau: Vec<f64> = numeric
+            .inverse_dynamics(&q, &qd, &qdd)
+            .iter()
+            .copied()
+            .collect();
+        for (method, residual) in &mut out {
+            let (got, want) = match method {
+                Method::ForwardKinematics => (
+                    dynamic(&model.forward_kinematics(&q)),
+                    dynamic(&numeric.forward_kinematics(&q)),
+                ),
+                Method::LinkFrames => {
+                    let stack = |frames: Vec<Matrix4<f64>>| {
+                        let mut m = DMatrix::zeros(4 * frames.len(), 4);
+                        for (i, f) in frames.iter().enumerate() {
+                            m.view_mut((4 * i, 0), (4, 4)).copy_from(f);
+                        }
+                        m
+                    };
+                    (stack(model.link_frames(&q)), stack(numeric.link_frames(&q)))
+                }
+                Method::Jacobian => (model.jacobian(&q), numeric.jacobian(&q)),
+                Method::ForwardKinematicsAndJacobian => {
+                    let (pose, jacobian) = model.forward_kinematics_and_jacobian(&q);
+                    residual.add(&dynamic(&pose), &dynamic(&numeric.forward_kinematics(&q)));
+                    (jacobian, numeric.jacobian(&q))
+                }
+                Method::MassMatrix => (model.mass_matrix(&q), numeric.mass_matrix(&q)),
+                Method::CoriolisMatrix => (
+                    model.coriolis_matrix(&q, &qd),
+                    numeric.coriolis_matrix(&q, &qd),
+                ),
+                Method::GravityTorques => (
+                    column(&model.gravity_torques(&q)),
+                    column(&numeric.gravity_torques(&q)),
+                ),
+                Method::InverseDynamics => (
+                    column(&model.inverse_dynamics(&q, &qd, &qdd)),
+                    column(&numeric.inverse_dynamics(&q, &qd, &qdd)),
+                ),
+                Method::ForwardDynamics => {
+                    match (
+                        model.forward_dynamics(&q, &qd, &tau),
+                        numeric.forward_dynamics(&q, &qd, &tau),
+                    ) {
+                        (Some(a), Ok(b)) => (column(&a), column(&b)),
+                        // Both say M is singular here: they agree.
+                        (None, Err(_)) => (scalar(0.0), scalar(0.0)),
+                        _ => (scalar(f64::NAN), scalar(0.0)),
+                    }
+                }
+                Method::KineticEnergy => (
+                    scalar(model.kinetic_energy(&q, &qd)),
+                    scalar(numeric.kinetic_energy(&q, &qd)),
+                ),
+                Method::PotentialEnergy => (
+                    scalar(model.potential_energy(&q)),
+                    scalar(numeric.potential_energy(&q)),
+                ),
+            };
+            residual.add(&got, &want);
+        }
+    }
+    out
+}
