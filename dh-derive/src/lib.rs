@@ -152,8 +152,7 @@ fn from_file(entries: &[RawEntry<Span>], at: usize) -> syn::Result<(ValidSpec, O
         Err(SpecError::Io { source, .. }) => Err(syn::Error::new(
             span,
             format!(
-                "cannot read spec file `{}` ({source}); accepted: a TOML file path relative to the crate's Cargo.toml ({dir})",
-                relative
+                "cannot read spec file `{relative}` ({source}); accepted: a TOML file path relative to the folder of the crate's Cargo.toml"
             ),
         )),
         Err(e) => {

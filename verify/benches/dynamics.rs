@@ -35,8 +35,8 @@ fn bench_robot<const N: usize, R: Robot<N>>(c: &mut Criterion, robot: R) {
     };
     // The generated functions return their matrices by value; `black_box(&result)` keeps each
     // result alive in place, as a caller using it would. `black_box(result)` would add a
-    // copy of the whole matrix (a memmove call for the 6×6 and larger: 30 ns for the Puma's M
-    // here) that no caller pays.
+    // copy of the whole matrix (a memmove call for the 6×6 and larger; docs/performance.md,
+    // "How to reproduce") that no caller pays.
     group.bench_function("generated/inverse_dynamics", |b| {
         b.iter(|| {
             let [q, qd, qdd] = pick();

@@ -2,7 +2,7 @@ use dh_derive::DhRobot;
 
 
 #[derive(DhRobot)]
-#[dh(spec = "../../../../dh-derive/tests/ui/data/unknown_key.toml")]
+#[dh(spec = "data/unknown_key.toml")]
 struct Arm;
 
 fn main() {}

@@ -3,8 +3,8 @@
 //! Generated code is mostly sums of products, `k0 * x1 - c2 * x3 + …`. Where the target has a
 //! fused multiply–add instruction (x86-64 built with the `fma` feature, e.g. `-C target-cpu=native`
 //! on any recent processor, and every AArch64 processor), one instruction can do each product and
-//! its addition, with one rounding instead of two. The Panda's inverse dynamics, for one, needs
-//! 29% fewer floating-point instructions.
+//! its addition, with one rounding instead of two, and fewer instructions (measured in
+//! `docs/performance.md`, "Fused multiply–add").
 //!
 //! Rust never fuses `a * b + c` by itself, so generated code computes with two wrapper types:
 //! [`Value`], a rounded value, and [`Product`], a product `a * b` that keeps its factors.

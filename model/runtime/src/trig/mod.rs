@@ -73,7 +73,7 @@ pub(crate) fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
 /// without them (which [`dispatch`](crate::__private::dispatch) never does: only code that makes `Value<f64, true>`
 /// itself can), it runs the unfused kernel out of line. So the instance that `dispatch` runs
 /// carries one kernel inlined, not a second for a case it never meets: inlined, that second
-/// kernel made the Puma's gravity torques twice as slow.
+/// kernel made small functions much slower (`docs/performance.md`, "Run-time dispatch").
 #[inline(always)]
 pub(crate) fn sin_cos_with<T: RealField + Copy, const K: usize, const F: bool>(
     angles: [T; K],
