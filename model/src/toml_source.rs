@@ -11,18 +11,32 @@ use crate::error::{LineColumn, Located, SpecError};
 use crate::raw::{Raw, RawEntry, RawValue, parse_raw};
 use crate::spec::{RobotSpec, ValidSpec};
 
-/// 1-based line and column (in characters) of a byte offset.
-pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text[..text.floor_char_boundary(offset)];
-    let line = before.matches('\n').count() + 1;
-    let column = before
-        .rsplit('\n')
-        .next()
-        .map(|l| l.chars().count())
-        .unwrap_or(0)
-        + 1;
-    (line, column)
+/// Where each line of a text starts, to turn byte offsets into lines and columns without
+/// rescanning the text for each (a file with thousands of problems has thousands of offsets).
+struct LineIndex<'t> {
+    text: &'t str,
+    /// The byte offset of each line's first character.
+    starts: Vec<usize>,
+}
+
+impl<'t> LineIndex<'t> {
+    fn new(text: &'t str) -> Self {
+        let starts = std::iter::once(0)
+            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        LineIndex { text, starts }
+    }
+
+    /// 1-based line and column (in characters) of a byte offset.
+    fn line_column(&self, offset: usize) -> LineColumn {
+        let offset = self.text.floor_char_boundary(offset.min(self.text.len()));
+        let line = self.starts.partition_point(|&s| s <= offset);
+        let start = self.starts[line - 1];
+        LineColumn {
+            line,
+            column: self.text[start..offset].chars().count() + 1,
+        }
+    }
 }
 
 fn parse_float(text: &str) -> f64 {
@@ -36,24 +50,20 @@ fn parse_float(text: &str) -> f64 {
     }
 }
 
-fn parse_integer(text: &str, radix: u32) -> f64 {
-    let cleaned: String = text.chars().filter(|c| *c != '_').collect();
-    let digits = cleaned
-        .trim_start_matches(['+'])
-        .trim_start_matches("0x")
-        .trim_start_matches("0o")
-        .trim_start_matches("0b");
-    i64::from_str_radix(digits, radix)
-        .map(|v| v as f64)
-        .or_else(|_| cleaned.parse::<f64>())
-        .unwrap_or(f64::NAN)
+/// A TOML integer: the parser gives its digits without prefix, sign kept, underscores
+/// dropped, and its radix. Beyond 64 bits TOML says it is an error, so it is not a number here.
+fn parse_integer(integer: &toml::de::DeInteger<'_>) -> RawValue<Range<usize>> {
+    match i64::from_str_radix(integer.as_str(), integer.radix()) {
+        Ok(v) => RawValue::Number(v as f64),
+        Err(_) => RawValue::Other("an integer outside TOML's 64-bit range"),
+    }
 }
 
 fn convert_value(value: &Spanned<DeValue<'_>>) -> Raw<Range<usize>> {
     let span = value.span();
     let value = match value.get_ref() {
         DeValue::String(s) => RawValue::Str(s.to_string()),
-        DeValue::Integer(i) => RawValue::Number(parse_integer(i.as_str(), i.radix())),
+        DeValue::Integer(i) => parse_integer(i),
         DeValue::Float(f) => RawValue::Number(parse_float(f.as_str())),
         DeValue::Boolean(b) => RawValue::Bool(*b),
         DeValue::Datetime(_) => RawValue::Other("a date-time"),
@@ -77,8 +87,9 @@ fn convert_table(table: &DeTable<'_>) -> Vec<RawEntry<Range<usize>>> {
 /// Parses and validates a TOML description; `file` names it in errors.
 pub(crate) fn from_toml(text: &str, file: Option<&Path>) -> Result<ValidSpec, SpecError> {
     let file_buf = file.map(Path::to_path_buf);
+    let lines = LineIndex::new(text);
     let table = DeTable::parse(text).map_err(|e| {
-        let (line, column) = line_column(text, e.span().map(|s| s.start).unwrap_or(0));
+        let LineColumn { line, column } = lines.line_column(e.span().map(|s| s.start).unwrap_or(0));
         SpecError::Syntax {
             file: file_buf.clone(),
             line,
@@ -91,11 +102,10 @@ pub(crate) fn from_toml(text: &str, file: Option<&Path>) -> Result<ValidSpec, Sp
         let mut problems: Vec<(usize, Located)> = diagnostics
             .into_iter()
             .map(|d| {
-                let (line, column) = line_column(text, d.span.start);
                 (
                     d.span.start,
                     Located {
-                        span: LineColumn { line, column },
+                        span: lines.line_column(d.span.start),
                         place: d.place,
                         problem: d.problem,
                     },

@@ -397,3 +397,69 @@ fn the_guide_example_spec_is_valid_and_means_what_it_says() {
     assert!(link.lumped_inertia);
     assert_eq!(link.inertia[(1, 1)], 0.35);
 }
+
+/// TOML's integers in every base are read as written: one prefix, underscores dropped, the sign
+/// kept. (Prefixes used to be stripped in a chain, so `0x0b1` read as 1 kg.)
+#[test]
+fn integers_are_read_in_every_base() {
+    let mass = |literal: &str| {
+        let text = BASE.replace("mass = 1.0", &format!("mass = {literal}"));
+        RobotSpec::from_toml_str(&text)
+            .unwrap_or_else(|e| panic!("{literal}: {e}"))
+            .links[0]
+            .mass
+    };
+    for (literal, value) in [
+        ("0x0b1", 177.0),
+        ("0x0b10", 2832.0),
+        ("0x0B", 11.0),
+        ("0xdead_beef", 3_735_928_559.0),
+        ("0o17", 15.0),
+        ("0o0b", f64::NAN),
+        ("0b101", 5.0),
+        ("0b0", 0.0),
+        ("1_000", 1000.0),
+        ("+7", 7.0),
+        ("177", 177.0),
+    ] {
+        if value.is_nan() {
+            // Not TOML: the parser's syntax error, not a number.
+            let text = BASE.replace("mass = 1.0", &format!("mass = {literal}"));
+            assert!(
+                matches!(
+                    RobotSpec::from_toml_str(&text),
+                    Err(SpecError::Syntax { .. })
+                ),
+                "{literal}"
+            );
+        } else {
+            assert_eq!(mass(literal), value, "{literal}");
+        }
+    }
+    let a = |literal: &str| {
+        let text = BASE.replace("a = 0.5", &format!("a = {literal}"));
+        RobotSpec::from_toml_str(&text).unwrap().links[0].a
+    };
+    assert_eq!(a("-3"), -3.0);
+    assert_eq!(a("-0"), 0.0);
+}
+
+#[test]
+fn integers_beyond_64_bits_are_an_error() {
+    for literal in ["99999999999999999999", "-9223372036854775809"] {
+        assert_message(
+            &BASE.replace("a = 0.5", &format!("a = {literal}")),
+            &[
+                "link 1, key `a`",
+                "expected a number, found an integer outside TOML's 64-bit range",
+            ],
+        );
+    }
+    // The 64-bit extremes themselves are integers: read as such (or rejected as implausible
+    // lengths), never as out of range.
+    let text = BASE.replace("a = 0.5", "a = -9223372036854775808");
+    match RobotSpec::from_toml_str(&text) {
+        Ok(spec) => assert_eq!(spec.links[0].a, -9_223_372_036_854_775_808.0),
+        Err(e) => assert!(!e.to_string().contains("64-bit"), "{e}"),
+    }
+}
