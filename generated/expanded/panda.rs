@@ -2150,7 +2150,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 567 additions, 661 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 571 additions, 667 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -2239,23 +2239,29 @@ impl ::dh_model::Robot<7> for Panda {
             let k48: Value<Real, F> = Value::constant(0.011595864095166067);
             let k49: Value<Real, F> = Value::constant(0.632);
             let k50: Value<Real, F> = Value::constant(0.9896232897634765);
-            let k51: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k52: Value<Real, F> = Value::constant(0.0373374484894064);
-            let k53: Value<Real, F> = Value::constant(9.81);
-            let k54: Value<Real, F> = Value::constant(0.0024887081888397156);
-            let k55: Value<Real, F> = Value::constant(0.0008841235305078014);
-            let k56: Value<Real, F> = Value::constant(0.031273630741175104);
-            let k57: Value<Real, F> = Value::constant(0.0029023121300534305);
-            let k58: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k59: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k60: Value<Real, F> = Value::constant(0.00796671776787104);
-            let k61: Value<Real, F> = Value::constant(0.046155764989863846);
-            let k62: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k63: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k64: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k65: Value<Real, F> = Value::constant(1.0357790547533403);
-            let k66: Value<Real, F> = Value::constant(30.453575826852717);
-            let k67: Value<Real, F> = Value::constant(0.01993386669246);
+            let k51: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k52: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k53: Value<Real, F> = Value::constant(0.0373374484894064);
+            let k54: Value<Real, F> = Value::constant(0.000000000001);
+            let k55: Value<Real, F> = Value::constant(9.81);
+            let k56: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k57: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k58: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k59: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k60: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k61: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k62: Value<Real, F> = Value::constant(0.00796671776787104);
+            let k63: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k64: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k65: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k66: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k67: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
+            let k68: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
+            let k69: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
+            let k70: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
+            let k71: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
+            let k72: Value<Real, F> = Value::constant(30.453575826852717);
+            let k73: Value<Real, F> = Value::constant(0.01993386669246);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2368,273 +2374,274 @@ impl ::dh_model::Robot<7> for Panda {
             let x102 = x88 + k48 - x89;
             let x103 = k22 * (x100 * x93) + k23 * (x99 * x102);
             let x104 = k49 * x78 - k50 - k23 * x101 - x103;
-            let x105 = k22 * ((c2 * s2) * (x97 + k51)) - k52
+            let x105 = k49 * x78 - k51 - k23 * x101 + x103;
+            let x106 = k22 * ((c2 * s2) * (x97 + k52)) - k53
                 - k23 * (x96 - x104 + (c2 * c2 - s2 * s2) * (x96 + x104));
-            let pivot1 = -x105;
-            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let pivot1 = -x106;
+            if !(pivot1.get() > (-k54 * x106).get()) {
                 return ::core::option::Option::None;
             }
-            let x106 = qd1 * s2;
-            let x107 = qd1 * c2;
-            let x108 = qd2 * x107;
-            let x109 = qd2 * x106;
-            let x110 = (x106 * x106).value();
+            let x107 = qd1 * s2;
+            let x108 = qd1 * c2;
+            let x109 = qd2 * x108;
+            let x110 = qd2 * x107;
             let x111 = (x107 * x107).value();
-            let x112 = qd2 * qd2;
-            let x113 = x106 * x107;
-            let x114 = k53 * c2 - k47 * (x112 + x110);
-            let x115 = c3 * x106 - qd2 * s3;
-            let x116 = qd2 * c3 + s3 * x106;
-            let x117 = qd3 + x107;
-            let x118 = (x115 * x115).value();
+            let x112 = (x108 * x108).value();
+            let x113 = qd2 * qd2;
+            let x114 = x107 * x108;
+            let x115 = k55 * c2 - k47 * (x113 + x111);
+            let x116 = c3 * x107 - qd2 * s3;
+            let x117 = qd2 * c3 + s3 * x107;
+            let x118 = qd3 + x108;
             let x119 = (x116 * x116).value();
             let x120 = (x117 * x117).value();
-            let x121 = (x115 * x116).value();
-            let x122 = (x117 * x115).value();
-            let x123 = (x117 * x116).value();
-            let x124 = x120 + x119;
-            let x125 = c4 * x115 - s4 * x117;
-            let x126 = c4 * x117 + s4 * x115;
-            let x127 = qd4 - x116;
-            let x128 = (x125 * x125).value();
+            let x121 = (x118 * x118).value();
+            let x122 = (x116 * x117).value();
+            let x123 = (x118 * x116).value();
+            let x124 = (x118 * x117).value();
+            let x125 = x121 + x120;
+            let x126 = c4 * x116 - s4 * x118;
+            let x127 = c4 * x118 + s4 * x116;
+            let x128 = qd4 - x117;
             let x129 = (x126 * x126).value();
             let x130 = (x127 * x127).value();
-            let x131 = (x125 * x126).value();
-            let x132 = (x127 * x125).value();
-            let x133 = (x127 * x126).value();
-            let x134 = x130 + x129;
-            let x135 = x130 + x128;
-            let x136 = s5 * x127 + c5 * x125;
-            let x137 = c5 * x127 - s5 * x125;
-            let x138 = qd5 + x126;
-            let x139 = (x136 * x136).value();
+            let x131 = (x128 * x128).value();
+            let x132 = (x126 * x127).value();
+            let x133 = (x128 * x126).value();
+            let x134 = (x128 * x127).value();
+            let x135 = x131 + x130;
+            let x136 = x131 + x129;
+            let x137 = s5 * x128 + c5 * x126;
+            let x138 = c5 * x128 - s5 * x126;
+            let x139 = qd5 + x127;
             let x140 = (x137 * x137).value();
             let x141 = (x138 * x138).value();
-            let x142 = (x136 * x137).value();
-            let x143 = (x138 * x136).value();
-            let x144 = (x138 * x137).value();
-            let x145 = c6 * x136 - s6 * x138;
-            let x146 = c6 * x138 + s6 * x136;
-            let x147 = qd6 + x137;
-            let x148 = (x145 * x145).value();
+            let x142 = (x139 * x139).value();
+            let x143 = (x137 * x138).value();
+            let x144 = (x139 * x137).value();
+            let x145 = (x139 * x138).value();
+            let x146 = c6 * x137 - s6 * x139;
+            let x147 = c6 * x139 + s6 * x137;
+            let x148 = qd6 + x138;
             let x149 = (x146 * x146).value();
             let x150 = (x147 * x147).value();
-            let x151 = (x145 * x146).value();
-            let x152 = (x147 * x145).value();
-            let x153 = (x147 * x146).value();
-            let x154 = x150 + x149;
-            let x155 = x150 + x148;
-            let x156 = c7 * x145 - s7 * x147;
-            let x157 = c7 * x147 + s7 * x145;
-            let x158 = qd7 - x146;
-            let x159 = (x156 * x156).value();
+            let x151 = (x148 * x148).value();
+            let x152 = (x146 * x147).value();
+            let x153 = (x148 * x146).value();
+            let x154 = (x148 * x147).value();
+            let x155 = x151 + x150;
+            let x156 = x151 + x149;
+            let x157 = c7 * x146 - s7 * x148;
+            let x158 = c7 * x148 + s7 * x146;
+            let x159 = qd7 - x147;
             let x160 = (x157 * x157).value();
             let x161 = (x158 * x158).value();
-            let x162 = (x156 * x157).value();
-            let x163 = (x158 * x156).value();
-            let x164 = (x158 * x157).value();
-            let x165 = k53 * s2 + k47 * x113;
-            let x166 = c3 * x108;
-            let x167 = s3 * x108;
-            let x168 = k49 * x167 - c3 * x165;
-            let x169 = k49 * x166 + s3 * x165;
-            let x170 = qd3 * x116 - x166;
-            let x171 = x167 + qd3 * x115;
-            let x172 = x109 - x121;
-            let x173 = x109 + x121;
-            let x174 = x122 + x171;
-            let x175 = k8 * x124 - x168;
-            let x176 = x169 - k8 * x173;
-            let x177 = x114 - k8 * x174;
-            let x178 = c4 * x175 - s4 * x177;
-            let x179 = s4 * x175 + c4 * x177;
-            let x180 = qd4 * x126 - s4 * x109 + c4 * x170;
-            let x181 = qd4 * x125 - c4 * x109 - s4 * x170;
-            let x182 = x131 - x171;
-            let x183 = x171 + x131;
-            let x184 = x132 + x181;
-            let x185 = x133 + x180;
-            let x186 = k8 * x134 - k7 * x182 - x178;
-            let x187 = k7 * x135 - k8 * x183 - x179;
-            let x188 = x176 - k8 * x184 - k7 * x185;
-            let x189 = c5 * x186 + s5 * x188;
-            let x190 = c5 * x188 - s5 * x186;
-            let x191 = qd5 * x137 - s5 * x171 - c5 * x180;
-            let x192 = c5 * x171 + qd5 * x136 - s5 * x180;
-            let x193 = x142 - x181;
-            let x194 = x142 + x181;
-            let x195 = x143 + x192;
-            let x196 = x144 + x191;
-            let x197 = c6 * x189 - s6 * x187;
-            let x198 = c6 * x187 + s6 * x189;
-            let x199 = s6 * x181 + qd6 * x146 - c6 * x191;
-            let x200 = c6 * x181 + qd6 * x145 + s6 * x191;
-            let x201 = x151 - x192;
-            let x202 = x151 + x192;
-            let x203 = x152 + x200;
-            let x204 = x153 + x199;
-            let x205 = k5 * x154 - k4 * x201 - x197;
-            let x206 = k4 * x155 - k5 * x202 - x198;
-            let x207 = x190 + k5 * x203 + k4 * x204;
-            let x208 = qd7 * x157 - s7 * x192 + c7 * x199;
-            let x209 = qd7 * x156 - c7 * x192 - s7 * x199;
-            let x210 = x162 - x200;
-            let x211 = x162 + x200;
-            let x212 = x163 + x209;
-            let x213 = x164 + x208;
-            let x214 = k1 * (x161 + x160) - k0 * x210;
-            let x215 = k0 * (x161 + x159) - k1 * x211;
-            let x216 = k1 * x212 + k0 * x213;
-            let x217 = k6 * x164 + k2 * x211 - k3 * (x160 - x161) + k14 * x208
-                - k16 * x212 + k0 * x206;
-            let x218 = k54 * x163 + k2 * (x159 - x161) - k3 * x210 - k16 * x213
-                + k1 * x206;
-            let x219 = k14 * x162 - k6 * x200 - k16 * (x159 - x160) + k3 * (x163 - x209)
-                + k2 * (x164 - x208) - k0 * (s7 * x207 + c7 * x205)
-                - k1 * (c7 * x207 - s7 * x205);
-            let x220 = c7 * x214 + s7 * x215;
-            let x221 = s7 * x214 - c7 * x215;
-            let x222 = k12 * x154 - k19 * x201 + x220;
-            let x223 = k19 * x155 - k12 * x202 + x216;
-            let x224 = k18 * x153 + k17 * (x149 - x150) + k15 * x202 - k55 * x199
-                + k13 * x203 + k19 * x190 + k4 * x221 + c7 * x217 - s7 * x218;
-            let x225 = k56 * x152 + k15 * (x148 - x150) + k17 * x201 + k13 * x204
-                + k12 * x190 + k5 * x221 - x219;
-            let x226 = k55 * x151 + k18 * x192 - k13 * (x148 - x149)
-                + k17 * (x152 - x200) - k15 * (x153 - x199) + k12 * x198 - k19 * x197
-                + k4 * x220 - k5 * x216 - s7 * x217 - c7 * x218;
-            let x227 = k24 * (x141 + x140) + k25 * x193 - c6 * x222 - s6 * x223;
-            let x228 = k25 * (x141 + x139) + k24 * x194 - k12 * x203 - k19 * x204 - x221;
-            let x229 = k24 * x195 - k25 * x196 + c6 * x223 - s6 * x222;
-            let x230 = k29 * x144 + k27 * x194 - k28 * (x140 - x141) + k31 * x191
-                + k25 * x187 + k26 * x195 - c6 * x224 + s6 * x225;
-            let x231 = k57 * x143 + k27 * (x139 - x141) - k28 * x193 + k26 * x196
-                - k24 * x187 + x226;
-            let x232 = k31 * x142 - k29 * x181 + k26 * (x139 - x140)
-                + k28 * (x143 - x192) + k27 * (x144 - x191) + k25 * x189 + k24 * x190
-                - s6 * x224 - c6 * x225;
-            let x233 = s5 * x228 + c5 * x227;
-            let x234 = s5 * x227 - c5 * x228;
-            let x235 = k33 * x134 - k34 * x182 + x233;
-            let x236 = k34 * x135 - k33 * x183 - x229;
-            let x237 = k33 * x184 + k34 * x185 - x234;
-            let x238 = k40 * x133 - k39 * (x129 - x130) - k34 * x176 - k38 * x183
-                + k36 * x180 + k37 * x184 - k7 * x234 - s5 * x231 - c5 * x230;
-            let x239 = k58 * x132 - k38 * (x128 - x130) - k33 * x176 - k39 * x182
-                + k37 * x185 - k8 * x234 - x232;
-            let x240 = k36 * x131 - k40 * x171 + k37 * (x128 - x129)
-                + k39 * (x132 - x181) - k38 * (x133 - x180) + k34 * x178 - k33 * x179
-                - k8 * x229 - k7 * x233 - c5 * x231 + s5 * x230;
-            let x241 = k41 * x124 - k42 * x172 - s4 * x236 - c4 * x235;
-            let x242 = k42 * (x120 + x118) + k41 * x173 + x237;
-            let x243 = k46 * x123 + k42 * x114 + k48 * x170 + k44 * x173
-                - k45 * (x119 - x120) - k43 * x174 - s4 * x239 + c4 * x238;
-            let x244 = k41 * x114 - k59 * x122 - k44 * (x118 - x120) - k45 * x172
-                + k43 * (x123 + x170) + x240 + k8 * (s4 * x235 - c4 * x236);
-            let x245 = k46 * x109 - k48 * x121 + k43 * (x118 - x119) + k42 * x168
-                - k41 * x169 - k45 * (x122 - x171) - k44 * (x123 - x170) + k8 * x237
-                - c4 * x239 - s4 * x238;
-            let x246 = tau1
+            let x162 = (x159 * x159).value();
+            let x163 = (x157 * x158).value();
+            let x164 = (x159 * x157).value();
+            let x165 = (x159 * x158).value();
+            let x166 = k55 * s2 + k47 * x114;
+            let x167 = c3 * x109;
+            let x168 = s3 * x109;
+            let x169 = k49 * x168 - c3 * x166;
+            let x170 = k49 * x167 + s3 * x166;
+            let x171 = qd3 * x117 - x167;
+            let x172 = x168 + qd3 * x116;
+            let x173 = x110 - x122;
+            let x174 = x110 + x122;
+            let x175 = x123 + x172;
+            let x176 = k8 * x125 - x169;
+            let x177 = x170 - k8 * x174;
+            let x178 = x115 - k8 * x175;
+            let x179 = c4 * x176 - s4 * x178;
+            let x180 = s4 * x176 + c4 * x178;
+            let x181 = qd4 * x127 - s4 * x110 + c4 * x171;
+            let x182 = qd4 * x126 - c4 * x110 - s4 * x171;
+            let x183 = x132 - x172;
+            let x184 = x172 + x132;
+            let x185 = x133 + x182;
+            let x186 = x134 + x181;
+            let x187 = k8 * x135 - k7 * x183 - x179;
+            let x188 = k7 * x136 - k8 * x184 - x180;
+            let x189 = x177 - k8 * x185 - k7 * x186;
+            let x190 = c5 * x187 + s5 * x189;
+            let x191 = c5 * x189 - s5 * x187;
+            let x192 = qd5 * x138 - s5 * x172 - c5 * x181;
+            let x193 = c5 * x172 + qd5 * x137 - s5 * x181;
+            let x194 = x143 - x182;
+            let x195 = x143 + x182;
+            let x196 = x144 + x193;
+            let x197 = x145 + x192;
+            let x198 = c6 * x190 - s6 * x188;
+            let x199 = c6 * x188 + s6 * x190;
+            let x200 = s6 * x182 + qd6 * x147 - c6 * x192;
+            let x201 = c6 * x182 + qd6 * x146 + s6 * x192;
+            let x202 = x152 - x193;
+            let x203 = x152 + x193;
+            let x204 = x153 + x201;
+            let x205 = x154 + x200;
+            let x206 = k5 * x155 - k4 * x202 - x198;
+            let x207 = k4 * x156 - k5 * x203 - x199;
+            let x208 = x191 + k5 * x204 + k4 * x205;
+            let x209 = qd7 * x158 - s7 * x193 + c7 * x200;
+            let x210 = qd7 * x157 - c7 * x193 - s7 * x200;
+            let x211 = x163 - x201;
+            let x212 = x163 + x201;
+            let x213 = x164 + x210;
+            let x214 = x165 + x209;
+            let x215 = k1 * (x162 + x161) - k0 * x211;
+            let x216 = k0 * (x162 + x160) - k1 * x212;
+            let x217 = k1 * x213 + k0 * x214;
+            let x218 = k6 * x165 + k2 * x212 - k3 * (x161 - x162) + k14 * x209
+                - k16 * x213 + k0 * x207;
+            let x219 = k56 * x164 + k2 * (x160 - x162) - k3 * x211 - k16 * x214
+                + k1 * x207;
+            let x220 = k14 * x163 - k6 * x201 - k16 * (x160 - x161) + k3 * (x164 - x210)
+                + k2 * (x165 - x209) - k0 * (s7 * x208 + c7 * x206)
+                - k1 * (c7 * x208 - s7 * x206);
+            let x221 = c7 * x215 + s7 * x216;
+            let x222 = s7 * x215 - c7 * x216;
+            let x223 = k12 * x155 - k19 * x202 + x221;
+            let x224 = k19 * x156 - k12 * x203 + x217;
+            let x225 = k18 * x154 + k17 * (x150 - x151) + k15 * x203 - k57 * x200
+                + k13 * x204 + k19 * x191 + k4 * x222 + c7 * x218 - s7 * x219;
+            let x226 = k58 * x153 + k15 * (x149 - x151) + k17 * x202 + k13 * x205
+                + k12 * x191 + k5 * x222 - x220;
+            let x227 = k57 * x152 + k18 * x193 - k13 * (x149 - x150)
+                + k17 * (x153 - x201) - k15 * (x154 - x200) + k12 * x199 - k19 * x198
+                + k4 * x221 - k5 * x217 - s7 * x218 - c7 * x219;
+            let x228 = k24 * (x142 + x141) + k25 * x194 - c6 * x223 - s6 * x224;
+            let x229 = k25 * (x142 + x140) + k24 * x195 - k12 * x204 - k19 * x205 - x222;
+            let x230 = k24 * x196 - k25 * x197 + c6 * x224 - s6 * x223;
+            let x231 = k29 * x145 + k27 * x195 - k28 * (x141 - x142) + k31 * x192
+                + k25 * x188 + k26 * x196 - c6 * x225 + s6 * x226;
+            let x232 = k59 * x144 + k27 * (x140 - x142) - k28 * x194 + k26 * x197
+                - k24 * x188 + x227;
+            let x233 = k31 * x143 - k29 * x182 + k26 * (x140 - x141)
+                + k28 * (x144 - x193) + k27 * (x145 - x192) + k25 * x190 + k24 * x191
+                - s6 * x225 - c6 * x226;
+            let x234 = s5 * x229 + c5 * x228;
+            let x235 = s5 * x228 - c5 * x229;
+            let x236 = k33 * x135 - k34 * x183 + x234;
+            let x237 = k34 * x136 - k33 * x184 - x230;
+            let x238 = k33 * x185 + k34 * x186 - x235;
+            let x239 = k40 * x134 - k39 * (x130 - x131) - k34 * x177 - k38 * x184
+                + k36 * x181 + k37 * x185 - k7 * x235 - s5 * x232 - c5 * x231;
+            let x240 = k60 * x133 - k38 * (x129 - x131) - k33 * x177 - k39 * x183
+                + k37 * x186 - k8 * x235 - x233;
+            let x241 = k36 * x132 - k40 * x172 + k37 * (x129 - x130)
+                + k39 * (x133 - x182) - k38 * (x134 - x181) + k34 * x179 - k33 * x180
+                - k8 * x230 - k7 * x234 - c5 * x232 + s5 * x231;
+            let x242 = k41 * x125 - k42 * x173 - s4 * x237 - c4 * x236;
+            let x243 = k42 * (x121 + x119) + k41 * x174 + x238;
+            let x244 = k46 * x124 + k42 * x115 + k48 * x171 + k44 * x174
+                - k45 * (x120 - x121) - k43 * x175 - s4 * x240 + c4 * x239;
+            let x245 = k41 * x115 - k61 * x123 - k44 * (x119 - x121) - k45 * x173
+                + k43 * (x124 + x171) + x241 + k8 * (s4 * x236 - c4 * x237);
+            let x246 = k46 * x110 - k48 * x122 + k43 * (x119 - x120) + k42 * x169
+                - k41 * x170 - k45 * (x123 - x172) - k44 * (x124 - x171) + k8 * x238
+                - c4 * x240 - s4 * x239;
+            let x247 = tau1
                 + c2
-                    * (k60 * x108 + k61 * x109 - k62 * x113 - k63 * (x110 - x112) + x245)
+                    * (k62 * x109 + k63 * x110 - k64 * x114 - k65 * (x111 - x113) + x246)
                 - s2
-                    * (k64 * x108 + k60 * x109 - k63 * x113 - k62 * (x111 - x112)
-                        - k47 * (c3 * x242 + s3 * x241) - c3 * x243 - s3 * x244);
-            let x247 = (-c2 * (x98 + k62) - s2 * (x100 * x102 + k63 - x99 * x93))
+                    * (k66 * x109 + k62 * x110 - k65 * x114 - k64 * (x112 - x113)
+                        - k47 * (c3 * x243 + s3 * x242) - c3 * x244 - s3 * x245);
+            let x248 = (-c2 * (x98 + k64) - s2 * (x100 * x102 + k65 - x99 * x93))
                 / pivot1;
-            let x248 = (c2 * x96 - s2 * x97) / pivot1;
-            let x249 = (s2 * (k47 * (s3 * x78) + c3 * x80 - s3 * x82) - c2 * x81)
+            let x249 = (c2 * x96 - s2 * x97) / pivot1;
+            let x250 = (s2 * (k47 * (s3 * x78) + c3 * x80 - s3 * x82) - c2 * x81)
                 / pivot1;
-            let x250 = (-c2 * x63
+            let x251 = (-c2 * x63
                 - s2 * (k47 * (c3 * x55 + s3 * x60) + s3 * x62 + c3 * x61)) / pivot1;
-            let x251 = (c2 * x41
+            let x252 = (c2 * x41
                 + s2 * (k47 * (c3 * x34 + s3 * x38) + c3 * x39 + s3 * x40)) / pivot1;
-            let x252 = (c2 * x18
+            let x253 = (c2 * x18
                 + s2 * (k47 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16)) / pivot1;
-            let x253 = x105 * x247;
-            let x254 = k49 * x78 - k65 - k23 * x101 + x103 - x247 * x253;
-            let pivot2 = -x254;
-            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x254 = x106 * x248;
+            let x255 = x105 - x248 * x254;
+            let pivot2 = -x255;
+            if !(pivot2.get() > (-k54 * x105).get()) {
                 return ::core::option::Option::None;
             }
-            let x255 = (x248 * x253 - x98) / pivot2;
-            let x256 = (k47 * (c3 * x78) - s3 * x80 - c3 * x82 + x249 * x253) / pivot2;
-            let x257 = (-k47 * (c3 * x60 - s3 * x55) - c3 * x62 + s3 * x61 + x250 * x253)
+            let x256 = (x249 * x254 - x98) / pivot2;
+            let x257 = (k47 * (c3 * x78) - s3 * x80 - c3 * x82 + x250 * x254) / pivot2;
+            let x258 = (-k47 * (c3 * x60 - s3 * x55) - c3 * x62 + s3 * x61 + x251 * x254)
                 / pivot2;
-            let x258 = (k47 * (c3 * x38 - s3 * x34) + c3 * x40 - s3 * x39 + x251 * x253)
+            let x259 = (k47 * (c3 * x38 - s3 * x34) + c3 * x40 - s3 * x39 + x252 * x254)
                 / pivot2;
-            let x259 = (k47 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16 + x252 * x253)
+            let x260 = (k47 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16 + x253 * x254)
                 / pivot2;
-            let x260 = x105 * x248;
-            let x261 = x254 * x255;
-            let pivot3 = x90 + k46 + x248 * x260 + x255 * x261;
-            if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x261 = x106 * x249;
+            let x262 = x255 * x256;
+            let pivot3 = x90 + k46 + x249 * x261 + x256 * x262;
+            if !(pivot3.get() > (k54 * x90 + k67).get()) {
                 return ::core::option::Option::None;
             }
-            let x262 = (x249 * x260 - x81 + x256 * x261) / pivot3;
-            let x263 = (x250 * x260 - x63 + x257 * x261) / pivot3;
-            let x264 = (x41 + x251 * x260 + x258 * x261) / pivot3;
-            let x265 = (x18 + x252 * x260 + x259 * x261) / pivot3;
-            let x266 = x105 * x249;
-            let x267 = x254 * x256;
-            let x268 = pivot3 * x262;
-            let pivot4 = x71 + k40 + x249 * x266 + x256 * x267 - x262 * x268;
-            if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x263 = (x250 * x261 - x81 + x257 * x262) / pivot3;
+            let x264 = (x251 * x261 - x63 + x258 * x262) / pivot3;
+            let x265 = (x41 + x252 * x261 + x259 * x262) / pivot3;
+            let x266 = (x18 + x253 * x261 + x260 * x262) / pivot3;
+            let x267 = x106 * x250;
+            let x268 = x255 * x257;
+            let x269 = pivot3 * x263;
+            let pivot4 = x71 + k40 + x250 * x267 + x257 * x268 - x263 * x269;
+            if !(pivot4.get() > (k54 * x71 + k68).get()) {
                 return ::core::option::Option::None;
             }
-            let x269 = (x59 + x250 * x266 + x257 * x267 - x263 * x268) / pivot4;
-            let x270 = (x251 * x266 - x37 + x258 * x267 - x264 * x268) / pivot4;
-            let x271 = (x252 * x266 - x14 + x259 * x267 - x265 * x268) / pivot4;
-            let x272 = x105 * x250;
-            let x273 = x254 * x257;
-            let x274 = pivot3 * x263;
-            let x275 = pivot4 * x269;
-            let pivot5 = x48 + k29 + x250 * x272 + x257 * x273 - x263 * x274
-                - x269 * x275;
-            if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x270 = (x59 + x251 * x267 + x258 * x268 - x264 * x269) / pivot4;
+            let x271 = (x252 * x267 - x37 + x259 * x268 - x265 * x269) / pivot4;
+            let x272 = (x253 * x267 - x14 + x260 * x268 - x266 * x269) / pivot4;
+            let x273 = x106 * x251;
+            let x274 = x255 * x258;
+            let x275 = pivot3 * x264;
+            let x276 = pivot4 * x270;
+            let pivot5 = x48 + k29 + x251 * x273 + x258 * x274 - x264 * x275
+                - x270 * x276;
+            if !(pivot5.get() > (k54 * x48 + k69).get()) {
                 return ::core::option::Option::None;
             }
-            let x276 = (x32 + x251 * x272 + x258 * x273 - x264 * x274 - x270 * x275)
+            let x277 = (x32 + x252 * x273 + x259 * x274 - x265 * x275 - x271 * x276)
                 / pivot5;
-            let x277 = (x252 * x272 - x9 + x259 * x273 - x265 * x274 - x271 * x275)
+            let x278 = (x253 * x273 - x9 + x260 * x274 - x266 * x275 - x272 * x276)
                 / pivot5;
-            let x278 = x105 * x251;
-            let x279 = x254 * x258;
-            let x280 = pivot3 * x264;
-            let x281 = pivot4 * x270;
-            let x282 = pivot5 * x276;
-            let pivot6 = x23 + k18 + x251 * x278 + x258 * x279 - x264 * x280
-                - x270 * x281 - x276 * x282;
-            if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x279 = x106 * x252;
+            let x280 = x255 * x259;
+            let x281 = pivot3 * x265;
+            let x282 = pivot4 * x271;
+            let x283 = pivot5 * x277;
+            let pivot6 = x23 + k18 + x252 * x279 + x259 * x280 - x265 * x281
+                - x271 * x282 - x277 * x283;
+            if !(pivot6.get() > (k54 * x23 + k70).get()) {
                 return ::core::option::Option::None;
             }
-            let x283 = (x252 * x278 - x5 + x259 * x279 - x265 * x280 - x271 * x281
-                - x277 * x282) / pivot6;
-            let pivot7 = x252 * (x105 * x252) + k6 + x259 * (x254 * x259)
-                - x265 * (pivot3 * x265) - x271 * (pivot4 * x271)
-                - x277 * (pivot5 * x277) - x283 * (pivot6 * x283);
-            if !(pivot7.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x284 = (x253 * x279 - x5 + x260 * x280 - x266 * x281 - x272 * x282
+                - x278 * x283) / pivot6;
+            let pivot7 = x253 * (x106 * x253) + k6 + x260 * (x255 * x260)
+                - x266 * (pivot3 * x266) - x272 * (pivot4 * x272)
+                - x278 * (pivot5 * x278) - x284 * (pivot6 * x284);
+            if !(pivot7.get() > k71.get()) {
                 return ::core::option::Option::None;
             }
-            let x284 = tau2 + k66 * s2 - k67 * c2 + k50 * x113 + k51 * (x110 - x111)
-                + k47 * (c3 * x241 - s3 * x242) + c3 * x244 - s3 * x243 - x246 * x247;
-            let x285 = tau3 + x245 - x246 * x248 - x284 * x255;
-            let x286 = tau4 - x240 - x246 * x249 - x284 * x256 - x285 * x262;
-            let x287 = tau5 + x232 - x246 * x250 - x284 * x257 - x285 * x263
-                - x286 * x269;
-            let x288 = tau6 + x226 - x246 * x251 - x284 * x258 - x285 * x264
-                - x286 * x270 - x287 * x276;
-            let qdd7 = (tau7 - x219 - x246 * x252 - x284 * x259 - x285 * x265
-                - x286 * x271 - x287 * x277 - x288 * x283) / pivot7;
-            let qdd6 = x288 / pivot6 - x283 * qdd7;
-            let qdd5 = x287 / pivot5 - x277 * qdd7 - x276 * qdd6;
-            let qdd4 = x286 / pivot4 - x271 * qdd7 - x270 * qdd6 - x269 * qdd5;
-            let qdd3 = x285 / pivot3 - x265 * qdd7 - x264 * qdd6 - x263 * qdd5
-                - x262 * qdd4;
-            let qdd2 = x284 / pivot2 - x259 * qdd7 - x258 * qdd6 - x257 * qdd5
-                - x256 * qdd4 - x255 * qdd3;
-            let qdd1 = x246 / pivot1 - x252 * qdd7 - x251 * qdd6 - x250 * qdd5
-                - x249 * qdd4 - x248 * qdd3 - x247 * qdd2;
+            let x285 = tau2 + k72 * s2 - k73 * c2 + k50 * x114 + k52 * (x111 - x112)
+                + k47 * (c3 * x242 - s3 * x243) + c3 * x245 - s3 * x244 - x247 * x248;
+            let x286 = tau3 + x246 - x247 * x249 - x285 * x256;
+            let x287 = tau4 - x241 - x247 * x250 - x285 * x257 - x286 * x263;
+            let x288 = tau5 + x233 - x247 * x251 - x285 * x258 - x286 * x264
+                - x287 * x270;
+            let x289 = tau6 + x227 - x247 * x252 - x285 * x259 - x286 * x265
+                - x287 * x271 - x288 * x277;
+            let qdd7 = (tau7 - x220 - x247 * x253 - x285 * x260 - x286 * x266
+                - x287 * x272 - x288 * x278 - x289 * x284) / pivot7;
+            let qdd6 = x289 / pivot6 - x284 * qdd7;
+            let qdd5 = x288 / pivot5 - x278 * qdd7 - x277 * qdd6;
+            let qdd4 = x287 / pivot4 - x272 * qdd7 - x271 * qdd6 - x270 * qdd5;
+            let qdd3 = x286 / pivot3 - x266 * qdd7 - x265 * qdd6 - x264 * qdd5
+                - x263 * qdd4;
+            let qdd2 = x285 / pivot2 - x260 * qdd7 - x259 * qdd6 - x258 * qdd5
+                - x257 * qdd4 - x256 * qdd3;
+            let qdd1 = x247 / pivot1 - x253 * qdd7 - x252 * qdd6 - x251 * qdd5
+                - x250 * qdd4 - x249 * qdd3 - x248 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,

@@ -403,7 +403,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 12 additions, 18 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 13 additions, 19 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -429,26 +429,29 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let tau2: Value<Real, F> = Value(tau[1]);
             let k0: Value<Real, F> = Value::constant(0.0028490265599999997);
             let k1: Value<Real, F> = Value::constant(0.003747347344);
-            let k2: Value<Real, F> = Value::constant(9.81);
-            let k3: Value<Real, F> = Value::constant(0.2032);
-            let k4: Value<Real, F> = Value::constant(0.12159691200000002);
-            let k5: Value<Real, F> = Value::constant(0.0014245132799999998);
-            let k6: Value<Real, F> = Value::constant(0.0070104);
-            let k7: Value<Real, F> = Value::constant(0.001228642704);
+            let k2: Value<Real, F> = Value::constant(0.0000000000000028490265599999995);
+            let k3: Value<Real, F> = Value::constant(0.000000000000003747347344);
+            let k4: Value<Real, F> = Value::constant(9.81);
+            let k5: Value<Real, F> = Value::constant(0.2032);
+            let k6: Value<Real, F> = Value::constant(0.12159691200000002);
+            let k7: Value<Real, F> = Value::constant(0.0014245132799999998);
+            let k8: Value<Real, F> = Value::constant(0.0070104);
+            let k9: Value<Real, F> = Value::constant(0.001228642704);
+            let k10: Value<Real, F> = Value::constant(0.000000000000001228642704);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let pivot1 = k0 * c2 + k1;
-            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            if !(pivot1.get() > (k2 * c2 + k3).get()) {
                 return ::core::option::Option::None;
             }
             let x1 = qd1 + qd2;
-            let x2 = k2 * (c2 * s1) + s2 * (k3 * (qd1 * qd1) + k2 * c1);
-            let x3 = tau1 - k4 * s1 + k5 * ((x1 * x1) * s2) - k6 * x2;
-            let x4 = (k5 * c2 + k7) / pivot1;
-            let pivot2 = -x4 * (pivot1 * x4) + k7;
-            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x2 = k4 * (c2 * s1) + s2 * (k5 * (qd1 * qd1) + k4 * c1);
+            let x3 = tau1 - k6 * s1 + k7 * ((x1 * x1) * s2) - k8 * x2;
+            let x4 = (k7 * c2 + k9) / pivot1;
+            let pivot2 = -x4 * (pivot1 * x4) + k9;
+            if !(pivot2.get() > k10.get()) {
                 return ::core::option::Option::None;
             }
-            let qdd2 = (tau2 - k6 * x2 - x4 * x3) / pivot2;
+            let qdd2 = (tau2 - k8 * x2 - x4 * x3) / pivot2;
             let qdd1 = x3 / pivot1 - x4 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<

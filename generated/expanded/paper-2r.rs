@@ -446,7 +446,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 17 additions, 26 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 18 additions, 27 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -474,29 +474,32 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
             let k2: Value<Real, F> = Value::constant(0.4);
             let k3: Value<Real, F> = Value::constant(0.004395464795700001);
-            let k4: Value<Real, F> = Value::constant(9.81);
-            let k5: Value<Real, F> = Value::constant(0.2);
-            let k6: Value<Real, F> = Value::constant(0.018760644000000003);
-            let k7: Value<Real, F> = Value::constant(0.073900692);
-            let k8: Value<Real, F> = Value::constant(0.12366623340000002);
-            let k9: Value<Real, F> = Value::constant(0.009849338100000004);
-            let k10: Value<Real, F> = Value::constant(0.00150664);
-            let k11: Value<Real, F> = Value::constant(0.0003824800000000001);
-            let k12: Value<Real, F> = Value::constant(0.00160329233);
+            let k4: Value<Real, F> = Value::constant(0.0000000000004);
+            let k5: Value<Real, F> = Value::constant(0.0000000000000043954647957);
+            let k6: Value<Real, F> = Value::constant(9.81);
+            let k7: Value<Real, F> = Value::constant(0.2);
+            let k8: Value<Real, F> = Value::constant(0.018760644000000003);
+            let k9: Value<Real, F> = Value::constant(0.073900692);
+            let k10: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k11: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k12: Value<Real, F> = Value::constant(0.00150664);
+            let k13: Value<Real, F> = Value::constant(0.0003824800000000001);
+            let k14: Value<Real, F> = Value::constant(0.00160329233);
+            let k15: Value<Real, F> = Value::constant(0.00000000000000160329233);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * c2 + k1 * s2;
             let pivot1 = k2 * x1 + k3;
-            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            if !(pivot1.get() > (k4 * x1 + k5).get()) {
                 return ::core::option::Option::None;
             }
-            let x2 = k4 * s1 - k5 * (qd1 * qd1);
+            let x2 = k6 * s1 - k7 * (qd1 * qd1);
             let x3 = qd1 + qd2;
             let x4 = x3 * x3;
-            let x5 = k6 * (c1 * s2) + k7 * (c1 * c2) + k1 * (c2 * x2) - k0 * (s2 * x2);
-            let x6 = tau1 - k8 * c1 - k9 * s1 + k10 * (x4 * s2) - k11 * (x4 * c2) - x5;
-            let x7 = (k5 * x1 + k12) / pivot1;
-            let pivot2 = -x7 * (pivot1 * x7) + k12;
-            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x5 = k8 * (c1 * s2) + k9 * (c1 * c2) + k1 * (c2 * x2) - k0 * (s2 * x2);
+            let x6 = tau1 - k10 * c1 - k11 * s1 + k12 * (x4 * s2) - k13 * (x4 * c2) - x5;
+            let x7 = (k7 * x1 + k14) / pivot1;
+            let pivot2 = -x7 * (pivot1 * x7) + k14;
+            if !(pivot2.get() > k15.get()) {
                 return ::core::option::Option::None;
             }
             let qdd2 = (tau2 - x5 - x6 * x7) / pivot2;

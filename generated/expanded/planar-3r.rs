@@ -565,7 +565,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 37 additions, 44 multiplications, 6 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 40 additions, 46 multiplications, 6 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -594,11 +594,15 @@ impl ::dh_model::Robot<3> for Planar3R {
             let tau3: Value<Real, F> = Value(tau[2]);
             let k0: Value<Real, F> = Value::constant(0.5);
             let k1: Value<Real, F> = Value::constant(1.5);
-            let k2: Value<Real, F> = Value::constant(3.75);
-            let k3: Value<Real, F> = Value::constant(2.0);
-            let k4: Value<Real, F> = Value::constant(9.81);
-            let k5: Value<Real, F> = Value::constant(24.525000000000002);
-            let k6: Value<Real, F> = Value::constant(0.25);
+            let k2: Value<Real, F> = Value::constant(2.0);
+            let k3: Value<Real, F> = Value::constant(2.25);
+            let k4: Value<Real, F> = Value::constant(0.000000000001);
+            let k5: Value<Real, F> = Value::constant(0.00000000000225);
+            let k6: Value<Real, F> = Value::constant(9.81);
+            let k7: Value<Real, F> = Value::constant(24.525000000000002);
+            let k8: Value<Real, F> = Value::constant(0.25);
+            let k9: Value<Real, F> = Value::constant(0.0000000000015);
+            let k10: Value<Real, F> = Value::constant(0.00000000000025);
             let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
@@ -606,37 +610,38 @@ impl ::dh_model::Robot<3> for Planar3R {
             ]);
             let x1 = s2 * s3;
             let x2 = k0 * x1 - c2 * (k0 * c3 + k1);
-            let pivot1 = c3 + k2 - k3 * x2;
-            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x3 = c3 + k1 - k2 * x2;
+            let pivot1 = x3 + k3;
+            if !(pivot1.get() > (k4 * x3 + k5).get()) {
                 return ::core::option::Option::None;
             }
-            let x3 = k4 * s1 - qd1 * qd1;
-            let x4 = qd1 + qd2;
-            let x5 = x4 * x4;
-            let x6 = qd3 + x4;
-            let x7 = x6 * x6;
-            let x8 = x7 * s3;
-            let x9 = k4 * (c1 * c2) - s2 * x3;
-            let x10 = c3 * x9 - s3 * (k4 * (c1 * s2) - x5 + c2 * x3);
-            let x11 = k1 * x9 - k0 * (x8 - x10);
-            let x12 = tau1 - k5 * c1 + k0 * (c2 * x8) + s2 * (k1 * x5 + k0 * (x7 * c3))
-                - x11;
-            let x13 = (c3 + k1 - x2) / pivot1;
-            let x14 = (k0 * (c3 - (x1 - c2 * c3)) + k6) / pivot1;
-            let x15 = pivot1 * x13;
-            let pivot2 = c3 + k1 - x13 * x15;
-            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x4 = k6 * s1 - qd1 * qd1;
+            let x5 = qd1 + qd2;
+            let x6 = x5 * x5;
+            let x7 = qd3 + x5;
+            let x8 = x7 * x7;
+            let x9 = x8 * s3;
+            let x10 = k6 * (c1 * c2) - s2 * x4;
+            let x11 = c3 * x10 - s3 * (k6 * (c1 * s2) - x6 + c2 * x4);
+            let x12 = k1 * x10 - k0 * (x9 - x11);
+            let x13 = tau1 - k7 * c1 + k0 * (c2 * x9) + s2 * (k1 * x6 + k0 * (x8 * c3))
+                - x12;
+            let x14 = (c3 + k1 - x2) / pivot1;
+            let x15 = (k0 * (c3 - (x1 - c2 * c3)) + k8) / pivot1;
+            let x16 = pivot1 * x14;
+            let pivot2 = c3 + k1 - x14 * x16;
+            if !(pivot2.get() > (k4 * c3 + k9).get()) {
                 return ::core::option::Option::None;
             }
-            let x16 = (k0 * c3 + k6 - x14 * x15) / pivot2;
-            let pivot3 = -x14 * (pivot1 * x14) + k6 - x16 * (pivot2 * x16);
-            if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x17 = (k0 * c3 + k8 - x15 * x16) / pivot2;
+            let pivot3 = -x15 * (pivot1 * x15) + k8 - x17 * (pivot2 * x17);
+            if !(pivot3.get() > k10.get()) {
                 return ::core::option::Option::None;
             }
-            let x17 = tau2 - x11 - x13 * x12;
-            let qdd3 = (tau3 - k0 * x10 - x14 * x12 - x17 * x16) / pivot3;
-            let qdd2 = x17 / pivot2 - x16 * qdd3;
-            let qdd1 = x12 / pivot1 - x14 * qdd3 - x13 * qdd2;
+            let x18 = tau2 - x12 - x13 * x14;
+            let qdd3 = (tau3 - k0 * x11 - x13 * x15 - x18 * x17) / pivot3;
+            let qdd2 = x18 / pivot2 - x17 * qdd3;
+            let qdd1 = x13 / pivot1 - x15 * qdd3 - x14 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,

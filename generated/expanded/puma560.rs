@@ -1362,7 +1362,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 274 additions, 369 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 278 additions, 373 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1420,30 +1420,36 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k20: Value<Real, F> = Value::constant(0.0004321439999999999);
             let k21: Value<Real, F> = Value::constant(0.4318);
             let k22: Value<Real, F> = Value::constant(0.8636);
-            let k23: Value<Real, F> = Value::constant(0.0070992);
-            let k24: Value<Real, F> = Value::constant(3.1535422856250004);
-            let k25: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k26: Value<Real, F> = Value::constant(9.81);
-            let k27: Value<Real, F> = Value::constant(0.0203);
-            let k28: Value<Real, F> = Value::constant(0.00024216);
-            let k29: Value<Real, F> = Value::constant(0.00004);
-            let k30: Value<Real, F> = Value::constant(0.0004);
-            let k31: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k32: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k33: Value<Real, F> = Value::constant(0.0013);
-            let k34: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k35: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k36: Value<Real, F> = Value::constant(0.0141984);
-            let k37: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k38: Value<Real, F> = Value::constant(0.023751);
-            let k39: Value<Real, F> = Value::constant(0.6903913435);
-            let k40: Value<Real, F> = Value::constant(0.010956925);
-            let k41: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k42: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k43: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k44: Value<Real, F> = Value::constant(2.1067640725);
-            let k45: Value<Real, F> = Value::constant(1.024164);
-            let k46: Value<Real, F> = Value::constant(37.2347379);
+            let k23: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k24: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k25: Value<Real, F> = Value::constant(0.0070992);
+            let k26: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k27: Value<Real, F> = Value::constant(3.1535422856250004);
+            let k28: Value<Real, F> = Value::constant(0.000000000001);
+            let k29: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
+            let k30: Value<Real, F> = Value::constant(9.81);
+            let k31: Value<Real, F> = Value::constant(0.0203);
+            let k32: Value<Real, F> = Value::constant(0.00024216);
+            let k33: Value<Real, F> = Value::constant(0.00004);
+            let k34: Value<Real, F> = Value::constant(0.0004);
+            let k35: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k36: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k37: Value<Real, F> = Value::constant(0.0013);
+            let k38: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k39: Value<Real, F> = Value::constant(0.0141984);
+            let k40: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k41: Value<Real, F> = Value::constant(0.023751);
+            let k42: Value<Real, F> = Value::constant(0.6903913435);
+            let k43: Value<Real, F> = Value::constant(0.010956925);
+            let k44: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k45: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k46: Value<Real, F> = Value::constant(1.748114002);
+            let k47: Value<Real, F> = Value::constant(0.000000000001748114002);
+            let k48: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
+            let k49: Value<Real, F> = Value::constant(0.00000000000000064216);
+            let k50: Value<Real, F> = Value::constant(0.00000000000000004);
+            let k51: Value<Real, F> = Value::constant(1.024164);
+            let k52: Value<Real, F> = Value::constant(37.2347379);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -1489,157 +1495,159 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x36 = k20 * x2 - k21 * x28;
             let x37 = k22 * x28 + k10 * x36 + k19 * x33 + x35;
             let x38 = k10 * x36 + k19 * x33 - x35;
-            let x39 = k10 * ((c2 * s2) * (x31 * x25 + k23 + k21 * x27 - x32 * x34)) - k24
-                - k19 * (x37 - k25 + x38 - (c2 * c2 - s2 * s2) * (x37 - k25 - x38));
-            let pivot1 = -x39;
-            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x39 = k23 * x2 - k24 - x22 - k10 * x36;
+            let x40 = k10 * ((c2 * s2) * (x31 * x25 + k25 + k21 * x27 - x32 * x34))
+                - k19 * (x37 - k26 + x38 - (c2 * c2 - s2 * s2) * (x37 - k26 - x38));
+            let x41 = x40 - k27;
+            let pivot1 = -x41;
+            if !(pivot1.get() > (-k28 * x40 + k29).get()) {
                 return ::core::option::Option::None;
             }
-            let x40 = qd1 * s2;
-            let x41 = qd1 * c2;
-            let x42 = qd2 * x41;
-            let x43 = qd2 * x40;
-            let x44 = (x40 * x40).value();
-            let x45 = (x41 * x41).value();
-            let x46 = qd2 * qd2;
-            let x47 = x40 * x41;
-            let x48 = c3 * x40 + s3 * x41;
-            let x49 = c3 * x41 - s3 * x40;
-            let x50 = qd2 + qd3;
-            let x51 = (x48 * x48).value();
-            let x52 = (x49 * x49).value();
+            let x42 = qd1 * s2;
+            let x43 = qd1 * c2;
+            let x44 = qd2 * x43;
+            let x45 = qd2 * x42;
+            let x46 = (x42 * x42).value();
+            let x47 = (x43 * x43).value();
+            let x48 = qd2 * qd2;
+            let x49 = x42 * x43;
+            let x50 = c3 * x42 + s3 * x43;
+            let x51 = c3 * x43 - s3 * x42;
+            let x52 = qd2 + qd3;
             let x53 = (x50 * x50).value();
-            let x54 = x48 * x49;
-            let x55 = (x50 * x48).value();
-            let x56 = x50 * x49;
-            let x57 = x53 + x52;
-            let x58 = x53 + x51;
-            let x59 = c4 * x48 - x50 * s4;
-            let x60 = x50 * c4 + s4 * x48;
-            let x61 = qd4 + x49;
-            let x62 = s5 * x61 + c5 * x59;
-            let x63 = c5 * x61 - s5 * x59;
-            let x64 = qd5 + x60;
-            let x65 = x62 * x63;
-            let x66 = x64 * x63;
-            let x67 = x64 * x64 + x62 * x62;
-            let x68 = qd6 + x63;
-            let x69 = x68 * (c6 * x62 - s6 * x64);
-            let x70 = x68 * (c6 * x64 + s6 * x62);
-            let x71 = k22 * x43 - k17 * (x44 + x45);
-            let x72 = k26 * s2 - k21 * (x46 + x45);
-            let x73 = k26 * c2 + k21 * x47;
-            let x74 = s3 * x73 + c3 * x72;
-            let x75 = c3 * x73 - s3 * x72;
-            let x76 = c3 * x42 - s3 * x43 + qd3 * x49;
-            let x77 = c3 * x43 + s3 * x42 + qd3 * x48;
-            let x78 = x55 + x77;
-            let x79 = x56 + x76;
-            let x80 = k21 * x54 - k27 * x57 + x74;
-            let x81 = x71 + k27 * x78 + k21 * x79;
-            let x82 = qd4 * x60 - c4 * x76;
-            let x83 = qd4 * x59 + s4 * x76;
-            let x84 = qd5 * x63 - s5 * x77 - c5 * x82;
-            let x85 = c5 * x77 + qd5 * x62 - s5 * x82;
-            let x86 = x65 - x83;
-            let x87 = x66 + x84;
-            let x88 = k0 * x66 + k28 * x84 + k12 * (s4 * x80 + c4 * x81)
-                - k29 * (c6 * x70 - s6 * x69);
-            let x89 = k30 * (x64 * x62) + k29 * x85;
-            let x90 = k28 * x65 - k0 * x83 - k29 * (s6 * x70 + c6 * x69)
+            let x54 = (x51 * x51).value();
+            let x55 = (x52 * x52).value();
+            let x56 = x50 * x51;
+            let x57 = (x52 * x50).value();
+            let x58 = x52 * x51;
+            let x59 = x55 + x54;
+            let x60 = x55 + x53;
+            let x61 = c4 * x50 - x52 * s4;
+            let x62 = x52 * c4 + s4 * x50;
+            let x63 = qd4 + x51;
+            let x64 = s5 * x63 + c5 * x61;
+            let x65 = c5 * x63 - s5 * x61;
+            let x66 = qd5 + x62;
+            let x67 = x64 * x65;
+            let x68 = x66 * x65;
+            let x69 = x66 * x66 + x64 * x64;
+            let x70 = qd6 + x65;
+            let x71 = x70 * (c6 * x64 - s6 * x66);
+            let x72 = x70 * (c6 * x66 + s6 * x64);
+            let x73 = k22 * x45 - k17 * (x46 + x47);
+            let x74 = k30 * s2 - k21 * (x48 + x47);
+            let x75 = k30 * c2 + k21 * x49;
+            let x76 = s3 * x75 + c3 * x74;
+            let x77 = c3 * x75 - s3 * x74;
+            let x78 = c3 * x44 - s3 * x45 + qd3 * x51;
+            let x79 = c3 * x45 + s3 * x44 + qd3 * x50;
+            let x80 = x57 + x79;
+            let x81 = x58 + x78;
+            let x82 = k21 * x56 - k31 * x59 + x76;
+            let x83 = x73 + k31 * x80 + k21 * x81;
+            let x84 = qd4 * x62 - c4 * x78;
+            let x85 = qd4 * x61 + s4 * x78;
+            let x86 = qd5 * x65 - s5 * x79 - c5 * x84;
+            let x87 = c5 * x79 + qd5 * x64 - s5 * x84;
+            let x88 = x67 - x85;
+            let x89 = x68 + x86;
+            let x90 = k0 * x68 + k32 * x86 + k12 * (s4 * x82 + c4 * x83)
+                - k33 * (c6 * x72 - s6 * x71);
+            let x91 = k34 * (x66 * x64) + k33 * x87;
+            let x92 = k32 * x67 - k0 * x85 - k33 * (s6 * x72 + c6 * x71)
                 + k12
-                    * (s5 * (k27 * x54 - k21 * x58 + x75) + c5 * (c4 * x80 - s4 * x81));
-            let x91 = s5 * x67 + c5 * x86;
-            let x92 = c5 * x67 - s5 * x86;
-            let x93 = k31 * (x61 * x60) + k32 * x82 - s5 * x89 - c5 * x88;
-            let x94 = k33 * (x61 * x59) - x90;
-            let x95 = k32 * (x59 * x60) - k31 * x77 - c5 * x89 + s5 * x88;
-            let x96 = c4 * x91 + s4 * x87;
-            let x97 = s4 * x91 - c4 * x87;
-            let x98 = k14 * x54 - k13 * x57 + k12 * x96;
-            let x99 = k13 * x54 - k14 * x58 - k12 * x92;
-            let x100 = k34 * x56 + k14 * x71 + k18 * x76 - k16 * (x52 - x53) + k15 * x78
-                - k1 * x97 + s4 * x94 - c4 * x93;
-            let x101 = k16 * x54 - k35 * x55 - k13 * x71 - k15 * x79 + k2 * x97 + x95;
-            let x102 = k18 * x54 + k15 * (x51 - x52) + k16 * (x55 - x77) + k14 * x74
-                - k13 * x75 + k2 * x92 + k1 * x96 - s4 * x93 - c4 * x94;
-            let x103 = c3 * x99 + s3 * x98;
-            let x104 = tau1
+                    * (s5 * (k31 * x56 - k21 * x60 + x77) + c5 * (c4 * x82 - s4 * x83));
+            let x93 = s5 * x69 + c5 * x88;
+            let x94 = c5 * x69 - s5 * x88;
+            let x95 = k35 * (x63 * x62) + k36 * x84 - s5 * x91 - c5 * x90;
+            let x96 = k37 * (x63 * x61) - x92;
+            let x97 = k36 * (x61 * x62) - k35 * x79 - c5 * x91 + s5 * x90;
+            let x98 = c4 * x93 + s4 * x89;
+            let x99 = s4 * x93 - c4 * x89;
+            let x100 = k14 * x56 - k13 * x59 + k12 * x98;
+            let x101 = k13 * x56 - k14 * x60 - k12 * x94;
+            let x102 = k24 * x58 + k14 * x73 + k18 * x78 - k16 * (x54 - x55) + k15 * x80
+                - k1 * x99 + s4 * x96 - c4 * x95;
+            let x103 = k16 * x56 - k38 * x57 - k13 * x73 - k15 * x81 + k2 * x99 + x97;
+            let x104 = k18 * x56 + k15 * (x53 - x54) + k16 * (x57 - x79) + k14 * x76
+                - k13 * x77 + k2 * x94 + k1 * x98 - s4 * x95 - c4 * x96;
+            let x105 = c3 * x101 + s3 * x100;
+            let x106 = tau1
                 + c2
-                    * (k36 * x42 + k37 * x43 - k38 * x47 - k39 * (x44 - x46) + k40 * x78
-                        + k41 * x79 - k1 * x97 - k17 * (c3 * x98 - s3 * x99) - c3 * x101
-                        - s3 * x100)
+                    * (k39 * x44 + k40 * x45 - k41 * x49 - k42 * (x46 - x48) + k43 * x80
+                        + k44 * x81 - k1 * x99 - k17 * (c3 * x100 - s3 * x101)
+                        - c3 * x103 - s3 * x102)
                 - s2
-                    * (k42 * x42 + k36 * x43 - k39 * x47 - k38 * (x45 - x46) - k17 * x103
-                        - s3 * x101 + c3 * x100);
-            let x105 = (-s2 * (k1 * x2 + k39 - k17 * x28 + x29) - c2 * (x30 + k38))
+                    * (k45 * x44 + k39 * x45 - k42 * x49 - k41 * (x47 - x48) - k17 * x105
+                        - s3 * x103 + c3 * x102);
+            let x107 = (-s2 * (k1 * x2 + k42 - k17 * x28 + x29) - c2 * (x30 + k41))
                 / pivot1;
-            let x106 = (s2 * (k17 * x28 - x29) - c2 * x30) / pivot1;
-            let x107 = (-s2 * (k20 * x15 - c3 * x12 - s3 * x13)
+            let x108 = (s2 * (k17 * x28 - x29) - c2 * x30) / pivot1;
+            let x109 = (-s2 * (k20 * x15 - c3 * x12 - s3 * x13)
                 - c2 * (k1 * x1 - k20 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
-            let x108 = (s2 * (k2 * (s3 * x4) + k20 * x7 + c3 * x5)
+            let x110 = (s2 * (k2 * (s3 * x4) + k20 * x7 + c3 * x5)
                 - c2 * (k1 * x4 + k2 * (c3 * x4) + k20 * (c3 * x3 - s3 * s5) - s3 * x5))
                 / pivot1;
-            let x109 = (-k29 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
+            let x111 = (-k33 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
                 / pivot1;
-            let x110 = x39 * x105;
-            let x111 = k43 * x2 - k44 - x22 - k10 * x36 - x105 * x110;
-            let pivot2 = -x111;
-            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x112 = x41 * x107;
+            let x113 = x39 - k46 - x107 * x112;
+            let pivot2 = -x113;
+            if !(pivot2.get() > (-k28 * x39 + k47).get()) {
                 return ::core::option::Option::None;
             }
-            let x112 = (x22 + k34 - k21 * x28 + x106 * x110) / pivot2;
-            let x113 = (k1 * x15 - x14 + x107 * x110) / pivot2;
-            let x114 = (x6 - k1 * x7 + x108 * x110) / pivot2;
-            let x115 = (k29 * x2 + x109 * x110) / pivot2;
-            let x116 = x39 * x106;
-            let x117 = x111 * x112;
-            let pivot3 = x22 + k34 + x106 * x116 + x112 * x117;
-            if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x114 = (x22 + k24 - k21 * x28 + x108 * x112) / pivot2;
+            let x115 = (k1 * x15 - x14 + x109 * x112) / pivot2;
+            let x116 = (x6 - k1 * x7 + x110 * x112) / pivot2;
+            let x117 = (k33 * x2 + x111 * x112) / pivot2;
+            let x118 = x41 * x108;
+            let x119 = x113 * x114;
+            let pivot3 = x22 + k24 + x108 * x118 + x114 * x119;
+            if !(pivot3.get() > (k28 * x22 + k48).get()) {
                 return ::core::option::Option::None;
             }
-            let x118 = (x107 * x116 - x14 + x113 * x117) / pivot3;
-            let x119 = (x6 + x108 * x116 + x114 * x117) / pivot3;
-            let x120 = (k29 * x2 + x109 * x116 + x115 * x117) / pivot3;
-            let x121 = x39 * x107;
-            let x122 = x111 * x113;
-            let x123 = pivot3 * x118;
-            let x124 = x10 - x107 * x121 - x113 * x122 + x118 * x123;
-            let pivot4 = -x124;
-            if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x120 = (x109 * x118 - x14 + x115 * x119) / pivot3;
+            let x121 = (x6 + x110 * x118 + x116 * x119) / pivot3;
+            let x122 = (k33 * x2 + x111 * x118 + x117 * x119) / pivot3;
+            let x123 = x41 * x109;
+            let x124 = x113 * x115;
+            let x125 = pivot3 * x120;
+            let x126 = x10 - x109 * x123 - x115 * x124 + x120 * x125;
+            let pivot4 = -x126;
+            if !(pivot4.get() > (-k28 * x10).get()) {
                 return ::core::option::Option::None;
             }
-            let x125 = (x108 * x121 + x114 * x122 - x119 * x123) / pivot4;
-            let x126 = (k29 * c5 + x109 * x121 + x115 * x122 - x120 * x123) / pivot4;
-            let x127 = x39 * x108;
-            let x128 = x111 * x114;
-            let x129 = pivot3 * x119;
-            let x130 = x124 * x125;
-            let pivot5 = x108 * x127 + k0 + x114 * x128 - x119 * x129 + x125 * x130;
-            if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x127 = (x110 * x123 + x116 * x124 - x121 * x125) / pivot4;
+            let x128 = (k33 * c5 + x111 * x123 + x117 * x124 - x122 * x125) / pivot4;
+            let x129 = x41 * x110;
+            let x130 = x113 * x116;
+            let x131 = pivot3 * x121;
+            let x132 = x126 * x127;
+            let pivot5 = x110 * x129 + k0 + x116 * x130 - x121 * x131 + x127 * x132;
+            if !(pivot5.get() > k49.get()) {
                 return ::core::option::Option::None;
             }
-            let x131 = (x109 * x127 + x115 * x128 - x120 * x129 + x126 * x130) / pivot5;
-            let pivot6 = x109 * (x39 * x109) + k29 + x115 * (x111 * x115)
-                - x120 * (pivot3 * x120) + x126 * (x124 * x126) - x131 * (pivot5 * x131);
-            if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x133 = (x111 * x129 + x117 * x130 - x122 * x131 + x128 * x132) / pivot5;
+            let pivot6 = x111 * (x41 * x111) + k33 + x117 * (x113 * x117)
+                - x122 * (pivot3 * x122) + x128 * (x126 * x128) - x133 * (pivot5 * x133);
+            if !(pivot6.get() > k50.get()) {
                 return ::core::option::Option::None;
             }
-            let x132 = tau2 + k45 * s2 - k46 * c2 - k25 * x47 + k23 * (x44 - x45)
-                - k21 * x103 + x102 - x105 * x104;
-            let x133 = tau3 + x102 - x106 * x104 - x132 * x112;
-            let x134 = tau4 - x95 - x107 * x104 - x132 * x113 - x133 * x118;
-            let x135 = tau5 + x90 - x108 * x104 - x132 * x114 - x133 * x119
-                - x134 * x125;
-            let qdd6 = (tau6 + k29 * x85 - x109 * x104 - x132 * x115 - x133 * x120
-                - x134 * x126 - x135 * x131) / pivot6;
-            let qdd5 = x135 / pivot5 - x131 * qdd6;
-            let qdd4 = x134 / pivot4 - x126 * qdd6 - x125 * qdd5;
-            let qdd3 = x133 / pivot3 - x120 * qdd6 - x119 * qdd5 - x118 * qdd4;
-            let qdd2 = x132 / pivot2 - x115 * qdd6 - x114 * qdd5 - x113 * qdd4
-                - x112 * qdd3;
-            let qdd1 = x104 / pivot1 - x109 * qdd6 - x108 * qdd5 - x107 * qdd4
-                - x106 * qdd3 - x105 * qdd2;
+            let x134 = tau2 + k51 * s2 - k52 * c2 - k26 * x49 + k25 * (x46 - x47)
+                - k21 * x105 + x104 - x107 * x106;
+            let x135 = tau3 + x104 - x108 * x106 - x134 * x114;
+            let x136 = tau4 - x97 - x109 * x106 - x134 * x115 - x135 * x120;
+            let x137 = tau5 + x92 - x110 * x106 - x134 * x116 - x135 * x121
+                - x136 * x127;
+            let qdd6 = (tau6 + k33 * x87 - x111 * x106 - x134 * x117 - x135 * x122
+                - x136 * x128 - x137 * x133) / pivot6;
+            let qdd5 = x137 / pivot5 - x133 * qdd6;
+            let qdd4 = x136 / pivot4 - x128 * qdd6 - x127 * qdd5;
+            let qdd3 = x135 / pivot3 - x122 * qdd6 - x121 * qdd5 - x120 * qdd4;
+            let qdd2 = x134 / pivot2 - x117 * qdd6 - x116 * qdd5 - x115 * qdd4
+                - x114 * qdd3;
+            let qdd1 = x106 / pivot1 - x111 * qdd6 - x110 * qdd5 - x109 * qdd4
+                - x108 * qdd3 - x107 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,

@@ -1273,7 +1273,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 223 additions, 306 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 225 additions, 309 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1329,25 +1329,33 @@ impl ::dh_model::Robot<6> for Stanford {
             let k18: Value<Real, F> = Value::constant(0.008666222299989517);
             let k19: Value<Real, F> = Value::constant(0.008000000000000007);
             let k20: Value<Real, F> = Value::constant(0.5);
-            let k21: Value<Real, F> = Value::constant(0.308);
-            let k22: Value<Real, F> = Value::constant(4.639522714499999);
-            let k23: Value<Real, F> = Value::constant(9.81);
-            let k24: Value<Real, F> = Value::constant(0.154);
-            let k25: Value<Real, F> = Value::constant(0.0203);
-            let k26: Value<Real, F> = Value::constant(1.24501283);
-            let k27: Value<Real, F> = Value::constant(1.2476128300000002);
-            let k28: Value<Real, F> = Value::constant(0.0003);
-            let k29: Value<Real, F> = Value::constant(0.0026000000000001577);
-            let k30: Value<Real, F> = Value::constant(0.20597355999999994);
-            let k31: Value<Real, F> = Value::constant(0.01599999999998216);
-            let k32: Value<Real, F> = Value::constant(0.558231933);
-            let k33: Value<Real, F> = Value::constant(358.35265874);
-            let k34: Value<Real, F> = Value::constant(54.99822);
-            let k35: Value<Real, F> = Value::constant(0.016126928999999998);
-            let k36: Value<Real, F> = Value::constant(0.99638);
-            let k37: Value<Real, F> = Value::constant(0.12234221999999999);
-            let k38: Value<Real, F> = Value::constant(0.018);
-            let k39: Value<Real, F> = Value::constant(179.16832937);
+            let k21: Value<Real, F> = Value::constant(0.018);
+            let k22: Value<Real, F> = Value::constant(0.308);
+            let k23: Value<Real, F> = Value::constant(0.11298949200000002);
+            let k24: Value<Real, F> = Value::constant(4.5265332224999995);
+            let k25: Value<Real, F> = Value::constant(0.000000000001);
+            let k26: Value<Real, F> = Value::constant(0.000000000004526533222499999);
+            let k27: Value<Real, F> = Value::constant(9.81);
+            let k28: Value<Real, F> = Value::constant(0.154);
+            let k29: Value<Real, F> = Value::constant(0.0203);
+            let k30: Value<Real, F> = Value::constant(1.24501283);
+            let k31: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k32: Value<Real, F> = Value::constant(0.0003);
+            let k33: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k34: Value<Real, F> = Value::constant(0.20597355999999994);
+            let k35: Value<Real, F> = Value::constant(0.01599999999998216);
+            let k36: Value<Real, F> = Value::constant(0.558231933);
+            let k37: Value<Real, F> = Value::constant(358.35265874);
+            let k38: Value<Real, F> = Value::constant(54.99822);
+            let k39: Value<Real, F> = Value::constant(0.016126928999999998);
+            let k40: Value<Real, F> = Value::constant(0.99638);
+            let k41: Value<Real, F> = Value::constant(0.12234221999999999);
+            let k42: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
+            let k43: Value<Real, F> = Value::constant(0.00000000000124501283);
+            let k44: Value<Real, F> = Value::constant(
+                0.00000000000000029999999999999994,
+            );
+            let k45: Value<Real, F> = Value::constant(179.16832937);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -1380,136 +1388,138 @@ impl ::dh_model::Robot<6> for Stanford {
             let x24 = k16 * x23 + k17 * x22;
             let x25 = k16 * x23 - k18 + x7 + k11 * x9 + k17 * x22 - x24;
             let x26 = x24 + k19 + k20 * (x20 + x21);
-            let pivot1 = k21 * x9 + k22 + k17 * ((c2 * s2) * x11)
+            let x27 = x24 + k21 + k20 * (x20 - x21);
+            let x28 = k22 * x9 + k23 + k17 * ((c2 * s2) * x11)
                 - k20 * (x25 - x26 + (c2 * c2 - s2 * s2) * (x25 + x26));
-            if !(pivot1.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let pivot1 = x28 + k24;
+            if !(pivot1.get() > (k25 * x28 + k26).get()) {
                 return ::core::option::Option::None;
             }
-            let x27 = qd1 * s2;
-            let x28 = qd1 * c2;
-            let x29 = qd2 * x28;
-            let x30 = qd2 * x27;
-            let x31 = (x27 * x27).value();
-            let x32 = (x28 * x28).value();
-            let x33 = qd2 * qd2;
-            let x34 = x27 * x28;
-            let x35 = x33 + x31;
-            let x36 = x31 + x32;
-            let x37 = qd2 * c4 + s4 * x27;
-            let x38 = c4 * x27 - qd2 * s4;
-            let x39 = qd4 + x28;
-            let x40 = (x39 * x39).value();
-            let x41 = s5 * x39 + c5 * x37;
-            let x42 = c5 * x39 - s5 * x37;
-            let x43 = qd5 - x38;
-            let x44 = (x43 * x43).value();
-            let x45 = x41 * x42;
-            let x46 = x43 * x41;
-            let x47 = x43 * x42;
-            let x48 = x44 + x41 * x41;
-            let x49 = qd6 + x42;
-            let x50 = x49 * (c6 * x41 - s6 * x43);
-            let x51 = x49 * (c6 * x43 + s6 * x41);
-            let x52 = k23 * c2 - q3 * x35;
-            let x53 = k24 * (qd1 * qd1) - k17 * (qd3 * x27 + q3 * x29);
-            let x54 = k23 * s2 - k17 * (qd2 * qd3) + q3 * x34;
-            let x55 = k25 * x36 - x53;
-            let x56 = s4 * x54 + c4 * x55;
-            let x57 = s4 * x29 + qd4 * x38;
-            let x58 = qd4 * x37 - c4 * x29;
-            let x59 = x30 + x37 * x38;
-            let x60 = x39 * x38 + x57;
-            let x61 = qd5 * x42 - s5 * x30 + c5 * x57;
-            let x62 = c5 * x30 + qd5 * x41 + s5 * x57;
-            let x63 = x45 - x58;
-            let x64 = k26 * x47 - k0 * (x42 * x42 - x44) + k27 * x61
-                - k5 * (c4 * x54 - s4 * x55) - k28 * (c6 * x51 - s6 * x50);
-            let x65 = k29 * x46 + k0 * x63 - k28 * x62;
-            let x66 = k27 * x45 - k26 * x58 + k0 * (x46 - x62)
-                - k28 * (s6 * x51 + c6 * x50) + k5 * (s5 * x52 + c5 * x56);
-            let x67 = k4 * x59 - k5 * (s5 * x48 + c5 * x63);
-            let x68 = k4 * (x40 + x37 * x37) - k5 * (x47 + x61);
-            let x69 = k4 * x60 + k5 * (c5 * x48 - s5 * x63);
-            let x70 = k1 * (x38 * x38 - x40) - k4 * x52 + k30 * x60 - s5 * x65
-                + c5 * x64;
-            let x71 = k1 * x59 - x66;
-            let x72 = k1 * (x39 * x37 - x58) - k30 * x59 + k4 * x56 + c5 * x65
-                + s5 * x64;
-            let x73 = s4 * x67 - c4 * x68;
-            let x74 = k13 * x34 - k16 * x54 + x73;
-            let x75 = k13 * x35 + k16 * x52 - x69;
-            let x76 = tau1 + k24 * (s2 * x75 + c2 * x74)
-                + c2 * (k31 * x30 - k32 * x34 + k12 * x54 - x72 - k25 * x73)
+            let x29 = qd1 * s2;
+            let x30 = qd1 * c2;
+            let x31 = qd2 * x30;
+            let x32 = qd2 * x29;
+            let x33 = (x29 * x29).value();
+            let x34 = (x30 * x30).value();
+            let x35 = qd2 * qd2;
+            let x36 = x29 * x30;
+            let x37 = x35 + x33;
+            let x38 = x33 + x34;
+            let x39 = qd2 * c4 + s4 * x29;
+            let x40 = c4 * x29 - qd2 * s4;
+            let x41 = qd4 + x30;
+            let x42 = (x41 * x41).value();
+            let x43 = s5 * x41 + c5 * x39;
+            let x44 = c5 * x41 - s5 * x39;
+            let x45 = qd5 - x40;
+            let x46 = (x45 * x45).value();
+            let x47 = x43 * x44;
+            let x48 = x45 * x43;
+            let x49 = x45 * x44;
+            let x50 = x46 + x43 * x43;
+            let x51 = qd6 + x44;
+            let x52 = x51 * (c6 * x43 - s6 * x45);
+            let x53 = x51 * (c6 * x45 + s6 * x43);
+            let x54 = k27 * c2 - q3 * x37;
+            let x55 = k28 * (qd1 * qd1) - k17 * (qd3 * x29 + q3 * x31);
+            let x56 = k27 * s2 - k17 * (qd2 * qd3) + q3 * x36;
+            let x57 = k29 * x38 - x55;
+            let x58 = s4 * x56 + c4 * x57;
+            let x59 = s4 * x31 + qd4 * x40;
+            let x60 = qd4 * x39 - c4 * x31;
+            let x61 = x32 + x39 * x40;
+            let x62 = x41 * x40 + x59;
+            let x63 = qd5 * x44 - s5 * x32 + c5 * x59;
+            let x64 = c5 * x32 + qd5 * x43 + s5 * x59;
+            let x65 = x47 - x60;
+            let x66 = k30 * x49 - k0 * (x44 * x44 - x46) + k31 * x63
+                - k5 * (c4 * x56 - s4 * x57) - k32 * (c6 * x53 - s6 * x52);
+            let x67 = k33 * x48 + k0 * x65 - k32 * x64;
+            let x68 = k31 * x47 - k30 * x60 + k0 * (x48 - x64)
+                - k32 * (s6 * x53 + c6 * x52) + k5 * (s5 * x54 + c5 * x58);
+            let x69 = k4 * x61 - k5 * (s5 * x50 + c5 * x65);
+            let x70 = k4 * (x42 + x39 * x39) - k5 * (x49 + x63);
+            let x71 = k4 * x62 + k5 * (c5 * x50 - s5 * x65);
+            let x72 = k1 * (x40 * x40 - x42) - k4 * x54 + k34 * x62 - s5 * x67
+                + c5 * x66;
+            let x73 = k1 * x61 - x68;
+            let x74 = k1 * (x41 * x39 - x60) - k34 * x61 + k4 * x58 + c5 * x67
+                + s5 * x66;
+            let x75 = s4 * x69 - c4 * x70;
+            let x76 = k13 * x36 - k16 * x56 + x75;
+            let x77 = k13 * x37 + k16 * x54 - x71;
+            let x78 = tau1 + k28 * (s2 * x77 + c2 * x76)
+                + c2 * (k35 * x32 - k36 * x36 + k12 * x56 - x74 - k29 * x75)
                 - s2
-                    * (k33 * x29 - k32 * (x32 - x33) + k12 * x52 + k13 * x53 - k25 * x69
-                        + s4 * x70 - c4 * x71
+                    * (k37 * x31 - k36 * (x34 - x35) + k12 * x54 + k13 * x55 - k29 * x71
+                        + s4 * x72 - c4 * x73
                         - q3
-                            * (k34 * x29 - k12 * x36 + k16 * x53 + c4 * x67 + s4 * x68));
-            let x77 = (c2 * (k35 * c5 - k32 + x10 - q3 * x17)
-                - k24 * (c2 * (k16 * q3 + x18) - s2 * x8)
-                - s2 * (k25 * x8 + k0 * (s5 * x12) - k17 * (x13 * x14))) / pivot1;
-            let x78 = (-k36 * s2 - s2 * x17) / pivot1;
-            let x79 = (k24 * (c2 * x9) + s2 * x11 - c2 * (x7 + k25 * x9)) / pivot1;
-            let x80 = (-k37 * (c2 * x3 - s2 * s5) - c2 * (k0 * c5 - k35 * x3)
-                - s2 * (k26 * c4 + k35 * s5 - k0 * x2 + k5 * (q3 * (c4 * c5)))) / pivot1;
-            let x81 = (k28 * (c2 * c5 - s2 * x2)) / pivot1;
-            let x82 = pivot1 * x77;
-            let pivot2 = x24 + k38 + k20 * (x20 - x21) - x77 * x82;
-            if !(pivot2.get() > ::dh_model::nalgebra::zero::<Real>()) {
+                            * (k38 * x31 - k12 * x38 + k16 * x55 + c4 * x69 + s4 * x70));
+            let x79 = (c2 * (k39 * c5 - k36 + x10 - q3 * x17)
+                - k28 * (c2 * (k16 * q3 + x18) - s2 * x8)
+                - s2 * (k29 * x8 + k0 * (s5 * x12) - k17 * (x13 * x14))) / pivot1;
+            let x80 = (-k40 * s2 - s2 * x17) / pivot1;
+            let x81 = (k28 * (c2 * x9) + s2 * x11 - c2 * (x7 + k29 * x9)) / pivot1;
+            let x82 = (-k41 * (c2 * x3 - s2 * s5) - c2 * (k0 * c5 - k39 * x3)
+                - s2 * (k30 * c4 + k39 * s5 - k0 * x2 + k5 * (q3 * (c4 * c5)))) / pivot1;
+            let x83 = (k32 * (c2 * c5 - s2 * x2)) / pivot1;
+            let x84 = pivot1 * x79;
+            let pivot2 = x27 - x79 * x84;
+            if !(pivot2.get() > (k25 * x27).get()) {
                 return ::core::option::Option::None;
             }
-            let x83 = (-x8 - x78 * x82) / pivot2;
-            let x84 = (x10 - q3 * x9 - x79 * x82) / pivot2;
-            let x85 = (k26 * s4 + k0 * x1 + k5 * (q3 * x3) - x80 * x82) / pivot2;
-            let x86 = (-k28 * x1 - x81 * x82) / pivot2;
-            let x87 = pivot1 * x78;
-            let x88 = pivot2 * x83;
-            let x89 = x78 * x87 - k16 + x83 * x88;
-            let pivot3 = -x89;
-            if !(pivot3.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x85 = (-x8 - x80 * x84) / pivot2;
+            let x86 = (x10 - q3 * x9 - x81 * x84) / pivot2;
+            let x87 = (k30 * s4 + k0 * x1 + k5 * (q3 * x3) - x82 * x84) / pivot2;
+            let x88 = (-k32 * x1 - x83 * x84) / pivot2;
+            let x89 = pivot1 * x80;
+            let x90 = pivot2 * x85;
+            let x91 = x80 * x89 - k16 + x85 * x90;
+            let pivot3 = -x91;
+            if !(pivot3.get() > k42.get()) {
                 return ::core::option::Option::None;
             }
-            let x90 = (-x79 * x87 - x84 * x88) / pivot3;
-            let x91 = (-k5 * s5 - x80 * x87 - x85 * x88) / pivot3;
-            let x92 = (-x81 * x87 - x86 * x88) / pivot3;
-            let x93 = pivot1 * x79;
-            let x94 = pivot2 * x84;
-            let x95 = x89 * x90;
-            let x96 = x7 + x79 * x93 + x84 * x94 - x90 * x95;
-            let pivot4 = -x96;
-            if !(pivot4.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x92 = (-x81 * x89 - x86 * x90) / pivot3;
+            let x93 = (-k5 * s5 - x82 * x89 - x87 * x90) / pivot3;
+            let x94 = (-x83 * x89 - x88 * x90) / pivot3;
+            let x95 = pivot1 * x81;
+            let x96 = pivot2 * x86;
+            let x97 = x91 * x92;
+            let x98 = x7 + x81 * x95 + x86 * x96 - x92 * x97;
+            let pivot4 = -x98;
+            if !(pivot4.get() > (-k25 * x7).get()) {
                 return ::core::option::Option::None;
             }
-            let x97 = (-k0 * c5 - x80 * x93 - x85 * x94 + x91 * x95) / pivot4;
-            let x98 = (k28 * c5 - x81 * x93 - x86 * x94 + x92 * x95) / pivot4;
-            let x99 = pivot1 * x80;
-            let x100 = pivot2 * x85;
-            let x101 = x89 * x91;
-            let x102 = x96 * x97;
-            let x103 = x80 * x99 - k26 + x85 * x100 - x91 * x101 - x97 * x102;
-            let pivot5 = -x103;
-            if !(pivot5.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x99 = (-k0 * c5 - x82 * x95 - x87 * x96 + x93 * x97) / pivot4;
+            let x100 = (k32 * c5 - x83 * x95 - x88 * x96 + x94 * x97) / pivot4;
+            let x101 = pivot1 * x82;
+            let x102 = pivot2 * x87;
+            let x103 = x91 * x93;
+            let x104 = x98 * x99;
+            let x105 = x82 * x101 - k30 + x87 * x102 - x93 * x103 - x99 * x104;
+            let pivot5 = -x105;
+            if !(pivot5.get() > k43.get()) {
                 return ::core::option::Option::None;
             }
-            let x104 = (-x81 * x99 - x86 * x100 + x92 * x101 + x98 * x102) / pivot5;
-            let pivot6 = -x81 * (pivot1 * x81) + k28 - x86 * (pivot2 * x86)
-                + x92 * (x89 * x92) + x98 * (x96 * x98) + x104 * (x103 * x104);
-            if !(pivot6.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            let x106 = (-x83 * x101 - x88 * x102 + x94 * x103 + x100 * x104) / pivot5;
+            let pivot6 = -x83 * (pivot1 * x83) + k32 - x88 * (pivot2 * x88)
+                + x94 * (x91 * x94) + x100 * (x98 * x100) + x106 * (x105 * x106);
+            if !(pivot6.get() > k44.get()) {
                 return ::core::option::Option::None;
             }
-            let x105 = tau2 + k39 * x34 - k13 * x54 - c4 * x70 - s4 * x71 - q3 * x74
-                - x76 * x77;
-            let x106 = tau3 - x75 - x76 * x78 - x105 * x83;
-            let x107 = tau4 - x72 - x76 * x79 - x105 * x84 - x106 * x90;
-            let x108 = tau5 + x66 - x76 * x80 - x105 * x85 - x106 * x91 - x107 * x97;
-            let qdd6 = (tau6 + k28 * x62 - x76 * x81 - x105 * x86 - x106 * x92
-                - x107 * x98 - x108 * x104) / pivot6;
-            let qdd5 = x108 / pivot5 - x104 * qdd6;
-            let qdd4 = x107 / pivot4 - x98 * qdd6 - x97 * qdd5;
-            let qdd3 = x106 / pivot3 - x92 * qdd6 - x91 * qdd5 - x90 * qdd4;
-            let qdd2 = x105 / pivot2 - x86 * qdd6 - x85 * qdd5 - x84 * qdd4 - x83 * qdd3;
-            let qdd1 = x76 / pivot1 - x81 * qdd6 - x80 * qdd5 - x79 * qdd4 - x78 * qdd3
-                - x77 * qdd2;
+            let x107 = tau2 + k45 * x36 - k13 * x56 - c4 * x72 - s4 * x73 - q3 * x76
+                - x78 * x79;
+            let x108 = tau3 - x77 - x78 * x80 - x107 * x85;
+            let x109 = tau4 - x74 - x78 * x81 - x107 * x86 - x108 * x92;
+            let x110 = tau5 + x68 - x78 * x82 - x107 * x87 - x108 * x93 - x109 * x99;
+            let qdd6 = (tau6 + k32 * x64 - x78 * x83 - x107 * x88 - x108 * x94
+                - x109 * x100 - x110 * x106) / pivot6;
+            let qdd5 = x110 / pivot5 - x106 * qdd6;
+            let qdd4 = x109 / pivot4 - x100 * qdd6 - x99 * qdd5;
+            let qdd3 = x108 / pivot3 - x94 * qdd6 - x93 * qdd5 - x92 * qdd4;
+            let qdd2 = x107 / pivot2 - x88 * qdd6 - x87 * qdd5 - x86 * qdd4 - x85 * qdd3;
+            let qdd1 = x78 / pivot1 - x83 * qdd6 - x82 * qdd5 - x81 * qdd4 - x80 * qdd3
+                - x79 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,

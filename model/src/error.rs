@@ -306,8 +306,9 @@ pub enum ModelError {
     /// The description failed validation.
     #[error("invalid robot description: {}", .0.iter().map(|d| format!("{d}")).collect::<Vec<_>>().join("; "))]
     InvalidSpec(Vec<Unlocated>),
-    /// The mass matrix is not positive definite at this configuration (e.g. massless links
-    /// leave a joint without inertia), so forward dynamics has no unique solution.
-    #[error("the mass matrix is not positive definite at this configuration")]
+    /// The mass matrix is singular at this configuration, or so nearly that its inverse would
+    /// multiply rounding errors by more than 10¹² (`crate::PIVOT_TOLERANCE`; e.g. massless
+    /// links leave a joint without inertia), so forward dynamics has no trustworthy solution.
+    #[error("the mass matrix is singular (or within PIVOT_TOLERANCE of it) at this configuration")]
     SingularMassMatrix,
 }

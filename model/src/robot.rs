@@ -5,6 +5,14 @@ use nalgebra::{Matrix4, RealField, SMatrix, SVector};
 
 use crate::spec::RobotSpec;
 
+/// Where forward dynamics exists: every pivot `D_j` of the `L D Lᵀ` factorisation of `M` exceeds
+/// this fraction of `M_jj` (a positive definite `M` has `0 < D_j ≤ M_jj`). Below it `M` is
+/// singular, or so nearly that `M⁻¹` would multiply rounding errors by more than 10¹², and
+/// [`Robot::forward_dynamics`] returns `None`. The generated code and
+/// `NumericModel::forward_dynamics` apply the same rule, so they agree on which states have a
+/// result.
+pub const PIVOT_TOLERANCE: f64 = 1e-12;
+
 /// A serial robot with `N` joints, its kinematics and dynamics in closed form.
 ///
 /// Sign conventions: `tau = M(q) qdd + C(q, qd) qd + G(q)`; `G` is the torque that holds the arm
@@ -53,7 +61,8 @@ pub trait Robot<const N: usize> {
         qdd: &SVector<T, N>,
     ) -> SVector<T, N>;
 
-    /// `qdd = M⁻¹ (tau - C qd - G)`; `None` where `M` is singular.
+    /// `qdd = M⁻¹ (tau - C qd - G)`; `None` where `M` is singular or nearly so (see
+    /// [`PIVOT_TOLERANCE`]).
     fn forward_dynamics<T: RealField + Copy>(
         &self,
         q: &SVector<T, N>,

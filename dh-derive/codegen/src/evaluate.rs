@@ -32,7 +32,8 @@ impl SymbolicModel {
     }
 
     /// Evaluates `method`'s graph at `inputs`, one slice of joint values per entry of
-    /// [`Method::inputs`] in its order: its outputs in the order of its shape, then its guards.
+    /// [`Method::inputs`] in its order: its outputs in the order of its shape, then each guard's
+    /// value and floor.
     ///
     /// # Panics
     /// If the inputs are not one slice of `n` values per input of the method.
@@ -50,7 +51,7 @@ impl SymbolicModel {
         }
         let f = self.generated.function(method);
         let mut roots = f.outputs.clone();
-        roots.extend(f.guards.iter().map(|g| g.0));
+        roots.extend(f.guards.iter().flat_map(|g| [g.value, g.floor]));
         f.graph.evaluate(&roots, &|v: Var| {
             let k = kinds
                 .iter()
@@ -108,7 +109,7 @@ impl SymbolicModel {
         DVector::from_vec(self.evaluate(Method::InverseDynamics, &[q, qd, qdd]))
     }
 
-    /// `qdd`, or `None` where a pivot of `M`'s factorisation is not positive.
+    /// `qdd`, or `None` where a pivot of `M`'s factorisation is not above `PIVOT_TOLERANCE · M_jj`.
     pub fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Option<DVector<f64>> {
         let n = self.n();
         // M singular at every configuration: the method always returns `None`.
@@ -117,8 +118,8 @@ impl SymbolicModel {
         }
         let v = self.evaluate(Method::ForwardDynamics, &[q, qd, tau]);
         v[n..]
-            .iter()
-            .all(|p| *p > 0.0)
+            .chunks(2)
+            .all(|guard| guard[0] > guard[1])
             .then(|| DVector::from_column_slice(&v[..n]))
     }
 

@@ -41,7 +41,7 @@ pub use evaluate::SymbolicModel;
 pub use method::Method;
 
 use derivation::{Derivation, Model};
-use emit::{Function, Shape};
+use emit::{Function, Guard, Shape};
 
 /// A robot's derived functions, ready to emit, count or evaluate.
 #[derive(Debug, Clone)]
@@ -122,7 +122,12 @@ impl Generated {
 fn function(model: &Model, method: Method, derivation: &Derivation, shape: Shape) -> Function {
     let n = model.dof;
     let mut roots = derivation.outputs.clone();
-    roots.extend(&derivation.guards);
+    roots.extend(
+        derivation
+            .guards
+            .iter()
+            .flat_map(|&(value, floor)| [value, floor]),
+    );
     let (graph, ids) = model.graph.compact(&roots);
     let (outputs, guards) = ids.split_at(derivation.outputs.len());
     Function {
@@ -134,7 +139,15 @@ fn function(model: &Model, method: Method, derivation: &Derivation, shape: Shape
         } else {
             method.output_names(n)
         },
-        guards: guards.iter().copied().zip(method.guard_names(n)).collect(),
+        guards: guards
+            .chunks(2)
+            .zip(method.guard_names(n))
+            .map(|(pair, name)| Guard {
+                value: pair[0],
+                floor: pair[1],
+                name,
+            })
+            .collect(),
         shape,
     }
 }

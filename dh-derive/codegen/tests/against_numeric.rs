@@ -146,3 +146,43 @@ fn an_invalid_spec_is_an_error_not_a_panic() {
         "{err}"
     );
 }
+
+/// The judge and the code agree on where forward dynamics exists, at singular and nearly
+/// singular states: a folded 2R arm (massless link 1, a point mass at the tip) is singular at
+/// q2 = 0 and nearly so close to it. The rule is `dh_model::PIVOT_TOLERANCE`: here the second
+/// pivot is sin²q2 / (2 + 2 cos q2) of its diagonal, below 1e-12 for |q2| under about 2e-6.
+#[test]
+fn forward_dynamics_exists_where_both_models_say_so() {
+    let spec = RobotSpec::from_toml_str(
+        "name = \"folded\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n\
+         [[link]]\na = 1.0\n[[link]]\na = 1.0\nmass = 1.0\n",
+    )
+    .unwrap();
+    let sym = SymbolicModel::new(&spec).expect("a valid spec");
+    let num = NumericModel::new(&spec).unwrap();
+    let (qd, tau) = ([0.3, -0.2], [1.0, 0.5]);
+    for (q2, exists) in [
+        (0.0, false),
+        (1e-8, false),
+        (-1e-6, false),
+        (1e-5, true),
+        (1e-4, true),
+        (0.3, true),
+        (std::f64::consts::PI - 1e-5, true),
+    ] {
+        let q = [0.4, q2];
+        let generated = sym.forward_dynamics(&q, &qd, &tau);
+        let numeric = num.forward_dynamics(&q, &qd, &tau);
+        assert_eq!(generated.is_some(), exists, "generated code at q2 = {q2:e}");
+        assert_eq!(numeric.is_ok(), exists, "numeric model at q2 = {q2:e}");
+        if let (Some(a), Ok(b)) = (generated, numeric) {
+            // Near the singularity M⁻¹ magnifies rounding by up to 1 / sin²q2.
+            let magnification = 1.0 / (q2.sin() * q2.sin());
+            let err = max_abs(&(&a - &b));
+            assert!(
+                err <= 1e-14 * magnification * max_abs(&b).max(1.0),
+                "q2 = {q2:e}: {a} vs {b}"
+            );
+        }
+    }
+}

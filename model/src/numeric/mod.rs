@@ -10,6 +10,7 @@ pub mod energy;
 pub mod jacobian;
 pub mod kinematics;
 pub mod lagrangian;
+mod ldlt;
 pub mod rnea;
 
 use nalgebra::{DMatrix, DVector, Matrix4, Vector3};
@@ -113,7 +114,8 @@ impl NumericModel {
             e[j] = 1.0;
             m.set_column(j, &self.rnea_no_gravity(q, &zero, &e));
         }
-        m
+        // M is symmetric; its columns, computed apart, agree only to rounding.
+        (&m + m.transpose()) * 0.5
     }
 
     /// `M(q)` by the second route, `sum m Jvᵀ Jv + Jwᵀ I Jw` over the link Jacobians.
@@ -167,7 +169,8 @@ impl NumericModel {
         lagrangian::lagrangian_inverse_dynamics(&self.spec, q, qd, qdd)
     }
 
-    /// `qdd = M⁻¹ (tau - C qd - G)` by Cholesky; an error where `M` is not positive definite.
+    /// `qdd = M⁻¹ (tau - C qd - G)` by `L D Lᵀ`; an error where `M` is singular or nearly so,
+    /// by the rule generated code applies ([`crate::PIVOT_TOLERANCE`]).
     pub fn forward_dynamics(
         &self,
         q: &[f64],
@@ -176,11 +179,11 @@ impl NumericModel {
     ) -> Result<DVector<f64>, ModelError> {
         self.check("tau", tau);
         let bias = self.inverse_dynamics(q, qd, &vec![0.0; self.dof()]);
-        let cholesky = self
-            .mass_matrix(q)
-            .cholesky()
-            .ok_or(ModelError::SingularMassMatrix)?;
-        Ok(cholesky.solve(&(DVector::from_column_slice(tau) - bias)))
+        ldlt::solve(
+            &self.mass_matrix(q),
+            &(DVector::from_column_slice(tau) - bias),
+        )
+        .ok_or(ModelError::SingularMassMatrix)
     }
 
     /// `T = qdᵀ M qd / 2`, summed over the links' translational and rotational energy.

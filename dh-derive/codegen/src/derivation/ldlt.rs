@@ -1,11 +1,13 @@
 //! Forward dynamics: the bias torques subtracted, then `M`'s unrolled `L D Lᵀ` factorisation.
 
+use dh_model::PIVOT_TOLERANCE;
+
 use super::{Derivation, Model};
 use crate::graph::{Graph, Id};
 
 impl Model {
-    /// `q̈ = M⁻¹ (τ - C q̇ - G)`, guarded by the factorisation's pivots; `None` when `M` is
-    /// singular at every configuration.
+    /// `q̈ = M⁻¹ (τ - C q̇ - G)`, guarded by the factorisation's pivots; `None` when
+    /// `M` is singular at every configuration.
     pub fn forward_dynamics(&mut self) -> Option<Derivation> {
         let m = self.mass_matrix();
         let bias = self.bias_torques();
@@ -17,14 +19,16 @@ impl Model {
     }
 }
 
-/// `qdd = M⁻¹ rhs` by an unrolled `L D Lᵀ` factorisation. Returns the solution and the pivots
-/// `D_j`, which must all be positive for `M` to be positive definite; `None` when a pivot is
-/// a constant that is not positive, so that `M` is singular at every configuration (a joint
-/// that moves no mass and no inertia).
-fn solve_ldlt(g: &mut Graph, m: &[Id], rhs: &[Id]) -> Option<(Vec<Id>, Vec<Id>)> {
+/// `qdd = M⁻¹ rhs` by an unrolled `L D Lᵀ` factorisation. Returns the solution and each
+/// pivot `D_j` with its floor `PIVOT_TOLERANCE · M_jj`, which the pivot must exceed for a
+/// result (`dh_model::PIVOT_TOLERANCE`); `None` when a pivot is a constant that does not, so
+/// that `M` is singular at every configuration (a joint that moves no mass and no inertia).
+#[allow(clippy::type_complexity)]
+fn solve_ldlt(g: &mut Graph, m: &[Id], rhs: &[Id]) -> Option<(Vec<Id>, Vec<(Id, Id)>)> {
     let n = rhs.len();
     let mut l = vec![Id(0); n * n];
     let mut d = vec![Id(0); n];
+    let mut guards = Vec::with_capacity(n);
     for j in 0..n {
         // u_jk = L_jk D_k, reused by every row below j.
         let u: Vec<Id> = (0..j).map(|k| g.mul(l[j * n + k], d[k])).collect();
@@ -33,10 +37,14 @@ fn solve_ldlt(g: &mut Graph, m: &[Id], rhs: &[Id]) -> Option<(Vec<Id>, Vec<Id>)>
             let t = g.mul(l[j * n + k], ujk);
             dj = g.sub(dj, t);
         }
-        if g.as_const(dj).is_some_and(|v| v <= 0.0) {
+        let floor = g.scale(PIVOT_TOLERANCE, m[j * n + j]);
+        if let (Some(pivot), Some(floor)) = (g.as_const(dj), g.as_const(floor))
+            && pivot <= floor
+        {
             return None;
         }
         d[j] = dj;
+        guards.push((dj, floor));
         for i in j + 1..n {
             let mut s = m[i * n + j];
             for (k, &ujk) in u.iter().enumerate() {
@@ -61,5 +69,5 @@ fn solve_ldlt(g: &mut Graph, m: &[Id], rhs: &[Id]) -> Option<(Vec<Id>, Vec<Id>)>
             x[i] = g.sub(x[i], t);
         }
     }
-    Some((x, d))
+    Some((x, guards))
 }

@@ -40,8 +40,9 @@ pub use parameters::{INERTIAL_NAMES, InertialParameters};
 pub struct Derivation {
     /// The returned nodes.
     pub outputs: Vec<Id>,
-    /// Nodes that must be positive (the pivots of a factorisation).
-    pub guards: Vec<Id>,
+    /// Conditions for the result to exist: each `(value, floor)` with `value > floor` (the
+    /// pivots of a factorisation, each above its share of `M`'s diagonal).
+    pub guards: Vec<(Id, Id)>,
 }
 
 impl From<Vec<Id>> for Derivation {

@@ -198,8 +198,10 @@ fn wanted_names(function: &Function) -> HashMap<Id, String> {
             wanted.entry(*id).or_insert_with(|| name.clone());
         }
     }
-    for (id, name) in &function.guards {
-        wanted.entry(*id).or_insert_with(|| name.clone());
+    for guard in &function.guards {
+        wanted
+            .entry(guard.value)
+            .or_insert_with(|| guard.name.clone());
     }
     wanted
 }
@@ -237,14 +239,22 @@ fn bind_node(
         None => names.numbered("x"),
     };
     let mut statements = vec![quote!(let #name = #expr;)];
-    if function.guards.iter().any(|g| g.0 == id) {
+    em.names.insert(id, name.clone());
+    if let Some(guard) = function.guards.iter().find(|g| g.value == id) {
+        let floor = match graph.node(guard.floor) {
+            Node::Const(c) if c.get() == 0.0 => quote!(::dh_model::nalgebra::zero::<Real>()),
+            _ => {
+                let floor = em.operand(guard.floor, Prec::Atom);
+                quote!(#floor.get())
+            }
+        };
+        // Written so that a NaN fails the check too.
         statements.push(quote! {
-            if !(#name.get() > ::dh_model::nalgebra::zero::<Real>()) {
+            if !(#name.get() > #floor) {
                 return ::core::option::Option::None;
             }
         });
     }
-    em.names.insert(id, name);
     if kind == Kind::Product {
         em.products.insert(id);
     }

@@ -69,7 +69,7 @@ fn angles(function: &Function) -> usize {
 /// What a function must compute: its outputs and its guards.
 pub(super) fn roots(function: &Function) -> Vec<Id> {
     let mut roots = function.outputs.clone();
-    roots.extend(function.guards.iter().map(|g| g.0));
+    roots.extend(function.guards.iter().flat_map(|g| [g.value, g.floor]));
     roots
 }
 

@@ -1,6 +1,6 @@
 //! Emission: each function a chain of `let` bindings in topological order, then the return
 //! value. A node used once is written inline where it is used; a node used more than once, an
-//! output, a trigonometric atom and a pivot get a binding of their own. Constants are bound
+//! output, a trigonometric atom and a guard get a binding of their own. Constants are bound
 //! once at the top (`k0`, `k1`, ...), so formulas read like a textbook's.
 //!
 //! The arithmetic is on `::dh_model::__private::Value`: inputs and constants are wrapped, outputs
@@ -47,6 +47,18 @@ pub enum Shape {
     AlwaysNone,
 }
 
+/// A condition for a function's result to exist: `value > floor`, checked where `value` is
+/// bound, under its name.
+#[derive(Debug, Clone)]
+pub struct Guard {
+    /// The node that must exceed the floor.
+    pub value: Id,
+    /// The floor.
+    pub floor: Id,
+    /// The name `value` is bound under.
+    pub name: String,
+}
+
 /// One function to emit: its own graph (compacted to what it needs), its outputs, the names
 /// they are given, and its guards.
 #[derive(Debug, Clone)]
@@ -60,7 +72,7 @@ pub struct Function {
     /// The name of each output's binding (empty: written inline in the return value).
     pub output_names: Vec<String>,
     /// Nodes that must be positive for the result to exist, with their names.
-    pub guards: Vec<(Id, String)>,
+    pub guards: Vec<Guard>,
     /// The return shape.
     pub shape: Shape,
 }
