@@ -2906,4 +2906,325 @@ impl ::dh_model::Robot<7> for Panda {
             _,
         >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
+    /// Straight-line code: 426 additions, 633 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    #[inline]
+    fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 7>,
+        qd: &::dh_model::nalgebra::SVector<Real, 7>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            qd: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qd7: Value<Real, F> = Value(qd[6]);
+            let k0: Value<Real, F> = Value::constant(0.316);
+            let k1: Value<Real, F> = Value::constant(0.0825);
+            let k2: Value<Real, F> = Value::constant(0.333);
+            let k3: Value<Real, F> = Value::constant(0.384);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.107);
+            let [(s1, c1), (s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q1,
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = c1 * c2;
+            let x2 = c1 * s2;
+            let x3 = c2 * s1;
+            let x4 = s1 * s2;
+            let x5 = c3 * x1 - s1 * s3;
+            let x6 = c3 * s1 + s3 * x1;
+            let x7 = c1 * s3 + c3 * x3;
+            let x8 = s3 * x3 - c1 * c3;
+            let x9 = c3 * s2;
+            let x10 = s2 * s3;
+            let x11 = k0 * x2 + k1 * x5;
+            let x12 = k0 * x4 + k1 * x7;
+            let x13 = k0 * c2 + k2 - k1 * x9;
+            let x14 = s4 * x2 + c4 * x5;
+            let x15 = s4 * x5 - c4 * x2;
+            let x16 = s4 * x4 + c4 * x7;
+            let x17 = s4 * x7 - c4 * x4;
+            let x18 = c4 * x9 - c2 * s4;
+            let x19 = c2 * c4 + s4 * x9;
+            let x20 = x11 - k1 * x14 - k3 * x15;
+            let x21 = x12 - k1 * x16 - k3 * x17;
+            let x22 = x13 + k1 * x18 + k3 * x19;
+            let x23 = c5 * x14 - s5 * x6;
+            let x24 = c5 * x6 + s5 * x14;
+            let x25 = c5 * x16 - s5 * x8;
+            let x26 = c5 * x8 + s5 * x16;
+            let x27 = c5 * x18 - s5 * x10;
+            let x28 = c5 * x10 + s5 * x18;
+            let x29 = c6 * x23 - s6 * x15;
+            let x30 = c6 * x15 + s6 * x23;
+            let x31 = c6 * x25 - s6 * x17;
+            let x32 = c6 * x17 + s6 * x25;
+            let x33 = c6 * x27 - s6 * x19;
+            let x34 = c6 * x19 + s6 * x27;
+            let x35 = x20 + k4 * x29 + k5 * x30;
+            let x36 = x21 + k4 * x31 + k5 * x32;
+            let x37 = x22 - k4 * x33 - k5 * x34;
+            let x38 = x37 - k2;
+            let x39 = k0 * x2 - x35;
+            let x40 = k0 * x4 - x36;
+            let x41 = k0 * c2 + k2 - x37;
+            let x42 = x11 - x35;
+            let x43 = x12 - x36;
+            let x44 = x13 - x37;
+            let x45 = x20 - x35;
+            let x46 = x21 - x36;
+            let x47 = x22 - x37;
+            let x48 = c3 * x4;
+            let x49 = k0 * x3 - k1 * x48;
+            let x50 = c4 * x48 - s4 * x3;
+            let x51 = c4 * x3 + s4 * x48;
+            let x52 = x49 + k1 * x50 + k3 * x51;
+            let x53 = s3 * x4;
+            let x54 = c5 * x50 - s5 * x53;
+            let x55 = c6 * x51 + s6 * x54;
+            let x56 = x52 - k4 * (c6 * x54 - s6 * x51) - k5 * x55;
+            let x57 = c2 * c3;
+            let x58 = k0 * s2 + k1 * x57;
+            let x59 = s2 * s4 + c4 * x57;
+            let x60 = s4 * x57 - c4 * s2;
+            let x61 = x58 - k1 * x59 - k3 * x60;
+            let x62 = c2 * s3;
+            let x63 = c5 * x59 - s5 * x62;
+            let x64 = c6 * x60 + s6 * x63;
+            let x65 = x61 + k4 * (c6 * x63 - s6 * x60) + k5 * x64;
+            let x66 = k0 * s2 - x65;
+            let x67 = k0 * x3 - x56;
+            let x68 = x58 - x65;
+            let x69 = x49 - x56;
+            let x70 = x61 - x65;
+            let x71 = x52 - x56;
+            let x72 = c5 * x53 + s5 * x50;
+            let x73 = c5 * x62 + s5 * x59;
+            let x74 = c4 * x8;
+            let x75 = s4 * x8;
+            let x76 = k3 * x75 - k1 * (x8 - x74);
+            let x77 = s5 * x7 + c5 * x74;
+            let x78 = c6 * x75 + s6 * x77;
+            let x79 = x76 - k4 * (c6 * x77 - s6 * x75) - k5 * x78;
+            let x80 = c4 * x10;
+            let x81 = s4 * x10;
+            let x82 = k3 * x81 - k1 * (x10 - x80);
+            let x83 = s5 * x9 + c5 * x80;
+            let x84 = c6 * x81 + s6 * x83;
+            let x85 = x82 - k4 * (c6 * x83 - s6 * x81) - k5 * x84;
+            let x86 = k1 * x10 + x85;
+            let x87 = k1 * x8 + x79;
+            let x88 = x82 - x85;
+            let x89 = x76 - x79;
+            let x90 = s5 * x74 - c5 * x7;
+            let x91 = s5 * x80 - c5 * x9;
+            let x92 = k3 * x16 - k1 * x17;
+            let x93 = c5 * x17;
+            let x94 = s6 * x93 - c6 * x16;
+            let x95 = x92 + k4 * (s6 * x16 + c6 * x93) + k5 * x94;
+            let x96 = k3 * x18 - k1 * x19;
+            let x97 = c5 * x19;
+            let x98 = s6 * x97 - c6 * x18;
+            let x99 = x96 + k4 * (s6 * x18 + c6 * x97) + k5 * x98;
+            let x100 = x96 - x99;
+            let x101 = x92 - x95;
+            let x102 = s5 * x17;
+            let x103 = s5 * x19;
+            let x104 = s6 * x26;
+            let x105 = k4 * (c6 * x26) + k5 * x104;
+            let x106 = s6 * x28;
+            let x107 = k4 * (c6 * x28) + k5 * x106;
+            let x108 = k5 * x31 - k4 * x32;
+            let x109 = k5 * x33 - k4 * x34;
+            let x110 = c3 * x2;
+            let x111 = k0 * x1 - k1 * x110;
+            let x112 = c4 * x110 - s4 * x1;
+            let x113 = c4 * x1 + s4 * x110;
+            let x114 = x111 + k1 * x112 + k3 * x113;
+            let x115 = s3 * x2;
+            let x116 = c5 * x112 - s5 * x115;
+            let x117 = c6 * x113 + s6 * x116;
+            let x118 = x114 - k4 * (c6 * x116 - s6 * x113) - k5 * x117;
+            let x119 = k0 * x1 - x118;
+            let x120 = x111 - x118;
+            let x121 = x114 - x118;
+            let x122 = c5 * x115 + s5 * x112;
+            let x123 = c4 * x6;
+            let x124 = s4 * x6;
+            let x125 = k3 * x124 - k1 * (x6 - x123);
+            let x126 = s5 * x5 + c5 * x123;
+            let x127 = c6 * x124 + s6 * x126;
+            let x128 = x125 - k4 * (c6 * x126 - s6 * x124) - k5 * x127;
+            let x129 = k1 * x6 + x128;
+            let x130 = x125 - x128;
+            let x131 = s5 * x123 - c5 * x5;
+            let x132 = k3 * x14 - k1 * x15;
+            let x133 = c5 * x15;
+            let x134 = s6 * x133 - c6 * x14;
+            let x135 = x132 + k4 * (s6 * x14 + c6 * x133) + k5 * x134;
+            let x136 = x132 - x135;
+            let x137 = s5 * x15;
+            let x138 = s6 * x24;
+            let x139 = k4 * (c6 * x24) + k5 * x138;
+            let x140 = k5 * x29 - k4 * x30;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[
+                    (qd5
+                        * (qd2 * (c1 * x107) + qd1 * x105 + qd3 * (x4 * x107 + c2 * x105)
+                            + qd4 * (x8 * x107 - x10 * x105)
+                            - qd5 * (x17 * x107 - x19 * x105)
+                            - qd6 * (x28 * x105 - x26 * x107 + x25 * x47 + x27 * x46))
+                        + qd4
+                            * (qd2 * (c1 * x99) + qd1 * x95 + qd3 * (x4 * x99 + c2 * x95)
+                                + qd4 * (x8 * x99 - x10 * x95)
+                                + qd5 * (x17 * x100 + x16 * x47 - x19 * x101 + x18 * x46)
+                                + qd6 * (x102 * x47 - x26 * x100 + x28 * x101 + x103 * x46))
+                        - qd6
+                            * (qd2 * (c1 * x109) + qd1 * x108
+                                + qd3 * (x4 * x109 + c2 * x108)
+                                + qd4 * (x8 * x109 - x10 * x108)
+                                + qd6 * (x26 * x109 - x28 * x108)
+                                - qd5 * (x17 * x109 - x19 * x108))
+                        - qd3
+                            * (qd2 * (c1 * x85) + qd1 * x79 + qd3 * (x4 * x85 + c2 * x79)
+                                + qd4 * (x8 * x86 + x7 * x44 - x10 * x87 + x9 * x43)
+                                + qd5 * (x17 * x88 + x75 * x47 - x19 * x89 + x81 * x46)
+                                - qd6 * (x26 * x88 + x90 * x47 - x28 * x89 + x91 * x46))
+                        - qd1
+                            * (qd1 * x35 + qd2 * (s1 * x38)
+                                + qd4 * (x6 * x44 + x10 * x42)
+                                + qd6 * (x24 * x47 + x28 * x45)
+                                - qd3 * (c2 * x39 - x2 * x41)
+                                - qd5 * (x15 * x47 + x19 * x45))
+                        - qd2
+                            * (qd1 * x56 + qd2 * (c1 * x65)
+                                + qd3 * (x3 * x41 - x4 * x66 - c2 * x67 + s2 * x40)
+                                + qd5 * (x51 * x47 + x17 * x70 - x19 * x71 - x60 * x46)
+                                - qd4 * (x53 * x44 + x8 * x68 - x10 * x69 - x62 * x43)
+                                - qd6 * (x72 * x47 + x26 * x70 - x28 * x71 - x73 * x46)))
+                        .get(),
+                    (qd6
+                        * (qd1 * x140 - qd2 * (s1 * x109) + qd3 * (x2 * x109 + c2 * x140)
+                            + qd5 * (x19 * x140 - x15 * x109)
+                            - qd4 * (x10 * x140 - x6 * x109)
+                            - qd6 * (x28 * x140 - x24 * x109))
+                        - qd5
+                            * (qd1 * x139 - qd2 * (s1 * x107)
+                                + qd3 * (x2 * x107 + c2 * x139)
+                                + qd5 * (x19 * x139 - x15 * x107)
+                                - qd4 * (x10 * x139 - x6 * x107)
+                                - qd6 * (x28 * x139 - x24 * x107 + x23 * x47 + x27 * x45))
+                        - qd4
+                            * (qd1 * x135 - qd2 * (s1 * x99)
+                                + qd3 * (x2 * x99 + c2 * x135)
+                                - qd4 * (x10 * x135 - x6 * x99)
+                                + qd5 * (x15 * x100 + x14 * x47 - x19 * x136 + x18 * x45)
+                                + qd6 * (x137 * x47 - x24 * x100 + x28 * x136 + x103 * x45))
+                        + qd3
+                            * (qd1 * x128 - qd2 * (s1 * x85)
+                                + qd3 * (x2 * x85 + c2 * x128)
+                                + qd4 * (x6 * x86 + x5 * x44 - x10 * x129 + x9 * x42)
+                                + qd5 * (x15 * x88 + x124 * x47 - x19 * x130 + x81 * x45)
+                                - qd6 * (x24 * x88 + x131 * x47 - x28 * x130 + x91 * x45))
+                        + qd2
+                            * (qd1 * x118 - qd2 * (s1 * x65)
+                                + qd3 * (x1 * x41 - x2 * x66 - c2 * x119 + s2 * x39)
+                                + qd4 * (-x115 * x44 - x6 * x68 + x10 * x120 + x62 * x42)
+                                + qd6 * (-x122 * x47 - x24 * x70 + x28 * x121 + x73 * x45)
+                                - qd5 * (-x113 * x47 - x15 * x70 + x19 * x121 + x60 * x45))
+                        - qd1
+                            * (qd1 * x36 - qd2 * (c1 * x38) + qd3 * (x4 * x41 - c2 * x40)
+                                + qd4 * (x8 * x44 + x10 * x43)
+                                + qd6 * (x26 * x47 + x28 * x46)
+                                - qd5 * (x17 * x47 + x19 * x46)))
+                        .get(),
+                    (qd5
+                        * (qd2 * (s1 * x105 + c1 * x139)
+                            + qd5 * (x15 * x105 - x17 * x139)
+                            - qd3 * (x2 * x105 - x4 * x139)
+                            - qd4 * (x6 * x105 - x8 * x139)
+                            - qd6 * (x24 * x105 - x26 * x139 + x23 * x46 - x25 * x45))
+                        - qd6
+                            * (qd2 * (s1 * x108 + c1 * x140)
+                                + qd5 * (x15 * x108 - x17 * x140)
+                                - qd3 * (x2 * x108 - x4 * x140)
+                                - qd4 * (x6 * x108 - x8 * x140)
+                                - qd6 * (x24 * x108 - x26 * x140))
+                        + qd4
+                            * (qd2 * (s1 * x95 + c1 * x135)
+                                - qd3 * (x2 * x95 - x4 * x135)
+                                - qd4 * (x6 * x95 - x8 * x135)
+                                + qd5 * (x17 * x136 - x15 * x101 + x14 * x46 - x16 * x45)
+                                + qd6 * (x24 * x101 - x26 * x136 + x137 * x46 - x102 * x45))
+                        - qd3
+                            * (qd2 * (s1 * x79 + c1 * x128)
+                                - qd3 * (x2 * x79 - x4 * x128)
+                                + qd4 * (x8 * x129 - x6 * x87 + x5 * x43 - x7 * x42)
+                                + qd5 * (x17 * x130 - x15 * x89 + x124 * x46 - x75 * x45)
+                                - qd6 * (x26 * x130 - x24 * x89 + x131 * x46 - x90 * x45))
+                        - qd2
+                            * (qd2 * (s1 * x56 + c1 * x118)
+                                + qd3 * (x2 * x67 - x4 * x119 + x1 * x40 - x3 * x39)
+                                + qd5 * (x17 * x121 - x15 * x71 + x113 * x46 - x51 * x45)
+                                - qd4 * (x8 * x120 - x6 * x69 + x115 * x43 - x53 * x42)
+                                - qd6 * (x26 * x121 - x24 * x71 + x122 * x46 - x72 * x45)))
+                        .get(),
+                    (qd2 * (qd3 * x1 - qd4 * x115 + qd5 * x113 - qd6 * x122 - qd7 * x117)
+                        + qd3 * (qd4 * x5 + qd5 * x124 - qd6 * x131 - qd7 * x127)
+                        + qd5 * (qd6 * x23 - qd7 * x138) + qd6 * (qd7 * x29)
+                        - qd4 * (qd5 * x14 + qd6 * x137 + qd7 * x134)
+                        - qd1
+                            * (qd2 * c1 + qd3 * x4 + qd4 * x8 - qd5 * x17 + qd6 * x26
+                                + qd7 * x32))
+                        .get(),
+                    (qd2 * (qd3 * x3 - qd4 * x53 + qd5 * x51 - qd6 * x72 - qd7 * x55)
+                        + qd3 * (qd4 * x7 + qd5 * x75 - qd6 * x90 - qd7 * x78)
+                        + qd5 * (qd6 * x25 - qd7 * x104) + qd6 * (qd7 * x31)
+                        - qd4 * (qd5 * x16 + qd6 * x102 + qd7 * x94)
+                        - qd1
+                            * (qd2 * s1 - qd3 * x2 - qd4 * x6 + qd5 * x15 - qd6 * x24
+                                - qd7 * x30))
+                        .get(),
+                    (qd4 * (qd5 * x18 + qd6 * x103 + qd7 * x98)
+                        - qd3 * (qd4 * x9 + qd5 * x81 - qd6 * x91 - qd7 * x84)
+                        - qd5 * (qd6 * x27 - qd7 * x106) - qd6 * (qd7 * x33)
+                        - qd2
+                            * (qd3 * s2 + qd4 * x62 - qd5 * x60 + qd6 * x73 + qd7 * x64))
+                        .get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
+        )
+    }
 }

@@ -572,4 +572,56 @@ impl ::dh_model::Robot<2> for Paper2R {
             _,
         >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
+    /// Straight-line code: 9 additions, 18 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    #[inline]
+    fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let k0: Value<Real, F> = Value::constant(0.18);
+            let k1: Value<Real, F> = Value::constant(0.2);
+            let x1 = q1 + q2;
+            let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
+            let x2 = qd2 * s12;
+            let x3 = qd2 * c12;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[
+                    (-k0 * (qd2 * (x3 + qd1 * c12))
+                        - qd1 * (k0 * x3 + qd1 * (k1 * c1 + k0 * c12)))
+                        .get(),
+                    (-k0 * (qd2 * (x2 + qd1 * s12))
+                        - qd1 * (k0 * x2 + qd1 * (k1 * s1 + k0 * s12)))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
+        )
+    }
 }

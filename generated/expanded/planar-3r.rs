@@ -732,4 +732,67 @@ impl ::dh_model::Robot<3> for Planar3R {
             _,
         >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
+    /// Straight-line code: 26 additions, 20 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    #[inline]
+    fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 3>,
+        qd: &::dh_model::nalgebra::SVector<Real, 3>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            qd: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let x1 = q1 + q2;
+            let x2 = q3 + x1;
+            let [(s1, c1), (s12, c12), (s3, c4)] = ::dh_model::__private::sin_cos([
+                q1,
+                x1,
+                x2,
+            ]);
+            let x5 = c1 + c12 + c4;
+            let x6 = s1 + s12 + s3;
+            let x7 = qd3 * s3;
+            let x8 = qd3 * c4;
+            let x9 = c12 + c4;
+            let x10 = s12 + s3;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[
+                    (-qd3 * (x8 + qd1 * c4 + qd2 * c4)
+                        - qd1 * (x8 + qd1 * x5 - qd2 * (c1 - x5))
+                        - qd2 * (x8 + qd1 * x9 + qd2 * x9))
+                        .get(),
+                    (-qd3 * (x7 + qd1 * s3 + qd2 * s3)
+                        - qd1 * (x7 + qd1 * x6 - qd2 * (s1 - x6))
+                        - qd2 * (x7 + qd1 * x10 + qd2 * x10))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
+        )
+    }
 }

@@ -1833,4 +1833,116 @@ impl ::dh_model::Robot<6> for Puma560 {
             _,
         >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
+    /// Straight-line code: 80 additions, 142 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    #[inline]
+    fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let k0: Value<Real, F> = Value::constant(0.0203);
+            let k1: Value<Real, F> = Value::constant(0.6718299999999999);
+            let k2: Value<Real, F> = Value::constant(0.4318);
+            let k3: Value<Real, F> = Value::constant(0.15005);
+            let x1 = q2 + q3;
+            let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
+                q1,
+                q2,
+                q4,
+                q5,
+                x1,
+            ]);
+            let x2 = c1 * c23;
+            let x3 = c1 * s23;
+            let x4 = s1 * c23;
+            let x5 = s1 * s23;
+            let x6 = k0 * s23 + k1 + k2 * (s2 + c23);
+            let x7 = c4 * x2 - s1 * s4;
+            let x8 = c4 * s1 + s4 * x2;
+            let x9 = c1 * s4 + c4 * x4;
+            let x10 = s4 * x4 - c1 * c4;
+            let x11 = c4 * s23;
+            let x12 = x6 - k1;
+            let x13 = k2 * s2 + k1 - x6;
+            let x14 = k2 * x4 + k0 * x5;
+            let x15 = k2 * (s1 * s2) + x14;
+            let x16 = k0 * c23 - k2 * s23;
+            let x17 = k2 * c2 + x16;
+            let x18 = c1 * x16;
+            let x19 = qd3 * x18;
+            let x20 = k2 * x2 + k0 * x3;
+            let x21 = k2 * (c1 * s2) + x20;
+            let x22 = s1 * x16;
+            let x23 = qd3 * x22;
+            let x24 = s1 * x14 + c1 * x20;
+            let x25 = qd3 * x24;
+            let x26 = qd4 * x2 + qd5 * (s4 * x3) - qd6 * (s5 * (c4 * x3) - c5 * x2);
+            let x27 = qd4 * x4 + qd5 * (s4 * x5) - qd6 * (s5 * (c4 * x5) - c5 * x4);
+            let x28 = qd4 * s23 - qd5 * (s4 * c23) + qd6 * (c5 * s23 + s5 * (c4 * c23));
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[
+                    (qd2 * (qd1 * x15 - x19 - qd2 * (c1 * x17))
+                        - qd3 * (x19 + qd2 * x18 - qd1 * x14)
+                        - qd1
+                            * (qd1 * (k3 * s1 + k0 * x2 + k2 * (c1 * c2 - x3))
+                                + qd3 * (s1 * x13) - qd2 * (s1 * x12)))
+                        .get(),
+                    (-qd3 * (x23 + qd1 * x20 + qd2 * x22)
+                        - qd2 * (x23 + qd1 * x21 + qd2 * (s1 * x17))
+                        + qd1
+                            * (qd1 * (k3 * c1 - k0 * x4 - k2 * (c2 * s1 - x5))
+                                + qd3 * (c1 * x13) - qd2 * (c1 * x12)))
+                        .get(),
+                    (-qd3 * (x25 + qd2 * x24)
+                        - qd2 * (x25 + qd2 * (s1 * x15 + c1 * x21)))
+                        .get(),
+                    (qd4 * (qd5 * x7 + qd6 * (s5 * x8)) - qd2 * x26 - qd3 * x26
+                        - qd5 * (qd6 * (c5 * x7 - s5 * x3))
+                        + qd1
+                            * (qd2 * c1 + qd3 * c1 + qd4 * x5 - qd5 * x10
+                                + qd6 * (c5 * x5 + s5 * x9)))
+                        .get(),
+                    (qd4 * (qd5 * x9 + qd6 * (s5 * x10)) - qd2 * x27 - qd3 * x27
+                        - qd5 * (qd6 * (c5 * x9 - s5 * x5))
+                        + qd1
+                            * (qd2 * s1 + qd3 * s1 - qd4 * x3 + qd5 * x8
+                                - qd6 * (c5 * x3 + s5 * x7)))
+                        .get(),
+                    (qd4 * (qd5 * x11 + qd6 * (s5 * (s4 * s23)))
+                        - qd5 * (qd6 * (s5 * c23 + c5 * x11)) - qd2 * x28 - qd3 * x28)
+                        .get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
+        )
+    }
 }

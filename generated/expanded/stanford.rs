@@ -1697,4 +1697,107 @@ impl ::dh_model::Robot<6> for Stanford {
             _,
         >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
     }
+    /// Straight-line code: 60 additions, 119 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    #[inline]
+    fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
+            let k1: Value<Real, F> = Value::constant(0.0);
+            let k2: Value<Real, F> = Value::constant(0.13369999999999999);
+            let x1 = q4 - k0;
+            let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::__private::sin_cos([
+                q1,
+                q2,
+                q5,
+                x1,
+            ]);
+            let x2 = c1 * c2;
+            let x3 = c1 * s2;
+            let x4 = c2 * s1;
+            let x5 = s1 * s2;
+            let x6 = q3 * c2;
+            let x7 = x2 * c4o - s1 * s4o;
+            let x8 = x2 * s4o + s1 * c4o;
+            let x9 = x4 * c4o + c1 * s4o;
+            let x10 = x4 * s4o - c1 * c4o;
+            let x11 = s2 * c4o;
+            let x12 = q3 * s2;
+            let x13 = q3 * x4;
+            let x14 = q3 * x2;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[
+                    (qd1 * (k1 - qd3 * x5 - qd2 * (s1 * x6) + qd1 * (k2 * s1 - q3 * x3))
+                        - qd3 * (qd1 * x5 - qd2 * x2)
+                        + qd2 * (k1 + qd3 * x2 - qd1 * x13 - qd2 * (c1 * x12)))
+                        .get(),
+                    (qd3 * (qd1 * x3 + qd2 * x4)
+                        + qd1
+                            * (k1 + qd3 * x3 + qd2 * (c1 * x6)
+                                - qd1 * (k2 * c1 + q3 * x5))
+                        - qd2 * (k1 - qd3 * x4 + qd2 * (s1 * x12) - qd1 * x14))
+                        .get(),
+                    (-qd3 * (qd2 * (s1 * x5 + c1 * x3))
+                        - qd2 * (qd3 * s2 + qd2 * (s1 * x13 + c1 * x14)))
+                        .get(),
+                    (qd2
+                        * (qd4 * x2 + qd5 * (x3 * s4o)
+                            - qd6 * (s5 * (x3 * c4o) - c5 * x2))
+                        + qd5 * (qd6 * (c5 * x7 - s5 * x3))
+                        - qd4 * (qd5 * x7 + qd6 * (s5 * x8))
+                        - qd1
+                            * (qd2 * c1 + qd4 * x5 - qd5 * x10
+                                + qd6 * (c5 * x5 + s5 * x9)))
+                        .get(),
+                    (qd2
+                        * (qd4 * x4 + qd5 * (x5 * s4o)
+                            - qd6 * (s5 * (x5 * c4o) - c5 * x4))
+                        + qd5 * (qd6 * (c5 * x9 - s5 * x5))
+                        - qd4 * (qd5 * x9 + qd6 * (s5 * x10))
+                        - qd1
+                            * (qd2 * s1 - qd4 * x3 + qd5 * x8
+                                - qd6 * (c5 * x3 + s5 * x7)))
+                        .get(),
+                    (qd4 * (qd5 * x11 + qd6 * (s5 * (s2 * s4o)))
+                        - qd5 * (qd6 * (c2 * s5 + c5 * x11))
+                        - qd2
+                            * (qd4 * s2 - qd5 * (c2 * s4o)
+                                + qd6 * (c5 * s2 + s5 * (c2 * c4o))))
+                        .get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            || body::<Real, true>(q, qd),
+        )
+    }
 }

@@ -75,4 +75,12 @@ pub trait Robot<const N: usize> {
 
     /// `U = -Σ m g · c`.
     fn potential_energy<T: RealField + Copy>(&self, q: &SVector<T, N>) -> T;
+
+    /// `J̇(q, q̇) q̇`, rows `[v; w]`, base frame: the last frame's origin's acceleration when
+    /// `q̈ = 0`, the drift term of operational-space control (`ẍ = J q̈ + J̇ q̇`).
+    fn jacobian_drift<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+    ) -> SVector<T, 6>;
 }

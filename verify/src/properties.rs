@@ -33,6 +33,8 @@ pub trait Dynamics {
     fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64;
     /// `U`.
     fn potential_energy(&self, q: &[f64]) -> f64;
+    /// `J̇ q̇`, rows `[v; w]`.
+    fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64>;
     /// `Ṁ` along `qd`, exactly, where the implementation can (dual numbers); `None` to have it
     /// taken by finite differences.
     fn mass_matrix_rate(&self, _q: &[f64], _qd: &[f64]) -> Option<DMatrix<f64>> {
@@ -73,6 +75,9 @@ impl Dynamics for SymbolicModel {
     }
     fn potential_energy(&self, q: &[f64]) -> f64 {
         SymbolicModel::potential_energy(self, q)
+    }
+    fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
+        SymbolicModel::jacobian_drift(self, q, qd)
     }
 }
 
@@ -125,6 +130,10 @@ impl<R: Robot<N>, const N: usize> Dynamics for Compiled<R, N> {
     }
     fn potential_energy(&self, q: &[f64]) -> f64 {
         self.0.potential_energy(&sv::<N>(q))
+    }
+    fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
+        let drift = self.0.jacobian_drift(&sv::<N>(q), &sv::<N>(qd));
+        DVector::from_column_slice(drift.as_slice())
     }
     fn mass_matrix_rate(&self, q: &[f64], qd: &[f64]) -> Option<DMatrix<f64>> {
         use num_dual::Dual64;
@@ -244,6 +253,19 @@ pub fn check_state(
             "Jacobian angular rows are the derivative of FK",
             ang,
             1e-6 * scale,
+        );
+    }
+    {
+        // J̇ q̇ against the numeric model's, the twist J q̇ differentiated along qd by the
+        // five-point stencil (error about 1e-12 of J's scale times |qd|²).
+        let speed = max_abs(&DVector::from_column_slice(qd));
+        let drift = col(&model.jacobian_drift(q, qd));
+        let scale = max_abs(&j).max(length * 1e-3) * speed * speed;
+        r.close(
+            "J̇ q̇ equals the derivative of the twist J q̇",
+            &drift,
+            &col(&numeric.jacobian_drift(q, qd)),
+            1e-8 * scale.max(1e-12),
         );
     }
 

@@ -19,7 +19,7 @@ fn report(
     qdd: &[f64],
 ) -> Result<(), TestCaseError> {
     let r = check_state(model, numeric, q, qd, qdd);
-    prop_assert!(r.checked >= 21, "only {} properties checked", r.checked);
+    prop_assert!(r.checked >= 22, "only {} properties checked", r.checked);
     prop_assert!(r.ok(), "{:#?}", r.failures);
     Ok(())
 }
@@ -182,4 +182,31 @@ fn f32_agrees_with_f64() {
     run(Puma560);
     run(Stanford);
     run(Panda);
+}
+
+/// `J̇ q̇` of the compiled code against dual numbers through its own Jacobian: the dual part
+/// of `J(q + ε q̇) q̇` is exactly `J̇ q̇`, so the two agree to rounding.
+fn drift_against_dual_numbers<const N: usize, R: Robot<N>>(robot: R) {
+    use num_dual::Dual64;
+    let spec = robot.spec();
+    proptest!(|((q, qd, _qdd) in state(&spec))| {
+        let qv = SVector::<f64, N>::from_column_slice(&q);
+        let qdv = SVector::<f64, N>::from_column_slice(&qd);
+        let drift = robot.jacobian_drift(&qv, &qdv);
+        let dual = SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(q[i], qd[i]));
+        let jacobian_rate = robot.jacobian(&dual).map(|x| x.eps);
+        let want = jacobian_rate * qdv;
+        let scale = want.amax().max(robot.jacobian(&qv).amax() * qdv.amax() * qdv.amax()).max(1e-9);
+        prop_assert!(dh_model::numeric::max_abs(&(drift - want)) <= 1e-12 * scale, "{drift} vs {want}");
+    });
+}
+
+#[test]
+fn jacobian_drift_is_the_jacobian_rate_times_velocity() {
+    drift_against_dual_numbers(Paper2R);
+    drift_against_dual_numbers(TwoLink);
+    drift_against_dual_numbers(Planar3R);
+    drift_against_dual_numbers(Puma560);
+    drift_against_dual_numbers(Stanford);
+    drift_against_dual_numbers(Panda);
 }

@@ -128,6 +128,11 @@ impl SymbolicModel {
         self.evaluate(Method::KineticEnergy, &[q, qd])[0]
     }
 
+    /// `J̇ q̇`, rows `[v; w]`.
+    pub fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
+        DVector::from_vec(self.evaluate(Method::JacobianDrift, &[q, qd]))
+    }
+
     /// `U`.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         self.evaluate(Method::PotentialEnergy, &[q])[0]

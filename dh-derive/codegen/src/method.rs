@@ -34,11 +34,15 @@ pub enum Method {
     KineticEnergy,
     /// `U(q)`.
     PotentialEnergy,
+    /// `J̇ q̇`, the end point's acceleration at `q̈ = 0`.
+    JacobianDrift,
 }
 
 impl Method {
-    /// Every method, in the order the trait declares them (and the expansion lists them).
-    pub const ALL: [Method; 11] = [
+    /// Every method, in the order the trait declares them (and the expansion lists them). Each
+    /// method's first derivation is made in this order, so a method added at the end
+    /// renumbers no node (and changes no text) of the methods before it.
+    pub const ALL: [Method; 12] = [
         Method::ForwardKinematics,
         Method::LinkFrames,
         Method::Jacobian,
@@ -50,6 +54,7 @@ impl Method {
         Method::ForwardDynamics,
         Method::KineticEnergy,
         Method::PotentialEnergy,
+        Method::JacobianDrift,
     ];
 
     /// The trait method's name.
@@ -66,6 +71,7 @@ impl Method {
             Method::ForwardDynamics => "forward_dynamics",
             Method::KineticEnergy => "kinetic_energy",
             Method::PotentialEnergy => "potential_energy",
+            Method::JacobianDrift => "jacobian_drift",
         }
     }
 
@@ -84,7 +90,7 @@ impl Method {
             | Method::MassMatrix
             | Method::GravityTorques
             | Method::PotentialEnergy => &[Q],
-            Method::CoriolisMatrix | Method::KineticEnergy => &[Q, Qd],
+            Method::CoriolisMatrix | Method::KineticEnergy | Method::JacobianDrift => &[Q, Qd],
             Method::InverseDynamics => &[Q, Qd, Qdd],
             Method::ForwardDynamics => &[Q, Qd, Tau],
         }
@@ -101,6 +107,7 @@ impl Method {
             Method::GravityTorques | Method::InverseDynamics => Shape::Vector(n),
             Method::ForwardDynamics => Shape::GuardedVector(n),
             Method::KineticEnergy | Method::PotentialEnergy => Shape::Scalar,
+            Method::JacobianDrift => Shape::Vector(6),
         }
     }
 
@@ -119,6 +126,7 @@ impl Method {
             Method::ForwardDynamics => vector_names("qdd", n),
             Method::KineticEnergy => vec!["kinetic".into()],
             Method::PotentialEnergy => vec!["potential".into()],
+            Method::JacobianDrift => vec![String::new(); 6],
         }
     }
 
@@ -148,6 +156,7 @@ impl Method {
             Method::GravityTorques | Method::InverseDynamics => vector,
             Method::ForwardDynamics => quote!(::core::option::Option<#vector>),
             Method::KineticEnergy | Method::PotentialEnergy => quote!(Real),
+            Method::JacobianDrift => quote!(::dh_model::nalgebra::SVector<Real, 6>),
         }
     }
 
@@ -168,6 +177,7 @@ impl Method {
             Method::ForwardDynamics => return model.forward_dynamics(),
             Method::KineticEnergy => vec![model.kinetic_energy()].into(),
             Method::PotentialEnergy => vec![model.potential_energy()].into(),
+            Method::JacobianDrift => model.jacobian_drift().into(),
         })
     }
 

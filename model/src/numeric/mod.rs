@@ -193,6 +193,21 @@ impl NumericModel {
         energy::kinetic_energy(&self.spec, q, qd)
     }
 
+    /// `J̇ q̇`, rows `[v; w]`: the derivative of the twist `J(q + t q̇) q̇` in `t` at 0, by the
+    /// five-point stencil on the Jacobian (error about 1e-12 of its scale).
+    pub fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
+        self.check("q", q);
+        self.check("qd", qd);
+        let qdv = DVector::from_column_slice(qd);
+        let twist = |t: f64| {
+            let moved: Vec<f64> = q.iter().zip(qd).map(|(a, b)| a + t * b).collect();
+            self.jacobian(&moved) * &qdv
+        };
+        let h = lagrangian::STENCIL_STEP;
+        let (p2, p1, m1, m2) = (twist(2.0 * h), twist(h), twist(-h), twist(-2.0 * h));
+        (-p2 + p1 * 8.0 - m1 * 8.0 + m2) / (12.0 * h)
+    }
+
     /// `U = -Σ m_i g · c_i`, relative to every centre of mass at the base origin.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         self.check("q", q);

@@ -195,6 +195,10 @@ pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, 
                     scalar(model.potential_energy(&q)),
                     scalar(numeric.potential_energy(&q)),
                 ),
+                Method::JacobianDrift => (
+                    column(&model.jacobian_drift(&q, &qd)),
+                    column(&numeric.jacobian_drift(&q, &qd)),
+                ),
             };
             residual.add(&got, &want);
         }

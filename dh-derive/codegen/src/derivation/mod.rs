@@ -23,6 +23,7 @@ mod christoffel;
 mod energy;
 mod equation_of_motion;
 mod jacobian;
+mod jacobian_drift;
 mod ldlt;
 mod mass_matrix;
 mod newton_euler;
