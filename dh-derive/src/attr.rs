@@ -22,7 +22,7 @@ pub const CONSTANTS: &[(&str, f64)] = &[
     ("FRAC_PI_6", std::f64::consts::FRAC_PI_6),
 ];
 
-const EXPRESSIONS: &str = "accepted: a string, `true`/`false`, an array `[..]`, or a constant expression of integer and float literals, unary minus, `+ - * /`, parentheses and PI, FRAC_PI_2, FRAC_PI_3, FRAC_PI_4, FRAC_PI_6";
+const EXPRESSIONS: &str = "accepted: a string, `true`/`false`, an array `[..]`, or a constant expression of integer and float literals, unary minus, `+ - * /`, parentheses and PI, FRAC_PI_2, FRAC_PI_3, FRAC_PI_4, FRAC_PI_6 (bare, or as `core::f64::consts::PI` or `std::f64::consts::PI`)";
 
 /// Evaluates a constant expression.
 pub fn evaluate(expr: &Expr) -> syn::Result<f64> {
@@ -56,13 +56,32 @@ pub fn evaluate(expr: &Expr) -> syn::Result<f64> {
             }
         }
         Expr::Path(p) if p.qself.is_none() => {
-            let name = p.path.segments.last().map(|s| s.ident.to_string());
+            // A constant bare (`PI`) or by its full path in core or std
+            // (`core::f64::consts::PI`); no other path, which could name anything.
+            let segments: Vec<String> = p
+                .path
+                .segments
+                .iter()
+                .map(|s| s.ident.to_string())
+                .collect();
+            let name = match segments.as_slice() {
+                [name] => Some(name),
+                [krate, f64, consts, name]
+                    if (krate == "core" || krate == "std")
+                        && f64 == "f64"
+                        && consts == "consts" =>
+                {
+                    Some(name)
+                }
+                _ => None,
+            };
+            let generic = p.path.segments.iter().any(|s| !s.arguments.is_none());
             CONSTANTS
                 .iter()
-                .find(|(n, _)| Some(*n) == name.as_deref())
+                .find(|(n, _)| !generic && Some(*n) == name.map(String::as_str))
                 .map(|(_, v)| *v)
                 .ok_or_else(|| {
-                    syn::Error::new(p.span(), format!("unknown constant; {EXPRESSIONS}"))
+                    syn::Error::new_spanned(p, format!("unknown constant; {EXPRESSIONS}"))
                 })
         }
         other => Err(syn::Error::new(

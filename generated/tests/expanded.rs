@@ -20,7 +20,7 @@ fn expansions_are_fresh() {
     let mut stale = Vec::new();
     for (stem, ty) in BUNDLED {
         let spec = ValidSpec::from_toml_file(dir.join(format!("robots/{stem}.toml"))).unwrap();
-        let code = header(stem) + &dh_codegen::expand_pretty(&spec, ty);
+        let code = header(stem) + &dh_codegen::expand_pretty(&spec, ty).unwrap();
         let path = dir.join(format!("expanded/{stem}.rs"));
         let current = std::fs::read_to_string(&path).unwrap_or_default();
         if current != code {

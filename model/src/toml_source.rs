@@ -84,6 +84,18 @@ fn convert_table(table: &DeTable<'_>) -> Vec<RawEntry<Range<usize>>> {
         .collect()
 }
 
+/// The TOML parser's message, with the key named where the parser's own message does not
+/// (it says only "duplicate key", at the key's text).
+fn syntax_message(text: &str, error: &toml::de::Error) -> String {
+    let message = error.message().trim();
+    match error.span().and_then(|span| text.get(span)) {
+        Some(key) if message == "duplicate key" && !key.is_empty() => {
+            format!("duplicate key `{}`; each key may be given once", key.trim())
+        }
+        _ => message.to_string(),
+    }
+}
+
 /// Parses and validates a TOML description; `file` names it in errors.
 pub(crate) fn from_toml(text: &str, file: Option<&Path>) -> Result<ValidSpec, SpecError> {
     let file_buf = file.map(Path::to_path_buf);
@@ -94,7 +106,7 @@ pub(crate) fn from_toml(text: &str, file: Option<&Path>) -> Result<ValidSpec, Sp
             file: file_buf.clone(),
             line,
             column,
-            message: e.message().trim().to_string(),
+            message: syntax_message(text, &e),
         }
     })?;
     let root = convert_table(table.get_ref());

@@ -463,3 +463,16 @@ fn integers_beyond_64_bits_are_an_error() {
         Err(e) => assert!(!e.to_string().contains("64-bit"), "{e}"),
     }
 }
+
+#[test]
+fn a_duplicate_key_is_named() {
+    let err = RobotSpec::from_toml_str(&with_link_line("mass = 2.0")).unwrap_err();
+    assert!(
+        err.to_string().contains(
+            "<spec>:10:1: TOML syntax error: duplicate key `mass`; each key may be given once"
+        ),
+        "{err}"
+    );
+    let err = RobotSpec::from_toml_str(&format!("name = \"twice\"\n{BASE}")).unwrap_err();
+    assert!(err.to_string().contains("duplicate key `name`"), "{err}");
+}

@@ -28,7 +28,7 @@ fn expansion(c: &mut Criterion) {
     for n in [2, 3, 4, 6, 8, 10, 12] {
         let spec = planar_chain(n);
         group.bench_with_input(BenchmarkId::from_parameter(n), &spec, |b, spec| {
-            b.iter(|| black_box(dh_codegen::expand_pretty(spec, "Chain")))
+            b.iter(|| black_box(dh_codegen::expand_pretty(spec, "Chain").unwrap()))
         });
     }
     group.finish();
@@ -38,7 +38,7 @@ fn expansion(c: &mut Criterion) {
     ))
     .unwrap();
     c.bench_function("expand_panda", |b| {
-        b.iter(|| black_box(dh_codegen::expand_pretty(&panda, "Panda")))
+        b.iter(|| black_box(dh_codegen::expand_pretty(&panda, "Panda").unwrap()))
     });
 }
 

@@ -248,7 +248,13 @@ fn main() -> ExitCode {
                 Err(code) => return code,
             };
             let start = Instant::now();
-            let code = dh_codegen::expand_pretty(&spec, &type_name);
+            let code = match dh_codegen::expand_pretty(&spec, &type_name) {
+                Ok(code) => code,
+                Err(e) => {
+                    eprintln!("--type-name: {e}");
+                    return ExitCode::from(2);
+                }
+            };
             if timing {
                 eprintln!(
                     "expanded {} in {:.3} s",

@@ -140,3 +140,21 @@ fn report_checks_every_bundled_robot_and_exits_0() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn a_type_name_that_is_no_rust_identifier_is_bad_input() {
+    for name in ["Foo<T>", "my arm", "1abc", "fn", "Self", ""] {
+        let (code, out, err) = dh_verify(&["expand", &robot("twolink"), "--type-name", name]);
+        assert_eq!(code, 2, "{name:?}: {err}");
+        assert!(out.is_empty(), "{name:?}: printed {out}");
+        assert!(
+            err.contains(&format!("--type-name: `{name}` is not a type name"))
+                && err.contains("accepted: a Rust identifier"),
+            "{name:?}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{name:?}: {err}");
+    }
+    let (code, out, _) = dh_verify(&["expand", &robot("twolink"), "--type-name", "MyArm"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("impl ::dh_model::Robot<2> for MyArm"));
+}

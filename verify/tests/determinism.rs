@@ -16,10 +16,10 @@ fn spec_path(stem: &str) -> String {
 fn expansion_is_byte_identical_across_runs_and_processes() {
     for stem in ROBOTS {
         let spec = dh_model::ValidSpec::from_toml_file(spec_path(stem)).unwrap();
-        let first = dh_codegen::expand_pretty(&spec, "Robot");
+        let first = dh_codegen::expand_pretty(&spec, "Robot").unwrap();
         assert_eq!(
             first,
-            dh_codegen::expand_pretty(&spec, "Robot"),
+            dh_codegen::expand_pretty(&spec, "Robot").unwrap(),
             "{stem}: in-process"
         );
         for run in 0..2 {

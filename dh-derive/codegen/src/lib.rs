@@ -15,7 +15,7 @@
 //!     a = 1.0
 //!     mass = 2.0
 //! "#).unwrap().validated().unwrap();
-//! let code = dh_codegen::expand_pretty(&spec, "Pendulum");
+//! let code = dh_codegen::expand_pretty(&spec, "Pendulum").unwrap();
 //! assert!(code.contains("impl ::dh_model::Robot<1> for Pendulum"));
 //! let model = dh_codegen::SymbolicModel::new(&spec).unwrap();
 //! assert!((model.mass_matrix(&[0.3])[(0, 0)] - 2.0).abs() < 1e-12);
@@ -220,10 +220,27 @@ fn spec_literal(spec: &RobotSpec) -> TokenStream {
 }
 
 /// The `impl dh_model::Robot<N> for <ty>` block.
-pub fn expand(spec: &ValidSpec, ty: &str) -> TokenStream {
-    let ident = format_ident!("{}", ty);
-    expand_for(spec, &quote!(), &quote!(#ident), &quote!())
+pub fn expand(spec: &ValidSpec, ty: &str) -> Result<TokenStream, InvalidTypeName> {
+    let ident: Ident = syn::parse_str(ty).map_err(|_| InvalidTypeName(ty.to_string()))?;
+    Ok(expand_for(spec, &quote!(), &quote!(#ident), &quote!()))
 }
+
+/// A type name [`expand`] cannot write an impl for: not a Rust identifier, or a keyword
+/// (`Self`, `fn`), or with generics (`Foo<T>`: the derive handles those from the struct).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct InvalidTypeName(pub String);
+
+impl std::fmt::Display for InvalidTypeName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "`{}` is not a type name the impl can be for; accepted: a Rust identifier that is not a keyword, such as `MyArm` (no generics, spaces or leading digit)",
+            self.0
+        )
+    }
+}
+
+impl std::error::Error for InvalidTypeName {}
 
 /// [`expand`] for a type given as tokens, with the impl's generics and where clause (the derive
 /// passes the struct's own). The methods' scalar parameter is named `Real`, not `T`, so that a
@@ -315,8 +332,8 @@ fn method_tokens(f: &Function, dof: usize, real: &TokenStream) -> TokenStream {
 }
 
 /// [`expand`], formatted by prettyplease: what a reviewer reads.
-pub fn expand_pretty(spec: &ValidSpec, ty: &str) -> String {
-    let tokens = expand(spec, ty);
+pub fn expand_pretty(spec: &ValidSpec, ty: &str) -> Result<String, InvalidTypeName> {
+    let tokens = expand(spec, ty)?;
     let file: syn::File = syn::parse2(tokens).expect("the generator emits valid Rust");
-    prettyplease::unparse(&file)
+    Ok(prettyplease::unparse(&file))
 }

@@ -127,6 +127,7 @@ fn a_joint_that_moves_nothing_has_no_forward_dynamics() {
     }
     assert!(
         dh_codegen::expand_pretty(&spec.clone().validated().unwrap(), "Limp")
+            .unwrap()
             .contains("Always `None`")
     );
 }

@@ -16,7 +16,7 @@ struct Demo;
 /// A generic struct gets a generic impl.
 #[derive(DhRobot)]
 #[dh(name = "pendulum", convention = "standard", gravity = [0.0, -9.81, 0.0])]
-#[dh(link(a = 1.0, alpha = -FRAC_PI_2 + PI / 2.0, mass = 1.0))]
+#[dh(link(a = 1.0, alpha = -FRAC_PI_2 + core::f64::consts::PI / 2.0 + std::f64::consts::FRAC_PI_4 - FRAC_PI_4, mass = 1.0))]
 struct Pendulum<T> {
     _tag: core::marker::PhantomData<T>,
 }
