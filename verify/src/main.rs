@@ -1,5 +1,6 @@
 //! `dh-verify`: the dhrobot command line. With no arguments it runs `report`.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -28,8 +29,8 @@ enum Command {
     /// Check every bundled robot's generated code on random states, reproduce the paper into
     /// target/dh-report/, print a summary; exit 0 only if everything holds.
     Report {
-        /// Random states per robot.
-        #[arg(long, default_value_t = 2000)]
+        /// Random states per robot (at least 1).
+        #[arg(long, default_value_t = 2000, value_parser = at_least_one)]
         cases: usize,
         /// Where the paper's reproduction goes.
         #[arg(long, default_value = "target/dh-report")]
@@ -40,8 +41,8 @@ enum Command {
     Check {
         /// The robot description (TOML).
         spec: PathBuf,
-        /// Random states to check.
-        #[arg(long, default_value_t = 500)]
+        /// Random states to check (at least 1).
+        #[arg(long, default_value_t = 500, value_parser = at_least_one)]
         cases: usize,
     },
     /// Print the formatted Rust that `#[derive(DhRobot)]` emits for a spec file.
@@ -69,6 +70,34 @@ enum Command {
         #[arg(long, default_value = "target/dh-report")]
         out: PathBuf,
     },
+}
+
+/// `--cases`: a number of states to check, of which there must be one at least, or a check
+/// that checked nothing would say that all holds.
+fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(0) => Err("0 states would check nothing; accepted: 1 or more".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(format!(
+            "{e}; accepted: a whole number of states, 1 or more"
+        )),
+    }
+}
+
+/// `--out`: the folder exists or can be made, and a file can be written in it. Checked before
+/// any work, so that a bad folder is bad input (exit 2) found at once, not after every check.
+fn writable_folder(out: &Path) -> Result<(), ExitCode> {
+    let probe = out.join(".dh-verify-write-probe");
+    std::fs::create_dir_all(out)
+        .and_then(|()| std::fs::write(&probe, b""))
+        .and_then(|()| std::fs::remove_file(&probe))
+        .map_err(|e| {
+            eprintln!(
+                "--out {}: cannot write there ({e}); accepted: a folder that exists or can be created, and can be written",
+                out.display()
+            );
+            ExitCode::from(2)
+        })
 }
 
 fn load(path: &Path) -> Result<ValidSpec, ExitCode> {
@@ -114,6 +143,10 @@ fn check_model(
     let mut states = States(0x2545_F491_4F6C_DD1D);
     let start = Instant::now();
     let bar = progress(cases, name);
+    // Off a terminal (a CI log, a pipe) the bar never shows: a line says what runs instead.
+    if !std::io::stderr().is_terminal() {
+        eprintln!("checking {name}: {cases} states");
+    }
     let mut properties = 0;
     let mut failures = Vec::new();
     for k in 0..cases {
@@ -199,6 +232,9 @@ fn paper(out: &Path) -> Result<bool, ExitCode> {
 }
 
 fn report(cases: usize, out: &Path) -> ExitCode {
+    if let Err(code) = writable_folder(out) {
+        return code;
+    }
     let since = Instant::now();
     println!("Checking every bundled robot's generated code on {cases} random states each:\n");
     let outcomes = vec![
@@ -300,7 +336,7 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::Paper { out } => match paper(&out) {
+        Command::Paper { out } => match writable_folder(&out).and_then(|()| paper(&out)) {
             Ok(_) => ExitCode::SUCCESS,
             Err(code) => code,
         },

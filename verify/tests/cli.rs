@@ -158,3 +158,45 @@ fn a_type_name_that_is_no_rust_identifier_is_bad_input() {
     assert_eq!(code, 0);
     assert!(out.contains("impl ::dh_model::Robot<2> for MyArm"));
 }
+
+#[test]
+fn zero_cases_is_bad_input_not_all_hold() {
+    for command in ["check", "report"] {
+        let mut args = vec![command];
+        let twolink = robot("twolink");
+        if command == "check" {
+            args.push(&twolink);
+        }
+        args.extend(["--cases", "0"]);
+        let (code, out, err) = dh_verify(&args);
+        assert_eq!(code, 2, "{command}: {err}");
+        assert!(!out.contains("all hold"), "{command}: {out}");
+        assert!(
+            err.contains("0 states would check nothing; accepted: 1 or more"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn an_unwritable_out_folder_is_bad_input_found_before_any_check() {
+    // A file where the folder should be (as root, a read-only folder is still writable).
+    let file = temp_file("not-a-folder", "");
+    for command in ["report", "paper"] {
+        let (code, out, err) = dh_verify(&[command, "--out", file.to_str().unwrap()]);
+        assert_eq!(code, 2, "{command}: {err}");
+        assert!(out.is_empty(), "{command} ran before failing: {out}");
+        assert!(
+            err.contains(&format!("--out {}: cannot write there", file.display())),
+            "{command}: {err}"
+        );
+    }
+}
+
+#[test]
+fn progress_is_a_line_per_robot_off_a_terminal() {
+    // The test's stderr is a pipe, not a terminal.
+    let (code, _, err) = dh_verify(&["check", &robot("planar-3r"), "--cases", "5"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("checking planar-3r: 5 states"), "{err}");
+}
