@@ -32,7 +32,7 @@ mod tuning;
 mod vector;
 
 use dh_model::{Convention, JointKind, RobotSpec, ValidSpec};
-use proc_macro2::{Ident, Literal, TokenStream};
+use proc_macro2::{Group, Ident, Literal, TokenStream, TokenTree};
 use quote::{format_ident, quote};
 
 pub use derivation::{INERTIAL_NAMES, InertialParameters};
@@ -243,8 +243,8 @@ impl std::fmt::Display for InvalidTypeName {
 impl std::error::Error for InvalidTypeName {}
 
 /// [`expand`] for a type given as tokens, with the impl's generics and where clause (the derive
-/// passes the struct's own). The methods' scalar parameter is named `Real`, not `T`, so that a
-/// struct generic over `T` does not collide with it.
+/// passes the struct's own). The methods' scalar parameter is named `Real`, or `DhReal` where
+/// the impl's generics already use `Real`, so that no struct's generics collide with it.
 pub fn expand_for(
     spec: &ValidSpec,
     impl_generics: &TokenStream,
@@ -255,10 +255,20 @@ pub fn expand_for(
     let n = Literal::usize_unsuffixed(spec.dof());
     let name = &spec.name;
     let real = scalar_bound();
+    let taken = identifiers(impl_generics);
     let methods: Vec<TokenStream> = generated
         .functions
         .iter()
-        .map(|f| method_tokens(f, spec.dof(), &real))
+        .map(|f| {
+            let tokens = method_tokens(f, spec.dof(), &real);
+            // `F` needs no such care: the bodies declare their own (a local constant, or the
+            // inner function's parameter), which shadows an impl's.
+            if taken.iter().any(|t| t == "Real") {
+                rename(tokens, "Real", "DhReal")
+            } else {
+                tokens
+            }
+        })
         .collect();
     let spec_body = spec_literal(spec);
     quote! {
@@ -273,6 +283,35 @@ pub fn expand_for(
             #(#methods)*
         }
     }
+}
+
+/// Every identifier in `tokens`.
+fn identifiers(tokens: &TokenStream) -> Vec<String> {
+    tokens
+        .clone()
+        .into_iter()
+        .flat_map(|tree| match tree {
+            TokenTree::Ident(i) => vec![i.to_string()],
+            TokenTree::Group(g) => identifiers(&g.stream()),
+            _ => Vec::new(),
+        })
+        .collect()
+}
+
+/// `tokens` with every identifier `from` written `to`.
+fn rename(tokens: TokenStream, from: &str, to: &str) -> TokenStream {
+    tokens
+        .into_iter()
+        .map(|tree| match tree {
+            TokenTree::Ident(i) if i == from => TokenTree::Ident(Ident::new(to, i.span())),
+            TokenTree::Group(g) => {
+                let mut renamed = Group::new(g.delimiter(), rename(g.stream(), from, to));
+                renamed.set_span(g.span());
+                TokenTree::Group(renamed)
+            }
+            other => other,
+        })
+        .collect()
 }
 
 /// The generated methods' scalar parameter and its bounds.

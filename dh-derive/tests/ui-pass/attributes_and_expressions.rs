@@ -21,6 +21,13 @@ struct Pendulum<T> {
     _tag: core::marker::PhantomData<T>,
 }
 
+/// Generics named as the methods' own (`Real`, the scalar; `F`, whether arithmetic fuses) do
+/// not collide with them.
+#[derive(DhRobot)]
+#[dh(name = "named-alike", convention = "standard", gravity = [0.0, -9.81, 0.0])]
+#[dh(link(a = 1.0, mass = 1.0))]
+struct NamedAlike<Real, const F: usize>(core::marker::PhantomData<Real>);
+
 fn main() {
     let q = Vector2::new(0.1, 0.02);
     let m = Demo.mass_matrix(&q);
@@ -28,5 +35,8 @@ fn main() {
     assert_eq!(Demo.spec().links[0].d, 0.15);
     let p = Pendulum::<u8> { _tag: core::marker::PhantomData };
     let g = p.gravity_torques(&dh_model::nalgebra::Vector1::new(0.0_f64));
+    assert!((g[0] - 9.81).abs() < 1e-12);
+    let alike = NamedAlike::<u8, 3>(core::marker::PhantomData);
+    let g = alike.gravity_torques(&dh_model::nalgebra::Vector1::new(0.0_f64));
     assert!((g[0] - 9.81).abs() < 1e-12);
 }
