@@ -186,6 +186,57 @@ pub enum Problem {
         /// The bound (m).
         limit: f64,
     },
+    /// A number no arm has: a length, mass or inertia beyond any robot's, most likely a unit
+    /// slip or a typo (and, unchecked, large enough to overflow what is computed from it).
+    #[error(
+        "{value:e} {unit} is beyond any arm's {quantity}; accepted: a {quantity} of at most {limit:e} {unit} in magnitude (check the units, `[units]`)"
+    )]
+    Implausible {
+        /// What the number is: "length", "mass", "inertia".
+        quantity: &'static str,
+        /// The number, in SI units.
+        value: f64,
+        /// The largest magnitude accepted.
+        limit: f64,
+        /// The SI unit.
+        unit: &'static str,
+    },
+    /// Gravity far beyond any planet's surface: most likely given in mm/s².
+    #[error(
+        "gravity of {magnitude} m/s² is {ratio:.0} times Earth's; gravity is in m/s² whatever `[units]` says (was it written in mm/s²?); accepted: a magnitude of at most {limit} m/s²",
+        ratio = magnitude / 9.81
+    )]
+    ImplausibleGravity {
+        /// |gravity| (m/s²).
+        magnitude: f64,
+        /// The largest magnitude accepted (m/s²).
+        limit: f64,
+    },
+    /// A length of tens of metres in a file with no `[units]`: millimetres read as metres.
+    #[error(
+        "{metres} m with no `[units]`: longer than any arm's link (the largest reach about {limit} m); the numbers look like millimetres; accepted: `[units] length = \"mm\"` for millimetres, or `length = \"m\"` to say that metres are meant"
+    )]
+    LooksLikeMillimetres {
+        /// The length as read (m).
+        metres: f64,
+        /// The longest length accepted without `[units]` (m).
+        limit: f64,
+    },
+    /// The arm's mass packed in a volume no material is dense enough for: lengths given in
+    /// metres under `length = "mm"` (or "in"), say.
+    #[error(
+        "{kilograms} kg within a reach of {metres:e} m would be {density:e} kg/m³, denser than any material (osmium: 2.3e4); the lengths look a thousand times too small (metres under `[units] length = \"mm\"`?); accepted: an arm less dense than {limit:e} kg/m³"
+    )]
+    TooDense {
+        /// The total mass (kg).
+        kilograms: f64,
+        /// The reach (m).
+        metres: f64,
+        /// Mass over reach cubed (kg/m³).
+        density: f64,
+        /// The largest density accepted (kg/m³).
+        limit: f64,
+    },
     /// Joint limits whose lower bound exceeds the upper.
     #[error(
         "limits [{lower}, {upper}] are out of order; accepted: [lower, upper] with lower <= upper"

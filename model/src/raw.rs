@@ -596,17 +596,56 @@ pub fn parse_raw<S: Clone>(
         gravity,
         links,
     };
-    match spec.validated() {
-        Ok(valid) => Ok(valid),
-        Err(problems) => {
-            for Diagnostic { place, problem, .. } in problems {
-                let span = p
-                    .span_of(&place)
-                    .or_else(|| p.span_of(&Place::top("link")))
-                    .unwrap_or_else(|| root_span.clone());
-                p.report(place, problem, &span);
-            }
-            Err(p.diagnostics)
-        }
+    let mut problems: Vec<(Place, Problem)> = Vec::new();
+    if get(TopKey::Units).is_none() {
+        problems.extend(millimetres_without_units(&spec));
     }
+    if let Err(found) = spec.validate() {
+        // A key taken for millimetres is explained once, by that: its length also fails
+        // the checks meant for metres.
+        let explained: Vec<Place> = problems.iter().map(|(place, _)| place.clone()).collect();
+        problems.extend(
+            found
+                .into_iter()
+                .filter(|d| !explained.contains(&d.place))
+                .map(|d| (d.place, d.problem)),
+        );
+    }
+    if problems.is_empty() {
+        return spec.validated().map_err(|_| p.diagnostics);
+    }
+    for (place, problem) in problems {
+        let span = p
+            .span_of(&place)
+            .or_else(|| p.span_of(&Place::top("link")))
+            .unwrap_or_else(|| root_span.clone());
+        p.report(place, problem, &span);
+    }
+    Err(p.diagnostics)
+}
+
+/// The longest length a description without `[units]` may have (m): no arm's link is longer
+/// (the largest reach about 20 m), while a file in millimetres has many such numbers.
+const LONGEST_WITHOUT_UNITS: f64 = 20.0;
+
+/// The first length beyond [`LONGEST_WITHOUT_UNITS`] of a description that gave no `[units]`:
+/// millimetres read as metres (`a = 300`, a 300 m arm). With `[units] length = "m"` the same
+/// number is taken as meant.
+fn millimetres_without_units(spec: &RobotSpec) -> Option<(Place, Problem)> {
+    spec.links.iter().enumerate().find_map(|(index, link)| {
+        let mut lengths = alloc::vec![("a", link.a), ("d", link.d)];
+        lengths.extend(link.com.iter().map(|&c| ("com", c)));
+        lengths
+            .into_iter()
+            .find(|(_, v)| v.abs() > LONGEST_WITHOUT_UNITS && v.is_finite())
+            .map(|(key, metres)| {
+                (
+                    Place::link(index, key),
+                    Problem::LooksLikeMillimetres {
+                        metres,
+                        limit: LONGEST_WITHOUT_UNITS,
+                    },
+                )
+            })
+    })
 }

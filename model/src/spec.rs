@@ -192,10 +192,29 @@ impl RobotSpec {
         }
         if let Some(&value) = self.gravity.iter().find(|g| !g.is_finite()) {
             problems.push((Place::top("gravity"), Problem::NonFinite { value }));
+        } else if self.gravity.iter().any(|g| g.abs() > MAX_GRAVITY)
+            || self.gravity.norm() > MAX_GRAVITY
+        {
+            problems.push((
+                Place::top("gravity"),
+                Problem::ImplausibleGravity {
+                    magnitude: self.gravity.norm(),
+                    limit: MAX_GRAVITY,
+                },
+            ));
         }
-        let limit = self.com_distance_limit();
+        // Every number finite and within what an arm can have first: only then are the
+        // bounds below, computed from sums and products of them, free of overflow.
+        let before = problems.len();
         for (index, link) in self.links.iter().enumerate() {
-            validate_link(index, link, limit, &mut problems);
+            check_numbers(index, link, &mut problems);
+        }
+        if problems.len() == before {
+            let limit = self.com_distance_limit();
+            for (index, link) in self.links.iter().enumerate() {
+                validate_link(index, link, limit, &mut problems);
+            }
+            self.check_density(&mut problems);
         }
         if problems.is_empty() {
             Ok(())
@@ -208,6 +227,84 @@ impl RobotSpec {
                     span: (),
                 })
                 .collect())
+        }
+    }
+}
+
+/// The largest length accepted (m): beyond any arm, so that a unit slip or a typo is caught,
+/// and small enough that no bound computed from lengths overflows.
+pub const MAX_LENGTH: f64 = 1e3;
+/// The largest mass accepted (kg).
+pub const MAX_MASS: f64 = 1e6;
+/// The largest inertia entry accepted (kg·m²): the largest mass at the largest length.
+pub const MAX_INERTIA: f64 = MAX_MASS * MAX_LENGTH * MAX_LENGTH;
+/// The largest gravity accepted (m/s²): ten times Earth's, about four times Jupiter's.
+pub const MAX_GRAVITY: f64 = 100.0;
+/// The largest density accepted (kg/m³), the arm's mass over its reach cubed: fifty times
+/// osmium's, so that only a unit slip (metres read as millimetres) goes beyond it.
+pub const MAX_DENSITY: f64 = 1e6;
+
+impl RobotSpec {
+    /// Mass over reach cubed, against [`MAX_DENSITY`]: lengths a thousand times too small.
+    fn check_density(&self, problems: &mut Vec<(Place, Problem)>) {
+        let kilograms: f64 = self.links.iter().map(|l| l.mass).sum();
+        let com = self.links.iter().map(|l| l.com.norm()).fold(0.0, f64::max);
+        let metres = self.reach().max(com);
+        if metres == 0.0 || kilograms <= 0.0 {
+            return;
+        }
+        let density = kilograms / (metres * metres * metres);
+        if density > MAX_DENSITY {
+            problems.push((
+                Place::top("link"),
+                Problem::TooDense {
+                    kilograms,
+                    metres,
+                    density,
+                    limit: MAX_DENSITY,
+                },
+            ));
+        }
+    }
+}
+
+/// Every number of a link finite, and within what an arm can have.
+fn check_numbers(index: usize, link: &LinkSpec, problems: &mut Vec<(Place, Problem)>) {
+    let place = |key: &'static str| Place::link(index, key);
+    let mut lengths: Vec<(&str, f64)> = alloc::vec![("a", link.a), ("d", link.d)];
+    lengths.extend(link.com.iter().map(|&c| ("com", c)));
+    if link.joint == JointKind::Prismatic {
+        lengths.push(("offset", link.offset));
+        if let Some((lo, hi)) = link.limits {
+            lengths.extend([("limits", lo), ("limits", hi)]);
+        }
+    }
+    let inertia = inertia_entries(&link.inertia).map(|i| ("inertia", i));
+    let checks = lengths
+        .into_iter()
+        .map(|(key, v)| (key, v, "length", MAX_LENGTH, "m"))
+        .chain(core::iter::once((
+            "mass", link.mass, "mass", MAX_MASS, "kg",
+        )))
+        .chain(
+            inertia
+                .into_iter()
+                .map(|(key, v)| (key, v, "inertia", MAX_INERTIA, "kg·m²")),
+        );
+    let mut reported: Vec<&str> = Vec::new();
+    for (key, value, quantity, limit, unit) in checks {
+        // A non-finite number is reported by `validate_link`'s finiteness check.
+        if value.is_finite() && value.abs() > limit && !reported.contains(&key) {
+            reported.push(key);
+            problems.push((
+                place(key),
+                Problem::Implausible {
+                    quantity,
+                    value,
+                    limit,
+                    unit,
+                },
+            ));
         }
     }
 }

@@ -241,9 +241,12 @@ fn no_links_and_missing_keys() {
 
 #[test]
 fn centre_of_mass_implausibly_far_is_a_unit_slip() {
-    // Reach 0.5 m: the bound is 10 × 0.5 + 1 = 6 m.
+    // Reach 0.5 m: the bound is 10 × 0.5 + 1 = 6 m. (In metres said so: without `[units]`,
+    // 250 is taken for millimetres, `millimetres_without_units_are_caught`.)
     let p = assert_message(
-        &BASE.replace("com = [0.25, 0.0, 0.0]", "com = [250.0, 0.0, 0.0]"),
+        &BASE
+            .replace("com = [0.25, 0.0, 0.0]", "com = [250.0, 0.0, 0.0]")
+            .replace("[[link]]", "[units]\nlength = \"m\"\n\n[[link]]"),
         &[
             "link 1, key `com`: centre of mass 250 m from its link frame, beyond the plausible 6 m",
             "check the length unit",
@@ -413,7 +416,7 @@ fn integers_are_read_in_every_base() {
         ("0x0b1", 177.0),
         ("0x0b10", 2832.0),
         ("0x0B", 11.0),
-        ("0xdead_beef", 3_735_928_559.0),
+        ("0xde_ad", 57_005.0),
         ("0o17", 15.0),
         ("0o0b", f64::NAN),
         ("0b101", 5.0),
@@ -475,4 +478,140 @@ fn a_duplicate_key_is_named() {
     );
     let err = RobotSpec::from_toml_str(&format!("name = \"twice\"\n{BASE}")).unwrap_err();
     assert!(err.to_string().contains("duplicate key `name`"), "{err}");
+}
+
+/// Numbers no arm has are rejected before anything is computed from them: 1e308 used to pass
+/// and overflow the unit-slip bound (10 × the reach) to infinity, switching it off.
+#[test]
+fn magnitudes_no_arm_has_are_rejected() {
+    for (line, parts) in [
+        (
+            "mass = 1e308",
+            &[
+                "link 1, key `mass`",
+                "1e308 kg is beyond any arm's mass",
+                "at most 1e6 kg",
+            ][..],
+        ),
+        (
+            "a = -2e3",
+            &[
+                "key `a`",
+                "-2e3 m is beyond any arm's length",
+                "at most 1e3 m",
+            ][..],
+        ),
+        (
+            "com = [1e300, 0.0, 0.0]",
+            &["key `com`", "beyond any arm's length"][..],
+        ),
+        (
+            "inertia = [1e308, 1e308, 1e308, 0.0, 0.0, 0.0]",
+            &["key `inertia`", "beyond any arm's inertia", "kg·m²"][..],
+        ),
+    ] {
+        let text = BASE
+            .replace(
+                "mass = 1.0",
+                if line.starts_with("mass") {
+                    line
+                } else {
+                    "mass = 1.0"
+                },
+            )
+            .replace(
+                "a = 0.5",
+                if line.starts_with("a =") {
+                    line
+                } else {
+                    "a = 0.5"
+                },
+            )
+            .replace(
+                "com = [0.25, 0.0, 0.0]",
+                if line.starts_with("com") {
+                    line
+                } else {
+                    "com = [0.25, 0.0, 0.0]"
+                },
+            )
+            .replace(
+                "inertia = [0.01, 0.02, 0.02, 0.0, 0.0, 0.0]",
+                if line.starts_with("inertia") {
+                    line
+                } else {
+                    "inertia = [0.01, 0.02, 0.02, 0.0, 0.0, 0.0]"
+                },
+            )
+            // In metres said so: without `[units]` a long length is taken for millimetres.
+            .replace("[[link]]", "[units]\nlength = \"m\"\n\n[[link]]");
+        assert_message(&text, parts);
+    }
+    // A prismatic stroke of ±1e308 and a centre of mass at 1e300 m: both rejected, neither
+    // switching the other's check off.
+    let text = "name = \"p\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n[units]\nlength = \"m\"\n[[link]]\njoint = \"prismatic\"\nlimits = [-1e308, 1e308]\nmass = 1.0\ncom = [1e300, 0.0, 0.0]\n";
+    let err = RobotSpec::from_toml_str(text).unwrap_err().to_string();
+    assert!(
+        err.contains("key `limits`: -1e308 m is beyond any arm's length"),
+        "{err}"
+    );
+    assert!(
+        err.contains("key `com`: 1e300 m is beyond any arm's length"),
+        "{err}"
+    );
+}
+
+#[test]
+fn gravity_in_millimetres_per_second_squared_is_caught() {
+    let text = BASE.replace(
+        "gravity = [0.0, 0.0, -9.81]",
+        "gravity = [0.0, 0.0, -9810.0]",
+    );
+    assert_message(
+        &text,
+        &[
+            "key `gravity`",
+            "gravity of 9810 m/s² is 1000 times Earth's",
+            "mm/s²",
+            "at most 100 m/s²",
+        ],
+    );
+}
+
+#[test]
+fn millimetres_without_units_are_caught() {
+    // A 300 m arm: the numbers are millimetres.
+    let text = BASE
+        .replace("a = 0.5", "a = 300")
+        .replace("com = [0.25, 0.0, 0.0]", "com = [-150, 0.0, 0.0]");
+    let p = assert_message(
+        &text,
+        &[
+            "<spec>:6:5: link 1, key `a`: 300 m with no `[units]`",
+            "look like millimetres",
+            "length = \"mm\"",
+        ],
+    );
+    assert!(matches!(p, Problem::LooksLikeMillimetres { .. }));
+    // Said to be metres, the same numbers are taken as meant.
+    let metres = text.replace("[[link]]", "[units]\nlength = \"m\"\n\n[[link]]");
+    assert_eq!(
+        RobotSpec::from_toml_str(&metres).map(|s| s.links[0].a).ok(),
+        Some(300.0),
+        "{metres}"
+    );
+}
+
+#[test]
+fn metres_under_millimetres_are_caught() {
+    // A 0.3 mm arm carrying 2 kg: metres given under length = "mm".
+    let text = "name = \"tiny\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n[units]\nlength = \"mm\"\n[[link]]\na = 0.3\nmass = 2.0\ncom = [-0.15, 0.0, 0.0]\n";
+    let p = assert_message(
+        text,
+        &[
+            "denser than any material",
+            "metres under `[units] length = \"mm\"`",
+        ],
+    );
+    assert!(matches!(p, Problem::TooDense { .. }));
 }
