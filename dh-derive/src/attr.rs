@@ -91,22 +91,35 @@ pub fn evaluate(expr: &Expr) -> syn::Result<f64> {
     }
 }
 
-fn value(expr: &Expr) -> syn::Result<Raw<Span>> {
-    let span = expr.span();
+/// The value an expression spells; one that does not evaluate is [`RawValue::Invalid`], its
+/// problem added to `errors`, so that every other problem is still found.
+fn value(expr: &Expr, errors: &mut Vec<syn::Error>) -> Raw<Span> {
+    let mut number = |expr: &Expr| match evaluate(expr) {
+        Ok(v) => RawValue::Number(v),
+        Err(e) => {
+            errors.push(e);
+            RawValue::Invalid
+        }
+    };
     let value = match expr {
         Expr::Lit(lit) => match &lit.lit {
             Lit::Str(s) => RawValue::Str(s.value()),
             Lit::Bool(b) => RawValue::Bool(b.value),
-            _ => RawValue::Number(evaluate(expr)?),
+            _ => number(expr),
         },
-        Expr::Array(a) => RawValue::Array(a.elems.iter().map(value).collect::<syn::Result<_>>()?),
-        _ => RawValue::Number(evaluate(expr)?),
+        Expr::Array(a) => RawValue::Array(a.elems.iter().map(|e| value(e, errors)).collect()),
+        _ => number(expr),
     };
-    Ok(Raw { value, span })
+    Raw {
+        value,
+        span: expr.span(),
+    }
 }
 
-/// One parsed entry, before `link(...)` entries are gathered into an array.
-fn entries(input: ParseStream) -> syn::Result<Vec<RawEntry<Span>>> {
+/// One parsed entry, before `link(...)` entries are gathered into an array. A syntax error
+/// ends the attribute; an expression that does not evaluate is added to `errors` and parsing
+/// goes on.
+fn entries(input: ParseStream, errors: &mut Vec<syn::Error>) -> syn::Result<Vec<RawEntry<Span>>> {
     let mut out = Vec::new();
     while !input.is_empty() {
         let key: syn::Ident = input.call(syn::ext::IdentExt::parse_any)?;
@@ -118,12 +131,12 @@ fn entries(input: ParseStream) -> syn::Result<Vec<RawEntry<Span>>> {
             out.push(RawEntry {
                 key,
                 key_span,
-                value: value(&expr)?,
+                value: value(&expr, errors),
             });
         } else if input.peek(syn::token::Paren) {
             let content;
             let paren = syn::parenthesized!(content in input);
-            let inner = entries(&content)?;
+            let inner = entries(&content, errors)?;
             out.push(RawEntry {
                 key,
                 key_span,
@@ -147,20 +160,26 @@ fn entries(input: ParseStream) -> syn::Result<Vec<RawEntry<Span>>> {
 }
 
 /// The entries of every `#[dh(...)]` attribute, in order, with repeated `link(...)` tables
-/// gathered into one `link` array (at the place of the first).
-pub fn parse_attributes(attrs: &[syn::Attribute]) -> syn::Result<Vec<RawEntry<Span>>> {
+/// gathered into one `link` array (at the place of the first), and the problems of the
+/// expressions that did not evaluate (their values are [`RawValue::Invalid`]). A syntax error
+/// in any attribute is the error, with every other attribute's.
+pub fn parse_attributes(
+    attrs: &[syn::Attribute],
+) -> syn::Result<(Vec<RawEntry<Span>>, Vec<syn::Error>)> {
     let mut all = Vec::new();
-    let mut errors: Option<syn::Error> = None;
+    let mut syntax: Vec<syn::Error> = Vec::new();
+    let mut expressions: Vec<syn::Error> = Vec::new();
     for attr in attrs.iter().filter(|a| a.path().is_ident("dh")) {
-        match attr.parse_args_with(|input: ParseStream| entries(input)) {
+        match attr.parse_args_with(|input: ParseStream| entries(input, &mut expressions)) {
             Ok(e) => all.extend(e),
-            Err(e) => match &mut errors {
-                Some(all) => all.combine(e),
-                None => errors = Some(e),
-            },
+            Err(e) => syntax.push(e),
         }
     }
-    if let Some(e) = errors {
+    // Without every attribute's entries, the description's own checks would report keys as
+    // missing that are only unparsed: a syntax error comes with the expressions' problems only.
+    if !syntax.is_empty()
+        && let Some(e) = crate::combine(syntax.into_iter().chain(expressions.drain(..)))
+    {
         return Err(e);
     }
     let mut out: Vec<RawEntry<Span>> = Vec::new();
@@ -189,5 +208,5 @@ pub fn parse_attributes(attrs: &[syn::Attribute]) -> syn::Result<Vec<RawEntry<Sp
             out.push(entry);
         }
     }
-    Ok(out)
+    Ok((out, expressions))
 }

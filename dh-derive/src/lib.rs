@@ -70,16 +70,27 @@ fn expand(input: &DeriveInput) -> syn::Result<TokenStream> {
             ));
         }
     }
-    let entries = attr::parse_attributes(&input.attrs)?;
+    let (entries, expression_errors) = attr::parse_attributes(&input.attrs)?;
     if entries.is_empty() {
         return Err(syn::Error::new(
             input.ident.span(),
             "DhRobot needs a description: `#[dh(spec = \"robot.toml\")]`, or `#[dh(name = .., convention = .., gravity = [..])]` with one `#[dh(link(..))]` per link",
         ));
     }
-    let (spec, tracked) = match entries.iter().position(|e| e.key == "spec") {
-        Some(at) => from_file(&entries, at)?,
-        None => (from_attributes(&entries, input.ident.span())?, None),
+    let described = match entries.iter().position(|e| e.key == "spec") {
+        Some(at) => from_file(&entries, at),
+        None => from_attributes(&entries, input.ident.span()).map(|spec| (spec, None)),
+    };
+    // Every problem at once: the expressions that did not evaluate, and what the
+    // description's checks found in the rest.
+    let (spec, tracked) = match (described, combine(expression_errors)) {
+        (Ok(described), None) => described,
+        (Ok(_), Some(e)) => return Err(e),
+        (Err(e), None) => return Err(e),
+        (Err(e), Some(mut first)) => {
+            first.combine(e);
+            return Err(first);
+        }
     };
     let ident = &input.ident;
     let (impl_generics, ty_generics, where_clause) = input.generics.split_for_impl();
@@ -112,6 +123,29 @@ fn from_attributes(entries: &[RawEntry<Span>], root: Span) -> syn::Result<ValidS
     })
 }
 
+/// Why a spec path is not inside the crate's folder: absolute, or climbing out of it with
+/// `..`; `None` for a path inside.
+fn outside_the_crate(relative: &str) -> Option<&'static str> {
+    use std::path::Component;
+    let path = std::path::Path::new(relative);
+    if path.has_root() || path.is_absolute() {
+        return Some("is absolute");
+    }
+    let mut depth: i64 = 0;
+    for component in path.components() {
+        match component {
+            Component::ParentDir => depth -= 1,
+            Component::Normal(_) => depth += 1,
+            Component::CurDir => {}
+            Component::RootDir | Component::Prefix(_) => return Some("is absolute"),
+        }
+        if depth < 0 {
+            return Some("climbs out of the crate's folder");
+        }
+    }
+    None
+}
+
 fn from_file(entries: &[RawEntry<Span>], at: usize) -> syn::Result<(ValidSpec, Option<String>)> {
     let entry = &entries[at];
     let others: Vec<syn::Error> = entries
@@ -139,6 +173,14 @@ fn from_file(entries: &[RawEntry<Span>], at: usize) -> syn::Result<(ValidSpec, O
             ),
         ));
     };
+    if let Some(problem) = outside_the_crate(relative) {
+        return Err(syn::Error::new(
+            entry.value.span,
+            format!(
+                "spec path `{relative}` {problem}, which `cargo package` leaves out of the crate; accepted: a path inside the crate's folder, relative to its Cargo.toml (e.g. \"robots/arm.toml\")"
+            ),
+        ));
+    }
     let dir = std::env::var("CARGO_MANIFEST_DIR").map_err(|_| {
         syn::Error::new(
             entry.value.span,

@@ -5,6 +5,12 @@ use std::process::Command;
 #[test]
 fn no_std_build() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let read = |path: &str| std::fs::read_to_string(format!("{root}/{path}")).unwrap();
+    assert_eq!(
+        read("generated/no-std-check/robots/puma560.toml"),
+        read("generated/robots/puma560.toml"),
+        "the no_std crate's copy of the Puma's description differs from the bundled one"
+    );
     let output = Command::new(env!("CARGO"))
         .args(["build", "--quiet", "--manifest-path"])
         .arg(format!("{root}/generated/no-std-check/Cargo.toml"))

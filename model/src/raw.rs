@@ -28,6 +28,10 @@ pub enum RawValue<S> {
     Table(Vec<RawEntry<S>>),
     /// Anything else the source can spell (a TOML date, ...), by the name of its type.
     Other(&'static str),
+    /// A value whose problem the front end has reported already (a derive attribute's
+    /// expression that does not evaluate): the parser says nothing more of it, so that the
+    /// other problems are still found and none is reported twice.
+    Invalid,
 }
 
 /// A value and where its text is.
@@ -60,6 +64,7 @@ impl<S> RawValue<S> {
             RawValue::Array(_) => "an array",
             RawValue::Table(_) => "a table",
             RawValue::Other(name) => name,
+            RawValue::Invalid => "an invalid value",
         }
     }
 }
@@ -210,6 +215,7 @@ impl<S: Clone> Parser<S> {
 
     fn number(&mut self, place: Place, raw: &Raw<S>) -> Option<f64> {
         match raw.value {
+            RawValue::Invalid => None,
             RawValue::Number(v) if v.is_finite() => Some(v),
             RawValue::Number(value) => {
                 self.report(place, Problem::NonFinite { value }, &raw.span);
@@ -237,6 +243,9 @@ impl<S: Clone> Parser<S> {
     }
 
     fn numbers<const K: usize>(&mut self, place: Place, raw: &Raw<S>) -> Option<[f64; K]> {
+        if matches!(raw.value, RawValue::Invalid) {
+            return None;
+        }
         let RawValue::Array(items) = &raw.value else {
             let expected = match K {
                 2 => "an array of 2 numbers",
@@ -278,6 +287,7 @@ impl<S: Clone> Parser<S> {
     fn string<'r>(&mut self, place: Place, raw: &'r Raw<S>) -> Option<&'r str> {
         match &raw.value {
             RawValue::Str(s) => Some(s),
+            RawValue::Invalid => None,
             other => {
                 self.report(
                     place,
@@ -327,6 +337,7 @@ impl<S: Clone> Parser<S> {
     ) -> Option<&'r [RawEntry<S>]> {
         match &raw.value {
             RawValue::Table(entries) => Some(entries),
+            RawValue::Invalid => None,
             other => {
                 self.report(
                     place,
@@ -407,6 +418,7 @@ impl<S: Clone> Parser<S> {
                 LinkKey::Joint => {}
                 LinkKey::LumpedInertia => match raw.value {
                     RawValue::Bool(b) => link.lumped_inertia = b,
+                    RawValue::Invalid => {}
                     ref other => self.report(
                         place,
                         Problem::WrongType {

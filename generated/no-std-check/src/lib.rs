@@ -5,9 +5,10 @@ use dh_derive::DhRobot;
 use dh_model::Robot;
 use dh_model::nalgebra::SVector;
 
-/// The Puma 560, from the bundled description.
+/// The Puma 560, from the bundled description: a copy in this crate, since a spec must lie
+/// inside its crate (dh-generated's test `no_std_build` checks that it is the same file).
 #[derive(DhRobot)]
-#[dh(spec = "../robots/puma560.toml")]
+#[dh(spec = "robots/puma560.toml")]
 pub struct Puma560;
 
 /// The joint torques of a motion, in f32.
