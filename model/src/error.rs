@@ -186,6 +186,16 @@ pub enum Problem {
         /// The bound (m).
         limit: f64,
     },
+    /// More joints than the generator serves.
+    #[error(
+        "{joints} joints; accepted: at most {limit} (the derivation and the straight-line code grow faster than n³ with the joints: beyond this the expansion takes minutes)"
+    )]
+    TooManyJoints {
+        /// The links given.
+        joints: usize,
+        /// The most accepted.
+        limit: usize,
+    },
     /// A number no arm has: a length, mass or inertia beyond any robot's, most likely a unit
     /// slip or a typo (and, unchecked, large enough to overflow what is computed from it).
     #[error(

@@ -190,6 +190,15 @@ impl RobotSpec {
         if self.links.is_empty() {
             problems.push((Place::top("link"), Problem::NoLinks));
         }
+        if self.links.len() > MAX_JOINTS {
+            problems.push((
+                Place::top("link"),
+                Problem::TooManyJoints {
+                    joints: self.links.len(),
+                    limit: MAX_JOINTS,
+                },
+            ));
+        }
         if let Some(&value) = self.gravity.iter().find(|g| !g.is_finite()) {
             problems.push((Place::top("gravity"), Problem::NonFinite { value }));
         } else if self.gravity.iter().any(|g| g.abs() > MAX_GRAVITY)
@@ -230,6 +239,10 @@ impl RobotSpec {
         }
     }
 }
+
+/// The most joints a description may have: longer chains than any arm's (snake robots
+/// included), where the derivation's cost, growing faster than n³, would take minutes.
+pub const MAX_JOINTS: usize = 32;
 
 /// The largest length accepted (m): beyond any arm, so that a unit slip or a typo is caught,
 /// and small enough that no bound computed from lengths overflows.

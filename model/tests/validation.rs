@@ -615,3 +615,31 @@ fn metres_under_millimetres_are_caught() {
     );
     assert!(matches!(p, Problem::TooDense { .. }));
 }
+
+#[test]
+fn more_joints_than_the_generator_serves_is_an_error() {
+    let chain = |n: usize| {
+        let mut text = String::from(
+            "name = \"snake\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n",
+        );
+        for _ in 0..n {
+            text += "[[link]]\na = 0.1\nmass = 0.1\ncom = [-0.05, 0.0, 0.0]\n";
+        }
+        text
+    };
+    let limit = dh_model::spec::MAX_JOINTS;
+    assert_eq!(
+        RobotSpec::from_toml_str(&chain(limit)).unwrap().dof(),
+        limit
+    );
+    let p = assert_message(
+        &chain(limit + 1),
+        &[
+            "key `link`",
+            &format!("{} joints; accepted: at most {limit}", limit + 1),
+        ],
+    );
+    assert!(matches!(p, Problem::TooManyJoints { .. }));
+    // Ten thousand links are refused at once, not after the derivation runs out of memory.
+    assert!(RobotSpec::from_toml_str(&chain(10_000)).is_err());
+}
