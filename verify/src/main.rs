@@ -10,7 +10,7 @@ use dh_codegen::SymbolicModel;
 use dh_generated::{Panda, Paper2R, Paper2RPointMass, Planar3R, Puma560, Stanford, TwoLink};
 use dh_model::{NumericModel, Robot, RobotSpec, ValidSpec};
 use dh_verify::properties::{Compiled, Dynamics, Report, check_state};
-use dh_verify::states::States;
+use dh_verify::states::{LARGE_ANGLE_EVERY, LARGE_ANGLE_TURNS, States};
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// Check robot kinematics and dynamics generated from Denavit-Hartenberg tables, against an
@@ -153,7 +153,11 @@ fn check_model(
         if since.elapsed() > Duration::from_secs(1) && bar.is_hidden() {
             bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
         }
-        let [q, qd, qdd] = states.state(spec);
+        let [q, qd, qdd] = if k % LARGE_ANGLE_EVERY == LARGE_ANGLE_EVERY - 1 {
+            states.state_with_turns(spec, LARGE_ANGLE_TURNS)
+        } else {
+            states.state(spec)
+        };
         let r: Report = check_state(model, &numeric, &q, &qd, &qdd);
         properties = properties.max(r.checked);
         for (property, message) in r.failures {

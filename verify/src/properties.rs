@@ -239,6 +239,10 @@ pub fn check_state(
         let w_hat = dt.fixed_view::<3, 3>(0, 0) * fk.fixed_view::<3, 3>(0, 0).transpose();
         let twist = &j * DVector::from_column_slice(qd);
         let scale = max_abs(&twist).max(length * 1e-3);
+        // FK is evaluated at q ± h qd, each angle rounded to its ulp: far from zero (many turns
+        // of a joint) that rounding, over 2h, is the difference's own error.
+        let q_max = max_abs(&DVector::from_column_slice(q)).max(1.0);
+        let rounding = 4.0 * f64::EPSILON * q_max * length / h;
         let lin = max_abs(&(v - twist.fixed_rows::<3>(0)));
         let ang = max_abs(
             &(dh_model::nalgebra::Vector3::new(w_hat[(2, 1)], w_hat[(0, 2)], w_hat[(1, 0)])
@@ -247,12 +251,12 @@ pub fn check_state(
         r.expect(
             "Jacobian linear rows are the derivative of FK",
             lin,
-            1e-6 * scale,
+            1e-6 * scale + rounding,
         );
         r.expect(
             "Jacobian angular rows are the derivative of FK",
             ang,
-            1e-6 * scale,
+            1e-6 * scale + rounding,
         );
     }
     {

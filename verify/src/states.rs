@@ -29,4 +29,44 @@ impl States {
         let qdd = (0..n).map(|_| self.uniform() * 6.0 - 3.0).collect();
         [q, qd, qdd]
     }
+
+    /// [`States::state`] with every revolute angle scaled by `turns` (many turns of a
+    /// continuous joint): angle sums about parallel axes are rounded, so their sines lose
+    /// accuracy in proportion to |q| (see the guide's "Accuracy").
+    pub fn state_with_turns(&mut self, spec: &RobotSpec, turns: f64) -> [Vec<f64>; 3] {
+        let [mut q, qd, qdd] = self.state(spec);
+        for (qi, link) in q.iter_mut().zip(&spec.links) {
+            if link.joint == JointKind::Revolute {
+                *qi *= turns;
+            }
+        }
+        [q, qd, qdd]
+    }
+}
+
+/// Every this-many-th state that `dh-verify check` and `report` draw has its angles scaled by
+/// [`LARGE_ANGLE_TURNS`], so that the checks cover joints far from their zero.
+pub const LARGE_ANGLE_EVERY: usize = 10;
+
+/// The scale of those states' angles: up to about ±3000 rad (500 turns).
+pub const LARGE_ANGLE_TURNS: f64 = 1000.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn many_turns_scale_the_revolute_angles_only() {
+        let spec = RobotSpec::from_toml_str(
+            "name = \"rp\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n\
+             [[link]]\na = 0.5\nmass = 1.0\n[[link]]\njoint = \"prismatic\"\nmass = 1.0\n",
+        )
+        .unwrap();
+        let [q, qd, qdd] = States(7).state(&spec);
+        let [big, bqd, bqdd] = States(7).state_with_turns(&spec, LARGE_ANGLE_TURNS);
+        assert_eq!(big[0], q[0] * LARGE_ANGLE_TURNS);
+        assert!(big[0].abs() <= std::f64::consts::PI * LARGE_ANGLE_TURNS);
+        assert_eq!(big[1], q[1]);
+        assert_eq!((bqd, bqdd), (qd, qdd));
+    }
 }

@@ -14,11 +14,19 @@
 //!
 //! The kernel is the classic one of fdlibm (Sun Microsystems, freely redistributable): the
 //! argument is reduced by `π/2` in three parts (Cody–Waite), then the minimax polynomials of
-//! fdlibm's `__kernel_sin` and `__kernel_cos` are evaluated on `[-π/4, π/4]`. Its error is within
-//! about one unit in the last place of the exact value for `|x| ≤ 10⁵` rad, which the tests check
-//! against the platform's functions. Outside that range, and for a NaN or an infinity, every
-//! angle of the call goes to [`ComplexField::sin_cos`]: nothing is reduced carelessly and no
-//! input gives a silently wrong result.
+//! fdlibm's `__kernel_sin` and `__kernel_cos` are evaluated on `[-π/4, π/4]`. Measured over a
+//! million angles per range against the platform's functions (glibc's, within 0.51 ulp of the
+//! exact value): at most 1 ulp apart for `|x| ≤ 100` rad, at most 2 ulp on `[100, 10⁵]`, a
+//! mean of 0.13–0.21 ulp. Against the exact value that is up to about 2.5 ulp (2.34 found with a
+//! high-precision reference). The tests hold the kernel to 2 ulp of the platform's over the
+//! whole range. Outside it, and for a NaN or an infinity, every angle of the call goes to
+//! [`ComplexField::sin_cos`]: nothing is reduced carelessly.
+//!
+//! The angle a generated function passes is sometimes a sum, `q2 + q3` for rotations about
+//! parallel axes, computed first and rounded: its sine is then accurate relative to the
+//! rounded sum, an absolute error of about `|q2 + q3| · 2⁻⁵³`. That is below 1e-12 for angles
+//! within ±1000 turns and grows with them (17% at 10¹⁴ rad): continuous joints that turn
+//! without end should have their angles reduced to `(-π, π]` by the caller.
 //!
 //! The kernel uses only IEEE-754 additions, multiplications, fused multiply–adds and bit
 //! operations. A multiply–add is fused where the build targets x86-64 processors with AVX2 and
