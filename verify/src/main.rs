@@ -9,7 +9,7 @@ use clap::{Parser, Subcommand};
 use dh_codegen::SymbolicModel;
 use dh_generated::{Panda, Paper2R, Paper2RPointMass, Planar3R, Puma560, Stanford, TwoLink};
 use dh_model::{NumericModel, Robot, RobotSpec, ValidSpec};
-use dh_verify::properties::{Compiled, Dynamics, Report, check_state};
+use dh_verify::properties::{Compiled, Dynamics, Report, check_degenerate_state, check_state};
 use dh_verify::states::{LARGE_ANGLE_EVERY, LARGE_ANGLE_TURNS, States};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -140,6 +140,17 @@ fn check_model(
     since: Instant,
 ) -> Outcome {
     let numeric = NumericModel::new(spec).expect("a validated spec");
+    // A legal but degenerate model is explained once; the properties that still apply are
+    // checked, and it is not a failure.
+    let degeneracy = numeric.degeneracy();
+    if let Some(d) = degeneracy {
+        eprintln!("note: {name}: {d}");
+    }
+    let check = if degeneracy.is_some() {
+        check_degenerate_state
+    } else {
+        check_state
+    };
     let mut states = States(0x2545_F491_4F6C_DD1D);
     let start = Instant::now();
     let bar = progress(cases, name);
@@ -158,7 +169,7 @@ fn check_model(
         } else {
             states.state(spec)
         };
-        let r: Report = check_state(model, &numeric, &q, &qd, &qdd);
+        let r: Report = check(model, &numeric, &q, &qd, &qdd);
         properties = properties.max(r.checked);
         for (property, message) in r.failures {
             if failures.len() < 5 {

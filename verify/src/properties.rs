@@ -200,6 +200,31 @@ pub fn check_state(
     qd: &[f64],
     qdd: &[f64],
 ) -> Report {
+    check(model, numeric, q, qd, qdd, false)
+}
+
+/// [`check_state`] for a model whose mass matrix is singular at every configuration
+/// ([`NumericModel::degeneracy`]): every property that still applies, with forward dynamics
+/// required to be `None` instead of to invert inverse dynamics, and `M` positive
+/// semi-definite instead of definite.
+pub fn check_degenerate_state(
+    model: &dyn Dynamics,
+    numeric: &NumericModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> Report {
+    check(model, numeric, q, qd, qdd, true)
+}
+
+fn check(
+    model: &dyn Dynamics,
+    numeric: &NumericModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    singular_everywhere: bool,
+) -> Report {
     let n = model.dof();
     let mut r = Report::default();
     let rel = 1e-9;
@@ -284,7 +309,15 @@ pub fn check_state(
     );
     r.close("M is symmetric", &m, &m.transpose(), 1e-12 * ms);
     r.checked += 1;
-    if m.clone().cholesky().is_none() {
+    if singular_everywhere {
+        let smallest = m.clone().symmetric_eigenvalues().min();
+        if smallest < -1e-12 * ms {
+            r.failures.push((
+                "M is positive semi-definite",
+                format!("eigenvalue {smallest:e} of {m:.3e}"),
+            ));
+        }
+    } else if m.clone().cholesky().is_none() {
         r.failures.push((
             "M is positive definite",
             format!("Cholesky fails on {m:.3e}"),
@@ -413,6 +446,14 @@ pub fn check_state(
 
     // Forward dynamics.
     match model.forward_dynamics(q, qd, tau.as_slice()) {
+        Some(_) if singular_everywhere => {
+            r.checked += 1;
+            r.failures.push((
+                "forward dynamics is None where M is singular everywhere",
+                "returned a value".into(),
+            ));
+        }
+        None if singular_everywhere => r.checked += 1,
         Some(back) => {
             let eig = m.clone().symmetric_eigenvalues();
             let cond = (eig.max() / eig.min()).abs();

@@ -200,3 +200,31 @@ fn progress_is_a_line_per_robot_off_a_terminal() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("checking planar-3r: 5 states"), "{err}");
 }
+
+/// A legal but degenerate model (the toolbox's UR5 as shipped: its last link is a point mass
+/// on joint 6's axis, so M is singular everywhere) is explained once and not a failure: the
+/// properties that still apply hold, and forward dynamics is None.
+#[test]
+fn a_degenerate_model_is_explained_once_and_passes() {
+    let path = temp_file(
+        "limp.toml",
+        "name = \"limp\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n\
+         [[link]]\na = 0.4\nmass = 2.0\ncom = [-0.2, 0.0, 0.0]\n\
+         [[link]]\nalpha = 1.5707963267948966\na = 0.3\nmass = 1.0\ncom = [-0.15, 0.0, 0.0]\n\
+         [[link]]\nd = 0.1\nmass = 0.2\n",
+    );
+    let (code, out, err) = dh_verify(&["check", path.to_str().unwrap(), "--cases", "40"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert_eq!(
+        err.matches("note: limp: joint 3 moves no mass and no inertia")
+            .count(),
+        1,
+        "{err}"
+    );
+    assert!(err.contains("forward dynamics is always None"), "{err}");
+    assert!(out.contains("all hold"), "{out}");
+    // A regular arm gets no such note.
+    let (code, _, err) = dh_verify(&["check", &robot("twolink"), "--cases", "5"]);
+    assert_eq!(code, 0);
+    assert!(!err.contains("note:"), "{err}");
+}

@@ -6,10 +6,18 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::PIVOT_TOLERANCE;
 
-/// The solution of `m x = b` for a symmetric `m`, or `None` where a pivot `D_j` is not above
-/// `PIVOT_TOLERANCE · m_jj` (or is not a number).
-pub(crate) fn solve(m: &DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
+/// The share of `M`'s largest diagonal entry below which a pivot is rounding, not inertia: this
+/// model computes `M` numerically, so where the generated code's is exactly zero (a joint that
+/// moves nothing) this one's is a few units of rounding, and must be refused as the exact zero
+/// is.
+pub(crate) const ROUNDING: f64 = 64.0 * f64::EPSILON;
+
+/// The `L D Lᵀ` factors of a symmetric `m` (`L` unit lower triangular, `D` its diagonal), or
+/// the first pivot `D_j` not above `PIVOT_TOLERANCE · m_jj`, nor above [`ROUNDING`] of the
+/// largest diagonal entry (or not a number).
+pub(crate) fn factor(m: &DMatrix<f64>) -> Result<(DMatrix<f64>, DVector<f64>), usize> {
     let n = m.nrows();
+    let largest = (0..n).map(|i| m[(i, i)].abs()).fold(0.0, f64::max);
     let mut l = DMatrix::<f64>::identity(n, n);
     let mut d = DVector::<f64>::zeros(n);
     for j in 0..n {
@@ -18,8 +26,9 @@ pub(crate) fn solve(m: &DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> 
             dj -= l[(j, k)] * l[(j, k)] * d[k];
         }
         // A NaN pivot fails too: it is not greater.
-        if dj.partial_cmp(&(PIVOT_TOLERANCE * m[(j, j)])) != Some(core::cmp::Ordering::Greater) {
-            return None;
+        let floor = (PIVOT_TOLERANCE * m[(j, j)]).max(ROUNDING * largest);
+        if dj.partial_cmp(&floor) != Some(core::cmp::Ordering::Greater) {
+            return Err(j);
         }
         d[j] = dj;
         for i in j + 1..n {
@@ -30,6 +39,13 @@ pub(crate) fn solve(m: &DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> 
             l[(i, j)] = s / dj;
         }
     }
+    Ok((l, d))
+}
+
+/// The solution of `m x = b` for a symmetric `m`, or `None` where [`factor`] fails.
+pub(crate) fn solve(m: &DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
+    let n = m.nrows();
+    let (l, d) = factor(m).ok()?;
     // L y = b, D z = y, Lᵀ x = z.
     let mut x = b.clone();
     for i in 0..n {
@@ -71,9 +87,12 @@ mod tests {
         // 1e-9 of its diagonal is well above it.
         let fine = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, 1.0 + 1e-9]);
         assert!(solve(&fine, &DVector::from_row_slice(&[1.0, 1.0])).is_some());
-        // A massless joint: a zero row and column.
+        // A massless joint: a zero row and column, or one of rounding errors only (as the
+        // numeric M of a joint that moves nothing is).
         let massless = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]);
         assert!(solve(&massless, &DVector::from_row_slice(&[1.0, 1.0])).is_none());
+        let rounding = DMatrix::from_row_slice(2, 2, &[1.0, 1e-18, 1e-18, 3e-17]);
+        assert!(solve(&rounding, &DVector::from_row_slice(&[1.0, 1.0])).is_none());
         let nan = DMatrix::from_row_slice(1, 1, &[f64::NAN]);
         assert!(solve(&nan, &DVector::from_row_slice(&[1.0])).is_none());
     }

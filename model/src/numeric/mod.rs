@@ -6,6 +6,8 @@
 //! Jacobians), [`lagrangian`] (finite differences of `T - U`). Per-call allocations are
 //! accepted here: clarity first.
 
+mod degeneracy;
+pub use degeneracy::Degeneracy;
 pub mod energy;
 pub mod jacobian;
 pub mod kinematics;
