@@ -57,7 +57,10 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
     };
     bind(&mut em, &mut names, &mut statements, true);
     if !angles.is_empty() {
-        statements.push(trig_statement(&mut em, &mut names, &nodes, &angles, dof));
+        let reachable: HashSet<Id> = nodes.iter().copied().collect();
+        statements.push(trig_statement(
+            &mut em, &mut names, &reachable, &angles, dof,
+        ));
     }
     bind(&mut em, &mut names, &mut statements, false);
 
@@ -267,7 +270,7 @@ fn bind_node(
 fn trig_statement(
     em: &mut Emitter,
     names: &mut Names,
-    nodes: &[Id],
+    reachable: &HashSet<Id>,
     angles: &[Id],
     dof: usize,
 ) -> TokenStream {
@@ -277,10 +280,7 @@ fn trig_statement(
     for &a in angles {
         let suffix = trig_name(graph, a, dof);
         let mut name_for = |prefix: &str, wanted: Node| -> Option<Ident> {
-            let id = nodes
-                .iter()
-                .copied()
-                .find(|&id| *graph.node(id) == wanted)?;
+            let id = graph.lookup(&wanted).filter(|id| reachable.contains(id))?;
             let name = match &suffix {
                 Some(s) => names.fresh(format!("{prefix}{s}")),
                 None => names.numbered(prefix),

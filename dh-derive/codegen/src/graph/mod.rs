@@ -112,6 +112,12 @@ impl Graph {
         &self.nodes[id.0 as usize]
     }
 
+    /// The id of `node` if the graph holds it: a hash lookup, as egg's `lookup`, instead of a
+    /// scan of the nodes.
+    pub fn lookup(&self, node: &Node) -> Option<Id> {
+        self.index.get(node).copied()
+    }
+
     pub(crate) fn intern(&mut self, node: Node) -> Id {
         if let Some(&id) = self.index.get(&node) {
             return id;
