@@ -166,6 +166,9 @@ fn forward_dynamics_exists_where_both_models_say_so() {
         (0.0, false),
         (1e-8, false),
         (-1e-6, false),
+        // 1.56e-12 of the diagonal: above the rule's 1e-12 of M22, below 1e-12 of M12 (twice
+        // M22 here), so a floor taken from the wrong entry of M is found.
+        (2.5e-6, true),
         (1e-5, true),
         (1e-4, true),
         (0.3, true),
