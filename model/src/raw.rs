@@ -612,19 +612,20 @@ pub fn parse_raw<S: Clone>(
     if get(TopKey::Units).is_none() {
         problems.extend(millimetres_without_units(&spec));
     }
-    if let Err(found) = spec.validate() {
-        // A key taken for millimetres is explained once, by that: its length also fails
-        // the checks meant for metres.
-        let explained: Vec<Place> = problems.iter().map(|(place, _)| place.clone()).collect();
-        problems.extend(
-            found
-                .into_iter()
-                .filter(|d| !explained.contains(&d.place))
-                .map(|d| (d.place, d.problem)),
-        );
-    }
-    if problems.is_empty() {
-        return spec.validated().map_err(|_| p.diagnostics);
+    match spec.validated() {
+        Ok(valid) if problems.is_empty() => return Ok(valid),
+        Ok(_) => {}
+        Err(found) => {
+            // A key taken for millimetres is explained once, by that: its length also fails
+            // the checks meant for metres.
+            let explained: Vec<Place> = problems.iter().map(|(place, _)| place.clone()).collect();
+            problems.extend(
+                found
+                    .into_iter()
+                    .filter(|d| !explained.contains(&d.place))
+                    .map(|d| (d.place, d.problem)),
+            );
+        }
     }
     for (place, problem) in problems {
         let span = p
