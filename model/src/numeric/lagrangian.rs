@@ -23,9 +23,16 @@ pub const STENCIL_STEP: f64 = 1e-3;
 pub const VELOCITY_STEP: f64 = 1.0;
 
 /// `f'(0)` by the five-point central difference with step `h`: error `h⁴ f⁽⁵⁾ / 30` plus
-/// rounding of about `ε |f| / h`.
-pub fn five_point(f: impl Fn(f64) -> f64, h: f64) -> f64 {
-    (-f(2.0 * h) + 8.0 * f(h) - 8.0 * f(-h) + f(-2.0 * h)) / (12.0 * h)
+/// rounding of about `ε |f| / h`. `f` may return a number or a vector.
+pub fn five_point<V>(f: impl Fn(f64) -> V, h: f64) -> V
+where
+    V: core::ops::Neg<Output = V>
+        + core::ops::Add<Output = V>
+        + core::ops::Sub<Output = V>
+        + core::ops::Mul<f64, Output = V>
+        + core::ops::Div<f64, Output = V>,
+{
+    (-f(2.0 * h) + f(h) * 8.0 - f(-h) * 8.0 + f(-2.0 * h)) / (12.0 * h)
 }
 
 fn lagrangian(spec: &RobotSpec, q: &[f64], qd: &[f64]) -> f64 {

@@ -205,9 +205,7 @@ impl NumericModel {
             let moved: Vec<f64> = q.iter().zip(qd).map(|(a, b)| a + t * b).collect();
             self.jacobian(&moved) * &qdv
         };
-        let h = lagrangian::STENCIL_STEP;
-        let (p2, p1, m1, m2) = (twist(2.0 * h), twist(h), twist(-h), twist(-2.0 * h));
-        (-p2 + p1 * 8.0 - m1 * 8.0 + m2) / (12.0 * h)
+        lagrangian::five_point(twist, lagrangian::STENCIL_STEP)
     }
 
     /// `U = -Σ m_i g · c_i`, relative to every centre of mass at the base origin.
