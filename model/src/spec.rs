@@ -201,9 +201,7 @@ impl RobotSpec {
         }
         if let Some(&value) = self.gravity.iter().find(|g| !g.is_finite()) {
             problems.push((Place::top("gravity"), Problem::NonFinite { value }));
-        } else if self.gravity.iter().any(|g| g.abs() > MAX_GRAVITY)
-            || self.gravity.norm() > MAX_GRAVITY
-        {
+        } else if self.gravity.norm() > MAX_GRAVITY {
             problems.push((
                 Place::top("gravity"),
                 Problem::ImplausibleGravity {
