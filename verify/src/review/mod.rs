@@ -90,8 +90,9 @@ pub fn page(stem: &str, ty: &str, spec: &ValidSpec, reference: Option<&Value>) -
             number(l.mass)
         );
     }
-    parameters_section(&mut md, spec);
-    constants_section(&mut md, spec, &generated);
+    let parameters = InertialParameters::new(spec);
+    parameters_section(&mut md, &parameters);
+    constants_section(&mut md, spec, &parameters, &generated);
     residuals_section(&mut md, spec, reference);
     let _ = writeln!(
         md,
@@ -129,8 +130,7 @@ pub fn page(stem: &str, ty: &str, spec: &ValidSpec, reference: Option<&Value>) -
 }
 
 /// The joint-frame parameters: as the spec gives them, and regrouped.
-fn parameters_section(md: &mut String, spec: &ValidSpec) {
-    let parameters = InertialParameters::new(spec);
+fn parameters_section(md: &mut String, parameters: &InertialParameters) {
     let _ = writeln!(
         md,
         "\n## Parameters in the joint frames\n\nEach link's inertial parameters in its joint frame `J_i` (z along joint i's axis), about that frame's origin, \
@@ -151,10 +151,10 @@ fn parameters_section(md: &mut String, spec: &ValidSpec) {
     let mut zeroed = Vec::new();
     for (j, values) in parameters.regrouped.iter().enumerate() {
         for (k, &v) in values.iter().enumerate() {
-            if unchanged(&parameters, j, k) {
+            if unchanged(parameters, j, k) {
                 continue;
             }
-            let name = regrouped_name(&parameters, j, k);
+            let name = regrouped_name(parameters, j, k);
             if parameters.regrouping[j][k].is_empty() {
                 if parameters.original[j][k] != 0.0 {
                     zeroed.push(format!("`{}{}`", INERTIAL_NAMES[k], j + 1));
@@ -164,7 +164,7 @@ fn parameters_section(md: &mut String, spec: &ValidSpec) {
             let _ = writeln!(
                 md,
                 "| `{name}` | `{}` | {} |",
-                regrouped_expression(&parameters, j, k),
+                regrouped_expression(parameters, j, k),
                 number(v)
             );
         }
@@ -179,9 +179,13 @@ fn parameters_section(md: &mut String, spec: &ValidSpec) {
 }
 
 /// Every constant of the mass matrix and the gravity torques, with the product it is.
-fn constants_section(md: &mut String, spec: &ValidSpec, generated: &Generated) {
-    let parameters = InertialParameters::new(spec);
-    let vocabulary = Vocabulary::new(spec, &parameters);
+fn constants_section(
+    md: &mut String,
+    spec: &ValidSpec,
+    parameters: &InertialParameters,
+    generated: &Generated,
+) {
+    let vocabulary = Vocabulary::new(spec, parameters);
     let _ = writeln!(
         md,
         "\n## Where the constants come from\n\nEach constant the mass matrix and the gravity torques bind (a magnitude: the code writes the sign), as the shortest product of the regrouped parameters above, \
