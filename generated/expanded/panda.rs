@@ -33,6 +33,9 @@ impl ::dh_model::Robot<7> for Panda {
                     ),
                     limits: ::core::option::Option::Some((-2.8973, 2.8973)),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -60,6 +63,9 @@ impl ::dh_model::Robot<7> for Panda {
                     ),
                     limits: ::core::option::Option::Some((-1.7628, 1.7628)),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -87,6 +93,9 @@ impl ::dh_model::Robot<7> for Panda {
                     ),
                     limits: ::core::option::Option::Some((-2.8973, 2.8973)),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -114,6 +123,9 @@ impl ::dh_model::Robot<7> for Panda {
                     ),
                     limits: ::core::option::Option::Some((-3.0718, -0.0698)),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -141,6 +153,9 @@ impl ::dh_model::Robot<7> for Panda {
                     ),
                     limits: ::core::option::Option::Some((-2.8973, 2.8973)),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -168,6 +183,9 @@ impl ::dh_model::Robot<7> for Panda {
                     ),
                     limits: ::core::option::Option::Some((-0.0175, 3.7525)),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -195,6 +213,9 @@ impl ::dh_model::Robot<7> for Panda {
                     ),
                     limits: ::core::option::Option::Some((-2.8973, 2.8973)),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
             ]),
         }
@@ -3225,6 +3246,29 @@ impl ::dh_model::Robot<7> for Panda {
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
+        )
+    }
+    /// Straight-line code: 0 additions, 0 multiplications, 0 divisions, 0 square roots, 0 sines and cosines.
+    #[inline]
+    fn friction_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        qd: &::dh_model::nalgebra::SVector<Real, 7>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 7> {
+        const F: bool = ::dh_model::__private::FUSED;
+        let _ = qd;
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            7,
+        >::from_column_slice(
+            &[
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+            ],
         )
     }
 }

@@ -23,6 +23,9 @@ impl ::dh_model::Robot<3> for Planar3R {
                     inertia: ::dh_model::nalgebra::Matrix3::zeros(),
                     limits: ::core::option::Option::None,
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -36,6 +39,9 @@ impl ::dh_model::Robot<3> for Planar3R {
                     inertia: ::dh_model::nalgebra::Matrix3::zeros(),
                     limits: ::core::option::Option::None,
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -49,6 +55,9 @@ impl ::dh_model::Robot<3> for Planar3R {
                     inertia: ::dh_model::nalgebra::Matrix3::zeros(),
                     limits: ::core::option::Option::None,
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
             ]),
         }
@@ -793,6 +802,25 @@ impl ::dh_model::Robot<3> for Planar3R {
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
+        )
+    }
+    /// Straight-line code: 0 additions, 0 multiplications, 0 divisions, 0 square roots, 0 sines and cosines.
+    #[inline]
+    fn friction_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        qd: &::dh_model::nalgebra::SVector<Real, 3>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 3> {
+        const F: bool = ::dh_model::__private::FUSED;
+        let _ = qd;
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            3,
+        >::from_column_slice(
+            &[
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+            ],
         )
     }
 }

@@ -36,6 +36,9 @@ impl ::dh_model::Robot<6> for Puma560 {
                         2.792526803190927,
                     )),
                     lumped_inertia: true,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -62,6 +65,9 @@ impl ::dh_model::Robot<6> for Puma560 {
                         3.9269908169872414,
                     )),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -88,6 +94,9 @@ impl ::dh_model::Robot<6> for Puma560 {
                         ::core::f64::consts::FRAC_PI_4,
                     )),
                     lumped_inertia: true,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -114,6 +123,9 @@ impl ::dh_model::Robot<6> for Puma560 {
                         2.9670597283903604,
                     )),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -140,6 +152,9 @@ impl ::dh_model::Robot<6> for Puma560 {
                         1.7453292519943295,
                     )),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -166,6 +181,9 @@ impl ::dh_model::Robot<6> for Puma560 {
                         4.642575810304916,
                     )),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
             ]),
         }
@@ -1943,6 +1961,28 @@ impl ::dh_model::Robot<6> for Puma560 {
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
+        )
+    }
+    /// Straight-line code: 0 additions, 0 multiplications, 0 divisions, 0 square roots, 0 sines and cosines.
+    #[inline]
+    fn friction_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        const F: bool = ::dh_model::__private::FUSED;
+        let _ = qd;
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            6,
+        >::from_column_slice(
+            &[
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+            ],
         )
     }
 }

@@ -36,6 +36,9 @@ impl ::dh_model::Robot<6> for Stanford {
                         2.9670597283903604,
                     )),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -62,6 +65,9 @@ impl ::dh_model::Robot<6> for Stanford {
                         2.9670597283903604,
                     )),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Prismatic,
@@ -85,6 +91,9 @@ impl ::dh_model::Robot<6> for Stanford {
                     ),
                     limits: ::core::option::Option::Some((0.30479999999999996, 1.27)),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -111,6 +120,9 @@ impl ::dh_model::Robot<6> for Stanford {
                         2.9670597283903604,
                     )),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -137,6 +149,9 @@ impl ::dh_model::Robot<6> for Stanford {
                         ::core::f64::consts::FRAC_PI_2,
                     )),
                     lumped_inertia: true,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
                 ::dh_model::LinkSpec {
                     joint: ::dh_model::JointKind::Revolute,
@@ -163,6 +178,9 @@ impl ::dh_model::Robot<6> for Stanford {
                         2.9670597283903604,
                     )),
                     lumped_inertia: false,
+                    armature: 0.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
                 },
             ]),
         }
@@ -1798,6 +1816,28 @@ impl ::dh_model::Robot<6> for Stanford {
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
             || body::<Real, true>(q, qd),
+        )
+    }
+    /// Straight-line code: 0 additions, 0 multiplications, 0 divisions, 0 square roots, 0 sines and cosines.
+    #[inline]
+    fn friction_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        const F: bool = ::dh_model::__private::FUSED;
+        let _ = qd;
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            6,
+        >::from_column_slice(
+            &[
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+            ],
         )
     }
 }

@@ -14,6 +14,7 @@ pub const BUNDLED: &[(&str, &str)] = &[
     ("twolink", "TwoLink"),
     ("planar-3r", "Planar3R"),
     ("puma560", "Puma560"),
+    ("puma560-motors", "Puma560Motors"),
     ("stanford", "Stanford"),
     ("panda", "Panda"),
 ];
@@ -51,6 +52,12 @@ pub struct Planar3R;
 #[derive(Debug, Clone, Copy, Default, DhRobot)]
 #[dh(spec = "robots/puma560.toml")]
 pub struct Puma560;
+
+/// The Unimation Puma 560 as the Robotics Toolbox ships it: [`Puma560`]'s rigid bodies with each
+/// joint's motor, gearbox and friction.
+#[derive(Debug, Clone, Copy, Default, DhRobot)]
+#[dh(spec = "robots/puma560-motors.toml")]
+pub struct Puma560Motors;
 
 /// The Stanford arm: a prismatic third joint.
 #[derive(Debug, Clone, Copy, Default, DhRobot)]

@@ -44,29 +44,49 @@ pub fn link() -> impl Strategy<Value = LinkSpec> {
         -0.5..0.5f64,
         0.1..5.0f64,
         prop::array::uniform3(-0.3..0.3f64),
+        motor(),
     )
-        .prop_flat_map(|(prismatic, a, alpha, d, theta, offset, mass, com)| {
-            inertia(mass).prop_map(move |inertia| {
-                let joint = if prismatic {
-                    JointKind::Prismatic
-                } else {
-                    JointKind::Revolute
-                };
-                LinkSpec {
-                    joint,
-                    a,
-                    alpha,
-                    d: if prismatic { 0.0 } else { d },
-                    theta: if prismatic { theta } else { 0.0 },
-                    offset,
-                    mass,
-                    com: Vector3::from(com),
-                    inertia,
-                    limits: None,
-                    lumped_inertia: false,
-                }
-            })
-        })
+        .prop_flat_map(
+            |(prismatic, a, alpha, d, theta, offset, mass, com, motor)| {
+                inertia(mass).prop_map(move |inertia| {
+                    let (armature, viscous, coulomb) = motor;
+                    let joint = if prismatic {
+                        JointKind::Prismatic
+                    } else {
+                        JointKind::Revolute
+                    };
+                    LinkSpec {
+                        joint,
+                        a,
+                        alpha,
+                        d: if prismatic { 0.0 } else { d },
+                        theta: if prismatic { theta } else { 0.0 },
+                        offset,
+                        mass,
+                        com: Vector3::from(com),
+                        inertia,
+                        limits: None,
+                        lumped_inertia: false,
+                        armature,
+                        viscous,
+                        coulomb,
+                    }
+                })
+            },
+        )
+}
+
+/// A joint's armature, viscous and Coulomb friction: none for half the joints (the rigid body
+/// alone), otherwise each within what a geared joint of a small arm has, Coulomb asymmetric.
+pub fn motor() -> impl Strategy<Value = (f64, f64, [f64; 2])> {
+    prop_oneof![
+        Just((0.0, 0.0, [0.0, 0.0])),
+        (0.0..0.5f64, 0.0..1.0f64, 0.0..0.5f64, -0.5..=0.0f64).prop_map(|(a, v, p, n)| (
+            a,
+            v,
+            [p, n]
+        )),
+    ]
 }
 
 /// A robot with a number of joints in `dof`, either convention, gravity of 9.81 m/s² in a

@@ -247,6 +247,44 @@ pub enum Problem {
         /// The largest density accepted (kg/m³).
         limit: f64,
     },
+    /// An armature or a friction coefficient below zero: it would feed energy into the arm.
+    #[error(
+        "negative {quantity} {value}; accepted: a value >= 0 (friction and rotor inertia take energy out of the arm, never put it in)"
+    )]
+    NegativeMotorValue {
+        /// "armature", "viscous friction", "rotor inertia", ...
+        quantity: &'static str,
+        /// The value, converted to SI.
+        value: f64,
+    },
+    /// Coulomb friction that pushes the way the joint moves.
+    #[error(
+        "Coulomb friction [{positive}, {negative}] would push along the motion; accepted: one number c >= 0 (c for q̇ > 0, -c for q̇ < 0), or [c_pos, c_neg] with c_pos >= 0 >= c_neg"
+    )]
+    CoulombSign {
+        /// The torque for `q̇ > 0`, in SI.
+        positive: f64,
+        /// The torque for `q̇ < 0`, in SI.
+        negative: f64,
+    },
+    /// A gearbox of ratio zero: no motor torque reaches the joint.
+    #[error(
+        "gear ratio 0; accepted: a nonzero ratio G of motor to joint velocity (negative where the motor turns the other way)"
+    )]
+    ZeroGearRatio,
+    /// Both `[link.motor]` and the joint-side values it is converted to.
+    #[error(
+        "`{key}` given with `[link.motor]`, which sets it too; accepted: the motor table (motor side: inertia, gear_ratio, viscous, coulomb) or the joint-side `armature`, `viscous`, `coulomb`, not both"
+    )]
+    MotorAndJointSide {
+        /// The joint-side key also given.
+        key: &'static str,
+    },
+    /// Motor or friction data on a description with no mass anywhere.
+    #[error(
+        "motor or friction data on a description whose links have no mass and no inertia: its dynamics would be the motors' alone, which is a description missing its links' inertia; accepted: the links' `mass` and `inertia` with the motor data, or no motor data for a kinematic model"
+    )]
+    MotorOnMassless,
     /// Joint limits whose lower bound exceeds the upper.
     #[error(
         "limits [{lower}, {upper}] are out of order; accepted: [lower, upper] with lower <= upper"

@@ -5,6 +5,7 @@
 //! token span in the derive). [`parse_raw`] turns that tree into a [`RobotSpec`] in SI units and
 //! validates it, so both spellings accept exactly the same keys and report the same problems.
 
+use alloc::format;
 use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 
@@ -132,6 +133,21 @@ keys! {
         Inertia = "inertia",
         Limits = "limits",
         LumpedInertia = "lumped_inertia",
+        Armature = "armature",
+        Viscous = "viscous",
+        Coulomb = "coulomb",
+        Motor = "motor",
+    }
+}
+
+keys! {
+    /// The keys of a link's `[link.motor]`: the motor's values as Robotics Toolbox stores
+    /// them, referred to the motor side of the gearbox.
+    enum MotorKey {
+        Inertia = "inertia",
+        GearRatio = "gear_ratio",
+        Viscous = "viscous",
+        Coulomb = "coulomb",
     }
 }
 
@@ -164,6 +180,8 @@ struct Parser<S> {
     diagnostics: Vec<Diagnostic<S>>,
     /// Where each key was written, to locate the physics problems found after conversion.
     spans: Vec<(Place, S)>,
+    /// The links whose armature and friction come from a `[link.motor]` table.
+    motor_links: Vec<usize>,
 }
 
 impl<S: Clone> Parser<S> {
@@ -411,7 +429,9 @@ impl<S: Clone> Parser<S> {
             JointKind::Revolute => units.angle,
             JointKind::Prismatic => units.length,
         };
-        for (key, e) in entries {
+        let motor = MotorUnits::new(link.joint, units);
+        let mut motor_table = None;
+        for &(key, e) in &entries {
             let place = Place::link(index, key.name());
             let raw = &e.value;
             match key {
@@ -450,9 +470,121 @@ impl<S: Clone> Parser<S> {
                         link.limits = Some((lo * joint_unit, hi * joint_unit));
                     }
                 }
+                LinkKey::Armature => self.scalar(place, raw, motor.armature, &mut link.armature),
+                LinkKey::Viscous => self.scalar(place, raw, motor.viscous, &mut link.viscous),
+                LinkKey::Coulomb => {
+                    if let Some(c) = self.coulomb(place, raw) {
+                        link.coulomb = c.map(|c| c * motor.torque);
+                    }
+                }
+                LinkKey::Motor => motor_table = Some(e),
             }
         }
+        if let Some(entry) = motor_table {
+            for (key, other) in &entries {
+                let clash = match key {
+                    LinkKey::Armature | LinkKey::Viscous | LinkKey::Coulomb => key.name(),
+                    _ => continue,
+                };
+                self.report(
+                    Place::link(index, clash),
+                    Problem::MotorAndJointSide { key: clash },
+                    &other.key_span,
+                );
+            }
+            self.motor_links.push(index);
+            self.motor(index, entry, units, link.joint, &mut link);
+        }
         (self.diagnostics.len() == before).then_some(link)
+    }
+
+    /// A Coulomb friction: one number `c` (`[c, -c]`) or `[c_pos, c_neg]`, in the
+    /// description's units.
+    fn coulomb(&mut self, place: Place, raw: &Raw<S>) -> Option<[f64; 2]> {
+        match raw.value {
+            RawValue::Number(_) | RawValue::Invalid => self.number(place, raw).map(|c| [c, -c]),
+            RawValue::Array(_) => self.numbers::<2>(place, raw),
+            ref other => {
+                self.report(
+                    place,
+                    Problem::WrongType {
+                        expected: "a number c (c for q̇ > 0, -c for q̇ < 0) or an array [c_pos, c_neg]",
+                        found: other.type_name(),
+                    },
+                    &raw.span,
+                );
+                None
+            }
+        }
+    }
+
+    /// `[link.motor]`, converted to the joint side: `armature = G² Jm`, `viscous = G² B`,
+    /// `coulomb = |G| [Tc+, Tc-]`.
+    fn motor(
+        &mut self,
+        index: usize,
+        entry: &RawEntry<S>,
+        units: &Units,
+        joint: JointKind,
+        link: &mut LinkSpec,
+    ) {
+        let Some(entries) = self.table(
+            Place::link(index, "motor"),
+            &entry.value,
+            "a table of `inertia`, `gear_ratio`, `viscous`, `coulomb`",
+        ) else {
+            return;
+        };
+        let entries =
+            self.entries::<MotorKey>(entries, |k| Place::link(index, format!("motor.{k}")));
+        // The rotor turns whatever the joint does: its values are rotational, and a
+        // prismatic joint's gear ratio is radians of the motor per length unit of the joint.
+        let rotational = units.mass * units.length * units.length;
+        let per_joint_unit = match joint {
+            JointKind::Revolute => 1.0,
+            JointKind::Prismatic => 1.0 / units.length,
+        };
+        let (mut inertia, mut ratio, mut viscous, mut coulomb) = (0.0, None, 0.0, [0.0, 0.0]);
+        for (key, e) in entries {
+            let place = Place::link(index, format!("motor.{}", key.name()));
+            let raw = &e.value;
+            match key {
+                MotorKey::Inertia => self.scalar(place, raw, rotational, &mut inertia),
+                MotorKey::Viscous => self.scalar(place, raw, rotational, &mut viscous),
+                MotorKey::Coulomb => {
+                    if let Some(c) = self.coulomb(place, raw) {
+                        coulomb = c.map(|c| c * rotational);
+                    }
+                }
+                MotorKey::GearRatio => {
+                    if let Some(g) = self.number(place.clone(), raw) {
+                        if g == 0.0 {
+                            self.report(place, Problem::ZeroGearRatio, &raw.span);
+                        } else {
+                            ratio = Some(g * per_joint_unit);
+                        }
+                    }
+                }
+            }
+        }
+        let Some(g) = ratio else {
+            if !entries_have(&entry.value, "gear_ratio") {
+                self.report(
+                    Place::link(index, "motor.gear_ratio"),
+                    Problem::MissingKey {
+                        key: "gear_ratio",
+                        accepted: "give the gearbox's ratio G of motor to joint velocity, e.g. gear_ratio = -62.61 (1 for a direct drive)",
+                    },
+                    &entry.key_span,
+                );
+            }
+            return;
+        };
+        // Negative rotor values are reported as the joint-side values they become, whose
+        // signs G² and |G| keep.
+        link.armature = g * g * inertia;
+        link.viscous = g * g * viscous;
+        link.coulomb = coulomb.map(|c| g.abs() * c);
     }
 
     fn span_of(&self, place: &Place) -> Option<S> {
@@ -497,6 +629,7 @@ pub fn parse_raw<S: Clone>(
     let mut p = Parser {
         diagnostics: Vec::new(),
         spans: Vec::new(),
+        motor_links: Vec::new(),
     };
     let entries = p.entries::<TopKey>(root, |k| Place::top(k));
     let get = |key: TopKey| {
@@ -627,7 +760,13 @@ pub fn parse_raw<S: Clone>(
             );
         }
     }
-    for (place, problem) in problems {
+    for (mut place, problem) in problems {
+        // A joint-side value converted from `[link.motor]` is reported at the table.
+        if place.link.is_some_and(|i| p.motor_links.contains(&i))
+            && ["armature", "viscous", "coulomb"].contains(&place.key.as_str())
+        {
+            place.key = "motor".into();
+        }
         let span = p
             .span_of(&place)
             .or_else(|| p.span_of(&Place::top("link")))
@@ -635,6 +774,40 @@ pub fn parse_raw<S: Clone>(
         p.report(place, problem, &span);
     }
     Err(p.diagnostics)
+}
+
+/// Whether a table value has `key` among its entries.
+fn entries_have<S>(raw: &Raw<S>, key: &str) -> bool {
+    matches!(&raw.value, RawValue::Table(entries) if entries.iter().any(|e| e.key == key))
+}
+
+/// Scale factors to SI of a joint's motor values, which depend on the joint's kind: torques
+/// (N·m) for a revolute joint, forces (N) for a prismatic one.
+struct MotorUnits {
+    /// Of `armature`: kg·m² or kg.
+    armature: f64,
+    /// Of `viscous`: N·m·s/rad (kg·m²/s) or N·s/m (kg/s).
+    viscous: f64,
+    /// Of `coulomb`: N·m or N.
+    torque: f64,
+}
+
+impl MotorUnits {
+    fn new(joint: JointKind, units: &Units) -> Self {
+        let (m, l) = (units.mass, units.length);
+        match joint {
+            JointKind::Revolute => MotorUnits {
+                armature: m * l * l,
+                viscous: m * l * l,
+                torque: m * l * l,
+            },
+            JointKind::Prismatic => MotorUnits {
+                armature: m,
+                viscous: m,
+                torque: m * l,
+            },
+        }
+    }
 }
 
 /// The longest length a description without `[units]` may have (m): no arm's link is longer

@@ -15,8 +15,10 @@ pub const PIVOT_TOLERANCE: f64 = 1e-12;
 
 /// A serial robot with `N` joints, its kinematics and dynamics in closed form.
 ///
-/// Sign conventions: `tau = M(q) qdd + C(q, qd) qd + G(q)`; `G` is the torque that holds the arm
-/// still; `C` is the Christoffel matrix, so `Ṁ - 2C` is skew-symmetric.
+/// Sign conventions: `tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd)`; `M` includes the joints'
+/// armatures (reflected rotor inertia); `G` is the torque that holds the arm still; `C` is the
+/// Christoffel matrix, so `Ṁ - 2C` is skew-symmetric; `F` is the joints' viscous and Coulomb
+/// friction, zero when the description has none.
 pub trait Robot<const N: usize> {
     /// The robot's name, as given in its description.
     const NAME: &'static str;
@@ -40,7 +42,7 @@ pub trait Robot<const N: usize> {
         q: &SVector<T, N>,
     ) -> (Matrix4<T>, SMatrix<T, 6, N>);
 
-    /// The joint-space inertia matrix `M(q)`.
+    /// The joint-space inertia matrix `M(q)`, the armatures on its diagonal.
     fn mass_matrix<T: RealField + Copy>(&self, q: &SVector<T, N>) -> SMatrix<T, N, N>;
 
     /// The Christoffel Coriolis/centrifugal matrix `C(q, qd)`.
@@ -53,7 +55,7 @@ pub trait Robot<const N: usize> {
     /// The gravity torques `G(q)`.
     fn gravity_torques<T: RealField + Copy>(&self, q: &SVector<T, N>) -> SVector<T, N>;
 
-    /// `tau = M qdd + C qd + G`.
+    /// `tau = M qdd + C qd + G + F(qd)`.
     fn inverse_dynamics<T: RealField + Copy>(
         &self,
         q: &SVector<T, N>,
@@ -61,7 +63,7 @@ pub trait Robot<const N: usize> {
         qdd: &SVector<T, N>,
     ) -> SVector<T, N>;
 
-    /// `qdd = M⁻¹ (tau - C qd - G)`; `None` where `M` is singular or nearly so (see
+    /// `qdd = M⁻¹ (tau - C qd - G - F(qd))`; `None` where `M` is singular or nearly so (see
     /// [`PIVOT_TOLERANCE`]).
     fn forward_dynamics<T: RealField + Copy>(
         &self,
@@ -70,7 +72,7 @@ pub trait Robot<const N: usize> {
         tau: &SVector<T, N>,
     ) -> Option<SVector<T, N>>;
 
-    /// `T = qdᵀ M qd / 2`.
+    /// `T = qdᵀ M qd / 2`: the links' and the rotors' kinetic energy.
     fn kinetic_energy<T: RealField + Copy>(&self, q: &SVector<T, N>, qd: &SVector<T, N>) -> T;
 
     /// `U = -Σ m g · c`.
@@ -83,4 +85,9 @@ pub trait Robot<const N: usize> {
         q: &SVector<T, N>,
         qd: &SVector<T, N>,
     ) -> SVector<T, 6>;
+
+    /// `F(qd)`: each joint's friction torque, `viscous qd` plus the Coulomb torque of `qd`'s
+    /// sign (none at `qd = 0`), what [`Robot::inverse_dynamics`] adds to the rigid body's;
+    /// zero when the description has no friction.
+    fn friction_torques<T: RealField + Copy>(&self, qd: &SVector<T, N>) -> SVector<T, N>;
 }

@@ -80,6 +80,42 @@ pub struct LinkSpec {
     /// say), so the rigid-body triangle inequality is not required of it. It must still be
     /// positive semi-definite.
     pub lumped_inertia: bool,
+    /// Reflected rotor inertia on the joint side, added to `M`'s diagonal: kg·m² for a revolute
+    /// joint, kg for a prismatic one. `G² Jm` for a motor of inertia `Jm` behind a gearbox of
+    /// ratio `G`.
+    pub armature: f64,
+    /// Viscous friction: the torque (N·m, or N for a prismatic joint) `viscous · q̇`.
+    pub viscous: f64,
+    /// Coulomb friction: the torque for `q̇ > 0` and the torque for `q̇ < 0` (`[c, -c]` when
+    /// symmetric), none at `q̇ = 0`. The first is ≥ 0, the second ≤ 0.
+    pub coulomb: [f64; 2],
+}
+
+impl LinkSpec {
+    /// The friction torque at joint velocity `qd`: `viscous · qd` plus the Coulomb torque of
+    /// `qd`'s sign (none at 0). What inverse dynamics adds to `M q̈ + C q̇ + G`.
+    ///
+    /// ```
+    /// let link = dh_model::LinkSpec { viscous: 2.0, coulomb: [0.5, -0.25], ..Default::default() };
+    /// assert_eq!(link.friction(1.0), 2.5);
+    /// assert_eq!(link.friction(-1.0), -2.25);
+    /// assert_eq!(link.friction(0.0), 0.0);
+    /// ```
+    pub fn friction(&self, qd: f64) -> f64 {
+        let coulomb = if qd > 0.0 {
+            self.coulomb[0]
+        } else if qd < 0.0 {
+            self.coulomb[1]
+        } else {
+            0.0
+        };
+        self.viscous * qd + coulomb
+    }
+
+    /// Whether the link has an armature or friction.
+    pub fn has_motor(&self) -> bool {
+        self.armature != 0.0 || self.viscous != 0.0 || self.coulomb != [0.0, 0.0]
+    }
 }
 
 impl Default for LinkSpec {
@@ -97,6 +133,9 @@ impl Default for LinkSpec {
             inertia: Matrix3::zeros(),
             limits: None,
             lumped_inertia: false,
+            armature: 0.0,
+            viscous: 0.0,
+            coulomb: [0.0, 0.0],
         }
     }
 }
@@ -222,6 +261,7 @@ impl RobotSpec {
                 validate_link(index, link, limit, &mut problems);
             }
             self.check_density(&mut problems);
+            self.check_motors(&mut problems);
         }
         if problems.is_empty() {
             Ok(())
@@ -249,6 +289,9 @@ pub const MAX_LENGTH: f64 = 1e3;
 pub const MAX_MASS: f64 = 1e6;
 /// The largest inertia entry accepted (kg·m²): the largest mass at the largest length.
 pub const MAX_INERTIA: f64 = MAX_MASS * MAX_LENGTH * MAX_LENGTH;
+/// The largest friction coefficient accepted (N·m, N·m·s/rad, or N and N·s/m): a thousand
+/// times the largest industrial joint's, so that only a slip goes beyond it.
+pub const MAX_FRICTION: f64 = 1e6;
 /// The largest gravity accepted (m/s²): ten times Earth's, about four times Jupiter's.
 pub const MAX_GRAVITY: f64 = 100.0;
 /// The largest density accepted (kg/m³), the arm's mass over its reach cubed: fifty times
@@ -279,6 +322,45 @@ impl RobotSpec {
     }
 }
 
+impl RobotSpec {
+    /// Armatures and friction: non-negative, Coulomb against the motion, and only on a
+    /// description that has some mass.
+    fn check_motors(&self, problems: &mut Vec<(Place, Problem)>) {
+        let massless = self
+            .links
+            .iter()
+            .all(|l| l.mass == 0.0 && l.inertia == Matrix3::zeros());
+        for (index, link) in self.links.iter().enumerate() {
+            let place = |key: &'static str| Place::link(index, key);
+            for (key, quantity, value) in [
+                ("armature", "armature", link.armature),
+                ("viscous", "viscous friction", link.viscous),
+            ] {
+                if value < 0.0 {
+                    problems.push((place(key), Problem::NegativeMotorValue { quantity, value }));
+                }
+            }
+            let [positive, negative] = link.coulomb;
+            if positive < 0.0 || negative > 0.0 {
+                problems.push((
+                    place("coulomb"),
+                    Problem::CoulombSign { positive, negative },
+                ));
+            }
+            if massless && link.has_motor() {
+                let key = if link.armature != 0.0 {
+                    "armature"
+                } else if link.viscous != 0.0 {
+                    "viscous"
+                } else {
+                    "coulomb"
+                };
+                problems.push((place(key), Problem::MotorOnMassless));
+            }
+        }
+    }
+}
+
 /// Every number of a link finite, and within what an arm can have.
 fn check_numbers(index: usize, link: &LinkSpec, problems: &mut Vec<(Place, Problem)>) {
     let place = |key: &'static str| Place::link(index, key);
@@ -302,6 +384,41 @@ fn check_numbers(index: usize, link: &LinkSpec, problems: &mut Vec<(Place, Probl
                 .into_iter()
                 .map(|(key, v)| (key, v, "inertia", MAX_INERTIA, "kg·m²")),
         );
+    let (armature_limit, armature_unit, torque_unit) = match link.joint {
+        JointKind::Revolute => (MAX_INERTIA, "kg·m²", "N·m"),
+        JointKind::Prismatic => (MAX_MASS, "kg", "N"),
+    };
+    let motor = [
+        (
+            "armature",
+            link.armature,
+            "armature",
+            armature_limit,
+            armature_unit,
+        ),
+        (
+            "viscous",
+            link.viscous,
+            "friction",
+            MAX_FRICTION,
+            torque_unit,
+        ),
+        (
+            "coulomb",
+            link.coulomb[0],
+            "friction",
+            MAX_FRICTION,
+            torque_unit,
+        ),
+        (
+            "coulomb",
+            link.coulomb[1],
+            "friction",
+            MAX_FRICTION,
+            torque_unit,
+        ),
+    ];
+    let checks = checks.chain(motor);
     let mut reported: Vec<&str> = Vec::new();
     for (key, value, quantity, limit, unit) in checks {
         // A non-finite number is reported by `validate_link`'s finiteness check.
@@ -334,6 +451,10 @@ fn validate_link(
         ("theta", link.theta),
         ("offset", link.offset),
         ("mass", link.mass),
+        ("armature", link.armature),
+        ("viscous", link.viscous),
+        ("coulomb", link.coulomb[0]),
+        ("coulomb", link.coulomb[1]),
     ];
     let mut finite = true;
     for (key, value) in scalars {

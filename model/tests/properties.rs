@@ -48,20 +48,22 @@ proptest! {
     }
 
     #[test]
-    fn newton_euler_equals_m_qdd_plus_c_qd_plus_g_and_the_lagrangian(
+    fn newton_euler_equals_m_qdd_plus_c_qd_plus_g_plus_f_and_the_lagrangian(
         (spec, (q, qd, qdd)) in robot_and_state(1..=8)
     ) {
         let model = NumericModel::new(&spec).unwrap();
         let tau = model.inverse_dynamics(&q, &qd, &qdd);
         let (qdv, qddv) = (DVector::from_column_slice(&qd), DVector::from_column_slice(&qdd));
         let (m, c, g) = (model.mass_matrix(&q), model.coriolis_matrix(&q, &qd), model.gravity_torques(&q));
+        let f = model.friction_torques(&qd);
         // Rounding follows the terms' sizes, not their sum: inertia and gravity can cancel.
         let scale = max_abs(&tau)
             .max(max_abs(&m) * max_abs(&qddv))
             .max(max_abs(&c) * max_abs(&qdv))
             .max(max_abs(&g))
+            .max(max_abs(&f))
             .max(1e-6);
-        let assembled = m * qddv + c * qdv + g;
+        let assembled = m * qddv + c * qdv + g + f;
         prop_assert!(max_abs(&(&tau - assembled)) <= 1e-11 * scale);
         let lagrange = model.lagrangian_inverse_dynamics(&q, &qd, &qdd);
         prop_assert!(max_abs(&(&tau - &lagrange)) <= 1e-6 * scale, "RNEA {tau} vs Lagrangian {lagrange}");

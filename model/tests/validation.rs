@@ -52,7 +52,7 @@ fn unknown_key_lists_the_accepted_ones() {
         &with_link_line("masss = 2.0"),
         &[
             "<spec>:10:1: link 1, key `masss`: unknown key `masss`",
-            "accepted keys here: joint, a, alpha, d, theta, offset, mass, com, inertia, limits, lumped_inertia",
+            "accepted keys here: joint, a, alpha, d, theta, offset, mass, com, inertia, limits, lumped_inertia, armature, viscous, coulomb, motor",
         ],
     );
     assert!(matches!(p, Problem::UnknownKey { .. }));
@@ -642,4 +642,150 @@ fn more_joints_than_the_generator_serves_is_an_error() {
     assert!(matches!(p, Problem::TooManyJoints { .. }));
     // Ten thousand links are refused at once, not after the derivation runs out of memory.
     assert!(RobotSpec::from_toml_str(&chain(10_000)).is_err());
+}
+
+#[test]
+fn motor_values_convert_to_the_joint_side() {
+    let spec = RobotSpec::from_toml_str(&with_link_line(
+        "[link.motor]\ninertia = 2.0e-4\ngear_ratio = -50.0\nviscous = 1.0e-3\ncoulomb = [0.4, -0.2]",
+    ))
+    .unwrap();
+    let link = &spec.links[0];
+    assert!((link.armature - 2500.0 * 2.0e-4).abs() < 1e-15);
+    assert!((link.viscous - 2500.0 * 1.0e-3).abs() < 1e-15);
+    assert_eq!(link.coulomb, [50.0 * 0.4, 50.0 * -0.2]);
+    // One number is symmetric Coulomb friction.
+    let spec = RobotSpec::from_toml_str(&with_link_line(
+        "armature = 0.5\nviscous = 2.0\ncoulomb = 0.3",
+    ))
+    .unwrap();
+    assert_eq!(
+        (
+            spec.links[0].armature,
+            spec.links[0].viscous,
+            spec.links[0].coulomb
+        ),
+        (0.5, 2.0, [0.3, -0.3])
+    );
+}
+
+#[test]
+fn motor_values_follow_the_units() {
+    // g·mm² for a revolute joint's armature and torques; a prismatic joint's gear ratio is per
+    // length unit, its armature a mass, its Coulomb friction a force.
+    let text = "name = \"u\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n\
+                [units]\nlength = \"mm\"\nmass = \"g\"\n\
+                [[link]]\na = 500.0\nmass = 1000.0\narmature = 1.0e9\ncoulomb = 1.0e9\n\
+                [[link]]\njoint = \"prismatic\"\nmass = 1000.0\narmature = 2000.0\ncoulomb = 3.0e3\n\
+                [link.motor]\n";
+    let err = RobotSpec::from_toml_str(text).unwrap_err().to_string();
+    assert!(
+        err.contains("link 2, key `motor.gear_ratio`: missing key `gear_ratio`"),
+        "{err}"
+    );
+    let text = text.replace("[link.motor]\n", "");
+    let spec = RobotSpec::from_toml_str(&text).unwrap();
+    assert!((spec.links[0].armature - 1.0).abs() < 1e-15); // 1e9 g·mm² = 1e9 · 1e-3 kg · 1e-6 m²
+    assert!((spec.links[0].coulomb[0] - 1.0).abs() < 1e-15);
+    assert!((spec.links[1].armature - 2.0).abs() < 1e-15); // 2000 g
+    assert!((spec.links[1].coulomb[0] - 3.0e-3).abs() < 1e-15); // 3000 g·mm/s² = 3 mN
+    let motor = text.replace(
+        "armature = 2000.0\ncoulomb = 3.0e3\n",
+        "[link.motor]\ninertia = 1.0e6\ngear_ratio = 0.5\n",
+    );
+    // G = 0.5 rad per mm = 500 rad/m; Jm = 1e-3 kg·m²: armature = 250 kg.
+    let spec = RobotSpec::from_toml_str(&motor).unwrap();
+    assert!(
+        (spec.links[1].armature - 250.0).abs() < 1e-9,
+        "{}",
+        spec.links[1].armature
+    );
+}
+
+#[test]
+fn negative_armature_and_friction_are_rejected() {
+    for (line, parts) in [
+        (
+            "armature = -0.1",
+            &[
+                "link 1, key `armature`",
+                "negative armature -0.1",
+                "accepted: a value >= 0",
+            ][..],
+        ),
+        (
+            "viscous = -2.0",
+            &["link 1, key `viscous`", "negative viscous friction -2"][..],
+        ),
+        (
+            "coulomb = -0.5",
+            &[
+                "link 1, key `coulomb`",
+                "would push along the motion",
+                "c_pos >= 0 >= c_neg",
+            ][..],
+        ),
+        (
+            "coulomb = [0.5, 0.2]",
+            &["link 1, key `coulomb`", "[0.5, 0.2]"][..],
+        ),
+    ] {
+        let p = assert_message(&with_link_line(line), parts);
+        assert!(matches!(
+            p,
+            Problem::NegativeMotorValue { .. } | Problem::CoulombSign { .. }
+        ));
+    }
+    // A negative rotor value is reported at the motor table it came from.
+    assert_message(
+        &with_link_line("[link.motor]\ninertia = -1.0\ngear_ratio = 10.0"),
+        &["link 1, key `motor`", "negative armature -100"],
+    );
+}
+
+#[test]
+fn a_gear_ratio_of_zero_is_rejected() {
+    let p = assert_message(
+        &with_link_line("[link.motor]\ninertia = 1.0e-4\ngear_ratio = 0.0"),
+        &[
+            "link 1, key `motor.gear_ratio`: gear ratio 0",
+            "accepted: a nonzero ratio",
+        ],
+    );
+    assert_eq!(p, Problem::ZeroGearRatio);
+}
+
+#[test]
+fn a_motor_table_and_its_joint_side_values_are_not_both_accepted() {
+    let p = assert_message(
+        &format!("{BASE}viscous = 1.0\n[link.motor]\ngear_ratio = 10.0\n"),
+        &[
+            "link 1, key `viscous`",
+            "given with `[link.motor]`",
+            "not both",
+        ],
+    );
+    assert_eq!(p, Problem::MotorAndJointSide { key: "viscous" });
+    assert_message(
+        &with_link_line("[link.motor]\ngear_ratio = 10.0\ntorque = 1.0"),
+        &[
+            "link 1, key `motor.torque`",
+            "accepted keys here: inertia, gear_ratio, viscous, coulomb",
+        ],
+    );
+}
+
+#[test]
+fn a_motor_on_a_massless_description_is_rejected() {
+    let text = "name = \"k\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n\
+                [[link]]\na = 0.5\n[link.motor]\ninertia = 1.0e-4\ngear_ratio = 50.0\n";
+    let p = assert_message(
+        text,
+        &[
+            "link 1, key `motor`",
+            "no mass and no inertia",
+            "kinematic model",
+        ],
+    );
+    assert_eq!(p, Problem::MotorOnMassless);
 }

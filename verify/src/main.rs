@@ -328,7 +328,7 @@ fn main() -> ExitCode {
                     .map(|(method, o)| {
                         (
                             method.name().to_string(),
-                            serde_json::json!({"add": o.add, "mul": o.mul, "div": o.div, "sqrt": o.sqrt, "trig": o.trig}),
+                            serde_json::json!({"add": o.add, "mul": o.mul, "div": o.div, "sqrt": o.sqrt, "trig": o.trig, "sign": o.sign}),
                         )
                     })
                     .collect();
@@ -338,14 +338,14 @@ fn main() -> ExitCode {
                 );
             } else {
                 println!(
-                    "{:<32} {:>6} {:>6} {:>5} {:>5} {:>5}",
-                    "function", "add", "mul", "div", "sqrt", "trig"
+                    "{:<32} {:>6} {:>6} {:>5} {:>5} {:>5} {:>5}",
+                    "function", "add", "mul", "div", "sqrt", "trig", "sign"
                 );
                 for (method, o) in counts {
                     let name = method.name();
                     println!(
-                        "{name:<32} {:>6} {:>6} {:>5} {:>5} {:>5}",
-                        o.add, o.mul, o.div, o.sqrt, o.trig
+                        "{name:<32} {:>6} {:>6} {:>5} {:>5} {:>5} {:>5}",
+                        o.add, o.mul, o.div, o.sqrt, o.trig, o.sign
                     );
                 }
             }

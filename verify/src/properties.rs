@@ -35,6 +35,8 @@ pub trait Dynamics {
     fn potential_energy(&self, q: &[f64]) -> f64;
     /// `J̇ q̇`, rows `[v; w]`.
     fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64>;
+    /// `F(qd)`.
+    fn friction_torques(&self, qd: &[f64]) -> DVector<f64>;
     /// `Ṁ` along `qd`, exactly, where the implementation can (dual numbers); `None` to have it
     /// taken by finite differences.
     fn mass_matrix_rate(&self, _q: &[f64], _qd: &[f64]) -> Option<DMatrix<f64>> {
@@ -78,6 +80,9 @@ impl Dynamics for SymbolicModel {
     }
     fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
         SymbolicModel::jacobian_drift(self, q, qd)
+    }
+    fn friction_torques(&self, qd: &[f64]) -> DVector<f64> {
+        SymbolicModel::friction_torques(self, qd)
     }
 }
 
@@ -134,6 +139,9 @@ impl<R: Robot<N>, const N: usize> Dynamics for Compiled<R, N> {
     fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
         let drift = self.0.jacobian_drift(&sv::<N>(q), &sv::<N>(qd));
         DVector::from_column_slice(drift.as_slice())
+    }
+    fn friction_torques(&self, qd: &[f64]) -> DVector<f64> {
+        DVector::from_column_slice(self.0.friction_torques(&sv::<N>(qd)).as_slice())
     }
     fn mass_matrix_rate(&self, q: &[f64], qd: &[f64]) -> Option<DMatrix<f64>> {
         use num_dual::Dual64;
@@ -423,6 +431,21 @@ fn check(
         1e-8 * torque_scale,
     );
 
+    // Friction.
+    let friction = model.friction_torques(qd);
+    let friction_scale = max_abs(&friction).max(1e-12);
+    r.close(
+        "friction equals the numeric friction",
+        &col(&friction),
+        &col(&numeric.friction_torques(qd)),
+        1e-12 * friction_scale,
+    );
+    r.expect(
+        "friction dissipates: qdᵀ F >= 0",
+        (-qdv.dot(&friction)).max(0.0),
+        1e-12 * friction_scale * speed,
+    );
+
     // Inverse dynamics.
     let tau = model.inverse_dynamics(q, qd, qdd);
     r.close(
@@ -431,10 +454,11 @@ fn check(
         &col(&numeric.inverse_dynamics(q, qd, qdd)),
         rel * torque_scale,
     );
+    let torque_scale = torque_scale + friction_scale;
     r.close(
-        "inverse dynamics equals M qdd + C qd + G",
+        "inverse dynamics equals M qdd + C qd + G + F",
         &col(&tau),
-        &col(&(&m * &qddv + &c * &qdv + &g)),
+        &col(&(&m * &qddv + &c * &qdv + &g + &friction)),
         rel * torque_scale,
     );
     r.close(
@@ -480,7 +504,8 @@ fn check(
         1e-12 * ms * speed * speed,
     );
     {
-        // Along q + qd t + qdd t²/2, d(T + U)/dt = qdᵀ tau.
+        // Along q + qd t + qdd t²/2, d(T + U)/dt = qdᵀ (tau - F): the power the motors put
+        // in, less what friction takes out.
         let e = |s: f64| {
             let qs: Vec<f64> = (0..n)
                 .map(|i| q[i] + qd[i] * s + 0.5 * qdd[i] * s * s)
@@ -488,9 +513,9 @@ fn check(
             let qds: Vec<f64> = (0..n).map(|i| qd[i] + qdd[i] * s).collect();
             model.kinetic_energy(&qs, &qds) + model.potential_energy(&qs)
         };
-        let power = qdv.dot(&tau);
+        let power = qdv.dot(&(&tau - &friction));
         r.expect(
-            "power balance d(T + U)/dt = qdᵀ tau",
+            "power balance d(T + U)/dt = qdᵀ (tau - F)",
             (five_point(e, 1e-3) - power).abs(),
             1e-7 * torque_scale * speed,
         );
@@ -498,8 +523,8 @@ fn check(
     r
 }
 
-/// Largest total-energy error `|T + U − E₀|` over the steps of a passive (`tau = 0`) RK4
-/// simulation of `duration` seconds from `(q, qd)` with step `h`, or `None` where forward
+/// Largest total-energy error `|T + U − E₀|` over the steps of a passive RK4 simulation (the
+/// motors cancelling the friction, `tau = F(qd)`, and nothing else) of `duration` seconds from `(q, qd)` with step `h`, or `None` where forward
 /// dynamics failed.
 ///
 /// The largest error along the run, not the error at its end, is what falls as `h⁴`
@@ -513,11 +538,11 @@ pub fn rk4_energy_drift(
     h: f64,
 ) -> Option<f64> {
     let n = model.dof();
-    let zero = vec![0.0; n];
     let energy = |q: &[f64], qd: &[f64]| model.kinetic_energy(q, qd) + model.potential_energy(q);
+    // The motors give exactly the friction torque: the rest of the arm moves freely.
     let accel = |q: &[f64], qd: &[f64]| {
         model
-            .forward_dynamics(q, qd, &zero)
+            .forward_dynamics(q, qd, model.friction_torques(qd).as_slice())
             .map(|a| a.as_slice().to_vec())
     };
     let (mut x, mut v) = (q.to_vec(), qd.to_vec());

@@ -133,6 +133,11 @@ impl SymbolicModel {
         DVector::from_vec(self.evaluate(Method::JacobianDrift, &[q, qd]))
     }
 
+    /// `F(q̇)`.
+    pub fn friction_torques(&self, qd: &[f64]) -> DVector<f64> {
+        DVector::from_vec(self.evaluate(Method::FrictionTorques, &[qd]))
+    }
+
     /// `U`.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         self.evaluate(Method::PotentialEnergy, &[q])[0]

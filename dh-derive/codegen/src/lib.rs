@@ -192,6 +192,8 @@ fn spec_literal(spec: &RobotSpec) -> TokenStream {
                 None => quote!(::core::option::Option::None),
             };
             let lumped = l.lumped_inertia;
+            let [armature, viscous, c_pos, c_neg] =
+                [l.armature, l.viscous, l.coulomb[0], l.coulomb[1]].map(emit::literal);
             quote! {
                 ::dh_model::LinkSpec {
                     joint: #joint,
@@ -205,6 +207,9 @@ fn spec_literal(spec: &RobotSpec) -> TokenStream {
                     inertia: #inertia,
                     limits: #limits,
                     lumped_inertia: #lumped,
+                    armature: #armature,
+                    viscous: #viscous,
+                    coulomb: [#c_pos, #c_neg],
                 }
             }
         })

@@ -36,13 +36,15 @@ pub enum Method {
     PotentialEnergy,
     /// `J̇ q̇`, the end point's acceleration at `q̈ = 0`.
     JacobianDrift,
+    /// `F(q̇)`, viscous and Coulomb friction.
+    FrictionTorques,
 }
 
 impl Method {
     /// Every method, in the order the trait declares them (and the expansion lists them). Each
     /// method's first derivation is made in this order, so a method added at the end
     /// renumbers no node (and changes no text) of the methods before it.
-    pub const ALL: [Method; 12] = [
+    pub const ALL: [Method; 13] = [
         Method::ForwardKinematics,
         Method::LinkFrames,
         Method::Jacobian,
@@ -55,6 +57,7 @@ impl Method {
         Method::KineticEnergy,
         Method::PotentialEnergy,
         Method::JacobianDrift,
+        Method::FrictionTorques,
     ];
 
     /// The trait method's name.
@@ -72,6 +75,7 @@ impl Method {
             Method::KineticEnergy => "kinetic_energy",
             Method::PotentialEnergy => "potential_energy",
             Method::JacobianDrift => "jacobian_drift",
+            Method::FrictionTorques => "friction_torques",
         }
     }
 
@@ -92,6 +96,7 @@ impl Method {
             | Method::PotentialEnergy => &[Q],
             Method::CoriolisMatrix | Method::KineticEnergy | Method::JacobianDrift => &[Q, Qd],
             Method::InverseDynamics => &[Q, Qd, Qdd],
+            Method::FrictionTorques => &[Qd],
             Method::ForwardDynamics => &[Q, Qd, Tau],
         }
     }
@@ -104,7 +109,9 @@ impl Method {
             Method::Jacobian => Shape::Matrix(6, n),
             Method::ForwardKinematicsAndJacobian => Shape::PoseAndJacobian(n),
             Method::MassMatrix | Method::CoriolisMatrix => Shape::Matrix(n, n),
-            Method::GravityTorques | Method::InverseDynamics => Shape::Vector(n),
+            Method::GravityTorques | Method::InverseDynamics | Method::FrictionTorques => {
+                Shape::Vector(n)
+            }
             Method::ForwardDynamics => Shape::GuardedVector(n),
             Method::KineticEnergy | Method::PotentialEnergy => Shape::Scalar,
             Method::JacobianDrift => Shape::Vector(6),
@@ -127,6 +134,7 @@ impl Method {
             Method::KineticEnergy => vec!["kinetic".into()],
             Method::PotentialEnergy => vec!["potential".into()],
             Method::JacobianDrift => vec![String::new(); 6],
+            Method::FrictionTorques => vector_names("friction", n),
         }
     }
 
@@ -153,7 +161,7 @@ impl Method {
             Method::MassMatrix | Method::CoriolisMatrix => {
                 quote!(::dh_model::nalgebra::SMatrix<Real, #n, #n>)
             }
-            Method::GravityTorques | Method::InverseDynamics => vector,
+            Method::GravityTorques | Method::InverseDynamics | Method::FrictionTorques => vector,
             Method::ForwardDynamics => quote!(::core::option::Option<#vector>),
             Method::KineticEnergy | Method::PotentialEnergy => quote!(Real),
             Method::JacobianDrift => quote!(::dh_model::nalgebra::SVector<Real, 6>),
@@ -178,6 +186,7 @@ impl Method {
             Method::KineticEnergy => vec![model.kinetic_energy()].into(),
             Method::PotentialEnergy => vec![model.potential_energy()].into(),
             Method::JacobianDrift => model.jacobian_drift().into(),
+            Method::FrictionTorques => model.friction_torques().into(),
         })
     }
 

@@ -108,6 +108,20 @@ impl<T: RealField + Copy, const F: bool> Value<T, F> {
         Value(nalgebra::convert(x))
     }
 
+    /// The sign: 1 above zero, -1 below, 0 at zero (`signum` gives 1 there), NaN for NaN.
+    /// The direction of Coulomb friction.
+    #[inline(always)]
+    pub fn sign(self) -> Self {
+        let zero = T::zero();
+        Value(if self.0 > zero {
+            T::one()
+        } else if self.0 < zero {
+            -T::one()
+        } else {
+            self.0 * zero
+        })
+    }
+
     /// The square root.
     #[inline(always)]
     pub fn sqrt(self) -> Self {
@@ -151,6 +165,12 @@ impl<T: RealField + Copy, const F: bool> Product<T, F> {
     #[inline(always)]
     pub fn sqrt(self) -> Value<T, F> {
         self.value().sqrt()
+    }
+
+    /// The sign of the product (see [`Value::sign`]).
+    #[inline(always)]
+    pub fn sign(self) -> Value<T, F> {
+        self.value().sign()
     }
 
     /// The sine of the product.

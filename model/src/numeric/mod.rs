@@ -92,12 +92,33 @@ impl NumericModel {
         jacobian::jacobian(&self.spec, q)
     }
 
-    /// Recursive Newton–Euler: `M qdd + C qd + G`.
+    /// Recursive Newton–Euler for the links, plus the rotors and friction:
+    /// `M qdd + C qd + G + F(qd)`, `M` with the armatures.
     pub fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
         self.check("q", q);
         self.check("qd", qd);
         self.check("qdd", qdd);
         rnea::rnea(&self.spec, q, qd, qdd, &self.spec.gravity)
+            + self.rotor_torques(qdd)
+            + self.friction_torques(qd)
+    }
+
+    /// The torques that accelerate the rotors, `armature_i qdd_i`.
+    fn rotor_torques(&self, qdd: &[f64]) -> DVector<f64> {
+        DVector::from_iterator(
+            self.dof(),
+            self.spec.links.iter().zip(qdd).map(|(l, a)| l.armature * a),
+        )
+    }
+
+    /// `F(qd)`: each joint's viscous and Coulomb friction ([`crate::LinkSpec::friction`]);
+    /// zero without friction in the description.
+    pub fn friction_torques(&self, qd: &[f64]) -> DVector<f64> {
+        self.check("qd", qd);
+        DVector::from_iterator(
+            self.dof(),
+            self.spec.links.iter().zip(qd).map(|(l, &v)| l.friction(v)),
+        )
     }
 
     /// Newton–Euler without gravity: the joint torques of the given motion alone.
@@ -105,7 +126,8 @@ impl NumericModel {
         rnea::rnea(&self.spec, q, qd, qdd, &Vector3::zeros())
     }
 
-    /// `M(q)`, column `j` being Newton–Euler with `qdd = e_j`, no velocity, no gravity.
+    /// `M(q)`, column `j` being Newton–Euler with `qdd = e_j`, no velocity, no gravity, and
+    /// the rotors' torque for that acceleration (the armature on the diagonal).
     pub fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
         self.check("q", q);
         let n = self.dof();
@@ -114,7 +136,10 @@ impl NumericModel {
         for j in 0..n {
             let mut e = zero.clone();
             e[j] = 1.0;
-            m.set_column(j, &self.rnea_no_gravity(q, &zero, &e));
+            m.set_column(
+                j,
+                &(self.rnea_no_gravity(q, &zero, &e) + self.rotor_torques(&e)),
+            );
         }
         // M is symmetric; its columns, computed apart, agree only to rounding.
         (&m + m.transpose()) * 0.5
@@ -162,16 +187,17 @@ impl NumericModel {
         rnea::rnea(&self.spec, q, &zero, &zero, &self.spec.gravity)
     }
 
-    /// Inverse dynamics from `T - U` alone by finite differences; see [`lagrangian`] for the
-    /// steps and the error (about `1e-11` relative for arms of unit size).
+    /// Inverse dynamics from `T - U` alone by finite differences (the rotors' energy in `T`),
+    /// plus the friction, which no energy describes; see [`lagrangian`] for the steps and the
+    /// error (about `1e-11` relative for arms of unit size).
     pub fn lagrangian_inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
         self.check("q", q);
         self.check("qd", qd);
         self.check("qdd", qdd);
-        lagrangian::lagrangian_inverse_dynamics(&self.spec, q, qd, qdd)
+        lagrangian::lagrangian_inverse_dynamics(&self.spec, q, qd, qdd) + self.friction_torques(qd)
     }
 
-    /// `qdd = M⁻¹ (tau - C qd - G)` by `L D Lᵀ`; an error where `M` is singular or nearly so,
+    /// `qdd = M⁻¹ (tau - C qd - G - F(qd))` by `L D Lᵀ`; an error where `M` is singular or nearly so,
     /// by the rule generated code applies ([`crate::PIVOT_TOLERANCE`]).
     pub fn forward_dynamics(
         &self,
@@ -188,7 +214,8 @@ impl NumericModel {
         .ok_or(ModelError::SingularMassMatrix)
     }
 
-    /// `T = qdᵀ M qd / 2`, summed over the links' translational and rotational energy.
+    /// `T = qdᵀ M qd / 2`, summed over the links' translational and rotational energy and the
+    /// rotors'.
     pub fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
         self.check("q", q);
         self.check("qd", qd);

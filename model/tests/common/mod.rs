@@ -73,6 +73,7 @@ pub fn spec_from_reference(name: &str, robot: &Value) -> RobotSpec {
                     .as_array()
                     .map(|q| (q[0].as_f64().unwrap(), q[1].as_f64().unwrap())),
                 lumped_inertia: ixx + iyy < izz || iyy + izz < ixx || izz + ixx < iyy,
+                ..LinkSpec::default()
             }
         })
         .collect();
@@ -103,4 +104,58 @@ pub fn assert_close(what: &str, got: &DMatrix<f64>, want: &DMatrix<f64>, rel: f6
         err <= tol,
         "{what}: max error {err:e} exceeds {tol:e}\n got {got}\nwant {want}"
     );
+}
+
+/// The project's copy of the toolbox's whole models (motors, friction, base, tool). Found
+/// from any crate of the workspace: the generated robots' tests include this module too.
+pub fn whole_reference() -> Value {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../model/tests/data/rtb_full_reference.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// A TOML description of a robot of the whole-model reference data, written from the data's
+/// own fields: the DH row, the inertia and each joint's motor as the toolbox stores it, in a
+/// `[link.motor]` table (so that the parser's conversion to the joint side is what is tested).
+pub fn whole_model_toml(name: &str, robot: &Value) -> String {
+    let number = |v: &Value| format!("{:?}", v.as_f64().unwrap());
+    let list = |v: &[f64]| {
+        let items: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+        format!("[{}]", items.join(", "))
+    };
+    let mut out = format!(
+        "name = \"{name}\"\nconvention = \"{}\"\ngravity = {}\n",
+        robot["convention"].as_str().unwrap(),
+        list(&vector(&robot["gravity"]))
+    );
+    for l in robot["links"].as_array().unwrap() {
+        let i = matrix(&l["inertia"]);
+        let (ixx, iyy, izz) = (i[(0, 0)], i[(1, 1)], i[(2, 2)]);
+        out += "\n[[link]]\n";
+        out += &format!("joint = \"{}\"\n", l["joint"].as_str().unwrap());
+        for key in ["a", "alpha", "offset", "mass"] {
+            out += &format!("{key} = {}\n", number(&l[key]));
+        }
+        match l["joint"].as_str().unwrap() {
+            "revolute" => out += &format!("d = {}\n", number(&l["d"])),
+            _ => out += &format!("theta = {}\n", number(&l["theta"])),
+        }
+        out += &format!("com = {}\n", list(&vector(&l["com"])));
+        out += &format!(
+            "inertia = {}\n",
+            list(&[ixx, iyy, izz, i[(0, 1)], i[(0, 2)], i[(1, 2)]])
+        );
+        if ixx + iyy < izz || iyy + izz < ixx || izz + ixx < iyy {
+            out += "lumped_inertia = true\n";
+        }
+        if l["qlim"].is_array() {
+            out += &format!("limits = {}\n", list(&vector(&l["qlim"])));
+        }
+        out += "[link.motor]\n";
+        out += &format!("inertia = {}\n", number(&l["motor_inertia"]));
+        out += &format!("gear_ratio = {}\n", number(&l["gear_ratio"]));
+        out += &format!("viscous = {}\n", number(&l["motor_viscous"]));
+        out += &format!("coulomb = {}\n", list(&vector(&l["motor_coulomb"])));
+    }
+    out
 }

@@ -90,6 +90,23 @@ pub fn page(stem: &str, ty: &str, spec: &ValidSpec, reference: Option<&Value>) -
             number(l.mass)
         );
     }
+    if spec.links.iter().any(|l| l.has_motor()) {
+        let _ = writeln!(
+            md,
+            "\nMotors and friction, joint side (a `[link.motor]` table converted: armature `G² Jm`, viscous `G² B`, Coulomb `|G| Tc`):\n\n| link | armature (kg·m² or kg) | viscous (N·m·s/rad or N·s/m) | Coulomb q̇ > 0, q̇ < 0 (N·m or N) |\n| --- | --- | --- | --- |"
+        );
+        for (i, l) in spec.links.iter().enumerate() {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {}, {} |",
+                i + 1,
+                number(l.armature),
+                number(l.viscous),
+                number(l.coulomb[0]),
+                number(l.coulomb[1])
+            );
+        }
+    }
     let parameters = InertialParameters::new(spec);
     parameters_section(&mut md, &parameters);
     constants_section(&mut md, spec, &parameters, &generated);
@@ -100,18 +117,19 @@ pub fn page(stem: &str, ty: &str, spec: &ValidSpec, reference: Option<&Value>) -
     );
     let _ = writeln!(
         md,
-        "| function | add | mul | div | sqrt | trig |\n| --- | --- | --- | --- | --- | --- |"
+        "| function | add | mul | div | sqrt | trig | sign |\n| --- | --- | --- | --- | --- | --- | --- |"
     );
     for (method, o) in generated.op_counts() {
         let _ = writeln!(
             md,
-            "| `{}` | {} | {} | {} | {} | {} |",
+            "| `{}` | {} | {} | {} | {} | {} | {} |",
             method.name(),
             o.add,
             o.mul,
             o.div,
             o.sqrt,
-            o.trig
+            o.trig,
+            o.sign
         );
     }
     match stem {

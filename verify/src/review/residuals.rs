@@ -199,6 +199,10 @@ pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, 
                     column(&model.jacobian_drift(&q, &qd)),
                     column(&numeric.jacobian_drift(&q, &qd)),
                 ),
+                Method::FrictionTorques => (
+                    column(&model.friction_torques(&qd)),
+                    column(&numeric.friction_torques(&qd)),
+                ),
             };
             residual.add(&got, &want);
         }

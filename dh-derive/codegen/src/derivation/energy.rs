@@ -10,9 +10,10 @@ use crate::graph::{Direction, Graph, Id, Var, VarKind};
 use crate::vector::VectorAlgebra;
 
 impl Model {
-    /// `T(q, q̇)`.
+    /// `T(q, q̇)`, the rotors' included.
     pub fn kinetic_energy(&mut self) -> Id {
-        kinetic_energy(&mut self.graph, &self.chain, &self.inputs.qd)
+        let links = kinetic_energy(&mut self.graph, &self.chain, &self.inputs.qd);
+        self.with_rotor_energy(links)
     }
 
     /// `U(q)`.

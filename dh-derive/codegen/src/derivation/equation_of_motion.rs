@@ -5,7 +5,7 @@ use super::Model;
 use crate::graph::Id;
 
 impl Model {
-    /// `M q̈ + C q̇ + G`.
+    /// `M q̈ + C q̇ + G + F(q̇)`.
     pub fn inverse_dynamics_assembled(&mut self) -> Vec<Id> {
         let n = self.dof;
         let (m, c, g) = (
@@ -15,7 +15,7 @@ impl Model {
         );
         (0..n)
             .map(|i| {
-                let mut terms = vec![g[i]];
+                let mut terms = vec![g[i], self.friction(i)];
                 for j in 0..n {
                     terms.push(self.graph.mul(m[i * n + j], self.inputs.qdd[j]));
                     terms.push(self.graph.mul(c[i * n + j], self.inputs.qd[j]));

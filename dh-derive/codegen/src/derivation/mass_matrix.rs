@@ -1,5 +1,5 @@
 //! The mass matrix by the composite-rigid-body algorithm, in joint frames, on the regrouped
-//! parameters.
+//! parameters; the armatures are then added to its diagonal.
 
 use dh_model::JointKind;
 
@@ -12,7 +12,8 @@ impl Model {
     /// `M(q)`, n × n row-major.
     pub fn mass_matrix(&mut self) -> Vec<Id> {
         if self.mass_matrix.is_none() {
-            self.mass_matrix = Some(mass_matrix(&mut self.graph, &self.dynamics));
+            let links = mass_matrix(&mut self.graph, &self.dynamics);
+            self.mass_matrix = Some(self.with_armatures(links));
         }
         self.mass_matrix.clone().expect("derived above")
     }

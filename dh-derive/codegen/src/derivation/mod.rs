@@ -26,6 +26,7 @@ mod jacobian;
 mod jacobian_drift;
 mod ldlt;
 mod mass_matrix;
+mod motors;
 mod newton_euler;
 mod parameters;
 
@@ -75,6 +76,8 @@ pub struct Model {
     pub dof: usize,
     pub(crate) inputs: Inputs,
     gravity: [f64; 3],
+    /// Each joint's armature and friction.
+    motors: Vec<motors::Motor>,
     /// The spec's inertial parameters in the joint frames.
     chain: Chain,
     /// The same joints with the regrouped parameters ([`parameters::regroup`]).
@@ -138,6 +141,15 @@ impl Model {
             dof: n,
             inputs,
             gravity: spec.gravity.into(),
+            motors: spec
+                .links
+                .iter()
+                .map(|l| motors::Motor {
+                    armature: l.armature,
+                    viscous: l.viscous,
+                    coulomb: l.coulomb,
+                })
+                .collect(),
             chain,
             dynamics,
             poses: None,

@@ -25,16 +25,18 @@ impl Model {
         self.gravity_torques.clone().expect("derived above")
     }
 
-    /// `τ(q, q̇, q̈)`.
+    /// `τ(q, q̇, q̈)`, the rotors and friction included.
     pub fn inverse_dynamics(&mut self) -> Derivation {
         let (qd, qdd) = (self.inputs.qd.clone(), self.inputs.qdd.clone());
-        newton_euler(&mut self.graph, &self.dynamics, &qd, &qdd, self.gravity).into()
+        let links = newton_euler(&mut self.graph, &self.dynamics, &qd, &qdd, self.gravity);
+        self.with_motors(links, Some(&qdd)).into()
     }
 
-    /// The torques at zero acceleration, `C q̇ + G`.
+    /// The torques at zero acceleration, `C q̇ + G + F(q̇)`.
     pub(super) fn bias_torques(&mut self) -> Vec<Id> {
         let (qd, zeros) = (self.inputs.qd.clone(), self.zeros());
-        newton_euler(&mut self.graph, &self.dynamics, &qd, &zeros, self.gravity)
+        let links = newton_euler(&mut self.graph, &self.dynamics, &qd, &zeros, self.gravity);
+        self.with_motors(links, None)
     }
 }
 

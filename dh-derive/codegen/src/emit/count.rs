@@ -20,6 +20,8 @@ pub struct OpCount {
     pub sqrt: usize,
     /// Sines and cosines.
     pub trig: usize,
+    /// Signs (two comparisons each): the direction of Coulomb friction.
+    pub sign: usize,
 }
 
 /// Counts what the emitted code computes for `function`: every node it needs, once.
@@ -31,6 +33,7 @@ pub fn count(function: &Function) -> OpCount {
             Node::Const(_) | Node::Var(_) => {}
             Node::Sin(_) | Node::Cos(_) => ops.trig += 1,
             Node::Sqrt(_) => ops.sqrt += 1,
+            Node::Sign(_) => ops.sign += 1,
             Node::Div(..) => ops.div += 1,
             Node::Prod(f) => ops.mul += f.len() - 1,
             Node::Sum { terms, constant } => {
@@ -75,8 +78,13 @@ pub(super) fn roots(function: &Function) -> Vec<Id> {
 
 /// A one-line summary of op counts, for doc comments.
 pub fn describe(ops: &OpCount) -> String {
+    let signs = match ops.sign {
+        0 => String::new(),
+        1 => ", 1 sign".to_string(),
+        k => format!(", {k} signs"),
+    };
     format!(
-        "{} additions, {} multiplications, {} divisions, {} square roots, {} sines and cosines",
+        "{} additions, {} multiplications, {} divisions, {} square roots, {} sines and cosines{signs}",
         ops.add, ops.mul, ops.div, ops.sqrt, ops.trig
     )
 }

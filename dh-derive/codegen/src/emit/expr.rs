@@ -107,6 +107,10 @@ impl<'g> Emitter<'g> {
                 let a = self.operand(a, Prec::Atom);
                 (quote!(#a.sqrt()), Prec::Atom, Kind::Value)
             }
+            Node::Sign(a) => {
+                let a = self.operand(a, Prec::Atom);
+                (quote!(#a.sign()), Prec::Atom, Kind::Value)
+            }
             Node::Div(a, b) => {
                 let a = self.operand(a, Prec::Mul);
                 let b = self.operand(b, Prec::Atom);

@@ -191,6 +191,14 @@ impl Graph {
         }
     }
 
+    /// `sign(a)`: 1, -1 or 0.
+    pub fn sign(&mut self, a: Id) -> Id {
+        match self.as_const(a) {
+            Some(v) => self.constant(super::sign(v)),
+            None => self.intern(Node::Sign(a)),
+        }
+    }
+
     /// `sin(a)`.
     pub fn sin(&mut self, a: Id) -> Id {
         match self.as_const(a) {

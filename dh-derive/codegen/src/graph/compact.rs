@@ -34,6 +34,7 @@ impl Graph {
                 Node::Sin(a) => out.sin(map[&a]),
                 Node::Cos(a) => out.cos(map[&a]),
                 Node::Sqrt(a) => out.sqrt(map[&a]),
+                Node::Sign(a) => out.sign(map[&a]),
                 Node::Div(a, b) => out.div(map[&a], map[&b]),
                 Node::Prod(f) => {
                     let f: Vec<Id> = f.iter().map(|x| map[x]).collect();

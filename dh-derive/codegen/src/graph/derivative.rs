@@ -71,6 +71,9 @@ impl Graph {
                 let t2 = self.mul(q, r);
                 self.sub(t1, t2)
             }
+            // Constant on each side of zero; at zero, where it jumps, none exists, and the
+            // derivative of Coulomb friction is taken to be that of its sides.
+            Node::Sign(_) => self.constant(0.0),
             Node::Sqrt(a) => {
                 let da = self.derivative(a, dir);
                 let two_root = self.scale(2.0, id);

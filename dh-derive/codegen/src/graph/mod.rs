@@ -20,6 +20,18 @@ mod tests;
 pub use algebra::{exact_cos, exact_sin};
 pub use derivative::Direction;
 
+/// 1 above zero, -1 below, 0 at zero (and NaN for NaN): unlike `f64::signum`, which gives 1
+/// at zero.
+pub fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        x * 0.0
+    }
+}
+
 /// A node's index in its graph.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Id(pub u32);
@@ -91,6 +103,8 @@ pub enum Node {
     Div(Id, Id),
     /// Square root.
     Sqrt(Id),
+    /// The sign: 1 above zero, -1 below, 0 at zero (Coulomb friction's direction).
+    Sign(Id),
 }
 
 /// The arena.
@@ -171,6 +185,7 @@ impl Graph {
                 Node::Prod(f) => f.iter().map(|t| values[t.0 as usize]).product(),
                 Node::Div(a, b) => values[a.0 as usize] / values[b.0 as usize],
                 Node::Sqrt(a) => values[a.0 as usize].sqrt(),
+                Node::Sign(a) => sign(values[a.0 as usize]),
             };
         }
         outputs.iter().map(|o| values[o.0 as usize]).collect()
@@ -196,7 +211,7 @@ impl Graph {
     pub fn operands(&self, id: Id) -> Vec<Id> {
         match self.node(id) {
             Node::Const(_) | Node::Var(_) => vec![],
-            Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) => vec![*a],
+            Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) | Node::Sign(a) => vec![*a],
             Node::Sum { terms, .. } => terms.iter().map(|t| t.0).collect(),
             Node::Prod(f) => f.clone(),
             Node::Div(a, b) => vec![*a, *b],
