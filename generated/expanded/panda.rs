@@ -3272,3 +3272,1509 @@ impl ::dh_model::Robot<7> for Panda {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::Parameters<7, 98> for Panda {
+    const PARAMETER_NAMES: [&'static str; 98] = [
+        "XX1",
+        "XY1",
+        "XZ1",
+        "YY1",
+        "YZ1",
+        "ZZ1",
+        "MX1",
+        "MY1",
+        "MZ1",
+        "M1",
+        "Ia1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "XX2",
+        "XY2",
+        "XZ2",
+        "YY2",
+        "YZ2",
+        "ZZ2",
+        "MX2",
+        "MY2",
+        "MZ2",
+        "M2",
+        "Ia2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+        "XX3",
+        "XY3",
+        "XZ3",
+        "YY3",
+        "YZ3",
+        "ZZ3",
+        "MX3",
+        "MY3",
+        "MZ3",
+        "M3",
+        "Ia3",
+        "Fv3",
+        "Fc3",
+        "Fo3",
+        "XX4",
+        "XY4",
+        "XZ4",
+        "YY4",
+        "YZ4",
+        "ZZ4",
+        "MX4",
+        "MY4",
+        "MZ4",
+        "M4",
+        "Ia4",
+        "Fv4",
+        "Fc4",
+        "Fo4",
+        "XX5",
+        "XY5",
+        "XZ5",
+        "YY5",
+        "YZ5",
+        "ZZ5",
+        "MX5",
+        "MY5",
+        "MZ5",
+        "M5",
+        "Ia5",
+        "Fv5",
+        "Fc5",
+        "Fo5",
+        "XX6",
+        "XY6",
+        "XZ6",
+        "YY6",
+        "YZ6",
+        "ZZ6",
+        "MX6",
+        "MY6",
+        "MZ6",
+        "M6",
+        "Ia6",
+        "Fv6",
+        "Fc6",
+        "Fo6",
+        "XX7",
+        "XY7",
+        "XZ7",
+        "YY7",
+        "YZ7",
+        "ZZ7",
+        "MX7",
+        "MY7",
+        "MZ7",
+        "M7",
+        "Ia7",
+        "Fv7",
+        "Fc7",
+        "Fo7",
+    ];
+    fn parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 98> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            98,
+        >::from_column_slice(
+            &[
+                0.7033915258502738,
+                -0.00017908297444049997,
+                0.006772,
+                0.7066846379269375,
+                0.019169,
+                0.009213163777211224,
+                0.0192614005,
+                0.010343993404000001,
+                0.0,
+                4.970684,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.00850351162402155,
+                -0.00398335888393552,
+                0.01026110182100817,
+                0.028124284712194955,
+                0.0007689361029464,
+                0.026534991901690206,
+                -0.002031994566,
+                -0.018579714719999998,
+                0.0022610063699999997,
+                0.646926,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.05649492601407083,
+                -0.008248333140675744,
+                -0.005487648106562256,
+                0.05287838199960611,
+                -0.004377257121839584,
+                0.01824920229252011,
+                0.088844724872,
+                0.126729164208,
+                -0.214708623208,
+                3.228604,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.06767727025085991,
+                0.02771584317362585,
+                0.0039053550262761003,
+                0.03239943042445132,
+                -0.0016444875773692705,
+                0.0775861490525396,
+                -0.19076837715,
+                0.374644408005,
+                0.09850206933,
+                3.587895,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.03942757095803552,
+                -0.0015152444733270301,
+                -0.004600245517563105,
+                0.03146037232526039,
+                0.0021640520520981297,
+                0.010869510762828563,
+                -0.014653732538,
+                0.05034347249,
+                -0.047121686402,
+                1.225946,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0024804603581707893,
+                0.001524110902883315,
+                -0.00010375891721868492,
+                0.01056776613310695,
+                0.000093569097314605,
+                0.011794560230238949,
+                0.10024161669500001,
+                -0.023526756935,
+                -0.017527158935000002,
+                1.666555,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.014045526761273585,
+                -0.000395108718315752,
+                -0.000844785780265778,
+                0.011624582982752355,
+                -0.000882995137616232,
+                0.004909651967360946,
+                0.007735484874,
+                -0.0031274395439999996,
+                -0.033394905366,
+                0.735522,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+    /// Straight-line code: 684 additions, 1095 multiplications, 0 divisions, 0 square roots, 12 sines and cosines, 7 signs.
+    #[inline]
+    fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 7>,
+        qd: &::dh_model::nalgebra::SVector<Real, 7>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 7>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 98> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            qd: &::dh_model::nalgebra::SVector<Real, 7>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 98> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qd7: Value<Real, F> = Value(qd[6]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let qdd7: Value<Real, F> = Value(qdd[6]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.316);
+            let k2: Value<Real, F> = Value::constant(0.0825);
+            let k3: Value<Real, F> = Value::constant(0.384);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.107);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = qdd1 * s2;
+            let x4 = qdd1 * c2;
+            let x5 = qd2 * x2;
+            let x6 = qd2 * x1;
+            let x7 = x3 + x5;
+            let x8 = x4 - x6;
+            let x9 = (x1 * x1).value();
+            let x10 = (x2 * x2).value();
+            let x11 = qd2 * qd2;
+            let x12 = (x1 * x2).value();
+            let x13 = qdd2 - x12;
+            let x14 = x5 + x7;
+            let x15 = k0 * s2 - k1 * x13;
+            let x16 = k0 * c2 - k1 * (x11 + x9);
+            let x17 = c3 * x1 - qd2 * s3;
+            let x18 = qd2 * c3 + s3 * x1;
+            let x19 = c3 * x15 - k1 * (s3 * x14);
+            let x20 = k1 * (c3 * x14) + s3 * x15;
+            let x21 = qd3 + x2;
+            let x22 = c3 * x7 - qdd2 * s3 - qd3 * x18;
+            let x23 = qdd2 * c3 + s3 * x7 + qd3 * x17;
+            let x24 = qdd3 + x8;
+            let x25 = (x17 * x17).value();
+            let x26 = (x18 * x18).value();
+            let x27 = (x21 * x21).value();
+            let x28 = (x17 * x18).value();
+            let x29 = (x21 * x17).value();
+            let x30 = (x21 * x18).value();
+            let x31 = x27 + x26;
+            let x32 = x24 + x28;
+            let x33 = x23 - x29;
+            let x34 = x24 - x28;
+            let x35 = x27 + x25;
+            let x36 = x30 + x22;
+            let x37 = x29 + x23;
+            let x38 = x22 - x30;
+            let x39 = x26 - x27;
+            let x40 = x25 - x27;
+            let x41 = x25 - x26;
+            let x42 = k2 * x31 + x19;
+            let x43 = k2 * x34 + x20;
+            let x44 = x16 - k2 * x37;
+            let x45 = c4 * x17 - s4 * x21;
+            let x46 = c4 * x21 + s4 * x17;
+            let x47 = c4 * x42 - s4 * x44;
+            let x48 = s4 * x42 + c4 * x44;
+            let x49 = qd4 - x18;
+            let x50 = -s4 * x24 - qd4 * x46 + c4 * x22;
+            let x51 = c4 * x24 + qd4 * x45 + s4 * x22;
+            let x52 = qdd4 - x23;
+            let x53 = (x45 * x45).value();
+            let x54 = (x46 * x46).value();
+            let x55 = (x49 * x49).value();
+            let x56 = (x45 * x46).value();
+            let x57 = (x49 * x45).value();
+            let x58 = (x49 * x46).value();
+            let x59 = x55 + x54;
+            let x60 = x56 + x52;
+            let x61 = x51 - x57;
+            let x62 = x52 - x56;
+            let x63 = x55 + x53;
+            let x64 = x58 + x50;
+            let x65 = x57 + x51;
+            let x66 = x50 - x58;
+            let x67 = x53 + x54;
+            let x68 = x54 - x55;
+            let x69 = x53 - x55;
+            let x70 = x53 - x54;
+            let x71 = k3 * x60 - k2 * x59 + x47;
+            let x72 = -k3 * x63 - k2 * x62 + x48;
+            let x73 = x43 + k3 * x66 - k2 * x65;
+            let x74 = s5 * x49 + c5 * x45;
+            let x75 = c5 * x49 - s5 * x45;
+            let x76 = c5 * x71 - s5 * x73;
+            let x77 = c5 * x73 + s5 * x71;
+            let x78 = qd5 + x46;
+            let x79 = s5 * x52 + qd5 * x75 + c5 * x50;
+            let x80 = c5 * x52 - qd5 * x74 - s5 * x50;
+            let x81 = qdd5 + x51;
+            let x82 = (x74 * x74).value();
+            let x83 = (x75 * x75).value();
+            let x84 = (x78 * x78).value();
+            let x85 = (x74 * x75).value();
+            let x86 = (x78 * x74).value();
+            let x87 = (x78 * x75).value();
+            let x88 = x84 + x83;
+            let x89 = x81 - x85;
+            let x90 = x86 + x80;
+            let x91 = x85 + x81;
+            let x92 = x84 + x82;
+            let x93 = x79 - x87;
+            let x94 = x80 - x86;
+            let x95 = x87 + x79;
+            let x96 = x82 + x83;
+            let x97 = x83 - x84;
+            let x98 = x82 - x84;
+            let x99 = x82 - x83;
+            let x100 = c6 * x74 - s6 * x78;
+            let x101 = c6 * x78 + s6 * x74;
+            let x102 = c6 * x76 - s6 * x72;
+            let x103 = c6 * x72 + s6 * x76;
+            let x104 = qd6 + x75;
+            let x105 = -s6 * x81 - qd6 * x101 + c6 * x79;
+            let x106 = c6 * x81 + qd6 * x100 + s6 * x79;
+            let x107 = qdd6 + x80;
+            let x108 = (x100 * x100).value();
+            let x109 = (x101 * x101).value();
+            let x110 = (x104 * x104).value();
+            let x111 = (x100 * x101).value();
+            let x112 = (x104 * x100).value();
+            let x113 = (x104 * x101).value();
+            let x114 = x110 + x109;
+            let x115 = x111 + x107;
+            let x116 = x106 - x112;
+            let x117 = x107 - x111;
+            let x118 = x110 + x108;
+            let x119 = x113 + x105;
+            let x120 = x112 + x106;
+            let x121 = x105 - x113;
+            let x122 = x108 + x109;
+            let x123 = x109 - x110;
+            let x124 = x108 - x110;
+            let x125 = x108 - x109;
+            let x126 = k4 * x114 - k5 * x115 + x102;
+            let x127 = k5 * x118 + k4 * x117 + x103;
+            let x128 = x77 + k4 * x120 - k5 * x121;
+            let x129 = c7 * x100 - s7 * x104;
+            let x130 = c7 * x104 + s7 * x100;
+            let x131 = s7 * x128 + c7 * x126;
+            let x132 = c7 * x128 - s7 * x126;
+            let x133 = qd7 - x101;
+            let x134 = -s7 * x107 - qd7 * x130 + c7 * x105;
+            let x135 = c7 * x107 + qd7 * x129 + s7 * x105;
+            let x136 = qdd7 - x106;
+            let x137 = (x129 * x129).value();
+            let x138 = (x130 * x130).value();
+            let x139 = (x133 * x133).value();
+            let x140 = (x129 * x130).value();
+            let x141 = (x133 * x129).value();
+            let x142 = (x133 * x130).value();
+            let x143 = x139 + x138;
+            let x144 = x140 + x136;
+            let x145 = x135 - x141;
+            let x146 = x136 - x140;
+            let x147 = x139 + x137;
+            let x148 = x142 + x134;
+            let x149 = x141 + x135;
+            let x150 = x134 - x142;
+            let x151 = x137 + x138;
+            let x152 = x138 - x139;
+            let x153 = x137 - x139;
+            let x154 = x137 - x138;
+            let x155 = qd1.sign();
+            let x156 = c2 * x6;
+            let x157 = s2 * x5;
+            let x158 = qd2.sign();
+            let x159 = s3 * x29;
+            let x160 = c3 * x29;
+            let x161 = c2 * x28;
+            let x162 = c3 * x34;
+            let x163 = s3 * x34;
+            let x164 = c3 * x30;
+            let x165 = s3 * x30;
+            let x166 = s3 * x32;
+            let x167 = c3 * x32;
+            let x168 = s3 * x16;
+            let x169 = c3 * x16;
+            let x170 = c3 * x20 - s3 * x19;
+            let x171 = s3 * x20 + c3 * x19;
+            let x172 = qd3.sign();
+            let x173 = s4 * x57;
+            let x174 = c4 * x57;
+            let x175 = c4 * x50 - x173;
+            let x176 = x174 + s4 * x50;
+            let x177 = s3 * x56;
+            let x178 = c3 * x56;
+            let x179 = c4 * x65 + s4 * x66;
+            let x180 = s4 * x65 - c4 * x66;
+            let x181 = c4 * x62;
+            let x182 = s4 * x62;
+            let x183 = s4 * x69 + x181;
+            let x184 = x182 - c4 * x69;
+            let x185 = c4 * x58;
+            let x186 = s4 * x58;
+            let x187 = x185 + s4 * x51;
+            let x188 = x186 - c4 * x51;
+            let x189 = s4 * x60;
+            let x190 = c4 * x60;
+            let x191 = c4 * x68 - x189;
+            let x192 = s4 * x68 + x190;
+            let x193 = x173 - x185;
+            let x194 = x174 + x186;
+            let x195 = c4 * x59 + x182;
+            let x196 = s4 * x43;
+            let x197 = c4 * x43;
+            let x198 = x48 + k2 * (x181 - s4 * x59);
+            let x199 = x197 + k2 * x65;
+            let x200 = x190 - s4 * x63;
+            let x201 = x47 - k2 * (c4 * x63 + x189);
+            let x202 = k2 * x66 - x196;
+            let x203 = c4 * x61 - s4 * x64;
+            let x204 = s4 * x61 + c4 * x64;
+            let x205 = c4 * x48 - s4 * x47;
+            let x206 = s4 * x48 + c4 * x47;
+            let x207 = k2 * x67 - x206;
+            let x208 = c3 * x205;
+            let x209 = s3 * x205;
+            let x210 = qd4.sign();
+            let x211 = s5 * x86;
+            let x212 = c5 * x86;
+            let x213 = c5 * x79 - x211;
+            let x214 = x212 + s5 * x79;
+            let x215 = s4 * x85;
+            let x216 = c4 * x85;
+            let x217 = c4 * x213 - x215;
+            let x218 = x216 + s4 * x213;
+            let x219 = c5 * x94 - s5 * x95;
+            let x220 = s5 * x94 + c5 * x95;
+            let x221 = s4 * x99 + c4 * x219;
+            let x222 = s4 * x219 - c4 * x99;
+            let x223 = c5 * x91;
+            let x224 = s5 * x91;
+            let x225 = s5 * x98 + x223;
+            let x226 = x224 - c5 * x98;
+            let x227 = s4 * x93 + c4 * x225;
+            let x228 = s4 * x225 - c4 * x93;
+            let x229 = c5 * x87;
+            let x230 = s5 * x87;
+            let x231 = x229 + s5 * x80;
+            let x232 = x230 - c5 * x80;
+            let x233 = x215 - c4 * x231;
+            let x234 = x216 + s4 * x231;
+            let x235 = s5 * x89;
+            let x236 = c5 * x89;
+            let x237 = c5 * x97 - x235;
+            let x238 = s5 * x97 + x236;
+            let x239 = s4 * x90 + c4 * x237;
+            let x240 = s4 * x237 - c4 * x90;
+            let x241 = x211 + x229;
+            let x242 = x212 - x230;
+            let x243 = s4 * x81 + c4 * x241;
+            let x244 = s4 * x241 - c4 * x81;
+            let x245 = c5 * x88 + x224;
+            let x246 = x223 - s5 * x88;
+            let x247 = s5 * x72;
+            let x248 = c5 * x72;
+            let x249 = k3 * x246 - x247;
+            let x250 = x77 - k2 * x246;
+            let x251 = k2 * x94 - k3 * x245 - x248;
+            let x252 = s4 * x94 + c4 * x245;
+            let x253 = c4 * x249 + s4 * x250;
+            let x254 = x251 + k2 * (s4 * x245 - c4 * x94);
+            let x255 = k2 * x246 - s4 * x249 + c4 * x250;
+            let x256 = x236 - s5 * x92;
+            let x257 = c5 * x92 + x235;
+            let x258 = x248 + k3 * x257;
+            let x259 = k2 * x257 + x76;
+            let x260 = k2 * x95 + k3 * x256 - x247;
+            let x261 = c4 * x256 - s4 * x95;
+            let x262 = c4 * x258 - s4 * x259;
+            let x263 = x260 - k2 * (c4 * x95 + s4 * x256);
+            let x264 = k2 * x257 - s4 * x258 - c4 * x259;
+            let x265 = c5 * x90 + s5 * x93;
+            let x266 = s5 * x90 - c5 * x93;
+            let x267 = c5 * x77;
+            let x268 = s5 * x77;
+            let x269 = x267 - s5 * x76;
+            let x270 = x268 + c5 * x76;
+            let x271 = k3 * x266 - x269;
+            let x272 = k2 * x96 + k3 * x265 + x270;
+            let x273 = c4 * x265 - s4 * x96;
+            let x274 = c4 * x271 - k2 * (s4 * x266);
+            let x275 = x272 - k2 * (c4 * x96 + s4 * x265);
+            let x276 = s4 * x271 - k2 * (x266 - c4 * x266);
+            let x277 = k2 * x72 - k3 * x270;
+            let x278 = s4 * x72 + c4 * x270;
+            let x279 = c4 * x269;
+            let x280 = s4 * x269;
+            let x281 = k3 * x279 - k2 * x280;
+            let x282 = x277 + k2 * (s4 * x270 - c4 * x72);
+            let x283 = k3 * x280 - k2 * (x269 - x279);
+            let x284 = qd5.sign();
+            let x285 = s6 * x112;
+            let x286 = c6 * x112;
+            let x287 = c6 * x105 - x285;
+            let x288 = x286 + s6 * x105;
+            let x289 = s5 * x111;
+            let x290 = c5 * x111;
+            let x291 = c5 * x287 - x289;
+            let x292 = x290 + s5 * x287;
+            let x293 = c4 * x291 - s4 * x288;
+            let x294 = c4 * x288 + s4 * x291;
+            let x295 = c6 * x120 + s6 * x121;
+            let x296 = s6 * x120 - c6 * x121;
+            let x297 = s5 * x125 + c5 * x295;
+            let x298 = s5 * x295 - c5 * x125;
+            let x299 = c4 * x297 - s4 * x296;
+            let x300 = c4 * x296 + s4 * x297;
+            let x301 = c6 * x117;
+            let x302 = s6 * x117;
+            let x303 = s6 * x124 + x301;
+            let x304 = x302 - c6 * x124;
+            let x305 = c5 * x303 - s5 * x119;
+            let x306 = c5 * x119 + s5 * x303;
+            let x307 = c4 * x305 - s4 * x304;
+            let x308 = c4 * x304 + s4 * x305;
+            let x309 = c6 * x113;
+            let x310 = s6 * x113;
+            let x311 = x309 + s6 * x106;
+            let x312 = x310 - c6 * x106;
+            let x313 = x289 + c5 * x311;
+            let x314 = x290 - s5 * x311;
+            let x315 = c4 * x313 - s4 * x312;
+            let x316 = c4 * x312 + s4 * x313;
+            let x317 = s6 * x115;
+            let x318 = c6 * x115;
+            let x319 = c6 * x123 - x317;
+            let x320 = s6 * x123 + x318;
+            let x321 = s5 * x116 + c5 * x319;
+            let x322 = s5 * x319 - c5 * x116;
+            let x323 = c4 * x321 - s4 * x320;
+            let x324 = c4 * x320 + s4 * x321;
+            let x325 = x285 - x309;
+            let x326 = x286 + x310;
+            let x327 = c5 * x325 - s5 * x107;
+            let x328 = c5 * x107 + s5 * x325;
+            let x329 = s4 * x326 + c4 * x327;
+            let x330 = s4 * x327 - c4 * x326;
+            let x331 = c6 * x114 + x302;
+            let x332 = x301 - s6 * x114;
+            let x333 = s6 * x77;
+            let x334 = c6 * x77;
+            let x335 = s5 * x120 + c5 * x331;
+            let x336 = s5 * x331 - c5 * x120;
+            let x337 = k3 * x336 - c5 * x333 + s5 * x103;
+            let x338 = x334 + k2 * x336;
+            let x339 = k2 * x332 - s5 * x333 - k3 * x335 - c5 * x103;
+            let x340 = s4 * x332 + c4 * x335;
+            let x341 = c4 * x337 - s4 * x338;
+            let x342 = x339 + k2 * (s4 * x335 - c4 * x332);
+            let x343 = k2 * x336 - c4 * x338 - s4 * x337;
+            let x344 = x318 - s6 * x118;
+            let x345 = c6 * x118 + x317;
+            let x346 = s5 * x121 + c5 * x344;
+            let x347 = s5 * x344 - c5 * x121;
+            let x348 = k3 * x347 - c5 * x334 + s5 * x102;
+            let x349 = x333 - k2 * x347;
+            let x350 = k2 * x345 + s5 * x334 + k3 * x346 + c5 * x102;
+            let x351 = c4 * x346 - s4 * x345;
+            let x352 = s4 * x349 + c4 * x348;
+            let x353 = x350 - k2 * (c4 * x345 + s4 * x346);
+            let x354 = k2 * x347 + c4 * x349 - s4 * x348;
+            let x355 = c6 * x116 - s6 * x119;
+            let x356 = s6 * x116 + c6 * x119;
+            let x357 = c6 * x103 - s6 * x102;
+            let x358 = s6 * x103 + c6 * x102;
+            let x359 = c5 * x355 - s5 * x122;
+            let x360 = c5 * x122 + s5 * x355;
+            let x361 = k3 * x360 + c5 * x357;
+            let x362 = x358 + k2 * x360;
+            let x363 = k2 * x356 + k3 * x359 - s5 * x357;
+            let x364 = c4 * x359 - s4 * x356;
+            let x365 = c4 * x361 - s4 * x362;
+            let x366 = x363 - k2 * (c4 * x356 + s4 * x359);
+            let x367 = k2 * x360 - c4 * x362 - s4 * x361;
+            let x368 = x268 + c5 * x358;
+            let x369 = x267 - s5 * x358;
+            let x370 = k2 * x357 - k3 * x368;
+            let x371 = s4 * x357 + c4 * x368;
+            let x372 = c4 * x369;
+            let x373 = s4 * x369;
+            let x374 = k3 * x372 - k2 * x373;
+            let x375 = x370 + k2 * (s4 * x368 - c4 * x357);
+            let x376 = k3 * x373 - k2 * (x369 - x372);
+            let x377 = qd6.sign();
+            let x378 = s7 * x141;
+            let x379 = c7 * x141;
+            let x380 = c7 * x134 - x378;
+            let x381 = x379 + s7 * x134;
+            let x382 = s6 * x140;
+            let x383 = c6 * x140;
+            let x384 = c6 * x380 - x382;
+            let x385 = x383 + s6 * x380;
+            let x386 = s5 * x381 + c5 * x384;
+            let x387 = s5 * x384 - c5 * x381;
+            let x388 = c4 * x386 - s4 * x385;
+            let x389 = c4 * x385 + s4 * x386;
+            let x390 = c7 * x149 + s7 * x150;
+            let x391 = s7 * x149 - c7 * x150;
+            let x392 = s6 * x154 + c6 * x390;
+            let x393 = s6 * x390 - c6 * x154;
+            let x394 = s5 * x391 + c5 * x392;
+            let x395 = s5 * x392 - c5 * x391;
+            let x396 = c4 * x394 - s4 * x393;
+            let x397 = c4 * x393 + s4 * x394;
+            let x398 = c7 * x146;
+            let x399 = s7 * x146;
+            let x400 = s7 * x153 + x398;
+            let x401 = x399 - c7 * x153;
+            let x402 = c6 * x400 - s6 * x148;
+            let x403 = c6 * x148 + s6 * x400;
+            let x404 = s5 * x401 + c5 * x402;
+            let x405 = s5 * x402 - c5 * x401;
+            let x406 = c4 * x404 - s4 * x403;
+            let x407 = c4 * x403 + s4 * x404;
+            let x408 = c7 * x142;
+            let x409 = s7 * x142;
+            let x410 = x408 + s7 * x135;
+            let x411 = x409 - c7 * x135;
+            let x412 = x382 + c6 * x410;
+            let x413 = x383 - s6 * x410;
+            let x414 = s5 * x411 + c5 * x412;
+            let x415 = s5 * x412 - c5 * x411;
+            let x416 = s4 * x413 + c4 * x414;
+            let x417 = s4 * x414 - c4 * x413;
+            let x418 = s7 * x144;
+            let x419 = c7 * x144;
+            let x420 = c7 * x152 - x418;
+            let x421 = s7 * x152 + x419;
+            let x422 = s6 * x145 + c6 * x420;
+            let x423 = s6 * x420 - c6 * x145;
+            let x424 = s5 * x421 + c5 * x422;
+            let x425 = s5 * x422 - c5 * x421;
+            let x426 = c4 * x424 - s4 * x423;
+            let x427 = c4 * x423 + s4 * x424;
+            let x428 = x378 - x408;
+            let x429 = x379 + x409;
+            let x430 = c6 * x428 - s6 * x136;
+            let x431 = c6 * x136 + s6 * x428;
+            let x432 = c5 * x430 - s5 * x429;
+            let x433 = c5 * x429 + s5 * x430;
+            let x434 = c4 * x432 - s4 * x431;
+            let x435 = c4 * x431 + s4 * x432;
+            let x436 = c7 * x143 + x399;
+            let x437 = x398 - s7 * x143;
+            let x438 = s7 * x127;
+            let x439 = c7 * x127;
+            let x440 = k5 * x437 + x438;
+            let x441 = x132 - k4 * x437;
+            let x442 = k4 * x149 - k5 * x436 + x439;
+            let x443 = s6 * x149 + c6 * x436;
+            let x444 = s6 * x436 - c6 * x149;
+            let x445 = c6 * x440 + s6 * x441;
+            let x446 = s6 * x440 - c6 * x441;
+            let x447 = c5 * x443 - s5 * x437;
+            let x448 = c5 * x437 + s5 * x443;
+            let x449 = s5 * x442 + k3 * x448 - c5 * x445;
+            let x450 = x446 - k2 * x448;
+            let x451 = k2 * x444 + c5 * x442 + k3 * x447 + s5 * x445;
+            let x452 = c4 * x447 - s4 * x444;
+            let x453 = s4 * x450 + c4 * x449;
+            let x454 = x451 - k2 * (c4 * x444 + s4 * x447);
+            let x455 = k2 * x448 + c4 * x450 - s4 * x449;
+            let x456 = x419 - s7 * x147;
+            let x457 = c7 * x147 + x418;
+            let x458 = x439 - k5 * x457;
+            let x459 = x131 - k4 * x457;
+            let x460 = k4 * x150 - k5 * x456 - x438;
+            let x461 = s6 * x150 + c6 * x456;
+            let x462 = s6 * x456 - c6 * x150;
+            let x463 = c6 * x458 - s6 * x459;
+            let x464 = s6 * x458 + c6 * x459;
+            let x465 = s5 * x457 + c5 * x461;
+            let x466 = s5 * x461 - c5 * x457;
+            let x467 = s5 * x460 + k3 * x466 - c5 * x463;
+            let x468 = x464 - k2 * x466;
+            let x469 = k2 * x462 + c5 * x460 + k3 * x465 + s5 * x463;
+            let x470 = c4 * x465 - s4 * x462;
+            let x471 = s4 * x468 + c4 * x467;
+            let x472 = x469 - k2 * (c4 * x462 + s4 * x465);
+            let x473 = k2 * x466 + c4 * x468 - s4 * x467;
+            let x474 = c7 * x145 - s7 * x148;
+            let x475 = s7 * x145 + c7 * x148;
+            let x476 = c7 * x132 + s7 * x131;
+            let x477 = s7 * x132 - c7 * x131;
+            let x478 = k5 * x475 - x476;
+            let x479 = k4 * x151 + k5 * x474 + x477;
+            let x480 = c6 * x474 - s6 * x151;
+            let x481 = c6 * x151 + s6 * x474;
+            let x482 = c6 * x478 - k4 * (s6 * x475);
+            let x483 = k4 * (c6 * x475) + s6 * x478;
+            let x484 = s5 * x475 + c5 * x480;
+            let x485 = s5 * x480 - c5 * x475;
+            let x486 = k3 * x485 - s5 * x479 + c5 * x482;
+            let x487 = k2 * x485 + x483;
+            let x488 = k2 * x481 + k3 * x484 - c5 * x479 - s5 * x482;
+            let x489 = c4 * x484 - s4 * x481;
+            let x490 = c4 * x486 - s4 * x487;
+            let x491 = x488 - k2 * (c4 * x481 + s4 * x484);
+            let x492 = k2 * x485 - c4 * x487 - s4 * x486;
+            let x493 = k4 * x127 + k5 * x477;
+            let x494 = c6 * x477 - s6 * x127;
+            let x495 = c6 * x127 + s6 * x477;
+            let x496 = c6 * x476;
+            let x497 = s6 * x476;
+            let x498 = k5 * x496 - k4 * x497;
+            let x499 = k4 * x496 + k5 * x497;
+            let x500 = c5 * x494 - s5 * x476;
+            let x501 = c5 * x476 + s5 * x494;
+            let x502 = -s5 * x493 - c5 * x498 + k3 * x501;
+            let x503 = x499 - k2 * x501;
+            let x504 = k2 * x495 - c5 * x493 + s5 * x498 + k3 * x500;
+            let x505 = c4 * x500 - s4 * x495;
+            let x506 = c4 * x502 + s4 * x503;
+            let x507 = x504 - k2 * (c4 * x495 + s4 * x500);
+            let x508 = k2 * x501 + c4 * x503 - s4 * x502;
+            let x509 = qd7.sign();
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                7,
+                98,
+            >::from_row_slice(
+                &[
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd1.get(),
+                    qd1.get(),
+                    x155.get(),
+                    (x155 * x155).get(),
+                    (x156 + s2 * x7).get(),
+                    (c2 * x14 - s2 * (x6 - x8)).get(),
+                    (c2 * (x9 - x11) - s2 * (qdd2 + x12)).get(),
+                    (c2 * x8 - x157).get(),
+                    (-s2 * (x10 - x11) - c2 * x13).get(),
+                    (x157 - x156).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (x161 + s2 * (c3 * x22 - x159)).get(),
+                    (c2 * x41 - s2 * (c3 * x37 + s3 * x38)).get(),
+                    (-s2 * (x162 + s3 * x40) - c2 * x36).get(),
+                    (s2 * (x164 + s3 * x23) - x161).get(),
+                    (c2 * x33 - s2 * (c3 * x39 - x166)).get(),
+                    (c2 * x24 + s2 * (x159 - x164)).get(),
+                    (c2 * x20 + s2 * (k1 * (x162 - s3 * x31) - x168)).get(),
+                    (c2 * x19 - s2 * (x169 + k1 * (x166 + c3 * x35))).get(),
+                    (s2 * (x170 + k1 * (s3 * x33 + c3 * x36))).get(),
+                    (k1 * (s2 * x170)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x175 - x177) - c2 * x176).get(),
+                    (c2 * x180 - s2 * (s3 * x70 + c3 * x179)).get(),
+                    (c2 * x184 - s2 * (c3 * x183 - s3 * x64)).get(),
+                    (s2 * (x177 + c3 * x187) - c2 * x188).get(),
+                    (c2 * x192 - s2 * (s3 * x61 + c3 * x191)).get(),
+                    (c2 * x194 + s2 * (c3 * x193 - s3 * x52)).get(),
+                    (c2 * x199
+                        - s2 * (k1 * (s3 * x195 - c3 * x65) - c3 * x196 + s3 * x198))
+                        .get(),
+                    (c2 * x202
+                        - s2 * (k1 * (s3 * x200 - c3 * x66) - c3 * x197 + s3 * x201))
+                        .get(),
+                    (c2 * x207
+                        + s2 * (k1 * (c3 * x67 + s3 * x203) - k2 * (s3 * x204) + x208))
+                        .get(),
+                    (k2 * (c2 * x43) - s2 * (k2 * x209 + k1 * (s3 * x206 - c3 * x43)))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x217 - s3 * x214) - c2 * x218).get(),
+                    (s2 * (c3 * x221 - s3 * x220) - c2 * x222).get(),
+                    (c2 * x228 - s2 * (c3 * x227 - s3 * x226)).get(),
+                    (c2 * x234 + s2 * (s3 * x232 + c3 * x233)).get(),
+                    (c2 * x240 - s2 * (c3 * x239 - s3 * x238)).get(),
+                    (s2 * (s3 * x242 + c3 * x243) - c2 * x244).get(),
+                    (c2 * x255
+                        - s2 * (k1 * (s3 * x252 - c3 * x246) - s3 * x254 - c3 * x253))
+                        .get(),
+                    (-c2 * x264
+                        - s2 * (k1 * (c3 * x257 + s3 * x261) + s3 * x263 + c3 * x262))
+                        .get(),
+                    (c2 * x276
+                        - s2 * (k1 * (c3 * x266 + s3 * x273) + s3 * x275 + c3 * x274))
+                        .get(),
+                    (-c2 * x283
+                        - s2 * (k1 * (s3 * x278 - c3 * x269) - c3 * x281 - s3 * x282))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x293 - s3 * x292) - c2 * x294).get(),
+                    (c2 * x300 - s2 * (c3 * x299 - s3 * x298)).get(),
+                    (c2 * x308 - s2 * (c3 * x307 - s3 * x306)).get(),
+                    (s2 * (s3 * x314 + c3 * x315) - c2 * x316).get(),
+                    (c2 * x324 - s2 * (c3 * x323 - s3 * x322)).get(),
+                    (s2 * (c3 * x329 - s3 * x328) - c2 * x330).get(),
+                    (-c2 * x343
+                        - s2 * (k1 * (c3 * x336 + s3 * x340) - s3 * x342 + c3 * x341))
+                        .get(),
+                    (-c2 * x354
+                        - s2 * (k1 * (c3 * x347 + s3 * x351) + s3 * x353 + c3 * x352))
+                        .get(),
+                    (c2 * x367
+                        + s2 * (k1 * (c3 * x360 + s3 * x364) + s3 * x366 + c3 * x365))
+                        .get(),
+                    (-c2 * x376
+                        - s2 * (k1 * (s3 * x371 - c3 * x369) - c3 * x374 - s3 * x375))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x388 - s3 * x387) - c2 * x389).get(),
+                    (c2 * x397 - s2 * (c3 * x396 - s3 * x395)).get(),
+                    (c2 * x407 - s2 * (c3 * x406 - s3 * x405)).get(),
+                    (s2 * (c3 * x416 - s3 * x415) - c2 * x417).get(),
+                    (c2 * x427 - s2 * (c3 * x426 - s3 * x425)).get(),
+                    (s2 * (c3 * x434 - s3 * x433) - c2 * x435).get(),
+                    (-c2 * x455
+                        - s2 * (k1 * (c3 * x448 + s3 * x452) + s3 * x454 + c3 * x453))
+                        .get(),
+                    (-c2 * x473
+                        - s2 * (k1 * (c3 * x466 + s3 * x470) + s3 * x472 + c3 * x471))
+                        .get(),
+                    (c2 * x492
+                        + s2 * (k1 * (c3 * x485 + s3 * x489) + s3 * x491 + c3 * x490))
+                        .get(),
+                    (c2 * x508
+                        + s2 * (k1 * (c3 * x501 + s3 * x505) + c3 * x506 + s3 * x507))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x12).get(),
+                    (x9 - x10).get(),
+                    (-x3).get(),
+                    x12.get(),
+                    (-x4).get(),
+                    qdd2.get(),
+                    (-k0 * c2).get(),
+                    (k0 * s2).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd2.get(),
+                    qd2.get(),
+                    x158.get(),
+                    (x158 * x158).get(),
+                    (-x160 - s3 * x22).get(),
+                    (s3 * x37 - c3 * x38).get(),
+                    (x163 - c3 * x40).get(),
+                    (c3 * x23 - x165).get(),
+                    (s3 * x39 + x167).get(),
+                    (x160 + x165).get(),
+                    (-x169 - k1 * (x163 + c3 * x31)).get(),
+                    (x168 - k1 * (x167 - s3 * x35)).get(),
+                    (k1 * (c3 * x33 - s3 * x36) - x171).get(),
+                    (-k1 * x171).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x178 - s3 * x175).get(),
+                    (s3 * x179 - c3 * x70).get(),
+                    (c3 * x64 + s3 * x183).get(),
+                    (x178 - s3 * x187).get(),
+                    (s3 * x191 - c3 * x61).get(),
+                    (-c3 * x52 - s3 * x193).get(),
+                    (-s3 * x196 - k1 * (s3 * x65 + c3 * x195) - c3 * x198).get(),
+                    (-s3 * x197 - k1 * (s3 * x66 + c3 * x200) - c3 * x201).get(),
+                    (k1 * (c3 * x203 - s3 * x67) - k2 * (c3 * x204) - x209).get(),
+                    (-k2 * x208 - k1 * (s3 * x43 + c3 * x206)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-c3 * x214 - s3 * x217).get(),
+                    (-c3 * x220 - s3 * x221).get(),
+                    (c3 * x226 + s3 * x227).get(),
+                    (c3 * x232 - s3 * x233).get(),
+                    (c3 * x238 + s3 * x239).get(),
+                    (c3 * x242 - s3 * x243).get(),
+                    (c3 * x254 - k1 * (s3 * x246 + c3 * x252) - s3 * x253).get(),
+                    (-k1 * (c3 * x261 - s3 * x257) - c3 * x263 + s3 * x262).get(),
+                    (-k1 * (c3 * x273 - s3 * x266) - c3 * x275 + s3 * x274).get(),
+                    (c3 * x282 - s3 * x281 - k1 * (s3 * x269 + c3 * x278)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-c3 * x292 - s3 * x293).get(),
+                    (c3 * x298 + s3 * x299).get(),
+                    (c3 * x306 + s3 * x307).get(),
+                    (c3 * x314 - s3 * x315).get(),
+                    (c3 * x322 + s3 * x323).get(),
+                    (-c3 * x328 - s3 * x329).get(),
+                    (c3 * x342 - k1 * (c3 * x340 - s3 * x336) + s3 * x341).get(),
+                    (-k1 * (c3 * x351 - s3 * x347) - c3 * x353 + s3 * x352).get(),
+                    (k1 * (c3 * x364 - s3 * x360) + c3 * x366 - s3 * x365).get(),
+                    (c3 * x375 - s3 * x374 - k1 * (s3 * x369 + c3 * x371)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-c3 * x387 - s3 * x388).get(),
+                    (c3 * x395 + s3 * x396).get(),
+                    (c3 * x405 + s3 * x406).get(),
+                    (-c3 * x415 - s3 * x416).get(),
+                    (c3 * x425 + s3 * x426).get(),
+                    (-c3 * x433 - s3 * x434).get(),
+                    (-k1 * (c3 * x452 - s3 * x448) - c3 * x454 + s3 * x453).get(),
+                    (-k1 * (c3 * x470 - s3 * x466) - c3 * x472 + s3 * x471).get(),
+                    (k1 * (c3 * x489 - s3 * x485) + c3 * x491 - s3 * x490).get(),
+                    (k1 * (c3 * x505 - s3 * x501) + c3 * x507 - s3 * x506).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x28.get(),
+                    x41.get(),
+                    (-x36).get(),
+                    (-x28).get(),
+                    x33.get(),
+                    x24.get(),
+                    x20.get(),
+                    x19.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd3.get(),
+                    qd3.get(),
+                    x172.get(),
+                    (x172 * x172).get(),
+                    (-x176).get(),
+                    x180.get(),
+                    x184.get(),
+                    (-x188).get(),
+                    x192.get(),
+                    x194.get(),
+                    x199.get(),
+                    x202.get(),
+                    x207.get(),
+                    (k2 * x43).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x218).get(),
+                    (-x222).get(),
+                    x228.get(),
+                    x234.get(),
+                    x240.get(),
+                    (-x244).get(),
+                    x255.get(),
+                    (-x264).get(),
+                    x276.get(),
+                    (-x283).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x294).get(),
+                    x300.get(),
+                    x308.get(),
+                    (-x316).get(),
+                    x324.get(),
+                    (-x330).get(),
+                    (-x343).get(),
+                    (-x354).get(),
+                    x367.get(),
+                    (-x376).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x389).get(),
+                    x397.get(),
+                    x407.get(),
+                    (-x417).get(),
+                    x427.get(),
+                    (-x435).get(),
+                    (-x455).get(),
+                    (-x473).get(),
+                    x492.get(),
+                    x508.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x56.get(),
+                    x70.get(),
+                    (-x64).get(),
+                    (-x56).get(),
+                    x61.get(),
+                    x52.get(),
+                    x48.get(),
+                    x47.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd4.get(),
+                    qd4.get(),
+                    x210.get(),
+                    (x210 * x210).get(),
+                    x214.get(),
+                    x220.get(),
+                    (-x226).get(),
+                    (-x232).get(),
+                    (-x238).get(),
+                    (-x242).get(),
+                    (-x251).get(),
+                    x260.get(),
+                    x272.get(),
+                    (-x277).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x292.get(),
+                    (-x298).get(),
+                    (-x306).get(),
+                    (-x314).get(),
+                    (-x322).get(),
+                    x328.get(),
+                    (-x339).get(),
+                    x350.get(),
+                    (-x363).get(),
+                    (-x370).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x387.get(),
+                    (-x395).get(),
+                    (-x405).get(),
+                    x415.get(),
+                    (-x425).get(),
+                    x433.get(),
+                    x451.get(),
+                    x469.get(),
+                    (-x488).get(),
+                    (-x504).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x85).get(),
+                    x99.get(),
+                    (-x93).get(),
+                    x85.get(),
+                    (-x90).get(),
+                    x81.get(),
+                    x77.get(),
+                    x76.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd5.get(),
+                    qd5.get(),
+                    x284.get(),
+                    (x284 * x284).get(),
+                    (-x288).get(),
+                    x296.get(),
+                    x304.get(),
+                    (-x312).get(),
+                    x320.get(),
+                    x326.get(),
+                    x334.get(),
+                    (-x333).get(),
+                    (-x358).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x385).get(),
+                    x393.get(),
+                    x403.get(),
+                    x413.get(),
+                    x423.get(),
+                    (-x431).get(),
+                    (-x446).get(),
+                    (-x464).get(),
+                    (-x483).get(),
+                    x499.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x111.get(),
+                    x125.get(),
+                    (-x119).get(),
+                    (-x111).get(),
+                    x116.get(),
+                    x107.get(),
+                    x103.get(),
+                    x102.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd6.get(),
+                    qd6.get(),
+                    x377.get(),
+                    (x377 * x377).get(),
+                    (-x381).get(),
+                    x391.get(),
+                    x401.get(),
+                    (-x411).get(),
+                    x421.get(),
+                    x429.get(),
+                    x442.get(),
+                    x460.get(),
+                    x479.get(),
+                    x493.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x140.get(),
+                    x154.get(),
+                    (-x148).get(),
+                    (-x140).get(),
+                    x145.get(),
+                    x136.get(),
+                    (-x132).get(),
+                    x131.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd7.get(),
+                    qd7.get(),
+                    x509.get(),
+                    (x509 * x509).get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+}

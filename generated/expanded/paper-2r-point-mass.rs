@@ -591,3 +591,191 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::Parameters<2, 28> for Paper2RPointMass {
+    const PARAMETER_NAMES: [&'static str; 28] = [
+        "XX1",
+        "XY1",
+        "XZ1",
+        "YY1",
+        "YZ1",
+        "ZZ1",
+        "MX1",
+        "MY1",
+        "MZ1",
+        "M1",
+        "Ia1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "XX2",
+        "XY2",
+        "XZ2",
+        "YY2",
+        "YZ2",
+        "ZZ2",
+        "MX2",
+        "MY2",
+        "MZ2",
+        "M2",
+        "Ia2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+    ];
+    fn parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 28> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            28,
+        >::from_column_slice(
+            &[
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.021,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.04,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+    /// Straight-line code: 18 additions, 31 multiplications, 0 divisions, 0 square roots, 4 sines and cosines, 2 signs.
+    #[inline]
+    fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 28> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 28> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let k0: Value<Real, F> = Value::constant(0.2032);
+            let k1: Value<Real, F> = Value::constant(9.81);
+            let k2: Value<Real, F> = Value::constant(0.35052);
+            let k3: Value<Real, F> = Value::constant(0.0307160676);
+            let k4: Value<Real, F> = Value::constant(0.17526);
+            let k5: Value<Real, F> = Value::constant(0.4064);
+            let k6: Value<Real, F> = Value::constant(0.04129024);
+            let k7: Value<Real, F> = Value::constant(1.993392);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
+            let x1 = k0 * (qd1 * qd1) + k1 * c1;
+            let x2 = k0 * qdd1 + k1 * s1;
+            let x3 = c2 * x1 - s2 * x2;
+            let x4 = c2 * x2 + s2 * x1;
+            let x5 = qd1 + qd2;
+            let x6 = qdd1 + qdd2;
+            let x7 = x5 * x5;
+            let x8 = qd1.sign();
+            let x9 = k2 * x6 + x4;
+            let x10 = k3 * x6 + k4 * x4;
+            let x11 = qd2.sign();
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                2,
+                28,
+            >::from_row_slice(
+                &[
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd1.get(),
+                    (k5 * qdd1 + k1 * s1).get(),
+                    (k1 * c1).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (k6 * qdd1 + k7 * s1).get(),
+                    qdd1.get(),
+                    qd1.get(),
+                    x8.get(),
+                    (x8 * x8).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x6.get(),
+                    (x9 - k0 * (x7 * s2 - x6 * c2)).get(),
+                    (x3 - k0 * (x7 * c2 + x6 * s2)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (x10 + k0 * (c2 * (k4 * x6 + x4) - s2 * (k4 * x7 + x3))).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x6.get(),
+                    x9.get(),
+                    x3.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x10.get(),
+                    qdd2.get(),
+                    qd2.get(),
+                    x11.get(),
+                    (x11 * x11).get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+}

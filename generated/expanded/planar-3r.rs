@@ -824,3 +824,306 @@ impl ::dh_model::Robot<3> for Planar3R {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::Parameters<3, 42> for Planar3R {
+    const PARAMETER_NAMES: [&'static str; 42] = [
+        "XX1",
+        "XY1",
+        "XZ1",
+        "YY1",
+        "YZ1",
+        "ZZ1",
+        "MX1",
+        "MY1",
+        "MZ1",
+        "M1",
+        "Ia1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "XX2",
+        "XY2",
+        "XZ2",
+        "YY2",
+        "YZ2",
+        "ZZ2",
+        "MX2",
+        "MY2",
+        "MZ2",
+        "M2",
+        "Ia2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+        "XX3",
+        "XY3",
+        "XZ3",
+        "YY3",
+        "YZ3",
+        "ZZ3",
+        "MX3",
+        "MY3",
+        "MZ3",
+        "M3",
+        "Ia3",
+        "Fv3",
+        "Fc3",
+        "Fo3",
+    ];
+    fn parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 42> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            42,
+        >::from_column_slice(
+            &[
+                0.0,
+                0.0,
+                0.0,
+                0.25,
+                0.0,
+                0.25,
+                -0.5,
+                0.0,
+                0.0,
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.25,
+                0.0,
+                0.25,
+                -0.5,
+                0.0,
+                0.0,
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.25,
+                0.0,
+                0.25,
+                -0.5,
+                0.0,
+                0.0,
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+    /// Straight-line code: 36 additions, 41 multiplications, 0 divisions, 0 square roots, 6 sines and cosines, 3 signs.
+    #[inline]
+    fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 3>,
+        qd: &::dh_model::nalgebra::SVector<Real, 3>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 3>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 42> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            qd: &::dh_model::nalgebra::SVector<Real, 3>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 42> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(2.0);
+            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
+                q1,
+                q2,
+                q3,
+            ]);
+            let x1 = k0 * s1 - qd1 * qd1;
+            let x2 = qdd1 + k0 * c1;
+            let x3 = c2 * x1 + s2 * x2;
+            let x4 = c2 * x2 - s2 * x1;
+            let x5 = qd1 + qd2;
+            let x6 = qdd1 + qdd2;
+            let x7 = x5 * x5;
+            let x8 = x3 - x7;
+            let x9 = x6 + x4;
+            let x10 = c3 * x8 + s3 * x9;
+            let x11 = c3 * x9 - s3 * x8;
+            let x12 = qd3 + x5;
+            let x13 = qdd3 + x6;
+            let x14 = x12 * x12;
+            let x15 = qd1.sign();
+            let x16 = k1 * x6 + x4;
+            let x17 = qd2.sign();
+            let x18 = x14 * s3 - x13 * c3;
+            let x19 = x14 * c3 + x13 * s3;
+            let x20 = k1 * x13 + x11;
+            let x21 = x18 - x20;
+            let x22 = x19 + x10;
+            let x23 = x13 + x11;
+            let x24 = x10 - x14;
+            let x25 = c3 * x23 + s3 * x24;
+            let x26 = x23 + x25;
+            let x27 = qd3.sign();
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                3,
+                42,
+            >::from_row_slice(
+                &[
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd1.get(),
+                    (k1 * qdd1 + k0 * c1).get(),
+                    (-k0 * s1).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x2.get(),
+                    qdd1.get(),
+                    qd1.get(),
+                    x15.get(),
+                    (x15 * x15).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x6.get(),
+                    (x6 * c2 - x7 * s2 + x16).get(),
+                    (-x6 * s2 - x7 * c2 - x3).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (x9 + c2 * x9 + s2 * x8).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x13.get(),
+                    (-c2 * x18 - s2 * x19 - x21).get(),
+                    (s2 * x18 - c2 * x19 - x22).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (c2 * x25 + x26 - s2 * (s3 * x23 - c3 * x24)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x6.get(),
+                    x16.get(),
+                    (-x3).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x9.get(),
+                    qdd2.get(),
+                    qd2.get(),
+                    x17.get(),
+                    (x17 * x17).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x13.get(),
+                    (-x21).get(),
+                    (-x22).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x26.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x13.get(),
+                    x20.get(),
+                    (-x10).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x23.get(),
+                    qdd3.get(),
+                    qd3.get(),
+                    x27.get(),
+                    (x27 * x27).get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+}

@@ -2096,3 +2096,1189 @@ impl ::dh_model::Robot<6> for Puma560Motors {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::Parameters<6, 84> for Puma560Motors {
+    const PARAMETER_NAMES: [&'static str; 84] = [
+        "XX1",
+        "XY1",
+        "XZ1",
+        "YY1",
+        "YZ1",
+        "ZZ1",
+        "MX1",
+        "MY1",
+        "MZ1",
+        "M1",
+        "Ia1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "XX2",
+        "XY2",
+        "XZ2",
+        "YY2",
+        "YZ2",
+        "ZZ2",
+        "MX2",
+        "MY2",
+        "MZ2",
+        "M2",
+        "Ia2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+        "XX3",
+        "XY3",
+        "XZ3",
+        "YY3",
+        "YZ3",
+        "ZZ3",
+        "MX3",
+        "MY3",
+        "MZ3",
+        "M3",
+        "Ia3",
+        "Fv3",
+        "Fc3",
+        "Fo3",
+        "XX4",
+        "XY4",
+        "XZ4",
+        "YY4",
+        "YZ4",
+        "ZZ4",
+        "MX4",
+        "MY4",
+        "MZ4",
+        "M4",
+        "Ia4",
+        "Fv4",
+        "Fc4",
+        "Fo4",
+        "XX5",
+        "XY5",
+        "XZ5",
+        "YY5",
+        "YZ5",
+        "ZZ5",
+        "MX5",
+        "MY5",
+        "MZ5",
+        "M5",
+        "Ia5",
+        "Fv5",
+        "Fc5",
+        "Fo5",
+        "XX6",
+        "XY6",
+        "XZ6",
+        "YY6",
+        "YZ6",
+        "ZZ6",
+        "MX6",
+        "MY6",
+        "MZ6",
+        "M6",
+        "Ia6",
+        "Fv6",
+        "Fc6",
+        "Fo6",
+    ];
+    fn parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 84> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            84,
+        >::from_column_slice(
+            &[
+                0.0,
+                0.0,
+                0.0,
+                0.35,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.784029968642,
+                5.8018217679508,
+                25.9836065,
+                -1.2522219999999997,
+                1.0311851500000002,
+                0.037980719999999996,
+                1.4401023,
+                3.727456406,
+                -0.023751,
+                2.8425240560000002,
+                -6.33012,
+                0.10439999999999999,
+                3.9585,
+                17.4,
+                2.324814845,
+                9.496868641825001,
+                10.6197775,
+                2.9649125000000005,
+                0.090474288,
+                -0.0013739039999999998,
+                0.006820799999999999,
+                0.111498032,
+                0.0047376,
+                0.015432320000000001,
+                -0.09743999999999998,
+                -0.06767999999999999,
+                0.336,
+                4.8,
+                0.576873331938,
+                3.9804259903721997,
+                6.364196549999999,
+                0.7250350500000002,
+                0.00209602,
+                0.0,
+                0.0,
+                0.0013,
+                0.0,
+                0.00209602,
+                0.0,
+                0.015579999999999998,
+                0.0,
+                0.82,
+                0.19079062612368,
+                0.41164522969715195,
+                1.06831142,
+                -0.21670373999999998,
+                0.0003,
+                0.0,
+                0.0,
+                0.0004,
+                0.0,
+                0.0003,
+                0.0,
+                0.0,
+                0.0,
+                0.34,
+                0.17070629165700002,
+                0.42728302093540005,
+                0.85444524,
+                -0.18843826000000008,
+                0.00024216,
+                0.0,
+                0.0,
+                0.00024216,
+                0.0,
+                0.00004,
+                0.0,
+                0.0,
+                0.0028799999999999997,
+                0.09,
+                0.19406450566800004,
+                0.2158232532732,
+                0.55443978,
+                -0.25076322000000006,
+            ],
+        )
+    }
+    /// Straight-line code: 515 additions, 794 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    #[inline]
+    fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 84> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 84> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.15005);
+            let k2: Value<Real, F> = Value::constant(9.81);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.0406);
+            let k5: Value<Real, F> = Value::constant(0.00041208999999999994);
+            let k6: Value<Real, F> = Value::constant(0.8636);
+            let k7: Value<Real, F> = Value::constant(0.18645124000000002);
+            let k8: Value<Real, F> = Value::constant(4.235958);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = qdd1 * s2;
+            let x4 = qdd1 * c2;
+            let x5 = qd2 * x2;
+            let x6 = qd2 * x1;
+            let x7 = x3 + x5;
+            let x8 = x4 - x6;
+            let x9 = (x1 * x1).value();
+            let x10 = (x2 * x2).value();
+            let x11 = qd2 * qd2;
+            let x12 = (x1 * x2).value();
+            let x13 = qdd2 + x12;
+            let x14 = x6 - x8;
+            let x15 = x9 - x11;
+            let x16 = x9 - x10;
+            let x17 = k0 * x14 - k1 * (x9 + x10);
+            let x18 = k2 * s2 + k1 * x4 - k0 * (x11 + x10);
+            let x19 = k2 * c2 - k1 * x3 + k0 * x13;
+            let x20 = c3 * x1 + s3 * x2;
+            let x21 = c3 * x2 - s3 * x1;
+            let x22 = c3 * x18 + s3 * x19;
+            let x23 = c3 * x19 - s3 * x18;
+            let x24 = qd2 + qd3;
+            let x25 = c3 * x7 + s3 * x8 + qd3 * x21;
+            let x26 = c3 * x8 - s3 * x7 - qd3 * x20;
+            let x27 = qdd2 + qdd3;
+            let x28 = (x20 * x20).value();
+            let x29 = (x21 * x21).value();
+            let x30 = (x24 * x24).value();
+            let x31 = (x20 * x21).value();
+            let x32 = (x24 * x20).value();
+            let x33 = (x24 * x21).value();
+            let x34 = x30 + x29;
+            let x35 = x27 - x31;
+            let x36 = x32 + x26;
+            let x37 = x27 + x31;
+            let x38 = x30 + x28;
+            let x39 = x25 - x33;
+            let x40 = -x39;
+            let x41 = x26 - x32;
+            let x42 = x33 + x25;
+            let x43 = -x31;
+            let x44 = x29 - x30;
+            let x45 = x28 - x30;
+            let x46 = x28 - x29;
+            let x47 = -k3 * x34 - k0 * x35 + x22;
+            let x48 = k3 * x37 - k0 * x38 + x23;
+            let x49 = x17 + k0 * x42 - k3 * x41;
+            let x50 = c4 * x20 - x24 * s4;
+            let x51 = x24 * c4 + s4 * x20;
+            let x52 = c4 * x47 - s4 * x49;
+            let x53 = s4 * x47 + c4 * x49;
+            let x54 = qd4 + x21;
+            let x55 = -x27 * s4 - qd4 * x51 + c4 * x25;
+            let x56 = x27 * c4 + qd4 * x50 + s4 * x25;
+            let x57 = qdd4 + x26;
+            let x58 = (x50 * x50).value();
+            let x59 = (x51 * x51).value();
+            let x60 = (x54 * x54).value();
+            let x61 = (x50 * x51).value();
+            let x62 = (x54 * x50).value();
+            let x63 = (x54 * x51).value();
+            let x64 = x60 + x59;
+            let x65 = x61 + x57;
+            let x66 = x56 - x62;
+            let x67 = x57 - x61;
+            let x68 = x60 + x58;
+            let x69 = x63 + x55;
+            let x70 = x62 + x56;
+            let x71 = x55 - x63;
+            let x72 = x58 + x59;
+            let x73 = x59 - x60;
+            let x74 = x58 - x60;
+            let x75 = x58 - x59;
+            let x76 = s5 * x54 + c5 * x50;
+            let x77 = c5 * x54 - s5 * x50;
+            let x78 = s5 * x48 + c5 * x52;
+            let x79 = c5 * x48 - s5 * x52;
+            let x80 = qd5 + x51;
+            let x81 = s5 * x57 + qd5 * x77 + c5 * x55;
+            let x82 = c5 * x57 - qd5 * x76 - s5 * x55;
+            let x83 = qdd5 + x56;
+            let x84 = (x76 * x76).value();
+            let x85 = (x77 * x77).value();
+            let x86 = (x80 * x80).value();
+            let x87 = (x76 * x77).value();
+            let x88 = (x80 * x76).value();
+            let x89 = (x80 * x77).value();
+            let x90 = x86 + x85;
+            let x91 = x83 - x87;
+            let x92 = x88 + x82;
+            let x93 = x87 + x83;
+            let x94 = x86 + x84;
+            let x95 = x81 - x89;
+            let x96 = x82 - x88;
+            let x97 = x89 + x81;
+            let x98 = x84 + x85;
+            let x99 = x85 - x86;
+            let x100 = x84 - x86;
+            let x101 = x84 - x85;
+            let x102 = c6 * x76 - s6 * x80;
+            let x103 = c6 * x80 + s6 * x76;
+            let x104 = c6 * x78 - s6 * x53;
+            let x105 = c6 * x53 + s6 * x78;
+            let x106 = qd6 + x77;
+            let x107 = -s6 * x83 - qd6 * x103 + c6 * x81;
+            let x108 = c6 * x83 + qd6 * x102 + s6 * x81;
+            let x109 = qdd6 + x82;
+            let x110 = (x102 * x102).value();
+            let x111 = (x103 * x103).value();
+            let x112 = (x106 * x106).value();
+            let x113 = (x102 * x103).value();
+            let x114 = (x106 * x102).value();
+            let x115 = (x106 * x103).value();
+            let x116 = x112 + x111;
+            let x117 = x113 + x109;
+            let x118 = x108 - x114;
+            let x119 = x109 - x113;
+            let x120 = x112 + x110;
+            let x121 = x115 + x107;
+            let x122 = x114 + x108;
+            let x123 = x107 - x115;
+            let x124 = x110 + x111;
+            let x125 = x111 - x112;
+            let x126 = x110 - x112;
+            let x127 = x110 - x111;
+            let x128 = c6 * x115;
+            let x129 = s6 * x114;
+            let x130 = s6 * x115;
+            let x131 = c6 * x114;
+            let x132 = c5 * x91;
+            let x133 = s5 * x91;
+            let x134 = qd1.sign();
+            let x135 = qd2.sign();
+            let x136 = qd3.sign();
+            let x137 = qd4.sign();
+            let x138 = qd5.sign();
+            let x139 = qd6.sign();
+            let x140 = c2 * x6;
+            let x141 = s2 * x14 - c2 * (x5 + x7);
+            let x142 = s2 * x5;
+            let x143 = c2 * x14;
+            let x144 = s3 * x32;
+            let x145 = c3 * x32;
+            let x146 = c3 * x37;
+            let x147 = s3 * x37;
+            let x148 = s3 * x42;
+            let x149 = c3 * x42;
+            let x150 = c3 * x33;
+            let x151 = s3 * x33;
+            let x152 = -x36;
+            let x153 = s3 * x35;
+            let x154 = c3 * x35;
+            let x155 = x17 - k4 * x41;
+            let x156 = k4 * x37 + x23;
+            let x157 = x146 - s3 * x34;
+            let x158 = k3 * x37 + x23;
+            let x159 = k3 * x45 + x22;
+            let x160 = s3 * x36 - c3 * x39;
+            let x161 = c3 * x158;
+            let x162 = s3 * x158;
+            let x163 = x17 - k3 * x41;
+            let x164 = k3 * x46 + x22;
+            let x165 = x153 + c3 * x38;
+            let x166 = x22 - k3 * x34;
+            let x167 = k3 * x17 - k5 * x41;
+            let x168 = k5 * x37 + k3 * x23;
+            let x169 = x161 + s3 * x166;
+            let x170 = s4 * x62;
+            let x171 = c4 * x62;
+            let x172 = c4 * x55 - x170;
+            let x173 = -x171 - s4 * x55;
+            let x174 = s3 * x61;
+            let x175 = c3 * x61;
+            let x176 = c4 * x67;
+            let x177 = s4 * x67;
+            let x178 = s4 * x74 + x176;
+            let x179 = c4 * x74 - x177;
+            let x180 = c4 * x70 + s4 * x71;
+            let x181 = c4 * x71 - s4 * x70;
+            let x182 = c4 * x63;
+            let x183 = s4 * x63;
+            let x184 = x170 - x182;
+            let x185 = x171 + x183;
+            let x186 = s4 * x65;
+            let x187 = c4 * x65;
+            let x188 = c4 * x73 - x186;
+            let x189 = s4 * x73 + x187;
+            let x190 = x182 + s4 * x56;
+            let x191 = c4 * x56 - x183;
+            let x192 = c4 * x64 + x177;
+            let x193 = x176 - s4 * x64;
+            let x194 = s4 * x48;
+            let x195 = c4 * x48;
+            let x196 = k0 * x193 - x194;
+            let x197 = x53 - k3 * x193;
+            let x198 = x195 + k3 * x70 + k0 * x192;
+            let x199 = s3 * x192 - c3 * x70;
+            let x200 = c4 * x66 - s4 * x69;
+            let x201 = s4 * x66 + c4 * x69;
+            let x202 = c4 * x53;
+            let x203 = s4 * x53;
+            let x204 = x202 - s4 * x52;
+            let x205 = x203 + c4 * x52;
+            let x206 = k0 * x201 + x204;
+            let x207 = k3 * x72 - k0 * x200 + x205;
+            let x208 = c3 * x72 + s3 * x200;
+            let x209 = x187 - s4 * x68;
+            let x210 = c4 * x68 + x186;
+            let x211 = x195 + k0 * x210;
+            let x212 = k3 * x210 + x52;
+            let x213 = k3 * x71 - x194 + k0 * x209;
+            let x214 = s3 * x209 - c3 * x71;
+            let x215 = k3 * x48 - k0 * x205;
+            let x216 = c3 * x48 + s3 * x205;
+            let x217 = c3 * x204;
+            let x218 = s3 * x204;
+            let x219 = s5 * x88;
+            let x220 = c5 * x88;
+            let x221 = c5 * x81 - x219;
+            let x222 = x220 + s5 * x81;
+            let x223 = s4 * x87;
+            let x224 = c4 * x87;
+            let x225 = c4 * x221 - x223;
+            let x226 = -x224 - s4 * x221;
+            let x227 = c5 * x93;
+            let x228 = s5 * x93;
+            let x229 = s5 * x100 + x227;
+            let x230 = x228 - c5 * x100;
+            let x231 = s4 * x95 + c4 * x229;
+            let x232 = s4 * x229 - c4 * x95;
+            let x233 = c5 * x96 - s5 * x97;
+            let x234 = s5 * x96 + c5 * x97;
+            let x235 = s4 * x101 + c4 * x233;
+            let x236 = c4 * x101 - s4 * x233;
+            let x237 = c5 * x89;
+            let x238 = s5 * x89;
+            let x239 = x219 + x237;
+            let x240 = x220 - x238;
+            let x241 = s4 * x83 + c4 * x239;
+            let x242 = c4 * x83 - s4 * x239;
+            let x243 = x133 - c5 * x99;
+            let x244 = s5 * x99 + x132;
+            let x245 = c4 * x243 - s4 * x92;
+            let x246 = -c4 * x92 - s4 * x243;
+            let x247 = x237 + s5 * x82;
+            let x248 = x238 - c5 * x82;
+            let x249 = x223 - c4 * x247;
+            let x250 = x224 + s4 * x247;
+            let x251 = c5 * x90 + x228;
+            let x252 = x227 - s5 * x90;
+            let x253 = s5 * x53;
+            let x254 = c5 * x53;
+            let x255 = s4 * x96 + c4 * x251;
+            let x256 = s4 * x251 - c4 * x96;
+            let x257 = c4 * x253 + k0 * x256 + s4 * x79;
+            let x258 = x254 + k3 * x256;
+            let x259 = k3 * x252 - s4 * x253 + k0 * x255 + c4 * x79;
+            let x260 = s3 * x255 - c3 * x252;
+            let x261 = c5 * x92 + s5 * x95;
+            let x262 = s5 * x92 - c5 * x95;
+            let x263 = c5 * x79;
+            let x264 = s5 * x79;
+            let x265 = x263 + s5 * x78;
+            let x266 = x264 - c5 * x78;
+            let x267 = c4 * x261 - s4 * x98;
+            let x268 = c4 * x98 + s4 * x261;
+            let x269 = k0 * x268 + c4 * x265;
+            let x270 = x266 - k3 * x268;
+            let x271 = k3 * x262 - k0 * x267 + s4 * x265;
+            let x272 = c3 * x262 + s3 * x267;
+            let x273 = x132 - s5 * x94;
+            let x274 = c5 * x94 + x133;
+            let x275 = s4 * x97 - c4 * x273;
+            let x276 = c4 * x97 + s4 * x273;
+            let x277 = c4 * x254 + k0 * x276 - s4 * x78;
+            let x278 = x253 - k3 * x276;
+            let x279 = k3 * x274 + s4 * x254 + k0 * x275 + c4 * x78;
+            let x280 = s3 * x275 - c3 * x274;
+            let x281 = x203 - c4 * x266;
+            let x282 = x202 + s4 * x266;
+            let x283 = k3 * x265 - k0 * x281;
+            let x284 = c3 * x265 + s3 * x281;
+            let x285 = c3 * x282;
+            let x286 = s3 * x282;
+            let x287 = x129 - c6 * x107;
+            let x288 = x131 + s6 * x107;
+            let x289 = s5 * x113;
+            let x290 = c5 * x113;
+            let x291 = x289 + c5 * x287;
+            let x292 = s5 * x287 - x290;
+            let x293 = s4 * x288 + c4 * x291;
+            let x294 = s4 * x291 - c4 * x288;
+            let x295 = c6 * x122 + s6 * x123;
+            let x296 = s6 * x122 - c6 * x123;
+            let x297 = s5 * x127 + c5 * x295;
+            let x298 = s5 * x295 - c5 * x127;
+            let x299 = c4 * x297 - s4 * x296;
+            let x300 = c4 * x296 + s4 * x297;
+            let x301 = c6 * x119;
+            let x302 = s6 * x119;
+            let x303 = s6 * x126 + x301;
+            let x304 = x302 - c6 * x126;
+            let x305 = c5 * x303 - s5 * x121;
+            let x306 = c5 * x121 + s5 * x303;
+            let x307 = c4 * x305 - s4 * x304;
+            let x308 = -c4 * x304 - s4 * x305;
+            let x309 = x128 + s6 * x108;
+            let x310 = x130 - c6 * x108;
+            let x311 = x289 + c5 * x309;
+            let x312 = x290 - s5 * x309;
+            let x313 = c4 * x311 - s4 * x310;
+            let x314 = -c4 * x310 - s4 * x311;
+            let x315 = s6 * x117;
+            let x316 = c6 * x117;
+            let x317 = c6 * x125 - x315;
+            let x318 = s6 * x125 + x316;
+            let x319 = s5 * x118 + c5 * x317;
+            let x320 = s5 * x317 - c5 * x118;
+            let x321 = c4 * x319 - s4 * x318;
+            let x322 = -c4 * x318 - s4 * x319;
+            let x323 = x128 - x129;
+            let x324 = x130 + x131;
+            let x325 = s5 * x109 + c5 * x323;
+            let x326 = s5 * x323 - c5 * x109;
+            let x327 = c4 * x325 - s4 * x324;
+            let x328 = c4 * x324 + s4 * x325;
+            let x329 = c6 * x116 + x302;
+            let x330 = x301 - s6 * x116;
+            let x331 = s6 * x79;
+            let x332 = c6 * x79;
+            let x333 = s5 * x122 + c5 * x329;
+            let x334 = s5 * x329 - c5 * x122;
+            let x335 = c5 * x331 + s5 * x105;
+            let x336 = s5 * x331 - c5 * x105;
+            let x337 = s4 * x330 + c4 * x333;
+            let x338 = s4 * x333 - c4 * x330;
+            let x339 = s4 * x332 + k0 * x338 + c4 * x335;
+            let x340 = x336 - k3 * x338;
+            let x341 = k3 * x334 - c4 * x332 + s4 * x335 - k0 * x337;
+            let x342 = c3 * x334 + s3 * x337;
+            let x343 = x316 - s6 * x120;
+            let x344 = c6 * x120 + x315;
+            let x345 = s5 * x123 + c5 * x343;
+            let x346 = s5 * x343 - c5 * x123;
+            let x347 = c5 * x332 + s5 * x104;
+            let x348 = s5 * x332 - c5 * x104;
+            let x349 = c4 * x345 - s4 * x344;
+            let x350 = c4 * x344 + s4 * x345;
+            let x351 = k0 * x350 - s4 * x331 + c4 * x347;
+            let x352 = x348 - k3 * x350;
+            let x353 = c4 * x331 + k3 * x346 + s4 * x347 - k0 * x349;
+            let x354 = c3 * x346 + s3 * x349;
+            let x355 = c6 * x118 - s6 * x121;
+            let x356 = s6 * x118 + c6 * x121;
+            let x357 = c6 * x105 - s6 * x104;
+            let x358 = s6 * x105 + c6 * x104;
+            let x359 = c5 * x355 - s5 * x124;
+            let x360 = c5 * x124 + s5 * x355;
+            let x361 = c5 * x357;
+            let x362 = s5 * x357;
+            let x363 = c4 * x359 - s4 * x356;
+            let x364 = c4 * x356 + s4 * x359;
+            let x365 = k0 * x364 - s4 * x358 + c4 * x361;
+            let x366 = x362 - k3 * x364;
+            let x367 = k3 * x360 + c4 * x358 + s4 * x361 - k0 * x363;
+            let x368 = c3 * x360 + s3 * x363;
+            let x369 = x264 - c5 * x358;
+            let x370 = x263 + s5 * x358;
+            let x371 = c4 * x369 - s4 * x357;
+            let x372 = c4 * x357 + s4 * x369;
+            let x373 = k3 * x370 + k0 * x371;
+            let x374 = s3 * x371 - c3 * x370;
+            let x375 = c3 * x372;
+            let x376 = s3 * x372;
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                84,
+            >::from_row_slice(
+                &[
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd1.get(),
+                    qd1.get(),
+                    x134.get(),
+                    (x134 * x134).get(),
+                    (x140 + s2 * x7).get(),
+                    (-x141).get(),
+                    (s2 * x13 - c2 * x15).get(),
+                    (c2 * x8 - x142).get(),
+                    (s2 * (x10 - x11) + c2 * (qdd2 - x12)).get(),
+                    (x142 - x140).get(),
+                    (-k6 * x143).get(),
+                    (k0 * x141).get(),
+                    (c2 * (k2 * s2 + k0 * x15) - s2 * (k2 * c2 + k0 * x13)).get(),
+                    (-k7 * x143).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x25 - x144) + c2 * (x145 + s3 * x25)).get(),
+                    (-s2 * (x146 + s3 * x45) - c2 * (x147 - c3 * x45)).get(),
+                    (s2 * (c3 * x41 - x148) + c2 * (s3 * x41 + x149)).get(),
+                    (s2 * (x144 + x150) - c2 * (x145 - x151)).get(),
+                    (-s2 * (c3 * x44 - x153) - c2 * (s3 * x44 + x154)).get(),
+                    (-s2 * (x150 + s3 * x26) - c2 * (x151 - c3 * x26)).get(),
+                    (c2 * (k0 * x41 - k1 * (x147 + c3 * x34) - c3 * x155)
+                        - s2 * (k1 * x157 - s3 * x155))
+                        .get(),
+                    (s2 * (x161 + s3 * x159 + k1 * x160)
+                        - c2
+                            * (k0 * (x28 + x29) + c3 * x159 - x162
+                                + k1 * (c3 * x36 + s3 * x39)))
+                        .get(),
+                    (s2 * (k1 * x165 + k3 * x148 + c3 * x163)
+                        - c2
+                            * (k0 * x42 + k1 * (x154 - s3 * x38) + k3 * x149
+                                - s3 * x163))
+                        .get(),
+                    (-s2 * (k1 * x169 - s3 * x167)
+                        - c2 * (k0 * x163 + c3 * x167 + k1 * (x162 - c3 * x166)))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x172 - x174) + c2 * (x175 + s3 * x172)).get(),
+                    (s2 * (c3 * x178 - s3 * x69) + c2 * (c3 * x69 + s3 * x178)).get(),
+                    (s2 * (s3 * x75 + c3 * x180) + c2 * (s3 * x180 - c3 * x75)).get(),
+                    (s2 * (c3 * x184 - s3 * x57) + c2 * (c3 * x57 + s3 * x184)).get(),
+                    (-s2 * (s3 * x66 + c3 * x188) - c2 * (s3 * x188 - c3 * x66)).get(),
+                    (s2 * (x174 + c3 * x190) - c2 * (x175 - s3 * x190)).get(),
+                    (s2 * (k1 * x199 - c3 * x196 + s3 * x197)
+                        + c2
+                            * (k0 * x193 - k1 * (s3 * x70 + c3 * x192) - s3 * x196
+                                - c3 * x197))
+                        .get(),
+                    (s2 * (k3 * (s3 * x201) + k1 * x208 + c3 * x206)
+                        - c2
+                            * (k0 * x201 + k3 * (c3 * x201) + k1 * (c3 * x200 - s3 * x72)
+                                - s3 * x206))
+                        .get(),
+                    (c2
+                        * (k0 * x210 + k1 * (s3 * x71 + c3 * x209) - s3 * x211
+                            + c3 * x212) - s2 * (k1 * x214 + c3 * x211 + s3 * x212))
+                        .get(),
+                    (c2 * (k1 * (c3 * x205 - s3 * x48) - k3 * x217 - k0 * (x204 - x218))
+                        - s2 * (-k0 * x217 - k3 * x218 + k1 * x216))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x225 - s3 * x222) + c2 * (c3 * x222 + s3 * x225)).get(),
+                    (-s2 * (c3 * x231 - s3 * x230) - c2 * (c3 * x230 + s3 * x231)).get(),
+                    (s2 * (c3 * x235 - s3 * x234) + c2 * (c3 * x234 + s3 * x235)).get(),
+                    (s2 * (s3 * x240 + c3 * x241) + c2 * (s3 * x241 - c3 * x240)).get(),
+                    (s2 * (s3 * x244 + c3 * x245) + c2 * (s3 * x245 - c3 * x244)).get(),
+                    (s2 * (s3 * x248 + c3 * x249) + c2 * (s3 * x249 - c3 * x248)).get(),
+                    (s2 * (k1 * x260 + s3 * x258 + c3 * x257)
+                        - c2
+                            * (k0 * x256 + k1 * (s3 * x252 + c3 * x255) + c3 * x258
+                                - s3 * x257))
+                        .get(),
+                    (s2 * (k1 * x272 - s3 * x270 + c3 * x269)
+                        - c2
+                            * (k0 * x268 + k1 * (c3 * x267 - s3 * x262) - c3 * x270
+                                - s3 * x269))
+                        .get(),
+                    (-s2 * (k1 * x280 + s3 * x278 - c3 * x277)
+                        - c2
+                            * (k0 * x276 - k1 * (s3 * x274 + c3 * x275) - c3 * x278
+                                - s3 * x277))
+                        .get(),
+                    (c2 * (k1 * (c3 * x281 - s3 * x265) - k3 * x285 - k0 * (x282 - x286))
+                        - s2 * (-k0 * x285 - k3 * x286 + k1 * x284))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-s2 * (c3 * x293 - s3 * x292) - c2 * (c3 * x292 + s3 * x293)).get(),
+                    (-s2 * (c3 * x299 - s3 * x298) - c2 * (c3 * x298 + s3 * x299)).get(),
+                    (s2 * (c3 * x307 - s3 * x306) + c2 * (c3 * x306 + s3 * x307)).get(),
+                    (s2 * (s3 * x312 + c3 * x313) + c2 * (s3 * x313 - c3 * x312)).get(),
+                    (s2 * (c3 * x321 - s3 * x320) + c2 * (c3 * x320 + s3 * x321)).get(),
+                    (-s2 * (c3 * x327 - s3 * x326) - c2 * (c3 * x326 + s3 * x327)).get(),
+                    (s2 * (k1 * x342 - s3 * x340 + c3 * x339)
+                        - c2
+                            * (k0 * x338 + k1 * (c3 * x337 - s3 * x334) - c3 * x340
+                                - s3 * x339))
+                        .get(),
+                    (s2 * (k1 * x354 - s3 * x352 + c3 * x351)
+                        - c2
+                            * (k0 * x350 + k1 * (c3 * x349 - s3 * x346) - c3 * x352
+                                - s3 * x351))
+                        .get(),
+                    (s2 * (k1 * x368 - s3 * x366 + c3 * x365)
+                        - c2
+                            * (k0 * x364 + k1 * (c3 * x363 - s3 * x360) - c3 * x366
+                                - s3 * x365))
+                        .get(),
+                    (s2 * (k0 * x375 + k3 * x376 + k1 * x374)
+                        - c2
+                            * (k3 * x375 + k1 * (s3 * x370 + c3 * x371)
+                                + k0 * (x372 - x376)))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x12).get(),
+                    x16.get(),
+                    x3.get(),
+                    x12.get(),
+                    x4.get(),
+                    qdd2.get(),
+                    (k2 * c2 + k6 * x13).get(),
+                    (-k2 * s2 - k0 * x16).get(),
+                    (-k0 * x3).get(),
+                    (k8 * c2 + k7 * x13).get(),
+                    qdd2.get(),
+                    qd2.get(),
+                    x135.get(),
+                    (x135 * x135).get(),
+                    x43.get(),
+                    x40.get(),
+                    x46.get(),
+                    x27.get(),
+                    x152.get(),
+                    x31.get(),
+                    (x156 + k0 * x157).get(),
+                    (k3 * x39 - k0 * x160).get(),
+                    (-x164 - k0 * x165).get(),
+                    (x168 + k0 * x169).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x173.get(),
+                    x179.get(),
+                    x181.get(),
+                    x185.get(),
+                    x189.get(),
+                    x191.get(),
+                    (x198 - k0 * x199).get(),
+                    (-k0 * x208 - x207).get(),
+                    (k0 * x214 - x213).get(),
+                    (x215 + k0 * x216).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x226.get(),
+                    x232.get(),
+                    x236.get(),
+                    x242.get(),
+                    x246.get(),
+                    x250.get(),
+                    (x259 - k0 * x260).get(),
+                    (-x271 - k0 * x272).get(),
+                    (k0 * x280 - x279).get(),
+                    (x283 + k0 * x284).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x294.get(),
+                    x300.get(),
+                    x308.get(),
+                    x314.get(),
+                    x322.get(),
+                    x328.get(),
+                    (-x341 - k0 * x342).get(),
+                    (-x353 - k0 * x354).get(),
+                    (-x367 - k0 * x368).get(),
+                    (x373 - k0 * x374).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x43.get(),
+                    x40.get(),
+                    x46.get(),
+                    x27.get(),
+                    x152.get(),
+                    x31.get(),
+                    x156.get(),
+                    (k3 * x39).get(),
+                    (-x164).get(),
+                    x168.get(),
+                    qdd3.get(),
+                    qd3.get(),
+                    x136.get(),
+                    (x136 * x136).get(),
+                    x173.get(),
+                    x179.get(),
+                    x181.get(),
+                    x185.get(),
+                    x189.get(),
+                    x191.get(),
+                    x198.get(),
+                    (-x207).get(),
+                    (-x213).get(),
+                    x215.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x226.get(),
+                    x232.get(),
+                    x236.get(),
+                    x242.get(),
+                    x246.get(),
+                    x250.get(),
+                    x259.get(),
+                    (-x271).get(),
+                    (-x279).get(),
+                    x283.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x294.get(),
+                    x300.get(),
+                    x308.get(),
+                    x314.get(),
+                    x322.get(),
+                    x328.get(),
+                    (-x341).get(),
+                    (-x353).get(),
+                    (-x367).get(),
+                    x373.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x61.get(),
+                    x69.get(),
+                    (-x75).get(),
+                    x57.get(),
+                    x66.get(),
+                    (-x61).get(),
+                    (-x53).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x52.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd4.get(),
+                    qd4.get(),
+                    x137.get(),
+                    (x137 * x137).get(),
+                    x222.get(),
+                    (-x230).get(),
+                    x234.get(),
+                    (-x240).get(),
+                    (-x244).get(),
+                    (-x248).get(),
+                    (-x254).get(),
+                    x266.get(),
+                    x253.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x292).get(),
+                    (-x298).get(),
+                    x306.get(),
+                    (-x312).get(),
+                    x320.get(),
+                    (-x326).get(),
+                    x336.get(),
+                    x348.get(),
+                    x362.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x87).get(),
+                    (-x95).get(),
+                    x101.get(),
+                    x83.get(),
+                    (-x92).get(),
+                    x87.get(),
+                    x79.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x78).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd5.get(),
+                    qd5.get(),
+                    x138.get(),
+                    (x138 * x138).get(),
+                    (-x288).get(),
+                    x296.get(),
+                    (-x304).get(),
+                    (-x310).get(),
+                    (-x318).get(),
+                    x324.get(),
+                    x332.get(),
+                    (-x331).get(),
+                    (-x358).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x113.get(),
+                    x127.get(),
+                    x121.get(),
+                    (-x113).get(),
+                    (-x118).get(),
+                    x109.get(),
+                    (-x105).get(),
+                    (-x104).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd6.get(),
+                    qd6.get(),
+                    x139.get(),
+                    (x139 * x139).get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+}

@@ -1986,3 +1986,1189 @@ impl ::dh_model::Robot<6> for Puma560 {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::Parameters<6, 84> for Puma560 {
+    const PARAMETER_NAMES: [&'static str; 84] = [
+        "XX1",
+        "XY1",
+        "XZ1",
+        "YY1",
+        "YZ1",
+        "ZZ1",
+        "MX1",
+        "MY1",
+        "MZ1",
+        "M1",
+        "Ia1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "XX2",
+        "XY2",
+        "XZ2",
+        "YY2",
+        "YZ2",
+        "ZZ2",
+        "MX2",
+        "MY2",
+        "MZ2",
+        "M2",
+        "Ia2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+        "XX3",
+        "XY3",
+        "XZ3",
+        "YY3",
+        "YZ3",
+        "ZZ3",
+        "MX3",
+        "MY3",
+        "MZ3",
+        "M3",
+        "Ia3",
+        "Fv3",
+        "Fc3",
+        "Fo3",
+        "XX4",
+        "XY4",
+        "XZ4",
+        "YY4",
+        "YZ4",
+        "ZZ4",
+        "MX4",
+        "MY4",
+        "MZ4",
+        "M4",
+        "Ia4",
+        "Fv4",
+        "Fc4",
+        "Fo4",
+        "XX5",
+        "XY5",
+        "XZ5",
+        "YY5",
+        "YZ5",
+        "ZZ5",
+        "MX5",
+        "MY5",
+        "MZ5",
+        "M5",
+        "Ia5",
+        "Fv5",
+        "Fc5",
+        "Fo5",
+        "XX6",
+        "XY6",
+        "XZ6",
+        "YY6",
+        "YZ6",
+        "ZZ6",
+        "MX6",
+        "MY6",
+        "MZ6",
+        "M6",
+        "Ia6",
+        "Fv6",
+        "Fc6",
+        "Fo6",
+    ];
+    fn parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 84> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            84,
+        >::from_column_slice(
+            &[
+                0.0,
+                0.0,
+                0.0,
+                0.35,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                1.0311851500000002,
+                0.037980719999999996,
+                1.4401023,
+                3.727456406,
+                -0.023751,
+                2.8425240560000002,
+                -6.33012,
+                0.10439999999999999,
+                3.9585,
+                17.4,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.090474288,
+                -0.0013739039999999998,
+                0.006820799999999999,
+                0.111498032,
+                0.0047376,
+                0.015432320000000001,
+                -0.09743999999999998,
+                -0.06767999999999999,
+                0.336,
+                4.8,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.00209602,
+                0.0,
+                0.0,
+                0.0013,
+                0.0,
+                0.00209602,
+                0.0,
+                0.015579999999999998,
+                0.0,
+                0.82,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0003,
+                0.0,
+                0.0,
+                0.0004,
+                0.0,
+                0.0003,
+                0.0,
+                0.0,
+                0.0,
+                0.34,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.00024216,
+                0.0,
+                0.0,
+                0.00024216,
+                0.0,
+                0.00004,
+                0.0,
+                0.0,
+                0.0028799999999999997,
+                0.09,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+    /// Straight-line code: 515 additions, 794 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    #[inline]
+    fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 84> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 84> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.15005);
+            let k2: Value<Real, F> = Value::constant(9.81);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.0406);
+            let k5: Value<Real, F> = Value::constant(0.00041208999999999994);
+            let k6: Value<Real, F> = Value::constant(0.8636);
+            let k7: Value<Real, F> = Value::constant(0.18645124000000002);
+            let k8: Value<Real, F> = Value::constant(4.235958);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = qdd1 * s2;
+            let x4 = qdd1 * c2;
+            let x5 = qd2 * x2;
+            let x6 = qd2 * x1;
+            let x7 = x3 + x5;
+            let x8 = x4 - x6;
+            let x9 = (x1 * x1).value();
+            let x10 = (x2 * x2).value();
+            let x11 = qd2 * qd2;
+            let x12 = (x1 * x2).value();
+            let x13 = qdd2 + x12;
+            let x14 = x6 - x8;
+            let x15 = x9 - x11;
+            let x16 = x9 - x10;
+            let x17 = k0 * x14 - k1 * (x9 + x10);
+            let x18 = k2 * s2 + k1 * x4 - k0 * (x11 + x10);
+            let x19 = k2 * c2 - k1 * x3 + k0 * x13;
+            let x20 = c3 * x1 + s3 * x2;
+            let x21 = c3 * x2 - s3 * x1;
+            let x22 = c3 * x18 + s3 * x19;
+            let x23 = c3 * x19 - s3 * x18;
+            let x24 = qd2 + qd3;
+            let x25 = c3 * x7 + s3 * x8 + qd3 * x21;
+            let x26 = c3 * x8 - s3 * x7 - qd3 * x20;
+            let x27 = qdd2 + qdd3;
+            let x28 = (x20 * x20).value();
+            let x29 = (x21 * x21).value();
+            let x30 = (x24 * x24).value();
+            let x31 = (x20 * x21).value();
+            let x32 = (x24 * x20).value();
+            let x33 = (x24 * x21).value();
+            let x34 = x30 + x29;
+            let x35 = x27 - x31;
+            let x36 = x32 + x26;
+            let x37 = x27 + x31;
+            let x38 = x30 + x28;
+            let x39 = x25 - x33;
+            let x40 = -x39;
+            let x41 = x26 - x32;
+            let x42 = x33 + x25;
+            let x43 = -x31;
+            let x44 = x29 - x30;
+            let x45 = x28 - x30;
+            let x46 = x28 - x29;
+            let x47 = -k3 * x34 - k0 * x35 + x22;
+            let x48 = k3 * x37 - k0 * x38 + x23;
+            let x49 = x17 + k0 * x42 - k3 * x41;
+            let x50 = c4 * x20 - x24 * s4;
+            let x51 = x24 * c4 + s4 * x20;
+            let x52 = c4 * x47 - s4 * x49;
+            let x53 = s4 * x47 + c4 * x49;
+            let x54 = qd4 + x21;
+            let x55 = -x27 * s4 - qd4 * x51 + c4 * x25;
+            let x56 = x27 * c4 + qd4 * x50 + s4 * x25;
+            let x57 = qdd4 + x26;
+            let x58 = (x50 * x50).value();
+            let x59 = (x51 * x51).value();
+            let x60 = (x54 * x54).value();
+            let x61 = (x50 * x51).value();
+            let x62 = (x54 * x50).value();
+            let x63 = (x54 * x51).value();
+            let x64 = x60 + x59;
+            let x65 = x61 + x57;
+            let x66 = x56 - x62;
+            let x67 = x57 - x61;
+            let x68 = x60 + x58;
+            let x69 = x63 + x55;
+            let x70 = x62 + x56;
+            let x71 = x55 - x63;
+            let x72 = x58 + x59;
+            let x73 = x59 - x60;
+            let x74 = x58 - x60;
+            let x75 = x58 - x59;
+            let x76 = s5 * x54 + c5 * x50;
+            let x77 = c5 * x54 - s5 * x50;
+            let x78 = s5 * x48 + c5 * x52;
+            let x79 = c5 * x48 - s5 * x52;
+            let x80 = qd5 + x51;
+            let x81 = s5 * x57 + qd5 * x77 + c5 * x55;
+            let x82 = c5 * x57 - qd5 * x76 - s5 * x55;
+            let x83 = qdd5 + x56;
+            let x84 = (x76 * x76).value();
+            let x85 = (x77 * x77).value();
+            let x86 = (x80 * x80).value();
+            let x87 = (x76 * x77).value();
+            let x88 = (x80 * x76).value();
+            let x89 = (x80 * x77).value();
+            let x90 = x86 + x85;
+            let x91 = x83 - x87;
+            let x92 = x88 + x82;
+            let x93 = x87 + x83;
+            let x94 = x86 + x84;
+            let x95 = x81 - x89;
+            let x96 = x82 - x88;
+            let x97 = x89 + x81;
+            let x98 = x84 + x85;
+            let x99 = x85 - x86;
+            let x100 = x84 - x86;
+            let x101 = x84 - x85;
+            let x102 = c6 * x76 - s6 * x80;
+            let x103 = c6 * x80 + s6 * x76;
+            let x104 = c6 * x78 - s6 * x53;
+            let x105 = c6 * x53 + s6 * x78;
+            let x106 = qd6 + x77;
+            let x107 = -s6 * x83 - qd6 * x103 + c6 * x81;
+            let x108 = c6 * x83 + qd6 * x102 + s6 * x81;
+            let x109 = qdd6 + x82;
+            let x110 = (x102 * x102).value();
+            let x111 = (x103 * x103).value();
+            let x112 = (x106 * x106).value();
+            let x113 = (x102 * x103).value();
+            let x114 = (x106 * x102).value();
+            let x115 = (x106 * x103).value();
+            let x116 = x112 + x111;
+            let x117 = x113 + x109;
+            let x118 = x108 - x114;
+            let x119 = x109 - x113;
+            let x120 = x112 + x110;
+            let x121 = x115 + x107;
+            let x122 = x114 + x108;
+            let x123 = x107 - x115;
+            let x124 = x110 + x111;
+            let x125 = x111 - x112;
+            let x126 = x110 - x112;
+            let x127 = x110 - x111;
+            let x128 = c6 * x115;
+            let x129 = s6 * x114;
+            let x130 = s6 * x115;
+            let x131 = c6 * x114;
+            let x132 = c5 * x91;
+            let x133 = s5 * x91;
+            let x134 = qd1.sign();
+            let x135 = c2 * x6;
+            let x136 = s2 * x14 - c2 * (x5 + x7);
+            let x137 = s2 * x5;
+            let x138 = c2 * x14;
+            let x139 = qd2.sign();
+            let x140 = s3 * x32;
+            let x141 = c3 * x32;
+            let x142 = c3 * x37;
+            let x143 = s3 * x37;
+            let x144 = s3 * x42;
+            let x145 = c3 * x42;
+            let x146 = c3 * x33;
+            let x147 = s3 * x33;
+            let x148 = -x36;
+            let x149 = s3 * x35;
+            let x150 = c3 * x35;
+            let x151 = x17 - k4 * x41;
+            let x152 = k4 * x37 + x23;
+            let x153 = x142 - s3 * x34;
+            let x154 = k3 * x37 + x23;
+            let x155 = k3 * x45 + x22;
+            let x156 = s3 * x36 - c3 * x39;
+            let x157 = c3 * x154;
+            let x158 = s3 * x154;
+            let x159 = x17 - k3 * x41;
+            let x160 = k3 * x46 + x22;
+            let x161 = x149 + c3 * x38;
+            let x162 = x22 - k3 * x34;
+            let x163 = k3 * x17 - k5 * x41;
+            let x164 = k5 * x37 + k3 * x23;
+            let x165 = x157 + s3 * x162;
+            let x166 = qd3.sign();
+            let x167 = s4 * x62;
+            let x168 = c4 * x62;
+            let x169 = c4 * x55 - x167;
+            let x170 = -x168 - s4 * x55;
+            let x171 = s3 * x61;
+            let x172 = c3 * x61;
+            let x173 = c4 * x67;
+            let x174 = s4 * x67;
+            let x175 = s4 * x74 + x173;
+            let x176 = c4 * x74 - x174;
+            let x177 = c4 * x70 + s4 * x71;
+            let x178 = c4 * x71 - s4 * x70;
+            let x179 = c4 * x63;
+            let x180 = s4 * x63;
+            let x181 = x167 - x179;
+            let x182 = x168 + x180;
+            let x183 = s4 * x65;
+            let x184 = c4 * x65;
+            let x185 = c4 * x73 - x183;
+            let x186 = s4 * x73 + x184;
+            let x187 = x179 + s4 * x56;
+            let x188 = c4 * x56 - x180;
+            let x189 = c4 * x64 + x174;
+            let x190 = x173 - s4 * x64;
+            let x191 = s4 * x48;
+            let x192 = c4 * x48;
+            let x193 = k0 * x190 - x191;
+            let x194 = x53 - k3 * x190;
+            let x195 = x192 + k3 * x70 + k0 * x189;
+            let x196 = s3 * x189 - c3 * x70;
+            let x197 = c4 * x66 - s4 * x69;
+            let x198 = s4 * x66 + c4 * x69;
+            let x199 = c4 * x53;
+            let x200 = s4 * x53;
+            let x201 = x199 - s4 * x52;
+            let x202 = x200 + c4 * x52;
+            let x203 = k0 * x198 + x201;
+            let x204 = k3 * x72 - k0 * x197 + x202;
+            let x205 = c3 * x72 + s3 * x197;
+            let x206 = x184 - s4 * x68;
+            let x207 = c4 * x68 + x183;
+            let x208 = x192 + k0 * x207;
+            let x209 = k3 * x207 + x52;
+            let x210 = k3 * x71 - x191 + k0 * x206;
+            let x211 = s3 * x206 - c3 * x71;
+            let x212 = k3 * x48 - k0 * x202;
+            let x213 = c3 * x48 + s3 * x202;
+            let x214 = c3 * x201;
+            let x215 = s3 * x201;
+            let x216 = qd4.sign();
+            let x217 = s5 * x88;
+            let x218 = c5 * x88;
+            let x219 = c5 * x81 - x217;
+            let x220 = x218 + s5 * x81;
+            let x221 = s4 * x87;
+            let x222 = c4 * x87;
+            let x223 = c4 * x219 - x221;
+            let x224 = -x222 - s4 * x219;
+            let x225 = c5 * x93;
+            let x226 = s5 * x93;
+            let x227 = s5 * x100 + x225;
+            let x228 = x226 - c5 * x100;
+            let x229 = s4 * x95 + c4 * x227;
+            let x230 = s4 * x227 - c4 * x95;
+            let x231 = c5 * x96 - s5 * x97;
+            let x232 = s5 * x96 + c5 * x97;
+            let x233 = s4 * x101 + c4 * x231;
+            let x234 = c4 * x101 - s4 * x231;
+            let x235 = c5 * x89;
+            let x236 = s5 * x89;
+            let x237 = x217 + x235;
+            let x238 = x218 - x236;
+            let x239 = s4 * x83 + c4 * x237;
+            let x240 = c4 * x83 - s4 * x237;
+            let x241 = x133 - c5 * x99;
+            let x242 = s5 * x99 + x132;
+            let x243 = c4 * x241 - s4 * x92;
+            let x244 = -c4 * x92 - s4 * x241;
+            let x245 = x235 + s5 * x82;
+            let x246 = x236 - c5 * x82;
+            let x247 = x221 - c4 * x245;
+            let x248 = x222 + s4 * x245;
+            let x249 = c5 * x90 + x226;
+            let x250 = x225 - s5 * x90;
+            let x251 = s5 * x53;
+            let x252 = c5 * x53;
+            let x253 = s4 * x96 + c4 * x249;
+            let x254 = s4 * x249 - c4 * x96;
+            let x255 = c4 * x251 + k0 * x254 + s4 * x79;
+            let x256 = x252 + k3 * x254;
+            let x257 = k3 * x250 - s4 * x251 + k0 * x253 + c4 * x79;
+            let x258 = s3 * x253 - c3 * x250;
+            let x259 = c5 * x92 + s5 * x95;
+            let x260 = s5 * x92 - c5 * x95;
+            let x261 = c5 * x79;
+            let x262 = s5 * x79;
+            let x263 = x261 + s5 * x78;
+            let x264 = x262 - c5 * x78;
+            let x265 = c4 * x259 - s4 * x98;
+            let x266 = c4 * x98 + s4 * x259;
+            let x267 = k0 * x266 + c4 * x263;
+            let x268 = x264 - k3 * x266;
+            let x269 = k3 * x260 - k0 * x265 + s4 * x263;
+            let x270 = c3 * x260 + s3 * x265;
+            let x271 = x132 - s5 * x94;
+            let x272 = c5 * x94 + x133;
+            let x273 = s4 * x97 - c4 * x271;
+            let x274 = c4 * x97 + s4 * x271;
+            let x275 = c4 * x252 + k0 * x274 - s4 * x78;
+            let x276 = x251 - k3 * x274;
+            let x277 = k3 * x272 + s4 * x252 + k0 * x273 + c4 * x78;
+            let x278 = s3 * x273 - c3 * x272;
+            let x279 = x200 - c4 * x264;
+            let x280 = x199 + s4 * x264;
+            let x281 = k3 * x263 - k0 * x279;
+            let x282 = c3 * x263 + s3 * x279;
+            let x283 = c3 * x280;
+            let x284 = s3 * x280;
+            let x285 = qd5.sign();
+            let x286 = x129 - c6 * x107;
+            let x287 = x131 + s6 * x107;
+            let x288 = s5 * x113;
+            let x289 = c5 * x113;
+            let x290 = x288 + c5 * x286;
+            let x291 = s5 * x286 - x289;
+            let x292 = s4 * x287 + c4 * x290;
+            let x293 = s4 * x290 - c4 * x287;
+            let x294 = c6 * x122 + s6 * x123;
+            let x295 = s6 * x122 - c6 * x123;
+            let x296 = s5 * x127 + c5 * x294;
+            let x297 = s5 * x294 - c5 * x127;
+            let x298 = c4 * x296 - s4 * x295;
+            let x299 = c4 * x295 + s4 * x296;
+            let x300 = c6 * x119;
+            let x301 = s6 * x119;
+            let x302 = s6 * x126 + x300;
+            let x303 = x301 - c6 * x126;
+            let x304 = c5 * x302 - s5 * x121;
+            let x305 = c5 * x121 + s5 * x302;
+            let x306 = c4 * x304 - s4 * x303;
+            let x307 = -c4 * x303 - s4 * x304;
+            let x308 = x128 + s6 * x108;
+            let x309 = x130 - c6 * x108;
+            let x310 = x288 + c5 * x308;
+            let x311 = x289 - s5 * x308;
+            let x312 = c4 * x310 - s4 * x309;
+            let x313 = -c4 * x309 - s4 * x310;
+            let x314 = s6 * x117;
+            let x315 = c6 * x117;
+            let x316 = c6 * x125 - x314;
+            let x317 = s6 * x125 + x315;
+            let x318 = s5 * x118 + c5 * x316;
+            let x319 = s5 * x316 - c5 * x118;
+            let x320 = c4 * x318 - s4 * x317;
+            let x321 = -c4 * x317 - s4 * x318;
+            let x322 = x128 - x129;
+            let x323 = x130 + x131;
+            let x324 = s5 * x109 + c5 * x322;
+            let x325 = s5 * x322 - c5 * x109;
+            let x326 = c4 * x324 - s4 * x323;
+            let x327 = c4 * x323 + s4 * x324;
+            let x328 = c6 * x116 + x301;
+            let x329 = x300 - s6 * x116;
+            let x330 = s6 * x79;
+            let x331 = c6 * x79;
+            let x332 = s5 * x122 + c5 * x328;
+            let x333 = s5 * x328 - c5 * x122;
+            let x334 = c5 * x330 + s5 * x105;
+            let x335 = s5 * x330 - c5 * x105;
+            let x336 = s4 * x329 + c4 * x332;
+            let x337 = s4 * x332 - c4 * x329;
+            let x338 = s4 * x331 + k0 * x337 + c4 * x334;
+            let x339 = x335 - k3 * x337;
+            let x340 = k3 * x333 - c4 * x331 + s4 * x334 - k0 * x336;
+            let x341 = c3 * x333 + s3 * x336;
+            let x342 = x315 - s6 * x120;
+            let x343 = c6 * x120 + x314;
+            let x344 = s5 * x123 + c5 * x342;
+            let x345 = s5 * x342 - c5 * x123;
+            let x346 = c5 * x331 + s5 * x104;
+            let x347 = s5 * x331 - c5 * x104;
+            let x348 = c4 * x344 - s4 * x343;
+            let x349 = c4 * x343 + s4 * x344;
+            let x350 = k0 * x349 - s4 * x330 + c4 * x346;
+            let x351 = x347 - k3 * x349;
+            let x352 = c4 * x330 + k3 * x345 + s4 * x346 - k0 * x348;
+            let x353 = c3 * x345 + s3 * x348;
+            let x354 = c6 * x118 - s6 * x121;
+            let x355 = s6 * x118 + c6 * x121;
+            let x356 = c6 * x105 - s6 * x104;
+            let x357 = s6 * x105 + c6 * x104;
+            let x358 = c5 * x354 - s5 * x124;
+            let x359 = c5 * x124 + s5 * x354;
+            let x360 = c5 * x356;
+            let x361 = s5 * x356;
+            let x362 = c4 * x358 - s4 * x355;
+            let x363 = c4 * x355 + s4 * x358;
+            let x364 = k0 * x363 - s4 * x357 + c4 * x360;
+            let x365 = x361 - k3 * x363;
+            let x366 = k3 * x359 + c4 * x357 + s4 * x360 - k0 * x362;
+            let x367 = c3 * x359 + s3 * x362;
+            let x368 = x262 - c5 * x357;
+            let x369 = x261 + s5 * x357;
+            let x370 = c4 * x368 - s4 * x356;
+            let x371 = c4 * x356 + s4 * x368;
+            let x372 = k3 * x369 + k0 * x370;
+            let x373 = s3 * x370 - c3 * x369;
+            let x374 = c3 * x371;
+            let x375 = s3 * x371;
+            let x376 = qd6.sign();
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                84,
+            >::from_row_slice(
+                &[
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd1.get(),
+                    qd1.get(),
+                    x134.get(),
+                    (x134 * x134).get(),
+                    (x135 + s2 * x7).get(),
+                    (-x136).get(),
+                    (s2 * x13 - c2 * x15).get(),
+                    (c2 * x8 - x137).get(),
+                    (s2 * (x10 - x11) + c2 * (qdd2 - x12)).get(),
+                    (x137 - x135).get(),
+                    (-k6 * x138).get(),
+                    (k0 * x136).get(),
+                    (c2 * (k2 * s2 + k0 * x15) - s2 * (k2 * c2 + k0 * x13)).get(),
+                    (-k7 * x138).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x25 - x140) + c2 * (x141 + s3 * x25)).get(),
+                    (-s2 * (x142 + s3 * x45) - c2 * (x143 - c3 * x45)).get(),
+                    (s2 * (c3 * x41 - x144) + c2 * (s3 * x41 + x145)).get(),
+                    (s2 * (x140 + x146) - c2 * (x141 - x147)).get(),
+                    (-s2 * (c3 * x44 - x149) - c2 * (s3 * x44 + x150)).get(),
+                    (-s2 * (x146 + s3 * x26) - c2 * (x147 - c3 * x26)).get(),
+                    (c2 * (k0 * x41 - k1 * (x143 + c3 * x34) - c3 * x151)
+                        - s2 * (k1 * x153 - s3 * x151))
+                        .get(),
+                    (s2 * (x157 + s3 * x155 + k1 * x156)
+                        - c2
+                            * (k0 * (x28 + x29) + c3 * x155 - x158
+                                + k1 * (c3 * x36 + s3 * x39)))
+                        .get(),
+                    (s2 * (k1 * x161 + k3 * x144 + c3 * x159)
+                        - c2
+                            * (k0 * x42 + k1 * (x150 - s3 * x38) + k3 * x145
+                                - s3 * x159))
+                        .get(),
+                    (-s2 * (k1 * x165 - s3 * x163)
+                        - c2 * (k0 * x159 + c3 * x163 + k1 * (x158 - c3 * x162)))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x169 - x171) + c2 * (x172 + s3 * x169)).get(),
+                    (s2 * (c3 * x175 - s3 * x69) + c2 * (c3 * x69 + s3 * x175)).get(),
+                    (s2 * (s3 * x75 + c3 * x177) + c2 * (s3 * x177 - c3 * x75)).get(),
+                    (s2 * (c3 * x181 - s3 * x57) + c2 * (c3 * x57 + s3 * x181)).get(),
+                    (-s2 * (s3 * x66 + c3 * x185) - c2 * (s3 * x185 - c3 * x66)).get(),
+                    (s2 * (x171 + c3 * x187) - c2 * (x172 - s3 * x187)).get(),
+                    (s2 * (k1 * x196 - c3 * x193 + s3 * x194)
+                        + c2
+                            * (k0 * x190 - k1 * (s3 * x70 + c3 * x189) - s3 * x193
+                                - c3 * x194))
+                        .get(),
+                    (s2 * (k3 * (s3 * x198) + k1 * x205 + c3 * x203)
+                        - c2
+                            * (k0 * x198 + k3 * (c3 * x198) + k1 * (c3 * x197 - s3 * x72)
+                                - s3 * x203))
+                        .get(),
+                    (c2
+                        * (k0 * x207 + k1 * (s3 * x71 + c3 * x206) - s3 * x208
+                            + c3 * x209) - s2 * (k1 * x211 + c3 * x208 + s3 * x209))
+                        .get(),
+                    (c2 * (k1 * (c3 * x202 - s3 * x48) - k3 * x214 - k0 * (x201 - x215))
+                        - s2 * (-k0 * x214 - k3 * x215 + k1 * x213))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x223 - s3 * x220) + c2 * (c3 * x220 + s3 * x223)).get(),
+                    (-s2 * (c3 * x229 - s3 * x228) - c2 * (c3 * x228 + s3 * x229)).get(),
+                    (s2 * (c3 * x233 - s3 * x232) + c2 * (c3 * x232 + s3 * x233)).get(),
+                    (s2 * (s3 * x238 + c3 * x239) + c2 * (s3 * x239 - c3 * x238)).get(),
+                    (s2 * (s3 * x242 + c3 * x243) + c2 * (s3 * x243 - c3 * x242)).get(),
+                    (s2 * (s3 * x246 + c3 * x247) + c2 * (s3 * x247 - c3 * x246)).get(),
+                    (s2 * (k1 * x258 + s3 * x256 + c3 * x255)
+                        - c2
+                            * (k0 * x254 + k1 * (s3 * x250 + c3 * x253) + c3 * x256
+                                - s3 * x255))
+                        .get(),
+                    (s2 * (k1 * x270 - s3 * x268 + c3 * x267)
+                        - c2
+                            * (k0 * x266 + k1 * (c3 * x265 - s3 * x260) - c3 * x268
+                                - s3 * x267))
+                        .get(),
+                    (-s2 * (k1 * x278 + s3 * x276 - c3 * x275)
+                        - c2
+                            * (k0 * x274 - k1 * (s3 * x272 + c3 * x273) - c3 * x276
+                                - s3 * x275))
+                        .get(),
+                    (c2 * (k1 * (c3 * x279 - s3 * x263) - k3 * x283 - k0 * (x280 - x284))
+                        - s2 * (-k0 * x283 - k3 * x284 + k1 * x282))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-s2 * (c3 * x292 - s3 * x291) - c2 * (c3 * x291 + s3 * x292)).get(),
+                    (-s2 * (c3 * x298 - s3 * x297) - c2 * (c3 * x297 + s3 * x298)).get(),
+                    (s2 * (c3 * x306 - s3 * x305) + c2 * (c3 * x305 + s3 * x306)).get(),
+                    (s2 * (s3 * x311 + c3 * x312) + c2 * (s3 * x312 - c3 * x311)).get(),
+                    (s2 * (c3 * x320 - s3 * x319) + c2 * (c3 * x319 + s3 * x320)).get(),
+                    (-s2 * (c3 * x326 - s3 * x325) - c2 * (c3 * x325 + s3 * x326)).get(),
+                    (s2 * (k1 * x341 - s3 * x339 + c3 * x338)
+                        - c2
+                            * (k0 * x337 + k1 * (c3 * x336 - s3 * x333) - c3 * x339
+                                - s3 * x338))
+                        .get(),
+                    (s2 * (k1 * x353 - s3 * x351 + c3 * x350)
+                        - c2
+                            * (k0 * x349 + k1 * (c3 * x348 - s3 * x345) - c3 * x351
+                                - s3 * x350))
+                        .get(),
+                    (s2 * (k1 * x367 - s3 * x365 + c3 * x364)
+                        - c2
+                            * (k0 * x363 + k1 * (c3 * x362 - s3 * x359) - c3 * x365
+                                - s3 * x364))
+                        .get(),
+                    (s2 * (k0 * x374 + k3 * x375 + k1 * x373)
+                        - c2
+                            * (k3 * x374 + k1 * (s3 * x369 + c3 * x370)
+                                + k0 * (x371 - x375)))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x12).get(),
+                    x16.get(),
+                    x3.get(),
+                    x12.get(),
+                    x4.get(),
+                    qdd2.get(),
+                    (k2 * c2 + k6 * x13).get(),
+                    (-k2 * s2 - k0 * x16).get(),
+                    (-k0 * x3).get(),
+                    (k8 * c2 + k7 * x13).get(),
+                    qdd2.get(),
+                    qd2.get(),
+                    x139.get(),
+                    (x139 * x139).get(),
+                    x43.get(),
+                    x40.get(),
+                    x46.get(),
+                    x27.get(),
+                    x148.get(),
+                    x31.get(),
+                    (x152 + k0 * x153).get(),
+                    (k3 * x39 - k0 * x156).get(),
+                    (-x160 - k0 * x161).get(),
+                    (x164 + k0 * x165).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x170.get(),
+                    x176.get(),
+                    x178.get(),
+                    x182.get(),
+                    x186.get(),
+                    x188.get(),
+                    (x195 - k0 * x196).get(),
+                    (-k0 * x205 - x204).get(),
+                    (k0 * x211 - x210).get(),
+                    (x212 + k0 * x213).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x224.get(),
+                    x230.get(),
+                    x234.get(),
+                    x240.get(),
+                    x244.get(),
+                    x248.get(),
+                    (x257 - k0 * x258).get(),
+                    (-x269 - k0 * x270).get(),
+                    (k0 * x278 - x277).get(),
+                    (x281 + k0 * x282).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x293.get(),
+                    x299.get(),
+                    x307.get(),
+                    x313.get(),
+                    x321.get(),
+                    x327.get(),
+                    (-x340 - k0 * x341).get(),
+                    (-x352 - k0 * x353).get(),
+                    (-x366 - k0 * x367).get(),
+                    (x372 - k0 * x373).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x43.get(),
+                    x40.get(),
+                    x46.get(),
+                    x27.get(),
+                    x148.get(),
+                    x31.get(),
+                    x152.get(),
+                    (k3 * x39).get(),
+                    (-x160).get(),
+                    x164.get(),
+                    qdd3.get(),
+                    qd3.get(),
+                    x166.get(),
+                    (x166 * x166).get(),
+                    x170.get(),
+                    x176.get(),
+                    x178.get(),
+                    x182.get(),
+                    x186.get(),
+                    x188.get(),
+                    x195.get(),
+                    (-x204).get(),
+                    (-x210).get(),
+                    x212.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x224.get(),
+                    x230.get(),
+                    x234.get(),
+                    x240.get(),
+                    x244.get(),
+                    x248.get(),
+                    x257.get(),
+                    (-x269).get(),
+                    (-x277).get(),
+                    x281.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x293.get(),
+                    x299.get(),
+                    x307.get(),
+                    x313.get(),
+                    x321.get(),
+                    x327.get(),
+                    (-x340).get(),
+                    (-x352).get(),
+                    (-x366).get(),
+                    x372.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x61.get(),
+                    x69.get(),
+                    (-x75).get(),
+                    x57.get(),
+                    x66.get(),
+                    (-x61).get(),
+                    (-x53).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x52.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd4.get(),
+                    qd4.get(),
+                    x216.get(),
+                    (x216 * x216).get(),
+                    x220.get(),
+                    (-x228).get(),
+                    x232.get(),
+                    (-x238).get(),
+                    (-x242).get(),
+                    (-x246).get(),
+                    (-x252).get(),
+                    x264.get(),
+                    x251.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x291).get(),
+                    (-x297).get(),
+                    x305.get(),
+                    (-x311).get(),
+                    x319.get(),
+                    (-x325).get(),
+                    x335.get(),
+                    x347.get(),
+                    x361.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x87).get(),
+                    (-x95).get(),
+                    x101.get(),
+                    x83.get(),
+                    (-x92).get(),
+                    x87.get(),
+                    x79.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x78).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd5.get(),
+                    qd5.get(),
+                    x285.get(),
+                    (x285 * x285).get(),
+                    (-x287).get(),
+                    x295.get(),
+                    (-x303).get(),
+                    (-x309).get(),
+                    (-x317).get(),
+                    x323.get(),
+                    x331.get(),
+                    (-x330).get(),
+                    (-x357).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x113.get(),
+                    x127.get(),
+                    x121.get(),
+                    (-x113).get(),
+                    (-x118).get(),
+                    x109.get(),
+                    (-x105).get(),
+                    (-x104).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd6.get(),
+                    qd6.get(),
+                    x376.get(),
+                    (x376 * x376).get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+}

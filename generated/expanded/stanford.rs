@@ -1841,3 +1841,1045 @@ impl ::dh_model::Robot<6> for Stanford {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::Parameters<6, 84> for Stanford {
+    const PARAMETER_NAMES: [&'static str; 84] = [
+        "XX1",
+        "XY1",
+        "XZ1",
+        "YY1",
+        "YZ1",
+        "ZZ1",
+        "MX1",
+        "MY1",
+        "MZ1",
+        "M1",
+        "Ia1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "XX2",
+        "XY2",
+        "XZ2",
+        "YY2",
+        "YZ2",
+        "ZZ2",
+        "MX2",
+        "MY2",
+        "MZ2",
+        "M2",
+        "Ia2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+        "XX3",
+        "XY3",
+        "XZ3",
+        "YY3",
+        "YZ3",
+        "ZZ3",
+        "MX3",
+        "MY3",
+        "MZ3",
+        "M3",
+        "Ia3",
+        "Fv3",
+        "Fc3",
+        "Fo3",
+        "XX4",
+        "XY4",
+        "XZ4",
+        "YY4",
+        "YZ4",
+        "ZZ4",
+        "MX4",
+        "MY4",
+        "MZ4",
+        "M4",
+        "Ia4",
+        "Fv4",
+        "Fc4",
+        "Fo4",
+        "XX5",
+        "XY5",
+        "XZ5",
+        "YY5",
+        "YZ5",
+        "ZZ5",
+        "MX5",
+        "MY5",
+        "MZ5",
+        "M5",
+        "Ia5",
+        "Fv5",
+        "Fc5",
+        "Fo5",
+        "XX6",
+        "XY6",
+        "XZ6",
+        "YY6",
+        "YZ6",
+        "ZZ6",
+        "MX6",
+        "MY6",
+        "MZ6",
+        "M6",
+        "Ia6",
+        "Fv6",
+        "Fc6",
+        "Fo6",
+    ];
+    fn parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 84> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            84,
+        >::from_column_slice(
+            &[
+                0.392278285,
+                0.0,
+                0.0,
+                0.3684332225,
+                0.0179645375,
+                0.07384506249999999,
+                0.0,
+                0.162575,
+                -1.0265449999999998,
+                9.29,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                5.6736891599999995,
+                0.0,
+                0.0,
+                0.018,
+                0.0,
+                5.6656891599999994,
+                0.0,
+                -5.28054,
+                0.0,
+                5.01,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                179.15618824999999,
+                0.0,
+                0.0,
+                179.15618824999999,
+                0.0,
+                0.006,
+                0.0,
+                0.0,
+                -27.39975,
+                4.25,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0142904,
+                0.0,
+                0.0,
+                0.00414928,
+                0.005365440000000001,
+                0.01014112,
+                0.0,
+                0.09936,
+                -0.058320000000000004,
+                1.08,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.20482994999999993,
+                0.0,
+                0.0,
+                0.0004056699999999882,
+                -0.00106974,
+                0.20182427999999994,
+                0.0,
+                0.35657999999999995,
+                0.00189,
+                0.63,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                1.2446071600000002,
+                0.0,
+                0.0,
+                1.2446071600000002,
+                0.0,
+                0.0003,
+                0.0,
+                0.0,
+                0.79254,
+                0.51,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+    /// Straight-line code: 349 additions, 527 multiplications, 0 divisions, 0 square roots, 8 sines and cosines, 6 signs.
+    #[inline]
+    fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 84> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 84> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.154);
+            let k2: Value<Real, F> = Value::constant(2.0);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.0406);
+            let k5: Value<Real, F> = Value::constant(0.00041208999999999994);
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = qd1 * qd1;
+            let x2 = qd1 * s2;
+            let x3 = qd1 * c2;
+            let x4 = qdd1 * s2;
+            let x5 = qdd1 * c2;
+            let x6 = k0 * s2 + k1 * x5;
+            let x7 = k0 * c2 - k1 * x4;
+            let x8 = qd2 * x3;
+            let x9 = qd2 * x2;
+            let x10 = x4 + x8;
+            let x11 = x5 - x9;
+            let x12 = (x2 * x2).value();
+            let x13 = (x3 * x3).value();
+            let x14 = qd2 * qd2;
+            let x15 = (x2 * x3).value();
+            let x16 = x14 + x13;
+            let x17 = qdd2 - x15;
+            let x18 = qdd2 + x15;
+            let x19 = x14 + x12;
+            let x20 = x9 - x11;
+            let x21 = x8 + x10;
+            let x22 = x12 + x13;
+            let x23 = -x15;
+            let x24 = x13 - x14;
+            let x25 = x12 - x14;
+            let x26 = q3 * x17;
+            let x27 = q3 * x21;
+            let x28 = k1 * x1 - k2 * (qd3 * x2) - x27;
+            let x29 = x6 - k2 * (qd2 * qd3) - x26;
+            let x30 = qdd3 + x7 - q3 * x19;
+            let x31 = k3 * x22 - x28;
+            let x32 = k3 * x5 - x29;
+            let x33 = k3 * x4 + x30;
+            let x34 = qd2 * c4 + s4 * x2;
+            let x35 = c4 * x2 - qd2 * s4;
+            let x36 = c4 * x31 - s4 * x32;
+            let x37 = c4 * x32 + s4 * x31;
+            let x38 = qd4 + x3;
+            let x39 = qdd2 * c4 + s4 * x10 + qd4 * x35;
+            let x40 = c4 * x10 - qdd2 * s4 - qd4 * x34;
+            let x41 = qdd4 + x11;
+            let x42 = (x34 * x34).value();
+            let x43 = (x35 * x35).value();
+            let x44 = (x38 * x38).value();
+            let x45 = (x34 * x35).value();
+            let x46 = (x38 * x34).value();
+            let x47 = (x38 * x35).value();
+            let x48 = x44 + x43;
+            let x49 = x41 - x45;
+            let x50 = x46 + x40;
+            let x51 = x41 + x45;
+            let x52 = x44 + x42;
+            let x53 = x39 - x47;
+            let x54 = x40 - x46;
+            let x55 = x47 + x39;
+            let x56 = x42 + x43;
+            let x57 = x43 - x44;
+            let x58 = x42 - x44;
+            let x59 = x42 - x43;
+            let x60 = s5 * x38 + c5 * x34;
+            let x61 = c5 * x38 - s5 * x34;
+            let x62 = s5 * x33 + c5 * x36;
+            let x63 = c5 * x33 - s5 * x36;
+            let x64 = qd5 - x35;
+            let x65 = s5 * x41 + qd5 * x61 + c5 * x39;
+            let x66 = c5 * x41 - qd5 * x60 - s5 * x39;
+            let x67 = qdd5 - x40;
+            let x68 = (x60 * x60).value();
+            let x69 = (x61 * x61).value();
+            let x70 = (x64 * x64).value();
+            let x71 = (x60 * x61).value();
+            let x72 = (x64 * x60).value();
+            let x73 = (x64 * x61).value();
+            let x74 = x70 + x69;
+            let x75 = x67 - x71;
+            let x76 = x72 + x66;
+            let x77 = x71 + x67;
+            let x78 = x70 + x68;
+            let x79 = x65 - x73;
+            let x80 = x66 - x72;
+            let x81 = x73 + x65;
+            let x82 = x68 + x69;
+            let x83 = x69 - x70;
+            let x84 = x68 - x70;
+            let x85 = x68 - x69;
+            let x86 = c6 * x60 - s6 * x64;
+            let x87 = c6 * x64 + s6 * x60;
+            let x88 = c6 * x62 - s6 * x37;
+            let x89 = c6 * x37 + s6 * x62;
+            let x90 = qd6 + x61;
+            let x91 = -s6 * x67 - qd6 * x87 + c6 * x65;
+            let x92 = c6 * x67 + qd6 * x86 + s6 * x65;
+            let x93 = qdd6 + x66;
+            let x94 = (x86 * x86).value();
+            let x95 = (x87 * x87).value();
+            let x96 = (x90 * x90).value();
+            let x97 = (x86 * x87).value();
+            let x98 = (x90 * x86).value();
+            let x99 = (x90 * x87).value();
+            let x100 = x96 + x95;
+            let x101 = x97 + x93;
+            let x102 = x92 - x98;
+            let x103 = x93 - x97;
+            let x104 = x96 + x94;
+            let x105 = x99 + x91;
+            let x106 = x98 + x92;
+            let x107 = x91 - x99;
+            let x108 = x94 + x95;
+            let x109 = x95 - x96;
+            let x110 = x94 - x96;
+            let x111 = x94 - x95;
+            let x112 = c6 * x99;
+            let x113 = s6 * x98;
+            let x114 = s6 * x99;
+            let x115 = c6 * x98;
+            let x116 = c5 * x75;
+            let x117 = s5 * x75;
+            let x118 = qd1.sign();
+            let x119 = c2 * x9;
+            let x120 = x119 + s2 * x10;
+            let x121 = s2 * x18;
+            let x122 = x121 - c2 * x25;
+            let x123 = x13 - x12;
+            let x124 = s2 * x20 - c2 * x21;
+            let x125 = s2 * x8;
+            let x126 = x125 - x119;
+            let x127 = c2 * x17;
+            let x128 = s2 * x24 + x127;
+            let x129 = c2 * x11 - x125;
+            let x130 = x121 + c2 * x16;
+            let x131 = c2 * x5 + s2 * x4;
+            let x132 = s2 * x7 - c2 * x6;
+            let x133 = x127 - s2 * x19;
+            let x134 = qd2.sign();
+            let x135 = s2 * x33;
+            let x136 = qd3.sign();
+            let x137 = s4 * x46;
+            let x138 = c4 * x46;
+            let x139 = c2 * x45;
+            let x140 = c4 * x51;
+            let x141 = s4 * x51;
+            let x142 = c4 * x47;
+            let x143 = s4 * x47;
+            let x144 = s4 * x49;
+            let x145 = c4 * x49;
+            let x146 = x140 - s4 * x48;
+            let x147 = s4 * x33;
+            let x148 = c4 * x33;
+            let x149 = s4 * x50 - c4 * x53;
+            let x150 = c4 * x37;
+            let x151 = s4 * x37;
+            let x152 = x150 - s4 * x36;
+            let x153 = x151 + c4 * x36;
+            let x154 = c2 * x149;
+            let x155 = x144 + c4 * x52;
+            let x156 = c2 * x152;
+            let x157 = qd4.sign();
+            let x158 = s5 * x72;
+            let x159 = c5 * x72;
+            let x160 = c5 * x65 - x158;
+            let x161 = x159 + s5 * x65;
+            let x162 = s4 * x71;
+            let x163 = c4 * x71;
+            let x164 = c5 * x77;
+            let x165 = s5 * x77;
+            let x166 = s5 * x84 + x164;
+            let x167 = x165 - c5 * x84;
+            let x168 = c5 * x80 - s5 * x81;
+            let x169 = s5 * x80 + c5 * x81;
+            let x170 = c5 * x73;
+            let x171 = s5 * x73;
+            let x172 = x158 + x170;
+            let x173 = x159 - x171;
+            let x174 = x117 - c5 * x83;
+            let x175 = s5 * x83 + x116;
+            let x176 = x170 + s5 * x66;
+            let x177 = x171 - c5 * x66;
+            let x178 = c5 * x74 + x165;
+            let x179 = x164 - s5 * x74;
+            let x180 = s5 * x37;
+            let x181 = c5 * x37;
+            let x182 = s4 * x178 - c4 * x80;
+            let x183 = c5 * x76 + s5 * x79;
+            let x184 = s5 * x76 - c5 * x79;
+            let x185 = c5 * x63;
+            let x186 = s5 * x63;
+            let x187 = x185 + s5 * x62;
+            let x188 = x186 - c5 * x62;
+            let x189 = c4 * x82 + s4 * x183;
+            let x190 = x116 - s5 * x78;
+            let x191 = c5 * x78 + x117;
+            let x192 = c4 * x81 + s4 * x190;
+            let x193 = x150 + s4 * x188;
+            let x194 = c2 * x193;
+            let x195 = qd5.sign();
+            let x196 = x113 - c6 * x91;
+            let x197 = x115 + s6 * x91;
+            let x198 = s5 * x97;
+            let x199 = c5 * x97;
+            let x200 = x198 + c5 * x196;
+            let x201 = s5 * x196 - x199;
+            let x202 = c6 * x106 + s6 * x107;
+            let x203 = s6 * x106 - c6 * x107;
+            let x204 = s5 * x111 + c5 * x202;
+            let x205 = s5 * x202 - c5 * x111;
+            let x206 = c6 * x103;
+            let x207 = s6 * x103;
+            let x208 = s6 * x110 + x206;
+            let x209 = x207 - c6 * x110;
+            let x210 = c5 * x208 - s5 * x105;
+            let x211 = c5 * x105 + s5 * x208;
+            let x212 = x112 + s6 * x92;
+            let x213 = x114 - c6 * x92;
+            let x214 = x198 + c5 * x212;
+            let x215 = x199 - s5 * x212;
+            let x216 = s6 * x101;
+            let x217 = c6 * x101;
+            let x218 = c6 * x109 - x216;
+            let x219 = s6 * x109 + x217;
+            let x220 = s5 * x102 + c5 * x218;
+            let x221 = s5 * x218 - c5 * x102;
+            let x222 = x112 - x113;
+            let x223 = x114 + x115;
+            let x224 = s5 * x93 + c5 * x222;
+            let x225 = s5 * x222 - c5 * x93;
+            let x226 = c6 * x100 + x207;
+            let x227 = x206 - s6 * x100;
+            let x228 = s6 * x63;
+            let x229 = c6 * x63;
+            let x230 = s5 * x106 + c5 * x226;
+            let x231 = s5 * x226 - c5 * x106;
+            let x232 = c5 * x228 + s5 * x89;
+            let x233 = s5 * x228 - c5 * x89;
+            let x234 = s4 * x230 - c4 * x227;
+            let x235 = x217 - s6 * x104;
+            let x236 = c6 * x104 + x216;
+            let x237 = s5 * x107 + c5 * x235;
+            let x238 = s5 * x235 - c5 * x107;
+            let x239 = c5 * x229 + s5 * x88;
+            let x240 = s5 * x229 - c5 * x88;
+            let x241 = c4 * x236 + s4 * x237;
+            let x242 = c6 * x102 - s6 * x105;
+            let x243 = s6 * x102 + c6 * x105;
+            let x244 = c6 * x89 - s6 * x88;
+            let x245 = s6 * x89 + c6 * x88;
+            let x246 = c5 * x242 - s5 * x108;
+            let x247 = c5 * x108 + s5 * x242;
+            let x248 = c5 * x244;
+            let x249 = s5 * x244;
+            let x250 = c4 * x243 + s4 * x246;
+            let x251 = x186 - c5 * x245;
+            let x252 = x185 + s5 * x245;
+            let x253 = c4 * x244 + s4 * x251;
+            let x254 = c2 * x253;
+            let x255 = qd6.sign();
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                84,
+            >::from_row_slice(
+                &[
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd1.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd1.get(),
+                    qd1.get(),
+                    x118.get(),
+                    (x118 * x118).get(),
+                    x120.get(),
+                    (-x122).get(),
+                    x124.get(),
+                    x126.get(),
+                    x128.get(),
+                    x129.get(),
+                    (k1 * (x130 - x1 * c2)).get(),
+                    (k1 * x131 - x132).get(),
+                    (-k1 * (x1 * s2 + x133)).get(),
+                    (-k1 * x132).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x126.get(),
+                    x122.get(),
+                    (-x128).get(),
+                    x120.get(),
+                    x124.get(),
+                    x129.get(),
+                    (s2 * (k4 * x4 + q3 * x22 + x30) - k1 * x131 + c2 * (k4 * x5 - x29))
+                        .get(),
+                    (k1 * x130 - s2 * (k3 * x18 + q3 * x20) + c2 * (k3 * x25 - x28))
+                        .get(),
+                    (k3 * x127 - k1 * x133 + s2 * (k3 * x24 + x27 - x28)).get(),
+                    (c2 * (k5 * x5 - k3 * x29) - k1 * (c2 * x32 + x135)
+                        + s2 * (k5 * x4 + k3 * x30 + q3 * x31))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (x138 + s4 * x39) - x139).get(),
+                    (s2 * (x141 - c4 * x58) + c2 * x53).get(),
+                    (c2 * x59 + s2 * (s4 * x54 + c4 * x55)).get(),
+                    (c2 * x41 - s2 * (x138 - x143)).get(),
+                    (s2 * (s4 * x57 + x145) + c2 * x50).get(),
+                    (x139 - s2 * (x143 - c4 * x40)).get(),
+                    (s2 * (x148 + k3 * x54 + q3 * (x141 + c4 * x48))
+                        - k1 * (c2 * x146 + s2 * x54) + c2 * (k3 * x146 + x37))
+                        .get(),
+                    (k3 * x154 - k1 * (s2 * x56 + x154)
+                        + s2 * (k3 * x56 - q3 * (c4 * x50 + s4 * x53) - x153))
+                        .get(),
+                    (k1 * (c2 * x155 + s2 * x55) + c2 * (x36 - k3 * x155)
+                        - s2 * (x147 + k3 * x55 - q3 * (x145 - s4 * x52)))
+                        .get(),
+                    (k3 * x156 + s2 * (k3 * x33 + q3 * x153) - k1 * (x135 + x156)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (c2 * x161 + s2 * (x163 + s4 * x160)).get(),
+                    (-c2 * x167 - s2 * (s4 * x166 - c4 * x79)).get(),
+                    (-c2 * x169 - s2 * (s4 * x168 - c4 * x85)).get(),
+                    (s2 * (s4 * x172 - c4 * x67) - c2 * x173).get(),
+                    (c2 * x175 - s2 * (c4 * x76 + s4 * x174)).get(),
+                    (-c2 * x177 - s2 * (x163 + s4 * x176)).get(),
+                    (k1 * (s2 * x179 + c2 * x182) + c2 * (x181 - k3 * x182)
+                        - s2
+                            * (k3 * x179 + s4 * x180 - c4 * x63
+                                - q3 * (s4 * x80 + c4 * x178)))
+                        .get(),
+                    (k1 * (c2 * x189 - s2 * x184) - c2 * (x188 + k3 * x189)
+                        + s2 * (k3 * x184 + q3 * (c4 * x183 - s4 * x82) - s4 * x187))
+                        .get(),
+                    (c2 * (x180 + k3 * x192) - k1 * (c2 * x192 - s2 * x191)
+                        - s2
+                            * (k3 * x191 - s4 * x181 - c4 * x62
+                                + q3 * (c4 * x190 - s4 * x81)))
+                        .get(),
+                    (k3 * x194 + s2 * (k3 * x187 + q3 * (x151 - c4 * x188))
+                        - k1 * (s2 * x187 + x194))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-c2 * x201 - s2 * (s4 * x200 - c4 * x197)).get(),
+                    (-c2 * x205 - s2 * (c4 * x203 + s4 * x204)).get(),
+                    (-c2 * x211 - s2 * (c4 * x209 + s4 * x210)).get(),
+                    (s2 * (c4 * x213 + s4 * x214) - c2 * x215).get(),
+                    (-c2 * x221 - s2 * (c4 * x219 + s4 * x220)).get(),
+                    (-c2 * x225 - s2 * (c4 * x223 + s4 * x224)).get(),
+                    (k1 * (c2 * x234 - s2 * x231)
+                        + s2
+                            * (c4 * x229 + k3 * x231 - s4 * x232
+                                + q3 * (s4 * x227 + c4 * x230)) - c2 * (x233 + k3 * x234))
+                        .get(),
+                    (k1 * (c2 * x241 - s2 * x238)
+                        + s2
+                            * (k3 * x238 - c4 * x228 - s4 * x239
+                                + q3 * (c4 * x237 - s4 * x236)) - c2 * (x240 + k3 * x241))
+                        .get(),
+                    (c2 * (x249 + k3 * x250) - k1 * (c2 * x250 - s2 * x247)
+                        - s2
+                            * (k3 * x247 - c4 * x245 - s4 * x248
+                                + q3 * (c4 * x246 - s4 * x243)))
+                        .get(),
+                    (k3 * x254 + s2 * (k3 * x252 - q3 * (c4 * x251 - s4 * x244))
+                        - k1 * (s2 * x252 + x254))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x23.get(),
+                    (-x4).get(),
+                    x123.get(),
+                    qdd2.get(),
+                    x5.get(),
+                    x15.get(),
+                    (-x7).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x6).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd2.get(),
+                    qd2.get(),
+                    x134.get(),
+                    (x134 * x134).get(),
+                    qdd2.get(),
+                    x4.get(),
+                    (-x5).get(),
+                    x23.get(),
+                    x123.get(),
+                    x15.get(),
+                    (q3 * x5).get(),
+                    (-q3 * x16 - x33).get(),
+                    (x26 + x32).get(),
+                    (q3 * x32).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (c4 * x39 - x137).get(),
+                    (x140 + s4 * x58).get(),
+                    (c4 * x54 - s4 * x55).get(),
+                    (x137 + x142).get(),
+                    (c4 * x57 - x144).get(),
+                    (-x142 - s4 * x40).get(),
+                    (q3 * x146 - x147).get(),
+                    (q3 * x149 - x152).get(),
+                    (-x148 - q3 * x155).get(),
+                    (q3 * x152).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (c4 * x160 - x162).get(),
+                    (-s4 * x79 - c4 * x166).get(),
+                    (-s4 * x85 - c4 * x168).get(),
+                    (s4 * x67 + c4 * x172).get(),
+                    (s4 * x76 - c4 * x174).get(),
+                    (x162 - c4 * x176).get(),
+                    (-c4 * x180 - s4 * x63 - q3 * x182).get(),
+                    (-c4 * x187 - q3 * x189).get(),
+                    (c4 * x181 - s4 * x62 + q3 * x192).get(),
+                    (q3 * x193).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-s4 * x197 - c4 * x200).get(),
+                    (s4 * x203 - c4 * x204).get(),
+                    (s4 * x209 - c4 * x210).get(),
+                    (c4 * x214 - s4 * x213).get(),
+                    (s4 * x219 - c4 * x220).get(),
+                    (s4 * x223 - c4 * x224).get(),
+                    (-s4 * x229 - c4 * x232 - q3 * x234).get(),
+                    (s4 * x228 - c4 * x239 - q3 * x241).get(),
+                    (c4 * x248 - s4 * x245 + q3 * x250).get(),
+                    (q3 * x253).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x4.get(),
+                    (-x18).get(),
+                    (-x19).get(),
+                    x33.get(),
+                    qdd3.get(),
+                    qd3.get(),
+                    x136.get(),
+                    (x136 * x136).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x54.get(),
+                    x56.get(),
+                    (-x55).get(),
+                    x33.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x179).get(),
+                    x184.get(),
+                    (-x191).get(),
+                    x187.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x231.get(),
+                    x238.get(),
+                    (-x247).get(),
+                    x252.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x45).get(),
+                    x53.get(),
+                    x59.get(),
+                    x41.get(),
+                    x50.get(),
+                    x45.get(),
+                    x37.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x36.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd4.get(),
+                    qd4.get(),
+                    x157.get(),
+                    (x157 * x157).get(),
+                    x161.get(),
+                    (-x167).get(),
+                    (-x169).get(),
+                    (-x173).get(),
+                    x175.get(),
+                    (-x177).get(),
+                    x181.get(),
+                    (-x188).get(),
+                    x180.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x201).get(),
+                    (-x205).get(),
+                    (-x211).get(),
+                    (-x215).get(),
+                    (-x221).get(),
+                    (-x225).get(),
+                    (-x233).get(),
+                    (-x240).get(),
+                    x249.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x71).get(),
+                    (-x79).get(),
+                    (-x85).get(),
+                    x67.get(),
+                    x76.get(),
+                    x71.get(),
+                    (-x63).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x62).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd5.get(),
+                    qd5.get(),
+                    x195.get(),
+                    (x195 * x195).get(),
+                    (-x197).get(),
+                    x203.get(),
+                    x209.get(),
+                    (-x213).get(),
+                    x219.get(),
+                    x223.get(),
+                    (-x229).get(),
+                    x228.get(),
+                    (-x245).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x97.get(),
+                    x111.get(),
+                    (-x105).get(),
+                    (-x97).get(),
+                    x102.get(),
+                    x93.get(),
+                    x89.get(),
+                    x88.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    qdd6.get(),
+                    qd6.get(),
+                    x255.get(),
+                    (x255 * x255).get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+}

@@ -496,3 +496,166 @@ impl ::dh_model::Robot<2> for TwoLink {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::Parameters<2, 28> for TwoLink {
+    const PARAMETER_NAMES: [&'static str; 28] = [
+        "XX1",
+        "XY1",
+        "XZ1",
+        "YY1",
+        "YZ1",
+        "ZZ1",
+        "MX1",
+        "MY1",
+        "MZ1",
+        "M1",
+        "Ia1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "XX2",
+        "XY2",
+        "XZ2",
+        "YY2",
+        "YZ2",
+        "ZZ2",
+        "MX2",
+        "MY2",
+        "MZ2",
+        "M2",
+        "Ia2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+    ];
+    fn parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 28> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            28,
+        >::from_column_slice(
+            &[
+                0.0,
+                0.0,
+                0.0,
+                0.25,
+                0.0,
+                0.25,
+                -0.5,
+                0.0,
+                0.0,
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.25,
+                0.0,
+                0.25,
+                -0.5,
+                0.0,
+                0.0,
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+    /// Straight-line code: 13 additions, 16 multiplications, 0 divisions, 0 square roots, 2 sines and cosines, 2 signs.
+    #[inline]
+    fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 28> {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let qdd1: Value<Real, F> = Value(qdd[0]);
+        let qdd2: Value<Real, F> = Value(qdd[1]);
+        let k0: Value<Real, F> = Value::constant(2.0);
+        let (s2, c2) = q2.sin_cos();
+        let x1 = qd1 * qd1;
+        let x2 = x1 * c2 - qdd1 * s2;
+        let x3 = qdd1 * c2 + x1 * s2;
+        let x4 = qd1 + qd2;
+        let x5 = qdd1 + qdd2;
+        let x6 = x4 * x4;
+        let x7 = qd1.sign();
+        let x8 = k0 * x5 + x3;
+        let x9 = x5 + x3;
+        let x10 = qd2.sign();
+        ::dh_model::nalgebra::SMatrix::<
+            Real,
+            2,
+            28,
+        >::from_row_slice(
+            &[
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                qdd1.get(),
+                (k0 * qdd1).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                qdd1.get(),
+                qdd1.get(),
+                qd1.get(),
+                x7.get(),
+                (x7 * x7).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                x5.get(),
+                (x5 * c2 - x6 * s2 + x8).get(),
+                (-x6 * c2 - x5 * s2 + x2).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                (x9 + c2 * x9 - s2 * (x6 + x2)).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                x5.get(),
+                x8.get(),
+                x2.get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                x9.get(),
+                qdd2.get(),
+                qd2.get(),
+                x10.get(),
+                (x10 * x10).get(),
+            ],
+        )
+    }
+}

@@ -24,6 +24,7 @@ pub mod arbitrary;
 pub mod error;
 #[cfg(feature = "std")]
 pub mod numeric;
+pub mod parameters;
 pub mod raw;
 pub mod robot;
 pub mod spec;
@@ -37,6 +38,7 @@ pub use error::{Diagnostic, LineColumn, Located, ModelError, Place, Problem, Unl
 pub use nalgebra;
 #[cfg(feature = "std")]
 pub use numeric::NumericModel;
+pub use parameters::Parameters;
 pub use robot::{PIVOT_TOLERANCE, Robot};
 pub use spec::{
     Convention, JointKind, LinkSpec, RobotSpec, ValidSpec, inertia_entries, inertia_from_entries,

@@ -130,3 +130,37 @@ proptest! {
         prop_assert!(max_abs(&(w - twist.fixed_rows::<3>(3))) <= tol, "angular rows");
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// The regressor times the description's parameters is inverse dynamics, and the
+    /// regressor is linear in the parameters: another arm's parameters give that arm's torques.
+    #[test]
+    fn regressor_times_parameters_is_inverse_dynamics(
+        (spec, (q, qd, qdd)) in robot_and_state(1..=7),
+        other in dh_model::arbitrary::robot_spec(7..=7),
+    ) {
+        let model = NumericModel::new(&spec).unwrap();
+        let y = model.regressor(&q, &qd, &qdd);
+        let tau = model.inverse_dynamics(&q, &qd, &qdd);
+        let p = DVector::from_vec(spec.parameters());
+        let scale = max_abs(&tau).max(max_abs(&y) * max_abs(&p)).max(1e-6);
+        prop_assert!(max_abs(&(&y * &p - &tau)) <= 1e-10 * scale, "Y π {} vs τ {tau}", &y * &p);
+        // The same chain with another arm's inertia and motors: Y is the chain's alone.
+        let mut changed = spec.clone();
+        for (link, donor) in changed.links.iter_mut().zip(&other.links) {
+            link.mass = donor.mass;
+            link.com = donor.com;
+            link.inertia = donor.inertia;
+            link.armature = donor.armature;
+            link.viscous = donor.viscous;
+            link.coulomb = donor.coulomb;
+        }
+        let changed_model = NumericModel::new(&changed).unwrap();
+        let tau2 = changed_model.inverse_dynamics(&q, &qd, &qdd);
+        let p2 = DVector::from_vec(changed.parameters());
+        let scale2 = max_abs(&tau2).max(max_abs(&y) * max_abs(&p2)).max(1e-6);
+        prop_assert!(max_abs(&(&y * &p2 - &tau2)) <= 1e-10 * scale2);
+    }
+}

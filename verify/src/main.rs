@@ -7,8 +7,10 @@ use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand};
 use dh_codegen::SymbolicModel;
-use dh_generated::{Panda, Paper2R, Paper2RPointMass, Planar3R, Puma560, Stanford, TwoLink};
-use dh_model::{NumericModel, Robot, RobotSpec, ValidSpec};
+use dh_generated::{
+    Panda, Paper2R, Paper2RPointMass, Planar3R, Puma560, Puma560Motors, Stanford, TwoLink,
+};
+use dh_model::{NumericModel, Parameters, RobotSpec, ValidSpec};
 use dh_verify::properties::{Compiled, Dynamics, Report, check_degenerate_state, check_state};
 use dh_verify::states::{LARGE_ANGLE_EVERY, LARGE_ANGLE_TURNS, States};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -191,9 +193,13 @@ fn check_model(
     }
 }
 
-fn compiled<const N: usize, R: Robot<N>>(robot: R, cases: usize, since: Instant) -> Outcome {
+fn compiled<const N: usize, const P: usize, R: Parameters<N, P>>(
+    robot: R,
+    cases: usize,
+    since: Instant,
+) -> Outcome {
     let spec = robot.spec();
-    check_model(R::NAME, &Compiled::<R, N>(robot), &spec, cases, since)
+    check_model(R::NAME, &Compiled::<R, N, P>(robot), &spec, cases, since)
 }
 
 fn print_outcomes(outcomes: &[Outcome]) -> bool {
@@ -258,6 +264,7 @@ fn report(cases: usize, out: &Path) -> ExitCode {
         compiled(TwoLink, cases, since),
         compiled(Planar3R, cases, since),
         compiled(Puma560, cases, since),
+        compiled(Puma560Motors, cases, since),
         compiled(Stanford, cases, since),
         compiled(Panda, cases, since),
     ];

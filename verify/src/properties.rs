@@ -6,7 +6,7 @@ use dh_codegen::SymbolicModel;
 use dh_model::nalgebra::{DMatrix, DVector, Matrix4, SVector};
 use dh_model::numeric::lagrangian::five_point;
 use dh_model::numeric::max_abs;
-use dh_model::{NumericModel, Robot};
+use dh_model::{NumericModel, Parameters};
 
 /// A robot's generated functions over `f64` slices: the IR evaluator of any spec, or the
 /// compiled code of a derived type.
@@ -37,6 +37,8 @@ pub trait Dynamics {
     fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64>;
     /// `F(qd)`.
     fn friction_torques(&self, qd: &[f64]) -> DVector<f64>;
+    /// `Y(q, qd, qdd)`, `n × 14 n`.
+    fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64>;
     /// `Ṁ` along `qd`, exactly, where the implementation can (dual numbers); `None` to have it
     /// taken by finite differences.
     fn mass_matrix_rate(&self, _q: &[f64], _qd: &[f64]) -> Option<DMatrix<f64>> {
@@ -84,10 +86,13 @@ impl Dynamics for SymbolicModel {
     fn friction_torques(&self, qd: &[f64]) -> DVector<f64> {
         SymbolicModel::friction_torques(self, qd)
     }
+    fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
+        SymbolicModel::regressor(self, q, qd, qdd)
+    }
 }
 
-/// A derived robot type seen through [`Dynamics`].
-pub struct Compiled<R, const N: usize>(pub R);
+/// A derived robot type seen through [`Dynamics`]: `N` joints, `P` dynamic parameters.
+pub struct Compiled<R, const N: usize, const P: usize>(pub R);
 
 fn sv<const N: usize>(v: &[f64]) -> SVector<f64, N> {
     SVector::<f64, N>::from_column_slice(v)
@@ -97,7 +102,7 @@ fn dm<const R: usize, const C: usize>(m: dh_model::nalgebra::SMatrix<f64, R, C>)
     DMatrix::from_column_slice(R, C, m.as_slice())
 }
 
-impl<R: Robot<N>, const N: usize> Dynamics for Compiled<R, N> {
+impl<R: Parameters<N, P>, const N: usize, const P: usize> Dynamics for Compiled<R, N, P> {
     fn dof(&self) -> usize {
         N
     }
@@ -142,6 +147,9 @@ impl<R: Robot<N>, const N: usize> Dynamics for Compiled<R, N> {
     }
     fn friction_torques(&self, qd: &[f64]) -> DVector<f64> {
         DVector::from_column_slice(self.0.friction_torques(&sv::<N>(qd)).as_slice())
+    }
+    fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
+        dm(self.0.regressor(&sv::<N>(q), &sv::<N>(qd), &sv::<N>(qdd)))
     }
     fn mass_matrix_rate(&self, q: &[f64], qd: &[f64]) -> Option<DMatrix<f64>> {
         use num_dual::Dual64;
@@ -467,6 +475,25 @@ fn check(
         &col(&numeric.lagrangian_inverse_dynamics(q, qd, qdd)),
         1e-6 * torque_scale,
     );
+
+    // The model linear in its parameters.
+    {
+        let y = model.regressor(q, qd, qdd);
+        let p = DVector::from_vec(numeric.spec().parameters());
+        let scale = max_abs(&y).max(1e-12);
+        r.close(
+            "the regressor equals the numeric regressor",
+            &y,
+            &numeric.regressor(q, qd, qdd),
+            rel * scale,
+        );
+        r.close(
+            "the regressor times the parameters is inverse dynamics",
+            &col(&(&y * &p)),
+            &col(&tau),
+            rel * (torque_scale + scale * max_abs(&p)),
+        );
+    }
 
     // Forward dynamics.
     match model.forward_dynamics(q, qd, tau.as_slice()) {

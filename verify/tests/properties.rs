@@ -4,10 +4,12 @@
 //! A failure prints the minimal spec and state, to replay.
 
 use dh_codegen::SymbolicModel;
-use dh_generated::{Panda, Paper2R, Paper2RPointMass, Planar3R, Puma560, Stanford, TwoLink};
+use dh_generated::{
+    Panda, Paper2R, Paper2RPointMass, Planar3R, Puma560, Puma560Motors, Stanford, TwoLink,
+};
 use dh_model::arbitrary::{robot_and_state, state};
 use dh_model::nalgebra::SVector;
-use dh_model::{NumericModel, Robot};
+use dh_model::{NumericModel, Parameters, Robot};
 use dh_verify::properties::{Compiled, Dynamics, check_state, rk4_energy_drift};
 use proptest::prelude::*;
 
@@ -24,10 +26,11 @@ fn report(
     Ok(())
 }
 
-fn compiled_properties<const N: usize, R: Robot<N>>(robot: R) {
+fn compiled_properties<const N: usize, const P: usize, R: Parameters<N, P>>(robot: R) {
     let spec = robot.spec();
     let numeric = NumericModel::new(&spec).unwrap();
-    let model = Compiled::<R, N>(robot);
+    assert_eq!(robot.parameters().as_slice(), spec.parameters().as_slice());
+    let model = Compiled::<R, N, P>(robot);
     proptest!(|((q, qd, qdd) in state(&spec))| {
         report(&model, &numeric, &q, &qd, &qdd)?;
     });
@@ -52,6 +55,10 @@ fn planar_3r_properties() {
 #[test]
 fn puma560_properties() {
     compiled_properties(Puma560);
+}
+#[test]
+fn puma560_motors_properties() {
+    compiled_properties(Puma560Motors);
 }
 #[test]
 fn stanford_properties() {
@@ -104,10 +111,10 @@ fn energy_is_conserved_to_the_integrators_order(
 
 #[test]
 fn passive_motion_conserves_energy() {
-    fn run<const N: usize, R: Robot<N>>(robot: R) {
+    fn run<const N: usize, const P: usize, R: Parameters<N, P>>(robot: R) {
         let q: Vec<f64> = (0..N).map(|i| 0.3 + 0.2 * i as f64).collect();
         let qd: Vec<f64> = (0..N).map(|i| 0.5 - 0.15 * i as f64).collect();
-        let model = Compiled::<R, N>(robot);
+        let model = Compiled::<R, N, P>(robot);
         let scale = model.kinetic_energy(&q, &qd).abs() + model.potential_energy(&q).abs() + 1e-3;
         energy_is_conserved_to_the_integrators_order(&model, &q, &qd, scale);
     }
@@ -132,7 +139,7 @@ proptest! {
 /// f32 code agrees with f64 within what f32's precision allows for each quantity.
 #[test]
 fn f32_agrees_with_f64() {
-    fn run<const N: usize, R: Robot<N>>(robot: R) {
+    fn run<const N: usize, const P: usize, R: Parameters<N, P>>(robot: R) {
         let q = SVector::<f64, N>::from_fn(|i, _| 0.4 - 0.3 * i as f64);
         let qd = SVector::<f64, N>::from_fn(|i, _| 0.8 - 0.2 * i as f64);
         let qdd = SVector::<f64, N>::from_fn(|i, _| -0.6 + 0.25 * i as f64);

@@ -138,6 +138,13 @@ impl SymbolicModel {
         DVector::from_vec(self.evaluate(Method::FrictionTorques, &[qd]))
     }
 
+    /// `Y(q, q̇, q̈)`, `n × 14 n` (the layout of `dh_model::parameters`).
+    pub fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
+        let n = self.n();
+        let width = dh_model::parameters::PER_JOINT * n;
+        DMatrix::from_row_slice(n, width, &self.evaluate(Method::Regressor, &[q, qd, qdd]))
+    }
+
     /// `U`.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         self.evaluate(Method::PotentialEnergy, &[q])[0]

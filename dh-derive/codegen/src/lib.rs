@@ -261,21 +261,31 @@ pub fn expand_for(
     let name = &spec.name;
     let real = scalar_bound();
     let taken = identifiers(impl_generics);
-    let methods: Vec<TokenStream> = generated
+    let (parameter_functions, robot_functions): (Vec<&Function>, Vec<&Function>) = generated
         .functions
         .iter()
-        .map(|f| {
-            let tokens = method_tokens(f, spec.dof(), &real);
-            // `F` needs no such care: the bodies declare their own (a local constant, or the
-            // inner function's parameter), which shadows an impl's.
-            if taken.iter().any(|t| t == "Real") {
-                rename(tokens, "Real", "DhReal")
-            } else {
-                tokens
-            }
-        })
-        .collect();
+        .partition(|f| f.method.of_parameters());
+    let emit_all = |functions: Vec<&Function>| -> Vec<TokenStream> {
+        functions
+            .into_iter()
+            .map(|f| {
+                let tokens = method_tokens(f, spec.dof(), &real);
+                // `F` needs no such care: the bodies declare their own (a local constant, or the
+                // inner function's parameter), which shadows an impl's.
+                if taken.iter().any(|t| t == "Real") {
+                    rename(tokens, "Real", "DhReal")
+                } else {
+                    tokens
+                }
+            })
+            .collect()
+    };
+    let methods = emit_all(robot_functions);
+    let parameter_methods = emit_all(parameter_functions);
     let spec_body = spec_literal(spec);
+    let p = Literal::usize_unsuffixed(dh_model::parameters::PER_JOINT * spec.dof());
+    let names = dh_model::parameters::parameter_names(spec.dof());
+    let values = spec.parameters().into_iter().map(emit::literal);
     quote! {
         #[automatically_derived]
         // Values the user wrote close to a named constant (alpha = 1.5708) are theirs to keep.
@@ -286,6 +296,16 @@ pub fn expand_for(
                 #spec_body
             }
             #(#methods)*
+        }
+
+        #[automatically_derived]
+        #[allow(clippy::approx_constant)]
+        impl #impl_generics ::dh_model::Parameters<#n, #p> for #ty #where_clause {
+            const PARAMETER_NAMES: [&'static str; #p] = [#(#names),*];
+            fn parameters(&self) -> ::dh_model::nalgebra::SVector<f64, #p> {
+                ::dh_model::nalgebra::SVector::<f64, #p>::from_column_slice(&[#(#values),*])
+            }
+            #(#parameter_methods)*
         }
     }
 }

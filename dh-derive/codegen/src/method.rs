@@ -38,13 +38,15 @@ pub enum Method {
     JacobianDrift,
     /// `F(q̇)`, viscous and Coulomb friction.
     FrictionTorques,
+    /// `Y(q, q̇, q̈)`, the torques per unit of each dynamic parameter (`dh_model::Parameters`).
+    Regressor,
 }
 
 impl Method {
     /// Every method, in the order the trait declares them (and the expansion lists them). Each
     /// method's first derivation is made in this order, so a method added at the end
     /// renumbers no node (and changes no text) of the methods before it.
-    pub const ALL: [Method; 13] = [
+    pub const ALL: [Method; 14] = [
         Method::ForwardKinematics,
         Method::LinkFrames,
         Method::Jacobian,
@@ -58,6 +60,7 @@ impl Method {
         Method::PotentialEnergy,
         Method::JacobianDrift,
         Method::FrictionTorques,
+        Method::Regressor,
     ];
 
     /// The trait method's name.
@@ -76,7 +79,13 @@ impl Method {
             Method::PotentialEnergy => "potential_energy",
             Method::JacobianDrift => "jacobian_drift",
             Method::FrictionTorques => "friction_torques",
+            Method::Regressor => "regressor",
         }
+    }
+
+    /// Whether the method belongs to `dh_model::Parameters` rather than `dh_model::Robot`.
+    pub fn of_parameters(self) -> bool {
+        matches!(self, Method::Regressor)
     }
 
     /// The method called `name`.
@@ -95,7 +104,7 @@ impl Method {
             | Method::GravityTorques
             | Method::PotentialEnergy => &[Q],
             Method::CoriolisMatrix | Method::KineticEnergy | Method::JacobianDrift => &[Q, Qd],
-            Method::InverseDynamics => &[Q, Qd, Qdd],
+            Method::InverseDynamics | Method::Regressor => &[Q, Qd, Qdd],
             Method::FrictionTorques => &[Qd],
             Method::ForwardDynamics => &[Q, Qd, Tau],
         }
@@ -115,6 +124,7 @@ impl Method {
             Method::ForwardDynamics => Shape::GuardedVector(n),
             Method::KineticEnergy | Method::PotentialEnergy => Shape::Scalar,
             Method::JacobianDrift => Shape::Vector(6),
+            Method::Regressor => Shape::Matrix(n, dh_model::parameters::PER_JOINT * n),
         }
     }
 
@@ -135,6 +145,7 @@ impl Method {
             Method::PotentialEnergy => vec!["potential".into()],
             Method::JacobianDrift => vec![String::new(); 6],
             Method::FrictionTorques => vector_names("friction", n),
+            Method::Regressor => vec![String::new(); dh_model::parameters::PER_JOINT * n * n],
         }
     }
 
@@ -148,6 +159,7 @@ impl Method {
 
     /// The return type, in terms of the scalar `Real`, for `n` joints.
     pub(crate) fn return_type(self, n: usize) -> TokenStream {
+        let n_joints = n;
         let n = Literal::usize_unsuffixed(n);
         let vector = quote!(::dh_model::nalgebra::SVector<Real, #n>);
         match self {
@@ -165,6 +177,10 @@ impl Method {
             Method::ForwardDynamics => quote!(::core::option::Option<#vector>),
             Method::KineticEnergy | Method::PotentialEnergy => quote!(Real),
             Method::JacobianDrift => quote!(::dh_model::nalgebra::SVector<Real, 6>),
+            Method::Regressor => {
+                let p = Literal::usize_unsuffixed(dh_model::parameters::PER_JOINT * n_joints);
+                quote!(::dh_model::nalgebra::SMatrix<Real, #n, #p>)
+            }
         }
     }
 
@@ -187,6 +203,7 @@ impl Method {
             Method::PotentialEnergy => vec![model.potential_energy()].into(),
             Method::JacobianDrift => model.jacobian_drift().into(),
             Method::FrictionTorques => model.friction_torques().into(),
+            Method::Regressor => model.regressor().into(),
         })
     }
 

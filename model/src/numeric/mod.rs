@@ -13,6 +13,7 @@ pub mod jacobian;
 pub mod kinematics;
 pub mod lagrangian;
 mod ldlt;
+pub mod regressor;
 pub mod rnea;
 
 use nalgebra::{DMatrix, DVector, Matrix4, Vector3};
@@ -233,6 +234,16 @@ impl NumericModel {
             self.jacobian(&moved) * &qdv
         };
         lagrangian::five_point(twist, lagrangian::STENCIL_STEP)
+    }
+
+    /// `Y(q, qd, qdd)`, `n × 14 n`: `inverse_dynamics = Y · spec.parameters()`, the columns
+    /// in the layout of [`crate::parameters`], by the linearity of Newton–Euler
+    /// ([`regressor`]).
+    pub fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
+        self.check("q", q);
+        self.check("qd", qd);
+        self.check("qdd", qdd);
+        regressor::regressor(&self.spec, q, qd, qdd)
     }
 
     /// `U = -Σ m_i g · c_i`, relative to every centre of mass at the base origin.

@@ -203,6 +203,10 @@ pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, 
                     column(&model.friction_torques(&qd)),
                     column(&numeric.friction_torques(&qd)),
                 ),
+                Method::Regressor => (
+                    model.regressor(&q, &qd, &qdd),
+                    numeric.regressor(&q, &qd, &qdd),
+                ),
             };
             residual.add(&got, &want);
         }

@@ -29,6 +29,7 @@ mod mass_matrix;
 mod motors;
 mod newton_euler;
 mod parameters;
+mod regressor;
 
 use dh_model::{JointKind, RobotSpec};
 

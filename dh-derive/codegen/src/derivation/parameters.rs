@@ -130,6 +130,30 @@ pub(super) fn regroup(joints: &[Joint]) -> Vec<Joint> {
 /// book list them: the inertia about the frame's origin, the first moment `m c`, the mass.
 pub const INERTIAL_NAMES: [&str; 10] = ["XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"];
 
+/// `joint` with the ten inertial parameters `link` of its link, given about the link frame's
+/// origin in link-frame axes (the layout of `dh_model::parameters`), moved into the joint
+/// frame: the link frame is `E = Tx(a) Rx(α)` from it, so `h_J = R h + m t` and
+/// `I_J = R I Rᵀ − (h' tᵀ + t h'ᵀ) + 2 (t·h') 1 − m (t tᵀ − |t|² 1)` with `h' = R h`, `t = (a, 0, 0)`.
+/// Linear in the parameters, as the regressor's columns need.
+pub(super) fn with_link_parameters(joint: &Joint, link: &[f64; 10]) -> Joint {
+    let rx = rot_x(joint.tool_cos_alpha, joint.tool_sin_alpha);
+    let p = link;
+    let io = Matrix3::new(p[0], p[1], p[2], p[1], p[3], p[4], p[2], p[4], p[5]);
+    let h = rx * Vector3::new(p[6], p[7], p[8]);
+    let m = p[9];
+    let t = Vector3::new(joint.tool_a, 0.0, 0.0);
+    let inertia = rx * io * rx.transpose()
+        - (h * t.transpose() + t * h.transpose())
+        - (t * m) * t.transpose()
+        + Matrix3::identity() * (2.0 * t.dot(&h) + m * t.dot(&t));
+    Joint {
+        inertia_origin: inertia,
+        first_moment: h + t * m,
+        mass: m,
+        ..joint.clone()
+    }
+}
+
 /// One joint's ten inertial parameters in the order of [`INERTIAL_NAMES`].
 fn inertial(joint: &Joint) -> [f64; 10] {
     let (i, h) = (&joint.inertia_origin, &joint.first_moment);
@@ -212,6 +236,21 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// The link-frame parameters of `dh_model::parameters`, moved into the joint frames,
+        /// are the joint frames' parameters `joints` computes from the centre of mass and the
+        /// tensor about it: two routes to one thing.
+        #[test]
+        fn link_parameters_move_into_the_joint_frames(spec in dh_model::arbitrary::robot_spec(1..=7)) {
+            let joints = joints(&spec);
+            for (joint, link) in joints.iter().zip(&spec.links) {
+                let p: [f64; 10] = link.parameters()[..10].try_into().unwrap();
+                let moved = inertial(&with_link_parameters(joint, &p));
+                for (a, b) in moved.iter().zip(inertial(joint)) {
+                    prop_assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{moved:?} vs {:?}", inertial(joint));
+                }
+            }
+        }
 
         /// Each regrouped parameter is its expression in the given ones (the coefficients are
         /// read off unit parameters, so this checks that regrouping is linear), and Khalil's

@@ -1,0 +1,55 @@
+//! The regressor `Y(q, q̇, q̈)`: the torques are linear in the dynamic parameters
+//! (`dh_model::parameters`), so column `k` is Newton–Euler on the chain whose only nonzero
+//! parameter is `k`, set to one. The passes share their kinematics (the graph holds each node
+//! once); each column's own nodes are the wrench of one link carried down to the base, and the
+//! zeros of every other link fold away as the graph is built.
+
+use dh_model::parameters::PER_JOINT;
+
+use super::Model;
+use super::chain::Chain;
+use super::newton_euler::newton_euler;
+use super::parameters::with_link_parameters;
+use crate::graph::Id;
+
+impl Model {
+    /// `Y`, `n × 14 n` row-major.
+    pub fn regressor(&mut self) -> Vec<Id> {
+        let n = self.dof;
+        let width = PER_JOINT * n;
+        let zero = self.graph.constant(0.0);
+        let mut y = vec![zero; n * width];
+        let (qd, qdd) = (self.inputs.qd.clone(), self.inputs.qdd.clone());
+        let empty: Vec<_> = self
+            .chain
+            .joints
+            .iter()
+            .map(|j| with_link_parameters(j, &[0.0; 10]))
+            .collect();
+        for j in 0..n {
+            for k in 0..10 {
+                let mut unit = [0.0; 10];
+                unit[k] = 1.0;
+                let mut joints = empty.clone();
+                joints[j] = with_link_parameters(&self.chain.joints[j], &unit);
+                let chain = Chain {
+                    joints,
+                    ..self.chain.clone()
+                };
+                let column = newton_euler(&mut self.graph, &chain, &qd, &qdd, self.gravity);
+                for (i, &tau) in column.iter().enumerate() {
+                    y[i * width + PER_JOINT * j + k] = tau;
+                }
+            }
+            // The joint's own columns: Ia q̈, Fv q̇, Fc sign(q̇), Fo sign(q̇)².
+            let g = &mut self.graph;
+            let s = g.sign(qd[j]);
+            let row = j * width + PER_JOINT * j;
+            y[row + 10] = qdd[j];
+            y[row + 11] = qd[j];
+            y[row + 12] = s;
+            y[row + 13] = g.mul(s, s);
+        }
+        y
+    }
+}
