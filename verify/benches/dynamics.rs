@@ -8,9 +8,9 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dh_generated::{Panda, Puma560, Stanford, TwoLink};
+use dh_generated::{Panda, Puma560, Puma560Motors, Stanford, TwoLink};
 use dh_model::nalgebra::SVector;
-use dh_model::{NumericModel, Robot};
+use dh_model::{NumericModel, Parameters, Robot};
 use dh_verify::states::States;
 
 const STATES: usize = 256;
@@ -23,7 +23,7 @@ fn states<const N: usize>() -> Vec<[SVector<f64, N>; 3]> {
         .collect()
 }
 
-fn bench_robot<const N: usize, R: Robot<N>>(c: &mut Criterion, robot: R) {
+fn bench_robot<const N: usize, const P: usize, R: Parameters<N, P>>(c: &mut Criterion, robot: R) {
     let name = R::NAME;
     let s = states::<N>();
     let model = NumericModel::new(&robot.spec()).unwrap();
@@ -69,6 +69,12 @@ fn bench_robot<const N: usize, R: Robot<N>>(c: &mut Criterion, robot: R) {
         b.iter(|| {
             let [q, qd, tau] = pick();
             black_box(&robot.forward_dynamics(black_box(q), black_box(qd), black_box(tau)));
+        })
+    });
+    group.bench_function("generated/regressor", |b| {
+        b.iter(|| {
+            let [q, qd, qdd] = pick();
+            black_box(&robot.regressor(black_box(q), black_box(qd), black_box(qdd)));
         })
     });
     let sl = |v: &SVector<f64, N>| v.as_slice().to_vec();
@@ -124,6 +130,7 @@ fn dynamics(c: &mut Criterion) {
     }
     bench_robot(c, TwoLink);
     bench_robot(c, Puma560);
+    bench_robot(c, Puma560Motors);
     bench_robot(c, Stanford);
     bench_robot(c, Panda);
 }
