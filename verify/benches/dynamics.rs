@@ -10,7 +10,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use dh_generated::{Panda, Puma560, Puma560Motors, Stanford, TwoLink};
 use dh_model::nalgebra::SVector;
-use dh_model::{NumericModel, Parameters, Robot};
+use dh_model::{NumericModel, Parameters};
 use dh_verify::states::States;
 
 const STATES: usize = 256;
