@@ -4778,3 +4778,1347 @@ impl ::dh_model::Parameters<7, 98> for Panda {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
+    const BASE_PARAMETER_NAMES: [&'static str; 69] = [
+        "ZZR1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "XXR2",
+        "XY2",
+        "XZ2",
+        "YZ2",
+        "ZZR2",
+        "MX2",
+        "MYR2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+        "XXR3",
+        "XYR3",
+        "XZ3",
+        "YZ3",
+        "ZZR3",
+        "MXR3",
+        "MYR3",
+        "Ia3",
+        "Fv3",
+        "Fc3",
+        "Fo3",
+        "XXR4",
+        "XYR4",
+        "XZ4",
+        "YZ4",
+        "ZZR4",
+        "MXR4",
+        "MYR4",
+        "Ia4",
+        "Fv4",
+        "Fc4",
+        "Fo4",
+        "XXR5",
+        "XY5",
+        "XZ5",
+        "YZ5",
+        "ZZR5",
+        "MX5",
+        "MYR5",
+        "Ia5",
+        "Fv5",
+        "Fc5",
+        "Fo5",
+        "XXR6",
+        "XYR6",
+        "XZ6",
+        "YZ6",
+        "ZZR6",
+        "MXR6",
+        "MYR6",
+        "Ia6",
+        "Fv6",
+        "Fc6",
+        "Fo6",
+        "XXR7",
+        "XY7",
+        "XZ7",
+        "YZ7",
+        "ZZ7",
+        "MX7",
+        "MY7",
+        "Ia7",
+        "Fv7",
+        "Fc7",
+        "Fo7",
+    ];
+    fn base_parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 69> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            69,
+        >::from_column_slice(
+            &[
+                0.03733744848940618,
+                0.0,
+                0.0,
+                0.0,
+                0.9896232897634757,
+                -0.00398335888393552,
+                0.01026110182100817,
+                0.0007689361029464,
+                1.0357790547533412,
+                -0.002031994566,
+                -3.104340043512,
+                0.0,
+                0.0,
+                0.0,
+                0.011595864095166185,
+                -0.0001219124209507396,
+                -0.005487648106562256,
+                -0.004377257121839584,
+                0.12445520614822168,
+                0.684157959872,
+                0.028227094878000014,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.540829284939183,
+                0.1387640726854607,
+                0.0039053550262761003,
+                -0.0016444875773692705,
+                0.6325240572528141,
+                -0.4900802746500002,
+                1.7206835536029992,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.024230847133882134,
+                -0.0015152444733270301,
+                -0.004600245517563105,
+                0.0021640520520981297,
+                0.027133159263935527,
+                -0.014653732538,
+                0.067870631425,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -0.0008841235305078244,
+                0.005511034382675301,
+                -0.00010375891721868492,
+                0.000093569097314605,
+                0.03038950721066734,
+                0.16496755269499996,
+                -0.06883270556900001,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.00242094377852123,
+                -0.000395108718315752,
+                -0.000844785780265778,
+                -0.000882995137616232,
+                0.004909651967360946,
+                0.007735484874,
+                -0.0031274395439999996,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+    fn to_base<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        p: &::dh_model::nalgebra::SVector<Real, 98>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 69> {
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            69,
+        >::from_column_slice(
+            &[
+                p[5] + p[10] + p[17],
+                p[11],
+                p[12],
+                p[13],
+                p[14] - p[17] + p[31]
+                    + p[36]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.6319999999999999)
+                    + p[37]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.09985599999999994)
+                    + p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666224999999992)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666224999999972)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666224999999982)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.10666225000000028),
+                p[15],
+                p[16],
+                p[18],
+                p[19] + p[24] + p[31]
+                    + p[36]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.6319999999999999)
+                    + p[37]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.09985600000000008)
+                    + p[51] * ::dh_model::nalgebra::convert::<f64, Real>(0.10666225)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666225000000004)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666225000000004)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.10666225000000065),
+                p[20],
+                p[21] - p[36] - p[37] * ::dh_model::nalgebra::convert::<f64, Real>(0.316)
+                    - p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3159999999999999)
+                    - p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3159999999999999)
+                    - p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3159999999999999)
+                    - p[93] * ::dh_model::nalgebra::convert::<f64, Real>(0.316),
+                p[25],
+                p[26],
+                p[27],
+                p[28] - p[31] + p[45]
+                    - p[51]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.00680624999999996),
+                p[29]
+                    + p[50]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.08250000000000005),
+                p[30],
+                p[32],
+                p[33] + p[45]
+                    + p[51]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.006806250000000043)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.01361249999999999)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.013612499999999965)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.013612500000000242),
+                p[34]
+                    + p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08250000000000003)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08249999999999993)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08249999999999998)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.08250000000000002),
+                p[35] - p[50],
+                p[38],
+                p[39],
+                p[40],
+                p[41],
+                p[42] - p[45] + p[59]
+                    + p[64]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.7680000000000006)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.14064974999999993)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.14064975000000005)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.14064975000000002),
+                p[43]
+                    + p[64]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.0824999999999997)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.031679999999999896)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.03167999999999995)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.03168000000000007),
+                p[44],
+                p[46],
+                p[47] + p[59]
+                    + p[64]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.7679999999999998)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.15426225000000016)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.15426225000000013)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1542622499999997),
+                p[48]
+                    - p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08250000000000005)
+                    - p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08250000000000003)
+                    - p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.08250000000000009),
+                p[49] + p[64]
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.38399999999999956)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3839999999999997)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.38400000000000023),
+                p[52],
+                p[53],
+                p[54],
+                p[55],
+                p[56] - p[59] + p[73]
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.007744000000000072),
+                p[57],
+                p[58],
+                p[60],
+                p[61] + p[73]
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.007744000000000021),
+                p[62],
+                p[63] - p[78],
+                p[66],
+                p[67],
+                p[68],
+                p[69],
+                p[70] - p[73] + p[87]
+                    + p[92]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.21400000000000063)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.0037050000000000017),
+                p[71]
+                    + p[92]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08799999999999994)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.009415999999999978),
+                p[72],
+                p[74],
+                p[75] + p[87]
+                    + p[92]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.21399999999999986)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.01919300000000005),
+                p[76]
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.08799999999999993),
+                p[77] - p[92]
+                    - p[93] * ::dh_model::nalgebra::convert::<f64, Real>(0.107),
+                p[80],
+                p[81],
+                p[82],
+                p[83],
+                p[84] - p[87],
+                p[85],
+                p[86],
+                p[88],
+                p[89],
+                p[90],
+                p[91],
+                p[94],
+                p[95],
+                p[96],
+                p[97],
+            ],
+        )
+    }
+    /// Straight-line code: 490 additions, 767 multiplications, 0 divisions, 0 square roots, 12 sines and cosines, 7 signs.
+    #[inline]
+    fn base_regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 7>,
+        qd: &::dh_model::nalgebra::SVector<Real, 7>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 7>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 69> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            qd: &::dh_model::nalgebra::SVector<Real, 7>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 69> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qd7: Value<Real, F> = Value(qd[6]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let qdd7: Value<Real, F> = Value(qdd[6]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.316);
+            let k2: Value<Real, F> = Value::constant(0.0825);
+            let k3: Value<Real, F> = Value::constant(0.384);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.107);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = qdd1 * s2;
+            let x4 = qdd1 * c2;
+            let x5 = qd2 * x2;
+            let x6 = qd2 * x1;
+            let x7 = x3 + x5;
+            let x8 = x4 - x6;
+            let x9 = (x1 * x1).value();
+            let x10 = (x2 * x2).value();
+            let x11 = qd2 * qd2;
+            let x12 = (x1 * x2).value();
+            let x13 = qdd2 - x12;
+            let x14 = x5 + x7;
+            let x15 = k0 * s2 - k1 * x13;
+            let x16 = k0 * c2 - k1 * (x11 + x9);
+            let x17 = c3 * x1 - qd2 * s3;
+            let x18 = qd2 * c3 + s3 * x1;
+            let x19 = c3 * x15 - k1 * (s3 * x14);
+            let x20 = k1 * (c3 * x14) + s3 * x15;
+            let x21 = qd3 + x2;
+            let x22 = c3 * x7 - qdd2 * s3 - qd3 * x18;
+            let x23 = qdd2 * c3 + s3 * x7 + qd3 * x17;
+            let x24 = qdd3 + x8;
+            let x25 = (x17 * x17).value();
+            let x26 = (x18 * x18).value();
+            let x27 = (x21 * x21).value();
+            let x28 = (x17 * x18).value();
+            let x29 = (x21 * x17).value();
+            let x30 = (x21 * x18).value();
+            let x31 = x27 + x26;
+            let x32 = x24 + x28;
+            let x33 = x23 - x29;
+            let x34 = x24 - x28;
+            let x35 = x27 + x25;
+            let x36 = x30 + x22;
+            let x37 = x29 + x23;
+            let x38 = x22 - x30;
+            let x39 = x26 - x27;
+            let x40 = x25 - x27;
+            let x41 = x25 - x26;
+            let x42 = k2 * x31 + x19;
+            let x43 = k2 * x34 + x20;
+            let x44 = x16 - k2 * x37;
+            let x45 = c4 * x17 - s4 * x21;
+            let x46 = c4 * x21 + s4 * x17;
+            let x47 = c4 * x42 - s4 * x44;
+            let x48 = s4 * x42 + c4 * x44;
+            let x49 = qd4 - x18;
+            let x50 = -s4 * x24 - qd4 * x46 + c4 * x22;
+            let x51 = c4 * x24 + qd4 * x45 + s4 * x22;
+            let x52 = qdd4 - x23;
+            let x53 = (x45 * x45).value();
+            let x54 = (x46 * x46).value();
+            let x55 = (x49 * x49).value();
+            let x56 = (x45 * x46).value();
+            let x57 = (x49 * x45).value();
+            let x58 = (x49 * x46).value();
+            let x59 = x55 + x54;
+            let x60 = x56 + x52;
+            let x61 = x51 - x57;
+            let x62 = x52 - x56;
+            let x63 = x55 + x53;
+            let x64 = x58 + x50;
+            let x65 = x57 + x51;
+            let x66 = x50 - x58;
+            let x67 = x54 - x55;
+            let x68 = x53 - x55;
+            let x69 = x53 - x54;
+            let x70 = k3 * x60 - k2 * x59 + x47;
+            let x71 = -k3 * x63 - k2 * x62 + x48;
+            let x72 = x43 + k3 * x66 - k2 * x65;
+            let x73 = s5 * x49 + c5 * x45;
+            let x74 = c5 * x49 - s5 * x45;
+            let x75 = c5 * x70 - s5 * x72;
+            let x76 = c5 * x72 + s5 * x70;
+            let x77 = qd5 + x46;
+            let x78 = s5 * x52 + qd5 * x74 + c5 * x50;
+            let x79 = c5 * x52 - qd5 * x73 - s5 * x50;
+            let x80 = qdd5 + x51;
+            let x81 = (x73 * x73).value();
+            let x82 = (x74 * x74).value();
+            let x83 = (x77 * x77).value();
+            let x84 = (x73 * x74).value();
+            let x85 = (x77 * x73).value();
+            let x86 = (x77 * x74).value();
+            let x87 = x83 + x82;
+            let x88 = x80 - x84;
+            let x89 = x85 + x79;
+            let x90 = x84 + x80;
+            let x91 = x83 + x81;
+            let x92 = x78 - x86;
+            let x93 = x79 - x85;
+            let x94 = x86 + x78;
+            let x95 = x82 - x83;
+            let x96 = x81 - x83;
+            let x97 = x81 - x82;
+            let x98 = c6 * x73 - s6 * x77;
+            let x99 = c6 * x77 + s6 * x73;
+            let x100 = c6 * x75 - s6 * x71;
+            let x101 = c6 * x71 + s6 * x75;
+            let x102 = qd6 + x74;
+            let x103 = -s6 * x80 - qd6 * x99 + c6 * x78;
+            let x104 = c6 * x80 + qd6 * x98 + s6 * x78;
+            let x105 = qdd6 + x79;
+            let x106 = (x98 * x98).value();
+            let x107 = (x99 * x99).value();
+            let x108 = (x102 * x102).value();
+            let x109 = (x98 * x99).value();
+            let x110 = (x102 * x98).value();
+            let x111 = (x102 * x99).value();
+            let x112 = x108 + x107;
+            let x113 = x109 + x105;
+            let x114 = x104 - x110;
+            let x115 = x105 - x109;
+            let x116 = x108 + x106;
+            let x117 = x111 + x103;
+            let x118 = x110 + x104;
+            let x119 = x103 - x111;
+            let x120 = x107 - x108;
+            let x121 = x106 - x108;
+            let x122 = x106 - x107;
+            let x123 = k4 * x112 - k5 * x113 + x100;
+            let x124 = k5 * x116 + k4 * x115 + x101;
+            let x125 = x76 + k4 * x118 - k5 * x119;
+            let x126 = c7 * x98 - s7 * x102;
+            let x127 = c7 * x102 + s7 * x98;
+            let x128 = s7 * x125 + c7 * x123;
+            let x129 = c7 * x125 - s7 * x123;
+            let x130 = qd7 - x99;
+            let x131 = -s7 * x105 - qd7 * x127 + c7 * x103;
+            let x132 = c7 * x105 + qd7 * x126 + s7 * x103;
+            let x133 = qdd7 - x104;
+            let x134 = (x126 * x126).value();
+            let x135 = (x127 * x127).value();
+            let x136 = (x130 * x130).value();
+            let x137 = (x126 * x127).value();
+            let x138 = (x130 * x126).value();
+            let x139 = (x130 * x127).value();
+            let x140 = x136 + x135;
+            let x141 = x137 + x133;
+            let x142 = x132 - x138;
+            let x143 = x133 - x137;
+            let x144 = x136 + x134;
+            let x145 = x139 + x131;
+            let x146 = x138 + x132;
+            let x147 = x131 - x139;
+            let x148 = x135 - x136;
+            let x149 = x134 - x136;
+            let x150 = x134 - x135;
+            let x151 = qd1.sign();
+            let x152 = c2 * x6;
+            let x153 = qd2.sign();
+            let x154 = s3 * x29;
+            let x155 = c3 * x29;
+            let x156 = c3 * x34;
+            let x157 = s3 * x34;
+            let x158 = s3 * x32;
+            let x159 = c3 * x32;
+            let x160 = s3 * x16;
+            let x161 = c3 * x16;
+            let x162 = qd3.sign();
+            let x163 = s4 * x57;
+            let x164 = c4 * x57;
+            let x165 = c4 * x50 - x163;
+            let x166 = x164 + s4 * x50;
+            let x167 = c4 * x65 + s4 * x66;
+            let x168 = s4 * x65 - c4 * x66;
+            let x169 = c4 * x62;
+            let x170 = s4 * x62;
+            let x171 = s4 * x68 + x169;
+            let x172 = x170 - c4 * x68;
+            let x173 = s4 * x60;
+            let x174 = c4 * x60;
+            let x175 = c4 * x67 - x173;
+            let x176 = s4 * x67 + x174;
+            let x177 = x163 - c4 * x58;
+            let x178 = x164 + s4 * x58;
+            let x179 = c4 * x59 + x170;
+            let x180 = s4 * x43;
+            let x181 = c4 * x43;
+            let x182 = x48 + k2 * (x169 - s4 * x59);
+            let x183 = x181 + k2 * x65;
+            let x184 = x174 - s4 * x63;
+            let x185 = x47 - k2 * (c4 * x63 + x173);
+            let x186 = k2 * x66 - x180;
+            let x187 = qd4.sign();
+            let x188 = s5 * x85;
+            let x189 = c5 * x85;
+            let x190 = c5 * x78 - x188;
+            let x191 = x189 + s5 * x78;
+            let x192 = c4 * x190 - s4 * x84;
+            let x193 = c4 * x84 + s4 * x190;
+            let x194 = c5 * x93 - s5 * x94;
+            let x195 = s5 * x93 + c5 * x94;
+            let x196 = s4 * x97 + c4 * x194;
+            let x197 = s4 * x194 - c4 * x97;
+            let x198 = c5 * x90;
+            let x199 = s5 * x90;
+            let x200 = s5 * x96 + x198;
+            let x201 = x199 - c5 * x96;
+            let x202 = s4 * x92 + c4 * x200;
+            let x203 = s4 * x200 - c4 * x92;
+            let x204 = s5 * x88;
+            let x205 = c5 * x88;
+            let x206 = c5 * x95 - x204;
+            let x207 = s5 * x95 + x205;
+            let x208 = s4 * x89 + c4 * x206;
+            let x209 = s4 * x206 - c4 * x89;
+            let x210 = x188 + c5 * x86;
+            let x211 = x189 - s5 * x86;
+            let x212 = s4 * x80 + c4 * x210;
+            let x213 = s4 * x210 - c4 * x80;
+            let x214 = c5 * x87 + x199;
+            let x215 = x198 - s5 * x87;
+            let x216 = s5 * x71;
+            let x217 = c5 * x71;
+            let x218 = k3 * x215 - x216;
+            let x219 = x76 - k2 * x215;
+            let x220 = k2 * x93 - k3 * x214 - x217;
+            let x221 = s4 * x93 + c4 * x214;
+            let x222 = c4 * x218 + s4 * x219;
+            let x223 = x220 + k2 * (s4 * x214 - c4 * x93);
+            let x224 = k2 * x215 - s4 * x218 + c4 * x219;
+            let x225 = x205 - s5 * x91;
+            let x226 = c5 * x91 + x204;
+            let x227 = x217 + k3 * x226;
+            let x228 = k2 * x226 + x75;
+            let x229 = k2 * x94 + k3 * x225 - x216;
+            let x230 = c4 * x225 - s4 * x94;
+            let x231 = c4 * x227 - s4 * x228;
+            let x232 = x229 - k2 * (c4 * x94 + s4 * x225);
+            let x233 = k2 * x226 - s4 * x227 - c4 * x228;
+            let x234 = qd5.sign();
+            let x235 = s6 * x110;
+            let x236 = c6 * x110;
+            let x237 = c6 * x103 - x235;
+            let x238 = x236 + s6 * x103;
+            let x239 = c5 * x237 - s5 * x109;
+            let x240 = c5 * x109 + s5 * x237;
+            let x241 = c4 * x239 - s4 * x238;
+            let x242 = c4 * x238 + s4 * x239;
+            let x243 = c6 * x118 + s6 * x119;
+            let x244 = s6 * x118 - c6 * x119;
+            let x245 = s5 * x122 + c5 * x243;
+            let x246 = s5 * x243 - c5 * x122;
+            let x247 = c4 * x245 - s4 * x244;
+            let x248 = c4 * x244 + s4 * x245;
+            let x249 = c6 * x115;
+            let x250 = s6 * x115;
+            let x251 = s6 * x121 + x249;
+            let x252 = x250 - c6 * x121;
+            let x253 = c5 * x251 - s5 * x117;
+            let x254 = c5 * x117 + s5 * x251;
+            let x255 = c4 * x253 - s4 * x252;
+            let x256 = c4 * x252 + s4 * x253;
+            let x257 = s6 * x113;
+            let x258 = c6 * x113;
+            let x259 = c6 * x120 - x257;
+            let x260 = s6 * x120 + x258;
+            let x261 = s5 * x114 + c5 * x259;
+            let x262 = s5 * x259 - c5 * x114;
+            let x263 = c4 * x261 - s4 * x260;
+            let x264 = c4 * x260 + s4 * x261;
+            let x265 = x235 - c6 * x111;
+            let x266 = x236 + s6 * x111;
+            let x267 = c5 * x265 - s5 * x105;
+            let x268 = c5 * x105 + s5 * x265;
+            let x269 = s4 * x266 + c4 * x267;
+            let x270 = s4 * x267 - c4 * x266;
+            let x271 = c6 * x112 + x250;
+            let x272 = x249 - s6 * x112;
+            let x273 = s6 * x76;
+            let x274 = c6 * x76;
+            let x275 = s5 * x118 + c5 * x271;
+            let x276 = s5 * x271 - c5 * x118;
+            let x277 = k3 * x276 - c5 * x273 + s5 * x101;
+            let x278 = x274 + k2 * x276;
+            let x279 = k2 * x272 - s5 * x273 - k3 * x275 - c5 * x101;
+            let x280 = s4 * x272 + c4 * x275;
+            let x281 = c4 * x277 - s4 * x278;
+            let x282 = x279 + k2 * (s4 * x275 - c4 * x272);
+            let x283 = k2 * x276 - c4 * x278 - s4 * x277;
+            let x284 = x258 - s6 * x116;
+            let x285 = c6 * x116 + x257;
+            let x286 = s5 * x119 + c5 * x284;
+            let x287 = s5 * x284 - c5 * x119;
+            let x288 = k3 * x287 - c5 * x274 + s5 * x100;
+            let x289 = x273 - k2 * x287;
+            let x290 = k2 * x285 + s5 * x274 + k3 * x286 + c5 * x100;
+            let x291 = c4 * x286 - s4 * x285;
+            let x292 = s4 * x289 + c4 * x288;
+            let x293 = x290 - k2 * (c4 * x285 + s4 * x286);
+            let x294 = k2 * x287 + c4 * x289 - s4 * x288;
+            let x295 = qd6.sign();
+            let x296 = s7 * x138;
+            let x297 = c7 * x138;
+            let x298 = c7 * x131 - x296;
+            let x299 = x297 + s7 * x131;
+            let x300 = c6 * x298 - s6 * x137;
+            let x301 = c6 * x137 + s6 * x298;
+            let x302 = s5 * x299 + c5 * x300;
+            let x303 = s5 * x300 - c5 * x299;
+            let x304 = c4 * x302 - s4 * x301;
+            let x305 = c4 * x301 + s4 * x302;
+            let x306 = c7 * x146 + s7 * x147;
+            let x307 = s7 * x146 - c7 * x147;
+            let x308 = s6 * x150 + c6 * x306;
+            let x309 = s6 * x306 - c6 * x150;
+            let x310 = s5 * x307 + c5 * x308;
+            let x311 = s5 * x308 - c5 * x307;
+            let x312 = c4 * x310 - s4 * x309;
+            let x313 = c4 * x309 + s4 * x310;
+            let x314 = c7 * x143;
+            let x315 = s7 * x143;
+            let x316 = s7 * x149 + x314;
+            let x317 = x315 - c7 * x149;
+            let x318 = c6 * x316 - s6 * x145;
+            let x319 = c6 * x145 + s6 * x316;
+            let x320 = s5 * x317 + c5 * x318;
+            let x321 = s5 * x318 - c5 * x317;
+            let x322 = c4 * x320 - s4 * x319;
+            let x323 = c4 * x319 + s4 * x320;
+            let x324 = s7 * x141;
+            let x325 = c7 * x141;
+            let x326 = c7 * x148 - x324;
+            let x327 = s7 * x148 + x325;
+            let x328 = s6 * x142 + c6 * x326;
+            let x329 = s6 * x326 - c6 * x142;
+            let x330 = s5 * x327 + c5 * x328;
+            let x331 = s5 * x328 - c5 * x327;
+            let x332 = c4 * x330 - s4 * x329;
+            let x333 = c4 * x329 + s4 * x330;
+            let x334 = x296 - c7 * x139;
+            let x335 = x297 + s7 * x139;
+            let x336 = c6 * x334 - s6 * x133;
+            let x337 = c6 * x133 + s6 * x334;
+            let x338 = c5 * x336 - s5 * x335;
+            let x339 = c5 * x335 + s5 * x336;
+            let x340 = c4 * x338 - s4 * x337;
+            let x341 = c4 * x337 + s4 * x338;
+            let x342 = c7 * x140 + x315;
+            let x343 = x314 - s7 * x140;
+            let x344 = s7 * x124;
+            let x345 = c7 * x124;
+            let x346 = k5 * x343 + x344;
+            let x347 = x129 - k4 * x343;
+            let x348 = k4 * x146 - k5 * x342 + x345;
+            let x349 = s6 * x146 + c6 * x342;
+            let x350 = s6 * x342 - c6 * x146;
+            let x351 = c6 * x346 + s6 * x347;
+            let x352 = s6 * x346 - c6 * x347;
+            let x353 = c5 * x349 - s5 * x343;
+            let x354 = c5 * x343 + s5 * x349;
+            let x355 = s5 * x348 + k3 * x354 - c5 * x351;
+            let x356 = x352 - k2 * x354;
+            let x357 = k2 * x350 + c5 * x348 + k3 * x353 + s5 * x351;
+            let x358 = c4 * x353 - s4 * x350;
+            let x359 = s4 * x356 + c4 * x355;
+            let x360 = x357 - k2 * (c4 * x350 + s4 * x353);
+            let x361 = k2 * x354 + c4 * x356 - s4 * x355;
+            let x362 = x325 - s7 * x144;
+            let x363 = c7 * x144 + x324;
+            let x364 = x345 - k5 * x363;
+            let x365 = x128 - k4 * x363;
+            let x366 = k4 * x147 - k5 * x362 - x344;
+            let x367 = s6 * x147 + c6 * x362;
+            let x368 = s6 * x362 - c6 * x147;
+            let x369 = c6 * x364 - s6 * x365;
+            let x370 = s6 * x364 + c6 * x365;
+            let x371 = s5 * x363 + c5 * x367;
+            let x372 = s5 * x367 - c5 * x363;
+            let x373 = s5 * x366 + k3 * x372 - c5 * x369;
+            let x374 = x370 - k2 * x372;
+            let x375 = k2 * x368 + c5 * x366 + k3 * x371 + s5 * x369;
+            let x376 = c4 * x371 - s4 * x368;
+            let x377 = s4 * x374 + c4 * x373;
+            let x378 = x375 - k2 * (c4 * x368 + s4 * x371);
+            let x379 = k2 * x372 + c4 * x374 - s4 * x373;
+            let x380 = qd7.sign();
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                7,
+                69,
+            >::from_row_slice(
+                &[
+                    qdd1.get(),
+                    qd1.get(),
+                    x151.get(),
+                    (x151 * x151).get(),
+                    (x152 + s2 * x7).get(),
+                    (c2 * x14 - s2 * (x6 - x8)).get(),
+                    (c2 * (x9 - x11) - s2 * (qdd2 + x12)).get(),
+                    (-s2 * (x10 - x11) - c2 * x13).get(),
+                    (s2 * x5 - x152).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (c2 * x28 + s2 * (c3 * x22 - x154)).get(),
+                    (c2 * x41 - s2 * (c3 * x37 + s3 * x38)).get(),
+                    (-s2 * (x156 + s3 * x40) - c2 * x36).get(),
+                    (c2 * x33 - s2 * (c3 * x39 - x158)).get(),
+                    (c2 * x24 + s2 * (x154 - c3 * x30)).get(),
+                    (c2 * x20 + s2 * (k1 * (x156 - s3 * x31) - x160)).get(),
+                    (c2 * x19 - s2 * (x161 + k1 * (x158 + c3 * x35))).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x165 - s3 * x56) - c2 * x166).get(),
+                    (c2 * x168 - s2 * (s3 * x69 + c3 * x167)).get(),
+                    (c2 * x172 - s2 * (c3 * x171 - s3 * x64)).get(),
+                    (c2 * x176 - s2 * (s3 * x61 + c3 * x175)).get(),
+                    (c2 * x178 + s2 * (c3 * x177 - s3 * x52)).get(),
+                    (c2 * x183
+                        - s2 * (k1 * (s3 * x179 - c3 * x65) - c3 * x180 + s3 * x182))
+                        .get(),
+                    (c2 * x186
+                        - s2 * (k1 * (s3 * x184 - c3 * x66) - c3 * x181 + s3 * x185))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x192 - s3 * x191) - c2 * x193).get(),
+                    (s2 * (c3 * x196 - s3 * x195) - c2 * x197).get(),
+                    (c2 * x203 - s2 * (c3 * x202 - s3 * x201)).get(),
+                    (c2 * x209 - s2 * (c3 * x208 - s3 * x207)).get(),
+                    (s2 * (s3 * x211 + c3 * x212) - c2 * x213).get(),
+                    (c2 * x224
+                        - s2 * (k1 * (s3 * x221 - c3 * x215) - s3 * x223 - c3 * x222))
+                        .get(),
+                    (-c2 * x233
+                        - s2 * (k1 * (c3 * x226 + s3 * x230) + s3 * x232 + c3 * x231))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x241 - s3 * x240) - c2 * x242).get(),
+                    (c2 * x248 - s2 * (c3 * x247 - s3 * x246)).get(),
+                    (c2 * x256 - s2 * (c3 * x255 - s3 * x254)).get(),
+                    (c2 * x264 - s2 * (c3 * x263 - s3 * x262)).get(),
+                    (s2 * (c3 * x269 - s3 * x268) - c2 * x270).get(),
+                    (-c2 * x283
+                        - s2 * (k1 * (c3 * x276 + s3 * x280) - s3 * x282 + c3 * x281))
+                        .get(),
+                    (-c2 * x294
+                        - s2 * (k1 * (c3 * x287 + s3 * x291) + s3 * x293 + c3 * x292))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x304 - s3 * x303) - c2 * x305).get(),
+                    (c2 * x313 - s2 * (c3 * x312 - s3 * x311)).get(),
+                    (c2 * x323 - s2 * (c3 * x322 - s3 * x321)).get(),
+                    (c2 * x333 - s2 * (c3 * x332 - s3 * x331)).get(),
+                    (s2 * (c3 * x340 - s3 * x339) - c2 * x341).get(),
+                    (-c2 * x361
+                        - s2 * (k1 * (c3 * x354 + s3 * x358) + s3 * x360 + c3 * x359))
+                        .get(),
+                    (-c2 * x379
+                        - s2 * (k1 * (c3 * x372 + s3 * x376) + s3 * x378 + c3 * x377))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x12).get(),
+                    (x9 - x10).get(),
+                    (-x3).get(),
+                    (-x4).get(),
+                    qdd2.get(),
+                    (-k0 * c2).get(),
+                    (k0 * s2).get(),
+                    qd2.get(),
+                    x153.get(),
+                    (x153 * x153).get(),
+                    (-x155 - s3 * x22).get(),
+                    (s3 * x37 - c3 * x38).get(),
+                    (x157 - c3 * x40).get(),
+                    (s3 * x39 + x159).get(),
+                    (x155 + s3 * x30).get(),
+                    (-x161 - k1 * (x157 + c3 * x31)).get(),
+                    (x160 - k1 * (x159 - s3 * x35)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-c3 * x56 - s3 * x165).get(),
+                    (s3 * x167 - c3 * x69).get(),
+                    (c3 * x64 + s3 * x171).get(),
+                    (s3 * x175 - c3 * x61).get(),
+                    (-c3 * x52 - s3 * x177).get(),
+                    (-s3 * x180 - k1 * (s3 * x65 + c3 * x179) - c3 * x182).get(),
+                    (-s3 * x181 - k1 * (s3 * x66 + c3 * x184) - c3 * x185).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-c3 * x191 - s3 * x192).get(),
+                    (-c3 * x195 - s3 * x196).get(),
+                    (c3 * x201 + s3 * x202).get(),
+                    (c3 * x207 + s3 * x208).get(),
+                    (c3 * x211 - s3 * x212).get(),
+                    (c3 * x223 - k1 * (s3 * x215 + c3 * x221) - s3 * x222).get(),
+                    (-k1 * (c3 * x230 - s3 * x226) - c3 * x232 + s3 * x231).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-c3 * x240 - s3 * x241).get(),
+                    (c3 * x246 + s3 * x247).get(),
+                    (c3 * x254 + s3 * x255).get(),
+                    (c3 * x262 + s3 * x263).get(),
+                    (-c3 * x268 - s3 * x269).get(),
+                    (c3 * x282 - k1 * (c3 * x280 - s3 * x276) + s3 * x281).get(),
+                    (-k1 * (c3 * x291 - s3 * x287) - c3 * x293 + s3 * x292).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-c3 * x303 - s3 * x304).get(),
+                    (c3 * x311 + s3 * x312).get(),
+                    (c3 * x321 + s3 * x322).get(),
+                    (c3 * x331 + s3 * x332).get(),
+                    (-c3 * x339 - s3 * x340).get(),
+                    (-k1 * (c3 * x358 - s3 * x354) - c3 * x360 + s3 * x359).get(),
+                    (-k1 * (c3 * x376 - s3 * x372) - c3 * x378 + s3 * x377).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x28.get(),
+                    x41.get(),
+                    (-x36).get(),
+                    x33.get(),
+                    x24.get(),
+                    x20.get(),
+                    x19.get(),
+                    qdd3.get(),
+                    qd3.get(),
+                    x162.get(),
+                    (x162 * x162).get(),
+                    (-x166).get(),
+                    x168.get(),
+                    x172.get(),
+                    x176.get(),
+                    x178.get(),
+                    x183.get(),
+                    x186.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x193).get(),
+                    (-x197).get(),
+                    x203.get(),
+                    x209.get(),
+                    (-x213).get(),
+                    x224.get(),
+                    (-x233).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x242).get(),
+                    x248.get(),
+                    x256.get(),
+                    x264.get(),
+                    (-x270).get(),
+                    (-x283).get(),
+                    (-x294).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x305).get(),
+                    x313.get(),
+                    x323.get(),
+                    x333.get(),
+                    (-x341).get(),
+                    (-x361).get(),
+                    (-x379).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x56.get(),
+                    x69.get(),
+                    (-x64).get(),
+                    x61.get(),
+                    x52.get(),
+                    x48.get(),
+                    x47.get(),
+                    qdd4.get(),
+                    qd4.get(),
+                    x187.get(),
+                    (x187 * x187).get(),
+                    x191.get(),
+                    x195.get(),
+                    (-x201).get(),
+                    (-x207).get(),
+                    (-x211).get(),
+                    (-x220).get(),
+                    x229.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x240.get(),
+                    (-x246).get(),
+                    (-x254).get(),
+                    (-x262).get(),
+                    x268.get(),
+                    (-x279).get(),
+                    x290.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x303.get(),
+                    (-x311).get(),
+                    (-x321).get(),
+                    (-x331).get(),
+                    x339.get(),
+                    x357.get(),
+                    x375.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x84).get(),
+                    x97.get(),
+                    (-x92).get(),
+                    (-x89).get(),
+                    x80.get(),
+                    x76.get(),
+                    x75.get(),
+                    qdd5.get(),
+                    qd5.get(),
+                    x234.get(),
+                    (x234 * x234).get(),
+                    (-x238).get(),
+                    x244.get(),
+                    x252.get(),
+                    x260.get(),
+                    x266.get(),
+                    x274.get(),
+                    (-x273).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x301).get(),
+                    x309.get(),
+                    x319.get(),
+                    x329.get(),
+                    (-x337).get(),
+                    (-x352).get(),
+                    (-x370).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x109.get(),
+                    x122.get(),
+                    (-x117).get(),
+                    x114.get(),
+                    x105.get(),
+                    x101.get(),
+                    x100.get(),
+                    qdd6.get(),
+                    qd6.get(),
+                    x295.get(),
+                    (x295 * x295).get(),
+                    (-x299).get(),
+                    x307.get(),
+                    x317.get(),
+                    x327.get(),
+                    x335.get(),
+                    x348.get(),
+                    x366.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x137.get(),
+                    x150.get(),
+                    (-x145).get(),
+                    x142.get(),
+                    x133.get(),
+                    (-x129).get(),
+                    x128.get(),
+                    qdd7.get(),
+                    qd7.get(),
+                    x380.get(),
+                    (x380 * x380).get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+}

@@ -779,3 +779,173 @@ impl ::dh_model::Parameters<2, 28> for Paper2RPointMass {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
+    const BASE_PARAMETER_NAMES: [&'static str; 13] = [
+        "ZZR1",
+        "MXR1",
+        "MY1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "ZZR2",
+        "MXR2",
+        "MY2",
+        "Ia2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+    ];
+    fn base_parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 13> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            13,
+        >::from_column_slice(
+            &[
+                -0.002518704639999996,
+                0.012395200000000004,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -0.0012286427040000003,
+                0.007010400000000001,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+    fn to_base<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        p: &::dh_model::nalgebra::SVector<Real, 28>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 13> {
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            13,
+        >::from_column_slice(
+            &[
+                p[5]
+                    - p[9]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.04129023999999997)
+                    + p[10]
+                    - p[23]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.041290239999999916),
+                p[6] + p[9] * ::dh_model::nalgebra::convert::<f64, Real>(0.2032)
+                    + p[23]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.20320000000000008),
+                p[7],
+                p[11],
+                p[12],
+                p[13],
+                p[19]
+                    - p[23]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.030716067600000008),
+                p[20]
+                    + p[23]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.17526000000000003),
+                p[21],
+                p[24],
+                p[25],
+                p[26],
+                p[27],
+            ],
+        )
+    }
+    /// Straight-line code: 12 additions, 22 multiplications, 0 divisions, 0 square roots, 4 sines and cosines, 2 signs.
+    #[inline]
+    fn base_regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 13> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 13> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let k0: Value<Real, F> = Value::constant(0.2032);
+            let k1: Value<Real, F> = Value::constant(9.81);
+            let k2: Value<Real, F> = Value::constant(0.35052);
+            let k3: Value<Real, F> = Value::constant(0.4064);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
+            let x1 = k0 * (qd1 * qd1) + k1 * c1;
+            let x2 = k0 * qdd1 + k1 * s1;
+            let x3 = c2 * x1 - s2 * x2;
+            let x4 = qd1 + qd2;
+            let x5 = qdd1 + qdd2;
+            let x6 = x4 * x4;
+            let x7 = qd1.sign();
+            let x8 = k2 * x5 + c2 * x2 + s2 * x1;
+            let x9 = qd2.sign();
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                2,
+                13,
+            >::from_row_slice(
+                &[
+                    qdd1.get(),
+                    (k3 * qdd1 + k1 * s1).get(),
+                    (k1 * c1).get(),
+                    qd1.get(),
+                    x7.get(),
+                    (x7 * x7).get(),
+                    x5.get(),
+                    (x8 - k0 * (x6 * s2 - x5 * c2)).get(),
+                    (x3 - k0 * (x6 * c2 + x5 * s2)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x5.get(),
+                    x8.get(),
+                    x3.get(),
+                    qdd2.get(),
+                    qd2.get(),
+                    x9.get(),
+                    (x9 * x9).get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+}

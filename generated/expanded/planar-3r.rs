@@ -1127,3 +1127,223 @@ impl ::dh_model::Parameters<3, 42> for Planar3R {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
+    const BASE_PARAMETER_NAMES: [&'static str; 20] = [
+        "ZZR1",
+        "MXR1",
+        "MY1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "ZZR2",
+        "MXR2",
+        "MY2",
+        "Ia2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+        "ZZR3",
+        "MXR3",
+        "MY3",
+        "Ia3",
+        "Fv3",
+        "Fc3",
+        "Fo3",
+    ];
+    fn base_parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 20> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            20,
+        >::from_column_slice(
+            &[
+                -2.75,
+                2.5,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -1.75,
+                1.5,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -0.75,
+                0.5,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+    fn to_base<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        p: &::dh_model::nalgebra::SVector<Real, 42>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 20> {
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            20,
+        >::from_column_slice(
+            &[
+                p[5] - p[9] + p[10] - p[23] - p[37],
+                p[6] + p[9] + p[23] + p[37],
+                p[7],
+                p[11],
+                p[12],
+                p[13],
+                p[19] - p[23] - p[37],
+                p[20] + p[23] + p[37],
+                p[21],
+                p[24],
+                p[25],
+                p[26],
+                p[27],
+                p[33] - p[37],
+                p[34] + p[37],
+                p[35],
+                p[38],
+                p[39],
+                p[40],
+                p[41],
+            ],
+        )
+    }
+    /// Straight-line code: 27 additions, 33 multiplications, 0 divisions, 0 square roots, 6 sines and cosines, 3 signs.
+    #[inline]
+    fn base_regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 3>,
+        qd: &::dh_model::nalgebra::SVector<Real, 3>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 3>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 20> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            qd: &::dh_model::nalgebra::SVector<Real, 3>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 20> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(2.0);
+            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
+                q1,
+                q2,
+                q3,
+            ]);
+            let x1 = k0 * s1 - qd1 * qd1;
+            let x2 = qdd1 + k0 * c1;
+            let x3 = c2 * x1 + s2 * x2;
+            let x4 = c2 * x2 - s2 * x1;
+            let x5 = qd1 + qd2;
+            let x6 = qdd1 + qdd2;
+            let x7 = x5 * x5;
+            let x8 = x3 - x7;
+            let x9 = x6 + x4;
+            let x10 = c3 * x8 + s3 * x9;
+            let x11 = qd3 + x5;
+            let x12 = qdd3 + x6;
+            let x13 = x11 * x11;
+            let x14 = qd1.sign();
+            let x15 = k1 * x6 + x4;
+            let x16 = qd2.sign();
+            let x17 = x13 * s3 - x12 * c3;
+            let x18 = x13 * c3 + x12 * s3;
+            let x19 = k1 * x12 + c3 * x9 - s3 * x8;
+            let x20 = x17 - x19;
+            let x21 = x18 + x10;
+            let x22 = qd3.sign();
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                3,
+                20,
+            >::from_row_slice(
+                &[
+                    qdd1.get(),
+                    (k1 * qdd1 + k0 * c1).get(),
+                    (-k0 * s1).get(),
+                    qd1.get(),
+                    x14.get(),
+                    (x14 * x14).get(),
+                    x6.get(),
+                    (x6 * c2 - x7 * s2 + x15).get(),
+                    (-x6 * s2 - x7 * c2 - x3).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x12.get(),
+                    (-c2 * x17 - s2 * x18 - x20).get(),
+                    (s2 * x17 - c2 * x18 - x21).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x6.get(),
+                    x15.get(),
+                    (-x3).get(),
+                    qdd2.get(),
+                    qd2.get(),
+                    x16.get(),
+                    (x16 * x16).get(),
+                    x12.get(),
+                    (-x20).get(),
+                    (-x21).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x12.get(),
+                    x19.get(),
+                    (-x10).get(),
+                    qdd3.get(),
+                    qd3.get(),
+                    x22.get(),
+                    (x22 * x22).get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+}

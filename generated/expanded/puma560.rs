@@ -3172,3 +3172,1046 @@ impl ::dh_model::Parameters<6, 84> for Puma560 {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
+    const BASE_PARAMETER_NAMES: [&'static str; 58] = [
+        "YYR1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "XXR2",
+        "XY2",
+        "XZR2",
+        "YZ2",
+        "ZZR2",
+        "MXR2",
+        "MY2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+        "XXR3",
+        "XYR3",
+        "XZ3",
+        "YYR3",
+        "YZ3",
+        "MXR3",
+        "MZR3",
+        "Ia3",
+        "Fv3",
+        "Fc3",
+        "Fo3",
+        "XXR4",
+        "XY4",
+        "XZ4",
+        "YYR4",
+        "YZ4",
+        "MX4",
+        "MZR4",
+        "Ia4",
+        "Fv4",
+        "Fc4",
+        "Fo4",
+        "XXR5",
+        "XY5",
+        "XZ5",
+        "YYR5",
+        "YZ5",
+        "MX5",
+        "MZR5",
+        "Ia5",
+        "Fv5",
+        "Fc5",
+        "Fo5",
+        "XXR6",
+        "XY6",
+        "XZ6",
+        "YZ6",
+        "ZZ6",
+        "MX6",
+        "MY6",
+        "Ia6",
+        "Fv6",
+        "Fc6",
+        "Fo6",
+    ];
+    fn base_parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 58> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            58,
+        >::from_column_slice(
+            &[
+                -0.12535946337499895,
+                0.0,
+                0.0,
+                0.0,
+                1.6760103219999989,
+                0.037980719999999996,
+                -0.6903913434999995,
+                -0.023751,
+                -1.5297575219999975,
+                3.7955899999999985,
+                0.10439999999999999,
+                0.0,
+                0.0,
+                0.0,
+                0.32615007050000083,
+                0.0000000000000000008673617379884035,
+                0.006820799999999999,
+                0.35761984550000003,
+                0.0047376,
+                0.02537500000000004,
+                0.8913300000000002,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0003,
+                0.0,
+                0.0,
+                0.0015999999999999999,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.00024216,
+                0.0,
+                0.0,
+                0.00064216,
+                0.0,
+                0.0,
+                0.0028799999999999997,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.00004,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+    fn to_base<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        p: &::dh_model::nalgebra::SVector<Real, 84>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 58> {
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            58,
+        >::from_column_slice(
+            &[
+                p[3] + p[10] + p[17]
+                    - p[23]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645123999999993)
+                    + p[33]
+                    - p[35]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.30010000000000003)
+                    - p[37]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.16434832750000003)
+                    - p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.16434832749999984)
+                    - p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.16434832749999997)
+                    - p[79] * ::dh_model::nalgebra::convert::<f64, Real>(0.1643483275),
+                p[11],
+                p[12],
+                p[13],
+                p[14] - p[17]
+                    + p[23]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645123999999993)
+                    + p[37]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124000000005)
+                    + p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1864512399999999)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124000000005)
+                    + p[79] * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124),
+                p[15],
+                p[16]
+                    - p[22]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43179999999999996)
+                    + p[35]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43179999999999985)
+                    - p[37]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.06479158999999995)
+                    - p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.06479158999999991)
+                    - p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.06479159000000007)
+                    - p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.0647915899999999),
+                p[18],
+                p[19]
+                    - p[23]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1864512399999999)
+                    + p[24]
+                    - p[37]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645123999999985)
+                    - p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124000000046)
+                    - p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124000000024)
+                    - p[79]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.18645124000000024),
+                p[20]
+                    + p[23]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43179999999999996)
+                    + p[37] * ::dh_model::nalgebra::convert::<f64, Real>(0.4318)
+                    + p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43179999999999996)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43179999999999996)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.43179999999999996),
+                p[21],
+                p[25],
+                p[26],
+                p[27],
+                p[28] - p[33]
+                    + p[37]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.00041209000000013384) + p[47]
+                    + p[49] * ::dh_model::nalgebra::convert::<f64, Real>(0.8636)
+                    + p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18686333000000008)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18686333000000024)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.18686333000000005),
+                p[29]
+                    - p[35]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.020300000000000012),
+                p[30],
+                p[31]
+                    - p[37]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.0004120900000000894) + p[47]
+                    + p[49] * ::dh_model::nalgebra::convert::<f64, Real>(0.8636)
+                    + p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18603915000000035)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18603915000000043)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.18603915000000035),
+                p[32],
+                p[34]
+                    + p[37]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.020299999999999995)
+                    + p[51]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.020300000000000047)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.020300000000000037)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.020300000000000037),
+                p[36] + p[49]
+                    + p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43180000000000013)
+                    + p[65]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.4318000000000002)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.4318000000000002),
+                p[38],
+                p[39],
+                p[40],
+                p[41],
+                p[42] - p[47] + p[61],
+                p[43],
+                p[44],
+                p[45] + p[61],
+                p[46],
+                p[48],
+                p[50] - p[63],
+                p[52],
+                p[53],
+                p[54],
+                p[55],
+                p[56] - p[61] + p[73],
+                p[57],
+                p[58],
+                p[59] + p[73],
+                p[60],
+                p[62],
+                p[64] + p[78],
+                p[66],
+                p[67],
+                p[68],
+                p[69],
+                p[70] - p[73],
+                p[71],
+                p[72],
+                p[74],
+                p[75],
+                p[76],
+                p[77],
+                p[80],
+                p[81],
+                p[82],
+                p[83],
+            ],
+        )
+    }
+    /// Straight-line code: 367 additions, 558 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    #[inline]
+    fn base_regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 58> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 58> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.15005);
+            let k2: Value<Real, F> = Value::constant(9.81);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.0406);
+            let k5: Value<Real, F> = Value::constant(0.8636);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = qdd1 * s2;
+            let x4 = qdd1 * c2;
+            let x5 = qd2 * x2;
+            let x6 = qd2 * x1;
+            let x7 = x3 + x5;
+            let x8 = x4 - x6;
+            let x9 = (x1 * x1).value();
+            let x10 = (x2 * x2).value();
+            let x11 = qd2 * qd2;
+            let x12 = (x1 * x2).value();
+            let x13 = qdd2 + x12;
+            let x14 = x6 - x8;
+            let x15 = x9 - x10;
+            let x16 = k0 * x14 - k1 * (x9 + x10);
+            let x17 = k2 * s2 + k1 * x4 - k0 * (x11 + x10);
+            let x18 = k2 * c2 - k1 * x3 + k0 * x13;
+            let x19 = c3 * x1 + s3 * x2;
+            let x20 = c3 * x2 - s3 * x1;
+            let x21 = c3 * x17 + s3 * x18;
+            let x22 = c3 * x18 - s3 * x17;
+            let x23 = qd2 + qd3;
+            let x24 = c3 * x7 + s3 * x8 + qd3 * x20;
+            let x25 = c3 * x8 - s3 * x7 - qd3 * x19;
+            let x26 = qdd2 + qdd3;
+            let x27 = (x19 * x19).value();
+            let x28 = (x20 * x20).value();
+            let x29 = (x23 * x23).value();
+            let x30 = (x19 * x20).value();
+            let x31 = (x23 * x19).value();
+            let x32 = (x23 * x20).value();
+            let x33 = x29 + x28;
+            let x34 = x26 - x30;
+            let x35 = x26 + x30;
+            let x36 = x29 + x27;
+            let x37 = x32 - x24;
+            let x38 = x25 - x31;
+            let x39 = x32 + x24;
+            let x40 = -x30;
+            let x41 = x28 - x29;
+            let x42 = x27 - x29;
+            let x43 = x27 - x28;
+            let x44 = -k3 * x33 - k0 * x34 + x21;
+            let x45 = k3 * x35 - k0 * x36 + x22;
+            let x46 = x16 + k0 * x39 - k3 * x38;
+            let x47 = c4 * x19 - x23 * s4;
+            let x48 = x23 * c4 + s4 * x19;
+            let x49 = c4 * x44 - s4 * x46;
+            let x50 = s4 * x44 + c4 * x46;
+            let x51 = qd4 + x20;
+            let x52 = -x26 * s4 - qd4 * x48 + c4 * x24;
+            let x53 = x26 * c4 + qd4 * x47 + s4 * x24;
+            let x54 = qdd4 + x25;
+            let x55 = (x47 * x47).value();
+            let x56 = (x48 * x48).value();
+            let x57 = (x51 * x51).value();
+            let x58 = (x47 * x48).value();
+            let x59 = (x51 * x47).value();
+            let x60 = (x51 * x48).value();
+            let x61 = x57 + x56;
+            let x62 = x58 + x54;
+            let x63 = x53 - x59;
+            let x64 = x54 - x58;
+            let x65 = x57 + x55;
+            let x66 = x60 + x52;
+            let x67 = x59 + x53;
+            let x68 = x52 - x60;
+            let x69 = x56 - x57;
+            let x70 = x55 - x57;
+            let x71 = x55 - x56;
+            let x72 = s5 * x51 + c5 * x47;
+            let x73 = c5 * x51 - s5 * x47;
+            let x74 = s5 * x45 + c5 * x49;
+            let x75 = c5 * x45 - s5 * x49;
+            let x76 = qd5 + x48;
+            let x77 = s5 * x54 + qd5 * x73 + c5 * x52;
+            let x78 = c5 * x54 - qd5 * x72 - s5 * x52;
+            let x79 = qdd5 + x53;
+            let x80 = (x72 * x72).value();
+            let x81 = (x73 * x73).value();
+            let x82 = (x76 * x76).value();
+            let x83 = (x72 * x73).value();
+            let x84 = (x76 * x72).value();
+            let x85 = (x76 * x73).value();
+            let x86 = x82 + x81;
+            let x87 = x79 - x83;
+            let x88 = x84 + x78;
+            let x89 = x83 + x79;
+            let x90 = x82 + x80;
+            let x91 = x77 - x85;
+            let x92 = x78 - x84;
+            let x93 = x85 + x77;
+            let x94 = x81 - x82;
+            let x95 = x80 - x82;
+            let x96 = x80 - x81;
+            let x97 = c6 * x72 - s6 * x76;
+            let x98 = c6 * x76 + s6 * x72;
+            let x99 = c6 * x74 - s6 * x50;
+            let x100 = c6 * x50 + s6 * x74;
+            let x101 = qd6 + x73;
+            let x102 = -s6 * x79 - qd6 * x98 + c6 * x77;
+            let x103 = c6 * x79 + qd6 * x97 + s6 * x77;
+            let x104 = qdd6 + x78;
+            let x105 = (x97 * x97).value();
+            let x106 = (x98 * x98).value();
+            let x107 = (x101 * x101).value();
+            let x108 = (x97 * x98).value();
+            let x109 = (x101 * x97).value();
+            let x110 = (x101 * x98).value();
+            let x111 = x107 + x106;
+            let x112 = x108 + x104;
+            let x113 = x103 - x109;
+            let x114 = x104 - x108;
+            let x115 = x107 + x105;
+            let x116 = x110 + x102;
+            let x117 = x109 + x103;
+            let x118 = x102 - x110;
+            let x119 = x106 - x107;
+            let x120 = x105 - x107;
+            let x121 = x105 - x106;
+            let x122 = s6 * x109;
+            let x123 = c6 * x109;
+            let x124 = c5 * x87;
+            let x125 = s5 * x87;
+            let x126 = qd1.sign();
+            let x127 = c2 * x6;
+            let x128 = s2 * x14 - c2 * (x5 + x7);
+            let x129 = qd2.sign();
+            let x130 = s3 * x31;
+            let x131 = c3 * x31;
+            let x132 = c3 * x35;
+            let x133 = s3 * x35;
+            let x134 = s3 * x39;
+            let x135 = c3 * x39;
+            let x136 = -x31 - x25;
+            let x137 = s3 * x34;
+            let x138 = c3 * x34;
+            let x139 = x16 - k4 * x38;
+            let x140 = k4 * x35 + x22;
+            let x141 = x132 - s3 * x33;
+            let x142 = x16 - k3 * x38;
+            let x143 = k3 * x43 + x21;
+            let x144 = x137 + c3 * x36;
+            let x145 = qd3.sign();
+            let x146 = s4 * x59;
+            let x147 = c4 * x59;
+            let x148 = c4 * x52 - x146;
+            let x149 = -x147 - s4 * x52;
+            let x150 = c4 * x64;
+            let x151 = s4 * x64;
+            let x152 = s4 * x70 + x150;
+            let x153 = c4 * x70 - x151;
+            let x154 = c4 * x67 + s4 * x68;
+            let x155 = c4 * x68 - s4 * x67;
+            let x156 = x146 - c4 * x60;
+            let x157 = x147 + s4 * x60;
+            let x158 = s4 * x62;
+            let x159 = c4 * x62;
+            let x160 = c4 * x69 - x158;
+            let x161 = s4 * x69 + x159;
+            let x162 = c4 * x61 + x151;
+            let x163 = x150 - s4 * x61;
+            let x164 = s4 * x45;
+            let x165 = c4 * x45;
+            let x166 = k0 * x163 - x164;
+            let x167 = x50 - k3 * x163;
+            let x168 = x165 + k3 * x67 + k0 * x162;
+            let x169 = s3 * x162 - c3 * x67;
+            let x170 = x159 - s4 * x65;
+            let x171 = c4 * x65 + x158;
+            let x172 = x165 + k0 * x171;
+            let x173 = k3 * x171 + x49;
+            let x174 = k3 * x68 - x164 + k0 * x170;
+            let x175 = s3 * x170 - c3 * x68;
+            let x176 = qd4.sign();
+            let x177 = s5 * x84;
+            let x178 = c5 * x84;
+            let x179 = c5 * x77 - x177;
+            let x180 = x178 + s5 * x77;
+            let x181 = c4 * x179 - s4 * x83;
+            let x182 = -c4 * x83 - s4 * x179;
+            let x183 = c5 * x89;
+            let x184 = s5 * x89;
+            let x185 = s5 * x95 + x183;
+            let x186 = x184 - c5 * x95;
+            let x187 = s4 * x91 + c4 * x185;
+            let x188 = s4 * x185 - c4 * x91;
+            let x189 = c5 * x92 - s5 * x93;
+            let x190 = s5 * x92 + c5 * x93;
+            let x191 = s4 * x96 + c4 * x189;
+            let x192 = c4 * x96 - s4 * x189;
+            let x193 = x177 + c5 * x85;
+            let x194 = x178 - s5 * x85;
+            let x195 = s4 * x79 + c4 * x193;
+            let x196 = c4 * x79 - s4 * x193;
+            let x197 = x125 - c5 * x94;
+            let x198 = s5 * x94 + x124;
+            let x199 = c4 * x197 - s4 * x88;
+            let x200 = -c4 * x88 - s4 * x197;
+            let x201 = c5 * x86 + x184;
+            let x202 = x183 - s5 * x86;
+            let x203 = s5 * x50;
+            let x204 = c5 * x50;
+            let x205 = s4 * x92 + c4 * x201;
+            let x206 = s4 * x201 - c4 * x92;
+            let x207 = c4 * x203 + k0 * x206 + s4 * x75;
+            let x208 = x204 + k3 * x206;
+            let x209 = k3 * x202 - s4 * x203 + k0 * x205 + c4 * x75;
+            let x210 = s3 * x205 - c3 * x202;
+            let x211 = x124 - s5 * x90;
+            let x212 = c5 * x90 + x125;
+            let x213 = s4 * x93 - c4 * x211;
+            let x214 = c4 * x93 + s4 * x211;
+            let x215 = c4 * x204 + k0 * x214 - s4 * x74;
+            let x216 = x203 - k3 * x214;
+            let x217 = k3 * x212 + s4 * x204 + k0 * x213 + c4 * x74;
+            let x218 = s3 * x213 - c3 * x212;
+            let x219 = qd5.sign();
+            let x220 = x122 - c6 * x102;
+            let x221 = x123 + s6 * x102;
+            let x222 = s5 * x108 + c5 * x220;
+            let x223 = s5 * x220 - c5 * x108;
+            let x224 = s4 * x221 + c4 * x222;
+            let x225 = s4 * x222 - c4 * x221;
+            let x226 = c6 * x117 + s6 * x118;
+            let x227 = s6 * x117 - c6 * x118;
+            let x228 = s5 * x121 + c5 * x226;
+            let x229 = s5 * x226 - c5 * x121;
+            let x230 = c4 * x228 - s4 * x227;
+            let x231 = c4 * x227 + s4 * x228;
+            let x232 = c6 * x114;
+            let x233 = s6 * x114;
+            let x234 = s6 * x120 + x232;
+            let x235 = x233 - c6 * x120;
+            let x236 = c5 * x234 - s5 * x116;
+            let x237 = c5 * x116 + s5 * x234;
+            let x238 = c4 * x236 - s4 * x235;
+            let x239 = -c4 * x235 - s4 * x236;
+            let x240 = s6 * x112;
+            let x241 = c6 * x112;
+            let x242 = c6 * x119 - x240;
+            let x243 = s6 * x119 + x241;
+            let x244 = s5 * x113 + c5 * x242;
+            let x245 = s5 * x242 - c5 * x113;
+            let x246 = c4 * x244 - s4 * x243;
+            let x247 = -c4 * x243 - s4 * x244;
+            let x248 = c6 * x110 - x122;
+            let x249 = s6 * x110 + x123;
+            let x250 = s5 * x104 + c5 * x248;
+            let x251 = s5 * x248 - c5 * x104;
+            let x252 = c4 * x250 - s4 * x249;
+            let x253 = c4 * x249 + s4 * x250;
+            let x254 = c6 * x111 + x233;
+            let x255 = x232 - s6 * x111;
+            let x256 = s6 * x75;
+            let x257 = c6 * x75;
+            let x258 = s5 * x117 + c5 * x254;
+            let x259 = s5 * x254 - c5 * x117;
+            let x260 = c5 * x256 + s5 * x100;
+            let x261 = s5 * x256 - c5 * x100;
+            let x262 = s4 * x255 + c4 * x258;
+            let x263 = s4 * x258 - c4 * x255;
+            let x264 = s4 * x257 + k0 * x263 + c4 * x260;
+            let x265 = x261 - k3 * x263;
+            let x266 = k3 * x259 - c4 * x257 + s4 * x260 - k0 * x262;
+            let x267 = c3 * x259 + s3 * x262;
+            let x268 = x241 - s6 * x115;
+            let x269 = c6 * x115 + x240;
+            let x270 = s5 * x118 + c5 * x268;
+            let x271 = s5 * x268 - c5 * x118;
+            let x272 = c5 * x257 + s5 * x99;
+            let x273 = s5 * x257 - c5 * x99;
+            let x274 = c4 * x270 - s4 * x269;
+            let x275 = c4 * x269 + s4 * x270;
+            let x276 = k0 * x275 - s4 * x256 + c4 * x272;
+            let x277 = x273 - k3 * x275;
+            let x278 = c4 * x256 + k3 * x271 + s4 * x272 - k0 * x274;
+            let x279 = c3 * x271 + s3 * x274;
+            let x280 = qd6.sign();
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                58,
+            >::from_row_slice(
+                &[
+                    qdd1.get(),
+                    qd1.get(),
+                    x126.get(),
+                    (x126 * x126).get(),
+                    (x127 + s2 * x7).get(),
+                    (-x128).get(),
+                    (s2 * x13 - c2 * (x9 - x11)).get(),
+                    (s2 * (x10 - x11) + c2 * (qdd2 - x12)).get(),
+                    (s2 * x5 - x127).get(),
+                    (-k5 * (c2 * x14)).get(),
+                    (k0 * x128).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x24 - x130) + c2 * (x131 + s3 * x24)).get(),
+                    (-s2 * (x132 + s3 * x42) - c2 * (x133 - c3 * x42)).get(),
+                    (s2 * (c3 * x38 - x134) + c2 * (s3 * x38 + x135)).get(),
+                    (s2 * (x130 + c3 * x32) - c2 * (x131 - s3 * x32)).get(),
+                    (-s2 * (c3 * x41 - x137) - c2 * (s3 * x41 + x138)).get(),
+                    (c2 * (k0 * x38 - k1 * (x133 + c3 * x33) - c3 * x139)
+                        - s2 * (k1 * x141 - s3 * x139))
+                        .get(),
+                    (s2 * (k1 * x144 + k3 * x134 + c3 * x142)
+                        - c2
+                            * (k0 * x39 + k1 * (x138 - s3 * x36) + k3 * x135
+                                - s3 * x142))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x148 - s3 * x58) + c2 * (c3 * x58 + s3 * x148)).get(),
+                    (s2 * (c3 * x152 - s3 * x66) + c2 * (c3 * x66 + s3 * x152)).get(),
+                    (s2 * (s3 * x71 + c3 * x154) + c2 * (s3 * x154 - c3 * x71)).get(),
+                    (s2 * (c3 * x156 - s3 * x54) + c2 * (c3 * x54 + s3 * x156)).get(),
+                    (-s2 * (s3 * x63 + c3 * x160) - c2 * (s3 * x160 - c3 * x63)).get(),
+                    (s2 * (k1 * x169 - c3 * x166 + s3 * x167)
+                        + c2
+                            * (k0 * x163 - k1 * (s3 * x67 + c3 * x162) - s3 * x166
+                                - c3 * x167))
+                        .get(),
+                    (c2
+                        * (k0 * x171 + k1 * (s3 * x68 + c3 * x170) - s3 * x172
+                            + c3 * x173) - s2 * (k1 * x175 + c3 * x172 + s3 * x173))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (c3 * x181 - s3 * x180) + c2 * (c3 * x180 + s3 * x181)).get(),
+                    (-s2 * (c3 * x187 - s3 * x186) - c2 * (c3 * x186 + s3 * x187)).get(),
+                    (s2 * (c3 * x191 - s3 * x190) + c2 * (c3 * x190 + s3 * x191)).get(),
+                    (s2 * (s3 * x194 + c3 * x195) + c2 * (s3 * x195 - c3 * x194)).get(),
+                    (s2 * (s3 * x198 + c3 * x199) + c2 * (s3 * x199 - c3 * x198)).get(),
+                    (s2 * (k1 * x210 + s3 * x208 + c3 * x207)
+                        - c2
+                            * (k0 * x206 + k1 * (s3 * x202 + c3 * x205) + c3 * x208
+                                - s3 * x207))
+                        .get(),
+                    (-s2 * (k1 * x218 + s3 * x216 - c3 * x215)
+                        - c2
+                            * (k0 * x214 - k1 * (s3 * x212 + c3 * x213) - c3 * x216
+                                - s3 * x215))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-s2 * (c3 * x224 - s3 * x223) - c2 * (c3 * x223 + s3 * x224)).get(),
+                    (-s2 * (c3 * x230 - s3 * x229) - c2 * (c3 * x229 + s3 * x230)).get(),
+                    (s2 * (c3 * x238 - s3 * x237) + c2 * (c3 * x237 + s3 * x238)).get(),
+                    (s2 * (c3 * x246 - s3 * x245) + c2 * (c3 * x245 + s3 * x246)).get(),
+                    (-s2 * (c3 * x252 - s3 * x251) - c2 * (c3 * x251 + s3 * x252)).get(),
+                    (s2 * (k1 * x267 - s3 * x265 + c3 * x264)
+                        - c2
+                            * (k0 * x263 + k1 * (c3 * x262 - s3 * x259) - c3 * x265
+                                - s3 * x264))
+                        .get(),
+                    (s2 * (k1 * x279 - s3 * x277 + c3 * x276)
+                        - c2
+                            * (k0 * x275 + k1 * (c3 * x274 - s3 * x271) - c3 * x277
+                                - s3 * x276))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x12).get(),
+                    x15.get(),
+                    x3.get(),
+                    x4.get(),
+                    qdd2.get(),
+                    (k2 * c2 + k5 * x13).get(),
+                    (-k2 * s2 - k0 * x15).get(),
+                    qd2.get(),
+                    x129.get(),
+                    (x129 * x129).get(),
+                    x40.get(),
+                    x37.get(),
+                    x43.get(),
+                    x26.get(),
+                    x136.get(),
+                    (x140 + k0 * x141).get(),
+                    (-x143 - k0 * x144).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x149.get(),
+                    x153.get(),
+                    x155.get(),
+                    x157.get(),
+                    x161.get(),
+                    (x168 - k0 * x169).get(),
+                    (k0 * x175 - x174).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x182.get(),
+                    x188.get(),
+                    x192.get(),
+                    x196.get(),
+                    x200.get(),
+                    (x209 - k0 * x210).get(),
+                    (k0 * x218 - x217).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x225.get(),
+                    x231.get(),
+                    x239.get(),
+                    x247.get(),
+                    x253.get(),
+                    (-x266 - k0 * x267).get(),
+                    (-x278 - k0 * x279).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x40.get(),
+                    x37.get(),
+                    x43.get(),
+                    x26.get(),
+                    x136.get(),
+                    x140.get(),
+                    (-x143).get(),
+                    qdd3.get(),
+                    qd3.get(),
+                    x145.get(),
+                    (x145 * x145).get(),
+                    x149.get(),
+                    x153.get(),
+                    x155.get(),
+                    x157.get(),
+                    x161.get(),
+                    x168.get(),
+                    (-x174).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x182.get(),
+                    x188.get(),
+                    x192.get(),
+                    x196.get(),
+                    x200.get(),
+                    x209.get(),
+                    (-x217).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x225.get(),
+                    x231.get(),
+                    x239.get(),
+                    x247.get(),
+                    x253.get(),
+                    (-x266).get(),
+                    (-x278).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x58.get(),
+                    x66.get(),
+                    (-x71).get(),
+                    x54.get(),
+                    x63.get(),
+                    (-x50).get(),
+                    x49.get(),
+                    qdd4.get(),
+                    qd4.get(),
+                    x176.get(),
+                    (x176 * x176).get(),
+                    x180.get(),
+                    (-x186).get(),
+                    x190.get(),
+                    (-x194).get(),
+                    (-x198).get(),
+                    (-x204).get(),
+                    x203.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x223).get(),
+                    (-x229).get(),
+                    x237.get(),
+                    x245.get(),
+                    (-x251).get(),
+                    x261.get(),
+                    x273.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x83).get(),
+                    (-x91).get(),
+                    x96.get(),
+                    x79.get(),
+                    (-x88).get(),
+                    x75.get(),
+                    (-x74).get(),
+                    qdd5.get(),
+                    qd5.get(),
+                    x219.get(),
+                    (x219 * x219).get(),
+                    (-x221).get(),
+                    x227.get(),
+                    (-x235).get(),
+                    (-x243).get(),
+                    x249.get(),
+                    x257.get(),
+                    (-x256).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x108.get(),
+                    x121.get(),
+                    x116.get(),
+                    (-x113).get(),
+                    x104.get(),
+                    (-x100).get(),
+                    (-x99).get(),
+                    qdd6.get(),
+                    qd6.get(),
+                    x280.get(),
+                    (x280 * x280).get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+}

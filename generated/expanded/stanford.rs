@@ -2883,3 +2883,814 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
+    const BASE_PARAMETER_NAMES: [&'static str; 55] = [
+        "YYR1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "XXR2",
+        "XYR2",
+        "XZR2",
+        "YYR2",
+        "YZR2",
+        "MX2",
+        "MZ2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+        "MX3",
+        "MY3",
+        "MZR3",
+        "MR3",
+        "Ia3",
+        "Fv3",
+        "Fc3",
+        "Fo3",
+        "XXR4",
+        "XY4",
+        "XZ4",
+        "YYR4",
+        "YZ4",
+        "MX4",
+        "MZR4",
+        "Ia4",
+        "Fv4",
+        "Fc4",
+        "Fo4",
+        "XXR5",
+        "XY5",
+        "XZ5",
+        "YYR5",
+        "YZ5",
+        "MX5",
+        "MZR5",
+        "Ia5",
+        "Fv5",
+        "Fc5",
+        "Fo5",
+        "XXR6",
+        "XY6",
+        "XZ6",
+        "YZ6",
+        "ZZ6",
+        "MX6",
+        "MY6",
+        "Ia6",
+        "Fv6",
+        "Fc6",
+        "Fo6",
+    ];
+    fn base_parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 55> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            55,
+        >::from_column_slice(
+            &[
+                4.5325332225,
+                0.0,
+                0.0,
+                0.0,
+                179.16832936999998,
+                0.0,
+                0.0,
+                179.18432936999997,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -27.49911,
+                6.47,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.20597355999999994,
+                0.0,
+                0.0,
+                0.20597355999999994,
+                0.005365440000000001,
+                0.0,
+                0.29825999999999997,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                1.2476128300000002,
+                0.0,
+                0.0,
+                1.24501283,
+                -0.00106974,
+                0.0,
+                0.79443,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0003,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+    fn to_base<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        p: &::dh_model::nalgebra::SVector<Real, 84>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 55> {
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            55,
+        >::from_column_slice(
+            &[
+                p[3] + p[10] + p[19]
+                    + p[21] * ::dh_model::nalgebra::convert::<f64, Real>(0.308)
+                    + p[23]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.023716000000000004) + p[33],
+                p[11],
+                p[12],
+                p[13],
+                p[14] - p[19] + p[31] - p[33] + p[47],
+                p[15] - p[29],
+                p[16] + p[32],
+                p[17] + p[24] + p[28] + p[47],
+                p[18] - p[30],
+                p[20],
+                p[22],
+                p[25],
+                p[26],
+                p[27],
+                p[34],
+                p[35],
+                p[36] - p[49],
+                p[37] + p[51] + p[65] + p[79],
+                p[38],
+                p[39],
+                p[40],
+                p[41],
+                p[42] - p[47] + p[61],
+                p[43],
+                p[44],
+                p[45] + p[61],
+                p[46],
+                p[48],
+                p[50] + p[63],
+                p[52],
+                p[53],
+                p[54],
+                p[55],
+                p[56] - p[61] + p[73],
+                p[57],
+                p[58],
+                p[59] + p[73],
+                p[60],
+                p[62],
+                p[64] + p[78],
+                p[66],
+                p[67],
+                p[68],
+                p[69],
+                p[70] - p[73],
+                p[71],
+                p[72],
+                p[74],
+                p[75],
+                p[76],
+                p[77],
+                p[80],
+                p[81],
+                p[82],
+                p[83],
+            ],
+        )
+    }
+    /// Straight-line code: 270 additions, 402 multiplications, 0 divisions, 0 square roots, 8 sines and cosines, 6 signs.
+    #[inline]
+    fn base_regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 55> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 55> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.154);
+            let k2: Value<Real, F> = Value::constant(2.0);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.0406);
+            let k5: Value<Real, F> = Value::constant(0.00041208999999999994);
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = qd1 * qd1;
+            let x2 = qd1 * s2;
+            let x3 = qd1 * c2;
+            let x4 = qdd1 * s2;
+            let x5 = qdd1 * c2;
+            let x6 = k0 * s2 + k1 * x5;
+            let x7 = k0 * c2 - k1 * x4;
+            let x8 = qd2 * x3;
+            let x9 = qd2 * x2;
+            let x10 = x4 + x8;
+            let x11 = x5 - x9;
+            let x12 = (x2 * x2).value();
+            let x13 = (x3 * x3).value();
+            let x14 = qd2 * qd2;
+            let x15 = (x2 * x3).value();
+            let x16 = x14 + x13;
+            let x17 = qdd2 - x15;
+            let x18 = qdd2 + x15;
+            let x19 = x14 + x12;
+            let x20 = x9 - x11;
+            let x21 = x8 + x10;
+            let x22 = x12 + x13;
+            let x23 = x13 - x14;
+            let x24 = x12 - x14;
+            let x25 = q3 * x17;
+            let x26 = q3 * x21;
+            let x27 = k1 * x1 - k2 * (qd3 * x2) - x26;
+            let x28 = x6 - k2 * (qd2 * qd3) - x25;
+            let x29 = qdd3 + x7 - q3 * x19;
+            let x30 = k3 * x22 - x27;
+            let x31 = k3 * x5 - x28;
+            let x32 = k3 * x4 + x29;
+            let x33 = qd2 * c4 + s4 * x2;
+            let x34 = c4 * x2 - qd2 * s4;
+            let x35 = c4 * x30 - s4 * x31;
+            let x36 = c4 * x31 + s4 * x30;
+            let x37 = qd4 + x3;
+            let x38 = qdd2 * c4 + s4 * x10 + qd4 * x34;
+            let x39 = c4 * x10 - qdd2 * s4 - qd4 * x33;
+            let x40 = qdd4 + x11;
+            let x41 = (x33 * x33).value();
+            let x42 = (x34 * x34).value();
+            let x43 = (x37 * x37).value();
+            let x44 = (x33 * x34).value();
+            let x45 = (x37 * x33).value();
+            let x46 = (x37 * x34).value();
+            let x47 = x43 + x42;
+            let x48 = x40 - x44;
+            let x49 = x45 + x39;
+            let x50 = x40 + x44;
+            let x51 = x43 + x41;
+            let x52 = x38 - x46;
+            let x53 = x39 - x45;
+            let x54 = x46 + x38;
+            let x55 = x42 - x43;
+            let x56 = x41 - x43;
+            let x57 = x41 - x42;
+            let x58 = s5 * x37 + c5 * x33;
+            let x59 = c5 * x37 - s5 * x33;
+            let x60 = s5 * x32 + c5 * x35;
+            let x61 = c5 * x32 - s5 * x35;
+            let x62 = qd5 - x34;
+            let x63 = s5 * x40 + qd5 * x59 + c5 * x38;
+            let x64 = c5 * x40 - qd5 * x58 - s5 * x38;
+            let x65 = qdd5 - x39;
+            let x66 = (x58 * x58).value();
+            let x67 = (x59 * x59).value();
+            let x68 = (x62 * x62).value();
+            let x69 = (x58 * x59).value();
+            let x70 = (x62 * x58).value();
+            let x71 = (x62 * x59).value();
+            let x72 = x68 + x67;
+            let x73 = x65 - x69;
+            let x74 = x70 + x64;
+            let x75 = x69 + x65;
+            let x76 = x68 + x66;
+            let x77 = x63 - x71;
+            let x78 = x64 - x70;
+            let x79 = x71 + x63;
+            let x80 = x67 - x68;
+            let x81 = x66 - x68;
+            let x82 = x66 - x67;
+            let x83 = c6 * x58 - s6 * x62;
+            let x84 = c6 * x62 + s6 * x58;
+            let x85 = c6 * x60 - s6 * x36;
+            let x86 = c6 * x36 + s6 * x60;
+            let x87 = qd6 + x59;
+            let x88 = -s6 * x65 - qd6 * x84 + c6 * x63;
+            let x89 = c6 * x65 + qd6 * x83 + s6 * x63;
+            let x90 = qdd6 + x64;
+            let x91 = (x83 * x83).value();
+            let x92 = (x84 * x84).value();
+            let x93 = (x87 * x87).value();
+            let x94 = (x83 * x84).value();
+            let x95 = (x87 * x83).value();
+            let x96 = (x87 * x84).value();
+            let x97 = x93 + x92;
+            let x98 = x94 + x90;
+            let x99 = x89 - x95;
+            let x100 = x90 - x94;
+            let x101 = x93 + x91;
+            let x102 = x96 + x88;
+            let x103 = x95 + x89;
+            let x104 = x88 - x96;
+            let x105 = x92 - x93;
+            let x106 = x91 - x93;
+            let x107 = x91 - x92;
+            let x108 = s6 * x95;
+            let x109 = c6 * x95;
+            let x110 = c5 * x73;
+            let x111 = s5 * x73;
+            let x112 = qd1.sign();
+            let x113 = c2 * x9;
+            let x114 = s2 * x18;
+            let x115 = c2 * x17;
+            let x116 = x114 + c2 * x16;
+            let x117 = x115 - s2 * x19;
+            let x118 = qd2.sign();
+            let x119 = qd3.sign();
+            let x120 = s4 * x45;
+            let x121 = c4 * x45;
+            let x122 = c4 * x50;
+            let x123 = s4 * x50;
+            let x124 = s4 * x48;
+            let x125 = c4 * x48;
+            let x126 = x122 - s4 * x47;
+            let x127 = s4 * x32;
+            let x128 = c4 * x32;
+            let x129 = x124 + c4 * x51;
+            let x130 = qd4.sign();
+            let x131 = s5 * x70;
+            let x132 = c5 * x70;
+            let x133 = c5 * x63 - x131;
+            let x134 = x132 + s5 * x63;
+            let x135 = c5 * x75;
+            let x136 = s5 * x75;
+            let x137 = s5 * x81 + x135;
+            let x138 = x136 - c5 * x81;
+            let x139 = c5 * x78 - s5 * x79;
+            let x140 = s5 * x78 + c5 * x79;
+            let x141 = x131 + c5 * x71;
+            let x142 = x132 - s5 * x71;
+            let x143 = x111 - c5 * x80;
+            let x144 = s5 * x80 + x110;
+            let x145 = c5 * x72 + x136;
+            let x146 = x135 - s5 * x72;
+            let x147 = s5 * x36;
+            let x148 = c5 * x36;
+            let x149 = s4 * x145 - c4 * x78;
+            let x150 = x110 - s5 * x76;
+            let x151 = c5 * x76 + x111;
+            let x152 = c4 * x79 + s4 * x150;
+            let x153 = qd5.sign();
+            let x154 = x108 - c6 * x88;
+            let x155 = x109 + s6 * x88;
+            let x156 = s5 * x94 + c5 * x154;
+            let x157 = s5 * x154 - c5 * x94;
+            let x158 = c6 * x103 + s6 * x104;
+            let x159 = s6 * x103 - c6 * x104;
+            let x160 = s5 * x107 + c5 * x158;
+            let x161 = s5 * x158 - c5 * x107;
+            let x162 = c6 * x100;
+            let x163 = s6 * x100;
+            let x164 = s6 * x106 + x162;
+            let x165 = x163 - c6 * x106;
+            let x166 = c5 * x164 - s5 * x102;
+            let x167 = c5 * x102 + s5 * x164;
+            let x168 = s6 * x98;
+            let x169 = c6 * x98;
+            let x170 = c6 * x105 - x168;
+            let x171 = s6 * x105 + x169;
+            let x172 = s5 * x99 + c5 * x170;
+            let x173 = s5 * x170 - c5 * x99;
+            let x174 = c6 * x96 - x108;
+            let x175 = s6 * x96 + x109;
+            let x176 = s5 * x90 + c5 * x174;
+            let x177 = s5 * x174 - c5 * x90;
+            let x178 = c6 * x97 + x163;
+            let x179 = x162 - s6 * x97;
+            let x180 = s6 * x61;
+            let x181 = c6 * x61;
+            let x182 = s5 * x103 + c5 * x178;
+            let x183 = s5 * x178 - c5 * x103;
+            let x184 = c5 * x180 + s5 * x86;
+            let x185 = s5 * x180 - c5 * x86;
+            let x186 = s4 * x182 - c4 * x179;
+            let x187 = x169 - s6 * x101;
+            let x188 = c6 * x101 + x168;
+            let x189 = s5 * x104 + c5 * x187;
+            let x190 = s5 * x187 - c5 * x104;
+            let x191 = c5 * x181 + s5 * x85;
+            let x192 = s5 * x181 - c5 * x85;
+            let x193 = c4 * x188 + s4 * x189;
+            let x194 = qd6.sign();
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                55,
+            >::from_row_slice(
+                &[
+                    qdd1.get(),
+                    qd1.get(),
+                    x112.get(),
+                    (x112 * x112).get(),
+                    (x113 + s2 * x10).get(),
+                    (c2 * x24 - x114).get(),
+                    (s2 * x20 - c2 * x21).get(),
+                    (s2 * x8 - x113).get(),
+                    (s2 * x23 + x115).get(),
+                    (k1 * (x116 - x1 * c2)).get(),
+                    (-k1 * (x1 * s2 + x117)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (k4 * x4 + q3 * x22 + x29) - k1 * (c2 * x5 + s2 * x4)
+                        + c2 * (k4 * x5 - x28))
+                        .get(),
+                    (k1 * x116 - s2 * (k3 * x18 + q3 * x20) + c2 * (k3 * x24 - x27))
+                        .get(),
+                    (k3 * x115 - k1 * x117 + s2 * (k3 * x23 + x26 - x27)).get(),
+                    (c2 * (k5 * x5 - k3 * x28) - k1 * (c2 * x31 + s2 * x32)
+                        + s2 * (k5 * x4 + k3 * x29 + q3 * x30))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (s2 * (x121 + s4 * x38) - c2 * x44).get(),
+                    (s2 * (x123 - c4 * x56) + c2 * x52).get(),
+                    (c2 * x57 + s2 * (s4 * x53 + c4 * x54)).get(),
+                    (c2 * x40 - s2 * (x121 - s4 * x46)).get(),
+                    (s2 * (s4 * x55 + x125) + c2 * x49).get(),
+                    (s2 * (x128 + k3 * x53 + q3 * (x123 + c4 * x47))
+                        - k1 * (c2 * x126 + s2 * x53) + c2 * (k3 * x126 + x36))
+                        .get(),
+                    (k1 * (c2 * x129 + s2 * x54) + c2 * (x35 - k3 * x129)
+                        - s2 * (x127 + k3 * x54 - q3 * (x125 - s4 * x51)))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (c2 * x134 + s2 * (c4 * x69 + s4 * x133)).get(),
+                    (-c2 * x138 - s2 * (s4 * x137 - c4 * x77)).get(),
+                    (-c2 * x140 - s2 * (s4 * x139 - c4 * x82)).get(),
+                    (s2 * (s4 * x141 - c4 * x65) - c2 * x142).get(),
+                    (c2 * x144 - s2 * (c4 * x74 + s4 * x143)).get(),
+                    (k1 * (s2 * x146 + c2 * x149) + c2 * (x148 - k3 * x149)
+                        - s2
+                            * (k3 * x146 + s4 * x147 - c4 * x61
+                                - q3 * (s4 * x78 + c4 * x145)))
+                        .get(),
+                    (c2 * (x147 + k3 * x152) - k1 * (c2 * x152 - s2 * x151)
+                        - s2
+                            * (k3 * x151 - s4 * x148 - c4 * x60
+                                + q3 * (c4 * x150 - s4 * x79)))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-c2 * x157 - s2 * (s4 * x156 - c4 * x155)).get(),
+                    (-c2 * x161 - s2 * (c4 * x159 + s4 * x160)).get(),
+                    (-c2 * x167 - s2 * (c4 * x165 + s4 * x166)).get(),
+                    (-c2 * x173 - s2 * (c4 * x171 + s4 * x172)).get(),
+                    (-c2 * x177 - s2 * (c4 * x175 + s4 * x176)).get(),
+                    (k1 * (c2 * x186 - s2 * x183)
+                        + s2
+                            * (c4 * x181 + k3 * x183 - s4 * x184
+                                + q3 * (s4 * x179 + c4 * x182)) - c2 * (x185 + k3 * x186))
+                        .get(),
+                    (k1 * (c2 * x193 - s2 * x190)
+                        + s2
+                            * (k3 * x190 - c4 * x180 - s4 * x191
+                                + q3 * (c4 * x189 - s4 * x188)) - c2 * (x192 + k3 * x193))
+                        .get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x15).get(),
+                    (-x4).get(),
+                    (x13 - x12).get(),
+                    qdd2.get(),
+                    x5.get(),
+                    (-x7).get(),
+                    (-x6).get(),
+                    qd2.get(),
+                    x118.get(),
+                    (x118 * x118).get(),
+                    (q3 * x5).get(),
+                    (-q3 * x16 - x32).get(),
+                    (x25 + x31).get(),
+                    (q3 * x31).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (c4 * x38 - x120).get(),
+                    (x122 + s4 * x56).get(),
+                    (c4 * x53 - s4 * x54).get(),
+                    (x120 + c4 * x46).get(),
+                    (c4 * x55 - x124).get(),
+                    (q3 * x126 - x127).get(),
+                    (-x128 - q3 * x129).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (c4 * x133 - s4 * x69).get(),
+                    (-s4 * x77 - c4 * x137).get(),
+                    (-s4 * x82 - c4 * x139).get(),
+                    (s4 * x65 + c4 * x141).get(),
+                    (s4 * x74 - c4 * x143).get(),
+                    (-c4 * x147 - s4 * x61 - q3 * x149).get(),
+                    (c4 * x148 - s4 * x60 + q3 * x152).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-s4 * x155 - c4 * x156).get(),
+                    (s4 * x159 - c4 * x160).get(),
+                    (s4 * x165 - c4 * x166).get(),
+                    (s4 * x171 - c4 * x172).get(),
+                    (s4 * x175 - c4 * x176).get(),
+                    (-s4 * x181 - c4 * x184 - q3 * x186).get(),
+                    (s4 * x180 - c4 * x191 - q3 * x193).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x4.get(),
+                    (-x18).get(),
+                    (-x19).get(),
+                    x32.get(),
+                    qdd3.get(),
+                    qd3.get(),
+                    x119.get(),
+                    (x119 * x119).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x53.get(),
+                    (-x54).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x146).get(),
+                    (-x151).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x183.get(),
+                    x190.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x44).get(),
+                    x52.get(),
+                    x57.get(),
+                    x40.get(),
+                    x49.get(),
+                    x36.get(),
+                    x35.get(),
+                    qdd4.get(),
+                    qd4.get(),
+                    x130.get(),
+                    (x130 * x130).get(),
+                    x134.get(),
+                    (-x138).get(),
+                    (-x140).get(),
+                    (-x142).get(),
+                    x144.get(),
+                    x148.get(),
+                    x147.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x157).get(),
+                    (-x161).get(),
+                    (-x167).get(),
+                    (-x173).get(),
+                    (-x177).get(),
+                    (-x185).get(),
+                    (-x192).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    (-x69).get(),
+                    (-x77).get(),
+                    (-x82).get(),
+                    x65.get(),
+                    x74.get(),
+                    (-x61).get(),
+                    (-x60).get(),
+                    qdd5.get(),
+                    qd5.get(),
+                    x153.get(),
+                    (x153 * x153).get(),
+                    (-x155).get(),
+                    x159.get(),
+                    x165.get(),
+                    x171.get(),
+                    x175.get(),
+                    (-x181).get(),
+                    x180.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x94.get(),
+                    x107.get(),
+                    (-x102).get(),
+                    x99.get(),
+                    x90.get(),
+                    x86.get(),
+                    x85.get(),
+                    qdd6.get(),
+                    qd6.get(),
+                    x194.get(),
+                    (x194 * x194).get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+}

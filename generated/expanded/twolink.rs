@@ -659,3 +659,106 @@ impl ::dh_model::Parameters<2, 28> for TwoLink {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::BaseParameters<2, 28, 11> for TwoLink {
+    const BASE_PARAMETER_NAMES: [&'static str; 11] = [
+        "ZZR1",
+        "Fv1",
+        "Fc1",
+        "Fo1",
+        "ZZR2",
+        "MXR2",
+        "MY2",
+        "Ia2",
+        "Fv2",
+        "Fc2",
+        "Fo2",
+    ];
+    fn base_parameters(&self) -> ::dh_model::nalgebra::SVector<f64, 11> {
+        ::dh_model::nalgebra::SVector::<
+            f64,
+            11,
+        >::from_column_slice(&[1.25, 0.0, 0.0, 0.0, -0.75, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0])
+    }
+    fn to_base<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        p: &::dh_model::nalgebra::SVector<Real, 28>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 11> {
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            11,
+        >::from_column_slice(
+            &[
+                p[5] + p[6] * ::dh_model::nalgebra::convert::<f64, Real>(2.0) + p[9]
+                    + p[10] + p[23],
+                p[11],
+                p[12],
+                p[13],
+                p[19] - p[23],
+                p[20] + p[23],
+                p[21],
+                p[24],
+                p[25],
+                p[26],
+                p[27],
+            ],
+        )
+    }
+    /// Straight-line code: 9 additions, 13 multiplications, 0 divisions, 0 square roots, 2 sines and cosines, 2 signs.
+    #[inline]
+    fn base_regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 11> {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let qdd1: Value<Real, F> = Value(qdd[0]);
+        let qdd2: Value<Real, F> = Value(qdd[1]);
+        let k0: Value<Real, F> = Value::constant(2.0);
+        let (s2, c2) = q2.sin_cos();
+        let x1 = qd1 * qd1;
+        let x2 = x1 * c2 - qdd1 * s2;
+        let x3 = qd1 + qd2;
+        let x4 = qdd1 + qdd2;
+        let x5 = x3 * x3;
+        let x6 = qd1.sign();
+        let x7 = k0 * x4 + qdd1 * c2 + x1 * s2;
+        let x8 = qd2.sign();
+        ::dh_model::nalgebra::SMatrix::<
+            Real,
+            2,
+            11,
+        >::from_row_slice(
+            &[
+                qdd1.get(),
+                qd1.get(),
+                x6.get(),
+                (x6 * x6).get(),
+                x4.get(),
+                (x4 * c2 - x5 * s2 + x7).get(),
+                (-x5 * c2 - x4 * s2 + x2).get(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                ::dh_model::nalgebra::zero::<Real>(),
+                x4.get(),
+                x7.get(),
+                x2.get(),
+                qdd2.get(),
+                qd2.get(),
+                x8.get(),
+                (x8 * x8).get(),
+            ],
+        )
+    }
+}

@@ -38,7 +38,7 @@ pub use error::{Diagnostic, LineColumn, Located, ModelError, Place, Problem, Unl
 pub use nalgebra;
 #[cfg(feature = "std")]
 pub use numeric::NumericModel;
-pub use parameters::Parameters;
+pub use parameters::{BaseParameters, Parameters};
 pub use robot::{PIVOT_TOLERANCE, Robot};
 pub use spec::{
     Convention, JointKind, LinkSpec, RobotSpec, ValidSpec, inertia_entries, inertia_from_entries,

@@ -107,3 +107,31 @@ pub trait Parameters<const N: usize, const P: usize>: Robot<N> {
         qdd: &SVector<T, N>,
     ) -> SMatrix<T, N, P>;
 }
+
+/// The base parameters: the combinations of the dynamic parameters that the torques
+/// determine, as `#[derive(DhRobot)]` finds them at expansion time (the regressor stacked over
+/// random states, its columns kept in the layout's order where they add to the rank). Each
+/// base parameter is one kept parameter plus the later ones it absorbs: `β = T π`.
+///
+/// `base_regressor(q, q̇, q̈) · to_base(π) = regressor(q, q̇, q̈) · π` for every parameter
+/// vector `π`, so identification estimates `β` (`B` numbers) rather than the `P` that no data
+/// can tell apart.
+pub trait BaseParameters<const N: usize, const P: usize, const B: usize>: Parameters<N, P> {
+    /// Each base parameter's name: the kept parameter's, with `R` before the joint number
+    /// where it absorbs others (`ZZR1`, as Khalil writes the regrouped parameters).
+    const BASE_PARAMETER_NAMES: [&'static str; B];
+
+    /// The description's base parameters, `to_base(parameters())`.
+    fn base_parameters(&self) -> SVector<f64, B>;
+
+    /// `β = T π`: the base parameters of the full parameters `p`.
+    fn to_base<T: RealField + Copy>(&self, p: &SVector<T, P>) -> SVector<T, B>;
+
+    /// `Y_b(q, q̇, q̈)`, `N × B`: the regressor's columns of the base parameters.
+    fn base_regressor<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        qdd: &SVector<T, N>,
+    ) -> SMatrix<T, N, B>;
+}

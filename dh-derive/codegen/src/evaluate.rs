@@ -145,6 +145,17 @@ impl SymbolicModel {
         DMatrix::from_row_slice(n, width, &self.evaluate(Method::Regressor, &[q, qd, qdd]))
     }
 
+    /// `Y_b(q, q̇, q̈)`, `n × B`: the regressor's columns of the base parameters; `None`
+    /// without the `base-parameters` feature.
+    pub fn base_regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Option<DMatrix<f64>> {
+        let b = self.generated.base_parameters()?.columns.len();
+        Some(DMatrix::from_row_slice(
+            self.n(),
+            b,
+            &self.evaluate(Method::BaseRegressor, &[q, qd, qdd]),
+        ))
+    }
+
     /// `U`.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         self.evaluate(Method::PotentialEnergy, &[q])[0]

@@ -35,7 +35,7 @@ use dh_model::{Convention, JointKind, RobotSpec, ValidSpec};
 use proc_macro2::{Group, Ident, Literal, TokenStream, TokenTree};
 use quote::{format_ident, quote};
 
-pub use derivation::{INERTIAL_NAMES, InertialParameters};
+pub use derivation::{BaseParameters, INERTIAL_NAMES, InertialParameters};
 pub use emit::OpCount;
 pub use evaluate::SymbolicModel;
 pub use method::Method;
@@ -49,6 +49,8 @@ pub struct Generated {
     dof: usize,
     /// The trait methods, in the order the trait declares them ([`Method::ALL`]).
     functions: Vec<Function>,
+    /// The base parameters, with the `base-parameters` feature.
+    base: Option<BaseParameters>,
 }
 
 impl Generated {
@@ -56,19 +58,34 @@ impl Generated {
     pub fn new(spec: &ValidSpec) -> Self {
         let mut model = Model::new(spec);
         let n = model.dof;
-        let first: Vec<Option<Derivation>> =
-            Method::ALL.iter().map(|m| m.derive(&mut model)).collect();
-        let functions = Method::ALL
+        // The base parameters come from the regressor's nodes once every method before them
+        // is derived, so that finding them renumbers no node of those methods. Without them
+        // their methods are not derived and their trait is not implemented.
+        let mut methods: Vec<Method> = Method::ALL
+            .into_iter()
+            .filter(|m| !m.of_base_parameters())
+            .collect();
+        let mut first: Vec<Option<Derivation>> =
+            methods.iter().map(|m| m.derive(&mut model)).collect();
+        let base = model.base_parameters();
+        if base.is_some() {
+            for m in Method::ALL.into_iter().filter(|m| m.of_base_parameters()) {
+                first.push(m.derive(&mut model));
+                methods.push(m);
+            }
+        }
+        let b = base.as_ref().map_or(0, |base| base.columns.len());
+        let functions = methods
             .iter()
             .zip(first)
             .map(|(&method, first)| {
                 let Some(first) = first else {
-                    return function(&model, method, &Derivation::default(), Shape::AlwaysNone);
+                    return function(&model, method, &Derivation::default(), Shape::AlwaysNone, b);
                 };
-                let shape = method.shape(n);
-                let mut best = function(&model, method, &first, shape.clone());
+                let shape = method.shape(n, b);
+                let mut best = function(&model, method, &first, shape.clone(), b);
                 for other in method.alternatives(&mut model) {
-                    let candidate = function(&model, method, &other, shape.clone());
+                    let candidate = function(&model, method, &other, shape.clone(), b);
                     if tuning::cost(&emit::count(&candidate)) < tuning::cost(&emit::count(&best)) {
                         best = candidate;
                     }
@@ -76,7 +93,22 @@ impl Generated {
                 best
             })
             .collect();
-        Generated { dof: n, functions }
+        Generated {
+            dof: n,
+            functions,
+            base,
+        }
+    }
+
+    /// The base parameters: which regressor columns are kept, and each one's expression in
+    /// the full parameters; `None` without the `base-parameters` feature.
+    pub fn base_parameters(&self) -> Option<&BaseParameters> {
+        self.base.as_ref()
+    }
+
+    /// The number of base parameters (0 without them).
+    fn base_count(&self) -> usize {
+        self.base.as_ref().map_or(0, |b| b.columns.len())
     }
 
     /// The number of joints.
@@ -95,7 +127,12 @@ impl Generated {
     /// One method as [`expand_pretty`] formats it, indented as there, from its doc line to its
     /// closing brace: what a review page or a test reads of one method.
     pub fn method_pretty(&self, method: Method) -> String {
-        let tokens = method_tokens(self.function(method), self.dof, &scalar_bound());
+        let tokens = method_tokens(
+            self.function(method),
+            self.dof,
+            self.base_count(),
+            &scalar_bound(),
+        );
         let file: syn::File =
             syn::parse2(quote!(impl Robot { #tokens })).expect("the generator emits valid Rust");
         let text = prettyplease::unparse(&file);
@@ -119,7 +156,13 @@ impl Generated {
 }
 
 /// One method's function: its derivation's nodes compacted into a graph of their own, named.
-fn function(model: &Model, method: Method, derivation: &Derivation, shape: Shape) -> Function {
+fn function(
+    model: &Model,
+    method: Method,
+    derivation: &Derivation,
+    shape: Shape,
+    base: usize,
+) -> Function {
     let n = model.dof;
     let mut roots = derivation.outputs.clone();
     roots.extend(
@@ -137,7 +180,7 @@ fn function(model: &Model, method: Method, derivation: &Derivation, shape: Shape
         output_names: if outputs.is_empty() {
             Vec::new()
         } else {
-            method.output_names(n)
+            method.output_names(n, base)
         },
         guards: guards
             .chunks(2)
@@ -261,15 +304,17 @@ pub fn expand_for(
     let name = &spec.name;
     let real = scalar_bound();
     let taken = identifiers(impl_generics);
-    let (parameter_functions, robot_functions): (Vec<&Function>, Vec<&Function>) = generated
+    let (base_functions, rest): (Vec<&Function>, Vec<&Function>) = generated
         .functions
         .iter()
-        .partition(|f| f.method.of_parameters());
+        .partition(|f| f.method.of_base_parameters());
+    let (parameter_functions, robot_functions): (Vec<&Function>, Vec<&Function>) =
+        rest.into_iter().partition(|f| f.method.of_parameters());
     let emit_all = |functions: Vec<&Function>| -> Vec<TokenStream> {
         functions
             .into_iter()
             .map(|f| {
-                let tokens = method_tokens(f, spec.dof(), &real);
+                let tokens = method_tokens(f, spec.dof(), generated.base_count(), &real);
                 // `F` needs no such care: the bodies declare their own (a local constant, or the
                 // inner function's parameter), which shadows an impl's.
                 if taken.iter().any(|t| t == "Real") {
@@ -282,6 +327,23 @@ pub fn expand_for(
     };
     let methods = emit_all(robot_functions);
     let parameter_methods = emit_all(parameter_functions);
+    let base_methods = emit_all(base_functions);
+    let base_impl = generated.base.as_ref().map(|base| {
+        let (base_trait, items) =
+            base_parameters_impl(base, &spec.parameters(), spec.dof(), base_methods);
+        let items = if taken.iter().any(|t| t == "Real") {
+            rename(items, "Real", "DhReal")
+        } else {
+            items
+        };
+        quote! {
+            #[automatically_derived]
+            #[allow(clippy::approx_constant)]
+            impl #impl_generics #base_trait for #ty #where_clause {
+                #items
+            }
+        }
+    });
     let spec_body = spec_literal(spec);
     let p = Literal::usize_unsuffixed(dh_model::parameters::PER_JOINT * spec.dof());
     let names = dh_model::parameters::parameter_names(spec.dof());
@@ -307,7 +369,59 @@ pub fn expand_for(
             }
             #(#parameter_methods)*
         }
+
+        #base_impl
     }
+}
+
+/// `::dh_model::BaseParameters<N, P, B>` and the items of its impl: the generated methods
+/// (`methods`) with the names, the description's values and the linear map.
+fn base_parameters_impl(
+    base: &BaseParameters,
+    parameters: &[f64],
+    dof: usize,
+    methods: Vec<TokenStream>,
+) -> (TokenStream, TokenStream) {
+    let n = Literal::usize_unsuffixed(dof);
+    let p = Literal::usize_unsuffixed(parameters.len());
+    let b = Literal::usize_unsuffixed(base.columns.len());
+    let names = base.names();
+    let values = base.to_base(parameters).into_iter().map(emit::literal);
+    // Each base parameter as written: its own parameter plus each absorbed one times its
+    // coefficient (a coefficient of ±1 written as an addition or a subtraction).
+    let maps = base.combinations.iter().map(|terms| {
+        let mut sum = TokenStream::new();
+        for (i, &(k, c)) in terms.iter().enumerate() {
+            let entry = Literal::usize_unsuffixed(k);
+            let term = if c.abs() == 1.0 {
+                quote!(p[#entry])
+            } else {
+                let c = emit::literal(c.abs());
+                quote!(p[#entry] * ::dh_model::nalgebra::convert::<f64, Real>(#c))
+            };
+            sum = match (i, c < 0.0) {
+                (0, false) => term,
+                (0, true) => quote!(-#term),
+                (_, false) => quote!(#sum + #term),
+                (_, true) => quote!(#sum - #term),
+            };
+        }
+        sum
+    });
+    let items = quote! {
+            const BASE_PARAMETER_NAMES: [&'static str; #b] = [#(#names),*];
+            fn base_parameters(&self) -> ::dh_model::nalgebra::SVector<f64, #b> {
+                ::dh_model::nalgebra::SVector::<f64, #b>::from_column_slice(&[#(#values),*])
+            }
+            fn to_base<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+                &self,
+                p: &::dh_model::nalgebra::SVector<Real, #p>,
+            ) -> ::dh_model::nalgebra::SVector<Real, #b> {
+                ::dh_model::nalgebra::SVector::<Real, #b>::from_column_slice(&[#(#maps),*])
+            }
+            #(#methods)*
+    };
+    (quote!(::dh_model::BaseParameters<#n, #p, #b>), items)
 }
 
 /// Every identifier in `tokens`.
@@ -346,7 +460,7 @@ fn scalar_bound() -> TokenStream {
 
 /// One trait method: its doc line, signature and body, run through
 /// `::dh_model::__private::dispatch` where [`tuning::dispatched`] says so.
-fn method_tokens(f: &Function, dof: usize, real: &TokenStream) -> TokenStream {
+fn method_tokens(f: &Function, dof: usize, base: usize, real: &TokenStream) -> TokenStream {
     let n = Literal::usize_unsuffixed(dof);
     let vector = quote!(::dh_model::nalgebra::SVector<Real, #n>);
     let body = emit::emit_body(f, dof);
@@ -364,7 +478,7 @@ fn method_tokens(f: &Function, dof: usize, real: &TokenStream) -> TokenStream {
             quote!(#p: &#vector)
         })
         .collect();
-    let ret = f.method.return_type(dof);
+    let ret = f.method.return_type(dof, base);
     let args: Vec<Ident> = inputs.iter().map(|&kind| emit::parameter(kind)).collect();
     let inner = if !tuning::dispatched(&ops, emit::batches_trig(f)) {
         quote! {

@@ -40,13 +40,16 @@ pub enum Method {
     FrictionTorques,
     /// `Y(q, q̇, q̈)`, the torques per unit of each dynamic parameter (`dh_model::Parameters`).
     Regressor,
+    /// `Y_b(q, q̇, q̈)`, the regressor's columns of the base parameters
+    /// (`dh_model::BaseParameters`).
+    BaseRegressor,
 }
 
 impl Method {
     /// Every method, in the order the trait declares them (and the expansion lists them). Each
     /// method's first derivation is made in this order, so a method added at the end
     /// renumbers no node (and changes no text) of the methods before it.
-    pub const ALL: [Method; 14] = [
+    pub const ALL: [Method; 15] = [
         Method::ForwardKinematics,
         Method::LinkFrames,
         Method::Jacobian,
@@ -61,6 +64,7 @@ impl Method {
         Method::JacobianDrift,
         Method::FrictionTorques,
         Method::Regressor,
+        Method::BaseRegressor,
     ];
 
     /// The trait method's name.
@@ -80,12 +84,18 @@ impl Method {
             Method::JacobianDrift => "jacobian_drift",
             Method::FrictionTorques => "friction_torques",
             Method::Regressor => "regressor",
+            Method::BaseRegressor => "base_regressor",
         }
     }
 
     /// Whether the method belongs to `dh_model::Parameters` rather than `dh_model::Robot`.
     pub fn of_parameters(self) -> bool {
         matches!(self, Method::Regressor)
+    }
+
+    /// Whether the method belongs to `dh_model::BaseParameters`.
+    pub fn of_base_parameters(self) -> bool {
+        matches!(self, Method::BaseRegressor)
     }
 
     /// The method called `name`.
@@ -104,14 +114,14 @@ impl Method {
             | Method::GravityTorques
             | Method::PotentialEnergy => &[Q],
             Method::CoriolisMatrix | Method::KineticEnergy | Method::JacobianDrift => &[Q, Qd],
-            Method::InverseDynamics | Method::Regressor => &[Q, Qd, Qdd],
+            Method::InverseDynamics | Method::Regressor | Method::BaseRegressor => &[Q, Qd, Qdd],
             Method::FrictionTorques => &[Qd],
             Method::ForwardDynamics => &[Q, Qd, Tau],
         }
     }
 
-    /// The shape of its result for `n` joints.
-    pub fn shape(self, n: usize) -> Shape {
+    /// The shape of its result for `n` joints and `base` base parameters.
+    pub fn shape(self, n: usize, base: usize) -> Shape {
         match self {
             Method::ForwardKinematics => Shape::Matrix4,
             Method::LinkFrames => Shape::Matrix4Array(n),
@@ -125,12 +135,13 @@ impl Method {
             Method::KineticEnergy | Method::PotentialEnergy => Shape::Scalar,
             Method::JacobianDrift => Shape::Vector(6),
             Method::Regressor => Shape::Matrix(n, dh_model::parameters::PER_JOINT * n),
+            Method::BaseRegressor => Shape::Matrix(n, base),
         }
     }
 
     /// The names of its outputs' bindings, in the order of the shape (empty: written inline
     /// in the return value), and the prefix of its guards' names.
-    pub(crate) fn output_names(self, n: usize) -> Vec<String> {
+    pub(crate) fn output_names(self, n: usize, base: usize) -> Vec<String> {
         match self {
             Method::ForwardKinematics => vec![String::new(); 16],
             Method::LinkFrames => vec![String::new(); 16 * n],
@@ -146,6 +157,7 @@ impl Method {
             Method::JacobianDrift => vec![String::new(); 6],
             Method::FrictionTorques => vector_names("friction", n),
             Method::Regressor => vec![String::new(); dh_model::parameters::PER_JOINT * n * n],
+            Method::BaseRegressor => vec![String::new(); n * base],
         }
     }
 
@@ -158,7 +170,7 @@ impl Method {
     }
 
     /// The return type, in terms of the scalar `Real`, for `n` joints.
-    pub(crate) fn return_type(self, n: usize) -> TokenStream {
+    pub(crate) fn return_type(self, n: usize, base: usize) -> TokenStream {
         let n_joints = n;
         let n = Literal::usize_unsuffixed(n);
         let vector = quote!(::dh_model::nalgebra::SVector<Real, #n>);
@@ -180,6 +192,10 @@ impl Method {
             Method::Regressor => {
                 let p = Literal::usize_unsuffixed(dh_model::parameters::PER_JOINT * n_joints);
                 quote!(::dh_model::nalgebra::SMatrix<Real, #n, #p>)
+            }
+            Method::BaseRegressor => {
+                let b = Literal::usize_unsuffixed(base);
+                quote!(::dh_model::nalgebra::SMatrix<Real, #n, #b>)
             }
         }
     }
@@ -204,6 +220,7 @@ impl Method {
             Method::JacobianDrift => model.jacobian_drift().into(),
             Method::FrictionTorques => model.friction_torques().into(),
             Method::Regressor => model.regressor().into(),
+            Method::BaseRegressor => model.base_regressor().into(),
         })
     }
 

@@ -109,6 +109,7 @@ pub fn page(stem: &str, ty: &str, spec: &ValidSpec, reference: Option<&Value>) -
     }
     let parameters = InertialParameters::new(spec);
     parameters_section(&mut md, &parameters);
+    base_parameters_section(&mut md, spec, &generated);
     constants_section(&mut md, spec, &parameters, &generated);
     residuals_section(&mut md, spec, reference);
     let _ = writeln!(
@@ -148,6 +149,45 @@ pub fn page(stem: &str, ty: &str, spec: &ValidSpec, reference: Option<&Value>) -
 }
 
 /// The joint-frame parameters: as the spec gives them, and regrouped.
+/// The base parameters: each one's expression in the full parameters (the layout of
+/// `dh_model::parameters`, link frames) and its value for this description.
+fn base_parameters_section(md: &mut String, spec: &ValidSpec, generated: &Generated) {
+    let Some(base) = generated.base_parameters() else {
+        return;
+    };
+    let names = dh_model::parameters::parameter_names(spec.dof());
+    let values = base.to_base(&spec.parameters());
+    let _ = writeln!(
+        md,
+        "\n## Base parameters\n\n{} of the {} dynamic parameters (`dh_model::Parameters`: per joint the inertia about the link frame's origin, the first moment, the mass, \
+         the armature and three friction coefficients) are what the torques determine (`dh_model::BaseParameters`; the regressor stacked over random states, \
+         its columns kept in order where they raise the rank; the singular values give the same rank, {}). \
+         Each is one parameter plus those it absorbs; a parameter in no row is not identifiable at all.\n",
+        base.columns.len(),
+        names.len(),
+        base.rank
+    );
+    let _ = writeln!(md, "| base parameter | = | value |\n| --- | --- | --- |");
+    for ((name, terms), value) in base.names().iter().zip(&base.combinations).zip(&values) {
+        let mut expression = String::new();
+        for (i, &(k, c)) in terms.iter().enumerate() {
+            let sign = match (i, c < 0.0) {
+                (0, false) => "",
+                (0, true) => "−",
+                (_, false) => " + ",
+                (_, true) => " − ",
+            };
+            let coefficient = if c.abs() == 1.0 {
+                String::new()
+            } else {
+                format!("{} ", number(c.abs()))
+            };
+            let _ = write!(expression, "{sign}{coefficient}{}", names[k]);
+        }
+        let _ = writeln!(md, "| `{name}` | {expression} | {} |", number(*value));
+    }
+}
+
 fn parameters_section(md: &mut String, parameters: &InertialParameters) {
     let _ = writeln!(
         md,

@@ -207,6 +207,20 @@ pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, 
                     model.regressor(&q, &qd, &qdd),
                     numeric.regressor(&q, &qd, &qdd),
                 ),
+                Method::BaseRegressor => {
+                    let base = model
+                        .generated()
+                        .base_parameters()
+                        .expect("the command line has the base parameters");
+                    (
+                        model
+                            .base_regressor(&q, &qd, &qdd)
+                            .expect("the command line has the base parameters"),
+                        numeric
+                            .regressor(&q, &qd, &qdd)
+                            .select_columns(&base.columns),
+                    )
+                }
             };
             residual.add(&got, &want);
         }

@@ -18,6 +18,7 @@
 //! [`Model`] holds the graph and what several methods share (the poses, `M`, `C`, `G`, `U`),
 //! each derived once, on first use, by the file of its algorithm.
 
+mod base_parameters;
 mod chain;
 mod christoffel;
 mod energy;
@@ -34,6 +35,7 @@ mod regressor;
 use dh_model::{JointKind, RobotSpec};
 
 use crate::graph::{Graph, Id, VarKind};
+pub use base_parameters::BaseParameters;
 use chain::{Chain, Poses};
 pub use parameters::{INERTIAL_NAMES, InertialParameters};
 
@@ -89,6 +91,8 @@ pub struct Model {
     coriolis_matrix: Option<Vec<Id>>,
     gravity_torques: Option<Vec<Id>>,
     potential_energy: Option<Id>,
+    regressor: Option<Vec<Id>>,
+    base_parameters: Option<BaseParameters>,
 }
 
 impl Model {
@@ -159,6 +163,8 @@ impl Model {
             coriolis_matrix: None,
             gravity_torques: None,
             potential_energy: None,
+            regressor: None,
+            base_parameters: None,
         }
     }
 

@@ -7,6 +7,7 @@
 use dh_model::parameters::PER_JOINT;
 
 use super::Model;
+use super::base_parameters::BaseParameters;
 use super::chain::Chain;
 use super::newton_euler::newton_euler;
 use super::parameters::with_link_parameters;
@@ -15,6 +16,40 @@ use crate::graph::Id;
 impl Model {
     /// `Y`, `n × 14 n` row-major.
     pub fn regressor(&mut self) -> Vec<Id> {
+        if self.regressor.is_none() {
+            let y = self.derive_regressor();
+            self.regressor = Some(y);
+        }
+        self.regressor.clone().expect("derived above")
+    }
+
+    /// The base parameters, from the regressor stacked over random states; `None` without
+    /// the `base-parameters` feature.
+    pub fn base_parameters(&mut self) -> Option<BaseParameters> {
+        #[cfg(feature = "base-parameters")]
+        if self.base_parameters.is_none() {
+            let y = self.regressor();
+            let kinds: Vec<_> = self.chain.joints.iter().map(|j| j.kind).collect();
+            self.base_parameters = Some(BaseParameters::new(&kinds, &self.graph, &y));
+        }
+        self.base_parameters.clone()
+    }
+
+    /// `Y_b`: the regressor's columns of the base parameters, `n × B` row-major (none
+    /// without base parameters).
+    pub fn base_regressor(&mut self) -> Vec<Id> {
+        let y = self.regressor();
+        let Some(base) = self.base_parameters() else {
+            return Vec::new();
+        };
+        let width = PER_JOINT * self.dof;
+        (0..self.dof)
+            .flat_map(|i| base.columns.iter().map(move |&c| (i, c)))
+            .map(|(i, c)| y[i * width + c])
+            .collect()
+    }
+
+    fn derive_regressor(&mut self) -> Vec<Id> {
         let n = self.dof;
         let width = PER_JOINT * n;
         let zero = self.graph.constant(0.0);
