@@ -6121,4 +6121,352 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             || body::<Real, true>(q, qd, qdd),
         )
     }
+    /// Straight-line code: 326 additions, 354 multiplications, 0 divisions, 0 square roots, 12 sines and cosines, 7 signs.
+    #[inline]
+    fn inverse_dynamics_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 7>,
+        qd: &::dh_model::nalgebra::SVector<Real, 7>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 7>,
+        base: &::dh_model::nalgebra::SVector<Real, 69>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 7> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            qd: &::dh_model::nalgebra::SVector<Real, 7>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 7>,
+            base: &::dh_model::nalgebra::SVector<Real, 69>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 7> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qd7: Value<Real, F> = Value(qd[6]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let qdd7: Value<Real, F> = Value(qdd[6]);
+            let base1: Value<Real, F> = Value(base[0]);
+            let base2: Value<Real, F> = Value(base[1]);
+            let base3: Value<Real, F> = Value(base[2]);
+            let base4: Value<Real, F> = Value(base[3]);
+            let base5: Value<Real, F> = Value(base[4]);
+            let base6: Value<Real, F> = Value(base[5]);
+            let base7: Value<Real, F> = Value(base[6]);
+            let base8: Value<Real, F> = Value(base[7]);
+            let base9: Value<Real, F> = Value(base[8]);
+            let base10: Value<Real, F> = Value(base[9]);
+            let base11: Value<Real, F> = Value(base[10]);
+            let base12: Value<Real, F> = Value(base[11]);
+            let base13: Value<Real, F> = Value(base[12]);
+            let base14: Value<Real, F> = Value(base[13]);
+            let base15: Value<Real, F> = Value(base[14]);
+            let base16: Value<Real, F> = Value(base[15]);
+            let base17: Value<Real, F> = Value(base[16]);
+            let base18: Value<Real, F> = Value(base[17]);
+            let base19: Value<Real, F> = Value(base[18]);
+            let base20: Value<Real, F> = Value(base[19]);
+            let base21: Value<Real, F> = Value(base[20]);
+            let base22: Value<Real, F> = Value(base[21]);
+            let base23: Value<Real, F> = Value(base[22]);
+            let base24: Value<Real, F> = Value(base[23]);
+            let base25: Value<Real, F> = Value(base[24]);
+            let base26: Value<Real, F> = Value(base[25]);
+            let base27: Value<Real, F> = Value(base[26]);
+            let base28: Value<Real, F> = Value(base[27]);
+            let base29: Value<Real, F> = Value(base[28]);
+            let base30: Value<Real, F> = Value(base[29]);
+            let base31: Value<Real, F> = Value(base[30]);
+            let base32: Value<Real, F> = Value(base[31]);
+            let base33: Value<Real, F> = Value(base[32]);
+            let base34: Value<Real, F> = Value(base[33]);
+            let base35: Value<Real, F> = Value(base[34]);
+            let base36: Value<Real, F> = Value(base[35]);
+            let base37: Value<Real, F> = Value(base[36]);
+            let base38: Value<Real, F> = Value(base[37]);
+            let base39: Value<Real, F> = Value(base[38]);
+            let base40: Value<Real, F> = Value(base[39]);
+            let base41: Value<Real, F> = Value(base[40]);
+            let base42: Value<Real, F> = Value(base[41]);
+            let base43: Value<Real, F> = Value(base[42]);
+            let base44: Value<Real, F> = Value(base[43]);
+            let base45: Value<Real, F> = Value(base[44]);
+            let base46: Value<Real, F> = Value(base[45]);
+            let base47: Value<Real, F> = Value(base[46]);
+            let base48: Value<Real, F> = Value(base[47]);
+            let base49: Value<Real, F> = Value(base[48]);
+            let base50: Value<Real, F> = Value(base[49]);
+            let base51: Value<Real, F> = Value(base[50]);
+            let base52: Value<Real, F> = Value(base[51]);
+            let base53: Value<Real, F> = Value(base[52]);
+            let base54: Value<Real, F> = Value(base[53]);
+            let base55: Value<Real, F> = Value(base[54]);
+            let base56: Value<Real, F> = Value(base[55]);
+            let base57: Value<Real, F> = Value(base[56]);
+            let base58: Value<Real, F> = Value(base[57]);
+            let base59: Value<Real, F> = Value(base[58]);
+            let base60: Value<Real, F> = Value(base[59]);
+            let base61: Value<Real, F> = Value(base[60]);
+            let base62: Value<Real, F> = Value(base[61]);
+            let base63: Value<Real, F> = Value(base[62]);
+            let base64: Value<Real, F> = Value(base[63]);
+            let base65: Value<Real, F> = Value(base[64]);
+            let base66: Value<Real, F> = Value(base[65]);
+            let base67: Value<Real, F> = Value(base[66]);
+            let base68: Value<Real, F> = Value(base[67]);
+            let base69: Value<Real, F> = Value(base[68]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.316);
+            let k2: Value<Real, F> = Value::constant(0.0825);
+            let k3: Value<Real, F> = Value::constant(0.384);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.107);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = qdd1 * s2;
+            let x4 = qdd1 * c2;
+            let x5 = qd2 * x2;
+            let x6 = qd2 * x1;
+            let x7 = x3 + x5;
+            let x8 = x4 - x6;
+            let x9 = (x1 * x1).value();
+            let x10 = (x2 * x2).value();
+            let x11 = qd2 * qd2;
+            let x12 = (x1 * x2).value();
+            let x13 = qdd2 - x12;
+            let x14 = x5 + x7;
+            let x15 = k0 * s2 - k1 * x13;
+            let x16 = k0 * c2 - k1 * (x11 + x9);
+            let x17 = c3 * x1 - qd2 * s3;
+            let x18 = qd2 * c3 + s3 * x1;
+            let x19 = c3 * x15 - k1 * (s3 * x14);
+            let x20 = k1 * (c3 * x14) + s3 * x15;
+            let x21 = qd3 + x2;
+            let x22 = c3 * x7 - qdd2 * s3 - qd3 * x18;
+            let x23 = qdd2 * c3 + s3 * x7 + qd3 * x17;
+            let x24 = qdd3 + x8;
+            let x25 = (x17 * x17).value();
+            let x26 = (x18 * x18).value();
+            let x27 = (x21 * x21).value();
+            let x28 = (x17 * x18).value();
+            let x29 = (x21 * x17).value();
+            let x30 = (x21 * x18).value();
+            let x31 = x27 + x26;
+            let x32 = x24 + x28;
+            let x33 = x24 - x28;
+            let x34 = x29 + x23;
+            let x35 = k2 * x31 + x19;
+            let x36 = k2 * x33 + x20;
+            let x37 = x16 - k2 * x34;
+            let x38 = c4 * x17 - s4 * x21;
+            let x39 = c4 * x21 + s4 * x17;
+            let x40 = c4 * x35 - s4 * x37;
+            let x41 = s4 * x35 + c4 * x37;
+            let x42 = qd4 - x18;
+            let x43 = -s4 * x24 - qd4 * x39 + c4 * x22;
+            let x44 = c4 * x24 + qd4 * x38 + s4 * x22;
+            let x45 = qdd4 - x23;
+            let x46 = (x38 * x38).value();
+            let x47 = (x39 * x39).value();
+            let x48 = (x42 * x42).value();
+            let x49 = (x38 * x39).value();
+            let x50 = (x42 * x38).value();
+            let x51 = (x42 * x39).value();
+            let x52 = x48 + x47;
+            let x53 = x49 + x45;
+            let x54 = x45 - x49;
+            let x55 = x48 + x46;
+            let x56 = x50 + x44;
+            let x57 = x43 - x51;
+            let x58 = k3 * x53 - k2 * x52 + x40;
+            let x59 = -k3 * x55 - k2 * x54 + x41;
+            let x60 = x36 + k3 * x57 - k2 * x56;
+            let x61 = s5 * x42 + c5 * x38;
+            let x62 = c5 * x42 - s5 * x38;
+            let x63 = c5 * x58 - s5 * x60;
+            let x64 = c5 * x60 + s5 * x58;
+            let x65 = qd5 + x39;
+            let x66 = s5 * x45 + qd5 * x62 + c5 * x43;
+            let x67 = c5 * x45 - qd5 * x61 - s5 * x43;
+            let x68 = qdd5 + x44;
+            let x69 = (x61 * x61).value();
+            let x70 = (x62 * x62).value();
+            let x71 = (x65 * x65).value();
+            let x72 = (x61 * x62).value();
+            let x73 = (x65 * x61).value();
+            let x74 = (x65 * x62).value();
+            let x75 = x68 - x72;
+            let x76 = x72 + x68;
+            let x77 = x67 - x73;
+            let x78 = x74 + x66;
+            let x79 = c6 * x61 - s6 * x65;
+            let x80 = c6 * x65 + s6 * x61;
+            let x81 = c6 * x63 - s6 * x59;
+            let x82 = c6 * x59 + s6 * x63;
+            let x83 = qd6 + x62;
+            let x84 = -s6 * x68 - qd6 * x80 + c6 * x66;
+            let x85 = c6 * x68 + qd6 * x79 + s6 * x66;
+            let x86 = qdd6 + x67;
+            let x87 = (x79 * x79).value();
+            let x88 = (x80 * x80).value();
+            let x89 = (x83 * x83).value();
+            let x90 = (x79 * x80).value();
+            let x91 = (x83 * x79).value();
+            let x92 = (x83 * x80).value();
+            let x93 = x89 + x88;
+            let x94 = x90 + x86;
+            let x95 = x86 - x90;
+            let x96 = x89 + x87;
+            let x97 = x91 + x85;
+            let x98 = x84 - x92;
+            let x99 = k4 * x93 - k5 * x94 + x81;
+            let x100 = k5 * x96 + k4 * x95 + x82;
+            let x101 = x64 + k4 * x97 - k5 * x98;
+            let x102 = c7 * x79 - s7 * x83;
+            let x103 = c7 * x83 + s7 * x79;
+            let x104 = qd7 - x80;
+            let x105 = -s7 * x86 - qd7 * x103 + c7 * x84;
+            let x106 = c7 * x86 + qd7 * x102 + s7 * x84;
+            let x107 = qdd7 - x85;
+            let x108 = (x102 * x102).value();
+            let x109 = (x103 * x103).value();
+            let x110 = (x104 * x104).value();
+            let x111 = (x102 * x103).value();
+            let x112 = (x104 * x102).value();
+            let x113 = (x104 * x103).value();
+            let x114 = x111 + x107;
+            let x115 = x107 - x111;
+            let x116 = x112 + x106;
+            let x117 = x105 - x113;
+            let x118 = qd1.sign();
+            let x119 = qd2.sign();
+            let x120 = qd3.sign();
+            let x121 = qd4.sign();
+            let x122 = qd5.sign();
+            let x123 = qd6.sign();
+            let x124 = qd7.sign();
+            let x125 = base64 * (x110 + x109) + base65 * x114;
+            let x126 = base64 * x115 - base65 * (x110 + x108);
+            let x127 = base64 * x116 + base65 * x117;
+            let x128 = -base63 * x113 - base62 * (x109 - x110) + base59 * x105
+                - base61 * x115 - base60 * x116 + base65 * x100;
+            let x129 = (base59 - base63) * x112 + base61 * (x108 - x110) - base62 * x114
+                + base60 * x117 - base64 * x100;
+            let x130 = -base59 * x111 - base63 * x107 - base60 * (x108 - x109)
+                + base61 * (x113 + x105) - base62 * (x106 - x112)
+                + base64 * (c7 * x101 - s7 * x99) - base65 * (s7 * x101 + c7 * x99);
+            let x131 = c7 * x125 + s7 * x126;
+            let x132 = s7 * x125 - c7 * x126;
+            let x133 = base53 * x93 + base54 * x94 + x131;
+            let x134 = base53 * x95 - base54 * x96 + x127;
+            let x135 = -base52 * x92 - base51 * (x88 - x89) + base48 * x84 - base50 * x95
+                - base49 * x97 + base54 * x64 - k5 * x132 + c7 * x128 - s7 * x129;
+            let x136 = (base48 - base52) * x91 + base50 * (x87 - x89) - base51 * x94
+                + base49 * x98 - base53 * x64 - k4 * x132 - x130;
+            let x137 = -base48 * x90 - base52 * x86 - base49 * (x87 - x88)
+                + base50 * (x92 + x84) - base51 * (x85 - x91) - base53 * x82
+                - base54 * x81 - k4 * x127 + k5 * x131 + s7 * x128 + c7 * x129;
+            let x138 = base42 * (x71 + x70) + base43 * x75 + s6 * x134 + c6 * x133;
+            let x139 = base42 * x76 - base43 * (x71 + x69) + base53 * x97 + base54 * x98
+                + x132;
+            let x140 = base42 * x77 - base43 * x78 + c6 * x134 - s6 * x133;
+            let x141 = base41 * x74 - base40 * (x70 - x71) + base37 * x66 - base39 * x76
+                + base38 * x77 - base43 * x59 + c6 * x135 - s6 * x136;
+            let x142 = (base37 - base41) * x73 + base39 * (x69 - x71) - base40 * x75
+                + base38 * x78 + base42 * x59 - x137;
+            let x143 = base37 * x72 - base41 * x68 - base38 * (x69 - x70)
+                + base39 * (x66 - x74) + base40 * (x73 + x67) - base42 * x64
+                - base43 * x63 + s6 * x135 + c6 * x136;
+            let x144 = s5 * x139 + c5 * x138;
+            let x145 = s5 * x138 - c5 * x139;
+            let x146 = base31 * x52 + base32 * x53 + x144;
+            let x147 = base31 * x54 - base32 * x55 + x140;
+            let x148 = base31 * x56 + base32 * x57 - x145;
+            let x149 = -base30 * x51 - base29 * (x47 - x48) + base26 * x43 + base32 * x36
+                - base28 * x54 - base27 * x56 - k3 * x145 - s5 * x142 + c5 * x141;
+            let x150 = (base26 - base30) * x50 + base28 * (x46 - x48) - base29 * x53
+                - base31 * x36 + base27 * x57 - k2 * x145 + x143;
+            let x151 = -base26 * x49 - base30 * x45 - base27 * (x46 - x47)
+                + base28 * (x51 + x43) - base29 * (x44 - x50) - base31 * x41
+                - base32 * x40 + k2 * x140 - k3 * x144 - c5 * x142 - s5 * x141;
+            let x152 = base20 * x31 + base21 * x32 + s4 * x147 + c4 * x146;
+            let x153 = base20 * x33 - base21 * (x27 + x25) + x148;
+            let x154 = -base19 * x30 - base17 * x33 - base18 * (x26 - x27) - base21 * x16
+                + base15 * x22 - base16 * x34 - s4 * x150 + c4 * x149;
+            let x155 = (base15 - base19) * x29 + base17 * (x25 - x27) + base20 * x16
+                - base18 * x32 + base16 * (x22 - x30) - x151
+                - k2 * (s4 * x146 - c4 * x147);
+            let x156 = -base19 * x24 - base15 * x28 - base16 * (x25 - x26)
+                + base17 * (x30 + x22) - base18 * (x23 - x29) - base20 * x20
+                - base21 * x19 - k2 * x148 + c4 * x150 + s4 * x149;
+            let tau1 = qdd1 * base1 + qd1 * base2 + base3 * x118 + base4 * (x118 * x118)
+                + c2
+                    * ((base5 - base9) * x6 + base7 * (x9 - x11) - base8 * x13
+                        + base6 * x14 - x156)
+                + s2
+                    * (base9 * x5 + base5 * x7 - base7 * (qdd2 + x12)
+                        - base8 * (x10 - x11) - base6 * (x6 - x8)
+                        - k1 * (s3 * x152 - c3 * x153) + c3 * x154 - s3 * x155);
+            let tau2 = qdd2 * base9 + qd2 * base12 + base13 * x119
+                + base14 * (x119 * x119) - base7 * x3 - base8 * x4 - base5 * x12
+                - k0 * (base10 * c2 - base11 * s2) + base6 * (x9 - x10)
+                - k1 * (s3 * x153 + c3 * x152) - s3 * x154 - c3 * x155;
+            let tau3 = qdd3 * base22 + qd3 * base23 + base24 * x120
+                + base25 * (x120 * x120) - x156;
+            let tau4 = qdd4 * base33 + qd4 * base34 + base35 * x121
+                + base36 * (x121 * x121) - x151;
+            let tau5 = qdd5 * base44 + qd5 * base45 + base46 * x122
+                + base47 * (x122 * x122) - x143;
+            let tau6 = qdd6 * base55 + qd6 * base56 + base57 * x123
+                + base58 * (x123 * x123) - x137;
+            let tau7 = qdd7 * base66 + qd7 * base67 + base68 * x124
+                + base69 * (x124 * x124) - x130;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                7,
+            >::from_column_slice(
+                &[
+                    tau1.get(),
+                    tau2.get(),
+                    tau3.get(),
+                    tau4.get(),
+                    tau5.get(),
+                    tau6.get(),
+                    tau7.get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            || body::<Real, true>(q, qd, qdd, base),
+        )
+    }
 }

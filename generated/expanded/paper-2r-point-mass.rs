@@ -948,4 +948,78 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
             || body::<Real, true>(q, qd, qdd),
         )
     }
+    /// Straight-line code: 24 additions, 35 multiplications, 0 divisions, 0 square roots, 4 sines and cosines, 2 signs.
+    #[inline]
+    fn inverse_dynamics_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+        base: &::dh_model::nalgebra::SVector<Real, 13>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+            base: &::dh_model::nalgebra::SVector<Real, 13>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let base1: Value<Real, F> = Value(base[0]);
+            let base2: Value<Real, F> = Value(base[1]);
+            let base3: Value<Real, F> = Value(base[2]);
+            let base4: Value<Real, F> = Value(base[3]);
+            let base5: Value<Real, F> = Value(base[4]);
+            let base6: Value<Real, F> = Value(base[5]);
+            let base7: Value<Real, F> = Value(base[6]);
+            let base8: Value<Real, F> = Value(base[7]);
+            let base9: Value<Real, F> = Value(base[8]);
+            let base10: Value<Real, F> = Value(base[9]);
+            let base11: Value<Real, F> = Value(base[10]);
+            let base12: Value<Real, F> = Value(base[11]);
+            let base13: Value<Real, F> = Value(base[12]);
+            let k0: Value<Real, F> = Value::constant(0.2032);
+            let k1: Value<Real, F> = Value::constant(9.81);
+            let k2: Value<Real, F> = Value::constant(0.35052);
+            let k3: Value<Real, F> = Value::constant(0.4064);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
+            let x1 = k0 * (qd1 * qd1) + k1 * c1;
+            let x2 = k0 * qdd1 + k1 * s1;
+            let x3 = qd1 + qd2;
+            let x4 = qdd1 + qdd2;
+            let x5 = x3 * x3;
+            let x6 = qd1.sign();
+            let x7 = qd2.sign();
+            let x8 = x4 * (base7 + k2 * base8) + base8 * (c2 * x2 + s2 * x1)
+                + base9 * (c2 * x1 - s2 * x2);
+            let tau1 = qd1 * base4 + base5 * x6 + qdd1 * (base1 + k3 * base2)
+                + base6 * (x6 * x6) + k1 * (base2 * s1 + base3 * c1)
+                - k0 * ((base9 * x4 + base8 * x5) * s2 - (base8 * x4 - base9 * x5) * c2)
+                + x8;
+            let tau2 = qdd2 * base10 + qd2 * base11 + base12 * x7 + base13 * (x7 * x7)
+                + x8;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                2,
+            >::from_column_slice(&[tau1.get(), tau2.get()])
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            || body::<Real, true>(q, qd, qdd, base),
+        )
+    }
 }

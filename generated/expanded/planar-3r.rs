@@ -1346,4 +1346,104 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
+    /// Straight-line code: 45 additions, 54 multiplications, 0 divisions, 0 square roots, 6 sines and cosines, 3 signs.
+    #[inline]
+    fn inverse_dynamics_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 3>,
+        qd: &::dh_model::nalgebra::SVector<Real, 3>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 3>,
+        base: &::dh_model::nalgebra::SVector<Real, 20>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 3> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            qd: &::dh_model::nalgebra::SVector<Real, 3>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 3>,
+            base: &::dh_model::nalgebra::SVector<Real, 20>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 3> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let base1: Value<Real, F> = Value(base[0]);
+            let base2: Value<Real, F> = Value(base[1]);
+            let base3: Value<Real, F> = Value(base[2]);
+            let base4: Value<Real, F> = Value(base[3]);
+            let base5: Value<Real, F> = Value(base[4]);
+            let base6: Value<Real, F> = Value(base[5]);
+            let base7: Value<Real, F> = Value(base[6]);
+            let base8: Value<Real, F> = Value(base[7]);
+            let base9: Value<Real, F> = Value(base[8]);
+            let base10: Value<Real, F> = Value(base[9]);
+            let base11: Value<Real, F> = Value(base[10]);
+            let base12: Value<Real, F> = Value(base[11]);
+            let base13: Value<Real, F> = Value(base[12]);
+            let base14: Value<Real, F> = Value(base[13]);
+            let base15: Value<Real, F> = Value(base[14]);
+            let base16: Value<Real, F> = Value(base[15]);
+            let base17: Value<Real, F> = Value(base[16]);
+            let base18: Value<Real, F> = Value(base[17]);
+            let base19: Value<Real, F> = Value(base[18]);
+            let base20: Value<Real, F> = Value(base[19]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(2.0);
+            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
+                q1,
+                q2,
+                q3,
+            ]);
+            let x1 = k0 * s1 - qd1 * qd1;
+            let x2 = qdd1 + k0 * c1;
+            let x3 = c2 * x1 + s2 * x2;
+            let x4 = c2 * x2 - s2 * x1;
+            let x5 = qd1 + qd2;
+            let x6 = qdd1 + qdd2;
+            let x7 = x5 * x5;
+            let x8 = x3 - x7;
+            let x9 = x6 + x4;
+            let x10 = qd3 + x5;
+            let x11 = qdd3 + x6;
+            let x12 = x10 * x10;
+            let x13 = qd1.sign();
+            let x14 = qd2.sign();
+            let x15 = qd3.sign();
+            let x16 = base16 * x11 + base15 * x12;
+            let x17 = base15 * x11 - base16 * x12;
+            let x18 = x11 * (base14 + k1 * base15) + base15 * (c3 * x9 - s3 * x8)
+                - base16 * (c3 * x8 + s3 * x9);
+            let x19 = x16 * s3 - x17 * c3;
+            let x20 = x6 * (base7 + k1 * base8) - x19 + base8 * x4 - base9 * x3 + x18;
+            let tau1 = qd1 * base4 + base5 * x13 + qdd1 * (base1 + k1 * base2)
+                + base6 * (x13 * x13) + k0 * (base2 * c1 - base3 * s1)
+                + c2 * (base8 * x6 - base9 * x7 - x19)
+                - s2 * (base9 * x6 + base8 * x7 + x16 * c3 + x17 * s3) + x20;
+            let tau2 = qdd2 * base10 + qd2 * base11 + base12 * x14 + base13 * (x14 * x14)
+                + x20;
+            let tau3 = qdd3 * base17 + qd3 * base18 + base19 * x15 + base20 * (x15 * x15)
+                + x18;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                3,
+            >::from_column_slice(&[tau1.get(), tau2.get(), tau3.get()])
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            || body::<Real, true>(q, qd, qdd, base),
+        )
+    }
 }

@@ -4324,4 +4324,292 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             || body::<Real, true>(q, qd, qdd),
         )
     }
+    /// Straight-line code: 273 additions, 298 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    #[inline]
+    fn inverse_dynamics_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        base: &::dh_model::nalgebra::SVector<Real, 58>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+            base: &::dh_model::nalgebra::SVector<Real, 58>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let base1: Value<Real, F> = Value(base[0]);
+            let base2: Value<Real, F> = Value(base[1]);
+            let base3: Value<Real, F> = Value(base[2]);
+            let base4: Value<Real, F> = Value(base[3]);
+            let base5: Value<Real, F> = Value(base[4]);
+            let base6: Value<Real, F> = Value(base[5]);
+            let base7: Value<Real, F> = Value(base[6]);
+            let base8: Value<Real, F> = Value(base[7]);
+            let base9: Value<Real, F> = Value(base[8]);
+            let base10: Value<Real, F> = Value(base[9]);
+            let base11: Value<Real, F> = Value(base[10]);
+            let base12: Value<Real, F> = Value(base[11]);
+            let base13: Value<Real, F> = Value(base[12]);
+            let base14: Value<Real, F> = Value(base[13]);
+            let base15: Value<Real, F> = Value(base[14]);
+            let base16: Value<Real, F> = Value(base[15]);
+            let base17: Value<Real, F> = Value(base[16]);
+            let base18: Value<Real, F> = Value(base[17]);
+            let base19: Value<Real, F> = Value(base[18]);
+            let base20: Value<Real, F> = Value(base[19]);
+            let base21: Value<Real, F> = Value(base[20]);
+            let base22: Value<Real, F> = Value(base[21]);
+            let base23: Value<Real, F> = Value(base[22]);
+            let base24: Value<Real, F> = Value(base[23]);
+            let base25: Value<Real, F> = Value(base[24]);
+            let base26: Value<Real, F> = Value(base[25]);
+            let base27: Value<Real, F> = Value(base[26]);
+            let base28: Value<Real, F> = Value(base[27]);
+            let base29: Value<Real, F> = Value(base[28]);
+            let base30: Value<Real, F> = Value(base[29]);
+            let base31: Value<Real, F> = Value(base[30]);
+            let base32: Value<Real, F> = Value(base[31]);
+            let base33: Value<Real, F> = Value(base[32]);
+            let base34: Value<Real, F> = Value(base[33]);
+            let base35: Value<Real, F> = Value(base[34]);
+            let base36: Value<Real, F> = Value(base[35]);
+            let base37: Value<Real, F> = Value(base[36]);
+            let base38: Value<Real, F> = Value(base[37]);
+            let base39: Value<Real, F> = Value(base[38]);
+            let base40: Value<Real, F> = Value(base[39]);
+            let base41: Value<Real, F> = Value(base[40]);
+            let base42: Value<Real, F> = Value(base[41]);
+            let base43: Value<Real, F> = Value(base[42]);
+            let base44: Value<Real, F> = Value(base[43]);
+            let base45: Value<Real, F> = Value(base[44]);
+            let base46: Value<Real, F> = Value(base[45]);
+            let base47: Value<Real, F> = Value(base[46]);
+            let base48: Value<Real, F> = Value(base[47]);
+            let base49: Value<Real, F> = Value(base[48]);
+            let base50: Value<Real, F> = Value(base[49]);
+            let base51: Value<Real, F> = Value(base[50]);
+            let base52: Value<Real, F> = Value(base[51]);
+            let base53: Value<Real, F> = Value(base[52]);
+            let base54: Value<Real, F> = Value(base[53]);
+            let base55: Value<Real, F> = Value(base[54]);
+            let base56: Value<Real, F> = Value(base[55]);
+            let base57: Value<Real, F> = Value(base[56]);
+            let base58: Value<Real, F> = Value(base[57]);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.15005);
+            let k2: Value<Real, F> = Value::constant(9.81);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.8636);
+            let k5: Value<Real, F> = Value::constant(0.0406);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = qd1 * s2;
+            let x2 = qd1 * c2;
+            let x3 = qdd1 * s2;
+            let x4 = qdd1 * c2;
+            let x5 = qd2 * x2;
+            let x6 = qd2 * x1;
+            let x7 = x3 + x5;
+            let x8 = x4 - x6;
+            let x9 = (x1 * x1).value();
+            let x10 = (x2 * x2).value();
+            let x11 = qd2 * qd2;
+            let x12 = (x1 * x2).value();
+            let x13 = qdd2 + x12;
+            let x14 = x6 - x8;
+            let x15 = k0 * x14 - k1 * (x9 + x10);
+            let x16 = k2 * s2 + k1 * x4 - k0 * (x11 + x10);
+            let x17 = k2 * c2 - k1 * x3 + k0 * x13;
+            let x18 = c3 * x1 + s3 * x2;
+            let x19 = c3 * x2 - s3 * x1;
+            let x20 = c3 * x16 + s3 * x17;
+            let x21 = c3 * x17 - s3 * x16;
+            let x22 = qd2 + qd3;
+            let x23 = c3 * x7 + s3 * x8 + qd3 * x19;
+            let x24 = c3 * x8 - s3 * x7 - qd3 * x18;
+            let x25 = qdd2 + qdd3;
+            let x26 = (x18 * x18).value();
+            let x27 = (x19 * x19).value();
+            let x28 = (x22 * x22).value();
+            let x29 = (x18 * x19).value();
+            let x30 = (x22 * x18).value();
+            let x31 = (x22 * x19).value();
+            let x32 = x28 + x27;
+            let x33 = x25 - x29;
+            let x34 = x25 + x29;
+            let x35 = x28 + x26;
+            let x36 = x24 - x30;
+            let x37 = x31 + x23;
+            let x38 = -k3 * x32 - k0 * x33 + x20;
+            let x39 = k3 * x34 - k0 * x35 + x21;
+            let x40 = x15 + k0 * x37 - k3 * x36;
+            let x41 = c4 * x18 - x22 * s4;
+            let x42 = x22 * c4 + s4 * x18;
+            let x43 = c4 * x38 - s4 * x40;
+            let x44 = s4 * x38 + c4 * x40;
+            let x45 = qd4 + x19;
+            let x46 = -x25 * s4 - qd4 * x42 + c4 * x23;
+            let x47 = x25 * c4 + qd4 * x41 + s4 * x23;
+            let x48 = qdd4 + x24;
+            let x49 = (x41 * x41).value();
+            let x50 = (x42 * x42).value();
+            let x51 = (x45 * x45).value();
+            let x52 = (x41 * x42).value();
+            let x53 = (x45 * x41).value();
+            let x54 = (x45 * x42).value();
+            let x55 = x52 + x48;
+            let x56 = x48 - x52;
+            let x57 = x53 + x47;
+            let x58 = x46 - x54;
+            let x59 = s5 * x45 + c5 * x41;
+            let x60 = c5 * x45 - s5 * x41;
+            let x61 = s5 * x39 + c5 * x43;
+            let x62 = c5 * x39 - s5 * x43;
+            let x63 = qd5 + x42;
+            let x64 = s5 * x48 + qd5 * x60 + c5 * x46;
+            let x65 = c5 * x48 - qd5 * x59 - s5 * x46;
+            let x66 = qdd5 + x47;
+            let x67 = (x59 * x59).value();
+            let x68 = (x60 * x60).value();
+            let x69 = (x63 * x63).value();
+            let x70 = (x59 * x60).value();
+            let x71 = (x63 * x59).value();
+            let x72 = (x63 * x60).value();
+            let x73 = x66 - x70;
+            let x74 = x70 + x66;
+            let x75 = x65 - x71;
+            let x76 = x72 + x64;
+            let x77 = c6 * x59 - s6 * x63;
+            let x78 = c6 * x63 + s6 * x59;
+            let x79 = qd6 + x60;
+            let x80 = -s6 * x66 - qd6 * x78 + c6 * x64;
+            let x81 = c6 * x66 + qd6 * x77 + s6 * x64;
+            let x82 = qdd6 + x65;
+            let x83 = (x77 * x77).value();
+            let x84 = (x78 * x78).value();
+            let x85 = (x79 * x79).value();
+            let x86 = (x77 * x78).value();
+            let x87 = (x79 * x77).value();
+            let x88 = (x79 * x78).value();
+            let x89 = x86 + x82;
+            let x90 = x82 - x86;
+            let x91 = x87 + x81;
+            let x92 = x80 - x88;
+            let x93 = qd1.sign();
+            let x94 = qd2.sign();
+            let x95 = qd3.sign();
+            let x96 = qd4.sign();
+            let x97 = qd5.sign();
+            let x98 = qd6.sign();
+            let x99 = base6 - k0 * base11;
+            let x100 = base9 + k4 * base10;
+            let x101 = base17 - k3 * base21;
+            let x102 = base18 + k5 * base20;
+            let x103 = base53 * (x85 + x84) + base54 * x89;
+            let x104 = base53 * x90 - base54 * (x85 + x83);
+            let x105 = base51 * (x84 - x85) - base52 * x88 + base48 * x80 + base50 * x90
+                - base49 * x91 + base54 * x62;
+            let x106 = (base48 - base52) * x87 - base50 * (x83 - x85) + base51 * x89
+                + base49 * x92 - base53 * x62;
+            let x107 = base48 * x86 + base52 * x82 + base49 * (x83 - x84)
+                + base50 * (x88 + x80) - base51 * (x81 - x87)
+                - base53 * (c6 * x44 + s6 * x61) - base54 * (c6 * x61 - s6 * x44);
+            let x108 = base42 * (x69 + x68) + base43 * x73 + c6 * x103 + s6 * x104;
+            let x109 = base42 * x74 - base43 * (x69 + x67) + base53 * x91 + base54 * x92;
+            let x110 = base40 * x72 - base41 * (x68 - x69) + base37 * x64 - base38 * x74
+                + base39 * x75 + base43 * x44 - s6 * x106 + c6 * x105;
+            let x111 = (base37 - base40) * x71 + base38 * (x67 - x69) - base41 * x73
+                + base39 * x76 - base42 * x44 + x107;
+            let x112 = base37 * x70 - base40 * x66 - base39 * (x67 - x68)
+                + base38 * (x64 - x72) + base41 * (x71 + x65) + base43 * x61
+                - base42 * x62 + c6 * x106 + s6 * x105;
+            let x113 = base31 * (x51 + x50) - base32 * x55 + s5 * x109 + c5 * x108;
+            let x114 = base32 * (x51 + x49) + base31 * x56 + base42 * x75 - base43 * x76
+                + c6 * x104 - s6 * x103;
+            let x115 = base31 * x57 - base32 * x58 + c5 * x109 - s5 * x108;
+            let x116 = -base29 * x54 - base30 * (x50 - x51) + base26 * x46 + base27 * x56
+                - base32 * x39 + base28 * x57 + c5 * x110 - s5 * x111;
+            let x117 = base27 * (x49 - x51) - (base26 - base29) * x53 + base30 * x55
+                + base31 * x39 + base28 * x58 - x112;
+            let x118 = base26 * x52 + base29 * x48 - base28 * (x49 - x50)
+                + base27 * (x54 + x46) + base30 * (x47 - x53) + base32 * x43
+                - base31 * x44 + s5 * x110 + c5 * x111;
+            let x119 = s4 * x114 + c4 * x113;
+            let x120 = s4 * x113 - c4 * x114;
+            let x121 = base20 * x32 + base21 * x33 + x119;
+            let x122 = base20 * x34 - base21 * x35 + x115;
+            let x123 = base18 * x31 - base16 * x34 - base19 * (x27 - x28) + base15 * x23
+                + base21 * x15 + x101 * x36 + s4 * x117 + k0 * x120 + c4 * x116;
+            let x124 = (base15 - x102) * x30 + base16 * (x26 - x28) - base19 * x33
+                - base20 * x15 + x101 * x37 + k5 * (base20 * x24) + x118 - k3 * x120;
+            let x125 = (base15 - k5 * base20) * x29 - x25 * x102 - x101 * (x26 - x27)
+                + base16 * (x23 - x31) + base19 * (x30 + x24) + base21 * x20
+                - base20 * x21 - k3 * x115 - c4 * x117 - k0 * x119 + s4 * x116;
+            let x126 = s3 * x121 - c3 * x122;
+            let tau1 = qdd1 * base1 + qd1 * base2 + base3 * x93 + base4 * (x93 * x93)
+                + s2
+                    * (base9 * x5 + base5 * x7 + base7 * x13 + base8 * (x10 - x11)
+                        - x99 * x14 + k1 * x126 + c3 * x123 - s3 * x124)
+                + c2
+                    * ((base5 - x100) * x6 + base8 * (qdd2 - x12) - base7 * (x9 - x11)
+                        + x99 * (x5 + x7) + k4 * (base10 * x8)
+                        + k0 * (base20 * x36 - base21 * x37 - x120) + s3 * x123
+                        + c3 * x124 - k1 * (s3 * x122 + c3 * x121));
+            let tau2 = qd2 * base12 + base13 * x94 + qdd2 * x100 + base14 * (x94 * x94)
+                + base7 * x3 + base8 * x4 + k2 * (base10 * c2 - base11 * s2)
+                - (base5 - k4 * base10) * x12 + x99 * (x9 - x10) - x125 - k0 * x126;
+            let tau3 = qdd3 * base22 + qd3 * base23 + base24 * x95 + base25 * (x95 * x95)
+                - x125;
+            let tau4 = qdd4 * base33 + qd4 * base34 + base35 * x96 + base36 * (x96 * x96)
+                + x118;
+            let tau5 = qdd5 * base44 + qd5 * base45 + base46 * x97 + base47 * (x97 * x97)
+                - x112;
+            let tau6 = qdd6 * base55 + qd6 * base56 + base57 * x98 + base58 * (x98 * x98)
+                + x107;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            || body::<Real, true>(q, qd, qdd, base),
+        )
+    }
 }

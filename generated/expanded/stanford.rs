@@ -3693,4 +3693,276 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             || body::<Real, true>(q, qd, qdd),
         )
     }
+    /// Straight-line code: 250 additions, 274 multiplications, 0 divisions, 0 square roots, 8 sines and cosines, 6 signs.
+    #[inline]
+    fn inverse_dynamics_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        base: &::dh_model::nalgebra::SVector<Real, 55>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+            base: &::dh_model::nalgebra::SVector<Real, 55>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let base1: Value<Real, F> = Value(base[0]);
+            let base2: Value<Real, F> = Value(base[1]);
+            let base3: Value<Real, F> = Value(base[2]);
+            let base4: Value<Real, F> = Value(base[3]);
+            let base5: Value<Real, F> = Value(base[4]);
+            let base6: Value<Real, F> = Value(base[5]);
+            let base7: Value<Real, F> = Value(base[6]);
+            let base8: Value<Real, F> = Value(base[7]);
+            let base9: Value<Real, F> = Value(base[8]);
+            let base10: Value<Real, F> = Value(base[9]);
+            let base11: Value<Real, F> = Value(base[10]);
+            let base12: Value<Real, F> = Value(base[11]);
+            let base13: Value<Real, F> = Value(base[12]);
+            let base14: Value<Real, F> = Value(base[13]);
+            let base15: Value<Real, F> = Value(base[14]);
+            let base16: Value<Real, F> = Value(base[15]);
+            let base17: Value<Real, F> = Value(base[16]);
+            let base18: Value<Real, F> = Value(base[17]);
+            let base19: Value<Real, F> = Value(base[18]);
+            let base20: Value<Real, F> = Value(base[19]);
+            let base21: Value<Real, F> = Value(base[20]);
+            let base22: Value<Real, F> = Value(base[21]);
+            let base23: Value<Real, F> = Value(base[22]);
+            let base24: Value<Real, F> = Value(base[23]);
+            let base25: Value<Real, F> = Value(base[24]);
+            let base26: Value<Real, F> = Value(base[25]);
+            let base27: Value<Real, F> = Value(base[26]);
+            let base28: Value<Real, F> = Value(base[27]);
+            let base29: Value<Real, F> = Value(base[28]);
+            let base30: Value<Real, F> = Value(base[29]);
+            let base31: Value<Real, F> = Value(base[30]);
+            let base32: Value<Real, F> = Value(base[31]);
+            let base33: Value<Real, F> = Value(base[32]);
+            let base34: Value<Real, F> = Value(base[33]);
+            let base35: Value<Real, F> = Value(base[34]);
+            let base36: Value<Real, F> = Value(base[35]);
+            let base37: Value<Real, F> = Value(base[36]);
+            let base38: Value<Real, F> = Value(base[37]);
+            let base39: Value<Real, F> = Value(base[38]);
+            let base40: Value<Real, F> = Value(base[39]);
+            let base41: Value<Real, F> = Value(base[40]);
+            let base42: Value<Real, F> = Value(base[41]);
+            let base43: Value<Real, F> = Value(base[42]);
+            let base44: Value<Real, F> = Value(base[43]);
+            let base45: Value<Real, F> = Value(base[44]);
+            let base46: Value<Real, F> = Value(base[45]);
+            let base47: Value<Real, F> = Value(base[46]);
+            let base48: Value<Real, F> = Value(base[47]);
+            let base49: Value<Real, F> = Value(base[48]);
+            let base50: Value<Real, F> = Value(base[49]);
+            let base51: Value<Real, F> = Value(base[50]);
+            let base52: Value<Real, F> = Value(base[51]);
+            let base53: Value<Real, F> = Value(base[52]);
+            let base54: Value<Real, F> = Value(base[53]);
+            let base55: Value<Real, F> = Value(base[54]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.154);
+            let k2: Value<Real, F> = Value::constant(2.0);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.0406);
+            let k5: Value<Real, F> = Value::constant(0.00041208999999999994);
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = qd1 * qd1;
+            let x2 = qd1 * s2;
+            let x3 = qd1 * c2;
+            let x4 = qdd1 * s2;
+            let x5 = qdd1 * c2;
+            let x6 = k0 * s2 + k1 * x5;
+            let x7 = k0 * c2 - k1 * x4;
+            let x8 = qd2 * x3;
+            let x9 = qd2 * x2;
+            let x10 = x4 + x8;
+            let x11 = x5 - x9;
+            let x12 = (x2 * x2).value();
+            let x13 = (x3 * x3).value();
+            let x14 = qd2 * qd2;
+            let x15 = (x2 * x3).value();
+            let x16 = x14 + x13;
+            let x17 = qdd2 - x15;
+            let x18 = qdd2 + x15;
+            let x19 = x14 + x12;
+            let x20 = x9 - x11;
+            let x21 = x8 + x10;
+            let x22 = x12 + x13;
+            let x23 = x13 - x14;
+            let x24 = x12 - x14;
+            let x25 = k1 * x1 - k2 * (qd3 * x2) - q3 * x21;
+            let x26 = x6 - k2 * (qd2 * qd3) - q3 * x17;
+            let x27 = qdd3 + x7 - q3 * x19;
+            let x28 = k3 * x22 - x25;
+            let x29 = k3 * x5 - x26;
+            let x30 = k3 * x4 + x27;
+            let x31 = qd2 * c4 + s4 * x2;
+            let x32 = c4 * x2 - qd2 * s4;
+            let x33 = c4 * x28 - s4 * x29;
+            let x34 = c4 * x29 + s4 * x28;
+            let x35 = qd4 + x3;
+            let x36 = qdd2 * c4 + s4 * x10 + qd4 * x32;
+            let x37 = c4 * x10 - qdd2 * s4 - qd4 * x31;
+            let x38 = qdd4 + x11;
+            let x39 = (x31 * x31).value();
+            let x40 = (x32 * x32).value();
+            let x41 = (x35 * x35).value();
+            let x42 = (x31 * x32).value();
+            let x43 = (x35 * x31).value();
+            let x44 = (x35 * x32).value();
+            let x45 = x38 - x42;
+            let x46 = x38 + x42;
+            let x47 = x37 - x43;
+            let x48 = x44 + x36;
+            let x49 = s5 * x35 + c5 * x31;
+            let x50 = c5 * x35 - s5 * x31;
+            let x51 = s5 * x30 + c5 * x33;
+            let x52 = c5 * x30 - s5 * x33;
+            let x53 = qd5 - x32;
+            let x54 = s5 * x38 + qd5 * x50 + c5 * x36;
+            let x55 = c5 * x38 - qd5 * x49 - s5 * x36;
+            let x56 = qdd5 - x37;
+            let x57 = (x49 * x49).value();
+            let x58 = (x50 * x50).value();
+            let x59 = (x53 * x53).value();
+            let x60 = (x49 * x50).value();
+            let x61 = (x53 * x49).value();
+            let x62 = (x53 * x50).value();
+            let x63 = x56 - x60;
+            let x64 = x60 + x56;
+            let x65 = x55 - x61;
+            let x66 = x62 + x54;
+            let x67 = c6 * x49 - s6 * x53;
+            let x68 = c6 * x53 + s6 * x49;
+            let x69 = qd6 + x50;
+            let x70 = -s6 * x56 - qd6 * x68 + c6 * x54;
+            let x71 = c6 * x56 + qd6 * x67 + s6 * x54;
+            let x72 = qdd6 + x55;
+            let x73 = (x67 * x67).value();
+            let x74 = (x68 * x68).value();
+            let x75 = (x69 * x69).value();
+            let x76 = (x67 * x68).value();
+            let x77 = (x69 * x67).value();
+            let x78 = (x69 * x68).value();
+            let x79 = x76 + x72;
+            let x80 = x72 - x76;
+            let x81 = x77 + x71;
+            let x82 = x70 - x78;
+            let x83 = qd1.sign();
+            let x84 = qd2.sign();
+            let x85 = qd3.sign();
+            let x86 = qd4.sign();
+            let x87 = qd5.sign();
+            let x88 = qd6.sign();
+            let x89 = k4 * base15 + k5 * base18;
+            let x90 = base15 + k3 * base18;
+            let x91 = base17 * x17;
+            let x92 = base16 * x18;
+            let x93 = base50 * (x75 + x74) + base51 * x79;
+            let x94 = base50 * x80 - base51 * (x75 + x73);
+            let x95 = -base49 * x78 - base48 * (x74 - x75) + base45 * x70 - base47 * x80
+                - base46 * x81 - base51 * x52;
+            let x96 = (base45 - base49) * x77 + base47 * (x73 - x75) - base48 * x79
+                + base46 * x82 + base50 * x52;
+            let x97 = -base45 * x76 - base49 * x72 - base46 * (x73 - x74)
+                + base47 * (x78 + x70) - base48 * (x71 - x77)
+                - base50 * (c6 * x34 + s6 * x51) - base51 * (c6 * x51 - s6 * x34);
+            let x98 = base39 * (x59 + x58) - base40 * x63 + c6 * x93 + s6 * x94;
+            let x99 = base40 * (x59 + x57) + base39 * x64 + base50 * x81 + base51 * x82;
+            let x100 = base37 * x62 + base38 * (x58 - x59) + base34 * x54 - base35 * x64
+                + base40 * x34 - base36 * x65 - s6 * x96 + c6 * x95;
+            let x101 = -(base34 - base37) * x61 - base35 * (x57 - x59) - base38 * x63
+                + base36 * x66 - base39 * x34 + x97;
+            let x102 = base34 * x60 + base36 * (x57 - x58) - base37 * x56
+                + base35 * (x54 - x62) - base38 * (x61 + x55) + base39 * x52
+                + base40 * x51 + c6 * x96 + s6 * x95;
+            let x103 = base28 * (x41 + x40) + base29 * x45 + s5 * x99 + c5 * x98;
+            let x104 = base28 * x46 - base29 * (x41 + x39) + base39 * x65 + base40 * x66
+                + c6 * x94 - s6 * x93;
+            let x105 = base28 * x47 - base29 * x48 - c5 * x99 + s5 * x98;
+            let x106 = base26 * x44 + base24 * x46 + base27 * (x40 - x41) + base23 * x36
+                - base29 * x30 + base25 * x47 + c5 * x100 + s5 * x101;
+            let x107 = (base23 - base26) * x43 + base27 * x45 - base24 * (x39 - x41)
+                + base28 * x30 + base25 * x48 + x102;
+            let x108 = base26 * x38 - base23 * x42 + base25 * (x39 - x40)
+                + base24 * (x36 - x44) + base27 * (x43 + x37) + base28 * x34
+                + base29 * x33 + s5 * x100 - c5 * x101;
+            let x109 = s4 * x103 - c4 * x104;
+            let x110 = base16 * x16 - x90 * x5 - x91 + base18 * x26 + x109;
+            let x111 = x90 * x4 - x92 - base17 * x19 + base18 * x27 + x105;
+            let tau1 = qdd1 * base1 + qd1 * base2 + base3 * x83 + base4 * (x83 * x83)
+                - c2
+                    * (k1 * (base10 * x1) - (base5 - base8) * x9 - x89 * x9 - base9 * x17
+                        - base6 * x24 - x89 * x11 + base7 * x21 + x90 * x26
+                        + base16 * x25 - x108 - k3 * (x91 + base16 * x24 - x109))
+                + k1
+                    * (s2 * (base10 * x18 + base11 * x19 - x111)
+                        + c2 * (base10 * x16 - base11 * x17 + x110))
+                + s2
+                    * (base8 * x8 - k1 * (base11 * x1) - x89 * x8 + base5 * x10
+                        + base9 * x23 + x89 * x10 - base6 * x18 + base7 * x20 + x90 * x27
+                        - base17 * x25 + c4 * x107 - k3 * (x92 - base17 * x23 - x105)
+                        - q3
+                            * (base16 * x20 - x90 * x22 - base17 * x21 + base18 * x25
+                                - s4 * x104 - c4 * x103) + s4 * x106);
+            let tau2 = qdd2 * base8 + qd2 * base12 + base13 * x84 + base14 * (x84 * x84)
+                + base9 * x5 - base6 * x4 - base5 * x15 - base7 * (x12 - x13)
+                - base10 * x7 - base11 * x6 - k3 * (base16 * x4 - base17 * x5)
+                - base16 * x27 - base17 * x26 - s4 * x107 + c4 * x106 - q3 * x110;
+            let tau3 = qdd3 * base19 + qd3 * base20 + base21 * x85 + base22 * (x85 * x85)
+                + x111;
+            let tau4 = qdd4 * base30 + qd4 * base31 + base32 * x86 + base33 * (x86 * x86)
+                + x108;
+            let tau5 = qdd5 * base41 + qd5 * base42 + base43 * x87 + base44 * (x87 * x87)
+                - x102;
+            let tau6 = qdd6 * base52 + qd6 * base53 + base54 * x88 + base55 * (x88 * x88)
+                - x97;
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[tau1.get(), tau2.get(), tau3.get(), tau4.get(), tau5.get(), tau6.get()],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            || body::<Real, true>(q, qd, qdd, base),
+        )
+    }
 }

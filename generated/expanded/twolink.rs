@@ -761,4 +761,51 @@ impl ::dh_model::BaseParameters<2, 28, 11> for TwoLink {
             ],
         )
     }
+    /// Straight-line code: 19 additions, 26 multiplications, 0 divisions, 0 square roots, 2 sines and cosines, 2 signs.
+    #[inline]
+    fn inverse_dynamics_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+        base: &::dh_model::nalgebra::SVector<Real, 11>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let qdd1: Value<Real, F> = Value(qdd[0]);
+        let qdd2: Value<Real, F> = Value(qdd[1]);
+        let base1: Value<Real, F> = Value(base[0]);
+        let base2: Value<Real, F> = Value(base[1]);
+        let base3: Value<Real, F> = Value(base[2]);
+        let base4: Value<Real, F> = Value(base[3]);
+        let base5: Value<Real, F> = Value(base[4]);
+        let base6: Value<Real, F> = Value(base[5]);
+        let base7: Value<Real, F> = Value(base[6]);
+        let base8: Value<Real, F> = Value(base[7]);
+        let base9: Value<Real, F> = Value(base[8]);
+        let base10: Value<Real, F> = Value(base[9]);
+        let base11: Value<Real, F> = Value(base[10]);
+        let k0: Value<Real, F> = Value::constant(2.0);
+        let (s2, c2) = q2.sin_cos();
+        let x1 = qd1 * qd1;
+        let x2 = qd1 + qd2;
+        let x3 = qdd1 + qdd2;
+        let x4 = x2 * x2;
+        let x5 = qd1.sign();
+        let x6 = qd2.sign();
+        let x7 = x3 * (base5 + k0 * base6) + base6 * (qdd1 * c2 + x1 * s2)
+            + base7 * (x1 * c2 - qdd1 * s2);
+        let tau1 = qdd1 * base1 + qd1 * base2 + base3 * x5 + base4 * (x5 * x5)
+            + (base6 * x3 - base7 * x4) * c2 - (base7 * x3 + base6 * x4) * s2 + x7;
+        let tau2 = qdd2 * base8 + qd2 * base9 + base10 * x6 + base11 * (x6 * x6) + x7;
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            2,
+        >::from_column_slice(&[tau1.get(), tau2.get()])
+    }
 }

@@ -116,3 +116,68 @@ fn bundled_robots_have_pinocchios_rank_and_a_complete_base() {
     check(Stanford, 33);
     check(Panda, 43);
 }
+
+/// Inverse dynamics with run-time base parameters: the description's own give its torques, any
+/// parameters' give `Y p`, and a payload held by the last link gives the torques of the arm
+/// with the payload lumped into that link, computed by the numeric model from a re-made spec.
+fn with_parameters<const N: usize, const P: usize, const B: usize, R: BaseParameters<N, P, B>>(
+    robot: R,
+) {
+    let name = R::NAME;
+    let mut seed = 0x9E37_79B9_7F4A_7C15_u64;
+    // A 2 kg payload off the last frame's origin, with an inertia of its own.
+    let (mass, com) = (2.0, dh_model::nalgebra::Vector3::new(0.01, -0.02, 0.05));
+    let inertia = dh_model::nalgebra::Matrix3::from_diagonal(&[3e-3, 4e-3, 2e-3].into());
+    let mut lumped = robot.spec();
+    {
+        let last = lumped.links.last_mut().expect("a link");
+        let total = last.mass + mass;
+        let c = (last.com * last.mass + com * mass) / total;
+        let about = |m: f64, d: dh_model::nalgebra::Vector3<f64>| {
+            (dh_model::nalgebra::Matrix3::identity() * d.dot(&d) - d * d.transpose()) * m
+        };
+        last.inertia =
+            last.inertia + about(last.mass, last.com - c) + inertia + about(mass, com - c);
+        last.com = c;
+        last.mass = total;
+        last.lumped_inertia = true;
+    }
+    let numeric = dh_model::NumericModel::new(&lumped).unwrap();
+    let carrying = robot.base_parameters() + robot.payload(mass, com, inertia);
+    for _ in 0..20 {
+        let (q, qd, qdd) = (
+            draw::<N>(&mut seed),
+            draw::<N>(&mut seed),
+            draw::<N>(&mut seed),
+        );
+        let tau = robot.inverse_dynamics(&q, &qd, &qdd);
+        let own = robot.inverse_dynamics_with(&q, &qd, &qdd, &robot.base_parameters());
+        assert!(
+            (own - tau).amax() <= 1e-9 * tau.amax().max(1.0),
+            "{name}: own parameters"
+        );
+        let p = draw::<P>(&mut seed);
+        let want = robot.regressor(&q, &qd, &qdd) * p;
+        let got = robot.inverse_dynamics_with(&q, &qd, &qdd, &robot.to_base(&p));
+        assert!(
+            (got - want).amax() <= 1e-9 * want.amax().max(1.0),
+            "{name}: Y p"
+        );
+        let with_payload = robot.inverse_dynamics_with(&q, &qd, &qdd, &carrying);
+        let want = numeric.inverse_dynamics(q.as_slice(), qd.as_slice(), qdd.as_slice());
+        let err = (with_payload - SVector::<f64, N>::from_column_slice(want.as_slice())).amax();
+        assert!(
+            err <= 1e-9 * want.amax().max(1.0),
+            "{name}: payload, error {err:e}"
+        );
+    }
+}
+
+#[test]
+fn inverse_dynamics_with_run_time_parameters_and_a_payload() {
+    with_parameters(TwoLink);
+    with_parameters(Puma560);
+    with_parameters(Puma560Motors);
+    with_parameters(Stanford);
+    with_parameters(Panda);
+}

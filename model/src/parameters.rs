@@ -20,7 +20,7 @@ use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
 
-use nalgebra::{Matrix3, RealField, SMatrix, SVector};
+use nalgebra::{Matrix3, RealField, SMatrix, SVector, Vector3};
 
 use crate::robot::Robot;
 use crate::spec::{LinkSpec, RobotSpec};
@@ -134,4 +134,33 @@ pub trait BaseParameters<const N: usize, const P: usize, const B: usize>: Parame
         qd: &SVector<T, N>,
         qdd: &SVector<T, N>,
     ) -> SMatrix<T, N, B>;
+
+    /// `τ(q, q̇, q̈)` of the same arm with base parameters `base` (identified values, or
+    /// [`BaseParameters::base_parameters`] plus a payload's [`BaseParameters::payload`]):
+    /// one straight-line Newton–Euler pass with the parameters as inputs.
+    fn inverse_dynamics_with<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        qdd: &SVector<T, N>,
+        base: &SVector<T, B>,
+    ) -> SVector<T, N>;
+
+    /// The change of the base parameters when the last link carries a payload of `mass` (kg)
+    /// with its centre of mass at `com` and inertia `inertia` about it (kg·m²), both in the
+    /// last link's frame: add it to [`BaseParameters::base_parameters`].
+    fn payload(&self, mass: f64, com: Vector3<f64>, inertia: Matrix3<f64>) -> SVector<f64, B> {
+        let body = LinkSpec {
+            mass,
+            com,
+            inertia,
+            ..LinkSpec::default()
+        };
+        let own = body.parameters();
+        let mut p = SVector::<f64, P>::zeros();
+        for k in 0..10 {
+            p[P - PER_JOINT + k] = own[k];
+        }
+        self.to_base(&p)
+    }
 }

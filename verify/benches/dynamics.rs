@@ -10,7 +10,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use dh_generated::{Panda, Puma560, Puma560Motors, Stanford, TwoLink};
 use dh_model::nalgebra::SVector;
-use dh_model::{NumericModel, Parameters};
+use dh_model::{BaseParameters, NumericModel};
 use dh_verify::states::States;
 
 const STATES: usize = 256;
@@ -23,7 +23,10 @@ fn states<const N: usize>() -> Vec<[SVector<f64, N>; 3]> {
         .collect()
 }
 
-fn bench_robot<const N: usize, const P: usize, R: Parameters<N, P>>(c: &mut Criterion, robot: R) {
+fn bench_robot<const N: usize, const P: usize, const B: usize, R: BaseParameters<N, P, B>>(
+    c: &mut Criterion,
+    robot: R,
+) {
     let name = R::NAME;
     let s = states::<N>();
     let model = NumericModel::new(&robot.spec()).unwrap();
@@ -75,6 +78,24 @@ fn bench_robot<const N: usize, const P: usize, R: Parameters<N, P>>(c: &mut Crit
         b.iter(|| {
             let [q, qd, qdd] = pick();
             black_box(&robot.regressor(black_box(q), black_box(qd), black_box(qdd)));
+        })
+    });
+    group.bench_function("generated/base_regressor", |b| {
+        b.iter(|| {
+            let [q, qd, qdd] = pick();
+            black_box(&robot.base_regressor(black_box(q), black_box(qd), black_box(qdd)));
+        })
+    });
+    let beta = robot.base_parameters();
+    group.bench_function("generated/inverse_dynamics_with", |b| {
+        b.iter(|| {
+            let [q, qd, qdd] = pick();
+            black_box(&robot.inverse_dynamics_with(
+                black_box(q),
+                black_box(qd),
+                black_box(qdd),
+                black_box(&beta),
+            ));
         })
     });
     let sl = |v: &SVector<f64, N>| v.as_slice().to_vec();

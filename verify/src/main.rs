@@ -10,7 +10,7 @@ use dh_codegen::SymbolicModel;
 use dh_generated::{
     Panda, Paper2R, Paper2RPointMass, Planar3R, Puma560, Puma560Motors, Stanford, TwoLink,
 };
-use dh_model::{NumericModel, Parameters, RobotSpec, ValidSpec};
+use dh_model::{BaseParameters, NumericModel, RobotSpec, ValidSpec};
 use dh_verify::properties::{Compiled, Dynamics, Report, check_degenerate_state, check_state};
 use dh_verify::states::{LARGE_ANGLE_EVERY, LARGE_ANGLE_TURNS, States};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -193,13 +193,13 @@ fn check_model(
     }
 }
 
-fn compiled<const N: usize, const P: usize, R: Parameters<N, P>>(
+fn compiled<const N: usize, const P: usize, const B: usize, R: BaseParameters<N, P, B>>(
     robot: R,
     cases: usize,
     since: Instant,
 ) -> Outcome {
     let spec = robot.spec();
-    check_model(R::NAME, &Compiled::<R, N, P>(robot), &spec, cases, since)
+    check_model(R::NAME, &Compiled::<R, N, P, B>(robot), &spec, cases, since)
 }
 
 fn print_outcomes(outcomes: &[Outcome]) -> bool {

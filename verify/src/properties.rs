@@ -6,7 +6,7 @@ use dh_codegen::SymbolicModel;
 use dh_model::nalgebra::{DMatrix, DVector, Matrix4, SVector};
 use dh_model::numeric::lagrangian::five_point;
 use dh_model::numeric::max_abs;
-use dh_model::{NumericModel, Parameters};
+use dh_model::{BaseParameters, NumericModel};
 
 /// A robot's generated functions over `f64` slices: the IR evaluator of any spec, or the
 /// compiled code of a derived type.
@@ -39,6 +39,15 @@ pub trait Dynamics {
     fn friction_torques(&self, qd: &[f64]) -> DVector<f64>;
     /// `Y(q, qd, qdd)`, `n × 14 n`.
     fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64>;
+    /// For full parameters `p`: `Y_b T p` and inverse dynamics with the base parameters
+    /// `T p`, where the model has base parameters.
+    fn with_base_parameters(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        p: &[f64],
+    ) -> Option<(DVector<f64>, DVector<f64>)>;
     /// `Ṁ` along `qd`, exactly, where the implementation can (dual numbers); `None` to have it
     /// taken by finite differences.
     fn mass_matrix_rate(&self, _q: &[f64], _qd: &[f64]) -> Option<DMatrix<f64>> {
@@ -89,10 +98,23 @@ impl Dynamics for SymbolicModel {
     fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
         SymbolicModel::regressor(self, q, qd, qdd)
     }
+    fn with_base_parameters(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        p: &[f64],
+    ) -> Option<(DVector<f64>, DVector<f64>)> {
+        let beta = self.generated().base_parameters()?.to_base(p);
+        let yb = self.base_regressor(q, qd, qdd)?;
+        let tau = self.inverse_dynamics_with(q, qd, qdd, &beta)?;
+        Some((yb * DVector::from_vec(beta), tau))
+    }
 }
 
-/// A derived robot type seen through [`Dynamics`]: `N` joints, `P` dynamic parameters.
-pub struct Compiled<R, const N: usize, const P: usize>(pub R);
+/// A derived robot type seen through [`Dynamics`]: `N` joints, `P` dynamic parameters, `B`
+/// base parameters.
+pub struct Compiled<R, const N: usize, const P: usize, const B: usize>(pub R);
 
 fn sv<const N: usize>(v: &[f64]) -> SVector<f64, N> {
     SVector::<f64, N>::from_column_slice(v)
@@ -102,7 +124,9 @@ fn dm<const R: usize, const C: usize>(m: dh_model::nalgebra::SMatrix<f64, R, C>)
     DMatrix::from_column_slice(R, C, m.as_slice())
 }
 
-impl<R: Parameters<N, P>, const N: usize, const P: usize> Dynamics for Compiled<R, N, P> {
+impl<R: BaseParameters<N, P, B>, const N: usize, const P: usize, const B: usize> Dynamics
+    for Compiled<R, N, P, B>
+{
     fn dof(&self) -> usize {
         N
     }
@@ -150,6 +174,22 @@ impl<R: Parameters<N, P>, const N: usize, const P: usize> Dynamics for Compiled<
     }
     fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
         dm(self.0.regressor(&sv::<N>(q), &sv::<N>(qd), &sv::<N>(qdd)))
+    }
+    fn with_base_parameters(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        p: &[f64],
+    ) -> Option<(DVector<f64>, DVector<f64>)> {
+        let (q, qd, qdd) = (sv::<N>(q), sv::<N>(qd), sv::<N>(qdd));
+        let beta = self.0.to_base(&SVector::<f64, P>::from_column_slice(p));
+        let yb = self.0.base_regressor(&q, &qd, &qdd) * beta;
+        let tau = self.0.inverse_dynamics_with(&q, &qd, &qdd, &beta);
+        Some((
+            DVector::from_column_slice(yb.as_slice()),
+            DVector::from_column_slice(tau.as_slice()),
+        ))
     }
     fn mass_matrix_rate(&self, q: &[f64], qd: &[f64]) -> Option<DMatrix<f64>> {
         use num_dual::Dual64;
@@ -493,6 +533,29 @@ fn check(
             &col(&tau),
             rel * (torque_scale + scale * max_abs(&p)),
         );
+        // Other parameters than the description's: each scaled by its own factor in [0.5, 1.5]
+        // and shifted by 0.1, so that no parameter is zero and none keeps its value.
+        let other: Vec<f64> = p
+            .iter()
+            .enumerate()
+            .map(|(k, v)| v * (1.0 + 0.5 * (k as f64 * 0.7).sin()) + 0.1)
+            .collect();
+        if let Some((reduced, with)) = model.with_base_parameters(q, qd, qdd, &other) {
+            let want = &y * DVector::from_column_slice(&other);
+            let tol = rel * (torque_scale + scale * max_abs(&DVector::from_column_slice(&other)));
+            r.close(
+                "the base regressor times the base parameters is Y p",
+                &col(&reduced),
+                &col(&want),
+                tol,
+            );
+            r.close(
+                "inverse dynamics with the base parameters is Y p",
+                &col(&with),
+                &col(&want),
+                tol,
+            );
+        }
     }
 
     // Forward dynamics.

@@ -9,7 +9,7 @@ use dh_generated::{
 };
 use dh_model::arbitrary::{robot_and_state, state};
 use dh_model::nalgebra::SVector;
-use dh_model::{NumericModel, Parameters, Robot};
+use dh_model::{BaseParameters, NumericModel, Robot};
 use dh_verify::properties::{Compiled, Dynamics, check_state, rk4_energy_drift};
 use proptest::prelude::*;
 
@@ -21,16 +21,23 @@ fn report(
     qdd: &[f64],
 ) -> Result<(), TestCaseError> {
     let r = check_state(model, numeric, q, qd, qdd);
-    prop_assert!(r.checked >= 22, "only {} properties checked", r.checked);
+    prop_assert!(r.checked >= 28, "only {} properties checked", r.checked);
     prop_assert!(r.ok(), "{:#?}", r.failures);
     Ok(())
 }
 
-fn compiled_properties<const N: usize, const P: usize, R: Parameters<N, P>>(robot: R) {
+fn compiled_properties<
+    const N: usize,
+    const P: usize,
+    const B: usize,
+    R: BaseParameters<N, P, B>,
+>(
+    robot: R,
+) {
     let spec = robot.spec();
     let numeric = NumericModel::new(&spec).unwrap();
     assert_eq!(robot.parameters().as_slice(), spec.parameters().as_slice());
-    let model = Compiled::<R, N, P>(robot);
+    let model = Compiled::<R, N, P, B>(robot);
     proptest!(|((q, qd, qdd) in state(&spec))| {
         report(&model, &numeric, &q, &qd, &qdd)?;
     });
@@ -111,10 +118,10 @@ fn energy_is_conserved_to_the_integrators_order(
 
 #[test]
 fn passive_motion_conserves_energy() {
-    fn run<const N: usize, const P: usize, R: Parameters<N, P>>(robot: R) {
+    fn run<const N: usize, const P: usize, const B: usize, R: BaseParameters<N, P, B>>(robot: R) {
         let q: Vec<f64> = (0..N).map(|i| 0.3 + 0.2 * i as f64).collect();
         let qd: Vec<f64> = (0..N).map(|i| 0.5 - 0.15 * i as f64).collect();
-        let model = Compiled::<R, N, P>(robot);
+        let model = Compiled::<R, N, P, B>(robot);
         let scale = model.kinetic_energy(&q, &qd).abs() + model.potential_energy(&q).abs() + 1e-3;
         energy_is_conserved_to_the_integrators_order(&model, &q, &qd, scale);
     }
@@ -139,7 +146,7 @@ proptest! {
 /// f32 code agrees with f64 within what f32's precision allows for each quantity.
 #[test]
 fn f32_agrees_with_f64() {
-    fn run<const N: usize, const P: usize, R: Parameters<N, P>>(robot: R) {
+    fn run<const N: usize, const P: usize, const B: usize, R: BaseParameters<N, P, B>>(robot: R) {
         let q = SVector::<f64, N>::from_fn(|i, _| 0.4 - 0.3 * i as f64);
         let qd = SVector::<f64, N>::from_fn(|i, _| 0.8 - 0.2 * i as f64);
         let qdd = SVector::<f64, N>::from_fn(|i, _| -0.6 + 0.25 * i as f64);

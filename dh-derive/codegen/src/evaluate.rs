@@ -46,8 +46,22 @@ impl SymbolicModel {
             "{} takes {kinds:?}",
             method.name()
         );
-        for v in inputs {
-            assert_eq!(v.len(), n, "expected {n} joint values, got {}", v.len());
+        let base = self
+            .generated
+            .base_parameters()
+            .map_or(0, |b| b.columns.len());
+        for (v, kind) in inputs.iter().zip(kinds) {
+            let expected = if *kind == crate::graph::VarKind::Base {
+                base
+            } else {
+                n
+            };
+            assert_eq!(
+                v.len(),
+                expected,
+                "expected {expected} values, got {}",
+                v.len()
+            );
         }
         let f = self.generated.function(method);
         let mut roots = f.outputs.clone();
@@ -153,6 +167,21 @@ impl SymbolicModel {
             self.n(),
             b,
             &self.evaluate(Method::BaseRegressor, &[q, qd, qdd]),
+        ))
+    }
+
+    /// `τ(q, q̇, q̈; β)`: inverse dynamics with the base parameters `base`; `None` without the
+    /// `base-parameters` feature.
+    pub fn inverse_dynamics_with(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        base: &[f64],
+    ) -> Option<DVector<f64>> {
+        self.generated.base_parameters()?;
+        Some(DVector::from_vec(
+            self.evaluate(Method::InverseDynamicsWith, &[q, qd, qdd, base]),
         ))
     }
 

@@ -475,7 +475,12 @@ fn method_tokens(f: &Function, dof: usize, base: usize, real: &TokenStream) -> T
         .iter()
         .map(|&kind| {
             let p = emit::parameter(kind);
-            quote!(#p: &#vector)
+            if kind == graph::VarKind::Base {
+                let b = Literal::usize_unsuffixed(base);
+                quote!(#p: &::dh_model::nalgebra::SVector<Real, #b>)
+            } else {
+                quote!(#p: &#vector)
+            }
         })
         .collect();
     let ret = f.method.return_type(dof, base);

@@ -43,13 +43,16 @@ pub enum Method {
     /// `Y_b(q, q̇, q̈)`, the regressor's columns of the base parameters
     /// (`dh_model::BaseParameters`).
     BaseRegressor,
+    /// `τ(q, q̇, q̈; β)`, inverse dynamics with the base parameters as inputs
+    /// (`dh_model::BaseParameters`).
+    InverseDynamicsWith,
 }
 
 impl Method {
     /// Every method, in the order the trait declares them (and the expansion lists them). Each
     /// method's first derivation is made in this order, so a method added at the end
     /// renumbers no node (and changes no text) of the methods before it.
-    pub const ALL: [Method; 15] = [
+    pub const ALL: [Method; 16] = [
         Method::ForwardKinematics,
         Method::LinkFrames,
         Method::Jacobian,
@@ -65,6 +68,7 @@ impl Method {
         Method::FrictionTorques,
         Method::Regressor,
         Method::BaseRegressor,
+        Method::InverseDynamicsWith,
     ];
 
     /// The trait method's name.
@@ -85,6 +89,7 @@ impl Method {
             Method::FrictionTorques => "friction_torques",
             Method::Regressor => "regressor",
             Method::BaseRegressor => "base_regressor",
+            Method::InverseDynamicsWith => "inverse_dynamics_with",
         }
     }
 
@@ -95,7 +100,7 @@ impl Method {
 
     /// Whether the method belongs to `dh_model::BaseParameters`.
     pub fn of_base_parameters(self) -> bool {
-        matches!(self, Method::BaseRegressor)
+        matches!(self, Method::BaseRegressor | Method::InverseDynamicsWith)
     }
 
     /// The method called `name`.
@@ -115,6 +120,7 @@ impl Method {
             | Method::PotentialEnergy => &[Q],
             Method::CoriolisMatrix | Method::KineticEnergy | Method::JacobianDrift => &[Q, Qd],
             Method::InverseDynamics | Method::Regressor | Method::BaseRegressor => &[Q, Qd, Qdd],
+            Method::InverseDynamicsWith => &[Q, Qd, Qdd, VarKind::Base],
             Method::FrictionTorques => &[Qd],
             Method::ForwardDynamics => &[Q, Qd, Tau],
         }
@@ -136,6 +142,7 @@ impl Method {
             Method::JacobianDrift => Shape::Vector(6),
             Method::Regressor => Shape::Matrix(n, dh_model::parameters::PER_JOINT * n),
             Method::BaseRegressor => Shape::Matrix(n, base),
+            Method::InverseDynamicsWith => Shape::Vector(n),
         }
     }
 
@@ -158,6 +165,7 @@ impl Method {
             Method::FrictionTorques => vector_names("friction", n),
             Method::Regressor => vec![String::new(); dh_model::parameters::PER_JOINT * n * n],
             Method::BaseRegressor => vec![String::new(); n * base],
+            Method::InverseDynamicsWith => vector_names("tau", n),
         }
     }
 
@@ -197,6 +205,7 @@ impl Method {
                 let b = Literal::usize_unsuffixed(base);
                 quote!(::dh_model::nalgebra::SMatrix<Real, #n, #b>)
             }
+            Method::InverseDynamicsWith => vector,
         }
     }
 
@@ -221,6 +230,7 @@ impl Method {
             Method::FrictionTorques => model.friction_torques().into(),
             Method::Regressor => model.regressor().into(),
             Method::BaseRegressor => model.base_regressor().into(),
+            Method::InverseDynamicsWith => model.inverse_dynamics_with().into(),
         })
     }
 

@@ -221,6 +221,21 @@ pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, 
                             .select_columns(&base.columns),
                     )
                 }
+                Method::InverseDynamicsWith => {
+                    let beta = model
+                        .generated()
+                        .base_parameters()
+                        .expect("the command line has the base parameters")
+                        .to_base(&spec.parameters());
+                    (
+                        column(
+                            &model
+                                .inverse_dynamics_with(&q, &qd, &qdd, &beta)
+                                .expect("the command line has the base parameters"),
+                        ),
+                        column(&numeric.inverse_dynamics(&q, &qd, &qdd)),
+                    )
+                }
             };
             residual.add(&got, &want);
         }

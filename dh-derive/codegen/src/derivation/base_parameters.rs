@@ -124,7 +124,7 @@ impl BaseParameters {
                 VarKind::Q => q[v.index],
                 VarKind::Qd => qd[v.index],
                 VarKind::Qdd => qdd[v.index],
-                VarKind::Tau => 0.0,
+                VarKind::Tau | VarKind::Base => 0.0,
             });
             for i in 0..n {
                 for k in 0..width {
@@ -224,7 +224,8 @@ mod tests {
         /// selection keeps as many columns as the singular values count; at fresh states,
         /// `Y_b T π = Y π` for random parameters `π`; and Khalil's rule holds where the link
         /// frame is the joint frame (modified DH): a revolute joint's `YY`, `MZ` and `M` are
-        /// never kept, since regrouping carries them to the link before.
+        /// never kept, since regrouping carries them to the link before. Inverse dynamics with
+        /// `β = T π` as its inputs gives the same torques.
         #[test]
         fn base_parameters_reproduce_the_regressor(
             spec in dh_model::arbitrary::robot_spec(1..=6),
@@ -234,6 +235,7 @@ mod tests {
             let mut model = Model::new(&spec);
             let y = model.regressor();
             let base = model.base_parameters().expect("the feature is on");
+            let with = model.inverse_dynamics_with();
             prop_assert_eq!(base.columns.len(), base.rank);
             let n = spec.dof();
             let width = PER_JOINT * n;
@@ -244,10 +246,18 @@ mod tests {
                     VarKind::Q => state[v.index],
                     VarKind::Qd => state[n + v.index],
                     VarKind::Qdd => state[2 * n + v.index],
-                    VarKind::Tau => 0.0,
+                    VarKind::Tau | VarKind::Base => 0.0,
                 });
                 let p: Vec<f64> = (0..width).map(|_| random.uniform(-1.0, 1.0)).collect();
                 let beta = base.to_base(&p);
+                // Inverse dynamics with these base parameters as inputs: the same torques.
+                let torques = model.graph.evaluate(&with, &|v: Var| match v.kind {
+                    VarKind::Q => state[v.index],
+                    VarKind::Qd => state[n + v.index],
+                    VarKind::Qdd => state[2 * n + v.index],
+                    VarKind::Base => beta[v.index],
+                    VarKind::Tau => 0.0,
+                });
                 for i in 0..n {
                     let row = &values[i * width..(i + 1) * width];
                     let full: f64 = row.iter().zip(&p).map(|(a, b)| a * b).sum();
@@ -255,6 +265,8 @@ mod tests {
                     let scale = row.iter().fold(1.0_f64, |a, b| a.max(b.abs()));
                     prop_assert!((full - reduced).abs() <= 1e-9 * scale * width as f64,
                         "joint {i}: Y π = {full}, Y_b T π = {reduced}");
+                    prop_assert!((full - torques[i]).abs() <= 1e-9 * scale * width as f64,
+                        "joint {i}: Y π = {full}, τ(β) = {}", torques[i]);
                 }
             }
             if spec.convention == Convention::Modified {

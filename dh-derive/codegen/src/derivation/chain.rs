@@ -14,6 +14,17 @@ pub(super) struct Chain {
     pub(super) d: Vec<Id>,
     pub(super) cos: Vec<Id>,
     pub(super) sin: Vec<Id>,
+    /// Inertial parameters given as nodes (inputs of the generated code) instead of the joints'
+    /// numbers, for the dynamics with run-time parameters.
+    pub(super) symbolic: Option<Vec<Inertial>>,
+}
+
+/// One joint frame's inertial parameters as nodes: mass, first moment, inertia about the origin.
+#[derive(Debug, Clone)]
+pub(super) struct Inertial {
+    pub(super) mass: Id,
+    pub(super) first_moment: V3,
+    pub(super) inertia: M3,
 }
 
 impl Chain {
@@ -65,13 +76,27 @@ impl Chain {
         [a, y, z]
     }
 
+    /// Joint `i`'s mass.
+    pub(super) fn mass(&self, g: &mut Graph, i: usize) -> Id {
+        match &self.symbolic {
+            Some(s) => s[i].mass,
+            None => g.constant(self.joints[i].mass),
+        }
+    }
+
     /// Joint `i`'s first moment `m c`, in its joint frame.
     pub(super) fn first_moment(&self, g: &mut Graph, i: usize) -> V3 {
+        if let Some(s) = &self.symbolic {
+            return s[i].first_moment;
+        }
         g.v3(self.joints[i].first_moment.into())
     }
 
     /// Joint `i`'s inertia about its joint frame's origin.
     pub(super) fn inertia(&self, g: &mut Graph, i: usize) -> M3 {
+        if let Some(s) = &self.symbolic {
+            return s[i].inertia;
+        }
         let io = &self.joints[i].inertia_origin;
         g.m3(core::array::from_fn(|r| {
             core::array::from_fn(|c| io[(r, c)])

@@ -31,6 +31,7 @@ mod motors;
 mod newton_euler;
 mod parameters;
 mod regressor;
+mod run_time_parameters;
 
 use dh_model::{JointKind, RobotSpec};
 
@@ -136,6 +137,7 @@ impl Model {
             d,
             cos,
             sin,
+            symbolic: None,
         };
         let dynamics = Chain {
             joints: grouped,

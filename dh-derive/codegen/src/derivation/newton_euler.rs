@@ -172,7 +172,7 @@ pub(super) fn newton_euler(
         }
         let h = chain.first_moment(g, i);
         let io = chain.inertia(g, i);
-        let m = g.constant(chain.joints[i].mass);
+        let m = chain.mass(g, i);
         // F = m a + U h;  N = Io dw + w × (Io w) + h × a
         u = u_matrix(g, w, dw);
         let ma = g.vscale(m, a);

@@ -48,6 +48,7 @@ pub(super) fn var_ident(kind: VarKind, index: usize) -> Ident {
         VarKind::Qd => "qd",
         VarKind::Qdd => "qdd",
         VarKind::Tau => "tau",
+        VarKind::Base => "base",
     };
     format_ident!("{}{}", prefix, index + 1)
 }
@@ -61,6 +62,7 @@ pub fn parameter(kind: VarKind) -> Ident {
             VarKind::Qd => "qd",
             VarKind::Qdd => "qdd",
             VarKind::Tau => "tau",
+            VarKind::Base => "base",
         }
     )
 }

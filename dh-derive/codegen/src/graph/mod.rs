@@ -47,6 +47,8 @@ pub enum VarKind {
     Qdd,
     /// Joint torque `tau`.
     Tau,
+    /// A base parameter (its index among the base parameters, not a joint).
+    Base,
 }
 
 /// An input variable: a kind and a joint index (0-based).
