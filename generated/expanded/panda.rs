@@ -6469,4 +6469,376 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
+    /// Straight-line code: 38 additions, 69 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    #[inline]
+    fn gravity_torques_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 7>,
+        base: &::dh_model::nalgebra::SVector<Real, 69>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 7> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            base: &::dh_model::nalgebra::SVector<Real, 69>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 7> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let base10: Value<Real, F> = Value(base[9]);
+            let base11: Value<Real, F> = Value(base[10]);
+            let base20: Value<Real, F> = Value(base[19]);
+            let base21: Value<Real, F> = Value(base[20]);
+            let base31: Value<Real, F> = Value(base[30]);
+            let base32: Value<Real, F> = Value(base[31]);
+            let base42: Value<Real, F> = Value(base[41]);
+            let base43: Value<Real, F> = Value(base[42]);
+            let base53: Value<Real, F> = Value(base[52]);
+            let base54: Value<Real, F> = Value(base[53]);
+            let base64: Value<Real, F> = Value(base[63]);
+            let base65: Value<Real, F> = Value(base[64]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = c3 * s2;
+            let x2 = s2 * s3;
+            let x3 = c4 * x1 - c2 * s4;
+            let x4 = c2 * c4 + s4 * x1;
+            let x5 = s5 * x2 - c5 * x3;
+            let x6 = c5 * x2 + s5 * x3;
+            let x7 = s6 * x4 + c6 * x5;
+            let x8 = c6 * x4 - s6 * x5;
+            let x9 = base65 * x8;
+            let x10 = base64 * x8;
+            let x11 = base64 * (c7 * x6 + s7 * x7) + base65 * (c7 * x7 - s7 * x6);
+            let g7 = -k0 * x11;
+            let x12 = base54 * x6 + (c7 * x9 + s7 * x10);
+            let x13 = base53 * x6 + x11;
+            let x14 = base53 * x8 - base54 * x7 - (s7 * x9 - c7 * x10);
+            let g6 = k0 * x14;
+            let x15 = base43 * x4 - (c6 * x12 + s6 * x13);
+            let x16 = base42 * x4 + x14;
+            let x17 = base42 * x6 - base43 * x5 - (s6 * x12 - c6 * x13);
+            let g5 = k0 * x17;
+            let x18 = base32 * x2 - (s5 * x16 + c5 * x15);
+            let x19 = base31 * x2 + x17;
+            let x20 = base31 * x4 + base32 * x3 - (s5 * x15 - c5 * x16);
+            let g4 = k0 * x20;
+            let x21 = base21 * c2 - (s4 * x19 + c4 * x18);
+            let x22 = base20 * c2 + x20;
+            let x23 = base20 * x2 + base21 * x1 - (s4 * x18 - c4 * x19);
+            let g3 = k0 * x23;
+            let g2 = -k0 * (base10 * c2 - base11 * s2 - (s3 * x21 - c3 * x22));
+            let g1 = -k0 * (s2 * (s3 * x22 + c3 * x21) - c2 * x23);
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                7,
+            >::from_column_slice(
+                &[g1.get(), g2.get(), g3.get(), g4.get(), g5.get(), g6.get(), g7.get()],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            || body::<Real, true>(q, base),
+        )
+    }
+    /// Straight-line code: 183 additions, 236 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    #[inline]
+    fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 7>,
+        base: &::dh_model::nalgebra::SVector<Real, 69>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            base: &::dh_model::nalgebra::SVector<Real, 69>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 7, 7> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let base1: Value<Real, F> = Value(base[0]);
+            let base5: Value<Real, F> = Value(base[4]);
+            let base6: Value<Real, F> = Value(base[5]);
+            let base7: Value<Real, F> = Value(base[6]);
+            let base8: Value<Real, F> = Value(base[7]);
+            let base9: Value<Real, F> = Value(base[8]);
+            let base15: Value<Real, F> = Value(base[14]);
+            let base16: Value<Real, F> = Value(base[15]);
+            let base17: Value<Real, F> = Value(base[16]);
+            let base18: Value<Real, F> = Value(base[17]);
+            let base19: Value<Real, F> = Value(base[18]);
+            let base20: Value<Real, F> = Value(base[19]);
+            let base21: Value<Real, F> = Value(base[20]);
+            let base22: Value<Real, F> = Value(base[21]);
+            let base26: Value<Real, F> = Value(base[25]);
+            let base27: Value<Real, F> = Value(base[26]);
+            let base28: Value<Real, F> = Value(base[27]);
+            let base29: Value<Real, F> = Value(base[28]);
+            let base30: Value<Real, F> = Value(base[29]);
+            let base31: Value<Real, F> = Value(base[30]);
+            let base32: Value<Real, F> = Value(base[31]);
+            let base33: Value<Real, F> = Value(base[32]);
+            let base37: Value<Real, F> = Value(base[36]);
+            let base38: Value<Real, F> = Value(base[37]);
+            let base39: Value<Real, F> = Value(base[38]);
+            let base40: Value<Real, F> = Value(base[39]);
+            let base41: Value<Real, F> = Value(base[40]);
+            let base42: Value<Real, F> = Value(base[41]);
+            let base43: Value<Real, F> = Value(base[42]);
+            let base44: Value<Real, F> = Value(base[43]);
+            let base48: Value<Real, F> = Value(base[47]);
+            let base49: Value<Real, F> = Value(base[48]);
+            let base50: Value<Real, F> = Value(base[49]);
+            let base51: Value<Real, F> = Value(base[50]);
+            let base52: Value<Real, F> = Value(base[51]);
+            let base53: Value<Real, F> = Value(base[52]);
+            let base54: Value<Real, F> = Value(base[53]);
+            let base55: Value<Real, F> = Value(base[54]);
+            let base59: Value<Real, F> = Value(base[58]);
+            let base60: Value<Real, F> = Value(base[59]);
+            let base61: Value<Real, F> = Value(base[60]);
+            let base62: Value<Real, F> = Value(base[61]);
+            let base63: Value<Real, F> = Value(base[62]);
+            let base64: Value<Real, F> = Value(base[63]);
+            let base65: Value<Real, F> = Value(base[64]);
+            let base66: Value<Real, F> = Value(base[65]);
+            let k0: Value<Real, F> = Value::constant(0.107);
+            let k1: Value<Real, F> = Value::constant(0.088);
+            let k2: Value<Real, F> = Value::constant(0.384);
+            let k3: Value<Real, F> = Value::constant(0.0825);
+            let k4: Value<Real, F> = Value::constant(0.316);
+            let k5: Value<Real, F> = Value::constant(0.5);
+            let k6: Value<Real, F> = Value::constant(2.0);
+            let k7: Value<Real, F> = Value::constant(0.176);
+            let k8: Value<Real, F> = Value::constant(0.768);
+            let k9: Value<Real, F> = Value::constant(0.165);
+            let k10: Value<Real, F> = Value::constant(0.632);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = c7 * c7 - s7 * s7;
+            let x2 = c7 * s7;
+            let x3 = c6 * c6 - s6 * s6;
+            let x4 = c6 * s6;
+            let x5 = c5 * c5 - s5 * s5;
+            let x6 = c5 * s5;
+            let x7 = c4 * c4 - s4 * s4;
+            let x8 = c4 * s4;
+            let x9 = c3 * c3 - s3 * s3;
+            let x10 = c3 * s3;
+            let x11 = base65 * c7 + base64 * s7;
+            let x12 = base65 * s7 - base64 * c7;
+            let x13 = base61 * c7 - base62 * s7 + k0 * x12;
+            let x14 = base63 - k1 * x12;
+            let x15 = -base61 * s7 - base62 * c7 + k0 * x11;
+            let m67 = -x15;
+            let x16 = c6 * x11;
+            let x17 = s6 * x11;
+            let x18 = c6 * x13 + s6 * x14;
+            let m57 = s6 * x13 - c6 * x14;
+            let x19 = s5 * x12 + c5 * x16;
+            let x20 = s5 * x16 - c5 * x12;
+            let x21 = k2 * x20 - s5 * x15 + c5 * x18;
+            let x22 = m57 + k3 * x20;
+            let m47 = k3 * x17 - c5 * x15 + k2 * x19 - s5 * x18;
+            let x23 = c4 * x19 - s4 * x17;
+            let x24 = c4 * x21 - s4 * x22;
+            let x25 = m47 - k3 * (c4 * x17 + s4 * x19);
+            let x26 = k3 * x20 - c4 * x22 - s4 * x21;
+            let m37 = -x26;
+            let m27 = -k4 * (c3 * x23 - s3 * x20) - c3 * x25 + s3 * x24;
+            let m17 = -c2 * x26
+                - s2 * (k4 * (c3 * x20 + s3 * x23) + s3 * x25 + c3 * x24);
+            let x27 = k5 * (base59 * x1) - k6 * (base60 * x2);
+            let x28 = base63 - k7 * x12;
+            let x29 = base53 - x12;
+            let x30 = base48 + k5 * base59 + x27;
+            let x31 = base49 - x13;
+            let x32 = base50 + base59 * x2 + base60 * x1 - k1 * x11;
+            let x33 = base51 + x15;
+            let x34 = base52 + k5 * base59 - k7 * x12 - x27;
+            let x35 = base54 * c6 + s6 * x29;
+            let x36 = base54 * s6 - c6 * x29;
+            let x37 = c6 * x32 - s6 * x33;
+            let m56 = s6 * x32 + c6 * x33;
+            let x38 = c5 * x35;
+            let x39 = s5 * x35;
+            let x40 = k2 * x39 + s5 * x34 + c5 * x37;
+            let x41 = m56 + k3 * x39;
+            let m46 = k3 * x36 + k2 * x38 + c5 * x34 - s5 * x37;
+            let x42 = c4 * x38 - s4 * x36;
+            let x43 = c4 * x40 - s4 * x41;
+            let x44 = m46 - k3 * (c4 * x36 + s4 * x38);
+            let x45 = k3 * x39 - c4 * x41 - s4 * x40;
+            let m36 = -x45;
+            let m26 = s3 * x43 - k4 * (c3 * x42 - s3 * x39) - c3 * x44;
+            let m16 = -c2 * x45
+                - s2 * (k4 * (c3 * x39 + s3 * x42) + c3 * x43 + s3 * x44);
+            let x46 = x28 + x30;
+            let x47 = x28 - x30;
+            let x48 = k6 * (x4 * x31) + k5 * (x3 * x47);
+            let x49 = base42 - x36;
+            let x50 = base43 - x11;
+            let x51 = base37 + k5 * x46 - x48;
+            let x52 = base38 - x37;
+            let x53 = base39 + x3 * x31 - x4 * x47;
+            let x54 = base40 - m56;
+            let x55 = base41 + k5 * x46 + x48;
+            let x56 = c5 * x50 + s5 * x49;
+            let x57 = s5 * x50 - c5 * x49;
+            let x58 = c5 * x53 - s5 * x54;
+            let x59 = k2 * x57 + x58;
+            let x60 = k3 * x57 + x55;
+            let m45 = k2 * x56 - c5 * x54 - s5 * x53;
+            let x61 = c4 * x56;
+            let x62 = c4 * x59 - s4 * x60;
+            let x63 = m45 - k3 * (s4 * x56);
+            let x64 = k3 * x57 - s4 * x59 - c4 * x60;
+            let m35 = -x64;
+            let m25 = -k4 * (c3 * x61 - s3 * x57) - c3 * x63 + s3 * x62;
+            let m15 = -c2 * x64
+                - s2 * (k4 * (c3 * x57 + s3 * x61) + s3 * x63 + c3 * x62);
+            let x65 = x34 + x51;
+            let x66 = x34 - x51;
+            let x67 = k6 * (x6 * x52) + k5 * (x5 * x66);
+            let x68 = k2 * x35 + k3 * x57;
+            let x69 = k8 * x35 - x55 - k6 * x68;
+            let x70 = base31 - x57;
+            let x71 = base32 + x35;
+            let x72 = base26 - k9 * x57 + k6 * x68 + k5 * x65 - x67;
+            let x73 = base27 + k3 * x35 + k2 * x57 + x58;
+            let x74 = base28 - k3 * x56 - x5 * x52 + x6 * x66;
+            let x75 = base29 + m45;
+            let x76 = base30 + k6 * x68 + k5 * x65 + x67;
+            let x77 = c4 * x71 + s4 * x70;
+            let x78 = s4 * x71 - c4 * x70;
+            let x79 = c4 * x74 - s4 * x75;
+            let m34 = c4 * x75 + s4 * x74;
+            let x80 = x76 - k3 * x78;
+            let m24 = s3 * x79 - k4 * (c3 * x77) - c3 * x80;
+            let m14 = c2 * m34 - s2 * (k4 * (s3 * x77) + c3 * x79 + s3 * x80);
+            let x81 = x69 - x72;
+            let x82 = x69 + x72;
+            let x83 = k5 * (x7 * x82) - k6 * (x8 * x73);
+            let x84 = x76 - k9 * x78;
+            let x85 = base20 - x78;
+            let x86 = base21 + x56;
+            let x87 = base15 - k5 * x81 + x83;
+            let x88 = base16 - k3 * x56 - x79;
+            let x89 = base17 - k3 * x77 + x7 * x73 + x8 * x82;
+            let x90 = base18 - m34;
+            let x91 = base19 - k9 * x78 - k5 * x81 - x83;
+            let x92 = k4 * (s3 * x86 - c3 * x85) - s3 * x90 + c3 * x89;
+            let x93 = k4 * (c3 * x86 + s3 * x85) - c3 * x90 - s3 * x89;
+            let m23 = -x93;
+            let m13 = c2 * x91 - s2 * x92;
+            let x94 = x84 + x87;
+            let x95 = x84 - x87;
+            let x96 = k6 * (x10 * x88) + k5 * (x9 * x95);
+            let x97 = base5 + k10 * x77 + k5 * x94 - x96;
+            let m22 = base9 + k10 * x77 + k5 * x94 + x96;
+            let m12 = -c2 * (base8 + x93) - s2 * (base7 + x9 * x88 - x10 * x95);
+            let m11 = base1 + k6 * ((c2 * s2) * (base6 - x92))
+                + k5 * (x91 + x97 + (c2 * c2 - s2 * s2) * (x91 - x97));
+            let m33 = base22 + x91;
+            let m44 = base33 + x76;
+            let m55 = base44 + x55;
+            let m66 = base55 + x34;
+            let m77 = base63 + base66;
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                7,
+                7,
+            >::from_row_slice(
+                &[
+                    m11.get(),
+                    m12.get(),
+                    m13.get(),
+                    m14.get(),
+                    m15.get(),
+                    m16.get(),
+                    m17.get(),
+                    m12.get(),
+                    m22.get(),
+                    m23.get(),
+                    m24.get(),
+                    m25.get(),
+                    m26.get(),
+                    m27.get(),
+                    m13.get(),
+                    m23.get(),
+                    m33.get(),
+                    m34.get(),
+                    m35.get(),
+                    m36.get(),
+                    m37.get(),
+                    m14.get(),
+                    m24.get(),
+                    m34.get(),
+                    m44.get(),
+                    m45.get(),
+                    m46.get(),
+                    m47.get(),
+                    m15.get(),
+                    m25.get(),
+                    m35.get(),
+                    m45.get(),
+                    m55.get(),
+                    m56.get(),
+                    m57.get(),
+                    m16.get(),
+                    m26.get(),
+                    m36.get(),
+                    m46.get(),
+                    m56.get(),
+                    m66.get(),
+                    m67.get(),
+                    m17.get(),
+                    m27.get(),
+                    m37.get(),
+                    m47.get(),
+                    m57.get(),
+                    m67.get(),
+                    m77.get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            || body::<Real, true>(q, base),
+        )
+    }
 }

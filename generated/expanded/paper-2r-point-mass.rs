@@ -1022,4 +1022,77 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
+    /// Straight-line code: 5 additions, 10 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    #[inline]
+    fn gravity_torques_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        base: &::dh_model::nalgebra::SVector<Real, 13>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            base: &::dh_model::nalgebra::SVector<Real, 13>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let base2: Value<Real, F> = Value(base[1]);
+            let base3: Value<Real, F> = Value(base[2]);
+            let base8: Value<Real, F> = Value(base[7]);
+            let base9: Value<Real, F> = Value(base[8]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
+            let x1 = base8 * (c2 * s1 + c1 * s2) + base9 * (c1 * c2 - s1 * s2);
+            let g2 = k0 * x1;
+            let g1 = k0 * (base2 * s1 + base3 * c1 + x1);
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                2,
+            >::from_column_slice(&[g1.get(), g2.get()])
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            || body::<Real, true>(q, base),
+        )
+    }
+    /// Straight-line code: 7 additions, 5 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    #[inline]
+    fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        base: &::dh_model::nalgebra::SVector<Real, 13>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        let q2: Value<Real, F> = Value(q[1]);
+        let base1: Value<Real, F> = Value(base[0]);
+        let base2: Value<Real, F> = Value(base[1]);
+        let base7: Value<Real, F> = Value(base[6]);
+        let base8: Value<Real, F> = Value(base[7]);
+        let base9: Value<Real, F> = Value(base[8]);
+        let base10: Value<Real, F> = Value(base[9]);
+        let k0: Value<Real, F> = Value::constant(0.35052);
+        let k1: Value<Real, F> = Value::constant(0.2032);
+        let k2: Value<Real, F> = Value::constant(0.4064);
+        let (s2, c2) = q2.sin_cos();
+        let x1 = base7 + k0 * base8;
+        let x2 = base9 * s2 - base8 * c2;
+        let m12 = x1 - k1 * x2;
+        let m11 = base1 + x1 + k2 * (base2 - x2);
+        let m22 = base10 + x1;
+        ::dh_model::nalgebra::SMatrix::<
+            Real,
+            2,
+            2,
+        >::from_row_slice(&[m11.get(), m12.get(), m12.get(), m22.get()])
+    }
 }

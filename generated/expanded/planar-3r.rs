@@ -1446,4 +1446,125 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
+    /// Straight-line code: 9 additions, 17 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    #[inline]
+    fn gravity_torques_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 3>,
+        base: &::dh_model::nalgebra::SVector<Real, 20>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 3> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            base: &::dh_model::nalgebra::SVector<Real, 20>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 3> {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let base2: Value<Real, F> = Value(base[1]);
+            let base3: Value<Real, F> = Value(base[2]);
+            let base8: Value<Real, F> = Value(base[7]);
+            let base9: Value<Real, F> = Value(base[8]);
+            let base15: Value<Real, F> = Value(base[14]);
+            let base16: Value<Real, F> = Value(base[15]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
+                q1,
+                q2,
+                q3,
+            ]);
+            let x1 = c2 * s1 + c1 * s2;
+            let x2 = c1 * c2 - s1 * s2;
+            let x3 = base15 * (c3 * x2 - s3 * x1) - base16 * (c3 * x1 + s3 * x2);
+            let g3 = k0 * x3;
+            let x4 = base8 * x2 - base9 * x1 + x3;
+            let g2 = k0 * x4;
+            let g1 = k0 * (base2 * c1 - base3 * s1 + x4);
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                3,
+            >::from_column_slice(&[g1.get(), g2.get(), g3.get()])
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            || body::<Real, true>(q, base),
+        )
+    }
+    /// Straight-line code: 17 additions, 11 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    #[inline]
+    fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 3>,
+        base: &::dh_model::nalgebra::SVector<Real, 20>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            base: &::dh_model::nalgebra::SVector<Real, 20>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 3, 3> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let base1: Value<Real, F> = Value(base[0]);
+            let base2: Value<Real, F> = Value(base[1]);
+            let base7: Value<Real, F> = Value(base[6]);
+            let base8: Value<Real, F> = Value(base[7]);
+            let base9: Value<Real, F> = Value(base[8]);
+            let base10: Value<Real, F> = Value(base[9]);
+            let base14: Value<Real, F> = Value(base[13]);
+            let base15: Value<Real, F> = Value(base[14]);
+            let base16: Value<Real, F> = Value(base[15]);
+            let base17: Value<Real, F> = Value(base[16]);
+            let k0: Value<Real, F> = Value::constant(2.0);
+            let [(s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([q2, q3]);
+            let x1 = base14 + k0 * base15;
+            let x2 = base16 * c3 + base15 * s3;
+            let x3 = base16 * s3 - base15 * c3;
+            let m23 = x1 - x3;
+            let m13 = m23 - s2 * x2 - c2 * x3;
+            let x4 = base8 - x3;
+            let x5 = base7 + x1 + k0 * x4;
+            let x6 = s2 * (base9 + x2) - c2 * x4;
+            let m12 = x5 - x6;
+            let m11 = base1 + x5 + k0 * (base2 - x6);
+            let m22 = base10 + x5;
+            let m33 = base17 + x1;
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                3,
+                3,
+            >::from_row_slice(
+                &[
+                    m11.get(),
+                    m12.get(),
+                    m13.get(),
+                    m12.get(),
+                    m22.get(),
+                    m23.get(),
+                    m13.get(),
+                    m23.get(),
+                    m33.get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            || body::<Real, true>(q, base),
+        )
+    }
 }

@@ -4502,4 +4502,315 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
+    /// Straight-line code: 28 additions, 54 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    #[inline]
+    fn gravity_torques_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        base: &::dh_model::nalgebra::SVector<Real, 58>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            base: &::dh_model::nalgebra::SVector<Real, 58>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let base10: Value<Real, F> = Value(base[9]);
+            let base11: Value<Real, F> = Value(base[10]);
+            let base20: Value<Real, F> = Value(base[19]);
+            let base21: Value<Real, F> = Value(base[20]);
+            let base31: Value<Real, F> = Value(base[30]);
+            let base32: Value<Real, F> = Value(base[31]);
+            let base42: Value<Real, F> = Value(base[41]);
+            let base43: Value<Real, F> = Value(base[42]);
+            let base53: Value<Real, F> = Value(base[52]);
+            let base54: Value<Real, F> = Value(base[53]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = c3 * s2 + c2 * s3;
+            let x2 = c2 * c3 - s2 * s3;
+            let x3 = c4 * x1;
+            let x4 = s4 * x1;
+            let x5 = s5 * x2 + c5 * x3;
+            let x6 = c5 * x2 - s5 * x3;
+            let x7 = base54 * x6;
+            let x8 = base53 * x6;
+            let x9 = base53 * (c6 * x4 + s6 * x5) + base54 * (c6 * x5 - s6 * x4);
+            let g6 = -k0 * x9;
+            let x10 = base43 * x4 + (c6 * x7 + s6 * x8);
+            let x11 = base42 * x4 + x9;
+            let x12 = base42 * x6 - base43 * x5 - (s6 * x7 - c6 * x8);
+            let g5 = k0 * x12;
+            let x13 = base32 * x2 - (c5 * x10 + s5 * x11);
+            let x14 = base31 * x2 + x12;
+            let x15 = base31 * x4 - base32 * x3 - (s5 * x10 - c5 * x11);
+            let g4 = -k0 * x15;
+            let x16 = c4 * x13 - s4 * x14;
+            let x17 = base20 * x2 - base21 * x1 + (c4 * x14 + s4 * x13);
+            let g3 = k0 * x17;
+            let g2 = k0 * (base10 * c2 - base11 * s2 + x17);
+            let g1 = -k0 * (s2 * (c3 * x16 - s3 * x15) + c2 * (c3 * x15 + s3 * x16));
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[g1.get(), g2.get(), g3.get(), g4.get(), g5.get(), g6.get()],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            || body::<Real, true>(q, base),
+        )
+    }
+    /// Straight-line code: 149 additions, 185 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    #[inline]
+    fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        base: &::dh_model::nalgebra::SVector<Real, 58>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            base: &::dh_model::nalgebra::SVector<Real, 58>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let base1: Value<Real, F> = Value(base[0]);
+            let base5: Value<Real, F> = Value(base[4]);
+            let base6: Value<Real, F> = Value(base[5]);
+            let base7: Value<Real, F> = Value(base[6]);
+            let base8: Value<Real, F> = Value(base[7]);
+            let base9: Value<Real, F> = Value(base[8]);
+            let base10: Value<Real, F> = Value(base[9]);
+            let base11: Value<Real, F> = Value(base[10]);
+            let base15: Value<Real, F> = Value(base[14]);
+            let base16: Value<Real, F> = Value(base[15]);
+            let base17: Value<Real, F> = Value(base[16]);
+            let base18: Value<Real, F> = Value(base[17]);
+            let base19: Value<Real, F> = Value(base[18]);
+            let base20: Value<Real, F> = Value(base[19]);
+            let base21: Value<Real, F> = Value(base[20]);
+            let base22: Value<Real, F> = Value(base[21]);
+            let base26: Value<Real, F> = Value(base[25]);
+            let base27: Value<Real, F> = Value(base[26]);
+            let base28: Value<Real, F> = Value(base[27]);
+            let base29: Value<Real, F> = Value(base[28]);
+            let base30: Value<Real, F> = Value(base[29]);
+            let base31: Value<Real, F> = Value(base[30]);
+            let base32: Value<Real, F> = Value(base[31]);
+            let base33: Value<Real, F> = Value(base[32]);
+            let base37: Value<Real, F> = Value(base[36]);
+            let base38: Value<Real, F> = Value(base[37]);
+            let base39: Value<Real, F> = Value(base[38]);
+            let base40: Value<Real, F> = Value(base[39]);
+            let base41: Value<Real, F> = Value(base[40]);
+            let base42: Value<Real, F> = Value(base[41]);
+            let base43: Value<Real, F> = Value(base[42]);
+            let base44: Value<Real, F> = Value(base[43]);
+            let base48: Value<Real, F> = Value(base[47]);
+            let base49: Value<Real, F> = Value(base[48]);
+            let base50: Value<Real, F> = Value(base[49]);
+            let base51: Value<Real, F> = Value(base[50]);
+            let base52: Value<Real, F> = Value(base[51]);
+            let base53: Value<Real, F> = Value(base[52]);
+            let base54: Value<Real, F> = Value(base[53]);
+            let base55: Value<Real, F> = Value(base[54]);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.0203);
+            let k2: Value<Real, F> = Value::constant(0.15005);
+            let k3: Value<Real, F> = Value::constant(0.5);
+            let k4: Value<Real, F> = Value::constant(2.0);
+            let k5: Value<Real, F> = Value::constant(0.0406);
+            let k6: Value<Real, F> = Value::constant(0.8636);
+            let k7: Value<Real, F> = Value::constant(0.3001);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = c6 * c6 - s6 * s6;
+            let x2 = c6 * s6;
+            let x3 = c5 * c5 - s5 * s5;
+            let x4 = c5 * s5;
+            let x5 = c4 * c4 - s4 * s4;
+            let x6 = c4 * s4;
+            let x7 = c3 * c3 - s3 * s3;
+            let x8 = c3 * s3;
+            let x9 = base54 * c6 + base53 * s6;
+            let x10 = base54 * s6 - base53 * c6;
+            let x11 = base50 * c6 - base51 * s6;
+            let x12 = base50 * s6 + base51 * c6;
+            let m56 = -x12;
+            let x13 = c5 * x9;
+            let x14 = s5 * x9;
+            let x15 = c5 * x11 - base52 * s5;
+            let m46 = base52 * c5 + s5 * x11;
+            let x16 = c4 * x13 - s4 * x10;
+            let x17 = c4 * x10 + s4 * x13;
+            let x18 = c4 * x15 - s4 * x12 + k0 * x17;
+            let x19 = m46 - k1 * x17;
+            let x20 = c4 * x12 + k1 * x14 + s4 * x15 - k0 * x16;
+            let m36 = -x20;
+            let x21 = c3 * x14 + s3 * x16;
+            let m26 = -x20 - k0 * x21;
+            let m16 = s2 * (k2 * x21 + c3 * x18 - s3 * x19)
+                - c2 * (k0 * x17 + k2 * (c3 * x16 - s3 * x14) - s3 * x18 - c3 * x19);
+            let x22 = k3 * (base48 * x1) - k4 * (base49 * x2);
+            let x23 = base42 - x10;
+            let x24 = base37 + k3 * base48 + x22;
+            let x25 = base39 + x11;
+            let x26 = base38 + base48 * x2 + base49 * x1;
+            let x27 = base41 + x12;
+            let x28 = base40 + k3 * base48 - x22;
+            let x29 = base43 * c5 + s5 * x23;
+            let x30 = base43 * s5 - c5 * x23;
+            let x31 = c5 * x26 - s5 * x27;
+            let x32 = c5 * x27 + s5 * x26;
+            let m45 = -x32;
+            let x33 = c4 * x29;
+            let x34 = s4 * x29;
+            let x35 = k0 * x34 + s4 * x28 - c4 * x31;
+            let x36 = x32 + k1 * x34;
+            let x37 = k1 * x30 - k0 * x33 - s4 * x31 - c4 * x28;
+            let m35 = -x37;
+            let x38 = c3 * x30 + s3 * x33;
+            let m25 = -k0 * x38 - x37;
+            let m15 = s2 * (k2 * x38 + s3 * x36 + c3 * x35)
+                - c2 * (k0 * x34 + k2 * (c3 * x33 - s3 * x30) + c3 * x36 - s3 * x35);
+            let x39 = base52 + x24;
+            let x40 = base52 - x24;
+            let x41 = k4 * (x4 * x25) + k3 * (x3 * x40);
+            let x42 = base31 - x30;
+            let x43 = base32 - x9;
+            let x44 = base26 + k3 * x39 - x41;
+            let x45 = base28 - x31;
+            let x46 = base27 + x3 * x25 - x4 * x40;
+            let x47 = base30 - x32;
+            let x48 = base29 + k3 * x39 + x41;
+            let x49 = c4 * x43 - s4 * x42;
+            let x50 = s4 * x43 + c4 * x42;
+            let x51 = s4 * x47 + c4 * x46;
+            let x52 = k0 * x50 - x51;
+            let x53 = k1 * x50 + x48;
+            let x54 = k0 * x49 - c4 * x47 + s4 * x46;
+            let m34 = -x54;
+            let x55 = s3 * x49;
+            let m24 = k0 * x55 - x54;
+            let m14 = c2 * (k0 * x50 + k2 * (c3 * x49) + c3 * x53 - s3 * x52)
+                - s2 * (k2 * x55 + c3 * x52 + s3 * x53);
+            let x56 = x28 + x44;
+            let x57 = x28 - x44;
+            let x58 = k3 * (x5 * x57) - k4 * (x6 * x45);
+            let x59 = k0 * x29 + k1 * x50;
+            let x60 = base20 + x50;
+            let x61 = base21 + x29;
+            let x62 = base15 - k5 * x50 + k4 * x59 + k3 * x56 - x58;
+            let x63 = base17 - k1 * x61 - k0 * x50 + x51;
+            let x64 = base16 - x5 * x45 + k1 * x49 - x6 * x57;
+            let x65 = k5 * base20 - k6 * x29 + x48 + k4 * x59;
+            let x66 = base19 + x54;
+            let x67 = base18 + k5 * base20 + k4 * x59 + k3 * x56 + x58;
+            let x68 = c3 * x61 + s3 * x60;
+            let x69 = s3 * x61 - c3 * x60;
+            let x70 = c3 * x64 - s3 * x66;
+            let x71 = k2 * x68 + c3 * x66 + s3 * x64;
+            let m23 = x67 - k0 * x69;
+            let m13 = s2 * (k2 * x69 - x70) - c2 * x71;
+            let x72 = x65 + x62;
+            let x73 = x62 - x65;
+            let x74 = k3 * (x7 * x73) - k4 * (x8 * x63);
+            let x75 = k2 * x49 - k0 * x69;
+            let x76 = base5 + k6 * x69 + k4 * x75 + k3 * x72 + x74;
+            let x77 = k6 * base10 + k4 * x75 + k3 * x72 - x74;
+            let m22 = base9 + k6 * base10 - k7 * x49 + k4 * x75 + x67;
+            let m12 = s2 * (base7 - k0 * x49 + k2 * x69 - x70) + c2 * (base8 - x71);
+            let m11 = base1
+                + k4 * ((c2 * s2) * (base6 + x7 * x63 - k0 * (base11 + x68) + x8 * x73))
+                + k3 * (x76 + x77 - (c2 * c2 - s2 * s2) * (x76 - x77));
+            let m33 = base22 + x67;
+            let m44 = base33 + x48;
+            let m55 = base44 + x28;
+            let m66 = base52 + base55;
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                6,
+            >::from_row_slice(
+                &[
+                    m11.get(),
+                    m12.get(),
+                    m13.get(),
+                    m14.get(),
+                    m15.get(),
+                    m16.get(),
+                    m12.get(),
+                    m22.get(),
+                    m23.get(),
+                    m24.get(),
+                    m25.get(),
+                    m26.get(),
+                    m13.get(),
+                    m23.get(),
+                    m33.get(),
+                    m34.get(),
+                    m35.get(),
+                    m36.get(),
+                    m14.get(),
+                    m24.get(),
+                    m34.get(),
+                    m44.get(),
+                    m45.get(),
+                    m46.get(),
+                    m15.get(),
+                    m25.get(),
+                    m35.get(),
+                    m45.get(),
+                    m55.get(),
+                    m56.get(),
+                    m16.get(),
+                    m26.get(),
+                    m36.get(),
+                    m46.get(),
+                    m56.get(),
+                    m66.get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            || body::<Real, true>(q, base),
+        )
+    }
 }

@@ -3965,4 +3965,296 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
+    /// Straight-line code: 30 additions, 55 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    #[inline]
+    fn gravity_torques_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        base: &::dh_model::nalgebra::SVector<Real, 55>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            base: &::dh_model::nalgebra::SVector<Real, 55>,
+        ) -> ::dh_model::nalgebra::SVector<Real, 6> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let base10: Value<Real, F> = Value(base[9]);
+            let base11: Value<Real, F> = Value(base[10]);
+            let base15: Value<Real, F> = Value(base[14]);
+            let base16: Value<Real, F> = Value(base[15]);
+            let base17: Value<Real, F> = Value(base[16]);
+            let base18: Value<Real, F> = Value(base[17]);
+            let base28: Value<Real, F> = Value(base[27]);
+            let base29: Value<Real, F> = Value(base[28]);
+            let base39: Value<Real, F> = Value(base[38]);
+            let base40: Value<Real, F> = Value(base[39]);
+            let base50: Value<Real, F> = Value(base[49]);
+            let base51: Value<Real, F> = Value(base[50]);
+            let k0: Value<Real, F> = Value::constant(0.0203);
+            let k1: Value<Real, F> = Value::constant(9.81);
+            let k2: Value<Real, F> = Value::constant(1.51074);
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = s2 * s4;
+            let x2 = c4 * s2;
+            let x3 = c2 * s5 + c5 * x1;
+            let x4 = c2 * c5 - s5 * x1;
+            let x5 = base15 + k0 * base18;
+            let x6 = base18 * s2;
+            let x7 = base18 * c2;
+            let g3 = k1 * x7;
+            let x8 = base51 * x4;
+            let x9 = base50 * x4;
+            let x10 = base50 * (c6 * x2 - s6 * x3) - base51 * (s6 * x2 + c6 * x3);
+            let g6 = -k1 * x10;
+            let x11 = base40 * x2 + (c6 * x8 + s6 * x9);
+            let x12 = base39 * x2 + x10;
+            let x13 = base39 * x4 + base40 * x3 - (s6 * x8 - c6 * x9);
+            let g5 = -k1 * x13;
+            let x14 = base29 * c2 + (c5 * x11 - s5 * x12);
+            let x15 = base28 * c2 + x13;
+            let x16 = base28 * x2 - base29 * x1 + (s5 * x11 + c5 * x12);
+            let g4 = -k1 * x16;
+            let g2 = -k1
+                * (q3 * x6
+                    + (base10 * c2 + base11 * s2
+                        + (base16 * c2 + base17 * s2 + (s4 * x15 + c4 * x14))));
+            let g1 = k2 * (c2 * x6 - s2 * x7)
+                + k1 * (s2 * (x5 * c2 - (s4 * x14 - c4 * x15)) - c2 * (x5 * s2 + x16));
+            ::dh_model::nalgebra::SVector::<
+                Real,
+                6,
+            >::from_column_slice(
+                &[g1.get(), g2.get(), g3.get(), g4.get(), g5.get(), g6.get()],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            || body::<Real, true>(q, base),
+        )
+    }
+    /// Straight-line code: 118 additions, 136 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    #[inline]
+    fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        base: &::dh_model::nalgebra::SVector<Real, 55>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            base: &::dh_model::nalgebra::SVector<Real, 55>,
+        ) -> ::dh_model::nalgebra::SMatrix<Real, 6, 6> {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let base1: Value<Real, F> = Value(base[0]);
+            let base5: Value<Real, F> = Value(base[4]);
+            let base6: Value<Real, F> = Value(base[5]);
+            let base7: Value<Real, F> = Value(base[6]);
+            let base8: Value<Real, F> = Value(base[7]);
+            let base9: Value<Real, F> = Value(base[8]);
+            let base10: Value<Real, F> = Value(base[9]);
+            let base11: Value<Real, F> = Value(base[10]);
+            let base15: Value<Real, F> = Value(base[14]);
+            let base16: Value<Real, F> = Value(base[15]);
+            let base17: Value<Real, F> = Value(base[16]);
+            let base18: Value<Real, F> = Value(base[17]);
+            let base19: Value<Real, F> = Value(base[18]);
+            let base23: Value<Real, F> = Value(base[22]);
+            let base24: Value<Real, F> = Value(base[23]);
+            let base25: Value<Real, F> = Value(base[24]);
+            let base26: Value<Real, F> = Value(base[25]);
+            let base27: Value<Real, F> = Value(base[26]);
+            let base28: Value<Real, F> = Value(base[27]);
+            let base29: Value<Real, F> = Value(base[28]);
+            let base30: Value<Real, F> = Value(base[29]);
+            let base34: Value<Real, F> = Value(base[33]);
+            let base35: Value<Real, F> = Value(base[34]);
+            let base36: Value<Real, F> = Value(base[35]);
+            let base37: Value<Real, F> = Value(base[36]);
+            let base38: Value<Real, F> = Value(base[37]);
+            let base39: Value<Real, F> = Value(base[38]);
+            let base40: Value<Real, F> = Value(base[39]);
+            let base41: Value<Real, F> = Value(base[40]);
+            let base45: Value<Real, F> = Value(base[44]);
+            let base46: Value<Real, F> = Value(base[45]);
+            let base47: Value<Real, F> = Value(base[46]);
+            let base48: Value<Real, F> = Value(base[47]);
+            let base49: Value<Real, F> = Value(base[48]);
+            let base50: Value<Real, F> = Value(base[49]);
+            let base51: Value<Real, F> = Value(base[50]);
+            let base52: Value<Real, F> = Value(base[51]);
+            let k0: Value<Real, F> = Value::constant(0.0406);
+            let k1: Value<Real, F> = Value::constant(0.00041208999999999994);
+            let k2: Value<Real, F> = Value::constant(0.154);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.5);
+            let k5: Value<Real, F> = Value::constant(2.0);
+            let k6: Value<Real, F> = Value::constant(0.023716);
+            let k7: Value<Real, F> = Value::constant(0.308);
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = c6 * c6 - s6 * s6;
+            let x2 = c6 * s6;
+            let x3 = c5 * c5 - s5 * s5;
+            let x4 = c5 * s5;
+            let x5 = c4 * c4 - s4 * s4;
+            let x6 = c4 * s4;
+            let x7 = k0 * base15 + k1 * base18;
+            let x8 = base51 * c6 + base50 * s6;
+            let x9 = base51 * s6 - base50 * c6;
+            let x10 = base47 * c6 - base48 * s6;
+            let m56 = base47 * s6 + base48 * c6;
+            let x11 = c5 * x8;
+            let m36 = s5 * x8;
+            let x12 = base49 * s5 + c5 * x10;
+            let x13 = s5 * x10 - base49 * c5;
+            let m46 = -x13;
+            let x14 = c4 * x9 + s4 * x11;
+            let m26 = s4 * m56 - c4 * x12 - q3 * x14;
+            let m16 = k2 * (c2 * x14 - s2 * m36)
+                + s2 * (k3 * m36 - c4 * m56 - s4 * x12 + q3 * (c4 * x11 - s4 * x9))
+                - c2 * (x13 + k3 * x14);
+            let x15 = k4 * (base45 * x1) - k5 * (base46 * x2);
+            let x16 = base39 - x9;
+            let x17 = base34 + k4 * base45 + x15;
+            let x18 = base36 + x10;
+            let x19 = base35 + base45 * x2 + base46 * x1;
+            let x20 = base38 + m56;
+            let x21 = base37 + k4 * base45 - x15;
+            let x22 = base40 * c5 - s5 * x16;
+            let x23 = base40 * s5 + c5 * x16;
+            let m35 = -x23;
+            let x24 = s5 * x20 + c5 * x19;
+            let x25 = s5 * x19 - c5 * x20;
+            let m45 = -x25;
+            let x26 = s4 * x22;
+            let m25 = s4 * x21 + q3 * x26 - c4 * x24;
+            let m15 = -k2 * (c2 * x26 - s2 * x23) - c2 * (x25 - k3 * x26)
+                - s2 * (k3 * x23 + s4 * x24 + c4 * x21 + q3 * (c4 * x22));
+            let x27 = base49 + x17;
+            let x28 = base49 - x17;
+            let x29 = k4 * (x3 * x28) - k5 * (x4 * x18);
+            let x30 = base28 + x23;
+            let x31 = base29 + x8;
+            let x32 = base23 + k4 * x27 - x29;
+            let x33 = base25 + x24;
+            let x34 = base24 - x3 * x18 - x4 * x28;
+            let x35 = base27 + x25;
+            let x36 = base26 + k4 * x27 + x29;
+            let x37 = c4 * x31 + s4 * x30;
+            let x38 = s4 * x31 - c4 * x30;
+            let x39 = c4 * x34 - s4 * x35;
+            let x40 = c4 * x35 + s4 * x34;
+            let m24 = x39 - q3 * x38;
+            let m14 = k2 * (c2 * x38) + s2 * (q3 * x37 + x40) + c2 * (x36 - k3 * x38);
+            let x41 = x21 + x32;
+            let x42 = x21 - x32;
+            let x43 = k5 * (x6 * x33) + k4 * (x5 * x42);
+            let x44 = k4 * x41 - x43;
+            let x45 = base15 + k3 * base18 - x38;
+            let x46 = base16 + x37;
+            let x47 = base17 + x22;
+            let x48 = x7 - k0 * x38 + k4 * x41 + x43;
+            let m23 = -x46;
+            let m13 = s2 * x45 - k2 * (base18 * s2);
+            let x49 = x44 + x48;
+            let x50 = x44 - x48;
+            let x51 = q3 * x47;
+            let x52 = base18 * (q3 * q3);
+            let x53 = x52 + k5 * x51;
+            let x54 = x7 - x52 - k5 * x51 + x53 - k0 * x38 + x36;
+            let x55 = base5 + x53 + k4 * (x49 - x50);
+            let m22 = base8 + x53 + k4 * (x49 + x50);
+            let m12 = c2 * (base9 + k3 * x47 + q3 * x45 + x39)
+                - k2 * (c2 * (base11 + q3 * base18 + x47) - s2 * (base10 + x46))
+                - s2 * (base6 - x5 * x33 + k3 * x46 + x6 * x42);
+            let m11 = base1 + k6 * base18 - k7 * x45
+                - k5 * ((c2 * s2) * (base7 - q3 * x46 - x40))
+                + k4 * (x54 + x55 + (c2 * c2 - s2 * s2) * (x54 - x55));
+            let m33 = base18 + base19;
+            let m44 = base30 + x36;
+            let m55 = base41 + x21;
+            let m66 = base49 + base52;
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                6,
+                6,
+            >::from_row_slice(
+                &[
+                    m11.get(),
+                    m12.get(),
+                    m13.get(),
+                    m14.get(),
+                    m15.get(),
+                    m16.get(),
+                    m12.get(),
+                    m22.get(),
+                    m23.get(),
+                    m24.get(),
+                    m25.get(),
+                    m26.get(),
+                    m13.get(),
+                    m23.get(),
+                    m33.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    m35.get(),
+                    m36.get(),
+                    m14.get(),
+                    m24.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    m44.get(),
+                    m45.get(),
+                    m46.get(),
+                    m15.get(),
+                    m25.get(),
+                    m35.get(),
+                    m45.get(),
+                    m55.get(),
+                    m56.get(),
+                    m16.get(),
+                    m26.get(),
+                    m36.get(),
+                    m46.get(),
+                    m56.get(),
+                    m66.get(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            || body::<Real, true>(q, base),
+        )
+    }
 }

@@ -808,4 +808,51 @@ impl ::dh_model::BaseParameters<2, 28, 11> for TwoLink {
             2,
         >::from_column_slice(&[tau1.get(), tau2.get()])
     }
+    /// Straight-line code: 0 additions, 0 multiplications, 0 divisions, 0 square roots, 0 sines and cosines.
+    #[inline]
+    fn gravity_torques_with<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        base: &::dh_model::nalgebra::SVector<Real, 11>,
+    ) -> ::dh_model::nalgebra::SVector<Real, 2> {
+        const F: bool = ::dh_model::__private::FUSED;
+        let _ = q;
+        let _ = base;
+        ::dh_model::nalgebra::SVector::<
+            Real,
+            2,
+        >::from_column_slice(
+            &[::dh_model::nalgebra::zero::<Real>(), ::dh_model::nalgebra::zero::<Real>()],
+        )
+    }
+    /// Straight-line code: 6 additions, 4 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    #[inline]
+    fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        base: &::dh_model::nalgebra::SVector<Real, 11>,
+    ) -> ::dh_model::nalgebra::SMatrix<Real, 2, 2> {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        let q2: Value<Real, F> = Value(q[1]);
+        let base1: Value<Real, F> = Value(base[0]);
+        let base5: Value<Real, F> = Value(base[4]);
+        let base6: Value<Real, F> = Value(base[5]);
+        let base7: Value<Real, F> = Value(base[6]);
+        let base8: Value<Real, F> = Value(base[7]);
+        let k0: Value<Real, F> = Value::constant(2.0);
+        let (s2, c2) = q2.sin_cos();
+        let x1 = base5 + k0 * base6;
+        let x2 = base7 * s2 - base6 * c2;
+        let m12 = x1 - x2;
+        let m11 = base1 + x1 - k0 * x2;
+        let m22 = base8 + x1;
+        ::dh_model::nalgebra::SMatrix::<
+            Real,
+            2,
+            2,
+        >::from_row_slice(&[m11.get(), m12.get(), m12.get(), m22.get()])
+    }
 }

@@ -170,6 +170,34 @@ fn with_parameters<const N: usize, const P: usize, const B: usize, R: BaseParame
             err <= 1e-9 * want.amax().max(1.0),
             "{name}: payload, error {err:e}"
         );
+        // Gravity and the mass matrix likewise, with the own and the payload's parameters.
+        let own = robot.base_parameters();
+        let g = robot.gravity_torques(&q);
+        let g_with = robot.gravity_torques_with(&q, &own);
+        assert!(
+            (g_with - g).amax() <= 1e-9 * g.amax().max(1.0),
+            "{name}: G with own"
+        );
+        let m = robot.mass_matrix(&q);
+        let m_with = robot.mass_matrix_with(&q, &own);
+        assert!(
+            (m_with - m).amax() <= 1e-9 * m.amax().max(1.0),
+            "{name}: M with own"
+        );
+        let g_load = numeric.gravity_torques(q.as_slice());
+        let got = robot.gravity_torques_with(&q, &carrying);
+        let err = (got - SVector::<f64, N>::from_column_slice(g_load.as_slice())).amax();
+        assert!(
+            err <= 1e-9 * g_load.amax().max(1.0),
+            "{name}: G with payload {err:e}"
+        );
+        let m_load = numeric.mass_matrix(q.as_slice());
+        let got = robot.mass_matrix_with(&q, &carrying);
+        let err = (DMatrix::from_column_slice(N, N, got.as_slice()) - &m_load).amax();
+        assert!(
+            err <= 1e-9 * m_load.amax().max(1.0),
+            "{name}: M with payload {err:e}"
+        );
     }
 }
 

@@ -146,6 +146,20 @@ pub trait BaseParameters<const N: usize, const P: usize, const B: usize>: Parame
         base: &SVector<T, B>,
     ) -> SVector<T, N>;
 
+    /// `G(q)` of the same arm with base parameters `base`.
+    fn gravity_torques_with<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, N>,
+        base: &SVector<T, B>,
+    ) -> SVector<T, N>;
+
+    /// `M(q)` of the same arm with base parameters `base`, the armatures included.
+    fn mass_matrix_with<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, N>,
+        base: &SVector<T, B>,
+    ) -> SMatrix<T, N, N>;
+
     /// The change of the base parameters when the last link carries a payload of `mass` (kg)
     /// with its centre of mass at `com` and inertia `inertia` about it (kg·m²), both in the
     /// last link's frame: add it to [`BaseParameters::base_parameters`].

@@ -185,6 +185,25 @@ impl SymbolicModel {
         ))
     }
 
+    /// `G(q; β)`; `None` without the `base-parameters` feature.
+    pub fn gravity_torques_with(&self, q: &[f64], base: &[f64]) -> Option<DVector<f64>> {
+        self.generated.base_parameters()?;
+        Some(DVector::from_vec(
+            self.evaluate(Method::GravityTorquesWith, &[q, base]),
+        ))
+    }
+
+    /// `M(q; β)`; `None` without the `base-parameters` feature.
+    pub fn mass_matrix_with(&self, q: &[f64], base: &[f64]) -> Option<DMatrix<f64>> {
+        self.generated.base_parameters()?;
+        let n = self.n();
+        Some(DMatrix::from_row_slice(
+            n,
+            n,
+            &self.evaluate(Method::MassMatrixWith, &[q, base]),
+        ))
+    }
+
     /// `U`.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         self.evaluate(Method::PotentialEnergy, &[q])[0]

@@ -46,13 +46,17 @@ pub enum Method {
     /// `τ(q, q̇, q̈; β)`, inverse dynamics with the base parameters as inputs
     /// (`dh_model::BaseParameters`).
     InverseDynamicsWith,
+    /// `G(q; β)` (`dh_model::BaseParameters`).
+    GravityTorquesWith,
+    /// `M(q; β)` (`dh_model::BaseParameters`).
+    MassMatrixWith,
 }
 
 impl Method {
     /// Every method, in the order the trait declares them (and the expansion lists them). Each
     /// method's first derivation is made in this order, so a method added at the end
     /// renumbers no node (and changes no text) of the methods before it.
-    pub const ALL: [Method; 16] = [
+    pub const ALL: [Method; 18] = [
         Method::ForwardKinematics,
         Method::LinkFrames,
         Method::Jacobian,
@@ -69,6 +73,8 @@ impl Method {
         Method::Regressor,
         Method::BaseRegressor,
         Method::InverseDynamicsWith,
+        Method::GravityTorquesWith,
+        Method::MassMatrixWith,
     ];
 
     /// The trait method's name.
@@ -90,6 +96,8 @@ impl Method {
             Method::Regressor => "regressor",
             Method::BaseRegressor => "base_regressor",
             Method::InverseDynamicsWith => "inverse_dynamics_with",
+            Method::GravityTorquesWith => "gravity_torques_with",
+            Method::MassMatrixWith => "mass_matrix_with",
         }
     }
 
@@ -100,7 +108,13 @@ impl Method {
 
     /// Whether the method belongs to `dh_model::BaseParameters`.
     pub fn of_base_parameters(self) -> bool {
-        matches!(self, Method::BaseRegressor | Method::InverseDynamicsWith)
+        matches!(
+            self,
+            Method::BaseRegressor
+                | Method::InverseDynamicsWith
+                | Method::GravityTorquesWith
+                | Method::MassMatrixWith
+        )
     }
 
     /// The method called `name`.
@@ -121,6 +135,7 @@ impl Method {
             Method::CoriolisMatrix | Method::KineticEnergy | Method::JacobianDrift => &[Q, Qd],
             Method::InverseDynamics | Method::Regressor | Method::BaseRegressor => &[Q, Qd, Qdd],
             Method::InverseDynamicsWith => &[Q, Qd, Qdd, VarKind::Base],
+            Method::GravityTorquesWith | Method::MassMatrixWith => &[Q, VarKind::Base],
             Method::FrictionTorques => &[Qd],
             Method::ForwardDynamics => &[Q, Qd, Tau],
         }
@@ -142,7 +157,8 @@ impl Method {
             Method::JacobianDrift => Shape::Vector(6),
             Method::Regressor => Shape::Matrix(n, dh_model::parameters::PER_JOINT * n),
             Method::BaseRegressor => Shape::Matrix(n, base),
-            Method::InverseDynamicsWith => Shape::Vector(n),
+            Method::InverseDynamicsWith | Method::GravityTorquesWith => Shape::Vector(n),
+            Method::MassMatrixWith => Shape::Matrix(n, n),
         }
     }
 
@@ -166,6 +182,8 @@ impl Method {
             Method::Regressor => vec![String::new(); dh_model::parameters::PER_JOINT * n * n],
             Method::BaseRegressor => vec![String::new(); n * base],
             Method::InverseDynamicsWith => vector_names("tau", n),
+            Method::GravityTorquesWith => vector_names("g", n),
+            Method::MassMatrixWith => matrix_names("m", n, n, n),
         }
     }
 
@@ -205,7 +223,8 @@ impl Method {
                 let b = Literal::usize_unsuffixed(base);
                 quote!(::dh_model::nalgebra::SMatrix<Real, #n, #b>)
             }
-            Method::InverseDynamicsWith => vector,
+            Method::InverseDynamicsWith | Method::GravityTorquesWith => vector,
+            Method::MassMatrixWith => quote!(::dh_model::nalgebra::SMatrix<Real, #n, #n>),
         }
     }
 
@@ -231,6 +250,8 @@ impl Method {
             Method::Regressor => model.regressor().into(),
             Method::BaseRegressor => model.base_regressor().into(),
             Method::InverseDynamicsWith => model.inverse_dynamics_with().into(),
+            Method::GravityTorquesWith => model.gravity_torques_with().into(),
+            Method::MassMatrixWith => model.mass_matrix_with().into(),
         })
     }
 

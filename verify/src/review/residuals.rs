@@ -126,6 +126,15 @@ pub fn against_reference(model: &SymbolicModel, robot: &Value) -> Vec<(Method, R
     out
 }
 
+/// The description's base parameters.
+fn own_base(model: &SymbolicModel, spec: &ValidSpec) -> Vec<f64> {
+    model
+        .generated()
+        .base_parameters()
+        .expect("the command line has the base parameters")
+        .to_base(&spec.parameters())
+}
+
 /// Every method's residual against the numeric model at [`STATES`] deterministic states.
 pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, Residual)> {
     let numeric = NumericModel::new(spec).expect("a valid spec");
@@ -236,6 +245,20 @@ pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, 
                         column(&numeric.inverse_dynamics(&q, &qd, &qdd)),
                     )
                 }
+                Method::GravityTorquesWith => (
+                    column(
+                        &model
+                            .gravity_torques_with(&q, &own_base(model, spec))
+                            .expect("the command line has the base parameters"),
+                    ),
+                    column(&numeric.gravity_torques(&q)),
+                ),
+                Method::MassMatrixWith => (
+                    model
+                        .mass_matrix_with(&q, &own_base(model, spec))
+                        .expect("the command line has the base parameters"),
+                    numeric.mass_matrix(&q),
+                ),
             };
             residual.add(&got, &want);
         }

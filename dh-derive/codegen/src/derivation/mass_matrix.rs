@@ -68,12 +68,12 @@ fn congruence(g: &mut Graph, chain: &Chain, i: usize, s: &M3) -> M3 {
 /// The composite-rigid-body algorithm in joint frames: each joint's composite inertia
 /// (links `i..n` about `J_i`'s origin), the force a unit acceleration of joint `i` needs, and
 /// that force carried down to every joint below.
-fn mass_matrix(g: &mut Graph, chain: &Chain) -> Vec<Id> {
+pub(super) fn mass_matrix(g: &mut Graph, chain: &Chain) -> Vec<Id> {
     let n = chain.joints.len();
     let mut m = vec![Id(0); n * n];
     let mut composite: Option<(Id, V3, M3)> = None;
     for i in (0..n).rev() {
-        let mass_i = g.constant(chain.joints[i].mass);
+        let mass_i = chain.mass(g, i);
         let h_i = chain.first_moment(g, i);
         let io_i = chain.inertia(g, i);
         let (mc, hc, ic) = match composite {

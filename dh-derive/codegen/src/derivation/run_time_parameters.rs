@@ -16,11 +16,11 @@ use crate::graph::{Graph, Id, VarKind};
 use crate::vector::{M3, V3, VectorAlgebra};
 
 impl Model {
-    /// `τ(q, q̇, q̈; β)`, `n` torques (none without base parameters).
-    pub fn inverse_dynamics_with(&mut self) -> Vec<Id> {
-        let Some(base) = self.base_parameters() else {
-            return Vec::new();
-        };
+    /// The full parameters as nodes of the base-parameter inputs (each kept parameter its base
+    /// parameter, every dropped one zero), and the chain with those inertial parameters; `None`
+    /// without base parameters.
+    fn run_time_chain(&mut self) -> Option<(Vec<Id>, Chain)> {
+        let base = self.base_parameters()?;
         let n = self.dof;
         let g = &mut self.graph;
         let zero = g.constant(0.0);
@@ -38,6 +38,38 @@ impl Model {
             symbolic: Some(symbolic),
             ..self.chain.clone()
         };
+        Some((p, chain))
+    }
+
+    /// `G(q; β)`, `n` torques (none without base parameters).
+    pub fn gravity_torques_with(&mut self) -> Vec<Id> {
+        let Some((_, chain)) = self.run_time_chain() else {
+            return Vec::new();
+        };
+        let zeros = self.zeros();
+        newton_euler(&mut self.graph, &chain, &zeros, &zeros, self.gravity)
+    }
+
+    /// `M(q; β)`, `n × n` row-major (none without base parameters): the composite rigid
+    /// bodies with the run-time parameters, and the armatures on the diagonal.
+    pub fn mass_matrix_with(&mut self) -> Vec<Id> {
+        let Some((p, chain)) = self.run_time_chain() else {
+            return Vec::new();
+        };
+        let n = self.dof;
+        let mut m = super::mass_matrix::mass_matrix(&mut self.graph, &chain);
+        for i in 0..n {
+            m[i * n + i] = self.graph.add(m[i * n + i], p[PER_JOINT * i + 10]);
+        }
+        m
+    }
+
+    /// `τ(q, q̇, q̈; β)`, `n` torques (none without base parameters).
+    pub fn inverse_dynamics_with(&mut self) -> Vec<Id> {
+        let Some((p, chain)) = self.run_time_chain() else {
+            return Vec::new();
+        };
+        let g = &mut self.graph;
         let (qd, qdd) = (self.inputs.qd.clone(), self.inputs.qdd.clone());
         let links = newton_euler(g, &chain, &qd, &qdd, self.gravity);
         links
