@@ -143,7 +143,19 @@ fn with_parameters<const N: usize, const P: usize, const B: usize, R: BaseParame
         last.lumped_inertia = true;
     }
     let numeric = dh_model::NumericModel::new(&lumped).unwrap();
-    let carrying = robot.base_parameters() + robot.payload(mass, com, inertia);
+    // The spec re-derived with the payload lumped in has exactly these base parameters.
+    let rederived = dh_codegen::Generated::new(&lumped.clone().validated().unwrap());
+    let base = rederived.base_parameters().expect("the feature is on");
+    let lumped_base = base.to_base(&lumped.parameters());
+    let added = robot.base_parameters() + robot.payload(mass, com, inertia);
+    for (b, (x, y)) in lumped_base.iter().zip(added.iter()).enumerate() {
+        assert!(
+            (x - y).abs() <= 1e-12 * (1.0 + x.abs()),
+            "{name}: base parameter {} re-derived {x}, with the payload {y}",
+            R::BASE_PARAMETER_NAMES[b]
+        );
+    }
+    let carrying = added;
     for _ in 0..20 {
         let (q, qd, qdd) = (
             draw::<N>(&mut seed),
