@@ -310,32 +310,29 @@ pub fn expand_for(
         .partition(|f| f.method.of_base_parameters());
     let (parameter_functions, robot_functions): (Vec<&Function>, Vec<&Function>) =
         rest.into_iter().partition(|f| f.method.of_parameters());
-    let emit_all = |functions: Vec<&Function>| -> Vec<TokenStream> {
-        functions
-            .into_iter()
-            .map(|f| {
-                let tokens = method_tokens(f, spec.dof(), generated.base_count(), &real);
-                // `F` needs no such care: the bodies declare their own (a local constant, or the
-                // inner function's parameter), which shadows an impl's.
-                if taken.iter().any(|t| t == "Real") {
-                    rename(tokens, "Real", "DhReal")
-                } else {
-                    tokens
-                }
-            })
-            .collect()
+    // The methods' scalar parameter, renamed in each impl's items where the impl's generics
+    // use `Real`. `F` needs no such care: the bodies declare their own (a local constant, or
+    // the inner function's parameter), which shadows an impl's.
+    let own_scalar = |items: TokenStream| {
+        if taken.iter().any(|t| t == "Real") {
+            rename(items, "Real", "DhReal")
+        } else {
+            items
+        }
     };
-    let methods = emit_all(robot_functions);
-    let parameter_methods = emit_all(parameter_functions);
+    let emit_all = |functions: Vec<&Function>| -> TokenStream {
+        let methods = functions
+            .into_iter()
+            .map(|f| method_tokens(f, spec.dof(), generated.base_count(), &real));
+        quote!(#(#methods)*)
+    };
+    let methods = own_scalar(emit_all(robot_functions));
+    let parameter_methods = own_scalar(emit_all(parameter_functions));
     let base_methods = emit_all(base_functions);
     let base_impl = generated.base.as_ref().map(|base| {
         let (base_trait, items) =
             base_parameters_impl(base, &spec.parameters(), spec.dof(), base_methods);
-        let items = if taken.iter().any(|t| t == "Real") {
-            rename(items, "Real", "DhReal")
-        } else {
-            items
-        };
+        let items = own_scalar(items);
         quote! {
             #[automatically_derived]
             #[allow(clippy::approx_constant)]
@@ -357,7 +354,7 @@ pub fn expand_for(
             fn spec(&self) -> ::dh_model::RobotSpec {
                 #spec_body
             }
-            #(#methods)*
+            #methods
         }
 
         #[automatically_derived]
@@ -367,7 +364,7 @@ pub fn expand_for(
             fn parameters(&self) -> ::dh_model::nalgebra::SVector<f64, #p> {
                 ::dh_model::nalgebra::SVector::<f64, #p>::from_column_slice(&[#(#values),*])
             }
-            #(#parameter_methods)*
+            #parameter_methods
         }
 
         #base_impl
@@ -380,7 +377,7 @@ fn base_parameters_impl(
     base: &BaseParameters,
     parameters: &[f64],
     dof: usize,
-    methods: Vec<TokenStream>,
+    methods: TokenStream,
 ) -> (TokenStream, TokenStream) {
     let n = Literal::usize_unsuffixed(dof);
     let p = Literal::usize_unsuffixed(parameters.len());
@@ -419,7 +416,7 @@ fn base_parameters_impl(
             ) -> ::dh_model::nalgebra::SVector<Real, #b> {
                 ::dh_model::nalgebra::SVector::<Real, #b>::from_column_slice(&[#(#maps),*])
             }
-            #(#methods)*
+            #methods
     };
     (quote!(::dh_model::BaseParameters<#n, #p, #b>), items)
 }

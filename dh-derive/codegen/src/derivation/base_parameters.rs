@@ -19,9 +19,12 @@
 //! derive emits no `BaseParameters` impl.
 
 use dh_model::parameters::{PARAMETER_KINDS, PER_JOINT};
+
+use super::Model;
+use crate::graph::Id;
 #[cfg(feature = "base-parameters")]
 use {
-    crate::graph::{Graph, Id, Var, VarKind},
+    crate::graph::{Graph, Var, VarKind},
     dh_model::JointKind,
     faer::Mat,
     faer::linalg::solvers::SolveLstsq,
@@ -181,6 +184,34 @@ impl BaseParameters {
     }
 }
 
+impl Model {
+    /// The base parameters, from the regressor stacked over random states; `None` without
+    /// the `base-parameters` feature.
+    pub fn base_parameters(&mut self) -> Option<BaseParameters> {
+        #[cfg(feature = "base-parameters")]
+        if self.base_parameters.is_none() {
+            let y = self.regressor();
+            let kinds: Vec<_> = self.chain.joints.iter().map(|j| j.kind).collect();
+            self.base_parameters = Some(BaseParameters::new(&kinds, &self.graph, &y));
+        }
+        self.base_parameters.clone()
+    }
+
+    /// `Y_b`: the regressor's columns of the base parameters, `n × B` row-major (none
+    /// without base parameters).
+    pub fn base_regressor(&mut self) -> Vec<Id> {
+        let y = self.regressor();
+        let Some(base) = self.base_parameters() else {
+            return Vec::new();
+        };
+        let width = PER_JOINT * self.dof;
+        (0..self.dof)
+            .flat_map(|i| base.columns.iter().map(move |&c| (i, c)))
+            .map(|(i, c)| y[i * width + c])
+            .collect()
+    }
+}
+
 impl BaseParameters {
     /// The base parameters' names: the kept column's name, with an `R` before the joint
     /// number where it absorbs others (`ZZR1`, Khalil's spelling), else as it is (`Fv1`).
@@ -215,7 +246,6 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
-    use crate::derivation::Model;
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(24))]

@@ -7,7 +7,6 @@
 use dh_model::parameters::PER_JOINT;
 
 use super::Model;
-use super::base_parameters::BaseParameters;
 use super::chain::Chain;
 use super::newton_euler::newton_euler;
 use super::parameters::with_link_parameters;
@@ -23,30 +22,12 @@ impl Model {
         self.regressor.clone().expect("derived above")
     }
 
-    /// The base parameters, from the regressor stacked over random states; `None` without
-    /// the `base-parameters` feature.
-    pub fn base_parameters(&mut self) -> Option<BaseParameters> {
-        #[cfg(feature = "base-parameters")]
-        if self.base_parameters.is_none() {
-            let y = self.regressor();
-            let kinds: Vec<_> = self.chain.joints.iter().map(|j| j.kind).collect();
-            self.base_parameters = Some(BaseParameters::new(&kinds, &self.graph, &y));
-        }
-        self.base_parameters.clone()
-    }
-
-    /// `Y_b`: the regressor's columns of the base parameters, `n × B` row-major (none
-    /// without base parameters).
-    pub fn base_regressor(&mut self) -> Vec<Id> {
-        let y = self.regressor();
-        let Some(base) = self.base_parameters() else {
-            return Vec::new();
-        };
-        let width = PER_JOINT * self.dof;
-        (0..self.dof)
-            .flat_map(|i| base.columns.iter().map(move |&c| (i, c)))
-            .map(|(i, c)| y[i * width + c])
-            .collect()
+    /// Joint `j`'s own regressor columns after its ten inertial ones, the factors of its `Ia`,
+    /// `Fv`, `Fc`, `Fo` in its torque: `q̈_j`, `q̇_j`, `sign(q̇_j)`, `sign(q̇_j)²`.
+    pub(super) fn motor_columns(&mut self, j: usize) -> [Id; 4] {
+        let (qd, qdd) = (self.inputs.qd[j], self.inputs.qdd[j]);
+        let s = self.graph.sign(qd);
+        [qdd, qd, s, self.graph.mul(s, s)]
     }
 
     fn derive_regressor(&mut self) -> Vec<Id> {
@@ -76,14 +57,8 @@ impl Model {
                     y[i * width + PER_JOINT * j + k] = tau;
                 }
             }
-            // The joint's own columns: Ia q̈, Fv q̇, Fc sign(q̇), Fo sign(q̇)².
-            let g = &mut self.graph;
-            let s = g.sign(qd[j]);
             let row = j * width + PER_JOINT * j;
-            y[row + 10] = qdd[j];
-            y[row + 11] = qd[j];
-            y[row + 12] = s;
-            y[row + 13] = g.mul(s, s);
+            y[row + 10..row + PER_JOINT].copy_from_slice(&self.motor_columns(j));
         }
         y
     }

@@ -69,24 +69,20 @@ impl Model {
         let Some((p, chain)) = self.run_time_chain() else {
             return Vec::new();
         };
-        let g = &mut self.graph;
         let (qd, qdd) = (self.inputs.qd.clone(), self.inputs.qdd.clone());
-        let links = newton_euler(g, &chain, &qd, &qdd, self.gravity);
+        let links = newton_euler(&mut self.graph, &chain, &qd, &qdd, self.gravity);
         links
             .into_iter()
             .enumerate()
             .map(|(j, tau)| {
-                let at = PER_JOINT * j;
-                let s = g.sign(qd[j]);
-                let s2 = g.mul(s, s);
-                let terms = [
-                    tau,
-                    g.mul(p[at + 10], qdd[j]),
-                    g.mul(p[at + 11], qd[j]),
-                    g.mul(p[at + 12], s),
-                    g.mul(p[at + 13], s2),
-                ];
-                g.sum(&terms)
+                // The armature and friction parameters times their regressor columns.
+                let at = PER_JOINT * j + 10;
+                let columns = self.motor_columns(j);
+                let mut terms = vec![tau];
+                for (k, column) in columns.into_iter().enumerate() {
+                    terms.push(self.graph.mul(p[at + k], column));
+                }
+                self.graph.sum(&terms)
             })
             .collect()
     }
