@@ -544,6 +544,7 @@ impl<S: Clone> Parser<S> {
             JointKind::Revolute => 1.0,
             JointKind::Prismatic => 1.0 / units.length,
         };
+        let ratio_given = entries.iter().any(|(k, _)| *k == MotorKey::GearRatio);
         let (mut inertia, mut ratio, mut viscous, mut coulomb) = (0.0, None, 0.0, [0.0, 0.0]);
         for (key, e) in entries {
             let place = Place::link(index, format!("motor.{}", key.name()));
@@ -568,7 +569,7 @@ impl<S: Clone> Parser<S> {
             }
         }
         let Some(g) = ratio else {
-            if !entries_have(&entry.value, "gear_ratio") {
+            if !ratio_given {
                 self.report(
                     Place::link(index, "motor.gear_ratio"),
                     Problem::MissingKey {
@@ -774,11 +775,6 @@ pub fn parse_raw<S: Clone>(
         p.report(place, problem, &span);
     }
     Err(p.diagnostics)
-}
-
-/// Whether a table value has `key` among its entries.
-fn entries_have<S>(raw: &Raw<S>, key: &str) -> bool {
-    matches!(&raw.value, RawValue::Table(entries) if entries.iter().any(|e| e.key == key))
 }
 
 /// Scale factors to SI of a joint's motor values, which depend on the joint's kind: torques
