@@ -4,7 +4,8 @@
 use dh_model::nalgebra::{DMatrix, DVector, Matrix4};
 use dh_model::{ModelError, RobotSpec};
 
-use crate::graph::Var;
+use crate::graph::{Var, VarKind};
+use crate::tape::Tape;
 use crate::{Generated, Method, Shape};
 
 /// A robot's generated functions, evaluated in `f64` from the expression graph.
@@ -51,11 +52,7 @@ impl SymbolicModel {
             .base_parameters()
             .map_or(0, |b| b.columns.len());
         for (v, kind) in inputs.iter().zip(kinds) {
-            let expected = if *kind == crate::graph::VarKind::Base {
-                base
-            } else {
-                n
-            };
+            let expected = if *kind == VarKind::Base { base } else { n };
             assert_eq!(
                 v.len(),
                 expected,
@@ -73,6 +70,22 @@ impl SymbolicModel {
                 .expect("a function reads only its own inputs");
             inputs[k][v.index]
         })
+    }
+
+    /// `method` flattened for repeated evaluation: the same values as [`SymbolicModel::evaluate`]
+    /// without the graph walk per call. Its outputs are the method's, without the guards.
+    pub fn tape(&self, method: Method) -> Tape {
+        let kinds = method.inputs();
+        let base = self
+            .generated
+            .base_parameters()
+            .map_or(0, |b| b.columns.len());
+        let lengths: Vec<usize> = kinds
+            .iter()
+            .map(|k| if *k == VarKind::Base { base } else { self.n() })
+            .collect();
+        let f = self.generated.function(method);
+        Tape::new(&f.graph, &f.outputs, kinds, &lengths)
     }
 
     /// The last link frame's pose.

@@ -28,6 +28,7 @@ mod emit;
 mod evaluate;
 mod graph;
 mod method;
+mod tape;
 mod tuning;
 mod vector;
 
@@ -39,6 +40,7 @@ pub use derivation::{BaseParameters, INERTIAL_NAMES, InertialParameters};
 pub use emit::OpCount;
 pub use evaluate::SymbolicModel;
 pub use method::Method;
+pub use tape::Tape;
 
 use derivation::{Derivation, Model};
 use emit::{Function, Guard, Shape};
