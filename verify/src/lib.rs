@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 
 pub mod audit;
+pub mod identification;
 pub mod paper;
 pub mod properties;
 pub mod reproduce;
