@@ -243,3 +243,61 @@ fn bad_options_exit_2_saying_what_is_accepted() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("Nyquist"), "{err}");
 }
+
+#[test]
+fn estimates_no_physical_arm_has_are_warned_about() {
+    let spec = robot("twolink");
+    let traj = path("warn-traj.csv");
+    let (code, _, err) = dh_verify(&[
+        "excite",
+        &spec,
+        "--evaluations",
+        "50",
+        "--rate",
+        "100",
+        "--out",
+        &traj,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let exact = path("warn-exact.csv");
+    let (code, _, err) = dh_verify(&["simulate", &spec, &traj, "--derivatives", "--out", &exact]);
+    assert_eq!(code, 0, "{err}");
+    let est = path("warn-est.toml");
+    let (code, out, err) = dh_verify(&["identify", &spec, &exact, "--out", &est]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.contains("warning"), "{out}");
+    // An arm whose joint 1 pushed with its viscous friction: no physical arm does.
+    let text = std::fs::read_to_string(&est).unwrap();
+    let negative: String = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("Fv1 = ") {
+                "Fv1 = -0.5".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert_ne!(negative, text.trim_end(), "the estimates have Fv1");
+    let est = temp_file("warn-negative.toml", &negative);
+    let wrong = path("warn-wrong.csv");
+    let (code, _, err) = dh_verify(&[
+        "simulate",
+        &spec,
+        &traj,
+        "--derivatives",
+        "--parameters",
+        &est,
+        "--out",
+        &wrong,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = dh_verify(&["identify", &spec, &wrong]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("warning: Fv1 = Fv1 is estimated -5.0000e-1"),
+        "{out}"
+    );
+    assert_eq!(out.matches("warning").count(), 1, "{out}");
+}

@@ -396,3 +396,43 @@ fn estimates_written_are_read_back_and_simulate_the_same_torques() {
         assert!(e.contains(says) && e.starts_with("est.toml: "), "{e}");
     }
 }
+
+/// The estimates file's order is the compiled robot's `BASE_PARAMETER_NAMES`, so its values
+/// go straight into `inverse_dynamics_with`.
+#[test]
+fn the_estimates_order_is_the_compiled_robots() {
+    use dh_generated::Puma560Motors;
+    use dh_model::BaseParameters;
+    let spec = puma();
+    let model = Identifiable::new(&spec).unwrap();
+    assert_eq!(
+        model.names(),
+        Puma560Motors::BASE_PARAMETER_NAMES.as_slice()
+    );
+    let text = estimates::to_toml(
+        &model,
+        model.spec_values(),
+        &vec![1.0; model.base_count()],
+        "test",
+    );
+    let beta = estimates::from_toml(&model, &text, "est.toml").unwrap();
+    let beta = dh_model::nalgebra::SVector::<f64, 58>::from_column_slice(&beta);
+    let numeric = NumericModel::new(&spec).unwrap();
+    let (q, qd, qdd) = (
+        [0.1, -0.4, 0.7, 0.2, -1.1, 0.5],
+        [0.3, -0.2, 0.5, 1.0, -0.7, 0.4],
+        [1.0, 0.5, -0.8, 0.3, 0.2, -1.2],
+    );
+    let v = |x: [f64; 6]| dh_model::nalgebra::SVector::<f64, 6>::from(x);
+    let got = Puma560Motors.inverse_dynamics_with(&v(q), &v(qd), &v(qdd), &beta);
+    let want = numeric.inverse_dynamics(&q, &qd, &qdd);
+    for j in 0..6 {
+        assert!(
+            (got[j] - want[j]).abs() < 1e-9 * want.amax(),
+            "joint {}: {} vs {}",
+            j + 1,
+            got[j],
+            want[j]
+        );
+    }
+}

@@ -17,6 +17,9 @@ use super::filter::{Differentiator, LowPass};
 use super::least_squares::{Accumulator, Fit, FitError};
 use super::{Identifiable, IdentificationError};
 
+/// A base parameter whose part of the torques is below this share is rounding.
+const ROUNDING_SHARE: f64 = 1e-12;
+
 /// Samples handed to a worker at once.
 const BATCH: usize = 512;
 /// Threads that evaluate the regressor and fold its rows.
@@ -369,11 +372,18 @@ impl Identification {
         out
     }
 
-    /// Estimates no physical arm could have: a negative value of a base parameter that is a
-    /// positive sum of masses, armatures, friction coefficients and diagonal inertias.
+    /// Estimates no physical arm could have: a value more than three standard deviations
+    /// below zero of a base parameter that is a positive sum of masses, armatures, friction
+    /// coefficients and diagonal inertias. An estimate negative within its uncertainty, or
+    /// whose part of the torques is at rounding level (a parameter that is zero, fitted to
+    /// noise-free data), is not one.
     pub fn warnings(&self, model: &Identifiable) -> Vec<String> {
         (0..model.base_count())
-            .filter(|&b| model.must_be_nonnegative(b) && self.fit.estimate[b] < 0.0)
+            .filter(|&b| {
+                model.must_be_nonnegative(b)
+                    && self.fit.estimate[b] + 3.0 * self.fit.standard_deviation[b] < 0.0
+                    && self.fit.torque_share[b] > ROUNDING_SHARE
+            })
             .map(|b| {
                 format!(
                     "{} = {} is estimated {:.4e} (%σ {:.3}), but it is a sum of quantities no physical arm has negative (masses, armatures, friction coefficients, inertias' diagonal): the data or the model are wrong here",

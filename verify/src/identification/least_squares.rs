@@ -108,6 +108,9 @@ pub struct Fit {
     /// Per joint: the noise level the weighting used (the ordinary fit's residual per degree
     /// of freedom).
     pub noise: Vec<f64>,
+    /// Per base parameter: the size of its part of the torques, `|x_b| ‖W_b‖ / ‖τ‖` over all
+    /// rows (below about 1e-12, an estimate is rounding).
+    pub torque_share: Vec<f64>,
     /// Whether joints were weighted (not when the residuals are at rounding level).
     pub weighted: bool,
     /// Rows per joint that reached the fit (a joint's rows near zero speed may be left out).
@@ -262,6 +265,17 @@ impl Accumulator {
         let standard_deviation = (0..b)
             .map(|i| (s2 * (i..b).map(|k| inverse[(i, k)].powi(2)).sum::<f64>()).sqrt())
             .collect();
+        let norm = |c: usize| {
+            factors
+                .iter()
+                .map(|f| column_norm(f, c).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let torques = norm(b);
+        let torque_share = (0..b)
+            .map(|c| estimate[c].abs() * norm(c) / torques)
+            .collect();
         let residual_rms = factors
             .iter()
             .zip(&rows)
@@ -273,6 +287,7 @@ impl Accumulator {
             condition_number,
             residual_rms,
             noise,
+            torque_share,
             weighted,
             rows,
         })
