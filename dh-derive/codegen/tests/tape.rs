@@ -17,10 +17,11 @@ proptest! {
                 continue;
             }
             let count = method.inputs().len();
-            // A base-parameter method takes the base parameters last.
+            // The `_with` methods take the base parameters last.
+            let takes_base = method.name().ends_with("_with");
             let inputs: Vec<&[f64]> = (0..count)
                 .map(|k| match k {
-                    _ if method.of_base_parameters() && k + 1 == count => base.as_slice(),
+                    _ if takes_base && k + 1 == count => base.as_slice(),
                     0 => q.as_slice(),
                     1 => qd.as_slice(),
                     _ => qdd.as_slice(),
