@@ -1,12 +1,12 @@
 //! The properties that make generated code trustworthy, checked at one state: agreement with
 //! the numeric reference (Newton–Euler and the finite-difference Lagrangian), and the physics'
-//! own invariants. Used by the test suites and by `dh-verify check` and `report`.
+//! own invariants. Used by [`crate::check`], by the project's test suites and by
+//! `dh-verify check` and `report`.
 
-use dh_codegen::SymbolicModel;
 use dh_model::nalgebra::{DMatrix, DVector, Matrix4, SVector};
 use dh_model::numeric::lagrangian::five_point;
 use dh_model::numeric::max_abs;
-use dh_model::{BaseParameters, NumericModel};
+use dh_model::{BaseParameters, NumericModel, Parameters, Robot};
 
 /// A robot's generated functions over `f64` slices: the IR evaluator of any spec, or the
 /// compiled code of a derived type.
@@ -19,6 +19,10 @@ pub trait Dynamics {
     fn link_frames(&self, q: &[f64]) -> Vec<Matrix4<f64>>;
     /// The geometric Jacobian, 6 × n.
     fn jacobian(&self, q: &[f64]) -> DMatrix<f64>;
+    /// The pose and the Jacobian from their shared function, where the model has one.
+    fn forward_kinematics_and_jacobian(&self, _q: &[f64]) -> Option<(Matrix4<f64>, DMatrix<f64>)> {
+        None
+    }
     /// `M(q)`.
     fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64>;
     /// `C(q, qd)`.
@@ -37,17 +41,22 @@ pub trait Dynamics {
     fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64>;
     /// `F(qd)`.
     fn friction_torques(&self, qd: &[f64]) -> DVector<f64>;
-    /// `Y(q, qd, qdd)`, `n × 14 n`.
-    fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64>;
+    /// `Y(q, qd, qdd)`, `n × 14 n`, where the model has its parameters as data
+    /// ([`Parameters`]); `None` leaves the regressor's properties out.
+    fn regressor(&self, _q: &[f64], _qd: &[f64], _qdd: &[f64]) -> Option<DMatrix<f64>> {
+        None
+    }
     /// For full parameters `p`: `Y_b T p` and inverse dynamics with the base parameters
-    /// `T p`, where the model has base parameters.
+    /// `T p`, where the model has base parameters ([`BaseParameters`]).
     fn with_base_parameters(
         &self,
-        q: &[f64],
-        qd: &[f64],
-        qdd: &[f64],
-        p: &[f64],
-    ) -> Option<(DVector<f64>, DVector<f64>)>;
+        _q: &[f64],
+        _qd: &[f64],
+        _qdd: &[f64],
+        _p: &[f64],
+    ) -> Option<(DVector<f64>, DVector<f64>)> {
+        None
+    }
     /// `Ṁ` along `qd`, exactly, where the implementation can (dual numbers); `None` to have it
     /// taken by finite differences.
     fn mass_matrix_rate(&self, _q: &[f64], _qd: &[f64]) -> Option<DMatrix<f64>> {
@@ -55,65 +64,16 @@ pub trait Dynamics {
     }
 }
 
-impl Dynamics for SymbolicModel {
-    fn dof(&self) -> usize {
-        self.generated().dof()
-    }
-    fn forward_kinematics(&self, q: &[f64]) -> Matrix4<f64> {
-        SymbolicModel::forward_kinematics(self, q)
-    }
-    fn link_frames(&self, q: &[f64]) -> Vec<Matrix4<f64>> {
-        SymbolicModel::link_frames(self, q)
-    }
-    fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
-        SymbolicModel::jacobian(self, q)
-    }
-    fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
-        SymbolicModel::mass_matrix(self, q)
-    }
-    fn coriolis_matrix(&self, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
-        SymbolicModel::coriolis_matrix(self, q, qd)
-    }
-    fn gravity_torques(&self, q: &[f64]) -> DVector<f64> {
-        SymbolicModel::gravity_torques(self, q)
-    }
-    fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
-        SymbolicModel::inverse_dynamics(self, q, qd, qdd)
-    }
-    fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Option<DVector<f64>> {
-        SymbolicModel::forward_dynamics(self, q, qd, tau)
-    }
-    fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
-        SymbolicModel::kinetic_energy(self, q, qd)
-    }
-    fn potential_energy(&self, q: &[f64]) -> f64 {
-        SymbolicModel::potential_energy(self, q)
-    }
-    fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
-        SymbolicModel::jacobian_drift(self, q, qd)
-    }
-    fn friction_torques(&self, qd: &[f64]) -> DVector<f64> {
-        SymbolicModel::friction_torques(self, qd)
-    }
-    fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
-        SymbolicModel::regressor(self, q, qd, qdd)
-    }
-    fn with_base_parameters(
-        &self,
-        q: &[f64],
-        qd: &[f64],
-        qdd: &[f64],
-        p: &[f64],
-    ) -> Option<(DVector<f64>, DVector<f64>)> {
-        let beta = self.generated().base_parameters()?.to_base(p);
-        let yb = self.base_regressor(q, qd, qdd)?;
-        let tau = self.inverse_dynamics_with(q, qd, qdd, &beta)?;
-        Some((yb * DVector::from_vec(beta), tau))
-    }
-}
+/// A type implementing [`Robot`] seen through [`Dynamics`]: every property but the
+/// regressor's. Used by [`crate::assert_robot_holds`].
+pub struct CompiledRobot<R, const N: usize>(pub R);
 
-/// A derived robot type seen through [`Dynamics`]: `N` joints, `P` dynamic parameters, `B`
-/// base parameters.
+/// A type implementing [`Parameters`] seen through [`Dynamics`]: the regressor's properties
+/// too. Used by [`crate::assert_parameters_hold`].
+pub struct CompiledParameters<R, const N: usize, const P: usize>(pub R);
+
+/// A type implementing [`BaseParameters`] seen through [`Dynamics`]: every property. Used by
+/// [`crate::assert_base_parameters_hold`].
 pub struct Compiled<R, const N: usize, const P: usize, const B: usize>(pub R);
 
 fn sv<const N: usize>(v: &[f64]) -> SVector<f64, N> {
@@ -124,56 +84,96 @@ fn dm<const R: usize, const C: usize>(m: dh_model::nalgebra::SMatrix<f64, R, C>)
     DMatrix::from_column_slice(R, C, m.as_slice())
 }
 
+/// The methods of [`Robot`], the same for the three adapters.
+macro_rules! robot_methods {
+    () => {
+        fn dof(&self) -> usize {
+            N
+        }
+        fn forward_kinematics(&self, q: &[f64]) -> Matrix4<f64> {
+            self.0.forward_kinematics(&sv::<N>(q))
+        }
+        fn link_frames(&self, q: &[f64]) -> Vec<Matrix4<f64>> {
+            self.0.link_frames(&sv::<N>(q)).to_vec()
+        }
+        fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
+            dm(self.0.jacobian(&sv::<N>(q)))
+        }
+        fn forward_kinematics_and_jacobian(
+            &self,
+            q: &[f64],
+        ) -> Option<(Matrix4<f64>, DMatrix<f64>)> {
+            let (t, j) = self.0.forward_kinematics_and_jacobian(&sv::<N>(q));
+            Some((t, dm(j)))
+        }
+        fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
+            dm(self.0.mass_matrix(&sv::<N>(q)))
+        }
+        fn coriolis_matrix(&self, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
+            dm(self.0.coriolis_matrix(&sv::<N>(q), &sv::<N>(qd)))
+        }
+        fn gravity_torques(&self, q: &[f64]) -> DVector<f64> {
+            DVector::from_column_slice(self.0.gravity_torques(&sv::<N>(q)).as_slice())
+        }
+        fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
+            let tau = self
+                .0
+                .inverse_dynamics(&sv::<N>(q), &sv::<N>(qd), &sv::<N>(qdd));
+            DVector::from_column_slice(tau.as_slice())
+        }
+        fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Option<DVector<f64>> {
+            self.0
+                .forward_dynamics(&sv::<N>(q), &sv::<N>(qd), &sv::<N>(tau))
+                .map(|v| DVector::from_column_slice(v.as_slice()))
+        }
+        fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
+            self.0.kinetic_energy(&sv::<N>(q), &sv::<N>(qd))
+        }
+        fn potential_energy(&self, q: &[f64]) -> f64 {
+            self.0.potential_energy(&sv::<N>(q))
+        }
+        fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
+            let drift = self.0.jacobian_drift(&sv::<N>(q), &sv::<N>(qd));
+            DVector::from_column_slice(drift.as_slice())
+        }
+        fn friction_torques(&self, qd: &[f64]) -> DVector<f64> {
+            DVector::from_column_slice(self.0.friction_torques(&sv::<N>(qd)).as_slice())
+        }
+        fn mass_matrix_rate(&self, q: &[f64], qd: &[f64]) -> Option<DMatrix<f64>> {
+            use num_dual::Dual64;
+            // M(q + ε qd) with ε² = 0: the dual part is exactly Ṁ.
+            let qdual = SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(q[i], qd[i]));
+            let m = self.0.mass_matrix(&qdual);
+            Some(DMatrix::from_fn(N, N, |i, j| m[(i, j)].eps))
+        }
+    };
+}
+
+impl<R: Robot<N>, const N: usize> Dynamics for CompiledRobot<R, N> {
+    robot_methods!();
+}
+
+impl<R: Parameters<N, P>, const N: usize, const P: usize> Dynamics for CompiledParameters<R, N, P> {
+    robot_methods!();
+    fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Option<DMatrix<f64>> {
+        Some(dm(self.0.regressor(
+            &sv::<N>(q),
+            &sv::<N>(qd),
+            &sv::<N>(qdd),
+        )))
+    }
+}
+
 impl<R: BaseParameters<N, P, B>, const N: usize, const P: usize, const B: usize> Dynamics
     for Compiled<R, N, P, B>
 {
-    fn dof(&self) -> usize {
-        N
-    }
-    fn forward_kinematics(&self, q: &[f64]) -> Matrix4<f64> {
-        self.0.forward_kinematics(&sv::<N>(q))
-    }
-    fn link_frames(&self, q: &[f64]) -> Vec<Matrix4<f64>> {
-        self.0.link_frames(&sv::<N>(q)).to_vec()
-    }
-    fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
-        dm(self.0.jacobian(&sv::<N>(q)))
-    }
-    fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
-        dm(self.0.mass_matrix(&sv::<N>(q)))
-    }
-    fn coriolis_matrix(&self, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
-        dm(self.0.coriolis_matrix(&sv::<N>(q), &sv::<N>(qd)))
-    }
-    fn gravity_torques(&self, q: &[f64]) -> DVector<f64> {
-        DVector::from_column_slice(self.0.gravity_torques(&sv::<N>(q)).as_slice())
-    }
-    fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
-        let tau = self
-            .0
-            .inverse_dynamics(&sv::<N>(q), &sv::<N>(qd), &sv::<N>(qdd));
-        DVector::from_column_slice(tau.as_slice())
-    }
-    fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Option<DVector<f64>> {
-        self.0
-            .forward_dynamics(&sv::<N>(q), &sv::<N>(qd), &sv::<N>(tau))
-            .map(|v| DVector::from_column_slice(v.as_slice()))
-    }
-    fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
-        self.0.kinetic_energy(&sv::<N>(q), &sv::<N>(qd))
-    }
-    fn potential_energy(&self, q: &[f64]) -> f64 {
-        self.0.potential_energy(&sv::<N>(q))
-    }
-    fn jacobian_drift(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
-        let drift = self.0.jacobian_drift(&sv::<N>(q), &sv::<N>(qd));
-        DVector::from_column_slice(drift.as_slice())
-    }
-    fn friction_torques(&self, qd: &[f64]) -> DVector<f64> {
-        DVector::from_column_slice(self.0.friction_torques(&sv::<N>(qd)).as_slice())
-    }
-    fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
-        dm(self.0.regressor(&sv::<N>(q), &sv::<N>(qd), &sv::<N>(qdd)))
+    robot_methods!();
+    fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Option<DMatrix<f64>> {
+        Some(dm(self.0.regressor(
+            &sv::<N>(q),
+            &sv::<N>(qd),
+            &sv::<N>(qdd),
+        )))
     }
     fn with_base_parameters(
         &self,
@@ -190,13 +190,6 @@ impl<R: BaseParameters<N, P, B>, const N: usize, const P: usize, const B: usize>
             DVector::from_column_slice(yb.as_slice()),
             DVector::from_column_slice(tau.as_slice()),
         ))
-    }
-    fn mass_matrix_rate(&self, q: &[f64], qd: &[f64]) -> Option<DMatrix<f64>> {
-        use num_dual::Dual64;
-        // M(q + ε qd) with ε² = 0: the dual part is exactly Ṁ.
-        let qdual = SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(q[i], qd[i]));
-        let m = self.0.mass_matrix(&qdual);
-        Some(DMatrix::from_fn(N, N, |i, j| m[(i, j)].eps))
     }
 }
 
@@ -233,13 +226,27 @@ impl Report {
         }
     }
 
+    /// Like `expect` for two values: a failure shows both and their difference.
     fn close(&mut self, property: &'static str, got: &DMatrix<f64>, want: &DMatrix<f64>, tol: f64) {
         let err = if got.shape() == want.shape() {
             max_abs(&(got - want))
         } else {
             f64::INFINITY
         };
-        self.expect(property, err, tol);
+        self.checked += 1;
+        if err.is_nan() || err > tol {
+            let difference = if got.shape() == want.shape() {
+                format!("{:.6e}", got - want)
+            } else {
+                format!("shapes {:?} and {:?}", got.shape(), want.shape())
+            };
+            self.failures.push((
+                property,
+                format!(
+                    "error {err:.3e} exceeds {tol:.3e}\n  code under test:{got:.9e}  reference:{want:.9e}  difference:{difference}"
+                ),
+            ));
+        }
     }
 
     /// Whether every property held.
@@ -310,6 +317,20 @@ fn check(
         &numeric.jacobian(q),
         rel * max_abs(&j).max(1.0),
     );
+    if let Some((pose, jac)) = model.forward_kinematics_and_jacobian(q) {
+        r.close(
+            "forward_kinematics_and_jacobian's pose is forward_kinematics",
+            &as_dm(pose),
+            &as_dm(fk),
+            1e-12 * length,
+        );
+        r.close(
+            "forward_kinematics_and_jacobian's Jacobian is jacobian",
+            &jac,
+            &j,
+            1e-12 * max_abs(&j).max(1.0),
+        );
+    }
     {
         // d T / dt along qd: linear rows from the origin, angular rows from Ṙ Rᵀ.
         let h = 1e-6;
@@ -517,8 +538,7 @@ fn check(
     );
 
     // The model linear in its parameters.
-    {
-        let y = model.regressor(q, qd, qdd);
+    if let Some(y) = model.regressor(q, qd, qdd) {
         let p = DVector::from_vec(numeric.spec().parameters());
         let scale = max_abs(&y).max(1e-12);
         r.close(

@@ -8,7 +8,8 @@
 pub mod audit;
 pub mod identification;
 pub mod paper;
-pub mod properties;
+/// The properties generated code must have ([`dh_check::properties`], re-exported).
+pub use dh_check::properties;
 pub mod reproduce;
 pub mod review;
 pub mod states;
