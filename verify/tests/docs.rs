@@ -54,3 +54,16 @@ fn the_point_mass_review_shows_the_paper_coefficients_in_the_code() {
     }
     assert!(m.contains("* c2 +"), "{m}");
 }
+
+/// The guide's "Check your robot in CI" shows the example crate's test as it is: the test that
+/// compiles and runs in the workspace.
+#[test]
+fn the_guide_shows_the_example_crates_test_verbatim() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let guide = std::fs::read_to_string(root.join("docs/guide.md")).unwrap();
+    let test = std::fs::read_to_string(root.join("examples/my-arm/tests/my_arm.rs")).unwrap();
+    assert!(
+        guide.contains(&format!("```rust,ignore\n{test}```")),
+        "docs/guide.md, section 9, no longer shows examples/my-arm/tests/my_arm.rs as it is"
+    );
+}
