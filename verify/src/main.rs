@@ -72,104 +72,13 @@ enum Command {
     /// Write an exciting trajectory for identification: a Fourier series per joint, at rest at
     /// the start and end, its coefficients searched to make the stacked base regressor well
     /// conditioned within the joint ranges and the velocity and acceleration bounds.
-    Excite {
-        /// The robot description (TOML).
-        spec: PathBuf,
-        /// Each joint's range, overriding the description's limits: `lo:hi,lo:hi,…`
-        /// (default: the limits, or ±π for a revolute joint without).
-        #[arg(long)]
-        joint_limits: Option<String>,
-        /// The period (s).
-        #[arg(long, default_value_t = 10.0)]
-        period: f64,
-        /// Harmonics per joint (at least 2).
-        #[arg(long, default_value_t = 5)]
-        harmonics: usize,
-        /// Largest joint speed: one value, or one per joint, comma-separated (rad/s or
-        /// length units/s).
-        #[arg(long, default_value = "2")]
-        max_velocity: String,
-        /// Largest joint acceleration: one value, or one per joint (rad/s² or length units/s²).
-        #[arg(long, default_value = "6")]
-        max_acceleration: String,
-        /// Cost evaluations of the search.
-        #[arg(long, default_value_t = 3000)]
-        evaluations: usize,
-        /// Instants of a period the condition number is taken over.
-        #[arg(long, default_value_t = 100)]
-        samples: usize,
-        /// Random trajectories drawn first (the median is reported, the best starts the search).
-        #[arg(long, default_value_t = 20, value_parser = at_least_one)]
-        random_trials: usize,
-        /// The search's seed.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// The sampling rate of the file written (Hz).
-        #[arg(long, default_value_t = 1000.0)]
-        rate: f64,
-        /// Periods written.
-        #[arg(long, default_value_t = 1)]
-        periods: usize,
-        /// The trajectory file written: t, q1..qn, qd1..qdn, qdd1..qddn.
-        #[arg(long)]
-        out: PathBuf,
-    },
+    Excite(identification::ExciteOptions),
     /// Simulate the log of an arm along a trajectory: inverse dynamics with rotors and
     /// friction (or identified base parameters), with seeded noise and encoder steps.
-    Simulate {
-        /// The robot description (TOML).
-        spec: PathBuf,
-        /// The trajectory (t, q, qd, qdd columns, as `excite` writes).
-        trajectory: PathBuf,
-        /// Standard deviation of the position noise (rad or length units).
-        #[arg(long, default_value_t = 0.0)]
-        position_noise: f64,
-        /// Standard deviation of the torque noise: one value, or one per joint.
-        #[arg(long, default_value = "0")]
-        torque_noise: String,
-        /// The encoder's step: positions are logged as whole multiples of it.
-        #[arg(long)]
-        resolution: Option<f64>,
-        /// The noise's seed.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Also write the trajectory's exact velocities and accelerations (qd, qdd columns).
-        #[arg(long)]
-        derivatives: bool,
-        /// Torques from these base parameters (a file `identify --out` wrote) instead of the
-        /// description's dynamics.
-        #[arg(long)]
-        parameters: Option<PathBuf>,
-        /// The log written: t, q1..qn, tau1..taun.
-        #[arg(long)]
-        out: PathBuf,
-    },
+    Simulate(identification::SimulateOptions),
     /// Identify the base parameters from a log (t, q1..qn, tau1..taun; qd, qdd optional) by
     /// weighted least squares, with each one's relative standard deviation.
-    Identify {
-        /// The robot description (TOML): the model whose parameters are identified.
-        spec: PathBuf,
-        /// The log (CSV with a header).
-        data: PathBuf,
-        /// The cut-off of the low-pass filter before differentiating positions (Hz), when the
-        /// log has no qd and qdd columns.
-        #[arg(long, default_value_t = 10.0)]
-        cutoff: f64,
-        /// A joint with Coulomb friction gives no equation where its speed is below this
-        /// (rad/s or length units/s): there the friction's sign is noise, and a real joint sticks.
-        #[arg(long, default_value_t = 0.01)]
-        min_speed: f64,
-        /// Write the estimates here (TOML), for `simulate --parameters` and for
-        /// `BaseParameters::inverse_dynamics_with`.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Predict the torques of this second log with the estimates and report the error.
-        #[arg(long)]
-        validate: Option<PathBuf>,
-        /// Write torques.svg and residuals.svg here (of the validation log, else of the log).
-        #[arg(long)]
-        plots: Option<PathBuf>,
-    },
+    Identify(identification::IdentifyOptions),
     /// Reproduce the paper's experiments and its audit: SVG plots and report.md in DIR.
     Paper {
         /// The output folder.
@@ -462,75 +371,9 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::Excite {
-            spec,
-            joint_limits,
-            period,
-            harmonics,
-            max_velocity,
-            max_acceleration,
-            evaluations,
-            samples,
-            random_trials,
-            seed,
-            rate,
-            periods,
-            out,
-        } => identification::excite(identification::ExciteOptions {
-            spec,
-            joint_limits,
-            max_velocity,
-            max_acceleration,
-            settings: dh_verify::identification::excitation::Settings {
-                period,
-                harmonics,
-                samples,
-                evaluations,
-                random_trials,
-                seed,
-            },
-            rate,
-            periods,
-            out,
-        }),
-        Command::Simulate {
-            spec,
-            trajectory,
-            position_noise,
-            torque_noise,
-            resolution,
-            seed,
-            derivatives,
-            parameters,
-            out,
-        } => identification::simulate(identification::SimulateOptions {
-            spec,
-            trajectory,
-            position_noise,
-            torque_noise,
-            resolution,
-            seed,
-            derivatives,
-            parameters,
-            out,
-        }),
-        Command::Identify {
-            spec,
-            data,
-            cutoff,
-            min_speed,
-            out,
-            validate,
-            plots,
-        } => identification::identify(identification::IdentifyOptions {
-            spec,
-            data,
-            cutoff,
-            min_speed,
-            out,
-            validate,
-            plots,
-        }),
+        Command::Excite(options) => identification::excite(options),
+        Command::Simulate(options) => identification::simulate(options),
+        Command::Identify(options) => identification::identify(options),
         Command::Paper { out } => match writable_folder(&out).and_then(|()| paper(&out)) {
             Ok(_) => ExitCode::SUCCESS,
             Err(code) => code,

@@ -1,25 +1,8 @@
 //! The command line as a user meets it: exit codes, messages, outputs.
 
-use std::process::Command;
+mod common;
 
-fn dh_verify(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_dh-verify"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn robot(stem: &str) -> String {
-    format!(
-        "{}/../generated/robots/{stem}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    )
-}
+use common::{dh_verify, robot};
 
 fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("dh-verify-cli-{}", std::process::id()));

@@ -1,27 +1,11 @@
 //! `excite`, `simulate` and `identify` as a user meets them: the whole chain through files,
 //! and bad logs refused with the line or the reason, exit 2, never a panic.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::Command;
 
-fn dh_verify(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_dh-verify"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn robot(stem: &str) -> String {
-    format!(
-        "{}/../generated/robots/{stem}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    )
-}
+use common::{dh_verify, robot};
 
 fn dir() -> PathBuf {
     let dir = std::env::temp_dir().join(format!("dh-verify-identify-{}", std::process::id()));

@@ -69,22 +69,47 @@ fn ranges(text: &str, dof: usize) -> Result<Vec<(f64, f64)>, IdentificationError
 }
 
 /// The options of `excite`.
+#[derive(clap::Args)]
 pub struct ExciteOptions {
-    /// The description.
+    /// The robot description (TOML).
     pub spec: PathBuf,
-    /// Per-joint ranges overriding the description's limits.
+    /// Each joint's range, overriding the description's limits: `lo:hi,lo:hi,…`
+    /// (default: the limits, or ±π for a revolute joint without).
+    #[arg(long)]
     pub joint_limits: Option<String>,
-    /// Per-joint speed bounds.
+    /// The period (s).
+    #[arg(long, default_value_t = 10.0)]
+    pub period: f64,
+    /// Harmonics per joint (at least 2).
+    #[arg(long, default_value_t = 5)]
+    pub harmonics: usize,
+    /// Largest joint speed: one value, or one per joint, comma-separated (rad/s or
+    /// length units/s).
+    #[arg(long, default_value = "2")]
     pub max_velocity: String,
-    /// Per-joint acceleration bounds.
+    /// Largest joint acceleration: one value, or one per joint (rad/s² or length units/s²).
+    #[arg(long, default_value = "6")]
     pub max_acceleration: String,
-    /// The search's settings.
-    pub settings: excitation::Settings,
+    /// Cost evaluations of the search.
+    #[arg(long, default_value_t = 3000)]
+    pub evaluations: usize,
+    /// Instants of a period the condition number is taken over.
+    #[arg(long, default_value_t = 100)]
+    pub samples: usize,
+    /// Random trajectories drawn first (the median is reported, the best starts the search).
+    #[arg(long, default_value_t = 20, value_parser = super::at_least_one)]
+    pub random_trials: usize,
+    /// The search's seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     /// The sampling rate of the file written (Hz).
+    #[arg(long, default_value_t = 1000.0)]
     pub rate: f64,
     /// Periods written.
+    #[arg(long, default_value_t = 1)]
     pub periods: usize,
-    /// The file written.
+    /// The trajectory file written: t, q1..qn, qd1..qdn, qdd1..qddn.
+    #[arg(long)]
     pub out: PathBuf,
 }
 
@@ -95,6 +120,14 @@ pub fn excite(o: ExciteOptions) -> ExitCode {
         Err(code) => return code,
     };
     let n = model.dof();
+    let settings = excitation::Settings {
+        period: o.period,
+        harmonics: o.harmonics,
+        samples: o.samples,
+        evaluations: o.evaluations,
+        random_trials: o.random_trials,
+        seed: o.seed,
+    };
     let run = || -> Result<excitation::Excitation, IdentificationError> {
         let ranges = match &o.joint_limits {
             Some(text) => ranges(text, n)?,
@@ -123,7 +156,7 @@ pub fn excite(o: ExciteOptions) -> ExitCode {
                 o.rate, o.periods
             )));
         }
-        excitation::excite(&model, &bounds, &o.settings)
+        excitation::excite(&model, &bounds, &settings)
     };
     let found = match run() {
         Ok(f) => f,
@@ -139,19 +172,19 @@ pub fn excite(o: ExciteOptions) -> ExitCode {
         Ok(count) => {
             println!(
                 "condition number of the stacked base regressor over one period: {:.4} ({} instants)",
-                found.condition_number, o.settings.samples
+                found.condition_number, settings.samples
             );
             println!(
                 "random Fourier trajectories of the same bounds: median {:.4} over {} ({:.1}× worse)",
                 found.random_condition_number,
-                o.settings.random_trials,
+                settings.random_trials,
                 found.random_condition_number / found.condition_number
             );
             println!(
                 "{} evaluations; wrote {} samples ({} s at {} Hz) to {}",
                 found.evaluations,
                 count,
-                o.settings.period * o.periods as f64,
+                settings.period * o.periods as f64,
                 o.rate,
                 o.out.display()
             );
@@ -162,24 +195,33 @@ pub fn excite(o: ExciteOptions) -> ExitCode {
 }
 
 /// The options of `simulate`.
+#[derive(clap::Args)]
 pub struct SimulateOptions {
-    /// The description.
+    /// The robot description (TOML).
     pub spec: PathBuf,
-    /// The trajectory.
+    /// The trajectory (t, q, qd, qdd columns, as `excite` writes).
     pub trajectory: PathBuf,
-    /// Position noise (standard deviation).
+    /// Standard deviation of the position noise (rad or length units).
+    #[arg(long, default_value_t = 0.0)]
     pub position_noise: f64,
-    /// Torque noise, per joint.
+    /// Standard deviation of the torque noise: one value, or one per joint.
+    #[arg(long, default_value = "0")]
     pub torque_noise: String,
-    /// The encoder's step.
+    /// The encoder's step: positions are logged as whole multiples of it.
+    #[arg(long)]
     pub resolution: Option<f64>,
-    /// The seed.
+    /// The noise's seed.
+    #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Write the exact velocities and accelerations too.
+    /// Also write the trajectory's exact velocities and accelerations (qd, qdd columns).
+    #[arg(long)]
     pub derivatives: bool,
-    /// Base parameters to simulate with instead of the description's dynamics.
+    /// Torques from these base parameters (a file `identify --out` wrote) instead of the
+    /// description's dynamics.
+    #[arg(long)]
     pub parameters: Option<PathBuf>,
-    /// The file written.
+    /// The log written: t, q1..qn, tau1..taun.
+    #[arg(long)]
     pub out: PathBuf,
 }
 
@@ -247,20 +289,29 @@ pub fn simulate(o: SimulateOptions) -> ExitCode {
 }
 
 /// The options of `identify`.
+#[derive(clap::Args)]
 pub struct IdentifyOptions {
-    /// The description.
+    /// The robot description (TOML): the model whose parameters are identified.
     pub spec: PathBuf,
-    /// The log.
+    /// The log (CSV with a header).
     pub data: PathBuf,
-    /// The filter's cut-off (Hz).
+    /// The cut-off of the low-pass filter before differentiating positions (Hz), when the
+    /// log has no qd and qdd columns.
+    #[arg(long, default_value_t = 10.0)]
     pub cutoff: f64,
-    /// The speed below which a joint with Coulomb friction gives no equation.
+    /// A joint with Coulomb friction gives no equation where its speed is below this
+    /// (rad/s or length units/s): there the friction's sign is noise, and a real joint sticks.
+    #[arg(long, default_value_t = 0.01)]
     pub min_speed: f64,
-    /// Where the estimates go.
+    /// Write the estimates here (TOML), for `simulate --parameters` and for
+    /// `BaseParameters::inverse_dynamics_with`.
+    #[arg(long)]
     pub out: Option<PathBuf>,
-    /// A second log to predict.
+    /// Predict the torques of this second log with the estimates and report the error.
+    #[arg(long)]
     pub validate: Option<PathBuf>,
-    /// Where the plots go (of the validation log, else of the identification log).
+    /// Write torques.svg and residuals.svg here (of the validation log, else of the log).
+    #[arg(long)]
     pub plots: Option<PathBuf>,
 }
 

@@ -20,6 +20,8 @@
 
 use std::collections::VecDeque;
 
+use super::data::Row;
+
 /// The stopband attenuation the window is designed for (dB).
 const ATTENUATION: f64 = 120.0;
 
@@ -111,23 +113,6 @@ impl LowPass {
     }
 }
 
-/// One aligned sample out of the differentiator.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Smoothed {
-    /// The line the sample came from.
-    pub line: usize,
-    /// Time (s).
-    pub t: f64,
-    /// Filtered positions.
-    pub q: Vec<f64>,
-    /// Velocities.
-    pub qd: Vec<f64>,
-    /// Accelerations.
-    pub qdd: Vec<f64>,
-    /// The torques as logged.
-    pub tau: Vec<f64>,
-}
-
 /// A streaming filter and differentiator: push samples in order, take aligned ones out.
 #[derive(Debug, Clone)]
 pub struct Differentiator {
@@ -167,7 +152,7 @@ impl Differentiator {
     }
 
     /// Pushes the sample at `t` (read from `line`); returns the aligned sample that is now
-    /// complete, if any, or an error if the step from the previous sample is not within 1% of
+    /// complete (filtered positions, their derivatives, the torques as logged), if any, or an error if the step from the previous sample is not within 1% of
     /// the sampling step.
     pub fn push(
         &mut self,
@@ -175,7 +160,7 @@ impl Differentiator {
         t: f64,
         q: &[f64],
         tau: &[f64],
-    ) -> Result<Option<Smoothed>, String> {
+    ) -> Result<Option<Row>, String> {
         if let Some(last) = self.last_t {
             let step = t - last;
             if (step - self.step).abs() > 0.01 * self.step {
@@ -225,7 +210,7 @@ impl Differentiator {
         }
         let (before, now, after) = (&self.filtered[0], &self.filtered[1], &self.filtered[2]);
         let h = self.step;
-        let out = Smoothed {
+        let out = Row {
             line: now.0,
             t: now.1,
             q: now.2.clone(),

@@ -62,29 +62,12 @@ pub enum Derivatives {
     },
 }
 
-/// One sample as the fit sees it.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Sample {
-    /// The log's line.
-    pub line: usize,
-    /// Time (s).
-    pub t: f64,
-    /// Positions.
-    pub q: Vec<f64>,
-    /// Velocities.
-    pub qd: Vec<f64>,
-    /// Accelerations.
-    pub qdd: Vec<f64>,
-    /// Torques as logged.
-    pub tau: Vec<f64>,
-}
-
-/// Reads `path` and calls `each` with every sample, with logged or filtered derivatives.
+/// Reads `path` and calls `each` with every sample, its derivatives logged or filtered.
 pub fn for_each_sample(
     path: &Path,
     dof: usize,
     settings: Settings,
-    mut each: impl FnMut(&Sample),
+    mut each: impl FnMut(&Row),
 ) -> Result<Derivatives, IdentificationError> {
     let file = path.display().to_string();
     let opened = File::open(path)
@@ -102,16 +85,9 @@ pub fn for_each_sample(
         );
     }
     let mut row = Row::default();
-    let mut sample = Sample::default();
     if reader.has_derivatives() {
         while reader.next_into(&mut row)? {
-            sample.line = row.line;
-            sample.t = row.t;
-            std::mem::swap(&mut sample.q, &mut row.q);
-            std::mem::swap(&mut sample.qd, &mut row.qd);
-            std::mem::swap(&mut sample.qdd, &mut row.qdd);
-            std::mem::swap(&mut sample.tau, &mut row.tau);
-            each(&sample);
+            each(&row);
         }
         return Ok(Derivatives::Logged);
     }
@@ -139,15 +115,8 @@ pub fn for_each_sample(
                 line: Some(row.line),
                 message,
             })?;
-        if let Some(s) = out {
-            each(&Sample {
-                line: s.line,
-                t: s.t,
-                q: s.q,
-                qd: s.qd,
-                qdd: s.qdd,
-                tau: s.tau,
-            });
+        if let Some(smoothed) = out {
+            each(&smoothed);
         }
         Ok(())
     };
