@@ -175,6 +175,25 @@ fn function(
     );
     let (graph, ids) = model.graph.compact(&roots);
     let (outputs, guards) = ids.split_at(derivation.outputs.len());
+    // Compaction simplifies again, and may find a pivot to be the constant it always was
+    // (zero, for a joint that only repeats the motion of those before it): then the method
+    // always returns `None`, as when the derivation saw it. A constant guard is not bound in
+    // the emitted code, so it must not be left to the check.
+    let never_passes = guards.chunks(2).any(|pair| {
+        matches!(
+            (graph.as_const(pair[0]), graph.as_const(pair[1])),
+            (Some(value), Some(floor)) if !(value > floor)
+        )
+    });
+    if never_passes {
+        return function(
+            model,
+            method,
+            &Derivation::default(),
+            Shape::AlwaysNone,
+            base,
+        );
+    }
     Function {
         method,
         graph,

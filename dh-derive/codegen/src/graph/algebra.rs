@@ -169,9 +169,13 @@ impl Graph {
         self.product(&[a, b])
     }
 
-    /// `a / b`.
+    /// `a / b`. A denominator that is the constant zero (a pivot of a mass matrix singular by
+    /// construction) stays a division: folding it would make an infinite constant, which no
+    /// literal can hold; the code that divides by a pivot guards it.
     pub fn div(&mut self, a: Id, b: Id) -> Id {
-        if let Some(d) = self.as_const(b) {
+        if let Some(d) = self.as_const(b)
+            && d != 0.0
+        {
             return self.scale(1.0 / d, a);
         }
         if a == b {
