@@ -1,4 +1,6 @@
 //! What the command-line tests share: running the binary, and the bundled robots' files.
+//! Each test file uses its own part of it.
+#![allow(dead_code)]
 
 use std::process::Command;
 
