@@ -138,3 +138,43 @@ fn the_right_robot_passes_every_property() {
     dh_check::assert_parameters_hold(Paper2R, &config());
     dh_check::assert_base_parameters_hold(Paper2R, &config());
 }
+
+/// `Config::default()` takes its number of states from `PROPTEST_CASES`, and `DH_CHECK_STATE`
+/// checks the one state it names: both read in a child run of this test binary, so that the
+/// environment of the other tests is not touched.
+#[test]
+fn the_environment_sets_the_cases_and_replays_a_state() {
+    if std::env::var_os("DH_CHECK_CHILD").is_some() {
+        assert_eq!(Config::default().cases, 7);
+        let failure = check(
+            &CompiledRobot::<_, 2>(WrongArm),
+            &WrongArm.spec(),
+            &config(),
+        )
+        .expect_err("the replayed state fails");
+        assert_eq!(
+            failure.state,
+            (vec![0.3, -0.2], vec![0.0, 1.0], vec![0.5, 0.0])
+        );
+        return;
+    }
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "the_environment_sets_the_cases_and_replays_a_state",
+        ])
+        .env("DH_CHECK_CHILD", "1")
+        .env("PROPTEST_CASES", "7")
+        .env(
+            dh_check::REPLAY,
+            "q=[0.3, -0.2];qd=[0.0, 1.0];qdd=[0.5, 0.0]",
+        )
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success() && text.contains("1 passed"),
+        "{text}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
