@@ -182,7 +182,8 @@ fn function(
     let never_passes = guards.chunks(2).any(|pair| {
         matches!(
             (graph.as_const(pair[0]), graph.as_const(pair[1])),
-            (Some(value), Some(floor)) if !(value > floor)
+            // Constants are finite, so `<=` is the negation of `>`.
+            (Some(value), Some(floor)) if value <= floor
         )
     });
     if never_passes {
