@@ -143,7 +143,7 @@ impl RegressorEvaluator<'_> {
     }
 }
 
-/// `ZZ1 + Ia1 + YY2 - 0.1866 MX3`: a base parameter's combination, written for a reader.
+/// `ZZ1 + Ia1 + YY2 - 0.186451 M2`: a base parameter's combination, written for a reader.
 fn expression(terms: &[(usize, f64)], names: &[String]) -> String {
     let mut out = String::new();
     for (k, &(p, c)) in terms.iter().enumerate() {
@@ -157,10 +157,33 @@ fn expression(terms: &[(usize, f64)], names: &[String]) -> String {
                 out.push(' ');
             }
         }
+        // Six significant digits: fixed for everyday sizes, exponent for tiny or huge ones.
         if magnitude != 1.0 {
-            out.push_str(&format!("{magnitude:.6} "));
+            if (1e-3..1e6).contains(&magnitude) {
+                out.push_str(&format!("{magnitude:.6} "));
+            } else {
+                out.push_str(&format!("{magnitude:.5e} "));
+            }
         }
         out.push_str(&names[p]);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::expression;
+
+    #[test]
+    fn expressions_read_as_sums_with_their_coefficients() {
+        let names: Vec<String> = ["ZZ1", "Ia1", "M2", "MX3"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        assert_eq!(
+            expression(&[(0, 1.0), (1, 1.0), (2, -0.186451), (3, 2.5e-7)], &names),
+            "ZZ1 + Ia1 - 0.186451 M2 + 2.50000e-7 MX3"
+        );
+        assert_eq!(expression(&[(2, -1.0)], &names), "-M2");
+    }
 }
