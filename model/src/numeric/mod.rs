@@ -3,10 +3,12 @@
 //!
 //! Each algorithm has its module: [`kinematics`] (chained transforms), [`jacobian`] (cross
 //! products), [`rnea`] (recursive Newton–Euler), [`energy`] (energies and `M` from the link
-//! Jacobians), [`lagrangian`] (finite differences of `T - U`). Per-call allocations are
+//! Jacobians), [`lagrangian`] (finite differences of `T - U`), and the dynamics' partial
+//! derivatives by central differences of these. Per-call allocations are
 //! accepted here: clarity first.
 
 mod degeneracy;
+mod derivatives;
 pub use degeneracy::Degeneracy;
 pub mod energy;
 pub mod jacobian;
