@@ -57,6 +57,37 @@ pub trait Dynamics {
     ) -> Option<(DVector<f64>, DVector<f64>)> {
         None
     }
+    /// `(∂τ/∂q, ∂τ/∂q̇)` at `(q, qd, qdd)`.
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> (DMatrix<f64>, DMatrix<f64>);
+    /// `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)` at `(q, qd, tau)`, `None` where `M` is singular.
+    #[allow(clippy::type_complexity)]
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+    ) -> Option<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>)>;
+    /// The derivatives of inverse dynamics at `(q, qd, qdd)` and of forward dynamics at
+    /// `(q, qd, tau)` along `(dq, dqd)`, exactly, where the implementation can (dual numbers
+    /// through its own inverse and forward dynamics); the second `None` where forward dynamics
+    /// is.
+    #[allow(clippy::too_many_arguments)]
+    fn dynamics_along(
+        &self,
+        _q: &[f64],
+        _qd: &[f64],
+        _qdd: &[f64],
+        _tau: &[f64],
+        _dq: &[f64],
+        _dqd: &[f64],
+    ) -> Option<(DVector<f64>, Option<DVector<f64>>)> {
+        None
+    }
     /// `Ṁ` along `qd`, exactly, where the implementation can (dual numbers); `None` to have it
     /// taken by finite differences.
     fn mass_matrix_rate(&self, _q: &[f64], _qd: &[f64]) -> Option<DMatrix<f64>> {
@@ -138,6 +169,50 @@ macro_rules! robot_methods {
         }
         fn friction_torques(&self, qd: &[f64]) -> DVector<f64> {
             DVector::from_column_slice(self.0.friction_torques(&sv::<N>(qd)).as_slice())
+        }
+        fn inverse_dynamics_derivatives(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+        ) -> (DMatrix<f64>, DMatrix<f64>) {
+            let (dq, dqd) =
+                self.0
+                    .inverse_dynamics_derivatives(&sv::<N>(q), &sv::<N>(qd), &sv::<N>(qdd));
+            (dm(dq), dm(dqd))
+        }
+        fn forward_dynamics_derivatives(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            tau: &[f64],
+        ) -> Option<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>)> {
+            let (dq, dqd, inverse) =
+                self.0
+                    .forward_dynamics_derivatives(&sv::<N>(q), &sv::<N>(qd), &sv::<N>(tau))?;
+            Some((dm(dq), dm(dqd), dm(inverse)))
+        }
+        fn dynamics_along(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            tau: &[f64],
+            dq: &[f64],
+            dqd: &[f64],
+        ) -> Option<(DVector<f64>, Option<DVector<f64>>)> {
+            use num_dual::Dual64;
+            // (q + ε dq, qd + ε dqd) with ε² = 0: the dual parts are exactly the derivatives
+            // along the direction.
+            let dual = |x: &[f64], dx: &[f64]| {
+                SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(x[i], dx[i]))
+            };
+            let constant = |x: &[f64]| SVector::<Dual64, N>::from_fn(|i, _| Dual64::from(x[i]));
+            let (q, qd) = (dual(q, dq), dual(qd, dqd));
+            let id = self.0.inverse_dynamics(&q, &qd, &constant(qdd));
+            let fd = self.0.forward_dynamics(&q, &qd, &constant(tau));
+            let eps = |v: SVector<Dual64, N>| DVector::from_fn(N, |i, _| v[i].eps);
+            Some((eps(id), fd.map(eps)))
         }
         fn mass_matrix_rate(&self, q: &[f64], qd: &[f64]) -> Option<DMatrix<f64>> {
             use num_dual::Dual64;
@@ -606,6 +681,18 @@ fn check(
         }
     }
 
+    derivatives(
+        &mut r,
+        model,
+        numeric,
+        q,
+        qd,
+        qdd,
+        &tau,
+        &m,
+        singular_everywhere,
+    );
+
     // Energy.
     let t = model.kinetic_energy(q, qd);
     r.expect(
@@ -631,6 +718,159 @@ fn check(
         );
     }
     r
+}
+
+/// The properties of the dynamics' derivatives at the state, `tau` its inverse dynamics and
+/// `m` its mass matrix.
+#[allow(clippy::too_many_arguments)]
+fn derivatives(
+    r: &mut Report,
+    model: &dyn Dynamics,
+    numeric: &NumericModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &DVector<f64>,
+    m: &DMatrix<f64>,
+    singular_everywhere: bool,
+) {
+    let n = model.dof();
+    let rel = 1e-9;
+    let (dq, dqd) = model.inverse_dynamics_derivatives(q, qd, qdd);
+    let (want_dq, want_dqd) = numeric.inverse_dynamics_derivatives(q, qd, qdd);
+    let speed = qd.iter().fold(1.0_f64, |a, b| a.max(b.abs()));
+    let ms = max_abs(m).max(1e-12);
+    let viscous = DVector::from_iterator(n, numeric.spec().links.iter().map(|l| l.viscous));
+    // ∂τ/∂q carries M's, C's and G's derivatives, each bounded by their own scale.
+    let gravity = max_abs(&numeric.gravity_torques(q));
+    let scale_q = ms * (speed * speed + max_abs(&DVector::from_column_slice(qdd))) + gravity;
+    let scale_qd = ms * speed + max_abs(&viscous);
+    // The five-point stencil in q errs by about 1e-12 of the torques' scale (and by the
+    // rounding of q ± h at large angles): 1e-8 leaves room for both.
+    let q_max = q.iter().fold(1.0_f64, |a, b| a.max(b.abs()));
+    let stencil = 1e-8 * scale_q + 4.0 * f64::EPSILON * q_max * max_abs(tau) / 1e-3;
+    r.close(
+        "∂τ/∂q equals the numeric model's central differences",
+        &dq,
+        &want_dq,
+        stencil,
+    );
+    r.close(
+        "∂τ/∂q̇ equals the numeric model's central differences",
+        &dqd,
+        &want_dqd,
+        rel * scale_qd,
+    );
+    // The velocity terms are quadratic in q̇ (Euler's theorem), friction's viscous part linear
+    // and Coulomb's of zero derivative: (∂τ/∂q̇) q̇ = 2 C q̇ + Fv q̇.
+    let qdv = DVector::from_column_slice(qd);
+    let c = model.coriolis_matrix(q, qd);
+    r.close(
+        "(∂τ/∂q̇) q̇ equals 2 C q̇ + Fv q̇",
+        &col(&(&dqd * &qdv)),
+        &col(&(2.0 * &c * &qdv + viscous.component_mul(&qdv))),
+        rel * scale_qd * speed,
+    );
+    let zeros = vec![0.0; n];
+    let (dg, at_rest) = model.inverse_dynamics_derivatives(q, &zeros, &zeros);
+    r.close(
+        "∂τ/∂q̇ is Fv at q̇ = 0",
+        &at_rest,
+        &DMatrix::from_diagonal(&viscous),
+        rel * scale_qd,
+    );
+    r.close(
+        "∂G/∂q is symmetric (the Hessian of U)",
+        &dg,
+        &dg.transpose(),
+        rel * (gravity + ms),
+    );
+    // Dual numbers through the code's own inverse and forward dynamics, along (qd, qdd).
+    let along = model.dynamics_along(q, qd, qdd, tau.as_slice(), qd, qdd);
+    if let Some((id_along, _)) = &along {
+        let qddv = DVector::from_column_slice(qdd);
+        r.close(
+            "∂τ/∂q q̇ + ∂τ/∂q̇ q̈ equals dual numbers through inverse dynamics",
+            &col(&(&dq * &qdv + &dqd * &qddv)),
+            &col(id_along),
+            rel * (scale_q * speed + scale_qd * max_abs(&qddv)),
+        );
+    }
+
+    let fd = model.forward_dynamics_derivatives(q, qd, tau.as_slice());
+    let fd_exists = model.forward_dynamics(q, qd, tau.as_slice()).is_some();
+    r.checked += 1;
+    if fd.is_some() != fd_exists {
+        r.failures.push((
+            "forward dynamics derivatives exist where forward dynamics does",
+            format!(
+                "forward dynamics {}, its derivatives {}",
+                if fd_exists { "Some" } else { "None" },
+                if fd.is_some() { "Some" } else { "None" }
+            ),
+        ));
+    }
+    let Some((fq, fqd, inverse)) = fd else {
+        return;
+    };
+    if singular_everywhere {
+        return;
+    }
+    let eig = m.clone().symmetric_eigenvalues();
+    let cond = (eig.max() / eig.min()).abs();
+    let inverse_scale = 1.0 / eig.min().abs();
+    r.close(
+        "M⁻¹ M is the identity",
+        &(&inverse * m),
+        &DMatrix::identity(n, n),
+        1e-12 * cond,
+    );
+    r.close("M⁻¹ is symmetric", &inverse, &inverse.transpose(), 0.0);
+    // At τ = ID(q, q̇, q̈) forward dynamics returns q̈ (to cond · ε), so the identity
+    // ∂q̈/∂x = −M⁻¹ ∂τ/∂x holds with inverse dynamics' derivatives at q̈.
+    r.close(
+        "∂q̈/∂q equals −M⁻¹ ∂τ/∂q",
+        &fq,
+        &(-&inverse * &dq),
+        1e-10 * cond * inverse_scale * scale_q,
+    );
+    r.close(
+        "∂q̈/∂q̇ equals −M⁻¹ ∂τ/∂q̇",
+        &fqd,
+        &(-&inverse * &dqd),
+        1e-10 * cond * inverse_scale * scale_qd,
+    );
+    if let Ok((want_q, want_qd, want_inverse)) =
+        numeric.forward_dynamics_derivatives(q, qd, tau.as_slice())
+    {
+        r.close(
+            "M⁻¹ equals the numeric inverse",
+            &inverse,
+            &want_inverse,
+            1e-12 * cond * inverse_scale,
+        );
+        r.close(
+            "∂q̈/∂q equals the numeric model's central differences",
+            &fq,
+            &want_q,
+            1e-9 * cond * inverse_scale * scale_q,
+        );
+        r.close(
+            "∂q̈/∂q̇ equals the numeric model's central differences",
+            &fqd,
+            &want_qd,
+            1e-10 * cond * inverse_scale * scale_qd,
+        );
+    }
+    if let Some((_, Some(fd_along))) = &along {
+        let qddv = DVector::from_column_slice(qdd);
+        r.close(
+            "∂q̈/∂q q̇ + ∂q̈/∂q̇ q̈ equals dual numbers through forward dynamics",
+            &col(&(&fq * &qdv + &fqd * &qddv)),
+            &col(fd_along),
+            1e-10 * cond * inverse_scale * (scale_q * speed + scale_qd * max_abs(&qddv)),
+        );
+    }
 }
 
 /// Largest total-energy error `|T + U − E₀|` over the steps of a passive RK4 simulation (the

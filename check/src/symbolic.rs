@@ -49,6 +49,22 @@ impl Dynamics for SymbolicModel {
     fn friction_torques(&self, qd: &[f64]) -> DVector<f64> {
         SymbolicModel::friction_torques(self, qd)
     }
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
+        SymbolicModel::inverse_dynamics_derivatives(self, q, qd, qdd)
+    }
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+    ) -> Option<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>)> {
+        SymbolicModel::forward_dynamics_derivatives(self, q, qd, tau)
+    }
     fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Option<DMatrix<f64>> {
         Some(SymbolicModel::regressor(self, q, qd, qdd))
     }

@@ -1,12 +1,25 @@
 //! The check must fail on wrong code, and say where: a hand-written robot that is the paper's
-//! 2R arm (gravity in its plane) with one term off (joint 2's gravity torque 1% too large).
+//! 2R arm (gravity in its plane) with one term off (joint 2's gravity torque 1% too large, or
+//! one entry of `∂τ/∂q̇` off by 1e-3).
 
 use dh_check::{Config, assert_robot_holds, check, properties::CompiledRobot};
 use dh_generated::Paper2R;
 use dh_model::nalgebra::{Matrix4, RealField, SMatrix, SVector, convert};
 use dh_model::{Robot, RobotSpec};
 
-struct WrongArm;
+/// Which term is off.
+#[derive(Clone, Copy, PartialEq)]
+enum Fault {
+    /// Joint 2's gravity torque, 1% too large.
+    Gravity,
+    /// `∂τ₂/∂q̇₁`, 1e-3 too large.
+    VelocityDerivative,
+}
+
+struct WrongArm(Fault);
+
+/// The arm whose gravity torque is off.
+const WRONG_GRAVITY: WrongArm = WrongArm(Fault::Gravity);
 
 impl Robot<2> for WrongArm {
     const NAME: &'static str = "wrong-arm";
@@ -41,7 +54,9 @@ impl Robot<2> for WrongArm {
     /// The one term off.
     fn gravity_torques<T: RealField + Copy>(&self, q: &SVector<T, 2>) -> SVector<T, 2> {
         let mut g = Paper2R.gravity_torques(q);
-        g[1] *= convert::<f64, T>(1.01);
+        if self.0 == Fault::Gravity {
+            g[1] *= convert::<f64, T>(1.01);
+        }
         g
     }
     fn inverse_dynamics<T: RealField + Copy>(
@@ -76,6 +91,26 @@ impl Robot<2> for WrongArm {
     fn friction_torques<T: RealField + Copy>(&self, qd: &SVector<T, 2>) -> SVector<T, 2> {
         Paper2R.friction_torques(qd)
     }
+    fn inverse_dynamics_derivatives<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, 2>,
+        qd: &SVector<T, 2>,
+        qdd: &SVector<T, 2>,
+    ) -> (SMatrix<T, 2, 2>, SMatrix<T, 2, 2>) {
+        let (dq, mut dqd) = Paper2R.inverse_dynamics_derivatives(q, qd, qdd);
+        if self.0 == Fault::VelocityDerivative {
+            dqd[(1, 0)] += convert::<f64, T>(1e-3);
+        }
+        (dq, dqd)
+    }
+    fn forward_dynamics_derivatives<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, 2>,
+        qd: &SVector<T, 2>,
+        tau: &SVector<T, 2>,
+    ) -> Option<(SMatrix<T, 2, 2>, SMatrix<T, 2, 2>, SMatrix<T, 2, 2>)> {
+        Paper2R.forward_dynamics_derivatives(q, qd, tau)
+    }
 }
 
 fn config() -> Config {
@@ -88,8 +123,8 @@ fn config() -> Config {
 #[test]
 fn the_wrong_term_fails_and_the_failure_names_it_with_values_and_a_replay() {
     let failure = check(
-        &CompiledRobot::<_, 2>(WrongArm),
-        &WrongArm.spec(),
+        &CompiledRobot::<_, 2>(WRONG_GRAVITY),
+        &WRONG_GRAVITY.spec(),
         &config(),
     )
     .expect_err("a wrong gravity torque must not pass");
@@ -125,9 +160,27 @@ fn the_wrong_term_fails_and_the_failure_names_it_with_values_and_a_replay() {
 }
 
 #[test]
+fn a_wrong_derivative_fails_its_own_properties_and_no_other() {
+    let arm = WrongArm(Fault::VelocityDerivative);
+    let failure = check(&CompiledRobot::<_, 2>(arm), &Paper2R.spec(), &config())
+        .expect_err("a wrong ∂τ/∂q̇ must not pass");
+    let names: Vec<&str> = failure.failures.iter().map(|(p, _)| *p).collect();
+    for wanted in [
+        "∂τ/∂q̇ equals the numeric model's central differences",
+        "∂q̈/∂q̇ equals −M⁻¹ ∂τ/∂q̇",
+    ] {
+        assert!(names.contains(&wanted), "{wanted}: {names:?}");
+    }
+    assert!(
+        names.iter().all(|n| n.contains("∂τ/∂q̇") || n.contains("(∂τ/∂q̇)")),
+        "{names:?}"
+    );
+}
+
+#[test]
 #[should_panic(expected = "G equals the numeric G")]
 fn assert_robot_holds_panics_with_the_failure() {
-    assert_robot_holds(WrongArm, &config());
+    assert_robot_holds(WRONG_GRAVITY, &config());
 }
 
 #[test]
@@ -147,8 +200,8 @@ fn the_environment_sets_the_cases_and_replays_a_state() {
     if std::env::var_os("DH_CHECK_CHILD").is_some() {
         assert_eq!(Config::default().cases, 7);
         let failure = check(
-            &CompiledRobot::<_, 2>(WrongArm),
-            &WrongArm.spec(),
+            &CompiledRobot::<_, 2>(WRONG_GRAVITY),
+            &WRONG_GRAVITY.spec(),
             &config(),
         )
         .expect_err("the replayed state fails");

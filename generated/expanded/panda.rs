@@ -306,7 +306,11 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 45 additions, 83 multiplications, 0 divisions, 0 square roots, 14 sines and cosines.
     #[inline]
@@ -513,7 +517,11 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 62 additions, 99 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -647,7 +655,11 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 68 additions, 111 multiplications, 0 divisions, 0 square roots, 14 sines and cosines.
     #[inline]
@@ -815,7 +827,11 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 183 additions, 233 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -1088,7 +1104,11 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 812 additions, 1054 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -1787,6 +1807,7 @@ impl ::dh_model::Robot<7> for Panda {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -1866,7 +1887,11 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 294 additions, 320 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -2168,6 +2193,7 @@ impl ::dh_model::Robot<7> for Panda {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -2685,6 +2711,7 @@ impl ::dh_model::Robot<7> for Panda {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -2860,6 +2887,7 @@ impl ::dh_model::Robot<7> for Panda {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -2925,7 +2953,11 @@ impl ::dh_model::Robot<7> for Panda {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 426 additions, 633 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -3245,6 +3277,7 @@ impl ::dh_model::Robot<7> for Panda {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -3269,6 +3302,4379 @@ impl ::dh_model::Robot<7> for Panda {
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
             ],
+        )
+    }
+    /// Straight-line code: 2472 additions, 2851 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    #[inline]
+    fn inverse_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 7>,
+        qd: &::dh_model::nalgebra::SVector<Real, 7>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 7>,
+    ) -> (
+        ::dh_model::nalgebra::SMatrix<Real, 7, 7>,
+        ::dh_model::nalgebra::SMatrix<Real, 7, 7>,
+    ) {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            qd: &::dh_model::nalgebra::SVector<Real, 7>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> (
+            ::dh_model::nalgebra::SMatrix<Real, 7, 7>,
+            ::dh_model::nalgebra::SMatrix<Real, 7, 7>,
+        ) {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qd7: Value<Real, F> = Value(qd[6]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let qdd7: Value<Real, F> = Value(qdd[6]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.316);
+            let k2: Value<Real, F> = Value::constant(0.0825);
+            let k3: Value<Real, F> = Value::constant(0.384);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.107);
+            let k6: Value<Real, F> = Value::constant(0.007735484874);
+            let k7: Value<Real, F> = Value::constant(0.0031274395439999996);
+            let k8: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k9: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k10: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k11: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k12: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k13: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k14: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k15: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k16: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k17: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k18: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k19: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k20: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k21: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k22: Value<Real, F> = Value::constant(0.014653732538);
+            let k23: Value<Real, F> = Value::constant(0.067870631425);
+            let k24: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k25: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k26: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k28: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k29: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k30: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k31: Value<Real, F> = Value::constant(1.720683553603);
+            let k32: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k33: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k34: Value<Real, F> = Value::constant(0.540829284939183);
+            let k35: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k36: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k37: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k38: Value<Real, F> = Value::constant(0.684157959872);
+            let k39: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k40: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k41: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k42: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k43: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k44: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k45: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k46: Value<Real, F> = Value::constant(0.015470969748);
+            let k47: Value<Real, F> = Value::constant(0.006254879087999999);
+            let k48: Value<Real, F> = Value::constant(0.32993510539000004);
+            let k49: Value<Real, F> = Value::constant(0.13766541113800002);
+            let k50: Value<Real, F> = Value::constant(0.029307465076);
+            let k51: Value<Real, F> = Value::constant(0.13574126285);
+            let k52: Value<Real, F> = Value::constant(0.9801605493000001);
+            let k53: Value<Real, F> = Value::constant(3.441367107206);
+            let k54: Value<Real, F> = Value::constant(1.368315919744);
+            let k55: Value<Real, F> = Value::constant(0.05645418975600003);
+            let k56: Value<Real, F> = Value::constant(0.632);
+            let k57: Value<Real, F> = Value::constant(0.165);
+            let k58: Value<Real, F> = Value::constant(0.768);
+            let k59: Value<Real, F> = Value::constant(0.214);
+            let k60: Value<Real, F> = Value::constant(0.001765990275232464);
+            let k61: Value<Real, F> = Value::constant(0.001689571560531556);
+            let k62: Value<Real, F> = Value::constant(0.00018713819462921);
+            let k63: Value<Real, F> = Value::constant(0.176);
+            let k64: Value<Real, F> = Value::constant(0.000790217436631504);
+            let k65: Value<Real, F> = Value::constant(0.00020751783443736984);
+            let k66: Value<Real, F> = Value::constant(0.004328104104196259);
+            let k67: Value<Real, F> = Value::constant(0.01102206876535063);
+            let k68: Value<Real, F> = Value::constant(0.00920049103512621);
+            let k69: Value<Real, F> = Value::constant(0.003288975154738541);
+            let k70: Value<Real, F> = Value::constant(0.0030304889466540603);
+            let k71: Value<Real, F> = Value::constant(0.007810710052552201);
+            let k72: Value<Real, F> = Value::constant(0.008754514243679169);
+            let k73: Value<Real, F> = Value::constant(0.27752814537092174);
+            let k74: Value<Real, F> = Value::constant(0.010975296213124512);
+            let k75: Value<Real, F> = Value::constant(0.00024382484190148615);
+            let k76: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k77: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k78: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k79: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k80: Value<Real, F> = Value::constant(0.02052220364201634);
+            let k81: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k82: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k83: Value<Real, F> = Value::constant(0.0015378722058928);
+            let k84: Value<Real, F> = Value::constant(0.0004876496838029723);
+            let k85: Value<Real, F> = Value::constant(0.5550562907418435);
+            let k86: Value<Real, F> = Value::constant(0.0060609778933081206);
+            let k87: Value<Real, F> = Value::constant(0.02204413753070126);
+            let k88: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k89: Value<Real, F> = Value::constant(30.453575826852717);
+            let k90: Value<Real, F> = Value::constant(0.01993386669246);
+            let k91: Value<Real, F> = Value::constant(0.01593343553574208);
+            let k92: Value<Real, F> = Value::constant(0.01783952396289601);
+            let k93: Value<Real, F> = Value::constant(0.432387830639104);
+            let k94: Value<Real, F> = Value::constant(0.00796671776787104);
+            let k95: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k96: Value<Real, F> = Value::constant(0.13605107024338753);
+            let k97: Value<Real, F> = Value::constant(0.08086324531725);
+            let k98: Value<Real, F> = Value::constant(0.283912786344495);
+            let k99: Value<Real, F> = Value::constant(0.0521246449344);
+            let k100: Value<Real, F> = Value::constant(0.011254066589184);
+            let k101: Value<Real, F> = Value::constant(1.173353342191997);
+            let k102: Value<Real, F> = Value::constant(0.05136400639781759);
+            let k103: Value<Real, F> = Value::constant(0.0006692720624159999);
+            let k104: Value<Real, F> = Value::constant(0.0016553937630359998);
+            let k105: Value<Real, F> = Value::constant(0.0295053836801595);
+            let k106: Value<Real, F> = Value::constant(0.000550429359744);
+            let k107: Value<Real, F> = Value::constant(0.0013614453378239999);
+            let k108: Value<Real, F> = Value::constant(0.007330595745882176);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = c3 * s2;
+            let x2 = s2 * s3;
+            let x3 = c4 * x1 - c2 * s4;
+            let x4 = c2 * c4 + s4 * x1;
+            let x5 = c5 * x3 - s5 * x2;
+            let x6 = c5 * x2 + s5 * x3;
+            let x7 = c6 * x5 - s6 * x4;
+            let x8 = c6 * x4 + s6 * x5;
+            let x9 = s7 * x6 + c7 * x7;
+            let x10 = s7 * x7 - c7 * x6;
+            let x11 = qd1 * s2;
+            let x12 = qd1 * c2;
+            let x13 = qdd1 * s2;
+            let x14 = qdd1 * c2;
+            let x15 = qd2 * x12;
+            let x16 = qd2 * x11;
+            let x17 = x13 + x15;
+            let x18 = x14 - x16;
+            let x19 = (x11 * x11).value();
+            let x20 = (x12 * x12).value();
+            let x21 = qd2 * qd2;
+            let x22 = (x11 * x12).value();
+            let x23 = qdd2 - x22;
+            let x24 = x16 - x18;
+            let x25 = x15 + x17;
+            let x26 = x19 - x20;
+            let x27 = k0 * s2 - k1 * x23;
+            let x28 = k0 * c2 - k1 * (x21 + x19);
+            let x29 = c3 * x11 - qd2 * s3;
+            let x30 = qd2 * c3 + s3 * x11;
+            let x31 = c3 * x27 - k1 * (s3 * x25);
+            let x32 = k1 * (c3 * x25) + s3 * x27;
+            let x33 = qd3 + x12;
+            let x34 = c3 * x17 - qdd2 * s3 - qd3 * x30;
+            let x35 = qdd2 * c3 + s3 * x17 + qd3 * x29;
+            let x36 = qdd3 + x18;
+            let x37 = (x29 * x29).value();
+            let x38 = (x30 * x30).value();
+            let x39 = (x33 * x33).value();
+            let x40 = (x29 * x30).value();
+            let x41 = (x33 * x29).value();
+            let x42 = (x33 * x30).value();
+            let x43 = x39 + x38;
+            let x44 = x36 + x40;
+            let x45 = x35 - x41;
+            let x46 = x36 - x40;
+            let x47 = x42 + x34;
+            let x48 = x41 + x35;
+            let x49 = x34 - x42;
+            let x50 = x37 - x38;
+            let x51 = k2 * x43 + x31;
+            let x52 = k2 * x46 + x32;
+            let x53 = x28 - k2 * x48;
+            let x54 = c4 * x29 - s4 * x33;
+            let x55 = c4 * x33 + s4 * x29;
+            let x56 = c4 * x51 - s4 * x53;
+            let x57 = s4 * x51 + c4 * x53;
+            let x58 = qd4 - x30;
+            let x59 = -s4 * x36 - qd4 * x55 + c4 * x34;
+            let x60 = c4 * x36 + qd4 * x54 + s4 * x34;
+            let x61 = qdd4 - x35;
+            let x62 = (x54 * x54).value();
+            let x63 = (x55 * x55).value();
+            let x64 = (x58 * x58).value();
+            let x65 = (x54 * x55).value();
+            let x66 = (x58 * x54).value();
+            let x67 = (x58 * x55).value();
+            let x68 = x64 + x63;
+            let x69 = x65 + x61;
+            let x70 = x60 - x66;
+            let x71 = x61 - x65;
+            let x72 = x64 + x62;
+            let x73 = x67 + x59;
+            let x74 = x66 + x60;
+            let x75 = x59 - x67;
+            let x76 = x62 - x63;
+            let x77 = k3 * x69 - k2 * x68 + x56;
+            let x78 = -k3 * x72 - k2 * x71 + x57;
+            let x79 = x52 + k3 * x75 - k2 * x74;
+            let x80 = s5 * x58;
+            let x81 = c5 * x58;
+            let x82 = x80 + c5 * x54;
+            let x83 = x81 - s5 * x54;
+            let x84 = c5 * x77 - s5 * x79;
+            let x85 = c5 * x79 + s5 * x77;
+            let x86 = qd5 + x55;
+            let x87 = s5 * x61 + qd5 * x83 + c5 * x59;
+            let x88 = c5 * x61 - qd5 * x82 - s5 * x59;
+            let x89 = qdd5 + x60;
+            let x90 = (x82 * x82).value();
+            let x91 = (x83 * x83).value();
+            let x92 = (x86 * x86).value();
+            let x93 = (x82 * x83).value();
+            let x94 = (x86 * x82).value();
+            let x95 = (x86 * x83).value();
+            let x96 = x89 - x93;
+            let x97 = x94 + x88;
+            let x98 = x93 + x89;
+            let x99 = x87 - x95;
+            let x100 = x88 - x94;
+            let x101 = x95 + x87;
+            let x102 = x90 - x91;
+            let x103 = c6 * x82 - s6 * x86;
+            let x104 = c6 * x86 + s6 * x82;
+            let x105 = c6 * x84 - s6 * x78;
+            let x106 = c6 * x78 + s6 * x84;
+            let x107 = qd6 + x83;
+            let x108 = -s6 * x89 - qd6 * x104 + c6 * x87;
+            let x109 = c6 * x89 + qd6 * x103 + s6 * x87;
+            let x110 = qdd6 + x88;
+            let x111 = (x103 * x103).value();
+            let x112 = (x104 * x104).value();
+            let x113 = (x107 * x107).value();
+            let x114 = (x103 * x104).value();
+            let x115 = (x107 * x103).value();
+            let x116 = (x107 * x104).value();
+            let x117 = x113 + x112;
+            let x118 = x114 + x110;
+            let x119 = x109 - x115;
+            let x120 = x110 - x114;
+            let x121 = x113 + x111;
+            let x122 = x116 + x108;
+            let x123 = x115 + x109;
+            let x124 = x108 - x116;
+            let x125 = x111 - x112;
+            let x126 = k4 * x117 - k5 * x118 + x105;
+            let x127 = k5 * x121 + k4 * x120 + x106;
+            let x128 = x85 + k4 * x123 - k5 * x124;
+            let x129 = s7 * x107;
+            let x130 = c7 * x107;
+            let x131 = c7 * x103 - x129;
+            let x132 = x130 + s7 * x103;
+            let x133 = s7 * x128 + c7 * x126;
+            let x134 = c7 * x128 - s7 * x126;
+            let x135 = qd7 - x104;
+            let x136 = -s7 * x110 - qd7 * x132 + c7 * x108;
+            let x137 = c7 * x110 + qd7 * x131 + s7 * x108;
+            let x138 = qdd7 - x109;
+            let x139 = (x131 * x131).value();
+            let x140 = (x132 * x132).value();
+            let x141 = (x135 * x135).value();
+            let x142 = (x131 * x132).value();
+            let x143 = (x135 * x131).value();
+            let x144 = (x135 * x132).value();
+            let x145 = x142 + x138;
+            let x146 = x137 - x143;
+            let x147 = x138 - x142;
+            let x148 = x144 + x136;
+            let x149 = x143 + x137;
+            let x150 = x136 - x144;
+            let x151 = k6 * (x141 + x140) - k7 * x145;
+            let x152 = k7 * (x141 + x139) + k6 * x147;
+            let x153 = k6 * x149 - k7 * x150;
+            let x154 = x139 - x140;
+            let x155 = k8 * x144 - k9 * (x140 - x141) - k10 * x136 - k11 * x147
+                - k12 * x149 + k7 * x127;
+            let x156 = k13 * x143 + k11 * (x139 - x141) - k9 * x145 + k12 * x150
+                + k6 * x127;
+            let x157 = c7 * x151;
+            let x158 = s7 * x152;
+            let x159 = s7 * x151;
+            let x160 = c7 * x152;
+            let x161 = x157 + x158;
+            let x162 = x159 - x160;
+            let x163 = c7 * x155;
+            let x164 = s7 * x156;
+            let x165 = s7 * x155;
+            let x166 = c7 * x156;
+            let x167 = k14 * x117 - k15 * x118 + x161;
+            let x168 = k15 * x121 + k14 * x120 + x153;
+            let x169 = k16 * x116 + k17 * (x112 - x113) + k18 * x108 - k19 * x120
+                + k20 * x123 + k15 * x85 + k5 * x162 + x163 - x164;
+            let x170 = k21 * x115 + k19 * (x111 - x113) + k17 * x118 - k10 * x142
+                + k12 * x154 - k20 * x124 - k8 * x138 + k14 * x85 + k9 * x146
+                - k11 * x148 + k4 * x162 + k7 * x133 + k6 * x134;
+            let x171 = c6 * x167;
+            let x172 = s6 * x168;
+            let x173 = s6 * x167;
+            let x174 = c6 * x168;
+            let x175 = c6 * x169;
+            let x176 = s6 * x170;
+            let x177 = s6 * x169;
+            let x178 = c6 * x170;
+            let x179 = k22 * (x92 + x91) - k23 * x96 - x172 - x171;
+            let x180 = k23 * (x92 + x90) + k22 * x98 + k15 * x124 - k14 * x123 - x162;
+            let x181 = k22 * x100 + k23 * x101 - x174 + x173;
+            let x182 = k24 * (x91 - x92) - k25 * x95 - k26 * x87 - k27 * x98 + k28 * x100
+                + k23 * x78 + x175 - x176;
+            let x183 = k29 * x94 + k27 * (x90 - x92) + k24 * x96 + k18 * x114
+                + k28 * x101 - k16 * x110 - k20 * x125 + k22 * x78 - k17 * x119
+                - k19 * x122 + k15 * x105 - k14 * x106 - k4 * x153 + k5 * x161 - x165
+                - x166;
+            let x184 = c5 * x179;
+            let x185 = s5 * x180;
+            let x186 = s5 * x179;
+            let x187 = c5 * x180;
+            let x188 = x185 + x184;
+            let x189 = x186 - x187;
+            let x190 = c5 * x182;
+            let x191 = s5 * x183;
+            let x192 = s5 * x182;
+            let x193 = c5 * x183;
+            let x194 = k30 * x68 - k31 * x69 + x188;
+            let x195 = k31 * x72 + k30 * x71 + x181;
+            let x196 = k30 * x74 - k31 * x75 - x189;
+            let x197 = k32 * (x63 - x64) - k33 * x67 + k31 * x52 + k34 * x59 - k35 * x71
+                - k36 * x74 + k3 * x189 + x191 - x190;
+            let x198 = k35 * (x62 - x64) - k37 * x66 + k30 * x52 + k32 * x69 + k26 * x93
+                + k36 * x75 + k28 * x102 - k25 * x89 + k24 * x97 - k27 * x99 + k22 * x85
+                - k23 * x84 - x177 + k2 * x189 - x178;
+            let x199 = c4 * x194;
+            let x200 = s4 * x195;
+            let x201 = s4 * x194;
+            let x202 = c4 * x195;
+            let x203 = c4 * x197;
+            let x204 = s4 * x198;
+            let x205 = s4 * x197;
+            let x206 = c4 * x198;
+            let x207 = k38 * x43 + k39 * x44 - x200 - x199;
+            let x208 = k38 * x46 - k39 * (x39 + x37) - x196;
+            let x209 = k40 * x42 + k39 * x28 - k41 * x46 - k42 * (x38 - x39) - k43 * x34
+                - k44 * x48 + x204 - x203;
+            let x210 = k38 * x28 - k45 * x41 + k42 * x44 - k41 * (x37 - x39) + k34 * x65
+                + k33 * x61 + k36 * x76 - k44 * x49 - k32 * x70 - k35 * x73 + k31 * x56
+                - k30 * x57 - k3 * x188 - x193 - x192 + k2 * (x181 + (x201 - x202));
+            let x211 = s3 * x207;
+            let x212 = c3 * x208;
+            let x213 = c3 * x209;
+            let x214 = s3 * x210;
+            let x215 = s4 * x30;
+            let x216 = c4 * x30;
+            let x217 = s6 * x85;
+            let x218 = c6 * x85;
+            let x219 = s3 * x12;
+            let x220 = (x219 * x30).value();
+            let x221 = (x11 * x33).value();
+            let x222 = x220 - x221;
+            let x223 = c3 * x12;
+            let x224 = x223 * x30 + x219 * x29;
+            let x225 = x17 - x224;
+            let x226 = c4 * x11;
+            let x227 = x226 - s4 * x223;
+            let x228 = (x227 * x55).value();
+            let x229 = (x219 * x58).value();
+            let x230 = x229 + x228;
+            let x231 = qd3 * x223 + s3 * x18;
+            let x232 = s4 * x11;
+            let x233 = x232 + c4 * x223;
+            let x234 = x233 * x55 - x227 * x54;
+            let x235 = x231 - x234;
+            let x236 = c5 * x219 + s5 * x233;
+            let x237 = (x236 * x83).value();
+            let x238 = (x227 * x86).value();
+            let x239 = c3 * x18 - qd3 * x219;
+            let x240 = c4 * x17 - qd4 * x233 - s4 * x239;
+            let x241 = c5 * x233 - s5 * x219;
+            let x242 = x241 * x83 - x236 * x82;
+            let x243 = x240 + x242;
+            let x244 = c6 * x227 - s6 * x241;
+            let x245 = (x244 * x104).value();
+            let x246 = (x236 * x107).value();
+            let x247 = x246 + x245;
+            let x248 = s4 * x17 + qd4 * x227 + c4 * x239;
+            let x249 = c5 * x231 + qd5 * x241 + s5 * x248;
+            let x250 = s6 * x227 + c6 * x241;
+            let x251 = x250 * x104 - x244 * x103;
+            let x252 = x249 - x251;
+            let x253 = c7 * x236 - s7 * x250;
+            let x254 = (x253 * x132).value();
+            let x255 = (x244 * x135).value();
+            let x256 = -s5 * x231 - qd5 * x236 + c5 * x248;
+            let x257 = c6 * x240 - qd6 * x250 - s6 * x256;
+            let x258 = s7 * x236 + c7 * x250;
+            let x259 = x258 * x132 - x253 * x131;
+            let x260 = x257 + x259;
+            let x261 = k46 * (x254 - x255) + k7 * x260;
+            let x262 = x257 - x259;
+            let x263 = (x258 * x131).value();
+            let x264 = k47 * (x255 + x263) + k6 * x262;
+            let x265 = c7 * x261 - s7 * x264;
+            let x266 = k48 * x247 - k15 * x252 + x265;
+            let x267 = x249 + x251;
+            let x268 = (x250 * x103).value();
+            let x269 = x246 - x268;
+            let x270 = s6 * x240 + qd6 * x244 + c6 * x256;
+            let x271 = c7 * x249 - qd7 * x258 - s7 * x270;
+            let x272 = x135 * x258 + x244 * x131;
+            let x273 = x271 - x272;
+            let x274 = s7 * x249 + qd7 * x253 + c7 * x270;
+            let x275 = x135 * x253 - x244 * x132;
+            let x276 = x274 + x275;
+            let x277 = k6 * x273 + k7 * x276;
+            let x278 = k49 * x269 + k14 * x267 + x277;
+            let x279 = k50 * (x238 + x237) - k23 * x243 - s6 * x278 - c6 * x266;
+            let x280 = x240 - x242;
+            let x281 = (x241 * x82).value();
+            let x282 = x107 * x250 - x236 * x103;
+            let x283 = x257 - x282;
+            let x284 = x107 * x244 + x236 * x104;
+            let x285 = x270 + x284;
+            let x286 = s7 * x261 + c7 * x264;
+            let x287 = k51 * (x238 - x281) + k22 * x280 - k14 * x283 - k15 * x285 - x286;
+            let x288 = s5 * x287 + c5 * x279;
+            let x289 = k52 * x230 - k31 * x235 + x288;
+            let x290 = x231 + x234;
+            let x291 = (x233 * x54).value();
+            let x292 = x229 - x291;
+            let x293 = x86 * x241 - x227 * x82;
+            let x294 = x249 + x293;
+            let x295 = x86 * x236 + x227 * x83;
+            let x296 = x256 - x295;
+            let x297 = k22 * x294 - k23 * x296 - c6 * x278 + s6 * x266;
+            let x298 = k53 * x292 + k30 * x290 + x297;
+            let x299 = k54 * x222 - k39 * x225 + s4 * x298 + c4 * x289;
+            let x300 = x17 + x224;
+            let x301 = (x223 * x29).value();
+            let x302 = x58 * x233 - x219 * x54;
+            let x303 = x240 - x302;
+            let x304 = x58 * x227 + x219 * x55;
+            let x305 = x248 + x304;
+            let x306 = s5 * x279 - c5 * x287;
+            let x307 = k30 * x303 + k31 * x305 - x306;
+            let x308 = k38 * x300 - k55 * (x221 - x301) - x307;
+            let x309 = k0 * s2 + k56 * x22;
+            let x310 = x33 * x219 - x11 * x30;
+            let x311 = x33 * x223 - x11 * x29;
+            let x312 = x231 + x311;
+            let x313 = k0 * c2 - k1 * x26;
+            let x314 = k1 * (c3 * x24) - s3 * x313;
+            let x315 = k2 * x300 + x314;
+            let x316 = x309 + k2 * x312;
+            let x317 = c3 * x313 + k1 * (s3 * x24);
+            let x318 = k57 * x222 + x317;
+            let x319 = c4 * x316 - s4 * x318;
+            let x320 = k58 * x292 + k2 * x290 - x319;
+            let x321 = k2 * x303 - x315 + k3 * x305;
+            let x322 = c4 * x318 + s4 * x316;
+            let x323 = k57 * x230 - k3 * x235 + x322;
+            let x324 = c5 * x321 + s5 * x323;
+            let x325 = c5 * x323 - s5 * x321;
+            let x326 = c6 * x320 + s6 * x325;
+            let x327 = k59 * x269 + k4 * x267 - x326;
+            let x328 = k10 * x274 + k8 * x275 - k60 * (x255 + x254) + k11 * x262
+                - k12 * x273 + k7 * x327;
+            let x329 = k61 * (x255 - x263) - k13 * x272 + k9 * x260 - k12 * x276
+                + k6 * x327;
+            let x330 = k18 * x270 - k16 * x284 - k62 * (x245 - x246) + k19 * x267
+                - k20 * x283 + k15 * x324 + s7 * x329 - k5 * x286 - c7 * x328;
+            let x331 = c6 * x325 - s6 * x320;
+            let x332 = k63 * x247 - k5 * x252 - x331;
+            let x333 = k4 * x283 + k5 * x285 - x324;
+            let dtau_dq72 = k8 * x257 + k10 * x259 - k64 * (x254 + x263)
+                + k9 * (x271 + x272) + k11 * (x274 - x275) + k7 * (s7 * x333 + c7 * x332)
+                + k6 * (c7 * x333 - s7 * x332);
+            let x334 = -k21 * x282 - k65 * (x246 + x268) + k17 * x252 + k20 * x285
+                - k14 * x324 + k4 * x286 + dtau_dq72;
+            let x335 = k26 * x256 + k66 * (x237 - x238) - k25 * x295 + k28 * x294
+                - k27 * x280 - k23 * x320 - c6 * x330 - s6 * x334;
+            let x336 = k16 * x249 + k18 * x251 - k67 * (x245 + x268)
+                + k17 * (x257 + x282) - k19 * (x270 - x284) + k15 * x331 - k14 * x326
+                + k4 * x277 + c7 * x329 - k5 * x265 + s7 * x328;
+            let dtau_dq62 = -x336;
+            let x337 = -k29 * x293 - k68 * (x238 + x281) + k24 * x243 - k28 * x296
+                - k22 * x320 - x336;
+            let x338 = k34 * x248 + k33 * x304 - k69 * (x228 - x229) + k35 * x290
+                + k36 * x303 - k31 * x315 - k3 * x306 - s5 * x337 + c5 * x335;
+            let x339 = k25 * x240 + k26 * x242 + k70 * (x237 + x281)
+                - k24 * (x249 - x293) - k27 * (x256 + x295) + k22 * x324 - k23 * x325
+                + c6 * x334 - s6 * x330;
+            let dtau_dq52 = -x339;
+            let x340 = k37 * x302 - k71 * (x229 + x291) + k32 * x235 + k30 * x315
+                - k36 * x305 + k2 * x306 - x339;
+            let x341 = k39 * x309 + k43 * x239 + k72 * (x221 + x220) - k40 * x310
+                + k44 * x312 - k41 * x300 + s4 * x340 + c4 * x338;
+            let x342 = k33 * x231 - k34 * x234 - k73 * (x228 + x291)
+                + k35 * (x248 - x304) - k32 * (x240 + x302) - k30 * x319 - k31 * x322
+                + k2 * x297 - k3 * x288 - c5 * x337 - s5 * x335;
+            let dtau_dq42 = -x342;
+            let x343 = k38 * x309 + k45 * x311 + k74 * (x221 + x301) + k42 * x225
+                + k44 * (x239 - x310) + k2 * (s4 * x289 - c4 * x298) + x342;
+            let x344 = k40 * x17 - k43 * x224 - k75 * (x220 - x301) + k42 * (x231 - x311)
+                - k41 * (x239 + x310) + k38 * x314 - k39 * x317 - k2 * x307 - c4 * x340
+                + s4 * x338;
+            let dtau_dq32 = -x344;
+            let dtau_dq12 = s2
+                * (k76 * x16 + k77 * x23 - k78 * (x19 - x21) + k79 * x25 - k40 * x36
+                    - k43 * x40 + k44 * x50 + k42 * x45 - k39 * x31 - k38 * x32
+                    - k41 * x47 + k2 * x196 + x206 + x205)
+                - c2 * (k76 * x15 - k80 * x22 + k77 * x26 - k79 * x24 + x344)
+                + c2
+                    * (k81 * x15 + k82 * x17 - k78 * (qdd2 + x22) - k77 * (x20 - x21)
+                        + k79 * x24 - k1 * (x211 - x212) - x214 - x213)
+                - s2
+                    * (k81 * x16 - k83 * x22 - k82 * x18 - k78 * x26 - k79 * x25
+                        + k1 * (c3 * x308 + s3 * x299) - c3 * x341 - s3 * x343);
+            let x345 = (x215 * x55).value();
+            let x346 = (x29 * x58).value();
+            let x347 = x346 + x345;
+            let x348 = x216 * x55 + x215 * x54;
+            let x349 = x34 + x348;
+            let x350 = c5 * x29;
+            let x351 = x350 - s5 * x216;
+            let x352 = (x351 * x83).value();
+            let x353 = (x215 * x86).value();
+            let x354 = qd4 * x216 + s4 * x35;
+            let x355 = s5 * x29;
+            let x356 = x355 + c5 * x216;
+            let x357 = x356 * x83 + x351 * x82;
+            let x358 = x354 - x357;
+            let x359 = c6 * x215 + s6 * x356;
+            let x360 = (x359 * x104).value();
+            let x361 = (x351 * x107).value();
+            let x362 = x361 + x360;
+            let x363 = c4 * x35 - qd4 * x215;
+            let x364 = c5 * x34 - qd5 * x356 - s5 * x363;
+            let x365 = c6 * x356 - s6 * x215;
+            let x366 = x365 * x104 + x359 * x103;
+            let x367 = x364 + x366;
+            let x368 = c7 * x351 + s7 * x365;
+            let x369 = (x368 * x132).value();
+            let x370 = (x359 * x135).value();
+            let x371 = s5 * x34 + qd5 * x351 + c5 * x363;
+            let x372 = c6 * x354 + qd6 * x365 + s6 * x371;
+            let x373 = c7 * x365 - s7 * x351;
+            let x374 = x373 * x132 + x368 * x131;
+            let x375 = x372 - x374;
+            let x376 = k46 * (x369 - x370) + k7 * x375;
+            let x377 = x372 + x374;
+            let x378 = (x373 * x131).value();
+            let x379 = k47 * (x370 - x378) + k6 * x377;
+            let x380 = c7 * x376 - s7 * x379;
+            let x381 = k48 * x362 - k15 * x367 + x380;
+            let x382 = x364 - x366;
+            let x383 = (x365 * x103).value();
+            let x384 = x361 + x383;
+            let x385 = -s6 * x354 - qd6 * x359 + c6 * x371;
+            let x386 = c7 * x364 + qd7 * x373 + s7 * x385;
+            let x387 = x135 * x373 - x359 * x131;
+            let x388 = x387 + x386;
+            let x389 = -s7 * x364 - qd7 * x368 + c7 * x385;
+            let x390 = x135 * x368 - x359 * x132;
+            let x391 = x389 - x390;
+            let x392 = k6 * x388 - k7 * x391;
+            let x393 = k49 * x384 + k14 * x382 + x392;
+            let x394 = k50 * (x353 + x352) - k23 * x358 - s6 * x393 - c6 * x381;
+            let x395 = x354 + x357;
+            let x396 = (x356 * x82).value();
+            let x397 = x107 * x365 + x351 * x103;
+            let x398 = x397 + x372;
+            let x399 = x107 * x359 + x351 * x104;
+            let x400 = x385 - x399;
+            let x401 = s7 * x376 + c7 * x379;
+            let x402 = k51 * (x353 + x396) + k22 * x395 + k15 * x400 - k14 * x398 - x401;
+            let x403 = s5 * x402 + c5 * x394;
+            let x404 = k52 * x347 - k31 * x349 + x403;
+            let x405 = x34 - x348;
+            let x406 = (x216 * x54).value();
+            let x407 = x346 + x406;
+            let x408 = x86 * x356 + x215 * x82;
+            let x409 = x364 - x408;
+            let x410 = x86 * x351 + x215 * x83;
+            let x411 = x410 + x371;
+            let x412 = k22 * x409 + k23 * x411 - c6 * x393 + s6 * x381;
+            let x413 = k53 * x407 + k30 * x405 + x412;
+            let x414 = k54 * x40 + k39 * x50 + s4 * x413 + c4 * x404;
+            let x415 = x58 * x216 + x29 * x54;
+            let x416 = x415 + x354;
+            let x417 = x58 * x215 + x29 * x55;
+            let x418 = x363 - x417;
+            let x419 = s5 * x394 - c5 * x402;
+            let x420 = k30 * x416 - k31 * x418 - x419;
+            let x421 = k55 * x40 - k38 * x50 + x420;
+            let x422 = x31 - k2 * x50;
+            let x423 = x32 - k57 * x40;
+            let x424 = k2 * (c4 * x49) + s4 * x423;
+            let x425 = k58 * x407 + k2 * x405 - x424;
+            let x426 = x422 + k2 * x416 - k3 * x418;
+            let x427 = c4 * x423 - k2 * (s4 * x49);
+            let x428 = k57 * x347 - k3 * x349 - x427;
+            let x429 = s5 * x428 + c5 * x426;
+            let x430 = c5 * x428 - s5 * x426;
+            let x431 = c6 * x425 + s6 * x430;
+            let x432 = k59 * x384 + k4 * x382 - x431;
+            let x433 = k8 * x390 - k60 * (x370 + x369) + k11 * x377 - k10 * x389
+                - k12 * x388 + k7 * x432;
+            let x434 = k13 * x387 + k61 * (x370 + x378) + k9 * x375 + k12 * x391
+                + k6 * x432;
+            let x435 = -k16 * x399 - k62 * (x360 - x361) + k19 * x382 - k18 * x385
+                - k20 * x398 + k15 * x429 - k5 * x401 + s7 * x434 - c7 * x433;
+            let x436 = c6 * x430 - s6 * x425;
+            let x437 = k63 * x362 - k5 * x367 - x436;
+            let x438 = k4 * x398 - k5 * x400 - x429;
+            let dtau_dq73 = k8 * x372 - k10 * x374 - k64 * (x369 - x378)
+                + k9 * (x386 - x387) - k11 * (x390 + x389) + k7 * (s7 * x438 + c7 * x437)
+                + k6 * (c7 * x438 - s7 * x437);
+            let x439 = k21 * x397 - k65 * (x361 - x383) + k17 * x367 - k20 * x400
+                - k14 * x429 + k4 * x401 + dtau_dq73;
+            let x440 = k25 * x410 - k66 * (x352 - x353) + k26 * x371 + k27 * x395
+                + k23 * x425 - k28 * x409 + c6 * x435 + s6 * x439;
+            let x441 = k16 * x364 - k18 * x366 - k67 * (x360 - x383)
+                + k17 * (x372 - x397) + k19 * (x399 + x385) + k15 * x436 - k14 * x431
+                + k4 * x392 - k5 * x380 + s7 * x433 + c7 * x434;
+            let dtau_dq63 = -x441;
+            let x442 = k29 * x408 - k68 * (x353 - x396) + k24 * x358 + k28 * x411
+                - k22 * x425 - x441;
+            let x443 = k69 * (x345 - x346) - k33 * x417 + k34 * x363 - k35 * x405
+                - k31 * x422 - k36 * x416 + k3 * x419 + s5 * x442 + c5 * x440;
+            let x444 = k25 * x354 + k70 * (x352 - x396) - k26 * x357
+                + k27 * (x371 - x410) - k24 * (x408 + x364) + k22 * x429 - k23 * x430
+                - s6 * x435 + c6 * x439;
+            let dtau_dq53 = -x444;
+            let x445 = -k37 * x415 - k71 * (x346 - x406) + k32 * x349 - k30 * x422
+                + k36 * x418 + k2 * x419 - x444;
+            let x446 = k40 * x41 - k72 * x40 + k41 * x50 + k43 * x35 - k44 * x49
+                - s4 * x445 + c4 * x443;
+            let x447 = k33 * x34 + k34 * x348 - k73 * (x345 - x406) - k32 * (x354 - x415)
+                - k35 * (x417 + x363) + k31 * x427 - k30 * x424 + k2 * x412 - k3 * x403
+                - c5 * x442 + s5 * x440;
+            let dtau_dq43 = -x447;
+            let x448 = k74 * x40 + k45 * x42 + k42 * x50 + k44 * x48
+                - k2 * (s4 * x404 - c4 * x413) - x447;
+            let dtau_dq33 = k84 * x40 + k43 * x50 + k38 * x31 - k39 * x32 - k41 * x45
+                - k42 * x47 + k2 * x420 + c4 * x445 + s4 * x443;
+            let dtau_dq13 = c2 * dtau_dq33
+                + s2
+                    * (-c3 * x210 - k1 * (s3 * x208 - c3 * x421 + c3 * x207 + s3 * x414)
+                        - c3 * x446 - s3 * x448 + s3 * x209);
+            let x449 = s5 * x55;
+            let x450 = (x449 * x83).value();
+            let x451 = (x54 * x86).value();
+            let x452 = c5 * x55;
+            let x453 = x452 * x83 - x449 * x82;
+            let x454 = x59 + x453;
+            let x455 = c6 * x54;
+            let x456 = x455 - s6 * x452;
+            let x457 = (x456 * x104).value();
+            let x458 = (x449 * x107).value();
+            let x459 = x458 + x457;
+            let x460 = qd5 * x452 + s5 * x60;
+            let x461 = s6 * x54;
+            let x462 = x461 + c6 * x452;
+            let x463 = x462 * x104 - x456 * x103;
+            let x464 = x460 - x463;
+            let x465 = c7 * x449 - s7 * x462;
+            let x466 = (x465 * x132).value();
+            let x467 = (x456 * x135).value();
+            let x468 = c5 * x60 - qd5 * x449;
+            let x469 = c6 * x59 - qd6 * x462 - s6 * x468;
+            let x470 = s7 * x449 + c7 * x462;
+            let x471 = x470 * x132 - x465 * x131;
+            let x472 = x469 + x471;
+            let x473 = k46 * (x466 - x467) + k7 * x472;
+            let x474 = x469 - x471;
+            let x475 = (x470 * x131).value();
+            let x476 = k47 * (x467 + x475) + k6 * x474;
+            let x477 = c7 * x473 - s7 * x476;
+            let x478 = k48 * x459 - k15 * x464 + x477;
+            let x479 = x460 + x463;
+            let x480 = (x462 * x103).value();
+            let x481 = x458 - x480;
+            let x482 = s6 * x59 + qd6 * x456 + c6 * x468;
+            let x483 = c7 * x460 - qd7 * x470 - s7 * x482;
+            let x484 = x135 * x470 + x456 * x131;
+            let x485 = x483 - x484;
+            let x486 = s7 * x460 + qd7 * x465 + c7 * x482;
+            let x487 = x135 * x465 - x456 * x132;
+            let x488 = x487 + x486;
+            let x489 = k6 * x485 + k7 * x488;
+            let x490 = k49 * x481 + k14 * x479 + x489;
+            let x491 = k50 * (x451 + x450) - k23 * x454 - s6 * x490 - c6 * x478;
+            let x492 = x59 - x453;
+            let x493 = (x452 * x82).value();
+            let x494 = x107 * x462 - x449 * x103;
+            let x495 = x469 - x494;
+            let x496 = x107 * x456 + x449 * x104;
+            let x497 = x496 + x482;
+            let x498 = s7 * x473 + c7 * x476;
+            let x499 = k51 * (x451 - x493) + k22 * x492 - k14 * x495 - k15 * x497 - x498;
+            let x500 = s5 * x499 + c5 * x491;
+            let x501 = k52 * x65 - k31 * x76 + x500;
+            let x502 = x86 * x452 - x54 * x82;
+            let x503 = x502 + x460;
+            let x504 = x86 * x449 + x54 * x83;
+            let x505 = x468 - x504;
+            let x506 = k22 * x503 - k23 * x505 - c6 * x490 + s6 * x478;
+            let x507 = k53 * x65 + k30 * x76 - x506;
+            let x508 = s4 * x507 - x202 + x201 - c4 * x501;
+            let x509 = s5 * x491 - c5 * x499;
+            let x510 = k31 * x74 + k30 * x75 - x509;
+            let x511 = k58 * x65 + k2 * x76 + x56;
+            let x512 = k3 * x74 + k2 * x75;
+            let x513 = k57 * x65 - k3 * x76 + x57;
+            let x514 = c5 * x512 + s5 * x513;
+            let x515 = c5 * x513 - s5 * x512;
+            let x516 = c6 * x511 - s6 * x515;
+            let x517 = k59 * x481 + k4 * x479 + x516;
+            let x518 = k8 * x487 - k60 * (x467 + x466) + k11 * x474 + k10 * x486
+                - k12 * x485 + k7 * x517;
+            let x519 = k61 * (x467 - x475) - k13 * x484 + k9 * x472 - k12 * x488
+                + k6 * x517;
+            let x520 = -k16 * x496 - k62 * (x457 - x458) + k19 * x479 + k18 * x482
+                - k20 * x495 + k15 * x514 - k5 * x498 + s7 * x519 - c7 * x518;
+            let x521 = s6 * x511 + c6 * x515;
+            let x522 = k63 * x459 - k5 * x464 - x521;
+            let x523 = k4 * x495 + k5 * x497 - x514;
+            let x524 = k8 * x469 + k10 * x471 - k64 * (x466 + x475) + k9 * (x484 + x483)
+                + k11 * (x486 - x487) + k7 * (s7 * x523 + c7 * x522)
+                + k6 * (c7 * x523 - s7 * x522);
+            let dtau_dq74 = -x524;
+            let x525 = -k21 * x494 - k65 * (x458 + x480) + k17 * x464 + k20 * x497
+                - k14 * x514 + k4 * x498 + x524;
+            let x526 = k66 * (x450 - x451) - k25 * x504 + k26 * x468 - k27 * x492
+                + k28 * x503 + k23 * x511 - c6 * x520 - s6 * x525;
+            let dtau_dq64 = k16 * x460 + k18 * x463 - k67 * (x457 + x480)
+                + k17 * (x494 + x469) - k19 * (x482 - x496) + k14 * x516 + k15 * x521
+                + k4 * x489 - k5 * x477 + s7 * x518 + c7 * x519;
+            let x527 = -k29 * x502 - k68 * (x451 + x493) + k24 * x454 - k28 * x505
+                + k22 * x511 - dtau_dq64;
+            let x528 = k33 * x66 - k69 * x65 - k35 * x76 + k34 * x60 + k36 * x75
+                - k3 * x509 - s5 * x527 + c5 * x526;
+            let dtau_dq54 = k25 * x59 + k26 * x453 + k70 * (x450 + x493)
+                - k24 * (x460 - x502) - k27 * (x504 + x468) + k22 * x514 - k23 * x515
+                - s6 * x520 + c6 * x525;
+            let x529 = k71 * x65 - k37 * x67 - k32 * x76 + k36 * x74 - k2 * x509
+                + dtau_dq54;
+            let x530 = x206 - s4 * x529 + c4 * x528 + x205;
+            let x531 = k85 * x65 - k34 * x76 + k32 * x73 - k35 * x70 + k30 * x56
+                + k31 * x57 - k2 * x506 + k3 * x500 + c5 * x527 + s5 * x526;
+            let dtau_dq44 = -x531;
+            let x532 = k2 * (x200 + c4 * x507 + x199 + s4 * x501) - x531;
+            let x533 = k2 * x510 - x204 - c4 * x529 - s4 * x528 + x203;
+            let dtau_dq14 = -c2 * x533
+                - s2 * (k1 * (c3 * x510 + s3 * x508) + s3 * x532 + c3 * x530);
+            let x534 = s6 * x83;
+            let x535 = (x534 * x104).value();
+            let x536 = (x82 * x107).value();
+            let x537 = x535 - x536;
+            let x538 = c6 * x83;
+            let x539 = x538 * x104 + x534 * x103;
+            let x540 = x87 - x539;
+            let x541 = c7 * x82;
+            let x542 = x541 - s7 * x538;
+            let x543 = (x542 * x132).value();
+            let x544 = (x534 * x135).value();
+            let x545 = qd6 * x538 + s6 * x88;
+            let x546 = s7 * x82;
+            let x547 = x546 + c7 * x538;
+            let x548 = x547 * x132 - x542 * x131;
+            let x549 = x545 - x548;
+            let x550 = k46 * (x544 + x543) - k7 * x549;
+            let x551 = x545 + x548;
+            let x552 = (x547 * x131).value();
+            let x553 = k47 * (x544 - x552) + k6 * x551;
+            let x554 = c7 * x550 + s7 * x553;
+            let x555 = k48 * x537 + k15 * x540 - x554;
+            let x556 = x87 + x539;
+            let x557 = (x538 * x103).value();
+            let x558 = x536 - x557;
+            let x559 = c6 * x88 - qd6 * x534;
+            let x560 = c7 * x87 - qd7 * x547 - s7 * x559;
+            let x561 = x135 * x547 - x534 * x131;
+            let x562 = x560 - x561;
+            let x563 = s7 * x87 + qd7 * x542 + c7 * x559;
+            let x564 = x135 * x542 + x534 * x132;
+            let x565 = x564 + x563;
+            let x566 = k6 * x562 + k7 * x565;
+            let x567 = k49 * x558 + k14 * x556 + x566;
+            let x568 = k50 * x93 + k23 * x102 - s6 * x567 + c6 * x555;
+            let x569 = x107 * x538 - x82 * x103;
+            let x570 = x569 + x545;
+            let x571 = x107 * x534 - x82 * x104;
+            let x572 = x559 - x571;
+            let x573 = s7 * x550 - c7 * x553;
+            let x574 = k51 * x93 - k22 * x102 + k15 * x572 - k14 * x570 + x573;
+            let x575 = -x187 - s5 * x574 + x186 + c5 * x568;
+            let x576 = k23 * x100 - k22 * x101 + c6 * x567 + s6 * x555;
+            let x577 = c4 * x575 - s4 * x576;
+            let x578 = x185 - c5 * x574 + x184 - s5 * x568;
+            let x579 = k59 * x558 + k4 * x556 + x217;
+            let x580 = k60 * (x543 - x544) - k8 * x564 + k11 * x551 - k10 * x563
+                + k12 * x562 - k7 * x579;
+            let x581 = k13 * x561 + k61 * (x544 + x552) + k9 * x549 + k12 * x565
+                - k6 * x579;
+            let x582 = k16 * x571 + k62 * (x536 + x535) + k19 * x556 + k18 * x559
+                + k20 * x570 + k15 * x84 - k5 * x573 - s7 * x581 + c7 * x580;
+            let x583 = -k63 * x537 - k5 * x540 + x218;
+            let x584 = x84 + k4 * x570 - k5 * x572;
+            let x585 = k8 * x545 + k64 * (x543 + x552) - k10 * x548 - k9 * (x561 + x560)
+                - k11 * (x563 - x564) + k6 * (c7 * x584 + s7 * x583)
+                - k7 * (c7 * x583 - s7 * x584);
+            let dtau_dq75 = -x585;
+            let x586 = k21 * x569 + k65 * (x536 + x557) - k17 * x540 - k20 * x572
+                + k14 * x84 - k4 * x573 + x585;
+            let x587 = k66 * x93 - k25 * x94 - k27 * x102 + k26 * x88 + k28 * x101
+                + s6 * x586 - c6 * x582;
+            let x588 = k16 * x87 + k18 * x539 + k67 * (x535 - x557) - k17 * (x545 - x569)
+                - k19 * (x571 + x559) + k14 * x217 - k15 * x218 + k4 * x566 - k5 * x554
+                - c7 * x581 - s7 * x580;
+            let dtau_dq65 = -x588;
+            let x589 = k68 * x93 + k29 * x95 + k24 * x102 + k28 * x100 + x588;
+            let x590 = s5 * x589 + k3 * x578 + x193 + c5 * x587 + x192;
+            let x591 = k86 * x93 - k26 * x102 - k27 * x97 - k24 * x99 + k22 * x84
+                + k23 * x85 - s6 * x582 - c6 * x586;
+            let dtau_dq55 = -x591;
+            let x592 = k2 * x578 + x591;
+            let x593 = c4 * x590 - s4 * x592;
+            let x594 = c5 * x589 - k2 * x576 - k3 * x575 - x191 - s5 * x587 + x190;
+            let dtau_dq45 = -x594;
+            let x595 = k2 * (c4 * x576 + s4 * x575) + x594;
+            let dtau_dq35 = k2 * x578 - c4 * x592 - s4 * x590;
+            let dtau_dq15 = c2 * dtau_dq35
+                - s2 * (k1 * (s3 * x577 - c3 * x578) - s3 * x595 - c3 * x593);
+            let x596 = s7 * x104;
+            let x597 = (x596 * x132).value();
+            let x598 = (x103 * x135).value();
+            let x599 = c7 * x104;
+            let x600 = x599 * x132 + x596 * x131;
+            let x601 = x108 + x600;
+            let x602 = k46 * (x598 + x597) - k7 * x601;
+            let x603 = x108 - x600;
+            let x604 = (x599 * x131).value();
+            let x605 = k47 * (x598 + x604) + k6 * x603;
+            let x606 = c7 * x602 + s7 * x605;
+            let x607 = k48 * x114 - k15 * x125 - x606;
+            let x608 = qd7 * x599 + s7 * x109;
+            let x609 = x135 * x599 + x103 * x131;
+            let x610 = x609 + x608;
+            let x611 = c7 * x109 - qd7 * x596;
+            let x612 = x135 * x596 + x103 * x132;
+            let x613 = x611 - x612;
+            let x614 = k6 * x610 - k7 * x613;
+            let x615 = k49 * x114 + k14 * x125 + x614;
+            let x616 = s6 * x615 - x174 + x173 - c6 * x607;
+            let x617 = s7 * x602 - c7 * x605;
+            let x618 = k15 * x123 + k14 * x124 - x617;
+            let x619 = c5 * x616 - s5 * x618;
+            let x620 = x172 + c6 * x615 + x171 + s6 * x607;
+            let x621 = s4 * x620 + c4 * x619;
+            let x622 = c5 * x618 + s5 * x616;
+            let x623 = -k59 * x114 - k4 * x125 + x105;
+            let x624 = k60 * (x597 - x598) - k8 * x612 + k11 * x603 + k10 * x611
+                + k12 * x610 + k7 * x623;
+            let x625 = k61 * (x598 - x604) - k13 * x609 + k9 * x601 - k12 * x613
+                + k6 * x623;
+            let x626 = -k62 * x114 - k16 * x115 - k19 * x125 + k18 * x109 - k20 * x124
+                + k5 * x617 + s7 * x625 - c7 * x624;
+            let x627 = k5 * x125 - k63 * x114 + x106;
+            let x628 = k5 * x123 + k4 * x124;
+            let x629 = k8 * x108 + k10 * x600 + k64 * (x597 - x604) + k11 * (x612 + x611)
+                - k9 * (x608 - x609) + k6 * (c7 * x628 + s7 * x627)
+                - k7 * (c7 * x627 - s7 * x628);
+            let dtau_dq76 = -x629;
+            let x630 = k65 * x114 + k21 * x116 - k17 * x125 - k20 * x123 + k4 * x617
+                - x629;
+            let x631 = x177 + c6 * x626 - s6 * x630 + x178;
+            let dtau_dq66 = -k87 * x114 - k18 * x125 + k17 * x122 - k19 * x119
+                + k14 * x105 + k15 * x106 - k4 * x614 + k5 * x606 + s7 * x624
+                + c7 * x625;
+            let x632 = k3 * x622 - s5 * dtau_dq66 + c5 * x631;
+            let dtau_dq56 = x175 - s6 * x626 - c6 * x630 - x176;
+            let x633 = k2 * x622 - dtau_dq56;
+            let x634 = c4 * x632 - s4 * x633;
+            let x635 = -k2 * x620 - c5 * dtau_dq66 + k3 * x619 - s5 * x631;
+            let dtau_dq46 = -x635;
+            let x636 = k2 * (s4 * x619 - c4 * x620) - x635;
+            let dtau_dq36 = k2 * x622 - c4 * x633 - s4 * x632;
+            let dtau_dq16 = c2 * dtau_dq36
+                + s2 * (k1 * (c3 * x622 + s3 * x621) - s3 * x636 + c3 * x634);
+            let x637 = k46 * x142 - k7 * x154;
+            let x638 = k47 * x142 + k6 * x154;
+            let x639 = s7 * x638 - c7 * x637 + x159 - x160;
+            let x640 = k7 * x149 + k6 * x150;
+            let x641 = c6 * x639 - s6 * x640;
+            let x642 = s7 * x637 + c7 * x638 + x157 + x158;
+            let x643 = c5 * x641 - s5 * x642;
+            let x644 = c6 * x640 + s6 * x639;
+            let x645 = c4 * x643 - s4 * x644;
+            let x646 = c5 * x642 + s5 * x641;
+            let x647 = k8 * x143 - k60 * x142 + k11 * x154 + k10 * x137 - k12 * x150;
+            let x648 = k61 * x142 + k13 * x144 + k9 * x154 + k12 * x149;
+            let x649 = -c7 * x647 - s7 * x648 + x165 + x166 - k5 * x642;
+            let dtau_dq77 = k88 * x142 + k10 * x154 - k11 * x146 - k9 * x148 + k6 * x133
+                - k7 * x134;
+            let x650 = k4 * x642 - dtau_dq77;
+            let x651 = c6 * x649 + s6 * x650;
+            let dtau_dq67 = k4 * x640 + s7 * x647 - c7 * x648 + x163 + k5 * x639 - x164;
+            let x652 = k3 * x646 - s5 * dtau_dq67 + c5 * x651;
+            let x653 = s6 * x649 - c6 * x650;
+            let dtau_dq57 = -x653;
+            let x654 = k2 * x646 + x653;
+            let x655 = c4 * x652 - s4 * x654;
+            let x656 = k2 * x644 + k3 * x643 - c5 * dtau_dq67 - s5 * x651;
+            let dtau_dq47 = -x656;
+            let x657 = k2 * (c4 * x644 + s4 * x643) - x656;
+            let dtau_dq37 = k2 * x646 - c4 * x654 - s4 * x652;
+            let dtau_dq17 = c2 * dtau_dq37
+                + s2 * (k1 * (c3 * x646 + s3 * x645) - s3 * x657 + c3 * x655);
+            let dtau_dq22 = -k89 * c2 - k90 * s2 + k77 * x13 - k78 * x14 - k91 * x22
+                + k82 * x26 - k1 * (c3 * x299 - s3 * x308) + c3 * x343 - s3 * x341;
+            let dtau_dq23 = x214 + k1 * (-x212 - s3 * x421 + x211 - c3 * x414)
+                + s3 * x446 - c3 * x448 + x213;
+            let dtau_dq24 = -k1 * (c3 * x508 - s3 * x510) - c3 * x532 + s3 * x530;
+            let dtau_dq25 = c3 * x595 - k1 * (s3 * x578 + c3 * x577) - s3 * x593;
+            let dtau_dq26 = k1 * (c3 * x621 - s3 * x622) - c3 * x636 - s3 * x634;
+            let dtau_dq27 = k1 * (c3 * x645 - s3 * x646) - c3 * x657 - s3 * x655;
+            let dtau_dq34 = -x533;
+            let x658 = (x2 * x30).value();
+            let x659 = c2 * x33;
+            let x660 = x659 + x658;
+            let x661 = qd2 * s2;
+            let x662 = x1 * x30 + x2 * x29;
+            let x663 = x661 - x662;
+            let x664 = (x4 * x55).value();
+            let x665 = (x2 * x58).value();
+            let x666 = x664 - x665;
+            let x667 = qd2 * c2;
+            let x668 = s3 * x667;
+            let x669 = x668 + qd3 * x1;
+            let x670 = x3 * x55 + x4 * x54;
+            let x671 = x669 - x670;
+            let x672 = (x6 * x83).value();
+            let x673 = (x4 * x86).value();
+            let x674 = c3 * x667;
+            let x675 = x674 - qd3 * x2;
+            let x676 = c4 * x661 - s4 * x675 - qd4 * x3;
+            let x677 = x5 * x83 - x6 * x82;
+            let x678 = x676 + x677;
+            let x679 = (x8 * x104).value();
+            let x680 = (x6 * x107).value();
+            let x681 = x679 - x680;
+            let x682 = s4 * x661 + c4 * x675 - qd4 * x4;
+            let x683 = c5 * x669 + qd5 * x5 + s5 * x682;
+            let x684 = x7 * x104 + x8 * x103;
+            let x685 = x683 - x684;
+            let x686 = (x10 * x132).value();
+            let x687 = (x8 * x135).value();
+            let x688 = -s5 * x669 - qd5 * x6 + c5 * x682;
+            let x689 = c6 * x676 - qd6 * x7 - s6 * x688;
+            let x690 = x9 * x132 + x10 * x131;
+            let x691 = x689 + x690;
+            let x692 = k46 * (x686 - x687) - k7 * x691;
+            let x693 = x689 - x690;
+            let x694 = (x9 * x131).value();
+            let x695 = k6 * x693 - k47 * (x687 - x694);
+            let x696 = c7 * x692 + s7 * x695;
+            let x697 = k48 * x681 + k15 * x685 + x696;
+            let x698 = x683 + x684;
+            let x699 = (x7 * x103).value();
+            let x700 = x680 - x699;
+            let x701 = s6 * x676 - qd6 * x8 + c6 * x688;
+            let x702 = c7 * x683 - qd7 * x9 - s7 * x701;
+            let x703 = x9 * x135 - x8 * x131;
+            let x704 = x702 - x703;
+            let x705 = s7 * x683 - qd7 * x10 + c7 * x701;
+            let x706 = x10 * x135 - x8 * x132;
+            let x707 = x705 - x706;
+            let x708 = k6 * x704 + k7 * x707;
+            let x709 = k49 * x700 + k14 * x698 + x708;
+            let x710 = k50 * (x672 - x673) - k23 * x678 - s6 * x709 + c6 * x697;
+            let x711 = x676 - x677;
+            let x712 = (x5 * x82).value();
+            let x713 = x7 * x107 - x6 * x103;
+            let x714 = x689 - x713;
+            let x715 = x8 * x107 - x6 * x104;
+            let x716 = x701 - x715;
+            let x717 = s7 * x692 - c7 * x695;
+            let x718 = k22 * x711 - k51 * (x673 + x712) - k14 * x714 - k15 * x716 + x717;
+            let x719 = s5 * x718 + c5 * x710;
+            let x720 = k52 * x666 + k31 * x671 - x719;
+            let x721 = x669 + x670;
+            let x722 = (x3 * x54).value();
+            let x723 = x665 - x722;
+            let x724 = x5 * x86 + x4 * x82;
+            let x725 = x683 + x724;
+            let x726 = x6 * x86 - x4 * x83;
+            let x727 = x688 - x726;
+            let x728 = k22 * x725 - k23 * x727 - c6 * x709 - s6 * x697;
+            let x729 = k53 * x723 + k30 * x721 + x728;
+            let x730 = k54 * x660 - k39 * x663 + s4 * x729 - c4 * x720;
+            let x731 = x661 + x662;
+            let x732 = (x1 * x29).value();
+            let x733 = x3 * x58 - x2 * x54;
+            let x734 = x676 - x733;
+            let x735 = x4 * x58 - x2 * x55;
+            let x736 = x682 - x735;
+            let x737 = s5 * x710 - c5 * x718;
+            let x738 = k30 * x734 + k31 * x736 - x737;
+            let x739 = k55 * (x659 + x732) + k38 * x731 - x738;
+            let x740 = s2 * x12 + c2 * x11;
+            let x741 = c2 * x12;
+            let x742 = s2 * x11;
+            let x743 = x2 * x33 + c2 * x30;
+            let x744 = x1 * x33 + c2 * x29;
+            let x745 = x669 + x744;
+            let x746 = k56 * x674 + k1 * (s3 * x740);
+            let x747 = k2 * x731 - x746;
+            let x748 = k56 * x742 + k2 * x745;
+            let x749 = k56 * x668 - k1 * (c3 * x740);
+            let x750 = k57 * x660 - x749;
+            let x751 = c4 * x748 - s4 * x750;
+            let x752 = k58 * x723 + k2 * x721 - x751;
+            let x753 = k2 * x734 - x747 + k3 * x736;
+            let x754 = c4 * x750 + s4 * x748;
+            let x755 = k57 * x666 + k3 * x671 - x754;
+            let x756 = c5 * x753 - s5 * x755;
+            let x757 = c5 * x755 + s5 * x753;
+            let x758 = c6 * x752 - s6 * x757;
+            let x759 = k59 * x700 + k4 * x698 - x758;
+            let x760 = k10 * x705 + k60 * (x687 + x686) - k8 * x706 + k11 * x693
+                - k12 * x704 + k7 * x759;
+            let x761 = -k13 * x703 - k61 * (x687 + x694) + k9 * x691 - k12 * x707
+                + k6 * x759;
+            let x762 = k18 * x701 + k16 * x715 + k62 * (x680 + x679) + k19 * x698
+                - k20 * x714 + k15 * x756 + k5 * x717 + s7 * x761 - c7 * x760;
+            let x763 = s6 * x752 + c6 * x757;
+            let x764 = k63 * x681 + k5 * x685 - x763;
+            let x765 = k4 * x714 + k5 * x716 - x756;
+            let dtau_dqd71 = k8 * x689 + k10 * x690 + k64 * (x686 - x694)
+                + k9 * (x702 + x703) + k11 * (x705 + x706) + k6 * (c7 * x765 + s7 * x764)
+                - k7 * (c7 * x764 - s7 * x765);
+            let x766 = -k21 * x713 - k65 * (x680 + x699) + k17 * x685 + k20 * x716
+                - k14 * x756 - k4 * x717 + dtau_dqd71;
+            let x767 = k26 * x688 + k66 * (x673 + x672) - k25 * x726 + k28 * x725
+                - k27 * x711 - k23 * x752 - c6 * x762 - s6 * x766;
+            let x768 = k16 * x683 + k18 * x684 + k67 * (x679 - x699)
+                + k17 * (x689 + x713) - k19 * (x701 + x715) - k14 * x758 - k15 * x763
+                + k4 * x708 + k5 * x696 + c7 * x761 + s7 * x760;
+            let dtau_dqd61 = -x768;
+            let x769 = k68 * (x673 - x712) - k29 * x724 + k24 * x678 - k28 * x727
+                - k22 * x752 - x768;
+            let x770 = k34 * x682 + k69 * (x665 + x664) - k33 * x735 + k35 * x721
+                + k36 * x734 - k31 * x747 - k3 * x737 - s5 * x769 + c5 * x767;
+            let x771 = k25 * x676 + k26 * x677 + k70 * (x672 + x712)
+                - k24 * (x683 - x724) - k27 * (x688 + x726) + k22 * x756 + k23 * x757
+                + c6 * x766 - s6 * x762;
+            let dtau_dqd51 = -x771;
+            let x772 = k37 * x733 - k71 * (x665 + x722) + k32 * x671 + k30 * x747
+                - k36 * x736 + k2 * x737 - x771;
+            let x773 = k92 * x742 + k43 * x675 + k72 * (x658 - x659) - k40 * x743
+                + k44 * x745 - k41 * x731 + s4 * x772 + c4 * x770;
+            let x774 = k33 * x669 + k73 * (x664 - x722) - k34 * x670
+                + k35 * (x682 + x735) - k32 * (x676 + x733) - k30 * x751 - k31 * x754
+                + k2 * x728 - k3 * x719 - c5 * x769 - s5 * x767;
+            let dtau_dqd41 = -x774;
+            let x775 = k93 * x742 + k45 * x744 - k74 * (x659 - x732) + k42 * x663
+                + k44 * (x675 - x743) + x774 - k2 * (c4 * x729 + s4 * x720);
+            let x776 = k40 * x661 - k43 * x662 - k75 * (x658 - x732) + k39 * x749
+                + k42 * (x669 - x744) - k38 * x746 - k41 * (x675 + x743) - k2 * x738
+                - c4 * x772 + s4 * x770;
+            let dtau_dqd31 = -x776;
+            let dtau_dqd11 = s2
+                * (k94 * x661 + k95 * x667 - k83 * x741 - k78 * x740
+                    - k1 * (c3 * x739 + s3 * x730) + c3 * x773 + s3 * x775)
+                - c2 * (k76 * x661 + k94 * x667 - k80 * x742 - k77 * x740 + x776);
+            let x777 = c3 * x30;
+            let x778 = s3 * x30 - c3 * x29;
+            let x779 = x11 + x778;
+            let x780 = s3 * s4;
+            let x781 = (x780 * x55).value();
+            let x782 = c3 * x58;
+            let x783 = x782 + x781;
+            let x784 = x219 - qd3 * s3;
+            let x785 = c4 * s3;
+            let x786 = x785 * x55 + x780 * x54;
+            let x787 = x784 + x786;
+            let x788 = c3 * c5 - s5 * x785;
+            let x789 = (x788 * x83).value();
+            let x790 = (x780 * x86).value();
+            let x791 = x223 - qd3 * c3;
+            let x792 = x226 + qd4 * x785 - s4 * x791;
+            let x793 = c3 * s5 + c5 * x785;
+            let x794 = x793 * x83 + x788 * x82;
+            let x795 = x792 - x794;
+            let x796 = c6 * x780 + s6 * x793;
+            let x797 = (x796 * x104).value();
+            let x798 = (x788 * x107).value();
+            let x799 = x798 + x797;
+            let x800 = x232 + qd4 * x780 + c4 * x791;
+            let x801 = c5 * x784 - qd5 * x793 + s5 * x800;
+            let x802 = c6 * x793 - s6 * x780;
+            let x803 = x802 * x104 + x796 * x103;
+            let x804 = x801 + x803;
+            let x805 = c7 * x788 + s7 * x802;
+            let x806 = (x805 * x132).value();
+            let x807 = (x796 * x135).value();
+            let x808 = -s5 * x784 - qd5 * x788 + c5 * x800;
+            let x809 = c6 * x792 + qd6 * x802 - s6 * x808;
+            let x810 = c7 * x802 - s7 * x788;
+            let x811 = x810 * x132 + x805 * x131;
+            let x812 = x809 - x811;
+            let x813 = k46 * (x806 - x807) + k7 * x812;
+            let x814 = x809 + x811;
+            let x815 = (x810 * x131).value();
+            let x816 = k47 * (x807 - x815) + k6 * x814;
+            let x817 = c7 * x813 - s7 * x816;
+            let x818 = k48 * x799 - k15 * x804 + x817;
+            let x819 = x801 - x803;
+            let x820 = (x802 * x103).value();
+            let x821 = x798 + x820;
+            let x822 = s6 * x792 + qd6 * x796 + c6 * x808;
+            let x823 = c7 * x801 + qd7 * x810 - s7 * x822;
+            let x824 = x810 * x135 - x796 * x131;
+            let x825 = x823 + x824;
+            let x826 = s7 * x801 + qd7 * x805 + c7 * x822;
+            let x827 = x805 * x135 - x796 * x132;
+            let x828 = x826 + x827;
+            let x829 = k6 * x825 + k7 * x828;
+            let x830 = k49 * x821 + k14 * x819 + x829;
+            let x831 = k50 * (x790 + x789) - k23 * x795 - s6 * x830 - c6 * x818;
+            let x832 = x792 + x794;
+            let x833 = (x793 * x82).value();
+            let x834 = x802 * x107 + x788 * x103;
+            let x835 = x809 + x834;
+            let x836 = x796 * x107 + x788 * x104;
+            let x837 = x822 + x836;
+            let x838 = s7 * x813 + c7 * x816;
+            let x839 = k51 * (x790 + x833) + k22 * x832 - k14 * x835 - k15 * x837 - x838;
+            let x840 = s5 * x839 + c5 * x831;
+            let x841 = k52 * x783 - k31 * x787 + x840;
+            let x842 = x784 - x786;
+            let x843 = (x785 * x54).value();
+            let x844 = x782 + x843;
+            let x845 = x793 * x86 + x780 * x82;
+            let x846 = x801 - x845;
+            let x847 = x788 * x86 + x780 * x83;
+            let x848 = x808 - x847;
+            let x849 = k22 * x846 - k23 * x848 - c6 * x830 + s6 * x818;
+            let x850 = k53 * x844 + k30 * x842 + x849;
+            let x851 = k54 * x777 - k39 * x779 + s4 * x850 + c4 * x841;
+            let x852 = x11 - x778;
+            let x853 = s3 * x29;
+            let x854 = x785 * x58 + c3 * x54;
+            let x855 = x792 + x854;
+            let x856 = x780 * x58 + c3 * x55;
+            let x857 = x800 + x856;
+            let x858 = s5 * x831 - c5 * x839;
+            let x859 = k30 * x855 + k31 * x857 - x858;
+            let x860 = k38 * x852 - k55 * x853 - x859;
+            let x861 = c3 * x33;
+            let x862 = s3 * x33;
+            let x863 = x784 - x862;
+            let x864 = k56 * x223 - k2 * x852;
+            let x865 = k56 * qd2 + k2 * x863;
+            let x866 = k56 * x219 - k57 * x777;
+            let x867 = c4 * x865 + s4 * x866;
+            let x868 = k58 * x844 - x867 + k2 * x842;
+            let x869 = x864 + k2 * x855 + k3 * x857;
+            let x870 = c4 * x866 - s4 * x865;
+            let x871 = k57 * x783 - x870 - k3 * x787;
+            let x872 = s5 * x871 + c5 * x869;
+            let x873 = c5 * x871 - s5 * x869;
+            let x874 = c6 * x868 + s6 * x873;
+            let x875 = k59 * x821 + k4 * x819 - x874;
+            let x876 = k10 * x826 + k8 * x827 - k60 * (x807 + x806) + k11 * x814
+                - k12 * x825 + k7 * x875;
+            let x877 = k13 * x824 + k61 * (x807 + x815) + k9 * x812 - k12 * x828
+                + k6 * x875;
+            let x878 = k18 * x822 - k16 * x836 - k62 * (x797 - x798) + k19 * x819
+                - k20 * x835 + k15 * x872 + s7 * x877 - k5 * x838 - c7 * x876;
+            let x879 = c6 * x873 - s6 * x868;
+            let x880 = k63 * x799 - k5 * x804 - x879;
+            let x881 = k4 * x835 + k5 * x837 - x872;
+            let dtau_dqd72 = k8 * x809 - k10 * x811 - k64 * (x806 - x815)
+                + k9 * (x823 - x824) + k11 * (x826 - x827) + k7 * (s7 * x881 + c7 * x880)
+                + k6 * (c7 * x881 - s7 * x880);
+            let x882 = k21 * x834 - k65 * (x798 - x820) + k17 * x804 + k20 * x837
+                - k14 * x872 + k4 * x838 + dtau_dqd72;
+            let x883 = k26 * x808 + k66 * (x789 - x790) - k25 * x847 + k28 * x846
+                - k27 * x832 - k23 * x868 - c6 * x878 - s6 * x882;
+            let x884 = k16 * x801 - k18 * x803 - k67 * (x797 - x820)
+                + k17 * (x809 - x834) - k19 * (x822 - x836) + k15 * x879 - k14 * x874
+                + k4 * x829 + c7 * x877 - k5 * x817 + s7 * x876;
+            let dtau_dqd62 = -x884;
+            let x885 = k29 * x845 - k68 * (x790 - x833) + k24 * x795 - k28 * x848
+                - k22 * x868 - x884;
+            let x886 = k34 * x800 + k33 * x856 - k69 * (x781 - x782) + k35 * x842
+                + k36 * x855 + k31 * x864 - k3 * x858 - s5 * x885 + c5 * x883;
+            let x887 = k25 * x792 + k70 * (x789 - x833) - k26 * x794
+                - k24 * (x801 + x845) - k27 * (x808 + x847) + k22 * x872 - k23 * x873
+                + c6 * x882 - s6 * x878;
+            let dtau_dqd52 = -x887;
+            let x888 = -k37 * x854 - k71 * (x782 - x843) + k32 * x787 - k36 * x857
+                - k30 * x864 + k2 * x858 - x887;
+            let x889 = k92 * qd2 + k43 * x791 - k40 * x861 + k72 * x777 + k44 * x863
+                - k41 * x852 + s4 * x888 + c4 * x886;
+            let x890 = k33 * x784 + k34 * x786 - k73 * (x781 - x843) + k31 * x870
+                + k35 * (x800 - x856) - k30 * x867 - k32 * (x792 - x854) + k2 * x849
+                - k3 * x840 - c5 * x885 - s5 * x883;
+            let dtau_dqd42 = -x890;
+            let x891 = k93 * qd2 - k45 * x862 + k44 * (x791 - x861) - k74 * x853
+                + k42 * x779 + k2 * (s4 * x841 - c4 * x850) + x890;
+            let x892 = k40 * x11 + k92 * x219 - k93 * x223 + k42 * (x784 + x862)
+                - k41 * (x791 + x861) + k43 * x778 - k75 * (x777 + x853) - k2 * x859
+                - c4 * x888 + s4 * x886;
+            let dtau_dqd32 = -x892;
+            let dtau_dqd12 = s2
+                * (k83 * qd2 + k94 * x11 + k95 * x12 - k1 * (c3 * x860 + s3 * x851)
+                    + c3 * x889 + s3 * x891)
+                - c2 * (k80 * qd2 + k76 * x11 + k94 * x12 + x892);
+            let x893 = c4 * x55;
+            let x894 = s4 * x55 - c4 * x54;
+            let x895 = x29 + x894;
+            let x896 = s4 * s5;
+            let x897 = (x896 * x83).value();
+            let x898 = c4 * x86;
+            let x899 = qd4 * s4 + x215;
+            let x900 = c5 * s4;
+            let x901 = x900 * x83 - x896 * x82;
+            let x902 = x899 - x901;
+            let x903 = c4 * c6 - s6 * x900;
+            let x904 = (x903 * x104).value();
+            let x905 = (x896 * x107).value();
+            let x906 = x905 + x904;
+            let x907 = qd4 * c4 + x216;
+            let x908 = x350 - qd5 * x900 - s5 * x907;
+            let x909 = c4 * s6 + c6 * x900;
+            let x910 = x909 * x104 - x903 * x103;
+            let x911 = x908 + x910;
+            let x912 = c7 * x896 - s7 * x909;
+            let x913 = (x912 * x132).value();
+            let x914 = (x903 * x135).value();
+            let x915 = x355 - qd5 * x896 + c5 * x907;
+            let x916 = qd6 * x909 + c6 * x899 + s6 * x915;
+            let x917 = s7 * x896 + c7 * x909;
+            let x918 = x917 * x132 - x912 * x131;
+            let x919 = x916 - x918;
+            let x920 = k46 * (x913 - x914) - k7 * x919;
+            let x921 = x916 + x918;
+            let x922 = (x917 * x131).value();
+            let x923 = k6 * x921 - k47 * (x914 + x922);
+            let x924 = c7 * x920 + s7 * x923;
+            let x925 = k48 * x906 + k15 * x911 + x924;
+            let x926 = x908 - x910;
+            let x927 = (x909 * x103).value();
+            let x928 = x905 - x927;
+            let x929 = qd6 * x903 - s6 * x899 + c6 * x915;
+            let x930 = qd7 * x917 + c7 * x908 + s7 * x929;
+            let x931 = x917 * x135 + x903 * x131;
+            let x932 = x930 + x931;
+            let x933 = qd7 * x912 - s7 * x908 + c7 * x929;
+            let x934 = x912 * x135 - x903 * x132;
+            let x935 = x933 + x934;
+            let x936 = k6 * x932 - k7 * x935;
+            let x937 = k14 * x926 - k49 * x928 + x936;
+            let x938 = k50 * (x898 + x897) + k23 * x902 + s6 * x937 - c6 * x925;
+            let x939 = x899 + x901;
+            let x940 = (x900 * x82).value();
+            let x941 = x909 * x107 - x896 * x103;
+            let x942 = x916 + x941;
+            let x943 = x903 * x107 + x896 * x104;
+            let x944 = x929 + x943;
+            let x945 = s7 * x920 - c7 * x923;
+            let x946 = k22 * x939 - k51 * (x898 - x940) + k15 * x944 - k14 * x942 + x945;
+            let x947 = c5 * x938 - s5 * x946;
+            let x948 = k52 * x893 + k31 * x895 + x947;
+            let x949 = x29 - x894;
+            let x950 = s4 * x54;
+            let x951 = x900 * x86 - c4 * x82;
+            let x952 = x908 - x951;
+            let x953 = x896 * x86 + c4 * x83;
+            let x954 = x915 - x953;
+            let x955 = k22 * x952 + k23 * x954 - c6 * x937 - s6 * x925;
+            let x956 = k53 * x950 + k30 * x949 + x955;
+            let x957 = k54 * x33 + s4 * x956 - c4 * x948;
+            let x958 = s4 * x58;
+            let x959 = x899 + x958;
+            let x960 = c4 * x58;
+            let x961 = x907 + x960;
+            let x962 = c5 * x946 + s5 * x938;
+            let x963 = k30 * x959 - k31 * x961 + x962;
+            let x964 = k55 * x33 - x963;
+            let x965 = k57 * x54 - k58 * x950 - k2 * x949;
+            let x966 = k2 * x959 - k3 * x961;
+            let x967 = k3 * x895 - k57 * (x55 - x893);
+            let x968 = c5 * x966 - s5 * x967;
+            let x969 = s5 * x966 + c5 * x967;
+            let x970 = c6 * x965 + s6 * x969;
+            let x971 = k4 * x926 - k59 * x928 + x970;
+            let x972 = k60 * (x914 + x913) - k10 * x933 - k8 * x934 + k11 * x921
+                - k12 * x932 + k7 * x971;
+            let x973 = k13 * x931 - k61 * (x914 - x922) + k9 * x919 + k12 * x935
+                + k6 * x971;
+            let x974 = k16 * x943 - k18 * x929 + k62 * (x904 - x905) + k19 * x926
+                + k15 * x968 - k20 * x942 + k5 * x945 + s7 * x973 - c7 * x972;
+            let x975 = c6 * x969 - s6 * x965;
+            let x976 = k63 * x906 + k5 * x911 - x975;
+            let x977 = k4 * x942 - x968 - k5 * x944;
+            let dtau_dqd73 = k8 * x916 + k64 * (x913 + x922) - k10 * x918
+                + k9 * (x930 - x931) - k11 * (x933 - x934) + k6 * (c7 * x977 + s7 * x976)
+                - k7 * (c7 * x976 - s7 * x977);
+            let x978 = k21 * x941 + k65 * (x905 + x927) + k17 * x911 - k20 * x944
+                - k14 * x968 - k4 * x945 + dtau_dqd73;
+            let x979 = k26 * x915 + k66 * (x897 - x898) - k25 * x953 + k27 * x939
+                - k28 * x952 - k23 * x965 + s6 * x978 + c6 * x974;
+            let x980 = k16 * x908 + k67 * (x904 + x927) - k18 * x910
+                + k17 * (x916 - x941) + k19 * (x929 - x943) + k14 * x970 - k15 * x975
+                + k4 * x936 + k5 * x924 + c7 * x973 + s7 * x972;
+            let dtau_dqd63 = -x980;
+            let x981 = k29 * x951 + k68 * (x898 + x940) + k24 * x902 + k28 * x954
+                + k22 * x965 - x980;
+            let x982 = -k34 * x907 - k33 * x960 + k69 * x893 + k36 * x959 + k35 * x949
+                + k3 * x962 - s5 * x981 - c5 * x979;
+            let x983 = k25 * x899 - k26 * x901 - k70 * (x897 + x940)
+                + k27 * (x915 + x953) - k24 * (x908 + x951) + k22 * x968 + k23 * x969
+                + c6 * x978 - s6 * x974;
+            let dtau_dqd53 = -x983;
+            let x984 = k71 * x950 - k37 * x958 + k36 * x961 + k32 * x895 - k2 * x962
+                - x983;
+            let x985 = k75 * x29 - k72 * x33 - k96 * x30 + s4 * x984 + c4 * x982;
+            let x986 = k33 * x29 - k97 * x54 - k98 * x55 - k32 * (x899 - x958)
+                - k35 * (x907 - x960) + k34 * x894 + k73 * (x893 + x950) + k2 * x955
+                + k3 * x947 - c5 * x981 + s5 * x979;
+            let dtau_dqd43 = -x986;
+            let x987 = k45 * x29 - k74 * x33 - k75 * x30 + x986
+                - k2 * (c4 * x956 + s4 * x948);
+            let dtau_dqd33 = k2 * x963 + c4 * x984 - s4 * x982;
+            let dtau_dqd13 = c2 * dtau_dqd33
+                - s2 * (k1 * (c3 * x964 + s3 * x957) - c3 * x985 - s3 * x987);
+            let x988 = c5 * x83;
+            let x989 = s5 * x83 + c5 * x82;
+            let x990 = x54 - x989;
+            let x991 = s5 * s6;
+            let x992 = (x991 * x104).value();
+            let x993 = c5 * x107;
+            let x994 = x993 + x992;
+            let x995 = x449 - qd5 * s5;
+            let x996 = c6 * s5;
+            let x997 = x996 * x104 + x991 * x103;
+            let x998 = x995 + x997;
+            let x999 = c5 * c7 + s7 * x996;
+            let x1000 = (x999 * x132).value();
+            let x1001 = (x991 * x135).value();
+            let x1002 = x452 - qd5 * c5;
+            let x1003 = qd6 * x996 + x455 - s6 * x1002;
+            let x1004 = c7 * x996 - c5 * s7;
+            let x1005 = x1004 * x132 + x999 * x131;
+            let x1006 = x1003 - x1005;
+            let x1007 = k46 * (x1000 - x1001) + k7 * x1006;
+            let x1008 = x1003 + x1005;
+            let x1009 = (x1004 * x131).value();
+            let x1010 = k47 * (x1001 - x1009) + k6 * x1008;
+            let x1011 = c7 * x1007 - s7 * x1010;
+            let x1012 = k48 * x994 - k15 * x998 + x1011;
+            let x1013 = x995 - x997;
+            let x1014 = (x996 * x103).value();
+            let x1015 = x993 + x1014;
+            let x1016 = qd6 * x991 + x461 + c6 * x1002;
+            let x1017 = qd7 * x1004 + c7 * x995 - s7 * x1016;
+            let x1018 = x1004 * x135 - x991 * x131;
+            let x1019 = x1017 + x1018;
+            let x1020 = qd7 * x999 + s7 * x995 + c7 * x1016;
+            let x1021 = x999 * x135 - x991 * x132;
+            let x1022 = x1020 + x1021;
+            let x1023 = k6 * x1019 + k7 * x1022;
+            let x1024 = k49 * x1015 + k14 * x1013 + x1023;
+            let x1025 = k50 * x988 - k23 * x990 - s6 * x1024 - c6 * x1012;
+            let x1026 = x54 + x989;
+            let x1027 = s5 * x82;
+            let x1028 = x996 * x107 + c5 * x103;
+            let x1029 = x1003 + x1028;
+            let x1030 = x991 * x107 + c5 * x104;
+            let x1031 = x1016 + x1030;
+            let x1032 = s7 * x1007 + c7 * x1010;
+            let x1033 = k51 * x1027 + k22 * x1026 - k14 * x1029 - k15 * x1031 - x1032;
+            let x1034 = s5 * x1033 + c5 * x1025;
+            let x1035 = k52 * x58 + x1034;
+            let x1036 = s5 * x86;
+            let x1037 = x995 - x1036;
+            let x1038 = c5 * x86;
+            let x1039 = x1002 - x1038;
+            let x1040 = k22 * x1037 - k23 * x1039 - c6 * x1024 + s6 * x1012;
+            let x1041 = k53 * x58 + x1040;
+            let x1042 = s4 * x1041 + c4 * x1035;
+            let x1043 = s5 * x1025 - c5 * x1033;
+            let x1044 = k52 * x54 + k53 * x55 - x1043;
+            let x1045 = k57 * x54 + k58 * x55;
+            let x1046 = k57 * x80 + c5 * x1045;
+            let x1047 = k57 * x81 - s5 * x1045;
+            let x1048 = k58 * (c6 * x58) + s6 * x1047;
+            let x1049 = k59 * x1015 - x1048 + k4 * x1013;
+            let x1050 = k10 * x1020 + k8 * x1021 - k60 * (x1001 + x1000) + k11 * x1008
+                + k7 * x1049 - k12 * x1019;
+            let x1051 = k13 * x1018 + k61 * (x1001 + x1009) + k9 * x1006 + k6 * x1049
+                - k12 * x1022;
+            let x1052 = k18 * x1016 + k15 * x1046 - k16 * x1030 - k62 * (x992 - x993)
+                + k19 * x1013 - k20 * x1029 + s7 * x1051 - k5 * x1032 - c7 * x1050;
+            let x1053 = c6 * x1047 - k58 * (s6 * x58);
+            let x1054 = k63 * x994 - x1053 - k5 * x998;
+            let x1055 = k4 * x1029 - x1046 + k5 * x1031;
+            let x1056 = k8 * x1003 - k10 * x1005 - k64 * (x1000 - x1009)
+                + k9 * (x1017 - x1018) + k11 * (x1020 - x1021)
+                + k7 * (c7 * x1054 + s7 * x1055) + k6 * (c7 * x1055 - s7 * x1054);
+            let dtau_dqd74 = -x1056;
+            let x1057 = k21 * x1028 - k14 * x1046 - k65 * (x993 - x1014) + k17 * x998
+                + k20 * x1031 + k4 * x1032 + x1056;
+            let x1058 = k99 * x58 + k25 * x1038 - k26 * x1002 - k66 * x988 - k28 * x1037
+                + k27 * x1026 + s6 * x1057 + c6 * x1052;
+            let dtau_dqd64 = k16 * x995 + k15 * x1053 - k18 * x997 - k14 * x1048
+                - k67 * (x992 - x1014) + k17 * (x1003 - x1028) - k19 * (x1016 - x1030)
+                + k4 * x1023 + c7 * x1051 - k5 * x1011 + s7 * x1050;
+            let x1059 = k100 * x58 - k29 * x1036 + k28 * x1039 - k68 * x1027 - k24 * x990
+                + dtau_dqd64;
+            let x1060 = k69 * x58 + k73 * x54 + k101 * x55 + s5 * x1059 - k3 * x1043
+                - c5 * x1058;
+            let dtau_dqd54 = k25 * x54 - k24 * (x995 + x1036) - k27 * (x1002 + x1038)
+                + k22 * x1046 + k70 * (x988 - x1027) - k26 * x989 - k23 * x1047
+                + c6 * x1057 - s6 * x1052;
+            let x1061 = k71 * x58 + k37 * x54 + k73 * x55 + dtau_dqd54 - k2 * x1043;
+            let x1062 = c4 * x1060 - s4 * x1061;
+            let x1063 = k3 * x1034 - k2 * x1040 - c5 * x1059 - s5 * x1058;
+            let dtau_dqd44 = -x1063;
+            let x1064 = k2 * (s4 * x1035 - c4 * x1041) - x1063;
+            let x1065 = k2 * x1044 - c4 * x1061 - s4 * x1060;
+            let dtau_dqd14 = s2
+                * (k1 * (s3 * x1042 - c3 * x1044) - s3 * x1064 - c3 * x1062)
+                - c2 * x1065;
+            let x1066 = c6 * x104;
+            let x1067 = s6 * x104 - c6 * x103;
+            let x1068 = x82 + x1067;
+            let x1069 = s6 * s7;
+            let x1070 = (x1069 * x132).value();
+            let x1071 = c6 * x135;
+            let x1072 = x534 - qd6 * s6;
+            let x1073 = c7 * s6;
+            let x1074 = x1073 * x132 + x1069 * x131;
+            let x1075 = x1072 + x1074;
+            let x1076 = k46 * (x1071 + x1070) - k7 * x1075;
+            let x1077 = x1072 - x1074;
+            let x1078 = (x1073 * x131).value();
+            let x1079 = k47 * (x1071 + x1078) + k6 * x1077;
+            let x1080 = c7 * x1076 + s7 * x1079;
+            let x1081 = k48 * x1066 + k15 * x1068 - x1080;
+            let x1082 = x82 - x1067;
+            let x1083 = s6 * x103;
+            let x1084 = x538 - qd6 * c6;
+            let x1085 = qd7 * x1073 + x541 - s7 * x1084;
+            let x1086 = x1073 * x135 + c6 * x131;
+            let x1087 = x1085 + x1086;
+            let x1088 = qd7 * x1069 + x546 + c7 * x1084;
+            let x1089 = x1069 * x135 + c6 * x132;
+            let x1090 = x1088 + x1089;
+            let x1091 = k6 * x1087 + k7 * x1090;
+            let x1092 = k49 * x1083 + k14 * x1082 + x1091;
+            let x1093 = k50 * x86 + s6 * x1092 - c6 * x1081;
+            let x1094 = s6 * x107;
+            let x1095 = x1072 - x1094;
+            let x1096 = c6 * x107;
+            let x1097 = x1084 - x1096;
+            let x1098 = s7 * x1076 - c7 * x1079;
+            let x1099 = k51 * x86 + k15 * x1097 - k14 * x1095 + x1098;
+            let x1100 = s5 * x1099 + c5 * x1093;
+            let x1101 = k50 * x82 - k51 * x83 - c6 * x1092 - s6 * x1081;
+            let x1102 = c4 * x1100 - s4 * x1101;
+            let x1103 = s5 * x1093 - c5 * x1099;
+            let x1104 = k59 * x1083 + k4 * x1082;
+            let x1105 = k60 * (x1070 - x1071) - k10 * x1088 - k8 * x1089 + k11 * x1077
+                + k12 * x1087 - k7 * x1104;
+            let x1106 = k61 * (x1071 - x1078) - k13 * x1086 + k9 * x1075 + k12 * x1090
+                - k6 * x1104;
+            let x1107 = k18 * x1084 + k16 * x1096 + k62 * x1066 + k20 * x1095
+                + k19 * x1082 - k5 * x1098 - s7 * x1106 + c7 * x1105;
+            let x1108 = k63 * x1066 + k5 * x1068;
+            let x1109 = k4 * x1095 - k5 * x1097;
+            let x1110 = k8 * x1072 + k10 * x1074 + k64 * (x1070 - x1078)
+                - k9 * (x1085 - x1086) - k11 * (x1088 - x1089)
+                + k7 * (s7 * x1109 + c7 * x1108) + k6 * (c7 * x1109 - s7 * x1108);
+            let dtau_dqd75 = -x1110;
+            let x1111 = k21 * x1094 + k65 * x1083 + k20 * x1097 + k17 * x1068
+                + k4 * x1098 - x1110;
+            let x1112 = k66 * x86 + k70 * x82 + k102 * x83 - s6 * x1111 - c6 * x1107;
+            let x1113 = k16 * x82 - k17 * (x1072 + x1094) - k19 * (x1084 + x1096)
+                + k67 * (x1066 + x1083) - k18 * x1067 + k4 * x1091 - k5 * x1080
+                - c7 * x1106 - s7 * x1105;
+            let dtau_dqd65 = -x1113;
+            let x1114 = k29 * x82 - k68 * x86 + k70 * x83 + x1113;
+            let x1115 = k3 * x1103 + s5 * x1114 + c5 * x1112;
+            let dtau_dqd55 = s6 * x1107 - c6 * x1111;
+            let x1116 = k2 * x1103 - dtau_dqd55;
+            let x1117 = c4 * x1115 - s4 * x1116;
+            let x1118 = k2 * x1101 + k3 * x1100 + c5 * x1114 - s5 * x1112;
+            let dtau_dqd45 = -x1118;
+            let x1119 = k2 * (c4 * x1101 + s4 * x1100) - x1118;
+            let dtau_dqd35 = k2 * x1103 - c4 * x1116 - s4 * x1115;
+            let dtau_dqd15 = c2 * dtau_dqd35
+                + s2 * (k1 * (c3 * x1103 + s3 * x1102) + c3 * x1117 - s3 * x1119);
+            let x1120 = c7 * x132;
+            let x1121 = s7 * x132 - c7 * x131;
+            let x1122 = x103 + x1121;
+            let x1123 = k46 * x1120 + k7 * x1122;
+            let x1124 = x103 - x1121;
+            let x1125 = s7 * x131;
+            let x1126 = k47 * x1125 + k6 * x1124;
+            let x1127 = c7 * x1123 - s7 * x1126;
+            let x1128 = k48 * x107 + x1127;
+            let x1129 = qd7 * s7 + x596;
+            let x1130 = s7 * x135;
+            let x1131 = x1129 + x1130;
+            let x1132 = qd7 * c7 + x599;
+            let x1133 = c7 * x135;
+            let x1134 = x1132 + x1133;
+            let x1135 = k6 * x1131 - k7 * x1134;
+            let x1136 = k49 * x107 - x1135;
+            let x1137 = s6 * x1136 + c6 * x1128;
+            let x1138 = s7 * x1123 + c7 * x1126;
+            let x1139 = k48 * x103 + k49 * x104 + x1138;
+            let x1140 = s5 * x1139 + c5 * x1137;
+            let x1141 = s6 * x1128 - c6 * x1136;
+            let x1142 = c4 * x1140 - s4 * x1141;
+            let x1143 = s5 * x1137 - c5 * x1139;
+            let x1144 = k103 * x107 + k10 * x1132 + k8 * x1133 + k12 * x1131
+                - k60 * x1120 + k11 * x1124;
+            let x1145 = k104 * x107 - k13 * x1130 - k61 * x1125 - k12 * x1134
+                + k9 * x1122;
+            let x1146 = k67 * x103 - k62 * x107 + k105 * x104 - s7 * x1145 + c7 * x1144
+                + k5 * x1138;
+            let x1147 = k63 * x103 + k59 * x104;
+            let x1148 = k8 * x103 + k106 * x130 - k107 * x129 + k11 * (x1132 - x1133)
+                + k7 * (s7 * x1147) + k6 * (c7 * x1147) - k9 * (x1129 - x1130)
+                + k10 * x1121 - k64 * (x1120 + x1125);
+            let dtau_dqd76 = -x1148;
+            let x1149 = k21 * x103 - k65 * x107 + k67 * x104 + k4 * x1138 + x1148;
+            let x1150 = c6 * x1146 - s6 * x1149;
+            let x1151 = k4 * x1135 - c7 * x1145 - s7 * x1144 + k5 * x1127;
+            let dtau_dqd66 = -x1151;
+            let x1152 = k3 * x1143 - s5 * x1151 + c5 * x1150;
+            let dtau_dqd56 = s6 * x1146 + c6 * x1149;
+            let x1153 = dtau_dqd56 + k2 * x1143;
+            let x1154 = c4 * x1152 - s4 * x1153;
+            let dtau_dqd46 = k2 * x1141 - c5 * x1151 + k3 * x1140 - s5 * x1150;
+            let x1155 = k2 * (c4 * x1141 + s4 * x1140) - dtau_dqd46;
+            let x1156 = k2 * x1143 - c4 * x1153 - s4 * x1152;
+            let dtau_dqd16 = -c2 * x1156
+                - s2 * (k1 * (c3 * x1143 + s3 * x1142) - s3 * x1155 + c3 * x1154);
+            let x1157 = k47 * x1130 + k46 * x1133;
+            let x1158 = k46 * x131 + k47 * x132;
+            let x1159 = c6 * x1157 + s6 * x1158;
+            let x1160 = k46 * x1130 - k47 * x1133;
+            let x1161 = s5 * x1160 + c5 * x1159;
+            let x1162 = s6 * x1157 - c6 * x1158;
+            let x1163 = c4 * x1161 - s4 * x1162;
+            let x1164 = s5 * x1159 - c5 * x1160;
+            let x1165 = k64 * x131 - k60 * x135 - k108 * x132;
+            let x1166 = k13 * x131 - k61 * x135 - k64 * x132;
+            let x1167 = k5 * x1160 - c7 * x1165 - s7 * x1166;
+            let x1168 = c6 * x1167 - k4 * (s6 * x1160);
+            let x1169 = k5 * x1157 - k4 * x1158 + s7 * x1165 - c7 * x1166;
+            let dtau_dqd67 = -x1169;
+            let x1170 = k3 * x1164 - s5 * x1169 + c5 * x1168;
+            let dtau_dqd57 = k4 * (c6 * x1160) + s6 * x1167;
+            let x1171 = k2 * x1164 + dtau_dqd57;
+            let x1172 = c4 * x1170 - s4 * x1171;
+            let dtau_dqd47 = k2 * x1162 + k3 * x1161 - c5 * x1169 - s5 * x1168;
+            let x1173 = k2 * (c4 * x1162 + s4 * x1161) - dtau_dqd47;
+            let x1174 = k2 * x1164 - c4 * x1171 - s4 * x1170;
+            let dtau_dqd17 = -c2 * x1174
+                - s2 * (k1 * (c3 * x1164 + s3 * x1163) - s3 * x1173 + c3 * x1172);
+            let dtau_dqd21 = k94 * (x741 - x742) - k82 * x740
+                - k1 * (c3 * x730 - s3 * x739) + c3 * x775 - s3 * x773;
+            let dtau_dqd22 = c3 * x891 - k1 * (c3 * x851 - s3 * x860) - s3 * x889;
+            let dtau_dqd23 = c3 * x987 - k1 * (c3 * x957 - s3 * x964) - s3 * x985;
+            let dtau_dqd24 = k1 * (s3 * x1044 + c3 * x1042) - c3 * x1064 + s3 * x1062;
+            let dtau_dqd25 = k1 * (c3 * x1102 - s3 * x1103) - s3 * x1117 - c3 * x1119;
+            let dtau_dqd26 = c3 * x1155 - k1 * (c3 * x1142 - s3 * x1143) + s3 * x1154;
+            let dtau_dqd27 = c3 * x1173 - k1 * (c3 * x1163 - s3 * x1164) + s3 * x1172;
+            let dtau_dqd34 = -x1065;
+            let dtau_dqd36 = -x1156;
+            let dtau_dqd37 = -x1174;
+            (
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    7,
+                    7,
+                >::from_row_slice(
+                    &[
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq12.get(),
+                        dtau_dq13.get(),
+                        dtau_dq14.get(),
+                        dtau_dq15.get(),
+                        dtau_dq16.get(),
+                        dtau_dq17.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq22.get(),
+                        dtau_dq23.get(),
+                        dtau_dq24.get(),
+                        dtau_dq25.get(),
+                        dtau_dq26.get(),
+                        dtau_dq27.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq32.get(),
+                        dtau_dq33.get(),
+                        dtau_dq34.get(),
+                        dtau_dq35.get(),
+                        dtau_dq36.get(),
+                        dtau_dq37.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq42.get(),
+                        dtau_dq43.get(),
+                        dtau_dq44.get(),
+                        dtau_dq45.get(),
+                        dtau_dq46.get(),
+                        dtau_dq47.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq52.get(),
+                        dtau_dq53.get(),
+                        dtau_dq54.get(),
+                        dtau_dq55.get(),
+                        dtau_dq56.get(),
+                        dtau_dq57.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq62.get(),
+                        dtau_dq63.get(),
+                        dtau_dq64.get(),
+                        dtau_dq65.get(),
+                        dtau_dq66.get(),
+                        dtau_dq67.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq72.get(),
+                        dtau_dq73.get(),
+                        dtau_dq74.get(),
+                        dtau_dq75.get(),
+                        dtau_dq76.get(),
+                        dtau_dq77.get(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    7,
+                    7,
+                >::from_row_slice(
+                    &[
+                        dtau_dqd11.get(),
+                        dtau_dqd12.get(),
+                        dtau_dqd13.get(),
+                        dtau_dqd14.get(),
+                        dtau_dqd15.get(),
+                        dtau_dqd16.get(),
+                        dtau_dqd17.get(),
+                        dtau_dqd21.get(),
+                        dtau_dqd22.get(),
+                        dtau_dqd23.get(),
+                        dtau_dqd24.get(),
+                        dtau_dqd25.get(),
+                        dtau_dqd26.get(),
+                        dtau_dqd27.get(),
+                        dtau_dqd31.get(),
+                        dtau_dqd32.get(),
+                        dtau_dqd33.get(),
+                        dtau_dqd34.get(),
+                        dtau_dqd35.get(),
+                        dtau_dqd36.get(),
+                        dtau_dqd37.get(),
+                        dtau_dqd41.get(),
+                        dtau_dqd42.get(),
+                        dtau_dqd43.get(),
+                        dtau_dqd44.get(),
+                        dtau_dqd45.get(),
+                        dtau_dqd46.get(),
+                        dtau_dqd47.get(),
+                        dtau_dqd51.get(),
+                        dtau_dqd52.get(),
+                        dtau_dqd53.get(),
+                        dtau_dqd54.get(),
+                        dtau_dqd55.get(),
+                        dtau_dqd56.get(),
+                        dtau_dqd57.get(),
+                        dtau_dqd61.get(),
+                        dtau_dqd62.get(),
+                        dtau_dqd63.get(),
+                        dtau_dqd64.get(),
+                        dtau_dqd65.get(),
+                        dtau_dqd66.get(),
+                        dtau_dqd67.get(),
+                        dtau_dqd71.get(),
+                        dtau_dqd72.get(),
+                        dtau_dqd73.get(),
+                        dtau_dqd74.get(),
+                        dtau_dqd75.get(),
+                        dtau_dqd76.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+    /// Straight-line code: 3931 additions, 4725 multiplications, 35 divisions, 0 square roots, 12 sines and cosines.
+    #[inline]
+    fn forward_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 7>,
+        qd: &::dh_model::nalgebra::SVector<Real, 7>,
+        tau: &::dh_model::nalgebra::SVector<Real, 7>,
+    ) -> ::core::option::Option<
+        (
+            ::dh_model::nalgebra::SMatrix<Real, 7, 7>,
+            ::dh_model::nalgebra::SMatrix<Real, 7, 7>,
+            ::dh_model::nalgebra::SMatrix<Real, 7, 7>,
+        ),
+    > {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 7>,
+            qd: &::dh_model::nalgebra::SVector<Real, 7>,
+            tau: &::dh_model::nalgebra::SVector<Real, 7>,
+        ) -> ::core::option::Option<
+            (
+                ::dh_model::nalgebra::SMatrix<Real, 7, 7>,
+                ::dh_model::nalgebra::SMatrix<Real, 7, 7>,
+                ::dh_model::nalgebra::SMatrix<Real, 7, 7>,
+            ),
+        > {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let q7: Value<Real, F> = Value(q[6]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qd7: Value<Real, F> = Value(qd[6]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let tau3: Value<Real, F> = Value(tau[2]);
+            let tau4: Value<Real, F> = Value(tau[3]);
+            let tau5: Value<Real, F> = Value(tau[4]);
+            let tau6: Value<Real, F> = Value(tau[5]);
+            let tau7: Value<Real, F> = Value(tau[6]);
+            let k0: Value<Real, F> = Value::constant(0.0031274395439999996);
+            let k1: Value<Real, F> = Value::constant(0.007735484874);
+            let k2: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k3: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k4: Value<Real, F> = Value::constant(0.107);
+            let k5: Value<Real, F> = Value::constant(0.088);
+            let k6: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k7: Value<Real, F> = Value::constant(0.384);
+            let k8: Value<Real, F> = Value::constant(0.0825);
+            let k9: Value<Real, F> = Value::constant(0.316);
+            let k10: Value<Real, F> = Value::constant(0.000790217436631504);
+            let k11: Value<Real, F> = Value::constant(0.001210471889260615);
+            let k12: Value<Real, F> = Value::constant(0.176);
+            let k13: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k14: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k15: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k16: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k17: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k18: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k19: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k20: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k21: Value<Real, F> = Value::constant(0.004025528436853144);
+            let k22: Value<Real, F> = Value::constant(0.005793775497868747);
+            let k23: Value<Real, F> = Value::constant(2.0);
+            let k24: Value<Real, F> = Value::constant(0.5);
+            let k25: Value<Real, F> = Value::constant(0.014653732538);
+            let k26: Value<Real, F> = Value::constant(0.067870631425);
+            let k27: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k28: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k29: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k30: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k31: Value<Real, F> = Value::constant(0.054620354344549385);
+            let k32: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k33: Value<Real, F> = Value::constant(0.768);
+            let k34: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k35: Value<Real, F> = Value::constant(1.720683553603);
+            let k36: Value<Real, F> = Value::constant(0.165);
+            let k37: Value<Real, F> = Value::constant(0.540829284939183);
+            let k38: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k39: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k40: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k41: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k42: Value<Real, F> = Value::constant(0.684157959872);
+            let k43: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k44: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k45: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k46: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k47: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k48: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k49: Value<Real, F> = Value::constant(0.632);
+            let k50: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k51: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k52: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k53: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k54: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k55: Value<Real, F> = Value::constant(0.0373374484894064);
+            let k56: Value<Real, F> = Value::constant(0.000000000001);
+            let k57: Value<Real, F> = Value::constant(4.0);
+            let k58: Value<Real, F> = Value::constant(0.00484188755704246);
+            let k59: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k60: Value<Real, F> = Value::constant(9.81);
+            let k61: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k62: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k63: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k64: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k65: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k66: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k67: Value<Real, F> = Value::constant(0.00796671776787104);
+            let k68: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k69: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k70: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
+            let k71: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
+            let k72: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
+            let k73: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
+            let k74: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
+            let k75: Value<Real, F> = Value::constant(30.453575826852717);
+            let k76: Value<Real, F> = Value::constant(0.01993386669246);
+            let k77: Value<Real, F> = Value::constant(0.015470969748);
+            let k78: Value<Real, F> = Value::constant(0.006254879087999999);
+            let k79: Value<Real, F> = Value::constant(0.32993510539000004);
+            let k80: Value<Real, F> = Value::constant(0.13766541113800002);
+            let k81: Value<Real, F> = Value::constant(0.029307465076);
+            let k82: Value<Real, F> = Value::constant(0.13574126285);
+            let k83: Value<Real, F> = Value::constant(0.9801605493000001);
+            let k84: Value<Real, F> = Value::constant(3.441367107206);
+            let k85: Value<Real, F> = Value::constant(1.368315919744);
+            let k86: Value<Real, F> = Value::constant(0.05645418975600003);
+            let k87: Value<Real, F> = Value::constant(0.214);
+            let k88: Value<Real, F> = Value::constant(0.001765990275232464);
+            let k89: Value<Real, F> = Value::constant(0.001689571560531556);
+            let k90: Value<Real, F> = Value::constant(0.00018713819462921);
+            let k91: Value<Real, F> = Value::constant(0.00020751783443736984);
+            let k92: Value<Real, F> = Value::constant(0.004328104104196259);
+            let k93: Value<Real, F> = Value::constant(0.01102206876535063);
+            let k94: Value<Real, F> = Value::constant(0.00920049103512621);
+            let k95: Value<Real, F> = Value::constant(0.003288975154738541);
+            let k96: Value<Real, F> = Value::constant(0.0030304889466540603);
+            let k97: Value<Real, F> = Value::constant(0.007810710052552201);
+            let k98: Value<Real, F> = Value::constant(0.01783952396289601);
+            let k99: Value<Real, F> = Value::constant(0.008754514243679169);
+            let k100: Value<Real, F> = Value::constant(0.27752814537092174);
+            let k101: Value<Real, F> = Value::constant(0.432387830639104);
+            let k102: Value<Real, F> = Value::constant(0.010975296213124512);
+            let k103: Value<Real, F> = Value::constant(0.00024382484190148615);
+            let k104: Value<Real, F> = Value::constant(0.0015378722058928);
+            let k105: Value<Real, F> = Value::constant(0.02052220364201634);
+            let k106: Value<Real, F> = Value::constant(0.13605107024338753);
+            let k107: Value<Real, F> = Value::constant(0.08086324531725);
+            let k108: Value<Real, F> = Value::constant(0.283912786344495);
+            let k109: Value<Real, F> = Value::constant(0.0521246449344);
+            let k110: Value<Real, F> = Value::constant(0.011254066589184);
+            let k111: Value<Real, F> = Value::constant(1.173353342191997);
+            let k112: Value<Real, F> = Value::constant(0.05136400639781759);
+            let k113: Value<Real, F> = Value::constant(0.0006692720624159999);
+            let k114: Value<Real, F> = Value::constant(0.0016553937630359998);
+            let k115: Value<Real, F> = Value::constant(0.0295053836801595);
+            let k116: Value<Real, F> = Value::constant(0.000550429359744);
+            let k117: Value<Real, F> = Value::constant(0.0013614453378239999);
+            let k118: Value<Real, F> = Value::constant(0.007330595745882176);
+            let k119: Value<Real, F> = Value::constant(0.0004876496838029723);
+            let k120: Value<Real, F> = Value::constant(0.5550562907418435);
+            let k121: Value<Real, F> = Value::constant(0.0060609778933081206);
+            let k122: Value<Real, F> = Value::constant(0.02204413753070126);
+            let k123: Value<Real, F> = Value::constant(0.01593343553574208);
+            let k124: Value<Real, F> = Value::constant(1.0);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+                q7,
+            ]);
+            let x1 = c3 * s2;
+            let x2 = s2 * s3;
+            let x3 = c4 * x1 - c2 * s4;
+            let x4 = c2 * c4 + s4 * x1;
+            let x5 = c5 * x3 - s5 * x2;
+            let x6 = c5 * x2 + s5 * x3;
+            let x7 = c6 * x5 - s6 * x4;
+            let x8 = c6 * x4 + s6 * x5;
+            let x9 = s7 * x6 + c7 * x7;
+            let x10 = s7 * x7 - c7 * x6;
+            let x11 = k0 * c7 - k1 * s7;
+            let x12 = k1 * c7 + k0 * s7;
+            let x13 = k2 * c7 - k3 * s7 + k4 * x12;
+            let x14 = k5 * x12 + k6;
+            let x15 = k3 * c7 + k2 * s7 - k4 * x11;
+            let x16 = c6 * x11;
+            let x17 = s6 * x11;
+            let x18 = c6 * x13;
+            let x19 = s6 * x13;
+            let x20 = x18 - s6 * x14;
+            let x21 = x19 + c6 * x14;
+            let x22 = s5 * x12 + c5 * x16;
+            let x23 = s5 * x16 - c5 * x12;
+            let x24 = s5 * x20 - c5 * x15;
+            let x25 = s5 * x15 + k7 * x23 + c5 * x20;
+            let x26 = x21 + k8 * x23;
+            let x27 = k8 * x17 + k7 * x22 - x24;
+            let x28 = c4 * x22;
+            let x29 = s4 * x22;
+            let x30 = x28 - s4 * x17;
+            let x31 = c4 * x17 + x29;
+            let x32 = c4 * x25 - s4 * x26;
+            let x33 = c4 * x26 + s4 * x25;
+            let x34 = x27 - k8 * x31;
+            let x35 = k8 * x23 - x33;
+            let x36 = c3 * x30;
+            let x37 = s3 * x30;
+            let x38 = x36 - s3 * x23;
+            let x39 = c3 * x23 + x37;
+            let x40 = k9 * x39 + c3 * x32 + s3 * x34;
+            let x41 = k9 * x38 + c3 * x34 - s3 * x32;
+            let x42 = c2 * x40 - s2 * x35;
+            let x43 = c7 * c7 - s7 * s7;
+            let x44 = c7 * s7;
+            let x45 = k10 * x44 + k11 * x43;
+            let x46 = x45 + k11;
+            let x47 = k12 * x12 + k11 - x45;
+            let x48 = x12 + k13;
+            let x49 = x13 + k14;
+            let x50 = k15 * x44 - k16 + k5 * x11 - k17 * x43;
+            let x51 = x15 + k18;
+            let x52 = x47 + k19;
+            let x53 = k20 * c6 - s6 * x48;
+            let x54 = k20 * s6 + c6 * x48;
+            let x55 = c6 * x50 - s6 * x51;
+            let x56 = s6 * x50 + c6 * x51;
+            let x57 = c5 * x53;
+            let x58 = s5 * x53;
+            let x59 = c5 * x55;
+            let x60 = s5 * x55;
+            let x61 = x60 - c5 * x52;
+            let x62 = k7 * x58 - s5 * x52 - x59;
+            let x63 = x56 - k8 * x58;
+            let x64 = k8 * x54 + k7 * x57 + x61;
+            let x65 = c4 * x57;
+            let x66 = s4 * x57;
+            let x67 = x65 - s4 * x54;
+            let x68 = c4 * x54 + x66;
+            let x69 = s4 * x63 + c4 * x62;
+            let x70 = s4 * x62 - c4 * x63;
+            let x71 = x64 - k8 * x68;
+            let x72 = k8 * x58 - x70;
+            let x73 = c3 * x67;
+            let x74 = s3 * x67;
+            let x75 = x73 - s3 * x58;
+            let x76 = c3 * x58 + x74;
+            let x77 = k9 * x76 + c3 * x69 + s3 * x71;
+            let x78 = k9 * x75 + c3 * x71 - s3 * x69;
+            let x79 = c2 * x77 - s2 * x72;
+            let x80 = c6 * c6 - s6 * s6;
+            let x81 = c6 * s6;
+            let x82 = k12 * x12 + k21 + x46;
+            let x83 = k12 * x12 + k22 - x46;
+            let x84 = x80 * x83;
+            let x85 = x81 * x49;
+            let x86 = k23 * x85 + k24 * x84;
+            let x87 = k24 * x82 - x86;
+            let x88 = k24 * x82 + x86;
+            let x89 = (x81 * x83).value();
+            let x90 = (x80 * x49).value();
+            let x91 = x89 - x90;
+            let x92 = x54 - k25;
+            let x93 = x11 + k26;
+            let x94 = x55 + k27;
+            let x95 = x89 + k28 - x90;
+            let x96 = x56 - k29;
+            let x97 = c5 * x93 + s5 * x92;
+            let x98 = s5 * x93 - c5 * x92;
+            let x99 = c5 * x95 - s5 * x96;
+            let x100 = k7 * x98 - x99;
+            let x101 = k8 * x98 + k30 + x88;
+            let x102 = k7 * x97 + c5 * x96 + s5 * x95;
+            let x103 = c4 * x97;
+            let x104 = s4 * x97;
+            let x105 = c4 * x100;
+            let x106 = s4 * x100;
+            let x107 = x105 - s4 * x101;
+            let x108 = c4 * x101 + x106;
+            let x109 = x102 - k8 * x104;
+            let x110 = k8 * x98 - x108;
+            let x111 = c3 * x103;
+            let x112 = s3 * x103;
+            let x113 = x111 - s3 * x98;
+            let x114 = c3 * x98 + x112;
+            let x115 = k9 * x114 + s3 * x109 + c3 * x107;
+            let x116 = k9 * x113 + c3 * x109 - s3 * x107;
+            let x117 = c2 * x115 - s2 * x110;
+            let x118 = c5 * c5 - s5 * s5;
+            let x119 = c5 * s5;
+            let x120 = x47 + k31 + x87;
+            let x121 = x52 - k32 - x87;
+            let x122 = x118 * x121;
+            let x123 = x119 * x94;
+            let x124 = k24 * x122 - k23 * x123;
+            let x125 = (x119 * x121).value();
+            let x126 = (x118 * x94).value();
+            let x127 = x126 + x125;
+            let x128 = k7 * x53 - k8 * x98;
+            let x129 = k33 * x53 + k30 + x88 - k23 * x128;
+            let x130 = k24 * x120 - k23 * x128 + x124;
+            let x131 = x98 + k34;
+            let x132 = x53 - k35;
+            let x133 = k36 * x98 - k37 + k23 * x128 - k24 * x120 + x124;
+            let x134 = k8 * x53 - k38 - k7 * x98 + x99;
+            let x135 = k8 * x97 - k39 - x126 - x125;
+            let x136 = x102 - k40;
+            let x137 = c4 * x132 + s4 * x131;
+            let x138 = s4 * x132 - c4 * x131;
+            let x139 = s4 * x136 + c4 * x135;
+            let x140 = s4 * x135 - c4 * x136;
+            let x141 = k8 * x138 + k41 + x130;
+            let x142 = c3 * x137;
+            let x143 = s3 * x137;
+            let x144 = c3 * x139;
+            let x145 = s3 * x139;
+            let x146 = k9 * x143 + x144 - s3 * x141;
+            let x147 = k9 * x142 - x145 - c3 * x141;
+            let x148 = s2 * x140 + c2 * x146;
+            let x149 = c4 * c4 - s4 * s4;
+            let x150 = c4 * s4;
+            let x151 = x129 - x133;
+            let x152 = x129 + x133;
+            let x153 = x149 * x152;
+            let x154 = x150 * x134;
+            let x155 = k24 * x153 - k23 * x154;
+            let x156 = k24 * x151 - x155;
+            let x157 = (x150 * x152).value();
+            let x158 = (x149 * x134).value();
+            let x159 = x158 + x157;
+            let x160 = k36 * x138 + k41 + x130;
+            let x161 = k36 * x138 + k24 * x151 + x155;
+            let x162 = x138 + k42;
+            let x163 = x97 + k43;
+            let x164 = k8 * x97 + k44 - x139;
+            let x165 = k8 * x137 - k45 - x158 - x157;
+            let x166 = x140 - k46;
+            let x167 = x161 + k47;
+            let x168 = k9 * (s3 * x163 - c3 * x162) - s3 * x166 + c3 * x165;
+            let x169 = k9 * (c3 * x163 + s3 * x162) - c3 * x166 - s3 * x165;
+            let x170 = c2 * x168;
+            let x171 = x170 + s2 * x167;
+            let x172 = c3 * c3 - s3 * s3;
+            let x173 = c3 * s3;
+            let x174 = x160 + k48 + x156;
+            let x175 = x156 + k48 - x160;
+            let x176 = x172 * x175;
+            let x177 = x173 * x164;
+            let x178 = k23 * x177 + k24 * x176;
+            let x179 = (x173 * x175).value();
+            let x180 = (x172 * x164).value();
+            let x181 = x179 - x180;
+            let x182 = k49 * x137 - k50 - k24 * x174 - x178;
+            let x183 = x168 + k51;
+            let x184 = x179 + k52 - x180;
+            let x185 = x169 + k53;
+            let x186 = k49 * x137 - k54 - k24 * x174 + x178;
+            let x187 = c2 * x184 - s2 * x185;
+            let x188 = c2 * c2 - s2 * s2;
+            let x189 = c2 * s2;
+            let x190 = x167 + x182;
+            let x191 = k23 * (x189 * x183) - k55 - k24 * (x167 - x182 + x188 * x190);
+            let pivot1 = -x191;
+            if !(pivot1.get() > (-k56 * x191).get()) {
+                return ::core::option::Option::None;
+            }
+            let x192 = x170 - s2 * (k57 * x177 + x176);
+            let x193 = s2 * x169;
+            let x194 = s2 * x147;
+            let x195 = s2 * x116;
+            let x196 = s2 * x78;
+            let x197 = s2 * x41;
+            let x198 = k36 * x137 - k23 * x159;
+            let x199 = k36 * x137 + k23 * x159;
+            let x200 = k24 * (x172 * x198) - k23 * (x173 * x140);
+            let x201 = k49 * x138 + k24 * x199 - x200;
+            let x202 = k8 * x138 - k57 * x154 + x153;
+            let x203 = k9 * x142 + x145 + c3 * x202;
+            let x204 = k9 * x143 - x144 + s3 * x202;
+            let x205 = s2 * (x172 * x140 + x173 * x198) - c2 * x204;
+            let x206 = s2 * x203 + c2 * x198;
+            let x207 = c2 * x139 + s2 * (k8 * x143 + k9 * (s3 * x138) + c3 * x140);
+            let x208 = s3 * x104;
+            let x209 = c2 * x107 + s2 * (k8 * x112 + k9 * x208 + c3 * x108);
+            let x210 = s3 * x68;
+            let x211 = c2 * x69 + s2 * (k8 * x74 + k9 * x210 + c3 * x70);
+            let x212 = s3 * x31;
+            let x213 = c2 * x32 + s2 * (k8 * x37 + k9 * x212 + c3 * x33);
+            let x214 = k8 * x142 + k9 * (c3 * x138) - s3 * x140;
+            let x215 = c3 * x104;
+            let x216 = k8 * x111 + k9 * x215 - s3 * x108;
+            let x217 = c3 * x68;
+            let x218 = k8 * x73 + k9 * x217 - s3 * x70;
+            let x219 = c3 * x31;
+            let x220 = k8 * x36 + k9 * x219 - s3 * x33;
+            let x221 = k36 * x97 - k23 * x127;
+            let x222 = k36 * x97 + k23 * x127;
+            let x223 = k23 * (x150 * x102) + k24 * (x149 * x221);
+            let x224 = k36 * x103 - k24 * x222 - x223;
+            let x225 = k24 * x222 - x223;
+            let x226 = k36 * x103 - x221;
+            let x227 = x225 - x226;
+            let x228 = x226 + x225;
+            let x229 = k8 * x98 - k57 * x123 + x122;
+            let x230 = x106 + c4 * x229;
+            let x231 = k8 * x98 - x230;
+            let x232 = k24 * (x172 * x228) - k23 * (x173 * x231);
+            let x233 = k49 * x104 - k24 * x227 - x232;
+            let x234 = k8 * x104 + x149 * x102 - x150 * x221;
+            let x235 = x105 - s4 * x229;
+            let x236 = k9 * x113 - s3 * x235 + c3 * x234;
+            let x237 = k9 * x114 + c3 * x235 + s3 * x234;
+            let x238 = s2 * (x172 * x231 + x173 * x228) - c2 * x237;
+            let x239 = s2 * x236 + c2 * x224;
+            let x240 = k8 * x103 - x221;
+            let x241 = s2 * (k9 * x208 - c3 * x230 + s3 * x240) - c2 * x235;
+            let x242 = c4 * x98;
+            let x243 = k8 * x104 - c4 * x102;
+            let x244 = x100 - k8 * (s4 * x98);
+            let x245 = s4 * x102 - k8 * (x97 - x103);
+            let x246 = c2 * x245
+                + s2 * (k9 * (s3 * x242 - c3 * x97) + c3 * x243 + s3 * x244);
+            let x247 = c4 * x58;
+            let x248 = s3 * x247 - c3 * x57;
+            let x249 = k7 * x57 + x61;
+            let x250 = k8 * x66 - c4 * x249;
+            let x251 = s4 * x58;
+            let x252 = x62 - k8 * x251;
+            let x253 = s4 * x249 - k8 * (x57 - x65);
+            let x254 = c2 * x253 + s2 * (k9 * x248 + s3 * x252 + c3 * x250);
+            let x255 = c4 * x23;
+            let x256 = s3 * x255 - c3 * x22;
+            let x257 = k7 * x22 - x24;
+            let x258 = k8 * x29 - c4 * x257;
+            let x259 = s4 * x23;
+            let x260 = x25 - k8 * x259;
+            let x261 = s4 * x257 - k8 * (x22 - x28);
+            let x262 = c2 * x261 + s2 * (k9 * x256 + s3 * x260 + c3 * x258);
+            let x263 = k9 * x215 + s3 * x230 + c3 * x240;
+            let x264 = k9 * (s3 * x97 + c3 * x242) + c3 * x244 - s3 * x243;
+            let x265 = s3 * x57 + c3 * x247;
+            let x266 = k9 * x265 + c3 * x252 - s3 * x250;
+            let x267 = s3 * x22 + c3 * x255;
+            let x268 = k9 * x267 + c3 * x260 - s3 * x258;
+            let x269 = k7 * x54 - k8 * x57;
+            let x270 = k33 * x54 + k23 * (x91 - x269);
+            let x271 = x118 * x91 - k23 * (x119 * x56);
+            let x272 = k36 * x57 + x91 + k23 * x269 + x271;
+            let x273 = x270 - x272;
+            let x274 = x270 + x272;
+            let x275 = x84 + k57 * x85;
+            let x276 = x60 - c5 * x275;
+            let x277 = k8 * x54 - k7 * x57 + x276;
+            let x278 = k24 * (x149 * x274) - k23 * (x150 * x277);
+            let x279 = k36 * x67 - k24 * x273 - x278;
+            let x280 = k24 * x273 - x278;
+            let x281 = x91 + k23 * x269 - x271;
+            let x282 = k36 * x67 + x281;
+            let x283 = x280 - x282;
+            let x284 = x282 + x280;
+            let x285 = k8 * x58 + x118 * x56 + k23 * (x119 * x91);
+            let x286 = k7 * x58 + x59 + s5 * x275;
+            let x287 = s4 * x286 + c4 * x285;
+            let x288 = k8 * x58 - x287;
+            let x289 = k24 * (x172 * x284) - k23 * (x173 * x288);
+            let x290 = k49 * x68 - k24 * x283 - x289;
+            let x291 = k8 * x68 - x149 * x277 - x150 * x274;
+            let x292 = s4 * x285 - c4 * x286;
+            let x293 = k9 * x75 + s3 * x292 + c3 * x291;
+            let x294 = k9 * x76 - c3 * x292 + s3 * x291;
+            let x295 = s2 * (x172 * x288 + x173 * x284) - c2 * x294;
+            let x296 = s2 * x293 + c2 * x279;
+            let x297 = k8 * x67 + x281;
+            let x298 = c2 * x292 + s2 * (k9 * x210 + s3 * x297 - c3 * x287);
+            let x299 = k7 * x57 - x276;
+            let x300 = k8 * x57 + k23 * x91;
+            let x301 = c4 * x299 - s4 * x300;
+            let x302 = k8 * x251 - x286;
+            let x303 = k8 * x57 - c4 * x300 - s4 * x299;
+            let x304 = s2 * (k9 * x248 - s3 * x302 - c3 * x301) - c2 * x303;
+            let x305 = c5 * x54;
+            let x306 = s4 * x53 + c4 * x305;
+            let x307 = s5 * x54;
+            let x308 = k7 * x307 - c5 * x56;
+            let x309 = x55 + k8 * x307;
+            let x310 = c4 * x308 - s4 * x309;
+            let x311 = k8 * x53 - k7 * x305 - s5 * x56;
+            let x312 = x311 + k8 * (s4 * x305 - c4 * x53);
+            let x313 = k8 * x307 - c4 * x309 - s4 * x308;
+            let x314 = c2 * x313
+                + s2 * (k9 * (c3 * x307 + s3 * x306) - s3 * x312 + c3 * x310);
+            let x315 = c5 * x17;
+            let x316 = s4 * x16 + c4 * x315;
+            let x317 = s5 * x17;
+            let x318 = c3 * x317 + s3 * x316;
+            let x319 = k7 * x317 + c5 * x21;
+            let x320 = x20 - k8 * x317;
+            let x321 = s4 * x320 + c4 * x319;
+            let x322 = k8 * x16 - k7 * x315;
+            let x323 = x322 + s5 * x21;
+            let x324 = s4 * x315 - c4 * x16;
+            let x325 = k8 * x324 + x323;
+            let x326 = k8 * x317 + c4 * x320 - s4 * x319;
+            let x327 = c2 * x326 + s2 * (k9 * x318 - s3 * x325 + c3 * x321);
+            let x328 = k9 * x217 + c3 * x297 + s3 * x287;
+            let x329 = k9 * x265 - c3 * x302 + s3 * x301;
+            let x330 = k9 * (c3 * x306 - s3 * x307) - c3 * x312 - s3 * x310;
+            let x331 = c3 * x316 - s3 * x317;
+            let x332 = k9 * x331 - c3 * x325 - s3 * x321;
+            let x333 = k7 * x17 - k8 * x22;
+            let x334 = k58 * x44 + k12 * x11 - k10 * x43;
+            let x335 = k12 * x11 + (k12 * x11 - x334);
+            let x336 = k24 * (x80 * x334) - k23 * (x81 * x15);
+            let x337 = k24 * x335 + x336;
+            let x338 = k33 * x17 - k23 * x333 - x337;
+            let x339 = k24 * x335 - x336;
+            let x340 = x334 + x339;
+            let x341 = x334 - x339;
+            let x342 = k5 * x12 - k59 * x44 - k15 * x43;
+            let x343 = x19 + c6 * x342;
+            let x344 = k23 * (x119 * x343) + k24 * (x118 * x341);
+            let x345 = k36 * x22 + k23 * x333 + k24 * x340 - x344;
+            let x346 = x338 - x345;
+            let x347 = x338 + x345;
+            let x348 = x80 * x15 + x81 * x334;
+            let x349 = x18 - s6 * x342;
+            let x350 = c5 * x348 - s5 * x349;
+            let x351 = k8 * x17 - k7 * x22 - x350;
+            let x352 = k24 * (x149 * x347) - k23 * (x150 * x351);
+            let x353 = k36 * x30 - k24 * x346 - x352;
+            let x354 = k24 * x346 - x352;
+            let x355 = k23 * x333 + k24 * x340 + x344;
+            let x356 = k36 * x30 + x355;
+            let x357 = x354 - x356;
+            let x358 = x356 + x354;
+            let x359 = k8 * x23 + x118 * x343 - x119 * x341;
+            let x360 = k7 * x23 + s5 * x348 + c5 * x349;
+            let x361 = s4 * x360 + c4 * x359;
+            let x362 = k8 * x23 - x361;
+            let x363 = k24 * (x172 * x358) - k23 * (x173 * x362);
+            let x364 = k49 * x31 - k24 * x357 - x363;
+            let x365 = k8 * x31 - x149 * x351 - x150 * x347;
+            let x366 = s4 * x359 - c4 * x360;
+            let x367 = k9 * x38 + s3 * x366 + c3 * x365;
+            let x368 = k9 * x39 - c3 * x366 + s3 * x365;
+            let x369 = s2 * (x172 * x362 + x173 * x358) - c2 * x368;
+            let x370 = s2 * x367 + c2 * x353;
+            let x371 = k8 * x30 + x355;
+            let x372 = c2 * x366 + s2 * (k9 * x212 - c3 * x361 + s3 * x371);
+            let x373 = k7 * x22 + x350;
+            let x374 = k8 * x22 - x337;
+            let x375 = c4 * x373 - s4 * x374;
+            let x376 = k8 * x259 - x360;
+            let x377 = k8 * x22 - s4 * x373 - c4 * x374;
+            let x378 = s2 * (k9 * x256 - s3 * x376 - c3 * x375) - c2 * x377;
+            let x379 = k7 * x317 + s5 * x334 - c5 * x343;
+            let x380 = k8 * x317 + x349;
+            let x381 = c4 * x379 - s4 * x380;
+            let x382 = x322 - c5 * x334 - s5 * x343;
+            let x383 = k8 * x324 + x382;
+            let x384 = k8 * x317 - c4 * x380 - s4 * x379;
+            let x385 = c2 * x384 + s2 * (k9 * x318 - s3 * x383 + c3 * x381);
+            let x386 = c6 * x12;
+            let x387 = c5 * x386 - s5 * x11;
+            let x388 = s6 * x12;
+            let x389 = c4 * x387 - s4 * x388;
+            let x390 = c5 * x11 + s5 * x386;
+            let x391 = k5 * x17 + c6 * x15;
+            let x392 = k7 * x390 - s5 * x13 + c5 * x391;
+            let x393 = k5 * x16 - s6 * x15;
+            let x394 = k8 * x390 - x393;
+            let x395 = c4 * x392 - s4 * x394;
+            let x396 = k8 * x388 - c5 * x13 + k7 * x387 - s5 * x391;
+            let x397 = x396 - k8 * (c4 * x388 + s4 * x387);
+            let x398 = k8 * x390 - c4 * x394 - s4 * x392;
+            let x399 = c2 * x398
+                + s2 * (k9 * (c3 * x390 + s3 * x389) + s3 * x397 + c3 * x395);
+            let x400 = k9 * x219 + s3 * x361 + c3 * x371;
+            let x401 = k9 * x267 - c3 * x376 + s3 * x375;
+            let x402 = k9 * x331 - c3 * x383 - s3 * x381;
+            let x403 = k9 * (c3 * x389 - s3 * x390) + c3 * x397 - s3 * x395;
+            let x404 = qd1 * s2;
+            let x405 = qd1 * c2;
+            let x406 = qd2 * x405;
+            let x407 = qd2 * x404;
+            let x408 = (x404 * x404).value();
+            let x409 = (x405 * x405).value();
+            let x410 = qd2 * qd2;
+            let x411 = x404 * x405;
+            let x412 = x408 - x409;
+            let x413 = k60 * c2 - k9 * (x410 + x408);
+            let x414 = c3 * x404 - qd2 * s3;
+            let x415 = qd2 * c3 + s3 * x404;
+            let x416 = qd3 + x405;
+            let x417 = (x414 * x414).value();
+            let x418 = (x415 * x415).value();
+            let x419 = (x416 * x416).value();
+            let x420 = (x414 * x415).value();
+            let x421 = (x416 * x414).value();
+            let x422 = (x416 * x415).value();
+            let x423 = x419 + x418;
+            let x424 = x417 - x418;
+            let x425 = c4 * x414 - s4 * x416;
+            let x426 = c4 * x416 + s4 * x414;
+            let x427 = qd4 - x415;
+            let x428 = (x425 * x425).value();
+            let x429 = (x426 * x426).value();
+            let x430 = (x427 * x427).value();
+            let x431 = (x425 * x426).value();
+            let x432 = (x427 * x425).value();
+            let x433 = (x427 * x426).value();
+            let x434 = x430 + x429;
+            let x435 = x430 + x428;
+            let x436 = x428 - x429;
+            let x437 = s5 * x427;
+            let x438 = c5 * x427;
+            let x439 = x437 + c5 * x425;
+            let x440 = x438 - s5 * x425;
+            let x441 = qd5 + x426;
+            let x442 = (x439 * x439).value();
+            let x443 = (x440 * x440).value();
+            let x444 = (x441 * x441).value();
+            let x445 = (x439 * x440).value();
+            let x446 = (x441 * x439).value();
+            let x447 = (x441 * x440).value();
+            let x448 = x442 - x443;
+            let x449 = c6 * x439 - s6 * x441;
+            let x450 = c6 * x441 + s6 * x439;
+            let x451 = qd6 + x440;
+            let x452 = (x449 * x449).value();
+            let x453 = (x450 * x450).value();
+            let x454 = (x451 * x451).value();
+            let x455 = (x449 * x450).value();
+            let x456 = (x451 * x449).value();
+            let x457 = (x451 * x450).value();
+            let x458 = x454 + x453;
+            let x459 = x454 + x452;
+            let x460 = x452 - x453;
+            let x461 = s7 * x451;
+            let x462 = c7 * x451;
+            let x463 = c7 * x449 - x461;
+            let x464 = x462 + s7 * x449;
+            let x465 = qd7 - x450;
+            let x466 = (x463 * x463).value();
+            let x467 = (x464 * x464).value();
+            let x468 = (x465 * x465).value();
+            let x469 = (x463 * x464).value();
+            let x470 = (x465 * x463).value();
+            let x471 = (x465 * x464).value();
+            let x472 = x466 - x467;
+            let x473 = k60 * s2 + k9 * x411;
+            let x474 = c3 * x406;
+            let x475 = s3 * x406;
+            let x476 = k49 * x475 - c3 * x473;
+            let x477 = k49 * x474 + s3 * x473;
+            let x478 = qd3 * x415 - x474;
+            let x479 = x475 + qd3 * x414;
+            let x480 = x407 - x420;
+            let x481 = x421 - x479;
+            let x482 = x407 + x420;
+            let x483 = x422 - x478;
+            let x484 = x421 + x479;
+            let x485 = x422 + x478;
+            let x486 = k8 * x423 - x476;
+            let x487 = x477 - k8 * x482;
+            let x488 = x413 - k8 * x484;
+            let x489 = c4 * x486 - s4 * x488;
+            let x490 = s4 * x486 + c4 * x488;
+            let x491 = qd4 * x426 - s4 * x407 + c4 * x478;
+            let x492 = qd4 * x425 - c4 * x407 - s4 * x478;
+            let x493 = x431 - x479;
+            let x494 = x432 - x492;
+            let x495 = x479 + x431;
+            let x496 = x433 - x491;
+            let x497 = x432 + x492;
+            let x498 = x433 + x491;
+            let x499 = k8 * x434 - k7 * x493 - x489;
+            let x500 = k7 * x435 - k8 * x495 - x490;
+            let x501 = x487 - k8 * x497 - k7 * x498;
+            let x502 = c5 * x499 + s5 * x501;
+            let x503 = c5 * x501 - s5 * x499;
+            let x504 = qd5 * x440 - s5 * x479 - c5 * x491;
+            let x505 = c5 * x479 + qd5 * x439 - s5 * x491;
+            let x506 = x445 - x492;
+            let x507 = x446 - x505;
+            let x508 = x445 + x492;
+            let x509 = x447 - x504;
+            let x510 = x446 + x505;
+            let x511 = x447 + x504;
+            let x512 = c6 * x502 - s6 * x500;
+            let x513 = c6 * x500 + s6 * x502;
+            let x514 = s6 * x492 + qd6 * x450 - c6 * x504;
+            let x515 = c6 * x492 + qd6 * x449 + s6 * x504;
+            let x516 = x455 - x505;
+            let x517 = x456 - x515;
+            let x518 = x455 + x505;
+            let x519 = x457 - x514;
+            let x520 = x456 + x515;
+            let x521 = x457 + x514;
+            let x522 = k5 * x458 - k4 * x516 - x512;
+            let x523 = k4 * x459 - k5 * x518 - x513;
+            let x524 = x503 + k5 * x520 + k4 * x521;
+            let x525 = s7 * x524 + c7 * x522;
+            let x526 = c7 * x524 - s7 * x522;
+            let x527 = qd7 * x464 - s7 * x505 + c7 * x514;
+            let x528 = qd7 * x463 - c7 * x505 - s7 * x514;
+            let x529 = x469 - x515;
+            let x530 = x470 - x528;
+            let x531 = x469 + x515;
+            let x532 = x471 - x527;
+            let x533 = x470 + x528;
+            let x534 = x471 + x527;
+            let x535 = k1 * (x468 + x467) - k0 * x529;
+            let x536 = k0 * (x468 + x466) - k1 * x531;
+            let x537 = k1 * x533 + k0 * x534;
+            let x538 = k6 * x471 + k2 * x531 - k3 * (x467 - x468) + k15 * x527
+                - k17 * x533 + k0 * x523;
+            let x539 = k61 * x470 + k2 * (x466 - x468) - k3 * x529 - k17 * x534
+                + k1 * x523;
+            let x540 = k15 * x469 - k6 * x515 - k17 * x472 + k3 * x530 + k2 * x532
+                - k0 * x525 - k1 * x526;
+            let x541 = c7 * x535;
+            let x542 = s7 * x536;
+            let x543 = s7 * x535;
+            let x544 = c7 * x536;
+            let x545 = x541 + x542;
+            let x546 = x543 - x544;
+            let x547 = c7 * x538;
+            let x548 = s7 * x539;
+            let x549 = s7 * x538;
+            let x550 = c7 * x539;
+            let x551 = k13 * x458 - k20 * x516 + x545;
+            let x552 = k20 * x459 - k13 * x518 + x537;
+            let x553 = k19 * x457 + k18 * (x453 - x454) + k16 * x518 - k62 * x514
+                + k14 * x520 + k20 * x503 + k4 * x546 + x547 - x548;
+            let x554 = k63 * x456 + k16 * (x452 - x454) + k18 * x516 + k14 * x521
+                + k13 * x503 + k5 * x546 - x540;
+            let x555 = k62 * x455 + k19 * x505 - k14 * x460 + k18 * x517 - k16 * x519
+                + k13 * x513 - k20 * x512 + k4 * x545 - k5 * x537 - x549 - x550;
+            let x556 = c6 * x551;
+            let x557 = s6 * x552;
+            let x558 = s6 * x551;
+            let x559 = c6 * x552;
+            let x560 = c6 * x553;
+            let x561 = s6 * x554;
+            let x562 = s6 * x553;
+            let x563 = c6 * x554;
+            let x564 = k25 * (x444 + x443) + k26 * x506 - x556 - x557;
+            let x565 = k26 * (x444 + x442) + k25 * x508 - k13 * x520 - k20 * x521 - x546;
+            let x566 = k25 * x510 - k26 * x511 + x559 - x558;
+            let x567 = k30 * x447 + k28 * x508 - k29 * (x443 - x444) + k32 * x504
+                + k26 * x500 + k27 * x510 - x560 + x561;
+            let x568 = k64 * x446 + k28 * (x442 - x444) - k29 * x506 + k27 * x511
+                - k25 * x500 + x555;
+            let x569 = k32 * x445 - k30 * x492 + k27 * x448 + k29 * x507 + k28 * x509
+                + k26 * x502 + k25 * x503 - x562 - x563;
+            let x570 = c5 * x564;
+            let x571 = s5 * x565;
+            let x572 = s5 * x564;
+            let x573 = c5 * x565;
+            let x574 = x571 + x570;
+            let x575 = x572 - x573;
+            let x576 = c5 * x567;
+            let x577 = s5 * x568;
+            let x578 = s5 * x567;
+            let x579 = c5 * x568;
+            let x580 = k34 * x434 - k35 * x493 + x574;
+            let x581 = k35 * x435 - k34 * x495 - x566;
+            let x582 = k34 * x497 + k35 * x498 - x575;
+            let x583 = k41 * x433 - k40 * (x429 - x430) - k35 * x487 - k39 * x495
+                + k37 * x491 + k38 * x497 - k7 * x575 - x577 - x576;
+            let x584 = k65 * x432 - k39 * (x428 - x430) - k34 * x487 - k40 * x493
+                + k38 * x498 - k8 * x575 - x569;
+            let x585 = k37 * x431 - k41 * x479 + k38 * x436 + k40 * x494 - k39 * x496
+                + k35 * x489 - k34 * x490 - k8 * x566 - k7 * x574 - x579 + x578;
+            let x586 = c4 * x580;
+            let x587 = s4 * x581;
+            let x588 = s4 * x580;
+            let x589 = c4 * x581;
+            let x590 = c4 * x583;
+            let x591 = s4 * x584;
+            let x592 = s4 * x583;
+            let x593 = c4 * x584;
+            let x594 = k42 * x423 - k43 * x480 - x587 - x586;
+            let x595 = k43 * (x419 + x417) + k42 * x482 + x582;
+            let x596 = k47 * x422 + k43 * x413 + k48 * x478 + k45 * x482
+                - k46 * (x418 - x419) - k44 * x484 - x591 + x590;
+            let x597 = k42 * x413 - k66 * x421 - k45 * (x417 - x419) - k46 * x480
+                + k44 * x485 + x585 + k8 * (x588 - x589);
+            let x598 = k47 * x407 - k48 * x420 + k44 * x424 + k43 * x476 - k42 * x477
+                - k46 * x481 - k45 * x483 + k8 * x582 - x593 - x592;
+            let x599 = c3 * x594;
+            let x600 = s3 * x595;
+            let x601 = s3 * x594;
+            let x602 = c3 * x595;
+            let x603 = c3 * x596;
+            let x604 = s3 * x597;
+            let x605 = s3 * x596;
+            let x606 = c3 * x597;
+            let x607 = k67 * x406 + k68 * x407 - k53 * x411 - k52 * (x408 - x410) + x598;
+            let x608 = k69 * x406 + k67 * x407 - k52 * x411 - k53 * (x409 - x410)
+                - k9 * (x602 + x601) - x603 - x604;
+            let x609 = tau1 + c2 * x607 - s2 * x608;
+            let x610 = (-c2 * x185 - s2 * x184) / pivot1;
+            let x611 = (c2 * x167 - s2 * x168) / pivot1;
+            let x612 = (s2 * x146 - c2 * x140) / pivot1;
+            let x613 = (-c2 * x110 - s2 * x115) / pivot1;
+            let x614 = (c2 * x72 + s2 * x77) / pivot1;
+            let x615 = (c2 * x35 + s2 * x40) / pivot1;
+            let x616 = x191 * x610;
+            let x617 = x186 - x610 * x616;
+            let pivot2 = -x617;
+            if !(pivot2.get() > (-k56 * x186).get()) {
+                return ::core::option::Option::None;
+            }
+            let x618 = (x611 * x616 - x169) / pivot2;
+            let x619 = (x147 + x612 * x616) / pivot2;
+            let x620 = (x613 * x616 - x116) / pivot2;
+            let x621 = (x78 + x614 * x616) / pivot2;
+            let x622 = (x41 + x615 * x616) / pivot2;
+            let x623 = x191 * x611;
+            let x624 = x617 * x618;
+            let pivot3 = x161 + k47 + x611 * x623 + x618 * x624;
+            if !(pivot3.get() > (k56 * x161 + k70).get()) {
+                return ::core::option::Option::None;
+            }
+            let x625 = (x612 * x623 - x140 + x619 * x624) / pivot3;
+            let x626 = (x613 * x623 - x110 + x620 * x624) / pivot3;
+            let x627 = (x72 + x614 * x623 + x621 * x624) / pivot3;
+            let x628 = (x35 + x615 * x623 + x622 * x624) / pivot3;
+            let x629 = x191 * x612;
+            let x630 = x617 * x619;
+            let x631 = pivot3 * x625;
+            let pivot4 = x130 + k41 + x612 * x629 + x619 * x630 - x625 * x631;
+            if !(pivot4.get() > (k56 * x130 + k71).get()) {
+                return ::core::option::Option::None;
+            }
+            let x632 = (x102 + x613 * x629 + x620 * x630 - x626 * x631) / pivot4;
+            let x633 = (x614 * x629 - x64 + x621 * x630 - x627 * x631) / pivot4;
+            let x634 = (x615 * x629 - x27 + x622 * x630 - x628 * x631) / pivot4;
+            let x635 = x191 * x613;
+            let x636 = x617 * x620;
+            let x637 = pivot3 * x626;
+            let x638 = pivot4 * x632;
+            let pivot5 = x88 + k30 + x613 * x635 + x620 * x636 - x626 * x637
+                - x632 * x638;
+            if !(pivot5.get() > (k56 * x88 + k72).get()) {
+                return ::core::option::Option::None;
+            }
+            let x639 = (x56 + x614 * x635 + x621 * x636 - x627 * x637 - x633 * x638)
+                / pivot5;
+            let x640 = (x615 * x635 - x21 + x622 * x636 - x628 * x637 - x634 * x638)
+                / pivot5;
+            let x641 = x191 * x614;
+            let x642 = x617 * x621;
+            let x643 = pivot3 * x627;
+            let x644 = pivot4 * x633;
+            let x645 = pivot5 * x639;
+            let pivot6 = x47 + k19 + x614 * x641 + x621 * x642 - x627 * x643
+                - x633 * x644 - x639 * x645;
+            if !(pivot6.get() > (k56 * x47 + k73).get()) {
+                return ::core::option::Option::None;
+            }
+            let x646 = (x615 * x641 - x15 + x622 * x642 - x628 * x643 - x634 * x644
+                - x640 * x645) / pivot6;
+            let pivot7 = x615 * (x191 * x615) + k6 + x622 * (x617 * x622)
+                - x628 * (pivot3 * x628) - x634 * (pivot4 * x634)
+                - x640 * (pivot5 * x640) - x646 * (pivot6 * x646);
+            if !(pivot7.get() > k74.get()) {
+                return ::core::option::Option::None;
+            }
+            let x647 = tau2 + k75 * s2 - k76 * c2 + k50 * x411 + k51 * x412
+                + k9 * (x599 - x600) + x606 - x605 - x609 * x610;
+            let x648 = tau3 + x598 - x609 * x611 - x647 * x618;
+            let x649 = tau4 - x585 - x609 * x612 - x647 * x619 - x648 * x625;
+            let x650 = tau5 + x569 - x609 * x613 - x647 * x620 - x648 * x626
+                - x649 * x632;
+            let x651 = tau6 + x555 - x609 * x614 - x647 * x621 - x648 * x627
+                - x649 * x633 - x650 * x639;
+            let x652 = (tau7 - x540 - x609 * x615 - x647 * x622 - x648 * x628
+                - x649 * x634 - x650 * x640 - x651 * x646) / pivot7;
+            let x653 = x651 / pivot6 - x646 * x652;
+            let x654 = x650 / pivot5 - x640 * x652 - x639 * x653;
+            let x655 = x649 / pivot4 - x634 * x652 - x633 * x653 - x632 * x654;
+            let x656 = x648 / pivot3 - x628 * x652 - x627 * x653 - x626 * x654
+                - x625 * x655;
+            let x657 = x647 / pivot2 - x622 * x652 - x621 * x653 - x620 * x654
+                - x619 * x655 - x618 * x656;
+            let x658 = x609 / pivot1 - x615 * x652 - x614 * x653 - x613 * x654
+                - x612 * x655 - x611 * x656 - x610 * x657;
+            let x659 = s4 * x415;
+            let x660 = c4 * x415;
+            let x661 = s3 * x405;
+            let x662 = (x661 * x415).value();
+            let x663 = (x404 * x416).value();
+            let x664 = x662 - x663;
+            let x665 = c3 * x405;
+            let x666 = x665 * x415 + x661 * x414;
+            let x667 = c4 * x404;
+            let x668 = x667 - s4 * x665;
+            let x669 = (x668 * x426).value();
+            let x670 = (x661 * x427).value();
+            let x671 = x670 + x669;
+            let x672 = s4 * x404;
+            let x673 = x672 + c4 * x665;
+            let x674 = x673 * x426 - x668 * x425;
+            let x675 = c5 * x661 + s5 * x673;
+            let x676 = (x675 * x440).value();
+            let x677 = (x668 * x441).value();
+            let x678 = c5 * x673 - s5 * x661;
+            let x679 = x678 * x440 - x675 * x439;
+            let x680 = c6 * x668 - s6 * x678;
+            let x681 = (x680 * x450).value();
+            let x682 = (x675 * x451).value();
+            let x683 = x682 + x681;
+            let x684 = s6 * x668 + c6 * x678;
+            let x685 = x684 * x450 - x680 * x449;
+            let x686 = c7 * x675 - s7 * x684;
+            let x687 = (x686 * x464).value();
+            let x688 = (x680 * x465).value();
+            let x689 = s7 * x675 + c7 * x684;
+            let x690 = x689 * x464 - x686 * x463;
+            let x691 = (x689 * x463).value();
+            let x692 = (x684 * x449).value();
+            let x693 = x682 - x692;
+            let x694 = x465 * x689 + x680 * x463;
+            let x695 = x465 * x686 - x680 * x464;
+            let x696 = (x678 * x439).value();
+            let x697 = x451 * x684 - x675 * x449;
+            let x698 = x451 * x680 + x675 * x450;
+            let x699 = (x673 * x425).value();
+            let x700 = x670 - x699;
+            let x701 = x441 * x678 - x668 * x439;
+            let x702 = x441 * x675 + x668 * x440;
+            let x703 = (x665 * x414).value();
+            let x704 = x427 * x673 - x661 * x425;
+            let x705 = x427 * x668 + x661 * x426;
+            let x706 = k60 * s2 + k49 * x411;
+            let x707 = x416 * x661 - x404 * x415;
+            let x708 = x416 * x665 - x404 * x414;
+            let x709 = k60 * c2 - k9 * x412;
+            let x710 = (x659 * x426).value();
+            let x711 = (x414 * x427).value();
+            let x712 = x711 + x710;
+            let x713 = x660 * x426 + x659 * x425;
+            let x714 = c5 * x414;
+            let x715 = x714 - s5 * x660;
+            let x716 = (x715 * x440).value();
+            let x717 = (x659 * x441).value();
+            let x718 = s5 * x414;
+            let x719 = x718 + c5 * x660;
+            let x720 = x719 * x440 + x715 * x439;
+            let x721 = c6 * x659 + s6 * x719;
+            let x722 = (x721 * x450).value();
+            let x723 = (x715 * x451).value();
+            let x724 = x723 + x722;
+            let x725 = c6 * x719 - s6 * x659;
+            let x726 = x725 * x450 + x721 * x449;
+            let x727 = c7 * x715 + s7 * x725;
+            let x728 = (x727 * x464).value();
+            let x729 = (x721 * x465).value();
+            let x730 = c7 * x725 - s7 * x715;
+            let x731 = x730 * x464 + x727 * x463;
+            let x732 = (x730 * x463).value();
+            let x733 = (x725 * x449).value();
+            let x734 = x723 + x733;
+            let x735 = x465 * x730 - x721 * x463;
+            let x736 = x465 * x727 - x721 * x464;
+            let x737 = (x719 * x439).value();
+            let x738 = x451 * x725 + x715 * x449;
+            let x739 = x451 * x721 + x715 * x450;
+            let x740 = (x660 * x425).value();
+            let x741 = x711 + x740;
+            let x742 = x441 * x719 + x659 * x439;
+            let x743 = x441 * x715 + x659 * x440;
+            let x744 = x427 * x660 + x414 * x425;
+            let x745 = x427 * x659 + x414 * x426;
+            let x746 = s5 * x426;
+            let x747 = (x746 * x440).value();
+            let x748 = (x425 * x441).value();
+            let x749 = c5 * x426;
+            let x750 = x749 * x440 - x746 * x439;
+            let x751 = c6 * x425;
+            let x752 = x751 - s6 * x749;
+            let x753 = (x752 * x450).value();
+            let x754 = (x746 * x451).value();
+            let x755 = x754 + x753;
+            let x756 = s6 * x425;
+            let x757 = x756 + c6 * x749;
+            let x758 = x757 * x450 - x752 * x449;
+            let x759 = c7 * x746 - s7 * x757;
+            let x760 = (x759 * x464).value();
+            let x761 = (x752 * x465).value();
+            let x762 = s7 * x746 + c7 * x757;
+            let x763 = x762 * x464 - x759 * x463;
+            let x764 = (x762 * x463).value();
+            let x765 = (x757 * x449).value();
+            let x766 = x754 - x765;
+            let x767 = x465 * x762 + x752 * x463;
+            let x768 = x465 * x759 - x752 * x464;
+            let x769 = (x749 * x439).value();
+            let x770 = x451 * x757 - x746 * x449;
+            let x771 = x451 * x752 + x746 * x450;
+            let x772 = x441 * x749 - x425 * x439;
+            let x773 = x441 * x746 + x425 * x440;
+            let x774 = s6 * x440;
+            let x775 = (x774 * x450).value();
+            let x776 = (x439 * x451).value();
+            let x777 = x775 - x776;
+            let x778 = c6 * x440;
+            let x779 = x778 * x450 + x774 * x449;
+            let x780 = c7 * x439;
+            let x781 = x780 - s7 * x778;
+            let x782 = (x781 * x464).value();
+            let x783 = (x774 * x465).value();
+            let x784 = s7 * x439;
+            let x785 = x784 + c7 * x778;
+            let x786 = x785 * x464 - x781 * x463;
+            let x787 = (x785 * x463).value();
+            let x788 = (x778 * x449).value();
+            let x789 = x776 - x788;
+            let x790 = x465 * x785 - x774 * x463;
+            let x791 = x465 * x781 + x774 * x464;
+            let x792 = x451 * x778 - x439 * x449;
+            let x793 = x451 * x774 - x439 * x450;
+            let x794 = s7 * x450;
+            let x795 = (x794 * x464).value();
+            let x796 = (x449 * x465).value();
+            let x797 = c7 * x450;
+            let x798 = x797 * x464 + x794 * x463;
+            let x799 = (x797 * x463).value();
+            let x800 = x465 * x797 + x449 * x463;
+            let x801 = x465 * x794 + x449 * x464;
+            let x802 = k77 * x469 - k0 * x472;
+            let x803 = k78 * x469 + k1 * x472;
+            let x804 = (x2 * x415).value();
+            let x805 = c2 * x416;
+            let x806 = x805 + x804;
+            let x807 = qd2 * s2;
+            let x808 = x1 * x415 + x2 * x414;
+            let x809 = x807 - x808;
+            let x810 = (x4 * x426).value();
+            let x811 = (x2 * x427).value();
+            let x812 = x810 - x811;
+            let x813 = qd2 * c2;
+            let x814 = s3 * x813;
+            let x815 = x814 + qd3 * x1;
+            let x816 = x3 * x426 + x4 * x425;
+            let x817 = x815 - x816;
+            let x818 = (x6 * x440).value();
+            let x819 = (x4 * x441).value();
+            let x820 = c3 * x813;
+            let x821 = x820 - qd3 * x2;
+            let x822 = c4 * x807 - s4 * x821 - qd4 * x3;
+            let x823 = x5 * x440 - x6 * x439;
+            let x824 = x822 + x823;
+            let x825 = (x8 * x450).value();
+            let x826 = (x6 * x451).value();
+            let x827 = x825 - x826;
+            let x828 = s4 * x807 + c4 * x821 - qd4 * x4;
+            let x829 = c5 * x815 + qd5 * x5 + s5 * x828;
+            let x830 = x7 * x450 + x8 * x449;
+            let x831 = x829 - x830;
+            let x832 = (x10 * x464).value();
+            let x833 = (x8 * x465).value();
+            let x834 = -s5 * x815 - qd5 * x6 + c5 * x828;
+            let x835 = c6 * x822 - qd6 * x7 - s6 * x834;
+            let x836 = x9 * x464 + x10 * x463;
+            let x837 = x835 + x836;
+            let x838 = k77 * (x832 - x833) - k0 * x837;
+            let x839 = x835 - x836;
+            let x840 = (x9 * x463).value();
+            let x841 = k1 * x839 - k78 * (x833 - x840);
+            let x842 = c7 * x838 + s7 * x841;
+            let x843 = k79 * x827 + k20 * x831 + x842;
+            let x844 = x829 + x830;
+            let x845 = (x7 * x449).value();
+            let x846 = x826 - x845;
+            let x847 = s6 * x822 - qd6 * x8 + c6 * x834;
+            let x848 = c7 * x829 - qd7 * x9 - s7 * x847;
+            let x849 = x9 * x465 - x8 * x463;
+            let x850 = x848 - x849;
+            let x851 = s7 * x829 - qd7 * x10 + c7 * x847;
+            let x852 = x10 * x465 - x8 * x464;
+            let x853 = x851 - x852;
+            let x854 = k1 * x850 + k0 * x853;
+            let x855 = k80 * x846 + k13 * x844 + x854;
+            let x856 = k81 * (x818 - x819) - k26 * x824 - s6 * x855 + c6 * x843;
+            let x857 = x822 - x823;
+            let x858 = (x5 * x439).value();
+            let x859 = x7 * x451 - x6 * x449;
+            let x860 = x835 - x859;
+            let x861 = x8 * x451 - x6 * x450;
+            let x862 = x847 - x861;
+            let x863 = s7 * x838 - c7 * x841;
+            let x864 = k25 * x857 - k82 * (x819 + x858) - k13 * x860 - k20 * x862 + x863;
+            let x865 = s5 * x864 + c5 * x856;
+            let x866 = k83 * x812 + k35 * x817 - x865;
+            let x867 = x815 + x816;
+            let x868 = (x3 * x425).value();
+            let x869 = x811 - x868;
+            let x870 = x5 * x441 + x4 * x439;
+            let x871 = x829 + x870;
+            let x872 = x6 * x441 - x4 * x440;
+            let x873 = x834 - x872;
+            let x874 = k25 * x871 - k26 * x873 - c6 * x855 - s6 * x843;
+            let x875 = k84 * x869 + k34 * x867 + x874;
+            let x876 = k85 * x806 - k43 * x809 + s4 * x875 - c4 * x866;
+            let x877 = x807 + x808;
+            let x878 = (x1 * x414).value();
+            let x879 = x3 * x427 - x2 * x425;
+            let x880 = x822 - x879;
+            let x881 = x4 * x427 - x2 * x426;
+            let x882 = x828 - x881;
+            let x883 = s5 * x856 - c5 * x864;
+            let x884 = k34 * x880 + k35 * x882 - x883;
+            let x885 = k86 * (x805 + x878) + k42 * x877 - x884;
+            let x886 = s2 * x405 + c2 * x404;
+            let x887 = c2 * x405;
+            let x888 = s2 * x404;
+            let x889 = x2 * x416 + c2 * x415;
+            let x890 = x1 * x416 + c2 * x414;
+            let x891 = x815 + x890;
+            let x892 = k49 * x820 + k9 * (s3 * x886);
+            let x893 = k8 * x877 - x892;
+            let x894 = k49 * x888 + k8 * x891;
+            let x895 = k49 * x814 - k9 * (c3 * x886);
+            let x896 = k36 * x806 - x895;
+            let x897 = c4 * x894 - s4 * x896;
+            let x898 = k33 * x869 + k8 * x867 - x897;
+            let x899 = k8 * x880 - x893 + k7 * x882;
+            let x900 = c4 * x896 + s4 * x894;
+            let x901 = k36 * x812 + k7 * x817 - x900;
+            let x902 = c5 * x899 - s5 * x901;
+            let x903 = c5 * x901 + s5 * x899;
+            let x904 = c6 * x898 - s6 * x903;
+            let x905 = k87 * x846 + k5 * x844 - x904;
+            let x906 = k15 * x851 + k88 * (x833 + x832) - k6 * x852 + k2 * x839
+                - k17 * x850 + k0 * x905;
+            let x907 = -k61 * x849 - k89 * (x833 + x840) + k3 * x837 - k17 * x853
+                + k1 * x905;
+            let x908 = k62 * x847 + k19 * x861 + k90 * (x826 + x825) + k16 * x844
+                - k14 * x860 + k20 * x902 + k4 * x863 + s7 * x907 - c7 * x906;
+            let x909 = s6 * x898 + c6 * x903;
+            let x910 = k12 * x827 + k4 * x831 - x909;
+            let x911 = k5 * x860 + k4 * x862 - x902;
+            let x912 = k6 * x835 + k15 * x836 + k10 * (x832 - x840) + k3 * (x848 + x849)
+                + k2 * (x851 + x852) + k1 * (c7 * x911 + s7 * x910)
+                - k0 * (c7 * x910 - s7 * x911);
+            let x913 = -k63 * x859 - k91 * (x826 + x845) + k18 * x831 + k14 * x862
+                - k13 * x902 - k5 * x863 + x912;
+            let x914 = k32 * x834 + k92 * (x819 + x818) - k30 * x872 + k27 * x871
+                - k28 * x857 - k26 * x898 - c6 * x908 - s6 * x913;
+            let x915 = k19 * x829 + k62 * x830 + k93 * (x825 - x845)
+                + k18 * (x835 + x859) - k16 * (x847 + x861) - k13 * x904 - k20 * x909
+                + k5 * x854 + k4 * x842 + c7 * x907 + s7 * x906;
+            let x916 = k94 * (x819 - x858) - k64 * x870 + k29 * x824 - k27 * x873
+                - k25 * x898 - x915;
+            let x917 = k37 * x828 + k95 * (x811 + x810) - k41 * x881 + k39 * x867
+                + k38 * x880 - k35 * x893 - k7 * x883 - s5 * x916 + c5 * x914;
+            let x918 = k30 * x822 + k32 * x823 + k96 * (x818 + x858)
+                - k29 * (x829 - x870) - k28 * (x834 + x872) + k25 * x902 + k26 * x903
+                + c6 * x913 - s6 * x908;
+            let x919 = k65 * x879 - k97 * (x811 + x868) + k40 * x817 + k34 * x893
+                - k38 * x882 + k8 * x883 - x918;
+            let x920 = k98 * x888 + k48 * x821 + k99 * (x804 - x805) - k47 * x889
+                + k44 * x891 - k45 * x877 + s4 * x919 + c4 * x917;
+            let x921 = k41 * x815 + k100 * (x810 - x868) - k37 * x816
+                + k39 * (x828 + x881) - k40 * (x822 + x879) - k34 * x897 - k35 * x900
+                + k8 * x874 - k7 * x865 - c5 * x916 - s5 * x914;
+            let x922 = k101 * x888 + k66 * x890 - k102 * (x805 - x878) + k46 * x809
+                + k44 * (x821 - x889) + x921 - k8 * (c4 * x875 + s4 * x866);
+            let x923 = k47 * x807 - k48 * x808 - k103 * (x804 - x878) + k43 * x895
+                + k46 * (x815 - x890) - k42 * x892 - k45 * (x821 + x889) - k8 * x884
+                - c4 * x919 + s4 * x917;
+            let x924 = s2
+                * (k67 * x807 + k69 * x813 - k104 * x887 - k52 * x886
+                    - k9 * (c3 * x885 + s3 * x876) + c3 * x920 + s3 * x922)
+                - c2 * (k68 * x807 + k67 * x813 - k105 * x888 - k53 * x886 + x923);
+            let x925 = c3 * x415;
+            let x926 = s3 * x415 - c3 * x414;
+            let x927 = x404 + x926;
+            let x928 = s3 * s4;
+            let x929 = (x928 * x426).value();
+            let x930 = c3 * x427;
+            let x931 = x930 + x929;
+            let x932 = x661 - qd3 * s3;
+            let x933 = c4 * s3;
+            let x934 = x933 * x426 + x928 * x425;
+            let x935 = x932 + x934;
+            let x936 = c3 * c5 - s5 * x933;
+            let x937 = (x936 * x440).value();
+            let x938 = (x928 * x441).value();
+            let x939 = x665 - qd3 * c3;
+            let x940 = x667 + qd4 * x933 - s4 * x939;
+            let x941 = c3 * s5 + c5 * x933;
+            let x942 = x941 * x440 + x936 * x439;
+            let x943 = x940 - x942;
+            let x944 = c6 * x928 + s6 * x941;
+            let x945 = (x944 * x450).value();
+            let x946 = (x936 * x451).value();
+            let x947 = x946 + x945;
+            let x948 = x672 + qd4 * x928 + c4 * x939;
+            let x949 = c5 * x932 - qd5 * x941 + s5 * x948;
+            let x950 = c6 * x941 - s6 * x928;
+            let x951 = x950 * x450 + x944 * x449;
+            let x952 = x949 + x951;
+            let x953 = c7 * x936 + s7 * x950;
+            let x954 = (x953 * x464).value();
+            let x955 = (x944 * x465).value();
+            let x956 = -s5 * x932 - qd5 * x936 + c5 * x948;
+            let x957 = c6 * x940 + qd6 * x950 - s6 * x956;
+            let x958 = c7 * x950 - s7 * x936;
+            let x959 = x958 * x464 + x953 * x463;
+            let x960 = x957 - x959;
+            let x961 = k77 * (x954 - x955) + k0 * x960;
+            let x962 = x957 + x959;
+            let x963 = (x958 * x463).value();
+            let x964 = k78 * (x955 - x963) + k1 * x962;
+            let x965 = c7 * x961 - s7 * x964;
+            let x966 = k79 * x947 - k20 * x952 + x965;
+            let x967 = x949 - x951;
+            let x968 = (x950 * x449).value();
+            let x969 = x946 + x968;
+            let x970 = s6 * x940 + qd6 * x944 + c6 * x956;
+            let x971 = c7 * x949 + qd7 * x958 - s7 * x970;
+            let x972 = x958 * x465 - x944 * x463;
+            let x973 = x971 + x972;
+            let x974 = s7 * x949 + qd7 * x953 + c7 * x970;
+            let x975 = x953 * x465 - x944 * x464;
+            let x976 = x974 + x975;
+            let x977 = k1 * x973 + k0 * x976;
+            let x978 = k80 * x969 + k13 * x967 + x977;
+            let x979 = k81 * (x938 + x937) - k26 * x943 - s6 * x978 - c6 * x966;
+            let x980 = x940 + x942;
+            let x981 = (x941 * x439).value();
+            let x982 = x950 * x451 + x936 * x449;
+            let x983 = x957 + x982;
+            let x984 = x944 * x451 + x936 * x450;
+            let x985 = x970 + x984;
+            let x986 = s7 * x961 + c7 * x964;
+            let x987 = k82 * (x938 + x981) + k25 * x980 - k13 * x983 - k20 * x985 - x986;
+            let x988 = s5 * x987 + c5 * x979;
+            let x989 = k83 * x931 - k35 * x935 + x988;
+            let x990 = x932 - x934;
+            let x991 = (x933 * x425).value();
+            let x992 = x930 + x991;
+            let x993 = x941 * x441 + x928 * x439;
+            let x994 = x949 - x993;
+            let x995 = x936 * x441 + x928 * x440;
+            let x996 = x956 - x995;
+            let x997 = k25 * x994 - k26 * x996 - c6 * x978 + s6 * x966;
+            let x998 = k84 * x992 + k34 * x990 + x997;
+            let x999 = k85 * x925 - k43 * x927 + s4 * x998 + c4 * x989;
+            let x1000 = x404 - x926;
+            let x1001 = s3 * x414;
+            let x1002 = x933 * x427 + c3 * x425;
+            let x1003 = x940 + x1002;
+            let x1004 = x928 * x427 + c3 * x426;
+            let x1005 = x948 + x1004;
+            let x1006 = s5 * x979 - c5 * x987;
+            let x1007 = k34 * x1003 + k35 * x1005 - x1006;
+            let x1008 = k42 * x1000 - k86 * x1001 - x1007;
+            let x1009 = c3 * x416;
+            let x1010 = s3 * x416;
+            let x1011 = x932 - x1010;
+            let x1012 = k49 * x665 - k8 * x1000;
+            let x1013 = k49 * qd2 + k8 * x1011;
+            let x1014 = k49 * x661 - k36 * x925;
+            let x1015 = c4 * x1013 + s4 * x1014;
+            let x1016 = k33 * x992 - x1015 + k8 * x990;
+            let x1017 = x1012 + k8 * x1003 + k7 * x1005;
+            let x1018 = c4 * x1014 - s4 * x1013;
+            let x1019 = k36 * x931 - x1018 - k7 * x935;
+            let x1020 = s5 * x1019 + c5 * x1017;
+            let x1021 = c5 * x1019 - s5 * x1017;
+            let x1022 = c6 * x1016 + s6 * x1021;
+            let x1023 = k87 * x969 + k5 * x967 - x1022;
+            let x1024 = k15 * x974 + k6 * x975 - k88 * (x955 + x954) + k2 * x962
+                - k17 * x973 + k0 * x1023;
+            let x1025 = k61 * x972 + k89 * (x955 + x963) + k3 * x960 - k17 * x976
+                + k1 * x1023;
+            let x1026 = k62 * x970 - k19 * x984 - k90 * (x945 - x946) + k16 * x967
+                - k14 * x983 + k20 * x1020 + s7 * x1025 - k4 * x986 - c7 * x1024;
+            let x1027 = c6 * x1021 - s6 * x1016;
+            let x1028 = k12 * x947 - k4 * x952 - x1027;
+            let x1029 = k5 * x983 + k4 * x985 - x1020;
+            let x1030 = k6 * x957 - k15 * x959 - k10 * (x954 - x963) + k3 * (x971 - x972)
+                + k2 * (x974 - x975) + k0 * (s7 * x1029 + c7 * x1028)
+                + k1 * (c7 * x1029 - s7 * x1028);
+            let x1031 = k63 * x982 - k91 * (x946 - x968) + k18 * x952 + k14 * x985
+                - k13 * x1020 + k5 * x986 + x1030;
+            let x1032 = k32 * x956 + k92 * (x937 - x938) - k30 * x995 + k27 * x994
+                - k28 * x980 - k26 * x1016 - c6 * x1026 - s6 * x1031;
+            let x1033 = k19 * x949 - k62 * x951 - k93 * (x945 - x968)
+                + k18 * (x957 - x982) - k16 * (x970 - x984) + k20 * x1027 - k13 * x1022
+                + k5 * x977 + c7 * x1025 - k4 * x965 + s7 * x1024;
+            let x1034 = k64 * x993 - k94 * (x938 - x981) + k29 * x943 - k27 * x996
+                - k25 * x1016 - x1033;
+            let x1035 = k37 * x948 + k41 * x1004 - k95 * (x929 - x930) + k39 * x990
+                + k38 * x1003 + k35 * x1012 - k7 * x1006 - s5 * x1034 + c5 * x1032;
+            let x1036 = k30 * x940 + k96 * (x937 - x981) - k32 * x942
+                - k29 * (x949 + x993) - k28 * (x956 + x995) + k25 * x1020 - k26 * x1021
+                + c6 * x1031 - s6 * x1026;
+            let x1037 = -k65 * x1002 - k97 * (x930 - x991) + k40 * x935 - k38 * x1005
+                - k34 * x1012 + k8 * x1006 - x1036;
+            let x1038 = k98 * qd2 + k48 * x939 - k47 * x1009 + k99 * x925 + k44 * x1011
+                - k45 * x1000 + s4 * x1037 + c4 * x1035;
+            let x1039 = k41 * x932 + k37 * x934 - k100 * (x929 - x991) + k35 * x1018
+                + k39 * (x948 - x1004) - k34 * x1015 - k40 * (x940 - x1002) + k8 * x997
+                - k7 * x988 - c5 * x1034 - s5 * x1032;
+            let x1040 = k101 * qd2 - k66 * x1010 + k44 * (x939 - x1009) - k102 * x1001
+                + k46 * x927 + k8 * (s4 * x989 - c4 * x998) + x1039;
+            let x1041 = k47 * x404 + k98 * x661 - k101 * x665 + k46 * (x932 + x1010)
+                - k45 * (x939 + x1009) + k48 * x926 - k103 * (x925 + x1001) - k8 * x1007
+                - c4 * x1037 + s4 * x1035;
+            let x1042 = s2
+                * (k104 * qd2 + k67 * x404 + k69 * x405 - k9 * (c3 * x1008 + s3 * x999)
+                    + c3 * x1038 + s3 * x1040)
+                - c2 * (k105 * qd2 + k68 * x404 + k67 * x405 + x1041);
+            let x1043 = c4 * x426;
+            let x1044 = s4 * x426 - c4 * x425;
+            let x1045 = x414 + x1044;
+            let x1046 = s4 * s5;
+            let x1047 = (x1046 * x440).value();
+            let x1048 = c4 * x441;
+            let x1049 = qd4 * s4 + x659;
+            let x1050 = c5 * s4;
+            let x1051 = x1050 * x440 - x1046 * x439;
+            let x1052 = x1049 - x1051;
+            let x1053 = c4 * c6 - s6 * x1050;
+            let x1054 = (x1053 * x450).value();
+            let x1055 = (x1046 * x451).value();
+            let x1056 = x1055 + x1054;
+            let x1057 = qd4 * c4 + x660;
+            let x1058 = x714 - qd5 * x1050 - s5 * x1057;
+            let x1059 = c4 * s6 + c6 * x1050;
+            let x1060 = x1059 * x450 - x1053 * x449;
+            let x1061 = x1058 + x1060;
+            let x1062 = c7 * x1046 - s7 * x1059;
+            let x1063 = (x1062 * x464).value();
+            let x1064 = (x1053 * x465).value();
+            let x1065 = x718 - qd5 * x1046 + c5 * x1057;
+            let x1066 = qd6 * x1059 + c6 * x1049 + s6 * x1065;
+            let x1067 = s7 * x1046 + c7 * x1059;
+            let x1068 = x1067 * x464 - x1062 * x463;
+            let x1069 = x1066 - x1068;
+            let x1070 = k77 * (x1063 - x1064) - k0 * x1069;
+            let x1071 = x1066 + x1068;
+            let x1072 = (x1067 * x463).value();
+            let x1073 = k1 * x1071 - k78 * (x1064 + x1072);
+            let x1074 = c7 * x1070 + s7 * x1073;
+            let x1075 = k79 * x1056 + k20 * x1061 + x1074;
+            let x1076 = x1058 - x1060;
+            let x1077 = (x1059 * x449).value();
+            let x1078 = x1055 - x1077;
+            let x1079 = qd6 * x1053 - s6 * x1049 + c6 * x1065;
+            let x1080 = qd7 * x1067 + c7 * x1058 + s7 * x1079;
+            let x1081 = x1067 * x465 + x1053 * x463;
+            let x1082 = x1080 + x1081;
+            let x1083 = qd7 * x1062 - s7 * x1058 + c7 * x1079;
+            let x1084 = x1062 * x465 - x1053 * x464;
+            let x1085 = x1083 + x1084;
+            let x1086 = k1 * x1082 - k0 * x1085;
+            let x1087 = k13 * x1076 - k80 * x1078 + x1086;
+            let x1088 = k81 * (x1048 + x1047) + k26 * x1052 + s6 * x1087 - c6 * x1075;
+            let x1089 = x1049 + x1051;
+            let x1090 = (x1050 * x439).value();
+            let x1091 = x1059 * x451 - x1046 * x449;
+            let x1092 = x1066 + x1091;
+            let x1093 = x1053 * x451 + x1046 * x450;
+            let x1094 = x1079 + x1093;
+            let x1095 = s7 * x1070 - c7 * x1073;
+            let x1096 = k25 * x1089 - k82 * (x1048 - x1090) + k20 * x1094 - k13 * x1092
+                + x1095;
+            let x1097 = c5 * x1088 - s5 * x1096;
+            let x1098 = k83 * x1043 + k35 * x1045 + x1097;
+            let x1099 = x414 - x1044;
+            let x1100 = s4 * x425;
+            let x1101 = x1050 * x441 - c4 * x439;
+            let x1102 = x1058 - x1101;
+            let x1103 = x1046 * x441 + c4 * x440;
+            let x1104 = x1065 - x1103;
+            let x1105 = k25 * x1102 + k26 * x1104 - c6 * x1087 - s6 * x1075;
+            let x1106 = k84 * x1100 + k34 * x1099 + x1105;
+            let x1107 = k85 * x416 + s4 * x1106 - c4 * x1098;
+            let x1108 = s4 * x427;
+            let x1109 = x1049 + x1108;
+            let x1110 = c4 * x427;
+            let x1111 = x1057 + x1110;
+            let x1112 = c5 * x1096 + s5 * x1088;
+            let x1113 = k34 * x1109 - k35 * x1111 + x1112;
+            let x1114 = k86 * x416 - x1113;
+            let x1115 = k36 * x425 - k33 * x1100 - k8 * x1099;
+            let x1116 = k8 * x1109 - k7 * x1111;
+            let x1117 = k7 * x1045 - k36 * (x426 - x1043);
+            let x1118 = c5 * x1116 - s5 * x1117;
+            let x1119 = s5 * x1116 + c5 * x1117;
+            let x1120 = c6 * x1115 + s6 * x1119;
+            let x1121 = k5 * x1076 - k87 * x1078 + x1120;
+            let x1122 = k88 * (x1064 + x1063) - k15 * x1083 - k6 * x1084 + k2 * x1071
+                - k17 * x1082 + k0 * x1121;
+            let x1123 = k61 * x1081 - k89 * (x1064 - x1072) + k3 * x1069 + k17 * x1085
+                + k1 * x1121;
+            let x1124 = k19 * x1093 - k62 * x1079 + k90 * (x1054 - x1055) + k16 * x1076
+                + k20 * x1118 - k14 * x1092 + k4 * x1095 + s7 * x1123 - c7 * x1122;
+            let x1125 = c6 * x1119 - s6 * x1115;
+            let x1126 = k12 * x1056 + k4 * x1061 - x1125;
+            let x1127 = k5 * x1092 - x1118 - k4 * x1094;
+            let x1128 = k6 * x1066 + k10 * (x1063 + x1072) - k15 * x1068
+                + k3 * (x1080 - x1081) - k2 * (x1083 - x1084)
+                + k1 * (c7 * x1127 + s7 * x1126) - k0 * (c7 * x1126 - s7 * x1127);
+            let x1129 = k63 * x1091 + k91 * (x1055 + x1077) + k18 * x1061 - k14 * x1094
+                - k13 * x1118 - k5 * x1095 + x1128;
+            let x1130 = k32 * x1065 + k92 * (x1047 - x1048) - k30 * x1103 + k28 * x1089
+                - k27 * x1102 - k26 * x1115 + s6 * x1129 + c6 * x1124;
+            let x1131 = k19 * x1058 + k93 * (x1054 + x1077) - k62 * x1060
+                + k18 * (x1066 - x1091) + k16 * (x1079 - x1093) + k13 * x1120
+                - k20 * x1125 + k5 * x1086 + k4 * x1074 + c7 * x1123 + s7 * x1122;
+            let x1132 = k64 * x1101 + k94 * (x1048 + x1090) + k29 * x1052 + k27 * x1104
+                + k25 * x1115 - x1131;
+            let x1133 = -k37 * x1057 - k41 * x1110 + k95 * x1043 + k38 * x1109
+                + k39 * x1099 + k7 * x1112 - s5 * x1132 - c5 * x1130;
+            let x1134 = k30 * x1049 - k32 * x1051 - k96 * (x1047 + x1090)
+                + k28 * (x1065 + x1103) - k29 * (x1058 + x1101) + k25 * x1118
+                + k26 * x1119 + c6 * x1129 - s6 * x1124;
+            let x1135 = k97 * x1100 - k65 * x1108 + k38 * x1111 + k40 * x1045
+                - k8 * x1112 - x1134;
+            let x1136 = k103 * x414 - k99 * x416 - k106 * x415 + s4 * x1135 + c4 * x1133;
+            let x1137 = k41 * x414 - k107 * x425 - k108 * x426 - k40 * (x1049 - x1108)
+                - k39 * (x1057 - x1110) + k37 * x1044 + k100 * (x1043 + x1100)
+                + k8 * x1105 + k7 * x1097 - c5 * x1132 + s5 * x1130;
+            let x1138 = k66 * x414 - k102 * x416 - k103 * x415 + x1137
+                - k8 * (c4 * x1106 + s4 * x1098);
+            let x1139 = k8 * x1113 + c4 * x1135 - s4 * x1133;
+            let x1140 = s2 * (k9 * (c3 * x1114 + s3 * x1107) - c3 * x1136 - s3 * x1138)
+                - c2 * x1139;
+            let x1141 = c5 * x440;
+            let x1142 = s5 * x440 + c5 * x439;
+            let x1143 = x425 - x1142;
+            let x1144 = s5 * s6;
+            let x1145 = (x1144 * x450).value();
+            let x1146 = c5 * x451;
+            let x1147 = x1146 + x1145;
+            let x1148 = x746 - qd5 * s5;
+            let x1149 = c6 * s5;
+            let x1150 = x1149 * x450 + x1144 * x449;
+            let x1151 = x1148 + x1150;
+            let x1152 = c5 * c7 + s7 * x1149;
+            let x1153 = (x1152 * x464).value();
+            let x1154 = (x1144 * x465).value();
+            let x1155 = x749 - qd5 * c5;
+            let x1156 = qd6 * x1149 + x751 - s6 * x1155;
+            let x1157 = c7 * x1149 - c5 * s7;
+            let x1158 = x1157 * x464 + x1152 * x463;
+            let x1159 = x1156 - x1158;
+            let x1160 = k77 * (x1153 - x1154) + k0 * x1159;
+            let x1161 = x1156 + x1158;
+            let x1162 = (x1157 * x463).value();
+            let x1163 = k78 * (x1154 - x1162) + k1 * x1161;
+            let x1164 = c7 * x1160 - s7 * x1163;
+            let x1165 = k79 * x1147 - k20 * x1151 + x1164;
+            let x1166 = x1148 - x1150;
+            let x1167 = (x1149 * x449).value();
+            let x1168 = x1146 + x1167;
+            let x1169 = qd6 * x1144 + x756 + c6 * x1155;
+            let x1170 = qd7 * x1157 + c7 * x1148 - s7 * x1169;
+            let x1171 = x1157 * x465 - x1144 * x463;
+            let x1172 = x1170 + x1171;
+            let x1173 = qd7 * x1152 + s7 * x1148 + c7 * x1169;
+            let x1174 = x1152 * x465 - x1144 * x464;
+            let x1175 = x1173 + x1174;
+            let x1176 = k1 * x1172 + k0 * x1175;
+            let x1177 = k80 * x1168 + k13 * x1166 + x1176;
+            let x1178 = k81 * x1141 - k26 * x1143 - s6 * x1177 - c6 * x1165;
+            let x1179 = x425 + x1142;
+            let x1180 = s5 * x439;
+            let x1181 = x1149 * x451 + c5 * x449;
+            let x1182 = x1156 + x1181;
+            let x1183 = x1144 * x451 + c5 * x450;
+            let x1184 = x1169 + x1183;
+            let x1185 = s7 * x1160 + c7 * x1163;
+            let x1186 = k82 * x1180 + k25 * x1179 - k13 * x1182 - k20 * x1184 - x1185;
+            let x1187 = s5 * x1186 + c5 * x1178;
+            let x1188 = k83 * x427 + x1187;
+            let x1189 = s5 * x441;
+            let x1190 = x1148 - x1189;
+            let x1191 = c5 * x441;
+            let x1192 = x1155 - x1191;
+            let x1193 = k25 * x1190 - k26 * x1192 - c6 * x1177 + s6 * x1165;
+            let x1194 = k84 * x427 + x1193;
+            let x1195 = s4 * x1194 + c4 * x1188;
+            let x1196 = s5 * x1178 - c5 * x1186;
+            let x1197 = k83 * x425 + k84 * x426 - x1196;
+            let x1198 = k36 * x425 + k33 * x426;
+            let x1199 = k36 * x437 + c5 * x1198;
+            let x1200 = k36 * x438 - s5 * x1198;
+            let x1201 = k33 * (c6 * x427) + s6 * x1200;
+            let x1202 = k87 * x1168 - x1201 + k5 * x1166;
+            let x1203 = k15 * x1173 + k6 * x1174 - k88 * (x1154 + x1153) + k2 * x1161
+                + k0 * x1202 - k17 * x1172;
+            let x1204 = k61 * x1171 + k89 * (x1154 + x1162) + k3 * x1159 + k1 * x1202
+                - k17 * x1175;
+            let x1205 = k62 * x1169 + k20 * x1199 - k19 * x1183 - k90 * (x1145 - x1146)
+                + k16 * x1166 - k14 * x1182 + s7 * x1204 - k4 * x1185 - c7 * x1203;
+            let x1206 = c6 * x1200 - k33 * (s6 * x427);
+            let x1207 = k12 * x1147 - x1206 - k4 * x1151;
+            let x1208 = k5 * x1182 - x1199 + k4 * x1184;
+            let x1209 = k6 * x1156 - k15 * x1158 - k10 * (x1153 - x1162)
+                + k3 * (x1170 - x1171) + k2 * (x1173 - x1174)
+                + k0 * (c7 * x1207 + s7 * x1208) + k1 * (c7 * x1208 - s7 * x1207);
+            let x1210 = k63 * x1181 - k13 * x1199 - k91 * (x1146 - x1167) + k18 * x1151
+                + k14 * x1184 + k5 * x1185 + x1209;
+            let x1211 = k109 * x427 + k30 * x1191 - k32 * x1155 - k92 * x1141
+                - k27 * x1190 + k28 * x1179 + s6 * x1210 + c6 * x1205;
+            let x1212 = k19 * x1148 + k20 * x1206 - k62 * x1150 - k13 * x1201
+                - k93 * (x1145 - x1167) + k18 * (x1156 - x1181) - k16 * (x1169 - x1183)
+                + k5 * x1176 + c7 * x1204 - k4 * x1164 + s7 * x1203;
+            let x1213 = k110 * x427 - k64 * x1189 + k27 * x1192 - k94 * x1180
+                - k29 * x1143 + x1212;
+            let x1214 = k95 * x427 + k100 * x425 + k111 * x426 + s5 * x1213 - k7 * x1196
+                - c5 * x1211;
+            let x1215 = k30 * x425 - k29 * (x1148 + x1189) - k28 * (x1155 + x1191)
+                + k25 * x1199 + k96 * (x1141 - x1180) - k32 * x1142 - k26 * x1200
+                + c6 * x1210 - s6 * x1205;
+            let x1216 = k97 * x427 + k65 * x425 + k100 * x426 + x1215 - k8 * x1196;
+            let x1217 = c4 * x1214 - s4 * x1216;
+            let x1218 = k7 * x1187 - k8 * x1193 - c5 * x1213 - s5 * x1211;
+            let x1219 = k8 * (s4 * x1188 - c4 * x1194) - x1218;
+            let x1220 = k8 * x1197 - c4 * x1216 - s4 * x1214;
+            let x1221 = s2 * (k9 * (s3 * x1195 - c3 * x1197) - s3 * x1219 - c3 * x1217)
+                - c2 * x1220;
+            let x1222 = c6 * x450;
+            let x1223 = s6 * x450 - c6 * x449;
+            let x1224 = x439 + x1223;
+            let x1225 = s6 * s7;
+            let x1226 = (x1225 * x464).value();
+            let x1227 = c6 * x465;
+            let x1228 = x774 - qd6 * s6;
+            let x1229 = c7 * s6;
+            let x1230 = x1229 * x464 + x1225 * x463;
+            let x1231 = x1228 + x1230;
+            let x1232 = k77 * (x1227 + x1226) - k0 * x1231;
+            let x1233 = x1228 - x1230;
+            let x1234 = (x1229 * x463).value();
+            let x1235 = k78 * (x1227 + x1234) + k1 * x1233;
+            let x1236 = c7 * x1232 + s7 * x1235;
+            let x1237 = k79 * x1222 + k20 * x1224 - x1236;
+            let x1238 = x439 - x1223;
+            let x1239 = s6 * x449;
+            let x1240 = x778 - qd6 * c6;
+            let x1241 = qd7 * x1229 + x780 - s7 * x1240;
+            let x1242 = x1229 * x465 + c6 * x463;
+            let x1243 = x1241 + x1242;
+            let x1244 = qd7 * x1225 + x784 + c7 * x1240;
+            let x1245 = x1225 * x465 + c6 * x464;
+            let x1246 = x1244 + x1245;
+            let x1247 = k1 * x1243 + k0 * x1246;
+            let x1248 = k80 * x1239 + k13 * x1238 + x1247;
+            let x1249 = k81 * x441 + s6 * x1248 - c6 * x1237;
+            let x1250 = s6 * x451;
+            let x1251 = x1228 - x1250;
+            let x1252 = c6 * x451;
+            let x1253 = x1240 - x1252;
+            let x1254 = s7 * x1232 - c7 * x1235;
+            let x1255 = k82 * x441 + k20 * x1253 - k13 * x1251 + x1254;
+            let x1256 = s5 * x1255 + c5 * x1249;
+            let x1257 = k81 * x439 - k82 * x440 - c6 * x1248 - s6 * x1237;
+            let x1258 = c4 * x1256 - s4 * x1257;
+            let x1259 = s5 * x1249 - c5 * x1255;
+            let x1260 = k87 * x1239 + k5 * x1238;
+            let x1261 = k88 * (x1226 - x1227) - k15 * x1244 - k6 * x1245 + k2 * x1233
+                + k17 * x1243 - k0 * x1260;
+            let x1262 = k89 * (x1227 - x1234) - k61 * x1242 + k3 * x1231 + k17 * x1246
+                - k1 * x1260;
+            let x1263 = k62 * x1240 + k19 * x1252 + k90 * x1222 + k14 * x1251
+                + k16 * x1238 - k4 * x1254 - s7 * x1262 + c7 * x1261;
+            let x1264 = k12 * x1222 + k4 * x1224;
+            let x1265 = k5 * x1251 - k4 * x1253;
+            let x1266 = k6 * x1228 + k15 * x1230 + k10 * (x1226 - x1234)
+                - k3 * (x1241 - x1242) - k2 * (x1244 - x1245)
+                + k0 * (s7 * x1265 + c7 * x1264) + k1 * (c7 * x1265 - s7 * x1264);
+            let x1267 = k63 * x1250 + k91 * x1239 + k14 * x1253 + k18 * x1224
+                + k5 * x1254 - x1266;
+            let x1268 = k92 * x441 + k96 * x439 + k112 * x440 - s6 * x1267 - c6 * x1263;
+            let x1269 = k19 * x439 - k18 * (x1228 + x1250) - k16 * (x1240 + x1252)
+                + k93 * (x1222 + x1239) - k62 * x1223 + k5 * x1247 - k4 * x1236
+                - c7 * x1262 - s7 * x1261;
+            let x1270 = k64 * x439 - k94 * x441 + k96 * x440 + x1269;
+            let x1271 = k7 * x1259 + s5 * x1270 + c5 * x1268;
+            let x1272 = s6 * x1263 - c6 * x1267;
+            let x1273 = k8 * x1259 - x1272;
+            let x1274 = c4 * x1271 - s4 * x1273;
+            let x1275 = k8 * x1257 + k7 * x1256 + c5 * x1270 - s5 * x1268;
+            let x1276 = k8 * (c4 * x1257 + s4 * x1256) - x1275;
+            let x1277 = k8 * x1259 - c4 * x1273 - s4 * x1271;
+            let x1278 = c2 * x1277
+                + s2 * (k9 * (c3 * x1259 + s3 * x1258) + c3 * x1274 - s3 * x1276);
+            let x1279 = c7 * x464;
+            let x1280 = s7 * x464 - c7 * x463;
+            let x1281 = x449 + x1280;
+            let x1282 = k77 * x1279 + k0 * x1281;
+            let x1283 = x449 - x1280;
+            let x1284 = s7 * x463;
+            let x1285 = k78 * x1284 + k1 * x1283;
+            let x1286 = c7 * x1282 - s7 * x1285;
+            let x1287 = k79 * x451 + x1286;
+            let x1288 = qd7 * s7 + x794;
+            let x1289 = s7 * x465;
+            let x1290 = x1288 + x1289;
+            let x1291 = qd7 * c7 + x797;
+            let x1292 = c7 * x465;
+            let x1293 = x1291 + x1292;
+            let x1294 = k1 * x1290 - k0 * x1293;
+            let x1295 = k80 * x451 - x1294;
+            let x1296 = s6 * x1295 + c6 * x1287;
+            let x1297 = s7 * x1282 + c7 * x1285;
+            let x1298 = k79 * x449 + k80 * x450 + x1297;
+            let x1299 = s5 * x1298 + c5 * x1296;
+            let x1300 = s6 * x1287 - c6 * x1295;
+            let x1301 = c4 * x1299 - s4 * x1300;
+            let x1302 = s5 * x1296 - c5 * x1298;
+            let x1303 = k113 * x451 + k15 * x1291 + k6 * x1292 + k17 * x1290
+                - k88 * x1279 + k2 * x1283;
+            let x1304 = k114 * x451 - k61 * x1289 - k89 * x1284 - k17 * x1293
+                + k3 * x1281;
+            let x1305 = k93 * x449 - k90 * x451 + k115 * x450 - s7 * x1304 + c7 * x1303
+                + k4 * x1297;
+            let x1306 = k12 * x449 + k87 * x450;
+            let x1307 = k6 * x449 + k116 * x462 - k117 * x461 + k2 * (x1291 - x1292)
+                + k0 * (s7 * x1306) + k1 * (c7 * x1306) - k3 * (x1288 - x1289)
+                + k15 * x1280 - k10 * (x1279 + x1284);
+            let x1308 = k63 * x449 - k91 * x451 + k93 * x450 + k5 * x1297 + x1307;
+            let x1309 = c6 * x1305 - s6 * x1308;
+            let x1310 = k5 * x1294 - c7 * x1304 - s7 * x1303 + k4 * x1286;
+            let x1311 = k7 * x1302 - s5 * x1310 + c5 * x1309;
+            let x1312 = s6 * x1305 + c6 * x1308;
+            let x1313 = x1312 + k8 * x1302;
+            let x1314 = c4 * x1311 - s4 * x1313;
+            let x1315 = k8 * x1300 - c5 * x1310 + k7 * x1299 - s5 * x1309;
+            let x1316 = k8 * (c4 * x1300 + s4 * x1299) - x1315;
+            let x1317 = k8 * x1302 - c4 * x1313 - s4 * x1311;
+            let x1318 = c2 * x1317
+                + s2 * (k9 * (c3 * x1302 + s3 * x1301) - s3 * x1316 + c3 * x1314);
+            let x1319 = k78 * x1289 + k77 * x1292;
+            let x1320 = k77 * x463 + k78 * x464;
+            let x1321 = c6 * x1319 + s6 * x1320;
+            let x1322 = k77 * x1289 - k78 * x1292;
+            let x1323 = s5 * x1322 + c5 * x1321;
+            let x1324 = s6 * x1319 - c6 * x1320;
+            let x1325 = c4 * x1323 - s4 * x1324;
+            let x1326 = s5 * x1321 - c5 * x1322;
+            let x1327 = k10 * x463 - k88 * x465 - k118 * x464;
+            let x1328 = k61 * x463 - k89 * x465 - k10 * x464;
+            let x1329 = k4 * x1322 - c7 * x1327 - s7 * x1328;
+            let x1330 = c6 * x1329 - k5 * (s6 * x1322);
+            let x1331 = k4 * x1319 - k5 * x1320 + s7 * x1327 - c7 * x1328;
+            let x1332 = k7 * x1326 - s5 * x1331 + c5 * x1330;
+            let x1333 = k5 * (c6 * x1322) + s6 * x1329;
+            let x1334 = k8 * x1326 + x1333;
+            let x1335 = c4 * x1332 - s4 * x1334;
+            let x1336 = k8 * x1324 + k7 * x1323 - c5 * x1331 - s5 * x1330;
+            let x1337 = k8 * (c4 * x1324 + s4 * x1323) - x1336;
+            let x1338 = k8 * x1326 - c4 * x1334 - s4 * x1332;
+            let x1339 = c2 * x1338
+                + s2 * (k9 * (c3 * x1326 + s3 * x1325) - s3 * x1337 + c3 * x1335);
+            let x1340 = k50 * x886 - k67 * (x887 - x888) + k9 * (c3 * x876 - s3 * x885)
+                + s3 * x920 - c3 * x922;
+            let x1341 = k9 * (c3 * x999 - s3 * x1008) + s3 * x1038 - c3 * x1040;
+            let x1342 = k9 * (c3 * x1107 - s3 * x1114) + s3 * x1136 - c3 * x1138;
+            let x1343 = k9 * (s3 * x1197 + c3 * x1195) - c3 * x1219 + s3 * x1217;
+            let x1344 = k9 * (c3 * x1258 - s3 * x1259) - s3 * x1274 - c3 * x1276;
+            let x1345 = k9 * (c3 * x1301 - s3 * x1302) - c3 * x1316 - s3 * x1314;
+            let x1346 = k9 * (c3 * x1325 - s3 * x1326) - c3 * x1337 - s3 * x1335;
+            let x1347 = x406 - x666;
+            let x1348 = s3 * x407;
+            let x1349 = qd3 * x665 - x1348;
+            let x1350 = x674 - x1349;
+            let x1351 = c3 * x407;
+            let x1352 = qd3 * x661 + x1351;
+            let x1353 = qd4 * x673 - c4 * x406 - s4 * x1352;
+            let x1354 = x679 - x1353;
+            let x1355 = s4 * x406 + qd4 * x668 - c4 * x1352;
+            let x1356 = c5 * x1349 + qd5 * x678 + s5 * x1355;
+            let x1357 = x685 - x1356;
+            let x1358 = s5 * x1349 + qd5 * x675 - c5 * x1355;
+            let x1359 = c6 * x1353 + qd6 * x684 - s6 * x1358;
+            let x1360 = x690 - x1359;
+            let x1361 = k77 * (x687 - x688) + k0 * x1360;
+            let x1362 = x1359 + x690;
+            let x1363 = k78 * (x688 + x691) - k1 * x1362;
+            let x1364 = c7 * x1361 - s7 * x1363;
+            let x1365 = k79 * x683 + k20 * x1357 + x1364;
+            let x1366 = x1356 + x685;
+            let x1367 = qd6 * x680 - s6 * x1353 - c6 * x1358;
+            let x1368 = qd7 * x689 - c7 * x1356 + s7 * x1367;
+            let x1369 = x694 + x1368;
+            let x1370 = s7 * x1356 + qd7 * x686 + c7 * x1367;
+            let x1371 = x695 + x1370;
+            let x1372 = k1 * x1369 - k0 * x1371;
+            let x1373 = k80 * x693 + k13 * x1366 - x1372;
+            let x1374 = k81 * (x677 + x676) - k26 * x1354 - s6 * x1373 - c6 * x1365;
+            let x1375 = x1353 + x679;
+            let x1376 = x697 + x1359;
+            let x1377 = x698 + x1367;
+            let x1378 = s7 * x1361 + c7 * x1363;
+            let x1379 = k82 * (x677 - x696) - k25 * x1375 + k13 * x1376 - k20 * x1377
+                - x1378;
+            let x1380 = s5 * x1379 + c5 * x1374;
+            let x1381 = k83 * x671 + k35 * x1350 + x1380;
+            let x1382 = x1349 + x674;
+            let x1383 = x701 + x1356;
+            let x1384 = x702 + x1358;
+            let x1385 = k25 * x1383 + k26 * x1384 - c6 * x1373 + s6 * x1365;
+            let x1386 = k84 * x700 + k34 * x1382 + x1385;
+            let x1387 = k85 * x664 - k43 * x1347 + s4 * x1386 + c4 * x1381;
+            let x1388 = x406 + x666;
+            let x1389 = x704 + x1353;
+            let x1390 = x705 + x1355;
+            let x1391 = s5 * x1374 - c5 * x1379;
+            let x1392 = k34 * x1389 - k35 * x1390 + x1391;
+            let x1393 = k86 * (x663 - x703) - k42 * x1388 - x1392;
+            let x1394 = x1349 + x708;
+            let x1395 = s3 * x709 - k49 * x1351;
+            let x1396 = k8 * x1388 - x1395;
+            let x1397 = x706 + k8 * x1394;
+            let x1398 = k49 * x1348 + c3 * x709;
+            let x1399 = k36 * x664 + x1398;
+            let x1400 = c4 * x1397 - s4 * x1399;
+            let x1401 = k33 * x700 + k8 * x1382 - x1400;
+            let x1402 = x1396 + k8 * x1389 - k7 * x1390;
+            let x1403 = c4 * x1399 + s4 * x1397;
+            let x1404 = k36 * x671 + k7 * x1350 + x1403;
+            let x1405 = c5 * x1402 - s5 * x1404;
+            let x1406 = c5 * x1404 + s5 * x1402;
+            let x1407 = c6 * x1401 + s6 * x1406;
+            let x1408 = k87 * x693 + k5 * x1366 - x1407;
+            let x1409 = k6 * x695 + k15 * x1370 - k88 * (x688 + x687) + k17 * x1369
+                - k2 * x1362 + k0 * x1408;
+            let x1410 = k61 * x694 - k89 * (x688 - x691) + k17 * x1371 - k3 * x1360
+                - k1 * x1408;
+            let x1411 = k19 * x698 + k90 * (x681 - x682) - k62 * x1367 - k16 * x1366
+                - k14 * x1376 + k20 * x1405 + k4 * x1378 + s7 * x1410 + c7 * x1409;
+            let x1412 = c6 * x1406 - s6 * x1401;
+            let x1413 = k12 * x683 + k4 * x1357 - x1412;
+            let x1414 = k5 * x1376 - k4 * x1377 - x1405;
+            let x1415 = k15 * x690 - k6 * x1359 - k10 * (x687 + x691)
+                + k3 * (x694 - x1368) - k2 * (x695 - x1370)
+                + k0 * (c7 * x1413 - s7 * x1414) - k1 * (c7 * x1414 + s7 * x1413);
+            let x1416 = k63 * x697 + k91 * (x682 + x692) + k18 * x1357 - k14 * x1377
+                - k13 * x1405 - k5 * x1378 - x1415;
+            let x1417 = k30 * x702 + k32 * x1358 - k92 * (x676 - x677) - k28 * x1375
+                - k27 * x1383 + k26 * x1401 - c6 * x1411 - s6 * x1416;
+            let x1418 = k19 * x1356 + k62 * x685 - k93 * (x681 + x692)
+                + k18 * (x697 - x1359) + k16 * (x698 - x1367) + k20 * x1412 - k13 * x1407
+                - k5 * x1372 - k4 * x1364 - c7 * x1410 + s7 * x1409;
+            let x1419 = k64 * x701 + k94 * (x677 + x696) - k29 * x1354 - k27 * x1384
+                + k25 * x1401 + x1418;
+            let x1420 = k41 * x705 + k37 * x1355 - k95 * (x669 - x670) + k39 * x1382
+                - k38 * x1389 - k35 * x1396 + s5 * x1419 - k7 * x1391 - c5 * x1417;
+            let x1421 = k32 * x679 - k30 * x1353 + k96 * (x676 + x696)
+                + k29 * (x701 - x1356) - k28 * (x702 - x1358) - k25 * x1405 - k26 * x1406
+                + s6 * x1411 - c6 * x1416;
+            let x1422 = k65 * x704 - k97 * (x670 + x699) + k34 * x1396 - k40 * x1350
+                - k38 * x1390 + k8 * x1391 - x1421;
+            let x1423 = k43 * x706 - k48 * x1352 + k99 * (x663 + x662) - k47 * x707
+                + k44 * x1394 - k45 * x1388 + s4 * x1422 + c4 * x1420;
+            let x1424 = k37 * x674 - k41 * x1349 + k100 * (x669 + x699)
+                + k40 * (x704 - x1353) + k39 * (x705 - x1355) + k34 * x1400 + k35 * x1403
+                - k8 * x1385 + k7 * x1380 - c5 * x1419 - s5 * x1417;
+            let x1425 = k42 * x706 + k66 * x708 + k102 * (x663 + x703) + k46 * x1347
+                - k44 * (x1352 + x707) + k8 * (s4 * x1381 - c4 * x1386) - x1424;
+            let x1426 = k47 * x406 - k48 * x666 - k103 * (x662 - x703)
+                - k46 * (x708 - x1349) - k45 * (x707 - x1352) - k42 * x1395 - k43 * x1398
+                + k8 * x1392 - c4 * x1422 + s4 * x1420;
+            let x1427 = x478 - x713;
+            let x1428 = qd4 * x660 + s4 * x479;
+            let x1429 = x720 - x1428;
+            let x1430 = qd4 * x659 - c4 * x479;
+            let x1431 = c5 * x478 + qd5 * x719 - s5 * x1430;
+            let x1432 = x726 - x1431;
+            let x1433 = qd5 * x715 - s5 * x478 - c5 * x1430;
+            let x1434 = c6 * x1428 + qd6 * x725 + s6 * x1433;
+            let x1435 = x731 - x1434;
+            let x1436 = k77 * (x728 - x729) - k0 * x1435;
+            let x1437 = x1434 + x731;
+            let x1438 = k78 * (x729 - x732) + k1 * x1437;
+            let x1439 = c7 * x1436 - s7 * x1438;
+            let x1440 = k79 * x724 - k20 * x1432 + x1439;
+            let x1441 = x1431 + x726;
+            let x1442 = s6 * x1428 + qd6 * x721 - c6 * x1433;
+            let x1443 = qd7 * x730 - c7 * x1431 - s7 * x1442;
+            let x1444 = x735 + x1443;
+            let x1445 = qd7 * x727 - s7 * x1431 + c7 * x1442;
+            let x1446 = x736 + x1445;
+            let x1447 = k1 * x1444 + k0 * x1446;
+            let x1448 = k80 * x734 - k13 * x1441 + x1447;
+            let x1449 = k81 * (x717 + x716) + k26 * x1429 - s6 * x1448 - c6 * x1440;
+            let x1450 = x1428 + x720;
+            let x1451 = x738 + x1434;
+            let x1452 = x739 + x1442;
+            let x1453 = s7 * x1436 + c7 * x1438;
+            let x1454 = k82 * (x717 + x737) + k25 * x1450 - k13 * x1451 - k20 * x1452
+                - x1453;
+            let x1455 = s5 * x1454 + c5 * x1449;
+            let x1456 = k83 * x712 + k35 * x1427 + x1455;
+            let x1457 = x478 + x713;
+            let x1458 = x742 + x1431;
+            let x1459 = x743 + x1433;
+            let x1460 = k25 * x1458 - k26 * x1459 + c6 * x1448 - s6 * x1440;
+            let x1461 = k84 * x741 - k34 * x1457 - x1460;
+            let x1462 = k85 * x420 + k43 * x424 + s4 * x1461 + c4 * x1456;
+            let x1463 = x744 + x1428;
+            let x1464 = x745 + x1430;
+            let x1465 = s5 * x1449 - c5 * x1454;
+            let x1466 = k34 * x1463 + k35 * x1464 - x1465;
+            let x1467 = k86 * x420 - k42 * x424 + x1466;
+            let x1468 = k8 * x424 + x476;
+            let x1469 = k36 * x420 - x477;
+            let x1470 = k8 * (c4 * x485) + s4 * x1469;
+            let x1471 = k33 * x741 + x1470 - k8 * x1457;
+            let x1472 = k8 * x1463 - x1468 + k7 * x1464;
+            let x1473 = c4 * x1469 - k8 * (s4 * x485);
+            let x1474 = k36 * x712 + k7 * x1427 + x1473;
+            let x1475 = c5 * x1472 + s5 * x1474;
+            let x1476 = c5 * x1474 - s5 * x1472;
+            let x1477 = c6 * x1471 + s6 * x1476;
+            let x1478 = k87 * x734 - k5 * x1441 - x1477;
+            let x1479 = k6 * x736 + k15 * x1445 - k88 * (x729 + x728) + k2 * x1437
+                - k17 * x1444 + k0 * x1478;
+            let x1480 = k61 * x735 + k89 * (x729 + x732) - k3 * x1435 - k17 * x1446
+                + k1 * x1478;
+            let x1481 = k19 * x739 + k90 * (x722 - x723) - k62 * x1442 + k16 * x1441
+                + k14 * x1451 - k20 * x1475 + k4 * x1453 - s7 * x1480 + c7 * x1479;
+            let x1482 = c6 * x1476 - s6 * x1471;
+            let x1483 = k12 * x724 - k4 * x1432 - x1482;
+            let x1484 = k5 * x1451 + k4 * x1452 - x1475;
+            let x1485 = k15 * x731 - k6 * x1434 + k10 * (x728 - x732)
+                + k3 * (x735 - x1443) + k2 * (x736 - x1445)
+                - k0 * (s7 * x1484 + c7 * x1483) - k1 * (c7 * x1484 - s7 * x1483);
+            let x1486 = k63 * x738 - k91 * (x723 - x733) + k18 * x1432 + k14 * x1452
+                - k13 * x1475 + k5 * x1453 - x1485;
+            let x1487 = k30 * x743 + k32 * x1433 - k92 * (x716 - x717) + k28 * x1450
+                + k27 * x1458 + k26 * x1471 + s6 * x1486 - c6 * x1481;
+            let x1488 = k19 * x1431 + k62 * x726 + k93 * (x722 - x733)
+                + k18 * (x738 - x1434) - k16 * (x739 - x1442) + k13 * x1477 - k20 * x1482
+                - k5 * x1447 + k4 * x1439 - c7 * x1480 - s7 * x1479;
+            let x1489 = k64 * x742 - k94 * (x717 - x737) + k27 * x1459 - k29 * x1429
+                - k25 * x1471 + x1488;
+            let x1490 = k41 * x745 + k37 * x1430 - k95 * (x710 - x711) - k35 * x1468
+                + k38 * x1463 - k39 * x1457 - k7 * x1465 - s5 * x1489 - c5 * x1487;
+            let x1491 = k32 * x720 - k30 * x1428 - k96 * (x716 - x737)
+                + k29 * (x742 - x1431) + k28 * (x743 - x1433) + k26 * x1476 - k25 * x1475
+                - s6 * x1481 - c6 * x1486;
+            let x1492 = k65 * x744 + k97 * (x711 - x740) - k34 * x1468 + k40 * x1427
+                + k38 * x1464 - k8 * x1465 - x1491;
+            let x1493 = k99 * x420 - k47 * x421 - k45 * x424 - k48 * x479 - k44 * x485
+                - s4 * x1492 + c4 * x1490;
+            let x1494 = k41 * x478 + k100 * (x710 - x740) - k37 * x713
+                + k39 * (x745 - x1430) - k40 * (x744 - x1428) + k35 * x1473 - k34 * x1470
+                + k8 * x1460 + k7 * x1455 + c5 * x1489 - s5 * x1487;
+            let x1495 = k102 * x420 + k66 * x422 + k46 * x424 + k44 * x484 + x1494
+                - k8 * (s4 * x1456 - c4 * x1461);
+            let x1496 = k119 * x420 + k48 * x424 + k45 * x481 - k42 * x476 - k43 * x477
+                - k46 * x483 + k8 * x1466 - c4 * x1492 - s4 * x1490;
+            let x1497 = x491 - x750;
+            let x1498 = qd5 * x749 + s5 * x492;
+            let x1499 = x758 - x1498;
+            let x1500 = qd5 * x746 - c5 * x492;
+            let x1501 = qd6 * x757 + c6 * x491 - s6 * x1500;
+            let x1502 = x763 - x1501;
+            let x1503 = k77 * (x760 - x761) + k0 * x1502;
+            let x1504 = x1501 + x763;
+            let x1505 = k78 * (x761 + x764) - k1 * x1504;
+            let x1506 = c7 * x1503 - s7 * x1505;
+            let x1507 = k79 * x755 + k20 * x1499 + x1506;
+            let x1508 = x1498 + x758;
+            let x1509 = qd6 * x752 - s6 * x491 - c6 * x1500;
+            let x1510 = qd7 * x762 - c7 * x1498 + s7 * x1509;
+            let x1511 = x767 + x1510;
+            let x1512 = qd7 * x759 + s7 * x1498 + c7 * x1509;
+            let x1513 = x768 + x1512;
+            let x1514 = k1 * x1511 - k0 * x1513;
+            let x1515 = k80 * x766 + k13 * x1508 - x1514;
+            let x1516 = k81 * (x748 + x747) + k26 * x1497 - s6 * x1515 - c6 * x1507;
+            let x1517 = x491 + x750;
+            let x1518 = x770 + x1501;
+            let x1519 = x771 + x1509;
+            let x1520 = s7 * x1503 + c7 * x1505;
+            let x1521 = k82 * (x748 - x769) - k25 * x1517 + k13 * x1518 - k20 * x1519
+                - x1520;
+            let x1522 = s5 * x1521 + c5 * x1516;
+            let x1523 = k83 * x431 - k35 * x436 + x1522;
+            let x1524 = x772 + x1498;
+            let x1525 = x773 + x1500;
+            let x1526 = k25 * x1524 + k26 * x1525 - c6 * x1515 + s6 * x1507;
+            let x1527 = k84 * x431 + k34 * x436 - x1526;
+            let x1528 = s4 * x1527 - x589 + x588 - c4 * x1523;
+            let x1529 = s5 * x1516 - c5 * x1521;
+            let x1530 = k35 * x497 - k34 * x498 - x1529;
+            let x1531 = k33 * x431 + k8 * x436 + x489;
+            let x1532 = k7 * x497 - k8 * x498;
+            let x1533 = k36 * x431 - k7 * x436 + x490;
+            let x1534 = c5 * x1532 + s5 * x1533;
+            let x1535 = c5 * x1533 - s5 * x1532;
+            let x1536 = c6 * x1531 - s6 * x1535;
+            let x1537 = k87 * x766 + k5 * x1508 + x1536;
+            let x1538 = k6 * x768 - k88 * (x761 + x760) + k15 * x1512 - k2 * x1504
+                + k17 * x1511 + k0 * x1537;
+            let x1539 = k61 * x767 - k89 * (x761 - x764) - k3 * x1502 + k17 * x1513
+                - k1 * x1537;
+            let x1540 = k19 * x771 + k90 * (x753 - x754) - k16 * x1508 - k62 * x1509
+                - k14 * x1518 - k20 * x1534 + k4 * x1520 + s7 * x1539 + c7 * x1538;
+            let x1541 = s6 * x1531 + c6 * x1535;
+            let x1542 = k12 * x755 + k4 * x1499 - x1541;
+            let x1543 = x1534 + k5 * x1518 - k4 * x1519;
+            let x1544 = k15 * x763 - k6 * x1501 - k10 * (x760 + x764)
+                + k3 * (x767 - x1510) - k2 * (x768 - x1512)
+                + k0 * (c7 * x1542 - s7 * x1543) - k1 * (c7 * x1543 + s7 * x1542);
+            let x1545 = k63 * x770 + k91 * (x754 + x765) + k18 * x1499 + k13 * x1534
+                - k14 * x1519 - k5 * x1520 - x1544;
+            let x1546 = k30 * x773 - k92 * (x747 - x748) + k32 * x1500 - k28 * x1517
+                - k27 * x1524 - k26 * x1531 - c6 * x1540 - s6 * x1545;
+            let x1547 = k19 * x1498 + k62 * x758 - k93 * (x753 + x765)
+                + k18 * (x770 - x1501) + k16 * (x771 - x1509) + k13 * x1536 + k20 * x1541
+                - k5 * x1514 - k4 * x1506 - c7 * x1539 + s7 * x1538;
+            let x1548 = k64 * x772 + k94 * (x748 + x769) + k29 * x1497 - k27 * x1525
+                - k25 * x1531 + x1547;
+            let x1549 = k95 * x431 - k41 * x432 + k39 * x436 - k37 * x492 + k38 * x498
+                + k7 * x1529 - s5 * x1548 + c5 * x1546;
+            let x1550 = k30 * x491 - k32 * x750 - k96 * (x747 + x769)
+                + k28 * (x773 - x1500) - k29 * (x772 - x1498) + k26 * x1535 - k25 * x1534
+                + c6 * x1545 - s6 * x1540;
+            let x1551 = k97 * x431 - k65 * x433 - k40 * x436 + k38 * x497 - k8 * x1529
+                - x1550;
+            let x1552 = x593 + s4 * x1551 + x592 + c4 * x1549;
+            let x1553 = k120 * x431 - k37 * x436 + k39 * x494 + k40 * x496 + k34 * x489
+                + k35 * x490 - k8 * x1526 + k7 * x1522 - c5 * x1548 - s5 * x1546;
+            let x1554 = k8 * (x587 + c4 * x1527 + x586 + s4 * x1523) - x1553;
+            let x1555 = c4 * x1551 - k8 * x1530 - x591 + x590 - s4 * x1549;
+            let x1556 = x504 - x779;
+            let x1557 = qd6 * x778 - s6 * x505;
+            let x1558 = x786 - x1557;
+            let x1559 = k77 * (x783 + x782) + k0 * x1558;
+            let x1560 = x1557 + x786;
+            let x1561 = k78 * (x783 - x787) + k1 * x1560;
+            let x1562 = c7 * x1559 + s7 * x1561;
+            let x1563 = k79 * x777 + k20 * x1556 - x1562;
+            let x1564 = x504 + x779;
+            let x1565 = qd6 * x774 + c6 * x505;
+            let x1566 = qd7 * x785 - c7 * x504 - s7 * x1565;
+            let x1567 = x790 + x1566;
+            let x1568 = qd7 * x781 + s7 * x504 - c7 * x1565;
+            let x1569 = x791 + x1568;
+            let x1570 = k1 * x1567 - k0 * x1569;
+            let x1571 = k80 * x789 + k13 * x1564 - x1570;
+            let x1572 = k81 * x445 + k26 * x448 - s6 * x1571 + c6 * x1563;
+            let x1573 = x792 + x1557;
+            let x1574 = x793 + x1565;
+            let x1575 = s7 * x1559 - c7 * x1561;
+            let x1576 = k82 * x445 - k25 * x448 - k13 * x1573 - k20 * x1574 + x1575;
+            let x1577 = -x573 - s5 * x1576 + x572 + c5 * x1572;
+            let x1578 = k26 * x510 + k25 * x511 - c6 * x1571 - s6 * x1563;
+            let x1579 = s4 * x1578 + c4 * x1577;
+            let x1580 = x571 - c5 * x1576 + x570 - s5 * x1572;
+            let x1581 = s6 * x503;
+            let x1582 = k87 * x789 + k5 * x1564 + x1581;
+            let x1583 = k6 * x791 - k88 * (x782 - x783) + k15 * x1568 - k2 * x1560
+                + k17 * x1567 + k0 * x1582;
+            let x1584 = k61 * x790 + k89 * (x783 + x787) - k3 * x1558 + k17 * x1569
+                - k1 * x1582;
+            let x1585 = -k19 * x793 - k90 * (x776 + x775) + k62 * x1565 - k16 * x1564
+                - k14 * x1573 + k20 * x502 + k4 * x1575 + s7 * x1584 + c7 * x1583;
+            let x1586 = c6 * x503;
+            let x1587 = k12 * x777 + k4 * x1556 - x1586;
+            let x1588 = x502 - k5 * x1573 - k4 * x1574;
+            let x1589 = k15 * x786 - k6 * x1557 - k10 * (x782 + x787)
+                + k3 * (x790 - x1566) - k2 * (x791 - x1568)
+                + k1 * (c7 * x1588 + s7 * x1587) - k0 * (c7 * x1587 - s7 * x1588);
+            let x1590 = -k63 * x792 - k91 * (x776 + x788) + k18 * x1556 - k14 * x1574
+                + k13 * x502 + k5 * x1575 + x1589;
+            let x1591 = k92 * x445 - k30 * x446 - k28 * x448 - k32 * x505 + k27 * x511
+                + c6 * x1585 - s6 * x1590;
+            let x1592 = k19 * x504 + k62 * x779 + k93 * (x775 - x788)
+                + k18 * (x792 - x1557) - k16 * (x793 - x1565) + k13 * x1581 - k20 * x1586
+                - k5 * x1570 - k4 * x1562 - c7 * x1584 + s7 * x1583;
+            let x1593 = k94 * x445 + k64 * x447 + k29 * x448 - k27 * x510 + x1592;
+            let x1594 = -s5 * x1593 - x579 - k7 * x1580 + x578 - c5 * x1591;
+            let x1595 = k121 * x445 - k32 * x448 + k29 * x509 - k28 * x507 + k26 * x503
+                - k25 * x502 + s6 * x1585 + c6 * x1590;
+            let x1596 = k8 * x1580 + x1595;
+            let x1597 = s4 * x1596 + c4 * x1594;
+            let x1598 = -k8 * x1578 - c5 * x1593 + x577 + k7 * x1577 + x576 + s5 * x1591;
+            let x1599 = k8 * (s4 * x1577 - c4 * x1578) - x1598;
+            let x1600 = k8 * x1580 - c4 * x1596 + s4 * x1594;
+            let x1601 = x514 - x798;
+            let x1602 = k77 * (x796 + x795) + k0 * x1601;
+            let x1603 = x514 + x798;
+            let x1604 = k78 * (x796 + x799) - k1 * x1603;
+            let x1605 = c7 * x1602 + s7 * x1604;
+            let x1606 = k79 * x455 - k20 * x460 - x1605;
+            let x1607 = qd7 * x797 + s7 * x515;
+            let x1608 = x800 + x1607;
+            let x1609 = qd7 * x794 - c7 * x515;
+            let x1610 = x801 + x1609;
+            let x1611 = k1 * x1608 + k0 * x1610;
+            let x1612 = k80 * x455 + k13 * x460 + x1611;
+            let x1613 = x558 + s6 * x1612 - x559 - c6 * x1606;
+            let x1614 = s7 * x1602 - c7 * x1604;
+            let x1615 = k20 * x520 - k13 * x521 - x1614;
+            let x1616 = c5 * x1613 - s5 * x1615;
+            let x1617 = x556 + x557 + c6 * x1612 + s6 * x1606;
+            let x1618 = s4 * x1617 + c4 * x1616;
+            let x1619 = c5 * x1615 + s5 * x1613;
+            let x1620 = k87 * x455 + k5 * x460 + x512;
+            let x1621 = k6 * x801 - k88 * (x795 - x796) + k2 * x1603 + k15 * x1609
+                - k17 * x1608 + k0 * x1620;
+            let x1622 = k61 * x800 - k89 * (x796 - x799) + k3 * x1601 - k17 * x1610
+                + k1 * x1620;
+            let x1623 = k90 * x455 + k19 * x456 + k16 * x460 - k62 * x515 - k14 * x521
+                - k4 * x1614 + s7 * x1622 - c7 * x1621;
+            let x1624 = k12 * x455 - k4 * x460 + x513;
+            let x1625 = k4 * x520 - k5 * x521;
+            let x1626 = k6 * x514 - k15 * x798 - k10 * (x795 - x799)
+                - k3 * (x800 - x1607) - k2 * (x801 - x1609)
+                - k0 * (s7 * x1625 + c7 * x1624) - k1 * (c7 * x1625 - s7 * x1624);
+            let x1627 = k91 * x455 + k63 * x457 - k18 * x460 - k14 * x520 + k5 * x1614
+                + x1626;
+            let x1628 = x562 - c6 * x1623 + x563 - s6 * x1627;
+            let x1629 = k122 * x455 + k62 * x460 - k16 * x517 - k18 * x519 + k13 * x512
+                + k20 * x513 + k5 * x1611 - k4 * x1605 + s7 * x1621 + c7 * x1622;
+            let x1630 = s5 * x1629 + k7 * x1619 + c5 * x1628;
+            let x1631 = x560 + s6 * x1623 - x561 - c6 * x1627;
+            let x1632 = k8 * x1619 - x1631;
+            let x1633 = c4 * x1630 - s4 * x1632;
+            let x1634 = c5 * x1629 - k8 * x1617 + k7 * x1616 - s5 * x1628;
+            let x1635 = k8 * (s4 * x1616 - c4 * x1617) - x1634;
+            let x1636 = k8 * x1619 - c4 * x1632 - s4 * x1630;
+            let x1637 = x543 + s7 * x803 - x544 - c7 * x802;
+            let x1638 = k0 * x533 - k1 * x534;
+            let x1639 = c6 * x1637 - s6 * x1638;
+            let x1640 = x541 + x542 + s7 * x802 + c7 * x803;
+            let x1641 = c5 * x1639 - s5 * x1640;
+            let x1642 = c6 * x1638 + s6 * x1637;
+            let x1643 = c4 * x1641 - s4 * x1642;
+            let x1644 = c5 * x1640 + s5 * x1639;
+            let x1645 = k88 * x469 - k6 * x470 - k2 * x472 - k15 * x528 - k17 * x534;
+            let x1646 = k89 * x469 + k61 * x471 + k3 * x472 + k17 * x533;
+            let x1647 = c7 * x1645 - s7 * x1646 + x549 + x550 - k4 * x1640;
+            let x1648 = k59 * x469 + k15 * x472 + k2 * x530 - k3 * x532 + k1 * x525
+                - k0 * x526;
+            let x1649 = k5 * x1640 - x1648;
+            let x1650 = c6 * x1647 + s6 * x1649;
+            let x1651 = k5 * x1638 - s7 * x1645 - c7 * x1646 + x547 + k4 * x1637 - x548;
+            let x1652 = k7 * x1644 - s5 * x1651 + c5 * x1650;
+            let x1653 = s6 * x1647 - c6 * x1649;
+            let x1654 = k8 * x1644 + x1653;
+            let x1655 = c4 * x1652 - s4 * x1654;
+            let x1656 = k8 * x1642 + k7 * x1641 - c5 * x1651 - s5 * x1650;
+            let x1657 = k8 * (c4 * x1642 + s4 * x1641) - x1656;
+            let x1658 = k8 * x1644 - c4 * x1654 - s4 * x1652;
+            let x1659 = s2 * x607
+                - c2 * (k68 * x406 - k67 * x407 - k105 * x411 + k53 * x412 + x1426)
+                + c2 * x608
+                + s2
+                    * (k67 * x406 + k104 * x411 - k69 * x407 + k52 * x412
+                        - k9 * (s3 * x1387 - c3 * x1393) + c3 * x1423 + s3 * x1425)
+                + x42 * x652 + x79 * x653 - x117 * x654 + x148 * x655 - x171 * x656
+                - x187 * x657 - k23 * ((x188 * x183 + x189 * x190) * x658);
+            let x1660 = k75 * c2 + k76 * s2 + k123 * x411 - k50 * x412
+                + k9 * (s3 * x1393 + c3 * x1387) + s3 * x1423 - c3 * x1425 + x187 * x658;
+            let x1661 = x1426 + x171 * x658;
+            let x1662 = x1424 + x148 * x658;
+            let x1663 = x1421 + x117 * x658;
+            let x1664 = x1418 - x79 * x658;
+            let x1665 = x1415 + x42 * x658;
+            let x1666 = c2 * x1496
+                + s2
+                    * (x605 + c3 * x1493 - x606
+                        - k9 * (-x600 - c3 * x1467 + x599 + s3 * x1462) - s3 * x1495)
+                + x197 * x652 + x196 * x653 - x195 * x654 + x194 * x655 - x193 * x656
+                + x192 * x657 - (k23 * (x189 * x169) + x181 - x188 * x181) * x658;
+            let x1667 = x603 + x604 + k9 * (x602 - s3 * x1467 + x601 - c3 * x1462)
+                - s3 * x1493 - c3 * x1495 - x40 * x652 - x77 * x653 + x115 * x654
+                - x146 * x655 + x168 * x656 + k23 * (x181 * x657) + x192 * x658;
+            let x1668 = x1496 + x168 * x657 - x193 * x658;
+            let x1669 = x1494 - x146 * x657 + x194 * x658;
+            let x1670 = x1491 + x115 * x657 - x195 * x658;
+            let x1671 = x1488 - x77 * x657 + x196 * x658;
+            let x1672 = x1485 + x40 * x657 - x197 * x658;
+            let x1673 = s2 * (k9 * (c3 * x1530 + s3 * x1528) + s3 * x1554 - c3 * x1552)
+                - c2 * x1555 + x213 * x652 + x211 * x653 - x209 * x654 + x207 * x655
+                - x206 * x656 - x205 * x657
+                - (k23 * (x189 * x203) + k24 * (x198 + x201 + x188 * (x198 - x201)))
+                    * x658;
+            let x1674 = k9 * (c3 * x1528 - s3 * x1530) + c3 * x1554 + s3 * x1552
+                + x220 * x652 + x218 * x653 - x216 * x654 + x214 * x655 + x204 * x656
+                - (k49 * x138 + k24 * x199 + x200) * x657 - x205 * x658;
+            let x1675 = x1555 - x32 * x652 - x69 * x653 + x107 * x654 - x139 * x655
+                + x198 * x656 - x204 * x657 + x206 * x658;
+            let x1676 = x1553 + x139 * x656 + x214 * x657 + x207 * x658;
+            let x1677 = x1550 - x107 * x656 - x216 * x657 - x209 * x658;
+            let x1678 = x1547 - x69 * x656 - x218 * x657 - x211 * x658;
+            let x1679 = x1544 + x32 * x656 + x220 * x657 + x213 * x658;
+            let x1680 = s2 * (k9 * (s3 * x1579 - c3 * x1580) - s3 * x1599 + c3 * x1597)
+                - c2 * x1600 + x262 * x652 + x254 * x653 - x246 * x654 - x241 * x655
+                + x239 * x656 + x238 * x657
+                + (k23 * (x189 * x236) + k24 * (x224 + x233 + x188 * (x224 - x233)))
+                    * x658;
+            let x1681 = k9 * (s3 * x1580 + c3 * x1579) - c3 * x1599 - s3 * x1597
+                + x268 * x652 + x266 * x653 - x264 * x654 - x263 * x655 - x237 * x656
+                + (k49 * x104 - k24 * x227 + x232) * x657 + x238 * x658;
+            let x1682 = x1600 - x261 * x652 - x253 * x653 + x245 * x654 - x235 * x655
+                - x224 * x656 + x237 * x657 - x239 * x658;
+            let x1683 = x1598 + x25 * x652 + x62 * x653 - x100 * x654 + x221 * x655
+                - x235 * x656 + x263 * x657 + x241 * x658;
+            let x1684 = x1595 + x100 * x655 - x245 * x656 - x264 * x657 - x246 * x658;
+            let x1685 = x1592 - x62 * x655 + x253 * x656 + x266 * x657 + x254 * x658;
+            let x1686 = x1589 + x25 * x655 - x261 * x656 - x268 * x657 - x262 * x658;
+            let x1687 = c2 * x1636
+                + s2 * (k9 * (c3 * x1619 + s3 * x1618) - s3 * x1635 + c3 * x1633)
+                - x327 * x652 - x314 * x653 - x304 * x654 - x298 * x655 + x296 * x656
+                + x295 * x657
+                + (k23 * (x189 * x293) + k24 * (x279 + x290 + x188 * (x279 - x290)))
+                    * x658;
+            let x1688 = k9 * (c3 * x1618 - s3 * x1619) - c3 * x1635 - s3 * x1633
+                - x332 * x652 - x330 * x653 - x329 * x654 - x328 * x655 - x294 * x656
+                + (k49 * x68 - k24 * x283 + x289) * x657 + x295 * x658;
+            let x1689 = x1636 - x326 * x652 - x313 * x653 + x303 * x654 - x292 * x655
+                + x279 * x656 - x294 * x657 + x296 * x658;
+            let x1690 = x1634 + x323 * x652 + x311 * x653 - x286 * x654 - x281 * x655
+                + x292 * x656 + x328 * x657 + x298 * x658;
+            let x1691 = x1631 - x20 * x652 + x55 * x653 - k23 * (x91 * x654)
+                + x286 * x655 + x303 * x656 - x329 * x657 - x304 * x658;
+            let x1692 = x1629 - x55 * x654 + x311 * x655 + x313 * x656 + x330 * x657
+                + x314 * x658;
+            let x1693 = x1626 - x20 * x654 - x323 * x655 - x326 * x656 - x332 * x657
+                - x327 * x658;
+            let x1694 = c2 * x1658
+                + s2 * (k9 * (c3 * x1644 + s3 * x1643) - s3 * x1657 + c3 * x1655)
+                - x399 * x652 - x385 * x653 - x378 * x654 - x372 * x655 + x370 * x656
+                + x369 * x657
+                + (k23 * (x189 * x367) + k24 * (x353 + x364 + x188 * (x353 - x364)))
+                    * x658;
+            let x1695 = k9 * (c3 * x1643 - s3 * x1644) - c3 * x1657 - s3 * x1655
+                - x403 * x652 - x402 * x653 - x401 * x654 - x400 * x655 - x368 * x656
+                + (k49 * x31 - k24 * x357 + x363) * x657 + x369 * x658;
+            let x1696 = x1658 - x398 * x652 - x384 * x653 + x377 * x654 - x366 * x655
+                + x353 * x656 - x368 * x657 + x370 * x658;
+            let x1697 = x1656 - x396 * x652 + x382 * x653 - x360 * x654 - x355 * x655
+                + x366 * x656 + x400 * x657 + x372 * x658;
+            let x1698 = x1653 + x393 * x652 - x349 * x653 - x337 * x654 - x360 * x655
+                - x377 * x656 + x401 * x657 + x378 * x658;
+            let x1699 = x1651 - x13 * x652 + x334 * x653 + x349 * x654 - x382 * x655
+                - x384 * x656 - x402 * x657 - x385 * x658;
+            let x1700 = x1648 - x13 * x653 - x393 * x654 + x396 * x655 - x398 * x656
+                - x403 * x657 - x399 * x658;
+            let x1701 = x611 - x610 * x618;
+            let x1702 = x612 - x610 * x619 - x1701 * x625;
+            let x1703 = x613 - x610 * x620 - x1701 * x626 - x1702 * x632;
+            let x1704 = x614 - x610 * x621 - x1701 * x627 - x1702 * x633 - x1703 * x639;
+            let x1705 = x615 - x610 * x622 - x1701 * x628 - x1702 * x634 - x1703 * x640
+                - x1704 * x646;
+            let x1706 = x619 - x618 * x625;
+            let x1707 = x620 - x618 * x626 - x1706 * x632;
+            let x1708 = x621 - x618 * x627 - x1706 * x633 - x1707 * x639;
+            let x1709 = x622 - x618 * x628 - x1706 * x634 - x1707 * x640 - x1708 * x646;
+            let x1710 = x626 - x625 * x632;
+            let x1711 = x627 - x625 * x633 - x1710 * x639;
+            let x1712 = x628 - x625 * x634 - x1710 * x640 - x1711 * x646;
+            let x1713 = x633 - x632 * x639;
+            let x1714 = x634 - x632 * x640 - x1713 * x646;
+            let x1715 = x640 - x639 * x646;
+            let x1716 = k124 / pivot2;
+            let x1717 = k124 / pivot3;
+            let x1718 = k124 / pivot4;
+            let x1719 = k124 / pivot5;
+            let x1720 = k124 / pivot6;
+            let minv77 = k124 / pivot7;
+            let minv11 = k124 / pivot1 + x610 * x610 * x1716 + x1701 * x1701 * x1717
+                + x1702 * x1702 * x1718 + x1703 * x1703 * x1719 + x1704 * x1704 * x1720
+                + x1705 * x1705 * minv77;
+            let x1721 = x610 * x1716 - x618 * x1701 * x1717 - x1702 * x1706 * x1718
+                - x1703 * x1707 * x1719 - x1704 * x1708 * x1720 - x1705 * x1709 * minv77;
+            let minv12 = -x1721;
+            let minv22 = x1716 + x618 * x618 * x1717 + x1706 * x1706 * x1718
+                + x1707 * x1707 * x1719 + x1708 * x1708 * x1720 + x1709 * x1709 * minv77;
+            let x1722 = x1701 * x1717 - x625 * x1702 * x1718 - x1703 * x1710 * x1719
+                - x1704 * x1711 * x1720 - x1705 * x1712 * minv77;
+            let minv13 = -x1722;
+            let x1723 = x618 * x1717 - x625 * x1706 * x1718 - x1707 * x1710 * x1719
+                - x1708 * x1711 * x1720 - x1709 * x1712 * minv77;
+            let minv23 = -x1723;
+            let minv33 = x1717 + x625 * x625 * x1718 + x1710 * x1710 * x1719
+                + x1711 * x1711 * x1720 + x1712 * x1712 * minv77;
+            let x1724 = x1702 * x1718 - x632 * x1703 * x1719 - x1704 * x1713 * x1720
+                - x1705 * x1714 * minv77;
+            let minv14 = -x1724;
+            let x1725 = x1706 * x1718 - x632 * x1707 * x1719 - x1708 * x1713 * x1720
+                - x1709 * x1714 * minv77;
+            let minv24 = -x1725;
+            let x1726 = x625 * x1718 - x632 * x1710 * x1719 - x1711 * x1713 * x1720
+                - x1712 * x1714 * minv77;
+            let minv34 = -x1726;
+            let minv44 = x1718 + x632 * x632 * x1719 + x1713 * x1713 * x1720
+                + x1714 * x1714 * minv77;
+            let x1727 = x1703 * x1719 - x639 * x1704 * x1720 - x1705 * x1715 * minv77;
+            let minv15 = -x1727;
+            let x1728 = x1707 * x1719 - x639 * x1708 * x1720 - x1709 * x1715 * minv77;
+            let minv25 = -x1728;
+            let x1729 = x1710 * x1719 - x639 * x1711 * x1720 - x1712 * x1715 * minv77;
+            let minv35 = -x1729;
+            let x1730 = x632 * x1719 - x639 * x1713 * x1720 - x1714 * x1715 * minv77;
+            let minv45 = -x1730;
+            let minv55 = x1719 + x639 * x639 * x1720 + x1715 * x1715 * minv77;
+            let x1731 = x1704 * x1720 - x646 * x1705 * minv77;
+            let minv16 = -x1731;
+            let x1732 = x1708 * x1720 - x646 * x1709 * minv77;
+            let minv26 = -x1732;
+            let x1733 = x1711 * x1720 - x646 * x1712 * minv77;
+            let minv36 = -x1733;
+            let x1734 = x1713 * x1720 - x646 * x1714 * minv77;
+            let minv46 = -x1734;
+            let x1735 = x639 * x1720 - x646 * x1715 * minv77;
+            let minv56 = -x1735;
+            let minv66 = x1720 + x646 * x646 * minv77;
+            let x1736 = x1705 * minv77;
+            let minv17 = -x1736;
+            let x1737 = x1709 * minv77;
+            let minv27 = -x1737;
+            let x1738 = x1712 * minv77;
+            let minv37 = -x1738;
+            let x1739 = x1714 * minv77;
+            let minv47 = -x1739;
+            let x1740 = x1715 * minv77;
+            let minv57 = -x1740;
+            let x1741 = x646 * minv77;
+            let minv67 = -x1741;
+            let dqdd_dq12 = x1724 * x1662 + x1736 * x1665 - x1721 * x1660 - x1722 * x1661
+                - x1727 * x1663 - x1731 * x1664 - minv11 * x1659;
+            let dqdd_dq13 = x1721 * x1667 + x1722 * x1668 + x1724 * x1669 + x1727 * x1670
+                + x1731 * x1671 - minv11 * x1666 - x1736 * x1672;
+            let dqdd_dq14 = minv11 * x1673 + x1722 * x1675 + x1731 * x1678
+                - x1721 * x1674 - x1724 * x1676 - x1727 * x1677 - x1736 * x1679;
+            let dqdd_dq15 = minv11 * x1680 + x1722 * x1682 + x1724 * x1683
+                + x1736 * x1686 - x1721 * x1681 - x1727 * x1684 - x1731 * x1685;
+            let dqdd_dq16 = x1721 * x1688 + x1722 * x1689 + x1727 * x1691 + x1736 * x1693
+                - minv11 * x1687 - x1724 * x1690 - x1731 * x1692;
+            let dqdd_dq17 = x1721 * x1695 + x1722 * x1696 + x1731 * x1699 + x1736 * x1700
+                - minv11 * x1694 - x1724 * x1697 - x1727 * x1698;
+            let dqdd_dq22 = minv22 * x1660 + x1725 * x1662 + x1737 * x1665
+                - x1723 * x1661 - x1728 * x1663 - x1732 * x1664 + x1721 * x1659;
+            let dqdd_dq23 = x1721 * x1666 + x1723 * x1668 + x1725 * x1669 + x1728 * x1670
+                + x1732 * x1671 - minv22 * x1667 - x1737 * x1672;
+            let dqdd_dq24 = minv22 * x1674 + x1723 * x1675 + x1732 * x1678
+                - x1721 * x1673 - x1725 * x1676 - x1728 * x1677 - x1737 * x1679;
+            let dqdd_dq25 = minv22 * x1681 + x1723 * x1682 + x1725 * x1683
+                + x1737 * x1686 - x1721 * x1680 - x1728 * x1684 - x1732 * x1685;
+            let dqdd_dq26 = x1721 * x1687 + x1723 * x1689 + x1728 * x1691 + x1737 * x1693
+                - minv22 * x1688 - x1725 * x1690 - x1732 * x1692;
+            let dqdd_dq27 = x1721 * x1694 + x1723 * x1696 + x1732 * x1699 + x1737 * x1700
+                - minv22 * x1695 - x1725 * x1697 - x1728 * x1698;
+            let dqdd_dq32 = minv33 * x1661 + x1726 * x1662 + x1738 * x1665
+                - x1723 * x1660 - x1729 * x1663 - x1733 * x1664 + x1722 * x1659;
+            let dqdd_dq33 = x1722 * x1666 + x1723 * x1667 + x1726 * x1669 + x1729 * x1670
+                + x1733 * x1671 - minv33 * x1668 - x1738 * x1672;
+            let dqdd_dq34 = x1733 * x1678 - x1722 * x1673 - x1723 * x1674
+                - minv33 * x1675 - x1726 * x1676 - x1729 * x1677 - x1738 * x1679;
+            let dqdd_dq35 = x1726 * x1683 + x1738 * x1686 - x1722 * x1680 - x1723 * x1681
+                - minv33 * x1682 - x1729 * x1684 - x1733 * x1685;
+            let dqdd_dq36 = x1722 * x1687 + x1723 * x1688 + x1729 * x1691 + x1738 * x1693
+                - minv33 * x1689 - x1726 * x1690 - x1733 * x1692;
+            let dqdd_dq37 = x1722 * x1694 + x1723 * x1695 + x1733 * x1699 + x1738 * x1700
+                - minv33 * x1696 - x1726 * x1697 - x1729 * x1698;
+            let dqdd_dq42 = x1739 * x1665 - x1725 * x1660 - x1726 * x1661
+                - minv44 * x1662 - x1730 * x1663 - x1734 * x1664 + x1724 * x1659;
+            let dqdd_dq43 = x1724 * x1666 + x1725 * x1667 + x1726 * x1668 + x1730 * x1670
+                + x1734 * x1671 - minv44 * x1669 - x1739 * x1672;
+            let dqdd_dq44 = x1726 * x1675 + minv44 * x1676 + x1734 * x1678
+                - x1724 * x1673 - x1725 * x1674 - x1730 * x1677 - x1739 * x1679;
+            let dqdd_dq45 = x1726 * x1682 + x1739 * x1686 - x1724 * x1680 - x1725 * x1681
+                - minv44 * x1683 - x1730 * x1684 - x1734 * x1685;
+            let dqdd_dq46 = x1724 * x1687 + x1725 * x1688 + x1726 * x1689
+                + minv44 * x1690 + x1730 * x1691 + x1739 * x1693 - x1734 * x1692;
+            let dqdd_dq47 = x1724 * x1694 + x1725 * x1695 + x1726 * x1696
+                + minv44 * x1697 + x1734 * x1699 + x1739 * x1700 - x1730 * x1698;
+            let dqdd_dq52 = x1730 * x1662 + minv55 * x1663 + x1740 * x1665
+                - x1728 * x1660 - x1729 * x1661 - x1735 * x1664 + x1727 * x1659;
+            let dqdd_dq53 = x1727 * x1666 + x1728 * x1667 + x1729 * x1668 + x1730 * x1669
+                + x1735 * x1671 - minv55 * x1670 - x1740 * x1672;
+            let dqdd_dq54 = x1729 * x1675 + minv55 * x1677 + x1735 * x1678
+                - x1727 * x1673 - x1728 * x1674 - x1730 * x1676 - x1740 * x1679;
+            let dqdd_dq55 = x1729 * x1682 + x1730 * x1683 + minv55 * x1684
+                + x1740 * x1686 - x1727 * x1680 - x1728 * x1681 - x1735 * x1685;
+            let dqdd_dq56 = x1727 * x1687 + x1728 * x1688 + x1729 * x1689 + x1740 * x1693
+                - x1730 * x1690 - minv55 * x1691 - x1735 * x1692;
+            let dqdd_dq57 = x1727 * x1694 + x1728 * x1695 + x1729 * x1696
+                + minv55 * x1698 + x1735 * x1699 + x1740 * x1700 - x1730 * x1697;
+            let dqdd_dq62 = x1734 * x1662 + minv66 * x1664 + x1741 * x1665
+                - x1732 * x1660 - x1733 * x1661 - x1735 * x1663 + x1731 * x1659;
+            let dqdd_dq63 = x1731 * x1666 + x1732 * x1667 + x1733 * x1668 + x1734 * x1669
+                + x1735 * x1670 - minv66 * x1671 - x1741 * x1672;
+            let dqdd_dq64 = x1733 * x1675 - x1731 * x1673 - x1732 * x1674 - x1734 * x1676
+                - x1735 * x1677 - minv66 * x1678 - x1741 * x1679;
+            let dqdd_dq65 = x1733 * x1682 + x1734 * x1683 + minv66 * x1685
+                + x1741 * x1686 - x1731 * x1680 - x1732 * x1681 - x1735 * x1684;
+            let dqdd_dq66 = x1731 * x1687 + x1732 * x1688 + x1733 * x1689 + x1735 * x1691
+                + minv66 * x1692 + x1741 * x1693 - x1734 * x1690;
+            let dqdd_dq67 = x1731 * x1694 + x1732 * x1695 + x1733 * x1696 + x1741 * x1700
+                - x1734 * x1697 - x1735 * x1698 - minv66 * x1699;
+            let dqdd_dq72 = x1739 * x1662 - x1737 * x1660 - x1738 * x1661 - x1740 * x1663
+                - x1741 * x1664 - minv77 * x1665 + x1736 * x1659;
+            let dqdd_dq73 = x1736 * x1666 + x1737 * x1667 + x1738 * x1668 + x1739 * x1669
+                + x1740 * x1670 + x1741 * x1671 + minv77 * x1672;
+            let dqdd_dq74 = x1738 * x1675 + x1741 * x1678 + minv77 * x1679
+                - x1736 * x1673 - x1737 * x1674 - x1739 * x1676 - x1740 * x1677;
+            let dqdd_dq75 = x1738 * x1682 + x1739 * x1683 - x1736 * x1680 - x1737 * x1681
+                - x1740 * x1684 - x1741 * x1685 - minv77 * x1686;
+            let dqdd_dq76 = x1736 * x1687 + x1737 * x1688 + x1738 * x1689 + x1740 * x1691
+                - x1739 * x1690 - x1741 * x1692 - minv77 * x1693;
+            let dqdd_dq77 = x1736 * x1694 + x1737 * x1695 + x1738 * x1696 + x1741 * x1699
+                - x1739 * x1697 - x1740 * x1698 - minv77 * x1700;
+            let dqdd_dqd11 = x912 * x1736 - x924 * minv11 - x1340 * x1721 - x923 * x1722
+                - x921 * x1724 - x918 * x1727 - x915 * x1731;
+            let dqdd_dqd12 = x1030 * x1736 - x1042 * minv11 - x1341 * x1721
+                - x1041 * x1722 - x1039 * x1724 - x1036 * x1727 - x1033 * x1731;
+            let dqdd_dqd13 = x1128 * x1736 + x1140 * minv11 + x1139 * x1722
+                - x1342 * x1721 - x1137 * x1724 - x1134 * x1727 - x1131 * x1731;
+            let dqdd_dqd14 = x1343 * x1721 - x1209 * x1736 + x1215 * x1727
+                + x1212 * x1731 - x1221 * minv11 - x1220 * x1722 - x1218 * x1724;
+            let dqdd_dqd15 = x1344 * x1721 - x1266 * x1736 + x1277 * x1722
+                + x1272 * x1727 - x1278 * minv11 - x1275 * x1724 - x1269 * x1731;
+            let dqdd_dqd16 = x1318 * minv11 - x1307 * x1736 + x1315 * x1724
+                + x1312 * x1727 - x1345 * x1721 - x1317 * x1722 - x1310 * x1731;
+            let dqdd_dqd17 = x1339 * minv11 + x1336 * x1724 + x1333 * x1727
+                - x1346 * x1721 - x1338 * x1722 - x1331 * x1731;
+            let dqdd_dqd21 = x912 * x1737 + x924 * x1721 + x1340 * minv22 - x923 * x1723
+                - x921 * x1725 - x918 * x1728 - x915 * x1732;
+            let dqdd_dqd22 = x1030 * x1737 + x1042 * x1721 + x1341 * minv22
+                - x1041 * x1723 - x1039 * x1725 - x1036 * x1728 - x1033 * x1732;
+            let dqdd_dqd23 = x1128 * x1737 + x1342 * minv22 + x1139 * x1723
+                - x1140 * x1721 - x1137 * x1725 - x1134 * x1728 - x1131 * x1732;
+            let dqdd_dqd24 = x1221 * x1721 - x1209 * x1737 + x1215 * x1728
+                + x1212 * x1732 - x1343 * minv22 - x1220 * x1723 - x1218 * x1725;
+            let dqdd_dqd25 = x1278 * x1721 - x1266 * x1737 + x1277 * x1723
+                + x1272 * x1728 - x1344 * minv22 - x1275 * x1725 - x1269 * x1732;
+            let dqdd_dqd26 = x1345 * minv22 - x1307 * x1737 + x1315 * x1725
+                + x1312 * x1728 - x1318 * x1721 - x1317 * x1723 - x1310 * x1732;
+            let dqdd_dqd27 = x1346 * minv22 + x1336 * x1725 + x1333 * x1728
+                - x1339 * x1721 - x1338 * x1723 - x1331 * x1732;
+            let dqdd_dqd31 = x912 * x1738 + x924 * x1722 + x923 * minv33 - x1340 * x1723
+                - x921 * x1726 - x918 * x1729 - x915 * x1733;
+            let dqdd_dqd32 = x1030 * x1738 + x1042 * x1722 + x1041 * minv33
+                - x1341 * x1723 - x1039 * x1726 - x1036 * x1729 - x1033 * x1733;
+            let dqdd_dqd33 = x1128 * x1738 - x1140 * x1722 - x1342 * x1723
+                - x1139 * minv33 - x1137 * x1726 - x1134 * x1729 - x1131 * x1733;
+            let dqdd_dqd34 = x1221 * x1722 - x1209 * x1738 + x1343 * x1723
+                + x1220 * minv33 + x1215 * x1729 + x1212 * x1733 - x1218 * x1726;
+            let dqdd_dqd35 = x1278 * x1722 - x1266 * x1738 + x1344 * x1723
+                + x1272 * x1729 - x1277 * minv33 - x1275 * x1726 - x1269 * x1733;
+            let dqdd_dqd36 = x1317 * minv33 - x1307 * x1738 + x1315 * x1726
+                + x1312 * x1729 - x1318 * x1722 - x1345 * x1723 - x1310 * x1733;
+            let dqdd_dqd37 = x1338 * minv33 + x1336 * x1726 + x1333 * x1729
+                - x1339 * x1722 - x1346 * x1723 - x1331 * x1733;
+            let dqdd_dqd41 = x912 * x1739 + x924 * x1724 + x921 * minv44 - x1340 * x1725
+                - x923 * x1726 - x918 * x1730 - x915 * x1734;
+            let dqdd_dqd42 = x1030 * x1739 + x1042 * x1724 + x1039 * minv44
+                - x1341 * x1725 - x1041 * x1726 - x1036 * x1730 - x1033 * x1734;
+            let dqdd_dqd43 = x1128 * x1739 + x1139 * x1726 + x1137 * minv44
+                - x1140 * x1724 - x1342 * x1725 - x1134 * x1730 - x1131 * x1734;
+            let dqdd_dqd44 = x1221 * x1724 - x1209 * x1739 + x1343 * x1725
+                + x1218 * minv44 + x1215 * x1730 + x1212 * x1734 - x1220 * x1726;
+            let dqdd_dqd45 = x1278 * x1724 - x1266 * x1739 + x1344 * x1725
+                + x1277 * x1726 + x1275 * minv44 + x1272 * x1730 - x1269 * x1734;
+            let dqdd_dqd46 = x1312 * x1730 - x1307 * x1739 - x1318 * x1724
+                - x1345 * x1725 - x1317 * x1726 - x1315 * minv44 - x1310 * x1734;
+            let dqdd_dqd47 = x1333 * x1730 - x1339 * x1724 - x1346 * x1725
+                - x1338 * x1726 - x1336 * minv44 - x1331 * x1734;
+            let dqdd_dqd51 = x912 * x1740 + x924 * x1727 + x918 * minv55 - x1340 * x1728
+                - x923 * x1729 - x921 * x1730 - x915 * x1735;
+            let dqdd_dqd52 = x1030 * x1740 + x1042 * x1727 + x1036 * minv55
+                - x1341 * x1728 - x1041 * x1729 - x1039 * x1730 - x1033 * x1735;
+            let dqdd_dqd53 = x1128 * x1740 + x1139 * x1729 + x1134 * minv55
+                - x1140 * x1727 - x1342 * x1728 - x1137 * x1730 - x1131 * x1735;
+            let dqdd_dqd54 = x1221 * x1727 - x1209 * x1740 + x1343 * x1728
+                + x1212 * x1735 - x1220 * x1729 - x1218 * x1730 - x1215 * minv55;
+            let dqdd_dqd55 = x1278 * x1727 - x1266 * x1740 + x1344 * x1728
+                + x1277 * x1729 - x1275 * x1730 - x1272 * minv55 - x1269 * x1735;
+            let dqdd_dqd56 = x1315 * x1730 - x1307 * x1740 - x1318 * x1727
+                - x1345 * x1728 - x1317 * x1729 - x1312 * minv55 - x1310 * x1735;
+            let dqdd_dqd57 = x1336 * x1730 - x1339 * x1727 - x1346 * x1728
+                - x1338 * x1729 - x1333 * minv55 - x1331 * x1735;
+            let dqdd_dqd61 = x912 * x1741 + x924 * x1731 + x915 * minv66 - x1340 * x1732
+                - x923 * x1733 - x921 * x1734 - x918 * x1735;
+            let dqdd_dqd62 = x1030 * x1741 + x1042 * x1731 + x1033 * minv66
+                - x1341 * x1732 - x1041 * x1733 - x1039 * x1734 - x1036 * x1735;
+            let dqdd_dqd63 = x1128 * x1741 + x1139 * x1733 + x1131 * minv66
+                - x1140 * x1731 - x1342 * x1732 - x1137 * x1734 - x1134 * x1735;
+            let dqdd_dqd64 = x1221 * x1731 - x1209 * x1741 + x1343 * x1732
+                + x1215 * x1735 - x1220 * x1733 - x1218 * x1734 - x1212 * minv66;
+            let dqdd_dqd65 = x1278 * x1731 - x1266 * x1741 + x1344 * x1732
+                + x1277 * x1733 + x1272 * x1735 + x1269 * minv66 - x1275 * x1734;
+            let dqdd_dqd66 = x1315 * x1734 - x1307 * x1741 + x1312 * x1735
+                + x1310 * minv66 - x1318 * x1731 - x1345 * x1732 - x1317 * x1733;
+            let dqdd_dqd67 = x1336 * x1734 + x1333 * x1735 + x1331 * minv66
+                - x1339 * x1731 - x1346 * x1732 - x1338 * x1733;
+            let dqdd_dqd71 = x924 * x1736 - x912 * minv77 - x1340 * x1737 - x923 * x1738
+                - x921 * x1739 - x918 * x1740 - x915 * x1741;
+            let dqdd_dqd72 = x1042 * x1736 - x1030 * minv77 - x1341 * x1737
+                - x1041 * x1738 - x1039 * x1739 - x1036 * x1740 - x1033 * x1741;
+            let dqdd_dqd73 = x1139 * x1738 - x1128 * minv77 - x1140 * x1736
+                - x1342 * x1737 - x1137 * x1739 - x1134 * x1740 - x1131 * x1741;
+            let dqdd_dqd74 = x1209 * minv77 + x1221 * x1736 + x1343 * x1737
+                + x1215 * x1740 + x1212 * x1741 - x1220 * x1738 - x1218 * x1739;
+            let dqdd_dqd75 = x1266 * minv77 + x1278 * x1736 + x1344 * x1737
+                + x1277 * x1738 + x1272 * x1740 - x1275 * x1739 - x1269 * x1741;
+            let dqdd_dqd76 = x1307 * minv77 + x1315 * x1739 + x1312 * x1740
+                - x1318 * x1736 - x1345 * x1737 - x1317 * x1738 - x1310 * x1741;
+            let dqdd_dqd77 = x1336 * x1739 + x1333 * x1740 - x1339 * x1736
+                - x1346 * x1737 - x1338 * x1738 - x1331 * x1741;
+            ::core::option::Option::Some((
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    7,
+                    7,
+                >::from_row_slice(
+                    &[
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq12.get(),
+                        dqdd_dq13.get(),
+                        dqdd_dq14.get(),
+                        dqdd_dq15.get(),
+                        dqdd_dq16.get(),
+                        dqdd_dq17.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq22.get(),
+                        dqdd_dq23.get(),
+                        dqdd_dq24.get(),
+                        dqdd_dq25.get(),
+                        dqdd_dq26.get(),
+                        dqdd_dq27.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq32.get(),
+                        dqdd_dq33.get(),
+                        dqdd_dq34.get(),
+                        dqdd_dq35.get(),
+                        dqdd_dq36.get(),
+                        dqdd_dq37.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq42.get(),
+                        dqdd_dq43.get(),
+                        dqdd_dq44.get(),
+                        dqdd_dq45.get(),
+                        dqdd_dq46.get(),
+                        dqdd_dq47.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq52.get(),
+                        dqdd_dq53.get(),
+                        dqdd_dq54.get(),
+                        dqdd_dq55.get(),
+                        dqdd_dq56.get(),
+                        dqdd_dq57.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq62.get(),
+                        dqdd_dq63.get(),
+                        dqdd_dq64.get(),
+                        dqdd_dq65.get(),
+                        dqdd_dq66.get(),
+                        dqdd_dq67.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq72.get(),
+                        dqdd_dq73.get(),
+                        dqdd_dq74.get(),
+                        dqdd_dq75.get(),
+                        dqdd_dq76.get(),
+                        dqdd_dq77.get(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    7,
+                    7,
+                >::from_row_slice(
+                    &[
+                        dqdd_dqd11.get(),
+                        dqdd_dqd12.get(),
+                        dqdd_dqd13.get(),
+                        dqdd_dqd14.get(),
+                        dqdd_dqd15.get(),
+                        dqdd_dqd16.get(),
+                        dqdd_dqd17.get(),
+                        dqdd_dqd21.get(),
+                        dqdd_dqd22.get(),
+                        dqdd_dqd23.get(),
+                        dqdd_dqd24.get(),
+                        dqdd_dqd25.get(),
+                        dqdd_dqd26.get(),
+                        dqdd_dqd27.get(),
+                        dqdd_dqd31.get(),
+                        dqdd_dqd32.get(),
+                        dqdd_dqd33.get(),
+                        dqdd_dqd34.get(),
+                        dqdd_dqd35.get(),
+                        dqdd_dqd36.get(),
+                        dqdd_dqd37.get(),
+                        dqdd_dqd41.get(),
+                        dqdd_dqd42.get(),
+                        dqdd_dqd43.get(),
+                        dqdd_dqd44.get(),
+                        dqdd_dqd45.get(),
+                        dqdd_dqd46.get(),
+                        dqdd_dqd47.get(),
+                        dqdd_dqd51.get(),
+                        dqdd_dqd52.get(),
+                        dqdd_dqd53.get(),
+                        dqdd_dqd54.get(),
+                        dqdd_dqd55.get(),
+                        dqdd_dqd56.get(),
+                        dqdd_dqd57.get(),
+                        dqdd_dqd61.get(),
+                        dqdd_dqd62.get(),
+                        dqdd_dqd63.get(),
+                        dqdd_dqd64.get(),
+                        dqdd_dqd65.get(),
+                        dqdd_dqd66.get(),
+                        dqdd_dqd67.get(),
+                        dqdd_dqd71.get(),
+                        dqdd_dqd72.get(),
+                        dqdd_dqd73.get(),
+                        dqdd_dqd74.get(),
+                        dqdd_dqd75.get(),
+                        dqdd_dqd76.get(),
+                        dqdd_dqd77.get(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    7,
+                    7,
+                >::from_row_slice(
+                    &[
+                        minv11.get(),
+                        minv12.get(),
+                        minv13.get(),
+                        minv14.get(),
+                        minv15.get(),
+                        minv16.get(),
+                        minv17.get(),
+                        minv12.get(),
+                        minv22.get(),
+                        minv23.get(),
+                        minv24.get(),
+                        minv25.get(),
+                        minv26.get(),
+                        minv27.get(),
+                        minv13.get(),
+                        minv23.get(),
+                        minv33.get(),
+                        minv34.get(),
+                        minv35.get(),
+                        minv36.get(),
+                        minv37.get(),
+                        minv14.get(),
+                        minv24.get(),
+                        minv34.get(),
+                        minv44.get(),
+                        minv45.get(),
+                        minv46.get(),
+                        minv47.get(),
+                        minv15.get(),
+                        minv25.get(),
+                        minv35.get(),
+                        minv45.get(),
+                        minv55.get(),
+                        minv56.get(),
+                        minv57.get(),
+                        minv16.get(),
+                        minv26.get(),
+                        minv36.get(),
+                        minv46.get(),
+                        minv56.get(),
+                        minv66.get(),
+                        minv67.get(),
+                        minv17.get(),
+                        minv27.get(),
+                        minv37.get(),
+                        minv47.get(),
+                        minv57.get(),
+                        minv67.get(),
+                        minv77.get(),
+                    ],
+                ),
+            ))
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, tau),
         )
     }
 }
@@ -4774,6 +9180,7 @@ impl ::dh_model::Parameters<7, 98> for Panda {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -6118,6 +10525,7 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -6466,6 +10874,7 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
@@ -6556,6 +10965,7 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }
@@ -6838,6 +11248,7 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }

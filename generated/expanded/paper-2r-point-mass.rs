@@ -88,7 +88,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -152,7 +156,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -198,7 +206,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -274,7 +286,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 2 additions, 2 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
@@ -357,7 +373,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 10 additions, 15 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -406,6 +426,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -471,6 +492,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -521,7 +543,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 9 additions, 18 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -572,6 +598,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -588,6 +615,216 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             2,
         >::from_column_slice(
             &[::dh_model::nalgebra::zero::<Real>(), ::dh_model::nalgebra::zero::<Real>()],
+        )
+    }
+    /// Straight-line code: 10 additions, 23 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    #[inline]
+    fn inverse_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> (
+        ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+        ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+    ) {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> (
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+        ) {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let k0: Value<Real, F> = Value::constant(0.2032);
+            let k1: Value<Real, F> = Value::constant(9.81);
+            let k2: Value<Real, F> = Value::constant(0.068772024);
+            let k3: Value<Real, F> = Value::constant(0.12159691200000002);
+            let k4: Value<Real, F> = Value::constant(0.0070104);
+            let k5: Value<Real, F> = Value::constant(0.0014245132799999998);
+            let k6: Value<Real, F> = Value::constant(0.0028490265599999997);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
+            let x1 = qd1 * s2;
+            let x2 = c1 * c2 - s1 * s2;
+            let x3 = c2 * (k0 * (qd1 * qd1) + k1 * c1) - s2 * (k0 * qdd1 + k1 * s1);
+            let x4 = qd1 + qd2;
+            let dtau_dq21 = k2 * x2;
+            let dtau_dq11 = k3 * c1 + k2 * x2;
+            let dtau_dq22 = k4 * x3;
+            let dtau_dq12 = k4 * x3 - k5 * ((x4 * x4) * c2 + (qdd1 + qdd2) * s2);
+            let x5 = x4 * s2;
+            let dtau_dqd21 = k6 * x1;
+            let dtau_dqd11 = k6 * (x1 - x5);
+            let dtau_dqd12 = -k6 * x5;
+            (
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    2,
+                    2,
+                >::from_row_slice(
+                    &[dtau_dq11.get(), dtau_dq12.get(), dtau_dq21.get(), dtau_dq22.get()],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    2,
+                    2,
+                >::from_row_slice(
+                    &[
+                        dtau_dqd11.get(),
+                        dtau_dqd12.get(),
+                        dtau_dqd21.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+    /// Straight-line code: 28 additions, 58 multiplications, 5 divisions, 0 square roots, 4 sines and cosines.
+    #[inline]
+    fn forward_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        tau: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> ::core::option::Option<
+        (
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+        ),
+    > {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+            tau: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::core::option::Option<
+            (
+                ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+                ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+                ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+            ),
+        > {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let k0: Value<Real, F> = Value::constant(0.0028490265599999997);
+            let k1: Value<Real, F> = Value::constant(0.003747347344);
+            let k2: Value<Real, F> = Value::constant(0.0000000000000028490265599999995);
+            let k3: Value<Real, F> = Value::constant(0.000000000000003747347344);
+            let k4: Value<Real, F> = Value::constant(0.2032);
+            let k5: Value<Real, F> = Value::constant(9.81);
+            let k6: Value<Real, F> = Value::constant(0.12159691200000002);
+            let k7: Value<Real, F> = Value::constant(0.0014245132799999998);
+            let k8: Value<Real, F> = Value::constant(0.0070104);
+            let k9: Value<Real, F> = Value::constant(0.001228642704);
+            let k10: Value<Real, F> = Value::constant(0.000000000000001228642704);
+            let k11: Value<Real, F> = Value::constant(0.068772024);
+            let k12: Value<Real, F> = Value::constant(1.0);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
+            let pivot1 = k0 * c2 + k1;
+            if !(pivot1.get() > (k2 * c2 + k3).get()) {
+                return ::core::option::Option::None;
+            }
+            let x1 = qd1 * s2;
+            let x2 = s1 * s2;
+            let x3 = c1 * c2 - x2;
+            let x4 = k4 * (qd1 * qd1) + k5 * c1;
+            let x5 = qd1 + qd2;
+            let x6 = x5 * x5;
+            let x7 = k5 * x2 - c2 * x4;
+            let x8 = k5 * (c2 * s1) + s2 * x4;
+            let x9 = tau1 - k6 * s1 + k7 * (x6 * s2) - k8 * x8;
+            let x10 = (k7 * c2 + k9) / pivot1;
+            let pivot2 = -x10 * (pivot1 * x10) + k9;
+            if !(pivot2.get() > k10.get()) {
+                return ::core::option::Option::None;
+            }
+            let x11 = (tau2 - k8 * x8 - x10 * x9) / pivot2;
+            let x12 = k6 * c1 + k11 * x3;
+            let x13 = x5 * s2;
+            let x14 = x1 - x13;
+            let x15 = s2 * (x9 / pivot1 - x10 * x11);
+            let x16 = k8 * x7 + k7 * (x6 * c2 + s2 * x11) + k0 * x15;
+            let x17 = k8 * x7 + k7 * x15;
+            let minv22 = k12 / pivot2;
+            let minv11 = k12 / pivot1 + x10 * x10 * minv22;
+            let x18 = x10 * minv22;
+            let minv12 = -x18;
+            let dqdd_dq11 = k11 * (x3 * x18) - x12 * minv11;
+            let dqdd_dq12 = minv11 * x16 - x18 * x17;
+            let dqdd_dq21 = x12 * x18 - k11 * (x3 * minv22);
+            let dqdd_dq22 = minv22 * x17 - x18 * x16;
+            let dqdd_dqd11 = -k0 * (x14 * minv11 - x1 * x18);
+            let dqdd_dqd12 = k0 * (x13 * minv11);
+            let dqdd_dqd21 = k0 * (x14 * x18 - x1 * minv22);
+            let dqdd_dqd22 = -k0 * (x13 * x18);
+            ::core::option::Option::Some((
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    2,
+                    2,
+                >::from_row_slice(
+                    &[dqdd_dq11.get(), dqdd_dq12.get(), dqdd_dq21.get(), dqdd_dq22.get()],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    2,
+                    2,
+                >::from_row_slice(
+                    &[
+                        dqdd_dqd11.get(),
+                        dqdd_dqd12.get(),
+                        dqdd_dqd21.get(),
+                        dqdd_dqd22.get(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    2,
+                    2,
+                >::from_row_slice(
+                    &[minv11.get(), minv12.get(), minv12.get(), minv22.get()],
+                ),
+            ))
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, tau),
         )
     }
 }
@@ -775,6 +1012,7 @@ impl ::dh_model::Parameters<2, 28> for Paper2RPointMass {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -945,6 +1183,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -1019,6 +1258,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
@@ -1061,6 +1301,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }

@@ -116,7 +116,11 @@ impl ::dh_model::Robot<2> for Paper2R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -180,7 +184,11 @@ impl ::dh_model::Robot<2> for Paper2R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -226,7 +234,11 @@ impl ::dh_model::Robot<2> for Paper2R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 3 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -302,7 +314,11 @@ impl ::dh_model::Robot<2> for Paper2R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 3 additions, 4 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
@@ -396,7 +412,11 @@ impl ::dh_model::Robot<2> for Paper2R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 15 additions, 23 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -449,6 +469,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -522,6 +543,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -576,7 +598,11 @@ impl ::dh_model::Robot<2> for Paper2R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 9 additions, 18 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -627,6 +653,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -643,6 +670,240 @@ impl ::dh_model::Robot<2> for Paper2R {
             2,
         >::from_column_slice(
             &[::dh_model::nalgebra::zero::<Real>(), ::dh_model::nalgebra::zero::<Real>()],
+        )
+    }
+    /// Straight-line code: 19 additions, 37 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    #[inline]
+    fn inverse_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> (
+        ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+        ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+    ) {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> (
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+        ) {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.2);
+            let k2: Value<Real, F> = Value::constant(0.073900692);
+            let k3: Value<Real, F> = Value::constant(0.018760644000000003);
+            let k4: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k5: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k6: Value<Real, F> = Value::constant(0.0075332);
+            let k7: Value<Real, F> = Value::constant(0.0019124000000000003);
+            let k8: Value<Real, F> = Value::constant(0.0150664);
+            let k9: Value<Real, F> = Value::constant(0.0038248000000000006);
+            let k10: Value<Real, F> = Value::constant(0.00301328);
+            let k11: Value<Real, F> = Value::constant(0.0007649600000000002);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
+            let x1 = k0 * s1 - k1 * (qd1 * qd1);
+            let x2 = k1 * qdd1 + k0 * c1;
+            let x3 = qd1 + qd2;
+            let x4 = qdd1 + qdd2;
+            let x5 = x3 * x3;
+            let x6 = k2 * (c2 * s1 + c1 * s2) - k3 * (c1 * c2 - s1 * s2);
+            let dtau_dq21 = -x6;
+            let dtau_dq11 = k4 * c1 - k5 * s1 - x6;
+            let x7 = k6 * (c2 * x1 + s2 * x2) - k7 * (c2 * x2 - s2 * x1);
+            let dtau_dq22 = -x7;
+            let dtau_dq12 = k1 * ((k7 * x4 - k6 * x5) * c2 - (k6 * x4 + k7 * x5) * s2)
+                - x7;
+            let x8 = k8 * (x3 * s2) - k9 * (x3 * c2);
+            let dtau_dqd12 = -k1 * x8;
+            let dtau_dqd21 = k10 * (qd1 * s2) - k11 * (qd1 * c2);
+            let dtau_dqd11 = dtau_dqd21 - k1 * x8;
+            (
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    2,
+                    2,
+                >::from_row_slice(
+                    &[dtau_dq11.get(), dtau_dq12.get(), dtau_dq21.get(), dtau_dq22.get()],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    2,
+                    2,
+                >::from_row_slice(
+                    &[
+                        dtau_dqd11.get(),
+                        dtau_dqd12.get(),
+                        dtau_dqd21.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+    /// Straight-line code: 40 additions, 72 multiplications, 5 divisions, 0 square roots, 4 sines and cosines.
+    #[inline]
+    fn forward_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        tau: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> ::core::option::Option<
+        (
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+        ),
+    > {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 2>,
+            qd: &::dh_model::nalgebra::SVector<Real, 2>,
+            tau: &::dh_model::nalgebra::SVector<Real, 2>,
+        ) -> ::core::option::Option<
+            (
+                ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+                ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+                ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+            ),
+        > {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let k0: Value<Real, F> = Value::constant(0.0019124000000000003);
+            let k1: Value<Real, F> = Value::constant(0.0075332);
+            let k2: Value<Real, F> = Value::constant(0.4);
+            let k3: Value<Real, F> = Value::constant(0.004395464795700001);
+            let k4: Value<Real, F> = Value::constant(0.0000000000004);
+            let k5: Value<Real, F> = Value::constant(0.0000000000000043954647957);
+            let k6: Value<Real, F> = Value::constant(9.81);
+            let k7: Value<Real, F> = Value::constant(0.2);
+            let k8: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k9: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k10: Value<Real, F> = Value::constant(0.00150664);
+            let k11: Value<Real, F> = Value::constant(0.0003824800000000001);
+            let k12: Value<Real, F> = Value::constant(0.00160329233);
+            let k13: Value<Real, F> = Value::constant(0.00000000000000160329233);
+            let k14: Value<Real, F> = Value::constant(0.073900692);
+            let k15: Value<Real, F> = Value::constant(0.018760644000000003);
+            let k16: Value<Real, F> = Value::constant(0.0150664);
+            let k17: Value<Real, F> = Value::constant(0.0038248000000000006);
+            let k18: Value<Real, F> = Value::constant(0.00301328);
+            let k19: Value<Real, F> = Value::constant(0.0007649600000000002);
+            let k20: Value<Real, F> = Value::constant(1.0);
+            let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
+            let x1 = k0 * c2 - k1 * s2;
+            let x2 = k1 * c2 + k0 * s2;
+            let pivot1 = k2 * x2 + k3;
+            if !(pivot1.get() > (k4 * x2 + k5).get()) {
+                return ::core::option::Option::None;
+            }
+            let x3 = c1 * s2;
+            let x4 = c1 * c2;
+            let x5 = k6 * s1 - k7 * (qd1 * qd1);
+            let x6 = qd1 + qd2;
+            let x7 = x6 * x6;
+            let x8 = k6 * x3 + c2 * x5;
+            let x9 = k6 * x4 - s2 * x5;
+            let x10 = k0 * x8 + k1 * x9;
+            let x11 = x7 * c2;
+            let x12 = x7 * s2;
+            let x13 = tau1 - k8 * c1 - k9 * s1 + k10 * x12 - k11 * x11 - x10;
+            let x14 = (k7 * x2 + k12) / pivot1;
+            let pivot2 = -x14 * (pivot1 * x14) + k12;
+            if !(pivot2.get() > k13.get()) {
+                return ::core::option::Option::None;
+            }
+            let x15 = (tau2 - x10 - x13 * x14) / pivot2;
+            let x16 = k14 * (c2 * s1 + x3) - k15 * (x4 - s1 * s2);
+            let x17 = k9 * c1 - k8 * s1 - x16;
+            let x18 = k16 * (x6 * s2) - k17 * (x6 * c2);
+            let x19 = k18 * (qd1 * s2) - k19 * (qd1 * c2);
+            let x20 = k7 * x18 - x19;
+            let x21 = k1 * x8 - k0 * x9;
+            let x22 = x1 * (x13 / pivot1 - x14 * x15);
+            let x23 = k10 * x11 + k11 * x12 + x21 - k7 * (x1 * x15) - k2 * x22;
+            let x24 = x21 - k7 * x22;
+            let minv22 = k20 / pivot2;
+            let minv11 = k20 / pivot1 + x14 * x14 * minv22;
+            let x25 = x14 * minv22;
+            let minv12 = -x25;
+            let dqdd_dq11 = -x16 * x25 - x17 * minv11;
+            let dqdd_dq12 = minv11 * x23 - x25 * x24;
+            let dqdd_dq21 = x16 * minv22 + x17 * x25;
+            let dqdd_dq22 = minv22 * x24 - x25 * x23;
+            let dqdd_dqd11 = x19 * x25 + x20 * minv11;
+            let dqdd_dqd12 = k7 * (x18 * minv11);
+            let dqdd_dqd21 = -x19 * minv22 - x20 * x25;
+            let dqdd_dqd22 = -k7 * (x18 * x25);
+            ::core::option::Option::Some((
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    2,
+                    2,
+                >::from_row_slice(
+                    &[dqdd_dq11.get(), dqdd_dq12.get(), dqdd_dq21.get(), dqdd_dq22.get()],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    2,
+                    2,
+                >::from_row_slice(
+                    &[
+                        dqdd_dqd11.get(),
+                        dqdd_dqd12.get(),
+                        dqdd_dqd21.get(),
+                        dqdd_dqd22.get(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    2,
+                    2,
+                >::from_row_slice(
+                    &[minv11.get(), minv12.get(), minv12.get(), minv22.get()],
+                ),
+            ))
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, tau),
         )
     }
 }
@@ -830,6 +1091,7 @@ impl ::dh_model::Parameters<2, 28> for Paper2R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -1002,6 +1264,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -1076,6 +1339,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
@@ -1118,6 +1382,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }

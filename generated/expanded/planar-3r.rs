@@ -108,7 +108,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 6 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -196,7 +200,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 8 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -254,7 +262,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 8 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -341,7 +353,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 11 additions, 8 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -393,7 +409,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 22 additions, 34 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -466,6 +486,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -506,7 +527,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 23 additions, 28 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -571,6 +596,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -663,6 +689,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -706,6 +733,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -739,7 +767,11 @@ impl ::dh_model::Robot<3> for Planar3R {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 26 additions, 20 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -801,6 +833,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -821,6 +854,370 @@ impl ::dh_model::Robot<3> for Planar3R {
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
             ],
+        )
+    }
+    /// Straight-line code: 38 additions, 53 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    #[inline]
+    fn inverse_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 3>,
+        qd: &::dh_model::nalgebra::SVector<Real, 3>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 3>,
+    ) -> (
+        ::dh_model::nalgebra::SMatrix<Real, 3, 3>,
+        ::dh_model::nalgebra::SMatrix<Real, 3, 3>,
+    ) {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            qd: &::dh_model::nalgebra::SVector<Real, 3>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> (
+            ::dh_model::nalgebra::SMatrix<Real, 3, 3>,
+            ::dh_model::nalgebra::SMatrix<Real, 3, 3>,
+        ) {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(4.905);
+            let k2: Value<Real, F> = Value::constant(14.715);
+            let k3: Value<Real, F> = Value::constant(24.525000000000002);
+            let k4: Value<Real, F> = Value::constant(0.5);
+            let k5: Value<Real, F> = Value::constant(1.5);
+            let k6: Value<Real, F> = Value::constant(3.0);
+            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
+                q1,
+                q2,
+                q3,
+            ]);
+            let x1 = c2 * s1 + c1 * s2;
+            let x2 = c3 * x1 + s3 * (c1 * c2 - s1 * s2);
+            let x3 = k0 * s1 - qd1 * qd1;
+            let x4 = qdd1 + k0 * c1;
+            let x5 = c2 * x3 + s2 * x4;
+            let x6 = c2 * x4 - s2 * x3;
+            let x7 = qd1 + qd2;
+            let x8 = qdd1 + qdd2;
+            let x9 = x7 * x7;
+            let x10 = c3 * (x5 - x9) + s3 * (x8 + x6);
+            let x11 = qd3 + x7;
+            let x12 = qdd3 + x8;
+            let x13 = x11 * x11;
+            let x14 = x13 * c3 + x12 * s3;
+            let x15 = x13 * s3 - x12 * c3;
+            let x16 = qd1 * s2;
+            let dtau_dq31 = -k1 * x2;
+            let x17 = k2 * x1 + k1 * x2;
+            let dtau_dq21 = -x17;
+            let dtau_dq11 = -k3 * s1 - x17;
+            let x18 = c3 * x5 + s3 * x6;
+            let dtau_dq32 = -k4 * x18;
+            let x19 = k5 * x5 + k4 * x18;
+            let dtau_dq22 = -x19;
+            let dtau_dq12 = -c2 * (k5 * x9 + k4 * x14) - s2 * (k5 * x8 - k4 * x15) - x19;
+            let dtau_dq33 = -k4 * x10;
+            let x20 = x14 + x10;
+            let dtau_dq23 = -k4 * x20;
+            let dtau_dq13 = k4 * (s2 * x15 - c2 * x14 - x20);
+            let x21 = x11 * c3;
+            let x22 = x11 * s3;
+            let dtau_dqd23 = -x22;
+            let x23 = c2 * x22;
+            let x24 = x23 + s2 * (k6 * x7 + x21);
+            let dtau_dqd31 = c3 * x16 + s3 * (x7 + qd1 * c2);
+            let dtau_dqd21 = k6 * x16 - x22 + dtau_dqd31;
+            let dtau_dqd11 = dtau_dqd21 - x24;
+            let dtau_dqd32 = x7 * s3;
+            let x25 = x22 - dtau_dqd32;
+            let dtau_dqd22 = -x25;
+            let dtau_dqd12 = -x25 - x24;
+            let dtau_dqd13 = -x22 - x23 - s2 * x21;
+            (
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    3,
+                    3,
+                >::from_row_slice(
+                    &[
+                        dtau_dq11.get(),
+                        dtau_dq12.get(),
+                        dtau_dq13.get(),
+                        dtau_dq21.get(),
+                        dtau_dq22.get(),
+                        dtau_dq23.get(),
+                        dtau_dq31.get(),
+                        dtau_dq32.get(),
+                        dtau_dq33.get(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    3,
+                    3,
+                >::from_row_slice(
+                    &[
+                        dtau_dqd11.get(),
+                        dtau_dqd12.get(),
+                        dtau_dqd13.get(),
+                        dtau_dqd21.get(),
+                        dtau_dqd22.get(),
+                        dtau_dqd23.get(),
+                        dtau_dqd31.get(),
+                        dtau_dqd32.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+    /// Straight-line code: 119 additions, 164 multiplications, 9 divisions, 0 square roots, 6 sines and cosines.
+    #[inline]
+    fn forward_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 3>,
+        qd: &::dh_model::nalgebra::SVector<Real, 3>,
+        tau: &::dh_model::nalgebra::SVector<Real, 3>,
+    ) -> ::core::option::Option<
+        (
+            ::dh_model::nalgebra::SMatrix<Real, 3, 3>,
+            ::dh_model::nalgebra::SMatrix<Real, 3, 3>,
+            ::dh_model::nalgebra::SMatrix<Real, 3, 3>,
+        ),
+    > {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 3>,
+            qd: &::dh_model::nalgebra::SVector<Real, 3>,
+            tau: &::dh_model::nalgebra::SVector<Real, 3>,
+        ) -> ::core::option::Option<
+            (
+                ::dh_model::nalgebra::SMatrix<Real, 3, 3>,
+                ::dh_model::nalgebra::SMatrix<Real, 3, 3>,
+                ::dh_model::nalgebra::SMatrix<Real, 3, 3>,
+            ),
+        > {
+            use ::dh_model::__private::Value;
+            let q1: Value<Real, F> = Value(q[0]);
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let tau3: Value<Real, F> = Value(tau[2]);
+            let k0: Value<Real, F> = Value::constant(0.5);
+            let k1: Value<Real, F> = Value::constant(1.5);
+            let k2: Value<Real, F> = Value::constant(2.0);
+            let k3: Value<Real, F> = Value::constant(2.25);
+            let k4: Value<Real, F> = Value::constant(0.000000000001);
+            let k5: Value<Real, F> = Value::constant(0.00000000000225);
+            let k6: Value<Real, F> = Value::constant(9.81);
+            let k7: Value<Real, F> = Value::constant(24.525000000000002);
+            let k8: Value<Real, F> = Value::constant(0.25);
+            let k9: Value<Real, F> = Value::constant(0.0000000000015);
+            let k10: Value<Real, F> = Value::constant(0.00000000000025);
+            let k11: Value<Real, F> = Value::constant(14.715);
+            let k12: Value<Real, F> = Value::constant(4.905);
+            let k13: Value<Real, F> = Value::constant(3.0);
+            let k14: Value<Real, F> = Value::constant(1.0);
+            let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
+                q1,
+                q2,
+                q3,
+            ]);
+            let x1 = c2 * s3;
+            let x2 = s2 * s3;
+            let x3 = x1 + c3 * s2;
+            let x4 = k0 * c3 + k1;
+            let x5 = k0 * x1 + s2 * x4;
+            let x6 = k0 * x2 - c2 * x4;
+            let x7 = c3 + k1 - k2 * x6;
+            let pivot1 = x7 + k3;
+            if !(pivot1.get() > (k4 * x7 + k5).get()) {
+                return ::core::option::Option::None;
+            }
+            let x8 = s3 + x3;
+            let x9 = s3 + k0 * x3;
+            let x10 = c1 * s2;
+            let x11 = c1 * c2;
+            let x12 = c2 * s1 + x10;
+            let x13 = c3 * x12 + s3 * (x11 - s1 * s2);
+            let x14 = k6 * s1 - qd1 * qd1;
+            let x15 = qd1 + qd2;
+            let x16 = x15 * x15;
+            let x17 = qd3 + x15;
+            let x18 = x17 * x17;
+            let x19 = x18 * c3;
+            let x20 = x18 * s3;
+            let x21 = k6 * x10 + c2 * x14;
+            let x22 = k6 * x11 - s2 * x14;
+            let x23 = x16 - x21;
+            let x24 = s3 * x22;
+            let x25 = c3 * x23 - x24;
+            let x26 = c3 * x22 + s3 * x23;
+            let x27 = k1 * x16 + k0 * x19;
+            let x28 = k1 * x22 - k0 * (x20 - x26);
+            let x29 = s2 * x20;
+            let x30 = tau1 - k7 * c1 + k0 * (c2 * x20) + s2 * x27 - x28;
+            let x31 = (c3 + k1 - x6) / pivot1;
+            let x32 = (k0 * (c3 - (x2 - c2 * c3)) + k8) / pivot1;
+            let x33 = pivot1 * x31;
+            let pivot2 = c3 + k1 - x31 * x33;
+            if !(pivot2.get() > (k4 * c3 + k9).get()) {
+                return ::core::option::Option::None;
+            }
+            let x34 = (k0 * c3 + k8 - x32 * x33) / pivot2;
+            let pivot3 = -x32 * (pivot1 * x32) + k8 - x34 * (pivot2 * x34);
+            if !(pivot3.get() > k10.get()) {
+                return ::core::option::Option::None;
+            }
+            let x35 = tau2 - x28 - x31 * x30;
+            let x36 = (tau3 - k0 * x26 - x32 * x30 - x35 * x34) / pivot3;
+            let x37 = x35 / pivot2 - x34 * x36;
+            let x38 = x30 / pivot1 - x32 * x36 - x31 * x37;
+            let x39 = qd1 * s2;
+            let x40 = k11 * x12 + k12 * x13;
+            let x41 = k7 * s1 + x40;
+            let x42 = x17 * c3;
+            let x43 = x17 * s3;
+            let x44 = c2 * x43;
+            let x45 = x44 + s2 * (k13 * x15 + x42);
+            let x46 = c3 * x39 + s3 * (x15 + qd1 * c2);
+            let x47 = k13 * x39 - x43 + x46;
+            let x48 = x45 - x47;
+            let x49 = x15 * s3;
+            let x50 = x43 - x49;
+            let x51 = x50 + x45;
+            let x52 = x43 + x44 + s2 * x42;
+            let x53 = x24 + c3 * x21;
+            let x54 = k1 * x21 + k0 * x53;
+            let x55 = x19 - x25;
+            let x56 = x5 * x38;
+            let x57 = c2 * x27 + x54 + x5 * x37 - k0 * (x29 - x3 * x36) + k2 * x56;
+            let x58 = x54 + x56;
+            let x59 = x53 + x3 * x38;
+            let x60 = (x8 * x38).value();
+            let x61 = x9 * x37 - k0 * (x29 - c2 * x19 - x55 - x8 * x36) + x60;
+            let x62 = s3 * x37;
+            let x63 = x62 + k0 * (x55 + s3 * x36) + x9 * x38;
+            let x64 = x25 - x62 - x60;
+            let x65 = x32 - x31 * x34;
+            let x66 = k14 / pivot2;
+            let minv33 = k14 / pivot3;
+            let minv11 = k14 / pivot1 + x31 * x31 * x66 + x65 * x65 * minv33;
+            let x67 = x31 * x66 - x34 * x65 * minv33;
+            let minv12 = -x67;
+            let minv22 = x66 + x34 * x34 * minv33;
+            let x68 = x65 * minv33;
+            let minv13 = -x68;
+            let x69 = x34 * minv33;
+            let minv23 = -x69;
+            let dqdd_dq11 = x41 * minv11 - x40 * x67 - k12 * (x13 * x68);
+            let dqdd_dq12 = minv11 * x57 - x67 * x58 - k0 * (x68 * x59);
+            let dqdd_dq13 = minv11 * x61 - x67 * x63 + k0 * (x68 * x64);
+            let dqdd_dq21 = x40 * minv22 - x41 * x67 - k12 * (x13 * x69);
+            let dqdd_dq22 = minv22 * x58 - x67 * x57 - k0 * (x69 * x59);
+            let dqdd_dq23 = minv22 * x63 - x67 * x61 + k0 * (x69 * x64);
+            let dqdd_dq31 = k12 * (x13 * minv33) - x41 * x68 - x40 * x69;
+            let dqdd_dq32 = k0 * (minv33 * x59) - x69 * x58 - x68 * x57;
+            let dqdd_dq33 = -x68 * x61 - x69 * x63 - k0 * (minv33 * x64);
+            let dqdd_dqd11 = x46 * x68 + x48 * minv11 + x47 * x67;
+            let dqdd_dqd12 = x49 * x68 + x51 * minv11 - x50 * x67;
+            let dqdd_dqd13 = x52 * minv11 - x43 * x67;
+            let dqdd_dqd21 = x46 * x69 - x48 * x67 - x47 * minv22;
+            let dqdd_dqd22 = x49 * x69 + x50 * minv22 - x51 * x67;
+            let dqdd_dqd23 = x43 * minv22 - x52 * x67;
+            let dqdd_dqd31 = x47 * x69 - x46 * minv33 - x48 * x68;
+            let dqdd_dqd32 = -x49 * minv33 - x51 * x68 - x50 * x69;
+            let dqdd_dqd33 = -x52 * x68 - x43 * x69;
+            ::core::option::Option::Some((
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    3,
+                    3,
+                >::from_row_slice(
+                    &[
+                        dqdd_dq11.get(),
+                        dqdd_dq12.get(),
+                        dqdd_dq13.get(),
+                        dqdd_dq21.get(),
+                        dqdd_dq22.get(),
+                        dqdd_dq23.get(),
+                        dqdd_dq31.get(),
+                        dqdd_dq32.get(),
+                        dqdd_dq33.get(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    3,
+                    3,
+                >::from_row_slice(
+                    &[
+                        dqdd_dqd11.get(),
+                        dqdd_dqd12.get(),
+                        dqdd_dqd13.get(),
+                        dqdd_dqd21.get(),
+                        dqdd_dqd22.get(),
+                        dqdd_dqd23.get(),
+                        dqdd_dqd31.get(),
+                        dqdd_dqd32.get(),
+                        dqdd_dqd33.get(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    3,
+                    3,
+                >::from_row_slice(
+                    &[
+                        minv11.get(),
+                        minv12.get(),
+                        minv13.get(),
+                        minv12.get(),
+                        minv22.get(),
+                        minv23.get(),
+                        minv13.get(),
+                        minv23.get(),
+                        minv33.get(),
+                    ],
+                ),
+            ))
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, tau),
         )
     }
 }
@@ -1123,6 +1520,7 @@ impl ::dh_model::Parameters<3, 42> for Planar3R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -1343,6 +1741,7 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -1443,6 +1842,7 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
@@ -1496,6 +1896,7 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }
@@ -1564,6 +1965,7 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }

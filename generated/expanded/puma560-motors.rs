@@ -256,7 +256,11 @@ impl ::dh_model::Robot<6> for Puma560Motors {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 31 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -431,7 +435,11 @@ impl ::dh_model::Robot<6> for Puma560Motors {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 24 additions, 41 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -524,7 +532,11 @@ impl ::dh_model::Robot<6> for Puma560Motors {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 33 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -659,7 +671,11 @@ impl ::dh_model::Robot<6> for Puma560Motors {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 88 additions, 122 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -825,7 +841,11 @@ impl ::dh_model::Robot<6> for Puma560Motors {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 292 additions, 410 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -1143,6 +1163,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -1201,7 +1222,11 @@ impl ::dh_model::Robot<6> for Puma560Motors {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 162 additions, 206 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
@@ -1412,6 +1437,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -1755,6 +1781,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -1880,6 +1907,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -1923,7 +1951,11 @@ impl ::dh_model::Robot<6> for Puma560Motors {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 80 additions, 142 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -2034,6 +2066,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -2093,6 +2126,1875 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                 friction5.get(),
                 friction6.get(),
             ],
+        )
+    }
+    /// Straight-line code: 652 additions, 943 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    #[inline]
+    fn inverse_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> (
+        ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+        ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+    ) {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> (
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+        ) {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.15005);
+            let k2: Value<Real, F> = Value::constant(9.81);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.00064216);
+            let k5: Value<Real, F> = Value::constant(0.00024216);
+            let k6: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k7: Value<Real, F> = Value::constant(0.00004);
+            let k8: Value<Real, F> = Value::constant(0.0004);
+            let k9: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k10: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k11: Value<Real, F> = Value::constant(0.0013);
+            let k12: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k13: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k14: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k15: Value<Real, F> = Value::constant(0.0047376);
+            let k16: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k17: Value<Real, F> = Value::constant(0.011273199);
+            let k18: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k19: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k20: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k21: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k22: Value<Real, F> = Value::constant(0.050749999999999997);
+            let k23: Value<Real, F> = Value::constant(1.7826600000000004);
+            let k24: Value<Real, F> = Value::constant(0.0094752);
+            let k25: Value<Real, F> = Value::constant(0.8636);
+            let k26: Value<Real, F> = Value::constant(0.0406);
+            let k27: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k28: Value<Real, F> = Value::constant(0.010956925);
+            let k29: Value<Real, F> = Value::constant(1.748114002);
+            let k30: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k31: Value<Real, F> = Value::constant(0.6903913435);
+            let k32: Value<Real, F> = Value::constant(0.023751);
+            let k33: Value<Real, F> = Value::constant(0.0070992);
+            let k34: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k35: Value<Real, F> = Value::constant(0.047502);
+            let k36: Value<Real, F> = Value::constant(1.380782687);
+            let k37: Value<Real, F> = Value::constant(0.045092796);
+            let k38: Value<Real, F> = Value::constant(1.024164);
+            let k39: Value<Real, F> = Value::constant(37.2347379);
+            let k40: Value<Real, F> = Value::constant(0.0283968);
+            let k41: Value<Real, F> = Value::constant(0.3001);
+            let k42: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k43: Value<Real, F> = Value::constant(0.0141984);
+            let k44: Value<Real, F> = Value::constant(5.8018217679508);
+            let k45: Value<Real, F> = Value::constant(0.022546398);
+            let k46: Value<Real, F> = Value::constant(0.6837699160000001);
+            let k47: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k48: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k49: Value<Real, F> = Value::constant(0.02191385);
+            let k50: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k51: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k52: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k53: Value<Real, F> = Value::constant(0.00044);
+            let k54: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k55: Value<Real, F> = Value::constant(9.496868641825001);
+            let k56: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k57: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k58: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k59: Value<Real, F> = Value::constant(0.2158232532732);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = s4 * s5;
+            let x2 = c5 * s4;
+            let x3 = qd1 * s2;
+            let x4 = qd1 * c2;
+            let x5 = qdd1 * s2;
+            let x6 = qdd1 * c2;
+            let x7 = qd2 * x4;
+            let x8 = qd2 * x3;
+            let x9 = x5 + x7;
+            let x10 = x6 - x8;
+            let x11 = (x3 * x3).value();
+            let x12 = (x4 * x4).value();
+            let x13 = qd2 * qd2;
+            let x14 = (x3 * x4).value();
+            let x15 = qdd2 + x14;
+            let x16 = x8 - x10;
+            let x17 = x7 + x9;
+            let x18 = x11 - x12;
+            let x19 = k0 * x16 - k1 * (x11 + x12);
+            let x20 = k2 * s2 + k1 * x6 - k0 * (x13 + x12);
+            let x21 = k2 * c2 - k1 * x5 + k0 * x15;
+            let x22 = c3 * x3 + s3 * x4;
+            let x23 = c3 * x4 - s3 * x3;
+            let x24 = c3 * x20 + s3 * x21;
+            let x25 = c3 * x21 - s3 * x20;
+            let x26 = qd2 + qd3;
+            let x27 = c3 * x9 + s3 * x10 + qd3 * x23;
+            let x28 = c3 * x10 - s3 * x9 - qd3 * x22;
+            let x29 = qdd2 + qdd3;
+            let x30 = (x22 * x22).value();
+            let x31 = (x23 * x23).value();
+            let x32 = (x26 * x26).value();
+            let x33 = (x22 * x23).value();
+            let x34 = x26 * x22;
+            let x35 = (x26 * x23).value();
+            let x36 = x32 + x31;
+            let x37 = x29 - x33;
+            let x38 = x29 + x33;
+            let x39 = x32 + x30;
+            let x40 = x28 - x34;
+            let x41 = x35 + x27;
+            let x42 = x30 - x31;
+            let x43 = -k3 * x36 - k0 * x37 + x24;
+            let x44 = k3 * x38 - k0 * x39 + x25;
+            let x45 = x19 + k0 * x41 - k3 * x40;
+            let x46 = x26 * s4;
+            let x47 = x26 * c4;
+            let x48 = c4 * x22 - x46;
+            let x49 = x47 + s4 * x22;
+            let x50 = c4 * x43 - s4 * x45;
+            let x51 = s4 * x43 + c4 * x45;
+            let x52 = qd4 + x23;
+            let x53 = -x29 * s4 - qd4 * x49 + c4 * x27;
+            let x54 = x29 * c4 + qd4 * x48 + s4 * x27;
+            let x55 = qdd4 + x28;
+            let x56 = x52 * x48;
+            let x57 = x52 * x49;
+            let x58 = s5 * x52 + c5 * x48;
+            let x59 = c5 * x52 - s5 * x48;
+            let x60 = qd5 + x49;
+            let x61 = s5 * x55 + qd5 * x59 + c5 * x53;
+            let x62 = c5 * x55 - qd5 * x58 - s5 * x53;
+            let x63 = qdd5 + x54;
+            let x64 = (x58 * x58).value();
+            let x65 = x58 * x59;
+            let x66 = x60 * x58;
+            let x67 = x60 * x59;
+            let x68 = x63 - x65;
+            let x69 = x60 * x60 + x64;
+            let x70 = x62 - x66;
+            let x71 = x67 + x61;
+            let x72 = x64 - x59 * x59;
+            let x73 = c6 * x58 - s6 * x60;
+            let x74 = c6 * x60 + s6 * x58;
+            let x75 = qd6 + x59;
+            let x76 = x75 * x73;
+            let x77 = x75 * x74;
+            let x78 = k4 * x67 + k5 * x61 + k6 * x51 - k7 * (c6 * x77 - s6 * x76);
+            let x79 = k8 * x66 - k7 * (qdd6 + x62);
+            let x80 = c5 * x68;
+            let x81 = s5 * x69;
+            let x82 = s5 * x68;
+            let x83 = c5 * x69;
+            let x84 = x80 - x81;
+            let x85 = c5 * x78;
+            let x86 = s5 * x79;
+            let x87 = s5 * x78;
+            let x88 = c5 * x79;
+            let x89 = k9 * x53 - k10 * x57 + x86 + x85;
+            let x90 = k11 * x56 - k5 * x65 + k4 * x63 + k7 * (s6 * x77 + c6 * x76)
+                - k6 * (s5 * x44 + c5 * x50);
+            let x91 = c4 * x84;
+            let x92 = s4 * x71;
+            let x93 = s4 * x84;
+            let x94 = c4 * x71;
+            let x95 = x94 + x93;
+            let x96 = c4 * x89;
+            let x97 = s4 * x90;
+            let x98 = k12 * x36 + k13 * x37 + k6 * (x91 - x92);
+            let x99 = k12 * x38 - k13 * x39 - k6 * (x83 + x82);
+            let x100 = k14 * x35 - k15 * (x31 - x32) + k13 * x19 + k16 * x27 - k17 * x40
+                + k18 * x95 + x97 + x96;
+            let x101 = k19 * x34 + k15 * x37 + k12 * x19 - k9 * (x48 * x49) + k17 * x41
+                - k10 * x55 + x88 + k20 * x95 - x87;
+            let x102 = c3 * x98;
+            let x103 = s3 * x99;
+            let x104 = s3 * x98;
+            let x105 = c3 * x99;
+            let x106 = c3 * x100;
+            let x107 = s3 * x101;
+            let x108 = s3 * x100;
+            let x109 = c3 * x101;
+            let x110 = c4 * x23;
+            let x111 = qd4 * x110 + s4 * x28;
+            let x112 = s5 * x22;
+            let x113 = c5 * x110 - x112;
+            let x114 = c5 * x22;
+            let x115 = x114 + s5 * x110;
+            let x116 = x113 * x59 - x115 * x58;
+            let x117 = x111 - x116;
+            let x118 = s4 * x23;
+            let x119 = x118 * x60 + x113 * x58;
+            let x120 = k6 * (c5 * x117) - k21 * (s5 * x119);
+            let x121 = c4 * x28 - qd4 * x118;
+            let x122 = -s5 * x27 - qd5 * x115 + c5 * x121;
+            let x123 = x60 * x115 - x118 * x59;
+            let x124 = x122 - x123;
+            let x125 = c4 * x120 - k6 * (s4 * x124);
+            let x126 = k22 * x33 - k13 * x42 - x125;
+            let x127 = s3 * x126;
+            let x128 = k21 * (c5 * x119) + k6 * (s5 * x117);
+            let x129 = k23 * x33 + k12 * x42 + x128;
+            let x130 = c3 * x129;
+            let x131 = x127 - x130;
+            let x132 = k6 * (c4 * x124) + s4 * x120;
+            let x133 = k24 * x33 - k14 * x34 + k16 * x28 + k17 * x41;
+            let x134 = k9 * x121 - k10 * (x52 * x118 - x22 * x49);
+            let x135 = k0 * x40 + k3 * x41;
+            let x136 = k0 * x17 + x135;
+            let x137 = k2 * c2 - k1 * x5 + k25 * x14;
+            let x138 = k2 * s2 + k1 * x6 + k0 * x18;
+            let x139 = c3 * x137 - s3 * x138;
+            let x140 = k26 * x33 - k0 * x42;
+            let x141 = x139 + x140;
+            let x142 = k5 * x122 - k4 * x123;
+            let x143 = x75 * (c6 * x118 + s6 * x113) - x115 * x74;
+            let x144 = x75 * (c6 * x113 - s6 * x118) - x115 * x73;
+            let x145 = c6 * x143 - s6 * x144;
+            let x146 = x142 + k6 * (s4 * x141 + c4 * x136) - k7 * x145;
+            let x147 = c5 * x27 + qd5 * x113 + s5 * x121;
+            let x148 = k8 * (x60 * x113 + x118 * x58) + k7 * x147;
+            let x149 = s5 * x148;
+            let x150 = x134 + x149 + c5 * x146;
+            let x151 = x52 * x110 - x22 * x48;
+            let x152 = s3 * x137 + c3 * x138;
+            let x153 = k25 * x33 + k3 * x42;
+            let x154 = k4 * x111 - k5 * x116;
+            let x155 = s6 * x143 + c6 * x144;
+            let x156 = -x154 - k7 * x155
+                + k6 * (c5 * (c4 * x141 - s4 * x136) - s5 * (x152 + x153));
+            let dtau_dq52 = -x156;
+            let x157 = k11 * x151 - x156;
+            let x158 = k27 * x17 + x133 + k0 * x132 + c4 * x150 + s4 * x157;
+            let x159 = k19 * x35 + k15 * x42 + k17 * x40;
+            let x160 = k10 * x27 - k9 * (x110 * x49 + x118 * x48);
+            let x161 = c5 * x148;
+            let x162 = x160 + x161 - s5 * x146;
+            let dtau_dq42 = -x162;
+            let x163 = k28 * x17 + x159 + k3 * x132 + x162;
+            let x164 = k13 * x40 + k12 * x41 + x132;
+            let x165 = c3 * x126;
+            let x166 = s3 * x129;
+            let dtau_dq12 = c2
+                * (k29 * x7 - k30 * x9 - k31 * x15 - k32 * (x12 - x13) + k33 * x16 + x107
+                    + k1 * (x104 - x105) + x106)
+                + s2
+                    * (k34 * x8 + k32 * (qdd2 - x14) - k31 * (x11 - x13) + k33 * x17
+                        + k27 * x41 - k28 * x40 + k18 * x95 + x109 + k1 * (x103 + x102)
+                        - x108)
+                - s2
+                    * (k29 * x8 - k35 * x14 + k30 * x10 - k31 * x18 - k33 * x17
+                        + k1 * x131 - s3 * x163 - c3 * x158)
+                - c2
+                    * (k34 * x7 - k36 * x14 + k32 * x18 - k33 * x16 + k0 * x164
+                        + c3 * x163 - k1 * (x166 + x165) - s3 * x158);
+            let x167 = x103 + x130 + x102 - x127;
+            let x168 = x25 + x140;
+            let x169 = x142 + k6 * (s4 * x168 + c4 * x135) - k7 * x145;
+            let x170 = x134 + x149 + c5 * x169;
+            let dtau_dq53 = x154 + k7 * x155
+                - k6 * (c5 * (c4 * x168 - s4 * x135) - s5 * (x24 + x153));
+            let x171 = k11 * x151 + dtau_dq53;
+            let x172 = x133 + k0 * x132 + c4 * x170 + s4 * x171;
+            let x173 = x160 + x161 - s5 * x169;
+            let dtau_dq43 = -x173;
+            let x174 = x159 + k3 * x132 + x173;
+            let dtau_dq13 = c2
+                * (x107 - k0 * x164 - c3 * x174 + x106 + k1 * (x166 - x105 + x104 + x165)
+                    + s3 * x172)
+                - s2 * (-x109 - s3 * x174 + x108 - k1 * x167 - c3 * x172);
+            let x175 = c5 * x49;
+            let x176 = s5 * x49;
+            let x177 = x175 * x59 - x176 * x58;
+            let x178 = x53 + x177;
+            let x179 = x175 * x58 - x48 * x60;
+            let x180 = k21 * (s5 * x179) + k6 * (c5 * x178);
+            let x181 = c5 * x54 - qd5 * x176;
+            let x182 = x60 * x176 + x48 * x59;
+            let x183 = x181 - x182;
+            let x184 = c4 * x180 - k6 * (x93 + (x94 - s4 * x183));
+            let x185 = k6 * (s5 * x178) - k21 * (c5 * x179);
+            let x186 = c3 * x185 + s3 * x184;
+            let x187 = s4 * x180 + k6 * (x91 - (x92 + c4 * x183));
+            let x188 = x75 * (c6 * x48 - s6 * x175) + x176 * x74;
+            let x189 = x75 * (s6 * x48 + c6 * x175) - x176 * x73;
+            let x190 = k4 * x182 - k5 * x181 + k6 * x50 - k7 * (c6 * x188 + s6 * x189);
+            let x191 = qd5 * x175 + s5 * x54;
+            let x192 = k8 * (x60 * x175 - x48 * x58) + k7 * x191;
+            let x193 = k10 * x56 + k9 * x54 + s5 * x192 - c5 * x190;
+            let dtau_dq54 = k4 * x53 + k5 * x177 + k6 * (c5 * x51)
+                + k7 * (s6 * x188 - c6 * x189);
+            let x194 = k11 * x57 - dtau_dq54;
+            let x195 = -c4 * x90 - k0 * x187 + s4 * x89 + c4 * x193 + s4 * x194;
+            let dtau_dq44 = k9 * (x48 * x48 - x49 * x49) + c5 * x192 + s5 * x190;
+            let x196 = k3 * x187 - dtau_dq44;
+            let dtau_dq14 = s2 * (k1 * x186 + s3 * x196 - c3 * x195)
+                - c2
+                    * (k0 * x187 + k1 * (c3 * x184 - s3 * x185) + c3 * x196 + s3 * x195);
+            let x197 = k21 * (s5 * x65) + k6 * (x83 + (x82 - c5 * x72));
+            let x198 = k6 * (s4 * x70) + c4 * x197;
+            let x199 = k21 * (c5 * x65) - k6 * (x81 - (s5 * x72 + x80));
+            let x200 = s3 * x198 - c3 * x199;
+            let x201 = k6 * (c4 * x70) - s4 * x197;
+            let x202 = x75 * (s6 * x59) - x58 * x74;
+            let x203 = x75 * (c6 * x59) - x58 * x73;
+            let x204 = k5 * x62 - k4 * x66 - k7 * (c6 * x202 - s6 * x203);
+            let x205 = k8 * x67 + k7 * x61;
+            let x206 = -s5 * x205 - x88 + x87 - c5 * x204;
+            let x207 = -k5 * x72 - k7 * (s6 * x202 + c6 * x203)
+                + k6 * (c5 * x44 - s5 * x50);
+            let dtau_dq55 = -x207;
+            let x208 = k0 * x201 - s4 * x207 - c4 * x206;
+            let dtau_dq45 = x86 - c5 * x205 + x85 + s5 * x204;
+            let x209 = k3 * x201 - dtau_dq45;
+            let dtau_dq15 = -s2 * (k1 * x200 - s3 * x209 - c3 * x208)
+                - c2
+                    * (k0 * x201 + c3 * x209 - k1 * (s3 * x199 + c3 * x198) - s3 * x208);
+            let x210 = k0 * x125 - k3 * x128;
+            let x211 = k37 * x33 - k16 * x42 - k15 * (x27 - x35);
+            let x212 = k13 * x139 + k12 * x152 + x211 - x210 + s4 * x150 - c4 * x157;
+            let dtau_dq32 = -x212;
+            let dtau_dq22 = -k38 * c2 - k39 * s2 + k32 * x5 - k31 * x6 - k40 * x14
+                - k30 * x18 + k0 * x131 - x212;
+            let x213 = k12 * x24 + k13 * x25 + x211 - x210 + s4 * x170 - c4 * x171;
+            let dtau_dq33 = -x213;
+            let dtau_dq23 = -k0 * x167 - x213;
+            let x214 = k3 * x185 + x97 - k0 * x184 + x96 + c4 * x194 - s4 * x193;
+            let dtau_dq34 = -x214;
+            let dtau_dq24 = -k0 * x186 - x214;
+            let x215 = k3 * x199 + c4 * x207 + k0 * x198 - s4 * x206;
+            let dtau_dq35 = -x215;
+            let dtau_dq25 = k0 * x200 - x215;
+            let dtau_dq62 = -k7 * x147;
+            let dtau_dq64 = k7 * x191;
+            let dtau_dq65 = -k7 * x61;
+            let x216 = c2 * c3 - s2 * s3;
+            let x217 = x216 * x23;
+            let x218 = c3 * s2 + c2 * s3;
+            let x219 = x218 * x23 + x216 * x22;
+            let x220 = qd2 * c2;
+            let x221 = qd2 * s2;
+            let x222 = c3 * x220 - s3 * x221 + qd3 * x216;
+            let x223 = c4 * x218;
+            let x224 = qd4 * x223 + s4 * x222;
+            let x225 = s5 * x216 + c5 * x223;
+            let x226 = c5 * x216 - s5 * x223;
+            let x227 = x225 * x59 + x226 * x58;
+            let x228 = x224 - x227;
+            let x229 = s4 * x218;
+            let x230 = x229 * x60 + x225 * x58;
+            let x231 = k6 * (c5 * x228) - k21 * (s5 * x230);
+            let x232 = c4 * x222 - qd4 * x229;
+            let x233 = c3 * x221 + s3 * x220 + qd3 * x218;
+            let x234 = qd5 * x226 - s5 * x233 + c5 * x232;
+            let x235 = x226 * x60 + x229 * x59;
+            let x236 = x234 + x235;
+            let x237 = c4 * x231 - k6 * (s4 * x236);
+            let x238 = k22 * x217 - k13 * x219 + x237;
+            let x239 = x218 * x22;
+            let x240 = k21 * (c5 * x230) + k6 * (s5 * x228);
+            let x241 = k12 * x219 - k23 * x239 - x240;
+            let x242 = s3 * x238 - c3 * x241;
+            let x243 = s2 * x4 + c2 * x3;
+            let x244 = c2 * x4;
+            let x245 = k6 * (c4 * x236) + s4 * x231;
+            let x246 = s2 * x3;
+            let x247 = k25 * x221 - k41 * (x244 + x246);
+            let x248 = x26 * x216;
+            let x249 = (x26 * x218).value();
+            let x250 = x249 + x233;
+            let x251 = x248 + x222;
+            let x252 = x247 + k3 * x250 + k0 * x251;
+            let x253 = k25 * (c3 * x244) - k0 * (s3 * x243);
+            let x254 = k26 * x217 + x253 - k0 * x219;
+            let x255 = (c6 * x229 + s6 * x225) * x75 + x226 * x74;
+            let x256 = (c6 * x225 - s6 * x229) * x75 + x226 * x73;
+            let x257 = k5 * x234 + k4 * x235 + k6 * (c4 * x252 - s4 * x254)
+                - k7 * (c6 * x255 - s6 * x256);
+            let x258 = c5 * x233 + qd5 * x225 + s5 * x232;
+            let x259 = k7 * x258 + k8 * (x225 * x60 + x229 * x58);
+            let x260 = k9 * x232 - k10 * (x229 * x52 + x216 * x49) + s5 * x259
+                + c5 * x257;
+            let x261 = k25 * (s3 * x244) + k0 * (c3 * x243);
+            let dtau_dqd51 = k4 * x224 - k5 * x227
+                + k6
+                    * (c5 * (c4 * x254 + s4 * x252)
+                        - s5 * (k3 * x219 - k25 * x239 + x261))
+                + k7 * (s6 * x255 + c6 * x256);
+            let x262 = k11 * (x223 * x52 + x216 * x48) + dtau_dqd51;
+            let x263 = k24 * x217 - k14 * x248 - k16 * x222 - k13 * x247 - k17 * x250
+                - k0 * x245 - s4 * x262 - c4 * x260;
+            let x264 = k10 * x233 - k9 * (x223 * x49 + x229 * x48) + c5 * x259
+                - s5 * x257;
+            let dtau_dqd41 = -x264;
+            let x265 = k15 * x219 - k19 * x249 - k12 * x247 - k17 * x251 - k3 * x245
+                - x264;
+            let dtau_dqd11 = s2
+                * (k42 * x220 + k43 * x221 - k35 * x244 - k31 * x243 + k1 * x242
+                    - s3 * x265 - c3 * x263) + k44
+                - c2
+                    * (k43 * x220 + k34 * x221 - k36 * x246 - k32 * x243 + k28 * x250
+                        + k27 * x251 + k0 * x245 + k1 * (s3 * x241 + c3 * x238)
+                        - c3 * x265 + s3 * x263);
+            let x266 = x118 - qd4 * s4;
+            let x267 = x2 * x59 - x1 * x58;
+            let x268 = x266 + x267;
+            let x269 = x2 * x58 - c4 * x60;
+            let x270 = k21 * (s5 * x269) + k6 * (c5 * x268);
+            let x271 = x110 - qd4 * c4;
+            let x272 = x112 - qd5 * x1 - c5 * x271;
+            let x273 = c4 * x59;
+            let x274 = x1 * x60 + x273;
+            let x275 = x272 - x274;
+            let x276 = k6 * (s4 * x275) + c4 * x270;
+            let x277 = k22 * x26 + x276;
+            let x278 = k6 * (s5 * x268) - k21 * (c5 * x269);
+            let x279 = k23 * x26 + x278;
+            let x280 = c3 * x279 + s3 * x277;
+            let x281 = s4 * x270 - k6 * (c4 * x275);
+            let x282 = k24 * x26 + k45 * x22 + k46 * x23;
+            let x283 = k9 * x271 - k10 * (c4 * x52);
+            let x284 = k26 * x22 + k25 * x23;
+            let x285 = k25 * x3 + x284;
+            let x286 = qd2 * c3;
+            let x287 = k26 * x26 + k25 * x286;
+            let x288 = k5 * x272 - k4 * x274;
+            let x289 = (c4 * c6 - s6 * x2) * x75 + x1 * x74;
+            let x290 = (c4 * s6 + c6 * x2) * x75 - x1 * x73;
+            let x291 = c6 * x289 + s6 * x290;
+            let x292 = k6 * (c4 * x285 - s4 * x287) - x288 - k7 * x291;
+            let x293 = qd5 * x2 - x114 - s5 * x271;
+            let x294 = k7 * x293 + k8 * (x2 * x60 - c4 * x58);
+            let x295 = s5 * x294;
+            let x296 = x283 - x295 + c5 * x292;
+            let x297 = s4 * x52;
+            let x298 = qd2 * s3;
+            let x299 = k4 * x266 + k5 * x267;
+            let x300 = s6 * x289 - c6 * x290;
+            let dtau_dqd52 = k47 * (s5 * (x26 - x298))
+                + k6 * (c5 * (c4 * x287 + s4 * x285)) + x299 + k7 * x300;
+            let x301 = k11 * x297 - dtau_dqd52;
+            let x302 = k48 * x3 + x282 + k0 * x281 - s4 * x301 + c4 * x296;
+            let x303 = k19 * x22 + k45 * x23;
+            let x304 = k10 * x22 + k9 * (s4 * x49 - c4 * x48);
+            let x305 = c5 * x294;
+            let x306 = x304 - x305 - s5 * x292;
+            let dtau_dqd42 = -x306;
+            let x307 = k49 * x3 + x303 + k3 * x281 + x306;
+            let x308 = k49 * x22 + k48 * x23 + k0 * x281 + k1 * (c3 * x277 - s3 * x279);
+            let dtau_dqd12 = s2
+                * (k35 * qd2 + k43 * x3 + k42 * x4 + k1 * x280 + s3 * x307 + c3 * x302)
+                - c2 * (k36 * qd2 + k34 * x3 + k43 * x4 + c3 * x307 + x308 - s3 * x302);
+            let x309 = k50 * x46 - k6 * (c4 * x284) + x288 + k7 * x291;
+            let x310 = x283 - x295 - c5 * x309;
+            let dtau_dqd53 = k47 * (x26 * s5) + k6 * (c5 * (k26 * x47 + s4 * x284))
+                + x299 + k7 * x300;
+            let x311 = k11 * x297 - dtau_dqd53;
+            let x312 = x282 + k0 * x281 - s4 * x311 + c4 * x310;
+            let x313 = x304 - x305 + s5 * x309;
+            let dtau_dqd43 = -x313;
+            let x314 = x303 + k3 * x281 + x313;
+            let dtau_dqd13 = s2 * (k1 * x280 + s3 * x314 + c3 * x312)
+                - c2 * (c3 * x314 + x308 - s3 * x312);
+            let x315 = c5 * x58;
+            let x316 = s5 * x59 + x315;
+            let x317 = x48 - x316;
+            let x318 = s5 * x58;
+            let x319 = k6 * (c5 * x317) - k21 * (s5 * x318);
+            let x320 = x175 - qd5 * c5;
+            let x321 = c5 * x60;
+            let x322 = x320 - x321;
+            let x323 = k6 * (s4 * x322) + c4 * x319;
+            let x324 = k21 * (c5 * x318) + k6 * (s5 * x317);
+            let x325 = c3 * x324 + s3 * x323;
+            let x326 = s4 * x319 - k6 * (c4 * x322);
+            let x327 = (s5 * s6) * x75 + c5 * x74;
+            let x328 = (c6 * s5) * x75 + c5 * x73;
+            let x329 = k5 * x320 - k4 * x321 + k7 * (c6 * x327 - s6 * x328);
+            let x330 = s5 * x60;
+            let x331 = qd5 * s5 - x176;
+            let x332 = k8 * x330 + k7 * x331;
+            let x333 = k51 * x49 - s5 * x332 + c5 * x329;
+            let dtau_dqd54 = k4 * x48 - k5 * x316 + k7 * (s6 * x327 + c6 * x328);
+            let x334 = k11 * x48 + dtau_dqd54;
+            let x335 = k0 * x326 + s4 * x334 - c4 * x333;
+            let x336 = c5 * x332 + s5 * x329;
+            let x337 = k3 * x326 + x336;
+            let dtau_dqd14 = s2 * (k1 * x325 + s3 * x337 + c3 * x335)
+                - c2
+                    * (k0 * x326 + k1 * (c3 * x323 - s3 * x324) + c3 * x337 - s3 * x335);
+            let x338 = c4 * x330 + s4 * x59;
+            let x339 = s3 * x338 - c3 * x321;
+            let x340 = x273 - s4 * x330;
+            let x341 = c6 * x75;
+            let x342 = s6 * x75;
+            let x343 = k52 * x59 - k7 * (c6 * x341 + s6 * x342);
+            let x344 = k53 * x318 + c5 * x343;
+            let x345 = s6 * x341 - c6 * x342;
+            let x346 = k47 * x340 + k7 * (s4 * x345) + c4 * x344;
+            let x347 = k53 * x315 - s5 * x343;
+            let dtau_dqd45 = -x347;
+            let x348 = k50 * x340 + x347;
+            let dtau_dqd15 = -s2 * (k54 * x339 - s3 * x348 - c3 * x346)
+                - c2
+                    * (k47 * x340 - k54 * (s3 * x321 + c3 * x338) + c3 * x348
+                        - s3 * x346);
+            let x349 = c6 * x74 - s6 * x73;
+            let x350 = c5 * x349;
+            let x351 = s6 * x74 + c6 * x73;
+            let dtau_dqd56 = k7 * x351;
+            let x352 = c4 * x350 - s4 * x351;
+            let x353 = s5 * x349;
+            let dtau_dqd46 = -k7 * x353;
+            let dtau_dqd16 = -k7
+                * (s2 * (c3 * x352 - s3 * x353) + c2 * (c3 * x353 + s3 * x352));
+            let x354 = k16 * x219 - k15 * (x233 - x249) - k45 * (x217 - x239)
+                - k13 * x253 - k12 * x261 + k3 * x240 - k0 * x237 - c4 * x262
+                + s4 * x260;
+            let dtau_dqd31 = -x354;
+            let dtau_dqd21 = k30 * x243 + k43 * (x244 - x246) - k0 * x242 - x354;
+            let x355 = k0 * x276 - k3 * x278;
+            let dtau_dqd32 = k48 * x286 + k49 * x298 + x355 - c4 * x301 - s4 * x296;
+            let dtau_dqd22 = dtau_dqd32 + k55 - k0 * x280;
+            let x356 = x355 - c4 * x311 - s4 * x310;
+            let dtau_dqd23 = x356 - k0 * x280;
+            let dtau_dqd34 = k0 * x323 - k3 * x324 + c4 * x334 + s4 * x333;
+            let dtau_dqd24 = dtau_dqd34 - k0 * x325;
+            let x357 = k50 * x321 + k47 * x338 - k7 * (c4 * x345) + s4 * x344;
+            let dtau_dqd35 = -x357;
+            let dtau_dqd25 = k47 * x339 - x357;
+            let dtau_dqd26 = k7 * (c4 * x351 + s4 * x350);
+            let dtau_dqd33 = x356 + k56;
+            let dtau_dqd44 = -x336 + k57;
+            let dtau_dqd55 = k7 * x345 + k58;
+            let dtau_dqd61 = -k7 * x258;
+            let dtau_dqd62 = k7 * x293;
+            let dtau_dqd64 = -k7 * x331;
+            let dtau_dqd65 = -k7 * x58;
+            (
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq12.get(),
+                        dtau_dq13.get(),
+                        dtau_dq14.get(),
+                        dtau_dq15.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq22.get(),
+                        dtau_dq23.get(),
+                        dtau_dq24.get(),
+                        dtau_dq25.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq32.get(),
+                        dtau_dq33.get(),
+                        dtau_dq34.get(),
+                        dtau_dq35.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq42.get(),
+                        dtau_dq43.get(),
+                        dtau_dq44.get(),
+                        dtau_dq45.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq52.get(),
+                        dtau_dq53.get(),
+                        dtau_dq54.get(),
+                        dtau_dq55.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq62.get(),
+                        dtau_dq62.get(),
+                        dtau_dq64.get(),
+                        dtau_dq65.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        dtau_dqd11.get(),
+                        dtau_dqd12.get(),
+                        dtau_dqd13.get(),
+                        dtau_dqd14.get(),
+                        dtau_dqd15.get(),
+                        dtau_dqd16.get(),
+                        dtau_dqd21.get(),
+                        dtau_dqd22.get(),
+                        dtau_dqd23.get(),
+                        dtau_dqd24.get(),
+                        dtau_dqd25.get(),
+                        dtau_dqd26.get(),
+                        dtau_dqd31.get(),
+                        dtau_dqd32.get(),
+                        dtau_dqd33.get(),
+                        dtau_dqd34.get(),
+                        dtau_dqd35.get(),
+                        dtau_dqd26.get(),
+                        dtau_dqd41.get(),
+                        dtau_dqd42.get(),
+                        dtau_dqd43.get(),
+                        dtau_dqd44.get(),
+                        dtau_dqd45.get(),
+                        dtau_dqd46.get(),
+                        dtau_dqd51.get(),
+                        dtau_dqd52.get(),
+                        dtau_dqd53.get(),
+                        dtau_dqd54.get(),
+                        dtau_dqd55.get(),
+                        dtau_dqd56.get(),
+                        dtau_dqd61.get(),
+                        dtau_dqd62.get(),
+                        dtau_dqd62.get(),
+                        dtau_dqd64.get(),
+                        dtau_dqd65.get(),
+                        k59.get(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+    /// Straight-line code: 1380 additions, 1933 multiplications, 27 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    #[inline]
+    fn forward_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        tau: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::core::option::Option<
+        (
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+        ),
+    > {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            tau: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::core::option::Option<
+            (
+                ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+                ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+                ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ),
+        > {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let tau3: Value<Real, F> = Value(tau[2]);
+            let tau4: Value<Real, F> = Value(tau[3]);
+            let tau5: Value<Real, F> = Value(tau[4]);
+            let tau6: Value<Real, F> = Value(tau[5]);
+            let k0: Value<Real, F> = Value::constant(0.00064216);
+            let k1: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k2: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k3: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k4: Value<Real, F> = Value::constant(0.00010108);
+            let k5: Value<Real, F> = Value::constant(0.0017410799999999999);
+            let k6: Value<Real, F> = Value::constant(0.00020216);
+            let k7: Value<Real, F> = Value::constant(0.00005054);
+            let k8: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k9: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k10: Value<Real, F> = Value::constant(0.00054162);
+            let k11: Value<Real, F> = Value::constant(2.0);
+            let k12: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k13: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k14: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k15: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k16: Value<Real, F> = Value::constant(0.011273199);
+            let k17: Value<Real, F> = Value::constant(0.0047376);
+            let k18: Value<Real, F> = Value::constant(0.15005);
+            let k19: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k20: Value<Real, F> = Value::constant(0.5);
+            let k21: Value<Real, F> = Value::constant(0.4318);
+            let k22: Value<Real, F> = Value::constant(0.8636);
+            let k23: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k24: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k25: Value<Real, F> = Value::constant(0.0070992);
+            let k26: Value<Real, F> = Value::constant(0.6903913435);
+            let k27: Value<Real, F> = Value::constant(0.023751);
+            let k28: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k29: Value<Real, F> = Value::constant(3.9375722542670006);
+            let k30: Value<Real, F> = Value::constant(0.000000000001);
+            let k31: Value<Real, F> = Value::constant(0.0000000000039375722542670005);
+            let k32: Value<Real, F> = Value::constant(0.19079062612368);
+            let k33: Value<Real, F> = Value::constant(4.0);
+            let k34: Value<Real, F> = Value::constant(0.00040432);
+            let k35: Value<Real, F> = Value::constant(9.81);
+            let k36: Value<Real, F> = Value::constant(0.0203);
+            let k37: Value<Real, F> = Value::constant(0.00024216);
+            let k38: Value<Real, F> = Value::constant(0.00004);
+            let k39: Value<Real, F> = Value::constant(0.0004);
+            let k40: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k41: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k42: Value<Real, F> = Value::constant(0.0013);
+            let k43: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k44: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k45: Value<Real, F> = Value::constant(0.0141984);
+            let k46: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k47: Value<Real, F> = Value::constant(0.010956925);
+            let k48: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k49: Value<Real, F> = Value::constant(5.8018217679508);
+            let k50: Value<Real, F> = Value::constant(25.9836065);
+            let k51: Value<Real, F> = Value::constant(1.2522219999999997);
+            let k52: Value<Real, F> = Value::constant(4.072928847);
+            let k53: Value<Real, F> = Value::constant(0.000000000004072928847);
+            let k54: Value<Real, F> = Value::constant(0.9355234024379999);
+            let k55: Value<Real, F> = Value::constant(0.000000000000935523402438);
+            let k56: Value<Real, F> = Value::constant(0.17134845165700002);
+            let k57: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
+            let k58: Value<Real, F> = Value::constant(0.19410450566800005);
+            let k59: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
+            let k60: Value<Real, F> = Value::constant(9.496868641825001);
+            let k61: Value<Real, F> = Value::constant(10.6197775);
+            let k62: Value<Real, F> = Value::constant(2.9649125000000005);
+            let k63: Value<Real, F> = Value::constant(37.2347379);
+            let k64: Value<Real, F> = Value::constant(1.024164);
+            let k65: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k66: Value<Real, F> = Value::constant(6.364196549999999);
+            let k67: Value<Real, F> = Value::constant(0.7250350500000002);
+            let k68: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k69: Value<Real, F> = Value::constant(1.06831142);
+            let k70: Value<Real, F> = Value::constant(0.21670373999999998);
+            let k71: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k72: Value<Real, F> = Value::constant(0.85444524);
+            let k73: Value<Real, F> = Value::constant(0.18843826000000008);
+            let k74: Value<Real, F> = Value::constant(0.2158232532732);
+            let k75: Value<Real, F> = Value::constant(0.55443978);
+            let k76: Value<Real, F> = Value::constant(0.25076322000000006);
+            let k77: Value<Real, F> = Value::constant(0.0406);
+            let k78: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k79: Value<Real, F> = Value::constant(0.050749999999999997);
+            let k80: Value<Real, F> = Value::constant(1.7826600000000004);
+            let k81: Value<Real, F> = Value::constant(0.3001);
+            let k82: Value<Real, F> = Value::constant(0.0094752);
+            let k83: Value<Real, F> = Value::constant(0.047502);
+            let k84: Value<Real, F> = Value::constant(1.380782687);
+            let k85: Value<Real, F> = Value::constant(0.022546398);
+            let k86: Value<Real, F> = Value::constant(0.6837699160000001);
+            let k87: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k88: Value<Real, F> = Value::constant(0.02191385);
+            let k89: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k90: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k91: Value<Real, F> = Value::constant(0.00044);
+            let k92: Value<Real, F> = Value::constant(0.045092796);
+            let k93: Value<Real, F> = Value::constant(0.0283968);
+            let k94: Value<Real, F> = Value::constant(1.0);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = c4 * s5;
+            let x2 = s4 * s5;
+            let x3 = c3 * x1;
+            let x4 = s3 * x1;
+            let x5 = c5 * s3 + x3;
+            let x6 = x4 - c3 * c5;
+            let x7 = c2 * x5 - s2 * x6;
+            let x8 = c4 * c5;
+            let x9 = c5 * s4;
+            let x10 = k0 * s4 + k1 * x9;
+            let x11 = k0 * c4 - k2 * s5 + k1 * x8;
+            let x12 = c3 * x8;
+            let x13 = s3 * x8;
+            let x14 = x12 - s3 * s5;
+            let x15 = c3 * s5 + x13;
+            let x16 = s3 * x9;
+            let x17 = c3 * x9;
+            let x18 = s3 * x10 - k2 * x17;
+            let x19 = k2 * x16 + k3 * x15 + c3 * x10;
+            let x20 = k1 * x9 + k3 * x14 - x18;
+            let x21 = c2 * x19;
+            let x22 = x21 + s2 * x20;
+            let x23 = c5 * c5 - s5 * s5;
+            let x24 = c5 * s5;
+            let x25 = k4 * x23 - k5;
+            let x26 = c4 * x24;
+            let x27 = k1 * x1 + k6 * x26;
+            let x28 = k2 * x1 + x25;
+            let x29 = k1 * x2 + k6 * (s4 * x24);
+            let x30 = c3 * x2;
+            let x31 = s3 * x2;
+            let x32 = c3 * x27;
+            let x33 = s3 * x27;
+            let x34 = x33 - c3 * x28;
+            let x35 = k3 * x31 - x32 - s3 * x28;
+            let x36 = k1 * x1 - k3 * x30 - x34;
+            let x37 = c2 * x35;
+            let x38 = x37 - s2 * x36;
+            let x39 = c4 * c4 - s4 * s4;
+            let x40 = c4 * s4;
+            let x41 = k7 * x23 - k8;
+            let x42 = (x39 * x41).value();
+            let x43 = x40 * x41;
+            let x44 = k1 * c5 - k2 * x1;
+            let x45 = k9 * x1 + k10 + k7 * x23 + k11 * x44 + x42;
+            let x46 = k2 * x2 + k11 * x43;
+            let x47 = k12 * c5 + x25 - k11 * x44;
+            let x48 = k7 * x23 + k10 + k11 * x44 - x42;
+            let x49 = k13 * x1 - k14;
+            let x50 = k13 * c5 + k15;
+            let x51 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
+            let x52 = x29 + k17;
+            let x53 = c3 * x50 - s3 * x49;
+            let x54 = s3 * x50 + c3 * x49;
+            let x55 = c3 * x46 - s3 * x52;
+            let x56 = k18 * x54 - x55;
+            let x57 = k18 * x53 + c3 * x52 + s3 * x46;
+            let x58 = s2 * x57 + c2 * x56;
+            let x59 = c3 * c3 - s3 * s3;
+            let x60 = c3 * s3;
+            let x61 = x45 + k19 - x47;
+            let x62 = x45 + k19 + x47;
+            let x63 = x59 * x62;
+            let x64 = x60 * x51;
+            let x65 = k11 * x64 + k20 * x63;
+            let x66 = (x60 * x62).value();
+            let x67 = (x59 * x51).value();
+            let x68 = x66 - x67;
+            let x69 = k3 * x2 - k21 * x54;
+            let x70 = k22 * x54 + k11 * x69 + k20 * x61 + x65;
+            let x71 = k11 * x69 + k20 * x61 - x65;
+            let x72 = k23 * x2 - k24 - x48 - k11 * x69;
+            let x73 = x67 + k25 + k21 * x53 - x66;
+            let x74 = k1 * x2 + k26 - k18 * x54 + x55;
+            let x75 = x57 + k27;
+            let x76 = c2 * x74 - s2 * x75;
+            let x77 = c2 * c2 - s2 * s2;
+            let x78 = c2 * s2;
+            let x79 = x70 - k28 - x71;
+            let x80 = k11 * (x78 * x73) - k20 * (x70 - k28 + x71 - x77 * x79);
+            let x81 = x80 - k29;
+            let pivot1 = -x81;
+            if !(pivot1.get() > (-k30 * x80 + k31).get()) {
+                return ::core::option::Option::None;
+            }
+            let x82 = x25 - k32;
+            let x83 = k22 * x53 - k11 * x68;
+            let x84 = x37 + s2 * (k3 * x30 + x34);
+            let x85 = x21 + s2 * (k3 * x14 - x18);
+            let x86 = k3 * x1 + k1 * x30;
+            let x87 = k9 * x2 + k33 * x43;
+            let x88 = k9 * x2 - k33 * x43;
+            let x89 = k20 * (x59 * x87) - k11 * (x60 * x29);
+            let x90 = k12 * x30 - k11 * x86 - k20 * x88 + x89;
+            let x91 = k11 * x86 + k20 * x88 + x89;
+            let x92 = k2 * x1 + k11 * x42;
+            let x93 = x33 - c3 * x92;
+            let x94 = c2 * (k3 * x31 + x32 + s3 * x92);
+            let x95 = x94 + s2 * (k1 * x1 + k3 * x30 - x93);
+            let x96 = x94 + s2 * (k3 * x30 - x93);
+            let x97 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
+                - c2 * (k1 * x2 + k3 * x3 + k2 * x30 - s3 * x29);
+            let x98 = k0 * c4 + k1 * x8;
+            let x99 = k1 * x8 - k3 * x17;
+            let x100 = s2 * (k2 * x13 - k3 * x16 + c3 * x98)
+                - c2 * (k2 * x12 + x99 - s3 * x98);
+            let x101 = s2 * x30 + c2 * x31;
+            let x102 = k1 * x30 + x87;
+            let x103 = k1 * x4 - x27;
+            let x104 = x10 - k1 * x16;
+            let x105 = k3 * x9 - k1 * x14;
+            let x106 = k1 * s5 + k2 * x8;
+            let x107 = (x24 * x39).value();
+            let x108 = k9 * x8 - k11 * x106 - k6 * (x24 + x107);
+            let x109 = k12 * s5 + k34 * x24 - k11 * x106;
+            let x110 = x109 + x108;
+            let x111 = x108 - x109;
+            let x112 = c4 * x23;
+            let x113 = k2 * s5 + k1 * x8 + k6 * x112;
+            let x114 = k20 * (x59 * x111) - k11 * (x60 * x113);
+            let x115 = k12 * x14 + k11 * x105 + k20 * x110 + x114;
+            let x116 = k11 * x105 + k20 * x110 - x114;
+            let x117 = k2 * x9 - k34 * (x24 * x40);
+            let x118 = k1 * x9 + k6 * (s4 * x23);
+            let x119 = c3 * x117 - s3 * x118;
+            let x120 = c2 * (k3 * x15 - s3 * x117 - c3 * x118);
+            let x121 = s2 * (k1 * x9 - k3 * x14 + x119) - x120;
+            let x122 = x120 + s2 * (k3 * x14 - x119);
+            let x123 = k1 * x8 + k6 * x112;
+            let x124 = k2 * x8 - k34 * x24;
+            let x125 = s2 * (k3 * x16 - s3 * x124 - c3 * x123)
+                + c2 * (x99 + c3 * x124 - s3 * x123);
+            let x126 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
+                - c2 * (k2 * x30 + k3 * x5 + k1 * (x2 - x31));
+            let x127 = s2 * x14 + c2 * x15;
+            let x128 = k11 * x106 + k6 * (x24 - x107);
+            let x129 = k1 * x14 + x128;
+            let x130 = k1 * x16 - x118;
+            let x131 = k2 * c5 + k1 * x1;
+            let x132 = k1 * x6 - x131;
+            let x133 = qd1 * s2;
+            let x134 = qd1 * c2;
+            let x135 = qd2 * x134;
+            let x136 = qd2 * x133;
+            let x137 = (x133 * x133).value();
+            let x138 = (x134 * x134).value();
+            let x139 = qd2 * qd2;
+            let x140 = x133 * x134;
+            let x141 = x137 - x138;
+            let x142 = c3 * x133 + s3 * x134;
+            let x143 = c3 * x134 - s3 * x133;
+            let x144 = qd2 + qd3;
+            let x145 = (x142 * x142).value();
+            let x146 = (x143 * x143).value();
+            let x147 = (x144 * x144).value();
+            let x148 = x142 * x143;
+            let x149 = (x144 * x142).value();
+            let x150 = (x144 * x143).value();
+            let x151 = x147 + x146;
+            let x152 = x147 + x145;
+            let x153 = x145 - x146;
+            let x154 = x144 * s4;
+            let x155 = x144 * c4;
+            let x156 = c4 * x142 - x154;
+            let x157 = x155 + s4 * x142;
+            let x158 = qd4 + x143;
+            let x159 = x158 * x156;
+            let x160 = x158 * x157;
+            let x161 = s5 * x158 + c5 * x156;
+            let x162 = c5 * x158 - s5 * x156;
+            let x163 = qd5 + x157;
+            let x164 = (x161 * x161).value();
+            let x165 = x161 * x162;
+            let x166 = x163 * x161;
+            let x167 = x163 * x162;
+            let x168 = x163 * x163 + x164;
+            let x169 = x164 - x162 * x162;
+            let x170 = c6 * x161 - s6 * x163;
+            let x171 = c6 * x163 + s6 * x161;
+            let x172 = qd6 + x162;
+            let x173 = x172 * x170;
+            let x174 = x172 * x171;
+            let x175 = s5 * x168;
+            let x176 = c5 * x168;
+            let x177 = qd1.sign();
+            let x178 = qd2.sign();
+            let x179 = qd3.sign();
+            let x180 = qd4.sign();
+            let x181 = qd5.sign();
+            let x182 = qd6.sign();
+            let x183 = k22 * x136 - k18 * (x137 + x138);
+            let x184 = k35 * s2 - k21 * (x139 + x138);
+            let x185 = k35 * c2 + k21 * x140;
+            let x186 = s3 * x185 + c3 * x184;
+            let x187 = c3 * x185 - s3 * x184;
+            let x188 = c3 * x135 - s3 * x136 + qd3 * x143;
+            let x189 = c3 * x136 + s3 * x135 + qd3 * x142;
+            let x190 = x149 + x189;
+            let x191 = x150 + x188;
+            let x192 = k21 * x148 - k36 * x151 + x186;
+            let x193 = k36 * x148 - k21 * x152 + x187;
+            let x194 = x183 + k36 * x190 + k21 * x191;
+            let x195 = c4 * x192 - s4 * x194;
+            let x196 = s4 * x192 + c4 * x194;
+            let x197 = qd4 * x157 - c4 * x188;
+            let x198 = qd4 * x156 + s4 * x188;
+            let x199 = qd5 * x162 - s5 * x189 - c5 * x197;
+            let x200 = c5 * x189 + qd5 * x161 - s5 * x197;
+            let x201 = x165 - x198;
+            let x202 = x166 + x200;
+            let x203 = x167 + x199;
+            let x204 = k0 * x167 + k37 * x199 + k13 * x196
+                - k38 * (c6 * x174 - s6 * x173);
+            let x205 = k39 * x166 + k38 * x200;
+            let x206 = k37 * x165 - k0 * x198 - k38 * (s6 * x174 + c6 * x173)
+                + k13 * (s5 * x193 + c5 * x195);
+            let x207 = c5 * x201;
+            let x208 = s5 * x201;
+            let x209 = x175 + x207;
+            let x210 = x176 - x208;
+            let x211 = c5 * x204;
+            let x212 = s5 * x205;
+            let x213 = s5 * x204;
+            let x214 = c5 * x205;
+            let x215 = k40 * x160 + k41 * x197 - x212 - x211;
+            let x216 = k42 * x159 - x206;
+            let x217 = k41 * (x156 * x157) - k40 * x189 - x214 + x213;
+            let x218 = c4 * x209;
+            let x219 = s4 * x203;
+            let x220 = s4 * x209;
+            let x221 = c4 * x203;
+            let x222 = x218 + x219;
+            let x223 = x220 - x221;
+            let x224 = c4 * x215;
+            let x225 = s4 * x216;
+            let x226 = s4 * x215;
+            let x227 = c4 * x216;
+            let x228 = k15 * x148 - k14 * x151 + k13 * x222;
+            let x229 = k14 * x148 - k15 * x152 - k13 * x210;
+            let x230 = k24 * x150 + k15 * x183 + k19 * x188 - k17 * (x146 - x147)
+                + k16 * x190 - k1 * x223 + x225 - x224;
+            let x231 = k17 * x148 - k43 * x149 - k14 * x183 - k16 * x191 + k2 * x223
+                + x217;
+            let x232 = k19 * x148 + k16 * x153 + k17 * (x149 - x189) + k15 * x186
+                - k14 * x187 + k2 * x210 + k1 * x222 - x226 - x227;
+            let x233 = c3 * x228;
+            let x234 = s3 * x229;
+            let x235 = s3 * x228;
+            let x236 = c3 * x229;
+            let x237 = x236 + x235;
+            let x238 = c3 * x230;
+            let x239 = s3 * x231;
+            let x240 = s3 * x230;
+            let x241 = c3 * x231;
+            let x242 = k44 * x135 + k45 * x136 - k26 * x140 - k27 * (x138 - x139)
+                - k18 * x237 - x239 + x238;
+            let x243 = k45 * x135 + k46 * x136 - k27 * x140 - k26 * (x137 - x139)
+                + k47 * x190 + k48 * x191 - k1 * x223 - k18 * (x233 - x234) - x241
+                - x240;
+            let x244 = k49 * qd1 - tau1 + k50 * x177 - k51 * (x177 * x177) + s2 * x242
+                - c2 * x243;
+            let x245 = (-s2 * x74 - c2 * x75) / pivot1;
+            let x246 = (s2 * x56 - c2 * x57) / pivot1;
+            let x247 = (-s2 * x35 - c2 * x36) / pivot1;
+            let x248 = (s2 * x19 - c2 * x20) / pivot1;
+            let x249 = (-k38 * (s2 * x5 + c2 * x6)) / pivot1;
+            let x250 = x81 * x245;
+            let x251 = x72 - k52 - x245 * x250;
+            let pivot2 = -x251;
+            if !(pivot2.get() > (-k30 * x72 + k53).get()) {
+                return ::core::option::Option::None;
+            }
+            let x252 = (x48 + k24 - k21 * x54 + x246 * x250) / pivot2;
+            let x253 = (k1 * x31 - x29 + x247 * x250) / pivot2;
+            let x254 = (x11 - k1 * x15 + x248 * x250) / pivot2;
+            let x255 = (k38 * x2 + x249 * x250) / pivot2;
+            let x256 = x81 * x246;
+            let x257 = x251 * x252;
+            let pivot3 = x48 + k54 + x246 * x256 + x252 * x257;
+            if !(pivot3.get() > (k30 * x48 + k55).get()) {
+                return ::core::option::Option::None;
+            }
+            let x258 = (x247 * x256 - x29 + x253 * x257) / pivot3;
+            let x259 = (x11 + x248 * x256 + x254 * x257) / pivot3;
+            let x260 = (k38 * x2 + x249 * x256 + x255 * x257) / pivot3;
+            let x261 = x81 * x247;
+            let x262 = x251 * x253;
+            let x263 = pivot3 * x258;
+            let x264 = x82 - x247 * x261 - x253 * x262 + x258 * x263;
+            let pivot4 = -x264;
+            if !(pivot4.get() > (-k30 * x82).get()) {
+                return ::core::option::Option::None;
+            }
+            let x265 = (x248 * x261 + x254 * x262 - x259 * x263) / pivot4;
+            let x266 = (k38 * c5 + x249 * x261 + x255 * x262 - x260 * x263) / pivot4;
+            let x267 = x81 * x248;
+            let x268 = x251 * x254;
+            let x269 = pivot3 * x259;
+            let x270 = x264 * x265;
+            let pivot5 = x248 * x267 + k56 + x254 * x268 - x259 * x269 + x265 * x270;
+            if !(pivot5.get() > k57.get()) {
+                return ::core::option::Option::None;
+            }
+            let x271 = (x249 * x267 + x255 * x268 - x260 * x269 + x266 * x270) / pivot5;
+            let pivot6 = x249 * (x81 * x249) + k58 + x255 * (x251 * x255)
+                - x260 * (pivot3 * x260) + x266 * (x264 * x266) - x271 * (pivot5 * x271);
+            if !(pivot6.get() > k59.get()) {
+                return ::core::option::Option::None;
+            }
+            let x272 = k60 * qd2 - tau2 + k61 * x178 + k62 * (x178 * x178) + k63 * c2
+                - k64 * s2 + k28 * x140 - k25 * x141 + k21 * x237 - x232 - x245 * x244;
+            let x273 = k65 * qd3 - tau3 + k66 * x179 + k67 * (x179 * x179) - x232
+                - x246 * x244 - x272 * x252;
+            let x274 = k68 * qd4 - tau4 + k69 * x180 - k70 * (x180 * x180) + x217
+                - x247 * x244 - x272 * x253 - x273 * x258;
+            let x275 = k71 * qd5 - tau5 + k72 * x181 - k73 * (x181 * x181) - x206
+                - x248 * x244 - x272 * x254 - x273 * x259 - x274 * x265;
+            let x276 = (tau6 - k74 * qd6 - k75 * x182 + k76 * (x182 * x182) + k38 * x200
+                + x249 * x244 + x272 * x255 + x273 * x260 + x274 * x266 + x275 * x271)
+                / pivot6;
+            let x277 = (-x275) / pivot5 - x271 * x276;
+            let x278 = (-x274) / pivot4 - x266 * x276 - x265 * x277;
+            let x279 = (-x273) / pivot3 - x260 * x276 - x259 * x277 - x258 * x278;
+            let x280 = (-x272) / pivot2 - x255 * x276 - x254 * x277 - x253 * x278
+                - x252 * x279;
+            let x281 = (-x244) / pivot1 - x249 * x276 - x248 * x277 - x247 * x278
+                - x246 * x279 - x245 * x280;
+            let x282 = k35 * s2 + k21 * x141;
+            let x283 = c4 * x143;
+            let x284 = s5 * x142;
+            let x285 = c5 * x283 - x284;
+            let x286 = c5 * x142;
+            let x287 = x286 + s5 * x283;
+            let x288 = x285 * x162 - x287 * x161;
+            let x289 = s4 * x143;
+            let x290 = x289 * x163 + x285 * x161;
+            let x291 = x163 * x287 - x289 * x162;
+            let x292 = k77 * x148 - k21 * x153;
+            let x293 = x172 * (c6 * x289 + s6 * x285) - x287 * x171;
+            let x294 = x172 * (c6 * x285 - s6 * x289) - x287 * x170;
+            let x295 = c6 * x293 - s6 * x294;
+            let x296 = x158 * x283 - x142 * x156;
+            let x297 = k22 * x148 + k36 * x153;
+            let x298 = s6 * x293 + c6 * x294;
+            let x299 = c5 * x157;
+            let x300 = s5 * x157;
+            let x301 = x299 * x162 - x300 * x161;
+            let x302 = x299 * x161 - x156 * x163;
+            let x303 = x163 * x300 + x156 * x162;
+            let x304 = x172 * (c6 * x156 - s6 * x299) + x300 * x171;
+            let x305 = x172 * (s6 * x156 + c6 * x299) - x300 * x170;
+            let x306 = x172 * (s6 * x162) - x161 * x171;
+            let x307 = x172 * (c6 * x162) - x161 * x170;
+            let x308 = c2 * c3 - s2 * s3;
+            let x309 = x308 * x143;
+            let x310 = c3 * s2 + c2 * s3;
+            let x311 = x310 * x143 + x308 * x142;
+            let x312 = qd2 * c2;
+            let x313 = qd2 * s2;
+            let x314 = c3 * x312 - s3 * x313 + qd3 * x308;
+            let x315 = c4 * x310;
+            let x316 = qd4 * x315 + s4 * x314;
+            let x317 = s5 * x308 + c5 * x315;
+            let x318 = c5 * x308 - s5 * x315;
+            let x319 = x317 * x162 + x318 * x161;
+            let x320 = x316 - x319;
+            let x321 = s4 * x310;
+            let x322 = x321 * x163 + x317 * x161;
+            let x323 = k13 * (c5 * x320) - k78 * (s5 * x322);
+            let x324 = c4 * x314 - qd4 * x321;
+            let x325 = c3 * x313 + s3 * x312 + qd3 * x310;
+            let x326 = qd5 * x318 - s5 * x325 + c5 * x324;
+            let x327 = x318 * x163 + x321 * x162;
+            let x328 = x326 + x327;
+            let x329 = c4 * x323 - k13 * (s4 * x328);
+            let x330 = k79 * x309 - k15 * x311 + x329;
+            let x331 = x310 * x142;
+            let x332 = k78 * (c5 * x322) + k13 * (s5 * x320);
+            let x333 = k14 * x311 - k80 * x331 - x332;
+            let x334 = s3 * x330 - c3 * x333;
+            let x335 = s2 * x134 + c2 * x133;
+            let x336 = c2 * x134;
+            let x337 = k13 * (c4 * x328) + s4 * x323;
+            let x338 = s2 * x133;
+            let x339 = k22 * x313 - k81 * (x336 + x338);
+            let x340 = x144 * x308;
+            let x341 = (x144 * x310).value();
+            let x342 = x341 + x325;
+            let x343 = x340 + x314;
+            let x344 = x339 + k36 * x342 + k21 * x343;
+            let x345 = k22 * (c3 * x336) - k21 * (s3 * x335);
+            let x346 = k77 * x309 + x345 - k21 * x311;
+            let x347 = (c6 * x321 + s6 * x317) * x172 + x318 * x171;
+            let x348 = (c6 * x317 - s6 * x321) * x172 + x318 * x170;
+            let x349 = k37 * x326 + k0 * x327 + k13 * (c4 * x344 - s4 * x346)
+                - k38 * (c6 * x347 - s6 * x348);
+            let x350 = c5 * x325 + qd5 * x317 + s5 * x324;
+            let x351 = k38 * x350 + k39 * (x317 * x163 + x321 * x161);
+            let x352 = k41 * x324 - k40 * (x321 * x158 + x308 * x157) + s5 * x351
+                + c5 * x349;
+            let x353 = k22 * (s3 * x336) + k21 * (c3 * x335);
+            let x354 = k0 * x316 - k37 * x319
+                + k13
+                    * (c5 * (c4 * x346 + s4 * x344)
+                        - s5 * (k36 * x311 - k22 * x331 + x353))
+                + k38 * (s6 * x347 + c6 * x348);
+            let x355 = k42 * (x315 * x158 + x308 * x156) + x354;
+            let x356 = k82 * x309 - k24 * x340 - k19 * x314 - k15 * x339 - k16 * x342
+                - k21 * x337 - s4 * x355 - c4 * x352;
+            let x357 = k40 * x325 - k41 * (x315 * x157 + x321 * x156) + c5 * x351
+                - s5 * x349;
+            let x358 = k17 * x311 - k43 * x341 - k14 * x339 - k16 * x343 - k36 * x337
+                - x357;
+            let x359 = s2
+                * (k44 * x312 + k45 * x313 - k83 * x336 - k26 * x335 + k18 * x334
+                    - s3 * x358 - c3 * x356) + k49
+                - c2
+                    * (k45 * x312 + k46 * x313 - k84 * x338 - k27 * x335 + k47 * x342
+                        + k48 * x343 + k21 * x337 + k18 * (s3 * x333 + c3 * x330)
+                        - c3 * x358 + s3 * x356);
+            let x360 = x289 - qd4 * s4;
+            let x361 = x9 * x162 - x2 * x161;
+            let x362 = x360 + x361;
+            let x363 = x9 * x161 - c4 * x163;
+            let x364 = k78 * (s5 * x363) + k13 * (c5 * x362);
+            let x365 = x283 - qd4 * c4;
+            let x366 = x284 - qd5 * x2 - c5 * x365;
+            let x367 = c4 * x162;
+            let x368 = x2 * x163 + x367;
+            let x369 = x366 - x368;
+            let x370 = k13 * (s4 * x369) + c4 * x364;
+            let x371 = k79 * x144 + x370;
+            let x372 = k13 * (s5 * x362) - k78 * (c5 * x363);
+            let x373 = k80 * x144 + x372;
+            let x374 = c3 * x373 + s3 * x371;
+            let x375 = s4 * x364 - k13 * (c4 * x369);
+            let x376 = k82 * x144 + k85 * x142 + k86 * x143;
+            let x377 = k41 * x365 - k40 * (c4 * x158);
+            let x378 = k77 * x142 + k22 * x143;
+            let x379 = k22 * x133 + x378;
+            let x380 = qd2 * c3;
+            let x381 = k77 * x144 + k22 * x380;
+            let x382 = k37 * x366 - k0 * x368;
+            let x383 = (c4 * c6 - s6 * x9) * x172 + x2 * x171;
+            let x384 = (c4 * s6 + c6 * x9) * x172 - x2 * x170;
+            let x385 = c6 * x383 + s6 * x384;
+            let x386 = k13 * (c4 * x379 - s4 * x381) - x382 - k38 * x385;
+            let x387 = qd5 * x9 - x286 - s5 * x365;
+            let x388 = k38 * x387 + k39 * (x9 * x163 - c4 * x161);
+            let x389 = s5 * x388;
+            let x390 = x377 - x389 + c5 * x386;
+            let x391 = s4 * x158;
+            let x392 = qd2 * s3;
+            let x393 = k0 * x360 + k37 * x361;
+            let x394 = s6 * x383 - c6 * x384;
+            let x395 = k12 * (s5 * (x144 - x392)) + k13 * (c5 * (c4 * x381 + s4 * x379))
+                + x393 + k38 * x394;
+            let x396 = k42 * x391 - x395;
+            let x397 = k87 * x133 + x376 + k21 * x375 - s4 * x396 + c4 * x390;
+            let x398 = k43 * x142 + k85 * x143;
+            let x399 = k40 * x142 + k41 * (s4 * x157 - c4 * x156);
+            let x400 = c5 * x388;
+            let x401 = x399 - x400 - s5 * x386;
+            let x402 = k88 * x133 + x398 + k36 * x375 + x401;
+            let x403 = k88 * x142 + k87 * x143 + k21 * x375
+                + k18 * (c3 * x371 - s3 * x373);
+            let x404 = s2
+                * (k83 * qd2 + k45 * x133 + k44 * x134 + k18 * x374 + s3 * x402
+                    + c3 * x397)
+                - c2
+                    * (k84 * qd2 + k46 * x133 + k45 * x134 + c3 * x402 + x403
+                        - s3 * x397);
+            let x405 = k9 * x154 - k13 * (c4 * x378) + x382 + k38 * x385;
+            let x406 = x377 - x389 - c5 * x405;
+            let x407 = k12 * (x144 * s5) + k13 * (c5 * (k77 * x155 + s4 * x378)) + x393
+                + k38 * x394;
+            let x408 = k42 * x391 - x407;
+            let x409 = x376 + k21 * x375 - s4 * x408 + c4 * x406;
+            let x410 = x399 - x400 + s5 * x405;
+            let x411 = x398 + k36 * x375 + x410;
+            let x412 = s2 * (k18 * x374 + s3 * x411 + c3 * x409)
+                - c2 * (c3 * x411 + x403 - s3 * x409);
+            let x413 = c5 * x161;
+            let x414 = s5 * x162 + x413;
+            let x415 = x156 - x414;
+            let x416 = s5 * x161;
+            let x417 = k13 * (c5 * x415) - k78 * (s5 * x416);
+            let x418 = x299 - qd5 * c5;
+            let x419 = c5 * x163;
+            let x420 = x418 - x419;
+            let x421 = k13 * (s4 * x420) + c4 * x417;
+            let x422 = k78 * (c5 * x416) + k13 * (s5 * x415);
+            let x423 = c3 * x422 + s3 * x421;
+            let x424 = s4 * x417 - k13 * (c4 * x420);
+            let x425 = (s5 * s6) * x172 + c5 * x171;
+            let x426 = (c6 * s5) * x172 + c5 * x170;
+            let x427 = k37 * x418 - k0 * x419 + k38 * (c6 * x425 - s6 * x426);
+            let x428 = s5 * x163;
+            let x429 = qd5 * s5 - x300;
+            let x430 = k39 * x428 + k38 * x429;
+            let x431 = k89 * x157 - s5 * x430 + c5 * x427;
+            let x432 = k0 * x156 - k37 * x414 + k38 * (s6 * x425 + c6 * x426);
+            let x433 = k42 * x156 + x432;
+            let x434 = k21 * x424 + s4 * x433 - c4 * x431;
+            let x435 = c5 * x430 + s5 * x427;
+            let x436 = k36 * x424 + x435;
+            let x437 = s2 * (k18 * x423 + s3 * x436 + c3 * x434)
+                - c2
+                    * (k21 * x424 + k18 * (c3 * x421 - s3 * x422) + c3 * x436
+                        - s3 * x434);
+            let x438 = c4 * x428 + s4 * x162;
+            let x439 = s3 * x438 - c3 * x419;
+            let x440 = x367 - s4 * x428;
+            let x441 = c6 * x172;
+            let x442 = s6 * x172;
+            let x443 = k90 * x162 - k38 * (c6 * x441 + s6 * x442);
+            let x444 = k91 * x416 + c5 * x443;
+            let x445 = s6 * x441 - c6 * x442;
+            let x446 = k12 * x440 + k38 * (s4 * x445) + c4 * x444;
+            let x447 = k91 * x413 - s5 * x443;
+            let x448 = k9 * x440 + x447;
+            let x449 = s2 * (k23 * x439 - s3 * x448 - c3 * x446)
+                + c2
+                    * (k12 * x440 - k23 * (s3 * x419 + c3 * x438) + c3 * x448
+                        - s3 * x446);
+            let x450 = c6 * x171 - s6 * x170;
+            let x451 = c5 * x450;
+            let x452 = s6 * x171 + c6 * x170;
+            let x453 = c4 * x451 - s4 * x452;
+            let x454 = s5 * x450;
+            let x455 = s2 * (c3 * x453 - s3 * x454) + c2 * (c3 * x454 + s3 * x453);
+            let x456 = k19 * x311 - k17 * (x325 - x341) - k85 * (x309 - x331)
+                - k15 * x345 - k14 * x353 + k36 * x332 - k21 * x329 - c4 * x355
+                + s4 * x352;
+            let x457 = -k28 * x335 - k45 * (x336 - x338) + k21 * x334 + x456;
+            let x458 = k21 * x370 - k36 * x372;
+            let x459 = k87 * x380 + k88 * x392 + x458 - c4 * x396 - s4 * x390;
+            let x460 = k21 * x374 - k60 - x459;
+            let x461 = x458 - c4 * x408 - s4 * x406;
+            let x462 = k21 * x374 - x461;
+            let x463 = k21 * x421 - k36 * x422 + c4 * x433 + s4 * x431;
+            let x464 = k21 * x423 - x463;
+            let x465 = k9 * x419 + k12 * x438 - k38 * (c4 * x445) + s4 * x444;
+            let x466 = k12 * x439 - x465;
+            let x467 = c4 * x452 + s4 * x451;
+            let x468 = x461 + k65;
+            let x469 = x435 - k68;
+            let x470 = k38 * x445 + k71;
+            let x471 = qd4 * x283 - s4 * x189;
+            let x472 = x288 - x471;
+            let x473 = k78 * (s5 * x290) + k13 * (c5 * x472);
+            let x474 = qd4 * x289 + c4 * x189;
+            let x475 = s5 * x188 + qd5 * x287 + c5 * x474;
+            let x476 = x291 + x475;
+            let x477 = c4 * x473 - k13 * (s4 * x476);
+            let x478 = k79 * x148 - k15 * x153 + x477;
+            let x479 = s3 * x478;
+            let x480 = k78 * (c5 * x290) - k13 * (s5 * x472);
+            let x481 = k80 * x148 + k14 * x153 + x480;
+            let x482 = c3 * x481;
+            let x483 = x479 - x482;
+            let x484 = k13 * (c4 * x476) + s4 * x473;
+            let x485 = k82 * x148 - k24 * x149 - k19 * x189 + k16 * x191;
+            let x486 = k40 * (x158 * x289 - x142 * x157) + k41 * x474;
+            let x487 = k21 * x190 - k36 * x191;
+            let x488 = k22 * x135 - x487;
+            let x489 = k35 * c2 + k22 * x140;
+            let x490 = c3 * x489 - s3 * x282;
+            let x491 = x292 + x490;
+            let x492 = k0 * x291 + k37 * x475;
+            let x493 = x492 - k13 * (s4 * x491 + c4 * x488) + k38 * x295;
+            let x494 = c5 * x188 + qd5 * x285 - s5 * x474;
+            let x495 = k39 * (x163 * x285 + x289 * x161) + k38 * x494;
+            let x496 = s5 * x495;
+            let x497 = x486 - x496 + c5 * x493;
+            let x498 = s3 * x489 + c3 * x282;
+            let x499 = k37 * x288 - k0 * x471;
+            let x500 = k38 * x298 - x499
+                - k13 * (c5 * (c4 * x491 - s4 * x488) - s5 * (x297 + x498));
+            let x501 = k42 * x296 + x500;
+            let x502 = k87 * x135 + x485 - k21 * x484 + s4 * x501 - c4 * x497;
+            let x503 = k43 * x150 + k17 * x153 - k16 * x190;
+            let x504 = k40 * x188 - k41 * (x283 * x157 + x289 * x156);
+            let x505 = c5 * x495;
+            let x506 = x504 + x505 + s5 * x493;
+            let x507 = k88 * x135 + x503 - k36 * x484 + x506;
+            let x508 = k15 * x190 - k14 * x191 + x484;
+            let x509 = c3 * x478;
+            let x510 = s3 * x481;
+            let x511 = -x234 - x482 + x233 + x479;
+            let x512 = x187 + x292;
+            let x513 = x492 + k13 * (c4 * x487 - s4 * x512) + k38 * x295;
+            let x514 = x486 - x496 + c5 * x513;
+            let x515 = -x499 - k13 * (c5 * (c4 * x512 + s4 * x487) - s5 * (x186 + x297))
+                + k38 * x298;
+            let x516 = k42 * x296 + x515;
+            let x517 = k21 * x484 - x485 - s4 * x516 + c4 * x514;
+            let x518 = x504 + x505 + s5 * x513;
+            let x519 = k36 * x484 - x503 - x518;
+            let x520 = x197 - x301;
+            let x521 = k78 * (s5 * x302) - k13 * (c5 * x520);
+            let x522 = qd5 * x300 - c5 * x198;
+            let x523 = x303 + x522;
+            let x524 = c4 * x521 + k13 * (x220 - (s4 * x523 + x221));
+            let x525 = k78 * (c5 * x302) + k13 * (s5 * x520);
+            let x526 = s3 * x524 - c3 * x525;
+            let x527 = s4 * x521 - k13 * (x218 + (x219 - c4 * x523));
+            let x528 = k0 * x303 + k37 * x522 + k13 * x195
+                - k38 * (c6 * x304 + s6 * x305);
+            let x529 = qd5 * x299 + s5 * x198;
+            let x530 = k39 * (x163 * x299 - x156 * x161) + k38 * x529;
+            let x531 = k40 * x159 + k41 * x198 + s5 * x530 - c5 * x528;
+            let x532 = k0 * x197 - k37 * x301 - k13 * (c5 * x196)
+                - k38 * (s6 * x304 - c6 * x305);
+            let x533 = k42 * x160 + x532;
+            let x534 = x226 + x227 + k21 * x527 - s4 * x533 - c4 * x531;
+            let x535 = k41 * (x156 * x156 - x157 * x157) + c5 * x530 + s5 * x528;
+            let x536 = k36 * x527 - x535;
+            let x537 = k78 * (s5 * x165) + k13 * (x176 - (x208 + c5 * x169));
+            let x538 = c4 * x537 - k13 * (s4 * x202);
+            let x539 = k78 * (c5 * x165) - k13 * (x175 + (x207 - s5 * x169));
+            let x540 = s3 * x538 - c3 * x539;
+            let x541 = k13 * (c4 * x202) + s4 * x537;
+            let x542 = k0 * x166 + k37 * x200 + k38 * (c6 * x306 - s6 * x307);
+            let x543 = k39 * x167 + k38 * x199;
+            let x544 = -x214 - s5 * x543 + x213 + c5 * x542;
+            let x545 = k37 * x169 + k38 * (s6 * x306 + c6 * x307)
+                - k13 * (c5 * x193 - s5 * x195);
+            let x546 = k21 * x541 - s4 * x545 + c4 * x544;
+            let x547 = x212 - c5 * x543 + x211 - s5 * x542;
+            let x548 = k36 * x541 + x547;
+            let x549 = k36 * x480 + k21 * x477;
+            let x550 = k92 * x148 - k19 * x153 + k17 * (x150 - x188);
+            let x551 = k15 * x490 + k14 * x498 + x550 + x549 - s4 * x497 - c4 * x501;
+            let x552 = k14 * x186 + k15 * x187 + x550 + x549 - c4 * x516 - s4 * x514;
+            let x553 = k36 * x525 + x224 + k21 * x524 - x225 - c4 * x533 + s4 * x531;
+            let x554 = k36 * x539 + k21 * x538 - c4 * x545 - s4 * x544;
+            let x555 = (x58 * x279).value();
+            let x556 = x7 * x276;
+            let x557 = c2 * x242 + s2 * x243
+                + s2
+                    * (k45 * x135 + k83 * x140 - k44 * x136 + k26 * x141 + s3 * x507
+                        - k18 * x483 + c3 * x502)
+                - c2
+                    * (k46 * x135 - k45 * x136 - k84 * x140 + k27 * x141 - k21 * x508
+                        + c3 * x507 - k18 * (x510 + x509) - s3 * x502) - k38 * x556
+                + x22 * x277 - x38 * x278 + x555 - x76 * x280
+                + k11 * ((x78 * x79 - x77 * x73) * x281);
+            let x558 = k64 * c2 + k63 * s2 + k93 * x140 + k28 * x141 - k21 * x483 + x551
+                + x76 * x281;
+            let x559 = (x58 * x281).value();
+            let x560 = x551 - x559;
+            let x561 = x506 + x38 * x281;
+            let x562 = x500 + x22 * x281;
+            let x563 = x494 + x7 * x281;
+            let x564 = s2 * (x241 + k18 * x511 + s3 * x519 + x240 + c3 * x517)
+                - c2
+                    * (k21 * x508 - x239 + c3 * x519 - k18 * (x236 - x510 + x235 - x509)
+                        + x238 - s3 * x517) + k38 * x556 - x85 * x277 + x84 * x278 - x555
+                - x58 * x280
+                + (x68 - k11 * (x78 * (k21 * x54 + k33 * x64 + x63))
+                    + k20 * (x83 - x77 * (k11 * x68 - x83))) * x281;
+            let x565 = x53 * x280;
+            let x566 = x552 - k1 * (x30 * x278 - x14 * x277) - k21 * (x511 - x53 * x279)
+                + k22 * x565 - x559;
+            let x567 = x552 + k21 * x565 - x559;
+            let x568 = x518 - k1 * (x30 * x280) + x84 * x281;
+            let x569 = x515 - k1 * (x14 * x280) + x85 * x281;
+            let x570 = s2 * (k18 * x526 + s3 * x536 + c3 * x534)
+                - c2
+                    * (k21 * x527 + k18 * (s3 * x525 + c3 * x524) + c3 * x536
+                        - s3 * x534) + k38 * (x101 * x276) + x100 * x277 - x97 * x278
+                - x96 * x279 - x95 * x280
+                - (k11 * (x78 * (k1 * x31 + x59 * x29 + x60 * x87))
+                    + k20 * (x90 - x91 - x77 * (x90 + x91))) * x281;
+            let x571 = x1 * x276;
+            let x572 = k21 * x526 - x553 - k38 * x571 + x104 * x277 - x103 * x278
+                - x102 * x279 + (k23 * x1 - k11 * x86 - x87) * x280 + x95 * x281;
+            let x573 = x553 + k38 * x571 - x10 * x277 - x27 * x278 + x87 * x279
+                + x102 * x280 - x96 * x281;
+            let x574 = x535 - x27 * x279 + x103 * x280 - x97 * x281;
+            let x575 = x532 + x10 * x279 + x104 * x280 - x100 * x281;
+            let x576 = x529 + x1 * x279 + x1 * x280 + x101 * x281;
+            let x577 = s2 * (k18 * x540 + s3 * x548 + c3 * x546)
+                - c2
+                    * (k21 * x541 + k18 * (s3 * x539 + c3 * x538) + c3 * x548
+                        - s3 * x546) + k38 * (x127 * x276) + x126 * x277 + x125 * x278
+                - x122 * x279 + x121 * x280
+                - (k11 * (x78 * (k1 * x15 + x59 * x113 + x60 * x111))
+                    + k20 * (x115 + x116 - x77 * (x115 - x116))) * x281;
+            let x578 = x9 * x276;
+            let x579 = k21 * x540 - x554 + k38 * x578 + x132 * x277 + x130 * x278
+                - x129 * x279 - (k23 * x9 + x128 - k11 * x105) * x280 - x121 * x281;
+            let x580 = x554 - k38 * x578 + x131 * x277 + x118 * x278 + x128 * x279
+                + x129 * x280 - x122 * x281;
+            let x581 = x547 - k38 * (s5 * x276) + k34 * (x24 * x278) - x118 * x279
+                + x130 * x280 - x125 * x281;
+            let x582 = x545 - x131 * x279 + x132 * x280 - x126 * x281;
+            let x583 = x199 + s5 * x278 - x9 * x279 - x9 * x280 + x127 * x281;
+            let x584 = x246 - x245 * x252;
+            let x585 = x247 - x245 * x253 - x584 * x258;
+            let x586 = x248 - x245 * x254 - x584 * x259 - x585 * x265;
+            let x587 = x249 - x245 * x255 - x584 * x260 - x585 * x266 - x586 * x271;
+            let x588 = x253 - x252 * x258;
+            let x589 = x254 - x252 * x259 - x588 * x265;
+            let x590 = x255 - x252 * x260 - x588 * x266 - x589 * x271;
+            let x591 = x259 - x258 * x265;
+            let x592 = x260 - x258 * x266 - x591 * x271;
+            let x593 = x266 - x265 * x271;
+            let x594 = k94 / pivot2;
+            let x595 = k94 / pivot3;
+            let x596 = k94 / pivot4;
+            let x597 = k94 / pivot5;
+            let minv66 = k94 / pivot6;
+            let minv11 = k94 / pivot1 + x245 * x245 * x594 + x584 * x584 * x595
+                + x585 * x585 * x596 + x586 * x586 * x597 + x587 * x587 * minv66;
+            let x598 = x245 * x594 - x252 * x584 * x595 - x585 * x588 * x596
+                - x586 * x589 * x597 - x587 * x590 * minv66;
+            let minv12 = -x598;
+            let minv22 = x594 + x252 * x252 * x595 + x588 * x588 * x596
+                + x589 * x589 * x597 + x590 * x590 * minv66;
+            let x599 = x584 * x595 - x258 * x585 * x596 - x586 * x591 * x597
+                - x587 * x592 * minv66;
+            let minv13 = -x599;
+            let x600 = x252 * x595 - x258 * x588 * x596 - x589 * x591 * x597
+                - x590 * x592 * minv66;
+            let minv23 = -x600;
+            let minv33 = x595 + x258 * x258 * x596 + x591 * x591 * x597
+                + x592 * x592 * minv66;
+            let x601 = x585 * x596 - x265 * x586 * x597 - x587 * x593 * minv66;
+            let minv14 = -x601;
+            let x602 = x588 * x596 - x265 * x589 * x597 - x590 * x593 * minv66;
+            let minv24 = -x602;
+            let x603 = x258 * x596 - x265 * x591 * x597 - x592 * x593 * minv66;
+            let minv34 = -x603;
+            let minv44 = x596 + x265 * x265 * x597 + x593 * x593 * minv66;
+            let x604 = x586 * x597 - x271 * x587 * minv66;
+            let minv15 = -x604;
+            let x605 = x589 * x597 - x271 * x590 * minv66;
+            let minv25 = -x605;
+            let x606 = x591 * x597 - x271 * x592 * minv66;
+            let minv35 = -x606;
+            let x607 = x265 * x597 - x271 * x593 * minv66;
+            let minv45 = -x607;
+            let minv55 = x597 + x271 * x271 * minv66;
+            let x608 = x587 * minv66;
+            let minv16 = -x608;
+            let x609 = x590 * minv66;
+            let minv26 = -x609;
+            let x610 = x592 * minv66;
+            let minv36 = -x610;
+            let x611 = x593 * minv66;
+            let minv46 = -x611;
+            let x612 = x271 * minv66;
+            let minv56 = -x612;
+            let x613 = x608 * x563;
+            let dqdd_dq12 = x604 * x562 - x598 * x558 - x599 * x560 - x601 * x561
+                - minv11 * x557 - k38 * x613;
+            let dqdd_dq13 = minv11 * x564 + x604 * x569 - x598 * x566 - x599 * x567
+                - x601 * x568 - k38 * x613;
+            let dqdd_dq14 = x599 * x573 + x601 * x574 - minv11 * x570 - x598 * x572
+                - x604 * x575 + k38 * (x608 * x576);
+            let dqdd_dq15 = minv11 * x577 + x598 * x579 + x601 * x581 + x604 * x582
+                - x599 * x580 - k38 * (x608 * x583);
+            let x614 = x609 * x563;
+            let dqdd_dq22 = minv22 * x558 + x605 * x562 - x600 * x560 - x602 * x561
+                + x598 * x557 - k38 * x614;
+            let dqdd_dq23 = minv22 * x566 + x605 * x569 - x598 * x564 - x600 * x567
+                - x602 * x568 - k38 * x614;
+            let dqdd_dq24 = x598 * x570 + minv22 * x572 + x600 * x573 + x602 * x574
+                - x605 * x575 + k38 * (x609 * x576);
+            let dqdd_dq25 = x602 * x581 + x605 * x582 - x598 * x577 - minv22 * x579
+                - x600 * x580 - k38 * (x609 * x583);
+            let x615 = x610 * x563;
+            let dqdd_dq32 = minv33 * x560 + x606 * x562 - x600 * x558 - x603 * x561
+                + x599 * x557 - k38 * x615;
+            let dqdd_dq33 = minv33 * x567 + x606 * x569 - x599 * x564 - x600 * x566
+                - x603 * x568 - k38 * x615;
+            let dqdd_dq34 = x599 * x570 + x603 * x574 - x600 * x572 - minv33 * x573
+                - x606 * x575 + k38 * (x610 * x576);
+            let dqdd_dq35 = x600 * x579 + minv33 * x580 + x603 * x581 + x606 * x582
+                - x599 * x577 - k38 * (x610 * x583);
+            let x616 = x611 * x563;
+            let dqdd_dq42 = minv44 * x561 + x607 * x562 - x602 * x558 - x603 * x560
+                + x601 * x557 - k38 * x616;
+            let dqdd_dq43 = minv44 * x568 + x607 * x569 - x601 * x564 - x602 * x566
+                - x603 * x567 - k38 * x616;
+            let dqdd_dq44 = x601 * x570 + x603 * x573 - x602 * x572 - minv44 * x574
+                - x607 * x575 + k38 * (x611 * x576);
+            let dqdd_dq45 = x602 * x579 + x607 * x582 - x601 * x577 - x603 * x580
+                - minv44 * x581 - k38 * (x611 * x583);
+            let x617 = x612 * x563;
+            let dqdd_dq52 = -x605 * x558 - x606 * x560 - x607 * x561 - minv55 * x562
+                + x604 * x557 - k38 * x617;
+            let dqdd_dq53 = -x604 * x564 - x605 * x566 - x606 * x567 - x607 * x568
+                - minv55 * x569 - k38 * x617;
+            let dqdd_dq54 = x604 * x570 + x606 * x573 + x607 * x574 + minv55 * x575
+                - x605 * x572 + k38 * (x612 * x576);
+            let dqdd_dq55 = x605 * x579 + x607 * x581 - x604 * x577 - x606 * x580
+                - minv55 * x582 - k38 * (x612 * x583);
+            let x618 = minv66 * x563;
+            let dqdd_dq62 = x612 * x562 - x609 * x558 - x610 * x560 - x611 * x561
+                + x608 * x557 + k38 * x618;
+            let dqdd_dq63 = x612 * x569 - x608 * x564 - x609 * x566 - x610 * x567
+                - x611 * x568 + k38 * x618;
+            let dqdd_dq64 = x608 * x570 + x610 * x573 + x611 * x574 - x609 * x572
+                - x612 * x575 - k38 * (minv66 * x576);
+            let dqdd_dq65 = x609 * x579 + x611 * x581 + x612 * x582 - x608 * x577
+                - x610 * x580 + k38 * (minv66 * x583);
+            let dqdd_dqd11 = x354 * x604 - x359 * minv11 - x457 * x598 - x456 * x599
+                - x357 * x601 - k38 * (x350 * x608);
+            let x619 = x387 * x608;
+            let dqdd_dqd12 = x459 * x599 + x395 * x604 + k38 * x619 - x404 * minv11
+                - x460 * x598 - x401 * x601;
+            let dqdd_dqd13 = k38 * x619 + x468 * x599 + x407 * x604 - x412 * minv11
+                - x462 * x598 - x410 * x601;
+            let dqdd_dqd14 = x463 * x599 + x432 * x604 - x437 * minv11 - x464 * x598
+                - x469 * x601 - k38 * (x429 * x608);
+            let dqdd_dqd15 = x449 * minv11 + x466 * x598 + x470 * x604 - x465 * x599
+                - x447 * x601 - k38 * (x161 * x608);
+            let dqdd_dqd16 = k74 * x608
+                + k38
+                    * (x455 * minv11 + x467 * x598 + x467 * x599 + x452 * x604
+                        - x454 * x601);
+            let dqdd_dqd21 = x359 * x598 + x457 * minv22 + x354 * x605 - x456 * x600
+                - x357 * x602 - k38 * (x350 * x609);
+            let x620 = x387 * x609;
+            let dqdd_dqd22 = x404 * x598 + x460 * minv22 + x459 * x600 + x395 * x605
+                + k38 * x620 - x401 * x602;
+            let dqdd_dqd23 = k38 * x620 + x412 * x598 + x462 * minv22 + x468 * x600
+                + x407 * x605 - x410 * x602;
+            let dqdd_dqd24 = x437 * x598 + x464 * minv22 + x463 * x600 + x432 * x605
+                - x469 * x602 - k38 * (x429 * x609);
+            let dqdd_dqd25 = x470 * x605 - x449 * x598 - x466 * minv22 - x465 * x600
+                - x447 * x602 - k38 * (x161 * x609);
+            let x621 = (x467 * x600).value();
+            let dqdd_dqd26 = k74 * x609
+                - k38 * (x455 * x598 + x467 * minv22 + x454 * x602 - x621 - x452 * x605);
+            let dqdd_dqd31 = x359 * x599 + x456 * minv33 + x354 * x606 - x457 * x600
+                - x357 * x603 - k38 * (x350 * x610);
+            let x622 = x387 * x610;
+            let dqdd_dqd32 = x404 * x599 + x395 * x606 + k38 * x622 - x460 * x600
+                - x459 * minv33 - x401 * x603;
+            let dqdd_dqd33 = k38 * x622 + x412 * x599 + x407 * x606 - x462 * x600
+                - x468 * minv33 - x410 * x603;
+            let dqdd_dqd34 = x437 * x599 + x432 * x606 - x464 * x600 - x463 * minv33
+                - x469 * x603 - k38 * (x429 * x610);
+            let dqdd_dqd35 = x466 * x600 + x465 * minv33 + x470 * x606 - x449 * x599
+                - x447 * x603 - k38 * (x161 * x610);
+            let dqdd_dqd36 = k74 * x610
+                + k38 * (x621 + x452 * x606 - x455 * x599 - x467 * minv33 - x454 * x603);
+            let dqdd_dqd41 = x359 * x601 + x357 * minv44 + x354 * x607 - x457 * x602
+                - x456 * x603 - k38 * (x350 * x611);
+            let x623 = x387 * x611;
+            let dqdd_dqd42 = x404 * x601 + x459 * x603 + x401 * minv44 + x395 * x607
+                + k38 * x623 - x460 * x602;
+            let dqdd_dqd43 = k38 * x623 + x412 * x601 + x468 * x603 + x410 * minv44
+                + x407 * x607 - x462 * x602;
+            let dqdd_dqd44 = x437 * x601 + x463 * x603 + x469 * minv44 + x432 * x607
+                - x464 * x602 - k38 * (x429 * x611);
+            let dqdd_dqd45 = x466 * x602 + x447 * minv44 + x470 * x607 - x449 * x601
+                - x465 * x603 - k38 * (x161 * x611);
+            let dqdd_dqd46 = k74 * x611
+                - k38
+                    * (x455 * x601 - x467 * x602 - x467 * x603 - x454 * minv44
+                        - x452 * x607);
+            let dqdd_dqd51 = x359 * x604 - x457 * x605 - x456 * x606 - x357 * x607
+                - x354 * minv55 - k38 * (x350 * x612);
+            let x624 = x387 * x612;
+            let dqdd_dqd52 = x404 * x604 + x459 * x606 + k38 * x624 - x460 * x605
+                - x401 * x607 - x395 * minv55;
+            let dqdd_dqd53 = k38 * x624 + x412 * x604 + x468 * x606 - x462 * x605
+                - x410 * x607 - x407 * minv55;
+            let dqdd_dqd54 = x437 * x604 + x463 * x606 - x464 * x605 - x469 * x607
+                - x432 * minv55 - k38 * (x429 * x612);
+            let dqdd_dqd55 = x466 * x605 - x449 * x604 - x465 * x606 - x447 * x607
+                - x470 * minv55 - k38 * (x161 * x612);
+            let dqdd_dqd56 = k74 * x612
+                - k38
+                    * (x455 * x604 + x454 * x607 + x452 * minv55 - x467 * x605
+                        - x467 * x606);
+            let dqdd_dqd61 = x359 * x608 + x354 * x612 + k38 * (x350 * minv66)
+                - x457 * x609 - x456 * x610 - x357 * x611;
+            let x625 = x387 * minv66;
+            let dqdd_dqd62 = x404 * x608 + x459 * x610 + x395 * x612 - x460 * x609
+                - x401 * x611 - k38 * x625;
+            let dqdd_dqd63 = x412 * x608 + x468 * x610 + x407 * x612 - k38 * x625
+                - x462 * x609 - x410 * x611;
+            let dqdd_dqd64 = x437 * x608 + x463 * x610 + x432 * x612
+                + k38 * (x429 * minv66) - x464 * x609 - x469 * x611;
+            let dqdd_dqd65 = x466 * x609 + x470 * x612 + k38 * (x161 * minv66)
+                - x449 * x608 - x465 * x610 - x447 * x611;
+            let dqdd_dqd66 = -k74 * minv66
+                - k38
+                    * (x455 * x608 + x454 * x611 - x467 * x609 - x467 * x610
+                        - x452 * x612);
+            ::core::option::Option::Some((
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq12.get(),
+                        dqdd_dq13.get(),
+                        dqdd_dq14.get(),
+                        dqdd_dq15.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq22.get(),
+                        dqdd_dq23.get(),
+                        dqdd_dq24.get(),
+                        dqdd_dq25.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq32.get(),
+                        dqdd_dq33.get(),
+                        dqdd_dq34.get(),
+                        dqdd_dq35.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq42.get(),
+                        dqdd_dq43.get(),
+                        dqdd_dq44.get(),
+                        dqdd_dq45.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq52.get(),
+                        dqdd_dq53.get(),
+                        dqdd_dq54.get(),
+                        dqdd_dq55.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq62.get(),
+                        dqdd_dq63.get(),
+                        dqdd_dq64.get(),
+                        dqdd_dq65.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        dqdd_dqd11.get(),
+                        dqdd_dqd12.get(),
+                        dqdd_dqd13.get(),
+                        dqdd_dqd14.get(),
+                        dqdd_dqd15.get(),
+                        dqdd_dqd16.get(),
+                        dqdd_dqd21.get(),
+                        dqdd_dqd22.get(),
+                        dqdd_dqd23.get(),
+                        dqdd_dqd24.get(),
+                        dqdd_dqd25.get(),
+                        dqdd_dqd26.get(),
+                        dqdd_dqd31.get(),
+                        dqdd_dqd32.get(),
+                        dqdd_dqd33.get(),
+                        dqdd_dqd34.get(),
+                        dqdd_dqd35.get(),
+                        dqdd_dqd36.get(),
+                        dqdd_dqd41.get(),
+                        dqdd_dqd42.get(),
+                        dqdd_dqd43.get(),
+                        dqdd_dqd44.get(),
+                        dqdd_dqd45.get(),
+                        dqdd_dqd46.get(),
+                        dqdd_dqd51.get(),
+                        dqdd_dqd52.get(),
+                        dqdd_dqd53.get(),
+                        dqdd_dqd54.get(),
+                        dqdd_dqd55.get(),
+                        dqdd_dqd56.get(),
+                        dqdd_dqd61.get(),
+                        dqdd_dqd62.get(),
+                        dqdd_dqd63.get(),
+                        dqdd_dqd64.get(),
+                        dqdd_dqd65.get(),
+                        dqdd_dqd66.get(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        minv11.get(),
+                        minv12.get(),
+                        minv13.get(),
+                        minv14.get(),
+                        minv15.get(),
+                        minv16.get(),
+                        minv12.get(),
+                        minv22.get(),
+                        minv23.get(),
+                        minv24.get(),
+                        minv25.get(),
+                        minv26.get(),
+                        minv13.get(),
+                        minv23.get(),
+                        minv33.get(),
+                        minv34.get(),
+                        minv35.get(),
+                        minv36.get(),
+                        minv14.get(),
+                        minv24.get(),
+                        minv34.get(),
+                        minv44.get(),
+                        minv45.get(),
+                        minv46.get(),
+                        minv15.get(),
+                        minv25.get(),
+                        minv35.get(),
+                        minv45.get(),
+                        minv55.get(),
+                        minv56.get(),
+                        minv16.get(),
+                        minv26.get(),
+                        minv36.get(),
+                        minv46.get(),
+                        minv56.get(),
+                        minv66.get(),
+                    ],
+                ),
+            ))
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, tau),
         )
     }
 }
@@ -3278,6 +5180,7 @@ impl ::dh_model::Parameters<6, 84> for Puma560Motors {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -4321,6 +6224,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -4609,6 +6513,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
@@ -4688,6 +6593,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }
@@ -4920,6 +6826,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }

@@ -256,7 +256,11 @@ impl ::dh_model::Robot<6> for Puma560 {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 31 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -431,7 +435,11 @@ impl ::dh_model::Robot<6> for Puma560 {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 24 additions, 41 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -524,7 +532,11 @@ impl ::dh_model::Robot<6> for Puma560 {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 33 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
@@ -659,7 +671,11 @@ impl ::dh_model::Robot<6> for Puma560 {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 87 additions, 122 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -821,7 +837,11 @@ impl ::dh_model::Robot<6> for Puma560 {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 292 additions, 410 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -1139,6 +1159,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -1197,7 +1218,11 @@ impl ::dh_model::Robot<6> for Puma560 {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 140 additions, 178 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -1377,6 +1402,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -1687,6 +1713,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -1806,6 +1833,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -1849,7 +1877,11 @@ impl ::dh_model::Robot<6> for Puma560 {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 80 additions, 142 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -1960,6 +1992,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -1983,6 +2016,1827 @@ impl ::dh_model::Robot<6> for Puma560 {
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
             ],
+        )
+    }
+    /// Straight-line code: 647 additions, 943 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    #[inline]
+    fn inverse_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> (
+        ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+        ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+    ) {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> (
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+        ) {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.15005);
+            let k2: Value<Real, F> = Value::constant(9.81);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(0.00064216);
+            let k5: Value<Real, F> = Value::constant(0.00024216);
+            let k6: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k7: Value<Real, F> = Value::constant(0.00004);
+            let k8: Value<Real, F> = Value::constant(0.0004);
+            let k9: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k10: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k11: Value<Real, F> = Value::constant(0.0013);
+            let k12: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k13: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k14: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k15: Value<Real, F> = Value::constant(0.0047376);
+            let k16: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k17: Value<Real, F> = Value::constant(0.011273199);
+            let k18: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k19: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k20: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k21: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k22: Value<Real, F> = Value::constant(0.050749999999999997);
+            let k23: Value<Real, F> = Value::constant(1.7826600000000004);
+            let k24: Value<Real, F> = Value::constant(0.0094752);
+            let k25: Value<Real, F> = Value::constant(0.8636);
+            let k26: Value<Real, F> = Value::constant(0.0406);
+            let k27: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k28: Value<Real, F> = Value::constant(0.010956925);
+            let k29: Value<Real, F> = Value::constant(1.748114002);
+            let k30: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k31: Value<Real, F> = Value::constant(0.6903913435);
+            let k32: Value<Real, F> = Value::constant(0.023751);
+            let k33: Value<Real, F> = Value::constant(0.0070992);
+            let k34: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k35: Value<Real, F> = Value::constant(0.047502);
+            let k36: Value<Real, F> = Value::constant(1.380782687);
+            let k37: Value<Real, F> = Value::constant(0.045092796);
+            let k38: Value<Real, F> = Value::constant(1.024164);
+            let k39: Value<Real, F> = Value::constant(37.2347379);
+            let k40: Value<Real, F> = Value::constant(0.0283968);
+            let k41: Value<Real, F> = Value::constant(0.3001);
+            let k42: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k43: Value<Real, F> = Value::constant(0.0141984);
+            let k44: Value<Real, F> = Value::constant(0.022546398);
+            let k45: Value<Real, F> = Value::constant(0.6837699160000001);
+            let k46: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k47: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k48: Value<Real, F> = Value::constant(0.02191385);
+            let k49: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k50: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k51: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k52: Value<Real, F> = Value::constant(0.00044);
+            let k53: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = s4 * s5;
+            let x2 = c5 * s4;
+            let x3 = qd1 * s2;
+            let x4 = qd1 * c2;
+            let x5 = qdd1 * s2;
+            let x6 = qdd1 * c2;
+            let x7 = qd2 * x4;
+            let x8 = qd2 * x3;
+            let x9 = x5 + x7;
+            let x10 = x6 - x8;
+            let x11 = (x3 * x3).value();
+            let x12 = (x4 * x4).value();
+            let x13 = qd2 * qd2;
+            let x14 = (x3 * x4).value();
+            let x15 = qdd2 + x14;
+            let x16 = x8 - x10;
+            let x17 = x7 + x9;
+            let x18 = x11 - x12;
+            let x19 = k0 * x16 - k1 * (x11 + x12);
+            let x20 = k2 * s2 + k1 * x6 - k0 * (x13 + x12);
+            let x21 = k2 * c2 - k1 * x5 + k0 * x15;
+            let x22 = c3 * x3 + s3 * x4;
+            let x23 = c3 * x4 - s3 * x3;
+            let x24 = c3 * x20 + s3 * x21;
+            let x25 = c3 * x21 - s3 * x20;
+            let x26 = qd2 + qd3;
+            let x27 = c3 * x9 + s3 * x10 + qd3 * x23;
+            let x28 = c3 * x10 - s3 * x9 - qd3 * x22;
+            let x29 = qdd2 + qdd3;
+            let x30 = (x22 * x22).value();
+            let x31 = (x23 * x23).value();
+            let x32 = (x26 * x26).value();
+            let x33 = (x22 * x23).value();
+            let x34 = x26 * x22;
+            let x35 = (x26 * x23).value();
+            let x36 = x32 + x31;
+            let x37 = x29 - x33;
+            let x38 = x29 + x33;
+            let x39 = x32 + x30;
+            let x40 = x28 - x34;
+            let x41 = x35 + x27;
+            let x42 = x30 - x31;
+            let x43 = -k3 * x36 - k0 * x37 + x24;
+            let x44 = k3 * x38 - k0 * x39 + x25;
+            let x45 = x19 + k0 * x41 - k3 * x40;
+            let x46 = x26 * s4;
+            let x47 = x26 * c4;
+            let x48 = c4 * x22 - x46;
+            let x49 = x47 + s4 * x22;
+            let x50 = c4 * x43 - s4 * x45;
+            let x51 = s4 * x43 + c4 * x45;
+            let x52 = qd4 + x23;
+            let x53 = -x29 * s4 - qd4 * x49 + c4 * x27;
+            let x54 = x29 * c4 + qd4 * x48 + s4 * x27;
+            let x55 = qdd4 + x28;
+            let x56 = x52 * x48;
+            let x57 = x52 * x49;
+            let x58 = s5 * x52 + c5 * x48;
+            let x59 = c5 * x52 - s5 * x48;
+            let x60 = qd5 + x49;
+            let x61 = s5 * x55 + qd5 * x59 + c5 * x53;
+            let x62 = c5 * x55 - qd5 * x58 - s5 * x53;
+            let x63 = qdd5 + x54;
+            let x64 = (x58 * x58).value();
+            let x65 = x58 * x59;
+            let x66 = x60 * x58;
+            let x67 = x60 * x59;
+            let x68 = x63 - x65;
+            let x69 = x60 * x60 + x64;
+            let x70 = x62 - x66;
+            let x71 = x67 + x61;
+            let x72 = x64 - x59 * x59;
+            let x73 = c6 * x58 - s6 * x60;
+            let x74 = c6 * x60 + s6 * x58;
+            let x75 = qd6 + x59;
+            let x76 = x75 * x73;
+            let x77 = x75 * x74;
+            let x78 = k4 * x67 + k5 * x61 + k6 * x51 - k7 * (c6 * x77 - s6 * x76);
+            let x79 = k8 * x66 - k7 * (qdd6 + x62);
+            let x80 = c5 * x68;
+            let x81 = s5 * x69;
+            let x82 = s5 * x68;
+            let x83 = c5 * x69;
+            let x84 = x80 - x81;
+            let x85 = c5 * x78;
+            let x86 = s5 * x79;
+            let x87 = s5 * x78;
+            let x88 = c5 * x79;
+            let x89 = k9 * x53 - k10 * x57 + x86 + x85;
+            let x90 = k11 * x56 - k5 * x65 + k4 * x63 + k7 * (s6 * x77 + c6 * x76)
+                - k6 * (s5 * x44 + c5 * x50);
+            let x91 = c4 * x84;
+            let x92 = s4 * x71;
+            let x93 = s4 * x84;
+            let x94 = c4 * x71;
+            let x95 = x94 + x93;
+            let x96 = c4 * x89;
+            let x97 = s4 * x90;
+            let x98 = k12 * x36 + k13 * x37 + k6 * (x91 - x92);
+            let x99 = k12 * x38 - k13 * x39 - k6 * (x83 + x82);
+            let x100 = k14 * x35 - k15 * (x31 - x32) + k13 * x19 + k16 * x27 - k17 * x40
+                + k18 * x95 + x97 + x96;
+            let x101 = k19 * x34 + k15 * x37 + k12 * x19 - k9 * (x48 * x49) + k17 * x41
+                - k10 * x55 + x88 + k20 * x95 - x87;
+            let x102 = c3 * x98;
+            let x103 = s3 * x99;
+            let x104 = s3 * x98;
+            let x105 = c3 * x99;
+            let x106 = c3 * x100;
+            let x107 = s3 * x101;
+            let x108 = s3 * x100;
+            let x109 = c3 * x101;
+            let x110 = c4 * x23;
+            let x111 = qd4 * x110 + s4 * x28;
+            let x112 = s5 * x22;
+            let x113 = c5 * x110 - x112;
+            let x114 = c5 * x22;
+            let x115 = x114 + s5 * x110;
+            let x116 = x113 * x59 - x115 * x58;
+            let x117 = x111 - x116;
+            let x118 = s4 * x23;
+            let x119 = x118 * x60 + x113 * x58;
+            let x120 = k6 * (c5 * x117) - k21 * (s5 * x119);
+            let x121 = c4 * x28 - qd4 * x118;
+            let x122 = -s5 * x27 - qd5 * x115 + c5 * x121;
+            let x123 = x60 * x115 - x118 * x59;
+            let x124 = x122 - x123;
+            let x125 = c4 * x120 - k6 * (s4 * x124);
+            let x126 = k22 * x33 - k13 * x42 - x125;
+            let x127 = s3 * x126;
+            let x128 = k21 * (c5 * x119) + k6 * (s5 * x117);
+            let x129 = k23 * x33 + k12 * x42 + x128;
+            let x130 = c3 * x129;
+            let x131 = x127 - x130;
+            let x132 = k6 * (c4 * x124) + s4 * x120;
+            let x133 = k24 * x33 - k14 * x34 + k16 * x28 + k17 * x41;
+            let x134 = k9 * x121 - k10 * (x52 * x118 - x22 * x49);
+            let x135 = k0 * x40 + k3 * x41;
+            let x136 = k0 * x17 + x135;
+            let x137 = k2 * c2 - k1 * x5 + k25 * x14;
+            let x138 = k2 * s2 + k1 * x6 + k0 * x18;
+            let x139 = c3 * x137 - s3 * x138;
+            let x140 = k26 * x33 - k0 * x42;
+            let x141 = x139 + x140;
+            let x142 = k5 * x122 - k4 * x123;
+            let x143 = x75 * (c6 * x118 + s6 * x113) - x115 * x74;
+            let x144 = x75 * (c6 * x113 - s6 * x118) - x115 * x73;
+            let x145 = c6 * x143 - s6 * x144;
+            let x146 = x142 + k6 * (s4 * x141 + c4 * x136) - k7 * x145;
+            let x147 = c5 * x27 + qd5 * x113 + s5 * x121;
+            let x148 = k8 * (x60 * x113 + x118 * x58) + k7 * x147;
+            let x149 = s5 * x148;
+            let x150 = x134 + x149 + c5 * x146;
+            let x151 = x52 * x110 - x22 * x48;
+            let x152 = s3 * x137 + c3 * x138;
+            let x153 = k25 * x33 + k3 * x42;
+            let x154 = k4 * x111 - k5 * x116;
+            let x155 = s6 * x143 + c6 * x144;
+            let x156 = -x154 - k7 * x155
+                + k6 * (c5 * (c4 * x141 - s4 * x136) - s5 * (x152 + x153));
+            let dtau_dq52 = -x156;
+            let x157 = k11 * x151 - x156;
+            let x158 = k27 * x17 + x133 + k0 * x132 + c4 * x150 + s4 * x157;
+            let x159 = k19 * x35 + k15 * x42 + k17 * x40;
+            let x160 = k10 * x27 - k9 * (x110 * x49 + x118 * x48);
+            let x161 = c5 * x148;
+            let x162 = x160 + x161 - s5 * x146;
+            let dtau_dq42 = -x162;
+            let x163 = k28 * x17 + x159 + k3 * x132 + x162;
+            let x164 = k13 * x40 + k12 * x41 + x132;
+            let x165 = c3 * x126;
+            let x166 = s3 * x129;
+            let dtau_dq12 = c2
+                * (k29 * x7 - k30 * x9 - k31 * x15 - k32 * (x12 - x13) + k33 * x16 + x107
+                    + k1 * (x104 - x105) + x106)
+                + s2
+                    * (k34 * x8 + k32 * (qdd2 - x14) - k31 * (x11 - x13) + k33 * x17
+                        + k27 * x41 - k28 * x40 + k18 * x95 + x109 + k1 * (x103 + x102)
+                        - x108)
+                - s2
+                    * (k29 * x8 - k35 * x14 + k30 * x10 - k31 * x18 - k33 * x17
+                        + k1 * x131 - s3 * x163 - c3 * x158)
+                - c2
+                    * (k34 * x7 - k36 * x14 + k32 * x18 - k33 * x16 + k0 * x164
+                        + c3 * x163 - k1 * (x166 + x165) - s3 * x158);
+            let x167 = x103 + x130 + x102 - x127;
+            let x168 = x25 + x140;
+            let x169 = x142 + k6 * (s4 * x168 + c4 * x135) - k7 * x145;
+            let x170 = x134 + x149 + c5 * x169;
+            let dtau_dq53 = x154 + k7 * x155
+                - k6 * (c5 * (c4 * x168 - s4 * x135) - s5 * (x24 + x153));
+            let x171 = k11 * x151 + dtau_dq53;
+            let x172 = x133 + k0 * x132 + c4 * x170 + s4 * x171;
+            let x173 = x160 + x161 - s5 * x169;
+            let dtau_dq43 = -x173;
+            let x174 = x159 + k3 * x132 + x173;
+            let dtau_dq13 = c2
+                * (x107 - k0 * x164 - c3 * x174 + x106 + k1 * (x166 - x105 + x104 + x165)
+                    + s3 * x172)
+                - s2 * (-x109 - s3 * x174 + x108 - k1 * x167 - c3 * x172);
+            let x175 = c5 * x49;
+            let x176 = s5 * x49;
+            let x177 = x175 * x59 - x176 * x58;
+            let x178 = x53 + x177;
+            let x179 = x175 * x58 - x48 * x60;
+            let x180 = k21 * (s5 * x179) + k6 * (c5 * x178);
+            let x181 = c5 * x54 - qd5 * x176;
+            let x182 = x60 * x176 + x48 * x59;
+            let x183 = x181 - x182;
+            let x184 = c4 * x180 - k6 * (x93 + (x94 - s4 * x183));
+            let x185 = k6 * (s5 * x178) - k21 * (c5 * x179);
+            let x186 = c3 * x185 + s3 * x184;
+            let x187 = s4 * x180 + k6 * (x91 - (x92 + c4 * x183));
+            let x188 = x75 * (c6 * x48 - s6 * x175) + x176 * x74;
+            let x189 = x75 * (s6 * x48 + c6 * x175) - x176 * x73;
+            let x190 = k4 * x182 - k5 * x181 + k6 * x50 - k7 * (c6 * x188 + s6 * x189);
+            let x191 = qd5 * x175 + s5 * x54;
+            let x192 = k8 * (x60 * x175 - x48 * x58) + k7 * x191;
+            let x193 = k10 * x56 + k9 * x54 + s5 * x192 - c5 * x190;
+            let dtau_dq54 = k4 * x53 + k5 * x177 + k6 * (c5 * x51)
+                + k7 * (s6 * x188 - c6 * x189);
+            let x194 = k11 * x57 - dtau_dq54;
+            let x195 = -c4 * x90 - k0 * x187 + s4 * x89 + c4 * x193 + s4 * x194;
+            let dtau_dq44 = k9 * (x48 * x48 - x49 * x49) + c5 * x192 + s5 * x190;
+            let x196 = k3 * x187 - dtau_dq44;
+            let dtau_dq14 = s2 * (k1 * x186 + s3 * x196 - c3 * x195)
+                - c2
+                    * (k0 * x187 + k1 * (c3 * x184 - s3 * x185) + c3 * x196 + s3 * x195);
+            let x197 = k21 * (s5 * x65) + k6 * (x83 + (x82 - c5 * x72));
+            let x198 = k6 * (s4 * x70) + c4 * x197;
+            let x199 = k21 * (c5 * x65) - k6 * (x81 - (s5 * x72 + x80));
+            let x200 = s3 * x198 - c3 * x199;
+            let x201 = k6 * (c4 * x70) - s4 * x197;
+            let x202 = x75 * (s6 * x59) - x58 * x74;
+            let x203 = x75 * (c6 * x59) - x58 * x73;
+            let x204 = k5 * x62 - k4 * x66 - k7 * (c6 * x202 - s6 * x203);
+            let x205 = k8 * x67 + k7 * x61;
+            let x206 = -s5 * x205 - x88 + x87 - c5 * x204;
+            let x207 = -k5 * x72 - k7 * (s6 * x202 + c6 * x203)
+                + k6 * (c5 * x44 - s5 * x50);
+            let dtau_dq55 = -x207;
+            let x208 = k0 * x201 - s4 * x207 - c4 * x206;
+            let dtau_dq45 = x86 - c5 * x205 + x85 + s5 * x204;
+            let x209 = k3 * x201 - dtau_dq45;
+            let dtau_dq15 = -s2 * (k1 * x200 - s3 * x209 - c3 * x208)
+                - c2
+                    * (k0 * x201 + c3 * x209 - k1 * (s3 * x199 + c3 * x198) - s3 * x208);
+            let x210 = k0 * x125 - k3 * x128;
+            let x211 = k37 * x33 - k16 * x42 - k15 * (x27 - x35);
+            let x212 = k13 * x139 + k12 * x152 + x211 - x210 + s4 * x150 - c4 * x157;
+            let dtau_dq32 = -x212;
+            let dtau_dq22 = -k38 * c2 - k39 * s2 + k32 * x5 - k31 * x6 - k40 * x14
+                - k30 * x18 + k0 * x131 - x212;
+            let x213 = k12 * x24 + k13 * x25 + x211 - x210 + s4 * x170 - c4 * x171;
+            let dtau_dq33 = -x213;
+            let dtau_dq23 = -k0 * x167 - x213;
+            let x214 = k3 * x185 + x97 - k0 * x184 + x96 + c4 * x194 - s4 * x193;
+            let dtau_dq34 = -x214;
+            let dtau_dq24 = -k0 * x186 - x214;
+            let x215 = k3 * x199 + c4 * x207 + k0 * x198 - s4 * x206;
+            let dtau_dq35 = -x215;
+            let dtau_dq25 = k0 * x200 - x215;
+            let dtau_dq62 = -k7 * x147;
+            let dtau_dq64 = k7 * x191;
+            let dtau_dq65 = -k7 * x61;
+            let x216 = c2 * c3 - s2 * s3;
+            let x217 = x216 * x23;
+            let x218 = c3 * s2 + c2 * s3;
+            let x219 = x218 * x23 + x216 * x22;
+            let x220 = qd2 * c2;
+            let x221 = qd2 * s2;
+            let x222 = c3 * x220 - s3 * x221 + qd3 * x216;
+            let x223 = c4 * x218;
+            let x224 = qd4 * x223 + s4 * x222;
+            let x225 = s5 * x216 + c5 * x223;
+            let x226 = c5 * x216 - s5 * x223;
+            let x227 = x225 * x59 + x226 * x58;
+            let x228 = x224 - x227;
+            let x229 = s4 * x218;
+            let x230 = x229 * x60 + x225 * x58;
+            let x231 = k6 * (c5 * x228) - k21 * (s5 * x230);
+            let x232 = c4 * x222 - qd4 * x229;
+            let x233 = c3 * x221 + s3 * x220 + qd3 * x218;
+            let x234 = qd5 * x226 - s5 * x233 + c5 * x232;
+            let x235 = x226 * x60 + x229 * x59;
+            let x236 = x234 + x235;
+            let x237 = c4 * x231 - k6 * (s4 * x236);
+            let x238 = k22 * x217 - k13 * x219 + x237;
+            let x239 = x218 * x22;
+            let x240 = k21 * (c5 * x230) + k6 * (s5 * x228);
+            let x241 = k12 * x219 - k23 * x239 - x240;
+            let x242 = s3 * x238 - c3 * x241;
+            let x243 = s2 * x4 + c2 * x3;
+            let x244 = c2 * x4;
+            let x245 = k6 * (c4 * x236) + s4 * x231;
+            let x246 = s2 * x3;
+            let x247 = k25 * x221 - k41 * (x244 + x246);
+            let x248 = x26 * x216;
+            let x249 = (x26 * x218).value();
+            let x250 = x249 + x233;
+            let x251 = x248 + x222;
+            let x252 = x247 + k3 * x250 + k0 * x251;
+            let x253 = k25 * (c3 * x244) - k0 * (s3 * x243);
+            let x254 = k26 * x217 + x253 - k0 * x219;
+            let x255 = (c6 * x229 + s6 * x225) * x75 + x226 * x74;
+            let x256 = (c6 * x225 - s6 * x229) * x75 + x226 * x73;
+            let x257 = k5 * x234 + k4 * x235 + k6 * (c4 * x252 - s4 * x254)
+                - k7 * (c6 * x255 - s6 * x256);
+            let x258 = c5 * x233 + qd5 * x225 + s5 * x232;
+            let x259 = k7 * x258 + k8 * (x225 * x60 + x229 * x58);
+            let x260 = k9 * x232 - k10 * (x229 * x52 + x216 * x49) + s5 * x259
+                + c5 * x257;
+            let x261 = k25 * (s3 * x244) + k0 * (c3 * x243);
+            let dtau_dqd51 = k4 * x224 - k5 * x227
+                + k6
+                    * (c5 * (c4 * x254 + s4 * x252)
+                        - s5 * (k3 * x219 - k25 * x239 + x261))
+                + k7 * (s6 * x255 + c6 * x256);
+            let x262 = k11 * (x223 * x52 + x216 * x48) + dtau_dqd51;
+            let x263 = k24 * x217 - k14 * x248 - k16 * x222 - k13 * x247 - k17 * x250
+                - k0 * x245 - s4 * x262 - c4 * x260;
+            let x264 = k10 * x233 - k9 * (x223 * x49 + x229 * x48) + c5 * x259
+                - s5 * x257;
+            let dtau_dqd41 = -x264;
+            let x265 = k15 * x219 - k19 * x249 - k12 * x247 - k17 * x251 - k3 * x245
+                - x264;
+            let dtau_dqd11 = s2
+                * (k42 * x220 + k43 * x221 - k35 * x244 - k31 * x243 + k1 * x242
+                    - s3 * x265 - c3 * x263)
+                - c2
+                    * (k43 * x220 + k34 * x221 - k36 * x246 - k32 * x243 + k28 * x250
+                        + k27 * x251 + k0 * x245 + k1 * (s3 * x241 + c3 * x238)
+                        - c3 * x265 + s3 * x263);
+            let x266 = x118 - qd4 * s4;
+            let x267 = x2 * x59 - x1 * x58;
+            let x268 = x266 + x267;
+            let x269 = x2 * x58 - c4 * x60;
+            let x270 = k21 * (s5 * x269) + k6 * (c5 * x268);
+            let x271 = x110 - qd4 * c4;
+            let x272 = x112 - qd5 * x1 - c5 * x271;
+            let x273 = c4 * x59;
+            let x274 = x1 * x60 + x273;
+            let x275 = x272 - x274;
+            let x276 = k6 * (s4 * x275) + c4 * x270;
+            let x277 = k22 * x26 + x276;
+            let x278 = k6 * (s5 * x268) - k21 * (c5 * x269);
+            let x279 = k23 * x26 + x278;
+            let x280 = c3 * x279 + s3 * x277;
+            let x281 = s4 * x270 - k6 * (c4 * x275);
+            let x282 = k24 * x26 + k44 * x22 + k45 * x23;
+            let x283 = k9 * x271 - k10 * (c4 * x52);
+            let x284 = k26 * x22 + k25 * x23;
+            let x285 = k25 * x3 + x284;
+            let x286 = qd2 * c3;
+            let x287 = k26 * x26 + k25 * x286;
+            let x288 = k5 * x272 - k4 * x274;
+            let x289 = (c4 * c6 - s6 * x2) * x75 + x1 * x74;
+            let x290 = (c4 * s6 + c6 * x2) * x75 - x1 * x73;
+            let x291 = c6 * x289 + s6 * x290;
+            let x292 = k6 * (c4 * x285 - s4 * x287) - x288 - k7 * x291;
+            let x293 = qd5 * x2 - x114 - s5 * x271;
+            let x294 = k7 * x293 + k8 * (x2 * x60 - c4 * x58);
+            let x295 = s5 * x294;
+            let x296 = x283 - x295 + c5 * x292;
+            let x297 = s4 * x52;
+            let x298 = qd2 * s3;
+            let x299 = k4 * x266 + k5 * x267;
+            let x300 = s6 * x289 - c6 * x290;
+            let dtau_dqd52 = k46 * (s5 * (x26 - x298))
+                + k6 * (c5 * (c4 * x287 + s4 * x285)) + x299 + k7 * x300;
+            let x301 = k11 * x297 - dtau_dqd52;
+            let x302 = k47 * x3 + x282 + k0 * x281 - s4 * x301 + c4 * x296;
+            let x303 = k19 * x22 + k44 * x23;
+            let x304 = k10 * x22 + k9 * (s4 * x49 - c4 * x48);
+            let x305 = c5 * x294;
+            let x306 = x304 - x305 - s5 * x292;
+            let dtau_dqd42 = -x306;
+            let x307 = k48 * x3 + x303 + k3 * x281 + x306;
+            let x308 = k48 * x22 + k47 * x23 + k0 * x281 + k1 * (c3 * x277 - s3 * x279);
+            let dtau_dqd12 = s2
+                * (k35 * qd2 + k43 * x3 + k42 * x4 + k1 * x280 + s3 * x307 + c3 * x302)
+                - c2 * (k36 * qd2 + k34 * x3 + k43 * x4 + c3 * x307 + x308 - s3 * x302);
+            let x309 = k49 * x46 - k6 * (c4 * x284) + x288 + k7 * x291;
+            let x310 = x283 - x295 - c5 * x309;
+            let dtau_dqd53 = k46 * (x26 * s5) + k6 * (c5 * (k26 * x47 + s4 * x284))
+                + x299 + k7 * x300;
+            let x311 = k11 * x297 - dtau_dqd53;
+            let x312 = x282 + k0 * x281 - s4 * x311 + c4 * x310;
+            let x313 = x304 - x305 + s5 * x309;
+            let dtau_dqd43 = -x313;
+            let x314 = x303 + k3 * x281 + x313;
+            let dtau_dqd13 = s2 * (k1 * x280 + s3 * x314 + c3 * x312)
+                - c2 * (c3 * x314 + x308 - s3 * x312);
+            let x315 = c5 * x58;
+            let x316 = s5 * x59 + x315;
+            let x317 = x48 - x316;
+            let x318 = s5 * x58;
+            let x319 = k6 * (c5 * x317) - k21 * (s5 * x318);
+            let x320 = x175 - qd5 * c5;
+            let x321 = c5 * x60;
+            let x322 = x320 - x321;
+            let x323 = k6 * (s4 * x322) + c4 * x319;
+            let x324 = k21 * (c5 * x318) + k6 * (s5 * x317);
+            let x325 = c3 * x324 + s3 * x323;
+            let x326 = s4 * x319 - k6 * (c4 * x322);
+            let x327 = (s5 * s6) * x75 + c5 * x74;
+            let x328 = (c6 * s5) * x75 + c5 * x73;
+            let x329 = k5 * x320 - k4 * x321 + k7 * (c6 * x327 - s6 * x328);
+            let x330 = s5 * x60;
+            let x331 = qd5 * s5 - x176;
+            let x332 = k8 * x330 + k7 * x331;
+            let x333 = k50 * x49 - s5 * x332 + c5 * x329;
+            let dtau_dqd54 = k4 * x48 - k5 * x316 + k7 * (s6 * x327 + c6 * x328);
+            let x334 = k11 * x48 + dtau_dqd54;
+            let x335 = k0 * x326 + s4 * x334 - c4 * x333;
+            let x336 = c5 * x332 + s5 * x329;
+            let dtau_dqd44 = -x336;
+            let x337 = k3 * x326 + x336;
+            let dtau_dqd14 = s2 * (k1 * x325 + s3 * x337 + c3 * x335)
+                - c2
+                    * (k0 * x326 + k1 * (c3 * x323 - s3 * x324) + c3 * x337 - s3 * x335);
+            let x338 = c4 * x330 + s4 * x59;
+            let x339 = s3 * x338 - c3 * x321;
+            let x340 = x273 - s4 * x330;
+            let x341 = c6 * x75;
+            let x342 = s6 * x75;
+            let x343 = k51 * x59 - k7 * (c6 * x341 + s6 * x342);
+            let x344 = k52 * x318 + c5 * x343;
+            let x345 = s6 * x341 - c6 * x342;
+            let dtau_dqd55 = k7 * x345;
+            let x346 = k46 * x340 + k7 * (s4 * x345) + c4 * x344;
+            let x347 = k52 * x315 - s5 * x343;
+            let dtau_dqd45 = -x347;
+            let x348 = k49 * x340 + x347;
+            let dtau_dqd15 = -s2 * (k53 * x339 - s3 * x348 - c3 * x346)
+                - c2
+                    * (k46 * x340 - k53 * (s3 * x321 + c3 * x338) + c3 * x348
+                        - s3 * x346);
+            let x349 = c6 * x74 - s6 * x73;
+            let x350 = c5 * x349;
+            let x351 = s6 * x74 + c6 * x73;
+            let dtau_dqd56 = k7 * x351;
+            let x352 = c4 * x350 - s4 * x351;
+            let x353 = s5 * x349;
+            let dtau_dqd46 = -k7 * x353;
+            let dtau_dqd16 = -k7
+                * (s2 * (c3 * x352 - s3 * x353) + c2 * (c3 * x353 + s3 * x352));
+            let x354 = k16 * x219 - k15 * (x233 - x249) - k44 * (x217 - x239)
+                - k13 * x253 - k12 * x261 + k3 * x240 - k0 * x237 - c4 * x262
+                + s4 * x260;
+            let dtau_dqd31 = -x354;
+            let dtau_dqd21 = k30 * x243 + k43 * (x244 - x246) - k0 * x242 - x354;
+            let x355 = k0 * x276 - k3 * x278;
+            let dtau_dqd32 = k47 * x286 + k48 * x298 + x355 - c4 * x301 - s4 * x296;
+            let dtau_dqd22 = dtau_dqd32 - k0 * x280;
+            let dtau_dqd33 = x355 - c4 * x311 - s4 * x310;
+            let dtau_dqd23 = dtau_dqd33 - k0 * x280;
+            let dtau_dqd34 = k0 * x323 - k3 * x324 + c4 * x334 + s4 * x333;
+            let dtau_dqd24 = dtau_dqd34 - k0 * x325;
+            let x356 = k49 * x321 + k46 * x338 - k7 * (c4 * x345) + s4 * x344;
+            let dtau_dqd35 = -x356;
+            let dtau_dqd25 = k46 * x339 - x356;
+            let dtau_dqd26 = k7 * (c4 * x351 + s4 * x350);
+            let dtau_dqd61 = -k7 * x258;
+            let dtau_dqd62 = k7 * x293;
+            let dtau_dqd64 = -k7 * x331;
+            let dtau_dqd65 = -k7 * x58;
+            (
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq12.get(),
+                        dtau_dq13.get(),
+                        dtau_dq14.get(),
+                        dtau_dq15.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq22.get(),
+                        dtau_dq23.get(),
+                        dtau_dq24.get(),
+                        dtau_dq25.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq32.get(),
+                        dtau_dq33.get(),
+                        dtau_dq34.get(),
+                        dtau_dq35.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq42.get(),
+                        dtau_dq43.get(),
+                        dtau_dq44.get(),
+                        dtau_dq45.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq52.get(),
+                        dtau_dq53.get(),
+                        dtau_dq54.get(),
+                        dtau_dq55.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq62.get(),
+                        dtau_dq62.get(),
+                        dtau_dq64.get(),
+                        dtau_dq65.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        dtau_dqd11.get(),
+                        dtau_dqd12.get(),
+                        dtau_dqd13.get(),
+                        dtau_dqd14.get(),
+                        dtau_dqd15.get(),
+                        dtau_dqd16.get(),
+                        dtau_dqd21.get(),
+                        dtau_dqd22.get(),
+                        dtau_dqd23.get(),
+                        dtau_dqd24.get(),
+                        dtau_dqd25.get(),
+                        dtau_dqd26.get(),
+                        dtau_dqd31.get(),
+                        dtau_dqd32.get(),
+                        dtau_dqd33.get(),
+                        dtau_dqd34.get(),
+                        dtau_dqd35.get(),
+                        dtau_dqd26.get(),
+                        dtau_dqd41.get(),
+                        dtau_dqd42.get(),
+                        dtau_dqd43.get(),
+                        dtau_dqd44.get(),
+                        dtau_dqd45.get(),
+                        dtau_dqd46.get(),
+                        dtau_dqd51.get(),
+                        dtau_dqd52.get(),
+                        dtau_dqd53.get(),
+                        dtau_dqd54.get(),
+                        dtau_dqd55.get(),
+                        dtau_dqd56.get(),
+                        dtau_dqd61.get(),
+                        dtau_dqd62.get(),
+                        dtau_dqd62.get(),
+                        dtau_dqd64.get(),
+                        dtau_dqd65.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+    /// Straight-line code: 1350 additions, 1902 multiplications, 27 divisions, 0 square roots, 10 sines and cosines.
+    #[inline]
+    fn forward_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        tau: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::core::option::Option<
+        (
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+        ),
+    > {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            tau: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::core::option::Option<
+            (
+                ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+                ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+                ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ),
+        > {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let tau3: Value<Real, F> = Value(tau[2]);
+            let tau4: Value<Real, F> = Value(tau[3]);
+            let tau5: Value<Real, F> = Value(tau[4]);
+            let tau6: Value<Real, F> = Value(tau[5]);
+            let k0: Value<Real, F> = Value::constant(0.00064216);
+            let k1: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k2: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k3: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k4: Value<Real, F> = Value::constant(0.00010108);
+            let k5: Value<Real, F> = Value::constant(0.0017410799999999999);
+            let k6: Value<Real, F> = Value::constant(0.00020216);
+            let k7: Value<Real, F> = Value::constant(0.00005054);
+            let k8: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k9: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k10: Value<Real, F> = Value::constant(0.00054162);
+            let k11: Value<Real, F> = Value::constant(2.0);
+            let k12: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k13: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k14: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k15: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k16: Value<Real, F> = Value::constant(0.011273199);
+            let k17: Value<Real, F> = Value::constant(0.0047376);
+            let k18: Value<Real, F> = Value::constant(0.15005);
+            let k19: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k20: Value<Real, F> = Value::constant(0.5);
+            let k21: Value<Real, F> = Value::constant(0.4318);
+            let k22: Value<Real, F> = Value::constant(0.8636);
+            let k23: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k24: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k25: Value<Real, F> = Value::constant(0.0070992);
+            let k26: Value<Real, F> = Value::constant(0.6903913435);
+            let k27: Value<Real, F> = Value::constant(0.023751);
+            let k28: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k29: Value<Real, F> = Value::constant(3.1535422856250004);
+            let k30: Value<Real, F> = Value::constant(0.000000000001);
+            let k31: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
+            let k32: Value<Real, F> = Value::constant(4.0);
+            let k33: Value<Real, F> = Value::constant(0.00040432);
+            let k34: Value<Real, F> = Value::constant(9.81);
+            let k35: Value<Real, F> = Value::constant(0.0203);
+            let k36: Value<Real, F> = Value::constant(0.00024216);
+            let k37: Value<Real, F> = Value::constant(0.00004);
+            let k38: Value<Real, F> = Value::constant(0.0004);
+            let k39: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k40: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k41: Value<Real, F> = Value::constant(0.0013);
+            let k42: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k43: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k44: Value<Real, F> = Value::constant(0.0141984);
+            let k45: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k46: Value<Real, F> = Value::constant(0.010956925);
+            let k47: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k48: Value<Real, F> = Value::constant(1.748114002);
+            let k49: Value<Real, F> = Value::constant(0.000000000001748114002);
+            let k50: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
+            let k51: Value<Real, F> = Value::constant(0.00000000000000064216);
+            let k52: Value<Real, F> = Value::constant(0.00000000000000004);
+            let k53: Value<Real, F> = Value::constant(1.024164);
+            let k54: Value<Real, F> = Value::constant(37.2347379);
+            let k55: Value<Real, F> = Value::constant(0.0406);
+            let k56: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k57: Value<Real, F> = Value::constant(0.050749999999999997);
+            let k58: Value<Real, F> = Value::constant(1.7826600000000004);
+            let k59: Value<Real, F> = Value::constant(0.3001);
+            let k60: Value<Real, F> = Value::constant(0.0094752);
+            let k61: Value<Real, F> = Value::constant(0.047502);
+            let k62: Value<Real, F> = Value::constant(1.380782687);
+            let k63: Value<Real, F> = Value::constant(0.022546398);
+            let k64: Value<Real, F> = Value::constant(0.6837699160000001);
+            let k65: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k66: Value<Real, F> = Value::constant(0.02191385);
+            let k67: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k68: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k69: Value<Real, F> = Value::constant(0.00044);
+            let k70: Value<Real, F> = Value::constant(0.045092796);
+            let k71: Value<Real, F> = Value::constant(0.0283968);
+            let k72: Value<Real, F> = Value::constant(1.0);
+            let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q3,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = c4 * s5;
+            let x2 = s4 * s5;
+            let x3 = c3 * x1;
+            let x4 = s3 * x1;
+            let x5 = c5 * s3 + x3;
+            let x6 = x4 - c3 * c5;
+            let x7 = c2 * x5 - s2 * x6;
+            let x8 = c4 * c5;
+            let x9 = c5 * s4;
+            let x10 = k0 * s4 + k1 * x9;
+            let x11 = k0 * c4 - k2 * s5 + k1 * x8;
+            let x12 = c3 * x8;
+            let x13 = s3 * x8;
+            let x14 = x12 - s3 * s5;
+            let x15 = c3 * s5 + x13;
+            let x16 = s3 * x9;
+            let x17 = c3 * x9;
+            let x18 = s3 * x10 - k2 * x17;
+            let x19 = k2 * x16 + k3 * x15 + c3 * x10;
+            let x20 = k1 * x9 + k3 * x14 - x18;
+            let x21 = c2 * x19;
+            let x22 = x21 + s2 * x20;
+            let x23 = c5 * c5 - s5 * s5;
+            let x24 = c5 * s5;
+            let x25 = k4 * x23 - k5;
+            let x26 = c4 * x24;
+            let x27 = k1 * x1 + k6 * x26;
+            let x28 = k2 * x1 + x25;
+            let x29 = k1 * x2 + k6 * (s4 * x24);
+            let x30 = c3 * x2;
+            let x31 = s3 * x2;
+            let x32 = c3 * x27;
+            let x33 = s3 * x27;
+            let x34 = x33 - c3 * x28;
+            let x35 = k3 * x31 - x32 - s3 * x28;
+            let x36 = k1 * x1 - k3 * x30 - x34;
+            let x37 = c2 * x35;
+            let x38 = x37 - s2 * x36;
+            let x39 = c4 * c4 - s4 * s4;
+            let x40 = c4 * s4;
+            let x41 = k7 * x23 - k8;
+            let x42 = (x39 * x41).value();
+            let x43 = x40 * x41;
+            let x44 = k1 * c5 - k2 * x1;
+            let x45 = k9 * x1 + k10 + k7 * x23 + k11 * x44 + x42;
+            let x46 = k2 * x2 + k11 * x43;
+            let x47 = k12 * c5 + x25 - k11 * x44;
+            let x48 = k7 * x23 + k10 + k11 * x44 - x42;
+            let x49 = k13 * x1 - k14;
+            let x50 = k13 * c5 + k15;
+            let x51 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
+            let x52 = x29 + k17;
+            let x53 = c3 * x50 - s3 * x49;
+            let x54 = s3 * x50 + c3 * x49;
+            let x55 = c3 * x46 - s3 * x52;
+            let x56 = k18 * x54 - x55;
+            let x57 = k18 * x53 + c3 * x52 + s3 * x46;
+            let x58 = s2 * x57 + c2 * x56;
+            let x59 = c3 * c3 - s3 * s3;
+            let x60 = c3 * s3;
+            let x61 = x45 + k19 - x47;
+            let x62 = x45 + k19 + x47;
+            let x63 = x59 * x62;
+            let x64 = x60 * x51;
+            let x65 = k11 * x64 + k20 * x63;
+            let x66 = (x60 * x62).value();
+            let x67 = (x59 * x51).value();
+            let x68 = x66 - x67;
+            let x69 = k3 * x2 - k21 * x54;
+            let x70 = k22 * x54 + k11 * x69 + k20 * x61 + x65;
+            let x71 = k11 * x69 + k20 * x61 - x65;
+            let x72 = k23 * x2 - k24 - x48 - k11 * x69;
+            let x73 = x67 + k25 + k21 * x53 - x66;
+            let x74 = k1 * x2 + k26 - k18 * x54 + x55;
+            let x75 = x57 + k27;
+            let x76 = c2 * x74 - s2 * x75;
+            let x77 = c2 * c2 - s2 * s2;
+            let x78 = c2 * s2;
+            let x79 = x70 - k28 - x71;
+            let x80 = k11 * (x78 * x73) - k20 * (x70 - k28 + x71 - x77 * x79);
+            let x81 = x80 - k29;
+            let pivot1 = -x81;
+            if !(pivot1.get() > (-k30 * x80 + k31).get()) {
+                return ::core::option::Option::None;
+            }
+            let x82 = k22 * x53 - k11 * x68;
+            let x83 = x37 + s2 * (k3 * x30 + x34);
+            let x84 = x21 + s2 * (k3 * x14 - x18);
+            let x85 = k3 * x1 + k1 * x30;
+            let x86 = k9 * x2 + k32 * x43;
+            let x87 = k9 * x2 - k32 * x43;
+            let x88 = k20 * (x59 * x86) - k11 * (x60 * x29);
+            let x89 = k12 * x30 - k11 * x85 - k20 * x87 + x88;
+            let x90 = k11 * x85 + k20 * x87 + x88;
+            let x91 = k2 * x1 + k11 * x42;
+            let x92 = x33 - c3 * x91;
+            let x93 = c2 * (k3 * x31 + x32 + s3 * x91);
+            let x94 = x93 + s2 * (k1 * x1 + k3 * x30 - x92);
+            let x95 = x93 + s2 * (k3 * x30 - x92);
+            let x96 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
+                - c2 * (k1 * x2 + k3 * x3 + k2 * x30 - s3 * x29);
+            let x97 = k0 * c4 + k1 * x8;
+            let x98 = k1 * x8 - k3 * x17;
+            let x99 = s2 * (k2 * x13 - k3 * x16 + c3 * x97)
+                - c2 * (k2 * x12 + x98 - s3 * x97);
+            let x100 = s2 * x30 + c2 * x31;
+            let x101 = k1 * x30 + x86;
+            let x102 = k1 * x4 - x27;
+            let x103 = x10 - k1 * x16;
+            let x104 = k3 * x9 - k1 * x14;
+            let x105 = k1 * s5 + k2 * x8;
+            let x106 = (x24 * x39).value();
+            let x107 = k9 * x8 - k11 * x105 - k6 * (x24 + x106);
+            let x108 = k12 * s5 + k33 * x24 - k11 * x105;
+            let x109 = x108 + x107;
+            let x110 = x107 - x108;
+            let x111 = c4 * x23;
+            let x112 = k2 * s5 + k1 * x8 + k6 * x111;
+            let x113 = k20 * (x59 * x110) - k11 * (x60 * x112);
+            let x114 = k12 * x14 + k11 * x104 + k20 * x109 + x113;
+            let x115 = k11 * x104 + k20 * x109 - x113;
+            let x116 = k2 * x9 - k33 * (x24 * x40);
+            let x117 = k1 * x9 + k6 * (s4 * x23);
+            let x118 = c3 * x116 - s3 * x117;
+            let x119 = c2 * (k3 * x15 - s3 * x116 - c3 * x117);
+            let x120 = s2 * (k1 * x9 - k3 * x14 + x118) - x119;
+            let x121 = x119 + s2 * (k3 * x14 - x118);
+            let x122 = k1 * x8 + k6 * x111;
+            let x123 = k2 * x8 - k33 * x24;
+            let x124 = s2 * (k3 * x16 - s3 * x123 - c3 * x122)
+                + c2 * (x98 + c3 * x123 - s3 * x122);
+            let x125 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
+                - c2 * (k2 * x30 + k3 * x5 + k1 * (x2 - x31));
+            let x126 = s2 * x14 + c2 * x15;
+            let x127 = k11 * x105 + k6 * (x24 - x106);
+            let x128 = k1 * x14 + x127;
+            let x129 = k1 * x16 - x117;
+            let x130 = k2 * c5 + k1 * x1;
+            let x131 = k1 * x6 - x130;
+            let x132 = qd1 * s2;
+            let x133 = qd1 * c2;
+            let x134 = qd2 * x133;
+            let x135 = qd2 * x132;
+            let x136 = (x132 * x132).value();
+            let x137 = (x133 * x133).value();
+            let x138 = qd2 * qd2;
+            let x139 = x132 * x133;
+            let x140 = x136 - x137;
+            let x141 = c3 * x132 + s3 * x133;
+            let x142 = c3 * x133 - s3 * x132;
+            let x143 = qd2 + qd3;
+            let x144 = (x141 * x141).value();
+            let x145 = (x142 * x142).value();
+            let x146 = (x143 * x143).value();
+            let x147 = x141 * x142;
+            let x148 = (x143 * x141).value();
+            let x149 = (x143 * x142).value();
+            let x150 = x146 + x145;
+            let x151 = x146 + x144;
+            let x152 = x144 - x145;
+            let x153 = x143 * s4;
+            let x154 = x143 * c4;
+            let x155 = c4 * x141 - x153;
+            let x156 = x154 + s4 * x141;
+            let x157 = qd4 + x142;
+            let x158 = x157 * x155;
+            let x159 = x157 * x156;
+            let x160 = s5 * x157 + c5 * x155;
+            let x161 = c5 * x157 - s5 * x155;
+            let x162 = qd5 + x156;
+            let x163 = (x160 * x160).value();
+            let x164 = x160 * x161;
+            let x165 = x162 * x160;
+            let x166 = x162 * x161;
+            let x167 = x162 * x162 + x163;
+            let x168 = x163 - x161 * x161;
+            let x169 = c6 * x160 - s6 * x162;
+            let x170 = c6 * x162 + s6 * x160;
+            let x171 = qd6 + x161;
+            let x172 = x171 * x169;
+            let x173 = x171 * x170;
+            let x174 = s5 * x167;
+            let x175 = c5 * x167;
+            let x176 = k22 * x135 - k18 * (x136 + x137);
+            let x177 = k34 * s2 - k21 * (x138 + x137);
+            let x178 = k34 * c2 + k21 * x139;
+            let x179 = s3 * x178 + c3 * x177;
+            let x180 = c3 * x178 - s3 * x177;
+            let x181 = c3 * x134 - s3 * x135 + qd3 * x142;
+            let x182 = c3 * x135 + s3 * x134 + qd3 * x141;
+            let x183 = x148 + x182;
+            let x184 = x149 + x181;
+            let x185 = k21 * x147 - k35 * x150 + x179;
+            let x186 = k35 * x147 - k21 * x151 + x180;
+            let x187 = x176 + k35 * x183 + k21 * x184;
+            let x188 = c4 * x185 - s4 * x187;
+            let x189 = s4 * x185 + c4 * x187;
+            let x190 = qd4 * x156 - c4 * x181;
+            let x191 = qd4 * x155 + s4 * x181;
+            let x192 = qd5 * x161 - s5 * x182 - c5 * x190;
+            let x193 = c5 * x182 + qd5 * x160 - s5 * x190;
+            let x194 = x164 - x191;
+            let x195 = x165 + x193;
+            let x196 = x166 + x192;
+            let x197 = k0 * x166 + k36 * x192 + k13 * x189
+                - k37 * (c6 * x173 - s6 * x172);
+            let x198 = k38 * x165 + k37 * x193;
+            let x199 = k36 * x164 - k0 * x191 - k37 * (s6 * x173 + c6 * x172)
+                + k13 * (s5 * x186 + c5 * x188);
+            let x200 = c5 * x194;
+            let x201 = s5 * x194;
+            let x202 = x174 + x200;
+            let x203 = x175 - x201;
+            let x204 = c5 * x197;
+            let x205 = s5 * x198;
+            let x206 = s5 * x197;
+            let x207 = c5 * x198;
+            let x208 = k39 * x159 + k40 * x190 - x205 - x204;
+            let x209 = k41 * x158 - x199;
+            let x210 = k40 * (x155 * x156) - k39 * x182 - x207 + x206;
+            let x211 = c4 * x202;
+            let x212 = s4 * x196;
+            let x213 = s4 * x202;
+            let x214 = c4 * x196;
+            let x215 = x211 + x212;
+            let x216 = x213 - x214;
+            let x217 = c4 * x208;
+            let x218 = s4 * x209;
+            let x219 = s4 * x208;
+            let x220 = c4 * x209;
+            let x221 = k15 * x147 - k14 * x150 + k13 * x215;
+            let x222 = k14 * x147 - k15 * x151 - k13 * x203;
+            let x223 = k24 * x149 + k15 * x176 + k19 * x181 - k17 * (x145 - x146)
+                + k16 * x183 - k1 * x216 + x218 - x217;
+            let x224 = k17 * x147 - k42 * x148 - k14 * x176 - k16 * x184 + k2 * x216
+                + x210;
+            let x225 = k19 * x147 + k16 * x152 + k17 * (x148 - x182) + k15 * x179
+                - k14 * x180 + k2 * x203 + k1 * x215 - x219 - x220;
+            let x226 = c3 * x221;
+            let x227 = s3 * x222;
+            let x228 = s3 * x221;
+            let x229 = c3 * x222;
+            let x230 = x229 + x228;
+            let x231 = c3 * x223;
+            let x232 = s3 * x224;
+            let x233 = s3 * x223;
+            let x234 = c3 * x224;
+            let x235 = k43 * x134 + k44 * x135 - k26 * x139 - k27 * (x137 - x138)
+                - k18 * x230 - x232 + x231;
+            let x236 = k44 * x134 + k45 * x135 - k27 * x139 - k26 * (x136 - x138)
+                + k46 * x183 + k47 * x184 - k1 * x216 - k18 * (x226 - x227) - x234
+                - x233;
+            let x237 = tau1 + c2 * x236 - s2 * x235;
+            let x238 = (-s2 * x74 - c2 * x75) / pivot1;
+            let x239 = (s2 * x56 - c2 * x57) / pivot1;
+            let x240 = (-s2 * x35 - c2 * x36) / pivot1;
+            let x241 = (s2 * x19 - c2 * x20) / pivot1;
+            let x242 = (-k37 * (s2 * x5 + c2 * x6)) / pivot1;
+            let x243 = x81 * x238;
+            let x244 = x72 - k48 - x238 * x243;
+            let pivot2 = -x244;
+            if !(pivot2.get() > (-k30 * x72 + k49).get()) {
+                return ::core::option::Option::None;
+            }
+            let x245 = (x48 + k24 - k21 * x54 + x239 * x243) / pivot2;
+            let x246 = (k1 * x31 - x29 + x240 * x243) / pivot2;
+            let x247 = (x11 - k1 * x15 + x241 * x243) / pivot2;
+            let x248 = (k37 * x2 + x242 * x243) / pivot2;
+            let x249 = x81 * x239;
+            let x250 = x244 * x245;
+            let pivot3 = x48 + k24 + x239 * x249 + x245 * x250;
+            if !(pivot3.get() > (k30 * x48 + k50).get()) {
+                return ::core::option::Option::None;
+            }
+            let x251 = (x240 * x249 - x29 + x246 * x250) / pivot3;
+            let x252 = (x11 + x241 * x249 + x247 * x250) / pivot3;
+            let x253 = (k37 * x2 + x242 * x249 + x248 * x250) / pivot3;
+            let x254 = x81 * x240;
+            let x255 = x244 * x246;
+            let x256 = pivot3 * x251;
+            let x257 = x25 - x240 * x254 - x246 * x255 + x251 * x256;
+            let pivot4 = -x257;
+            if !(pivot4.get() > (-k30 * x25).get()) {
+                return ::core::option::Option::None;
+            }
+            let x258 = (x241 * x254 + x247 * x255 - x252 * x256) / pivot4;
+            let x259 = (k37 * c5 + x242 * x254 + x248 * x255 - x253 * x256) / pivot4;
+            let x260 = x81 * x241;
+            let x261 = x244 * x247;
+            let x262 = pivot3 * x252;
+            let x263 = x257 * x258;
+            let pivot5 = x241 * x260 + k0 + x247 * x261 - x252 * x262 + x258 * x263;
+            if !(pivot5.get() > k51.get()) {
+                return ::core::option::Option::None;
+            }
+            let x264 = (x242 * x260 + x248 * x261 - x253 * x262 + x259 * x263) / pivot5;
+            let pivot6 = x242 * (x81 * x242) + k37 + x248 * (x244 * x248)
+                - x253 * (pivot3 * x253) + x259 * (x257 * x259) - x264 * (pivot5 * x264);
+            if !(pivot6.get() > k52.get()) {
+                return ::core::option::Option::None;
+            }
+            let x265 = tau2 + k53 * s2 - k54 * c2 - k28 * x139 + k25 * x140 - k21 * x230
+                + x225 - x238 * x237;
+            let x266 = tau3 + x225 - x239 * x237 - x265 * x245;
+            let x267 = tau4 - x210 - x240 * x237 - x265 * x246 - x266 * x251;
+            let x268 = tau5 + x199 - x241 * x237 - x265 * x247 - x266 * x252
+                - x267 * x258;
+            let x269 = (tau6 + k37 * x193 - x242 * x237 - x265 * x248 - x266 * x253
+                - x267 * x259 - x268 * x264) / pivot6;
+            let x270 = x268 / pivot5 - x264 * x269;
+            let x271 = x267 / pivot4 - x259 * x269 - x258 * x270;
+            let x272 = x266 / pivot3 - x253 * x269 - x252 * x270 - x251 * x271;
+            let x273 = x265 / pivot2 - x248 * x269 - x247 * x270 - x246 * x271
+                - x245 * x272;
+            let x274 = x237 / pivot1 - x242 * x269 - x241 * x270 - x240 * x271
+                - x239 * x272 - x238 * x273;
+            let x275 = k34 * s2 + k21 * x140;
+            let x276 = c4 * x142;
+            let x277 = s5 * x141;
+            let x278 = c5 * x276 - x277;
+            let x279 = c5 * x141;
+            let x280 = x279 + s5 * x276;
+            let x281 = x278 * x161 - x280 * x160;
+            let x282 = s4 * x142;
+            let x283 = x282 * x162 + x278 * x160;
+            let x284 = x162 * x280 - x282 * x161;
+            let x285 = k55 * x147 - k21 * x152;
+            let x286 = x171 * (c6 * x282 + s6 * x278) - x280 * x170;
+            let x287 = x171 * (c6 * x278 - s6 * x282) - x280 * x169;
+            let x288 = c6 * x286 - s6 * x287;
+            let x289 = x157 * x276 - x141 * x155;
+            let x290 = k22 * x147 + k35 * x152;
+            let x291 = s6 * x286 + c6 * x287;
+            let x292 = c5 * x156;
+            let x293 = s5 * x156;
+            let x294 = x292 * x161 - x293 * x160;
+            let x295 = x292 * x160 - x155 * x162;
+            let x296 = x162 * x293 + x155 * x161;
+            let x297 = x171 * (c6 * x155 - s6 * x292) + x293 * x170;
+            let x298 = x171 * (s6 * x155 + c6 * x292) - x293 * x169;
+            let x299 = x171 * (s6 * x161) - x160 * x170;
+            let x300 = x171 * (c6 * x161) - x160 * x169;
+            let x301 = c2 * c3 - s2 * s3;
+            let x302 = x301 * x142;
+            let x303 = c3 * s2 + c2 * s3;
+            let x304 = x303 * x142 + x301 * x141;
+            let x305 = qd2 * c2;
+            let x306 = qd2 * s2;
+            let x307 = c3 * x305 - s3 * x306 + qd3 * x301;
+            let x308 = c4 * x303;
+            let x309 = qd4 * x308 + s4 * x307;
+            let x310 = s5 * x301 + c5 * x308;
+            let x311 = c5 * x301 - s5 * x308;
+            let x312 = x310 * x161 + x311 * x160;
+            let x313 = x309 - x312;
+            let x314 = s4 * x303;
+            let x315 = x314 * x162 + x310 * x160;
+            let x316 = k13 * (c5 * x313) - k56 * (s5 * x315);
+            let x317 = c4 * x307 - qd4 * x314;
+            let x318 = c3 * x306 + s3 * x305 + qd3 * x303;
+            let x319 = qd5 * x311 - s5 * x318 + c5 * x317;
+            let x320 = x311 * x162 + x314 * x161;
+            let x321 = x319 + x320;
+            let x322 = c4 * x316 - k13 * (s4 * x321);
+            let x323 = k57 * x302 - k15 * x304 + x322;
+            let x324 = x303 * x141;
+            let x325 = k56 * (c5 * x315) + k13 * (s5 * x313);
+            let x326 = k14 * x304 - k58 * x324 - x325;
+            let x327 = s3 * x323 - c3 * x326;
+            let x328 = s2 * x133 + c2 * x132;
+            let x329 = c2 * x133;
+            let x330 = k13 * (c4 * x321) + s4 * x316;
+            let x331 = s2 * x132;
+            let x332 = k22 * x306 - k59 * (x329 + x331);
+            let x333 = x143 * x301;
+            let x334 = (x143 * x303).value();
+            let x335 = x334 + x318;
+            let x336 = x333 + x307;
+            let x337 = x332 + k35 * x335 + k21 * x336;
+            let x338 = k22 * (c3 * x329) - k21 * (s3 * x328);
+            let x339 = k55 * x302 + x338 - k21 * x304;
+            let x340 = (c6 * x314 + s6 * x310) * x171 + x311 * x170;
+            let x341 = (c6 * x310 - s6 * x314) * x171 + x311 * x169;
+            let x342 = k36 * x319 + k0 * x320 + k13 * (c4 * x337 - s4 * x339)
+                - k37 * (c6 * x340 - s6 * x341);
+            let x343 = c5 * x318 + qd5 * x310 + s5 * x317;
+            let x344 = k37 * x343 + k38 * (x310 * x162 + x314 * x160);
+            let x345 = k40 * x317 - k39 * (x314 * x157 + x301 * x156) + s5 * x344
+                + c5 * x342;
+            let x346 = k22 * (s3 * x329) + k21 * (c3 * x328);
+            let x347 = k0 * x309 - k36 * x312
+                + k13
+                    * (c5 * (c4 * x339 + s4 * x337)
+                        - s5 * (k35 * x304 - k22 * x324 + x346))
+                + k37 * (s6 * x340 + c6 * x341);
+            let x348 = k41 * (x308 * x157 + x301 * x155) + x347;
+            let x349 = k60 * x302 - k24 * x333 - k19 * x307 - k15 * x332 - k16 * x335
+                - k21 * x330 - s4 * x348 - c4 * x345;
+            let x350 = k39 * x318 - k40 * (x308 * x156 + x314 * x155) + c5 * x344
+                - s5 * x342;
+            let x351 = k17 * x304 - k42 * x334 - k14 * x332 - k16 * x336 - k35 * x330
+                - x350;
+            let x352 = s2
+                * (k43 * x305 + k44 * x306 - k61 * x329 - k26 * x328 + k18 * x327
+                    - s3 * x351 - c3 * x349)
+                - c2
+                    * (k44 * x305 + k45 * x306 - k62 * x331 - k27 * x328 + k46 * x335
+                        + k47 * x336 + k21 * x330 + k18 * (s3 * x326 + c3 * x323)
+                        - c3 * x351 + s3 * x349);
+            let x353 = x282 - qd4 * s4;
+            let x354 = x9 * x161 - x2 * x160;
+            let x355 = x353 + x354;
+            let x356 = x9 * x160 - c4 * x162;
+            let x357 = k56 * (s5 * x356) + k13 * (c5 * x355);
+            let x358 = x276 - qd4 * c4;
+            let x359 = x277 - qd5 * x2 - c5 * x358;
+            let x360 = c4 * x161;
+            let x361 = x2 * x162 + x360;
+            let x362 = x359 - x361;
+            let x363 = k13 * (s4 * x362) + c4 * x357;
+            let x364 = k57 * x143 + x363;
+            let x365 = k13 * (s5 * x355) - k56 * (c5 * x356);
+            let x366 = k58 * x143 + x365;
+            let x367 = c3 * x366 + s3 * x364;
+            let x368 = s4 * x357 - k13 * (c4 * x362);
+            let x369 = k60 * x143 + k63 * x141 + k64 * x142;
+            let x370 = k40 * x358 - k39 * (c4 * x157);
+            let x371 = k55 * x141 + k22 * x142;
+            let x372 = k22 * x132 + x371;
+            let x373 = qd2 * c3;
+            let x374 = k55 * x143 + k22 * x373;
+            let x375 = k36 * x359 - k0 * x361;
+            let x376 = (c4 * c6 - s6 * x9) * x171 + x2 * x170;
+            let x377 = (c4 * s6 + c6 * x9) * x171 - x2 * x169;
+            let x378 = c6 * x376 + s6 * x377;
+            let x379 = k13 * (c4 * x372 - s4 * x374) - x375 - k37 * x378;
+            let x380 = qd5 * x9 - x279 - s5 * x358;
+            let x381 = k37 * x380 + k38 * (x9 * x162 - c4 * x160);
+            let x382 = s5 * x381;
+            let x383 = x370 - x382 + c5 * x379;
+            let x384 = s4 * x157;
+            let x385 = qd2 * s3;
+            let x386 = k0 * x353 + k36 * x354;
+            let x387 = s6 * x376 - c6 * x377;
+            let x388 = k12 * (s5 * (x143 - x385)) + k13 * (c5 * (c4 * x374 + s4 * x372))
+                + x386 + k37 * x387;
+            let x389 = k41 * x384 - x388;
+            let x390 = k65 * x132 + x369 + k21 * x368 - s4 * x389 + c4 * x383;
+            let x391 = k42 * x141 + k63 * x142;
+            let x392 = k39 * x141 + k40 * (s4 * x156 - c4 * x155);
+            let x393 = c5 * x381;
+            let x394 = x392 - x393 - s5 * x379;
+            let x395 = k66 * x132 + x391 + k35 * x368 + x394;
+            let x396 = k66 * x141 + k65 * x142 + k21 * x368
+                + k18 * (c3 * x364 - s3 * x366);
+            let x397 = s2
+                * (k61 * qd2 + k44 * x132 + k43 * x133 + k18 * x367 + s3 * x395
+                    + c3 * x390)
+                - c2
+                    * (k62 * qd2 + k45 * x132 + k44 * x133 + c3 * x395 + x396
+                        - s3 * x390);
+            let x398 = k9 * x153 - k13 * (c4 * x371) + x375 + k37 * x378;
+            let x399 = x370 - x382 - c5 * x398;
+            let x400 = k12 * (x143 * s5) + k13 * (c5 * (k55 * x154 + s4 * x371)) + x386
+                + k37 * x387;
+            let x401 = k41 * x384 - x400;
+            let x402 = x369 + k21 * x368 - s4 * x401 + c4 * x399;
+            let x403 = x392 - x393 + s5 * x398;
+            let x404 = x391 + k35 * x368 + x403;
+            let x405 = s2 * (k18 * x367 + s3 * x404 + c3 * x402)
+                - c2 * (c3 * x404 + x396 - s3 * x402);
+            let x406 = c5 * x160;
+            let x407 = s5 * x161 + x406;
+            let x408 = x155 - x407;
+            let x409 = s5 * x160;
+            let x410 = k13 * (c5 * x408) - k56 * (s5 * x409);
+            let x411 = x292 - qd5 * c5;
+            let x412 = c5 * x162;
+            let x413 = x411 - x412;
+            let x414 = k13 * (s4 * x413) + c4 * x410;
+            let x415 = k56 * (c5 * x409) + k13 * (s5 * x408);
+            let x416 = c3 * x415 + s3 * x414;
+            let x417 = s4 * x410 - k13 * (c4 * x413);
+            let x418 = (s5 * s6) * x171 + c5 * x170;
+            let x419 = (c6 * s5) * x171 + c5 * x169;
+            let x420 = k36 * x411 - k0 * x412 + k37 * (c6 * x418 - s6 * x419);
+            let x421 = s5 * x162;
+            let x422 = qd5 * s5 - x293;
+            let x423 = k38 * x421 + k37 * x422;
+            let x424 = k67 * x156 - s5 * x423 + c5 * x420;
+            let x425 = k0 * x155 - k36 * x407 + k37 * (s6 * x418 + c6 * x419);
+            let x426 = k41 * x155 + x425;
+            let x427 = k21 * x417 + s4 * x426 - c4 * x424;
+            let x428 = c5 * x423 + s5 * x420;
+            let x429 = k35 * x417 + x428;
+            let x430 = s2 * (k18 * x416 + s3 * x429 + c3 * x427)
+                - c2
+                    * (k21 * x417 + k18 * (c3 * x414 - s3 * x415) + c3 * x429
+                        - s3 * x427);
+            let x431 = c4 * x421 + s4 * x161;
+            let x432 = s3 * x431 - c3 * x412;
+            let x433 = x360 - s4 * x421;
+            let x434 = c6 * x171;
+            let x435 = s6 * x171;
+            let x436 = k68 * x161 - k37 * (c6 * x434 + s6 * x435);
+            let x437 = k69 * x409 + c5 * x436;
+            let x438 = s6 * x434 - c6 * x435;
+            let x439 = k12 * x433 + k37 * (s4 * x438) + c4 * x437;
+            let x440 = k69 * x406 - s5 * x436;
+            let x441 = k9 * x433 + x440;
+            let x442 = s2 * (k23 * x432 - s3 * x441 - c3 * x439)
+                + c2
+                    * (k12 * x433 - k23 * (s3 * x412 + c3 * x431) + c3 * x441
+                        - s3 * x439);
+            let x443 = c6 * x170 - s6 * x169;
+            let x444 = c5 * x443;
+            let x445 = s6 * x170 + c6 * x169;
+            let x446 = c4 * x444 - s4 * x445;
+            let x447 = s5 * x443;
+            let x448 = s2 * (c3 * x446 - s3 * x447) + c2 * (c3 * x447 + s3 * x446);
+            let x449 = k19 * x304 - k17 * (x318 - x334) - k63 * (x302 - x324)
+                - k15 * x338 - k14 * x346 + k35 * x325 - k21 * x322 - c4 * x348
+                + s4 * x345;
+            let x450 = -k28 * x328 - k44 * (x329 - x331) + k21 * x327 + x449;
+            let x451 = k21 * x363 - k35 * x365;
+            let x452 = k65 * x373 + k66 * x385 + x451 - c4 * x389 - s4 * x383;
+            let x453 = k21 * x367 - x452;
+            let x454 = x451 - c4 * x401 - s4 * x399;
+            let x455 = k21 * x367 - x454;
+            let x456 = k21 * x414 - k35 * x415 + c4 * x426 + s4 * x424;
+            let x457 = k21 * x416 - x456;
+            let x458 = k9 * x412 + k12 * x431 - k37 * (c4 * x438) + s4 * x437;
+            let x459 = k12 * x432 - x458;
+            let x460 = c4 * x445 + s4 * x444;
+            let x461 = qd4 * x276 - s4 * x182;
+            let x462 = x281 - x461;
+            let x463 = k56 * (s5 * x283) + k13 * (c5 * x462);
+            let x464 = qd4 * x282 + c4 * x182;
+            let x465 = s5 * x181 + qd5 * x280 + c5 * x464;
+            let x466 = x284 + x465;
+            let x467 = c4 * x463 - k13 * (s4 * x466);
+            let x468 = k57 * x147 - k15 * x152 + x467;
+            let x469 = s3 * x468;
+            let x470 = k56 * (c5 * x283) - k13 * (s5 * x462);
+            let x471 = k58 * x147 + k14 * x152 + x470;
+            let x472 = c3 * x471;
+            let x473 = x469 - x472;
+            let x474 = k13 * (c4 * x466) + s4 * x463;
+            let x475 = k60 * x147 - k24 * x148 - k19 * x182 + k16 * x184;
+            let x476 = k39 * (x157 * x282 - x141 * x156) + k40 * x464;
+            let x477 = k21 * x183 - k35 * x184;
+            let x478 = k22 * x134 - x477;
+            let x479 = k34 * c2 + k22 * x139;
+            let x480 = c3 * x479 - s3 * x275;
+            let x481 = x285 + x480;
+            let x482 = k0 * x284 + k36 * x465;
+            let x483 = x482 - k13 * (s4 * x481 + c4 * x478) + k37 * x288;
+            let x484 = c5 * x181 + qd5 * x278 - s5 * x464;
+            let x485 = k38 * (x162 * x278 + x282 * x160) + k37 * x484;
+            let x486 = s5 * x485;
+            let x487 = x476 - x486 + c5 * x483;
+            let x488 = s3 * x479 + c3 * x275;
+            let x489 = k36 * x281 - k0 * x461;
+            let x490 = k37 * x291 - x489
+                - k13 * (c5 * (c4 * x481 - s4 * x478) - s5 * (x290 + x488));
+            let x491 = k41 * x289 + x490;
+            let x492 = k65 * x134 + x475 - k21 * x474 + s4 * x491 - c4 * x487;
+            let x493 = k42 * x149 + k17 * x152 - k16 * x183;
+            let x494 = k39 * x181 - k40 * (x276 * x156 + x282 * x155);
+            let x495 = c5 * x485;
+            let x496 = x494 + x495 + s5 * x483;
+            let x497 = k66 * x134 + x493 - k35 * x474 + x496;
+            let x498 = k15 * x183 - k14 * x184 + x474;
+            let x499 = c3 * x468;
+            let x500 = s3 * x471;
+            let x501 = -x227 - x472 + x226 + x469;
+            let x502 = x180 + x285;
+            let x503 = x482 + k13 * (c4 * x477 - s4 * x502) + k37 * x288;
+            let x504 = x476 - x486 + c5 * x503;
+            let x505 = -x489 - k13 * (c5 * (c4 * x502 + s4 * x477) - s5 * (x179 + x290))
+                + k37 * x291;
+            let x506 = k41 * x289 + x505;
+            let x507 = k21 * x474 - x475 - s4 * x506 + c4 * x504;
+            let x508 = x494 + x495 + s5 * x503;
+            let x509 = k35 * x474 - x493 - x508;
+            let x510 = x190 - x294;
+            let x511 = k56 * (s5 * x295) - k13 * (c5 * x510);
+            let x512 = qd5 * x293 - c5 * x191;
+            let x513 = x296 + x512;
+            let x514 = c4 * x511 + k13 * (x213 - (s4 * x513 + x214));
+            let x515 = k56 * (c5 * x295) + k13 * (s5 * x510);
+            let x516 = s3 * x514 - c3 * x515;
+            let x517 = s4 * x511 - k13 * (x211 + (x212 - c4 * x513));
+            let x518 = k0 * x296 + k36 * x512 + k13 * x188
+                - k37 * (c6 * x297 + s6 * x298);
+            let x519 = qd5 * x292 + s5 * x191;
+            let x520 = k38 * (x162 * x292 - x155 * x160) + k37 * x519;
+            let x521 = k39 * x158 + k40 * x191 + s5 * x520 - c5 * x518;
+            let x522 = k0 * x190 - k36 * x294 - k13 * (c5 * x189)
+                - k37 * (s6 * x297 - c6 * x298);
+            let x523 = k41 * x159 + x522;
+            let x524 = x219 + x220 + k21 * x517 - s4 * x523 - c4 * x521;
+            let x525 = k40 * (x155 * x155 - x156 * x156) + c5 * x520 + s5 * x518;
+            let x526 = k35 * x517 - x525;
+            let x527 = k56 * (s5 * x164) + k13 * (x175 - (x201 + c5 * x168));
+            let x528 = c4 * x527 - k13 * (s4 * x195);
+            let x529 = k56 * (c5 * x164) - k13 * (x174 + (x200 - s5 * x168));
+            let x530 = s3 * x528 - c3 * x529;
+            let x531 = k13 * (c4 * x195) + s4 * x527;
+            let x532 = k0 * x165 + k36 * x193 + k37 * (c6 * x299 - s6 * x300);
+            let x533 = k38 * x166 + k37 * x192;
+            let x534 = -x207 - s5 * x533 + x206 + c5 * x532;
+            let x535 = k36 * x168 + k37 * (s6 * x299 + c6 * x300)
+                - k13 * (c5 * x186 - s5 * x188);
+            let x536 = k21 * x531 - s4 * x535 + c4 * x534;
+            let x537 = x205 - c5 * x533 + x204 - s5 * x532;
+            let x538 = k35 * x531 + x537;
+            let x539 = k35 * x470 + k21 * x467;
+            let x540 = k70 * x147 - k19 * x152 + k17 * (x149 - x181);
+            let x541 = k15 * x480 + k14 * x488 + x540 + x539 - s4 * x487 - c4 * x491;
+            let x542 = k14 * x179 + k15 * x180 + x540 + x539 - c4 * x506 - s4 * x504;
+            let x543 = k35 * x515 + x217 + k21 * x514 - x218 - c4 * x523 + s4 * x521;
+            let x544 = k35 * x529 + k21 * x528 - c4 * x535 - s4 * x534;
+            let x545 = (x58 * x272).value();
+            let x546 = x7 * x269;
+            let x547 = c2 * x235 + s2 * x236
+                + s2
+                    * (k44 * x134 + k61 * x139 - k43 * x135 + k26 * x140 + s3 * x497
+                        - k18 * x473 + c3 * x492)
+                - c2
+                    * (k45 * x134 - k44 * x135 - k62 * x139 + k27 * x140 - k21 * x498
+                        + c3 * x497 - k18 * (x500 + x499) - s3 * x492) - k37 * x546
+                + x22 * x270 - x38 * x271 + x545 - x76 * x273
+                + k11 * ((x78 * x79 - x77 * x73) * x274);
+            let x548 = k53 * c2 + k54 * s2 + k71 * x139 + k28 * x140 - k21 * x473 + x541
+                + x76 * x274;
+            let x549 = (x58 * x274).value();
+            let x550 = x541 - x549;
+            let x551 = x496 + x38 * x274;
+            let x552 = x490 + x22 * x274;
+            let x553 = x484 + x7 * x274;
+            let x554 = s2 * (x234 + k18 * x501 + s3 * x509 + x233 + c3 * x507)
+                - c2
+                    * (k21 * x498 - x232 + c3 * x509 - k18 * (x229 - x500 + x228 - x499)
+                        + x231 - s3 * x507) + k37 * x546 - x84 * x270 + x83 * x271 - x545
+                - x58 * x273
+                + (x68 - k11 * (x78 * (k21 * x54 + k32 * x64 + x63))
+                    + k20 * (x82 - x77 * (k11 * x68 - x82))) * x274;
+            let x555 = x53 * x273;
+            let x556 = x542 - k1 * (x30 * x271 - x14 * x270) - k21 * (x501 - x53 * x272)
+                + k22 * x555 - x549;
+            let x557 = x542 + k21 * x555 - x549;
+            let x558 = x508 - k1 * (x30 * x273) + x83 * x274;
+            let x559 = x505 - k1 * (x14 * x273) + x84 * x274;
+            let x560 = s2 * (k18 * x516 + s3 * x526 + c3 * x524)
+                - c2
+                    * (k21 * x517 + k18 * (s3 * x515 + c3 * x514) + c3 * x526
+                        - s3 * x524) + k37 * (x100 * x269) + x99 * x270 - x96 * x271
+                - x95 * x272 - x94 * x273
+                - (k11 * (x78 * (k1 * x31 + x59 * x29 + x60 * x86))
+                    + k20 * (x89 - x90 - x77 * (x89 + x90))) * x274;
+            let x561 = x1 * x269;
+            let x562 = k21 * x516 - x543 - k37 * x561 + x103 * x270 - x102 * x271
+                - x101 * x272 + (k23 * x1 - k11 * x85 - x86) * x273 + x94 * x274;
+            let x563 = x543 + k37 * x561 - x10 * x270 - x27 * x271 + x86 * x272
+                + x101 * x273 - x95 * x274;
+            let x564 = x525 - x27 * x272 + x102 * x273 - x96 * x274;
+            let x565 = x522 + x10 * x272 + x103 * x273 - x99 * x274;
+            let x566 = x519 + x1 * x272 + x1 * x273 + x100 * x274;
+            let x567 = s2 * (k18 * x530 + s3 * x538 + c3 * x536)
+                - c2
+                    * (k21 * x531 + k18 * (s3 * x529 + c3 * x528) + c3 * x538
+                        - s3 * x536) + k37 * (x126 * x269) + x125 * x270 + x124 * x271
+                - x121 * x272 + x120 * x273
+                - (k11 * (x78 * (k1 * x15 + x59 * x112 + x60 * x110))
+                    + k20 * (x114 + x115 - x77 * (x114 - x115))) * x274;
+            let x568 = x9 * x269;
+            let x569 = k21 * x530 - x544 + k37 * x568 + x131 * x270 + x129 * x271
+                - x128 * x272 - (k23 * x9 + x127 - k11 * x104) * x273 - x120 * x274;
+            let x570 = x544 - k37 * x568 + x130 * x270 + x117 * x271 + x127 * x272
+                + x128 * x273 - x121 * x274;
+            let x571 = x537 - k37 * (s5 * x269) + k33 * (x24 * x271) - x117 * x272
+                + x129 * x273 - x124 * x274;
+            let x572 = x535 - x130 * x272 + x131 * x273 - x125 * x274;
+            let x573 = x192 + s5 * x271 - x9 * x272 - x9 * x273 + x126 * x274;
+            let x574 = x239 - x238 * x245;
+            let x575 = x240 - x238 * x246 - x574 * x251;
+            let x576 = x241 - x238 * x247 - x574 * x252 - x575 * x258;
+            let x577 = x242 - x238 * x248 - x574 * x253 - x575 * x259 - x576 * x264;
+            let x578 = x246 - x245 * x251;
+            let x579 = x247 - x245 * x252 - x578 * x258;
+            let x580 = x248 - x245 * x253 - x578 * x259 - x579 * x264;
+            let x581 = x252 - x251 * x258;
+            let x582 = x253 - x251 * x259 - x581 * x264;
+            let x583 = x259 - x258 * x264;
+            let x584 = k72 / pivot2;
+            let x585 = k72 / pivot3;
+            let x586 = k72 / pivot4;
+            let x587 = k72 / pivot5;
+            let minv66 = k72 / pivot6;
+            let minv11 = k72 / pivot1 + x238 * x238 * x584 + x574 * x574 * x585
+                + x575 * x575 * x586 + x576 * x576 * x587 + x577 * x577 * minv66;
+            let x588 = x238 * x584 - x245 * x574 * x585 - x575 * x578 * x586
+                - x576 * x579 * x587 - x577 * x580 * minv66;
+            let minv12 = -x588;
+            let minv22 = x584 + x245 * x245 * x585 + x578 * x578 * x586
+                + x579 * x579 * x587 + x580 * x580 * minv66;
+            let x589 = x574 * x585 - x251 * x575 * x586 - x576 * x581 * x587
+                - x577 * x582 * minv66;
+            let minv13 = -x589;
+            let x590 = x245 * x585 - x251 * x578 * x586 - x579 * x581 * x587
+                - x580 * x582 * minv66;
+            let minv23 = -x590;
+            let minv33 = x585 + x251 * x251 * x586 + x581 * x581 * x587
+                + x582 * x582 * minv66;
+            let x591 = x575 * x586 - x258 * x576 * x587 - x577 * x583 * minv66;
+            let minv14 = -x591;
+            let x592 = x578 * x586 - x258 * x579 * x587 - x580 * x583 * minv66;
+            let minv24 = -x592;
+            let x593 = x251 * x586 - x258 * x581 * x587 - x582 * x583 * minv66;
+            let minv34 = -x593;
+            let minv44 = x586 + x258 * x258 * x587 + x583 * x583 * minv66;
+            let x594 = x576 * x587 - x264 * x577 * minv66;
+            let minv15 = -x594;
+            let x595 = x579 * x587 - x264 * x580 * minv66;
+            let minv25 = -x595;
+            let x596 = x581 * x587 - x264 * x582 * minv66;
+            let minv35 = -x596;
+            let x597 = x258 * x587 - x264 * x583 * minv66;
+            let minv45 = -x597;
+            let minv55 = x587 + x264 * x264 * minv66;
+            let x598 = x577 * minv66;
+            let minv16 = -x598;
+            let x599 = x580 * minv66;
+            let minv26 = -x599;
+            let x600 = x582 * minv66;
+            let minv36 = -x600;
+            let x601 = x583 * minv66;
+            let minv46 = -x601;
+            let x602 = x264 * minv66;
+            let minv56 = -x602;
+            let x603 = x598 * x553;
+            let dqdd_dq12 = x594 * x552 - x588 * x548 - x589 * x550 - x591 * x551
+                - minv11 * x547 - k37 * x603;
+            let dqdd_dq13 = minv11 * x554 + x594 * x559 - x588 * x556 - x589 * x557
+                - x591 * x558 - k37 * x603;
+            let dqdd_dq14 = x589 * x563 + x591 * x564 - minv11 * x560 - x588 * x562
+                - x594 * x565 + k37 * (x598 * x566);
+            let dqdd_dq15 = minv11 * x567 + x588 * x569 + x591 * x571 + x594 * x572
+                - x589 * x570 - k37 * (x598 * x573);
+            let x604 = x599 * x553;
+            let dqdd_dq22 = minv22 * x548 + x595 * x552 - x590 * x550 - x592 * x551
+                + x588 * x547 - k37 * x604;
+            let dqdd_dq23 = minv22 * x556 + x595 * x559 - x588 * x554 - x590 * x557
+                - x592 * x558 - k37 * x604;
+            let dqdd_dq24 = x588 * x560 + minv22 * x562 + x590 * x563 + x592 * x564
+                - x595 * x565 + k37 * (x599 * x566);
+            let dqdd_dq25 = x592 * x571 + x595 * x572 - x588 * x567 - minv22 * x569
+                - x590 * x570 - k37 * (x599 * x573);
+            let x605 = x600 * x553;
+            let dqdd_dq32 = minv33 * x550 + x596 * x552 - x590 * x548 - x593 * x551
+                + x589 * x547 - k37 * x605;
+            let dqdd_dq33 = minv33 * x557 + x596 * x559 - x589 * x554 - x590 * x556
+                - x593 * x558 - k37 * x605;
+            let dqdd_dq34 = x589 * x560 + x593 * x564 - x590 * x562 - minv33 * x563
+                - x596 * x565 + k37 * (x600 * x566);
+            let dqdd_dq35 = x590 * x569 + minv33 * x570 + x593 * x571 + x596 * x572
+                - x589 * x567 - k37 * (x600 * x573);
+            let x606 = x601 * x553;
+            let dqdd_dq42 = minv44 * x551 + x597 * x552 - x592 * x548 - x593 * x550
+                + x591 * x547 - k37 * x606;
+            let dqdd_dq43 = minv44 * x558 + x597 * x559 - x591 * x554 - x592 * x556
+                - x593 * x557 - k37 * x606;
+            let dqdd_dq44 = x591 * x560 + x593 * x563 - x592 * x562 - minv44 * x564
+                - x597 * x565 + k37 * (x601 * x566);
+            let dqdd_dq45 = x592 * x569 + x597 * x572 - x591 * x567 - x593 * x570
+                - minv44 * x571 - k37 * (x601 * x573);
+            let x607 = x602 * x553;
+            let dqdd_dq52 = -x595 * x548 - x596 * x550 - x597 * x551 - minv55 * x552
+                + x594 * x547 - k37 * x607;
+            let dqdd_dq53 = -x594 * x554 - x595 * x556 - x596 * x557 - x597 * x558
+                - minv55 * x559 - k37 * x607;
+            let dqdd_dq54 = x594 * x560 + x596 * x563 + x597 * x564 + minv55 * x565
+                - x595 * x562 + k37 * (x602 * x566);
+            let dqdd_dq55 = x595 * x569 + x597 * x571 - x594 * x567 - x596 * x570
+                - minv55 * x572 - k37 * (x602 * x573);
+            let x608 = minv66 * x553;
+            let dqdd_dq62 = x602 * x552 - x599 * x548 - x600 * x550 - x601 * x551
+                + x598 * x547 + k37 * x608;
+            let dqdd_dq63 = x602 * x559 - x598 * x554 - x599 * x556 - x600 * x557
+                - x601 * x558 + k37 * x608;
+            let dqdd_dq64 = x598 * x560 + x600 * x563 + x601 * x564 - x599 * x562
+                - x602 * x565 - k37 * (minv66 * x566);
+            let dqdd_dq65 = x599 * x569 + x601 * x571 + x602 * x572 - x598 * x567
+                - x600 * x570 + k37 * (minv66 * x573);
+            let dqdd_dqd11 = x347 * x594 - x352 * minv11 - x450 * x588 - x449 * x589
+                - x350 * x591 - k37 * (x343 * x598);
+            let x609 = x380 * x598;
+            let dqdd_dqd12 = x452 * x589 + x388 * x594 + k37 * x609 - x397 * minv11
+                - x453 * x588 - x394 * x591;
+            let dqdd_dqd13 = k37 * x609 + x454 * x589 + x400 * x594 - x405 * minv11
+                - x455 * x588 - x403 * x591;
+            let dqdd_dqd14 = x456 * x589 + x425 * x594 - x430 * minv11 - x457 * x588
+                - x428 * x591 - k37 * (x422 * x598);
+            let dqdd_dqd15 = x442 * minv11 + x459 * x588 - x458 * x589 - x440 * x591
+                + k37 * (x438 * x594 - x160 * x598);
+            let dqdd_dqd16 = k37
+                * (x448 * minv11 + x460 * x588 + x460 * x589 + x445 * x594
+                    - x447 * x591);
+            let dqdd_dqd21 = x352 * x588 + x450 * minv22 + x347 * x595 - x449 * x590
+                - x350 * x592 - k37 * (x343 * x599);
+            let x610 = x380 * x599;
+            let dqdd_dqd22 = x397 * x588 + x453 * minv22 + x452 * x590 + x388 * x595
+                + k37 * x610 - x394 * x592;
+            let dqdd_dqd23 = k37 * x610 + x405 * x588 + x455 * minv22 + x454 * x590
+                + x400 * x595 - x403 * x592;
+            let dqdd_dqd24 = x430 * x588 + x457 * minv22 + x456 * x590 + x425 * x595
+                - x428 * x592 - k37 * (x422 * x599);
+            let dqdd_dqd25 = -x442 * x588 - x459 * minv22 - x458 * x590 - x440 * x592
+                + k37 * (x438 * x595 - x160 * x599);
+            let x611 = (x460 * x590).value();
+            let dqdd_dqd26 = -k37
+                * (x448 * x588 + x460 * minv22 + x447 * x592 - x611 - x445 * x595);
+            let dqdd_dqd31 = x352 * x589 + x449 * minv33 + x347 * x596 - x450 * x590
+                - x350 * x593 - k37 * (x343 * x600);
+            let x612 = x380 * x600;
+            let dqdd_dqd32 = x397 * x589 + x388 * x596 + k37 * x612 - x453 * x590
+                - x452 * minv33 - x394 * x593;
+            let dqdd_dqd33 = k37 * x612 + x405 * x589 + x400 * x596 - x455 * x590
+                - x454 * minv33 - x403 * x593;
+            let dqdd_dqd34 = x430 * x589 + x425 * x596 - x457 * x590 - x456 * minv33
+                - x428 * x593 - k37 * (x422 * x600);
+            let dqdd_dqd35 = x459 * x590 + x458 * minv33 - x442 * x589 - x440 * x593
+                + k37 * (x438 * x596 - x160 * x600);
+            let dqdd_dqd36 = k37
+                * (x611 + x445 * x596 - x448 * x589 - x460 * minv33 - x447 * x593);
+            let dqdd_dqd41 = x352 * x591 + x350 * minv44 + x347 * x597 - x450 * x592
+                - x449 * x593 - k37 * (x343 * x601);
+            let x613 = x380 * x601;
+            let dqdd_dqd42 = x397 * x591 + x452 * x593 + x394 * minv44 + x388 * x597
+                + k37 * x613 - x453 * x592;
+            let dqdd_dqd43 = k37 * x613 + x405 * x591 + x454 * x593 + x403 * minv44
+                + x400 * x597 - x455 * x592;
+            let dqdd_dqd44 = x430 * x591 + x456 * x593 + x428 * minv44 + x425 * x597
+                - x457 * x592 - k37 * (x422 * x601);
+            let dqdd_dqd45 = x459 * x592 + x440 * minv44 - x442 * x591 - x458 * x593
+                + k37 * (x438 * x597 - x160 * x601);
+            let dqdd_dqd46 = -k37
+                * (x448 * x591 - x460 * x592 - x460 * x593 - x447 * minv44
+                    - x445 * x597);
+            let dqdd_dqd51 = x352 * x594 - x450 * x595 - x449 * x596 - x350 * x597
+                - x347 * minv55 - k37 * (x343 * x602);
+            let x614 = x380 * x602;
+            let dqdd_dqd52 = x397 * x594 + x452 * x596 + k37 * x614 - x453 * x595
+                - x394 * x597 - x388 * minv55;
+            let dqdd_dqd53 = k37 * x614 + x405 * x594 + x454 * x596 - x455 * x595
+                - x403 * x597 - x400 * minv55;
+            let dqdd_dqd54 = x430 * x594 + x456 * x596 - x457 * x595 - x428 * x597
+                - x425 * minv55 - k37 * (x422 * x602);
+            let dqdd_dqd55 = x459 * x595 - x442 * x594 - x458 * x596 - x440 * x597
+                - k37 * (x160 * x602 + x438 * minv55);
+            let dqdd_dqd56 = -k37
+                * (x448 * x594 + x447 * x597 + x445 * minv55 - x460 * x595
+                    - x460 * x596);
+            let dqdd_dqd61 = x352 * x598 + x347 * x602 + k37 * (x343 * minv66)
+                - x450 * x599 - x449 * x600 - x350 * x601;
+            let x615 = x380 * minv66;
+            let dqdd_dqd62 = x397 * x598 + x452 * x600 + x388 * x602 - x453 * x599
+                - x394 * x601 - k37 * x615;
+            let dqdd_dqd63 = x405 * x598 + x454 * x600 + x400 * x602 - k37 * x615
+                - x455 * x599 - x403 * x601;
+            let dqdd_dqd64 = x430 * x598 + x456 * x600 + x425 * x602
+                + k37 * (x422 * minv66) - x457 * x599 - x428 * x601;
+            let dqdd_dqd65 = x459 * x599 - x442 * x598 - x458 * x600 - x440 * x601
+                + k37 * (x160 * minv66 + x438 * x602);
+            let dqdd_dqd66 = -k37
+                * (x448 * x598 + x447 * x601 - x460 * x599 - x460 * x600 - x445 * x602);
+            ::core::option::Option::Some((
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq12.get(),
+                        dqdd_dq13.get(),
+                        dqdd_dq14.get(),
+                        dqdd_dq15.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq22.get(),
+                        dqdd_dq23.get(),
+                        dqdd_dq24.get(),
+                        dqdd_dq25.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq32.get(),
+                        dqdd_dq33.get(),
+                        dqdd_dq34.get(),
+                        dqdd_dq35.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq42.get(),
+                        dqdd_dq43.get(),
+                        dqdd_dq44.get(),
+                        dqdd_dq45.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq52.get(),
+                        dqdd_dq53.get(),
+                        dqdd_dq54.get(),
+                        dqdd_dq55.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq62.get(),
+                        dqdd_dq63.get(),
+                        dqdd_dq64.get(),
+                        dqdd_dq65.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        dqdd_dqd11.get(),
+                        dqdd_dqd12.get(),
+                        dqdd_dqd13.get(),
+                        dqdd_dqd14.get(),
+                        dqdd_dqd15.get(),
+                        dqdd_dqd16.get(),
+                        dqdd_dqd21.get(),
+                        dqdd_dqd22.get(),
+                        dqdd_dqd23.get(),
+                        dqdd_dqd24.get(),
+                        dqdd_dqd25.get(),
+                        dqdd_dqd26.get(),
+                        dqdd_dqd31.get(),
+                        dqdd_dqd32.get(),
+                        dqdd_dqd33.get(),
+                        dqdd_dqd34.get(),
+                        dqdd_dqd35.get(),
+                        dqdd_dqd36.get(),
+                        dqdd_dqd41.get(),
+                        dqdd_dqd42.get(),
+                        dqdd_dqd43.get(),
+                        dqdd_dqd44.get(),
+                        dqdd_dqd45.get(),
+                        dqdd_dqd46.get(),
+                        dqdd_dqd51.get(),
+                        dqdd_dqd52.get(),
+                        dqdd_dqd53.get(),
+                        dqdd_dqd54.get(),
+                        dqdd_dqd55.get(),
+                        dqdd_dqd56.get(),
+                        dqdd_dqd61.get(),
+                        dqdd_dqd62.get(),
+                        dqdd_dqd63.get(),
+                        dqdd_dqd64.get(),
+                        dqdd_dqd65.get(),
+                        dqdd_dqd66.get(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        minv11.get(),
+                        minv12.get(),
+                        minv13.get(),
+                        minv14.get(),
+                        minv15.get(),
+                        minv16.get(),
+                        minv12.get(),
+                        minv22.get(),
+                        minv23.get(),
+                        minv24.get(),
+                        minv25.get(),
+                        minv26.get(),
+                        minv13.get(),
+                        minv23.get(),
+                        minv33.get(),
+                        minv34.get(),
+                        minv35.get(),
+                        minv36.get(),
+                        minv14.get(),
+                        minv24.get(),
+                        minv34.get(),
+                        minv44.get(),
+                        minv45.get(),
+                        minv46.get(),
+                        minv15.get(),
+                        minv25.get(),
+                        minv35.get(),
+                        minv45.get(),
+                        minv55.get(),
+                        minv56.get(),
+                        minv16.get(),
+                        minv26.get(),
+                        minv36.get(),
+                        minv46.get(),
+                        minv56.get(),
+                        minv66.get(),
+                    ],
+                ),
+            ))
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, tau),
         )
     }
 }
@@ -3168,6 +5022,7 @@ impl ::dh_model::Parameters<6, 84> for Puma560 {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -4211,6 +6066,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -4499,6 +6355,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
@@ -4578,6 +6435,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }
@@ -4810,6 +6668,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }

@@ -251,7 +251,11 @@ impl ::dh_model::Robot<6> for Stanford {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 20 additions, 45 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -423,7 +427,11 @@ impl ::dh_model::Robot<6> for Stanford {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 13 additions, 31 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -511,7 +519,11 @@ impl ::dh_model::Robot<6> for Stanford {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 23 additions, 49 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
@@ -643,7 +655,11 @@ impl ::dh_model::Robot<6> for Stanford {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 65 additions, 92 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -793,7 +809,11 @@ impl ::dh_model::Robot<6> for Stanford {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 210 additions, 296 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
@@ -1078,6 +1098,7 @@ impl ::dh_model::Robot<6> for Stanford {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -1133,7 +1154,11 @@ impl ::dh_model::Robot<6> for Stanford {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 111 additions, 149 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -1288,6 +1313,7 @@ impl ::dh_model::Robot<6> for Stanford {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -1559,6 +1585,7 @@ impl ::dh_model::Robot<6> for Stanford {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
             || body::<Real, true>(q, qd, tau),
         )
     }
@@ -1675,6 +1702,7 @@ impl ::dh_model::Robot<6> for Stanford {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -1713,7 +1741,11 @@ impl ::dh_model::Robot<6> for Stanford {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 60 additions, 119 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
@@ -1815,6 +1847,7 @@ impl ::dh_model::Robot<6> for Stanford {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -1838,6 +1871,1557 @@ impl ::dh_model::Robot<6> for Stanford {
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
             ],
+        )
+    }
+    /// Straight-line code: 550 additions, 821 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    #[inline]
+    fn inverse_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> (
+        ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+        ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+    ) {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            qdd: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> (
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+        ) {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let qdd1: Value<Real, F> = Value(qdd[0]);
+            let qdd2: Value<Real, F> = Value(qdd[1]);
+            let qdd3: Value<Real, F> = Value(qdd[2]);
+            let qdd4: Value<Real, F> = Value(qdd[3]);
+            let qdd5: Value<Real, F> = Value(qdd[4]);
+            let qdd6: Value<Real, F> = Value(qdd[5]);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.154);
+            let k2: Value<Real, F> = Value::constant(2.0);
+            let k3: Value<Real, F> = Value::constant(0.0203);
+            let k4: Value<Real, F> = Value::constant(1.24501283);
+            let k5: Value<Real, F> = Value::constant(0.00106974);
+            let k6: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k7: Value<Real, F> = Value::constant(0.79443);
+            let k8: Value<Real, F> = Value::constant(0.0003);
+            let k9: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k10: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k11: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k12: Value<Real, F> = Value::constant(0.20597355999999994);
+            let k13: Value<Real, F> = Value::constant(27.49911);
+            let k14: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k15: Value<Real, F> = Value::constant(6.470000000000001);
+            let k16: Value<Real, F> = Value::constant(1.58886);
+            let k17: Value<Real, F> = Value::constant(0.5965199999999999);
+            let k18: Value<Real, F> = Value::constant(54.99822);
+            let k19: Value<Real, F> = Value::constant(0.00213948);
+            let k20: Value<Real, F> = Value::constant(0.010730880000000002);
+            let k21: Value<Real, F> = Value::constant(0.007333777699992643);
+            let k22: Value<Real, F> = Value::constant(0.558231933);
+            let k23: Value<Real, F> = Value::constant(0.008666222299989517);
+            let k24: Value<Real, F> = Value::constant(179.1756631477);
+            let k25: Value<Real, F> = Value::constant(179.1769955923);
+            let k26: Value<Real, F> = Value::constant(1.116463866);
+            let k27: Value<Real, F> = Value::constant(0.99638);
+            let k28: Value<Real, F> = Value::constant(179.16832937);
+            let k29: Value<Real, F> = Value::constant(12.940000000000001);
+            let k30: Value<Real, F> = Value::constant(0.308);
+            let k31: Value<Real, F> = Value::constant(0.0406);
+            let k32: Value<Real, F> = Value::constant(0.01599999999998216);
+            let k33: Value<Real, F> = Value::constant(358.35265874);
+            let k34: Value<Real, F> = Value::constant(0.26268199999999997);
+            let k35: Value<Real, F> = Value::constant(1.99276);
+            let k36: Value<Real, F> = Value::constant(0.4119471199999999);
+            let k37: Value<Real, F> = Value::constant(2.4926256600000003);
+            let k38: Value<Real, F> = Value::constant(0.002300000000000158);
+            let k39: Value<Real, F> = Value::constant(0.24468443999999998);
+            let k40: Value<Real, F> = Value::constant(0.032253857999999996);
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = c4 * s5;
+            let x2 = c4 * c5;
+            let x3 = s2 * s4;
+            let x4 = c4 * s2;
+            let x5 = qd1 * s2;
+            let x6 = qd1 * c2;
+            let x7 = qdd1 * s2;
+            let x8 = qdd1 * c2;
+            let x9 = k0 * s2 + k1 * x8;
+            let x10 = k0 * c2 - k1 * x7;
+            let x11 = qd2 * x6;
+            let x12 = qd2 * x5;
+            let x13 = x7 + x11;
+            let x14 = x8 - x12;
+            let x15 = (x5 * x5).value();
+            let x16 = (x6 * x6).value();
+            let x17 = qd2 * qd2;
+            let x18 = x5 * x6;
+            let x19 = qdd2 - x18;
+            let x20 = x17 + x15;
+            let x21 = x12 - x14;
+            let x22 = x11 + x13;
+            let x23 = x15 + x16;
+            let x24 = x15 - x16;
+            let x25 = q3 * x19;
+            let x26 = q3 * x22;
+            let x27 = k1 * (qd1 * qd1) - k2 * (qd3 * x5) - x26;
+            let x28 = x9 - k2 * (qd2 * qd3) - x25;
+            let x29 = qdd3 + x10 - q3 * x20;
+            let x30 = k3 * x23 - x27;
+            let x31 = k3 * x8 - x28;
+            let x32 = k3 * x7 + x29;
+            let x33 = qd2 * c4 + s4 * x5;
+            let x34 = c4 * x5 - qd2 * s4;
+            let x35 = c4 * x30 - s4 * x31;
+            let x36 = c4 * x31 + s4 * x30;
+            let x37 = qd4 + x6;
+            let x38 = qdd2 * c4 + s4 * x13 + qd4 * x34;
+            let x39 = c4 * x13 - qdd2 * s4 - qd4 * x33;
+            let x40 = qdd4 + x14;
+            let x41 = (x33 * x33).value();
+            let x42 = (x34 * x34).value();
+            let x43 = (x37 * x37).value();
+            let x44 = x33 * x34;
+            let x45 = (x37 * x33).value();
+            let x46 = (x37 * x34).value();
+            let x47 = x40 - x44;
+            let x48 = x39 - x45;
+            let x49 = x46 + x38;
+            let x50 = x41 - x42;
+            let x51 = c5 * x33;
+            let x52 = s5 * x33;
+            let x53 = s5 * x37 + x51;
+            let x54 = c5 * x37 - x52;
+            let x55 = qd5 - x34;
+            let x56 = s5 * x40 + qd5 * x54 + c5 * x38;
+            let x57 = c5 * x40 - qd5 * x53 - s5 * x38;
+            let x58 = qdd5 - x39;
+            let x59 = (x53 * x53).value();
+            let x60 = (x54 * x54).value();
+            let x61 = (x55 * x55).value();
+            let x62 = x53 * x54;
+            let x63 = (x55 * x53).value();
+            let x64 = (x55 * x54).value();
+            let x65 = x58 - x62;
+            let x66 = x61 + x59;
+            let x67 = x57 - x63;
+            let x68 = x59 - x60;
+            let x69 = c6 * x53 - s6 * x55;
+            let x70 = c6 * x55 + s6 * x53;
+            let x71 = qd6 + x54;
+            let x72 = x71 * x69;
+            let x73 = x71 * x70;
+            let x74 = k4 * x64 - k5 * (x60 - x61) + k6 * x56 + k7 * x36
+                - k8 * (c6 * x73 - s6 * x72);
+            let x75 = k9 * x63 - k5 * x65 + k8 * (qdd6 + x57);
+            let x76 = c5 * x65;
+            let x77 = s5 * x66;
+            let x78 = s5 * x65;
+            let x79 = c5 * x66;
+            let x80 = c5 * x74;
+            let x81 = s5 * x75;
+            let x82 = s5 * x74;
+            let x83 = c5 * x75;
+            let x84 = k10 * x47 - k7 * (x76 - x77);
+            let x85 = k10 * (x43 + x41) - k7 * (x64 + x56);
+            let x86 = k10 * x49 + k7 * (x79 + x78);
+            let x87 = k10 * x32 - k11 * (x42 - x43) - k12 * x49 + x81 - x80;
+            let x88 = k11 * x47 + k6 * x62 - k4 * x58 + k5 * (x63 + x57)
+                - k8 * (s6 * x73 + c6 * x72) + k7 * (s5 * x32 + c5 * x35);
+            let x89 = c4 * x84;
+            let x90 = s4 * x85;
+            let x91 = s4 * x84;
+            let x92 = c4 * x85;
+            let x93 = x92 + x91;
+            let x94 = s4 * x87;
+            let x95 = c4 * x88;
+            let x96 = k13 * x22 - k14 * x23 + k15 * x27 + x90 - x89;
+            let x97 = k14 * x8 - k13 * x19 - k15 * x28 - x93;
+            let x98 = q3 * qd2;
+            let x99 = x10 - q3 * x24;
+            let x100 = s4 * x6;
+            let x101 = c4 * x6;
+            let x102 = x13 + (x100 * x34 + x101 * x33);
+            let x103 = c4 * x14 - qd4 * x100;
+            let x104 = s5 * x5;
+            let x105 = c5 * x100 - x104;
+            let x106 = c5 * x5;
+            let x107 = x106 + s5 * x100;
+            let x108 = x105 * x54 - x107 * x53;
+            let x109 = x103 + x108;
+            let x110 = (x101 * x55).value();
+            let x111 = x105 * x53 - x110;
+            let x112 = k10 * x102 - k16 * (s5 * x111) - k7 * (c5 * x109);
+            let x113 = (x5 * x37).value();
+            let x114 = qd4 * x101 + s4 * x14;
+            let x115 = -s5 * x13 - qd5 * x107 + c5 * x114;
+            let x116 = x55 * x107 + x101 * x54;
+            let x117 = k17 * (x100 * x33 - x113) - k7 * (x115 - x116);
+            let x118 = s4 * x112 - c4 * x117;
+            let x119 = k14 * x7 + k13 * x24 + k15 * x99 - x118;
+            let x120 = x9 + k2 * (q3 * x18);
+            let x121 = x114 + (x37 * x101 - x5 * x34);
+            let x122 = k10 * x121 + k16 * (c5 * x111) - k7 * (s5 * x109);
+            let dtau_dq32 = k14 * x8 + k18 * x18 - k15 * x120 - x122;
+            let x123 = q3 * x21 - k2 * (qd3 * x6);
+            let x124 = k3 * x8 - x120;
+            let x125 = k3 * x7 + x99;
+            let x126 = x71 * (c6 * x101 - s6 * x105) + x107 * x70;
+            let x127 = x71 * (s6 * x101 + c6 * x105) - x107 * x69;
+            let x128 = k6 * x115 - k4 * x116 - k19 * (x110 - x107 * x54)
+                - k7 * (c4 * x125 + s4 * x123) + k8 * (c6 * x126 + s6 * x127);
+            let x129 = x55 * x105 - x101 * x53;
+            let x130 = c5 * x13 + qd5 * x105 + s5 * x114;
+            let dtau_dq62 = -k8 * x130;
+            let x131 = k9 * x129 - k8 * x130 + k5 * x109;
+            let x132 = k20 * (x113 + x101 * x34) + k12 * x121 - k10 * x124 - s5 * x131
+                + c5 * x128;
+            let x133 = c4 * x123 - s4 * x125;
+            let x134 = k4 * x103 + k6 * x108 + k5 * (x129 - x130)
+                - k7 * (c5 * x133 - s5 * x124) + k8 * (s6 * x126 - c6 * x127);
+            let dtau_dq52 = -x134;
+            let x135 = k11 * x102 - x134;
+            let x136 = k12 * x102 - k11 * (x37 * x100 - x5 * x33 + x103) + k10 * x133
+                - c5 * x131 - s5 * x128;
+            let dtau_dq42 = -x136;
+            let dtau_dq12 = s2
+                * (k21 * x12 + k22 * x19 - k23 * x14 + k14 * x28 - k12 * x47
+                    - k11 * (x45 + x39) - k10 * x35 - x83 - x82 + k3 * x93)
+                - c2 * (k21 * x11 + k23 * x13 + k22 * x24 + k14 * x99 - k3 * x118 + x136)
+                + c2
+                    * (k24 * x11 + k25 * x13 - k22 * (x16 - x17) + k14 * x29 + k13 * x27
+                        - k3 * x86 + x95 - x94 - q3 * x96)
+                + k1
+                    * (-s2 * dtau_dq32 - c2 * (k14 * x7 + k13 * x20 + k15 * x29 - x86)
+                        + c2 * x119 + s2 * x97)
+                - s2
+                    * (k24 * x12 - k26 * x18 - k25 * x14 + k14 * x120 - k13 * x123
+                        + k3 * x122
+                        - q3 * (k13 * x21 - k15 * x123 - s4 * x117 - c4 * x112)
+                        + c4 * x135 - s4 * x132);
+            let dtau_dq33 = -k15 * x20;
+            let x137 = c4 * x19 + s4 * x22;
+            let x138 = k10 * x20 + k7 * (c5 * x137);
+            let x139 = c4 * x22 - s4 * x19;
+            let x140 = c5 * x139 - s5 * x20;
+            let dtau_dq43 = k10 * x139 + k7 * (s5 * x137);
+            let dtau_dq13 = c2 * (k14 * x19 + dtau_dq43) - k27 * (c2 * x19 - s2 * x20)
+                - s2
+                    * (k14 * x20 + k13 * x22 - k15 * x26 - s4 * x138 - k7 * (c4 * x140)
+                        + x96);
+            let x141 = c5 * x34;
+            let x142 = s5 * x34;
+            let x143 = x141 * x54 - x142 * x53;
+            let x144 = x38 - x143;
+            let x145 = (x33 * x55).value();
+            let x146 = x145 + x141 * x53;
+            let x147 = k10 * x50 + k16 * (s5 * x146) - k7 * (c5 * x144);
+            let x148 = c5 * x39 - qd5 * x142;
+            let x149 = x55 * x142 - x33 * x54;
+            let x150 = k17 * x44 - k7 * (x148 - x149);
+            let x151 = s4 * x147 + c4 * x150 - x90 + x89;
+            let x152 = k10 * x48 + k16 * (c5 * x146) + k7 * (s5 * x144);
+            let dtau_dq34 = -x152;
+            let x153 = x71 * (c6 * x33 + s6 * x141) - x142 * x70;
+            let x154 = x71 * (c6 * x141 - s6 * x33) - x142 * x69;
+            let x155 = k19 * (x145 + x142 * x54) - k4 * x149 + k6 * x148 + k7 * x35
+                - k8 * (c6 * x153 - s6 * x154);
+            let x156 = x55 * x141 + x33 * x53;
+            let x157 = qd5 * x141 + s5 * x39;
+            let dtau_dq64 = -k8 * x157;
+            let x158 = k5 * x144 - k9 * x156 + k8 * x157;
+            let x159 = k20 * x44 - k12 * x48 - s5 * x158 - c5 * x155;
+            let dtau_dq54 = k4 * x38 - k6 * x143 - k5 * (x156 - x157) + k7 * (c5 * x36)
+                + k8 * (s6 * x153 + c6 * x154);
+            let x160 = k11 * x50 - dtau_dq54;
+            let x161 = k11 * (x38 - x46) - k12 * x50 + k10 * x36 + c5 * x158 - s5 * x155;
+            let dtau_dq44 = -x161;
+            let dtau_dq14 = k1 * (s2 * x152 + c2 * x151) - c2 * (x161 + k3 * x151)
+                - s2
+                    * (k3 * x152 + s4 * x88 + c4 * x87 - c4 * x160
+                        + q3 * (x92 + s4 * x150 - c4 * x147 + x91) + s4 * x159);
+            let x162 = k16 * (s5 * x62) + k7 * (x79 + (x78 - c5 * x68));
+            let x163 = k7 * (c4 * x67) - s4 * x162;
+            let x164 = k16 * (c5 * x62) - k7 * (x77 - (s5 * x68 + x76));
+            let dtau_dq35 = -x164;
+            let x165 = x71 * (s6 * x54) - x53 * x70;
+            let x166 = x71 * (c6 * x54) - x53 * x69;
+            let x167 = k19 * x62 - k4 * x63 + k6 * x57 - k8 * (c6 * x165 - s6 * x166);
+            let dtau_dq65 = -k8 * x56;
+            let x168 = k5 * x68 - k9 * x64 + k8 * x56;
+            let x169 = x83 - s5 * x168 + x82 - c5 * x167;
+            let x170 = -k6 * x68 - k5 * (x56 - x64) + k7 * (c5 * x32 - s5 * x35)
+                - k8 * (s6 * x165 + c6 * x166);
+            let dtau_dq55 = -x170;
+            let dtau_dq45 = -c5 * x168 - x81 + x80 + s5 * x167;
+            let dtau_dq15 = c2 * (dtau_dq45 + k3 * x163) - k1 * (c2 * x163 - s2 * x164)
+                - s2
+                    * (k3 * x164 - c4 * x170 + s4 * x169
+                        - q3 * (k7 * (s4 * x67) + c4 * x162));
+            let dtau_dq22 = k22 * x7 + k28 * x24 + k13 * x99 + s4 * x135 - q3 * x119
+                + c4 * x132;
+            let dtau_dq23 = k15 * x25 - k13 * x19 + c4 * x138 - k7 * (s4 * x140) + x97;
+            let dtau_dq24 = x94 - x95 - s4 * x160 - q3 * x151 - c4 * x159;
+            let dtau_dq25 = q3 * x163 - s4 * x170 - c4 * x169;
+            let dtau_dq53 = -k7 * x140;
+            let x171 = s2 * x6 + c2 * x5;
+            let x172 = q3 * x171;
+            let x173 = qd2 * s2;
+            let x174 = x173 + (x3 * x34 + x4 * x33);
+            let x175 = qd2 * c2;
+            let x176 = c4 * x175 - qd4 * x3;
+            let x177 = c2 * s5 + c5 * x3;
+            let x178 = c2 * c5 - s5 * x3;
+            let x179 = x177 * x54 + x178 * x53;
+            let x180 = x176 + x179;
+            let x181 = (x4 * x55).value();
+            let x182 = x177 * x53 - x181;
+            let x183 = k10 * x174 - k16 * (s5 * x182) - k7 * (c5 * x180);
+            let x184 = c2 * x37;
+            let x185 = s4 * x175 + qd4 * x4;
+            let x186 = c5 * x185 - s5 * x173 + qd5 * x178;
+            let x187 = x178 * x55 - x4 * x54;
+            let x188 = k17 * (x184 + x3 * x33) - k7 * (x186 + x187);
+            let x189 = s4 * x183 - c4 * x188;
+            let x190 = k13 * x171 - k15 * x172 + x189;
+            let x191 = s2 * x5;
+            let x192 = q3 * x191;
+            let x193 = x185 + (x4 * x37 + c2 * x34);
+            let x194 = k10 * x193 + k16 * (c5 * x182) - k7 * (s5 * x180);
+            let dtau_dqd31 = k18 * x191 - k29 * x192 - x194;
+            let x195 = k30 * qd1 - k2 * (qd3 * s2 + q3 * x175);
+            let x196 = c2 * x6;
+            let x197 = x191 + x196;
+            let x198 = x195 - k31 * x197;
+            let x199 = (c6 * x4 - s6 * x177) * x71 - x178 * x70;
+            let x200 = (s6 * x4 + c6 * x177) * x71 + x178 * x69;
+            let x201 = k6 * x186 + k4 * x187 - k19 * (x181 + x178 * x54)
+                - k7 * (c4 * x172 + s4 * x198) + k8 * (c6 * x199 + s6 * x200);
+            let x202 = x177 * x55 - x4 * x53;
+            let x203 = c5 * x173 + s5 * x185 + qd5 * x177;
+            let dtau_dqd61 = -k8 * x203;
+            let x204 = k9 * x202 - k8 * x203 + k5 * x180;
+            let x205 = k17 * x192 - k20 * (x184 - x4 * x34) + k12 * x193 - s5 * x204
+                + c5 * x201;
+            let x206 = c4 * x198 - s4 * x172;
+            let x207 = k4 * x176 - k16 * (s5 * x192) + k6 * x179 + k5 * (x202 - x203)
+                - k7 * (c5 * x206) + k8 * (s6 * x199 - c6 * x200);
+            let x208 = k11 * x174 - x207;
+            let x209 = k12 * x174 - k11 * (x176 + x3 * x37 + c2 * x33) + k10 * x206
+                - c5 * x204 - s5 * x201;
+            let dtau_dqd41 = -x209;
+            let dtau_dqd11 = c2
+                * (k22 * x171 - k32 * x173 - k14 * x172 + k3 * x189 - x209)
+                - k1 * (s2 * dtau_dqd31 + c2 * x190)
+                + s2
+                    * (k33 * x175 - k26 * x196 - k34 * x192 + k13 * x195 - k3 * x194
+                        - q3
+                            * (k18 * x175 - k34 * x197 + k15 * x195 + s4 * x188
+                                + c4 * x183) - c4 * x208 + s4 * x205);
+            let x210 = x5 + (c4 * x34 - s4 * x33);
+            let x211 = x101 - qd4 * c4;
+            let x212 = x2 * x54 - x1 * x53;
+            let x213 = x211 + x212;
+            let x214 = s4 * x55;
+            let x215 = x214 + x2 * x53;
+            let x216 = k10 * x210 - k16 * (s5 * x215) - k7 * (c5 * x213);
+            let x217 = x100 - qd4 * s4;
+            let x218 = x104 + qd5 * x1 - c5 * x217;
+            let x219 = s4 * x54;
+            let x220 = x1 * x55 - x219;
+            let x221 = k17 * (c4 * x33) + k7 * (x218 + x220);
+            let x222 = s4 * x216 - c4 * x221;
+            let x223 = k29 * qd3 + x222;
+            let x224 = x217 - s4 * x37;
+            let x225 = k10 * x224 + k16 * (c5 * x215) - k7 * (s5 * x213);
+            let dtau_dqd32 = k18 * qd2 - k29 * x98 - x225;
+            let x226 = q3 * x6;
+            let x227 = (c6 * s4 + s6 * x2) * x71 - x1 * x70;
+            let x228 = (c6 * x2 - s4 * s6) * x71 - x1 * x69;
+            let x229 = k6 * x218 - k16 * (qd3 * c4 + s4 * x226) + k4 * x220
+                - k19 * (x214 + x1 * x54) + k8 * (c6 * x227 - s6 * x228);
+            let x230 = x2 * x55 + s4 * x53;
+            let x231 = qd5 * x2 + x106 + s5 * x217;
+            let dtau_dqd62 = -k8 * x231;
+            let x232 = k9 * x230 - k8 * x231 + k5 * x213;
+            let x233 = k17 * x98 + k12 * x224 - k20 * (s4 * x34) - s5 * x232 - c5 * x229;
+            let x234 = c4 * x226 - qd3 * s4;
+            let x235 = k4 * x211 + k16 * (c5 * x234 - x98 * s5) + k6 * x212
+                + k5 * (x230 - x231) - k8 * (s6 * x227 + c6 * x228);
+            let x236 = k11 * x210 - x235;
+            let x237 = -k17 * x234 - k11 * (x211 + c4 * x37) + k12 * x210 - c5 * x232
+                + s5 * x229;
+            let dtau_dqd42 = -x237;
+            let dtau_dqd12 = c2 * (k34 * qd3 - k32 * x5 + k3 * x222 - x237)
+                - k1 * (s2 * dtau_dqd32 + c2 * x223)
+                + s2
+                    * (k26 * qd2 - k34 * x98 + k33 * x6 - k18 * x226 - k3 * x225
+                        - q3 * (k18 * x6 - k29 * x226 + s4 * x221 + c4 * x216)
+                        - c4 * x236 + s4 * x233);
+            let dtau_dqd43 = k17 * x34 + k16 * x52;
+            let dtau_dqd13 = c2 * (k34 * qd2 + dtau_dqd43) - k35 * x175
+                - s2 * (k18 * x5 - k29 * (q3 * x5) - k16 * (s4 * x51 + c4 * x141));
+            let x238 = c5 * x53;
+            let x239 = s5 * x54 + x238;
+            let x240 = x33 - x239;
+            let x241 = s5 * x53;
+            let x242 = k7 * (c5 * x240) - k16 * (s5 * x241);
+            let x243 = qd5 * c5 + x141;
+            let x244 = c5 * x55;
+            let x245 = k17 * x37 - k7 * (x243 + x244);
+            let x246 = s4 * x242 - c4 * x245;
+            let x247 = k17 * x34 + k16 * (c5 * x241) + k7 * (s5 * x240);
+            let dtau_dqd34 = -x247;
+            let x248 = (s5 * s6) * x71 + c5 * x70;
+            let x249 = (c6 * s5) * x71 + c5 * x69;
+            let x250 = k6 * x243 + k4 * x244 - k19 * (c5 * x54)
+                - k8 * (c6 * x248 - s6 * x249);
+            let x251 = s5 * x55;
+            let x252 = qd5 * s5 + x142;
+            let dtau_dqd64 = -k8 * x252;
+            let x253 = k8 * x252 - k9 * x251 + k5 * x240;
+            let x254 = k36 * x34 - k20 * x37 + s5 * x253 + c5 * x250;
+            let dtau_dqd54 = k4 * x33 - k5 * (x251 - x252) - k6 * x239
+                + k8 * (s6 * x248 + c6 * x249);
+            let dtau_dqd44 = s5 * x250 - c5 * x253;
+            let dtau_dqd14 = c2 * (k3 * x246 + dtau_dqd44) - k1 * (c2 * x246 - s2 * x247)
+                - s2
+                    * (k3 * x247 + q3 * (s4 * x245 + c4 * x242) + c4 * dtau_dqd54
+                        - s4 * x254);
+            let x255 = s4 * x251 - c4 * x54;
+            let dtau_dqd35 = -k16 * x244;
+            let x256 = c6 * x71;
+            let x257 = s6 * x71;
+            let x258 = k19 * x55 + k37 * x54 - k8 * (c6 * x256 + s6 * x257);
+            let dtau_dqd65 = -k8 * x53;
+            let x259 = k38 * x241 - c5 * x258;
+            let x260 = s6 * x256 - c6 * x257;
+            let dtau_dqd55 = k8 * x260;
+            let dtau_dqd45 = k38 * x238 + s5 * x258;
+            let dtau_dqd15 = k39 * (s2 * x244 + c2 * x255)
+                - c2 * (k40 * x255 - dtau_dqd45)
+                - s2
+                    * (k40 * x244 - k16 * (q3 * (x219 + c4 * x251)) + k8 * (c4 * x260)
+                        + s4 * x259);
+            let x261 = c6 * x70 - s6 * x69;
+            let x262 = c5 * x261;
+            let x263 = s6 * x70 + c6 * x69;
+            let dtau_dqd56 = k8 * x263;
+            let x264 = s5 * x261;
+            let dtau_dqd46 = -k8 * x264;
+            let dtau_dqd16 = -k8 * (c2 * x264 + s2 * (c4 * x263 + s4 * x262));
+            let dtau_dqd21 = k13 * x172 - k28 * x171 + q3 * x190 + s4 * x208 + c4 * x205;
+            let dtau_dqd22 = q3 * x223 - k18 * qd3 + s4 * x236 + c4 * x233;
+            let dtau_dqd23 = k29 * x98 - k18 * qd2 + k16 * (c4 * x51 - s4 * x141);
+            let dtau_dqd24 = q3 * x246 + s4 * dtau_dqd54 + c4 * x254;
+            let dtau_dqd25 = k8 * (s4 * x260) - k16 * (q3 * x255) - c4 * x259;
+            let dtau_dqd26 = -k8 * (c4 * x262 - s4 * x263);
+            let dtau_dqd51 = -x207;
+            let dtau_dqd52 = -x235;
+            let dtau_dqd53 = -k16 * x141;
+            (
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq12.get(),
+                        dtau_dq13.get(),
+                        dtau_dq14.get(),
+                        dtau_dq15.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq22.get(),
+                        dtau_dq23.get(),
+                        dtau_dq24.get(),
+                        dtau_dq25.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq32.get(),
+                        dtau_dq33.get(),
+                        dtau_dq34.get(),
+                        dtau_dq35.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq42.get(),
+                        dtau_dq43.get(),
+                        dtau_dq44.get(),
+                        dtau_dq45.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq52.get(),
+                        dtau_dq53.get(),
+                        dtau_dq54.get(),
+                        dtau_dq55.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq62.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dq64.get(),
+                        dtau_dq65.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        dtau_dqd11.get(),
+                        dtau_dqd12.get(),
+                        dtau_dqd13.get(),
+                        dtau_dqd14.get(),
+                        dtau_dqd15.get(),
+                        dtau_dqd16.get(),
+                        dtau_dqd21.get(),
+                        dtau_dqd22.get(),
+                        dtau_dqd23.get(),
+                        dtau_dqd24.get(),
+                        dtau_dqd25.get(),
+                        dtau_dqd26.get(),
+                        dtau_dqd31.get(),
+                        dtau_dqd32.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dqd34.get(),
+                        dtau_dqd35.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dqd41.get(),
+                        dtau_dqd42.get(),
+                        dtau_dqd43.get(),
+                        dtau_dqd44.get(),
+                        dtau_dqd45.get(),
+                        dtau_dqd46.get(),
+                        dtau_dqd51.get(),
+                        dtau_dqd52.get(),
+                        dtau_dqd53.get(),
+                        dtau_dqd54.get(),
+                        dtau_dqd55.get(),
+                        dtau_dqd56.get(),
+                        dtau_dqd61.get(),
+                        dtau_dqd62.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dtau_dqd64.get(),
+                        dtau_dqd65.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, qdd),
+        )
+    }
+    /// Straight-line code: 1129 additions, 1660 multiplications, 27 divisions, 0 square roots, 8 sines and cosines.
+    #[inline]
+    fn forward_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 6>,
+        qd: &::dh_model::nalgebra::SVector<Real, 6>,
+        tau: &::dh_model::nalgebra::SVector<Real, 6>,
+    ) -> ::core::option::Option<
+        (
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+        ),
+    > {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            q: &::dh_model::nalgebra::SVector<Real, 6>,
+            qd: &::dh_model::nalgebra::SVector<Real, 6>,
+            tau: &::dh_model::nalgebra::SVector<Real, 6>,
+        ) -> ::core::option::Option<
+            (
+                ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+                ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+                ::dh_model::nalgebra::SMatrix<Real, 6, 6>,
+            ),
+        > {
+            use ::dh_model::__private::Value;
+            let q2: Value<Real, F> = Value(q[1]);
+            let q3: Value<Real, F> = Value(q[2]);
+            let q4: Value<Real, F> = Value(q[3]);
+            let q5: Value<Real, F> = Value(q[4]);
+            let q6: Value<Real, F> = Value(q[5]);
+            let qd1: Value<Real, F> = Value(qd[0]);
+            let qd2: Value<Real, F> = Value(qd[1]);
+            let qd3: Value<Real, F> = Value(qd[2]);
+            let qd4: Value<Real, F> = Value(qd[3]);
+            let qd5: Value<Real, F> = Value(qd[4]);
+            let qd6: Value<Real, F> = Value(qd[5]);
+            let tau1: Value<Real, F> = Value(tau[0]);
+            let tau2: Value<Real, F> = Value(tau[1]);
+            let tau3: Value<Real, F> = Value(tau[2]);
+            let tau4: Value<Real, F> = Value(tau[3]);
+            let tau5: Value<Real, F> = Value(tau[4]);
+            let tau6: Value<Real, F> = Value(tau[5]);
+            let k0: Value<Real, F> = Value::constant(1.24501283);
+            let k1: Value<Real, F> = Value::constant(0.00106974);
+            let k2: Value<Real, F> = Value::constant(0.016126928999999998);
+            let k3: Value<Real, F> = Value::constant(0.79443);
+            let k4: Value<Real, F> = Value::constant(0.12234221999999999);
+            let k5: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k6: Value<Real, F> = Value::constant(0.6236564150000001);
+            let k7: Value<Real, F> = Value::constant(0.829929975);
+            let k8: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k9: Value<Real, F> = Value::constant(1.2473128300000003);
+            let k10: Value<Real, F> = Value::constant(0.0203);
+            let k11: Value<Real, F> = Value::constant(0.154);
+            let k12: Value<Real, F> = Value::constant(0.31182820750000007);
+            let k13: Value<Real, F> = Value::constant(0.20754142750000004);
+            let k14: Value<Real, F> = Value::constant(0.00213948);
+            let k15: Value<Real, F> = Value::constant(2.0);
+            let k16: Value<Real, F> = Value::constant(1.0374714025);
+            let k17: Value<Real, F> = Value::constant(0.0406);
+            let k18: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k19: Value<Real, F> = Value::constant(27.49911);
+            let k20: Value<Real, F> = Value::constant(180.20380077249996);
+            let k21: Value<Real, F> = Value::constant(0.99638);
+            let k22: Value<Real, F> = Value::constant(179.16899559229998);
+            let k23: Value<Real, F> = Value::constant(6.470000000000001);
+            let k24: Value<Real, F> = Value::constant(0.008666222299989517);
+            let k25: Value<Real, F> = Value::constant(0.558231933);
+            let k26: Value<Real, F> = Value::constant(0.008000000000000007);
+            let k27: Value<Real, F> = Value::constant(0.5);
+            let k28: Value<Real, F> = Value::constant(0.018);
+            let k29: Value<Real, F> = Value::constant(0.308);
+            let k30: Value<Real, F> = Value::constant(0.11298949200000002);
+            let k31: Value<Real, F> = Value::constant(4.5265332224999995);
+            let k32: Value<Real, F> = Value::constant(0.000000000001);
+            let k33: Value<Real, F> = Value::constant(0.000000000004526533222499999);
+            let k34: Value<Real, F> = Value::constant(12.940000000000001);
+            let k35: Value<Real, F> = Value::constant(54.99822);
+            let k36: Value<Real, F> = Value::constant(1.58886);
+            let k37: Value<Real, F> = Value::constant(4.0);
+            let k38: Value<Real, F> = Value::constant(0.00427896);
+            let k39: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k40: Value<Real, F> = Value::constant(0.10621529099999999);
+            let k41: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k42: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k43: Value<Real, F> = Value::constant(9.81);
+            let k44: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k45: Value<Real, F> = Value::constant(0.0003);
+            let k46: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k47: Value<Real, F> = Value::constant(0.20597355999999994);
+            let k48: Value<Real, F> = Value::constant(0.01599999999998216);
+            let k49: Value<Real, F> = Value::constant(358.35265874);
+            let k50: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
+            let k51: Value<Real, F> = Value::constant(0.00000000000124501283);
+            let k52: Value<Real, F> = Value::constant(
+                0.00000000000000029999999999999994,
+            );
+            let k53: Value<Real, F> = Value::constant(179.16832937);
+            let k54: Value<Real, F> = Value::constant(0.5965199999999999);
+            let k55: Value<Real, F> = Value::constant(0.010730880000000002);
+            let k56: Value<Real, F> = Value::constant(1.116463866);
+            let k57: Value<Real, F> = Value::constant(0.26268199999999997);
+            let k58: Value<Real, F> = Value::constant(1.99276);
+            let k59: Value<Real, F> = Value::constant(0.4119471199999999);
+            let k60: Value<Real, F> = Value::constant(2.4926256600000003);
+            let k61: Value<Real, F> = Value::constant(0.002300000000000158);
+            let k62: Value<Real, F> = Value::constant(0.24468443999999998);
+            let k63: Value<Real, F> = Value::constant(0.2877);
+            let k64: Value<Real, F> = Value::constant(0.25);
+            let k65: Value<Real, F> = Value::constant(1.0);
+            let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
+                q2,
+                q4,
+                q5,
+                q6,
+            ]);
+            let x1 = c2 * s5;
+            let x2 = c2 * c5;
+            let x3 = c4 * s5;
+            let x4 = s4 * s5;
+            let x5 = c5 * s2 + c2 * x4;
+            let x6 = c4 * c5;
+            let x7 = c5 * s4;
+            let x8 = k0 * c4 - k1 * x4;
+            let x9 = k1 * c5 - k2 * x7;
+            let x10 = q3 * x6;
+            let x11 = q3 * x7;
+            let x12 = k2 * s5 + x8 + k3 * x10;
+            let x13 = k0 * s4 + k1 * x3 + k3 * x11;
+            let x14 = x1 + s2 * x7;
+            let x15 = k4 * x14 + s2 * x9 - c2 * x12;
+            let x16 = c5 * c5 - s5 * s5;
+            let x17 = c5 * s5;
+            let x18 = k1 * c5 + k5;
+            let x19 = k6 * x16 - k7;
+            let x20 = k8 * c4 + k3 * x4;
+            let x21 = k8 * s4 - k3 * x3;
+            let x22 = k9 * (c4 * x17) - s4 * x18;
+            let x23 = x19 + k10 * x21;
+            let x24 = k9 * (s4 * x17) + c4 * x18 + q3 * x20;
+            let x25 = x22 - q3 * x21;
+            let x26 = s2 * x21;
+            let x27 = c2 * x24;
+            let x28 = k11 * x26 - x27 - s2 * x23;
+            let x29 = c4 * c4 - s4 * s4;
+            let x30 = c4 * s4;
+            let x31 = k12 * x16 - k13;
+            let x32 = x29 * x31;
+            let x33 = s5 * x30;
+            let x34 = k14 * x33 + x32;
+            let x35 = x30 * x31;
+            let x36 = s5 * x29;
+            let x37 = k10 * x20 + k1 * x36 - k15 * x35;
+            let x38 = k12 * x16 + k16 - k17 * x21 - x34;
+            let x39 = x21 - k18;
+            let x40 = k3 * c5 - k19;
+            let x41 = k12 * x16 + k20 + x34;
+            let x42 = k21 * c2 + c2 * x39;
+            let x43 = x38 + k22 + x41;
+            let x44 = x38 + k22 - x41;
+            let x45 = k23 * q3 + x40;
+            let x46 = q3 * x40;
+            let x47 = q3 * q3;
+            let x48 = k23 * x47 + k15 * x46;
+            let x49 = k23 * x47 - k24 + x19 + k17 * x21 + k15 * x46 - x48;
+            let x50 = k2 * c5 - k25 + x22 - q3 * x39;
+            let x51 = x48 + k26 + k27 * (x43 + x44);
+            let x52 = x48 + k28 + k27 * (x43 - x44);
+            let x53 = s2 * x20;
+            let x54 = c2 * x20;
+            let x55 = k11 * (s2 * x45 + x54) - s2 * x50 - c2 * x37;
+            let x56 = c2 * c2 - s2 * s2;
+            let x57 = c2 * s2;
+            let x58 = x49 + x51;
+            let x59 = k29 * x21 + k30 + k15 * (x57 * x24)
+                - k27 * (x49 - x51 + x56 * x58);
+            let pivot1 = x59 + k31;
+            if !(pivot1.get() > (k32 * x59 + k33).get()) {
+                return ::core::option::Option::None;
+            }
+            let x60 = k34 * q3 - k35 + k36 * c5;
+            let x61 = s2 * x6;
+            let x62 = k17 * x20 + k14 * x36 - k37 * x35;
+            let x63 = k17 * x20 - x62;
+            let x64 = x62 + x63;
+            let x65 = x62 - x63;
+            let x66 = x64 + x65;
+            let x67 = k11 * x26 + x27 - s2 * (k38 * x33 + k10 * x21 + k15 * x32);
+            let x68 = k39 * x54 + s2 * x25;
+            let x69 = c2 * x6;
+            let x70 = k40 * x69 - s2 * x13;
+            let x71 = s2 * x3;
+            let x72 = x8 + k3 * x10;
+            let x73 = q3 * s5;
+            let x74 = k41 * x6 + k42 * x17;
+            let x75 = k9 * (x17 * x29) - k14 * (c5 * x30);
+            let x76 = k9 * x17 + x75;
+            let x77 = k41 * x6 - k9 * x17 + x75;
+            let x78 = x76 - x77;
+            let x79 = x76 + x77;
+            let x80 = k36 * x73 + k27 * (x78 - x79);
+            let x81 = k1 * x3 - k3 * x11 - k9 * (s4 * x16);
+            let x82 = k1 * x4 + k9 * (c4 * x16);
+            let x83 = k4 * x14 - s2 * (k2 * x7 + k42 * (x17 * x30) + k1 * (c5 * x29))
+                - c2 * (k2 * s5 - k3 * x10 - x82);
+            let x84 = k4 * x69 - c2 * (k2 * x6 + k42 * x17) + s2 * x81;
+            let x85 = k4 * x5 + c2 * (k1 * s5 - k2 * x4)
+                - s2 * (k2 * c5 - k1 * x7 - k3 * (q3 * x3));
+            let x86 = k3 * x10 + x82;
+            let x87 = k1 * x6 - k3 * (q3 * x4);
+            let x88 = s2 * s4;
+            let x89 = c4 * s2;
+            let x90 = qd1 * s2;
+            let x91 = qd1 * c2;
+            let x92 = qd2 * x91;
+            let x93 = qd2 * x90;
+            let x94 = (x90 * x90).value();
+            let x95 = (x91 * x91).value();
+            let x96 = qd2 * qd2;
+            let x97 = x90 * x91;
+            let x98 = x96 + x94;
+            let x99 = x94 + x95;
+            let x100 = x94 - x95;
+            let x101 = qd2 * c4 + s4 * x90;
+            let x102 = c4 * x90 - qd2 * s4;
+            let x103 = qd4 + x91;
+            let x104 = (x101 * x101).value();
+            let x105 = (x102 * x102).value();
+            let x106 = (x103 * x103).value();
+            let x107 = x101 * x102;
+            let x108 = (x103 * x101).value();
+            let x109 = (x103 * x102).value();
+            let x110 = x104 - x105;
+            let x111 = c5 * x101;
+            let x112 = s5 * x101;
+            let x113 = s5 * x103 + x111;
+            let x114 = c5 * x103 - x112;
+            let x115 = qd5 - x102;
+            let x116 = (x113 * x113).value();
+            let x117 = (x114 * x114).value();
+            let x118 = (x115 * x115).value();
+            let x119 = x113 * x114;
+            let x120 = (x115 * x113).value();
+            let x121 = (x115 * x114).value();
+            let x122 = x118 + x116;
+            let x123 = x116 - x117;
+            let x124 = c6 * x113 - s6 * x115;
+            let x125 = c6 * x115 + s6 * x113;
+            let x126 = qd6 + x114;
+            let x127 = x126 * x124;
+            let x128 = x126 * x125;
+            let x129 = s5 * x122;
+            let x130 = c5 * x122;
+            let x131 = q3 * x97;
+            let x132 = q3 * x92;
+            let x133 = k43 * c2 - q3 * x98;
+            let x134 = k11 * (qd1 * qd1) - k15 * (qd3 * x90 + x132);
+            let x135 = k43 * s2 - k15 * (qd2 * qd3) + x131;
+            let x136 = k10 * x99 - x134;
+            let x137 = s4 * x92;
+            let x138 = c4 * x92;
+            let x139 = s4 * x135 + c4 * x136;
+            let x140 = c4 * x135 - s4 * x136;
+            let x141 = x137 + qd4 * x102;
+            let x142 = qd4 * x101 - x138;
+            let x143 = x93 + x107;
+            let x144 = x108 + x142;
+            let x145 = x109 + x141;
+            let x146 = qd5 * x114 - s5 * x93 + c5 * x141;
+            let x147 = c5 * x93 + qd5 * x113 + s5 * x141;
+            let x148 = x119 - x142;
+            let x149 = x120 + x147;
+            let x150 = k0 * x121 - k1 * (x117 - x118) + k44 * x146 - k3 * x140
+                - k45 * (c6 * x128 - s6 * x127);
+            let x151 = k46 * x120 + k1 * x148 - k45 * x147;
+            let x152 = k44 * x119 - k0 * x142 + k1 * (x120 - x147)
+                - k45 * (s6 * x128 + c6 * x127) + k3 * (s5 * x133 + c5 * x139);
+            let x153 = c5 * x148;
+            let x154 = s5 * x148;
+            let x155 = c5 * x150;
+            let x156 = s5 * x151;
+            let x157 = s5 * x150;
+            let x158 = c5 * x151;
+            let x159 = k8 * x143 - k3 * (x129 + x153);
+            let x160 = k8 * (x106 + x104) - k3 * (x121 + x146);
+            let x161 = k8 * x145 + k3 * (x130 - x154);
+            let x162 = k5 * (x105 - x106) - k8 * x133 + k47 * x145 - x156 + x155;
+            let x163 = k5 * x143 - x152;
+            let x164 = k5 * (x108 - x142) - k47 * x143 + k8 * x139 + x158 + x157;
+            let x165 = c4 * x159;
+            let x166 = s4 * x160;
+            let x167 = s4 * x159;
+            let x168 = c4 * x160;
+            let x169 = x167 - x168;
+            let x170 = c4 * x162;
+            let x171 = s4 * x163;
+            let x172 = s4 * x162;
+            let x173 = c4 * x163;
+            let x174 = k35 * x92 - k18 * x99 + k23 * x134 + x165 + x166;
+            let x175 = k19 * x97 - k23 * x135 + x169;
+            let x176 = k19 * x98 + k23 * x133 - x161;
+            let x177 = k48 * x93 - k25 * x97 + k18 * x135 - x164 - k10 * x169;
+            let x178 = k49 * x92 - k25 * (x95 - x96) + k18 * x133 + k19 * x134
+                - k10 * x161 + x172 - x173 - q3 * x174;
+            let x179 = tau1 + k11 * (s2 * x176 + c2 * x175) + c2 * x177 - s2 * x178;
+            let x180 = (c2 * x50 - k11 * (c2 * x45 - x53) - s2 * x37) / pivot1;
+            let x181 = (-k21 * s2 - s2 * x39) / pivot1;
+            let x182 = (k11 * (c2 * x21) + s2 * x24 - c2 * x23) / pivot1;
+            let x183 = (-k4 * (c2 * x7 - s2 * s5) - c2 * x9 - s2 * x12) / pivot1;
+            let x184 = (k45 * (x2 - s2 * x4)) / pivot1;
+            let x185 = pivot1 * x180;
+            let pivot2 = x52 - x180 * x185;
+            if !(pivot2.get() > (k32 * x52).get()) {
+                return ::core::option::Option::None;
+            }
+            let x186 = (-x20 - x181 * x185) / pivot2;
+            let x187 = (x25 - x182 * x185) / pivot2;
+            let x188 = (x13 - x183 * x185) / pivot2;
+            let x189 = (-k45 * x3 - x184 * x185) / pivot2;
+            let x190 = pivot1 * x181;
+            let x191 = pivot2 * x186;
+            let x192 = x181 * x190 - k23 + x186 * x191;
+            let pivot3 = -x192;
+            if !(pivot3.get() > k50.get()) {
+                return ::core::option::Option::None;
+            }
+            let x193 = (-x182 * x190 - x187 * x191) / pivot3;
+            let x194 = (-k3 * s5 - x183 * x190 - x188 * x191) / pivot3;
+            let x195 = (-x184 * x190 - x189 * x191) / pivot3;
+            let x196 = pivot1 * x182;
+            let x197 = pivot2 * x187;
+            let x198 = x192 * x193;
+            let x199 = x19 + x182 * x196 + x187 * x197 - x193 * x198;
+            let pivot4 = -x199;
+            if !(pivot4.get() > (-k32 * x19).get()) {
+                return ::core::option::Option::None;
+            }
+            let x200 = (-k1 * c5 - x183 * x196 - x188 * x197 + x194 * x198) / pivot4;
+            let x201 = (k45 * c5 - x184 * x196 - x189 * x197 + x195 * x198) / pivot4;
+            let x202 = pivot1 * x183;
+            let x203 = pivot2 * x188;
+            let x204 = x192 * x194;
+            let x205 = x199 * x200;
+            let x206 = x183 * x202 - k0 + x188 * x203 - x194 * x204 - x200 * x205;
+            let pivot5 = -x206;
+            if !(pivot5.get() > k51.get()) {
+                return ::core::option::Option::None;
+            }
+            let x207 = (-x184 * x202 - x189 * x203 + x195 * x204 + x201 * x205) / pivot5;
+            let pivot6 = -x184 * (pivot1 * x184) + k45 - x189 * (pivot2 * x189)
+                + x195 * (x192 * x195) + x201 * (x199 * x201) + x207 * (x206 * x207);
+            if !(pivot6.get() > k52.get()) {
+                return ::core::option::Option::None;
+            }
+            let x208 = tau2 + k53 * x97 - k19 * x135 - x170 - x171 - q3 * x175
+                - x179 * x180;
+            let x209 = tau3 - x176 - x179 * x181 - x208 * x186;
+            let x210 = tau4 - x164 - x179 * x182 - x208 * x187 - x209 * x193;
+            let x211 = tau5 + x152 - x179 * x183 - x208 * x188 - x209 * x194
+                - x210 * x200;
+            let x212 = (tau6 + k45 * x147 - x179 * x184 - x208 * x189 - x209 * x195
+                - x210 * x201 - x211 * x207) / pivot6;
+            let x213 = x211 / pivot5 - x207 * x212;
+            let x214 = x210 / pivot4 - x201 * x212 - x200 * x213;
+            let x215 = x209 / pivot3 - x195 * x212 - x194 * x213 - x193 * x214;
+            let x216 = x208 / pivot2 - x189 * x212 - x188 * x213 - x187 * x214
+                - x186 * x215;
+            let x217 = x179 / pivot1 - x184 * x212 - x183 * x213 - x182 * x214
+                - x181 * x215 - x180 * x216;
+            let x218 = q3 * qd2;
+            let x219 = s4 * x91;
+            let x220 = c4 * x91;
+            let x221 = s5 * x90;
+            let x222 = c5 * x219 - x221;
+            let x223 = c5 * x90;
+            let x224 = x223 + s5 * x219;
+            let x225 = x222 * x114 - x224 * x113;
+            let x226 = (x220 * x115).value();
+            let x227 = x222 * x113 - x226;
+            let x228 = (x90 * x103).value();
+            let x229 = x115 * x224 + x220 * x114;
+            let x230 = x126 * (c6 * x220 - s6 * x222) + x224 * x125;
+            let x231 = x126 * (s6 * x220 + c6 * x222) - x224 * x124;
+            let x232 = x115 * x222 - x220 * x113;
+            let x233 = c5 * x102;
+            let x234 = s5 * x102;
+            let x235 = x233 * x114 - x234 * x113;
+            let x236 = (x101 * x115).value();
+            let x237 = x236 + x233 * x113;
+            let x238 = x115 * x234 - x101 * x114;
+            let x239 = x126 * (c6 * x101 + s6 * x233) - x234 * x125;
+            let x240 = x126 * (c6 * x233 - s6 * x101) - x234 * x124;
+            let x241 = x115 * x233 + x101 * x113;
+            let x242 = x126 * (s6 * x114) - x113 * x125;
+            let x243 = x126 * (c6 * x114) - x113 * x124;
+            let x244 = s2 * x91 + c2 * x90;
+            let x245 = q3 * x244;
+            let x246 = qd2 * s2;
+            let x247 = x246 + (x88 * x102 + x89 * x101);
+            let x248 = qd2 * c2;
+            let x249 = c4 * x248 - qd4 * x88;
+            let x250 = x1 + c5 * x88;
+            let x251 = x2 - s5 * x88;
+            let x252 = x250 * x114 + x251 * x113;
+            let x253 = x249 + x252;
+            let x254 = (x89 * x115).value();
+            let x255 = x250 * x113 - x254;
+            let x256 = k8 * x247 - k36 * (s5 * x255) - k3 * (c5 * x253);
+            let x257 = c2 * x103;
+            let x258 = s4 * x248 + qd4 * x89;
+            let x259 = c5 * x258 - s5 * x246 + qd5 * x251;
+            let x260 = x251 * x115 - x89 * x114;
+            let x261 = k54 * (x257 + x88 * x101) - k3 * (x259 + x260);
+            let x262 = s4 * x256 - c4 * x261;
+            let x263 = k19 * x244 - k23 * x245 + x262;
+            let x264 = s2 * x90;
+            let x265 = q3 * x264;
+            let x266 = x258 + (x89 * x103 + c2 * x102);
+            let x267 = k8 * x266 + k36 * (c5 * x255) - k3 * (s5 * x253);
+            let x268 = k35 * x264 - k34 * x265 - x267;
+            let x269 = k29 * qd1 - k15 * (qd3 * s2 + q3 * x248);
+            let x270 = c2 * x91;
+            let x271 = x264 + x270;
+            let x272 = x269 - k17 * x271;
+            let x273 = (c6 * x89 - s6 * x250) * x126 - x251 * x125;
+            let x274 = (s6 * x89 + c6 * x250) * x126 + x251 * x124;
+            let x275 = k44 * x259 + k0 * x260 - k14 * (x254 + x251 * x114)
+                - k3 * (c4 * x245 + s4 * x272) + k45 * (c6 * x273 + s6 * x274);
+            let x276 = x250 * x115 - x89 * x113;
+            let x277 = c5 * x246 + s5 * x258 + qd5 * x250;
+            let x278 = k46 * x276 - k45 * x277 + k1 * x253;
+            let x279 = k54 * x265 - k55 * (x257 - x89 * x102) + k47 * x266 - s5 * x278
+                + c5 * x275;
+            let x280 = c4 * x272 - s4 * x245;
+            let x281 = k0 * x249 - k36 * (s5 * x265) + k44 * x252 + k1 * (x276 - x277)
+                - k3 * (c5 * x280) + k45 * (s6 * x273 - c6 * x274);
+            let x282 = k5 * x247 - x281;
+            let x283 = k47 * x247 - k5 * (x249 + x88 * x103 + c2 * x101) + k8 * x280
+                - c5 * x278 - s5 * x275;
+            let x284 = k11 * (s2 * x268 + c2 * x263)
+                - c2 * (k25 * x244 - k48 * x246 - k18 * x245 + k10 * x262 - x283)
+                - s2
+                    * (k49 * x248 - k56 * x270 - k57 * x265 + k19 * x269 - k10 * x267
+                        - q3
+                            * (k35 * x248 - k57 * x271 + k23 * x269 + s4 * x261
+                                + c4 * x256) - c4 * x282 + s4 * x279);
+            let x285 = x90 + (c4 * x102 - s4 * x101);
+            let x286 = x220 - qd4 * c4;
+            let x287 = x6 * x114 - x3 * x113;
+            let x288 = x286 + x287;
+            let x289 = s4 * x115;
+            let x290 = x289 + x6 * x113;
+            let x291 = k8 * x285 - k36 * (s5 * x290) - k3 * (c5 * x288);
+            let x292 = x219 - qd4 * s4;
+            let x293 = x221 + qd5 * x3 - c5 * x292;
+            let x294 = s4 * x114;
+            let x295 = x3 * x115 - x294;
+            let x296 = k54 * (c4 * x101) + k3 * (x293 + x295);
+            let x297 = s4 * x291 - c4 * x296;
+            let x298 = k34 * qd3 + x297;
+            let x299 = x292 - s4 * x103;
+            let x300 = k8 * x299 + k36 * (c5 * x290) - k3 * (s5 * x288);
+            let x301 = k35 * qd2 - k34 * x218 - x300;
+            let x302 = q3 * x91;
+            let x303 = (c6 * s4 + s6 * x6) * x126 - x3 * x125;
+            let x304 = (c6 * x6 - s4 * s6) * x126 - x3 * x124;
+            let x305 = k44 * x293 - k36 * (qd3 * c4 + s4 * x302) + k0 * x295
+                - k14 * (x289 + x3 * x114) + k45 * (c6 * x303 - s6 * x304);
+            let x306 = x6 * x115 + s4 * x113;
+            let x307 = qd5 * x6 + x223 + s5 * x292;
+            let x308 = k46 * x306 - k45 * x307 + k1 * x288;
+            let x309 = k54 * x218 + k47 * x299 - k55 * (s4 * x102) - s5 * x308
+                - c5 * x305;
+            let x310 = c4 * x302 - qd3 * s4;
+            let x311 = k0 * x286 + k36 * (c5 * x310 - x218 * s5) + k44 * x287
+                + k1 * (x306 - x307) - k45 * (s6 * x303 + c6 * x304);
+            let x312 = k5 * x285 - x311;
+            let x313 = -k54 * x310 - k5 * (x286 + c4 * x103) + k47 * x285 - c5 * x308
+                + s5 * x305;
+            let x314 = k11 * (s2 * x301 + c2 * x298)
+                - c2 * (k57 * qd3 - k48 * x90 + k10 * x297 - x313)
+                - s2
+                    * (k56 * qd2 - k57 * x218 + k49 * x91 - k35 * x302 - k10 * x300
+                        - q3 * (k35 * x91 - k34 * x302 + s4 * x296 + c4 * x291)
+                        - c4 * x312 + s4 * x309);
+            let x315 = k54 * x102 + k36 * x112;
+            let x316 = k58 * x248 - c2 * (k57 * qd2 + x315)
+                + s2 * (k35 * x90 - k34 * (q3 * x90) - k36 * (s4 * x111 + c4 * x233));
+            let x317 = c5 * x113;
+            let x318 = s5 * x114 + x317;
+            let x319 = x101 - x318;
+            let x320 = s5 * x113;
+            let x321 = k3 * (c5 * x319) - k36 * (s5 * x320);
+            let x322 = qd5 * c5 + x233;
+            let x323 = c5 * x115;
+            let x324 = k54 * x103 - k3 * (x322 + x323);
+            let x325 = s4 * x321 - c4 * x324;
+            let x326 = k54 * x102 + k36 * (c5 * x320) + k3 * (s5 * x319);
+            let x327 = (s5 * s6) * x126 + c5 * x125;
+            let x328 = (c6 * s5) * x126 + c5 * x124;
+            let x329 = k44 * x322 + k0 * x323 - k14 * (c5 * x114)
+                - k45 * (c6 * x327 - s6 * x328);
+            let x330 = s5 * x115;
+            let x331 = qd5 * s5 + x234;
+            let x332 = k45 * x331 - k46 * x330 + k1 * x319;
+            let x333 = k59 * x102 - k55 * x103 + s5 * x332 + c5 * x329;
+            let x334 = k0 * x101 - k1 * (x330 - x331) - k44 * x318
+                + k45 * (s6 * x327 + c6 * x328);
+            let x335 = s5 * x329 - c5 * x332;
+            let x336 = k11 * (c2 * x325 - s2 * x326) - c2 * (k10 * x325 + x335)
+                + s2
+                    * (k10 * x326 + q3 * (s4 * x324 + c4 * x321) + c4 * x334
+                        - s4 * x333);
+            let x337 = s4 * x330 - c4 * x114;
+            let x338 = c6 * x126;
+            let x339 = s6 * x126;
+            let x340 = k14 * x115 + k60 * x114 - k45 * (c6 * x338 + s6 * x339);
+            let x341 = k61 * x320 - c5 * x340;
+            let x342 = s6 * x338 - c6 * x339;
+            let x343 = k61 * x317 + s5 * x340;
+            let x344 = k62 * (s2 * x323 + c2 * x337) - c2 * (k41 * x337 - x343)
+                - s2
+                    * (k41 * x323 - k36 * (q3 * (x294 + c4 * x330)) + k45 * (c4 * x342)
+                        + s4 * x341);
+            let x345 = c6 * x125 - s6 * x124;
+            let x346 = c5 * x345;
+            let x347 = s6 * x125 + c6 * x124;
+            let x348 = s5 * x345;
+            let x349 = c2 * x348 + s2 * (c4 * x347 + s4 * x346);
+            let x350 = k53 * x244 - k19 * x245 - q3 * x263 - s4 * x282 - c4 * x279;
+            let x351 = k35 * qd3 - q3 * x298 - s4 * x312 - c4 * x309;
+            let x352 = k35 * qd2 - k34 * x218 - k36 * (c4 * x111 - s4 * x233);
+            let x353 = q3 * x325 + s4 * x334 + c4 * x333;
+            let x354 = k36 * (q3 * x337) - k45 * (s4 * x342) + c4 * x341;
+            let x355 = c4 * x346 - s4 * x347;
+            let x356 = k43 * c2 - q3 * x100;
+            let x357 = x92 + (x219 * x102 + x220 * x101);
+            let x358 = qd4 * x219 + c4 * x93;
+            let x359 = x225 - x358;
+            let x360 = k36 * (s5 * x227) - k8 * x357 + k3 * (c5 * x359);
+            let x361 = qd4 * x220 - s4 * x93;
+            let x362 = s5 * x92 + qd5 * x224 - c5 * x361;
+            let x363 = k54 * (x219 * x101 - x228) + k3 * (x229 + x362);
+            let x364 = c4 * x363 + s4 * x360;
+            let x365 = k19 * x100 + k23 * x356 + x364;
+            let x366 = k43 * s2 + k15 * x131;
+            let x367 = x361 + (x103 * x220 - x90 * x102);
+            let x368 = k8 * x367 + k36 * (c5 * x227) - k3 * (s5 * x359);
+            let x369 = k35 * x97 - k23 * x366 - x368;
+            let x370 = qd3 * x91 - q3 * x93;
+            let x371 = k3 * (c4 * x356) - k36 * (s4 * x370) + k0 * x229
+                + k14 * (x226 - x224 * x114) + k44 * x362
+                - k45 * (c6 * x230 + s6 * x231);
+            let x372 = c5 * x92 + qd5 * x222 + s5 * x361;
+            let x373 = k46 * x232 - k45 * x372 + k1 * x359;
+            let x374 = k55 * (x228 + x220 * x102) + k8 * x366 + k47 * x367 - s5 * x373
+                - c5 * x371;
+            let x375 = k15 * (c4 * x370) + s4 * x356;
+            let x376 = k44 * x225 - k0 * x358 + k1 * (x232 - x372)
+                + k3 * (c5 * x375 - s5 * x366) + k45 * (s6 * x230 - c6 * x231);
+            let x377 = k5 * x357 - x376;
+            let x378 = k47 * x357 - k5 * (x103 * x219 - x90 * x101 - x358) - k8 * x375
+                - c5 * x373 + s5 * x371;
+            let x379 = k15 * x137 - c4 * x97;
+            let x380 = k8 * x98 + k3 * (c5 * x379);
+            let x381 = s4 * x97 + k15 * x138;
+            let x382 = s5 * x98 - c5 * x381;
+            let x383 = k8 * x381 + k3 * (s5 * x379);
+            let x384 = x141 - x235;
+            let x385 = k8 * x110 + k36 * (s5 * x237) - k3 * (c5 * x384);
+            let x386 = qd5 * x234 + c5 * x142;
+            let x387 = k54 * x107 + k3 * (x238 + x386);
+            let x388 = x165 - c4 * x387 + x166 - s4 * x385;
+            let x389 = k8 * x144 - k36 * (c5 * x237) - k3 * (s5 * x384);
+            let x390 = k14 * (x236 + x234 * x114) - k0 * x238 - k44 * x386 + k3 * x139
+                - k45 * (c6 * x239 - s6 * x240);
+            let x391 = qd5 * x233 - s5 * x142;
+            let x392 = k46 * x241 - k45 * x391 - k1 * x384;
+            let x393 = k55 * x107 + k47 * x144 + s5 * x392 - c5 * x390;
+            let x394 = k0 * x141 - k44 * x235 - k1 * (x241 - x391) - k3 * (c5 * x140)
+                + k45 * (s6 * x239 + c6 * x240);
+            let x395 = k5 * x110 - x394;
+            let x396 = k47 * x110 + k5 * (x109 - x141) + k8 * x140 + c5 * x392
+                + s5 * x390;
+            let x397 = k36 * (s5 * x119) + k3 * (x130 - (x154 + c5 * x123));
+            let x398 = k3 * (c4 * x149) + s4 * x397;
+            let x399 = k36 * (c5 * x119) - k3 * (x129 + (x153 - s5 * x123));
+            let x400 = k14 * x119 - k0 * x120 - k44 * x147
+                - k45 * (c6 * x242 - s6 * x243);
+            let x401 = k46 * x121 - k1 * x123 - k45 * x146;
+            let x402 = x158 + s5 * x401 + x157 - c5 * x400;
+            let x403 = k44 * x123 - k1 * (x121 - x146) + k45 * (s6 * x242 + c6 * x243)
+                - k3 * (c5 * x133 - s5 * x139);
+            let x404 = c5 * x401 - x156 + x155 + s5 * x400;
+            let x405 = s2 * x177
+                - c2 * (k48 * x92 + k25 * x100 + k18 * x356 + k10 * x364 + x378)
+                + k11 * (-c2 * x176 - s2 * x369 + s2 * x175 + c2 * x365)
+                - s2
+                    * (k49 * x93 - k56 * x97 + k35 * x370 + k18 * x366 + k10 * x368
+                        - q3 * (k35 * x93 + k34 * x370 - s4 * x363 + c4 * x360)
+                        + c4 * x377 - s4 * x374) + c2 * x178 - k45 * (x5 * x212)
+                + x15 * x213 - x28 * x214 - x42 * x215 + x55 * x216
+                + k15 * ((x56 * x24 + x57 * x58) * x217);
+            let x406 = k53 * x100 + k19 * x356 + s4 * x377 - q3 * x365 + c4 * x374
+                + x55 * x217;
+            let x407 = (x42 * x217).value();
+            let x408 = x369 - x407;
+            let x409 = x378 + x28 * x217;
+            let x410 = x376 - x15 * x217;
+            let x411 = x372 + x5 * x217;
+            let x412 = k21 * (c2 * x97 + s2 * x98) - c2 * (k18 * x97 - x383)
+                - s2
+                    * (k35 * x92 + k18 * x98 - k34 * x132 + k3 * (c4 * x382) - s4 * x380
+                        + x174) - k3 * (x61 * x213) + x53 * x214 - x42 * x216
+                + (k15 * (x57 * x20) + k27 * (x60 - x56 * x60)) * x217;
+            let x413 = k19 * x97 - k23 * x131 + c4 * x380 + x175
+                + k3 * (s4 * x382 + x7 * x213) - x21 * x214 + x60 * x216 - x407;
+            let x414 = (x53 * x217).value();
+            let x415 = (x21 * x216).value();
+            let x416 = x383 - x415 + x414;
+            let x417 = (x61 * x217).value();
+            let x418 = (x7 * x216).value();
+            let x419 = x382 + x418 - x417;
+            let x420 = k11 * (s2 * x389 + c2 * x388) - c2 * (x396 + k10 * x388)
+                - s2
+                    * (k10 * x389 + x170 + x171 + c4 * x395
+                        + q3 * (x167 - s4 * x387 + c4 * x385 - x168) - s4 * x393)
+                + k45 * (x71 * x212) + x70 * x213 - x68 * x214 + x53 * x215 + x67 * x216
+                - (k63 * x20 + k15 * (x57 * x25) - k64 * x66
+                    - k27 * (x56 * (k17 * x20 - k27 * x66))) * x217;
+            let x421 = x172 + s4 * x395 - x173 + c4 * x393 - q3 * x388
+                - k45 * (x4 * x212) - x72 * x213 + x24 * x214 - x21 * x215
+                + k27 * ((x64 - x65) * x216) + x67 * x217;
+            let x422 = x389 + x415 - x414;
+            let x423 = x396 - x24 * x216 + x68 * x217;
+            let x424 = x394 + x72 * x216 - x70 * x217;
+            let x425 = x391 - x4 * x216 + x71 * x217;
+            let x426 = k11 * (s2 * x399 + c2 * x398) - c2 * (k10 * x398 - x404)
+                - s2
+                    * (k10 * x399 + c4 * x403 - q3 * (c4 * x397 - k3 * (s4 * x149))
+                        + s4 * x402) - k45 * (x14 * x212) + x85 * x213 - x84 * x214
+                + k3 * (x61 * x215) + x83 * x216
+                - (k62 * x6 + k15 * (x57 * x81) - k27 * (x74 - x80 + x56 * (x74 + x80)))
+                    * x217;
+            let x427 = q3 * x398 - s4 * x403 + c4 * x402 + k45 * (x6 * x212) - x87 * x213
+                - x86 * x214 + k3 * (x7 * x215) + (k36 * x73 + k27 * (x78 + x79)) * x216
+                - x83 * x217;
+            let x428 = x399 - k3 * (-c5 * x213 - x418 + x417);
+            let x429 = x404 - k45 * (s5 * x212) + k1 * (s5 * x213) + k42 * (x17 * x214)
+                + x86 * x216 - x84 * x217;
+            let x430 = s5 * x214;
+            let x431 = x403 + k1 * x430 - k3 * (c5 * x215) + x87 * x216 + x85 * x217;
+            let x432 = x146 + x430 + x6 * x216 + x14 * x217;
+            let x433 = x181 - x180 * x186;
+            let x434 = x182 - x180 * x187 - x433 * x193;
+            let x435 = x183 - x180 * x188 - x433 * x194 - x434 * x200;
+            let x436 = x184 - x180 * x189 - x433 * x195 - x434 * x201 - x435 * x207;
+            let x437 = x187 - x186 * x193;
+            let x438 = x188 - x186 * x194 - x437 * x200;
+            let x439 = x189 - x186 * x195 - x437 * x201 - x438 * x207;
+            let x440 = x194 - x193 * x200;
+            let x441 = x195 - x193 * x201 - x440 * x207;
+            let x442 = x201 - x200 * x207;
+            let x443 = k65 / pivot2;
+            let x444 = k65 / pivot3;
+            let x445 = k65 / pivot4;
+            let x446 = k65 / pivot5;
+            let minv66 = k65 / pivot6;
+            let minv11 = k65 / pivot1 + x180 * x180 * x443 + x433 * x433 * x444
+                + x434 * x434 * x445 + x435 * x435 * x446 + x436 * x436 * minv66;
+            let x447 = x180 * x443 - x186 * x433 * x444 - x434 * x437 * x445
+                - x435 * x438 * x446 - x436 * x439 * minv66;
+            let minv12 = -x447;
+            let minv22 = x443 + x186 * x186 * x444 + x437 * x437 * x445
+                + x438 * x438 * x446 + x439 * x439 * minv66;
+            let x448 = x433 * x444 - x193 * x434 * x445 - x435 * x440 * x446
+                - x436 * x441 * minv66;
+            let minv13 = -x448;
+            let x449 = x186 * x444 - x193 * x437 * x445 - x438 * x440 * x446
+                - x439 * x441 * minv66;
+            let minv23 = -x449;
+            let minv33 = x444 + x193 * x193 * x445 + x440 * x440 * x446
+                + x441 * x441 * minv66;
+            let x450 = x434 * x445 - x200 * x435 * x446 - x436 * x442 * minv66;
+            let minv14 = -x450;
+            let x451 = x437 * x445 - x200 * x438 * x446 - x439 * x442 * minv66;
+            let minv24 = -x451;
+            let x452 = x193 * x445 - x200 * x440 * x446 - x441 * x442 * minv66;
+            let minv34 = -x452;
+            let minv44 = x445 + x200 * x200 * x446 + x442 * x442 * minv66;
+            let x453 = x435 * x446 - x207 * x436 * minv66;
+            let minv15 = -x453;
+            let x454 = x438 * x446 - x207 * x439 * minv66;
+            let minv25 = -x454;
+            let x455 = x440 * x446 - x207 * x441 * minv66;
+            let minv35 = -x455;
+            let x456 = x200 * x446 - x207 * x442 * minv66;
+            let minv45 = -x456;
+            let minv55 = x446 + x207 * x207 * minv66;
+            let x457 = x436 * minv66;
+            let minv16 = -x457;
+            let x458 = x439 * minv66;
+            let minv26 = -x458;
+            let x459 = x441 * minv66;
+            let minv36 = -x459;
+            let x460 = x442 * minv66;
+            let minv46 = -x460;
+            let x461 = x207 * minv66;
+            let minv56 = -x461;
+            let dqdd_dq12 = x447 * x406 + x448 * x408 - x450 * x409 - x453 * x410
+                - minv11 * x405 - k45 * (x457 * x411);
+            let dqdd_dq13 = x447 * x413 - k23 * (x98 * x448) + x450 * x416
+                - minv11 * x412 + k3 * (x453 * x419);
+            let dqdd_dq14 = minv11 * x420 + x448 * x422 + x450 * x423 + x453 * x424
+                - x447 * x421 - k45 * (x457 * x425);
+            let dqdd_dq15 = x450 * x429 + x453 * x431 - minv11 * x426 - x447 * x427
+                - k45 * (x457 * x432) - x448 * x428;
+            let dqdd_dq22 = x449 * x408 - minv22 * x406 - x451 * x409 - x454 * x410
+                + x447 * x405 - k45 * (x458 * x411);
+            let dqdd_dq23 = x447 * x412 - k23 * (x98 * x449) + x451 * x416
+                - minv22 * x413 + k3 * (x454 * x419);
+            let dqdd_dq24 = minv22 * x421 + x449 * x422 + x451 * x423 + x454 * x424
+                - x447 * x420 - k45 * (x458 * x425);
+            let dqdd_dq25 = x447 * x426 + minv22 * x427 + x451 * x429 + x454 * x431
+                - k45 * (x458 * x432) - x449 * x428;
+            let dqdd_dq32 = x449 * x406 - minv33 * x408 - x452 * x409 - x455 * x410
+                + x448 * x405 - k45 * (x459 * x411);
+            let dqdd_dq33 = k23 * (x98 * minv33) + x448 * x412 + x449 * x413
+                + x452 * x416 + k3 * (x455 * x419);
+            let dqdd_dq34 = x452 * x423 + x455 * x424 - x448 * x420 - x449 * x421
+                - minv33 * x422 - k45 * (x459 * x425);
+            let dqdd_dq35 = x448 * x426 + x452 * x429 + x455 * x431 - x449 * x427
+                - k45 * (x459 * x432) + minv33 * x428;
+            let dqdd_dq42 = x451 * x406 + x452 * x408 + minv44 * x409 - x456 * x410
+                + x450 * x405 - k45 * (x460 * x411);
+            let dqdd_dq43 = x450 * x412 - k23 * (x98 * x452) + x451 * x413
+                - minv44 * x416 + k3 * (x456 * x419);
+            let dqdd_dq44 = x452 * x422 + x456 * x424 - x450 * x420 - x451 * x421
+                - minv44 * x423 - k45 * (x460 * x425);
+            let dqdd_dq45 = x450 * x426 + x456 * x431 - x451 * x427 - minv44 * x429
+                - k45 * (x460 * x432) - x452 * x428;
+            let dqdd_dq52 = x454 * x406 + x455 * x408 + minv55 * x410 - x456 * x409
+                + x453 * x405 - k45 * (x461 * x411);
+            let dqdd_dq53 = x453 * x412 - k23 * (x98 * x455) + x454 * x413 + x456 * x416
+                - k3 * (minv55 * x419);
+            let dqdd_dq54 = x455 * x422 + x456 * x423 - x453 * x420 - x454 * x421
+                - minv55 * x424 - k45 * (x461 * x425);
+            let dqdd_dq55 = x453 * x426 + x456 * x429 - x454 * x427 - minv55 * x431
+                - k45 * (x461 * x432) - x455 * x428;
+            let dqdd_dq62 = x458 * x406 + x459 * x408 - x460 * x409 - x461 * x410
+                + x457 * x405 + k45 * (minv66 * x411);
+            let dqdd_dq63 = x457 * x412 - k23 * (x98 * x459) + x458 * x413 + x460 * x416
+                + k3 * (x461 * x419);
+            let dqdd_dq64 = x459 * x422 + x460 * x423 + x461 * x424 - x457 * x420
+                - x458 * x421 + k45 * (minv66 * x425);
+            let dqdd_dq65 = x457 * x426 + x460 * x429 + x461 * x431 - x458 * x427
+                + k45 * (minv66 * x432) - x459 * x428;
+            let dqdd_dqd11 = x284 * minv11 + x268 * x448 - x350 * x447 - x283 * x450
+                - x281 * x453 - k45 * (x277 * x457);
+            let dqdd_dqd12 = x314 * minv11 + x301 * x448 - x351 * x447 - x313 * x450
+                - x311 * x453 - k45 * (x307 * x457);
+            let dqdd_dqd13 = x316 * minv11 + x315 * x450 - x352 * x447
+                - k36 * (x233 * x453);
+            let dqdd_dqd14 = x336 * minv11 + x353 * x447 + x335 * x450 + x334 * x453
+                - x326 * x448 - k45 * (x331 * x457);
+            let dqdd_dqd15 = x343 * x450 - x344 * minv11 - x354 * x447
+                - k36 * (x323 * x448) + k45 * (x342 * x453 - x113 * x457);
+            let dqdd_dqd16 = k45
+                * (x349 * minv11 + x347 * x453 - x355 * x447 - x348 * x450);
+            let dqdd_dqd21 = x350 * minv22 + x268 * x449 - x284 * x447 - x283 * x451
+                - x281 * x454 - k45 * (x277 * x458);
+            let dqdd_dqd22 = x351 * minv22 + x301 * x449 - x314 * x447 - x313 * x451
+                - x311 * x454 - k45 * (x307 * x458);
+            let dqdd_dqd23 = x352 * minv22 + x315 * x451 - x316 * x447
+                - k36 * (x233 * x454);
+            let dqdd_dqd24 = x335 * x451 + x334 * x454 - x336 * x447 - x353 * minv22
+                - x326 * x449 - k45 * (x331 * x458);
+            let dqdd_dqd25 = x344 * x447 + x354 * minv22 + x343 * x451
+                - k36 * (x323 * x449) + k45 * (x342 * x454 - x113 * x458);
+            let dqdd_dqd26 = -k45
+                * (x349 * x447 + x348 * x451 - x355 * minv22 - x347 * x454);
+            let dqdd_dqd31 = -x284 * x448 - x350 * x449 - x268 * minv33 - x283 * x452
+                - x281 * x455 - k45 * (x277 * x459);
+            let dqdd_dqd32 = -x314 * x448 - x351 * x449 - x301 * minv33 - x313 * x452
+                - x311 * x455 - k45 * (x307 * x459);
+            let dqdd_dqd33 = x315 * x452 - x316 * x448 - x352 * x449
+                - k36 * (x233 * x455);
+            let dqdd_dqd34 = x353 * x449 + x326 * minv33 + x335 * x452 + x334 * x455
+                - x336 * x448 - k45 * (x331 * x459);
+            let dqdd_dqd35 = x344 * x448 + x343 * x452 - x354 * x449
+                + k36 * (x323 * minv33) + k45 * (x342 * x455 - x113 * x459);
+            let dqdd_dqd36 = -k45
+                * (x349 * x448 + x355 * x449 + x348 * x452 - x347 * x455);
+            let dqdd_dqd41 = x268 * x452 + x283 * minv44 - x284 * x450 - x350 * x451
+                - x281 * x456 - k45 * (x277 * x460);
+            let dqdd_dqd42 = x301 * x452 + x313 * minv44 - x314 * x450 - x351 * x451
+                - x311 * x456 - k45 * (x307 * x460);
+            let dqdd_dqd43 = -x316 * x450 - x352 * x451 - x315 * minv44
+                - k36 * (x233 * x456);
+            let dqdd_dqd44 = x353 * x451 + x334 * x456 - x336 * x450 - x326 * x452
+                - x335 * minv44 - k45 * (x331 * x460);
+            let dqdd_dqd45 = x344 * x450 - x354 * x451 - x343 * minv44
+                - k36 * (x323 * x452) + k45 * (x342 * x456 - x113 * x460);
+            let dqdd_dqd46 = -k45
+                * (x349 * x450 + x355 * x451 - x348 * minv44 - x347 * x456);
+            let dqdd_dqd51 = x268 * x455 + x281 * minv55 - x284 * x453 - x350 * x454
+                - x283 * x456 - k45 * (x277 * x461);
+            let dqdd_dqd52 = x301 * x455 + x311 * minv55 - x314 * x453 - x351 * x454
+                - x313 * x456 - k45 * (x307 * x461);
+            let dqdd_dqd53 = x315 * x456 - x316 * x453 - x352 * x454
+                + k36 * (x233 * minv55);
+            let dqdd_dqd54 = x353 * x454 + x335 * x456 - x336 * x453 - x326 * x455
+                - x334 * minv55 - k45 * (x331 * x461);
+            let dqdd_dqd55 = x344 * x453 + x343 * x456 - x354 * x454
+                - k36 * (x323 * x455) - k45 * (x113 * x461 + x342 * minv55);
+            let dqdd_dqd56 = -k45
+                * (x349 * x453 + x355 * x454 + x348 * x456 + x347 * minv55);
+            let dqdd_dqd61 = x268 * x459 + k45 * (x277 * minv66) - x284 * x457
+                - x350 * x458 - x283 * x460 - x281 * x461;
+            let dqdd_dqd62 = x301 * x459 + k45 * (x307 * minv66) - x314 * x457
+                - x351 * x458 - x313 * x460 - x311 * x461;
+            let dqdd_dqd63 = x315 * x460 - x316 * x457 - x352 * x458
+                - k36 * (x233 * x461);
+            let dqdd_dqd64 = x353 * x458 + x335 * x460 + x334 * x461
+                + k45 * (x331 * minv66) - x336 * x457 - x326 * x459;
+            let dqdd_dqd65 = x344 * x457 + x343 * x460 - x354 * x458
+                - k36 * (x323 * x459) + k45 * (x113 * minv66 + x342 * x461);
+            let dqdd_dqd66 = -k45
+                * (x349 * x457 + x355 * x458 + x348 * x460 - x347 * x461);
+            ::core::option::Option::Some((
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq12.get(),
+                        dqdd_dq13.get(),
+                        dqdd_dq14.get(),
+                        dqdd_dq15.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq22.get(),
+                        dqdd_dq23.get(),
+                        dqdd_dq24.get(),
+                        dqdd_dq25.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq32.get(),
+                        dqdd_dq33.get(),
+                        dqdd_dq34.get(),
+                        dqdd_dq35.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq42.get(),
+                        dqdd_dq43.get(),
+                        dqdd_dq44.get(),
+                        dqdd_dq45.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq52.get(),
+                        dqdd_dq53.get(),
+                        dqdd_dq54.get(),
+                        dqdd_dq55.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        dqdd_dq62.get(),
+                        dqdd_dq63.get(),
+                        dqdd_dq64.get(),
+                        dqdd_dq65.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        dqdd_dqd11.get(),
+                        dqdd_dqd12.get(),
+                        dqdd_dqd13.get(),
+                        dqdd_dqd14.get(),
+                        dqdd_dqd15.get(),
+                        dqdd_dqd16.get(),
+                        dqdd_dqd21.get(),
+                        dqdd_dqd22.get(),
+                        dqdd_dqd23.get(),
+                        dqdd_dqd24.get(),
+                        dqdd_dqd25.get(),
+                        dqdd_dqd26.get(),
+                        dqdd_dqd31.get(),
+                        dqdd_dqd32.get(),
+                        dqdd_dqd33.get(),
+                        dqdd_dqd34.get(),
+                        dqdd_dqd35.get(),
+                        dqdd_dqd36.get(),
+                        dqdd_dqd41.get(),
+                        dqdd_dqd42.get(),
+                        dqdd_dqd43.get(),
+                        dqdd_dqd44.get(),
+                        dqdd_dqd45.get(),
+                        dqdd_dqd46.get(),
+                        dqdd_dqd51.get(),
+                        dqdd_dqd52.get(),
+                        dqdd_dqd53.get(),
+                        dqdd_dqd54.get(),
+                        dqdd_dqd55.get(),
+                        dqdd_dqd56.get(),
+                        dqdd_dqd61.get(),
+                        dqdd_dqd62.get(),
+                        dqdd_dqd63.get(),
+                        dqdd_dqd64.get(),
+                        dqdd_dqd65.get(),
+                        dqdd_dqd66.get(),
+                    ],
+                ),
+                ::dh_model::nalgebra::SMatrix::<
+                    Real,
+                    6,
+                    6,
+                >::from_row_slice(
+                    &[
+                        minv11.get(),
+                        minv12.get(),
+                        minv13.get(),
+                        minv14.get(),
+                        minv15.get(),
+                        minv16.get(),
+                        minv12.get(),
+                        minv22.get(),
+                        minv23.get(),
+                        minv24.get(),
+                        minv25.get(),
+                        minv26.get(),
+                        minv13.get(),
+                        minv23.get(),
+                        minv33.get(),
+                        minv34.get(),
+                        minv35.get(),
+                        minv36.get(),
+                        minv14.get(),
+                        minv24.get(),
+                        minv34.get(),
+                        minv44.get(),
+                        minv45.get(),
+                        minv46.get(),
+                        minv15.get(),
+                        minv25.get(),
+                        minv35.get(),
+                        minv45.get(),
+                        minv55.get(),
+                        minv56.get(),
+                        minv16.get(),
+                        minv26.get(),
+                        minv36.get(),
+                        minv46.get(),
+                        minv56.get(),
+                        minv66.get(),
+                    ],
+                ),
+            ))
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, tau),
+            #[inline(always)]
+            || body::<Real, true>(q, qd, tau),
         )
     }
 }
@@ -2879,6 +4463,7 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -3690,6 +5275,7 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd),
         )
     }
@@ -3962,6 +5548,7 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd, qdd, base),
+            #[inline(always)]
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
@@ -4047,6 +5634,7 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }
@@ -4254,6 +5842,7 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, base),
+            #[inline(always)]
             || body::<Real, true>(q, base),
         )
     }

@@ -86,7 +86,11 @@ impl ::dh_model::Robot<2> for TwoLink {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -148,7 +152,11 @@ impl ::dh_model::Robot<2> for TwoLink {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -192,7 +200,11 @@ impl ::dh_model::Robot<2> for TwoLink {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 3 additions, 0 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
@@ -267,7 +279,11 @@ impl ::dh_model::Robot<2> for TwoLink {
         ::dh_model::__private::dispatch::<
             Real,
             _,
-        >(|| body::<Real, { ::dh_model::__private::FUSED }>(q), || body::<Real, true>(q))
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(q),
+            #[inline(always)]
+            || body::<Real, true>(q),
+        )
     }
     /// Straight-line code: 2 additions, 1 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
@@ -477,6 +493,7 @@ impl ::dh_model::Robot<2> for TwoLink {
             _,
         >(
             || body::<Real, { ::dh_model::__private::FUSED }>(q, qd),
+            #[inline(always)]
             || body::<Real, true>(q, qd),
         )
     }
@@ -494,6 +511,153 @@ impl ::dh_model::Robot<2> for TwoLink {
         >::from_column_slice(
             &[::dh_model::nalgebra::zero::<Real>(), ::dh_model::nalgebra::zero::<Real>()],
         )
+    }
+    /// Straight-line code: 6 additions, 10 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    #[inline]
+    fn inverse_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        qdd: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> (
+        ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+        ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+    ) {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let qdd1: Value<Real, F> = Value(qdd[0]);
+        let qdd2: Value<Real, F> = Value(qdd[1]);
+        let k0: Value<Real, F> = Value::constant(0.5);
+        let (s2, c2) = q2.sin_cos();
+        let dtau_dqd21 = qd1 * s2;
+        let x1 = (qd1 * qd1) * c2 - qdd1 * s2;
+        let x2 = qd1 + qd2;
+        let dtau_dq22 = k0 * x1;
+        let dtau_dq12 = k0 * (x1 - ((x2 * x2) * c2 + (qdd1 + qdd2) * s2));
+        let x3 = x2 * s2;
+        let dtau_dqd11 = dtau_dqd21 - x3;
+        let dtau_dqd12 = -x3;
+        (
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                2,
+                2,
+            >::from_row_slice(
+                &[
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    dtau_dq12.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    dtau_dq22.get(),
+                ],
+            ),
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                2,
+                2,
+            >::from_row_slice(
+                &[
+                    dtau_dqd11.get(),
+                    dtau_dqd12.get(),
+                    dtau_dqd21.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                ],
+            ),
+        )
+    }
+    /// Straight-line code: 20 additions, 34 multiplications, 5 divisions, 0 square roots, 2 sines and cosines.
+    #[inline]
+    fn forward_dynamics_derivatives<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        q: &::dh_model::nalgebra::SVector<Real, 2>,
+        qd: &::dh_model::nalgebra::SVector<Real, 2>,
+        tau: &::dh_model::nalgebra::SVector<Real, 2>,
+    ) -> ::core::option::Option<
+        (
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+            ::dh_model::nalgebra::SMatrix<Real, 2, 2>,
+        ),
+    > {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        let q2: Value<Real, F> = Value(q[1]);
+        let qd1: Value<Real, F> = Value(qd[0]);
+        let qd2: Value<Real, F> = Value(qd[1]);
+        let tau1: Value<Real, F> = Value(tau[0]);
+        let tau2: Value<Real, F> = Value(tau[1]);
+        let k0: Value<Real, F> = Value::constant(1.5);
+        let k1: Value<Real, F> = Value::constant(0.000000000001);
+        let k2: Value<Real, F> = Value::constant(0.0000000000015);
+        let k3: Value<Real, F> = Value::constant(0.5);
+        let k4: Value<Real, F> = Value::constant(0.25);
+        let k5: Value<Real, F> = Value::constant(0.00000000000025);
+        let k6: Value<Real, F> = Value::constant(1.0);
+        let (s2, c2) = q2.sin_cos();
+        let pivot1 = c2 + k0;
+        if !(pivot1.get() > (k1 * c2 + k2).get()) {
+            return ::core::option::Option::None;
+        }
+        let x1 = qd1 * s2;
+        let x2 = qd1 * qd1;
+        let x3 = x2 * c2;
+        let x4 = x2 * s2;
+        let x5 = qd1 + qd2;
+        let x6 = x5 * x5;
+        let x7 = tau1 - k3 * (x4 - x6 * s2);
+        let x8 = (k3 * c2 + k4) / pivot1;
+        let pivot2 = -x8 * (pivot1 * x8) + k4;
+        if !(pivot2.get() > k5.get()) {
+            return ::core::option::Option::None;
+        }
+        let x9 = (tau2 - k3 * x4 - x7 * x8) / pivot2;
+        let x10 = x5 * s2;
+        let x11 = x1 - x10;
+        let x12 = s2 * (x7 / pivot1 - x8 * x9);
+        let x13 = x12 - k3 * (x3 - x6 * c2 - s2 * x9);
+        let x14 = x3 - x12;
+        let minv22 = k6 / pivot2;
+        let minv11 = k6 / pivot1 + x8 * x8 * minv22;
+        let x15 = x8 * minv22;
+        let minv12 = -x15;
+        let dqdd_dq12 = minv11 * x13 + k3 * (x15 * x14);
+        let dqdd_dq22 = -x15 * x13 - k3 * (minv22 * x14);
+        let dqdd_dqd11 = x1 * x15 - x11 * minv11;
+        let dqdd_dqd12 = x10 * minv11;
+        let dqdd_dqd21 = x11 * x15 - x1 * minv22;
+        let dqdd_dqd22 = -x10 * x15;
+        ::core::option::Option::Some((
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                2,
+                2,
+            >::from_row_slice(
+                &[
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    dqdd_dq12.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    dqdd_dq22.get(),
+                ],
+            ),
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                2,
+                2,
+            >::from_row_slice(
+                &[dqdd_dqd11.get(), dqdd_dqd12.get(), dqdd_dqd21.get(), dqdd_dqd22.get()],
+            ),
+            ::dh_model::nalgebra::SMatrix::<
+                Real,
+                2,
+                2,
+            >::from_row_slice(&[minv11.get(), minv12.get(), minv12.get(), minv22.get()]),
+        ))
     }
 }
 #[automatically_derived]

@@ -90,4 +90,25 @@ pub trait Robot<const N: usize> {
     /// sign (none at `qd = 0`), what [`Robot::inverse_dynamics`] adds to the rigid body's;
     /// zero when the description has no friction.
     fn friction_torques<T: RealField + Copy>(&self, qd: &SVector<T, N>) -> SVector<T, N>;
+
+    /// `(∂τ/∂q, ∂τ/∂q̇)` of [`Robot::inverse_dynamics`] at `(q, qd, qdd)`; `∂τ/∂q̈` is `M`.
+    /// Viscous friction's derivative is its coefficient; Coulomb friction's is zero (it is
+    /// constant on each side of `q̇ = 0`, where it jumps).
+    fn inverse_dynamics_derivatives<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        qdd: &SVector<T, N>,
+    ) -> (SMatrix<T, N, N>, SMatrix<T, N, N>);
+
+    /// `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)` of [`Robot::forward_dynamics`] at `(q, qd, tau)` (`∂q̈/∂τ` is
+    /// `M⁻¹`), from `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = FD(q, qd, tau)`; `None` where forward
+    /// dynamics is. Friction as in [`Robot::inverse_dynamics_derivatives`].
+    #[allow(clippy::type_complexity)]
+    fn forward_dynamics_derivatives<T: RealField + Copy>(
+        &self,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        tau: &SVector<T, N>,
+    ) -> Option<(SMatrix<T, N, N>, SMatrix<T, N, N>, SMatrix<T, N, N>)>;
 }

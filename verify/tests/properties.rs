@@ -21,7 +21,7 @@ fn report(
     qdd: &[f64],
 ) -> Result<(), TestCaseError> {
     let r = check_state(model, numeric, q, qd, qdd);
-    prop_assert!(r.checked >= 28, "only {} properties checked", r.checked);
+    prop_assert!(r.checked >= 38, "only {} properties checked", r.checked);
     prop_assert!(r.ok(), "{:#?}", r.failures);
     Ok(())
 }

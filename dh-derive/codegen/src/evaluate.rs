@@ -217,6 +217,47 @@ impl SymbolicModel {
         ))
     }
 
+    /// `(∂τ/∂q, ∂τ/∂q̇)` at `(q, q̇, q̈)`.
+    pub fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = self.n();
+        let v = self.evaluate(Method::InverseDynamicsDerivatives, &[q, qd, qdd]);
+        let (dq, dqd) = v.split_at(n * n);
+        (
+            DMatrix::from_row_slice(n, n, dq),
+            DMatrix::from_row_slice(n, n, dqd),
+        )
+    }
+
+    /// `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)` at `(q, q̇, τ)`, or `None` where forward dynamics is.
+    #[allow(clippy::type_complexity)]
+    pub fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+    ) -> Option<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>)> {
+        let n = self.n();
+        if let Shape::AlwaysNone = self
+            .generated
+            .function(Method::ForwardDynamicsDerivatives)
+            .shape
+        {
+            return None;
+        }
+        let v = self.evaluate(Method::ForwardDynamicsDerivatives, &[q, qd, tau]);
+        let (matrices, guards) = v.split_at(3 * n * n);
+        if !guards.chunks(2).all(|guard| guard[0] > guard[1]) {
+            return None;
+        }
+        let m = |k: usize| DMatrix::from_row_slice(n, n, &matrices[k * n * n..(k + 1) * n * n]);
+        Some((m(0), m(1), m(2)))
+    }
+
     /// `U`.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         self.evaluate(Method::PotentialEnergy, &[q])[0]

@@ -63,18 +63,24 @@ impl Generated {
         // The base parameters come from the regressor's nodes once every method before them
         // is derived, so that finding them renumbers no node of those methods. Without them
         // their methods are not derived and their trait is not implemented.
-        let mut methods: Vec<Method> = Method::ALL
-            .into_iter()
-            .filter(|m| !m.of_base_parameters())
-            .collect();
-        let mut first: Vec<Option<Derivation>> =
-            methods.iter().map(|m| m.derive(&mut model)).collect();
-        let base = model.base_parameters();
-        if base.is_some() {
-            for m in Method::ALL.into_iter().filter(|m| m.of_base_parameters()) {
-                first.push(m.derive(&mut model));
-                methods.push(m);
+        // Methods are derived in the order of `Method::ALL`, so one added at its end renumbers
+        // no node of those before it.
+        let mut methods: Vec<Method> = Vec::new();
+        let mut first: Vec<Option<Derivation>> = Vec::new();
+        let mut base = None;
+        let mut base_found = false;
+        for m in Method::ALL {
+            if m.of_base_parameters() {
+                if !base_found {
+                    base = model.base_parameters();
+                    base_found = true;
+                }
+                if base.is_none() {
+                    continue;
+                }
             }
+            first.push(m.derive(&mut model));
+            methods.push(m);
         }
         let b = base.as_ref().map_or(0, |base| base.columns.len());
         let functions = methods
@@ -512,7 +518,11 @@ fn method_tokens(f: &Function, dof: usize, base: usize, real: &TokenStream) -> T
     } else {
         // The body once, generic over whether its arithmetic fuses: `dispatch` runs it
         // compiled for AVX2 and FMA where the processor has them and the build does not
-        // assume them, else as the build targets.
+        // assume them, else as the build targets. The fused closure must inline into
+        // `dispatch`'s function compiled for AVX2 and FMA: a body too large for the inliner's
+        // own choice (the Panda's derivatives) would otherwise be compiled apart, without
+        // them, and call the library's `fma` for every fused operation (10× slower). The plain
+        // closure has the build's own features wherever it is compiled.
         quote! {
             #[inline(always)]
             fn body<#real, const F: bool>(#(#params),*) -> #ret {
@@ -520,6 +530,7 @@ fn method_tokens(f: &Function, dof: usize, base: usize, real: &TokenStream) -> T
             }
             ::dh_model::__private::dispatch::<Real, _>(
                 || body::<Real, { ::dh_model::__private::FUSED }>(#(#args),*),
+                #[inline(always)]
                 || body::<Real, true>(#(#args),*),
             )
         }

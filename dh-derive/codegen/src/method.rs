@@ -50,13 +50,17 @@ pub enum Method {
     GravityTorquesWith,
     /// `M(q; β)` (`dh_model::BaseParameters`).
     MassMatrixWith,
+    /// `(∂τ/∂q, ∂τ/∂q̇)` at `(q, q̇, q̈)`.
+    InverseDynamicsDerivatives,
+    /// `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)` at `(q, q̇, τ)`, `None` where forward dynamics is.
+    ForwardDynamicsDerivatives,
 }
 
 impl Method {
     /// Every method, in the order the trait declares them (and the expansion lists them). Each
     /// method's first derivation is made in this order, so a method added at the end
     /// renumbers no node (and changes no text) of the methods before it.
-    pub const ALL: [Method; 18] = [
+    pub const ALL: [Method; 20] = [
         Method::ForwardKinematics,
         Method::LinkFrames,
         Method::Jacobian,
@@ -75,6 +79,8 @@ impl Method {
         Method::InverseDynamicsWith,
         Method::GravityTorquesWith,
         Method::MassMatrixWith,
+        Method::InverseDynamicsDerivatives,
+        Method::ForwardDynamicsDerivatives,
     ];
 
     /// The trait method's name.
@@ -98,6 +104,8 @@ impl Method {
             Method::InverseDynamicsWith => "inverse_dynamics_with",
             Method::GravityTorquesWith => "gravity_torques_with",
             Method::MassMatrixWith => "mass_matrix_with",
+            Method::InverseDynamicsDerivatives => "inverse_dynamics_derivatives",
+            Method::ForwardDynamicsDerivatives => "forward_dynamics_derivatives",
         }
     }
 
@@ -133,11 +141,14 @@ impl Method {
             | Method::GravityTorques
             | Method::PotentialEnergy => &[Q],
             Method::CoriolisMatrix | Method::KineticEnergy | Method::JacobianDrift => &[Q, Qd],
-            Method::InverseDynamics | Method::Regressor | Method::BaseRegressor => &[Q, Qd, Qdd],
+            Method::InverseDynamics
+            | Method::Regressor
+            | Method::BaseRegressor
+            | Method::InverseDynamicsDerivatives => &[Q, Qd, Qdd],
             Method::InverseDynamicsWith => &[Q, Qd, Qdd, VarKind::Base],
             Method::GravityTorquesWith | Method::MassMatrixWith => &[Q, VarKind::Base],
             Method::FrictionTorques => &[Qd],
-            Method::ForwardDynamics => &[Q, Qd, Tau],
+            Method::ForwardDynamics | Method::ForwardDynamicsDerivatives => &[Q, Qd, Tau],
         }
     }
 
@@ -159,6 +170,8 @@ impl Method {
             Method::BaseRegressor => Shape::Matrix(n, base),
             Method::InverseDynamicsWith | Method::GravityTorquesWith => Shape::Vector(n),
             Method::MassMatrixWith => Shape::Matrix(n, n),
+            Method::InverseDynamicsDerivatives => Shape::Matrices(n, 2),
+            Method::ForwardDynamicsDerivatives => Shape::GuardedMatrices(n, 3),
         }
     }
 
@@ -184,13 +197,26 @@ impl Method {
             Method::InverseDynamicsWith => vector_names("tau", n),
             Method::GravityTorquesWith => vector_names("g", n),
             Method::MassMatrixWith => matrix_names("m", n, n, n),
+            Method::InverseDynamicsDerivatives => [
+                matrix_names("dtau_dq", n, n, n),
+                matrix_names("dtau_dqd", n, n, n),
+            ]
+            .concat(),
+            Method::ForwardDynamicsDerivatives => [
+                matrix_names("dqdd_dq", n, n, n),
+                matrix_names("dqdd_dqd", n, n, n),
+                matrix_names("minv", n, n, n),
+            ]
+            .concat(),
         }
     }
 
     /// The names of its guards' bindings.
     pub(crate) fn guard_names(self, n: usize) -> Vec<String> {
         match self {
-            Method::ForwardDynamics => vector_names("pivot", n),
+            Method::ForwardDynamics | Method::ForwardDynamicsDerivatives => {
+                vector_names("pivot", n)
+            }
             _ => Vec::new(),
         }
     }
@@ -225,6 +251,14 @@ impl Method {
             }
             Method::InverseDynamicsWith | Method::GravityTorquesWith => vector,
             Method::MassMatrixWith => quote!(::dh_model::nalgebra::SMatrix<Real, #n, #n>),
+            Method::InverseDynamicsDerivatives => {
+                let m = quote!(::dh_model::nalgebra::SMatrix<Real, #n, #n>);
+                quote!((#m, #m))
+            }
+            Method::ForwardDynamicsDerivatives => {
+                let m = quote!(::dh_model::nalgebra::SMatrix<Real, #n, #n>);
+                quote!(::core::option::Option<(#m, #m, #m)>)
+            }
         }
     }
 
@@ -252,6 +286,8 @@ impl Method {
             Method::InverseDynamicsWith => model.inverse_dynamics_with().into(),
             Method::GravityTorquesWith => model.gravity_torques_with().into(),
             Method::MassMatrixWith => model.mass_matrix_with().into(),
+            Method::InverseDynamicsDerivatives => model.inverse_dynamics_derivatives().into(),
+            Method::ForwardDynamicsDerivatives => return model.forward_dynamics_derivatives(),
         })
     }
 

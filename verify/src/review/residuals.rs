@@ -259,6 +259,27 @@ pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, 
                         .expect("the command line has the base parameters"),
                     numeric.mass_matrix(&q),
                 ),
+                Method::InverseDynamicsDerivatives => {
+                    let (dq, dqd) = model.inverse_dynamics_derivatives(&q, &qd, &qdd);
+                    let (want_dq, want_dqd) = numeric.inverse_dynamics_derivatives(&q, &qd, &qdd);
+                    residual.add(&dq, &want_dq);
+                    (dqd, want_dqd)
+                }
+                Method::ForwardDynamicsDerivatives => {
+                    match (
+                        model.forward_dynamics_derivatives(&q, &qd, &tau),
+                        numeric.forward_dynamics_derivatives(&q, &qd, &tau),
+                    ) {
+                        (Some((dq, dqd, inverse)), Ok((want_dq, want_dqd, want_inverse))) => {
+                            residual.add(&dq, &want_dq);
+                            residual.add(&dqd, &want_dqd);
+                            (inverse, want_inverse)
+                        }
+                        // Both say M is singular here: they agree.
+                        (None, Err(_)) => (scalar(0.0), scalar(0.0)),
+                        _ => (scalar(f64::NAN), scalar(0.0)),
+                    }
+                }
             };
             residual.add(&got, &want);
         }

@@ -21,6 +21,7 @@
 mod base_parameters;
 mod chain;
 mod christoffel;
+mod dynamics_derivatives;
 mod energy;
 mod equation_of_motion;
 mod jacobian;

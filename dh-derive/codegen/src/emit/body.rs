@@ -341,6 +341,22 @@ fn return_value(em: &mut Emitter, function: &Function) -> TokenStream {
             ))
         }
         Shape::AlwaysNone => quote!(::core::option::Option::None),
+        Shape::Matrices(n, k) | Shape::GuardedMatrices(n, k) => {
+            let matrices: Vec<TokenStream> = outputs
+                .chunks(n * n)
+                .map(|m| {
+                    let n = lit(n);
+                    quote!(::dh_model::nalgebra::SMatrix::<Real, #n, #n>::from_row_slice(&[#(#m),*]))
+                })
+                .collect();
+            debug_assert_eq!(matrices.len(), k);
+            match function.shape {
+                Shape::GuardedMatrices(..) => {
+                    quote!(::core::option::Option::Some((#(#matrices),*)))
+                }
+                _ => quote!((#(#matrices),*)),
+            }
+        }
         Shape::Matrix(r, c) => {
             let (r, c) = (lit(r), lit(c));
             quote!(::dh_model::nalgebra::SMatrix::<Real, #r, #c>::from_row_slice(&[#(#outputs),*]))

@@ -42,6 +42,11 @@ pub enum Shape {
     PoseAndJacobian(usize),
     /// `Option` of a column vector; `None` unless every guard is positive.
     GuardedVector(usize),
+    /// A tuple of `k` square `n × n` matrices, each row-major: `Matrices(n, k)`.
+    Matrices(usize, usize),
+    /// `Option` of a tuple of `k` square `n × n` matrices; `None` unless every guard is
+    /// positive.
+    GuardedMatrices(usize, usize),
     /// Always `None`: the result never exists (forward dynamics of a robot whose mass matrix
     /// is singular at every configuration).
     AlwaysNone,

@@ -1,0 +1,88 @@
+//! The partial derivatives of inverse and forward dynamics, for optimal control: the
+//! Newton–Euler pass differentiated in the graph (forward mode, one direction per joint
+//! variable, memoised, so the derivatives of shared subexpressions stay shared), and forward
+//! dynamics' through `∂q̈/∂x = −M⁻¹ ∂τ/∂x` on the `L D Lᵀ` factors of `M` it already has.
+//!
+//! Coulomb friction's torque is constant on each side of `q̇ = 0` and jumps there: its
+//! derivative is taken to be that of its sides, zero. Viscous friction's is its coefficient.
+
+use super::ldlt::Factors;
+use super::{Derivation, Model};
+use crate::graph::{Direction, Graph, Id, Var, VarKind};
+
+impl Model {
+    /// `∂τ/∂q` then `∂τ/∂q̇` at `(q, q̇, q̈)`, each n × n row-major (`∂τ/∂q̈` is `M`).
+    pub fn inverse_dynamics_derivatives(&mut self) -> Vec<Id> {
+        let tau = self.inverse_dynamics().outputs;
+        let mut out = jacobian_in(&mut self.graph, &tau, VarKind::Q);
+        out.extend(jacobian_in(&mut self.graph, &tau, VarKind::Qd));
+        out
+    }
+
+    /// `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` at `(q, q̇, τ)`, each n × n row-major, guarded by the
+    /// pivots of forward dynamics; `None` when `M` is singular at every configuration.
+    ///
+    /// Inverse dynamics is the identity `ID(q, q̇, FD(q, q̇, τ)) = τ`; differentiated,
+    /// `∂τ/∂x + M ∂q̈/∂x = 0` with `∂τ/∂x` taken at fixed `q̈` and evaluated at `q̈ = FD`.
+    /// `τ = M(q) q̈ + b(q, q̇)` is affine in `q̈`, so `∂τ/∂q̇ = ∂b/∂q̇` and
+    /// `∂τ/∂q_k = ∂b/∂q_k + (∂M/∂q_k) q̈`: only that last product waits for forward dynamics'
+    /// solution, where differentiating the Newton–Euler pass at `q̈ = FD` would run its whole
+    /// recursion after it.
+    pub fn forward_dynamics_derivatives(&mut self) -> Option<Derivation> {
+        let n = self.dof;
+        let m = self.mass_matrix();
+        let bias = self.bias_torques();
+        let rhs: Vec<Id> = (0..n)
+            .map(|i| self.graph.sub(self.inputs.tau[i], bias[i]))
+            .collect();
+        let factors = Factors::new(&mut self.graph, &m)?;
+        let qdd = factors.solve(&mut self.graph, &rhs);
+        let g = &mut self.graph;
+        let mut dtau_dq = jacobian_in(g, &bias, VarKind::Q);
+        for k in 0..n {
+            let dir = Direction::Partial(Var {
+                kind: VarKind::Q,
+                index: k,
+            });
+            for i in 0..n {
+                let mut terms = vec![dtau_dq[i * n + k]];
+                for (j, &a) in qdd.iter().enumerate() {
+                    let dm = g.derivative(m[i * n + j], dir);
+                    terms.push(g.mul(dm, a));
+                }
+                dtau_dq[i * n + k] = g.sum(&terms);
+            }
+        }
+        let dtau_dqd = jacobian_in(g, &bias, VarKind::Qd);
+        let inverse = factors.inverse(g);
+        let mut outputs = Vec::with_capacity(3 * n * n);
+        for block in [&dtau_dq, &dtau_dqd] {
+            for i in 0..n {
+                for j in 0..n {
+                    let terms: Vec<Id> = (0..n)
+                        .map(|k| g.mul(inverse[i * n + k], block[k * n + j]))
+                        .collect();
+                    let s = g.sum(&terms);
+                    outputs.push(g.neg(s));
+                }
+            }
+        }
+        outputs.extend(inverse);
+        Some(Derivation {
+            outputs,
+            guards: factors.guards,
+        })
+    }
+}
+
+/// `∂f_i/∂x_j` for the joint variables `x` of `kind`, n × n row-major.
+fn jacobian_in(g: &mut Graph, f: &[Id], kind: VarKind) -> Vec<Id> {
+    let n = f.len();
+    let mut out = Vec::with_capacity(n * n);
+    for &fi in f {
+        for index in 0..n {
+            out.push(g.derivative(fi, Direction::Partial(Var { kind, index })));
+        }
+    }
+    out
+}
