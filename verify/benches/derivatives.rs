@@ -13,43 +13,17 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use dh_generated::{Panda, Puma560, Puma560Motors, Stanford, TwoLink};
 use dh_model::Robot;
 use dh_model::nalgebra::{SMatrix, SVector};
-use dh_verify::states::States;
 use num_dual::{Derivative, Dual64, DualSVec64};
 
-const STATES: usize = 256;
+mod common;
+use common::{STATES, states};
 
-/// The states timed, the same in every run.
-fn states<const N: usize>() -> Vec<[SVector<f64, N>; 3]> {
-    let mut x = States(0x9E37_79B9_7F4A_7C15);
-    (0..STATES)
-        .map(|_| [(); 3].map(|_| SVector::<f64, N>::from_fn(|_, _| x.uniform() * 4.0 - 2.0)))
-        .collect()
-}
-
-/// `(∂τ/∂q, ∂τ/∂q̇)` by 2n passes of `Dual64` through the generated inverse dynamics.
-fn by_dual<const N: usize, R: Robot<N>>(
-    robot: &R,
-    [q, qd, qdd]: &[SVector<f64, N>; 3],
-) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
-    let mut dq = SMatrix::<f64, N, N>::zeros();
-    let mut dqd = SMatrix::<f64, N, N>::zeros();
-    let constant = |v: &SVector<f64, N>| v.map(Dual64::from);
-    for j in 0..N {
-        let seeded = |v: &SVector<f64, N>| {
-            SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(v[i], if i == j { 1.0 } else { 0.0 }))
-        };
-        let t = robot.inverse_dynamics(&seeded(q), &constant(qd), &constant(qdd));
-        dq.set_column(j, &t.map(|x| x.eps));
-        let t = robot.inverse_dynamics(&constant(q), &seeded(qd), &constant(qdd));
-        dqd.set_column(j, &t.map(|x| x.eps));
-    }
-    (dq, dqd)
-}
-
-/// `(∂q̈/∂q, ∂q̈/∂q̇)` by 2n passes of `Dual64` through the generated forward dynamics.
-fn forward_by_dual<const N: usize, R: Robot<N>>(
-    robot: &R,
-    [q, qd, tau]: &[SVector<f64, N>; 3],
+/// The partial derivatives of `f(q, qd)` in `q` and in `qd`, by 2n passes of `Dual64`;
+/// `None` where `f` is.
+fn by_dual<const N: usize>(
+    f: impl Fn(&SVector<Dual64, N>, &SVector<Dual64, N>) -> Option<SVector<Dual64, N>>,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
 ) -> Option<(SMatrix<f64, N, N>, SMatrix<f64, N, N>)> {
     let mut dq = SMatrix::<f64, N, N>::zeros();
     let mut dqd = SMatrix::<f64, N, N>::zeros();
@@ -58,10 +32,8 @@ fn forward_by_dual<const N: usize, R: Robot<N>>(
         let seeded = |v: &SVector<f64, N>| {
             SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(v[i], if i == j { 1.0 } else { 0.0 }))
         };
-        let a = robot.forward_dynamics(&seeded(q), &constant(qd), &constant(tau))?;
-        dq.set_column(j, &a.map(|x| x.eps));
-        let a = robot.forward_dynamics(&constant(q), &seeded(qd), &constant(tau))?;
-        dqd.set_column(j, &a.map(|x| x.eps));
+        dq.set_column(j, &f(&seeded(q), &constant(qd))?.map(|x| x.eps));
+        dqd.set_column(j, &f(&constant(q), &seeded(qd))?.map(|x| x.eps));
     }
     Some((dq, dqd))
 }
@@ -121,7 +93,13 @@ fn bench_robot<const N: usize, const W: usize, R: Robot<N>>(c: &mut Criterion, r
     });
     group.bench_function("dual/inverse_dynamics_2n_passes", |b| {
         b.iter(|| {
-            black_box(&by_dual(&robot, black_box(pick())));
+            let [q, qd, qdd] = black_box(pick());
+            let qdd = qdd.map(Dual64::from);
+            black_box(&by_dual(
+                |q, qd| Some(robot.inverse_dynamics(q, qd, &qdd)),
+                q,
+                qd,
+            ));
         })
     });
     group.bench_function("dual/inverse_dynamics_one_pass", |b| {
@@ -131,7 +109,9 @@ fn bench_robot<const N: usize, const W: usize, R: Robot<N>>(c: &mut Criterion, r
     });
     group.bench_function("dual/forward_dynamics_2n_passes", |b| {
         b.iter(|| {
-            black_box(&forward_by_dual(&robot, black_box(pick())));
+            let [q, qd, tau] = black_box(pick());
+            let tau = tau.map(Dual64::from);
+            black_box(&by_dual(|q, qd| robot.forward_dynamics(q, qd, &tau), q, qd));
         })
     });
     group.finish();

@@ -11,17 +11,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use dh_generated::{Panda, Puma560, Puma560Motors, Stanford, TwoLink};
 use dh_model::nalgebra::SVector;
 use dh_model::{BaseParameters, NumericModel};
-use dh_verify::states::States;
 
-const STATES: usize = 256;
-
-/// The states timed, the same in every run.
-fn states<const N: usize>() -> Vec<[SVector<f64, N>; 3]> {
-    let mut x = States(0x9E37_79B9_7F4A_7C15);
-    (0..STATES)
-        .map(|_| [(); 3].map(|_| SVector::<f64, N>::from_fn(|_, _| x.uniform() * 4.0 - 2.0)))
-        .collect()
-}
+mod common;
+use common::{STATES, states};
 
 fn bench_robot<const N: usize, const P: usize, const B: usize, R: BaseParameters<N, P, B>>(
     c: &mut Criterion,
