@@ -172,7 +172,9 @@ fn a_wrong_derivative_fails_its_own_properties_and_no_other() {
         assert!(names.contains(&wanted), "{wanted}: {names:?}");
     }
     assert!(
-        names.iter().all(|n| n.contains("∂τ/∂q̇") || n.contains("(∂τ/∂q̇)")),
+        names
+            .iter()
+            .all(|n| n.contains("∂τ/∂q̇") || n.contains("(∂τ/∂q̇)")),
         "{names:?}"
     );
 }
