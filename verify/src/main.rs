@@ -7,6 +7,38 @@ use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand};
 
+/// `println!` to standard output, ending the program quietly where the reader has gone
+/// (`dh-verify expand … | head`): a closed pipe is the reader's choice, not an error, and
+/// `println!` would panic on it.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($arg)*) {
+            $crate::stdout_failed(e)
+        }
+    }};
+}
+
+/// `print!` as [`say!`] is `println!`.
+macro_rules! say_text {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = write!(std::io::stdout(), $($arg)*) {
+            $crate::stdout_failed(e)
+        }
+    }};
+}
+
+/// Where writing to standard output failed: exit 0 when the reader closed the pipe (as
+/// `head` does once it has its lines), 2 with the reason otherwise (a full disk, say).
+fn stdout_failed(e: std::io::Error) -> ! {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    eprintln!("cannot write to standard output: {e}");
+    std::process::exit(2)
+}
+
 #[path = "cli/identification.rs"]
 mod identification;
 use dh_codegen::SymbolicModel;
@@ -216,15 +248,19 @@ fn compiled<const N: usize, const P: usize, const B: usize, R: BaseParameters<N,
 }
 
 fn print_outcomes(outcomes: &[Outcome]) -> bool {
-    println!(
+    say!(
         "{:<22} {:>3} {:>7} {:>11} {:>9}  result",
-        "robot", "dof", "states", "properties", "time"
+        "robot",
+        "dof",
+        "states",
+        "properties",
+        "time"
     );
     let mut ok = true;
     for o in outcomes {
         let pass = o.failures.is_empty();
         ok &= pass;
-        println!(
+        say!(
             "{:<22} {:>3} {:>7} {:>11} {:>8.2}s  {}",
             o.name,
             o.dof,
@@ -234,7 +270,7 @@ fn print_outcomes(outcomes: &[Outcome]) -> bool {
             if pass { "all hold" } else { "FAILED" }
         );
         for f in &o.failures {
-            println!("    {f}");
+            say!("    {f}");
         }
     }
     ok
@@ -243,14 +279,14 @@ fn print_outcomes(outcomes: &[Outcome]) -> bool {
 fn paper(out: &Path) -> Result<bool, ExitCode> {
     match dh_verify::reproduce::write_report(out) {
         Ok(summary) => {
-            println!(
+            say!(
                 "\nThe paper (Biswal, Samnam, Mohanty 2020), reproduced into {}:",
                 out.display()
             );
             for line in &summary.lines {
-                println!("  {line}");
+                say!("  {line}");
             }
-            println!(
+            say!(
                 "  {} of {} audited claims fail; details and numbers in {}",
                 summary.failing_claims,
                 summary.claims,
@@ -270,7 +306,7 @@ fn report(cases: usize, out: &Path) -> ExitCode {
         return code;
     }
     let since = Instant::now();
-    println!("Checking every bundled robot's generated code on {cases} random states each:\n");
+    say!("Checking every bundled robot's generated code on {cases} random states each:\n");
     let outcomes = vec![
         compiled(Paper2R, cases, since),
         compiled(Paper2RPointMass, cases, since),
@@ -333,7 +369,7 @@ fn main() -> ExitCode {
                     start.elapsed().as_secs_f64()
                 );
             }
-            print!("{code}");
+            say_text!("{code}");
             ExitCode::SUCCESS
         }
         Command::Ops { spec, json } => {
@@ -352,20 +388,31 @@ fn main() -> ExitCode {
                         )
                     })
                     .collect();
-                println!(
+                say!(
                     "{}",
                     serde_json::to_string_pretty(&map).expect("plain JSON")
                 );
             } else {
-                println!(
+                say!(
                     "{:<32} {:>6} {:>6} {:>5} {:>5} {:>5} {:>5}",
-                    "function", "add", "mul", "div", "sqrt", "trig", "sign"
+                    "function",
+                    "add",
+                    "mul",
+                    "div",
+                    "sqrt",
+                    "trig",
+                    "sign"
                 );
                 for (method, o) in counts {
                     let name = method.name();
-                    println!(
+                    say!(
                         "{name:<32} {:>6} {:>6} {:>5} {:>5} {:>5} {:>5}",
-                        o.add, o.mul, o.div, o.sqrt, o.trig, o.sign
+                        o.add,
+                        o.mul,
+                        o.div,
+                        o.sqrt,
+                        o.trig,
+                        o.sign
                     );
                 }
             }

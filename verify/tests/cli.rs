@@ -211,3 +211,25 @@ fn a_degenerate_model_is_explained_once_and_passes() {
     assert_eq!(code, 0);
     assert!(!err.contains("note:"), "{err}");
 }
+
+/// A reader that stops early (`dh-verify expand … | head`) closes the pipe: the command ends
+/// quietly, with exit 0, rather than panicking on the next line it writes.
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_dh-verify"))
+        .args(["expand", &robot("panda")])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut head = [0u8; 64];
+    child.stdout.take().unwrap().read_exact(&mut head).unwrap();
+    // The read end is dropped here, with most of the Panda's expansion (hundreds of KB, far
+    // more than a pipe holds) not yet written.
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}

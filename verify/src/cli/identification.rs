@@ -170,17 +170,18 @@ pub fn excite(o: ExciteOptions) -> ExitCode {
     });
     match written {
         Ok(count) => {
-            println!(
+            say!(
                 "condition number of the stacked base regressor over one period: {:.4} ({} instants)",
-                found.condition_number, settings.samples
+                found.condition_number,
+                settings.samples
             );
-            println!(
+            say!(
                 "random Fourier trajectories of the same bounds: median {:.4} over {} ({:.1}× worse)",
                 found.random_condition_number,
                 settings.random_trials,
                 found.random_condition_number / found.condition_number
             );
-            println!(
+            say!(
                 "{} evaluations; wrote {} samples ({} s at {} Hz) to {}",
                 found.evaluations,
                 count,
@@ -281,7 +282,7 @@ pub fn simulate(o: SimulateOptions) -> ExitCode {
     };
     match run() {
         Ok(count) => {
-            println!("wrote {count} samples to {}", o.out.display());
+            say!("wrote {count} samples to {}", o.out.display());
             ExitCode::SUCCESS
         }
         Err(e) => fail(e),
@@ -335,7 +336,7 @@ pub fn identify(o: IdentifyOptions) -> ExitCode {
         Ok(f) => f,
         Err(e) => return fail(e),
     };
-    print!("{}", found.table(&model));
+    say_text!("{}", found.table(&model));
     if let Some(out) = &o.out {
         let percent: Vec<f64> = (0..model.base_count())
             .map(|b| found.fit.relative_sd_percent(b))
@@ -351,7 +352,7 @@ pub fn identify(o: IdentifyOptions) -> ExitCode {
         if let Err(e) = std::fs::write(out, text) {
             return fail(format!("--out {}: cannot write: {e}", out.display()));
         }
-        println!("wrote the estimates to {}", out.display());
+        say!("wrote the estimates to {}", out.display());
     }
     // The plots show the validation log, or without one the identification log itself.
     let predicted = o.validate.as_ref().or(o.plots.as_ref().map(|_| &o.data));
@@ -361,13 +362,17 @@ pub fn identify(o: IdentifyOptions) -> ExitCode {
             Err(e) => return fail(e),
         };
         if o.validate.is_some() {
-            println!("\nvalidation on {}: {} samples", v.file, v.samples);
-            println!(
+            say!("\nvalidation on {}: {} samples", v.file, v.samples);
+            say!(
                 "{:<6} {:>14} {:>14} {:>9} {:>9}",
-                "joint", "error RMS", "torque RMS", "error %", "rows"
+                "joint",
+                "error RMS",
+                "torque RMS",
+                "error %",
+                "rows"
             );
             for j in 0..model.dof() {
-                println!(
+                say!(
                     "tau{:<3} {:>14.6e} {:>14.6e} {:>9.4} {:>9}",
                     j + 1,
                     v.error_rms[j],
@@ -381,7 +386,7 @@ pub fn identify(o: IdentifyOptions) -> ExitCode {
             if let Err(e) = plot::validation_plots(&v, model.dof(), folder) {
                 return fail(format!("--plots {}: {e}", folder.display()));
             }
-            println!(
+            say!(
                 "plots: {} and {}",
                 folder.join("torques.svg").display(),
                 folder.join("residuals.svg").display()
