@@ -5,7 +5,8 @@
 //!
 //! In `q̇` the rigid body's torques are quadratic, so a central difference of any step is
 //! exact up to rounding: it is taken with step 1. In `q` the five-point stencil of step
-//! [`lagrangian::STENCIL_STEP`] errs by about `1e-12` of the torques' scale. Coulomb friction
+//! [`lagrangian::STENCIL_STEP`] errs by about `1e-12` of the torques' scale, and forward
+//! dynamics' central difference of step [`FORWARD_STEP`] by about `4e-11`. Coulomb friction
 //! is held at its value at the state: its derivative is taken to be zero, as the generated
 //! code takes it (it is constant on each side of `q̇ = 0`, where it jumps); viscous friction's
 //! is its coefficient.
@@ -15,6 +16,11 @@ use nalgebra::{DMatrix, DVector};
 use super::lagrangian::{STENCIL_STEP, VELOCITY_STEP, five_point};
 use super::{NumericModel, ldlt};
 use crate::error::ModelError;
+
+/// The step of the central difference of forward dynamics in `q`: its error, `h² q̈‴ / 6` and
+/// the rounding `ε |q̈| / h`, is then about `4e-11` of `q̈`'s scale (for a `q̈` whose third
+/// derivative in an angle is of its own size, as sines' are).
+const FORWARD_STEP: f64 = 1e-5;
 
 fn moved(x: &[f64], i: usize, h: f64) -> Vec<f64> {
     let mut y = x.to_vec();
@@ -97,10 +103,11 @@ impl NumericModel {
         let mut dq = DMatrix::zeros(n, n);
         let mut dqd = DMatrix::zeros(n, n);
         for j in 0..n {
-            let h = STENCIL_STEP;
-            let at = |s: f64| fd(&moved(q, j, s * h), qd);
-            let (p2, p1, m1, m2) = (at(2.0)?, at(1.0)?, at(-1.0)?, at(-2.0)?);
-            dq.set_column(j, &((-p2 + p1 * 8.0 - m1 * 8.0 + m2) / (12.0 * h)));
+            // Each point of this difference is a whole forward dynamics (n + 1 Newton–Euler
+            // passes for M and the bias): two points, not the stencil's four.
+            let h = FORWARD_STEP;
+            let (plus, minus) = (fd(&moved(q, j, h), qd)?, fd(&moved(q, j, -h), qd)?);
+            dq.set_column(j, &((plus - minus) / (2.0 * h)));
             // M is that of `q` at every point of this difference: q̈ = M⁻¹ (τ − bias(q̇)).
             let h = VELOCITY_STEP;
             let at = |v: &[f64]| {
