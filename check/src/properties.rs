@@ -5,7 +5,7 @@
 
 use dh_model::nalgebra::{DMatrix, DVector, Matrix4, SVector};
 use dh_model::numeric::lagrangian::five_point;
-use dh_model::numeric::max_abs;
+use dh_model::numeric::{FORWARD_STEP, max_abs};
 use dh_model::{BaseParameters, NumericModel, Parameters, Robot};
 
 /// A robot's generated functions over `f64` slices: the IR evaluator of any spec, or the
@@ -849,11 +849,14 @@ fn derivatives(
             &want_inverse,
             1e-12 * cond * inverse_scale,
         );
+        // Far from zero each angle's rounding, over the difference's step, is the
+        // reference's own error.
+        let rounding = 4.0 * f64::EPSILON * q_max * max_abs(&want_q) / FORWARD_STEP;
         r.close(
             "∂q̈/∂q equals the numeric model's central differences",
             &fq,
             &want_q,
-            1e-9 * cond * inverse_scale * scale_q,
+            1e-9 * cond * inverse_scale * scale_q + rounding,
         );
         r.close(
             "∂q̈/∂q̇ equals the numeric model's central differences",

@@ -19,8 +19,10 @@ use crate::error::ModelError;
 
 /// The step of the central difference of forward dynamics in `q`: its error, `h² q̈‴ / 6` and
 /// the rounding `ε |q̈| / h`, is then about `4e-11` of `q̈`'s scale (for a `q̈` whose third
-/// derivative in an angle is of its own size, as sines' are).
-const FORWARD_STEP: f64 = 1e-5;
+/// derivative in an angle is of its own size, as sines' are). At large angles the rounding of
+/// each angle (`ε |q|`) over the step adds `ε |q| / h` relatively: a judge comparing with it
+/// must allow that.
+pub const FORWARD_STEP: f64 = 1e-5;
 
 fn moved(x: &[f64], i: usize, h: f64) -> Vec<f64> {
     let mut y = x.to_vec();

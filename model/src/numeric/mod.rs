@@ -10,6 +10,7 @@
 mod degeneracy;
 mod derivatives;
 pub use degeneracy::Degeneracy;
+pub use derivatives::FORWARD_STEP;
 pub mod energy;
 pub mod jacobian;
 pub mod kinematics;
