@@ -6,7 +6,6 @@
 //! Coulomb friction's torque is constant on each side of `q̇ = 0` and jumps there: its
 //! derivative is taken to be that of its sides, zero. Viscous friction's is its coefficient.
 
-use super::ldlt::Factors;
 use super::{Derivation, Model};
 use crate::graph::{Direction, Graph, Id, Var, VarKind};
 
@@ -30,13 +29,8 @@ impl Model {
     /// recursion after it.
     pub fn forward_dynamics_derivatives(&mut self) -> Option<Derivation> {
         let n = self.dof;
-        let m = self.mass_matrix();
-        let bias = self.bias_torques();
-        let rhs: Vec<Id> = (0..n)
-            .map(|i| self.graph.sub(self.inputs.tau[i], bias[i]))
-            .collect();
-        let factors = Factors::new(&mut self.graph, &m)?;
-        let qdd = factors.solve(&mut self.graph, &rhs);
+        let (factors, qdd) = self.factored_forward_dynamics()?;
+        let (m, bias) = (self.mass_matrix(), self.bias_torques());
         let g = &mut self.graph;
         let mut dtau_dq = jacobian_in(g, &bias, VarKind::Q);
         for k in 0..n {

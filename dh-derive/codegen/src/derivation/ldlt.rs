@@ -9,25 +9,27 @@ impl Model {
     /// `q̈ = M⁻¹ (τ - C q̇ - G)`, guarded by the factorisation's pivots; `None` when
     /// `M` is singular at every configuration.
     pub fn forward_dynamics(&mut self) -> Option<Derivation> {
+        let (factors, outputs) = self.factored_forward_dynamics()?;
+        Some(Derivation {
+            outputs,
+            guards: factors.guards,
+        })
+    }
+
+    /// `M`'s factors and `q̈ = M⁻¹ (τ - C q̇ - G - F)` solved with them, which forward
+    /// dynamics and its derivatives share; `None` when a pivot is a constant at or below its
+    /// floor (`dh_model::PIVOT_TOLERANCE`), so that `M` is singular at every configuration (a
+    /// joint that moves no mass and no inertia).
+    pub(super) fn factored_forward_dynamics(&mut self) -> Option<(Factors, Vec<Id>)> {
         let m = self.mass_matrix();
         let bias = self.bias_torques();
         let rhs: Vec<Id> = (0..self.dof)
             .map(|i| self.graph.sub(self.inputs.tau[i], bias[i]))
             .collect();
-        let (outputs, guards) = solve_ldlt(&mut self.graph, &m, &rhs)?;
-        Some(Derivation { outputs, guards })
+        let factors = Factors::new(&mut self.graph, &m)?;
+        let qdd = factors.solve(&mut self.graph, &rhs);
+        Some((factors, qdd))
     }
-}
-
-/// `qdd = M⁻¹ rhs` by an unrolled `L D Lᵀ` factorisation. Returns the solution and each
-/// pivot `D_j` with its floor `PIVOT_TOLERANCE · M_jj`, which the pivot must exceed for a
-/// result (`dh_model::PIVOT_TOLERANCE`); `None` when a pivot is a constant that does not, so
-/// that `M` is singular at every configuration (a joint that moves no mass and no inertia).
-#[allow(clippy::type_complexity)]
-fn solve_ldlt(g: &mut Graph, m: &[Id], rhs: &[Id]) -> Option<(Vec<Id>, Vec<(Id, Id)>)> {
-    let factors = Factors::new(g, m)?;
-    let x = factors.solve(g, rhs);
-    Some((x, factors.guards))
 }
 
 /// `M = L D Lᵀ`, unrolled: `L` unit lower triangular, `D` the pivots, each with its guard.
