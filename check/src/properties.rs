@@ -379,9 +379,10 @@ fn check(
     );
     let frames = model.link_frames(q);
     let last = frames.last().copied().unwrap_or_else(Matrix4::identity);
+    let tool = numeric.spec().tool.transform();
     r.close(
-        "link_frames end in forward_kinematics",
-        &as_dm(last),
+        "link_frames and the tool end in forward_kinematics",
+        &as_dm(last * tool),
         &as_dm(fk),
         1e-12 * length,
     );

@@ -218,6 +218,8 @@ impl ::dh_model::Robot<7> for Panda {
                     coulomb: [0.0, 0.0],
                 },
             ]),
+            base: ::dh_model::Placement::IDENTITY,
+            tool: ::dh_model::Placement::IDENTITY,
         }
     }
     /// Straight-line code: 44 additions, 77 multiplications, 0 divisions, 0 square roots, 14 sines and cosines.

@@ -72,6 +72,8 @@ impl ::dh_model::Robot<2> for Paper2R {
                     coulomb: [0.0, 0.0],
                 },
             ]),
+            base: ::dh_model::Placement::IDENTITY,
+            tool: ::dh_model::Placement::IDENTITY,
         }
     }
     /// Straight-line code: 3 additions, 4 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.

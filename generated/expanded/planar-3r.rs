@@ -60,6 +60,8 @@ impl ::dh_model::Robot<3> for Planar3R {
                     coulomb: [0.0, 0.0],
                 },
             ]),
+            base: ::dh_model::Placement::IDENTITY,
+            tool: ::dh_model::Placement::IDENTITY,
         }
     }
     /// Straight-line code: 6 additions, 0 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.

@@ -186,6 +186,8 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                     coulomb: [0.30367656000000004, -0.8052030000000001],
                 },
             ]),
+            base: ::dh_model::Placement::IDENTITY,
+            tool: ::dh_model::Placement::IDENTITY,
         }
     }
     /// Straight-line code: 26 additions, 48 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.

@@ -186,6 +186,8 @@ impl ::dh_model::Robot<6> for Puma560 {
                     coulomb: [0.0, 0.0],
                 },
             ]),
+            base: ::dh_model::Placement::IDENTITY,
+            tool: ::dh_model::Placement::IDENTITY,
         }
     }
     /// Straight-line code: 26 additions, 48 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.

@@ -183,6 +183,8 @@ impl ::dh_model::Robot<6> for Stanford {
                     coulomb: [0.0, 0.0],
                 },
             ]),
+            base: ::dh_model::Placement::IDENTITY,
+            tool: ::dh_model::Placement::IDENTITY,
         }
     }
     /// Straight-line code: 20 additions, 43 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.

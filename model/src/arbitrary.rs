@@ -15,6 +15,7 @@ use std::ops::RangeInclusive;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;
 
+use crate::placement::Placement;
 use crate::spec::{Convention, JointKind, LinkSpec, RobotSpec};
 
 /// An inertia tensor about the centre of mass: `I = tr(S) 1 - S` for a second moment of mass
@@ -89,15 +90,33 @@ pub fn motor() -> impl Strategy<Value = (f64, f64, [f64; 2])> {
     ]
 }
 
+/// A placement: the identity for half of them (most arms have no base or tool), otherwise an
+/// offset within 0.5 m in each axis and any orientation.
+pub fn placement() -> impl Strategy<Value = Placement> {
+    prop_oneof![
+        Just(Placement::IDENTITY),
+        (
+            prop::array::uniform3(-0.5..0.5f64),
+            prop::array::uniform3(-PI..PI)
+        )
+            .prop_map(|(xyz, rpy)| Placement {
+                xyz: xyz.into(),
+                rpy: rpy.into(),
+            }),
+    ]
+}
+
 /// A robot with a number of joints in `dof`, either convention, gravity of 9.81 m/s² in a
-/// random direction.
+/// random direction, and a base and a tool each either absent or random.
 pub fn robot_spec(dof: RangeInclusive<usize>) -> impl Strategy<Value = RobotSpec> {
     (
         prop::collection::vec(link(), dof),
         prop::bool::ANY,
         prop::array::uniform3(-1.0..1.0f64),
+        placement(),
+        placement(),
     )
-        .prop_map(|(links, modified, g)| {
+        .prop_map(|(links, modified, g, base, tool)| {
             let g = Vector3::from(g);
             let gravity = if g.norm() > 1e-3 {
                 g.normalize() * 9.81
@@ -113,6 +132,8 @@ pub fn robot_spec(dof: RangeInclusive<usize>) -> impl Strategy<Value = RobotSpec
                 },
                 gravity,
                 links,
+                base,
+                tool,
             }
         })
 }

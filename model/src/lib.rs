@@ -25,6 +25,7 @@ pub mod error;
 #[cfg(feature = "std")]
 pub mod numeric;
 pub mod parameters;
+pub mod placement;
 pub mod raw;
 pub mod robot;
 pub mod spec;
@@ -39,6 +40,7 @@ pub use nalgebra;
 #[cfg(feature = "std")]
 pub use numeric::NumericModel;
 pub use parameters::{BaseParameters, Parameters};
+pub use placement::Placement;
 pub use robot::{PIVOT_TOLERANCE, Robot};
 pub use spec::{
     Convention, JointKind, LinkSpec, RobotSpec, ValidSpec, inertia_entries, inertia_from_entries,

@@ -12,6 +12,7 @@ use alloc::vec::Vec;
 use nalgebra::Vector3;
 
 use crate::error::{Diagnostic, Place, Problem};
+use crate::placement::Placement;
 use crate::spec::{Convention, JointKind, LinkSpec, RobotSpec, ValidSpec, inertia_from_entries};
 
 /// A value of the description tree.
@@ -107,6 +108,16 @@ keys! {
         Gravity = "gravity",
         Units = "units",
         Link = "link",
+        Base = "base",
+        Tool = "tool",
+    }
+}
+
+keys! {
+    /// The keys of `[base]` and `[tool]`.
+    enum PlacementKey {
+        Xyz = "xyz",
+        Rpy = "rpy",
     }
 }
 
@@ -403,6 +414,25 @@ impl<S: Clone> Parser<S> {
         units
     }
 
+    /// `[base]` or `[tool]`: a translation in length units and a roll–pitch–yaw in angle units,
+    /// each defaulting to zero.
+    fn placement(&mut self, table: &'static str, raw: &Raw<S>, units: &Units) -> Placement {
+        let mut placement = Placement::IDENTITY;
+        let Some(entries) = self.table(Place::top(table), raw, "a table of `xyz`, `rpy`") else {
+            return placement;
+        };
+        for (key, entry) in self.entries::<PlacementKey>(entries, |k| Place::table(table, k)) {
+            let place = Place::table(table, key.name());
+            if let Some(v) = self.numbers::<3>(place, &entry.value) {
+                match key {
+                    PlacementKey::Xyz => placement.xyz = Vector3::from(v) * units.length,
+                    PlacementKey::Rpy => placement.rpy = Vector3::from(v) * units.angle,
+                }
+            }
+        }
+        placement
+    }
+
     fn link(&mut self, index: usize, raw: &Raw<S>, units: &Units) -> Option<LinkSpec> {
         let entries = self.table(Place::top("link"), raw, "a table of link keys")?;
         let entries = self.entries::<LinkKey>(entries, |k| Place::link(index, k));
@@ -695,13 +725,19 @@ pub fn parse_raw<S: Clone>(
                 Place::top("gravity"),
                 Problem::MissingKey {
                     key: "gravity",
-                    accepted: "give the gravitational acceleration in the base frame (m/s²), e.g. gravity = [0.0, 0.0, -9.81]",
+                    accepted: "give the gravitational acceleration in the world frame (the frame `base` is given in; m/s²), e.g. gravity = [0.0, 0.0, -9.81]",
                 },
                 &root_span,
             );
             None
         }
     };
+    let base = get(TopKey::Base)
+        .map(|raw| p.placement("base", raw, &units))
+        .unwrap_or_default();
+    let tool = get(TopKey::Tool)
+        .map(|raw| p.placement("tool", raw, &units))
+        .unwrap_or_default();
     let mut links = Vec::new();
     let mut links_ok = true;
     match get(TopKey::Link) {
@@ -741,6 +777,8 @@ pub fn parse_raw<S: Clone>(
         convention,
         gravity,
         links,
+        base,
+        tool,
     };
     let mut problems: Vec<(Place, Problem)> = Vec::new();
     if get(TopKey::Units).is_none() {
@@ -814,7 +852,24 @@ const LONGEST_WITHOUT_UNITS: f64 = 20.0;
 /// millimetres read as metres (`a = 300`, a 300 m arm). With `[units] length = "m"` the same
 /// number is taken as meant.
 fn millimetres_without_units(spec: &RobotSpec) -> Option<(Place, Problem)> {
-    spec.links.iter().enumerate().find_map(|(index, link)| {
+    let placed = [("base", &spec.base), ("tool", &spec.tool)]
+        .into_iter()
+        .find_map(|(table, placement)| {
+            placement
+                .xyz
+                .iter()
+                .find(|v| v.abs() > LONGEST_WITHOUT_UNITS && v.is_finite())
+                .map(|&metres| {
+                    (
+                        Place::table(table, "xyz"),
+                        Problem::LooksLikeMillimetres {
+                            metres,
+                            limit: LONGEST_WITHOUT_UNITS,
+                        },
+                    )
+                })
+        });
+    let linked = spec.links.iter().enumerate().find_map(|(index, link)| {
         let mut lengths = alloc::vec![("a", link.a), ("d", link.d)];
         lengths.extend(link.com.iter().map(|&c| ("com", c)));
         lengths
@@ -829,5 +884,6 @@ fn millimetres_without_units(spec: &RobotSpec) -> Option<(Place, Problem)> {
                     },
                 )
             })
-    })
+    });
+    linked.or(placed)
 }

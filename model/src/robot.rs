@@ -26,13 +26,14 @@ pub trait Robot<const N: usize> {
     /// The validated description, SI units.
     fn spec(&self) -> RobotSpec;
 
-    /// The pose of the last link frame in the base frame.
+    /// The tool's pose in the world frame: `base · (the chain) · tool`, the last link frame's
+    /// pose when the description has neither.
     fn forward_kinematics<T: RealField + Copy>(&self, q: &SVector<T, N>) -> Matrix4<T>;
 
-    /// The pose of every link frame in the base frame, base to tip.
+    /// The pose of every link frame in the world frame, base to tip (the tool not included).
     fn link_frames<T: RealField + Copy>(&self, q: &SVector<T, N>) -> [Matrix4<T>; N];
 
-    /// The geometric Jacobian of the last frame's origin, rows `[v; w]`, base frame.
+    /// The geometric Jacobian of the tool point, rows `[v; w]`, world frame.
     fn jacobian<T: RealField + Copy>(&self, q: &SVector<T, N>) -> SMatrix<T, 6, N>;
 
     /// The pose and the Jacobian together, sharing their trigonometry and subexpressions:
@@ -75,10 +76,10 @@ pub trait Robot<const N: usize> {
     /// `T = qdᵀ M qd / 2`: the links' and the rotors' kinetic energy.
     fn kinetic_energy<T: RealField + Copy>(&self, q: &SVector<T, N>, qd: &SVector<T, N>) -> T;
 
-    /// `U = -Σ m g · c`.
+    /// `U = -Σ m g · c`, the centres of mass `c` in the world frame.
     fn potential_energy<T: RealField + Copy>(&self, q: &SVector<T, N>) -> T;
 
-    /// `J̇(q, q̇) q̇`, rows `[v; w]`, base frame: the last frame's origin's acceleration when
+    /// `J̇(q, q̇) q̇`, rows `[v; w]`, world frame: the tool point's acceleration when
     /// `q̈ = 0`, the drift term of operational-space control (`ẍ = J q̈ + J̇ q̇`).
     fn jacobian_drift<T: RealField + Copy>(
         &self,

@@ -10,6 +10,7 @@ use alloc::vec::Vec;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use crate::error::{Diagnostic, Place, Problem, Unlocated};
+use crate::placement::Placement;
 
 /// The Denavit–Hartenberg convention of a table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -147,10 +148,16 @@ pub struct RobotSpec {
     pub name: String,
     /// The DH convention of the table.
     pub convention: Convention,
-    /// Gravitational acceleration in the base frame (m/s²), e.g. `[0, 0, -9.81]`.
+    /// Gravitational acceleration in the world frame (m/s²), e.g. `[0, 0, -9.81]`: the frame
+    /// `base` is given in, which is the arm's frame 0 when `base` is the identity.
     pub gravity: Vector3<f64>,
     /// The links, base to tip.
     pub links: Vec<LinkSpec>,
+    /// Where the arm's frame 0 is in the world frame.
+    pub base: Placement,
+    /// The tool point's frame in the last link frame: forward kinematics and the Jacobian are
+    /// the tool's.
+    pub tool: Placement,
 }
 
 /// Builds the symmetric inertia tensor from its six entries `[ixx, iyy, izz, ixy, ixz, iyz]`,
@@ -178,19 +185,21 @@ impl RobotSpec {
         self.links.len()
     }
 
-    /// The arm's reach bound: the sum of every |a| and |d| (m). Prismatic strokes are included
-    /// through their limits where given.
+    /// The arm's reach bound: the sum of every |a| and |d| and the tool's offset (m). Prismatic
+    /// strokes are included through their limits where given.
     pub fn reach(&self) -> f64 {
-        self.links
-            .iter()
-            .map(|l| {
-                let stroke = match (l.joint, l.limits) {
-                    (JointKind::Prismatic, Some((lo, hi))) => lo.abs().max(hi.abs()),
-                    _ => 0.0,
-                };
-                l.a.abs() + l.d.abs() + stroke
-            })
-            .sum()
+        self.tool.xyz.norm()
+            + self
+                .links
+                .iter()
+                .map(|l| {
+                    let stroke = match (l.joint, l.limits) {
+                        (JointKind::Prismatic, Some((lo, hi))) => lo.abs().max(hi.abs()),
+                        _ => 0.0,
+                    };
+                    l.a.abs() + l.d.abs() + stroke
+                })
+                .sum::<f64>()
     }
 
     /// The farthest a centre of mass may lie from its link frame before it is taken for a
@@ -212,12 +221,14 @@ impl RobotSpec {
     /// Returns every problem found, each with the place it concerns.
     ///
     /// ```
-    /// use dh_model::{RobotSpec, LinkSpec, Convention};
+    /// use dh_model::{RobotSpec, LinkSpec, Convention, Placement};
     /// let mut spec = RobotSpec {
     ///     name: "one".into(),
     ///     convention: Convention::Standard,
     ///     gravity: [0.0, 0.0, -9.81].into(),
     ///     links: vec![LinkSpec { a: 1.0, mass: -1.0, ..LinkSpec::default() }],
+    ///     base: Placement::IDENTITY,
+    ///     tool: Placement::IDENTITY,
     /// };
     /// let problems = spec.validate().unwrap_err();
     /// assert_eq!(problems[0].place.to_string(), "link 1, key `mass`");
@@ -255,6 +266,8 @@ impl RobotSpec {
         for (index, link) in self.links.iter().enumerate() {
             check_numbers(index, link, &mut problems);
         }
+        check_placement("base", &self.base, &mut problems);
+        check_placement("tool", &self.tool, &mut problems);
         if problems.len() == before {
             let limit = self.com_distance_limit();
             for (index, link) in self.links.iter().enumerate() {
@@ -434,6 +447,26 @@ fn check_numbers(index: usize, link: &LinkSpec, problems: &mut Vec<(Place, Probl
                 },
             ));
         }
+    }
+}
+
+/// A placement's numbers: finite, and its offset within [`MAX_LENGTH`].
+fn check_placement(table: &'static str, p: &Placement, problems: &mut Vec<(Place, Problem)>) {
+    if let Some(&value) = p.xyz.iter().find(|v| !v.is_finite()) {
+        problems.push((Place::table(table, "xyz"), Problem::NonFinite { value }));
+    } else if let Some(&value) = p.xyz.iter().find(|v| v.abs() > MAX_LENGTH) {
+        problems.push((
+            Place::table(table, "xyz"),
+            Problem::Implausible {
+                quantity: "length",
+                value,
+                limit: MAX_LENGTH,
+                unit: "m",
+            },
+        ));
+    }
+    if let Some(&value) = p.rpy.iter().find(|v| !v.is_finite()) {
+        problems.push((Place::table(table, "rpy"), Problem::NonFinite { value }));
     }
 }
 

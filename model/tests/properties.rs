@@ -164,3 +164,58 @@ proptest! {
         prop_assert!(max_abs(&(&y * &p2 - &tau2)) <= 1e-10 * scale2);
     }
 }
+
+proptest! {
+    /// A base only places the arm: the same arm unmounted sees gravity turned by the base's
+    /// rotation, `Rᵀ g`, and has the same `M`, `C`, `G` and torques; its tool's pose is the
+    /// base's transform times the unmounted one, and its Jacobian the unmounted one with both
+    /// halves turned by `R`. The tool is the last link frame times the tool's transform, its
+    /// Jacobian the last frame's carried to the tool point.
+    #[test]
+    fn a_base_turns_gravity_and_places_the_kinematics_and_a_tool_extends_the_last_frame(
+        (spec, (q, qd, qdd)) in robot_and_state(1..=7)
+    ) {
+        let model = NumericModel::new(&spec).unwrap();
+        let r = spec.base.rotation();
+        let unmounted_spec = dh_model::RobotSpec {
+            base: dh_model::Placement::IDENTITY,
+            tool: dh_model::Placement::IDENTITY,
+            gravity: r.transpose() * spec.gravity,
+            ..spec.clone()
+        };
+        let unmounted = NumericModel::new(&unmounted_spec).unwrap();
+        let tau = model.inverse_dynamics(&q, &qd, &qdd);
+        let scale = max_abs(&tau).max(max_abs(&model.mass_matrix(&q))).max(1.0);
+        for (what, a, b) in [
+            ("tau", tau.clone(), unmounted.inverse_dynamics(&q, &qd, &qdd)),
+            ("G", model.gravity_torques(&q), unmounted.gravity_torques(&q)),
+        ] {
+            prop_assert!(max_abs(&(&a - &b)) <= 1e-11 * scale, "{what}: {a} vs {b}");
+        }
+        prop_assert!(max_abs(&(model.mass_matrix(&q) - unmounted.mass_matrix(&q))) <= 1e-11 * scale);
+        prop_assert!(
+            max_abs(&(model.coriolis_matrix(&q, &qd) - unmounted.coriolis_matrix(&q, &qd)))
+                <= 1e-11 * scale
+        );
+
+        let last = *unmounted.link_frames(&q).last().unwrap();
+        let want = spec.base.transform() * last * spec.tool.transform();
+        let got = model.forward_kinematics(&q);
+        prop_assert!((got - want).abs().max() <= 1e-12 * want.abs().max(), "{got} vs {want}");
+        let frames = model.link_frames(&q);
+        prop_assert!((frames.last().unwrap() - spec.base.transform() * last).abs().max() <= 1e-12 * want.abs().max());
+
+        // The unmounted last frame's Jacobian, carried to the tool point: v += w × arm.
+        let j0 = unmounted.jacobian(&q);
+        let arm = last.fixed_view::<3, 3>(0, 0) * spec.tool.xyz;
+        let mut carried = j0.clone();
+        for col in 0..spec.dof() {
+            let w = j0.fixed_view::<3, 1>(3, col).into_owned();
+            let v = j0.fixed_view::<3, 1>(0, col) + w.cross(&arm);
+            carried.fixed_view_mut::<3, 1>(0, col).copy_from(&(r * v));
+            carried.fixed_view_mut::<3, 1>(3, col).copy_from(&(r * w));
+        }
+        let j = model.jacobian(&q);
+        prop_assert!(max_abs(&(&j - &carried)) <= 1e-12 * max_abs(&j).max(1.0), "{j} vs {carried}");
+    }
+}

@@ -60,7 +60,7 @@ fn unknown_key_lists_the_accepted_ones() {
         &format!("colour = \"red\"\n{BASE}"),
         &[
             "<spec>:1:1: key `colour`: unknown key",
-            "name, convention, gravity, units, link",
+            "name, convention, gravity, units, link, base, tool",
         ],
     );
     assert_message(
@@ -399,6 +399,9 @@ fn the_guide_example_spec_is_valid_and_means_what_it_says() {
     // block must declare it lumped, and does.
     assert!(link.lumped_inertia);
     assert_eq!(link.inertia[(1, 1)], 0.35);
+    assert!(spec.base.is_identity());
+    assert_eq!(spec.tool.xyz[2], 0.103);
+    assert_eq!(spec.tool.rpy[2], -std::f64::consts::FRAC_PI_4);
 }
 
 /// TOML's integers in every base are read as written: one prefix, underscores dropped, the sign
@@ -788,4 +791,63 @@ fn a_motor_on_a_massless_description_is_rejected() {
         ],
     );
     assert_eq!(p, Problem::MotorOnMassless);
+}
+
+#[test]
+fn base_and_tool_problems_name_their_table_and_key() {
+    assert_message(
+        &format!("{BASE}[tool]\nrpy_deg = [0.0, 0.0, 90.0]\n"),
+        &[
+            "key `tool.rpy_deg`: unknown key",
+            "accepted keys here: xyz, rpy",
+        ],
+    );
+    assert_message(
+        &format!("{BASE}[base]\nxyz = [0.0, 0.1]\n"),
+        &["<spec>:11:7: key `base.xyz`", "3"],
+    );
+    assert_message(
+        &format!("{BASE}[base]\nrpy = [0.0, nan, 0.0]\n"),
+        &["key `base.rpy`", "finite"],
+    );
+    assert_message(
+        &format!("base = 0.5\n{BASE}"),
+        &["key `base`", "a table of `xyz`, `rpy`"],
+    );
+    // Millimetres without `[units]`: a 150 m tool.
+    let p = assert_message(
+        &format!("{BASE}[tool]\nxyz = [0.0, 0.0, 150.0]\n"),
+        &["key `tool.xyz`", "150"],
+    );
+    assert!(matches!(p, Problem::LooksLikeMillimetres { .. }));
+    // Beyond any arm even when the units say so.
+    assert_message(
+        &format!("{BASE}[units]\nlength = \"m\"\n[base]\nxyz = [2000.0, 0.0, 0.0]\n"),
+        &["key `base.xyz`", "2e3 m is beyond any arm's length"],
+    );
+}
+
+#[test]
+fn base_and_tool_take_the_description_units() {
+    let text = r#"name = "probe"
+convention = "standard"
+gravity = [0.0, 0.0, -9.81]
+[units]
+length = "mm"
+angle = "deg"
+[base]
+xyz = [100.0, 0.0, 250.0]
+rpy = [0.0, 0.0, 90.0]
+[tool]
+xyz = [0.0, 0.0, 50.0]
+[[link]]
+a = 500.0
+mass = 1.0
+"#;
+    let spec = RobotSpec::from_toml_str(text).unwrap();
+    let v = dh_model::nalgebra::Vector3::new;
+    assert_eq!(spec.base.xyz, v(0.1, 0.0, 0.25));
+    assert!((spec.base.rpy - v(0.0, 0.0, std::f64::consts::FRAC_PI_2)).norm() < 1e-15);
+    assert_eq!(spec.tool.xyz, v(0.0, 0.0, 0.05));
+    assert!(spec.tool.is_translation());
 }

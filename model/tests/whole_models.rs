@@ -128,3 +128,54 @@ fn the_bundled_whole_puma_is_the_reference_puma() {
     assert!((link.coulomb[0] - 62.6111 * 0.395).abs() < 1e-12);
     assert!((link.coulomb[1] + 62.6111 * 0.435).abs() < 1e-12);
 }
+
+/// Every robot of the data, Orion5 included: the tool's pose `base · chain · tool` and the
+/// Jacobian of the tool point in the world frame, to 1e-12.
+#[test]
+fn every_whole_model_pose_and_jacobian_match_the_toolbox() {
+    let data = whole_reference();
+    for name in ["Puma560", "Stanford", "Panda", "Orion5"] {
+        let robot = &data[name];
+        let spec = RobotSpec::from_toml_str(&whole_model_toml(name, robot)).unwrap();
+        let model = NumericModel::new(&spec).unwrap();
+        for (k, s) in robot["states"].as_array().unwrap().iter().enumerate() {
+            let at = format!("{name} state {k}");
+            let q = common::vector(&s["q"]);
+            let t = model.forward_kinematics(&q);
+            assert_close(
+                &format!("{at} T"),
+                &DMatrix::from_column_slice(4, 4, t.as_slice()),
+                &matrix(&s["T"]),
+                1e-12,
+            );
+            assert_close(
+                &format!("{at} J0"),
+                &model.jacobian(&q),
+                &matrix(&s["J0"]),
+                1e-12,
+            );
+        }
+    }
+}
+
+/// The placements written in the TOML are the toolbox's `base` and `tool` matrices.
+#[test]
+fn the_written_placements_are_the_toolbox_matrices() {
+    let data = whole_reference();
+    for name in ["Puma560", "Stanford", "Panda", "Orion5"] {
+        let robot = &data[name];
+        let spec = RobotSpec::from_toml_str(&whole_model_toml(name, robot)).unwrap();
+        for (key, placement) in [("base", spec.base), ("tool", spec.tool)] {
+            let t = placement.transform();
+            assert_close(
+                &format!("{name} {key}"),
+                &DMatrix::from_column_slice(4, 4, t.as_slice()),
+                &matrix(&robot[key]),
+                1e-15,
+            );
+        }
+    }
+    // The data's Panda has a tool and the Orion5 both: the check above is not of identities.
+    assert!(!data["Panda"]["tool"][0][1].as_f64().unwrap().eq(&0.0));
+    assert!(!data["Orion5"]["base"][0][3].as_f64().unwrap().eq(&0.0));
+}

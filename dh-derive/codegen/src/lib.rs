@@ -32,7 +32,7 @@ mod tape;
 mod tuning;
 mod vector;
 
-use dh_model::{Convention, JointKind, RobotSpec, ValidSpec};
+use dh_model::{Convention, JointKind, Placement, RobotSpec, ValidSpec};
 use proc_macro2::{Group, Ident, Literal, TokenStream, TokenTree};
 use quote::{format_ident, quote};
 
@@ -285,12 +285,30 @@ fn spec_literal(spec: &RobotSpec) -> TokenStream {
             }
         })
         .collect();
+    let [base, tool] = [&spec.base, &spec.tool].map(placement_literal);
     quote! {
         ::dh_model::RobotSpec {
             name: ::core::convert::From::from(#name),
             convention: #convention,
             gravity: ::dh_model::nalgebra::Vector3::new(#(#gravity),*),
             links: ::core::convert::From::from([#(#links),*]),
+            base: #base,
+            tool: #tool,
+        }
+    }
+}
+
+/// A base or tool placement as a literal: the identity by name.
+fn placement_literal(p: &Placement) -> TokenStream {
+    if p.is_identity() {
+        return quote!(::dh_model::Placement::IDENTITY);
+    }
+    let xyz = p.xyz.iter().map(|v| emit::literal(*v));
+    let rpy = p.rpy.iter().map(|v| emit::literal(*v));
+    quote! {
+        ::dh_model::Placement {
+            xyz: ::dh_model::nalgebra::Vector3::new(#(#xyz),*),
+            rpy: ::dh_model::nalgebra::Vector3::new(#(#rpy),*),
         }
     }
 }

@@ -6,7 +6,7 @@ use super::jacobian::{frames_and_axes, point_jacobian};
 use super::kinematics::{origin, rotation};
 use crate::spec::RobotSpec;
 
-/// Each link's centre-of-mass Jacobian (6 × n, rows `[v; w]`) and its inertia tensor in base
+/// Each link's centre-of-mass Jacobian (6 × n, rows `[v; w]`) and its inertia tensor in world
 /// axes, at `q`.
 pub fn link_jacobians(spec: &RobotSpec, q: &[f64]) -> Vec<(DMatrix<f64>, nalgebra::Matrix3<f64>)> {
     let (frames, axes) = frames_and_axes(spec, q);
@@ -47,7 +47,7 @@ pub fn kinetic_energy(spec: &RobotSpec, q: &[f64], qd: &[f64]) -> f64 {
             .sum::<f64>()
 }
 
-/// `U = -sum_i m_i g . c_i`, zero with every centre of mass at the base origin.
+/// `U = -sum_i m_i g . c_i`, zero with every centre of mass at the world origin.
 pub fn potential_energy(spec: &RobotSpec, q: &[f64]) -> f64 {
     let (frames, _) = frames_and_axes(spec, q);
     spec.links

@@ -3,10 +3,10 @@
 
 use nalgebra::{DMatrix, Matrix4, Vector3};
 
-use super::kinematics::{JointAxis, joint_axes, link_frames, origin};
+use super::kinematics::{JointAxis, joint_axes, link_frames, origin, tool_pose};
 use crate::spec::{JointKind, RobotSpec};
 
-/// The 6 × n Jacobian, rows `[v; w]` in the base frame, of a point `point` rigidly attached to
+/// The 6 × n Jacobian, rows `[v; w]` in the world frame, of a point `point` rigidly attached to
 /// link `link` (0-based): joints after `link` do not move it.
 pub fn point_jacobian(
     spec: &RobotSpec,
@@ -38,9 +38,9 @@ pub fn frames_and_axes(spec: &RobotSpec, q: &[f64]) -> (Vec<Matrix4<f64>>, Vec<J
     (frames, axes)
 }
 
-/// The geometric Jacobian of the last frame's origin, 6 × n, rows `[v; w]`, base frame.
+/// The geometric Jacobian of the tool point, 6 × n, rows `[v; w]`, world frame.
 pub fn jacobian(spec: &RobotSpec, q: &[f64]) -> DMatrix<f64> {
     let (frames, axes) = frames_and_axes(spec, q);
     let last = spec.dof() - 1;
-    point_jacobian(spec, &axes, last, &origin(&frames[last]))
+    point_jacobian(spec, &axes, last, &origin(&tool_pose(spec, &frames)))
 }

@@ -52,9 +52,9 @@ pub fn link_transform(convention: Convention, link: &LinkSpec, q: f64) -> Matrix
     }
 }
 
-/// The pose of every link frame in the base frame: element `i` is `T_0^{i+1}`.
+/// The pose of every link frame in the world frame: element `i` is `T_base T_0^{i+1}`.
 pub fn link_frames(spec: &RobotSpec, q: &[f64]) -> Vec<Matrix4<f64>> {
-    let mut pose = Matrix4::identity();
+    let mut pose = spec.base.transform();
     spec.links
         .iter()
         .zip(q)
@@ -65,7 +65,12 @@ pub fn link_frames(spec: &RobotSpec, q: &[f64]) -> Vec<Matrix4<f64>> {
         .collect()
 }
 
-/// A joint's axis in the base frame: its unit direction and a point on it.
+/// The tool's pose in the world frame, from the link frames of [`link_frames`].
+pub fn tool_pose(spec: &RobotSpec, frames: &[Matrix4<f64>]) -> Matrix4<f64> {
+    frames.last().expect("a validated spec has links") * spec.tool.transform()
+}
+
+/// A joint's axis in the world frame: its unit direction and a point on it.
 #[derive(Debug, Clone, Copy)]
 pub struct JointAxis {
     /// Unit direction.
@@ -75,8 +80,9 @@ pub struct JointAxis {
 }
 
 /// The axis of every joint. With the standard convention joint `i` moves about `z_{i-1}`
-/// through the origin of frame `i-1`; with the modified one about `z_i` through the origin of
-/// frame `i` (the rotation and translation along z come last in its transform).
+/// through the origin of frame `i-1` (frame 0 being the base's); with the modified one about
+/// `z_i` through the origin of frame `i` (the rotation and translation along z come last in
+/// its transform).
 pub fn joint_axes(spec: &RobotSpec, frames: &[Matrix4<f64>]) -> Vec<JointAxis> {
     let axis_of = |m: &Matrix4<f64>| JointAxis {
         z: m.fixed_view::<3, 1>(0, 2).into_owned(),
@@ -84,7 +90,7 @@ pub fn joint_axes(spec: &RobotSpec, frames: &[Matrix4<f64>]) -> Vec<JointAxis> {
     };
     (0..frames.len())
         .map(|i| match spec.convention {
-            Convention::Standard if i == 0 => axis_of(&Matrix4::identity()),
+            Convention::Standard if i == 0 => axis_of(&spec.base.transform()),
             Convention::Standard => axis_of(&frames[i - 1]),
             Convention::Modified => axis_of(&frames[i]),
         })

@@ -76,21 +76,19 @@ impl NumericModel {
         );
     }
 
-    /// The pose of the last link frame in the base frame.
+    /// The tool's pose in the world frame: `base · (the chain) · tool`.
     pub fn forward_kinematics(&self, q: &[f64]) -> Matrix4<f64> {
         self.check("q", q);
-        *kinematics::link_frames(&self.spec, q)
-            .last()
-            .expect("a validated spec has links")
+        kinematics::tool_pose(&self.spec, &kinematics::link_frames(&self.spec, q))
     }
 
-    /// The pose of every link frame in the base frame, base to tip.
+    /// The pose of every link frame in the world frame, base to tip.
     pub fn link_frames(&self, q: &[f64]) -> Vec<Matrix4<f64>> {
         self.check("q", q);
         kinematics::link_frames(&self.spec, q)
     }
 
-    /// The geometric Jacobian of the last frame's origin: 6 × n, rows `[v; w]`, base frame.
+    /// The geometric Jacobian of the tool point: 6 × n, rows `[v; w]`, world frame.
     pub fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
         self.check("q", q);
         jacobian::jacobian(&self.spec, q)
@@ -249,7 +247,8 @@ impl NumericModel {
         regressor::regressor(&self.spec, q, qd, qdd)
     }
 
-    /// `U = -Σ m_i g · c_i`, relative to every centre of mass at the base origin.
+    /// `U = -Σ m_i g · c_i`, the centres of mass in the world frame: zero with every one at
+    /// the world's origin.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         self.check("q", q);
         energy::potential_energy(&self.spec, q)

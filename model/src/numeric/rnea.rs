@@ -1,9 +1,9 @@
-//! Recursive Newton–Euler inverse dynamics, written in the base frame.
+//! Recursive Newton–Euler inverse dynamics, written in the world frame.
 //!
 //! Forward pass: the angular velocity and acceleration of each link and the linear acceleration
 //! of its frame origin, starting from a base that accelerates at `-gravity` (so gravity loads
 //! come out of the same pass). Backward pass: each subtree's net force and its moment about the
-//! base origin; a joint's torque is that moment's component along the joint axis, taken about a
+//! world origin; a joint's torque is that moment's component along the joint axis, taken about a
 //! point on the axis (revolute), or the force's component along it (prismatic).
 
 use nalgebra::{DVector, Vector3};
@@ -24,13 +24,14 @@ pub fn rnea(
     let frames = link_frames(spec, q);
     let axes = joint_axes(spec, &frames);
 
-    // Net force on each link and its moment about the base origin.
+    // Net force on each link and its moment about the world origin.
     let mut force = vec![Vector3::zeros(); n];
     let mut moment = vec![Vector3::zeros(); n];
 
     let (mut w, mut dw) = (Vector3::zeros(), Vector3::zeros());
     let mut a: Vector3<f64> = -gravity;
-    let mut o_prev = Vector3::zeros();
+    // Frame 0's origin: the base's, fixed in the world.
+    let mut o_prev = spec.base.xyz;
     for i in 0..n {
         let link = &spec.links[i];
         let (z, p) = (axes[i].z, axes[i].point);

@@ -85,6 +85,8 @@ pub fn spec_from_reference(name: &str, robot: &Value) -> RobotSpec {
         },
         gravity: dh_model::nalgebra::Vector3::from_vec(vector(&robot["gravity"])),
         links,
+        base: dh_model::Placement::IDENTITY,
+        tool: dh_model::Placement::IDENTITY,
     }
 }
 
@@ -157,5 +159,19 @@ pub fn whole_model_toml(name: &str, robot: &Value) -> String {
         out += &format!("viscous = {}\n", number(&l["motor_viscous"]));
         out += &format!("coulomb = {}\n", list(&vector(&l["motor_coulomb"])));
     }
-    out
+    out + whole_model_placements(name)
+}
+
+/// The base and tool the toolbox's models ship with, as a user writes them: the Panda's flange
+/// 0.103 m along its last z axis and turned -45° about it, the Orion5 mounted 30.309 mm along
+/// the world's x axis with its tool pitched a quarter turn. The data's own `base` and `tool`
+/// matrices are what these are checked against.
+pub fn whole_model_placements(name: &str) -> &'static str {
+    match name {
+        "Panda" => "\n[tool]\nxyz = [0.0, 0.0, 0.103]\nrpy = [0.0, 0.0, -0.7853981633974483]\n",
+        "Orion5" => {
+            "\n[base]\nxyz = [0.030309, 0.0, 0.0]\n[tool]\nrpy = [0.0, 1.5707963267948966, 0.0]\n"
+        }
+        _ => "",
+    }
 }

@@ -1,5 +1,8 @@
 //! The chain of joint frames as graph nodes: each joint's transform from its parent, and the
-//! poses of every joint and link frame in the base frame.
+//! poses of every joint and link frame and of the tool in the world frame.
+
+use dh_model::Placement;
+use dh_model::nalgebra::Matrix3;
 
 use super::parameters::Joint;
 use crate::graph::{Graph, Id};
@@ -104,23 +107,28 @@ impl Chain {
     }
 }
 
-/// Base-frame kinematics: each joint frame's rotation and origin, with rotations about
-/// parallel consecutive axes composed into one rotation by the summed angle.
+/// World-frame kinematics: each joint frame's rotation and origin, with rotations about
+/// parallel consecutive axes composed into one rotation by the summed angle, and the tool's.
 #[derive(Debug, Clone)]
 pub(super) struct Poses {
     /// `R_{J_i}` and the origin of `J_i`.
     pub(super) joint: Vec<(M3, V3)>,
     /// `R_{B_i}` and the origin of `B_i`.
     pub(super) link: Vec<(M3, V3)>,
+    /// The tool frame's rotation and origin: `B_n` itself without a tool.
+    pub(super) tool: (M3, V3),
 }
 
-/// Every joint frame's and link frame's pose in the base frame.
-pub(super) fn poses(g: &mut Graph, chain: &Chain) -> Poses {
+/// Every joint frame's and link frame's pose in the world frame, the chain starting at the
+/// base's placement, and the tool's pose after the last link frame.
+pub(super) fn poses(g: &mut Graph, chain: &Chain, base: &Placement, tool: &Placement) -> Poses {
     let n = chain.joints.len();
-    let mut r_fixed: M3 = g.m3([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+    // Without a base these are the identity and the origin, as constants that vanish from
+    // every product.
+    let mut r_fixed: M3 = g.m3(rows(&base.rotation()));
     let mut angle = g.constant(0.0);
     let mut r_prev: M3 = r_fixed;
-    let mut p_prev: V3 = g.v3([0.0; 3]);
+    let mut p_prev: V3 = g.v3(base.xyz.into());
     let mut joint = Vec::with_capacity(n);
     let mut link = Vec::with_capacity(n);
     for i in 0..n {
@@ -153,7 +161,21 @@ pub(super) fn poses(g: &mut Graph, chain: &Chain) -> Poses {
         link.push((r_link, p_link));
         (r_prev, p_prev) = (r, p);
     }
-    Poses { joint, link }
+    let (r_last, p_last) = link[n - 1];
+    let tool = if tool.is_identity() {
+        (r_last, p_last)
+    } else {
+        let rt = g.m3(rows(&tool.rotation()));
+        let offset = g.v3(tool.xyz.into());
+        let moved = g.mv(&r_last, offset);
+        (g.mm(&r_last, &rt), g.vadd(p_last, moved))
+    };
+    Poses { joint, link, tool }
+}
+
+/// A rotation matrix's rows.
+fn rows(r: &Matrix3<f64>) -> [[f64; 3]; 3] {
+    core::array::from_fn(|i| core::array::from_fn(|j| r[(i, j)]))
 }
 
 fn rot_z(g: &mut Graph, c: Id, s: Id) -> M3 {

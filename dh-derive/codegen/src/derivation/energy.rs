@@ -20,7 +20,7 @@ impl Model {
     pub fn potential_energy(&mut self) -> Id {
         if self.potential_energy.is_none() {
             let poses = self.poses();
-            let u = potential_energy(&mut self.graph, &self.chain, &poses, self.gravity);
+            let u = potential_energy(&mut self.graph, &self.chain, &poses, self.world_gravity);
             self.potential_energy = Some(u);
         }
         self.potential_energy.expect("derived above")
@@ -72,7 +72,7 @@ fn kinetic_energy(g: &mut Graph, chain: &Chain, qd: &[Id]) -> Id {
     g.sum(&total)
 }
 
-/// `U = -g · Σ (m p_i + R_i h_i)` over the joint frames' base-frame poses.
+/// `U = -g · Σ (m p_i + R_i h_i)` over the joint frames' world-frame poses.
 fn potential_energy(g: &mut Graph, chain: &Chain, poses: &Poses, gravity: [f64; 3]) -> Id {
     let mut total = Vec::new();
     for (i, (r, p)) in poses.joint.iter().enumerate() {

@@ -8,17 +8,17 @@ use crate::graph::{Graph, Id};
 use crate::vector::VectorAlgebra;
 
 impl Model {
-    /// The geometric Jacobian of the last link frame's origin, 6 × n row-major, rows `[v; w]`.
+    /// The geometric Jacobian of the tool point, 6 × n row-major, rows `[v; w]`, world frame.
     pub fn jacobian(&mut self) -> Vec<Id> {
         let poses = self.poses();
         jacobian(&mut self.graph, &self.chain, &poses)
     }
 }
 
-/// The geometric Jacobian of the last link frame's origin.
+/// The geometric Jacobian of the tool point.
 fn jacobian(g: &mut Graph, chain: &Chain, poses: &Poses) -> Vec<Id> {
     let n = chain.joints.len();
-    let end = poses.link[n - 1].1;
+    let end = poses.tool.1;
     let zero = g.constant(0.0);
     let mut jac = vec![zero; 6 * n];
     for i in 0..n {

@@ -34,7 +34,7 @@ mod parameters;
 mod regressor;
 mod run_time_parameters;
 
-use dh_model::{JointKind, RobotSpec};
+use dh_model::{JointKind, Placement, RobotSpec};
 
 use crate::graph::{Graph, Id, VarKind};
 pub use base_parameters::BaseParameters;
@@ -80,7 +80,12 @@ pub struct Model {
     /// The number of joints.
     pub dof: usize,
     pub(crate) inputs: Inputs,
+    /// Gravity in the arm's frame 0, for the passes written in joint frames.
     gravity: [f64; 3],
+    /// Gravity in the world frame, for the passes over the world-frame poses.
+    world_gravity: [f64; 3],
+    base: Placement,
+    tool: Placement,
     /// Each joint's armature and friction.
     motors: Vec<motors::Motor>,
     /// The spec's inertial parameters in the joint frames.
@@ -148,7 +153,11 @@ impl Model {
             graph: g,
             dof: n,
             inputs,
-            gravity: spec.gravity.into(),
+            // Frame 0 is fixed in the world: its rotation only turns gravity.
+            gravity: (spec.base.rotation().transpose() * spec.gravity).into(),
+            world_gravity: spec.gravity.into(),
+            base: spec.base,
+            tool: spec.tool,
             motors: spec
                 .links
                 .iter()
@@ -176,10 +185,11 @@ impl Model {
         vec![self.graph.constant(0.0); self.dof]
     }
 
-    /// Every joint and link frame's pose in the base frame.
+    /// Every joint and link frame's pose and the tool's, in the world frame.
     fn poses(&mut self) -> Poses {
         if self.poses.is_none() {
-            self.poses = Some(chain::poses(&mut self.graph, &self.chain));
+            let poses = chain::poses(&mut self.graph, &self.chain, &self.base, &self.tool);
+            self.poses = Some(poses);
         }
         self.poses.clone().expect("derived above")
     }
@@ -198,8 +208,12 @@ impl Model {
         self.link_frames.clone().expect("derived above")
     }
 
-    /// The last link frame's pose, row-major.
+    /// The tool's pose in the world frame, row-major: the last link frame's without a tool.
     pub fn forward_kinematics(&mut self) -> Vec<Id> {
-        self.link_frames()[self.dof - 1].to_vec()
+        if self.tool.is_identity() {
+            return self.link_frames()[self.dof - 1].to_vec();
+        }
+        let (r, p) = self.poses().tool;
+        chain::homogeneous(&mut self.graph, &r, &p).to_vec()
     }
 }
