@@ -77,9 +77,13 @@ fn expand(input: &DeriveInput) -> syn::Result<TokenStream> {
             "DhRobot needs a description: `#[dh(spec = \"robot.toml\")]`, or `#[dh(name = .., convention = .., gravity = [..])]` with one `#[dh(link(..))]` per link",
         ));
     }
-    let described = match entries.iter().position(|e| e.key == "spec") {
-        Some(at) => from_file(&entries, at),
-        None => from_attributes(&entries, input.ident.span()).map(|spec| (spec, None)),
+    let described = match (
+        entries.iter().position(|e| e.key == "spec"),
+        entries.iter().position(|e| e.key == "urdf"),
+    ) {
+        (Some(at), _) => from_file(&entries, at),
+        (None, Some(at)) => from_urdf(&entries, at),
+        (None, None) => from_attributes(&entries, input.ident.span()).map(|spec| (spec, None)),
     };
     // Every problem at once: the expressions that did not evaluate, and what the
     // description's checks found in the rest.
@@ -164,30 +168,8 @@ fn from_file(entries: &[RawEntry<Span>], at: usize) -> syn::Result<(ValidSpec, O
     if let Some(e) = combine(others) {
         return Err(e);
     }
-    let RawValue::Str(relative) = &entry.value.value else {
-        return Err(syn::Error::new(
-            entry.value.span,
-            format!(
-                "expected a string (a TOML file path relative to the crate's Cargo.toml), found {}",
-                entry.value.value.type_name()
-            ),
-        ));
-    };
-    if let Some(problem) = outside_the_crate(relative) {
-        return Err(syn::Error::new(
-            entry.value.span,
-            format!(
-                "spec path `{relative}` {problem}, which `cargo package` leaves out of the crate; accepted: a path inside the crate's folder, relative to its Cargo.toml (e.g. \"robots/arm.toml\")"
-            ),
-        ));
-    }
-    let dir = std::env::var("CARGO_MANIFEST_DIR").map_err(|_| {
-        syn::Error::new(
-            entry.value.span,
-            "CARGO_MANIFEST_DIR is not set; build with cargo",
-        )
-    })?;
-    let path = std::path::Path::new(&dir).join(relative);
+    let (relative, path) = crate_file(entry, "TOML", "robots/arm.toml")?;
+    let relative = relative.as_str();
     let span = entry.value.span;
     match ValidSpec::from_toml_file(&path) {
         Ok(spec) => Ok((spec, Some(path.display().to_string()))),
@@ -201,6 +183,116 @@ fn from_file(entries: &[RawEntry<Span>], at: usize) -> syn::Result<(ValidSpec, O
             // Name the file as the user wrote it; every located problem on its own line.
             let message = e.to_string().replace(&path.display().to_string(), relative);
             Err(syn::Error::new(span, message))
+        }
+    }
+}
+
+/// The crate-relative path of a `spec` or `urdf` entry, checked to lie inside the crate, and
+/// the absolute path it names.
+fn crate_file(
+    entry: &RawEntry<Span>,
+    what: &str,
+    example: &str,
+) -> syn::Result<(String, std::path::PathBuf)> {
+    let RawValue::Str(relative) = &entry.value.value else {
+        return Err(syn::Error::new(
+            entry.value.span,
+            format!(
+                "expected a string (a {what} file path relative to the crate's Cargo.toml), found {}",
+                entry.value.value.type_name()
+            ),
+        ));
+    };
+    if let Some(problem) = outside_the_crate(relative) {
+        return Err(syn::Error::new(
+            entry.value.span,
+            format!(
+                "{} path `{relative}` {problem}, which `cargo package` leaves out of the crate; accepted: a path inside the crate's folder, relative to its Cargo.toml (e.g. \"{example}\")",
+                entry.key
+            ),
+        ));
+    }
+    let dir = std::env::var("CARGO_MANIFEST_DIR").map_err(|_| {
+        syn::Error::new(
+            entry.value.span,
+            "CARGO_MANIFEST_DIR is not set; build with cargo",
+        )
+    })?;
+    Ok((relative.clone(), std::path::Path::new(&dir).join(relative)))
+}
+
+/// `#[dh(urdf = "arm.urdf", tip = "tool0")]`, with `convention` and `gravity` optional: the
+/// URDF's chain imported as `dh-verify import` does.
+fn from_urdf(entries: &[RawEntry<Span>], at: usize) -> syn::Result<(ValidSpec, Option<String>)> {
+    let mut options = dh_urdf::ImportOptions::default();
+    let mut errors = Vec::new();
+    for e in entries {
+        let string = |e: &RawEntry<Span>| match &e.value.value {
+            RawValue::Str(s) => Ok(s.clone()),
+            other => Err(syn::Error::new(
+                e.value.span,
+                format!("expected a string, found {}", other.type_name()),
+            )),
+        };
+        match e.key.as_str() {
+            "urdf" => {}
+            "tip" => match string(e) {
+                Ok(tip) => options.tip = Some(tip),
+                Err(err) => errors.push(err),
+            },
+            "convention" => match string(e).as_deref() {
+                Ok("modified") => options.convention = dh_model::Convention::Modified,
+                Ok("standard") => options.convention = dh_model::Convention::Standard,
+                Ok(other) => errors.push(syn::Error::new(
+                    e.value.span,
+                    format!("`{other}` is not a convention; accepted: \"modified\" (proximal, Craig) or \"standard\" (distal)"),
+                )),
+                Err(err) => errors.push(err.clone()),
+            },
+            "gravity" => match &e.value.value {
+                RawValue::Array(items)
+                    if items.len() == 3
+                        && items.iter().all(|i| matches!(i.value, RawValue::Number(v) if v.is_finite())) =>
+                {
+                    for (slot, item) in options.gravity.iter_mut().zip(items) {
+                        if let RawValue::Number(v) = item.value {
+                            *slot = v;
+                        }
+                    }
+                }
+                _ => errors.push(syn::Error::new(
+                    e.value.span,
+                    "expected gravity in the URDF's root frame as 3 finite numbers (m/s²), e.g. gravity = [0.0, 0.0, -9.81]",
+                )),
+            },
+            other => errors.push(syn::Error::new(
+                e.key_span,
+                format!(
+                    "`{other}` cannot be given beside `urdf = \"..\"`: the URDF holds the description; accepted beside it: tip, convention, gravity"
+                ),
+            )),
+        }
+    }
+    if let Some(e) = combine(errors) {
+        return Err(e);
+    }
+    let entry = &entries[at];
+    let (relative, path) = crate_file(entry, "URDF", "robots/arm.urdf")?;
+    match dh_urdf::import_file(&path, &options) {
+        Ok(imported) => {
+            let spec = imported.spec.validated().map_err(|problems| {
+                syn::Error::new(entry.value.span, format!("{relative}: {problems:?}"))
+            })?;
+            Ok((spec, Some(path.display().to_string())))
+        }
+        Err(e) => {
+            let message = e
+                .to_string()
+                .replace(&path.display().to_string(), &relative);
+            Err(syn::Error::new(
+                entry.value.span,
+                format!("{relative}: {message}"),
+            ))
         }
     }
 }

@@ -111,6 +111,24 @@ enum Command {
     /// Identify the base parameters from a log (t, q1..qn, tau1..taun; qd, qdd optional) by
     /// weighted least squares, with each one's relative standard deviation.
     Identify(identification::IdentifyOptions),
+    /// A URDF's serial chain as a DH spec (TOML) with base and tool: the chain from the root
+    /// to the tip, other joints locked at 0 and lumped, the joint variables the URDF's.
+    Import {
+        /// The URDF file.
+        urdf: PathBuf,
+        /// The chain's last link (default: the URDF's one leaf).
+        #[arg(long)]
+        tip: Option<String>,
+        /// The table's convention: modified (proximal, Craig) or standard (distal).
+        #[arg(long, default_value = "modified", value_parser = convention)]
+        convention: dh_model::Convention,
+        /// Gravity in the URDF's root frame, m/s², as x,y,z.
+        #[arg(long, default_value = "0,0,-9.81", value_parser = three_numbers)]
+        gravity: [f64; 3],
+        /// Where the TOML goes; standard output without it.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Reproduce the paper's experiments and its audit: SVG plots and report.md in DIR.
     Paper {
         /// The output folder.
@@ -128,6 +146,69 @@ fn at_least_one(text: &str) -> Result<usize, String> {
         Err(e) => Err(format!(
             "{e}; accepted: a whole number of states, 1 or more"
         )),
+    }
+}
+
+/// `--convention`: `modified` or `standard`.
+fn convention(text: &str) -> Result<dh_model::Convention, String> {
+    match text {
+        "modified" => Ok(dh_model::Convention::Modified),
+        "standard" => Ok(dh_model::Convention::Standard),
+        other => Err(format!(
+            "`{other}` is not a convention; accepted: modified (proximal, Craig), standard (distal)"
+        )),
+    }
+}
+
+/// `--gravity`: three finite numbers separated by commas.
+fn three_numbers(text: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<Result<f64, _>> = text.split(',').map(|p| p.trim().parse::<f64>()).collect();
+    match parts.as_slice() {
+        [Ok(x), Ok(y), Ok(z)] if [x, y, z].iter().all(|v| v.is_finite()) => Ok([*x, *y, *z]),
+        _ => Err(format!(
+            "`{text}` is not three numbers; accepted: x,y,z in m/s², e.g. 0,0,-9.81"
+        )),
+    }
+}
+
+/// `import`: the URDF's chain as TOML, to `out` or standard output; exit 2 on bad input.
+fn import(urdf: &Path, options: &dh_urdf::ImportOptions, out: Option<&Path>) -> ExitCode {
+    let imported = match dh_urdf::import_file(urdf, options) {
+        Ok(i) => i,
+        Err(e) => {
+            eprintln!("{}: {e}", urdf.display());
+            return ExitCode::from(2);
+        }
+    };
+    for note in &imported.notes {
+        eprintln!("note: {}: {note}", urdf.display());
+    }
+    let text = imported.to_toml();
+    match out {
+        Some(path) => match std::fs::write(path, &text) {
+            Ok(()) => {
+                eprintln!(
+                    "wrote {} ({} joints: {})",
+                    path.display(),
+                    imported.spec.dof(),
+                    imported
+                        .rows
+                        .iter()
+                        .map(|r| r.joint.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("--out {}: cannot write it ({e})", path.display());
+                ExitCode::from(2)
+            }
+        },
+        None => {
+            say_text!("{text}");
+            ExitCode::SUCCESS
+        }
     }
 }
 
@@ -371,6 +452,20 @@ fn main() -> ExitCode {
             }
             say_text!("{code}");
             ExitCode::SUCCESS
+        }
+        Command::Import {
+            urdf,
+            tip,
+            convention,
+            gravity,
+            out,
+        } => {
+            let options = dh_urdf::ImportOptions {
+                tip,
+                convention,
+                gravity,
+            };
+            import(&urdf, &options, out.as_deref())
         }
         Command::Ops { spec, json } => {
             let spec = match load(&spec) {

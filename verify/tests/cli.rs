@@ -233,3 +233,87 @@ fn a_closed_pipe_ends_the_output_quietly() {
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(0), "{err}");
 }
+
+fn urdf(name: &str) -> String {
+    format!("{}/../urdf/tests/data/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn import_writes_a_spec_that_check_passes() {
+    let out = std::env::temp_dir().join(format!("dh-verify-import-{}.toml", std::process::id()));
+    let (code, _, err) = dh_verify(&[
+        "import",
+        &urdf("ur5_robot.urdf"),
+        "--tip",
+        "tool0",
+        "--convention",
+        "standard",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("6 joints: shoulder_pan_joint"), "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.contains("# Row 1: URDF joint `shoulder_pan_joint` (revolute)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("convention = \"standard\"") && text.contains("[tool]"),
+        "{text}"
+    );
+    let (code, report, err) = dh_verify(&["check", out.to_str().unwrap(), "--cases", "20"]);
+    assert_eq!(code, 0, "{report}{err}");
+    assert!(report.contains("all hold"), "{report}");
+}
+
+#[test]
+fn import_refuses_bad_urdfs_with_exit_2() {
+    let malformed = temp_file("malformed.urdf", "<robot name=\"x\"><link name=\"a\">");
+    let mimic = temp_file(
+        "mimic.urdf",
+        r#"<robot name="m"><link name="a"/>
+        <link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+        <link name="c"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+        <joint name="j1" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>
+        <joint name="j2" type="continuous"><parent link="b"/><child link="c"/><axis xyz="0 1 0"/><mimic joint="j1"/></joint>
+        </robot>"#,
+    );
+    let cases = [
+        (
+            malformed.to_str().unwrap().to_string(),
+            vec![],
+            "not a readable URDF",
+        ),
+        (
+            mimic.to_str().unwrap().to_string(),
+            vec![],
+            "joint `j2` on the chain mimics `j1`",
+        ),
+        (urdf("panda.urdf"), vec![], "several leaves: panda_hand_tcp"),
+        (urdf("panda.urdf"), vec!["--tip", "hand"], "no link `hand`"),
+        (
+            "no/such.urdf".to_string(),
+            vec![],
+            "cannot read no/such.urdf",
+        ),
+        (
+            urdf("ur5_robot.urdf"),
+            vec!["--gravity", "0,0"],
+            "not three numbers",
+        ),
+        (
+            urdf("ur5_robot.urdf"),
+            vec!["--convention", "dh"],
+            "not a convention",
+        ),
+    ];
+    for (file, extra, message) in cases {
+        let mut args = vec!["import", file.as_str()];
+        args.extend(extra);
+        let (code, out, err) = dh_verify(&args);
+        assert_eq!(code, 2, "{args:?}: {out}{err}");
+        assert!(err.contains(message), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
