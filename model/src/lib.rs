@@ -23,6 +23,8 @@ extern crate alloc;
 pub mod arbitrary;
 pub mod error;
 #[cfg(feature = "std")]
+pub mod ik;
+#[cfg(feature = "std")]
 pub mod numeric;
 pub mod parameters;
 pub mod placement;

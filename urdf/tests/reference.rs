@@ -111,3 +111,23 @@ fn imported_urdfs_match_pinocchio() {
         }
     }
 }
+
+/// The UR5 the inverse-kinematics bench compiles is this import's output, not a stale copy.
+#[test]
+fn the_benchmarked_ur5_is_the_import_of_its_urdf() {
+    let options = ImportOptions {
+        tip: Some("tool0".into()),
+        ..ImportOptions::default()
+    };
+    let fresh = import_file(data("ur5_robot.urdf"), &options)
+        .unwrap()
+        .to_toml();
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../verify/benches/ur5.toml");
+    let kept = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(
+        kept,
+        fresh,
+        "{} is stale: rewrite it with `dh-verify import urdf/tests/data/ur5_robot.urdf --tip tool0 --out verify/benches/ur5.toml`",
+        path.display()
+    );
+}

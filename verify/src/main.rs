@@ -129,6 +129,23 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Inverse kinematics of any spec (through the symbolic model's evaluator): joint values,
+    /// within the limits, that put the tool at a position or pose; exit 0 solved, 1 no
+    /// solution (the reason is printed), 2 bad input.
+    Ik {
+        /// The robot description (TOML).
+        spec: PathBuf,
+        /// The target in the world frame: x,y,z (m; position only) or x,y,z,roll,pitch,yaw (m,
+        /// rad; URDF's fixed-axis angles).
+        #[arg(long, value_parser = pose_numbers, allow_hyphen_values = true)]
+        pose: PoseArg,
+        /// The first guess, one value per joint (default: all zero).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        from: Option<Vec<f64>>,
+        /// Position tolerance (m) and orientation tolerance (rad).
+        #[arg(long, default_value_t = 1e-10)]
+        tolerance: f64,
+    },
     /// Reproduce the paper's experiments and its audit: SVG plots and report.md in DIR.
     Paper {
         /// The output folder.
@@ -146,6 +163,77 @@ fn at_least_one(text: &str) -> Result<usize, String> {
         Err(e) => Err(format!(
             "{e}; accepted: a whole number of states, 1 or more"
         )),
+    }
+}
+
+/// `--pose`'s numbers: a position, or a position and roll, pitch, yaw.
+#[derive(Debug, Clone)]
+struct PoseArg(Vec<f64>);
+
+/// `--pose`: 3 or 6 finite numbers separated by commas.
+fn pose_numbers(text: &str) -> Result<PoseArg, String> {
+    let parts: Result<Vec<f64>, _> = text.split(',').map(|p| p.trim().parse::<f64>()).collect();
+    match parts {
+        Ok(v) if (v.len() == 3 || v.len() == 6) && v.iter().all(|x| x.is_finite()) => {
+            Ok(PoseArg(v))
+        }
+        _ => Err(format!(
+            "`{text}` is not a position or a pose; accepted: x,y,z (m) or x,y,z,roll,pitch,yaw (m, rad)"
+        )),
+    }
+}
+
+/// The symbolic model as inverse kinematics sees it, for a spec of `N` joints.
+struct Evaluated<'a>(&'a SymbolicModel, &'a RobotSpec);
+
+impl<const N: usize> dh_model::ik::Kinematics<N> for Evaluated<'_> {
+    fn spec(&self) -> RobotSpec {
+        self.1.clone()
+    }
+    fn pose_and_jacobian(
+        &self,
+        q: &dh_model::nalgebra::SVector<f64, N>,
+    ) -> (
+        dh_model::nalgebra::Matrix4<f64>,
+        dh_model::nalgebra::SMatrix<f64, 6, N>,
+    ) {
+        let (t, j) = self.0.forward_kinematics_and_jacobian(q.as_slice());
+        (
+            t,
+            dh_model::nalgebra::SMatrix::<f64, 6, N>::from_column_slice(j.as_slice()),
+        )
+    }
+}
+
+/// The most joints `ik` on the command line takes: the solver is compiled per joint count.
+const IK_MAX_JOINTS: usize = 12;
+
+/// `ik`: solves for `N` joints and prints the joint values.
+fn ik_solve<const N: usize>(
+    model: &SymbolicModel,
+    spec: &RobotSpec,
+    target: &dh_model::ik::IkTarget,
+    from: &[f64],
+    options: &dh_model::ik::IkOptions,
+) -> ExitCode {
+    let initial = dh_model::nalgebra::SVector::<f64, N>::from_column_slice(from);
+    match dh_model::ik::solve(&Evaluated(model, spec), target, &initial, options) {
+        Ok(s) => {
+            let q: Vec<String> = s.q.iter().map(|v| format!("{v:?}")).collect();
+            say!("q = [{}]", q.join(", "));
+            say!(
+                "position error {:e} m, orientation error {:e} rad, {} iterations, start {}",
+                s.position_error,
+                s.orientation_error,
+                s.iterations,
+                s.start
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("{}: no solution: {e}", spec.name);
+            ExitCode::from(1)
+        }
     }
 }
 
@@ -466,6 +554,64 @@ fn main() -> ExitCode {
                 gravity,
             };
             import(&urdf, &options, out.as_deref())
+        }
+        Command::Ik {
+            spec: path,
+            pose,
+            from,
+            tolerance,
+        } => {
+            let spec = match load(&path) {
+                Ok(s) => s,
+                Err(code) => return code,
+            };
+            let n = spec.dof();
+            let from = from.unwrap_or_else(|| vec![0.0; n]);
+            if from.len() != n || from.iter().any(|v| !v.is_finite()) {
+                eprintln!(
+                    "--from: {} values given; accepted: {n} finite joint values, comma-separated",
+                    from.len()
+                );
+                return ExitCode::from(2);
+            }
+            if !(tolerance.is_finite() && tolerance > 0.0) {
+                eprintln!("--tolerance {tolerance}: accepted: a positive number");
+                return ExitCode::from(2);
+            }
+            let target = match pose.0.as_slice() {
+                [x, y, z] => dh_model::ik::IkTarget::Position([*x, *y, *z].into()),
+                [x, y, z, roll, pitch, yaw] => dh_model::ik::IkTarget::Pose(
+                    dh_model::Placement {
+                        xyz: [*x, *y, *z].into(),
+                        rpy: [*roll, *pitch, *yaw].into(),
+                    }
+                    .transform(),
+                ),
+                _ => {
+                    eprintln!(
+                        "--pose: required; accepted: x,y,z (m) or x,y,z,roll,pitch,yaw (m, rad)"
+                    );
+                    return ExitCode::from(2);
+                }
+            };
+            let options = dh_model::ik::IkOptions {
+                position_tolerance: tolerance,
+                orientation_tolerance: tolerance,
+                ..dh_model::ik::IkOptions::default()
+            };
+            let model = SymbolicModel::new(&spec).expect("a valid spec");
+            macro_rules! dispatch {
+                ($($k:literal)*) => {
+                    match n {
+                        $($k => ik_solve::<$k>(&model, &spec, &target, &from, &options),)*
+                        _ => {
+                            eprintln!("{}: {n} joints; `ik` on the command line takes at most {IK_MAX_JOINTS} (the library's dh_model::ik::solve takes any)", path.display());
+                            ExitCode::from(2)
+                        }
+                    }
+                };
+            }
+            dispatch!(1 2 3 4 5 6 7 8 9 10 11 12)
         }
         Command::Ops { spec, json } => {
             let spec = match load(&spec) {

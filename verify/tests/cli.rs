@@ -317,3 +317,60 @@ fn import_refuses_bad_urdfs_with_exit_2() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn ik_solves_a_reachable_pose_and_refuses_the_rest() {
+    let spec = robot("puma560");
+    // The pose of q = (0.3, -0.4, 0.2, 0.5, -0.6, 0.7), as the toolbox's Puma gives it
+    // (forward kinematics of the bundled robot, printed by the test below's route).
+    let q = [0.3, -0.4, 0.2, 0.5, -0.6, 0.7];
+    let model =
+        dh_model::NumericModel::new(&dh_model::RobotSpec::from_toml_file(&spec).unwrap()).unwrap();
+    let t = model.forward_kinematics(&q);
+    let rpy = dh_model::Placement::rpy_of(&t.fixed_view::<3, 3>(0, 0).into_owned());
+    let pose = format!(
+        "{:?},{:?},{:?},{:?},{:?},{:?}",
+        t[(0, 3)],
+        t[(1, 3)],
+        t[(2, 3)],
+        rpy[0],
+        rpy[1],
+        rpy[2]
+    );
+    let (code, out, err) = dh_verify(&["ik", &spec, "--pose", &pose]);
+    assert_eq!(code, 0, "{out}{err}");
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("q = ["))
+        .expect("the joint values");
+    let solved: Vec<f64> = line["q = [".len()..line.len() - 1]
+        .split(", ")
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let back = model.forward_kinematics(&solved);
+    assert!((back - t).abs().max() < 1e-9, "{back} vs {t}");
+
+    let (code, _, err) = dh_verify(&["ik", &spec, "--pose", "3,0,0"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("unreachable") && err.contains("reach bound"),
+        "{err}"
+    );
+    for (args, message) in [
+        (vec!["--pose", "1,2"], "not a position or a pose"),
+        (
+            vec!["--pose", "0.4,0.2,0.3", "--from", "1,2"],
+            "accepted: 6 finite joint values",
+        ),
+        (
+            vec!["--pose", "0.4,0.2,0.3", "--tolerance", "0"],
+            "a positive number",
+        ),
+    ] {
+        let mut all = vec!["ik", spec.as_str()];
+        all.extend(args);
+        let (code, _, err) = dh_verify(&all);
+        assert_eq!(code, 2, "{all:?}: {err}");
+        assert!(err.contains(message), "{all:?}: {err}");
+    }
+}
