@@ -22,18 +22,9 @@ struct Panda;
 #[dh(urdf = "tests/data/so101.urdf", tip = "gripper_frame_link", gravity = [0.0, 0.0, -9.81])]
 struct So101;
 
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
-
-fn matrix(v: &Value) -> DMatrix<f64> {
-    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(vector).collect();
-    DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
-}
+#[path = "../../model/tests/common/mod.rs"]
+mod common;
+use common::{matrix, vector};
 
 #[track_caller]
 fn close(what: &str, got: &[f64], rows: usize, want: &DMatrix<f64>) {

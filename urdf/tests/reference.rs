@@ -19,18 +19,9 @@ fn reference() -> Value {
     serde_json::from_str(&std::fs::read_to_string(data("urdf_reference.json")).unwrap()).unwrap()
 }
 
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
-
-fn matrix(v: &Value) -> DMatrix<f64> {
-    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(vector).collect();
-    DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
-}
+#[path = "../../model/tests/common/mod.rs"]
+mod common;
+use common::{matrix, vector};
 
 #[track_caller]
 fn close(what: &str, got: &DMatrix<f64>, want: &DMatrix<f64>) {
