@@ -261,7 +261,7 @@ fn run<K: Kinematics<N>, const N: usize>(
         }
     };
     clamp(&mut q);
-    let (mut pose, mut jac) = robot.pose_and_jacobian(&q);
+    let (pose, mut jac) = robot.pose_and_jacobian(&q);
     let mut e = error(target, &pose);
     let mut lambda = 1e-3;
     for iteration in 0..options.max_iterations {
@@ -296,18 +296,18 @@ fn run<K: Kinematics<N>, const N: usize>(
                 lambda *= 10.0;
                 continue;
             };
-            let pushed: Vec<usize> = (0..N)
-                .filter(|&i| {
-                    let (lo, hi, limited) = ranges[i];
-                    !held[i]
-                        && limited
-                        && ((q[i] <= lo && step[i] < 0.0) || (q[i] >= hi && step[i] > 0.0))
-                })
-                .collect();
-            if !pushed.is_empty() {
-                for i in pushed {
-                    held[i] = true;
+            let mut pushed = false;
+            for (i, h) in held.iter_mut().enumerate() {
+                let (lo, hi, limited) = ranges[i];
+                if !*h
+                    && limited
+                    && ((q[i] <= lo && step[i] < 0.0) || (q[i] >= hi && step[i] > 0.0))
+                {
+                    *h = true;
+                    pushed = true;
                 }
+            }
+            if pushed {
                 continue;
             }
             let mut trial = q + step;
@@ -315,14 +315,13 @@ fn run<K: Kinematics<N>, const N: usize>(
             let (trial_pose, trial_jac) = robot.pose_and_jacobian(&trial);
             let trial_e = error(target, &trial_pose);
             if trial_e.norm_squared() < cost {
-                (q, pose, jac, e) = (trial, trial_pose, trial_jac, trial_e);
+                (q, jac, e) = (trial, trial_jac, trial_e);
                 lambda = (lambda * 0.1).max(1e-12);
                 improved = true;
                 break;
             }
             lambda *= 10.0;
         }
-        let _ = &pose;
         if !improved {
             let end = if converged(&e) {
                 End::Converged

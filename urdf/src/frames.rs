@@ -17,6 +17,8 @@
 //! pass unchanged into the spec.
 
 use dh_model::nalgebra::{Matrix3, Matrix4, Vector3};
+use dh_model::numeric::kinematics::link_transform;
+use dh_model::{Convention, LinkSpec};
 
 /// Two directions closer to parallel than this (the sine of their angle) are parallel.
 const PARALLEL: f64 = 1e-9;
@@ -133,35 +135,25 @@ pub(crate) fn modified_row(t: &Matrix4<f64>) -> ([f64; 4], f64) {
     let theta = (-r[(0, 1)]).atan2(r[(0, 0)]);
     let a = p[0];
     let d = p[2] * alpha.cos() - p[1] * alpha.sin();
-    let rebuilt = rot_x(alpha) * trans_x(a) * rot_z(theta) * trans_z(d);
+    // The modified link transform `Rx(α) Tx(a) Rz(θ) Tz(d)` of a revolute row at `q = θ`.
+    let row = LinkSpec {
+        a,
+        alpha,
+        d,
+        ..LinkSpec::default()
+    };
+    let rebuilt = link_transform(Convention::Modified, &row, theta);
     ([a, alpha, theta, d], (rebuilt - t).abs().max())
 }
 
-fn rot_x(t: f64) -> Matrix4<f64> {
-    let (s, c) = t.sin_cos();
-    Matrix4::new(
-        1.0, 0.0, 0.0, 0.0, 0.0, c, -s, 0.0, 0.0, s, c, 0.0, 0.0, 0.0, 0.0, 1.0,
-    )
-}
-
-fn rot_z(t: f64) -> Matrix4<f64> {
-    let (s, c) = t.sin_cos();
-    Matrix4::new(
-        c, -s, 0.0, 0.0, s, c, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0,
-    )
-}
-
-fn trans_x(a: f64) -> Matrix4<f64> {
-    Matrix4::new_translation(&Vector3::new(a, 0.0, 0.0))
-}
-
-fn trans_z(d: f64) -> Matrix4<f64> {
-    Matrix4::new_translation(&Vector3::new(0.0, 0.0, d))
-}
-
-/// `Tx(a) Rx(α)`: a standard row's constant tail.
+/// `Tx(a) Rx(α)`: a standard row's constant tail, the standard link transform with `θ = d = 0`.
 pub(crate) fn standard_tail(a: f64, alpha: f64) -> Matrix4<f64> {
-    trans_x(a) * rot_x(alpha)
+    let row = LinkSpec {
+        a,
+        alpha,
+        ..LinkSpec::default()
+    };
+    link_transform(Convention::Standard, &row, 0.0)
 }
 
 /// The inverse of a rigid transform.
