@@ -1339,3 +1339,49 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
         >::from_row_slice(&[m11.get(), m12.get(), m12.get(), m22.get()])
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::ClosedFormPositionIk<2> for Paper2RPointMass {
+    const STRUCTURE: &'static str = "planar two-link: two revolute joints with parallel axes";
+    /// Straight-line code: 10 additions, 17 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 4 arc tangents.
+    #[inline]
+    fn closed_form_position_ik<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        position: &::dh_model::nalgebra::Vector3<Real>,
+    ) -> ::dh_model::IkBranches<Real, 2> {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        let x: Value<Real, F> = Value(position[0]);
+        let y: Value<Real, F> = Value(position[1]);
+        let z: Value<Real, F> = Value(position[2]);
+        let k0: Value<Real, F> = Value::constant(0.000000000000000001);
+        let k1: Value<Real, F> = Value::constant(0.5);
+        let k2: Value<Real, F> = Value::constant(0.03600315380000001);
+        let k3: Value<Real, F> = Value::constant(0.0012682738030602243);
+        let k4: Value<Real, F> = Value::constant(14.039883152230072);
+        let k5: Value<Real, F> = Value::constant(1.0109601449275363);
+        let k6: Value<Real, F> = Value::constant(2.4606299212598426);
+        let k7: Value<Real, F> = Value::constant(0.02601912499999995);
+        let k8: Value<Real, F> = Value::constant(4.921259842519685);
+        let k9: Value<Real, F> = Value::constant(28.079766304460144);
+        let x1 = x * x + y * y;
+        let x2 = -z * z + k0;
+        let x3 = k1 * x1 - k2;
+        let x4 = (-x3 * x3 + k3).sqrt();
+        let x5 = k4 * x1 - k5;
+        let x6 = k6 * x1 + k7;
+        let x7 = x * x6;
+        let x8 = y * x4;
+        let x9 = y * x6;
+        let x10 = x * x4;
+        ::dh_model::IkBranches::from_candidates(
+            [
+                [(x9 - k8 * x10).atan2(x7 + k8 * x8).get(), (k9 * x4).atan2(x5).get()],
+                [(x9 + k8 * x10).atan2(x7 - k8 * x8).get(), (-k9 * x4).atan2(x5).get()],
+            ],
+            [x2.get(), x2.get()],
+        )
+    }
+}

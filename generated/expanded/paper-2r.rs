@@ -1420,3 +1420,49 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2R {
         >::from_row_slice(&[m11.get(), m12.get(), m12.get(), m22.get()])
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::ClosedFormPositionIk<2> for Paper2R {
+    const STRUCTURE: &'static str = "planar two-link: two revolute joints with parallel axes";
+    /// Straight-line code: 10 additions, 17 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 4 arc tangents.
+    #[inline]
+    fn closed_form_position_ik<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        position: &::dh_model::nalgebra::Vector3<Real>,
+    ) -> ::dh_model::IkBranches<Real, 2> {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        let x: Value<Real, F> = Value(position[0]);
+        let y: Value<Real, F> = Value(position[1]);
+        let z: Value<Real, F> = Value(position[2]);
+        let k0: Value<Real, F> = Value::constant(0.000000000000000001);
+        let k1: Value<Real, F> = Value::constant(0.5);
+        let k2: Value<Real, F> = Value::constant(0.0362);
+        let k3: Value<Real, F> = Value::constant(0.0012959999999999998);
+        let k4: Value<Real, F> = Value::constant(13.888888888888891);
+        let k5: Value<Real, F> = Value::constant(1.0055555555555558);
+        let k6: Value<Real, F> = Value::constant(2.5000000000000004);
+        let k7: Value<Real, F> = Value::constant(0.01899999999999999);
+        let k8: Value<Real, F> = Value::constant(5.000000000000001);
+        let k9: Value<Real, F> = Value::constant(27.777777777777782);
+        let x1 = x * x + y * y;
+        let x2 = -z * z + k0;
+        let x3 = k1 * x1 - k2;
+        let x4 = (-x3 * x3 + k3).sqrt();
+        let x5 = k4 * x1 - k5;
+        let x6 = k6 * x1 + k7;
+        let x7 = x * x6;
+        let x8 = y * x4;
+        let x9 = y * x6;
+        let x10 = x * x4;
+        ::dh_model::IkBranches::from_candidates(
+            [
+                [(x9 - k8 * x10).atan2(x7 + k8 * x8).get(), (k9 * x4).atan2(x5).get()],
+                [(x9 + k8 * x10).atan2(x7 - k8 * x8).get(), (-k9 * x4).atan2(x5).get()],
+            ],
+            [x2.get(), x2.get()],
+        )
+    }
+}

@@ -6675,3 +6675,351 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
         )
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::ClosedFormIk<6> for Puma560 {
+    const STRUCTURE: &'static str = "spherical wrist: axes 2 and 3 parallel, axes 4, 5 and 6 through one point";
+    /// Straight-line code: 134 additions, 293 multiplications, 40 divisions, 19 square roots, 0 sines and cosines, 34 arc tangents.
+    #[inline]
+    fn closed_form_ik<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
+        &self,
+        pose: &::dh_model::nalgebra::Matrix4<Real>,
+    ) -> ::dh_model::IkBranches<Real, 6> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            pose: &::dh_model::nalgebra::Matrix4<Real>,
+        ) -> ::dh_model::IkBranches<Real, 6> {
+            use ::dh_model::__private::Value;
+            let pose11: Value<Real, F> = Value(pose[0]);
+            let pose21: Value<Real, F> = Value(pose[1]);
+            let pose31: Value<Real, F> = Value(pose[2]);
+            let pose13: Value<Real, F> = Value(pose[8]);
+            let pose23: Value<Real, F> = Value(pose[9]);
+            let pose33: Value<Real, F> = Value(pose[10]);
+            let pose14: Value<Real, F> = Value(pose[12]);
+            let pose24: Value<Real, F> = Value(pose[13]);
+            let pose34: Value<Real, F> = Value(pose[14]);
+            let k0: Value<Real, F> = Value::constant(0.022515002499999996);
+            let k1: Value<Real, F> = Value::constant(0.15005);
+            let k2: Value<Real, F> = Value::constant(0.0);
+            let k3: Value<Real, F> = Value::constant(0.6718299999999999);
+            let k4: Value<Real, F> = Value::constant(0.5);
+            let k5: Value<Real, F> = Value::constant(0.19791478625);
+            let k6: Value<Real, F> = Value::constant(0.034840899589029195);
+            let k7: Value<Real, F> = Value::constant(0.09322562);
+            let k8: Value<Real, F> = Value::constant(0.03690145731064745);
+            let k9: Value<Real, F> = Value::constant(0.004382769999999997);
+            let k10: Value<Real, F> = Value::constant(0.0017348299754658238);
+            let k11: Value<Real, F> = Value::constant(0.18645124);
+            let k12: Value<Real, F> = Value::constant(0.008765539999999994);
+            let k13: Value<Real, F> = Value::constant(28.70189954322772);
+            let k14: Value<Real, F> = Value::constant(12.39348022276573);
+            let k15: Value<Real, F> = Value::constant(0.5826485607275224);
+            let k16: Value<Real, F> = Value::constant(0.4318);
+            let k17: Value<Real, F> = Value::constant(823.7990373895357);
+            let x1 = pose24 * pose24 + pose14 * pose14;
+            let x2 = (x1 - k0).sqrt();
+            let x3 = pose14 * x2;
+            let x4 = pose24 * x2;
+            let x5 = (x3 - k1 * pose24) / x1;
+            let x6 = (k1 * pose14 + x4) / x1;
+            let x7 = (-k1 * pose24 - x3) / x1;
+            let x8 = (k1 * pose14 - x4) / x1;
+            let x9 = x6.atan2(x5);
+            let x10 = pose14 * x5 + pose24 * x6;
+            let x11 = pose24 * x5 - pose14 * x6;
+            let x12 = k2 - k3 + pose34;
+            let x13 = (x12 * x12).value();
+            let x14 = x13 + x10 * x10 + x11 * x11;
+            let x15 = k4 * x14 - k5;
+            let x16 = (-x15 * x15 + k6).sqrt();
+            let x17 = k7 * x14 - k8;
+            let x18 = k9 * x14 - k10 + k11 * x16;
+            let x19 = k12 * x16 - x17;
+            let x20 = k9 * x14 - k10 - k11 * x16;
+            let x21 = x17 + k12 * x16;
+            let x22 = (k13 * x19).atan2(k13 * x18);
+            let x23 = k14 * x18 + k15 * x19;
+            let x24 = k15 * x18 + k16 - k14 * x19;
+            let x25 = x12 * x23 + x10 * x24;
+            let x26 = x10 * x23 - x12 * x24;
+            let x27 = -x26;
+            let x28 = x27.atan2(x25);
+            let x29 = (x25 * x25 + x26 * x26).sqrt();
+            let x30 = x25 / x29;
+            let x31 = x27 / x29;
+            let x32 = pose13 * x5 + pose23 * x6;
+            let x33 = pose23 * x5 - pose13 * x6;
+            let x34 = x32 * x30 + pose33 * x31;
+            let x35 = pose33 * x30 - x32 * x31;
+            let x36 = x18 * x34 + x19 * x35;
+            let x37 = x18 * x35 - x19 * x34;
+            let x38 = k13 * x37;
+            let x39 = pose11 * x5 + pose21 * x6;
+            let x40 = pose21 * x5 - pose11 * x6;
+            let x41 = x39 * x30 + pose31 * x31;
+            let x42 = pose31 * x30 - x39 * x31;
+            let x43 = x18 * x41 + x19 * x42;
+            let x44 = x18 * x42 - x19 * x41;
+            let x45 = (x33 * x33).value();
+            let x46 = (x45 + k17 * (x36 * x36)).sqrt();
+            let x47 = -x46;
+            let x48 = (k17 * (x37 * x37) + x46 * x46).sqrt();
+            let x49 = x38 / x48;
+            let x50 = x36 * x46;
+            let x51 = k13 * x50;
+            let x52 = -k13 * x50;
+            let x53 = x33 * x46;
+            let x54 = (x53 * x53 + k17 * (x50 * x50)).sqrt();
+            let x55 = x51 / x54;
+            let x56 = x53 / x54;
+            let x57 = -x53;
+            let x58 = x52 / x54;
+            let x59 = x57 / x54;
+            let x60 = (-k13 * x21).atan2(k13 * x20);
+            let x61 = k14 * x20 - k15 * x21;
+            let x62 = k15 * x20 + k16 + k14 * x21;
+            let x63 = x12 * x61 + x10 * x62;
+            let x64 = x10 * x61 - x12 * x62;
+            let x65 = -x64;
+            let x66 = x65.atan2(x63);
+            let x67 = (x63 * x63 + x64 * x64).sqrt();
+            let x68 = x63 / x67;
+            let x69 = x65 / x67;
+            let x70 = x32 * x68 + pose33 * x69;
+            let x71 = pose33 * x68 - x32 * x69;
+            let x72 = x20 * x70 - x21 * x71;
+            let x73 = x20 * x71 + x21 * x70;
+            let x74 = k13 * x73;
+            let x75 = x39 * x68 + pose31 * x69;
+            let x76 = pose31 * x68 - x39 * x69;
+            let x77 = x20 * x75 - x21 * x76;
+            let x78 = x20 * x76 + x21 * x75;
+            let x79 = (x45 + k17 * (x72 * x72)).sqrt();
+            let x80 = -x79;
+            let x81 = (k17 * (x73 * x73) + x79 * x79).sqrt();
+            let x82 = x74 / x81;
+            let x83 = x72 * x79;
+            let x84 = k13 * x83;
+            let x85 = -k13 * x83;
+            let x86 = x33 * x79;
+            let x87 = (x86 * x86 + k17 * (x83 * x83)).sqrt();
+            let x88 = x84 / x87;
+            let x89 = x86 / x87;
+            let x90 = -x86;
+            let x91 = x85 / x87;
+            let x92 = x90 / x87;
+            let x93 = x8.atan2(x7);
+            let x94 = pose14 * x7 + pose24 * x8;
+            let x95 = pose24 * x7 - pose14 * x8;
+            let x96 = x13 + x94 * x94 + x95 * x95;
+            let x97 = k4 * x96 - k5;
+            let x98 = (-x97 * x97 + k6).sqrt();
+            let x99 = k7 * x96 - k8;
+            let x100 = k9 * x96 - k10 + k11 * x98;
+            let x101 = k12 * x98 - x99;
+            let x102 = k9 * x96 - k10 - k11 * x98;
+            let x103 = x99 + k12 * x98;
+            let x104 = (k13 * x101).atan2(k13 * x100);
+            let x105 = k14 * x100 + k15 * x101;
+            let x106 = k15 * x100 + k16 - k14 * x101;
+            let x107 = x12 * x105 + x94 * x106;
+            let x108 = x94 * x105 - x12 * x106;
+            let x109 = -x108;
+            let x110 = x109.atan2(x107);
+            let x111 = (x107 * x107 + x108 * x108).sqrt();
+            let x112 = x107 / x111;
+            let x113 = x109 / x111;
+            let x114 = pose13 * x7 + pose23 * x8;
+            let x115 = pose23 * x7 - pose13 * x8;
+            let x116 = x114 * x112 + pose33 * x113;
+            let x117 = pose33 * x112 - x114 * x113;
+            let x118 = x100 * x116 + x101 * x117;
+            let x119 = x100 * x117 - x101 * x116;
+            let x120 = k13 * x119;
+            let x121 = pose11 * x7 + pose21 * x8;
+            let x122 = pose21 * x7 - pose11 * x8;
+            let x123 = x121 * x112 + pose31 * x113;
+            let x124 = pose31 * x112 - x121 * x113;
+            let x125 = x100 * x123 + x101 * x124;
+            let x126 = x100 * x124 - x101 * x123;
+            let x127 = (x115 * x115).value();
+            let x128 = (x127 + k17 * (x118 * x118)).sqrt();
+            let x129 = -x128;
+            let x130 = (k17 * (x119 * x119) + x128 * x128).sqrt();
+            let x131 = x120 / x130;
+            let x132 = x118 * x128;
+            let x133 = k13 * x132;
+            let x134 = -k13 * x132;
+            let x135 = x115 * x128;
+            let x136 = (x135 * x135 + k17 * (x132 * x132)).sqrt();
+            let x137 = x133 / x136;
+            let x138 = x135 / x136;
+            let x139 = -x135;
+            let x140 = x134 / x136;
+            let x141 = x139 / x136;
+            let x142 = (-k13 * x103).atan2(k13 * x102);
+            let x143 = k14 * x102 - k15 * x103;
+            let x144 = k15 * x102 + k16 + k14 * x103;
+            let x145 = x12 * x143 + x94 * x144;
+            let x146 = x94 * x143 - x12 * x144;
+            let x147 = -x146;
+            let x148 = x147.atan2(x145);
+            let x149 = (x145 * x145 + x146 * x146).sqrt();
+            let x150 = x145 / x149;
+            let x151 = x147 / x149;
+            let x152 = x114 * x150 + pose33 * x151;
+            let x153 = pose33 * x150 - x114 * x151;
+            let x154 = x102 * x152 - x103 * x153;
+            let x155 = x102 * x153 + x103 * x152;
+            let x156 = k13 * x155;
+            let x157 = x121 * x150 + pose31 * x151;
+            let x158 = pose31 * x150 - x121 * x151;
+            let x159 = x102 * x157 - x103 * x158;
+            let x160 = x102 * x158 + x103 * x157;
+            let x161 = (x127 + k17 * (x154 * x154)).sqrt();
+            let x162 = -x161;
+            let x163 = (k17 * (x155 * x155) + x161 * x161).sqrt();
+            let x164 = x156 / x163;
+            let x165 = x154 * x161;
+            let x166 = k13 * x165;
+            let x167 = -k13 * x165;
+            let x168 = x115 * x161;
+            let x169 = (x168 * x168 + k17 * (x165 * x165)).sqrt();
+            let x170 = x166 / x169;
+            let x171 = x168 / x169;
+            let x172 = -x168;
+            let x173 = x167 / x169;
+            let x174 = x172 / x169;
+            ::dh_model::IkBranches::from_candidates(
+                [
+                    [
+                        x9.get(),
+                        x28.get(),
+                        x22.get(),
+                        x53.atan2(x51).get(),
+                        x47.atan2(x38).get(),
+                        (x40 * x55 - k13 * (x43 * x56))
+                            .atan2(
+                                k13 * (x44 * (x47 / x48))
+                                    + x49 * (x40 * x56 + k13 * (x43 * x55)),
+                            )
+                            .get(),
+                    ],
+                    [
+                        x9.get(),
+                        x28.get(),
+                        x22.get(),
+                        x57.atan2(x52).get(),
+                        x46.atan2(x38).get(),
+                        (x40 * x58 - k13 * (x43 * x59))
+                            .atan2(
+                                k13 * (x44 * (x46 / x48))
+                                    + x49 * (x40 * x59 + k13 * (x43 * x58)),
+                            )
+                            .get(),
+                    ],
+                    [
+                        x9.get(),
+                        x66.get(),
+                        x60.get(),
+                        x86.atan2(x84).get(),
+                        x80.atan2(x74).get(),
+                        (x40 * x88 - k13 * (x77 * x89))
+                            .atan2(
+                                k13 * (x78 * (x80 / x81))
+                                    + x82 * (x40 * x89 + k13 * (x77 * x88)),
+                            )
+                            .get(),
+                    ],
+                    [
+                        x9.get(),
+                        x66.get(),
+                        x60.get(),
+                        x90.atan2(x85).get(),
+                        x79.atan2(x74).get(),
+                        (x40 * x91 - k13 * (x77 * x92))
+                            .atan2(
+                                k13 * (x78 * (x79 / x81))
+                                    + x82 * (x40 * x92 + k13 * (x77 * x91)),
+                            )
+                            .get(),
+                    ],
+                    [
+                        x93.get(),
+                        x110.get(),
+                        x104.get(),
+                        x135.atan2(x133).get(),
+                        x129.atan2(x120).get(),
+                        (x122 * x137 - k13 * (x125 * x138))
+                            .atan2(
+                                k13 * (x126 * (x129 / x130))
+                                    + x131 * (x122 * x138 + k13 * (x125 * x137)),
+                            )
+                            .get(),
+                    ],
+                    [
+                        x93.get(),
+                        x110.get(),
+                        x104.get(),
+                        x139.atan2(x134).get(),
+                        x128.atan2(x120).get(),
+                        (x122 * x140 - k13 * (x125 * x141))
+                            .atan2(
+                                k13 * (x126 * (x128 / x130))
+                                    + x131 * (x122 * x141 + k13 * (x125 * x140)),
+                            )
+                            .get(),
+                    ],
+                    [
+                        x93.get(),
+                        x148.get(),
+                        x142.get(),
+                        x168.atan2(x166).get(),
+                        x162.atan2(x156).get(),
+                        (x122 * x170 - k13 * (x159 * x171))
+                            .atan2(
+                                k13 * (x160 * (x162 / x163))
+                                    + x164 * (x122 * x171 + k13 * (x159 * x170)),
+                            )
+                            .get(),
+                    ],
+                    [
+                        x93.get(),
+                        x148.get(),
+                        x142.get(),
+                        x172.atan2(x167).get(),
+                        x161.atan2(x156).get(),
+                        (x122 * x173 - k13 * (x159 * x174))
+                            .atan2(
+                                k13 * (x160 * (x161 / x163))
+                                    + x164 * (x122 * x174 + k13 * (x159 * x173)),
+                            )
+                            .get(),
+                    ],
+                ],
+                [
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                ],
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(pose),
+            #[inline(always)]
+            || body::<Real, true>(pose),
+        )
+    }
+}

@@ -1022,3 +1022,40 @@ impl ::dh_model::BaseParameters<2, 28, 11> for TwoLink {
         >::from_row_slice(&[m11.get(), m12.get(), m12.get(), m22.get()])
     }
 }
+#[automatically_derived]
+#[allow(clippy::approx_constant)]
+impl ::dh_model::ClosedFormPositionIk<2> for TwoLink {
+    const STRUCTURE: &'static str = "planar two-link: two revolute joints with parallel axes";
+    /// Straight-line code: 9 additions, 9 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 4 arc tangents.
+    #[inline]
+    fn closed_form_position_ik<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        position: &::dh_model::nalgebra::Vector3<Real>,
+    ) -> ::dh_model::IkBranches<Real, 2> {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        let x: Value<Real, F> = Value(position[0]);
+        let y: Value<Real, F> = Value(position[1]);
+        let z: Value<Real, F> = Value(position[2]);
+        let k0: Value<Real, F> = Value::constant(0.000000000000000001);
+        let k1: Value<Real, F> = Value::constant(0.5);
+        let k2: Value<Real, F> = Value::constant(1.0);
+        let x1 = -z * z + k0;
+        let x2 = k1 * (x * x + y * y) - k2;
+        let x3 = (-x2 * x2 + k2).sqrt();
+        let x4 = x2 + k2;
+        let x5 = x * x4;
+        let x6 = y * x3;
+        let x7 = y * x4;
+        let x8 = x * x3;
+        ::dh_model::IkBranches::from_candidates(
+            [
+                [(x7 - x8).atan2(x5 + x6).get(), x3.atan2(x2).get()],
+                [(x7 + x8).atan2(x5 - x6).get(), (-x3).atan2(x2).get()],
+            ],
+            [x1.get(), x1.get()],
+        )
+    }
+}

@@ -21,6 +21,7 @@ extern crate alloc;
 
 #[cfg(feature = "arbitrary")]
 pub mod arbitrary;
+pub mod closed_form;
 pub mod error;
 #[cfg(feature = "std")]
 pub mod ik;
@@ -34,6 +35,7 @@ pub mod spec;
 #[cfg(feature = "std")]
 mod toml_source;
 
+pub use closed_form::{ClosedFormIk, ClosedFormPositionIk, IkBranches};
 pub use dh_runtime::{dispatches, set_dispatch};
 #[cfg(feature = "std")]
 pub use error::SpecError;

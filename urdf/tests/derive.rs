@@ -77,3 +77,88 @@ fn derived_from_urdf_the_compiled_robots_match_pinocchio() {
     check(&So101, "so101");
     assert_eq!(Panda.spec().convention, dh_model::Convention::Standard);
 }
+
+/// The UR5 in the standard convention too: the closed form must not depend on which DH rows
+/// describe the same axes.
+#[derive(DhRobot)]
+#[dh(
+    urdf = "tests/data/ur5_robot.urdf",
+    tip = "tool0",
+    convention = "standard"
+)]
+struct Ur5Standard;
+
+/// The largest difference of two joint vectors' angles, each up to a whole turn.
+fn angle_gap(a: &[f64], b: &[f64]) -> f64 {
+    let turn = std::f64::consts::TAU;
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| {
+            let d = (x - y).rem_euclid(turn);
+            d.min(turn - d)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The UR5's closed form (three parallel axes) at Pinocchio's poses: the reference joint values
+/// are one of the branches, and every branch's pose is Pinocchio's to 1e-12.
+fn closed_form_at_pinocchio_poses<R: dh_model::ClosedFormIk<6>>(robot: &R) {
+    assert!(
+        R::STRUCTURE.starts_with("three parallel axes"),
+        "{}",
+        R::STRUCTURE
+    );
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/urdf_reference.json"
+    );
+    let data: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    for (k, s) in data["ur5"]["states"].as_array().unwrap().iter().enumerate() {
+        let q = vector(&s["q"]);
+        let t = matrix(&s["T"]);
+        let pose = dh_model::nalgebra::Matrix4::from_fn(|i, j| t[(i, j)]);
+        let branches = robot.closed_form_ik(&pose);
+        assert!(!branches.is_empty(), "state {k}: no branch");
+        for (b, solution) in branches.iter() {
+            let err = (robot.forward_kinematics(solution) - pose).abs().max();
+            assert!(err <= 1e-12, "state {k}: branch {b} off by {err:e}");
+        }
+        let nearest = branches
+            .as_slice()
+            .iter()
+            .map(|b| angle_gap(b.as_slice(), &q))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1e-9,
+            "state {k}: q = {q:?} not a branch: {branches:?}"
+        );
+    }
+    // And random joint values: every branch reaches their pose.
+    for k in 0..1000u64 {
+        let q = SVector::<f64, 6>::from_fn(|i, _| {
+            let x = ((k * 6 + i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 11) as f64;
+            (x / (1u64 << 53) as f64) * 6.0 - 3.0
+        });
+        let pose = robot.forward_kinematics(&q);
+        let branches = robot.closed_form_ik(&pose);
+        for (b, solution) in branches.iter() {
+            let err = (robot.forward_kinematics(solution) - pose).abs().max();
+            assert!(err <= 1e-12, "case {k}: branch {b} off by {err:e}");
+        }
+        let nearest = branches
+            .as_slice()
+            .iter()
+            .map(|b| angle_gap(b.as_slice(), q.as_slice()))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1e-9,
+            "case {k}: q = {q} not a branch: {branches:?}"
+        );
+    }
+}
+
+#[test]
+fn the_ur5s_closed_form_reaches_pinocchios_poses() {
+    closed_form_at_pinocchio_poses(&Ur5);
+    closed_form_at_pinocchio_poses(&Ur5Standard);
+}

@@ -625,7 +625,7 @@ fn main() -> ExitCode {
                     .map(|(method, o)| {
                         (
                             method.name().to_string(),
-                            serde_json::json!({"add": o.add, "mul": o.mul, "div": o.div, "sqrt": o.sqrt, "trig": o.trig, "sign": o.sign}),
+                            serde_json::json!({"add": o.add, "mul": o.mul, "div": o.div, "sqrt": o.sqrt, "trig": o.trig, "sign": o.sign, "atan2": o.atan2}),
                         )
                     })
                     .collect();
@@ -635,25 +635,27 @@ fn main() -> ExitCode {
                 );
             } else {
                 say!(
-                    "{:<32} {:>6} {:>6} {:>5} {:>5} {:>5} {:>5}",
+                    "{:<32} {:>6} {:>6} {:>5} {:>5} {:>5} {:>5} {:>5}",
                     "function",
                     "add",
                     "mul",
                     "div",
                     "sqrt",
                     "trig",
-                    "sign"
+                    "sign",
+                    "atan2"
                 );
                 for (method, o) in counts {
                     let name = method.name();
                     say!(
-                        "{name:<32} {:>6} {:>6} {:>5} {:>5} {:>5} {:>5}",
+                        "{name:<32} {:>6} {:>6} {:>5} {:>5} {:>5} {:>5} {:>5}",
                         o.add,
                         o.mul,
                         o.div,
                         o.sqrt,
                         o.trig,
-                        o.sign
+                        o.sign,
+                        o.atan2
                     );
                 }
             }

@@ -1,10 +1,10 @@
 //! The IR evaluator: the generated functions computed straight from the graph, so that any
 //! spec can be checked numerically without compiling its code.
 
-use dh_model::nalgebra::{DMatrix, DVector, Matrix4};
+use dh_model::nalgebra::{DMatrix, DVector, Matrix4, Vector3};
 use dh_model::{ModelError, RobotSpec};
 
-use crate::graph::{Var, VarKind};
+use crate::graph::Var;
 use crate::tape::Tape;
 use crate::{Generated, Method, Shape};
 
@@ -52,7 +52,7 @@ impl SymbolicModel {
             .base_parameters()
             .map_or(0, |b| b.columns.len());
         for (v, kind) in inputs.iter().zip(kinds) {
-            let expected = if *kind == VarKind::Base { base } else { n };
+            let expected = kind.length(n, base);
             assert_eq!(
                 v.len(),
                 expected,
@@ -80,10 +80,7 @@ impl SymbolicModel {
             .generated
             .base_parameters()
             .map_or(0, |b| b.columns.len());
-        let lengths: Vec<usize> = kinds
-            .iter()
-            .map(|k| if *k == VarKind::Base { base } else { self.n() })
-            .collect();
+        let lengths: Vec<usize> = kinds.iter().map(|k| k.length(self.n(), base)).collect();
         let f = self.generated.function(method);
         Tape::new(&f.graph, &f.outputs, kinds, &lengths)
     }
@@ -261,5 +258,41 @@ impl SymbolicModel {
     /// `U`.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         self.evaluate(Method::PotentialEnergy, &[q])[0]
+    }
+
+    /// Every branch of the closed-form inverse kinematics of a six-joint arm that reaches
+    /// `pose`, each with its number; `None` if the arm has no such closed form.
+    pub fn closed_form_ik(&self, pose: &Matrix4<f64>) -> Option<Vec<(usize, DVector<f64>)>> {
+        self.branches(Method::ClosedFormIk, pose.as_slice())
+    }
+
+    /// Every branch of a planar two-link arm's closed form that puts the tool point at
+    /// `position`, each with its number; `None` if the arm has no such closed form.
+    pub fn closed_form_position_ik(
+        &self,
+        position: &Vector3<f64>,
+    ) -> Option<Vec<(usize, DVector<f64>)>> {
+        self.branches(Method::ClosedFormPositionIk, position.as_slice())
+    }
+
+    /// The branches of a closed form, kept as `dh_model::IkBranches` keeps them: every joint
+    /// finite, the margin not negative.
+    fn branches(&self, method: Method, target: &[f64]) -> Option<Vec<(usize, DVector<f64>)>> {
+        if !self.generated.has(method) {
+            return None;
+        }
+        let n = self.n();
+        let v = self.evaluate(method, &[target]);
+        let k = v.len() / (n + 1);
+        let (joints, margins) = v.split_at(n * k);
+        Some(
+            joints
+                .chunks(n)
+                .zip(margins)
+                .enumerate()
+                .filter(|(_, (q, m))| **m >= 0.0 && q.iter().all(|x| x.is_finite()))
+                .map(|(b, (q, _))| (b, DVector::from_column_slice(q)))
+                .collect(),
+        )
     }
 }

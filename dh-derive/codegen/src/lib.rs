@@ -36,7 +36,7 @@ use dh_model::{Convention, JointKind, Placement, RobotSpec, ValidSpec};
 use proc_macro2::{Group, Ident, Literal, TokenStream, TokenTree};
 use quote::{format_ident, quote};
 
-pub use derivation::{BaseParameters, INERTIAL_NAMES, InertialParameters};
+pub use derivation::{BaseParameters, INERTIAL_NAMES, InertialParameters, Structure};
 pub use emit::OpCount;
 pub use evaluate::SymbolicModel;
 pub use method::Method;
@@ -53,6 +53,8 @@ pub struct Generated {
     functions: Vec<Function>,
     /// The base parameters, with the `base-parameters` feature.
     base: Option<BaseParameters>,
+    /// The structure of the closed-form inverse kinematics, where the arm has one.
+    closed_form: Option<Structure>,
 }
 
 impl Generated {
@@ -79,9 +81,15 @@ impl Generated {
                     continue;
                 }
             }
-            first.push(m.derive(&mut model));
+            let derived = m.derive(&mut model);
+            // A closed form the arm's structure does not have is not emitted at all.
+            if m.of_closed_form() && derived.is_none() {
+                continue;
+            }
+            first.push(derived);
             methods.push(m);
         }
+        let closed_form = model.closed_form_structure();
         let b = base.as_ref().map_or(0, |base| base.columns.len());
         let functions = methods
             .iter()
@@ -105,7 +113,19 @@ impl Generated {
             dof: n,
             functions,
             base,
+            closed_form,
         }
+    }
+
+    /// The structure of the arm's closed-form inverse kinematics, if it has one.
+    pub fn closed_form_structure(&self) -> Option<Structure> {
+        self.closed_form
+    }
+
+    /// Whether `method` is emitted for this arm: every method is, but the base parameters'
+    /// without them and a closed-form inverse kinematics the arm's structure does not have.
+    pub fn has(&self, method: Method) -> bool {
+        self.functions.iter().any(|f| f.method == method)
     }
 
     /// The base parameters: which regressor columns are kept, and each one's expression in
@@ -350,9 +370,12 @@ pub fn expand_for(
     let name = &spec.name;
     let real = scalar_bound();
     let taken = identifiers(impl_generics);
-    let (base_functions, rest): (Vec<&Function>, Vec<&Function>) = generated
+    let (closed_form_functions, rest): (Vec<&Function>, Vec<&Function>) = generated
         .functions
         .iter()
+        .partition(|f| f.method.of_closed_form());
+    let (base_functions, rest): (Vec<&Function>, Vec<&Function>) = rest
+        .into_iter()
         .partition(|f| f.method.of_base_parameters());
     let (parameter_functions, robot_functions): (Vec<&Function>, Vec<&Function>) =
         rest.into_iter().partition(|f| f.method.of_parameters());
@@ -387,6 +410,25 @@ pub fn expand_for(
             }
         }
     });
+    let closed_form_impls = closed_form_functions.into_iter().map(|f| {
+        let structure = generated
+            .closed_form
+            .expect("a closed form is derived only for its structure")
+            .describe();
+        let items = own_scalar(method_tokens(f, spec.dof(), 0, &real));
+        let tr = match f.method {
+            Method::ClosedFormIk => quote!(::dh_model::ClosedFormIk<#n>),
+            _ => quote!(::dh_model::ClosedFormPositionIk<#n>),
+        };
+        quote! {
+            #[automatically_derived]
+            #[allow(clippy::approx_constant)]
+            impl #impl_generics #tr for #ty #where_clause {
+                const STRUCTURE: &'static str = #structure;
+                #items
+            }
+        }
+    });
     let spec_body = spec_literal(spec);
     let p = Literal::usize_unsuffixed(dh_model::parameters::PER_JOINT * spec.dof());
     let names = dh_model::parameters::parameter_names(spec.dof());
@@ -414,6 +456,8 @@ pub fn expand_for(
         }
 
         #base_impl
+
+        #(#closed_form_impls)*
     }
 }
 
@@ -518,11 +562,14 @@ fn method_tokens(f: &Function, dof: usize, base: usize, real: &TokenStream) -> T
         .iter()
         .map(|&kind| {
             let p = emit::parameter(kind);
-            if kind == graph::VarKind::Base {
-                let b = Literal::usize_unsuffixed(base);
-                quote!(#p: &::dh_model::nalgebra::SVector<Real, #b>)
-            } else {
-                quote!(#p: &#vector)
+            match kind {
+                graph::VarKind::Base => {
+                    let b = Literal::usize_unsuffixed(base);
+                    quote!(#p: &::dh_model::nalgebra::SVector<Real, #b>)
+                }
+                graph::VarKind::Pose => quote!(#p: &::dh_model::nalgebra::Matrix4<Real>),
+                graph::VarKind::Position => quote!(#p: &::dh_model::nalgebra::Vector3<Real>),
+                _ => quote!(#p: &#vector),
             }
         })
         .collect();

@@ -54,13 +54,18 @@ pub enum Method {
     InverseDynamicsDerivatives,
     /// `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)` at `(q, q̇, τ)`, `None` where forward dynamics is.
     ForwardDynamicsDerivatives,
+    /// Every branch of a planar two-link arm's joints that put the tool at a position
+    /// (`dh_model::ClosedFormPositionIk`).
+    ClosedFormPositionIk,
+    /// Every branch of a six-joint arm's joints that give a pose (`dh_model::ClosedFormIk`).
+    ClosedFormIk,
 }
 
 impl Method {
     /// Every method, in the order the trait declares them (and the expansion lists them). Each
     /// method's first derivation is made in this order, so a method added at the end
     /// renumbers no node (and changes no text) of the methods before it.
-    pub const ALL: [Method; 20] = [
+    pub const ALL: [Method; 22] = [
         Method::ForwardKinematics,
         Method::LinkFrames,
         Method::Jacobian,
@@ -81,6 +86,8 @@ impl Method {
         Method::MassMatrixWith,
         Method::InverseDynamicsDerivatives,
         Method::ForwardDynamicsDerivatives,
+        Method::ClosedFormPositionIk,
+        Method::ClosedFormIk,
     ];
 
     /// The trait method's name.
@@ -106,6 +113,8 @@ impl Method {
             Method::MassMatrixWith => "mass_matrix_with",
             Method::InverseDynamicsDerivatives => "inverse_dynamics_derivatives",
             Method::ForwardDynamicsDerivatives => "forward_dynamics_derivatives",
+            Method::ClosedFormPositionIk => "closed_form_position_ik",
+            Method::ClosedFormIk => "closed_form_ik",
         }
     }
 
@@ -123,6 +132,13 @@ impl Method {
                 | Method::GravityTorquesWith
                 | Method::MassMatrixWith
         )
+    }
+
+    /// Whether the method belongs to a closed-form inverse kinematics trait
+    /// (`dh_model::ClosedFormIk`, `dh_model::ClosedFormPositionIk`), implemented only for arms
+    /// whose structure has one.
+    pub fn of_closed_form(self) -> bool {
+        matches!(self, Method::ClosedFormPositionIk | Method::ClosedFormIk)
     }
 
     /// The method called `name`.
@@ -149,6 +165,8 @@ impl Method {
             Method::GravityTorquesWith | Method::MassMatrixWith => &[Q, VarKind::Base],
             Method::FrictionTorques => &[Qd],
             Method::ForwardDynamics | Method::ForwardDynamicsDerivatives => &[Q, Qd, Tau],
+            Method::ClosedFormPositionIk => &[VarKind::Position],
+            Method::ClosedFormIk => &[VarKind::Pose],
         }
     }
 
@@ -172,6 +190,8 @@ impl Method {
             Method::MassMatrixWith => Shape::Matrix(n, n),
             Method::InverseDynamicsDerivatives => Shape::Matrices(n, 2),
             Method::ForwardDynamicsDerivatives => Shape::GuardedMatrices(n, 3),
+            Method::ClosedFormPositionIk => Shape::Branches(n, 2),
+            Method::ClosedFormIk => Shape::Branches(n, 8),
         }
     }
 
@@ -208,6 +228,8 @@ impl Method {
                 matrix_names("minv", n, n, n),
             ]
             .concat(),
+            Method::ClosedFormPositionIk => vec![String::new(); 2 * n + 2],
+            Method::ClosedFormIk => vec![String::new(); 8 * n + 8],
         }
     }
 
@@ -259,6 +281,9 @@ impl Method {
                 let m = quote!(::dh_model::nalgebra::SMatrix<Real, #n, #n>);
                 quote!(::core::option::Option<(#m, #m, #m)>)
             }
+            Method::ClosedFormPositionIk | Method::ClosedFormIk => {
+                quote!(::dh_model::IkBranches<Real, #n>)
+            }
         }
     }
 
@@ -288,6 +313,9 @@ impl Method {
             Method::MassMatrixWith => model.mass_matrix_with().into(),
             Method::InverseDynamicsDerivatives => model.inverse_dynamics_derivatives().into(),
             Method::ForwardDynamicsDerivatives => return model.forward_dynamics_derivatives(),
+            // `None`: the arm has no such closed form, and the trait is not implemented.
+            Method::ClosedFormPositionIk => return model.closed_form_position_ik(),
+            Method::ClosedFormIk => return model.closed_form_ik(),
         })
     }
 

@@ -28,6 +28,7 @@ enum Op {
     Div(u32, u32),
     Sqrt(u32),
     Sign(u32),
+    Atan2(u32, u32),
 }
 
 /// A function ready for repeated evaluation; see the module documentation.
@@ -85,6 +86,7 @@ impl Tape {
                 Node::Cos(a) => Op::Cos(at(&slot, *a)),
                 Node::Sqrt(a) => Op::Sqrt(at(&slot, *a)),
                 Node::Sign(a) => Op::Sign(at(&slot, *a)),
+                Node::Atan2(y, x) => Op::Atan2(at(&slot, *y), at(&slot, *x)),
                 Node::Div(a, b) => Op::Div(at(&slot, *a), at(&slot, *b)),
                 Node::Sum { terms: t, constant } => {
                     let start = terms.len() as u32;
@@ -161,6 +163,7 @@ impl Tape {
                 Op::Cos(a) => v(a).cos(),
                 Op::Sqrt(a) => v(a).sqrt(),
                 Op::Sign(a) => sign(v(a)),
+                Op::Atan2(y, x) => v(y).atan2(v(x)),
                 Op::Div(a, b) => v(a) / v(b),
                 // The same order of operations as the graph walk, so the results are equal.
                 Op::Sum {

@@ -13,7 +13,9 @@ proptest! {
         let b = model.generated().base_parameters().map_or(0, |b| b.columns.len());
         let base: Vec<f64> = (0..b).map(|k| 0.3 + 0.1 * k as f64).collect();
         for method in Method::ALL {
-            if method.of_base_parameters() && model.generated().base_parameters().is_none() {
+            // Without base parameters their methods are not emitted, nor a closed form
+            // without its structure (which random arms do not have).
+            if !model.generated().has(method) {
                 continue;
             }
             let count = method.inputs().len();

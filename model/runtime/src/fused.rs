@@ -146,6 +146,12 @@ impl<T: RealField + Copy, const F: bool> Value<T, F> {
         let (s, c) = self.0.sin_cos();
         (Value(s), Value(c))
     }
+
+    /// The angle of the point `(x, self)`, in `(-π, π]`.
+    #[inline(always)]
+    pub fn atan2(self, x: impl Into<Value<T, F>>) -> Self {
+        Value(self.0.atan2(x.into().0))
+    }
 }
 
 impl<T: RealField + Copy, const F: bool> Product<T, F> {
@@ -189,6 +195,12 @@ impl<T: RealField + Copy, const F: bool> Product<T, F> {
     #[inline(always)]
     pub fn sin_cos(self) -> (Value<T, F>, Value<T, F>) {
         self.value().sin_cos()
+    }
+
+    /// The angle of the point `(x, self)`, in `(-π, π]`.
+    #[inline(always)]
+    pub fn atan2(self, x: impl Into<Value<T, F>>) -> Value<T, F> {
+        self.value().atan2(x)
     }
 }
 

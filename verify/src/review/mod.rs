@@ -114,23 +114,24 @@ pub fn page(stem: &str, ty: &str, spec: &ValidSpec, reference: Option<&Value>) -
     residuals_section(&mut md, spec, reference);
     let _ = writeln!(
         md,
-        "\n## Operation counts\n\nAs emitted (`dh-verify ops generated/robots/{stem}.toml`); negations are free, `trig` counts every sine and cosine.\n"
+        "\n## Operation counts\n\nAs emitted (`dh-verify ops generated/robots/{stem}.toml`); negations are free, `trig` counts every sine and cosine, `atan2` every arc tangent.\n"
     );
     let _ = writeln!(
         md,
-        "| function | add | mul | div | sqrt | trig | sign |\n| --- | --- | --- | --- | --- | --- | --- |"
+        "| function | add | mul | div | sqrt | trig | sign | atan2 |\n| --- | --- | --- | --- | --- | --- | --- | --- |"
     );
     for (method, o) in generated.op_counts() {
         let _ = writeln!(
             md,
-            "| `{}` | {} | {} | {} | {} | {} | {} |",
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} |",
             method.name(),
             o.add,
             o.mul,
             o.div,
             o.sqrt,
             o.trig,
-            o.sign
+            o.sign,
+            o.atan2
         );
     }
     match stem {

@@ -141,6 +141,7 @@ pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, 
     let mut states = States(0x6A09_E667_F3BC_C909);
     let mut out: Vec<(Method, Residual)> = Method::ALL
         .iter()
+        .filter(|&&m| model.generated().has(m))
         .map(|&m| (m, Residual::default()))
         .collect();
     for _ in 0..STATES {
@@ -280,9 +281,58 @@ pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, 
                         _ => (scalar(f64::NAN), scalar(0.0)),
                     }
                 }
+                Method::ClosedFormIk | Method::ClosedFormPositionIk => {
+                    closed_form_residual(model, &numeric, *method, &q)
+                }
             };
             residual.add(&got, &want);
         }
     }
     out
+}
+
+/// A closed form's residual at `q`: the numeric model's pose of every branch against the pose
+/// of `q` (its position, for a position's closed form), as one column; NaN if no branch gives
+/// `q` back (each joint within 1e-6 of it, up to a whole turn).
+fn closed_form_residual(
+    model: &SymbolicModel,
+    numeric: &NumericModel,
+    method: Method,
+    q: &[f64],
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let target = numeric.forward_kinematics(q);
+    let position_only = method == Method::ClosedFormPositionIk;
+    let branches = if position_only {
+        model.closed_form_position_ik(&target.fixed_view::<3, 1>(0, 3).into_owned())
+    } else {
+        model.closed_form_ik(&target)
+    }
+    .expect("the method is emitted for this arm");
+    let entries = |pose: &Matrix4<f64>| -> Vec<f64> {
+        if position_only {
+            pose.fixed_view::<3, 1>(0, 3).iter().copied().collect()
+        } else {
+            pose.fixed_view::<3, 4>(0, 0).iter().copied().collect()
+        }
+    };
+    let turn = std::f64::consts::TAU;
+    let gives_q = branches.iter().any(|(_, b)| {
+        b.iter().zip(q).all(|(a, b)| {
+            let d = (a - b).rem_euclid(turn);
+            d.min(turn - d) < 1e-6
+        })
+    });
+    if !gives_q {
+        return (scalar(f64::NAN), scalar(0.0));
+    }
+    let (mut got, mut want) = (Vec::new(), Vec::new());
+    for (_, b) in &branches {
+        got.extend(entries(&numeric.forward_kinematics(b.as_slice())));
+        want.extend(entries(&target));
+    }
+    let rows = got.len();
+    (
+        DMatrix::from_vec(rows, 1, got),
+        DMatrix::from_vec(rows, 1, want),
+    )
 }

@@ -21,6 +21,7 @@
 mod base_parameters;
 mod chain;
 mod christoffel;
+mod closed_form_ik;
 mod dynamics_derivatives;
 mod energy;
 mod equation_of_motion;
@@ -39,6 +40,7 @@ use dh_model::{JointKind, Placement, RobotSpec};
 use crate::graph::{Graph, Id, VarKind};
 pub use base_parameters::BaseParameters;
 use chain::{Chain, Poses};
+pub use closed_form_ik::Structure;
 pub use parameters::{INERTIAL_NAMES, InertialParameters};
 
 /// What one derivation of a method gives: the nodes it returns, in the order of the method's

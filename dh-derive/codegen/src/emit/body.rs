@@ -341,6 +341,11 @@ fn return_value(em: &mut Emitter, function: &Function) -> TokenStream {
             ))
         }
         Shape::AlwaysNone => quote!(::core::option::Option::None),
+        Shape::Branches(n, k) => {
+            let (joints, margins) = outputs.split_at(n * k);
+            let candidates = joints.chunks(n).map(|q| quote!([#(#q),*]));
+            quote!(::dh_model::IkBranches::from_candidates([#(#candidates),*], [#(#margins),*]))
+        }
         Shape::Matrices(n, k) | Shape::GuardedMatrices(n, k) => {
             let matrices: Vec<TokenStream> = outputs
                 .chunks(n * n)

@@ -22,6 +22,8 @@ pub struct OpCount {
     pub trig: usize,
     /// Signs (two comparisons each): the direction of Coulomb friction.
     pub sign: usize,
+    /// Arc tangents (`atan2`): the angles of a closed-form inverse kinematics.
+    pub atan2: usize,
 }
 
 /// Counts what the emitted code computes for `function`: every node it needs, once.
@@ -34,6 +36,7 @@ pub fn count(function: &Function) -> OpCount {
             Node::Sin(_) | Node::Cos(_) => ops.trig += 1,
             Node::Sqrt(_) => ops.sqrt += 1,
             Node::Sign(_) => ops.sign += 1,
+            Node::Atan2(..) => ops.atan2 += 1,
             Node::Div(..) => ops.div += 1,
             Node::Prod(f) => ops.mul += f.len() - 1,
             Node::Sum { terms, constant } => {
@@ -83,8 +86,13 @@ pub fn describe(ops: &OpCount) -> String {
         1 => ", 1 sign".to_string(),
         k => format!(", {k} signs"),
     };
+    let arc_tangents = match ops.atan2 {
+        0 => String::new(),
+        1 => ", 1 arc tangent".to_string(),
+        k => format!(", {k} arc tangents"),
+    };
     format!(
-        "{} additions, {} multiplications, {} divisions, {} square roots, {} sines and cosines{signs}",
+        "{} additions, {} multiplications, {} divisions, {} square roots, {} sines and cosines{signs}{arc_tangents}",
         ops.add, ops.mul, ops.div, ops.sqrt, ops.trig
     )
 }

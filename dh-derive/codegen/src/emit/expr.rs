@@ -111,6 +111,11 @@ impl<'g> Emitter<'g> {
                 let a = self.operand(a, Prec::Atom);
                 (quote!(#a.sign()), Prec::Atom, Kind::Value)
             }
+            Node::Atan2(y, x) => {
+                let y = self.operand(y, Prec::Atom);
+                let x = self.operand(x, Prec::Add);
+                (quote!(#y.atan2(#x)), Prec::Atom, Kind::Value)
+            }
             Node::Div(a, b) => {
                 let a = self.operand(a, Prec::Mul);
                 let b = self.operand(b, Prec::Atom);

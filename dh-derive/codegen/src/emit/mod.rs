@@ -47,6 +47,9 @@ pub enum Shape {
     /// `Option` of a tuple of `k` square `n × n` matrices; `None` unless every guard is
     /// positive.
     GuardedMatrices(usize, usize),
+    /// `dh_model::IkBranches` from `k` candidate branches of `n` joints each (row after row),
+    /// then one margin per branch: `Branches(n, k)`.
+    Branches(usize, usize),
     /// Always `None`: the result never exists (forward dynamics of a robot whose mass matrix
     /// is singular at every configuration).
     AlwaysNone,

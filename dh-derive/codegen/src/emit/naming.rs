@@ -49,6 +49,9 @@ pub(super) fn var_ident(kind: VarKind, index: usize) -> Ident {
         VarKind::Qdd => "qdd",
         VarKind::Tau => "tau",
         VarKind::Base => "base",
+        // The pose's entries by row and column, 1-based: `pose12` is row 1, column 2.
+        VarKind::Pose => return format_ident!("pose{}{}", index % 4 + 1, index / 4 + 1),
+        VarKind::Position => return format_ident!("{}", ["x", "y", "z"][index]),
     };
     format_ident!("{}{}", prefix, index + 1)
 }
@@ -63,6 +66,8 @@ pub fn parameter(kind: VarKind) -> Ident {
             VarKind::Qdd => "qdd",
             VarKind::Tau => "tau",
             VarKind::Base => "base",
+            VarKind::Pose => "pose",
+            VarKind::Position => "position",
         }
     )
 }

@@ -18,6 +18,7 @@ impl<'g> Emitter<'g> {
             Node::Sin(a) | Node::Cos(a) => self.ready(a) + latency(Op::Trig),
             Node::Sqrt(a) => self.ready(a) + latency(Op::Sqrt),
             Node::Sign(a) => self.ready(a) + latency(Op::Arith),
+            Node::Atan2(y, x) => self.ready(y).max(self.ready(x)) + latency(Op::Trig),
             Node::Div(a, b) => self.ready(a).max(self.ready(b)) + latency(Op::Div),
             Node::Prod(factors) => {
                 let times: Vec<u32> = self.by_readiness(&factors).iter().map(|f| f.1).collect();

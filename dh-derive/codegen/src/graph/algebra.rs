@@ -203,6 +203,14 @@ impl Graph {
         }
     }
 
+    /// `atan2(y, x)`.
+    pub fn atan2(&mut self, y: Id, x: Id) -> Id {
+        match (self.as_const(y), self.as_const(x)) {
+            (Some(y), Some(x)) => self.constant(y.atan2(x)),
+            _ => self.intern(Node::Atan2(y, x)),
+        }
+    }
+
     /// `sin(a)`.
     pub fn sin(&mut self, a: Id) -> Id {
         match self.as_const(a) {

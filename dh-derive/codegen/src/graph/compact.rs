@@ -35,6 +35,7 @@ impl Graph {
                 Node::Cos(a) => out.cos(map[&a]),
                 Node::Sqrt(a) => out.sqrt(map[&a]),
                 Node::Sign(a) => out.sign(map[&a]),
+                Node::Atan2(y, x) => out.atan2(map[&y], map[&x]),
                 Node::Div(a, b) => out.div(map[&a], map[&b]),
                 Node::Prod(f) => {
                     let f: Vec<Id> = f.iter().map(|x| map[x]).collect();

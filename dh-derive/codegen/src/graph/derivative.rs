@@ -79,6 +79,15 @@ impl Graph {
                 let two_root = self.scale(2.0, id);
                 self.div(da, two_root)
             }
+            // (x dy - y dx) / (x² + y²)
+            Node::Atan2(y, x) => {
+                let (dy, dx) = (self.derivative(y, dir), self.derivative(x, dir));
+                let (x_dy, y_dx) = (self.mul(x, dy), self.mul(y, dx));
+                let numerator = self.sub(x_dy, y_dx);
+                let (xx, yy) = (self.mul(x, x), self.mul(y, y));
+                let r2 = self.add(xx, yy);
+                self.div(numerator, r2)
+            }
         };
         self.derivatives.insert((id, dir), d);
         d

@@ -49,6 +49,22 @@ pub enum VarKind {
     Tau,
     /// A base parameter (its index among the base parameters, not a joint).
     Base,
+    /// An entry of a target pose, a `Matrix4` (its column-major index, 0 to 15).
+    Pose,
+    /// A coordinate of a target position, a `Vector3` (0 to 2).
+    Position,
+}
+
+impl VarKind {
+    /// How many values an input of this kind has, for `n` joints and `base` base parameters.
+    pub fn length(self, n: usize, base: usize) -> usize {
+        match self {
+            VarKind::Q | VarKind::Qd | VarKind::Qdd | VarKind::Tau => n,
+            VarKind::Base => base,
+            VarKind::Pose => 16,
+            VarKind::Position => 3,
+        }
+    }
 }
 
 /// An input variable: a kind and a joint index (0-based).
@@ -107,6 +123,9 @@ pub enum Node {
     Sqrt(Id),
     /// The sign: 1 above zero, -1 below, 0 at zero (Coulomb friction's direction).
     Sign(Id),
+    /// `atan2(y, x)`, the angle of `(x, y)` in `(-π, π]`: the joint angles of a closed-form
+    /// inverse kinematics.
+    Atan2(Id, Id),
 }
 
 /// The arena.
@@ -188,6 +207,7 @@ impl Graph {
                 Node::Div(a, b) => values[a.0 as usize] / values[b.0 as usize],
                 Node::Sqrt(a) => values[a.0 as usize].sqrt(),
                 Node::Sign(a) => sign(values[a.0 as usize]),
+                Node::Atan2(y, x) => values[y.0 as usize].atan2(values[x.0 as usize]),
             };
         }
         outputs.iter().map(|o| values[o.0 as usize]).collect()
@@ -216,7 +236,7 @@ impl Graph {
             Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) | Node::Sign(a) => vec![*a],
             Node::Sum { terms, .. } => terms.iter().map(|t| t.0).collect(),
             Node::Prod(f) => f.clone(),
-            Node::Div(a, b) => vec![*a, *b],
+            Node::Div(a, b) | Node::Atan2(a, b) => vec![*a, *b],
         }
     }
 }

@@ -1,0 +1,661 @@
+//! Closed-form inverse kinematics by the subproblems of Paden and Kahan, on the arm's screw
+//! axes at `q = 0`.
+//!
+//! With every joint at zero, joint `i` turns about the line through `p_i` along `h_i` (world
+//! frame; read off the joint frames' poses), and the tool's pose is `T_0`. The forward
+//! kinematics is then `T(q) = e^{ξ_1 q_1} ⋯ e^{ξ_n q_n} T_0` (the product of exponentials), and
+//! a target `T` fixes `g = T T_0⁻¹`. Each structure splits `g` into subproblems with at most
+//! two solutions each, solved on the graph with the arm's axes as numbers, so that an axis
+//! along a coordinate direction folds its products away:
+//!
+//! - *one rotation*: the angle about `h` that takes `u` to `v`;
+//! - *one linear equation* `a cos θ + b sin θ = c`: two angles, none when `c² > a² + b²`;
+//! - *a distance* (`‖R(θ) u − v‖ = δ`, a linear equation in `cos θ`, `sin θ`);
+//! - *two rotations about intersecting axes* taking one vector to another (two solutions).
+//!
+//! Angles are carried as their cosine and sine (rotations compose without trigonometry) and
+//! written as `atan2` only where returned. A branch without a solution is left to NaN (the
+//! square root of a negative number, or `0 / 0` where the solutions are not isolated), which
+//! `IkBranches` drops. The structure is recognised with [`AXIS_TOLERANCE`]: an arm whose axes
+//! are only nearly parallel or nearly meet has no closed form here, since a formula that
+//! assumed it would miss the pose by that much.
+
+use dh_model::JointKind;
+
+use super::{Derivation, Model};
+use crate::graph::{Graph, Id, VarKind};
+use crate::vector::{V3, VectorAlgebra};
+
+/// Axes whose directions' cross product is below this are parallel; lines closer than this
+/// times the arm's size meet.
+pub const AXIS_TOLERANCE: f64 = 1e-12;
+
+/// A structure the derive solves in closed form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Structure {
+    /// Two revolute joints with parallel axes: a position in their plane, two elbow branches.
+    PlanarTwoLink,
+    /// Six revolute joints, axes 2 and 3 parallel, axes 4 to 6 through one point.
+    SphericalWrist,
+    /// Six revolute joints, axes 2 to 4 parallel, axes 5 and 6 meeting.
+    ThreeParallel,
+}
+
+impl Structure {
+    /// The structure in words, for the trait's constant and the docs.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Structure::PlanarTwoLink => "planar two-link: two revolute joints with parallel axes",
+            Structure::SphericalWrist => {
+                "spherical wrist: axes 2 and 3 parallel, axes 4, 5 and 6 through one point"
+            }
+            Structure::ThreeParallel => {
+                "three parallel axes: axes 2, 3 and 4 parallel, axes 5 and 6 meeting"
+            }
+        }
+    }
+
+    /// How many branches its closed form computes.
+    pub fn branches(self) -> usize {
+        match self {
+            Structure::PlanarTwoLink => 2,
+            Structure::SphericalWrist | Structure::ThreeParallel => 8,
+        }
+    }
+}
+
+/// A joint's axis at `q = 0`, world frame: a unit direction and a point on it.
+#[derive(Debug, Clone, Copy)]
+struct Axis {
+    h: [f64; 3],
+    p: [f64; 3],
+}
+
+/// The arm at `q = 0`: its axes, the tool's rotation (rows) and position, and a length that
+/// measures the arm (for the tolerance of lines meeting).
+#[derive(Debug, Clone)]
+struct Zero {
+    axes: Vec<Axis>,
+    rotation: [[f64; 3]; 3],
+    position: [f64; 3],
+    size: f64,
+}
+
+impl Model {
+    /// The arm at `q = 0`, from the generator's own joint-frame poses; `None` if a joint is
+    /// prismatic (no structure here has one).
+    fn zero_configuration(&mut self) -> Option<Zero> {
+        if self
+            .chain
+            .joints
+            .iter()
+            .any(|j| j.kind != JointKind::Revolute)
+        {
+            return None;
+        }
+        let poses = self.poses();
+        let mut ids: Vec<Id> = Vec::new();
+        for (r, p) in poses.joint.iter().chain([&poses.tool]) {
+            ids.extend([r[0][2], r[1][2], r[2][2]]);
+            ids.extend(p);
+            ids.extend(r.iter().flatten());
+        }
+        let values = self.graph.evaluate(&ids, &|_| 0.0);
+        let chunk = |k: usize| &values[15 * k..15 * (k + 1)];
+        let axes: Vec<Axis> = (0..self.dof)
+            .map(|i| {
+                let v = chunk(i);
+                Axis {
+                    h: [v[0], v[1], v[2]],
+                    p: [v[3], v[4], v[5]],
+                }
+            })
+            .collect();
+        let tool = chunk(self.dof);
+        let rotation = [
+            [tool[6], tool[7], tool[8]],
+            [tool[9], tool[10], tool[11]],
+            [tool[12], tool[13], tool[14]],
+        ];
+        let position = [tool[3], tool[4], tool[5]];
+        let size = 1.0
+            + axes
+                .iter()
+                .map(|a| norm(a.p))
+                .chain([norm(position)])
+                .fold(0.0, f64::max);
+        Some(Zero {
+            axes,
+            rotation,
+            position,
+            size,
+        })
+    }
+
+    /// The structure of the arm's closed form, if it has one.
+    pub fn closed_form_structure(&mut self) -> Option<Structure> {
+        let zero = self.zero_configuration()?;
+        structure(&zero).map(|(s, _)| s)
+    }
+
+    /// The planar two-link arm's branches: `[q1, q2]` of each, then each one's margin.
+    pub fn closed_form_position_ik(&mut self) -> Option<Derivation> {
+        let zero = self.zero_configuration()?;
+        match structure(&zero)? {
+            (Structure::PlanarTwoLink, _) => Some(planar_two_link(&mut self.graph, &zero)),
+            _ => None,
+        }
+    }
+
+    /// The six-joint arm's branches: `[q1, …, q6]` of each, then each one's margin.
+    pub fn closed_form_ik(&mut self) -> Option<Derivation> {
+        let zero = self.zero_configuration()?;
+        match structure(&zero)? {
+            (Structure::SphericalWrist, w) => Some(spherical_wrist(&mut self.graph, &zero, w)),
+            (Structure::ThreeParallel, w) => Some(three_parallel(&mut self.graph, &zero, w)),
+            (Structure::PlanarTwoLink, _) => None,
+        }
+    }
+}
+
+/// The structure, with the point its axes meet at (the wrist centre; for the planar arm, the
+/// tool point).
+fn structure(zero: &Zero) -> Option<(Structure, [f64; 3])> {
+    let a = &zero.axes;
+    let tol = AXIS_TOLERANCE * zero.size;
+    let parallel = |i: usize, j: usize| norm(cross(a[i].h, a[j].h)) < AXIS_TOLERANCE;
+    // A point is off a line by more than the tolerance.
+    let off = |x: [f64; 3], i: usize| norm(perpendicular(a[i].h, sub(x, a[i].p))) > tol;
+    match a.len() {
+        2 if parallel(0, 1) && off(a[1].p, 0) && off(zero.position, 1) => {
+            Some((Structure::PlanarTwoLink, zero.position))
+        }
+        6 if !parallel(0, 1) && parallel(1, 2) && off(a[1].p, 2) => {
+            // Axes 4 to 6 through one point.
+            if !parallel(3, 4) && !parallel(4, 5) {
+                let w = meeting_point(a[3], a[4]);
+                if !off(w, 3) && !off(w, 4) && !off(w, 5) && off(w, 2) {
+                    return Some((Structure::SphericalWrist, w));
+                }
+            }
+            // Axes 2 to 4 parallel, 5 and 6 meeting, 5 across the parallel ones.
+            if parallel(1, 3) && !parallel(4, 5) && !parallel(1, 4) && off(a[3].p, 2) {
+                let w = meeting_point(a[4], a[5]);
+                if !off(w, 4) && !off(w, 5) {
+                    return Some((Structure::ThreeParallel, w));
+                }
+            }
+            None
+        }
+        _ => None,
+    }
+}
+
+/// The point nearest both of two non-parallel lines (where they meet, if they do).
+fn meeting_point(a: Axis, b: Axis) -> [f64; 3] {
+    // Minimise |a.p + s a.h − b.p − t b.h|: the normal equations of (s, t).
+    let d = sub(a.p, b.p);
+    let k = dot(a.h, b.h);
+    let (da, db) = (dot(d, a.h), dot(d, b.h));
+    let det = 1.0 - k * k;
+    let s = (k * db - da) / det;
+    let t = (db - k * da) / det;
+    let on_a = add(a.p, scale(s, a.h));
+    let on_b = add(b.p, scale(t, b.h));
+    scale(0.5, add(on_a, on_b))
+}
+
+/// The target pose's rotation and translation, as inputs.
+fn pose_input(g: &mut Graph) -> ([[Id; 3]; 3], V3) {
+    // Column-major entries of a Matrix4: row r, column c is r + 4c.
+    let rotation = [0, 1, 2].map(|r| [0, 1, 2].map(|c| g.var(VarKind::Pose, r + 4 * c)));
+    let translation = [0, 1, 2].map(|r| g.var(VarKind::Pose, r + 12));
+    (rotation, translation)
+}
+
+/// `Rᵀ x` for rows `R`, a constant matrix.
+fn transpose_times(m: [[f64; 3]; 3], x: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|j| (0..3).map(|i| m[i][j] * x[i]).sum())
+}
+
+/// `Rᵀ x` for a matrix of nodes.
+fn transpose_apply(g: &mut Graph, m: &[[Id; 3]; 3], x: V3) -> V3 {
+    [0, 1, 2].map(|j| {
+        let col = [m[0][j], m[1][j], m[2][j]];
+        g.dot(col, x)
+    })
+}
+
+/// A rotation about a constant unit axis by an angle given as its cosine and sine.
+#[derive(Debug, Clone, Copy)]
+struct Turn {
+    h: [f64; 3],
+    cos: Id,
+    sin: Id,
+}
+
+impl Turn {
+    /// The inverse rotation.
+    fn inverse(self, g: &mut Graph) -> Turn {
+        Turn {
+            sin: g.neg(self.sin),
+            ..self
+        }
+    }
+
+    /// `R x = h (h·x) + (x − h (h·x)) cos + (h × x) sin`: written with the part of `x` across
+    /// `h`, so that an axis along a coordinate direction leaves that coordinate as it is.
+    fn apply(self, g: &mut Graph, x: V3) -> V3 {
+        let h = g.v3(self.h);
+        let along = g.dot(h, x);
+        let across = g.cross(h, x);
+        [0, 1, 2].map(|i| {
+            let a = g.mul(h[i], along);
+            let xa = g.sub(x[i], a);
+            let b = g.mul(self.cos, xa);
+            let c = g.mul(self.sin, across[i]);
+            g.sum(&[a, b, c])
+        })
+    }
+
+    /// `Rᵀ x`.
+    fn apply_inverse(self, g: &mut Graph, x: V3) -> V3 {
+        let inverse = self.inverse(g);
+        inverse.apply(g, x)
+    }
+}
+
+/// The angle about `h` taking `u` to `v` (both with the same component along `h`): the
+/// rotation, and the angle itself.
+fn one_rotation(g: &mut Graph, h: [f64; 3], u: V3, v: V3) -> (Turn, Id) {
+    let hv = g.v3(h);
+    let (uh, vh) = (g.dot(hv, u), g.dot(hv, v));
+    let uv = g.dot(u, v);
+    let along = g.mul(uh, vh);
+    let x = g.sub(uv, along);
+    let uxv = g.cross(u, v);
+    let y = g.dot(hv, uxv);
+    let angle = g.atan2(y, x);
+    let (xx, yy) = (g.mul(x, x), g.mul(y, y));
+    let r2 = g.add(xx, yy);
+    let r = g.sqrt(r2);
+    let turn = Turn {
+        h,
+        cos: g.div(x, r),
+        sin: g.div(y, r),
+    };
+    (turn, angle)
+}
+
+/// The two angles with `a cos θ + b sin θ = c`, as cosines and sines: NaN where `c² > a² + b²`.
+fn linear_equation(g: &mut Graph, a: Id, b: Id, c: Id) -> [(Id, Id); 2] {
+    let (aa, bb, cc) = (g.mul(a, a), g.mul(b, b), g.mul(c, c));
+    let r2 = g.add(aa, bb);
+    let disc = g.sub(r2, cc);
+    let root = g.sqrt(disc);
+    let (ac, bc) = (g.mul(a, c), g.mul(b, c));
+    let (b_root, a_root) = (g.mul(b, root), g.mul(a, root));
+    [-1.0, 1.0].map(|sign| {
+        let cos_num = add_scaled(g, ac, -sign, b_root);
+        let sin_num = add_scaled(g, bc, sign, a_root);
+        (g.div(cos_num, r2), g.div(sin_num, r2))
+    })
+}
+
+/// The two rotations about `h` (through `p`) that take the point `x` to a distance from `o`
+/// whose square is `distance2` (a node).
+fn distance(
+    g: &mut Graph,
+    h: [f64; 3],
+    p: [f64; 3],
+    x: [f64; 3],
+    o: [f64; 3],
+    distance2: Id,
+) -> [Turn; 2] {
+    let (u, v) = (sub(x, p), sub(o, p));
+    let (u_across, v_across) = (perpendicular(h, u), perpendicular(h, v));
+    let along = dot(h, sub(u, v));
+    // |R u' − v'|² = |u'|² + |v'|² − 2 (R u')·v' is the distance across h squared.
+    let a = g.constant(dot(u_across, v_across));
+    let b = g.constant(dot(cross(h, u_across), v_across));
+    let k = 0.5 * (dot(u_across, u_across) + dot(v_across, v_across) + along * along);
+    let kc = g.constant(k);
+    let c = add_scaled(g, kc, -0.5, distance2);
+    linear_equation(g, a, b, c).map(|(cos, sin)| Turn { h, cos, sin })
+}
+
+/// The squared length of a vector of nodes.
+fn length2(g: &mut Graph, x: V3) -> Id {
+    g.dot(x, x)
+}
+
+/// A planar two-link arm: the distance of the tool point from axis 1 fixes joint 2 (two
+/// ways), one rotation about axis 1 then joint 1.
+fn planar_two_link(g: &mut Graph, zero: &Zero) -> Derivation {
+    let [a1, a2] = [zero.axes[0], zero.axes[1]];
+    let w = zero.position;
+    let target = [0, 1, 2].map(|i| g.var(VarKind::Position, i));
+    let p1 = g.v3(a1.p);
+    let to_target = g.vsub(target, p1);
+    let h1 = g.v3(a1.h);
+    let height = g.dot(h1, to_target);
+    // The target's distance across axis 1, squared: the arm moves in the plane across it.
+    let r2 = length2(g, to_target);
+    let hh = g.mul(height, height);
+    let across2 = g.sub(r2, hh);
+    // Off the plane by more than the tolerance: no branch.
+    let w_height = g.constant(dot(a1.h, sub(w, a1.p)));
+    let off = g.sub(height, w_height);
+    let off2 = g.mul(off, off);
+    let tol2 = g.constant(dh_model::closed_form::PLANE_TOLERANCE.powi(2));
+    let margin = g.sub(tol2, off2);
+    let mut outputs = Vec::new();
+    // Distance across the parallel axes: `distance` measures it along axis 2's own direction,
+    // which the target's offset along it does not change.
+    let along_w = dot(a2.h, sub(w, a1.p));
+    let full2 = add_const(g, across2, along_w * along_w);
+    for t2 in distance(g, a2.h, a2.p, w, a1.p, full2) {
+        let q2 = g.atan2(t2.sin, t2.cos);
+        let p2 = g.v3(a2.p);
+        let arm = g.v3(sub(w, a2.p));
+        let turned = t2.apply(g, arm);
+        let tip = g.vadd(turned, p2);
+        let from_axis = g.vsub(tip, p1);
+        let (_, q1) = one_rotation(g, a1.h, from_axis, to_target);
+        outputs.extend([q1, q2]);
+    }
+    outputs.extend([margin, margin]);
+    outputs.into()
+}
+
+/// The first joint's two solutions: the wrist centre `p_w` (target frame, `w` at zero), turned
+/// back about axis 1, must have the component along the parallel axes' direction `h2` that
+/// `w` has, since turns about those axes keep it.
+fn shoulder(g: &mut Graph, zero: &Zero, w: [f64; 3], p_w: V3) -> [Turn; 2] {
+    let [a1, a2] = [zero.axes[0], zero.axes[1]];
+    let p1 = g.v3(a1.p);
+    let u = g.vsub(p_w, p1);
+    // (R1 h2)·u = h2·(w − p1), with R1 h2 = h1 (h1·h2) + cos h2' + sin (h1 × h2).
+    let k = dot(a1.h, a2.h);
+    let h2_across = g.v3(perpendicular(a1.h, a2.h));
+    let h1xh2 = g.v3(cross(a1.h, a2.h));
+    let h1 = g.v3(a1.h);
+    let a = g.dot(h2_across, u);
+    let b = g.dot(h1xh2, u);
+    let u_along = g.dot(h1, u);
+    let d = g.constant(dot(a2.h, sub(w, a1.p)));
+    let c = add_scaled(g, d, -k, u_along);
+    linear_equation(g, a, b, c).map(|(cos, sin)| Turn { h: a1.h, cos, sin })
+}
+
+/// Where the point `w` (tool frame at zero) is for the target: `R_T R_0ᵀ (w − p_0) + p_T`.
+fn in_target(g: &mut Graph, zero: &Zero, r_t: &[[Id; 3]; 3], p_t: V3, w: [f64; 3]) -> V3 {
+    let local = g.v3(transpose_times(zero.rotation, sub(w, zero.position)));
+    let turned = g.mv(r_t, local);
+    g.vadd(turned, p_t)
+}
+
+/// `R_g x = R_T R_0ᵀ x` for a constant `x`: a direction of the arm at zero, moved as the
+/// target moves the tool.
+fn moved(g: &mut Graph, zero: &Zero, r_t: &[[Id; 3]; 3], x: [f64; 3]) -> V3 {
+    let local = g.v3(transpose_times(zero.rotation, x));
+    g.mv(r_t, local)
+}
+
+/// `R_gᵀ x = R_0 R_Tᵀ x`.
+fn moved_back(g: &mut Graph, zero: &Zero, r_t: &[[Id; 3]; 3], x: V3) -> V3 {
+    let local = transpose_apply(g, r_t, x);
+    let r0 = g.m3(zero.rotation);
+    g.mv(&r0, local)
+}
+
+/// A unit vector across `h`.
+fn across(h: [f64; 3]) -> [f64; 3] {
+    let e = if h[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let x = perpendicular(h, e);
+    scale(1.0 / norm(x), x)
+}
+
+/// Six joints, a spherical wrist at `w`: the wrist centre fixes joints 1 (two ways), 3 (two
+/// ways) and 2; the rotation left for the wrist fixes joints 4 and 5 (two ways) and 6.
+fn spherical_wrist(g: &mut Graph, zero: &Zero, w: [f64; 3]) -> Derivation {
+    let a = zero.axes.clone();
+    let (r_t, p_t) = pose_input(g);
+    let p_w = in_target(g, zero, &r_t, p_t, w);
+    let h6_moved = moved(g, zero, &r_t, a[5].h);
+    let x6 = across(a[5].h);
+    let x6_moved = moved(g, zero, &r_t, x6);
+    let p1 = g.v3(a[0].p);
+    let p2 = g.v3(a[1].p);
+    let mut branches = Vec::new();
+    for t1 in shoulder(g, zero, w, p_w) {
+        let q1 = g.atan2(t1.sin, t1.cos);
+        let u = g.vsub(p_w, p1);
+        let back = t1.apply_inverse(g, u);
+        let y = g.vadd(back, p1);
+        let y_from_2 = g.vsub(y, p2);
+        let d2 = length2(g, y_from_2);
+        for t3 in distance(g, a[2].h, a[2].p, w, a[1].p, d2) {
+            let q3 = g.atan2(t3.sin, t3.cos);
+            let arm = g.v3(sub(w, a[2].p));
+            let turned = t3.apply(g, arm);
+            let p3 = g.v3(a[2].p);
+            let z = g.vadd(turned, p3);
+            let z_from_2 = g.vsub(z, p2);
+            let (t2, q2) = one_rotation(g, a[1].h, z_from_2, y_from_2);
+            // What the wrist must do: R_w = (R1 R2 R3)ᵀ R_g, applied to h6 and to x6.
+            let undo = |g: &mut Graph, v: V3| {
+                let v = t1.apply_inverse(g, v);
+                let v = t2.apply_inverse(g, v);
+                t3.apply_inverse(g, v)
+            };
+            let v6 = undo(g, h6_moved);
+            let x6_wrist = undo(g, x6_moved);
+            for (t4, q4, t5, q5) in two_rotations(g, a[3].h, a[4].h, a[5].h, v6) {
+                let x = t4.apply_inverse(g, x6_wrist);
+                let x = t5.apply_inverse(g, x);
+                let from = g.v3(x6);
+                let (_, q6) = one_rotation(g, a[5].h, from, x);
+                branches.push([q1, q2, q3, q4, q5, q6]);
+            }
+        }
+    }
+    finish(g, branches)
+}
+
+/// The two pairs of turns about `ha` then `hb` (meeting axes) that take the constant unit
+/// vector `p` to `target`: `R_a R_b p = target` (Paden–Kahan's second subproblem).
+fn two_rotations(
+    g: &mut Graph,
+    ha: [f64; 3],
+    hb: [f64; 3],
+    p: [f64; 3],
+    target: V3,
+) -> [(Turn, Id, Turn, Id); 2] {
+    // c = R_b p = R_aᵀ target keeps ha·c = ha·target and hb·c = hb·p, |c| = |p| = 1:
+    // c = α ha + β hb ± γ (ha × hb).
+    let k = dot(ha, hb);
+    let hav = g.v3(ha);
+    let a_t = g.dot(hav, target);
+    let b_p = dot(hb, p);
+    let denominator = k * k - 1.0;
+    let k_bp = g.constant(k * b_p / denominator);
+    let alpha = add_scaled(g, k_bp, -1.0 / denominator, a_t);
+    let bp_c = g.constant(-b_p / denominator);
+    let beta = add_scaled(g, bp_c, k / denominator, a_t);
+    let (aa, bb, ab) = (g.mul(alpha, alpha), g.mul(beta, beta), g.mul(alpha, beta));
+    let one = g.constant(1.0);
+    let cross_len2 = dot(cross(ha, hb), cross(ha, hb));
+    let gamma2 = if k == 0.0 && b_p == 0.0 {
+        // Perpendicular axes, p across hb (the common wrist): γ² = 1 − (ha·target)², written
+        // as |ha × target|², which keeps its digits where γ is small (near the wrist's
+        // singularity) instead of cancelling.
+        let across = g.cross(hav, target);
+        length2(g, across)
+    } else {
+        let rest = g.sum(&[aa, bb]);
+        let rest = add_scaled(g, rest, 2.0 * k, ab);
+        let gamma2_num = g.sub(one, rest);
+        g.scale(1.0 / cross_len2, gamma2_num)
+    };
+    let gamma = g.sqrt(gamma2);
+    let axb = cross(ha, hb);
+    [1.0, -1.0].map(|sign| {
+        let c: V3 = [0, 1, 2].map(|i| {
+            let x = g.scale(ha[i], alpha);
+            let y = g.scale(hb[i], beta);
+            let z = g.scale(sign * axb[i], gamma);
+            g.sum(&[x, y, z])
+        });
+        let pv = g.v3(p);
+        let (tb, qb) = one_rotation(g, hb, pv, c);
+        let (ta, qa) = one_rotation(g, ha, c, target);
+        (ta, qa, tb, qb)
+    })
+}
+
+/// Six joints, axes 2 to 4 parallel, 5 and 6 meeting at `w`: joint 1 (two ways) from the
+/// point `w`; joint 5 (two ways) from the direction of the parallel axes; joint 6 and the sum
+/// of joints 2 to 4 from the rest of the rotation; joints 3 (two ways), 2 and 4 from the
+/// planar arm the parallel axes leave.
+fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3]) -> Derivation {
+    let a = zero.axes.clone();
+    let (r_t, p_t) = pose_input(g);
+    let p_w = in_target(g, zero, &r_t, p_t, w);
+    let h6_moved = moved(g, zero, &r_t, a[5].h);
+    let h2 = a[1].h;
+    let sign3 = dot(a[2].h, h2).signum();
+    let sign4 = dot(a[3].h, h2).signum();
+    let p1 = g.v3(a[0].p);
+    let p2 = g.v3(a[1].p);
+    let x2 = across(h2);
+    let mut branches = Vec::new();
+    for t1 in shoulder(g, zero, w, p_w) {
+        let q1 = g.atan2(t1.sin, t1.cos);
+        let h2v = g.v3(h2);
+        let h2_moved = t1.apply(g, h2v);
+        // (R5 h6)·h2 = (R_g h6)·(R1 h2): a linear equation in joint 5's cosine and sine.
+        let (h5, h6) = (a[4].h, a[5].h);
+        let d5 = g.dot(h6_moved, h2_moved);
+        let k56 = dot(h5, h6) * dot(h5, h2);
+        let ca = g.constant(dot(perpendicular(h5, h6), h2));
+        let cb = g.constant(dot(cross(h5, h6), h2));
+        let cc = add_const(g, d5, -k56);
+        for (cos5, sin5) in linear_equation(g, ca, cb, cc) {
+            let t5 = Turn {
+                h: h5,
+                cos: cos5,
+                sin: sin5,
+            };
+            let q5 = g.atan2(sin5, cos5);
+            // R6 (R_gᵀ R1 h2) = R5ᵀ h2.
+            let u = moved_back(g, zero, &r_t, h2_moved);
+            let v = t5.apply_inverse(g, h2v);
+            let (t6, q6) = one_rotation(g, h6, u, v);
+            // R234 = R1ᵀ R_g R6ᵀ R5ᵀ, a turn about h2: where it takes x2.
+            let x2v = g.v3(x2);
+            let x = t5.apply_inverse(g, x2v);
+            let x = t6.apply_inverse(g, x);
+            let r0 = g.m3(zero.rotation);
+            let x = transpose_apply(g, &r0, x);
+            let x = g.mv(&r_t, x);
+            let x = t1.apply_inverse(g, x);
+            let (t234, _) = one_rotation(g, h2, x2v, x);
+            // Joints 2 and 3 take a point p4 of axis 4 to y' = R1ᵀ(p_w − p1) + p1 − R234 (w − p4).
+            let u1 = g.vsub(p_w, p1);
+            let back = t1.apply_inverse(g, u1);
+            let y = g.vadd(back, p1);
+            let wrist = g.v3(sub(w, a[3].p));
+            let wrist = t234.apply(g, wrist);
+            let y = g.vsub(y, wrist);
+            let y_from_2 = g.vsub(y, p2);
+            let d2 = length2(g, y_from_2);
+            for t3 in distance(g, a[2].h, a[2].p, a[3].p, a[1].p, d2) {
+                let q3 = g.atan2(t3.sin, t3.cos);
+                let arm = g.v3(sub(a[3].p, a[2].p));
+                let turned = t3.apply(g, arm);
+                let p3 = g.v3(a[2].p);
+                let z = g.vadd(turned, p3);
+                let z_from_2 = g.vsub(z, p2);
+                let (t2, q2) = one_rotation(g, h2, z_from_2, y_from_2);
+                // θ234 = q2 + σ3 q3 + σ4 q4: e^{iσ4 q4} = e^{iθ234} e^{−i q2} e^{−iσ3 q3}.
+                let minus_s2 = g.neg(t2.sin);
+                let (c, s) = complex_times(g, (t234.cos, t234.sin), (t2.cos, minus_s2));
+                let s3 = g.scale(-sign3, t3.sin);
+                let (c, s) = complex_times(g, (c, s), (t3.cos, s3));
+                let s4 = g.scale(sign4, s);
+                let q4 = g.atan2(s4, c);
+                branches.push([q1, q2, q3, q4, q5, q6]);
+            }
+        }
+    }
+    finish(g, branches)
+}
+
+/// `(a + i b)(c + i d)` for angles as cosine and sine.
+fn complex_times(g: &mut Graph, (a, b): (Id, Id), (c, d): (Id, Id)) -> (Id, Id) {
+    let (ac, bd, ad, bc) = (g.mul(a, c), g.mul(b, d), g.mul(a, d), g.mul(b, c));
+    (g.sub(ac, bd), g.add(ad, bc))
+}
+
+/// The outputs: every branch's joints, then every branch's margin (none here: a branch
+/// without a solution is NaN).
+fn finish(g: &mut Graph, branches: Vec<[Id; 6]>) -> Derivation {
+    let zero = g.constant(0.0);
+    let mut outputs: Vec<Id> = branches.iter().flatten().copied().collect();
+    outputs.extend(std::iter::repeat_n(zero, branches.len()));
+    outputs.into()
+}
+
+/// `a + k b`.
+fn add_scaled(g: &mut Graph, a: Id, k: f64, b: Id) -> Id {
+    let kb = g.scale(k, b);
+    g.add(a, kb)
+}
+
+/// `a + k` for a number `k`.
+fn add_const(g: &mut Graph, a: Id, k: f64) -> Id {
+    let k = g.constant(k);
+    g.add(a, k)
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn scale(k: f64, a: [f64; 3]) -> [f64; 3] {
+    a.map(|x| k * x)
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// The part of `x` across the unit direction `h`.
+fn perpendicular(h: [f64; 3], x: [f64; 3]) -> [f64; 3] {
+    sub(x, scale(dot(h, x), h))
+}
+
+#[cfg(test)]
+#[path = "closed_form_ik_tests.rs"]
+mod tests;

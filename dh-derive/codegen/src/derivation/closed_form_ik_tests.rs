@@ -1,0 +1,210 @@
+//! The closed forms on random arms of each structure: random DH rows with the structure's
+//! zeros and parallel axes, any other value random, a random base and tool half the time. The
+//! numeric model (which shares no code with the generator) gives the target of random joint
+//! values; every branch must reach it, and one branch must be the joint values themselves.
+
+use std::f64::consts::PI;
+
+use dh_model::arbitrary::{link, placement};
+use dh_model::nalgebra::Matrix4;
+use dh_model::{Convention, JointKind, LinkSpec, NumericModel, RobotSpec};
+use proptest::prelude::*;
+
+use super::Structure;
+use crate::derivation::Model;
+use crate::graph::{Var, VarKind};
+
+/// A twist that keeps consecutive axes clear of parallel: ±(0.3 to π − 0.3).
+fn twist() -> impl Strategy<Value = f64> {
+    (0.3..PI - 0.3, prop::bool::ANY).prop_map(|(a, flip)| if flip { -a } else { a })
+}
+
+/// A row's `(a, alpha, d)`: `None` keeps the random value. An `alpha` of 0 (parallel axes) is
+/// turned to π for half the arms' rows, so that parallel axes point both ways.
+type Row = (Option<f64>, Option<f64>, Option<f64>);
+
+fn arm(rows: Vec<Row>) -> impl Strategy<Value = RobotSpec> {
+    let n = rows.len();
+    (
+        prop::collection::vec(link(), n),
+        prop::collection::vec(twist(), n),
+        prop::collection::vec(0.1..0.5f64, n),
+        prop::collection::vec(prop::bool::ANY, n),
+        placement(),
+        placement(),
+    )
+        .prop_map(move |(links, twists, lengths, flips, base, tool)| {
+            let links = links
+                .into_iter()
+                .zip(&rows)
+                .enumerate()
+                .map(|(i, (l, &(a, alpha, d)))| LinkSpec {
+                    joint: JointKind::Revolute,
+                    theta: 0.0,
+                    // Lengths kept clear of zero, so that parallel axes stay apart.
+                    a: a.unwrap_or(lengths[i]),
+                    alpha: match alpha {
+                        Some(0.0) if flips[i] => PI,
+                        Some(fixed) => fixed,
+                        None => twists[i],
+                    },
+                    d: d.unwrap_or(l.d),
+                    ..l
+                })
+                .collect();
+            RobotSpec {
+                name: "random".into(),
+                convention: Convention::Standard,
+                gravity: [0.0, 0.0, -9.81].into(),
+                links,
+                base,
+                tool,
+            }
+        })
+}
+
+/// Axes 2 ∥ 3 (`alpha2 = 0`) and 4, 5, 6 through one point (`a4 = a5 = d5 = 0`).
+fn spherical_wrist() -> impl Strategy<Value = RobotSpec> {
+    arm(vec![
+        (None, None, None),
+        (None, Some(0.0), None),
+        (None, None, None),
+        (Some(0.0), None, Some(0.3)),
+        (Some(0.0), None, Some(0.0)),
+        (None, None, None),
+    ])
+}
+
+/// Axes 2 ∥ 3 ∥ 4 (`alpha2 = alpha3 = 0`), axes 5 and 6 meeting (`a5 = 0`).
+fn three_parallel() -> impl Strategy<Value = RobotSpec> {
+    arm(vec![
+        (None, None, None),
+        (None, Some(0.0), None),
+        (None, Some(0.0), None),
+        (None, None, None),
+        (Some(0.0), None, None),
+        (None, None, None),
+    ])
+}
+
+/// Axes 1 ∥ 2 (`alpha1 = 0`).
+fn planar_two_link() -> impl Strategy<Value = RobotSpec> {
+    arm(vec![(None, Some(0.0), None), (None, None, None)])
+}
+
+/// The closed form's branches for `target` (a pose's 16 entries, column-major, or a position).
+fn branches(spec: &RobotSpec, target: &[f64]) -> (Option<Structure>, Vec<Vec<f64>>) {
+    let mut model = Model::new(spec);
+    let structure = model.closed_form_structure();
+    let n = model.dof;
+    let derivation = if n == 2 {
+        model.closed_form_position_ik()
+    } else {
+        model.closed_form_ik()
+    };
+    let Some(derivation) = derivation else {
+        return (structure, Vec::new());
+    };
+    let values = model
+        .graph
+        .evaluate(&derivation.outputs, &|v: Var| match v.kind {
+            VarKind::Pose | VarKind::Position => target[v.index],
+            _ => panic!("the closed form reads only its target"),
+        });
+    let k = values.len() / (n + 1);
+    let (joints, margins) = values.split_at(n * k);
+    let kept = joints
+        .chunks(n)
+        .zip(margins)
+        .filter(|(q, m)| **m >= 0.0 && q.iter().all(|x| x.is_finite()))
+        .map(|(q, _)| q.to_vec())
+        .collect();
+    (structure, kept)
+}
+
+/// The largest difference of two angles, each up to a whole turn.
+fn angle_gap(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| {
+            let d = (x - y).rem_euclid(2.0 * PI);
+            d.min(2.0 * PI - d)
+        })
+        .fold(0.0, f64::max)
+}
+
+fn check(spec: &RobotSpec, q: &[f64], want: Structure) -> Result<(), TestCaseError> {
+    let numeric = NumericModel::new(spec).unwrap();
+    let pose = numeric.forward_kinematics(q);
+    let position_only = want == Structure::PlanarTwoLink;
+    let target: Vec<f64> = if position_only {
+        pose.fixed_view::<3, 1>(0, 3).iter().copied().collect()
+    } else {
+        pose.as_slice().to_vec()
+    };
+    let (structure, found) = branches(spec, &target);
+    prop_assert_eq!(structure, Some(want));
+    let entries = |m: &Matrix4<f64>| -> Vec<f64> {
+        if position_only {
+            m.fixed_view::<3, 1>(0, 3).iter().copied().collect()
+        } else {
+            m.fixed_view::<3, 4>(0, 0).iter().copied().collect()
+        }
+    };
+    let goal = entries(&pose);
+    for b in &found {
+        let reached = entries(&numeric.forward_kinematics(b));
+        let err = reached
+            .iter()
+            .zip(&goal)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        prop_assert!(err < 1e-9, "branch {b:?} misses the target by {err:e}");
+    }
+    let nearest = found
+        .iter()
+        .map(|b| angle_gap(b, q))
+        .fold(f64::INFINITY, f64::min);
+    prop_assert!(
+        nearest < 1e-6,
+        "no branch of {} is the joint values {q:?} (nearest {nearest:e}): {found:?}",
+        found.len()
+    );
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn spherical_wrist_arms_are_solved(
+        spec in spherical_wrist(),
+        q in prop::collection::vec(-3.0..3.0f64, 6),
+    ) {
+        check(&spec, &q, Structure::SphericalWrist)?;
+    }
+
+    #[test]
+    fn three_parallel_arms_are_solved(
+        spec in three_parallel(),
+        q in prop::collection::vec(-3.0..3.0f64, 6),
+    ) {
+        check(&spec, &q, Structure::ThreeParallel)?;
+    }
+
+    #[test]
+    fn planar_two_link_arms_are_solved(
+        spec in planar_two_link(),
+        q in prop::collection::vec(-3.0..3.0f64, 2),
+    ) {
+        check(&spec, &q, Structure::PlanarTwoLink)?;
+    }
+
+    /// Random arms have none of the structures (almost surely): no closed form, rather than
+    /// a formula that assumes one.
+    #[test]
+    fn other_arms_have_no_closed_form(spec in dh_model::arbitrary::robot_spec(1..=7)) {
+        let mut model = Model::new(&spec);
+        prop_assert_eq!(model.closed_form_structure(), None);
+    }
+}

@@ -1,0 +1,268 @@
+//! The generated closed-form inverse kinematics of the bundled arms that have one (the Puma
+//! 560's spherical wrist, the planar 2R arms), compiled: every branch's pose by the generated
+//! forward kinematics is the target's to 1e-12, the joint values the target came from are one
+//! of the branches, the numeric solver's answers are among them, and unreachable targets give
+//! no branch.
+
+use std::f64::consts::{PI, TAU};
+
+use dh_generated::{Paper2R, Paper2RPointMass, Puma560, Puma560Motors, TwoLink};
+use dh_model::ik::{IkOptions, IkTarget, solve};
+use dh_model::nalgebra::{Matrix4, SVector, Vector3};
+use dh_model::{ClosedFormIk, ClosedFormPositionIk, IkBranches, Robot};
+
+/// A deterministic sequence in [0, 1).
+fn uniform(k: u64) -> f64 {
+    let mut z = k.wrapping_mul(0x9e37_79b9_7f4a_7c15).wrapping_add(0x51ed);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Joint values uniform in (-π, π).
+fn random_q<const N: usize>(k: u64) -> SVector<f64, N> {
+    SVector::from_fn(|i, _| PI * (2.0 * uniform(k * 17 + i as u64) - 1.0))
+}
+
+/// The largest difference of two joint vectors' angles, each up to a whole turn.
+fn angle_gap<const N: usize>(a: &SVector<f64, N>, b: &SVector<f64, N>) -> f64 {
+    a.iter()
+        .zip(b.iter())
+        .map(|(x, y)| {
+            let d = (x - y).rem_euclid(TAU);
+            d.min(TAU - d)
+        })
+        .fold(0.0, f64::max)
+}
+
+fn largest_gap(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
+    (a - b).abs().max()
+}
+
+/// `cases` random joint vectors: all eight branches found, each reaching the pose to 1e-12
+/// (every entry of the 4 × 4 pose), one of them the joint values themselves.
+fn pose_round_trips<R: ClosedFormIk<6>>(robot: &R, cases: u64) {
+    for k in 0..cases {
+        let q = random_q::<6>(k);
+        let pose = robot.forward_kinematics(&q);
+        let branches = robot.closed_form_ik(&pose);
+        assert_eq!(branches.len(), 8, "{}: case {k}: {branches:?}", R::NAME);
+        for (b, solution) in branches.iter() {
+            let err = largest_gap(&robot.forward_kinematics(solution), &pose);
+            assert!(
+                err <= 1e-12,
+                "{}: case {k}: branch {b} off by {err:e}",
+                R::NAME
+            );
+        }
+        let nearest = branches
+            .as_slice()
+            .iter()
+            .map(|s| angle_gap(s, &q))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1e-9,
+            "{}: case {k}: q = {q} not among the branches",
+            R::NAME
+        );
+    }
+}
+
+#[test]
+fn puma_branches_reach_the_pose() {
+    assert!(Puma560::STRUCTURE.starts_with("spherical wrist"));
+    pose_round_trips(&Puma560, 2000);
+    pose_round_trips(&Puma560Motors, 200);
+}
+
+/// Both elbow branches, each at the position to 1e-12 m, one of them the joint values.
+fn position_round_trips<R: ClosedFormPositionIk<2>>(robot: &R, cases: u64) {
+    for k in 0..cases {
+        let q = random_q::<2>(k);
+        let position: Vector3<f64> = robot.forward_kinematics(&q).fixed_view::<3, 1>(0, 3).into();
+        let branches = robot.closed_form_position_ik(&position);
+        assert_eq!(branches.len(), 2, "{}: case {k}: {branches:?}", R::NAME);
+        for (b, solution) in branches.iter() {
+            let reached: Vector3<f64> = robot
+                .forward_kinematics(solution)
+                .fixed_view::<3, 1>(0, 3)
+                .into();
+            let err = (reached - position).abs().max();
+            assert!(
+                err <= 1e-12,
+                "{}: case {k}: branch {b} off by {err:e}",
+                R::NAME
+            );
+        }
+        let nearest = branches
+            .as_slice()
+            .iter()
+            .map(|s| angle_gap(s, &q))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1e-9,
+            "{}: case {k}: q = {q} not among the branches",
+            R::NAME
+        );
+    }
+}
+
+#[test]
+fn planar_arms_have_both_elbow_branches() {
+    position_round_trips(&Paper2R, 2000);
+    position_round_trips(&Paper2RPointMass, 500);
+    position_round_trips(&TwoLink, 500);
+}
+
+/// The paper's eq. (5)–(6), corrected (docs/paper-errata.md: eq. (6)'s atan2 arguments in
+/// the order of the paper's own MATLAB program), written out here: `θ2 = ±acos(…)`,
+/// `θ1 = atan2(y, x) − atan2(r2 sin θ2, r1 + r2 cos θ2)`. The generated branches are the same
+/// two angles.
+#[test]
+fn planar_branches_are_the_papers_corrected_equations() {
+    let (r1, r2) = (0.2, 0.18);
+    for k in 0..500 {
+        let q = random_q::<2>(k);
+        let p = Paper2R.forward_kinematics(&q);
+        let (x, y) = (p[(0, 3)], p[(1, 3)]);
+        let c2 = ((x * x + y * y - r1 * r1 - r2 * r2) / (2.0 * r1 * r2)).clamp(-1.0, 1.0);
+        let branches = Paper2R.closed_form_position_ik(&Vector3::new(x, y, p[(2, 3)]));
+        for theta2 in [c2.acos(), -c2.acos()] {
+            let theta1 = y.atan2(x) - (r2 * theta2.sin()).atan2(r1 + r2 * theta2.cos());
+            let paper = SVector::<f64, 2>::new(theta1, theta2);
+            let nearest = branches
+                .as_slice()
+                .iter()
+                .map(|s| angle_gap(s, &paper))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                nearest < 1e-7,
+                "case {k}: ({theta1}, {theta2}) not generated: {branches:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_paper_arm_branch_zero_has_the_second_joint_positive() {
+    // The FK example: θ1 = 25°, θ2 = 45°, and its mirror image θ2 = -45°.
+    let q = SVector::<f64, 2>::new(25f64.to_radians(), 45f64.to_radians());
+    let p: Vector3<f64> = Paper2R
+        .forward_kinematics(&q)
+        .fixed_view::<3, 1>(0, 3)
+        .into();
+    let branches = Paper2R.closed_form_position_ik(&p);
+    assert!(
+        angle_gap(branches.branch(0).expect("branch 0"), &q) < 1e-12,
+        "{branches:?}"
+    );
+    let mirror = branches.branch(1).expect("branch 1");
+    assert!((mirror[1] + q[1]).abs() < 1e-12, "{branches:?}");
+}
+
+/// Joint values uniform within the Puma's limits (the numeric solver keeps to them).
+fn within_limits(k: u64) -> SVector<f64, 6> {
+    let spec = Puma560.spec();
+    SVector::from_fn(|i, _| {
+        let (lo, hi) = spec.links[i].limits.expect("the Puma has limits");
+        lo + (hi - lo) * uniform(k * 13 + i as u64 + 7)
+    })
+}
+
+/// Every answer of the numeric solver, from random starts, is one of the closed form's
+/// branches: the closed form misses none that exists.
+#[test]
+fn numeric_solutions_are_among_the_branches() {
+    let options = IkOptions::default();
+    let mut solved = 0;
+    for k in 0..300 {
+        let pose = Puma560.forward_kinematics(&within_limits(k));
+        let branches = Puma560.closed_form_ik(&pose);
+        let start = within_limits(k + 100_000);
+        let Ok(s) = solve(&Puma560, &IkTarget::Pose(pose), &start, &options) else {
+            continue;
+        };
+        solved += 1;
+        let nearest = branches
+            .as_slice()
+            .iter()
+            .map(|b| angle_gap(b, &s.q))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1e-6,
+            "case {k}: numeric {} not a branch: {branches:?}",
+            s.q
+        );
+    }
+    assert!(solved >= 295, "the numeric solver solved {solved} of 300");
+    for k in 0..300 {
+        let p: Vector3<f64> = Paper2R
+            .forward_kinematics(&random_q::<2>(k))
+            .fixed_view::<3, 1>(0, 3)
+            .into();
+        let branches = Paper2R.closed_form_position_ik(&p);
+        let start = random_q::<2>(k + 100_000);
+        if let Ok(s) = solve(&Paper2R, &IkTarget::Position(p), &start, &options) {
+            let nearest = branches
+                .as_slice()
+                .iter()
+                .map(|b| angle_gap(b, &s.q))
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest < 1e-6, "case {k}: numeric {} not a branch", s.q);
+        }
+    }
+}
+
+#[test]
+fn unreachable_targets_give_no_branch() {
+    // Beyond the Puma's reach, at any orientation.
+    let mut far = Puma560.forward_kinematics(&SVector::zeros());
+    far[(0, 3)] = 3.0;
+    assert!(Puma560.closed_form_ik(&far).is_empty());
+    // The base origin: inside the shoulder offset's dead zone.
+    let mut origin = far;
+    origin[(0, 3)] = 0.0;
+    origin[(1, 3)] = 0.0;
+    origin[(2, 3)] = 0.0;
+    let near = Puma560.closed_form_ik(&origin);
+    assert!(near.is_empty(), "{near:?}");
+    // The planar arm: beyond its reach, inside its inner circle, and off its plane.
+    let reach = 0.2 + 0.18;
+    assert!(
+        Paper2R
+            .closed_form_position_ik(&Vector3::new(reach + 1e-6, 0.0, 0.0))
+            .is_empty()
+    );
+    assert!(
+        Paper2R
+            .closed_form_position_ik(&Vector3::new(0.01, 0.0, 0.0))
+            .is_empty()
+    );
+    let mut p: Vector3<f64> = Paper2R
+        .forward_kinematics(&SVector::from([0.3, 0.4]))
+        .fixed_view::<3, 1>(0, 3)
+        .into();
+    assert_eq!(Paper2R.closed_form_position_ik(&p).len(), 2);
+    p.z += 1e-6;
+    assert!(Paper2R.closed_form_position_ik(&p).is_empty());
+}
+
+#[test]
+fn limits_keep_the_branches_within_them() {
+    let pose = Puma560.forward_kinematics(&random_q::<6>(3));
+    let all = Puma560.closed_form_ik(&pose);
+    let spec = Puma560.spec();
+    let within: IkBranches<f64, 6> = all.within_limits(&spec);
+    assert!(!within.is_empty() && within.len() < all.len(), "{within:?}");
+    for (b, q) in within.iter() {
+        assert!(angle_gap(q, all.branch(b).unwrap()) < 1e-12);
+        for (i, link) in spec.links.iter().enumerate() {
+            let (lo, hi) = link.limits.unwrap();
+            assert!(
+                lo <= q[i] && q[i] <= hi,
+                "branch {b}: joint {i} at {}",
+                q[i]
+            );
+        }
+    }
+}
