@@ -1445,8 +1445,8 @@ impl ::dh_model::ClosedFormPositionIk<2> for Paper2R {
         let k5: Value<Real, F> = Value::constant(1.0055555555555558);
         let k6: Value<Real, F> = Value::constant(2.5000000000000004);
         let k7: Value<Real, F> = Value::constant(0.01899999999999999);
-        let k8: Value<Real, F> = Value::constant(5.000000000000001);
-        let k9: Value<Real, F> = Value::constant(27.777777777777782);
+        let k8: Value<Real, F> = Value::constant(27.777777777777782);
+        let k9: Value<Real, F> = Value::constant(5.000000000000001);
         let x1 = x * x + y * y;
         let x2 = -z * z + k0;
         let x3 = k1 * x1 - k2;
@@ -1457,12 +1457,56 @@ impl ::dh_model::ClosedFormPositionIk<2> for Paper2R {
         let x8 = y * x4;
         let x9 = y * x6;
         let x10 = x * x4;
+        let [atan1, atan2, atan3, atan4] = ::dh_model::__private::atan2(
+            [(k8 * x4).value(), x9 - k9 * x10, (-k8 * x4).value(), x9 + k9 * x10],
+            [x5, x7 + k9 * x8, x5, x7 - k9 * x8],
+        );
         ::dh_model::IkBranches::from_candidates(
-            [
-                [(x9 - k8 * x10).atan2(x7 + k8 * x8).get(), (k9 * x4).atan2(x5).get()],
-                [(x9 + k8 * x10).atan2(x7 - k8 * x8).get(), (-k9 * x4).atan2(x5).get()],
-            ],
+            [[atan2.get(), atan1.get()], [atan4.get(), atan3.get()]],
             [x2.get(), x2.get()],
+        )
+    }
+    /// Straight-line code: 8 additions, 15 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 2 arc tangents.
+    #[inline]
+    fn closed_form_position_ik_branch<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        position: &::dh_model::nalgebra::Vector3<Real>,
+        branch: usize,
+    ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        if branch >= 2 {
+            return ::core::option::Option::None;
+        }
+        let x: Value<Real, F> = Value(position[0]);
+        let y: Value<Real, F> = Value(position[1]);
+        let z: Value<Real, F> = Value(position[2]);
+        let beta1: Value<Real, F> = Value::constant(
+            if branch & 1 == 0 { 1.0 } else { -1.0 },
+        );
+        let k0: Value<Real, F> = Value::constant(0.5);
+        let k1: Value<Real, F> = Value::constant(0.0362);
+        let k2: Value<Real, F> = Value::constant(2.5000000000000004);
+        let k3: Value<Real, F> = Value::constant(0.01899999999999999);
+        let k4: Value<Real, F> = Value::constant(0.0012959999999999998);
+        let k5: Value<Real, F> = Value::constant(27.777777777777782);
+        let k6: Value<Real, F> = Value::constant(13.888888888888891);
+        let k7: Value<Real, F> = Value::constant(1.0055555555555558);
+        let k8: Value<Real, F> = Value::constant(5.000000000000001);
+        let k9: Value<Real, F> = Value::constant(0.000000000000000001);
+        let x1 = x * x + y * y;
+        let x2 = k0 * x1 - k1;
+        let x3 = k2 * x1 + k3;
+        let x4 = beta1 * (-x2 * x2 + k4).sqrt();
+        let [atan1, atan2] = ::dh_model::__private::atan2(
+            [(k5 * x4).value(), y * x3 - k8 * (x * x4)],
+            [k6 * x1 - k7, x * x3 + k8 * (y * x4)],
+        );
+        ::dh_model::closed_form::one_branch(
+            [atan2.get(), atan1.get()],
+            (-z * z + k9).get(),
         )
     }
 }

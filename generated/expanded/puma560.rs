@@ -6679,7 +6679,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormIk<6> for Puma560 {
     const STRUCTURE: &'static str = "spherical wrist: axes 2 and 3 parallel, axes 4, 5 and 6 through one point";
-    /// Straight-line code: 134 additions, 293 multiplications, 40 divisions, 19 square roots, 0 sines and cosines, 34 arc tangents.
+    /// Straight-line code: 106 additions, 241 multiplications, 5 divisions, 11 square roots, 0 sines and cosines, 34 arc tangents.
     #[inline]
     fn closed_form_ik<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6696,6 +6696,9 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             let pose11: Value<Real, F> = Value(pose[0]);
             let pose21: Value<Real, F> = Value(pose[1]);
             let pose31: Value<Real, F> = Value(pose[2]);
+            let pose12: Value<Real, F> = Value(pose[4]);
+            let pose22: Value<Real, F> = Value(pose[5]);
+            let pose32: Value<Real, F> = Value(pose[6]);
             let pose13: Value<Real, F> = Value(pose[8]);
             let pose23: Value<Real, F> = Value(pose[9]);
             let pose33: Value<Real, F> = Value(pose[10]);
@@ -6703,302 +6706,283 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             let pose24: Value<Real, F> = Value(pose[13]);
             let pose34: Value<Real, F> = Value(pose[14]);
             let k0: Value<Real, F> = Value::constant(0.022515002499999996);
-            let k1: Value<Real, F> = Value::constant(0.15005);
-            let k2: Value<Real, F> = Value::constant(0.0);
-            let k3: Value<Real, F> = Value::constant(0.6718299999999999);
-            let k4: Value<Real, F> = Value::constant(0.5);
-            let k5: Value<Real, F> = Value::constant(0.19791478625);
-            let k6: Value<Real, F> = Value::constant(0.034840899589029195);
-            let k7: Value<Real, F> = Value::constant(0.09322562);
-            let k8: Value<Real, F> = Value::constant(0.03690145731064745);
-            let k9: Value<Real, F> = Value::constant(0.004382769999999997);
-            let k10: Value<Real, F> = Value::constant(0.0017348299754658238);
-            let k11: Value<Real, F> = Value::constant(0.18645124);
-            let k12: Value<Real, F> = Value::constant(0.008765539999999994);
-            let k13: Value<Real, F> = Value::constant(28.70189954322772);
+            let k1: Value<Real, F> = Value::constant(1.0);
+            let k2: Value<Real, F> = Value::constant(0.15005);
+            let k3: Value<Real, F> = Value::constant(0.0);
+            let k4: Value<Real, F> = Value::constant(0.6718299999999999);
+            let k5: Value<Real, F> = Value::constant(0.5);
+            let k6: Value<Real, F> = Value::constant(0.19791478625);
+            let k7: Value<Real, F> = Value::constant(0.034840899589029195);
+            let k8: Value<Real, F> = Value::constant(0.09322562);
+            let k9: Value<Real, F> = Value::constant(0.03690145731064745);
+            let k10: Value<Real, F> = Value::constant(0.004382769999999997);
+            let k11: Value<Real, F> = Value::constant(0.0017348299754658238);
+            let k12: Value<Real, F> = Value::constant(0.18645124);
+            let k13: Value<Real, F> = Value::constant(0.008765539999999994);
             let k14: Value<Real, F> = Value::constant(12.39348022276573);
             let k15: Value<Real, F> = Value::constant(0.5826485607275224);
             let k16: Value<Real, F> = Value::constant(0.4318);
-            let k17: Value<Real, F> = Value::constant(823.7990373895357);
+            let k17: Value<Real, F> = Value::constant(28.70189954322772);
+            let k18: Value<Real, F> = Value::constant(823.7990373895357);
             let x1 = pose24 * pose24 + pose14 * pose14;
             let x2 = (x1 - k0).sqrt();
             let x3 = pose14 * x2;
             let x4 = pose24 * x2;
-            let x5 = (x3 - k1 * pose24) / x1;
-            let x6 = (k1 * pose14 + x4) / x1;
-            let x7 = (-k1 * pose24 - x3) / x1;
-            let x8 = (k1 * pose14 - x4) / x1;
-            let x9 = x6.atan2(x5);
-            let x10 = pose14 * x5 + pose24 * x6;
-            let x11 = pose24 * x5 - pose14 * x6;
-            let x12 = k2 - k3 + pose34;
+            let x5 = k1 / x1;
+            let x6 = x5 * (k2 * pose24 - x3);
+            let x7 = x5 * (k2 * pose14 + x4);
+            let x8 = x5 * (k2 * pose24 + x3);
+            let x9 = x5 * (k2 * pose14 - x4);
+            let x10 = pose14 * x6 - pose24 * x7;
+            let x11 = pose24 * x6 + pose14 * x7;
+            let x12 = k3 + k4 - pose34;
             let x13 = (x12 * x12).value();
             let x14 = x13 + x10 * x10 + x11 * x11;
-            let x15 = k4 * x14 - k5;
-            let x16 = (-x15 * x15 + k6).sqrt();
-            let x17 = k7 * x14 - k8;
-            let x18 = k9 * x14 - k10 + k11 * x16;
-            let x19 = k12 * x16 - x17;
-            let x20 = k9 * x14 - k10 - k11 * x16;
-            let x21 = x17 + k12 * x16;
-            let x22 = (k13 * x19).atan2(k13 * x18);
-            let x23 = k14 * x18 + k15 * x19;
-            let x24 = k15 * x18 + k16 - k14 * x19;
-            let x25 = x12 * x23 + x10 * x24;
-            let x26 = x10 * x23 - x12 * x24;
-            let x27 = -x26;
-            let x28 = x27.atan2(x25);
-            let x29 = (x25 * x25 + x26 * x26).sqrt();
-            let x30 = x25 / x29;
-            let x31 = x27 / x29;
-            let x32 = pose13 * x5 + pose23 * x6;
-            let x33 = pose23 * x5 - pose13 * x6;
-            let x34 = x32 * x30 + pose33 * x31;
-            let x35 = pose33 * x30 - x32 * x31;
-            let x36 = x18 * x34 + x19 * x35;
-            let x37 = x18 * x35 - x19 * x34;
-            let x38 = k13 * x37;
-            let x39 = pose11 * x5 + pose21 * x6;
-            let x40 = pose21 * x5 - pose11 * x6;
-            let x41 = x39 * x30 + pose31 * x31;
-            let x42 = pose31 * x30 - x39 * x31;
-            let x43 = x18 * x41 + x19 * x42;
-            let x44 = x18 * x42 - x19 * x41;
-            let x45 = (x33 * x33).value();
-            let x46 = (x45 + k17 * (x36 * x36)).sqrt();
-            let x47 = -x46;
-            let x48 = (k17 * (x37 * x37) + x46 * x46).sqrt();
-            let x49 = x38 / x48;
-            let x50 = x36 * x46;
-            let x51 = k13 * x50;
-            let x52 = -k13 * x50;
-            let x53 = x33 * x46;
-            let x54 = (x53 * x53 + k17 * (x50 * x50)).sqrt();
-            let x55 = x51 / x54;
-            let x56 = x53 / x54;
-            let x57 = -x53;
-            let x58 = x52 / x54;
-            let x59 = x57 / x54;
-            let x60 = (-k13 * x21).atan2(k13 * x20);
-            let x61 = k14 * x20 - k15 * x21;
-            let x62 = k15 * x20 + k16 + k14 * x21;
-            let x63 = x12 * x61 + x10 * x62;
-            let x64 = x10 * x61 - x12 * x62;
-            let x65 = -x64;
-            let x66 = x65.atan2(x63);
-            let x67 = (x63 * x63 + x64 * x64).sqrt();
-            let x68 = x63 / x67;
-            let x69 = x65 / x67;
-            let x70 = x32 * x68 + pose33 * x69;
-            let x71 = pose33 * x68 - x32 * x69;
-            let x72 = x20 * x70 - x21 * x71;
-            let x73 = x20 * x71 + x21 * x70;
-            let x74 = k13 * x73;
-            let x75 = x39 * x68 + pose31 * x69;
-            let x76 = pose31 * x68 - x39 * x69;
-            let x77 = x20 * x75 - x21 * x76;
-            let x78 = x20 * x76 + x21 * x75;
-            let x79 = (x45 + k17 * (x72 * x72)).sqrt();
-            let x80 = -x79;
-            let x81 = (k17 * (x73 * x73) + x79 * x79).sqrt();
-            let x82 = x74 / x81;
-            let x83 = x72 * x79;
-            let x84 = k13 * x83;
-            let x85 = -k13 * x83;
-            let x86 = x33 * x79;
-            let x87 = (x86 * x86 + k17 * (x83 * x83)).sqrt();
-            let x88 = x84 / x87;
-            let x89 = x86 / x87;
-            let x90 = -x86;
-            let x91 = x85 / x87;
-            let x92 = x90 / x87;
-            let x93 = x8.atan2(x7);
-            let x94 = pose14 * x7 + pose24 * x8;
-            let x95 = pose24 * x7 - pose14 * x8;
-            let x96 = x13 + x94 * x94 + x95 * x95;
-            let x97 = k4 * x96 - k5;
-            let x98 = (-x97 * x97 + k6).sqrt();
-            let x99 = k7 * x96 - k8;
-            let x100 = k9 * x96 - k10 + k11 * x98;
-            let x101 = k12 * x98 - x99;
-            let x102 = k9 * x96 - k10 - k11 * x98;
-            let x103 = x99 + k12 * x98;
-            let x104 = (k13 * x101).atan2(k13 * x100);
-            let x105 = k14 * x100 + k15 * x101;
-            let x106 = k15 * x100 + k16 - k14 * x101;
-            let x107 = x12 * x105 + x94 * x106;
-            let x108 = x94 * x105 - x12 * x106;
-            let x109 = -x108;
-            let x110 = x109.atan2(x107);
-            let x111 = (x107 * x107 + x108 * x108).sqrt();
-            let x112 = x107 / x111;
-            let x113 = x109 / x111;
-            let x114 = pose13 * x7 + pose23 * x8;
-            let x115 = pose23 * x7 - pose13 * x8;
-            let x116 = x114 * x112 + pose33 * x113;
-            let x117 = pose33 * x112 - x114 * x113;
-            let x118 = x100 * x116 + x101 * x117;
-            let x119 = x100 * x117 - x101 * x116;
-            let x120 = k13 * x119;
-            let x121 = pose11 * x7 + pose21 * x8;
-            let x122 = pose21 * x7 - pose11 * x8;
-            let x123 = x121 * x112 + pose31 * x113;
-            let x124 = pose31 * x112 - x121 * x113;
-            let x125 = x100 * x123 + x101 * x124;
-            let x126 = x100 * x124 - x101 * x123;
-            let x127 = (x115 * x115).value();
-            let x128 = (x127 + k17 * (x118 * x118)).sqrt();
-            let x129 = -x128;
-            let x130 = (k17 * (x119 * x119) + x128 * x128).sqrt();
-            let x131 = x120 / x130;
-            let x132 = x118 * x128;
-            let x133 = k13 * x132;
-            let x134 = -k13 * x132;
-            let x135 = x115 * x128;
-            let x136 = (x135 * x135 + k17 * (x132 * x132)).sqrt();
-            let x137 = x133 / x136;
-            let x138 = x135 / x136;
-            let x139 = -x135;
-            let x140 = x134 / x136;
-            let x141 = x139 / x136;
-            let x142 = (-k13 * x103).atan2(k13 * x102);
-            let x143 = k14 * x102 - k15 * x103;
-            let x144 = k15 * x102 + k16 + k14 * x103;
-            let x145 = x12 * x143 + x94 * x144;
-            let x146 = x94 * x143 - x12 * x144;
-            let x147 = -x146;
-            let x148 = x147.atan2(x145);
-            let x149 = (x145 * x145 + x146 * x146).sqrt();
-            let x150 = x145 / x149;
-            let x151 = x147 / x149;
-            let x152 = x114 * x150 + pose33 * x151;
-            let x153 = pose33 * x150 - x114 * x151;
-            let x154 = x102 * x152 - x103 * x153;
-            let x155 = x102 * x153 + x103 * x152;
-            let x156 = k13 * x155;
-            let x157 = x121 * x150 + pose31 * x151;
-            let x158 = pose31 * x150 - x121 * x151;
-            let x159 = x102 * x157 - x103 * x158;
-            let x160 = x102 * x158 + x103 * x157;
-            let x161 = (x127 + k17 * (x154 * x154)).sqrt();
-            let x162 = -x161;
-            let x163 = (k17 * (x155 * x155) + x161 * x161).sqrt();
-            let x164 = x156 / x163;
-            let x165 = x154 * x161;
-            let x166 = k13 * x165;
-            let x167 = -k13 * x165;
-            let x168 = x115 * x161;
-            let x169 = (x168 * x168 + k17 * (x165 * x165)).sqrt();
-            let x170 = x166 / x169;
-            let x171 = x168 / x169;
-            let x172 = -x168;
-            let x173 = x167 / x169;
-            let x174 = x172 / x169;
+            let x15 = k5 * x14 - k6;
+            let x16 = (-x15 * x15 + k7).sqrt();
+            let x17 = k8 * x14 - k9;
+            let x18 = k10 * x14 - k11 + k12 * x16;
+            let x19 = k13 * x16 - x17;
+            let x20 = k10 * x14 - k11 - k12 * x16;
+            let x21 = x17 + k13 * x16;
+            let x22 = k14 * x18 + k15 * x19;
+            let x23 = k15 * x18 + k16 - k14 * x19;
+            let x24 = x12 * x22 + x10 * x23;
+            let x25 = x10 * x22 - x12 * x23;
+            let x26 = k1 / (x24 * x24 + x25 * x25).sqrt();
+            let x27 = x24 * x26;
+            let x28 = x25 * x26;
+            let x29 = pose13 * x6 - pose23 * x7;
+            let x30 = pose23 * x6 + pose13 * x7;
+            let x31 = x29 * x27 + pose33 * x28;
+            let x32 = pose33 * x27 - x29 * x28;
+            let x33 = x18 * x31 - x19 * x32;
+            let x34 = -k17 * (x18 * x32 + x19 * x31);
+            let x35 = x19 * x27 - x18 * x28;
+            let x36 = x18 * x27 + x19 * x28;
+            let x37 = x6 * x35;
+            let x38 = x7 * x35;
+            let x39 = (x30 * x30).value();
+            let x40 = (x39 + k18 * (x33 * x33)).sqrt();
+            let x41 = x33 * x40;
+            let x42 = x30 * x40;
+            let x43 = (pose31 * x36 + pose11 * x37 - pose21 * x38) * x40;
+            let x44 = (pose32 * x36 + pose12 * x37 - pose22 * x38) * x40;
+            let x45 = k14 * x20 - k15 * x21;
+            let x46 = k15 * x20 + k16 + k14 * x21;
+            let x47 = x12 * x45 + x10 * x46;
+            let x48 = x10 * x45 - x12 * x46;
+            let x49 = k1 / (x47 * x47 + x48 * x48).sqrt();
+            let x50 = x47 * x49;
+            let x51 = x48 * x49;
+            let x52 = x29 * x50 + pose33 * x51;
+            let x53 = pose33 * x50 - x29 * x51;
+            let x54 = x20 * x52 + x21 * x53;
+            let x55 = -k17 * (x20 * x53 - x21 * x52);
+            let x56 = x21 * x50 + x20 * x51;
+            let x57 = x20 * x50 - x21 * x51;
+            let x58 = x6 * x56;
+            let x59 = x7 * x56;
+            let x60 = (x39 + k18 * (x54 * x54)).sqrt();
+            let x61 = x54 * x60;
+            let x62 = x30 * x60;
+            let x63 = (pose11 * x58 - pose31 * x57 - pose21 * x59) * x60;
+            let x64 = (pose12 * x58 - pose32 * x57 - pose22 * x59) * x60;
+            let x65 = pose14 * x8 - pose24 * x9;
+            let x66 = pose24 * x8 + pose14 * x9;
+            let x67 = x13 + x65 * x65 + x66 * x66;
+            let x68 = k5 * x67 - k6;
+            let x69 = (-x68 * x68 + k7).sqrt();
+            let x70 = k8 * x67 - k9;
+            let x71 = k10 * x67 - k11 + k12 * x69;
+            let x72 = k13 * x69 - x70;
+            let x73 = k10 * x67 - k11 - k12 * x69;
+            let x74 = x70 + k13 * x69;
+            let x75 = k14 * x71 + k15 * x72;
+            let x76 = k15 * x71 + k16 - k14 * x72;
+            let x77 = x12 * x75 + x65 * x76;
+            let x78 = x65 * x75 - x12 * x76;
+            let x79 = k1 / (x77 * x77 + x78 * x78).sqrt();
+            let x80 = x77 * x79;
+            let x81 = x78 * x79;
+            let x82 = pose13 * x8 - pose23 * x9;
+            let x83 = pose23 * x8 + pose13 * x9;
+            let x84 = x82 * x80 + pose33 * x81;
+            let x85 = pose33 * x80 - x82 * x81;
+            let x86 = x71 * x84 - x72 * x85;
+            let x87 = -k17 * (x71 * x85 + x72 * x84);
+            let x88 = x72 * x80 - x71 * x81;
+            let x89 = x71 * x80 + x72 * x81;
+            let x90 = x8 * x88;
+            let x91 = x9 * x88;
+            let x92 = (x83 * x83).value();
+            let x93 = (x92 + k18 * (x86 * x86)).sqrt();
+            let x94 = x86 * x93;
+            let x95 = x83 * x93;
+            let x96 = (pose31 * x89 + pose11 * x90 - pose21 * x91) * x93;
+            let x97 = (pose32 * x89 + pose12 * x90 - pose22 * x91) * x93;
+            let x98 = k14 * x73 - k15 * x74;
+            let x99 = k15 * x73 + k16 + k14 * x74;
+            let x100 = x12 * x98 + x65 * x99;
+            let x101 = x65 * x98 - x12 * x99;
+            let x102 = k1 / (x100 * x100 + x101 * x101).sqrt();
+            let x103 = x100 * x102;
+            let x104 = x101 * x102;
+            let x105 = x82 * x103 + pose33 * x104;
+            let x106 = pose33 * x103 - x82 * x104;
+            let x107 = x73 * x105 + x74 * x106;
+            let x108 = -k17 * (x73 * x106 - x74 * x105);
+            let x109 = x74 * x103 + x73 * x104;
+            let x110 = x73 * x103 - x74 * x104;
+            let x111 = x8 * x109;
+            let x112 = x9 * x109;
+            let x113 = (x92 + k18 * (x107 * x107)).sqrt();
+            let x114 = x107 * x113;
+            let x115 = x83 * x113;
+            let x116 = (pose11 * x111 - pose31 * x110 - pose21 * x112) * x113;
+            let x117 = (pose12 * x111 - pose32 * x110 - pose22 * x112) * x113;
+            let [atan1, atan2, atan3, atan4, atan5, atan6, atan7, atan8, atan9, atan10,
+            atan11, atan12, atan13, atan14, atan15, atan16, atan17, atan18, atan19,
+            atan20, atan21, atan22, atan23, atan24, atan25, atan26, atan27, atan28,
+            atan29, atan30, atan31, atan32, atan33, atan34] = ::dh_model::__private::atan2(
+                [
+                    x7.value(),
+                    (k17 * x19).value(),
+                    x25,
+                    -x40,
+                    (-x42).value(),
+                    (-k17 * x44).value(),
+                    x40,
+                    x42.value(),
+                    (k17 * x44).value(),
+                    (-k17 * x21).value(),
+                    x48,
+                    -x60,
+                    (-x62).value(),
+                    (k17 * x64).value(),
+                    x60,
+                    x62.value(),
+                    (-k17 * x64).value(),
+                    x9.value(),
+                    (k17 * x72).value(),
+                    x78,
+                    -x93,
+                    (-x95).value(),
+                    (-k17 * x97).value(),
+                    x93,
+                    x95.value(),
+                    (k17 * x97).value(),
+                    (-k17 * x74).value(),
+                    x101,
+                    -x113,
+                    (-x115).value(),
+                    (k17 * x117).value(),
+                    x113,
+                    x115.value(),
+                    (-k17 * x117).value(),
+                ],
+                [
+                    (-x6).value(),
+                    (k17 * x18).value(),
+                    -x24,
+                    x34.value(),
+                    (k17 * x41).value(),
+                    (k17 * x43).value(),
+                    x34.value(),
+                    (-k17 * x41).value(),
+                    (-k17 * x43).value(),
+                    (k17 * x20).value(),
+                    -x47,
+                    x55.value(),
+                    (k17 * x61).value(),
+                    (-k17 * x63).value(),
+                    x55.value(),
+                    (-k17 * x61).value(),
+                    (k17 * x63).value(),
+                    (-x8).value(),
+                    (k17 * x71).value(),
+                    -x77,
+                    x87.value(),
+                    (k17 * x94).value(),
+                    (k17 * x96).value(),
+                    x87.value(),
+                    (-k17 * x94).value(),
+                    (-k17 * x96).value(),
+                    (k17 * x73).value(),
+                    -x100,
+                    x108.value(),
+                    (k17 * x114).value(),
+                    (-k17 * x116).value(),
+                    x108.value(),
+                    (-k17 * x114).value(),
+                    (k17 * x116).value(),
+                ],
+            );
             ::dh_model::IkBranches::from_candidates(
                 [
                     [
-                        x9.get(),
-                        x28.get(),
-                        x22.get(),
-                        x53.atan2(x51).get(),
-                        x47.atan2(x38).get(),
-                        (x40 * x55 - k13 * (x43 * x56))
-                            .atan2(
-                                k13 * (x44 * (x47 / x48))
-                                    + x49 * (x40 * x56 + k13 * (x43 * x55)),
-                            )
-                            .get(),
+                        atan1.get(),
+                        atan3.get(),
+                        atan2.get(),
+                        atan5.get(),
+                        atan4.get(),
+                        atan6.get(),
                     ],
                     [
-                        x9.get(),
-                        x28.get(),
-                        x22.get(),
-                        x57.atan2(x52).get(),
-                        x46.atan2(x38).get(),
-                        (x40 * x58 - k13 * (x43 * x59))
-                            .atan2(
-                                k13 * (x44 * (x46 / x48))
-                                    + x49 * (x40 * x59 + k13 * (x43 * x58)),
-                            )
-                            .get(),
+                        atan1.get(),
+                        atan3.get(),
+                        atan2.get(),
+                        atan8.get(),
+                        atan7.get(),
+                        atan9.get(),
                     ],
                     [
-                        x9.get(),
-                        x66.get(),
-                        x60.get(),
-                        x86.atan2(x84).get(),
-                        x80.atan2(x74).get(),
-                        (x40 * x88 - k13 * (x77 * x89))
-                            .atan2(
-                                k13 * (x78 * (x80 / x81))
-                                    + x82 * (x40 * x89 + k13 * (x77 * x88)),
-                            )
-                            .get(),
+                        atan1.get(),
+                        atan11.get(),
+                        atan10.get(),
+                        atan13.get(),
+                        atan12.get(),
+                        atan14.get(),
                     ],
                     [
-                        x9.get(),
-                        x66.get(),
-                        x60.get(),
-                        x90.atan2(x85).get(),
-                        x79.atan2(x74).get(),
-                        (x40 * x91 - k13 * (x77 * x92))
-                            .atan2(
-                                k13 * (x78 * (x79 / x81))
-                                    + x82 * (x40 * x92 + k13 * (x77 * x91)),
-                            )
-                            .get(),
+                        atan1.get(),
+                        atan11.get(),
+                        atan10.get(),
+                        atan16.get(),
+                        atan15.get(),
+                        atan17.get(),
                     ],
                     [
-                        x93.get(),
-                        x110.get(),
-                        x104.get(),
-                        x135.atan2(x133).get(),
-                        x129.atan2(x120).get(),
-                        (x122 * x137 - k13 * (x125 * x138))
-                            .atan2(
-                                k13 * (x126 * (x129 / x130))
-                                    + x131 * (x122 * x138 + k13 * (x125 * x137)),
-                            )
-                            .get(),
+                        atan18.get(),
+                        atan20.get(),
+                        atan19.get(),
+                        atan22.get(),
+                        atan21.get(),
+                        atan23.get(),
                     ],
                     [
-                        x93.get(),
-                        x110.get(),
-                        x104.get(),
-                        x139.atan2(x134).get(),
-                        x128.atan2(x120).get(),
-                        (x122 * x140 - k13 * (x125 * x141))
-                            .atan2(
-                                k13 * (x126 * (x128 / x130))
-                                    + x131 * (x122 * x141 + k13 * (x125 * x140)),
-                            )
-                            .get(),
+                        atan18.get(),
+                        atan20.get(),
+                        atan19.get(),
+                        atan25.get(),
+                        atan24.get(),
+                        atan26.get(),
                     ],
                     [
-                        x93.get(),
-                        x148.get(),
-                        x142.get(),
-                        x168.atan2(x166).get(),
-                        x162.atan2(x156).get(),
-                        (x122 * x170 - k13 * (x159 * x171))
-                            .atan2(
-                                k13 * (x160 * (x162 / x163))
-                                    + x164 * (x122 * x171 + k13 * (x159 * x170)),
-                            )
-                            .get(),
+                        atan18.get(),
+                        atan28.get(),
+                        atan27.get(),
+                        atan30.get(),
+                        atan29.get(),
+                        atan31.get(),
                     ],
                     [
-                        x93.get(),
-                        x148.get(),
-                        x142.get(),
-                        x172.atan2(x167).get(),
-                        x161.atan2(x156).get(),
-                        (x122 * x173 - k13 * (x159 * x174))
-                            .atan2(
-                                k13 * (x160 * (x161 / x163))
-                                    + x164 * (x122 * x174 + k13 * (x159 * x173)),
-                            )
-                            .get(),
+                        atan18.get(),
+                        atan28.get(),
+                        atan27.get(),
+                        atan33.get(),
+                        atan32.get(),
+                        atan34.get(),
                     ],
                 ],
                 [
@@ -7020,6 +7004,136 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             || body::<Real, { ::dh_model::__private::FUSED }>(pose),
             #[inline(always)]
             || body::<Real, true>(pose),
+        )
+    }
+    /// Straight-line code: 35 additions, 74 multiplications, 2 divisions, 4 square roots, 0 sines and cosines, 6 arc tangents.
+    #[inline]
+    fn closed_form_ik_branch<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        pose: &::dh_model::nalgebra::Matrix4<Real>,
+        branch: usize,
+    ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
+        #[inline(always)]
+        fn body<
+            Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+            const F: bool,
+        >(
+            pose: &::dh_model::nalgebra::Matrix4<Real>,
+            branch: usize,
+        ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 6>> {
+            use ::dh_model::__private::Value;
+            if branch >= 8 {
+                return ::core::option::Option::None;
+            }
+            let pose11: Value<Real, F> = Value(pose[0]);
+            let pose21: Value<Real, F> = Value(pose[1]);
+            let pose31: Value<Real, F> = Value(pose[2]);
+            let pose12: Value<Real, F> = Value(pose[4]);
+            let pose22: Value<Real, F> = Value(pose[5]);
+            let pose32: Value<Real, F> = Value(pose[6]);
+            let pose13: Value<Real, F> = Value(pose[8]);
+            let pose23: Value<Real, F> = Value(pose[9]);
+            let pose33: Value<Real, F> = Value(pose[10]);
+            let pose14: Value<Real, F> = Value(pose[12]);
+            let pose24: Value<Real, F> = Value(pose[13]);
+            let pose34: Value<Real, F> = Value(pose[14]);
+            let beta1: Value<Real, F> = Value::constant(
+                if branch & 1 == 0 { 1.0 } else { -1.0 },
+            );
+            let beta2: Value<Real, F> = Value::constant(
+                if (branch >> 1) & 1 == 0 { 1.0 } else { -1.0 },
+            );
+            let beta3: Value<Real, F> = Value::constant(
+                if (branch >> 2) & 1 == 0 { 1.0 } else { -1.0 },
+            );
+            let k0: Value<Real, F> = Value::constant(0.022515002499999996);
+            let k1: Value<Real, F> = Value::constant(1.0);
+            let k2: Value<Real, F> = Value::constant(0.15005);
+            let k3: Value<Real, F> = Value::constant(0.0);
+            let k4: Value<Real, F> = Value::constant(0.6718299999999999);
+            let k5: Value<Real, F> = Value::constant(0.5);
+            let k6: Value<Real, F> = Value::constant(0.19791478625);
+            let k7: Value<Real, F> = Value::constant(0.034840899589029195);
+            let k8: Value<Real, F> = Value::constant(0.004382769999999997);
+            let k9: Value<Real, F> = Value::constant(0.0017348299754658238);
+            let k10: Value<Real, F> = Value::constant(0.18645124);
+            let k11: Value<Real, F> = Value::constant(0.09322562);
+            let k12: Value<Real, F> = Value::constant(0.03690145731064745);
+            let k13: Value<Real, F> = Value::constant(0.008765539999999994);
+            let k14: Value<Real, F> = Value::constant(12.39348022276573);
+            let k15: Value<Real, F> = Value::constant(0.5826485607275224);
+            let k16: Value<Real, F> = Value::constant(0.4318);
+            let k17: Value<Real, F> = Value::constant(823.7990373895357);
+            let k18: Value<Real, F> = Value::constant(28.70189954322772);
+            let x1 = pose24 * pose24 + pose14 * pose14;
+            let x2 = (x1 - k0).sqrt();
+            let x3 = k1 / x1;
+            let x4 = x3 * (k2 * pose24 - beta3 * (pose14 * x2));
+            let x5 = x3 * (k2 * pose14 + beta3 * (pose24 * x2));
+            let x6 = pose14 * x4 - pose24 * x5;
+            let x7 = pose24 * x4 + pose14 * x5;
+            let x8 = k3 + k4 - pose34;
+            let x9 = x8 * x8 + x6 * x6 + x7 * x7;
+            let x10 = k5 * x9 - k6;
+            let x11 = beta2 * (-x10 * x10 + k7).sqrt();
+            let x12 = k8 * x9 - k9 + k10 * x11;
+            let x13 = k11 * x9 - k12 - k13 * x11;
+            let x14 = k14 * x12 - k15 * x13;
+            let x15 = k15 * x12 + k16 + k14 * x13;
+            let x16 = x8 * x14 + x6 * x15;
+            let x17 = x6 * x14 - x8 * x15;
+            let x18 = k1 / (x16 * x16 + x17 * x17).sqrt();
+            let x19 = x16 * x18;
+            let x20 = x17 * x18;
+            let x21 = pose13 * x4 - pose23 * x5;
+            let x22 = pose23 * x4 + pose13 * x5;
+            let x23 = x21 * x19 + pose33 * x20;
+            let x24 = pose33 * x19 - x21 * x20;
+            let x25 = x12 * x23 + x13 * x24;
+            let x26 = x13 * x19 + x12 * x20;
+            let x27 = x12 * x19 - x13 * x20;
+            let x28 = x4 * x26;
+            let x29 = x5 * x26;
+            let x30 = beta1 * (x22 * x22 + k17 * (x25 * x25)).sqrt();
+            let [atan1, atan2, atan3, atan4, atan5, atan6] = ::dh_model::__private::atan2(
+                [
+                    x5.value(),
+                    (-k18 * x13).value(),
+                    x17,
+                    (-x30).value(),
+                    (-x22 * x30).value(),
+                    (k18 * ((pose12 * x28 - pose32 * x27 - pose22 * x29) * x30)).value(),
+                ],
+                [
+                    (-x4).value(),
+                    (k18 * x12).value(),
+                    -x16,
+                    (-k18 * (x12 * x24 - x13 * x23)).value(),
+                    (k18 * (x25 * x30)).value(),
+                    (-k18 * ((pose11 * x28 - pose31 * x27 - pose21 * x29) * x30)).value(),
+                ],
+            );
+            ::dh_model::closed_form::one_branch(
+                [
+                    atan1.get(),
+                    atan3.get(),
+                    atan2.get(),
+                    atan5.get(),
+                    atan4.get(),
+                    atan6.get(),
+                ],
+                ::dh_model::nalgebra::zero::<Real>(),
+            )
+        }
+        ::dh_model::__private::dispatch::<
+            Real,
+            _,
+        >(
+            || body::<Real, { ::dh_model::__private::FUSED }>(pose, branch),
+            #[inline(always)]
+            || body::<Real, true>(pose, branch),
         )
     }
 }

@@ -1050,12 +1050,48 @@ impl ::dh_model::ClosedFormPositionIk<2> for TwoLink {
         let x6 = y * x3;
         let x7 = y * x4;
         let x8 = x * x3;
+        let [atan1, atan2, atan3, atan4] = ::dh_model::__private::atan2(
+            [x3, x7 - x8, -x3, x7 + x8],
+            [x2, x5 + x6, x2, x5 - x6],
+        );
         ::dh_model::IkBranches::from_candidates(
-            [
-                [(x7 - x8).atan2(x5 + x6).get(), x3.atan2(x2).get()],
-                [(x7 + x8).atan2(x5 - x6).get(), (-x3).atan2(x2).get()],
-            ],
+            [[atan2.get(), atan1.get()], [atan4.get(), atan3.get()]],
             [x1.get(), x1.get()],
+        )
+    }
+    /// Straight-line code: 7 additions, 10 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 2 arc tangents.
+    #[inline]
+    fn closed_form_position_ik_branch<
+        Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
+    >(
+        &self,
+        position: &::dh_model::nalgebra::Vector3<Real>,
+        branch: usize,
+    ) -> ::core::option::Option<::dh_model::nalgebra::SVector<Real, 2>> {
+        const F: bool = ::dh_model::__private::FUSED;
+        use ::dh_model::__private::Value;
+        if branch >= 2 {
+            return ::core::option::Option::None;
+        }
+        let x: Value<Real, F> = Value(position[0]);
+        let y: Value<Real, F> = Value(position[1]);
+        let z: Value<Real, F> = Value(position[2]);
+        let beta1: Value<Real, F> = Value::constant(
+            if branch & 1 == 0 { 1.0 } else { -1.0 },
+        );
+        let k0: Value<Real, F> = Value::constant(0.5);
+        let k1: Value<Real, F> = Value::constant(1.0);
+        let k2: Value<Real, F> = Value::constant(0.000000000000000001);
+        let x1 = k0 * (x * x + y * y) - k1;
+        let x2 = x1 + k1;
+        let x3 = beta1 * (-x1 * x1 + k1).sqrt();
+        let [atan1, atan2] = ::dh_model::__private::atan2(
+            [x3.value(), y * x2 - x * x3],
+            [x1, x * x2 + y * x3],
+        );
+        ::dh_model::closed_form::one_branch(
+            [atan2.get(), atan1.get()],
+            (-z * z + k2).get(),
         )
     }
 }

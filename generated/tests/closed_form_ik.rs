@@ -266,3 +266,45 @@ fn limits_keep_the_branches_within_them() {
         }
     }
 }
+
+/// One branch alone is that branch of the full set: present where it is, and the same joint
+/// values; a number past the branches is `None`.
+#[test]
+fn one_branch_alone_is_that_branch() {
+    for k in 0..300 {
+        let pose = Puma560.forward_kinematics(&random_q::<6>(k));
+        let all = Puma560.closed_form_ik(&pose);
+        for b in 0..8 {
+            match (Puma560.closed_form_ik_branch(&pose, b), all.branch(b)) {
+                (Some(one), Some(want)) => {
+                    assert!(angle_gap(&one, want) < 1e-12, "case {k}, branch {b}")
+                }
+                (None, None) => {}
+                (one, want) => panic!("case {k}, branch {b}: alone {one:?}, in the set {want:?}"),
+            }
+        }
+        assert!(Puma560.closed_form_ik_branch(&pose, 8).is_none());
+    }
+    let mut far = Puma560.forward_kinematics(&SVector::zeros());
+    far[(0, 3)] = 3.0;
+    assert!((0..8).all(|b| Puma560.closed_form_ik_branch(&far, b).is_none()));
+    for k in 0..300 {
+        let p: Vector3<f64> = Paper2R
+            .forward_kinematics(&random_q::<2>(k))
+            .fixed_view::<3, 1>(0, 3)
+            .into();
+        let all = Paper2R.closed_form_position_ik(&p);
+        for b in 0..2 {
+            let one = Paper2R
+                .closed_form_position_ik_branch(&p, b)
+                .expect("both reach");
+            assert!(
+                angle_gap(&one, all.branch(b).unwrap()) < 1e-12,
+                "case {k}, branch {b}"
+            );
+        }
+        assert!(Paper2R.closed_form_position_ik_branch(&p, 2).is_none());
+        let off = p + Vector3::new(0.0, 0.0, 1e-6);
+        assert!(Paper2R.closed_form_position_ik_branch(&off, 0).is_none());
+    }
+}

@@ -129,13 +129,23 @@ impl<T: RealField + Copy, const N: usize> IkBranches<T, N> {
     }
 }
 
+/// One branch from the joints and margin the generated code computes: `None` unless every
+/// joint is finite and the margin not negative. Not for use outside generated code.
+#[doc(hidden)]
+pub fn one_branch<T: RealField + Copy, const N: usize>(
+    q: [T; N],
+    margin: T,
+) -> Option<SVector<T, N>> {
+    (margin >= T::zero() && q.iter().all(|v| v.is_finite())).then(|| SVector::from(q))
+}
+
 /// A six-joint arm with a closed-form inverse kinematics of the pose (a spherical wrist, or
 /// three parallel axes): every joint vector whose forward kinematics is the target, at most
 /// [`MAX_BRANCHES`].
 ///
 /// Branch `k` takes the first solution of the shoulder (joint 1) if bit 2 of `k` is clear,
-/// the second if set; bit 1 chooses the same way for the elbow (joint 3, or for three
-/// parallel axes joint 5), bit 0 for the wrist (joints 4 to 6, or joint 3).
+/// the second if set; bit 1 chooses the same way for the elbow (joint 3; for three parallel
+/// axes, joint 5), bit 0 for the wrist (joints 4 to 6; for three parallel axes, joint 3).
 pub trait ClosedFormIk<const N: usize>: Robot<N> {
     /// The structure recognised, in words.
     const STRUCTURE: &'static str;
@@ -143,6 +153,14 @@ pub trait ClosedFormIk<const N: usize>: Robot<N> {
     /// Every branch that reaches `pose`, the tool's pose in the world frame (a rigid transform:
     /// the rotation orthonormal).
     fn closed_form_ik<T: RealField + Copy>(&self, pose: &Matrix4<T>) -> IkBranches<T, N>;
+
+    /// Branch `branch` alone (numbered as above), computing only what it needs: `None` if it
+    /// does not reach `pose`, or if `branch` is 8 or more.
+    fn closed_form_ik_branch<T: RealField + Copy>(
+        &self,
+        pose: &Matrix4<T>,
+        branch: usize,
+    ) -> Option<SVector<T, N>>;
 }
 
 /// A planar two-link arm's closed-form inverse kinematics: both elbow branches that put the
@@ -161,4 +179,12 @@ pub trait ClosedFormPositionIk<const N: usize>: Robot<N> {
         &self,
         position: &Vector3<T>,
     ) -> IkBranches<T, N>;
+
+    /// Branch `branch` alone (0 or 1): `None` if it does not reach `position`, or if `branch`
+    /// is 2 or more.
+    fn closed_form_position_ik_branch<T: RealField + Copy>(
+        &self,
+        position: &Vector3<T>,
+        branch: usize,
+    ) -> Option<SVector<T, N>>;
 }

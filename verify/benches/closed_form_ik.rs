@@ -1,5 +1,6 @@
-//! Closed-form inverse kinematics, per call (every branch at once): the Puma 560 and the UR5
-//! (from its URDF) on 256 poses of random joint values, and the paper's 2R arm on 256 positions.
+//! Closed-form inverse kinematics, per call: every branch at once, and one branch alone; the
+//! Puma 560 and the UR5 (from its URDF) on 256 poses of random joint values, and the paper's 2R
+//! arm on 256 positions.
 //! The numeric solver's time on the same arms is in the `ik` bench.
 //!
 //! `cargo bench -p dh-verify --bench closed_form_ik`.
@@ -51,7 +52,21 @@ fn bench_pose<R: ClosedFormIk<6>>(c: &mut Criterion, robot: R) {
     });
 }
 
+/// One branch alone (branch 0, the shoulder, elbow and wrist each at its first solution).
+fn bench_one_branch<R: ClosedFormIk<6>>(c: &mut Criterion, robot: R) {
+    let targets = poses(&robot);
+    let mut k = 0usize;
+    c.bench_function(&format!("{}/closed_form_ik_branch", R::NAME), |b| {
+        b.iter(|| {
+            k = (k + 1) & (POSES - 1);
+            black_box(&robot.closed_form_ik_branch(black_box(&targets[k]), black_box(0)));
+        })
+    });
+}
+
 fn bench(c: &mut Criterion) {
+    bench_one_branch(c, Puma560);
+    bench_one_branch(c, Ur5);
     bench_pose(c, Puma560);
     bench_pose(c, Ur5);
     let robot = Paper2R;

@@ -275,6 +275,49 @@ impl SymbolicModel {
         self.branches(Method::ClosedFormPositionIk, position.as_slice())
     }
 
+    /// Branch `branch` of the closed form of a six-joint arm, computed alone; `None` if it does
+    /// not reach `pose`, if `branch` is 8 or more, or if the arm has no such closed form.
+    pub fn closed_form_ik_branch(
+        &self,
+        pose: &Matrix4<f64>,
+        branch: usize,
+    ) -> Option<DVector<f64>> {
+        self.one_branch(Method::ClosedFormIkBranch, pose.as_slice(), branch, 8)
+    }
+
+    /// Branch `branch` (0 or 1) of a planar two-link arm's closed form, computed alone.
+    pub fn closed_form_position_ik_branch(
+        &self,
+        position: &Vector3<f64>,
+        branch: usize,
+    ) -> Option<DVector<f64>> {
+        self.one_branch(
+            Method::ClosedFormPositionIkBranch,
+            position.as_slice(),
+            branch,
+            2,
+        )
+    }
+
+    fn one_branch(
+        &self,
+        method: Method,
+        target: &[f64],
+        branch: usize,
+        count: usize,
+    ) -> Option<DVector<f64>> {
+        if !self.generated.has(method) || branch >= count {
+            return None;
+        }
+        let n = self.n();
+        let signs: Vec<f64> = (0..3)
+            .map(|k| if (branch >> k) & 1 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        let v = self.evaluate(method, &[target, &signs]);
+        let (q, margin) = v.split_at(n);
+        (margin[0] >= 0.0 && q.iter().all(|x| x.is_finite())).then(|| DVector::from_column_slice(q))
+    }
+
     /// The branches of a closed form, kept as `dh_model::IkBranches` keeps them: every joint
     /// finite, the margin not negative.
     fn branches(&self, method: Method, target: &[f64]) -> Option<Vec<(usize, DVector<f64>)>> {

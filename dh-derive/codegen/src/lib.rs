@@ -410,16 +410,29 @@ pub fn expand_for(
             }
         }
     });
-    let closed_form_impls = closed_form_functions.into_iter().map(|f| {
+    // One impl per trait: every branch and one branch of the same closed form.
+    let (pose_functions, position_functions): (Vec<&Function>, Vec<&Function>) =
+        closed_form_functions
+            .into_iter()
+            .partition(|f| matches!(f.method, Method::ClosedFormIk | Method::ClosedFormIkBranch));
+    let closed_form_impls = [
+        (pose_functions, quote!(::dh_model::ClosedFormIk<#n>)),
+        (
+            position_functions,
+            quote!(::dh_model::ClosedFormPositionIk<#n>),
+        ),
+    ]
+    .into_iter()
+    .filter(|(functions, _)| !functions.is_empty())
+    .map(|(functions, tr)| {
         let structure = generated
             .closed_form
             .expect("a closed form is derived only for its structure")
             .describe();
-        let items = own_scalar(method_tokens(f, spec.dof(), 0, &real));
-        let tr = match f.method {
-            Method::ClosedFormIk => quote!(::dh_model::ClosedFormIk<#n>),
-            _ => quote!(::dh_model::ClosedFormPositionIk<#n>),
-        };
+        let methods = functions
+            .into_iter()
+            .map(|f| method_tokens(f, spec.dof(), 0, &real));
+        let items = own_scalar(quote!(#(#methods)*));
         quote! {
             #[automatically_derived]
             #[allow(clippy::approx_constant)]
@@ -569,6 +582,7 @@ fn method_tokens(f: &Function, dof: usize, base: usize, real: &TokenStream) -> T
                 }
                 graph::VarKind::Pose => quote!(#p: &::dh_model::nalgebra::Matrix4<Real>),
                 graph::VarKind::Position => quote!(#p: &::dh_model::nalgebra::Vector3<Real>),
+                graph::VarKind::Branch => quote!(#p: usize),
                 _ => quote!(#p: &#vector),
             }
         })

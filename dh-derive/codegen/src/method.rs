@@ -59,13 +59,17 @@ pub enum Method {
     ClosedFormPositionIk,
     /// Every branch of a six-joint arm's joints that give a pose (`dh_model::ClosedFormIk`).
     ClosedFormIk,
+    /// One branch of [`Method::ClosedFormPositionIk`], by its number.
+    ClosedFormPositionIkBranch,
+    /// One branch of [`Method::ClosedFormIk`], by its number.
+    ClosedFormIkBranch,
 }
 
 impl Method {
     /// Every method, in the order the trait declares them (and the expansion lists them). Each
     /// method's first derivation is made in this order, so a method added at the end
     /// renumbers no node (and changes no text) of the methods before it.
-    pub const ALL: [Method; 22] = [
+    pub const ALL: [Method; 24] = [
         Method::ForwardKinematics,
         Method::LinkFrames,
         Method::Jacobian,
@@ -88,6 +92,8 @@ impl Method {
         Method::ForwardDynamicsDerivatives,
         Method::ClosedFormPositionIk,
         Method::ClosedFormIk,
+        Method::ClosedFormPositionIkBranch,
+        Method::ClosedFormIkBranch,
     ];
 
     /// The trait method's name.
@@ -115,6 +121,8 @@ impl Method {
             Method::ForwardDynamicsDerivatives => "forward_dynamics_derivatives",
             Method::ClosedFormPositionIk => "closed_form_position_ik",
             Method::ClosedFormIk => "closed_form_ik",
+            Method::ClosedFormPositionIkBranch => "closed_form_position_ik_branch",
+            Method::ClosedFormIkBranch => "closed_form_ik_branch",
         }
     }
 
@@ -138,7 +146,13 @@ impl Method {
     /// (`dh_model::ClosedFormIk`, `dh_model::ClosedFormPositionIk`), implemented only for arms
     /// whose structure has one.
     pub fn of_closed_form(self) -> bool {
-        matches!(self, Method::ClosedFormPositionIk | Method::ClosedFormIk)
+        matches!(
+            self,
+            Method::ClosedFormPositionIk
+                | Method::ClosedFormIk
+                | Method::ClosedFormPositionIkBranch
+                | Method::ClosedFormIkBranch
+        )
     }
 
     /// The method called `name`.
@@ -167,6 +181,8 @@ impl Method {
             Method::ForwardDynamics | Method::ForwardDynamicsDerivatives => &[Q, Qd, Tau],
             Method::ClosedFormPositionIk => &[VarKind::Position],
             Method::ClosedFormIk => &[VarKind::Pose],
+            Method::ClosedFormPositionIkBranch => &[VarKind::Position, VarKind::Branch],
+            Method::ClosedFormIkBranch => &[VarKind::Pose, VarKind::Branch],
         }
     }
 
@@ -192,6 +208,7 @@ impl Method {
             Method::ForwardDynamicsDerivatives => Shape::GuardedMatrices(n, 3),
             Method::ClosedFormPositionIk => Shape::Branches(n, 2),
             Method::ClosedFormIk => Shape::Branches(n, 8),
+            Method::ClosedFormPositionIkBranch | Method::ClosedFormIkBranch => Shape::Branch(n),
         }
     }
 
@@ -230,6 +247,9 @@ impl Method {
             .concat(),
             Method::ClosedFormPositionIk => vec![String::new(); 2 * n + 2],
             Method::ClosedFormIk => vec![String::new(); 8 * n + 8],
+            Method::ClosedFormPositionIkBranch | Method::ClosedFormIkBranch => {
+                vec![String::new(); n + 1]
+            }
         }
     }
 
@@ -284,6 +304,9 @@ impl Method {
             Method::ClosedFormPositionIk | Method::ClosedFormIk => {
                 quote!(::dh_model::IkBranches<Real, #n>)
             }
+            Method::ClosedFormPositionIkBranch | Method::ClosedFormIkBranch => {
+                quote!(::core::option::Option<#vector>)
+            }
         }
     }
 
@@ -314,8 +337,10 @@ impl Method {
             Method::InverseDynamicsDerivatives => model.inverse_dynamics_derivatives().into(),
             Method::ForwardDynamicsDerivatives => return model.forward_dynamics_derivatives(),
             // `None`: the arm has no such closed form, and the trait is not implemented.
-            Method::ClosedFormPositionIk => return model.closed_form_position_ik(),
-            Method::ClosedFormIk => return model.closed_form_ik(),
+            Method::ClosedFormPositionIk => return model.closed_form_position_ik(false),
+            Method::ClosedFormIk => return model.closed_form_ik(false),
+            Method::ClosedFormPositionIkBranch => return model.closed_form_position_ik(true),
+            Method::ClosedFormIkBranch => return model.closed_form_ik(true),
         })
     }
 

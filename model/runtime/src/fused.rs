@@ -220,6 +220,16 @@ pub fn sin_cos<T: RealField + Copy, const K: usize, const F: bool>(
     crate::trig::sin_cos_with::<T, K, F>(angles.map(Value::get)).map(|(s, c)| (Value(s), Value(c)))
 }
 
+/// `atan2(ys[k], xs[k])` for each `k`, by [`crate::arc_tangent::atan2`]; its kernel with fused
+/// multiply–adds where `F` and the processor has AVX2 and FMA.
+#[inline(always)]
+pub fn atan2<T: RealField + Copy, const K: usize, const F: bool>(
+    ys: [Value<T, F>; K],
+    xs: [Value<T, F>; K],
+) -> [Value<T, F>; K] {
+    crate::arc_tangent::atan2_with::<T, K, F>(ys.map(Value::get), xs.map(Value::get)).map(Value)
+}
+
 #[inline(always)]
 fn product<T: RealField + Copy, const F: bool>(a: T, b: T) -> Product<T, F> {
     Product { a, b, ab: a * b }

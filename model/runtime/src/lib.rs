@@ -1,5 +1,5 @@
 //! What **dhrobot**'s generated code calls at run time, and nothing else: the batched sine and
-//! cosine kernel ([`trig`]), arithmetic that fuses each product into the addition that takes
+//! cosine kernel ([`trig`]), the batched arc tangent ([`arc_tangent`]), arithmetic that fuses each product into the addition that takes
 //! it, and the choice of the instance compiled for AVX2 and FMA ([`set_dispatch`]).
 //!
 //! `no_std`, and the only crate of the workspace with `unsafe` code (SIMD intrinsics and a
@@ -17,6 +17,7 @@
 #[cfg(any(test, feature = "dispatch"))]
 extern crate std;
 
+pub mod arc_tangent;
 mod cpu;
 mod fused;
 #[cfg(test)]
@@ -29,5 +30,5 @@ pub use cpu::{dispatches, set_dispatch};
 #[doc(hidden)]
 pub mod __private {
     pub use crate::cpu::{FUSED, dispatch};
-    pub use crate::fused::{Product, Value, sin_cos};
+    pub use crate::fused::{Product, Value, atan2, sin_cos};
 }

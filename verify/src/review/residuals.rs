@@ -3,7 +3,7 @@
 //! (the IR evaluator, in `f64`) at the reference states and at deterministic random states.
 
 use dh_codegen::{Method, SymbolicModel};
-use dh_model::nalgebra::{DMatrix, DVector, Matrix4};
+use dh_model::nalgebra::{DMatrix, DVector, Matrix4, Vector3};
 use dh_model::numeric::max_abs;
 use dh_model::{NumericModel, ValidSpec};
 use serde_json::Value;
@@ -281,7 +281,10 @@ pub fn against_numeric(model: &SymbolicModel, spec: &ValidSpec) -> Vec<(Method, 
                         _ => (scalar(f64::NAN), scalar(0.0)),
                     }
                 }
-                Method::ClosedFormIk | Method::ClosedFormPositionIk => {
+                Method::ClosedFormIk
+                | Method::ClosedFormPositionIk
+                | Method::ClosedFormIkBranch
+                | Method::ClosedFormPositionIkBranch => {
                     closed_form_residual(model, &numeric, *method, &q)
                 }
             };
@@ -301,11 +304,23 @@ fn closed_form_residual(
     q: &[f64],
 ) -> (DMatrix<f64>, DMatrix<f64>) {
     let target = numeric.forward_kinematics(q);
-    let position_only = method == Method::ClosedFormPositionIk;
-    let branches = if position_only {
-        model.closed_form_position_ik(&target.fixed_view::<3, 1>(0, 3).into_owned())
-    } else {
-        model.closed_form_ik(&target)
+    let position: Vector3<f64> = target.fixed_view::<3, 1>(0, 3).into_owned();
+    let position_only = matches!(
+        method,
+        Method::ClosedFormPositionIk | Method::ClosedFormPositionIkBranch
+    );
+    // The one-branch methods, branch by branch.
+    let one = |k: usize| {
+        if position_only {
+            model.closed_form_position_ik_branch(&position, k)
+        } else {
+            model.closed_form_ik_branch(&target, k)
+        }
+    };
+    let branches: Vec<(usize, DVector<f64>)> = match method {
+        Method::ClosedFormPositionIk => model.closed_form_position_ik(&position),
+        Method::ClosedFormIk => model.closed_form_ik(&target),
+        _ => Some((0..8).filter_map(|k| one(k).map(|b| (k, b))).collect()),
     }
     .expect("the method is emitted for this arm");
     let entries = |pose: &Matrix4<f64>| -> Vec<f64> {

@@ -127,7 +127,11 @@ impl BaseParameters {
                 VarKind::Q => q[v.index],
                 VarKind::Qd => qd[v.index],
                 VarKind::Qdd => qdd[v.index],
-                VarKind::Tau | VarKind::Base | VarKind::Pose | VarKind::Position => 0.0,
+                VarKind::Tau
+                | VarKind::Base
+                | VarKind::Pose
+                | VarKind::Position
+                | VarKind::Branch => 0.0,
             });
             for i in 0..n {
                 for k in 0..width {
@@ -276,7 +280,7 @@ mod tests {
                     VarKind::Q => state[v.index],
                     VarKind::Qd => state[n + v.index],
                     VarKind::Qdd => state[2 * n + v.index],
-                    VarKind::Tau | VarKind::Base | VarKind::Pose | VarKind::Position => 0.0,
+                    VarKind::Tau | VarKind::Base | VarKind::Pose | VarKind::Position | VarKind::Branch => 0.0,
                 });
                 let p: Vec<f64> = (0..width).map(|_| random.uniform(-1.0, 1.0)).collect();
                 let beta = base.to_base(&p);
@@ -286,7 +290,7 @@ mod tests {
                     VarKind::Qd => state[n + v.index],
                     VarKind::Qdd => state[2 * n + v.index],
                     VarKind::Base => beta[v.index],
-                    VarKind::Tau | VarKind::Pose | VarKind::Position => 0.0,
+                    VarKind::Tau | VarKind::Pose | VarKind::Position | VarKind::Branch => 0.0,
                 });
                 for i in 0..n {
                     let row = &values[i * width..(i + 1) * width];

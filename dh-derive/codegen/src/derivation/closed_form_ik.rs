@@ -64,6 +64,36 @@ impl Structure {
     }
 }
 
+/// Which solutions of each two-way choice a derivation takes, each as its sign `β` (+1 the
+/// first solution, −1 the second): both as constants (every branch), or one as an input
+/// (`VarKind::Branch`, bit `k` of the branch's number) for a single branch.
+#[derive(Debug, Clone)]
+pub(crate) struct Choice {
+    /// The two-way choice of bit `k`, for `k` = 0, 1, 2.
+    bits: [Vec<Id>; 3],
+}
+
+impl Choice {
+    /// Every branch.
+    fn every(g: &mut Graph) -> Choice {
+        let both = vec![g.constant(1.0), g.constant(-1.0)];
+        Choice {
+            bits: [both.clone(), both.clone(), both],
+        }
+    }
+
+    /// The one branch the input `branch` names.
+    fn one(g: &mut Graph) -> Choice {
+        Choice {
+            bits: [0, 1, 2].map(|k| vec![g.var(VarKind::Branch, k)]),
+        }
+    }
+
+    fn bit(&self, k: usize) -> &[Id] {
+        &self.bits[k]
+    }
+}
+
 /// A joint's axis at `q = 0`, world frame: a unit direction and a point on it.
 #[derive(Debug, Clone, Copy)]
 struct Axis {
@@ -138,22 +168,35 @@ impl Model {
         structure(&zero).map(|(s, _)| s)
     }
 
-    /// The planar two-link arm's branches: `[q1, q2]` of each, then each one's margin.
-    pub fn closed_form_position_ik(&mut self) -> Option<Derivation> {
+    /// The planar two-link arm's branches: `[q1, q2]` of each, then each one's margin; with
+    /// `single`, only the branch the input names.
+    pub fn closed_form_position_ik(&mut self, single: bool) -> Option<Derivation> {
         let zero = self.zero_configuration()?;
+        let choice = self.choice(single);
         match structure(&zero)? {
-            (Structure::PlanarTwoLink, _) => Some(planar_two_link(&mut self.graph, &zero)),
+            (Structure::PlanarTwoLink, _) => Some(planar_two_link(&mut self.graph, &zero, &choice)),
             _ => None,
         }
     }
 
-    /// The six-joint arm's branches: `[q1, …, q6]` of each, then each one's margin.
-    pub fn closed_form_ik(&mut self) -> Option<Derivation> {
+    /// The six-joint arm's branches: `[q1, …, q6]` of each, then each one's margin; with
+    /// `single`, only the branch the input names.
+    pub fn closed_form_ik(&mut self, single: bool) -> Option<Derivation> {
         let zero = self.zero_configuration()?;
+        let choice = self.choice(single);
+        let g = &mut self.graph;
         match structure(&zero)? {
-            (Structure::SphericalWrist, w) => Some(spherical_wrist(&mut self.graph, &zero, w)),
-            (Structure::ThreeParallel, w) => Some(three_parallel(&mut self.graph, &zero, w)),
+            (Structure::SphericalWrist, w) => Some(spherical_wrist(g, &zero, w, &choice)),
+            (Structure::ThreeParallel, w) => Some(three_parallel(g, &zero, w, &choice)),
             (Structure::PlanarTwoLink, _) => None,
+        }
+    }
+
+    fn choice(&mut self, single: bool) -> Choice {
+        if single {
+            Choice::one(&mut self.graph)
+        } else {
+            Choice::every(&mut self.graph)
         }
     }
 }
@@ -279,27 +322,38 @@ fn one_rotation(g: &mut Graph, h: [f64; 3], u: V3, v: V3) -> (Turn, Id) {
     let (xx, yy) = (g.mul(x, x), g.mul(y, y));
     let r2 = g.add(xx, yy);
     let r = g.sqrt(r2);
+    // One division, two multiplications.
+    let one = g.constant(1.0);
+    let inverse = g.div(one, r);
     let turn = Turn {
         h,
-        cos: g.div(x, r),
-        sin: g.div(y, r),
+        cos: g.mul(x, inverse),
+        sin: g.mul(y, inverse),
     };
     (turn, angle)
 }
 
-/// The two angles with `a cos θ + b sin θ = c`, as cosines and sines: NaN where `c² > a² + b²`.
-fn linear_equation(g: &mut Graph, a: Id, b: Id, c: Id) -> [(Id, Id); 2] {
+/// The angles with `a cos θ + b sin θ = c` that the signs `betas` choose (+1 the first), as
+/// cosines and sines: NaN where `c² > a² + b²`.
+fn linear_equation(g: &mut Graph, a: Id, b: Id, c: Id, betas: &[Id]) -> Vec<(Id, Id)> {
     let (aa, bb, cc) = (g.mul(a, a), g.mul(b, b), g.mul(c, c));
     let r2 = g.add(aa, bb);
     let disc = g.sub(r2, cc);
     let root = g.sqrt(disc);
     let (ac, bc) = (g.mul(a, c), g.mul(b, c));
     let (b_root, a_root) = (g.mul(b, root), g.mul(a, root));
-    [-1.0, 1.0].map(|sign| {
-        let cos_num = add_scaled(g, ac, -sign, b_root);
-        let sin_num = add_scaled(g, bc, sign, a_root);
-        (g.div(cos_num, r2), g.div(sin_num, r2))
-    })
+    let one = g.constant(1.0);
+    let inverse = g.div(one, r2);
+    betas
+        .iter()
+        .map(|&beta| {
+            // cos = (a c + β b √…) / r², sin = (b c − β a √…) / r².
+            let (b_part, a_part) = (g.mul(beta, b_root), g.mul(beta, a_root));
+            let cos_num = g.add(ac, b_part);
+            let sin_num = g.sub(bc, a_part);
+            (g.mul(cos_num, inverse), g.mul(sin_num, inverse))
+        })
+        .collect()
 }
 
 /// The two rotations about `h` (through `p`) that take the point `x` to a distance from `o`
@@ -311,7 +365,8 @@ fn distance(
     x: [f64; 3],
     o: [f64; 3],
     distance2: Id,
-) -> [Turn; 2] {
+    betas: &[Id],
+) -> Vec<Turn> {
     let (u, v) = (sub(x, p), sub(o, p));
     let (u_across, v_across) = (perpendicular(h, u), perpendicular(h, v));
     let along = dot(h, sub(u, v));
@@ -321,7 +376,10 @@ fn distance(
     let k = 0.5 * (dot(u_across, u_across) + dot(v_across, v_across) + along * along);
     let kc = g.constant(k);
     let c = add_scaled(g, kc, -0.5, distance2);
-    linear_equation(g, a, b, c).map(|(cos, sin)| Turn { h, cos, sin })
+    linear_equation(g, a, b, c, betas)
+        .into_iter()
+        .map(|(cos, sin)| Turn { h, cos, sin })
+        .collect()
 }
 
 /// The squared length of a vector of nodes.
@@ -331,7 +389,7 @@ fn length2(g: &mut Graph, x: V3) -> Id {
 
 /// A planar two-link arm: the distance of the tool point from axis 1 fixes joint 2 (two
 /// ways), one rotation about axis 1 then joint 1.
-fn planar_two_link(g: &mut Graph, zero: &Zero) -> Derivation {
+fn planar_two_link(g: &mut Graph, zero: &Zero, choice: &Choice) -> Derivation {
     let [a1, a2] = [zero.axes[0], zero.axes[1]];
     let w = zero.position;
     let target = [0, 1, 2].map(|i| g.var(VarKind::Position, i));
@@ -354,7 +412,9 @@ fn planar_two_link(g: &mut Graph, zero: &Zero) -> Derivation {
     // which the target's offset along it does not change.
     let along_w = dot(a2.h, sub(w, a1.p));
     let full2 = add_const(g, across2, along_w * along_w);
-    for t2 in distance(g, a2.h, a2.p, w, a1.p, full2) {
+    let elbows = distance(g, a2.h, a2.p, w, a1.p, full2, choice.bit(0));
+    let count = elbows.len();
+    for t2 in elbows {
         let q2 = g.atan2(t2.sin, t2.cos);
         let p2 = g.v3(a2.p);
         let arm = g.v3(sub(w, a2.p));
@@ -364,14 +424,14 @@ fn planar_two_link(g: &mut Graph, zero: &Zero) -> Derivation {
         let (_, q1) = one_rotation(g, a1.h, from_axis, to_target);
         outputs.extend([q1, q2]);
     }
-    outputs.extend([margin, margin]);
+    outputs.extend(std::iter::repeat_n(margin, count));
     outputs.into()
 }
 
 /// The first joint's two solutions: the wrist centre `p_w` (target frame, `w` at zero), turned
 /// back about axis 1, must have the component along the parallel axes' direction `h2` that
 /// `w` has, since turns about those axes keep it.
-fn shoulder(g: &mut Graph, zero: &Zero, w: [f64; 3], p_w: V3) -> [Turn; 2] {
+fn shoulder(g: &mut Graph, zero: &Zero, w: [f64; 3], p_w: V3, betas: &[Id]) -> Vec<Turn> {
     let [a1, a2] = [zero.axes[0], zero.axes[1]];
     let p1 = g.v3(a1.p);
     let u = g.vsub(p_w, p1);
@@ -385,7 +445,10 @@ fn shoulder(g: &mut Graph, zero: &Zero, w: [f64; 3], p_w: V3) -> [Turn; 2] {
     let u_along = g.dot(h1, u);
     let d = g.constant(dot(a2.h, sub(w, a1.p)));
     let c = add_scaled(g, d, -k, u_along);
-    linear_equation(g, a, b, c).map(|(cos, sin)| Turn { h: a1.h, cos, sin })
+    linear_equation(g, a, b, c, betas)
+        .into_iter()
+        .map(|(cos, sin)| Turn { h: a1.h, cos, sin })
+        .collect()
 }
 
 /// Where the point `w` (tool frame at zero) is for the target: `R_T R_0ᵀ (w − p_0) + p_T`.
@@ -422,24 +485,22 @@ fn across(h: [f64; 3]) -> [f64; 3] {
 
 /// Six joints, a spherical wrist at `w`: the wrist centre fixes joints 1 (two ways), 3 (two
 /// ways) and 2; the rotation left for the wrist fixes joints 4 and 5 (two ways) and 6.
-fn spherical_wrist(g: &mut Graph, zero: &Zero, w: [f64; 3]) -> Derivation {
+fn spherical_wrist(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> Derivation {
     let a = zero.axes.clone();
     let (r_t, p_t) = pose_input(g);
     let p_w = in_target(g, zero, &r_t, p_t, w);
     let h6_moved = moved(g, zero, &r_t, a[5].h);
-    let x6 = across(a[5].h);
-    let x6_moved = moved(g, zero, &r_t, x6);
     let p1 = g.v3(a[0].p);
     let p2 = g.v3(a[1].p);
     let mut branches = Vec::new();
-    for t1 in shoulder(g, zero, w, p_w) {
+    for t1 in shoulder(g, zero, w, p_w, choice.bit(2)) {
         let q1 = g.atan2(t1.sin, t1.cos);
         let u = g.vsub(p_w, p1);
         let back = t1.apply_inverse(g, u);
         let y = g.vadd(back, p1);
         let y_from_2 = g.vsub(y, p2);
         let d2 = length2(g, y_from_2);
-        for t3 in distance(g, a[2].h, a[2].p, w, a[1].p, d2) {
+        for t3 in distance(g, a[2].h, a[2].p, w, a[1].p, d2, choice.bit(1)) {
             let q3 = g.atan2(t3.sin, t3.cos);
             let arm = g.v3(sub(w, a[2].p));
             let turned = t3.apply(g, arm);
@@ -447,19 +508,17 @@ fn spherical_wrist(g: &mut Graph, zero: &Zero, w: [f64; 3]) -> Derivation {
             let z = g.vadd(turned, p3);
             let z_from_2 = g.vsub(z, p2);
             let (t2, q2) = one_rotation(g, a[1].h, z_from_2, y_from_2);
-            // What the wrist must do: R_w = (R1 R2 R3)ᵀ R_g, applied to h6 and to x6.
-            let undo = |g: &mut Graph, v: V3| {
-                let v = t1.apply_inverse(g, v);
-                let v = t2.apply_inverse(g, v);
-                t3.apply_inverse(g, v)
-            };
-            let v6 = undo(g, h6_moved);
-            let x6_wrist = undo(g, x6_moved);
-            for (t4, q4, t5, q5) in two_rotations(g, a[3].h, a[4].h, a[5].h, v6) {
-                let x = t4.apply_inverse(g, x6_wrist);
-                let x = t5.apply_inverse(g, x);
-                let from = g.v3(x6);
-                let (_, q6) = one_rotation(g, a[5].h, from, x);
+            // What the wrist must do, R_w = (R1 R2 R3)ᵀ R_g: where it takes h6, and where its
+            // inverse takes h4 (R_wᵀ = R_gᵀ R1 R2 R3).
+            let v6 = t1.apply_inverse(g, h6_moved);
+            let v6 = t2.apply_inverse(g, v6);
+            let v6 = t3.apply_inverse(g, v6);
+            let h4 = g.v3(a[3].h);
+            let u4 = t3.apply(g, h4);
+            let u4 = t2.apply(g, u4);
+            let u4 = t1.apply(g, u4);
+            let u4 = moved_back(g, zero, &r_t, u4);
+            for [q4, q5, q6] in wrist(g, [a[3].h, a[4].h, a[5].h], v6, u4, choice.bit(0)) {
                 branches.push([q1, q2, q3, q4, q5, q6]);
             }
         }
@@ -467,62 +526,79 @@ fn spherical_wrist(g: &mut Graph, zero: &Zero, w: [f64; 3]) -> Derivation {
     finish(g, branches)
 }
 
-/// The two pairs of turns about `ha` then `hb` (meeting axes) that take the constant unit
-/// vector `p` to `target`: `R_a R_b p = target` (Paden–Kahan's second subproblem).
-fn two_rotations(
-    g: &mut Graph,
-    ha: [f64; 3],
-    hb: [f64; 3],
-    p: [f64; 3],
-    target: V3,
-) -> [(Turn, Id, Turn, Id); 2] {
-    // c = R_b p = R_aᵀ target keeps ha·c = ha·target and hb·c = hb·p, |c| = |p| = 1:
-    // c = α ha + β hb ± γ (ha × hb).
-    let k = dot(ha, hb);
-    let hav = g.v3(ha);
-    let a_t = g.dot(hav, target);
-    let b_p = dot(hb, p);
-    let denominator = k * k - 1.0;
-    let k_bp = g.constant(k * b_p / denominator);
-    let alpha = add_scaled(g, k_bp, -1.0 / denominator, a_t);
-    let bp_c = g.constant(-b_p / denominator);
-    let beta = add_scaled(g, bp_c, k / denominator, a_t);
-    let (aa, bb, ab) = (g.mul(alpha, alpha), g.mul(beta, beta), g.mul(alpha, beta));
-    let one = g.constant(1.0);
-    let cross_len2 = dot(cross(ha, hb), cross(ha, hb));
-    let gamma2 = if k == 0.0 && b_p == 0.0 {
-        // Perpendicular axes, p across hb (the common wrist): γ² = 1 − (ha·target)², written
-        // as |ha × target|², which keeps its digits where γ is small (near the wrist's
-        // singularity) instead of cancelling.
-        let across = g.cross(hav, target);
+/// The wrist's joints 4 to 6 (axes `h` meeting at one point), each way the signs `betas`
+/// choose (+1 the first): `R4 R5 R6 = R_w`, given `v6 = R_w h6` and `u4 = R_wᵀ h4`.
+///
+/// `c = R5 h6 = R4ᵀ v6` keeps `h4·c = h4·v6`, `h5·c = h5·h6` and `|c| = 1`, so
+/// `c = α h4 + β h5 ± γ (h4 × h5)` (Paden–Kahan's second subproblem); then joint 5 takes h6 to
+/// `c` and joint 4 takes `c` to `v6`. Likewise `c' = R5ᵀ h4 = R6 u4` keeps `h6·c' = h6·u4 =
+/// h4·v6` and `h5·c' = h5·h4`, with `c'·(h6 × h5) = −c·(h4 × h5)`, so its third coefficient
+/// is γ's, scaled: joint 6 takes `u4` to `c'`. No rotation of the wrist is applied, so no
+/// angle needs its cosine and sine normalised: each is the `atan2` of one rotation.
+fn wrist(g: &mut Graph, h: [[f64; 3]; 3], v6: V3, u4: V3, betas: &[Id]) -> Vec<[Id; 3]> {
+    let [h4, h5, h6] = h;
+    let h4v = g.v3(h4);
+    // h4·v6 = h6·u4: the one number of the target the coefficients need.
+    let d = g.dot(h4v, v6);
+    // c = α a + β b + γ (a × b) with a·c = a_c, b·c = b_c: the coefficients α, β.
+    let coefficients = |g: &mut Graph, a: [f64; 3], b: [f64; 3], a_c: Id, b_c: f64| {
+        let k = dot(a, b);
+        let denominator = k * k - 1.0;
+        let kb = g.constant(k * b_c / denominator);
+        let alpha = add_scaled(g, kb, -1.0 / denominator, a_c);
+        let b_only = g.constant(-b_c / denominator);
+        let beta = add_scaled(g, b_only, k / denominator, a_c);
+        (alpha, beta)
+    };
+    let (alpha, beta) = coefficients(g, h4, h5, d, dot(h5, h6));
+    let (alpha6, beta6) = coefficients(g, h6, h5, d, dot(h5, h4));
+    let k = dot(h4, h5);
+    let cross45 = cross(h4, h5);
+    let cross65 = cross(h6, h5);
+    let gamma2 = if k == 0.0 && dot(h5, h6) == 0.0 {
+        // Perpendicular axes, h6 across h5 (the common wrist): γ² = 1 − (h4·v6)², written as
+        // |h4 × v6|², which keeps its digits where γ is small (near the wrist's singularity)
+        // instead of cancelling.
+        let across = g.cross(h4v, v6);
         length2(g, across)
     } else {
+        let (aa, bb, ab) = (g.mul(alpha, alpha), g.mul(beta, beta), g.mul(alpha, beta));
+        let one = g.constant(1.0);
         let rest = g.sum(&[aa, bb]);
         let rest = add_scaled(g, rest, 2.0 * k, ab);
         let gamma2_num = g.sub(one, rest);
-        g.scale(1.0 / cross_len2, gamma2_num)
+        g.scale(1.0 / dot(cross45, cross45), gamma2_num)
     };
     let gamma = g.sqrt(gamma2);
-    let axb = cross(ha, hb);
-    [1.0, -1.0].map(|sign| {
-        let c: V3 = [0, 1, 2].map(|i| {
-            let x = g.scale(ha[i], alpha);
-            let y = g.scale(hb[i], beta);
-            let z = g.scale(sign * axb[i], gamma);
+    let ratio = -dot(cross45, cross45) / dot(cross65, cross65);
+    let combine = |g: &mut Graph, a: [f64; 3], b: [f64; 3], axb: [f64; 3], al, be, ga| -> V3 {
+        [0, 1, 2].map(|i| {
+            let x = g.scale(a[i], al);
+            let y = g.scale(b[i], be);
+            let z = g.scale(axb[i], ga);
             g.sum(&[x, y, z])
-        });
-        let pv = g.v3(p);
-        let (tb, qb) = one_rotation(g, hb, pv, c);
-        let (ta, qa) = one_rotation(g, ha, c, target);
-        (ta, qa, tb, qb)
-    })
+        })
+    };
+    let mut out = Vec::new();
+    for &sign in betas {
+        let signed = g.mul(sign, gamma);
+        let c = combine(g, h4, h5, cross45, alpha, beta, signed);
+        let signed6 = g.scale(ratio, signed);
+        let c6 = combine(g, h6, h5, cross65, alpha6, beta6, signed6);
+        let h6v = g.v3(h6);
+        let (_, q5) = one_rotation(g, h5, h6v, c);
+        let (_, q4) = one_rotation(g, h4, c, v6);
+        let (_, q6) = one_rotation(g, h6, u4, c6);
+        out.push([q4, q5, q6]);
+    }
+    out
 }
 
 /// Six joints, axes 2 to 4 parallel, 5 and 6 meeting at `w`: joint 1 (two ways) from the
 /// point `w`; joint 5 (two ways) from the direction of the parallel axes; joint 6 and the sum
 /// of joints 2 to 4 from the rest of the rotation; joints 3 (two ways), 2 and 4 from the
 /// planar arm the parallel axes leave.
-fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3]) -> Derivation {
+fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> Derivation {
     let a = zero.axes.clone();
     let (r_t, p_t) = pose_input(g);
     let p_w = in_target(g, zero, &r_t, p_t, w);
@@ -534,7 +610,7 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3]) -> Derivation {
     let p2 = g.v3(a[1].p);
     let x2 = across(h2);
     let mut branches = Vec::new();
-    for t1 in shoulder(g, zero, w, p_w) {
+    for t1 in shoulder(g, zero, w, p_w, choice.bit(2)) {
         let q1 = g.atan2(t1.sin, t1.cos);
         let h2v = g.v3(h2);
         let h2_moved = t1.apply(g, h2v);
@@ -545,7 +621,7 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3]) -> Derivation {
         let ca = g.constant(dot(perpendicular(h5, h6), h2));
         let cb = g.constant(dot(cross(h5, h6), h2));
         let cc = add_const(g, d5, -k56);
-        for (cos5, sin5) in linear_equation(g, ca, cb, cc) {
+        for (cos5, sin5) in linear_equation(g, ca, cb, cc, choice.bit(1)) {
             let t5 = Turn {
                 h: h5,
                 cos: cos5,
@@ -574,7 +650,7 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3]) -> Derivation {
             let y = g.vsub(y, wrist);
             let y_from_2 = g.vsub(y, p2);
             let d2 = length2(g, y_from_2);
-            for t3 in distance(g, a[2].h, a[2].p, a[3].p, a[1].p, d2) {
+            for t3 in distance(g, a[2].h, a[2].p, a[3].p, a[1].p, d2, choice.bit(0)) {
                 let q3 = g.atan2(t3.sin, t3.cos);
                 let arm = g.v3(sub(a[3].p, a[2].p));
                 let turned = t3.apply(g, arm);

@@ -92,33 +92,54 @@ fn planar_two_link() -> impl Strategy<Value = RobotSpec> {
     arm(vec![(None, Some(0.0), None), (None, None, None)])
 }
 
-/// The closed form's branches for `target` (a pose's 16 entries, column-major, or a position).
+/// The closed form's branches for `target` (a pose's 16 entries, column-major, or a position):
+/// all at once, and each alone (the one-branch derivation, with the branch's signs as inputs);
+/// the two must agree.
 fn branches(spec: &RobotSpec, target: &[f64]) -> (Option<Structure>, Vec<Vec<f64>>) {
     let mut model = Model::new(spec);
     let structure = model.closed_form_structure();
     let n = model.dof;
-    let derivation = if n == 2 {
-        model.closed_form_position_ik()
-    } else {
-        model.closed_form_ik()
+    let derive = |model: &mut Model, single: bool| {
+        if n == 2 {
+            model.closed_form_position_ik(single)
+        } else {
+            model.closed_form_ik(single)
+        }
     };
-    let Some(derivation) = derivation else {
+    let (Some(every), Some(one)) = (derive(&mut model, false), derive(&mut model, true)) else {
         return (structure, Vec::new());
     };
-    let values = model
-        .graph
-        .evaluate(&derivation.outputs, &|v: Var| match v.kind {
+    let evaluate = |model: &Model, outputs: &[crate::graph::Id], branch: usize| {
+        model.graph.evaluate(outputs, &|v: Var| match v.kind {
             VarKind::Pose | VarKind::Position => target[v.index],
+            VarKind::Branch => {
+                if (branch >> v.index) & 1 == 0 {
+                    1.0
+                } else {
+                    -1.0
+                }
+            }
             _ => panic!("the closed form reads only its target"),
-        });
+        })
+    };
+    let values = evaluate(&model, &every.outputs, 0);
     let k = values.len() / (n + 1);
     let (joints, margins) = values.split_at(n * k);
-    let kept = joints
-        .chunks(n)
-        .zip(margins)
-        .filter(|(q, m)| **m >= 0.0 && q.iter().all(|x| x.is_finite()))
-        .map(|(q, _)| q.to_vec())
-        .collect();
+    let reaches = |q: &[f64], m: f64| m >= 0.0 && q.iter().all(|x| x.is_finite());
+    let mut kept = Vec::new();
+    for (b, (q, m)) in joints.chunks(n).zip(margins).enumerate() {
+        let alone = evaluate(&model, &one.outputs, b);
+        let (qa, ma) = alone.split_at(n);
+        assert_eq!(
+            reaches(q, *m),
+            reaches(qa, ma[0]),
+            "branch {b}: {q:?} alone {qa:?}"
+        );
+        if reaches(q, *m) {
+            assert!(angle_gap(q, qa) < 1e-12, "branch {b}: {q:?} alone {qa:?}");
+            kept.push(q.to_vec());
+        }
+    }
     (structure, kept)
 }
 

@@ -47,9 +47,13 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
         }
     }
     let before_trig: HashSet<Id> = graph.reachable(&angles).into_iter().collect();
+    let arc_tangents = batched_arc_tangents(graph, &nodes);
     let mut statements = Vec::new();
     let bind = |em: &mut Emitter, names: &mut Names, statements: &mut Vec<_>, angles: bool| {
-        for &id in nodes.iter().filter(|id| before_trig.contains(id) == angles) {
+        for &id in nodes
+            .iter()
+            .filter(|id| before_trig.contains(id) == angles && !arc_tangents.contains(id))
+        {
             if let Some(s) = bind_node(em, names, function, &uses, &wanted, id) {
                 statements.extend(s);
             }
@@ -63,6 +67,9 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
         ));
     }
     bind(&mut em, &mut names, &mut statements, false);
+    if !arc_tangents.is_empty() {
+        statements.push(atan2_statement(&mut em, &mut names, &arc_tangents));
+    }
 
     let ret = return_value(&mut em, function);
     // A parameter the function does not read (G of an arm moving across gravity is
@@ -77,6 +84,21 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
             quote!(let _ = #name;)
         })
         .collect();
+    // A branch's number beyond the bits the closed form reads names no branch.
+    let branch_check = reads
+        .iter()
+        .filter(|r| r.0 == VarKind::Branch)
+        .map(|r| r.1 + 1)
+        .max()
+        .map(|bits| {
+            let count = Literal::usize_unsuffixed(1 << bits);
+            let name = parameter(VarKind::Branch);
+            quote! {
+                if #name >= #count {
+                    return ::core::option::Option::None;
+                }
+            }
+        });
     let reads: Vec<TokenStream> = reads.into_iter().map(|r| r.2).collect();
     let constants: Vec<TokenStream> = em
         .constants
@@ -98,6 +120,7 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
     let body = quote! {
         #value_use
         #(#unread)*
+        #branch_check
         #(#reads)*
         #(#constants)*
         #(#statements)*
@@ -177,11 +200,21 @@ fn read_inputs(
             let name = var_ident(v.kind, v.index);
             let source = parameter(v.kind);
             let index = Literal::usize_unsuffixed(v.index);
-            reads.push((
-                v.kind,
-                v.index,
-                quote!(let #name: Value<Real, F> = Value(#source[#index]);),
-            ));
+            let read = if v.kind == VarKind::Branch {
+                // Bit `index` of the branch's number: clear, the first solution (+1).
+                let bit = if v.index == 0 {
+                    quote!(#source & 1)
+                } else {
+                    quote!((#source >> #index) & 1)
+                };
+                quote! {
+                    let #name: Value<Real, F> =
+                        Value::constant(if #bit == 0 { 1.0 } else { -1.0 });
+                }
+            } else {
+                quote!(let #name: Value<Real, F> = Value(#source[#index]);)
+            };
+            reads.push((v.kind, v.index, read));
             em.names.insert(id, name);
         }
     }
@@ -313,6 +346,42 @@ fn trig_statement(
     }
 }
 
+/// The arc tangents computed together by one batched `atan2` call, after everything else: every
+/// `atan2` of the function, where there are several and none is an operand of another node
+/// (they are the joints a closed form returns); else none, and each is written inline.
+fn batched_arc_tangents(graph: &Graph, nodes: &[Id]) -> Vec<Id> {
+    let arcs: Vec<Id> = nodes
+        .iter()
+        .copied()
+        .filter(|&id| matches!(graph.node(id), Node::Atan2(..)))
+        .collect();
+    let operand_of_another = nodes
+        .iter()
+        .any(|&id| graph.operands(id).iter().any(|op| arcs.contains(op)));
+    if arcs.len() < 2 || operand_of_another {
+        return Vec::new();
+    }
+    arcs
+}
+
+/// `let [atan1, …] = ::dh_model::__private::atan2([y, …], [x, …]);`, each bound under its name.
+fn atan2_statement(em: &mut Emitter, names: &mut Names, arcs: &[Id]) -> TokenStream {
+    let mut bound = Vec::new();
+    let mut ys = Vec::new();
+    let mut xs = Vec::new();
+    for &id in arcs {
+        let Node::Atan2(y, x) = *em.graph.node(id) else {
+            unreachable!("only arc tangents are batched");
+        };
+        ys.push(em.value_operand(y, Prec::Add));
+        xs.push(em.value_operand(x, Prec::Add));
+        let name = names.fresh(format!("atan{}", bound.len() + 1));
+        em.names.insert(id, name.clone());
+        bound.push(name);
+    }
+    quote!(let [#(#bound),*] = ::dh_model::__private::atan2([#(#ys),*], [#(#xs),*]);)
+}
+
 /// The result in the method's shape, each output unwrapped with `.get()`.
 fn return_value(em: &mut Emitter, function: &Function) -> TokenStream {
     let outputs: Vec<TokenStream> = function
@@ -341,6 +410,11 @@ fn return_value(em: &mut Emitter, function: &Function) -> TokenStream {
             ))
         }
         Shape::AlwaysNone => quote!(::core::option::Option::None),
+        Shape::Branch(n) => {
+            let (joints, margin) = outputs.split_at(n);
+            let margin = &margin[0];
+            quote!(::dh_model::closed_form::one_branch([#(#joints),*], #margin))
+        }
         Shape::Branches(n, k) => {
             let (joints, margins) = outputs.split_at(n * k);
             let candidates = joints.chunks(n).map(|q| quote!([#(#q),*]));

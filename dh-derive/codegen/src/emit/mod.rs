@@ -50,6 +50,9 @@ pub enum Shape {
     /// `dh_model::IkBranches` from `k` candidate branches of `n` joints each (row after row),
     /// then one margin per branch: `Branches(n, k)`.
     Branches(usize, usize),
+    /// `Option` of one branch of `n` joints, then its margin: `None` unless every joint is
+    /// finite and the margin not negative.
+    Branch(usize),
     /// Always `None`: the result never exists (forward dynamics of a robot whose mass matrix
     /// is singular at every configuration).
     AlwaysNone,

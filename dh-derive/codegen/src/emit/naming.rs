@@ -52,6 +52,7 @@ pub(super) fn var_ident(kind: VarKind, index: usize) -> Ident {
         // The pose's entries by row and column, 1-based: `pose12` is row 1, column 2.
         VarKind::Pose => return format_ident!("pose{}{}", index % 4 + 1, index / 4 + 1),
         VarKind::Position => return format_ident!("{}", ["x", "y", "z"][index]),
+        VarKind::Branch => "beta",
     };
     format_ident!("{}{}", prefix, index + 1)
 }
@@ -68,6 +69,7 @@ pub fn parameter(kind: VarKind) -> Ident {
             VarKind::Base => "base",
             VarKind::Pose => "pose",
             VarKind::Position => "position",
+            VarKind::Branch => "branch",
         }
     )
 }

@@ -53,6 +53,9 @@ pub enum VarKind {
     Pose,
     /// A coordinate of a target position, a `Vector3` (0 to 2).
     Position,
+    /// The sign of one two-way choice of a closed form's branch: +1 where bit `index` of the
+    /// branch's number is clear (the first solution), −1 where it is set.
+    Branch,
 }
 
 impl VarKind {
@@ -63,6 +66,7 @@ impl VarKind {
             VarKind::Base => base,
             VarKind::Pose => 16,
             VarKind::Position => 3,
+            VarKind::Branch => 3,
         }
     }
 }

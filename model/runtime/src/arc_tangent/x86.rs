@@ -1,0 +1,296 @@
+//! The kernel on x86-64's SIMD lanes: two in SSE2 (the baseline), four in AVX2. Each lane runs
+//! the scalar kernel's operations in its order, so it gives the scalar kernel's bits.
+
+/// The body of [`kernel_by`](super::kernel_by) over a SIMD vector, written once for SSE2 (two
+/// lanes) and AVX2 (four). The names it uses are imported at each use under the same aliases.
+macro_rules! simd_kernel {
+    () => {
+        /// `mask ? a : b`, lane by lane.
+        ///
+        /// # Safety
+        /// Needs the module's instruction set.
+        #[inline(always)]
+        unsafe fn select(mask: V, a: V, b: V) -> V {
+            // SAFETY: the caller guarantees the module's instruction set.
+            unsafe { or_pd(and_pd(mask, a), andnot_pd(mask, b)) }
+        }
+
+        /// [`super::super::kernel_by`] on every lane of `(y, x)`.
+        ///
+        /// # Safety
+        /// Needs the module's instruction set, and FMA where `F`.
+        #[inline(always)]
+        unsafe fn kernel<const F: bool>(y: V, x: V) -> V {
+            use super::super::constants::{
+                ATAN_HALF_HI, ATAN_HALF_LO, ATAN_ONE_HI, ATAN_ONE_LO, PI_HI, PI_LO, PIO2_HI,
+                PIO2_LO, T,
+            };
+            // SAFETY: the caller guarantees the module's instruction set (and FMA where `F`);
+            // the intrinsics touch no memory.
+            unsafe {
+                let k = |v: f64| set1_pd(v);
+                let sign = k(-0.0);
+                let (ax, ay) = (andnot_pd(sign, x), andnot_pd(sign, y));
+                let above = gt(ay, ax);
+                // min(a, b) is `a < b ? a : b`, max(a, b) `a > b ? a : b`, as the scalar's.
+                let (num, den) = (min_pd(ax, ay), max_pd(ax, ay));
+                let nan = add_pd(sub_pd(x, x), sub_pd(y, y));
+                let middle = ge(num, mul_pd(k(0.4375), den));
+                let high = ge(num, mul_pd(k(0.6875), den));
+                let two = k(2.0);
+                let n = select(
+                    high,
+                    sub_pd(num, den),
+                    select(middle, sub_pd(mul_pd(two, num), den), num),
+                );
+                let d = select(
+                    high,
+                    add_pd(num, den),
+                    select(middle, add_pd(mul_pd(two, den), num), den),
+                );
+                let t = div_pd(n, d);
+                let range_hi = select(high, k(ATAN_ONE_HI), and_pd(middle, k(ATAN_HALF_HI)));
+                let range_lo = select(high, k(ATAN_ONE_LO), and_pd(middle, k(ATAN_HALF_LO)));
+                let left = lt(x, k(0.0));
+                let negative = and_pd(xor_pd(above, left), sign);
+                let b_hi = select(above, k(PIO2_HI), and_pd(left, k(PI_HI)));
+                let b_lo = select(above, k(PIO2_LO), and_pd(left, k(PI_LO)));
+                let (s_hi, s_lo) = (xor_pd(range_hi, negative), xor_pd(range_lo, negative));
+                let base_hi = add_pd(b_hi, s_hi);
+                let back = sub_pd(base_hi, b_hi);
+                let rounding = add_pd(sub_pd(b_hi, sub_pd(base_hi, back)), sub_pd(s_hi, back));
+                let base_lo = add_pd(add_pd(add_pd(rounding, b_lo), s_lo), nan);
+                let z = mul_pd(t, t);
+                let w = mul_pd(z, z);
+                let tz = mul_pd(t, z);
+                let w2 = mul_pd(w, w);
+                let w4 = mul_pd(w2, w2);
+                let q0 = madd::<F>(
+                    madd::<F>(k(T[3]), z, k(T[2])),
+                    w,
+                    madd::<F>(k(T[1]), z, k(T[0])),
+                );
+                let q1 = madd::<F>(
+                    madd::<F>(k(T[7]), z, k(T[6])),
+                    w,
+                    madd::<F>(k(T[5]), z, k(T[4])),
+                );
+                let q2 = madd::<F>(k(T[10]), w, madd::<F>(k(T[9]), z, k(T[8])));
+                let p = madd::<F>(q2, w4, madd::<F>(q1, w2, q0));
+                let core = madd::<F>(xor_pd(tz, sign), p, t);
+                let v = add_pd(base_hi, add_pd(xor_pd(core, negative), base_lo));
+                or_pd(andnot_pd(sign, v), and_pd(sign, y))
+            }
+        }
+    };
+}
+
+/// The kernel two lanes at a time, in SSE2 (part of every x86-64 processor).
+pub(super) mod sse2 {
+    use core::arch::x86_64::{
+        __m128d as V, _mm_add_pd as add_pd, _mm_and_pd as and_pd, _mm_andnot_pd as andnot_pd,
+        _mm_cmpge_pd, _mm_cmpgt_pd, _mm_cmplt_pd, _mm_cvtsd_f64, _mm_div_pd as div_pd,
+        _mm_max_pd as max_pd, _mm_min_pd as min_pd, _mm_mul_pd as mul_pd, _mm_or_pd as or_pd,
+        _mm_set_pd, _mm_set1_pd as set1_pd, _mm_sub_pd as sub_pd, _mm_unpackhi_pd,
+        _mm_xor_pd as xor_pd,
+    };
+
+    /// `a * b + c` in each lane: one fused multiply–add where `F`.
+    ///
+    /// # Safety
+    /// With `F`, the processor must have FMA.
+    #[inline(always)]
+    unsafe fn madd<const F: bool>(a: V, b: V, c: V) -> V {
+        if F {
+            // SAFETY: the caller guarantees FMA.
+            unsafe { core::arch::x86_64::_mm_fmadd_pd(a, b, c) }
+        } else {
+            // SAFETY: SSE2 is part of the x86-64 baseline.
+            unsafe { add_pd(mul_pd(a, b), c) }
+        }
+    }
+
+    /// The lanes where `a > b`, all ones (false for a NaN, as the scalar comparison).
+    ///
+    /// # Safety
+    /// SSE2, part of the x86-64 baseline.
+    #[inline(always)]
+    unsafe fn gt(a: V, b: V) -> V {
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe { _mm_cmpgt_pd(a, b) }
+    }
+
+    /// The lanes where `a >= b`.
+    ///
+    /// # Safety
+    /// SSE2, part of the x86-64 baseline.
+    #[inline(always)]
+    unsafe fn ge(a: V, b: V) -> V {
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe { _mm_cmpge_pd(a, b) }
+    }
+
+    /// The lanes where `a < b`.
+    ///
+    /// # Safety
+    /// SSE2, part of the x86-64 baseline.
+    #[inline(always)]
+    unsafe fn lt(a: V, b: V) -> V {
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe { _mm_cmplt_pd(a, b) }
+    }
+
+    simd_kernel!();
+
+    /// Pairs `from..K`, two at a time, the second lane `(0, 1)` when one is left; fused
+    /// where `F`.
+    ///
+    /// # Safety
+    /// With `F`, the processor must have FMA. (SSE2 is part of the x86-64 baseline.)
+    #[inline(always)]
+    pub(in crate::arc_tangent) unsafe fn atan2_from<const K: usize, const F: bool>(
+        ys: &[f64; K],
+        xs: &[f64; K],
+        from: usize,
+        out: &mut [f64; K],
+    ) {
+        let mut i = from;
+        while i < K {
+            let (y1, x1) = if i + 1 < K {
+                (ys[i + 1], xs[i + 1])
+            } else {
+                (0.0, 1.0)
+            };
+            // SAFETY: SSE2 is part of the x86-64 baseline, FMA is the caller's guarantee; the
+            // intrinsics touch no memory.
+            unsafe {
+                let v = kernel::<F>(_mm_set_pd(y1, ys[i]), _mm_set_pd(x1, xs[i]));
+                out[i] = _mm_cvtsd_f64(v);
+                if i + 1 < K {
+                    out[i + 1] = _mm_cvtsd_f64(_mm_unpackhi_pd(v, v));
+                }
+            }
+            i += 2;
+        }
+    }
+}
+
+/// The kernel four lanes at a time, in AVX2: used when the crate is built for a processor that
+/// has it, or in the instance of generated code that `dispatch` runs where the processor has
+/// AVX2 and FMA.
+#[cfg_attr(not(target_feature = "avx2"), allow(dead_code))]
+pub(super) mod avx2 {
+    use core::arch::x86_64::{
+        __m256d as V, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _mm256_add_pd as add_pd,
+        _mm256_and_pd as and_pd, _mm256_andnot_pd as andnot_pd, _mm256_cmp_pd,
+        _mm256_div_pd as div_pd, _mm256_max_pd as max_pd, _mm256_min_pd as min_pd,
+        _mm256_mul_pd as mul_pd, _mm256_or_pd as or_pd, _mm256_set_pd, _mm256_set1_pd as set1_pd,
+        _mm256_storeu_pd, _mm256_sub_pd as sub_pd, _mm256_xor_pd as xor_pd,
+    };
+
+    /// `a * b + c` in each lane: one fused multiply–add where `F`.
+    ///
+    /// # Safety
+    /// Needs AVX2, and FMA where `F`.
+    #[inline(always)]
+    unsafe fn madd<const F: bool>(a: V, b: V, c: V) -> V {
+        if F {
+            // SAFETY: the caller guarantees AVX2 and FMA.
+            unsafe { core::arch::x86_64::_mm256_fmadd_pd(a, b, c) }
+        } else {
+            // SAFETY: the caller guarantees AVX2.
+            unsafe { add_pd(mul_pd(a, b), c) }
+        }
+    }
+
+    /// The lanes where `a > b`, all ones (false for a NaN, as the scalar comparison).
+    ///
+    /// # Safety
+    /// Needs AVX2.
+    #[inline(always)]
+    unsafe fn gt(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX2.
+        unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(a, b) }
+    }
+
+    /// The lanes where `a >= b`.
+    ///
+    /// # Safety
+    /// Needs AVX2.
+    #[inline(always)]
+    unsafe fn ge(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX2.
+        unsafe { _mm256_cmp_pd::<_CMP_GE_OQ>(a, b) }
+    }
+
+    /// The lanes where `a < b`.
+    ///
+    /// # Safety
+    /// Needs AVX2.
+    #[inline(always)]
+    unsafe fn lt(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX2.
+        unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(a, b) }
+    }
+
+    simd_kernel!();
+
+    /// Every pair: four at a time while more than two are left, the rest in SSE2; unfused.
+    ///
+    /// # Safety
+    /// The processor must have AVX2.
+    #[cfg_attr(not(target_feature = "avx2"), allow(dead_code))]
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(in crate::arc_tangent) unsafe fn atan2<const K: usize>(
+        ys: [f64; K],
+        xs: [f64; K],
+    ) -> [f64; K] {
+        // SAFETY: the caller guarantees AVX2.
+        unsafe { blocks::<K, false>(ys, xs) }
+    }
+
+    /// [`atan2`] with fused multiply–adds.
+    ///
+    /// # Safety
+    /// The processor must have AVX2 and FMA.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    pub(in crate::arc_tangent) unsafe fn atan2_fma<const K: usize>(
+        ys: [f64; K],
+        xs: [f64; K],
+    ) -> [f64; K] {
+        // SAFETY: the caller guarantees AVX2 and FMA.
+        unsafe { blocks::<K, true>(ys, xs) }
+    }
+
+    /// # Safety
+    /// The processor must have AVX2, and FMA where `F`.
+    #[inline(always)]
+    unsafe fn blocks<const K: usize, const F: bool>(ys: [f64; K], xs: [f64; K]) -> [f64; K] {
+        let mut out = [0.0; K];
+        let mut i = 0;
+        // Lanes past the end take (0, 1).
+        let at = |v: &[f64; K], j: usize, pad: f64| if j < K { v[j] } else { pad };
+        while i + 2 < K {
+            let lanes = (K - i).min(4);
+            // SAFETY: the caller guarantees AVX2 (and FMA where `F`). The lanes are set from
+            // values, not loaded from a freshly written array (whose four stores a load of
+            // all four cannot take from the store buffer: a stall of some ten cycles).
+            let r = unsafe {
+                kernel::<F>(
+                    _mm256_set_pd(at(&ys, i + 3, 0.0), at(&ys, i + 2, 0.0), ys[i + 1], ys[i]),
+                    _mm256_set_pd(at(&xs, i + 3, 1.0), at(&xs, i + 2, 1.0), xs[i + 1], xs[i]),
+                )
+            };
+            let mut v = [0.0; 4];
+            // SAFETY: a store to a four-element local array.
+            unsafe { _mm256_storeu_pd(v.as_mut_ptr(), r) };
+            out[i..i + lanes].copy_from_slice(&v[..lanes]);
+            i += 4;
+        }
+        // SAFETY: as above.
+        unsafe { super::sse2::atan2_from::<K, F>(&ys, &xs, i, &mut out) };
+        out
+    }
+}
