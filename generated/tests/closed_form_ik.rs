@@ -35,6 +35,15 @@ fn angle_gap<const N: usize>(a: &SVector<f64, N>, b: &SVector<f64, N>) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// How far the branch nearest `q` is from it, in angle.
+fn nearest<const N: usize>(branches: &IkBranches<f64, N>, q: &SVector<f64, N>) -> f64 {
+    branches
+        .as_slice()
+        .iter()
+        .map(|b| angle_gap(b, q))
+        .fold(f64::INFINITY, f64::min)
+}
+
 fn largest_gap(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
     (a - b).abs().max()
 }
@@ -55,13 +64,9 @@ fn pose_round_trips<R: ClosedFormIk<6>>(robot: &R, cases: u64) {
                 R::NAME
             );
         }
-        let nearest = branches
-            .as_slice()
-            .iter()
-            .map(|s| angle_gap(s, &q))
-            .fold(f64::INFINITY, f64::min);
+        let gap = nearest(&branches, &q);
         assert!(
-            nearest < 1e-9,
+            gap < 1e-9,
             "{}: case {k}: q = {q} not among the branches",
             R::NAME
         );
@@ -94,13 +99,9 @@ fn position_round_trips<R: ClosedFormPositionIk<2>>(robot: &R, cases: u64) {
                 R::NAME
             );
         }
-        let nearest = branches
-            .as_slice()
-            .iter()
-            .map(|s| angle_gap(s, &q))
-            .fold(f64::INFINITY, f64::min);
+        let gap = nearest(&branches, &q);
         assert!(
-            nearest < 1e-9,
+            gap < 1e-9,
             "{}: case {k}: q = {q} not among the branches",
             R::NAME
         );
@@ -130,13 +131,9 @@ fn planar_branches_are_the_papers_corrected_equations() {
         for theta2 in [c2.acos(), -c2.acos()] {
             let theta1 = y.atan2(x) - (r2 * theta2.sin()).atan2(r1 + r2 * theta2.cos());
             let paper = SVector::<f64, 2>::new(theta1, theta2);
-            let nearest = branches
-                .as_slice()
-                .iter()
-                .map(|s| angle_gap(s, &paper))
-                .fold(f64::INFINITY, f64::min);
+            let gap = nearest(&branches, &paper);
             assert!(
-                nearest < 1e-7,
+                gap < 1e-7,
                 "case {k}: ({theta1}, {theta2}) not generated: {branches:?}"
             );
         }
@@ -183,13 +180,9 @@ fn numeric_solutions_are_among_the_branches() {
             continue;
         };
         solved += 1;
-        let nearest = branches
-            .as_slice()
-            .iter()
-            .map(|b| angle_gap(b, &s.q))
-            .fold(f64::INFINITY, f64::min);
+        let gap = nearest(&branches, &s.q);
         assert!(
-            nearest < 1e-6,
+            gap < 1e-6,
             "case {k}: numeric {} not a branch: {branches:?}",
             s.q
         );
@@ -203,12 +196,8 @@ fn numeric_solutions_are_among_the_branches() {
         let branches = Paper2R.closed_form_position_ik(&p);
         let start = random_q::<2>(k + 100_000);
         if let Ok(s) = solve(&Paper2R, &IkTarget::Position(p), &start, &options) {
-            let nearest = branches
-                .as_slice()
-                .iter()
-                .map(|b| angle_gap(b, &s.q))
-                .fold(f64::INFINITY, f64::min);
-            assert!(nearest < 1e-6, "case {k}: numeric {} not a branch", s.q);
+            let gap = nearest(&branches, &s.q);
+            assert!(gap < 1e-6, "case {k}: numeric {} not a branch", s.q);
         }
     }
 }

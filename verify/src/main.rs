@@ -145,6 +145,10 @@ enum Command {
         /// Position tolerance (m) and orientation tolerance (rad).
         #[arg(long, default_value_t = 1e-10)]
         tolerance: f64,
+        /// Every branch of the generated closed form instead (a pose for a six-joint arm, a
+        /// position for a planar two-link one); `--from` and `--tolerance` do not apply.
+        #[arg(long)]
+        closed_form: bool,
     },
     /// Reproduce the paper's experiments and its audit: SVG plots and report.md in DIR.
     Paper {
@@ -235,6 +239,57 @@ fn ik_solve<const N: usize>(
             ExitCode::from(1)
         }
     }
+}
+
+/// `dh-verify ik --closed-form`: every branch, one line each; exit 1 if none reaches, 2 if the
+/// arm has no closed form or the target is not the kind its closed form takes.
+fn ik_closed_form(spec: &ValidSpec, path: &std::path::Path, target: &[f64]) -> ExitCode {
+    let model = SymbolicModel::new(spec).expect("a valid spec");
+    let Some(structure) = model.generated().closed_form_structure() else {
+        eprintln!(
+            "{}: no closed form: the structures solved in closed form are two revolute joints with parallel axes, and six revolute joints with a spherical wrist or three parallel axes (docs/guide.md); without --closed-form the numeric solver takes any arm",
+            path.display()
+        );
+        return ExitCode::from(2);
+    };
+    let branches = match (structure, target) {
+        (dh_codegen::Structure::PlanarTwoLink, [x, y, z]) => {
+            model.closed_form_position_ik(&[*x, *y, *z].into())
+        }
+        (dh_codegen::Structure::PlanarTwoLink, _) => {
+            eprintln!(
+                "--pose: the closed form of a planar two-link arm takes a position; accepted: x,y,z (m)"
+            );
+            return ExitCode::from(2);
+        }
+        (_, [x, y, z, roll, pitch, yaw]) => model.closed_form_ik(
+            &dh_model::Placement {
+                xyz: [*x, *y, *z].into(),
+                rpy: [*roll, *pitch, *yaw].into(),
+            }
+            .transform(),
+        ),
+        _ => {
+            eprintln!(
+                "--pose: the closed form of a six-joint arm takes a pose; accepted: x,y,z,roll,pitch,yaw (m, rad)"
+            );
+            return ExitCode::from(2);
+        }
+    }
+    .expect("the structure's closed form is derived");
+    say!("{}", structure.describe());
+    if branches.is_empty() {
+        eprintln!(
+            "{}: no branch reaches the target (out of reach, or singular: the numeric solver takes singular poses)",
+            spec.name
+        );
+        return ExitCode::from(1);
+    }
+    for (k, q) in branches {
+        let q: Vec<String> = q.iter().map(|v| format!("{v:?}")).collect();
+        say!("branch {k}: q = [{}]", q.join(", "));
+    }
+    ExitCode::SUCCESS
 }
 
 /// `--convention`: `modified` or `standard`.
@@ -560,11 +615,15 @@ fn main() -> ExitCode {
             pose,
             from,
             tolerance,
+            closed_form,
         } => {
             let spec = match load(&path) {
                 Ok(s) => s,
                 Err(code) => return code,
             };
+            if closed_form {
+                return ik_closed_form(&spec, &path, &pose.0);
+            }
             let n = spec.dof();
             let from = from.unwrap_or_else(|| vec![0.0; n]);
             if from.len() != n || from.iter().any(|v| !v.is_finite()) {

@@ -318,15 +318,19 @@ fn import_refuses_bad_urdfs_with_exit_2() {
     }
 }
 
-#[test]
-fn ik_solves_a_reachable_pose_and_refuses_the_rest() {
-    let spec = robot("puma560");
-    // The pose of q = (0.3, -0.4, 0.2, 0.5, -0.6, 0.7), as the toolbox's Puma gives it
-    // (forward kinematics of the bundled robot, printed by the test below's route).
-    let q = [0.3, -0.4, 0.2, 0.5, -0.6, 0.7];
+/// The numeric model of `spec`, the pose of `q` and that pose as `--pose` takes it
+/// (x,y,z,roll,pitch,yaw, 17 digits).
+fn pose_argument(
+    spec: &str,
+    q: &[f64],
+) -> (
+    dh_model::NumericModel,
+    dh_model::nalgebra::Matrix4<f64>,
+    String,
+) {
     let model =
-        dh_model::NumericModel::new(&dh_model::RobotSpec::from_toml_file(&spec).unwrap()).unwrap();
-    let t = model.forward_kinematics(&q);
+        dh_model::NumericModel::new(&dh_model::RobotSpec::from_toml_file(spec).unwrap()).unwrap();
+    let t = model.forward_kinematics(q);
     let rpy = dh_model::Placement::rpy_of(&t.fixed_view::<3, 3>(0, 0).into_owned());
     let pose = format!(
         "{:?},{:?},{:?},{:?},{:?},{:?}",
@@ -337,6 +341,70 @@ fn ik_solves_a_reachable_pose_and_refuses_the_rest() {
         rpy[1],
         rpy[2]
     );
+    (model, t, pose)
+}
+
+#[test]
+fn ik_closed_form_prints_every_branch() {
+    // The Puma at q = (0.3, -0.4, 0.2, 0.5, -0.6, 0.7): eight branches, each of which the
+    // numeric model takes back to the pose, one of them q.
+    let spec = robot("puma560");
+    let q = [0.3, -0.4, 0.2, 0.5, -0.6, 0.7];
+    let (model, t, pose) = pose_argument(&spec, &q);
+    let (code, out, err) = dh_verify(&["ik", &spec, "--pose", &pose, "--closed-form"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let branches: Vec<Vec<f64>> = out
+        .lines()
+        .filter_map(|l| l.split_once(": q = ["))
+        .map(|(_, rest)| {
+            rest.trim_end_matches(']')
+                .split(", ")
+                .map(|v| v.parse().unwrap())
+                .collect()
+        })
+        .collect();
+    assert_eq!(branches.len(), 8, "{out}");
+    for b in &branches {
+        // The pose was printed with 17 digits and its angles rebuilt: 1e-9, not 1e-12.
+        let back = model.forward_kinematics(b);
+        assert!((back - t).abs().max() < 1e-9, "{back} vs {t}");
+    }
+    assert!(
+        branches
+            .iter()
+            .any(|b| b.iter().zip(&q).all(|(x, y)| (x - y).abs() < 1e-6))
+    );
+    // The paper's arm takes a position; beyond its reach, no branch: exit 1.
+    let paper = robot("paper-2r");
+    let (code, out, err) = dh_verify(&["ik", &paper, "--pose", "0.25,0.1,0", "--closed-form"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert_eq!(
+        out.lines().filter(|l| l.starts_with("branch ")).count(),
+        2,
+        "{out}"
+    );
+    let (code, _, err) = dh_verify(&["ik", &paper, "--pose", "0.5,0,0", "--closed-form"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("no branch"), "{err}");
+    // Bad input: exit 2, with what is accepted.
+    for (spec, pose, message) in [
+        (robot("stanford"), "0.4,0.2,0.3,0,0,0", "no closed form"),
+        (paper.clone(), "0.25,0.1,0,0,0,0", "takes a position"),
+        (robot("puma560"), "0.4,0.2,0.3", "takes a pose"),
+    ] {
+        let (code, _, err) = dh_verify(&["ik", &spec, "--pose", pose, "--closed-form"]);
+        assert_eq!(code, 2, "{spec}: {err}");
+        assert!(err.contains(message), "{spec}: {err}");
+    }
+}
+
+#[test]
+fn ik_solves_a_reachable_pose_and_refuses_the_rest() {
+    let spec = robot("puma560");
+    // The pose of q = (0.3, -0.4, 0.2, 0.5, -0.6, 0.7), as the toolbox's Puma gives it
+    // (forward kinematics of the bundled robot, printed by the test below's route).
+    let q = [0.3, -0.4, 0.2, 0.5, -0.6, 0.7];
+    let (model, t, pose) = pose_argument(&spec, &q);
     let (code, out, err) = dh_verify(&["ik", &spec, "--pose", &pose]);
     assert_eq!(code, 0, "{out}{err}");
     let line = out

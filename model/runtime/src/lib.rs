@@ -20,6 +20,8 @@ extern crate std;
 pub mod arc_tangent;
 mod cpu;
 mod fused;
+#[cfg(target_arch = "x86_64")]
+mod lanes;
 #[cfg(test)]
 mod testing;
 pub mod trig;

@@ -95,20 +95,7 @@ pub(super) mod sse2 {
         _mm_xor_pd as xor_pd,
     };
 
-    /// `a * b + c` in each lane: one fused multiply–add where `F`.
-    ///
-    /// # Safety
-    /// With `F`, the processor must have FMA.
-    #[inline(always)]
-    unsafe fn madd<const F: bool>(a: V, b: V, c: V) -> V {
-        if F {
-            // SAFETY: the caller guarantees FMA.
-            unsafe { core::arch::x86_64::_mm_fmadd_pd(a, b, c) }
-        } else {
-            // SAFETY: SSE2 is part of the x86-64 baseline.
-            unsafe { add_pd(mul_pd(a, b), c) }
-        }
-    }
+    use crate::lanes::sse2::madd;
 
     /// The lanes where `a > b`, all ones (false for a NaN, as the scalar comparison).
     ///
@@ -188,20 +175,7 @@ pub(super) mod avx2 {
         _mm256_storeu_pd, _mm256_sub_pd as sub_pd, _mm256_xor_pd as xor_pd,
     };
 
-    /// `a * b + c` in each lane: one fused multiply–add where `F`.
-    ///
-    /// # Safety
-    /// Needs AVX2, and FMA where `F`.
-    #[inline(always)]
-    unsafe fn madd<const F: bool>(a: V, b: V, c: V) -> V {
-        if F {
-            // SAFETY: the caller guarantees AVX2 and FMA.
-            unsafe { core::arch::x86_64::_mm256_fmadd_pd(a, b, c) }
-        } else {
-            // SAFETY: the caller guarantees AVX2.
-            unsafe { add_pd(mul_pd(a, b), c) }
-        }
-    }
+    use crate::lanes::avx2::madd;
 
     /// The lanes where `a > b`, all ones (false for a NaN, as the scalar comparison).
     ///
