@@ -241,6 +241,15 @@ fn ik_solve<const N: usize>(
     }
 }
 
+/// The pose `--pose x,y,z,roll,pitch,yaw` names (m, rad; URDF's fixed-axis angles).
+fn pose_of(xyz: [f64; 3], rpy: [f64; 3]) -> dh_model::nalgebra::Matrix4<f64> {
+    dh_model::Placement {
+        xyz: xyz.into(),
+        rpy: rpy.into(),
+    }
+    .transform()
+}
+
 /// `dh-verify ik --closed-form`: every branch, one line each; exit 1 if none reaches, 2 if the
 /// arm has no closed form or the target is not the kind its closed form takes.
 fn ik_closed_form(spec: &ValidSpec, path: &std::path::Path, target: &[f64]) -> ExitCode {
@@ -263,11 +272,7 @@ fn ik_closed_form(spec: &ValidSpec, path: &std::path::Path, target: &[f64]) -> E
             return ExitCode::from(2);
         }
         (_, [x, y, z, roll, pitch, yaw]) => model.closed_form_ik(
-            &dh_model::Placement {
-                xyz: [*x, *y, *z].into(),
-                rpy: [*roll, *pitch, *yaw].into(),
-            }
-            .transform(),
+            &pose_of([*x, *y, *z], [*roll, *pitch, *yaw]),
         ),
         _ => {
             eprintln!(
@@ -639,13 +644,9 @@ fn main() -> ExitCode {
             }
             let target = match pose.0.as_slice() {
                 [x, y, z] => dh_model::ik::IkTarget::Position([*x, *y, *z].into()),
-                [x, y, z, roll, pitch, yaw] => dh_model::ik::IkTarget::Pose(
-                    dh_model::Placement {
-                        xyz: [*x, *y, *z].into(),
-                        rpy: [*roll, *pitch, *yaw].into(),
-                    }
-                    .transform(),
-                ),
+                [x, y, z, roll, pitch, yaw] => {
+                    dh_model::ik::IkTarget::Pose(pose_of([*x, *y, *z], [*roll, *pitch, *yaw]))
+                }
                 _ => {
                     eprintln!(
                         "--pose: required; accepted: x,y,z (m) or x,y,z,roll,pitch,yaw (m, rad)"

@@ -315,7 +315,7 @@ impl SymbolicModel {
             .collect();
         let v = self.evaluate(method, &[target, &signs]);
         let (q, margin) = v.split_at(n);
-        (margin[0] >= 0.0 && q.iter().all(|x| x.is_finite())).then(|| DVector::from_column_slice(q))
+        reaches(q, margin[0]).then(|| DVector::from_column_slice(q))
     }
 
     /// The branches of a closed form, kept as `dh_model::IkBranches` keeps them: every joint
@@ -333,9 +333,15 @@ impl SymbolicModel {
                 .chunks(n)
                 .zip(margins)
                 .enumerate()
-                .filter(|(_, (q, m))| **m >= 0.0 && q.iter().all(|x| x.is_finite()))
+                .filter(|(_, (q, m))| reaches(q, **m))
                 .map(|(b, (q, _))| (b, DVector::from_column_slice(q)))
                 .collect(),
         )
     }
+}
+
+/// Whether a closed form's branch reaches its target, as `dh_model::IkBranches` and
+/// `dh_model::closed_form::one_branch` keep it: every joint finite, the margin not negative.
+fn reaches(q: &[f64], margin: f64) -> bool {
+    margin >= 0.0 && q.iter().all(|x| x.is_finite())
 }
