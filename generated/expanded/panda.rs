@@ -1112,7 +1112,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 812 additions, 1054 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 820 additions, 1014 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1583,169 +1583,236 @@ impl ::dh_model::Robot<7> for Panda {
             let x372 = k9 * x190 + s3 * x332 + c3 * x343;
             let x373 = k9 * x238 - c3 * x348 + s3 * x347;
             let x374 = k9 * x302 - c3 * x355 - s3 * x353;
-            let cm11 = -k24
-                * (qd3 * x163 - qd6 * x265 + k23 * (qd2 * x162) + qd5 * x208 - qd4 * x175
-                    - qd7 * x339);
-            let x375 = qd2 * (c2 * (x157 + k55 - x158) - s2 * (x149 + k56));
-            let x376 = qd5 * x210 - qd6 * x267 - qd4 * x177 - qd7 * x341 - qd3 * x164
-                + x375;
-            let x377 = -qd7 * x29 - qd6 * x63 + qd5 * x99 - qd4 * x129 + qd3 * x151
-                + x375 + k23 * (qd1 * x162);
-            let cm12 = -k24 * (x376 + x377);
-            let x378 = qd3 * (s2 * x149);
-            let x379 = x378 - qd6 * x268 + qd5 * x211 - qd7 * x342 - qd4 * x178
-                + qd2 * x151;
-            let x380 = -qd7 * x168 - qd6 * x167 + qd5 * x166 - qd4 * x165 + x378
-                + qd1 * x163 - qd2 * x164;
-            let cm13 = -k24 * (x379 + x380);
-            let x381 = qd4
-                * (c2 * x121 + s2 * (k8 * x125 + k9 * (s3 * x120) + c3 * x122));
-            let x382 = qd3 * x165 - qd6 * x270 - x381 - qd7 * x344 + qd2 * x129
-                + qd5 * x213;
-            let x383 = qd7 * x184 + qd6 * x182 - qd5 * x180 + x381 - qd3 * x178
-                - qd2 * x177 - qd1 * x175;
-            let cm14 = k24 * (x382 - x383);
-            let x384 = qd5
+            let cm11 = -qd2 * x162
+                - k24 * (qd3 * x163 - qd6 * x265 + qd5 * x208 - qd4 * x175 - qd7 * x339);
+            let x375 = qd1 * x162;
+            let x376 = x151 - x164;
+            let x377 = x129 + x177;
+            let x378 = x99 + x210;
+            let x379 = x63 + x267;
+            let x380 = x29 + x341;
+            let cm12 = -qd2 * (c2 * (x157 + k55 - x158) - s2 * (x149 + k56)) - x375
+                - k24 * (qd5 * x378 - qd6 * x379 - qd4 * x377 - qd7 * x380 + qd3 * x376);
+            let x381 = qd1 * x163;
+            let x382 = x165 + x178;
+            let x383 = x166 + x211;
+            let x384 = x167 + x268;
+            let x385 = x168 + x342;
+            let cm13 = -qd3 * (s2 * x149)
+                - k24
+                    * (qd5 * x383 - qd6 * x384 - qd7 * x385 - qd4 * x382 + x381
+                        + qd2 * x376);
+            let x386 = qd1 * x175;
+            let x387 = x180 + x213;
+            let x388 = x182 + x270;
+            let x389 = x184 + x344;
+            let cm14 = k24
+                * (-qd6 * x388 - qd7 * x389 + qd5 * x387 + qd3 * x382 + qd2 * x377
+                    + x386)
+                - qd4 * (c2 * x121 + s2 * (k8 * x125 + k9 * (s3 * x120) + c3 * x122));
+            let x390 = qd1 * x208;
+            let x391 = x225 + x276;
+            let x392 = x233 + x350;
+            let cm15 = qd5
                 * (c2 * x217
-                    + s2 * (k9 * (s3 * x214 - c3 * x81) + c3 * x215 + s3 * x216));
-            let x385 = qd7 * x350 + qd3 * x166 + qd6 * x276 + qd2 * x99 - qd4 * x180
-                - x384;
-            let x386 = -qd7 * x233 - qd6 * x225 + x384 + qd4 * x213 - qd3 * x211
-                - qd2 * x210 - qd1 * x208;
-            let cm15 = -k24 * (x385 - x386);
-            let x387 = qd6
-                * (c2 * x285
-                    + s2 * (k9 * (c3 * x279 + s3 * x278) - s3 * x284 + c3 * x282));
-            let x388 = qd3 * x167 - qd4 * x182 - x387 - qd7 * x357 + qd2 * x63
-                - qd5 * x225;
-            let x389 = qd7 * x298 + x387 + qd4 * x270 + qd5 * x276 - qd3 * x268
-                - qd2 * x267 - qd1 * x265;
-            let cm16 = k24 * (x388 - x389);
-            let x390 = qd7
-                * (c2 * x370
-                    + s2 * (k9 * (c3 * x362 + s3 * x361) + s3 * x369 + c3 * x367));
-            let x391 = qd3 * x168 - qd4 * x184 - qd6 * x298 - x390 + qd2 * x29
-                - qd5 * x233;
-            let x392 = x390 + qd6 * x357 + qd5 * x350 + qd4 * x344 - qd3 * x342
-                - qd2 * x341 - qd1 * x339;
-            let cm17 = k24 * (x391 - x392);
-            let cm21 = -k24 * (x376 - x377);
-            let cm22 = k24
-                * (qd6 * x299 + qd4 * x185 + qd7 * x371 - qd5 * x234
-                    + k23 * (qd3 * x159));
-            let x393 = qd3 * x148;
-            let x394 = qd5 * x209 - qd6 * x266 - qd7 * x340 + x393 - qd4 * x176;
-            let x395 = -qd7 * x28 - qd6 * x62 + qd5 * x98 - qd4 * x128 + x393
-                + k23 * (qd2 * x159) + qd1 * x164;
-            let x396 = qd1 * x151;
-            let cm23 = k24 * (x394 + x396 + x395);
-            let x397 = qd4 * (k8 * x124 + k9 * (c3 * x120) - s3 * x122);
-            let x398 = qd6 * x300 + x397 + qd7 * x372 + qd3 * x128 - qd5 * x235;
-            let x399 = qd7 * x191 + qd6 * x189 - qd5 * x187 + x397 + qd3 * x176
-                - qd1 * x177 - qd2 * x185;
-            let x400 = qd1 * x129;
-            let cm24 = -k24 * (x400 + x398 + x399);
-            let x401 = qd5 * (k9 * (s3 * x81 + c3 * x214) + c3 * x216 - s3 * x215);
-            let x402 = -qd7 * x373 - qd6 * x301 + qd3 * x98 + qd4 * x187 + x401;
-            let x403 = -qd7 * x239 - qd6 * x237 + x401 + qd4 * x235 + qd3 * x209
-                - qd1 * x210 - qd2 * x234;
-            let x404 = qd1 * x99;
-            let cm25 = k24 * (x404 + x402 + x403);
-            let x405 = qd6 * (k9 * (c3 * x278 - s3 * x279) - c3 * x284 - s3 * x282);
-            let x406 = qd4 * x189 + x405 + qd7 * x374 + qd3 * x62 + qd5 * x237;
-            let x407 = qd7 * x303 + x405 + qd4 * x300 + qd5 * x301 + qd3 * x266
-                - qd1 * x267 - qd2 * x299;
-            let x408 = qd1 * x63;
-            let cm26 = -k24 * (x408 + x406 + x407);
-            let x409 = qd7 * (k9 * (c3 * x361 - s3 * x362) + c3 * x369 - s3 * x367);
-            let x410 = qd4 * x191 + qd6 * x303 + x409 + qd3 * x28 + qd5 * x239;
-            let x411 = x409 + qd6 * x374 + qd5 * x373 + qd4 * x372 + qd3 * x340
-                - qd1 * x341 - qd2 * x371;
-            let x412 = qd1 * x29;
-            let cm27 = -k24 * (x412 + x410 + x411);
-            let cm31 = -k24 * (x379 - x380);
-            let cm32 = k24 * (x394 - x396 - x395);
+                    + s2 * (k9 * (s3 * x214 - c3 * x81) + c3 * x215 + s3 * x216))
+                - k24
+                    * (qd7 * x392 + qd6 * x391 - qd4 * x387 + qd3 * x383 + qd2 * x378
+                        + x390);
+            let x393 = qd1 * x265;
+            let x394 = x298 + x357;
+            let cm16 = k24
+                * (-qd7 * x394 - qd4 * x388 - qd5 * x391 + qd3 * x384 + qd2 * x379
+                    + x393)
+                - qd6
+                    * (c2 * x285
+                        + s2 * (k9 * (c3 * x279 + s3 * x278) - s3 * x284 + c3 * x282));
+            let x395 = qd1 * x339;
+            let cm17 = k24
+                * (-qd6 * x394 - qd5 * x392 - qd4 * x389 + qd3 * x385 + qd2 * x380
+                    + x395)
+                - qd7
+                    * (c2 * x370
+                        + s2 * (k9 * (c3 * x362 + s3 * x361) + s3 * x369 + c3 * x367));
+            let x396 = x151 + x164;
+            let x397 = x129 - x177;
+            let x398 = x99 - x210;
+            let x399 = x63 - x267;
+            let x400 = x29 - x341;
+            let cm21 = x375
+                + k24 * (qd5 * x398 - qd6 * x399 - qd4 * x397 - qd7 * x400 + qd3 * x396);
+            let cm22 = qd3 * x159
+                + k24 * (qd6 * x299 + qd4 * x185 + qd7 * x371 - qd5 * x234);
+            let x401 = qd1 * x396;
+            let x402 = qd2 * x159;
+            let x403 = x128 + x176;
+            let x404 = x98 + x209;
+            let x405 = x62 + x266;
+            let x406 = x28 + x340;
+            let cm23 = qd3 * x148 + x402
+                + k24 * (qd5 * x404 - qd6 * x405 - qd7 * x406 - qd4 * x403 + x401);
+            let x407 = qd1 * x397;
+            let x408 = qd2 * x185;
+            let x409 = x187 + x235;
+            let x410 = x189 + x300;
+            let x411 = x191 + x372;
+            let cm24 = -qd4 * (k8 * x124 + k9 * (c3 * x120) - s3 * x122)
+                - k24
+                    * (qd6 * x410 + qd7 * x411 - qd5 * x409 + qd3 * x403 - x408 + x407);
+            let x412 = qd1 * x398;
+            let x413 = qd2 * x234;
+            let x414 = x237 + x301;
+            let x415 = x239 + x373;
+            let cm25 = qd5 * (k9 * (s3 * x81 + c3 * x214) + c3 * x216 - s3 * x215)
+                + k24
+                    * (-qd7 * x415 - qd6 * x414 + qd4 * x409 + qd3 * x404 - x413 + x412);
+            let x416 = qd1 * x399;
+            let x417 = qd2 * x299;
+            let x418 = x303 + x374;
+            let cm26 = -qd6 * (k9 * (c3 * x278 - s3 * x279) - c3 * x284 - s3 * x282)
+                - k24
+                    * (qd7 * x418 + qd4 * x410 + qd5 * x414 + qd3 * x405 - x417 + x416);
+            let x419 = qd1 * x400;
+            let x420 = qd2 * x371;
+            let cm27 = -qd7 * (k9 * (c3 * x361 - s3 * x362) + c3 * x369 - s3 * x367)
+                - k24
+                    * (qd6 * x418 + qd5 * x415 + qd4 * x411 + qd3 * x406 - x420 + x419);
+            let x421 = x165 - x178;
+            let x422 = x166 - x211;
+            let x423 = x167 - x268;
+            let x424 = x168 - x342;
+            let cm31 = k24
+                * (qd5 * x422 - qd6 * x423 - qd7 * x424 - qd4 * x421 + x381
+                    - qd2 * x396);
+            let x425 = x128 - x176;
+            let x426 = x98 - x209;
+            let x427 = x62 - x266;
+            let x428 = x28 - x340;
+            let cm32 = -x402
+                - k24 * (qd5 * x426 - qd6 * x427 - qd7 * x428 - qd4 * x425 + x401);
             let cm33 = k24 * (qd6 * x250 + qd7 * x324 - qd5 * x195 + qd4 * x169);
-            let x413 = qd4 * x121;
-            let x414 = qd6 * x263 + qd7 * x337 + x413 + qd5 * x206;
-            let x415 = qd7 * x21 + qd6 * x55 - qd5 * x91 + x413 + qd2 * x176 - qd3 * x169
-                - qd1 * x178;
-            let x416 = qd1 * x165 - qd2 * x128;
-            let cm34 = -k24 * (x414 + x416 + x415);
-            let x417 = qd5 * x217;
-            let x418 = x417 + qd6 * x275 + qd7 * x349 + qd4 * x91;
-            let x419 = -qd7 * x232 - qd6 * x224 + x417 - qd4 * x206 + qd2 * x209
-                - qd3 * x195 - qd1 * x211;
-            let x420 = qd1 * x166 - qd2 * x98;
-            let cm35 = k24 * (x418 + x420 + x419);
-            let x421 = qd6 * x285;
-            let x422 = qd4 * x55 + x421 + qd7 * x356 + qd5 * x224;
-            let x423 = qd7 * x297 + x421 + qd4 * x263 - qd5 * x275 + qd2 * x266
-                - qd3 * x250 - qd1 * x268;
-            let x424 = qd1 * x167 - qd2 * x62;
-            let cm36 = -k24 * (x422 + x424 + x423);
-            let x425 = qd7 * x370;
-            let x426 = qd4 * x21 + qd6 * x297 + x425 + qd5 * x232;
-            let x427 = x425 + qd6 * x356 - qd5 * x349 + qd4 * x337 + qd2 * x340
-                - qd3 * x324 - qd1 * x342;
-            let x428 = qd1 * x168 - qd2 * x28;
-            let cm37 = -k24 * (x426 + x428 + x427);
-            let cm41 = k24 * (x382 + x383);
-            let cm42 = -k24 * (x398 - x400 - x399);
-            let cm43 = -k24 * (x414 - x416 - x415);
+            let x429 = qd1 * x421;
+            let x430 = qd2 * x425;
+            let x431 = qd3 * x169;
+            let x432 = x91 - x206;
+            let x433 = x55 + x263;
+            let x434 = x21 + x337;
+            let cm34 = -qd4 * x121
+                - k24 * (qd6 * x433 + qd7 * x434 - qd5 * x432 - x431 - x430 + x429);
+            let x435 = qd1 * x422;
+            let x436 = qd2 * x426;
+            let x437 = qd3 * x195;
+            let x438 = x224 - x275;
+            let x439 = x232 - x349;
+            let cm35 = qd5 * x217
+                + k24 * (-qd6 * x438 - qd7 * x439 + qd4 * x432 - x437 - x436 + x435);
+            let x440 = qd1 * x423;
+            let x441 = qd2 * x427;
+            let x442 = qd3 * x250;
+            let x443 = x297 + x356;
+            let cm36 = -qd6 * x285
+                - k24 * (qd7 * x443 + qd4 * x433 + qd5 * x438 - x442 - x441 + x440);
+            let x444 = qd1 * x424;
+            let x445 = qd2 * x428;
+            let x446 = qd3 * x324;
+            let cm37 = -qd7 * x370
+                - k24 * (qd6 * x443 + qd5 * x439 + qd4 * x434 - x446 - x445 + x444);
+            let x447 = x180 - x213;
+            let x448 = x182 - x270;
+            let x449 = x184 - x344;
+            let cm41 = -k24
+                * (-qd6 * x448 - qd7 * x449 + qd5 * x447 - qd3 * x421 - qd2 * x397
+                    + x386);
+            let x450 = x187 - x235;
+            let x451 = x189 - x300;
+            let x452 = x191 - x372;
+            let cm42 = k24
+                * (qd6 * x451 + qd7 * x452 - qd5 * x450 - qd3 * x425 - x408 + x407);
+            let x453 = x91 + x206;
+            let x454 = x55 - x263;
+            let x455 = x21 - x337;
+            let cm43 = k24 * (qd6 * x454 + qd7 * x455 - qd5 * x453 - x431 - x430 + x429);
             let cm44 = k24 * (qd6 * x252 + qd7 * x326 + qd5 * x192);
-            let x429 = qd5 * x84;
-            let x430 = -qd6 * x257 - qd7 * x331 + x429;
-            let x431 = -qd7 * x15 - qd6 * x49 + x429 + qd3 * x206 - qd4 * x192
-                - qd2 * x235 - qd1 * x213;
-            let x432 = qd3 * x91 + qd2 * x187 + qd1 * x180;
-            let cm45 = -k24 * (x430 + x432 + x431);
-            let x433 = qd6 * x283;
-            let x434 = qd5 * x49 - x433 - qd7 * x354;
-            let x435 = qd7 * x294 + x433 - qd5 * x257 - qd4 * x252 + qd3 * x263
-                + qd2 * x300 + qd1 * x270;
-            let x436 = qd3 * x55 + qd2 * x189 + qd1 * x182;
-            let cm46 = k24 * (x434 + x436 - x435);
-            let x437 = qd7 * x368;
-            let x438 = qd5 * x15 + x437 - qd6 * x294;
-            let x439 = x437 - qd6 * x354 + qd5 * x331 + qd4 * x326 - qd3 * x337
-                - qd2 * x372 - qd1 * x344;
-            let x440 = qd3 * x21 + qd2 * x191 + qd1 * x184;
-            let cm47 = k24 * (x438 + x440 + x439);
-            let cm51 = -k24 * (x385 + x386);
-            let cm52 = k24 * (x402 - x404 - x403);
-            let cm53 = k24 * (x418 - x420 - x419);
-            let cm54 = -k24 * (x430 - x432 - x431);
+            let x456 = qd1 * x447;
+            let x457 = qd2 * x450;
+            let x458 = qd3 * x453;
+            let x459 = qd4 * x192;
+            let x460 = x49 + x257;
+            let x461 = x15 + x331;
+            let cm45 = -qd5 * x84
+                - k24 * (-qd6 * x460 - qd7 * x461 - x459 + x458 + x457 + x456);
+            let x462 = qd1 * x448;
+            let x463 = qd2 * x451;
+            let x464 = qd3 * x454;
+            let x465 = qd4 * x252;
+            let x466 = x294 + x354;
+            let cm46 = k24 * (x465 - qd7 * x466 + qd5 * x460 + x464 + x463 + x462)
+                - qd6 * x283;
+            let x467 = qd1 * x449;
+            let x468 = qd2 * x452;
+            let x469 = qd3 * x455;
+            let x470 = qd4 * x326;
+            let cm47 = qd7 * x368
+                + k24 * (qd5 * x461 - qd6 * x466 + x470 + x469 + x468 + x467);
+            let x471 = x225 - x276;
+            let x472 = x233 - x350;
+            let cm51 = k24
+                * (qd7 * x472 + qd6 * x471 + qd4 * x447 - qd3 * x422 - qd2 * x398
+                    + x390);
+            let x473 = x237 - x301;
+            let x474 = x239 - x373;
+            let cm52 = -k24
+                * (-qd7 * x474 - qd6 * x473 - qd4 * x450 - qd3 * x426 - x413 + x412);
+            let x475 = x224 + x275;
+            let x476 = x232 + x349;
+            let cm53 = -k24
+                * (-qd6 * x475 - qd7 * x476 - qd4 * x453 - x437 - x436 + x435);
+            let x477 = x49 - x257;
+            let x478 = x15 - x331;
+            let cm54 = k24 * (-qd6 * x477 - qd7 * x478 - x459 + x458 + x457 + x456);
             let cm55 = k24 * (qd7 * x308) - qd6 * x75;
-            let x441 = qd6 * x42;
-            let x442 = x441 + qd7 * x320;
-            let x443 = x441 - qd7 * x10 - k23 * (qd5 * x75) + qd4 * x257 + qd3 * x275
-                - qd2 * x301 - qd1 * x276;
-            let x444 = qd3 * x224 - qd4 * x49 + qd2 * x237 + qd1 * x225;
-            let cm56 = k24 * (x442 + x444 + x443);
-            let x445 = qd7 * x365;
-            let x446 = qd6 * x10 + x445;
-            let x447 = x445 - qd6 * x320 - qd5 * x308 - qd4 * x331 - qd3 * x349
-                + qd2 * x373 + qd1 * x350;
-            let x448 = qd3 * x232 - qd4 * x15 + qd2 * x239 + qd1 * x233;
-            let cm57 = -k24 * (x446 - x448 + x447);
-            let cm61 = k24 * (x388 + x389);
-            let cm62 = -k24 * (x406 - x408 - x407);
-            let cm63 = -k24 * (x422 - x424 - x423);
-            let cm64 = k24 * (x434 - x436 + x435);
-            let cm65 = k24 * (x442 - x444 - x443);
+            let x479 = qd1 * x471;
+            let x480 = qd2 * x473;
+            let x481 = qd3 * x475;
+            let x482 = qd4 * x477;
+            let x483 = qd5 * x75;
+            let x484 = x10 - x320;
+            let cm56 = qd6 * x42 - x483
+                + k24 * (-qd7 * x484 - x482 + x481 + x480 + x479);
+            let x485 = qd1 * x472;
+            let x486 = qd2 * x474;
+            let x487 = qd3 * x476;
+            let x488 = qd4 * x478;
+            let x489 = qd5 * x308;
+            let cm57 = k24 * (x489 - qd6 * x484 - x488 + x487 + x486 + x485)
+                - qd7 * x365;
+            let x490 = x298 - x357;
+            let cm61 = -k24
+                * (qd4 * x448 - qd7 * x490 + qd5 * x471 - qd3 * x423 - qd2 * x399
+                    + x393);
+            let x491 = x303 - x374;
+            let cm62 = k24
+                * (qd7 * x491 - qd4 * x451 - qd5 * x473 - qd3 * x427 - x417 + x416);
+            let x492 = x297 - x356;
+            let cm63 = k24 * (qd7 * x492 - qd4 * x454 - qd5 * x475 - x442 - x441 + x440);
+            let x493 = x294 - x354;
+            let cm64 = -k24 * (x465 - qd7 * x493 - qd5 * x477 + x464 + x463 + x462);
+            let x494 = x10 + x320;
+            let cm65 = x483 - k24 * (-qd7 * x494 - x482 + x481 + x480 + x479);
             let cm66 = k24 * (qd7 * x305);
-            let x449 = qd7 * x3;
-            let x450 = x449 - qd6 * x305 - qd5 * x320 + qd4 * x354 + qd3 * x356
-                + qd2 * x374 + qd1 * x357;
-            let x451 = qd5 * x10 + qd4 * x294 + qd3 * x297 + qd2 * x303 + qd1 * x298;
-            let cm67 = -k24 * (x449 - x451 + x450);
-            let cm71 = k24 * (x391 + x392);
-            let cm72 = -k24 * (x410 - x412 - x411);
-            let cm73 = -k24 * (x426 - x428 - x427);
-            let cm74 = k24 * (x438 - x440 - x439);
-            let cm75 = -k24 * (x446 + x448 - x447);
-            let cm76 = -k24 * (x449 + x451 - x450);
+            let x495 = qd6 * x305 + qd5 * x494 + qd4 * x493 + qd3 * x492 + qd2 * x491
+                + qd1 * x490;
+            let cm67 = k24 * x495 - qd7 * x3;
+            let cm71 = -k24
+                * (qd6 * x490 + qd5 * x472 + qd4 * x449 - qd3 * x424 - qd2 * x400
+                    + x395);
+            let cm72 = k24
+                * (-qd6 * x491 - qd5 * x474 - qd4 * x452 - qd3 * x428 - x420 + x419);
+            let cm73 = k24
+                * (-qd6 * x492 - qd5 * x476 - qd4 * x455 - x446 - x445 + x444);
+            let cm74 = -k24 * (qd6 * x493 - qd5 * x478 + x470 + x469 + x468 + x467);
+            let cm75 = -k24 * (qd6 * x494 + x489 - x488 + x487 + x486 + x485);
+            let cm76 = -k24 * x495;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 7,

@@ -316,7 +316,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             2,
         >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k1.get()])
     }
-    /// Straight-line code: 2 additions, 8 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
+    /// Straight-line code: 1 additions, 5 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -329,14 +329,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
         let k0: Value<Real, F> = Value::constant(0.0014245132799999998);
-        let k1: Value<Real, F> = Value::constant(0.0007122566399999999);
-        let k2: Value<Real, F> = Value::constant(0.5);
-        let k3: Value<Real, F> = Value::constant(0.0028490265599999997);
         let s2 = q2.sin();
         let x1 = qd2 * s2;
         let cm11 = -k0 * x1;
         let x2 = qd1 * s2;
-        let cm12 = -k1 * x1 - k2 * (k0 * x1 + k3 * x2);
+        let cm12 = -k0 * (x1 + x2);
         let cm21 = k0 * x2;
         ::dh_model::nalgebra::SMatrix::<
             Real,

@@ -347,7 +347,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             2,
         >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k3.get()])
     }
-    /// Straight-line code: 3 additions, 10 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 2 additions, 7 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -362,15 +362,12 @@ impl ::dh_model::Robot<2> for Paper2R {
         let k0: Value<Real, F> = Value::constant(0.0019124000000000003);
         let k1: Value<Real, F> = Value::constant(0.0075332);
         let k2: Value<Real, F> = Value::constant(0.2);
-        let k3: Value<Real, F> = Value::constant(0.1);
-        let k4: Value<Real, F> = Value::constant(0.5);
-        let k5: Value<Real, F> = Value::constant(0.4);
         let (s2, c2) = q2.sin_cos();
         let x1 = k0 * c2 - k1 * s2;
         let x2 = qd2 * x1;
         let cm11 = k2 * x2;
         let x3 = qd1 * x1;
-        let cm12 = k3 * x2 + k4 * (k2 * x2 + k5 * x3);
+        let cm12 = k2 * (x2 + x3);
         let cm21 = -k2 * x3;
         ::dh_model::nalgebra::SMatrix::<
             Real,

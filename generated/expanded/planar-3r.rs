@@ -417,7 +417,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 22 additions, 34 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 14 additions, 21 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -440,31 +440,25 @@ impl ::dh_model::Robot<3> for Planar3R {
             let qd3: Value<Real, F> = Value(qd[2]);
             let k0: Value<Real, F> = Value::constant(0.5);
             let k1: Value<Real, F> = Value::constant(1.5);
-            let k2: Value<Real, F> = Value::constant(2.0);
-            let k3: Value<Real, F> = Value::constant(0.25);
             let [(s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([q2, q3]);
             let x1 = c2 * s3;
-            let x2 = x1 + c3 * s2;
-            let x3 = k0 * x1 + s2 * (k0 * c3 + k1);
-            let x4 = s3 + x2;
-            let x5 = s3 + k0 * x2;
-            let x6 = qd2 * x3;
-            let x7 = qd3 * x4;
-            let cm11 = -x6 - k0 * x7;
-            let x8 = x6 + qd3 * x5;
-            let x9 = k0 * (qd3 * x2) + x6 + k2 * (qd1 * x3);
-            let cm12 = -k0 * (x8 + x9);
-            let x10 = qd2 * x2 + x7;
-            let x11 = qd1 * x4 + k0 * x7 + qd2 * x5;
-            let cm13 = -k3 * x10 - k0 * x11;
-            let cm21 = -k0 * (x8 - x9);
-            let x12 = qd3 * s3;
-            let cm22 = -k0 * x12;
-            let x13 = qd2 * s3 + k0 * x12 + qd1 * x5;
-            let x14 = qd1 * x2;
-            let cm23 = -k3 * (x12 - x14) - k0 * x13;
-            let cm31 = k0 * x11 - k3 * x10;
-            let cm32 = k0 * x13 - k3 * (x12 + x14);
+            let x2 = k0 * x1 + s2 * (k0 * c3 + k1);
+            let x3 = s3 + (x1 + c3 * s2);
+            let x4 = qd2 * x2;
+            let x5 = qd3 * x3;
+            let cm11 = -x4 - k0 * x5;
+            let x6 = qd1 * x2;
+            let cm12 = -x4 - k0 * x5 - x6;
+            let x7 = qd1 * x3;
+            let cm13 = -k0 * (x5 + x7 + qd2 * x3);
+            let x8 = qd3 * s3;
+            let cm21 = x6 - k0 * x8;
+            let cm22 = -k0 * x8;
+            let x9 = qd1 * s3;
+            let x10 = qd2 * s3;
+            let cm23 = -k0 * (x8 + x9 + x10);
+            let cm31 = k0 * (x10 + x7);
+            let cm32 = k0 * (x9 + x10);
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 3,

@@ -849,7 +849,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 292 additions, 410 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 288 additions, 397 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -903,10 +903,9 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k25: Value<Real, F> = Value::constant(4.0);
             let k26: Value<Real, F> = Value::constant(0.0008642879999999998);
             let k27: Value<Real, F> = Value::constant(0.00040432);
-            let k28: Value<Real, F> = Value::constant(0.6903913435);
-            let k29: Value<Real, F> = Value::constant(0.023751);
-            let k30: Value<Real, F> = Value::constant(0.00004);
-            let k31: Value<Real, F> = Value::constant(0.00002);
+            let k28: Value<Real, F> = Value::constant(0.00002);
+            let k29: Value<Real, F> = Value::constant(0.6903913435);
+            let k30: Value<Real, F> = Value::constant(0.023751);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -999,122 +998,128 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                 - c2 * (k2 * x11 + x78 - s3 * x77);
             let x80 = s2 * x27 + c2 * x28;
             let x81 = k26 * x1 - k9 * x65 - x66;
-            let x82 = k1 * x27 + x66;
-            let x83 = x10 - k1 * x15;
-            let x84 = k3 * x9 - k1 * x13;
-            let x85 = k1 * s5 + k2 * x8;
-            let x86 = (x21 * x34).value();
-            let x87 = k16 * x8 - k9 * x85 - k6 * (x21 + x86);
-            let x88 = k19 * s5 + k27 * x21 - k9 * x85;
-            let x89 = x88 + x87;
-            let x90 = x87 - x88;
-            let x91 = c4 * x20;
-            let x92 = k2 * s5 + k1 * x8 + k6 * x91;
-            let x93 = k22 * (x50 * x90) - k9 * (x51 * x92);
-            let x94 = k19 * x13 + k9 * x84 + k22 * x89 + x93;
-            let x95 = k9 * x84 + k22 * x89 - x93;
-            let x96 = k9 * (x59 * (k1 * x14 + x50 * x92 + x51 * x90))
-                + k22 * (x94 + x95 - x58 * (x94 - x95));
-            let x97 = k2 * x9 - k27 * (x21 * x35);
-            let x98 = k1 * x9 + k6 * (s4 * x20);
-            let x99 = c3 * x97 - s3 * x98;
-            let x100 = c2 * (k3 * x14 - s3 * x97 - c3 * x98);
-            let x101 = s2 * (k1 * x9 - k3 * x13 + x99) - x100;
-            let x102 = x100 + s2 * (k3 * x13 - x99);
-            let x103 = k1 * x8 + k6 * x91;
-            let x104 = k2 * x8 - k27 * x21;
-            let x105 = s2 * (k3 * x15 - s3 * x104 - c3 * x103)
-                + c2 * (x78 + c3 * x104 - s3 * x103);
-            let x106 = s2 * x13 + c2 * x14;
-            let x107 = k9 * x85 + k6 * (x21 - x86);
-            let x108 = k26 * x9 + x107 - k9 * x84;
-            let x109 = k1 * x13 + x107;
-            let x110 = k1 * x15 - x98;
-            let x111 = k2 * c5 + k1 * x1;
-            let cm11 = k22 * (k9 * (qd2 * x60) + qd5 * x96 - qd4 * x71 - qd3 * x62);
-            let x112 = qd2 * (c2 * (k1 * x2 + k28 - k15 * x46 + x47) - s2 * (x48 + k29));
-            let x113 = qd3 * x49;
-            let x114 = qd5 * x101 + x112 + qd4 * x75 - x113;
-            let x115 = qd6 * x7;
-            let x116 = k30 * x115 - qd5 * x19 + qd4 * x33 + x112 - x113
-                - k9 * (qd1 * x60);
-            let cm12 = -k22 * (x114 + x116);
-            let x117 = qd2 * x49;
-            let x118 = qd5 * x102 + x113 + x117 - qd4 * x76;
-            let x119 = qd5 * x64 - k30 * x115 - qd4 * x63 + x113 + x117 - qd1 * x62;
-            let cm13 = k22 * (x118 + x119);
-            let x120 = qd4
-                * (s2 * (k3 * x4 + k2 * x28 + c3 * x26)
-                    - c2 * (k1 * x2 + k3 * x3 + k2 * x27 - s3 * x26));
-            let x121 = x120 + qd5 * x105 + qd2 * x33 + qd3 * x63;
-            let x122 = x120 - k30 * (qd6 * x80) - qd5 * x79 + qd2 * x75 + qd3 * x76
-                + qd1 * x71;
-            let cm14 = -k22 * (x121 + x122);
-            let x123 = qd5
-                * (s2 * (k1 * x27 + k2 * x28 + k3 * x6)
-                    - c2 * (k2 * x27 + k3 * x5 + k1 * (x2 - x28)));
-            let x124 = qd2 * x19 + qd3 * x64 + qd4 * x79 - x123;
-            let x125 = k30 * (qd6 * x106) + x123 + qd4 * x105 + qd2 * x101 - qd3 * x102
-                - qd1 * x96;
-            let cm15 = k22 * (x124 - x125);
-            let cm16 = -k31 * (qd2 * x7 - qd4 * x80 + qd3 * x7 + qd5 * x106);
-            let cm21 = -k22 * (x114 - x116);
-            let x126 = qd3 * x45;
-            let cm22 = -k22 * (k20 * x126 + qd4 * x81 + qd5 * x108);
-            let x127 = k24 * x126 + qd5 * x109 - qd4 * x82;
-            let x128 = qd1 * x49;
-            let x129 = k24 * x126 - k1 * (qd4 * x27 - qd5 * x13) + k20 * (qd2 * x45)
-                - x128;
-            let cm23 = -k22 * (x127 + x128 + x129);
-            let x130 = qd4 * (k1 * x4 - x24);
-            let x131 = k1 * (qd3 * x27) + x130 + qd5 * x110;
+            let x82 = x10 - k1 * x15;
+            let x83 = k3 * x9 - k1 * x13;
+            let x84 = k1 * s5 + k2 * x8;
+            let x85 = (x21 * x34).value();
+            let x86 = k16 * x8 - k9 * x84 - k6 * (x21 + x85);
+            let x87 = k19 * s5 + k27 * x21 - k9 * x84;
+            let x88 = x87 + x86;
+            let x89 = x86 - x87;
+            let x90 = c4 * x20;
+            let x91 = k2 * s5 + k1 * x8 + k6 * x90;
+            let x92 = k22 * (x50 * x89) - k9 * (x51 * x91);
+            let x93 = k19 * x13 + k9 * x83 + k22 * x88 + x92;
+            let x94 = k9 * x83 + k22 * x88 - x92;
+            let x95 = k9 * (x59 * (k1 * x14 + x50 * x91 + x51 * x89))
+                + k22 * (x93 + x94 - x58 * (x93 - x94));
+            let x96 = k2 * x9 - k27 * (x21 * x35);
+            let x97 = k1 * x9 + k6 * (s4 * x20);
+            let x98 = c3 * x96 - s3 * x97;
+            let x99 = c2 * (k3 * x14 - s3 * x96 - c3 * x97);
+            let x100 = s2 * (k1 * x9 - k3 * x13 + x98) - x99;
+            let x101 = x99 + s2 * (k3 * x13 - x98);
+            let x102 = k1 * x8 + k6 * x90;
+            let x103 = k2 * x8 - k27 * x21;
+            let x104 = s2 * (k3 * x15 - s3 * x103 - c3 * x102)
+                + c2 * (x78 + c3 * x103 - s3 * x102);
+            let x105 = s2 * x13 + c2 * x14;
+            let x106 = k9 * x84 + k6 * (x21 - x85);
+            let x107 = k26 * x9 + x106 - k9 * x83;
+            let x108 = k1 * x15 - x97;
+            let x109 = k2 * c5 + k1 * x1;
+            let cm11 = qd2 * x60 - k22 * (qd4 * x71 - qd5 * x95 + qd3 * x62);
+            let x110 = qd1 * x60;
+            let x111 = qd3 * x49;
+            let x112 = x33 + x75;
+            let x113 = x19 - x100;
+            let x114 = qd6 * x7;
+            let cm12 = x111 - k28 * x114
+                - qd2 * (c2 * (k1 * x2 + k29 - k15 * x46 + x47) - s2 * (x48 + k30))
+                + x110 - k22 * (qd4 * x112 - qd5 * x113);
+            let x115 = qd1 * x62;
+            let x116 = x63 + x76;
+            let x117 = x64 + x101;
+            let cm13 = x111 - k28 * x114 + qd2 * x49
+                - k22 * (qd4 * x116 - qd5 * x117 + x115);
+            let x118 = qd1 * x71;
+            let x119 = x79 - x104;
+            let x120 = qd6 * x80;
+            let cm14 = k28 * x120
+                - qd4
+                    * (s2 * (k3 * x4 + k2 * x28 + c3 * x26)
+                        - c2 * (k1 * x2 + k3 * x3 + k2 * x27 - s3 * x26))
+                - k22 * (qd2 * x112 - qd5 * x119 + qd3 * x116 + x118);
+            let x121 = qd1 * x95;
+            let x122 = qd6 * x105;
+            let cm15 = -k28 * x122
+                - qd5
+                    * (s2 * (k1 * x27 + k2 * x28 + k3 * x6)
+                        - c2 * (k2 * x27 + k3 * x5 + k1 * (x2 - x28)))
+                + k22 * (qd4 * x119 + qd2 * x113 + qd3 * x117 + x121);
+            let cm16 = -k28 * (qd2 * x7 - qd4 * x80 + qd3 * x7 + qd5 * x105);
+            let x123 = x33 - x75;
+            let x124 = x19 + x100;
+            let cm21 = k28 * x114 + k22 * (qd4 * x123 - qd5 * x124) - x110;
+            let x125 = qd3 * x45;
+            let cm22 = -k24 * x125 - k22 * (qd4 * x81 + qd5 * x107);
+            let x126 = qd2 * x45;
+            let x127 = k1 * x27 + (k1 * x27 + x66);
+            let x128 = k1 * x13 + (k1 * x13 + x106);
+            let cm23 = k22 * (qd4 * x127 - qd5 * x128) - k24 * (x125 + x126);
+            let x129 = qd1 * x123;
+            let x130 = qd2 * x81;
+            let x131 = x82 - x108;
             let x132 = qd6 * x1;
-            let x133 = k30 * x132 - qd5 * x83 + x130 + qd3 * x82 - qd2 * x81 - qd1 * x75;
-            let x134 = qd1 * x33;
-            let cm24 = k22 * (x131 + x134 + x133);
-            let x135 = qd5 * (k1 * x6 - x111);
-            let x136 = k1 * (qd3 * x13) + qd4 * x83 - x135;
-            let x137 = qd6 * x9;
-            let x138 = k30 * x137 + x135 + qd4 * x110 - qd3 * x109 - qd2 * x108
-                - qd1 * x101;
-            let x139 = qd1 * x19;
-            let cm25 = -k22 * (x136 + x139 - x138);
-            let x140 = qd4 * x1 + qd5 * x9;
-            let x141 = qd1 * x7;
-            let cm26 = k31 * (x140 + x141);
-            let cm31 = k22 * (x118 - x119);
-            let cm32 = -k22 * (x127 - x128 - x129);
-            let cm33 = k22 * (qd4 * x66 - qd5 * x107);
-            let x142 = qd4 * x24;
-            let x143 = x142 + qd5 * x98;
-            let x144 = k30 * x132 - qd5 * x10 - x142 + qd3 * x66 + qd2 * x82 - qd1 * x76;
-            let x145 = qd1 * x63 - k1 * (qd2 * x27);
-            let cm34 = -k22 * (x143 - x145 - x144);
-            let x146 = qd5 * x111;
-            let x147 = qd4 * x10 + x146;
-            let x148 = k30 * x137 - x146 - qd4 * x98 - qd3 * x107 - qd2 * x109
-                + qd1 * x102;
-            let x149 = qd1 * x64 - k1 * (qd2 * x13);
-            let cm35 = -k22 * (x147 + x149 - x148);
-            let cm41 = -k22 * (x121 - x122);
-            let cm42 = k22 * (x131 - x134 - x133);
-            let cm43 = -k22 * (x143 + x145 + x144);
+            let cm24 = k28 * x132 + qd4 * (k1 * x4 - x24)
+                + k22 * (-qd5 * x131 - x130 + qd3 * x127 + x129);
+            let x133 = qd1 * x124;
+            let x134 = qd2 * x107;
+            let x135 = qd6 * x9;
+            let cm25 = k28 * x135 + qd5 * (k1 * x6 - x109)
+                - k22 * (qd4 * x131 + x134 + qd3 * x128 + x133);
+            let x136 = qd1 * x7;
+            let x137 = qd4 * x1;
+            let x138 = qd5 * x9;
+            let cm26 = k28 * (x137 + x138 + x136);
+            let x139 = x63 - x76;
+            let x140 = x64 - x101;
+            let cm31 = k28 * x114 + k22 * (qd4 * x139 - qd5 * x140 + x115);
+            let x141 = qd4 * x66 - qd5 * x106;
+            let cm32 = k24 * x126 + k22 * x141;
+            let cm33 = k22 * x141;
+            let x142 = qd1 * x139;
+            let x143 = qd2 * x66;
+            let x144 = qd3 * x66;
+            let x145 = x10 + x97;
+            let cm34 = k28 * x132 - qd4 * x24 + k22 * (x143 - qd5 * x145 + x144 + x142);
+            let x146 = qd1 * x140;
+            let x147 = qd2 * x106;
+            let x148 = qd3 * x106;
+            let cm35 = k28 * x135 - qd5 * x109 - k22 * (x147 + x148 + qd4 * x145 + x146);
+            let x149 = x79 + x104;
+            let cm41 = k22 * (-qd5 * x149 - qd2 * x123 - qd3 * x139 + x118) - k28 * x120;
+            let x150 = x82 + x108;
+            let cm42 = -k28 * x132 - k22 * (x144 - qd5 * x150 - x130 + x129);
+            let x151 = x10 - x97;
+            let cm43 = -k28 * x132 - k22 * (x143 - qd5 * x151 + x144 + x142);
             let cm44 = k6 * (qd5 * x21);
-            let x150 = k30 * (qd6 * s5) - k27 * (qd4 * x21) - qd3 * x10 - qd2 * x83
-                + qd3 * x98 - qd2 * x110 + qd1 * x79 + qd1 * x105;
-            let cm45 = -k22 * x150;
-            let x151 = qd5 * s5;
-            let x152 = qd2 * x1 + qd3 * x1 + qd1 * x80;
-            let cm46 = -k31 * (x151 + x152);
-            let cm51 = k22 * (x124 + x125);
-            let cm52 = -k22 * (x136 - x139 + x138);
-            let cm53 = -k22 * (x147 - x149 + x148);
-            let cm54 = k22 * x150;
-            let x153 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x106;
-            let cm56 = k31 * x153;
-            let cm62 = k31 * (x140 - x141);
-            let cm64 = -k31 * (x151 - x152);
-            let cm65 = -k31 * x153;
+            let cm45 = k6 * (qd4 * x21) - k28 * (qd6 * s5)
+                - k22 * (-qd3 * x151 - qd2 * x150 + qd1 * x149);
+            let x152 = qd1 * x80;
+            let x153 = qd2 * x1;
+            let x154 = qd3 * x1;
+            let x155 = qd5 * s5;
+            let cm46 = -k28 * (x155 + x153 + x154 + x152);
+            let cm51 = k28 * x122 - k22 * (-qd4 * x149 - qd2 * x124 - qd3 * x140 + x121);
+            let cm52 = k22 * (x148 - qd4 * x150 + x134 + x133) - k28 * x135;
+            let cm53 = k22 * (x147 + x148 - qd4 * x151 + x146) - k28 * x135;
+            let cm54 = -cm45;
+            let x156 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x105;
+            let cm56 = k28 * x156;
+            let cm62 = -k28 * (-x137 - x138 + x136);
+            let cm64 = k28 * (x153 - x155 + x154 + x152);
+            let cm65 = -k28 * x156;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,

@@ -817,7 +817,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 210 additions, 296 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 191 additions, 291 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -880,11 +880,9 @@ impl ::dh_model::Robot<6> for Stanford {
             let k34: Value<Real, F> = Value::constant(0.032253857999999996);
             let k35: Value<Real, F> = Value::constant(2.4946256600000005);
             let k36: Value<Real, F> = Value::constant(0.24468443999999998);
-            let k37: Value<Real, F> = Value::constant(0.558231933);
-            let k38: Value<Real, F> = Value::constant(0.0003);
+            let k37: Value<Real, F> = Value::constant(0.00015);
+            let k38: Value<Real, F> = Value::constant(0.558231933);
             let k39: Value<Real, F> = Value::constant(0.13369999999999999);
-            let k40: Value<Real, F> = Value::constant(0.00015);
-            let k41: Value<Real, F> = Value::constant(0.397215);
             let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -966,90 +964,81 @@ impl ::dh_model::Robot<6> for Stanford {
             let x68 = k2 * x51 - c2 * (k3 * x4 + k35 * x12) + s2 * x64;
             let x69 = k28 * x56 + k24 * (x61 + x62);
             let x70 = k4 * x7 + x66;
-            let cm11 = k24 * (qd3 * x42 + k23 * (qd2 * x40) + qd4 * x49 - qd5 * x65);
-            let x71 = qd2
-                * (k10 * (s2 * (k21 * q3 + x33) + x37)
-                    - s2 * (k3 * c5 - k37 + x17 - q3 * x32)
-                    - c2 * (k11 * x15 + k1 * x30 - k23 * x29));
-            let x72 = qd3 * x35;
-            let x73 = qd5 * x67 - x72 + x71 - qd4 * x50;
-            let x74 = -k38 * (qd6 * x3) - x72 + qd5 * x10 - qd4 * x22 + x71
-                + k23 * (qd1 * x40);
-            let cm12 = k24 * (x73 + x74);
-            let x75 = qd2 * x35;
-            let x76 = qd4 * x36;
-            let x77 = qd5 * x43;
-            let x78 = x76 - k4 * x77 + x75;
-            let x79 = k4 * x77 - x76 + x75 - qd1 * x42;
-            let cm13 = -k24 * (x78 + x79);
-            let x80 = qd3 * x36;
-            let x81 = qd4 * (k39 * x37 + s2 * x19);
-            let x82 = qd5 * x68 - x80 - x81 + qd2 * x22;
-            let x83 = k38 * (qd6 * x53) + x80 + qd5 * x52 - x81 + qd2 * x50 - qd1 * x49;
-            let cm14 = -k24 * (x82 + x83);
-            let x84 = qd3 * x43;
-            let x85 = qd5
+            let cm11 = qd2 * x40 + k24 * (qd3 * x42 + qd4 * x49 - qd5 * x65);
+            let x71 = qd1 * x40;
+            let x72 = x22 + x50;
+            let x73 = x10 + x67;
+            let x74 = qd6 * x3;
+            let cm12 = -k37 * x74 - qd3 * x35
+                + qd2
+                    * (k10 * (s2 * (k21 * q3 + x33) + x37)
+                        - s2 * (k3 * c5 - k38 + x17 - q3 * x32)
+                        - c2 * (k11 * x15 + k1 * x30 - k23 * x29))
+                - k24 * (qd4 * x72 - qd5 * x73) + x71;
+            let x75 = qd1 * x42;
+            let cm13 = k24 * x75 - qd2 * x35;
+            let x76 = qd1 * x49;
+            let x77 = x52 + x68;
+            let x78 = qd6 * x53;
+            let cm14 = qd4 * (k39 * x37 + s2 * x19) - k37 * x78
+                + k24 * (-qd5 * x77 - qd2 * x72 + x76);
+            let x79 = qd1 * x65;
+            let x80 = qd6 * x9;
+            let cm15 = qd5
                 * (k2 * x3 + c2 * (k1 * s5 - k3 * x2)
-                    - s2 * (k3 * c5 - k1 * x5 - k4 * (q3 * x1)));
-            let x86 = x85 - k4 * x84 - qd4 * x52 + qd2 * x10;
-            let x87 = k4 * x84 - k38 * (qd6 * x9) + x85 - qd4 * x68 + qd2 * x67
-                - qd1 * x65;
-            let cm15 = k24 * (x86 + x87);
-            let cm16 = -k40 * (qd4 * x53 + qd2 * x3 + qd5 * x9);
-            let cm21 = k24 * (x73 - x74);
-            let cm22 = k24 * (qd3 * x41 - qd5 * x69 - k24 * (qd4 * x54));
-            let x88 = qd4 * x16;
-            let x89 = qd5 * x5;
-            let x90 = x88 - k4 * x89;
-            let x91 = qd1 * x35;
-            let x92 = -k4 * x89 - qd2 * x41 + x88 + x91;
-            let cm23 = k24 * (x90 + x91 - x92);
-            let x93 = qd3 * x16;
-            let x94 = qd4 * x18;
-            let x95 = x93 + x94 - qd5 * x70;
-            let x96 = k38 * (qd6 * x2) + x93 + qd5 * x55 - x94 - qd1 * x50
-                - k24 * (qd2 * x54);
-            let x97 = qd1 * x22;
-            let cm24 = -k24 * (x95 - x97 - x96);
-            let x98 = qd3 * x5;
-            let x99 = qd5 * (k1 * x4 - k4 * (q3 * x2));
-            let x100 = k4 * x98 + qd4 * x55 + x99;
-            let x101 = k4 * x98 + k38 * (qd6 * x4) - x99 - qd4 * x70 - qd1 * x67
-                + qd2 * x69;
-            let x102 = qd1 * x10;
-            let cm25 = k24 * (x100 - x102 - x101);
-            let x103 = qd4 * x2 - qd5 * x4;
-            let x104 = qd1 * x3;
-            let cm26 = k40 * (x103 + x104);
-            let cm31 = -k24 * (x78 - x79);
-            let cm32 = k24 * (x90 - x91 + x92);
+                    - s2 * (k3 * c5 - k1 * x5 - k4 * (q3 * x1))) - k37 * x80
+                - k24 * (qd4 * x77 - qd2 * x73 + x79);
+            let cm16 = -k37 * (qd4 * x53 + qd2 * x3 + qd5 * x9);
+            let x81 = x22 - x50;
+            let x82 = x10 - x67;
+            let cm21 = k37 * x74 + k24 * (qd4 * x81 - qd5 * x82) - x71;
+            let cm22 = k24 * (qd3 * x41 - qd5 * x69) - k31 * (qd4 * x54);
+            let x83 = qd2 * x41;
+            let cm23 = k24 * x83;
+            let x84 = qd1 * x81;
+            let x85 = qd2 * x54;
+            let x86 = x55 + x70;
+            let x87 = qd6 * x2;
+            let cm24 = k37 * x87 - qd4 * x18 - k31 * x85 + k24 * (qd5 * x86 + x84);
+            let x88 = qd1 * x82;
+            let x89 = qd2 * x69;
+            let x90 = qd6 * x4;
+            let cm25 = qd5 * (k1 * x4 - k4 * (q3 * x2)) - k37 * x90
+                - k24 * (x88 - qd4 * x86 + x89);
+            let x91 = qd1 * x3;
+            let x92 = qd4 * x2;
+            let x93 = qd5 * x4;
+            let cm26 = k37 * (x92 - x93 + x91);
+            let cm31 = k4 * (qd5 * x43) - qd4 * x36 - k24 * x75;
+            let cm32 = qd4 * x16 - k4 * (qd5 * x5) - k24 * x83;
             let cm43 = qd1 * x36 - qd2 * x16;
             let cm34 = -cm43;
-            let x105 = qd5 * c5;
-            let x106 = qd1 * x43;
-            let x107 = qd2 * x5;
-            let x108 = x105 + x107 - x106;
-            let x109 = x106 - x107;
-            let cm35 = k41 * (x109 - (x105 + x108));
-            let cm41 = -k24 * (x82 - x83);
-            let cm42 = -k24 * (x95 + x97 + x96);
+            let x94 = qd1 * x43;
+            let x95 = qd2 * x5;
+            let cm35 = k4 * (-qd5 * c5 - x95 + x94);
+            let x96 = x52 - x68;
+            let cm41 = k37 * x78 + qd3 * x36 - k24 * (qd2 * x81 - qd5 * x96 + x76);
+            let x97 = x55 - x70;
+            let cm42 = -k37 * x87 - qd3 * x16 + k31 * x85 - k24 * (qd5 * x97 + x84);
             let cm44 = k9 * (qd5 * x12);
-            let x110 = qd5 * s5;
-            let x111 = k1 * x110 - k38 * (qd6 * s5) + k35 * (qd4 * x12) + qd2 * x70
-                - qd1 * x68;
-            let x112 = qd1 * x52 - qd2 * x55;
-            let cm45 = k24 * (k1 * x110 + x112 + x111);
-            let x113 = qd1 * x53 - qd2 * x2;
-            let cm46 = -k40 * (x110 - x113);
-            let cm51 = k24 * (x86 - x87);
-            let cm52 = k24 * (x100 + x102 + x101);
-            let cm53 = k41 * (x108 - (x105 + x109));
-            let cm54 = k24 * (k1 * x110 - x112 - x111);
-            let x114 = qd4 * s5 + qd2 * x4 + qd1 * x9;
-            let cm56 = k40 * x114;
-            let cm62 = k40 * (x103 - x104);
-            let cm64 = -k40 * (x110 + x113);
-            let cm65 = -k40 * x114;
+            let x98 = qd4 * x12;
+            let x99 = qd5 * s5;
+            let x100 = qd6 * s5;
+            let x101 = qd1 * x96 - qd2 * x97;
+            let cm45 = k1 * x99 - k37 * x100 + k9 * x98 + k24 * x101;
+            let x102 = qd1 * x53;
+            let x103 = qd2 * x2;
+            let cm46 = -k37 * (x99 + x103 - x102);
+            let cm51 = k37 * x80 - k4 * (qd3 * x43)
+                + k24 * (qd2 * x82 - qd4 * x96 + x79);
+            let cm52 = k37 * x90 + k4 * (qd3 * x5) + k24 * (qd4 * x97 + x88 + x89);
+            let cm53 = -k4 * (x94 - x95);
+            let cm54 = k37 * x100 - k9 * x98 - k24 * x101;
+            let x104 = qd4 * s5 + qd2 * x4 + qd1 * x9;
+            let cm56 = k37 * x104;
+            let cm62 = -k37 * (x93 - x92 + x91);
+            let cm64 = -k37 * (x99 - x103 + x102);
+            let cm65 = -k37 * x104;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,

@@ -351,6 +351,7 @@ impl Method {
         match self {
             Method::GravityTorques => vec![model.gravity_from_potential().into()],
             Method::InverseDynamics => vec![model.inverse_dynamics_assembled().into()],
+            Method::CoriolisMatrix => vec![model.coriolis_matrix_recursive().into()],
             _ => Vec::new(),
         }
     }

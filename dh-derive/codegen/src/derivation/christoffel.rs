@@ -21,9 +21,11 @@ impl Model {
     }
 }
 
-/// The Christoffel matrix `C_ij = Σ_k Γ_ijk qd_k`, written as `C = (Ṁ + W - Wᵀ) / 2` with
-/// `Ṁ_ij = Σ_k ∂_k M_ij qd_k` and `W_ij = ∂_j (M qd)_i = Σ_k ∂_j M_ik qd_k`, so that
-/// `Ṁ - 2C = Wᵀ - W` is skew-symmetric by construction.
+/// The Christoffel matrix `C_ij = Σ_k Γ_ijk q̇_k`, each symbol of the first kind
+/// `Γ_ijk = ½ (∂_k M_ij + ∂_j M_ik − ∂_i M_jk)` summed before it meets its velocity, so that
+/// `C_ij + C_ji = Σ_k ∂_k M_ij q̇_k = Ṁ_ij` (`Ṁ − 2C` skew-symmetric) by construction.
+/// Written as `(Ṁ + W − Wᵀ) / 2`, with `W_ij = ∂_j (M q̇)_i`, the same matrix took more
+/// operations on every bundled arm (the Panda's 1054 multiplications, against 1014 this way).
 fn coriolis_matrix(g: &mut Graph, m: &[Id], q: &[Var], qd: &[Id]) -> Vec<Id> {
     let n = qd.len();
     // ∂M/∂q_k, memoised on the graph (symmetric, so the upper triangle is enough).
@@ -37,19 +39,18 @@ fn coriolis_matrix(g: &mut Graph, m: &[Id], q: &[Var], qd: &[Id]) -> Vec<Id> {
             }
         }
     }
-    let combo = |g: &mut Graph, pick: &dyn Fn(usize) -> Id| -> Id {
-        let terms: Vec<Id> = (0..n).map(|k| g.mul(pick(k), qd[k])).collect();
-        g.sum(&terms)
-    };
     let mut c = vec![Id(0); n * n];
     for i in 0..n {
         for j in 0..n {
-            let mdot = combo(g, &|k| dm[k][i * n + j]);
-            let w_ij = combo(g, &|k| dm[j][i * n + k]);
-            let w_ji = combo(g, &|k| dm[i][j * n + k]);
-            let s = g.add(mdot, w_ij);
-            let s = g.sub(s, w_ji);
-            c[i * n + j] = g.scale(0.5, s);
+            let terms: Vec<Id> = (0..n)
+                .map(|k| {
+                    let s = g.add(dm[k][i * n + j], dm[j][i * n + k]);
+                    let s = g.sub(s, dm[i][j * n + k]);
+                    let symbol = g.scale(0.5, s);
+                    g.mul(symbol, qd[k])
+                })
+                .collect();
+            c[i * n + j] = g.sum(&terms);
         }
     }
     c

@@ -65,88 +65,139 @@ fn congruence(g: &mut Graph, chain: &Chain, i: usize, s: &M3) -> M3 {
     [[xx, oxy, oxz], [oxy, oyy, oyz], [oxz, oyz, ozz]]
 }
 
+/// Links `i..n` as one rigid body about joint frame `i`'s origin, in joint frame `i`: mass,
+/// first moment and inertia.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Composite {
+    pub(super) mass: Id,
+    pub(super) first_moment: V3,
+    pub(super) inertia: M3,
+}
+
+/// Link `i` joined to the composite of the links after it (`None` for the last link).
+pub(super) fn composite(
+    g: &mut Graph,
+    chain: &Chain,
+    i: usize,
+    child: Option<&Composite>,
+) -> Composite {
+    let mass_i = chain.mass(g, i);
+    let h_i = chain.first_moment(g, i);
+    let io_i = chain.inertia(g, i);
+    let Some(&Composite {
+        mass: mc,
+        first_moment: hc,
+        inertia: ic,
+    }) = child
+    else {
+        return Composite {
+            mass: mass_i,
+            first_moment: h_i,
+            inertia: io_i,
+        };
+    };
+    // The child's composite moved from J_{i+1} to J_i, about J_i's origin.
+    let hb = chain.to_parent(g, i + 1, hc);
+    let ib = congruence(g, chain, i + 1, &ic);
+    let p = chain.origin_in_parent(g, i + 1);
+    let mp = g.vscale(mc, p);
+    let h_o = g.vadd(hb, mp);
+    // I_O = Ī - (h pᵀ + p hᵀ) + 2 (p·h) 1 - m (p pᵀ - |p|² 1)
+    let ph = g.dot(p, hb);
+    let pp = g.dot(p, p);
+    let mut io = [[Id(0); 3]; 3];
+    for r in 0..3 {
+        for c in r..3 {
+            let hp = g.mul(hb[r], p[c]);
+            let phr = g.mul(p[r], hb[c]);
+            let pprc = g.mul(p[r], p[c]);
+            let mut e = {
+                let s = g.add(hp, phr);
+                g.sub(ib[r][c], s)
+            };
+            let mppt = g.mul(mc, pprc);
+            e = g.sub(e, mppt);
+            if r == c {
+                let two_ph = g.scale(2.0, ph);
+                let mpp = g.mul(mc, pp);
+                let diag = g.add(two_ph, mpp);
+                e = g.add(e, diag);
+            }
+            io[r][c] = e;
+            io[c][r] = e;
+        }
+    }
+    let mass = g.add(mass_i, mc);
+    let h = g.vadd(h_i, h_o);
+    let mut inertia = [[Id(0); 3]; 3];
+    for r in 0..3 {
+        for c in 0..3 {
+            inertia[r][c] = g.add(io_i[r][c], io[r][c]);
+        }
+    }
+    Composite {
+        mass,
+        first_moment: h,
+        inertia,
+    }
+}
+
+/// The wrench (force, moment about the origin) that a unit acceleration of joint `i` asks of
+/// its composite body, in joint frame `i`: `I^C_i S_i`.
+pub(super) fn unit_wrench(g: &mut Graph, chain: &Chain, i: usize, c: &Composite) -> (V3, V3) {
+    let zero = g.constant(0.0);
+    let (hc, ic, mc) = (c.first_moment, c.inertia, c.mass);
+    match chain.joints[i].kind {
+        JointKind::Revolute => {
+            let hx = g.neg(hc[1]);
+            ([hx, hc[0], zero], [ic[0][2], ic[1][2], ic[2][2]])
+        }
+        JointKind::Prismatic => {
+            let hy = g.neg(hc[0]);
+            ([zero, zero, mc], [hc[1], hy, zero])
+        }
+    }
+}
+
+/// A wrench (force, moment about the origin) of joint frame `i` carried into frame `i - 1`,
+/// its moment taken about that frame's origin.
+pub(super) fn wrench_to_parent(
+    g: &mut Graph,
+    chain: &Chain,
+    i: usize,
+    (f, nn): (V3, V3),
+) -> (V3, V3) {
+    let fr = chain.to_parent(g, i, f);
+    let nr = chain.to_parent(g, i, nn);
+    let p = chain.origin_in_parent(g, i);
+    let pf = g.cross(p, fr);
+    (fr, g.vadd(nr, pf))
+}
+
+/// What joint `i` takes of a wrench in its frame: the moment about its axis (revolute) or the
+/// force along it (prismatic), `S_iᵀ F`.
+pub(super) fn along_axis(chain: &Chain, i: usize, (f, nn): (V3, V3)) -> Id {
+    match chain.joints[i].kind {
+        JointKind::Revolute => nn[2],
+        JointKind::Prismatic => f[2],
+    }
+}
+
 /// The composite-rigid-body algorithm in joint frames: each joint's composite inertia
 /// (links `i..n` about `J_i`'s origin), the force a unit acceleration of joint `i` needs, and
 /// that force carried down to every joint below.
 pub(super) fn mass_matrix(g: &mut Graph, chain: &Chain) -> Vec<Id> {
     let n = chain.joints.len();
     let mut m = vec![Id(0); n * n];
-    let mut composite: Option<(Id, V3, M3)> = None;
+    let mut child: Option<Composite> = None;
     for i in (0..n).rev() {
-        let mass_i = chain.mass(g, i);
-        let h_i = chain.first_moment(g, i);
-        let io_i = chain.inertia(g, i);
-        let (mc, hc, ic) = match composite {
-            None => (mass_i, h_i, io_i),
-            Some((mc, hc, ic)) => {
-                // The child's composite moved from J_{i+1} to J_i, about J_i's origin.
-                let hb = chain.to_parent(g, i + 1, hc);
-                let ib = congruence(g, chain, i + 1, &ic);
-                let p = chain.origin_in_parent(g, i + 1);
-                let mp = g.vscale(mc, p);
-                let h_o = g.vadd(hb, mp);
-                // I_O = Ī - (h pᵀ + p hᵀ) + 2 (p·h) 1 - m (p pᵀ - |p|² 1)
-                let ph = g.dot(p, hb);
-                let pp = g.dot(p, p);
-                let mut io = [[Id(0); 3]; 3];
-                for r in 0..3 {
-                    for c in r..3 {
-                        let hp = g.mul(hb[r], p[c]);
-                        let phr = g.mul(p[r], hb[c]);
-                        let pprc = g.mul(p[r], p[c]);
-                        let mut e = {
-                            let s = g.add(hp, phr);
-                            g.sub(ib[r][c], s)
-                        };
-                        let mppt = g.mul(mc, pprc);
-                        e = g.sub(e, mppt);
-                        if r == c {
-                            let two_ph = g.scale(2.0, ph);
-                            let mpp = g.mul(mc, pp);
-                            let diag = g.add(two_ph, mpp);
-                            e = g.add(e, diag);
-                        }
-                        io[r][c] = e;
-                        io[c][r] = e;
-                    }
-                }
-                let mass = g.add(mass_i, mc);
-                let h = g.vadd(h_i, h_o);
-                let mut inertia = [[Id(0); 3]; 3];
-                for r in 0..3 {
-                    for c in 0..3 {
-                        inertia[r][c] = g.add(io_i[r][c], io[r][c]);
-                    }
-                }
-                (mass, h, inertia)
-            }
-        };
-        composite = Some((mc, hc, ic));
-        // The wrench (force, moment about the origin) of a unit acceleration of joint i.
-        let zero = g.constant(0.0);
-        let (mut f, mut nn) = match chain.joints[i].kind {
-            JointKind::Revolute => {
-                let hx = g.neg(hc[1]);
-                ([hx, hc[0], zero], [ic[0][2], ic[1][2], ic[2][2]])
-            }
-            JointKind::Prismatic => {
-                let hy = g.neg(hc[0]);
-                ([zero, zero, mc], [hc[1], hy, zero])
-            }
-        };
-        let pick = |kind: JointKind, f: &V3, nn: &V3| match kind {
-            JointKind::Revolute => nn[2],
-            JointKind::Prismatic => f[2],
-        };
-        m[i * n + i] = pick(chain.joints[i].kind, &f, &nn);
+        let c = composite(g, chain, i, child.as_ref());
+        child = Some(c);
+        let mut wrench = unit_wrench(g, chain, i, &c);
+        m[i * n + i] = along_axis(chain, i, wrench);
         for j in (0..i).rev() {
-            let fr = chain.to_parent(g, j + 1, f);
-            let nr = chain.to_parent(g, j + 1, nn);
-            let p = chain.origin_in_parent(g, j + 1);
-            let pf = g.cross(p, fr);
-            f = fr;
-            nn = g.vadd(nr, pf);
-            let e = pick(chain.joints[j].kind, &f, &nn);
+            wrench = wrench_to_parent(g, chain, j + 1, wrench);
+            let e = along_axis(chain, j, wrench);
             m[j * n + i] = e;
             m[i * n + j] = e;
         }

@@ -1,13 +1,17 @@
 //! Symbolic differentiation on the graph, memoised, so that the derivatives of shared
 //! subexpressions stay shared.
 
-use super::{Graph, Id, Node, Var};
+use super::{Graph, Id, Node, Var, VarKind};
 
 /// A direction of differentiation: `∂/∂var`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Direction {
     /// The partial derivative in one variable.
     Partial(Var),
+    /// The rate along the motion: `d/dt` with every joint position moving at its velocity
+    /// (`dq_i/dt = q̇_i`) and every other input held, one forward pass instead of one partial
+    /// derivative per joint.
+    Rate,
 }
 
 impl Graph {
@@ -21,6 +25,8 @@ impl Graph {
             Node::Var(v) => match dir {
                 Direction::Partial(w) if w == v => self.constant(1.0),
                 Direction::Partial(_) => self.constant(0.0),
+                Direction::Rate if v.kind == VarKind::Q => self.var(VarKind::Qd, v.index),
+                Direction::Rate => self.constant(0.0),
             },
             Node::Sin(a) => {
                 let da = self.derivative(a, dir);

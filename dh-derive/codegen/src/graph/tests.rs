@@ -74,3 +74,47 @@ fn derivatives_match_finite_differences() {
     let exact = g.evaluate(&[dfx], &at(0.4, 0.7))[0];
     assert!((fd - exact).abs() < 1e-8, "{fd} vs {exact}");
 }
+
+#[test]
+fn the_rate_is_the_partials_times_the_velocities() {
+    let mut g = Graph::new();
+    let (x, y) = (g.var(VarKind::Q, 0), g.var(VarKind::Q, 1));
+    let v = g.var(VarKind::Qd, 0);
+    let s = g.add(x, y);
+    let sin = g.sin(s);
+    let xy = g.mul(x, sin);
+    let root = g.sqrt(xy);
+    let quotient = g.div(root, y);
+    // A velocity inside the expression is held, as in C(q, q̇).
+    let f = g.mul(quotient, v);
+    let rate = g.derivative(f, Direction::Rate);
+    let partial = |g: &mut Graph, index| {
+        g.derivative(
+            f,
+            Direction::Partial(Var {
+                kind: VarKind::Q,
+                index,
+            }),
+        )
+    };
+    let (d0, d1) = (partial(&mut g, 0), partial(&mut g, 1));
+    let (q, qd) = ([0.4, 0.7], [1.3, -0.6]);
+    let input = |v: Var| match v.kind {
+        VarKind::Q => q[v.index],
+        _ => qd[v.index],
+    };
+    let values = g.evaluate(&[rate, d0, d1], &input);
+    let want = values[1] * qd[0] + values[2] * qd[1];
+    assert!((values[0] - want).abs() < 1e-14, "{} vs {want}", values[0]);
+    // And along the motion by central differences.
+    let h = 1e-6;
+    let at = |t: f64| {
+        let moved = [q[0] + t * qd[0], q[1] + t * qd[1]];
+        g.evaluate(&[f], &|v: Var| match v.kind {
+            VarKind::Q => moved[v.index],
+            _ => qd[v.index],
+        })[0]
+    };
+    let fd = (at(h) - at(-h)) / (2.0 * h);
+    assert!((fd - values[0]).abs() < 1e-8, "{fd} vs {}", values[0]);
+}
