@@ -835,7 +835,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 183 additions, 233 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 179 additions, 225 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -857,52 +857,52 @@ impl ::dh_model::Robot<7> for Panda {
             let q7: Value<Real, F> = Value(q[6]);
             let k0: Value<Real, F> = Value::constant(0.0031274395439999996);
             let k1: Value<Real, F> = Value::constant(0.007735484874);
-            let k2: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k3: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k4: Value<Real, F> = Value::constant(0.107);
-            let k5: Value<Real, F> = Value::constant(0.088);
-            let k6: Value<Real, F> = Value::constant(0.004909651967360946);
-            let k7: Value<Real, F> = Value::constant(0.384);
-            let k8: Value<Real, F> = Value::constant(0.0825);
-            let k9: Value<Real, F> = Value::constant(0.316);
-            let k10: Value<Real, F> = Value::constant(0.000790217436631504);
-            let k11: Value<Real, F> = Value::constant(0.001210471889260615);
-            let k12: Value<Real, F> = Value::constant(0.176);
-            let k13: Value<Real, F> = Value::constant(0.16496755269500002);
-            let k14: Value<Real, F> = Value::constant(0.005511034382675315);
-            let k15: Value<Real, F> = Value::constant(0.00242094377852123);
-            let k16: Value<Real, F> = Value::constant(0.00010375891721868492);
-            let k17: Value<Real, F> = Value::constant(0.000395108718315752);
-            let k18: Value<Real, F> = Value::constant(0.000093569097314605);
-            let k19: Value<Real, F> = Value::constant(0.030389507210667303);
-            let k20: Value<Real, F> = Value::constant(0.06883270556900001);
-            let k21: Value<Real, F> = Value::constant(0.004025528436853144);
+            let k2: Value<Real, F> = Value::constant(0.0016724826617837778);
+            let k3: Value<Real, F> = Value::constant(0.000548359106408232);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k6: Value<Real, F> = Value::constant(0.384);
+            let k7: Value<Real, F> = Value::constant(0.0825);
+            let k8: Value<Real, F> = Value::constant(0.316);
+            let k9: Value<Real, F> = Value::constant(0.000790217436631504);
+            let k10: Value<Real, F> = Value::constant(0.001210471889260615);
+            let k11: Value<Real, F> = Value::constant(0.176);
+            let k12: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k13: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k14: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k15: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k16: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k17: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k18: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k19: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k20: Value<Real, F> = Value::constant(0.002012764218426572);
+            let k21: Value<Real, F> = Value::constant(0.5);
             let k22: Value<Real, F> = Value::constant(0.005793775497868747);
             let k23: Value<Real, F> = Value::constant(2.0);
-            let k24: Value<Real, F> = Value::constant(0.5);
-            let k25: Value<Real, F> = Value::constant(0.014653732538);
-            let k26: Value<Real, F> = Value::constant(0.067870631425);
-            let k27: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k28: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k29: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k30: Value<Real, F> = Value::constant(0.02713315926393551);
-            let k31: Value<Real, F> = Value::constant(0.054620354344549385);
-            let k32: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k24: Value<Real, F> = Value::constant(0.014653732538);
+            let k25: Value<Real, F> = Value::constant(0.067870631425);
+            let k26: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k28: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k29: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k30: Value<Real, F> = Value::constant(0.027310177172274692);
+            let k31: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k32: Value<Real, F> = Value::constant(0.165);
             let k33: Value<Real, F> = Value::constant(0.768);
             let k34: Value<Real, F> = Value::constant(0.49008027465000004);
             let k35: Value<Real, F> = Value::constant(1.720683553603);
-            let k36: Value<Real, F> = Value::constant(0.165);
-            let k37: Value<Real, F> = Value::constant(0.540829284939183);
-            let k38: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k39: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k40: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k41: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k42: Value<Real, F> = Value::constant(0.684157959872);
-            let k43: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k44: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k45: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k46: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k47: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k36: Value<Real, F> = Value::constant(0.540829284939183);
+            let k37: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k38: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k39: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k40: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k41: Value<Real, F> = Value::constant(0.684157959872);
+            let k42: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k43: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k44: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k45: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k46: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k47: Value<Real, F> = Value::constant(0.005797932047583033);
             let k48: Value<Real, F> = Value::constant(0.011595864095166067);
             let k49: Value<Real, F> = Value::constant(0.632);
             let k50: Value<Real, F> = Value::constant(0.9896232897634765);
@@ -910,7 +910,7 @@ impl ::dh_model::Robot<7> for Panda {
             let k52: Value<Real, F> = Value::constant(0.0007689361029464);
             let k53: Value<Real, F> = Value::constant(0.01026110182100817);
             let k54: Value<Real, F> = Value::constant(0.0373374484894064);
-            let k55: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k55: Value<Real, F> = Value::constant(0.00796671776787104);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -921,9 +921,9 @@ impl ::dh_model::Robot<7> for Panda {
             ]);
             let x1 = k0 * c7 - k1 * s7;
             let x2 = k1 * c7 + k0 * s7;
-            let x3 = k2 * c7 - k3 * s7 + k4 * x2;
-            let x4 = k5 * x2 + k6;
-            let x5 = k3 * c7 + k2 * s7 - k4 * x1;
+            let x3 = k2 * c7 - k3 * s7;
+            let x4 = k4 * x2 + k5;
+            let x5 = k3 * c7 + k2 * s7;
             let m67 = -x5;
             let x6 = c6 * x1;
             let x7 = s6 * x1;
@@ -932,119 +932,118 @@ impl ::dh_model::Robot<7> for Panda {
             let m57 = -x9;
             let x10 = s5 * x2 + c5 * x6;
             let x11 = s5 * x6 - c5 * x2;
-            let x12 = s5 * x5 + k7 * x11 + c5 * x8;
-            let x13 = x9 + k8 * x11;
-            let x14 = k8 * x7 + c5 * x5 + k7 * x10 - s5 * x8;
+            let x12 = s5 * x5 + k6 * x11 + c5 * x8;
+            let x13 = x9 + k7 * x11;
+            let x14 = c5 * x5 + k7 * x7 + k6 * x10 - s5 * x8;
             let m47 = -x14;
             let x15 = c4 * x10 - s4 * x7;
             let x16 = c4 * x12 - s4 * x13;
-            let x17 = x14 - k8 * (c4 * x7 + s4 * x10);
-            let m37 = k8 * x11 - c4 * x13 - s4 * x12;
-            let m27 = k9 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16;
-            let m17 = c2 * m37 + s2 * (k9 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16);
+            let x17 = x14 - k7 * (c4 * x7 + s4 * x10);
+            let m37 = k7 * x11 - c4 * x13 - s4 * x12;
+            let m27 = k8 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16;
+            let m17 = c2 * m37 + s2 * (k8 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16);
             let x18 = c7 * c7 - s7 * s7;
             let x19 = c7 * s7;
-            let x20 = k10 * x19 + k11 * x18;
-            let x21 = x20 + k11;
-            let x22 = k12 * x2 + k11 - x20;
-            let x23 = x2 + k13;
-            let x24 = x3 + k14;
-            let x25 = k15 * x19 - k16 + k5 * x1 - k17 * x18;
-            let x26 = x5 + k18;
-            let m66 = x22 + k19;
-            let x27 = k20 * c6 - s6 * x23;
-            let x28 = k20 * s6 + c6 * x23;
+            let x20 = k9 * x19 + k10 * x18;
+            let x21 = x20 + k10;
+            let x22 = k11 * x2 + k10 - x20;
+            let x23 = x2 + k12;
+            let x24 = x3 + k13;
+            let x25 = k14 * x19 - k15 + k4 * x1 - k16 * x18;
+            let x26 = x5 + k17;
+            let m66 = x22 + k18;
+            let x27 = k19 * c6 - s6 * x23;
+            let x28 = k19 * s6 + c6 * x23;
             let x29 = c6 * x25 - s6 * x26;
-            let m56 = s6 * x25 + c6 * x26;
+            let m56 = c6 * x26 + s6 * x25;
             let x30 = c5 * x27;
             let x31 = s5 * x27;
-            let x32 = k7 * x31 - s5 * m66 - c5 * x29;
-            let x33 = m56 - k8 * x31;
-            let x34 = k8 * x28 + k7 * x30 - c5 * m66 + s5 * x29;
+            let x32 = k6 * x31 - s5 * m66 - c5 * x29;
+            let x33 = m56 - k7 * x31;
+            let x34 = k7 * x28 + k6 * x30 - c5 * m66 + s5 * x29;
             let m46 = -x34;
             let x35 = c4 * x30 - s4 * x28;
             let x36 = s4 * x33 + c4 * x32;
-            let x37 = x34 - k8 * (c4 * x28 + s4 * x30);
-            let m36 = k8 * x31 + c4 * x33 - s4 * x32;
-            let m26 = k9 * (c3 * x35 - s3 * x31) + c3 * x37 - s3 * x36;
-            let m16 = c2 * m36 + s2 * (k9 * (c3 * x31 + s3 * x35) + c3 * x36 + s3 * x37);
+            let x37 = x34 - k7 * (c4 * x28 + s4 * x30);
+            let m36 = k7 * x31 + c4 * x33 - s4 * x32;
+            let m26 = k8 * (c3 * x35 - s3 * x31) + c3 * x37 - s3 * x36;
+            let m16 = c2 * m36 + s2 * (k8 * (c3 * x31 + s3 * x35) + c3 * x36 + s3 * x37);
             let x38 = c6 * c6 - s6 * s6;
             let x39 = c6 * s6;
-            let x40 = k12 * x2 + k21 + x21;
-            let x41 = k12 * x2 + k22 - x21;
-            let x42 = k23 * (x39 * x24) + k24 * (x38 * x41);
-            let x43 = k24 * x40 - x42;
-            let x44 = k24 * x40 + x42;
-            let x45 = x28 - k25;
-            let x46 = x1 + k26;
-            let x47 = x29 + k27;
-            let x48 = x39 * x41 + k28 - x38 * x24;
-            let x49 = m56 - k29;
-            let m55 = x44 + k30;
+            let x40 = k4 * x2 + k20 + k21 * x21;
+            let x41 = k11 * x2 + k22 - x21;
+            let x42 = k23 * (x39 * x24) + k21 * (x38 * x41);
+            let x43 = x40 - x42;
+            let x44 = x40 + x42;
+            let x45 = x28 - k24;
+            let x46 = x1 + k25;
+            let x47 = x29 + k26;
+            let x48 = x39 * x41 + k27 - x38 * x24;
+            let x49 = m56 - k28;
+            let m55 = x44 + k29;
             let x50 = c5 * x46 + s5 * x45;
             let x51 = s5 * x46 - c5 * x45;
             let x52 = c5 * x48 - s5 * x49;
-            let x53 = k7 * x51 - x52;
-            let x54 = k8 * x51 + k30 + x44;
-            let m45 = k7 * x50 + c5 * x49 + s5 * x48;
+            let x53 = k6 * x51 - x52;
+            let x54 = k7 * x51 + k29 + x44;
+            let m45 = k6 * x50 + c5 * x49 + s5 * x48;
             let x55 = c4 * x50;
             let x56 = c4 * x53 - s4 * x54;
-            let x57 = m45 - k8 * (s4 * x50);
-            let x58 = k8 * x51 - c4 * x54 - s4 * x53;
+            let x57 = m45 - k7 * (s4 * x50);
+            let x58 = k7 * x51 - c4 * x54 - s4 * x53;
             let m35 = -x58;
-            let m25 = -k9 * (c3 * x55 - s3 * x51) - c3 * x57 + s3 * x56;
+            let m25 = -k8 * (c3 * x55 - s3 * x51) - c3 * x57 + s3 * x56;
             let m15 = -c2 * x58
-                - s2 * (k9 * (c3 * x51 + s3 * x55) + s3 * x57 + c3 * x56);
+                - s2 * (k8 * (c3 * x51 + s3 * x55) + s3 * x57 + c3 * x56);
             let x59 = c5 * c5 - s5 * s5;
             let x60 = c5 * s5;
-            let x61 = x22 + k31 + x43;
-            let x62 = m66 - k32 - x43;
-            let x63 = k24 * (x59 * x62) - k23 * (x60 * x47);
-            let x64 = k7 * x27 - k8 * x51;
-            let x65 = k33 * x27 + k30 + x44 - k23 * x64;
-            let x66 = k24 * x61 - k23 * x64 + x63;
-            let x67 = x51 + k34;
-            let x68 = x27 - k35;
-            let x69 = k36 * x51 - k37 + k23 * x64 - k24 * x61 + x63;
-            let x70 = k8 * x27 - k38 - k7 * x51 + x52;
-            let x71 = k8 * x50 - k39 - x59 * x47 - x60 * x62;
-            let x72 = m45 - k40;
-            let m44 = x66 + k41;
-            let x73 = c4 * x68 + s4 * x67;
-            let x74 = s4 * x68 - c4 * x67;
-            let x75 = s4 * x72 + c4 * x71;
-            let x76 = s4 * x71 - c4 * x72;
-            let m34 = -x76;
-            let x77 = k8 * x74 + m44;
-            let m24 = k9 * (c3 * x73) - s3 * x75 - c3 * x77;
-            let m14 = s2 * (k9 * (s3 * x73) + c3 * x75 - s3 * x77) - c2 * x76;
-            let x78 = c4 * c4 - s4 * s4;
-            let x79 = c4 * s4;
-            let x80 = x65 - x69;
-            let x81 = x65 + x69;
-            let x82 = k24 * (x78 * x81) - k23 * (x79 * x70);
-            let x83 = k24 * x80 - x82;
-            let x84 = k36 * x74 + k41 + x66;
-            let x85 = x74 + k42;
-            let x86 = x50 + k43;
-            let x87 = k8 * x50 + k44 - x75;
-            let x88 = k8 * x73 - k45 - x78 * x70 - x79 * x81;
-            let x89 = x76 - k46;
-            let m33 = k36 * x74 + k24 * x80 + x82 + k47;
-            let x90 = k9 * (s3 * x86 - c3 * x85) - s3 * x89 + c3 * x88;
-            let x91 = k9 * (c3 * x86 + s3 * x85) - c3 * x89 - s3 * x88;
-            let m23 = -x91;
-            let m13 = c2 * m33 - s2 * x90;
-            let x92 = c3 * c3 - s3 * s3;
-            let x93 = c3 * s3;
-            let x94 = x84 + k48 + x83;
-            let x95 = x83 + k48 - x84;
-            let x96 = k23 * (x93 * x87) + k24 * (x92 * x95);
-            let x97 = k49 * x73 - k50 - k24 * x94 - x96;
-            let m22 = k24 * x94 + k51 - k49 * x73 - x96;
-            let m12 = -c2 * (x91 + k52) - s2 * (x93 * x95 + k53 - x92 * x87);
-            let m11 = k24 * (m33 - x97 + (c2 * c2 - s2 * s2) * (m33 + x97)) + k54
-                - k23 * ((c2 * s2) * (x90 + k55));
+            let x61 = k21 * (x22 + x43) + k30;
+            let x62 = m66 - k31 - x43;
+            let x63 = k21 * (x59 * x62) - k23 * (x60 * x47);
+            let x64 = k32 * x51 + k29 + x44;
+            let x65 = x61 - (k33 * x27 - k32 * x51) + x63;
+            let x66 = x51 + k34;
+            let x67 = x27 - k35;
+            let x68 = k33 * x27 - k36 - x61 + x63;
+            let x69 = k7 * x27 - k37 - k6 * x51 + x52;
+            let x70 = k7 * x50 - k38 - x59 * x47 - x60 * x62;
+            let x71 = m45 - k39;
+            let m44 = x65 + k40;
+            let x72 = c4 * x67 + s4 * x66;
+            let x73 = s4 * x67 - c4 * x66;
+            let x74 = s4 * x71 + c4 * x70;
+            let x75 = s4 * x70 - c4 * x71;
+            let m34 = -x75;
+            let x76 = k7 * x73 + m44;
+            let m24 = k8 * (c3 * x72) - s3 * x74 - c3 * x76;
+            let m14 = s2 * (k8 * (s3 * x72) + c3 * x74 - s3 * x76) - c2 * x75;
+            let x77 = c4 * c4 - s4 * s4;
+            let x78 = c4 * s4;
+            let x79 = x64 - x68;
+            let x80 = x64 + x68;
+            let x81 = k21 * (x77 * x80) - k23 * (x78 * x69);
+            let x82 = k21 * x79 - x81;
+            let x83 = k32 * x73 + k40 + x65;
+            let x84 = x73 + k41;
+            let x85 = x50 + k42;
+            let x86 = k7 * x50 + k43 - x74;
+            let x87 = k7 * x72 - k44 - x77 * x69 - x78 * x80;
+            let x88 = x75 - k45;
+            let m33 = k32 * x73 + k46 + k21 * x79 + x81;
+            let x89 = k8 * (s3 * x85 - c3 * x84) - s3 * x88 + c3 * x87;
+            let x90 = k8 * (c3 * x85 + s3 * x84) - c3 * x88 - s3 * x87;
+            let m23 = -x90;
+            let m13 = c2 * m33 - s2 * x89;
+            let x91 = c3 * c3 - s3 * s3;
+            let x92 = c3 * s3;
+            let x93 = k21 * (x83 + x82) + k47;
+            let x94 = x82 + k48 - x83;
+            let x95 = k23 * (x92 * x86) + k21 * (x91 * x94);
+            let x96 = k49 * x72 - k50 - x93 - x95;
+            let m22 = x93 + k51 - k49 * x72 - x95;
+            let m12 = -c2 * (x90 + k52) - s2 * (x92 * x94 + k53 - x91 * x86);
+            let m11 = k21 * (m33 - x96 + (c2 * c2 - s2 * s2) * (m33 + x96)) + k54
+                - (c2 * s2) * (k23 * x89 + k55);
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 7,
@@ -1099,7 +1098,7 @@ impl ::dh_model::Robot<7> for Panda {
                     m47.get(),
                     m57.get(),
                     m67.get(),
-                    k6.get(),
+                    k5.get(),
                 ],
             )
         }
@@ -1112,7 +1111,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 820 additions, 1014 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 811 additions, 994 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1143,61 +1142,60 @@ impl ::dh_model::Robot<7> for Panda {
             let qd7: Value<Real, F> = Value(qd[6]);
             let k0: Value<Real, F> = Value::constant(0.0031274395439999996);
             let k1: Value<Real, F> = Value::constant(0.007735484874);
-            let k2: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k3: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k4: Value<Real, F> = Value::constant(0.107);
-            let k5: Value<Real, F> = Value::constant(0.088);
-            let k6: Value<Real, F> = Value::constant(0.004909651967360946);
-            let k7: Value<Real, F> = Value::constant(0.384);
-            let k8: Value<Real, F> = Value::constant(0.0825);
-            let k9: Value<Real, F> = Value::constant(0.316);
-            let k10: Value<Real, F> = Value::constant(0.000790217436631504);
-            let k11: Value<Real, F> = Value::constant(0.001210471889260615);
-            let k12: Value<Real, F> = Value::constant(0.176);
-            let k13: Value<Real, F> = Value::constant(0.16496755269500002);
-            let k14: Value<Real, F> = Value::constant(0.005511034382675315);
-            let k15: Value<Real, F> = Value::constant(0.00242094377852123);
-            let k16: Value<Real, F> = Value::constant(0.00010375891721868492);
-            let k17: Value<Real, F> = Value::constant(0.000395108718315752);
-            let k18: Value<Real, F> = Value::constant(0.000093569097314605);
-            let k19: Value<Real, F> = Value::constant(0.030389507210667303);
-            let k20: Value<Real, F> = Value::constant(0.06883270556900001);
-            let k21: Value<Real, F> = Value::constant(0.004025528436853144);
+            let k2: Value<Real, F> = Value::constant(0.0016724826617837778);
+            let k3: Value<Real, F> = Value::constant(0.000548359106408232);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k6: Value<Real, F> = Value::constant(0.384);
+            let k7: Value<Real, F> = Value::constant(0.0825);
+            let k8: Value<Real, F> = Value::constant(0.316);
+            let k9: Value<Real, F> = Value::constant(0.000790217436631504);
+            let k10: Value<Real, F> = Value::constant(0.001210471889260615);
+            let k11: Value<Real, F> = Value::constant(0.176);
+            let k12: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k13: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k14: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k15: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k16: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k17: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k18: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k19: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k20: Value<Real, F> = Value::constant(0.002012764218426572);
+            let k21: Value<Real, F> = Value::constant(0.5);
             let k22: Value<Real, F> = Value::constant(0.005793775497868747);
             let k23: Value<Real, F> = Value::constant(2.0);
-            let k24: Value<Real, F> = Value::constant(0.5);
-            let k25: Value<Real, F> = Value::constant(0.014653732538);
-            let k26: Value<Real, F> = Value::constant(0.067870631425);
-            let k27: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k28: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k29: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k30: Value<Real, F> = Value::constant(0.02713315926393551);
-            let k31: Value<Real, F> = Value::constant(0.054620354344549385);
-            let k32: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k24: Value<Real, F> = Value::constant(0.014653732538);
+            let k25: Value<Real, F> = Value::constant(0.067870631425);
+            let k26: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k28: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k29: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k30: Value<Real, F> = Value::constant(0.027310177172274692);
+            let k31: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k32: Value<Real, F> = Value::constant(0.165);
             let k33: Value<Real, F> = Value::constant(0.768);
             let k34: Value<Real, F> = Value::constant(0.49008027465000004);
             let k35: Value<Real, F> = Value::constant(1.720683553603);
-            let k36: Value<Real, F> = Value::constant(0.165);
-            let k37: Value<Real, F> = Value::constant(0.540829284939183);
-            let k38: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k39: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k40: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k41: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k42: Value<Real, F> = Value::constant(0.684157959872);
-            let k43: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k44: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k45: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k46: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k47: Value<Real, F> = Value::constant(0.12445520614822148);
-            let k48: Value<Real, F> = Value::constant(0.011595864095166067);
-            let k49: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k50: Value<Real, F> = Value::constant(0.632);
-            let k51: Value<Real, F> = Value::constant(0.865168083615255);
-            let k52: Value<Real, F> = Value::constant(4.0);
-            let k53: Value<Real, F> = Value::constant(0.00484188755704246);
-            let k54: Value<Real, F> = Value::constant(0.001580434873263008);
-            let k55: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k56: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k36: Value<Real, F> = Value::constant(0.540829284939183);
+            let k37: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k38: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k39: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k40: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k41: Value<Real, F> = Value::constant(0.216193915319552);
+            let k42: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k43: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k44: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k45: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k46: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k47: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k48: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k49: Value<Real, F> = Value::constant(0.632);
+            let k50: Value<Real, F> = Value::constant(0.870966015662838);
+            let k51: Value<Real, F> = Value::constant(4.0);
+            let k52: Value<Real, F> = Value::constant(0.00484188755704246);
+            let k53: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k54: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k55: Value<Real, F> = Value::constant(0.0007689361029464);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -1208,9 +1206,9 @@ impl ::dh_model::Robot<7> for Panda {
             ]);
             let x1 = k0 * c7 - k1 * s7;
             let x2 = k1 * c7 + k0 * s7;
-            let x3 = k2 * c7 - k3 * s7 + k4 * x2;
-            let x4 = k5 * x2 + k6;
-            let x5 = k3 * c7 + k2 * s7 - k4 * x1;
+            let x3 = k2 * c7 - k3 * s7;
+            let x4 = k4 * x2 + k5;
+            let x5 = k3 * c7 + k2 * s7;
             let x6 = c6 * x1;
             let x7 = s6 * x1;
             let x8 = c6 * x3;
@@ -1220,599 +1218,597 @@ impl ::dh_model::Robot<7> for Panda {
             let x12 = s5 * x2 + c5 * x6;
             let x13 = s5 * x6 - c5 * x2;
             let x14 = s5 * x10 - c5 * x5;
-            let x15 = s5 * x5 + k7 * x13 + c5 * x10;
-            let x16 = x11 + k8 * x13;
+            let x15 = s5 * x5 + k6 * x13 + c5 * x10;
+            let x16 = x11 + k7 * x13;
             let x17 = c4 * x12;
             let x18 = s4 * x12;
             let x19 = x17 - s4 * x7;
             let x20 = c4 * x7 + x18;
             let x21 = c4 * x15 - s4 * x16;
             let x22 = c4 * x16 + s4 * x15;
-            let x23 = k7 * x12 - x14 + k8 * (x7 - x20);
+            let x23 = k6 * x12 - x14 + k7 * (x7 - x20);
             let x24 = c3 * x19;
             let x25 = s3 * x19;
             let x26 = x24 - s3 * x13;
             let x27 = c3 * x13 + x25;
-            let x28 = k9 * x27 + c3 * x21 + s3 * x23;
-            let x29 = c2 * x28 - s2 * (k8 * x13 - x22);
+            let x28 = k8 * x27 + c3 * x21 + s3 * x23;
+            let x29 = c2 * x28 - s2 * (k7 * x13 - x22);
             let x30 = c7 * c7 - s7 * s7;
             let x31 = c7 * s7;
-            let x32 = k10 * x31 + k11 * x30;
-            let x33 = x32 + k11;
-            let x34 = k12 * x2 + k11 - x32;
-            let x35 = x2 + k13;
-            let x36 = x3 + k14;
-            let x37 = k15 * x31 - k16 + k5 * x1 - k17 * x30;
-            let x38 = x5 + k18;
-            let x39 = x34 + k19;
-            let x40 = k20 * c6 - s6 * x35;
-            let x41 = k20 * s6 + c6 * x35;
+            let x32 = k9 * x31 + k10 * x30;
+            let x33 = x32 + k10;
+            let x34 = k11 * x2 + k10 - x32;
+            let x35 = x2 + k12;
+            let x36 = x3 + k13;
+            let x37 = k14 * x31 - k15 + k4 * x1 - k16 * x30;
+            let x38 = x5 + k17;
+            let x39 = x34 + k18;
+            let x40 = k19 * c6 - s6 * x35;
+            let x41 = k19 * s6 + c6 * x35;
             let x42 = c6 * x37 - s6 * x38;
-            let x43 = s6 * x37 + c6 * x38;
+            let x43 = c6 * x38 + s6 * x37;
             let x44 = c5 * x40;
             let x45 = s5 * x40;
             let x46 = c5 * x42;
             let x47 = s5 * x42;
             let x48 = x47 - c5 * x39;
-            let x49 = k7 * x45 - s5 * x39 - x46;
-            let x50 = x43 - k8 * x45;
+            let x49 = k6 * x45 - s5 * x39 - x46;
+            let x50 = x43 - k7 * x45;
             let x51 = c4 * x44;
             let x52 = s4 * x44;
             let x53 = x51 - s4 * x41;
             let x54 = c4 * x41 + x52;
             let x55 = s4 * x50 + c4 * x49;
             let x56 = s4 * x49 - c4 * x50;
-            let x57 = k7 * x44 + x48 + k8 * (x41 - x54);
+            let x57 = k6 * x44 + x48 + k7 * (x41 - x54);
             let x58 = c3 * x53;
             let x59 = s3 * x53;
             let x60 = x58 - s3 * x45;
             let x61 = c3 * x45 + x59;
-            let x62 = k9 * x61 + c3 * x55 + s3 * x57;
-            let x63 = c2 * x62 - s2 * (k8 * x45 - x56);
+            let x62 = k8 * x61 + c3 * x55 + s3 * x57;
+            let x63 = c2 * x62 - s2 * (k7 * x45 - x56);
             let x64 = c6 * c6 - s6 * s6;
             let x65 = c6 * s6;
-            let x66 = k12 * x2 + k21 + x33;
-            let x67 = k12 * x2 + k22 - x33;
+            let x66 = k4 * x2 + k20 + k21 * x33;
+            let x67 = k11 * x2 + k22 - x33;
             let x68 = x64 * x67;
             let x69 = x65 * x36;
-            let x70 = k23 * x69 + k24 * x68;
-            let x71 = k24 * x66 - x70;
-            let x72 = k24 * x66 + x70;
+            let x70 = k23 * x69 + k21 * x68;
+            let x71 = x66 - x70;
+            let x72 = x66 + x70;
             let x73 = (x65 * x67).value();
             let x74 = (x64 * x36).value();
             let x75 = x73 - x74;
-            let x76 = x41 - k25;
-            let x77 = x1 + k26;
-            let x78 = x42 + k27;
-            let x79 = x73 + k28 - x74;
-            let x80 = x43 - k29;
+            let x76 = x41 - k24;
+            let x77 = x1 + k25;
+            let x78 = x42 + k26;
+            let x79 = x73 + k27 - x74;
+            let x80 = x43 - k28;
             let x81 = c5 * x77 + s5 * x76;
             let x82 = s5 * x77 - c5 * x76;
             let x83 = c5 * x79 - s5 * x80;
-            let x84 = k7 * x82 - x83;
-            let x85 = k8 * x82 + k30 + x72;
-            let x86 = k7 * x81 + c5 * x80 + s5 * x79;
+            let x84 = k6 * x82 - x83;
+            let x85 = k7 * x82 + k29 + x72;
+            let x86 = k6 * x81 + c5 * x80 + s5 * x79;
             let x87 = c4 * x81;
             let x88 = s4 * x81;
             let x89 = c4 * x84;
             let x90 = s4 * x84;
             let x91 = x89 - s4 * x85;
             let x92 = c4 * x85 + x90;
-            let x93 = x86 - k8 * x88;
+            let x93 = x86 - k7 * x88;
             let x94 = c3 * x87;
             let x95 = s3 * x87;
             let x96 = x94 - s3 * x82;
             let x97 = c3 * x82 + x95;
-            let x98 = k9 * x97 + s3 * x93 + c3 * x91;
-            let x99 = c2 * x98 - s2 * (k8 * x82 - x92);
+            let x98 = k8 * x97 + s3 * x93 + c3 * x91;
+            let x99 = c2 * x98 - s2 * (k7 * x82 - x92);
             let x100 = c5 * c5 - s5 * s5;
             let x101 = c5 * s5;
-            let x102 = x34 + k31 + x71;
-            let x103 = x39 - k32 - x71;
+            let x102 = k21 * (x34 + x71) + k30;
+            let x103 = x39 - k31 - x71;
             let x104 = x100 * x103;
             let x105 = x101 * x78;
-            let x106 = k24 * x104 - k23 * x105;
+            let x106 = k21 * x104 - k23 * x105;
             let x107 = (x101 * x103).value();
             let x108 = (x100 * x78).value();
             let x109 = x108 + x107;
-            let x110 = k7 * x40 - k8 * x82;
-            let x111 = k33 * x40 + k30 + x72 - k23 * x110;
-            let x112 = k24 * x102 - k23 * x110 + x106;
-            let x113 = x82 + k34;
-            let x114 = x40 - k35;
-            let x115 = k36 * x82 - k37 + k23 * x110 - k24 * x102 + x106;
-            let x116 = k8 * x40 - k38 - k7 * x82 + x83;
-            let x117 = k8 * x81 - k39 - x108 - x107;
-            let x118 = x86 - k40;
-            let x119 = c4 * x114 + s4 * x113;
-            let x120 = s4 * x114 - c4 * x113;
-            let x121 = s4 * x118 + c4 * x117;
-            let x122 = s4 * x117 - c4 * x118;
-            let x123 = k8 * x120 + k41 + x112;
-            let x124 = c3 * x119;
-            let x125 = s3 * x119;
-            let x126 = c3 * x121;
-            let x127 = s3 * x121;
-            let x128 = k9 * x125 + x126 - s3 * x123;
-            let x129 = s2 * x122 + c2 * x128;
-            let x130 = c4 * c4 - s4 * s4;
-            let x131 = c4 * s4;
-            let x132 = x111 - x115;
-            let x133 = x111 + x115;
-            let x134 = x130 * x133;
-            let x135 = x131 * x116;
-            let x136 = k24 * x134 - k23 * x135;
-            let x137 = k24 * x132 - x136;
-            let x138 = (x131 * x133).value();
-            let x139 = (x130 * x116).value();
-            let x140 = x139 + x138;
-            let x141 = k36 * x120 + k41 + x112;
-            let x142 = k36 * x120 + k24 * x132 + x136;
-            let x143 = x120 + k42;
-            let x144 = x81 + k43;
-            let x145 = k8 * x81 + k44 - x121;
-            let x146 = k8 * x119 - k45 - x139 - x138;
-            let x147 = x122 - k46;
-            let x148 = k9 * (s3 * x144 - c3 * x143) - s3 * x147 + c3 * x146;
-            let x149 = k9 * (c3 * x144 + s3 * x143) - c3 * x147 - s3 * x146;
-            let x150 = c2 * x148;
-            let x151 = x150 + s2 * (x142 + k47);
-            let x152 = c3 * c3 - s3 * s3;
-            let x153 = c3 * s3;
-            let x154 = x137 + k48 - x141;
-            let x155 = (x152 * x154).value();
-            let x156 = x153 * x145;
-            let x157 = (x153 * x154).value();
-            let x158 = (x152 * x145).value();
-            let x159 = x157 - x158;
-            let x160 = c2 * c2 - s2 * s2;
-            let x161 = c2 * s2;
-            let x162 = x160 * (x148 + k49)
-                + x161
-                    * (k50 * x119 - k51 - k23 * x156 + x142
-                        - k24 * (x141 + k48 + x137 + x155));
-            let x163 = k23 * (x161 * x149) + x159 - x160 * x159;
-            let x164 = x150 - s2 * (k52 * x156 + x155);
-            let x165 = s2 * (k9 * x124 - x127 - c3 * x123);
-            let x166 = s2 * (k9 * x96 + c3 * x93 - s3 * x91);
-            let x167 = s2 * (k9 * x60 + c3 * x57 - s3 * x55);
-            let x168 = s2 * (k9 * x26 + c3 * x23 - s3 * x21);
-            let x169 = k36 * x119 - k23 * x140;
-            let x170 = k36 * x119 + k23 * x140;
-            let x171 = k24 * (x152 * x169) - k23 * (x153 * x122);
-            let x172 = k50 * x120 + k24 * x170 - x171;
-            let x173 = k8 * x120 - k52 * x135 + x134;
-            let x174 = k9 * x124 + x127 + c3 * x173;
-            let x175 = k23 * (x161 * x174) + k24 * (x169 + x172 + x160 * (x169 - x172));
-            let x176 = k9 * x125 - x126 + s3 * x173;
-            let x177 = s2 * (x152 * x122 + x153 * x169) - c2 * x176;
-            let x178 = s2 * x174 + c2 * x169;
-            let x179 = s3 * x88;
-            let x180 = c2 * x91 + s2 * (k8 * x95 + k9 * x179 + c3 * x92);
-            let x181 = s3 * x54;
-            let x182 = c2 * x55 + s2 * (k8 * x59 + k9 * x181 + c3 * x56);
-            let x183 = s3 * x20;
-            let x184 = c2 * x21 + s2 * (k8 * x25 + k9 * x183 + c3 * x22);
-            let x185 = k50 * x120 + k24 * x170 + x171;
-            let x186 = c3 * x88;
-            let x187 = k8 * x94 + k9 * x186 - s3 * x92;
-            let x188 = c3 * x54;
-            let x189 = k8 * x58 + k9 * x188 - s3 * x56;
-            let x190 = c3 * x20;
-            let x191 = k8 * x24 + k9 * x190 - s3 * x22;
-            let x192 = k36 * x81 - k23 * x109;
-            let x193 = k36 * x81 + k23 * x109;
-            let x194 = k23 * (x131 * x86) + k24 * (x130 * x192);
-            let x195 = k36 * x87 - k24 * x193 - x194;
-            let x196 = k24 * x193 - x194;
-            let x197 = k36 * x87 - x192;
-            let x198 = x196 - x197;
-            let x199 = x197 + x196;
-            let x200 = k8 * x82 - k52 * x105 + x104;
-            let x201 = x90 + c4 * x200;
-            let x202 = k8 * x82 - x201;
-            let x203 = k24 * (x152 * x199) - k23 * (x153 * x202);
-            let x204 = k50 * x88 - k24 * x198 - x203;
-            let x205 = k8 * x88 + x130 * x86 - x131 * x192;
-            let x206 = x89 - s4 * x200;
-            let x207 = k9 * x96 - s3 * x206 + c3 * x205;
-            let x208 = k23 * (x161 * x207) + k24 * (x195 + x204 + x160 * (x195 - x204));
-            let x209 = k9 * x97 + c3 * x206 + s3 * x205;
-            let x210 = s2 * (x152 * x202 + x153 * x199) - c2 * x209;
-            let x211 = s2 * x207 + c2 * x195;
-            let x212 = k8 * x87 - x192;
-            let x213 = s2 * (k9 * x179 - c3 * x201 + s3 * x212) - c2 * x206;
-            let x214 = c4 * x82;
-            let x215 = k8 * x88 - c4 * x86;
-            let x216 = x84 - k8 * (s4 * x82);
-            let x217 = s4 * x86 - k8 * (x81 - x87);
-            let x218 = c4 * x45;
-            let x219 = s3 * x218 - c3 * x44;
-            let x220 = k7 * x44 + x48;
-            let x221 = k8 * x52 - c4 * x220;
-            let x222 = s4 * x45;
-            let x223 = x49 - k8 * x222;
-            let x224 = s4 * x220 - k8 * (x44 - x51);
-            let x225 = c2 * x224 + s2 * (k9 * x219 + s3 * x223 + c3 * x221);
-            let x226 = c4 * x13;
-            let x227 = s3 * x226 - c3 * x12;
-            let x228 = k7 * x12 - x14;
-            let x229 = k8 * x18 - c4 * x228;
-            let x230 = s4 * x13;
-            let x231 = x15 - k8 * x230;
-            let x232 = s4 * x228 - k8 * (x12 - x17);
-            let x233 = c2 * x232 + s2 * (k9 * x227 + s3 * x231 + c3 * x229);
-            let x234 = k50 * x88 - k24 * x198 + x203;
-            let x235 = k9 * x186 + s3 * x201 + c3 * x212;
-            let x236 = s3 * x44 + c3 * x218;
-            let x237 = k9 * x236 + c3 * x223 - s3 * x221;
-            let x238 = s3 * x12 + c3 * x226;
-            let x239 = k9 * x238 + c3 * x231 - s3 * x229;
-            let x240 = k7 * x41 - k8 * x44;
-            let x241 = k33 * x41 + k23 * (x75 - x240);
-            let x242 = x100 * x75 - k23 * (x101 * x43);
-            let x243 = k36 * x44 + x75 + k23 * x240 + x242;
-            let x244 = x241 - x243;
-            let x245 = x241 + x243;
-            let x246 = x68 + k52 * x69;
-            let x247 = x47 - c5 * x246;
-            let x248 = k8 * x41 - k7 * x44 + x247;
-            let x249 = k24 * (x130 * x245) - k23 * (x131 * x248);
-            let x250 = k36 * x53 - k24 * x244 - x249;
-            let x251 = k24 * x244 - x249;
-            let x252 = x75 + k23 * x240 - x242;
-            let x253 = k36 * x53 + x252;
-            let x254 = x251 - x253;
-            let x255 = x253 + x251;
-            let x256 = k8 * x45 + x100 * x43 + k23 * (x101 * x75);
-            let x257 = k7 * x45 + x46 + s5 * x246;
-            let x258 = s4 * x257 + c4 * x256;
-            let x259 = k8 * x45 - x258;
-            let x260 = k24 * (x152 * x255) - k23 * (x153 * x259);
-            let x261 = k50 * x54 - k24 * x254 - x260;
-            let x262 = k8 * x54 - x130 * x248 - x131 * x245;
-            let x263 = s4 * x256 - c4 * x257;
-            let x264 = k9 * x60 + s3 * x263 + c3 * x262;
-            let x265 = k23 * (x161 * x264) + k24 * (x250 + x261 + x160 * (x250 - x261));
-            let x266 = k9 * x61 - c3 * x263 + s3 * x262;
-            let x267 = s2 * (x152 * x259 + x153 * x255) - c2 * x266;
-            let x268 = s2 * x264 + c2 * x250;
-            let x269 = k8 * x53 + x252;
-            let x270 = c2 * x263 + s2 * (k9 * x181 + s3 * x269 - c3 * x258);
-            let x271 = k7 * x44 - x247;
-            let x272 = k8 * x44 + k23 * x75;
-            let x273 = c4 * x271 - s4 * x272;
-            let x274 = k8 * x222 - x257;
-            let x275 = k8 * x44 - c4 * x272 - s4 * x271;
-            let x276 = s2 * (k9 * x219 - s3 * x274 - c3 * x273) - c2 * x275;
-            let x277 = c5 * x41;
-            let x278 = s4 * x40 + c4 * x277;
-            let x279 = s5 * x41;
-            let x280 = k7 * x279 - c5 * x43;
-            let x281 = x42 + k8 * x279;
-            let x282 = c4 * x280 - s4 * x281;
-            let x283 = k8 * x40 - k7 * x277 - s5 * x43;
-            let x284 = x283 + k8 * (s4 * x277 - c4 * x40);
-            let x285 = k8 * x279 - c4 * x281 - s4 * x280;
-            let x286 = c5 * x7;
-            let x287 = s4 * x6 + c4 * x286;
-            let x288 = s5 * x7;
-            let x289 = c3 * x288 + s3 * x287;
-            let x290 = k7 * x288 + c5 * x11;
-            let x291 = x10 - k8 * x288;
-            let x292 = s4 * x291 + c4 * x290;
-            let x293 = k8 * x6 - k7 * x286;
-            let x294 = x293 + s5 * x11;
-            let x295 = s4 * x286 - c4 * x6;
-            let x296 = k8 * x295 + x294;
-            let x297 = k8 * x288 + c4 * x291 - s4 * x290;
-            let x298 = c2 * x297 + s2 * (k9 * x289 - s3 * x296 + c3 * x292);
-            let x299 = k50 * x54 - k24 * x254 + x260;
-            let x300 = k9 * x188 + c3 * x269 + s3 * x258;
-            let x301 = k9 * x236 - c3 * x274 + s3 * x273;
-            let x302 = c3 * x287 - s3 * x288;
-            let x303 = k9 * x302 - c3 * x296 - s3 * x292;
-            let x304 = k7 * x7 - k8 * x12;
-            let x305 = k53 * x31 + k12 * x1 - k10 * x30;
-            let x306 = k12 * x1 + (k12 * x1 - x305);
-            let x307 = k24 * (x64 * x305) - k23 * (x65 * x5);
-            let x308 = k24 * x306 + x307;
-            let x309 = k33 * x7 - k23 * x304 - x308;
-            let x310 = k24 * x306 - x307;
-            let x311 = x305 + x310;
-            let x312 = x305 - x310;
-            let x313 = k5 * x2 - k54 * x31 - k15 * x30;
-            let x314 = x9 + c6 * x313;
-            let x315 = k23 * (x101 * x314) + k24 * (x100 * x312);
-            let x316 = k36 * x12 + k23 * x304 + k24 * x311 - x315;
-            let x317 = x309 - x316;
-            let x318 = x309 + x316;
-            let x319 = x64 * x5 + x65 * x305;
-            let x320 = x8 - s6 * x313;
-            let x321 = c5 * x319 - s5 * x320;
-            let x322 = k8 * x7 - k7 * x12 - x321;
-            let x323 = k24 * (x130 * x318) - k23 * (x131 * x322);
-            let x324 = k36 * x19 - k24 * x317 - x323;
-            let x325 = k24 * x317 - x323;
-            let x326 = k23 * x304 + k24 * x311 + x315;
-            let x327 = k36 * x19 + x326;
-            let x328 = x325 - x327;
-            let x329 = x327 + x325;
-            let x330 = k8 * x13 + x100 * x314 - x101 * x312;
-            let x331 = k7 * x13 + s5 * x319 + c5 * x320;
-            let x332 = s4 * x331 + c4 * x330;
-            let x333 = k8 * x13 - x332;
-            let x334 = k24 * (x152 * x329) - k23 * (x153 * x333);
-            let x335 = k50 * x20 - k24 * x328 - x334;
-            let x336 = k8 * x20 - x130 * x322 - x131 * x318;
-            let x337 = s4 * x330 - c4 * x331;
-            let x338 = k9 * x26 + s3 * x337 + c3 * x336;
-            let x339 = k23 * (x161 * x338) + k24 * (x324 + x335 + x160 * (x324 - x335));
-            let x340 = k9 * x27 - c3 * x337 + s3 * x336;
-            let x341 = s2 * (x152 * x333 + x153 * x329) - c2 * x340;
-            let x342 = s2 * x338 + c2 * x324;
-            let x343 = k8 * x19 + x326;
-            let x344 = c2 * x337 + s2 * (k9 * x183 - c3 * x332 + s3 * x343);
-            let x345 = k7 * x12 + x321;
-            let x346 = k8 * x12 - x308;
-            let x347 = c4 * x345 - s4 * x346;
-            let x348 = k8 * x230 - x331;
-            let x349 = k8 * x12 - s4 * x345 - c4 * x346;
-            let x350 = s2 * (k9 * x227 - s3 * x348 - c3 * x347) - c2 * x349;
-            let x351 = k7 * x288 + s5 * x305 - c5 * x314;
-            let x352 = k8 * x288 + x320;
-            let x353 = c4 * x351 - s4 * x352;
-            let x354 = x293 - c5 * x305 - s5 * x314;
-            let x355 = k8 * x295 + x354;
-            let x356 = k8 * x288 - c4 * x352 - s4 * x351;
-            let x357 = c2 * x356 + s2 * (k9 * x289 - s3 * x355 + c3 * x353);
-            let x358 = c6 * x2;
-            let x359 = c5 * x358 - s5 * x1;
-            let x360 = s6 * x2;
-            let x361 = c4 * x359 - s4 * x360;
-            let x362 = c5 * x1 + s5 * x358;
-            let x363 = k5 * x7 + c6 * x5;
-            let x364 = k7 * x362 - s5 * x3 + c5 * x363;
-            let x365 = k5 * x6 - s6 * x5;
-            let x366 = k8 * x362 - x365;
-            let x367 = c4 * x364 - s4 * x366;
-            let x368 = k8 * x360 - c5 * x3 + k7 * x359 - s5 * x363;
-            let x369 = x368 - k8 * (c4 * x360 + s4 * x359);
-            let x370 = k8 * x362 - c4 * x366 - s4 * x364;
-            let x371 = k50 * x20 - k24 * x328 + x334;
-            let x372 = k9 * x190 + s3 * x332 + c3 * x343;
-            let x373 = k9 * x238 - c3 * x348 + s3 * x347;
-            let x374 = k9 * x302 - c3 * x355 - s3 * x353;
-            let cm11 = -qd2 * x162
-                - k24 * (qd3 * x163 - qd6 * x265 + qd5 * x208 - qd4 * x175 - qd7 * x339);
-            let x375 = qd1 * x162;
-            let x376 = x151 - x164;
-            let x377 = x129 + x177;
-            let x378 = x99 + x210;
-            let x379 = x63 + x267;
-            let x380 = x29 + x341;
-            let cm12 = -qd2 * (c2 * (x157 + k55 - x158) - s2 * (x149 + k56)) - x375
-                - k24 * (qd5 * x378 - qd6 * x379 - qd4 * x377 - qd7 * x380 + qd3 * x376);
-            let x381 = qd1 * x163;
-            let x382 = x165 + x178;
-            let x383 = x166 + x211;
-            let x384 = x167 + x268;
-            let x385 = x168 + x342;
-            let cm13 = -qd3 * (s2 * x149)
-                - k24
-                    * (qd5 * x383 - qd6 * x384 - qd7 * x385 - qd4 * x382 + x381
-                        + qd2 * x376);
-            let x386 = qd1 * x175;
-            let x387 = x180 + x213;
-            let x388 = x182 + x270;
-            let x389 = x184 + x344;
-            let cm14 = k24
-                * (-qd6 * x388 - qd7 * x389 + qd5 * x387 + qd3 * x382 + qd2 * x377
-                    + x386)
-                - qd4 * (c2 * x121 + s2 * (k8 * x125 + k9 * (s3 * x120) + c3 * x122));
-            let x390 = qd1 * x208;
-            let x391 = x225 + x276;
-            let x392 = x233 + x350;
+            let x110 = k32 * x82 + k29 + x72;
+            let x111 = x102 - (k33 * x40 - k32 * x82) + x106;
+            let x112 = x82 + k34;
+            let x113 = x40 - k35;
+            let x114 = k33 * x40 - k36 - x102 + x106;
+            let x115 = k7 * x40 - k37 - k6 * x82 + x83;
+            let x116 = k7 * x81 - k38 - x108 - x107;
+            let x117 = x86 - k39;
+            let x118 = c4 * x113 + s4 * x112;
+            let x119 = s4 * x113 - c4 * x112;
+            let x120 = s4 * x117 + c4 * x116;
+            let x121 = s4 * x116 - c4 * x117;
+            let x122 = k7 * x119 + k40 + x111;
+            let x123 = c3 * x118;
+            let x124 = s3 * x118;
+            let x125 = c3 * x120;
+            let x126 = s3 * x120;
+            let x127 = k8 * x124 + x125 - s3 * x122;
+            let x128 = s2 * x121 + c2 * x127;
+            let x129 = c4 * c4 - s4 * s4;
+            let x130 = c4 * s4;
+            let x131 = x110 - x114;
+            let x132 = x110 + x114;
+            let x133 = x129 * x132;
+            let x134 = x130 * x115;
+            let x135 = k21 * x133 - k23 * x134;
+            let x136 = k21 * x131 - x135;
+            let x137 = (x130 * x132).value();
+            let x138 = (x129 * x115).value();
+            let x139 = x138 + x137;
+            let x140 = k32 * x119 + k40 + x111;
+            let x141 = k32 * x119 + k21 * x131 + x135;
+            let x142 = k8 * x119 + k41;
+            let x143 = k8 * x81 + k42;
+            let x144 = k7 * x81 + k43 - x120;
+            let x145 = k7 * x118 - k44 - x138 - x137;
+            let x146 = x121 - k45;
+            let x147 = s3 * x143 - c3 * x142 - s3 * x146 + c3 * x145;
+            let x148 = c3 * x143 + s3 * x142 - c3 * x146 - s3 * x145;
+            let x149 = c2 * x147;
+            let x150 = x149 + s2 * (x141 + k46);
+            let x151 = c3 * c3 - s3 * s3;
+            let x152 = c3 * s3;
+            let x153 = x136 + k47 - x140;
+            let x154 = (x151 * x153).value();
+            let x155 = x152 * x144;
+            let x156 = (x152 * x153).value();
+            let x157 = (x151 * x144).value();
+            let x158 = x156 - x157;
+            let x159 = c2 * c2 - s2 * s2;
+            let x160 = c2 * s2;
+            let x161 = x159 * (x147 + k48)
+                + x160
+                    * (k49 * x118 - k50 - k23 * x155 + x141
+                        - k21 * (x140 + x136 + x154));
+            let x162 = k23 * (x160 * x148) + x158 - x159 * x158;
+            let x163 = x149 - s2 * (k51 * x155 + x154);
+            let x164 = s2 * (k8 * x123 - x126 - c3 * x122);
+            let x165 = s2 * (k8 * x96 + c3 * x93 - s3 * x91);
+            let x166 = s2 * (k8 * x60 + c3 * x57 - s3 * x55);
+            let x167 = s2 * (k8 * x26 + c3 * x23 - s3 * x21);
+            let x168 = k32 * x118 - k23 * x139;
+            let x169 = k7 * x118 + x139;
+            let x170 = k21 * (x151 * x168) - k23 * (x152 * x121);
+            let x171 = k49 * x119 + x169 - x170;
+            let x172 = k7 * x119 - k51 * x134 + x133;
+            let x173 = k8 * x123 + x126 + c3 * x172;
+            let x174 = k23 * (x160 * x173) + k21 * (x168 + x171 + x159 * (x168 - x171));
+            let x175 = k8 * x124 - x125 + s3 * x172;
+            let x176 = s2 * (x151 * x121 + x152 * x168) - c2 * x175;
+            let x177 = s2 * x173 + c2 * x168;
+            let x178 = s3 * x88;
+            let x179 = c2 * x91 + s2 * (k7 * x95 + k8 * x178 + c3 * x92);
+            let x180 = s3 * x54;
+            let x181 = c2 * x55 + s2 * (k7 * x59 + k8 * x180 + c3 * x56);
+            let x182 = s3 * x20;
+            let x183 = c2 * x21 + s2 * (k7 * x25 + k8 * x182 + c3 * x22);
+            let x184 = k49 * x119 + x169 + x170;
+            let x185 = c3 * x88;
+            let x186 = k7 * x94 + k8 * x185 - s3 * x92;
+            let x187 = c3 * x54;
+            let x188 = k7 * x58 + k8 * x187 - s3 * x56;
+            let x189 = c3 * x20;
+            let x190 = k7 * x24 + k8 * x189 - s3 * x22;
+            let x191 = k32 * x81 - k23 * x109;
+            let x192 = k7 * x81 + x109;
+            let x193 = k23 * (x130 * x86) + k21 * (x129 * x191);
+            let x194 = k32 * x87 - x192 - x193;
+            let x195 = x192 - x193;
+            let x196 = k32 * x87 - x191;
+            let x197 = x195 - x196;
+            let x198 = x196 + x195;
+            let x199 = k7 * x82 - k51 * x105 + x104;
+            let x200 = x90 + c4 * x199;
+            let x201 = k7 * x82 - x200;
+            let x202 = k21 * (x151 * x198) - k23 * (x152 * x201);
+            let x203 = k49 * x88 - k21 * x197 - x202;
+            let x204 = k7 * x88 + x129 * x86 - x130 * x191;
+            let x205 = x89 - s4 * x199;
+            let x206 = k8 * x96 - s3 * x205 + c3 * x204;
+            let x207 = k23 * (x160 * x206) + k21 * (x194 + x203 + x159 * (x194 - x203));
+            let x208 = k8 * x97 + c3 * x205 + s3 * x204;
+            let x209 = s2 * (x151 * x201 + x152 * x198) - c2 * x208;
+            let x210 = s2 * x206 + c2 * x194;
+            let x211 = k7 * x87 - x191;
+            let x212 = s2 * (k8 * x178 - c3 * x200 + s3 * x211) - c2 * x205;
+            let x213 = c4 * x82;
+            let x214 = k7 * x88 - c4 * x86;
+            let x215 = x84 - k7 * (s4 * x82);
+            let x216 = s4 * x86 - k7 * (x81 - x87);
+            let x217 = c4 * x45;
+            let x218 = s3 * x217 - c3 * x44;
+            let x219 = k6 * x44 + x48;
+            let x220 = k7 * x52 - c4 * x219;
+            let x221 = s4 * x45;
+            let x222 = x49 - k7 * x221;
+            let x223 = s4 * x219 - k7 * (x44 - x51);
+            let x224 = c2 * x223 + s2 * (k8 * x218 + s3 * x222 + c3 * x220);
+            let x225 = c4 * x13;
+            let x226 = s3 * x225 - c3 * x12;
+            let x227 = k6 * x12 - x14;
+            let x228 = k7 * x18 - c4 * x227;
+            let x229 = s4 * x13;
+            let x230 = x15 - k7 * x229;
+            let x231 = s4 * x227 - k7 * (x12 - x17);
+            let x232 = c2 * x231 + s2 * (k8 * x226 + s3 * x230 + c3 * x228);
+            let x233 = k49 * x88 - k21 * x197 + x202;
+            let x234 = k8 * x185 + s3 * x200 + c3 * x211;
+            let x235 = s3 * x44 + c3 * x217;
+            let x236 = k8 * x235 + c3 * x222 - s3 * x220;
+            let x237 = s3 * x12 + c3 * x225;
+            let x238 = k8 * x237 + c3 * x230 - s3 * x228;
+            let x239 = k33 * x41 - k32 * x44;
+            let x240 = k33 * x41 - x239 + k23 * x75;
+            let x241 = x100 * x75 - k23 * (x101 * x43);
+            let x242 = k33 * x41 + x75 + x241;
+            let x243 = x240 - x242;
+            let x244 = x240 + x242;
+            let x245 = k51 * x69 + x68;
+            let x246 = x47 - c5 * x245;
+            let x247 = k7 * x41 - k6 * x44 + x246;
+            let x248 = k21 * (x129 * x244) - k23 * (x130 * x247);
+            let x249 = k32 * x53 - k21 * x243 - x248;
+            let x250 = k21 * x243 - x248;
+            let x251 = x75 + x239 - x241;
+            let x252 = k32 * x53 + x251;
+            let x253 = x250 - x252;
+            let x254 = x252 + x250;
+            let x255 = k7 * x45 + x100 * x43 + k23 * (x101 * x75);
+            let x256 = k6 * x45 + x46 + s5 * x245;
+            let x257 = s4 * x256 + c4 * x255;
+            let x258 = k7 * x45 - x257;
+            let x259 = k21 * (x151 * x254) - k23 * (x152 * x258);
+            let x260 = k49 * x54 - k21 * x253 - x259;
+            let x261 = k7 * x54 - x129 * x247 - x130 * x244;
+            let x262 = s4 * x255 - c4 * x256;
+            let x263 = k8 * x60 + s3 * x262 + c3 * x261;
+            let x264 = k23 * (x160 * x263) + k21 * (x249 + x260 + x159 * (x249 - x260));
+            let x265 = k8 * x61 - c3 * x262 + s3 * x261;
+            let x266 = s2 * (x151 * x258 + x152 * x254) - c2 * x265;
+            let x267 = s2 * x263 + c2 * x249;
+            let x268 = k7 * x53 + x251;
+            let x269 = c2 * x262 + s2 * (k8 * x180 + s3 * x268 - c3 * x257);
+            let x270 = k6 * x44 - x246;
+            let x271 = k7 * x44 + k23 * x75;
+            let x272 = c4 * x270 - s4 * x271;
+            let x273 = k7 * x221 - x256;
+            let x274 = k7 * x44 - c4 * x271 - s4 * x270;
+            let x275 = s2 * (k8 * x218 - s3 * x273 - c3 * x272) - c2 * x274;
+            let x276 = c5 * x41;
+            let x277 = s4 * x40 + c4 * x276;
+            let x278 = s5 * x41;
+            let x279 = k6 * x278 - c5 * x43;
+            let x280 = x42 + k7 * x278;
+            let x281 = c4 * x279 - s4 * x280;
+            let x282 = k7 * x40 - k6 * x276 - s5 * x43;
+            let x283 = x282 + k7 * (s4 * x276 - c4 * x40);
+            let x284 = k7 * x278 - c4 * x280 - s4 * x279;
+            let x285 = c5 * x7;
+            let x286 = s4 * x6 + c4 * x285;
+            let x287 = s5 * x7;
+            let x288 = c3 * x287 + s3 * x286;
+            let x289 = k6 * x287 + c5 * x11;
+            let x290 = x10 - k7 * x287;
+            let x291 = s4 * x290 + c4 * x289;
+            let x292 = k7 * x6 - k6 * x285;
+            let x293 = x292 + s5 * x11;
+            let x294 = s4 * x285 - c4 * x6;
+            let x295 = k7 * x294 + x293;
+            let x296 = k7 * x287 + c4 * x290 - s4 * x289;
+            let x297 = c2 * x296 + s2 * (k8 * x288 - s3 * x295 + c3 * x291);
+            let x298 = k49 * x54 - k21 * x253 + x259;
+            let x299 = k8 * x187 + c3 * x268 + s3 * x257;
+            let x300 = k8 * x235 - c3 * x273 + s3 * x272;
+            let x301 = c3 * x286 - s3 * x287;
+            let x302 = k8 * x301 - c3 * x295 - s3 * x291;
+            let x303 = k52 * x31 + k11 * x1 - k9 * x30;
+            let x304 = k11 * x1 - k21 * x303;
+            let x305 = k21 * (x64 * x303) - k23 * (x65 * x5);
+            let x306 = x304 + x305;
+            let x307 = k32 * x12 - x306;
+            let x308 = x304 - x305;
+            let x309 = x303 + x308;
+            let x310 = x303 - x308;
+            let x311 = k4 * x2 - k53 * x31 - k14 * x30;
+            let x312 = x9 + c6 * x311;
+            let x313 = k23 * (x101 * x312) + k21 * (x100 * x310);
+            let x314 = k33 * x7 + k21 * x309 - x313;
+            let x315 = x307 - x314;
+            let x316 = x307 + x314;
+            let x317 = x5 * x64 + x65 * x303;
+            let x318 = x8 - s6 * x311;
+            let x319 = c5 * x317 - s5 * x318;
+            let x320 = k7 * x7 - k6 * x12 - x319;
+            let x321 = k21 * (x129 * x316) - k23 * (x130 * x320);
+            let x322 = k32 * x19 - k21 * x315 - x321;
+            let x323 = k21 * x315 - x321;
+            let x324 = k33 * x7 - k32 * x12 + k21 * x309 + x313;
+            let x325 = k32 * x19 + x324;
+            let x326 = x323 - x325;
+            let x327 = x325 + x323;
+            let x328 = k7 * x13 + x100 * x312 - x101 * x310;
+            let x329 = k6 * x13 + s5 * x317 + c5 * x318;
+            let x330 = s4 * x329 + c4 * x328;
+            let x331 = k7 * x13 - x330;
+            let x332 = k21 * (x151 * x327) - k23 * (x152 * x331);
+            let x333 = k49 * x20 - k21 * x326 - x332;
+            let x334 = k7 * x20 - x129 * x320 - x130 * x316;
+            let x335 = s4 * x328 - c4 * x329;
+            let x336 = k8 * x26 + s3 * x335 + c3 * x334;
+            let x337 = k23 * (x160 * x336) + k21 * (x322 + x333 + x159 * (x322 - x333));
+            let x338 = k8 * x27 - c3 * x335 + s3 * x334;
+            let x339 = s2 * (x151 * x331 + x152 * x327) - c2 * x338;
+            let x340 = s2 * x336 + c2 * x322;
+            let x341 = k7 * x19 + x324;
+            let x342 = c2 * x335 + s2 * (k8 * x182 - c3 * x330 + s3 * x341);
+            let x343 = k6 * x12 + x319;
+            let x344 = k7 * x12 - x306;
+            let x345 = c4 * x343 - s4 * x344;
+            let x346 = k7 * x229 - x329;
+            let x347 = k7 * x12 - s4 * x343 - c4 * x344;
+            let x348 = s2 * (k8 * x226 - s3 * x346 - c3 * x345) - c2 * x347;
+            let x349 = k6 * x287 + s5 * x303 - c5 * x312;
+            let x350 = k7 * x287 + x318;
+            let x351 = c4 * x349 - s4 * x350;
+            let x352 = x292 - c5 * x303 - s5 * x312;
+            let x353 = k7 * x294 + x352;
+            let x354 = k7 * x287 - c4 * x350 - s4 * x349;
+            let x355 = c2 * x354 + s2 * (k8 * x288 - s3 * x353 + c3 * x351);
+            let x356 = c6 * x2;
+            let x357 = c5 * x356 - s5 * x1;
+            let x358 = s6 * x2;
+            let x359 = c4 * x357 - s4 * x358;
+            let x360 = c5 * x1 + s5 * x356;
+            let x361 = c6 * x5 + k4 * x7;
+            let x362 = k6 * x360 - s5 * x3 + c5 * x361;
+            let x363 = k4 * x6 - s6 * x5;
+            let x364 = k7 * x360 - x363;
+            let x365 = c4 * x362 - s4 * x364;
+            let x366 = k7 * x358 - c5 * x3 + k6 * x357 - s5 * x361;
+            let x367 = x366 - k7 * (c4 * x358 + s4 * x357);
+            let x368 = k7 * x360 - c4 * x364 - s4 * x362;
+            let x369 = k49 * x20 - k21 * x326 + x332;
+            let x370 = k8 * x189 + s3 * x330 + c3 * x341;
+            let x371 = k8 * x237 - c3 * x346 + s3 * x345;
+            let x372 = k8 * x301 - c3 * x353 - s3 * x351;
+            let cm11 = -qd2 * x161
+                - k21 * (qd3 * x162 - qd6 * x264 + qd5 * x207 - qd4 * x174 - qd7 * x337);
+            let x373 = qd1 * x161;
+            let x374 = x150 - x163;
+            let x375 = x128 + x176;
+            let x376 = x99 + x209;
+            let x377 = x63 + x266;
+            let x378 = x29 + x339;
+            let cm12 = -qd2 * (c2 * (x156 + k54 - x157) - s2 * (x148 + k55)) - x373
+                - k21 * (qd5 * x376 - qd6 * x377 - qd4 * x375 - qd7 * x378 + qd3 * x374);
+            let x379 = qd1 * x162;
+            let x380 = x164 + x177;
+            let x381 = x165 + x210;
+            let x382 = x166 + x267;
+            let x383 = x167 + x340;
+            let cm13 = -qd3 * (s2 * x148)
+                - k21
+                    * (qd5 * x381 - qd6 * x382 - qd7 * x383 - qd4 * x380 + x379
+                        + qd2 * x374);
+            let x384 = qd1 * x174;
+            let x385 = x179 + x212;
+            let x386 = x181 + x269;
+            let x387 = x183 + x342;
+            let cm14 = k21
+                * (-qd6 * x386 - qd7 * x387 + qd5 * x385 + qd3 * x380 + qd2 * x375
+                    + x384)
+                - qd4 * (c2 * x120 + s2 * (k7 * x124 + k8 * (s3 * x119) + c3 * x121));
+            let x388 = qd1 * x207;
+            let x389 = x224 + x275;
+            let x390 = x232 + x348;
             let cm15 = qd5
-                * (c2 * x217
-                    + s2 * (k9 * (s3 * x214 - c3 * x81) + c3 * x215 + s3 * x216))
-                - k24
-                    * (qd7 * x392 + qd6 * x391 - qd4 * x387 + qd3 * x383 + qd2 * x378
-                        + x390);
-            let x393 = qd1 * x265;
-            let x394 = x298 + x357;
-            let cm16 = k24
-                * (-qd7 * x394 - qd4 * x388 - qd5 * x391 + qd3 * x384 + qd2 * x379
-                    + x393)
+                * (c2 * x216
+                    + s2 * (k8 * (s3 * x213 - c3 * x81) + c3 * x214 + s3 * x215))
+                - k21
+                    * (qd7 * x390 + qd6 * x389 - qd4 * x385 + qd3 * x381 + qd2 * x376
+                        + x388);
+            let x391 = qd1 * x264;
+            let x392 = x297 + x355;
+            let cm16 = k21
+                * (-qd7 * x392 - qd4 * x386 - qd5 * x389 + qd3 * x382 + qd2 * x377
+                    + x391)
                 - qd6
-                    * (c2 * x285
-                        + s2 * (k9 * (c3 * x279 + s3 * x278) - s3 * x284 + c3 * x282));
-            let x395 = qd1 * x339;
-            let cm17 = k24
-                * (-qd6 * x394 - qd5 * x392 - qd4 * x389 + qd3 * x385 + qd2 * x380
-                    + x395)
+                    * (c2 * x284
+                        + s2 * (k8 * (c3 * x278 + s3 * x277) - s3 * x283 + c3 * x281));
+            let x393 = qd1 * x337;
+            let cm17 = k21
+                * (-qd6 * x392 - qd5 * x390 - qd4 * x387 + qd3 * x383 + qd2 * x378
+                    + x393)
                 - qd7
-                    * (c2 * x370
-                        + s2 * (k9 * (c3 * x362 + s3 * x361) + s3 * x369 + c3 * x367));
-            let x396 = x151 + x164;
-            let x397 = x129 - x177;
-            let x398 = x99 - x210;
-            let x399 = x63 - x267;
-            let x400 = x29 - x341;
-            let cm21 = x375
-                + k24 * (qd5 * x398 - qd6 * x399 - qd4 * x397 - qd7 * x400 + qd3 * x396);
-            let cm22 = qd3 * x159
-                + k24 * (qd6 * x299 + qd4 * x185 + qd7 * x371 - qd5 * x234);
-            let x401 = qd1 * x396;
-            let x402 = qd2 * x159;
-            let x403 = x128 + x176;
-            let x404 = x98 + x209;
-            let x405 = x62 + x266;
-            let x406 = x28 + x340;
-            let cm23 = qd3 * x148 + x402
-                + k24 * (qd5 * x404 - qd6 * x405 - qd7 * x406 - qd4 * x403 + x401);
-            let x407 = qd1 * x397;
-            let x408 = qd2 * x185;
-            let x409 = x187 + x235;
-            let x410 = x189 + x300;
-            let x411 = x191 + x372;
-            let cm24 = -qd4 * (k8 * x124 + k9 * (c3 * x120) - s3 * x122)
-                - k24
-                    * (qd6 * x410 + qd7 * x411 - qd5 * x409 + qd3 * x403 - x408 + x407);
-            let x412 = qd1 * x398;
-            let x413 = qd2 * x234;
-            let x414 = x237 + x301;
-            let x415 = x239 + x373;
-            let cm25 = qd5 * (k9 * (s3 * x81 + c3 * x214) + c3 * x216 - s3 * x215)
-                + k24
-                    * (-qd7 * x415 - qd6 * x414 + qd4 * x409 + qd3 * x404 - x413 + x412);
-            let x416 = qd1 * x399;
-            let x417 = qd2 * x299;
-            let x418 = x303 + x374;
-            let cm26 = -qd6 * (k9 * (c3 * x278 - s3 * x279) - c3 * x284 - s3 * x282)
-                - k24
-                    * (qd7 * x418 + qd4 * x410 + qd5 * x414 + qd3 * x405 - x417 + x416);
-            let x419 = qd1 * x400;
-            let x420 = qd2 * x371;
-            let cm27 = -qd7 * (k9 * (c3 * x361 - s3 * x362) + c3 * x369 - s3 * x367)
-                - k24
-                    * (qd6 * x418 + qd5 * x415 + qd4 * x411 + qd3 * x406 - x420 + x419);
-            let x421 = x165 - x178;
-            let x422 = x166 - x211;
-            let x423 = x167 - x268;
-            let x424 = x168 - x342;
-            let cm31 = k24
-                * (qd5 * x422 - qd6 * x423 - qd7 * x424 - qd4 * x421 + x381
-                    - qd2 * x396);
-            let x425 = x128 - x176;
-            let x426 = x98 - x209;
-            let x427 = x62 - x266;
-            let x428 = x28 - x340;
-            let cm32 = -x402
-                - k24 * (qd5 * x426 - qd6 * x427 - qd7 * x428 - qd4 * x425 + x401);
-            let cm33 = k24 * (qd6 * x250 + qd7 * x324 - qd5 * x195 + qd4 * x169);
-            let x429 = qd1 * x421;
-            let x430 = qd2 * x425;
-            let x431 = qd3 * x169;
-            let x432 = x91 - x206;
-            let x433 = x55 + x263;
-            let x434 = x21 + x337;
-            let cm34 = -qd4 * x121
-                - k24 * (qd6 * x433 + qd7 * x434 - qd5 * x432 - x431 - x430 + x429);
-            let x435 = qd1 * x422;
-            let x436 = qd2 * x426;
-            let x437 = qd3 * x195;
-            let x438 = x224 - x275;
-            let x439 = x232 - x349;
-            let cm35 = qd5 * x217
-                + k24 * (-qd6 * x438 - qd7 * x439 + qd4 * x432 - x437 - x436 + x435);
-            let x440 = qd1 * x423;
-            let x441 = qd2 * x427;
-            let x442 = qd3 * x250;
-            let x443 = x297 + x356;
-            let cm36 = -qd6 * x285
-                - k24 * (qd7 * x443 + qd4 * x433 + qd5 * x438 - x442 - x441 + x440);
-            let x444 = qd1 * x424;
-            let x445 = qd2 * x428;
-            let x446 = qd3 * x324;
-            let cm37 = -qd7 * x370
-                - k24 * (qd6 * x443 + qd5 * x439 + qd4 * x434 - x446 - x445 + x444);
-            let x447 = x180 - x213;
-            let x448 = x182 - x270;
-            let x449 = x184 - x344;
-            let cm41 = -k24
-                * (-qd6 * x448 - qd7 * x449 + qd5 * x447 - qd3 * x421 - qd2 * x397
-                    + x386);
-            let x450 = x187 - x235;
-            let x451 = x189 - x300;
-            let x452 = x191 - x372;
-            let cm42 = k24
-                * (qd6 * x451 + qd7 * x452 - qd5 * x450 - qd3 * x425 - x408 + x407);
-            let x453 = x91 + x206;
-            let x454 = x55 - x263;
-            let x455 = x21 - x337;
-            let cm43 = k24 * (qd6 * x454 + qd7 * x455 - qd5 * x453 - x431 - x430 + x429);
-            let cm44 = k24 * (qd6 * x252 + qd7 * x326 + qd5 * x192);
-            let x456 = qd1 * x447;
-            let x457 = qd2 * x450;
-            let x458 = qd3 * x453;
-            let x459 = qd4 * x192;
-            let x460 = x49 + x257;
-            let x461 = x15 + x331;
+                    * (c2 * x368
+                        + s2 * (k8 * (c3 * x360 + s3 * x359) + s3 * x367 + c3 * x365));
+            let x394 = x150 + x163;
+            let x395 = x128 - x176;
+            let x396 = x99 - x209;
+            let x397 = x63 - x266;
+            let x398 = x29 - x339;
+            let cm21 = x373
+                + k21 * (qd5 * x396 - qd6 * x397 - qd4 * x395 - qd7 * x398 + qd3 * x394);
+            let cm22 = qd3 * x158
+                + k21 * (qd6 * x298 + qd4 * x184 + qd7 * x369 - qd5 * x233);
+            let x399 = qd1 * x394;
+            let x400 = qd2 * x158;
+            let x401 = x127 + x175;
+            let x402 = x98 + x208;
+            let x403 = x62 + x265;
+            let x404 = x28 + x338;
+            let cm23 = qd3 * x147 + x400
+                + k21 * (qd5 * x402 - qd6 * x403 - qd7 * x404 - qd4 * x401 + x399);
+            let x405 = qd1 * x395;
+            let x406 = qd2 * x184;
+            let x407 = x186 + x234;
+            let x408 = x188 + x299;
+            let x409 = x190 + x370;
+            let cm24 = -qd4 * (k7 * x123 + k8 * (c3 * x119) - s3 * x121)
+                - k21
+                    * (qd6 * x408 + qd7 * x409 - qd5 * x407 + qd3 * x401 - x406 + x405);
+            let x410 = qd1 * x396;
+            let x411 = qd2 * x233;
+            let x412 = x236 + x300;
+            let x413 = x238 + x371;
+            let cm25 = qd5 * (k8 * (s3 * x81 + c3 * x213) + c3 * x215 - s3 * x214)
+                + k21
+                    * (-qd7 * x413 - qd6 * x412 + qd4 * x407 + qd3 * x402 - x411 + x410);
+            let x414 = qd1 * x397;
+            let x415 = qd2 * x298;
+            let x416 = x302 + x372;
+            let cm26 = -qd6 * (k8 * (c3 * x277 - s3 * x278) - c3 * x283 - s3 * x281)
+                - k21
+                    * (qd7 * x416 + qd4 * x408 + qd5 * x412 + qd3 * x403 - x415 + x414);
+            let x417 = qd1 * x398;
+            let x418 = qd2 * x369;
+            let cm27 = -qd7 * (k8 * (c3 * x359 - s3 * x360) + c3 * x367 - s3 * x365)
+                - k21
+                    * (qd6 * x416 + qd5 * x413 + qd4 * x409 + qd3 * x404 - x418 + x417);
+            let x419 = x164 - x177;
+            let x420 = x165 - x210;
+            let x421 = x166 - x267;
+            let x422 = x167 - x340;
+            let cm31 = k21
+                * (qd5 * x420 - qd6 * x421 - qd7 * x422 - qd4 * x419 + x379
+                    - qd2 * x394);
+            let x423 = x127 - x175;
+            let x424 = x98 - x208;
+            let x425 = x62 - x265;
+            let x426 = x28 - x338;
+            let cm32 = -x400
+                - k21 * (qd5 * x424 - qd6 * x425 - qd7 * x426 - qd4 * x423 + x399);
+            let cm33 = k21 * (qd6 * x249 + qd7 * x322 - qd5 * x194 + qd4 * x168);
+            let x427 = qd1 * x419;
+            let x428 = qd2 * x423;
+            let x429 = qd3 * x168;
+            let x430 = x91 - x205;
+            let x431 = x55 + x262;
+            let x432 = x21 + x335;
+            let cm34 = -qd4 * x120
+                - k21 * (qd6 * x431 + qd7 * x432 - qd5 * x430 - x429 - x428 + x427);
+            let x433 = qd1 * x420;
+            let x434 = qd2 * x424;
+            let x435 = qd3 * x194;
+            let x436 = x223 - x274;
+            let x437 = x231 - x347;
+            let cm35 = qd5 * x216
+                + k21 * (-qd6 * x436 - qd7 * x437 + qd4 * x430 - x435 - x434 + x433);
+            let x438 = qd1 * x421;
+            let x439 = qd2 * x425;
+            let x440 = qd3 * x249;
+            let x441 = x296 + x354;
+            let cm36 = -qd6 * x284
+                - k21 * (qd7 * x441 + qd4 * x431 + qd5 * x436 - x440 - x439 + x438);
+            let x442 = qd1 * x422;
+            let x443 = qd2 * x426;
+            let x444 = qd3 * x322;
+            let cm37 = -qd7 * x368
+                - k21 * (qd6 * x441 + qd5 * x437 + qd4 * x432 - x444 - x443 + x442);
+            let x445 = x179 - x212;
+            let x446 = x181 - x269;
+            let x447 = x183 - x342;
+            let cm41 = -k21
+                * (-qd6 * x446 - qd7 * x447 + qd5 * x445 - qd3 * x419 - qd2 * x395
+                    + x384);
+            let x448 = x186 - x234;
+            let x449 = x188 - x299;
+            let x450 = x190 - x370;
+            let cm42 = k21
+                * (qd6 * x449 + qd7 * x450 - qd5 * x448 - qd3 * x423 - x406 + x405);
+            let x451 = x91 + x205;
+            let x452 = x55 - x262;
+            let x453 = x21 - x335;
+            let cm43 = k21 * (qd6 * x452 + qd7 * x453 - qd5 * x451 - x429 - x428 + x427);
+            let cm44 = k21 * (qd6 * x251 + qd7 * x324 + qd5 * x191);
+            let x454 = qd1 * x445;
+            let x455 = qd2 * x448;
+            let x456 = qd3 * x451;
+            let x457 = qd4 * x191;
+            let x458 = x49 + x256;
+            let x459 = x15 + x329;
             let cm45 = -qd5 * x84
-                - k24 * (-qd6 * x460 - qd7 * x461 - x459 + x458 + x457 + x456);
-            let x462 = qd1 * x448;
-            let x463 = qd2 * x451;
-            let x464 = qd3 * x454;
-            let x465 = qd4 * x252;
-            let x466 = x294 + x354;
-            let cm46 = k24 * (x465 - qd7 * x466 + qd5 * x460 + x464 + x463 + x462)
-                - qd6 * x283;
-            let x467 = qd1 * x449;
-            let x468 = qd2 * x452;
-            let x469 = qd3 * x455;
-            let x470 = qd4 * x326;
-            let cm47 = qd7 * x368
-                + k24 * (qd5 * x461 - qd6 * x466 + x470 + x469 + x468 + x467);
-            let x471 = x225 - x276;
-            let x472 = x233 - x350;
-            let cm51 = k24
-                * (qd7 * x472 + qd6 * x471 + qd4 * x447 - qd3 * x422 - qd2 * x398
-                    + x390);
-            let x473 = x237 - x301;
-            let x474 = x239 - x373;
-            let cm52 = -k24
-                * (-qd7 * x474 - qd6 * x473 - qd4 * x450 - qd3 * x426 - x413 + x412);
-            let x475 = x224 + x275;
-            let x476 = x232 + x349;
-            let cm53 = -k24
-                * (-qd6 * x475 - qd7 * x476 - qd4 * x453 - x437 - x436 + x435);
-            let x477 = x49 - x257;
-            let x478 = x15 - x331;
-            let cm54 = k24 * (-qd6 * x477 - qd7 * x478 - x459 + x458 + x457 + x456);
-            let cm55 = k24 * (qd7 * x308) - qd6 * x75;
-            let x479 = qd1 * x471;
-            let x480 = qd2 * x473;
-            let x481 = qd3 * x475;
-            let x482 = qd4 * x477;
-            let x483 = qd5 * x75;
-            let x484 = x10 - x320;
-            let cm56 = qd6 * x42 - x483
-                + k24 * (-qd7 * x484 - x482 + x481 + x480 + x479);
-            let x485 = qd1 * x472;
-            let x486 = qd2 * x474;
-            let x487 = qd3 * x476;
-            let x488 = qd4 * x478;
-            let x489 = qd5 * x308;
-            let cm57 = k24 * (x489 - qd6 * x484 - x488 + x487 + x486 + x485)
-                - qd7 * x365;
-            let x490 = x298 - x357;
-            let cm61 = -k24
-                * (qd4 * x448 - qd7 * x490 + qd5 * x471 - qd3 * x423 - qd2 * x399
+                - k21 * (-qd6 * x458 - qd7 * x459 - x457 + x456 + x455 + x454);
+            let x460 = qd1 * x446;
+            let x461 = qd2 * x449;
+            let x462 = qd3 * x452;
+            let x463 = qd4 * x251;
+            let x464 = x293 + x352;
+            let cm46 = k21 * (x463 - qd7 * x464 + qd5 * x458 + x462 + x461 + x460)
+                - qd6 * x282;
+            let x465 = qd1 * x447;
+            let x466 = qd2 * x450;
+            let x467 = qd3 * x453;
+            let x468 = qd4 * x324;
+            let cm47 = qd7 * x366
+                + k21 * (qd5 * x459 - qd6 * x464 + x468 + x467 + x466 + x465);
+            let x469 = x224 - x275;
+            let x470 = x232 - x348;
+            let cm51 = k21
+                * (qd7 * x470 + qd6 * x469 + qd4 * x445 - qd3 * x420 - qd2 * x396
+                    + x388);
+            let x471 = x236 - x300;
+            let x472 = x238 - x371;
+            let cm52 = -k21
+                * (-qd7 * x472 - qd6 * x471 - qd4 * x448 - qd3 * x424 - x411 + x410);
+            let x473 = x223 + x274;
+            let x474 = x231 + x347;
+            let cm53 = -k21
+                * (-qd6 * x473 - qd7 * x474 - qd4 * x451 - x435 - x434 + x433);
+            let x475 = x49 - x256;
+            let x476 = x15 - x329;
+            let cm54 = k21 * (-qd6 * x475 - qd7 * x476 - x457 + x456 + x455 + x454);
+            let cm55 = k21 * (qd7 * x306) - qd6 * x75;
+            let x477 = qd1 * x469;
+            let x478 = qd2 * x471;
+            let x479 = qd3 * x473;
+            let x480 = qd4 * x475;
+            let x481 = qd5 * x75;
+            let x482 = x10 - x318;
+            let cm56 = qd6 * x42 - x481
+                + k21 * (-qd7 * x482 - x480 + x479 + x478 + x477);
+            let x483 = qd1 * x470;
+            let x484 = qd2 * x472;
+            let x485 = qd3 * x474;
+            let x486 = qd4 * x476;
+            let x487 = qd5 * x306;
+            let cm57 = k21 * (x487 - qd6 * x482 - x486 + x485 + x484 + x483)
+                - qd7 * x363;
+            let x488 = x297 - x355;
+            let cm61 = -k21
+                * (qd4 * x446 - qd7 * x488 + qd5 * x469 - qd3 * x421 - qd2 * x397
+                    + x391);
+            let x489 = x302 - x372;
+            let cm62 = k21
+                * (qd7 * x489 - qd4 * x449 - qd5 * x471 - qd3 * x425 - x415 + x414);
+            let x490 = x296 - x354;
+            let cm63 = k21 * (qd7 * x490 - qd4 * x452 - qd5 * x473 - x440 - x439 + x438);
+            let x491 = x293 - x352;
+            let cm64 = -k21 * (x463 - qd7 * x491 - qd5 * x475 + x462 + x461 + x460);
+            let x492 = x10 + x318;
+            let cm65 = x481 - k21 * (-qd7 * x492 - x480 + x479 + x478 + x477);
+            let cm66 = k21 * (qd7 * x303);
+            let x493 = qd6 * x303 + qd5 * x492 + qd4 * x491 + qd3 * x490 + qd2 * x489
+                + qd1 * x488;
+            let cm67 = k21 * x493 - qd7 * x3;
+            let cm71 = -k21
+                * (qd6 * x488 + qd5 * x470 + qd4 * x447 - qd3 * x422 - qd2 * x398
                     + x393);
-            let x491 = x303 - x374;
-            let cm62 = k24
-                * (qd7 * x491 - qd4 * x451 - qd5 * x473 - qd3 * x427 - x417 + x416);
-            let x492 = x297 - x356;
-            let cm63 = k24 * (qd7 * x492 - qd4 * x454 - qd5 * x475 - x442 - x441 + x440);
-            let x493 = x294 - x354;
-            let cm64 = -k24 * (x465 - qd7 * x493 - qd5 * x477 + x464 + x463 + x462);
-            let x494 = x10 + x320;
-            let cm65 = x483 - k24 * (-qd7 * x494 - x482 + x481 + x480 + x479);
-            let cm66 = k24 * (qd7 * x305);
-            let x495 = qd6 * x305 + qd5 * x494 + qd4 * x493 + qd3 * x492 + qd2 * x491
-                + qd1 * x490;
-            let cm67 = k24 * x495 - qd7 * x3;
-            let cm71 = -k24
-                * (qd6 * x490 + qd5 * x472 + qd4 * x449 - qd3 * x424 - qd2 * x400
-                    + x395);
-            let cm72 = k24
-                * (-qd6 * x491 - qd5 * x474 - qd4 * x452 - qd3 * x428 - x420 + x419);
-            let cm73 = k24
-                * (-qd6 * x492 - qd5 * x476 - qd4 * x455 - x446 - x445 + x444);
-            let cm74 = -k24 * (qd6 * x493 - qd5 * x478 + x470 + x469 + x468 + x467);
-            let cm75 = -k24 * (qd6 * x494 + x489 - x488 + x487 + x486 + x485);
-            let cm76 = -k24 * x495;
+            let cm72 = k21
+                * (-qd6 * x489 - qd5 * x472 - qd4 * x450 - qd3 * x426 - x418 + x417);
+            let cm73 = k21
+                * (-qd6 * x490 - qd5 * x474 - qd4 * x453 - x444 - x443 + x442);
+            let cm74 = -k21 * (qd6 * x491 - qd5 * x476 + x468 + x467 + x466 + x465);
+            let cm75 = -k21 * (qd6 * x492 + x487 - x486 + x485 + x484 + x483);
+            let cm76 = -k21 * x493;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 7,
@@ -2266,7 +2262,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 571 additions, 667 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 567 additions, 659 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -2306,78 +2302,83 @@ impl ::dh_model::Robot<7> for Panda {
             let tau7: Value<Real, F> = Value(tau[6]);
             let k0: Value<Real, F> = Value::constant(0.0031274395439999996);
             let k1: Value<Real, F> = Value::constant(0.007735484874);
-            let k2: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k3: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k4: Value<Real, F> = Value::constant(0.107);
-            let k5: Value<Real, F> = Value::constant(0.088);
-            let k6: Value<Real, F> = Value::constant(0.004909651967360946);
-            let k7: Value<Real, F> = Value::constant(0.384);
-            let k8: Value<Real, F> = Value::constant(0.0825);
-            let k9: Value<Real, F> = Value::constant(0.000790217436631504);
-            let k10: Value<Real, F> = Value::constant(0.001210471889260615);
-            let k11: Value<Real, F> = Value::constant(0.176);
-            let k12: Value<Real, F> = Value::constant(0.16496755269500002);
-            let k13: Value<Real, F> = Value::constant(0.005511034382675315);
-            let k14: Value<Real, F> = Value::constant(0.00242094377852123);
-            let k15: Value<Real, F> = Value::constant(0.00010375891721868492);
-            let k16: Value<Real, F> = Value::constant(0.000395108718315752);
-            let k17: Value<Real, F> = Value::constant(0.000093569097314605);
-            let k18: Value<Real, F> = Value::constant(0.030389507210667303);
-            let k19: Value<Real, F> = Value::constant(0.06883270556900001);
-            let k20: Value<Real, F> = Value::constant(0.004025528436853144);
+            let k2: Value<Real, F> = Value::constant(0.0016724826617837778);
+            let k3: Value<Real, F> = Value::constant(0.000548359106408232);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k6: Value<Real, F> = Value::constant(0.384);
+            let k7: Value<Real, F> = Value::constant(0.0825);
+            let k8: Value<Real, F> = Value::constant(0.000790217436631504);
+            let k9: Value<Real, F> = Value::constant(0.001210471889260615);
+            let k10: Value<Real, F> = Value::constant(0.176);
+            let k11: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k12: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k13: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k14: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k15: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k16: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k17: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k18: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k19: Value<Real, F> = Value::constant(0.002012764218426572);
+            let k20: Value<Real, F> = Value::constant(0.5);
             let k21: Value<Real, F> = Value::constant(0.005793775497868747);
             let k22: Value<Real, F> = Value::constant(2.0);
-            let k23: Value<Real, F> = Value::constant(0.5);
-            let k24: Value<Real, F> = Value::constant(0.014653732538);
-            let k25: Value<Real, F> = Value::constant(0.067870631425);
-            let k26: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k28: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k29: Value<Real, F> = Value::constant(0.02713315926393551);
-            let k30: Value<Real, F> = Value::constant(0.054620354344549385);
-            let k31: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k23: Value<Real, F> = Value::constant(0.014653732538);
+            let k24: Value<Real, F> = Value::constant(0.067870631425);
+            let k25: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k26: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k27: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k28: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k29: Value<Real, F> = Value::constant(0.027310177172274692);
+            let k30: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k31: Value<Real, F> = Value::constant(0.165);
             let k32: Value<Real, F> = Value::constant(0.768);
             let k33: Value<Real, F> = Value::constant(0.49008027465000004);
             let k34: Value<Real, F> = Value::constant(1.720683553603);
-            let k35: Value<Real, F> = Value::constant(0.165);
-            let k36: Value<Real, F> = Value::constant(0.540829284939183);
-            let k37: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k38: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k39: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k40: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k41: Value<Real, F> = Value::constant(0.684157959872);
-            let k42: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k35: Value<Real, F> = Value::constant(0.540829284939183);
+            let k36: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k37: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k38: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k39: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k40: Value<Real, F> = Value::constant(0.316);
+            let k41: Value<Real, F> = Value::constant(0.216193915319552);
+            let k42: Value<Real, F> = Value::constant(0.008919761981448004);
             let k43: Value<Real, F> = Value::constant(0.00012191242095074308);
             let k44: Value<Real, F> = Value::constant(0.005487648106562256);
             let k45: Value<Real, F> = Value::constant(0.004377257121839584);
             let k46: Value<Real, F> = Value::constant(0.12445520614822148);
-            let k47: Value<Real, F> = Value::constant(0.316);
+            let k47: Value<Real, F> = Value::constant(0.005797932047583033);
             let k48: Value<Real, F> = Value::constant(0.011595864095166067);
             let k49: Value<Real, F> = Value::constant(0.632);
             let k50: Value<Real, F> = Value::constant(0.9896232897634765);
             let k51: Value<Real, F> = Value::constant(1.0357790547533403);
-            let k52: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k52: Value<Real, F> = Value::constant(0.00796671776787104);
             let k53: Value<Real, F> = Value::constant(0.0373374484894064);
             let k54: Value<Real, F> = Value::constant(0.000000000001);
             let k55: Value<Real, F> = Value::constant(9.81);
-            let k56: Value<Real, F> = Value::constant(0.0024887081888397156);
-            let k57: Value<Real, F> = Value::constant(0.0008841235305078014);
-            let k58: Value<Real, F> = Value::constant(0.031273630741175104);
-            let k59: Value<Real, F> = Value::constant(0.0029023121300534305);
-            let k60: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k61: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k62: Value<Real, F> = Value::constant(0.00796671776787104);
-            let k63: Value<Real, F> = Value::constant(0.046155764989863846);
-            let k64: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k65: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k66: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k67: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
-            let k68: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
-            let k69: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
-            let k70: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
-            let k71: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
-            let k72: Value<Real, F> = Value::constant(30.453575826852717);
-            let k73: Value<Real, F> = Value::constant(0.01993386669246);
+            let k56: Value<Real, F> = Value::constant(0.107);
+            let k57: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k58: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k59: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k60: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k61: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k62: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k63: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k64: Value<Real, F> = Value::constant(0.684157959872);
+            let k65: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k66: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k67: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k68: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k69: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k70: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k71: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
+            let k72: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
+            let k73: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
+            let k74: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
+            let k75: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
+            let k76: Value<Real, F> = Value::constant(30.453575826852717);
+            let k77: Value<Real, F> = Value::constant(0.01993386669246);
+            let k78: Value<Real, F> = Value::constant(0.00398335888393552);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2388,376 +2389,375 @@ impl ::dh_model::Robot<7> for Panda {
             ]);
             let x1 = k0 * c7 - k1 * s7;
             let x2 = k1 * c7 + k0 * s7;
-            let x3 = k2 * c7 - k3 * s7 + k4 * x2;
-            let x4 = k5 * x2 + k6;
-            let x5 = k3 * c7 + k2 * s7 - k4 * x1;
+            let x3 = k2 * c7 - k3 * s7;
+            let x4 = k4 * x2 + k5;
+            let x5 = k3 * c7 + k2 * s7;
             let x6 = c6 * x1;
             let x7 = s6 * x1;
             let x8 = c6 * x3 - s6 * x4;
             let x9 = s6 * x3 + c6 * x4;
             let x10 = s5 * x2 + c5 * x6;
             let x11 = s5 * x6 - c5 * x2;
-            let x12 = s5 * x5 + k7 * x11 + c5 * x8;
-            let x13 = x9 + k8 * x11;
-            let x14 = k8 * x7 + c5 * x5 + k7 * x10 - s5 * x8;
+            let x12 = s5 * x5 + k6 * x11 + c5 * x8;
+            let x13 = x9 + k7 * x11;
+            let x14 = c5 * x5 + k7 * x7 + k6 * x10 - s5 * x8;
             let x15 = c4 * x10 - s4 * x7;
             let x16 = c4 * x12 - s4 * x13;
-            let x17 = x14 - k8 * (c4 * x7 + s4 * x10);
-            let x18 = k8 * x11 - c4 * x13 - s4 * x12;
+            let x17 = x14 - k7 * (c4 * x7 + s4 * x10);
+            let x18 = k7 * x11 - c4 * x13 - s4 * x12;
             let x19 = c7 * c7 - s7 * s7;
             let x20 = c7 * s7;
-            let x21 = k9 * x20 + k10 * x19;
-            let x22 = x21 + k10;
-            let x23 = k11 * x2 + k10 - x21;
-            let x24 = x2 + k12;
-            let x25 = x3 + k13;
-            let x26 = k14 * x20 - k15 + k5 * x1 - k16 * x19;
-            let x27 = x5 + k17;
-            let x28 = x23 + k18;
-            let x29 = k19 * c6 - s6 * x24;
-            let x30 = k19 * s6 + c6 * x24;
+            let x21 = k8 * x20 + k9 * x19;
+            let x22 = x21 + k9;
+            let x23 = k10 * x2 + k9 - x21;
+            let x24 = x2 + k11;
+            let x25 = x3 + k12;
+            let x26 = k13 * x20 - k14 + k4 * x1 - k15 * x19;
+            let x27 = x5 + k16;
+            let x28 = x23 + k17;
+            let x29 = k18 * c6 - s6 * x24;
+            let x30 = k18 * s6 + c6 * x24;
             let x31 = c6 * x26 - s6 * x27;
-            let x32 = s6 * x26 + c6 * x27;
+            let x32 = c6 * x27 + s6 * x26;
             let x33 = c5 * x29;
             let x34 = s5 * x29;
-            let x35 = k7 * x34 - s5 * x28 - c5 * x31;
-            let x36 = x32 - k8 * x34;
-            let x37 = k8 * x30 + k7 * x33 - c5 * x28 + s5 * x31;
+            let x35 = k6 * x34 - s5 * x28 - c5 * x31;
+            let x36 = x32 - k7 * x34;
+            let x37 = k7 * x30 + k6 * x33 - c5 * x28 + s5 * x31;
             let x38 = c4 * x33 - s4 * x30;
             let x39 = s4 * x36 + c4 * x35;
-            let x40 = x37 - k8 * (c4 * x30 + s4 * x33);
-            let x41 = k8 * x34 + c4 * x36 - s4 * x35;
+            let x40 = x37 - k7 * (c4 * x30 + s4 * x33);
+            let x41 = k7 * x34 + c4 * x36 - s4 * x35;
             let x42 = c6 * c6 - s6 * s6;
             let x43 = c6 * s6;
-            let x44 = k11 * x2 + k20 + x22;
-            let x45 = k11 * x2 + k21 - x22;
-            let x46 = k22 * (x43 * x25) + k23 * (x42 * x45);
-            let x47 = k23 * x44 - x46;
-            let x48 = k23 * x44 + x46;
-            let x49 = x30 - k24;
-            let x50 = x1 + k25;
-            let x51 = x31 + k26;
-            let x52 = x43 * x45 + k27 - x42 * x25;
-            let x53 = x32 - k28;
+            let x44 = k4 * x2 + k19 + k20 * x22;
+            let x45 = k10 * x2 + k21 - x22;
+            let x46 = k22 * (x43 * x25) + k20 * (x42 * x45);
+            let x47 = x44 - x46;
+            let x48 = x44 + x46;
+            let x49 = x30 - k23;
+            let x50 = x1 + k24;
+            let x51 = x31 + k25;
+            let x52 = x43 * x45 + k26 - x42 * x25;
+            let x53 = x32 - k27;
             let x54 = c5 * x50 + s5 * x49;
             let x55 = s5 * x50 - c5 * x49;
             let x56 = c5 * x52 - s5 * x53;
-            let x57 = k7 * x55 - x56;
-            let x58 = k8 * x55 + k29 + x48;
-            let x59 = k7 * x54 + c5 * x53 + s5 * x52;
+            let x57 = k6 * x55 - x56;
+            let x58 = k7 * x55 + k28 + x48;
+            let x59 = k6 * x54 + c5 * x53 + s5 * x52;
             let x60 = c4 * x54;
             let x61 = c4 * x57 - s4 * x58;
-            let x62 = x59 - k8 * (s4 * x54);
-            let x63 = k8 * x55 - c4 * x58 - s4 * x57;
+            let x62 = x59 - k7 * (s4 * x54);
+            let x63 = k7 * x55 - c4 * x58 - s4 * x57;
             let x64 = c5 * c5 - s5 * s5;
             let x65 = c5 * s5;
-            let x66 = x23 + k30 + x47;
-            let x67 = x28 - k31 - x47;
-            let x68 = k23 * (x64 * x67) - k22 * (x65 * x51);
-            let x69 = k7 * x29 - k8 * x55;
-            let x70 = k32 * x29 + k29 + x48 - k22 * x69;
-            let x71 = k23 * x66 - k22 * x69 + x68;
-            let x72 = x55 + k33;
-            let x73 = x29 - k34;
-            let x74 = k35 * x55 - k36 + k22 * x69 - k23 * x66 + x68;
-            let x75 = k8 * x29 - k37 - k7 * x55 + x56;
-            let x76 = k8 * x54 - k38 - x64 * x51 - x65 * x67;
-            let x77 = x59 - k39;
-            let x78 = c4 * x73 + s4 * x72;
-            let x79 = s4 * x73 - c4 * x72;
-            let x80 = s4 * x77 + c4 * x76;
-            let x81 = s4 * x76 - c4 * x77;
-            let x82 = k8 * x79 + k40 + x71;
-            let x83 = c4 * c4 - s4 * s4;
-            let x84 = c4 * s4;
-            let x85 = x70 - x74;
-            let x86 = x70 + x74;
-            let x87 = k23 * (x83 * x86) - k22 * (x84 * x75);
-            let x88 = k23 * x85 - x87;
-            let x89 = k35 * x79 + k40 + x71;
-            let x90 = k35 * x79 + k23 * x85 + x87;
-            let x91 = x79 + k41;
-            let x92 = x54 + k42;
-            let x93 = k8 * x54 + k43 - x80;
-            let x94 = k8 * x78 - k44 - x83 * x75 - x84 * x86;
-            let x95 = x81 - k45;
-            let x96 = x90 + k46;
-            let x97 = k47 * (s3 * x92 - c3 * x91) - s3 * x95 + c3 * x94;
-            let x98 = k47 * (c3 * x92 + s3 * x91) - c3 * x95 - s3 * x94;
-            let x99 = c3 * c3 - s3 * s3;
-            let x100 = c3 * s3;
-            let x101 = x89 + k48 + x88;
-            let x102 = x88 + k48 - x89;
-            let x103 = k22 * (x100 * x93) + k23 * (x99 * x102);
-            let x104 = k49 * x78 - k50 - k23 * x101 - x103;
-            let x105 = k49 * x78 - k51 - k23 * x101 + x103;
-            let x106 = k22 * ((c2 * s2) * (x97 + k52)) - k53
-                - k23 * (x96 - x104 + (c2 * c2 - s2 * s2) * (x96 + x104));
-            let pivot1 = -x106;
-            if !(pivot1.get() > (-k54 * x106).get()) {
+            let x66 = k20 * (x23 + x47) + k29;
+            let x67 = x28 - k30 - x47;
+            let x68 = k20 * (x64 * x67) - k22 * (x65 * x51);
+            let x69 = k31 * x55 + k28 + x48;
+            let x70 = x66 - (k32 * x29 - k31 * x55) + x68;
+            let x71 = x55 + k33;
+            let x72 = x29 - k34;
+            let x73 = k32 * x29 - k35 - x66 + x68;
+            let x74 = k7 * x29 - k36 - k6 * x55 + x56;
+            let x75 = k7 * x54 - k37 - x64 * x51 - x65 * x67;
+            let x76 = x59 - k38;
+            let x77 = c4 * x72 + s4 * x71;
+            let x78 = s4 * x72 - c4 * x71;
+            let x79 = s4 * x76 + c4 * x75;
+            let x80 = s4 * x75 - c4 * x76;
+            let x81 = k7 * x78 + k39 + x70;
+            let x82 = c4 * c4 - s4 * s4;
+            let x83 = c4 * s4;
+            let x84 = x69 - x73;
+            let x85 = x69 + x73;
+            let x86 = k20 * (x82 * x85) - k22 * (x83 * x74);
+            let x87 = k20 * x84 - x86;
+            let x88 = k31 * x78 + k39 + x70;
+            let x89 = k31 * x78 + k20 * x84 + x86;
+            let x90 = k40 * x78 + k41;
+            let x91 = k40 * x54 + k42;
+            let x92 = k7 * x54 + k43 - x79;
+            let x93 = k7 * x77 - k44 - x82 * x74 - x83 * x85;
+            let x94 = x80 - k45;
+            let x95 = x89 + k46;
+            let x96 = s3 * x91 - c3 * x90 - s3 * x94 + c3 * x93;
+            let x97 = c3 * x91 + s3 * x90 - c3 * x94 - s3 * x93;
+            let x98 = c3 * c3 - s3 * s3;
+            let x99 = c3 * s3;
+            let x100 = k20 * (x88 + x87) + k47;
+            let x101 = x87 + k48 - x88;
+            let x102 = k22 * (x99 * x92) + k20 * (x98 * x101);
+            let x103 = k49 * x77 - k50 - x100 - x102;
+            let x104 = k49 * x77 - k51 - x100 + x102;
+            let x105 = (c2 * s2) * (k22 * x96 + k52) - k53
+                - k20 * (x95 - x103 + (c2 * c2 - s2 * s2) * (x95 + x103));
+            let pivot1 = -x105;
+            if !(pivot1.get() > (-k54 * x105).get()) {
                 return ::core::option::Option::None;
             }
-            let x107 = qd1 * s2;
-            let x108 = qd1 * c2;
-            let x109 = qd2 * x108;
-            let x110 = qd2 * x107;
+            let x106 = qd1 * s2;
+            let x107 = qd1 * c2;
+            let x108 = qd2 * x107;
+            let x109 = qd2 * x106;
+            let x110 = (x106 * x106).value();
             let x111 = (x107 * x107).value();
-            let x112 = (x108 * x108).value();
-            let x113 = qd2 * qd2;
-            let x114 = x107 * x108;
-            let x115 = k55 * c2 - k47 * (x113 + x111);
-            let x116 = c3 * x107 - qd2 * s3;
-            let x117 = qd2 * c3 + s3 * x107;
-            let x118 = qd3 + x108;
+            let x112 = qd2 * qd2;
+            let x113 = x106 * x107;
+            let x114 = k55 * c2 - k40 * (x112 + x110);
+            let x115 = c3 * x106 - qd2 * s3;
+            let x116 = qd2 * c3 + s3 * x106;
+            let x117 = qd3 + x107;
+            let x118 = (x115 * x115).value();
             let x119 = (x116 * x116).value();
             let x120 = (x117 * x117).value();
-            let x121 = (x118 * x118).value();
-            let x122 = (x116 * x117).value();
-            let x123 = (x118 * x116).value();
-            let x124 = (x118 * x117).value();
-            let x125 = x121 + x120;
-            let x126 = c4 * x116 - s4 * x118;
-            let x127 = c4 * x118 + s4 * x116;
-            let x128 = qd4 - x117;
+            let x121 = (x115 * x116).value();
+            let x122 = (x117 * x115).value();
+            let x123 = (x117 * x116).value();
+            let x124 = x120 + x119;
+            let x125 = c4 * x115 - s4 * x117;
+            let x126 = c4 * x117 + s4 * x115;
+            let x127 = qd4 - x116;
+            let x128 = (x125 * x125).value();
             let x129 = (x126 * x126).value();
             let x130 = (x127 * x127).value();
-            let x131 = (x128 * x128).value();
-            let x132 = (x126 * x127).value();
-            let x133 = (x128 * x126).value();
-            let x134 = (x128 * x127).value();
-            let x135 = x131 + x130;
-            let x136 = x131 + x129;
-            let x137 = s5 * x128 + c5 * x126;
-            let x138 = c5 * x128 - s5 * x126;
-            let x139 = qd5 + x127;
+            let x131 = (x125 * x126).value();
+            let x132 = (x127 * x125).value();
+            let x133 = (x127 * x126).value();
+            let x134 = x130 + x129;
+            let x135 = x130 + x128;
+            let x136 = s5 * x127 + c5 * x125;
+            let x137 = c5 * x127 - s5 * x125;
+            let x138 = qd5 + x126;
+            let x139 = (x136 * x136).value();
             let x140 = (x137 * x137).value();
             let x141 = (x138 * x138).value();
-            let x142 = (x139 * x139).value();
-            let x143 = (x137 * x138).value();
-            let x144 = (x139 * x137).value();
-            let x145 = (x139 * x138).value();
-            let x146 = c6 * x137 - s6 * x139;
-            let x147 = c6 * x139 + s6 * x137;
-            let x148 = qd6 + x138;
+            let x142 = (x136 * x137).value();
+            let x143 = (x138 * x136).value();
+            let x144 = (x138 * x137).value();
+            let x145 = c6 * x136 - s6 * x138;
+            let x146 = c6 * x138 + s6 * x136;
+            let x147 = qd6 + x137;
+            let x148 = (x145 * x145).value();
             let x149 = (x146 * x146).value();
             let x150 = (x147 * x147).value();
-            let x151 = (x148 * x148).value();
-            let x152 = (x146 * x147).value();
-            let x153 = (x148 * x146).value();
-            let x154 = (x148 * x147).value();
-            let x155 = x151 + x150;
-            let x156 = x151 + x149;
-            let x157 = c7 * x146 - s7 * x148;
-            let x158 = c7 * x148 + s7 * x146;
-            let x159 = qd7 - x147;
+            let x151 = (x145 * x146).value();
+            let x152 = (x147 * x145).value();
+            let x153 = (x147 * x146).value();
+            let x154 = x150 + x149;
+            let x155 = x150 + x148;
+            let x156 = c7 * x145 - s7 * x147;
+            let x157 = c7 * x147 + s7 * x145;
+            let x158 = qd7 - x146;
+            let x159 = (x156 * x156).value();
             let x160 = (x157 * x157).value();
             let x161 = (x158 * x158).value();
-            let x162 = (x159 * x159).value();
-            let x163 = (x157 * x158).value();
-            let x164 = (x159 * x157).value();
-            let x165 = (x159 * x158).value();
-            let x166 = k55 * s2 + k47 * x114;
-            let x167 = c3 * x109;
-            let x168 = s3 * x109;
-            let x169 = k49 * x168 - c3 * x166;
-            let x170 = k49 * x167 + s3 * x166;
-            let x171 = qd3 * x117 - x167;
-            let x172 = x168 + qd3 * x116;
-            let x173 = x110 - x122;
-            let x174 = x110 + x122;
-            let x175 = x123 + x172;
-            let x176 = k8 * x125 - x169;
-            let x177 = x170 - k8 * x174;
-            let x178 = x115 - k8 * x175;
-            let x179 = c4 * x176 - s4 * x178;
-            let x180 = s4 * x176 + c4 * x178;
-            let x181 = qd4 * x127 - s4 * x110 + c4 * x171;
-            let x182 = qd4 * x126 - c4 * x110 - s4 * x171;
-            let x183 = x132 - x172;
-            let x184 = x172 + x132;
-            let x185 = x133 + x182;
-            let x186 = x134 + x181;
-            let x187 = k8 * x135 - k7 * x183 - x179;
-            let x188 = k7 * x136 - k8 * x184 - x180;
-            let x189 = x177 - k8 * x185 - k7 * x186;
-            let x190 = c5 * x187 + s5 * x189;
-            let x191 = c5 * x189 - s5 * x187;
-            let x192 = qd5 * x138 - s5 * x172 - c5 * x181;
-            let x193 = c5 * x172 + qd5 * x137 - s5 * x181;
-            let x194 = x143 - x182;
-            let x195 = x143 + x182;
-            let x196 = x144 + x193;
-            let x197 = x145 + x192;
-            let x198 = c6 * x190 - s6 * x188;
-            let x199 = c6 * x188 + s6 * x190;
-            let x200 = s6 * x182 + qd6 * x147 - c6 * x192;
-            let x201 = c6 * x182 + qd6 * x146 + s6 * x192;
-            let x202 = x152 - x193;
-            let x203 = x152 + x193;
-            let x204 = x153 + x201;
-            let x205 = x154 + x200;
-            let x206 = k5 * x155 - k4 * x202 - x198;
-            let x207 = k4 * x156 - k5 * x203 - x199;
-            let x208 = x191 + k5 * x204 + k4 * x205;
-            let x209 = qd7 * x158 - s7 * x193 + c7 * x200;
-            let x210 = qd7 * x157 - c7 * x193 - s7 * x200;
-            let x211 = x163 - x201;
-            let x212 = x163 + x201;
-            let x213 = x164 + x210;
-            let x214 = x165 + x209;
-            let x215 = k1 * (x162 + x161) - k0 * x211;
-            let x216 = k0 * (x162 + x160) - k1 * x212;
-            let x217 = k1 * x213 + k0 * x214;
-            let x218 = k6 * x165 + k2 * x212 - k3 * (x161 - x162) + k14 * x209
-                - k16 * x213 + k0 * x207;
-            let x219 = k56 * x164 + k2 * (x160 - x162) - k3 * x211 - k16 * x214
-                + k1 * x207;
-            let x220 = k14 * x163 - k6 * x201 - k16 * (x160 - x161) + k3 * (x164 - x210)
-                + k2 * (x165 - x209) - k0 * (s7 * x208 + c7 * x206)
-                - k1 * (c7 * x208 - s7 * x206);
-            let x221 = c7 * x215 + s7 * x216;
-            let x222 = s7 * x215 - c7 * x216;
-            let x223 = k12 * x155 - k19 * x202 + x221;
-            let x224 = k19 * x156 - k12 * x203 + x217;
-            let x225 = k18 * x154 + k17 * (x150 - x151) + k15 * x203 - k57 * x200
-                + k13 * x204 + k19 * x191 + k4 * x222 + c7 * x218 - s7 * x219;
-            let x226 = k58 * x153 + k15 * (x149 - x151) + k17 * x202 + k13 * x205
-                + k12 * x191 + k5 * x222 - x220;
-            let x227 = k57 * x152 + k18 * x193 - k13 * (x149 - x150)
-                + k17 * (x153 - x201) - k15 * (x154 - x200) + k12 * x199 - k19 * x198
-                + k4 * x221 - k5 * x217 - s7 * x218 - c7 * x219;
-            let x228 = k24 * (x142 + x141) + k25 * x194 - c6 * x223 - s6 * x224;
-            let x229 = k25 * (x142 + x140) + k24 * x195 - k12 * x204 - k19 * x205 - x222;
-            let x230 = k24 * x196 - k25 * x197 + c6 * x224 - s6 * x223;
-            let x231 = k29 * x145 + k27 * x195 - k28 * (x141 - x142) + k31 * x192
-                + k25 * x188 + k26 * x196 - c6 * x225 + s6 * x226;
-            let x232 = k59 * x144 + k27 * (x140 - x142) - k28 * x194 + k26 * x197
-                - k24 * x188 + x227;
-            let x233 = k31 * x143 - k29 * x182 + k26 * (x140 - x141)
-                + k28 * (x144 - x193) + k27 * (x145 - x192) + k25 * x190 + k24 * x191
-                - s6 * x225 - c6 * x226;
-            let x234 = s5 * x229 + c5 * x228;
-            let x235 = s5 * x228 - c5 * x229;
-            let x236 = k33 * x135 - k34 * x183 + x234;
-            let x237 = k34 * x136 - k33 * x184 - x230;
-            let x238 = k33 * x185 + k34 * x186 - x235;
-            let x239 = k40 * x134 - k39 * (x130 - x131) - k34 * x177 - k38 * x184
-                + k36 * x181 + k37 * x185 - k7 * x235 - s5 * x232 - c5 * x231;
-            let x240 = k60 * x133 - k38 * (x129 - x131) - k33 * x177 - k39 * x183
-                + k37 * x186 - k8 * x235 - x233;
-            let x241 = k36 * x132 - k40 * x172 + k37 * (x129 - x130)
-                + k39 * (x133 - x182) - k38 * (x134 - x181) + k34 * x179 - k33 * x180
-                - k8 * x230 - k7 * x234 - c5 * x232 + s5 * x231;
-            let x242 = k41 * x125 - k42 * x173 - s4 * x237 - c4 * x236;
-            let x243 = k42 * (x121 + x119) + k41 * x174 + x238;
-            let x244 = k46 * x124 + k42 * x115 + k48 * x171 + k44 * x174
-                - k45 * (x120 - x121) - k43 * x175 - s4 * x240 + c4 * x239;
-            let x245 = k41 * x115 - k61 * x123 - k44 * (x119 - x121) - k45 * x173
-                + k43 * (x124 + x171) + x241 + k8 * (s4 * x236 - c4 * x237);
-            let x246 = k46 * x110 - k48 * x122 + k43 * (x119 - x120) + k42 * x169
-                - k41 * x170 - k45 * (x123 - x172) - k44 * (x124 - x171) + k8 * x238
-                - c4 * x240 - s4 * x239;
-            let x247 = tau1
+            let x162 = (x156 * x157).value();
+            let x163 = (x158 * x156).value();
+            let x164 = (x158 * x157).value();
+            let x165 = k55 * s2 + k40 * x113;
+            let x166 = c3 * x108;
+            let x167 = s3 * x108;
+            let x168 = k49 * x167 - c3 * x165;
+            let x169 = k49 * x166 + s3 * x165;
+            let x170 = qd3 * x116 - x166;
+            let x171 = x167 + qd3 * x115;
+            let x172 = x109 - x121;
+            let x173 = x109 + x121;
+            let x174 = x122 + x171;
+            let x175 = k7 * x124 - x168;
+            let x176 = x169 - k7 * x173;
+            let x177 = x114 - k7 * x174;
+            let x178 = c4 * x175 - s4 * x177;
+            let x179 = s4 * x175 + c4 * x177;
+            let x180 = qd4 * x126 - s4 * x109 + c4 * x170;
+            let x181 = qd4 * x125 - c4 * x109 - s4 * x170;
+            let x182 = x131 - x171;
+            let x183 = x171 + x131;
+            let x184 = x132 + x181;
+            let x185 = x133 + x180;
+            let x186 = k7 * x134 - k6 * x182 - x178;
+            let x187 = k6 * x135 - k7 * x183 - x179;
+            let x188 = x176 - k7 * x184 - k6 * x185;
+            let x189 = c5 * x186 + s5 * x188;
+            let x190 = c5 * x188 - s5 * x186;
+            let x191 = qd5 * x137 - s5 * x171 - c5 * x180;
+            let x192 = c5 * x171 + qd5 * x136 - s5 * x180;
+            let x193 = x142 - x181;
+            let x194 = x142 + x181;
+            let x195 = x143 + x192;
+            let x196 = x144 + x191;
+            let x197 = c6 * x189 - s6 * x187;
+            let x198 = c6 * x187 + s6 * x189;
+            let x199 = s6 * x181 + qd6 * x146 - c6 * x191;
+            let x200 = c6 * x181 + qd6 * x145 + s6 * x191;
+            let x201 = x151 - x192;
+            let x202 = x151 + x192;
+            let x203 = x152 + x200;
+            let x204 = x153 + x199;
+            let x205 = k4 * x154 - k56 * x201 - x197;
+            let x206 = k56 * x155 - k4 * x202 - x198;
+            let x207 = x190 + k4 * x203 + k56 * x204;
+            let x208 = qd7 * x157 - s7 * x192 + c7 * x199;
+            let x209 = qd7 * x156 - c7 * x192 - s7 * x199;
+            let x210 = x162 - x200;
+            let x211 = x162 + x200;
+            let x212 = x163 + x209;
+            let x213 = x164 + x208;
+            let x214 = k1 * (x161 + x160) - k0 * x210;
+            let x215 = k0 * (x161 + x159) - k1 * x211;
+            let x216 = k1 * x212 + k0 * x213;
+            let x217 = k5 * x164 + k57 * x211 - k58 * (x160 - x161) + k13 * x208
+                - k15 * x212 + k0 * x206;
+            let x218 = k59 * x163 + k57 * (x159 - x161) - k58 * x210 - k15 * x213
+                + k1 * x206;
+            let x219 = k13 * x162 - k5 * x200 - k15 * (x159 - x160) + k58 * (x163 - x209)
+                + k57 * (x164 - x208) - k0 * (s7 * x207 + c7 * x205)
+                - k1 * (c7 * x207 - s7 * x205);
+            let x220 = c7 * x214 + s7 * x215;
+            let x221 = s7 * x214 - c7 * x215;
+            let x222 = k11 * x154 - k18 * x201 + x220;
+            let x223 = k18 * x155 - k11 * x202 + x216;
+            let x224 = k17 * x153 + k16 * (x149 - x150) + k14 * x202 - k60 * x199
+                + k12 * x203 + k18 * x190 + k56 * x221 + c7 * x217 - s7 * x218;
+            let x225 = k61 * x152 + k14 * (x148 - x150) + k16 * x201 + k12 * x204
+                + k11 * x190 + k4 * x221 - x219;
+            let x226 = k60 * x151 + k17 * x192 - k12 * (x148 - x149)
+                + k16 * (x152 - x200) - k14 * (x153 - x199) + k11 * x198 - k18 * x197
+                + k56 * x220 - k4 * x216 - s7 * x217 - c7 * x218;
+            let x227 = k23 * (x141 + x140) + k24 * x193 - c6 * x222 - s6 * x223;
+            let x228 = k24 * (x141 + x139) + k23 * x194 - k11 * x203 - k18 * x204 - x221;
+            let x229 = k23 * x195 - k24 * x196 + c6 * x223 - s6 * x222;
+            let x230 = k28 * x144 + k26 * x194 - k27 * (x140 - x141) + k30 * x191
+                + k24 * x187 + k25 * x195 - c6 * x224 + s6 * x225;
+            let x231 = k62 * x143 + k26 * (x139 - x141) - k27 * x193 + k25 * x196
+                - k23 * x187 + x226;
+            let x232 = k30 * x142 - k28 * x181 + k25 * (x139 - x140)
+                + k27 * (x143 - x192) + k26 * (x144 - x191) + k24 * x189 + k23 * x190
+                - s6 * x224 - c6 * x225;
+            let x233 = s5 * x228 + c5 * x227;
+            let x234 = s5 * x227 - c5 * x228;
+            let x235 = k33 * x134 - k34 * x182 + x233;
+            let x236 = k34 * x135 - k33 * x183 - x229;
+            let x237 = k33 * x184 + k34 * x185 - x234;
+            let x238 = k39 * x133 - k38 * (x129 - x130) - k34 * x176 - k37 * x183
+                + k35 * x180 + k36 * x184 - k6 * x234 - s5 * x231 - c5 * x230;
+            let x239 = k63 * x132 - k37 * (x128 - x130) - k33 * x176 - k38 * x182
+                + k36 * x185 - k7 * x234 - x232;
+            let x240 = k35 * x131 - k39 * x171 + k36 * (x128 - x129)
+                + k38 * (x132 - x181) - k37 * (x133 - x180) + k34 * x178 - k33 * x179
+                - k7 * x229 - k6 * x233 - c5 * x231 + s5 * x230;
+            let x241 = k64 * x124 - k65 * x172 - s4 * x236 - c4 * x235;
+            let x242 = k65 * (x120 + x118) + k64 * x173 + x237;
+            let x243 = k46 * x123 + k65 * x114 + k48 * x170 + k44 * x173
+                - k45 * (x119 - x120) - k43 * x174 - s4 * x239 + c4 * x238;
+            let x244 = k64 * x114 - k66 * x122 - k44 * (x118 - x120) - k45 * x172
+                + k43 * (x123 + x170) + x240 + k7 * (s4 * x235 - c4 * x236);
+            let x245 = k46 * x109 - k48 * x121 + k43 * (x118 - x119) + k65 * x168
+                - k64 * x169 - k45 * (x122 - x171) - k44 * (x123 - x170) + k7 * x237
+                - c4 * x239 - s4 * x238;
+            let x246 = tau1
                 + c2
-                    * (k62 * x109 + k63 * x110 - k64 * x114 - k65 * (x111 - x113) + x246)
+                    * (k52 * x108 + k67 * x109 - k68 * x113 - k69 * (x110 - x112) + x245)
                 - s2
-                    * (k66 * x109 + k62 * x110 - k65 * x114 - k64 * (x112 - x113)
-                        - k47 * (c3 * x243 + s3 * x242) - c3 * x244 - s3 * x245);
-            let x248 = (-c2 * (x98 + k64) - s2 * (x100 * x102 + k65 - x99 * x93))
+                    * (k70 * x108 + k52 * x109 - k69 * x113 - k68 * (x111 - x112)
+                        - k40 * (c3 * x242 + s3 * x241) - c3 * x243 - s3 * x244);
+            let x247 = (-c2 * (x97 + k68) - s2 * (x99 * x101 + k69 - x98 * x92))
                 / pivot1;
-            let x249 = (c2 * x96 - s2 * x97) / pivot1;
-            let x250 = (s2 * (k47 * (s3 * x78) + c3 * x80 - s3 * x82) - c2 * x81)
+            let x248 = (c2 * x95 - s2 * x96) / pivot1;
+            let x249 = (s2 * (k40 * (s3 * x77) + c3 * x79 - s3 * x81) - c2 * x80)
                 / pivot1;
-            let x251 = (-c2 * x63
-                - s2 * (k47 * (c3 * x55 + s3 * x60) + s3 * x62 + c3 * x61)) / pivot1;
-            let x252 = (c2 * x41
-                + s2 * (k47 * (c3 * x34 + s3 * x38) + c3 * x39 + s3 * x40)) / pivot1;
-            let x253 = (c2 * x18
-                + s2 * (k47 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16)) / pivot1;
-            let x254 = x106 * x248;
-            let x255 = x105 - x248 * x254;
-            let pivot2 = -x255;
-            if !(pivot2.get() > (-k54 * x105).get()) {
+            let x250 = (-c2 * x63
+                - s2 * (k40 * (c3 * x55 + s3 * x60) + s3 * x62 + c3 * x61)) / pivot1;
+            let x251 = (c2 * x41
+                + s2 * (k40 * (c3 * x34 + s3 * x38) + c3 * x39 + s3 * x40)) / pivot1;
+            let x252 = (c2 * x18
+                + s2 * (k40 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16)) / pivot1;
+            let x253 = x105 * x247;
+            let x254 = x104 - x247 * x253;
+            let pivot2 = -x254;
+            if !(pivot2.get() > (-k54 * x104).get()) {
                 return ::core::option::Option::None;
             }
-            let x256 = (x249 * x254 - x98) / pivot2;
-            let x257 = (k47 * (c3 * x78) - s3 * x80 - c3 * x82 + x250 * x254) / pivot2;
-            let x258 = (-k47 * (c3 * x60 - s3 * x55) - c3 * x62 + s3 * x61 + x251 * x254)
+            let x255 = (x248 * x253 - x97) / pivot2;
+            let x256 = (k40 * (c3 * x77) - s3 * x79 - c3 * x81 + x249 * x253) / pivot2;
+            let x257 = (-k40 * (c3 * x60 - s3 * x55) - c3 * x62 + s3 * x61 + x250 * x253)
                 / pivot2;
-            let x259 = (k47 * (c3 * x38 - s3 * x34) + c3 * x40 - s3 * x39 + x252 * x254)
+            let x258 = (k40 * (c3 * x38 - s3 * x34) + c3 * x40 - s3 * x39 + x251 * x253)
                 / pivot2;
-            let x260 = (k47 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16 + x253 * x254)
+            let x259 = (k40 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16 + x252 * x253)
                 / pivot2;
-            let x261 = x106 * x249;
-            let x262 = x255 * x256;
-            let pivot3 = x90 + k46 + x249 * x261 + x256 * x262;
-            if !(pivot3.get() > (k54 * x90 + k67).get()) {
+            let x260 = x105 * x248;
+            let x261 = x254 * x255;
+            let pivot3 = x89 + k46 + x248 * x260 + x255 * x261;
+            if !(pivot3.get() > (k54 * x89 + k71).get()) {
                 return ::core::option::Option::None;
             }
-            let x263 = (x250 * x261 - x81 + x257 * x262) / pivot3;
-            let x264 = (x251 * x261 - x63 + x258 * x262) / pivot3;
-            let x265 = (x41 + x252 * x261 + x259 * x262) / pivot3;
-            let x266 = (x18 + x253 * x261 + x260 * x262) / pivot3;
-            let x267 = x106 * x250;
-            let x268 = x255 * x257;
-            let x269 = pivot3 * x263;
-            let pivot4 = x71 + k40 + x250 * x267 + x257 * x268 - x263 * x269;
-            if !(pivot4.get() > (k54 * x71 + k68).get()) {
+            let x262 = (x249 * x260 - x80 + x256 * x261) / pivot3;
+            let x263 = (x250 * x260 - x63 + x257 * x261) / pivot3;
+            let x264 = (x41 + x251 * x260 + x258 * x261) / pivot3;
+            let x265 = (x18 + x252 * x260 + x259 * x261) / pivot3;
+            let x266 = x105 * x249;
+            let x267 = x254 * x256;
+            let x268 = pivot3 * x262;
+            let pivot4 = x70 + k39 + x249 * x266 + x256 * x267 - x262 * x268;
+            if !(pivot4.get() > (k54 * x70 + k72).get()) {
                 return ::core::option::Option::None;
             }
-            let x270 = (x59 + x251 * x267 + x258 * x268 - x264 * x269) / pivot4;
-            let x271 = (x252 * x267 - x37 + x259 * x268 - x265 * x269) / pivot4;
-            let x272 = (x253 * x267 - x14 + x260 * x268 - x266 * x269) / pivot4;
-            let x273 = x106 * x251;
-            let x274 = x255 * x258;
-            let x275 = pivot3 * x264;
-            let x276 = pivot4 * x270;
-            let pivot5 = x48 + k29 + x251 * x273 + x258 * x274 - x264 * x275
-                - x270 * x276;
-            if !(pivot5.get() > (k54 * x48 + k69).get()) {
+            let x269 = (x59 + x250 * x266 + x257 * x267 - x263 * x268) / pivot4;
+            let x270 = (x251 * x266 - x37 + x258 * x267 - x264 * x268) / pivot4;
+            let x271 = (x252 * x266 - x14 + x259 * x267 - x265 * x268) / pivot4;
+            let x272 = x105 * x250;
+            let x273 = x254 * x257;
+            let x274 = pivot3 * x263;
+            let x275 = pivot4 * x269;
+            let pivot5 = x48 + k28 + x250 * x272 + x257 * x273 - x263 * x274
+                - x269 * x275;
+            if !(pivot5.get() > (k54 * x48 + k73).get()) {
                 return ::core::option::Option::None;
             }
-            let x277 = (x32 + x252 * x273 + x259 * x274 - x265 * x275 - x271 * x276)
+            let x276 = (x32 + x251 * x272 + x258 * x273 - x264 * x274 - x270 * x275)
                 / pivot5;
-            let x278 = (x253 * x273 - x9 + x260 * x274 - x266 * x275 - x272 * x276)
+            let x277 = (x252 * x272 - x9 + x259 * x273 - x265 * x274 - x271 * x275)
                 / pivot5;
-            let x279 = x106 * x252;
-            let x280 = x255 * x259;
-            let x281 = pivot3 * x265;
-            let x282 = pivot4 * x271;
-            let x283 = pivot5 * x277;
-            let pivot6 = x23 + k18 + x252 * x279 + x259 * x280 - x265 * x281
-                - x271 * x282 - x277 * x283;
-            if !(pivot6.get() > (k54 * x23 + k70).get()) {
+            let x278 = x105 * x251;
+            let x279 = x254 * x258;
+            let x280 = pivot3 * x264;
+            let x281 = pivot4 * x270;
+            let x282 = pivot5 * x276;
+            let pivot6 = x23 + k17 + x251 * x278 + x258 * x279 - x264 * x280
+                - x270 * x281 - x276 * x282;
+            if !(pivot6.get() > (k54 * x23 + k74).get()) {
                 return ::core::option::Option::None;
             }
-            let x284 = (x253 * x279 - x5 + x260 * x280 - x266 * x281 - x272 * x282
-                - x278 * x283) / pivot6;
-            let pivot7 = x253 * (x106 * x253) + k6 + x260 * (x255 * x260)
-                - x266 * (pivot3 * x266) - x272 * (pivot4 * x272)
-                - x278 * (pivot5 * x278) - x284 * (pivot6 * x284);
-            if !(pivot7.get() > k71.get()) {
+            let x283 = (x252 * x278 - x5 + x259 * x279 - x265 * x280 - x271 * x281
+                - x277 * x282) / pivot6;
+            let pivot7 = x252 * (x105 * x252) + k5 + x259 * (x254 * x259)
+                - x265 * (pivot3 * x265) - x271 * (pivot4 * x271)
+                - x277 * (pivot5 * x277) - x283 * (pivot6 * x283);
+            if !(pivot7.get() > k75.get()) {
                 return ::core::option::Option::None;
             }
-            let x285 = tau2 + k72 * s2 - k73 * c2 + k50 * x114 + k52 * (x111 - x112)
-                + k47 * (c3 * x242 - s3 * x243) + c3 * x245 - s3 * x244 - x247 * x248;
-            let x286 = tau3 + x246 - x247 * x249 - x285 * x256;
-            let x287 = tau4 - x241 - x247 * x250 - x285 * x257 - x286 * x263;
-            let x288 = tau5 + x233 - x247 * x251 - x285 * x258 - x286 * x264
-                - x287 * x270;
-            let x289 = tau6 + x227 - x247 * x252 - x285 * x259 - x286 * x265
-                - x287 * x271 - x288 * x277;
-            let qdd7 = (tau7 - x220 - x247 * x253 - x285 * x260 - x286 * x266
-                - x287 * x272 - x288 * x278 - x289 * x284) / pivot7;
-            let qdd6 = x289 / pivot6 - x284 * qdd7;
-            let qdd5 = x288 / pivot5 - x278 * qdd7 - x277 * qdd6;
-            let qdd4 = x287 / pivot4 - x272 * qdd7 - x271 * qdd6 - x270 * qdd5;
-            let qdd3 = x286 / pivot3 - x266 * qdd7 - x265 * qdd6 - x264 * qdd5
-                - x263 * qdd4;
-            let qdd2 = x285 / pivot2 - x260 * qdd7 - x259 * qdd6 - x258 * qdd5
-                - x257 * qdd4 - x256 * qdd3;
-            let qdd1 = x247 / pivot1 - x253 * qdd7 - x252 * qdd6 - x251 * qdd5
-                - x250 * qdd4 - x249 * qdd3 - x248 * qdd2;
+            let x284 = tau2 + k76 * s2 - k77 * c2 + k50 * x113 + k78 * (x110 - x111)
+                + k40 * (c3 * x241 - s3 * x242) + c3 * x244 - s3 * x243 - x246 * x247;
+            let x285 = tau3 + x245 - x246 * x248 - x284 * x255;
+            let x286 = tau4 - x240 - x246 * x249 - x284 * x256 - x285 * x262;
+            let x287 = tau5 + x232 - x246 * x250 - x284 * x257 - x285 * x263
+                - x286 * x269;
+            let x288 = tau6 + x226 - x246 * x251 - x284 * x258 - x285 * x264
+                - x286 * x270 - x287 * x276;
+            let qdd7 = (tau7 - x219 - x246 * x252 - x284 * x259 - x285 * x265
+                - x286 * x271 - x287 * x277 - x288 * x283) / pivot7;
+            let qdd6 = x288 / pivot6 - x283 * qdd7;
+            let qdd5 = x287 / pivot5 - x277 * qdd7 - x276 * qdd6;
+            let qdd4 = x286 / pivot4 - x271 * qdd7 - x270 * qdd6 - x269 * qdd5;
+            let qdd3 = x285 / pivot3 - x265 * qdd7 - x264 * qdd6 - x263 * qdd5
+                - x262 * qdd4;
+            let qdd2 = x284 / pivot2 - x259 * qdd7 - x258 * qdd6 - x257 * qdd5
+                - x256 * qdd4 - x255 * qdd3;
+            let qdd1 = x246 / pivot1 - x252 * qdd7 - x251 * qdd6 - x250 * qdd5
+                - x249 * qdd4 - x248 * qdd3 - x247 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -2784,7 +2784,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 128 additions, 186 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 128 additions, 185 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -2820,62 +2820,66 @@ impl ::dh_model::Robot<7> for Panda {
             let k4: Value<Real, F> = Value::constant(0.088);
             let k5: Value<Real, F> = Value::constant(0.004606581888605612);
             let k6: Value<Real, F> = Value::constant(0.161197740512);
-            let k7: Value<Real, F> = Value::constant(0.09850206933);
-            let k8: Value<Real, F> = Value::constant(0.374644408005);
-            let k9: Value<Real, F> = Value::constant(0.19076837715);
-            let k10: Value<Real, F> = Value::constant(0.126729164208);
-            let k11: Value<Real, F> = Value::constant(0.214708623208);
-            let k12: Value<Real, F> = Value::constant(0.088844724872);
-            let k13: Value<Real, F> = Value::constant(1.7939475);
-            let k14: Value<Real, F> = Value::constant(0.05034347249);
-            let k15: Value<Real, F> = Value::constant(0.014653732538);
-            let k16: Value<Real, F> = Value::constant(0.047121686402);
-            let k17: Value<Real, F> = Value::constant(0.023526756935);
-            let k18: Value<Real, F> = Value::constant(0.10024161669500001);
-            let k19: Value<Real, F> = Value::constant(0.017527158935000002);
-            let k20: Value<Real, F> = Value::constant(0.612973);
-            let k21: Value<Real, F> = Value::constant(0.0031274395439999996);
-            let k22: Value<Real, F> = Value::constant(0.007735484874);
-            let k23: Value<Real, F> = Value::constant(0.8332775);
-            let k24: Value<Real, F> = Value::constant(0.033394905366);
-            let k25: Value<Real, F> = Value::constant(0.367761);
-            let k26: Value<Real, F> = Value::constant(0.5);
-            let k27: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k28: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k29: Value<Real, F> = Value::constant(0.00850351162402155);
-            let k30: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k31: Value<Real, F> = Value::constant(0.028124284712194955);
-            let k32: Value<Real, F> = Value::constant(0.026534991901690206);
-            let k33: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k34: Value<Real, F> = Value::constant(0.05649492601407083);
-            let k35: Value<Real, F> = Value::constant(0.008248333140675744);
-            let k36: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k37: Value<Real, F> = Value::constant(0.05287838199960611);
-            let k38: Value<Real, F> = Value::constant(0.01824920229252011);
-            let k39: Value<Real, F> = Value::constant(0.06767727025085991);
-            let k40: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k41: Value<Real, F> = Value::constant(0.02771584317362585);
-            let k42: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k43: Value<Real, F> = Value::constant(0.03239943042445132);
-            let k44: Value<Real, F> = Value::constant(0.0775861490525396);
-            let k45: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k46: Value<Real, F> = Value::constant(0.03942757095803552);
-            let k47: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k48: Value<Real, F> = Value::constant(0.010869510762828563);
-            let k49: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k50: Value<Real, F> = Value::constant(0.03146037232526039);
-            let k51: Value<Real, F> = Value::constant(0.00010375891721868492);
-            let k52: Value<Real, F> = Value::constant(0.0024804603581707893);
-            let k53: Value<Real, F> = Value::constant(0.001524110902883315);
-            let k54: Value<Real, F> = Value::constant(0.011794560230238949);
-            let k55: Value<Real, F> = Value::constant(0.000093569097314605);
-            let k56: Value<Real, F> = Value::constant(0.01056776613310695);
-            let k57: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k58: Value<Real, F> = Value::constant(0.014045526761273585);
-            let k59: Value<Real, F> = Value::constant(0.000395108718315752);
-            let k60: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k61: Value<Real, F> = Value::constant(0.011624582982752355);
-            let k62: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k7: Value<Real, F> = Value::constant(0.040046415889728);
+            let k8: Value<Real, F> = Value::constant(0.067847924933728);
+            let k9: Value<Real, F> = Value::constant(0.028074933059552);
+            let k10: Value<Real, F> = Value::constant(0.09850206933);
+            let k11: Value<Real, F> = Value::constant(0.374644408005);
+            let k12: Value<Real, F> = Value::constant(0.19076837715);
+            let k13: Value<Real, F> = Value::constant(0.0019526775131380502);
+            let k14: Value<Real, F> = Value::constant(0.0387930745262698);
+            let k15: Value<Real, F> = Value::constant(0.0008222437886846352);
+            let k16: Value<Real, F> = Value::constant(1.7939475);
+            let k17: Value<Real, F> = Value::constant(0.05034347249);
+            let k18: Value<Real, F> = Value::constant(0.014653732538);
+            let k19: Value<Real, F> = Value::constant(0.047121686402);
+            let k20: Value<Real, F> = Value::constant(0.023526756935);
+            let k21: Value<Real, F> = Value::constant(0.10024161669500001);
+            let k22: Value<Real, F> = Value::constant(0.017527158935000002);
+            let k23: Value<Real, F> = Value::constant(0.005897280115119474);
+            let k24: Value<Real, F> = Value::constant(0.00005187945860934246);
+            let k25: Value<Real, F> = Value::constant(0.0000467845486573025);
+            let k26: Value<Real, F> = Value::constant(0.612973);
+            let k27: Value<Real, F> = Value::constant(0.0031274395439999996);
+            let k28: Value<Real, F> = Value::constant(0.007735484874);
+            let k29: Value<Real, F> = Value::constant(0.8332775);
+            let k30: Value<Real, F> = Value::constant(0.033394905366);
+            let k31: Value<Real, F> = Value::constant(0.367761);
+            let k32: Value<Real, F> = Value::constant(0.5);
+            let k33: Value<Real, F> = Value::constant(0.06767727025085991);
+            let k34: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k35: Value<Real, F> = Value::constant(0.02771584317362585);
+            let k36: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k37: Value<Real, F> = Value::constant(0.03239943042445132);
+            let k38: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k39: Value<Real, F> = Value::constant(0.0024804603581707893);
+            let k40: Value<Real, F> = Value::constant(0.001524110902883315);
+            let k41: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k42: Value<Real, F> = Value::constant(0.01056776613310695);
+            let k43: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k44: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k45: Value<Real, F> = Value::constant(0.00850351162402155);
+            let k46: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k47: Value<Real, F> = Value::constant(0.028124284712194955);
+            let k48: Value<Real, F> = Value::constant(0.026534991901690206);
+            let k49: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k50: Value<Real, F> = Value::constant(0.05649492601407083);
+            let k51: Value<Real, F> = Value::constant(0.008248333140675744);
+            let k52: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k53: Value<Real, F> = Value::constant(0.05287838199960611);
+            let k54: Value<Real, F> = Value::constant(0.01824920229252011);
+            let k55: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k56: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k57: Value<Real, F> = Value::constant(0.03146037232526039);
+            let k58: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k59: Value<Real, F> = Value::constant(0.03942757095803552);
+            let k60: Value<Real, F> = Value::constant(0.010869510762828563);
+            let k61: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k62: Value<Real, F> = Value::constant(0.014045526761273585);
+            let k63: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k64: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k65: Value<Real, F> = Value::constant(0.011624582982752355);
+            let k66: Value<Real, F> = Value::constant(0.004909651967360946);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2920,35 +2924,35 @@ impl ::dh_model::Robot<7> for Panda {
             let x34 = s7 * x33 + c7 * x31;
             let x35 = c7 * x33 - s7 * x31;
             let kinetic = k5 * (qd1 * qd1) + k6 * (x4 * x4 + x3 * x3)
-                + x21 * (k7 * x7 - k8 * x8) + x18 * (k8 * x6 - k9 * x7)
-                - k1 * (x4 * (k10 * x5 + k11 * x4) + x3 * (k11 * x3 - k12 * x5))
-                - x22 * (k7 * x6 - k9 * x8) + k13 * (x18 * x18 + x21 * x21 + x22 * x22)
-                + x24 * (k14 * x9 + k15 * x10) - (k16 * x10 - k14 * x11) * x26
-                - (k15 * x11 + k16 * x9) * x27 - x27 * (k17 * x12 - k18 * x13)
-                + (k19 * x13 - k17 * x14) * x29 + (k19 * x12 - k18 * x14) * x30
-                + k20 * (x24 * x24 + x26 * x26 + x28) - x32 * (k21 * x15 - k22 * x16)
-                + k23 * (x28 + x29 * x29 + x30 * x30) - (k24 * x16 - k21 * x17) * x34
-                - (k24 * x15 - k22 * x17) * x35
-                + k25 * (x32 * x32 + x34 * x34 + x35 * x35)
-                - k26
-                    * (x1 * (k27 * qd2 + k28 * x2 - k29 * x1)
-                        + x2 * (k30 * qd2 + k28 * x1 - k31 * x2)
-                        - qd2 * (k32 * qd2 - k27 * x1 - k30 * x2)
-                        - (x3 * (k33 * x5 + k34 * x3 + k35 * x4)
-                            + x4 * (k35 * x3 - k36 * x5 + k37 * x4)
-                            + x5 * (k38 * x5 + k33 * x3 - k36 * x4))
-                        - (x6 * (k39 * x6 - k40 * x8 - k41 * x7)
-                            - x7 * (k42 * x8 + k41 * x6 - k43 * x7)
-                            - x8 * (k40 * x6 - k44 * x8 + k42 * x7))
-                        - (x9 * (k45 * x11 + k46 * x9 - k47 * x10)
-                            + x11 * (k48 * x11 + k45 * x9 - k49 * x10)
-                            - x10 * (k49 * x11 + k47 * x9 - k50 * x10))
-                        - (x12 * (k51 * x14 + k52 * x12 - k53 * x13)
-                            + x14 * (k54 * x14 + k51 * x12 + k55 * x13)
-                            - x13 * (k53 * x12 - k55 * x14 - k56 * x13))
-                        - (x15 * (k57 * x17 + k58 * x15 + k59 * x16)
-                            + x16 * (k59 * x15 - k60 * x17 + k61 * x16)
-                            + x17 * (k62 * x17 + k57 * x15 - k60 * x16)));
+                - x4 * (k7 * x5 + k8 * x4) - x3 * (k8 * x3 - k9 * x5)
+                + x21 * (k10 * x7 - k11 * x8) + x18 * (k11 * x6 - k12 * x7)
+                - x22 * (k10 * x6 - k12 * x8) - x8 * (k13 * x6 - k14 * x8 + k15 * x7)
+                + k16 * (x18 * x18 + x21 * x21 + x22 * x22)
+                + x24 * (k17 * x9 + k18 * x10) - (k19 * x10 - k17 * x11) * x26
+                - (k18 * x11 + k19 * x9) * x27 - x27 * (k20 * x12 - k21 * x13)
+                + (k22 * x13 - k20 * x14) * x29 + (k22 * x12 - k21 * x14) * x30
+                + x14 * (k23 * x14 + k24 * x12 + k25 * x13)
+                + k26 * (x24 * x24 + x26 * x26 + x28) - x32 * (k27 * x15 - k28 * x16)
+                + k29 * (x28 + x29 * x29 + x30 * x30) - (k30 * x16 - k27 * x17) * x34
+                - (k30 * x15 - k28 * x17) * x35
+                + k31 * (x32 * x32 + x34 * x34 + x35 * x35)
+                + k32
+                    * (x6 * (k33 * x6 - k34 * x8 - k35 * x7)
+                        - x7 * (k36 * x8 + k35 * x6 - k37 * x7)
+                        + (x12 * (k38 * x14 + k39 * x12 - k40 * x13)
+                            - x13 * (k40 * x12 - k41 * x14 - k42 * x13))
+                        - (x1 * (k43 * qd2 + k44 * x2 - k45 * x1)
+                            + x2 * (k46 * qd2 + k44 * x1 - k47 * x2)
+                            - qd2 * (k48 * qd2 - k43 * x1 - k46 * x2)
+                            - x3 * (k49 * x5 + k50 * x3 + k51 * x4)
+                            - x4 * (k51 * x3 - k52 * x5 + k53 * x4)
+                            - x5 * (k54 * x5 + k49 * x3 - k52 * x4)
+                            + x10 * (k55 * x11 + k56 * x9 - k57 * x10)
+                            - x9 * (k58 * x11 + k59 * x9 - k56 * x10)
+                            - x11 * (k60 * x11 + k58 * x9 - k55 * x10)
+                            - x15 * (k61 * x17 + k62 * x15 + k63 * x16)
+                            - x16 * (k63 * x15 - k64 * x17 + k65 * x16)
+                            - x17 * (k66 * x17 + k61 * x15 - k64 * x16)));
             kinetic.get()
         }
         ::dh_model::__private::dispatch::<
@@ -2960,7 +2964,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd),
         )
     }
-    /// Straight-line code: 26 additions, 36 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 20 additions, 30 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn potential_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -2978,25 +2982,19 @@ impl ::dh_model::Robot<7> for Panda {
             let q5: Value<Real, F> = Value(q[4]);
             let q6: Value<Real, F> = Value(q[5]);
             let q7: Value<Real, F> = Value(q[6]);
-            let k0: Value<Real, F> = Value::constant(0.316);
-            let k1: Value<Real, F> = Value::constant(0.333);
-            let k2: Value<Real, F> = Value::constant(0.0825);
-            let k3: Value<Real, F> = Value::constant(8.08451866357272);
-            let k4: Value<Real, F> = Value::constant(28.898192660219998);
-            let k5: Value<Real, F> = Value::constant(0.01993386669246);
-            let k6: Value<Real, F> = Value::constant(0.2769078007531801);
-            let k7: Value<Real, F> = Value::constant(0.87156675099432);
-            let k8: Value<Real, F> = Value::constant(35.19724995);
-            let k9: Value<Real, F> = Value::constant(1.8714377798415);
-            let k10: Value<Real, F> = Value::constant(3.2129978989254298);
-            let k11: Value<Real, F> = Value::constant(0.14375311619778);
-            let k12: Value<Real, F> = Value::constant(0.66581089427925);
-            let k13: Value<Real, F> = Value::constant(35.59090563);
-            let k14: Value<Real, F> = Value::constant(0.384);
-            let k15: Value<Real, F> = Value::constant(1.61833169193795);
-            let k16: Value<Real, F> = Value::constant(0.67524884163189);
-            let k17: Value<Real, F> = Value::constant(0.07588510661394);
-            let k18: Value<Real, F> = Value::constant(0.030680181926639998);
+            let k0: Value<Real, F> = Value::constant(30.45357582685272);
+            let k1: Value<Real, F> = Value::constant(52.47064846836);
+            let k2: Value<Real, F> = Value::constant(0.01993386669246);
+            let k3: Value<Real, F> = Value::constant(0.2769078007531801);
+            let k4: Value<Real, F> = Value::constant(6.711589586344321);
+            let k5: Value<Real, F> = Value::constant(4.8076874943165);
+            let k6: Value<Real, F> = Value::constant(16.87990566084543);
+            let k7: Value<Real, F> = Value::constant(0.14375311619778);
+            let k8: Value<Real, F> = Value::constant(0.66581089427925);
+            let k9: Value<Real, F> = Value::constant(1.61833169193795);
+            let k10: Value<Real, F> = Value::constant(0.67524884163189);
+            let k11: Value<Real, F> = Value::constant(0.07588510661394);
+            let k12: Value<Real, F> = Value::constant(0.030680181926639998);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -3007,16 +3005,14 @@ impl ::dh_model::Robot<7> for Panda {
             ]);
             let x1 = c3 * s2;
             let x2 = s2 * s3;
-            let x3 = k0 * c2 + k1 - k2 * x1;
-            let x4 = c4 * x1 - c2 * s4;
-            let x5 = c2 * c4 + s4 * x1;
-            let x6 = c5 * x4 - s5 * x2;
-            let x7 = c5 * x2 + s5 * x4;
-            let x8 = c6 * x6 - s6 * x5;
-            let potential = k3 * c2 + k4 + k5 * s2 + k6 * x2 - k7 * x1 + k8 * x3
-                + k9 * x4 + k10 * x5 + k11 * x6 + k12 * x7
-                + k13 * (x3 + k2 * x4 + k14 * x5) - k15 * x8 - k16 * (c6 * x5 + s6 * x6)
-                - k17 * (s7 * x7 + c7 * x8) - k18 * (s7 * x8 - c7 * x7);
+            let x3 = c4 * x1 - c2 * s4;
+            let x4 = c2 * c4 + s4 * x1;
+            let x5 = c5 * x3 - s5 * x2;
+            let x6 = c5 * x2 + s5 * x3;
+            let x7 = c6 * x5 - s6 * x4;
+            let potential = k0 * c2 + k1 + k2 * s2 + k3 * x2 - k4 * x1 + k5 * x3
+                + k6 * x4 + k7 * x5 + k8 * x6 - k9 * x7 - k10 * (c6 * x4 + s6 * x5)
+                - k11 * (s7 * x6 + c7 * x7) - k12 * (s7 * x7 - c7 * x6);
             potential.get()
         }
         ::dh_model::__private::dispatch::<
@@ -5129,7 +5125,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 3931 additions, 4725 multiplications, 35 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 3922 additions, 4704 multiplications, 35 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -5183,56 +5179,56 @@ impl ::dh_model::Robot<7> for Panda {
             let tau7: Value<Real, F> = Value(tau[6]);
             let k0: Value<Real, F> = Value::constant(0.0031274395439999996);
             let k1: Value<Real, F> = Value::constant(0.007735484874);
-            let k2: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k3: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k4: Value<Real, F> = Value::constant(0.107);
-            let k5: Value<Real, F> = Value::constant(0.088);
-            let k6: Value<Real, F> = Value::constant(0.004909651967360946);
-            let k7: Value<Real, F> = Value::constant(0.384);
-            let k8: Value<Real, F> = Value::constant(0.0825);
-            let k9: Value<Real, F> = Value::constant(0.316);
-            let k10: Value<Real, F> = Value::constant(0.000790217436631504);
-            let k11: Value<Real, F> = Value::constant(0.001210471889260615);
-            let k12: Value<Real, F> = Value::constant(0.176);
-            let k13: Value<Real, F> = Value::constant(0.16496755269500002);
-            let k14: Value<Real, F> = Value::constant(0.005511034382675315);
-            let k15: Value<Real, F> = Value::constant(0.00242094377852123);
-            let k16: Value<Real, F> = Value::constant(0.00010375891721868492);
-            let k17: Value<Real, F> = Value::constant(0.000395108718315752);
-            let k18: Value<Real, F> = Value::constant(0.000093569097314605);
-            let k19: Value<Real, F> = Value::constant(0.030389507210667303);
-            let k20: Value<Real, F> = Value::constant(0.06883270556900001);
-            let k21: Value<Real, F> = Value::constant(0.004025528436853144);
+            let k2: Value<Real, F> = Value::constant(0.0016724826617837778);
+            let k3: Value<Real, F> = Value::constant(0.000548359106408232);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k6: Value<Real, F> = Value::constant(0.384);
+            let k7: Value<Real, F> = Value::constant(0.0825);
+            let k8: Value<Real, F> = Value::constant(0.316);
+            let k9: Value<Real, F> = Value::constant(0.000790217436631504);
+            let k10: Value<Real, F> = Value::constant(0.001210471889260615);
+            let k11: Value<Real, F> = Value::constant(0.176);
+            let k12: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k13: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k14: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k15: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k16: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k17: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k18: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k19: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k20: Value<Real, F> = Value::constant(0.002012764218426572);
+            let k21: Value<Real, F> = Value::constant(0.5);
             let k22: Value<Real, F> = Value::constant(0.005793775497868747);
             let k23: Value<Real, F> = Value::constant(2.0);
-            let k24: Value<Real, F> = Value::constant(0.5);
-            let k25: Value<Real, F> = Value::constant(0.014653732538);
-            let k26: Value<Real, F> = Value::constant(0.067870631425);
-            let k27: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k28: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k29: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k30: Value<Real, F> = Value::constant(0.02713315926393551);
-            let k31: Value<Real, F> = Value::constant(0.054620354344549385);
-            let k32: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k24: Value<Real, F> = Value::constant(0.014653732538);
+            let k25: Value<Real, F> = Value::constant(0.067870631425);
+            let k26: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k28: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k29: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k30: Value<Real, F> = Value::constant(0.027310177172274692);
+            let k31: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k32: Value<Real, F> = Value::constant(0.165);
             let k33: Value<Real, F> = Value::constant(0.768);
             let k34: Value<Real, F> = Value::constant(0.49008027465000004);
             let k35: Value<Real, F> = Value::constant(1.720683553603);
-            let k36: Value<Real, F> = Value::constant(0.165);
-            let k37: Value<Real, F> = Value::constant(0.540829284939183);
-            let k38: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k39: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k40: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k41: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k42: Value<Real, F> = Value::constant(0.684157959872);
-            let k43: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k44: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k45: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k46: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k47: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k36: Value<Real, F> = Value::constant(0.540829284939183);
+            let k37: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k38: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k39: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k40: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k41: Value<Real, F> = Value::constant(0.216193915319552);
+            let k42: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k43: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k44: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k45: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k46: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k47: Value<Real, F> = Value::constant(0.005797932047583033);
             let k48: Value<Real, F> = Value::constant(0.011595864095166067);
             let k49: Value<Real, F> = Value::constant(0.632);
             let k50: Value<Real, F> = Value::constant(0.9896232897634765);
-            let k51: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k51: Value<Real, F> = Value::constant(0.00796671776787104);
             let k52: Value<Real, F> = Value::constant(0.01026110182100817);
             let k53: Value<Real, F> = Value::constant(0.0007689361029464);
             let k54: Value<Real, F> = Value::constant(1.0357790547533403);
@@ -5242,70 +5238,73 @@ impl ::dh_model::Robot<7> for Panda {
             let k58: Value<Real, F> = Value::constant(0.00484188755704246);
             let k59: Value<Real, F> = Value::constant(0.001580434873263008);
             let k60: Value<Real, F> = Value::constant(9.81);
-            let k61: Value<Real, F> = Value::constant(0.0024887081888397156);
-            let k62: Value<Real, F> = Value::constant(0.0008841235305078014);
-            let k63: Value<Real, F> = Value::constant(0.031273630741175104);
-            let k64: Value<Real, F> = Value::constant(0.0029023121300534305);
-            let k65: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k66: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k67: Value<Real, F> = Value::constant(0.00796671776787104);
-            let k68: Value<Real, F> = Value::constant(0.046155764989863846);
-            let k69: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k70: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
-            let k71: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
-            let k72: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
-            let k73: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
-            let k74: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
-            let k75: Value<Real, F> = Value::constant(30.453575826852717);
-            let k76: Value<Real, F> = Value::constant(0.01993386669246);
-            let k77: Value<Real, F> = Value::constant(0.015470969748);
-            let k78: Value<Real, F> = Value::constant(0.006254879087999999);
-            let k79: Value<Real, F> = Value::constant(0.32993510539000004);
-            let k80: Value<Real, F> = Value::constant(0.13766541113800002);
-            let k81: Value<Real, F> = Value::constant(0.029307465076);
-            let k82: Value<Real, F> = Value::constant(0.13574126285);
-            let k83: Value<Real, F> = Value::constant(0.9801605493000001);
-            let k84: Value<Real, F> = Value::constant(3.441367107206);
-            let k85: Value<Real, F> = Value::constant(1.368315919744);
-            let k86: Value<Real, F> = Value::constant(0.05645418975600003);
-            let k87: Value<Real, F> = Value::constant(0.214);
-            let k88: Value<Real, F> = Value::constant(0.001765990275232464);
-            let k89: Value<Real, F> = Value::constant(0.001689571560531556);
-            let k90: Value<Real, F> = Value::constant(0.00018713819462921);
-            let k91: Value<Real, F> = Value::constant(0.00020751783443736984);
-            let k92: Value<Real, F> = Value::constant(0.004328104104196259);
-            let k93: Value<Real, F> = Value::constant(0.01102206876535063);
-            let k94: Value<Real, F> = Value::constant(0.00920049103512621);
-            let k95: Value<Real, F> = Value::constant(0.003288975154738541);
-            let k96: Value<Real, F> = Value::constant(0.0030304889466540603);
-            let k97: Value<Real, F> = Value::constant(0.007810710052552201);
-            let k98: Value<Real, F> = Value::constant(0.01783952396289601);
-            let k99: Value<Real, F> = Value::constant(0.008754514243679169);
-            let k100: Value<Real, F> = Value::constant(0.27752814537092174);
-            let k101: Value<Real, F> = Value::constant(0.432387830639104);
-            let k102: Value<Real, F> = Value::constant(0.010975296213124512);
-            let k103: Value<Real, F> = Value::constant(0.00024382484190148615);
-            let k104: Value<Real, F> = Value::constant(0.0015378722058928);
-            let k105: Value<Real, F> = Value::constant(0.02052220364201634);
-            let k106: Value<Real, F> = Value::constant(0.13605107024338753);
-            let k107: Value<Real, F> = Value::constant(0.08086324531725);
-            let k108: Value<Real, F> = Value::constant(0.283912786344495);
-            let k109: Value<Real, F> = Value::constant(0.0521246449344);
-            let k110: Value<Real, F> = Value::constant(0.011254066589184);
-            let k111: Value<Real, F> = Value::constant(1.173353342191997);
-            let k112: Value<Real, F> = Value::constant(0.05136400639781759);
-            let k113: Value<Real, F> = Value::constant(0.0006692720624159999);
-            let k114: Value<Real, F> = Value::constant(0.0016553937630359998);
-            let k115: Value<Real, F> = Value::constant(0.0295053836801595);
-            let k116: Value<Real, F> = Value::constant(0.000550429359744);
-            let k117: Value<Real, F> = Value::constant(0.0013614453378239999);
-            let k118: Value<Real, F> = Value::constant(0.007330595745882176);
-            let k119: Value<Real, F> = Value::constant(0.0004876496838029723);
-            let k120: Value<Real, F> = Value::constant(0.5550562907418435);
-            let k121: Value<Real, F> = Value::constant(0.0060609778933081206);
-            let k122: Value<Real, F> = Value::constant(0.02204413753070126);
-            let k123: Value<Real, F> = Value::constant(0.01593343553574208);
-            let k124: Value<Real, F> = Value::constant(1.0);
+            let k61: Value<Real, F> = Value::constant(0.107);
+            let k62: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k63: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k64: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k65: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k66: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k67: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k68: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k69: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k70: Value<Real, F> = Value::constant(0.684157959872);
+            let k71: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k72: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k73: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k74: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
+            let k75: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
+            let k76: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
+            let k77: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
+            let k78: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
+            let k79: Value<Real, F> = Value::constant(30.453575826852717);
+            let k80: Value<Real, F> = Value::constant(0.01993386669246);
+            let k81: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k82: Value<Real, F> = Value::constant(0.015470969748);
+            let k83: Value<Real, F> = Value::constant(0.006254879087999999);
+            let k84: Value<Real, F> = Value::constant(0.32993510539000004);
+            let k85: Value<Real, F> = Value::constant(0.13766541113800002);
+            let k86: Value<Real, F> = Value::constant(0.029307465076);
+            let k87: Value<Real, F> = Value::constant(0.13574126285);
+            let k88: Value<Real, F> = Value::constant(0.9801605493000001);
+            let k89: Value<Real, F> = Value::constant(3.441367107206);
+            let k90: Value<Real, F> = Value::constant(0.432387830639104);
+            let k91: Value<Real, F> = Value::constant(0.01783952396289601);
+            let k92: Value<Real, F> = Value::constant(0.214);
+            let k93: Value<Real, F> = Value::constant(0.001765990275232464);
+            let k94: Value<Real, F> = Value::constant(0.001689571560531556);
+            let k95: Value<Real, F> = Value::constant(0.00018713819462921);
+            let k96: Value<Real, F> = Value::constant(0.00020751783443736984);
+            let k97: Value<Real, F> = Value::constant(0.004328104104196259);
+            let k98: Value<Real, F> = Value::constant(0.01102206876535063);
+            let k99: Value<Real, F> = Value::constant(0.00920049103512621);
+            let k100: Value<Real, F> = Value::constant(0.003288975154738541);
+            let k101: Value<Real, F> = Value::constant(0.0030304889466540603);
+            let k102: Value<Real, F> = Value::constant(0.007810710052552201);
+            let k103: Value<Real, F> = Value::constant(0.008754514243679169);
+            let k104: Value<Real, F> = Value::constant(0.27752814537092174);
+            let k105: Value<Real, F> = Value::constant(0.010975296213124512);
+            let k106: Value<Real, F> = Value::constant(0.00024382484190148615);
+            let k107: Value<Real, F> = Value::constant(0.0015378722058928);
+            let k108: Value<Real, F> = Value::constant(0.02052220364201634);
+            let k109: Value<Real, F> = Value::constant(0.13605107024338753);
+            let k110: Value<Real, F> = Value::constant(0.08086324531725);
+            let k111: Value<Real, F> = Value::constant(0.283912786344495);
+            let k112: Value<Real, F> = Value::constant(0.0521246449344);
+            let k113: Value<Real, F> = Value::constant(0.011254066589184);
+            let k114: Value<Real, F> = Value::constant(1.173353342191997);
+            let k115: Value<Real, F> = Value::constant(0.05136400639781759);
+            let k116: Value<Real, F> = Value::constant(0.0006692720624159999);
+            let k117: Value<Real, F> = Value::constant(0.0016553937630359998);
+            let k118: Value<Real, F> = Value::constant(0.0295053836801595);
+            let k119: Value<Real, F> = Value::constant(0.000550429359744);
+            let k120: Value<Real, F> = Value::constant(0.0013614453378239999);
+            let k121: Value<Real, F> = Value::constant(0.007330595745882176);
+            let k122: Value<Real, F> = Value::constant(0.0004876496838029723);
+            let k123: Value<Real, F> = Value::constant(0.5550562907418435);
+            let k124: Value<Real, F> = Value::constant(0.0060609778933081206);
+            let k125: Value<Real, F> = Value::constant(0.02204413753070126);
+            let k126: Value<Real, F> = Value::constant(0.01593343553574208);
+            let k127: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -5326,9 +5325,9 @@ impl ::dh_model::Robot<7> for Panda {
             let x10 = s7 * x7 - c7 * x6;
             let x11 = k0 * c7 - k1 * s7;
             let x12 = k1 * c7 + k0 * s7;
-            let x13 = k2 * c7 - k3 * s7 + k4 * x12;
-            let x14 = k5 * x12 + k6;
-            let x15 = k3 * c7 + k2 * s7 - k4 * x11;
+            let x13 = k2 * c7 - k3 * s7;
+            let x14 = k4 * x12 + k5;
+            let x15 = k3 * c7 + k2 * s7;
             let x16 = c6 * x11;
             let x17 = s6 * x11;
             let x18 = c6 * x13;
@@ -5338,2231 +5337,2229 @@ impl ::dh_model::Robot<7> for Panda {
             let x22 = s5 * x12 + c5 * x16;
             let x23 = s5 * x16 - c5 * x12;
             let x24 = s5 * x20 - c5 * x15;
-            let x25 = s5 * x15 + k7 * x23 + c5 * x20;
-            let x26 = x21 + k8 * x23;
-            let x27 = k8 * x17 + k7 * x22 - x24;
+            let x25 = s5 * x15 + k6 * x23 + c5 * x20;
+            let x26 = x21 + k7 * x23;
+            let x27 = k7 * x17 + k6 * x22 - x24;
             let x28 = c4 * x22;
             let x29 = s4 * x22;
             let x30 = x28 - s4 * x17;
             let x31 = c4 * x17 + x29;
             let x32 = c4 * x25 - s4 * x26;
             let x33 = c4 * x26 + s4 * x25;
-            let x34 = x27 - k8 * x31;
-            let x35 = k8 * x23 - x33;
+            let x34 = x27 - k7 * x31;
+            let x35 = k7 * x23 - x33;
             let x36 = c3 * x30;
             let x37 = s3 * x30;
             let x38 = x36 - s3 * x23;
             let x39 = c3 * x23 + x37;
-            let x40 = k9 * x39 + c3 * x32 + s3 * x34;
-            let x41 = k9 * x38 + c3 * x34 - s3 * x32;
+            let x40 = k8 * x39 + c3 * x32 + s3 * x34;
+            let x41 = k8 * x38 + c3 * x34 - s3 * x32;
             let x42 = c2 * x40 - s2 * x35;
             let x43 = c7 * c7 - s7 * s7;
             let x44 = c7 * s7;
-            let x45 = k10 * x44 + k11 * x43;
-            let x46 = x45 + k11;
-            let x47 = k12 * x12 + k11 - x45;
-            let x48 = x12 + k13;
-            let x49 = x13 + k14;
-            let x50 = k15 * x44 - k16 + k5 * x11 - k17 * x43;
-            let x51 = x15 + k18;
-            let x52 = x47 + k19;
-            let x53 = k20 * c6 - s6 * x48;
-            let x54 = k20 * s6 + c6 * x48;
+            let x45 = k9 * x44 + k10 * x43;
+            let x46 = x45 + k10;
+            let x47 = k11 * x12 + k10 - x45;
+            let x48 = x12 + k12;
+            let x49 = x13 + k13;
+            let x50 = k14 * x44 - k15 + k4 * x11 - k16 * x43;
+            let x51 = x15 + k17;
+            let x52 = x47 + k18;
+            let x53 = k19 * c6 - s6 * x48;
+            let x54 = k19 * s6 + c6 * x48;
             let x55 = c6 * x50 - s6 * x51;
-            let x56 = s6 * x50 + c6 * x51;
+            let x56 = c6 * x51 + s6 * x50;
             let x57 = c5 * x53;
             let x58 = s5 * x53;
             let x59 = c5 * x55;
             let x60 = s5 * x55;
             let x61 = x60 - c5 * x52;
-            let x62 = k7 * x58 - s5 * x52 - x59;
-            let x63 = x56 - k8 * x58;
-            let x64 = k8 * x54 + k7 * x57 + x61;
+            let x62 = k6 * x58 - s5 * x52 - x59;
+            let x63 = x56 - k7 * x58;
+            let x64 = k7 * x54 + k6 * x57 + x61;
             let x65 = c4 * x57;
             let x66 = s4 * x57;
             let x67 = x65 - s4 * x54;
             let x68 = c4 * x54 + x66;
             let x69 = s4 * x63 + c4 * x62;
             let x70 = s4 * x62 - c4 * x63;
-            let x71 = x64 - k8 * x68;
-            let x72 = k8 * x58 - x70;
+            let x71 = x64 - k7 * x68;
+            let x72 = k7 * x58 - x70;
             let x73 = c3 * x67;
             let x74 = s3 * x67;
             let x75 = x73 - s3 * x58;
             let x76 = c3 * x58 + x74;
-            let x77 = k9 * x76 + c3 * x69 + s3 * x71;
-            let x78 = k9 * x75 + c3 * x71 - s3 * x69;
+            let x77 = k8 * x76 + c3 * x69 + s3 * x71;
+            let x78 = k8 * x75 + c3 * x71 - s3 * x69;
             let x79 = c2 * x77 - s2 * x72;
             let x80 = c6 * c6 - s6 * s6;
             let x81 = c6 * s6;
-            let x82 = k12 * x12 + k21 + x46;
-            let x83 = k12 * x12 + k22 - x46;
+            let x82 = k4 * x12 + k20 + k21 * x46;
+            let x83 = k11 * x12 + k22 - x46;
             let x84 = x80 * x83;
             let x85 = x81 * x49;
-            let x86 = k23 * x85 + k24 * x84;
-            let x87 = k24 * x82 - x86;
-            let x88 = k24 * x82 + x86;
+            let x86 = k23 * x85 + k21 * x84;
+            let x87 = x82 - x86;
+            let x88 = x82 + x86;
             let x89 = (x81 * x83).value();
             let x90 = (x80 * x49).value();
             let x91 = x89 - x90;
-            let x92 = x54 - k25;
-            let x93 = x11 + k26;
-            let x94 = x55 + k27;
-            let x95 = x89 + k28 - x90;
-            let x96 = x56 - k29;
+            let x92 = x54 - k24;
+            let x93 = x11 + k25;
+            let x94 = x55 + k26;
+            let x95 = x89 + k27 - x90;
+            let x96 = x56 - k28;
             let x97 = c5 * x93 + s5 * x92;
             let x98 = s5 * x93 - c5 * x92;
             let x99 = c5 * x95 - s5 * x96;
-            let x100 = k7 * x98 - x99;
-            let x101 = k8 * x98 + k30 + x88;
-            let x102 = k7 * x97 + c5 * x96 + s5 * x95;
+            let x100 = k6 * x98 - x99;
+            let x101 = k7 * x98 + k29 + x88;
+            let x102 = k6 * x97 + c5 * x96 + s5 * x95;
             let x103 = c4 * x97;
             let x104 = s4 * x97;
             let x105 = c4 * x100;
             let x106 = s4 * x100;
             let x107 = x105 - s4 * x101;
             let x108 = c4 * x101 + x106;
-            let x109 = x102 - k8 * x104;
-            let x110 = k8 * x98 - x108;
+            let x109 = x102 - k7 * x104;
+            let x110 = k7 * x98 - x108;
             let x111 = c3 * x103;
             let x112 = s3 * x103;
             let x113 = x111 - s3 * x98;
             let x114 = c3 * x98 + x112;
-            let x115 = k9 * x114 + s3 * x109 + c3 * x107;
-            let x116 = k9 * x113 + c3 * x109 - s3 * x107;
+            let x115 = k8 * x114 + s3 * x109 + c3 * x107;
+            let x116 = k8 * x113 + c3 * x109 - s3 * x107;
             let x117 = c2 * x115 - s2 * x110;
             let x118 = c5 * c5 - s5 * s5;
             let x119 = c5 * s5;
-            let x120 = x47 + k31 + x87;
-            let x121 = x52 - k32 - x87;
+            let x120 = k21 * (x47 + x87) + k30;
+            let x121 = x52 - k31 - x87;
             let x122 = x118 * x121;
             let x123 = x119 * x94;
-            let x124 = k24 * x122 - k23 * x123;
+            let x124 = k21 * x122 - k23 * x123;
             let x125 = (x119 * x121).value();
             let x126 = (x118 * x94).value();
             let x127 = x126 + x125;
-            let x128 = k7 * x53 - k8 * x98;
-            let x129 = k33 * x53 + k30 + x88 - k23 * x128;
-            let x130 = k24 * x120 - k23 * x128 + x124;
-            let x131 = x98 + k34;
-            let x132 = x53 - k35;
-            let x133 = k36 * x98 - k37 + k23 * x128 - k24 * x120 + x124;
-            let x134 = k8 * x53 - k38 - k7 * x98 + x99;
-            let x135 = k8 * x97 - k39 - x126 - x125;
-            let x136 = x102 - k40;
-            let x137 = c4 * x132 + s4 * x131;
-            let x138 = s4 * x132 - c4 * x131;
-            let x139 = s4 * x136 + c4 * x135;
-            let x140 = s4 * x135 - c4 * x136;
-            let x141 = k8 * x138 + k41 + x130;
-            let x142 = c3 * x137;
-            let x143 = s3 * x137;
-            let x144 = c3 * x139;
-            let x145 = s3 * x139;
-            let x146 = k9 * x143 + x144 - s3 * x141;
-            let x147 = k9 * x142 - x145 - c3 * x141;
-            let x148 = s2 * x140 + c2 * x146;
-            let x149 = c4 * c4 - s4 * s4;
-            let x150 = c4 * s4;
-            let x151 = x129 - x133;
-            let x152 = x129 + x133;
-            let x153 = x149 * x152;
-            let x154 = x150 * x134;
-            let x155 = k24 * x153 - k23 * x154;
-            let x156 = k24 * x151 - x155;
-            let x157 = (x150 * x152).value();
-            let x158 = (x149 * x134).value();
-            let x159 = x158 + x157;
-            let x160 = k36 * x138 + k41 + x130;
-            let x161 = k36 * x138 + k24 * x151 + x155;
-            let x162 = x138 + k42;
-            let x163 = x97 + k43;
-            let x164 = k8 * x97 + k44 - x139;
-            let x165 = k8 * x137 - k45 - x158 - x157;
-            let x166 = x140 - k46;
-            let x167 = x161 + k47;
-            let x168 = k9 * (s3 * x163 - c3 * x162) - s3 * x166 + c3 * x165;
-            let x169 = k9 * (c3 * x163 + s3 * x162) - c3 * x166 - s3 * x165;
-            let x170 = c2 * x168;
-            let x171 = x170 + s2 * x167;
-            let x172 = c3 * c3 - s3 * s3;
-            let x173 = c3 * s3;
-            let x174 = x160 + k48 + x156;
-            let x175 = x156 + k48 - x160;
-            let x176 = x172 * x175;
-            let x177 = x173 * x164;
-            let x178 = k23 * x177 + k24 * x176;
-            let x179 = (x173 * x175).value();
-            let x180 = (x172 * x164).value();
-            let x181 = x179 - x180;
-            let x182 = k49 * x137 - k50 - k24 * x174 - x178;
-            let x183 = x168 + k51;
-            let x184 = x179 + k52 - x180;
-            let x185 = x169 + k53;
-            let x186 = k49 * x137 - k54 - k24 * x174 + x178;
-            let x187 = c2 * x184 - s2 * x185;
-            let x188 = c2 * c2 - s2 * s2;
-            let x189 = c2 * s2;
-            let x190 = x167 + x182;
-            let x191 = k23 * (x189 * x183) - k55 - k24 * (x167 - x182 + x188 * x190);
-            let pivot1 = -x191;
-            if !(pivot1.get() > (-k56 * x191).get()) {
+            let x128 = k32 * x98 + k29 + x88;
+            let x129 = k33 * x53 - k32 * x98 - x120 - x124;
+            let x130 = x98 + k34;
+            let x131 = x53 - k35;
+            let x132 = k33 * x53 - k36 - x120 + x124;
+            let x133 = k7 * x53 - k37 - k6 * x98 + x99;
+            let x134 = k7 * x97 - k38 - x126 - x125;
+            let x135 = x102 - k39;
+            let x136 = c4 * x131 + s4 * x130;
+            let x137 = s4 * x131 - c4 * x130;
+            let x138 = s4 * x135 + c4 * x134;
+            let x139 = s4 * x134 - c4 * x135;
+            let x140 = x129 - k40 - k7 * x137;
+            let x141 = c3 * x136;
+            let x142 = s3 * x136;
+            let x143 = c3 * x138;
+            let x144 = s3 * x138;
+            let x145 = k8 * x142 + x143 + s3 * x140;
+            let x146 = k8 * x141 - x144 + c3 * x140;
+            let x147 = s2 * x139 + c2 * x145;
+            let x148 = c4 * c4 - s4 * s4;
+            let x149 = c4 * s4;
+            let x150 = x128 - x132;
+            let x151 = x128 + x132;
+            let x152 = x148 * x151;
+            let x153 = x149 * x133;
+            let x154 = k21 * x152 - k23 * x153;
+            let x155 = k21 * x150 - x154;
+            let x156 = (x149 * x151).value();
+            let x157 = (x148 * x133).value();
+            let x158 = x157 + x156;
+            let x159 = x129 - k40 - k32 * x137;
+            let x160 = k32 * x137 + k21 * x150 + x154;
+            let x161 = k8 * x137 + k41;
+            let x162 = k8 * x97 + k42;
+            let x163 = k7 * x97 + k43 - x138;
+            let x164 = k7 * x136 - k44 - x157 - x156;
+            let x165 = x139 - k45;
+            let x166 = x160 + k46;
+            let x167 = s3 * x162 - c3 * x161 - s3 * x165 + c3 * x164;
+            let x168 = c3 * x162 + s3 * x161 - c3 * x165 - s3 * x164;
+            let x169 = c2 * x167;
+            let x170 = x169 + s2 * x166;
+            let x171 = c3 * c3 - s3 * s3;
+            let x172 = c3 * s3;
+            let x173 = k21 * (x155 - x159) + k47;
+            let x174 = x159 + k48 + x155;
+            let x175 = x171 * x174;
+            let x176 = x172 * x163;
+            let x177 = k23 * x176 + k21 * x175;
+            let x178 = (x172 * x174).value();
+            let x179 = (x171 * x163).value();
+            let x180 = x178 - x179;
+            let x181 = k49 * x136 - k50 - x173 - x177;
+            let x182 = k23 * x167 + k51;
+            let x183 = x178 + k52 - x179;
+            let x184 = x168 + k53;
+            let x185 = k49 * x136 - k54 - x173 + x177;
+            let x186 = c2 * x183 - s2 * x184;
+            let x187 = c2 * c2 - s2 * s2;
+            let x188 = c2 * s2;
+            let x189 = x166 + x181;
+            let x190 = x188 * x182 - k55 - k21 * (x166 - x181 + x187 * x189);
+            let pivot1 = -x190;
+            if !(pivot1.get() > (-k56 * x190).get()) {
                 return ::core::option::Option::None;
             }
-            let x192 = x170 - s2 * (k57 * x177 + x176);
-            let x193 = s2 * x169;
-            let x194 = s2 * x147;
-            let x195 = s2 * x116;
-            let x196 = s2 * x78;
-            let x197 = s2 * x41;
-            let x198 = k36 * x137 - k23 * x159;
-            let x199 = k36 * x137 + k23 * x159;
-            let x200 = k24 * (x172 * x198) - k23 * (x173 * x140);
-            let x201 = k49 * x138 + k24 * x199 - x200;
-            let x202 = k8 * x138 - k57 * x154 + x153;
-            let x203 = k9 * x142 + x145 + c3 * x202;
-            let x204 = k9 * x143 - x144 + s3 * x202;
-            let x205 = s2 * (x172 * x140 + x173 * x198) - c2 * x204;
-            let x206 = s2 * x203 + c2 * x198;
-            let x207 = c2 * x139 + s2 * (k8 * x143 + k9 * (s3 * x138) + c3 * x140);
-            let x208 = s3 * x104;
-            let x209 = c2 * x107 + s2 * (k8 * x112 + k9 * x208 + c3 * x108);
-            let x210 = s3 * x68;
-            let x211 = c2 * x69 + s2 * (k8 * x74 + k9 * x210 + c3 * x70);
-            let x212 = s3 * x31;
-            let x213 = c2 * x32 + s2 * (k8 * x37 + k9 * x212 + c3 * x33);
-            let x214 = k8 * x142 + k9 * (c3 * x138) - s3 * x140;
-            let x215 = c3 * x104;
-            let x216 = k8 * x111 + k9 * x215 - s3 * x108;
-            let x217 = c3 * x68;
-            let x218 = k8 * x73 + k9 * x217 - s3 * x70;
-            let x219 = c3 * x31;
-            let x220 = k8 * x36 + k9 * x219 - s3 * x33;
-            let x221 = k36 * x97 - k23 * x127;
-            let x222 = k36 * x97 + k23 * x127;
-            let x223 = k23 * (x150 * x102) + k24 * (x149 * x221);
-            let x224 = k36 * x103 - k24 * x222 - x223;
-            let x225 = k24 * x222 - x223;
-            let x226 = k36 * x103 - x221;
-            let x227 = x225 - x226;
-            let x228 = x226 + x225;
-            let x229 = k8 * x98 - k57 * x123 + x122;
-            let x230 = x106 + c4 * x229;
-            let x231 = k8 * x98 - x230;
-            let x232 = k24 * (x172 * x228) - k23 * (x173 * x231);
-            let x233 = k49 * x104 - k24 * x227 - x232;
-            let x234 = k8 * x104 + x149 * x102 - x150 * x221;
-            let x235 = x105 - s4 * x229;
-            let x236 = k9 * x113 - s3 * x235 + c3 * x234;
-            let x237 = k9 * x114 + c3 * x235 + s3 * x234;
-            let x238 = s2 * (x172 * x231 + x173 * x228) - c2 * x237;
-            let x239 = s2 * x236 + c2 * x224;
-            let x240 = k8 * x103 - x221;
-            let x241 = s2 * (k9 * x208 - c3 * x230 + s3 * x240) - c2 * x235;
-            let x242 = c4 * x98;
-            let x243 = k8 * x104 - c4 * x102;
-            let x244 = x100 - k8 * (s4 * x98);
-            let x245 = s4 * x102 - k8 * (x97 - x103);
-            let x246 = c2 * x245
-                + s2 * (k9 * (s3 * x242 - c3 * x97) + c3 * x243 + s3 * x244);
-            let x247 = c4 * x58;
-            let x248 = s3 * x247 - c3 * x57;
-            let x249 = k7 * x57 + x61;
-            let x250 = k8 * x66 - c4 * x249;
-            let x251 = s4 * x58;
-            let x252 = x62 - k8 * x251;
-            let x253 = s4 * x249 - k8 * (x57 - x65);
-            let x254 = c2 * x253 + s2 * (k9 * x248 + s3 * x252 + c3 * x250);
-            let x255 = c4 * x23;
-            let x256 = s3 * x255 - c3 * x22;
-            let x257 = k7 * x22 - x24;
-            let x258 = k8 * x29 - c4 * x257;
-            let x259 = s4 * x23;
-            let x260 = x25 - k8 * x259;
-            let x261 = s4 * x257 - k8 * (x22 - x28);
-            let x262 = c2 * x261 + s2 * (k9 * x256 + s3 * x260 + c3 * x258);
-            let x263 = k9 * x215 + s3 * x230 + c3 * x240;
-            let x264 = k9 * (s3 * x97 + c3 * x242) + c3 * x244 - s3 * x243;
-            let x265 = s3 * x57 + c3 * x247;
-            let x266 = k9 * x265 + c3 * x252 - s3 * x250;
-            let x267 = s3 * x22 + c3 * x255;
-            let x268 = k9 * x267 + c3 * x260 - s3 * x258;
-            let x269 = k7 * x54 - k8 * x57;
-            let x270 = k33 * x54 + k23 * (x91 - x269);
-            let x271 = x118 * x91 - k23 * (x119 * x56);
-            let x272 = k36 * x57 + x91 + k23 * x269 + x271;
-            let x273 = x270 - x272;
-            let x274 = x270 + x272;
-            let x275 = x84 + k57 * x85;
-            let x276 = x60 - c5 * x275;
-            let x277 = k8 * x54 - k7 * x57 + x276;
-            let x278 = k24 * (x149 * x274) - k23 * (x150 * x277);
-            let x279 = k36 * x67 - k24 * x273 - x278;
-            let x280 = k24 * x273 - x278;
-            let x281 = x91 + k23 * x269 - x271;
-            let x282 = k36 * x67 + x281;
-            let x283 = x280 - x282;
-            let x284 = x282 + x280;
-            let x285 = k8 * x58 + x118 * x56 + k23 * (x119 * x91);
-            let x286 = k7 * x58 + x59 + s5 * x275;
-            let x287 = s4 * x286 + c4 * x285;
-            let x288 = k8 * x58 - x287;
-            let x289 = k24 * (x172 * x284) - k23 * (x173 * x288);
-            let x290 = k49 * x68 - k24 * x283 - x289;
-            let x291 = k8 * x68 - x149 * x277 - x150 * x274;
-            let x292 = s4 * x285 - c4 * x286;
-            let x293 = k9 * x75 + s3 * x292 + c3 * x291;
-            let x294 = k9 * x76 - c3 * x292 + s3 * x291;
-            let x295 = s2 * (x172 * x288 + x173 * x284) - c2 * x294;
-            let x296 = s2 * x293 + c2 * x279;
-            let x297 = k8 * x67 + x281;
-            let x298 = c2 * x292 + s2 * (k9 * x210 + s3 * x297 - c3 * x287);
-            let x299 = k7 * x57 - x276;
-            let x300 = k8 * x57 + k23 * x91;
-            let x301 = c4 * x299 - s4 * x300;
-            let x302 = k8 * x251 - x286;
-            let x303 = k8 * x57 - c4 * x300 - s4 * x299;
-            let x304 = s2 * (k9 * x248 - s3 * x302 - c3 * x301) - c2 * x303;
-            let x305 = c5 * x54;
-            let x306 = s4 * x53 + c4 * x305;
-            let x307 = s5 * x54;
-            let x308 = k7 * x307 - c5 * x56;
-            let x309 = x55 + k8 * x307;
-            let x310 = c4 * x308 - s4 * x309;
-            let x311 = k8 * x53 - k7 * x305 - s5 * x56;
-            let x312 = x311 + k8 * (s4 * x305 - c4 * x53);
-            let x313 = k8 * x307 - c4 * x309 - s4 * x308;
-            let x314 = c2 * x313
-                + s2 * (k9 * (c3 * x307 + s3 * x306) - s3 * x312 + c3 * x310);
-            let x315 = c5 * x17;
-            let x316 = s4 * x16 + c4 * x315;
-            let x317 = s5 * x17;
-            let x318 = c3 * x317 + s3 * x316;
-            let x319 = k7 * x317 + c5 * x21;
-            let x320 = x20 - k8 * x317;
-            let x321 = s4 * x320 + c4 * x319;
-            let x322 = k8 * x16 - k7 * x315;
-            let x323 = x322 + s5 * x21;
-            let x324 = s4 * x315 - c4 * x16;
-            let x325 = k8 * x324 + x323;
-            let x326 = k8 * x317 + c4 * x320 - s4 * x319;
-            let x327 = c2 * x326 + s2 * (k9 * x318 - s3 * x325 + c3 * x321);
-            let x328 = k9 * x217 + c3 * x297 + s3 * x287;
-            let x329 = k9 * x265 - c3 * x302 + s3 * x301;
-            let x330 = k9 * (c3 * x306 - s3 * x307) - c3 * x312 - s3 * x310;
-            let x331 = c3 * x316 - s3 * x317;
-            let x332 = k9 * x331 - c3 * x325 - s3 * x321;
-            let x333 = k7 * x17 - k8 * x22;
-            let x334 = k58 * x44 + k12 * x11 - k10 * x43;
-            let x335 = k12 * x11 + (k12 * x11 - x334);
-            let x336 = k24 * (x80 * x334) - k23 * (x81 * x15);
-            let x337 = k24 * x335 + x336;
-            let x338 = k33 * x17 - k23 * x333 - x337;
-            let x339 = k24 * x335 - x336;
-            let x340 = x334 + x339;
-            let x341 = x334 - x339;
-            let x342 = k5 * x12 - k59 * x44 - k15 * x43;
-            let x343 = x19 + c6 * x342;
-            let x344 = k23 * (x119 * x343) + k24 * (x118 * x341);
-            let x345 = k36 * x22 + k23 * x333 + k24 * x340 - x344;
-            let x346 = x338 - x345;
-            let x347 = x338 + x345;
-            let x348 = x80 * x15 + x81 * x334;
-            let x349 = x18 - s6 * x342;
-            let x350 = c5 * x348 - s5 * x349;
-            let x351 = k8 * x17 - k7 * x22 - x350;
-            let x352 = k24 * (x149 * x347) - k23 * (x150 * x351);
-            let x353 = k36 * x30 - k24 * x346 - x352;
-            let x354 = k24 * x346 - x352;
-            let x355 = k23 * x333 + k24 * x340 + x344;
-            let x356 = k36 * x30 + x355;
-            let x357 = x354 - x356;
-            let x358 = x356 + x354;
-            let x359 = k8 * x23 + x118 * x343 - x119 * x341;
-            let x360 = k7 * x23 + s5 * x348 + c5 * x349;
-            let x361 = s4 * x360 + c4 * x359;
-            let x362 = k8 * x23 - x361;
-            let x363 = k24 * (x172 * x358) - k23 * (x173 * x362);
-            let x364 = k49 * x31 - k24 * x357 - x363;
-            let x365 = k8 * x31 - x149 * x351 - x150 * x347;
-            let x366 = s4 * x359 - c4 * x360;
-            let x367 = k9 * x38 + s3 * x366 + c3 * x365;
-            let x368 = k9 * x39 - c3 * x366 + s3 * x365;
-            let x369 = s2 * (x172 * x362 + x173 * x358) - c2 * x368;
-            let x370 = s2 * x367 + c2 * x353;
-            let x371 = k8 * x30 + x355;
-            let x372 = c2 * x366 + s2 * (k9 * x212 - c3 * x361 + s3 * x371);
-            let x373 = k7 * x22 + x350;
-            let x374 = k8 * x22 - x337;
-            let x375 = c4 * x373 - s4 * x374;
-            let x376 = k8 * x259 - x360;
-            let x377 = k8 * x22 - s4 * x373 - c4 * x374;
-            let x378 = s2 * (k9 * x256 - s3 * x376 - c3 * x375) - c2 * x377;
-            let x379 = k7 * x317 + s5 * x334 - c5 * x343;
-            let x380 = k8 * x317 + x349;
-            let x381 = c4 * x379 - s4 * x380;
-            let x382 = x322 - c5 * x334 - s5 * x343;
-            let x383 = k8 * x324 + x382;
-            let x384 = k8 * x317 - c4 * x380 - s4 * x379;
-            let x385 = c2 * x384 + s2 * (k9 * x318 - s3 * x383 + c3 * x381);
-            let x386 = c6 * x12;
-            let x387 = c5 * x386 - s5 * x11;
-            let x388 = s6 * x12;
-            let x389 = c4 * x387 - s4 * x388;
-            let x390 = c5 * x11 + s5 * x386;
-            let x391 = k5 * x17 + c6 * x15;
-            let x392 = k7 * x390 - s5 * x13 + c5 * x391;
-            let x393 = k5 * x16 - s6 * x15;
-            let x394 = k8 * x390 - x393;
-            let x395 = c4 * x392 - s4 * x394;
-            let x396 = k8 * x388 - c5 * x13 + k7 * x387 - s5 * x391;
-            let x397 = x396 - k8 * (c4 * x388 + s4 * x387);
-            let x398 = k8 * x390 - c4 * x394 - s4 * x392;
-            let x399 = c2 * x398
-                + s2 * (k9 * (c3 * x390 + s3 * x389) + s3 * x397 + c3 * x395);
-            let x400 = k9 * x219 + s3 * x361 + c3 * x371;
-            let x401 = k9 * x267 - c3 * x376 + s3 * x375;
-            let x402 = k9 * x331 - c3 * x383 - s3 * x381;
-            let x403 = k9 * (c3 * x389 - s3 * x390) + c3 * x397 - s3 * x395;
-            let x404 = qd1 * s2;
-            let x405 = qd1 * c2;
-            let x406 = qd2 * x405;
-            let x407 = qd2 * x404;
-            let x408 = (x404 * x404).value();
-            let x409 = (x405 * x405).value();
-            let x410 = qd2 * qd2;
-            let x411 = x404 * x405;
-            let x412 = x408 - x409;
-            let x413 = k60 * c2 - k9 * (x410 + x408);
-            let x414 = c3 * x404 - qd2 * s3;
-            let x415 = qd2 * c3 + s3 * x404;
-            let x416 = qd3 + x405;
-            let x417 = (x414 * x414).value();
-            let x418 = (x415 * x415).value();
-            let x419 = (x416 * x416).value();
-            let x420 = (x414 * x415).value();
-            let x421 = (x416 * x414).value();
-            let x422 = (x416 * x415).value();
-            let x423 = x419 + x418;
-            let x424 = x417 - x418;
-            let x425 = c4 * x414 - s4 * x416;
-            let x426 = c4 * x416 + s4 * x414;
-            let x427 = qd4 - x415;
-            let x428 = (x425 * x425).value();
-            let x429 = (x426 * x426).value();
-            let x430 = (x427 * x427).value();
-            let x431 = (x425 * x426).value();
-            let x432 = (x427 * x425).value();
-            let x433 = (x427 * x426).value();
-            let x434 = x430 + x429;
-            let x435 = x430 + x428;
-            let x436 = x428 - x429;
-            let x437 = s5 * x427;
-            let x438 = c5 * x427;
-            let x439 = x437 + c5 * x425;
-            let x440 = x438 - s5 * x425;
-            let x441 = qd5 + x426;
-            let x442 = (x439 * x439).value();
-            let x443 = (x440 * x440).value();
-            let x444 = (x441 * x441).value();
-            let x445 = (x439 * x440).value();
-            let x446 = (x441 * x439).value();
-            let x447 = (x441 * x440).value();
-            let x448 = x442 - x443;
-            let x449 = c6 * x439 - s6 * x441;
-            let x450 = c6 * x441 + s6 * x439;
-            let x451 = qd6 + x440;
-            let x452 = (x449 * x449).value();
-            let x453 = (x450 * x450).value();
-            let x454 = (x451 * x451).value();
-            let x455 = (x449 * x450).value();
-            let x456 = (x451 * x449).value();
-            let x457 = (x451 * x450).value();
-            let x458 = x454 + x453;
-            let x459 = x454 + x452;
-            let x460 = x452 - x453;
-            let x461 = s7 * x451;
-            let x462 = c7 * x451;
-            let x463 = c7 * x449 - x461;
-            let x464 = x462 + s7 * x449;
-            let x465 = qd7 - x450;
-            let x466 = (x463 * x463).value();
-            let x467 = (x464 * x464).value();
-            let x468 = (x465 * x465).value();
-            let x469 = (x463 * x464).value();
-            let x470 = (x465 * x463).value();
-            let x471 = (x465 * x464).value();
-            let x472 = x466 - x467;
-            let x473 = k60 * s2 + k9 * x411;
-            let x474 = c3 * x406;
-            let x475 = s3 * x406;
-            let x476 = k49 * x475 - c3 * x473;
-            let x477 = k49 * x474 + s3 * x473;
-            let x478 = qd3 * x415 - x474;
-            let x479 = x475 + qd3 * x414;
-            let x480 = x407 - x420;
-            let x481 = x421 - x479;
-            let x482 = x407 + x420;
-            let x483 = x422 - x478;
-            let x484 = x421 + x479;
-            let x485 = x422 + x478;
-            let x486 = k8 * x423 - x476;
-            let x487 = x477 - k8 * x482;
-            let x488 = x413 - k8 * x484;
-            let x489 = c4 * x486 - s4 * x488;
-            let x490 = s4 * x486 + c4 * x488;
-            let x491 = qd4 * x426 - s4 * x407 + c4 * x478;
-            let x492 = qd4 * x425 - c4 * x407 - s4 * x478;
-            let x493 = x431 - x479;
-            let x494 = x432 - x492;
-            let x495 = x479 + x431;
-            let x496 = x433 - x491;
-            let x497 = x432 + x492;
-            let x498 = x433 + x491;
-            let x499 = k8 * x434 - k7 * x493 - x489;
-            let x500 = k7 * x435 - k8 * x495 - x490;
-            let x501 = x487 - k8 * x497 - k7 * x498;
-            let x502 = c5 * x499 + s5 * x501;
-            let x503 = c5 * x501 - s5 * x499;
-            let x504 = qd5 * x440 - s5 * x479 - c5 * x491;
-            let x505 = c5 * x479 + qd5 * x439 - s5 * x491;
-            let x506 = x445 - x492;
-            let x507 = x446 - x505;
-            let x508 = x445 + x492;
-            let x509 = x447 - x504;
-            let x510 = x446 + x505;
-            let x511 = x447 + x504;
-            let x512 = c6 * x502 - s6 * x500;
-            let x513 = c6 * x500 + s6 * x502;
-            let x514 = s6 * x492 + qd6 * x450 - c6 * x504;
-            let x515 = c6 * x492 + qd6 * x449 + s6 * x504;
-            let x516 = x455 - x505;
-            let x517 = x456 - x515;
-            let x518 = x455 + x505;
-            let x519 = x457 - x514;
-            let x520 = x456 + x515;
-            let x521 = x457 + x514;
-            let x522 = k5 * x458 - k4 * x516 - x512;
-            let x523 = k4 * x459 - k5 * x518 - x513;
-            let x524 = x503 + k5 * x520 + k4 * x521;
-            let x525 = s7 * x524 + c7 * x522;
-            let x526 = c7 * x524 - s7 * x522;
-            let x527 = qd7 * x464 - s7 * x505 + c7 * x514;
-            let x528 = qd7 * x463 - c7 * x505 - s7 * x514;
-            let x529 = x469 - x515;
-            let x530 = x470 - x528;
-            let x531 = x469 + x515;
-            let x532 = x471 - x527;
-            let x533 = x470 + x528;
-            let x534 = x471 + x527;
-            let x535 = k1 * (x468 + x467) - k0 * x529;
-            let x536 = k0 * (x468 + x466) - k1 * x531;
-            let x537 = k1 * x533 + k0 * x534;
-            let x538 = k6 * x471 + k2 * x531 - k3 * (x467 - x468) + k15 * x527
-                - k17 * x533 + k0 * x523;
-            let x539 = k61 * x470 + k2 * (x466 - x468) - k3 * x529 - k17 * x534
-                + k1 * x523;
-            let x540 = k15 * x469 - k6 * x515 - k17 * x472 + k3 * x530 + k2 * x532
-                - k0 * x525 - k1 * x526;
-            let x541 = c7 * x535;
-            let x542 = s7 * x536;
-            let x543 = s7 * x535;
-            let x544 = c7 * x536;
-            let x545 = x541 + x542;
-            let x546 = x543 - x544;
-            let x547 = c7 * x538;
-            let x548 = s7 * x539;
-            let x549 = s7 * x538;
-            let x550 = c7 * x539;
-            let x551 = k13 * x458 - k20 * x516 + x545;
-            let x552 = k20 * x459 - k13 * x518 + x537;
-            let x553 = k19 * x457 + k18 * (x453 - x454) + k16 * x518 - k62 * x514
-                + k14 * x520 + k20 * x503 + k4 * x546 + x547 - x548;
-            let x554 = k63 * x456 + k16 * (x452 - x454) + k18 * x516 + k14 * x521
-                + k13 * x503 + k5 * x546 - x540;
-            let x555 = k62 * x455 + k19 * x505 - k14 * x460 + k18 * x517 - k16 * x519
-                + k13 * x513 - k20 * x512 + k4 * x545 - k5 * x537 - x549 - x550;
-            let x556 = c6 * x551;
-            let x557 = s6 * x552;
+            let x191 = x169 - s2 * (k57 * x176 + x175);
+            let x192 = s2 * x168;
+            let x193 = s2 * x146;
+            let x194 = s2 * x116;
+            let x195 = s2 * x78;
+            let x196 = s2 * x41;
+            let x197 = k32 * x136 - k23 * x158;
+            let x198 = k7 * x136 + x158;
+            let x199 = k21 * (x171 * x197) - k23 * (x172 * x139);
+            let x200 = k49 * x137 + x198 - x199;
+            let x201 = k7 * x137 - k57 * x153 + x152;
+            let x202 = k8 * x141 + x144 + c3 * x201;
+            let x203 = k8 * x142 - x143 + s3 * x201;
+            let x204 = s2 * (x171 * x139 + x172 * x197) - c2 * x203;
+            let x205 = s2 * x202 + c2 * x197;
+            let x206 = c2 * x138 + s2 * (k7 * x142 + k8 * (s3 * x137) + c3 * x139);
+            let x207 = s3 * x104;
+            let x208 = c2 * x107 + s2 * (k7 * x112 + k8 * x207 + c3 * x108);
+            let x209 = s3 * x68;
+            let x210 = c2 * x69 + s2 * (k7 * x74 + k8 * x209 + c3 * x70);
+            let x211 = s3 * x31;
+            let x212 = c2 * x32 + s2 * (k7 * x37 + k8 * x211 + c3 * x33);
+            let x213 = k7 * x141 + k8 * (c3 * x137) - s3 * x139;
+            let x214 = c3 * x104;
+            let x215 = k7 * x111 + k8 * x214 - s3 * x108;
+            let x216 = c3 * x68;
+            let x217 = k7 * x73 + k8 * x216 - s3 * x70;
+            let x218 = c3 * x31;
+            let x219 = k7 * x36 + k8 * x218 - s3 * x33;
+            let x220 = k32 * x97 - k23 * x127;
+            let x221 = k7 * x97 + x127;
+            let x222 = k23 * (x149 * x102) + k21 * (x148 * x220);
+            let x223 = k32 * x103 - x221 - x222;
+            let x224 = x221 - x222;
+            let x225 = k32 * x103 - x220;
+            let x226 = x224 - x225;
+            let x227 = x225 + x224;
+            let x228 = k7 * x98 - k57 * x123 + x122;
+            let x229 = x106 + c4 * x228;
+            let x230 = k7 * x98 - x229;
+            let x231 = k21 * (x171 * x227) - k23 * (x172 * x230);
+            let x232 = k49 * x104 - k21 * x226 - x231;
+            let x233 = k7 * x104 + x148 * x102 - x149 * x220;
+            let x234 = x105 - s4 * x228;
+            let x235 = k8 * x113 - s3 * x234 + c3 * x233;
+            let x236 = k8 * x114 + c3 * x234 + s3 * x233;
+            let x237 = s2 * (x171 * x230 + x172 * x227) - c2 * x236;
+            let x238 = s2 * x235 + c2 * x223;
+            let x239 = k7 * x103 - x220;
+            let x240 = s2 * (k8 * x207 - c3 * x229 + s3 * x239) - c2 * x234;
+            let x241 = c4 * x98;
+            let x242 = k7 * x104 - c4 * x102;
+            let x243 = x100 - k7 * (s4 * x98);
+            let x244 = s4 * x102 - k7 * (x97 - x103);
+            let x245 = c2 * x244
+                + s2 * (k8 * (s3 * x241 - c3 * x97) + c3 * x242 + s3 * x243);
+            let x246 = c4 * x58;
+            let x247 = s3 * x246 - c3 * x57;
+            let x248 = k6 * x57 + x61;
+            let x249 = k7 * x66 - c4 * x248;
+            let x250 = s4 * x58;
+            let x251 = x62 - k7 * x250;
+            let x252 = s4 * x248 - k7 * (x57 - x65);
+            let x253 = c2 * x252 + s2 * (k8 * x247 + s3 * x251 + c3 * x249);
+            let x254 = c4 * x23;
+            let x255 = s3 * x254 - c3 * x22;
+            let x256 = k6 * x22 - x24;
+            let x257 = k7 * x29 - c4 * x256;
+            let x258 = s4 * x23;
+            let x259 = x25 - k7 * x258;
+            let x260 = s4 * x256 - k7 * (x22 - x28);
+            let x261 = c2 * x260 + s2 * (k8 * x255 + s3 * x259 + c3 * x257);
+            let x262 = k8 * x214 + s3 * x229 + c3 * x239;
+            let x263 = k8 * (s3 * x97 + c3 * x241) + c3 * x243 - s3 * x242;
+            let x264 = s3 * x57 + c3 * x246;
+            let x265 = k8 * x264 + c3 * x251 - s3 * x249;
+            let x266 = s3 * x22 + c3 * x254;
+            let x267 = k8 * x266 + c3 * x259 - s3 * x257;
+            let x268 = k32 * x57 + k23 * x91;
+            let x269 = x118 * x91 - k23 * (x119 * x56);
+            let x270 = k33 * x54 + x91 + x269;
+            let x271 = x268 - x270;
+            let x272 = x268 + x270;
+            let x273 = k57 * x85 + x84;
+            let x274 = x60 - c5 * x273;
+            let x275 = k7 * x54 - k6 * x57 + x274;
+            let x276 = k21 * (x148 * x272) - k23 * (x149 * x275);
+            let x277 = k32 * x67 - k21 * x271 - x276;
+            let x278 = k21 * x271 - x276;
+            let x279 = x91 + (k33 * x54 - k32 * x57) - x269;
+            let x280 = k32 * x67 + x279;
+            let x281 = x278 - x280;
+            let x282 = x280 + x278;
+            let x283 = k7 * x58 + x118 * x56 + k23 * (x119 * x91);
+            let x284 = k6 * x58 + x59 + s5 * x273;
+            let x285 = s4 * x284 + c4 * x283;
+            let x286 = k7 * x58 - x285;
+            let x287 = k21 * (x171 * x282) - k23 * (x172 * x286);
+            let x288 = k49 * x68 - k21 * x281 - x287;
+            let x289 = k7 * x68 - x148 * x275 - x149 * x272;
+            let x290 = s4 * x283 - c4 * x284;
+            let x291 = k8 * x75 + s3 * x290 + c3 * x289;
+            let x292 = k8 * x76 - c3 * x290 + s3 * x289;
+            let x293 = s2 * (x171 * x286 + x172 * x282) - c2 * x292;
+            let x294 = s2 * x291 + c2 * x277;
+            let x295 = k7 * x67 + x279;
+            let x296 = c2 * x290 + s2 * (k8 * x209 + s3 * x295 - c3 * x285);
+            let x297 = k6 * x57 - x274;
+            let x298 = k7 * x57 + k23 * x91;
+            let x299 = c4 * x297 - s4 * x298;
+            let x300 = k7 * x250 - x284;
+            let x301 = k7 * x57 - c4 * x298 - s4 * x297;
+            let x302 = s2 * (k8 * x247 - s3 * x300 - c3 * x299) - c2 * x301;
+            let x303 = c5 * x54;
+            let x304 = s4 * x53 + c4 * x303;
+            let x305 = s5 * x54;
+            let x306 = k6 * x305 - c5 * x56;
+            let x307 = x55 + k7 * x305;
+            let x308 = c4 * x306 - s4 * x307;
+            let x309 = k7 * x53 - k6 * x303 - s5 * x56;
+            let x310 = x309 + k7 * (s4 * x303 - c4 * x53);
+            let x311 = k7 * x305 - c4 * x307 - s4 * x306;
+            let x312 = c2 * x311
+                + s2 * (k8 * (c3 * x305 + s3 * x304) - s3 * x310 + c3 * x308);
+            let x313 = c5 * x17;
+            let x314 = s4 * x16 + c4 * x313;
+            let x315 = s5 * x17;
+            let x316 = c3 * x315 + s3 * x314;
+            let x317 = k6 * x315 + c5 * x21;
+            let x318 = x20 - k7 * x315;
+            let x319 = s4 * x318 + c4 * x317;
+            let x320 = k7 * x16 - k6 * x313;
+            let x321 = x320 + s5 * x21;
+            let x322 = s4 * x313 - c4 * x16;
+            let x323 = k7 * x322 + x321;
+            let x324 = k7 * x315 + c4 * x318 - s4 * x317;
+            let x325 = c2 * x324 + s2 * (k8 * x316 - s3 * x323 + c3 * x319);
+            let x326 = k8 * x216 + c3 * x295 + s3 * x285;
+            let x327 = k8 * x264 - c3 * x300 + s3 * x299;
+            let x328 = k8 * (c3 * x304 - s3 * x305) - c3 * x310 - s3 * x308;
+            let x329 = c3 * x314 - s3 * x315;
+            let x330 = k8 * x329 - c3 * x323 - s3 * x319;
+            let x331 = k58 * x44 + k11 * x11 - k9 * x43;
+            let x332 = k11 * x11 - k21 * x331;
+            let x333 = k21 * (x80 * x331) - k23 * (x81 * x15);
+            let x334 = x332 + x333;
+            let x335 = k32 * x22 - x334;
+            let x336 = x332 - x333;
+            let x337 = x331 + x336;
+            let x338 = x331 - x336;
+            let x339 = k4 * x12 - k59 * x44 - k14 * x43;
+            let x340 = x19 + c6 * x339;
+            let x341 = k23 * (x119 * x340) + k21 * (x118 * x338);
+            let x342 = k33 * x17 + k21 * x337 - x341;
+            let x343 = x335 - x342;
+            let x344 = x335 + x342;
+            let x345 = x15 * x80 + x81 * x331;
+            let x346 = x18 - s6 * x339;
+            let x347 = c5 * x345 - s5 * x346;
+            let x348 = k7 * x17 - k6 * x22 - x347;
+            let x349 = k21 * (x148 * x344) - k23 * (x149 * x348);
+            let x350 = k32 * x30 - k21 * x343 - x349;
+            let x351 = k21 * x343 - x349;
+            let x352 = k33 * x17 - k32 * x22 + k21 * x337 + x341;
+            let x353 = k32 * x30 + x352;
+            let x354 = x351 - x353;
+            let x355 = x353 + x351;
+            let x356 = k7 * x23 + x118 * x340 - x119 * x338;
+            let x357 = k6 * x23 + s5 * x345 + c5 * x346;
+            let x358 = s4 * x357 + c4 * x356;
+            let x359 = k7 * x23 - x358;
+            let x360 = k21 * (x171 * x355) - k23 * (x172 * x359);
+            let x361 = k49 * x31 - k21 * x354 - x360;
+            let x362 = k7 * x31 - x148 * x348 - x149 * x344;
+            let x363 = s4 * x356 - c4 * x357;
+            let x364 = k8 * x38 + s3 * x363 + c3 * x362;
+            let x365 = k8 * x39 - c3 * x363 + s3 * x362;
+            let x366 = s2 * (x171 * x359 + x172 * x355) - c2 * x365;
+            let x367 = s2 * x364 + c2 * x350;
+            let x368 = k7 * x30 + x352;
+            let x369 = c2 * x363 + s2 * (k8 * x211 - c3 * x358 + s3 * x368);
+            let x370 = k6 * x22 + x347;
+            let x371 = k7 * x22 - x334;
+            let x372 = c4 * x370 - s4 * x371;
+            let x373 = k7 * x258 - x357;
+            let x374 = k7 * x22 - s4 * x370 - c4 * x371;
+            let x375 = s2 * (k8 * x255 - s3 * x373 - c3 * x372) - c2 * x374;
+            let x376 = k6 * x315 + s5 * x331 - c5 * x340;
+            let x377 = k7 * x315 + x346;
+            let x378 = c4 * x376 - s4 * x377;
+            let x379 = x320 - c5 * x331 - s5 * x340;
+            let x380 = k7 * x322 + x379;
+            let x381 = k7 * x315 - c4 * x377 - s4 * x376;
+            let x382 = c2 * x381 + s2 * (k8 * x316 - s3 * x380 + c3 * x378);
+            let x383 = c6 * x12;
+            let x384 = c5 * x383 - s5 * x11;
+            let x385 = s6 * x12;
+            let x386 = c4 * x384 - s4 * x385;
+            let x387 = c5 * x11 + s5 * x383;
+            let x388 = c6 * x15 + k4 * x17;
+            let x389 = k6 * x387 - s5 * x13 + c5 * x388;
+            let x390 = k4 * x16 - s6 * x15;
+            let x391 = k7 * x387 - x390;
+            let x392 = c4 * x389 - s4 * x391;
+            let x393 = k7 * x385 - c5 * x13 + k6 * x384 - s5 * x388;
+            let x394 = x393 - k7 * (c4 * x385 + s4 * x384);
+            let x395 = k7 * x387 - c4 * x391 - s4 * x389;
+            let x396 = c2 * x395
+                + s2 * (k8 * (c3 * x387 + s3 * x386) + s3 * x394 + c3 * x392);
+            let x397 = k8 * x218 + s3 * x358 + c3 * x368;
+            let x398 = k8 * x266 - c3 * x373 + s3 * x372;
+            let x399 = k8 * x329 - c3 * x380 - s3 * x378;
+            let x400 = k8 * (c3 * x386 - s3 * x387) + c3 * x394 - s3 * x392;
+            let x401 = qd1 * s2;
+            let x402 = qd1 * c2;
+            let x403 = qd2 * x402;
+            let x404 = qd2 * x401;
+            let x405 = (x401 * x401).value();
+            let x406 = (x402 * x402).value();
+            let x407 = qd2 * qd2;
+            let x408 = x401 * x402;
+            let x409 = x405 - x406;
+            let x410 = k60 * c2 - k8 * (x407 + x405);
+            let x411 = c3 * x401 - qd2 * s3;
+            let x412 = qd2 * c3 + s3 * x401;
+            let x413 = qd3 + x402;
+            let x414 = (x411 * x411).value();
+            let x415 = (x412 * x412).value();
+            let x416 = (x413 * x413).value();
+            let x417 = (x411 * x412).value();
+            let x418 = (x413 * x411).value();
+            let x419 = (x413 * x412).value();
+            let x420 = x416 + x415;
+            let x421 = x414 - x415;
+            let x422 = c4 * x411 - s4 * x413;
+            let x423 = c4 * x413 + s4 * x411;
+            let x424 = qd4 - x412;
+            let x425 = (x422 * x422).value();
+            let x426 = (x423 * x423).value();
+            let x427 = (x424 * x424).value();
+            let x428 = (x422 * x423).value();
+            let x429 = (x424 * x422).value();
+            let x430 = (x424 * x423).value();
+            let x431 = x427 + x426;
+            let x432 = x427 + x425;
+            let x433 = x425 - x426;
+            let x434 = s5 * x424;
+            let x435 = c5 * x424;
+            let x436 = x434 + c5 * x422;
+            let x437 = x435 - s5 * x422;
+            let x438 = qd5 + x423;
+            let x439 = (x436 * x436).value();
+            let x440 = (x437 * x437).value();
+            let x441 = (x438 * x438).value();
+            let x442 = (x436 * x437).value();
+            let x443 = (x438 * x436).value();
+            let x444 = (x438 * x437).value();
+            let x445 = x439 - x440;
+            let x446 = c6 * x436 - s6 * x438;
+            let x447 = c6 * x438 + s6 * x436;
+            let x448 = qd6 + x437;
+            let x449 = (x446 * x446).value();
+            let x450 = (x447 * x447).value();
+            let x451 = (x448 * x448).value();
+            let x452 = (x446 * x447).value();
+            let x453 = (x448 * x446).value();
+            let x454 = (x448 * x447).value();
+            let x455 = x451 + x450;
+            let x456 = x451 + x449;
+            let x457 = x449 - x450;
+            let x458 = s7 * x448;
+            let x459 = c7 * x448;
+            let x460 = c7 * x446 - x458;
+            let x461 = x459 + s7 * x446;
+            let x462 = qd7 - x447;
+            let x463 = (x460 * x460).value();
+            let x464 = (x461 * x461).value();
+            let x465 = (x462 * x462).value();
+            let x466 = (x460 * x461).value();
+            let x467 = (x462 * x460).value();
+            let x468 = (x462 * x461).value();
+            let x469 = x463 - x464;
+            let x470 = k60 * s2 + k8 * x408;
+            let x471 = c3 * x403;
+            let x472 = s3 * x403;
+            let x473 = k49 * x472 - c3 * x470;
+            let x474 = k49 * x471 + s3 * x470;
+            let x475 = qd3 * x412 - x471;
+            let x476 = x472 + qd3 * x411;
+            let x477 = x404 - x417;
+            let x478 = x418 - x476;
+            let x479 = x404 + x417;
+            let x480 = x419 - x475;
+            let x481 = x418 + x476;
+            let x482 = x419 + x475;
+            let x483 = k7 * x420 - x473;
+            let x484 = x474 - k7 * x479;
+            let x485 = x410 - k7 * x481;
+            let x486 = c4 * x483 - s4 * x485;
+            let x487 = s4 * x483 + c4 * x485;
+            let x488 = qd4 * x423 - s4 * x404 + c4 * x475;
+            let x489 = qd4 * x422 - c4 * x404 - s4 * x475;
+            let x490 = x428 - x476;
+            let x491 = x429 - x489;
+            let x492 = x476 + x428;
+            let x493 = x430 - x488;
+            let x494 = x429 + x489;
+            let x495 = x430 + x488;
+            let x496 = k7 * x431 - k6 * x490 - x486;
+            let x497 = k6 * x432 - k7 * x492 - x487;
+            let x498 = x484 - k7 * x494 - k6 * x495;
+            let x499 = c5 * x496 + s5 * x498;
+            let x500 = c5 * x498 - s5 * x496;
+            let x501 = qd5 * x437 - s5 * x476 - c5 * x488;
+            let x502 = c5 * x476 + qd5 * x436 - s5 * x488;
+            let x503 = x442 - x489;
+            let x504 = x443 - x502;
+            let x505 = x442 + x489;
+            let x506 = x444 - x501;
+            let x507 = x443 + x502;
+            let x508 = x444 + x501;
+            let x509 = c6 * x499 - s6 * x497;
+            let x510 = c6 * x497 + s6 * x499;
+            let x511 = s6 * x489 + qd6 * x447 - c6 * x501;
+            let x512 = c6 * x489 + qd6 * x446 + s6 * x501;
+            let x513 = x452 - x502;
+            let x514 = x453 - x512;
+            let x515 = x452 + x502;
+            let x516 = x454 - x511;
+            let x517 = x453 + x512;
+            let x518 = x454 + x511;
+            let x519 = k4 * x455 - k61 * x513 - x509;
+            let x520 = k61 * x456 - k4 * x515 - x510;
+            let x521 = x500 + k4 * x517 + k61 * x518;
+            let x522 = s7 * x521 + c7 * x519;
+            let x523 = c7 * x521 - s7 * x519;
+            let x524 = qd7 * x461 - s7 * x502 + c7 * x511;
+            let x525 = qd7 * x460 - c7 * x502 - s7 * x511;
+            let x526 = x466 - x512;
+            let x527 = x467 - x525;
+            let x528 = x466 + x512;
+            let x529 = x468 - x524;
+            let x530 = x467 + x525;
+            let x531 = x468 + x524;
+            let x532 = k1 * (x465 + x464) - k0 * x526;
+            let x533 = k0 * (x465 + x463) - k1 * x528;
+            let x534 = k1 * x530 + k0 * x531;
+            let x535 = k5 * x468 + k62 * x528 - k63 * (x464 - x465) + k14 * x524
+                - k16 * x530 + k0 * x520;
+            let x536 = k64 * x467 + k62 * (x463 - x465) - k63 * x526 - k16 * x531
+                + k1 * x520;
+            let x537 = k14 * x466 - k5 * x512 - k16 * x469 + k63 * x527 + k62 * x529
+                - k0 * x522 - k1 * x523;
+            let x538 = c7 * x532;
+            let x539 = s7 * x533;
+            let x540 = s7 * x532;
+            let x541 = c7 * x533;
+            let x542 = x538 + x539;
+            let x543 = x540 - x541;
+            let x544 = c7 * x535;
+            let x545 = s7 * x536;
+            let x546 = s7 * x535;
+            let x547 = c7 * x536;
+            let x548 = k12 * x455 - k19 * x513 + x542;
+            let x549 = k19 * x456 - k12 * x515 + x534;
+            let x550 = k18 * x454 + k17 * (x450 - x451) + k15 * x515 - k65 * x511
+                + k13 * x517 + k19 * x500 + k61 * x543 + x544 - x545;
+            let x551 = k66 * x453 + k15 * (x449 - x451) + k17 * x513 + k13 * x518
+                + k12 * x500 + k4 * x543 - x537;
+            let x552 = k65 * x452 + k18 * x502 - k13 * x457 + k17 * x514 - k15 * x516
+                + k12 * x510 - k19 * x509 + k61 * x542 - k4 * x534 - x546 - x547;
+            let x553 = c6 * x548;
+            let x554 = s6 * x549;
+            let x555 = s6 * x548;
+            let x556 = c6 * x549;
+            let x557 = c6 * x550;
             let x558 = s6 * x551;
-            let x559 = c6 * x552;
-            let x560 = c6 * x553;
-            let x561 = s6 * x554;
-            let x562 = s6 * x553;
-            let x563 = c6 * x554;
-            let x564 = k25 * (x444 + x443) + k26 * x506 - x556 - x557;
-            let x565 = k26 * (x444 + x442) + k25 * x508 - k13 * x520 - k20 * x521 - x546;
-            let x566 = k25 * x510 - k26 * x511 + x559 - x558;
-            let x567 = k30 * x447 + k28 * x508 - k29 * (x443 - x444) + k32 * x504
-                + k26 * x500 + k27 * x510 - x560 + x561;
-            let x568 = k64 * x446 + k28 * (x442 - x444) - k29 * x506 + k27 * x511
-                - k25 * x500 + x555;
-            let x569 = k32 * x445 - k30 * x492 + k27 * x448 + k29 * x507 + k28 * x509
-                + k26 * x502 + k25 * x503 - x562 - x563;
-            let x570 = c5 * x564;
-            let x571 = s5 * x565;
-            let x572 = s5 * x564;
-            let x573 = c5 * x565;
-            let x574 = x571 + x570;
-            let x575 = x572 - x573;
-            let x576 = c5 * x567;
-            let x577 = s5 * x568;
-            let x578 = s5 * x567;
-            let x579 = c5 * x568;
-            let x580 = k34 * x434 - k35 * x493 + x574;
-            let x581 = k35 * x435 - k34 * x495 - x566;
-            let x582 = k34 * x497 + k35 * x498 - x575;
-            let x583 = k41 * x433 - k40 * (x429 - x430) - k35 * x487 - k39 * x495
-                + k37 * x491 + k38 * x497 - k7 * x575 - x577 - x576;
-            let x584 = k65 * x432 - k39 * (x428 - x430) - k34 * x487 - k40 * x493
-                + k38 * x498 - k8 * x575 - x569;
-            let x585 = k37 * x431 - k41 * x479 + k38 * x436 + k40 * x494 - k39 * x496
-                + k35 * x489 - k34 * x490 - k8 * x566 - k7 * x574 - x579 + x578;
-            let x586 = c4 * x580;
-            let x587 = s4 * x581;
-            let x588 = s4 * x580;
-            let x589 = c4 * x581;
-            let x590 = c4 * x583;
-            let x591 = s4 * x584;
-            let x592 = s4 * x583;
-            let x593 = c4 * x584;
-            let x594 = k42 * x423 - k43 * x480 - x587 - x586;
-            let x595 = k43 * (x419 + x417) + k42 * x482 + x582;
-            let x596 = k47 * x422 + k43 * x413 + k48 * x478 + k45 * x482
-                - k46 * (x418 - x419) - k44 * x484 - x591 + x590;
-            let x597 = k42 * x413 - k66 * x421 - k45 * (x417 - x419) - k46 * x480
-                + k44 * x485 + x585 + k8 * (x588 - x589);
-            let x598 = k47 * x407 - k48 * x420 + k44 * x424 + k43 * x476 - k42 * x477
-                - k46 * x481 - k45 * x483 + k8 * x582 - x593 - x592;
-            let x599 = c3 * x594;
-            let x600 = s3 * x595;
+            let x559 = s6 * x550;
+            let x560 = c6 * x551;
+            let x561 = k24 * (x441 + x440) + k25 * x503 - x553 - x554;
+            let x562 = k25 * (x441 + x439) + k24 * x505 - k12 * x517 - k19 * x518 - x543;
+            let x563 = k24 * x507 - k25 * x508 + x556 - x555;
+            let x564 = k29 * x444 + k27 * x505 - k28 * (x440 - x441) + k31 * x501
+                + k25 * x497 + k26 * x507 - x557 + x558;
+            let x565 = k67 * x443 + k27 * (x439 - x441) - k28 * x503 + k26 * x508
+                - k24 * x497 + x552;
+            let x566 = k31 * x442 - k29 * x489 + k26 * x445 + k28 * x504 + k27 * x506
+                + k25 * x499 + k24 * x500 - x559 - x560;
+            let x567 = c5 * x561;
+            let x568 = s5 * x562;
+            let x569 = s5 * x561;
+            let x570 = c5 * x562;
+            let x571 = x568 + x567;
+            let x572 = x569 - x570;
+            let x573 = c5 * x564;
+            let x574 = s5 * x565;
+            let x575 = s5 * x564;
+            let x576 = c5 * x565;
+            let x577 = k34 * x431 - k35 * x490 + x571;
+            let x578 = k35 * x432 - k34 * x492 - x563;
+            let x579 = k34 * x494 + k35 * x495 - x572;
+            let x580 = k40 * x430 - k39 * (x426 - x427) - k35 * x484 - k38 * x492
+                + k36 * x488 + k37 * x494 - k6 * x572 - x574 - x573;
+            let x581 = k68 * x429 - k38 * (x425 - x427) - k34 * x484 - k39 * x490
+                + k37 * x495 - k7 * x572 - x566;
+            let x582 = k36 * x428 - k40 * x476 + k37 * x433 + k39 * x491 - k38 * x493
+                + k35 * x486 - k34 * x487 - k7 * x563 - k6 * x571 - x576 + x575;
+            let x583 = c4 * x577;
+            let x584 = s4 * x578;
+            let x585 = s4 * x577;
+            let x586 = c4 * x578;
+            let x587 = c4 * x580;
+            let x588 = s4 * x581;
+            let x589 = s4 * x580;
+            let x590 = c4 * x581;
+            let x591 = k41 * x420 - k42 * x477 - k8 * (x584 + x583);
+            let x592 = k42 * (x416 + x414) + k41 * x479 + k8 * x579;
+            let x593 = k46 * x419 + k69 * x410 + k48 * x475 + k44 * x479
+                - k45 * (x415 - x416) - k43 * x481 - x588 + x587;
+            let x594 = k70 * x410 - k71 * x418 - k44 * (x414 - x416) - k45 * x477
+                + k43 * x482 + x582 + k7 * (x585 - x586);
+            let x595 = k46 * x404 - k48 * x417 + k43 * x421 + k69 * x473 - k70 * x474
+                - k45 * x478 - k44 * x480 + k7 * x579 - x590 - x589;
+            let x596 = c3 * x591;
+            let x597 = s3 * x592;
+            let x598 = s3 * x591;
+            let x599 = c3 * x592;
+            let x600 = c3 * x593;
             let x601 = s3 * x594;
-            let x602 = c3 * x595;
-            let x603 = c3 * x596;
-            let x604 = s3 * x597;
-            let x605 = s3 * x596;
-            let x606 = c3 * x597;
-            let x607 = k67 * x406 + k68 * x407 - k53 * x411 - k52 * (x408 - x410) + x598;
-            let x608 = k69 * x406 + k67 * x407 - k52 * x411 - k53 * (x409 - x410)
-                - k9 * (x602 + x601) - x603 - x604;
-            let x609 = tau1 + c2 * x607 - s2 * x608;
-            let x610 = (-c2 * x185 - s2 * x184) / pivot1;
-            let x611 = (c2 * x167 - s2 * x168) / pivot1;
-            let x612 = (s2 * x146 - c2 * x140) / pivot1;
-            let x613 = (-c2 * x110 - s2 * x115) / pivot1;
-            let x614 = (c2 * x72 + s2 * x77) / pivot1;
-            let x615 = (c2 * x35 + s2 * x40) / pivot1;
-            let x616 = x191 * x610;
-            let x617 = x186 - x610 * x616;
-            let pivot2 = -x617;
-            if !(pivot2.get() > (-k56 * x186).get()) {
+            let x602 = s3 * x593;
+            let x603 = c3 * x594;
+            let x604 = k51 * x403 + k72 * x404 - k53 * x408 - k52 * (x405 - x407) + x595;
+            let x605 = k73 * x403 + k51 * x404 - k52 * x408 - k53 * (x406 - x407) - x599
+                - x598 - x600 - x601;
+            let x606 = tau1 + c2 * x604 - s2 * x605;
+            let x607 = (-c2 * x184 - s2 * x183) / pivot1;
+            let x608 = (c2 * x166 - s2 * x167) / pivot1;
+            let x609 = (s2 * x145 - c2 * x139) / pivot1;
+            let x610 = (-c2 * x110 - s2 * x115) / pivot1;
+            let x611 = (c2 * x72 + s2 * x77) / pivot1;
+            let x612 = (c2 * x35 + s2 * x40) / pivot1;
+            let x613 = x190 * x607;
+            let x614 = x185 - x607 * x613;
+            let pivot2 = -x614;
+            if !(pivot2.get() > (-k56 * x185).get()) {
                 return ::core::option::Option::None;
             }
-            let x618 = (x611 * x616 - x169) / pivot2;
-            let x619 = (x147 + x612 * x616) / pivot2;
-            let x620 = (x613 * x616 - x116) / pivot2;
-            let x621 = (x78 + x614 * x616) / pivot2;
-            let x622 = (x41 + x615 * x616) / pivot2;
-            let x623 = x191 * x611;
-            let x624 = x617 * x618;
-            let pivot3 = x161 + k47 + x611 * x623 + x618 * x624;
-            if !(pivot3.get() > (k56 * x161 + k70).get()) {
+            let x615 = (x608 * x613 - x168) / pivot2;
+            let x616 = (x146 + x609 * x613) / pivot2;
+            let x617 = (x610 * x613 - x116) / pivot2;
+            let x618 = (x78 + x611 * x613) / pivot2;
+            let x619 = (x41 + x612 * x613) / pivot2;
+            let x620 = x190 * x608;
+            let x621 = x614 * x615;
+            let pivot3 = x160 + k46 + x608 * x620 + x615 * x621;
+            if !(pivot3.get() > (k56 * x160 + k74).get()) {
                 return ::core::option::Option::None;
             }
-            let x625 = (x612 * x623 - x140 + x619 * x624) / pivot3;
-            let x626 = (x613 * x623 - x110 + x620 * x624) / pivot3;
-            let x627 = (x72 + x614 * x623 + x621 * x624) / pivot3;
-            let x628 = (x35 + x615 * x623 + x622 * x624) / pivot3;
-            let x629 = x191 * x612;
-            let x630 = x617 * x619;
-            let x631 = pivot3 * x625;
-            let pivot4 = x130 + k41 + x612 * x629 + x619 * x630 - x625 * x631;
-            if !(pivot4.get() > (k56 * x130 + k71).get()) {
+            let x622 = (x609 * x620 - x139 + x616 * x621) / pivot3;
+            let x623 = (x610 * x620 - x110 + x617 * x621) / pivot3;
+            let x624 = (x72 + x611 * x620 + x618 * x621) / pivot3;
+            let x625 = (x35 + x612 * x620 + x619 * x621) / pivot3;
+            let x626 = x190 * x609;
+            let x627 = x614 * x616;
+            let x628 = pivot3 * x622;
+            let x629 = x129 - k40 - x609 * x626 - x616 * x627 + x622 * x628;
+            let pivot4 = -x629;
+            if !(pivot4.get() > (-k56 * x129 + k75).get()) {
                 return ::core::option::Option::None;
             }
-            let x632 = (x102 + x613 * x629 + x620 * x630 - x626 * x631) / pivot4;
-            let x633 = (x614 * x629 - x64 + x621 * x630 - x627 * x631) / pivot4;
-            let x634 = (x615 * x629 - x27 + x622 * x630 - x628 * x631) / pivot4;
-            let x635 = x191 * x613;
-            let x636 = x617 * x620;
-            let x637 = pivot3 * x626;
-            let x638 = pivot4 * x632;
-            let pivot5 = x88 + k30 + x613 * x635 + x620 * x636 - x626 * x637
-                - x632 * x638;
-            if !(pivot5.get() > (k56 * x88 + k72).get()) {
+            let x630 = (x102 + x610 * x626 + x617 * x627 - x623 * x628) / pivot4;
+            let x631 = (x611 * x626 - x64 + x618 * x627 - x624 * x628) / pivot4;
+            let x632 = (x612 * x626 - x27 + x619 * x627 - x625 * x628) / pivot4;
+            let x633 = x190 * x610;
+            let x634 = x614 * x617;
+            let x635 = pivot3 * x623;
+            let x636 = x629 * x630;
+            let pivot5 = x88 + k29 + x610 * x633 + x617 * x634 - x623 * x635
+                + x630 * x636;
+            if !(pivot5.get() > (k56 * x88 + k76).get()) {
                 return ::core::option::Option::None;
             }
-            let x639 = (x56 + x614 * x635 + x621 * x636 - x627 * x637 - x633 * x638)
+            let x637 = (x56 + x611 * x633 + x618 * x634 - x624 * x635 + x631 * x636)
                 / pivot5;
-            let x640 = (x615 * x635 - x21 + x622 * x636 - x628 * x637 - x634 * x638)
+            let x638 = (x612 * x633 - x21 + x619 * x634 - x625 * x635 + x632 * x636)
                 / pivot5;
-            let x641 = x191 * x614;
-            let x642 = x617 * x621;
-            let x643 = pivot3 * x627;
-            let x644 = pivot4 * x633;
-            let x645 = pivot5 * x639;
-            let pivot6 = x47 + k19 + x614 * x641 + x621 * x642 - x627 * x643
-                - x633 * x644 - x639 * x645;
-            if !(pivot6.get() > (k56 * x47 + k73).get()) {
+            let x639 = x190 * x611;
+            let x640 = x614 * x618;
+            let x641 = pivot3 * x624;
+            let x642 = x629 * x631;
+            let x643 = pivot5 * x637;
+            let pivot6 = x47 + k18 + x611 * x639 + x618 * x640 - x624 * x641
+                + x631 * x642 - x637 * x643;
+            if !(pivot6.get() > (k56 * x47 + k77).get()) {
                 return ::core::option::Option::None;
             }
-            let x646 = (x615 * x641 - x15 + x622 * x642 - x628 * x643 - x634 * x644
-                - x640 * x645) / pivot6;
-            let pivot7 = x615 * (x191 * x615) + k6 + x622 * (x617 * x622)
-                - x628 * (pivot3 * x628) - x634 * (pivot4 * x634)
-                - x640 * (pivot5 * x640) - x646 * (pivot6 * x646);
-            if !(pivot7.get() > k74.get()) {
+            let x644 = (x612 * x639 - x15 + x619 * x640 - x625 * x641 + x632 * x642
+                - x638 * x643) / pivot6;
+            let pivot7 = x612 * (x190 * x612) + k5 + x619 * (x614 * x619)
+                - x625 * (pivot3 * x625) + x632 * (x629 * x632) - x638 * (pivot5 * x638)
+                - x644 * (pivot6 * x644);
+            if !(pivot7.get() > k78.get()) {
                 return ::core::option::Option::None;
             }
-            let x647 = tau2 + k75 * s2 - k76 * c2 + k50 * x411 + k51 * x412
-                + k9 * (x599 - x600) + x606 - x605 - x609 * x610;
-            let x648 = tau3 + x598 - x609 * x611 - x647 * x618;
-            let x649 = tau4 - x585 - x609 * x612 - x647 * x619 - x648 * x625;
-            let x650 = tau5 + x569 - x609 * x613 - x647 * x620 - x648 * x626
-                - x649 * x632;
-            let x651 = tau6 + x555 - x609 * x614 - x647 * x621 - x648 * x627
-                - x649 * x633 - x650 * x639;
-            let x652 = (tau7 - x540 - x609 * x615 - x647 * x622 - x648 * x628
-                - x649 * x634 - x650 * x640 - x651 * x646) / pivot7;
-            let x653 = x651 / pivot6 - x646 * x652;
-            let x654 = x650 / pivot5 - x640 * x652 - x639 * x653;
-            let x655 = x649 / pivot4 - x634 * x652 - x633 * x653 - x632 * x654;
-            let x656 = x648 / pivot3 - x628 * x652 - x627 * x653 - x626 * x654
-                - x625 * x655;
-            let x657 = x647 / pivot2 - x622 * x652 - x621 * x653 - x620 * x654
-                - x619 * x655 - x618 * x656;
-            let x658 = x609 / pivot1 - x615 * x652 - x614 * x653 - x613 * x654
-                - x612 * x655 - x611 * x656 - x610 * x657;
-            let x659 = s4 * x415;
-            let x660 = c4 * x415;
-            let x661 = s3 * x405;
-            let x662 = (x661 * x415).value();
-            let x663 = (x404 * x416).value();
-            let x664 = x662 - x663;
-            let x665 = c3 * x405;
-            let x666 = x665 * x415 + x661 * x414;
-            let x667 = c4 * x404;
-            let x668 = x667 - s4 * x665;
-            let x669 = (x668 * x426).value();
-            let x670 = (x661 * x427).value();
-            let x671 = x670 + x669;
-            let x672 = s4 * x404;
-            let x673 = x672 + c4 * x665;
-            let x674 = x673 * x426 - x668 * x425;
-            let x675 = c5 * x661 + s5 * x673;
-            let x676 = (x675 * x440).value();
-            let x677 = (x668 * x441).value();
-            let x678 = c5 * x673 - s5 * x661;
-            let x679 = x678 * x440 - x675 * x439;
-            let x680 = c6 * x668 - s6 * x678;
-            let x681 = (x680 * x450).value();
-            let x682 = (x675 * x451).value();
-            let x683 = x682 + x681;
-            let x684 = s6 * x668 + c6 * x678;
-            let x685 = x684 * x450 - x680 * x449;
-            let x686 = c7 * x675 - s7 * x684;
-            let x687 = (x686 * x464).value();
-            let x688 = (x680 * x465).value();
-            let x689 = s7 * x675 + c7 * x684;
-            let x690 = x689 * x464 - x686 * x463;
-            let x691 = (x689 * x463).value();
-            let x692 = (x684 * x449).value();
-            let x693 = x682 - x692;
-            let x694 = x465 * x689 + x680 * x463;
-            let x695 = x465 * x686 - x680 * x464;
-            let x696 = (x678 * x439).value();
-            let x697 = x451 * x684 - x675 * x449;
-            let x698 = x451 * x680 + x675 * x450;
-            let x699 = (x673 * x425).value();
-            let x700 = x670 - x699;
-            let x701 = x441 * x678 - x668 * x439;
-            let x702 = x441 * x675 + x668 * x440;
-            let x703 = (x665 * x414).value();
-            let x704 = x427 * x673 - x661 * x425;
-            let x705 = x427 * x668 + x661 * x426;
-            let x706 = k60 * s2 + k49 * x411;
-            let x707 = x416 * x661 - x404 * x415;
-            let x708 = x416 * x665 - x404 * x414;
-            let x709 = k60 * c2 - k9 * x412;
-            let x710 = (x659 * x426).value();
-            let x711 = (x414 * x427).value();
-            let x712 = x711 + x710;
-            let x713 = x660 * x426 + x659 * x425;
-            let x714 = c5 * x414;
-            let x715 = x714 - s5 * x660;
-            let x716 = (x715 * x440).value();
-            let x717 = (x659 * x441).value();
-            let x718 = s5 * x414;
-            let x719 = x718 + c5 * x660;
-            let x720 = x719 * x440 + x715 * x439;
-            let x721 = c6 * x659 + s6 * x719;
-            let x722 = (x721 * x450).value();
-            let x723 = (x715 * x451).value();
-            let x724 = x723 + x722;
-            let x725 = c6 * x719 - s6 * x659;
-            let x726 = x725 * x450 + x721 * x449;
-            let x727 = c7 * x715 + s7 * x725;
-            let x728 = (x727 * x464).value();
-            let x729 = (x721 * x465).value();
-            let x730 = c7 * x725 - s7 * x715;
-            let x731 = x730 * x464 + x727 * x463;
-            let x732 = (x730 * x463).value();
-            let x733 = (x725 * x449).value();
-            let x734 = x723 + x733;
-            let x735 = x465 * x730 - x721 * x463;
-            let x736 = x465 * x727 - x721 * x464;
-            let x737 = (x719 * x439).value();
-            let x738 = x451 * x725 + x715 * x449;
-            let x739 = x451 * x721 + x715 * x450;
-            let x740 = (x660 * x425).value();
-            let x741 = x711 + x740;
-            let x742 = x441 * x719 + x659 * x439;
-            let x743 = x441 * x715 + x659 * x440;
-            let x744 = x427 * x660 + x414 * x425;
-            let x745 = x427 * x659 + x414 * x426;
-            let x746 = s5 * x426;
-            let x747 = (x746 * x440).value();
-            let x748 = (x425 * x441).value();
-            let x749 = c5 * x426;
-            let x750 = x749 * x440 - x746 * x439;
-            let x751 = c6 * x425;
-            let x752 = x751 - s6 * x749;
-            let x753 = (x752 * x450).value();
-            let x754 = (x746 * x451).value();
-            let x755 = x754 + x753;
-            let x756 = s6 * x425;
-            let x757 = x756 + c6 * x749;
-            let x758 = x757 * x450 - x752 * x449;
-            let x759 = c7 * x746 - s7 * x757;
-            let x760 = (x759 * x464).value();
-            let x761 = (x752 * x465).value();
-            let x762 = s7 * x746 + c7 * x757;
-            let x763 = x762 * x464 - x759 * x463;
-            let x764 = (x762 * x463).value();
-            let x765 = (x757 * x449).value();
-            let x766 = x754 - x765;
-            let x767 = x465 * x762 + x752 * x463;
-            let x768 = x465 * x759 - x752 * x464;
-            let x769 = (x749 * x439).value();
-            let x770 = x451 * x757 - x746 * x449;
-            let x771 = x451 * x752 + x746 * x450;
-            let x772 = x441 * x749 - x425 * x439;
-            let x773 = x441 * x746 + x425 * x440;
-            let x774 = s6 * x440;
-            let x775 = (x774 * x450).value();
-            let x776 = (x439 * x451).value();
-            let x777 = x775 - x776;
-            let x778 = c6 * x440;
-            let x779 = x778 * x450 + x774 * x449;
-            let x780 = c7 * x439;
-            let x781 = x780 - s7 * x778;
-            let x782 = (x781 * x464).value();
-            let x783 = (x774 * x465).value();
-            let x784 = s7 * x439;
-            let x785 = x784 + c7 * x778;
-            let x786 = x785 * x464 - x781 * x463;
-            let x787 = (x785 * x463).value();
-            let x788 = (x778 * x449).value();
-            let x789 = x776 - x788;
-            let x790 = x465 * x785 - x774 * x463;
-            let x791 = x465 * x781 + x774 * x464;
-            let x792 = x451 * x778 - x439 * x449;
-            let x793 = x451 * x774 - x439 * x450;
-            let x794 = s7 * x450;
-            let x795 = (x794 * x464).value();
-            let x796 = (x449 * x465).value();
-            let x797 = c7 * x450;
-            let x798 = x797 * x464 + x794 * x463;
-            let x799 = (x797 * x463).value();
-            let x800 = x465 * x797 + x449 * x463;
-            let x801 = x465 * x794 + x449 * x464;
-            let x802 = k77 * x469 - k0 * x472;
-            let x803 = k78 * x469 + k1 * x472;
-            let x804 = (x2 * x415).value();
-            let x805 = c2 * x416;
-            let x806 = x805 + x804;
-            let x807 = qd2 * s2;
-            let x808 = x1 * x415 + x2 * x414;
-            let x809 = x807 - x808;
-            let x810 = (x4 * x426).value();
-            let x811 = (x2 * x427).value();
-            let x812 = x810 - x811;
-            let x813 = qd2 * c2;
-            let x814 = s3 * x813;
-            let x815 = x814 + qd3 * x1;
-            let x816 = x3 * x426 + x4 * x425;
-            let x817 = x815 - x816;
-            let x818 = (x6 * x440).value();
-            let x819 = (x4 * x441).value();
-            let x820 = c3 * x813;
-            let x821 = x820 - qd3 * x2;
-            let x822 = c4 * x807 - s4 * x821 - qd4 * x3;
-            let x823 = x5 * x440 - x6 * x439;
-            let x824 = x822 + x823;
-            let x825 = (x8 * x450).value();
-            let x826 = (x6 * x451).value();
-            let x827 = x825 - x826;
-            let x828 = s4 * x807 + c4 * x821 - qd4 * x4;
-            let x829 = c5 * x815 + qd5 * x5 + s5 * x828;
-            let x830 = x7 * x450 + x8 * x449;
-            let x831 = x829 - x830;
-            let x832 = (x10 * x464).value();
-            let x833 = (x8 * x465).value();
-            let x834 = -s5 * x815 - qd5 * x6 + c5 * x828;
-            let x835 = c6 * x822 - qd6 * x7 - s6 * x834;
-            let x836 = x9 * x464 + x10 * x463;
-            let x837 = x835 + x836;
-            let x838 = k77 * (x832 - x833) - k0 * x837;
-            let x839 = x835 - x836;
-            let x840 = (x9 * x463).value();
-            let x841 = k1 * x839 - k78 * (x833 - x840);
-            let x842 = c7 * x838 + s7 * x841;
-            let x843 = k79 * x827 + k20 * x831 + x842;
-            let x844 = x829 + x830;
-            let x845 = (x7 * x449).value();
-            let x846 = x826 - x845;
-            let x847 = s6 * x822 - qd6 * x8 + c6 * x834;
-            let x848 = c7 * x829 - qd7 * x9 - s7 * x847;
-            let x849 = x9 * x465 - x8 * x463;
-            let x850 = x848 - x849;
-            let x851 = s7 * x829 - qd7 * x10 + c7 * x847;
-            let x852 = x10 * x465 - x8 * x464;
-            let x853 = x851 - x852;
-            let x854 = k1 * x850 + k0 * x853;
-            let x855 = k80 * x846 + k13 * x844 + x854;
-            let x856 = k81 * (x818 - x819) - k26 * x824 - s6 * x855 + c6 * x843;
-            let x857 = x822 - x823;
-            let x858 = (x5 * x439).value();
-            let x859 = x7 * x451 - x6 * x449;
-            let x860 = x835 - x859;
-            let x861 = x8 * x451 - x6 * x450;
-            let x862 = x847 - x861;
-            let x863 = s7 * x838 - c7 * x841;
-            let x864 = k25 * x857 - k82 * (x819 + x858) - k13 * x860 - k20 * x862 + x863;
-            let x865 = s5 * x864 + c5 * x856;
-            let x866 = k83 * x812 + k35 * x817 - x865;
-            let x867 = x815 + x816;
-            let x868 = (x3 * x425).value();
-            let x869 = x811 - x868;
-            let x870 = x5 * x441 + x4 * x439;
-            let x871 = x829 + x870;
-            let x872 = x6 * x441 - x4 * x440;
-            let x873 = x834 - x872;
-            let x874 = k25 * x871 - k26 * x873 - c6 * x855 - s6 * x843;
-            let x875 = k84 * x869 + k34 * x867 + x874;
-            let x876 = k85 * x806 - k43 * x809 + s4 * x875 - c4 * x866;
-            let x877 = x807 + x808;
-            let x878 = (x1 * x414).value();
-            let x879 = x3 * x427 - x2 * x425;
-            let x880 = x822 - x879;
-            let x881 = x4 * x427 - x2 * x426;
-            let x882 = x828 - x881;
-            let x883 = s5 * x856 - c5 * x864;
-            let x884 = k34 * x880 + k35 * x882 - x883;
-            let x885 = k86 * (x805 + x878) + k42 * x877 - x884;
-            let x886 = s2 * x405 + c2 * x404;
-            let x887 = c2 * x405;
-            let x888 = s2 * x404;
-            let x889 = x2 * x416 + c2 * x415;
-            let x890 = x1 * x416 + c2 * x414;
-            let x891 = x815 + x890;
-            let x892 = k49 * x820 + k9 * (s3 * x886);
-            let x893 = k8 * x877 - x892;
-            let x894 = k49 * x888 + k8 * x891;
-            let x895 = k49 * x814 - k9 * (c3 * x886);
-            let x896 = k36 * x806 - x895;
-            let x897 = c4 * x894 - s4 * x896;
-            let x898 = k33 * x869 + k8 * x867 - x897;
-            let x899 = k8 * x880 - x893 + k7 * x882;
-            let x900 = c4 * x896 + s4 * x894;
-            let x901 = k36 * x812 + k7 * x817 - x900;
-            let x902 = c5 * x899 - s5 * x901;
-            let x903 = c5 * x901 + s5 * x899;
-            let x904 = c6 * x898 - s6 * x903;
-            let x905 = k87 * x846 + k5 * x844 - x904;
-            let x906 = k15 * x851 + k88 * (x833 + x832) - k6 * x852 + k2 * x839
-                - k17 * x850 + k0 * x905;
-            let x907 = -k61 * x849 - k89 * (x833 + x840) + k3 * x837 - k17 * x853
-                + k1 * x905;
-            let x908 = k62 * x847 + k19 * x861 + k90 * (x826 + x825) + k16 * x844
-                - k14 * x860 + k20 * x902 + k4 * x863 + s7 * x907 - c7 * x906;
-            let x909 = s6 * x898 + c6 * x903;
-            let x910 = k12 * x827 + k4 * x831 - x909;
-            let x911 = k5 * x860 + k4 * x862 - x902;
-            let x912 = k6 * x835 + k15 * x836 + k10 * (x832 - x840) + k3 * (x848 + x849)
-                + k2 * (x851 + x852) + k1 * (c7 * x911 + s7 * x910)
-                - k0 * (c7 * x910 - s7 * x911);
-            let x913 = -k63 * x859 - k91 * (x826 + x845) + k18 * x831 + k14 * x862
-                - k13 * x902 - k5 * x863 + x912;
-            let x914 = k32 * x834 + k92 * (x819 + x818) - k30 * x872 + k27 * x871
-                - k28 * x857 - k26 * x898 - c6 * x908 - s6 * x913;
-            let x915 = k19 * x829 + k62 * x830 + k93 * (x825 - x845)
-                + k18 * (x835 + x859) - k16 * (x847 + x861) - k13 * x904 - k20 * x909
-                + k5 * x854 + k4 * x842 + c7 * x907 + s7 * x906;
-            let x916 = k94 * (x819 - x858) - k64 * x870 + k29 * x824 - k27 * x873
-                - k25 * x898 - x915;
-            let x917 = k37 * x828 + k95 * (x811 + x810) - k41 * x881 + k39 * x867
-                + k38 * x880 - k35 * x893 - k7 * x883 - s5 * x916 + c5 * x914;
-            let x918 = k30 * x822 + k32 * x823 + k96 * (x818 + x858)
-                - k29 * (x829 - x870) - k28 * (x834 + x872) + k25 * x902 + k26 * x903
-                + c6 * x913 - s6 * x908;
-            let x919 = k65 * x879 - k97 * (x811 + x868) + k40 * x817 + k34 * x893
-                - k38 * x882 + k8 * x883 - x918;
-            let x920 = k98 * x888 + k48 * x821 + k99 * (x804 - x805) - k47 * x889
-                + k44 * x891 - k45 * x877 + s4 * x919 + c4 * x917;
-            let x921 = k41 * x815 + k100 * (x810 - x868) - k37 * x816
-                + k39 * (x828 + x881) - k40 * (x822 + x879) - k34 * x897 - k35 * x900
-                + k8 * x874 - k7 * x865 - c5 * x916 - s5 * x914;
-            let x922 = k101 * x888 + k66 * x890 - k102 * (x805 - x878) + k46 * x809
-                + k44 * (x821 - x889) + x921 - k8 * (c4 * x875 + s4 * x866);
-            let x923 = k47 * x807 - k48 * x808 - k103 * (x804 - x878) + k43 * x895
-                + k46 * (x815 - x890) - k42 * x892 - k45 * (x821 + x889) - k8 * x884
-                - c4 * x919 + s4 * x917;
-            let x924 = s2
-                * (k67 * x807 + k69 * x813 - k104 * x887 - k52 * x886
-                    - k9 * (c3 * x885 + s3 * x876) + c3 * x920 + s3 * x922)
-                - c2 * (k68 * x807 + k67 * x813 - k105 * x888 - k53 * x886 + x923);
-            let x925 = c3 * x415;
-            let x926 = s3 * x415 - c3 * x414;
-            let x927 = x404 + x926;
-            let x928 = s3 * s4;
-            let x929 = (x928 * x426).value();
-            let x930 = c3 * x427;
-            let x931 = x930 + x929;
-            let x932 = x661 - qd3 * s3;
-            let x933 = c4 * s3;
-            let x934 = x933 * x426 + x928 * x425;
-            let x935 = x932 + x934;
-            let x936 = c3 * c5 - s5 * x933;
-            let x937 = (x936 * x440).value();
-            let x938 = (x928 * x441).value();
-            let x939 = x665 - qd3 * c3;
-            let x940 = x667 + qd4 * x933 - s4 * x939;
-            let x941 = c3 * s5 + c5 * x933;
-            let x942 = x941 * x440 + x936 * x439;
-            let x943 = x940 - x942;
-            let x944 = c6 * x928 + s6 * x941;
-            let x945 = (x944 * x450).value();
-            let x946 = (x936 * x451).value();
-            let x947 = x946 + x945;
-            let x948 = x672 + qd4 * x928 + c4 * x939;
-            let x949 = c5 * x932 - qd5 * x941 + s5 * x948;
-            let x950 = c6 * x941 - s6 * x928;
-            let x951 = x950 * x450 + x944 * x449;
-            let x952 = x949 + x951;
-            let x953 = c7 * x936 + s7 * x950;
-            let x954 = (x953 * x464).value();
-            let x955 = (x944 * x465).value();
-            let x956 = -s5 * x932 - qd5 * x936 + c5 * x948;
-            let x957 = c6 * x940 + qd6 * x950 - s6 * x956;
-            let x958 = c7 * x950 - s7 * x936;
-            let x959 = x958 * x464 + x953 * x463;
-            let x960 = x957 - x959;
-            let x961 = k77 * (x954 - x955) + k0 * x960;
-            let x962 = x957 + x959;
-            let x963 = (x958 * x463).value();
-            let x964 = k78 * (x955 - x963) + k1 * x962;
-            let x965 = c7 * x961 - s7 * x964;
-            let x966 = k79 * x947 - k20 * x952 + x965;
-            let x967 = x949 - x951;
-            let x968 = (x950 * x449).value();
-            let x969 = x946 + x968;
-            let x970 = s6 * x940 + qd6 * x944 + c6 * x956;
-            let x971 = c7 * x949 + qd7 * x958 - s7 * x970;
-            let x972 = x958 * x465 - x944 * x463;
-            let x973 = x971 + x972;
-            let x974 = s7 * x949 + qd7 * x953 + c7 * x970;
-            let x975 = x953 * x465 - x944 * x464;
-            let x976 = x974 + x975;
-            let x977 = k1 * x973 + k0 * x976;
-            let x978 = k80 * x969 + k13 * x967 + x977;
-            let x979 = k81 * (x938 + x937) - k26 * x943 - s6 * x978 - c6 * x966;
-            let x980 = x940 + x942;
-            let x981 = (x941 * x439).value();
-            let x982 = x950 * x451 + x936 * x449;
-            let x983 = x957 + x982;
-            let x984 = x944 * x451 + x936 * x450;
-            let x985 = x970 + x984;
-            let x986 = s7 * x961 + c7 * x964;
-            let x987 = k82 * (x938 + x981) + k25 * x980 - k13 * x983 - k20 * x985 - x986;
-            let x988 = s5 * x987 + c5 * x979;
-            let x989 = k83 * x931 - k35 * x935 + x988;
-            let x990 = x932 - x934;
-            let x991 = (x933 * x425).value();
-            let x992 = x930 + x991;
-            let x993 = x941 * x441 + x928 * x439;
-            let x994 = x949 - x993;
-            let x995 = x936 * x441 + x928 * x440;
-            let x996 = x956 - x995;
-            let x997 = k25 * x994 - k26 * x996 - c6 * x978 + s6 * x966;
-            let x998 = k84 * x992 + k34 * x990 + x997;
-            let x999 = k85 * x925 - k43 * x927 + s4 * x998 + c4 * x989;
-            let x1000 = x404 - x926;
-            let x1001 = s3 * x414;
-            let x1002 = x933 * x427 + c3 * x425;
-            let x1003 = x940 + x1002;
-            let x1004 = x928 * x427 + c3 * x426;
-            let x1005 = x948 + x1004;
-            let x1006 = s5 * x979 - c5 * x987;
-            let x1007 = k34 * x1003 + k35 * x1005 - x1006;
-            let x1008 = k42 * x1000 - k86 * x1001 - x1007;
-            let x1009 = c3 * x416;
-            let x1010 = s3 * x416;
-            let x1011 = x932 - x1010;
-            let x1012 = k49 * x665 - k8 * x1000;
-            let x1013 = k49 * qd2 + k8 * x1011;
-            let x1014 = k49 * x661 - k36 * x925;
-            let x1015 = c4 * x1013 + s4 * x1014;
-            let x1016 = k33 * x992 - x1015 + k8 * x990;
-            let x1017 = x1012 + k8 * x1003 + k7 * x1005;
-            let x1018 = c4 * x1014 - s4 * x1013;
-            let x1019 = k36 * x931 - x1018 - k7 * x935;
-            let x1020 = s5 * x1019 + c5 * x1017;
-            let x1021 = c5 * x1019 - s5 * x1017;
-            let x1022 = c6 * x1016 + s6 * x1021;
-            let x1023 = k87 * x969 + k5 * x967 - x1022;
-            let x1024 = k15 * x974 + k6 * x975 - k88 * (x955 + x954) + k2 * x962
-                - k17 * x973 + k0 * x1023;
-            let x1025 = k61 * x972 + k89 * (x955 + x963) + k3 * x960 - k17 * x976
-                + k1 * x1023;
-            let x1026 = k62 * x970 - k19 * x984 - k90 * (x945 - x946) + k16 * x967
-                - k14 * x983 + k20 * x1020 + s7 * x1025 - k4 * x986 - c7 * x1024;
-            let x1027 = c6 * x1021 - s6 * x1016;
-            let x1028 = k12 * x947 - k4 * x952 - x1027;
-            let x1029 = k5 * x983 + k4 * x985 - x1020;
-            let x1030 = k6 * x957 - k15 * x959 - k10 * (x954 - x963) + k3 * (x971 - x972)
-                + k2 * (x974 - x975) + k0 * (s7 * x1029 + c7 * x1028)
-                + k1 * (c7 * x1029 - s7 * x1028);
-            let x1031 = k63 * x982 - k91 * (x946 - x968) + k18 * x952 + k14 * x985
-                - k13 * x1020 + k5 * x986 + x1030;
-            let x1032 = k32 * x956 + k92 * (x937 - x938) - k30 * x995 + k27 * x994
-                - k28 * x980 - k26 * x1016 - c6 * x1026 - s6 * x1031;
-            let x1033 = k19 * x949 - k62 * x951 - k93 * (x945 - x968)
-                + k18 * (x957 - x982) - k16 * (x970 - x984) + k20 * x1027 - k13 * x1022
-                + k5 * x977 + c7 * x1025 - k4 * x965 + s7 * x1024;
-            let x1034 = k64 * x993 - k94 * (x938 - x981) + k29 * x943 - k27 * x996
-                - k25 * x1016 - x1033;
-            let x1035 = k37 * x948 + k41 * x1004 - k95 * (x929 - x930) + k39 * x990
-                + k38 * x1003 + k35 * x1012 - k7 * x1006 - s5 * x1034 + c5 * x1032;
-            let x1036 = k30 * x940 + k96 * (x937 - x981) - k32 * x942
-                - k29 * (x949 + x993) - k28 * (x956 + x995) + k25 * x1020 - k26 * x1021
-                + c6 * x1031 - s6 * x1026;
-            let x1037 = -k65 * x1002 - k97 * (x930 - x991) + k40 * x935 - k38 * x1005
-                - k34 * x1012 + k8 * x1006 - x1036;
-            let x1038 = k98 * qd2 + k48 * x939 - k47 * x1009 + k99 * x925 + k44 * x1011
-                - k45 * x1000 + s4 * x1037 + c4 * x1035;
-            let x1039 = k41 * x932 + k37 * x934 - k100 * (x929 - x991) + k35 * x1018
-                + k39 * (x948 - x1004) - k34 * x1015 - k40 * (x940 - x1002) + k8 * x997
-                - k7 * x988 - c5 * x1034 - s5 * x1032;
-            let x1040 = k101 * qd2 - k66 * x1010 + k44 * (x939 - x1009) - k102 * x1001
-                + k46 * x927 + k8 * (s4 * x989 - c4 * x998) + x1039;
-            let x1041 = k47 * x404 + k98 * x661 - k101 * x665 + k46 * (x932 + x1010)
-                - k45 * (x939 + x1009) + k48 * x926 - k103 * (x925 + x1001) - k8 * x1007
-                - c4 * x1037 + s4 * x1035;
-            let x1042 = s2
-                * (k104 * qd2 + k67 * x404 + k69 * x405 - k9 * (c3 * x1008 + s3 * x999)
-                    + c3 * x1038 + s3 * x1040)
-                - c2 * (k105 * qd2 + k68 * x404 + k67 * x405 + x1041);
-            let x1043 = c4 * x426;
-            let x1044 = s4 * x426 - c4 * x425;
-            let x1045 = x414 + x1044;
-            let x1046 = s4 * s5;
-            let x1047 = (x1046 * x440).value();
-            let x1048 = c4 * x441;
-            let x1049 = qd4 * s4 + x659;
-            let x1050 = c5 * s4;
-            let x1051 = x1050 * x440 - x1046 * x439;
-            let x1052 = x1049 - x1051;
-            let x1053 = c4 * c6 - s6 * x1050;
-            let x1054 = (x1053 * x450).value();
-            let x1055 = (x1046 * x451).value();
-            let x1056 = x1055 + x1054;
-            let x1057 = qd4 * c4 + x660;
-            let x1058 = x714 - qd5 * x1050 - s5 * x1057;
-            let x1059 = c4 * s6 + c6 * x1050;
-            let x1060 = x1059 * x450 - x1053 * x449;
-            let x1061 = x1058 + x1060;
-            let x1062 = c7 * x1046 - s7 * x1059;
-            let x1063 = (x1062 * x464).value();
-            let x1064 = (x1053 * x465).value();
-            let x1065 = x718 - qd5 * x1046 + c5 * x1057;
-            let x1066 = qd6 * x1059 + c6 * x1049 + s6 * x1065;
-            let x1067 = s7 * x1046 + c7 * x1059;
-            let x1068 = x1067 * x464 - x1062 * x463;
-            let x1069 = x1066 - x1068;
-            let x1070 = k77 * (x1063 - x1064) - k0 * x1069;
-            let x1071 = x1066 + x1068;
-            let x1072 = (x1067 * x463).value();
-            let x1073 = k1 * x1071 - k78 * (x1064 + x1072);
-            let x1074 = c7 * x1070 + s7 * x1073;
-            let x1075 = k79 * x1056 + k20 * x1061 + x1074;
-            let x1076 = x1058 - x1060;
-            let x1077 = (x1059 * x449).value();
-            let x1078 = x1055 - x1077;
-            let x1079 = qd6 * x1053 - s6 * x1049 + c6 * x1065;
-            let x1080 = qd7 * x1067 + c7 * x1058 + s7 * x1079;
-            let x1081 = x1067 * x465 + x1053 * x463;
-            let x1082 = x1080 + x1081;
-            let x1083 = qd7 * x1062 - s7 * x1058 + c7 * x1079;
-            let x1084 = x1062 * x465 - x1053 * x464;
-            let x1085 = x1083 + x1084;
-            let x1086 = k1 * x1082 - k0 * x1085;
-            let x1087 = k13 * x1076 - k80 * x1078 + x1086;
-            let x1088 = k81 * (x1048 + x1047) + k26 * x1052 + s6 * x1087 - c6 * x1075;
-            let x1089 = x1049 + x1051;
-            let x1090 = (x1050 * x439).value();
-            let x1091 = x1059 * x451 - x1046 * x449;
-            let x1092 = x1066 + x1091;
-            let x1093 = x1053 * x451 + x1046 * x450;
-            let x1094 = x1079 + x1093;
-            let x1095 = s7 * x1070 - c7 * x1073;
-            let x1096 = k25 * x1089 - k82 * (x1048 - x1090) + k20 * x1094 - k13 * x1092
-                + x1095;
-            let x1097 = c5 * x1088 - s5 * x1096;
-            let x1098 = k83 * x1043 + k35 * x1045 + x1097;
-            let x1099 = x414 - x1044;
-            let x1100 = s4 * x425;
-            let x1101 = x1050 * x441 - c4 * x439;
-            let x1102 = x1058 - x1101;
-            let x1103 = x1046 * x441 + c4 * x440;
-            let x1104 = x1065 - x1103;
-            let x1105 = k25 * x1102 + k26 * x1104 - c6 * x1087 - s6 * x1075;
-            let x1106 = k84 * x1100 + k34 * x1099 + x1105;
-            let x1107 = k85 * x416 + s4 * x1106 - c4 * x1098;
-            let x1108 = s4 * x427;
-            let x1109 = x1049 + x1108;
-            let x1110 = c4 * x427;
-            let x1111 = x1057 + x1110;
-            let x1112 = c5 * x1096 + s5 * x1088;
-            let x1113 = k34 * x1109 - k35 * x1111 + x1112;
-            let x1114 = k86 * x416 - x1113;
-            let x1115 = k36 * x425 - k33 * x1100 - k8 * x1099;
-            let x1116 = k8 * x1109 - k7 * x1111;
-            let x1117 = k7 * x1045 - k36 * (x426 - x1043);
-            let x1118 = c5 * x1116 - s5 * x1117;
-            let x1119 = s5 * x1116 + c5 * x1117;
-            let x1120 = c6 * x1115 + s6 * x1119;
-            let x1121 = k5 * x1076 - k87 * x1078 + x1120;
-            let x1122 = k88 * (x1064 + x1063) - k15 * x1083 - k6 * x1084 + k2 * x1071
-                - k17 * x1082 + k0 * x1121;
-            let x1123 = k61 * x1081 - k89 * (x1064 - x1072) + k3 * x1069 + k17 * x1085
-                + k1 * x1121;
-            let x1124 = k19 * x1093 - k62 * x1079 + k90 * (x1054 - x1055) + k16 * x1076
-                + k20 * x1118 - k14 * x1092 + k4 * x1095 + s7 * x1123 - c7 * x1122;
-            let x1125 = c6 * x1119 - s6 * x1115;
-            let x1126 = k12 * x1056 + k4 * x1061 - x1125;
-            let x1127 = k5 * x1092 - x1118 - k4 * x1094;
-            let x1128 = k6 * x1066 + k10 * (x1063 + x1072) - k15 * x1068
-                + k3 * (x1080 - x1081) - k2 * (x1083 - x1084)
-                + k1 * (c7 * x1127 + s7 * x1126) - k0 * (c7 * x1126 - s7 * x1127);
-            let x1129 = k63 * x1091 + k91 * (x1055 + x1077) + k18 * x1061 - k14 * x1094
-                - k13 * x1118 - k5 * x1095 + x1128;
-            let x1130 = k32 * x1065 + k92 * (x1047 - x1048) - k30 * x1103 + k28 * x1089
-                - k27 * x1102 - k26 * x1115 + s6 * x1129 + c6 * x1124;
-            let x1131 = k19 * x1058 + k93 * (x1054 + x1077) - k62 * x1060
-                + k18 * (x1066 - x1091) + k16 * (x1079 - x1093) + k13 * x1120
-                - k20 * x1125 + k5 * x1086 + k4 * x1074 + c7 * x1123 + s7 * x1122;
-            let x1132 = k64 * x1101 + k94 * (x1048 + x1090) + k29 * x1052 + k27 * x1104
-                + k25 * x1115 - x1131;
-            let x1133 = -k37 * x1057 - k41 * x1110 + k95 * x1043 + k38 * x1109
-                + k39 * x1099 + k7 * x1112 - s5 * x1132 - c5 * x1130;
-            let x1134 = k30 * x1049 - k32 * x1051 - k96 * (x1047 + x1090)
-                + k28 * (x1065 + x1103) - k29 * (x1058 + x1101) + k25 * x1118
-                + k26 * x1119 + c6 * x1129 - s6 * x1124;
-            let x1135 = k97 * x1100 - k65 * x1108 + k38 * x1111 + k40 * x1045
-                - k8 * x1112 - x1134;
-            let x1136 = k103 * x414 - k99 * x416 - k106 * x415 + s4 * x1135 + c4 * x1133;
-            let x1137 = k41 * x414 - k107 * x425 - k108 * x426 - k40 * (x1049 - x1108)
-                - k39 * (x1057 - x1110) + k37 * x1044 + k100 * (x1043 + x1100)
-                + k8 * x1105 + k7 * x1097 - c5 * x1132 + s5 * x1130;
-            let x1138 = k66 * x414 - k102 * x416 - k103 * x415 + x1137
-                - k8 * (c4 * x1106 + s4 * x1098);
-            let x1139 = k8 * x1113 + c4 * x1135 - s4 * x1133;
-            let x1140 = s2 * (k9 * (c3 * x1114 + s3 * x1107) - c3 * x1136 - s3 * x1138)
-                - c2 * x1139;
-            let x1141 = c5 * x440;
-            let x1142 = s5 * x440 + c5 * x439;
-            let x1143 = x425 - x1142;
-            let x1144 = s5 * s6;
-            let x1145 = (x1144 * x450).value();
-            let x1146 = c5 * x451;
-            let x1147 = x1146 + x1145;
-            let x1148 = x746 - qd5 * s5;
-            let x1149 = c6 * s5;
-            let x1150 = x1149 * x450 + x1144 * x449;
-            let x1151 = x1148 + x1150;
-            let x1152 = c5 * c7 + s7 * x1149;
-            let x1153 = (x1152 * x464).value();
-            let x1154 = (x1144 * x465).value();
-            let x1155 = x749 - qd5 * c5;
-            let x1156 = qd6 * x1149 + x751 - s6 * x1155;
-            let x1157 = c7 * x1149 - c5 * s7;
-            let x1158 = x1157 * x464 + x1152 * x463;
-            let x1159 = x1156 - x1158;
-            let x1160 = k77 * (x1153 - x1154) + k0 * x1159;
-            let x1161 = x1156 + x1158;
-            let x1162 = (x1157 * x463).value();
-            let x1163 = k78 * (x1154 - x1162) + k1 * x1161;
-            let x1164 = c7 * x1160 - s7 * x1163;
-            let x1165 = k79 * x1147 - k20 * x1151 + x1164;
-            let x1166 = x1148 - x1150;
-            let x1167 = (x1149 * x449).value();
-            let x1168 = x1146 + x1167;
-            let x1169 = qd6 * x1144 + x756 + c6 * x1155;
-            let x1170 = qd7 * x1157 + c7 * x1148 - s7 * x1169;
-            let x1171 = x1157 * x465 - x1144 * x463;
-            let x1172 = x1170 + x1171;
-            let x1173 = qd7 * x1152 + s7 * x1148 + c7 * x1169;
-            let x1174 = x1152 * x465 - x1144 * x464;
-            let x1175 = x1173 + x1174;
-            let x1176 = k1 * x1172 + k0 * x1175;
-            let x1177 = k80 * x1168 + k13 * x1166 + x1176;
-            let x1178 = k81 * x1141 - k26 * x1143 - s6 * x1177 - c6 * x1165;
-            let x1179 = x425 + x1142;
-            let x1180 = s5 * x439;
-            let x1181 = x1149 * x451 + c5 * x449;
-            let x1182 = x1156 + x1181;
-            let x1183 = x1144 * x451 + c5 * x450;
-            let x1184 = x1169 + x1183;
-            let x1185 = s7 * x1160 + c7 * x1163;
-            let x1186 = k82 * x1180 + k25 * x1179 - k13 * x1182 - k20 * x1184 - x1185;
-            let x1187 = s5 * x1186 + c5 * x1178;
-            let x1188 = k83 * x427 + x1187;
-            let x1189 = s5 * x441;
-            let x1190 = x1148 - x1189;
-            let x1191 = c5 * x441;
-            let x1192 = x1155 - x1191;
-            let x1193 = k25 * x1190 - k26 * x1192 - c6 * x1177 + s6 * x1165;
-            let x1194 = k84 * x427 + x1193;
-            let x1195 = s4 * x1194 + c4 * x1188;
-            let x1196 = s5 * x1178 - c5 * x1186;
-            let x1197 = k83 * x425 + k84 * x426 - x1196;
-            let x1198 = k36 * x425 + k33 * x426;
-            let x1199 = k36 * x437 + c5 * x1198;
-            let x1200 = k36 * x438 - s5 * x1198;
-            let x1201 = k33 * (c6 * x427) + s6 * x1200;
-            let x1202 = k87 * x1168 - x1201 + k5 * x1166;
-            let x1203 = k15 * x1173 + k6 * x1174 - k88 * (x1154 + x1153) + k2 * x1161
-                + k0 * x1202 - k17 * x1172;
-            let x1204 = k61 * x1171 + k89 * (x1154 + x1162) + k3 * x1159 + k1 * x1202
-                - k17 * x1175;
-            let x1205 = k62 * x1169 + k20 * x1199 - k19 * x1183 - k90 * (x1145 - x1146)
-                + k16 * x1166 - k14 * x1182 + s7 * x1204 - k4 * x1185 - c7 * x1203;
-            let x1206 = c6 * x1200 - k33 * (s6 * x427);
-            let x1207 = k12 * x1147 - x1206 - k4 * x1151;
-            let x1208 = k5 * x1182 - x1199 + k4 * x1184;
-            let x1209 = k6 * x1156 - k15 * x1158 - k10 * (x1153 - x1162)
-                + k3 * (x1170 - x1171) + k2 * (x1173 - x1174)
-                + k0 * (c7 * x1207 + s7 * x1208) + k1 * (c7 * x1208 - s7 * x1207);
-            let x1210 = k63 * x1181 - k13 * x1199 - k91 * (x1146 - x1167) + k18 * x1151
-                + k14 * x1184 + k5 * x1185 + x1209;
-            let x1211 = k109 * x427 + k30 * x1191 - k32 * x1155 - k92 * x1141
-                - k27 * x1190 + k28 * x1179 + s6 * x1210 + c6 * x1205;
-            let x1212 = k19 * x1148 + k20 * x1206 - k62 * x1150 - k13 * x1201
-                - k93 * (x1145 - x1167) + k18 * (x1156 - x1181) - k16 * (x1169 - x1183)
-                + k5 * x1176 + c7 * x1204 - k4 * x1164 + s7 * x1203;
-            let x1213 = k110 * x427 - k64 * x1189 + k27 * x1192 - k94 * x1180
-                - k29 * x1143 + x1212;
-            let x1214 = k95 * x427 + k100 * x425 + k111 * x426 + s5 * x1213 - k7 * x1196
-                - c5 * x1211;
-            let x1215 = k30 * x425 - k29 * (x1148 + x1189) - k28 * (x1155 + x1191)
-                + k25 * x1199 + k96 * (x1141 - x1180) - k32 * x1142 - k26 * x1200
-                + c6 * x1210 - s6 * x1205;
-            let x1216 = k97 * x427 + k65 * x425 + k100 * x426 + x1215 - k8 * x1196;
-            let x1217 = c4 * x1214 - s4 * x1216;
-            let x1218 = k7 * x1187 - k8 * x1193 - c5 * x1213 - s5 * x1211;
-            let x1219 = k8 * (s4 * x1188 - c4 * x1194) - x1218;
-            let x1220 = k8 * x1197 - c4 * x1216 - s4 * x1214;
-            let x1221 = s2 * (k9 * (s3 * x1195 - c3 * x1197) - s3 * x1219 - c3 * x1217)
-                - c2 * x1220;
-            let x1222 = c6 * x450;
-            let x1223 = s6 * x450 - c6 * x449;
-            let x1224 = x439 + x1223;
-            let x1225 = s6 * s7;
-            let x1226 = (x1225 * x464).value();
-            let x1227 = c6 * x465;
-            let x1228 = x774 - qd6 * s6;
-            let x1229 = c7 * s6;
-            let x1230 = x1229 * x464 + x1225 * x463;
-            let x1231 = x1228 + x1230;
-            let x1232 = k77 * (x1227 + x1226) - k0 * x1231;
-            let x1233 = x1228 - x1230;
-            let x1234 = (x1229 * x463).value();
-            let x1235 = k78 * (x1227 + x1234) + k1 * x1233;
-            let x1236 = c7 * x1232 + s7 * x1235;
-            let x1237 = k79 * x1222 + k20 * x1224 - x1236;
-            let x1238 = x439 - x1223;
-            let x1239 = s6 * x449;
-            let x1240 = x778 - qd6 * c6;
-            let x1241 = qd7 * x1229 + x780 - s7 * x1240;
-            let x1242 = x1229 * x465 + c6 * x463;
-            let x1243 = x1241 + x1242;
-            let x1244 = qd7 * x1225 + x784 + c7 * x1240;
-            let x1245 = x1225 * x465 + c6 * x464;
-            let x1246 = x1244 + x1245;
-            let x1247 = k1 * x1243 + k0 * x1246;
-            let x1248 = k80 * x1239 + k13 * x1238 + x1247;
-            let x1249 = k81 * x441 + s6 * x1248 - c6 * x1237;
-            let x1250 = s6 * x451;
-            let x1251 = x1228 - x1250;
-            let x1252 = c6 * x451;
-            let x1253 = x1240 - x1252;
-            let x1254 = s7 * x1232 - c7 * x1235;
-            let x1255 = k82 * x441 + k20 * x1253 - k13 * x1251 + x1254;
-            let x1256 = s5 * x1255 + c5 * x1249;
-            let x1257 = k81 * x439 - k82 * x440 - c6 * x1248 - s6 * x1237;
-            let x1258 = c4 * x1256 - s4 * x1257;
-            let x1259 = s5 * x1249 - c5 * x1255;
-            let x1260 = k87 * x1239 + k5 * x1238;
-            let x1261 = k88 * (x1226 - x1227) - k15 * x1244 - k6 * x1245 + k2 * x1233
-                + k17 * x1243 - k0 * x1260;
-            let x1262 = k89 * (x1227 - x1234) - k61 * x1242 + k3 * x1231 + k17 * x1246
-                - k1 * x1260;
-            let x1263 = k62 * x1240 + k19 * x1252 + k90 * x1222 + k14 * x1251
-                + k16 * x1238 - k4 * x1254 - s7 * x1262 + c7 * x1261;
-            let x1264 = k12 * x1222 + k4 * x1224;
-            let x1265 = k5 * x1251 - k4 * x1253;
-            let x1266 = k6 * x1228 + k15 * x1230 + k10 * (x1226 - x1234)
-                - k3 * (x1241 - x1242) - k2 * (x1244 - x1245)
-                + k0 * (s7 * x1265 + c7 * x1264) + k1 * (c7 * x1265 - s7 * x1264);
-            let x1267 = k63 * x1250 + k91 * x1239 + k14 * x1253 + k18 * x1224
-                + k5 * x1254 - x1266;
-            let x1268 = k92 * x441 + k96 * x439 + k112 * x440 - s6 * x1267 - c6 * x1263;
-            let x1269 = k19 * x439 - k18 * (x1228 + x1250) - k16 * (x1240 + x1252)
-                + k93 * (x1222 + x1239) - k62 * x1223 + k5 * x1247 - k4 * x1236
-                - c7 * x1262 - s7 * x1261;
-            let x1270 = k64 * x439 - k94 * x441 + k96 * x440 + x1269;
-            let x1271 = k7 * x1259 + s5 * x1270 + c5 * x1268;
-            let x1272 = s6 * x1263 - c6 * x1267;
-            let x1273 = k8 * x1259 - x1272;
-            let x1274 = c4 * x1271 - s4 * x1273;
-            let x1275 = k8 * x1257 + k7 * x1256 + c5 * x1270 - s5 * x1268;
-            let x1276 = k8 * (c4 * x1257 + s4 * x1256) - x1275;
-            let x1277 = k8 * x1259 - c4 * x1273 - s4 * x1271;
-            let x1278 = c2 * x1277
-                + s2 * (k9 * (c3 * x1259 + s3 * x1258) + c3 * x1274 - s3 * x1276);
-            let x1279 = c7 * x464;
-            let x1280 = s7 * x464 - c7 * x463;
-            let x1281 = x449 + x1280;
-            let x1282 = k77 * x1279 + k0 * x1281;
-            let x1283 = x449 - x1280;
-            let x1284 = s7 * x463;
-            let x1285 = k78 * x1284 + k1 * x1283;
-            let x1286 = c7 * x1282 - s7 * x1285;
-            let x1287 = k79 * x451 + x1286;
-            let x1288 = qd7 * s7 + x794;
-            let x1289 = s7 * x465;
-            let x1290 = x1288 + x1289;
-            let x1291 = qd7 * c7 + x797;
-            let x1292 = c7 * x465;
-            let x1293 = x1291 + x1292;
-            let x1294 = k1 * x1290 - k0 * x1293;
-            let x1295 = k80 * x451 - x1294;
-            let x1296 = s6 * x1295 + c6 * x1287;
-            let x1297 = s7 * x1282 + c7 * x1285;
-            let x1298 = k79 * x449 + k80 * x450 + x1297;
-            let x1299 = s5 * x1298 + c5 * x1296;
-            let x1300 = s6 * x1287 - c6 * x1295;
-            let x1301 = c4 * x1299 - s4 * x1300;
-            let x1302 = s5 * x1296 - c5 * x1298;
-            let x1303 = k113 * x451 + k15 * x1291 + k6 * x1292 + k17 * x1290
-                - k88 * x1279 + k2 * x1283;
-            let x1304 = k114 * x451 - k61 * x1289 - k89 * x1284 - k17 * x1293
-                + k3 * x1281;
-            let x1305 = k93 * x449 - k90 * x451 + k115 * x450 - s7 * x1304 + c7 * x1303
-                + k4 * x1297;
-            let x1306 = k12 * x449 + k87 * x450;
-            let x1307 = k6 * x449 + k116 * x462 - k117 * x461 + k2 * (x1291 - x1292)
-                + k0 * (s7 * x1306) + k1 * (c7 * x1306) - k3 * (x1288 - x1289)
-                + k15 * x1280 - k10 * (x1279 + x1284);
-            let x1308 = k63 * x449 - k91 * x451 + k93 * x450 + k5 * x1297 + x1307;
-            let x1309 = c6 * x1305 - s6 * x1308;
-            let x1310 = k5 * x1294 - c7 * x1304 - s7 * x1303 + k4 * x1286;
-            let x1311 = k7 * x1302 - s5 * x1310 + c5 * x1309;
-            let x1312 = s6 * x1305 + c6 * x1308;
-            let x1313 = x1312 + k8 * x1302;
-            let x1314 = c4 * x1311 - s4 * x1313;
-            let x1315 = k8 * x1300 - c5 * x1310 + k7 * x1299 - s5 * x1309;
-            let x1316 = k8 * (c4 * x1300 + s4 * x1299) - x1315;
-            let x1317 = k8 * x1302 - c4 * x1313 - s4 * x1311;
-            let x1318 = c2 * x1317
-                + s2 * (k9 * (c3 * x1302 + s3 * x1301) - s3 * x1316 + c3 * x1314);
-            let x1319 = k78 * x1289 + k77 * x1292;
-            let x1320 = k77 * x463 + k78 * x464;
-            let x1321 = c6 * x1319 + s6 * x1320;
-            let x1322 = k77 * x1289 - k78 * x1292;
-            let x1323 = s5 * x1322 + c5 * x1321;
-            let x1324 = s6 * x1319 - c6 * x1320;
-            let x1325 = c4 * x1323 - s4 * x1324;
-            let x1326 = s5 * x1321 - c5 * x1322;
-            let x1327 = k10 * x463 - k88 * x465 - k118 * x464;
-            let x1328 = k61 * x463 - k89 * x465 - k10 * x464;
-            let x1329 = k4 * x1322 - c7 * x1327 - s7 * x1328;
-            let x1330 = c6 * x1329 - k5 * (s6 * x1322);
-            let x1331 = k4 * x1319 - k5 * x1320 + s7 * x1327 - c7 * x1328;
-            let x1332 = k7 * x1326 - s5 * x1331 + c5 * x1330;
-            let x1333 = k5 * (c6 * x1322) + s6 * x1329;
-            let x1334 = k8 * x1326 + x1333;
-            let x1335 = c4 * x1332 - s4 * x1334;
-            let x1336 = k8 * x1324 + k7 * x1323 - c5 * x1331 - s5 * x1330;
-            let x1337 = k8 * (c4 * x1324 + s4 * x1323) - x1336;
-            let x1338 = k8 * x1326 - c4 * x1334 - s4 * x1332;
-            let x1339 = c2 * x1338
-                + s2 * (k9 * (c3 * x1326 + s3 * x1325) - s3 * x1337 + c3 * x1335);
-            let x1340 = k50 * x886 - k67 * (x887 - x888) + k9 * (c3 * x876 - s3 * x885)
-                + s3 * x920 - c3 * x922;
-            let x1341 = k9 * (c3 * x999 - s3 * x1008) + s3 * x1038 - c3 * x1040;
-            let x1342 = k9 * (c3 * x1107 - s3 * x1114) + s3 * x1136 - c3 * x1138;
-            let x1343 = k9 * (s3 * x1197 + c3 * x1195) - c3 * x1219 + s3 * x1217;
-            let x1344 = k9 * (c3 * x1258 - s3 * x1259) - s3 * x1274 - c3 * x1276;
-            let x1345 = k9 * (c3 * x1301 - s3 * x1302) - c3 * x1316 - s3 * x1314;
-            let x1346 = k9 * (c3 * x1325 - s3 * x1326) - c3 * x1337 - s3 * x1335;
-            let x1347 = x406 - x666;
-            let x1348 = s3 * x407;
-            let x1349 = qd3 * x665 - x1348;
-            let x1350 = x674 - x1349;
-            let x1351 = c3 * x407;
-            let x1352 = qd3 * x661 + x1351;
-            let x1353 = qd4 * x673 - c4 * x406 - s4 * x1352;
-            let x1354 = x679 - x1353;
-            let x1355 = s4 * x406 + qd4 * x668 - c4 * x1352;
-            let x1356 = c5 * x1349 + qd5 * x678 + s5 * x1355;
-            let x1357 = x685 - x1356;
-            let x1358 = s5 * x1349 + qd5 * x675 - c5 * x1355;
-            let x1359 = c6 * x1353 + qd6 * x684 - s6 * x1358;
-            let x1360 = x690 - x1359;
-            let x1361 = k77 * (x687 - x688) + k0 * x1360;
-            let x1362 = x1359 + x690;
-            let x1363 = k78 * (x688 + x691) - k1 * x1362;
-            let x1364 = c7 * x1361 - s7 * x1363;
-            let x1365 = k79 * x683 + k20 * x1357 + x1364;
-            let x1366 = x1356 + x685;
-            let x1367 = qd6 * x680 - s6 * x1353 - c6 * x1358;
-            let x1368 = qd7 * x689 - c7 * x1356 + s7 * x1367;
-            let x1369 = x694 + x1368;
-            let x1370 = s7 * x1356 + qd7 * x686 + c7 * x1367;
-            let x1371 = x695 + x1370;
-            let x1372 = k1 * x1369 - k0 * x1371;
-            let x1373 = k80 * x693 + k13 * x1366 - x1372;
-            let x1374 = k81 * (x677 + x676) - k26 * x1354 - s6 * x1373 - c6 * x1365;
-            let x1375 = x1353 + x679;
-            let x1376 = x697 + x1359;
-            let x1377 = x698 + x1367;
-            let x1378 = s7 * x1361 + c7 * x1363;
-            let x1379 = k82 * (x677 - x696) - k25 * x1375 + k13 * x1376 - k20 * x1377
-                - x1378;
-            let x1380 = s5 * x1379 + c5 * x1374;
-            let x1381 = k83 * x671 + k35 * x1350 + x1380;
-            let x1382 = x1349 + x674;
-            let x1383 = x701 + x1356;
-            let x1384 = x702 + x1358;
-            let x1385 = k25 * x1383 + k26 * x1384 - c6 * x1373 + s6 * x1365;
-            let x1386 = k84 * x700 + k34 * x1382 + x1385;
-            let x1387 = k85 * x664 - k43 * x1347 + s4 * x1386 + c4 * x1381;
-            let x1388 = x406 + x666;
-            let x1389 = x704 + x1353;
-            let x1390 = x705 + x1355;
-            let x1391 = s5 * x1374 - c5 * x1379;
-            let x1392 = k34 * x1389 - k35 * x1390 + x1391;
-            let x1393 = k86 * (x663 - x703) - k42 * x1388 - x1392;
-            let x1394 = x1349 + x708;
-            let x1395 = s3 * x709 - k49 * x1351;
-            let x1396 = k8 * x1388 - x1395;
-            let x1397 = x706 + k8 * x1394;
-            let x1398 = k49 * x1348 + c3 * x709;
-            let x1399 = k36 * x664 + x1398;
-            let x1400 = c4 * x1397 - s4 * x1399;
-            let x1401 = k33 * x700 + k8 * x1382 - x1400;
-            let x1402 = x1396 + k8 * x1389 - k7 * x1390;
-            let x1403 = c4 * x1399 + s4 * x1397;
-            let x1404 = k36 * x671 + k7 * x1350 + x1403;
-            let x1405 = c5 * x1402 - s5 * x1404;
-            let x1406 = c5 * x1404 + s5 * x1402;
-            let x1407 = c6 * x1401 + s6 * x1406;
-            let x1408 = k87 * x693 + k5 * x1366 - x1407;
-            let x1409 = k6 * x695 + k15 * x1370 - k88 * (x688 + x687) + k17 * x1369
-                - k2 * x1362 + k0 * x1408;
-            let x1410 = k61 * x694 - k89 * (x688 - x691) + k17 * x1371 - k3 * x1360
-                - k1 * x1408;
-            let x1411 = k19 * x698 + k90 * (x681 - x682) - k62 * x1367 - k16 * x1366
-                - k14 * x1376 + k20 * x1405 + k4 * x1378 + s7 * x1410 + c7 * x1409;
-            let x1412 = c6 * x1406 - s6 * x1401;
-            let x1413 = k12 * x683 + k4 * x1357 - x1412;
-            let x1414 = k5 * x1376 - k4 * x1377 - x1405;
-            let x1415 = k15 * x690 - k6 * x1359 - k10 * (x687 + x691)
-                + k3 * (x694 - x1368) - k2 * (x695 - x1370)
-                + k0 * (c7 * x1413 - s7 * x1414) - k1 * (c7 * x1414 + s7 * x1413);
-            let x1416 = k63 * x697 + k91 * (x682 + x692) + k18 * x1357 - k14 * x1377
-                - k13 * x1405 - k5 * x1378 - x1415;
-            let x1417 = k30 * x702 + k32 * x1358 - k92 * (x676 - x677) - k28 * x1375
-                - k27 * x1383 + k26 * x1401 - c6 * x1411 - s6 * x1416;
-            let x1418 = k19 * x1356 + k62 * x685 - k93 * (x681 + x692)
-                + k18 * (x697 - x1359) + k16 * (x698 - x1367) + k20 * x1412 - k13 * x1407
-                - k5 * x1372 - k4 * x1364 - c7 * x1410 + s7 * x1409;
-            let x1419 = k64 * x701 + k94 * (x677 + x696) - k29 * x1354 - k27 * x1384
-                + k25 * x1401 + x1418;
-            let x1420 = k41 * x705 + k37 * x1355 - k95 * (x669 - x670) + k39 * x1382
-                - k38 * x1389 - k35 * x1396 + s5 * x1419 - k7 * x1391 - c5 * x1417;
-            let x1421 = k32 * x679 - k30 * x1353 + k96 * (x676 + x696)
-                + k29 * (x701 - x1356) - k28 * (x702 - x1358) - k25 * x1405 - k26 * x1406
-                + s6 * x1411 - c6 * x1416;
-            let x1422 = k65 * x704 - k97 * (x670 + x699) + k34 * x1396 - k40 * x1350
-                - k38 * x1390 + k8 * x1391 - x1421;
-            let x1423 = k43 * x706 - k48 * x1352 + k99 * (x663 + x662) - k47 * x707
-                + k44 * x1394 - k45 * x1388 + s4 * x1422 + c4 * x1420;
-            let x1424 = k37 * x674 - k41 * x1349 + k100 * (x669 + x699)
-                + k40 * (x704 - x1353) + k39 * (x705 - x1355) + k34 * x1400 + k35 * x1403
-                - k8 * x1385 + k7 * x1380 - c5 * x1419 - s5 * x1417;
-            let x1425 = k42 * x706 + k66 * x708 + k102 * (x663 + x703) + k46 * x1347
-                - k44 * (x1352 + x707) + k8 * (s4 * x1381 - c4 * x1386) - x1424;
-            let x1426 = k47 * x406 - k48 * x666 - k103 * (x662 - x703)
-                - k46 * (x708 - x1349) - k45 * (x707 - x1352) - k42 * x1395 - k43 * x1398
-                + k8 * x1392 - c4 * x1422 + s4 * x1420;
-            let x1427 = x478 - x713;
-            let x1428 = qd4 * x660 + s4 * x479;
-            let x1429 = x720 - x1428;
-            let x1430 = qd4 * x659 - c4 * x479;
-            let x1431 = c5 * x478 + qd5 * x719 - s5 * x1430;
-            let x1432 = x726 - x1431;
-            let x1433 = qd5 * x715 - s5 * x478 - c5 * x1430;
-            let x1434 = c6 * x1428 + qd6 * x725 + s6 * x1433;
-            let x1435 = x731 - x1434;
-            let x1436 = k77 * (x728 - x729) - k0 * x1435;
-            let x1437 = x1434 + x731;
-            let x1438 = k78 * (x729 - x732) + k1 * x1437;
-            let x1439 = c7 * x1436 - s7 * x1438;
-            let x1440 = k79 * x724 - k20 * x1432 + x1439;
-            let x1441 = x1431 + x726;
-            let x1442 = s6 * x1428 + qd6 * x721 - c6 * x1433;
-            let x1443 = qd7 * x730 - c7 * x1431 - s7 * x1442;
-            let x1444 = x735 + x1443;
-            let x1445 = qd7 * x727 - s7 * x1431 + c7 * x1442;
-            let x1446 = x736 + x1445;
-            let x1447 = k1 * x1444 + k0 * x1446;
-            let x1448 = k80 * x734 - k13 * x1441 + x1447;
-            let x1449 = k81 * (x717 + x716) + k26 * x1429 - s6 * x1448 - c6 * x1440;
-            let x1450 = x1428 + x720;
-            let x1451 = x738 + x1434;
-            let x1452 = x739 + x1442;
-            let x1453 = s7 * x1436 + c7 * x1438;
-            let x1454 = k82 * (x717 + x737) + k25 * x1450 - k13 * x1451 - k20 * x1452
-                - x1453;
-            let x1455 = s5 * x1454 + c5 * x1449;
-            let x1456 = k83 * x712 + k35 * x1427 + x1455;
-            let x1457 = x478 + x713;
-            let x1458 = x742 + x1431;
-            let x1459 = x743 + x1433;
-            let x1460 = k25 * x1458 - k26 * x1459 + c6 * x1448 - s6 * x1440;
-            let x1461 = k84 * x741 - k34 * x1457 - x1460;
-            let x1462 = k85 * x420 + k43 * x424 + s4 * x1461 + c4 * x1456;
-            let x1463 = x744 + x1428;
-            let x1464 = x745 + x1430;
-            let x1465 = s5 * x1449 - c5 * x1454;
-            let x1466 = k34 * x1463 + k35 * x1464 - x1465;
-            let x1467 = k86 * x420 - k42 * x424 + x1466;
-            let x1468 = k8 * x424 + x476;
-            let x1469 = k36 * x420 - x477;
-            let x1470 = k8 * (c4 * x485) + s4 * x1469;
-            let x1471 = k33 * x741 + x1470 - k8 * x1457;
-            let x1472 = k8 * x1463 - x1468 + k7 * x1464;
-            let x1473 = c4 * x1469 - k8 * (s4 * x485);
-            let x1474 = k36 * x712 + k7 * x1427 + x1473;
-            let x1475 = c5 * x1472 + s5 * x1474;
-            let x1476 = c5 * x1474 - s5 * x1472;
-            let x1477 = c6 * x1471 + s6 * x1476;
-            let x1478 = k87 * x734 - k5 * x1441 - x1477;
-            let x1479 = k6 * x736 + k15 * x1445 - k88 * (x729 + x728) + k2 * x1437
-                - k17 * x1444 + k0 * x1478;
-            let x1480 = k61 * x735 + k89 * (x729 + x732) - k3 * x1435 - k17 * x1446
-                + k1 * x1478;
-            let x1481 = k19 * x739 + k90 * (x722 - x723) - k62 * x1442 + k16 * x1441
-                + k14 * x1451 - k20 * x1475 + k4 * x1453 - s7 * x1480 + c7 * x1479;
-            let x1482 = c6 * x1476 - s6 * x1471;
-            let x1483 = k12 * x724 - k4 * x1432 - x1482;
-            let x1484 = k5 * x1451 + k4 * x1452 - x1475;
-            let x1485 = k15 * x731 - k6 * x1434 + k10 * (x728 - x732)
-                + k3 * (x735 - x1443) + k2 * (x736 - x1445)
-                - k0 * (s7 * x1484 + c7 * x1483) - k1 * (c7 * x1484 - s7 * x1483);
-            let x1486 = k63 * x738 - k91 * (x723 - x733) + k18 * x1432 + k14 * x1452
-                - k13 * x1475 + k5 * x1453 - x1485;
-            let x1487 = k30 * x743 + k32 * x1433 - k92 * (x716 - x717) + k28 * x1450
-                + k27 * x1458 + k26 * x1471 + s6 * x1486 - c6 * x1481;
-            let x1488 = k19 * x1431 + k62 * x726 + k93 * (x722 - x733)
-                + k18 * (x738 - x1434) - k16 * (x739 - x1442) + k13 * x1477 - k20 * x1482
-                - k5 * x1447 + k4 * x1439 - c7 * x1480 - s7 * x1479;
-            let x1489 = k64 * x742 - k94 * (x717 - x737) + k27 * x1459 - k29 * x1429
-                - k25 * x1471 + x1488;
-            let x1490 = k41 * x745 + k37 * x1430 - k95 * (x710 - x711) - k35 * x1468
-                + k38 * x1463 - k39 * x1457 - k7 * x1465 - s5 * x1489 - c5 * x1487;
-            let x1491 = k32 * x720 - k30 * x1428 - k96 * (x716 - x737)
-                + k29 * (x742 - x1431) + k28 * (x743 - x1433) + k26 * x1476 - k25 * x1475
-                - s6 * x1481 - c6 * x1486;
-            let x1492 = k65 * x744 + k97 * (x711 - x740) - k34 * x1468 + k40 * x1427
-                + k38 * x1464 - k8 * x1465 - x1491;
-            let x1493 = k99 * x420 - k47 * x421 - k45 * x424 - k48 * x479 - k44 * x485
-                - s4 * x1492 + c4 * x1490;
-            let x1494 = k41 * x478 + k100 * (x710 - x740) - k37 * x713
-                + k39 * (x745 - x1430) - k40 * (x744 - x1428) + k35 * x1473 - k34 * x1470
-                + k8 * x1460 + k7 * x1455 + c5 * x1489 - s5 * x1487;
-            let x1495 = k102 * x420 + k66 * x422 + k46 * x424 + k44 * x484 + x1494
-                - k8 * (s4 * x1456 - c4 * x1461);
-            let x1496 = k119 * x420 + k48 * x424 + k45 * x481 - k42 * x476 - k43 * x477
-                - k46 * x483 + k8 * x1466 - c4 * x1492 - s4 * x1490;
-            let x1497 = x491 - x750;
-            let x1498 = qd5 * x749 + s5 * x492;
-            let x1499 = x758 - x1498;
-            let x1500 = qd5 * x746 - c5 * x492;
-            let x1501 = qd6 * x757 + c6 * x491 - s6 * x1500;
-            let x1502 = x763 - x1501;
-            let x1503 = k77 * (x760 - x761) + k0 * x1502;
-            let x1504 = x1501 + x763;
-            let x1505 = k78 * (x761 + x764) - k1 * x1504;
-            let x1506 = c7 * x1503 - s7 * x1505;
-            let x1507 = k79 * x755 + k20 * x1499 + x1506;
-            let x1508 = x1498 + x758;
-            let x1509 = qd6 * x752 - s6 * x491 - c6 * x1500;
-            let x1510 = qd7 * x762 - c7 * x1498 + s7 * x1509;
-            let x1511 = x767 + x1510;
-            let x1512 = qd7 * x759 + s7 * x1498 + c7 * x1509;
-            let x1513 = x768 + x1512;
-            let x1514 = k1 * x1511 - k0 * x1513;
-            let x1515 = k80 * x766 + k13 * x1508 - x1514;
-            let x1516 = k81 * (x748 + x747) + k26 * x1497 - s6 * x1515 - c6 * x1507;
-            let x1517 = x491 + x750;
-            let x1518 = x770 + x1501;
-            let x1519 = x771 + x1509;
-            let x1520 = s7 * x1503 + c7 * x1505;
-            let x1521 = k82 * (x748 - x769) - k25 * x1517 + k13 * x1518 - k20 * x1519
-                - x1520;
-            let x1522 = s5 * x1521 + c5 * x1516;
-            let x1523 = k83 * x431 - k35 * x436 + x1522;
-            let x1524 = x772 + x1498;
-            let x1525 = x773 + x1500;
-            let x1526 = k25 * x1524 + k26 * x1525 - c6 * x1515 + s6 * x1507;
-            let x1527 = k84 * x431 + k34 * x436 - x1526;
-            let x1528 = s4 * x1527 - x589 + x588 - c4 * x1523;
-            let x1529 = s5 * x1516 - c5 * x1521;
-            let x1530 = k35 * x497 - k34 * x498 - x1529;
-            let x1531 = k33 * x431 + k8 * x436 + x489;
-            let x1532 = k7 * x497 - k8 * x498;
-            let x1533 = k36 * x431 - k7 * x436 + x490;
-            let x1534 = c5 * x1532 + s5 * x1533;
-            let x1535 = c5 * x1533 - s5 * x1532;
-            let x1536 = c6 * x1531 - s6 * x1535;
-            let x1537 = k87 * x766 + k5 * x1508 + x1536;
-            let x1538 = k6 * x768 - k88 * (x761 + x760) + k15 * x1512 - k2 * x1504
-                + k17 * x1511 + k0 * x1537;
-            let x1539 = k61 * x767 - k89 * (x761 - x764) - k3 * x1502 + k17 * x1513
-                - k1 * x1537;
-            let x1540 = k19 * x771 + k90 * (x753 - x754) - k16 * x1508 - k62 * x1509
-                - k14 * x1518 - k20 * x1534 + k4 * x1520 + s7 * x1539 + c7 * x1538;
-            let x1541 = s6 * x1531 + c6 * x1535;
-            let x1542 = k12 * x755 + k4 * x1499 - x1541;
-            let x1543 = x1534 + k5 * x1518 - k4 * x1519;
-            let x1544 = k15 * x763 - k6 * x1501 - k10 * (x760 + x764)
-                + k3 * (x767 - x1510) - k2 * (x768 - x1512)
-                + k0 * (c7 * x1542 - s7 * x1543) - k1 * (c7 * x1543 + s7 * x1542);
-            let x1545 = k63 * x770 + k91 * (x754 + x765) + k18 * x1499 + k13 * x1534
-                - k14 * x1519 - k5 * x1520 - x1544;
-            let x1546 = k30 * x773 - k92 * (x747 - x748) + k32 * x1500 - k28 * x1517
-                - k27 * x1524 - k26 * x1531 - c6 * x1540 - s6 * x1545;
-            let x1547 = k19 * x1498 + k62 * x758 - k93 * (x753 + x765)
-                + k18 * (x770 - x1501) + k16 * (x771 - x1509) + k13 * x1536 + k20 * x1541
-                - k5 * x1514 - k4 * x1506 - c7 * x1539 + s7 * x1538;
-            let x1548 = k64 * x772 + k94 * (x748 + x769) + k29 * x1497 - k27 * x1525
-                - k25 * x1531 + x1547;
-            let x1549 = k95 * x431 - k41 * x432 + k39 * x436 - k37 * x492 + k38 * x498
-                + k7 * x1529 - s5 * x1548 + c5 * x1546;
-            let x1550 = k30 * x491 - k32 * x750 - k96 * (x747 + x769)
-                + k28 * (x773 - x1500) - k29 * (x772 - x1498) + k26 * x1535 - k25 * x1534
-                + c6 * x1545 - s6 * x1540;
-            let x1551 = k97 * x431 - k65 * x433 - k40 * x436 + k38 * x497 - k8 * x1529
-                - x1550;
-            let x1552 = x593 + s4 * x1551 + x592 + c4 * x1549;
-            let x1553 = k120 * x431 - k37 * x436 + k39 * x494 + k40 * x496 + k34 * x489
-                + k35 * x490 - k8 * x1526 + k7 * x1522 - c5 * x1548 - s5 * x1546;
-            let x1554 = k8 * (x587 + c4 * x1527 + x586 + s4 * x1523) - x1553;
-            let x1555 = c4 * x1551 - k8 * x1530 - x591 + x590 - s4 * x1549;
-            let x1556 = x504 - x779;
-            let x1557 = qd6 * x778 - s6 * x505;
-            let x1558 = x786 - x1557;
-            let x1559 = k77 * (x783 + x782) + k0 * x1558;
-            let x1560 = x1557 + x786;
-            let x1561 = k78 * (x783 - x787) + k1 * x1560;
-            let x1562 = c7 * x1559 + s7 * x1561;
-            let x1563 = k79 * x777 + k20 * x1556 - x1562;
-            let x1564 = x504 + x779;
-            let x1565 = qd6 * x774 + c6 * x505;
-            let x1566 = qd7 * x785 - c7 * x504 - s7 * x1565;
-            let x1567 = x790 + x1566;
-            let x1568 = qd7 * x781 + s7 * x504 - c7 * x1565;
-            let x1569 = x791 + x1568;
-            let x1570 = k1 * x1567 - k0 * x1569;
-            let x1571 = k80 * x789 + k13 * x1564 - x1570;
-            let x1572 = k81 * x445 + k26 * x448 - s6 * x1571 + c6 * x1563;
-            let x1573 = x792 + x1557;
-            let x1574 = x793 + x1565;
-            let x1575 = s7 * x1559 - c7 * x1561;
-            let x1576 = k82 * x445 - k25 * x448 - k13 * x1573 - k20 * x1574 + x1575;
-            let x1577 = -x573 - s5 * x1576 + x572 + c5 * x1572;
-            let x1578 = k26 * x510 + k25 * x511 - c6 * x1571 - s6 * x1563;
-            let x1579 = s4 * x1578 + c4 * x1577;
-            let x1580 = x571 - c5 * x1576 + x570 - s5 * x1572;
-            let x1581 = s6 * x503;
-            let x1582 = k87 * x789 + k5 * x1564 + x1581;
-            let x1583 = k6 * x791 - k88 * (x782 - x783) + k15 * x1568 - k2 * x1560
-                + k17 * x1567 + k0 * x1582;
-            let x1584 = k61 * x790 + k89 * (x783 + x787) - k3 * x1558 + k17 * x1569
-                - k1 * x1582;
-            let x1585 = -k19 * x793 - k90 * (x776 + x775) + k62 * x1565 - k16 * x1564
-                - k14 * x1573 + k20 * x502 + k4 * x1575 + s7 * x1584 + c7 * x1583;
-            let x1586 = c6 * x503;
-            let x1587 = k12 * x777 + k4 * x1556 - x1586;
-            let x1588 = x502 - k5 * x1573 - k4 * x1574;
-            let x1589 = k15 * x786 - k6 * x1557 - k10 * (x782 + x787)
-                + k3 * (x790 - x1566) - k2 * (x791 - x1568)
-                + k1 * (c7 * x1588 + s7 * x1587) - k0 * (c7 * x1587 - s7 * x1588);
-            let x1590 = -k63 * x792 - k91 * (x776 + x788) + k18 * x1556 - k14 * x1574
-                + k13 * x502 + k5 * x1575 + x1589;
-            let x1591 = k92 * x445 - k30 * x446 - k28 * x448 - k32 * x505 + k27 * x511
-                + c6 * x1585 - s6 * x1590;
-            let x1592 = k19 * x504 + k62 * x779 + k93 * (x775 - x788)
-                + k18 * (x792 - x1557) - k16 * (x793 - x1565) + k13 * x1581 - k20 * x1586
-                - k5 * x1570 - k4 * x1562 - c7 * x1584 + s7 * x1583;
-            let x1593 = k94 * x445 + k64 * x447 + k29 * x448 - k27 * x510 + x1592;
-            let x1594 = -s5 * x1593 - x579 - k7 * x1580 + x578 - c5 * x1591;
-            let x1595 = k121 * x445 - k32 * x448 + k29 * x509 - k28 * x507 + k26 * x503
-                - k25 * x502 + s6 * x1585 + c6 * x1590;
-            let x1596 = k8 * x1580 + x1595;
-            let x1597 = s4 * x1596 + c4 * x1594;
-            let x1598 = -k8 * x1578 - c5 * x1593 + x577 + k7 * x1577 + x576 + s5 * x1591;
-            let x1599 = k8 * (s4 * x1577 - c4 * x1578) - x1598;
-            let x1600 = k8 * x1580 - c4 * x1596 + s4 * x1594;
-            let x1601 = x514 - x798;
-            let x1602 = k77 * (x796 + x795) + k0 * x1601;
-            let x1603 = x514 + x798;
-            let x1604 = k78 * (x796 + x799) - k1 * x1603;
-            let x1605 = c7 * x1602 + s7 * x1604;
-            let x1606 = k79 * x455 - k20 * x460 - x1605;
-            let x1607 = qd7 * x797 + s7 * x515;
-            let x1608 = x800 + x1607;
-            let x1609 = qd7 * x794 - c7 * x515;
-            let x1610 = x801 + x1609;
-            let x1611 = k1 * x1608 + k0 * x1610;
-            let x1612 = k80 * x455 + k13 * x460 + x1611;
-            let x1613 = x558 + s6 * x1612 - x559 - c6 * x1606;
-            let x1614 = s7 * x1602 - c7 * x1604;
-            let x1615 = k20 * x520 - k13 * x521 - x1614;
-            let x1616 = c5 * x1613 - s5 * x1615;
-            let x1617 = x556 + x557 + c6 * x1612 + s6 * x1606;
-            let x1618 = s4 * x1617 + c4 * x1616;
-            let x1619 = c5 * x1615 + s5 * x1613;
-            let x1620 = k87 * x455 + k5 * x460 + x512;
-            let x1621 = k6 * x801 - k88 * (x795 - x796) + k2 * x1603 + k15 * x1609
-                - k17 * x1608 + k0 * x1620;
-            let x1622 = k61 * x800 - k89 * (x796 - x799) + k3 * x1601 - k17 * x1610
-                + k1 * x1620;
-            let x1623 = k90 * x455 + k19 * x456 + k16 * x460 - k62 * x515 - k14 * x521
-                - k4 * x1614 + s7 * x1622 - c7 * x1621;
-            let x1624 = k12 * x455 - k4 * x460 + x513;
-            let x1625 = k4 * x520 - k5 * x521;
-            let x1626 = k6 * x514 - k15 * x798 - k10 * (x795 - x799)
-                - k3 * (x800 - x1607) - k2 * (x801 - x1609)
-                - k0 * (s7 * x1625 + c7 * x1624) - k1 * (c7 * x1625 - s7 * x1624);
-            let x1627 = k91 * x455 + k63 * x457 - k18 * x460 - k14 * x520 + k5 * x1614
-                + x1626;
-            let x1628 = x562 - c6 * x1623 + x563 - s6 * x1627;
-            let x1629 = k122 * x455 + k62 * x460 - k16 * x517 - k18 * x519 + k13 * x512
-                + k20 * x513 + k5 * x1611 - k4 * x1605 + s7 * x1621 + c7 * x1622;
-            let x1630 = s5 * x1629 + k7 * x1619 + c5 * x1628;
-            let x1631 = x560 + s6 * x1623 - x561 - c6 * x1627;
-            let x1632 = k8 * x1619 - x1631;
-            let x1633 = c4 * x1630 - s4 * x1632;
-            let x1634 = c5 * x1629 - k8 * x1617 + k7 * x1616 - s5 * x1628;
-            let x1635 = k8 * (s4 * x1616 - c4 * x1617) - x1634;
-            let x1636 = k8 * x1619 - c4 * x1632 - s4 * x1630;
-            let x1637 = x543 + s7 * x803 - x544 - c7 * x802;
-            let x1638 = k0 * x533 - k1 * x534;
-            let x1639 = c6 * x1637 - s6 * x1638;
-            let x1640 = x541 + x542 + s7 * x802 + c7 * x803;
-            let x1641 = c5 * x1639 - s5 * x1640;
-            let x1642 = c6 * x1638 + s6 * x1637;
-            let x1643 = c4 * x1641 - s4 * x1642;
-            let x1644 = c5 * x1640 + s5 * x1639;
-            let x1645 = k88 * x469 - k6 * x470 - k2 * x472 - k15 * x528 - k17 * x534;
-            let x1646 = k89 * x469 + k61 * x471 + k3 * x472 + k17 * x533;
-            let x1647 = c7 * x1645 - s7 * x1646 + x549 + x550 - k4 * x1640;
-            let x1648 = k59 * x469 + k15 * x472 + k2 * x530 - k3 * x532 + k1 * x525
-                - k0 * x526;
-            let x1649 = k5 * x1640 - x1648;
-            let x1650 = c6 * x1647 + s6 * x1649;
-            let x1651 = k5 * x1638 - s7 * x1645 - c7 * x1646 + x547 + k4 * x1637 - x548;
-            let x1652 = k7 * x1644 - s5 * x1651 + c5 * x1650;
-            let x1653 = s6 * x1647 - c6 * x1649;
-            let x1654 = k8 * x1644 + x1653;
-            let x1655 = c4 * x1652 - s4 * x1654;
-            let x1656 = k8 * x1642 + k7 * x1641 - c5 * x1651 - s5 * x1650;
-            let x1657 = k8 * (c4 * x1642 + s4 * x1641) - x1656;
-            let x1658 = k8 * x1644 - c4 * x1654 - s4 * x1652;
-            let x1659 = s2 * x607
-                - c2 * (k68 * x406 - k67 * x407 - k105 * x411 + k53 * x412 + x1426)
-                + c2 * x608
+            let x645 = tau2 + k79 * s2 - k80 * c2 + k50 * x408 + k81 * x409 - x597 + x596
+                + x603 - x602 - x607 * x606;
+            let x646 = tau3 + x595 - x608 * x606 - x645 * x615;
+            let x647 = tau4 - x582 - x609 * x606 - x645 * x616 - x646 * x622;
+            let x648 = tau5 + x566 - x610 * x606 - x645 * x617 - x646 * x623
+                - x647 * x630;
+            let x649 = tau6 + x552 - x611 * x606 - x645 * x618 - x646 * x624
+                - x647 * x631 - x648 * x637;
+            let x650 = (tau7 - x537 - x612 * x606 - x645 * x619 - x646 * x625
+                - x647 * x632 - x648 * x638 - x649 * x644) / pivot7;
+            let x651 = x649 / pivot6 - x644 * x650;
+            let x652 = x648 / pivot5 - x638 * x650 - x637 * x651;
+            let x653 = x647 / pivot4 - x632 * x650 - x631 * x651 - x630 * x652;
+            let x654 = x646 / pivot3 - x625 * x650 - x624 * x651 - x623 * x652
+                - x622 * x653;
+            let x655 = x645 / pivot2 - x619 * x650 - x618 * x651 - x617 * x652
+                - x616 * x653 - x615 * x654;
+            let x656 = x606 / pivot1 - x612 * x650 - x611 * x651 - x610 * x652
+                - x609 * x653 - x608 * x654 - x607 * x655;
+            let x657 = s4 * x412;
+            let x658 = c4 * x412;
+            let x659 = s3 * x402;
+            let x660 = (x659 * x412).value();
+            let x661 = (x401 * x413).value();
+            let x662 = x660 - x661;
+            let x663 = c3 * x402;
+            let x664 = x663 * x412 + x659 * x411;
+            let x665 = c4 * x401;
+            let x666 = x665 - s4 * x663;
+            let x667 = (x666 * x423).value();
+            let x668 = (x659 * x424).value();
+            let x669 = x668 + x667;
+            let x670 = s4 * x401;
+            let x671 = x670 + c4 * x663;
+            let x672 = x671 * x423 - x666 * x422;
+            let x673 = c5 * x659 + s5 * x671;
+            let x674 = (x673 * x437).value();
+            let x675 = (x666 * x438).value();
+            let x676 = c5 * x671 - s5 * x659;
+            let x677 = x676 * x437 - x673 * x436;
+            let x678 = c6 * x666 - s6 * x676;
+            let x679 = (x678 * x447).value();
+            let x680 = (x673 * x448).value();
+            let x681 = x680 + x679;
+            let x682 = s6 * x666 + c6 * x676;
+            let x683 = x682 * x447 - x678 * x446;
+            let x684 = c7 * x673 - s7 * x682;
+            let x685 = (x684 * x461).value();
+            let x686 = (x678 * x462).value();
+            let x687 = s7 * x673 + c7 * x682;
+            let x688 = x687 * x461 - x684 * x460;
+            let x689 = (x687 * x460).value();
+            let x690 = (x682 * x446).value();
+            let x691 = x680 - x690;
+            let x692 = x462 * x687 + x678 * x460;
+            let x693 = x462 * x684 - x678 * x461;
+            let x694 = (x676 * x436).value();
+            let x695 = x448 * x682 - x673 * x446;
+            let x696 = x448 * x678 + x673 * x447;
+            let x697 = (x671 * x422).value();
+            let x698 = x668 - x697;
+            let x699 = x438 * x676 - x666 * x436;
+            let x700 = x438 * x673 + x666 * x437;
+            let x701 = (x663 * x411).value();
+            let x702 = x424 * x671 - x659 * x422;
+            let x703 = x424 * x666 + x659 * x423;
+            let x704 = k60 * s2 + k49 * x408;
+            let x705 = x413 * x659 - x401 * x412;
+            let x706 = x413 * x663 - x401 * x411;
+            let x707 = k60 * c2 - k8 * x409;
+            let x708 = (x657 * x423).value();
+            let x709 = (x411 * x424).value();
+            let x710 = x709 + x708;
+            let x711 = x658 * x423 + x657 * x422;
+            let x712 = c5 * x411;
+            let x713 = x712 - s5 * x658;
+            let x714 = (x713 * x437).value();
+            let x715 = (x657 * x438).value();
+            let x716 = s5 * x411;
+            let x717 = x716 + c5 * x658;
+            let x718 = x717 * x437 + x713 * x436;
+            let x719 = c6 * x657 + s6 * x717;
+            let x720 = (x719 * x447).value();
+            let x721 = (x713 * x448).value();
+            let x722 = x721 + x720;
+            let x723 = c6 * x717 - s6 * x657;
+            let x724 = x723 * x447 + x719 * x446;
+            let x725 = c7 * x713 + s7 * x723;
+            let x726 = (x725 * x461).value();
+            let x727 = (x719 * x462).value();
+            let x728 = c7 * x723 - s7 * x713;
+            let x729 = x728 * x461 + x725 * x460;
+            let x730 = (x728 * x460).value();
+            let x731 = (x723 * x446).value();
+            let x732 = x721 + x731;
+            let x733 = x462 * x728 - x719 * x460;
+            let x734 = x462 * x725 - x719 * x461;
+            let x735 = (x717 * x436).value();
+            let x736 = x448 * x723 + x713 * x446;
+            let x737 = x448 * x719 + x713 * x447;
+            let x738 = (x658 * x422).value();
+            let x739 = x709 + x738;
+            let x740 = x438 * x717 + x657 * x436;
+            let x741 = x438 * x713 + x657 * x437;
+            let x742 = x424 * x658 + x411 * x422;
+            let x743 = x424 * x657 + x411 * x423;
+            let x744 = s5 * x423;
+            let x745 = (x744 * x437).value();
+            let x746 = (x422 * x438).value();
+            let x747 = c5 * x423;
+            let x748 = x747 * x437 - x744 * x436;
+            let x749 = c6 * x422;
+            let x750 = x749 - s6 * x747;
+            let x751 = (x750 * x447).value();
+            let x752 = (x744 * x448).value();
+            let x753 = x752 + x751;
+            let x754 = s6 * x422;
+            let x755 = x754 + c6 * x747;
+            let x756 = x755 * x447 - x750 * x446;
+            let x757 = c7 * x744 - s7 * x755;
+            let x758 = (x757 * x461).value();
+            let x759 = (x750 * x462).value();
+            let x760 = s7 * x744 + c7 * x755;
+            let x761 = x760 * x461 - x757 * x460;
+            let x762 = (x760 * x460).value();
+            let x763 = (x755 * x446).value();
+            let x764 = x752 - x763;
+            let x765 = x462 * x760 + x750 * x460;
+            let x766 = x462 * x757 - x750 * x461;
+            let x767 = (x747 * x436).value();
+            let x768 = x448 * x755 - x744 * x446;
+            let x769 = x448 * x750 + x744 * x447;
+            let x770 = x438 * x747 - x422 * x436;
+            let x771 = x438 * x744 + x422 * x437;
+            let x772 = s6 * x437;
+            let x773 = (x772 * x447).value();
+            let x774 = (x436 * x448).value();
+            let x775 = x773 - x774;
+            let x776 = c6 * x437;
+            let x777 = x776 * x447 + x772 * x446;
+            let x778 = c7 * x436;
+            let x779 = x778 - s7 * x776;
+            let x780 = (x779 * x461).value();
+            let x781 = (x772 * x462).value();
+            let x782 = s7 * x436;
+            let x783 = x782 + c7 * x776;
+            let x784 = x783 * x461 - x779 * x460;
+            let x785 = (x783 * x460).value();
+            let x786 = (x776 * x446).value();
+            let x787 = x774 - x786;
+            let x788 = x462 * x783 - x772 * x460;
+            let x789 = x462 * x779 + x772 * x461;
+            let x790 = x448 * x776 - x436 * x446;
+            let x791 = x448 * x772 - x436 * x447;
+            let x792 = s7 * x447;
+            let x793 = (x792 * x461).value();
+            let x794 = (x446 * x462).value();
+            let x795 = c7 * x447;
+            let x796 = x795 * x461 + x792 * x460;
+            let x797 = (x795 * x460).value();
+            let x798 = x462 * x795 + x446 * x460;
+            let x799 = x462 * x792 + x446 * x461;
+            let x800 = k82 * x466 - k0 * x469;
+            let x801 = k83 * x466 + k1 * x469;
+            let x802 = (x2 * x412).value();
+            let x803 = c2 * x413;
+            let x804 = x803 + x802;
+            let x805 = qd2 * s2;
+            let x806 = x1 * x412 + x2 * x411;
+            let x807 = x805 - x806;
+            let x808 = (x4 * x423).value();
+            let x809 = (x2 * x424).value();
+            let x810 = x808 - x809;
+            let x811 = qd2 * c2;
+            let x812 = s3 * x811;
+            let x813 = x812 + qd3 * x1;
+            let x814 = x3 * x423 + x4 * x422;
+            let x815 = x813 - x814;
+            let x816 = (x6 * x437).value();
+            let x817 = (x4 * x438).value();
+            let x818 = c3 * x811;
+            let x819 = x818 - qd3 * x2;
+            let x820 = c4 * x805 - s4 * x819 - qd4 * x3;
+            let x821 = x5 * x437 - x6 * x436;
+            let x822 = x820 + x821;
+            let x823 = (x8 * x447).value();
+            let x824 = (x6 * x448).value();
+            let x825 = x823 - x824;
+            let x826 = s4 * x805 + c4 * x819 - qd4 * x4;
+            let x827 = c5 * x813 + qd5 * x5 + s5 * x826;
+            let x828 = x7 * x447 + x8 * x446;
+            let x829 = x827 - x828;
+            let x830 = (x10 * x461).value();
+            let x831 = (x8 * x462).value();
+            let x832 = -s5 * x813 - qd5 * x6 + c5 * x826;
+            let x833 = c6 * x820 - qd6 * x7 - s6 * x832;
+            let x834 = x9 * x461 + x10 * x460;
+            let x835 = x833 + x834;
+            let x836 = k82 * (x830 - x831) - k0 * x835;
+            let x837 = x833 - x834;
+            let x838 = (x9 * x460).value();
+            let x839 = k1 * x837 - k83 * (x831 - x838);
+            let x840 = c7 * x836 + s7 * x839;
+            let x841 = k84 * x825 + k19 * x829 + x840;
+            let x842 = x827 + x828;
+            let x843 = (x7 * x446).value();
+            let x844 = x824 - x843;
+            let x845 = s6 * x820 - qd6 * x8 + c6 * x832;
+            let x846 = c7 * x827 - qd7 * x9 - s7 * x845;
+            let x847 = x9 * x462 - x8 * x460;
+            let x848 = x846 - x847;
+            let x849 = s7 * x827 - qd7 * x10 + c7 * x845;
+            let x850 = x10 * x462 - x8 * x461;
+            let x851 = x849 - x850;
+            let x852 = k1 * x848 + k0 * x851;
+            let x853 = k85 * x844 + k12 * x842 + x852;
+            let x854 = k86 * (x816 - x817) - k25 * x822 - s6 * x853 + c6 * x841;
+            let x855 = x820 - x821;
+            let x856 = (x5 * x436).value();
+            let x857 = x7 * x448 - x6 * x446;
+            let x858 = x833 - x857;
+            let x859 = x8 * x448 - x6 * x447;
+            let x860 = x845 - x859;
+            let x861 = s7 * x836 - c7 * x839;
+            let x862 = k24 * x855 - k87 * (x817 + x856) - k12 * x858 - k19 * x860 + x861;
+            let x863 = s5 * x862 + c5 * x854;
+            let x864 = k88 * x810 + k35 * x815 - x863;
+            let x865 = x813 + x814;
+            let x866 = (x3 * x422).value();
+            let x867 = x809 - x866;
+            let x868 = x5 * x438 + x4 * x436;
+            let x869 = x827 + x868;
+            let x870 = x6 * x438 - x4 * x437;
+            let x871 = x832 - x870;
+            let x872 = k24 * x869 - k25 * x871 - c6 * x853 - s6 * x841;
+            let x873 = k89 * x867 + k34 * x865 + x872;
+            let x874 = k90 * x804 - k42 * x807 - k8 * (c4 * x864 - s4 * x873);
+            let x875 = x805 + x806;
+            let x876 = (x1 * x411).value();
+            let x877 = x3 * x424 - x2 * x422;
+            let x878 = x820 - x877;
+            let x879 = x4 * x424 - x2 * x423;
+            let x880 = x826 - x879;
+            let x881 = s5 * x854 - c5 * x862;
+            let x882 = k34 * x878 + k35 * x880 - x881;
+            let x883 = k91 * (x803 + x876) + k41 * x875 - k8 * x882;
+            let x884 = s2 * x402 + c2 * x401;
+            let x885 = c2 * x402;
+            let x886 = s2 * x401;
+            let x887 = x2 * x413 + c2 * x412;
+            let x888 = x1 * x413 + c2 * x411;
+            let x889 = x813 + x888;
+            let x890 = k49 * x818 + k8 * (s3 * x884);
+            let x891 = k7 * x875 - x890;
+            let x892 = k49 * x886 + k7 * x889;
+            let x893 = k49 * x812 - k8 * (c3 * x884);
+            let x894 = k32 * x804 - x893;
+            let x895 = c4 * x892 - s4 * x894;
+            let x896 = k33 * x867 + k7 * x865 - x895;
+            let x897 = k7 * x878 - x891 + k6 * x880;
+            let x898 = c4 * x894 + s4 * x892;
+            let x899 = k32 * x810 + k6 * x815 - x898;
+            let x900 = c5 * x897 - s5 * x899;
+            let x901 = c5 * x899 + s5 * x897;
+            let x902 = c6 * x896 - s6 * x901;
+            let x903 = k92 * x844 + k4 * x842 - x902;
+            let x904 = k14 * x849 + k93 * (x831 + x830) - k5 * x850 + k62 * x837
+                - k16 * x848 + k0 * x903;
+            let x905 = -k64 * x847 - k94 * (x831 + x838) + k63 * x835 - k16 * x851
+                + k1 * x903;
+            let x906 = k65 * x845 + k18 * x859 + k95 * (x824 + x823) + k15 * x842
+                - k13 * x858 + k19 * x900 + k61 * x861 + s7 * x905 - c7 * x904;
+            let x907 = s6 * x896 + c6 * x901;
+            let x908 = k11 * x825 + k61 * x829 - x907;
+            let x909 = k4 * x858 + k61 * x860 - x900;
+            let x910 = k5 * x833 + k14 * x834 + k9 * (x830 - x838) + k63 * (x846 + x847)
+                + k62 * (x849 + x850) + k1 * (c7 * x909 + s7 * x908)
+                - k0 * (c7 * x908 - s7 * x909);
+            let x911 = -k66 * x857 - k96 * (x824 + x843) + k17 * x829 + k13 * x860
+                - k12 * x900 - k4 * x861 + x910;
+            let x912 = k31 * x832 + k97 * (x817 + x816) - k29 * x870 + k26 * x869
+                - k27 * x855 - k25 * x896 - c6 * x906 - s6 * x911;
+            let x913 = k18 * x827 + k65 * x828 + k98 * (x823 - x843)
+                + k17 * (x833 + x857) - k15 * (x845 + x859) - k12 * x902 - k19 * x907
+                + k4 * x852 + k61 * x840 + c7 * x905 + s7 * x904;
+            let x914 = k99 * (x817 - x856) - k67 * x868 + k28 * x822 - k26 * x871
+                - k24 * x896 - x913;
+            let x915 = k36 * x826 + k100 * (x809 + x808) - k40 * x879 + k38 * x865
+                + k37 * x878 - k35 * x891 - k6 * x881 - s5 * x914 + c5 * x912;
+            let x916 = k29 * x820 + k31 * x821 + k101 * (x816 + x856)
+                - k28 * (x827 - x868) - k27 * (x832 + x870) + k24 * x900 + k25 * x901
+                + c6 * x911 - s6 * x906;
+            let x917 = k68 * x877 - k102 * (x809 + x866) + k39 * x815 + k34 * x891
+                - k37 * x880 + k7 * x881 - x916;
+            let x918 = k91 * x886 + k48 * x819 + k103 * (x802 - x803) - k46 * x887
+                + k43 * x889 - k44 * x875 + s4 * x917 + c4 * x915;
+            let x919 = k40 * x813 + k104 * (x808 - x866) - k36 * x814
+                + k38 * (x826 + x879) - k39 * (x820 + x877) - k34 * x895 - k35 * x898
+                + k7 * x872 - k6 * x863 - c5 * x914 - s5 * x912;
+            let x920 = k90 * x886 + k71 * x888 - k105 * (x803 - x876) + k45 * x807
+                + k43 * (x819 - x887) + x919 - k7 * (c4 * x873 + s4 * x864);
+            let x921 = k46 * x805 - k48 * x806 - k106 * (x802 - x876) + k69 * x893
+                + k45 * (x813 - x888) - k70 * x890 - k44 * (x819 + x887) - k7 * x882
+                - c4 * x917 + s4 * x915;
+            let x922 = s2
+                * (k51 * x805 + k73 * x811 - k107 * x885 - k52 * x884 - c3 * x883
+                    - s3 * x874 + c3 * x918 + s3 * x920)
+                - c2 * (k72 * x805 + k51 * x811 - k108 * x886 - k53 * x884 + x921);
+            let x923 = c3 * x412;
+            let x924 = s3 * x412 - c3 * x411;
+            let x925 = x401 + x924;
+            let x926 = s3 * s4;
+            let x927 = (x926 * x423).value();
+            let x928 = c3 * x424;
+            let x929 = x928 + x927;
+            let x930 = x659 - qd3 * s3;
+            let x931 = c4 * s3;
+            let x932 = x931 * x423 + x926 * x422;
+            let x933 = x930 + x932;
+            let x934 = c3 * c5 - s5 * x931;
+            let x935 = (x934 * x437).value();
+            let x936 = (x926 * x438).value();
+            let x937 = x663 - qd3 * c3;
+            let x938 = x665 + qd4 * x931 - s4 * x937;
+            let x939 = c3 * s5 + c5 * x931;
+            let x940 = x939 * x437 + x934 * x436;
+            let x941 = x938 - x940;
+            let x942 = c6 * x926 + s6 * x939;
+            let x943 = (x942 * x447).value();
+            let x944 = (x934 * x448).value();
+            let x945 = x944 + x943;
+            let x946 = x670 + qd4 * x926 + c4 * x937;
+            let x947 = c5 * x930 - qd5 * x939 + s5 * x946;
+            let x948 = c6 * x939 - s6 * x926;
+            let x949 = x948 * x447 + x942 * x446;
+            let x950 = x947 + x949;
+            let x951 = c7 * x934 + s7 * x948;
+            let x952 = (x951 * x461).value();
+            let x953 = (x942 * x462).value();
+            let x954 = -s5 * x930 - qd5 * x934 + c5 * x946;
+            let x955 = c6 * x938 + qd6 * x948 - s6 * x954;
+            let x956 = c7 * x948 - s7 * x934;
+            let x957 = x956 * x461 + x951 * x460;
+            let x958 = x955 - x957;
+            let x959 = k82 * (x952 - x953) + k0 * x958;
+            let x960 = x955 + x957;
+            let x961 = (x956 * x460).value();
+            let x962 = k83 * (x953 - x961) + k1 * x960;
+            let x963 = c7 * x959 - s7 * x962;
+            let x964 = k84 * x945 - k19 * x950 + x963;
+            let x965 = x947 - x949;
+            let x966 = (x948 * x446).value();
+            let x967 = x944 + x966;
+            let x968 = s6 * x938 + qd6 * x942 + c6 * x954;
+            let x969 = c7 * x947 + qd7 * x956 - s7 * x968;
+            let x970 = x956 * x462 - x942 * x460;
+            let x971 = x969 + x970;
+            let x972 = s7 * x947 + qd7 * x951 + c7 * x968;
+            let x973 = x951 * x462 - x942 * x461;
+            let x974 = x972 + x973;
+            let x975 = k1 * x971 + k0 * x974;
+            let x976 = k85 * x967 + k12 * x965 + x975;
+            let x977 = k86 * (x936 + x935) - k25 * x941 - s6 * x976 - c6 * x964;
+            let x978 = x938 + x940;
+            let x979 = (x939 * x436).value();
+            let x980 = x948 * x448 + x934 * x446;
+            let x981 = x955 + x980;
+            let x982 = x942 * x448 + x934 * x447;
+            let x983 = x968 + x982;
+            let x984 = s7 * x959 + c7 * x962;
+            let x985 = k87 * (x936 + x979) + k24 * x978 - k12 * x981 - k19 * x983 - x984;
+            let x986 = s5 * x985 + c5 * x977;
+            let x987 = k88 * x929 - k35 * x933 + x986;
+            let x988 = x930 - x932;
+            let x989 = (x931 * x422).value();
+            let x990 = x928 + x989;
+            let x991 = x939 * x438 + x926 * x436;
+            let x992 = x947 - x991;
+            let x993 = x934 * x438 + x926 * x437;
+            let x994 = x954 - x993;
+            let x995 = k24 * x992 - k25 * x994 - c6 * x976 + s6 * x964;
+            let x996 = k89 * x990 + k34 * x988 + x995;
+            let x997 = k90 * x923 - k42 * x925 + k8 * (s4 * x996 + c4 * x987);
+            let x998 = x401 - x924;
+            let x999 = s3 * x411;
+            let x1000 = x931 * x424 + c3 * x422;
+            let x1001 = x938 + x1000;
+            let x1002 = x926 * x424 + c3 * x423;
+            let x1003 = x946 + x1002;
+            let x1004 = s5 * x977 - c5 * x985;
+            let x1005 = k34 * x1001 + k35 * x1003 - x1004;
+            let x1006 = k41 * x998 - k91 * x999 - k8 * x1005;
+            let x1007 = c3 * x413;
+            let x1008 = s3 * x413;
+            let x1009 = x930 - x1008;
+            let x1010 = k49 * x663 - k7 * x998;
+            let x1011 = k49 * qd2 + k7 * x1009;
+            let x1012 = k49 * x659 - k32 * x923;
+            let x1013 = c4 * x1011 + s4 * x1012;
+            let x1014 = k33 * x990 - x1013 + k7 * x988;
+            let x1015 = x1010 + k7 * x1001 + k6 * x1003;
+            let x1016 = c4 * x1012 - s4 * x1011;
+            let x1017 = k32 * x929 - x1016 - k6 * x933;
+            let x1018 = s5 * x1017 + c5 * x1015;
+            let x1019 = c5 * x1017 - s5 * x1015;
+            let x1020 = c6 * x1014 + s6 * x1019;
+            let x1021 = k92 * x967 + k4 * x965 - x1020;
+            let x1022 = k14 * x972 + k5 * x973 - k93 * (x953 + x952) + k62 * x960
+                - k16 * x971 + k0 * x1021;
+            let x1023 = k64 * x970 + k94 * (x953 + x961) + k63 * x958 - k16 * x974
+                + k1 * x1021;
+            let x1024 = k65 * x968 - k18 * x982 - k95 * (x943 - x944) + k15 * x965
+                - k13 * x981 + k19 * x1018 + s7 * x1023 - k61 * x984 - c7 * x1022;
+            let x1025 = c6 * x1019 - s6 * x1014;
+            let x1026 = k11 * x945 - k61 * x950 - x1025;
+            let x1027 = k4 * x981 + k61 * x983 - x1018;
+            let x1028 = k5 * x955 - k14 * x957 - k9 * (x952 - x961) + k63 * (x969 - x970)
+                + k62 * (x972 - x973) + k0 * (s7 * x1027 + c7 * x1026)
+                + k1 * (c7 * x1027 - s7 * x1026);
+            let x1029 = k66 * x980 - k96 * (x944 - x966) + k17 * x950 + k13 * x983
+                - k12 * x1018 + k4 * x984 + x1028;
+            let x1030 = k31 * x954 + k97 * (x935 - x936) - k29 * x993 + k26 * x992
+                - k27 * x978 - k25 * x1014 - c6 * x1024 - s6 * x1029;
+            let x1031 = k18 * x947 - k65 * x949 - k98 * (x943 - x966)
+                + k17 * (x955 - x980) - k15 * (x968 - x982) + k19 * x1025 - k12 * x1020
+                + k4 * x975 + c7 * x1023 - k61 * x963 + s7 * x1022;
+            let x1032 = k67 * x991 - k99 * (x936 - x979) + k28 * x941 - k26 * x994
+                - k24 * x1014 - x1031;
+            let x1033 = k36 * x946 + k40 * x1002 - k100 * (x927 - x928) + k38 * x988
+                + k37 * x1001 + k35 * x1010 - k6 * x1004 - s5 * x1032 + c5 * x1030;
+            let x1034 = k29 * x938 + k101 * (x935 - x979) - k31 * x940
+                - k28 * (x947 + x991) - k27 * (x954 + x993) + k24 * x1018 - k25 * x1019
+                + c6 * x1029 - s6 * x1024;
+            let x1035 = -k68 * x1000 - k102 * (x928 - x989) + k39 * x933 - k37 * x1003
+                - k34 * x1010 + k7 * x1004 - x1034;
+            let x1036 = k91 * qd2 + k48 * x937 - k46 * x1007 + k103 * x923 + k43 * x1009
+                - k44 * x998 + s4 * x1035 + c4 * x1033;
+            let x1037 = k40 * x930 + k36 * x932 - k104 * (x927 - x989) + k35 * x1016
+                + k38 * (x946 - x1002) - k34 * x1013 - k39 * (x938 - x1000) + k7 * x995
+                - k6 * x986 - c5 * x1032 - s5 * x1030;
+            let x1038 = k90 * qd2 - k71 * x1008 + k43 * (x937 - x1007) - k105 * x999
+                + k45 * x925 + k7 * (s4 * x987 - c4 * x996) + x1037;
+            let x1039 = k46 * x401 + k91 * x659 - k90 * x663 + k45 * (x930 + x1008)
+                - k44 * (x937 + x1007) + k48 * x924 - k106 * (x923 + x999) - k7 * x1005
+                - c4 * x1035 + s4 * x1033;
+            let x1040 = s2
+                * (k107 * qd2 + k51 * x401 + k73 * x402 - c3 * x1006 - s3 * x997
+                    + c3 * x1036 + s3 * x1038)
+                - c2 * (k108 * qd2 + k72 * x401 + k51 * x402 + x1039);
+            let x1041 = c4 * x423;
+            let x1042 = s4 * x423 - c4 * x422;
+            let x1043 = x411 + x1042;
+            let x1044 = s4 * s5;
+            let x1045 = (x1044 * x437).value();
+            let x1046 = c4 * x438;
+            let x1047 = qd4 * s4 + x657;
+            let x1048 = c5 * s4;
+            let x1049 = x1048 * x437 - x1044 * x436;
+            let x1050 = x1047 - x1049;
+            let x1051 = c4 * c6 - s6 * x1048;
+            let x1052 = (x1051 * x447).value();
+            let x1053 = (x1044 * x448).value();
+            let x1054 = x1053 + x1052;
+            let x1055 = qd4 * c4 + x658;
+            let x1056 = x712 - qd5 * x1048 - s5 * x1055;
+            let x1057 = c4 * s6 + c6 * x1048;
+            let x1058 = x1057 * x447 - x1051 * x446;
+            let x1059 = x1056 + x1058;
+            let x1060 = c7 * x1044 - s7 * x1057;
+            let x1061 = (x1060 * x461).value();
+            let x1062 = (x1051 * x462).value();
+            let x1063 = x716 - qd5 * x1044 + c5 * x1055;
+            let x1064 = qd6 * x1057 + c6 * x1047 + s6 * x1063;
+            let x1065 = s7 * x1044 + c7 * x1057;
+            let x1066 = x1065 * x461 - x1060 * x460;
+            let x1067 = x1064 - x1066;
+            let x1068 = k82 * (x1061 - x1062) - k0 * x1067;
+            let x1069 = x1064 + x1066;
+            let x1070 = (x1065 * x460).value();
+            let x1071 = k1 * x1069 - k83 * (x1062 + x1070);
+            let x1072 = c7 * x1068 + s7 * x1071;
+            let x1073 = k84 * x1054 + k19 * x1059 + x1072;
+            let x1074 = x1056 - x1058;
+            let x1075 = (x1057 * x446).value();
+            let x1076 = x1053 - x1075;
+            let x1077 = qd6 * x1051 - s6 * x1047 + c6 * x1063;
+            let x1078 = qd7 * x1065 + c7 * x1056 + s7 * x1077;
+            let x1079 = x1065 * x462 + x1051 * x460;
+            let x1080 = x1078 + x1079;
+            let x1081 = qd7 * x1060 - s7 * x1056 + c7 * x1077;
+            let x1082 = x1060 * x462 - x1051 * x461;
+            let x1083 = x1081 + x1082;
+            let x1084 = k1 * x1080 - k0 * x1083;
+            let x1085 = k12 * x1074 - k85 * x1076 + x1084;
+            let x1086 = k86 * (x1046 + x1045) + k25 * x1050 + s6 * x1085 - c6 * x1073;
+            let x1087 = x1047 + x1049;
+            let x1088 = (x1048 * x436).value();
+            let x1089 = x1057 * x448 - x1044 * x446;
+            let x1090 = x1064 + x1089;
+            let x1091 = x1051 * x448 + x1044 * x447;
+            let x1092 = x1077 + x1091;
+            let x1093 = s7 * x1068 - c7 * x1071;
+            let x1094 = k24 * x1087 - k87 * (x1046 - x1088) + k19 * x1092 - k12 * x1090
+                + x1093;
+            let x1095 = c5 * x1086 - s5 * x1094;
+            let x1096 = k88 * x1041 + k35 * x1043 + x1095;
+            let x1097 = x411 - x1042;
+            let x1098 = s4 * x422;
+            let x1099 = x1048 * x438 - c4 * x436;
+            let x1100 = x1056 - x1099;
+            let x1101 = x1044 * x438 + c4 * x437;
+            let x1102 = x1063 - x1101;
+            let x1103 = k24 * x1100 + k25 * x1102 - c6 * x1085 - s6 * x1073;
+            let x1104 = k89 * x1098 + k34 * x1097 + x1103;
+            let x1105 = k90 * x413 - k8 * (c4 * x1096 - s4 * x1104);
+            let x1106 = s4 * x424;
+            let x1107 = x1047 + x1106;
+            let x1108 = c4 * x424;
+            let x1109 = x1055 + x1108;
+            let x1110 = c5 * x1094 + s5 * x1086;
+            let x1111 = k34 * x1107 - k35 * x1109 + x1110;
+            let x1112 = k91 * x413 - k8 * x1111;
+            let x1113 = k32 * x422 - k33 * x1098 - k7 * x1097;
+            let x1114 = k7 * x1107 - k6 * x1109;
+            let x1115 = k6 * x1043 - k32 * (x423 - x1041);
+            let x1116 = c5 * x1114 - s5 * x1115;
+            let x1117 = s5 * x1114 + c5 * x1115;
+            let x1118 = c6 * x1113 + s6 * x1117;
+            let x1119 = k4 * x1074 - k92 * x1076 + x1118;
+            let x1120 = k93 * (x1062 + x1061) - k14 * x1081 - k5 * x1082 + k62 * x1069
+                - k16 * x1080 + k0 * x1119;
+            let x1121 = k64 * x1079 - k94 * (x1062 - x1070) + k63 * x1067 + k16 * x1083
+                + k1 * x1119;
+            let x1122 = k18 * x1091 - k65 * x1077 + k95 * (x1052 - x1053) + k15 * x1074
+                + k19 * x1116 - k13 * x1090 + k61 * x1093 + s7 * x1121 - c7 * x1120;
+            let x1123 = c6 * x1117 - s6 * x1113;
+            let x1124 = k11 * x1054 + k61 * x1059 - x1123;
+            let x1125 = k4 * x1090 - x1116 - k61 * x1092;
+            let x1126 = k5 * x1064 + k9 * (x1061 + x1070) - k14 * x1066
+                + k63 * (x1078 - x1079) - k62 * (x1081 - x1082)
+                + k1 * (c7 * x1125 + s7 * x1124) - k0 * (c7 * x1124 - s7 * x1125);
+            let x1127 = k66 * x1089 + k96 * (x1053 + x1075) + k17 * x1059 - k13 * x1092
+                - k12 * x1116 - k4 * x1093 + x1126;
+            let x1128 = k31 * x1063 + k97 * (x1045 - x1046) - k29 * x1101 + k27 * x1087
+                - k26 * x1100 - k25 * x1113 + s6 * x1127 + c6 * x1122;
+            let x1129 = k18 * x1056 + k98 * (x1052 + x1075) - k65 * x1058
+                + k17 * (x1064 - x1089) + k15 * (x1077 - x1091) + k12 * x1118
+                - k19 * x1123 + k4 * x1084 + k61 * x1072 + c7 * x1121 + s7 * x1120;
+            let x1130 = k67 * x1099 + k99 * (x1046 + x1088) + k28 * x1050 + k26 * x1102
+                + k24 * x1113 - x1129;
+            let x1131 = -k36 * x1055 - k40 * x1108 + k100 * x1041 + k37 * x1107
+                + k38 * x1097 + k6 * x1110 - s5 * x1130 - c5 * x1128;
+            let x1132 = k29 * x1047 - k31 * x1049 - k101 * (x1045 + x1088)
+                + k27 * (x1063 + x1101) - k28 * (x1056 + x1099) + k24 * x1116
+                + k25 * x1117 + c6 * x1127 - s6 * x1122;
+            let x1133 = k102 * x1098 - k68 * x1106 + k37 * x1109 + k39 * x1043
+                - k7 * x1110 - x1132;
+            let x1134 = k106 * x411 - k103 * x413 - k109 * x412 + s4 * x1133
+                + c4 * x1131;
+            let x1135 = k40 * x411 - k110 * x422 - k111 * x423 - k39 * (x1047 - x1106)
+                - k38 * (x1055 - x1108) + k36 * x1042 + k104 * (x1041 + x1098)
+                + k7 * x1103 + k6 * x1095 - c5 * x1130 + s5 * x1128;
+            let x1136 = k71 * x411 - k105 * x413 - k106 * x412 + x1135
+                - k7 * (c4 * x1104 + s4 * x1096);
+            let x1137 = k7 * x1111 + c4 * x1133 - s4 * x1131;
+            let x1138 = s2 * (c3 * x1112 + s3 * x1105 - c3 * x1134 - s3 * x1136)
+                - c2 * x1137;
+            let x1139 = c5 * x437;
+            let x1140 = s5 * x437 + c5 * x436;
+            let x1141 = x422 - x1140;
+            let x1142 = s5 * s6;
+            let x1143 = (x1142 * x447).value();
+            let x1144 = c5 * x448;
+            let x1145 = x1144 + x1143;
+            let x1146 = x744 - qd5 * s5;
+            let x1147 = c6 * s5;
+            let x1148 = x1147 * x447 + x1142 * x446;
+            let x1149 = x1146 + x1148;
+            let x1150 = c5 * c7 + s7 * x1147;
+            let x1151 = (x1150 * x461).value();
+            let x1152 = (x1142 * x462).value();
+            let x1153 = x747 - qd5 * c5;
+            let x1154 = qd6 * x1147 + x749 - s6 * x1153;
+            let x1155 = c7 * x1147 - c5 * s7;
+            let x1156 = x1155 * x461 + x1150 * x460;
+            let x1157 = x1154 - x1156;
+            let x1158 = k82 * (x1151 - x1152) + k0 * x1157;
+            let x1159 = x1154 + x1156;
+            let x1160 = (x1155 * x460).value();
+            let x1161 = k83 * (x1152 - x1160) + k1 * x1159;
+            let x1162 = c7 * x1158 - s7 * x1161;
+            let x1163 = k84 * x1145 - k19 * x1149 + x1162;
+            let x1164 = x1146 - x1148;
+            let x1165 = (x1147 * x446).value();
+            let x1166 = x1144 + x1165;
+            let x1167 = qd6 * x1142 + x754 + c6 * x1153;
+            let x1168 = qd7 * x1155 + c7 * x1146 - s7 * x1167;
+            let x1169 = x1155 * x462 - x1142 * x460;
+            let x1170 = x1168 + x1169;
+            let x1171 = qd7 * x1150 + s7 * x1146 + c7 * x1167;
+            let x1172 = x1150 * x462 - x1142 * x461;
+            let x1173 = x1171 + x1172;
+            let x1174 = k1 * x1170 + k0 * x1173;
+            let x1175 = k85 * x1166 + k12 * x1164 + x1174;
+            let x1176 = k86 * x1139 - k25 * x1141 - s6 * x1175 - c6 * x1163;
+            let x1177 = x422 + x1140;
+            let x1178 = s5 * x436;
+            let x1179 = x1147 * x448 + c5 * x446;
+            let x1180 = x1154 + x1179;
+            let x1181 = x1142 * x448 + c5 * x447;
+            let x1182 = x1167 + x1181;
+            let x1183 = s7 * x1158 + c7 * x1161;
+            let x1184 = k87 * x1178 + k24 * x1177 - k12 * x1180 - k19 * x1182 - x1183;
+            let x1185 = s5 * x1184 + c5 * x1176;
+            let x1186 = k88 * x424 + x1185;
+            let x1187 = s5 * x438;
+            let x1188 = x1146 - x1187;
+            let x1189 = c5 * x438;
+            let x1190 = x1153 - x1189;
+            let x1191 = k24 * x1188 - k25 * x1190 - c6 * x1175 + s6 * x1163;
+            let x1192 = k89 * x424 + x1191;
+            let x1193 = s4 * x1192 + c4 * x1186;
+            let x1194 = s5 * x1176 - c5 * x1184;
+            let x1195 = k88 * x422 + k89 * x423 - x1194;
+            let x1196 = k32 * x422 + k33 * x423;
+            let x1197 = k32 * x434 + c5 * x1196;
+            let x1198 = k32 * x435 - s5 * x1196;
+            let x1199 = k33 * (c6 * x424) + s6 * x1198;
+            let x1200 = k92 * x1166 - x1199 + k4 * x1164;
+            let x1201 = k14 * x1171 + k5 * x1172 - k93 * (x1152 + x1151) + k62 * x1159
+                + k0 * x1200 - k16 * x1170;
+            let x1202 = k64 * x1169 + k94 * (x1152 + x1160) + k63 * x1157 + k1 * x1200
+                - k16 * x1173;
+            let x1203 = k65 * x1167 + k19 * x1197 - k18 * x1181 - k95 * (x1143 - x1144)
+                + k15 * x1164 - k13 * x1180 + s7 * x1202 - k61 * x1183 - c7 * x1201;
+            let x1204 = c6 * x1198 - k33 * (s6 * x424);
+            let x1205 = k11 * x1145 - x1204 - k61 * x1149;
+            let x1206 = k4 * x1180 - x1197 + k61 * x1182;
+            let x1207 = k5 * x1154 - k14 * x1156 - k9 * (x1151 - x1160)
+                + k63 * (x1168 - x1169) + k62 * (x1171 - x1172)
+                + k0 * (c7 * x1205 + s7 * x1206) + k1 * (c7 * x1206 - s7 * x1205);
+            let x1208 = k66 * x1179 - k12 * x1197 - k96 * (x1144 - x1165) + k17 * x1149
+                + k13 * x1182 + k4 * x1183 + x1207;
+            let x1209 = k112 * x424 + k29 * x1189 - k31 * x1153 - k97 * x1139
+                - k26 * x1188 + k27 * x1177 + s6 * x1208 + c6 * x1203;
+            let x1210 = k18 * x1146 + k19 * x1204 - k65 * x1148 - k12 * x1199
+                - k98 * (x1143 - x1165) + k17 * (x1154 - x1179) - k15 * (x1167 - x1181)
+                + k4 * x1174 + c7 * x1202 - k61 * x1162 + s7 * x1201;
+            let x1211 = k113 * x424 - k67 * x1187 + k26 * x1190 - k99 * x1178
+                - k28 * x1141 + x1210;
+            let x1212 = k100 * x424 + k104 * x422 + k114 * x423 + s5 * x1211 - k6 * x1194
+                - c5 * x1209;
+            let x1213 = k29 * x422 - k28 * (x1146 + x1187) - k27 * (x1153 + x1189)
+                + k24 * x1197 + k101 * (x1139 - x1178) - k31 * x1140 - k25 * x1198
+                + c6 * x1208 - s6 * x1203;
+            let x1214 = k102 * x424 + k68 * x422 + k104 * x423 + x1213 - k7 * x1194;
+            let x1215 = c4 * x1212 - s4 * x1214;
+            let x1216 = k6 * x1185 - k7 * x1191 - c5 * x1211 - s5 * x1209;
+            let x1217 = k7 * (s4 * x1186 - c4 * x1192) - x1216;
+            let x1218 = k7 * x1195 - c4 * x1214 - s4 * x1212;
+            let x1219 = s2 * (k8 * (s3 * x1193 - c3 * x1195) - s3 * x1217 - c3 * x1215)
+                - c2 * x1218;
+            let x1220 = c6 * x447;
+            let x1221 = s6 * x447 - c6 * x446;
+            let x1222 = x436 + x1221;
+            let x1223 = s6 * s7;
+            let x1224 = (x1223 * x461).value();
+            let x1225 = c6 * x462;
+            let x1226 = x772 - qd6 * s6;
+            let x1227 = c7 * s6;
+            let x1228 = x1227 * x461 + x1223 * x460;
+            let x1229 = x1226 + x1228;
+            let x1230 = k82 * (x1225 + x1224) - k0 * x1229;
+            let x1231 = x1226 - x1228;
+            let x1232 = (x1227 * x460).value();
+            let x1233 = k83 * (x1225 + x1232) + k1 * x1231;
+            let x1234 = c7 * x1230 + s7 * x1233;
+            let x1235 = k84 * x1220 + k19 * x1222 - x1234;
+            let x1236 = x436 - x1221;
+            let x1237 = s6 * x446;
+            let x1238 = x776 - qd6 * c6;
+            let x1239 = qd7 * x1227 + x778 - s7 * x1238;
+            let x1240 = x1227 * x462 + c6 * x460;
+            let x1241 = x1239 + x1240;
+            let x1242 = qd7 * x1223 + x782 + c7 * x1238;
+            let x1243 = x1223 * x462 + c6 * x461;
+            let x1244 = x1242 + x1243;
+            let x1245 = k1 * x1241 + k0 * x1244;
+            let x1246 = k85 * x1237 + k12 * x1236 + x1245;
+            let x1247 = k86 * x438 + s6 * x1246 - c6 * x1235;
+            let x1248 = s6 * x448;
+            let x1249 = x1226 - x1248;
+            let x1250 = c6 * x448;
+            let x1251 = x1238 - x1250;
+            let x1252 = s7 * x1230 - c7 * x1233;
+            let x1253 = k87 * x438 + k19 * x1251 - k12 * x1249 + x1252;
+            let x1254 = s5 * x1253 + c5 * x1247;
+            let x1255 = k86 * x436 - k87 * x437 - c6 * x1246 - s6 * x1235;
+            let x1256 = c4 * x1254 - s4 * x1255;
+            let x1257 = s5 * x1247 - c5 * x1253;
+            let x1258 = k92 * x1237 + k4 * x1236;
+            let x1259 = k93 * (x1224 - x1225) - k14 * x1242 - k5 * x1243 + k62 * x1231
+                + k16 * x1241 - k0 * x1258;
+            let x1260 = k94 * (x1225 - x1232) - k64 * x1240 + k63 * x1229 + k16 * x1244
+                - k1 * x1258;
+            let x1261 = k65 * x1238 + k18 * x1250 + k95 * x1220 + k13 * x1249
+                + k15 * x1236 - k61 * x1252 - s7 * x1260 + c7 * x1259;
+            let x1262 = k11 * x1220 + k61 * x1222;
+            let x1263 = k4 * x1249 - k61 * x1251;
+            let x1264 = k5 * x1226 + k14 * x1228 + k9 * (x1224 - x1232)
+                - k63 * (x1239 - x1240) - k62 * (x1242 - x1243)
+                + k0 * (s7 * x1263 + c7 * x1262) + k1 * (c7 * x1263 - s7 * x1262);
+            let x1265 = k66 * x1248 + k96 * x1237 + k13 * x1251 + k17 * x1222
+                + k4 * x1252 - x1264;
+            let x1266 = k97 * x438 + k101 * x436 + k115 * x437 - s6 * x1265 - c6 * x1261;
+            let x1267 = k18 * x436 - k17 * (x1226 + x1248) - k15 * (x1238 + x1250)
+                + k98 * (x1220 + x1237) - k65 * x1221 + k4 * x1245 - k61 * x1234
+                - c7 * x1260 - s7 * x1259;
+            let x1268 = k67 * x436 - k99 * x438 + k101 * x437 + x1267;
+            let x1269 = k6 * x1257 + s5 * x1268 + c5 * x1266;
+            let x1270 = s6 * x1261 - c6 * x1265;
+            let x1271 = k7 * x1257 - x1270;
+            let x1272 = c4 * x1269 - s4 * x1271;
+            let x1273 = k7 * x1255 + k6 * x1254 + c5 * x1268 - s5 * x1266;
+            let x1274 = k7 * (c4 * x1255 + s4 * x1254) - x1273;
+            let x1275 = k7 * x1257 - c4 * x1271 - s4 * x1269;
+            let x1276 = c2 * x1275
+                + s2 * (k8 * (c3 * x1257 + s3 * x1256) + c3 * x1272 - s3 * x1274);
+            let x1277 = c7 * x461;
+            let x1278 = s7 * x461 - c7 * x460;
+            let x1279 = x446 + x1278;
+            let x1280 = k82 * x1277 + k0 * x1279;
+            let x1281 = x446 - x1278;
+            let x1282 = s7 * x460;
+            let x1283 = k83 * x1282 + k1 * x1281;
+            let x1284 = c7 * x1280 - s7 * x1283;
+            let x1285 = k84 * x448 + x1284;
+            let x1286 = qd7 * s7 + x792;
+            let x1287 = s7 * x462;
+            let x1288 = x1286 + x1287;
+            let x1289 = qd7 * c7 + x795;
+            let x1290 = c7 * x462;
+            let x1291 = x1289 + x1290;
+            let x1292 = k1 * x1288 - k0 * x1291;
+            let x1293 = k85 * x448 - x1292;
+            let x1294 = s6 * x1293 + c6 * x1285;
+            let x1295 = s7 * x1280 + c7 * x1283;
+            let x1296 = k84 * x446 + k85 * x447 + x1295;
+            let x1297 = s5 * x1296 + c5 * x1294;
+            let x1298 = s6 * x1285 - c6 * x1293;
+            let x1299 = c4 * x1297 - s4 * x1298;
+            let x1300 = s5 * x1294 - c5 * x1296;
+            let x1301 = k116 * x448 + k14 * x1289 + k5 * x1290 + k16 * x1288
+                - k93 * x1277 + k62 * x1281;
+            let x1302 = k117 * x448 - k64 * x1287 - k94 * x1282 - k16 * x1291
+                + k63 * x1279;
+            let x1303 = k98 * x446 - k95 * x448 + k118 * x447 - s7 * x1302 + c7 * x1301
+                + k61 * x1295;
+            let x1304 = k11 * x446 + k92 * x447;
+            let x1305 = k5 * x446 + k119 * x459 - k120 * x458 + k62 * (x1289 - x1290)
+                + k0 * (s7 * x1304) + k1 * (c7 * x1304) - k63 * (x1286 - x1287)
+                + k14 * x1278 - k9 * (x1277 + x1282);
+            let x1306 = k66 * x446 - k96 * x448 + k98 * x447 + k4 * x1295 + x1305;
+            let x1307 = c6 * x1303 - s6 * x1306;
+            let x1308 = k4 * x1292 - c7 * x1302 - s7 * x1301 + k61 * x1284;
+            let x1309 = k6 * x1300 - s5 * x1308 + c5 * x1307;
+            let x1310 = s6 * x1303 + c6 * x1306;
+            let x1311 = x1310 + k7 * x1300;
+            let x1312 = c4 * x1309 - s4 * x1311;
+            let x1313 = k7 * x1298 - c5 * x1308 + k6 * x1297 - s5 * x1307;
+            let x1314 = k7 * (c4 * x1298 + s4 * x1297) - x1313;
+            let x1315 = k7 * x1300 - c4 * x1311 - s4 * x1309;
+            let x1316 = c2 * x1315
+                + s2 * (k8 * (c3 * x1300 + s3 * x1299) - s3 * x1314 + c3 * x1312);
+            let x1317 = k83 * x1287 + k82 * x1290;
+            let x1318 = k82 * x460 + k83 * x461;
+            let x1319 = c6 * x1317 + s6 * x1318;
+            let x1320 = k82 * x1287 - k83 * x1290;
+            let x1321 = s5 * x1320 + c5 * x1319;
+            let x1322 = s6 * x1317 - c6 * x1318;
+            let x1323 = c4 * x1321 - s4 * x1322;
+            let x1324 = s5 * x1319 - c5 * x1320;
+            let x1325 = k9 * x460 - k93 * x462 - k121 * x461;
+            let x1326 = k64 * x460 - k94 * x462 - k9 * x461;
+            let x1327 = k61 * x1320 - c7 * x1325 - s7 * x1326;
+            let x1328 = c6 * x1327 - k4 * (s6 * x1320);
+            let x1329 = k61 * x1317 - k4 * x1318 + s7 * x1325 - c7 * x1326;
+            let x1330 = k6 * x1324 - s5 * x1329 + c5 * x1328;
+            let x1331 = k4 * (c6 * x1320) + s6 * x1327;
+            let x1332 = k7 * x1324 + x1331;
+            let x1333 = c4 * x1330 - s4 * x1332;
+            let x1334 = k7 * x1322 + k6 * x1321 - c5 * x1329 - s5 * x1328;
+            let x1335 = k7 * (c4 * x1322 + s4 * x1321) - x1334;
+            let x1336 = k7 * x1324 - c4 * x1332 - s4 * x1330;
+            let x1337 = c2 * x1336
+                + s2 * (k8 * (c3 * x1324 + s3 * x1323) - s3 * x1335 + c3 * x1333);
+            let x1338 = k50 * x884 - k51 * (x885 - x886) - s3 * x883 + c3 * x874
+                + s3 * x918 - c3 * x920;
+            let x1339 = c3 * x997 - s3 * x1006 + s3 * x1036 - c3 * x1038;
+            let x1340 = c3 * x1105 - s3 * x1112 + s3 * x1134 - c3 * x1136;
+            let x1341 = k8 * (s3 * x1195 + c3 * x1193) - c3 * x1217 + s3 * x1215;
+            let x1342 = k8 * (c3 * x1256 - s3 * x1257) - s3 * x1272 - c3 * x1274;
+            let x1343 = k8 * (c3 * x1299 - s3 * x1300) - c3 * x1314 - s3 * x1312;
+            let x1344 = k8 * (c3 * x1323 - s3 * x1324) - c3 * x1335 - s3 * x1333;
+            let x1345 = x403 - x664;
+            let x1346 = s3 * x404;
+            let x1347 = qd3 * x663 - x1346;
+            let x1348 = x672 - x1347;
+            let x1349 = c3 * x404;
+            let x1350 = qd3 * x659 + x1349;
+            let x1351 = qd4 * x671 - c4 * x403 - s4 * x1350;
+            let x1352 = x677 - x1351;
+            let x1353 = s4 * x403 + qd4 * x666 - c4 * x1350;
+            let x1354 = c5 * x1347 + qd5 * x676 + s5 * x1353;
+            let x1355 = x683 - x1354;
+            let x1356 = s5 * x1347 + qd5 * x673 - c5 * x1353;
+            let x1357 = c6 * x1351 + qd6 * x682 - s6 * x1356;
+            let x1358 = x688 - x1357;
+            let x1359 = k82 * (x685 - x686) + k0 * x1358;
+            let x1360 = x1357 + x688;
+            let x1361 = k83 * (x686 + x689) - k1 * x1360;
+            let x1362 = c7 * x1359 - s7 * x1361;
+            let x1363 = k84 * x681 + k19 * x1355 + x1362;
+            let x1364 = x1354 + x683;
+            let x1365 = qd6 * x678 - s6 * x1351 - c6 * x1356;
+            let x1366 = qd7 * x687 - c7 * x1354 + s7 * x1365;
+            let x1367 = x692 + x1366;
+            let x1368 = s7 * x1354 + qd7 * x684 + c7 * x1365;
+            let x1369 = x693 + x1368;
+            let x1370 = k1 * x1367 - k0 * x1369;
+            let x1371 = k85 * x691 + k12 * x1364 - x1370;
+            let x1372 = k86 * (x675 + x674) - k25 * x1352 - s6 * x1371 - c6 * x1363;
+            let x1373 = x1351 + x677;
+            let x1374 = x695 + x1357;
+            let x1375 = x696 + x1365;
+            let x1376 = s7 * x1359 + c7 * x1361;
+            let x1377 = k87 * (x675 - x694) - k24 * x1373 + k12 * x1374 - k19 * x1375
+                - x1376;
+            let x1378 = s5 * x1377 + c5 * x1372;
+            let x1379 = k88 * x669 + k35 * x1348 + x1378;
+            let x1380 = x1347 + x672;
+            let x1381 = x699 + x1354;
+            let x1382 = x700 + x1356;
+            let x1383 = k24 * x1381 + k25 * x1382 - c6 * x1371 + s6 * x1363;
+            let x1384 = k89 * x698 + k34 * x1380 + x1383;
+            let x1385 = k90 * x662 - k42 * x1345 + k8 * (s4 * x1384 + c4 * x1379);
+            let x1386 = x403 + x664;
+            let x1387 = x702 + x1351;
+            let x1388 = x703 + x1353;
+            let x1389 = s5 * x1372 - c5 * x1377;
+            let x1390 = k34 * x1387 - k35 * x1388 + x1389;
+            let x1391 = k91 * (x661 - x701) - k41 * x1386 - k8 * x1390;
+            let x1392 = x1347 + x706;
+            let x1393 = s3 * x707 - k49 * x1349;
+            let x1394 = k7 * x1386 - x1393;
+            let x1395 = x704 + k7 * x1392;
+            let x1396 = k49 * x1346 + c3 * x707;
+            let x1397 = k32 * x662 + x1396;
+            let x1398 = c4 * x1395 - s4 * x1397;
+            let x1399 = k33 * x698 + k7 * x1380 - x1398;
+            let x1400 = x1394 + k7 * x1387 - k6 * x1388;
+            let x1401 = c4 * x1397 + s4 * x1395;
+            let x1402 = k32 * x669 + k6 * x1348 + x1401;
+            let x1403 = c5 * x1400 - s5 * x1402;
+            let x1404 = c5 * x1402 + s5 * x1400;
+            let x1405 = c6 * x1399 + s6 * x1404;
+            let x1406 = k92 * x691 + k4 * x1364 - x1405;
+            let x1407 = k5 * x693 + k14 * x1368 - k93 * (x686 + x685) + k16 * x1367
+                - k62 * x1360 + k0 * x1406;
+            let x1408 = k64 * x692 - k94 * (x686 - x689) + k16 * x1369 - k63 * x1358
+                - k1 * x1406;
+            let x1409 = k18 * x696 + k95 * (x679 - x680) - k65 * x1365 - k15 * x1364
+                - k13 * x1374 + k19 * x1403 + k61 * x1376 + s7 * x1408 + c7 * x1407;
+            let x1410 = c6 * x1404 - s6 * x1399;
+            let x1411 = k11 * x681 + k61 * x1355 - x1410;
+            let x1412 = k4 * x1374 - k61 * x1375 - x1403;
+            let x1413 = k14 * x688 - k5 * x1357 - k9 * (x685 + x689)
+                + k63 * (x692 - x1366) - k62 * (x693 - x1368)
+                + k0 * (c7 * x1411 - s7 * x1412) - k1 * (c7 * x1412 + s7 * x1411);
+            let x1414 = k66 * x695 + k96 * (x680 + x690) + k17 * x1355 - k13 * x1375
+                - k12 * x1403 - k4 * x1376 - x1413;
+            let x1415 = k29 * x700 + k31 * x1356 - k97 * (x674 - x675) - k27 * x1373
+                - k26 * x1381 + k25 * x1399 - c6 * x1409 - s6 * x1414;
+            let x1416 = k18 * x1354 + k65 * x683 - k98 * (x679 + x690)
+                + k17 * (x695 - x1357) + k15 * (x696 - x1365) + k19 * x1410 - k12 * x1405
+                - k4 * x1370 - k61 * x1362 - c7 * x1408 + s7 * x1407;
+            let x1417 = k67 * x699 + k99 * (x675 + x694) - k28 * x1352 - k26 * x1382
+                + k24 * x1399 + x1416;
+            let x1418 = k40 * x703 + k36 * x1353 - k100 * (x667 - x668) + k38 * x1380
+                - k37 * x1387 - k35 * x1394 + s5 * x1417 - k6 * x1389 - c5 * x1415;
+            let x1419 = k31 * x677 - k29 * x1351 + k101 * (x674 + x694)
+                + k28 * (x699 - x1354) - k27 * (x700 - x1356) - k24 * x1403 - k25 * x1404
+                + s6 * x1409 - c6 * x1414;
+            let x1420 = k68 * x702 - k102 * (x668 + x697) + k34 * x1394 - k39 * x1348
+                - k37 * x1388 + k7 * x1389 - x1419;
+            let x1421 = k69 * x704 - k48 * x1350 + k103 * (x661 + x660) - k46 * x705
+                + k43 * x1392 - k44 * x1386 + s4 * x1420 + c4 * x1418;
+            let x1422 = k36 * x672 - k40 * x1347 + k104 * (x667 + x697)
+                + k39 * (x702 - x1351) + k38 * (x703 - x1353) + k34 * x1398 + k35 * x1401
+                - k7 * x1383 + k6 * x1378 - c5 * x1417 - s5 * x1415;
+            let x1423 = k70 * x704 + k71 * x706 + k105 * (x661 + x701) + k45 * x1345
+                - k43 * (x1350 + x705) + k7 * (s4 * x1379 - c4 * x1384) - x1422;
+            let x1424 = k46 * x403 - k48 * x664 - k106 * (x660 - x701)
+                - k45 * (x706 - x1347) - k44 * (x705 - x1350) - k70 * x1393 - k69 * x1396
+                + k7 * x1390 - c4 * x1420 + s4 * x1418;
+            let x1425 = x475 - x711;
+            let x1426 = qd4 * x658 + s4 * x476;
+            let x1427 = x718 - x1426;
+            let x1428 = qd4 * x657 - c4 * x476;
+            let x1429 = c5 * x475 + qd5 * x717 - s5 * x1428;
+            let x1430 = x724 - x1429;
+            let x1431 = qd5 * x713 - s5 * x475 - c5 * x1428;
+            let x1432 = c6 * x1426 + qd6 * x723 + s6 * x1431;
+            let x1433 = x729 - x1432;
+            let x1434 = k82 * (x726 - x727) - k0 * x1433;
+            let x1435 = x1432 + x729;
+            let x1436 = k83 * (x727 - x730) + k1 * x1435;
+            let x1437 = c7 * x1434 - s7 * x1436;
+            let x1438 = k84 * x722 - k19 * x1430 + x1437;
+            let x1439 = x1429 + x724;
+            let x1440 = s6 * x1426 + qd6 * x719 - c6 * x1431;
+            let x1441 = qd7 * x728 - c7 * x1429 - s7 * x1440;
+            let x1442 = x733 + x1441;
+            let x1443 = qd7 * x725 - s7 * x1429 + c7 * x1440;
+            let x1444 = x734 + x1443;
+            let x1445 = k1 * x1442 + k0 * x1444;
+            let x1446 = k85 * x732 - k12 * x1439 + x1445;
+            let x1447 = k86 * (x715 + x714) + k25 * x1427 - s6 * x1446 - c6 * x1438;
+            let x1448 = x1426 + x718;
+            let x1449 = x736 + x1432;
+            let x1450 = x737 + x1440;
+            let x1451 = s7 * x1434 + c7 * x1436;
+            let x1452 = k87 * (x715 + x735) + k24 * x1448 - k12 * x1449 - k19 * x1450
+                - x1451;
+            let x1453 = s5 * x1452 + c5 * x1447;
+            let x1454 = k88 * x710 + k35 * x1425 + x1453;
+            let x1455 = x475 + x711;
+            let x1456 = x740 + x1429;
+            let x1457 = x741 + x1431;
+            let x1458 = k24 * x1456 - k25 * x1457 + c6 * x1446 - s6 * x1438;
+            let x1459 = k89 * x739 - k34 * x1455 - x1458;
+            let x1460 = k90 * x417 + k42 * x421 + k8 * (s4 * x1459 + c4 * x1454);
+            let x1461 = x742 + x1426;
+            let x1462 = x743 + x1428;
+            let x1463 = s5 * x1447 - c5 * x1452;
+            let x1464 = k34 * x1461 + k35 * x1462 - x1463;
+            let x1465 = k91 * x417 - k41 * x421 + k8 * x1464;
+            let x1466 = k7 * x421 + x473;
+            let x1467 = k32 * x417 - x474;
+            let x1468 = k7 * (c4 * x482) + s4 * x1467;
+            let x1469 = k33 * x739 + x1468 - k7 * x1455;
+            let x1470 = k7 * x1461 - x1466 + k6 * x1462;
+            let x1471 = c4 * x1467 - k7 * (s4 * x482);
+            let x1472 = k32 * x710 + k6 * x1425 + x1471;
+            let x1473 = c5 * x1470 + s5 * x1472;
+            let x1474 = c5 * x1472 - s5 * x1470;
+            let x1475 = c6 * x1469 + s6 * x1474;
+            let x1476 = k92 * x732 - k4 * x1439 - x1475;
+            let x1477 = k5 * x734 + k14 * x1443 - k93 * (x727 + x726) + k62 * x1435
+                - k16 * x1442 + k0 * x1476;
+            let x1478 = k64 * x733 + k94 * (x727 + x730) - k63 * x1433 - k16 * x1444
+                + k1 * x1476;
+            let x1479 = k18 * x737 + k95 * (x720 - x721) - k65 * x1440 + k15 * x1439
+                + k13 * x1449 - k19 * x1473 + k61 * x1451 - s7 * x1478 + c7 * x1477;
+            let x1480 = c6 * x1474 - s6 * x1469;
+            let x1481 = k11 * x722 - k61 * x1430 - x1480;
+            let x1482 = k4 * x1449 + k61 * x1450 - x1473;
+            let x1483 = k14 * x729 - k5 * x1432 + k9 * (x726 - x730)
+                + k63 * (x733 - x1441) + k62 * (x734 - x1443)
+                - k0 * (s7 * x1482 + c7 * x1481) - k1 * (c7 * x1482 - s7 * x1481);
+            let x1484 = k66 * x736 - k96 * (x721 - x731) + k17 * x1430 + k13 * x1450
+                - k12 * x1473 + k4 * x1451 - x1483;
+            let x1485 = k29 * x741 + k31 * x1431 - k97 * (x714 - x715) + k27 * x1448
+                + k26 * x1456 + k25 * x1469 + s6 * x1484 - c6 * x1479;
+            let x1486 = k18 * x1429 + k65 * x724 + k98 * (x720 - x731)
+                + k17 * (x736 - x1432) - k15 * (x737 - x1440) + k12 * x1475 - k19 * x1480
+                - k4 * x1445 + k61 * x1437 - c7 * x1478 - s7 * x1477;
+            let x1487 = k67 * x740 - k99 * (x715 - x735) + k26 * x1457 - k28 * x1427
+                - k24 * x1469 + x1486;
+            let x1488 = k40 * x743 + k36 * x1428 - k100 * (x708 - x709) - k35 * x1466
+                + k37 * x1461 - k38 * x1455 - k6 * x1463 - s5 * x1487 - c5 * x1485;
+            let x1489 = k31 * x718 - k29 * x1426 - k101 * (x714 - x735)
+                + k28 * (x740 - x1429) + k27 * (x741 - x1431) + k25 * x1474 - k24 * x1473
+                - s6 * x1479 - c6 * x1484;
+            let x1490 = k68 * x742 + k102 * (x709 - x738) - k34 * x1466 + k39 * x1425
+                + k37 * x1462 - k7 * x1463 - x1489;
+            let x1491 = k103 * x417 - k46 * x418 - k44 * x421 - k48 * x476 - k43 * x482
+                - s4 * x1490 + c4 * x1488;
+            let x1492 = k40 * x475 + k104 * (x708 - x738) - k36 * x711
+                + k38 * (x743 - x1428) - k39 * (x742 - x1426) + k35 * x1471 - k34 * x1468
+                + k7 * x1458 + k6 * x1453 + c5 * x1487 - s5 * x1485;
+            let x1493 = k105 * x417 + k71 * x419 + k45 * x421 + k43 * x481 + x1492
+                - k7 * (s4 * x1454 - c4 * x1459);
+            let x1494 = k122 * x417 + k48 * x421 + k44 * x478 - k70 * x473 - k69 * x474
+                - k45 * x480 + k7 * x1464 - c4 * x1490 - s4 * x1488;
+            let x1495 = x488 - x748;
+            let x1496 = qd5 * x747 + s5 * x489;
+            let x1497 = x756 - x1496;
+            let x1498 = qd5 * x744 - c5 * x489;
+            let x1499 = qd6 * x755 + c6 * x488 - s6 * x1498;
+            let x1500 = x761 - x1499;
+            let x1501 = k82 * (x758 - x759) + k0 * x1500;
+            let x1502 = x1499 + x761;
+            let x1503 = k83 * (x759 + x762) - k1 * x1502;
+            let x1504 = c7 * x1501 - s7 * x1503;
+            let x1505 = k84 * x753 + k19 * x1497 + x1504;
+            let x1506 = x1496 + x756;
+            let x1507 = qd6 * x750 - s6 * x488 - c6 * x1498;
+            let x1508 = qd7 * x760 - c7 * x1496 + s7 * x1507;
+            let x1509 = x765 + x1508;
+            let x1510 = qd7 * x757 + s7 * x1496 + c7 * x1507;
+            let x1511 = x766 + x1510;
+            let x1512 = k1 * x1509 - k0 * x1511;
+            let x1513 = k85 * x764 + k12 * x1506 - x1512;
+            let x1514 = k86 * (x746 + x745) + k25 * x1495 - s6 * x1513 - c6 * x1505;
+            let x1515 = x488 + x748;
+            let x1516 = x768 + x1499;
+            let x1517 = x769 + x1507;
+            let x1518 = s7 * x1501 + c7 * x1503;
+            let x1519 = k87 * (x746 - x767) - k24 * x1515 + k12 * x1516 - k19 * x1517
+                - x1518;
+            let x1520 = s5 * x1519 + c5 * x1514;
+            let x1521 = k88 * x428 - k35 * x433 + x1520;
+            let x1522 = x770 + x1496;
+            let x1523 = x771 + x1498;
+            let x1524 = k24 * x1522 + k25 * x1523 - c6 * x1513 + s6 * x1505;
+            let x1525 = k89 * x428 + k34 * x433 - x1524;
+            let x1526 = s4 * x1525 - x586 + x585 - c4 * x1521;
+            let x1527 = s5 * x1514 - c5 * x1519;
+            let x1528 = k35 * x494 - k34 * x495 - x1527;
+            let x1529 = k33 * x428 + k7 * x433 + x486;
+            let x1530 = k6 * x494 - k7 * x495;
+            let x1531 = k32 * x428 - k6 * x433 + x487;
+            let x1532 = c5 * x1530 + s5 * x1531;
+            let x1533 = c5 * x1531 - s5 * x1530;
+            let x1534 = c6 * x1529 - s6 * x1533;
+            let x1535 = k92 * x764 + k4 * x1506 + x1534;
+            let x1536 = k5 * x766 - k93 * (x759 + x758) + k14 * x1510 - k62 * x1502
+                + k16 * x1509 + k0 * x1535;
+            let x1537 = k64 * x765 - k94 * (x759 - x762) - k63 * x1500 + k16 * x1511
+                - k1 * x1535;
+            let x1538 = k18 * x769 + k95 * (x751 - x752) - k15 * x1506 - k65 * x1507
+                - k13 * x1516 - k19 * x1532 + k61 * x1518 + s7 * x1537 + c7 * x1536;
+            let x1539 = s6 * x1529 + c6 * x1533;
+            let x1540 = k11 * x753 + k61 * x1497 - x1539;
+            let x1541 = x1532 + k4 * x1516 - k61 * x1517;
+            let x1542 = k14 * x761 - k5 * x1499 - k9 * (x758 + x762)
+                + k63 * (x765 - x1508) - k62 * (x766 - x1510)
+                + k0 * (c7 * x1540 - s7 * x1541) - k1 * (c7 * x1541 + s7 * x1540);
+            let x1543 = k66 * x768 + k96 * (x752 + x763) + k17 * x1497 + k12 * x1532
+                - k13 * x1517 - k4 * x1518 - x1542;
+            let x1544 = k29 * x771 - k97 * (x745 - x746) + k31 * x1498 - k27 * x1515
+                - k26 * x1522 - k25 * x1529 - c6 * x1538 - s6 * x1543;
+            let x1545 = k18 * x1496 + k65 * x756 - k98 * (x751 + x763)
+                + k17 * (x768 - x1499) + k15 * (x769 - x1507) + k12 * x1534 + k19 * x1539
+                - k4 * x1512 - k61 * x1504 - c7 * x1537 + s7 * x1536;
+            let x1546 = k67 * x770 + k99 * (x746 + x767) + k28 * x1495 - k26 * x1523
+                - k24 * x1529 + x1545;
+            let x1547 = k100 * x428 - k40 * x429 + k38 * x433 - k36 * x489 + k37 * x495
+                + k6 * x1527 - s5 * x1546 + c5 * x1544;
+            let x1548 = k29 * x488 - k31 * x748 - k101 * (x745 + x767)
+                + k27 * (x771 - x1498) - k28 * (x770 - x1496) + k25 * x1533 - k24 * x1532
+                + c6 * x1543 - s6 * x1538;
+            let x1549 = k102 * x428 - k68 * x430 - k39 * x433 + k37 * x494 - k7 * x1527
+                - x1548;
+            let x1550 = x590 + s4 * x1549 + x589 + c4 * x1547;
+            let x1551 = k123 * x428 - k36 * x433 + k38 * x491 + k39 * x493 + k34 * x486
+                + k35 * x487 - k7 * x1524 + k6 * x1520 - c5 * x1546 - s5 * x1544;
+            let x1552 = k7 * (x584 + c4 * x1525 + x583 + s4 * x1521) - x1551;
+            let x1553 = c4 * x1549 - k7 * x1528 - x588 + x587 - s4 * x1547;
+            let x1554 = x501 - x777;
+            let x1555 = qd6 * x776 - s6 * x502;
+            let x1556 = x784 - x1555;
+            let x1557 = k82 * (x781 + x780) + k0 * x1556;
+            let x1558 = x1555 + x784;
+            let x1559 = k83 * (x781 - x785) + k1 * x1558;
+            let x1560 = c7 * x1557 + s7 * x1559;
+            let x1561 = k84 * x775 + k19 * x1554 - x1560;
+            let x1562 = x501 + x777;
+            let x1563 = qd6 * x772 + c6 * x502;
+            let x1564 = qd7 * x783 - c7 * x501 - s7 * x1563;
+            let x1565 = x788 + x1564;
+            let x1566 = qd7 * x779 + s7 * x501 - c7 * x1563;
+            let x1567 = x789 + x1566;
+            let x1568 = k1 * x1565 - k0 * x1567;
+            let x1569 = k85 * x787 + k12 * x1562 - x1568;
+            let x1570 = k86 * x442 + k25 * x445 - s6 * x1569 + c6 * x1561;
+            let x1571 = x790 + x1555;
+            let x1572 = x791 + x1563;
+            let x1573 = s7 * x1557 - c7 * x1559;
+            let x1574 = k87 * x442 - k24 * x445 - k12 * x1571 - k19 * x1572 + x1573;
+            let x1575 = -x570 - s5 * x1574 + x569 + c5 * x1570;
+            let x1576 = k25 * x507 + k24 * x508 - c6 * x1569 - s6 * x1561;
+            let x1577 = s4 * x1576 + c4 * x1575;
+            let x1578 = x568 - c5 * x1574 + x567 - s5 * x1570;
+            let x1579 = s6 * x500;
+            let x1580 = k92 * x787 + k4 * x1562 + x1579;
+            let x1581 = k5 * x789 - k93 * (x780 - x781) + k14 * x1566 - k62 * x1558
+                + k16 * x1565 + k0 * x1580;
+            let x1582 = k64 * x788 + k94 * (x781 + x785) - k63 * x1556 + k16 * x1567
+                - k1 * x1580;
+            let x1583 = -k18 * x791 - k95 * (x774 + x773) + k65 * x1563 - k15 * x1562
+                - k13 * x1571 + k19 * x499 + k61 * x1573 + s7 * x1582 + c7 * x1581;
+            let x1584 = c6 * x500;
+            let x1585 = k11 * x775 + k61 * x1554 - x1584;
+            let x1586 = x499 - k4 * x1571 - k61 * x1572;
+            let x1587 = k14 * x784 - k5 * x1555 - k9 * (x780 + x785)
+                + k63 * (x788 - x1564) - k62 * (x789 - x1566)
+                + k1 * (c7 * x1586 + s7 * x1585) - k0 * (c7 * x1585 - s7 * x1586);
+            let x1588 = -k66 * x790 - k96 * (x774 + x786) + k17 * x1554 - k13 * x1572
+                + k12 * x499 + k4 * x1573 + x1587;
+            let x1589 = k97 * x442 - k29 * x443 - k27 * x445 - k31 * x502 + k26 * x508
+                + c6 * x1583 - s6 * x1588;
+            let x1590 = k18 * x501 + k65 * x777 + k98 * (x773 - x786)
+                + k17 * (x790 - x1555) - k15 * (x791 - x1563) + k12 * x1579 - k19 * x1584
+                - k4 * x1568 - k61 * x1560 - c7 * x1582 + s7 * x1581;
+            let x1591 = k99 * x442 + k67 * x444 + k28 * x445 - k26 * x507 + x1590;
+            let x1592 = -s5 * x1591 - x576 - k6 * x1578 + x575 - c5 * x1589;
+            let x1593 = k124 * x442 - k31 * x445 + k28 * x506 - k27 * x504 + k25 * x500
+                - k24 * x499 + s6 * x1583 + c6 * x1588;
+            let x1594 = k7 * x1578 + x1593;
+            let x1595 = s4 * x1594 + c4 * x1592;
+            let x1596 = -k7 * x1576 - c5 * x1591 + x574 + k6 * x1575 + x573 + s5 * x1589;
+            let x1597 = k7 * (s4 * x1575 - c4 * x1576) - x1596;
+            let x1598 = k7 * x1578 - c4 * x1594 + s4 * x1592;
+            let x1599 = x511 - x796;
+            let x1600 = k82 * (x794 + x793) + k0 * x1599;
+            let x1601 = x511 + x796;
+            let x1602 = k83 * (x794 + x797) - k1 * x1601;
+            let x1603 = c7 * x1600 + s7 * x1602;
+            let x1604 = k84 * x452 - k19 * x457 - x1603;
+            let x1605 = qd7 * x795 + s7 * x512;
+            let x1606 = x798 + x1605;
+            let x1607 = qd7 * x792 - c7 * x512;
+            let x1608 = x799 + x1607;
+            let x1609 = k1 * x1606 + k0 * x1608;
+            let x1610 = k85 * x452 + k12 * x457 + x1609;
+            let x1611 = x555 + s6 * x1610 - x556 - c6 * x1604;
+            let x1612 = s7 * x1600 - c7 * x1602;
+            let x1613 = k19 * x517 - k12 * x518 - x1612;
+            let x1614 = c5 * x1611 - s5 * x1613;
+            let x1615 = x553 + x554 + c6 * x1610 + s6 * x1604;
+            let x1616 = s4 * x1615 + c4 * x1614;
+            let x1617 = c5 * x1613 + s5 * x1611;
+            let x1618 = k92 * x452 + k4 * x457 + x509;
+            let x1619 = k5 * x799 - k93 * (x793 - x794) + k62 * x1601 + k14 * x1607
+                - k16 * x1606 + k0 * x1618;
+            let x1620 = k64 * x798 - k94 * (x794 - x797) + k63 * x1599 - k16 * x1608
+                + k1 * x1618;
+            let x1621 = k95 * x452 + k18 * x453 + k15 * x457 - k65 * x512 - k13 * x518
+                - k61 * x1612 + s7 * x1620 - c7 * x1619;
+            let x1622 = k11 * x452 - k61 * x457 + x510;
+            let x1623 = k61 * x517 - k4 * x518;
+            let x1624 = k5 * x511 - k14 * x796 - k9 * (x793 - x797)
+                - k63 * (x798 - x1605) - k62 * (x799 - x1607)
+                - k0 * (s7 * x1623 + c7 * x1622) - k1 * (c7 * x1623 - s7 * x1622);
+            let x1625 = k96 * x452 + k66 * x454 - k17 * x457 - k13 * x517 + k4 * x1612
+                + x1624;
+            let x1626 = x559 - c6 * x1621 + x560 - s6 * x1625;
+            let x1627 = k125 * x452 + k65 * x457 - k15 * x514 - k17 * x516 + k12 * x509
+                + k19 * x510 + k4 * x1609 - k61 * x1603 + s7 * x1619 + c7 * x1620;
+            let x1628 = s5 * x1627 + k6 * x1617 + c5 * x1626;
+            let x1629 = x557 + s6 * x1621 - x558 - c6 * x1625;
+            let x1630 = k7 * x1617 - x1629;
+            let x1631 = c4 * x1628 - s4 * x1630;
+            let x1632 = c5 * x1627 - k7 * x1615 + k6 * x1614 - s5 * x1626;
+            let x1633 = k7 * (s4 * x1614 - c4 * x1615) - x1632;
+            let x1634 = k7 * x1617 - c4 * x1630 - s4 * x1628;
+            let x1635 = x540 + s7 * x801 - x541 - c7 * x800;
+            let x1636 = k0 * x530 - k1 * x531;
+            let x1637 = c6 * x1635 - s6 * x1636;
+            let x1638 = x538 + x539 + s7 * x800 + c7 * x801;
+            let x1639 = c5 * x1637 - s5 * x1638;
+            let x1640 = c6 * x1636 + s6 * x1635;
+            let x1641 = c4 * x1639 - s4 * x1640;
+            let x1642 = c5 * x1638 + s5 * x1637;
+            let x1643 = k93 * x466 - k5 * x467 - k62 * x469 - k14 * x525 - k16 * x531;
+            let x1644 = k94 * x466 + k64 * x468 + k63 * x469 + k16 * x530;
+            let x1645 = c7 * x1643 - s7 * x1644 + x546 + x547 - k61 * x1638;
+            let x1646 = k59 * x466 + k14 * x469 + k62 * x527 - k63 * x529 + k1 * x522
+                - k0 * x523;
+            let x1647 = k4 * x1638 - x1646;
+            let x1648 = c6 * x1645 + s6 * x1647;
+            let x1649 = k4 * x1636 - s7 * x1643 - c7 * x1644 + x544 + k61 * x1635 - x545;
+            let x1650 = k6 * x1642 - s5 * x1649 + c5 * x1648;
+            let x1651 = s6 * x1645 - c6 * x1647;
+            let x1652 = k7 * x1642 + x1651;
+            let x1653 = c4 * x1650 - s4 * x1652;
+            let x1654 = k7 * x1640 + k6 * x1639 - c5 * x1649 - s5 * x1648;
+            let x1655 = k7 * (c4 * x1640 + s4 * x1639) - x1654;
+            let x1656 = k7 * x1642 - c4 * x1652 - s4 * x1650;
+            let x1657 = s2 * x604
+                - c2 * (k72 * x403 - k51 * x404 - k108 * x408 + k53 * x409 + x1424)
+                + c2 * x605
                 + s2
-                    * (k67 * x406 + k104 * x411 - k69 * x407 + k52 * x412
-                        - k9 * (s3 * x1387 - c3 * x1393) + c3 * x1423 + s3 * x1425)
-                + x42 * x652 + x79 * x653 - x117 * x654 + x148 * x655 - x171 * x656
-                - x187 * x657 - k23 * ((x188 * x183 + x189 * x190) * x658);
-            let x1660 = k75 * c2 + k76 * s2 + k123 * x411 - k50 * x412
-                + k9 * (s3 * x1393 + c3 * x1387) + s3 * x1423 - c3 * x1425 + x187 * x658;
-            let x1661 = x1426 + x171 * x658;
-            let x1662 = x1424 + x148 * x658;
-            let x1663 = x1421 + x117 * x658;
-            let x1664 = x1418 - x79 * x658;
-            let x1665 = x1415 + x42 * x658;
-            let x1666 = c2 * x1496
-                + s2
-                    * (x605 + c3 * x1493 - x606
-                        - k9 * (-x600 - c3 * x1467 + x599 + s3 * x1462) - s3 * x1495)
-                + x197 * x652 + x196 * x653 - x195 * x654 + x194 * x655 - x193 * x656
-                + x192 * x657 - (k23 * (x189 * x169) + x181 - x188 * x181) * x658;
-            let x1667 = x603 + x604 + k9 * (x602 - s3 * x1467 + x601 - c3 * x1462)
-                - s3 * x1493 - c3 * x1495 - x40 * x652 - x77 * x653 + x115 * x654
-                - x146 * x655 + x168 * x656 + k23 * (x181 * x657) + x192 * x658;
-            let x1668 = x1496 + x168 * x657 - x193 * x658;
-            let x1669 = x1494 - x146 * x657 + x194 * x658;
-            let x1670 = x1491 + x115 * x657 - x195 * x658;
-            let x1671 = x1488 - x77 * x657 + x196 * x658;
-            let x1672 = x1485 + x40 * x657 - x197 * x658;
-            let x1673 = s2 * (k9 * (c3 * x1530 + s3 * x1528) + s3 * x1554 - c3 * x1552)
-                - c2 * x1555 + x213 * x652 + x211 * x653 - x209 * x654 + x207 * x655
-                - x206 * x656 - x205 * x657
-                - (k23 * (x189 * x203) + k24 * (x198 + x201 + x188 * (x198 - x201)))
-                    * x658;
-            let x1674 = k9 * (c3 * x1528 - s3 * x1530) + c3 * x1554 + s3 * x1552
-                + x220 * x652 + x218 * x653 - x216 * x654 + x214 * x655 + x204 * x656
-                - (k49 * x138 + k24 * x199 + x200) * x657 - x205 * x658;
-            let x1675 = x1555 - x32 * x652 - x69 * x653 + x107 * x654 - x139 * x655
-                + x198 * x656 - x204 * x657 + x206 * x658;
-            let x1676 = x1553 + x139 * x656 + x214 * x657 + x207 * x658;
-            let x1677 = x1550 - x107 * x656 - x216 * x657 - x209 * x658;
-            let x1678 = x1547 - x69 * x656 - x218 * x657 - x211 * x658;
-            let x1679 = x1544 + x32 * x656 + x220 * x657 + x213 * x658;
-            let x1680 = s2 * (k9 * (s3 * x1579 - c3 * x1580) - s3 * x1599 + c3 * x1597)
-                - c2 * x1600 + x262 * x652 + x254 * x653 - x246 * x654 - x241 * x655
-                + x239 * x656 + x238 * x657
-                + (k23 * (x189 * x236) + k24 * (x224 + x233 + x188 * (x224 - x233)))
-                    * x658;
-            let x1681 = k9 * (s3 * x1580 + c3 * x1579) - c3 * x1599 - s3 * x1597
-                + x268 * x652 + x266 * x653 - x264 * x654 - x263 * x655 - x237 * x656
-                + (k49 * x104 - k24 * x227 + x232) * x657 + x238 * x658;
-            let x1682 = x1600 - x261 * x652 - x253 * x653 + x245 * x654 - x235 * x655
-                - x224 * x656 + x237 * x657 - x239 * x658;
-            let x1683 = x1598 + x25 * x652 + x62 * x653 - x100 * x654 + x221 * x655
-                - x235 * x656 + x263 * x657 + x241 * x658;
-            let x1684 = x1595 + x100 * x655 - x245 * x656 - x264 * x657 - x246 * x658;
-            let x1685 = x1592 - x62 * x655 + x253 * x656 + x266 * x657 + x254 * x658;
-            let x1686 = x1589 + x25 * x655 - x261 * x656 - x268 * x657 - x262 * x658;
-            let x1687 = c2 * x1636
-                + s2 * (k9 * (c3 * x1619 + s3 * x1618) - s3 * x1635 + c3 * x1633)
-                - x327 * x652 - x314 * x653 - x304 * x654 - x298 * x655 + x296 * x656
-                + x295 * x657
-                + (k23 * (x189 * x293) + k24 * (x279 + x290 + x188 * (x279 - x290)))
-                    * x658;
-            let x1688 = k9 * (c3 * x1618 - s3 * x1619) - c3 * x1635 - s3 * x1633
-                - x332 * x652 - x330 * x653 - x329 * x654 - x328 * x655 - x294 * x656
-                + (k49 * x68 - k24 * x283 + x289) * x657 + x295 * x658;
-            let x1689 = x1636 - x326 * x652 - x313 * x653 + x303 * x654 - x292 * x655
-                + x279 * x656 - x294 * x657 + x296 * x658;
-            let x1690 = x1634 + x323 * x652 + x311 * x653 - x286 * x654 - x281 * x655
-                + x292 * x656 + x328 * x657 + x298 * x658;
-            let x1691 = x1631 - x20 * x652 + x55 * x653 - k23 * (x91 * x654)
-                + x286 * x655 + x303 * x656 - x329 * x657 - x304 * x658;
-            let x1692 = x1629 - x55 * x654 + x311 * x655 + x313 * x656 + x330 * x657
-                + x314 * x658;
-            let x1693 = x1626 - x20 * x654 - x323 * x655 - x326 * x656 - x332 * x657
-                - x327 * x658;
-            let x1694 = c2 * x1658
-                + s2 * (k9 * (c3 * x1644 + s3 * x1643) - s3 * x1657 + c3 * x1655)
-                - x399 * x652 - x385 * x653 - x378 * x654 - x372 * x655 + x370 * x656
-                + x369 * x657
-                + (k23 * (x189 * x367) + k24 * (x353 + x364 + x188 * (x353 - x364)))
-                    * x658;
-            let x1695 = k9 * (c3 * x1643 - s3 * x1644) - c3 * x1657 - s3 * x1655
-                - x403 * x652 - x402 * x653 - x401 * x654 - x400 * x655 - x368 * x656
-                + (k49 * x31 - k24 * x357 + x363) * x657 + x369 * x658;
-            let x1696 = x1658 - x398 * x652 - x384 * x653 + x377 * x654 - x366 * x655
-                + x353 * x656 - x368 * x657 + x370 * x658;
-            let x1697 = x1656 - x396 * x652 + x382 * x653 - x360 * x654 - x355 * x655
-                + x366 * x656 + x400 * x657 + x372 * x658;
-            let x1698 = x1653 + x393 * x652 - x349 * x653 - x337 * x654 - x360 * x655
-                - x377 * x656 + x401 * x657 + x378 * x658;
-            let x1699 = x1651 - x13 * x652 + x334 * x653 + x349 * x654 - x382 * x655
-                - x384 * x656 - x402 * x657 - x385 * x658;
-            let x1700 = x1648 - x13 * x653 - x393 * x654 + x396 * x655 - x398 * x656
-                - x403 * x657 - x399 * x658;
-            let x1701 = x611 - x610 * x618;
-            let x1702 = x612 - x610 * x619 - x1701 * x625;
-            let x1703 = x613 - x610 * x620 - x1701 * x626 - x1702 * x632;
-            let x1704 = x614 - x610 * x621 - x1701 * x627 - x1702 * x633 - x1703 * x639;
-            let x1705 = x615 - x610 * x622 - x1701 * x628 - x1702 * x634 - x1703 * x640
-                - x1704 * x646;
-            let x1706 = x619 - x618 * x625;
-            let x1707 = x620 - x618 * x626 - x1706 * x632;
-            let x1708 = x621 - x618 * x627 - x1706 * x633 - x1707 * x639;
-            let x1709 = x622 - x618 * x628 - x1706 * x634 - x1707 * x640 - x1708 * x646;
-            let x1710 = x626 - x625 * x632;
-            let x1711 = x627 - x625 * x633 - x1710 * x639;
-            let x1712 = x628 - x625 * x634 - x1710 * x640 - x1711 * x646;
-            let x1713 = x633 - x632 * x639;
-            let x1714 = x634 - x632 * x640 - x1713 * x646;
-            let x1715 = x640 - x639 * x646;
-            let x1716 = k124 / pivot2;
-            let x1717 = k124 / pivot3;
-            let x1718 = k124 / pivot4;
-            let x1719 = k124 / pivot5;
-            let x1720 = k124 / pivot6;
-            let minv77 = k124 / pivot7;
-            let minv11 = k124 / pivot1 + x610 * x610 * x1716 + x1701 * x1701 * x1717
-                + x1702 * x1702 * x1718 + x1703 * x1703 * x1719 + x1704 * x1704 * x1720
-                + x1705 * x1705 * minv77;
-            let x1721 = x610 * x1716 - x618 * x1701 * x1717 - x1702 * x1706 * x1718
-                - x1703 * x1707 * x1719 - x1704 * x1708 * x1720 - x1705 * x1709 * minv77;
-            let minv12 = -x1721;
-            let minv22 = x1716 + x618 * x618 * x1717 + x1706 * x1706 * x1718
-                + x1707 * x1707 * x1719 + x1708 * x1708 * x1720 + x1709 * x1709 * minv77;
-            let x1722 = x1701 * x1717 - x625 * x1702 * x1718 - x1703 * x1710 * x1719
-                - x1704 * x1711 * x1720 - x1705 * x1712 * minv77;
-            let minv13 = -x1722;
-            let x1723 = x618 * x1717 - x625 * x1706 * x1718 - x1707 * x1710 * x1719
-                - x1708 * x1711 * x1720 - x1709 * x1712 * minv77;
-            let minv23 = -x1723;
-            let minv33 = x1717 + x625 * x625 * x1718 + x1710 * x1710 * x1719
-                + x1711 * x1711 * x1720 + x1712 * x1712 * minv77;
-            let x1724 = x1702 * x1718 - x632 * x1703 * x1719 - x1704 * x1713 * x1720
-                - x1705 * x1714 * minv77;
-            let minv14 = -x1724;
-            let x1725 = x1706 * x1718 - x632 * x1707 * x1719 - x1708 * x1713 * x1720
-                - x1709 * x1714 * minv77;
-            let minv24 = -x1725;
-            let x1726 = x625 * x1718 - x632 * x1710 * x1719 - x1711 * x1713 * x1720
-                - x1712 * x1714 * minv77;
-            let minv34 = -x1726;
-            let minv44 = x1718 + x632 * x632 * x1719 + x1713 * x1713 * x1720
-                + x1714 * x1714 * minv77;
-            let x1727 = x1703 * x1719 - x639 * x1704 * x1720 - x1705 * x1715 * minv77;
-            let minv15 = -x1727;
-            let x1728 = x1707 * x1719 - x639 * x1708 * x1720 - x1709 * x1715 * minv77;
-            let minv25 = -x1728;
-            let x1729 = x1710 * x1719 - x639 * x1711 * x1720 - x1712 * x1715 * minv77;
-            let minv35 = -x1729;
-            let x1730 = x632 * x1719 - x639 * x1713 * x1720 - x1714 * x1715 * minv77;
-            let minv45 = -x1730;
-            let minv55 = x1719 + x639 * x639 * x1720 + x1715 * x1715 * minv77;
-            let x1731 = x1704 * x1720 - x646 * x1705 * minv77;
-            let minv16 = -x1731;
-            let x1732 = x1708 * x1720 - x646 * x1709 * minv77;
-            let minv26 = -x1732;
-            let x1733 = x1711 * x1720 - x646 * x1712 * minv77;
-            let minv36 = -x1733;
-            let x1734 = x1713 * x1720 - x646 * x1714 * minv77;
-            let minv46 = -x1734;
-            let x1735 = x639 * x1720 - x646 * x1715 * minv77;
-            let minv56 = -x1735;
-            let minv66 = x1720 + x646 * x646 * minv77;
-            let x1736 = x1705 * minv77;
-            let minv17 = -x1736;
-            let x1737 = x1709 * minv77;
-            let minv27 = -x1737;
-            let x1738 = x1712 * minv77;
-            let minv37 = -x1738;
-            let x1739 = x1714 * minv77;
-            let minv47 = -x1739;
-            let x1740 = x1715 * minv77;
-            let minv57 = -x1740;
-            let x1741 = x646 * minv77;
-            let minv67 = -x1741;
-            let dqdd_dq12 = x1724 * x1662 + x1736 * x1665 - x1721 * x1660 - x1722 * x1661
-                - x1727 * x1663 - x1731 * x1664 - minv11 * x1659;
-            let dqdd_dq13 = x1721 * x1667 + x1722 * x1668 + x1724 * x1669 + x1727 * x1670
-                + x1731 * x1671 - minv11 * x1666 - x1736 * x1672;
-            let dqdd_dq14 = minv11 * x1673 + x1722 * x1675 + x1731 * x1678
-                - x1721 * x1674 - x1724 * x1676 - x1727 * x1677 - x1736 * x1679;
-            let dqdd_dq15 = minv11 * x1680 + x1722 * x1682 + x1724 * x1683
-                + x1736 * x1686 - x1721 * x1681 - x1727 * x1684 - x1731 * x1685;
-            let dqdd_dq16 = x1721 * x1688 + x1722 * x1689 + x1727 * x1691 + x1736 * x1693
-                - minv11 * x1687 - x1724 * x1690 - x1731 * x1692;
-            let dqdd_dq17 = x1721 * x1695 + x1722 * x1696 + x1731 * x1699 + x1736 * x1700
-                - minv11 * x1694 - x1724 * x1697 - x1727 * x1698;
-            let dqdd_dq22 = minv22 * x1660 + x1725 * x1662 + x1737 * x1665
-                - x1723 * x1661 - x1728 * x1663 - x1732 * x1664 + x1721 * x1659;
-            let dqdd_dq23 = x1721 * x1666 + x1723 * x1668 + x1725 * x1669 + x1728 * x1670
-                + x1732 * x1671 - minv22 * x1667 - x1737 * x1672;
-            let dqdd_dq24 = minv22 * x1674 + x1723 * x1675 + x1732 * x1678
-                - x1721 * x1673 - x1725 * x1676 - x1728 * x1677 - x1737 * x1679;
-            let dqdd_dq25 = minv22 * x1681 + x1723 * x1682 + x1725 * x1683
-                + x1737 * x1686 - x1721 * x1680 - x1728 * x1684 - x1732 * x1685;
-            let dqdd_dq26 = x1721 * x1687 + x1723 * x1689 + x1728 * x1691 + x1737 * x1693
-                - minv22 * x1688 - x1725 * x1690 - x1732 * x1692;
-            let dqdd_dq27 = x1721 * x1694 + x1723 * x1696 + x1732 * x1699 + x1737 * x1700
-                - minv22 * x1695 - x1725 * x1697 - x1728 * x1698;
-            let dqdd_dq32 = minv33 * x1661 + x1726 * x1662 + x1738 * x1665
-                - x1723 * x1660 - x1729 * x1663 - x1733 * x1664 + x1722 * x1659;
-            let dqdd_dq33 = x1722 * x1666 + x1723 * x1667 + x1726 * x1669 + x1729 * x1670
-                + x1733 * x1671 - minv33 * x1668 - x1738 * x1672;
-            let dqdd_dq34 = x1733 * x1678 - x1722 * x1673 - x1723 * x1674
-                - minv33 * x1675 - x1726 * x1676 - x1729 * x1677 - x1738 * x1679;
-            let dqdd_dq35 = x1726 * x1683 + x1738 * x1686 - x1722 * x1680 - x1723 * x1681
-                - minv33 * x1682 - x1729 * x1684 - x1733 * x1685;
-            let dqdd_dq36 = x1722 * x1687 + x1723 * x1688 + x1729 * x1691 + x1738 * x1693
-                - minv33 * x1689 - x1726 * x1690 - x1733 * x1692;
-            let dqdd_dq37 = x1722 * x1694 + x1723 * x1695 + x1733 * x1699 + x1738 * x1700
-                - minv33 * x1696 - x1726 * x1697 - x1729 * x1698;
-            let dqdd_dq42 = x1739 * x1665 - x1725 * x1660 - x1726 * x1661
-                - minv44 * x1662 - x1730 * x1663 - x1734 * x1664 + x1724 * x1659;
-            let dqdd_dq43 = x1724 * x1666 + x1725 * x1667 + x1726 * x1668 + x1730 * x1670
-                + x1734 * x1671 - minv44 * x1669 - x1739 * x1672;
-            let dqdd_dq44 = x1726 * x1675 + minv44 * x1676 + x1734 * x1678
-                - x1724 * x1673 - x1725 * x1674 - x1730 * x1677 - x1739 * x1679;
-            let dqdd_dq45 = x1726 * x1682 + x1739 * x1686 - x1724 * x1680 - x1725 * x1681
-                - minv44 * x1683 - x1730 * x1684 - x1734 * x1685;
-            let dqdd_dq46 = x1724 * x1687 + x1725 * x1688 + x1726 * x1689
-                + minv44 * x1690 + x1730 * x1691 + x1739 * x1693 - x1734 * x1692;
-            let dqdd_dq47 = x1724 * x1694 + x1725 * x1695 + x1726 * x1696
-                + minv44 * x1697 + x1734 * x1699 + x1739 * x1700 - x1730 * x1698;
-            let dqdd_dq52 = x1730 * x1662 + minv55 * x1663 + x1740 * x1665
-                - x1728 * x1660 - x1729 * x1661 - x1735 * x1664 + x1727 * x1659;
-            let dqdd_dq53 = x1727 * x1666 + x1728 * x1667 + x1729 * x1668 + x1730 * x1669
-                + x1735 * x1671 - minv55 * x1670 - x1740 * x1672;
-            let dqdd_dq54 = x1729 * x1675 + minv55 * x1677 + x1735 * x1678
-                - x1727 * x1673 - x1728 * x1674 - x1730 * x1676 - x1740 * x1679;
-            let dqdd_dq55 = x1729 * x1682 + x1730 * x1683 + minv55 * x1684
-                + x1740 * x1686 - x1727 * x1680 - x1728 * x1681 - x1735 * x1685;
-            let dqdd_dq56 = x1727 * x1687 + x1728 * x1688 + x1729 * x1689 + x1740 * x1693
-                - x1730 * x1690 - minv55 * x1691 - x1735 * x1692;
-            let dqdd_dq57 = x1727 * x1694 + x1728 * x1695 + x1729 * x1696
-                + minv55 * x1698 + x1735 * x1699 + x1740 * x1700 - x1730 * x1697;
-            let dqdd_dq62 = x1734 * x1662 + minv66 * x1664 + x1741 * x1665
-                - x1732 * x1660 - x1733 * x1661 - x1735 * x1663 + x1731 * x1659;
-            let dqdd_dq63 = x1731 * x1666 + x1732 * x1667 + x1733 * x1668 + x1734 * x1669
-                + x1735 * x1670 - minv66 * x1671 - x1741 * x1672;
-            let dqdd_dq64 = x1733 * x1675 - x1731 * x1673 - x1732 * x1674 - x1734 * x1676
-                - x1735 * x1677 - minv66 * x1678 - x1741 * x1679;
-            let dqdd_dq65 = x1733 * x1682 + x1734 * x1683 + minv66 * x1685
-                + x1741 * x1686 - x1731 * x1680 - x1732 * x1681 - x1735 * x1684;
-            let dqdd_dq66 = x1731 * x1687 + x1732 * x1688 + x1733 * x1689 + x1735 * x1691
-                + minv66 * x1692 + x1741 * x1693 - x1734 * x1690;
-            let dqdd_dq67 = x1731 * x1694 + x1732 * x1695 + x1733 * x1696 + x1741 * x1700
-                - x1734 * x1697 - x1735 * x1698 - minv66 * x1699;
-            let dqdd_dq72 = x1739 * x1662 - x1737 * x1660 - x1738 * x1661 - x1740 * x1663
-                - x1741 * x1664 - minv77 * x1665 + x1736 * x1659;
-            let dqdd_dq73 = x1736 * x1666 + x1737 * x1667 + x1738 * x1668 + x1739 * x1669
-                + x1740 * x1670 + x1741 * x1671 + minv77 * x1672;
-            let dqdd_dq74 = x1738 * x1675 + x1741 * x1678 + minv77 * x1679
-                - x1736 * x1673 - x1737 * x1674 - x1739 * x1676 - x1740 * x1677;
-            let dqdd_dq75 = x1738 * x1682 + x1739 * x1683 - x1736 * x1680 - x1737 * x1681
-                - x1740 * x1684 - x1741 * x1685 - minv77 * x1686;
-            let dqdd_dq76 = x1736 * x1687 + x1737 * x1688 + x1738 * x1689 + x1740 * x1691
-                - x1739 * x1690 - x1741 * x1692 - minv77 * x1693;
-            let dqdd_dq77 = x1736 * x1694 + x1737 * x1695 + x1738 * x1696 + x1741 * x1699
-                - x1739 * x1697 - x1740 * x1698 - minv77 * x1700;
-            let dqdd_dqd11 = x912 * x1736 - x924 * minv11 - x1340 * x1721 - x923 * x1722
-                - x921 * x1724 - x918 * x1727 - x915 * x1731;
-            let dqdd_dqd12 = x1030 * x1736 - x1042 * minv11 - x1341 * x1721
-                - x1041 * x1722 - x1039 * x1724 - x1036 * x1727 - x1033 * x1731;
-            let dqdd_dqd13 = x1128 * x1736 + x1140 * minv11 + x1139 * x1722
-                - x1342 * x1721 - x1137 * x1724 - x1134 * x1727 - x1131 * x1731;
-            let dqdd_dqd14 = x1343 * x1721 - x1209 * x1736 + x1215 * x1727
-                + x1212 * x1731 - x1221 * minv11 - x1220 * x1722 - x1218 * x1724;
-            let dqdd_dqd15 = x1344 * x1721 - x1266 * x1736 + x1277 * x1722
-                + x1272 * x1727 - x1278 * minv11 - x1275 * x1724 - x1269 * x1731;
-            let dqdd_dqd16 = x1318 * minv11 - x1307 * x1736 + x1315 * x1724
-                + x1312 * x1727 - x1345 * x1721 - x1317 * x1722 - x1310 * x1731;
-            let dqdd_dqd17 = x1339 * minv11 + x1336 * x1724 + x1333 * x1727
-                - x1346 * x1721 - x1338 * x1722 - x1331 * x1731;
-            let dqdd_dqd21 = x912 * x1737 + x924 * x1721 + x1340 * minv22 - x923 * x1723
-                - x921 * x1725 - x918 * x1728 - x915 * x1732;
-            let dqdd_dqd22 = x1030 * x1737 + x1042 * x1721 + x1341 * minv22
-                - x1041 * x1723 - x1039 * x1725 - x1036 * x1728 - x1033 * x1732;
-            let dqdd_dqd23 = x1128 * x1737 + x1342 * minv22 + x1139 * x1723
-                - x1140 * x1721 - x1137 * x1725 - x1134 * x1728 - x1131 * x1732;
-            let dqdd_dqd24 = x1221 * x1721 - x1209 * x1737 + x1215 * x1728
-                + x1212 * x1732 - x1343 * minv22 - x1220 * x1723 - x1218 * x1725;
-            let dqdd_dqd25 = x1278 * x1721 - x1266 * x1737 + x1277 * x1723
-                + x1272 * x1728 - x1344 * minv22 - x1275 * x1725 - x1269 * x1732;
-            let dqdd_dqd26 = x1345 * minv22 - x1307 * x1737 + x1315 * x1725
-                + x1312 * x1728 - x1318 * x1721 - x1317 * x1723 - x1310 * x1732;
-            let dqdd_dqd27 = x1346 * minv22 + x1336 * x1725 + x1333 * x1728
-                - x1339 * x1721 - x1338 * x1723 - x1331 * x1732;
-            let dqdd_dqd31 = x912 * x1738 + x924 * x1722 + x923 * minv33 - x1340 * x1723
-                - x921 * x1726 - x918 * x1729 - x915 * x1733;
-            let dqdd_dqd32 = x1030 * x1738 + x1042 * x1722 + x1041 * minv33
-                - x1341 * x1723 - x1039 * x1726 - x1036 * x1729 - x1033 * x1733;
-            let dqdd_dqd33 = x1128 * x1738 - x1140 * x1722 - x1342 * x1723
-                - x1139 * minv33 - x1137 * x1726 - x1134 * x1729 - x1131 * x1733;
-            let dqdd_dqd34 = x1221 * x1722 - x1209 * x1738 + x1343 * x1723
-                + x1220 * minv33 + x1215 * x1729 + x1212 * x1733 - x1218 * x1726;
-            let dqdd_dqd35 = x1278 * x1722 - x1266 * x1738 + x1344 * x1723
-                + x1272 * x1729 - x1277 * minv33 - x1275 * x1726 - x1269 * x1733;
-            let dqdd_dqd36 = x1317 * minv33 - x1307 * x1738 + x1315 * x1726
-                + x1312 * x1729 - x1318 * x1722 - x1345 * x1723 - x1310 * x1733;
-            let dqdd_dqd37 = x1338 * minv33 + x1336 * x1726 + x1333 * x1729
-                - x1339 * x1722 - x1346 * x1723 - x1331 * x1733;
-            let dqdd_dqd41 = x912 * x1739 + x924 * x1724 + x921 * minv44 - x1340 * x1725
-                - x923 * x1726 - x918 * x1730 - x915 * x1734;
-            let dqdd_dqd42 = x1030 * x1739 + x1042 * x1724 + x1039 * minv44
-                - x1341 * x1725 - x1041 * x1726 - x1036 * x1730 - x1033 * x1734;
-            let dqdd_dqd43 = x1128 * x1739 + x1139 * x1726 + x1137 * minv44
-                - x1140 * x1724 - x1342 * x1725 - x1134 * x1730 - x1131 * x1734;
-            let dqdd_dqd44 = x1221 * x1724 - x1209 * x1739 + x1343 * x1725
-                + x1218 * minv44 + x1215 * x1730 + x1212 * x1734 - x1220 * x1726;
-            let dqdd_dqd45 = x1278 * x1724 - x1266 * x1739 + x1344 * x1725
-                + x1277 * x1726 + x1275 * minv44 + x1272 * x1730 - x1269 * x1734;
-            let dqdd_dqd46 = x1312 * x1730 - x1307 * x1739 - x1318 * x1724
-                - x1345 * x1725 - x1317 * x1726 - x1315 * minv44 - x1310 * x1734;
-            let dqdd_dqd47 = x1333 * x1730 - x1339 * x1724 - x1346 * x1725
-                - x1338 * x1726 - x1336 * minv44 - x1331 * x1734;
-            let dqdd_dqd51 = x912 * x1740 + x924 * x1727 + x918 * minv55 - x1340 * x1728
-                - x923 * x1729 - x921 * x1730 - x915 * x1735;
-            let dqdd_dqd52 = x1030 * x1740 + x1042 * x1727 + x1036 * minv55
-                - x1341 * x1728 - x1041 * x1729 - x1039 * x1730 - x1033 * x1735;
-            let dqdd_dqd53 = x1128 * x1740 + x1139 * x1729 + x1134 * minv55
-                - x1140 * x1727 - x1342 * x1728 - x1137 * x1730 - x1131 * x1735;
-            let dqdd_dqd54 = x1221 * x1727 - x1209 * x1740 + x1343 * x1728
-                + x1212 * x1735 - x1220 * x1729 - x1218 * x1730 - x1215 * minv55;
-            let dqdd_dqd55 = x1278 * x1727 - x1266 * x1740 + x1344 * x1728
-                + x1277 * x1729 - x1275 * x1730 - x1272 * minv55 - x1269 * x1735;
-            let dqdd_dqd56 = x1315 * x1730 - x1307 * x1740 - x1318 * x1727
-                - x1345 * x1728 - x1317 * x1729 - x1312 * minv55 - x1310 * x1735;
-            let dqdd_dqd57 = x1336 * x1730 - x1339 * x1727 - x1346 * x1728
-                - x1338 * x1729 - x1333 * minv55 - x1331 * x1735;
-            let dqdd_dqd61 = x912 * x1741 + x924 * x1731 + x915 * minv66 - x1340 * x1732
-                - x923 * x1733 - x921 * x1734 - x918 * x1735;
-            let dqdd_dqd62 = x1030 * x1741 + x1042 * x1731 + x1033 * minv66
-                - x1341 * x1732 - x1041 * x1733 - x1039 * x1734 - x1036 * x1735;
-            let dqdd_dqd63 = x1128 * x1741 + x1139 * x1733 + x1131 * minv66
-                - x1140 * x1731 - x1342 * x1732 - x1137 * x1734 - x1134 * x1735;
-            let dqdd_dqd64 = x1221 * x1731 - x1209 * x1741 + x1343 * x1732
-                + x1215 * x1735 - x1220 * x1733 - x1218 * x1734 - x1212 * minv66;
-            let dqdd_dqd65 = x1278 * x1731 - x1266 * x1741 + x1344 * x1732
-                + x1277 * x1733 + x1272 * x1735 + x1269 * minv66 - x1275 * x1734;
-            let dqdd_dqd66 = x1315 * x1734 - x1307 * x1741 + x1312 * x1735
-                + x1310 * minv66 - x1318 * x1731 - x1345 * x1732 - x1317 * x1733;
-            let dqdd_dqd67 = x1336 * x1734 + x1333 * x1735 + x1331 * minv66
-                - x1339 * x1731 - x1346 * x1732 - x1338 * x1733;
-            let dqdd_dqd71 = x924 * x1736 - x912 * minv77 - x1340 * x1737 - x923 * x1738
-                - x921 * x1739 - x918 * x1740 - x915 * x1741;
-            let dqdd_dqd72 = x1042 * x1736 - x1030 * minv77 - x1341 * x1737
-                - x1041 * x1738 - x1039 * x1739 - x1036 * x1740 - x1033 * x1741;
-            let dqdd_dqd73 = x1139 * x1738 - x1128 * minv77 - x1140 * x1736
-                - x1342 * x1737 - x1137 * x1739 - x1134 * x1740 - x1131 * x1741;
-            let dqdd_dqd74 = x1209 * minv77 + x1221 * x1736 + x1343 * x1737
-                + x1215 * x1740 + x1212 * x1741 - x1220 * x1738 - x1218 * x1739;
-            let dqdd_dqd75 = x1266 * minv77 + x1278 * x1736 + x1344 * x1737
-                + x1277 * x1738 + x1272 * x1740 - x1275 * x1739 - x1269 * x1741;
-            let dqdd_dqd76 = x1307 * minv77 + x1315 * x1739 + x1312 * x1740
-                - x1318 * x1736 - x1345 * x1737 - x1317 * x1738 - x1310 * x1741;
-            let dqdd_dqd77 = x1336 * x1739 + x1333 * x1740 - x1339 * x1736
-                - x1346 * x1737 - x1338 * x1738 - x1331 * x1741;
+                    * (k51 * x403 + k107 * x408 - k73 * x404 + k52 * x409 + c3 * x1391
+                        - s3 * x1385 + c3 * x1421 + s3 * x1423) + x42 * x650 + x79 * x651
+                - x117 * x652 + x147 * x653 - x170 * x654 - x186 * x655
+                - (x187 * x182 + k23 * (x188 * x189)) * x656;
+            let x1658 = k79 * c2 + k80 * s2 + k126 * x408 - k50 * x409 + s3 * x1391
+                + c3 * x1385 + s3 * x1421 - c3 * x1423 + x186 * x656;
+            let x1659 = x1424 + x170 * x656;
+            let x1660 = x1422 + x147 * x656;
+            let x1661 = x1419 + x117 * x656;
+            let x1662 = x1416 - x79 * x656;
+            let x1663 = x1413 + x42 * x656;
+            let x1664 = s2
+                * (-x597 - c3 * x1465 + x596 + s3 * x1460 + x603 + s3 * x1493 - x602
+                    - c3 * x1491) - c2 * x1494 - x196 * x650 - x195 * x651 + x194 * x652
+                - x193 * x653 + x192 * x654 - x191 * x655
+                + (k23 * (x188 * x168) + x180 - x187 * x180) * x656;
+            let x1665 = x599 - s3 * x1465 + x598 - c3 * x1460 + x600 + x601 - s3 * x1491
+                - c3 * x1493 - x40 * x650 - x77 * x651 + x115 * x652 - x145 * x653
+                + x167 * x654 + k23 * (x180 * x655) + x191 * x656;
+            let x1666 = x1494 + x167 * x655 - x192 * x656;
+            let x1667 = x1492 - x145 * x655 + x193 * x656;
+            let x1668 = x1489 + x115 * x655 - x194 * x656;
+            let x1669 = x1486 - x77 * x655 + x195 * x656;
+            let x1670 = x1483 + x40 * x655 - x196 * x656;
+            let x1671 = s2 * (k8 * (c3 * x1528 + s3 * x1526) + s3 * x1552 - c3 * x1550)
+                - c2 * x1553 + x212 * x650 + x210 * x651 - x208 * x652 + x206 * x653
+                - x205 * x654 - x204 * x655
+                - (k23 * (x188 * x202) + k21 * (x197 + x200 + x187 * (x197 - x200)))
+                    * x656;
+            let x1672 = k8 * (c3 * x1526 - s3 * x1528) + c3 * x1552 + s3 * x1550
+                + x219 * x650 + x217 * x651 - x215 * x652 + x213 * x653 + x203 * x654
+                - (k49 * x137 + x198 + x199) * x655 - x204 * x656;
+            let x1673 = x1553 - x32 * x650 - x69 * x651 + x107 * x652 - x138 * x653
+                + x197 * x654 - x203 * x655 + x205 * x656;
+            let x1674 = x1551 + x138 * x654 + x213 * x655 + x206 * x656;
+            let x1675 = x1548 - x107 * x654 - x215 * x655 - x208 * x656;
+            let x1676 = x1545 - x69 * x654 - x217 * x655 - x210 * x656;
+            let x1677 = x1542 + x32 * x654 + x219 * x655 + x212 * x656;
+            let x1678 = s2 * (k8 * (s3 * x1577 - c3 * x1578) - s3 * x1597 + c3 * x1595)
+                - c2 * x1598 + x261 * x650 + x253 * x651 - x245 * x652 - x240 * x653
+                + x238 * x654 + x237 * x655
+                + (k23 * (x188 * x235) + k21 * (x223 + x232 + x187 * (x223 - x232)))
+                    * x656;
+            let x1679 = k8 * (s3 * x1578 + c3 * x1577) - c3 * x1597 - s3 * x1595
+                + x267 * x650 + x265 * x651 - x263 * x652 - x262 * x653 - x236 * x654
+                + (k49 * x104 - k21 * x226 + x231) * x655 + x237 * x656;
+            let x1680 = x1598 - x260 * x650 - x252 * x651 + x244 * x652 - x234 * x653
+                - x223 * x654 + x236 * x655 - x238 * x656;
+            let x1681 = x1596 + x25 * x650 + x62 * x651 - x100 * x652 + x220 * x653
+                - x234 * x654 + x262 * x655 + x240 * x656;
+            let x1682 = x1593 + x100 * x653 - x244 * x654 - x263 * x655 - x245 * x656;
+            let x1683 = x1590 - x62 * x653 + x252 * x654 + x265 * x655 + x253 * x656;
+            let x1684 = x1587 + x25 * x653 - x260 * x654 - x267 * x655 - x261 * x656;
+            let x1685 = c2 * x1634
+                + s2 * (k8 * (c3 * x1617 + s3 * x1616) - s3 * x1633 + c3 * x1631)
+                - x325 * x650 - x312 * x651 - x302 * x652 - x296 * x653 + x294 * x654
+                + x293 * x655
+                + (k23 * (x188 * x291) + k21 * (x277 + x288 + x187 * (x277 - x288)))
+                    * x656;
+            let x1686 = k8 * (c3 * x1616 - s3 * x1617) - c3 * x1633 - s3 * x1631
+                - x330 * x650 - x328 * x651 - x327 * x652 - x326 * x653 - x292 * x654
+                + (k49 * x68 - k21 * x281 + x287) * x655 + x293 * x656;
+            let x1687 = x1634 - x324 * x650 - x311 * x651 + x301 * x652 - x290 * x653
+                + x277 * x654 - x292 * x655 + x294 * x656;
+            let x1688 = x1632 + x321 * x650 + x309 * x651 - x284 * x652 - x279 * x653
+                + x290 * x654 + x326 * x655 + x296 * x656;
+            let x1689 = x1629 - x20 * x650 + x55 * x651 - k23 * (x91 * x652)
+                + x284 * x653 + x301 * x654 - x327 * x655 - x302 * x656;
+            let x1690 = x1627 - x55 * x652 + x309 * x653 + x311 * x654 + x328 * x655
+                + x312 * x656;
+            let x1691 = x1624 - x20 * x652 - x321 * x653 - x324 * x654 - x330 * x655
+                - x325 * x656;
+            let x1692 = c2 * x1656
+                + s2 * (k8 * (c3 * x1642 + s3 * x1641) - s3 * x1655 + c3 * x1653)
+                - x396 * x650 - x382 * x651 - x375 * x652 - x369 * x653 + x367 * x654
+                + x366 * x655
+                + (k23 * (x188 * x364) + k21 * (x350 + x361 + x187 * (x350 - x361)))
+                    * x656;
+            let x1693 = k8 * (c3 * x1641 - s3 * x1642) - c3 * x1655 - s3 * x1653
+                - x400 * x650 - x399 * x651 - x398 * x652 - x397 * x653 - x365 * x654
+                + (k49 * x31 - k21 * x354 + x360) * x655 + x366 * x656;
+            let x1694 = x1656 - x395 * x650 - x381 * x651 + x374 * x652 - x363 * x653
+                + x350 * x654 - x365 * x655 + x367 * x656;
+            let x1695 = x1654 - x393 * x650 + x379 * x651 - x357 * x652 - x352 * x653
+                + x363 * x654 + x397 * x655 + x369 * x656;
+            let x1696 = x1651 + x390 * x650 - x346 * x651 - x334 * x652 - x357 * x653
+                - x374 * x654 + x398 * x655 + x375 * x656;
+            let x1697 = x1649 - x13 * x650 + x331 * x651 + x346 * x652 - x379 * x653
+                - x381 * x654 - x399 * x655 - x382 * x656;
+            let x1698 = x1646 - x13 * x651 - x390 * x652 + x393 * x653 - x395 * x654
+                - x400 * x655 - x396 * x656;
+            let x1699 = x608 - x607 * x615;
+            let x1700 = x609 - x607 * x616 - x1699 * x622;
+            let x1701 = x610 - x607 * x617 - x1699 * x623 - x1700 * x630;
+            let x1702 = x611 - x607 * x618 - x1699 * x624 - x1700 * x631 - x1701 * x637;
+            let x1703 = x612 - x607 * x619 - x1699 * x625 - x1700 * x632 - x1701 * x638
+                - x1702 * x644;
+            let x1704 = x616 - x615 * x622;
+            let x1705 = x617 - x615 * x623 - x1704 * x630;
+            let x1706 = x618 - x615 * x624 - x1704 * x631 - x1705 * x637;
+            let x1707 = x619 - x615 * x625 - x1704 * x632 - x1705 * x638 - x1706 * x644;
+            let x1708 = x623 - x622 * x630;
+            let x1709 = x624 - x622 * x631 - x1708 * x637;
+            let x1710 = x625 - x622 * x632 - x1708 * x638 - x1709 * x644;
+            let x1711 = x631 - x630 * x637;
+            let x1712 = x632 - x630 * x638 - x1711 * x644;
+            let x1713 = x638 - x637 * x644;
+            let x1714 = k127 / pivot2;
+            let x1715 = k127 / pivot3;
+            let x1716 = k127 / pivot4;
+            let x1717 = k127 / pivot5;
+            let x1718 = k127 / pivot6;
+            let minv77 = k127 / pivot7;
+            let minv11 = k127 / pivot1 + x607 * x607 * x1714 + x1699 * x1699 * x1715
+                + x1700 * x1700 * x1716 + x1701 * x1701 * x1717 + x1702 * x1702 * x1718
+                + x1703 * x1703 * minv77;
+            let x1719 = x607 * x1714 - x615 * x1699 * x1715 - x1700 * x1704 * x1716
+                - x1701 * x1705 * x1717 - x1702 * x1706 * x1718 - x1703 * x1707 * minv77;
+            let minv12 = -x1719;
+            let minv22 = x1714 + x615 * x615 * x1715 + x1704 * x1704 * x1716
+                + x1705 * x1705 * x1717 + x1706 * x1706 * x1718 + x1707 * x1707 * minv77;
+            let x1720 = x1699 * x1715 - x622 * x1700 * x1716 - x1701 * x1708 * x1717
+                - x1702 * x1709 * x1718 - x1703 * x1710 * minv77;
+            let minv13 = -x1720;
+            let x1721 = x615 * x1715 - x622 * x1704 * x1716 - x1705 * x1708 * x1717
+                - x1706 * x1709 * x1718 - x1707 * x1710 * minv77;
+            let minv23 = -x1721;
+            let minv33 = x1715 + x622 * x622 * x1716 + x1708 * x1708 * x1717
+                + x1709 * x1709 * x1718 + x1710 * x1710 * minv77;
+            let x1722 = x1700 * x1716 - x630 * x1701 * x1717 - x1702 * x1711 * x1718
+                - x1703 * x1712 * minv77;
+            let minv14 = -x1722;
+            let x1723 = x1704 * x1716 - x630 * x1705 * x1717 - x1706 * x1711 * x1718
+                - x1707 * x1712 * minv77;
+            let minv24 = -x1723;
+            let x1724 = x622 * x1716 - x630 * x1708 * x1717 - x1709 * x1711 * x1718
+                - x1710 * x1712 * minv77;
+            let minv34 = -x1724;
+            let minv44 = x1716 + x630 * x630 * x1717 + x1711 * x1711 * x1718
+                + x1712 * x1712 * minv77;
+            let x1725 = x1701 * x1717 - x637 * x1702 * x1718 - x1703 * x1713 * minv77;
+            let minv15 = -x1725;
+            let x1726 = x1705 * x1717 - x637 * x1706 * x1718 - x1707 * x1713 * minv77;
+            let minv25 = -x1726;
+            let x1727 = x1708 * x1717 - x637 * x1709 * x1718 - x1710 * x1713 * minv77;
+            let minv35 = -x1727;
+            let x1728 = x630 * x1717 - x637 * x1711 * x1718 - x1712 * x1713 * minv77;
+            let minv45 = -x1728;
+            let minv55 = x1717 + x637 * x637 * x1718 + x1713 * x1713 * minv77;
+            let x1729 = x1702 * x1718 - x644 * x1703 * minv77;
+            let minv16 = -x1729;
+            let x1730 = x1706 * x1718 - x644 * x1707 * minv77;
+            let minv26 = -x1730;
+            let x1731 = x1709 * x1718 - x644 * x1710 * minv77;
+            let minv36 = -x1731;
+            let x1732 = x1711 * x1718 - x644 * x1712 * minv77;
+            let minv46 = -x1732;
+            let x1733 = x637 * x1718 - x644 * x1713 * minv77;
+            let minv56 = -x1733;
+            let minv66 = x1718 + x644 * x644 * minv77;
+            let x1734 = x1703 * minv77;
+            let minv17 = -x1734;
+            let x1735 = x1707 * minv77;
+            let minv27 = -x1735;
+            let x1736 = x1710 * minv77;
+            let minv37 = -x1736;
+            let x1737 = x1712 * minv77;
+            let minv47 = -x1737;
+            let x1738 = x1713 * minv77;
+            let minv57 = -x1738;
+            let x1739 = x644 * minv77;
+            let minv67 = -x1739;
+            let dqdd_dq12 = x1722 * x1660 + x1734 * x1663 - minv11 * x1657
+                - x1719 * x1658 - x1720 * x1659 - x1725 * x1661 - x1729 * x1662;
+            let dqdd_dq13 = minv11 * x1664 + x1719 * x1665 + x1720 * x1666
+                + x1722 * x1667 + x1725 * x1668 + x1729 * x1669 - x1734 * x1670;
+            let dqdd_dq14 = minv11 * x1671 + x1720 * x1673 + x1729 * x1676
+                - x1719 * x1672 - x1722 * x1674 - x1725 * x1675 - x1734 * x1677;
+            let dqdd_dq15 = minv11 * x1678 + x1720 * x1680 + x1722 * x1681
+                + x1734 * x1684 - x1719 * x1679 - x1725 * x1682 - x1729 * x1683;
+            let dqdd_dq16 = x1719 * x1686 + x1720 * x1687 + x1725 * x1689 + x1734 * x1691
+                - minv11 * x1685 - x1722 * x1688 - x1729 * x1690;
+            let dqdd_dq17 = x1719 * x1693 + x1720 * x1694 + x1729 * x1697 + x1734 * x1698
+                - minv11 * x1692 - x1722 * x1695 - x1725 * x1696;
+            let dqdd_dq22 = x1719 * x1657 + minv22 * x1658 + x1723 * x1660
+                + x1735 * x1663 - x1721 * x1659 - x1726 * x1661 - x1730 * x1662;
+            let dqdd_dq23 = x1721 * x1666 + x1723 * x1667 + x1726 * x1668 + x1730 * x1669
+                - x1719 * x1664 - minv22 * x1665 - x1735 * x1670;
+            let dqdd_dq24 = minv22 * x1672 + x1721 * x1673 + x1730 * x1676
+                - x1719 * x1671 - x1723 * x1674 - x1726 * x1675 - x1735 * x1677;
+            let dqdd_dq25 = minv22 * x1679 + x1721 * x1680 + x1723 * x1681
+                + x1735 * x1684 - x1719 * x1678 - x1726 * x1682 - x1730 * x1683;
+            let dqdd_dq26 = x1719 * x1685 + x1721 * x1687 + x1726 * x1689 + x1735 * x1691
+                - minv22 * x1686 - x1723 * x1688 - x1730 * x1690;
+            let dqdd_dq27 = x1719 * x1692 + x1721 * x1694 + x1730 * x1697 + x1735 * x1698
+                - minv22 * x1693 - x1723 * x1695 - x1726 * x1696;
+            let dqdd_dq32 = x1720 * x1657 + minv33 * x1659 + x1724 * x1660
+                + x1736 * x1663 - x1721 * x1658 - x1727 * x1661 - x1731 * x1662;
+            let dqdd_dq33 = x1721 * x1665 + x1724 * x1667 + x1727 * x1668 + x1731 * x1669
+                - x1720 * x1664 - minv33 * x1666 - x1736 * x1670;
+            let dqdd_dq34 = x1731 * x1676 - x1720 * x1671 - x1721 * x1672
+                - minv33 * x1673 - x1724 * x1674 - x1727 * x1675 - x1736 * x1677;
+            let dqdd_dq35 = x1724 * x1681 + x1736 * x1684 - x1720 * x1678 - x1721 * x1679
+                - minv33 * x1680 - x1727 * x1682 - x1731 * x1683;
+            let dqdd_dq36 = x1720 * x1685 + x1721 * x1686 + x1727 * x1689 + x1736 * x1691
+                - minv33 * x1687 - x1724 * x1688 - x1731 * x1690;
+            let dqdd_dq37 = x1720 * x1692 + x1721 * x1693 + x1731 * x1697 + x1736 * x1698
+                - minv33 * x1694 - x1724 * x1695 - x1727 * x1696;
+            let dqdd_dq42 = x1722 * x1657 + x1737 * x1663 - x1723 * x1658 - x1724 * x1659
+                - minv44 * x1660 - x1728 * x1661 - x1732 * x1662;
+            let dqdd_dq43 = x1723 * x1665 + x1724 * x1666 + x1728 * x1668 + x1732 * x1669
+                - x1722 * x1664 - minv44 * x1667 - x1737 * x1670;
+            let dqdd_dq44 = x1724 * x1673 + minv44 * x1674 + x1732 * x1676
+                - x1722 * x1671 - x1723 * x1672 - x1728 * x1675 - x1737 * x1677;
+            let dqdd_dq45 = x1724 * x1680 + x1737 * x1684 - x1722 * x1678 - x1723 * x1679
+                - minv44 * x1681 - x1728 * x1682 - x1732 * x1683;
+            let dqdd_dq46 = x1722 * x1685 + x1723 * x1686 + x1724 * x1687
+                + minv44 * x1688 + x1728 * x1689 + x1737 * x1691 - x1732 * x1690;
+            let dqdd_dq47 = x1722 * x1692 + x1723 * x1693 + x1724 * x1694
+                + minv44 * x1695 + x1732 * x1697 + x1737 * x1698 - x1728 * x1696;
+            let dqdd_dq52 = x1725 * x1657 + x1728 * x1660 + minv55 * x1661
+                + x1738 * x1663 - x1726 * x1658 - x1727 * x1659 - x1733 * x1662;
+            let dqdd_dq53 = x1726 * x1665 + x1727 * x1666 + x1728 * x1667 + x1733 * x1669
+                - x1725 * x1664 - minv55 * x1668 - x1738 * x1670;
+            let dqdd_dq54 = x1727 * x1673 + minv55 * x1675 + x1733 * x1676
+                - x1725 * x1671 - x1726 * x1672 - x1728 * x1674 - x1738 * x1677;
+            let dqdd_dq55 = x1727 * x1680 + x1728 * x1681 + minv55 * x1682
+                + x1738 * x1684 - x1725 * x1678 - x1726 * x1679 - x1733 * x1683;
+            let dqdd_dq56 = x1725 * x1685 + x1726 * x1686 + x1727 * x1687 + x1738 * x1691
+                - x1728 * x1688 - minv55 * x1689 - x1733 * x1690;
+            let dqdd_dq57 = x1725 * x1692 + x1726 * x1693 + x1727 * x1694
+                + minv55 * x1696 + x1733 * x1697 + x1738 * x1698 - x1728 * x1695;
+            let dqdd_dq62 = x1729 * x1657 + x1732 * x1660 + minv66 * x1662
+                + x1739 * x1663 - x1730 * x1658 - x1731 * x1659 - x1733 * x1661;
+            let dqdd_dq63 = x1730 * x1665 + x1731 * x1666 + x1732 * x1667 + x1733 * x1668
+                - x1729 * x1664 - minv66 * x1669 - x1739 * x1670;
+            let dqdd_dq64 = x1731 * x1673 - x1729 * x1671 - x1730 * x1672 - x1732 * x1674
+                - x1733 * x1675 - minv66 * x1676 - x1739 * x1677;
+            let dqdd_dq65 = x1731 * x1680 + x1732 * x1681 + minv66 * x1683
+                + x1739 * x1684 - x1729 * x1678 - x1730 * x1679 - x1733 * x1682;
+            let dqdd_dq66 = x1729 * x1685 + x1730 * x1686 + x1731 * x1687 + x1733 * x1689
+                + minv66 * x1690 + x1739 * x1691 - x1732 * x1688;
+            let dqdd_dq67 = x1729 * x1692 + x1730 * x1693 + x1731 * x1694 + x1739 * x1698
+                - x1732 * x1695 - x1733 * x1696 - minv66 * x1697;
+            let dqdd_dq72 = x1734 * x1657 + x1737 * x1660 - x1735 * x1658 - x1736 * x1659
+                - x1738 * x1661 - x1739 * x1662 - minv77 * x1663;
+            let dqdd_dq73 = x1735 * x1665 + x1736 * x1666 + x1737 * x1667 + x1738 * x1668
+                + x1739 * x1669 + minv77 * x1670 - x1734 * x1664;
+            let dqdd_dq74 = x1736 * x1673 + x1739 * x1676 + minv77 * x1677
+                - x1734 * x1671 - x1735 * x1672 - x1737 * x1674 - x1738 * x1675;
+            let dqdd_dq75 = x1736 * x1680 + x1737 * x1681 - x1734 * x1678 - x1735 * x1679
+                - x1738 * x1682 - x1739 * x1683 - minv77 * x1684;
+            let dqdd_dq76 = x1734 * x1685 + x1735 * x1686 + x1736 * x1687 + x1738 * x1689
+                - x1737 * x1688 - x1739 * x1690 - minv77 * x1691;
+            let dqdd_dq77 = x1734 * x1692 + x1735 * x1693 + x1736 * x1694 + x1739 * x1697
+                - x1737 * x1695 - x1738 * x1696 - minv77 * x1698;
+            let dqdd_dqd11 = x910 * x1734 - x922 * minv11 - x1338 * x1719 - x921 * x1720
+                - x919 * x1722 - x916 * x1725 - x913 * x1729;
+            let dqdd_dqd12 = x1028 * x1734 - x1040 * minv11 - x1339 * x1719
+                - x1039 * x1720 - x1037 * x1722 - x1034 * x1725 - x1031 * x1729;
+            let dqdd_dqd13 = x1126 * x1734 + x1138 * minv11 + x1137 * x1720
+                - x1340 * x1719 - x1135 * x1722 - x1132 * x1725 - x1129 * x1729;
+            let dqdd_dqd14 = x1341 * x1719 - x1207 * x1734 + x1213 * x1725
+                + x1210 * x1729 - x1219 * minv11 - x1218 * x1720 - x1216 * x1722;
+            let dqdd_dqd15 = x1342 * x1719 - x1264 * x1734 + x1275 * x1720
+                + x1270 * x1725 - x1276 * minv11 - x1273 * x1722 - x1267 * x1729;
+            let dqdd_dqd16 = x1316 * minv11 - x1305 * x1734 + x1313 * x1722
+                + x1310 * x1725 - x1343 * x1719 - x1315 * x1720 - x1308 * x1729;
+            let dqdd_dqd17 = x1337 * minv11 + x1334 * x1722 + x1331 * x1725
+                - x1344 * x1719 - x1336 * x1720 - x1329 * x1729;
+            let dqdd_dqd21 = x910 * x1735 + x922 * x1719 + x1338 * minv22 - x921 * x1721
+                - x919 * x1723 - x916 * x1726 - x913 * x1730;
+            let dqdd_dqd22 = x1028 * x1735 + x1040 * x1719 + x1339 * minv22
+                - x1039 * x1721 - x1037 * x1723 - x1034 * x1726 - x1031 * x1730;
+            let dqdd_dqd23 = x1126 * x1735 + x1340 * minv22 + x1137 * x1721
+                - x1138 * x1719 - x1135 * x1723 - x1132 * x1726 - x1129 * x1730;
+            let dqdd_dqd24 = x1219 * x1719 - x1207 * x1735 + x1213 * x1726
+                + x1210 * x1730 - x1341 * minv22 - x1218 * x1721 - x1216 * x1723;
+            let dqdd_dqd25 = x1276 * x1719 - x1264 * x1735 + x1275 * x1721
+                + x1270 * x1726 - x1342 * minv22 - x1273 * x1723 - x1267 * x1730;
+            let dqdd_dqd26 = x1343 * minv22 - x1305 * x1735 + x1313 * x1723
+                + x1310 * x1726 - x1316 * x1719 - x1315 * x1721 - x1308 * x1730;
+            let dqdd_dqd27 = x1344 * minv22 + x1334 * x1723 + x1331 * x1726
+                - x1337 * x1719 - x1336 * x1721 - x1329 * x1730;
+            let dqdd_dqd31 = x910 * x1736 + x922 * x1720 + x921 * minv33 - x1338 * x1721
+                - x919 * x1724 - x916 * x1727 - x913 * x1731;
+            let dqdd_dqd32 = x1028 * x1736 + x1040 * x1720 + x1039 * minv33
+                - x1339 * x1721 - x1037 * x1724 - x1034 * x1727 - x1031 * x1731;
+            let dqdd_dqd33 = x1126 * x1736 - x1138 * x1720 - x1340 * x1721
+                - x1137 * minv33 - x1135 * x1724 - x1132 * x1727 - x1129 * x1731;
+            let dqdd_dqd34 = x1219 * x1720 - x1207 * x1736 + x1341 * x1721
+                + x1218 * minv33 + x1213 * x1727 + x1210 * x1731 - x1216 * x1724;
+            let dqdd_dqd35 = x1276 * x1720 - x1264 * x1736 + x1342 * x1721
+                + x1270 * x1727 - x1275 * minv33 - x1273 * x1724 - x1267 * x1731;
+            let dqdd_dqd36 = x1315 * minv33 - x1305 * x1736 + x1313 * x1724
+                + x1310 * x1727 - x1316 * x1720 - x1343 * x1721 - x1308 * x1731;
+            let dqdd_dqd37 = x1336 * minv33 + x1334 * x1724 + x1331 * x1727
+                - x1337 * x1720 - x1344 * x1721 - x1329 * x1731;
+            let dqdd_dqd41 = x910 * x1737 + x922 * x1722 + x919 * minv44 - x1338 * x1723
+                - x921 * x1724 - x916 * x1728 - x913 * x1732;
+            let dqdd_dqd42 = x1028 * x1737 + x1040 * x1722 + x1037 * minv44
+                - x1339 * x1723 - x1039 * x1724 - x1034 * x1728 - x1031 * x1732;
+            let dqdd_dqd43 = x1126 * x1737 + x1137 * x1724 + x1135 * minv44
+                - x1138 * x1722 - x1340 * x1723 - x1132 * x1728 - x1129 * x1732;
+            let dqdd_dqd44 = x1219 * x1722 - x1207 * x1737 + x1341 * x1723
+                + x1216 * minv44 + x1213 * x1728 + x1210 * x1732 - x1218 * x1724;
+            let dqdd_dqd45 = x1276 * x1722 - x1264 * x1737 + x1342 * x1723
+                + x1275 * x1724 + x1273 * minv44 + x1270 * x1728 - x1267 * x1732;
+            let dqdd_dqd46 = x1310 * x1728 - x1305 * x1737 - x1316 * x1722
+                - x1343 * x1723 - x1315 * x1724 - x1313 * minv44 - x1308 * x1732;
+            let dqdd_dqd47 = x1331 * x1728 - x1337 * x1722 - x1344 * x1723
+                - x1336 * x1724 - x1334 * minv44 - x1329 * x1732;
+            let dqdd_dqd51 = x910 * x1738 + x922 * x1725 + x916 * minv55 - x1338 * x1726
+                - x921 * x1727 - x919 * x1728 - x913 * x1733;
+            let dqdd_dqd52 = x1028 * x1738 + x1040 * x1725 + x1034 * minv55
+                - x1339 * x1726 - x1039 * x1727 - x1037 * x1728 - x1031 * x1733;
+            let dqdd_dqd53 = x1126 * x1738 + x1137 * x1727 + x1132 * minv55
+                - x1138 * x1725 - x1340 * x1726 - x1135 * x1728 - x1129 * x1733;
+            let dqdd_dqd54 = x1219 * x1725 - x1207 * x1738 + x1341 * x1726
+                + x1210 * x1733 - x1218 * x1727 - x1216 * x1728 - x1213 * minv55;
+            let dqdd_dqd55 = x1276 * x1725 - x1264 * x1738 + x1342 * x1726
+                + x1275 * x1727 - x1273 * x1728 - x1270 * minv55 - x1267 * x1733;
+            let dqdd_dqd56 = x1313 * x1728 - x1305 * x1738 - x1316 * x1725
+                - x1343 * x1726 - x1315 * x1727 - x1310 * minv55 - x1308 * x1733;
+            let dqdd_dqd57 = x1334 * x1728 - x1337 * x1725 - x1344 * x1726
+                - x1336 * x1727 - x1331 * minv55 - x1329 * x1733;
+            let dqdd_dqd61 = x910 * x1739 + x922 * x1729 + x913 * minv66 - x1338 * x1730
+                - x921 * x1731 - x919 * x1732 - x916 * x1733;
+            let dqdd_dqd62 = x1028 * x1739 + x1040 * x1729 + x1031 * minv66
+                - x1339 * x1730 - x1039 * x1731 - x1037 * x1732 - x1034 * x1733;
+            let dqdd_dqd63 = x1126 * x1739 + x1137 * x1731 + x1129 * minv66
+                - x1138 * x1729 - x1340 * x1730 - x1135 * x1732 - x1132 * x1733;
+            let dqdd_dqd64 = x1219 * x1729 - x1207 * x1739 + x1341 * x1730
+                + x1213 * x1733 - x1218 * x1731 - x1216 * x1732 - x1210 * minv66;
+            let dqdd_dqd65 = x1276 * x1729 - x1264 * x1739 + x1342 * x1730
+                + x1275 * x1731 + x1270 * x1733 + x1267 * minv66 - x1273 * x1732;
+            let dqdd_dqd66 = x1313 * x1732 - x1305 * x1739 + x1310 * x1733
+                + x1308 * minv66 - x1316 * x1729 - x1343 * x1730 - x1315 * x1731;
+            let dqdd_dqd67 = x1334 * x1732 + x1331 * x1733 + x1329 * minv66
+                - x1337 * x1729 - x1344 * x1730 - x1336 * x1731;
+            let dqdd_dqd71 = x922 * x1734 - x910 * minv77 - x1338 * x1735 - x921 * x1736
+                - x919 * x1737 - x916 * x1738 - x913 * x1739;
+            let dqdd_dqd72 = x1040 * x1734 - x1028 * minv77 - x1339 * x1735
+                - x1039 * x1736 - x1037 * x1737 - x1034 * x1738 - x1031 * x1739;
+            let dqdd_dqd73 = x1137 * x1736 - x1126 * minv77 - x1138 * x1734
+                - x1340 * x1735 - x1135 * x1737 - x1132 * x1738 - x1129 * x1739;
+            let dqdd_dqd74 = x1207 * minv77 + x1219 * x1734 + x1341 * x1735
+                + x1213 * x1738 + x1210 * x1739 - x1218 * x1736 - x1216 * x1737;
+            let dqdd_dqd75 = x1264 * minv77 + x1276 * x1734 + x1342 * x1735
+                + x1275 * x1736 + x1270 * x1738 - x1273 * x1737 - x1267 * x1739;
+            let dqdd_dqd76 = x1305 * minv77 + x1313 * x1737 + x1310 * x1738
+                - x1316 * x1734 - x1343 * x1735 - x1315 * x1736 - x1308 * x1739;
+            let dqdd_dqd77 = x1334 * x1737 + x1331 * x1738 - x1337 * x1734
+                - x1344 * x1735 - x1336 * x1736 - x1329 * x1739;
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -11038,7 +11035,7 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             || body::<Real, true>(q, base),
         )
     }
-    /// Straight-line code: 183 additions, 236 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 181 additions, 233 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -11114,8 +11111,8 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             let k5: Value<Real, F> = Value::constant(0.5);
             let k6: Value<Real, F> = Value::constant(2.0);
             let k7: Value<Real, F> = Value::constant(0.176);
-            let k8: Value<Real, F> = Value::constant(0.768);
-            let k9: Value<Real, F> = Value::constant(0.165);
+            let k8: Value<Real, F> = Value::constant(0.165);
+            let k9: Value<Real, F> = Value::constant(0.768);
             let k10: Value<Real, F> = Value::constant(0.632);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
@@ -11210,47 +11207,46 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             let x65 = x34 + x51;
             let x66 = x34 - x51;
             let x67 = k6 * (x6 * x52) + k5 * (x5 * x66);
-            let x68 = k2 * x35 + k3 * x57;
-            let x69 = k8 * x35 - x55 - k6 * x68;
-            let x70 = base31 - x57;
-            let x71 = base32 + x35;
-            let x72 = base26 - k9 * x57 + k6 * x68 + k5 * x65 - x67;
-            let x73 = base27 + k3 * x35 + k2 * x57 + x58;
-            let x74 = base28 - k3 * x56 - x5 * x52 + x6 * x66;
-            let x75 = base29 + m45;
-            let x76 = base30 + k6 * x68 + k5 * x65 + x67;
-            let x77 = c4 * x71 + s4 * x70;
-            let x78 = s4 * x71 - c4 * x70;
-            let x79 = c4 * x74 - s4 * x75;
-            let m34 = c4 * x75 + s4 * x74;
-            let x80 = x76 - k3 * x78;
-            let m24 = s3 * x79 - k4 * (c3 * x77) - c3 * x80;
-            let m14 = c2 * m34 - s2 * (k4 * (s3 * x77) + c3 * x79 + s3 * x80);
-            let x81 = x69 - x72;
-            let x82 = x69 + x72;
-            let x83 = k5 * (x7 * x82) - k6 * (x8 * x73);
-            let x84 = x76 - k9 * x78;
-            let x85 = base20 - x78;
-            let x86 = base21 + x56;
-            let x87 = base15 - k5 * x81 + x83;
-            let x88 = base16 - k3 * x56 - x79;
-            let x89 = base17 - k3 * x77 + x7 * x73 + x8 * x82;
-            let x90 = base18 - m34;
-            let x91 = base19 - k9 * x78 - k5 * x81 - x83;
-            let x92 = k4 * (s3 * x86 - c3 * x85) - s3 * x90 + c3 * x89;
-            let x93 = k4 * (c3 * x86 + s3 * x85) - c3 * x90 - s3 * x89;
-            let m23 = -x93;
-            let m13 = c2 * x91 - s2 * x92;
-            let x94 = x84 + x87;
-            let x95 = x84 - x87;
-            let x96 = k6 * (x10 * x88) + k5 * (x9 * x95);
-            let x97 = base5 + k10 * x77 + k5 * x94 - x96;
-            let m22 = base9 + k10 * x77 + k5 * x94 + x96;
-            let m12 = -c2 * (base8 + x93) - s2 * (base7 + x9 * x88 - x10 * x95);
-            let m11 = base1 + k6 * ((c2 * s2) * (base6 - x92))
-                + k5 * (x91 + x97 + (c2 * c2 - s2 * s2) * (x91 - x97));
-            let m33 = base22 + x91;
-            let m44 = base33 + x76;
+            let x68 = k8 * x57 + x55;
+            let x69 = base31 - x57;
+            let x70 = base32 + x35;
+            let x71 = base26 + k9 * x35 + k5 * x65 - x67;
+            let x72 = base27 + k3 * x35 + k2 * x57 + x58;
+            let x73 = base28 - k3 * x56 - x5 * x52 + x6 * x66;
+            let x74 = base29 + m45;
+            let x75 = base30 + (k9 * x35 + k8 * x57) + k5 * x65 + x67;
+            let x76 = c4 * x70 + s4 * x69;
+            let x77 = s4 * x70 - c4 * x69;
+            let x78 = c4 * x73 - s4 * x74;
+            let m34 = c4 * x74 + s4 * x73;
+            let x79 = x75 - k3 * x77;
+            let m24 = s3 * x78 - k4 * (c3 * x76) - c3 * x79;
+            let m14 = c2 * m34 - s2 * (k4 * (s3 * x76) + c3 * x78 + s3 * x79);
+            let x80 = x68 + x71;
+            let x81 = x68 - x71;
+            let x82 = k6 * (x8 * x72) + k5 * (x7 * x81);
+            let x83 = x75 - k8 * x77;
+            let x84 = base20 - x77;
+            let x85 = base21 + x56;
+            let x86 = base15 + k5 * x80 - x82;
+            let x87 = base16 - k3 * x56 - x78;
+            let x88 = base17 - k3 * x76 + x7 * x72 - x8 * x81;
+            let x89 = base18 - m34;
+            let x90 = base19 - k8 * x77 + k5 * x80 + x82;
+            let x91 = k4 * (s3 * x85 - c3 * x84) - s3 * x89 + c3 * x88;
+            let x92 = k4 * (c3 * x85 + s3 * x84) - c3 * x89 - s3 * x88;
+            let m23 = -x92;
+            let m13 = c2 * x90 - s2 * x91;
+            let x93 = x83 + x86;
+            let x94 = x83 - x86;
+            let x95 = k6 * (x10 * x87) + k5 * (x9 * x94);
+            let x96 = base5 + k10 * x76 + k5 * x93 - x95;
+            let m22 = base9 + k10 * x76 + k5 * x93 + x95;
+            let m12 = -c2 * (base8 + x92) - s2 * (base7 + x9 * x87 - x10 * x94);
+            let m11 = base1 + k6 * ((c2 * s2) * (base6 - x91))
+                + k5 * (x90 + x96 + (c2 * c2 - s2 * s2) * (x90 - x96));
+            let m33 = base22 + x90;
+            let m44 = base33 + x75;
             let m55 = base44 + x55;
             let m66 = base55 + x34;
             let m77 = base63 + base66;

@@ -378,7 +378,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 10 additions, 15 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 10 additions, 14 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -403,18 +403,16 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let qdd1: Value<Real, F> = Value(qdd[0]);
             let qdd2: Value<Real, F> = Value(qdd[1]);
             let k0: Value<Real, F> = Value::constant(0.001228642704);
-            let k1: Value<Real, F> = Value::constant(0.0070104);
-            let k2: Value<Real, F> = Value::constant(0.2032);
-            let k3: Value<Real, F> = Value::constant(9.81);
-            let k4: Value<Real, F> = Value::constant(0.00251870464);
-            let k5: Value<Real, F> = Value::constant(0.12159691200000002);
-            let k6: Value<Real, F> = Value::constant(0.0014245132799999998);
+            let k1: Value<Real, F> = Value::constant(0.0014245132799999998);
+            let k2: Value<Real, F> = Value::constant(0.068772024);
+            let k3: Value<Real, F> = Value::constant(0.00251870464);
+            let k4: Value<Real, F> = Value::constant(0.12159691200000002);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = qd1 + qd2;
             let x2 = qdd1 + qdd2;
-            let tau2 = k0 * x2
-                + k1 * (c2 * (k2 * qdd1 + k3 * s1) + s2 * (k2 * (qd1 * qd1) + k3 * c1));
-            let tau1 = k4 * qdd1 + k5 * s1 - k6 * ((x1 * x1) * s2 - x2 * c2) + tau2;
+            let tau2 = k0 * x2 + c2 * (k1 * qdd1 + k2 * s1)
+                + s2 * (k1 * (qd1 * qd1) + k2 * c1);
+            let tau1 = k3 * qdd1 + k4 * s1 - k1 * ((x1 * x1) * s2 - x2 * c2) + tau2;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 2,
@@ -429,7 +427,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 13 additions, 19 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 13 additions, 17 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -457,13 +455,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let k1: Value<Real, F> = Value::constant(0.003747347344);
             let k2: Value<Real, F> = Value::constant(0.0000000000000028490265599999995);
             let k3: Value<Real, F> = Value::constant(0.000000000000003747347344);
-            let k4: Value<Real, F> = Value::constant(9.81);
-            let k5: Value<Real, F> = Value::constant(0.2032);
+            let k4: Value<Real, F> = Value::constant(0.068772024);
+            let k5: Value<Real, F> = Value::constant(0.0014245132799999998);
             let k6: Value<Real, F> = Value::constant(0.12159691200000002);
-            let k7: Value<Real, F> = Value::constant(0.0014245132799999998);
-            let k8: Value<Real, F> = Value::constant(0.0070104);
-            let k9: Value<Real, F> = Value::constant(0.001228642704);
-            let k10: Value<Real, F> = Value::constant(0.000000000000001228642704);
+            let k7: Value<Real, F> = Value::constant(0.001228642704);
+            let k8: Value<Real, F> = Value::constant(0.000000000000001228642704);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let pivot1 = k0 * c2 + k1;
             if !(pivot1.get() > (k2 * c2 + k3).get()) {
@@ -471,13 +467,13 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             }
             let x1 = qd1 + qd2;
             let x2 = k4 * (c2 * s1) + s2 * (k5 * (qd1 * qd1) + k4 * c1);
-            let x3 = tau1 - k6 * s1 + k7 * ((x1 * x1) * s2) - k8 * x2;
-            let x4 = (k7 * c2 + k9) / pivot1;
-            let pivot2 = -x4 * (pivot1 * x4) + k9;
-            if !(pivot2.get() > k10.get()) {
+            let x3 = tau1 - k6 * s1 + k5 * ((x1 * x1) * s2) - x2;
+            let x4 = (k5 * c2 + k7) / pivot1;
+            let pivot2 = -x4 * (pivot1 * x4) + k7;
+            if !(pivot2.get() > k8.get()) {
                 return ::core::option::Option::None;
             }
-            let qdd2 = (tau2 - k8 * x2 - x4 * x3) / pivot2;
+            let qdd2 = (tau2 - x2 - x3 * x4) / pivot2;
             let qdd1 = x3 / pivot1 - x4 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
@@ -616,7 +612,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             &[::dh_model::nalgebra::zero::<Real>(), ::dh_model::nalgebra::zero::<Real>()],
         )
     }
-    /// Straight-line code: 10 additions, 23 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 10 additions, 21 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -648,26 +644,23 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let qd2: Value<Real, F> = Value(qd[1]);
             let qdd1: Value<Real, F> = Value(qdd[0]);
             let qdd2: Value<Real, F> = Value(qdd[1]);
-            let k0: Value<Real, F> = Value::constant(0.2032);
-            let k1: Value<Real, F> = Value::constant(9.81);
-            let k2: Value<Real, F> = Value::constant(0.068772024);
-            let k3: Value<Real, F> = Value::constant(0.12159691200000002);
-            let k4: Value<Real, F> = Value::constant(0.0070104);
-            let k5: Value<Real, F> = Value::constant(0.0014245132799999998);
-            let k6: Value<Real, F> = Value::constant(0.0028490265599999997);
+            let k0: Value<Real, F> = Value::constant(0.068772024);
+            let k1: Value<Real, F> = Value::constant(0.0014245132799999998);
+            let k2: Value<Real, F> = Value::constant(0.12159691200000002);
+            let k3: Value<Real, F> = Value::constant(0.0028490265599999997);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = qd1 * s2;
             let x2 = c1 * c2 - s1 * s2;
-            let x3 = c2 * (k0 * (qd1 * qd1) + k1 * c1) - s2 * (k0 * qdd1 + k1 * s1);
-            let x4 = qd1 + qd2;
-            let dtau_dq21 = k2 * x2;
-            let dtau_dq11 = k3 * c1 + k2 * x2;
-            let dtau_dq22 = k4 * x3;
-            let dtau_dq12 = k4 * x3 - k5 * ((x4 * x4) * c2 + (qdd1 + qdd2) * s2);
-            let x5 = x4 * s2;
-            let dtau_dqd21 = k6 * x1;
-            let dtau_dqd11 = k6 * (x1 - x5);
-            let dtau_dqd12 = -k6 * x5;
+            let dtau_dq21 = k0 * x2;
+            let dtau_dq22 = c2 * (k1 * (qd1 * qd1) + k0 * c1)
+                - s2 * (k1 * qdd1 + k0 * s1);
+            let x3 = qd1 + qd2;
+            let dtau_dq11 = k2 * c1 + k0 * x2;
+            let dtau_dq12 = dtau_dq22 - k1 * ((x3 * x3) * c2 + (qdd1 + qdd2) * s2);
+            let x4 = x3 * s2;
+            let dtau_dqd21 = k3 * x1;
+            let dtau_dqd11 = k3 * (x1 - x4);
+            let dtau_dqd12 = -k3 * x4;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -699,7 +692,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 28 additions, 58 multiplications, 5 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 28 additions, 54 multiplications, 5 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -741,15 +734,12 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let k1: Value<Real, F> = Value::constant(0.003747347344);
             let k2: Value<Real, F> = Value::constant(0.0000000000000028490265599999995);
             let k3: Value<Real, F> = Value::constant(0.000000000000003747347344);
-            let k4: Value<Real, F> = Value::constant(0.2032);
-            let k5: Value<Real, F> = Value::constant(9.81);
+            let k4: Value<Real, F> = Value::constant(0.0014245132799999998);
+            let k5: Value<Real, F> = Value::constant(0.068772024);
             let k6: Value<Real, F> = Value::constant(0.12159691200000002);
-            let k7: Value<Real, F> = Value::constant(0.0014245132799999998);
-            let k8: Value<Real, F> = Value::constant(0.0070104);
-            let k9: Value<Real, F> = Value::constant(0.001228642704);
-            let k10: Value<Real, F> = Value::constant(0.000000000000001228642704);
-            let k11: Value<Real, F> = Value::constant(0.068772024);
-            let k12: Value<Real, F> = Value::constant(1.0);
+            let k7: Value<Real, F> = Value::constant(0.001228642704);
+            let k8: Value<Real, F> = Value::constant(0.000000000000001228642704);
+            let k9: Value<Real, F> = Value::constant(1.0);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let pivot1 = k0 * c2 + k1;
             if !(pivot1.get() > (k2 * c2 + k3).get()) {
@@ -763,26 +753,26 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let x6 = x5 * x5;
             let x7 = k5 * x2 - c2 * x4;
             let x8 = k5 * (c2 * s1) + s2 * x4;
-            let x9 = tau1 - k6 * s1 + k7 * (x6 * s2) - k8 * x8;
-            let x10 = (k7 * c2 + k9) / pivot1;
-            let pivot2 = -x10 * (pivot1 * x10) + k9;
-            if !(pivot2.get() > k10.get()) {
+            let x9 = tau1 - k6 * s1 + k4 * (x6 * s2) - x8;
+            let x10 = (k4 * c2 + k7) / pivot1;
+            let pivot2 = -x10 * (pivot1 * x10) + k7;
+            if !(pivot2.get() > k8.get()) {
                 return ::core::option::Option::None;
             }
-            let x11 = (tau2 - k8 * x8 - x10 * x9) / pivot2;
-            let x12 = k6 * c1 + k11 * x3;
+            let x11 = (tau2 - x8 - x9 * x10) / pivot2;
+            let x12 = k6 * c1 + k5 * x3;
             let x13 = x5 * s2;
             let x14 = x1 - x13;
             let x15 = s2 * (x9 / pivot1 - x10 * x11);
-            let x16 = k8 * x7 + k7 * (x6 * c2 + s2 * x11) + k0 * x15;
-            let x17 = k8 * x7 + k7 * x15;
-            let minv22 = k12 / pivot2;
-            let minv11 = k12 / pivot1 + x10 * x10 * minv22;
+            let x16 = x7 + k4 * (x6 * c2 + s2 * x11) + k0 * x15;
+            let x17 = x7 + k4 * x15;
+            let minv22 = k9 / pivot2;
+            let minv11 = k9 / pivot1 + x10 * x10 * minv22;
             let x18 = x10 * minv22;
             let minv12 = -x18;
-            let dqdd_dq11 = k11 * (x3 * x18) - x12 * minv11;
+            let dqdd_dq11 = k5 * (x3 * x18) - x12 * minv11;
             let dqdd_dq12 = minv11 * x16 - x18 * x17;
-            let dqdd_dq21 = x12 * x18 - k11 * (x3 * minv22);
+            let dqdd_dq21 = x12 * x18 - k5 * (x3 * minv22);
             let dqdd_dq22 = minv22 * x17 - x18 * x16;
             let dqdd_dqd11 = -k0 * (x14 * minv11 - x1 * x18);
             let dqdd_dqd12 = k0 * (x13 * minv11);

@@ -347,7 +347,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             2,
         >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k3.get()])
     }
-    /// Straight-line code: 2 additions, 7 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 2 additions, 4 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -359,16 +359,14 @@ impl ::dh_model::Robot<2> for Paper2R {
         let q2: Value<Real, F> = Value(q[1]);
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
-        let k0: Value<Real, F> = Value::constant(0.0019124000000000003);
-        let k1: Value<Real, F> = Value::constant(0.0075332);
-        let k2: Value<Real, F> = Value::constant(0.2);
+        let k0: Value<Real, F> = Value::constant(0.0003824800000000001);
+        let k1: Value<Real, F> = Value::constant(0.00150664);
         let (s2, c2) = q2.sin_cos();
         let x1 = k0 * c2 - k1 * s2;
-        let x2 = qd2 * x1;
-        let cm11 = k2 * x2;
-        let x3 = qd1 * x1;
-        let cm12 = k2 * (x2 + x3);
-        let cm21 = -k2 * x3;
+        let cm11 = qd2 * x1;
+        let x2 = qd1 * x1;
+        let cm12 = cm11 + x2;
+        let cm21 = -x2;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             2,
@@ -377,7 +375,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             &[cm11.get(), cm12.get(), cm21.get(), ::dh_model::nalgebra::zero::<Real>()],
         )
     }
-    /// Straight-line code: 4 additions, 6 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 4 additions, 4 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -393,16 +391,14 @@ impl ::dh_model::Robot<2> for Paper2R {
             use ::dh_model::__private::Value;
             let q1: Value<Real, F> = Value(q[0]);
             let q2: Value<Real, F> = Value(q[1]);
-            let k0: Value<Real, F> = Value::constant(0.0075332);
-            let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
+            let k0: Value<Real, F> = Value::constant(0.073900692);
+            let k1: Value<Real, F> = Value::constant(0.018760644000000003);
             let k2: Value<Real, F> = Value::constant(0.12366623340000002);
             let k3: Value<Real, F> = Value::constant(0.009849338100000004);
-            let k4: Value<Real, F> = Value::constant(9.81);
             let x1 = q1 + q2;
             let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
-            let x2 = k0 * c12 + k1 * s12;
-            let g1 = k2 * c1 + k3 * s1 + k4 * x2;
-            let g2 = k4 * x2;
+            let g2 = k0 * c12 + k1 * s12;
+            let g1 = k2 * c1 + k3 * s1 + g2;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 2,
@@ -417,7 +413,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 15 additions, 23 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 15 additions, 22 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -449,6 +445,8 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k5: Value<Real, F> = Value::constant(0.0027921724657);
             let k6: Value<Real, F> = Value::constant(0.12366623340000002);
             let k7: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k8: Value<Real, F> = Value::constant(0.0003824800000000001);
+            let k9: Value<Real, F> = Value::constant(0.00150664);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * s1 - k1 * (qd1 * qd1);
             let x2 = k1 * qdd1 + k0 * c1;
@@ -456,8 +454,8 @@ impl ::dh_model::Robot<2> for Paper2R {
             let x4 = qdd1 + qdd2;
             let x5 = x3 * x3;
             let tau2 = k2 * x4 + k3 * (c2 * x1 + s2 * x2) + k4 * (c2 * x2 - s2 * x1);
-            let tau1 = k5 * qdd1 + k6 * c1 + k7 * s1
-                + k1 * ((k3 * x4 - k4 * x5) * s2 + (k4 * x4 + k3 * x5) * c2) + tau2;
+            let tau1 = k5 * qdd1 + k6 * c1 + k7 * s1 + (k8 * x4 - k9 * x5) * s2
+                + (k9 * x4 + k8 * x5) * c2 + tau2;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 2,
@@ -671,7 +669,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             &[::dh_model::nalgebra::zero::<Real>(), ::dh_model::nalgebra::zero::<Real>()],
         )
     }
-    /// Straight-line code: 19 additions, 37 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 19 additions, 34 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -711,8 +709,8 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k5: Value<Real, F> = Value::constant(0.12366623340000002);
             let k6: Value<Real, F> = Value::constant(0.0075332);
             let k7: Value<Real, F> = Value::constant(0.0019124000000000003);
-            let k8: Value<Real, F> = Value::constant(0.0150664);
-            let k9: Value<Real, F> = Value::constant(0.0038248000000000006);
+            let k8: Value<Real, F> = Value::constant(0.0003824800000000001);
+            let k9: Value<Real, F> = Value::constant(0.00150664);
             let k10: Value<Real, F> = Value::constant(0.00301328);
             let k11: Value<Real, F> = Value::constant(0.0007649600000000002);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
@@ -726,12 +724,11 @@ impl ::dh_model::Robot<2> for Paper2R {
             let dtau_dq11 = k4 * c1 - k5 * s1 - x6;
             let x7 = k6 * (c2 * x1 + s2 * x2) - k7 * (c2 * x2 - s2 * x1);
             let dtau_dq22 = -x7;
-            let dtau_dq12 = k1 * ((k7 * x4 - k6 * x5) * c2 - (k6 * x4 + k7 * x5) * s2)
-                - x7;
-            let x8 = k8 * (x3 * s2) - k9 * (x3 * c2);
-            let dtau_dqd12 = -k1 * x8;
+            let dtau_dq12 = (k8 * x4 - k9 * x5) * c2 - (k9 * x4 + k8 * x5) * s2 - x7;
+            let x8 = k10 * (x3 * s2) - k11 * (x3 * c2);
+            let dtau_dqd12 = -x8;
             let dtau_dqd21 = k10 * (qd1 * s2) - k11 * (qd1 * c2);
-            let dtau_dqd11 = dtau_dqd21 - k1 * x8;
+            let dtau_dqd11 = dtau_dqd21 - x8;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -763,7 +760,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 40 additions, 72 multiplications, 5 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 40 additions, 69 multiplications, 5 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -817,11 +814,9 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k13: Value<Real, F> = Value::constant(0.00000000000000160329233);
             let k14: Value<Real, F> = Value::constant(0.073900692);
             let k15: Value<Real, F> = Value::constant(0.018760644000000003);
-            let k16: Value<Real, F> = Value::constant(0.0150664);
-            let k17: Value<Real, F> = Value::constant(0.0038248000000000006);
-            let k18: Value<Real, F> = Value::constant(0.00301328);
-            let k19: Value<Real, F> = Value::constant(0.0007649600000000002);
-            let k20: Value<Real, F> = Value::constant(1.0);
+            let k16: Value<Real, F> = Value::constant(0.00301328);
+            let k17: Value<Real, F> = Value::constant(0.0007649600000000002);
+            let k18: Value<Real, F> = Value::constant(1.0);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * c2 - k1 * s2;
             let x2 = k1 * c2 + k0 * s2;
@@ -849,14 +844,14 @@ impl ::dh_model::Robot<2> for Paper2R {
             let x16 = k14 * (c2 * s1 + x3) - k15 * (x4 - s1 * s2);
             let x17 = k9 * c1 - k8 * s1 - x16;
             let x18 = k16 * (x6 * s2) - k17 * (x6 * c2);
-            let x19 = k18 * (qd1 * s2) - k19 * (qd1 * c2);
-            let x20 = k7 * x18 - x19;
+            let x19 = k16 * (qd1 * s2) - k17 * (qd1 * c2);
+            let x20 = x18 - x19;
             let x21 = k1 * x8 - k0 * x9;
             let x22 = x1 * (x13 / pivot1 - x14 * x15);
             let x23 = k10 * x11 + k11 * x12 + x21 - k7 * (x1 * x15) - k2 * x22;
             let x24 = x21 - k7 * x22;
-            let minv22 = k20 / pivot2;
-            let minv11 = k20 / pivot1 + x14 * x14 * minv22;
+            let minv22 = k18 / pivot2;
+            let minv11 = k18 / pivot1 + x14 * x14 * minv22;
             let x25 = x14 * minv22;
             let minv12 = -x25;
             let dqdd_dq11 = -x16 * x25 - x17 * minv11;
@@ -864,9 +859,9 @@ impl ::dh_model::Robot<2> for Paper2R {
             let dqdd_dq21 = x16 * minv22 + x17 * x25;
             let dqdd_dq22 = minv22 * x24 - x25 * x23;
             let dqdd_dqd11 = x19 * x25 + x20 * minv11;
-            let dqdd_dqd12 = k7 * (x18 * minv11);
+            let dqdd_dqd12 = x18 * minv11;
             let dqdd_dqd21 = -x19 * minv22 - x20 * x25;
-            let dqdd_dqd22 = -k7 * (x18 * x25);
+            let dqdd_dqd22 = -x18 * x25;
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

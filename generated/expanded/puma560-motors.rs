@@ -679,7 +679,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 88 additions, 122 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 83 additions, 114 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -707,32 +707,34 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k7: Value<Real, F> = Value::constant(0.00020216);
             let k8: Value<Real, F> = Value::constant(0.00005054);
             let k9: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k10: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k10: Value<Real, F> = Value::constant(0.0024871679999999997);
             let k11: Value<Real, F> = Value::constant(0.00054162);
             let k12: Value<Real, F> = Value::constant(2.0);
-            let k13: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k13: Value<Real, F> = Value::constant(0.00011692799999999998);
             let k14: Value<Real, F> = Value::constant(0.0028799999999999997);
             let k15: Value<Real, F> = Value::constant(0.025374999999999998);
             let k16: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k17: Value<Real, F> = Value::constant(0.011273199);
-            let k18: Value<Real, F> = Value::constant(0.0047376);
-            let k19: Value<Real, F> = Value::constant(0.15005);
-            let k20: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k21: Value<Real, F> = Value::constant(0.4318);
-            let k22: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k17: Value<Real, F> = Value::constant(0.022546398);
+            let k18: Value<Real, F> = Value::constant(0.00040432);
+            let k19: Value<Real, F> = Value::constant(0.0047376);
+            let k20: Value<Real, F> = Value::constant(0.15005);
+            let k21: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k22: Value<Real, F> = Value::constant(0.4318);
             let k23: Value<Real, F> = Value::constant(0.5);
-            let k24: Value<Real, F> = Value::constant(0.8636);
-            let k25: Value<Real, F> = Value::constant(0.6903913435);
-            let k26: Value<Real, F> = Value::constant(0.023751);
-            let k27: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k28: Value<Real, F> = Value::constant(3.9375722542670006);
-            let k29: Value<Real, F> = Value::constant(0.0070992);
-            let k30: Value<Real, F> = Value::constant(4.4315789175);
-            let k31: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k32: Value<Real, F> = Value::constant(0.9355234024379999);
-            let k33: Value<Real, F> = Value::constant(0.19079062612368);
-            let k34: Value<Real, F> = Value::constant(0.17134845165700002);
-            let k35: Value<Real, F> = Value::constant(0.19410450566800005);
+            let k24: Value<Real, F> = Value::constant(0.16255992275000003);
+            let k25: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k26: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k27: Value<Real, F> = Value::constant(0.8636);
+            let k28: Value<Real, F> = Value::constant(0.6903913435);
+            let k29: Value<Real, F> = Value::constant(0.023751);
+            let k30: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k31: Value<Real, F> = Value::constant(3.1366416532670005);
+            let k32: Value<Real, F> = Value::constant(0.0141984);
+            let k33: Value<Real, F> = Value::constant(4.4315789175);
+            let k34: Value<Real, F> = Value::constant(0.9355234024379999);
+            let k35: Value<Real, F> = Value::constant(0.19079062612368);
+            let k36: Value<Real, F> = Value::constant(0.17134845165700002);
+            let k37: Value<Real, F> = Value::constant(0.19410450566800005);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -766,35 +768,33 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                 - c2 * (k2 * x1 - k4 * (c3 * x2) - s3 * x11 + c3 * x12);
             let x15 = k8 * x7 - k9;
             let x16 = ((c4 * c4 - s4 * s4) * x15).value();
-            let x17 = k2 * c5 - k3 * x1;
-            let x18 = k10 * x1 + k11 + k8 * x7 + k12 * x17 + x16;
-            let x19 = k3 * x2 + k12 * ((c4 * s4) * x15);
-            let x20 = k13 * c5 + x9 - k12 * x17;
-            let x21 = k8 * x7 + k11 + k12 * x17 - x16;
-            let x22 = k14 * x1 - k15;
-            let x23 = k14 * c5 + k16;
-            let x24 = k3 * c5 + k17 - k2 * x1 - k7 * x10;
-            let x25 = x13 + k18;
-            let x26 = c3 * x23 - s3 * x22;
-            let x27 = s3 * x23 + c3 * x22;
-            let x28 = c3 * x19 - s3 * x25;
-            let x29 = k19 * x26 + c3 * x25 + s3 * x19;
-            let m23 = x21 + k20 - k21 * x27;
-            let m13 = s2 * (k19 * x27 - x28) - c2 * x29;
-            let x30 = c3 * c3 - s3 * s3;
-            let x31 = c3 * s3;
-            let x32 = x18 + k22 - x20;
-            let x33 = x18 + k22 + x20;
-            let x34 = k12 * (x31 * x24) + k23 * (x30 * x33);
-            let x35 = k4 * x2 - k21 * x27;
-            let x36 = k24 * x27 + k12 * x35 + k23 * x32 + x34;
-            let x37 = k12 * x35 + k23 * x32 - x34;
-            let m12 = -s2 * (k2 * x2 + k25 - k19 * x27 + x28) - c2 * (x29 + k26);
-            let m11 = k23 * (x36 - k27 + x37 - (c2 * c2 - s2 * s2) * (x36 - k27 - x37))
-                + k28 - k12 * ((c2 * s2) * (x30 * x24 + k29 + k21 * x26 - x31 * x33));
-            let m22 = x21 + k30 - k31 * x2 + k12 * x35;
-            let m33 = x21 + k32;
-            let m44 = -x9 + k33;
+            let x17 = k10 * c5 + k11 + k8 * x7 + x16;
+            let x18 = k3 * x2 + k12 * ((c4 * s4) * x15);
+            let x19 = k13 * x1 + x9;
+            let x20 = k8 * x7 + k11 + (k10 * c5 - k13 * x1) - x16;
+            let x21 = k14 * x1 - k15;
+            let x22 = k14 * c5 + k16;
+            let x23 = k13 * c5 + k17 - k10 * x1 - k18 * x10;
+            let x24 = x13 + k19;
+            let x25 = c3 * x22 - s3 * x21;
+            let x26 = s3 * x22 + c3 * x21;
+            let x27 = c3 * x18 - s3 * x24;
+            let x28 = k20 * x25 + c3 * x24 + s3 * x18;
+            let m23 = x20 + k21 - k22 * x26;
+            let m13 = s2 * (k20 * x26 - x27) - c2 * x28;
+            let x29 = c3 * c3 - s3 * s3;
+            let x30 = c3 * s3;
+            let x31 = k23 * (x17 - x19) + k24;
+            let x32 = x19 + k25 + x17;
+            let x33 = x30 * x23 + k23 * (x29 * x32);
+            let x34 = k26 * x2 + x31 + x33;
+            let x35 = k26 * x2 - k27 * x26 + x31 - x33;
+            let m12 = -s2 * (k2 * x2 + k28 - k20 * x26 + x27) - c2 * (x28 + k29);
+            let m11 = k23 * (x34 + x35 - (c2 * c2 - s2 * s2) * (x34 - k30 - x35)) + k31
+                - (c2 * s2) * (x29 * x23 + k32 + k27 * x25 - k12 * (x30 * x32));
+            let m22 = x20 + k33 - k27 * x26;
+            let m33 = x20 + k34;
+            let m44 = -x9 + k35;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -829,14 +829,14 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                     m25.get(),
                     m35.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    k34.get(),
+                    k36.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     m16.get(),
                     m26.get(),
                     m26.get(),
                     m46.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    k35.get(),
+                    k37.get(),
                 ],
             )
         }
@@ -849,7 +849,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 288 additions, 397 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 272 additions, 359 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -875,37 +875,41 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let qd4: Value<Real, F> = Value(qd[3]);
             let qd5: Value<Real, F> = Value(qd[4]);
             let qd6: Value<Real, F> = Value(qd[5]);
-            let k0: Value<Real, F> = Value::constant(0.00064216);
-            let k1: Value<Real, F> = Value::constant(0.0012435839999999998);
-            let k2: Value<Real, F> = Value::constant(0.00005846399999999999);
-            let k3: Value<Real, F> = Value::constant(0.0004321439999999999);
-            let k4: Value<Real, F> = Value::constant(0.00010108);
-            let k5: Value<Real, F> = Value::constant(0.0017410799999999999);
-            let k6: Value<Real, F> = Value::constant(0.00020216);
-            let k7: Value<Real, F> = Value::constant(0.00005054);
-            let k8: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k9: Value<Real, F> = Value::constant(2.0);
-            let k10: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k11: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k12: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k13: Value<Real, F> = Value::constant(0.011273199);
-            let k14: Value<Real, F> = Value::constant(0.0047376);
-            let k15: Value<Real, F> = Value::constant(0.15005);
-            let k16: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k17: Value<Real, F> = Value::constant(0.00054162);
-            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k0: Value<Real, F> = Value::constant(0.00032108);
+            let k1: Value<Real, F> = Value::constant(0.0006217919999999999);
+            let k2: Value<Real, F> = Value::constant(0.000029231999999999994);
+            let k3: Value<Real, F> = Value::constant(0.00021607199999999996);
+            let k4: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k5: Value<Real, F> = Value::constant(0.00020216);
+            let k6: Value<Real, F> = Value::constant(0.5);
+            let k7: Value<Real, F> = Value::constant(0.00010108);
+            let k8: Value<Real, F> = Value::constant(0.0017410799999999999);
+            let k9: Value<Real, F> = Value::constant(0.00005054);
+            let k10: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k11: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k12: Value<Real, F> = Value::constant(2.0);
+            let k13: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k14: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k15: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k16: Value<Real, F> = Value::constant(0.011273199);
+            let k17: Value<Real, F> = Value::constant(0.0047376);
+            let k18: Value<Real, F> = Value::constant(0.15005);
             let k19: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k20: Value<Real, F> = Value::constant(0.8636);
-            let k21: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k22: Value<Real, F> = Value::constant(0.5);
-            let k23: Value<Real, F> = Value::constant(0.0070992);
-            let k24: Value<Real, F> = Value::constant(0.4318);
+            let k20: Value<Real, F> = Value::constant(0.3239203855000001);
+            let k21: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k22: Value<Real, F> = Value::constant(0.00015162);
+            let k23: Value<Real, F> = Value::constant(0.8636);
+            let k24: Value<Real, F> = Value::constant(1.6018612020000005);
             let k25: Value<Real, F> = Value::constant(4.0);
-            let k26: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k27: Value<Real, F> = Value::constant(0.00040432);
-            let k28: Value<Real, F> = Value::constant(0.00002);
-            let k29: Value<Real, F> = Value::constant(0.6903913435);
-            let k30: Value<Real, F> = Value::constant(0.023751);
+            let k26: Value<Real, F> = Value::constant(0.0070992);
+            let k27: Value<Real, F> = Value::constant(0.4318);
+            let k28: Value<Real, F> = Value::constant(0.25);
+            let k29: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k30: Value<Real, F> = Value::constant(0.00040432);
+            let k31: Value<Real, F> = Value::constant(0.00002);
+            let k32: Value<Real, F> = Value::constant(0.6903913435);
+            let k33: Value<Real, F> = Value::constant(0.023751);
+            let k34: Value<Real, F> = Value::constant(0.0004321439999999999);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -933,193 +937,185 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x19 = x18 + s2 * (k1 * x9 + k3 * x13 - x17);
             let x20 = c5 * c5 - s5 * s5;
             let x21 = c5 * s5;
-            let x22 = k4 * x20 - k5;
-            let x23 = c4 * x21;
-            let x24 = k1 * x1 + k6 * x23;
-            let x25 = k2 * x1 + x22;
-            let x26 = k1 * x2 + k6 * (s4 * x21);
-            let x27 = c3 * x2;
-            let x28 = s3 * x2;
-            let x29 = c3 * x24;
-            let x30 = s3 * x24;
-            let x31 = x30 - c3 * x25;
-            let x32 = c2 * (k3 * x28 - x29 - s3 * x25);
-            let x33 = x32 - s2 * (k1 * x1 - k3 * x27 - x31);
-            let x34 = c4 * c4 - s4 * s4;
-            let x35 = c4 * s4;
-            let x36 = k7 * x20 - k8;
-            let x37 = x34 * x36;
-            let x38 = x35 * x36;
-            let x39 = k1 * c5 - k2 * x1;
-            let x40 = k2 * x2 + k9 * x38;
-            let x41 = k10 * x1 - k11;
-            let x42 = k10 * c5 + k12;
-            let x43 = k2 * c5 + k13 - k1 * x1 - k6 * x23;
-            let x44 = x26 + k14;
-            let x45 = c3 * x42 - s3 * x41;
-            let x46 = s3 * x42 + c3 * x41;
-            let x47 = c3 * x40 - s3 * x44;
-            let x48 = k15 * x45 + c3 * x44 + s3 * x40;
-            let x49 = s2 * x48 + c2 * (k15 * x46 - x47);
-            let x50 = c3 * c3 - s3 * s3;
-            let x51 = c3 * s3;
-            let x52 = k16 * x1 + k17 + k7 * x20 + k9 * x39 + x37 + k18
-                + (k19 * c5 + x22 - k9 * x39);
-            let x53 = x50 * x52;
-            let x54 = x51 * x43;
-            let x55 = (x51 * x52).value();
-            let x56 = (x50 * x43).value();
-            let x57 = x55 - x56;
-            let x58 = c2 * c2 - s2 * s2;
-            let x59 = c2 * s2;
-            let x60 = x59 * (k20 * x46 - k21 + k9 * (k9 * x54 + k22 * x53))
-                - x58 * (x56 + k23 + k24 * x45 - x55);
-            let x61 = k20 * x45 - k9 * x57;
-            let x62 = x57 - k9 * (x59 * (k24 * x46 + k25 * x54 + x53))
-                + k22 * (x61 - x58 * (k9 * x57 - x61));
-            let x63 = x32 + s2 * (k3 * x27 + x31);
-            let x64 = x18 + s2 * (k3 * x13 - x17);
-            let x65 = k3 * x1 + k1 * x27;
-            let x66 = k16 * x2 + k25 * x38;
-            let x67 = k16 * x2 - k25 * x38;
-            let x68 = k22 * (x50 * x66) - k9 * (x51 * x26);
-            let x69 = k19 * x27 - k9 * x65 - k22 * x67 + x68;
-            let x70 = k9 * x65 + k22 * x67 + x68;
-            let x71 = k9 * (x59 * (k1 * x28 + x50 * x26 + x51 * x66))
-                + k22 * (x69 - x70 - x58 * (x69 + x70));
-            let x72 = k2 * x1 + k9 * x37;
-            let x73 = x30 - c3 * x72;
-            let x74 = c2 * (k3 * x28 + x29 + s3 * x72);
-            let x75 = x74 + s2 * (k1 * x1 + k3 * x27 - x73);
-            let x76 = x74 + s2 * (k3 * x27 - x73);
-            let x77 = k0 * c4 + k1 * x8;
-            let x78 = k1 * x8 - k3 * x16;
-            let x79 = s2 * (k2 * x12 - k3 * x15 + c3 * x77)
-                - c2 * (k2 * x11 + x78 - s3 * x77);
-            let x80 = s2 * x27 + c2 * x28;
-            let x81 = k26 * x1 - k9 * x65 - x66;
-            let x82 = x10 - k1 * x15;
-            let x83 = k3 * x9 - k1 * x13;
-            let x84 = k1 * s5 + k2 * x8;
-            let x85 = (x21 * x34).value();
-            let x86 = k16 * x8 - k9 * x84 - k6 * (x21 + x85);
-            let x87 = k19 * s5 + k27 * x21 - k9 * x84;
-            let x88 = x87 + x86;
-            let x89 = x86 - x87;
-            let x90 = c4 * x20;
-            let x91 = k2 * s5 + k1 * x8 + k6 * x90;
-            let x92 = k22 * (x50 * x89) - k9 * (x51 * x91);
-            let x93 = k19 * x13 + k9 * x83 + k22 * x88 + x92;
-            let x94 = k9 * x83 + k22 * x88 - x92;
-            let x95 = k9 * (x59 * (k1 * x14 + x50 * x91 + x51 * x89))
-                + k22 * (x93 + x94 - x58 * (x93 - x94));
-            let x96 = k2 * x9 - k27 * (x21 * x35);
-            let x97 = k1 * x9 + k6 * (s4 * x20);
-            let x98 = c3 * x96 - s3 * x97;
-            let x99 = c2 * (k3 * x14 - s3 * x96 - c3 * x97);
-            let x100 = s2 * (k1 * x9 - k3 * x13 + x98) - x99;
-            let x101 = x99 + s2 * (k3 * x13 - x98);
-            let x102 = k1 * x8 + k6 * x90;
-            let x103 = k2 * x8 - k27 * x21;
-            let x104 = s2 * (k3 * x15 - s3 * x103 - c3 * x102)
-                + c2 * (x78 + c3 * x103 - s3 * x102);
-            let x105 = s2 * x13 + c2 * x14;
-            let x106 = k9 * x84 + k6 * (x21 - x85);
-            let x107 = k26 * x9 + x106 - k9 * x83;
-            let x108 = k1 * x15 - x97;
-            let x109 = k2 * c5 + k1 * x1;
-            let cm11 = qd2 * x60 - k22 * (qd4 * x71 - qd5 * x95 + qd3 * x62);
+            let x22 = c4 * x21;
+            let x23 = k4 * x1 + k5 * x22;
+            let x24 = k2 * x1 + k6 * (k7 * x20 - k8);
+            let x25 = k4 * x2 + k5 * (s4 * x21);
+            let x26 = c3 * x2;
+            let x27 = s3 * x2;
+            let x28 = c3 * x23;
+            let x29 = s3 * x23;
+            let x30 = k6 * x29 - c3 * x24;
+            let x31 = c2 * (k3 * x27 - k6 * x28 - s3 * x24);
+            let x32 = x31 - s2 * (k1 * x1 - k3 * x26 - x30);
+            let x33 = c4 * c4 - s4 * s4;
+            let x34 = c4 * s4;
+            let x35 = k9 * x20 - k10;
+            let x36 = (x33 * x35).value();
+            let x37 = x34 * x35;
+            let x38 = k11 * x2 + k12 * x37;
+            let x39 = k13 * x1 - k14;
+            let x40 = k13 * c5 + k15;
+            let x41 = k11 * c5 + k16 - k4 * x1 - k5 * x22;
+            let x42 = x25 + k17;
+            let x43 = c3 * x40 - s3 * x39;
+            let x44 = s3 * x40 + c3 * x39;
+            let x45 = c3 * x38 - s3 * x42;
+            let x46 = k18 * x43 + c3 * x42 + s3 * x38;
+            let x47 = s2 * x46 + c2 * (k18 * x44 - x45);
+            let x48 = c3 * c3 - s3 * s3;
+            let x49 = c3 * s3;
+            let x50 = k19 * c5 + k20 + k21 * x1 + k22 * x20 + x36;
+            let x51 = (x48 * x50).value();
+            let x52 = x49 * x41;
+            let x53 = (x49 * x50).value();
+            let x54 = (x48 * x41).value();
+            let x55 = x53 - x54;
+            let x56 = c2 * c2 - s2 * s2;
+            let x57 = c2 * s2;
+            let x58 = x57 * (k23 * x44 - k24 + k25 * x52 + x51)
+                - x56 * (x54 + k26 + k27 * x43 - x53);
+            let x59 = k23 * x43 - k12 * x55;
+            let x60 = k6 * x55 - x57 * (k27 * x44 + k25 * x52 + x51)
+                + k28 * (x59 - x56 * (k12 * x55 - x59));
+            let x61 = x31 + s2 * (k3 * x26 + x30);
+            let x62 = x18 + s2 * (k3 * x13 - x17);
+            let x63 = k21 * x2 + k25 * x37;
+            let x64 = k11 * x2 - k12 * x37;
+            let x65 = k6 * (x48 * x63) - k12 * (x49 * x25);
+            let x66 = k29 * x1 + x64 - x65;
+            let x67 = k29 * x1 + k19 * x26 + x64 + x65;
+            let x68 = x57 * (k4 * x27 + x48 * x25 + x49 * x63)
+                - k28 * (x66 + x67 - x56 * (x66 - x67));
+            let x69 = k2 * x1 + x36;
+            let x70 = k6 * x29 - c3 * x69;
+            let x71 = c2 * (k3 * x27 + k6 * x28 + s3 * x69);
+            let x72 = x71 + s2 * (k1 * x1 + k3 * x26 - x70);
+            let x73 = x71 + s2 * (k3 * x26 - x70);
+            let x74 = k0 * c4 + k1 * x8;
+            let x75 = k1 * x8 - k3 * x16;
+            let x76 = s2 * (k2 * x12 - k3 * x15 + c3 * x74)
+                - c2 * (k2 * x11 + x75 - s3 * x74);
+            let x77 = s2 * x26 + c2 * x27;
+            let x78 = k4 * x26 + k6 * x63;
+            let x79 = x10 - k1 * x15;
+            let x80 = (x21 * x33).value();
+            let x81 = k19 * s5 + k5 * (x21 + x80);
+            let x82 = k21 * x8 - k30 * x21;
+            let x83 = x82 + x81;
+            let x84 = x81 - x82;
+            let x85 = c4 * x20;
+            let x86 = k11 * s5 + k4 * x8 + k5 * x85;
+            let x87 = k12 * (x49 * x86) + k6 * (x48 * x84);
+            let x88 = k29 * x9 - k6 * x83 - x87;
+            let x89 = k29 * x9 - k19 * x13 - k6 * x83 + x87;
+            let x90 = x57 * (k4 * x14 + x48 * x86 - x49 * x84)
+                + k28 * (x88 + x89 - x56 * (x88 - x89));
+            let x91 = k2 * x9 - k5 * (x21 * x34);
+            let x92 = k1 * x9 + k7 * (s4 * x20);
+            let x93 = c3 * x91 - s3 * x92;
+            let x94 = c2 * (k3 * x14 - s3 * x91 - c3 * x92);
+            let x95 = s2 * (k1 * x9 - k3 * x13 + x93) - x94;
+            let x96 = x94 + s2 * (k3 * x13 - x93);
+            let x97 = k1 * x8 + k7 * x85;
+            let x98 = k2 * x8 - k5 * x21;
+            let x99 = s2 * (k3 * x15 - s3 * x98 - c3 * x97)
+                + c2 * (x75 + c3 * x98 - s3 * x97);
+            let x100 = s2 * x13 + c2 * x14;
+            let x101 = k4 * s5 + k11 * x8 + k7 * (x21 - x80);
+            let x102 = k4 * x13 + x101;
+            let x103 = k1 * x15 - x92;
+            let x104 = k11 * c5 + k4 * x1;
+            let cm11 = qd2 * x58 - qd3 * x60 + qd5 * x90 - qd4 * x68;
+            let x105 = qd1 * x58;
+            let x106 = qd3 * x47;
+            let x107 = x32 + x72;
+            let x108 = x19 - x95;
+            let x109 = qd6 * x7;
+            let cm12 = x105 - k31 * x109 + qd5 * x108 + x106
+                - qd2 * (c2 * (k4 * x2 + k32 - k18 * x44 + x45) - s2 * (x46 + k33))
+                - qd4 * x107;
             let x110 = qd1 * x60;
-            let x111 = qd3 * x49;
-            let x112 = x33 + x75;
-            let x113 = x19 - x100;
-            let x114 = qd6 * x7;
-            let cm12 = x111 - k28 * x114
-                - qd2 * (c2 * (k1 * x2 + k29 - k15 * x46 + x47) - s2 * (x48 + k30))
-                + x110 - k22 * (qd4 * x112 - qd5 * x113);
-            let x115 = qd1 * x62;
-            let x116 = x63 + x76;
-            let x117 = x64 + x101;
-            let cm13 = x111 - k28 * x114 + qd2 * x49
-                - k22 * (qd4 * x116 - qd5 * x117 + x115);
-            let x118 = qd1 * x71;
-            let x119 = x79 - x104;
-            let x120 = qd6 * x80;
-            let cm14 = k28 * x120
+            let x111 = x61 + x73;
+            let x112 = x62 + x96;
+            let cm13 = qd5 * x112 - k31 * x109 + x106 + qd2 * x47 - qd4 * x111 - x110;
+            let x113 = qd1 * x68;
+            let x114 = x76 - x99;
+            let x115 = qd6 * x77;
+            let cm14 = k31 * x115
                 - qd4
-                    * (s2 * (k3 * x4 + k2 * x28 + c3 * x26)
-                        - c2 * (k1 * x2 + k3 * x3 + k2 * x27 - s3 * x26))
-                - k22 * (qd2 * x112 - qd5 * x119 + qd3 * x116 + x118);
-            let x121 = qd1 * x95;
-            let x122 = qd6 * x105;
-            let cm15 = -k28 * x122
+                    * (s2 * (k34 * x4 + k11 * x27 + c3 * x25)
+                        - c2 * (k4 * x2 + k34 * x3 + k11 * x26 - s3 * x25)) + qd5 * x114
+                - qd2 * x107 - qd3 * x111 - x113;
+            let x116 = qd1 * x90;
+            let x117 = qd6 * x100;
+            let cm15 = -k31 * x117
                 - qd5
-                    * (s2 * (k1 * x27 + k2 * x28 + k3 * x6)
-                        - c2 * (k2 * x27 + k3 * x5 + k1 * (x2 - x28)))
-                + k22 * (qd4 * x119 + qd2 * x113 + qd3 * x117 + x121);
-            let cm16 = -k28 * (qd2 * x7 - qd4 * x80 + qd3 * x7 + qd5 * x105);
-            let x123 = x33 - x75;
-            let x124 = x19 + x100;
-            let cm21 = k28 * x114 + k22 * (qd4 * x123 - qd5 * x124) - x110;
-            let x125 = qd3 * x45;
-            let cm22 = -k24 * x125 - k22 * (qd4 * x81 + qd5 * x107);
-            let x126 = qd2 * x45;
-            let x127 = k1 * x27 + (k1 * x27 + x66);
-            let x128 = k1 * x13 + (k1 * x13 + x106);
-            let cm23 = k22 * (qd4 * x127 - qd5 * x128) - k24 * (x125 + x126);
-            let x129 = qd1 * x123;
-            let x130 = qd2 * x81;
-            let x131 = x82 - x108;
-            let x132 = qd6 * x1;
-            let cm24 = k28 * x132 + qd4 * (k1 * x4 - x24)
-                + k22 * (-qd5 * x131 - x130 + qd3 * x127 + x129);
-            let x133 = qd1 * x124;
-            let x134 = qd2 * x107;
-            let x135 = qd6 * x9;
-            let cm25 = k28 * x135 + qd5 * (k1 * x6 - x109)
-                - k22 * (qd4 * x131 + x134 + qd3 * x128 + x133);
-            let x136 = qd1 * x7;
-            let x137 = qd4 * x1;
-            let x138 = qd5 * x9;
-            let cm26 = k28 * (x137 + x138 + x136);
-            let x139 = x63 - x76;
-            let x140 = x64 - x101;
-            let cm31 = k28 * x114 + k22 * (qd4 * x139 - qd5 * x140 + x115);
-            let x141 = qd4 * x66 - qd5 * x106;
-            let cm32 = k24 * x126 + k22 * x141;
-            let cm33 = k22 * x141;
-            let x142 = qd1 * x139;
-            let x143 = qd2 * x66;
-            let x144 = qd3 * x66;
-            let x145 = x10 + x97;
-            let cm34 = k28 * x132 - qd4 * x24 + k22 * (x143 - qd5 * x145 + x144 + x142);
-            let x146 = qd1 * x140;
-            let x147 = qd2 * x106;
-            let x148 = qd3 * x106;
-            let cm35 = k28 * x135 - qd5 * x109 - k22 * (x147 + x148 + qd4 * x145 + x146);
-            let x149 = x79 + x104;
-            let cm41 = k22 * (-qd5 * x149 - qd2 * x123 - qd3 * x139 + x118) - k28 * x120;
-            let x150 = x82 + x108;
-            let cm42 = -k28 * x132 - k22 * (x144 - qd5 * x150 - x130 + x129);
-            let x151 = x10 - x97;
-            let cm43 = -k28 * x132 - k22 * (x143 - qd5 * x151 + x144 + x142);
-            let cm44 = k6 * (qd5 * x21);
-            let cm45 = k6 * (qd4 * x21) - k28 * (qd6 * s5)
-                - k22 * (-qd3 * x151 - qd2 * x150 + qd1 * x149);
-            let x152 = qd1 * x80;
-            let x153 = qd2 * x1;
-            let x154 = qd3 * x1;
-            let x155 = qd5 * s5;
-            let cm46 = -k28 * (x155 + x153 + x154 + x152);
-            let cm51 = k28 * x122 - k22 * (-qd4 * x149 - qd2 * x124 - qd3 * x140 + x121);
-            let cm52 = k22 * (x148 - qd4 * x150 + x134 + x133) - k28 * x135;
-            let cm53 = k22 * (x147 + x148 - qd4 * x151 + x146) - k28 * x135;
-            let cm54 = -cm45;
-            let x156 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x105;
-            let cm56 = k28 * x156;
-            let cm62 = -k28 * (-x137 - x138 + x136);
-            let cm64 = k28 * (x153 - x155 + x154 + x152);
-            let cm65 = -k28 * x156;
+                    * (s2 * (k4 * x26 + k11 * x27 + k34 * x6)
+                        - c2 * (k11 * x26 + k34 * x5 + k4 * (x2 - x27))) + qd4 * x114
+                + qd2 * x108 + qd3 * x112 + x116;
+            let cm16 = -k31 * (qd2 * x7 - qd4 * x77 + qd3 * x7 + qd5 * x100);
+            let x118 = x32 - x72;
+            let x119 = x19 + x95;
+            let cm21 = k31 * x109 - x105 - qd5 * x119 + qd4 * x118;
+            let x120 = qd3 * x43;
+            let x121 = qd4 * x78;
+            let x122 = qd5 * x102;
+            let cm22 = -k27 * x120 - x122 + x121;
+            let x123 = qd2 * x43;
+            let cm23 = -x122 - k27 * (x120 + x123) + x121;
+            let x124 = qd1 * x118;
+            let x125 = qd2 * x78;
+            let x126 = x79 - x103;
+            let x127 = qd6 * x1;
+            let cm24 = k31 * x127 + qd4 * (k4 * x4 - x23) - qd5 * x126 + x125 + qd3 * x78
+                + x124;
+            let x128 = qd1 * x119;
+            let x129 = qd2 * x102;
+            let x130 = qd6 * x9;
+            let cm25 = k31 * x130 + qd5 * (k4 * x6 - x104) - x129 - qd3 * x102
+                - qd4 * x126 - x128;
+            let x131 = qd1 * x7;
+            let x132 = qd4 * x1;
+            let x133 = qd5 * x9;
+            let cm26 = k31 * (x132 + x133 + x131);
+            let x134 = x61 - x73;
+            let x135 = x62 - x96;
+            let cm31 = k31 * x109 - qd5 * x135 + qd4 * x134 + x110;
+            let cm33 = k6 * (qd4 * x63) - qd5 * x101;
+            let cm32 = k27 * x123 + cm33;
+            let x136 = qd1 * x134;
+            let x137 = qd3 * x63;
+            let x138 = x10 + x92;
+            let x139 = qd2 * x63 + x137;
+            let cm34 = k31 * x127 - qd4 * x23 - qd5 * x138 + k6 * x139 + x136;
+            let x140 = qd1 * x135;
+            let x141 = qd2 * x101;
+            let x142 = qd3 * x101;
+            let cm35 = k31 * x130 - qd5 * x104 - x141 - x142 - qd4 * x138 - x140;
+            let x143 = x76 + x99;
+            let cm41 = -k31 * x115 - qd5 * x143 - qd2 * x118 - qd3 * x134 + x113;
+            let x144 = x79 + x103;
+            let cm42 = qd5 * x144 - k31 * x127 - k6 * x137 - x125 - x124;
+            let x145 = x10 - x92;
+            let cm43 = qd5 * x145 - k31 * x127 - k6 * x139 - x136;
+            let cm44 = k5 * (qd5 * x21);
+            let cm54 = k31 * (qd6 * s5) - k5 * (qd4 * x21) - qd3 * x145 - qd2 * x144
+                + qd1 * x143;
+            let cm45 = -cm54;
+            let x146 = qd1 * x77;
+            let x147 = qd2 * x1;
+            let x148 = qd3 * x1;
+            let x149 = qd5 * s5;
+            let cm46 = -k31 * (x149 + x147 + x148 + x146);
+            let cm51 = k31 * x117 + qd4 * x143 + qd2 * x119 + qd3 * x135 - x116;
+            let cm52 = x142 - k31 * x130 + x129 - qd4 * x144 + x128;
+            let cm53 = x141 - k31 * x130 + x142 - qd4 * x145 + x140;
+            let x150 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x100;
+            let cm56 = k31 * x150;
+            let cm62 = -k31 * (-x132 - x133 + x131);
+            let cm64 = k31 * (x147 - x149 + x148 + x146);
+            let cm65 = -k31 * x150;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -1174,7 +1170,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd),
         )
     }
-    /// Straight-line code: 11 additions, 21 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 10 additions, 18 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1192,13 +1188,12 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
-            let k0: Value<Real, F> = Value::constant(0.0203);
-            let k1: Value<Real, F> = Value::constant(0.4318);
-            let k2: Value<Real, F> = Value::constant(31.9397904);
-            let k3: Value<Real, F> = Value::constant(1.024164);
-            let k4: Value<Real, F> = Value::constant(3.4489998000000006);
-            let k5: Value<Real, F> = Value::constant(12.2625);
-            let k6: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k0: Value<Real, F> = Value::constant(0.24892874999999998);
+            let k1: Value<Real, F> = Value::constant(5.2949475);
+            let k2: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k3: Value<Real, F> = Value::constant(37.2347379);
+            let k4: Value<Real, F> = Value::constant(1.024164);
+            let k5: Value<Real, F> = Value::constant(3.4489998000000006);
             let x1 = q2 + q3;
             let [(s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q2,
@@ -1208,10 +1203,10 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             ]);
             let x2 = k0 * c23 - k1 * s23;
             let x3 = c5 * s23 + s5 * (c4 * c23);
-            let g2 = k2 * c2 - k3 * s2 - k4 * s23 + k5 * (k1 * c2 + x2) - k6 * x3;
-            let g3 = k5 * x2 - k4 * s23 - k6 * x3;
-            let g4 = k6 * (s5 * (s4 * s23));
-            let g5 = -k6 * (s5 * c23 + c5 * (c4 * s23));
+            let g4 = k2 * (s5 * (s4 * s23));
+            let g2 = k3 * c2 - k4 * s2 - k5 * s23 + x2 - k2 * x3;
+            let g3 = x2 - k5 * s23 - k2 * x3;
+            let g5 = -k2 * (s5 * c23 + c5 * (c4 * s23));
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
@@ -1448,7 +1443,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 297 additions, 397 multiplications, 21 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 293 additions, 389 multiplications, 21 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1491,73 +1486,77 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k5: Value<Real, F> = Value::constant(0.00020216);
             let k6: Value<Real, F> = Value::constant(0.00005054);
             let k7: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k8: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k8: Value<Real, F> = Value::constant(0.0024871679999999997);
             let k9: Value<Real, F> = Value::constant(0.00054162);
             let k10: Value<Real, F> = Value::constant(2.0);
-            let k11: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k11: Value<Real, F> = Value::constant(0.00011692799999999998);
             let k12: Value<Real, F> = Value::constant(0.0028799999999999997);
             let k13: Value<Real, F> = Value::constant(0.025374999999999998);
             let k14: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k15: Value<Real, F> = Value::constant(0.011273199);
-            let k16: Value<Real, F> = Value::constant(0.0047376);
-            let k17: Value<Real, F> = Value::constant(0.15005);
-            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k15: Value<Real, F> = Value::constant(0.022546398);
+            let k16: Value<Real, F> = Value::constant(0.00040432);
+            let k17: Value<Real, F> = Value::constant(0.0047376);
+            let k18: Value<Real, F> = Value::constant(0.15005);
             let k19: Value<Real, F> = Value::constant(0.5);
-            let k20: Value<Real, F> = Value::constant(0.0004321439999999999);
-            let k21: Value<Real, F> = Value::constant(0.4318);
-            let k22: Value<Real, F> = Value::constant(0.8636);
-            let k23: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k20: Value<Real, F> = Value::constant(0.16255992275000003);
+            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k22: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k23: Value<Real, F> = Value::constant(0.8636);
             let k24: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k25: Value<Real, F> = Value::constant(0.0070992);
-            let k26: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k27: Value<Real, F> = Value::constant(3.9375722542670006);
-            let k28: Value<Real, F> = Value::constant(0.000000000001);
-            let k29: Value<Real, F> = Value::constant(0.0000000000039375722542670005);
-            let k30: Value<Real, F> = Value::constant(0.19079062612368);
-            let k31: Value<Real, F> = Value::constant(9.81);
-            let k32: Value<Real, F> = Value::constant(0.0203);
-            let k33: Value<Real, F> = Value::constant(0.00024216);
-            let k34: Value<Real, F> = Value::constant(0.00004);
-            let k35: Value<Real, F> = Value::constant(0.0004);
-            let k36: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k37: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k38: Value<Real, F> = Value::constant(0.0013);
-            let k39: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k40: Value<Real, F> = Value::constant(5.8018217679508);
-            let k41: Value<Real, F> = Value::constant(25.9836065);
-            let k42: Value<Real, F> = Value::constant(1.2522219999999997);
-            let k43: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k44: Value<Real, F> = Value::constant(0.0141984);
-            let k45: Value<Real, F> = Value::constant(0.6903913435);
-            let k46: Value<Real, F> = Value::constant(0.023751);
-            let k47: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k48: Value<Real, F> = Value::constant(0.010956925);
-            let k49: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k50: Value<Real, F> = Value::constant(4.072928847);
-            let k51: Value<Real, F> = Value::constant(0.000000000004072928847);
-            let k52: Value<Real, F> = Value::constant(0.9355234024379999);
-            let k53: Value<Real, F> = Value::constant(0.000000000000935523402438);
-            let k54: Value<Real, F> = Value::constant(0.17134845165700002);
-            let k55: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
-            let k56: Value<Real, F> = Value::constant(0.19410450566800005);
-            let k57: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
-            let k58: Value<Real, F> = Value::constant(9.496868641825001);
-            let k59: Value<Real, F> = Value::constant(10.6197775);
-            let k60: Value<Real, F> = Value::constant(2.9649125000000005);
-            let k61: Value<Real, F> = Value::constant(37.2347379);
-            let k62: Value<Real, F> = Value::constant(1.024164);
-            let k63: Value<Real, F> = Value::constant(3.9804259903721997);
-            let k64: Value<Real, F> = Value::constant(6.364196549999999);
-            let k65: Value<Real, F> = Value::constant(0.7250350500000002);
-            let k66: Value<Real, F> = Value::constant(0.41164522969715195);
-            let k67: Value<Real, F> = Value::constant(1.06831142);
-            let k68: Value<Real, F> = Value::constant(0.21670373999999998);
-            let k69: Value<Real, F> = Value::constant(0.42728302093540005);
-            let k70: Value<Real, F> = Value::constant(0.85444524);
-            let k71: Value<Real, F> = Value::constant(0.18843826000000008);
-            let k72: Value<Real, F> = Value::constant(0.2158232532732);
-            let k73: Value<Real, F> = Value::constant(0.55443978);
-            let k74: Value<Real, F> = Value::constant(0.25076322000000006);
+            let k25: Value<Real, F> = Value::constant(0.0141984);
+            let k26: Value<Real, F> = Value::constant(0.8009306010000002);
+            let k27: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k28: Value<Real, F> = Value::constant(3.9375722542670006);
+            let k29: Value<Real, F> = Value::constant(0.000000000001);
+            let k30: Value<Real, F> = Value::constant(0.0000000000039375722542670005);
+            let k31: Value<Real, F> = Value::constant(0.19079062612368);
+            let k32: Value<Real, F> = Value::constant(9.81);
+            let k33: Value<Real, F> = Value::constant(0.4318);
+            let k34: Value<Real, F> = Value::constant(0.0203);
+            let k35: Value<Real, F> = Value::constant(0.00024216);
+            let k36: Value<Real, F> = Value::constant(0.00004);
+            let k37: Value<Real, F> = Value::constant(0.0004);
+            let k38: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k39: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k40: Value<Real, F> = Value::constant(0.0013);
+            let k41: Value<Real, F> = Value::constant(0.011273199);
+            let k42: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k43: Value<Real, F> = Value::constant(5.8018217679508);
+            let k44: Value<Real, F> = Value::constant(25.9836065);
+            let k45: Value<Real, F> = Value::constant(1.2522219999999997);
+            let k46: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k47: Value<Real, F> = Value::constant(0.6903913435);
+            let k48: Value<Real, F> = Value::constant(0.023751);
+            let k49: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k50: Value<Real, F> = Value::constant(0.010956925);
+            let k51: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k52: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k53: Value<Real, F> = Value::constant(4.072928847);
+            let k54: Value<Real, F> = Value::constant(0.000000000004072928847);
+            let k55: Value<Real, F> = Value::constant(0.9355234024379999);
+            let k56: Value<Real, F> = Value::constant(0.000000000000935523402438);
+            let k57: Value<Real, F> = Value::constant(0.17134845165700002);
+            let k58: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
+            let k59: Value<Real, F> = Value::constant(0.19410450566800005);
+            let k60: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
+            let k61: Value<Real, F> = Value::constant(9.496868641825001);
+            let k62: Value<Real, F> = Value::constant(10.6197775);
+            let k63: Value<Real, F> = Value::constant(2.9649125000000005);
+            let k64: Value<Real, F> = Value::constant(37.2347379);
+            let k65: Value<Real, F> = Value::constant(1.024164);
+            let k66: Value<Real, F> = Value::constant(0.0070992);
+            let k67: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k68: Value<Real, F> = Value::constant(6.364196549999999);
+            let k69: Value<Real, F> = Value::constant(0.7250350500000002);
+            let k70: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k71: Value<Real, F> = Value::constant(1.06831142);
+            let k72: Value<Real, F> = Value::constant(0.21670373999999998);
+            let k73: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k74: Value<Real, F> = Value::constant(0.85444524);
+            let k75: Value<Real, F> = Value::constant(0.18843826000000008);
+            let k76: Value<Real, F> = Value::constant(0.2158232532732);
+            let k77: Value<Real, F> = Value::constant(0.55443978);
+            let k78: Value<Real, F> = Value::constant(0.25076322000000006);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -1582,191 +1581,188 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x15 = s3 * x2;
             let x16 = k6 * x8 - k7;
             let x17 = ((c4 * c4 - s4 * s4) * x16).value();
-            let x18 = k1 * c5 - k2 * x1;
-            let x19 = k8 * x1 + k9 + k6 * x8 + k10 * x18 + x17;
-            let x20 = k2 * x2 + k10 * ((c4 * s4) * x16);
-            let x21 = k11 * c5 + x10 - k10 * x18;
-            let x22 = k6 * x8 + k9 + k10 * x18 - x17;
-            let x23 = k12 * x1 - k13;
-            let x24 = k12 * c5 + k14;
-            let x25 = k2 * c5 + k15 - k1 * x1 - k5 * x11;
-            let x26 = x14 + k16;
-            let x27 = c3 * x24 - s3 * x23;
-            let x28 = s3 * x24 + c3 * x23;
-            let x29 = c3 * x20 - s3 * x26;
-            let x30 = k17 * x27 + c3 * x26 + s3 * x20;
-            let x31 = c3 * c3 - s3 * s3;
-            let x32 = c3 * s3;
-            let x33 = x19 + k18 - x21;
-            let x34 = x19 + k18 + x21;
-            let x35 = k10 * (x32 * x25) + k19 * (x31 * x34);
-            let x36 = k20 * x2 - k21 * x28;
-            let x37 = k22 * x28 + k10 * x36 + k19 * x33 + x35;
-            let x38 = k10 * x36 + k19 * x33 - x35;
-            let x39 = k23 * x2 - k24 - x22 - k10 * x36;
-            let x40 = k10 * ((c2 * s2) * (x31 * x25 + k25 + k21 * x27 - x32 * x34))
-                - k19 * (x37 - k26 + x38 - (c2 * c2 - s2 * s2) * (x37 - k26 - x38));
-            let x41 = x40 - k27;
-            let pivot1 = -x41;
-            if !(pivot1.get() > (-k28 * x40 + k29).get()) {
+            let x18 = k8 * c5 + k9 + k6 * x8 + x17;
+            let x19 = k2 * x2 + k10 * ((c4 * s4) * x16);
+            let x20 = k11 * x1 + x10;
+            let x21 = k6 * x8 + k9 + (k8 * c5 - k11 * x1) - x17;
+            let x22 = k12 * x1 - k13;
+            let x23 = k12 * c5 + k14;
+            let x24 = k11 * c5 + k15 - k8 * x1 - k16 * x11;
+            let x25 = x14 + k17;
+            let x26 = c3 * x23 - s3 * x22;
+            let x27 = s3 * x23 + c3 * x22;
+            let x28 = c3 * x19 - s3 * x25;
+            let x29 = k18 * x26 + c3 * x25 + s3 * x19;
+            let x30 = c3 * c3 - s3 * s3;
+            let x31 = c3 * s3;
+            let x32 = k19 * (x18 - x20) + k20;
+            let x33 = x20 + k21 + x18;
+            let x34 = x31 * x24 + k19 * (x30 * x33);
+            let x35 = k22 * x2 + x32 + x34;
+            let x36 = k22 * x2 - k23 * x27 + x32 - x34;
+            let x37 = x21 + k24 - k23 * x27;
+            let x38 = (c2 * s2) * (x30 * x24 + k25 + k23 * x26 - k10 * (x31 * x33)) + k26
+                - k19 * (x35 + x36 - (c2 * c2 - s2 * s2) * (x35 - k27 - x36));
+            let x39 = x38 - k28;
+            let pivot1 = -x39;
+            if !(pivot1.get() > (-k29 * x38 + k30).get()) {
                 return ::core::option::Option::None;
             }
-            let x42 = x10 - k30;
-            let x43 = qd1 * s2;
-            let x44 = qd1 * c2;
-            let x45 = qd2 * x44;
-            let x46 = qd2 * x43;
-            let x47 = (x43 * x43).value();
-            let x48 = (x44 * x44).value();
-            let x49 = qd2 * qd2;
-            let x50 = x43 * x44;
-            let x51 = c3 * x43 + s3 * x44;
-            let x52 = c3 * x44 - s3 * x43;
-            let x53 = qd2 + qd3;
+            let x40 = x10 - k31;
+            let x41 = qd1 * s2;
+            let x42 = qd1 * c2;
+            let x43 = qd2 * x42;
+            let x44 = qd2 * x41;
+            let x45 = (x41 * x41).value();
+            let x46 = (x42 * x42).value();
+            let x47 = qd2 * qd2;
+            let x48 = x41 * x42;
+            let x49 = c3 * x41 + s3 * x42;
+            let x50 = c3 * x42 - s3 * x41;
+            let x51 = qd2 + qd3;
+            let x52 = (x49 * x49).value();
+            let x53 = (x50 * x50).value();
             let x54 = (x51 * x51).value();
-            let x55 = (x52 * x52).value();
-            let x56 = (x53 * x53).value();
-            let x57 = x51 * x52;
-            let x58 = (x53 * x51).value();
-            let x59 = x53 * x52;
-            let x60 = x56 + x55;
-            let x61 = x56 + x54;
-            let x62 = c4 * x51 - x53 * s4;
-            let x63 = x53 * c4 + s4 * x51;
-            let x64 = qd4 + x52;
-            let x65 = s5 * x64 + c5 * x62;
-            let x66 = c5 * x64 - s5 * x62;
-            let x67 = qd5 + x63;
-            let x68 = x65 * x66;
-            let x69 = x67 * x66;
-            let x70 = x67 * x67 + x65 * x65;
-            let x71 = qd6 + x66;
-            let x72 = x71 * (c6 * x65 - s6 * x67);
-            let x73 = x71 * (c6 * x67 + s6 * x65);
-            let x74 = qd1.sign();
-            let x75 = qd2.sign();
-            let x76 = qd3.sign();
-            let x77 = qd4.sign();
-            let x78 = qd5.sign();
-            let x79 = qd6.sign();
-            let x80 = k22 * x46 - k17 * (x47 + x48);
-            let x81 = k31 * s2 - k21 * (x49 + x48);
-            let x82 = k31 * c2 + k21 * x50;
-            let x83 = s3 * x82 + c3 * x81;
-            let x84 = c3 * x82 - s3 * x81;
-            let x85 = c3 * x45 - s3 * x46 + qd3 * x52;
-            let x86 = c3 * x46 + s3 * x45 + qd3 * x51;
-            let x87 = x58 + x86;
-            let x88 = x59 + x85;
-            let x89 = k21 * x57 - k32 * x60 + x83;
-            let x90 = x80 + k32 * x87 + k21 * x88;
-            let x91 = qd4 * x63 - c4 * x85;
-            let x92 = qd4 * x62 + s4 * x85;
-            let x93 = qd5 * x66 - s5 * x86 - c5 * x91;
-            let x94 = c5 * x86 + qd5 * x65 - s5 * x91;
-            let x95 = x68 - x92;
-            let x96 = x69 + x93;
-            let x97 = k0 * x69 + k33 * x93 + k12 * (s4 * x89 + c4 * x90)
-                - k34 * (c6 * x73 - s6 * x72);
-            let x98 = k35 * (x67 * x65) + k34 * x94;
-            let x99 = k33 * x68 - k0 * x92 - k34 * (s6 * x73 + c6 * x72)
+            let x55 = x49 * x50;
+            let x56 = (x51 * x49).value();
+            let x57 = x51 * x50;
+            let x58 = x54 + x53;
+            let x59 = x54 + x52;
+            let x60 = c4 * x49 - x51 * s4;
+            let x61 = x51 * c4 + s4 * x49;
+            let x62 = qd4 + x50;
+            let x63 = s5 * x62 + c5 * x60;
+            let x64 = c5 * x62 - s5 * x60;
+            let x65 = qd5 + x61;
+            let x66 = x63 * x64;
+            let x67 = x65 * x64;
+            let x68 = x65 * x65 + x63 * x63;
+            let x69 = qd6 + x64;
+            let x70 = x69 * (c6 * x63 - s6 * x65);
+            let x71 = x69 * (c6 * x65 + s6 * x63);
+            let x72 = qd1.sign();
+            let x73 = qd2.sign();
+            let x74 = qd3.sign();
+            let x75 = qd4.sign();
+            let x76 = qd5.sign();
+            let x77 = qd6.sign();
+            let x78 = k23 * x44 - k18 * (x45 + x46);
+            let x79 = k32 * s2 - k33 * (x47 + x46);
+            let x80 = k32 * c2 + k33 * x48;
+            let x81 = s3 * x80 + c3 * x79;
+            let x82 = c3 * x80 - s3 * x79;
+            let x83 = c3 * x43 - s3 * x44 + qd3 * x50;
+            let x84 = c3 * x44 + s3 * x43 + qd3 * x49;
+            let x85 = x56 + x84;
+            let x86 = x57 + x83;
+            let x87 = k33 * x55 - k34 * x58 + x81;
+            let x88 = x78 + k34 * x85 + k33 * x86;
+            let x89 = qd4 * x61 - c4 * x83;
+            let x90 = qd4 * x60 + s4 * x83;
+            let x91 = qd5 * x64 - s5 * x84 - c5 * x89;
+            let x92 = c5 * x84 + qd5 * x63 - s5 * x89;
+            let x93 = x66 - x90;
+            let x94 = x67 + x91;
+            let x95 = k0 * x67 + k35 * x91 + k12 * (s4 * x87 + c4 * x88)
+                - k36 * (c6 * x71 - s6 * x70);
+            let x96 = k37 * (x65 * x63) + k36 * x92;
+            let x97 = k35 * x66 - k0 * x90 - k36 * (s6 * x71 + c6 * x70)
                 + k12
-                    * (s5 * (k32 * x57 - k21 * x61 + x84) + c5 * (c4 * x89 - s4 * x90));
-            let x100 = s5 * x70 + c5 * x95;
-            let x101 = c5 * x70 - s5 * x95;
-            let x102 = k36 * (x64 * x63) + k37 * x91 - s5 * x98 - c5 * x97;
-            let x103 = k38 * (x64 * x62) - x99;
-            let x104 = k37 * (x62 * x63) - k36 * x86 - c5 * x98 + s5 * x97;
-            let x105 = c4 * x100 + s4 * x96;
-            let x106 = s4 * x100 - c4 * x96;
-            let x107 = k14 * x57 - k13 * x60 + k12 * x105;
-            let x108 = k13 * x57 - k14 * x61 - k12 * x101;
-            let x109 = k24 * x59 + k14 * x80 + k18 * x85 - k16 * (x55 - x56) + k15 * x87
-                - k1 * x106 + s4 * x103 - c4 * x102;
-            let x110 = k16 * x57 - k39 * x58 - k13 * x80 - k15 * x88 + k2 * x106 + x104;
-            let x111 = k18 * x57 + k15 * (x54 - x55) + k16 * (x58 - x86) + k14 * x83
-                - k13 * x84 + k2 * x101 + k1 * x105 - s4 * x102 - c4 * x103;
-            let x112 = c3 * x108 + s3 * x107;
-            let x113 = k40 * qd1 - tau1 + k41 * x74 - k42 * (x74 * x74)
+                    * (s5 * (k34 * x55 - k33 * x59 + x82) + c5 * (c4 * x87 - s4 * x88));
+            let x98 = s5 * x68 + c5 * x93;
+            let x99 = c5 * x68 - s5 * x93;
+            let x100 = k38 * (x62 * x61) + k39 * x89 - s5 * x96 - c5 * x95;
+            let x101 = k40 * (x62 * x60) - x97;
+            let x102 = k39 * (x60 * x61) - k38 * x84 - c5 * x96 + s5 * x95;
+            let x103 = c4 * x98 + s4 * x94;
+            let x104 = s4 * x98 - c4 * x94;
+            let x105 = k14 * x55 - k13 * x58 + k12 * x103;
+            let x106 = k13 * x55 - k14 * x59 - k12 * x99;
+            let x107 = k24 * x57 + k14 * x78 + k21 * x83 - k17 * (x53 - x54) + k41 * x85
+                - k1 * x104 + s4 * x101 - c4 * x100;
+            let x108 = k17 * x55 - k42 * x56 - k13 * x78 - k41 * x86 + k2 * x104 + x102;
+            let x109 = k21 * x55 + k41 * (x52 - x53) + k17 * (x56 - x84) + k14 * x81
+                - k13 * x82 + k2 * x99 + k1 * x103 - s4 * x100 - c4 * x101;
+            let x110 = c3 * x106 + s3 * x105;
+            let x111 = k43 * qd1 - tau1 + k44 * x72 - k45 * (x72 * x72)
                 + s2
-                    * (k43 * x45 + k44 * x46 - k45 * x50 - k46 * (x48 - x49) - k17 * x112
-                        - s3 * x110 + c3 * x109)
+                    * (k46 * x43 + k25 * x44 - k47 * x48 - k48 * (x46 - x47) - k18 * x110
+                        - s3 * x108 + c3 * x107)
                 - c2
-                    * (k44 * x45 + k47 * x46 - k46 * x50 - k45 * (x47 - x49) + k48 * x87
-                        + k49 * x88 - k1 * x106 - k17 * (c3 * x107 - s3 * x108)
-                        - c3 * x110 - s3 * x109);
-            let x114 = (-s2 * (k1 * x2 + k45 - k17 * x28 + x29) - c2 * (x30 + k46))
+                    * (k25 * x43 + k49 * x44 - k48 * x48 - k47 * (x45 - x47) + k50 * x85
+                        + k51 * x86 - k1 * x104 - k18 * (c3 * x105 - s3 * x106)
+                        - c3 * x108 - s3 * x107);
+            let x112 = (-s2 * (k1 * x2 + k47 - k18 * x27 + x28) - c2 * (x29 + k48))
                 / pivot1;
-            let x115 = (s2 * (k17 * x28 - x29) - c2 * x30) / pivot1;
-            let x116 = (-s2 * (k20 * x15 - c3 * x12 - s3 * x13)
-                - c2 * (k1 * x1 - k20 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
-            let x117 = (s2 * (k2 * (s3 * x4) + k20 * x7 + c3 * x5)
-                - c2 * (k1 * x4 + k2 * (c3 * x4) + k20 * (c3 * x3 - s3 * s5) - s3 * x5))
+            let x113 = (s2 * (k18 * x27 - x28) - c2 * x29) / pivot1;
+            let x114 = (-s2 * (k52 * x15 - c3 * x12 - s3 * x13)
+                - c2 * (k1 * x1 - k52 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
+            let x115 = (s2 * (k2 * (s3 * x4) + k52 * x7 + c3 * x5)
+                - c2 * (k1 * x4 + k2 * (c3 * x4) + k52 * (c3 * x3 - s3 * s5) - s3 * x5))
                 / pivot1;
-            let x118 = (-k34 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
+            let x116 = (-k36 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
                 / pivot1;
-            let x119 = x41 * x114;
-            let x120 = x39 - k50 - x114 * x119;
-            let pivot2 = -x120;
-            if !(pivot2.get() > (-k28 * x39 + k51).get()) {
+            let x117 = x39 * x112;
+            let pivot2 = x37 + k53 + x112 * x117;
+            if !(pivot2.get() > (k29 * x37 + k54).get()) {
                 return ::core::option::Option::None;
             }
-            let x121 = (x22 + k24 - k21 * x28 + x115 * x119) / pivot2;
-            let x122 = (k1 * x15 - x14 + x116 * x119) / pivot2;
-            let x123 = (x6 - k1 * x7 + x117 * x119) / pivot2;
-            let x124 = (k34 * x2 + x118 * x119) / pivot2;
-            let x125 = x41 * x115;
-            let x126 = x120 * x121;
-            let pivot3 = x22 + k52 + x115 * x125 + x121 * x126;
-            if !(pivot3.get() > (k28 * x22 + k53).get()) {
+            let x118 = (x21 + k24 - k33 * x27 + x113 * x117) / pivot2;
+            let x119 = (k1 * x15 - x14 + x114 * x117) / pivot2;
+            let x120 = (x6 - k1 * x7 + x115 * x117) / pivot2;
+            let x121 = (k36 * x2 + x116 * x117) / pivot2;
+            let x122 = x39 * x113;
+            let x123 = pivot2 * x118;
+            let pivot3 = x21 + k55 + x113 * x122 - x118 * x123;
+            if !(pivot3.get() > (k29 * x21 + k56).get()) {
                 return ::core::option::Option::None;
             }
-            let x127 = (x116 * x125 - x14 + x122 * x126) / pivot3;
-            let x128 = (x6 + x117 * x125 + x123 * x126) / pivot3;
-            let x129 = (k34 * x2 + x118 * x125 + x124 * x126) / pivot3;
-            let x130 = x41 * x116;
-            let x131 = x120 * x122;
-            let x132 = pivot3 * x127;
-            let x133 = x42 - x116 * x130 - x122 * x131 + x127 * x132;
-            let pivot4 = -x133;
-            if !(pivot4.get() > (-k28 * x42).get()) {
+            let x124 = (x114 * x122 - x14 - x119 * x123) / pivot3;
+            let x125 = (x6 + x115 * x122 - x120 * x123) / pivot3;
+            let x126 = (k36 * x2 + x116 * x122 - x121 * x123) / pivot3;
+            let x127 = x39 * x114;
+            let x128 = pivot2 * x119;
+            let x129 = pivot3 * x124;
+            let x130 = x40 - x114 * x127 + x119 * x128 + x124 * x129;
+            let pivot4 = -x130;
+            if !(pivot4.get() > (-k29 * x40).get()) {
                 return ::core::option::Option::None;
             }
-            let x134 = (x117 * x130 + x123 * x131 - x128 * x132) / pivot4;
-            let x135 = (k34 * c5 + x118 * x130 + x124 * x131 - x129 * x132) / pivot4;
-            let x136 = x41 * x117;
-            let x137 = x120 * x123;
-            let x138 = pivot3 * x128;
-            let x139 = x133 * x134;
-            let pivot5 = x117 * x136 + k54 + x123 * x137 - x128 * x138 + x134 * x139;
-            if !(pivot5.get() > k55.get()) {
+            let x131 = (x115 * x127 - x120 * x128 - x125 * x129) / pivot4;
+            let x132 = (k36 * c5 + x116 * x127 - x121 * x128 - x126 * x129) / pivot4;
+            let x133 = x39 * x115;
+            let x134 = pivot2 * x120;
+            let x135 = pivot3 * x125;
+            let x136 = x130 * x131;
+            let pivot5 = x115 * x133 + k57 - x120 * x134 - x125 * x135 + x131 * x136;
+            if !(pivot5.get() > k58.get()) {
                 return ::core::option::Option::None;
             }
-            let x140 = (x118 * x136 + x124 * x137 - x129 * x138 + x135 * x139) / pivot5;
-            let pivot6 = x118 * (x41 * x118) + k56 + x124 * (x120 * x124)
-                - x129 * (pivot3 * x129) + x135 * (x133 * x135) - x140 * (pivot5 * x140);
-            if !(pivot6.get() > k57.get()) {
+            let x137 = (x116 * x133 - x121 * x134 - x126 * x135 + x132 * x136) / pivot5;
+            let pivot6 = x116 * (x39 * x116) + k59 - x121 * (pivot2 * x121)
+                - x126 * (pivot3 * x126) + x132 * (x130 * x132) - x137 * (pivot5 * x137);
+            if !(pivot6.get() > k60.get()) {
                 return ::core::option::Option::None;
             }
-            let x141 = k58 * qd2 - tau2 + k59 * x75 + k60 * (x75 * x75) + k61 * c2
-                - k62 * s2 + k26 * x50 - k25 * (x47 - x48) + k21 * x112 - x111
-                - x114 * x113;
-            let x142 = k63 * qd3 - tau3 + k64 * x76 + k65 * (x76 * x76) - x111
-                - x115 * x113 - x141 * x121;
-            let x143 = k66 * qd4 - tau4 + k67 * x77 - k68 * (x77 * x77) + x104
-                - x116 * x113 - x141 * x122 - x142 * x127;
-            let x144 = k69 * qd5 - tau5 + k70 * x78 - k71 * (x78 * x78) - x99
-                - x117 * x113 - x141 * x123 - x142 * x128 - x143 * x134;
-            let qdd6 = (tau6 - k72 * qd6 - k73 * x79 + k74 * (x79 * x79) + k34 * x94
-                + x118 * x113 + x141 * x124 + x142 * x129 + x143 * x135 + x144 * x140)
+            let x138 = k61 * qd2 - tau2 + k62 * x73 + k63 * (x73 * x73) + k64 * c2
+                - k65 * s2 + k27 * x48 - k66 * (x45 - x46) + k33 * x110 - x109
+                - x112 * x111;
+            let x139 = k67 * qd3 - tau3 + k68 * x74 + k69 * (x74 * x74) - x109
+                - x113 * x111 - x138 * x118;
+            let x140 = k70 * qd4 - tau4 + k71 * x75 - k72 * (x75 * x75) + x102
+                - x114 * x111 - x138 * x119 - x139 * x124;
+            let x141 = k73 * qd5 - tau5 + k74 * x76 - k75 * (x76 * x76) - x97
+                - x115 * x111 - x138 * x120 - x139 * x125 - x140 * x131;
+            let qdd6 = (tau6 - k76 * qd6 - k77 * x77 + k78 * (x77 * x77) + k36 * x92
+                + x116 * x111 + x138 * x121 + x139 * x126 + x140 * x132 + x141 * x137)
                 / pivot6;
-            let qdd5 = (-x144) / pivot5 - x140 * qdd6;
-            let qdd4 = (-x143) / pivot4 - x135 * qdd6 - x134 * qdd5;
-            let qdd3 = (-x142) / pivot3 - x129 * qdd6 - x128 * qdd5 - x127 * qdd4;
-            let qdd2 = (-x141) / pivot2 - x124 * qdd6 - x123 * qdd5 - x122 * qdd4
-                - x121 * qdd3;
-            let qdd1 = (-x113) / pivot1 - x118 * qdd6 - x117 * qdd5 - x116 * qdd4
-                - x115 * qdd3 - x114 * qdd2;
+            let qdd5 = (-x141) / pivot5 - x137 * qdd6;
+            let qdd4 = (-x140) / pivot4 - x132 * qdd6 - x131 * qdd5;
+            let qdd3 = (-x139) / pivot3 - x126 * qdd6 - x125 * qdd5 - x124 * qdd4;
+            let qdd2 = (-x138) / pivot2 - x121 * qdd6 - x120 * qdd5 - x119 * qdd4
+                - x118 * qdd3;
+            let qdd1 = (-x111) / pivot1 - x116 * qdd6 - x115 * qdd5 - x114 * qdd4
+                - x113 * qdd3 - x112 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -1918,7 +1914,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd),
         )
     }
-    /// Straight-line code: 10 additions, 10 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 7 additions, 8 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn potential_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1935,14 +1931,11 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
             let k0: Value<Real, F> = Value::constant(1.024164);
-            let k1: Value<Real, F> = Value::constant(146.31248105999998);
-            let k2: Value<Real, F> = Value::constant(31.9397904);
-            let k3: Value<Real, F> = Value::constant(3.4489998000000006);
-            let k4: Value<Real, F> = Value::constant(12.2625);
-            let k5: Value<Real, F> = Value::constant(0.0203);
-            let k6: Value<Real, F> = Value::constant(0.6718299999999999);
-            let k7: Value<Real, F> = Value::constant(0.4318);
-            let k8: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k1: Value<Real, F> = Value::constant(154.550796435);
+            let k2: Value<Real, F> = Value::constant(37.2347379);
+            let k3: Value<Real, F> = Value::constant(8.7439473);
+            let k4: Value<Real, F> = Value::constant(0.24892874999999998);
+            let k5: Value<Real, F> = Value::constant(0.028252799999999998);
             let x1 = q2 + q3;
             let [(s2, c2), (_, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q2,
@@ -1950,9 +1943,8 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                 q5,
                 x1,
             ]);
-            let potential = k0 * c2 + k1 + k2 * s2 + k3 * c23
-                + k4 * (k5 * s23 + k6 + k7 * (s2 + c23))
-                - k8 * (s5 * (c4 * s23) - c5 * c23);
+            let potential = k0 * c2 + k1 + k2 * s2 + k3 * c23 + k4 * s23
+                - k5 * (s5 * (c4 * s23) - c5 * c23);
             potential.get()
         }
         ::dh_model::__private::dispatch::<
@@ -2135,7 +2127,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             ],
         )
     }
-    /// Straight-line code: 652 additions, 943 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 652 additions, 937 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2181,63 +2173,62 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k0: Value<Real, F> = Value::constant(0.4318);
             let k1: Value<Real, F> = Value::constant(0.15005);
             let k2: Value<Real, F> = Value::constant(9.81);
-            let k3: Value<Real, F> = Value::constant(0.0203);
-            let k4: Value<Real, F> = Value::constant(0.00064216);
-            let k5: Value<Real, F> = Value::constant(0.00024216);
-            let k6: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k7: Value<Real, F> = Value::constant(0.00004);
-            let k8: Value<Real, F> = Value::constant(0.0004);
-            let k9: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k10: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k11: Value<Real, F> = Value::constant(0.0013);
-            let k12: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k13: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k14: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k15: Value<Real, F> = Value::constant(0.0047376);
-            let k16: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k17: Value<Real, F> = Value::constant(0.011273199);
-            let k18: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k3: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k4: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k5: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k6: Value<Real, F> = Value::constant(0.00064216);
+            let k7: Value<Real, F> = Value::constant(0.00024216);
+            let k8: Value<Real, F> = Value::constant(0.00004);
+            let k9: Value<Real, F> = Value::constant(0.0004);
+            let k10: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k11: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k12: Value<Real, F> = Value::constant(0.0013);
+            let k13: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k14: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k15: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k16: Value<Real, F> = Value::constant(0.0047376);
+            let k17: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k18: Value<Real, F> = Value::constant(0.011273199);
             let k19: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k20: Value<Real, F> = Value::constant(0.00005846399999999999);
-            let k21: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k22: Value<Real, F> = Value::constant(0.050749999999999997);
-            let k23: Value<Real, F> = Value::constant(1.7826600000000004);
-            let k24: Value<Real, F> = Value::constant(0.0094752);
-            let k25: Value<Real, F> = Value::constant(0.8636);
-            let k26: Value<Real, F> = Value::constant(0.0406);
+            let k20: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k21: Value<Real, F> = Value::constant(0.050749999999999997);
+            let k22: Value<Real, F> = Value::constant(1.7826600000000004);
+            let k23: Value<Real, F> = Value::constant(0.0094752);
+            let k24: Value<Real, F> = Value::constant(0.8636);
+            let k25: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k26: Value<Real, F> = Value::constant(0.0024871679999999997);
             let k27: Value<Real, F> = Value::constant(0.3848762940000001);
             let k28: Value<Real, F> = Value::constant(0.010956925);
-            let k29: Value<Real, F> = Value::constant(1.748114002);
-            let k30: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k31: Value<Real, F> = Value::constant(0.6903913435);
-            let k32: Value<Real, F> = Value::constant(0.023751);
-            let k33: Value<Real, F> = Value::constant(0.0070992);
-            let k34: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k35: Value<Real, F> = Value::constant(0.047502);
-            let k36: Value<Real, F> = Value::constant(1.380782687);
-            let k37: Value<Real, F> = Value::constant(0.045092796);
-            let k38: Value<Real, F> = Value::constant(1.024164);
-            let k39: Value<Real, F> = Value::constant(37.2347379);
-            let k40: Value<Real, F> = Value::constant(0.0283968);
-            let k41: Value<Real, F> = Value::constant(0.3001);
-            let k42: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k43: Value<Real, F> = Value::constant(0.0141984);
-            let k44: Value<Real, F> = Value::constant(5.8018217679508);
-            let k45: Value<Real, F> = Value::constant(0.022546398);
-            let k46: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k47: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k29: Value<Real, F> = Value::constant(0.0203);
+            let k30: Value<Real, F> = Value::constant(1.748114002);
+            let k31: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k32: Value<Real, F> = Value::constant(0.6903913435);
+            let k33: Value<Real, F> = Value::constant(0.023751);
+            let k34: Value<Real, F> = Value::constant(0.0070992);
+            let k35: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k36: Value<Real, F> = Value::constant(0.047502);
+            let k37: Value<Real, F> = Value::constant(1.380782687);
+            let k38: Value<Real, F> = Value::constant(0.045092796);
+            let k39: Value<Real, F> = Value::constant(1.024164);
+            let k40: Value<Real, F> = Value::constant(37.2347379);
+            let k41: Value<Real, F> = Value::constant(0.0283968);
+            let k42: Value<Real, F> = Value::constant(0.3001);
+            let k43: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k44: Value<Real, F> = Value::constant(0.0141984);
+            let k45: Value<Real, F> = Value::constant(5.8018217679508);
+            let k46: Value<Real, F> = Value::constant(0.022546398);
+            let k47: Value<Real, F> = Value::constant(0.6837699160000001);
             let k48: Value<Real, F> = Value::constant(0.7697525880000002);
             let k49: Value<Real, F> = Value::constant(0.02191385);
-            let k50: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k51: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k52: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k53: Value<Real, F> = Value::constant(0.00044);
-            let k54: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k55: Value<Real, F> = Value::constant(9.496868641825001);
-            let k56: Value<Real, F> = Value::constant(3.9804259903721997);
-            let k57: Value<Real, F> = Value::constant(0.41164522969715195);
-            let k58: Value<Real, F> = Value::constant(0.42728302093540005);
-            let k59: Value<Real, F> = Value::constant(0.2158232532732);
+            let k50: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k51: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k52: Value<Real, F> = Value::constant(0.00044);
+            let k53: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k54: Value<Real, F> = Value::constant(9.496868641825001);
+            let k55: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k56: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k57: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k58: Value<Real, F> = Value::constant(0.2158232532732);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2287,9 +2278,9 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x40 = x28 - x34;
             let x41 = x35 + x27;
             let x42 = x30 - x31;
-            let x43 = -k3 * x36 - k0 * x37 + x24;
-            let x44 = k3 * x38 - k0 * x39 + x25;
-            let x45 = x19 + k0 * x41 - k3 * x40;
+            let x43 = -k3 * x36 - k4 * x37 + k5 * x24;
+            let x44 = k3 * x38 - k4 * x39 + k5 * x25;
+            let x45 = k5 * x19 + k4 * x41 - k3 * x40;
             let x46 = x26 * s4;
             let x47 = x26 * c4;
             let x48 = c4 * x22 - x46;
@@ -2322,8 +2313,8 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x75 = qd6 + x59;
             let x76 = x75 * x73;
             let x77 = x75 * x74;
-            let x78 = k4 * x67 + k5 * x61 + k6 * x51 - k7 * (c6 * x77 - s6 * x76);
-            let x79 = k8 * x66 - k7 * (qdd6 + x62);
+            let x78 = k6 * x67 + k7 * x61 + x51 - k8 * (c6 * x77 - s6 * x76);
+            let x79 = k9 * x66 - k8 * (qdd6 + x62);
             let x80 = c5 * x68;
             let x81 = s5 * x69;
             let x82 = s5 * x68;
@@ -2333,9 +2324,9 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x86 = s5 * x79;
             let x87 = s5 * x78;
             let x88 = c5 * x79;
-            let x89 = k9 * x53 - k10 * x57 + x86 + x85;
-            let x90 = k11 * x56 - k5 * x65 + k4 * x63 + k7 * (s6 * x77 + c6 * x76)
-                - k6 * (s5 * x44 + c5 * x50);
+            let x89 = k10 * x53 - k11 * x57 + x86 + x85;
+            let x90 = k12 * x56 - k7 * x65 + k6 * x63 - s5 * x44
+                + k8 * (s6 * x77 + c6 * x76) - c5 * x50;
             let x91 = c4 * x84;
             let x92 = s4 * x71;
             let x93 = s4 * x84;
@@ -2343,12 +2334,12 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x95 = x94 + x93;
             let x96 = c4 * x89;
             let x97 = s4 * x90;
-            let x98 = k12 * x36 + k13 * x37 + k6 * (x91 - x92);
-            let x99 = k12 * x38 - k13 * x39 - k6 * (x83 + x82);
-            let x100 = k14 * x35 - k15 * (x31 - x32) + k13 * x19 + k16 * x27 - k17 * x40
-                + k18 * x95 + x97 + x96;
-            let x101 = k19 * x34 + k15 * x37 + k12 * x19 - k9 * (x48 * x49) + k17 * x41
-                - k10 * x55 + x88 + k20 * x95 - x87;
+            let x98 = k13 * x36 + k14 * x37 + k5 * (x91 - x92);
+            let x99 = k13 * x38 - k14 * x39 - k5 * (x83 + x82);
+            let x100 = k15 * x35 - k16 * (x31 - x32) + k14 * x19 + k17 * x27 - k18 * x40
+                + k4 * x95 + x97 + x96;
+            let x101 = k19 * x34 + k16 * x37 + k13 * x19 - k10 * (x48 * x49) + k18 * x41
+                - k11 * x55 + x88 + k3 * x95 - x87;
             let x102 = c3 * x98;
             let x103 = s3 * x99;
             let x104 = s3 * x98;
@@ -2367,149 +2358,148 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x117 = x111 - x116;
             let x118 = s4 * x23;
             let x119 = x118 * x60 + x113 * x58;
-            let x120 = k6 * (c5 * x117) - k21 * (s5 * x119);
+            let x120 = k5 * (c5 * x117) - k20 * (s5 * x119);
             let x121 = c4 * x28 - qd4 * x118;
             let x122 = -s5 * x27 - qd5 * x115 + c5 * x121;
             let x123 = x60 * x115 - x118 * x59;
             let x124 = x122 - x123;
-            let x125 = c4 * x120 - k6 * (s4 * x124);
-            let x126 = k22 * x33 - k13 * x42 - x125;
+            let x125 = c4 * x120 - k5 * (s4 * x124);
+            let x126 = k21 * x33 - k14 * x42 - x125;
             let x127 = s3 * x126;
-            let x128 = k21 * (c5 * x119) + k6 * (s5 * x117);
-            let x129 = k23 * x33 + k12 * x42 + x128;
+            let x128 = k20 * (c5 * x119) + k5 * (s5 * x117);
+            let x129 = k22 * x33 + k13 * x42 + x128;
             let x130 = c3 * x129;
             let x131 = x127 - x130;
-            let x132 = k6 * (c4 * x124) + s4 * x120;
-            let x133 = k24 * x33 - k14 * x34 + k16 * x28 + k17 * x41;
-            let x134 = k9 * x121 - k10 * (x52 * x118 - x22 * x49);
-            let x135 = k0 * x40 + k3 * x41;
-            let x136 = k0 * x17 + x135;
-            let x137 = k2 * c2 - k1 * x5 + k25 * x14;
+            let x132 = k5 * (c4 * x124) + s4 * x120;
+            let x133 = k23 * x33 - k15 * x34 + k17 * x28 + k18 * x41;
+            let x134 = k10 * x121 - k11 * (x52 * x118 - x22 * x49);
+            let x135 = k4 * x40 + k3 * x41;
+            let x136 = k4 * x17 + x135;
+            let x137 = k2 * c2 - k1 * x5 + k24 * x14;
             let x138 = k2 * s2 + k1 * x6 + k0 * x18;
             let x139 = c3 * x137 - s3 * x138;
-            let x140 = k26 * x33 - k0 * x42;
-            let x141 = x139 + x140;
-            let x142 = k5 * x122 - k4 * x123;
+            let x140 = k25 * x33 - k4 * x42;
+            let x141 = x140 + k5 * x139;
+            let x142 = k7 * x122 - k6 * x123;
             let x143 = x75 * (c6 * x118 + s6 * x113) - x115 * x74;
             let x144 = x75 * (c6 * x113 - s6 * x118) - x115 * x73;
             let x145 = c6 * x143 - s6 * x144;
-            let x146 = x142 + k6 * (s4 * x141 + c4 * x136) - k7 * x145;
+            let x146 = s4 * x141 + c4 * x136 + x142 - k8 * x145;
             let x147 = c5 * x27 + qd5 * x113 + s5 * x121;
-            let x148 = k8 * (x60 * x113 + x118 * x58) + k7 * x147;
+            let x148 = k9 * (x60 * x113 + x118 * x58) + k8 * x147;
             let x149 = s5 * x148;
             let x150 = x134 + x149 + c5 * x146;
             let x151 = x52 * x110 - x22 * x48;
             let x152 = s3 * x137 + c3 * x138;
-            let x153 = k25 * x33 + k3 * x42;
-            let x154 = k4 * x111 - k5 * x116;
+            let x153 = k26 * x33 + k3 * x42;
+            let x154 = k6 * x111 - k7 * x116;
             let x155 = s6 * x143 + c6 * x144;
-            let x156 = -x154 - k7 * x155
-                + k6 * (c5 * (c4 * x141 - s4 * x136) - s5 * (x152 + x153));
+            let x156 = -s5 * (x153 + k5 * x152) - x154 + c5 * (c4 * x141 - s4 * x136)
+                - k8 * x155;
             let dtau_dq52 = -x156;
-            let x157 = k11 * x151 - x156;
-            let x158 = k27 * x17 + x133 + k0 * x132 + c4 * x150 + s4 * x157;
-            let x159 = k19 * x35 + k15 * x42 + k17 * x40;
-            let x160 = k10 * x27 - k9 * (x110 * x49 + x118 * x48);
+            let x157 = k12 * x151 - x156;
+            let x158 = k27 * x17 + x133 + k0 * x132 + s4 * x157 + c4 * x150;
+            let x159 = k19 * x35 + k16 * x42 + k18 * x40;
+            let x160 = k11 * x27 - k10 * (x110 * x49 + x118 * x48);
             let x161 = c5 * x148;
             let x162 = x160 + x161 - s5 * x146;
             let dtau_dq42 = -x162;
-            let x163 = k28 * x17 + x159 + k3 * x132 + x162;
-            let x164 = k13 * x40 + k12 * x41 + x132;
+            let x163 = k28 * x17 + x159 + k29 * x132 + x162;
+            let x164 = k27 * x40 + k28 * x41 + k0 * x132;
             let x165 = c3 * x126;
             let x166 = s3 * x129;
             let dtau_dq12 = c2
-                * (k29 * x7 - k30 * x9 - k31 * x15 - k32 * (x12 - x13) + k33 * x16 + x107
+                * (k30 * x7 - k31 * x9 - k32 * x15 - k33 * (x12 - x13) + k34 * x16 + x107
                     + k1 * (x104 - x105) + x106)
                 + s2
-                    * (k34 * x8 + k32 * (qdd2 - x14) - k31 * (x11 - x13) + k33 * x17
-                        + k27 * x41 - k28 * x40 + k18 * x95 + x109 + k1 * (x103 + x102)
+                    * (k35 * x8 + k33 * (qdd2 - x14) - k32 * (x11 - x13) + k34 * x17
+                        + k27 * x41 - k28 * x40 + k4 * x95 + x109 + k1 * (x103 + x102)
                         - x108)
                 - s2
-                    * (k29 * x8 - k35 * x14 + k30 * x10 - k31 * x18 - k33 * x17
+                    * (k30 * x8 - k36 * x14 + k31 * x10 - k32 * x18 - k34 * x17
                         + k1 * x131 - s3 * x163 - c3 * x158)
                 - c2
-                    * (k34 * x7 - k36 * x14 + k32 * x18 - k33 * x16 + k0 * x164
-                        + c3 * x163 - k1 * (x166 + x165) - s3 * x158);
+                    * (k35 * x7 - k37 * x14 + k33 * x18 - k34 * x16 + x164 + c3 * x163
+                        - k1 * (x166 + x165) - s3 * x158);
             let x167 = x103 + x130 + x102 - x127;
-            let x168 = x25 + x140;
-            let x169 = x142 + k6 * (s4 * x168 + c4 * x135) - k7 * x145;
+            let x168 = x140 + k5 * x25;
+            let x169 = c4 * x135 + s4 * x168 + x142 - k8 * x145;
             let x170 = x134 + x149 + c5 * x169;
-            let dtau_dq53 = x154 + k7 * x155
-                - k6 * (c5 * (c4 * x168 - s4 * x135) - s5 * (x24 + x153));
-            let x171 = k11 * x151 + dtau_dq53;
-            let x172 = x133 + k0 * x132 + c4 * x170 + s4 * x171;
+            let dtau_dq53 = s5 * (x153 + k5 * x24) + x154 - c5 * (c4 * x168 - s4 * x135)
+                + k8 * x155;
+            let x171 = k12 * x151 + dtau_dq53;
+            let x172 = x133 + k0 * x132 + s4 * x171 + c4 * x170;
             let x173 = x160 + x161 - s5 * x169;
             let dtau_dq43 = -x173;
-            let x174 = x159 + k3 * x132 + x173;
+            let x174 = x159 + k29 * x132 + x173;
             let dtau_dq13 = c2
-                * (x107 - k0 * x164 - c3 * x174 + x106 + k1 * (x166 - x105 + x104 + x165)
+                * (x107 - x164 + x106 - c3 * x174 + k1 * (x166 - x105 + x104 + x165)
                     + s3 * x172)
-                - s2 * (-x109 - s3 * x174 + x108 - k1 * x167 - c3 * x172);
+                - s2 * (x108 - x109 - s3 * x174 - k1 * x167 - c3 * x172);
             let x175 = c5 * x49;
             let x176 = s5 * x49;
             let x177 = x175 * x59 - x176 * x58;
             let x178 = x53 + x177;
             let x179 = x175 * x58 - x48 * x60;
-            let x180 = k21 * (s5 * x179) + k6 * (c5 * x178);
+            let x180 = k20 * (s5 * x179) + k5 * (c5 * x178);
             let x181 = c5 * x54 - qd5 * x176;
             let x182 = x60 * x176 + x48 * x59;
             let x183 = x181 - x182;
-            let x184 = c4 * x180 - k6 * (x93 + (x94 - s4 * x183));
-            let x185 = k6 * (s5 * x178) - k21 * (c5 * x179);
+            let x184 = c4 * x180 - k5 * (x94 - s4 * x183 + x93);
+            let x185 = k5 * (s5 * x178) - k20 * (c5 * x179);
             let x186 = c3 * x185 + s3 * x184;
-            let x187 = s4 * x180 + k6 * (x91 - (x92 + c4 * x183));
+            let x187 = s4 * x180 + k5 * (-x92 - c4 * x183 + x91);
             let x188 = x75 * (c6 * x48 - s6 * x175) + x176 * x74;
             let x189 = x75 * (s6 * x48 + c6 * x175) - x176 * x73;
-            let x190 = k4 * x182 - k5 * x181 + k6 * x50 - k7 * (c6 * x188 + s6 * x189);
+            let x190 = k6 * x182 - k7 * x181 + x50 - k8 * (c6 * x188 + s6 * x189);
             let x191 = qd5 * x175 + s5 * x54;
-            let x192 = k8 * (x60 * x175 - x48 * x58) + k7 * x191;
-            let x193 = k10 * x56 + k9 * x54 + s5 * x192 - c5 * x190;
-            let dtau_dq54 = k4 * x53 + k5 * x177 + k6 * (c5 * x51)
-                + k7 * (s6 * x188 - c6 * x189);
-            let x194 = k11 * x57 - dtau_dq54;
-            let x195 = -c4 * x90 - k0 * x187 + s4 * x89 + c4 * x193 + s4 * x194;
-            let dtau_dq44 = k9 * (x48 * x48 - x49 * x49) + c5 * x192 + s5 * x190;
-            let x196 = k3 * x187 - dtau_dq44;
+            let dtau_dq64 = k8 * x191;
+            let x192 = k9 * (x60 * x175 - x48 * x58) + k8 * x191;
+            let x193 = k11 * x56 + k10 * x54 + s5 * x192 - c5 * x190;
+            let dtau_dq54 = k6 * x53 + k7 * x177 + c5 * x51
+                + k8 * (s6 * x188 - c6 * x189);
+            let x194 = k12 * x57 - dtau_dq54;
+            let x195 = s4 * x89 - c4 * x90 + s4 * x194 - k0 * x187 + c4 * x193;
+            let dtau_dq44 = k10 * (x48 * x48 - x49 * x49) + c5 * x192 + s5 * x190;
+            let x196 = k29 * x187 - dtau_dq44;
             let dtau_dq14 = s2 * (k1 * x186 + s3 * x196 - c3 * x195)
                 - c2
                     * (k0 * x187 + k1 * (c3 * x184 - s3 * x185) + c3 * x196 + s3 * x195);
-            let x197 = k21 * (s5 * x65) + k6 * (x83 + (x82 - c5 * x72));
-            let x198 = k6 * (s4 * x70) + c4 * x197;
-            let x199 = k21 * (c5 * x65) - k6 * (x81 - (s5 * x72 + x80));
+            let x197 = k20 * (s5 * x65) + k5 * (x83 - c5 * x72 + x82);
+            let x198 = k5 * (s4 * x70) + c4 * x197;
+            let x199 = k20 * (c5 * x65) + k5 * (s5 * x72 - x81 + x80);
             let x200 = s3 * x198 - c3 * x199;
-            let x201 = k6 * (c4 * x70) - s4 * x197;
+            let x201 = k5 * (c4 * x70) - s4 * x197;
             let x202 = x75 * (s6 * x59) - x58 * x74;
             let x203 = x75 * (c6 * x59) - x58 * x73;
-            let x204 = k5 * x62 - k4 * x66 - k7 * (c6 * x202 - s6 * x203);
-            let x205 = k8 * x67 + k7 * x61;
+            let x204 = k7 * x62 - k6 * x66 - k8 * (c6 * x202 - s6 * x203);
+            let x205 = k9 * x67 + k8 * x61;
             let x206 = -s5 * x205 - x88 + x87 - c5 * x204;
-            let x207 = -k5 * x72 - k7 * (s6 * x202 + c6 * x203)
-                + k6 * (c5 * x44 - s5 * x50);
+            let x207 = c5 * x44 - k7 * x72 - s5 * x50 - k8 * (s6 * x202 + c6 * x203);
             let dtau_dq55 = -x207;
             let x208 = k0 * x201 - s4 * x207 - c4 * x206;
             let dtau_dq45 = x86 - c5 * x205 + x85 + s5 * x204;
-            let x209 = k3 * x201 - dtau_dq45;
+            let x209 = k29 * x201 - dtau_dq45;
             let dtau_dq15 = -s2 * (k1 * x200 - s3 * x209 - c3 * x208)
                 - c2
                     * (k0 * x201 + c3 * x209 - k1 * (s3 * x199 + c3 * x198) - s3 * x208);
-            let x210 = k0 * x125 - k3 * x128;
-            let x211 = k37 * x33 - k16 * x42 - k15 * (x27 - x35);
-            let x212 = k13 * x139 + k12 * x152 + x211 - x210 + s4 * x150 - c4 * x157;
+            let x210 = k0 * x125 - k29 * x128;
+            let x211 = k38 * x33 - k17 * x42 - k16 * (x27 - x35);
+            let x212 = k14 * x139 + k13 * x152 + x211 - x210 - c4 * x157 + s4 * x150;
             let dtau_dq32 = -x212;
-            let dtau_dq22 = -k38 * c2 - k39 * s2 + k32 * x5 - k31 * x6 - k40 * x14
-                - k30 * x18 + k0 * x131 - x212;
-            let x213 = k12 * x24 + k13 * x25 + x211 - x210 + s4 * x170 - c4 * x171;
+            let dtau_dq22 = -k39 * c2 - k40 * s2 + k33 * x5 - k32 * x6 - k41 * x14
+                - k31 * x18 + k0 * x131 - x212;
+            let x213 = k13 * x24 + k14 * x25 + x211 - x210 - c4 * x171 + s4 * x170;
             let dtau_dq33 = -x213;
             let dtau_dq23 = -k0 * x167 - x213;
-            let x214 = k3 * x185 + x97 - k0 * x184 + x96 + c4 * x194 - s4 * x193;
+            let x214 = k29 * x185 + x97 + x96 + c4 * x194 - k0 * x184 - s4 * x193;
             let dtau_dq34 = -x214;
             let dtau_dq24 = -k0 * x186 - x214;
-            let x215 = k3 * x199 + c4 * x207 + k0 * x198 - s4 * x206;
+            let x215 = k29 * x199 + c4 * x207 + k0 * x198 - s4 * x206;
             let dtau_dq35 = -x215;
             let dtau_dq25 = k0 * x200 - x215;
-            let dtau_dq62 = -k7 * x147;
-            let dtau_dq64 = k7 * x191;
-            let dtau_dq65 = -k7 * x61;
+            let dtau_dq62 = -k8 * x147;
+            let dtau_dq65 = -k8 * x61;
             let x216 = c2 * c3 - s2 * s3;
             let x217 = x216 * x23;
             let x218 = c3 * s2 + c2 * s3;
@@ -2525,143 +2515,142 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x228 = x224 - x227;
             let x229 = s4 * x218;
             let x230 = x229 * x60 + x225 * x58;
-            let x231 = k6 * (c5 * x228) - k21 * (s5 * x230);
+            let x231 = k5 * (c5 * x228) - k20 * (s5 * x230);
             let x232 = c4 * x222 - qd4 * x229;
             let x233 = c3 * x221 + s3 * x220 + qd3 * x218;
             let x234 = qd5 * x226 - s5 * x233 + c5 * x232;
             let x235 = x226 * x60 + x229 * x59;
             let x236 = x234 + x235;
-            let x237 = c4 * x231 - k6 * (s4 * x236);
-            let x238 = k22 * x217 - k13 * x219 + x237;
+            let x237 = c4 * x231 - k5 * (s4 * x236);
+            let x238 = k21 * x217 - k14 * x219 + x237;
             let x239 = x218 * x22;
-            let x240 = k21 * (c5 * x230) + k6 * (s5 * x228);
-            let x241 = k12 * x219 - k23 * x239 - x240;
+            let x240 = k20 * (c5 * x230) + k5 * (s5 * x228);
+            let x241 = k13 * x219 - k22 * x239 - x240;
             let x242 = s3 * x238 - c3 * x241;
             let x243 = s2 * x4 + c2 * x3;
             let x244 = c2 * x4;
-            let x245 = k6 * (c4 * x236) + s4 * x231;
+            let x245 = k5 * (c4 * x236) + s4 * x231;
             let x246 = s2 * x3;
-            let x247 = k25 * x221 - k41 * (x244 + x246);
+            let x247 = k24 * x221 - k42 * (x244 + x246);
             let x248 = x26 * x216;
             let x249 = (x26 * x218).value();
             let x250 = x249 + x233;
             let x251 = x248 + x222;
-            let x252 = x247 + k3 * x250 + k0 * x251;
-            let x253 = k25 * (c3 * x244) - k0 * (s3 * x243);
-            let x254 = k26 * x217 + x253 - k0 * x219;
+            let x252 = k5 * x247 + k3 * x250 + k4 * x251;
+            let x253 = k24 * (c3 * x244) - k0 * (s3 * x243);
+            let x254 = k25 * x217 - k4 * x219 + k5 * x253;
             let x255 = (c6 * x229 + s6 * x225) * x75 + x226 * x74;
             let x256 = (c6 * x225 - s6 * x229) * x75 + x226 * x73;
-            let x257 = k5 * x234 + k4 * x235 + k6 * (c4 * x252 - s4 * x254)
-                - k7 * (c6 * x255 - s6 * x256);
+            let x257 = k7 * x234 + c4 * x252 - s4 * x254 + k6 * x235
+                - k8 * (c6 * x255 - s6 * x256);
             let x258 = c5 * x233 + qd5 * x225 + s5 * x232;
-            let x259 = k7 * x258 + k8 * (x225 * x60 + x229 * x58);
-            let x260 = k9 * x232 - k10 * (x229 * x52 + x216 * x49) + s5 * x259
+            let x259 = k8 * x258 + k9 * (x225 * x60 + x229 * x58);
+            let x260 = k10 * x232 - k11 * (x229 * x52 + x216 * x49) + s5 * x259
                 + c5 * x257;
-            let x261 = k25 * (s3 * x244) + k0 * (c3 * x243);
-            let dtau_dqd51 = k4 * x224 - k5 * x227
-                + k6
-                    * (c5 * (c4 * x254 + s4 * x252)
-                        - s5 * (k3 * x219 - k25 * x239 + x261))
-                + k7 * (s6 * x255 + c6 * x256);
-            let x262 = k11 * (x223 * x52 + x216 * x48) + dtau_dqd51;
-            let x263 = k24 * x217 - k14 * x248 - k16 * x222 - k13 * x247 - k17 * x250
+            let x261 = k24 * (s3 * x244) + k0 * (c3 * x243);
+            let dtau_dqd51 = k6 * x224 - s5 * (k3 * x219 - k26 * x239 + k5 * x261)
+                - k7 * x227 + c5 * (c4 * x254 + s4 * x252)
+                + k8 * (s6 * x255 + c6 * x256);
+            let x262 = k12 * (x223 * x52 + x216 * x48) + dtau_dqd51;
+            let x263 = k23 * x217 - k15 * x248 - k17 * x222 - k14 * x247 - k18 * x250
                 - k0 * x245 - s4 * x262 - c4 * x260;
-            let x264 = k10 * x233 - k9 * (x223 * x49 + x229 * x48) + c5 * x259
+            let x264 = k11 * x233 - k10 * (x223 * x49 + x229 * x48) + c5 * x259
                 - s5 * x257;
             let dtau_dqd41 = -x264;
-            let x265 = k15 * x219 - k19 * x249 - k12 * x247 - k17 * x251 - k3 * x245
+            let x265 = k16 * x219 - k19 * x249 - k13 * x247 - k18 * x251 - k29 * x245
                 - x264;
             let dtau_dqd11 = s2
-                * (k42 * x220 + k43 * x221 - k35 * x244 - k31 * x243 + k1 * x242
-                    - s3 * x265 - c3 * x263) + k44
+                * (k43 * x220 + k44 * x221 - k36 * x244 - k32 * x243 + k1 * x242
+                    - s3 * x265 - c3 * x263) + k45
                 - c2
-                    * (k43 * x220 + k34 * x221 - k36 * x246 - k32 * x243 + k28 * x250
+                    * (k44 * x220 + k35 * x221 - k37 * x246 - k33 * x243 + k28 * x250
                         + k27 * x251 + k0 * x245 + k1 * (s3 * x241 + c3 * x238)
                         - c3 * x265 + s3 * x263);
             let x266 = x118 - qd4 * s4;
             let x267 = x2 * x59 - x1 * x58;
             let x268 = x266 + x267;
             let x269 = x2 * x58 - c4 * x60;
-            let x270 = k21 * (s5 * x269) + k6 * (c5 * x268);
+            let x270 = k20 * (s5 * x269) + k5 * (c5 * x268);
             let x271 = x110 - qd4 * c4;
             let x272 = x112 - qd5 * x1 - c5 * x271;
             let x273 = c4 * x59;
             let x274 = x1 * x60 + x273;
             let x275 = x272 - x274;
-            let x276 = k6 * (s4 * x275) + c4 * x270;
-            let x277 = k22 * x26 + x276;
-            let x278 = k6 * (s5 * x268) - k21 * (c5 * x269);
-            let x279 = k23 * x26 + x278;
+            let x276 = k5 * (s4 * x275) + c4 * x270;
+            let x277 = k21 * x26 + x276;
+            let x278 = k5 * (s5 * x268) - k20 * (c5 * x269);
+            let x279 = k22 * x26 + x278;
             let x280 = c3 * x279 + s3 * x277;
-            let x281 = s4 * x270 - k6 * (c4 * x275);
-            let x282 = k24 * x26 + k45 * x22 + k46 * x23;
-            let x283 = k9 * x271 - k10 * (c4 * x52);
-            let x284 = k26 * x22 + k25 * x23;
-            let x285 = k25 * x3 + x284;
+            let x281 = s4 * x270 - k5 * (c4 * x275);
+            let x282 = k23 * x26 + k46 * x22 + k47 * x23;
+            let x283 = k10 * x271 - k11 * (c4 * x52);
+            let x284 = k25 * x22 + k26 * x23;
+            let x285 = k26 * x3 + x284;
             let x286 = qd2 * c3;
-            let x287 = k26 * x26 + k25 * x286;
-            let x288 = k5 * x272 - k4 * x274;
+            let x287 = k25 * x26 + k26 * x286;
+            let x288 = k7 * x272 - k6 * x274;
             let x289 = (c4 * c6 - s6 * x2) * x75 + x1 * x74;
             let x290 = (c4 * s6 + c6 * x2) * x75 - x1 * x73;
             let x291 = c6 * x289 + s6 * x290;
-            let x292 = k6 * (c4 * x285 - s4 * x287) - x288 - k7 * x291;
+            let x292 = c4 * x285 - s4 * x287 - x288 - k8 * x291;
             let x293 = qd5 * x2 - x114 - s5 * x271;
-            let x294 = k7 * x293 + k8 * (x2 * x60 - c4 * x58);
+            let dtau_dqd62 = k8 * x293;
+            let x294 = k8 * x293 + k9 * (x2 * x60 - c4 * x58);
             let x295 = s5 * x294;
             let x296 = x283 - x295 + c5 * x292;
             let x297 = s4 * x52;
             let x298 = qd2 * s3;
-            let x299 = k4 * x266 + k5 * x267;
+            let x299 = k6 * x266 + k7 * x267;
             let x300 = s6 * x289 - c6 * x290;
-            let dtau_dqd52 = k47 * (s5 * (x26 - x298))
-                + k6 * (c5 * (c4 * x287 + s4 * x285)) + x299 + k7 * x300;
-            let x301 = k11 * x297 - dtau_dqd52;
+            let dtau_dqd52 = k26 * (s5 * (x26 - x298)) + c5 * (c4 * x287 + s4 * x285)
+                + x299 + k8 * x300;
+            let x301 = k12 * x297 - dtau_dqd52;
             let x302 = k48 * x3 + x282 + k0 * x281 - s4 * x301 + c4 * x296;
-            let x303 = k19 * x22 + k45 * x23;
-            let x304 = k10 * x22 + k9 * (s4 * x49 - c4 * x48);
+            let x303 = k19 * x22 + k46 * x23;
+            let x304 = k11 * x22 + k10 * (s4 * x49 - c4 * x48);
             let x305 = c5 * x294;
             let x306 = x304 - x305 - s5 * x292;
             let dtau_dqd42 = -x306;
-            let x307 = k49 * x3 + x303 + k3 * x281 + x306;
+            let x307 = k49 * x3 + x303 + k29 * x281 + x306;
             let x308 = k49 * x22 + k48 * x23 + k0 * x281 + k1 * (c3 * x277 - s3 * x279);
             let dtau_dqd12 = s2
-                * (k35 * qd2 + k43 * x3 + k42 * x4 + k1 * x280 + s3 * x307 + c3 * x302)
-                - c2 * (k36 * qd2 + k34 * x3 + k43 * x4 + c3 * x307 + x308 - s3 * x302);
-            let x309 = k50 * x46 - k6 * (c4 * x284) + x288 + k7 * x291;
+                * (k36 * qd2 + k44 * x3 + k43 * x4 + k1 * x280 + s3 * x307 + c3 * x302)
+                - c2 * (k37 * qd2 + k35 * x3 + k44 * x4 + c3 * x307 + x308 - s3 * x302);
+            let x309 = k25 * x46 - c4 * x284 + x288 + k8 * x291;
             let x310 = x283 - x295 - c5 * x309;
-            let dtau_dqd53 = k47 * (x26 * s5) + k6 * (c5 * (k26 * x47 + s4 * x284))
-                + x299 + k7 * x300;
-            let x311 = k11 * x297 - dtau_dqd53;
+            let dtau_dqd53 = k26 * (x26 * s5) + c5 * (k25 * x47 + s4 * x284) + x299
+                + k8 * x300;
+            let x311 = k12 * x297 - dtau_dqd53;
             let x312 = x282 + k0 * x281 - s4 * x311 + c4 * x310;
             let x313 = x304 - x305 + s5 * x309;
             let dtau_dqd43 = -x313;
-            let x314 = x303 + k3 * x281 + x313;
+            let x314 = x303 + k29 * x281 + x313;
             let dtau_dqd13 = s2 * (k1 * x280 + s3 * x314 + c3 * x312)
                 - c2 * (c3 * x314 + x308 - s3 * x312);
             let x315 = c5 * x58;
             let x316 = s5 * x59 + x315;
             let x317 = x48 - x316;
             let x318 = s5 * x58;
-            let x319 = k6 * (c5 * x317) - k21 * (s5 * x318);
+            let x319 = k5 * (c5 * x317) - k20 * (s5 * x318);
             let x320 = x175 - qd5 * c5;
             let x321 = c5 * x60;
             let x322 = x320 - x321;
-            let x323 = k6 * (s4 * x322) + c4 * x319;
-            let x324 = k21 * (c5 * x318) + k6 * (s5 * x317);
+            let x323 = k5 * (s4 * x322) + c4 * x319;
+            let x324 = k20 * (c5 * x318) + k5 * (s5 * x317);
             let x325 = c3 * x324 + s3 * x323;
-            let x326 = s4 * x319 - k6 * (c4 * x322);
+            let x326 = s4 * x319 - k5 * (c4 * x322);
             let x327 = (s5 * s6) * x75 + c5 * x74;
             let x328 = (c6 * s5) * x75 + c5 * x73;
-            let x329 = k5 * x320 - k4 * x321 + k7 * (c6 * x327 - s6 * x328);
+            let x329 = k7 * x320 - k6 * x321 + k8 * (c6 * x327 - s6 * x328);
             let x330 = s5 * x60;
             let x331 = qd5 * s5 - x176;
-            let x332 = k8 * x330 + k7 * x331;
-            let x333 = k51 * x49 - s5 * x332 + c5 * x329;
-            let dtau_dqd54 = k4 * x48 - k5 * x316 + k7 * (s6 * x327 + c6 * x328);
-            let x334 = k11 * x48 + dtau_dqd54;
+            let x332 = k9 * x330 + k8 * x331;
+            let x333 = k50 * x49 - s5 * x332 + c5 * x329;
+            let dtau_dqd54 = k6 * x48 - k7 * x316 + k8 * (s6 * x327 + c6 * x328);
+            let x334 = k12 * x48 + dtau_dqd54;
             let x335 = k0 * x326 + s4 * x334 - c4 * x333;
             let x336 = c5 * x332 + s5 * x329;
-            let x337 = k3 * x326 + x336;
+            let x337 = k29 * x326 + x336;
             let dtau_dqd14 = s2 * (k1 * x325 + s3 * x337 + c3 * x335)
                 - c2
                     * (k0 * x326 + k1 * (c3 * x323 - s3 * x324) + c3 * x337 - s3 * x335);
@@ -2670,49 +2659,48 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x340 = x273 - s4 * x330;
             let x341 = c6 * x75;
             let x342 = s6 * x75;
-            let x343 = k52 * x59 - k7 * (c6 * x341 + s6 * x342);
-            let x344 = k53 * x318 + c5 * x343;
+            let x343 = k51 * x59 - k8 * (c6 * x341 + s6 * x342);
+            let x344 = k52 * x318 + c5 * x343;
             let x345 = s6 * x341 - c6 * x342;
-            let x346 = k47 * x340 + k7 * (s4 * x345) + c4 * x344;
-            let x347 = k53 * x315 - s5 * x343;
+            let x346 = k26 * x340 + k8 * (s4 * x345) + c4 * x344;
+            let x347 = k52 * x315 - s5 * x343;
             let dtau_dqd45 = -x347;
-            let x348 = k50 * x340 + x347;
-            let dtau_dqd15 = -s2 * (k54 * x339 - s3 * x348 - c3 * x346)
+            let x348 = k25 * x340 + x347;
+            let dtau_dqd15 = -s2 * (k53 * x339 - s3 * x348 - c3 * x346)
                 - c2
-                    * (k47 * x340 - k54 * (s3 * x321 + c3 * x338) + c3 * x348
+                    * (k26 * x340 - k53 * (s3 * x321 + c3 * x338) + c3 * x348
                         - s3 * x346);
             let x349 = c6 * x74 - s6 * x73;
             let x350 = c5 * x349;
             let x351 = s6 * x74 + c6 * x73;
-            let dtau_dqd56 = k7 * x351;
+            let dtau_dqd56 = k8 * x351;
             let x352 = c4 * x350 - s4 * x351;
             let x353 = s5 * x349;
-            let dtau_dqd46 = -k7 * x353;
-            let dtau_dqd16 = -k7
+            let dtau_dqd46 = -k8 * x353;
+            let dtau_dqd16 = -k8
                 * (s2 * (c3 * x352 - s3 * x353) + c2 * (c3 * x353 + s3 * x352));
-            let x354 = k16 * x219 - k15 * (x233 - x249) - k45 * (x217 - x239)
-                - k13 * x253 - k12 * x261 + k3 * x240 - k0 * x237 - c4 * x262
+            let x354 = k17 * x219 - k16 * (x233 - x249) - k46 * (x217 - x239)
+                - k14 * x253 - k13 * x261 + k29 * x240 - k0 * x237 - c4 * x262
                 + s4 * x260;
             let dtau_dqd31 = -x354;
-            let dtau_dqd21 = k30 * x243 + k43 * (x244 - x246) - k0 * x242 - x354;
-            let x355 = k0 * x276 - k3 * x278;
+            let dtau_dqd21 = k31 * x243 + k44 * (x244 - x246) - k0 * x242 - x354;
+            let x355 = k0 * x276 - k29 * x278;
             let dtau_dqd32 = k48 * x286 + k49 * x298 + x355 - c4 * x301 - s4 * x296;
-            let dtau_dqd22 = dtau_dqd32 + k55 - k0 * x280;
+            let dtau_dqd22 = dtau_dqd32 + k54 - k0 * x280;
             let x356 = x355 - c4 * x311 - s4 * x310;
             let dtau_dqd23 = x356 - k0 * x280;
-            let dtau_dqd34 = k0 * x323 - k3 * x324 + c4 * x334 + s4 * x333;
+            let dtau_dqd34 = k0 * x323 - k29 * x324 + c4 * x334 + s4 * x333;
             let dtau_dqd24 = dtau_dqd34 - k0 * x325;
-            let x357 = k50 * x321 + k47 * x338 - k7 * (c4 * x345) + s4 * x344;
+            let x357 = k25 * x321 + k26 * x338 - k8 * (c4 * x345) + s4 * x344;
             let dtau_dqd35 = -x357;
-            let dtau_dqd25 = k47 * x339 - x357;
-            let dtau_dqd26 = k7 * (c4 * x351 + s4 * x350);
-            let dtau_dqd33 = x356 + k56;
-            let dtau_dqd44 = -x336 + k57;
-            let dtau_dqd55 = k7 * x345 + k58;
-            let dtau_dqd61 = -k7 * x258;
-            let dtau_dqd62 = k7 * x293;
-            let dtau_dqd64 = -k7 * x331;
-            let dtau_dqd65 = -k7 * x58;
+            let dtau_dqd25 = k26 * x339 - x357;
+            let dtau_dqd26 = k8 * (c4 * x351 + s4 * x350);
+            let dtau_dqd33 = x356 + k55;
+            let dtau_dqd44 = -x336 + k56;
+            let dtau_dqd55 = k8 * x345 + k57;
+            let dtau_dqd61 = -k8 * x258;
+            let dtau_dqd64 = -k8 * x331;
+            let dtau_dqd65 = -k8 * x58;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -2799,7 +2787,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                         dtau_dqd62.get(),
                         dtau_dqd64.get(),
                         dtau_dqd65.get(),
-                        k59.get(),
+                        k58.get(),
                     ],
                 ),
             )
@@ -2813,7 +2801,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 1380 additions, 1933 multiplications, 27 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 1369 additions, 1909 multiplications, 27 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2871,43 +2859,43 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k6: Value<Real, F> = Value::constant(0.00020216);
             let k7: Value<Real, F> = Value::constant(0.00005054);
             let k8: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k9: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k9: Value<Real, F> = Value::constant(0.0024871679999999997);
             let k10: Value<Real, F> = Value::constant(0.00054162);
             let k11: Value<Real, F> = Value::constant(2.0);
-            let k12: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k12: Value<Real, F> = Value::constant(0.00011692799999999998);
             let k13: Value<Real, F> = Value::constant(0.0028799999999999997);
             let k14: Value<Real, F> = Value::constant(0.025374999999999998);
             let k15: Value<Real, F> = Value::constant(0.8913300000000002);
             let k16: Value<Real, F> = Value::constant(0.011273199);
             let k17: Value<Real, F> = Value::constant(0.0047376);
             let k18: Value<Real, F> = Value::constant(0.15005);
-            let k19: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k20: Value<Real, F> = Value::constant(0.5);
-            let k21: Value<Real, F> = Value::constant(0.4318);
-            let k22: Value<Real, F> = Value::constant(0.8636);
-            let k23: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k19: Value<Real, F> = Value::constant(0.5);
+            let k20: Value<Real, F> = Value::constant(0.16255992275000003);
+            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k22: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k23: Value<Real, F> = Value::constant(0.8636);
             let k24: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k25: Value<Real, F> = Value::constant(0.0070992);
+            let k25: Value<Real, F> = Value::constant(0.0141984);
             let k26: Value<Real, F> = Value::constant(0.6903913435);
             let k27: Value<Real, F> = Value::constant(0.023751);
             let k28: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k29: Value<Real, F> = Value::constant(3.9375722542670006);
-            let k30: Value<Real, F> = Value::constant(0.000000000001);
-            let k31: Value<Real, F> = Value::constant(0.0000000000039375722542670005);
-            let k32: Value<Real, F> = Value::constant(0.19079062612368);
-            let k33: Value<Real, F> = Value::constant(4.0);
-            let k34: Value<Real, F> = Value::constant(0.00040432);
-            let k35: Value<Real, F> = Value::constant(9.81);
-            let k36: Value<Real, F> = Value::constant(0.0203);
-            let k37: Value<Real, F> = Value::constant(0.00024216);
-            let k38: Value<Real, F> = Value::constant(0.00004);
-            let k39: Value<Real, F> = Value::constant(0.0004);
-            let k40: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k41: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k42: Value<Real, F> = Value::constant(0.0013);
-            let k43: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k44: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k45: Value<Real, F> = Value::constant(0.0141984);
+            let k29: Value<Real, F> = Value::constant(0.8009306010000002);
+            let k30: Value<Real, F> = Value::constant(3.9375722542670006);
+            let k31: Value<Real, F> = Value::constant(0.000000000001);
+            let k32: Value<Real, F> = Value::constant(0.0000000000039375722542670005);
+            let k33: Value<Real, F> = Value::constant(0.19079062612368);
+            let k34: Value<Real, F> = Value::constant(4.0);
+            let k35: Value<Real, F> = Value::constant(0.00040432);
+            let k36: Value<Real, F> = Value::constant(9.81);
+            let k37: Value<Real, F> = Value::constant(0.4318);
+            let k38: Value<Real, F> = Value::constant(0.00024216);
+            let k39: Value<Real, F> = Value::constant(0.00004);
+            let k40: Value<Real, F> = Value::constant(0.0004);
+            let k41: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k42: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k43: Value<Real, F> = Value::constant(0.0013);
+            let k44: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k45: Value<Real, F> = Value::constant(0.1462527999999994);
             let k46: Value<Real, F> = Value::constant(3.3499752040000006);
             let k47: Value<Real, F> = Value::constant(0.010956925);
             let k48: Value<Real, F> = Value::constant(0.3848762940000001);
@@ -2927,36 +2915,38 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k62: Value<Real, F> = Value::constant(2.9649125000000005);
             let k63: Value<Real, F> = Value::constant(37.2347379);
             let k64: Value<Real, F> = Value::constant(1.024164);
-            let k65: Value<Real, F> = Value::constant(3.9804259903721997);
-            let k66: Value<Real, F> = Value::constant(6.364196549999999);
-            let k67: Value<Real, F> = Value::constant(0.7250350500000002);
-            let k68: Value<Real, F> = Value::constant(0.41164522969715195);
-            let k69: Value<Real, F> = Value::constant(1.06831142);
-            let k70: Value<Real, F> = Value::constant(0.21670373999999998);
-            let k71: Value<Real, F> = Value::constant(0.42728302093540005);
-            let k72: Value<Real, F> = Value::constant(0.85444524);
-            let k73: Value<Real, F> = Value::constant(0.18843826000000008);
-            let k74: Value<Real, F> = Value::constant(0.2158232532732);
-            let k75: Value<Real, F> = Value::constant(0.55443978);
-            let k76: Value<Real, F> = Value::constant(0.25076322000000006);
-            let k77: Value<Real, F> = Value::constant(0.0406);
+            let k65: Value<Real, F> = Value::constant(0.0070992);
+            let k66: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k67: Value<Real, F> = Value::constant(6.364196549999999);
+            let k68: Value<Real, F> = Value::constant(0.7250350500000002);
+            let k69: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k70: Value<Real, F> = Value::constant(1.06831142);
+            let k71: Value<Real, F> = Value::constant(0.21670373999999998);
+            let k72: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k73: Value<Real, F> = Value::constant(0.85444524);
+            let k74: Value<Real, F> = Value::constant(0.18843826000000008);
+            let k75: Value<Real, F> = Value::constant(0.2158232532732);
+            let k76: Value<Real, F> = Value::constant(0.55443978);
+            let k77: Value<Real, F> = Value::constant(0.25076322000000006);
             let k78: Value<Real, F> = Value::constant(0.0057599999999999995);
             let k79: Value<Real, F> = Value::constant(0.050749999999999997);
             let k80: Value<Real, F> = Value::constant(1.7826600000000004);
             let k81: Value<Real, F> = Value::constant(0.3001);
             let k82: Value<Real, F> = Value::constant(0.0094752);
-            let k83: Value<Real, F> = Value::constant(0.047502);
-            let k84: Value<Real, F> = Value::constant(1.380782687);
-            let k85: Value<Real, F> = Value::constant(0.022546398);
-            let k86: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k87: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k88: Value<Real, F> = Value::constant(0.02191385);
-            let k89: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k90: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k91: Value<Real, F> = Value::constant(0.00044);
-            let k92: Value<Real, F> = Value::constant(0.045092796);
-            let k93: Value<Real, F> = Value::constant(0.0283968);
-            let k94: Value<Real, F> = Value::constant(1.0);
+            let k83: Value<Real, F> = Value::constant(0.0203);
+            let k84: Value<Real, F> = Value::constant(0.047502);
+            let k85: Value<Real, F> = Value::constant(1.380782687);
+            let k86: Value<Real, F> = Value::constant(0.022546398);
+            let k87: Value<Real, F> = Value::constant(0.6837699160000001);
+            let k88: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k89: Value<Real, F> = Value::constant(0.02191385);
+            let k90: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k91: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k92: Value<Real, F> = Value::constant(0.00044);
+            let k93: Value<Real, F> = Value::constant(0.045092796);
+            let k94: Value<Real, F> = Value::constant(0.0283968);
+            let k95: Value<Real, F> = Value::constant(8.0);
+            let k96: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -3007,859 +2997,846 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x41 = k7 * x23 - k8;
             let x42 = (x39 * x41).value();
             let x43 = x40 * x41;
-            let x44 = k1 * c5 - k2 * x1;
-            let x45 = k9 * x1 + k10 + k7 * x23 + k11 * x44 + x42;
-            let x46 = k2 * x2 + k11 * x43;
-            let x47 = k12 * c5 + x25 - k11 * x44;
-            let x48 = k7 * x23 + k10 + k11 * x44 - x42;
-            let x49 = k13 * x1 - k14;
-            let x50 = k13 * c5 + k15;
-            let x51 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
-            let x52 = x29 + k17;
-            let x53 = c3 * x50 - s3 * x49;
-            let x54 = s3 * x50 + c3 * x49;
-            let x55 = c3 * x46 - s3 * x52;
-            let x56 = k18 * x54 - x55;
-            let x57 = k18 * x53 + c3 * x52 + s3 * x46;
-            let x58 = s2 * x57 + c2 * x56;
-            let x59 = c3 * c3 - s3 * s3;
-            let x60 = c3 * s3;
-            let x61 = x45 + k19 - x47;
-            let x62 = x45 + k19 + x47;
-            let x63 = x59 * x62;
-            let x64 = x60 * x51;
-            let x65 = k11 * x64 + k20 * x63;
-            let x66 = (x60 * x62).value();
-            let x67 = (x59 * x51).value();
-            let x68 = x66 - x67;
-            let x69 = k3 * x2 - k21 * x54;
-            let x70 = k22 * x54 + k11 * x69 + k20 * x61 + x65;
-            let x71 = k11 * x69 + k20 * x61 - x65;
-            let x72 = k23 * x2 - k24 - x48 - k11 * x69;
-            let x73 = x67 + k25 + k21 * x53 - x66;
-            let x74 = k1 * x2 + k26 - k18 * x54 + x55;
-            let x75 = x57 + k27;
-            let x76 = c2 * x74 - s2 * x75;
-            let x77 = c2 * c2 - s2 * s2;
-            let x78 = c2 * s2;
-            let x79 = x70 - k28 - x71;
-            let x80 = k11 * (x78 * x73) - k20 * (x70 - k28 + x71 - x77 * x79);
-            let x81 = x80 - k29;
-            let pivot1 = -x81;
-            if !(pivot1.get() > (-k30 * x80 + k31).get()) {
+            let x44 = k9 * c5 + k10 + k7 * x23 + x42;
+            let x45 = k2 * x2 + k11 * x43;
+            let x46 = k12 * x1 + x25;
+            let x47 = k9 * c5 + k10 - k12 * x1 + k7 * x23 - x42;
+            let x48 = k13 * x1 - k14;
+            let x49 = k13 * c5 + k15;
+            let x50 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
+            let x51 = x29 + k17;
+            let x52 = c3 * x49 - s3 * x48;
+            let x53 = s3 * x49 + c3 * x48;
+            let x54 = c3 * x45 - s3 * x51;
+            let x55 = k18 * x53 - x54;
+            let x56 = k18 * x52 + c3 * x51 + s3 * x45;
+            let x57 = s2 * x56 + c2 * x55;
+            let x58 = c3 * c3 - s3 * s3;
+            let x59 = c3 * s3;
+            let x60 = k19 * (x44 - x46) + k20;
+            let x61 = x46 + k21 + x44;
+            let x62 = x58 * x61;
+            let x63 = x59 * x50;
+            let x64 = k11 * x63 + k19 * x62;
+            let x65 = x59 * x61 - x58 * x50;
+            let x66 = k22 * x2 + x60 + x64;
+            let x67 = k22 * x2 - k23 * x53 + x60 - x64;
+            let x68 = x47 + k24 - k23 * x53;
+            let x69 = k23 * x52 + k25 - k11 * x65;
+            let x70 = k1 * x2 + k26 - k18 * x53 + x54;
+            let x71 = x56 + k27;
+            let x72 = c2 * x70 - s2 * x71;
+            let x73 = c2 * c2 - s2 * s2;
+            let x74 = c2 * s2;
+            let x75 = x66 - k28 - x67;
+            let x76 = x74 * x69 + k29 - k19 * (x66 + x67 - x73 * x75);
+            let x77 = x76 - k30;
+            let pivot1 = -x77;
+            if !(pivot1.get() > (-k31 * x76 + k32).get()) {
                 return ::core::option::Option::None;
             }
-            let x82 = x25 - k32;
-            let x83 = k22 * x53 - k11 * x68;
-            let x84 = x37 + s2 * (k3 * x30 + x34);
-            let x85 = x21 + s2 * (k3 * x14 - x18);
-            let x86 = k3 * x1 + k1 * x30;
-            let x87 = k9 * x2 + k33 * x43;
-            let x88 = k9 * x2 - k33 * x43;
-            let x89 = k20 * (x59 * x87) - k11 * (x60 * x29);
-            let x90 = k12 * x30 - k11 * x86 - k20 * x88 + x89;
-            let x91 = k11 * x86 + k20 * x88 + x89;
-            let x92 = k2 * x1 + k11 * x42;
-            let x93 = x33 - c3 * x92;
-            let x94 = c2 * (k3 * x31 + x32 + s3 * x92);
-            let x95 = x94 + s2 * (k1 * x1 + k3 * x30 - x93);
-            let x96 = x94 + s2 * (k3 * x30 - x93);
-            let x97 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
+            let x78 = x25 - k33;
+            let x79 = k23 * x52 - k11 * x65;
+            let x80 = x37 + s2 * (k3 * x30 + x34);
+            let x81 = x21 + s2 * (k3 * x14 - x18);
+            let x82 = k12 * x2 + k34 * x43;
+            let x83 = k2 * x2 - k11 * x43;
+            let x84 = k19 * (x58 * x82) - k11 * (x59 * x29);
+            let x85 = k22 * x1 + x83 - x84;
+            let x86 = k22 * x1 + k9 * x30 + x83 + x84;
+            let x87 = k2 * x1 + k11 * x42;
+            let x88 = x33 - c3 * x87;
+            let x89 = c2 * (k3 * x31 + x32 + s3 * x87);
+            let x90 = x89 + s2 * (k1 * x1 + k3 * x30 - x88);
+            let x91 = x89 + s2 * (k3 * x30 - x88);
+            let x92 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
                 - c2 * (k1 * x2 + k3 * x3 + k2 * x30 - s3 * x29);
-            let x98 = k0 * c4 + k1 * x8;
-            let x99 = k1 * x8 - k3 * x17;
-            let x100 = s2 * (k2 * x13 - k3 * x16 + c3 * x98)
-                - c2 * (k2 * x12 + x99 - s3 * x98);
-            let x101 = s2 * x30 + c2 * x31;
-            let x102 = k1 * x30 + x87;
-            let x103 = k1 * x4 - x27;
-            let x104 = x10 - k1 * x16;
-            let x105 = k3 * x9 - k1 * x14;
-            let x106 = k1 * s5 + k2 * x8;
-            let x107 = (x24 * x39).value();
-            let x108 = k9 * x8 - k11 * x106 - k6 * (x24 + x107);
-            let x109 = k12 * s5 + k34 * x24 - k11 * x106;
-            let x110 = x109 + x108;
-            let x111 = x108 - x109;
-            let x112 = c4 * x23;
-            let x113 = k2 * s5 + k1 * x8 + k6 * x112;
-            let x114 = k20 * (x59 * x111) - k11 * (x60 * x113);
-            let x115 = k12 * x14 + k11 * x105 + k20 * x110 + x114;
-            let x116 = k11 * x105 + k20 * x110 - x114;
-            let x117 = k2 * x9 - k34 * (x24 * x40);
-            let x118 = k1 * x9 + k6 * (s4 * x23);
-            let x119 = c3 * x117 - s3 * x118;
-            let x120 = c2 * (k3 * x15 - s3 * x117 - c3 * x118);
-            let x121 = s2 * (k1 * x9 - k3 * x14 + x119) - x120;
-            let x122 = x120 + s2 * (k3 * x14 - x119);
-            let x123 = k1 * x8 + k6 * x112;
-            let x124 = k2 * x8 - k34 * x24;
-            let x125 = s2 * (k3 * x16 - s3 * x124 - c3 * x123)
-                + c2 * (x99 + c3 * x124 - s3 * x123);
-            let x126 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
+            let x93 = k0 * c4 + k1 * x8;
+            let x94 = k1 * x8 - k3 * x17;
+            let x95 = s2 * (k2 * x13 - k3 * x16 + c3 * x93)
+                - c2 * (k2 * x12 + x94 - s3 * x93);
+            let x96 = s2 * x30 + c2 * x31;
+            let x97 = k1 * x30 + x82;
+            let x98 = k1 * x4 - x27;
+            let x99 = x10 - k1 * x16;
+            let x100 = (x24 * x39).value();
+            let x101 = k9 * s5 + k6 * (x24 + x100);
+            let x102 = k12 * x8 - k35 * x24;
+            let x103 = x102 + x101;
+            let x104 = x101 - x102;
+            let x105 = c4 * x23;
+            let x106 = k2 * s5 + k1 * x8 + k6 * x105;
+            let x107 = k11 * (x59 * x106) + k19 * (x58 * x104);
+            let x108 = k22 * x9 - k19 * x103 - x107;
+            let x109 = k22 * x9 - k9 * x14 - k19 * x103 + x107;
+            let x110 = k2 * x9 - k35 * (x24 * x40);
+            let x111 = k1 * x9 + k6 * (s4 * x23);
+            let x112 = c3 * x110 - s3 * x111;
+            let x113 = c2 * (k3 * x15 - s3 * x110 - c3 * x111);
+            let x114 = s2 * (k1 * x9 - k3 * x14 + x112) - x113;
+            let x115 = x113 + s2 * (k3 * x14 - x112);
+            let x116 = k1 * x8 + k6 * x105;
+            let x117 = k2 * x8 - k35 * x24;
+            let x118 = s2 * (k3 * x16 - s3 * x117 - c3 * x116)
+                + c2 * (x94 + c3 * x117 - s3 * x116);
+            let x119 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
                 - c2 * (k2 * x30 + k3 * x5 + k1 * (x2 - x31));
-            let x127 = s2 * x14 + c2 * x15;
-            let x128 = k11 * x106 + k6 * (x24 - x107);
-            let x129 = k1 * x14 + x128;
-            let x130 = k1 * x16 - x118;
-            let x131 = k2 * c5 + k1 * x1;
-            let x132 = k1 * x6 - x131;
-            let x133 = qd1 * s2;
-            let x134 = qd1 * c2;
-            let x135 = qd2 * x134;
-            let x136 = qd2 * x133;
-            let x137 = (x133 * x133).value();
-            let x138 = (x134 * x134).value();
-            let x139 = qd2 * qd2;
-            let x140 = x133 * x134;
-            let x141 = x137 - x138;
-            let x142 = c3 * x133 + s3 * x134;
-            let x143 = c3 * x134 - s3 * x133;
-            let x144 = qd2 + qd3;
-            let x145 = (x142 * x142).value();
-            let x146 = (x143 * x143).value();
-            let x147 = (x144 * x144).value();
-            let x148 = x142 * x143;
-            let x149 = (x144 * x142).value();
-            let x150 = (x144 * x143).value();
-            let x151 = x147 + x146;
-            let x152 = x147 + x145;
-            let x153 = x145 - x146;
-            let x154 = x144 * s4;
-            let x155 = x144 * c4;
-            let x156 = c4 * x142 - x154;
-            let x157 = x155 + s4 * x142;
-            let x158 = qd4 + x143;
-            let x159 = x158 * x156;
-            let x160 = x158 * x157;
-            let x161 = s5 * x158 + c5 * x156;
-            let x162 = c5 * x158 - s5 * x156;
-            let x163 = qd5 + x157;
-            let x164 = (x161 * x161).value();
-            let x165 = x161 * x162;
-            let x166 = x163 * x161;
-            let x167 = x163 * x162;
-            let x168 = x163 * x163 + x164;
-            let x169 = x164 - x162 * x162;
-            let x170 = c6 * x161 - s6 * x163;
-            let x171 = c6 * x163 + s6 * x161;
-            let x172 = qd6 + x162;
-            let x173 = x172 * x170;
-            let x174 = x172 * x171;
-            let x175 = s5 * x168;
-            let x176 = c5 * x168;
-            let x177 = qd1.sign();
-            let x178 = qd2.sign();
-            let x179 = qd3.sign();
-            let x180 = qd4.sign();
-            let x181 = qd5.sign();
-            let x182 = qd6.sign();
-            let x183 = k22 * x136 - k18 * (x137 + x138);
-            let x184 = k35 * s2 - k21 * (x139 + x138);
-            let x185 = k35 * c2 + k21 * x140;
-            let x186 = s3 * x185 + c3 * x184;
-            let x187 = c3 * x185 - s3 * x184;
-            let x188 = c3 * x135 - s3 * x136 + qd3 * x143;
-            let x189 = c3 * x136 + s3 * x135 + qd3 * x142;
-            let x190 = x149 + x189;
-            let x191 = x150 + x188;
-            let x192 = k21 * x148 - k36 * x151 + x186;
-            let x193 = k36 * x148 - k21 * x152 + x187;
-            let x194 = x183 + k36 * x190 + k21 * x191;
-            let x195 = c4 * x192 - s4 * x194;
-            let x196 = s4 * x192 + c4 * x194;
-            let x197 = qd4 * x157 - c4 * x188;
-            let x198 = qd4 * x156 + s4 * x188;
-            let x199 = qd5 * x162 - s5 * x189 - c5 * x197;
-            let x200 = c5 * x189 + qd5 * x161 - s5 * x197;
-            let x201 = x165 - x198;
-            let x202 = x166 + x200;
-            let x203 = x167 + x199;
-            let x204 = k0 * x167 + k37 * x199 + k13 * x196
-                - k38 * (c6 * x174 - s6 * x173);
-            let x205 = k39 * x166 + k38 * x200;
-            let x206 = k37 * x165 - k0 * x198 - k38 * (s6 * x174 + c6 * x173)
-                + k13 * (s5 * x193 + c5 * x195);
-            let x207 = c5 * x201;
-            let x208 = s5 * x201;
-            let x209 = x175 + x207;
-            let x210 = x176 - x208;
-            let x211 = c5 * x204;
-            let x212 = s5 * x205;
-            let x213 = s5 * x204;
-            let x214 = c5 * x205;
-            let x215 = k40 * x160 + k41 * x197 - x212 - x211;
-            let x216 = k42 * x159 - x206;
-            let x217 = k41 * (x156 * x157) - k40 * x189 - x214 + x213;
-            let x218 = c4 * x209;
-            let x219 = s4 * x203;
-            let x220 = s4 * x209;
-            let x221 = c4 * x203;
-            let x222 = x218 + x219;
-            let x223 = x220 - x221;
-            let x224 = c4 * x215;
-            let x225 = s4 * x216;
-            let x226 = s4 * x215;
-            let x227 = c4 * x216;
-            let x228 = k15 * x148 - k14 * x151 + k13 * x222;
-            let x229 = k14 * x148 - k15 * x152 - k13 * x210;
-            let x230 = k24 * x150 + k15 * x183 + k19 * x188 - k17 * (x146 - x147)
-                + k16 * x190 - k1 * x223 + x225 - x224;
-            let x231 = k17 * x148 - k43 * x149 - k14 * x183 - k16 * x191 + k2 * x223
-                + x217;
-            let x232 = k19 * x148 + k16 * x153 + k17 * (x149 - x189) + k15 * x186
-                - k14 * x187 + k2 * x210 + k1 * x222 - x226 - x227;
-            let x233 = c3 * x228;
-            let x234 = s3 * x229;
-            let x235 = s3 * x228;
-            let x236 = c3 * x229;
-            let x237 = x236 + x235;
-            let x238 = c3 * x230;
-            let x239 = s3 * x231;
-            let x240 = s3 * x230;
-            let x241 = c3 * x231;
-            let x242 = k44 * x135 + k45 * x136 - k26 * x140 - k27 * (x138 - x139)
-                - k18 * x237 - x239 + x238;
-            let x243 = k45 * x135 + k46 * x136 - k27 * x140 - k26 * (x137 - x139)
-                + k47 * x190 + k48 * x191 - k1 * x223 - k18 * (x233 - x234) - x241
-                - x240;
-            let x244 = k49 * qd1 - tau1 + k50 * x177 - k51 * (x177 * x177) + s2 * x242
-                - c2 * x243;
-            let x245 = (-s2 * x74 - c2 * x75) / pivot1;
-            let x246 = (s2 * x56 - c2 * x57) / pivot1;
-            let x247 = (-s2 * x35 - c2 * x36) / pivot1;
-            let x248 = (s2 * x19 - c2 * x20) / pivot1;
-            let x249 = (-k38 * (s2 * x5 + c2 * x6)) / pivot1;
-            let x250 = x81 * x245;
-            let x251 = x72 - k52 - x245 * x250;
-            let pivot2 = -x251;
-            if !(pivot2.get() > (-k30 * x72 + k53).get()) {
+            let x120 = s2 * x14 + c2 * x15;
+            let x121 = k9 * s5 + k12 * x8 + k6 * (x24 - x100);
+            let x122 = k1 * x14 + x121;
+            let x123 = k1 * x16 - x111;
+            let x124 = k2 * c5 + k1 * x1;
+            let x125 = k1 * x6 - x124;
+            let x126 = qd1 * s2;
+            let x127 = qd1 * c2;
+            let x128 = qd2 * x127;
+            let x129 = qd2 * x126;
+            let x130 = (x126 * x126).value();
+            let x131 = (x127 * x127).value();
+            let x132 = qd2 * qd2;
+            let x133 = x126 * x127;
+            let x134 = x130 - x131;
+            let x135 = c3 * x126 + s3 * x127;
+            let x136 = c3 * x127 - s3 * x126;
+            let x137 = qd2 + qd3;
+            let x138 = (x135 * x135).value();
+            let x139 = (x136 * x136).value();
+            let x140 = (x137 * x137).value();
+            let x141 = x135 * x136;
+            let x142 = (x137 * x135).value();
+            let x143 = (x137 * x136).value();
+            let x144 = x140 + x139;
+            let x145 = x140 + x138;
+            let x146 = x138 - x139;
+            let x147 = x137 * s4;
+            let x148 = x137 * c4;
+            let x149 = c4 * x135 - x147;
+            let x150 = x148 + s4 * x135;
+            let x151 = qd4 + x136;
+            let x152 = x151 * x149;
+            let x153 = x151 * x150;
+            let x154 = s5 * x151 + c5 * x149;
+            let x155 = c5 * x151 - s5 * x149;
+            let x156 = qd5 + x150;
+            let x157 = (x154 * x154).value();
+            let x158 = x154 * x155;
+            let x159 = x156 * x154;
+            let x160 = x156 * x155;
+            let x161 = x156 * x156 + x157;
+            let x162 = x157 - x155 * x155;
+            let x163 = c6 * x154 - s6 * x156;
+            let x164 = c6 * x156 + s6 * x154;
+            let x165 = qd6 + x155;
+            let x166 = x165 * x163;
+            let x167 = x165 * x164;
+            let x168 = s5 * x161;
+            let x169 = c5 * x161;
+            let x170 = qd1.sign();
+            let x171 = qd2.sign();
+            let x172 = qd3.sign();
+            let x173 = qd4.sign();
+            let x174 = qd5.sign();
+            let x175 = qd6.sign();
+            let x176 = k23 * x129 - k18 * (x130 + x131);
+            let x177 = k36 * s2 - k37 * (x132 + x131);
+            let x178 = k36 * c2 + k37 * x133;
+            let x179 = s3 * x178 + c3 * x177;
+            let x180 = c3 * x178 - s3 * x177;
+            let x181 = c3 * x128 - s3 * x129 + qd3 * x136;
+            let x182 = c3 * x129 + s3 * x128 + qd3 * x135;
+            let x183 = x142 + x182;
+            let x184 = x143 + x181;
+            let x185 = k1 * x141 - k2 * x144 + k13 * x179;
+            let x186 = k2 * x141 - k1 * x145 + k13 * x180;
+            let x187 = k13 * x176 + k2 * x183 + k1 * x184;
+            let x188 = c4 * x185 - s4 * x187;
+            let x189 = c4 * x187 + s4 * x185;
+            let x190 = qd4 * x150 - c4 * x181;
+            let x191 = qd4 * x149 + s4 * x181;
+            let x192 = qd5 * x155 - s5 * x182 - c5 * x190;
+            let x193 = c5 * x182 + qd5 * x154 - s5 * x190;
+            let x194 = x158 - x191;
+            let x195 = x159 + x193;
+            let x196 = x160 + x192;
+            let x197 = k0 * x160 + x189 + k38 * x192 - k39 * (c6 * x167 - s6 * x166);
+            let x198 = k40 * x159 + k39 * x193;
+            let x199 = k38 * x158 - k0 * x191 + s5 * x186 + c5 * x188
+                - k39 * (s6 * x167 + c6 * x166);
+            let x200 = c5 * x194;
+            let x201 = s5 * x194;
+            let x202 = x168 + x200;
+            let x203 = x169 - x201;
+            let x204 = c5 * x197;
+            let x205 = s5 * x198;
+            let x206 = s5 * x197;
+            let x207 = c5 * x198;
+            let x208 = k41 * x153 + k42 * x190 - x205 - x204;
+            let x209 = k43 * x152 - x199;
+            let x210 = k42 * (x149 * x150) - k41 * x182 - x207 + x206;
+            let x211 = c4 * x202;
+            let x212 = s4 * x196;
+            let x213 = s4 * x202;
+            let x214 = c4 * x196;
+            let x215 = x211 + x212;
+            let x216 = x213 - x214;
+            let x217 = c4 * x208;
+            let x218 = s4 * x209;
+            let x219 = s4 * x208;
+            let x220 = c4 * x209;
+            let x221 = k15 * x141 - k14 * x144 + k13 * x215;
+            let x222 = k14 * x141 - k15 * x145 - k13 * x203;
+            let x223 = k24 * x143 + k15 * x176 + k21 * x181 - k17 * (x139 - x140)
+                + k16 * x183 - k1 * x216 + x218 - x217;
+            let x224 = k17 * x141 - k44 * x142 - k14 * x176 - k16 * x184 + k2 * x216
+                + x210;
+            let x225 = k21 * x141 + k16 * x146 + k17 * (x142 - x182) + k15 * x179
+                - k14 * x180 + k2 * x203 + k1 * x215 - x220 - x219;
+            let x226 = c3 * x221;
+            let x227 = s3 * x222;
+            let x228 = s3 * x221;
+            let x229 = c3 * x222;
+            let x230 = x229 + x228;
+            let x231 = c3 * x223;
+            let x232 = s3 * x224;
+            let x233 = s3 * x223;
+            let x234 = c3 * x224;
+            let x235 = k45 * x128 + k25 * x129 - k26 * x133 - k27 * (x131 - x132)
+                - k18 * x230 - x232 + x231;
+            let x236 = k25 * x128 + k46 * x129 - k27 * x133 - k26 * (x130 - x132)
+                + k47 * x183 + k48 * x184 - k1 * x216 - k18 * (x226 - x227) - x234
+                - x233;
+            let x237 = k49 * qd1 - tau1 + k50 * x170 - k51 * (x170 * x170) + s2 * x235
+                - c2 * x236;
+            let x238 = (-s2 * x70 - c2 * x71) / pivot1;
+            let x239 = (s2 * x55 - c2 * x56) / pivot1;
+            let x240 = (-s2 * x35 - c2 * x36) / pivot1;
+            let x241 = (s2 * x19 - c2 * x20) / pivot1;
+            let x242 = (-k39 * (s2 * x5 + c2 * x6)) / pivot1;
+            let x243 = x77 * x238;
+            let pivot2 = x68 + k52 + x238 * x243;
+            if !(pivot2.get() > (k31 * x68 + k53).get()) {
                 return ::core::option::Option::None;
             }
-            let x252 = (x48 + k24 - k21 * x54 + x246 * x250) / pivot2;
-            let x253 = (k1 * x31 - x29 + x247 * x250) / pivot2;
-            let x254 = (x11 - k1 * x15 + x248 * x250) / pivot2;
-            let x255 = (k38 * x2 + x249 * x250) / pivot2;
-            let x256 = x81 * x246;
-            let x257 = x251 * x252;
-            let pivot3 = x48 + k54 + x246 * x256 + x252 * x257;
-            if !(pivot3.get() > (k30 * x48 + k55).get()) {
+            let x244 = (x47 + k24 - k37 * x53 + x239 * x243) / pivot2;
+            let x245 = (k1 * x31 - x29 + x240 * x243) / pivot2;
+            let x246 = (x11 - k1 * x15 + x241 * x243) / pivot2;
+            let x247 = (k39 * x2 + x242 * x243) / pivot2;
+            let x248 = x77 * x239;
+            let x249 = pivot2 * x244;
+            let pivot3 = x47 + k54 + x239 * x248 - x244 * x249;
+            if !(pivot3.get() > (k31 * x47 + k55).get()) {
                 return ::core::option::Option::None;
             }
-            let x258 = (x247 * x256 - x29 + x253 * x257) / pivot3;
-            let x259 = (x11 + x248 * x256 + x254 * x257) / pivot3;
-            let x260 = (k38 * x2 + x249 * x256 + x255 * x257) / pivot3;
-            let x261 = x81 * x247;
-            let x262 = x251 * x253;
-            let x263 = pivot3 * x258;
-            let x264 = x82 - x247 * x261 - x253 * x262 + x258 * x263;
-            let pivot4 = -x264;
-            if !(pivot4.get() > (-k30 * x82).get()) {
+            let x250 = (x240 * x248 - x29 - x245 * x249) / pivot3;
+            let x251 = (x11 + x241 * x248 - x246 * x249) / pivot3;
+            let x252 = (k39 * x2 + x242 * x248 - x247 * x249) / pivot3;
+            let x253 = x77 * x240;
+            let x254 = pivot2 * x245;
+            let x255 = pivot3 * x250;
+            let x256 = x78 - x240 * x253 + x245 * x254 + x250 * x255;
+            let pivot4 = -x256;
+            if !(pivot4.get() > (-k31 * x78).get()) {
                 return ::core::option::Option::None;
             }
-            let x265 = (x248 * x261 + x254 * x262 - x259 * x263) / pivot4;
-            let x266 = (k38 * c5 + x249 * x261 + x255 * x262 - x260 * x263) / pivot4;
-            let x267 = x81 * x248;
-            let x268 = x251 * x254;
-            let x269 = pivot3 * x259;
-            let x270 = x264 * x265;
-            let pivot5 = x248 * x267 + k56 + x254 * x268 - x259 * x269 + x265 * x270;
+            let x257 = (x241 * x253 - x246 * x254 - x251 * x255) / pivot4;
+            let x258 = (k39 * c5 + x242 * x253 - x247 * x254 - x252 * x255) / pivot4;
+            let x259 = x77 * x241;
+            let x260 = pivot2 * x246;
+            let x261 = pivot3 * x251;
+            let x262 = x256 * x257;
+            let pivot5 = x241 * x259 + k56 - x246 * x260 - x251 * x261 + x257 * x262;
             if !(pivot5.get() > k57.get()) {
                 return ::core::option::Option::None;
             }
-            let x271 = (x249 * x267 + x255 * x268 - x260 * x269 + x266 * x270) / pivot5;
-            let pivot6 = x249 * (x81 * x249) + k58 + x255 * (x251 * x255)
-                - x260 * (pivot3 * x260) + x266 * (x264 * x266) - x271 * (pivot5 * x271);
+            let x263 = (x242 * x259 - x247 * x260 - x252 * x261 + x258 * x262) / pivot5;
+            let pivot6 = x242 * (x77 * x242) + k58 - x247 * (pivot2 * x247)
+                - x252 * (pivot3 * x252) + x258 * (x256 * x258) - x263 * (pivot5 * x263);
             if !(pivot6.get() > k59.get()) {
                 return ::core::option::Option::None;
             }
-            let x272 = k60 * qd2 - tau2 + k61 * x178 + k62 * (x178 * x178) + k63 * c2
-                - k64 * s2 + k28 * x140 - k25 * x141 + k21 * x237 - x232 - x245 * x244;
-            let x273 = k65 * qd3 - tau3 + k66 * x179 + k67 * (x179 * x179) - x232
-                - x246 * x244 - x272 * x252;
-            let x274 = k68 * qd4 - tau4 + k69 * x180 - k70 * (x180 * x180) + x217
-                - x247 * x244 - x272 * x253 - x273 * x258;
-            let x275 = k71 * qd5 - tau5 + k72 * x181 - k73 * (x181 * x181) - x206
-                - x248 * x244 - x272 * x254 - x273 * x259 - x274 * x265;
-            let x276 = (tau6 - k74 * qd6 - k75 * x182 + k76 * (x182 * x182) + k38 * x200
-                + x249 * x244 + x272 * x255 + x273 * x260 + x274 * x266 + x275 * x271)
+            let x264 = k60 * qd2 - tau2 + k61 * x171 + k62 * (x171 * x171) + k63 * c2
+                - k64 * s2 + k28 * x133 - k65 * x134 + k37 * x230 - x225 - x238 * x237;
+            let x265 = k66 * qd3 - tau3 + k67 * x172 + k68 * (x172 * x172) - x225
+                - x239 * x237 - x264 * x244;
+            let x266 = k69 * qd4 - tau4 + k70 * x173 - k71 * (x173 * x173) + x210
+                - x240 * x237 - x264 * x245 - x265 * x250;
+            let x267 = k72 * qd5 - tau5 + k73 * x174 - k74 * (x174 * x174) - x199
+                - x241 * x237 - x264 * x246 - x265 * x251 - x266 * x257;
+            let x268 = (tau6 - k75 * qd6 - k76 * x175 + k77 * (x175 * x175) + k39 * x193
+                + x242 * x237 + x264 * x247 + x265 * x252 + x266 * x258 + x267 * x263)
                 / pivot6;
-            let x277 = (-x275) / pivot5 - x271 * x276;
-            let x278 = (-x274) / pivot4 - x266 * x276 - x265 * x277;
-            let x279 = (-x273) / pivot3 - x260 * x276 - x259 * x277 - x258 * x278;
-            let x280 = (-x272) / pivot2 - x255 * x276 - x254 * x277 - x253 * x278
-                - x252 * x279;
-            let x281 = (-x244) / pivot1 - x249 * x276 - x248 * x277 - x247 * x278
-                - x246 * x279 - x245 * x280;
-            let x282 = k35 * s2 + k21 * x141;
-            let x283 = c4 * x143;
-            let x284 = s5 * x142;
-            let x285 = c5 * x283 - x284;
-            let x286 = c5 * x142;
-            let x287 = x286 + s5 * x283;
-            let x288 = x285 * x162 - x287 * x161;
-            let x289 = s4 * x143;
-            let x290 = x289 * x163 + x285 * x161;
-            let x291 = x163 * x287 - x289 * x162;
-            let x292 = k77 * x148 - k21 * x153;
-            let x293 = x172 * (c6 * x289 + s6 * x285) - x287 * x171;
-            let x294 = x172 * (c6 * x285 - s6 * x289) - x287 * x170;
-            let x295 = c6 * x293 - s6 * x294;
-            let x296 = x158 * x283 - x142 * x156;
-            let x297 = k22 * x148 + k36 * x153;
-            let x298 = s6 * x293 + c6 * x294;
-            let x299 = c5 * x157;
-            let x300 = s5 * x157;
-            let x301 = x299 * x162 - x300 * x161;
-            let x302 = x299 * x161 - x156 * x163;
-            let x303 = x163 * x300 + x156 * x162;
-            let x304 = x172 * (c6 * x156 - s6 * x299) + x300 * x171;
-            let x305 = x172 * (s6 * x156 + c6 * x299) - x300 * x170;
-            let x306 = x172 * (s6 * x162) - x161 * x171;
-            let x307 = x172 * (c6 * x162) - x161 * x170;
-            let x308 = c2 * c3 - s2 * s3;
-            let x309 = x308 * x143;
-            let x310 = c3 * s2 + c2 * s3;
-            let x311 = x310 * x143 + x308 * x142;
-            let x312 = qd2 * c2;
-            let x313 = qd2 * s2;
-            let x314 = c3 * x312 - s3 * x313 + qd3 * x308;
-            let x315 = c4 * x310;
-            let x316 = qd4 * x315 + s4 * x314;
-            let x317 = s5 * x308 + c5 * x315;
-            let x318 = c5 * x308 - s5 * x315;
-            let x319 = x317 * x162 + x318 * x161;
-            let x320 = x316 - x319;
-            let x321 = s4 * x310;
-            let x322 = x321 * x163 + x317 * x161;
-            let x323 = k13 * (c5 * x320) - k78 * (s5 * x322);
-            let x324 = c4 * x314 - qd4 * x321;
-            let x325 = c3 * x313 + s3 * x312 + qd3 * x310;
-            let x326 = qd5 * x318 - s5 * x325 + c5 * x324;
-            let x327 = x318 * x163 + x321 * x162;
-            let x328 = x326 + x327;
-            let x329 = c4 * x323 - k13 * (s4 * x328);
-            let x330 = k79 * x309 - k15 * x311 + x329;
-            let x331 = x310 * x142;
-            let x332 = k78 * (c5 * x322) + k13 * (s5 * x320);
-            let x333 = k14 * x311 - k80 * x331 - x332;
-            let x334 = s3 * x330 - c3 * x333;
-            let x335 = s2 * x134 + c2 * x133;
-            let x336 = c2 * x134;
-            let x337 = k13 * (c4 * x328) + s4 * x323;
-            let x338 = s2 * x133;
-            let x339 = k22 * x313 - k81 * (x336 + x338);
-            let x340 = x144 * x308;
-            let x341 = (x144 * x310).value();
-            let x342 = x341 + x325;
-            let x343 = x340 + x314;
-            let x344 = x339 + k36 * x342 + k21 * x343;
-            let x345 = k22 * (c3 * x336) - k21 * (s3 * x335);
-            let x346 = k77 * x309 + x345 - k21 * x311;
-            let x347 = (c6 * x321 + s6 * x317) * x172 + x318 * x171;
-            let x348 = (c6 * x317 - s6 * x321) * x172 + x318 * x170;
-            let x349 = k37 * x326 + k0 * x327 + k13 * (c4 * x344 - s4 * x346)
-                - k38 * (c6 * x347 - s6 * x348);
-            let x350 = c5 * x325 + qd5 * x317 + s5 * x324;
-            let x351 = k38 * x350 + k39 * (x317 * x163 + x321 * x161);
-            let x352 = k41 * x324 - k40 * (x321 * x158 + x308 * x157) + s5 * x351
-                + c5 * x349;
-            let x353 = k22 * (s3 * x336) + k21 * (c3 * x335);
-            let x354 = k0 * x316 - k37 * x319
-                + k13
-                    * (c5 * (c4 * x346 + s4 * x344)
-                        - s5 * (k36 * x311 - k22 * x331 + x353))
-                + k38 * (s6 * x347 + c6 * x348);
-            let x355 = k42 * (x315 * x158 + x308 * x156) + x354;
-            let x356 = k82 * x309 - k24 * x340 - k19 * x314 - k15 * x339 - k16 * x342
-                - k21 * x337 - s4 * x355 - c4 * x352;
-            let x357 = k40 * x325 - k41 * (x315 * x157 + x321 * x156) + c5 * x351
-                - s5 * x349;
-            let x358 = k17 * x311 - k43 * x341 - k14 * x339 - k16 * x343 - k36 * x337
-                - x357;
-            let x359 = s2
-                * (k44 * x312 + k45 * x313 - k83 * x336 - k26 * x335 + k18 * x334
-                    - s3 * x358 - c3 * x356) + k49
+            let x269 = (-x267) / pivot5 - x263 * x268;
+            let x270 = (-x266) / pivot4 - x258 * x268 - x257 * x269;
+            let x271 = (-x265) / pivot3 - x252 * x268 - x251 * x269 - x250 * x270;
+            let x272 = (-x264) / pivot2 - x247 * x268 - x246 * x269 - x245 * x270
+                - x244 * x271;
+            let x273 = (-x237) / pivot1 - x242 * x268 - x241 * x269 - x240 * x270
+                - x239 * x271 - x238 * x272;
+            let x274 = k36 * s2 + k37 * x134;
+            let x275 = c4 * x136;
+            let x276 = s5 * x135;
+            let x277 = c5 * x275 - x276;
+            let x278 = c5 * x135;
+            let x279 = x278 + s5 * x275;
+            let x280 = x277 * x155 - x279 * x154;
+            let x281 = s4 * x136;
+            let x282 = x281 * x156 + x277 * x154;
+            let x283 = x156 * x279 - x281 * x155;
+            let x284 = k12 * x141 - k1 * x146;
+            let x285 = x165 * (c6 * x281 + s6 * x277) - x279 * x164;
+            let x286 = x165 * (c6 * x277 - s6 * x281) - x279 * x163;
+            let x287 = c6 * x285 - s6 * x286;
+            let x288 = x151 * x275 - x135 * x149;
+            let x289 = k9 * x141 + k2 * x146;
+            let x290 = s6 * x285 + c6 * x286;
+            let x291 = c5 * x150;
+            let x292 = s5 * x150;
+            let x293 = x291 * x155 - x292 * x154;
+            let x294 = x291 * x154 - x149 * x156;
+            let x295 = x156 * x292 + x149 * x155;
+            let x296 = x165 * (c6 * x149 - s6 * x291) + x292 * x164;
+            let x297 = x165 * (s6 * x149 + c6 * x291) - x292 * x163;
+            let x298 = x165 * (s6 * x155) - x154 * x164;
+            let x299 = x165 * (c6 * x155) - x154 * x163;
+            let x300 = c2 * c3 - s2 * s3;
+            let x301 = x300 * x136;
+            let x302 = c3 * s2 + c2 * s3;
+            let x303 = x302 * x136 + x300 * x135;
+            let x304 = qd2 * c2;
+            let x305 = qd2 * s2;
+            let x306 = c3 * x304 - s3 * x305 + qd3 * x300;
+            let x307 = c4 * x302;
+            let x308 = qd4 * x307 + s4 * x306;
+            let x309 = s5 * x300 + c5 * x307;
+            let x310 = c5 * x300 - s5 * x307;
+            let x311 = x309 * x155 + x310 * x154;
+            let x312 = x308 - x311;
+            let x313 = s4 * x302;
+            let x314 = x313 * x156 + x309 * x154;
+            let x315 = k13 * (c5 * x312) - k78 * (s5 * x314);
+            let x316 = c4 * x306 - qd4 * x313;
+            let x317 = c3 * x305 + s3 * x304 + qd3 * x302;
+            let x318 = qd5 * x310 - s5 * x317 + c5 * x316;
+            let x319 = x310 * x156 + x313 * x155;
+            let x320 = x318 + x319;
+            let x321 = c4 * x315 - k13 * (s4 * x320);
+            let x322 = k79 * x301 - k15 * x303 + x321;
+            let x323 = x302 * x135;
+            let x324 = k78 * (c5 * x314) + k13 * (s5 * x312);
+            let x325 = k14 * x303 - k80 * x323 - x324;
+            let x326 = s3 * x322 - c3 * x325;
+            let x327 = s2 * x127 + c2 * x126;
+            let x328 = c2 * x127;
+            let x329 = k13 * (c4 * x320) + s4 * x315;
+            let x330 = s2 * x126;
+            let x331 = k23 * x305 - k81 * (x328 + x330);
+            let x332 = x137 * x300;
+            let x333 = (x137 * x302).value();
+            let x334 = x333 + x317;
+            let x335 = x332 + x306;
+            let x336 = k13 * x331 + k2 * x334 + k1 * x335;
+            let x337 = k23 * (c3 * x328) - k37 * (s3 * x327);
+            let x338 = k12 * x301 - k1 * x303 + k13 * x337;
+            let x339 = (c6 * x313 + s6 * x309) * x165 + x310 * x164;
+            let x340 = (c6 * x309 - s6 * x313) * x165 + x310 * x163;
+            let x341 = k38 * x318 + c4 * x336 - s4 * x338 + k0 * x319
+                - k39 * (c6 * x339 - s6 * x340);
+            let x342 = c5 * x317 + qd5 * x309 + s5 * x316;
+            let x343 = k39 * x342 + k40 * (x309 * x156 + x313 * x154);
+            let x344 = k42 * x316 - k41 * (x313 * x151 + x300 * x150) + s5 * x343
+                + c5 * x341;
+            let x345 = k23 * (s3 * x328) + k37 * (c3 * x327);
+            let x346 = k0 * x308 - s5 * (k2 * x303 - k9 * x323 + k13 * x345) - k38 * x311
+                + c5 * (c4 * x338 + s4 * x336) + k39 * (s6 * x339 + c6 * x340);
+            let x347 = k43 * (x307 * x151 + x300 * x149) + x346;
+            let x348 = k82 * x301 - k24 * x332 - k21 * x306 - k15 * x331 - k16 * x334
+                - k37 * x329 - s4 * x347 - c4 * x344;
+            let x349 = k41 * x317 - k42 * (x307 * x150 + x313 * x149) + c5 * x343
+                - s5 * x341;
+            let x350 = k17 * x303 - k44 * x333 - k14 * x331 - k16 * x335 - k83 * x329
+                - x349;
+            let x351 = s2
+                * (k45 * x304 + k25 * x305 - k84 * x328 - k26 * x327 + k18 * x326
+                    - s3 * x350 - c3 * x348) + k49
                 - c2
-                    * (k45 * x312 + k46 * x313 - k84 * x338 - k27 * x335 + k47 * x342
-                        + k48 * x343 + k21 * x337 + k18 * (s3 * x333 + c3 * x330)
-                        - c3 * x358 + s3 * x356);
-            let x360 = x289 - qd4 * s4;
-            let x361 = x9 * x162 - x2 * x161;
-            let x362 = x360 + x361;
-            let x363 = x9 * x161 - c4 * x163;
-            let x364 = k78 * (s5 * x363) + k13 * (c5 * x362);
-            let x365 = x283 - qd4 * c4;
-            let x366 = x284 - qd5 * x2 - c5 * x365;
-            let x367 = c4 * x162;
-            let x368 = x2 * x163 + x367;
-            let x369 = x366 - x368;
-            let x370 = k13 * (s4 * x369) + c4 * x364;
-            let x371 = k79 * x144 + x370;
-            let x372 = k13 * (s5 * x362) - k78 * (c5 * x363);
-            let x373 = k80 * x144 + x372;
-            let x374 = c3 * x373 + s3 * x371;
-            let x375 = s4 * x364 - k13 * (c4 * x369);
-            let x376 = k82 * x144 + k85 * x142 + k86 * x143;
-            let x377 = k41 * x365 - k40 * (c4 * x158);
-            let x378 = k77 * x142 + k22 * x143;
-            let x379 = k22 * x133 + x378;
-            let x380 = qd2 * c3;
-            let x381 = k77 * x144 + k22 * x380;
-            let x382 = k37 * x366 - k0 * x368;
-            let x383 = (c4 * c6 - s6 * x9) * x172 + x2 * x171;
-            let x384 = (c4 * s6 + c6 * x9) * x172 - x2 * x170;
-            let x385 = c6 * x383 + s6 * x384;
-            let x386 = k13 * (c4 * x379 - s4 * x381) - x382 - k38 * x385;
-            let x387 = qd5 * x9 - x286 - s5 * x365;
-            let x388 = k38 * x387 + k39 * (x9 * x163 - c4 * x161);
-            let x389 = s5 * x388;
-            let x390 = x377 - x389 + c5 * x386;
-            let x391 = s4 * x158;
-            let x392 = qd2 * s3;
-            let x393 = k0 * x360 + k37 * x361;
-            let x394 = s6 * x383 - c6 * x384;
-            let x395 = k12 * (s5 * (x144 - x392)) + k13 * (c5 * (c4 * x381 + s4 * x379))
-                + x393 + k38 * x394;
-            let x396 = k42 * x391 - x395;
-            let x397 = k87 * x133 + x376 + k21 * x375 - s4 * x396 + c4 * x390;
-            let x398 = k43 * x142 + k85 * x143;
-            let x399 = k40 * x142 + k41 * (s4 * x157 - c4 * x156);
-            let x400 = c5 * x388;
-            let x401 = x399 - x400 - s5 * x386;
-            let x402 = k88 * x133 + x398 + k36 * x375 + x401;
-            let x403 = k88 * x142 + k87 * x143 + k21 * x375
-                + k18 * (c3 * x371 - s3 * x373);
-            let x404 = s2
-                * (k83 * qd2 + k45 * x133 + k44 * x134 + k18 * x374 + s3 * x402
-                    + c3 * x397)
+                    * (k25 * x304 + k46 * x305 - k85 * x330 - k27 * x327 + k47 * x334
+                        + k48 * x335 + k37 * x329 + k18 * (s3 * x325 + c3 * x322)
+                        - c3 * x350 + s3 * x348);
+            let x352 = x281 - qd4 * s4;
+            let x353 = x9 * x155 - x2 * x154;
+            let x354 = x352 + x353;
+            let x355 = x9 * x154 - c4 * x156;
+            let x356 = k78 * (s5 * x355) + k13 * (c5 * x354);
+            let x357 = x275 - qd4 * c4;
+            let x358 = x276 - qd5 * x2 - c5 * x357;
+            let x359 = c4 * x155;
+            let x360 = x2 * x156 + x359;
+            let x361 = x358 - x360;
+            let x362 = k13 * (s4 * x361) + c4 * x356;
+            let x363 = k79 * x137 + x362;
+            let x364 = k13 * (s5 * x354) - k78 * (c5 * x355);
+            let x365 = k80 * x137 + x364;
+            let x366 = c3 * x365 + s3 * x363;
+            let x367 = s4 * x356 - k13 * (c4 * x361);
+            let x368 = k82 * x137 + k86 * x135 + k87 * x136;
+            let x369 = k42 * x357 - k41 * (c4 * x151);
+            let x370 = k12 * x135 + k9 * x136;
+            let x371 = k9 * x126 + x370;
+            let x372 = qd2 * c3;
+            let x373 = k12 * x137 + k9 * x372;
+            let x374 = k38 * x358 - k0 * x360;
+            let x375 = (c4 * c6 - s6 * x9) * x165 + x2 * x164;
+            let x376 = (c4 * s6 + c6 * x9) * x165 - x2 * x163;
+            let x377 = c6 * x375 + s6 * x376;
+            let x378 = c4 * x371 - s4 * x373 - x374 - k39 * x377;
+            let x379 = qd5 * x9 - x278 - s5 * x357;
+            let x380 = k39 * x379 + k40 * (x9 * x156 - c4 * x154);
+            let x381 = s5 * x380;
+            let x382 = x369 - x381 + c5 * x378;
+            let x383 = s4 * x151;
+            let x384 = qd2 * s3;
+            let x385 = k0 * x352 + k38 * x353;
+            let x386 = s6 * x375 - c6 * x376;
+            let x387 = k9 * (s5 * (x137 - x384)) + c5 * (c4 * x373 + s4 * x371) + x385
+                + k39 * x386;
+            let x388 = k43 * x383 - x387;
+            let x389 = k88 * x126 + x368 + k37 * x367 - s4 * x388 + c4 * x382;
+            let x390 = k44 * x135 + k86 * x136;
+            let x391 = k41 * x135 + k42 * (s4 * x150 - c4 * x149);
+            let x392 = c5 * x380;
+            let x393 = x391 - x392 - s5 * x378;
+            let x394 = k89 * x126 + x390 + k83 * x367 + x393;
+            let x395 = k89 * x135 + k88 * x136 + k37 * x367
+                + k18 * (c3 * x363 - s3 * x365);
+            let x396 = s2
+                * (k84 * qd2 + k25 * x126 + k45 * x127 + k18 * x366 + s3 * x394
+                    + c3 * x389)
                 - c2
-                    * (k84 * qd2 + k46 * x133 + k45 * x134 + c3 * x402 + x403
-                        - s3 * x397);
-            let x405 = k9 * x154 - k13 * (c4 * x378) + x382 + k38 * x385;
-            let x406 = x377 - x389 - c5 * x405;
-            let x407 = k12 * (x144 * s5) + k13 * (c5 * (k77 * x155 + s4 * x378)) + x393
-                + k38 * x394;
-            let x408 = k42 * x391 - x407;
-            let x409 = x376 + k21 * x375 - s4 * x408 + c4 * x406;
-            let x410 = x399 - x400 + s5 * x405;
-            let x411 = x398 + k36 * x375 + x410;
-            let x412 = s2 * (k18 * x374 + s3 * x411 + c3 * x409)
-                - c2 * (c3 * x411 + x403 - s3 * x409);
-            let x413 = c5 * x161;
-            let x414 = s5 * x162 + x413;
-            let x415 = x156 - x414;
-            let x416 = s5 * x161;
-            let x417 = k13 * (c5 * x415) - k78 * (s5 * x416);
-            let x418 = x299 - qd5 * c5;
-            let x419 = c5 * x163;
-            let x420 = x418 - x419;
-            let x421 = k13 * (s4 * x420) + c4 * x417;
-            let x422 = k78 * (c5 * x416) + k13 * (s5 * x415);
-            let x423 = c3 * x422 + s3 * x421;
-            let x424 = s4 * x417 - k13 * (c4 * x420);
-            let x425 = (s5 * s6) * x172 + c5 * x171;
-            let x426 = (c6 * s5) * x172 + c5 * x170;
-            let x427 = k37 * x418 - k0 * x419 + k38 * (c6 * x425 - s6 * x426);
-            let x428 = s5 * x163;
-            let x429 = qd5 * s5 - x300;
-            let x430 = k39 * x428 + k38 * x429;
-            let x431 = k89 * x157 - s5 * x430 + c5 * x427;
-            let x432 = k0 * x156 - k37 * x414 + k38 * (s6 * x425 + c6 * x426);
-            let x433 = k42 * x156 + x432;
-            let x434 = k21 * x424 + s4 * x433 - c4 * x431;
-            let x435 = c5 * x430 + s5 * x427;
-            let x436 = k36 * x424 + x435;
-            let x437 = s2 * (k18 * x423 + s3 * x436 + c3 * x434)
+                    * (k85 * qd2 + k46 * x126 + k25 * x127 + c3 * x394 + x395
+                        - s3 * x389);
+            let x397 = k12 * x147 - c4 * x370 + x374 + k39 * x377;
+            let x398 = x369 - x381 - c5 * x397;
+            let x399 = k9 * (x137 * s5) + c5 * (k12 * x148 + s4 * x370) + x385
+                + k39 * x386;
+            let x400 = k43 * x383 - x399;
+            let x401 = x368 + k37 * x367 - s4 * x400 + c4 * x398;
+            let x402 = x391 - x392 + s5 * x397;
+            let x403 = x390 + k83 * x367 + x402;
+            let x404 = s2 * (k18 * x366 + s3 * x403 + c3 * x401)
+                - c2 * (c3 * x403 + x395 - s3 * x401);
+            let x405 = c5 * x154;
+            let x406 = s5 * x155 + x405;
+            let x407 = x149 - x406;
+            let x408 = s5 * x154;
+            let x409 = k13 * (c5 * x407) - k78 * (s5 * x408);
+            let x410 = x291 - qd5 * c5;
+            let x411 = c5 * x156;
+            let x412 = x410 - x411;
+            let x413 = k13 * (s4 * x412) + c4 * x409;
+            let x414 = k78 * (c5 * x408) + k13 * (s5 * x407);
+            let x415 = c3 * x414 + s3 * x413;
+            let x416 = s4 * x409 - k13 * (c4 * x412);
+            let x417 = (s5 * s6) * x165 + c5 * x164;
+            let x418 = (c6 * s5) * x165 + c5 * x163;
+            let x419 = k38 * x410 - k0 * x411 + k39 * (c6 * x417 - s6 * x418);
+            let x420 = s5 * x156;
+            let x421 = qd5 * s5 - x292;
+            let x422 = k40 * x420 + k39 * x421;
+            let x423 = k90 * x150 - s5 * x422 + c5 * x419;
+            let x424 = k0 * x149 - k38 * x406 + k39 * (s6 * x417 + c6 * x418);
+            let x425 = k43 * x149 + x424;
+            let x426 = k37 * x416 + s4 * x425 - c4 * x423;
+            let x427 = c5 * x422 + s5 * x419;
+            let x428 = k83 * x416 + x427;
+            let x429 = s2 * (k18 * x415 + s3 * x428 + c3 * x426)
                 - c2
-                    * (k21 * x424 + k18 * (c3 * x421 - s3 * x422) + c3 * x436
-                        - s3 * x434);
-            let x438 = c4 * x428 + s4 * x162;
-            let x439 = s3 * x438 - c3 * x419;
-            let x440 = x367 - s4 * x428;
-            let x441 = c6 * x172;
-            let x442 = s6 * x172;
-            let x443 = k90 * x162 - k38 * (c6 * x441 + s6 * x442);
-            let x444 = k91 * x416 + c5 * x443;
-            let x445 = s6 * x441 - c6 * x442;
-            let x446 = k12 * x440 + k38 * (s4 * x445) + c4 * x444;
-            let x447 = k91 * x413 - s5 * x443;
-            let x448 = k9 * x440 + x447;
-            let x449 = s2 * (k23 * x439 - s3 * x448 - c3 * x446)
+                    * (k37 * x416 + k18 * (c3 * x413 - s3 * x414) + c3 * x428
+                        - s3 * x426);
+            let x430 = c4 * x420 + s4 * x155;
+            let x431 = s3 * x430 - c3 * x411;
+            let x432 = x359 - s4 * x420;
+            let x433 = c6 * x165;
+            let x434 = s6 * x165;
+            let x435 = k91 * x155 - k39 * (c6 * x433 + s6 * x434);
+            let x436 = k92 * x408 + c5 * x435;
+            let x437 = s6 * x433 - c6 * x434;
+            let x438 = k9 * x432 + k39 * (s4 * x437) + c4 * x436;
+            let x439 = k92 * x405 - s5 * x435;
+            let x440 = k12 * x432 + x439;
+            let x441 = s2 * (k22 * x431 - s3 * x440 - c3 * x438)
                 + c2
-                    * (k12 * x440 - k23 * (s3 * x419 + c3 * x438) + c3 * x448
-                        - s3 * x446);
-            let x450 = c6 * x171 - s6 * x170;
-            let x451 = c5 * x450;
-            let x452 = s6 * x171 + c6 * x170;
-            let x453 = c4 * x451 - s4 * x452;
-            let x454 = s5 * x450;
-            let x455 = s2 * (c3 * x453 - s3 * x454) + c2 * (c3 * x454 + s3 * x453);
-            let x456 = k19 * x311 - k17 * (x325 - x341) - k85 * (x309 - x331)
-                - k15 * x345 - k14 * x353 + k36 * x332 - k21 * x329 - c4 * x355
-                + s4 * x352;
-            let x457 = -k28 * x335 - k45 * (x336 - x338) + k21 * x334 + x456;
-            let x458 = k21 * x370 - k36 * x372;
-            let x459 = k87 * x380 + k88 * x392 + x458 - c4 * x396 - s4 * x390;
-            let x460 = k21 * x374 - k60 - x459;
-            let x461 = x458 - c4 * x408 - s4 * x406;
-            let x462 = k21 * x374 - x461;
-            let x463 = k21 * x421 - k36 * x422 + c4 * x433 + s4 * x431;
-            let x464 = k21 * x423 - x463;
-            let x465 = k9 * x419 + k12 * x438 - k38 * (c4 * x445) + s4 * x444;
-            let x466 = k12 * x439 - x465;
-            let x467 = c4 * x452 + s4 * x451;
-            let x468 = x461 + k65;
-            let x469 = x435 - k68;
-            let x470 = k38 * x445 + k71;
-            let x471 = qd4 * x283 - s4 * x189;
-            let x472 = x288 - x471;
-            let x473 = k78 * (s5 * x290) + k13 * (c5 * x472);
-            let x474 = qd4 * x289 + c4 * x189;
-            let x475 = s5 * x188 + qd5 * x287 + c5 * x474;
-            let x476 = x291 + x475;
-            let x477 = c4 * x473 - k13 * (s4 * x476);
-            let x478 = k79 * x148 - k15 * x153 + x477;
-            let x479 = s3 * x478;
-            let x480 = k78 * (c5 * x290) - k13 * (s5 * x472);
-            let x481 = k80 * x148 + k14 * x153 + x480;
-            let x482 = c3 * x481;
-            let x483 = x479 - x482;
-            let x484 = k13 * (c4 * x476) + s4 * x473;
-            let x485 = k82 * x148 - k24 * x149 - k19 * x189 + k16 * x191;
-            let x486 = k40 * (x158 * x289 - x142 * x157) + k41 * x474;
-            let x487 = k21 * x190 - k36 * x191;
-            let x488 = k22 * x135 - x487;
-            let x489 = k35 * c2 + k22 * x140;
-            let x490 = c3 * x489 - s3 * x282;
-            let x491 = x292 + x490;
-            let x492 = k0 * x291 + k37 * x475;
-            let x493 = x492 - k13 * (s4 * x491 + c4 * x488) + k38 * x295;
-            let x494 = c5 * x188 + qd5 * x285 - s5 * x474;
-            let x495 = k39 * (x163 * x285 + x289 * x161) + k38 * x494;
-            let x496 = s5 * x495;
-            let x497 = x486 - x496 + c5 * x493;
-            let x498 = s3 * x489 + c3 * x282;
-            let x499 = k37 * x288 - k0 * x471;
-            let x500 = k38 * x298 - x499
-                - k13 * (c5 * (c4 * x491 - s4 * x488) - s5 * (x297 + x498));
-            let x501 = k42 * x296 + x500;
-            let x502 = k87 * x135 + x485 - k21 * x484 + s4 * x501 - c4 * x497;
-            let x503 = k43 * x150 + k17 * x153 - k16 * x190;
-            let x504 = k40 * x188 - k41 * (x283 * x157 + x289 * x156);
-            let x505 = c5 * x495;
-            let x506 = x504 + x505 + s5 * x493;
-            let x507 = k88 * x135 + x503 - k36 * x484 + x506;
-            let x508 = k15 * x190 - k14 * x191 + x484;
-            let x509 = c3 * x478;
-            let x510 = s3 * x481;
-            let x511 = -x234 - x482 + x233 + x479;
-            let x512 = x187 + x292;
-            let x513 = x492 + k13 * (c4 * x487 - s4 * x512) + k38 * x295;
-            let x514 = x486 - x496 + c5 * x513;
-            let x515 = -x499 - k13 * (c5 * (c4 * x512 + s4 * x487) - s5 * (x186 + x297))
-                + k38 * x298;
-            let x516 = k42 * x296 + x515;
-            let x517 = k21 * x484 - x485 - s4 * x516 + c4 * x514;
-            let x518 = x504 + x505 + s5 * x513;
-            let x519 = k36 * x484 - x503 - x518;
-            let x520 = x197 - x301;
-            let x521 = k78 * (s5 * x302) - k13 * (c5 * x520);
-            let x522 = qd5 * x300 - c5 * x198;
-            let x523 = x303 + x522;
-            let x524 = c4 * x521 + k13 * (x220 - (s4 * x523 + x221));
-            let x525 = k78 * (c5 * x302) + k13 * (s5 * x520);
-            let x526 = s3 * x524 - c3 * x525;
-            let x527 = s4 * x521 - k13 * (x218 + (x219 - c4 * x523));
-            let x528 = k0 * x303 + k37 * x522 + k13 * x195
-                - k38 * (c6 * x304 + s6 * x305);
-            let x529 = qd5 * x299 + s5 * x198;
-            let x530 = k39 * (x163 * x299 - x156 * x161) + k38 * x529;
-            let x531 = k40 * x159 + k41 * x198 + s5 * x530 - c5 * x528;
-            let x532 = k0 * x197 - k37 * x301 - k13 * (c5 * x196)
-                - k38 * (s6 * x304 - c6 * x305);
-            let x533 = k42 * x160 + x532;
-            let x534 = x226 + x227 + k21 * x527 - s4 * x533 - c4 * x531;
-            let x535 = k41 * (x156 * x156 - x157 * x157) + c5 * x530 + s5 * x528;
-            let x536 = k36 * x527 - x535;
-            let x537 = k78 * (s5 * x165) + k13 * (x176 - (x208 + c5 * x169));
-            let x538 = c4 * x537 - k13 * (s4 * x202);
-            let x539 = k78 * (c5 * x165) - k13 * (x175 + (x207 - s5 * x169));
-            let x540 = s3 * x538 - c3 * x539;
-            let x541 = k13 * (c4 * x202) + s4 * x537;
-            let x542 = k0 * x166 + k37 * x200 + k38 * (c6 * x306 - s6 * x307);
-            let x543 = k39 * x167 + k38 * x199;
-            let x544 = -x214 - s5 * x543 + x213 + c5 * x542;
-            let x545 = k37 * x169 + k38 * (s6 * x306 + c6 * x307)
-                - k13 * (c5 * x193 - s5 * x195);
-            let x546 = k21 * x541 - s4 * x545 + c4 * x544;
-            let x547 = x212 - c5 * x543 + x211 - s5 * x542;
-            let x548 = k36 * x541 + x547;
-            let x549 = k36 * x480 + k21 * x477;
-            let x550 = k92 * x148 - k19 * x153 + k17 * (x150 - x188);
-            let x551 = k15 * x490 + k14 * x498 + x550 + x549 - s4 * x497 - c4 * x501;
-            let x552 = k14 * x186 + k15 * x187 + x550 + x549 - c4 * x516 - s4 * x514;
-            let x553 = k36 * x525 + x224 + k21 * x524 - x225 - c4 * x533 + s4 * x531;
-            let x554 = k36 * x539 + k21 * x538 - c4 * x545 - s4 * x544;
-            let x555 = (x58 * x279).value();
-            let x556 = x7 * x276;
-            let x557 = c2 * x242 + s2 * x243
+                    * (k9 * x432 - k22 * (s3 * x411 + c3 * x430) + c3 * x440
+                        - s3 * x438);
+            let x442 = c6 * x164 - s6 * x163;
+            let x443 = c5 * x442;
+            let x444 = s6 * x164 + c6 * x163;
+            let x445 = c4 * x443 - s4 * x444;
+            let x446 = s5 * x442;
+            let x447 = s2 * (c3 * x445 - s3 * x446) + c2 * (c3 * x446 + s3 * x445);
+            let x448 = k21 * x303 - k17 * (x317 - x333) - k86 * (x301 - x323)
+                - k15 * x337 - k14 * x345 + k83 * x324 - k37 * x321 - c4 * x347
+                + s4 * x344;
+            let x449 = -k28 * x327 - k25 * (x328 - x330) + k37 * x326 + x448;
+            let x450 = k37 * x362 - k83 * x364;
+            let x451 = k88 * x372 + k89 * x384 + x450 - c4 * x388 - s4 * x382;
+            let x452 = k37 * x366 - k60 - x451;
+            let x453 = x450 - c4 * x400 - s4 * x398;
+            let x454 = k37 * x366 - x453;
+            let x455 = k37 * x413 - k83 * x414 + c4 * x425 + s4 * x423;
+            let x456 = k37 * x415 - x455;
+            let x457 = k12 * x411 + k9 * x430 - k39 * (c4 * x437) + s4 * x436;
+            let x458 = k9 * x431 - x457;
+            let x459 = c4 * x444 + s4 * x443;
+            let x460 = x453 + k66;
+            let x461 = x427 - k69;
+            let x462 = k39 * x437 + k72;
+            let x463 = qd4 * x275 - s4 * x182;
+            let x464 = x280 - x463;
+            let x465 = k78 * (s5 * x282) + k13 * (c5 * x464);
+            let x466 = qd4 * x281 + c4 * x182;
+            let x467 = s5 * x181 + qd5 * x279 + c5 * x466;
+            let x468 = x283 + x467;
+            let x469 = c4 * x465 - k13 * (s4 * x468);
+            let x470 = k79 * x141 - k15 * x146 + x469;
+            let x471 = s3 * x470;
+            let x472 = k78 * (c5 * x282) - k13 * (s5 * x464);
+            let x473 = k80 * x141 + k14 * x146 + x472;
+            let x474 = c3 * x473;
+            let x475 = x471 - x474;
+            let x476 = k13 * (c4 * x468) + s4 * x465;
+            let x477 = k82 * x141 - k24 * x142 - k21 * x182 + k16 * x184;
+            let x478 = k41 * (x151 * x281 - x135 * x150) + k42 * x466;
+            let x479 = k1 * x183 - k2 * x184;
+            let x480 = k9 * x128 - x479;
+            let x481 = k36 * c2 + k23 * x133;
+            let x482 = c3 * x481 - s3 * x274;
+            let x483 = x284 + k13 * x482;
+            let x484 = k0 * x283 + k38 * x467;
+            let x485 = -c4 * x480 - s4 * x483 + x484 + k39 * x287;
+            let x486 = c5 * x181 + qd5 * x277 - s5 * x466;
+            let x487 = k40 * (x156 * x277 + x281 * x154) + k39 * x486;
+            let x488 = s5 * x487;
+            let x489 = x478 - x488 + c5 * x485;
+            let x490 = s3 * x481 + c3 * x274;
+            let x491 = k38 * x280 - k0 * x463;
+            let x492 = s5 * (x289 + k13 * x490) - x491 - c5 * (c4 * x483 - s4 * x480)
+                + k39 * x290;
+            let x493 = k43 * x288 + x492;
+            let x494 = k88 * x128 + x477 - k37 * x476 + s4 * x493 - c4 * x489;
+            let x495 = k44 * x143 + k17 * x146 - k16 * x183;
+            let x496 = k41 * x181 - k42 * (x275 * x150 + x281 * x149);
+            let x497 = c5 * x487;
+            let x498 = x496 + x497 + s5 * x485;
+            let x499 = k89 * x128 + x495 - k83 * x476 + x498;
+            let x500 = k48 * x183 - k47 * x184 + k37 * x476;
+            let x501 = c3 * x470;
+            let x502 = s3 * x473;
+            let x503 = -x227 - x474 + x226 + x471;
+            let x504 = x284 + k13 * x180;
+            let x505 = c4 * x479 - s4 * x504 + x484 + k39 * x287;
+            let x506 = x478 - x488 + c5 * x505;
+            let x507 = s5 * (x289 + k13 * x179) - x491 - c5 * (s4 * x479 + c4 * x504)
+                + k39 * x290;
+            let x508 = k43 * x288 + x507;
+            let x509 = k37 * x476 - x477 - s4 * x508 + c4 * x506;
+            let x510 = x496 + x497 + s5 * x505;
+            let x511 = k83 * x476 - x495 - x510;
+            let x512 = x190 - x293;
+            let x513 = k78 * (s5 * x294) - k13 * (c5 * x512);
+            let x514 = qd5 * x292 - c5 * x191;
+            let x515 = x295 + x514;
+            let x516 = c4 * x513 + k13 * (x213 - s4 * x515 - x214);
+            let x517 = k78 * (c5 * x294) + k13 * (s5 * x512);
+            let x518 = s3 * x516 - c3 * x517;
+            let x519 = s4 * x513 - k13 * (x211 - c4 * x515 + x212);
+            let x520 = k0 * x295 + k38 * x514 + x188 - k39 * (c6 * x296 + s6 * x297);
+            let x521 = qd5 * x291 + s5 * x191;
+            let x522 = k40 * (x156 * x291 - x149 * x154) + k39 * x521;
+            let x523 = k41 * x152 + k42 * x191 + s5 * x522 - c5 * x520;
+            let x524 = k0 * x190 - k38 * x293 - c5 * x189
+                - k39 * (s6 * x296 - c6 * x297);
+            let x525 = k43 * x153 + x524;
+            let x526 = x220 + x219 + k37 * x519 - s4 * x525 - c4 * x523;
+            let x527 = k42 * (x149 * x149 - x150 * x150) + c5 * x522 + s5 * x520;
+            let x528 = k83 * x519 - x527;
+            let x529 = k78 * (s5 * x158) + k13 * (x169 - x201 - c5 * x162);
+            let x530 = c4 * x529 - k13 * (s4 * x195);
+            let x531 = k78 * (c5 * x158) - k13 * (x168 + x200 - s5 * x162);
+            let x532 = s3 * x530 - c3 * x531;
+            let x533 = k13 * (c4 * x195) + s4 * x529;
+            let x534 = k0 * x159 + k38 * x193 + k39 * (c6 * x298 - s6 * x299);
+            let x535 = k40 * x160 + k39 * x192;
+            let x536 = -x207 - s5 * x535 + x206 + c5 * x534;
+            let x537 = k38 * x162 - c5 * x186 + s5 * x188
+                + k39 * (s6 * x298 + c6 * x299);
+            let x538 = k37 * x533 - s4 * x537 + c4 * x536;
+            let x539 = x205 - c5 * x535 + x204 - s5 * x534;
+            let x540 = k83 * x533 + x539;
+            let x541 = k83 * x472 + k37 * x469;
+            let x542 = k93 * x141 - k21 * x146 + k17 * (x143 - x181);
+            let x543 = k15 * x482 + k14 * x490 + x542 + x541 - c4 * x493 - s4 * x489;
+            let x544 = k14 * x179 + k15 * x180 + x542 + x541 - c4 * x508 - s4 * x506;
+            let x545 = k83 * x517 - x218 + x217 + k37 * x516 - c4 * x525 + s4 * x523;
+            let x546 = k83 * x531 - c4 * x537 + k37 * x530 - s4 * x536;
+            let x547 = (x57 * x271).value();
+            let x548 = x7 * x268;
+            let x549 = c2 * x235 + s2 * x236
                 + s2
-                    * (k45 * x135 + k83 * x140 - k44 * x136 + k26 * x141 + s3 * x507
-                        - k18 * x483 + c3 * x502)
+                    * (k25 * x128 + k84 * x133 - k45 * x129 + k26 * x134 + s3 * x499
+                        - k18 * x475 + c3 * x494)
                 - c2
-                    * (k46 * x135 - k45 * x136 - k84 * x140 + k27 * x141 - k21 * x508
-                        + c3 * x507 - k18 * (x510 + x509) - s3 * x502) - k38 * x556
-                + x22 * x277 - x38 * x278 + x555 - x76 * x280
-                + k11 * ((x78 * x79 - x77 * x73) * x281);
-            let x558 = k64 * c2 + k63 * s2 + k93 * x140 + k28 * x141 - k21 * x483 + x551
-                + x76 * x281;
-            let x559 = (x58 * x281).value();
-            let x560 = x551 - x559;
-            let x561 = x506 + x38 * x281;
-            let x562 = x500 + x22 * x281;
-            let x563 = x494 + x7 * x281;
-            let x564 = s2 * (x241 + k18 * x511 + s3 * x519 + x240 + c3 * x517)
+                    * (k46 * x128 - k25 * x129 - k85 * x133 + k27 * x134 - x500
+                        + c3 * x499 - k18 * (x502 + x501) - s3 * x494) - k39 * x548
+                + x22 * x269 - x38 * x270 + x547 - x72 * x272
+                + (k11 * (x74 * x75) - x73 * x69) * x273;
+            let x550 = k64 * c2 + k63 * s2 + k94 * x133 + k28 * x134 - k37 * x475 + x543
+                + x72 * x273;
+            let x551 = (x57 * x273).value();
+            let x552 = x543 - x551;
+            let x553 = x498 + x38 * x273;
+            let x554 = x492 + x22 * x273;
+            let x555 = x486 + x7 * x273;
+            let x556 = s2 * (x234 + x233 + k18 * x503 + s3 * x511 + c3 * x509)
                 - c2
-                    * (k21 * x508 - x239 + c3 * x519 - k18 * (x236 - x510 + x235 - x509)
-                        + x238 - s3 * x517) + k38 * x556 - x85 * x277 + x84 * x278 - x555
-                - x58 * x280
-                + (x68 - k11 * (x78 * (k21 * x54 + k33 * x64 + x63))
-                    + k20 * (x83 - x77 * (k11 * x68 - x83))) * x281;
-            let x565 = x53 * x280;
-            let x566 = x552 - k1 * (x30 * x278 - x14 * x277) - k21 * (x511 - x53 * x279)
-                + k22 * x565 - x559;
-            let x567 = x552 + k21 * x565 - x559;
-            let x568 = x518 - k1 * (x30 * x280) + x84 * x281;
-            let x569 = x515 - k1 * (x14 * x280) + x85 * x281;
-            let x570 = s2 * (k18 * x526 + s3 * x536 + c3 * x534)
+                    * (x500 - x232 + x231 + c3 * x511 - k18 * (x229 - x502 + x228 - x501)
+                        - s3 * x509) + k39 * x548 - x81 * x269 + x80 * x270 - x547
+                - x57 * x272
+                + (x65 - x74 * (k23 * x53 + k95 * x63 + k11 * x62)
+                    + k19 * (x79 - x73 * (k11 * x65 - x79))) * x273;
+            let x557 = x52 * x272;
+            let x558 = x544 - k1 * (x30 * x270 - x14 * x269) - k37 * (x503 - x52 * x271)
+                + k23 * x557 - x551;
+            let x559 = x544 + k37 * x557 - x551;
+            let x560 = x510 - k1 * (x30 * x272) + x80 * x273;
+            let x561 = x507 - k1 * (x14 * x272) + x81 * x273;
+            let x562 = s2 * (k18 * x518 + s3 * x528 + c3 * x526)
                 - c2
-                    * (k21 * x527 + k18 * (s3 * x525 + c3 * x524) + c3 * x536
-                        - s3 * x534) + k38 * (x101 * x276) + x100 * x277 - x97 * x278
-                - x96 * x279 - x95 * x280
-                - (k11 * (x78 * (k1 * x31 + x59 * x29 + x60 * x87))
-                    + k20 * (x90 - x91 - x77 * (x90 + x91))) * x281;
-            let x571 = x1 * x276;
-            let x572 = k21 * x526 - x553 - k38 * x571 + x104 * x277 - x103 * x278
-                - x102 * x279 + (k23 * x1 - k11 * x86 - x87) * x280 + x95 * x281;
-            let x573 = x553 + k38 * x571 - x10 * x277 - x27 * x278 + x87 * x279
-                + x102 * x280 - x96 * x281;
-            let x574 = x535 - x27 * x279 + x103 * x280 - x97 * x281;
-            let x575 = x532 + x10 * x279 + x104 * x280 - x100 * x281;
-            let x576 = x529 + x1 * x279 + x1 * x280 + x101 * x281;
-            let x577 = s2 * (k18 * x540 + s3 * x548 + c3 * x546)
+                    * (k37 * x519 + k18 * (s3 * x517 + c3 * x516) + c3 * x528
+                        - s3 * x526) + k39 * (x96 * x268) + x95 * x269 - x92 * x270
+                - x91 * x271 - x90 * x272
+                - (x74 * (k9 * x31 + k11 * (x58 * x29 + x59 * x82))
+                    - k19 * (x85 + x86 - x73 * (x85 - x86))) * x273;
+            let x563 = x1 * x268;
+            let x564 = k37 * x518 - x545 - k39 * x563 + x99 * x269 - x98 * x270
+                - x97 * x271 - (k9 * x30 + x82) * x272 + x90 * x273;
+            let x565 = x545 + k39 * x563 - x10 * x269 - x27 * x270 + x82 * x271
+                + x97 * x272 - x91 * x273;
+            let x566 = x527 - x27 * x271 + x98 * x272 - x92 * x273;
+            let x567 = x524 + x10 * x271 + x99 * x272 - x95 * x273;
+            let x568 = x521 + x1 * x271 + x1 * x272 + x96 * x273;
+            let x569 = s2 * (k18 * x532 + s3 * x540 + c3 * x538)
                 - c2
-                    * (k21 * x541 + k18 * (s3 * x539 + c3 * x538) + c3 * x548
-                        - s3 * x546) + k38 * (x127 * x276) + x126 * x277 + x125 * x278
-                - x122 * x279 + x121 * x280
-                - (k11 * (x78 * (k1 * x15 + x59 * x113 + x60 * x111))
-                    + k20 * (x115 + x116 - x77 * (x115 - x116))) * x281;
-            let x578 = x9 * x276;
-            let x579 = k21 * x540 - x554 + k38 * x578 + x132 * x277 + x130 * x278
-                - x129 * x279 - (k23 * x9 + x128 - k11 * x105) * x280 - x121 * x281;
-            let x580 = x554 - k38 * x578 + x131 * x277 + x118 * x278 + x128 * x279
-                + x129 * x280 - x122 * x281;
-            let x581 = x547 - k38 * (s5 * x276) + k34 * (x24 * x278) - x118 * x279
-                + x130 * x280 - x125 * x281;
-            let x582 = x545 - x131 * x279 + x132 * x280 - x126 * x281;
-            let x583 = x199 + s5 * x278 - x9 * x279 - x9 * x280 + x127 * x281;
-            let x584 = x246 - x245 * x252;
-            let x585 = x247 - x245 * x253 - x584 * x258;
-            let x586 = x248 - x245 * x254 - x584 * x259 - x585 * x265;
-            let x587 = x249 - x245 * x255 - x584 * x260 - x585 * x266 - x586 * x271;
-            let x588 = x253 - x252 * x258;
-            let x589 = x254 - x252 * x259 - x588 * x265;
-            let x590 = x255 - x252 * x260 - x588 * x266 - x589 * x271;
-            let x591 = x259 - x258 * x265;
-            let x592 = x260 - x258 * x266 - x591 * x271;
-            let x593 = x266 - x265 * x271;
-            let x594 = k94 / pivot2;
-            let x595 = k94 / pivot3;
-            let x596 = k94 / pivot4;
-            let x597 = k94 / pivot5;
-            let minv66 = k94 / pivot6;
-            let minv11 = k94 / pivot1 + x245 * x245 * x594 + x584 * x584 * x595
-                + x585 * x585 * x596 + x586 * x586 * x597 + x587 * x587 * minv66;
-            let x598 = x245 * x594 - x252 * x584 * x595 - x585 * x588 * x596
-                - x586 * x589 * x597 - x587 * x590 * minv66;
-            let minv12 = -x598;
-            let minv22 = x594 + x252 * x252 * x595 + x588 * x588 * x596
-                + x589 * x589 * x597 + x590 * x590 * minv66;
-            let x599 = x584 * x595 - x258 * x585 * x596 - x586 * x591 * x597
-                - x587 * x592 * minv66;
-            let minv13 = -x599;
-            let x600 = x252 * x595 - x258 * x588 * x596 - x589 * x591 * x597
-                - x590 * x592 * minv66;
-            let minv23 = -x600;
-            let minv33 = x595 + x258 * x258 * x596 + x591 * x591 * x597
-                + x592 * x592 * minv66;
-            let x601 = x585 * x596 - x265 * x586 * x597 - x587 * x593 * minv66;
-            let minv14 = -x601;
-            let x602 = x588 * x596 - x265 * x589 * x597 - x590 * x593 * minv66;
-            let minv24 = -x602;
-            let x603 = x258 * x596 - x265 * x591 * x597 - x592 * x593 * minv66;
-            let minv34 = -x603;
-            let minv44 = x596 + x265 * x265 * x597 + x593 * x593 * minv66;
-            let x604 = x586 * x597 - x271 * x587 * minv66;
-            let minv15 = -x604;
-            let x605 = x589 * x597 - x271 * x590 * minv66;
-            let minv25 = -x605;
-            let x606 = x591 * x597 - x271 * x592 * minv66;
-            let minv35 = -x606;
-            let x607 = x265 * x597 - x271 * x593 * minv66;
-            let minv45 = -x607;
-            let minv55 = x597 + x271 * x271 * minv66;
-            let x608 = x587 * minv66;
-            let minv16 = -x608;
-            let x609 = x590 * minv66;
-            let minv26 = -x609;
-            let x610 = x592 * minv66;
-            let minv36 = -x610;
-            let x611 = x593 * minv66;
-            let minv46 = -x611;
-            let x612 = x271 * minv66;
-            let minv56 = -x612;
-            let x613 = x608 * x563;
-            let dqdd_dq12 = x604 * x562 - x598 * x558 - x599 * x560 - x601 * x561
-                - minv11 * x557 - k38 * x613;
-            let dqdd_dq13 = minv11 * x564 + x604 * x569 - x598 * x566 - x599 * x567
-                - x601 * x568 - k38 * x613;
-            let dqdd_dq14 = x599 * x573 + x601 * x574 - minv11 * x570 - x598 * x572
-                - x604 * x575 + k38 * (x608 * x576);
-            let dqdd_dq15 = minv11 * x577 + x598 * x579 + x601 * x581 + x604 * x582
-                - x599 * x580 - k38 * (x608 * x583);
-            let x614 = x609 * x563;
-            let dqdd_dq22 = minv22 * x558 + x605 * x562 - x600 * x560 - x602 * x561
-                + x598 * x557 - k38 * x614;
-            let dqdd_dq23 = minv22 * x566 + x605 * x569 - x598 * x564 - x600 * x567
-                - x602 * x568 - k38 * x614;
-            let dqdd_dq24 = x598 * x570 + minv22 * x572 + x600 * x573 + x602 * x574
-                - x605 * x575 + k38 * (x609 * x576);
-            let dqdd_dq25 = x602 * x581 + x605 * x582 - x598 * x577 - minv22 * x579
-                - x600 * x580 - k38 * (x609 * x583);
-            let x615 = x610 * x563;
-            let dqdd_dq32 = minv33 * x560 + x606 * x562 - x600 * x558 - x603 * x561
-                + x599 * x557 - k38 * x615;
-            let dqdd_dq33 = minv33 * x567 + x606 * x569 - x599 * x564 - x600 * x566
-                - x603 * x568 - k38 * x615;
-            let dqdd_dq34 = x599 * x570 + x603 * x574 - x600 * x572 - minv33 * x573
-                - x606 * x575 + k38 * (x610 * x576);
-            let dqdd_dq35 = x600 * x579 + minv33 * x580 + x603 * x581 + x606 * x582
-                - x599 * x577 - k38 * (x610 * x583);
-            let x616 = x611 * x563;
-            let dqdd_dq42 = minv44 * x561 + x607 * x562 - x602 * x558 - x603 * x560
-                + x601 * x557 - k38 * x616;
-            let dqdd_dq43 = minv44 * x568 + x607 * x569 - x601 * x564 - x602 * x566
-                - x603 * x567 - k38 * x616;
-            let dqdd_dq44 = x601 * x570 + x603 * x573 - x602 * x572 - minv44 * x574
-                - x607 * x575 + k38 * (x611 * x576);
-            let dqdd_dq45 = x602 * x579 + x607 * x582 - x601 * x577 - x603 * x580
-                - minv44 * x581 - k38 * (x611 * x583);
-            let x617 = x612 * x563;
-            let dqdd_dq52 = -x605 * x558 - x606 * x560 - x607 * x561 - minv55 * x562
-                + x604 * x557 - k38 * x617;
-            let dqdd_dq53 = -x604 * x564 - x605 * x566 - x606 * x567 - x607 * x568
-                - minv55 * x569 - k38 * x617;
-            let dqdd_dq54 = x604 * x570 + x606 * x573 + x607 * x574 + minv55 * x575
-                - x605 * x572 + k38 * (x612 * x576);
-            let dqdd_dq55 = x605 * x579 + x607 * x581 - x604 * x577 - x606 * x580
-                - minv55 * x582 - k38 * (x612 * x583);
-            let x618 = minv66 * x563;
-            let dqdd_dq62 = x612 * x562 - x609 * x558 - x610 * x560 - x611 * x561
-                + x608 * x557 + k38 * x618;
-            let dqdd_dq63 = x612 * x569 - x608 * x564 - x609 * x566 - x610 * x567
-                - x611 * x568 + k38 * x618;
-            let dqdd_dq64 = x608 * x570 + x610 * x573 + x611 * x574 - x609 * x572
-                - x612 * x575 - k38 * (minv66 * x576);
-            let dqdd_dq65 = x609 * x579 + x611 * x581 + x612 * x582 - x608 * x577
-                - x610 * x580 + k38 * (minv66 * x583);
-            let dqdd_dqd11 = x354 * x604 - x359 * minv11 - x457 * x598 - x456 * x599
-                - x357 * x601 - k38 * (x350 * x608);
-            let x619 = x387 * x608;
-            let dqdd_dqd12 = x459 * x599 + x395 * x604 + k38 * x619 - x404 * minv11
-                - x460 * x598 - x401 * x601;
-            let dqdd_dqd13 = k38 * x619 + x468 * x599 + x407 * x604 - x412 * minv11
-                - x462 * x598 - x410 * x601;
-            let dqdd_dqd14 = x463 * x599 + x432 * x604 - x437 * minv11 - x464 * x598
-                - x469 * x601 - k38 * (x429 * x608);
-            let dqdd_dqd15 = x449 * minv11 + x466 * x598 + x470 * x604 - x465 * x599
-                - x447 * x601 - k38 * (x161 * x608);
-            let dqdd_dqd16 = k74 * x608
-                + k38
-                    * (x455 * minv11 + x467 * x598 + x467 * x599 + x452 * x604
-                        - x454 * x601);
-            let dqdd_dqd21 = x359 * x598 + x457 * minv22 + x354 * x605 - x456 * x600
-                - x357 * x602 - k38 * (x350 * x609);
-            let x620 = x387 * x609;
-            let dqdd_dqd22 = x404 * x598 + x460 * minv22 + x459 * x600 + x395 * x605
-                + k38 * x620 - x401 * x602;
-            let dqdd_dqd23 = k38 * x620 + x412 * x598 + x462 * minv22 + x468 * x600
-                + x407 * x605 - x410 * x602;
-            let dqdd_dqd24 = x437 * x598 + x464 * minv22 + x463 * x600 + x432 * x605
-                - x469 * x602 - k38 * (x429 * x609);
-            let dqdd_dqd25 = x470 * x605 - x449 * x598 - x466 * minv22 - x465 * x600
-                - x447 * x602 - k38 * (x161 * x609);
-            let x621 = (x467 * x600).value();
-            let dqdd_dqd26 = k74 * x609
-                - k38 * (x455 * x598 + x467 * minv22 + x454 * x602 - x621 - x452 * x605);
-            let dqdd_dqd31 = x359 * x599 + x456 * minv33 + x354 * x606 - x457 * x600
-                - x357 * x603 - k38 * (x350 * x610);
-            let x622 = x387 * x610;
-            let dqdd_dqd32 = x404 * x599 + x395 * x606 + k38 * x622 - x460 * x600
-                - x459 * minv33 - x401 * x603;
-            let dqdd_dqd33 = k38 * x622 + x412 * x599 + x407 * x606 - x462 * x600
-                - x468 * minv33 - x410 * x603;
-            let dqdd_dqd34 = x437 * x599 + x432 * x606 - x464 * x600 - x463 * minv33
-                - x469 * x603 - k38 * (x429 * x610);
-            let dqdd_dqd35 = x466 * x600 + x465 * minv33 + x470 * x606 - x449 * x599
-                - x447 * x603 - k38 * (x161 * x610);
-            let dqdd_dqd36 = k74 * x610
-                + k38 * (x621 + x452 * x606 - x455 * x599 - x467 * minv33 - x454 * x603);
-            let dqdd_dqd41 = x359 * x601 + x357 * minv44 + x354 * x607 - x457 * x602
-                - x456 * x603 - k38 * (x350 * x611);
-            let x623 = x387 * x611;
-            let dqdd_dqd42 = x404 * x601 + x459 * x603 + x401 * minv44 + x395 * x607
-                + k38 * x623 - x460 * x602;
-            let dqdd_dqd43 = k38 * x623 + x412 * x601 + x468 * x603 + x410 * minv44
-                + x407 * x607 - x462 * x602;
-            let dqdd_dqd44 = x437 * x601 + x463 * x603 + x469 * minv44 + x432 * x607
-                - x464 * x602 - k38 * (x429 * x611);
-            let dqdd_dqd45 = x466 * x602 + x447 * minv44 + x470 * x607 - x449 * x601
-                - x465 * x603 - k38 * (x161 * x611);
-            let dqdd_dqd46 = k74 * x611
-                - k38
-                    * (x455 * x601 - x467 * x602 - x467 * x603 - x454 * minv44
-                        - x452 * x607);
-            let dqdd_dqd51 = x359 * x604 - x457 * x605 - x456 * x606 - x357 * x607
-                - x354 * minv55 - k38 * (x350 * x612);
-            let x624 = x387 * x612;
-            let dqdd_dqd52 = x404 * x604 + x459 * x606 + k38 * x624 - x460 * x605
-                - x401 * x607 - x395 * minv55;
-            let dqdd_dqd53 = k38 * x624 + x412 * x604 + x468 * x606 - x462 * x605
-                - x410 * x607 - x407 * minv55;
-            let dqdd_dqd54 = x437 * x604 + x463 * x606 - x464 * x605 - x469 * x607
-                - x432 * minv55 - k38 * (x429 * x612);
-            let dqdd_dqd55 = x466 * x605 - x449 * x604 - x465 * x606 - x447 * x607
-                - x470 * minv55 - k38 * (x161 * x612);
-            let dqdd_dqd56 = k74 * x612
-                - k38
-                    * (x455 * x604 + x454 * x607 + x452 * minv55 - x467 * x605
-                        - x467 * x606);
-            let dqdd_dqd61 = x359 * x608 + x354 * x612 + k38 * (x350 * minv66)
-                - x457 * x609 - x456 * x610 - x357 * x611;
-            let x625 = x387 * minv66;
-            let dqdd_dqd62 = x404 * x608 + x459 * x610 + x395 * x612 - x460 * x609
-                - x401 * x611 - k38 * x625;
-            let dqdd_dqd63 = x412 * x608 + x468 * x610 + x407 * x612 - k38 * x625
-                - x462 * x609 - x410 * x611;
-            let dqdd_dqd64 = x437 * x608 + x463 * x610 + x432 * x612
-                + k38 * (x429 * minv66) - x464 * x609 - x469 * x611;
-            let dqdd_dqd65 = x466 * x609 + x470 * x612 + k38 * (x161 * minv66)
-                - x449 * x608 - x465 * x610 - x447 * x611;
-            let dqdd_dqd66 = -k74 * minv66
-                - k38
-                    * (x455 * x608 + x454 * x611 - x467 * x609 - x467 * x610
-                        - x452 * x612);
+                    * (k37 * x533 + k18 * (s3 * x531 + c3 * x530) + c3 * x540
+                        - s3 * x538) + k39 * (x120 * x268) + x119 * x269 + x118 * x270
+                - x115 * x271 + x114 * x272
+                - (x74 * (k9 * x15 - k11 * (x59 * x104 - x58 * x106))
+                    + k19 * (x108 + x109 - x73 * (x108 - x109))) * x273;
+            let x570 = x9 * x268;
+            let x571 = k37 * x532 - x546 + k39 * x570 + x125 * x269 + x123 * x270
+                - x122 * x271 - (k9 * x14 + x121) * x272 - x114 * x273;
+            let x572 = x546 - k39 * x570 + x124 * x269 + x111 * x270 + x121 * x271
+                + x122 * x272 - x115 * x273;
+            let x573 = x539 - k39 * (s5 * x268) + k35 * (x24 * x270) - x111 * x271
+                + x123 * x272 - x118 * x273;
+            let x574 = x537 - x124 * x271 + x125 * x272 - x119 * x273;
+            let x575 = x192 + s5 * x270 - x9 * x271 - x9 * x272 + x120 * x273;
+            let x576 = x239 - x238 * x244;
+            let x577 = x240 - x238 * x245 - x576 * x250;
+            let x578 = x241 - x238 * x246 - x576 * x251 - x577 * x257;
+            let x579 = x242 - x238 * x247 - x576 * x252 - x577 * x258 - x578 * x263;
+            let x580 = x245 - x244 * x250;
+            let x581 = x246 - x244 * x251 - x580 * x257;
+            let x582 = x247 - x244 * x252 - x580 * x258 - x581 * x263;
+            let x583 = x251 - x250 * x257;
+            let x584 = x252 - x250 * x258 - x583 * x263;
+            let x585 = x258 - x257 * x263;
+            let x586 = k96 / pivot2;
+            let x587 = k96 / pivot3;
+            let x588 = k96 / pivot4;
+            let x589 = k96 / pivot5;
+            let minv66 = k96 / pivot6;
+            let minv11 = k96 / pivot1 + x238 * x238 * x586 + x576 * x576 * x587
+                + x577 * x577 * x588 + x578 * x578 * x589 + x579 * x579 * minv66;
+            let x590 = x238 * x586 - x244 * x576 * x587 - x577 * x580 * x588
+                - x578 * x581 * x589 - x579 * x582 * minv66;
+            let minv12 = -x590;
+            let minv22 = x586 + x244 * x244 * x587 + x580 * x580 * x588
+                + x581 * x581 * x589 + x582 * x582 * minv66;
+            let x591 = x576 * x587 - x250 * x577 * x588 - x578 * x583 * x589
+                - x579 * x584 * minv66;
+            let minv13 = -x591;
+            let x592 = x244 * x587 - x250 * x580 * x588 - x581 * x583 * x589
+                - x582 * x584 * minv66;
+            let minv23 = -x592;
+            let minv33 = x587 + x250 * x250 * x588 + x583 * x583 * x589
+                + x584 * x584 * minv66;
+            let x593 = x577 * x588 - x257 * x578 * x589 - x579 * x585 * minv66;
+            let minv14 = -x593;
+            let x594 = x580 * x588 - x257 * x581 * x589 - x582 * x585 * minv66;
+            let minv24 = -x594;
+            let x595 = x250 * x588 - x257 * x583 * x589 - x584 * x585 * minv66;
+            let minv34 = -x595;
+            let minv44 = x588 + x257 * x257 * x589 + x585 * x585 * minv66;
+            let x596 = x578 * x589 - x263 * x579 * minv66;
+            let minv15 = -x596;
+            let x597 = x581 * x589 - x263 * x582 * minv66;
+            let minv25 = -x597;
+            let x598 = x583 * x589 - x263 * x584 * minv66;
+            let minv35 = -x598;
+            let x599 = x257 * x589 - x263 * x585 * minv66;
+            let minv45 = -x599;
+            let minv55 = x589 + x263 * x263 * minv66;
+            let x600 = x579 * minv66;
+            let minv16 = -x600;
+            let x601 = x582 * minv66;
+            let minv26 = -x601;
+            let x602 = x584 * minv66;
+            let minv36 = -x602;
+            let x603 = x585 * minv66;
+            let minv46 = -x603;
+            let x604 = x263 * minv66;
+            let minv56 = -x604;
+            let x605 = x600 * x555;
+            let dqdd_dq12 = x596 * x554 - minv11 * x549 - x590 * x550 - x591 * x552
+                - x593 * x553 - k39 * x605;
+            let dqdd_dq13 = minv11 * x556 + x596 * x561 - x590 * x558 - x591 * x559
+                - x593 * x560 - k39 * x605;
+            let dqdd_dq14 = x591 * x565 + x593 * x566 - minv11 * x562 - x590 * x564
+                - x596 * x567 + k39 * (x600 * x568);
+            let dqdd_dq15 = minv11 * x569 + x590 * x571 + x593 * x573 + x596 * x574
+                - x591 * x572 - k39 * (x600 * x575);
+            let x606 = x601 * x555;
+            let dqdd_dq22 = x590 * x549 + minv22 * x550 + x597 * x554 - x592 * x552
+                - x594 * x553 - k39 * x606;
+            let dqdd_dq23 = minv22 * x558 + x597 * x561 - x590 * x556 - x592 * x559
+                - x594 * x560 - k39 * x606;
+            let dqdd_dq24 = x590 * x562 + minv22 * x564 + x592 * x565 + x594 * x566
+                - x597 * x567 + k39 * (x601 * x568);
+            let dqdd_dq25 = x594 * x573 + x597 * x574 - x590 * x569 - minv22 * x571
+                - x592 * x572 - k39 * (x601 * x575);
+            let x607 = x602 * x555;
+            let dqdd_dq32 = x591 * x549 + minv33 * x552 + x598 * x554 - x592 * x550
+                - x595 * x553 - k39 * x607;
+            let dqdd_dq33 = minv33 * x559 + x598 * x561 - x591 * x556 - x592 * x558
+                - x595 * x560 - k39 * x607;
+            let dqdd_dq34 = x591 * x562 + x595 * x566 - x592 * x564 - minv33 * x565
+                - x598 * x567 + k39 * (x602 * x568);
+            let dqdd_dq35 = x592 * x571 + minv33 * x572 + x595 * x573 + x598 * x574
+                - x591 * x569 - k39 * (x602 * x575);
+            let x608 = x603 * x555;
+            let dqdd_dq42 = x593 * x549 + minv44 * x553 + x599 * x554 - x594 * x550
+                - x595 * x552 - k39 * x608;
+            let dqdd_dq43 = minv44 * x560 + x599 * x561 - x593 * x556 - x594 * x558
+                - x595 * x559 - k39 * x608;
+            let dqdd_dq44 = x593 * x562 + x595 * x565 - x594 * x564 - minv44 * x566
+                - x599 * x567 + k39 * (x603 * x568);
+            let dqdd_dq45 = x594 * x571 + x599 * x574 - x593 * x569 - x595 * x572
+                - minv44 * x573 - k39 * (x603 * x575);
+            let x609 = x604 * x555;
+            let dqdd_dq52 = x596 * x549 - x597 * x550 - x598 * x552 - x599 * x553
+                - minv55 * x554 - k39 * x609;
+            let dqdd_dq53 = -x596 * x556 - x597 * x558 - x598 * x559 - x599 * x560
+                - minv55 * x561 - k39 * x609;
+            let dqdd_dq54 = x596 * x562 + x598 * x565 + x599 * x566 + minv55 * x567
+                - x597 * x564 + k39 * (x604 * x568);
+            let dqdd_dq55 = x597 * x571 + x599 * x573 - x596 * x569 - x598 * x572
+                - minv55 * x574 - k39 * (x604 * x575);
+            let x610 = minv66 * x555;
+            let dqdd_dq62 = x600 * x549 + x604 * x554 - x601 * x550 - x602 * x552
+                - x603 * x553 + k39 * x610;
+            let dqdd_dq63 = x604 * x561 - x600 * x556 - x601 * x558 - x602 * x559
+                - x603 * x560 + k39 * x610;
+            let dqdd_dq64 = x600 * x562 + x602 * x565 + x603 * x566 - x601 * x564
+                - x604 * x567 - k39 * (minv66 * x568);
+            let dqdd_dq65 = x601 * x571 + x603 * x573 + x604 * x574 - x600 * x569
+                - x602 * x572 + k39 * (minv66 * x575);
+            let dqdd_dqd11 = x346 * x596 - x351 * minv11 - x449 * x590 - x448 * x591
+                - x349 * x593 - k39 * (x342 * x600);
+            let x611 = x379 * x600;
+            let dqdd_dqd12 = x451 * x591 + x387 * x596 + k39 * x611 - x396 * minv11
+                - x452 * x590 - x393 * x593;
+            let dqdd_dqd13 = k39 * x611 + x460 * x591 + x399 * x596 - x404 * minv11
+                - x454 * x590 - x402 * x593;
+            let dqdd_dqd14 = x455 * x591 + x424 * x596 - x429 * minv11 - x456 * x590
+                - x461 * x593 - k39 * (x421 * x600);
+            let dqdd_dqd15 = x441 * minv11 + x458 * x590 + x462 * x596 - x457 * x591
+                - x439 * x593 - k39 * (x154 * x600);
+            let dqdd_dqd16 = k75 * x600
+                + k39
+                    * (x447 * minv11 + x459 * x590 + x459 * x591 + x444 * x596
+                        - x446 * x593);
+            let dqdd_dqd21 = x351 * x590 + x449 * minv22 + x346 * x597 - x448 * x592
+                - x349 * x594 - k39 * (x342 * x601);
+            let x612 = x379 * x601;
+            let dqdd_dqd22 = x396 * x590 + x452 * minv22 + x451 * x592 + x387 * x597
+                + k39 * x612 - x393 * x594;
+            let dqdd_dqd23 = k39 * x612 + x404 * x590 + x454 * minv22 + x460 * x592
+                + x399 * x597 - x402 * x594;
+            let dqdd_dqd24 = x429 * x590 + x456 * minv22 + x455 * x592 + x424 * x597
+                - x461 * x594 - k39 * (x421 * x601);
+            let dqdd_dqd25 = x462 * x597 - x441 * x590 - x458 * minv22 - x457 * x592
+                - x439 * x594 - k39 * (x154 * x601);
+            let x613 = (x459 * x592).value();
+            let dqdd_dqd26 = k75 * x601
+                - k39 * (x447 * x590 + x459 * minv22 + x446 * x594 - x613 - x444 * x597);
+            let dqdd_dqd31 = x351 * x591 + x448 * minv33 + x346 * x598 - x449 * x592
+                - x349 * x595 - k39 * (x342 * x602);
+            let x614 = x379 * x602;
+            let dqdd_dqd32 = x396 * x591 + x387 * x598 + k39 * x614 - x452 * x592
+                - x451 * minv33 - x393 * x595;
+            let dqdd_dqd33 = k39 * x614 + x404 * x591 + x399 * x598 - x454 * x592
+                - x460 * minv33 - x402 * x595;
+            let dqdd_dqd34 = x429 * x591 + x424 * x598 - x456 * x592 - x455 * minv33
+                - x461 * x595 - k39 * (x421 * x602);
+            let dqdd_dqd35 = x458 * x592 + x457 * minv33 + x462 * x598 - x441 * x591
+                - x439 * x595 - k39 * (x154 * x602);
+            let dqdd_dqd36 = k75 * x602
+                + k39 * (x613 + x444 * x598 - x447 * x591 - x459 * minv33 - x446 * x595);
+            let dqdd_dqd41 = x351 * x593 + x349 * minv44 + x346 * x599 - x449 * x594
+                - x448 * x595 - k39 * (x342 * x603);
+            let x615 = x379 * x603;
+            let dqdd_dqd42 = x396 * x593 + x451 * x595 + x393 * minv44 + x387 * x599
+                + k39 * x615 - x452 * x594;
+            let dqdd_dqd43 = k39 * x615 + x404 * x593 + x460 * x595 + x402 * minv44
+                + x399 * x599 - x454 * x594;
+            let dqdd_dqd44 = x429 * x593 + x455 * x595 + x461 * minv44 + x424 * x599
+                - x456 * x594 - k39 * (x421 * x603);
+            let dqdd_dqd45 = x458 * x594 + x439 * minv44 + x462 * x599 - x441 * x593
+                - x457 * x595 - k39 * (x154 * x603);
+            let dqdd_dqd46 = k75 * x603
+                - k39
+                    * (x447 * x593 - x459 * x594 - x459 * x595 - x446 * minv44
+                        - x444 * x599);
+            let dqdd_dqd51 = x351 * x596 - x449 * x597 - x448 * x598 - x349 * x599
+                - x346 * minv55 - k39 * (x342 * x604);
+            let x616 = x379 * x604;
+            let dqdd_dqd52 = x396 * x596 + x451 * x598 + k39 * x616 - x452 * x597
+                - x393 * x599 - x387 * minv55;
+            let dqdd_dqd53 = k39 * x616 + x404 * x596 + x460 * x598 - x454 * x597
+                - x402 * x599 - x399 * minv55;
+            let dqdd_dqd54 = x429 * x596 + x455 * x598 - x456 * x597 - x461 * x599
+                - x424 * minv55 - k39 * (x421 * x604);
+            let dqdd_dqd55 = x458 * x597 - x441 * x596 - x457 * x598 - x439 * x599
+                - x462 * minv55 - k39 * (x154 * x604);
+            let dqdd_dqd56 = k75 * x604
+                - k39
+                    * (x447 * x596 + x446 * x599 + x444 * minv55 - x459 * x597
+                        - x459 * x598);
+            let dqdd_dqd61 = x351 * x600 + x346 * x604 + k39 * (x342 * minv66)
+                - x449 * x601 - x448 * x602 - x349 * x603;
+            let x617 = x379 * minv66;
+            let dqdd_dqd62 = x396 * x600 + x451 * x602 + x387 * x604 - x452 * x601
+                - x393 * x603 - k39 * x617;
+            let dqdd_dqd63 = x404 * x600 + x460 * x602 + x399 * x604 - k39 * x617
+                - x454 * x601 - x402 * x603;
+            let dqdd_dqd64 = x429 * x600 + x455 * x602 + x424 * x604
+                + k39 * (x421 * minv66) - x456 * x601 - x461 * x603;
+            let dqdd_dqd65 = x458 * x601 + x462 * x604 + k39 * (x154 * minv66)
+                - x441 * x600 - x457 * x602 - x439 * x603;
+            let dqdd_dqd66 = -k75 * minv66
+                - k39
+                    * (x447 * x600 + x446 * x603 - x459 * x601 - x459 * x602
+                        - x444 * x604);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -6604,7 +6581,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             || body::<Real, true>(q, base),
         )
     }
-    /// Straight-line code: 149 additions, 185 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 142 additions, 175 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6670,8 +6647,8 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             let k2: Value<Real, F> = Value::constant(0.15005);
             let k3: Value<Real, F> = Value::constant(0.5);
             let k4: Value<Real, F> = Value::constant(2.0);
-            let k5: Value<Real, F> = Value::constant(0.0406);
-            let k6: Value<Real, F> = Value::constant(0.8636);
+            let k5: Value<Real, F> = Value::constant(0.8636);
+            let k6: Value<Real, F> = Value::constant(0.0406);
             let k7: Value<Real, F> = Value::constant(0.3001);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
@@ -6753,33 +6730,32 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             let x56 = x28 + x44;
             let x57 = x28 - x44;
             let x58 = k3 * (x5 * x57) - k4 * (x6 * x45);
-            let x59 = k0 * x29 + k1 * x50;
-            let x60 = base20 + x50;
-            let x61 = base21 + x29;
-            let x62 = base15 - k5 * x50 + k4 * x59 + k3 * x56 - x58;
-            let x63 = base17 - k1 * x61 - k0 * x50 + x51;
-            let x64 = base16 - x5 * x45 + k1 * x49 - x6 * x57;
-            let x65 = k5 * base20 - k6 * x29 + x48 + k4 * x59;
-            let x66 = base19 + x54;
-            let x67 = base18 + k5 * base20 + k4 * x59 + k3 * x56 + x58;
-            let x68 = c3 * x61 + s3 * x60;
-            let x69 = s3 * x61 - c3 * x60;
-            let x70 = c3 * x64 - s3 * x66;
-            let x71 = k2 * x68 + c3 * x66 + s3 * x64;
-            let m23 = x67 - k0 * x69;
-            let m13 = s2 * (k2 * x69 - x70) - c2 * x71;
-            let x72 = x65 + x62;
-            let x73 = x62 - x65;
-            let x74 = k3 * (x7 * x73) - k4 * (x8 * x63);
-            let x75 = k2 * x49 - k0 * x69;
-            let x76 = base5 + k6 * x69 + k4 * x75 + k3 * x72 + x74;
-            let x77 = k6 * base10 + k4 * x75 + k3 * x72 - x74;
-            let m22 = base9 + k6 * base10 - k7 * x49 + k4 * x75 + x67;
-            let m12 = s2 * (base7 - k0 * x49 + k2 * x69 - x70) + c2 * (base8 - x71);
+            let x59 = base20 + x50;
+            let x60 = base21 + x29;
+            let x61 = base15 + k5 * x29 + k3 * x56 - x58;
+            let x62 = base17 - k1 * x60 - k0 * x50 + x51;
+            let x63 = base16 - x5 * x45 + k1 * x49 - x6 * x57;
+            let x64 = k6 * x59 + x48;
+            let x65 = base19 + x54;
+            let x66 = base18 + k5 * x29 + k6 * x59 + k3 * x56 + x58;
+            let x67 = c3 * x60 + s3 * x59;
+            let x68 = s3 * x60 - c3 * x59;
+            let x69 = c3 * x63 - s3 * x65;
+            let x70 = k2 * x67 + c3 * x65 + s3 * x63;
+            let m23 = x66 - k0 * x68;
+            let m13 = s2 * (k2 * x68 - x69) - c2 * x70;
+            let x71 = x64 + x61;
+            let x72 = x61 - x64;
+            let x73 = k3 * (x7 * x72) - k4 * (x8 * x62);
+            let x74 = base5 + k7 * x49 + k3 * x71 + x73;
+            let x75 = base10 - x68;
+            let x76 = k7 * x49 + k5 * x75 + k3 * x71 - x73;
+            let m22 = base9 + k5 * x75 + x66;
+            let m12 = s2 * (base7 - k0 * x49 + k2 * x68 - x69) + c2 * (base8 - x70);
             let m11 = base1
-                + k4 * ((c2 * s2) * (base6 + x7 * x63 - k0 * (base11 + x68) + x8 * x73))
-                + k3 * (x76 + x77 - (c2 * c2 - s2 * s2) * (x76 - x77));
-            let m33 = base22 + x67;
+                + k4 * ((c2 * s2) * (base6 + x7 * x62 - k0 * (base11 + x67) + x8 * x72))
+                + k3 * (x74 + x76 - (c2 * c2 - s2 * s2) * (x74 - x76));
+            let m33 = base22 + x66;
             let m44 = base33 + x48;
             let m55 = base44 + x28;
             let m66 = base52 + base55;

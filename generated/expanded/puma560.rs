@@ -679,7 +679,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 87 additions, 122 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 82 additions, 114 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -707,28 +707,30 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k7: Value<Real, F> = Value::constant(0.00020216);
             let k8: Value<Real, F> = Value::constant(0.00005054);
             let k9: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k10: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k10: Value<Real, F> = Value::constant(0.0024871679999999997);
             let k11: Value<Real, F> = Value::constant(0.00054162);
             let k12: Value<Real, F> = Value::constant(2.0);
-            let k13: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k13: Value<Real, F> = Value::constant(0.00011692799999999998);
             let k14: Value<Real, F> = Value::constant(0.0028799999999999997);
             let k15: Value<Real, F> = Value::constant(0.025374999999999998);
             let k16: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k17: Value<Real, F> = Value::constant(0.011273199);
-            let k18: Value<Real, F> = Value::constant(0.0047376);
-            let k19: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k20: Value<Real, F> = Value::constant(0.15005);
-            let k21: Value<Real, F> = Value::constant(0.4318);
-            let k22: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k17: Value<Real, F> = Value::constant(0.022546398);
+            let k18: Value<Real, F> = Value::constant(0.00040432);
+            let k19: Value<Real, F> = Value::constant(0.0047376);
+            let k20: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k21: Value<Real, F> = Value::constant(0.15005);
+            let k22: Value<Real, F> = Value::constant(0.4318);
             let k23: Value<Real, F> = Value::constant(0.5);
-            let k24: Value<Real, F> = Value::constant(0.8636);
-            let k25: Value<Real, F> = Value::constant(2.1067640725);
+            let k24: Value<Real, F> = Value::constant(0.16255992275000003);
+            let k25: Value<Real, F> = Value::constant(0.32511984550000006);
             let k26: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k27: Value<Real, F> = Value::constant(0.6903913435);
-            let k28: Value<Real, F> = Value::constant(0.023751);
-            let k29: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k30: Value<Real, F> = Value::constant(3.1535422856250004);
-            let k31: Value<Real, F> = Value::constant(0.0070992);
+            let k27: Value<Real, F> = Value::constant(0.8636);
+            let k28: Value<Real, F> = Value::constant(2.1067640725);
+            let k29: Value<Real, F> = Value::constant(0.6903913435);
+            let k30: Value<Real, F> = Value::constant(0.023751);
+            let k31: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k32: Value<Real, F> = Value::constant(2.3526116846250003);
+            let k33: Value<Real, F> = Value::constant(0.0141984);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -763,34 +765,32 @@ impl ::dh_model::Robot<6> for Puma560 {
                 - c2 * (k2 * x1 - k4 * (c3 * x2) - s3 * x11 + c3 * x12);
             let x15 = k8 * x7 - k9;
             let x16 = ((c4 * c4 - s4 * s4) * x15).value();
-            let x17 = k2 * c5 - k3 * x1;
-            let x18 = k10 * x1 + k11 + k8 * x7 + k12 * x17 + x16;
-            let x19 = k3 * x2 + k12 * ((c4 * s4) * x15);
-            let x20 = k13 * c5 + x9 - k12 * x17;
-            let x21 = k8 * x7 + k11 + k12 * x17 - x16;
-            let x22 = k14 * x1 - k15;
-            let x23 = k14 * c5 + k16;
-            let x24 = k3 * c5 + k17 - k2 * x1 - k7 * x10;
-            let x25 = x13 + k18;
-            let m33 = x21 + k19;
-            let x26 = c3 * x23 - s3 * x22;
-            let x27 = s3 * x23 + c3 * x22;
-            let x28 = c3 * x19 - s3 * x25;
-            let x29 = k20 * x26 + c3 * x25 + s3 * x19;
-            let m23 = x21 + k19 - k21 * x27;
-            let m13 = s2 * (k20 * x27 - x28) - c2 * x29;
-            let x30 = c3 * c3 - s3 * s3;
-            let x31 = c3 * s3;
-            let x32 = x18 + k22 - x20;
-            let x33 = x18 + k22 + x20;
-            let x34 = k12 * (x31 * x24) + k23 * (x30 * x33);
-            let x35 = k4 * x2 - k21 * x27;
-            let x36 = k24 * x27 + k12 * x35 + k23 * x32 + x34;
-            let x37 = k12 * x35 + k23 * x32 - x34;
-            let m22 = x21 + k25 - k26 * x2 + k12 * x35;
-            let m12 = -s2 * (k2 * x2 + k27 - k20 * x27 + x28) - c2 * (x29 + k28);
-            let m11 = k23 * (x36 - k29 + x37 - (c2 * c2 - s2 * s2) * (x36 - k29 - x37))
-                + k30 - k12 * ((c2 * s2) * (x30 * x24 + k31 + k21 * x26 - x31 * x33));
+            let x17 = k10 * c5 + k11 + k8 * x7 + x16;
+            let x18 = k3 * x2 + k12 * ((c4 * s4) * x15);
+            let x19 = k13 * x1 + x9;
+            let x20 = k8 * x7 + k11 + (k10 * c5 - k13 * x1) - x16;
+            let x21 = k14 * x1 - k15;
+            let x22 = k14 * c5 + k16;
+            let x23 = k13 * c5 + k17 - k10 * x1 - k18 * x10;
+            let x24 = x13 + k19;
+            let m33 = x20 + k20;
+            let x25 = c3 * x22 - s3 * x21;
+            let x26 = s3 * x22 + c3 * x21;
+            let x27 = c3 * x18 - s3 * x24;
+            let x28 = k21 * x25 + c3 * x24 + s3 * x18;
+            let m23 = x20 + k20 - k22 * x26;
+            let m13 = s2 * (k21 * x26 - x27) - c2 * x28;
+            let x29 = c3 * c3 - s3 * s3;
+            let x30 = c3 * s3;
+            let x31 = k23 * (x17 - x19) + k24;
+            let x32 = x19 + k25 + x17;
+            let x33 = x30 * x23 + k23 * (x29 * x32);
+            let x34 = k26 * x2 + x31 + x33;
+            let x35 = k26 * x2 - k27 * x26 + x31 - x33;
+            let m22 = x20 + k28 - k27 * x26;
+            let m12 = -s2 * (k2 * x2 + k29 - k21 * x26 + x27) - c2 * (x28 + k30);
+            let m11 = k23 * (x34 + x35 - (c2 * c2 - s2 * s2) * (x34 - k31 - x35)) + k32
+                - (c2 * s2) * (x29 * x23 + k33 + k27 * x25 - k12 * (x30 * x32));
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -845,7 +845,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 288 additions, 397 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 272 additions, 359 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -871,37 +871,41 @@ impl ::dh_model::Robot<6> for Puma560 {
             let qd4: Value<Real, F> = Value(qd[3]);
             let qd5: Value<Real, F> = Value(qd[4]);
             let qd6: Value<Real, F> = Value(qd[5]);
-            let k0: Value<Real, F> = Value::constant(0.00064216);
-            let k1: Value<Real, F> = Value::constant(0.0012435839999999998);
-            let k2: Value<Real, F> = Value::constant(0.00005846399999999999);
-            let k3: Value<Real, F> = Value::constant(0.0004321439999999999);
-            let k4: Value<Real, F> = Value::constant(0.00010108);
-            let k5: Value<Real, F> = Value::constant(0.0017410799999999999);
-            let k6: Value<Real, F> = Value::constant(0.00020216);
-            let k7: Value<Real, F> = Value::constant(0.00005054);
-            let k8: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k9: Value<Real, F> = Value::constant(2.0);
-            let k10: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k11: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k12: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k13: Value<Real, F> = Value::constant(0.011273199);
-            let k14: Value<Real, F> = Value::constant(0.0047376);
-            let k15: Value<Real, F> = Value::constant(0.15005);
-            let k16: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k17: Value<Real, F> = Value::constant(0.00054162);
-            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k0: Value<Real, F> = Value::constant(0.00032108);
+            let k1: Value<Real, F> = Value::constant(0.0006217919999999999);
+            let k2: Value<Real, F> = Value::constant(0.000029231999999999994);
+            let k3: Value<Real, F> = Value::constant(0.00021607199999999996);
+            let k4: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k5: Value<Real, F> = Value::constant(0.00020216);
+            let k6: Value<Real, F> = Value::constant(0.5);
+            let k7: Value<Real, F> = Value::constant(0.00010108);
+            let k8: Value<Real, F> = Value::constant(0.0017410799999999999);
+            let k9: Value<Real, F> = Value::constant(0.00005054);
+            let k10: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k11: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k12: Value<Real, F> = Value::constant(2.0);
+            let k13: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k14: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k15: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k16: Value<Real, F> = Value::constant(0.011273199);
+            let k17: Value<Real, F> = Value::constant(0.0047376);
+            let k18: Value<Real, F> = Value::constant(0.15005);
             let k19: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k20: Value<Real, F> = Value::constant(0.8636);
-            let k21: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k22: Value<Real, F> = Value::constant(0.5);
-            let k23: Value<Real, F> = Value::constant(0.0070992);
-            let k24: Value<Real, F> = Value::constant(0.4318);
+            let k20: Value<Real, F> = Value::constant(0.3239203855000001);
+            let k21: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k22: Value<Real, F> = Value::constant(0.00015162);
+            let k23: Value<Real, F> = Value::constant(0.8636);
+            let k24: Value<Real, F> = Value::constant(1.6018612020000005);
             let k25: Value<Real, F> = Value::constant(4.0);
-            let k26: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k27: Value<Real, F> = Value::constant(0.00040432);
-            let k28: Value<Real, F> = Value::constant(0.00002);
-            let k29: Value<Real, F> = Value::constant(0.6903913435);
-            let k30: Value<Real, F> = Value::constant(0.023751);
+            let k26: Value<Real, F> = Value::constant(0.0070992);
+            let k27: Value<Real, F> = Value::constant(0.4318);
+            let k28: Value<Real, F> = Value::constant(0.25);
+            let k29: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k30: Value<Real, F> = Value::constant(0.00040432);
+            let k31: Value<Real, F> = Value::constant(0.00002);
+            let k32: Value<Real, F> = Value::constant(0.6903913435);
+            let k33: Value<Real, F> = Value::constant(0.023751);
+            let k34: Value<Real, F> = Value::constant(0.0004321439999999999);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -929,193 +933,185 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x19 = x18 + s2 * (k1 * x9 + k3 * x13 - x17);
             let x20 = c5 * c5 - s5 * s5;
             let x21 = c5 * s5;
-            let x22 = k4 * x20 - k5;
-            let x23 = c4 * x21;
-            let x24 = k1 * x1 + k6 * x23;
-            let x25 = k2 * x1 + x22;
-            let x26 = k1 * x2 + k6 * (s4 * x21);
-            let x27 = c3 * x2;
-            let x28 = s3 * x2;
-            let x29 = c3 * x24;
-            let x30 = s3 * x24;
-            let x31 = x30 - c3 * x25;
-            let x32 = c2 * (k3 * x28 - x29 - s3 * x25);
-            let x33 = x32 - s2 * (k1 * x1 - k3 * x27 - x31);
-            let x34 = c4 * c4 - s4 * s4;
-            let x35 = c4 * s4;
-            let x36 = k7 * x20 - k8;
-            let x37 = x34 * x36;
-            let x38 = x35 * x36;
-            let x39 = k1 * c5 - k2 * x1;
-            let x40 = k2 * x2 + k9 * x38;
-            let x41 = k10 * x1 - k11;
-            let x42 = k10 * c5 + k12;
-            let x43 = k2 * c5 + k13 - k1 * x1 - k6 * x23;
-            let x44 = x26 + k14;
-            let x45 = c3 * x42 - s3 * x41;
-            let x46 = s3 * x42 + c3 * x41;
-            let x47 = c3 * x40 - s3 * x44;
-            let x48 = k15 * x45 + c3 * x44 + s3 * x40;
-            let x49 = s2 * x48 + c2 * (k15 * x46 - x47);
-            let x50 = c3 * c3 - s3 * s3;
-            let x51 = c3 * s3;
-            let x52 = k16 * x1 + k17 + k7 * x20 + k9 * x39 + x37 + k18
-                + (k19 * c5 + x22 - k9 * x39);
-            let x53 = x50 * x52;
-            let x54 = x51 * x43;
-            let x55 = (x51 * x52).value();
-            let x56 = (x50 * x43).value();
-            let x57 = x55 - x56;
-            let x58 = c2 * c2 - s2 * s2;
-            let x59 = c2 * s2;
-            let x60 = x59 * (k20 * x46 - k21 + k9 * (k9 * x54 + k22 * x53))
-                - x58 * (x56 + k23 + k24 * x45 - x55);
-            let x61 = k20 * x45 - k9 * x57;
-            let x62 = x57 - k9 * (x59 * (k24 * x46 + k25 * x54 + x53))
-                + k22 * (x61 - x58 * (k9 * x57 - x61));
-            let x63 = x32 + s2 * (k3 * x27 + x31);
-            let x64 = x18 + s2 * (k3 * x13 - x17);
-            let x65 = k3 * x1 + k1 * x27;
-            let x66 = k16 * x2 + k25 * x38;
-            let x67 = k16 * x2 - k25 * x38;
-            let x68 = k22 * (x50 * x66) - k9 * (x51 * x26);
-            let x69 = k19 * x27 - k9 * x65 - k22 * x67 + x68;
-            let x70 = k9 * x65 + k22 * x67 + x68;
-            let x71 = k9 * (x59 * (k1 * x28 + x50 * x26 + x51 * x66))
-                + k22 * (x69 - x70 - x58 * (x69 + x70));
-            let x72 = k2 * x1 + k9 * x37;
-            let x73 = x30 - c3 * x72;
-            let x74 = c2 * (k3 * x28 + x29 + s3 * x72);
-            let x75 = x74 + s2 * (k1 * x1 + k3 * x27 - x73);
-            let x76 = x74 + s2 * (k3 * x27 - x73);
-            let x77 = k0 * c4 + k1 * x8;
-            let x78 = k1 * x8 - k3 * x16;
-            let x79 = s2 * (k2 * x12 - k3 * x15 + c3 * x77)
-                - c2 * (k2 * x11 + x78 - s3 * x77);
-            let x80 = s2 * x27 + c2 * x28;
-            let x81 = k26 * x1 - k9 * x65 - x66;
-            let x82 = x10 - k1 * x15;
-            let x83 = k3 * x9 - k1 * x13;
-            let x84 = k1 * s5 + k2 * x8;
-            let x85 = (x21 * x34).value();
-            let x86 = k16 * x8 - k9 * x84 - k6 * (x21 + x85);
-            let x87 = k19 * s5 + k27 * x21 - k9 * x84;
-            let x88 = x87 + x86;
-            let x89 = x86 - x87;
-            let x90 = c4 * x20;
-            let x91 = k2 * s5 + k1 * x8 + k6 * x90;
-            let x92 = k22 * (x50 * x89) - k9 * (x51 * x91);
-            let x93 = k19 * x13 + k9 * x83 + k22 * x88 + x92;
-            let x94 = k9 * x83 + k22 * x88 - x92;
-            let x95 = k9 * (x59 * (k1 * x14 + x50 * x91 + x51 * x89))
-                + k22 * (x93 + x94 - x58 * (x93 - x94));
-            let x96 = k2 * x9 - k27 * (x21 * x35);
-            let x97 = k1 * x9 + k6 * (s4 * x20);
-            let x98 = c3 * x96 - s3 * x97;
-            let x99 = c2 * (k3 * x14 - s3 * x96 - c3 * x97);
-            let x100 = s2 * (k1 * x9 - k3 * x13 + x98) - x99;
-            let x101 = x99 + s2 * (k3 * x13 - x98);
-            let x102 = k1 * x8 + k6 * x90;
-            let x103 = k2 * x8 - k27 * x21;
-            let x104 = s2 * (k3 * x15 - s3 * x103 - c3 * x102)
-                + c2 * (x78 + c3 * x103 - s3 * x102);
-            let x105 = s2 * x13 + c2 * x14;
-            let x106 = k9 * x84 + k6 * (x21 - x85);
-            let x107 = k26 * x9 + x106 - k9 * x83;
-            let x108 = k1 * x15 - x97;
-            let x109 = k2 * c5 + k1 * x1;
-            let cm11 = qd2 * x60 - k22 * (qd4 * x71 - qd5 * x95 + qd3 * x62);
+            let x22 = c4 * x21;
+            let x23 = k4 * x1 + k5 * x22;
+            let x24 = k2 * x1 + k6 * (k7 * x20 - k8);
+            let x25 = k4 * x2 + k5 * (s4 * x21);
+            let x26 = c3 * x2;
+            let x27 = s3 * x2;
+            let x28 = c3 * x23;
+            let x29 = s3 * x23;
+            let x30 = k6 * x29 - c3 * x24;
+            let x31 = c2 * (k3 * x27 - k6 * x28 - s3 * x24);
+            let x32 = x31 - s2 * (k1 * x1 - k3 * x26 - x30);
+            let x33 = c4 * c4 - s4 * s4;
+            let x34 = c4 * s4;
+            let x35 = k9 * x20 - k10;
+            let x36 = (x33 * x35).value();
+            let x37 = x34 * x35;
+            let x38 = k11 * x2 + k12 * x37;
+            let x39 = k13 * x1 - k14;
+            let x40 = k13 * c5 + k15;
+            let x41 = k11 * c5 + k16 - k4 * x1 - k5 * x22;
+            let x42 = x25 + k17;
+            let x43 = c3 * x40 - s3 * x39;
+            let x44 = s3 * x40 + c3 * x39;
+            let x45 = c3 * x38 - s3 * x42;
+            let x46 = k18 * x43 + c3 * x42 + s3 * x38;
+            let x47 = s2 * x46 + c2 * (k18 * x44 - x45);
+            let x48 = c3 * c3 - s3 * s3;
+            let x49 = c3 * s3;
+            let x50 = k19 * c5 + k20 + k21 * x1 + k22 * x20 + x36;
+            let x51 = (x48 * x50).value();
+            let x52 = x49 * x41;
+            let x53 = (x49 * x50).value();
+            let x54 = (x48 * x41).value();
+            let x55 = x53 - x54;
+            let x56 = c2 * c2 - s2 * s2;
+            let x57 = c2 * s2;
+            let x58 = x57 * (k23 * x44 - k24 + k25 * x52 + x51)
+                - x56 * (x54 + k26 + k27 * x43 - x53);
+            let x59 = k23 * x43 - k12 * x55;
+            let x60 = k6 * x55 - x57 * (k27 * x44 + k25 * x52 + x51)
+                + k28 * (x59 - x56 * (k12 * x55 - x59));
+            let x61 = x31 + s2 * (k3 * x26 + x30);
+            let x62 = x18 + s2 * (k3 * x13 - x17);
+            let x63 = k21 * x2 + k25 * x37;
+            let x64 = k11 * x2 - k12 * x37;
+            let x65 = k6 * (x48 * x63) - k12 * (x49 * x25);
+            let x66 = k29 * x1 + x64 - x65;
+            let x67 = k29 * x1 + k19 * x26 + x64 + x65;
+            let x68 = x57 * (k4 * x27 + x48 * x25 + x49 * x63)
+                - k28 * (x66 + x67 - x56 * (x66 - x67));
+            let x69 = k2 * x1 + x36;
+            let x70 = k6 * x29 - c3 * x69;
+            let x71 = c2 * (k3 * x27 + k6 * x28 + s3 * x69);
+            let x72 = x71 + s2 * (k1 * x1 + k3 * x26 - x70);
+            let x73 = x71 + s2 * (k3 * x26 - x70);
+            let x74 = k0 * c4 + k1 * x8;
+            let x75 = k1 * x8 - k3 * x16;
+            let x76 = s2 * (k2 * x12 - k3 * x15 + c3 * x74)
+                - c2 * (k2 * x11 + x75 - s3 * x74);
+            let x77 = s2 * x26 + c2 * x27;
+            let x78 = k4 * x26 + k6 * x63;
+            let x79 = x10 - k1 * x15;
+            let x80 = (x21 * x33).value();
+            let x81 = k19 * s5 + k5 * (x21 + x80);
+            let x82 = k21 * x8 - k30 * x21;
+            let x83 = x82 + x81;
+            let x84 = x81 - x82;
+            let x85 = c4 * x20;
+            let x86 = k11 * s5 + k4 * x8 + k5 * x85;
+            let x87 = k12 * (x49 * x86) + k6 * (x48 * x84);
+            let x88 = k29 * x9 - k6 * x83 - x87;
+            let x89 = k29 * x9 - k19 * x13 - k6 * x83 + x87;
+            let x90 = x57 * (k4 * x14 + x48 * x86 - x49 * x84)
+                + k28 * (x88 + x89 - x56 * (x88 - x89));
+            let x91 = k2 * x9 - k5 * (x21 * x34);
+            let x92 = k1 * x9 + k7 * (s4 * x20);
+            let x93 = c3 * x91 - s3 * x92;
+            let x94 = c2 * (k3 * x14 - s3 * x91 - c3 * x92);
+            let x95 = s2 * (k1 * x9 - k3 * x13 + x93) - x94;
+            let x96 = x94 + s2 * (k3 * x13 - x93);
+            let x97 = k1 * x8 + k7 * x85;
+            let x98 = k2 * x8 - k5 * x21;
+            let x99 = s2 * (k3 * x15 - s3 * x98 - c3 * x97)
+                + c2 * (x75 + c3 * x98 - s3 * x97);
+            let x100 = s2 * x13 + c2 * x14;
+            let x101 = k4 * s5 + k11 * x8 + k7 * (x21 - x80);
+            let x102 = k4 * x13 + x101;
+            let x103 = k1 * x15 - x92;
+            let x104 = k11 * c5 + k4 * x1;
+            let cm11 = qd2 * x58 - qd3 * x60 + qd5 * x90 - qd4 * x68;
+            let x105 = qd1 * x58;
+            let x106 = qd3 * x47;
+            let x107 = x32 + x72;
+            let x108 = x19 - x95;
+            let x109 = qd6 * x7;
+            let cm12 = x105 - k31 * x109 + qd5 * x108 + x106
+                - qd2 * (c2 * (k4 * x2 + k32 - k18 * x44 + x45) - s2 * (x46 + k33))
+                - qd4 * x107;
             let x110 = qd1 * x60;
-            let x111 = qd3 * x49;
-            let x112 = x33 + x75;
-            let x113 = x19 - x100;
-            let x114 = qd6 * x7;
-            let cm12 = x111 - k28 * x114
-                - qd2 * (c2 * (k1 * x2 + k29 - k15 * x46 + x47) - s2 * (x48 + k30))
-                + x110 - k22 * (qd4 * x112 - qd5 * x113);
-            let x115 = qd1 * x62;
-            let x116 = x63 + x76;
-            let x117 = x64 + x101;
-            let cm13 = x111 - k28 * x114 + qd2 * x49
-                - k22 * (qd4 * x116 - qd5 * x117 + x115);
-            let x118 = qd1 * x71;
-            let x119 = x79 - x104;
-            let x120 = qd6 * x80;
-            let cm14 = k28 * x120
+            let x111 = x61 + x73;
+            let x112 = x62 + x96;
+            let cm13 = qd5 * x112 - k31 * x109 + x106 + qd2 * x47 - qd4 * x111 - x110;
+            let x113 = qd1 * x68;
+            let x114 = x76 - x99;
+            let x115 = qd6 * x77;
+            let cm14 = k31 * x115
                 - qd4
-                    * (s2 * (k3 * x4 + k2 * x28 + c3 * x26)
-                        - c2 * (k1 * x2 + k3 * x3 + k2 * x27 - s3 * x26))
-                - k22 * (qd2 * x112 - qd5 * x119 + qd3 * x116 + x118);
-            let x121 = qd1 * x95;
-            let x122 = qd6 * x105;
-            let cm15 = -k28 * x122
+                    * (s2 * (k34 * x4 + k11 * x27 + c3 * x25)
+                        - c2 * (k4 * x2 + k34 * x3 + k11 * x26 - s3 * x25)) + qd5 * x114
+                - qd2 * x107 - qd3 * x111 - x113;
+            let x116 = qd1 * x90;
+            let x117 = qd6 * x100;
+            let cm15 = -k31 * x117
                 - qd5
-                    * (s2 * (k1 * x27 + k2 * x28 + k3 * x6)
-                        - c2 * (k2 * x27 + k3 * x5 + k1 * (x2 - x28)))
-                + k22 * (qd4 * x119 + qd2 * x113 + qd3 * x117 + x121);
-            let cm16 = -k28 * (qd2 * x7 - qd4 * x80 + qd3 * x7 + qd5 * x105);
-            let x123 = x33 - x75;
-            let x124 = x19 + x100;
-            let cm21 = k28 * x114 + k22 * (qd4 * x123 - qd5 * x124) - x110;
-            let x125 = qd3 * x45;
-            let cm22 = -k24 * x125 - k22 * (qd4 * x81 + qd5 * x107);
-            let x126 = qd2 * x45;
-            let x127 = k1 * x27 + (k1 * x27 + x66);
-            let x128 = k1 * x13 + (k1 * x13 + x106);
-            let cm23 = k22 * (qd4 * x127 - qd5 * x128) - k24 * (x125 + x126);
-            let x129 = qd1 * x123;
-            let x130 = qd2 * x81;
-            let x131 = x82 - x108;
-            let x132 = qd6 * x1;
-            let cm24 = k28 * x132 + qd4 * (k1 * x4 - x24)
-                + k22 * (-qd5 * x131 - x130 + qd3 * x127 + x129);
-            let x133 = qd1 * x124;
-            let x134 = qd2 * x107;
-            let x135 = qd6 * x9;
-            let cm25 = k28 * x135 + qd5 * (k1 * x6 - x109)
-                - k22 * (qd4 * x131 + x134 + qd3 * x128 + x133);
-            let x136 = qd1 * x7;
-            let x137 = qd4 * x1;
-            let x138 = qd5 * x9;
-            let cm26 = k28 * (x137 + x138 + x136);
-            let x139 = x63 - x76;
-            let x140 = x64 - x101;
-            let cm31 = k28 * x114 + k22 * (qd4 * x139 - qd5 * x140 + x115);
-            let x141 = qd4 * x66 - qd5 * x106;
-            let cm32 = k24 * x126 + k22 * x141;
-            let cm33 = k22 * x141;
-            let x142 = qd1 * x139;
-            let x143 = qd2 * x66;
-            let x144 = qd3 * x66;
-            let x145 = x10 + x97;
-            let cm34 = k28 * x132 - qd4 * x24 + k22 * (x143 - qd5 * x145 + x144 + x142);
-            let x146 = qd1 * x140;
-            let x147 = qd2 * x106;
-            let x148 = qd3 * x106;
-            let cm35 = k28 * x135 - qd5 * x109 - k22 * (x147 + x148 + qd4 * x145 + x146);
-            let x149 = x79 + x104;
-            let cm41 = k22 * (-qd5 * x149 - qd2 * x123 - qd3 * x139 + x118) - k28 * x120;
-            let x150 = x82 + x108;
-            let cm42 = -k28 * x132 - k22 * (x144 - qd5 * x150 - x130 + x129);
-            let x151 = x10 - x97;
-            let cm43 = -k28 * x132 - k22 * (x143 - qd5 * x151 + x144 + x142);
-            let cm44 = k6 * (qd5 * x21);
-            let cm45 = k6 * (qd4 * x21) - k28 * (qd6 * s5)
-                - k22 * (-qd3 * x151 - qd2 * x150 + qd1 * x149);
-            let x152 = qd1 * x80;
-            let x153 = qd2 * x1;
-            let x154 = qd3 * x1;
-            let x155 = qd5 * s5;
-            let cm46 = -k28 * (x155 + x153 + x154 + x152);
-            let cm51 = k28 * x122 - k22 * (-qd4 * x149 - qd2 * x124 - qd3 * x140 + x121);
-            let cm52 = k22 * (x148 - qd4 * x150 + x134 + x133) - k28 * x135;
-            let cm53 = k22 * (x147 + x148 - qd4 * x151 + x146) - k28 * x135;
-            let cm54 = -cm45;
-            let x156 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x105;
-            let cm56 = k28 * x156;
-            let cm62 = -k28 * (-x137 - x138 + x136);
-            let cm64 = k28 * (x153 - x155 + x154 + x152);
-            let cm65 = -k28 * x156;
+                    * (s2 * (k4 * x26 + k11 * x27 + k34 * x6)
+                        - c2 * (k11 * x26 + k34 * x5 + k4 * (x2 - x27))) + qd4 * x114
+                + qd2 * x108 + qd3 * x112 + x116;
+            let cm16 = -k31 * (qd2 * x7 - qd4 * x77 + qd3 * x7 + qd5 * x100);
+            let x118 = x32 - x72;
+            let x119 = x19 + x95;
+            let cm21 = k31 * x109 - x105 - qd5 * x119 + qd4 * x118;
+            let x120 = qd3 * x43;
+            let x121 = qd4 * x78;
+            let x122 = qd5 * x102;
+            let cm22 = -k27 * x120 - x122 + x121;
+            let x123 = qd2 * x43;
+            let cm23 = -x122 - k27 * (x120 + x123) + x121;
+            let x124 = qd1 * x118;
+            let x125 = qd2 * x78;
+            let x126 = x79 - x103;
+            let x127 = qd6 * x1;
+            let cm24 = k31 * x127 + qd4 * (k4 * x4 - x23) - qd5 * x126 + x125 + qd3 * x78
+                + x124;
+            let x128 = qd1 * x119;
+            let x129 = qd2 * x102;
+            let x130 = qd6 * x9;
+            let cm25 = k31 * x130 + qd5 * (k4 * x6 - x104) - x129 - qd3 * x102
+                - qd4 * x126 - x128;
+            let x131 = qd1 * x7;
+            let x132 = qd4 * x1;
+            let x133 = qd5 * x9;
+            let cm26 = k31 * (x132 + x133 + x131);
+            let x134 = x61 - x73;
+            let x135 = x62 - x96;
+            let cm31 = k31 * x109 - qd5 * x135 + qd4 * x134 + x110;
+            let cm33 = k6 * (qd4 * x63) - qd5 * x101;
+            let cm32 = k27 * x123 + cm33;
+            let x136 = qd1 * x134;
+            let x137 = qd3 * x63;
+            let x138 = x10 + x92;
+            let x139 = qd2 * x63 + x137;
+            let cm34 = k31 * x127 - qd4 * x23 - qd5 * x138 + k6 * x139 + x136;
+            let x140 = qd1 * x135;
+            let x141 = qd2 * x101;
+            let x142 = qd3 * x101;
+            let cm35 = k31 * x130 - qd5 * x104 - x141 - x142 - qd4 * x138 - x140;
+            let x143 = x76 + x99;
+            let cm41 = -k31 * x115 - qd5 * x143 - qd2 * x118 - qd3 * x134 + x113;
+            let x144 = x79 + x103;
+            let cm42 = qd5 * x144 - k31 * x127 - k6 * x137 - x125 - x124;
+            let x145 = x10 - x92;
+            let cm43 = qd5 * x145 - k31 * x127 - k6 * x139 - x136;
+            let cm44 = k5 * (qd5 * x21);
+            let cm54 = k31 * (qd6 * s5) - k5 * (qd4 * x21) - qd3 * x145 - qd2 * x144
+                + qd1 * x143;
+            let cm45 = -cm54;
+            let x146 = qd1 * x77;
+            let x147 = qd2 * x1;
+            let x148 = qd3 * x1;
+            let x149 = qd5 * s5;
+            let cm46 = -k31 * (x149 + x147 + x148 + x146);
+            let cm51 = k31 * x117 + qd4 * x143 + qd2 * x119 + qd3 * x135 - x116;
+            let cm52 = x142 - k31 * x130 + x129 - qd4 * x144 + x128;
+            let cm53 = x141 - k31 * x130 + x142 - qd4 * x145 + x140;
+            let x150 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x100;
+            let cm56 = k31 * x150;
+            let cm62 = -k31 * (-x132 - x133 + x131);
+            let cm64 = k31 * (x147 - x149 + x148 + x146);
+            let cm65 = -k31 * x150;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -1170,7 +1166,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd),
         )
     }
-    /// Straight-line code: 11 additions, 21 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 10 additions, 18 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1188,13 +1184,12 @@ impl ::dh_model::Robot<6> for Puma560 {
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
-            let k0: Value<Real, F> = Value::constant(0.0203);
-            let k1: Value<Real, F> = Value::constant(0.4318);
-            let k2: Value<Real, F> = Value::constant(31.9397904);
-            let k3: Value<Real, F> = Value::constant(1.024164);
-            let k4: Value<Real, F> = Value::constant(3.4489998000000006);
-            let k5: Value<Real, F> = Value::constant(12.2625);
-            let k6: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k0: Value<Real, F> = Value::constant(0.24892874999999998);
+            let k1: Value<Real, F> = Value::constant(5.2949475);
+            let k2: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k3: Value<Real, F> = Value::constant(37.2347379);
+            let k4: Value<Real, F> = Value::constant(1.024164);
+            let k5: Value<Real, F> = Value::constant(3.4489998000000006);
             let x1 = q2 + q3;
             let [(s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q2,
@@ -1204,10 +1199,10 @@ impl ::dh_model::Robot<6> for Puma560 {
             ]);
             let x2 = k0 * c23 - k1 * s23;
             let x3 = c5 * s23 + s5 * (c4 * c23);
-            let g2 = k2 * c2 - k3 * s2 - k4 * s23 + k5 * (k1 * c2 + x2) - k6 * x3;
-            let g3 = k5 * x2 - k4 * s23 - k6 * x3;
-            let g4 = k6 * (s5 * (s4 * s23));
-            let g5 = -k6 * (s5 * c23 + c5 * (c4 * s23));
+            let g4 = k2 * (s5 * (s4 * s23));
+            let g2 = k3 * c2 - k4 * s2 - k5 * s23 + x2 - k2 * x3;
+            let g3 = x2 - k5 * s23 - k2 * x3;
+            let g5 = -k2 * (s5 * c23 + c5 * (c4 * s23));
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
@@ -1413,7 +1408,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 278 additions, 373 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 274 additions, 365 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1456,51 +1451,55 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k5: Value<Real, F> = Value::constant(0.00020216);
             let k6: Value<Real, F> = Value::constant(0.00005054);
             let k7: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k8: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k8: Value<Real, F> = Value::constant(0.0024871679999999997);
             let k9: Value<Real, F> = Value::constant(0.00054162);
             let k10: Value<Real, F> = Value::constant(2.0);
-            let k11: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k11: Value<Real, F> = Value::constant(0.00011692799999999998);
             let k12: Value<Real, F> = Value::constant(0.0028799999999999997);
             let k13: Value<Real, F> = Value::constant(0.025374999999999998);
             let k14: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k15: Value<Real, F> = Value::constant(0.011273199);
-            let k16: Value<Real, F> = Value::constant(0.0047376);
-            let k17: Value<Real, F> = Value::constant(0.15005);
-            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k15: Value<Real, F> = Value::constant(0.022546398);
+            let k16: Value<Real, F> = Value::constant(0.00040432);
+            let k17: Value<Real, F> = Value::constant(0.0047376);
+            let k18: Value<Real, F> = Value::constant(0.15005);
             let k19: Value<Real, F> = Value::constant(0.5);
-            let k20: Value<Real, F> = Value::constant(0.0004321439999999999);
-            let k21: Value<Real, F> = Value::constant(0.4318);
-            let k22: Value<Real, F> = Value::constant(0.8636);
-            let k23: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k20: Value<Real, F> = Value::constant(0.16255992275000003);
+            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k22: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k23: Value<Real, F> = Value::constant(0.8636);
             let k24: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k25: Value<Real, F> = Value::constant(0.0070992);
-            let k26: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k27: Value<Real, F> = Value::constant(3.1535422856250004);
-            let k28: Value<Real, F> = Value::constant(0.000000000001);
-            let k29: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
-            let k30: Value<Real, F> = Value::constant(9.81);
-            let k31: Value<Real, F> = Value::constant(0.0203);
-            let k32: Value<Real, F> = Value::constant(0.00024216);
-            let k33: Value<Real, F> = Value::constant(0.00004);
-            let k34: Value<Real, F> = Value::constant(0.0004);
-            let k35: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k36: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k37: Value<Real, F> = Value::constant(0.0013);
-            let k38: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k39: Value<Real, F> = Value::constant(0.0141984);
-            let k40: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k41: Value<Real, F> = Value::constant(0.023751);
-            let k42: Value<Real, F> = Value::constant(0.6903913435);
-            let k43: Value<Real, F> = Value::constant(0.010956925);
-            let k44: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k45: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k46: Value<Real, F> = Value::constant(1.748114002);
-            let k47: Value<Real, F> = Value::constant(0.000000000001748114002);
-            let k48: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
-            let k49: Value<Real, F> = Value::constant(0.00000000000000064216);
-            let k50: Value<Real, F> = Value::constant(0.00000000000000004);
-            let k51: Value<Real, F> = Value::constant(1.024164);
-            let k52: Value<Real, F> = Value::constant(37.2347379);
+            let k25: Value<Real, F> = Value::constant(0.0141984);
+            let k26: Value<Real, F> = Value::constant(0.8009306010000002);
+            let k27: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k28: Value<Real, F> = Value::constant(3.1535422856250004);
+            let k29: Value<Real, F> = Value::constant(0.000000000001);
+            let k30: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
+            let k31: Value<Real, F> = Value::constant(9.81);
+            let k32: Value<Real, F> = Value::constant(0.4318);
+            let k33: Value<Real, F> = Value::constant(0.0203);
+            let k34: Value<Real, F> = Value::constant(0.00024216);
+            let k35: Value<Real, F> = Value::constant(0.00004);
+            let k36: Value<Real, F> = Value::constant(0.0004);
+            let k37: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k38: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k39: Value<Real, F> = Value::constant(0.0013);
+            let k40: Value<Real, F> = Value::constant(0.011273199);
+            let k41: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k42: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k43: Value<Real, F> = Value::constant(0.023751);
+            let k44: Value<Real, F> = Value::constant(0.6903913435);
+            let k45: Value<Real, F> = Value::constant(0.010956925);
+            let k46: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k47: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k48: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k49: Value<Real, F> = Value::constant(1.748114002);
+            let k50: Value<Real, F> = Value::constant(0.000000000001748114002);
+            let k51: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
+            let k52: Value<Real, F> = Value::constant(0.00000000000000064216);
+            let k53: Value<Real, F> = Value::constant(0.00000000000000004);
+            let k54: Value<Real, F> = Value::constant(1.024164);
+            let k55: Value<Real, F> = Value::constant(37.2347379);
+            let k56: Value<Real, F> = Value::constant(0.0070992);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -1525,180 +1524,177 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x15 = s3 * x2;
             let x16 = k6 * x8 - k7;
             let x17 = ((c4 * c4 - s4 * s4) * x16).value();
-            let x18 = k1 * c5 - k2 * x1;
-            let x19 = k8 * x1 + k9 + k6 * x8 + k10 * x18 + x17;
-            let x20 = k2 * x2 + k10 * ((c4 * s4) * x16);
-            let x21 = k11 * c5 + x10 - k10 * x18;
-            let x22 = k6 * x8 + k9 + k10 * x18 - x17;
-            let x23 = k12 * x1 - k13;
-            let x24 = k12 * c5 + k14;
-            let x25 = k2 * c5 + k15 - k1 * x1 - k5 * x11;
-            let x26 = x14 + k16;
-            let x27 = c3 * x24 - s3 * x23;
-            let x28 = s3 * x24 + c3 * x23;
-            let x29 = c3 * x20 - s3 * x26;
-            let x30 = k17 * x27 + c3 * x26 + s3 * x20;
-            let x31 = c3 * c3 - s3 * s3;
-            let x32 = c3 * s3;
-            let x33 = x19 + k18 - x21;
-            let x34 = x19 + k18 + x21;
-            let x35 = k10 * (x32 * x25) + k19 * (x31 * x34);
-            let x36 = k20 * x2 - k21 * x28;
-            let x37 = k22 * x28 + k10 * x36 + k19 * x33 + x35;
-            let x38 = k10 * x36 + k19 * x33 - x35;
-            let x39 = k23 * x2 - k24 - x22 - k10 * x36;
-            let x40 = k10 * ((c2 * s2) * (x31 * x25 + k25 + k21 * x27 - x32 * x34))
-                - k19 * (x37 - k26 + x38 - (c2 * c2 - s2 * s2) * (x37 - k26 - x38));
-            let x41 = x40 - k27;
-            let pivot1 = -x41;
-            if !(pivot1.get() > (-k28 * x40 + k29).get()) {
+            let x18 = k8 * c5 + k9 + k6 * x8 + x17;
+            let x19 = k2 * x2 + k10 * ((c4 * s4) * x16);
+            let x20 = k11 * x1 + x10;
+            let x21 = k6 * x8 + k9 + (k8 * c5 - k11 * x1) - x17;
+            let x22 = k12 * x1 - k13;
+            let x23 = k12 * c5 + k14;
+            let x24 = k11 * c5 + k15 - k8 * x1 - k16 * x11;
+            let x25 = x14 + k17;
+            let x26 = c3 * x23 - s3 * x22;
+            let x27 = s3 * x23 + c3 * x22;
+            let x28 = c3 * x19 - s3 * x25;
+            let x29 = k18 * x26 + c3 * x25 + s3 * x19;
+            let x30 = c3 * c3 - s3 * s3;
+            let x31 = c3 * s3;
+            let x32 = k19 * (x18 - x20) + k20;
+            let x33 = x20 + k21 + x18;
+            let x34 = x31 * x24 + k19 * (x30 * x33);
+            let x35 = k22 * x2 + x32 + x34;
+            let x36 = k22 * x2 - k23 * x27 + x32 - x34;
+            let x37 = x21 + k24 - k23 * x27;
+            let x38 = (c2 * s2) * (x30 * x24 + k25 + k23 * x26 - k10 * (x31 * x33)) + k26
+                - k19 * (x35 + x36 - (c2 * c2 - s2 * s2) * (x35 - k27 - x36));
+            let x39 = x38 - k28;
+            let pivot1 = -x39;
+            if !(pivot1.get() > (-k29 * x38 + k30).get()) {
                 return ::core::option::Option::None;
             }
-            let x42 = qd1 * s2;
-            let x43 = qd1 * c2;
-            let x44 = qd2 * x43;
-            let x45 = qd2 * x42;
-            let x46 = (x42 * x42).value();
-            let x47 = (x43 * x43).value();
-            let x48 = qd2 * qd2;
-            let x49 = x42 * x43;
-            let x50 = c3 * x42 + s3 * x43;
-            let x51 = c3 * x43 - s3 * x42;
-            let x52 = qd2 + qd3;
+            let x40 = qd1 * s2;
+            let x41 = qd1 * c2;
+            let x42 = qd2 * x41;
+            let x43 = qd2 * x40;
+            let x44 = (x40 * x40).value();
+            let x45 = (x41 * x41).value();
+            let x46 = qd2 * qd2;
+            let x47 = x40 * x41;
+            let x48 = c3 * x40 + s3 * x41;
+            let x49 = c3 * x41 - s3 * x40;
+            let x50 = qd2 + qd3;
+            let x51 = (x48 * x48).value();
+            let x52 = (x49 * x49).value();
             let x53 = (x50 * x50).value();
-            let x54 = (x51 * x51).value();
-            let x55 = (x52 * x52).value();
-            let x56 = x50 * x51;
-            let x57 = (x52 * x50).value();
-            let x58 = x52 * x51;
-            let x59 = x55 + x54;
-            let x60 = x55 + x53;
-            let x61 = c4 * x50 - x52 * s4;
-            let x62 = x52 * c4 + s4 * x50;
-            let x63 = qd4 + x51;
-            let x64 = s5 * x63 + c5 * x61;
-            let x65 = c5 * x63 - s5 * x61;
-            let x66 = qd5 + x62;
-            let x67 = x64 * x65;
-            let x68 = x66 * x65;
-            let x69 = x66 * x66 + x64 * x64;
-            let x70 = qd6 + x65;
-            let x71 = x70 * (c6 * x64 - s6 * x66);
-            let x72 = x70 * (c6 * x66 + s6 * x64);
-            let x73 = k22 * x45 - k17 * (x46 + x47);
-            let x74 = k30 * s2 - k21 * (x48 + x47);
-            let x75 = k30 * c2 + k21 * x49;
-            let x76 = s3 * x75 + c3 * x74;
-            let x77 = c3 * x75 - s3 * x74;
-            let x78 = c3 * x44 - s3 * x45 + qd3 * x51;
-            let x79 = c3 * x45 + s3 * x44 + qd3 * x50;
-            let x80 = x57 + x79;
-            let x81 = x58 + x78;
-            let x82 = k21 * x56 - k31 * x59 + x76;
-            let x83 = x73 + k31 * x80 + k21 * x81;
-            let x84 = qd4 * x62 - c4 * x78;
-            let x85 = qd4 * x61 + s4 * x78;
-            let x86 = qd5 * x65 - s5 * x79 - c5 * x84;
-            let x87 = c5 * x79 + qd5 * x64 - s5 * x84;
-            let x88 = x67 - x85;
-            let x89 = x68 + x86;
-            let x90 = k0 * x68 + k32 * x86 + k12 * (s4 * x82 + c4 * x83)
-                - k33 * (c6 * x72 - s6 * x71);
-            let x91 = k34 * (x66 * x64) + k33 * x87;
-            let x92 = k32 * x67 - k0 * x85 - k33 * (s6 * x72 + c6 * x71)
+            let x54 = x48 * x49;
+            let x55 = (x50 * x48).value();
+            let x56 = x50 * x49;
+            let x57 = x53 + x52;
+            let x58 = x53 + x51;
+            let x59 = c4 * x48 - x50 * s4;
+            let x60 = x50 * c4 + s4 * x48;
+            let x61 = qd4 + x49;
+            let x62 = s5 * x61 + c5 * x59;
+            let x63 = c5 * x61 - s5 * x59;
+            let x64 = qd5 + x60;
+            let x65 = x62 * x63;
+            let x66 = x64 * x63;
+            let x67 = x64 * x64 + x62 * x62;
+            let x68 = qd6 + x63;
+            let x69 = x68 * (c6 * x62 - s6 * x64);
+            let x70 = x68 * (c6 * x64 + s6 * x62);
+            let x71 = k23 * x43 - k18 * (x44 + x45);
+            let x72 = k31 * s2 - k32 * (x46 + x45);
+            let x73 = k31 * c2 + k32 * x47;
+            let x74 = s3 * x73 + c3 * x72;
+            let x75 = c3 * x73 - s3 * x72;
+            let x76 = c3 * x42 - s3 * x43 + qd3 * x49;
+            let x77 = c3 * x43 + s3 * x42 + qd3 * x48;
+            let x78 = x55 + x77;
+            let x79 = x56 + x76;
+            let x80 = k32 * x54 - k33 * x57 + x74;
+            let x81 = x71 + k33 * x78 + k32 * x79;
+            let x82 = qd4 * x60 - c4 * x76;
+            let x83 = qd4 * x59 + s4 * x76;
+            let x84 = qd5 * x63 - s5 * x77 - c5 * x82;
+            let x85 = c5 * x77 + qd5 * x62 - s5 * x82;
+            let x86 = x65 - x83;
+            let x87 = x66 + x84;
+            let x88 = k0 * x66 + k34 * x84 + k12 * (s4 * x80 + c4 * x81)
+                - k35 * (c6 * x70 - s6 * x69);
+            let x89 = k36 * (x64 * x62) + k35 * x85;
+            let x90 = k34 * x65 - k0 * x83 - k35 * (s6 * x70 + c6 * x69)
                 + k12
-                    * (s5 * (k31 * x56 - k21 * x60 + x77) + c5 * (c4 * x82 - s4 * x83));
-            let x93 = s5 * x69 + c5 * x88;
-            let x94 = c5 * x69 - s5 * x88;
-            let x95 = k35 * (x63 * x62) + k36 * x84 - s5 * x91 - c5 * x90;
-            let x96 = k37 * (x63 * x61) - x92;
-            let x97 = k36 * (x61 * x62) - k35 * x79 - c5 * x91 + s5 * x90;
-            let x98 = c4 * x93 + s4 * x89;
-            let x99 = s4 * x93 - c4 * x89;
-            let x100 = k14 * x56 - k13 * x59 + k12 * x98;
-            let x101 = k13 * x56 - k14 * x60 - k12 * x94;
-            let x102 = k24 * x58 + k14 * x73 + k18 * x78 - k16 * (x54 - x55) + k15 * x80
-                - k1 * x99 + s4 * x96 - c4 * x95;
-            let x103 = k16 * x56 - k38 * x57 - k13 * x73 - k15 * x81 + k2 * x99 + x97;
-            let x104 = k18 * x56 + k15 * (x53 - x54) + k16 * (x57 - x79) + k14 * x76
-                - k13 * x77 + k2 * x94 + k1 * x98 - s4 * x95 - c4 * x96;
-            let x105 = c3 * x101 + s3 * x100;
-            let x106 = tau1
+                    * (s5 * (k33 * x54 - k32 * x58 + x75) + c5 * (c4 * x80 - s4 * x81));
+            let x91 = s5 * x67 + c5 * x86;
+            let x92 = c5 * x67 - s5 * x86;
+            let x93 = k37 * (x61 * x60) + k38 * x82 - s5 * x89 - c5 * x88;
+            let x94 = k39 * (x61 * x59) - x90;
+            let x95 = k38 * (x59 * x60) - k37 * x77 - c5 * x89 + s5 * x88;
+            let x96 = c4 * x91 + s4 * x87;
+            let x97 = s4 * x91 - c4 * x87;
+            let x98 = k14 * x54 - k13 * x57 + k12 * x96;
+            let x99 = k13 * x54 - k14 * x58 - k12 * x92;
+            let x100 = k24 * x56 + k14 * x71 + k21 * x76 - k17 * (x52 - x53) + k40 * x78
+                - k1 * x97 + s4 * x94 - c4 * x93;
+            let x101 = k17 * x54 - k41 * x55 - k13 * x71 - k40 * x79 + k2 * x97 + x95;
+            let x102 = k21 * x54 + k40 * (x51 - x52) + k17 * (x55 - x77) + k14 * x74
+                - k13 * x75 + k2 * x92 + k1 * x96 - s4 * x93 - c4 * x94;
+            let x103 = c3 * x99 + s3 * x98;
+            let x104 = tau1
                 + c2
-                    * (k39 * x44 + k40 * x45 - k41 * x49 - k42 * (x46 - x48) + k43 * x80
-                        + k44 * x81 - k1 * x99 - k17 * (c3 * x100 - s3 * x101)
-                        - c3 * x103 - s3 * x102)
+                    * (k25 * x42 + k42 * x43 - k43 * x47 - k44 * (x44 - x46) + k45 * x78
+                        + k46 * x79 - k1 * x97 - k18 * (c3 * x98 - s3 * x99) - c3 * x101
+                        - s3 * x100)
                 - s2
-                    * (k45 * x44 + k39 * x45 - k42 * x49 - k41 * (x47 - x48) - k17 * x105
-                        - s3 * x103 + c3 * x102);
-            let x107 = (-s2 * (k1 * x2 + k42 - k17 * x28 + x29) - c2 * (x30 + k41))
+                    * (k47 * x42 + k25 * x43 - k44 * x47 - k43 * (x45 - x46) - k18 * x103
+                        - s3 * x101 + c3 * x100);
+            let x105 = (-s2 * (k1 * x2 + k44 - k18 * x27 + x28) - c2 * (x29 + k43))
                 / pivot1;
-            let x108 = (s2 * (k17 * x28 - x29) - c2 * x30) / pivot1;
-            let x109 = (-s2 * (k20 * x15 - c3 * x12 - s3 * x13)
-                - c2 * (k1 * x1 - k20 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
-            let x110 = (s2 * (k2 * (s3 * x4) + k20 * x7 + c3 * x5)
-                - c2 * (k1 * x4 + k2 * (c3 * x4) + k20 * (c3 * x3 - s3 * s5) - s3 * x5))
+            let x106 = (s2 * (k18 * x27 - x28) - c2 * x29) / pivot1;
+            let x107 = (-s2 * (k48 * x15 - c3 * x12 - s3 * x13)
+                - c2 * (k1 * x1 - k48 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
+            let x108 = (s2 * (k2 * (s3 * x4) + k48 * x7 + c3 * x5)
+                - c2 * (k1 * x4 + k2 * (c3 * x4) + k48 * (c3 * x3 - s3 * s5) - s3 * x5))
                 / pivot1;
-            let x111 = (-k33 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
+            let x109 = (-k35 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
                 / pivot1;
-            let x112 = x41 * x107;
-            let x113 = x39 - k46 - x107 * x112;
-            let pivot2 = -x113;
-            if !(pivot2.get() > (-k28 * x39 + k47).get()) {
+            let x110 = x39 * x105;
+            let pivot2 = x37 + k49 + x105 * x110;
+            if !(pivot2.get() > (k29 * x37 + k50).get()) {
                 return ::core::option::Option::None;
             }
-            let x114 = (x22 + k24 - k21 * x28 + x108 * x112) / pivot2;
-            let x115 = (k1 * x15 - x14 + x109 * x112) / pivot2;
-            let x116 = (x6 - k1 * x7 + x110 * x112) / pivot2;
-            let x117 = (k33 * x2 + x111 * x112) / pivot2;
-            let x118 = x41 * x108;
-            let x119 = x113 * x114;
-            let pivot3 = x22 + k24 + x108 * x118 + x114 * x119;
-            if !(pivot3.get() > (k28 * x22 + k48).get()) {
+            let x111 = (x21 + k24 - k32 * x27 + x106 * x110) / pivot2;
+            let x112 = (k1 * x15 - x14 + x107 * x110) / pivot2;
+            let x113 = (x6 - k1 * x7 + x108 * x110) / pivot2;
+            let x114 = (k35 * x2 + x109 * x110) / pivot2;
+            let x115 = x39 * x106;
+            let x116 = pivot2 * x111;
+            let pivot3 = x21 + k24 + x106 * x115 - x111 * x116;
+            if !(pivot3.get() > (k29 * x21 + k51).get()) {
                 return ::core::option::Option::None;
             }
-            let x120 = (x109 * x118 - x14 + x115 * x119) / pivot3;
-            let x121 = (x6 + x110 * x118 + x116 * x119) / pivot3;
-            let x122 = (k33 * x2 + x111 * x118 + x117 * x119) / pivot3;
-            let x123 = x41 * x109;
-            let x124 = x113 * x115;
-            let x125 = pivot3 * x120;
-            let x126 = x10 - x109 * x123 - x115 * x124 + x120 * x125;
-            let pivot4 = -x126;
-            if !(pivot4.get() > (-k28 * x10).get()) {
+            let x117 = (x107 * x115 - x14 - x112 * x116) / pivot3;
+            let x118 = (x6 + x108 * x115 - x113 * x116) / pivot3;
+            let x119 = (k35 * x2 + x109 * x115 - x114 * x116) / pivot3;
+            let x120 = x39 * x107;
+            let x121 = pivot2 * x112;
+            let x122 = pivot3 * x117;
+            let x123 = x10 - x107 * x120 + x112 * x121 + x117 * x122;
+            let pivot4 = -x123;
+            if !(pivot4.get() > (-k29 * x10).get()) {
                 return ::core::option::Option::None;
             }
-            let x127 = (x110 * x123 + x116 * x124 - x121 * x125) / pivot4;
-            let x128 = (k33 * c5 + x111 * x123 + x117 * x124 - x122 * x125) / pivot4;
-            let x129 = x41 * x110;
-            let x130 = x113 * x116;
-            let x131 = pivot3 * x121;
-            let x132 = x126 * x127;
-            let pivot5 = x110 * x129 + k0 + x116 * x130 - x121 * x131 + x127 * x132;
-            if !(pivot5.get() > k49.get()) {
+            let x124 = (x108 * x120 - x113 * x121 - x118 * x122) / pivot4;
+            let x125 = (k35 * c5 + x109 * x120 - x114 * x121 - x119 * x122) / pivot4;
+            let x126 = x39 * x108;
+            let x127 = pivot2 * x113;
+            let x128 = pivot3 * x118;
+            let x129 = x123 * x124;
+            let pivot5 = x108 * x126 + k0 - x113 * x127 - x118 * x128 + x124 * x129;
+            if !(pivot5.get() > k52.get()) {
                 return ::core::option::Option::None;
             }
-            let x133 = (x111 * x129 + x117 * x130 - x122 * x131 + x128 * x132) / pivot5;
-            let pivot6 = x111 * (x41 * x111) + k33 + x117 * (x113 * x117)
-                - x122 * (pivot3 * x122) + x128 * (x126 * x128) - x133 * (pivot5 * x133);
-            if !(pivot6.get() > k50.get()) {
+            let x130 = (x109 * x126 - x114 * x127 - x119 * x128 + x125 * x129) / pivot5;
+            let pivot6 = x109 * (x39 * x109) + k35 - x114 * (pivot2 * x114)
+                - x119 * (pivot3 * x119) + x125 * (x123 * x125) - x130 * (pivot5 * x130);
+            if !(pivot6.get() > k53.get()) {
                 return ::core::option::Option::None;
             }
-            let x134 = tau2 + k51 * s2 - k52 * c2 - k26 * x49 + k25 * (x46 - x47)
-                - k21 * x105 + x104 - x107 * x106;
-            let x135 = tau3 + x104 - x108 * x106 - x134 * x114;
-            let x136 = tau4 - x97 - x109 * x106 - x134 * x115 - x135 * x120;
-            let x137 = tau5 + x92 - x110 * x106 - x134 * x116 - x135 * x121
-                - x136 * x127;
-            let qdd6 = (tau6 + k33 * x87 - x111 * x106 - x134 * x117 - x135 * x122
-                - x136 * x128 - x137 * x133) / pivot6;
-            let qdd5 = x137 / pivot5 - x133 * qdd6;
-            let qdd4 = x136 / pivot4 - x128 * qdd6 - x127 * qdd5;
-            let qdd3 = x135 / pivot3 - x122 * qdd6 - x121 * qdd5 - x120 * qdd4;
-            let qdd2 = x134 / pivot2 - x117 * qdd6 - x116 * qdd5 - x115 * qdd4
-                - x114 * qdd3;
-            let qdd1 = x106 / pivot1 - x111 * qdd6 - x110 * qdd5 - x109 * qdd4
-                - x108 * qdd3 - x107 * qdd2;
+            let x131 = tau2 + k54 * s2 - k55 * c2 - k27 * x47 + k56 * (x44 - x45)
+                - k32 * x103 + x102 - x105 * x104;
+            let x132 = tau3 + x102 - x106 * x104 - x131 * x111;
+            let x133 = tau4 - x95 - x107 * x104 - x131 * x112 - x132 * x117;
+            let x134 = tau5 + x90 - x108 * x104 - x131 * x113 - x132 * x118
+                - x133 * x124;
+            let qdd6 = (tau6 + k35 * x85 - x109 * x104 - x131 * x114 - x132 * x119
+                - x133 * x125 - x134 * x130) / pivot6;
+            let qdd5 = x134 / pivot5 - x130 * qdd6;
+            let qdd4 = x133 / pivot4 - x125 * qdd6 - x124 * qdd5;
+            let qdd3 = x132 / pivot3 - x119 * qdd6 - x118 * qdd5 - x117 * qdd4;
+            let qdd2 = x131 / pivot2 - x114 * qdd6 - x113 * qdd5 - x112 * qdd4
+                - x111 * qdd3;
+            let qdd1 = x104 / pivot1 - x109 * qdd6 - x108 * qdd5 - x107 * qdd4
+                - x106 * qdd3 - x105 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -1844,7 +1840,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd),
         )
     }
-    /// Straight-line code: 10 additions, 10 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 7 additions, 8 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn potential_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1861,14 +1857,11 @@ impl ::dh_model::Robot<6> for Puma560 {
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
             let k0: Value<Real, F> = Value::constant(1.024164);
-            let k1: Value<Real, F> = Value::constant(146.31248105999998);
-            let k2: Value<Real, F> = Value::constant(31.9397904);
-            let k3: Value<Real, F> = Value::constant(3.4489998000000006);
-            let k4: Value<Real, F> = Value::constant(12.2625);
-            let k5: Value<Real, F> = Value::constant(0.0203);
-            let k6: Value<Real, F> = Value::constant(0.6718299999999999);
-            let k7: Value<Real, F> = Value::constant(0.4318);
-            let k8: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k1: Value<Real, F> = Value::constant(154.550796435);
+            let k2: Value<Real, F> = Value::constant(37.2347379);
+            let k3: Value<Real, F> = Value::constant(8.7439473);
+            let k4: Value<Real, F> = Value::constant(0.24892874999999998);
+            let k5: Value<Real, F> = Value::constant(0.028252799999999998);
             let x1 = q2 + q3;
             let [(s2, c2), (_, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
                 q2,
@@ -1876,9 +1869,8 @@ impl ::dh_model::Robot<6> for Puma560 {
                 q5,
                 x1,
             ]);
-            let potential = k0 * c2 + k1 + k2 * s2 + k3 * c23
-                + k4 * (k5 * s23 + k6 + k7 * (s2 + c23))
-                - k8 * (s5 * (c4 * s23) - c5 * c23);
+            let potential = k0 * c2 + k1 + k2 * s2 + k3 * c23 + k4 * s23
+                - k5 * (s5 * (c4 * s23) - c5 * c23);
             potential.get()
         }
         ::dh_model::__private::dispatch::<
@@ -2025,7 +2017,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 647 additions, 943 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 647 additions, 937 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2071,57 +2063,56 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k0: Value<Real, F> = Value::constant(0.4318);
             let k1: Value<Real, F> = Value::constant(0.15005);
             let k2: Value<Real, F> = Value::constant(9.81);
-            let k3: Value<Real, F> = Value::constant(0.0203);
-            let k4: Value<Real, F> = Value::constant(0.00064216);
-            let k5: Value<Real, F> = Value::constant(0.00024216);
-            let k6: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k7: Value<Real, F> = Value::constant(0.00004);
-            let k8: Value<Real, F> = Value::constant(0.0004);
-            let k9: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k10: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k11: Value<Real, F> = Value::constant(0.0013);
-            let k12: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k13: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k14: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k15: Value<Real, F> = Value::constant(0.0047376);
-            let k16: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k17: Value<Real, F> = Value::constant(0.011273199);
-            let k18: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k3: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k4: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k5: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k6: Value<Real, F> = Value::constant(0.00064216);
+            let k7: Value<Real, F> = Value::constant(0.00024216);
+            let k8: Value<Real, F> = Value::constant(0.00004);
+            let k9: Value<Real, F> = Value::constant(0.0004);
+            let k10: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k11: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k12: Value<Real, F> = Value::constant(0.0013);
+            let k13: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k14: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k15: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k16: Value<Real, F> = Value::constant(0.0047376);
+            let k17: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k18: Value<Real, F> = Value::constant(0.011273199);
             let k19: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k20: Value<Real, F> = Value::constant(0.00005846399999999999);
-            let k21: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k22: Value<Real, F> = Value::constant(0.050749999999999997);
-            let k23: Value<Real, F> = Value::constant(1.7826600000000004);
-            let k24: Value<Real, F> = Value::constant(0.0094752);
-            let k25: Value<Real, F> = Value::constant(0.8636);
-            let k26: Value<Real, F> = Value::constant(0.0406);
+            let k20: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k21: Value<Real, F> = Value::constant(0.050749999999999997);
+            let k22: Value<Real, F> = Value::constant(1.7826600000000004);
+            let k23: Value<Real, F> = Value::constant(0.0094752);
+            let k24: Value<Real, F> = Value::constant(0.8636);
+            let k25: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k26: Value<Real, F> = Value::constant(0.0024871679999999997);
             let k27: Value<Real, F> = Value::constant(0.3848762940000001);
             let k28: Value<Real, F> = Value::constant(0.010956925);
-            let k29: Value<Real, F> = Value::constant(1.748114002);
-            let k30: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k31: Value<Real, F> = Value::constant(0.6903913435);
-            let k32: Value<Real, F> = Value::constant(0.023751);
-            let k33: Value<Real, F> = Value::constant(0.0070992);
-            let k34: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k35: Value<Real, F> = Value::constant(0.047502);
-            let k36: Value<Real, F> = Value::constant(1.380782687);
-            let k37: Value<Real, F> = Value::constant(0.045092796);
-            let k38: Value<Real, F> = Value::constant(1.024164);
-            let k39: Value<Real, F> = Value::constant(37.2347379);
-            let k40: Value<Real, F> = Value::constant(0.0283968);
-            let k41: Value<Real, F> = Value::constant(0.3001);
-            let k42: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k43: Value<Real, F> = Value::constant(0.0141984);
-            let k44: Value<Real, F> = Value::constant(0.022546398);
-            let k45: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k46: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k29: Value<Real, F> = Value::constant(0.0203);
+            let k30: Value<Real, F> = Value::constant(1.748114002);
+            let k31: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k32: Value<Real, F> = Value::constant(0.6903913435);
+            let k33: Value<Real, F> = Value::constant(0.023751);
+            let k34: Value<Real, F> = Value::constant(0.0070992);
+            let k35: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k36: Value<Real, F> = Value::constant(0.047502);
+            let k37: Value<Real, F> = Value::constant(1.380782687);
+            let k38: Value<Real, F> = Value::constant(0.045092796);
+            let k39: Value<Real, F> = Value::constant(1.024164);
+            let k40: Value<Real, F> = Value::constant(37.2347379);
+            let k41: Value<Real, F> = Value::constant(0.0283968);
+            let k42: Value<Real, F> = Value::constant(0.3001);
+            let k43: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k44: Value<Real, F> = Value::constant(0.0141984);
+            let k45: Value<Real, F> = Value::constant(0.022546398);
+            let k46: Value<Real, F> = Value::constant(0.6837699160000001);
             let k47: Value<Real, F> = Value::constant(0.7697525880000002);
             let k48: Value<Real, F> = Value::constant(0.02191385);
-            let k49: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k50: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k51: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k52: Value<Real, F> = Value::constant(0.00044);
-            let k53: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k49: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k50: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k51: Value<Real, F> = Value::constant(0.00044);
+            let k52: Value<Real, F> = Value::constant(0.0008642879999999998);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2171,9 +2162,9 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x40 = x28 - x34;
             let x41 = x35 + x27;
             let x42 = x30 - x31;
-            let x43 = -k3 * x36 - k0 * x37 + x24;
-            let x44 = k3 * x38 - k0 * x39 + x25;
-            let x45 = x19 + k0 * x41 - k3 * x40;
+            let x43 = -k3 * x36 - k4 * x37 + k5 * x24;
+            let x44 = k3 * x38 - k4 * x39 + k5 * x25;
+            let x45 = k5 * x19 + k4 * x41 - k3 * x40;
             let x46 = x26 * s4;
             let x47 = x26 * c4;
             let x48 = c4 * x22 - x46;
@@ -2206,8 +2197,8 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x75 = qd6 + x59;
             let x76 = x75 * x73;
             let x77 = x75 * x74;
-            let x78 = k4 * x67 + k5 * x61 + k6 * x51 - k7 * (c6 * x77 - s6 * x76);
-            let x79 = k8 * x66 - k7 * (qdd6 + x62);
+            let x78 = k6 * x67 + k7 * x61 + x51 - k8 * (c6 * x77 - s6 * x76);
+            let x79 = k9 * x66 - k8 * (qdd6 + x62);
             let x80 = c5 * x68;
             let x81 = s5 * x69;
             let x82 = s5 * x68;
@@ -2217,9 +2208,9 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x86 = s5 * x79;
             let x87 = s5 * x78;
             let x88 = c5 * x79;
-            let x89 = k9 * x53 - k10 * x57 + x86 + x85;
-            let x90 = k11 * x56 - k5 * x65 + k4 * x63 + k7 * (s6 * x77 + c6 * x76)
-                - k6 * (s5 * x44 + c5 * x50);
+            let x89 = k10 * x53 - k11 * x57 + x86 + x85;
+            let x90 = k12 * x56 - k7 * x65 + k6 * x63 - s5 * x44
+                + k8 * (s6 * x77 + c6 * x76) - c5 * x50;
             let x91 = c4 * x84;
             let x92 = s4 * x71;
             let x93 = s4 * x84;
@@ -2227,12 +2218,12 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x95 = x94 + x93;
             let x96 = c4 * x89;
             let x97 = s4 * x90;
-            let x98 = k12 * x36 + k13 * x37 + k6 * (x91 - x92);
-            let x99 = k12 * x38 - k13 * x39 - k6 * (x83 + x82);
-            let x100 = k14 * x35 - k15 * (x31 - x32) + k13 * x19 + k16 * x27 - k17 * x40
-                + k18 * x95 + x97 + x96;
-            let x101 = k19 * x34 + k15 * x37 + k12 * x19 - k9 * (x48 * x49) + k17 * x41
-                - k10 * x55 + x88 + k20 * x95 - x87;
+            let x98 = k13 * x36 + k14 * x37 + k5 * (x91 - x92);
+            let x99 = k13 * x38 - k14 * x39 - k5 * (x83 + x82);
+            let x100 = k15 * x35 - k16 * (x31 - x32) + k14 * x19 + k17 * x27 - k18 * x40
+                + k4 * x95 + x97 + x96;
+            let x101 = k19 * x34 + k16 * x37 + k13 * x19 - k10 * (x48 * x49) + k18 * x41
+                - k11 * x55 + x88 + k3 * x95 - x87;
             let x102 = c3 * x98;
             let x103 = s3 * x99;
             let x104 = s3 * x98;
@@ -2251,149 +2242,148 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x117 = x111 - x116;
             let x118 = s4 * x23;
             let x119 = x118 * x60 + x113 * x58;
-            let x120 = k6 * (c5 * x117) - k21 * (s5 * x119);
+            let x120 = k5 * (c5 * x117) - k20 * (s5 * x119);
             let x121 = c4 * x28 - qd4 * x118;
             let x122 = -s5 * x27 - qd5 * x115 + c5 * x121;
             let x123 = x60 * x115 - x118 * x59;
             let x124 = x122 - x123;
-            let x125 = c4 * x120 - k6 * (s4 * x124);
-            let x126 = k22 * x33 - k13 * x42 - x125;
+            let x125 = c4 * x120 - k5 * (s4 * x124);
+            let x126 = k21 * x33 - k14 * x42 - x125;
             let x127 = s3 * x126;
-            let x128 = k21 * (c5 * x119) + k6 * (s5 * x117);
-            let x129 = k23 * x33 + k12 * x42 + x128;
+            let x128 = k20 * (c5 * x119) + k5 * (s5 * x117);
+            let x129 = k22 * x33 + k13 * x42 + x128;
             let x130 = c3 * x129;
             let x131 = x127 - x130;
-            let x132 = k6 * (c4 * x124) + s4 * x120;
-            let x133 = k24 * x33 - k14 * x34 + k16 * x28 + k17 * x41;
-            let x134 = k9 * x121 - k10 * (x52 * x118 - x22 * x49);
-            let x135 = k0 * x40 + k3 * x41;
-            let x136 = k0 * x17 + x135;
-            let x137 = k2 * c2 - k1 * x5 + k25 * x14;
+            let x132 = k5 * (c4 * x124) + s4 * x120;
+            let x133 = k23 * x33 - k15 * x34 + k17 * x28 + k18 * x41;
+            let x134 = k10 * x121 - k11 * (x52 * x118 - x22 * x49);
+            let x135 = k4 * x40 + k3 * x41;
+            let x136 = k4 * x17 + x135;
+            let x137 = k2 * c2 - k1 * x5 + k24 * x14;
             let x138 = k2 * s2 + k1 * x6 + k0 * x18;
             let x139 = c3 * x137 - s3 * x138;
-            let x140 = k26 * x33 - k0 * x42;
-            let x141 = x139 + x140;
-            let x142 = k5 * x122 - k4 * x123;
+            let x140 = k25 * x33 - k4 * x42;
+            let x141 = x140 + k5 * x139;
+            let x142 = k7 * x122 - k6 * x123;
             let x143 = x75 * (c6 * x118 + s6 * x113) - x115 * x74;
             let x144 = x75 * (c6 * x113 - s6 * x118) - x115 * x73;
             let x145 = c6 * x143 - s6 * x144;
-            let x146 = x142 + k6 * (s4 * x141 + c4 * x136) - k7 * x145;
+            let x146 = s4 * x141 + c4 * x136 + x142 - k8 * x145;
             let x147 = c5 * x27 + qd5 * x113 + s5 * x121;
-            let x148 = k8 * (x60 * x113 + x118 * x58) + k7 * x147;
+            let x148 = k9 * (x60 * x113 + x118 * x58) + k8 * x147;
             let x149 = s5 * x148;
             let x150 = x134 + x149 + c5 * x146;
             let x151 = x52 * x110 - x22 * x48;
             let x152 = s3 * x137 + c3 * x138;
-            let x153 = k25 * x33 + k3 * x42;
-            let x154 = k4 * x111 - k5 * x116;
+            let x153 = k26 * x33 + k3 * x42;
+            let x154 = k6 * x111 - k7 * x116;
             let x155 = s6 * x143 + c6 * x144;
-            let x156 = -x154 - k7 * x155
-                + k6 * (c5 * (c4 * x141 - s4 * x136) - s5 * (x152 + x153));
+            let x156 = -s5 * (x153 + k5 * x152) - x154 + c5 * (c4 * x141 - s4 * x136)
+                - k8 * x155;
             let dtau_dq52 = -x156;
-            let x157 = k11 * x151 - x156;
-            let x158 = k27 * x17 + x133 + k0 * x132 + c4 * x150 + s4 * x157;
-            let x159 = k19 * x35 + k15 * x42 + k17 * x40;
-            let x160 = k10 * x27 - k9 * (x110 * x49 + x118 * x48);
+            let x157 = k12 * x151 - x156;
+            let x158 = k27 * x17 + x133 + k0 * x132 + s4 * x157 + c4 * x150;
+            let x159 = k19 * x35 + k16 * x42 + k18 * x40;
+            let x160 = k11 * x27 - k10 * (x110 * x49 + x118 * x48);
             let x161 = c5 * x148;
             let x162 = x160 + x161 - s5 * x146;
             let dtau_dq42 = -x162;
-            let x163 = k28 * x17 + x159 + k3 * x132 + x162;
-            let x164 = k13 * x40 + k12 * x41 + x132;
+            let x163 = k28 * x17 + x159 + k29 * x132 + x162;
+            let x164 = k27 * x40 + k28 * x41 + k0 * x132;
             let x165 = c3 * x126;
             let x166 = s3 * x129;
             let dtau_dq12 = c2
-                * (k29 * x7 - k30 * x9 - k31 * x15 - k32 * (x12 - x13) + k33 * x16 + x107
+                * (k30 * x7 - k31 * x9 - k32 * x15 - k33 * (x12 - x13) + k34 * x16 + x107
                     + k1 * (x104 - x105) + x106)
                 + s2
-                    * (k34 * x8 + k32 * (qdd2 - x14) - k31 * (x11 - x13) + k33 * x17
-                        + k27 * x41 - k28 * x40 + k18 * x95 + x109 + k1 * (x103 + x102)
+                    * (k35 * x8 + k33 * (qdd2 - x14) - k32 * (x11 - x13) + k34 * x17
+                        + k27 * x41 - k28 * x40 + k4 * x95 + x109 + k1 * (x103 + x102)
                         - x108)
                 - s2
-                    * (k29 * x8 - k35 * x14 + k30 * x10 - k31 * x18 - k33 * x17
+                    * (k30 * x8 - k36 * x14 + k31 * x10 - k32 * x18 - k34 * x17
                         + k1 * x131 - s3 * x163 - c3 * x158)
                 - c2
-                    * (k34 * x7 - k36 * x14 + k32 * x18 - k33 * x16 + k0 * x164
-                        + c3 * x163 - k1 * (x166 + x165) - s3 * x158);
+                    * (k35 * x7 - k37 * x14 + k33 * x18 - k34 * x16 + x164 + c3 * x163
+                        - k1 * (x166 + x165) - s3 * x158);
             let x167 = x103 + x130 + x102 - x127;
-            let x168 = x25 + x140;
-            let x169 = x142 + k6 * (s4 * x168 + c4 * x135) - k7 * x145;
+            let x168 = x140 + k5 * x25;
+            let x169 = c4 * x135 + s4 * x168 + x142 - k8 * x145;
             let x170 = x134 + x149 + c5 * x169;
-            let dtau_dq53 = x154 + k7 * x155
-                - k6 * (c5 * (c4 * x168 - s4 * x135) - s5 * (x24 + x153));
-            let x171 = k11 * x151 + dtau_dq53;
-            let x172 = x133 + k0 * x132 + c4 * x170 + s4 * x171;
+            let dtau_dq53 = s5 * (x153 + k5 * x24) + x154 - c5 * (c4 * x168 - s4 * x135)
+                + k8 * x155;
+            let x171 = k12 * x151 + dtau_dq53;
+            let x172 = x133 + k0 * x132 + s4 * x171 + c4 * x170;
             let x173 = x160 + x161 - s5 * x169;
             let dtau_dq43 = -x173;
-            let x174 = x159 + k3 * x132 + x173;
+            let x174 = x159 + k29 * x132 + x173;
             let dtau_dq13 = c2
-                * (x107 - k0 * x164 - c3 * x174 + x106 + k1 * (x166 - x105 + x104 + x165)
+                * (x107 - x164 + x106 - c3 * x174 + k1 * (x166 - x105 + x104 + x165)
                     + s3 * x172)
-                - s2 * (-x109 - s3 * x174 + x108 - k1 * x167 - c3 * x172);
+                - s2 * (x108 - x109 - s3 * x174 - k1 * x167 - c3 * x172);
             let x175 = c5 * x49;
             let x176 = s5 * x49;
             let x177 = x175 * x59 - x176 * x58;
             let x178 = x53 + x177;
             let x179 = x175 * x58 - x48 * x60;
-            let x180 = k21 * (s5 * x179) + k6 * (c5 * x178);
+            let x180 = k20 * (s5 * x179) + k5 * (c5 * x178);
             let x181 = c5 * x54 - qd5 * x176;
             let x182 = x60 * x176 + x48 * x59;
             let x183 = x181 - x182;
-            let x184 = c4 * x180 - k6 * (x93 + (x94 - s4 * x183));
-            let x185 = k6 * (s5 * x178) - k21 * (c5 * x179);
+            let x184 = c4 * x180 - k5 * (x94 - s4 * x183 + x93);
+            let x185 = k5 * (s5 * x178) - k20 * (c5 * x179);
             let x186 = c3 * x185 + s3 * x184;
-            let x187 = s4 * x180 + k6 * (x91 - (x92 + c4 * x183));
+            let x187 = s4 * x180 + k5 * (-x92 - c4 * x183 + x91);
             let x188 = x75 * (c6 * x48 - s6 * x175) + x176 * x74;
             let x189 = x75 * (s6 * x48 + c6 * x175) - x176 * x73;
-            let x190 = k4 * x182 - k5 * x181 + k6 * x50 - k7 * (c6 * x188 + s6 * x189);
+            let x190 = k6 * x182 - k7 * x181 + x50 - k8 * (c6 * x188 + s6 * x189);
             let x191 = qd5 * x175 + s5 * x54;
-            let x192 = k8 * (x60 * x175 - x48 * x58) + k7 * x191;
-            let x193 = k10 * x56 + k9 * x54 + s5 * x192 - c5 * x190;
-            let dtau_dq54 = k4 * x53 + k5 * x177 + k6 * (c5 * x51)
-                + k7 * (s6 * x188 - c6 * x189);
-            let x194 = k11 * x57 - dtau_dq54;
-            let x195 = -c4 * x90 - k0 * x187 + s4 * x89 + c4 * x193 + s4 * x194;
-            let dtau_dq44 = k9 * (x48 * x48 - x49 * x49) + c5 * x192 + s5 * x190;
-            let x196 = k3 * x187 - dtau_dq44;
+            let dtau_dq64 = k8 * x191;
+            let x192 = k9 * (x60 * x175 - x48 * x58) + k8 * x191;
+            let x193 = k11 * x56 + k10 * x54 + s5 * x192 - c5 * x190;
+            let dtau_dq54 = k6 * x53 + k7 * x177 + c5 * x51
+                + k8 * (s6 * x188 - c6 * x189);
+            let x194 = k12 * x57 - dtau_dq54;
+            let x195 = s4 * x89 - c4 * x90 + s4 * x194 - k0 * x187 + c4 * x193;
+            let dtau_dq44 = k10 * (x48 * x48 - x49 * x49) + c5 * x192 + s5 * x190;
+            let x196 = k29 * x187 - dtau_dq44;
             let dtau_dq14 = s2 * (k1 * x186 + s3 * x196 - c3 * x195)
                 - c2
                     * (k0 * x187 + k1 * (c3 * x184 - s3 * x185) + c3 * x196 + s3 * x195);
-            let x197 = k21 * (s5 * x65) + k6 * (x83 + (x82 - c5 * x72));
-            let x198 = k6 * (s4 * x70) + c4 * x197;
-            let x199 = k21 * (c5 * x65) - k6 * (x81 - (s5 * x72 + x80));
+            let x197 = k20 * (s5 * x65) + k5 * (x83 - c5 * x72 + x82);
+            let x198 = k5 * (s4 * x70) + c4 * x197;
+            let x199 = k20 * (c5 * x65) + k5 * (s5 * x72 - x81 + x80);
             let x200 = s3 * x198 - c3 * x199;
-            let x201 = k6 * (c4 * x70) - s4 * x197;
+            let x201 = k5 * (c4 * x70) - s4 * x197;
             let x202 = x75 * (s6 * x59) - x58 * x74;
             let x203 = x75 * (c6 * x59) - x58 * x73;
-            let x204 = k5 * x62 - k4 * x66 - k7 * (c6 * x202 - s6 * x203);
-            let x205 = k8 * x67 + k7 * x61;
+            let x204 = k7 * x62 - k6 * x66 - k8 * (c6 * x202 - s6 * x203);
+            let x205 = k9 * x67 + k8 * x61;
             let x206 = -s5 * x205 - x88 + x87 - c5 * x204;
-            let x207 = -k5 * x72 - k7 * (s6 * x202 + c6 * x203)
-                + k6 * (c5 * x44 - s5 * x50);
+            let x207 = c5 * x44 - k7 * x72 - s5 * x50 - k8 * (s6 * x202 + c6 * x203);
             let dtau_dq55 = -x207;
             let x208 = k0 * x201 - s4 * x207 - c4 * x206;
             let dtau_dq45 = x86 - c5 * x205 + x85 + s5 * x204;
-            let x209 = k3 * x201 - dtau_dq45;
+            let x209 = k29 * x201 - dtau_dq45;
             let dtau_dq15 = -s2 * (k1 * x200 - s3 * x209 - c3 * x208)
                 - c2
                     * (k0 * x201 + c3 * x209 - k1 * (s3 * x199 + c3 * x198) - s3 * x208);
-            let x210 = k0 * x125 - k3 * x128;
-            let x211 = k37 * x33 - k16 * x42 - k15 * (x27 - x35);
-            let x212 = k13 * x139 + k12 * x152 + x211 - x210 + s4 * x150 - c4 * x157;
+            let x210 = k0 * x125 - k29 * x128;
+            let x211 = k38 * x33 - k17 * x42 - k16 * (x27 - x35);
+            let x212 = k14 * x139 + k13 * x152 + x211 - x210 - c4 * x157 + s4 * x150;
             let dtau_dq32 = -x212;
-            let dtau_dq22 = -k38 * c2 - k39 * s2 + k32 * x5 - k31 * x6 - k40 * x14
-                - k30 * x18 + k0 * x131 - x212;
-            let x213 = k12 * x24 + k13 * x25 + x211 - x210 + s4 * x170 - c4 * x171;
+            let dtau_dq22 = -k39 * c2 - k40 * s2 + k33 * x5 - k32 * x6 - k41 * x14
+                - k31 * x18 + k0 * x131 - x212;
+            let x213 = k13 * x24 + k14 * x25 + x211 - x210 - c4 * x171 + s4 * x170;
             let dtau_dq33 = -x213;
             let dtau_dq23 = -k0 * x167 - x213;
-            let x214 = k3 * x185 + x97 - k0 * x184 + x96 + c4 * x194 - s4 * x193;
+            let x214 = k29 * x185 + x97 + x96 + c4 * x194 - k0 * x184 - s4 * x193;
             let dtau_dq34 = -x214;
             let dtau_dq24 = -k0 * x186 - x214;
-            let x215 = k3 * x199 + c4 * x207 + k0 * x198 - s4 * x206;
+            let x215 = k29 * x199 + c4 * x207 + k0 * x198 - s4 * x206;
             let dtau_dq35 = -x215;
             let dtau_dq25 = k0 * x200 - x215;
-            let dtau_dq62 = -k7 * x147;
-            let dtau_dq64 = k7 * x191;
-            let dtau_dq65 = -k7 * x61;
+            let dtau_dq62 = -k8 * x147;
+            let dtau_dq65 = -k8 * x61;
             let x216 = c2 * c3 - s2 * s3;
             let x217 = x216 * x23;
             let x218 = c3 * s2 + c2 * s3;
@@ -2409,144 +2399,143 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x228 = x224 - x227;
             let x229 = s4 * x218;
             let x230 = x229 * x60 + x225 * x58;
-            let x231 = k6 * (c5 * x228) - k21 * (s5 * x230);
+            let x231 = k5 * (c5 * x228) - k20 * (s5 * x230);
             let x232 = c4 * x222 - qd4 * x229;
             let x233 = c3 * x221 + s3 * x220 + qd3 * x218;
             let x234 = qd5 * x226 - s5 * x233 + c5 * x232;
             let x235 = x226 * x60 + x229 * x59;
             let x236 = x234 + x235;
-            let x237 = c4 * x231 - k6 * (s4 * x236);
-            let x238 = k22 * x217 - k13 * x219 + x237;
+            let x237 = c4 * x231 - k5 * (s4 * x236);
+            let x238 = k21 * x217 - k14 * x219 + x237;
             let x239 = x218 * x22;
-            let x240 = k21 * (c5 * x230) + k6 * (s5 * x228);
-            let x241 = k12 * x219 - k23 * x239 - x240;
+            let x240 = k20 * (c5 * x230) + k5 * (s5 * x228);
+            let x241 = k13 * x219 - k22 * x239 - x240;
             let x242 = s3 * x238 - c3 * x241;
             let x243 = s2 * x4 + c2 * x3;
             let x244 = c2 * x4;
-            let x245 = k6 * (c4 * x236) + s4 * x231;
+            let x245 = k5 * (c4 * x236) + s4 * x231;
             let x246 = s2 * x3;
-            let x247 = k25 * x221 - k41 * (x244 + x246);
+            let x247 = k24 * x221 - k42 * (x244 + x246);
             let x248 = x26 * x216;
             let x249 = (x26 * x218).value();
             let x250 = x249 + x233;
             let x251 = x248 + x222;
-            let x252 = x247 + k3 * x250 + k0 * x251;
-            let x253 = k25 * (c3 * x244) - k0 * (s3 * x243);
-            let x254 = k26 * x217 + x253 - k0 * x219;
+            let x252 = k5 * x247 + k3 * x250 + k4 * x251;
+            let x253 = k24 * (c3 * x244) - k0 * (s3 * x243);
+            let x254 = k25 * x217 - k4 * x219 + k5 * x253;
             let x255 = (c6 * x229 + s6 * x225) * x75 + x226 * x74;
             let x256 = (c6 * x225 - s6 * x229) * x75 + x226 * x73;
-            let x257 = k5 * x234 + k4 * x235 + k6 * (c4 * x252 - s4 * x254)
-                - k7 * (c6 * x255 - s6 * x256);
+            let x257 = k7 * x234 + c4 * x252 - s4 * x254 + k6 * x235
+                - k8 * (c6 * x255 - s6 * x256);
             let x258 = c5 * x233 + qd5 * x225 + s5 * x232;
-            let x259 = k7 * x258 + k8 * (x225 * x60 + x229 * x58);
-            let x260 = k9 * x232 - k10 * (x229 * x52 + x216 * x49) + s5 * x259
+            let x259 = k8 * x258 + k9 * (x225 * x60 + x229 * x58);
+            let x260 = k10 * x232 - k11 * (x229 * x52 + x216 * x49) + s5 * x259
                 + c5 * x257;
-            let x261 = k25 * (s3 * x244) + k0 * (c3 * x243);
-            let dtau_dqd51 = k4 * x224 - k5 * x227
-                + k6
-                    * (c5 * (c4 * x254 + s4 * x252)
-                        - s5 * (k3 * x219 - k25 * x239 + x261))
-                + k7 * (s6 * x255 + c6 * x256);
-            let x262 = k11 * (x223 * x52 + x216 * x48) + dtau_dqd51;
-            let x263 = k24 * x217 - k14 * x248 - k16 * x222 - k13 * x247 - k17 * x250
+            let x261 = k24 * (s3 * x244) + k0 * (c3 * x243);
+            let dtau_dqd51 = k6 * x224 - s5 * (k3 * x219 - k26 * x239 + k5 * x261)
+                - k7 * x227 + c5 * (c4 * x254 + s4 * x252)
+                + k8 * (s6 * x255 + c6 * x256);
+            let x262 = k12 * (x223 * x52 + x216 * x48) + dtau_dqd51;
+            let x263 = k23 * x217 - k15 * x248 - k17 * x222 - k14 * x247 - k18 * x250
                 - k0 * x245 - s4 * x262 - c4 * x260;
-            let x264 = k10 * x233 - k9 * (x223 * x49 + x229 * x48) + c5 * x259
+            let x264 = k11 * x233 - k10 * (x223 * x49 + x229 * x48) + c5 * x259
                 - s5 * x257;
             let dtau_dqd41 = -x264;
-            let x265 = k15 * x219 - k19 * x249 - k12 * x247 - k17 * x251 - k3 * x245
+            let x265 = k16 * x219 - k19 * x249 - k13 * x247 - k18 * x251 - k29 * x245
                 - x264;
             let dtau_dqd11 = s2
-                * (k42 * x220 + k43 * x221 - k35 * x244 - k31 * x243 + k1 * x242
+                * (k43 * x220 + k44 * x221 - k36 * x244 - k32 * x243 + k1 * x242
                     - s3 * x265 - c3 * x263)
                 - c2
-                    * (k43 * x220 + k34 * x221 - k36 * x246 - k32 * x243 + k28 * x250
+                    * (k44 * x220 + k35 * x221 - k37 * x246 - k33 * x243 + k28 * x250
                         + k27 * x251 + k0 * x245 + k1 * (s3 * x241 + c3 * x238)
                         - c3 * x265 + s3 * x263);
             let x266 = x118 - qd4 * s4;
             let x267 = x2 * x59 - x1 * x58;
             let x268 = x266 + x267;
             let x269 = x2 * x58 - c4 * x60;
-            let x270 = k21 * (s5 * x269) + k6 * (c5 * x268);
+            let x270 = k20 * (s5 * x269) + k5 * (c5 * x268);
             let x271 = x110 - qd4 * c4;
             let x272 = x112 - qd5 * x1 - c5 * x271;
             let x273 = c4 * x59;
             let x274 = x1 * x60 + x273;
             let x275 = x272 - x274;
-            let x276 = k6 * (s4 * x275) + c4 * x270;
-            let x277 = k22 * x26 + x276;
-            let x278 = k6 * (s5 * x268) - k21 * (c5 * x269);
-            let x279 = k23 * x26 + x278;
+            let x276 = k5 * (s4 * x275) + c4 * x270;
+            let x277 = k21 * x26 + x276;
+            let x278 = k5 * (s5 * x268) - k20 * (c5 * x269);
+            let x279 = k22 * x26 + x278;
             let x280 = c3 * x279 + s3 * x277;
-            let x281 = s4 * x270 - k6 * (c4 * x275);
-            let x282 = k24 * x26 + k44 * x22 + k45 * x23;
-            let x283 = k9 * x271 - k10 * (c4 * x52);
-            let x284 = k26 * x22 + k25 * x23;
-            let x285 = k25 * x3 + x284;
+            let x281 = s4 * x270 - k5 * (c4 * x275);
+            let x282 = k23 * x26 + k45 * x22 + k46 * x23;
+            let x283 = k10 * x271 - k11 * (c4 * x52);
+            let x284 = k25 * x22 + k26 * x23;
+            let x285 = k26 * x3 + x284;
             let x286 = qd2 * c3;
-            let x287 = k26 * x26 + k25 * x286;
-            let x288 = k5 * x272 - k4 * x274;
+            let x287 = k25 * x26 + k26 * x286;
+            let x288 = k7 * x272 - k6 * x274;
             let x289 = (c4 * c6 - s6 * x2) * x75 + x1 * x74;
             let x290 = (c4 * s6 + c6 * x2) * x75 - x1 * x73;
             let x291 = c6 * x289 + s6 * x290;
-            let x292 = k6 * (c4 * x285 - s4 * x287) - x288 - k7 * x291;
+            let x292 = c4 * x285 - s4 * x287 - x288 - k8 * x291;
             let x293 = qd5 * x2 - x114 - s5 * x271;
-            let x294 = k7 * x293 + k8 * (x2 * x60 - c4 * x58);
+            let dtau_dqd62 = k8 * x293;
+            let x294 = k8 * x293 + k9 * (x2 * x60 - c4 * x58);
             let x295 = s5 * x294;
             let x296 = x283 - x295 + c5 * x292;
             let x297 = s4 * x52;
             let x298 = qd2 * s3;
-            let x299 = k4 * x266 + k5 * x267;
+            let x299 = k6 * x266 + k7 * x267;
             let x300 = s6 * x289 - c6 * x290;
-            let dtau_dqd52 = k46 * (s5 * (x26 - x298))
-                + k6 * (c5 * (c4 * x287 + s4 * x285)) + x299 + k7 * x300;
-            let x301 = k11 * x297 - dtau_dqd52;
+            let dtau_dqd52 = k26 * (s5 * (x26 - x298)) + c5 * (c4 * x287 + s4 * x285)
+                + x299 + k8 * x300;
+            let x301 = k12 * x297 - dtau_dqd52;
             let x302 = k47 * x3 + x282 + k0 * x281 - s4 * x301 + c4 * x296;
-            let x303 = k19 * x22 + k44 * x23;
-            let x304 = k10 * x22 + k9 * (s4 * x49 - c4 * x48);
+            let x303 = k19 * x22 + k45 * x23;
+            let x304 = k11 * x22 + k10 * (s4 * x49 - c4 * x48);
             let x305 = c5 * x294;
             let x306 = x304 - x305 - s5 * x292;
             let dtau_dqd42 = -x306;
-            let x307 = k48 * x3 + x303 + k3 * x281 + x306;
+            let x307 = k48 * x3 + x303 + k29 * x281 + x306;
             let x308 = k48 * x22 + k47 * x23 + k0 * x281 + k1 * (c3 * x277 - s3 * x279);
             let dtau_dqd12 = s2
-                * (k35 * qd2 + k43 * x3 + k42 * x4 + k1 * x280 + s3 * x307 + c3 * x302)
-                - c2 * (k36 * qd2 + k34 * x3 + k43 * x4 + c3 * x307 + x308 - s3 * x302);
-            let x309 = k49 * x46 - k6 * (c4 * x284) + x288 + k7 * x291;
+                * (k36 * qd2 + k44 * x3 + k43 * x4 + k1 * x280 + s3 * x307 + c3 * x302)
+                - c2 * (k37 * qd2 + k35 * x3 + k44 * x4 + c3 * x307 + x308 - s3 * x302);
+            let x309 = k25 * x46 - c4 * x284 + x288 + k8 * x291;
             let x310 = x283 - x295 - c5 * x309;
-            let dtau_dqd53 = k46 * (x26 * s5) + k6 * (c5 * (k26 * x47 + s4 * x284))
-                + x299 + k7 * x300;
-            let x311 = k11 * x297 - dtau_dqd53;
+            let dtau_dqd53 = k26 * (x26 * s5) + c5 * (k25 * x47 + s4 * x284) + x299
+                + k8 * x300;
+            let x311 = k12 * x297 - dtau_dqd53;
             let x312 = x282 + k0 * x281 - s4 * x311 + c4 * x310;
             let x313 = x304 - x305 + s5 * x309;
             let dtau_dqd43 = -x313;
-            let x314 = x303 + k3 * x281 + x313;
+            let x314 = x303 + k29 * x281 + x313;
             let dtau_dqd13 = s2 * (k1 * x280 + s3 * x314 + c3 * x312)
                 - c2 * (c3 * x314 + x308 - s3 * x312);
             let x315 = c5 * x58;
             let x316 = s5 * x59 + x315;
             let x317 = x48 - x316;
             let x318 = s5 * x58;
-            let x319 = k6 * (c5 * x317) - k21 * (s5 * x318);
+            let x319 = k5 * (c5 * x317) - k20 * (s5 * x318);
             let x320 = x175 - qd5 * c5;
             let x321 = c5 * x60;
             let x322 = x320 - x321;
-            let x323 = k6 * (s4 * x322) + c4 * x319;
-            let x324 = k21 * (c5 * x318) + k6 * (s5 * x317);
+            let x323 = k5 * (s4 * x322) + c4 * x319;
+            let x324 = k20 * (c5 * x318) + k5 * (s5 * x317);
             let x325 = c3 * x324 + s3 * x323;
-            let x326 = s4 * x319 - k6 * (c4 * x322);
+            let x326 = s4 * x319 - k5 * (c4 * x322);
             let x327 = (s5 * s6) * x75 + c5 * x74;
             let x328 = (c6 * s5) * x75 + c5 * x73;
-            let x329 = k5 * x320 - k4 * x321 + k7 * (c6 * x327 - s6 * x328);
+            let x329 = k7 * x320 - k6 * x321 + k8 * (c6 * x327 - s6 * x328);
             let x330 = s5 * x60;
             let x331 = qd5 * s5 - x176;
-            let x332 = k8 * x330 + k7 * x331;
-            let x333 = k50 * x49 - s5 * x332 + c5 * x329;
-            let dtau_dqd54 = k4 * x48 - k5 * x316 + k7 * (s6 * x327 + c6 * x328);
-            let x334 = k11 * x48 + dtau_dqd54;
+            let x332 = k9 * x330 + k8 * x331;
+            let x333 = k49 * x49 - s5 * x332 + c5 * x329;
+            let dtau_dqd54 = k6 * x48 - k7 * x316 + k8 * (s6 * x327 + c6 * x328);
+            let x334 = k12 * x48 + dtau_dqd54;
             let x335 = k0 * x326 + s4 * x334 - c4 * x333;
             let x336 = c5 * x332 + s5 * x329;
             let dtau_dqd44 = -x336;
-            let x337 = k3 * x326 + x336;
+            let x337 = k29 * x326 + x336;
             let dtau_dqd14 = s2 * (k1 * x325 + s3 * x337 + c3 * x335)
                 - c2
                     * (k0 * x326 + k1 * (c3 * x323 - s3 * x324) + c3 * x337 - s3 * x335);
@@ -2555,47 +2544,46 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x340 = x273 - s4 * x330;
             let x341 = c6 * x75;
             let x342 = s6 * x75;
-            let x343 = k51 * x59 - k7 * (c6 * x341 + s6 * x342);
-            let x344 = k52 * x318 + c5 * x343;
+            let x343 = k50 * x59 - k8 * (c6 * x341 + s6 * x342);
+            let x344 = k51 * x318 + c5 * x343;
             let x345 = s6 * x341 - c6 * x342;
-            let dtau_dqd55 = k7 * x345;
-            let x346 = k46 * x340 + k7 * (s4 * x345) + c4 * x344;
-            let x347 = k52 * x315 - s5 * x343;
+            let dtau_dqd55 = k8 * x345;
+            let x346 = k26 * x340 + k8 * (s4 * x345) + c4 * x344;
+            let x347 = k51 * x315 - s5 * x343;
             let dtau_dqd45 = -x347;
-            let x348 = k49 * x340 + x347;
-            let dtau_dqd15 = -s2 * (k53 * x339 - s3 * x348 - c3 * x346)
+            let x348 = k25 * x340 + x347;
+            let dtau_dqd15 = -s2 * (k52 * x339 - s3 * x348 - c3 * x346)
                 - c2
-                    * (k46 * x340 - k53 * (s3 * x321 + c3 * x338) + c3 * x348
+                    * (k26 * x340 - k52 * (s3 * x321 + c3 * x338) + c3 * x348
                         - s3 * x346);
             let x349 = c6 * x74 - s6 * x73;
             let x350 = c5 * x349;
             let x351 = s6 * x74 + c6 * x73;
-            let dtau_dqd56 = k7 * x351;
+            let dtau_dqd56 = k8 * x351;
             let x352 = c4 * x350 - s4 * x351;
             let x353 = s5 * x349;
-            let dtau_dqd46 = -k7 * x353;
-            let dtau_dqd16 = -k7
+            let dtau_dqd46 = -k8 * x353;
+            let dtau_dqd16 = -k8
                 * (s2 * (c3 * x352 - s3 * x353) + c2 * (c3 * x353 + s3 * x352));
-            let x354 = k16 * x219 - k15 * (x233 - x249) - k44 * (x217 - x239)
-                - k13 * x253 - k12 * x261 + k3 * x240 - k0 * x237 - c4 * x262
+            let x354 = k17 * x219 - k16 * (x233 - x249) - k45 * (x217 - x239)
+                - k14 * x253 - k13 * x261 + k29 * x240 - k0 * x237 - c4 * x262
                 + s4 * x260;
             let dtau_dqd31 = -x354;
-            let dtau_dqd21 = k30 * x243 + k43 * (x244 - x246) - k0 * x242 - x354;
-            let x355 = k0 * x276 - k3 * x278;
+            let dtau_dqd21 = k31 * x243 + k44 * (x244 - x246) - k0 * x242 - x354;
+            let x355 = k0 * x276 - k29 * x278;
             let dtau_dqd32 = k47 * x286 + k48 * x298 + x355 - c4 * x301 - s4 * x296;
             let dtau_dqd22 = dtau_dqd32 - k0 * x280;
             let dtau_dqd33 = x355 - c4 * x311 - s4 * x310;
             let dtau_dqd23 = dtau_dqd33 - k0 * x280;
-            let dtau_dqd34 = k0 * x323 - k3 * x324 + c4 * x334 + s4 * x333;
+            let dtau_dqd34 = k0 * x323 - k29 * x324 + c4 * x334 + s4 * x333;
             let dtau_dqd24 = dtau_dqd34 - k0 * x325;
-            let x356 = k49 * x321 + k46 * x338 - k7 * (c4 * x345) + s4 * x344;
+            let x356 = k25 * x321 + k26 * x338 - k8 * (c4 * x345) + s4 * x344;
             let dtau_dqd35 = -x356;
-            let dtau_dqd25 = k46 * x339 - x356;
-            let dtau_dqd26 = k7 * (c4 * x351 + s4 * x350);
-            let dtau_dqd61 = -k7 * x258;
-            let dtau_dqd62 = k7 * x293;
-            let dtau_dqd64 = -k7 * x331;
-            let dtau_dqd65 = -k7 * x58;
+            let dtau_dqd25 = k26 * x339 - x356;
+            let dtau_dqd26 = k8 * (c4 * x351 + s4 * x350);
+            let dtau_dqd61 = -k8 * x258;
+            let dtau_dqd64 = -k8 * x331;
+            let dtau_dqd65 = -k8 * x58;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -2696,7 +2684,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 1350 additions, 1902 multiplications, 27 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 1339 additions, 1878 multiplications, 27 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2754,42 +2742,42 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k6: Value<Real, F> = Value::constant(0.00020216);
             let k7: Value<Real, F> = Value::constant(0.00005054);
             let k8: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k9: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k9: Value<Real, F> = Value::constant(0.0024871679999999997);
             let k10: Value<Real, F> = Value::constant(0.00054162);
             let k11: Value<Real, F> = Value::constant(2.0);
-            let k12: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k12: Value<Real, F> = Value::constant(0.00011692799999999998);
             let k13: Value<Real, F> = Value::constant(0.0028799999999999997);
             let k14: Value<Real, F> = Value::constant(0.025374999999999998);
             let k15: Value<Real, F> = Value::constant(0.8913300000000002);
             let k16: Value<Real, F> = Value::constant(0.011273199);
             let k17: Value<Real, F> = Value::constant(0.0047376);
             let k18: Value<Real, F> = Value::constant(0.15005);
-            let k19: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k20: Value<Real, F> = Value::constant(0.5);
-            let k21: Value<Real, F> = Value::constant(0.4318);
-            let k22: Value<Real, F> = Value::constant(0.8636);
-            let k23: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k19: Value<Real, F> = Value::constant(0.5);
+            let k20: Value<Real, F> = Value::constant(0.16255992275000003);
+            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k22: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k23: Value<Real, F> = Value::constant(0.8636);
             let k24: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k25: Value<Real, F> = Value::constant(0.0070992);
+            let k25: Value<Real, F> = Value::constant(0.0141984);
             let k26: Value<Real, F> = Value::constant(0.6903913435);
             let k27: Value<Real, F> = Value::constant(0.023751);
             let k28: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k29: Value<Real, F> = Value::constant(3.1535422856250004);
-            let k30: Value<Real, F> = Value::constant(0.000000000001);
-            let k31: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
-            let k32: Value<Real, F> = Value::constant(4.0);
-            let k33: Value<Real, F> = Value::constant(0.00040432);
-            let k34: Value<Real, F> = Value::constant(9.81);
-            let k35: Value<Real, F> = Value::constant(0.0203);
-            let k36: Value<Real, F> = Value::constant(0.00024216);
-            let k37: Value<Real, F> = Value::constant(0.00004);
-            let k38: Value<Real, F> = Value::constant(0.0004);
-            let k39: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k40: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k41: Value<Real, F> = Value::constant(0.0013);
-            let k42: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k43: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k44: Value<Real, F> = Value::constant(0.0141984);
+            let k29: Value<Real, F> = Value::constant(0.8009306010000002);
+            let k30: Value<Real, F> = Value::constant(3.1535422856250004);
+            let k31: Value<Real, F> = Value::constant(0.000000000001);
+            let k32: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
+            let k33: Value<Real, F> = Value::constant(4.0);
+            let k34: Value<Real, F> = Value::constant(0.00040432);
+            let k35: Value<Real, F> = Value::constant(9.81);
+            let k36: Value<Real, F> = Value::constant(0.4318);
+            let k37: Value<Real, F> = Value::constant(0.00024216);
+            let k38: Value<Real, F> = Value::constant(0.00004);
+            let k39: Value<Real, F> = Value::constant(0.0004);
+            let k40: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k41: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k42: Value<Real, F> = Value::constant(0.0013);
+            let k43: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k44: Value<Real, F> = Value::constant(0.1462527999999994);
             let k45: Value<Real, F> = Value::constant(3.3499752040000006);
             let k46: Value<Real, F> = Value::constant(0.010956925);
             let k47: Value<Real, F> = Value::constant(0.3848762940000001);
@@ -2800,24 +2788,26 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k52: Value<Real, F> = Value::constant(0.00000000000000004);
             let k53: Value<Real, F> = Value::constant(1.024164);
             let k54: Value<Real, F> = Value::constant(37.2347379);
-            let k55: Value<Real, F> = Value::constant(0.0406);
+            let k55: Value<Real, F> = Value::constant(0.0070992);
             let k56: Value<Real, F> = Value::constant(0.0057599999999999995);
             let k57: Value<Real, F> = Value::constant(0.050749999999999997);
             let k58: Value<Real, F> = Value::constant(1.7826600000000004);
             let k59: Value<Real, F> = Value::constant(0.3001);
             let k60: Value<Real, F> = Value::constant(0.0094752);
-            let k61: Value<Real, F> = Value::constant(0.047502);
-            let k62: Value<Real, F> = Value::constant(1.380782687);
-            let k63: Value<Real, F> = Value::constant(0.022546398);
-            let k64: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k65: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k66: Value<Real, F> = Value::constant(0.02191385);
-            let k67: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k68: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k69: Value<Real, F> = Value::constant(0.00044);
-            let k70: Value<Real, F> = Value::constant(0.045092796);
-            let k71: Value<Real, F> = Value::constant(0.0283968);
-            let k72: Value<Real, F> = Value::constant(1.0);
+            let k61: Value<Real, F> = Value::constant(0.0203);
+            let k62: Value<Real, F> = Value::constant(0.047502);
+            let k63: Value<Real, F> = Value::constant(1.380782687);
+            let k64: Value<Real, F> = Value::constant(0.022546398);
+            let k65: Value<Real, F> = Value::constant(0.6837699160000001);
+            let k66: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k67: Value<Real, F> = Value::constant(0.02191385);
+            let k68: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k69: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k70: Value<Real, F> = Value::constant(0.00044);
+            let k71: Value<Real, F> = Value::constant(0.045092796);
+            let k72: Value<Real, F> = Value::constant(0.0283968);
+            let k73: Value<Real, F> = Value::constant(8.0);
+            let k74: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2868,840 +2858,827 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x41 = k7 * x23 - k8;
             let x42 = (x39 * x41).value();
             let x43 = x40 * x41;
-            let x44 = k1 * c5 - k2 * x1;
-            let x45 = k9 * x1 + k10 + k7 * x23 + k11 * x44 + x42;
-            let x46 = k2 * x2 + k11 * x43;
-            let x47 = k12 * c5 + x25 - k11 * x44;
-            let x48 = k7 * x23 + k10 + k11 * x44 - x42;
-            let x49 = k13 * x1 - k14;
-            let x50 = k13 * c5 + k15;
-            let x51 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
-            let x52 = x29 + k17;
-            let x53 = c3 * x50 - s3 * x49;
-            let x54 = s3 * x50 + c3 * x49;
-            let x55 = c3 * x46 - s3 * x52;
-            let x56 = k18 * x54 - x55;
-            let x57 = k18 * x53 + c3 * x52 + s3 * x46;
-            let x58 = s2 * x57 + c2 * x56;
-            let x59 = c3 * c3 - s3 * s3;
-            let x60 = c3 * s3;
-            let x61 = x45 + k19 - x47;
-            let x62 = x45 + k19 + x47;
-            let x63 = x59 * x62;
-            let x64 = x60 * x51;
-            let x65 = k11 * x64 + k20 * x63;
-            let x66 = (x60 * x62).value();
-            let x67 = (x59 * x51).value();
-            let x68 = x66 - x67;
-            let x69 = k3 * x2 - k21 * x54;
-            let x70 = k22 * x54 + k11 * x69 + k20 * x61 + x65;
-            let x71 = k11 * x69 + k20 * x61 - x65;
-            let x72 = k23 * x2 - k24 - x48 - k11 * x69;
-            let x73 = x67 + k25 + k21 * x53 - x66;
-            let x74 = k1 * x2 + k26 - k18 * x54 + x55;
-            let x75 = x57 + k27;
-            let x76 = c2 * x74 - s2 * x75;
-            let x77 = c2 * c2 - s2 * s2;
-            let x78 = c2 * s2;
-            let x79 = x70 - k28 - x71;
-            let x80 = k11 * (x78 * x73) - k20 * (x70 - k28 + x71 - x77 * x79);
-            let x81 = x80 - k29;
-            let pivot1 = -x81;
-            if !(pivot1.get() > (-k30 * x80 + k31).get()) {
+            let x44 = k9 * c5 + k10 + k7 * x23 + x42;
+            let x45 = k2 * x2 + k11 * x43;
+            let x46 = k12 * x1 + x25;
+            let x47 = k9 * c5 + k10 - k12 * x1 + k7 * x23 - x42;
+            let x48 = k13 * x1 - k14;
+            let x49 = k13 * c5 + k15;
+            let x50 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
+            let x51 = x29 + k17;
+            let x52 = c3 * x49 - s3 * x48;
+            let x53 = s3 * x49 + c3 * x48;
+            let x54 = c3 * x45 - s3 * x51;
+            let x55 = k18 * x53 - x54;
+            let x56 = k18 * x52 + c3 * x51 + s3 * x45;
+            let x57 = s2 * x56 + c2 * x55;
+            let x58 = c3 * c3 - s3 * s3;
+            let x59 = c3 * s3;
+            let x60 = k19 * (x44 - x46) + k20;
+            let x61 = x46 + k21 + x44;
+            let x62 = x58 * x61;
+            let x63 = x59 * x50;
+            let x64 = k11 * x63 + k19 * x62;
+            let x65 = x59 * x61 - x58 * x50;
+            let x66 = k22 * x2 + x60 + x64;
+            let x67 = k22 * x2 - k23 * x53 + x60 - x64;
+            let x68 = x47 + k24 - k23 * x53;
+            let x69 = k23 * x52 + k25 - k11 * x65;
+            let x70 = k1 * x2 + k26 - k18 * x53 + x54;
+            let x71 = x56 + k27;
+            let x72 = c2 * x70 - s2 * x71;
+            let x73 = c2 * c2 - s2 * s2;
+            let x74 = c2 * s2;
+            let x75 = x66 - k28 - x67;
+            let x76 = x74 * x69 + k29 - k19 * (x66 + x67 - x73 * x75);
+            let x77 = x76 - k30;
+            let pivot1 = -x77;
+            if !(pivot1.get() > (-k31 * x76 + k32).get()) {
                 return ::core::option::Option::None;
             }
-            let x82 = k22 * x53 - k11 * x68;
-            let x83 = x37 + s2 * (k3 * x30 + x34);
-            let x84 = x21 + s2 * (k3 * x14 - x18);
-            let x85 = k3 * x1 + k1 * x30;
-            let x86 = k9 * x2 + k32 * x43;
-            let x87 = k9 * x2 - k32 * x43;
-            let x88 = k20 * (x59 * x86) - k11 * (x60 * x29);
-            let x89 = k12 * x30 - k11 * x85 - k20 * x87 + x88;
-            let x90 = k11 * x85 + k20 * x87 + x88;
-            let x91 = k2 * x1 + k11 * x42;
-            let x92 = x33 - c3 * x91;
-            let x93 = c2 * (k3 * x31 + x32 + s3 * x91);
-            let x94 = x93 + s2 * (k1 * x1 + k3 * x30 - x92);
-            let x95 = x93 + s2 * (k3 * x30 - x92);
-            let x96 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
+            let x78 = k23 * x52 - k11 * x65;
+            let x79 = x37 + s2 * (k3 * x30 + x34);
+            let x80 = x21 + s2 * (k3 * x14 - x18);
+            let x81 = k12 * x2 + k33 * x43;
+            let x82 = k2 * x2 - k11 * x43;
+            let x83 = k19 * (x58 * x81) - k11 * (x59 * x29);
+            let x84 = k22 * x1 + x82 - x83;
+            let x85 = k22 * x1 + k9 * x30 + x82 + x83;
+            let x86 = k2 * x1 + k11 * x42;
+            let x87 = x33 - c3 * x86;
+            let x88 = c2 * (k3 * x31 + x32 + s3 * x86);
+            let x89 = x88 + s2 * (k1 * x1 + k3 * x30 - x87);
+            let x90 = x88 + s2 * (k3 * x30 - x87);
+            let x91 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
                 - c2 * (k1 * x2 + k3 * x3 + k2 * x30 - s3 * x29);
-            let x97 = k0 * c4 + k1 * x8;
-            let x98 = k1 * x8 - k3 * x17;
-            let x99 = s2 * (k2 * x13 - k3 * x16 + c3 * x97)
-                - c2 * (k2 * x12 + x98 - s3 * x97);
-            let x100 = s2 * x30 + c2 * x31;
-            let x101 = k1 * x30 + x86;
-            let x102 = k1 * x4 - x27;
-            let x103 = x10 - k1 * x16;
-            let x104 = k3 * x9 - k1 * x14;
-            let x105 = k1 * s5 + k2 * x8;
-            let x106 = (x24 * x39).value();
-            let x107 = k9 * x8 - k11 * x105 - k6 * (x24 + x106);
-            let x108 = k12 * s5 + k33 * x24 - k11 * x105;
-            let x109 = x108 + x107;
-            let x110 = x107 - x108;
-            let x111 = c4 * x23;
-            let x112 = k2 * s5 + k1 * x8 + k6 * x111;
-            let x113 = k20 * (x59 * x110) - k11 * (x60 * x112);
-            let x114 = k12 * x14 + k11 * x104 + k20 * x109 + x113;
-            let x115 = k11 * x104 + k20 * x109 - x113;
-            let x116 = k2 * x9 - k33 * (x24 * x40);
-            let x117 = k1 * x9 + k6 * (s4 * x23);
-            let x118 = c3 * x116 - s3 * x117;
-            let x119 = c2 * (k3 * x15 - s3 * x116 - c3 * x117);
-            let x120 = s2 * (k1 * x9 - k3 * x14 + x118) - x119;
-            let x121 = x119 + s2 * (k3 * x14 - x118);
-            let x122 = k1 * x8 + k6 * x111;
-            let x123 = k2 * x8 - k33 * x24;
-            let x124 = s2 * (k3 * x16 - s3 * x123 - c3 * x122)
-                + c2 * (x98 + c3 * x123 - s3 * x122);
-            let x125 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
+            let x92 = k0 * c4 + k1 * x8;
+            let x93 = k1 * x8 - k3 * x17;
+            let x94 = s2 * (k2 * x13 - k3 * x16 + c3 * x92)
+                - c2 * (k2 * x12 + x93 - s3 * x92);
+            let x95 = s2 * x30 + c2 * x31;
+            let x96 = k1 * x30 + x81;
+            let x97 = k1 * x4 - x27;
+            let x98 = x10 - k1 * x16;
+            let x99 = (x24 * x39).value();
+            let x100 = k9 * s5 + k6 * (x24 + x99);
+            let x101 = k12 * x8 - k34 * x24;
+            let x102 = x101 + x100;
+            let x103 = x100 - x101;
+            let x104 = c4 * x23;
+            let x105 = k2 * s5 + k1 * x8 + k6 * x104;
+            let x106 = k11 * (x59 * x105) + k19 * (x58 * x103);
+            let x107 = k22 * x9 - k19 * x102 - x106;
+            let x108 = k22 * x9 - k9 * x14 - k19 * x102 + x106;
+            let x109 = k2 * x9 - k34 * (x24 * x40);
+            let x110 = k1 * x9 + k6 * (s4 * x23);
+            let x111 = c3 * x109 - s3 * x110;
+            let x112 = c2 * (k3 * x15 - s3 * x109 - c3 * x110);
+            let x113 = s2 * (k1 * x9 - k3 * x14 + x111) - x112;
+            let x114 = x112 + s2 * (k3 * x14 - x111);
+            let x115 = k1 * x8 + k6 * x104;
+            let x116 = k2 * x8 - k34 * x24;
+            let x117 = s2 * (k3 * x16 - s3 * x116 - c3 * x115)
+                + c2 * (x93 + c3 * x116 - s3 * x115);
+            let x118 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
                 - c2 * (k2 * x30 + k3 * x5 + k1 * (x2 - x31));
-            let x126 = s2 * x14 + c2 * x15;
-            let x127 = k11 * x105 + k6 * (x24 - x106);
-            let x128 = k1 * x14 + x127;
-            let x129 = k1 * x16 - x117;
-            let x130 = k2 * c5 + k1 * x1;
-            let x131 = k1 * x6 - x130;
-            let x132 = qd1 * s2;
-            let x133 = qd1 * c2;
-            let x134 = qd2 * x133;
-            let x135 = qd2 * x132;
-            let x136 = (x132 * x132).value();
-            let x137 = (x133 * x133).value();
-            let x138 = qd2 * qd2;
-            let x139 = x132 * x133;
-            let x140 = x136 - x137;
-            let x141 = c3 * x132 + s3 * x133;
-            let x142 = c3 * x133 - s3 * x132;
-            let x143 = qd2 + qd3;
-            let x144 = (x141 * x141).value();
-            let x145 = (x142 * x142).value();
-            let x146 = (x143 * x143).value();
-            let x147 = x141 * x142;
-            let x148 = (x143 * x141).value();
-            let x149 = (x143 * x142).value();
-            let x150 = x146 + x145;
-            let x151 = x146 + x144;
-            let x152 = x144 - x145;
-            let x153 = x143 * s4;
-            let x154 = x143 * c4;
-            let x155 = c4 * x141 - x153;
-            let x156 = x154 + s4 * x141;
-            let x157 = qd4 + x142;
-            let x158 = x157 * x155;
-            let x159 = x157 * x156;
-            let x160 = s5 * x157 + c5 * x155;
-            let x161 = c5 * x157 - s5 * x155;
-            let x162 = qd5 + x156;
-            let x163 = (x160 * x160).value();
-            let x164 = x160 * x161;
-            let x165 = x162 * x160;
-            let x166 = x162 * x161;
-            let x167 = x162 * x162 + x163;
-            let x168 = x163 - x161 * x161;
-            let x169 = c6 * x160 - s6 * x162;
-            let x170 = c6 * x162 + s6 * x160;
-            let x171 = qd6 + x161;
-            let x172 = x171 * x169;
-            let x173 = x171 * x170;
-            let x174 = s5 * x167;
-            let x175 = c5 * x167;
-            let x176 = k22 * x135 - k18 * (x136 + x137);
-            let x177 = k34 * s2 - k21 * (x138 + x137);
-            let x178 = k34 * c2 + k21 * x139;
-            let x179 = s3 * x178 + c3 * x177;
-            let x180 = c3 * x178 - s3 * x177;
-            let x181 = c3 * x134 - s3 * x135 + qd3 * x142;
-            let x182 = c3 * x135 + s3 * x134 + qd3 * x141;
-            let x183 = x148 + x182;
-            let x184 = x149 + x181;
-            let x185 = k21 * x147 - k35 * x150 + x179;
-            let x186 = k35 * x147 - k21 * x151 + x180;
-            let x187 = x176 + k35 * x183 + k21 * x184;
-            let x188 = c4 * x185 - s4 * x187;
-            let x189 = s4 * x185 + c4 * x187;
-            let x190 = qd4 * x156 - c4 * x181;
-            let x191 = qd4 * x155 + s4 * x181;
-            let x192 = qd5 * x161 - s5 * x182 - c5 * x190;
-            let x193 = c5 * x182 + qd5 * x160 - s5 * x190;
-            let x194 = x164 - x191;
-            let x195 = x165 + x193;
-            let x196 = x166 + x192;
-            let x197 = k0 * x166 + k36 * x192 + k13 * x189
-                - k37 * (c6 * x173 - s6 * x172);
-            let x198 = k38 * x165 + k37 * x193;
-            let x199 = k36 * x164 - k0 * x191 - k37 * (s6 * x173 + c6 * x172)
-                + k13 * (s5 * x186 + c5 * x188);
-            let x200 = c5 * x194;
-            let x201 = s5 * x194;
-            let x202 = x174 + x200;
-            let x203 = x175 - x201;
-            let x204 = c5 * x197;
-            let x205 = s5 * x198;
-            let x206 = s5 * x197;
-            let x207 = c5 * x198;
-            let x208 = k39 * x159 + k40 * x190 - x205 - x204;
-            let x209 = k41 * x158 - x199;
-            let x210 = k40 * (x155 * x156) - k39 * x182 - x207 + x206;
-            let x211 = c4 * x202;
-            let x212 = s4 * x196;
-            let x213 = s4 * x202;
-            let x214 = c4 * x196;
-            let x215 = x211 + x212;
-            let x216 = x213 - x214;
-            let x217 = c4 * x208;
-            let x218 = s4 * x209;
-            let x219 = s4 * x208;
-            let x220 = c4 * x209;
-            let x221 = k15 * x147 - k14 * x150 + k13 * x215;
-            let x222 = k14 * x147 - k15 * x151 - k13 * x203;
-            let x223 = k24 * x149 + k15 * x176 + k19 * x181 - k17 * (x145 - x146)
-                + k16 * x183 - k1 * x216 + x218 - x217;
-            let x224 = k17 * x147 - k42 * x148 - k14 * x176 - k16 * x184 + k2 * x216
-                + x210;
-            let x225 = k19 * x147 + k16 * x152 + k17 * (x148 - x182) + k15 * x179
-                - k14 * x180 + k2 * x203 + k1 * x215 - x219 - x220;
-            let x226 = c3 * x221;
-            let x227 = s3 * x222;
-            let x228 = s3 * x221;
-            let x229 = c3 * x222;
-            let x230 = x229 + x228;
-            let x231 = c3 * x223;
-            let x232 = s3 * x224;
-            let x233 = s3 * x223;
-            let x234 = c3 * x224;
-            let x235 = k43 * x134 + k44 * x135 - k26 * x139 - k27 * (x137 - x138)
-                - k18 * x230 - x232 + x231;
-            let x236 = k44 * x134 + k45 * x135 - k27 * x139 - k26 * (x136 - x138)
-                + k46 * x183 + k47 * x184 - k1 * x216 - k18 * (x226 - x227) - x234
-                - x233;
-            let x237 = tau1 + c2 * x236 - s2 * x235;
-            let x238 = (-s2 * x74 - c2 * x75) / pivot1;
-            let x239 = (s2 * x56 - c2 * x57) / pivot1;
-            let x240 = (-s2 * x35 - c2 * x36) / pivot1;
-            let x241 = (s2 * x19 - c2 * x20) / pivot1;
-            let x242 = (-k37 * (s2 * x5 + c2 * x6)) / pivot1;
-            let x243 = x81 * x238;
-            let x244 = x72 - k48 - x238 * x243;
-            let pivot2 = -x244;
-            if !(pivot2.get() > (-k30 * x72 + k49).get()) {
+            let x119 = s2 * x14 + c2 * x15;
+            let x120 = k9 * s5 + k12 * x8 + k6 * (x24 - x99);
+            let x121 = k1 * x14 + x120;
+            let x122 = k1 * x16 - x110;
+            let x123 = k2 * c5 + k1 * x1;
+            let x124 = k1 * x6 - x123;
+            let x125 = qd1 * s2;
+            let x126 = qd1 * c2;
+            let x127 = qd2 * x126;
+            let x128 = qd2 * x125;
+            let x129 = (x125 * x125).value();
+            let x130 = (x126 * x126).value();
+            let x131 = qd2 * qd2;
+            let x132 = x125 * x126;
+            let x133 = x129 - x130;
+            let x134 = c3 * x125 + s3 * x126;
+            let x135 = c3 * x126 - s3 * x125;
+            let x136 = qd2 + qd3;
+            let x137 = (x134 * x134).value();
+            let x138 = (x135 * x135).value();
+            let x139 = (x136 * x136).value();
+            let x140 = x134 * x135;
+            let x141 = (x136 * x134).value();
+            let x142 = (x136 * x135).value();
+            let x143 = x139 + x138;
+            let x144 = x139 + x137;
+            let x145 = x137 - x138;
+            let x146 = x136 * s4;
+            let x147 = x136 * c4;
+            let x148 = c4 * x134 - x146;
+            let x149 = x147 + s4 * x134;
+            let x150 = qd4 + x135;
+            let x151 = x150 * x148;
+            let x152 = x150 * x149;
+            let x153 = s5 * x150 + c5 * x148;
+            let x154 = c5 * x150 - s5 * x148;
+            let x155 = qd5 + x149;
+            let x156 = (x153 * x153).value();
+            let x157 = x153 * x154;
+            let x158 = x155 * x153;
+            let x159 = x155 * x154;
+            let x160 = x155 * x155 + x156;
+            let x161 = x156 - x154 * x154;
+            let x162 = c6 * x153 - s6 * x155;
+            let x163 = c6 * x155 + s6 * x153;
+            let x164 = qd6 + x154;
+            let x165 = x164 * x162;
+            let x166 = x164 * x163;
+            let x167 = s5 * x160;
+            let x168 = c5 * x160;
+            let x169 = k23 * x128 - k18 * (x129 + x130);
+            let x170 = k35 * s2 - k36 * (x131 + x130);
+            let x171 = k35 * c2 + k36 * x132;
+            let x172 = s3 * x171 + c3 * x170;
+            let x173 = c3 * x171 - s3 * x170;
+            let x174 = c3 * x127 - s3 * x128 + qd3 * x135;
+            let x175 = c3 * x128 + s3 * x127 + qd3 * x134;
+            let x176 = x141 + x175;
+            let x177 = x142 + x174;
+            let x178 = k1 * x140 - k2 * x143 + k13 * x172;
+            let x179 = k2 * x140 - k1 * x144 + k13 * x173;
+            let x180 = k13 * x169 + k2 * x176 + k1 * x177;
+            let x181 = c4 * x178 - s4 * x180;
+            let x182 = c4 * x180 + s4 * x178;
+            let x183 = qd4 * x149 - c4 * x174;
+            let x184 = qd4 * x148 + s4 * x174;
+            let x185 = qd5 * x154 - s5 * x175 - c5 * x183;
+            let x186 = c5 * x175 + qd5 * x153 - s5 * x183;
+            let x187 = x157 - x184;
+            let x188 = x158 + x186;
+            let x189 = x159 + x185;
+            let x190 = k0 * x159 + x182 + k37 * x185 - k38 * (c6 * x166 - s6 * x165);
+            let x191 = k39 * x158 + k38 * x186;
+            let x192 = k37 * x157 - k0 * x184 + s5 * x179 + c5 * x181
+                - k38 * (s6 * x166 + c6 * x165);
+            let x193 = c5 * x187;
+            let x194 = s5 * x187;
+            let x195 = x167 + x193;
+            let x196 = x168 - x194;
+            let x197 = c5 * x190;
+            let x198 = s5 * x191;
+            let x199 = s5 * x190;
+            let x200 = c5 * x191;
+            let x201 = k40 * x152 + k41 * x183 - x198 - x197;
+            let x202 = k42 * x151 - x192;
+            let x203 = k41 * (x148 * x149) - k40 * x175 - x200 + x199;
+            let x204 = c4 * x195;
+            let x205 = s4 * x189;
+            let x206 = s4 * x195;
+            let x207 = c4 * x189;
+            let x208 = x204 + x205;
+            let x209 = x206 - x207;
+            let x210 = c4 * x201;
+            let x211 = s4 * x202;
+            let x212 = s4 * x201;
+            let x213 = c4 * x202;
+            let x214 = k15 * x140 - k14 * x143 + k13 * x208;
+            let x215 = k14 * x140 - k15 * x144 - k13 * x196;
+            let x216 = k24 * x142 + k15 * x169 + k21 * x174 - k17 * (x138 - x139)
+                + k16 * x176 - k1 * x209 + x211 - x210;
+            let x217 = k17 * x140 - k43 * x141 - k14 * x169 - k16 * x177 + k2 * x209
+                + x203;
+            let x218 = k21 * x140 + k16 * x145 + k17 * (x141 - x175) + k15 * x172
+                - k14 * x173 + k2 * x196 + k1 * x208 - x213 - x212;
+            let x219 = c3 * x214;
+            let x220 = s3 * x215;
+            let x221 = s3 * x214;
+            let x222 = c3 * x215;
+            let x223 = x222 + x221;
+            let x224 = c3 * x216;
+            let x225 = s3 * x217;
+            let x226 = s3 * x216;
+            let x227 = c3 * x217;
+            let x228 = k44 * x127 + k25 * x128 - k26 * x132 - k27 * (x130 - x131)
+                - k18 * x223 - x225 + x224;
+            let x229 = k25 * x127 + k45 * x128 - k27 * x132 - k26 * (x129 - x131)
+                + k46 * x176 + k47 * x177 - k1 * x209 - k18 * (x219 - x220) - x227
+                - x226;
+            let x230 = tau1 + c2 * x229 - s2 * x228;
+            let x231 = (-s2 * x70 - c2 * x71) / pivot1;
+            let x232 = (s2 * x55 - c2 * x56) / pivot1;
+            let x233 = (-s2 * x35 - c2 * x36) / pivot1;
+            let x234 = (s2 * x19 - c2 * x20) / pivot1;
+            let x235 = (-k38 * (s2 * x5 + c2 * x6)) / pivot1;
+            let x236 = x77 * x231;
+            let pivot2 = x68 + k48 + x231 * x236;
+            if !(pivot2.get() > (k31 * x68 + k49).get()) {
                 return ::core::option::Option::None;
             }
-            let x245 = (x48 + k24 - k21 * x54 + x239 * x243) / pivot2;
-            let x246 = (k1 * x31 - x29 + x240 * x243) / pivot2;
-            let x247 = (x11 - k1 * x15 + x241 * x243) / pivot2;
-            let x248 = (k37 * x2 + x242 * x243) / pivot2;
-            let x249 = x81 * x239;
-            let x250 = x244 * x245;
-            let pivot3 = x48 + k24 + x239 * x249 + x245 * x250;
-            if !(pivot3.get() > (k30 * x48 + k50).get()) {
+            let x237 = (x47 + k24 - k36 * x53 + x232 * x236) / pivot2;
+            let x238 = (k1 * x31 - x29 + x233 * x236) / pivot2;
+            let x239 = (x11 - k1 * x15 + x234 * x236) / pivot2;
+            let x240 = (k38 * x2 + x235 * x236) / pivot2;
+            let x241 = x77 * x232;
+            let x242 = pivot2 * x237;
+            let pivot3 = x47 + k24 + x232 * x241 - x237 * x242;
+            if !(pivot3.get() > (k31 * x47 + k50).get()) {
                 return ::core::option::Option::None;
             }
-            let x251 = (x240 * x249 - x29 + x246 * x250) / pivot3;
-            let x252 = (x11 + x241 * x249 + x247 * x250) / pivot3;
-            let x253 = (k37 * x2 + x242 * x249 + x248 * x250) / pivot3;
-            let x254 = x81 * x240;
-            let x255 = x244 * x246;
-            let x256 = pivot3 * x251;
-            let x257 = x25 - x240 * x254 - x246 * x255 + x251 * x256;
-            let pivot4 = -x257;
-            if !(pivot4.get() > (-k30 * x25).get()) {
+            let x243 = (x233 * x241 - x29 - x238 * x242) / pivot3;
+            let x244 = (x11 + x234 * x241 - x239 * x242) / pivot3;
+            let x245 = (k38 * x2 + x235 * x241 - x240 * x242) / pivot3;
+            let x246 = x77 * x233;
+            let x247 = pivot2 * x238;
+            let x248 = pivot3 * x243;
+            let x249 = x25 - x233 * x246 + x238 * x247 + x243 * x248;
+            let pivot4 = -x249;
+            if !(pivot4.get() > (-k31 * x25).get()) {
                 return ::core::option::Option::None;
             }
-            let x258 = (x241 * x254 + x247 * x255 - x252 * x256) / pivot4;
-            let x259 = (k37 * c5 + x242 * x254 + x248 * x255 - x253 * x256) / pivot4;
-            let x260 = x81 * x241;
-            let x261 = x244 * x247;
-            let x262 = pivot3 * x252;
-            let x263 = x257 * x258;
-            let pivot5 = x241 * x260 + k0 + x247 * x261 - x252 * x262 + x258 * x263;
+            let x250 = (x234 * x246 - x239 * x247 - x244 * x248) / pivot4;
+            let x251 = (k38 * c5 + x235 * x246 - x240 * x247 - x245 * x248) / pivot4;
+            let x252 = x77 * x234;
+            let x253 = pivot2 * x239;
+            let x254 = pivot3 * x244;
+            let x255 = x249 * x250;
+            let pivot5 = x234 * x252 + k0 - x239 * x253 - x244 * x254 + x250 * x255;
             if !(pivot5.get() > k51.get()) {
                 return ::core::option::Option::None;
             }
-            let x264 = (x242 * x260 + x248 * x261 - x253 * x262 + x259 * x263) / pivot5;
-            let pivot6 = x242 * (x81 * x242) + k37 + x248 * (x244 * x248)
-                - x253 * (pivot3 * x253) + x259 * (x257 * x259) - x264 * (pivot5 * x264);
+            let x256 = (x235 * x252 - x240 * x253 - x245 * x254 + x251 * x255) / pivot5;
+            let pivot6 = x235 * (x77 * x235) + k38 - x240 * (pivot2 * x240)
+                - x245 * (pivot3 * x245) + x251 * (x249 * x251) - x256 * (pivot5 * x256);
             if !(pivot6.get() > k52.get()) {
                 return ::core::option::Option::None;
             }
-            let x265 = tau2 + k53 * s2 - k54 * c2 - k28 * x139 + k25 * x140 - k21 * x230
-                + x225 - x238 * x237;
-            let x266 = tau3 + x225 - x239 * x237 - x265 * x245;
-            let x267 = tau4 - x210 - x240 * x237 - x265 * x246 - x266 * x251;
-            let x268 = tau5 + x199 - x241 * x237 - x265 * x247 - x266 * x252
-                - x267 * x258;
-            let x269 = (tau6 + k37 * x193 - x242 * x237 - x265 * x248 - x266 * x253
-                - x267 * x259 - x268 * x264) / pivot6;
-            let x270 = x268 / pivot5 - x264 * x269;
-            let x271 = x267 / pivot4 - x259 * x269 - x258 * x270;
-            let x272 = x266 / pivot3 - x253 * x269 - x252 * x270 - x251 * x271;
-            let x273 = x265 / pivot2 - x248 * x269 - x247 * x270 - x246 * x271
-                - x245 * x272;
-            let x274 = x237 / pivot1 - x242 * x269 - x241 * x270 - x240 * x271
-                - x239 * x272 - x238 * x273;
-            let x275 = k34 * s2 + k21 * x140;
-            let x276 = c4 * x142;
-            let x277 = s5 * x141;
-            let x278 = c5 * x276 - x277;
-            let x279 = c5 * x141;
-            let x280 = x279 + s5 * x276;
-            let x281 = x278 * x161 - x280 * x160;
-            let x282 = s4 * x142;
-            let x283 = x282 * x162 + x278 * x160;
-            let x284 = x162 * x280 - x282 * x161;
-            let x285 = k55 * x147 - k21 * x152;
-            let x286 = x171 * (c6 * x282 + s6 * x278) - x280 * x170;
-            let x287 = x171 * (c6 * x278 - s6 * x282) - x280 * x169;
-            let x288 = c6 * x286 - s6 * x287;
-            let x289 = x157 * x276 - x141 * x155;
-            let x290 = k22 * x147 + k35 * x152;
-            let x291 = s6 * x286 + c6 * x287;
-            let x292 = c5 * x156;
-            let x293 = s5 * x156;
-            let x294 = x292 * x161 - x293 * x160;
-            let x295 = x292 * x160 - x155 * x162;
-            let x296 = x162 * x293 + x155 * x161;
-            let x297 = x171 * (c6 * x155 - s6 * x292) + x293 * x170;
-            let x298 = x171 * (s6 * x155 + c6 * x292) - x293 * x169;
-            let x299 = x171 * (s6 * x161) - x160 * x170;
-            let x300 = x171 * (c6 * x161) - x160 * x169;
-            let x301 = c2 * c3 - s2 * s3;
-            let x302 = x301 * x142;
-            let x303 = c3 * s2 + c2 * s3;
-            let x304 = x303 * x142 + x301 * x141;
-            let x305 = qd2 * c2;
-            let x306 = qd2 * s2;
-            let x307 = c3 * x305 - s3 * x306 + qd3 * x301;
-            let x308 = c4 * x303;
-            let x309 = qd4 * x308 + s4 * x307;
-            let x310 = s5 * x301 + c5 * x308;
-            let x311 = c5 * x301 - s5 * x308;
-            let x312 = x310 * x161 + x311 * x160;
-            let x313 = x309 - x312;
-            let x314 = s4 * x303;
-            let x315 = x314 * x162 + x310 * x160;
-            let x316 = k13 * (c5 * x313) - k56 * (s5 * x315);
-            let x317 = c4 * x307 - qd4 * x314;
-            let x318 = c3 * x306 + s3 * x305 + qd3 * x303;
-            let x319 = qd5 * x311 - s5 * x318 + c5 * x317;
-            let x320 = x311 * x162 + x314 * x161;
-            let x321 = x319 + x320;
-            let x322 = c4 * x316 - k13 * (s4 * x321);
-            let x323 = k57 * x302 - k15 * x304 + x322;
-            let x324 = x303 * x141;
-            let x325 = k56 * (c5 * x315) + k13 * (s5 * x313);
-            let x326 = k14 * x304 - k58 * x324 - x325;
-            let x327 = s3 * x323 - c3 * x326;
-            let x328 = s2 * x133 + c2 * x132;
-            let x329 = c2 * x133;
-            let x330 = k13 * (c4 * x321) + s4 * x316;
-            let x331 = s2 * x132;
-            let x332 = k22 * x306 - k59 * (x329 + x331);
-            let x333 = x143 * x301;
-            let x334 = (x143 * x303).value();
-            let x335 = x334 + x318;
-            let x336 = x333 + x307;
-            let x337 = x332 + k35 * x335 + k21 * x336;
-            let x338 = k22 * (c3 * x329) - k21 * (s3 * x328);
-            let x339 = k55 * x302 + x338 - k21 * x304;
-            let x340 = (c6 * x314 + s6 * x310) * x171 + x311 * x170;
-            let x341 = (c6 * x310 - s6 * x314) * x171 + x311 * x169;
-            let x342 = k36 * x319 + k0 * x320 + k13 * (c4 * x337 - s4 * x339)
-                - k37 * (c6 * x340 - s6 * x341);
-            let x343 = c5 * x318 + qd5 * x310 + s5 * x317;
-            let x344 = k37 * x343 + k38 * (x310 * x162 + x314 * x160);
-            let x345 = k40 * x317 - k39 * (x314 * x157 + x301 * x156) + s5 * x344
-                + c5 * x342;
-            let x346 = k22 * (s3 * x329) + k21 * (c3 * x328);
-            let x347 = k0 * x309 - k36 * x312
-                + k13
-                    * (c5 * (c4 * x339 + s4 * x337)
-                        - s5 * (k35 * x304 - k22 * x324 + x346))
-                + k37 * (s6 * x340 + c6 * x341);
-            let x348 = k41 * (x308 * x157 + x301 * x155) + x347;
-            let x349 = k60 * x302 - k24 * x333 - k19 * x307 - k15 * x332 - k16 * x335
-                - k21 * x330 - s4 * x348 - c4 * x345;
-            let x350 = k39 * x318 - k40 * (x308 * x156 + x314 * x155) + c5 * x344
-                - s5 * x342;
-            let x351 = k17 * x304 - k42 * x334 - k14 * x332 - k16 * x336 - k35 * x330
-                - x350;
-            let x352 = s2
-                * (k43 * x305 + k44 * x306 - k61 * x329 - k26 * x328 + k18 * x327
-                    - s3 * x351 - c3 * x349)
+            let x257 = tau2 + k53 * s2 - k54 * c2 - k28 * x132 + k55 * x133 + x218
+                - k36 * x223 - x231 * x230;
+            let x258 = tau3 + x218 - x232 * x230 - x257 * x237;
+            let x259 = tau4 - x203 - x233 * x230 - x257 * x238 - x258 * x243;
+            let x260 = tau5 + x192 - x234 * x230 - x257 * x239 - x258 * x244
+                - x259 * x250;
+            let x261 = (tau6 + k38 * x186 - x235 * x230 - x257 * x240 - x258 * x245
+                - x259 * x251 - x260 * x256) / pivot6;
+            let x262 = x260 / pivot5 - x256 * x261;
+            let x263 = x259 / pivot4 - x251 * x261 - x250 * x262;
+            let x264 = x258 / pivot3 - x245 * x261 - x244 * x262 - x243 * x263;
+            let x265 = x257 / pivot2 - x240 * x261 - x239 * x262 - x238 * x263
+                - x237 * x264;
+            let x266 = x230 / pivot1 - x235 * x261 - x234 * x262 - x233 * x263
+                - x232 * x264 - x231 * x265;
+            let x267 = k35 * s2 + k36 * x133;
+            let x268 = c4 * x135;
+            let x269 = s5 * x134;
+            let x270 = c5 * x268 - x269;
+            let x271 = c5 * x134;
+            let x272 = x271 + s5 * x268;
+            let x273 = x270 * x154 - x272 * x153;
+            let x274 = s4 * x135;
+            let x275 = x274 * x155 + x270 * x153;
+            let x276 = x155 * x272 - x274 * x154;
+            let x277 = k12 * x140 - k1 * x145;
+            let x278 = x164 * (c6 * x274 + s6 * x270) - x272 * x163;
+            let x279 = x164 * (c6 * x270 - s6 * x274) - x272 * x162;
+            let x280 = c6 * x278 - s6 * x279;
+            let x281 = x150 * x268 - x134 * x148;
+            let x282 = k9 * x140 + k2 * x145;
+            let x283 = s6 * x278 + c6 * x279;
+            let x284 = c5 * x149;
+            let x285 = s5 * x149;
+            let x286 = x284 * x154 - x285 * x153;
+            let x287 = x284 * x153 - x148 * x155;
+            let x288 = x155 * x285 + x148 * x154;
+            let x289 = x164 * (c6 * x148 - s6 * x284) + x285 * x163;
+            let x290 = x164 * (s6 * x148 + c6 * x284) - x285 * x162;
+            let x291 = x164 * (s6 * x154) - x153 * x163;
+            let x292 = x164 * (c6 * x154) - x153 * x162;
+            let x293 = c2 * c3 - s2 * s3;
+            let x294 = x293 * x135;
+            let x295 = c3 * s2 + c2 * s3;
+            let x296 = x295 * x135 + x293 * x134;
+            let x297 = qd2 * c2;
+            let x298 = qd2 * s2;
+            let x299 = c3 * x297 - s3 * x298 + qd3 * x293;
+            let x300 = c4 * x295;
+            let x301 = qd4 * x300 + s4 * x299;
+            let x302 = s5 * x293 + c5 * x300;
+            let x303 = c5 * x293 - s5 * x300;
+            let x304 = x302 * x154 + x303 * x153;
+            let x305 = x301 - x304;
+            let x306 = s4 * x295;
+            let x307 = x306 * x155 + x302 * x153;
+            let x308 = k13 * (c5 * x305) - k56 * (s5 * x307);
+            let x309 = c4 * x299 - qd4 * x306;
+            let x310 = c3 * x298 + s3 * x297 + qd3 * x295;
+            let x311 = qd5 * x303 - s5 * x310 + c5 * x309;
+            let x312 = x303 * x155 + x306 * x154;
+            let x313 = x311 + x312;
+            let x314 = c4 * x308 - k13 * (s4 * x313);
+            let x315 = k57 * x294 - k15 * x296 + x314;
+            let x316 = x295 * x134;
+            let x317 = k56 * (c5 * x307) + k13 * (s5 * x305);
+            let x318 = k14 * x296 - k58 * x316 - x317;
+            let x319 = s3 * x315 - c3 * x318;
+            let x320 = s2 * x126 + c2 * x125;
+            let x321 = c2 * x126;
+            let x322 = k13 * (c4 * x313) + s4 * x308;
+            let x323 = s2 * x125;
+            let x324 = k23 * x298 - k59 * (x321 + x323);
+            let x325 = x136 * x293;
+            let x326 = (x136 * x295).value();
+            let x327 = x326 + x310;
+            let x328 = x325 + x299;
+            let x329 = k13 * x324 + k2 * x327 + k1 * x328;
+            let x330 = k23 * (c3 * x321) - k36 * (s3 * x320);
+            let x331 = k12 * x294 - k1 * x296 + k13 * x330;
+            let x332 = (c6 * x306 + s6 * x302) * x164 + x303 * x163;
+            let x333 = (c6 * x302 - s6 * x306) * x164 + x303 * x162;
+            let x334 = k37 * x311 + c4 * x329 - s4 * x331 + k0 * x312
+                - k38 * (c6 * x332 - s6 * x333);
+            let x335 = c5 * x310 + qd5 * x302 + s5 * x309;
+            let x336 = k38 * x335 + k39 * (x302 * x155 + x306 * x153);
+            let x337 = k41 * x309 - k40 * (x306 * x150 + x293 * x149) + s5 * x336
+                + c5 * x334;
+            let x338 = k23 * (s3 * x321) + k36 * (c3 * x320);
+            let x339 = k0 * x301 - s5 * (k2 * x296 - k9 * x316 + k13 * x338) - k37 * x304
+                + c5 * (c4 * x331 + s4 * x329) + k38 * (s6 * x332 + c6 * x333);
+            let x340 = k42 * (x300 * x150 + x293 * x148) + x339;
+            let x341 = k60 * x294 - k24 * x325 - k21 * x299 - k15 * x324 - k16 * x327
+                - k36 * x322 - s4 * x340 - c4 * x337;
+            let x342 = k40 * x310 - k41 * (x300 * x149 + x306 * x148) + c5 * x336
+                - s5 * x334;
+            let x343 = k17 * x296 - k43 * x326 - k14 * x324 - k16 * x328 - k61 * x322
+                - x342;
+            let x344 = s2
+                * (k44 * x297 + k25 * x298 - k62 * x321 - k26 * x320 + k18 * x319
+                    - s3 * x343 - c3 * x341)
                 - c2
-                    * (k44 * x305 + k45 * x306 - k62 * x331 - k27 * x328 + k46 * x335
-                        + k47 * x336 + k21 * x330 + k18 * (s3 * x326 + c3 * x323)
-                        - c3 * x351 + s3 * x349);
-            let x353 = x282 - qd4 * s4;
-            let x354 = x9 * x161 - x2 * x160;
-            let x355 = x353 + x354;
-            let x356 = x9 * x160 - c4 * x162;
-            let x357 = k56 * (s5 * x356) + k13 * (c5 * x355);
-            let x358 = x276 - qd4 * c4;
-            let x359 = x277 - qd5 * x2 - c5 * x358;
-            let x360 = c4 * x161;
-            let x361 = x2 * x162 + x360;
-            let x362 = x359 - x361;
-            let x363 = k13 * (s4 * x362) + c4 * x357;
-            let x364 = k57 * x143 + x363;
-            let x365 = k13 * (s5 * x355) - k56 * (c5 * x356);
-            let x366 = k58 * x143 + x365;
-            let x367 = c3 * x366 + s3 * x364;
-            let x368 = s4 * x357 - k13 * (c4 * x362);
-            let x369 = k60 * x143 + k63 * x141 + k64 * x142;
-            let x370 = k40 * x358 - k39 * (c4 * x157);
-            let x371 = k55 * x141 + k22 * x142;
-            let x372 = k22 * x132 + x371;
-            let x373 = qd2 * c3;
-            let x374 = k55 * x143 + k22 * x373;
-            let x375 = k36 * x359 - k0 * x361;
-            let x376 = (c4 * c6 - s6 * x9) * x171 + x2 * x170;
-            let x377 = (c4 * s6 + c6 * x9) * x171 - x2 * x169;
-            let x378 = c6 * x376 + s6 * x377;
-            let x379 = k13 * (c4 * x372 - s4 * x374) - x375 - k37 * x378;
-            let x380 = qd5 * x9 - x279 - s5 * x358;
-            let x381 = k37 * x380 + k38 * (x9 * x162 - c4 * x160);
-            let x382 = s5 * x381;
-            let x383 = x370 - x382 + c5 * x379;
-            let x384 = s4 * x157;
-            let x385 = qd2 * s3;
-            let x386 = k0 * x353 + k36 * x354;
-            let x387 = s6 * x376 - c6 * x377;
-            let x388 = k12 * (s5 * (x143 - x385)) + k13 * (c5 * (c4 * x374 + s4 * x372))
-                + x386 + k37 * x387;
-            let x389 = k41 * x384 - x388;
-            let x390 = k65 * x132 + x369 + k21 * x368 - s4 * x389 + c4 * x383;
-            let x391 = k42 * x141 + k63 * x142;
-            let x392 = k39 * x141 + k40 * (s4 * x156 - c4 * x155);
-            let x393 = c5 * x381;
-            let x394 = x392 - x393 - s5 * x379;
-            let x395 = k66 * x132 + x391 + k35 * x368 + x394;
-            let x396 = k66 * x141 + k65 * x142 + k21 * x368
-                + k18 * (c3 * x364 - s3 * x366);
-            let x397 = s2
-                * (k61 * qd2 + k44 * x132 + k43 * x133 + k18 * x367 + s3 * x395
-                    + c3 * x390)
+                    * (k25 * x297 + k45 * x298 - k63 * x323 - k27 * x320 + k46 * x327
+                        + k47 * x328 + k36 * x322 + k18 * (s3 * x318 + c3 * x315)
+                        - c3 * x343 + s3 * x341);
+            let x345 = x274 - qd4 * s4;
+            let x346 = x9 * x154 - x2 * x153;
+            let x347 = x345 + x346;
+            let x348 = x9 * x153 - c4 * x155;
+            let x349 = k56 * (s5 * x348) + k13 * (c5 * x347);
+            let x350 = x268 - qd4 * c4;
+            let x351 = x269 - qd5 * x2 - c5 * x350;
+            let x352 = c4 * x154;
+            let x353 = x2 * x155 + x352;
+            let x354 = x351 - x353;
+            let x355 = k13 * (s4 * x354) + c4 * x349;
+            let x356 = k57 * x136 + x355;
+            let x357 = k13 * (s5 * x347) - k56 * (c5 * x348);
+            let x358 = k58 * x136 + x357;
+            let x359 = c3 * x358 + s3 * x356;
+            let x360 = s4 * x349 - k13 * (c4 * x354);
+            let x361 = k60 * x136 + k64 * x134 + k65 * x135;
+            let x362 = k41 * x350 - k40 * (c4 * x150);
+            let x363 = k12 * x134 + k9 * x135;
+            let x364 = k9 * x125 + x363;
+            let x365 = qd2 * c3;
+            let x366 = k12 * x136 + k9 * x365;
+            let x367 = k37 * x351 - k0 * x353;
+            let x368 = (c4 * c6 - s6 * x9) * x164 + x2 * x163;
+            let x369 = (c4 * s6 + c6 * x9) * x164 - x2 * x162;
+            let x370 = c6 * x368 + s6 * x369;
+            let x371 = c4 * x364 - s4 * x366 - x367 - k38 * x370;
+            let x372 = qd5 * x9 - x271 - s5 * x350;
+            let x373 = k38 * x372 + k39 * (x9 * x155 - c4 * x153);
+            let x374 = s5 * x373;
+            let x375 = x362 - x374 + c5 * x371;
+            let x376 = s4 * x150;
+            let x377 = qd2 * s3;
+            let x378 = k0 * x345 + k37 * x346;
+            let x379 = s6 * x368 - c6 * x369;
+            let x380 = k9 * (s5 * (x136 - x377)) + c5 * (c4 * x366 + s4 * x364) + x378
+                + k38 * x379;
+            let x381 = k42 * x376 - x380;
+            let x382 = k66 * x125 + x361 + k36 * x360 - s4 * x381 + c4 * x375;
+            let x383 = k43 * x134 + k64 * x135;
+            let x384 = k40 * x134 + k41 * (s4 * x149 - c4 * x148);
+            let x385 = c5 * x373;
+            let x386 = x384 - x385 - s5 * x371;
+            let x387 = k67 * x125 + x383 + k61 * x360 + x386;
+            let x388 = k67 * x134 + k66 * x135 + k36 * x360
+                + k18 * (c3 * x356 - s3 * x358);
+            let x389 = s2
+                * (k62 * qd2 + k25 * x125 + k44 * x126 + k18 * x359 + s3 * x387
+                    + c3 * x382)
                 - c2
-                    * (k62 * qd2 + k45 * x132 + k44 * x133 + c3 * x395 + x396
-                        - s3 * x390);
-            let x398 = k9 * x153 - k13 * (c4 * x371) + x375 + k37 * x378;
-            let x399 = x370 - x382 - c5 * x398;
-            let x400 = k12 * (x143 * s5) + k13 * (c5 * (k55 * x154 + s4 * x371)) + x386
-                + k37 * x387;
-            let x401 = k41 * x384 - x400;
-            let x402 = x369 + k21 * x368 - s4 * x401 + c4 * x399;
-            let x403 = x392 - x393 + s5 * x398;
-            let x404 = x391 + k35 * x368 + x403;
-            let x405 = s2 * (k18 * x367 + s3 * x404 + c3 * x402)
-                - c2 * (c3 * x404 + x396 - s3 * x402);
-            let x406 = c5 * x160;
-            let x407 = s5 * x161 + x406;
-            let x408 = x155 - x407;
-            let x409 = s5 * x160;
-            let x410 = k13 * (c5 * x408) - k56 * (s5 * x409);
-            let x411 = x292 - qd5 * c5;
-            let x412 = c5 * x162;
-            let x413 = x411 - x412;
-            let x414 = k13 * (s4 * x413) + c4 * x410;
-            let x415 = k56 * (c5 * x409) + k13 * (s5 * x408);
-            let x416 = c3 * x415 + s3 * x414;
-            let x417 = s4 * x410 - k13 * (c4 * x413);
-            let x418 = (s5 * s6) * x171 + c5 * x170;
-            let x419 = (c6 * s5) * x171 + c5 * x169;
-            let x420 = k36 * x411 - k0 * x412 + k37 * (c6 * x418 - s6 * x419);
-            let x421 = s5 * x162;
-            let x422 = qd5 * s5 - x293;
-            let x423 = k38 * x421 + k37 * x422;
-            let x424 = k67 * x156 - s5 * x423 + c5 * x420;
-            let x425 = k0 * x155 - k36 * x407 + k37 * (s6 * x418 + c6 * x419);
-            let x426 = k41 * x155 + x425;
-            let x427 = k21 * x417 + s4 * x426 - c4 * x424;
-            let x428 = c5 * x423 + s5 * x420;
-            let x429 = k35 * x417 + x428;
-            let x430 = s2 * (k18 * x416 + s3 * x429 + c3 * x427)
+                    * (k63 * qd2 + k45 * x125 + k25 * x126 + c3 * x387 + x388
+                        - s3 * x382);
+            let x390 = k12 * x146 - c4 * x363 + x367 + k38 * x370;
+            let x391 = x362 - x374 - c5 * x390;
+            let x392 = k9 * (x136 * s5) + c5 * (k12 * x147 + s4 * x363) + x378
+                + k38 * x379;
+            let x393 = k42 * x376 - x392;
+            let x394 = x361 + k36 * x360 - s4 * x393 + c4 * x391;
+            let x395 = x384 - x385 + s5 * x390;
+            let x396 = x383 + k61 * x360 + x395;
+            let x397 = s2 * (k18 * x359 + s3 * x396 + c3 * x394)
+                - c2 * (c3 * x396 + x388 - s3 * x394);
+            let x398 = c5 * x153;
+            let x399 = s5 * x154 + x398;
+            let x400 = x148 - x399;
+            let x401 = s5 * x153;
+            let x402 = k13 * (c5 * x400) - k56 * (s5 * x401);
+            let x403 = x284 - qd5 * c5;
+            let x404 = c5 * x155;
+            let x405 = x403 - x404;
+            let x406 = k13 * (s4 * x405) + c4 * x402;
+            let x407 = k56 * (c5 * x401) + k13 * (s5 * x400);
+            let x408 = c3 * x407 + s3 * x406;
+            let x409 = s4 * x402 - k13 * (c4 * x405);
+            let x410 = (s5 * s6) * x164 + c5 * x163;
+            let x411 = (c6 * s5) * x164 + c5 * x162;
+            let x412 = k37 * x403 - k0 * x404 + k38 * (c6 * x410 - s6 * x411);
+            let x413 = s5 * x155;
+            let x414 = qd5 * s5 - x285;
+            let x415 = k39 * x413 + k38 * x414;
+            let x416 = k68 * x149 - s5 * x415 + c5 * x412;
+            let x417 = k0 * x148 - k37 * x399 + k38 * (s6 * x410 + c6 * x411);
+            let x418 = k42 * x148 + x417;
+            let x419 = k36 * x409 + s4 * x418 - c4 * x416;
+            let x420 = c5 * x415 + s5 * x412;
+            let x421 = k61 * x409 + x420;
+            let x422 = s2 * (k18 * x408 + s3 * x421 + c3 * x419)
                 - c2
-                    * (k21 * x417 + k18 * (c3 * x414 - s3 * x415) + c3 * x429
-                        - s3 * x427);
-            let x431 = c4 * x421 + s4 * x161;
-            let x432 = s3 * x431 - c3 * x412;
-            let x433 = x360 - s4 * x421;
-            let x434 = c6 * x171;
-            let x435 = s6 * x171;
-            let x436 = k68 * x161 - k37 * (c6 * x434 + s6 * x435);
-            let x437 = k69 * x409 + c5 * x436;
-            let x438 = s6 * x434 - c6 * x435;
-            let x439 = k12 * x433 + k37 * (s4 * x438) + c4 * x437;
-            let x440 = k69 * x406 - s5 * x436;
-            let x441 = k9 * x433 + x440;
-            let x442 = s2 * (k23 * x432 - s3 * x441 - c3 * x439)
+                    * (k36 * x409 + k18 * (c3 * x406 - s3 * x407) + c3 * x421
+                        - s3 * x419);
+            let x423 = c4 * x413 + s4 * x154;
+            let x424 = s3 * x423 - c3 * x404;
+            let x425 = x352 - s4 * x413;
+            let x426 = c6 * x164;
+            let x427 = s6 * x164;
+            let x428 = k69 * x154 - k38 * (c6 * x426 + s6 * x427);
+            let x429 = k70 * x401 + c5 * x428;
+            let x430 = s6 * x426 - c6 * x427;
+            let x431 = k9 * x425 + k38 * (s4 * x430) + c4 * x429;
+            let x432 = k70 * x398 - s5 * x428;
+            let x433 = k12 * x425 + x432;
+            let x434 = s2 * (k22 * x424 - s3 * x433 - c3 * x431)
                 + c2
-                    * (k12 * x433 - k23 * (s3 * x412 + c3 * x431) + c3 * x441
-                        - s3 * x439);
-            let x443 = c6 * x170 - s6 * x169;
-            let x444 = c5 * x443;
-            let x445 = s6 * x170 + c6 * x169;
-            let x446 = c4 * x444 - s4 * x445;
-            let x447 = s5 * x443;
-            let x448 = s2 * (c3 * x446 - s3 * x447) + c2 * (c3 * x447 + s3 * x446);
-            let x449 = k19 * x304 - k17 * (x318 - x334) - k63 * (x302 - x324)
-                - k15 * x338 - k14 * x346 + k35 * x325 - k21 * x322 - c4 * x348
-                + s4 * x345;
-            let x450 = -k28 * x328 - k44 * (x329 - x331) + k21 * x327 + x449;
-            let x451 = k21 * x363 - k35 * x365;
-            let x452 = k65 * x373 + k66 * x385 + x451 - c4 * x389 - s4 * x383;
-            let x453 = k21 * x367 - x452;
-            let x454 = x451 - c4 * x401 - s4 * x399;
-            let x455 = k21 * x367 - x454;
-            let x456 = k21 * x414 - k35 * x415 + c4 * x426 + s4 * x424;
-            let x457 = k21 * x416 - x456;
-            let x458 = k9 * x412 + k12 * x431 - k37 * (c4 * x438) + s4 * x437;
-            let x459 = k12 * x432 - x458;
-            let x460 = c4 * x445 + s4 * x444;
-            let x461 = qd4 * x276 - s4 * x182;
-            let x462 = x281 - x461;
-            let x463 = k56 * (s5 * x283) + k13 * (c5 * x462);
-            let x464 = qd4 * x282 + c4 * x182;
-            let x465 = s5 * x181 + qd5 * x280 + c5 * x464;
-            let x466 = x284 + x465;
-            let x467 = c4 * x463 - k13 * (s4 * x466);
-            let x468 = k57 * x147 - k15 * x152 + x467;
-            let x469 = s3 * x468;
-            let x470 = k56 * (c5 * x283) - k13 * (s5 * x462);
-            let x471 = k58 * x147 + k14 * x152 + x470;
-            let x472 = c3 * x471;
-            let x473 = x469 - x472;
-            let x474 = k13 * (c4 * x466) + s4 * x463;
-            let x475 = k60 * x147 - k24 * x148 - k19 * x182 + k16 * x184;
-            let x476 = k39 * (x157 * x282 - x141 * x156) + k40 * x464;
-            let x477 = k21 * x183 - k35 * x184;
-            let x478 = k22 * x134 - x477;
-            let x479 = k34 * c2 + k22 * x139;
-            let x480 = c3 * x479 - s3 * x275;
-            let x481 = x285 + x480;
-            let x482 = k0 * x284 + k36 * x465;
-            let x483 = x482 - k13 * (s4 * x481 + c4 * x478) + k37 * x288;
-            let x484 = c5 * x181 + qd5 * x278 - s5 * x464;
-            let x485 = k38 * (x162 * x278 + x282 * x160) + k37 * x484;
-            let x486 = s5 * x485;
-            let x487 = x476 - x486 + c5 * x483;
-            let x488 = s3 * x479 + c3 * x275;
-            let x489 = k36 * x281 - k0 * x461;
-            let x490 = k37 * x291 - x489
-                - k13 * (c5 * (c4 * x481 - s4 * x478) - s5 * (x290 + x488));
-            let x491 = k41 * x289 + x490;
-            let x492 = k65 * x134 + x475 - k21 * x474 + s4 * x491 - c4 * x487;
-            let x493 = k42 * x149 + k17 * x152 - k16 * x183;
-            let x494 = k39 * x181 - k40 * (x276 * x156 + x282 * x155);
-            let x495 = c5 * x485;
-            let x496 = x494 + x495 + s5 * x483;
-            let x497 = k66 * x134 + x493 - k35 * x474 + x496;
-            let x498 = k15 * x183 - k14 * x184 + x474;
-            let x499 = c3 * x468;
-            let x500 = s3 * x471;
-            let x501 = -x227 - x472 + x226 + x469;
-            let x502 = x180 + x285;
-            let x503 = x482 + k13 * (c4 * x477 - s4 * x502) + k37 * x288;
-            let x504 = x476 - x486 + c5 * x503;
-            let x505 = -x489 - k13 * (c5 * (c4 * x502 + s4 * x477) - s5 * (x179 + x290))
-                + k37 * x291;
-            let x506 = k41 * x289 + x505;
-            let x507 = k21 * x474 - x475 - s4 * x506 + c4 * x504;
-            let x508 = x494 + x495 + s5 * x503;
-            let x509 = k35 * x474 - x493 - x508;
-            let x510 = x190 - x294;
-            let x511 = k56 * (s5 * x295) - k13 * (c5 * x510);
-            let x512 = qd5 * x293 - c5 * x191;
-            let x513 = x296 + x512;
-            let x514 = c4 * x511 + k13 * (x213 - (s4 * x513 + x214));
-            let x515 = k56 * (c5 * x295) + k13 * (s5 * x510);
-            let x516 = s3 * x514 - c3 * x515;
-            let x517 = s4 * x511 - k13 * (x211 + (x212 - c4 * x513));
-            let x518 = k0 * x296 + k36 * x512 + k13 * x188
-                - k37 * (c6 * x297 + s6 * x298);
-            let x519 = qd5 * x292 + s5 * x191;
-            let x520 = k38 * (x162 * x292 - x155 * x160) + k37 * x519;
-            let x521 = k39 * x158 + k40 * x191 + s5 * x520 - c5 * x518;
-            let x522 = k0 * x190 - k36 * x294 - k13 * (c5 * x189)
-                - k37 * (s6 * x297 - c6 * x298);
-            let x523 = k41 * x159 + x522;
-            let x524 = x219 + x220 + k21 * x517 - s4 * x523 - c4 * x521;
-            let x525 = k40 * (x155 * x155 - x156 * x156) + c5 * x520 + s5 * x518;
-            let x526 = k35 * x517 - x525;
-            let x527 = k56 * (s5 * x164) + k13 * (x175 - (x201 + c5 * x168));
-            let x528 = c4 * x527 - k13 * (s4 * x195);
-            let x529 = k56 * (c5 * x164) - k13 * (x174 + (x200 - s5 * x168));
-            let x530 = s3 * x528 - c3 * x529;
-            let x531 = k13 * (c4 * x195) + s4 * x527;
-            let x532 = k0 * x165 + k36 * x193 + k37 * (c6 * x299 - s6 * x300);
-            let x533 = k38 * x166 + k37 * x192;
-            let x534 = -x207 - s5 * x533 + x206 + c5 * x532;
-            let x535 = k36 * x168 + k37 * (s6 * x299 + c6 * x300)
-                - k13 * (c5 * x186 - s5 * x188);
-            let x536 = k21 * x531 - s4 * x535 + c4 * x534;
-            let x537 = x205 - c5 * x533 + x204 - s5 * x532;
-            let x538 = k35 * x531 + x537;
-            let x539 = k35 * x470 + k21 * x467;
-            let x540 = k70 * x147 - k19 * x152 + k17 * (x149 - x181);
-            let x541 = k15 * x480 + k14 * x488 + x540 + x539 - s4 * x487 - c4 * x491;
-            let x542 = k14 * x179 + k15 * x180 + x540 + x539 - c4 * x506 - s4 * x504;
-            let x543 = k35 * x515 + x217 + k21 * x514 - x218 - c4 * x523 + s4 * x521;
-            let x544 = k35 * x529 + k21 * x528 - c4 * x535 - s4 * x534;
-            let x545 = (x58 * x272).value();
-            let x546 = x7 * x269;
-            let x547 = c2 * x235 + s2 * x236
+                    * (k9 * x425 - k22 * (s3 * x404 + c3 * x423) + c3 * x433
+                        - s3 * x431);
+            let x435 = c6 * x163 - s6 * x162;
+            let x436 = c5 * x435;
+            let x437 = s6 * x163 + c6 * x162;
+            let x438 = c4 * x436 - s4 * x437;
+            let x439 = s5 * x435;
+            let x440 = s2 * (c3 * x438 - s3 * x439) + c2 * (c3 * x439 + s3 * x438);
+            let x441 = k21 * x296 - k17 * (x310 - x326) - k64 * (x294 - x316)
+                - k15 * x330 - k14 * x338 + k61 * x317 - k36 * x314 - c4 * x340
+                + s4 * x337;
+            let x442 = -k28 * x320 - k25 * (x321 - x323) + k36 * x319 + x441;
+            let x443 = k36 * x355 - k61 * x357;
+            let x444 = k66 * x365 + k67 * x377 + x443 - c4 * x381 - s4 * x375;
+            let x445 = k36 * x359 - x444;
+            let x446 = x443 - c4 * x393 - s4 * x391;
+            let x447 = k36 * x359 - x446;
+            let x448 = k36 * x406 - k61 * x407 + c4 * x418 + s4 * x416;
+            let x449 = k36 * x408 - x448;
+            let x450 = k12 * x404 + k9 * x423 - k38 * (c4 * x430) + s4 * x429;
+            let x451 = k9 * x424 - x450;
+            let x452 = c4 * x437 + s4 * x436;
+            let x453 = qd4 * x268 - s4 * x175;
+            let x454 = x273 - x453;
+            let x455 = k56 * (s5 * x275) + k13 * (c5 * x454);
+            let x456 = qd4 * x274 + c4 * x175;
+            let x457 = s5 * x174 + qd5 * x272 + c5 * x456;
+            let x458 = x276 + x457;
+            let x459 = c4 * x455 - k13 * (s4 * x458);
+            let x460 = k57 * x140 - k15 * x145 + x459;
+            let x461 = s3 * x460;
+            let x462 = k56 * (c5 * x275) - k13 * (s5 * x454);
+            let x463 = k58 * x140 + k14 * x145 + x462;
+            let x464 = c3 * x463;
+            let x465 = x461 - x464;
+            let x466 = k13 * (c4 * x458) + s4 * x455;
+            let x467 = k60 * x140 - k24 * x141 - k21 * x175 + k16 * x177;
+            let x468 = k40 * (x150 * x274 - x134 * x149) + k41 * x456;
+            let x469 = k1 * x176 - k2 * x177;
+            let x470 = k9 * x127 - x469;
+            let x471 = k35 * c2 + k23 * x132;
+            let x472 = c3 * x471 - s3 * x267;
+            let x473 = x277 + k13 * x472;
+            let x474 = k0 * x276 + k37 * x457;
+            let x475 = -c4 * x470 - s4 * x473 + x474 + k38 * x280;
+            let x476 = c5 * x174 + qd5 * x270 - s5 * x456;
+            let x477 = k39 * (x155 * x270 + x274 * x153) + k38 * x476;
+            let x478 = s5 * x477;
+            let x479 = x468 - x478 + c5 * x475;
+            let x480 = s3 * x471 + c3 * x267;
+            let x481 = k37 * x273 - k0 * x453;
+            let x482 = s5 * (x282 + k13 * x480) - x481 - c5 * (c4 * x473 - s4 * x470)
+                + k38 * x283;
+            let x483 = k42 * x281 + x482;
+            let x484 = k66 * x127 + x467 - k36 * x466 + s4 * x483 - c4 * x479;
+            let x485 = k43 * x142 + k17 * x145 - k16 * x176;
+            let x486 = k40 * x174 - k41 * (x268 * x149 + x274 * x148);
+            let x487 = c5 * x477;
+            let x488 = x486 + x487 + s5 * x475;
+            let x489 = k67 * x127 + x485 - k61 * x466 + x488;
+            let x490 = k47 * x176 - k46 * x177 + k36 * x466;
+            let x491 = c3 * x460;
+            let x492 = s3 * x463;
+            let x493 = -x220 - x464 + x219 + x461;
+            let x494 = x277 + k13 * x173;
+            let x495 = c4 * x469 - s4 * x494 + x474 + k38 * x280;
+            let x496 = x468 - x478 + c5 * x495;
+            let x497 = s5 * (x282 + k13 * x172) - x481 - c5 * (s4 * x469 + c4 * x494)
+                + k38 * x283;
+            let x498 = k42 * x281 + x497;
+            let x499 = k36 * x466 - x467 - s4 * x498 + c4 * x496;
+            let x500 = x486 + x487 + s5 * x495;
+            let x501 = k61 * x466 - x485 - x500;
+            let x502 = x183 - x286;
+            let x503 = k56 * (s5 * x287) - k13 * (c5 * x502);
+            let x504 = qd5 * x285 - c5 * x184;
+            let x505 = x288 + x504;
+            let x506 = c4 * x503 + k13 * (x206 - s4 * x505 - x207);
+            let x507 = k56 * (c5 * x287) + k13 * (s5 * x502);
+            let x508 = s3 * x506 - c3 * x507;
+            let x509 = s4 * x503 - k13 * (x204 - c4 * x505 + x205);
+            let x510 = k0 * x288 + k37 * x504 + x181 - k38 * (c6 * x289 + s6 * x290);
+            let x511 = qd5 * x284 + s5 * x184;
+            let x512 = k39 * (x155 * x284 - x148 * x153) + k38 * x511;
+            let x513 = k40 * x151 + k41 * x184 + s5 * x512 - c5 * x510;
+            let x514 = k0 * x183 - k37 * x286 - c5 * x182
+                - k38 * (s6 * x289 - c6 * x290);
+            let x515 = k42 * x152 + x514;
+            let x516 = x213 + x212 + k36 * x509 - s4 * x515 - c4 * x513;
+            let x517 = k41 * (x148 * x148 - x149 * x149) + c5 * x512 + s5 * x510;
+            let x518 = k61 * x509 - x517;
+            let x519 = k56 * (s5 * x157) + k13 * (x168 - x194 - c5 * x161);
+            let x520 = c4 * x519 - k13 * (s4 * x188);
+            let x521 = k56 * (c5 * x157) - k13 * (x167 + x193 - s5 * x161);
+            let x522 = s3 * x520 - c3 * x521;
+            let x523 = k13 * (c4 * x188) + s4 * x519;
+            let x524 = k0 * x158 + k37 * x186 + k38 * (c6 * x291 - s6 * x292);
+            let x525 = k39 * x159 + k38 * x185;
+            let x526 = -x200 - s5 * x525 + x199 + c5 * x524;
+            let x527 = k37 * x161 - c5 * x179 + s5 * x181
+                + k38 * (s6 * x291 + c6 * x292);
+            let x528 = k36 * x523 - s4 * x527 + c4 * x526;
+            let x529 = x198 - c5 * x525 + x197 - s5 * x524;
+            let x530 = k61 * x523 + x529;
+            let x531 = k61 * x462 + k36 * x459;
+            let x532 = k71 * x140 - k21 * x145 + k17 * (x142 - x174);
+            let x533 = k15 * x472 + k14 * x480 + x532 + x531 - c4 * x483 - s4 * x479;
+            let x534 = k14 * x172 + k15 * x173 + x532 + x531 - c4 * x498 - s4 * x496;
+            let x535 = k61 * x507 - x211 + x210 + k36 * x506 - c4 * x515 + s4 * x513;
+            let x536 = k61 * x521 - c4 * x527 + k36 * x520 - s4 * x526;
+            let x537 = (x57 * x264).value();
+            let x538 = x7 * x261;
+            let x539 = c2 * x228 + s2 * x229
                 + s2
-                    * (k44 * x134 + k61 * x139 - k43 * x135 + k26 * x140 + s3 * x497
-                        - k18 * x473 + c3 * x492)
+                    * (k25 * x127 + k62 * x132 - k44 * x128 + k26 * x133 + s3 * x489
+                        - k18 * x465 + c3 * x484)
                 - c2
-                    * (k45 * x134 - k44 * x135 - k62 * x139 + k27 * x140 - k21 * x498
-                        + c3 * x497 - k18 * (x500 + x499) - s3 * x492) - k37 * x546
-                + x22 * x270 - x38 * x271 + x545 - x76 * x273
-                + k11 * ((x78 * x79 - x77 * x73) * x274);
-            let x548 = k53 * c2 + k54 * s2 + k71 * x139 + k28 * x140 - k21 * x473 + x541
-                + x76 * x274;
-            let x549 = (x58 * x274).value();
-            let x550 = x541 - x549;
-            let x551 = x496 + x38 * x274;
-            let x552 = x490 + x22 * x274;
-            let x553 = x484 + x7 * x274;
-            let x554 = s2 * (x234 + k18 * x501 + s3 * x509 + x233 + c3 * x507)
+                    * (k45 * x127 - k25 * x128 - k63 * x132 + k27 * x133 - x490
+                        + c3 * x489 - k18 * (x492 + x491) - s3 * x484) - k38 * x538
+                + x22 * x262 - x38 * x263 + x537 - x72 * x265
+                + (k11 * (x74 * x75) - x73 * x69) * x266;
+            let x540 = k53 * c2 + k54 * s2 + k72 * x132 + k28 * x133 - k36 * x465 + x533
+                + x72 * x266;
+            let x541 = (x57 * x266).value();
+            let x542 = x533 - x541;
+            let x543 = x488 + x38 * x266;
+            let x544 = x482 + x22 * x266;
+            let x545 = x476 + x7 * x266;
+            let x546 = s2 * (x227 + x226 + k18 * x493 + s3 * x501 + c3 * x499)
                 - c2
-                    * (k21 * x498 - x232 + c3 * x509 - k18 * (x229 - x500 + x228 - x499)
-                        + x231 - s3 * x507) + k37 * x546 - x84 * x270 + x83 * x271 - x545
-                - x58 * x273
-                + (x68 - k11 * (x78 * (k21 * x54 + k32 * x64 + x63))
-                    + k20 * (x82 - x77 * (k11 * x68 - x82))) * x274;
-            let x555 = x53 * x273;
-            let x556 = x542 - k1 * (x30 * x271 - x14 * x270) - k21 * (x501 - x53 * x272)
-                + k22 * x555 - x549;
-            let x557 = x542 + k21 * x555 - x549;
-            let x558 = x508 - k1 * (x30 * x273) + x83 * x274;
-            let x559 = x505 - k1 * (x14 * x273) + x84 * x274;
-            let x560 = s2 * (k18 * x516 + s3 * x526 + c3 * x524)
+                    * (x490 - x225 + x224 + c3 * x501 - k18 * (x222 - x492 + x221 - x491)
+                        - s3 * x499) + k38 * x538 - x80 * x262 + x79 * x263 - x537
+                - x57 * x265
+                + (x65 - x74 * (k23 * x53 + k73 * x63 + k11 * x62)
+                    + k19 * (x78 - x73 * (k11 * x65 - x78))) * x266;
+            let x547 = x52 * x265;
+            let x548 = x534 - k1 * (x30 * x263 - x14 * x262) - k36 * (x493 - x52 * x264)
+                + k23 * x547 - x541;
+            let x549 = x534 + k36 * x547 - x541;
+            let x550 = x500 - k1 * (x30 * x265) + x79 * x266;
+            let x551 = x497 - k1 * (x14 * x265) + x80 * x266;
+            let x552 = s2 * (k18 * x508 + s3 * x518 + c3 * x516)
                 - c2
-                    * (k21 * x517 + k18 * (s3 * x515 + c3 * x514) + c3 * x526
-                        - s3 * x524) + k37 * (x100 * x269) + x99 * x270 - x96 * x271
-                - x95 * x272 - x94 * x273
-                - (k11 * (x78 * (k1 * x31 + x59 * x29 + x60 * x86))
-                    + k20 * (x89 - x90 - x77 * (x89 + x90))) * x274;
-            let x561 = x1 * x269;
-            let x562 = k21 * x516 - x543 - k37 * x561 + x103 * x270 - x102 * x271
-                - x101 * x272 + (k23 * x1 - k11 * x85 - x86) * x273 + x94 * x274;
-            let x563 = x543 + k37 * x561 - x10 * x270 - x27 * x271 + x86 * x272
-                + x101 * x273 - x95 * x274;
-            let x564 = x525 - x27 * x272 + x102 * x273 - x96 * x274;
-            let x565 = x522 + x10 * x272 + x103 * x273 - x99 * x274;
-            let x566 = x519 + x1 * x272 + x1 * x273 + x100 * x274;
-            let x567 = s2 * (k18 * x530 + s3 * x538 + c3 * x536)
+                    * (k36 * x509 + k18 * (s3 * x507 + c3 * x506) + c3 * x518
+                        - s3 * x516) + k38 * (x95 * x261) + x94 * x262 - x91 * x263
+                - x90 * x264 - x89 * x265
+                - (x74 * (k9 * x31 + k11 * (x58 * x29 + x59 * x81))
+                    - k19 * (x84 + x85 - x73 * (x84 - x85))) * x266;
+            let x553 = x1 * x261;
+            let x554 = k36 * x508 - x535 - k38 * x553 + x98 * x262 - x97 * x263
+                - x96 * x264 - (k9 * x30 + x81) * x265 + x89 * x266;
+            let x555 = x535 + k38 * x553 - x10 * x262 - x27 * x263 + x81 * x264
+                + x96 * x265 - x90 * x266;
+            let x556 = x517 - x27 * x264 + x97 * x265 - x91 * x266;
+            let x557 = x514 + x10 * x264 + x98 * x265 - x94 * x266;
+            let x558 = x511 + x1 * x264 + x1 * x265 + x95 * x266;
+            let x559 = s2 * (k18 * x522 + s3 * x530 + c3 * x528)
                 - c2
-                    * (k21 * x531 + k18 * (s3 * x529 + c3 * x528) + c3 * x538
-                        - s3 * x536) + k37 * (x126 * x269) + x125 * x270 + x124 * x271
-                - x121 * x272 + x120 * x273
-                - (k11 * (x78 * (k1 * x15 + x59 * x112 + x60 * x110))
-                    + k20 * (x114 + x115 - x77 * (x114 - x115))) * x274;
-            let x568 = x9 * x269;
-            let x569 = k21 * x530 - x544 + k37 * x568 + x131 * x270 + x129 * x271
-                - x128 * x272 - (k23 * x9 + x127 - k11 * x104) * x273 - x120 * x274;
-            let x570 = x544 - k37 * x568 + x130 * x270 + x117 * x271 + x127 * x272
-                + x128 * x273 - x121 * x274;
-            let x571 = x537 - k37 * (s5 * x269) + k33 * (x24 * x271) - x117 * x272
-                + x129 * x273 - x124 * x274;
-            let x572 = x535 - x130 * x272 + x131 * x273 - x125 * x274;
-            let x573 = x192 + s5 * x271 - x9 * x272 - x9 * x273 + x126 * x274;
-            let x574 = x239 - x238 * x245;
-            let x575 = x240 - x238 * x246 - x574 * x251;
-            let x576 = x241 - x238 * x247 - x574 * x252 - x575 * x258;
-            let x577 = x242 - x238 * x248 - x574 * x253 - x575 * x259 - x576 * x264;
-            let x578 = x246 - x245 * x251;
-            let x579 = x247 - x245 * x252 - x578 * x258;
-            let x580 = x248 - x245 * x253 - x578 * x259 - x579 * x264;
-            let x581 = x252 - x251 * x258;
-            let x582 = x253 - x251 * x259 - x581 * x264;
-            let x583 = x259 - x258 * x264;
-            let x584 = k72 / pivot2;
-            let x585 = k72 / pivot3;
-            let x586 = k72 / pivot4;
-            let x587 = k72 / pivot5;
-            let minv66 = k72 / pivot6;
-            let minv11 = k72 / pivot1 + x238 * x238 * x584 + x574 * x574 * x585
-                + x575 * x575 * x586 + x576 * x576 * x587 + x577 * x577 * minv66;
-            let x588 = x238 * x584 - x245 * x574 * x585 - x575 * x578 * x586
-                - x576 * x579 * x587 - x577 * x580 * minv66;
-            let minv12 = -x588;
-            let minv22 = x584 + x245 * x245 * x585 + x578 * x578 * x586
-                + x579 * x579 * x587 + x580 * x580 * minv66;
-            let x589 = x574 * x585 - x251 * x575 * x586 - x576 * x581 * x587
-                - x577 * x582 * minv66;
-            let minv13 = -x589;
-            let x590 = x245 * x585 - x251 * x578 * x586 - x579 * x581 * x587
-                - x580 * x582 * minv66;
-            let minv23 = -x590;
-            let minv33 = x585 + x251 * x251 * x586 + x581 * x581 * x587
-                + x582 * x582 * minv66;
-            let x591 = x575 * x586 - x258 * x576 * x587 - x577 * x583 * minv66;
-            let minv14 = -x591;
-            let x592 = x578 * x586 - x258 * x579 * x587 - x580 * x583 * minv66;
-            let minv24 = -x592;
-            let x593 = x251 * x586 - x258 * x581 * x587 - x582 * x583 * minv66;
-            let minv34 = -x593;
-            let minv44 = x586 + x258 * x258 * x587 + x583 * x583 * minv66;
-            let x594 = x576 * x587 - x264 * x577 * minv66;
-            let minv15 = -x594;
-            let x595 = x579 * x587 - x264 * x580 * minv66;
-            let minv25 = -x595;
-            let x596 = x581 * x587 - x264 * x582 * minv66;
-            let minv35 = -x596;
-            let x597 = x258 * x587 - x264 * x583 * minv66;
-            let minv45 = -x597;
-            let minv55 = x587 + x264 * x264 * minv66;
-            let x598 = x577 * minv66;
-            let minv16 = -x598;
-            let x599 = x580 * minv66;
-            let minv26 = -x599;
-            let x600 = x582 * minv66;
-            let minv36 = -x600;
-            let x601 = x583 * minv66;
-            let minv46 = -x601;
-            let x602 = x264 * minv66;
-            let minv56 = -x602;
-            let x603 = x598 * x553;
-            let dqdd_dq12 = x594 * x552 - x588 * x548 - x589 * x550 - x591 * x551
-                - minv11 * x547 - k37 * x603;
-            let dqdd_dq13 = minv11 * x554 + x594 * x559 - x588 * x556 - x589 * x557
-                - x591 * x558 - k37 * x603;
-            let dqdd_dq14 = x589 * x563 + x591 * x564 - minv11 * x560 - x588 * x562
-                - x594 * x565 + k37 * (x598 * x566);
-            let dqdd_dq15 = minv11 * x567 + x588 * x569 + x591 * x571 + x594 * x572
-                - x589 * x570 - k37 * (x598 * x573);
-            let x604 = x599 * x553;
-            let dqdd_dq22 = minv22 * x548 + x595 * x552 - x590 * x550 - x592 * x551
-                + x588 * x547 - k37 * x604;
-            let dqdd_dq23 = minv22 * x556 + x595 * x559 - x588 * x554 - x590 * x557
-                - x592 * x558 - k37 * x604;
-            let dqdd_dq24 = x588 * x560 + minv22 * x562 + x590 * x563 + x592 * x564
-                - x595 * x565 + k37 * (x599 * x566);
-            let dqdd_dq25 = x592 * x571 + x595 * x572 - x588 * x567 - minv22 * x569
-                - x590 * x570 - k37 * (x599 * x573);
-            let x605 = x600 * x553;
-            let dqdd_dq32 = minv33 * x550 + x596 * x552 - x590 * x548 - x593 * x551
-                + x589 * x547 - k37 * x605;
-            let dqdd_dq33 = minv33 * x557 + x596 * x559 - x589 * x554 - x590 * x556
-                - x593 * x558 - k37 * x605;
-            let dqdd_dq34 = x589 * x560 + x593 * x564 - x590 * x562 - minv33 * x563
-                - x596 * x565 + k37 * (x600 * x566);
-            let dqdd_dq35 = x590 * x569 + minv33 * x570 + x593 * x571 + x596 * x572
-                - x589 * x567 - k37 * (x600 * x573);
-            let x606 = x601 * x553;
-            let dqdd_dq42 = minv44 * x551 + x597 * x552 - x592 * x548 - x593 * x550
-                + x591 * x547 - k37 * x606;
-            let dqdd_dq43 = minv44 * x558 + x597 * x559 - x591 * x554 - x592 * x556
-                - x593 * x557 - k37 * x606;
-            let dqdd_dq44 = x591 * x560 + x593 * x563 - x592 * x562 - minv44 * x564
-                - x597 * x565 + k37 * (x601 * x566);
-            let dqdd_dq45 = x592 * x569 + x597 * x572 - x591 * x567 - x593 * x570
-                - minv44 * x571 - k37 * (x601 * x573);
-            let x607 = x602 * x553;
-            let dqdd_dq52 = -x595 * x548 - x596 * x550 - x597 * x551 - minv55 * x552
-                + x594 * x547 - k37 * x607;
-            let dqdd_dq53 = -x594 * x554 - x595 * x556 - x596 * x557 - x597 * x558
-                - minv55 * x559 - k37 * x607;
-            let dqdd_dq54 = x594 * x560 + x596 * x563 + x597 * x564 + minv55 * x565
-                - x595 * x562 + k37 * (x602 * x566);
-            let dqdd_dq55 = x595 * x569 + x597 * x571 - x594 * x567 - x596 * x570
-                - minv55 * x572 - k37 * (x602 * x573);
-            let x608 = minv66 * x553;
-            let dqdd_dq62 = x602 * x552 - x599 * x548 - x600 * x550 - x601 * x551
-                + x598 * x547 + k37 * x608;
-            let dqdd_dq63 = x602 * x559 - x598 * x554 - x599 * x556 - x600 * x557
-                - x601 * x558 + k37 * x608;
-            let dqdd_dq64 = x598 * x560 + x600 * x563 + x601 * x564 - x599 * x562
-                - x602 * x565 - k37 * (minv66 * x566);
-            let dqdd_dq65 = x599 * x569 + x601 * x571 + x602 * x572 - x598 * x567
-                - x600 * x570 + k37 * (minv66 * x573);
-            let dqdd_dqd11 = x347 * x594 - x352 * minv11 - x450 * x588 - x449 * x589
-                - x350 * x591 - k37 * (x343 * x598);
-            let x609 = x380 * x598;
-            let dqdd_dqd12 = x452 * x589 + x388 * x594 + k37 * x609 - x397 * minv11
-                - x453 * x588 - x394 * x591;
-            let dqdd_dqd13 = k37 * x609 + x454 * x589 + x400 * x594 - x405 * minv11
-                - x455 * x588 - x403 * x591;
-            let dqdd_dqd14 = x456 * x589 + x425 * x594 - x430 * minv11 - x457 * x588
-                - x428 * x591 - k37 * (x422 * x598);
-            let dqdd_dqd15 = x442 * minv11 + x459 * x588 - x458 * x589 - x440 * x591
-                + k37 * (x438 * x594 - x160 * x598);
-            let dqdd_dqd16 = k37
-                * (x448 * minv11 + x460 * x588 + x460 * x589 + x445 * x594
-                    - x447 * x591);
-            let dqdd_dqd21 = x352 * x588 + x450 * minv22 + x347 * x595 - x449 * x590
-                - x350 * x592 - k37 * (x343 * x599);
-            let x610 = x380 * x599;
-            let dqdd_dqd22 = x397 * x588 + x453 * minv22 + x452 * x590 + x388 * x595
-                + k37 * x610 - x394 * x592;
-            let dqdd_dqd23 = k37 * x610 + x405 * x588 + x455 * minv22 + x454 * x590
-                + x400 * x595 - x403 * x592;
-            let dqdd_dqd24 = x430 * x588 + x457 * minv22 + x456 * x590 + x425 * x595
-                - x428 * x592 - k37 * (x422 * x599);
-            let dqdd_dqd25 = -x442 * x588 - x459 * minv22 - x458 * x590 - x440 * x592
-                + k37 * (x438 * x595 - x160 * x599);
-            let x611 = (x460 * x590).value();
-            let dqdd_dqd26 = -k37
-                * (x448 * x588 + x460 * minv22 + x447 * x592 - x611 - x445 * x595);
-            let dqdd_dqd31 = x352 * x589 + x449 * minv33 + x347 * x596 - x450 * x590
-                - x350 * x593 - k37 * (x343 * x600);
-            let x612 = x380 * x600;
-            let dqdd_dqd32 = x397 * x589 + x388 * x596 + k37 * x612 - x453 * x590
-                - x452 * minv33 - x394 * x593;
-            let dqdd_dqd33 = k37 * x612 + x405 * x589 + x400 * x596 - x455 * x590
-                - x454 * minv33 - x403 * x593;
-            let dqdd_dqd34 = x430 * x589 + x425 * x596 - x457 * x590 - x456 * minv33
-                - x428 * x593 - k37 * (x422 * x600);
-            let dqdd_dqd35 = x459 * x590 + x458 * minv33 - x442 * x589 - x440 * x593
-                + k37 * (x438 * x596 - x160 * x600);
-            let dqdd_dqd36 = k37
-                * (x611 + x445 * x596 - x448 * x589 - x460 * minv33 - x447 * x593);
-            let dqdd_dqd41 = x352 * x591 + x350 * minv44 + x347 * x597 - x450 * x592
-                - x449 * x593 - k37 * (x343 * x601);
-            let x613 = x380 * x601;
-            let dqdd_dqd42 = x397 * x591 + x452 * x593 + x394 * minv44 + x388 * x597
-                + k37 * x613 - x453 * x592;
-            let dqdd_dqd43 = k37 * x613 + x405 * x591 + x454 * x593 + x403 * minv44
-                + x400 * x597 - x455 * x592;
-            let dqdd_dqd44 = x430 * x591 + x456 * x593 + x428 * minv44 + x425 * x597
-                - x457 * x592 - k37 * (x422 * x601);
-            let dqdd_dqd45 = x459 * x592 + x440 * minv44 - x442 * x591 - x458 * x593
-                + k37 * (x438 * x597 - x160 * x601);
-            let dqdd_dqd46 = -k37
-                * (x448 * x591 - x460 * x592 - x460 * x593 - x447 * minv44
-                    - x445 * x597);
-            let dqdd_dqd51 = x352 * x594 - x450 * x595 - x449 * x596 - x350 * x597
-                - x347 * minv55 - k37 * (x343 * x602);
-            let x614 = x380 * x602;
-            let dqdd_dqd52 = x397 * x594 + x452 * x596 + k37 * x614 - x453 * x595
-                - x394 * x597 - x388 * minv55;
-            let dqdd_dqd53 = k37 * x614 + x405 * x594 + x454 * x596 - x455 * x595
-                - x403 * x597 - x400 * minv55;
-            let dqdd_dqd54 = x430 * x594 + x456 * x596 - x457 * x595 - x428 * x597
-                - x425 * minv55 - k37 * (x422 * x602);
-            let dqdd_dqd55 = x459 * x595 - x442 * x594 - x458 * x596 - x440 * x597
-                - k37 * (x160 * x602 + x438 * minv55);
-            let dqdd_dqd56 = -k37
-                * (x448 * x594 + x447 * x597 + x445 * minv55 - x460 * x595
-                    - x460 * x596);
-            let dqdd_dqd61 = x352 * x598 + x347 * x602 + k37 * (x343 * minv66)
-                - x450 * x599 - x449 * x600 - x350 * x601;
-            let x615 = x380 * minv66;
-            let dqdd_dqd62 = x397 * x598 + x452 * x600 + x388 * x602 - x453 * x599
-                - x394 * x601 - k37 * x615;
-            let dqdd_dqd63 = x405 * x598 + x454 * x600 + x400 * x602 - k37 * x615
-                - x455 * x599 - x403 * x601;
-            let dqdd_dqd64 = x430 * x598 + x456 * x600 + x425 * x602
-                + k37 * (x422 * minv66) - x457 * x599 - x428 * x601;
-            let dqdd_dqd65 = x459 * x599 - x442 * x598 - x458 * x600 - x440 * x601
-                + k37 * (x160 * minv66 + x438 * x602);
-            let dqdd_dqd66 = -k37
-                * (x448 * x598 + x447 * x601 - x460 * x599 - x460 * x600 - x445 * x602);
+                    * (k36 * x523 + k18 * (s3 * x521 + c3 * x520) + c3 * x530
+                        - s3 * x528) + k38 * (x119 * x261) + x118 * x262 + x117 * x263
+                - x114 * x264 + x113 * x265
+                - (x74 * (k9 * x15 - k11 * (x59 * x103 - x58 * x105))
+                    + k19 * (x107 + x108 - x73 * (x107 - x108))) * x266;
+            let x560 = x9 * x261;
+            let x561 = k36 * x522 - x536 + k38 * x560 + x124 * x262 + x122 * x263
+                - x121 * x264 - (k9 * x14 + x120) * x265 - x113 * x266;
+            let x562 = x536 - k38 * x560 + x123 * x262 + x110 * x263 + x120 * x264
+                + x121 * x265 - x114 * x266;
+            let x563 = x529 - k38 * (s5 * x261) + k34 * (x24 * x263) - x110 * x264
+                + x122 * x265 - x117 * x266;
+            let x564 = x527 - x123 * x264 + x124 * x265 - x118 * x266;
+            let x565 = x185 + s5 * x263 - x9 * x264 - x9 * x265 + x119 * x266;
+            let x566 = x232 - x231 * x237;
+            let x567 = x233 - x231 * x238 - x566 * x243;
+            let x568 = x234 - x231 * x239 - x566 * x244 - x567 * x250;
+            let x569 = x235 - x231 * x240 - x566 * x245 - x567 * x251 - x568 * x256;
+            let x570 = x238 - x237 * x243;
+            let x571 = x239 - x237 * x244 - x570 * x250;
+            let x572 = x240 - x237 * x245 - x570 * x251 - x571 * x256;
+            let x573 = x244 - x243 * x250;
+            let x574 = x245 - x243 * x251 - x573 * x256;
+            let x575 = x251 - x250 * x256;
+            let x576 = k74 / pivot2;
+            let x577 = k74 / pivot3;
+            let x578 = k74 / pivot4;
+            let x579 = k74 / pivot5;
+            let minv66 = k74 / pivot6;
+            let minv11 = k74 / pivot1 + x231 * x231 * x576 + x566 * x566 * x577
+                + x567 * x567 * x578 + x568 * x568 * x579 + x569 * x569 * minv66;
+            let x580 = x231 * x576 - x237 * x566 * x577 - x567 * x570 * x578
+                - x568 * x571 * x579 - x569 * x572 * minv66;
+            let minv12 = -x580;
+            let minv22 = x576 + x237 * x237 * x577 + x570 * x570 * x578
+                + x571 * x571 * x579 + x572 * x572 * minv66;
+            let x581 = x566 * x577 - x243 * x567 * x578 - x568 * x573 * x579
+                - x569 * x574 * minv66;
+            let minv13 = -x581;
+            let x582 = x237 * x577 - x243 * x570 * x578 - x571 * x573 * x579
+                - x572 * x574 * minv66;
+            let minv23 = -x582;
+            let minv33 = x577 + x243 * x243 * x578 + x573 * x573 * x579
+                + x574 * x574 * minv66;
+            let x583 = x567 * x578 - x250 * x568 * x579 - x569 * x575 * minv66;
+            let minv14 = -x583;
+            let x584 = x570 * x578 - x250 * x571 * x579 - x572 * x575 * minv66;
+            let minv24 = -x584;
+            let x585 = x243 * x578 - x250 * x573 * x579 - x574 * x575 * minv66;
+            let minv34 = -x585;
+            let minv44 = x578 + x250 * x250 * x579 + x575 * x575 * minv66;
+            let x586 = x568 * x579 - x256 * x569 * minv66;
+            let minv15 = -x586;
+            let x587 = x571 * x579 - x256 * x572 * minv66;
+            let minv25 = -x587;
+            let x588 = x573 * x579 - x256 * x574 * minv66;
+            let minv35 = -x588;
+            let x589 = x250 * x579 - x256 * x575 * minv66;
+            let minv45 = -x589;
+            let minv55 = x579 + x256 * x256 * minv66;
+            let x590 = x569 * minv66;
+            let minv16 = -x590;
+            let x591 = x572 * minv66;
+            let minv26 = -x591;
+            let x592 = x574 * minv66;
+            let minv36 = -x592;
+            let x593 = x575 * minv66;
+            let minv46 = -x593;
+            let x594 = x256 * minv66;
+            let minv56 = -x594;
+            let x595 = x590 * x545;
+            let dqdd_dq12 = x586 * x544 - minv11 * x539 - x580 * x540 - x581 * x542
+                - x583 * x543 - k38 * x595;
+            let dqdd_dq13 = minv11 * x546 + x586 * x551 - x580 * x548 - x581 * x549
+                - x583 * x550 - k38 * x595;
+            let dqdd_dq14 = x581 * x555 + x583 * x556 - minv11 * x552 - x580 * x554
+                - x586 * x557 + k38 * (x590 * x558);
+            let dqdd_dq15 = minv11 * x559 + x580 * x561 + x583 * x563 + x586 * x564
+                - x581 * x562 - k38 * (x590 * x565);
+            let x596 = x591 * x545;
+            let dqdd_dq22 = x580 * x539 + minv22 * x540 + x587 * x544 - x582 * x542
+                - x584 * x543 - k38 * x596;
+            let dqdd_dq23 = minv22 * x548 + x587 * x551 - x580 * x546 - x582 * x549
+                - x584 * x550 - k38 * x596;
+            let dqdd_dq24 = x580 * x552 + minv22 * x554 + x582 * x555 + x584 * x556
+                - x587 * x557 + k38 * (x591 * x558);
+            let dqdd_dq25 = x584 * x563 + x587 * x564 - x580 * x559 - minv22 * x561
+                - x582 * x562 - k38 * (x591 * x565);
+            let x597 = x592 * x545;
+            let dqdd_dq32 = x581 * x539 + minv33 * x542 + x588 * x544 - x582 * x540
+                - x585 * x543 - k38 * x597;
+            let dqdd_dq33 = minv33 * x549 + x588 * x551 - x581 * x546 - x582 * x548
+                - x585 * x550 - k38 * x597;
+            let dqdd_dq34 = x581 * x552 + x585 * x556 - x582 * x554 - minv33 * x555
+                - x588 * x557 + k38 * (x592 * x558);
+            let dqdd_dq35 = x582 * x561 + minv33 * x562 + x585 * x563 + x588 * x564
+                - x581 * x559 - k38 * (x592 * x565);
+            let x598 = x593 * x545;
+            let dqdd_dq42 = x583 * x539 + minv44 * x543 + x589 * x544 - x584 * x540
+                - x585 * x542 - k38 * x598;
+            let dqdd_dq43 = minv44 * x550 + x589 * x551 - x583 * x546 - x584 * x548
+                - x585 * x549 - k38 * x598;
+            let dqdd_dq44 = x583 * x552 + x585 * x555 - x584 * x554 - minv44 * x556
+                - x589 * x557 + k38 * (x593 * x558);
+            let dqdd_dq45 = x584 * x561 + x589 * x564 - x583 * x559 - x585 * x562
+                - minv44 * x563 - k38 * (x593 * x565);
+            let x599 = x594 * x545;
+            let dqdd_dq52 = x586 * x539 - x587 * x540 - x588 * x542 - x589 * x543
+                - minv55 * x544 - k38 * x599;
+            let dqdd_dq53 = -x586 * x546 - x587 * x548 - x588 * x549 - x589 * x550
+                - minv55 * x551 - k38 * x599;
+            let dqdd_dq54 = x586 * x552 + x588 * x555 + x589 * x556 + minv55 * x557
+                - x587 * x554 + k38 * (x594 * x558);
+            let dqdd_dq55 = x587 * x561 + x589 * x563 - x586 * x559 - x588 * x562
+                - minv55 * x564 - k38 * (x594 * x565);
+            let x600 = minv66 * x545;
+            let dqdd_dq62 = x590 * x539 + x594 * x544 - x591 * x540 - x592 * x542
+                - x593 * x543 + k38 * x600;
+            let dqdd_dq63 = x594 * x551 - x590 * x546 - x591 * x548 - x592 * x549
+                - x593 * x550 + k38 * x600;
+            let dqdd_dq64 = x590 * x552 + x592 * x555 + x593 * x556 - x591 * x554
+                - x594 * x557 - k38 * (minv66 * x558);
+            let dqdd_dq65 = x591 * x561 + x593 * x563 + x594 * x564 - x590 * x559
+                - x592 * x562 + k38 * (minv66 * x565);
+            let dqdd_dqd11 = x339 * x586 - x344 * minv11 - x442 * x580 - x441 * x581
+                - x342 * x583 - k38 * (x335 * x590);
+            let x601 = x372 * x590;
+            let dqdd_dqd12 = x444 * x581 + x380 * x586 + k38 * x601 - x389 * minv11
+                - x445 * x580 - x386 * x583;
+            let dqdd_dqd13 = k38 * x601 + x446 * x581 + x392 * x586 - x397 * minv11
+                - x447 * x580 - x395 * x583;
+            let dqdd_dqd14 = x448 * x581 + x417 * x586 - x422 * minv11 - x449 * x580
+                - x420 * x583 - k38 * (x414 * x590);
+            let dqdd_dqd15 = x434 * minv11 + x451 * x580 - x450 * x581 - x432 * x583
+                + k38 * (x430 * x586 - x153 * x590);
+            let dqdd_dqd16 = k38
+                * (x440 * minv11 + x452 * x580 + x452 * x581 + x437 * x586
+                    - x439 * x583);
+            let dqdd_dqd21 = x344 * x580 + x442 * minv22 + x339 * x587 - x441 * x582
+                - x342 * x584 - k38 * (x335 * x591);
+            let x602 = x372 * x591;
+            let dqdd_dqd22 = x389 * x580 + x445 * minv22 + x444 * x582 + x380 * x587
+                + k38 * x602 - x386 * x584;
+            let dqdd_dqd23 = k38 * x602 + x397 * x580 + x447 * minv22 + x446 * x582
+                + x392 * x587 - x395 * x584;
+            let dqdd_dqd24 = x422 * x580 + x449 * minv22 + x448 * x582 + x417 * x587
+                - x420 * x584 - k38 * (x414 * x591);
+            let dqdd_dqd25 = -x434 * x580 - x451 * minv22 - x450 * x582 - x432 * x584
+                + k38 * (x430 * x587 - x153 * x591);
+            let x603 = (x452 * x582).value();
+            let dqdd_dqd26 = -k38
+                * (x440 * x580 + x452 * minv22 + x439 * x584 - x603 - x437 * x587);
+            let dqdd_dqd31 = x344 * x581 + x441 * minv33 + x339 * x588 - x442 * x582
+                - x342 * x585 - k38 * (x335 * x592);
+            let x604 = x372 * x592;
+            let dqdd_dqd32 = x389 * x581 + x380 * x588 + k38 * x604 - x445 * x582
+                - x444 * minv33 - x386 * x585;
+            let dqdd_dqd33 = k38 * x604 + x397 * x581 + x392 * x588 - x447 * x582
+                - x446 * minv33 - x395 * x585;
+            let dqdd_dqd34 = x422 * x581 + x417 * x588 - x449 * x582 - x448 * minv33
+                - x420 * x585 - k38 * (x414 * x592);
+            let dqdd_dqd35 = x451 * x582 + x450 * minv33 - x434 * x581 - x432 * x585
+                + k38 * (x430 * x588 - x153 * x592);
+            let dqdd_dqd36 = k38
+                * (x603 + x437 * x588 - x440 * x581 - x452 * minv33 - x439 * x585);
+            let dqdd_dqd41 = x344 * x583 + x342 * minv44 + x339 * x589 - x442 * x584
+                - x441 * x585 - k38 * (x335 * x593);
+            let x605 = x372 * x593;
+            let dqdd_dqd42 = x389 * x583 + x444 * x585 + x386 * minv44 + x380 * x589
+                + k38 * x605 - x445 * x584;
+            let dqdd_dqd43 = k38 * x605 + x397 * x583 + x446 * x585 + x395 * minv44
+                + x392 * x589 - x447 * x584;
+            let dqdd_dqd44 = x422 * x583 + x448 * x585 + x420 * minv44 + x417 * x589
+                - x449 * x584 - k38 * (x414 * x593);
+            let dqdd_dqd45 = x451 * x584 + x432 * minv44 - x434 * x583 - x450 * x585
+                + k38 * (x430 * x589 - x153 * x593);
+            let dqdd_dqd46 = -k38
+                * (x440 * x583 - x452 * x584 - x452 * x585 - x439 * minv44
+                    - x437 * x589);
+            let dqdd_dqd51 = x344 * x586 - x442 * x587 - x441 * x588 - x342 * x589
+                - x339 * minv55 - k38 * (x335 * x594);
+            let x606 = x372 * x594;
+            let dqdd_dqd52 = x389 * x586 + x444 * x588 + k38 * x606 - x445 * x587
+                - x386 * x589 - x380 * minv55;
+            let dqdd_dqd53 = k38 * x606 + x397 * x586 + x446 * x588 - x447 * x587
+                - x395 * x589 - x392 * minv55;
+            let dqdd_dqd54 = x422 * x586 + x448 * x588 - x449 * x587 - x420 * x589
+                - x417 * minv55 - k38 * (x414 * x594);
+            let dqdd_dqd55 = x451 * x587 - x434 * x586 - x450 * x588 - x432 * x589
+                - k38 * (x153 * x594 + x430 * minv55);
+            let dqdd_dqd56 = -k38
+                * (x440 * x586 + x439 * x589 + x437 * minv55 - x452 * x587
+                    - x452 * x588);
+            let dqdd_dqd61 = x344 * x590 + x339 * x594 + k38 * (x335 * minv66)
+                - x442 * x591 - x441 * x592 - x342 * x593;
+            let x607 = x372 * minv66;
+            let dqdd_dqd62 = x389 * x590 + x444 * x592 + x380 * x594 - x445 * x591
+                - x386 * x593 - k38 * x607;
+            let dqdd_dqd63 = x397 * x590 + x446 * x592 + x392 * x594 - k38 * x607
+                - x447 * x591 - x395 * x593;
+            let dqdd_dqd64 = x422 * x590 + x448 * x592 + x417 * x594
+                + k38 * (x414 * minv66) - x449 * x591 - x420 * x593;
+            let dqdd_dqd65 = x451 * x591 - x434 * x590 - x450 * x592 - x432 * x593
+                + k38 * (x153 * minv66 + x430 * x594);
+            let dqdd_dqd66 = -k38
+                * (x440 * x590 + x439 * x593 - x452 * x591 - x452 * x592 - x437 * x594);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -6446,7 +6423,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             || body::<Real, true>(q, base),
         )
     }
-    /// Straight-line code: 149 additions, 185 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 142 additions, 175 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6512,8 +6489,8 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             let k2: Value<Real, F> = Value::constant(0.15005);
             let k3: Value<Real, F> = Value::constant(0.5);
             let k4: Value<Real, F> = Value::constant(2.0);
-            let k5: Value<Real, F> = Value::constant(0.0406);
-            let k6: Value<Real, F> = Value::constant(0.8636);
+            let k5: Value<Real, F> = Value::constant(0.8636);
+            let k6: Value<Real, F> = Value::constant(0.0406);
             let k7: Value<Real, F> = Value::constant(0.3001);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
@@ -6595,33 +6572,32 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             let x56 = x28 + x44;
             let x57 = x28 - x44;
             let x58 = k3 * (x5 * x57) - k4 * (x6 * x45);
-            let x59 = k0 * x29 + k1 * x50;
-            let x60 = base20 + x50;
-            let x61 = base21 + x29;
-            let x62 = base15 - k5 * x50 + k4 * x59 + k3 * x56 - x58;
-            let x63 = base17 - k1 * x61 - k0 * x50 + x51;
-            let x64 = base16 - x5 * x45 + k1 * x49 - x6 * x57;
-            let x65 = k5 * base20 - k6 * x29 + x48 + k4 * x59;
-            let x66 = base19 + x54;
-            let x67 = base18 + k5 * base20 + k4 * x59 + k3 * x56 + x58;
-            let x68 = c3 * x61 + s3 * x60;
-            let x69 = s3 * x61 - c3 * x60;
-            let x70 = c3 * x64 - s3 * x66;
-            let x71 = k2 * x68 + c3 * x66 + s3 * x64;
-            let m23 = x67 - k0 * x69;
-            let m13 = s2 * (k2 * x69 - x70) - c2 * x71;
-            let x72 = x65 + x62;
-            let x73 = x62 - x65;
-            let x74 = k3 * (x7 * x73) - k4 * (x8 * x63);
-            let x75 = k2 * x49 - k0 * x69;
-            let x76 = base5 + k6 * x69 + k4 * x75 + k3 * x72 + x74;
-            let x77 = k6 * base10 + k4 * x75 + k3 * x72 - x74;
-            let m22 = base9 + k6 * base10 - k7 * x49 + k4 * x75 + x67;
-            let m12 = s2 * (base7 - k0 * x49 + k2 * x69 - x70) + c2 * (base8 - x71);
+            let x59 = base20 + x50;
+            let x60 = base21 + x29;
+            let x61 = base15 + k5 * x29 + k3 * x56 - x58;
+            let x62 = base17 - k1 * x60 - k0 * x50 + x51;
+            let x63 = base16 - x5 * x45 + k1 * x49 - x6 * x57;
+            let x64 = k6 * x59 + x48;
+            let x65 = base19 + x54;
+            let x66 = base18 + k5 * x29 + k6 * x59 + k3 * x56 + x58;
+            let x67 = c3 * x60 + s3 * x59;
+            let x68 = s3 * x60 - c3 * x59;
+            let x69 = c3 * x63 - s3 * x65;
+            let x70 = k2 * x67 + c3 * x65 + s3 * x63;
+            let m23 = x66 - k0 * x68;
+            let m13 = s2 * (k2 * x68 - x69) - c2 * x70;
+            let x71 = x64 + x61;
+            let x72 = x61 - x64;
+            let x73 = k3 * (x7 * x72) - k4 * (x8 * x62);
+            let x74 = base5 + k7 * x49 + k3 * x71 + x73;
+            let x75 = base10 - x68;
+            let x76 = k7 * x49 + k5 * x75 + k3 * x71 - x73;
+            let m22 = base9 + k5 * x75 + x66;
+            let m12 = s2 * (base7 - k0 * x49 + k2 * x68 - x69) + c2 * (base8 - x70);
             let m11 = base1
-                + k4 * ((c2 * s2) * (base6 + x7 * x63 - k0 * (base11 + x68) + x8 * x73))
-                + k3 * (x76 + x77 - (c2 * c2 - s2 * s2) * (x76 - x77));
-            let m33 = base22 + x67;
+                + k4 * ((c2 * s2) * (base6 + x7 * x62 - k0 * (base11 + x67) + x8 * x72))
+                + k3 * (x74 + x76 - (c2 * c2 - s2 * s2) * (x74 - x76));
+            let m33 = base22 + x66;
             let m44 = base33 + x48;
             let m55 = base44 + x28;
             let m66 = base52 + base55;

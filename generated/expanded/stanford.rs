@@ -663,7 +663,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 65 additions, 92 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 62 additions, 89 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -696,19 +696,19 @@ impl ::dh_model::Robot<6> for Stanford {
             let k12: Value<Real, F> = Value::constant(0.0203);
             let k13: Value<Real, F> = Value::constant(0.31182820750000007);
             let k14: Value<Real, F> = Value::constant(0.20754142750000004);
-            let k15: Value<Real, F> = Value::constant(0.00213948);
-            let k16: Value<Real, F> = Value::constant(1.0374714025);
-            let k17: Value<Real, F> = Value::constant(0.0406);
+            let k15: Value<Real, F> = Value::constant(0.5);
+            let k16: Value<Real, F> = Value::constant(0.15591410375000003);
+            let k17: Value<Real, F> = Value::constant(0.51873570125);
             let k18: Value<Real, F> = Value::constant(0.13134099999999999);
             let k19: Value<Real, F> = Value::constant(27.49911);
-            let k20: Value<Real, F> = Value::constant(180.20380077249996);
+            let k20: Value<Real, F> = Value::constant(90.10190038624998);
             let k21: Value<Real, F> = Value::constant(0.99638);
-            let k22: Value<Real, F> = Value::constant(179.16899559229998);
+            let k22: Value<Real, F> = Value::constant(89.58449779614999);
             let k23: Value<Real, F> = Value::constant(6.470000000000001);
             let k24: Value<Real, F> = Value::constant(2.0);
             let k25: Value<Real, F> = Value::constant(0.008666222299989517);
-            let k26: Value<Real, F> = Value::constant(0.008000000000000007);
-            let k27: Value<Real, F> = Value::constant(0.5);
+            let k26: Value<Real, F> = Value::constant(0.0406);
+            let k27: Value<Real, F> = Value::constant(0.008000000000000007);
             let k28: Value<Real, F> = Value::constant(0.018);
             let k29: Value<Real, F> = Value::constant(0.558231933);
             let k30: Value<Real, F> = Value::constant(0.308);
@@ -744,25 +744,23 @@ impl ::dh_model::Robot<6> for Stanford {
             let x12 = c4 * c4 - s4 * s4;
             let x13 = c4 * s4;
             let x14 = k13 * x4 - k14;
-            let x15 = k15 * (s5 * x13) + x12 * x14;
-            let x16 = k13 * x4 + k16 - k17 * x9 - x15;
+            let x15 = k2 * (s5 * x13) + k15 * (x12 * x14);
+            let x16 = k16 * x4 + k17 - k12 * x9 - x15;
             let x17 = x9 - k18;
             let x18 = k1 * c5 - k19;
-            let x19 = k13 * x4 + k20 + x15;
+            let x19 = k16 * x4 + k20 + x15;
             let m13 = -k21 * s2 - s2 * x17;
             let x20 = x16 + k22 + x19;
             let x21 = x16 + k22 - x19;
-            let x22 = q3 * x18;
-            let x23 = q3 * q3;
-            let x24 = k23 * x23 + k24 * x22;
-            let x25 = k23 * x23 - k25 + x7 + k17 * x9 + k24 * x22 - x24;
-            let x26 = x24 + k26 + k27 * (x20 + x21);
-            let m22 = x24 + k28 + k27 * (x20 - x21);
+            let x22 = k23 * (q3 * q3) + k24 * (q3 * x18);
+            let x23 = x7 - k25 + k26 * x9;
+            let x24 = x22 + k27 + x20 + x21;
+            let m22 = x22 + k28 + x20 - x21;
             let m12 = c2 * (k5 * c5 - k29 + x10 - q3 * x17)
                 - k11 * (c2 * (k23 * q3 + x18) - s2 * x8)
                 - s2 * (k12 * x8 + k2 * (s5 * x12) - k24 * (x13 * x14));
             let m11 = k30 * x9 + k31 + k24 * ((c2 * s2) * x11)
-                - k27 * (x25 - x26 + (c2 * c2 - s2 * s2) * (x25 + x26));
+                - k15 * (x23 - x24 + (c2 * c2 - s2 * s2) * (x23 + x24));
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -817,7 +815,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 191 additions, 291 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 181 additions, 273 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -843,46 +841,48 @@ impl ::dh_model::Robot<6> for Stanford {
             let qd4: Value<Real, F> = Value(qd[3]);
             let qd5: Value<Real, F> = Value(qd[4]);
             let qd6: Value<Real, F> = Value(qd[5]);
-            let k0: Value<Real, F> = Value::constant(1.24501283);
-            let k1: Value<Real, F> = Value::constant(0.00106974);
-            let k2: Value<Real, F> = Value::constant(0.12234221999999999);
-            let k3: Value<Real, F> = Value::constant(0.016126928999999998);
-            let k4: Value<Real, F> = Value::constant(0.79443);
-            let k5: Value<Real, F> = Value::constant(0.005365440000000001);
-            let k6: Value<Real, F> = Value::constant(0.6236564150000001);
-            let k7: Value<Real, F> = Value::constant(0.829929975);
-            let k8: Value<Real, F> = Value::constant(0.29825999999999997);
-            let k9: Value<Real, F> = Value::constant(1.2473128300000003);
-            let k10: Value<Real, F> = Value::constant(0.154);
-            let k11: Value<Real, F> = Value::constant(0.0203);
-            let k12: Value<Real, F> = Value::constant(0.31182820750000007);
-            let k13: Value<Real, F> = Value::constant(0.20754142750000004);
-            let k14: Value<Real, F> = Value::constant(0.00213948);
-            let k15: Value<Real, F> = Value::constant(1.0374714025);
-            let k16: Value<Real, F> = Value::constant(0.0406);
+            let k0: Value<Real, F> = Value::constant(0.622506415);
+            let k1: Value<Real, F> = Value::constant(0.00053487);
+            let k2: Value<Real, F> = Value::constant(0.061171109999999994);
+            let k3: Value<Real, F> = Value::constant(0.008063464499999999);
+            let k4: Value<Real, F> = Value::constant(0.397215);
+            let k5: Value<Real, F> = Value::constant(0.00106974);
+            let k6: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k7: Value<Real, F> = Value::constant(0.6236564150000001);
+            let k8: Value<Real, F> = Value::constant(0.829929975);
+            let k9: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k10: Value<Real, F> = Value::constant(0.79443);
+            let k11: Value<Real, F> = Value::constant(1.2473128300000003);
+            let k12: Value<Real, F> = Value::constant(0.077);
+            let k13: Value<Real, F> = Value::constant(0.5);
+            let k14: Value<Real, F> = Value::constant(0.01015);
+            let k15: Value<Real, F> = Value::constant(0.31182820750000007);
+            let k16: Value<Real, F> = Value::constant(0.20754142750000004);
             let k17: Value<Real, F> = Value::constant(0.13134099999999999);
             let k18: Value<Real, F> = Value::constant(27.49911);
-            let k19: Value<Real, F> = Value::constant(180.20380077249996);
-            let k20: Value<Real, F> = Value::constant(0.99638);
-            let k21: Value<Real, F> = Value::constant(6.470000000000001);
-            let k22: Value<Real, F> = Value::constant(0.00066622229998951);
+            let k19: Value<Real, F> = Value::constant(0.99638);
+            let k20: Value<Real, F> = Value::constant(6.470000000000001);
+            let k21: Value<Real, F> = Value::constant(180.20580077249997);
+            let k22: Value<Real, F> = Value::constant(0.00213948);
             let k23: Value<Real, F> = Value::constant(2.0);
-            let k24: Value<Real, F> = Value::constant(0.5);
-            let k25: Value<Real, F> = Value::constant(179.16899559229998);
-            let k26: Value<Real, F> = Value::constant(12.940000000000001);
-            let k27: Value<Real, F> = Value::constant(54.99822);
-            let k28: Value<Real, F> = Value::constant(1.58886);
+            let k24: Value<Real, F> = Value::constant(12.940000000000001);
+            let k25: Value<Real, F> = Value::constant(54.99822);
+            let k26: Value<Real, F> = Value::constant(1.58886);
+            let k27: Value<Real, F> = Value::constant(0.25);
+            let k28: Value<Real, F> = Value::constant(0.0406);
             let k29: Value<Real, F> = Value::constant(4.0);
-            let k30: Value<Real, F> = Value::constant(0.2877);
-            let k31: Value<Real, F> = Value::constant(0.25);
-            let k32: Value<Real, F> = Value::constant(0.00427896);
-            let k33: Value<Real, F> = Value::constant(0.10621529099999999);
-            let k34: Value<Real, F> = Value::constant(0.032253857999999996);
-            let k35: Value<Real, F> = Value::constant(2.4946256600000005);
-            let k36: Value<Real, F> = Value::constant(0.24468443999999998);
-            let k37: Value<Real, F> = Value::constant(0.00015);
-            let k38: Value<Real, F> = Value::constant(0.558231933);
-            let k39: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k30: Value<Real, F> = Value::constant(0.14385);
+            let k31: Value<Real, F> = Value::constant(0.125);
+            let k32: Value<Real, F> = Value::constant(0.053107645499999995);
+            let k33: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k34: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k35: Value<Real, F> = Value::constant(0.12234221999999999);
+            let k36: Value<Real, F> = Value::constant(0.00015);
+            let k37: Value<Real, F> = Value::constant(0.154);
+            let k38: Value<Real, F> = Value::constant(0.016126928999999998);
+            let k39: Value<Real, F> = Value::constant(0.558231933);
+            let k40: Value<Real, F> = Value::constant(0.0203);
+            let k41: Value<Real, F> = Value::constant(0.13369999999999999);
             let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -900,145 +900,140 @@ impl ::dh_model::Robot<6> for Stanford {
             let x10 = k2 * x9 + s2 * (k1 * c5 - k3 * x5) - c2 * (k3 * s5 + x6 + k4 * x7);
             let x11 = c5 * c5 - s5 * s5;
             let x12 = c5 * s5;
-            let x13 = k1 * c5 + k5;
-            let x14 = k6 * x11 - k7;
-            let x15 = k8 * c4 + k4 * x2;
-            let x16 = k8 * s4 - k4 * x1;
-            let x17 = k9 * (c4 * x12) - s4 * x13;
-            let x18 = k9 * (s4 * x12) + c4 * x13 + q3 * x15;
+            let x13 = k5 * c5 + k6;
+            let x14 = k7 * x11 - k8;
+            let x15 = k9 * c4 + k10 * x2;
+            let x16 = k9 * s4 - k10 * x1;
+            let x17 = k11 * (c4 * x12) - s4 * x13;
+            let x18 = k11 * (s4 * x12) + c4 * x13 + q3 * x15;
             let x19 = x17 - q3 * x16;
             let x20 = s2 * x16;
             let x21 = c2 * x18;
-            let x22 = k10 * x20 - x21 - s2 * (x14 + k11 * x16);
+            let x22 = k12 * x20 - k13 * x21 - s2 * (k14 * x16 + k13 * x14);
             let x23 = c4 * c4 - s4 * s4;
             let x24 = c4 * s4;
-            let x25 = k12 * x11 - k13;
-            let x26 = x23 * x25;
+            let x25 = k15 * x11 - k16;
+            let x26 = (x23 * x25).value();
             let x27 = s5 * x24;
-            let x28 = k14 * x27 + x26;
-            let x29 = x24 * x25;
-            let x30 = s5 * x23;
-            let x31 = k12 * x11 + k15 - k16 * x16 - x28;
-            let x32 = x16 - k17;
-            let x33 = k4 * c5 - k18;
-            let x34 = k12 * x11 + k19 + x28;
-            let x35 = k20 * c2 + c2 * x32;
-            let x36 = s2 * x15;
-            let x37 = c2 * x15;
-            let x38 = c2 * c2 - s2 * s2;
-            let x39 = c2 * s2;
-            let x40 = x38 * x18
-                + x39
-                    * (k21 * (q3 * q3) - k22 + x14 + k16 * x16 + k23 * (q3 * x33)
-                        + k24 * (x31 + k25 + x34 + (x31 + k25 - x34)));
-            let x41 = k26 * q3 - k27 + k28 * c5;
-            let x42 = k23 * (x39 * x15) + k24 * (x41 - x38 * x41);
-            let x43 = s2 * x4;
-            let x44 = k16 * x15 + k14 * x30 - k29 * x29;
-            let x45 = k16 * x15 - x44;
-            let x46 = x44 + x45;
-            let x47 = x44 - x45;
-            let x48 = x46 + x47;
-            let x49 = k30 * x15 + k23 * (x39 * x19) - k31 * x48
-                - k24 * (x38 * (k16 * x15 - k24 * x48));
-            let x50 = k10 * x20 + x21 - s2 * (k32 * x27 + k11 * x16 + k23 * x26);
-            let x51 = c2 * x4;
-            let x52 = k33 * x51 - s2 * (k0 * s4 + k1 * x1 + k4 * x8);
-            let x53 = s2 * x1;
-            let x54 = x46 - x47;
-            let x55 = x6 + k4 * x7;
-            let x56 = q3 * s5;
-            let x57 = k34 * x4 + k35 * x12;
-            let x58 = k9 * (x12 * x23) - k14 * (c5 * x24);
-            let x59 = k9 * x12 + x58;
-            let x60 = k34 * x4 - k9 * x12 + x58;
-            let x61 = x59 - x60;
-            let x62 = x59 + x60;
-            let x63 = k28 * x56 + k24 * (x61 - x62);
-            let x64 = k1 * x1 - k4 * x8 - k9 * (s4 * x11);
-            let x65 = k36 * x4 + k23 * (x39 * x64)
-                - k24 * (x57 - x63 + x38 * (x57 + x63));
-            let x66 = k1 * x2 + k9 * (c4 * x11);
-            let x67 = k2 * x9 - s2 * (k3 * x5 + k35 * (x12 * x24) + k1 * (c5 * x23))
-                - c2 * (k3 * s5 - k4 * x7 - x66);
-            let x68 = k2 * x51 - c2 * (k3 * x4 + k35 * x12) + s2 * x64;
-            let x69 = k28 * x56 + k24 * (x61 + x62);
-            let x70 = k4 * x7 + x66;
-            let cm11 = qd2 * x40 + k24 * (qd3 * x42 + qd4 * x49 - qd5 * x65);
-            let x71 = qd1 * x40;
-            let x72 = x22 + x50;
-            let x73 = x10 + x67;
-            let x74 = qd6 * x3;
-            let cm12 = -k37 * x74 - qd3 * x35
+            let x28 = x24 * x25;
+            let x29 = s5 * x23;
+            let x30 = x16 - k17;
+            let x31 = k10 * c5 - k18;
+            let x32 = k19 * c2 + c2 * x30;
+            let x33 = s2 * x15;
+            let x34 = c2 * x15;
+            let x35 = c2 * c2 - s2 * s2;
+            let x36 = c2 * s2;
+            let x37 = x35 * x18
+                + x36
+                    * (k20 * (q3 * q3) + k21 + k15 * x11 - k22 * x27 + x14
+                        + k23 * (q3 * x31) - x26);
+            let x38 = k24 * q3 - k25 + k26 * c5;
+            let x39 = x36 * x15 + k27 * (x38 - x35 * x38);
+            let x40 = s2 * x4;
+            let x41 = k28 * x15 + k22 * x29 - k29 * x28;
+            let x42 = k28 * x15 - x41;
+            let x43 = x41 + x42;
+            let x44 = x41 - x42;
+            let x45 = x43 + x44;
+            let x46 = k30 * x15 + x36 * x19 - k31 * x45
+                - k27 * (x35 * (k28 * x15 - k13 * x45));
+            let x47 = k12 * x20 + k13 * x21 - s2 * (k22 * x27 + k14 * x16 + x26);
+            let x48 = c2 * x4;
+            let x49 = k32 * x48 - s2 * (k0 * s4 + k1 * x1 + k4 * x8);
+            let x50 = s2 * x1;
+            let x51 = x43 - x44;
+            let x52 = x6 + k4 * x7;
+            let x53 = q3 * s5;
+            let x54 = k33 * x4 + k34 * x12;
+            let x55 = k11 * (x12 * x23) - k22 * (c5 * x24);
+            let x56 = k11 * x12 + x55;
+            let x57 = k33 * x4 - k11 * x12 + x55;
+            let x58 = x56 - x57;
+            let x59 = x56 + x57;
+            let x60 = k26 * x53 + k13 * (x58 - x59);
+            let x61 = k5 * x1 - k10 * x8 - k11 * (s4 * x11);
+            let x62 = k35 * x4 + x36 * x61 - k27 * (x54 - x60 + x35 * (x54 + x60));
+            let x63 = k1 * x2 + k7 * (c4 * x11);
+            let x64 = k2 * x9 - s2 * (k3 * x5 + k11 * (x12 * x24) + k1 * (c5 * x23))
+                - c2 * (k3 * s5 - k4 * x7 - x63);
+            let x65 = k2 * x48 - c2 * (k3 * x4 + k11 * x12) + k13 * (s2 * x61);
+            let x66 = k10 * x53 + k27 * (x58 + x59);
+            let x67 = k4 * x7 + x63;
+            let cm11 = qd3 * x39 + qd2 * x37 + qd4 * x46 - qd5 * x62;
+            let x68 = qd1 * x37;
+            let x69 = x22 + x47;
+            let x70 = x10 + x64;
+            let x71 = qd6 * x3;
+            let cm12 = -k36 * x71 - qd3 * x32
                 + qd2
-                    * (k10 * (s2 * (k21 * q3 + x33) + x37)
-                        - s2 * (k3 * c5 - k38 + x17 - q3 * x32)
-                        - c2 * (k11 * x15 + k1 * x30 - k23 * x29))
-                - k24 * (qd4 * x72 - qd5 * x73) + x71;
-            let x75 = qd1 * x42;
-            let cm13 = k24 * x75 - qd2 * x35;
-            let x76 = qd1 * x49;
-            let x77 = x52 + x68;
-            let x78 = qd6 * x53;
-            let cm14 = qd4 * (k39 * x37 + s2 * x19) - k37 * x78
-                + k24 * (-qd5 * x77 - qd2 * x72 + x76);
-            let x79 = qd1 * x65;
-            let x80 = qd6 * x9;
+                    * (s2 * (k19 * q3 + k37 * x31) + k37 * x34
+                        - s2 * (k38 * c5 - k39 + x17 - q3 * x30)
+                        - c2 * (k40 * x15 + k5 * x29 - k23 * x28)) + qd5 * x70 + x68
+                - qd4 * x69;
+            let x72 = qd1 * x39;
+            let cm13 = x72 - qd2 * x32;
+            let x73 = qd1 * x46;
+            let x74 = x49 + x65;
+            let x75 = qd6 * x50;
+            let cm14 = qd4 * (k41 * x34 + s2 * x19) - k36 * x75 - qd5 * x74 - qd2 * x69
+                + x73;
+            let x76 = qd1 * x62;
+            let x77 = qd6 * x9;
             let cm15 = qd5
-                * (k2 * x3 + c2 * (k1 * s5 - k3 * x2)
-                    - s2 * (k3 * c5 - k1 * x5 - k4 * (q3 * x1))) - k37 * x80
-                - k24 * (qd4 * x77 - qd2 * x73 + x79);
-            let cm16 = -k37 * (qd4 * x53 + qd2 * x3 + qd5 * x9);
-            let x81 = x22 - x50;
-            let x82 = x10 - x67;
-            let cm21 = k37 * x74 + k24 * (qd4 * x81 - qd5 * x82) - x71;
-            let cm22 = k24 * (qd3 * x41 - qd5 * x69) - k31 * (qd4 * x54);
-            let x83 = qd2 * x41;
-            let cm23 = k24 * x83;
-            let x84 = qd1 * x81;
-            let x85 = qd2 * x54;
-            let x86 = x55 + x70;
-            let x87 = qd6 * x2;
-            let cm24 = k37 * x87 - qd4 * x18 - k31 * x85 + k24 * (qd5 * x86 + x84);
-            let x88 = qd1 * x82;
-            let x89 = qd2 * x69;
-            let x90 = qd6 * x4;
-            let cm25 = qd5 * (k1 * x4 - k4 * (q3 * x2)) - k37 * x90
-                - k24 * (x88 - qd4 * x86 + x89);
-            let x91 = qd1 * x3;
-            let x92 = qd4 * x2;
-            let x93 = qd5 * x4;
-            let cm26 = k37 * (x92 - x93 + x91);
-            let cm31 = k4 * (qd5 * x43) - qd4 * x36 - k24 * x75;
-            let cm32 = qd4 * x16 - k4 * (qd5 * x5) - k24 * x83;
-            let cm43 = qd1 * x36 - qd2 * x16;
+                * (k35 * x3 + c2 * (k5 * s5 - k38 * x2)
+                    - s2 * (k38 * c5 - k5 * x5 - k10 * (q3 * x1))) - k36 * x77
+                + qd2 * x70 - qd4 * x74 - x76;
+            let cm16 = -k36 * (qd4 * x50 + qd2 * x3 + qd5 * x9);
+            let x78 = x22 - x47;
+            let x79 = x10 - x64;
+            let cm21 = k36 * x71 - qd5 * x79 + qd4 * x78 - x68;
+            let cm22 = k13 * (qd3 * x38) - qd5 * x66 - k27 * (qd4 * x51);
+            let x80 = qd2 * x38;
+            let cm23 = k13 * x80;
+            let x81 = qd1 * x78;
+            let x82 = qd2 * x51;
+            let x83 = x52 + x67;
+            let x84 = qd6 * x2;
+            let cm24 = k36 * x84 - qd4 * x18 + qd5 * x83 + x81 - k27 * x82;
+            let x85 = qd1 * x79;
+            let x86 = qd2 * x66;
+            let x87 = qd6 * x4;
+            let cm25 = qd5 * (k5 * x4 - k10 * (q3 * x2)) - k36 * x87 + qd4 * x83 - x85
+                - x86;
+            let x88 = qd1 * x3;
+            let x89 = qd4 * x2;
+            let x90 = qd5 * x4;
+            let cm26 = k36 * (x89 - x90 + x88);
+            let cm31 = k10 * (qd5 * x40) - qd4 * x33 - x72;
+            let cm32 = qd4 * x16 - k10 * (qd5 * x5) - k13 * x80;
+            let cm43 = qd1 * x33 - qd2 * x16;
             let cm34 = -cm43;
-            let x94 = qd1 * x43;
-            let x95 = qd2 * x5;
-            let cm35 = k4 * (-qd5 * c5 - x95 + x94);
-            let x96 = x52 - x68;
-            let cm41 = k37 * x78 + qd3 * x36 - k24 * (qd2 * x81 - qd5 * x96 + x76);
-            let x97 = x55 - x70;
-            let cm42 = -k37 * x87 - qd3 * x16 + k31 * x85 - k24 * (qd5 * x97 + x84);
-            let cm44 = k9 * (qd5 * x12);
-            let x98 = qd4 * x12;
-            let x99 = qd5 * s5;
-            let x100 = qd6 * s5;
-            let x101 = qd1 * x96 - qd2 * x97;
-            let cm45 = k1 * x99 - k37 * x100 + k9 * x98 + k24 * x101;
-            let x102 = qd1 * x53;
-            let x103 = qd2 * x2;
-            let cm46 = -k37 * (x99 + x103 - x102);
-            let cm51 = k37 * x80 - k4 * (qd3 * x43)
-                + k24 * (qd2 * x82 - qd4 * x96 + x79);
-            let cm52 = k37 * x90 + k4 * (qd3 * x5) + k24 * (qd4 * x97 + x88 + x89);
-            let cm53 = -k4 * (x94 - x95);
-            let cm54 = k37 * x100 - k9 * x98 - k24 * x101;
-            let x104 = qd4 * s5 + qd2 * x4 + qd1 * x9;
-            let cm56 = k37 * x104;
-            let cm62 = -k37 * (x93 - x92 + x91);
-            let cm64 = -k37 * (x99 - x103 + x102);
-            let cm65 = -k37 * x104;
+            let x91 = qd1 * x40;
+            let x92 = qd2 * x5;
+            let cm35 = k10 * (-qd5 * c5 - x92 + x91);
+            let x93 = x49 - x65;
+            let cm41 = k36 * x75 + qd3 * x33 + qd5 * x93 - qd2 * x78 - x73;
+            let x94 = x52 - x67;
+            let cm42 = -k36 * x84 - qd3 * x16 - qd5 * x94 - x81 + k27 * x82;
+            let cm44 = k11 * (qd5 * x12);
+            let x95 = qd4 * x12;
+            let x96 = qd5 * s5;
+            let x97 = qd6 * s5;
+            let x98 = qd1 * x93 - qd2 * x94;
+            let cm45 = k5 * x96 - k36 * x97 + k11 * x95 + x98;
+            let x99 = qd1 * x50;
+            let x100 = qd2 * x2;
+            let cm46 = -k36 * (x96 + x100 - x99);
+            let cm51 = k36 * x77 - k10 * (qd3 * x40) + qd2 * x79 - qd4 * x93 + x76;
+            let cm52 = k36 * x87 + k10 * (qd3 * x5) + qd4 * x94 + x85 + x86;
+            let cm53 = -k10 * (x91 - x92);
+            let cm54 = k36 * x97 - k11 * x95 - x98;
+            let x101 = qd4 * s5 + qd2 * x4 + qd1 * x9;
+            let cm56 = k36 * x101;
+            let cm62 = -k36 * (x90 - x89 + x88);
+            let cm64 = -k36 * (x96 - x100 + x99);
+            let cm65 = -k36 * x101;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -1308,7 +1303,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 225 additions, 309 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 222 additions, 307 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1352,27 +1347,27 @@ impl ::dh_model::Robot<6> for Stanford {
             let k6: Value<Real, F> = Value::constant(1.2473128300000003);
             let k7: Value<Real, F> = Value::constant(0.31182820750000007);
             let k8: Value<Real, F> = Value::constant(0.20754142750000004);
-            let k9: Value<Real, F> = Value::constant(0.00213948);
-            let k10: Value<Real, F> = Value::constant(1.0374714025);
-            let k11: Value<Real, F> = Value::constant(0.0406);
-            let k12: Value<Real, F> = Value::constant(0.13134099999999999);
-            let k13: Value<Real, F> = Value::constant(27.49911);
-            let k14: Value<Real, F> = Value::constant(180.20380077249996);
-            let k15: Value<Real, F> = Value::constant(179.16899559229998);
-            let k16: Value<Real, F> = Value::constant(6.470000000000001);
-            let k17: Value<Real, F> = Value::constant(2.0);
-            let k18: Value<Real, F> = Value::constant(0.008666222299989517);
-            let k19: Value<Real, F> = Value::constant(0.008000000000000007);
-            let k20: Value<Real, F> = Value::constant(0.5);
-            let k21: Value<Real, F> = Value::constant(0.018);
-            let k22: Value<Real, F> = Value::constant(0.308);
-            let k23: Value<Real, F> = Value::constant(0.11298949200000002);
-            let k24: Value<Real, F> = Value::constant(4.5265332224999995);
-            let k25: Value<Real, F> = Value::constant(0.000000000001);
-            let k26: Value<Real, F> = Value::constant(0.000000000004526533222499999);
-            let k27: Value<Real, F> = Value::constant(9.81);
-            let k28: Value<Real, F> = Value::constant(0.154);
-            let k29: Value<Real, F> = Value::constant(0.0203);
+            let k9: Value<Real, F> = Value::constant(0.5);
+            let k10: Value<Real, F> = Value::constant(0.15591410375000003);
+            let k11: Value<Real, F> = Value::constant(0.51873570125);
+            let k12: Value<Real, F> = Value::constant(0.0203);
+            let k13: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k14: Value<Real, F> = Value::constant(27.49911);
+            let k15: Value<Real, F> = Value::constant(90.10190038624998);
+            let k16: Value<Real, F> = Value::constant(89.58449779614999);
+            let k17: Value<Real, F> = Value::constant(6.470000000000001);
+            let k18: Value<Real, F> = Value::constant(2.0);
+            let k19: Value<Real, F> = Value::constant(0.008666222299989517);
+            let k20: Value<Real, F> = Value::constant(0.0406);
+            let k21: Value<Real, F> = Value::constant(0.008000000000000007);
+            let k22: Value<Real, F> = Value::constant(0.018);
+            let k23: Value<Real, F> = Value::constant(0.308);
+            let k24: Value<Real, F> = Value::constant(0.11298949200000002);
+            let k25: Value<Real, F> = Value::constant(4.5265332224999995);
+            let k26: Value<Real, F> = Value::constant(0.000000000001);
+            let k27: Value<Real, F> = Value::constant(0.000000000004526533222499999);
+            let k28: Value<Real, F> = Value::constant(9.81);
+            let k29: Value<Real, F> = Value::constant(0.154);
             let k30: Value<Real, F> = Value::constant(1.24501283);
             let k31: Value<Real, F> = Value::constant(1.2476128300000002);
             let k32: Value<Real, F> = Value::constant(0.0003);
@@ -1382,8 +1377,8 @@ impl ::dh_model::Robot<6> for Stanford {
             let k36: Value<Real, F> = Value::constant(0.558231933);
             let k37: Value<Real, F> = Value::constant(358.35265874);
             let k38: Value<Real, F> = Value::constant(54.99822);
-            let k39: Value<Real, F> = Value::constant(0.016126928999999998);
-            let k40: Value<Real, F> = Value::constant(0.99638);
+            let k39: Value<Real, F> = Value::constant(0.99638);
+            let k40: Value<Real, F> = Value::constant(0.016126928999999998);
             let k41: Value<Real, F> = Value::constant(0.12234221999999999);
             let k42: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
             let k43: Value<Real, F> = Value::constant(0.00000000000124501283);
@@ -1411,150 +1406,148 @@ impl ::dh_model::Robot<6> for Stanford {
             let x12 = c4 * c4 - s4 * s4;
             let x13 = c4 * s4;
             let x14 = k7 * x4 - k8;
-            let x15 = k9 * (s5 * x13) + x12 * x14;
-            let x16 = k7 * x4 + k10 - k11 * x9 - x15;
-            let x17 = x9 - k12;
-            let x18 = k5 * c5 - k13;
-            let x19 = k7 * x4 + k14 + x15;
-            let x20 = x16 + k15 + x19;
-            let x21 = x16 + k15 - x19;
-            let x22 = q3 * x18;
-            let x23 = q3 * q3;
-            let x24 = k16 * x23 + k17 * x22;
-            let x25 = k16 * x23 - k18 + x7 + k11 * x9 + k17 * x22 - x24;
-            let x26 = x24 + k19 + k20 * (x20 + x21);
-            let x27 = x24 + k21 + k20 * (x20 - x21);
-            let x28 = k22 * x9 + k23 + k17 * ((c2 * s2) * x11)
-                - k20 * (x25 - x26 + (c2 * c2 - s2 * s2) * (x25 + x26));
-            let pivot1 = x28 + k24;
-            if !(pivot1.get() > (k25 * x28 + k26).get()) {
+            let x15 = k0 * (s5 * x13) + k9 * (x12 * x14);
+            let x16 = k10 * x4 + k11 - k12 * x9 - x15;
+            let x17 = x9 - k13;
+            let x18 = k5 * c5 - k14;
+            let x19 = k10 * x4 + k15 + x15;
+            let x20 = x16 + k16 + x19;
+            let x21 = x16 + k16 - x19;
+            let x22 = k17 * (q3 * q3) + k18 * (q3 * x18);
+            let x23 = x7 - k19 + k20 * x9;
+            let x24 = x22 + k21 + x20 + x21;
+            let x25 = x22 + k22 + x20 - x21;
+            let x26 = k23 * x9 + k24 + k18 * ((c2 * s2) * x11)
+                - k9 * (x23 - x24 + (c2 * c2 - s2 * s2) * (x23 + x24));
+            let pivot1 = x26 + k25;
+            if !(pivot1.get() > (k26 * x26 + k27).get()) {
                 return ::core::option::Option::None;
             }
-            let x29 = qd1 * s2;
-            let x30 = qd1 * c2;
-            let x31 = qd2 * x30;
-            let x32 = qd2 * x29;
-            let x33 = (x29 * x29).value();
-            let x34 = (x30 * x30).value();
-            let x35 = qd2 * qd2;
-            let x36 = x29 * x30;
-            let x37 = x35 + x33;
-            let x38 = x33 + x34;
-            let x39 = qd2 * c4 + s4 * x29;
-            let x40 = c4 * x29 - qd2 * s4;
-            let x41 = qd4 + x30;
-            let x42 = (x41 * x41).value();
-            let x43 = s5 * x41 + c5 * x39;
-            let x44 = c5 * x41 - s5 * x39;
-            let x45 = qd5 - x40;
-            let x46 = (x45 * x45).value();
-            let x47 = x43 * x44;
-            let x48 = x45 * x43;
-            let x49 = x45 * x44;
-            let x50 = x46 + x43 * x43;
-            let x51 = qd6 + x44;
-            let x52 = x51 * (c6 * x43 - s6 * x45);
-            let x53 = x51 * (c6 * x45 + s6 * x43);
-            let x54 = k27 * c2 - q3 * x37;
-            let x55 = k28 * (qd1 * qd1) - k17 * (qd3 * x29 + q3 * x31);
-            let x56 = k27 * s2 - k17 * (qd2 * qd3) + q3 * x36;
-            let x57 = k29 * x38 - x55;
-            let x58 = s4 * x56 + c4 * x57;
-            let x59 = s4 * x31 + qd4 * x40;
-            let x60 = qd4 * x39 - c4 * x31;
-            let x61 = x32 + x39 * x40;
-            let x62 = x41 * x40 + x59;
-            let x63 = qd5 * x44 - s5 * x32 + c5 * x59;
-            let x64 = c5 * x32 + qd5 * x43 + s5 * x59;
-            let x65 = x47 - x60;
-            let x66 = k30 * x49 - k0 * (x44 * x44 - x46) + k31 * x63
-                - k5 * (c4 * x56 - s4 * x57) - k32 * (c6 * x53 - s6 * x52);
-            let x67 = k33 * x48 + k0 * x65 - k32 * x64;
-            let x68 = k31 * x47 - k30 * x60 + k0 * (x48 - x64)
-                - k32 * (s6 * x53 + c6 * x52) + k5 * (s5 * x54 + c5 * x58);
-            let x69 = k4 * x61 - k5 * (s5 * x50 + c5 * x65);
-            let x70 = k4 * (x42 + x39 * x39) - k5 * (x49 + x63);
-            let x71 = k4 * x62 + k5 * (c5 * x50 - s5 * x65);
-            let x72 = k1 * (x40 * x40 - x42) - k4 * x54 + k34 * x62 - s5 * x67
-                + c5 * x66;
-            let x73 = k1 * x61 - x68;
-            let x74 = k1 * (x41 * x39 - x60) - k34 * x61 + k4 * x58 + c5 * x67
-                + s5 * x66;
-            let x75 = s4 * x69 - c4 * x70;
-            let x76 = k13 * x36 - k16 * x56 + x75;
-            let x77 = k13 * x37 + k16 * x54 - x71;
-            let x78 = tau1 + k28 * (s2 * x77 + c2 * x76)
-                + c2 * (k35 * x32 - k36 * x36 + k12 * x56 - x74 - k29 * x75)
+            let x27 = qd1 * s2;
+            let x28 = qd1 * c2;
+            let x29 = qd2 * x28;
+            let x30 = qd2 * x27;
+            let x31 = (x27 * x27).value();
+            let x32 = (x28 * x28).value();
+            let x33 = qd2 * qd2;
+            let x34 = x27 * x28;
+            let x35 = x33 + x31;
+            let x36 = x31 + x32;
+            let x37 = qd2 * c4 + s4 * x27;
+            let x38 = c4 * x27 - qd2 * s4;
+            let x39 = qd4 + x28;
+            let x40 = (x39 * x39).value();
+            let x41 = s5 * x39 + c5 * x37;
+            let x42 = c5 * x39 - s5 * x37;
+            let x43 = qd5 - x38;
+            let x44 = (x43 * x43).value();
+            let x45 = x41 * x42;
+            let x46 = x43 * x41;
+            let x47 = x43 * x42;
+            let x48 = x44 + x41 * x41;
+            let x49 = qd6 + x42;
+            let x50 = x49 * (c6 * x41 - s6 * x43);
+            let x51 = x49 * (c6 * x43 + s6 * x41);
+            let x52 = k28 * c2 - q3 * x35;
+            let x53 = k29 * (qd1 * qd1) - k18 * (qd3 * x27 + q3 * x29);
+            let x54 = k28 * s2 - k18 * (qd2 * qd3) + q3 * x34;
+            let x55 = k12 * x36 - x53;
+            let x56 = s4 * x54 + c4 * x55;
+            let x57 = s4 * x29 + qd4 * x38;
+            let x58 = qd4 * x37 - c4 * x29;
+            let x59 = x30 + x37 * x38;
+            let x60 = x39 * x38 + x57;
+            let x61 = qd5 * x42 - s5 * x30 + c5 * x57;
+            let x62 = c5 * x30 + qd5 * x41 + s5 * x57;
+            let x63 = x45 - x58;
+            let x64 = k30 * x47 - k0 * (x42 * x42 - x44) + k31 * x61
+                - k5 * (c4 * x54 - s4 * x55) - k32 * (c6 * x51 - s6 * x50);
+            let x65 = k33 * x46 + k0 * x63 - k32 * x62;
+            let x66 = k31 * x45 - k30 * x58 + k0 * (x46 - x62)
+                - k32 * (s6 * x51 + c6 * x50) + k5 * (s5 * x52 + c5 * x56);
+            let x67 = k4 * x59 - k5 * (s5 * x48 + c5 * x63);
+            let x68 = k4 * (x40 + x37 * x37) - k5 * (x47 + x61);
+            let x69 = k4 * x60 + k5 * (c5 * x48 - s5 * x63);
+            let x70 = k1 * (x38 * x38 - x40) - k4 * x52 + k34 * x60 - s5 * x65
+                + c5 * x64;
+            let x71 = k1 * x59 - x66;
+            let x72 = k1 * (x39 * x37 - x58) - k34 * x59 + k4 * x56 + c5 * x65
+                + s5 * x64;
+            let x73 = s4 * x67 - c4 * x68;
+            let x74 = k14 * x34 - k17 * x54 + x73;
+            let x75 = k14 * x35 + k17 * x52 - x69;
+            let x76 = tau1 + k29 * (s2 * x75 + c2 * x74)
+                + c2 * (k35 * x30 - k36 * x34 + k13 * x54 - x72 - k12 * x73)
                 - s2
-                    * (k37 * x31 - k36 * (x34 - x35) + k12 * x54 + k13 * x55 - k29 * x71
-                        + s4 * x72 - c4 * x73
+                    * (k37 * x29 - k36 * (x32 - x33) + k13 * x52 + k14 * x53 - k12 * x69
+                        + s4 * x70 - c4 * x71
                         - q3
-                            * (k38 * x31 - k12 * x38 + k16 * x55 + c4 * x69 + s4 * x70));
-            let x79 = (c2 * (k39 * c5 - k36 + x10 - q3 * x17)
-                - k28 * (c2 * (k16 * q3 + x18) - s2 * x8)
-                - s2 * (k29 * x8 + k0 * (s5 * x12) - k17 * (x13 * x14))) / pivot1;
-            let x80 = (-k40 * s2 - s2 * x17) / pivot1;
-            let x81 = (k28 * (c2 * x9) + s2 * x11 - c2 * (x7 + k29 * x9)) / pivot1;
-            let x82 = (-k41 * (c2 * x3 - s2 * s5) - c2 * (k0 * c5 - k39 * x3)
-                - s2 * (k30 * c4 + k39 * s5 - k0 * x2 + k5 * (q3 * (c4 * c5)))) / pivot1;
-            let x83 = (k32 * (c2 * c5 - s2 * x2)) / pivot1;
-            let x84 = pivot1 * x79;
-            let pivot2 = x27 - x79 * x84;
-            if !(pivot2.get() > (k25 * x27).get()) {
+                            * (k38 * x29 - k13 * x36 + k17 * x53 + c4 * x67 + s4 * x68));
+            let x77 = (k29 * (s2 * x8) - c2 * (k39 * q3 + k29 * x18)
+                + c2 * (k40 * c5 - k36 + x10 - q3 * x17)
+                - s2 * (k12 * x8 + k0 * (s5 * x12) - k18 * (x13 * x14))) / pivot1;
+            let x78 = (-k39 * s2 - s2 * x17) / pivot1;
+            let x79 = (k29 * (c2 * x9) + s2 * x11 - c2 * (x7 + k12 * x9)) / pivot1;
+            let x80 = (-k41 * (c2 * x3 - s2 * s5) - c2 * (k0 * c5 - k40 * x3)
+                - s2 * (k30 * c4 + k40 * s5 - k0 * x2 + k5 * (q3 * (c4 * c5)))) / pivot1;
+            let x81 = (k32 * (c2 * c5 - s2 * x2)) / pivot1;
+            let x82 = pivot1 * x77;
+            let pivot2 = x25 - x77 * x82;
+            if !(pivot2.get() > (k26 * x25).get()) {
                 return ::core::option::Option::None;
             }
-            let x85 = (-x8 - x80 * x84) / pivot2;
-            let x86 = (x10 - q3 * x9 - x81 * x84) / pivot2;
-            let x87 = (k30 * s4 + k0 * x1 + k5 * (q3 * x3) - x82 * x84) / pivot2;
-            let x88 = (-k32 * x1 - x83 * x84) / pivot2;
-            let x89 = pivot1 * x80;
-            let x90 = pivot2 * x85;
-            let x91 = x80 * x89 - k16 + x85 * x90;
-            let pivot3 = -x91;
+            let x83 = (-x8 - x78 * x82) / pivot2;
+            let x84 = (x10 - q3 * x9 - x79 * x82) / pivot2;
+            let x85 = (k30 * s4 + k0 * x1 + k5 * (q3 * x3) - x80 * x82) / pivot2;
+            let x86 = (-k32 * x1 - x81 * x82) / pivot2;
+            let x87 = pivot1 * x78;
+            let x88 = pivot2 * x83;
+            let x89 = x78 * x87 - k17 + x83 * x88;
+            let pivot3 = -x89;
             if !(pivot3.get() > k42.get()) {
                 return ::core::option::Option::None;
             }
-            let x92 = (-x81 * x89 - x86 * x90) / pivot3;
-            let x93 = (-k5 * s5 - x82 * x89 - x87 * x90) / pivot3;
-            let x94 = (-x83 * x89 - x88 * x90) / pivot3;
-            let x95 = pivot1 * x81;
-            let x96 = pivot2 * x86;
-            let x97 = x91 * x92;
-            let x98 = x7 + x81 * x95 + x86 * x96 - x92 * x97;
-            let pivot4 = -x98;
-            if !(pivot4.get() > (-k25 * x7).get()) {
+            let x90 = (-x79 * x87 - x84 * x88) / pivot3;
+            let x91 = (-k5 * s5 - x80 * x87 - x85 * x88) / pivot3;
+            let x92 = (-x81 * x87 - x86 * x88) / pivot3;
+            let x93 = pivot1 * x79;
+            let x94 = pivot2 * x84;
+            let x95 = x89 * x90;
+            let x96 = x7 + x79 * x93 + x84 * x94 - x90 * x95;
+            let pivot4 = -x96;
+            if !(pivot4.get() > (-k26 * x7).get()) {
                 return ::core::option::Option::None;
             }
-            let x99 = (-k0 * c5 - x82 * x95 - x87 * x96 + x93 * x97) / pivot4;
-            let x100 = (k32 * c5 - x83 * x95 - x88 * x96 + x94 * x97) / pivot4;
-            let x101 = pivot1 * x82;
-            let x102 = pivot2 * x87;
-            let x103 = x91 * x93;
-            let x104 = x98 * x99;
-            let x105 = x82 * x101 - k30 + x87 * x102 - x93 * x103 - x99 * x104;
-            let pivot5 = -x105;
+            let x97 = (-k0 * c5 - x80 * x93 - x85 * x94 + x91 * x95) / pivot4;
+            let x98 = (k32 * c5 - x81 * x93 - x86 * x94 + x92 * x95) / pivot4;
+            let x99 = pivot1 * x80;
+            let x100 = pivot2 * x85;
+            let x101 = x89 * x91;
+            let x102 = x96 * x97;
+            let x103 = x80 * x99 - k30 + x85 * x100 - x91 * x101 - x97 * x102;
+            let pivot5 = -x103;
             if !(pivot5.get() > k43.get()) {
                 return ::core::option::Option::None;
             }
-            let x106 = (-x83 * x101 - x88 * x102 + x94 * x103 + x100 * x104) / pivot5;
-            let pivot6 = -x83 * (pivot1 * x83) + k32 - x88 * (pivot2 * x88)
-                + x94 * (x91 * x94) + x100 * (x98 * x100) + x106 * (x105 * x106);
+            let x104 = (-x81 * x99 - x86 * x100 + x92 * x101 + x98 * x102) / pivot5;
+            let pivot6 = -x81 * (pivot1 * x81) + k32 - x86 * (pivot2 * x86)
+                + x92 * (x89 * x92) + x98 * (x96 * x98) + x104 * (x103 * x104);
             if !(pivot6.get() > k44.get()) {
                 return ::core::option::Option::None;
             }
-            let x107 = tau2 + k45 * x36 - k13 * x56 - c4 * x72 - s4 * x73 - q3 * x76
-                - x78 * x79;
-            let x108 = tau3 - x77 - x78 * x80 - x107 * x85;
-            let x109 = tau4 - x74 - x78 * x81 - x107 * x86 - x108 * x92;
-            let x110 = tau5 + x68 - x78 * x82 - x107 * x87 - x108 * x93 - x109 * x99;
-            let qdd6 = (tau6 + k32 * x64 - x78 * x83 - x107 * x88 - x108 * x94
-                - x109 * x100 - x110 * x106) / pivot6;
-            let qdd5 = x110 / pivot5 - x106 * qdd6;
-            let qdd4 = x109 / pivot4 - x100 * qdd6 - x99 * qdd5;
-            let qdd3 = x108 / pivot3 - x94 * qdd6 - x93 * qdd5 - x92 * qdd4;
-            let qdd2 = x107 / pivot2 - x88 * qdd6 - x87 * qdd5 - x86 * qdd4 - x85 * qdd3;
-            let qdd1 = x78 / pivot1 - x83 * qdd6 - x82 * qdd5 - x81 * qdd4 - x80 * qdd3
-                - x79 * qdd2;
+            let x105 = tau2 + k45 * x34 - k14 * x54 - c4 * x70 - s4 * x71 - q3 * x74
+                - x76 * x77;
+            let x106 = tau3 - x75 - x76 * x78 - x105 * x83;
+            let x107 = tau4 - x72 - x76 * x79 - x105 * x84 - x106 * x90;
+            let x108 = tau5 + x66 - x76 * x80 - x105 * x85 - x106 * x91 - x107 * x97;
+            let qdd6 = (tau6 + k32 * x62 - x76 * x81 - x105 * x86 - x106 * x92
+                - x107 * x98 - x108 * x104) / pivot6;
+            let qdd5 = x108 / pivot5 - x104 * qdd6;
+            let qdd4 = x107 / pivot4 - x98 * qdd6 - x97 * qdd5;
+            let qdd3 = x106 / pivot3 - x92 * qdd6 - x91 * qdd5 - x90 * qdd4;
+            let qdd2 = x105 / pivot2 - x86 * qdd6 - x85 * qdd5 - x84 * qdd4 - x83 * qdd3;
+            let qdd1 = x76 / pivot1 - x81 * qdd6 - x80 * qdd5 - x79 * qdd4 - x78 * qdd3
+                - x77 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -1580,7 +1573,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 67 additions, 107 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 65 additions, 106 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1611,34 +1604,33 @@ impl ::dh_model::Robot<6> for Stanford {
             let k1: Value<Real, F> = Value::constant(0.0203);
             let k2: Value<Real, F> = Value::constant(0.18421661125);
             let k3: Value<Real, F> = Value::constant(0.009);
-            let k4: Value<Real, F> = Value::constant(92.41581439625);
-            let k5: Value<Real, F> = Value::constant(2.8328445799999997);
+            let k4: Value<Real, F> = Value::constant(91.66201981625);
+            let k5: Value<Real, F> = Value::constant(2.0790499999999996);
             let k6: Value<Real, F> = Value::constant(27.39975);
             let k7: Value<Real, F> = Value::constant(0.08627499999999999);
-            let k8: Value<Real, F> = Value::constant(0.75379458);
+            let k8: Value<Real, F> = Value::constant(0.0071452);
             let k9: Value<Real, F> = Value::constant(0.058320000000000004);
-            let k10: Value<Real, F> = Value::constant(2.125);
-            let k11: Value<Real, F> = Value::constant(0.09936);
-            let k12: Value<Real, F> = Value::constant(0.00015);
-            let k13: Value<Real, F> = Value::constant(0.00189);
-            let k14: Value<Real, F> = Value::constant(0.35657999999999995);
-            let k15: Value<Real, F> = Value::constant(0.54);
-            let k16: Value<Real, F> = Value::constant(0.6223035800000001);
-            let k17: Value<Real, F> = Value::constant(0.315);
+            let k10: Value<Real, F> = Value::constant(0.10241497499999996);
+            let k11: Value<Real, F> = Value::constant(2.125);
+            let k12: Value<Real, F> = Value::constant(0.09936);
+            let k13: Value<Real, F> = Value::constant(0.00015);
+            let k14: Value<Real, F> = Value::constant(0.00189);
+            let k15: Value<Real, F> = Value::constant(0.35657999999999995);
+            let k16: Value<Real, F> = Value::constant(0.54);
+            let k17: Value<Real, F> = Value::constant(0.6223035800000001);
             let k18: Value<Real, F> = Value::constant(0.5);
             let k19: Value<Real, F> = Value::constant(179.15618824999999);
             let k20: Value<Real, F> = Value::constant(0.5562149249999999);
             let k21: Value<Real, F> = Value::constant(0.007751382499989518);
-            let k22: Value<Real, F> = Value::constant(0.0142904);
-            let k23: Value<Real, F> = Value::constant(0.005365440000000001);
-            let k24: Value<Real, F> = Value::constant(0.01014112);
-            let k25: Value<Real, F> = Value::constant(0.00414928);
-            let k26: Value<Real, F> = Value::constant(0.20482994999999993);
-            let k27: Value<Real, F> = Value::constant(0.20182427999999994);
-            let k28: Value<Real, F> = Value::constant(0.00106974);
-            let k29: Value<Real, F> = Value::constant(0.0004056699999999882);
-            let k30: Value<Real, F> = Value::constant(0.79254);
-            let k31: Value<Real, F> = Value::constant(0.255);
+            let k22: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k23: Value<Real, F> = Value::constant(0.01014112);
+            let k24: Value<Real, F> = Value::constant(0.00414928);
+            let k25: Value<Real, F> = Value::constant(0.20182427999999994);
+            let k26: Value<Real, F> = Value::constant(0.00106974);
+            let k27: Value<Real, F> = Value::constant(0.0004056699999999882);
+            let k28: Value<Real, F> = Value::constant(0.315);
+            let k29: Value<Real, F> = Value::constant(0.79254);
+            let k30: Value<Real, F> = Value::constant(0.255);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -1647,45 +1639,41 @@ impl ::dh_model::Robot<6> for Stanford {
             ]);
             let x1 = qd1 * s2;
             let x2 = qd1 * c2;
-            let x3 = x1 * x1;
-            let x4 = x2 * x2;
-            let x5 = qd2 * c4 + s4 * x1;
-            let x6 = c4 * x1 - qd2 * s4;
-            let x7 = qd4 + x2;
-            let x8 = s5 * x7 + c5 * x5;
-            let x9 = c5 * x7 - s5 * x5;
-            let x10 = qd5 - x6;
-            let x11 = c6 * x8 - s6 * x10;
-            let x12 = c6 * x10 + s6 * x8;
-            let x13 = qd6 + x9;
-            let x14 = q3 * x1;
-            let x15 = k0 * x2 - q3 * qd2;
-            let x16 = qd3 - k0 * x1;
-            let x17 = k1 * x2 - x15;
-            let x18 = k1 * x1 + x16;
-            let x19 = c4 * x14 - s4 * x17;
-            let x20 = s4 * x14 + c4 * x17;
-            let x21 = (x20 * x20).value();
-            let x22 = s5 * x18 + c5 * x19;
-            let x23 = c5 * x18 - s5 * x19;
-            let x24 = (x23 * x23).value();
-            let x25 = c6 * x22 - s6 * x20;
-            let x26 = c6 * x20 + s6 * x22;
-            let kinetic = k2 * (qd1 * qd1) + k3 * (qd2 * qd2) + k4 * x3 + k5 * x4
-                + x15 * (k6 * qd2 - k7 * x2) - k8 * (x3 + x4) - k6 * (x1 * x14)
-                + k7 * (x1 * x16) + k9 * (x5 * x18)
-                + k10 * (x14 * x14 + x15 * x15 + x16 * x16) - (k9 * x7 + k11 * x6) * x19
-                + k12 * (x13 * x13) + k13 * (x8 * x20) - k11 * (x5 * x20)
-                + (k14 * x9 - k13 * x10) * x22 + k15 * (x18 * x18 + x19 * x19 + x21)
-                + k16 * (x11 * x11 + x12 * x12) - k14 * (x8 * x23)
-                + k17 * (x21 + x22 * x22 + x24)
+            let x3 = qd2 * c4 + s4 * x1;
+            let x4 = c4 * x1 - qd2 * s4;
+            let x5 = qd4 + x2;
+            let x6 = s5 * x5 + c5 * x3;
+            let x7 = c5 * x5 - s5 * x3;
+            let x8 = qd5 - x4;
+            let x9 = c6 * x6 - s6 * x8;
+            let x10 = c6 * x8 + s6 * x6;
+            let x11 = qd6 + x7;
+            let x12 = q3 * x1;
+            let x13 = k0 * x2 - q3 * qd2;
+            let x14 = qd3 - k0 * x1;
+            let x15 = k1 * x2 - x13;
+            let x16 = k1 * x1 + x14;
+            let x17 = c4 * x12 - s4 * x15;
+            let x18 = s4 * x12 + c4 * x15;
+            let x19 = (x18 * x18).value();
+            let x20 = s5 * x16 + c5 * x17;
+            let x21 = c5 * x16 - s5 * x17;
+            let x22 = (x21 * x21).value();
+            let x23 = c6 * x20 - s6 * x18;
+            let x24 = c6 * x18 + s6 * x20;
+            let kinetic = k2 * (qd1 * qd1) + k3 * (qd2 * qd2) + k4 * (x1 * x1)
+                + k5 * (x2 * x2) + x13 * (k6 * qd2 - k7 * x2) - k6 * (x1 * x12)
+                + k8 * (x3 * x3) + k7 * (x1 * x14) + k9 * (x3 * x16) + k10 * (x6 * x6)
+                + k11 * (x12 * x12 + x13 * x13 + x14 * x14) - (k9 * x5 + k12 * x4) * x17
+                + k13 * (x11 * x11) + k14 * (x6 * x18) - k12 * (x3 * x18)
+                + (k15 * x7 - k14 * x8) * x20 + k16 * (x16 * x16 + x17 * x17 + x19)
+                + k17 * (x9 * x9 + x10 * x10) - k15 * (x6 * x21)
                 + k18
                     * (qd2 * (k19 * qd2 - k20 * x2) - x2 * (k20 * qd2 - k21 * x2)
-                        + (k22 * (x5 * x5) + x6 * (k23 * x7 + k24 * x6)
-                            + x7 * (k25 * x7 + k23 * x6))
-                        + (k26 * (x8 * x8) + x9 * (k27 * x9 - k28 * x10)
-                            - x10 * (k28 * x9 - k29 * x10)))
-                - k30 * (x12 * x25 - x11 * x26) + k31 * (x24 + x25 * x25 + x26 * x26);
+                        + (x4 * (k22 * x5 + k23 * x4) + x5 * (k24 * x5 + k22 * x4))
+                        + (x7 * (k25 * x7 - k26 * x8) - x8 * (k26 * x7 - k27 * x8)))
+                + k28 * (x19 + x20 * x20 + x22) - k29 * (x10 * x23 - x9 * x24)
+                + k30 * (x22 + x23 * x23 + x24 * x24);
             kinetic.get()
         }
         ::dh_model::__private::dispatch::<
@@ -2435,7 +2423,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 1129 additions, 1660 multiplications, 27 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 1126 additions, 1655 multiplications, 27 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2498,20 +2486,20 @@ impl ::dh_model::Robot<6> for Stanford {
             let k11: Value<Real, F> = Value::constant(0.154);
             let k12: Value<Real, F> = Value::constant(0.31182820750000007);
             let k13: Value<Real, F> = Value::constant(0.20754142750000004);
-            let k14: Value<Real, F> = Value::constant(0.00213948);
+            let k14: Value<Real, F> = Value::constant(0.5);
             let k15: Value<Real, F> = Value::constant(2.0);
-            let k16: Value<Real, F> = Value::constant(1.0374714025);
-            let k17: Value<Real, F> = Value::constant(0.0406);
+            let k16: Value<Real, F> = Value::constant(0.15591410375000003);
+            let k17: Value<Real, F> = Value::constant(0.51873570125);
             let k18: Value<Real, F> = Value::constant(0.13134099999999999);
             let k19: Value<Real, F> = Value::constant(27.49911);
-            let k20: Value<Real, F> = Value::constant(180.20380077249996);
+            let k20: Value<Real, F> = Value::constant(90.10190038624998);
             let k21: Value<Real, F> = Value::constant(0.99638);
-            let k22: Value<Real, F> = Value::constant(179.16899559229998);
+            let k22: Value<Real, F> = Value::constant(89.58449779614999);
             let k23: Value<Real, F> = Value::constant(6.470000000000001);
             let k24: Value<Real, F> = Value::constant(0.008666222299989517);
-            let k25: Value<Real, F> = Value::constant(0.558231933);
-            let k26: Value<Real, F> = Value::constant(0.008000000000000007);
-            let k27: Value<Real, F> = Value::constant(0.5);
+            let k25: Value<Real, F> = Value::constant(0.0406);
+            let k26: Value<Real, F> = Value::constant(0.558231933);
+            let k27: Value<Real, F> = Value::constant(0.008000000000000007);
             let k28: Value<Real, F> = Value::constant(0.018);
             let k29: Value<Real, F> = Value::constant(0.308);
             let k30: Value<Real, F> = Value::constant(0.11298949200000002);
@@ -2521,37 +2509,38 @@ impl ::dh_model::Robot<6> for Stanford {
             let k34: Value<Real, F> = Value::constant(12.940000000000001);
             let k35: Value<Real, F> = Value::constant(54.99822);
             let k36: Value<Real, F> = Value::constant(1.58886);
-            let k37: Value<Real, F> = Value::constant(4.0);
-            let k38: Value<Real, F> = Value::constant(0.00427896);
-            let k39: Value<Real, F> = Value::constant(0.13369999999999999);
-            let k40: Value<Real, F> = Value::constant(0.10621529099999999);
-            let k41: Value<Real, F> = Value::constant(0.032253857999999996);
-            let k42: Value<Real, F> = Value::constant(2.4946256600000005);
-            let k43: Value<Real, F> = Value::constant(9.81);
-            let k44: Value<Real, F> = Value::constant(1.2476128300000002);
-            let k45: Value<Real, F> = Value::constant(0.0003);
-            let k46: Value<Real, F> = Value::constant(0.0026000000000001577);
-            let k47: Value<Real, F> = Value::constant(0.20597355999999994);
-            let k48: Value<Real, F> = Value::constant(0.01599999999998216);
-            let k49: Value<Real, F> = Value::constant(358.35265874);
-            let k50: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
-            let k51: Value<Real, F> = Value::constant(0.00000000000124501283);
-            let k52: Value<Real, F> = Value::constant(
+            let k37: Value<Real, F> = Value::constant(0.00213948);
+            let k38: Value<Real, F> = Value::constant(4.0);
+            let k39: Value<Real, F> = Value::constant(0.00427896);
+            let k40: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k41: Value<Real, F> = Value::constant(0.10621529099999999);
+            let k42: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k43: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k44: Value<Real, F> = Value::constant(9.81);
+            let k45: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k46: Value<Real, F> = Value::constant(0.0003);
+            let k47: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k48: Value<Real, F> = Value::constant(0.20597355999999994);
+            let k49: Value<Real, F> = Value::constant(0.01599999999998216);
+            let k50: Value<Real, F> = Value::constant(358.35265874);
+            let k51: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
+            let k52: Value<Real, F> = Value::constant(0.00000000000124501283);
+            let k53: Value<Real, F> = Value::constant(
                 0.00000000000000029999999999999994,
             );
-            let k53: Value<Real, F> = Value::constant(179.16832937);
-            let k54: Value<Real, F> = Value::constant(0.5965199999999999);
-            let k55: Value<Real, F> = Value::constant(0.010730880000000002);
-            let k56: Value<Real, F> = Value::constant(1.116463866);
-            let k57: Value<Real, F> = Value::constant(0.26268199999999997);
-            let k58: Value<Real, F> = Value::constant(1.99276);
-            let k59: Value<Real, F> = Value::constant(0.4119471199999999);
-            let k60: Value<Real, F> = Value::constant(2.4926256600000003);
-            let k61: Value<Real, F> = Value::constant(0.002300000000000158);
-            let k62: Value<Real, F> = Value::constant(0.24468443999999998);
-            let k63: Value<Real, F> = Value::constant(0.2877);
-            let k64: Value<Real, F> = Value::constant(0.25);
-            let k65: Value<Real, F> = Value::constant(1.0);
+            let k54: Value<Real, F> = Value::constant(179.16832937);
+            let k55: Value<Real, F> = Value::constant(0.5965199999999999);
+            let k56: Value<Real, F> = Value::constant(0.010730880000000002);
+            let k57: Value<Real, F> = Value::constant(1.116463866);
+            let k58: Value<Real, F> = Value::constant(0.26268199999999997);
+            let k59: Value<Real, F> = Value::constant(1.99276);
+            let k60: Value<Real, F> = Value::constant(0.4119471199999999);
+            let k61: Value<Real, F> = Value::constant(2.4926256600000003);
+            let k62: Value<Real, F> = Value::constant(0.002300000000000158);
+            let k63: Value<Real, F> = Value::constant(0.24468443999999998);
+            let k64: Value<Real, F> = Value::constant(0.2877);
+            let k65: Value<Real, F> = Value::constant(0.25);
+            let k66: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -2591,686 +2580,684 @@ impl ::dh_model::Robot<6> for Stanford {
             let x31 = k12 * x16 - k13;
             let x32 = x29 * x31;
             let x33 = s5 * x30;
-            let x34 = k14 * x33 + x32;
+            let x34 = k1 * x33 + k14 * x32;
             let x35 = x30 * x31;
             let x36 = s5 * x29;
             let x37 = k10 * x20 + k1 * x36 - k15 * x35;
-            let x38 = k12 * x16 + k16 - k17 * x21 - x34;
+            let x38 = k16 * x16 + k17 - k10 * x21 - x34;
             let x39 = x21 - k18;
             let x40 = k3 * c5 - k19;
-            let x41 = k12 * x16 + k20 + x34;
+            let x41 = k16 * x16 + k20 + x34;
             let x42 = k21 * c2 + c2 * x39;
             let x43 = x38 + k22 + x41;
             let x44 = x38 + k22 - x41;
-            let x45 = k23 * q3 + x40;
-            let x46 = q3 * x40;
-            let x47 = q3 * q3;
-            let x48 = k23 * x47 + k15 * x46;
-            let x49 = k23 * x47 - k24 + x19 + k17 * x21 + k15 * x46 - x48;
-            let x50 = k2 * c5 - k25 + x22 - q3 * x39;
-            let x51 = x48 + k26 + k27 * (x43 + x44);
-            let x52 = x48 + k28 + k27 * (x43 - x44);
-            let x53 = s2 * x20;
-            let x54 = c2 * x20;
-            let x55 = k11 * (s2 * x45 + x54) - s2 * x50 - c2 * x37;
-            let x56 = c2 * c2 - s2 * s2;
-            let x57 = c2 * s2;
-            let x58 = x49 + x51;
-            let x59 = k29 * x21 + k30 + k15 * (x57 * x24)
-                - k27 * (x49 - x51 + x56 * x58);
-            let pivot1 = x59 + k31;
-            if !(pivot1.get() > (k32 * x59 + k33).get()) {
+            let x45 = k21 * q3 + k11 * x40;
+            let x46 = k23 * (q3 * q3) + k15 * (q3 * x40);
+            let x47 = x19 - k24 + k25 * x21;
+            let x48 = k2 * c5 - k26 + x22 - q3 * x39;
+            let x49 = x46 + k27 + x43 + x44;
+            let x50 = x46 + k28 + x43 - x44;
+            let x51 = s2 * x20;
+            let x52 = c2 * x20;
+            let x53 = s2 * x45 + k11 * x52 - s2 * x48 - c2 * x37;
+            let x54 = c2 * c2 - s2 * s2;
+            let x55 = c2 * s2;
+            let x56 = x47 + x49;
+            let x57 = k29 * x21 + k30 + k15 * (x55 * x24)
+                - k14 * (x47 - x49 + x54 * x56);
+            let pivot1 = x57 + k31;
+            if !(pivot1.get() > (k32 * x57 + k33).get()) {
                 return ::core::option::Option::None;
             }
-            let x60 = k34 * q3 - k35 + k36 * c5;
-            let x61 = s2 * x6;
-            let x62 = k17 * x20 + k14 * x36 - k37 * x35;
-            let x63 = k17 * x20 - x62;
+            let x58 = k34 * q3 - k35 + k36 * c5;
+            let x59 = s2 * x6;
+            let x60 = k25 * x20 + k37 * x36 - k38 * x35;
+            let x61 = k25 * x20 - x60;
+            let x62 = x60 + x61;
+            let x63 = x60 - x61;
             let x64 = x62 + x63;
-            let x65 = x62 - x63;
-            let x66 = x64 + x65;
-            let x67 = k11 * x26 + x27 - s2 * (k38 * x33 + k10 * x21 + k15 * x32);
-            let x68 = k39 * x54 + s2 * x25;
-            let x69 = c2 * x6;
-            let x70 = k40 * x69 - s2 * x13;
-            let x71 = s2 * x3;
-            let x72 = x8 + k3 * x10;
-            let x73 = q3 * s5;
-            let x74 = k41 * x6 + k42 * x17;
-            let x75 = k9 * (x17 * x29) - k14 * (c5 * x30);
-            let x76 = k9 * x17 + x75;
-            let x77 = k41 * x6 - k9 * x17 + x75;
-            let x78 = x76 - x77;
-            let x79 = x76 + x77;
-            let x80 = k36 * x73 + k27 * (x78 - x79);
-            let x81 = k1 * x3 - k3 * x11 - k9 * (s4 * x16);
-            let x82 = k1 * x4 + k9 * (c4 * x16);
-            let x83 = k4 * x14 - s2 * (k2 * x7 + k42 * (x17 * x30) + k1 * (c5 * x29))
-                - c2 * (k2 * s5 - k3 * x10 - x82);
-            let x84 = k4 * x69 - c2 * (k2 * x6 + k42 * x17) + s2 * x81;
-            let x85 = k4 * x5 + c2 * (k1 * s5 - k2 * x4)
+            let x65 = k11 * x26 + x27 - s2 * (k39 * x33 + k10 * x21 + k15 * x32);
+            let x66 = k40 * x52 + s2 * x25;
+            let x67 = c2 * x6;
+            let x68 = k41 * x67 - s2 * x13;
+            let x69 = s2 * x3;
+            let x70 = x8 + k3 * x10;
+            let x71 = q3 * s5;
+            let x72 = k42 * x6 + k43 * x17;
+            let x73 = k6 * (x17 * x29) - k1 * (c5 * x30);
+            let x74 = k6 * x17 + x73;
+            let x75 = k2 * x6 - k6 * x17 + x73;
+            let x76 = x74 - x75;
+            let x77 = x74 + x75;
+            let x78 = k36 * x71 + x76 - x77;
+            let x79 = k1 * x3 - k3 * x11 - k9 * (s4 * x16);
+            let x80 = k1 * x4 + k9 * (c4 * x16);
+            let x81 = k4 * x14 - s2 * (k2 * x7 + k43 * (x17 * x30) + k1 * (c5 * x29))
+                - c2 * (k2 * s5 - k3 * x10 - x80);
+            let x82 = k4 * x67 - c2 * (k2 * x6 + k43 * x17) + s2 * x79;
+            let x83 = k4 * x5 + c2 * (k1 * s5 - k2 * x4)
                 - s2 * (k2 * c5 - k1 * x7 - k3 * (q3 * x3));
-            let x86 = k3 * x10 + x82;
-            let x87 = k1 * x6 - k3 * (q3 * x4);
-            let x88 = s2 * s4;
-            let x89 = c4 * s2;
-            let x90 = qd1 * s2;
-            let x91 = qd1 * c2;
-            let x92 = qd2 * x91;
-            let x93 = qd2 * x90;
-            let x94 = (x90 * x90).value();
-            let x95 = (x91 * x91).value();
-            let x96 = qd2 * qd2;
-            let x97 = x90 * x91;
-            let x98 = x96 + x94;
-            let x99 = x94 + x95;
-            let x100 = x94 - x95;
-            let x101 = qd2 * c4 + s4 * x90;
-            let x102 = c4 * x90 - qd2 * s4;
-            let x103 = qd4 + x91;
+            let x84 = k3 * x10 + x80;
+            let x85 = k1 * x6 - k3 * (q3 * x4);
+            let x86 = s2 * s4;
+            let x87 = c4 * s2;
+            let x88 = qd1 * s2;
+            let x89 = qd1 * c2;
+            let x90 = qd2 * x89;
+            let x91 = qd2 * x88;
+            let x92 = (x88 * x88).value();
+            let x93 = (x89 * x89).value();
+            let x94 = qd2 * qd2;
+            let x95 = x88 * x89;
+            let x96 = x94 + x92;
+            let x97 = x92 + x93;
+            let x98 = x92 - x93;
+            let x99 = qd2 * c4 + s4 * x88;
+            let x100 = c4 * x88 - qd2 * s4;
+            let x101 = qd4 + x89;
+            let x102 = (x99 * x99).value();
+            let x103 = (x100 * x100).value();
             let x104 = (x101 * x101).value();
-            let x105 = (x102 * x102).value();
-            let x106 = (x103 * x103).value();
-            let x107 = x101 * x102;
-            let x108 = (x103 * x101).value();
-            let x109 = (x103 * x102).value();
-            let x110 = x104 - x105;
-            let x111 = c5 * x101;
-            let x112 = s5 * x101;
-            let x113 = s5 * x103 + x111;
-            let x114 = c5 * x103 - x112;
-            let x115 = qd5 - x102;
+            let x105 = x99 * x100;
+            let x106 = (x101 * x99).value();
+            let x107 = (x101 * x100).value();
+            let x108 = x102 - x103;
+            let x109 = c5 * x99;
+            let x110 = s5 * x99;
+            let x111 = s5 * x101 + x109;
+            let x112 = c5 * x101 - x110;
+            let x113 = qd5 - x100;
+            let x114 = (x111 * x111).value();
+            let x115 = (x112 * x112).value();
             let x116 = (x113 * x113).value();
-            let x117 = (x114 * x114).value();
-            let x118 = (x115 * x115).value();
-            let x119 = x113 * x114;
-            let x120 = (x115 * x113).value();
-            let x121 = (x115 * x114).value();
-            let x122 = x118 + x116;
-            let x123 = x116 - x117;
-            let x124 = c6 * x113 - s6 * x115;
-            let x125 = c6 * x115 + s6 * x113;
-            let x126 = qd6 + x114;
-            let x127 = x126 * x124;
-            let x128 = x126 * x125;
-            let x129 = s5 * x122;
-            let x130 = c5 * x122;
-            let x131 = q3 * x97;
-            let x132 = q3 * x92;
-            let x133 = k43 * c2 - q3 * x98;
-            let x134 = k11 * (qd1 * qd1) - k15 * (qd3 * x90 + x132);
-            let x135 = k43 * s2 - k15 * (qd2 * qd3) + x131;
-            let x136 = k10 * x99 - x134;
-            let x137 = s4 * x92;
-            let x138 = c4 * x92;
-            let x139 = s4 * x135 + c4 * x136;
-            let x140 = c4 * x135 - s4 * x136;
-            let x141 = x137 + qd4 * x102;
-            let x142 = qd4 * x101 - x138;
-            let x143 = x93 + x107;
-            let x144 = x108 + x142;
-            let x145 = x109 + x141;
-            let x146 = qd5 * x114 - s5 * x93 + c5 * x141;
-            let x147 = c5 * x93 + qd5 * x113 + s5 * x141;
-            let x148 = x119 - x142;
-            let x149 = x120 + x147;
-            let x150 = k0 * x121 - k1 * (x117 - x118) + k44 * x146 - k3 * x140
-                - k45 * (c6 * x128 - s6 * x127);
-            let x151 = k46 * x120 + k1 * x148 - k45 * x147;
-            let x152 = k44 * x119 - k0 * x142 + k1 * (x120 - x147)
-                - k45 * (s6 * x128 + c6 * x127) + k3 * (s5 * x133 + c5 * x139);
+            let x117 = x111 * x112;
+            let x118 = (x113 * x111).value();
+            let x119 = (x113 * x112).value();
+            let x120 = x116 + x114;
+            let x121 = x114 - x115;
+            let x122 = c6 * x111 - s6 * x113;
+            let x123 = c6 * x113 + s6 * x111;
+            let x124 = qd6 + x112;
+            let x125 = x124 * x122;
+            let x126 = x124 * x123;
+            let x127 = s5 * x120;
+            let x128 = c5 * x120;
+            let x129 = q3 * x95;
+            let x130 = q3 * x90;
+            let x131 = k44 * c2 - q3 * x96;
+            let x132 = k11 * (qd1 * qd1) - k15 * (qd3 * x88 + x130);
+            let x133 = k44 * s2 - k15 * (qd2 * qd3) + x129;
+            let x134 = k10 * x97 - x132;
+            let x135 = s4 * x90;
+            let x136 = c4 * x90;
+            let x137 = s4 * x133 + c4 * x134;
+            let x138 = c4 * x133 - s4 * x134;
+            let x139 = x135 + qd4 * x100;
+            let x140 = qd4 * x99 - x136;
+            let x141 = x91 + x105;
+            let x142 = x106 + x140;
+            let x143 = x107 + x139;
+            let x144 = qd5 * x112 - s5 * x91 + c5 * x139;
+            let x145 = c5 * x91 + qd5 * x111 + s5 * x139;
+            let x146 = x117 - x140;
+            let x147 = x118 + x145;
+            let x148 = k0 * x119 - k1 * (x115 - x116) + k45 * x144 - k3 * x138
+                - k46 * (c6 * x126 - s6 * x125);
+            let x149 = k47 * x118 + k1 * x146 - k46 * x145;
+            let x150 = k45 * x117 - k0 * x140 + k1 * (x118 - x145)
+                - k46 * (s6 * x126 + c6 * x125) + k3 * (s5 * x131 + c5 * x137);
+            let x151 = c5 * x146;
+            let x152 = s5 * x146;
             let x153 = c5 * x148;
-            let x154 = s5 * x148;
-            let x155 = c5 * x150;
-            let x156 = s5 * x151;
-            let x157 = s5 * x150;
-            let x158 = c5 * x151;
-            let x159 = k8 * x143 - k3 * (x129 + x153);
-            let x160 = k8 * (x106 + x104) - k3 * (x121 + x146);
-            let x161 = k8 * x145 + k3 * (x130 - x154);
-            let x162 = k5 * (x105 - x106) - k8 * x133 + k47 * x145 - x156 + x155;
-            let x163 = k5 * x143 - x152;
-            let x164 = k5 * (x108 - x142) - k47 * x143 + k8 * x139 + x158 + x157;
-            let x165 = c4 * x159;
-            let x166 = s4 * x160;
-            let x167 = s4 * x159;
+            let x154 = s5 * x149;
+            let x155 = s5 * x148;
+            let x156 = c5 * x149;
+            let x157 = k8 * x141 - k3 * (x127 + x151);
+            let x158 = k8 * (x104 + x102) - k3 * (x119 + x144);
+            let x159 = k8 * x143 + k3 * (x128 - x152);
+            let x160 = k5 * (x103 - x104) - k8 * x131 + k48 * x143 - x154 + x153;
+            let x161 = k5 * x141 - x150;
+            let x162 = k5 * (x106 - x140) - k48 * x141 + k8 * x137 + x156 + x155;
+            let x163 = c4 * x157;
+            let x164 = s4 * x158;
+            let x165 = s4 * x157;
+            let x166 = c4 * x158;
+            let x167 = x165 - x166;
             let x168 = c4 * x160;
-            let x169 = x167 - x168;
-            let x170 = c4 * x162;
-            let x171 = s4 * x163;
-            let x172 = s4 * x162;
-            let x173 = c4 * x163;
-            let x174 = k35 * x92 - k18 * x99 + k23 * x134 + x165 + x166;
-            let x175 = k19 * x97 - k23 * x135 + x169;
-            let x176 = k19 * x98 + k23 * x133 - x161;
-            let x177 = k48 * x93 - k25 * x97 + k18 * x135 - x164 - k10 * x169;
-            let x178 = k49 * x92 - k25 * (x95 - x96) + k18 * x133 + k19 * x134
-                - k10 * x161 + x172 - x173 - q3 * x174;
-            let x179 = tau1 + k11 * (s2 * x176 + c2 * x175) + c2 * x177 - s2 * x178;
-            let x180 = (c2 * x50 - k11 * (c2 * x45 - x53) - s2 * x37) / pivot1;
-            let x181 = (-k21 * s2 - s2 * x39) / pivot1;
-            let x182 = (k11 * (c2 * x21) + s2 * x24 - c2 * x23) / pivot1;
-            let x183 = (-k4 * (c2 * x7 - s2 * s5) - c2 * x9 - s2 * x12) / pivot1;
-            let x184 = (k45 * (x2 - s2 * x4)) / pivot1;
-            let x185 = pivot1 * x180;
-            let pivot2 = x52 - x180 * x185;
-            if !(pivot2.get() > (k32 * x52).get()) {
+            let x169 = s4 * x161;
+            let x170 = s4 * x160;
+            let x171 = c4 * x161;
+            let x172 = k35 * x90 - k18 * x97 + k23 * x132 + x163 + x164;
+            let x173 = k19 * x95 - k23 * x133 + x167;
+            let x174 = k19 * x96 + k23 * x131 - x159;
+            let x175 = k49 * x91 - k26 * x95 + k18 * x133 - x162 - k10 * x167;
+            let x176 = k50 * x90 - k26 * (x93 - x94) + k18 * x131 + k19 * x132
+                - k10 * x159 + x170 - x171 - q3 * x172;
+            let x177 = tau1 + k11 * (s2 * x174 + c2 * x173) + c2 * x175 - s2 * x176;
+            let x178 = (k11 * x51 - c2 * x45 + c2 * x48 - s2 * x37) / pivot1;
+            let x179 = (-k21 * s2 - s2 * x39) / pivot1;
+            let x180 = (k11 * (c2 * x21) + s2 * x24 - c2 * x23) / pivot1;
+            let x181 = (-k4 * (c2 * x7 - s2 * s5) - c2 * x9 - s2 * x12) / pivot1;
+            let x182 = (k46 * (x2 - s2 * x4)) / pivot1;
+            let x183 = pivot1 * x178;
+            let pivot2 = x50 - x178 * x183;
+            if !(pivot2.get() > (k32 * x50).get()) {
                 return ::core::option::Option::None;
             }
-            let x186 = (-x20 - x181 * x185) / pivot2;
-            let x187 = (x25 - x182 * x185) / pivot2;
-            let x188 = (x13 - x183 * x185) / pivot2;
-            let x189 = (-k45 * x3 - x184 * x185) / pivot2;
-            let x190 = pivot1 * x181;
-            let x191 = pivot2 * x186;
-            let x192 = x181 * x190 - k23 + x186 * x191;
-            let pivot3 = -x192;
-            if !(pivot3.get() > k50.get()) {
+            let x184 = (-x20 - x179 * x183) / pivot2;
+            let x185 = (x25 - x180 * x183) / pivot2;
+            let x186 = (x13 - x181 * x183) / pivot2;
+            let x187 = (-k46 * x3 - x182 * x183) / pivot2;
+            let x188 = pivot1 * x179;
+            let x189 = pivot2 * x184;
+            let x190 = x179 * x188 - k23 + x184 * x189;
+            let pivot3 = -x190;
+            if !(pivot3.get() > k51.get()) {
                 return ::core::option::Option::None;
             }
-            let x193 = (-x182 * x190 - x187 * x191) / pivot3;
-            let x194 = (-k3 * s5 - x183 * x190 - x188 * x191) / pivot3;
-            let x195 = (-x184 * x190 - x189 * x191) / pivot3;
-            let x196 = pivot1 * x182;
-            let x197 = pivot2 * x187;
-            let x198 = x192 * x193;
-            let x199 = x19 + x182 * x196 + x187 * x197 - x193 * x198;
-            let pivot4 = -x199;
+            let x191 = (-x180 * x188 - x185 * x189) / pivot3;
+            let x192 = (-k3 * s5 - x181 * x188 - x186 * x189) / pivot3;
+            let x193 = (-x182 * x188 - x187 * x189) / pivot3;
+            let x194 = pivot1 * x180;
+            let x195 = pivot2 * x185;
+            let x196 = x190 * x191;
+            let x197 = x19 + x180 * x194 + x185 * x195 - x191 * x196;
+            let pivot4 = -x197;
             if !(pivot4.get() > (-k32 * x19).get()) {
                 return ::core::option::Option::None;
             }
-            let x200 = (-k1 * c5 - x183 * x196 - x188 * x197 + x194 * x198) / pivot4;
-            let x201 = (k45 * c5 - x184 * x196 - x189 * x197 + x195 * x198) / pivot4;
-            let x202 = pivot1 * x183;
-            let x203 = pivot2 * x188;
-            let x204 = x192 * x194;
-            let x205 = x199 * x200;
-            let x206 = x183 * x202 - k0 + x188 * x203 - x194 * x204 - x200 * x205;
-            let pivot5 = -x206;
-            if !(pivot5.get() > k51.get()) {
+            let x198 = (-k1 * c5 - x181 * x194 - x186 * x195 + x192 * x196) / pivot4;
+            let x199 = (k46 * c5 - x182 * x194 - x187 * x195 + x193 * x196) / pivot4;
+            let x200 = pivot1 * x181;
+            let x201 = pivot2 * x186;
+            let x202 = x190 * x192;
+            let x203 = x197 * x198;
+            let x204 = x181 * x200 - k0 + x186 * x201 - x192 * x202 - x198 * x203;
+            let pivot5 = -x204;
+            if !(pivot5.get() > k52.get()) {
                 return ::core::option::Option::None;
             }
-            let x207 = (-x184 * x202 - x189 * x203 + x195 * x204 + x201 * x205) / pivot5;
-            let pivot6 = -x184 * (pivot1 * x184) + k45 - x189 * (pivot2 * x189)
-                + x195 * (x192 * x195) + x201 * (x199 * x201) + x207 * (x206 * x207);
-            if !(pivot6.get() > k52.get()) {
+            let x205 = (-x182 * x200 - x187 * x201 + x193 * x202 + x199 * x203) / pivot5;
+            let pivot6 = -x182 * (pivot1 * x182) + k46 - x187 * (pivot2 * x187)
+                + x193 * (x190 * x193) + x199 * (x197 * x199) + x205 * (x204 * x205);
+            if !(pivot6.get() > k53.get()) {
                 return ::core::option::Option::None;
             }
-            let x208 = tau2 + k53 * x97 - k19 * x135 - x170 - x171 - q3 * x175
-                - x179 * x180;
-            let x209 = tau3 - x176 - x179 * x181 - x208 * x186;
-            let x210 = tau4 - x164 - x179 * x182 - x208 * x187 - x209 * x193;
-            let x211 = tau5 + x152 - x179 * x183 - x208 * x188 - x209 * x194
-                - x210 * x200;
-            let x212 = (tau6 + k45 * x147 - x179 * x184 - x208 * x189 - x209 * x195
-                - x210 * x201 - x211 * x207) / pivot6;
-            let x213 = x211 / pivot5 - x207 * x212;
-            let x214 = x210 / pivot4 - x201 * x212 - x200 * x213;
-            let x215 = x209 / pivot3 - x195 * x212 - x194 * x213 - x193 * x214;
-            let x216 = x208 / pivot2 - x189 * x212 - x188 * x213 - x187 * x214
-                - x186 * x215;
-            let x217 = x179 / pivot1 - x184 * x212 - x183 * x213 - x182 * x214
-                - x181 * x215 - x180 * x216;
-            let x218 = q3 * qd2;
-            let x219 = s4 * x91;
-            let x220 = c4 * x91;
-            let x221 = s5 * x90;
-            let x222 = c5 * x219 - x221;
-            let x223 = c5 * x90;
-            let x224 = x223 + s5 * x219;
-            let x225 = x222 * x114 - x224 * x113;
-            let x226 = (x220 * x115).value();
-            let x227 = x222 * x113 - x226;
-            let x228 = (x90 * x103).value();
-            let x229 = x115 * x224 + x220 * x114;
-            let x230 = x126 * (c6 * x220 - s6 * x222) + x224 * x125;
-            let x231 = x126 * (s6 * x220 + c6 * x222) - x224 * x124;
-            let x232 = x115 * x222 - x220 * x113;
-            let x233 = c5 * x102;
-            let x234 = s5 * x102;
-            let x235 = x233 * x114 - x234 * x113;
-            let x236 = (x101 * x115).value();
-            let x237 = x236 + x233 * x113;
-            let x238 = x115 * x234 - x101 * x114;
-            let x239 = x126 * (c6 * x101 + s6 * x233) - x234 * x125;
-            let x240 = x126 * (c6 * x233 - s6 * x101) - x234 * x124;
-            let x241 = x115 * x233 + x101 * x113;
-            let x242 = x126 * (s6 * x114) - x113 * x125;
-            let x243 = x126 * (c6 * x114) - x113 * x124;
-            let x244 = s2 * x91 + c2 * x90;
-            let x245 = q3 * x244;
-            let x246 = qd2 * s2;
-            let x247 = x246 + (x88 * x102 + x89 * x101);
-            let x248 = qd2 * c2;
-            let x249 = c4 * x248 - qd4 * x88;
-            let x250 = x1 + c5 * x88;
-            let x251 = x2 - s5 * x88;
-            let x252 = x250 * x114 + x251 * x113;
-            let x253 = x249 + x252;
-            let x254 = (x89 * x115).value();
-            let x255 = x250 * x113 - x254;
-            let x256 = k8 * x247 - k36 * (s5 * x255) - k3 * (c5 * x253);
-            let x257 = c2 * x103;
-            let x258 = s4 * x248 + qd4 * x89;
-            let x259 = c5 * x258 - s5 * x246 + qd5 * x251;
-            let x260 = x251 * x115 - x89 * x114;
-            let x261 = k54 * (x257 + x88 * x101) - k3 * (x259 + x260);
-            let x262 = s4 * x256 - c4 * x261;
-            let x263 = k19 * x244 - k23 * x245 + x262;
-            let x264 = s2 * x90;
-            let x265 = q3 * x264;
-            let x266 = x258 + (x89 * x103 + c2 * x102);
-            let x267 = k8 * x266 + k36 * (c5 * x255) - k3 * (s5 * x253);
-            let x268 = k35 * x264 - k34 * x265 - x267;
-            let x269 = k29 * qd1 - k15 * (qd3 * s2 + q3 * x248);
-            let x270 = c2 * x91;
-            let x271 = x264 + x270;
-            let x272 = x269 - k17 * x271;
-            let x273 = (c6 * x89 - s6 * x250) * x126 - x251 * x125;
-            let x274 = (s6 * x89 + c6 * x250) * x126 + x251 * x124;
-            let x275 = k44 * x259 + k0 * x260 - k14 * (x254 + x251 * x114)
-                - k3 * (c4 * x245 + s4 * x272) + k45 * (c6 * x273 + s6 * x274);
-            let x276 = x250 * x115 - x89 * x113;
-            let x277 = c5 * x246 + s5 * x258 + qd5 * x250;
-            let x278 = k46 * x276 - k45 * x277 + k1 * x253;
-            let x279 = k54 * x265 - k55 * (x257 - x89 * x102) + k47 * x266 - s5 * x278
-                + c5 * x275;
-            let x280 = c4 * x272 - s4 * x245;
-            let x281 = k0 * x249 - k36 * (s5 * x265) + k44 * x252 + k1 * (x276 - x277)
-                - k3 * (c5 * x280) + k45 * (s6 * x273 - c6 * x274);
-            let x282 = k5 * x247 - x281;
-            let x283 = k47 * x247 - k5 * (x249 + x88 * x103 + c2 * x101) + k8 * x280
-                - c5 * x278 - s5 * x275;
-            let x284 = k11 * (s2 * x268 + c2 * x263)
-                - c2 * (k25 * x244 - k48 * x246 - k18 * x245 + k10 * x262 - x283)
+            let x206 = tau2 + k54 * x95 - k19 * x133 - x168 - x169 - q3 * x173
+                - x177 * x178;
+            let x207 = tau3 - x174 - x177 * x179 - x206 * x184;
+            let x208 = tau4 - x162 - x177 * x180 - x206 * x185 - x207 * x191;
+            let x209 = tau5 + x150 - x177 * x181 - x206 * x186 - x207 * x192
+                - x208 * x198;
+            let x210 = (tau6 + k46 * x145 - x177 * x182 - x206 * x187 - x207 * x193
+                - x208 * x199 - x209 * x205) / pivot6;
+            let x211 = x209 / pivot5 - x205 * x210;
+            let x212 = x208 / pivot4 - x199 * x210 - x198 * x211;
+            let x213 = x207 / pivot3 - x193 * x210 - x192 * x211 - x191 * x212;
+            let x214 = x206 / pivot2 - x187 * x210 - x186 * x211 - x185 * x212
+                - x184 * x213;
+            let x215 = x177 / pivot1 - x182 * x210 - x181 * x211 - x180 * x212
+                - x179 * x213 - x178 * x214;
+            let x216 = q3 * qd2;
+            let x217 = s4 * x89;
+            let x218 = c4 * x89;
+            let x219 = s5 * x88;
+            let x220 = c5 * x217 - x219;
+            let x221 = c5 * x88;
+            let x222 = x221 + s5 * x217;
+            let x223 = x220 * x112 - x222 * x111;
+            let x224 = (x218 * x113).value();
+            let x225 = x220 * x111 - x224;
+            let x226 = (x88 * x101).value();
+            let x227 = x113 * x222 + x218 * x112;
+            let x228 = x124 * (c6 * x218 - s6 * x220) + x222 * x123;
+            let x229 = x124 * (s6 * x218 + c6 * x220) - x222 * x122;
+            let x230 = x113 * x220 - x218 * x111;
+            let x231 = c5 * x100;
+            let x232 = s5 * x100;
+            let x233 = x231 * x112 - x232 * x111;
+            let x234 = (x99 * x113).value();
+            let x235 = x234 + x231 * x111;
+            let x236 = x113 * x232 - x99 * x112;
+            let x237 = x124 * (c6 * x99 + s6 * x231) - x232 * x123;
+            let x238 = x124 * (c6 * x231 - s6 * x99) - x232 * x122;
+            let x239 = x113 * x231 + x99 * x111;
+            let x240 = x124 * (s6 * x112) - x111 * x123;
+            let x241 = x124 * (c6 * x112) - x111 * x122;
+            let x242 = s2 * x89 + c2 * x88;
+            let x243 = q3 * x242;
+            let x244 = qd2 * s2;
+            let x245 = x244 + x86 * x100 + x87 * x99;
+            let x246 = qd2 * c2;
+            let x247 = c4 * x246 - qd4 * x86;
+            let x248 = x1 + c5 * x86;
+            let x249 = x2 - s5 * x86;
+            let x250 = x248 * x112 + x249 * x111;
+            let x251 = x247 + x250;
+            let x252 = (x87 * x113).value();
+            let x253 = x248 * x111 - x252;
+            let x254 = k8 * x245 - k36 * (s5 * x253) - k3 * (c5 * x251);
+            let x255 = c2 * x101;
+            let x256 = s4 * x246 + qd4 * x87;
+            let x257 = c5 * x256 - s5 * x244 + qd5 * x249;
+            let x258 = x249 * x113 - x87 * x112;
+            let x259 = k55 * (x255 + x86 * x99) - k3 * (x257 + x258);
+            let x260 = s4 * x254 - c4 * x259;
+            let x261 = k19 * x242 - k23 * x243 + x260;
+            let x262 = s2 * x88;
+            let x263 = q3 * x262;
+            let x264 = x256 + x87 * x101 + c2 * x100;
+            let x265 = k8 * x264 + k36 * (c5 * x253) - k3 * (s5 * x251);
+            let x266 = k35 * x262 - k34 * x263 - x265;
+            let x267 = k29 * qd1 - k15 * (qd3 * s2 + q3 * x246);
+            let x268 = c2 * x89;
+            let x269 = x262 + x268;
+            let x270 = x267 - k25 * x269;
+            let x271 = (c6 * x87 - s6 * x248) * x124 - x249 * x123;
+            let x272 = (s6 * x87 + c6 * x248) * x124 + x249 * x122;
+            let x273 = k45 * x257 + k0 * x258 - k37 * (x252 + x249 * x112)
+                - k3 * (c4 * x243 + s4 * x270) + k46 * (c6 * x271 + s6 * x272);
+            let x274 = x248 * x113 - x87 * x111;
+            let x275 = c5 * x244 + s5 * x256 + qd5 * x248;
+            let x276 = k47 * x274 - k46 * x275 + k1 * x251;
+            let x277 = k55 * x263 + k48 * x264 - k56 * (x255 - x87 * x100) - s5 * x276
+                + c5 * x273;
+            let x278 = c4 * x270 - s4 * x243;
+            let x279 = k0 * x247 - k36 * (s5 * x263) + k45 * x250 + k1 * (x274 - x275)
+                - k3 * (c5 * x278) + k46 * (s6 * x271 - c6 * x272);
+            let x280 = k5 * x245 - x279;
+            let x281 = k48 * x245 - k5 * (x247 + x86 * x101 + c2 * x99) + k8 * x278
+                - c5 * x276 - s5 * x273;
+            let x282 = k11 * (s2 * x266 + c2 * x261)
+                - c2 * (k26 * x242 - k49 * x244 - k18 * x243 + k10 * x260 - x281)
                 - s2
-                    * (k49 * x248 - k56 * x270 - k57 * x265 + k19 * x269 - k10 * x267
+                    * (k50 * x246 - k57 * x268 - k58 * x263 + k19 * x267 - k10 * x265
                         - q3
-                            * (k35 * x248 - k57 * x271 + k23 * x269 + s4 * x261
-                                + c4 * x256) - c4 * x282 + s4 * x279);
-            let x285 = x90 + (c4 * x102 - s4 * x101);
-            let x286 = x220 - qd4 * c4;
-            let x287 = x6 * x114 - x3 * x113;
-            let x288 = x286 + x287;
-            let x289 = s4 * x115;
-            let x290 = x289 + x6 * x113;
-            let x291 = k8 * x285 - k36 * (s5 * x290) - k3 * (c5 * x288);
-            let x292 = x219 - qd4 * s4;
-            let x293 = x221 + qd5 * x3 - c5 * x292;
-            let x294 = s4 * x114;
-            let x295 = x3 * x115 - x294;
-            let x296 = k54 * (c4 * x101) + k3 * (x293 + x295);
-            let x297 = s4 * x291 - c4 * x296;
-            let x298 = k34 * qd3 + x297;
-            let x299 = x292 - s4 * x103;
-            let x300 = k8 * x299 + k36 * (c5 * x290) - k3 * (s5 * x288);
-            let x301 = k35 * qd2 - k34 * x218 - x300;
-            let x302 = q3 * x91;
-            let x303 = (c6 * s4 + s6 * x6) * x126 - x3 * x125;
-            let x304 = (c6 * x6 - s4 * s6) * x126 - x3 * x124;
-            let x305 = k44 * x293 - k36 * (qd3 * c4 + s4 * x302) + k0 * x295
-                - k14 * (x289 + x3 * x114) + k45 * (c6 * x303 - s6 * x304);
-            let x306 = x6 * x115 + s4 * x113;
-            let x307 = qd5 * x6 + x223 + s5 * x292;
-            let x308 = k46 * x306 - k45 * x307 + k1 * x288;
-            let x309 = k54 * x218 + k47 * x299 - k55 * (s4 * x102) - s5 * x308
-                - c5 * x305;
-            let x310 = c4 * x302 - qd3 * s4;
-            let x311 = k0 * x286 + k36 * (c5 * x310 - x218 * s5) + k44 * x287
-                + k1 * (x306 - x307) - k45 * (s6 * x303 + c6 * x304);
-            let x312 = k5 * x285 - x311;
-            let x313 = -k54 * x310 - k5 * (x286 + c4 * x103) + k47 * x285 - c5 * x308
-                + s5 * x305;
-            let x314 = k11 * (s2 * x301 + c2 * x298)
-                - c2 * (k57 * qd3 - k48 * x90 + k10 * x297 - x313)
+                            * (k35 * x246 - k58 * x269 + k23 * x267 + s4 * x259
+                                + c4 * x254) - c4 * x280 + s4 * x277);
+            let x283 = x88 + c4 * x100 - s4 * x99;
+            let x284 = x218 - qd4 * c4;
+            let x285 = x6 * x112 - x3 * x111;
+            let x286 = x284 + x285;
+            let x287 = s4 * x113;
+            let x288 = x287 + x6 * x111;
+            let x289 = k8 * x283 - k36 * (s5 * x288) - k3 * (c5 * x286);
+            let x290 = x217 - qd4 * s4;
+            let x291 = x219 + qd5 * x3 - c5 * x290;
+            let x292 = s4 * x112;
+            let x293 = x3 * x113 - x292;
+            let x294 = k55 * (c4 * x99) + k3 * (x291 + x293);
+            let x295 = s4 * x289 - c4 * x294;
+            let x296 = k34 * qd3 + x295;
+            let x297 = x290 - s4 * x101;
+            let x298 = k8 * x297 + k36 * (c5 * x288) - k3 * (s5 * x286);
+            let x299 = k35 * qd2 - k34 * x216 - x298;
+            let x300 = q3 * x89;
+            let x301 = (c6 * s4 + s6 * x6) * x124 - x3 * x123;
+            let x302 = (c6 * x6 - s4 * s6) * x124 - x3 * x122;
+            let x303 = k45 * x291 - k36 * (qd3 * c4 + s4 * x300) + k0 * x293
+                - k37 * (x287 + x3 * x112) + k46 * (c6 * x301 - s6 * x302);
+            let x304 = x6 * x113 + s4 * x111;
+            let x305 = qd5 * x6 + x221 + s5 * x290;
+            let x306 = k47 * x304 - k46 * x305 + k1 * x286;
+            let x307 = k55 * x216 + k48 * x297 - k56 * (s4 * x100) - s5 * x306
+                - c5 * x303;
+            let x308 = c4 * x300 - qd3 * s4;
+            let x309 = k0 * x284 + k36 * (c5 * x308 - x216 * s5) + k45 * x285
+                + k1 * (x304 - x305) - k46 * (s6 * x301 + c6 * x302);
+            let x310 = k5 * x283 - x309;
+            let x311 = -k55 * x308 - k5 * (x284 + c4 * x101) + k48 * x283 - c5 * x306
+                + s5 * x303;
+            let x312 = k11 * (s2 * x299 + c2 * x296)
+                - c2 * (k58 * qd3 - k49 * x88 + k10 * x295 - x311)
                 - s2
-                    * (k56 * qd2 - k57 * x218 + k49 * x91 - k35 * x302 - k10 * x300
-                        - q3 * (k35 * x91 - k34 * x302 + s4 * x296 + c4 * x291)
-                        - c4 * x312 + s4 * x309);
-            let x315 = k54 * x102 + k36 * x112;
-            let x316 = k58 * x248 - c2 * (k57 * qd2 + x315)
-                + s2 * (k35 * x90 - k34 * (q3 * x90) - k36 * (s4 * x111 + c4 * x233));
-            let x317 = c5 * x113;
-            let x318 = s5 * x114 + x317;
-            let x319 = x101 - x318;
-            let x320 = s5 * x113;
-            let x321 = k3 * (c5 * x319) - k36 * (s5 * x320);
-            let x322 = qd5 * c5 + x233;
-            let x323 = c5 * x115;
-            let x324 = k54 * x103 - k3 * (x322 + x323);
-            let x325 = s4 * x321 - c4 * x324;
-            let x326 = k54 * x102 + k36 * (c5 * x320) + k3 * (s5 * x319);
-            let x327 = (s5 * s6) * x126 + c5 * x125;
-            let x328 = (c6 * s5) * x126 + c5 * x124;
-            let x329 = k44 * x322 + k0 * x323 - k14 * (c5 * x114)
-                - k45 * (c6 * x327 - s6 * x328);
-            let x330 = s5 * x115;
-            let x331 = qd5 * s5 + x234;
-            let x332 = k45 * x331 - k46 * x330 + k1 * x319;
-            let x333 = k59 * x102 - k55 * x103 + s5 * x332 + c5 * x329;
-            let x334 = k0 * x101 - k1 * (x330 - x331) - k44 * x318
-                + k45 * (s6 * x327 + c6 * x328);
-            let x335 = s5 * x329 - c5 * x332;
-            let x336 = k11 * (c2 * x325 - s2 * x326) - c2 * (k10 * x325 + x335)
+                    * (k57 * qd2 - k58 * x216 + k50 * x89 - k35 * x300 - k10 * x298
+                        - q3 * (k35 * x89 - k34 * x300 + s4 * x294 + c4 * x289)
+                        - c4 * x310 + s4 * x307);
+            let x313 = k55 * x100 + k36 * x110;
+            let x314 = k59 * x246 - c2 * (k58 * qd2 + x313)
+                + s2 * (k35 * x88 - k34 * (q3 * x88) - k36 * (s4 * x109 + c4 * x231));
+            let x315 = c5 * x111;
+            let x316 = s5 * x112 + x315;
+            let x317 = x99 - x316;
+            let x318 = s5 * x111;
+            let x319 = k3 * (c5 * x317) - k36 * (s5 * x318);
+            let x320 = qd5 * c5 + x231;
+            let x321 = c5 * x113;
+            let x322 = k55 * x101 - k3 * (x320 + x321);
+            let x323 = s4 * x319 - c4 * x322;
+            let x324 = k55 * x100 + k36 * (c5 * x318) + k3 * (s5 * x317);
+            let x325 = (s5 * s6) * x124 + c5 * x123;
+            let x326 = (c6 * s5) * x124 + c5 * x122;
+            let x327 = k45 * x320 + k0 * x321 - k37 * (c5 * x112)
+                - k46 * (c6 * x325 - s6 * x326);
+            let x328 = s5 * x113;
+            let x329 = qd5 * s5 + x232;
+            let x330 = k46 * x329 - k47 * x328 + k1 * x317;
+            let x331 = k60 * x100 - k56 * x101 + s5 * x330 + c5 * x327;
+            let x332 = k0 * x99 - k1 * (x328 - x329) - k45 * x316
+                + k46 * (s6 * x325 + c6 * x326);
+            let x333 = s5 * x327 - c5 * x330;
+            let x334 = k11 * (c2 * x323 - s2 * x324) - c2 * (k10 * x323 + x333)
                 + s2
-                    * (k10 * x326 + q3 * (s4 * x324 + c4 * x321) + c4 * x334
-                        - s4 * x333);
-            let x337 = s4 * x330 - c4 * x114;
-            let x338 = c6 * x126;
-            let x339 = s6 * x126;
-            let x340 = k14 * x115 + k60 * x114 - k45 * (c6 * x338 + s6 * x339);
-            let x341 = k61 * x320 - c5 * x340;
-            let x342 = s6 * x338 - c6 * x339;
-            let x343 = k61 * x317 + s5 * x340;
-            let x344 = k62 * (s2 * x323 + c2 * x337) - c2 * (k41 * x337 - x343)
+                    * (k10 * x324 + q3 * (s4 * x322 + c4 * x319) + c4 * x332
+                        - s4 * x331);
+            let x335 = s4 * x328 - c4 * x112;
+            let x336 = c6 * x124;
+            let x337 = s6 * x124;
+            let x338 = k37 * x113 + k61 * x112 - k46 * (c6 * x336 + s6 * x337);
+            let x339 = k62 * x318 - c5 * x338;
+            let x340 = s6 * x336 - c6 * x337;
+            let x341 = k62 * x315 + s5 * x338;
+            let x342 = k63 * (s2 * x321 + c2 * x335) - c2 * (k42 * x335 - x341)
                 - s2
-                    * (k41 * x323 - k36 * (q3 * (x294 + c4 * x330)) + k45 * (c4 * x342)
-                        + s4 * x341);
-            let x345 = c6 * x125 - s6 * x124;
-            let x346 = c5 * x345;
-            let x347 = s6 * x125 + c6 * x124;
-            let x348 = s5 * x345;
-            let x349 = c2 * x348 + s2 * (c4 * x347 + s4 * x346);
-            let x350 = k53 * x244 - k19 * x245 - q3 * x263 - s4 * x282 - c4 * x279;
-            let x351 = k35 * qd3 - q3 * x298 - s4 * x312 - c4 * x309;
-            let x352 = k35 * qd2 - k34 * x218 - k36 * (c4 * x111 - s4 * x233);
-            let x353 = q3 * x325 + s4 * x334 + c4 * x333;
-            let x354 = k36 * (q3 * x337) - k45 * (s4 * x342) + c4 * x341;
-            let x355 = c4 * x346 - s4 * x347;
-            let x356 = k43 * c2 - q3 * x100;
-            let x357 = x92 + (x219 * x102 + x220 * x101);
-            let x358 = qd4 * x219 + c4 * x93;
-            let x359 = x225 - x358;
-            let x360 = k36 * (s5 * x227) - k8 * x357 + k3 * (c5 * x359);
-            let x361 = qd4 * x220 - s4 * x93;
-            let x362 = s5 * x92 + qd5 * x224 - c5 * x361;
-            let x363 = k54 * (x219 * x101 - x228) + k3 * (x229 + x362);
-            let x364 = c4 * x363 + s4 * x360;
-            let x365 = k19 * x100 + k23 * x356 + x364;
-            let x366 = k43 * s2 + k15 * x131;
-            let x367 = x361 + (x103 * x220 - x90 * x102);
-            let x368 = k8 * x367 + k36 * (c5 * x227) - k3 * (s5 * x359);
-            let x369 = k35 * x97 - k23 * x366 - x368;
-            let x370 = qd3 * x91 - q3 * x93;
-            let x371 = k3 * (c4 * x356) - k36 * (s4 * x370) + k0 * x229
-                + k14 * (x226 - x224 * x114) + k44 * x362
-                - k45 * (c6 * x230 + s6 * x231);
-            let x372 = c5 * x92 + qd5 * x222 + s5 * x361;
-            let x373 = k46 * x232 - k45 * x372 + k1 * x359;
-            let x374 = k55 * (x228 + x220 * x102) + k8 * x366 + k47 * x367 - s5 * x373
-                - c5 * x371;
-            let x375 = k15 * (c4 * x370) + s4 * x356;
-            let x376 = k44 * x225 - k0 * x358 + k1 * (x232 - x372)
-                + k3 * (c5 * x375 - s5 * x366) + k45 * (s6 * x230 - c6 * x231);
-            let x377 = k5 * x357 - x376;
-            let x378 = k47 * x357 - k5 * (x103 * x219 - x90 * x101 - x358) - k8 * x375
-                - c5 * x373 + s5 * x371;
-            let x379 = k15 * x137 - c4 * x97;
-            let x380 = k8 * x98 + k3 * (c5 * x379);
-            let x381 = s4 * x97 + k15 * x138;
-            let x382 = s5 * x98 - c5 * x381;
-            let x383 = k8 * x381 + k3 * (s5 * x379);
-            let x384 = x141 - x235;
-            let x385 = k8 * x110 + k36 * (s5 * x237) - k3 * (c5 * x384);
-            let x386 = qd5 * x234 + c5 * x142;
-            let x387 = k54 * x107 + k3 * (x238 + x386);
-            let x388 = x165 - c4 * x387 + x166 - s4 * x385;
-            let x389 = k8 * x144 - k36 * (c5 * x237) - k3 * (s5 * x384);
-            let x390 = k14 * (x236 + x234 * x114) - k0 * x238 - k44 * x386 + k3 * x139
-                - k45 * (c6 * x239 - s6 * x240);
-            let x391 = qd5 * x233 - s5 * x142;
-            let x392 = k46 * x241 - k45 * x391 - k1 * x384;
-            let x393 = k55 * x107 + k47 * x144 + s5 * x392 - c5 * x390;
-            let x394 = k0 * x141 - k44 * x235 - k1 * (x241 - x391) - k3 * (c5 * x140)
-                + k45 * (s6 * x239 + c6 * x240);
-            let x395 = k5 * x110 - x394;
-            let x396 = k47 * x110 + k5 * (x109 - x141) + k8 * x140 + c5 * x392
-                + s5 * x390;
-            let x397 = k36 * (s5 * x119) + k3 * (x130 - (x154 + c5 * x123));
-            let x398 = k3 * (c4 * x149) + s4 * x397;
-            let x399 = k36 * (c5 * x119) - k3 * (x129 + (x153 - s5 * x123));
-            let x400 = k14 * x119 - k0 * x120 - k44 * x147
-                - k45 * (c6 * x242 - s6 * x243);
-            let x401 = k46 * x121 - k1 * x123 - k45 * x146;
-            let x402 = x158 + s5 * x401 + x157 - c5 * x400;
-            let x403 = k44 * x123 - k1 * (x121 - x146) + k45 * (s6 * x242 + c6 * x243)
-                - k3 * (c5 * x133 - s5 * x139);
-            let x404 = c5 * x401 - x156 + x155 + s5 * x400;
-            let x405 = s2 * x177
-                - c2 * (k48 * x92 + k25 * x100 + k18 * x356 + k10 * x364 + x378)
-                + k11 * (-c2 * x176 - s2 * x369 + s2 * x175 + c2 * x365)
+                    * (k42 * x321 - k36 * (q3 * (x292 + c4 * x328)) + k46 * (c4 * x340)
+                        + s4 * x339);
+            let x343 = c6 * x123 - s6 * x122;
+            let x344 = c5 * x343;
+            let x345 = s6 * x123 + c6 * x122;
+            let x346 = s5 * x343;
+            let x347 = c2 * x346 + s2 * (c4 * x345 + s4 * x344);
+            let x348 = k54 * x242 - k19 * x243 - q3 * x261 - s4 * x280 - c4 * x277;
+            let x349 = k35 * qd3 - q3 * x296 - s4 * x310 - c4 * x307;
+            let x350 = k35 * qd2 - k34 * x216 - k36 * (c4 * x109 - s4 * x231);
+            let x351 = q3 * x323 + s4 * x332 + c4 * x331;
+            let x352 = k36 * (q3 * x335) - k46 * (s4 * x340) + c4 * x339;
+            let x353 = c4 * x344 - s4 * x345;
+            let x354 = k44 * c2 - q3 * x98;
+            let x355 = x90 + x217 * x100 + x218 * x99;
+            let x356 = qd4 * x217 + c4 * x91;
+            let x357 = x223 - x356;
+            let x358 = k36 * (s5 * x225) - k8 * x355 + k3 * (c5 * x357);
+            let x359 = qd4 * x218 - s4 * x91;
+            let x360 = s5 * x90 + qd5 * x222 - c5 * x359;
+            let x361 = k55 * (x217 * x99 - x226) + k3 * (x227 + x360);
+            let x362 = c4 * x361 + s4 * x358;
+            let x363 = k19 * x98 + k23 * x354 + x362;
+            let x364 = k44 * s2 + k15 * x129;
+            let x365 = x101 * x218 + x359 - x88 * x100;
+            let x366 = k8 * x365 + k36 * (c5 * x225) - k3 * (s5 * x357);
+            let x367 = k35 * x95 - k23 * x364 - x366;
+            let x368 = qd3 * x89 - q3 * x91;
+            let x369 = k3 * (c4 * x354) - k36 * (s4 * x368) + k0 * x227
+                + k37 * (x224 - x222 * x112) + k45 * x360
+                - k46 * (c6 * x228 + s6 * x229);
+            let x370 = c5 * x90 + qd5 * x220 + s5 * x359;
+            let x371 = k47 * x230 - k46 * x370 + k1 * x357;
+            let x372 = k56 * (x226 + x218 * x100) + k8 * x364 + k48 * x365 - s5 * x371
+                - c5 * x369;
+            let x373 = k15 * (c4 * x368) + s4 * x354;
+            let x374 = k45 * x223 - k0 * x356 + k1 * (x230 - x370)
+                + k3 * (c5 * x373 - s5 * x364) + k46 * (s6 * x228 - c6 * x229);
+            let x375 = k5 * x355 - x374;
+            let x376 = k48 * x355 - k5 * (x101 * x217 - x88 * x99 - x356) - k8 * x373
+                - c5 * x371 + s5 * x369;
+            let x377 = k36 * x135 - k3 * (c4 * x95);
+            let x378 = k8 * x96 + c5 * x377;
+            let x379 = s4 * x95 + k15 * x136;
+            let x380 = s5 * x96 - c5 * x379;
+            let x381 = k8 * x379 + s5 * x377;
+            let x382 = x139 - x233;
+            let x383 = k8 * x108 + k36 * (s5 * x235) - k3 * (c5 * x382);
+            let x384 = qd5 * x232 + c5 * x140;
+            let x385 = k55 * x105 + k3 * (x236 + x384);
+            let x386 = x163 - c4 * x385 + x164 - s4 * x383;
+            let x387 = k8 * x142 - k36 * (c5 * x235) - k3 * (s5 * x382);
+            let x388 = k37 * (x234 + x232 * x112) - k0 * x236 - k45 * x384 + k3 * x137
+                - k46 * (c6 * x237 - s6 * x238);
+            let x389 = qd5 * x231 - s5 * x140;
+            let x390 = k47 * x239 - k46 * x389 - k1 * x382;
+            let x391 = k56 * x105 + k48 * x142 + s5 * x390 - c5 * x388;
+            let x392 = k0 * x139 - k45 * x233 - k1 * (x239 - x389) - k3 * (c5 * x138)
+                + k46 * (s6 * x237 + c6 * x238);
+            let x393 = k5 * x108 - x392;
+            let x394 = k48 * x108 + k5 * (x107 - x139) + k8 * x138 + c5 * x390
+                + s5 * x388;
+            let x395 = k36 * (s5 * x117) + k3 * (x128 - x152 - c5 * x121);
+            let x396 = k3 * (c4 * x147) + s4 * x395;
+            let x397 = k36 * (c5 * x117) - k3 * (x127 + x151 - s5 * x121);
+            let x398 = k37 * x117 - k0 * x118 - k45 * x145
+                - k46 * (c6 * x240 - s6 * x241);
+            let x399 = k47 * x119 - k1 * x121 - k46 * x144;
+            let x400 = x156 + s5 * x399 + x155 - c5 * x398;
+            let x401 = k45 * x121 - k1 * (x119 - x144) + k46 * (s6 * x240 + c6 * x241)
+                - k3 * (c5 * x131 - s5 * x137);
+            let x402 = c5 * x399 - x154 + x153 + s5 * x398;
+            let x403 = s2 * x175
+                - c2 * (k49 * x90 + k26 * x98 + k18 * x354 + k10 * x362 + x376)
+                + k11 * (-c2 * x174 - s2 * x367 + s2 * x173 + c2 * x363)
                 - s2
-                    * (k49 * x93 - k56 * x97 + k35 * x370 + k18 * x366 + k10 * x368
-                        - q3 * (k35 * x93 + k34 * x370 - s4 * x363 + c4 * x360)
-                        + c4 * x377 - s4 * x374) + c2 * x178 - k45 * (x5 * x212)
-                + x15 * x213 - x28 * x214 - x42 * x215 + x55 * x216
-                + k15 * ((x56 * x24 + x57 * x58) * x217);
-            let x406 = k53 * x100 + k19 * x356 + s4 * x377 - q3 * x365 + c4 * x374
-                + x55 * x217;
-            let x407 = (x42 * x217).value();
-            let x408 = x369 - x407;
-            let x409 = x378 + x28 * x217;
-            let x410 = x376 - x15 * x217;
-            let x411 = x372 + x5 * x217;
-            let x412 = k21 * (c2 * x97 + s2 * x98) - c2 * (k18 * x97 - x383)
+                    * (k50 * x91 - k57 * x95 + k35 * x368 + k18 * x364 + k10 * x366
+                        - q3 * (k35 * x91 + k34 * x368 - s4 * x361 + c4 * x358)
+                        + c4 * x375 - s4 * x372) + c2 * x176 - k46 * (x5 * x210)
+                + x15 * x211 - x28 * x212 - x42 * x213 + x53 * x214
+                + k15 * ((x54 * x24 + x55 * x56) * x215);
+            let x404 = k54 * x98 + k19 * x354 + s4 * x375 - q3 * x363 + c4 * x372
+                + x53 * x215;
+            let x405 = (x42 * x215).value();
+            let x406 = x367 - x405;
+            let x407 = x376 + x28 * x215;
+            let x408 = x374 - x15 * x215;
+            let x409 = x370 + x5 * x215;
+            let x410 = k21 * (c2 * x95 + s2 * x96) - c2 * (k18 * x95 - x381)
                 - s2
-                    * (k35 * x92 + k18 * x98 - k34 * x132 + k3 * (c4 * x382) - s4 * x380
-                        + x174) - k3 * (x61 * x213) + x53 * x214 - x42 * x216
-                + (k15 * (x57 * x20) + k27 * (x60 - x56 * x60)) * x217;
-            let x413 = k19 * x97 - k23 * x131 + c4 * x380 + x175
-                + k3 * (s4 * x382 + x7 * x213) - x21 * x214 + x60 * x216 - x407;
-            let x414 = (x53 * x217).value();
-            let x415 = (x21 * x216).value();
-            let x416 = x383 - x415 + x414;
-            let x417 = (x61 * x217).value();
-            let x418 = (x7 * x216).value();
-            let x419 = x382 + x418 - x417;
-            let x420 = k11 * (s2 * x389 + c2 * x388) - c2 * (x396 + k10 * x388)
+                    * (k35 * x90 + k18 * x96 - k34 * x130 - s4 * x378 + k3 * (c4 * x380)
+                        + x172) - k3 * (x59 * x211) + x51 * x212 - x42 * x214
+                + (k15 * (x55 * x20) + k14 * (x58 - x54 * x58)) * x215;
+            let x411 = k19 * x95 - k23 * x129 + c4 * x378 + x173
+                + k3 * (s4 * x380 + x7 * x211) - x21 * x212 + x58 * x214 - x405;
+            let x412 = (x51 * x215).value();
+            let x413 = (x21 * x214).value();
+            let x414 = x381 - x413 + x412;
+            let x415 = (x59 * x215).value();
+            let x416 = (x7 * x214).value();
+            let x417 = x380 + x416 - x415;
+            let x418 = k11 * (s2 * x387 + c2 * x386) - c2 * (x394 + k10 * x386)
                 - s2
-                    * (k10 * x389 + x170 + x171 + c4 * x395
-                        + q3 * (x167 - s4 * x387 + c4 * x385 - x168) - s4 * x393)
-                + k45 * (x71 * x212) + x70 * x213 - x68 * x214 + x53 * x215 + x67 * x216
-                - (k63 * x20 + k15 * (x57 * x25) - k64 * x66
-                    - k27 * (x56 * (k17 * x20 - k27 * x66))) * x217;
-            let x421 = x172 + s4 * x395 - x173 + c4 * x393 - q3 * x388
-                - k45 * (x4 * x212) - x72 * x213 + x24 * x214 - x21 * x215
-                + k27 * ((x64 - x65) * x216) + x67 * x217;
-            let x422 = x389 + x415 - x414;
-            let x423 = x396 - x24 * x216 + x68 * x217;
-            let x424 = x394 + x72 * x216 - x70 * x217;
-            let x425 = x391 - x4 * x216 + x71 * x217;
-            let x426 = k11 * (s2 * x399 + c2 * x398) - c2 * (k10 * x398 - x404)
+                    * (k10 * x387 + x168 + x169 + c4 * x393
+                        + q3 * (x165 - s4 * x385 + c4 * x383 - x166) - s4 * x391)
+                + k46 * (x69 * x210) + x68 * x211 - x66 * x212 + x51 * x213 + x65 * x214
+                - (k64 * x20 + k15 * (x55 * x25) - k65 * x64
+                    - k14 * (x54 * (k25 * x20 - k14 * x64))) * x215;
+            let x419 = x170 + s4 * x393 - x171 + c4 * x391 - q3 * x386
+                - k46 * (x4 * x210) - x70 * x211 + x24 * x212 - x21 * x213
+                + k14 * ((x62 - x63) * x214) + x65 * x215;
+            let x420 = x387 + x413 - x412;
+            let x421 = x394 - x24 * x214 + x66 * x215;
+            let x422 = x392 + x70 * x214 - x68 * x215;
+            let x423 = x389 - x4 * x214 + x69 * x215;
+            let x424 = k11 * (s2 * x397 + c2 * x396) - c2 * (k10 * x396 - x402)
                 - s2
-                    * (k10 * x399 + c4 * x403 - q3 * (c4 * x397 - k3 * (s4 * x149))
-                        + s4 * x402) - k45 * (x14 * x212) + x85 * x213 - x84 * x214
-                + k3 * (x61 * x215) + x83 * x216
-                - (k62 * x6 + k15 * (x57 * x81) - k27 * (x74 - x80 + x56 * (x74 + x80)))
-                    * x217;
-            let x427 = q3 * x398 - s4 * x403 + c4 * x402 + k45 * (x6 * x212) - x87 * x213
-                - x86 * x214 + k3 * (x7 * x215) + (k36 * x73 + k27 * (x78 + x79)) * x216
-                - x83 * x217;
-            let x428 = x399 - k3 * (-c5 * x213 - x418 + x417);
-            let x429 = x404 - k45 * (s5 * x212) + k1 * (s5 * x213) + k42 * (x17 * x214)
-                + x86 * x216 - x84 * x217;
-            let x430 = s5 * x214;
-            let x431 = x403 + k1 * x430 - k3 * (c5 * x215) + x87 * x216 + x85 * x217;
-            let x432 = x146 + x430 + x6 * x216 + x14 * x217;
-            let x433 = x181 - x180 * x186;
-            let x434 = x182 - x180 * x187 - x433 * x193;
-            let x435 = x183 - x180 * x188 - x433 * x194 - x434 * x200;
-            let x436 = x184 - x180 * x189 - x433 * x195 - x434 * x201 - x435 * x207;
-            let x437 = x187 - x186 * x193;
-            let x438 = x188 - x186 * x194 - x437 * x200;
-            let x439 = x189 - x186 * x195 - x437 * x201 - x438 * x207;
-            let x440 = x194 - x193 * x200;
-            let x441 = x195 - x193 * x201 - x440 * x207;
-            let x442 = x201 - x200 * x207;
-            let x443 = k65 / pivot2;
-            let x444 = k65 / pivot3;
-            let x445 = k65 / pivot4;
-            let x446 = k65 / pivot5;
-            let minv66 = k65 / pivot6;
-            let minv11 = k65 / pivot1 + x180 * x180 * x443 + x433 * x433 * x444
-                + x434 * x434 * x445 + x435 * x435 * x446 + x436 * x436 * minv66;
-            let x447 = x180 * x443 - x186 * x433 * x444 - x434 * x437 * x445
-                - x435 * x438 * x446 - x436 * x439 * minv66;
-            let minv12 = -x447;
-            let minv22 = x443 + x186 * x186 * x444 + x437 * x437 * x445
-                + x438 * x438 * x446 + x439 * x439 * minv66;
-            let x448 = x433 * x444 - x193 * x434 * x445 - x435 * x440 * x446
-                - x436 * x441 * minv66;
-            let minv13 = -x448;
-            let x449 = x186 * x444 - x193 * x437 * x445 - x438 * x440 * x446
-                - x439 * x441 * minv66;
-            let minv23 = -x449;
-            let minv33 = x444 + x193 * x193 * x445 + x440 * x440 * x446
-                + x441 * x441 * minv66;
-            let x450 = x434 * x445 - x200 * x435 * x446 - x436 * x442 * minv66;
-            let minv14 = -x450;
-            let x451 = x437 * x445 - x200 * x438 * x446 - x439 * x442 * minv66;
-            let minv24 = -x451;
-            let x452 = x193 * x445 - x200 * x440 * x446 - x441 * x442 * minv66;
-            let minv34 = -x452;
-            let minv44 = x445 + x200 * x200 * x446 + x442 * x442 * minv66;
-            let x453 = x435 * x446 - x207 * x436 * minv66;
-            let minv15 = -x453;
-            let x454 = x438 * x446 - x207 * x439 * minv66;
-            let minv25 = -x454;
-            let x455 = x440 * x446 - x207 * x441 * minv66;
-            let minv35 = -x455;
-            let x456 = x200 * x446 - x207 * x442 * minv66;
-            let minv45 = -x456;
-            let minv55 = x446 + x207 * x207 * minv66;
-            let x457 = x436 * minv66;
-            let minv16 = -x457;
-            let x458 = x439 * minv66;
-            let minv26 = -x458;
-            let x459 = x441 * minv66;
-            let minv36 = -x459;
-            let x460 = x442 * minv66;
-            let minv46 = -x460;
-            let x461 = x207 * minv66;
-            let minv56 = -x461;
-            let dqdd_dq12 = x447 * x406 + x448 * x408 - x450 * x409 - x453 * x410
-                - minv11 * x405 - k45 * (x457 * x411);
-            let dqdd_dq13 = x447 * x413 - k23 * (x98 * x448) + x450 * x416
-                - minv11 * x412 + k3 * (x453 * x419);
-            let dqdd_dq14 = minv11 * x420 + x448 * x422 + x450 * x423 + x453 * x424
-                - x447 * x421 - k45 * (x457 * x425);
-            let dqdd_dq15 = x450 * x429 + x453 * x431 - minv11 * x426 - x447 * x427
-                - k45 * (x457 * x432) - x448 * x428;
-            let dqdd_dq22 = x449 * x408 - minv22 * x406 - x451 * x409 - x454 * x410
-                + x447 * x405 - k45 * (x458 * x411);
-            let dqdd_dq23 = x447 * x412 - k23 * (x98 * x449) + x451 * x416
-                - minv22 * x413 + k3 * (x454 * x419);
-            let dqdd_dq24 = minv22 * x421 + x449 * x422 + x451 * x423 + x454 * x424
-                - x447 * x420 - k45 * (x458 * x425);
-            let dqdd_dq25 = x447 * x426 + minv22 * x427 + x451 * x429 + x454 * x431
-                - k45 * (x458 * x432) - x449 * x428;
-            let dqdd_dq32 = x449 * x406 - minv33 * x408 - x452 * x409 - x455 * x410
-                + x448 * x405 - k45 * (x459 * x411);
-            let dqdd_dq33 = k23 * (x98 * minv33) + x448 * x412 + x449 * x413
-                + x452 * x416 + k3 * (x455 * x419);
-            let dqdd_dq34 = x452 * x423 + x455 * x424 - x448 * x420 - x449 * x421
-                - minv33 * x422 - k45 * (x459 * x425);
-            let dqdd_dq35 = x448 * x426 + x452 * x429 + x455 * x431 - x449 * x427
-                - k45 * (x459 * x432) + minv33 * x428;
-            let dqdd_dq42 = x451 * x406 + x452 * x408 + minv44 * x409 - x456 * x410
-                + x450 * x405 - k45 * (x460 * x411);
-            let dqdd_dq43 = x450 * x412 - k23 * (x98 * x452) + x451 * x413
-                - minv44 * x416 + k3 * (x456 * x419);
-            let dqdd_dq44 = x452 * x422 + x456 * x424 - x450 * x420 - x451 * x421
-                - minv44 * x423 - k45 * (x460 * x425);
-            let dqdd_dq45 = x450 * x426 + x456 * x431 - x451 * x427 - minv44 * x429
-                - k45 * (x460 * x432) - x452 * x428;
-            let dqdd_dq52 = x454 * x406 + x455 * x408 + minv55 * x410 - x456 * x409
-                + x453 * x405 - k45 * (x461 * x411);
-            let dqdd_dq53 = x453 * x412 - k23 * (x98 * x455) + x454 * x413 + x456 * x416
-                - k3 * (minv55 * x419);
-            let dqdd_dq54 = x455 * x422 + x456 * x423 - x453 * x420 - x454 * x421
-                - minv55 * x424 - k45 * (x461 * x425);
-            let dqdd_dq55 = x453 * x426 + x456 * x429 - x454 * x427 - minv55 * x431
-                - k45 * (x461 * x432) - x455 * x428;
-            let dqdd_dq62 = x458 * x406 + x459 * x408 - x460 * x409 - x461 * x410
-                + x457 * x405 + k45 * (minv66 * x411);
-            let dqdd_dq63 = x457 * x412 - k23 * (x98 * x459) + x458 * x413 + x460 * x416
-                + k3 * (x461 * x419);
-            let dqdd_dq64 = x459 * x422 + x460 * x423 + x461 * x424 - x457 * x420
-                - x458 * x421 + k45 * (minv66 * x425);
-            let dqdd_dq65 = x457 * x426 + x460 * x429 + x461 * x431 - x458 * x427
-                + k45 * (minv66 * x432) - x459 * x428;
-            let dqdd_dqd11 = x284 * minv11 + x268 * x448 - x350 * x447 - x283 * x450
-                - x281 * x453 - k45 * (x277 * x457);
-            let dqdd_dqd12 = x314 * minv11 + x301 * x448 - x351 * x447 - x313 * x450
-                - x311 * x453 - k45 * (x307 * x457);
-            let dqdd_dqd13 = x316 * minv11 + x315 * x450 - x352 * x447
-                - k36 * (x233 * x453);
-            let dqdd_dqd14 = x336 * minv11 + x353 * x447 + x335 * x450 + x334 * x453
-                - x326 * x448 - k45 * (x331 * x457);
-            let dqdd_dqd15 = x343 * x450 - x344 * minv11 - x354 * x447
-                - k36 * (x323 * x448) + k45 * (x342 * x453 - x113 * x457);
-            let dqdd_dqd16 = k45
-                * (x349 * minv11 + x347 * x453 - x355 * x447 - x348 * x450);
-            let dqdd_dqd21 = x350 * minv22 + x268 * x449 - x284 * x447 - x283 * x451
-                - x281 * x454 - k45 * (x277 * x458);
-            let dqdd_dqd22 = x351 * minv22 + x301 * x449 - x314 * x447 - x313 * x451
-                - x311 * x454 - k45 * (x307 * x458);
-            let dqdd_dqd23 = x352 * minv22 + x315 * x451 - x316 * x447
-                - k36 * (x233 * x454);
-            let dqdd_dqd24 = x335 * x451 + x334 * x454 - x336 * x447 - x353 * minv22
-                - x326 * x449 - k45 * (x331 * x458);
-            let dqdd_dqd25 = x344 * x447 + x354 * minv22 + x343 * x451
-                - k36 * (x323 * x449) + k45 * (x342 * x454 - x113 * x458);
-            let dqdd_dqd26 = -k45
-                * (x349 * x447 + x348 * x451 - x355 * minv22 - x347 * x454);
-            let dqdd_dqd31 = -x284 * x448 - x350 * x449 - x268 * minv33 - x283 * x452
-                - x281 * x455 - k45 * (x277 * x459);
-            let dqdd_dqd32 = -x314 * x448 - x351 * x449 - x301 * minv33 - x313 * x452
-                - x311 * x455 - k45 * (x307 * x459);
-            let dqdd_dqd33 = x315 * x452 - x316 * x448 - x352 * x449
-                - k36 * (x233 * x455);
-            let dqdd_dqd34 = x353 * x449 + x326 * minv33 + x335 * x452 + x334 * x455
-                - x336 * x448 - k45 * (x331 * x459);
-            let dqdd_dqd35 = x344 * x448 + x343 * x452 - x354 * x449
-                + k36 * (x323 * minv33) + k45 * (x342 * x455 - x113 * x459);
-            let dqdd_dqd36 = -k45
-                * (x349 * x448 + x355 * x449 + x348 * x452 - x347 * x455);
-            let dqdd_dqd41 = x268 * x452 + x283 * minv44 - x284 * x450 - x350 * x451
-                - x281 * x456 - k45 * (x277 * x460);
-            let dqdd_dqd42 = x301 * x452 + x313 * minv44 - x314 * x450 - x351 * x451
-                - x311 * x456 - k45 * (x307 * x460);
-            let dqdd_dqd43 = -x316 * x450 - x352 * x451 - x315 * minv44
-                - k36 * (x233 * x456);
-            let dqdd_dqd44 = x353 * x451 + x334 * x456 - x336 * x450 - x326 * x452
-                - x335 * minv44 - k45 * (x331 * x460);
-            let dqdd_dqd45 = x344 * x450 - x354 * x451 - x343 * minv44
-                - k36 * (x323 * x452) + k45 * (x342 * x456 - x113 * x460);
-            let dqdd_dqd46 = -k45
-                * (x349 * x450 + x355 * x451 - x348 * minv44 - x347 * x456);
-            let dqdd_dqd51 = x268 * x455 + x281 * minv55 - x284 * x453 - x350 * x454
-                - x283 * x456 - k45 * (x277 * x461);
-            let dqdd_dqd52 = x301 * x455 + x311 * minv55 - x314 * x453 - x351 * x454
-                - x313 * x456 - k45 * (x307 * x461);
-            let dqdd_dqd53 = x315 * x456 - x316 * x453 - x352 * x454
-                + k36 * (x233 * minv55);
-            let dqdd_dqd54 = x353 * x454 + x335 * x456 - x336 * x453 - x326 * x455
-                - x334 * minv55 - k45 * (x331 * x461);
-            let dqdd_dqd55 = x344 * x453 + x343 * x456 - x354 * x454
-                - k36 * (x323 * x455) - k45 * (x113 * x461 + x342 * minv55);
-            let dqdd_dqd56 = -k45
-                * (x349 * x453 + x355 * x454 + x348 * x456 + x347 * minv55);
-            let dqdd_dqd61 = x268 * x459 + k45 * (x277 * minv66) - x284 * x457
-                - x350 * x458 - x283 * x460 - x281 * x461;
-            let dqdd_dqd62 = x301 * x459 + k45 * (x307 * minv66) - x314 * x457
-                - x351 * x458 - x313 * x460 - x311 * x461;
-            let dqdd_dqd63 = x315 * x460 - x316 * x457 - x352 * x458
-                - k36 * (x233 * x461);
-            let dqdd_dqd64 = x353 * x458 + x335 * x460 + x334 * x461
-                + k45 * (x331 * minv66) - x336 * x457 - x326 * x459;
-            let dqdd_dqd65 = x344 * x457 + x343 * x460 - x354 * x458
-                - k36 * (x323 * x459) + k45 * (x113 * minv66 + x342 * x461);
-            let dqdd_dqd66 = -k45
-                * (x349 * x457 + x355 * x458 + x348 * x460 - x347 * x461);
+                    * (k10 * x397 + c4 * x401 - q3 * (c4 * x395 - k3 * (s4 * x147))
+                        + s4 * x400) - k46 * (x14 * x210) + x83 * x211 - x82 * x212
+                + k3 * (x59 * x213) + x81 * x214
+                - (k63 * x6 + k15 * (x55 * x79) - k14 * (x72 - x78 + x54 * (x72 + x78)))
+                    * x215;
+            let x425 = q3 * x396 - s4 * x401 + c4 * x400 + k46 * (x6 * x210) - x85 * x211
+                - x84 * x212 + k3 * (x7 * x213) + (k36 * x71 + x76 + x77) * x214
+                - x81 * x215;
+            let x426 = x397 - k3 * (-c5 * x211 - x416 + x415);
+            let x427 = x402 - k46 * (s5 * x210) + k1 * (s5 * x211) + k43 * (x17 * x212)
+                + x84 * x214 - x82 * x215;
+            let x428 = s5 * x212;
+            let x429 = x401 + k1 * x428 - k3 * (c5 * x213) + x85 * x214 + x83 * x215;
+            let x430 = x144 + x428 + x6 * x214 + x14 * x215;
+            let x431 = x179 - x178 * x184;
+            let x432 = x180 - x178 * x185 - x431 * x191;
+            let x433 = x181 - x178 * x186 - x431 * x192 - x432 * x198;
+            let x434 = x182 - x178 * x187 - x431 * x193 - x432 * x199 - x433 * x205;
+            let x435 = x185 - x184 * x191;
+            let x436 = x186 - x184 * x192 - x435 * x198;
+            let x437 = x187 - x184 * x193 - x435 * x199 - x436 * x205;
+            let x438 = x192 - x191 * x198;
+            let x439 = x193 - x191 * x199 - x438 * x205;
+            let x440 = x199 - x198 * x205;
+            let x441 = k66 / pivot2;
+            let x442 = k66 / pivot3;
+            let x443 = k66 / pivot4;
+            let x444 = k66 / pivot5;
+            let minv66 = k66 / pivot6;
+            let minv11 = k66 / pivot1 + x178 * x178 * x441 + x431 * x431 * x442
+                + x432 * x432 * x443 + x433 * x433 * x444 + x434 * x434 * minv66;
+            let x445 = x178 * x441 - x184 * x431 * x442 - x432 * x435 * x443
+                - x433 * x436 * x444 - x434 * x437 * minv66;
+            let minv12 = -x445;
+            let minv22 = x441 + x184 * x184 * x442 + x435 * x435 * x443
+                + x436 * x436 * x444 + x437 * x437 * minv66;
+            let x446 = x431 * x442 - x191 * x432 * x443 - x433 * x438 * x444
+                - x434 * x439 * minv66;
+            let minv13 = -x446;
+            let x447 = x184 * x442 - x191 * x435 * x443 - x436 * x438 * x444
+                - x437 * x439 * minv66;
+            let minv23 = -x447;
+            let minv33 = x442 + x191 * x191 * x443 + x438 * x438 * x444
+                + x439 * x439 * minv66;
+            let x448 = x432 * x443 - x198 * x433 * x444 - x434 * x440 * minv66;
+            let minv14 = -x448;
+            let x449 = x435 * x443 - x198 * x436 * x444 - x437 * x440 * minv66;
+            let minv24 = -x449;
+            let x450 = x191 * x443 - x198 * x438 * x444 - x439 * x440 * minv66;
+            let minv34 = -x450;
+            let minv44 = x443 + x198 * x198 * x444 + x440 * x440 * minv66;
+            let x451 = x433 * x444 - x205 * x434 * minv66;
+            let minv15 = -x451;
+            let x452 = x436 * x444 - x205 * x437 * minv66;
+            let minv25 = -x452;
+            let x453 = x438 * x444 - x205 * x439 * minv66;
+            let minv35 = -x453;
+            let x454 = x198 * x444 - x205 * x440 * minv66;
+            let minv45 = -x454;
+            let minv55 = x444 + x205 * x205 * minv66;
+            let x455 = x434 * minv66;
+            let minv16 = -x455;
+            let x456 = x437 * minv66;
+            let minv26 = -x456;
+            let x457 = x439 * minv66;
+            let minv36 = -x457;
+            let x458 = x440 * minv66;
+            let minv46 = -x458;
+            let x459 = x205 * minv66;
+            let minv56 = -x459;
+            let dqdd_dq12 = x445 * x404 + x446 * x406 - x448 * x407 - x451 * x408
+                - minv11 * x403 - k46 * (x455 * x409);
+            let dqdd_dq13 = x445 * x411 - k23 * (x96 * x446) + x448 * x414
+                - minv11 * x410 + k3 * (x451 * x417);
+            let dqdd_dq14 = minv11 * x418 + x446 * x420 + x448 * x421 + x451 * x422
+                - x445 * x419 - k46 * (x455 * x423);
+            let dqdd_dq15 = x448 * x427 + x451 * x429 - minv11 * x424 - x445 * x425
+                - k46 * (x455 * x430) - x446 * x426;
+            let dqdd_dq22 = x447 * x406 - minv22 * x404 - x449 * x407 - x452 * x408
+                + x445 * x403 - k46 * (x456 * x409);
+            let dqdd_dq23 = x445 * x410 - k23 * (x96 * x447) + x449 * x414
+                - minv22 * x411 + k3 * (x452 * x417);
+            let dqdd_dq24 = minv22 * x419 + x447 * x420 + x449 * x421 + x452 * x422
+                - x445 * x418 - k46 * (x456 * x423);
+            let dqdd_dq25 = x445 * x424 + minv22 * x425 + x449 * x427 + x452 * x429
+                - k46 * (x456 * x430) - x447 * x426;
+            let dqdd_dq32 = x447 * x404 - minv33 * x406 - x450 * x407 - x453 * x408
+                + x446 * x403 - k46 * (x457 * x409);
+            let dqdd_dq33 = k23 * (x96 * minv33) + x446 * x410 + x447 * x411
+                + x450 * x414 + k3 * (x453 * x417);
+            let dqdd_dq34 = x450 * x421 + x453 * x422 - x446 * x418 - x447 * x419
+                - minv33 * x420 - k46 * (x457 * x423);
+            let dqdd_dq35 = x446 * x424 + x450 * x427 + x453 * x429 - x447 * x425
+                - k46 * (x457 * x430) + minv33 * x426;
+            let dqdd_dq42 = x449 * x404 + x450 * x406 + minv44 * x407 - x454 * x408
+                + x448 * x403 - k46 * (x458 * x409);
+            let dqdd_dq43 = x448 * x410 - k23 * (x96 * x450) + x449 * x411
+                - minv44 * x414 + k3 * (x454 * x417);
+            let dqdd_dq44 = x450 * x420 + x454 * x422 - x448 * x418 - x449 * x419
+                - minv44 * x421 - k46 * (x458 * x423);
+            let dqdd_dq45 = x448 * x424 + x454 * x429 - x449 * x425 - minv44 * x427
+                - k46 * (x458 * x430) - x450 * x426;
+            let dqdd_dq52 = x452 * x404 + x453 * x406 + minv55 * x408 - x454 * x407
+                + x451 * x403 - k46 * (x459 * x409);
+            let dqdd_dq53 = x451 * x410 - k23 * (x96 * x453) + x452 * x411 + x454 * x414
+                - k3 * (minv55 * x417);
+            let dqdd_dq54 = x453 * x420 + x454 * x421 - x451 * x418 - x452 * x419
+                - minv55 * x422 - k46 * (x459 * x423);
+            let dqdd_dq55 = x451 * x424 + x454 * x427 - x452 * x425 - minv55 * x429
+                - k46 * (x459 * x430) - x453 * x426;
+            let dqdd_dq62 = x456 * x404 + x457 * x406 - x458 * x407 - x459 * x408
+                + x455 * x403 + k46 * (minv66 * x409);
+            let dqdd_dq63 = x455 * x410 - k23 * (x96 * x457) + x456 * x411 + x458 * x414
+                + k3 * (x459 * x417);
+            let dqdd_dq64 = x457 * x420 + x458 * x421 + x459 * x422 - x455 * x418
+                - x456 * x419 + k46 * (minv66 * x423);
+            let dqdd_dq65 = x455 * x424 + x458 * x427 + x459 * x429 - x456 * x425
+                + k46 * (minv66 * x430) - x457 * x426;
+            let dqdd_dqd11 = x282 * minv11 + x266 * x446 - x348 * x445 - x281 * x448
+                - x279 * x451 - k46 * (x275 * x455);
+            let dqdd_dqd12 = x312 * minv11 + x299 * x446 - x349 * x445 - x311 * x448
+                - x309 * x451 - k46 * (x305 * x455);
+            let dqdd_dqd13 = x314 * minv11 + x313 * x448 - x350 * x445
+                - k36 * (x231 * x451);
+            let dqdd_dqd14 = x334 * minv11 + x351 * x445 + x333 * x448 + x332 * x451
+                - x324 * x446 - k46 * (x329 * x455);
+            let dqdd_dqd15 = x341 * x448 - x342 * minv11 - x352 * x445
+                - k36 * (x321 * x446) + k46 * (x340 * x451 - x111 * x455);
+            let dqdd_dqd16 = k46
+                * (x347 * minv11 + x345 * x451 - x353 * x445 - x346 * x448);
+            let dqdd_dqd21 = x348 * minv22 + x266 * x447 - x282 * x445 - x281 * x449
+                - x279 * x452 - k46 * (x275 * x456);
+            let dqdd_dqd22 = x349 * minv22 + x299 * x447 - x312 * x445 - x311 * x449
+                - x309 * x452 - k46 * (x305 * x456);
+            let dqdd_dqd23 = x350 * minv22 + x313 * x449 - x314 * x445
+                - k36 * (x231 * x452);
+            let dqdd_dqd24 = x333 * x449 + x332 * x452 - x334 * x445 - x351 * minv22
+                - x324 * x447 - k46 * (x329 * x456);
+            let dqdd_dqd25 = x342 * x445 + x352 * minv22 + x341 * x449
+                - k36 * (x321 * x447) + k46 * (x340 * x452 - x111 * x456);
+            let dqdd_dqd26 = -k46
+                * (x347 * x445 + x346 * x449 - x353 * minv22 - x345 * x452);
+            let dqdd_dqd31 = -x282 * x446 - x348 * x447 - x266 * minv33 - x281 * x450
+                - x279 * x453 - k46 * (x275 * x457);
+            let dqdd_dqd32 = -x312 * x446 - x349 * x447 - x299 * minv33 - x311 * x450
+                - x309 * x453 - k46 * (x305 * x457);
+            let dqdd_dqd33 = x313 * x450 - x314 * x446 - x350 * x447
+                - k36 * (x231 * x453);
+            let dqdd_dqd34 = x351 * x447 + x324 * minv33 + x333 * x450 + x332 * x453
+                - x334 * x446 - k46 * (x329 * x457);
+            let dqdd_dqd35 = x342 * x446 + x341 * x450 - x352 * x447
+                + k36 * (x321 * minv33) + k46 * (x340 * x453 - x111 * x457);
+            let dqdd_dqd36 = -k46
+                * (x347 * x446 + x353 * x447 + x346 * x450 - x345 * x453);
+            let dqdd_dqd41 = x266 * x450 + x281 * minv44 - x282 * x448 - x348 * x449
+                - x279 * x454 - k46 * (x275 * x458);
+            let dqdd_dqd42 = x299 * x450 + x311 * minv44 - x312 * x448 - x349 * x449
+                - x309 * x454 - k46 * (x305 * x458);
+            let dqdd_dqd43 = -x314 * x448 - x350 * x449 - x313 * minv44
+                - k36 * (x231 * x454);
+            let dqdd_dqd44 = x351 * x449 + x332 * x454 - x334 * x448 - x324 * x450
+                - x333 * minv44 - k46 * (x329 * x458);
+            let dqdd_dqd45 = x342 * x448 - x352 * x449 - x341 * minv44
+                - k36 * (x321 * x450) + k46 * (x340 * x454 - x111 * x458);
+            let dqdd_dqd46 = -k46
+                * (x347 * x448 + x353 * x449 - x346 * minv44 - x345 * x454);
+            let dqdd_dqd51 = x266 * x453 + x279 * minv55 - x282 * x451 - x348 * x452
+                - x281 * x454 - k46 * (x275 * x459);
+            let dqdd_dqd52 = x299 * x453 + x309 * minv55 - x312 * x451 - x349 * x452
+                - x311 * x454 - k46 * (x305 * x459);
+            let dqdd_dqd53 = x313 * x454 - x314 * x451 - x350 * x452
+                + k36 * (x231 * minv55);
+            let dqdd_dqd54 = x351 * x452 + x333 * x454 - x334 * x451 - x324 * x453
+                - x332 * minv55 - k46 * (x329 * x459);
+            let dqdd_dqd55 = x342 * x451 + x341 * x454 - x352 * x452
+                - k36 * (x321 * x453) - k46 * (x111 * x459 + x340 * minv55);
+            let dqdd_dqd56 = -k46
+                * (x347 * x451 + x353 * x452 + x346 * x454 + x345 * minv55);
+            let dqdd_dqd61 = x266 * x457 + k46 * (x275 * minv66) - x282 * x455
+                - x348 * x456 - x281 * x458 - x279 * x459;
+            let dqdd_dqd62 = x299 * x457 + k46 * (x305 * minv66) - x312 * x455
+                - x349 * x456 - x311 * x458 - x309 * x459;
+            let dqdd_dqd63 = x313 * x458 - x314 * x455 - x350 * x456
+                - k36 * (x231 * x459);
+            let dqdd_dqd64 = x351 * x456 + x333 * x458 + x332 * x459
+                + k46 * (x329 * minv66) - x334 * x455 - x324 * x457;
+            let dqdd_dqd65 = x342 * x455 + x341 * x458 - x352 * x456
+                - k36 * (x321 * x457) + k46 * (x111 * minv66 + x340 * x459);
+            let dqdd_dqd66 = -k46
+                * (x347 * x455 + x353 * x456 + x346 * x458 - x345 * x459);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -3598,7 +3585,7 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 349 additions, 527 multiplications, 0 divisions, 0 square roots, 8 sines and cosines, 6 signs.
+    /// Straight-line code: 345 additions, 527 multiplications, 0 divisions, 0 square roots, 8 sines and cosines, 6 signs.
     #[inline]
     fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -3639,6 +3626,7 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
             let k3: Value<Real, F> = Value::constant(0.0203);
             let k4: Value<Real, F> = Value::constant(0.0406);
             let k5: Value<Real, F> = Value::constant(0.00041208999999999994);
+            let k6: Value<Real, F> = Value::constant(0.13369999999999999);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -3798,108 +3786,104 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
             let x151 = s4 * x37;
             let x152 = x150 - s4 * x36;
             let x153 = x151 + c4 * x36;
-            let x154 = c2 * x149;
-            let x155 = x144 + c4 * x52;
-            let x156 = c2 * x152;
-            let x157 = qd4.sign();
-            let x158 = s5 * x72;
-            let x159 = c5 * x72;
-            let x160 = c5 * x65 - x158;
-            let x161 = x159 + s5 * x65;
-            let x162 = s4 * x71;
-            let x163 = c4 * x71;
-            let x164 = c5 * x77;
-            let x165 = s5 * x77;
-            let x166 = s5 * x84 + x164;
-            let x167 = x165 - c5 * x84;
-            let x168 = c5 * x80 - s5 * x81;
-            let x169 = s5 * x80 + c5 * x81;
-            let x170 = c5 * x73;
-            let x171 = s5 * x73;
-            let x172 = x158 + x170;
-            let x173 = x159 - x171;
-            let x174 = x117 - c5 * x83;
-            let x175 = s5 * x83 + x116;
-            let x176 = x170 + s5 * x66;
-            let x177 = x171 - c5 * x66;
-            let x178 = c5 * x74 + x165;
-            let x179 = x164 - s5 * x74;
-            let x180 = s5 * x37;
-            let x181 = c5 * x37;
-            let x182 = s4 * x178 - c4 * x80;
-            let x183 = c5 * x76 + s5 * x79;
-            let x184 = s5 * x76 - c5 * x79;
-            let x185 = c5 * x63;
-            let x186 = s5 * x63;
-            let x187 = x185 + s5 * x62;
-            let x188 = x186 - c5 * x62;
-            let x189 = c4 * x82 + s4 * x183;
-            let x190 = x116 - s5 * x78;
-            let x191 = c5 * x78 + x117;
-            let x192 = c4 * x81 + s4 * x190;
-            let x193 = x150 + s4 * x188;
-            let x194 = c2 * x193;
-            let x195 = qd5.sign();
-            let x196 = x113 - c6 * x91;
-            let x197 = x115 + s6 * x91;
-            let x198 = s5 * x97;
-            let x199 = c5 * x97;
-            let x200 = x198 + c5 * x196;
-            let x201 = s5 * x196 - x199;
-            let x202 = c6 * x106 + s6 * x107;
-            let x203 = s6 * x106 - c6 * x107;
-            let x204 = s5 * x111 + c5 * x202;
-            let x205 = s5 * x202 - c5 * x111;
-            let x206 = c6 * x103;
-            let x207 = s6 * x103;
-            let x208 = s6 * x110 + x206;
-            let x209 = x207 - c6 * x110;
-            let x210 = c5 * x208 - s5 * x105;
-            let x211 = c5 * x105 + s5 * x208;
-            let x212 = x112 + s6 * x92;
-            let x213 = x114 - c6 * x92;
-            let x214 = x198 + c5 * x212;
-            let x215 = x199 - s5 * x212;
-            let x216 = s6 * x101;
-            let x217 = c6 * x101;
-            let x218 = c6 * x109 - x216;
-            let x219 = s6 * x109 + x217;
-            let x220 = s5 * x102 + c5 * x218;
-            let x221 = s5 * x218 - c5 * x102;
-            let x222 = x112 - x113;
-            let x223 = x114 + x115;
-            let x224 = s5 * x93 + c5 * x222;
-            let x225 = s5 * x222 - c5 * x93;
-            let x226 = c6 * x100 + x207;
-            let x227 = x206 - s6 * x100;
-            let x228 = s6 * x63;
-            let x229 = c6 * x63;
-            let x230 = s5 * x106 + c5 * x226;
-            let x231 = s5 * x226 - c5 * x106;
-            let x232 = c5 * x228 + s5 * x89;
-            let x233 = s5 * x228 - c5 * x89;
-            let x234 = s4 * x230 - c4 * x227;
-            let x235 = x217 - s6 * x104;
-            let x236 = c6 * x104 + x216;
-            let x237 = s5 * x107 + c5 * x235;
-            let x238 = s5 * x235 - c5 * x107;
-            let x239 = c5 * x229 + s5 * x88;
-            let x240 = s5 * x229 - c5 * x88;
-            let x241 = c4 * x236 + s4 * x237;
-            let x242 = c6 * x102 - s6 * x105;
-            let x243 = s6 * x102 + c6 * x105;
-            let x244 = c6 * x89 - s6 * x88;
-            let x245 = s6 * x89 + c6 * x88;
-            let x246 = c5 * x242 - s5 * x108;
-            let x247 = c5 * x108 + s5 * x242;
-            let x248 = c5 * x244;
-            let x249 = s5 * x244;
-            let x250 = c4 * x243 + s4 * x246;
-            let x251 = x186 - c5 * x245;
-            let x252 = x185 + s5 * x245;
-            let x253 = c4 * x244 + s4 * x251;
-            let x254 = c2 * x253;
-            let x255 = qd6.sign();
+            let x154 = x144 + c4 * x52;
+            let x155 = qd4.sign();
+            let x156 = s5 * x72;
+            let x157 = c5 * x72;
+            let x158 = c5 * x65 - x156;
+            let x159 = x157 + s5 * x65;
+            let x160 = s4 * x71;
+            let x161 = c4 * x71;
+            let x162 = c5 * x77;
+            let x163 = s5 * x77;
+            let x164 = s5 * x84 + x162;
+            let x165 = x163 - c5 * x84;
+            let x166 = c5 * x80 - s5 * x81;
+            let x167 = s5 * x80 + c5 * x81;
+            let x168 = c5 * x73;
+            let x169 = s5 * x73;
+            let x170 = x156 + x168;
+            let x171 = x157 - x169;
+            let x172 = x117 - c5 * x83;
+            let x173 = s5 * x83 + x116;
+            let x174 = x168 + s5 * x66;
+            let x175 = x169 - c5 * x66;
+            let x176 = c5 * x74 + x163;
+            let x177 = x162 - s5 * x74;
+            let x178 = s5 * x37;
+            let x179 = c5 * x37;
+            let x180 = s4 * x176 - c4 * x80;
+            let x181 = c5 * x76 + s5 * x79;
+            let x182 = s5 * x76 - c5 * x79;
+            let x183 = c5 * x63;
+            let x184 = s5 * x63;
+            let x185 = x183 + s5 * x62;
+            let x186 = x184 - c5 * x62;
+            let x187 = c4 * x82 + s4 * x181;
+            let x188 = x116 - s5 * x78;
+            let x189 = c5 * x78 + x117;
+            let x190 = c4 * x81 + s4 * x188;
+            let x191 = x150 + s4 * x186;
+            let x192 = qd5.sign();
+            let x193 = x113 - c6 * x91;
+            let x194 = x115 + s6 * x91;
+            let x195 = s5 * x97;
+            let x196 = c5 * x97;
+            let x197 = x195 + c5 * x193;
+            let x198 = s5 * x193 - x196;
+            let x199 = c6 * x106 + s6 * x107;
+            let x200 = s6 * x106 - c6 * x107;
+            let x201 = s5 * x111 + c5 * x199;
+            let x202 = s5 * x199 - c5 * x111;
+            let x203 = c6 * x103;
+            let x204 = s6 * x103;
+            let x205 = s6 * x110 + x203;
+            let x206 = x204 - c6 * x110;
+            let x207 = c5 * x205 - s5 * x105;
+            let x208 = c5 * x105 + s5 * x205;
+            let x209 = x112 + s6 * x92;
+            let x210 = x114 - c6 * x92;
+            let x211 = x195 + c5 * x209;
+            let x212 = x196 - s5 * x209;
+            let x213 = s6 * x101;
+            let x214 = c6 * x101;
+            let x215 = c6 * x109 - x213;
+            let x216 = s6 * x109 + x214;
+            let x217 = s5 * x102 + c5 * x215;
+            let x218 = s5 * x215 - c5 * x102;
+            let x219 = x112 - x113;
+            let x220 = x114 + x115;
+            let x221 = s5 * x93 + c5 * x219;
+            let x222 = s5 * x219 - c5 * x93;
+            let x223 = c6 * x100 + x204;
+            let x224 = x203 - s6 * x100;
+            let x225 = s6 * x63;
+            let x226 = c6 * x63;
+            let x227 = s5 * x106 + c5 * x223;
+            let x228 = s5 * x223 - c5 * x106;
+            let x229 = c5 * x225 + s5 * x89;
+            let x230 = s5 * x225 - c5 * x89;
+            let x231 = s4 * x227 - c4 * x224;
+            let x232 = x214 - s6 * x104;
+            let x233 = c6 * x104 + x213;
+            let x234 = s5 * x107 + c5 * x232;
+            let x235 = s5 * x232 - c5 * x107;
+            let x236 = c5 * x226 + s5 * x88;
+            let x237 = s5 * x226 - c5 * x88;
+            let x238 = c4 * x233 + s4 * x234;
+            let x239 = c6 * x102 - s6 * x105;
+            let x240 = s6 * x102 + c6 * x105;
+            let x241 = c6 * x89 - s6 * x88;
+            let x242 = s6 * x89 + c6 * x88;
+            let x243 = c5 * x239 - s5 * x108;
+            let x244 = c5 * x108 + s5 * x239;
+            let x245 = c5 * x241;
+            let x246 = s5 * x241;
+            let x247 = c4 * x240 + s4 * x243;
+            let x248 = x184 - c5 * x242;
+            let x249 = x183 + s5 * x242;
+            let x250 = c4 * x241 + s4 * x248;
+            let x251 = qd6.sign();
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -3961,66 +3945,66 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     (s2 * (x148 + k3 * x54 + q3 * (x141 + c4 * x48))
                         - k1 * (c2 * x146 + s2 * x54) + c2 * (k3 * x146 + x37))
                         .get(),
-                    (k3 * x154 - k1 * (s2 * x56 + x154)
+                    (-k1 * (s2 * x56) - k6 * (c2 * x149)
                         + s2 * (k3 * x56 - q3 * (c4 * x50 + s4 * x53) - x153))
                         .get(),
-                    (k1 * (c2 * x155 + s2 * x55) + c2 * (x36 - k3 * x155)
+                    (k1 * (c2 * x154 + s2 * x55) + c2 * (x36 - k3 * x154)
                         - s2 * (x147 + k3 * x55 - q3 * (x145 - s4 * x52)))
                         .get(),
-                    (k3 * x156 + s2 * (k3 * x33 + q3 * x153) - k1 * (x135 + x156)).get(),
+                    (-k1 * x135 - k6 * (c2 * x152) + s2 * (k3 * x33 + q3 * x153)).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (c2 * x161 + s2 * (x163 + s4 * x160)).get(),
-                    (-c2 * x167 - s2 * (s4 * x166 - c4 * x79)).get(),
-                    (-c2 * x169 - s2 * (s4 * x168 - c4 * x85)).get(),
-                    (s2 * (s4 * x172 - c4 * x67) - c2 * x173).get(),
-                    (c2 * x175 - s2 * (c4 * x76 + s4 * x174)).get(),
-                    (-c2 * x177 - s2 * (x163 + s4 * x176)).get(),
-                    (k1 * (s2 * x179 + c2 * x182) + c2 * (x181 - k3 * x182)
+                    (c2 * x159 + s2 * (x161 + s4 * x158)).get(),
+                    (-c2 * x165 - s2 * (s4 * x164 - c4 * x79)).get(),
+                    (-c2 * x167 - s2 * (s4 * x166 - c4 * x85)).get(),
+                    (s2 * (s4 * x170 - c4 * x67) - c2 * x171).get(),
+                    (c2 * x173 - s2 * (c4 * x76 + s4 * x172)).get(),
+                    (-c2 * x175 - s2 * (x161 + s4 * x174)).get(),
+                    (k1 * (s2 * x177 + c2 * x180) + c2 * (x179 - k3 * x180)
                         - s2
-                            * (k3 * x179 + s4 * x180 - c4 * x63
-                                - q3 * (s4 * x80 + c4 * x178)))
+                            * (k3 * x177 + s4 * x178 - c4 * x63
+                                - q3 * (s4 * x80 + c4 * x176)))
                         .get(),
-                    (k1 * (c2 * x189 - s2 * x184) - c2 * (x188 + k3 * x189)
-                        + s2 * (k3 * x184 + q3 * (c4 * x183 - s4 * x82) - s4 * x187))
+                    (k1 * (c2 * x187 - s2 * x182) - c2 * (x186 + k3 * x187)
+                        + s2 * (k3 * x182 + q3 * (c4 * x181 - s4 * x82) - s4 * x185))
                         .get(),
-                    (c2 * (x180 + k3 * x192) - k1 * (c2 * x192 - s2 * x191)
+                    (c2 * (x178 + k3 * x190) - k1 * (c2 * x190 - s2 * x189)
                         - s2
-                            * (k3 * x191 - s4 * x181 - c4 * x62
-                                + q3 * (c4 * x190 - s4 * x81)))
+                            * (k3 * x189 - s4 * x179 - c4 * x62
+                                + q3 * (c4 * x188 - s4 * x81)))
                         .get(),
-                    (k3 * x194 + s2 * (k3 * x187 + q3 * (x151 - c4 * x188))
-                        - k1 * (s2 * x187 + x194))
+                    (-k1 * (s2 * x185) - k6 * (c2 * x191)
+                        + s2 * (k3 * x185 + q3 * (x151 - c4 * x186)))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-c2 * x201 - s2 * (s4 * x200 - c4 * x197)).get(),
-                    (-c2 * x205 - s2 * (c4 * x203 + s4 * x204)).get(),
-                    (-c2 * x211 - s2 * (c4 * x209 + s4 * x210)).get(),
-                    (s2 * (c4 * x213 + s4 * x214) - c2 * x215).get(),
-                    (-c2 * x221 - s2 * (c4 * x219 + s4 * x220)).get(),
-                    (-c2 * x225 - s2 * (c4 * x223 + s4 * x224)).get(),
-                    (k1 * (c2 * x234 - s2 * x231)
+                    (-c2 * x198 - s2 * (s4 * x197 - c4 * x194)).get(),
+                    (-c2 * x202 - s2 * (c4 * x200 + s4 * x201)).get(),
+                    (-c2 * x208 - s2 * (c4 * x206 + s4 * x207)).get(),
+                    (s2 * (c4 * x210 + s4 * x211) - c2 * x212).get(),
+                    (-c2 * x218 - s2 * (c4 * x216 + s4 * x217)).get(),
+                    (-c2 * x222 - s2 * (c4 * x220 + s4 * x221)).get(),
+                    (k1 * (c2 * x231 - s2 * x228)
                         + s2
-                            * (c4 * x229 + k3 * x231 - s4 * x232
-                                + q3 * (s4 * x227 + c4 * x230)) - c2 * (x233 + k3 * x234))
+                            * (c4 * x226 + k3 * x228 - s4 * x229
+                                + q3 * (s4 * x224 + c4 * x227)) - c2 * (x230 + k3 * x231))
                         .get(),
-                    (k1 * (c2 * x241 - s2 * x238)
+                    (k1 * (c2 * x238 - s2 * x235)
                         + s2
-                            * (k3 * x238 - c4 * x228 - s4 * x239
-                                + q3 * (c4 * x237 - s4 * x236)) - c2 * (x240 + k3 * x241))
+                            * (k3 * x235 - c4 * x225 - s4 * x236
+                                + q3 * (c4 * x234 - s4 * x233)) - c2 * (x237 + k3 * x238))
                         .get(),
-                    (c2 * (x249 + k3 * x250) - k1 * (c2 * x250 - s2 * x247)
+                    (c2 * (x246 + k3 * x247) - k1 * (c2 * x247 - s2 * x244)
                         - s2
-                            * (k3 * x247 - c4 * x245 - s4 * x248
-                                + q3 * (c4 * x246 - s4 * x243)))
+                            * (k3 * x244 - c4 * x242 - s4 * x245
+                                + q3 * (c4 * x243 - s4 * x240)))
                         .get(),
-                    (k3 * x254 + s2 * (k3 * x252 - q3 * (c4 * x251 - s4 * x244))
-                        - k1 * (s2 * x252 + x254))
+                    (-k1 * (s2 * x249) - k6 * (c2 * x250)
+                        + s2 * (k3 * x249 - q3 * (c4 * x248 - s4 * x241)))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4076,36 +4060,36 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     (-x142 - s4 * x40).get(),
                     (q3 * x146 - x147).get(),
                     (q3 * x149 - x152).get(),
-                    (-x148 - q3 * x155).get(),
+                    (-x148 - q3 * x154).get(),
                     (q3 * x152).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (c4 * x160 - x162).get(),
-                    (-s4 * x79 - c4 * x166).get(),
-                    (-s4 * x85 - c4 * x168).get(),
-                    (s4 * x67 + c4 * x172).get(),
-                    (s4 * x76 - c4 * x174).get(),
-                    (x162 - c4 * x176).get(),
-                    (-c4 * x180 - s4 * x63 - q3 * x182).get(),
-                    (-c4 * x187 - q3 * x189).get(),
-                    (c4 * x181 - s4 * x62 + q3 * x192).get(),
-                    (q3 * x193).get(),
+                    (c4 * x158 - x160).get(),
+                    (-s4 * x79 - c4 * x164).get(),
+                    (-s4 * x85 - c4 * x166).get(),
+                    (s4 * x67 + c4 * x170).get(),
+                    (s4 * x76 - c4 * x172).get(),
+                    (x160 - c4 * x174).get(),
+                    (-c4 * x178 - s4 * x63 - q3 * x180).get(),
+                    (-c4 * x185 - q3 * x187).get(),
+                    (c4 * x179 - s4 * x62 + q3 * x190).get(),
+                    (q3 * x191).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-s4 * x197 - c4 * x200).get(),
-                    (s4 * x203 - c4 * x204).get(),
-                    (s4 * x209 - c4 * x210).get(),
-                    (c4 * x214 - s4 * x213).get(),
-                    (s4 * x219 - c4 * x220).get(),
-                    (s4 * x223 - c4 * x224).get(),
-                    (-s4 * x229 - c4 * x232 - q3 * x234).get(),
-                    (s4 * x228 - c4 * x239 - q3 * x241).get(),
-                    (c4 * x248 - s4 * x245 + q3 * x250).get(),
-                    (q3 * x253).get(),
+                    (-s4 * x194 - c4 * x197).get(),
+                    (s4 * x200 - c4 * x201).get(),
+                    (s4 * x206 - c4 * x207).get(),
+                    (c4 * x211 - s4 * x210).get(),
+                    (s4 * x216 - c4 * x217).get(),
+                    (s4 * x220 - c4 * x221).get(),
+                    (-s4 * x226 - c4 * x229 - q3 * x231).get(),
+                    (s4 * x225 - c4 * x236 - q3 * x238).get(),
+                    (c4 * x245 - s4 * x242 + q3 * x247).get(),
+                    (q3 * x250).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4172,10 +4156,10 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-x179).get(),
-                    x184.get(),
-                    (-x191).get(),
-                    x187.get(),
+                    (-x177).get(),
+                    x182.get(),
+                    (-x189).get(),
+                    x185.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4186,10 +4170,10 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x231.get(),
-                    x238.get(),
-                    (-x247).get(),
-                    x252.get(),
+                    x228.get(),
+                    x235.get(),
+                    (-x244).get(),
+                    x249.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4248,31 +4232,31 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd4.get(),
                     qd4.get(),
-                    x157.get(),
-                    (x157 * x157).get(),
-                    x161.get(),
+                    x155.get(),
+                    (x155 * x155).get(),
+                    x159.get(),
+                    (-x165).get(),
                     (-x167).get(),
-                    (-x169).get(),
-                    (-x173).get(),
-                    x175.get(),
-                    (-x177).get(),
-                    x181.get(),
-                    (-x188).get(),
-                    x180.get(),
+                    (-x171).get(),
+                    x173.get(),
+                    (-x175).get(),
+                    x179.get(),
+                    (-x186).get(),
+                    x178.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-x201).get(),
-                    (-x205).get(),
-                    (-x211).get(),
-                    (-x215).get(),
-                    (-x221).get(),
-                    (-x225).get(),
-                    (-x233).get(),
-                    (-x240).get(),
-                    x249.get(),
+                    (-x198).get(),
+                    (-x202).get(),
+                    (-x208).get(),
+                    (-x212).get(),
+                    (-x218).get(),
+                    (-x222).get(),
+                    (-x230).get(),
+                    (-x237).get(),
+                    x246.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4346,17 +4330,17 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd5.get(),
                     qd5.get(),
-                    x195.get(),
-                    (x195 * x195).get(),
-                    (-x197).get(),
-                    x203.get(),
-                    x209.get(),
-                    (-x213).get(),
-                    x219.get(),
-                    x223.get(),
-                    (-x229).get(),
-                    x228.get(),
-                    (-x245).get(),
+                    x192.get(),
+                    (x192 * x192).get(),
+                    (-x194).get(),
+                    x200.get(),
+                    x206.get(),
+                    (-x210).get(),
+                    x216.get(),
+                    x220.get(),
+                    (-x226).get(),
+                    x225.get(),
+                    (-x242).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4444,8 +4428,8 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd6.get(),
                     qd6.get(),
-                    x255.get(),
-                    (x255 * x255).get(),
+                    x251.get(),
+                    (x251 * x251).get(),
                 ],
             )
         }
@@ -5629,7 +5613,7 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             || body::<Real, true>(q, base),
         )
     }
-    /// Straight-line code: 118 additions, 136 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 115 additions, 133 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -5693,8 +5677,9 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             let k3: Value<Real, F> = Value::constant(0.0203);
             let k4: Value<Real, F> = Value::constant(0.5);
             let k5: Value<Real, F> = Value::constant(2.0);
-            let k6: Value<Real, F> = Value::constant(0.023716);
-            let k7: Value<Real, F> = Value::constant(0.308);
+            let k6: Value<Real, F> = Value::constant(0.25);
+            let k7: Value<Real, F> = Value::constant(0.023716);
+            let k8: Value<Real, F> = Value::constant(0.308);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -5757,28 +5742,26 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             let m14 = k2 * (c2 * x38) + s2 * (q3 * x37 + x40) + c2 * (x36 - k3 * x38);
             let x41 = x21 + x32;
             let x42 = x21 - x32;
-            let x43 = k5 * (x6 * x33) + k4 * (x5 * x42);
-            let x44 = k4 * x41 - x43;
+            let x43 = x6 * x33 + k6 * (x5 * x42);
+            let x44 = k6 * x41 - x43;
             let x45 = base15 + k3 * base18 - x38;
             let x46 = base16 + x37;
             let x47 = base17 + x22;
-            let x48 = x7 - k0 * x38 + k4 * x41 + x43;
+            let x48 = k4 * x7 - k3 * x38 + k6 * x41 + x43;
             let m23 = -x46;
             let m13 = s2 * x45 - k2 * (base18 * s2);
             let x49 = x44 + x48;
             let x50 = x44 - x48;
-            let x51 = q3 * x47;
-            let x52 = base18 * (q3 * q3);
-            let x53 = x52 + k5 * x51;
-            let x54 = x7 - x52 - k5 * x51 + x53 - k0 * x38 + x36;
-            let x55 = base5 + x53 + k4 * (x49 - x50);
-            let m22 = base8 + x53 + k4 * (x49 + x50);
+            let x51 = base18 * (q3 * q3) + k5 * (q3 * x47);
+            let x52 = x7 - k0 * x38 + x36;
+            let x53 = base5 + x51 + x49 - x50;
+            let m22 = base8 + x51 + x49 + x50;
             let m12 = c2 * (base9 + k3 * x47 + q3 * x45 + x39)
                 - k2 * (c2 * (base11 + q3 * base18 + x47) - s2 * (base10 + x46))
                 - s2 * (base6 - x5 * x33 + k3 * x46 + x6 * x42);
-            let m11 = base1 + k6 * base18 - k7 * x45
+            let m11 = base1 + k7 * base18 - k8 * x45
                 - k5 * ((c2 * s2) * (base7 - q3 * x46 - x40))
-                + k4 * (x54 + x55 + (c2 * c2 - s2 * s2) * (x54 - x55));
+                + k4 * (x52 + x53 + (c2 * c2 - s2 * s2) * (x52 - x53));
             let m33 = base18 + base19;
             let m44 = base30 + x36;
             let m55 = base41 + x21;

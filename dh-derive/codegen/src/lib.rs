@@ -102,7 +102,7 @@ impl Generated {
                 let mut best = function(&model, method, &first, shape.clone(), b);
                 for other in method.alternatives(&mut model) {
                     let candidate = function(&model, method, &other, shape.clone(), b);
-                    if tuning::cost(&emit::count(&candidate)) < tuning::cost(&emit::count(&best)) {
+                    if tuning::cheaper(&emit::count(&candidate), &emit::count(&best)) {
                         best = candidate;
                     }
                 }
@@ -200,6 +200,19 @@ fn function(
             .flat_map(|&(value, floor)| [value, floor]),
     );
     let (graph, ids) = model.graph.compact(&roots);
+    // Constant factors hoisted, then compacted again, where that leaves less to compute.
+    let mut best = (graph, ids);
+    for taker in [graph::Taker::First, graph::Taker::MostUsed] {
+        let (hoisted, hoisted_ids) = best.0.hoisted(&best.1, taker);
+        let candidate = hoisted.compact(&hoisted_ids);
+        if tuning::cheaper(
+            &emit::count_nodes(&candidate.0, &candidate.1),
+            &emit::count_nodes(&best.0, &best.1),
+        ) {
+            best = candidate;
+        }
+    }
+    let (graph, ids) = best;
     let (outputs, guards) = ids.split_at(derivation.outputs.len());
     // Compaction simplifies again, and may find a pivot to be the constant it always was
     // (zero, for a joint that only repeats the motion of those before it): then the method

@@ -93,3 +93,15 @@ const EXPENSIVE_OP_WEIGHT: usize = 10;
 pub(crate) fn cost(ops: &OpCount) -> usize {
     ops.add + ops.mul + EXPENSIVE_OP_WEIGHT * (ops.trig + ops.sqrt + ops.div)
 }
+
+/// Whether code with counts `a` is to be emitted instead of code with counts `b`: it costs
+/// less, and it has no more of any one operation (fewer multiplications bought with more
+/// additions, or the reverse, are not taken: the times of the two do not compare so simply).
+pub(crate) fn cheaper(a: &OpCount, b: &OpCount) -> bool {
+    cost(a) < cost(b)
+        && a.add <= b.add
+        && a.mul <= b.mul
+        && a.div <= b.div
+        && a.sqrt <= b.sqrt
+        && a.trig <= b.trig
+}

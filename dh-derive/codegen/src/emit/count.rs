@@ -3,7 +3,7 @@
 use std::collections::HashSet;
 
 use super::Function;
-use crate::graph::{Id, Node};
+use crate::graph::{Graph, Id, Node};
 
 /// Operation counts of one function, as emitted. Negations are free; `trig` counts every
 /// sine and cosine computed: two per angle where a function has several angles (the batched
@@ -28,9 +28,13 @@ pub struct OpCount {
 
 /// Counts what the emitted code computes for `function`: every node it needs, once.
 pub fn count(function: &Function) -> OpCount {
-    let graph = &function.graph;
+    count_nodes(&function.graph, &roots(function))
+}
+
+/// Counts what computing `roots` of `graph` takes, as [`count`] does for a function.
+pub fn count_nodes(graph: &Graph, roots: &[Id]) -> OpCount {
     let mut ops = OpCount::default();
-    for id in graph.reachable(&roots(function)) {
+    for id in graph.reachable(roots) {
         match graph.node(id) {
             Node::Const(_) | Node::Var(_) => {}
             Node::Sin(_) | Node::Cos(_) => ops.trig += 1,
@@ -45,7 +49,7 @@ pub fn count(function: &Function) -> OpCount {
             }
         }
     }
-    let angles = angles(function);
+    let angles = angles(graph, roots);
     if angles > 1 {
         ops.trig = 2 * angles;
     }
@@ -55,14 +59,13 @@ pub fn count(function: &Function) -> OpCount {
 /// Whether `function` takes its sines and cosines in one batched `sin_cos` call: it has more
 /// than one angle.
 pub fn batches_trig(function: &Function) -> bool {
-    angles(function) > 1
+    angles(&function.graph, &roots(function)) > 1
 }
 
-/// The number of angles whose sine or cosine `function` uses.
-fn angles(function: &Function) -> usize {
-    let graph = &function.graph;
+/// The number of angles whose sine or cosine `roots` use.
+fn angles(graph: &Graph, roots: &[Id]) -> usize {
     let angles: HashSet<Id> = graph
-        .reachable(&roots(function))
+        .reachable(roots)
         .into_iter()
         .filter_map(|id| match graph.node(id) {
             Node::Sin(a) | Node::Cos(a) => Some(*a),

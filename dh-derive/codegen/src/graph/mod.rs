@@ -14,11 +14,13 @@ use std::collections::HashMap;
 mod algebra;
 mod compact;
 mod derivative;
+mod hoist;
 #[cfg(test)]
 mod tests;
 
 pub use algebra::{exact_cos, exact_sin};
 pub use derivative::Direction;
+pub use hoist::Taker;
 
 /// 1 above zero, -1 below, 0 at zero (and NaN for NaN): unlike `f64::signum`, which gives 1
 /// at zero.

@@ -118,3 +118,48 @@ fn the_rate_is_the_partials_times_the_velocities() {
     let fd = (at(h) - at(-h)) / (2.0 * h);
     assert!((fd - values[0]).abs() < 1e-8, "{fd} vs {}", values[0]);
 }
+
+/// The paper's 2R Coriolis pattern: `h = a c − b s` reaches every output through `k`.
+#[test]
+fn a_number_every_use_shares_is_hoisted() {
+    use crate::emit::count_nodes;
+    let mut g = Graph::new();
+    let q = g.var(VarKind::Q, 1);
+    let (v1, v2) = (g.var(VarKind::Qd, 0), g.var(VarKind::Qd, 1));
+    let (c, s) = (g.cos(q), g.sin(q));
+    let (ac, bs) = (g.scale(0.3, c), g.scale(1.7, s));
+    let h = g.sub(ac, bs);
+    let (x2, x1) = (g.mul(v2, h), g.mul(v1, h));
+    let c11 = g.scale(0.2, x2);
+    let inner = g.add(x2, x1);
+    let c12 = g.scale(0.2, inner);
+    let c21 = g.scale(-0.2, x1);
+    // A number that only some uses share stays where it is.
+    let other = g.scale(0.5, h);
+    for (outputs, hoisted) in [(vec![c11, c12, c21], true), (vec![c11, other], false)] {
+        let (g, outputs) = g.compact(&outputs);
+        let before = count_nodes(&g, &outputs);
+        for taker in [Taker::First, Taker::MostUsed] {
+            let (h, ids) = g.hoisted(&outputs, taker);
+            let (h, ids) = h.compact(&ids);
+            let after = count_nodes(&h, &ids);
+            match (hoisted, taker) {
+                // `h` and its two products, the outputs free: 4 multiplications, not 7.
+                (true, Taker::MostUsed) => assert_eq!((before.mul, after.mul), (7, 4)),
+                // The first factor of each product is a velocity, which cannot take it.
+                _ => assert_eq!(after.mul, before.mul, "{taker:?}"),
+            }
+            for (q0, d0, d1) in [(0.3, 1.1, -0.4), (-2.0, 0.5, 2.5)] {
+                let input = |v: Var| match (v.kind, v.index) {
+                    (VarKind::Q, _) => q0,
+                    (_, 0) => d0,
+                    _ => d1,
+                };
+                let (want, got) = (g.evaluate(&outputs, &input), h.evaluate(&ids, &input));
+                for (w, x) in want.iter().zip(&got) {
+                    assert!((w - x).abs() <= 1e-15 * w.abs().max(1.0), "{w} vs {x}");
+                }
+            }
+        }
+    }
+}
