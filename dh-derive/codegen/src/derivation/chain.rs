@@ -1,8 +1,8 @@
 //! The chain of joint frames as graph nodes: each joint's transform from its parent, and the
 //! poses of every joint and link frame and of the tool in the world frame.
 
-use dh_model::Placement;
 use dh_model::nalgebra::Matrix3;
+use dh_model::{JointKind, Placement};
 
 use super::parameters::Joint;
 use crate::graph::{Graph, Id};
@@ -67,6 +67,27 @@ impl Chain {
         let b1 = g.mul(sa, w[1]);
         let b2 = g.mul(ca, w[2]);
         [w[0], g.sub(a1, a2), g.add(b1, b2)]
+    }
+
+    /// Link `i`'s velocity `(ω, v)`, `v` that of its joint frame's origin, in joint frame
+    /// `i`, from link `i - 1`'s in its own frame and joint `i`'s rate.
+    pub(super) fn velocity_to_child(
+        &self,
+        g: &mut Graph,
+        i: usize,
+        (w, v): (V3, V3),
+        qd_i: Id,
+    ) -> (V3, V3) {
+        let p = self.origin_in_parent(g, i);
+        let wp = g.cross(w, p);
+        let vo = g.vadd(v, wp);
+        let wc = self.to_child(g, i, w);
+        let vc = self.to_child(g, i, vo);
+        let z_qd = super::newton_euler::ez_times(g, qd_i);
+        match self.joints[i].kind {
+            JointKind::Revolute => (g.vadd(wc, z_qd), vc),
+            JointKind::Prismatic => (wc, g.vadd(vc, z_qd)),
+        }
     }
 
     /// Joint frame `i`'s origin in joint frame `i-1`: `(a', -sin α' d, cos α' d)`.

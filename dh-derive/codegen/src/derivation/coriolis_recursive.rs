@@ -28,7 +28,6 @@ use dh_model::JointKind;
 use super::Model;
 use super::chain::Chain;
 use super::mass_matrix::{Composite, along_axis, composite, unit_wrench, wrench_to_parent};
-use super::newton_euler::ez_times;
 use crate::graph::{Direction, Graph, Id};
 use crate::vector::{V3, VectorAlgebra};
 
@@ -109,16 +108,7 @@ fn coriolis_matrix(g: &mut Graph, chain: &Chain, qd: &[Id]) -> Vec<Id> {
     let mut velocity: Vec<(V3, V3)> = Vec::with_capacity(n);
     let (mut w, mut u) = (zero3, zero3);
     for (i, &qd_i) in qd.iter().enumerate() {
-        let p = chain.origin_in_parent(g, i);
-        let wp = g.cross(w, p);
-        let at_origin = g.vadd(u, wp);
-        let wc = chain.to_child(g, i, w);
-        let uc = chain.to_child(g, i, at_origin);
-        let z_qd = ez_times(g, qd_i);
-        (w, u) = match chain.joints[i].kind {
-            JointKind::Revolute => (g.vadd(wc, z_qd), uc),
-            JointKind::Prismatic => (wc, g.vadd(uc, z_qd)),
-        };
+        (w, u) = chain.velocity_to_child(g, i, (w, u), qd_i);
         velocity.push((w, u));
     }
     let mut c = vec![Id(0); n * n];

@@ -1,11 +1,8 @@
 //! The kinetic and potential energies, with the spec's own (not regrouped) parameters, and the
 //! gravity torques as the potential's gradient.
 
-use dh_model::JointKind;
-
 use super::Model;
 use super::chain::{Chain, Poses};
-use super::newton_euler::ez_times;
 use crate::graph::{Direction, Graph, Id, Var, VarKind};
 use crate::vector::VectorAlgebra;
 
@@ -48,16 +45,7 @@ fn kinetic_energy(g: &mut Graph, chain: &Chain, qd: &[Id]) -> Id {
     let (mut w, mut v) = (zero3, zero3);
     let mut total = Vec::new();
     for (i, &qd_i) in qd.iter().enumerate() {
-        let p = chain.origin_in_parent(g, i);
-        let wp = g.cross(w, p);
-        let vo = g.vadd(v, wp);
-        let wc = chain.to_child(g, i, w);
-        let vc = chain.to_child(g, i, vo);
-        let z_qd = ez_times(g, qd_i);
-        match chain.joints[i].kind {
-            JointKind::Revolute => (w, v) = (g.vadd(wc, z_qd), vc),
-            JointKind::Prismatic => (w, v) = (wc, g.vadd(vc, z_qd)),
-        }
+        (w, v) = chain.velocity_to_child(g, i, (w, v), qd_i);
         let h = chain.first_moment(g, i);
         let io = chain.inertia(g, i);
         let vv = g.dot(v, v);

@@ -126,45 +126,11 @@ impl Graph {
         let mut map: HashMap<Id, Id> = HashMap::new();
         for &id in &nodes {
             let k = factor[&id];
-            let plain = |out: &mut Graph, map: &HashMap<Id, Id>, x: Id| {
-                out.scale(1.0 / factor[&x], map[&x])
+            let op = |x: Id| {
+                debug_assert_eq!(factor[&x], 1.0, "an operand used unscaled");
+                map[&x]
             };
             let new = match self.node(id).clone() {
-                Node::Const(c) => out.constant(c.get()),
-                Node::Var(v) => {
-                    let x = out.var(v.kind, v.index);
-                    out.scale(k, x)
-                }
-                Node::Sin(a) => {
-                    let a = plain(&mut out, &map, a);
-                    let x = out.sin(a);
-                    out.scale(k, x)
-                }
-                Node::Cos(a) => {
-                    let a = plain(&mut out, &map, a);
-                    let x = out.cos(a);
-                    out.scale(k, x)
-                }
-                Node::Sqrt(a) => {
-                    let a = plain(&mut out, &map, a);
-                    let x = out.sqrt(a);
-                    out.scale(k, x)
-                }
-                Node::Sign(a) => {
-                    let a = plain(&mut out, &map, a);
-                    let x = out.sign(a);
-                    out.scale(k, x)
-                }
-                Node::Atan2(y, x) => {
-                    let (y, x) = (plain(&mut out, &map, y), plain(&mut out, &map, x));
-                    let a = out.atan2(y, x);
-                    out.scale(k, a)
-                }
-                Node::Div(a, b) => {
-                    let (a, b) = (plain(&mut out, &map, a), plain(&mut out, &map, b));
-                    let q = out.div(a, b);
-                    out.scale(k, q)
-                }
                 Node::Prod(factors) => {
                     let mut rest = k;
                     let images: Vec<Id> = factors
@@ -187,6 +153,16 @@ impl Graph {
                         .collect();
                     out.factored_sum(k * constant.get(), terms)
                 }
+                // Only sums and products take a factor, and what the others use is used
+                // unscaled: they are copied as they are.
+                Node::Const(c) => out.constant(c.get()),
+                Node::Var(v) => out.var(v.kind, v.index),
+                Node::Sin(a) => out.sin(op(a)),
+                Node::Cos(a) => out.cos(op(a)),
+                Node::Sqrt(a) => out.sqrt(op(a)),
+                Node::Sign(a) => out.sign(op(a)),
+                Node::Atan2(y, x) => out.atan2(op(y), op(x)),
+                Node::Div(a, b) => out.div(op(a), op(b)),
             };
             map.insert(id, new);
         }
