@@ -104,4 +104,6 @@ pub(crate) fn cheaper(a: &OpCount, b: &OpCount) -> bool {
         && a.div <= b.div
         && a.sqrt <= b.sqrt
         && a.trig <= b.trig
+        && a.sign <= b.sign
+        && a.atan2 <= b.atan2
 }

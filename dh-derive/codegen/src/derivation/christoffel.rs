@@ -25,7 +25,8 @@ impl Model {
 /// `Γ_ijk = ½ (∂_k M_ij + ∂_j M_ik − ∂_i M_jk)` summed before it meets its velocity, so that
 /// `C_ij + C_ji = Σ_k ∂_k M_ij q̇_k = Ṁ_ij` (`Ṁ − 2C` skew-symmetric) by construction.
 /// Written as `(Ṁ + W − Wᵀ) / 2`, with `W_ij = ∂_j (M q̇)_i`, the same matrix took more
-/// operations on every bundled arm (the Panda's 1054 multiplications, against 1014 this way).
+/// operations on every bundled arm (before hoisting, the Panda's 1054 multiplications against
+/// 1014 this way).
 fn coriolis_matrix(g: &mut Graph, m: &[Id], q: &[Var], qd: &[Id]) -> Vec<Id> {
     let n = qd.len();
     // ∂M/∂q_k, memoised on the graph (symmetric, so the upper triangle is enough).

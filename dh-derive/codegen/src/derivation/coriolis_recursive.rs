@@ -28,11 +28,12 @@ use dh_model::JointKind;
 use super::Model;
 use super::chain::Chain;
 use super::mass_matrix::{Composite, along_axis, composite, unit_wrench, wrench_to_parent};
+use super::newton_euler::cross_ez;
 use crate::graph::{Direction, Graph, Id};
 use crate::vector::{V3, VectorAlgebra};
 
-/// A spatial force: the moment about the frame's origin and the force, as the mass matrix's
-/// wrenches are ordered (force first).
+/// A spatial force as the mass matrix's wrenches hold it: the force, then the moment about
+/// the frame's origin.
 type Wrench = (V3, V3);
 
 impl Model {
@@ -46,12 +47,6 @@ impl Model {
 fn ez_cross(g: &mut Graph, v: V3) -> V3 {
     let zero = g.constant(0.0);
     [g.neg(v[1]), v[0], zero]
-}
-
-/// `v × z` = `(v_y, -v_x, 0)`.
-fn cross_ez(g: &mut Graph, v: V3) -> V3 {
-    let zero = g.constant(0.0);
-    [v[1], g.neg(v[0]), zero]
 }
 
 /// The motion `(a, b)` through a composite inertia about the origin: the wrench
@@ -88,10 +83,11 @@ fn wrench_half(g: &mut Graph, a: Wrench) -> Wrench {
 /// `Ṡ_iᵀ F` for the wrench `F` in frame `i`, with `Ṡ_i` = `(ω × z, u × z)` (revolute) or
 /// `(0, ω × z)` (prismatic).
 fn rate_of_axis_dot(g: &mut Graph, kind: JointKind, (w, u): (V3, V3), (f, nn): Wrench) -> Id {
-    let wz = cross_ez(g, w);
+    let one = g.constant(1.0);
+    let wz = cross_ez(g, w, one);
     match kind {
         JointKind::Revolute => {
-            let uz = cross_ez(g, u);
+            let uz = cross_ez(g, u, one);
             let a = g.dot(wz, nn);
             let b = g.dot(uz, f);
             g.add(a, b)
@@ -116,18 +112,11 @@ fn coriolis_matrix(g: &mut Graph, chain: &Chain, qd: &[Id]) -> Vec<Id> {
     let mut momentum: Option<Wrench> = None;
     for j in (0..n).rev() {
         let kind = chain.joints[j].kind;
-        let composite = composite(g, chain, j, child.as_ref());
-        child = Some(composite);
+        let composite_j = composite(g, chain, j, child.as_ref());
+        child = Some(composite_j);
         // The composite's momentum: link j's, `(m u + ω × h, Io ω + h × u)`, and the rest's.
-        let own = {
-            let (w, u) = velocity[j];
-            let body = Composite {
-                mass: chain.mass(g, j),
-                first_moment: chain.first_moment(g, j),
-                inertia: chain.inertia(g, j),
-            };
-            inertia_times(g, &body, (w, u))
-        };
+        let link = composite(g, chain, j, None);
+        let own = inertia_times(g, &link, velocity[j]);
         let h = match momentum {
             None => own,
             Some(h) => {
@@ -136,26 +125,29 @@ fn coriolis_matrix(g: &mut Graph, chain: &Chain, qd: &[Id]) -> Vec<Id> {
             }
         };
         momentum = Some(h);
-        let f2 = unit_wrench(g, chain, j, &composite);
+        let f2 = unit_wrench(g, chain, j, &composite_j);
         // Ḟ2: the frame's motion, then the coordinates' own rate.
-        let mut f2_rate = cross_force(g, velocity[j], f2);
-        let df = f2.0.map(|x| g.derivative(x, Direction::Rate));
-        let dn = f2.1.map(|x| g.derivative(x, Direction::Rate));
-        f2_rate = wrench_add(g, f2_rate, (df, dn));
+        let moving = cross_force(g, velocity[j], f2);
+        let coordinates = (
+            f2.0.map(|x| g.derivative(x, Direction::Rate)),
+            f2.1.map(|x| g.derivative(x, Direction::Rate)),
+        );
+        let f2_rate = wrench_add(g, moving, coordinates);
         // D = I^C Ṡ + S ×* h^C.
         let (wj, uj) = velocity[j];
+        let one = g.constant(1.0);
         let (s_rate, s_cross_h) = match kind {
             JointKind::Revolute => {
-                let a = cross_ez(g, wj);
-                let b = cross_ez(g, uj);
+                let a = cross_ez(g, wj, one);
+                let b = cross_ez(g, uj, one);
                 ((a, b), (ez_cross(g, h.0), ez_cross(g, h.1)))
             }
             JointKind::Prismatic => {
-                let b = cross_ez(g, wj);
+                let b = cross_ez(g, wj, one);
                 ((zero3, b), (zero3, ez_cross(g, h.0)))
             }
         };
-        let ic_s_rate = inertia_times(g, &composite, s_rate);
+        let ic_s_rate = inertia_times(g, &composite_j, s_rate);
         let d = wrench_add(g, ic_s_rate, s_cross_h);
         let sum = wrench_add(g, f2_rate, d);
         let mut f1 = wrench_half(g, sum);

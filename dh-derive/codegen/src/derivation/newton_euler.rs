@@ -47,7 +47,7 @@ pub(super) fn ez_times(g: &mut Graph, k: Id) -> V3 {
 }
 
 /// `w × (k e_z)` = `k (w_y, -w_x, 0)`.
-fn cross_ez(g: &mut Graph, w: V3, k: Id) -> V3 {
+pub(super) fn cross_ez(g: &mut Graph, w: V3, k: Id) -> V3 {
     let x = g.mul(w[1], k);
     let y0 = g.mul(w[0], k);
     let y = g.neg(y0);

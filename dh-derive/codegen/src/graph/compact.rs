@@ -16,12 +16,7 @@ impl Graph {
     /// on which outputs are emitted together.
     pub fn compact(&self, outputs: &[Id]) -> (Graph, Vec<Id>) {
         let nodes = self.reachable(outputs);
-        let mut uses: HashMap<Id, usize> = HashMap::new();
-        for &id in &nodes {
-            for op in self.operands(id) {
-                *uses.entry(op).or_default() += 1;
-            }
-        }
+        let mut uses = self.users(&nodes);
         for &o in outputs {
             *uses.entry(o).or_default() += 1;
         }

@@ -15,7 +15,8 @@ use super::{Graph, Id, Node};
 /// by it already. Neither is best for every function; the emitter tries both.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Taker {
-    /// The first factor whose uses are not mixed.
+    /// The first factor whose uses are not mixed (an input or a sine among them, which
+    /// cannot take it: the product then keeps it).
     First,
     /// Of the sums and products that take it without a multiplication more, the one with
     /// the most users (taken once, it spares all of them).
@@ -25,16 +26,16 @@ pub enum Taker {
 /// What the uses of a node seen so far scale it by.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Uses {
-    /// All by this magnitude, this many times.
-    Scaled(f64, usize),
+    /// All by this magnitude.
+    Scaled(f64),
     /// By different magnitudes.
     Mixed,
 }
 
 fn record(uses: &mut HashMap<Id, Uses>, id: Id, scale: f64) {
     let next = match uses.get(&id) {
-        None => Uses::Scaled(scale, 1),
-        Some(Uses::Scaled(k, count)) if *k == scale => Uses::Scaled(scale, count + 1),
+        None => Uses::Scaled(scale),
+        Some(Uses::Scaled(k)) if *k == scale => Uses::Scaled(scale),
         Some(_) => Uses::Mixed,
     };
     uses.insert(id, next);
@@ -67,12 +68,7 @@ impl Graph {
     /// output's value is unchanged up to rounding.
     pub fn hoisted(&self, outputs: &[Id], taker: Taker) -> (Graph, Vec<Id>) {
         let nodes = self.reachable(outputs);
-        let mut users: HashMap<Id, usize> = HashMap::new();
-        for &id in &nodes {
-            for op in self.operands(id) {
-                *users.entry(op).or_default() += 1;
-            }
-        }
+        let users = self.users(&nodes);
         let mut uses: HashMap<Id, Uses> = HashMap::new();
         for &o in outputs {
             record(&mut uses, o, 1.0);
@@ -82,7 +78,7 @@ impl Graph {
         let mut factor: HashMap<Id, f64> = HashMap::new();
         for &id in nodes.iter().rev() {
             let k = match (self.node(id), uses.get(&id)) {
-                (node, Some(&Uses::Scaled(k, _))) if takes_freely(self, node) => k,
+                (node, Some(&Uses::Scaled(k))) if takes_freely(self, node) => k,
                 _ => 1.0,
             };
             factor.insert(id, k);
@@ -98,7 +94,7 @@ impl Graph {
                     let free = |f: &&Id| !matches!(uses.get(f), Some(Uses::Mixed));
                     let taker = factors
                         .iter()
-                        .find(|f| matches!(uses.get(f), Some(Uses::Scaled(s, _)) if *s == k))
+                        .find(|f| matches!(uses.get(f), Some(Uses::Scaled(s)) if *s == k))
                         .or_else(|| match taker {
                             Taker::First => factors.iter().find(free),
                             Taker::MostUsed => factors

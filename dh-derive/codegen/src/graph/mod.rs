@@ -235,6 +235,17 @@ impl Graph {
             .collect()
     }
 
+    /// How many of `nodes` use each node as an operand.
+    pub fn users(&self, nodes: &[Id]) -> HashMap<Id, usize> {
+        let mut users: HashMap<Id, usize> = HashMap::new();
+        for &id in nodes {
+            for op in self.operands(id) {
+                *users.entry(op).or_default() += 1;
+            }
+        }
+        users
+    }
+
     /// The direct operands of a node.
     pub fn operands(&self, id: Id) -> Vec<Id> {
         match self.node(id) {
