@@ -115,7 +115,12 @@ fn sin_cos_f64_with<const K: usize, const F: bool>(angles: [f64; K]) -> [(f64, f
                 // SAFETY: the processor has AVX2 and FMA, by the build's target or as detected.
                 return unsafe { x86::avx2::sin_cos_fma(angles) };
             }
-            return unfused_out_of_line(angles);
+            // The call gets a copy made here. Given the array itself, the compiler kept it in
+            // memory for the whole function and read the kernel's lanes back from it, one
+            // vector load from scalar stores just made: a store-forwarding stall that
+            // tripled the TwoLink's FK + Jacobian (docs/performance.md, "A stall in the
+            // default build").
+            return unfused_out_of_line(core::hint::black_box(angles));
         }
         #[cfg(target_feature = "avx2")]
         {
