@@ -9,6 +9,9 @@ use std::collections::HashMap;
 use crate::emit::OpCount;
 use crate::graph::{Graph, Id, Node};
 
+#[cfg(test)]
+mod tests;
+
 /// Switch: round once the products that several sums take ([`rounded_once`]).
 const ROUND_SHARED_PRODUCTS_ONCE: bool = true;
 
