@@ -163,3 +163,37 @@ fn a_number_every_use_shares_is_hoisted() {
         }
     }
 }
+
+/// Compaction merges a sum used once into its user, but not a sum that is also an output:
+/// that one is computed anyway, and merged it would be computed twice.
+#[test]
+fn compaction_merges_a_sum_used_once_but_not_an_output() {
+    use crate::emit::count_nodes;
+    let mut g = Graph::new();
+    let (x, y, z) = (
+        g.var(VarKind::Q, 0),
+        g.var(VarKind::Q, 1),
+        g.var(VarKind::Q, 2),
+    );
+    let s = g.add(x, y);
+    let p = g.add(s, z);
+    let (alone, ids) = g.compact(&[p]);
+    assert!(matches!(alone.node(ids[0]), Node::Sum { terms, .. } if terms.len() == 3));
+    assert_eq!(count_nodes(&alone, &ids).add, 2);
+    let (both, ids) = g.compact(&[s, p]);
+    assert!(matches!(both.node(ids[1]), Node::Sum { terms, .. } if terms.len() == 2));
+    assert_eq!(count_nodes(&both, &ids).add, 2);
+    // A sum computed anyway is merged where that alone saves work (`s - x + z` is `y + z`),
+    // not where it only moves it (`s + 2 x` as `3 x + y`: an addition and a multiplication
+    // either way).
+    let has_term = |g: &Graph, sum: Id, t: Id| matches!(g.node(sum), Node::Sum { terms, .. } if terms.iter().any(|&(u, _)| u == t));
+    let mx = g.neg(x);
+    let saves = g.sum(&[s, mx, z]);
+    let (h, ids) = g.compact(&[s, saves]);
+    assert!(!has_term(&h, ids[1], ids[0]), "s - x + z keeps s");
+    assert_eq!(count_nodes(&h, &ids).add, 2);
+    let two_x = g.scale(2.0, x);
+    let moves = g.add(s, two_x);
+    let (h, ids) = g.compact(&[s, moves]);
+    assert!(has_term(&h, ids[1], ids[0]), "s + 2x merged s");
+}
