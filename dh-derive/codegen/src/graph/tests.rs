@@ -197,3 +197,44 @@ fn compaction_merges_a_sum_used_once_but_not_an_output() {
     let (h, ids) = g.compact(&[s, moves]);
     assert!(has_term(&h, ids[1], ids[0]), "s + 2x merged s");
 }
+
+/// The counts the docs and the emitter's choices rest on: a product of n factors is n − 1
+/// multiplications, a sum of n terms n − 1 additions (one more for a constant) and one
+/// multiplication per coefficient other than ±1; each division, root, sign and arc tangent
+/// once; sines and cosines as used for one angle, two per angle for several (the batch
+/// computes both).
+#[test]
+fn operation_counts() {
+    use crate::emit::{OpCount, count_nodes};
+    let mut g = Graph::new();
+    let (x, y, z) = (
+        g.var(VarKind::Q, 0),
+        g.var(VarKind::Q, 1),
+        g.var(VarKind::Qd, 0),
+    );
+    let xy = g.mul(x, y);
+    let p = g.mul(xy, z);
+    let (two_x, minus_z, three) = (g.scale(2.0, x), g.neg(z), g.constant(3.0));
+    let s = g.sum(&[two_x, y, minus_z, three]);
+    let root = g.sqrt(s);
+    let d = g.div(p, root);
+    let (sg, a) = (g.sign(x), g.atan2(y, x));
+    let counted = count_nodes(&g, &[p, s, d, sg, a]);
+    let want = OpCount {
+        add: 3,
+        mul: 3,
+        div: 1,
+        sqrt: 1,
+        trig: 0,
+        sign: 1,
+        atan2: 1,
+    };
+    assert_eq!(counted, want);
+    let (sx, cx, sy) = (g.sin(x), g.cos(x), g.sin(y));
+    assert_eq!(count_nodes(&g, &[sx]).trig, 1);
+    assert_eq!(count_nodes(&g, &[sx, cx]).trig, 2);
+    assert_eq!(count_nodes(&g, &[sx, sy]).trig, 4);
+    assert_eq!(count_nodes(&g, &[sx, cx, sy]).trig, 4);
+    let sz = g.sin(z);
+    assert_eq!(count_nodes(&g, &[sx, sy, sz]).trig, 6);
+}
