@@ -186,7 +186,10 @@ fn compaction_merges_a_sum_used_once_but_not_an_output() {
     // A sum computed anyway is merged where that alone saves work (`s - x + z` is `y + z`),
     // not where it only moves it (`s + 2 x` as `3 x + y`: an addition and a multiplication
     // either way).
-    let has_term = |g: &Graph, sum: Id, t: Id| matches!(g.node(sum), Node::Sum { terms, .. } if terms.iter().any(|&(u, _)| u == t));
+    let has_term = |g: &Graph, sum: Id, t: Id| match g.node(sum) {
+        Node::Sum { terms, .. } => terms.iter().any(|&(u, _)| u == t),
+        _ => false,
+    };
     let mx = g.neg(x);
     let saves = g.sum(&[s, mx, z]);
     let (h, ids) = g.compact(&[s, saves]);
