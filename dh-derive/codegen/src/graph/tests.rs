@@ -43,6 +43,35 @@ fn local_algebra() {
     assert_eq!((v(ymx), v(xmy), v(nxm3)), (3.0, -3.0, -5.0));
 }
 
+/// Coulomb friction's direction: 0 at rest, unlike `f64::signum`; folded for a constant and
+/// evaluated for a variable by the same rule.
+#[test]
+fn the_sign_is_zero_at_zero() {
+    for (x, expected) in [
+        (2.5, 1.0),
+        (-0.1, -1.0),
+        (0.0, 0.0),
+        (-0.0, 0.0),
+        (1e-300, 1.0),
+    ] {
+        assert_eq!(sign(x), expected, "sign({x})");
+        let mut g = Graph::new();
+        let folded = {
+            let c = g.constant(x);
+            g.sign(c)
+        };
+        assert_eq!(g.as_const(folded), Some(expected), "folded sign({x})");
+        let v = g.var(VarKind::Qd, 0);
+        let s = g.sign(v);
+        assert_eq!(
+            g.evaluate(&[s], &|_| x),
+            vec![expected],
+            "evaluated sign({x})"
+        );
+    }
+    assert!(sign(f64::NAN).is_nan());
+}
+
 #[test]
 fn right_angles_are_exact() {
     assert_eq!(exact_cos(std::f64::consts::FRAC_PI_2), 0.0);
