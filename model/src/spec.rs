@@ -292,7 +292,8 @@ impl RobotSpec {
 }
 
 /// The most joints a description may have: longer chains than any arm's (snake robots
-/// included), where the derivation's cost, growing faster than n³, would take minutes.
+/// included): at 60 joints the expansion takes 48 s and 3.3 GB (docs/performance.md,
+/// "Expansion time").
 pub const MAX_JOINTS: usize = 32;
 
 /// The largest length accepted (m): beyond any arm, so that a unit slip or a typo is caught,

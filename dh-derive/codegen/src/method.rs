@@ -65,6 +65,16 @@ pub enum Method {
     ClosedFormIkBranch,
 }
 
+/// Beyond this many joints the Coriolis matrix is derived only by the recursive construction,
+/// and inverse dynamics is not also assembled as `M q̈ + C q̇ + G` (which takes the Christoffel
+/// form's `C`). The Christoffel symbols of `∂M/∂q` grow as about n^3.2 in nodes, the recursive
+/// construction as n². On chains of revolute joints with full inertias the Christoffel form's
+/// `C` is the one emitted up to 9 joints (and the Panda's, 994 multiplications against 1046),
+/// the recursive one from 10; at 12 they take 7101 and 4492 operations, and the assembled
+/// inverse dynamics 8086 against Newton–Euler's 1086. Deriving them past that only costs
+/// expansion time: docs/performance.md, "Expansion time".
+pub(crate) const CHRISTOFFEL_MAX_JOINTS: usize = 12;
+
 impl Method {
     /// Every method, in the order the trait declares them (and the expansion lists them). Each
     /// method's first derivation is made in this order, so a method added at the end
@@ -321,7 +331,10 @@ impl Method {
                 .concat()
                 .into(),
             Method::MassMatrix => model.mass_matrix().into(),
-            Method::CoriolisMatrix => model.coriolis_matrix().into(),
+            Method::CoriolisMatrix if model.dof <= CHRISTOFFEL_MAX_JOINTS => {
+                model.coriolis_matrix().into()
+            }
+            Method::CoriolisMatrix => model.coriolis_matrix_recursive().into(),
             Method::GravityTorques => model.gravity_torques().into(),
             Method::InverseDynamics => model.inverse_dynamics(),
             Method::ForwardDynamics => return model.forward_dynamics(),
@@ -348,10 +361,15 @@ impl Method {
     /// derived after every method's first derivation, so that an alternative added later does
     /// not renumber the nodes (and reorder the text) of the methods before it.
     pub(crate) fn alternatives(self, model: &mut Model) -> Vec<Derivation> {
+        let christoffel = model.dof <= CHRISTOFFEL_MAX_JOINTS;
         match self {
             Method::GravityTorques => vec![model.gravity_from_potential().into()],
-            Method::InverseDynamics => vec![model.inverse_dynamics_assembled().into()],
-            Method::CoriolisMatrix => vec![model.coriolis_matrix_recursive().into()],
+            Method::InverseDynamics if christoffel => {
+                vec![model.inverse_dynamics_assembled().into()]
+            }
+            Method::CoriolisMatrix if christoffel => {
+                vec![model.coriolis_matrix_recursive().into()]
+            }
             _ => Vec::new(),
         }
     }

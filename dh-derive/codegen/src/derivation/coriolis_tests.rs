@@ -11,6 +11,7 @@ use proptest::prelude::*;
 
 use crate::derivation::Model;
 use crate::graph::{Direction, Id, Var, VarKind};
+use crate::method::{CHRISTOFFEL_MAX_JOINTS, Method};
 
 /// `ids` (n × n, row-major) at `(q, q̇)`.
 fn evaluate(model: &Model, ids: &[Id], q: &[f64], qd: &[f64]) -> DMatrix<f64> {
@@ -57,5 +58,50 @@ proptest! {
     #[test]
     fn both_derivations_are_christoffel((spec, (q, qd, _)) in robot_and_state(1..=7)) {
         check(&spec, &q, &qd)?;
+    }
+}
+
+/// A chain of `n` revolute joints with full inertias and a right angle every third joint.
+fn chain(n: usize) -> RobotSpec {
+    let mut text =
+        String::from("name = \"chain\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n");
+    for i in 0..n {
+        let alpha = if i % 3 == 2 {
+            "1.5707963267948966"
+        } else {
+            "0.0"
+        };
+        text += &format!(
+            "[[link]]\na = 0.3\nd = {}\nalpha = {alpha}\nmass = 1.{i}\ncom = [-0.2, 0.01, 0.03]\n\
+             inertia = [0.01, 0.02, 0.03, 0.001, 0.002, 0.003]\n",
+            (i % 2) as f64 * 0.1
+        );
+    }
+    RobotSpec::from_toml_str(&text).unwrap()
+}
+
+/// Up to `CHRISTOFFEL_MAX_JOINTS` the Coriolis matrix is first derived as the Christoffel
+/// form, the recursive construction its alternative, and inverse dynamics is also assembled
+/// from `C`; past it the recursive construction is the only derivation of `C` and inverse
+/// dynamics has no alternative. (The ids are hash-consed: deriving a form again gives the
+/// same ones.)
+#[test]
+fn long_chains_derive_only_the_recursive_coriolis_matrix() {
+    for n in [CHRISTOFFEL_MAX_JOINTS, CHRISTOFFEL_MAX_JOINTS + 1] {
+        let mut model = Model::new(&chain(n));
+        let derived = Method::CoriolisMatrix.derive(&mut model).unwrap().outputs;
+        let alternatives = Method::CoriolisMatrix.alternatives(&mut model);
+        let assembled = Method::InverseDynamics.alternatives(&mut model);
+        let recursive = model.coriolis_matrix_recursive();
+        if n <= CHRISTOFFEL_MAX_JOINTS {
+            assert_eq!(derived, model.coriolis_matrix(), "{n} joints");
+            let alternatives: Vec<Vec<Id>> = alternatives.into_iter().map(|d| d.outputs).collect();
+            assert_eq!(alternatives, vec![recursive], "{n} joints");
+            assert_eq!(assembled.len(), 1, "{n} joints");
+        } else {
+            assert_eq!(derived, recursive, "{n} joints");
+            assert!(alternatives.is_empty(), "{n} joints");
+            assert!(assembled.is_empty(), "{n} joints");
+        }
     }
 }
