@@ -78,6 +78,11 @@ fn right_angles_are_exact() {
     assert_eq!(exact_sin(-std::f64::consts::FRAC_PI_2), -1.0);
     assert_eq!(exact_cos(std::f64::consts::PI), -1.0);
     assert_eq!(exact_sin(0.3), 0.3f64.sin());
+    // Rounded, sin(π) and sin(2π) are ±1e-16; within the snap of zero, zero.
+    assert_eq!(exact_sin(std::f64::consts::PI), 0.0);
+    assert_eq!(exact_sin(2.0 * std::f64::consts::PI), 0.0);
+    assert_eq!(exact_sin(1e-13), 0.0);
+    assert_eq!(exact_sin(1e-11), 1e-11f64.sin());
 }
 
 #[test]
@@ -269,4 +274,55 @@ fn operation_counts() {
     assert_eq!(count_nodes(&g, &[sx, cx, sy]).trig, 4);
     let sz = g.sin(z);
     assert_eq!(count_nodes(&g, &[sx, sy, sz]).trig, 6);
+}
+
+/// Division by a nonzero constant is a multiplication by its inverse; by the constant zero
+/// it stays a division (no literal holds the infinity). `atan2` of two constants folds.
+#[test]
+fn constant_divisors_and_arc_tangents_fold() {
+    let mut g = Graph::new();
+    let x = g.var(VarKind::Q, 0);
+    let (four, zero, one) = (g.constant(4.0), g.constant(0.0), g.constant(1.0));
+    let quarter = g.div(x, four);
+    assert_eq!(quarter, g.scale(0.25, x));
+    let by_zero = g.div(x, zero);
+    assert_eq!(g.node(by_zero), &Node::Div(x, zero));
+    let angle = g.atan2(one, zero);
+    assert_eq!(g.as_const(angle), Some(std::f64::consts::FRAC_PI_2));
+}
+
+/// A sum's cost as emitted: one addition fewer than its terms, one for a constant, one
+/// multiplication per coefficient other than ±1, after like terms are collected.
+#[test]
+fn the_cost_of_a_sum() {
+    use super::algebra::sum_cost;
+    let mut g = Graph::new();
+    let (x, y, z) = (
+        g.var(VarKind::Q, 0),
+        g.var(VarKind::Q, 1),
+        g.var(VarKind::Q, 2),
+    );
+    assert_eq!(sum_cost(0.0, &[(x, 1.0), (y, -1.0)]), 1);
+    assert_eq!(sum_cost(2.0, &[(x, 1.0), (y, -1.0)]), 2);
+    assert_eq!(sum_cost(0.0, &[(x, 3.0), (y, 1.0), (z, -0.5)]), 4);
+    assert_eq!(sum_cost(0.0, &[(x, 2.0)]), 1);
+    assert_eq!(sum_cost(1.0, &[(x, 1.0), (x, -1.0)]), 0);
+    assert_eq!(sum_cost(0.0, &[(x, 1.0), (x, 1.0), (y, 1.0)]), 2);
+}
+
+/// How many values each kind of input has.
+#[test]
+fn input_lengths() {
+    for (kind, want) in [
+        (VarKind::Q, 5),
+        (VarKind::Qd, 5),
+        (VarKind::Qdd, 5),
+        (VarKind::Tau, 5),
+        (VarKind::Base, 9),
+        (VarKind::Pose, 16),
+        (VarKind::Position, 3),
+        (VarKind::Branch, 3),
+    ] {
+        assert_eq!(kind.length(5, 9), want, "{kind:?}");
+    }
 }
