@@ -136,7 +136,10 @@ fn branches(spec: &RobotSpec, target: &[f64]) -> (Option<Structure>, Vec<Vec<f64
             "branch {b}: {q:?} alone {qa:?}"
         );
         if reaches(q, *m) {
-            assert!(angle_gap(q, qa) < 1e-12, "branch {b}: {q:?} alone {qa:?}");
+            // The two graphs hold the same formulas compacted apart, so they round apart, and
+            // the arc tangents amplify that where the target is near an axis: 1.4e-12 was seen
+            // on a planar arm with a base and a tool. Another branch is 0.1 rad off or more.
+            assert!(angle_gap(q, qa) < 1e-9, "branch {b}: {q:?} alone {qa:?}");
             kept.push(q.to_vec());
         }
     }
