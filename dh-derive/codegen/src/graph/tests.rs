@@ -198,17 +198,22 @@ fn a_number_every_use_shares_is_hoisted() {
     }
 }
 
+/// The first three joint angles, `q1`, `q2`, `q3`.
+fn three_angles(g: &mut Graph) -> (Id, Id, Id) {
+    (
+        g.var(VarKind::Q, 0),
+        g.var(VarKind::Q, 1),
+        g.var(VarKind::Q, 2),
+    )
+}
+
 /// Compaction merges a sum used once into its user, but not a sum that is also an output:
 /// that one is computed anyway, and merged it would be computed twice.
 #[test]
 fn compaction_merges_a_sum_used_once_but_not_an_output() {
     use crate::emit::count_nodes;
     let mut g = Graph::new();
-    let (x, y, z) = (
-        g.var(VarKind::Q, 0),
-        g.var(VarKind::Q, 1),
-        g.var(VarKind::Q, 2),
-    );
+    let (x, y, z) = three_angles(&mut g);
     let s = g.add(x, y);
     let p = g.add(s, z);
     let (alone, ids) = g.compact(&[p]);
@@ -297,11 +302,7 @@ fn constant_divisors_and_arc_tangents_fold() {
 fn the_cost_of_a_sum() {
     use super::algebra::sum_cost;
     let mut g = Graph::new();
-    let (x, y, z) = (
-        g.var(VarKind::Q, 0),
-        g.var(VarKind::Q, 1),
-        g.var(VarKind::Q, 2),
-    );
+    let (x, y, z) = three_angles(&mut g);
     assert_eq!(sum_cost(0.0, &[(x, 1.0), (y, -1.0)]), 1);
     assert_eq!(sum_cost(2.0, &[(x, 1.0), (y, -1.0)]), 2);
     assert_eq!(sum_cost(0.0, &[(x, 3.0), (y, 1.0), (z, -0.5)]), 4);
