@@ -78,15 +78,20 @@ pub fn link() -> impl Strategy<Value = LinkSpec> {
 }
 
 /// A joint's armature, viscous and Coulomb friction: none for half the joints (the rigid body
-/// alone), otherwise each within what a geared joint of a small arm has, Coulomb asymmetric.
+/// alone), otherwise each within what a geared joint of a small arm has, Coulomb asymmetric,
+/// and for one joint in eight Coulomb friction in one direction of motion only (a legal
+/// spec, and the case where one of its two values is zero).
 pub fn motor() -> impl Strategy<Value = (f64, f64, [f64; 2])> {
     prop_oneof![
-        Just((0.0, 0.0, [0.0, 0.0])),
-        (0.0..0.5f64, 0.0..1.0f64, 0.0..0.5f64, -0.5..=0.0f64).prop_map(|(a, v, p, n)| (
+        4 => Just((0.0, 0.0, [0.0, 0.0])),
+        3 => (0.0..0.5f64, 0.0..1.0f64, 0.0..0.5f64, -0.5..=0.0f64).prop_map(|(a, v, p, n)| (
             a,
             v,
             [p, n]
         )),
+        1 => (0.0..0.5f64, 0.0..1.0f64, 0.01..0.5f64, prop::bool::ANY).prop_map(
+            |(a, v, c, forward)| (a, v, if forward { [c, 0.0] } else { [0.0, -c] })
+        ),
     ]
 }
 
