@@ -8,7 +8,10 @@ use dh_model::{NumericModel, RobotSpec};
 use proptest::prelude::*;
 
 fn close(what: &str, got: &DMatrix<f64>, want: &DMatrix<f64>, floor: f64) -> Result<(), String> {
-    let tol = 1e-9 * max_abs(want).max(floor);
+    within(what, got, want, 1e-9 * max_abs(want).max(floor))
+}
+
+fn within(what: &str, got: &DMatrix<f64>, want: &DMatrix<f64>, tol: f64) -> Result<(), String> {
     let err = max_abs(&(got - want));
     if err <= tol {
         Ok(())
@@ -82,7 +85,68 @@ pub fn compare(spec: &RobotSpec, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(
     if (t - tn).abs() > 1e-9 * tn.abs().max(1.0) || (u - un).abs() > 1e-9 * un.abs().max(1.0) {
         return Err(format!("energies: T {t} vs {tn}, U {u} vs {un}"));
     }
-    Ok(())
+    let speed = qd.iter().fold(1.0_f64, |a, b| a.max(b.abs()));
+    close(
+        "J̇ q̇",
+        &col(sym.jacobian_drift(q, qd)),
+        &col(num.jacobian_drift(q, qd)),
+        speed * speed,
+    )?;
+    close(
+        "F",
+        &col(sym.friction_torques(qd)),
+        &col(num.friction_torques(qd)),
+        1.0,
+    )?;
+    close(
+        "Y",
+        &sym.regressor(q, qd, qdd),
+        &num.regressor(q, qd, qdd),
+        torque,
+    )?;
+    derivatives(&sym, &num, q, qd, qdd, &tau, &m)
+}
+
+/// The dynamics' derivatives against the numeric model's central differences, to its
+/// stencil's error (`dh_model::numeric` states it) and, for forward dynamics, `M⁻¹`'s
+/// magnification of it.
+fn derivatives(
+    sym: &SymbolicModel,
+    num: &NumericModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &DVector<f64>,
+    m: &DMatrix<f64>,
+) -> Result<(), String> {
+    let speed = qd.iter().fold(1.0_f64, |a, b| a.max(b.abs()));
+    let ms = max_abs(m).max(1e-12);
+    let viscous = num
+        .spec()
+        .links
+        .iter()
+        .fold(0.0_f64, |a, l| a.max(l.viscous));
+    let scale_q = ms * (speed * speed + max_abs(&DVector::from_column_slice(qdd)))
+        + max_abs(&num.gravity_torques(q));
+    let scale_qd = ms * speed + viscous;
+    let (dq, dqd) = sym.inverse_dynamics_derivatives(q, qd, qdd);
+    let (want_dq, want_dqd) = num.inverse_dynamics_derivatives(q, qd, qdd);
+    within("∂τ/∂q", &dq, &want_dq, 1e-8 * scale_q)?;
+    within("∂τ/∂q̇", &dqd, &want_dqd, 1e-9 * scale_qd)?;
+    let (fq, fqd, inverse) = sym
+        .forward_dynamics_derivatives(q, qd, tau.as_slice())
+        .ok_or("forward dynamics' derivatives found M singular")?;
+    // A point of the numeric stencil may be singular where the state is not.
+    let Ok((want_fq, want_fqd, want_inverse)) =
+        num.forward_dynamics_derivatives(q, qd, tau.as_slice())
+    else {
+        return Ok(());
+    };
+    let eig = m.clone().symmetric_eigenvalues();
+    let magnification = (eig.max() / eig.min()).abs() / eig.min().abs();
+    within("M⁻¹", &inverse, &want_inverse, 1e-12 * magnification)?;
+    within("∂q̈/∂q", &fq, &want_fq, 1e-9 * magnification * scale_q)?;
+    within("∂q̈/∂q̇", &fqd, &want_fqd, 1e-10 * magnification * scale_qd)
 }
 
 #[test]
