@@ -9335,55 +9335,55 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
                 0.0,
                 0.0,
                 0.0,
-                0.9896232897634757,
+                0.9896232897634782,
                 -0.00398335888393552,
                 0.01026110182100817,
                 0.0007689361029464,
-                1.0357790547533412,
+                1.0357790547533428,
                 -0.002031994566,
                 -3.104340043512,
                 0.0,
                 0.0,
                 0.0,
-                0.011595864095166185,
-                -0.0001219124209507396,
+                0.01159586409516647,
+                -0.0001219124209507743,
                 -0.005487648106562256,
                 -0.004377257121839584,
-                0.12445520614822168,
-                0.684157959872,
+                0.1244552061482221,
+                0.6841579598720003,
                 0.028227094878000014,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                0.540829284939183,
-                0.1387640726854607,
+                0.5408292849391821,
+                0.13876407268546148,
                 0.0039053550262761003,
                 -0.0016444875773692705,
-                0.6325240572528141,
-                -0.4900802746500002,
-                1.7206835536029992,
+                0.6325240572528135,
+                -0.49008027465000015,
+                1.7206835536029996,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                0.024230847133882134,
+                0.024230847133882148,
                 -0.0015152444733270301,
                 -0.004600245517563105,
                 0.0021640520520981297,
-                0.027133159263935527,
+                0.027133159263935544,
                 -0.014653732538,
                 0.067870631425,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.0008841235305078244,
-                0.005511034382675301,
+                -0.0008841235305078071,
+                0.00551103438267533,
                 -0.00010375891721868492,
                 0.000093569097314605,
-                0.03038950721066734,
-                0.16496755269499996,
+                0.030389507210667327,
+                0.164967552695,
                 -0.06883270556900001,
                 0.0,
                 0.0,
@@ -9417,48 +9417,46 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
                 p[12],
                 p[13],
                 p[14] - p[17] + p[31]
-                    + p[36]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.6319999999999999)
+                    + p[36] * ::dh_model::nalgebra::convert::<f64, Real>(0.632)
                     + p[37]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.09985599999999994)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.09985600000000004)
                     + p[51]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666224999999992)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666224999999994)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666224999999972)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666225000000044)
                     + p[79]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666224999999982)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666225000000036)
                     + p[93]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.10666225000000028),
+                        >(0.10666225000000071),
                 p[15],
                 p[16],
                 p[18],
                 p[19] + p[24] + p[31]
                     + p[36]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.6319999999999999)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.6320000000000003)
                     + p[37]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.09985600000000008)
-                    + p[51] * ::dh_model::nalgebra::convert::<f64, Real>(0.10666225)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.0998560000000002)
+                    + p[51]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666224999999986)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666225000000004)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666225000000051)
                     + p[79]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666225000000004)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.10666225000000053)
                     + p[93]
-                        * ::dh_model::nalgebra::convert::<
-                            f64,
-                            Real,
-                        >(0.10666225000000065),
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1066622500000012),
                 p[20],
-                p[21] - p[36] - p[37] * ::dh_model::nalgebra::convert::<f64, Real>(0.316)
+                p[21] - p[36]
+                    - p[37]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.31600000000000006)
                     - p[51]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3159999999999999)
-                    - p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3159999999999999)
-                    - p[79]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3159999999999999)
-                    - p[93] * ::dh_model::nalgebra::convert::<f64, Real>(0.316),
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.31599999999999995)
+                    - p[65] * ::dh_model::nalgebra::convert::<f64, Real>(0.316)
+                    - p[79] * ::dh_model::nalgebra::convert::<f64, Real>(0.316)
+                    - p[93]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3160000000000001),
                 p[25],
                 p[26],
                 p[27],
@@ -9467,13 +9465,13 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.00680624999999996),
+                        >(0.006806249999999881),
                 p[29]
                     + p[50]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.08250000000000005),
+                        >(0.08249999999999968),
                 p[30],
                 p[32],
                 p[33] + p[45]
@@ -9481,94 +9479,99 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.006806250000000043)
+                        >(0.006806249999999993)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.01361249999999999)
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.013612500000000194)
                     + p[79]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.013612499999999965)
+                        >(0.013612500000000208)
                     + p[93]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.013612500000000242),
+                        >(0.013612500000000145),
                 p[34]
                     + p[51]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08250000000000003)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08250000000000005)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08249999999999993)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08250000000000006)
                     + p[79]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08249999999999998)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08250000000000003)
                     + p[93]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.08250000000000002),
+                        >(0.08250000000000006),
                 p[35] - p[50],
                 p[38],
                 p[39],
                 p[40],
                 p[41],
                 p[42] - p[45] + p[59]
-                    + p[64]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.7680000000000006)
+                    + p[64] * ::dh_model::nalgebra::convert::<f64, Real>(0.768)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.14064974999999993)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.14064974999999974)
                     + p[79]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.14064975000000005)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1406497499999997)
                     + p[93]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.14064975000000002),
+                        >(0.14064974999999985),
                 p[43]
                     + p[64]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.0824999999999997)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08250000000000057)
                     + p[65]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.031679999999999896)
+                        >(0.031680000000000215)
                     + p[79]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.03167999999999995)
-                    + p[93]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.03168000000000007),
+                        >(0.031680000000000146)
+                    + p[93]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.0316800000000002),
                 p[44],
                 p[46],
                 p[47] + p[59]
                     + p[64]
                         * ::dh_model::nalgebra::convert::<f64, Real>(0.7679999999999998)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.15426225000000016)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.15426224999999985)
                     + p[79]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.15426225000000013)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1542622499999999)
                     + p[93]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1542622499999997),
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.15426224999999977),
                 p[48]
                     - p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08250000000000005)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08250000000000003)
                     - p[79]
                         * ::dh_model::nalgebra::convert::<f64, Real>(0.08250000000000003)
                     - p[93]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.08250000000000009),
+                        >(0.08250000000000013),
                 p[49] + p[64]
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.38399999999999956)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3839999999999999)
                     + p[79]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3839999999999997)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3839999999999999)
                     + p[93]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.38400000000000023),
+                        >(0.38400000000000006),
                 p[52],
                 p[53],
                 p[54],
@@ -9578,7 +9581,7 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.007744000000000072),
+                        >(0.0077440000000000885),
                 p[57],
                 p[58],
                 p[60],
@@ -9587,7 +9590,7 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.007744000000000021),
+                        >(0.007744000000000044),
                 p[62],
                 p[63] - p[78],
                 p[66],
@@ -9596,25 +9599,25 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
                 p[69],
                 p[70] - p[73] + p[87]
                     + p[92]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.21400000000000063)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.21400000000000036)
                     + p[93]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.0037050000000000017),
+                        >(0.003705000000000012),
                 p[71]
                     + p[92]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08799999999999994)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.08800000000000012)
                     + p[93]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.009415999999999978),
+                        >(0.009416000000000025),
                 p[72],
                 p[74],
                 p[75] + p[87]
                     + p[92]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.21399999999999986)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.2140000000000004)
                     + p[93]
                         * ::dh_model::nalgebra::convert::<
                             f64,
@@ -9625,7 +9628,7 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.08799999999999993),
+                        >(0.08799999999999998),
                 p[77] - p[92]
                     - p[93] * ::dh_model::nalgebra::convert::<f64, Real>(0.107),
                 p[80],

@@ -1030,14 +1030,14 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
             13,
         >::from_column_slice(
             &[
-                -0.002518704639999996,
-                0.012395200000000004,
+                -0.002518704640000001,
+                0.012395200000000002,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.0012286427040000003,
-                0.007010400000000001,
+                -0.0012286427039999988,
+                0.0070104,
                 0.0,
                 0.0,
                 0.0,
@@ -1057,19 +1057,19 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
             &[
                 p[5]
                     - p[9]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.04129023999999997)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.04129023999999998)
                     + p[10]
                     - p[23]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.041290239999999916),
+                        >(0.041290240000000034),
                 p[6] + p[9] * ::dh_model::nalgebra::convert::<f64, Real>(0.2032)
                     + p[23]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.20320000000000008),
+                        >(0.20320000000000005),
                 p[7],
                 p[11],
                 p[12],
@@ -1079,13 +1079,8 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.030716067600000008),
-                p[20]
-                    + p[23]
-                        * ::dh_model::nalgebra::convert::<
-                            f64,
-                            Real,
-                        >(0.17526000000000003),
+                        >(0.030716067599999966),
+                p[20] + p[23] * ::dh_model::nalgebra::convert::<f64, Real>(0.17526),
                 p[21],
                 p[24],
                 p[25],

@@ -1114,14 +1114,14 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2R {
             13,
         >::from_column_slice(
             &[
-                -0.0022502835343000196,
-                0.012606140000000005,
+                -0.002250283534300004,
+                0.012606140000000002,
                 -0.0010040100000000003,
                 0.0,
                 0.0,
                 0.0,
-                -0.0011086596699999894,
-                0.007533199999999998,
+                -0.0011086596699999994,
+                0.0075331999999999994,
                 -0.0019124000000000003,
                 0.0,
                 0.0,
@@ -1141,21 +1141,23 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2R {
             &[
                 p[5]
                     - p[9]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.04000000000000012)
-                    + p[10]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.039999999999999994) + p[10]
                     - p[23]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.040000000000000424),
+                        >(0.040000000000000105),
                 p[6]
                     + p[9]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.20000000000000007)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.19999999999999998)
                     + p[23]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.20000000000000007),
+                        >(0.20000000000000004),
                 p[7],
                 p[11],
                 p[12],
@@ -1165,13 +1167,8 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2R {
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.032399999999999735),
-                p[20]
-                    + p[23]
-                        * ::dh_model::nalgebra::convert::<
-                            f64,
-                            Real,
-                        >(0.17999999999999994),
+                        >(0.032399999999999984),
+                p[20] + p[23] * ::dh_model::nalgebra::convert::<f64, Real>(0.18),
                 p[21],
                 p[24],
                 p[25],

@@ -5238,27 +5238,27 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             58,
         >::from_column_slice(
             &[
-                0.6586705052670017,
+                0.6586705052669986,
                 5.8018217679508,
                 25.9836065,
                 -1.2522219999999997,
-                1.6760103219999989,
+                1.6760103220000029,
                 0.037980719999999996,
-                -0.6903913434999995,
+                -0.6903913435,
                 -0.023751,
-                0.7950573230000025,
+                0.7950573230000019,
                 3.7955899999999985,
                 0.10439999999999999,
                 9.496868641825001,
                 10.6197775,
                 2.9649125000000005,
-                0.32615007050000083,
-                0.0000000000000000008673617379884035,
+                0.32615007049999967,
+                0.000000000000000001734723475976807,
                 0.006820799999999999,
-                0.35761984550000003,
+                0.3576198455,
                 0.0047376,
-                0.02537500000000004,
-                0.8913300000000002,
+                0.025374999999999925,
+                0.8913300000000003,
                 0.576873331938,
                 3.9804259903721997,
                 6.364196549999999,
@@ -5310,73 +5310,76 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             &[
                 p[3] + p[10] + p[17]
                     - p[23]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645123999999993)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1864512400000001)
                     + p[33]
                     - p[35]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.30010000000000003)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.3000999999999997)
                     - p[37]
                         * ::dh_model::nalgebra::convert::<f64, Real>(0.16434832750000003)
                     - p[51]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.16434832749999984)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1643483274999999)
                     - p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.16434832749999997)
-                    - p[79] * ::dh_model::nalgebra::convert::<f64, Real>(0.1643483275),
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.16434832749999984)
+                    - p[79]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1643483274999997),
                 p[11],
                 p[12],
                 p[13],
                 p[14] - p[17]
                     + p[23]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645123999999993)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124000000013)
                     + p[37]
                         * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124000000005)
                     + p[51]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1864512399999999)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1864512400000002)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124000000005)
-                    + p[79] * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124),
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124000000007)
+                    + p[79]
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.18645123999999996),
                 p[15],
                 p[16]
                     - p[22]
                         * ::dh_model::nalgebra::convert::<f64, Real>(0.43179999999999996)
                     + p[35]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43179999999999985)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.4318000000000003)
                     - p[37]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.06479158999999995)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.06479159000000002)
                     - p[51]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.06479158999999991)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.06479158999999989)
                     - p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.06479159000000007)
-                    - p[79]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.0647915899999999),
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.06479158999999995)
+                    - p[79] * ::dh_model::nalgebra::convert::<f64, Real>(0.06479159),
                 p[18],
                 p[19]
                     - p[23]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1864512399999999)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645123999999996)
                     + p[24]
                     - p[37]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645123999999985)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645123999999996)
                     - p[51]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124000000046)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645123999999993)
                     - p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645124000000024)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18645123999999944)
                     - p[79]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.18645124000000024),
-                p[20]
-                    + p[23]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43179999999999996)
-                    + p[37] * ::dh_model::nalgebra::convert::<f64, Real>(0.4318)
+                        >(0.18645123999999952),
+                p[20] + p[23] * ::dh_model::nalgebra::convert::<f64, Real>(0.4318)
+                    + p[37]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.4317999999999999)
                     + p[51]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43179999999999996)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43179999999999985)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43179999999999996)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.4317999999999999)
                     + p[79]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.43179999999999996),
+                        >(0.43179999999999985),
                 p[21],
                 p[25],
                 p[26],
@@ -5386,69 +5389,64 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.00041209000000013384) + p[47]
-                    + p[49] * ::dh_model::nalgebra::convert::<f64, Real>(0.8636)
+                        >(0.0004120899999999405) + p[47]
+                    + p[49]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.8635999999999999)
                     + p[51]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18686333000000008)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18686333000000002)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18686333000000024)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18686332999999994)
                     + p[79]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.18686333000000005),
+                        >(0.18686332999999986),
                 p[29]
                     - p[35]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.020300000000000012),
+                        >(0.020300000000000026),
                 p[30],
                 p[31]
                     - p[37]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.0004120900000000894) + p[47]
-                    + p[49] * ::dh_model::nalgebra::convert::<f64, Real>(0.8636)
-                    + p[51]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18603915000000035)
+                        >(0.0004120899999999772) + p[47]
+                    + p[49]
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.8636000000000006)
+                    + p[51] * ::dh_model::nalgebra::convert::<f64, Real>(0.18603915)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.18603915000000043)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1860391499999997)
                     + p[79]
-                        * ::dh_model::nalgebra::convert::<
-                            f64,
-                            Real,
-                        >(0.18603915000000035),
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.1860391499999997),
                 p[32],
                 p[34]
                     + p[37]
-                        * ::dh_model::nalgebra::convert::<
-                            f64,
-                            Real,
-                        >(0.020299999999999995)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.02029999999999999)
                     + p[51]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.020300000000000047)
+                        >(0.020299999999999964)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<
-                            f64,
-                            Real,
-                        >(0.020300000000000037)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.02029999999999996)
                     + p[79]
                         * ::dh_model::nalgebra::convert::<
                             f64,
                             Real,
-                        >(0.020300000000000037),
+                        >(0.020299999999999964),
                 p[36] + p[49]
                     + p[51]
                         * ::dh_model::nalgebra::convert::<f64, Real>(0.43180000000000013)
                     + p[65]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.4318000000000002)
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.43180000000000035)
                     + p[79]
-                        * ::dh_model::nalgebra::convert::<f64, Real>(0.4318000000000002),
+                        * ::dh_model::nalgebra::convert::<
+                            f64,
+                            Real,
+                        >(0.43180000000000035),
                 p[38],
                 p[39],
                 p[40],

@@ -4579,10 +4579,8 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
                 p[3] + p[10] + p[19]
                     + p[21] * ::dh_model::nalgebra::convert::<f64, Real>(0.308)
                     + p[23]
-                        * ::dh_model::nalgebra::convert::<
-                            f64,
-                            Real,
-                        >(0.023716000000000004) + p[33],
+                        * ::dh_model::nalgebra::convert::<f64, Real>(0.02371599999999999)
+                    + p[33],
                 p[11],
                 p[12],
                 p[13],

@@ -48,6 +48,9 @@ pub struct BaseParameters {
 /// States the regressor is stacked over, per parameter and joint: rows = 3 × parameters.
 const ROWS_PER_PARAMETER: usize = 3;
 #[cfg(feature = "base-parameters")]
+/// The share of the joints' velocities drawn as exactly zero in the stacked states.
+const AT_REST: f64 = 0.125;
+#[cfg(feature = "base-parameters")]
 /// A unit column closer than this to the span of the columns before it is dependent.
 const DEPENDENT: f64 = 1e-8;
 #[cfg(feature = "base-parameters")]
@@ -121,7 +124,19 @@ impl BaseParameters {
                     JointKind::Prismatic => random.uniform(-0.5, 0.5),
                 })
                 .collect();
-            let qd: Vec<f64> = (0..n).map(|_| random.uniform(-2.0, 2.0)).collect();
+            // Some joints at rest: Coulomb friction's even part, `sign(q̇)²`, is 1 at every
+            // moving state, so without them its column would be taken for the constant a
+            // gravity load along a prismatic axis of fixed direction also is (a SCARA's
+            // vertical joint, a gantry's), and `τ(β)` would keep that friction at rest.
+            let qd: Vec<f64> = (0..n)
+                .map(|_| {
+                    if random.next() < AT_REST {
+                        0.0
+                    } else {
+                        random.uniform(-2.0, 2.0)
+                    }
+                })
+                .collect();
             let qdd: Vec<f64> = (0..n).map(|_| random.uniform(-2.0, 2.0)).collect();
             let values = graph.evaluate(regressor, &|v: Var| match v.kind {
                 VarKind::Q => q[v.index],
@@ -274,8 +289,12 @@ mod tests {
             let n = spec.dof();
             let width = PER_JOINT * n;
             let mut random = States(seed);
-            for _ in 0..4 {
-                let state: Vec<f64> = (0..3 * n).map(|_| random.uniform(-2.0, 2.0)).collect();
+            for s in 0..4 {
+                let mut state: Vec<f64> = (0..3 * n).map(|_| random.uniform(-2.0, 2.0)).collect();
+                // One state at rest, where Coulomb friction is zero.
+                if s == 0 {
+                    state[n..2 * n].fill(0.0);
+                }
                 let values = model.graph.evaluate(&y, &|v: Var| match v.kind {
                     VarKind::Q => state[v.index],
                     VarKind::Qd => state[n + v.index],
