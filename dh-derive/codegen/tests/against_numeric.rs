@@ -104,7 +104,41 @@ pub fn compare(spec: &RobotSpec, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(
         &num.regressor(q, qd, qdd),
         torque,
     )?;
+    with_base_parameters(&sym, &num, q, qd, qdd, torque)?;
     derivatives(&sym, &num, q, qd, qdd, &tau, &m)
+}
+
+/// The run-time-parameter functions given the base parameters of the spec's own values are
+/// the spec's functions (with the `base-parameters` feature; without it they do not exist).
+fn with_base_parameters(
+    sym: &SymbolicModel,
+    num: &NumericModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    torque: f64,
+) -> Result<(), String> {
+    let Some(base) = sym.generated().base_parameters() else {
+        return Ok(());
+    };
+    let beta = base.to_base(&num.spec().parameters());
+    let tau = col(num.inverse_dynamics(q, qd, qdd));
+    let missing = "a run-time-parameter function is missing with the feature on";
+    let yb = sym.base_regressor(q, qd, qdd).ok_or(missing)?;
+    close(
+        "Y_b β",
+        &col(yb * DVector::from_vec(beta.clone())),
+        &tau,
+        torque,
+    )?;
+    let with = sym
+        .inverse_dynamics_with(q, qd, qdd, &beta)
+        .ok_or(missing)?;
+    close("τ(β)", &col(with), &tau, torque)?;
+    let g = sym.gravity_torques_with(q, &beta).ok_or(missing)?;
+    close("G(β)", &col(g), &col(num.gravity_torques(q)), torque)?;
+    let m = sym.mass_matrix_with(q, &beta).ok_or(missing)?;
+    close("M(β)", &m, &num.mass_matrix(q), 1.0)
 }
 
 /// The dynamics' derivatives against the numeric model's central differences, to its
