@@ -64,32 +64,117 @@ fn arm(rows: Vec<Row>) -> impl Strategy<Value = RobotSpec> {
 }
 
 /// Axes 2 ∥ 3 (`alpha2 = 0`) and 4, 5, 6 through one point (`a4 = a5 = d5 = 0`).
-fn spherical_wrist() -> impl Strategy<Value = RobotSpec> {
-    arm(vec![
-        (None, None, None),
-        (None, Some(0.0), None),
-        (None, None, None),
-        (Some(0.0), None, Some(0.3)),
-        (Some(0.0), None, Some(0.0)),
-        (None, None, None),
-    ])
-}
+const SPHERICAL_WRIST: [Row; 6] = [
+    (None, None, None),
+    (None, Some(0.0), None),
+    (None, None, None),
+    (Some(0.0), None, Some(0.3)),
+    (Some(0.0), None, Some(0.0)),
+    (None, None, None),
+];
 
 /// Axes 2 ∥ 3 ∥ 4 (`alpha2 = alpha3 = 0`), axes 5 and 6 meeting (`a5 = 0`).
-fn three_parallel() -> impl Strategy<Value = RobotSpec> {
-    arm(vec![
-        (None, None, None),
-        (None, Some(0.0), None),
-        (None, Some(0.0), None),
-        (None, None, None),
-        (Some(0.0), None, None),
-        (None, None, None),
-    ])
-}
+const THREE_PARALLEL: [Row; 6] = [
+    (None, None, None),
+    (None, Some(0.0), None),
+    (None, Some(0.0), None),
+    (None, None, None),
+    (Some(0.0), None, None),
+    (None, None, None),
+];
 
 /// Axes 1 ∥ 2 (`alpha1 = 0`).
+const PLANAR_TWO_LINK: [Row; 2] = [(None, Some(0.0), None), (None, None, None)];
+
+fn spherical_wrist() -> impl Strategy<Value = RobotSpec> {
+    arm(SPHERICAL_WRIST.to_vec())
+}
+
+fn three_parallel() -> impl Strategy<Value = RobotSpec> {
+    arm(THREE_PARALLEL.to_vec())
+}
+
 fn planar_two_link() -> impl Strategy<Value = RobotSpec> {
-    arm(vec![(None, Some(0.0), None), (None, None, None)])
+    arm(PLANAR_TWO_LINK.to_vec())
+}
+
+/// `rows` with the rows `changes` names replaced.
+fn changed(rows: &[Row], changes: &[(usize, Row)]) -> Vec<Row> {
+    let mut rows = rows.to_vec();
+    for &(i, row) in changes {
+        rows[i] = row;
+    }
+    rows
+}
+
+/// Arms one property short of a structure, each named by what it lacks: every condition of
+/// the recognition is needed, so none of them has a closed form.
+fn near_misses() -> Vec<(&'static str, BoxedStrategy<RobotSpec>)> {
+    let (no, zero, short) = (None, Some(0.0), Some(0.1));
+    let wrist = |c: &[(usize, Row)]| arm(changed(&SPHERICAL_WRIST, c)).boxed();
+    let parallel = |c: &[(usize, Row)]| arm(changed(&THREE_PARALLEL, c)).boxed();
+    let planar = |c: &[(usize, Row)]| arm(changed(&PLANAR_TWO_LINK, c)).boxed();
+    vec![
+        ("wrist: axes 1 ∥ 2", wrist(&[(0, (no, zero, no))])),
+        ("wrist: axes 2, 3 not parallel", wrist(&[(1, (no, no, no))])),
+        (
+            "wrist: axes 2 and 3 one line",
+            wrist(&[(1, (zero, zero, no))]),
+        ),
+        (
+            "wrist: axes 4, 5 apart",
+            wrist(&[(3, (short, no, Some(0.3)))]),
+        ),
+        ("wrist: axis 6 apart", wrist(&[(4, (short, no, zero))])),
+        (
+            "wrist: axis 6 moved along 5",
+            wrist(&[(4, (zero, no, short))]),
+        ),
+        (
+            "wrist: axes 5 and 6 one line",
+            wrist(&[(4, (zero, zero, zero))]),
+        ),
+        (
+            "wrist: centre on axis 3",
+            wrist(&[(2, (zero, no, no)), (3, (zero, no, zero))]),
+        ),
+        ("parallel: axes 1 ∥ 2", parallel(&[(0, (no, zero, no))])),
+        (
+            "parallel: axis 4 not parallel",
+            parallel(&[(2, (no, no, no))]),
+        ),
+        (
+            "parallel: axes 2 and 3 one line",
+            parallel(&[(1, (zero, zero, no))]),
+        ),
+        (
+            "parallel: axes 3 and 4 one line",
+            parallel(&[(2, (zero, zero, no))]),
+        ),
+        (
+            "parallel: axis 5 parallel too",
+            parallel(&[(3, (no, zero, no))]),
+        ),
+        (
+            "parallel: axes 5 and 6 one line",
+            parallel(&[(4, (zero, zero, no))]),
+        ),
+        (
+            "parallel: axes 5, 6 apart",
+            parallel(&[(4, (short, no, no))]),
+        ),
+        ("planar: axes not parallel", planar(&[(0, (no, no, no))])),
+        ("planar: axes one line", planar(&[(0, (zero, zero, no))])),
+        (
+            "planar: tool on axis 2",
+            planar(&[(1, (zero, no, no))])
+                .prop_map(|spec| RobotSpec {
+                    tool: dh_model::Placement::IDENTITY,
+                    ..spec
+                })
+                .boxed(),
+        ),
+    ]
 }
 
 /// The closed form's branches for `target` (a pose's 16 entries, column-major, or a position):
@@ -197,6 +282,21 @@ fn check(spec: &RobotSpec, q: &[f64], want: Structure) -> Result<(), TestCaseErr
     Ok(())
 }
 
+/// Arms one property short of a structure have no closed form: 16 random arms of each kind.
+#[test]
+fn near_misses_have_no_closed_form() {
+    for (what, arms) in near_misses() {
+        let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig::with_cases(16));
+        let result = runner.run(&arms, |spec| {
+            prop_assert_eq!(Model::new(&spec).closed_form_structure(), None);
+            Ok(())
+        });
+        if let Err(e) = result {
+            panic!("{what}: {e}");
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -231,4 +331,99 @@ proptest! {
         let mut model = Model::new(&spec);
         prop_assert_eq!(model.closed_form_structure(), None);
     }
+}
+
+/// A six-joint arm from DH rows `(a, alpha, d)`, 1 kg per link, mounted with the base
+/// rotation `rpy`.
+fn six_joints(convention: &str, rows: [(f64, f64, f64); 6], rpy: [f64; 3]) -> RobotSpec {
+    let mut text = format!(
+        "name = \"arm\"\nconvention = \"{convention}\"\ngravity = [0.0, 0.0, -9.81]\n\
+         [base]\nxyz = [0.0, 0.0, 0.0]\nrpy = [{}, {}, {}]\n",
+        rpy[0], rpy[1], rpy[2]
+    );
+    for (a, alpha, d) in rows {
+        text += &format!("[[link]]\na = {a:?}\nalpha = {alpha:?}\nd = {d:?}\nmass = 1.0\n");
+    }
+    RobotSpec::from_toml_str(&text).unwrap()
+}
+
+/// The UR5's table (three parallel axes) with its parallel axes along each coordinate axis
+/// and along (1, 1, 1): the closed form measures joint 2 to 4's sum from a direction across
+/// those axes, which must exist whichever way they point.
+#[test]
+fn three_parallel_axes_along_any_direction_are_solved() {
+    let ur5 = [
+        (0.0, PI / 2.0, 0.089159),
+        (-0.425, 0.0, 0.0),
+        (-0.39225, 0.0, 0.0),
+        (0.0, PI / 2.0, 0.10915),
+        (0.0, -PI / 2.0, 0.09465),
+        (0.0, 0.0, 0.0823),
+    ];
+    // At zero the parallel axes are along −y of the base; these turn them onto y, x, z and
+    // (1, 1, 1) / √3.
+    let diagonal = dh_model::nalgebra::Rotation3::rotation_between(
+        &dh_model::nalgebra::Vector3::new(0.0, -1.0, 0.0),
+        &dh_model::nalgebra::Vector3::new(1.0, 1.0, 1.0),
+    )
+    .unwrap()
+    .euler_angles();
+    for rpy in [
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, PI / 2.0],
+        [PI / 2.0, 0.0, 0.0],
+        [diagonal.0, diagonal.1, diagonal.2],
+    ] {
+        let spec = six_joints("standard", ur5, rpy);
+        for q in [
+            [0.3, -1.1, 0.7, 0.4, 1.2, -0.5],
+            [-2.0, 0.5, -1.5, 2.5, -0.8, 1.9],
+        ] {
+            if let Err(e) = check(&spec, &q, Structure::ThreeParallel) {
+                panic!("base rpy {rpy:?}, q {q:?}: {e}");
+            }
+        }
+    }
+}
+
+/// `AXIS_TOLERANCE` as documented: lines closer than it times the arm's size (1 + the
+/// farthest of the axes' points and the tool point at zero, here the joint frames' origins)
+/// meet. A Puma-like arm in modified DH whose last axis misses the wrist centre by `offset`
+/// (`a5`): recognised at 1e-12 times the size less one half, not at 1.5 times the size.
+#[test]
+fn axes_meet_within_the_tolerance_times_the_arm_size() {
+    let arm = |offset: f64| {
+        six_joints(
+            "modified",
+            [
+                (0.0, 0.0, 0.0),
+                (0.0, -PI / 2.0, 0.2435),
+                (0.4318, 0.0, -0.0934),
+                (0.0203, -PI / 2.0, 0.4331),
+                (0.0, PI / 2.0, 0.0),
+                (offset, -PI / 2.0, 0.0),
+            ],
+            [0.0, 0.0, 0.0],
+        )
+    };
+    let farthest = NumericModel::new(&arm(0.0))
+        .unwrap()
+        .link_frames(&[0.0; 6])
+        .iter()
+        .map(|t| t.fixed_view::<3, 1>(0, 3).norm())
+        .fold(0.0, f64::max);
+    let size = 1.0 + farthest;
+    let structure = |offset: f64| Model::new(&arm(offset)).closed_form_structure();
+    assert_eq!(structure(0.0), Some(Structure::SphericalWrist));
+    let inside = super::AXIS_TOLERANCE * (size - 0.5);
+    assert_eq!(
+        structure(inside),
+        Some(Structure::SphericalWrist),
+        "size {size}"
+    );
+    assert_eq!(
+        structure(1.5 * super::AXIS_TOLERANCE * size),
+        None,
+        "size {size}"
+    );
 }
