@@ -312,10 +312,17 @@ impl Turn {
 /// rotation, and the angle itself.
 fn one_rotation(g: &mut Graph, h: [f64; 3], u: V3, v: V3) -> (Turn, Id) {
     let hv = g.v3(h);
-    let (uh, vh) = (g.dot(hv, u), g.dot(hv, v));
-    let uv = g.dot(u, v);
-    let along = g.mul(uh, vh);
-    let x = g.sub(uv, along);
+    // The parts across `h` first: where `u` and `v` lie close to `h` (a wrist near its
+    // singularity) they are small, and `u·v − (h·u)(h·v)` or `h·(u × v)` of the whole vectors
+    // would cancel to the rounding of 1, missing the pose by ε / sin²q₅ (0.25 at q₅ = 1e-8),
+    // while each part keeps its own digits. Along a coordinate axis the parts are components.
+    let mut across = |x: V3| {
+        let along = g.dot(hv, x);
+        let part = g.vscale(along, hv);
+        g.vsub(x, part)
+    };
+    let (u, v) = (across(u), across(v));
+    let x = g.dot(u, v);
     let uxv = g.cross(u, v);
     let y = g.dot(hv, uxv);
     let angle = g.atan2(y, x);

@@ -427,3 +427,39 @@ fn axes_meet_within_the_tolerance_times_the_arm_size() {
         "size {size}"
     );
 }
+
+/// Near the wrist's singularity the closed form keeps the digits the problem has: joints 4
+/// and 6 are then fixed to about ε / |sin q₅| (their sum is well fixed, each alone is not),
+/// so the pose is reached to about that, within 1e-9 down to |q₅| = 1e-6. Angles taken from
+/// the whole vectors rather than their parts across the axis missed it by ε / sin²q₅ in the
+/// graph as derived (2e-7 at q₅ = 1e-5 and 3e-5 at 1e-6 on the modified-DH arm here; the
+/// bundled Puma's graph too, though not its emitted code, where compaction cancels them).
+#[test]
+fn a_wrist_near_its_singularity_is_solved() {
+    let puma = six_joints(
+        "modified",
+        [
+            (0.0, 0.0, 0.0),
+            (0.0, -PI / 2.0, 0.2435),
+            (0.4318, 0.0, -0.0934),
+            (0.0203, -PI / 2.0, 0.4331),
+            (0.0, PI / 2.0, 0.0),
+            (0.0, -PI / 2.0, 0.0),
+        ],
+        [0.0, 0.0, 0.0],
+    );
+    let bundled = RobotSpec::from_toml_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../generated/robots/puma560.toml"
+    ))
+    .unwrap();
+    for spec in [puma, bundled] {
+        for (k, q5) in [1e-5, -3e-6, 2e-6, 1e-6, -1e-6].into_iter().enumerate() {
+            let k = (k % 3) as f64;
+            let q = [0.2 + 0.5 * k, -0.7, 0.4, 1.1 - k, q5, -0.3];
+            if let Err(e) = check(&spec, &q, Structure::SphericalWrist) {
+                panic!("{:?}, q {q:?}: {e}", spec.convention);
+            }
+        }
+    }
+}
