@@ -209,6 +209,11 @@ fn branches(spec: &RobotSpec, target: &[f64]) -> (Option<Structure>, Vec<Vec<f64
     };
     let values = evaluate(&model, &every.outputs, 0);
     let k = values.len() / (n + 1);
+    assert_eq!(
+        Some(k),
+        structure.map(Structure::branches),
+        "the branches computed are the structure's"
+    );
     let (joints, margins) = values.split_at(n * k);
     let reaches = |q: &[f64], m: f64| m >= 0.0 && q.iter().all(|x| x.is_finite());
     let mut kept = Vec::new();
