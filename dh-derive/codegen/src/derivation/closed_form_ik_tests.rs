@@ -313,6 +313,19 @@ proptest! {
         check(&spec, &q, Structure::SphericalWrist)?;
     }
 
+    /// Wrists with axes 4 ⟂ 5 and 6 oblique, or 5 ⟂ 6 and 4 oblique: γ then needs its
+    /// general formula, the common wrist's (both right angles) would be wrong.
+    #[test]
+    fn oblique_wrists_are_solved(
+        spec in prop_oneof![
+            arm(changed(&SPHERICAL_WRIST, &[(3, (Some(0.0), Some(PI / 2.0), Some(0.3)))])),
+            arm(changed(&SPHERICAL_WRIST, &[(4, (Some(0.0), Some(-PI / 2.0), Some(0.0)))])),
+        ],
+        q in prop::collection::vec(-3.0..3.0f64, 6),
+    ) {
+        check(&spec, &q, Structure::SphericalWrist)?;
+    }
+
     #[test]
     fn three_parallel_arms_are_solved(
         spec in three_parallel(),
