@@ -288,3 +288,83 @@ fn forward_dynamics_exists_where_both_models_say_so() {
         }
     }
 }
+
+/// The evaluator's closed forms: every branch reaches the numeric model's pose, one is the
+/// joint values, each branch computed alone is the same branch, and arms without a closed
+/// form have none.
+#[test]
+fn closed_forms_reach_the_target_branch_by_branch() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../generated/robots");
+    let load = |file: &str| RobotSpec::from_toml_file(format!("{dir}/{file}.toml")).unwrap();
+    let puma = load("puma560");
+    let (sym, num) = (
+        SymbolicModel::new(&puma).unwrap(),
+        NumericModel::new(&puma).unwrap(),
+    );
+    for q in [
+        [0.3, -0.5, 0.8, 1.1, -0.7, 0.2],
+        [-1.2, 0.4, -0.3, -2.0, 1.3, 2.5],
+    ] {
+        let pose = num.forward_kinematics(&q);
+        let found = sym
+            .closed_form_ik(&pose)
+            .expect("the Puma has a closed form");
+        assert!(found.len() >= 2, "{} branches", found.len());
+        let mut nearest = f64::INFINITY;
+        for (b, branch) in &found {
+            let err = (num.forward_kinematics(branch.as_slice()) - pose)
+                .abs()
+                .max();
+            assert!(err < 1e-9, "branch {b} misses by {err:e}");
+            nearest = nearest.min((branch - DVector::from_column_slice(&q)).abs().max());
+        }
+        assert!(nearest < 1e-9, "no branch is {q:?}");
+        for b in 0..8 {
+            let alone = sym.closed_form_ik_branch(&pose, b);
+            match found.iter().find(|(k, _)| *k == b) {
+                Some((_, branch)) => {
+                    let alone = alone.unwrap_or_else(|| panic!("branch {b} alone is missing"));
+                    assert!((alone - branch).abs().max() < 1e-9, "branch {b}");
+                }
+                None => assert_eq!(alone, None, "branch {b}"),
+            }
+        }
+        assert_eq!(sym.closed_form_ik_branch(&pose, 8), None);
+        assert_eq!(
+            sym.closed_form_position_ik(&pose.fixed_view::<3, 1>(0, 3).into()),
+            None
+        );
+    }
+    // Out of reach: no branch, though each formula still returns numbers (NaN).
+    let mut far = num.forward_kinematics(&[0.0; 6]);
+    far[(0, 3)] += 10.0;
+    assert_eq!(sym.closed_form_ik(&far), Some(Vec::new()));
+    assert_eq!(sym.closed_form_ik_branch(&far, 0), None);
+    let planar = load("twolink");
+    let (sym, num) = (
+        SymbolicModel::new(&planar).unwrap(),
+        NumericModel::new(&planar).unwrap(),
+    );
+    let q = [0.4, 1.1];
+    let position = num
+        .forward_kinematics(&q)
+        .fixed_view::<3, 1>(0, 3)
+        .into_owned();
+    let found = sym
+        .closed_form_position_ik(&position)
+        .expect("a planar arm");
+    assert_eq!(found.len(), 2, "both elbows");
+    for (b, branch) in &found {
+        let reached = num.forward_kinematics(branch.as_slice());
+        assert!((reached.fixed_view::<3, 1>(0, 3) - position).abs().max() < 1e-9);
+        let alone = sym.closed_form_position_ik_branch(&position, *b).unwrap();
+        assert!((alone - branch).abs().max() < 1e-12, "branch {b}");
+    }
+    assert_eq!(sym.closed_form_position_ik_branch(&position, 2), None);
+    assert_eq!(sym.closed_form_ik(&num.forward_kinematics(&q)), None);
+    let panda = SymbolicModel::new(&load("panda")).unwrap();
+    assert_eq!(
+        panda.closed_form_ik(&dh_model::nalgebra::Matrix4::identity()),
+        None
+    );
+}
