@@ -374,3 +374,66 @@ impl Method {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Method;
+    use crate::Shape;
+    use proptest::prelude::*;
+
+    /// The entries a shape holds.
+    fn entries(shape: &Shape) -> usize {
+        match *shape {
+            Shape::Scalar => 1,
+            Shape::Vector(n) | Shape::GuardedVector(n) => n,
+            Shape::Matrix(rows, columns) => rows * columns,
+            Shape::Matrix4 => 16,
+            Shape::Matrix4Array(n) => 16 * n,
+            Shape::PoseAndJacobian(n) => 16 + 6 * n,
+            Shape::Matrices(n, k) | Shape::GuardedMatrices(n, k) => k * n * n,
+            Shape::Branches(n, k) => k * (n + 1),
+            Shape::Branch(n) => n + 1,
+            Shape::AlwaysNone => 0,
+        }
+    }
+
+    /// Each derived function's outputs fill its shape and have one name each.
+    fn table_fits(spec: &dh_model::RobotSpec) -> Result<(), TestCaseError> {
+        let generated = crate::Generated::new(&spec.clone().validated().unwrap());
+        for method in Method::ALL.into_iter().filter(|&m| generated.has(m)) {
+            let f = generated.function(method);
+            let name = method.name();
+            prop_assert_eq!(entries(&f.shape), f.outputs.len(), "{}", name);
+            if !f.outputs.is_empty() {
+                prop_assert_eq!(f.output_names.len(), f.outputs.len(), "{}", name);
+            }
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn each_method_is_found_by_its_name() {
+        for method in Method::ALL {
+            assert_eq!(Method::from_name(method.name()), Some(method));
+        }
+        assert_eq!(Method::from_name("mass"), None);
+    }
+
+    #[test]
+    fn the_table_fits_the_closed_forms() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../generated/robots");
+        for file in ["puma560", "twolink"] {
+            let spec = dh_model::RobotSpec::from_toml_file(format!("{dir}/{file}.toml")).unwrap();
+            table_fits(&spec).unwrap();
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(16))]
+
+        #[test]
+        fn the_table_fits_the_derivations(spec in dh_model::arbitrary::robot_spec(1..=4)) {
+            table_fits(&spec)?;
+        }
+    }
+}
