@@ -183,11 +183,16 @@ fn derivatives(
     within("∂q̈/∂q̇", &fqd, &want_fqd, 1e-10 * magnification * scale_qd)
 }
 
+/// The bundled robot `file` (its TOML's name without extension).
+fn bundled(file: &str) -> RobotSpec {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../generated/robots");
+    RobotSpec::from_toml_file(format!("{dir}/{file}.toml")).unwrap()
+}
+
 #[test]
 fn bundled_reference_robots_match_the_numeric_model() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../generated/robots");
     for file in ["twolink", "puma560", "stanford", "panda", "paper-2r"] {
-        let spec = RobotSpec::from_toml_file(format!("{dir}/{file}.toml")).unwrap();
+        let spec = bundled(file);
         let n = spec.dof();
         let q: Vec<f64> = (0..n).map(|i| 0.3 + 0.4 * i as f64).collect();
         let qd: Vec<f64> = (0..n).map(|i| 0.7 - 0.3 * i as f64).collect();
@@ -232,11 +237,7 @@ fn a_joint_that_moves_nothing_has_no_forward_dynamics() {
 
 #[test]
 fn an_invalid_spec_is_an_error_not_a_panic() {
-    let mut spec = RobotSpec::from_toml_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../generated/robots/twolink.toml"
-    ))
-    .unwrap();
+    let mut spec = bundled("twolink");
     spec.links[1].mass = f64::NAN;
     let err = SymbolicModel::new(&spec).unwrap_err();
     assert!(
@@ -294,9 +295,7 @@ fn forward_dynamics_exists_where_both_models_say_so() {
 /// form have none.
 #[test]
 fn closed_forms_reach_the_target_branch_by_branch() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../generated/robots");
-    let load = |file: &str| RobotSpec::from_toml_file(format!("{dir}/{file}.toml")).unwrap();
-    let puma = load("puma560");
+    let puma = bundled("puma560");
     let (sym, num) = (
         SymbolicModel::new(&puma).unwrap(),
         NumericModel::new(&puma).unwrap(),
@@ -340,7 +339,7 @@ fn closed_forms_reach_the_target_branch_by_branch() {
     far[(0, 3)] += 10.0;
     assert_eq!(sym.closed_form_ik(&far), Some(Vec::new()));
     assert_eq!(sym.closed_form_ik_branch(&far, 0), None);
-    let planar = load("twolink");
+    let planar = bundled("twolink");
     let (sym, num) = (
         SymbolicModel::new(&planar).unwrap(),
         NumericModel::new(&planar).unwrap(),
@@ -362,7 +361,7 @@ fn closed_forms_reach_the_target_branch_by_branch() {
     }
     assert_eq!(sym.closed_form_position_ik_branch(&position, 2), None);
     assert_eq!(sym.closed_form_ik(&num.forward_kinematics(&q)), None);
-    let panda = SymbolicModel::new(&load("panda")).unwrap();
+    let panda = SymbolicModel::new(&bundled("panda")).unwrap();
     assert_eq!(
         panda.closed_form_ik(&dh_model::nalgebra::Matrix4::identity()),
         None
