@@ -365,6 +365,23 @@ fn six_joints(convention: &str, rows: [(f64, f64, f64); 6], rpy: [f64; 3]) -> Ro
     RobotSpec::from_toml_str(&text).unwrap()
 }
 
+/// A Puma-like arm in modified DH, no base or tool, its last axis offset from the wrist centre
+/// by `wrist_offset` (`a5`).
+fn modified_puma(wrist_offset: f64) -> RobotSpec {
+    six_joints(
+        "modified",
+        [
+            (0.0, 0.0, 0.0),
+            (0.0, -PI / 2.0, 0.2435),
+            (0.4318, 0.0, -0.0934),
+            (0.0203, -PI / 2.0, 0.4331),
+            (0.0, PI / 2.0, 0.0),
+            (wrist_offset, -PI / 2.0, 0.0),
+        ],
+        [0.0, 0.0, 0.0],
+    )
+}
+
 /// The UR5's table (three parallel axes) with its parallel axes along each coordinate axis
 /// and along (1, 1, 1): the closed form measures joint 2 to 4's sum from a direction across
 /// those axes, which must exist whichever way they point.
@@ -410,20 +427,7 @@ fn three_parallel_axes_along_any_direction_are_solved() {
 /// (`a5`): recognised at 1e-12 times the size less one half, not at 1.5 times the size.
 #[test]
 fn axes_meet_within_the_tolerance_times_the_arm_size() {
-    let arm = |offset: f64| {
-        six_joints(
-            "modified",
-            [
-                (0.0, 0.0, 0.0),
-                (0.0, -PI / 2.0, 0.2435),
-                (0.4318, 0.0, -0.0934),
-                (0.0203, -PI / 2.0, 0.4331),
-                (0.0, PI / 2.0, 0.0),
-                (offset, -PI / 2.0, 0.0),
-            ],
-            [0.0, 0.0, 0.0],
-        )
-    };
+    let arm = modified_puma;
     let farthest = NumericModel::new(&arm(0.0))
         .unwrap()
         .link_frames(&[0.0; 6])
@@ -454,18 +458,7 @@ fn axes_meet_within_the_tolerance_times_the_arm_size() {
 /// bundled Puma's graph too, though not its emitted code, where compaction cancels them).
 #[test]
 fn a_wrist_near_its_singularity_is_solved() {
-    let puma = six_joints(
-        "modified",
-        [
-            (0.0, 0.0, 0.0),
-            (0.0, -PI / 2.0, 0.2435),
-            (0.4318, 0.0, -0.0934),
-            (0.0203, -PI / 2.0, 0.4331),
-            (0.0, PI / 2.0, 0.0),
-            (0.0, -PI / 2.0, 0.0),
-        ],
-        [0.0, 0.0, 0.0],
-    );
+    let puma = modified_puma(0.0);
     let bundled = RobotSpec::from_toml_file(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../generated/robots/puma560.toml"
