@@ -427,15 +427,14 @@ fn three_parallel_axes_along_any_direction_are_solved() {
 /// (`a5`): recognised at 1e-12 times the size less one half, not at 1.5 times the size.
 #[test]
 fn axes_meet_within_the_tolerance_times_the_arm_size() {
-    let arm = modified_puma;
-    let farthest = NumericModel::new(&arm(0.0))
+    let farthest = NumericModel::new(&modified_puma(0.0))
         .unwrap()
         .link_frames(&[0.0; 6])
         .iter()
         .map(|t| t.fixed_view::<3, 1>(0, 3).norm())
         .fold(0.0, f64::max);
     let size = 1.0 + farthest;
-    let structure = |offset: f64| Model::new(&arm(offset)).closed_form_structure();
+    let structure = |offset: f64| Model::new(&modified_puma(offset)).closed_form_structure();
     assert_eq!(structure(0.0), Some(Structure::SphericalWrist));
     let inside = super::AXIS_TOLERANCE * (size - 0.5);
     assert_eq!(
