@@ -28,6 +28,12 @@ struct Pendulum<T> {
 #[dh(link(a = 1.0, mass = 1.0))]
 struct NamedAlike<Real, const F: usize>(core::marker::PhantomData<Real>);
 
+/// `Real` as the one generic: the rename must not depend on there being others.
+#[derive(DhRobot)]
+#[dh(name = "only-real", convention = "standard", gravity = [0.0, -9.81, 0.0])]
+#[dh(link(a = 1.0, mass = 1.0))]
+struct OnlyReal<Real>(core::marker::PhantomData<Real>);
+
 fn main() {
     let q = Vector2::new(0.1, 0.02);
     let m = Demo.mass_matrix(&q);
@@ -38,5 +44,8 @@ fn main() {
     assert!((g[0] - 9.81).abs() < 1e-12);
     let alike = NamedAlike::<u8, 3>(core::marker::PhantomData);
     let g = alike.gravity_torques(&dh_model::nalgebra::Vector1::new(0.0_f64));
+    assert!((g[0] - 9.81).abs() < 1e-12);
+    let only = OnlyReal::<u8>(core::marker::PhantomData);
+    let g = only.gravity_torques(&dh_model::nalgebra::Vector1::new(0.0_f64));
     assert!((g[0] - 9.81).abs() < 1e-12);
 }
