@@ -290,6 +290,42 @@ fn forward_dynamics_exists_where_both_models_say_so() {
     }
 }
 
+/// Where a diagonal entry of M is exactly zero, its pivot is too, and `0 > 0` must not pass
+/// for positive: joint 2's axis crosses joint 1's at right angles, and the only mass sits on
+/// joint 1's axis when q2 = 0, so M = diag(0, m) there (and M11 = m sin²q2 elsewhere).
+#[test]
+fn a_vanishing_diagonal_of_m_has_no_forward_dynamics() {
+    let spec = RobotSpec::from_toml_str(
+        "name = \"mass-on-the-axis\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n\
+         [units]\nangle = \"deg\"\n[[link]]\nalpha = 90.0\n[[link]]\nmass = 1.0\ncom = [0.0, 1.0, 0.0]\n",
+    )
+    .unwrap();
+    let sym = SymbolicModel::new(&spec).expect("a valid spec");
+    let num = NumericModel::new(&spec).unwrap();
+    let (qd, tau) = ([0.3, -0.2], [1.0, 0.5]);
+    for (q, exists) in [([0.4, 0.0], false), ([0.4, 0.5], true)] {
+        let m = sym.mass_matrix(&q);
+        if !exists {
+            assert_eq!(m[(0, 0)], 0.0, "M11 at q = {q:?}");
+        }
+        assert_eq!(
+            sym.forward_dynamics(&q, &qd, &tau).is_some(),
+            exists,
+            "at q = {q:?}"
+        );
+        assert_eq!(
+            num.forward_dynamics(&q, &qd, &tau).is_ok(),
+            exists,
+            "at q = {q:?}"
+        );
+        assert_eq!(
+            sym.forward_dynamics_derivatives(&q, &qd, &tau).is_some(),
+            exists,
+            "derivatives at q = {q:?}"
+        );
+    }
+}
+
 /// The evaluator's closed forms: every branch reaches the numeric model's pose, one is the
 /// joint values, each branch computed alone is the same branch, and arms without a closed
 /// form have none.
