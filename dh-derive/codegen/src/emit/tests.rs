@@ -48,3 +48,31 @@ fn products_of_computed_values_in_several_sums_are_rounded_once() {
     assert_eq!(binding(&body, "x5"), "let x5 = x2 * x2");
     assert_eq!(binding(&body, "x6"), "let x6 = x1 * c1");
 }
+
+/// What counts as a use in a sum for rounding a shared product once: a lone term beside a
+/// constant is added, so it counts; a lone term with no constant is only negated, so it does
+/// not.
+#[test]
+fn a_sum_use_is_an_addition_not_a_negation() {
+    let mut g = Graph::new();
+    let [q1, q2, q3] = [0, 1, 2].map(|i| g.var(VarKind::Q, i));
+    let (a, b) = (g.add(q1, q2), g.sub(q2, q3));
+    // `a * b` beside a constant twice; `a * a` in one sum and negated.
+    let (ab, aa) = (g.mul(a, b), g.mul(a, a));
+    let (one, two) = (g.constant(1.0), g.constant(2.0));
+    let outputs = vec![g.add(ab, one), g.sub(ab, two), g.add(aa, q3), g.neg(aa)];
+    let (graph, outputs) = g.compact(&outputs);
+    let n = outputs.len();
+    let function = Function {
+        method: Method::GravityTorques,
+        graph,
+        outputs,
+        output_names: vec![String::new(); n],
+        guards: Vec::new(),
+        shape: Shape::Vector(n),
+    };
+    let body = emit_body(&function, 3).to_string();
+    // x1 = q1 + q2; q2 - q3, used once, is written inline.
+    assert_eq!(binding(&body, "x2"), "let x2 = (x1 * (q2 - q3)) . value ()", "{body}");
+    assert_eq!(binding(&body, "x3"), "let x3 = x1 * x1", "{body}");
+}
