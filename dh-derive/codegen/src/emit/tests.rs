@@ -76,3 +76,23 @@ fn a_sum_use_is_an_addition_not_a_negation() {
     assert_eq!(binding(&body, "x2"), "let x2 = (x1 * (q2 - q3)) . value ()", "{body}");
     assert_eq!(binding(&body, "x3"), "let x3 = x1 * x1", "{body}");
 }
+
+/// Angles are named after their joints only when they are joint angles or sums of them with
+/// coefficient 1: a name like `12` must not stand for two different angles.
+#[test]
+fn only_sums_of_joint_angles_are_named_after_joints() {
+    let mut g = Graph::new();
+    let [q1, q2] = [0, 1].map(|i| g.var(VarKind::Q, i));
+    let qd1 = g.var(VarKind::Qd, 0);
+    let quarter = g.constant(0.25);
+    let sum = g.add(q1, q2);
+    let with_offset = g.sum(&[q1, q2, quarter]);
+    let difference = g.sub(q1, q2);
+    let with_rate = g.add(q1, qd1);
+    assert_eq!(naming::trig_name(&g, q2, 2).as_deref(), Some("2"));
+    assert_eq!(naming::trig_name(&g, sum, 2).as_deref(), Some("12"));
+    assert_eq!(naming::trig_name(&g, with_offset, 2).as_deref(), Some("12o"));
+    assert_eq!(naming::trig_name(&g, difference, 2), None);
+    assert_eq!(naming::trig_name(&g, with_rate, 2), None);
+    assert_eq!(naming::trig_name(&g, qd1, 2), None);
+}
