@@ -11,6 +11,21 @@ fn binding(body: &str, name: &str) -> String {
     body[start..].split(" ;").next().unwrap().to_string()
 }
 
+/// The body of a function with these outputs, for tests of what is emitted.
+fn body_of(graph: Graph, outputs: &[Id]) -> String {
+    let (graph, outputs) = graph.compact(outputs);
+    let n = outputs.len();
+    let function = Function {
+        method: Method::GravityTorques,
+        graph,
+        outputs,
+        output_names: vec![String::new(); n],
+        guards: Vec::new(),
+        shape: Shape::Vector(n),
+    };
+    emit_body(&function, 3).to_string()
+}
+
 #[test]
 fn products_of_computed_values_in_several_sums_are_rounded_once() {
     let mut g = Graph::new();
@@ -27,17 +42,7 @@ fn products_of_computed_values_in_several_sums_are_rounded_once() {
     }
     outputs.push(g.mul(aa, q3));
     outputs.push(bb);
-    let (graph, outputs) = g.compact(&outputs);
-    let n = outputs.len();
-    let function = Function {
-        method: Method::GravityTorques,
-        graph,
-        outputs,
-        output_names: vec![String::new(); n],
-        guards: Vec::new(),
-        shape: Shape::Vector(n),
-    };
-    let body = emit_body(&function, 3).to_string();
+    let body = body_of(g, &outputs);
     // x1 = q1 + q2 and x2 = q2 - q3 are the computed values.
     assert_eq!(binding(&body, "x1"), "let x1 = q1 + q2");
     assert_eq!(binding(&body, "x2"), "let x2 = q2 - q3");
@@ -60,20 +65,14 @@ fn a_sum_use_is_an_addition_not_a_negation() {
     // `a * b` beside a constant twice; `a * a` in one sum and negated.
     let (ab, aa) = (g.mul(a, b), g.mul(a, a));
     let (one, two) = (g.constant(1.0), g.constant(2.0));
-    let outputs = vec![g.add(ab, one), g.sub(ab, two), g.add(aa, q3), g.neg(aa)];
-    let (graph, outputs) = g.compact(&outputs);
-    let n = outputs.len();
-    let function = Function {
-        method: Method::GravityTorques,
-        graph,
-        outputs,
-        output_names: vec![String::new(); n],
-        guards: Vec::new(),
-        shape: Shape::Vector(n),
-    };
-    let body = emit_body(&function, 3).to_string();
+    let outputs = [g.add(ab, one), g.sub(ab, two), g.add(aa, q3), g.neg(aa)];
+    let body = body_of(g, &outputs);
     // x1 = q1 + q2; q2 - q3, used once, is written inline.
-    assert_eq!(binding(&body, "x2"), "let x2 = (x1 * (q2 - q3)) . value ()", "{body}");
+    assert_eq!(
+        binding(&body, "x2"),
+        "let x2 = (x1 * (q2 - q3)) . value ()",
+        "{body}"
+    );
     assert_eq!(binding(&body, "x3"), "let x3 = x1 * x1", "{body}");
 }
 
@@ -91,8 +90,33 @@ fn only_sums_of_joint_angles_are_named_after_joints() {
     let with_rate = g.add(q1, qd1);
     assert_eq!(naming::trig_name(&g, q2, 2).as_deref(), Some("2"));
     assert_eq!(naming::trig_name(&g, sum, 2).as_deref(), Some("12"));
-    assert_eq!(naming::trig_name(&g, with_offset, 2).as_deref(), Some("12o"));
+    assert_eq!(
+        naming::trig_name(&g, with_offset, 2).as_deref(),
+        Some("12o")
+    );
     assert_eq!(naming::trig_name(&g, difference, 2), None);
     assert_eq!(naming::trig_name(&g, with_rate, 2), None);
     assert_eq!(naming::trig_name(&g, qd1, 2), None);
+}
+
+/// Arc tangents are batched into one call only where there are several and none feeds
+/// another node (the batch is computed after everything else).
+#[test]
+fn arc_tangents_are_batched_only_when_several_and_last() {
+    let batched = "__private :: atan2 ([";
+    let arcs = |feeds: bool, count: usize| {
+        let mut g = Graph::new();
+        let [q1, q2, q3] = [0, 1, 2].map(|i| g.var(VarKind::Q, i));
+        let mut outputs: Vec<Id> = [(q1, q2), (q2, q3)][..count]
+            .iter()
+            .map(|&(y, x)| g.atan2(y, x))
+            .collect();
+        if feeds {
+            outputs[0] = g.mul(outputs[0], q3);
+        }
+        body_of(g, &outputs)
+    };
+    assert!(arcs(false, 2).contains(batched), "{}", arcs(false, 2));
+    assert!(!arcs(false, 1).contains(batched), "{}", arcs(false, 1));
+    assert!(!arcs(true, 2).contains(batched), "{}", arcs(true, 2));
 }
