@@ -147,3 +147,43 @@ fn slow_operations_are_added_after_an_earlier_product() {
         );
     }
 }
+
+/// A guard's floor of zero is written as `zero()`, with no constant bound for it; any other
+/// floor is the value of its node.
+#[test]
+fn a_zero_floor_is_written_as_zero() {
+    let guarded = |floor: f64| {
+        let mut g = Graph::new();
+        let [q1, q2] = [0, 1].map(|i| g.var(VarKind::Q, i));
+        let pivot = g.mul(q1, q2);
+        let floor = g.constant(floor);
+        let function = Function {
+            method: Method::GravityTorques,
+            graph: g,
+            outputs: vec![q1],
+            output_names: vec![String::new()],
+            guards: vec![Guard {
+                value: pivot,
+                floor,
+                name: "pivot1".into(),
+            }],
+            shape: Shape::Vector(1),
+        };
+        emit_body(&function, 2).to_string()
+    };
+    let zero = guarded(0.0);
+    assert!(
+        zero.contains("if ! (pivot1 . get () > :: dh_model :: nalgebra :: zero :: < Real > ())"),
+        "{zero}"
+    );
+    assert!(!zero.contains("Value :: constant"), "{zero}");
+    let tiny = guarded(1e-12);
+    assert!(
+        tiny.contains("Value :: constant (0.000000000001)"),
+        "{tiny}"
+    );
+    assert!(
+        tiny.contains("if ! (pivot1 . get () > k0 . get ())"),
+        "{tiny}"
+    );
+}
