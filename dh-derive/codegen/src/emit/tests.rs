@@ -121,26 +121,25 @@ fn arc_tangents_are_batched_only_when_several_and_last() {
     assert!(!arcs(true, 2).contains(batched), "{}", arcs(true, 2));
 }
 
-/// A division or an arc tangent is ready its latency after the later of its operands, so a
+/// A division, a square root or an arc tangent is ready its latency after its operands, so a
 /// sum writes a product ready before it first: the slow operation arrives last and waits for
 /// one addition.
 #[test]
 fn slow_operations_are_added_after_an_earlier_product() {
-    for slow in ["/", "atan2"] {
+    for slow in ["/", "sqrt", "atan2"] {
         let mut g = Graph::new();
         let [q1, q2, q3] = [0, 1, 2].map(|i| g.var(VarKind::Q, i));
-        let s = g.sin(q1);
-        // Ready at 40 + 14 (division) or 40 + 40 (arc tangent), and 40 + 4 cycles.
-        let late = if slow == "/" {
-            g.div(s, q2)
-        } else {
-            g.atan2(s, q2)
+        // Ready at 14, 18 or 40 cycles, and at 4.
+        let late = match slow {
+            "/" => g.div(q1, q2),
+            "sqrt" => g.sqrt(q2),
+            _ => g.atan2(q1, q2),
         };
-        let product = g.mul(s, q3);
+        let product = g.mul(q1, q3);
         let total = g.add(late, product);
         let body = body_of(g, &[total]);
         let sum = body.split("from_column_slice").nth(1).expect("one output");
-        let (late_at, product_at) = (sum.find(slow), sum.find("q3 *"));
+        let (late_at, product_at) = (sum.find(slow), sum.find("q1 * q3"));
         assert!(
             late_at.is_some() && product_at.is_some() && product_at < late_at,
             "{slow}: {body}"
