@@ -45,7 +45,7 @@ impl<'g> Emitter<'g> {
 
     /// A sum's terms `(term, coefficient, ready time of coefficient * term)` in the order they
     /// are written: earliest ready first, except that a positive term leads when that costs no
-    /// latency, so that `b - a` is written rather than `-a + b`.
+    /// latency (it is the second), so that `b - a` is written rather than `-a + b`.
     pub(super) fn sum_order(&mut self, terms: &[(Id, Num)]) -> Vec<(Id, f64, u32)> {
         let mut out: Vec<(Id, f64, u32)> = terms
             .iter()
@@ -60,12 +60,12 @@ impl<'g> Emitter<'g> {
             })
             .collect();
         out.sort_by_key(|t| (t.2, t.1 < 0.0));
-        if out[0].1 < 0.0
-            && let Some(p) = out.iter().position(|t| t.1 > 0.0)
-            && (p == 1 || out[p].2 <= out[1].2)
-        {
-            let positive = out.remove(p);
-            out.insert(0, positive);
+        // The first two terms meet in one operation, in either order, so a positive second
+        // term leads at no cost. A positive term further on is ready strictly later than the
+        // second (at equal times the sort puts positives first): leading, it would delay
+        // the chain.
+        if out.len() > 1 && out[0].1 < 0.0 && out[1].1 > 0.0 {
+            out.swap(0, 1);
         }
         out
     }
