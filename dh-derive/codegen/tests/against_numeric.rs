@@ -40,12 +40,11 @@ pub fn compare(spec: &RobotSpec, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(
         &fk(num.forward_kinematics(q)),
         1.0,
     )?;
-    for (k, (a, b)) in sym
-        .link_frames(q)
-        .into_iter()
-        .zip(num.link_frames(q))
-        .enumerate()
-    {
+    let (frames, want) = (sym.link_frames(q), num.link_frames(q));
+    if frames.len() != want.len() {
+        return Err(format!("{} link frames, not {}", frames.len(), want.len()));
+    }
+    for (k, (a, b)) in frames.into_iter().zip(want).enumerate() {
         close(&format!("frame {k}"), &fk(a), &fk(b), 1.0)?;
     }
     close("J", &sym.jacobian(q), &num.jacobian(q), 1.0)?;

@@ -35,7 +35,19 @@ proptest! {
             let mut got = vec![0.0; tape.outputs()];
             tape.evaluate(&inputs, &mut scratch, &mut got);
             let want = model.evaluate(method, &inputs);
-            // The walk appends each guard's value and floor after the outputs.
+            // The walk appends each guard's value and floor after the outputs: one guard
+            // per pivot of M's factors where forward dynamics is computed at all.
+            let guarded = matches!(
+                method,
+                Method::ForwardDynamics | Method::ForwardDynamicsDerivatives
+            );
+            let guards = if guarded && !want.is_empty() { spec.dof() } else { 0 };
+            prop_assert_eq!(
+                got.len() + 2 * guards,
+                want.len(),
+                "{}: values written",
+                method.name()
+            );
             for (k, (g, w)) in got.iter().zip(&want).enumerate() {
                 prop_assert!(
                     g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()),
@@ -97,6 +109,12 @@ fn closed_form_tapes_equal_graph_walks() {
                 let mut got = vec![0.0; tape.outputs()];
                 tape.evaluate(&inputs, &mut scratch, &mut got);
                 let want = model.evaluate(method, &inputs);
+                assert_eq!(
+                    got.len(),
+                    want.len(),
+                    "{file} {}: values written",
+                    method.name()
+                );
                 for (i, (g, w)) in got.iter().zip(&want).enumerate() {
                     assert!(
                         g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()),
