@@ -316,7 +316,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             2,
         >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k1.get()])
     }
-    /// Straight-line code: 1 additions, 5 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
+    /// Straight-line code: 1 additions, 3 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -330,11 +330,11 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let qd2: Value<Real, F> = Value(qd[1]);
         let k0: Value<Real, F> = Value::constant(0.0014245132799999998);
         let s2 = q2.sin();
-        let x1 = qd2 * s2;
-        let cm11 = -k0 * x1;
-        let x2 = qd1 * s2;
-        let cm12 = -k0 * (x1 + x2);
-        let cm21 = k0 * x2;
+        let x1 = k0 * s2;
+        let x2 = qd2 * x1;
+        let cm11 = -x2;
+        let cm21 = qd1 * x1;
+        let cm12 = -x2 - cm21;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             2,
@@ -544,7 +544,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 9 additions, 18 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 9 additions, 16 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -568,18 +568,17 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let k1: Value<Real, F> = Value::constant(0.2032);
             let x1 = q1 + q2;
             let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
-            let x2 = qd2 * s12;
-            let x3 = qd2 * c12;
+            let x2 = k0 * c12;
+            let x3 = qd2 * s12;
+            let x4 = qd2 * x2;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (-k0 * (qd2 * (x3 + qd1 * c12))
-                        - qd1 * (k0 * x3 + qd1 * (k1 * c1 + k0 * c12)))
-                        .get(),
-                    (-k0 * (qd2 * (x2 + qd1 * s12))
-                        - qd1 * (k0 * x2 + qd1 * (k1 * s1 + k0 * s12)))
+                    (-qd2 * (x4 + qd1 * x2) - qd1 * (x4 + qd1 * (k1 * c1 + x2))).get(),
+                    (-k0 * (qd2 * (x3 + qd1 * s12))
+                        - qd1 * (k0 * x3 + qd1 * (k1 * s1 + k0 * s12)))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -612,7 +611,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             &[::dh_model::nalgebra::zero::<Real>(), ::dh_model::nalgebra::zero::<Real>()],
         )
     }
-    /// Straight-line code: 10 additions, 21 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 10 additions, 20 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -645,22 +644,21 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let qdd1: Value<Real, F> = Value(qdd[0]);
             let qdd2: Value<Real, F> = Value(qdd[1]);
             let k0: Value<Real, F> = Value::constant(0.068772024);
-            let k1: Value<Real, F> = Value::constant(0.0014245132799999998);
-            let k2: Value<Real, F> = Value::constant(0.12159691200000002);
-            let k3: Value<Real, F> = Value::constant(0.0028490265599999997);
+            let k1: Value<Real, F> = Value::constant(0.0028490265599999997);
+            let k2: Value<Real, F> = Value::constant(0.0014245132799999998);
+            let k3: Value<Real, F> = Value::constant(0.12159691200000002);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
-            let x1 = qd1 * s2;
-            let x2 = c1 * c2 - s1 * s2;
-            let dtau_dq21 = k0 * x2;
-            let dtau_dq22 = c2 * (k1 * (qd1 * qd1) + k0 * c1)
-                - s2 * (k1 * qdd1 + k0 * s1);
+            let x1 = k0 * s1;
+            let x2 = qd1 * s2;
+            let dtau_dqd21 = k1 * x2;
+            let dtau_dq21 = k0 * (c1 * c2) - s2 * x1;
+            let dtau_dq22 = c2 * (k2 * (qd1 * qd1) + k0 * c1) - s2 * (k2 * qdd1 + x1);
             let x3 = qd1 + qd2;
-            let dtau_dq11 = k2 * c1 + k0 * x2;
-            let dtau_dq12 = dtau_dq22 - k1 * ((x3 * x3) * c2 + (qdd1 + qdd2) * s2);
+            let dtau_dq11 = k3 * c1 + dtau_dq21;
+            let dtau_dq12 = dtau_dq22 - k2 * ((x3 * x3) * c2 + (qdd1 + qdd2) * s2);
             let x4 = x3 * s2;
-            let dtau_dqd21 = k3 * x1;
-            let dtau_dqd11 = k3 * (x1 - x4);
-            let dtau_dqd12 = -k3 * x4;
+            let dtau_dqd11 = k1 * (x2 - x4);
+            let dtau_dqd12 = -k1 * x4;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -1171,7 +1169,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 24 additions, 35 multiplications, 0 divisions, 0 square roots, 4 sines and cosines, 2 signs.
+    /// Straight-line code: 24 additions, 34 multiplications, 0 divisions, 0 square roots, 4 sines and cosines, 2 signs.
     #[inline]
     fn inverse_dynamics_with<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1212,26 +1210,28 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
             let base11: Value<Real, F> = Value(base[10]);
             let base12: Value<Real, F> = Value(base[11]);
             let base13: Value<Real, F> = Value(base[12]);
-            let k0: Value<Real, F> = Value::constant(0.2032);
-            let k1: Value<Real, F> = Value::constant(9.81);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(0.2032);
             let k2: Value<Real, F> = Value::constant(0.35052);
             let k3: Value<Real, F> = Value::constant(0.4064);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
-            let x1 = k0 * (qd1 * qd1) + k1 * c1;
-            let x2 = k0 * qdd1 + k1 * s1;
-            let x3 = qd1 + qd2;
-            let x4 = qdd1 + qdd2;
-            let x5 = x3 * x3;
-            let x6 = qd1.sign();
-            let x7 = qd2.sign();
-            let x8 = x4 * (base7 + k2 * base8) + base8 * (c2 * x2 + s2 * x1)
-                + base9 * (c2 * x1 - s2 * x2);
-            let tau1 = qd1 * base4 + base5 * x6 + qdd1 * (base1 + k3 * base2)
-                + base6 * (x6 * x6) + k1 * (base2 * s1 + base3 * c1)
-                - k0 * ((base9 * x4 + base8 * x5) * s2 - (base8 * x4 - base9 * x5) * c2)
-                + x8;
-            let tau2 = qdd2 * base10 + qd2 * base11 + base12 * x7 + base13 * (x7 * x7)
-                + x8;
+            let x1 = k0 * c1;
+            let x2 = k0 * s1;
+            let x3 = k1 * (qd1 * qd1) + x1;
+            let x4 = k1 * qdd1 + x2;
+            let x5 = qd1 + qd2;
+            let x6 = qdd1 + qdd2;
+            let x7 = x5 * x5;
+            let x8 = qd1.sign();
+            let x9 = qd2.sign();
+            let x10 = x6 * (base7 + k2 * base8) + base8 * (c2 * x4 + s2 * x3)
+                + base9 * (c2 * x3 - s2 * x4);
+            let tau1 = qd1 * base4 + base5 * x8 + qdd1 * (base1 + k3 * base2)
+                + base6 * (x8 * x8) + base2 * x2 + base3 * x1
+                - k1 * ((base9 * x6 + base8 * x7) * s2 - (base8 * x6 - base9 * x7) * c2)
+                + x10;
+            let tau2 = qdd2 * base10 + qd2 * base11 + base12 * x9 + base13 * (x9 * x9)
+                + x10;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 2,

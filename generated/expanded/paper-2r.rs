@@ -601,7 +601,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 9 additions, 18 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 9 additions, 16 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -625,18 +625,17 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k1: Value<Real, F> = Value::constant(0.2);
             let x1 = q1 + q2;
             let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
-            let x2 = qd2 * s12;
-            let x3 = qd2 * c12;
+            let x2 = k0 * c12;
+            let x3 = qd2 * s12;
+            let x4 = qd2 * x2;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (-k0 * (qd2 * (x3 + qd1 * c12))
-                        - qd1 * (k0 * x3 + qd1 * (k1 * c1 + k0 * c12)))
-                        .get(),
-                    (-k0 * (qd2 * (x2 + qd1 * s12))
-                        - qd1 * (k0 * x2 + qd1 * (k1 * s1 + k0 * s12)))
+                    (-qd2 * (x4 + qd1 * x2) - qd1 * (x4 + qd1 * (k1 * c1 + x2))).get(),
+                    (-k0 * (qd2 * (x3 + qd1 * s12))
+                        - qd1 * (k0 * x3 + qd1 * (k1 * s1 + k0 * s12)))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -1259,7 +1258,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 24 additions, 35 multiplications, 0 divisions, 0 square roots, 4 sines and cosines, 2 signs.
+    /// Straight-line code: 24 additions, 34 multiplications, 0 divisions, 0 square roots, 4 sines and cosines, 2 signs.
     #[inline]
     fn inverse_dynamics_with<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1305,21 +1304,23 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2R {
             let k2: Value<Real, F> = Value::constant(0.36);
             let k3: Value<Real, F> = Value::constant(0.4);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
-            let x1 = k0 * s1 - k1 * (qd1 * qd1);
-            let x2 = k1 * qdd1 + k0 * c1;
-            let x3 = qd1 + qd2;
-            let x4 = qdd1 + qdd2;
-            let x5 = x3 * x3;
-            let x6 = qd1.sign();
-            let x7 = qd2.sign();
-            let x8 = x4 * (base7 + k2 * base8) + base8 * (c2 * x2 - s2 * x1)
-                - base9 * (c2 * x1 + s2 * x2);
-            let tau1 = qd1 * base4 + base5 * x6 + qdd1 * (base1 + k3 * base2)
-                + base6 * (x6 * x6) + k0 * (base2 * c1 - base3 * s1)
-                - k1 * ((base9 * x4 + base8 * x5) * s2 - (base8 * x4 - base9 * x5) * c2)
-                + x8;
-            let tau2 = qdd2 * base10 + qd2 * base11 + base12 * x7 + base13 * (x7 * x7)
-                + x8;
+            let x1 = k0 * c1;
+            let x2 = k0 * s1;
+            let x3 = x2 - k1 * (qd1 * qd1);
+            let x4 = k1 * qdd1 + x1;
+            let x5 = qd1 + qd2;
+            let x6 = qdd1 + qdd2;
+            let x7 = x5 * x5;
+            let x8 = qd1.sign();
+            let x9 = qd2.sign();
+            let x10 = x6 * (base7 + k2 * base8) + base8 * (c2 * x4 - s2 * x3)
+                - base9 * (c2 * x3 + s2 * x4);
+            let tau1 = qd1 * base4 + base5 * x8 + qdd1 * (base1 + k3 * base2)
+                + base6 * (x8 * x8) + base2 * x1 - base3 * x2
+                - k1 * ((base9 * x6 + base8 * x7) * s2 - (base8 * x6 - base9 * x7) * c2)
+                + x10;
+            let tau2 = qdd2 * base10 + qd2 * base11 + base12 * x9 + base13 * (x9 * x9)
+                + x10;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 2,

@@ -417,7 +417,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 14 additions, 21 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 13 additions, 18 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -441,24 +441,25 @@ impl ::dh_model::Robot<3> for Planar3R {
             let k0: Value<Real, F> = Value::constant(0.5);
             let k1: Value<Real, F> = Value::constant(1.5);
             let [(s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([q2, q3]);
-            let x1 = c2 * s3;
-            let x2 = k0 * x1 + s2 * (k0 * c3 + k1);
-            let x3 = s3 + (x1 + c3 * s2);
-            let x4 = qd2 * x2;
-            let x5 = qd3 * x3;
-            let cm11 = -x4 - k0 * x5;
-            let x6 = qd1 * x2;
-            let cm12 = -x4 - k0 * x5 - x6;
+            let x1 = k0 * qd3;
+            let x2 = c2 * s3;
+            let x3 = k0 * x2 + s2 * (k0 * c3 + k1);
+            let x4 = s3 + x2 + c3 * s2;
+            let x5 = qd2 * x3;
+            let x6 = (x1 * x4).value();
+            let cm11 = -x6 - x5;
             let x7 = qd1 * x3;
-            let cm13 = -k0 * (x5 + x7 + qd2 * x3);
-            let x8 = qd3 * s3;
-            let cm21 = x6 - k0 * x8;
-            let cm22 = -k0 * x8;
-            let x9 = qd1 * s3;
+            let cm12 = -x6 - x5 - x7;
+            let x8 = qd1 * x4;
+            let cm13 = -x6 - k0 * (x8 + qd2 * x4);
+            let x9 = x1 * s3;
+            let cm21 = x7 - x9;
+            let cm22 = -x9;
             let x10 = qd2 * s3;
-            let cm23 = -k0 * (x8 + x9 + x10);
-            let cm31 = k0 * (x10 + x7);
-            let cm32 = k0 * (x9 + x10);
+            let x11 = qd1 * s3 + x10;
+            let cm23 = -x9 - k0 * x11;
+            let cm31 = k0 * (x10 + x8);
+            let cm32 = k0 * x11;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 3,
@@ -529,7 +530,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 23 additions, 28 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 23 additions, 26 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -556,9 +557,9 @@ impl ::dh_model::Robot<3> for Planar3R {
             let qdd1: Value<Real, F> = Value(qdd[0]);
             let qdd2: Value<Real, F> = Value(qdd[1]);
             let qdd3: Value<Real, F> = Value(qdd[2]);
-            let k0: Value<Real, F> = Value::constant(9.81);
-            let k1: Value<Real, F> = Value::constant(0.25);
-            let k2: Value<Real, F> = Value::constant(0.5);
+            let k0: Value<Real, F> = Value::constant(0.5);
+            let k1: Value<Real, F> = Value::constant(9.81);
+            let k2: Value<Real, F> = Value::constant(0.25);
             let k3: Value<Real, F> = Value::constant(1.25);
             let k4: Value<Real, F> = Value::constant(1.5);
             let k5: Value<Real, F> = Value::constant(2.25);
@@ -568,20 +569,22 @@ impl ::dh_model::Robot<3> for Planar3R {
                 q2,
                 q3,
             ]);
-            let x1 = k0 * s1 - qd1 * qd1;
-            let x2 = qdd1 + k0 * c1;
-            let x3 = c2 * x2 - s2 * x1;
-            let x4 = qd1 + qd2;
-            let x5 = qdd1 + qdd2;
-            let x6 = x4 * x4;
-            let x7 = qd3 + x4;
-            let x8 = qdd3 + x5;
-            let x9 = x7 * x7;
-            let tau3 = k1 * x8 + k2 * (c3 * (x5 + x3) - s3 * (c2 * x1 - x6 + s2 * x2));
-            let x10 = x9 * s3 - x8 * c3;
-            let tau2 = k3 * x5 - k2 * x10 + k4 * x3 + tau3;
-            let tau1 = k5 * qdd1 + k6 * c1 + c2 * (k4 * x5 - k2 * x10)
-                - s2 * (k4 * x6 + k2 * (x9 * c3 + x8 * s3)) + tau2;
+            let x1 = k0 * c3;
+            let x2 = k0 * s3;
+            let x3 = k1 * s1 - qd1 * qd1;
+            let x4 = qdd1 + k1 * c1;
+            let x5 = c2 * x4 - s2 * x3;
+            let x6 = qd1 + qd2;
+            let x7 = qdd1 + qdd2;
+            let x8 = x6 * x6;
+            let x9 = qd3 + x6;
+            let x10 = qdd3 + x7;
+            let x11 = x9 * x9;
+            let tau3 = k2 * x10 + x1 * (x7 + x5) - x2 * (c2 * x3 - x8 + s2 * x4);
+            let x12 = x11 * x2 - x10 * x1;
+            let tau2 = k3 * x7 - x12 + k4 * x5 + tau3;
+            let tau1 = k5 * qdd1 + k6 * c1 + c2 * (k4 * x7 - x12)
+                - s2 * (k4 * x8 + x11 * x1 + x10 * x2) + tau2;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 3,
@@ -1741,7 +1744,7 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 45 additions, 54 multiplications, 0 divisions, 0 square roots, 6 sines and cosines, 3 signs.
+    /// Straight-line code: 45 additions, 53 multiplications, 0 divisions, 0 square roots, 6 sines and cosines, 3 signs.
     #[inline]
     fn inverse_dynamics_with<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1799,35 +1802,37 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
                 q2,
                 q3,
             ]);
-            let x1 = k0 * s1 - qd1 * qd1;
-            let x2 = qdd1 + k0 * c1;
-            let x3 = c2 * x1 + s2 * x2;
-            let x4 = c2 * x2 - s2 * x1;
-            let x5 = qd1 + qd2;
-            let x6 = qdd1 + qdd2;
-            let x7 = x5 * x5;
-            let x8 = x3 - x7;
-            let x9 = x6 + x4;
-            let x10 = qd3 + x5;
-            let x11 = qdd3 + x6;
-            let x12 = x10 * x10;
-            let x13 = qd1.sign();
-            let x14 = qd2.sign();
-            let x15 = qd3.sign();
-            let x16 = base16 * x11 + base15 * x12;
-            let x17 = base15 * x11 - base16 * x12;
-            let x18 = x11 * (base14 + k1 * base15) + base15 * (c3 * x9 - s3 * x8)
-                - base16 * (c3 * x8 + s3 * x9);
-            let x19 = x16 * s3 - x17 * c3;
-            let x20 = x6 * (base7 + k1 * base8) - x19 + base8 * x4 - base9 * x3 + x18;
-            let tau1 = qd1 * base4 + base5 * x13 + qdd1 * (base1 + k1 * base2)
-                + base6 * (x13 * x13) + k0 * (base2 * c1 - base3 * s1)
-                + c2 * (base8 * x6 - base9 * x7 - x19)
-                - s2 * (base9 * x6 + base8 * x7 + x16 * c3 + x17 * s3) + x20;
-            let tau2 = qdd2 * base10 + qd2 * base11 + base12 * x14 + base13 * (x14 * x14)
+            let x1 = k0 * c1;
+            let x2 = k0 * s1;
+            let x3 = x2 - qd1 * qd1;
+            let x4 = qdd1 + x1;
+            let x5 = c2 * x3 + s2 * x4;
+            let x6 = c2 * x4 - s2 * x3;
+            let x7 = qd1 + qd2;
+            let x8 = qdd1 + qdd2;
+            let x9 = x7 * x7;
+            let x10 = x5 - x9;
+            let x11 = x8 + x6;
+            let x12 = qd3 + x7;
+            let x13 = qdd3 + x8;
+            let x14 = x12 * x12;
+            let x15 = qd1.sign();
+            let x16 = qd2.sign();
+            let x17 = qd3.sign();
+            let x18 = base16 * x13 + base15 * x14;
+            let x19 = base15 * x13 - base16 * x14;
+            let x20 = x13 * (base14 + k1 * base15) + base15 * (c3 * x11 - s3 * x10)
+                - base16 * (c3 * x10 + s3 * x11);
+            let x21 = x18 * s3 - x19 * c3;
+            let x22 = x8 * (base7 + k1 * base8) - x21 + base8 * x6 - base9 * x5 + x20;
+            let tau1 = qd1 * base4 + base5 * x15 + qdd1 * (base1 + k1 * base2)
+                + base6 * (x15 * x15) + base2 * x1 - base3 * x2
+                + c2 * (base8 * x8 - base9 * x9 - x21)
+                - s2 * (base9 * x8 + base8 * x9 + x18 * c3 + x19 * s3) + x22;
+            let tau2 = qdd2 * base10 + qd2 * base11 + base12 * x16 + base13 * (x16 * x16)
+                + x22;
+            let tau3 = qdd3 * base17 + qd3 * base18 + base19 * x17 + base20 * (x17 * x17)
                 + x20;
-            let tau3 = qdd3 * base17 + qd3 * base18 + base19 * x15 + base20 * (x15 * x15)
-                + x18;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 3,
@@ -1842,7 +1847,7 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
             || body::<Real, true>(q, qd, qdd, base),
         )
     }
-    /// Straight-line code: 9 additions, 17 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 9 additions, 16 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn gravity_torques_with<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1875,13 +1880,13 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
                 q2,
                 q3,
             ]);
-            let x1 = c2 * s1 + c1 * s2;
-            let x2 = c1 * c2 - s1 * s2;
-            let x3 = base15 * (c3 * x2 - s3 * x1) - base16 * (c3 * x1 + s3 * x2);
-            let g3 = k0 * x3;
-            let x4 = base8 * x2 - base9 * x1 + x3;
-            let g2 = k0 * x4;
-            let g1 = k0 * (base2 * c1 - base3 * s1 + x4);
+            let x1 = k0 * c1;
+            let x2 = k0 * s1;
+            let x3 = c2 * x2 + s2 * x1;
+            let x4 = c2 * x1 - s2 * x2;
+            let g3 = base15 * (c3 * x4 - s3 * x3) - base16 * (c3 * x3 + s3 * x4);
+            let g2 = base8 * x4 - base9 * x3 + g3;
+            let g1 = base2 * x1 - base3 * x2 + g2;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 3,

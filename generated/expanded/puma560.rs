@@ -443,7 +443,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 24 additions, 41 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 24 additions, 40 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn jacobian<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -462,8 +462,8 @@ impl ::dh_model::Robot<6> for Puma560 {
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
-            let k0: Value<Real, F> = Value::constant(0.15005);
-            let k1: Value<Real, F> = Value::constant(0.4318);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.15005);
             let k2: Value<Real, F> = Value::constant(0.0203);
             let k3: Value<Real, F> = Value::constant(0.6718299999999999);
             let x1 = q2 + q3;
@@ -474,54 +474,55 @@ impl ::dh_model::Robot<6> for Puma560 {
                 q5,
                 x1,
             ]);
-            let x2 = -c1;
-            let x3 = k0 * s1 + k1 * (c1 * c2);
-            let x4 = k0 * c1 - k1 * (c2 * s1);
-            let x5 = c1 * c23;
-            let x6 = c1 * s23;
-            let x7 = s1 * c23;
-            let x8 = s1 * s23;
-            let x9 = x3 + k2 * x5 - k1 * x6;
-            let x10 = x4 + k1 * x8 - k2 * x7;
-            let x11 = k2 * s23 + k3 + k1 * (s2 + c23);
-            let x12 = x11 - k3;
-            let x13 = k1 * s2 + k3 - x11;
+            let x2 = k0 * c2;
+            let x3 = -c1;
+            let x4 = k1 * s1 + c1 * x2;
+            let x5 = k1 * c1 - s1 * x2;
+            let x6 = c1 * c23;
+            let x7 = c1 * s23;
+            let x8 = s1 * c23;
+            let x9 = s1 * s23;
+            let x10 = x4 + k2 * x6 - k0 * x7;
+            let x11 = x5 + k0 * x9 - k2 * x8;
+            let x12 = k2 * s23 + k3 + k0 * (s2 + c23);
+            let x13 = x12 - k3;
+            let x14 = k0 * s2 + k3 - x12;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
                 6,
             >::from_row_slice(
                 &[
+                    x11.get(),
+                    (-c1 * x13).get(),
+                    (c1 * x14).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
                     x10.get(),
-                    (-c1 * x12).get(),
-                    (c1 * x13).get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    x9.get(),
-                    (-s1 * x12).get(),
-                    (s1 * x13).get(),
+                    (-s1 * x13).get(),
+                    (s1 * x14).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (c1 * x9 - s1 * x10).get(),
-                    (s1 * (x4 - x10) - c1 * (x3 - x9)).get(),
+                    (c1 * x10 - s1 * x11).get(),
+                    (s1 * (x5 - x11) - c1 * (x4 - x10)).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     s1.get(),
                     s1.get(),
-                    (-x6).get(),
-                    (c4 * s1 + s4 * x5).get(),
-                    (-c5 * x6 - s5 * (c4 * x5 - s1 * s4)).get(),
+                    (-x7).get(),
+                    (c4 * s1 + s4 * x6).get(),
+                    (-c5 * x7 - s5 * (c4 * x6 - s1 * s4)).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x2.get(),
-                    x2.get(),
-                    (-x8).get(),
-                    (s4 * x7 - c1 * c4).get(),
-                    (-c5 * x8 - s5 * (c1 * s4 + c4 * x7)).get(),
+                    x3.get(),
+                    x3.get(),
+                    (-x9).get(),
+                    (s4 * x8 - c1 * c4).get(),
+                    (-c5 * x9 - s5 * (c1 * s4 + c4 * x8)).get(),
                     ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -540,7 +541,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 33 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 33 additions, 58 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_kinematics_and_jacobian<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -568,8 +569,8 @@ impl ::dh_model::Robot<6> for Puma560 {
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
             let q6: Value<Real, F> = Value(q[5]);
-            let k0: Value<Real, F> = Value::constant(0.15005);
-            let k1: Value<Real, F> = Value::constant(0.4318);
+            let k0: Value<Real, F> = Value::constant(0.4318);
+            let k1: Value<Real, F> = Value::constant(0.15005);
             let k2: Value<Real, F> = Value::constant(0.0203);
             let k3: Value<Real, F> = Value::constant(0.6718299999999999);
             let x1 = q2 + q3;
@@ -581,44 +582,45 @@ impl ::dh_model::Robot<6> for Puma560 {
                 q6,
                 x1,
             ]);
-            let x2 = -c1;
-            let x3 = k0 * s1 + k1 * (c1 * c2);
-            let x4 = k0 * c1 - k1 * (c2 * s1);
-            let x5 = c1 * c23;
-            let x6 = c1 * s23;
-            let x7 = s1 * c23;
-            let x8 = s1 * s23;
-            let x9 = x3 + k2 * x5 - k1 * x6;
-            let x10 = x4 + k1 * x8 - k2 * x7;
-            let x11 = k2 * s23 + k3 + k1 * (s2 + c23);
-            let x12 = c4 * x5 - s1 * s4;
-            let x13 = c4 * s1 + s4 * x5;
-            let x14 = c1 * s4 + c4 * x7;
-            let x15 = s4 * x7 - c1 * c4;
-            let x16 = c4 * s23;
-            let x17 = s4 * s23;
-            let x18 = c5 * x12 - s5 * x6;
-            let x19 = -c5 * x6 - s5 * x12;
-            let x20 = c5 * x14 - s5 * x8;
-            let x21 = -c5 * x8 - s5 * x14;
-            let x22 = s5 * c23 + c5 * x16;
-            let x23 = c5 * c23 - s5 * x16;
-            let x24 = x11 - k3;
-            let x25 = k1 * s2 + k3 - x11;
+            let x2 = k0 * c2;
+            let x3 = -c1;
+            let x4 = k1 * s1 + c1 * x2;
+            let x5 = k1 * c1 - s1 * x2;
+            let x6 = c1 * c23;
+            let x7 = c1 * s23;
+            let x8 = s1 * c23;
+            let x9 = s1 * s23;
+            let x10 = x4 + k2 * x6 - k0 * x7;
+            let x11 = x5 + k0 * x9 - k2 * x8;
+            let x12 = k2 * s23 + k3 + k0 * (s2 + c23);
+            let x13 = c4 * x6 - s1 * s4;
+            let x14 = c4 * s1 + s4 * x6;
+            let x15 = c1 * s4 + c4 * x8;
+            let x16 = s4 * x8 - c1 * c4;
+            let x17 = c4 * s23;
+            let x18 = s4 * s23;
+            let x19 = c5 * x13 - s5 * x7;
+            let x20 = -c5 * x7 - s5 * x13;
+            let x21 = c5 * x15 - s5 * x9;
+            let x22 = -c5 * x9 - s5 * x15;
+            let x23 = s5 * c23 + c5 * x17;
+            let x24 = c5 * c23 - s5 * x17;
+            let x25 = x12 - k3;
+            let x26 = k0 * s2 + k3 - x12;
             (
                 ::dh_model::nalgebra::Matrix4::new(
-                    (c6 * x18 - s6 * x13).get(),
-                    (-c6 * x13 - s6 * x18).get(),
-                    x19.get(),
-                    x9.get(),
-                    (c6 * x20 - s6 * x15).get(),
-                    (-c6 * x15 - s6 * x20).get(),
-                    x21.get(),
-                    (-x10).get(),
-                    (c6 * x22 - s6 * x17).get(),
-                    (-c6 * x17 - s6 * x22).get(),
-                    x23.get(),
-                    x11.get(),
+                    (c6 * x19 - s6 * x14).get(),
+                    (-c6 * x14 - s6 * x19).get(),
+                    x20.get(),
+                    x10.get(),
+                    (c6 * x21 - s6 * x16).get(),
+                    (-c6 * x16 - s6 * x21).get(),
+                    x22.get(),
+                    (-x11).get(),
+                    (c6 * x23 - s6 * x18).get(),
+                    (-c6 * x18 - s6 * x23).get(),
+                    x24.get(),
+                    x12.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -630,42 +632,42 @@ impl ::dh_model::Robot<6> for Puma560 {
                     6,
                 >::from_row_slice(
                     &[
+                        x11.get(),
+                        (-c1 * x25).get(),
+                        (c1 * x26).get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        ::dh_model::nalgebra::zero::<Real>(),
                         x10.get(),
-                        (-c1 * x24).get(),
-                        (c1 * x25).get(),
-                        ::dh_model::nalgebra::zero::<Real>(),
-                        ::dh_model::nalgebra::zero::<Real>(),
-                        ::dh_model::nalgebra::zero::<Real>(),
-                        x9.get(),
-                        (-s1 * x24).get(),
-                        (s1 * x25).get(),
+                        (-s1 * x25).get(),
+                        (s1 * x26).get(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
-                        (c1 * x9 - s1 * x10).get(),
-                        (s1 * (x4 - x10) - c1 * (x3 - x9)).get(),
+                        (c1 * x10 - s1 * x11).get(),
+                        (s1 * (x5 - x11) - c1 * (x4 - x10)).get(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         s1.get(),
                         s1.get(),
-                        (-x6).get(),
-                        x13.get(),
-                        x19.get(),
+                        (-x7).get(),
+                        x14.get(),
+                        x20.get(),
                         ::dh_model::nalgebra::zero::<Real>(),
-                        x2.get(),
-                        x2.get(),
-                        (-x8).get(),
-                        x15.get(),
-                        x21.get(),
+                        x3.get(),
+                        x3.get(),
+                        (-x9).get(),
+                        x16.get(),
+                        x22.get(),
                         ::dh_model::nalgebra::one::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         c23.get(),
-                        x17.get(),
-                        x23.get(),
+                        x18.get(),
+                        x24.get(),
                     ],
                 ),
             )
@@ -845,7 +847,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 272 additions, 359 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 272 additions, 343 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -871,38 +873,38 @@ impl ::dh_model::Robot<6> for Puma560 {
             let qd4: Value<Real, F> = Value(qd[3]);
             let qd5: Value<Real, F> = Value(qd[4]);
             let qd6: Value<Real, F> = Value(qd[5]);
-            let k0: Value<Real, F> = Value::constant(0.00032108);
-            let k1: Value<Real, F> = Value::constant(0.0006217919999999999);
-            let k2: Value<Real, F> = Value::constant(0.000029231999999999994);
-            let k3: Value<Real, F> = Value::constant(0.00021607199999999996);
-            let k4: Value<Real, F> = Value::constant(0.0012435839999999998);
-            let k5: Value<Real, F> = Value::constant(0.00020216);
-            let k6: Value<Real, F> = Value::constant(0.5);
-            let k7: Value<Real, F> = Value::constant(0.00010108);
-            let k8: Value<Real, F> = Value::constant(0.0017410799999999999);
-            let k9: Value<Real, F> = Value::constant(0.00005054);
-            let k10: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k11: Value<Real, F> = Value::constant(0.00005846399999999999);
-            let k12: Value<Real, F> = Value::constant(2.0);
-            let k13: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k14: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k15: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k16: Value<Real, F> = Value::constant(0.011273199);
-            let k17: Value<Real, F> = Value::constant(0.0047376);
-            let k18: Value<Real, F> = Value::constant(0.15005);
-            let k19: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k20: Value<Real, F> = Value::constant(0.3239203855000001);
-            let k21: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k22: Value<Real, F> = Value::constant(0.00015162);
-            let k23: Value<Real, F> = Value::constant(0.8636);
-            let k24: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k25: Value<Real, F> = Value::constant(4.0);
-            let k26: Value<Real, F> = Value::constant(0.0070992);
-            let k27: Value<Real, F> = Value::constant(0.4318);
-            let k28: Value<Real, F> = Value::constant(0.25);
-            let k29: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k30: Value<Real, F> = Value::constant(0.00040432);
-            let k31: Value<Real, F> = Value::constant(0.00002);
+            let k0: Value<Real, F> = Value::constant(0.00002);
+            let k1: Value<Real, F> = Value::constant(0.00032108);
+            let k2: Value<Real, F> = Value::constant(0.0006217919999999999);
+            let k3: Value<Real, F> = Value::constant(0.000029231999999999994);
+            let k4: Value<Real, F> = Value::constant(0.00021607199999999996);
+            let k5: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k6: Value<Real, F> = Value::constant(0.00020216);
+            let k7: Value<Real, F> = Value::constant(0.5);
+            let k8: Value<Real, F> = Value::constant(0.00010108);
+            let k9: Value<Real, F> = Value::constant(0.0017410799999999999);
+            let k10: Value<Real, F> = Value::constant(0.00005054);
+            let k11: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k12: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k13: Value<Real, F> = Value::constant(2.0);
+            let k14: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k15: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k16: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k17: Value<Real, F> = Value::constant(0.011273199);
+            let k18: Value<Real, F> = Value::constant(0.0047376);
+            let k19: Value<Real, F> = Value::constant(0.15005);
+            let k20: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k21: Value<Real, F> = Value::constant(0.3239203855000001);
+            let k22: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k23: Value<Real, F> = Value::constant(0.00015162);
+            let k24: Value<Real, F> = Value::constant(0.8636);
+            let k25: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k26: Value<Real, F> = Value::constant(4.0);
+            let k27: Value<Real, F> = Value::constant(0.0070992);
+            let k28: Value<Real, F> = Value::constant(0.4318);
+            let k29: Value<Real, F> = Value::constant(0.25);
+            let k30: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k31: Value<Real, F> = Value::constant(0.00040432);
             let k32: Value<Real, F> = Value::constant(0.6903913435);
             let k33: Value<Real, F> = Value::constant(0.023751);
             let k34: Value<Real, F> = Value::constant(0.0004321439999999999);
@@ -912,206 +914,206 @@ impl ::dh_model::Robot<6> for Puma560 {
                 q4,
                 q5,
             ]);
-            let x1 = c4 * s5;
-            let x2 = s4 * s5;
-            let x3 = c3 * x1;
-            let x4 = s3 * x1;
-            let x5 = c5 * s3 + x3;
-            let x6 = x4 - c3 * c5;
-            let x7 = c2 * x5 - s2 * x6;
-            let x8 = c4 * c5;
-            let x9 = c5 * s4;
-            let x10 = k0 * s4 + k1 * x9;
-            let x11 = c3 * x8;
-            let x12 = s3 * x8;
-            let x13 = x11 - s3 * s5;
-            let x14 = c3 * s5 + x12;
-            let x15 = s3 * x9;
-            let x16 = c3 * x9;
-            let x17 = s3 * x10 - k2 * x16;
-            let x18 = c2 * (k2 * x15 + k3 * x14 + c3 * x10);
-            let x19 = x18 + s2 * (k1 * x9 + k3 * x13 - x17);
-            let x20 = c5 * c5 - s5 * s5;
-            let x21 = c5 * s5;
-            let x22 = c4 * x21;
-            let x23 = k4 * x1 + k5 * x22;
-            let x24 = k2 * x1 + k6 * (k7 * x20 - k8);
-            let x25 = k4 * x2 + k5 * (s4 * x21);
-            let x26 = c3 * x2;
-            let x27 = s3 * x2;
-            let x28 = c3 * x23;
-            let x29 = s3 * x23;
-            let x30 = k6 * x29 - c3 * x24;
-            let x31 = c2 * (k3 * x27 - k6 * x28 - s3 * x24);
-            let x32 = x31 - s2 * (k1 * x1 - k3 * x26 - x30);
-            let x33 = c4 * c4 - s4 * s4;
-            let x34 = c4 * s4;
-            let x35 = k9 * x20 - k10;
-            let x36 = (x33 * x35).value();
-            let x37 = x34 * x35;
-            let x38 = k11 * x2 + k12 * x37;
-            let x39 = k13 * x1 - k14;
-            let x40 = k13 * c5 + k15;
-            let x41 = k11 * c5 + k16 - k4 * x1 - k5 * x22;
-            let x42 = x25 + k17;
-            let x43 = c3 * x40 - s3 * x39;
-            let x44 = s3 * x40 + c3 * x39;
-            let x45 = c3 * x38 - s3 * x42;
-            let x46 = k18 * x43 + c3 * x42 + s3 * x38;
-            let x47 = s2 * x46 + c2 * (k18 * x44 - x45);
-            let x48 = c3 * c3 - s3 * s3;
-            let x49 = c3 * s3;
-            let x50 = k19 * c5 + k20 + k21 * x1 + k22 * x20 + x36;
-            let x51 = (x48 * x50).value();
-            let x52 = x49 * x41;
-            let x53 = (x49 * x50).value();
-            let x54 = (x48 * x41).value();
-            let x55 = x53 - x54;
-            let x56 = c2 * c2 - s2 * s2;
-            let x57 = c2 * s2;
-            let x58 = x57 * (k23 * x44 - k24 + k25 * x52 + x51)
-                - x56 * (x54 + k26 + k27 * x43 - x53);
-            let x59 = k23 * x43 - k12 * x55;
-            let x60 = k6 * x55 - x57 * (k27 * x44 + k25 * x52 + x51)
-                + k28 * (x59 - x56 * (k12 * x55 - x59));
-            let x61 = x31 + s2 * (k3 * x26 + x30);
-            let x62 = x18 + s2 * (k3 * x13 - x17);
-            let x63 = k21 * x2 + k25 * x37;
-            let x64 = k11 * x2 - k12 * x37;
-            let x65 = k6 * (x48 * x63) - k12 * (x49 * x25);
-            let x66 = k29 * x1 + x64 - x65;
-            let x67 = k29 * x1 + k19 * x26 + x64 + x65;
-            let x68 = x57 * (k4 * x27 + x48 * x25 + x49 * x63)
-                - k28 * (x66 + x67 - x56 * (x66 - x67));
-            let x69 = k2 * x1 + x36;
-            let x70 = k6 * x29 - c3 * x69;
-            let x71 = c2 * (k3 * x27 + k6 * x28 + s3 * x69);
-            let x72 = x71 + s2 * (k1 * x1 + k3 * x26 - x70);
-            let x73 = x71 + s2 * (k3 * x26 - x70);
-            let x74 = k0 * c4 + k1 * x8;
-            let x75 = k1 * x8 - k3 * x16;
-            let x76 = s2 * (k2 * x12 - k3 * x15 + c3 * x74)
-                - c2 * (k2 * x11 + x75 - s3 * x74);
-            let x77 = s2 * x26 + c2 * x27;
-            let x78 = k4 * x26 + k6 * x63;
-            let x79 = x10 - k1 * x15;
-            let x80 = (x21 * x33).value();
-            let x81 = k19 * s5 + k5 * (x21 + x80);
-            let x82 = k21 * x8 - k30 * x21;
-            let x83 = x82 + x81;
-            let x84 = x81 - x82;
-            let x85 = c4 * x20;
-            let x86 = k11 * s5 + k4 * x8 + k5 * x85;
-            let x87 = k12 * (x49 * x86) + k6 * (x48 * x84);
-            let x88 = k29 * x9 - k6 * x83 - x87;
-            let x89 = k29 * x9 - k19 * x13 - k6 * x83 + x87;
-            let x90 = x57 * (k4 * x14 + x48 * x86 - x49 * x84)
-                + k28 * (x88 + x89 - x56 * (x88 - x89));
-            let x91 = k2 * x9 - k5 * (x21 * x34);
-            let x92 = k1 * x9 + k7 * (s4 * x20);
-            let x93 = c3 * x91 - s3 * x92;
-            let x94 = c2 * (k3 * x14 - s3 * x91 - c3 * x92);
-            let x95 = s2 * (k1 * x9 - k3 * x13 + x93) - x94;
-            let x96 = x94 + s2 * (k3 * x13 - x93);
-            let x97 = k1 * x8 + k7 * x85;
-            let x98 = k2 * x8 - k5 * x21;
-            let x99 = s2 * (k3 * x15 - s3 * x98 - c3 * x97)
-                + c2 * (x75 + c3 * x98 - s3 * x97);
-            let x100 = s2 * x13 + c2 * x14;
-            let x101 = k4 * s5 + k11 * x8 + k7 * (x21 - x80);
-            let x102 = k4 * x13 + x101;
-            let x103 = k1 * x15 - x92;
-            let x104 = k11 * c5 + k4 * x1;
-            let cm11 = qd2 * x58 - qd3 * x60 + qd5 * x90 - qd4 * x68;
-            let x105 = qd1 * x58;
-            let x106 = qd3 * x47;
-            let x107 = x32 + x72;
-            let x108 = x19 - x95;
-            let x109 = qd6 * x7;
-            let cm12 = x105 - k31 * x109 + qd5 * x108 + x106
-                - qd2 * (c2 * (k4 * x2 + k32 - k18 * x44 + x45) - s2 * (x46 + k33))
-                - qd4 * x107;
-            let x110 = qd1 * x60;
-            let x111 = x61 + x73;
-            let x112 = x62 + x96;
-            let cm13 = qd5 * x112 - k31 * x109 + x106 + qd2 * x47 - qd4 * x111 - x110;
-            let x113 = qd1 * x68;
-            let x114 = x76 - x99;
-            let x115 = qd6 * x77;
-            let cm14 = k31 * x115
+            let x1 = k0 * qd6;
+            let x2 = c4 * s5;
+            let x3 = s4 * s5;
+            let x4 = c3 * x2;
+            let x5 = s3 * x2;
+            let x6 = c5 * s3 + x4;
+            let x7 = x5 - c3 * c5;
+            let x8 = c2 * x6 - s2 * x7;
+            let x9 = c4 * c5;
+            let x10 = c5 * s4;
+            let x11 = k1 * s4 + k2 * x10;
+            let x12 = c3 * x9;
+            let x13 = s3 * x9;
+            let x14 = x12 - s3 * s5;
+            let x15 = c3 * s5 + x13;
+            let x16 = s3 * x10;
+            let x17 = c3 * x10;
+            let x18 = s3 * x11 - k3 * x17;
+            let x19 = c2 * (k3 * x16 + k4 * x15 + c3 * x11);
+            let x20 = x19 + s2 * (k2 * x10 + k4 * x14 - x18);
+            let x21 = c5 * c5 - s5 * s5;
+            let x22 = c5 * s5;
+            let x23 = c4 * x22;
+            let x24 = k5 * x2 + k6 * x23;
+            let x25 = k3 * x2 + k7 * (k8 * x21 - k9);
+            let x26 = k5 * x3 + k6 * (s4 * x22);
+            let x27 = c3 * x3;
+            let x28 = s3 * x3;
+            let x29 = c3 * x24;
+            let x30 = s3 * x24;
+            let x31 = k7 * x30 - c3 * x25;
+            let x32 = c2 * (k4 * x28 - k7 * x29 - s3 * x25);
+            let x33 = x32 - s2 * (k2 * x2 - k4 * x27 - x31);
+            let x34 = c4 * c4 - s4 * s4;
+            let x35 = c4 * s4;
+            let x36 = k10 * x21 - k11;
+            let x37 = (x34 * x36).value();
+            let x38 = x35 * x36;
+            let x39 = k12 * x3 + k13 * x38;
+            let x40 = k14 * x2 - k15;
+            let x41 = k14 * c5 + k16;
+            let x42 = k12 * c5 + k17 - k5 * x2 - k6 * x23;
+            let x43 = x26 + k18;
+            let x44 = c3 * x41 - s3 * x40;
+            let x45 = s3 * x41 + c3 * x40;
+            let x46 = c3 * x39 - s3 * x43;
+            let x47 = k19 * x44 + c3 * x43 + s3 * x39;
+            let x48 = s2 * x47 + c2 * (k19 * x45 - x46);
+            let x49 = c3 * c3 - s3 * s3;
+            let x50 = c3 * s3;
+            let x51 = k20 * c5 + k21 + k22 * x2 + k23 * x21 + x37;
+            let x52 = (x49 * x51).value();
+            let x53 = x50 * x42;
+            let x54 = (x50 * x51).value();
+            let x55 = (x49 * x42).value();
+            let x56 = x54 - x55;
+            let x57 = c2 * c2 - s2 * s2;
+            let x58 = c2 * s2;
+            let x59 = x58 * (k24 * x45 - k25 + k26 * x53 + x52)
+                - x57 * (x55 + k27 + k28 * x44 - x54);
+            let x60 = k24 * x44 - k13 * x56;
+            let x61 = k7 * x56 - x58 * (k28 * x45 + k26 * x53 + x52)
+                + k29 * (x60 - x57 * (k13 * x56 - x60));
+            let x62 = x32 + s2 * (k4 * x27 + x31);
+            let x63 = x19 + s2 * (k4 * x14 - x18);
+            let x64 = k22 * x3 + k26 * x38;
+            let x65 = k12 * x3 - k13 * x38;
+            let x66 = k7 * (x49 * x64) - k13 * (x50 * x26);
+            let x67 = k30 * x2 + x65 - x66;
+            let x68 = k30 * x2 + k20 * x27 + x65 + x66;
+            let x69 = x58 * (k5 * x28 + x49 * x26 + x50 * x64)
+                - k29 * (x67 + x68 - x57 * (x67 - x68));
+            let x70 = k3 * x2 + x37;
+            let x71 = k7 * x30 - c3 * x70;
+            let x72 = c2 * (k4 * x28 + k7 * x29 + s3 * x70);
+            let x73 = x72 + s2 * (k2 * x2 + k4 * x27 - x71);
+            let x74 = x72 + s2 * (k4 * x27 - x71);
+            let x75 = k1 * c4 + k2 * x9;
+            let x76 = k2 * x9 - k4 * x17;
+            let x77 = s2 * (k3 * x13 - k4 * x16 + c3 * x75)
+                - c2 * (k3 * x12 + x76 - s3 * x75);
+            let x78 = s2 * x27 + c2 * x28;
+            let x79 = k5 * x27 + k7 * x64;
+            let x80 = x11 - k2 * x16;
+            let x81 = (x22 * x34).value();
+            let x82 = k20 * s5 + k6 * (x22 + x81);
+            let x83 = k22 * x9 - k31 * x22;
+            let x84 = x83 + x82;
+            let x85 = x82 - x83;
+            let x86 = c4 * x21;
+            let x87 = k12 * s5 + k5 * x9 + k6 * x86;
+            let x88 = k13 * (x50 * x87) + k7 * (x49 * x85);
+            let x89 = k30 * x10 - k7 * x84 - x88;
+            let x90 = k30 * x10 - k20 * x14 - k7 * x84 + x88;
+            let x91 = x58 * (k5 * x15 + x49 * x87 - x50 * x85)
+                + k29 * (x89 + x90 - x57 * (x89 - x90));
+            let x92 = k3 * x10 - k6 * (x22 * x35);
+            let x93 = k2 * x10 + k8 * (s4 * x21);
+            let x94 = c3 * x92 - s3 * x93;
+            let x95 = c2 * (k4 * x15 - s3 * x92 - c3 * x93);
+            let x96 = s2 * (k2 * x10 - k4 * x14 + x94) - x95;
+            let x97 = x95 + s2 * (k4 * x14 - x94);
+            let x98 = k2 * x9 + k8 * x86;
+            let x99 = k3 * x9 - k6 * x22;
+            let x100 = s2 * (k4 * x16 - s3 * x99 - c3 * x98)
+                + c2 * (x76 + c3 * x99 - s3 * x98);
+            let x101 = s2 * x14 + c2 * x15;
+            let x102 = k5 * s5 + k12 * x9 + k8 * (x22 - x81);
+            let x103 = k5 * x14 + x102;
+            let x104 = k2 * x16 - x93;
+            let x105 = k12 * c5 + k5 * x2;
+            let cm11 = qd2 * x59 - qd3 * x61 + qd5 * x91 - qd4 * x69;
+            let x106 = qd1 * x59;
+            let x107 = qd3 * x48;
+            let x108 = x33 + x73;
+            let x109 = x20 - x96;
+            let x110 = (x1 * x8).value();
+            let cm12 = x106 - x110 + qd5 * x109 + x107
+                - qd2 * (c2 * (k5 * x3 + k32 - k19 * x45 + x46) - s2 * (x47 + k33))
+                - qd4 * x108;
+            let x111 = qd1 * x61;
+            let x112 = x62 + x74;
+            let x113 = x63 + x97;
+            let cm13 = qd5 * x113 - x110 + x107 + qd2 * x48 - qd4 * x112 - x111;
+            let x114 = qd1 * x69;
+            let x115 = x77 - x100;
+            let x116 = (x1 * x78).value();
+            let cm14 = x116
                 - qd4
-                    * (s2 * (k34 * x4 + k11 * x27 + c3 * x25)
-                        - c2 * (k4 * x2 + k34 * x3 + k11 * x26 - s3 * x25)) + qd5 * x114
-                - qd2 * x107 - qd3 * x111 - x113;
-            let x116 = qd1 * x90;
-            let x117 = qd6 * x100;
-            let cm15 = -k31 * x117
+                    * (s2 * (k34 * x5 + k12 * x28 + c3 * x26)
+                        - c2 * (k5 * x3 + k34 * x4 + k12 * x27 - s3 * x26)) + qd5 * x115
+                - qd2 * x108 - qd3 * x112 - x114;
+            let x117 = qd1 * x91;
+            let x118 = (x1 * x101).value();
+            let cm15 = -x118
                 - qd5
-                    * (s2 * (k4 * x26 + k11 * x27 + k34 * x6)
-                        - c2 * (k11 * x26 + k34 * x5 + k4 * (x2 - x27))) + qd4 * x114
-                + qd2 * x108 + qd3 * x112 + x116;
-            let cm16 = -k31 * (qd2 * x7 - qd4 * x77 + qd3 * x7 + qd5 * x100);
-            let x118 = x32 - x72;
-            let x119 = x19 + x95;
-            let cm21 = k31 * x109 - x105 - qd5 * x119 + qd4 * x118;
-            let x120 = qd3 * x43;
-            let x121 = qd4 * x78;
-            let x122 = qd5 * x102;
-            let cm22 = -k27 * x120 - x122 + x121;
-            let x123 = qd2 * x43;
-            let cm23 = -x122 - k27 * (x120 + x123) + x121;
-            let x124 = qd1 * x118;
-            let x125 = qd2 * x78;
-            let x126 = x79 - x103;
-            let x127 = qd6 * x1;
-            let cm24 = k31 * x127 + qd4 * (k4 * x4 - x23) - qd5 * x126 + x125 + qd3 * x78
-                + x124;
-            let x128 = qd1 * x119;
-            let x129 = qd2 * x102;
-            let x130 = qd6 * x9;
-            let cm25 = k31 * x130 + qd5 * (k4 * x6 - x104) - x129 - qd3 * x102
-                - qd4 * x126 - x128;
-            let x131 = qd1 * x7;
-            let x132 = qd4 * x1;
-            let x133 = qd5 * x9;
-            let cm26 = k31 * (x132 + x133 + x131);
-            let x134 = x61 - x73;
-            let x135 = x62 - x96;
-            let cm31 = k31 * x109 - qd5 * x135 + qd4 * x134 + x110;
-            let cm33 = k6 * (qd4 * x63) - qd5 * x101;
-            let cm32 = k27 * x123 + cm33;
-            let x136 = qd1 * x134;
-            let x137 = qd3 * x63;
-            let x138 = x10 + x92;
-            let x139 = qd2 * x63 + x137;
-            let cm34 = k31 * x127 - qd4 * x23 - qd5 * x138 + k6 * x139 + x136;
-            let x140 = qd1 * x135;
-            let x141 = qd2 * x101;
-            let x142 = qd3 * x101;
-            let cm35 = k31 * x130 - qd5 * x104 - x141 - x142 - qd4 * x138 - x140;
-            let x143 = x76 + x99;
-            let cm41 = -k31 * x115 - qd5 * x143 - qd2 * x118 - qd3 * x134 + x113;
-            let x144 = x79 + x103;
-            let cm42 = qd5 * x144 - k31 * x127 - k6 * x137 - x125 - x124;
-            let x145 = x10 - x92;
-            let cm43 = qd5 * x145 - k31 * x127 - k6 * x139 - x136;
-            let cm44 = k5 * (qd5 * x21);
-            let cm54 = k31 * (qd6 * s5) - k5 * (qd4 * x21) - qd3 * x145 - qd2 * x144
-                + qd1 * x143;
+                    * (s2 * (k5 * x27 + k12 * x28 + k34 * x7)
+                        - c2 * (k12 * x27 + k34 * x6 + k5 * (x3 - x28))) + qd4 * x115
+                + qd2 * x109 + qd3 * x113 + x117;
+            let cm16 = -k0 * (qd2 * x8 - qd4 * x78 + qd3 * x8 + qd5 * x101);
+            let x119 = x33 - x73;
+            let x120 = x20 + x96;
+            let cm21 = x110 - x106 - qd5 * x120 + qd4 * x119;
+            let x121 = qd3 * x44;
+            let x122 = qd4 * x79;
+            let x123 = qd5 * x103;
+            let cm22 = -k28 * x121 - x123 + x122;
+            let x124 = qd2 * x44;
+            let cm23 = -x123 - k28 * (x121 + x124) + x122;
+            let x125 = qd1 * x119;
+            let x126 = qd2 * x79;
+            let x127 = x80 - x104;
+            let x128 = (x1 * x2).value();
+            let cm24 = x128 + qd4 * (k5 * x5 - x24) - qd5 * x127 + x126 + qd3 * x79
+                + x125;
+            let x129 = qd1 * x120;
+            let x130 = qd2 * x103;
+            let x131 = (x1 * x10).value();
+            let cm25 = x131 + qd5 * (k5 * x7 - x105) - x130 - qd3 * x103 - qd4 * x127
+                - x129;
+            let x132 = qd1 * x8;
+            let x133 = qd4 * x2;
+            let x134 = qd5 * x10;
+            let cm26 = k0 * (x133 + x134 + x132);
+            let x135 = x62 - x74;
+            let x136 = x63 - x97;
+            let cm31 = x110 - qd5 * x136 + qd4 * x135 + x111;
+            let cm33 = k7 * (qd4 * x64) - qd5 * x102;
+            let cm32 = k28 * x124 + cm33;
+            let x137 = qd1 * x135;
+            let x138 = qd3 * x64;
+            let x139 = x11 + x93;
+            let x140 = qd2 * x64 + x138;
+            let cm34 = x128 - qd4 * x24 - qd5 * x139 + k7 * x140 + x137;
+            let x141 = qd1 * x136;
+            let x142 = qd2 * x102;
+            let x143 = qd3 * x102;
+            let cm35 = x131 - qd5 * x105 - x142 - x143 - qd4 * x139 - x141;
+            let x144 = x77 + x100;
+            let cm41 = -x116 - qd5 * x144 - qd2 * x119 - qd3 * x135 + x114;
+            let x145 = x80 + x104;
+            let cm42 = qd5 * x145 - x128 - k7 * x138 - x126 - x125;
+            let x146 = x11 - x93;
+            let cm43 = qd5 * x146 - x128 - k7 * x140 - x137;
+            let cm44 = k6 * (qd5 * x22);
+            let cm54 = x1 * s5 - k6 * (qd4 * x22) - qd3 * x146 - qd2 * x145 + qd1 * x144;
             let cm45 = -cm54;
-            let x146 = qd1 * x77;
-            let x147 = qd2 * x1;
-            let x148 = qd3 * x1;
-            let x149 = qd5 * s5;
-            let cm46 = -k31 * (x149 + x147 + x148 + x146);
-            let cm51 = k31 * x117 + qd4 * x143 + qd2 * x119 + qd3 * x135 - x116;
-            let cm52 = x142 - k31 * x130 + x129 - qd4 * x144 + x128;
-            let cm53 = x141 - k31 * x130 + x142 - qd4 * x145 + x140;
-            let x150 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x100;
-            let cm56 = k31 * x150;
-            let cm62 = -k31 * (-x132 - x133 + x131);
-            let cm64 = k31 * (x147 - x149 + x148 + x146);
-            let cm65 = -k31 * x150;
+            let x147 = qd1 * x78;
+            let x148 = qd2 * x2;
+            let x149 = qd3 * x2;
+            let x150 = qd5 * s5;
+            let cm46 = -k0 * (x150 + x148 + x149 + x147);
+            let cm51 = x118 + qd4 * x144 + qd2 * x120 + qd3 * x136 - x117;
+            let cm52 = x143 - x131 + x130 - qd4 * x145 + x129;
+            let cm53 = x142 - x131 + x143 - qd4 * x146 + x141;
+            let x151 = qd4 * s5 - qd2 * x10 - qd3 * x10 + qd1 * x101;
+            let cm56 = k0 * x151;
+            let cm62 = -k0 * (-x133 - x134 + x132);
+            let cm64 = k0 * (x148 - x150 + x149 + x147);
+            let cm65 = -k0 * x151;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -1166,7 +1168,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd),
         )
     }
-    /// Straight-line code: 10 additions, 18 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 10 additions, 16 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1184,9 +1186,9 @@ impl ::dh_model::Robot<6> for Puma560 {
             let q3: Value<Real, F> = Value(q[2]);
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
-            let k0: Value<Real, F> = Value::constant(0.24892874999999998);
-            let k1: Value<Real, F> = Value::constant(5.2949475);
-            let k2: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k0: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k1: Value<Real, F> = Value::constant(0.24892874999999998);
+            let k2: Value<Real, F> = Value::constant(5.2949475);
             let k3: Value<Real, F> = Value::constant(37.2347379);
             let k4: Value<Real, F> = Value::constant(1.024164);
             let k5: Value<Real, F> = Value::constant(3.4489998000000006);
@@ -1197,12 +1199,14 @@ impl ::dh_model::Robot<6> for Puma560 {
                 q5,
                 x1,
             ]);
-            let x2 = k0 * c23 - k1 * s23;
-            let x3 = c5 * s23 + s5 * (c4 * c23);
-            let g4 = k2 * (s5 * (s4 * s23));
-            let g2 = k3 * c2 - k4 * s2 - k5 * s23 + x2 - k2 * x3;
-            let g3 = x2 - k5 * s23 - k2 * x3;
-            let g5 = -k2 * (s5 * c23 + c5 * (c4 * s23));
+            let x2 = k0 * c5;
+            let x3 = k0 * s5;
+            let x4 = k1 * c23 - k2 * s23;
+            let x5 = x2 * s23 + x3 * (c4 * c23);
+            let g4 = x3 * (s4 * s23);
+            let g2 = k3 * c2 - k4 * s2 - k5 * s23 + x4 - x5;
+            let g3 = x4 - k5 * s23 - x5;
+            let g5 = -x3 * c23 - x2 * (c4 * s23);
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
@@ -6658,7 +6662,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormIk<6> for Puma560 {
     const STRUCTURE: &'static str = "spherical wrist: axes 2 and 3 parallel, axes 4, 5 and 6 through one point";
-    /// Straight-line code: 106 additions, 241 multiplications, 5 divisions, 11 square roots, 0 sines and cosines, 34 arc tangents.
+    /// Straight-line code: 106 additions, 231 multiplications, 5 divisions, 11 square roots, 0 sines and cosines, 34 arc tangents.
     #[inline]
     fn closed_form_ik<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6684,217 +6688,223 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             let pose14: Value<Real, F> = Value(pose[12]);
             let pose24: Value<Real, F> = Value(pose[13]);
             let pose34: Value<Real, F> = Value(pose[14]);
-            let k0: Value<Real, F> = Value::constant(0.022515002499999996);
-            let k1: Value<Real, F> = Value::constant(1.0);
-            let k2: Value<Real, F> = Value::constant(0.15005);
-            let k3: Value<Real, F> = Value::constant(0.0);
-            let k4: Value<Real, F> = Value::constant(0.6718299999999999);
-            let k5: Value<Real, F> = Value::constant(0.5);
-            let k6: Value<Real, F> = Value::constant(0.19791478625);
-            let k7: Value<Real, F> = Value::constant(0.034840899589029195);
-            let k8: Value<Real, F> = Value::constant(0.09322562);
-            let k9: Value<Real, F> = Value::constant(0.03690145731064745);
-            let k10: Value<Real, F> = Value::constant(0.004382769999999997);
-            let k11: Value<Real, F> = Value::constant(0.0017348299754658238);
-            let k12: Value<Real, F> = Value::constant(0.18645124);
-            let k13: Value<Real, F> = Value::constant(0.008765539999999994);
-            let k14: Value<Real, F> = Value::constant(12.39348022276573);
-            let k15: Value<Real, F> = Value::constant(0.5826485607275224);
-            let k16: Value<Real, F> = Value::constant(0.4318);
-            let k17: Value<Real, F> = Value::constant(28.70189954322772);
+            let k0: Value<Real, F> = Value::constant(28.70189954322772);
+            let k1: Value<Real, F> = Value::constant(0.022515002499999996);
+            let k2: Value<Real, F> = Value::constant(1.0);
+            let k3: Value<Real, F> = Value::constant(0.15005);
+            let k4: Value<Real, F> = Value::constant(0.0);
+            let k5: Value<Real, F> = Value::constant(0.6718299999999999);
+            let k6: Value<Real, F> = Value::constant(0.5);
+            let k7: Value<Real, F> = Value::constant(0.19791478625);
+            let k8: Value<Real, F> = Value::constant(0.034840899589029195);
+            let k9: Value<Real, F> = Value::constant(0.09322562);
+            let k10: Value<Real, F> = Value::constant(0.03690145731064745);
+            let k11: Value<Real, F> = Value::constant(0.004382769999999997);
+            let k12: Value<Real, F> = Value::constant(0.0017348299754658238);
+            let k13: Value<Real, F> = Value::constant(0.18645124);
+            let k14: Value<Real, F> = Value::constant(0.008765539999999994);
+            let k15: Value<Real, F> = Value::constant(12.39348022276573);
+            let k16: Value<Real, F> = Value::constant(0.5826485607275224);
+            let k17: Value<Real, F> = Value::constant(0.4318);
             let k18: Value<Real, F> = Value::constant(823.7990373895357);
-            let x1 = pose24 * pose24 + pose14 * pose14;
-            let x2 = (x1 - k0).sqrt();
-            let x3 = pose14 * x2;
-            let x4 = pose24 * x2;
-            let x5 = k1 / x1;
-            let x6 = x5 * (k2 * pose24 - x3);
-            let x7 = x5 * (k2 * pose14 + x4);
-            let x8 = x5 * (k2 * pose24 + x3);
-            let x9 = x5 * (k2 * pose14 - x4);
-            let x10 = pose14 * x6 - pose24 * x7;
-            let x11 = pose24 * x6 + pose14 * x7;
-            let x12 = k3 + k4 - pose34;
-            let x13 = (x12 * x12).value();
-            let x14 = x13 + x10 * x10 + x11 * x11;
-            let x15 = k5 * x14 - k6;
-            let x16 = (-x15 * x15 + k7).sqrt();
-            let x17 = k8 * x14 - k9;
-            let x18 = k10 * x14 - k11 + k12 * x16;
-            let x19 = k13 * x16 - x17;
-            let x20 = k10 * x14 - k11 - k12 * x16;
-            let x21 = x17 + k13 * x16;
-            let x22 = k14 * x18 + k15 * x19;
-            let x23 = k15 * x18 + k16 - k14 * x19;
-            let x24 = x12 * x22 + x10 * x23;
-            let x25 = x10 * x22 - x12 * x23;
-            let x26 = k1 / (x24 * x24 + x25 * x25).sqrt();
-            let x27 = x24 * x26;
-            let x28 = x25 * x26;
-            let x29 = pose13 * x6 - pose23 * x7;
-            let x30 = pose23 * x6 + pose13 * x7;
-            let x31 = x29 * x27 + pose33 * x28;
-            let x32 = pose33 * x27 - x29 * x28;
-            let x33 = x18 * x31 - x19 * x32;
-            let x34 = -k17 * (x18 * x32 + x19 * x31);
-            let x35 = x19 * x27 - x18 * x28;
-            let x36 = x18 * x27 + x19 * x28;
-            let x37 = x6 * x35;
-            let x38 = x7 * x35;
-            let x39 = (x30 * x30).value();
-            let x40 = (x39 + k18 * (x33 * x33)).sqrt();
-            let x41 = x33 * x40;
-            let x42 = x30 * x40;
-            let x43 = (pose31 * x36 + pose11 * x37 - pose21 * x38) * x40;
-            let x44 = (pose32 * x36 + pose12 * x37 - pose22 * x38) * x40;
-            let x45 = k14 * x20 - k15 * x21;
-            let x46 = k15 * x20 + k16 + k14 * x21;
-            let x47 = x12 * x45 + x10 * x46;
-            let x48 = x10 * x45 - x12 * x46;
-            let x49 = k1 / (x47 * x47 + x48 * x48).sqrt();
-            let x50 = x47 * x49;
-            let x51 = x48 * x49;
-            let x52 = x29 * x50 + pose33 * x51;
-            let x53 = pose33 * x50 - x29 * x51;
-            let x54 = x20 * x52 + x21 * x53;
-            let x55 = -k17 * (x20 * x53 - x21 * x52);
-            let x56 = x21 * x50 + x20 * x51;
-            let x57 = x20 * x50 - x21 * x51;
-            let x58 = x6 * x56;
-            let x59 = x7 * x56;
-            let x60 = (x39 + k18 * (x54 * x54)).sqrt();
-            let x61 = x54 * x60;
-            let x62 = x30 * x60;
-            let x63 = (pose11 * x58 - pose31 * x57 - pose21 * x59) * x60;
-            let x64 = (pose12 * x58 - pose32 * x57 - pose22 * x59) * x60;
-            let x65 = pose14 * x8 - pose24 * x9;
-            let x66 = pose24 * x8 + pose14 * x9;
-            let x67 = x13 + x65 * x65 + x66 * x66;
-            let x68 = k5 * x67 - k6;
-            let x69 = (-x68 * x68 + k7).sqrt();
-            let x70 = k8 * x67 - k9;
-            let x71 = k10 * x67 - k11 + k12 * x69;
-            let x72 = k13 * x69 - x70;
-            let x73 = k10 * x67 - k11 - k12 * x69;
-            let x74 = x70 + k13 * x69;
-            let x75 = k14 * x71 + k15 * x72;
-            let x76 = k15 * x71 + k16 - k14 * x72;
-            let x77 = x12 * x75 + x65 * x76;
-            let x78 = x65 * x75 - x12 * x76;
-            let x79 = k1 / (x77 * x77 + x78 * x78).sqrt();
-            let x80 = x77 * x79;
-            let x81 = x78 * x79;
-            let x82 = pose13 * x8 - pose23 * x9;
-            let x83 = pose23 * x8 + pose13 * x9;
-            let x84 = x82 * x80 + pose33 * x81;
-            let x85 = pose33 * x80 - x82 * x81;
-            let x86 = x71 * x84 - x72 * x85;
-            let x87 = -k17 * (x71 * x85 + x72 * x84);
-            let x88 = x72 * x80 - x71 * x81;
-            let x89 = x71 * x80 + x72 * x81;
-            let x90 = x8 * x88;
-            let x91 = x9 * x88;
-            let x92 = (x83 * x83).value();
-            let x93 = (x92 + k18 * (x86 * x86)).sqrt();
-            let x94 = x86 * x93;
-            let x95 = x83 * x93;
-            let x96 = (pose31 * x89 + pose11 * x90 - pose21 * x91) * x93;
-            let x97 = (pose32 * x89 + pose12 * x90 - pose22 * x91) * x93;
-            let x98 = k14 * x73 - k15 * x74;
-            let x99 = k15 * x73 + k16 + k14 * x74;
-            let x100 = x12 * x98 + x65 * x99;
-            let x101 = x65 * x98 - x12 * x99;
-            let x102 = k1 / (x100 * x100 + x101 * x101).sqrt();
-            let x103 = x100 * x102;
-            let x104 = x101 * x102;
-            let x105 = x82 * x103 + pose33 * x104;
-            let x106 = pose33 * x103 - x82 * x104;
-            let x107 = x73 * x105 + x74 * x106;
-            let x108 = -k17 * (x73 * x106 - x74 * x105);
-            let x109 = x74 * x103 + x73 * x104;
-            let x110 = x73 * x103 - x74 * x104;
-            let x111 = x8 * x109;
-            let x112 = x9 * x109;
-            let x113 = (x92 + k18 * (x107 * x107)).sqrt();
-            let x114 = x107 * x113;
-            let x115 = x83 * x113;
-            let x116 = (pose11 * x111 - pose31 * x110 - pose21 * x112) * x113;
-            let x117 = (pose12 * x111 - pose32 * x110 - pose22 * x112) * x113;
+            let x1 = k0 * pose11;
+            let x2 = k0 * pose12;
+            let x3 = k0 * pose21;
+            let x4 = k0 * pose22;
+            let x5 = k0 * pose31;
+            let x6 = k0 * pose32;
+            let x7 = pose24 * pose24 + pose14 * pose14;
+            let x8 = (x7 - k1).sqrt();
+            let x9 = pose14 * x8;
+            let x10 = pose24 * x8;
+            let x11 = k2 / x7;
+            let x12 = x11 * (k3 * pose24 - x9);
+            let x13 = x11 * (k3 * pose14 + x10);
+            let x14 = x11 * (k3 * pose24 + x9);
+            let x15 = x11 * (k3 * pose14 - x10);
+            let x16 = pose14 * x12 - pose24 * x13;
+            let x17 = pose24 * x12 + pose14 * x13;
+            let x18 = k4 + k5 - pose34;
+            let x19 = (x18 * x18).value();
+            let x20 = x19 + x16 * x16 + x17 * x17;
+            let x21 = k6 * x20 - k7;
+            let x22 = (-x21 * x21 + k8).sqrt();
+            let x23 = k9 * x20 - k10;
+            let x24 = k11 * x20 - k12 + k13 * x22;
+            let x25 = k14 * x22 - x23;
+            let x26 = k11 * x20 - k12 - k13 * x22;
+            let x27 = x23 + k14 * x22;
+            let x28 = k15 * x24 + k16 * x25;
+            let x29 = k16 * x24 + k17 - k15 * x25;
+            let x30 = x18 * x28 + x16 * x29;
+            let x31 = x16 * x28 - x18 * x29;
+            let x32 = k2 / (x30 * x30 + x31 * x31).sqrt();
+            let x33 = x30 * x32;
+            let x34 = x31 * x32;
+            let x35 = pose13 * x12 - pose23 * x13;
+            let x36 = pose23 * x12 + pose13 * x13;
+            let x37 = x35 * x33 + pose33 * x34;
+            let x38 = pose33 * x33 - x35 * x34;
+            let x39 = x24 * x37 - x25 * x38;
+            let x40 = -k0 * (x24 * x38 + x25 * x37);
+            let x41 = x25 * x33 - x24 * x34;
+            let x42 = x24 * x33 + x25 * x34;
+            let x43 = x12 * x41;
+            let x44 = x13 * x41;
+            let x45 = (x36 * x36).value();
+            let x46 = (x45 + k18 * (x39 * x39)).sqrt();
+            let x47 = x39 * x46;
+            let x48 = x36 * x46;
+            let x49 = (x5 * x42 + x1 * x43 - x3 * x44) * x46;
+            let x50 = (x6 * x42 + x2 * x43 - x4 * x44) * x46;
+            let x51 = k15 * x26 - k16 * x27;
+            let x52 = k16 * x26 + k17 + k15 * x27;
+            let x53 = x18 * x51 + x16 * x52;
+            let x54 = x16 * x51 - x18 * x52;
+            let x55 = k2 / (x53 * x53 + x54 * x54).sqrt();
+            let x56 = x53 * x55;
+            let x57 = x54 * x55;
+            let x58 = x35 * x56 + pose33 * x57;
+            let x59 = pose33 * x56 - x35 * x57;
+            let x60 = x26 * x58 + x27 * x59;
+            let x61 = -k0 * (x26 * x59 - x27 * x58);
+            let x62 = x27 * x56 + x26 * x57;
+            let x63 = x26 * x56 - x27 * x57;
+            let x64 = x12 * x62;
+            let x65 = x13 * x62;
+            let x66 = (x45 + k18 * (x60 * x60)).sqrt();
+            let x67 = x60 * x66;
+            let x68 = x36 * x66;
+            let x69 = (x1 * x64 - x5 * x63 - x3 * x65) * x66;
+            let x70 = (x2 * x64 - x6 * x63 - x4 * x65) * x66;
+            let x71 = pose14 * x14 - pose24 * x15;
+            let x72 = pose24 * x14 + pose14 * x15;
+            let x73 = x19 + x71 * x71 + x72 * x72;
+            let x74 = k6 * x73 - k7;
+            let x75 = (-x74 * x74 + k8).sqrt();
+            let x76 = k9 * x73 - k10;
+            let x77 = k11 * x73 - k12 + k13 * x75;
+            let x78 = k14 * x75 - x76;
+            let x79 = k11 * x73 - k12 - k13 * x75;
+            let x80 = x76 + k14 * x75;
+            let x81 = k15 * x77 + k16 * x78;
+            let x82 = k16 * x77 + k17 - k15 * x78;
+            let x83 = x18 * x81 + x71 * x82;
+            let x84 = x71 * x81 - x18 * x82;
+            let x85 = k2 / (x83 * x83 + x84 * x84).sqrt();
+            let x86 = x83 * x85;
+            let x87 = x84 * x85;
+            let x88 = pose13 * x14 - pose23 * x15;
+            let x89 = pose23 * x14 + pose13 * x15;
+            let x90 = x88 * x86 + pose33 * x87;
+            let x91 = pose33 * x86 - x88 * x87;
+            let x92 = x77 * x90 - x78 * x91;
+            let x93 = -k0 * (x77 * x91 + x78 * x90);
+            let x94 = x78 * x86 - x77 * x87;
+            let x95 = x77 * x86 + x78 * x87;
+            let x96 = x14 * x94;
+            let x97 = x15 * x94;
+            let x98 = (x89 * x89).value();
+            let x99 = (x98 + k18 * (x92 * x92)).sqrt();
+            let x100 = x92 * x99;
+            let x101 = x89 * x99;
+            let x102 = (x5 * x95 + x1 * x96 - x3 * x97) * x99;
+            let x103 = (x6 * x95 + x2 * x96 - x4 * x97) * x99;
+            let x104 = k15 * x79 - k16 * x80;
+            let x105 = k16 * x79 + k17 + k15 * x80;
+            let x106 = x18 * x104 + x71 * x105;
+            let x107 = x71 * x104 - x18 * x105;
+            let x108 = k2 / (x106 * x106 + x107 * x107).sqrt();
+            let x109 = x106 * x108;
+            let x110 = x107 * x108;
+            let x111 = x88 * x109 + pose33 * x110;
+            let x112 = pose33 * x109 - x88 * x110;
+            let x113 = x79 * x111 + x80 * x112;
+            let x114 = -k0 * (x79 * x112 - x80 * x111);
+            let x115 = x80 * x109 + x79 * x110;
+            let x116 = x79 * x109 - x80 * x110;
+            let x117 = x14 * x115;
+            let x118 = x15 * x115;
+            let x119 = (x98 + k18 * (x113 * x113)).sqrt();
+            let x120 = x113 * x119;
+            let x121 = x89 * x119;
+            let x122 = (x1 * x117 - x5 * x116 - x3 * x118) * x119;
+            let x123 = (x2 * x117 - x6 * x116 - x4 * x118) * x119;
             let [atan1, atan2, atan3, atan4, atan5, atan6, atan7, atan8, atan9, atan10,
             atan11, atan12, atan13, atan14, atan15, atan16, atan17, atan18, atan19,
             atan20, atan21, atan22, atan23, atan24, atan25, atan26, atan27, atan28,
             atan29, atan30, atan31, atan32, atan33, atan34] = ::dh_model::__private::atan2(
                 [
-                    x7.value(),
-                    (k17 * x19).value(),
-                    x25,
-                    -x40,
-                    (-x42).value(),
-                    (-k17 * x44).value(),
-                    x40,
-                    x42.value(),
-                    (k17 * x44).value(),
-                    (-k17 * x21).value(),
-                    x48,
-                    -x60,
-                    (-x62).value(),
-                    (k17 * x64).value(),
-                    x60,
-                    x62.value(),
-                    (-k17 * x64).value(),
-                    x9.value(),
-                    (k17 * x72).value(),
-                    x78,
-                    -x93,
-                    (-x95).value(),
-                    (-k17 * x97).value(),
-                    x93,
-                    x95.value(),
-                    (k17 * x97).value(),
-                    (-k17 * x74).value(),
-                    x101,
-                    -x113,
-                    (-x115).value(),
-                    (k17 * x117).value(),
-                    x113,
-                    x115.value(),
-                    (-k17 * x117).value(),
+                    x13.value(),
+                    (k0 * x25).value(),
+                    x31,
+                    -x46,
+                    (-x48).value(),
+                    (-x50).value(),
+                    x46,
+                    x48.value(),
+                    x50.value(),
+                    (-k0 * x27).value(),
+                    x54,
+                    -x66,
+                    (-x68).value(),
+                    x70.value(),
+                    x66,
+                    x68.value(),
+                    (-x70).value(),
+                    x15.value(),
+                    (k0 * x78).value(),
+                    x84,
+                    -x99,
+                    (-x101).value(),
+                    (-x103).value(),
+                    x99,
+                    x101.value(),
+                    x103.value(),
+                    (-k0 * x80).value(),
+                    x107,
+                    -x119,
+                    (-x121).value(),
+                    x123.value(),
+                    x119,
+                    x121.value(),
+                    (-x123).value(),
                 ],
                 [
-                    (-x6).value(),
-                    (k17 * x18).value(),
-                    -x24,
-                    x34.value(),
-                    (k17 * x41).value(),
-                    (k17 * x43).value(),
-                    x34.value(),
-                    (-k17 * x41).value(),
-                    (-k17 * x43).value(),
-                    (k17 * x20).value(),
-                    -x47,
-                    x55.value(),
-                    (k17 * x61).value(),
-                    (-k17 * x63).value(),
-                    x55.value(),
-                    (-k17 * x61).value(),
-                    (k17 * x63).value(),
-                    (-x8).value(),
-                    (k17 * x71).value(),
-                    -x77,
-                    x87.value(),
-                    (k17 * x94).value(),
-                    (k17 * x96).value(),
-                    x87.value(),
-                    (-k17 * x94).value(),
-                    (-k17 * x96).value(),
-                    (k17 * x73).value(),
-                    -x100,
-                    x108.value(),
-                    (k17 * x114).value(),
-                    (-k17 * x116).value(),
-                    x108.value(),
-                    (-k17 * x114).value(),
-                    (k17 * x116).value(),
+                    (-x12).value(),
+                    (k0 * x24).value(),
+                    -x30,
+                    x40.value(),
+                    (k0 * x47).value(),
+                    x49.value(),
+                    x40.value(),
+                    (-k0 * x47).value(),
+                    (-x49).value(),
+                    (k0 * x26).value(),
+                    -x53,
+                    x61.value(),
+                    (k0 * x67).value(),
+                    (-x69).value(),
+                    x61.value(),
+                    (-k0 * x67).value(),
+                    x69.value(),
+                    (-x14).value(),
+                    (k0 * x77).value(),
+                    -x83,
+                    x93.value(),
+                    (k0 * x100).value(),
+                    x102.value(),
+                    x93.value(),
+                    (-k0 * x100).value(),
+                    (-x102).value(),
+                    (k0 * x79).value(),
+                    -x106,
+                    x114.value(),
+                    (k0 * x120).value(),
+                    (-x122).value(),
+                    x114.value(),
+                    (-k0 * x120).value(),
+                    x122.value(),
                 ],
             );
             ::dh_model::IkBranches::from_candidates(

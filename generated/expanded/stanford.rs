@@ -815,7 +815,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 181 additions, 273 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 181 additions, 262 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -841,43 +841,43 @@ impl ::dh_model::Robot<6> for Stanford {
             let qd4: Value<Real, F> = Value(qd[3]);
             let qd5: Value<Real, F> = Value(qd[4]);
             let qd6: Value<Real, F> = Value(qd[5]);
-            let k0: Value<Real, F> = Value::constant(0.622506415);
-            let k1: Value<Real, F> = Value::constant(0.00053487);
-            let k2: Value<Real, F> = Value::constant(0.061171109999999994);
-            let k3: Value<Real, F> = Value::constant(0.008063464499999999);
-            let k4: Value<Real, F> = Value::constant(0.397215);
-            let k5: Value<Real, F> = Value::constant(0.00106974);
-            let k6: Value<Real, F> = Value::constant(0.005365440000000001);
-            let k7: Value<Real, F> = Value::constant(0.6236564150000001);
-            let k8: Value<Real, F> = Value::constant(0.829929975);
-            let k9: Value<Real, F> = Value::constant(0.29825999999999997);
-            let k10: Value<Real, F> = Value::constant(0.79443);
-            let k11: Value<Real, F> = Value::constant(1.2473128300000003);
-            let k12: Value<Real, F> = Value::constant(0.077);
-            let k13: Value<Real, F> = Value::constant(0.5);
-            let k14: Value<Real, F> = Value::constant(0.01015);
-            let k15: Value<Real, F> = Value::constant(0.31182820750000007);
-            let k16: Value<Real, F> = Value::constant(0.20754142750000004);
-            let k17: Value<Real, F> = Value::constant(0.13134099999999999);
-            let k18: Value<Real, F> = Value::constant(27.49911);
-            let k19: Value<Real, F> = Value::constant(0.99638);
-            let k20: Value<Real, F> = Value::constant(6.470000000000001);
-            let k21: Value<Real, F> = Value::constant(180.20580077249997);
-            let k22: Value<Real, F> = Value::constant(0.00213948);
-            let k23: Value<Real, F> = Value::constant(2.0);
-            let k24: Value<Real, F> = Value::constant(12.940000000000001);
-            let k25: Value<Real, F> = Value::constant(54.99822);
-            let k26: Value<Real, F> = Value::constant(1.58886);
-            let k27: Value<Real, F> = Value::constant(0.25);
-            let k28: Value<Real, F> = Value::constant(0.0406);
-            let k29: Value<Real, F> = Value::constant(4.0);
-            let k30: Value<Real, F> = Value::constant(0.14385);
-            let k31: Value<Real, F> = Value::constant(0.125);
-            let k32: Value<Real, F> = Value::constant(0.053107645499999995);
-            let k33: Value<Real, F> = Value::constant(0.032253857999999996);
-            let k34: Value<Real, F> = Value::constant(2.4946256600000005);
-            let k35: Value<Real, F> = Value::constant(0.12234221999999999);
-            let k36: Value<Real, F> = Value::constant(0.00015);
+            let k0: Value<Real, F> = Value::constant(0.00015);
+            let k1: Value<Real, F> = Value::constant(0.622506415);
+            let k2: Value<Real, F> = Value::constant(0.00053487);
+            let k3: Value<Real, F> = Value::constant(0.061171109999999994);
+            let k4: Value<Real, F> = Value::constant(0.008063464499999999);
+            let k5: Value<Real, F> = Value::constant(0.397215);
+            let k6: Value<Real, F> = Value::constant(0.00106974);
+            let k7: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k8: Value<Real, F> = Value::constant(0.6236564150000001);
+            let k9: Value<Real, F> = Value::constant(0.829929975);
+            let k10: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k11: Value<Real, F> = Value::constant(0.79443);
+            let k12: Value<Real, F> = Value::constant(1.2473128300000003);
+            let k13: Value<Real, F> = Value::constant(0.077);
+            let k14: Value<Real, F> = Value::constant(0.5);
+            let k15: Value<Real, F> = Value::constant(0.01015);
+            let k16: Value<Real, F> = Value::constant(0.31182820750000007);
+            let k17: Value<Real, F> = Value::constant(0.20754142750000004);
+            let k18: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k19: Value<Real, F> = Value::constant(27.49911);
+            let k20: Value<Real, F> = Value::constant(0.99638);
+            let k21: Value<Real, F> = Value::constant(6.470000000000001);
+            let k22: Value<Real, F> = Value::constant(180.20580077249997);
+            let k23: Value<Real, F> = Value::constant(0.00213948);
+            let k24: Value<Real, F> = Value::constant(2.0);
+            let k25: Value<Real, F> = Value::constant(12.940000000000001);
+            let k26: Value<Real, F> = Value::constant(54.99822);
+            let k27: Value<Real, F> = Value::constant(1.58886);
+            let k28: Value<Real, F> = Value::constant(0.25);
+            let k29: Value<Real, F> = Value::constant(0.0406);
+            let k30: Value<Real, F> = Value::constant(4.0);
+            let k31: Value<Real, F> = Value::constant(0.14385);
+            let k32: Value<Real, F> = Value::constant(0.125);
+            let k33: Value<Real, F> = Value::constant(0.053107645499999995);
+            let k34: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k35: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k36: Value<Real, F> = Value::constant(0.12234221999999999);
             let k37: Value<Real, F> = Value::constant(0.154);
             let k38: Value<Real, F> = Value::constant(0.016126928999999998);
             let k39: Value<Real, F> = Value::constant(0.558231933);
@@ -888,152 +888,152 @@ impl ::dh_model::Robot<6> for Stanford {
                 q4,
                 q5,
             ]);
-            let x1 = c4 * s5;
-            let x2 = s4 * s5;
-            let x3 = c5 * s2 + c2 * x2;
-            let x4 = c4 * c5;
-            let x5 = c5 * s4;
-            let x6 = k0 * c4 - k1 * x2;
-            let x7 = q3 * x4;
+            let x1 = k0 * qd6;
+            let x2 = c4 * s5;
+            let x3 = s4 * s5;
+            let x4 = c5 * s2 + c2 * x3;
+            let x5 = c4 * c5;
+            let x6 = c5 * s4;
+            let x7 = k1 * c4 - k2 * x3;
             let x8 = q3 * x5;
-            let x9 = c2 * s5 + s2 * x5;
-            let x10 = k2 * x9 + s2 * (k1 * c5 - k3 * x5) - c2 * (k3 * s5 + x6 + k4 * x7);
-            let x11 = c5 * c5 - s5 * s5;
-            let x12 = c5 * s5;
-            let x13 = k5 * c5 + k6;
-            let x14 = k7 * x11 - k8;
-            let x15 = k9 * c4 + k10 * x2;
-            let x16 = k9 * s4 - k10 * x1;
-            let x17 = k11 * (c4 * x12) - s4 * x13;
-            let x18 = k11 * (s4 * x12) + c4 * x13 + q3 * x15;
-            let x19 = x17 - q3 * x16;
-            let x20 = s2 * x16;
-            let x21 = c2 * x18;
-            let x22 = k12 * x20 - k13 * x21 - s2 * (k14 * x16 + k13 * x14);
-            let x23 = c4 * c4 - s4 * s4;
-            let x24 = c4 * s4;
-            let x25 = k15 * x11 - k16;
-            let x26 = (x23 * x25).value();
-            let x27 = s5 * x24;
-            let x28 = x24 * x25;
-            let x29 = s5 * x23;
-            let x30 = x16 - k17;
-            let x31 = k10 * c5 - k18;
-            let x32 = k19 * c2 + c2 * x30;
-            let x33 = s2 * x15;
-            let x34 = c2 * x15;
-            let x35 = c2 * c2 - s2 * s2;
-            let x36 = c2 * s2;
-            let x37 = x35 * x18
-                + x36
-                    * (k20 * (q3 * q3) + k21 + k15 * x11 - k22 * x27 + x14
-                        + k23 * (q3 * x31) - x26);
-            let x38 = k24 * q3 - k25 + k26 * c5;
-            let x39 = x36 * x15 + k27 * (x38 - x35 * x38);
-            let x40 = s2 * x4;
-            let x41 = k28 * x15 + k22 * x29 - k29 * x28;
-            let x42 = k28 * x15 - x41;
-            let x43 = x41 + x42;
-            let x44 = x41 - x42;
-            let x45 = x43 + x44;
-            let x46 = k30 * x15 + x36 * x19 - k31 * x45
-                - k27 * (x35 * (k28 * x15 - k13 * x45));
-            let x47 = k12 * x20 + k13 * x21 - s2 * (k22 * x27 + k14 * x16 + x26);
-            let x48 = c2 * x4;
-            let x49 = k32 * x48 - s2 * (k0 * s4 + k1 * x1 + k4 * x8);
-            let x50 = s2 * x1;
-            let x51 = x43 - x44;
-            let x52 = x6 + k4 * x7;
-            let x53 = q3 * s5;
-            let x54 = k33 * x4 + k34 * x12;
-            let x55 = k11 * (x12 * x23) - k22 * (c5 * x24);
-            let x56 = k11 * x12 + x55;
-            let x57 = k33 * x4 - k11 * x12 + x55;
-            let x58 = x56 - x57;
-            let x59 = x56 + x57;
-            let x60 = k26 * x53 + k13 * (x58 - x59);
-            let x61 = k5 * x1 - k10 * x8 - k11 * (s4 * x11);
-            let x62 = k35 * x4 + x36 * x61 - k27 * (x54 - x60 + x35 * (x54 + x60));
-            let x63 = k1 * x2 + k7 * (c4 * x11);
-            let x64 = k2 * x9 - s2 * (k3 * x5 + k11 * (x12 * x24) + k1 * (c5 * x23))
-                - c2 * (k3 * s5 - k4 * x7 - x63);
-            let x65 = k2 * x48 - c2 * (k3 * x4 + k11 * x12) + k13 * (s2 * x61);
-            let x66 = k10 * x53 + k27 * (x58 + x59);
-            let x67 = k4 * x7 + x63;
-            let cm11 = qd3 * x39 + qd2 * x37 + qd4 * x46 - qd5 * x62;
-            let x68 = qd1 * x37;
-            let x69 = x22 + x47;
-            let x70 = x10 + x64;
-            let x71 = qd6 * x3;
-            let cm12 = -k36 * x71 - qd3 * x32
+            let x9 = q3 * x6;
+            let x10 = c2 * s5 + s2 * x6;
+            let x11 = k3 * x10 + s2 * (k2 * c5 - k4 * x6)
+                - c2 * (k4 * s5 + x7 + k5 * x8);
+            let x12 = c5 * c5 - s5 * s5;
+            let x13 = c5 * s5;
+            let x14 = k6 * c5 + k7;
+            let x15 = k8 * x12 - k9;
+            let x16 = k10 * c4 + k11 * x3;
+            let x17 = k10 * s4 - k11 * x2;
+            let x18 = k12 * (c4 * x13) - s4 * x14;
+            let x19 = k12 * (s4 * x13) + c4 * x14 + q3 * x16;
+            let x20 = x18 - q3 * x17;
+            let x21 = s2 * x17;
+            let x22 = c2 * x19;
+            let x23 = k13 * x21 - k14 * x22 - s2 * (k15 * x17 + k14 * x15);
+            let x24 = c4 * c4 - s4 * s4;
+            let x25 = c4 * s4;
+            let x26 = k16 * x12 - k17;
+            let x27 = (x24 * x26).value();
+            let x28 = s5 * x25;
+            let x29 = x25 * x26;
+            let x30 = s5 * x24;
+            let x31 = x17 - k18;
+            let x32 = k11 * c5 - k19;
+            let x33 = k20 * c2 + c2 * x31;
+            let x34 = s2 * x16;
+            let x35 = c2 * x16;
+            let x36 = c2 * c2 - s2 * s2;
+            let x37 = c2 * s2;
+            let x38 = x36 * x19
+                + x37
+                    * (k21 * (q3 * q3) + k22 + k16 * x12 - k23 * x28 + x15
+                        + k24 * (q3 * x32) - x27);
+            let x39 = k25 * q3 - k26 + k27 * c5;
+            let x40 = x37 * x16 + k28 * (x39 - x36 * x39);
+            let x41 = s2 * x5;
+            let x42 = k29 * x16 + k23 * x30 - k30 * x29;
+            let x43 = k29 * x16 - x42;
+            let x44 = x42 + x43;
+            let x45 = x42 - x43;
+            let x46 = x44 + x45;
+            let x47 = k31 * x16 + x37 * x20 - k32 * x46
+                - k28 * (x36 * (k29 * x16 - k14 * x46));
+            let x48 = k13 * x21 + k14 * x22 - s2 * (k23 * x28 + k15 * x17 + x27);
+            let x49 = c2 * x5;
+            let x50 = k33 * x49 - s2 * (k1 * s4 + k2 * x2 + k5 * x9);
+            let x51 = s2 * x2;
+            let x52 = x44 - x45;
+            let x53 = x7 + k5 * x8;
+            let x54 = q3 * s5;
+            let x55 = k34 * x5 + k35 * x13;
+            let x56 = k12 * (x13 * x24) - k23 * (c5 * x25);
+            let x57 = k12 * x13 + x56;
+            let x58 = k34 * x5 - k12 * x13 + x56;
+            let x59 = x57 - x58;
+            let x60 = x57 + x58;
+            let x61 = k27 * x54 + k14 * (x59 - x60);
+            let x62 = k6 * x2 - k11 * x9 - k12 * (s4 * x12);
+            let x63 = k36 * x5 + x37 * x62 - k28 * (x55 - x61 + x36 * (x55 + x61));
+            let x64 = k2 * x3 + k8 * (c4 * x12);
+            let x65 = k3 * x10 - s2 * (k4 * x6 + k12 * (x13 * x25) + k2 * (c5 * x24))
+                - c2 * (k4 * s5 - k5 * x8 - x64);
+            let x66 = k3 * x49 - c2 * (k4 * x5 + k12 * x13) + k14 * (s2 * x62);
+            let x67 = k11 * x54 + k28 * (x59 + x60);
+            let x68 = k5 * x8 + x64;
+            let cm11 = qd3 * x40 + qd2 * x38 + qd4 * x47 - qd5 * x63;
+            let x69 = qd1 * x38;
+            let x70 = x23 + x48;
+            let x71 = x11 + x65;
+            let x72 = (x1 * x4).value();
+            let cm12 = -x72 - qd3 * x33
                 + qd2
-                    * (s2 * (k19 * q3 + k37 * x31) + k37 * x34
-                        - s2 * (k38 * c5 - k39 + x17 - q3 * x30)
-                        - c2 * (k40 * x15 + k5 * x29 - k23 * x28)) + qd5 * x70 + x68
-                - qd4 * x69;
-            let x72 = qd1 * x39;
-            let cm13 = x72 - qd2 * x32;
-            let x73 = qd1 * x46;
-            let x74 = x49 + x65;
-            let x75 = qd6 * x50;
-            let cm14 = qd4 * (k41 * x34 + s2 * x19) - k36 * x75 - qd5 * x74 - qd2 * x69
-                + x73;
-            let x76 = qd1 * x62;
-            let x77 = qd6 * x9;
+                    * (s2 * (k20 * q3 + k37 * x32) + k37 * x35
+                        - s2 * (k38 * c5 - k39 + x18 - q3 * x31)
+                        - c2 * (k40 * x16 + k6 * x30 - k24 * x29)) + qd5 * x71 + x69
+                - qd4 * x70;
+            let x73 = qd1 * x40;
+            let cm13 = x73 - qd2 * x33;
+            let x74 = qd1 * x47;
+            let x75 = x50 + x66;
+            let x76 = (x1 * x51).value();
+            let cm14 = qd4 * (k41 * x35 + s2 * x20) - x76 - qd5 * x75 - qd2 * x70 + x74;
+            let x77 = qd1 * x63;
+            let x78 = (x1 * x10).value();
             let cm15 = qd5
-                * (k35 * x3 + c2 * (k5 * s5 - k38 * x2)
-                    - s2 * (k38 * c5 - k5 * x5 - k10 * (q3 * x1))) - k36 * x77
-                + qd2 * x70 - qd4 * x74 - x76;
-            let cm16 = -k36 * (qd4 * x50 + qd2 * x3 + qd5 * x9);
-            let x78 = x22 - x47;
-            let x79 = x10 - x64;
-            let cm21 = k36 * x71 - qd5 * x79 + qd4 * x78 - x68;
-            let cm22 = k13 * (qd3 * x38) - qd5 * x66 - k27 * (qd4 * x51);
-            let x80 = qd2 * x38;
-            let cm23 = k13 * x80;
-            let x81 = qd1 * x78;
-            let x82 = qd2 * x51;
-            let x83 = x52 + x67;
-            let x84 = qd6 * x2;
-            let cm24 = k36 * x84 - qd4 * x18 + qd5 * x83 + x81 - k27 * x82;
-            let x85 = qd1 * x79;
-            let x86 = qd2 * x66;
-            let x87 = qd6 * x4;
-            let cm25 = qd5 * (k5 * x4 - k10 * (q3 * x2)) - k36 * x87 + qd4 * x83 - x85
-                - x86;
-            let x88 = qd1 * x3;
-            let x89 = qd4 * x2;
-            let x90 = qd5 * x4;
-            let cm26 = k36 * (x89 - x90 + x88);
-            let cm31 = k10 * (qd5 * x40) - qd4 * x33 - x72;
-            let cm32 = qd4 * x16 - k10 * (qd5 * x5) - k13 * x80;
-            let cm43 = qd1 * x33 - qd2 * x16;
+                * (k36 * x4 + c2 * (k6 * s5 - k38 * x3)
+                    - s2 * (k38 * c5 - k6 * x6 - k11 * (q3 * x2))) - x78 + qd2 * x71
+                - qd4 * x75 - x77;
+            let cm16 = -k0 * (qd4 * x51 + qd2 * x4 + qd5 * x10);
+            let x79 = x23 - x48;
+            let x80 = x11 - x65;
+            let cm21 = x72 - qd5 * x80 + qd4 * x79 - x69;
+            let cm22 = k14 * (qd3 * x39) - qd5 * x67 - k28 * (qd4 * x52);
+            let x81 = qd2 * x39;
+            let cm23 = k14 * x81;
+            let x82 = qd1 * x79;
+            let x83 = qd2 * x52;
+            let x84 = x53 + x68;
+            let x85 = (x1 * x3).value();
+            let cm24 = x85 - qd4 * x19 + qd5 * x84 + x82 - k28 * x83;
+            let x86 = qd1 * x80;
+            let x87 = qd2 * x67;
+            let x88 = (x1 * x5).value();
+            let cm25 = qd5 * (k6 * x5 - k11 * (q3 * x3)) - x88 + qd4 * x84 - x86 - x87;
+            let x89 = qd1 * x4;
+            let x90 = qd4 * x3;
+            let x91 = qd5 * x5;
+            let cm26 = k0 * (x90 - x91 + x89);
+            let cm31 = k11 * (qd5 * x41) - qd4 * x34 - x73;
+            let cm32 = qd4 * x17 - k11 * (qd5 * x6) - k14 * x81;
+            let cm43 = qd1 * x34 - qd2 * x17;
             let cm34 = -cm43;
-            let x91 = qd1 * x40;
-            let x92 = qd2 * x5;
-            let cm35 = k10 * (-qd5 * c5 - x92 + x91);
-            let x93 = x49 - x65;
-            let cm41 = k36 * x75 + qd3 * x33 + qd5 * x93 - qd2 * x78 - x73;
-            let x94 = x52 - x67;
-            let cm42 = -k36 * x84 - qd3 * x16 - qd5 * x94 - x81 + k27 * x82;
-            let cm44 = k11 * (qd5 * x12);
-            let x95 = qd4 * x12;
-            let x96 = qd5 * s5;
-            let x97 = qd6 * s5;
-            let x98 = qd1 * x93 - qd2 * x94;
-            let cm45 = k5 * x96 - k36 * x97 + k11 * x95 + x98;
-            let x99 = qd1 * x50;
-            let x100 = qd2 * x2;
-            let cm46 = -k36 * (x96 + x100 - x99);
-            let cm51 = k36 * x77 - k10 * (qd3 * x40) + qd2 * x79 - qd4 * x93 + x76;
-            let cm52 = k36 * x87 + k10 * (qd3 * x5) + qd4 * x94 + x85 + x86;
-            let cm53 = -k10 * (x91 - x92);
-            let cm54 = k36 * x97 - k11 * x95 - x98;
-            let x101 = qd4 * s5 + qd2 * x4 + qd1 * x9;
-            let cm56 = k36 * x101;
-            let cm62 = -k36 * (x90 - x89 + x88);
-            let cm64 = -k36 * (x96 - x100 + x99);
-            let cm65 = -k36 * x101;
+            let x92 = qd1 * x41;
+            let x93 = qd2 * x6;
+            let cm35 = k11 * (-qd5 * c5 - x93 + x92);
+            let x94 = x50 - x66;
+            let cm41 = x76 + qd3 * x34 + qd5 * x94 - qd2 * x79 - x74;
+            let x95 = x53 - x68;
+            let cm42 = -x85 - qd3 * x17 - qd5 * x95 - x82 + k28 * x83;
+            let cm44 = k12 * (qd5 * x13);
+            let x96 = qd4 * x13;
+            let x97 = qd5 * s5;
+            let x98 = x1 * s5;
+            let x99 = qd1 * x94 - qd2 * x95;
+            let cm45 = k6 * x97 - x98 + k12 * x96 + x99;
+            let x100 = qd1 * x51;
+            let x101 = qd2 * x3;
+            let cm46 = -k0 * (x97 + x101 - x100);
+            let cm51 = x78 - k11 * (qd3 * x41) + qd2 * x80 - qd4 * x94 + x77;
+            let cm52 = x88 + k11 * (qd3 * x6) + qd4 * x95 + x86 + x87;
+            let cm53 = -k11 * (x92 - x93);
+            let cm54 = x98 - k12 * x96 - x99;
+            let x102 = qd4 * s5 + qd2 * x5 + qd1 * x10;
+            let cm56 = k0 * x102;
+            let cm62 = -k0 * (x91 - x90 + x89);
+            let cm64 = -k0 * (x97 - x101 + x100);
+            let cm65 = -k0 * x102;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -1088,7 +1088,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd),
         )
     }
-    /// Straight-line code: 7 additions, 18 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 7 additions, 17 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1107,22 +1107,24 @@ impl ::dh_model::Robot<6> for Stanford {
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
             let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
-            let k1: Value<Real, F> = Value::constant(63.47070000000001);
-            let k2: Value<Real, F> = Value::constant(269.76626910000005);
-            let k3: Value<Real, F> = Value::constant(2.9259305999999996);
-            let k4: Value<Real, F> = Value::constant(7.7933583);
+            let k1: Value<Real, F> = Value::constant(7.7933583);
+            let k2: Value<Real, F> = Value::constant(63.47070000000001);
+            let k3: Value<Real, F> = Value::constant(269.76626910000005);
+            let k4: Value<Real, F> = Value::constant(2.9259305999999996);
             let x1 = q4 - k0;
             let [(s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::__private::sin_cos([
                 q2,
                 q5,
                 x1,
             ]);
-            let x2 = s2 * c4o;
-            let g3 = k1 * c2;
-            let g2 = k2 * s2 - k1 * (q3 * s2) + k3 * (c2 * s4o)
-                - k4 * (c5 * s2 + s5 * (c2 * c4o));
-            let g4 = k3 * x2 + k4 * (s5 * (s2 * s4o));
-            let g5 = -k4 * (c2 * s5 + c5 * x2);
+            let x2 = k1 * c5;
+            let x3 = k1 * s5;
+            let x4 = s2 * c4o;
+            let g3 = k2 * c2;
+            let g2 = k3 * s2 - (k2 * q3) * s2 - s2 * x2 + k4 * (c2 * s4o)
+                - x3 * (c2 * c4o);
+            let g4 = k4 * x4 + x3 * (s2 * s4o);
+            let g5 = -c2 * x3 - x2 * x4;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,

@@ -308,7 +308,7 @@ impl ::dh_model::Robot<2> for TwoLink {
             2,
         >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k1.get()])
     }
-    /// Straight-line code: 1 additions, 5 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
+    /// Straight-line code: 1 additions, 3 multiplications, 0 divisions, 0 square roots, 1 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -322,11 +322,11 @@ impl ::dh_model::Robot<2> for TwoLink {
         let qd2: Value<Real, F> = Value(qd[1]);
         let k0: Value<Real, F> = Value::constant(0.5);
         let s2 = q2.sin();
-        let x1 = qd2 * s2;
-        let cm11 = -k0 * x1;
-        let x2 = qd1 * s2;
-        let cm12 = -k0 * (x1 + x2);
-        let cm21 = k0 * x2;
+        let x1 = k0 * s2;
+        let x2 = qd2 * x1;
+        let cm11 = -x2;
+        let cm21 = qd1 * x1;
+        let cm12 = -x2 - cm21;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             2,
@@ -378,7 +378,7 @@ impl ::dh_model::Robot<2> for TwoLink {
             2,
         >::from_column_slice(&[tau1.get(), tau2.get()])
     }
-    /// Straight-line code: 10 additions, 12 multiplications, 3 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 10 additions, 11 multiplications, 3 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -393,27 +393,28 @@ impl ::dh_model::Robot<2> for TwoLink {
         let qd2: Value<Real, F> = Value(qd[1]);
         let tau1: Value<Real, F> = Value(tau[0]);
         let tau2: Value<Real, F> = Value(tau[1]);
-        let k0: Value<Real, F> = Value::constant(1.5);
-        let k1: Value<Real, F> = Value::constant(0.000000000001);
-        let k2: Value<Real, F> = Value::constant(0.0000000000015);
-        let k3: Value<Real, F> = Value::constant(0.5);
+        let k0: Value<Real, F> = Value::constant(0.5);
+        let k1: Value<Real, F> = Value::constant(1.5);
+        let k2: Value<Real, F> = Value::constant(0.000000000001);
+        let k3: Value<Real, F> = Value::constant(0.0000000000015);
         let k4: Value<Real, F> = Value::constant(0.25);
         let k5: Value<Real, F> = Value::constant(0.00000000000025);
         let (s2, c2) = q2.sin_cos();
-        let pivot1 = c2 + k0;
-        if !(pivot1.get() > (k1 * c2 + k2).get()) {
+        let x1 = k0 * s2;
+        let pivot1 = c2 + k1;
+        if !(pivot1.get() > (k2 * c2 + k3).get()) {
             return ::core::option::Option::None;
         }
-        let x1 = (qd1 * qd1) * s2;
-        let x2 = qd1 + qd2;
-        let x3 = tau1 - k3 * (x1 - (x2 * x2) * s2);
-        let x4 = (k3 * c2 + k4) / pivot1;
-        let pivot2 = -x4 * (pivot1 * x4) + k4;
+        let x2 = ((qd1 * qd1) * x1).value();
+        let x3 = qd1 + qd2;
+        let x4 = tau1 + (x3 * x3) * x1 - x2;
+        let x5 = (k0 * c2 + k4) / pivot1;
+        let pivot2 = -x5 * (pivot1 * x5) + k4;
         if !(pivot2.get() > k5.get()) {
             return ::core::option::Option::None;
         }
-        let qdd2 = (tau2 - k3 * x1 - x3 * x4) / pivot2;
-        let qdd1 = x3 / pivot1 - x4 * qdd2;
+        let qdd2 = (tau2 - x2 - x4 * x5) / pivot2;
+        let qdd1 = x4 / pivot1 - x5 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,

@@ -199,20 +199,7 @@ fn function(
             .iter()
             .flat_map(|&(value, floor)| [value, floor]),
     );
-    let (graph, ids) = model.graph.compact(&roots);
-    // Constant factors hoisted, then compacted again, where that leaves less to compute.
-    let mut best = (graph, ids);
-    for taker in [graph::Taker::First, graph::Taker::MostUsed] {
-        let (hoisted, hoisted_ids) = best.0.hoisted(&best.1, taker);
-        let candidate = hoisted.compact(&hoisted_ids);
-        if tuning::cheaper(
-            &emit::count_nodes(&candidate.0, &candidate.1),
-            &emit::count_nodes(&best.0, &best.1),
-        ) {
-            best = candidate;
-        }
-    }
-    let (graph, ids) = best;
+    let (graph, ids) = cheapest_hoisting(model.graph.compact(&roots));
     let (outputs, guards) = ids.split_at(derivation.outputs.len());
     // Compaction simplifies again, and may find a pivot to be the constant it always was
     // (zero, for a joint that only repeats the motion of those before it): then the method
@@ -254,6 +241,41 @@ fn function(
             .collect(),
         shape,
     }
+}
+
+/// A compacted graph with its constant factors hoisted, then compacted again, where that
+/// leaves less to compute. Hoisting is tried without and with atoms taking numbers, and with
+/// the two ways of choosing which factor takes a number ([`graph::Taker`]) in both orders,
+/// each chain from the graph as compacted: the way tried first can leave a graph from which
+/// the other finds nothing, where alone it would have found more (the paper's 2R's `C`: 7
+/// multiplications, 6 after `First`, 4 after `MostUsed` alone). The first chain is the one
+/// that was tried alone before atoms could take numbers, and a later chain's result is
+/// taken only where it is cheaper still, so no count rises over it.
+fn cheapest_hoisting(compacted: (graph::Graph, Vec<graph::Id>)) -> (graph::Graph, Vec<graph::Id>) {
+    use graph::Taker::{First, MostUsed};
+    use graph::{Graph, Id};
+    let cost = |g: &(Graph, Vec<Id>)| emit::count_nodes(&g.0, &g.1);
+    let mut best: Option<(Graph, Vec<Id>)> = None;
+    for scale_atoms in [false, true] {
+        for order in [[First, MostUsed], [MostUsed, First]] {
+            let mut current: Option<(Graph, Vec<Id>)> = None;
+            for taker in order {
+                let from = current.as_ref().unwrap_or(&compacted);
+                let (hoisted, ids) = from.0.hoisted(&from.1, taker, scale_atoms);
+                let candidate = hoisted.compact(&ids);
+                if tuning::cheaper(&cost(&candidate), &cost(from)) {
+                    current = Some(candidate);
+                }
+            }
+            if let Some(current) = current {
+                let so_far = best.as_ref().unwrap_or(&compacted);
+                if tuning::cheaper(&cost(&current), &cost(so_far)) {
+                    best = Some(current);
+                }
+            }
+        }
+    }
+    best.unwrap_or(compacted)
 }
 
 /// The `spec()` method's body: the validated description, SI units, as a literal.

@@ -145,9 +145,21 @@ impl Graph {
 
     /// `Π items`.
     pub fn product(&mut self, items: &[Id]) -> Id {
+        self.product_keeping(items, |_| false)
+    }
+
+    /// `Π items`, as [`Graph::product`] but with every item that is a scaled atom (see
+    /// [`Graph::is_scaled_atom`]) and for which `keep` holds left a factor as it is, not
+    /// unwrapped into the product's number: `q̇₂ h` with `h = k s₂` computed once and shared
+    /// by every product that uses it, where [`Graph::product`] would make each `k (q̇₂ s₂)`.
+    pub(super) fn product_keeping(&mut self, items: &[Id], keep: impl Fn(Id) -> bool) -> Id {
         let mut k = 1.0;
         let mut factors = Vec::new();
         for &item in items {
+            if keep(item) && self.is_scaled_atom(item) {
+                factors.push(item);
+                continue;
+            }
             let (c, f) = self.product_parts(item);
             k *= c;
             factors.extend(f);
@@ -162,6 +174,22 @@ impl Graph {
             _ => self.intern(Node::Prod(factors)),
         };
         self.scale(k, core)
+    }
+
+    /// Whether `id` is a scaled atom: `k x` with `k ≠ ±1` and `x` neither a number, a sum nor
+    /// a product (an input, a sine, a square root, …). Only hoisting makes one a factor of a
+    /// product ([`Graph::product_keeping`]); [`Graph::product`] takes its number out.
+    pub(super) fn is_scaled_atom(&self, id: Id) -> bool {
+        match self.node(id) {
+            Node::Sum { terms, constant } if terms.len() == 1 && constant.get() == 0.0 => {
+                terms[0].1.get().abs() != 1.0
+                    && !matches!(
+                        self.node(terms[0].0),
+                        Node::Const(_) | Node::Sum { .. } | Node::Prod(_)
+                    )
+            }
+            _ => false,
+        }
     }
 
     /// `a * b`.

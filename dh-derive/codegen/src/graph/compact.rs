@@ -1,7 +1,7 @@
 //! Compaction: a function's nodes copied into a graph of their own, sums used once merged into
 //! their user.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use super::algebra::sum_cost;
 use super::{Graph, Id, Node};
@@ -20,6 +20,18 @@ impl Graph {
         for &o in outputs {
             *uses.entry(o).or_default() += 1;
         }
+        // Scaled atoms that products keep as a factor (hoisting's `h = k s`, shared): kept
+        // whole, in products and where a sum adds them as they are.
+        let shared_scaled: HashSet<Id> = nodes
+            .iter()
+            .filter_map(|&id| match self.node(id) {
+                Node::Prod(f) => Some(f),
+                _ => None,
+            })
+            .flatten()
+            .copied()
+            .filter(|&f| self.is_scaled_atom(f))
+            .collect();
         let mut out = Graph::new();
         let mut map: HashMap<Id, Id> = HashMap::new();
         for &id in &nodes {
@@ -33,13 +45,22 @@ impl Graph {
                 Node::Atan2(y, x) => out.atan2(map[&y], map[&x]),
                 Node::Div(a, b) => out.div(map[&a], map[&b]),
                 Node::Prod(f) => {
+                    let kept: Vec<Id> = f
+                        .iter()
+                        .filter(|x| shared_scaled.contains(x))
+                        .map(|x| map[x])
+                        .collect();
                     let f: Vec<Id> = f.iter().map(|x| map[x]).collect();
-                    out.product(&f)
+                    out.product_keeping(&f, |image| kept.contains(&image))
                 }
                 Node::Sum { terms, constant } => {
                     let mut k = constant.get();
                     let mut merged: Vec<(Id, f64)> = Vec::new();
                     for (t, c) in terms {
+                        if shared_scaled.contains(&t) && c.get().abs() == 1.0 {
+                            merged.push((map[&t], c.get()));
+                            continue;
+                        }
                         let (nt, factor) = out.scaled_term(map[&t]);
                         let c = c.get() * factor;
                         let inner = match out.node(nt) {

@@ -5,7 +5,10 @@
 //! products as the same number: the paper's 2R had `h = a c₂ − b s₂` and `C` of `k (q̇₂ h)`,
 //! `k (q̇₂ h + q̇₁ h)` and `−k (q̇₁ h)`, where `h' = (k a) c₂ − (k b) s₂`, no dearer than `h`,
 //! makes it `q̇₂ h'`, `q̇₂ h' + q̇₁ h'` and `−q̇₁ h'`. A sum takes the number into its
-//! coefficients, a product passes it to one of its factors that can take it.
+//! coefficients, a product passes it to one of its factors that can take it. An input or a
+//! sine takes it as one multiplication, `h = k s₂`, which the products sharing `s₂` then
+//! share: the TwoLink's `C` is `q̇₂ h`, `q̇₂ h + q̇₁ h` and `q̇₁ h` (negated), three
+//! multiplications where `k (q̇₂ s₂)`, `k (q̇₂ s₂ + q̇₁ s₂)` and `k (q̇₁ s₂)` took five.
 
 use std::collections::HashMap;
 
@@ -15,11 +18,11 @@ use super::{Graph, Id, Node};
 /// by it already. Neither is best for every function; the emitter tries both.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Taker {
-    /// The first factor whose uses are not mixed (an input or a sine among them, which
-    /// cannot take it: the product then keeps it).
+    /// The first factor whose uses are not mixed.
     First,
-    /// Of the sums and products that take it without a multiplication more, the one with
-    /// the most users (taken once, it spares all of them).
+    /// Of the factors that take it without a multiplication more, else of the inputs, sines
+    /// and other atoms (one multiplication, shared), the one with the most users (taken
+    /// once, it spares all of them).
     MostUsed,
 }
 
@@ -42,11 +45,25 @@ fn record(uses: &mut HashMap<Id, Uses>, id: Id, scale: f64) {
 }
 
 /// Whether a node can be computed already scaled at no cost: a sum (in its coefficients) or
-/// a product (in one of its factors). An input or a sine cannot: a product takes a number out
-/// of its factors (a product's constant is always its own coefficient), so `k s` would
-/// become `k` again wherever `s` meets a product.
+/// a product (in one of its factors).
 fn takes_factors(node: &Node) -> bool {
     matches!(node, Node::Sum { .. } | Node::Prod(_))
+}
+
+/// Whether a node is an atom that can be computed scaled, at one multiplication: anything
+/// but a number, a sum or a product. Its image `k x` is a scaled atom, which products keep as
+/// a factor ([`Graph::product_keeping`]) instead of taking its number out.
+fn scalable(node: &Node) -> bool {
+    !matches!(node, Node::Const(_) | Node::Sum { .. } | Node::Prod(_))
+}
+
+/// Whether a node can take the number all its uses scale it by: a sum or product that takes
+/// it freely; with `scale_atoms`, also any product (one of its factors takes it, or it keeps
+/// it as one multiplication that its users no longer make) and an atom (see [`scalable`]).
+/// Where what takes it ends up costing a multiplication it did not spare, compaction takes
+/// the number back out ([`Graph::compact`]).
+fn takes(graph: &Graph, node: &Node, scale_atoms: bool) -> bool {
+    takes_freely(graph, node) || (scale_atoms && (matches!(node, Node::Prod(_)) || scalable(node)))
 }
 
 /// Whether a node takes a number without a multiplication more: a sum whose every term has
@@ -66,7 +83,11 @@ impl Graph {
     /// A new graph computing `outputs` with every node whose uses all scale it by one number
     /// `k ≠ 1` replaced by `k` times itself; returns it and the outputs' ids in it. Each
     /// output's value is unchanged up to rounding.
-    pub fn hoisted(&self, outputs: &[Id], taker: Taker) -> (Graph, Vec<Id>) {
+    ///
+    /// With `scale_atoms`, inputs, sines and the other atoms take numbers too (`h = k s₂`,
+    /// one multiplication that the products sharing it no longer make); without, only sums
+    /// and products take one. Neither is best for every function; the emitter tries both.
+    pub fn hoisted(&self, outputs: &[Id], taker: Taker, scale_atoms: bool) -> (Graph, Vec<Id>) {
         let nodes = self.reachable(outputs);
         let users = self.users(&nodes);
         let mut uses: HashMap<Id, Uses> = HashMap::new();
@@ -78,7 +99,7 @@ impl Graph {
         let mut factor: HashMap<Id, f64> = HashMap::new();
         for &id in nodes.iter().rev() {
             let k = match (self.node(id), uses.get(&id)) {
-                (node, Some(&Uses::Scaled(k))) if takes_freely(self, node) => k,
+                (node, Some(&Uses::Scaled(k))) if takes(self, node, scale_atoms) => k,
                 _ => 1.0,
             };
             factor.insert(id, k);
@@ -100,9 +121,13 @@ impl Graph {
                             Taker::MostUsed => factors
                                 .iter()
                                 .filter(free)
-                                .filter(|f| takes_freely(self, self.node(**f)))
+                                .filter(|f| takes(self, self.node(**f), scale_atoms))
                                 .max_by_key(|f| {
-                                    (users.get(f).copied().unwrap_or(0), std::cmp::Reverse(**f))
+                                    (
+                                        takes_freely(self, self.node(**f)),
+                                        users.get(f).copied().unwrap_or(0),
+                                        std::cmp::Reverse(**f),
+                                    )
                                 }),
                         })
                         .copied();
@@ -136,29 +161,49 @@ impl Graph {
                             map[f]
                         })
                         .collect();
-                    let p = out.product(&images);
+                    // An atom's image computed scaled stays a factor, shared.
+                    let kept: Vec<Id> = factors
+                        .iter()
+                        .filter(|f| factor[f] != 1.0 && scalable(self.node(**f)))
+                        .map(|f| map[f])
+                        .collect();
+                    let p = out.product_keeping(&images, |image| kept.contains(&image));
                     out.scale(rest, p)
                 }
                 Node::Sum { terms, constant } => {
                     let terms: Vec<(Id, f64)> = terms
                         .iter()
                         .map(|&(t, c)| {
-                            let (image, inner) = out.scaled_term(map[&t]);
+                            // An atom computed scaled is added as it is, not unscaled
+                            // again: the products that share it compute it anyway.
+                            let (image, inner) = if factor[&t] != 1.0 && scalable(self.node(t)) {
+                                (map[&t], 1.0)
+                            } else {
+                                out.scaled_term(map[&t])
+                            };
                             (image, k * c.get() / factor[&t] * inner)
                         })
                         .collect();
                     out.factored_sum(k * constant.get(), terms)
                 }
-                // Only sums and products take a factor, and what the others use is used
-                // unscaled: they are copied as they are.
+                // What an atom uses is used unscaled: it is copied as it is, then scaled by
+                // its own factor.
                 Node::Const(c) => out.constant(c.get()),
-                Node::Var(v) => out.var(v.kind, v.index),
-                Node::Sin(a) => out.sin(op(a)),
-                Node::Cos(a) => out.cos(op(a)),
-                Node::Sqrt(a) => out.sqrt(op(a)),
-                Node::Sign(a) => out.sign(op(a)),
-                Node::Atan2(y, x) => out.atan2(op(y), op(x)),
-                Node::Div(a, b) => out.div(op(a), op(b)),
+                atom => {
+                    let plain = match atom {
+                        Node::Var(v) => out.var(v.kind, v.index),
+                        Node::Sin(a) => out.sin(op(a)),
+                        Node::Cos(a) => out.cos(op(a)),
+                        Node::Sqrt(a) => out.sqrt(op(a)),
+                        Node::Sign(a) => out.sign(op(a)),
+                        Node::Atan2(y, x) => out.atan2(op(y), op(x)),
+                        Node::Div(a, b) => out.div(op(a), op(b)),
+                        Node::Const(_) | Node::Sum { .. } | Node::Prod(_) => {
+                            unreachable!("matched above")
+                        }
+                    };
+                    out.scale(k, plain)
+                }
             };
             map.insert(id, new);
         }

@@ -173,15 +173,24 @@ fn a_number_every_use_shares_is_hoisted() {
     for (outputs, hoisted) in [(vec![c11, c12, c21], true), (vec![c11, other], false)] {
         let (g, outputs) = g.compact(&outputs);
         let before = count_nodes(&g, &outputs);
-        for taker in [Taker::First, Taker::MostUsed] {
-            let (h, ids) = g.hoisted(&outputs, taker);
+        for (taker, scale_atoms) in [
+            (Taker::First, false),
+            (Taker::MostUsed, false),
+            (Taker::First, true),
+            (Taker::MostUsed, true),
+        ] {
+            let (h, ids) = g.hoisted(&outputs, taker, scale_atoms);
             let (h, ids) = h.compact(&ids);
             let after = count_nodes(&h, &ids);
-            match (hoisted, taker) {
+            match (hoisted, taker, scale_atoms) {
                 // `h` and its two products, the outputs free: 4 multiplications, not 7.
-                (true, Taker::MostUsed) => assert_eq!((before.mul, after.mul), (7, 4)),
-                // The first factor of each product is a velocity, which cannot take it.
-                _ => assert_eq!(after.mul, before.mul, "{taker:?}"),
+                (true, Taker::MostUsed, _) => assert_eq!((before.mul, after.mul), (7, 4)),
+                // The first factor of each product is a velocity: it takes the number as
+                // `0.2 q̇₂` and `0.2 q̇₁`, one multiplication each.
+                (true, Taker::First, true) => assert_eq!(after.mul, 6),
+                // Where atoms do not take numbers, a velocity cannot; and a number only some
+                // uses share stays where it is.
+                _ => assert_eq!(after.mul, before.mul, "{taker:?} {scale_atoms}"),
             }
             for (q0, d0, d1) in [(0.3, 1.1, -0.4), (-2.0, 0.5, 2.5)] {
                 let input = |v: Var| match (v.kind, v.index) {
@@ -196,6 +205,70 @@ fn a_number_every_use_shares_is_hoisted() {
             }
         }
     }
+}
+
+/// The TwoLink's Coriolis pattern: `C = k [−q̇₂ s, −(q̇₂ s + q̇₁ s); q̇₁ s, 0]`. Only where
+/// the sine takes the number (`h = k s`, shared by both products) does every use of it
+/// come free: 3 multiplications, where `k` at each output took 5. Compaction keeps `h` a
+/// factor of both products, and a sum that adds it as it is keeps it too.
+#[test]
+fn a_sine_every_product_shares_takes_the_number() {
+    use crate::emit::count_nodes;
+    let mut g = Graph::new();
+    let q = g.var(VarKind::Q, 1);
+    let (v1, v2) = (g.var(VarKind::Qd, 0), g.var(VarKind::Qd, 1));
+    let s = g.sin(q);
+    let (x1, x2) = (g.mul(v2, s), g.mul(v1, s));
+    let c11 = g.scale(-0.5, x1);
+    let inner = g.add(x1, x2);
+    let c12 = g.scale(-0.5, inner);
+    let c21 = g.scale(0.5, x2);
+    let (g, outputs) = g.compact(&[c11, c12, c21]);
+    assert_eq!(count_nodes(&g, &outputs).mul, 5);
+    for (taker, scale_atoms, mul) in [
+        (Taker::MostUsed, false, 5),
+        (Taker::MostUsed, true, 3),
+        // Each product's first factor, a velocity, takes the number: `k q̇₂`, `k q̇₁`.
+        (Taker::First, true, 4),
+    ] {
+        let (h, ids) = g.hoisted(&outputs, taker, scale_atoms);
+        let (h, ids) = h.compact(&ids);
+        assert_eq!(count_nodes(&h, &ids).mul, mul, "{taker:?} {scale_atoms}");
+        // Compacted again, nothing changes: the scaled sine stays a factor.
+        let (again, again_ids) = h.compact(&ids);
+        assert_eq!(count_nodes(&again, &again_ids), count_nodes(&h, &ids));
+        for (q0, d0, d1) in [(0.3f64, 1.1, -0.4), (-2.0, 0.5, 2.5)] {
+            let input = |v: Var| match (v.kind, v.index) {
+                (VarKind::Q, _) => q0,
+                (_, 0) => d0,
+                _ => d1,
+            };
+            let want = [
+                -0.5 * d1 * q0.sin(),
+                -0.5 * (d1 + d0) * q0.sin(),
+                0.5 * d0 * q0.sin(),
+            ];
+            for got in [h.evaluate(&ids, &input), again.evaluate(&again_ids, &input)] {
+                for (w, x) in want.iter().zip(&got) {
+                    assert!((w - x).abs() <= 1e-15, "{w} vs {x}");
+                }
+            }
+        }
+    }
+    // A sum that adds `h` as it is keeps it, rather than multiplying by `k` again.
+    let mut g2 = Graph::new();
+    let q = g2.var(VarKind::Q, 1);
+    let (v1, v2) = (g2.var(VarKind::Qd, 0), g2.var(VarKind::Qd, 1));
+    let s = g2.sin(q);
+    let (x1, x2) = (g2.mul(v2, s), g2.mul(v1, s));
+    let (c11, c21) = (g2.scale(0.5, x1), g2.scale(0.5, x2));
+    let ks = g2.scale(0.5, s);
+    let plus = g2.add(ks, v1);
+    let (g2, outputs) = g2.compact(&[c11, c21, plus]);
+    assert_eq!(count_nodes(&g2, &outputs).mul, 5);
+    let (h, ids) = g2.hoisted(&outputs, Taker::MostUsed, true);
+    let (h, ids) = h.compact(&ids);
+    assert_eq!(count_nodes(&h, &ids).mul, 3);
 }
 
 /// The first three joint angles, `q1`, `q2`, `q3`.
