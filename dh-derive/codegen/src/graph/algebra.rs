@@ -182,11 +182,7 @@ impl Graph {
     pub(super) fn is_scaled_atom(&self, id: Id) -> bool {
         match self.node(id) {
             Node::Sum { terms, constant } if terms.len() == 1 && constant.get() == 0.0 => {
-                terms[0].1.get().abs() != 1.0
-                    && !matches!(
-                        self.node(terms[0].0),
-                        Node::Const(_) | Node::Sum { .. } | Node::Prod(_)
-                    )
+                terms[0].1.get().abs() != 1.0 && is_atom(self.node(terms[0].0))
             }
             _ => false,
         }
@@ -254,6 +250,12 @@ impl Graph {
             None => self.intern(Node::Cos(a)),
         }
     }
+}
+
+/// Whether a node is an atom: anything but a number, a sum or a product (an input, a sine, a
+/// square root, …).
+pub(super) fn is_atom(node: &Node) -> bool {
+    !matches!(node, Node::Const(_) | Node::Sum { .. } | Node::Prod(_))
 }
 
 /// Like terms collected: sorted by term, coefficients of a repeated term added, zeros dropped.

@@ -12,6 +12,7 @@
 
 use std::collections::HashMap;
 
+use super::algebra::is_atom;
 use super::{Graph, Id, Node};
 
 /// Which factor of a product takes the number its users scale it by, where none is scaled
@@ -50,20 +51,15 @@ fn takes_factors(node: &Node) -> bool {
     matches!(node, Node::Sum { .. } | Node::Prod(_))
 }
 
-/// Whether a node is an atom that can be computed scaled, at one multiplication: anything
-/// but a number, a sum or a product. Its image `k x` is a scaled atom, which products keep as
-/// a factor ([`Graph::product_keeping`]) instead of taking its number out.
-fn scalable(node: &Node) -> bool {
-    !matches!(node, Node::Const(_) | Node::Sum { .. } | Node::Prod(_))
-}
-
 /// Whether a node can take the number all its uses scale it by: a sum or product that takes
 /// it freely; with `scale_atoms`, also any product (one of its factors takes it, or it keeps
-/// it as one multiplication that its users no longer make) and an atom (see [`scalable`]).
+/// it as one multiplication that its users no longer make) and an atom ([`is_atom`]: one
+/// multiplication, its image `k x` a scaled atom that products keep as a factor,
+/// [`Graph::product_keeping`]).
 /// Where what takes it ends up costing a multiplication it did not spare, compaction takes
 /// the number back out ([`Graph::compact`]).
 fn takes(graph: &Graph, node: &Node, scale_atoms: bool) -> bool {
-    takes_freely(graph, node) || (scale_atoms && (matches!(node, Node::Prod(_)) || scalable(node)))
+    takes_freely(graph, node) || (scale_atoms && (matches!(node, Node::Prod(_)) || is_atom(node)))
 }
 
 /// Whether a node takes a number without a multiplication more: a sum whose every term has
@@ -164,7 +160,7 @@ impl Graph {
                     // An atom's image computed scaled stays a factor, shared.
                     let kept: Vec<Id> = factors
                         .iter()
-                        .filter(|f| factor[f] != 1.0 && scalable(self.node(**f)))
+                        .filter(|f| factor[f] != 1.0 && is_atom(self.node(**f)))
                         .map(|f| map[f])
                         .collect();
                     let p = out.product_keeping(&images, |image| kept.contains(&image));
@@ -176,7 +172,7 @@ impl Graph {
                         .map(|&(t, c)| {
                             // An atom computed scaled is added as it is, not unscaled
                             // again: the products that share it compute it anyway.
-                            let (image, inner) = if factor[&t] != 1.0 && scalable(self.node(t)) {
+                            let (image, inner) = if factor[&t] != 1.0 && is_atom(self.node(t)) {
                                 (map[&t], 1.0)
                             } else {
                                 out.scaled_term(map[&t])
