@@ -1325,7 +1325,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormPositionIk<2> for Paper2RPointMass {
     const STRUCTURE: &'static str = "planar two-link: two revolute joints with parallel axes";
-    /// Straight-line code: 10 additions, 17 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 4 arc tangents.
+    /// Straight-line code: 10 additions, 16 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 3 arc tangents.
     #[inline]
     fn closed_form_position_ik<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1342,28 +1342,27 @@ impl ::dh_model::ClosedFormPositionIk<2> for Paper2RPointMass {
         let k1: Value<Real, F> = Value::constant(0.5);
         let k2: Value<Real, F> = Value::constant(0.03600315380000001);
         let k3: Value<Real, F> = Value::constant(0.0012682738030602243);
-        let k4: Value<Real, F> = Value::constant(14.039883152230072);
-        let k5: Value<Real, F> = Value::constant(1.0109601449275363);
-        let k6: Value<Real, F> = Value::constant(2.4606299212598426);
-        let k7: Value<Real, F> = Value::constant(0.02601912499999995);
-        let k8: Value<Real, F> = Value::constant(28.079766304460144);
+        let k4: Value<Real, F> = Value::constant(2.4606299212598426);
+        let k5: Value<Real, F> = Value::constant(0.02601912499999995);
+        let k6: Value<Real, F> = Value::constant(28.079766304460144);
+        let k7: Value<Real, F> = Value::constant(14.039883152230072);
+        let k8: Value<Real, F> = Value::constant(1.0109601449275363);
         let k9: Value<Real, F> = Value::constant(4.921259842519685);
         let x1 = x * x + y * y;
         let x2 = -z * z + k0;
         let x3 = k1 * x1 - k2;
         let x4 = (-x3 * x3 + k3).sqrt();
-        let x5 = k4 * x1 - k5;
-        let x6 = k6 * x1 + k7;
-        let x7 = x * x6;
-        let x8 = y * x4;
-        let x9 = y * x6;
-        let x10 = x * x4;
-        let [atan1, atan2, atan3, atan4] = ::dh_model::__private::atan2(
-            [(k8 * x4).value(), x9 - k9 * x10, (-k8 * x4).value(), x9 + k9 * x10],
-            [x5, x7 + k9 * x8, x5, x7 - k9 * x8],
+        let x5 = k4 * x1 + k5;
+        let x6 = x * x5;
+        let x7 = y * x4;
+        let x8 = y * x5;
+        let x9 = x * x4;
+        let [atan1, atan2, atan3] = ::dh_model::__private::atan2(
+            [(k6 * x4).value(), x8 - k9 * x9, x8 + k9 * x9],
+            [k7 * x1 - k8, x6 + k9 * x7, x6 - k9 * x7],
         );
         ::dh_model::IkBranches::from_candidates(
-            [[atan2.get(), atan1.get()], [atan4.get(), atan3.get()]],
+            [[atan2.get(), atan1.get()], [atan3.get(), (-atan1).get()]],
             [x2.get(), x2.get()],
         )
     }

@@ -1414,7 +1414,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2R {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormPositionIk<2> for Paper2R {
     const STRUCTURE: &'static str = "planar two-link: two revolute joints with parallel axes";
-    /// Straight-line code: 10 additions, 17 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 4 arc tangents.
+    /// Straight-line code: 10 additions, 16 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 3 arc tangents.
     #[inline]
     fn closed_form_position_ik<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1431,28 +1431,27 @@ impl ::dh_model::ClosedFormPositionIk<2> for Paper2R {
         let k1: Value<Real, F> = Value::constant(0.5);
         let k2: Value<Real, F> = Value::constant(0.0362);
         let k3: Value<Real, F> = Value::constant(0.0012959999999999998);
-        let k4: Value<Real, F> = Value::constant(13.888888888888891);
-        let k5: Value<Real, F> = Value::constant(1.0055555555555558);
-        let k6: Value<Real, F> = Value::constant(2.5000000000000004);
-        let k7: Value<Real, F> = Value::constant(0.01899999999999999);
-        let k8: Value<Real, F> = Value::constant(27.777777777777782);
+        let k4: Value<Real, F> = Value::constant(2.5000000000000004);
+        let k5: Value<Real, F> = Value::constant(0.01899999999999999);
+        let k6: Value<Real, F> = Value::constant(27.777777777777782);
+        let k7: Value<Real, F> = Value::constant(13.888888888888891);
+        let k8: Value<Real, F> = Value::constant(1.0055555555555558);
         let k9: Value<Real, F> = Value::constant(5.000000000000001);
         let x1 = x * x + y * y;
         let x2 = -z * z + k0;
         let x3 = k1 * x1 - k2;
         let x4 = (-x3 * x3 + k3).sqrt();
-        let x5 = k4 * x1 - k5;
-        let x6 = k6 * x1 + k7;
-        let x7 = x * x6;
-        let x8 = y * x4;
-        let x9 = y * x6;
-        let x10 = x * x4;
-        let [atan1, atan2, atan3, atan4] = ::dh_model::__private::atan2(
-            [(k8 * x4).value(), x9 - k9 * x10, (-k8 * x4).value(), x9 + k9 * x10],
-            [x5, x7 + k9 * x8, x5, x7 - k9 * x8],
+        let x5 = k4 * x1 + k5;
+        let x6 = x * x5;
+        let x7 = y * x4;
+        let x8 = y * x5;
+        let x9 = x * x4;
+        let [atan1, atan2, atan3] = ::dh_model::__private::atan2(
+            [(k6 * x4).value(), x8 - k9 * x9, x8 + k9 * x9],
+            [k7 * x1 - k8, x6 + k9 * x7, x6 - k9 * x7],
         );
         ::dh_model::IkBranches::from_candidates(
-            [[atan2.get(), atan1.get()], [atan4.get(), atan3.get()]],
+            [[atan2.get(), atan1.get()], [atan3.get(), (-atan1).get()]],
             [x2.get(), x2.get()],
         )
     }

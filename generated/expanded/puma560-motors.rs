@@ -6820,7 +6820,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
     const STRUCTURE: &'static str = "spherical wrist: axes 2 and 3 parallel, axes 4, 5 and 6 through one point";
-    /// Straight-line code: 106 additions, 231 multiplications, 5 divisions, 11 square roots, 0 sines and cosines, 34 arc tangents.
+    /// Straight-line code: 114 additions, 227 multiplications, 5 divisions, 11 square roots, 0 sines and cosines, 22 arc tangents.
     #[inline]
     fn closed_form_ik<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6904,165 +6904,120 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let x37 = x35 * x33 + pose33 * x34;
             let x38 = pose33 * x33 - x35 * x34;
             let x39 = x24 * x37 - x25 * x38;
-            let x40 = -k0 * (x24 * x38 + x25 * x37);
-            let x41 = x25 * x33 - x24 * x34;
-            let x42 = x24 * x33 + x25 * x34;
-            let x43 = x12 * x41;
-            let x44 = x13 * x41;
-            let x45 = (x36 * x36).value();
-            let x46 = (x45 + k18 * (x39 * x39)).sqrt();
-            let x47 = x39 * x46;
-            let x48 = x36 * x46;
-            let x49 = (x5 * x42 + x1 * x43 - x3 * x44) * x46;
-            let x50 = (x6 * x42 + x2 * x43 - x4 * x44) * x46;
-            let x51 = k15 * x26 - k16 * x27;
-            let x52 = k16 * x26 + k17 + k15 * x27;
-            let x53 = x18 * x51 + x16 * x52;
-            let x54 = x16 * x51 - x18 * x52;
-            let x55 = k2 / (x53 * x53 + x54 * x54).sqrt();
-            let x56 = x53 * x55;
-            let x57 = x54 * x55;
-            let x58 = x35 * x56 + pose33 * x57;
-            let x59 = pose33 * x56 - x35 * x57;
-            let x60 = x26 * x58 + x27 * x59;
-            let x61 = -k0 * (x26 * x59 - x27 * x58);
-            let x62 = x27 * x56 + x26 * x57;
-            let x63 = x26 * x56 - x27 * x57;
-            let x64 = x12 * x62;
-            let x65 = x13 * x62;
-            let x66 = (x45 + k18 * (x60 * x60)).sqrt();
-            let x67 = x60 * x66;
-            let x68 = x36 * x66;
-            let x69 = (x1 * x64 - x5 * x63 - x3 * x65) * x66;
-            let x70 = (x2 * x64 - x6 * x63 - x4 * x65) * x66;
-            let x71 = pose14 * x14 - pose24 * x15;
-            let x72 = pose24 * x14 + pose14 * x15;
-            let x73 = x19 + x71 * x71 + x72 * x72;
-            let x74 = k6 * x73 - k7;
-            let x75 = (-x74 * x74 + k8).sqrt();
-            let x76 = k9 * x73 - k10;
-            let x77 = k11 * x73 - k12 + k13 * x75;
-            let x78 = k14 * x75 - x76;
-            let x79 = k11 * x73 - k12 - k13 * x75;
-            let x80 = x76 + k14 * x75;
-            let x81 = k15 * x77 + k16 * x78;
-            let x82 = k16 * x77 + k17 - k15 * x78;
-            let x83 = x18 * x81 + x71 * x82;
-            let x84 = x71 * x81 - x18 * x82;
-            let x85 = k2 / (x83 * x83 + x84 * x84).sqrt();
-            let x86 = x83 * x85;
-            let x87 = x84 * x85;
-            let x88 = pose13 * x14 - pose23 * x15;
-            let x89 = pose23 * x14 + pose13 * x15;
-            let x90 = x88 * x86 + pose33 * x87;
-            let x91 = pose33 * x86 - x88 * x87;
-            let x92 = x77 * x90 - x78 * x91;
-            let x93 = -k0 * (x77 * x91 + x78 * x90);
-            let x94 = x78 * x86 - x77 * x87;
-            let x95 = x77 * x86 + x78 * x87;
-            let x96 = x14 * x94;
-            let x97 = x15 * x94;
-            let x98 = (x89 * x89).value();
-            let x99 = (x98 + k18 * (x92 * x92)).sqrt();
-            let x100 = x92 * x99;
-            let x101 = x89 * x99;
-            let x102 = (x5 * x95 + x1 * x96 - x3 * x97) * x99;
-            let x103 = (x6 * x95 + x2 * x96 - x4 * x97) * x99;
-            let x104 = k15 * x79 - k16 * x80;
-            let x105 = k16 * x79 + k17 + k15 * x80;
-            let x106 = x18 * x104 + x71 * x105;
-            let x107 = x71 * x104 - x18 * x105;
-            let x108 = k2 / (x106 * x106 + x107 * x107).sqrt();
-            let x109 = x106 * x108;
-            let x110 = x107 * x108;
-            let x111 = x88 * x109 + pose33 * x110;
-            let x112 = pose33 * x109 - x88 * x110;
-            let x113 = x79 * x111 + x80 * x112;
-            let x114 = -k0 * (x79 * x112 - x80 * x111);
-            let x115 = x80 * x109 + x79 * x110;
-            let x116 = x79 * x109 - x80 * x110;
-            let x117 = x14 * x115;
-            let x118 = x15 * x115;
-            let x119 = (x98 + k18 * (x113 * x113)).sqrt();
-            let x120 = x113 * x119;
-            let x121 = x89 * x119;
-            let x122 = (x1 * x117 - x5 * x116 - x3 * x118) * x119;
-            let x123 = (x2 * x117 - x6 * x116 - x4 * x118) * x119;
+            let x40 = x25 * x33 - x24 * x34;
+            let x41 = x24 * x33 + x25 * x34;
+            let x42 = x12 * x40;
+            let x43 = x13 * x40;
+            let x44 = (x36 * x36).value();
+            let x45 = (x44 + k18 * (x39 * x39)).sqrt();
+            let x46 = k15 * x26 - k16 * x27;
+            let x47 = k16 * x26 + k17 + k15 * x27;
+            let x48 = x18 * x46 + x16 * x47;
+            let x49 = x16 * x46 - x18 * x47;
+            let x50 = k2 / (x48 * x48 + x49 * x49).sqrt();
+            let x51 = x48 * x50;
+            let x52 = x49 * x50;
+            let x53 = x35 * x51 + pose33 * x52;
+            let x54 = pose33 * x51 - x35 * x52;
+            let x55 = x26 * x53 + x27 * x54;
+            let x56 = x27 * x51 + x26 * x52;
+            let x57 = x26 * x51 - x27 * x52;
+            let x58 = x12 * x56;
+            let x59 = x13 * x56;
+            let x60 = (x44 + k18 * (x55 * x55)).sqrt();
+            let x61 = pose14 * x14 - pose24 * x15;
+            let x62 = pose24 * x14 + pose14 * x15;
+            let x63 = x19 + x61 * x61 + x62 * x62;
+            let x64 = k6 * x63 - k7;
+            let x65 = (-x64 * x64 + k8).sqrt();
+            let x66 = k9 * x63 - k10;
+            let x67 = k11 * x63 - k12 + k13 * x65;
+            let x68 = k14 * x65 - x66;
+            let x69 = k11 * x63 - k12 - k13 * x65;
+            let x70 = x66 + k14 * x65;
+            let x71 = k15 * x67 + k16 * x68;
+            let x72 = k16 * x67 + k17 - k15 * x68;
+            let x73 = x18 * x71 + x61 * x72;
+            let x74 = x61 * x71 - x18 * x72;
+            let x75 = k2 / (x73 * x73 + x74 * x74).sqrt();
+            let x76 = x73 * x75;
+            let x77 = x74 * x75;
+            let x78 = pose13 * x14 - pose23 * x15;
+            let x79 = pose23 * x14 + pose13 * x15;
+            let x80 = x78 * x76 + pose33 * x77;
+            let x81 = pose33 * x76 - x78 * x77;
+            let x82 = x67 * x80 - x68 * x81;
+            let x83 = x68 * x76 - x67 * x77;
+            let x84 = x67 * x76 + x68 * x77;
+            let x85 = x14 * x83;
+            let x86 = x15 * x83;
+            let x87 = (x79 * x79).value();
+            let x88 = (x87 + k18 * (x82 * x82)).sqrt();
+            let x89 = k15 * x69 - k16 * x70;
+            let x90 = k16 * x69 + k17 + k15 * x70;
+            let x91 = x18 * x89 + x61 * x90;
+            let x92 = x61 * x89 - x18 * x90;
+            let x93 = k2 / (x91 * x91 + x92 * x92).sqrt();
+            let x94 = x91 * x93;
+            let x95 = x92 * x93;
+            let x96 = x78 * x94 + pose33 * x95;
+            let x97 = pose33 * x94 - x78 * x95;
+            let x98 = x69 * x96 + x70 * x97;
+            let x99 = x70 * x94 + x69 * x95;
+            let x100 = x69 * x94 - x70 * x95;
+            let x101 = x14 * x99;
+            let x102 = x15 * x99;
+            let x103 = (x87 + k18 * (x98 * x98)).sqrt();
             let [atan1, atan2, atan3, atan4, atan5, atan6, atan7, atan8, atan9, atan10,
             atan11, atan12, atan13, atan14, atan15, atan16, atan17, atan18, atan19,
-            atan20, atan21, atan22, atan23, atan24, atan25, atan26, atan27, atan28,
-            atan29, atan30, atan31, atan32, atan33, atan34] = ::dh_model::__private::atan2(
+            atan20, atan21, atan22] = ::dh_model::__private::atan2(
                 [
                     x13.value(),
                     (k0 * x25).value(),
                     x31,
-                    -x46,
-                    (-x48).value(),
-                    (-x50).value(),
-                    x46,
-                    x48.value(),
-                    x50.value(),
+                    -x45,
+                    (-x36 * x45).value(),
+                    (-(x6 * x41 + x2 * x42 - x4 * x43) * x45).value(),
                     (-k0 * x27).value(),
-                    x54,
-                    -x66,
-                    (-x68).value(),
-                    x70.value(),
-                    x66,
-                    x68.value(),
-                    (-x70).value(),
+                    x49,
+                    -x60,
+                    (-x36 * x60).value(),
+                    ((x2 * x58 - x6 * x57 - x4 * x59) * x60).value(),
                     x15.value(),
-                    (k0 * x78).value(),
-                    x84,
-                    -x99,
-                    (-x101).value(),
-                    (-x103).value(),
-                    x99,
-                    x101.value(),
-                    x103.value(),
-                    (-k0 * x80).value(),
-                    x107,
-                    -x119,
-                    (-x121).value(),
-                    x123.value(),
-                    x119,
-                    x121.value(),
-                    (-x123).value(),
+                    (k0 * x68).value(),
+                    x74,
+                    -x88,
+                    (-x79 * x88).value(),
+                    (-(x6 * x84 + x2 * x85 - x4 * x86) * x88).value(),
+                    (-k0 * x70).value(),
+                    x92,
+                    -x103,
+                    (-x79 * x103).value(),
+                    ((x2 * x101 - x6 * x100 - x4 * x102) * x103).value(),
                 ],
                 [
                     (-x12).value(),
                     (k0 * x24).value(),
                     -x30,
-                    x40.value(),
-                    (k0 * x47).value(),
-                    x49.value(),
-                    x40.value(),
-                    (-k0 * x47).value(),
-                    (-x49).value(),
+                    (-k0 * (x24 * x38 + x25 * x37)).value(),
+                    (k0 * (x39 * x45)).value(),
+                    ((x5 * x41 + x1 * x42 - x3 * x43) * x45).value(),
                     (k0 * x26).value(),
-                    -x53,
-                    x61.value(),
-                    (k0 * x67).value(),
-                    (-x69).value(),
-                    x61.value(),
-                    (-k0 * x67).value(),
-                    x69.value(),
+                    -x48,
+                    (-k0 * (x26 * x54 - x27 * x53)).value(),
+                    (k0 * (x55 * x60)).value(),
+                    (-(x1 * x58 - x5 * x57 - x3 * x59) * x60).value(),
                     (-x14).value(),
-                    (k0 * x77).value(),
-                    -x83,
-                    x93.value(),
-                    (k0 * x100).value(),
-                    x102.value(),
-                    x93.value(),
-                    (-k0 * x100).value(),
-                    (-x102).value(),
-                    (k0 * x79).value(),
-                    -x106,
-                    x114.value(),
-                    (k0 * x120).value(),
-                    (-x122).value(),
-                    x114.value(),
-                    (-k0 * x120).value(),
-                    x122.value(),
+                    (k0 * x67).value(),
+                    -x73,
+                    (-k0 * (x67 * x81 + x68 * x80)).value(),
+                    (k0 * (x82 * x88)).value(),
+                    ((x5 * x84 + x1 * x85 - x3 * x86) * x88).value(),
+                    (k0 * x69).value(),
+                    -x91,
+                    (-k0 * (x69 * x97 - x70 * x96)).value(),
+                    (k0 * (x98 * x103)).value(),
+                    (-(x1 * x101 - x5 * x100 - x3 * x102) * x103).value(),
                 ],
             );
             ::dh_model::IkBranches::from_candidates(
@@ -7079,57 +7034,57 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
                         atan1.get(),
                         atan3.get(),
                         atan2.get(),
+                        atan5.half_turn().get(),
+                        (-atan4).get(),
+                        atan6.half_turn().get(),
+                    ],
+                    [
+                        atan1.get(),
                         atan8.get(),
                         atan7.get(),
+                        atan10.get(),
                         atan9.get(),
+                        atan11.get(),
                     ],
                     [
                         atan1.get(),
-                        atan11.get(),
-                        atan10.get(),
-                        atan13.get(),
+                        atan8.get(),
+                        atan7.get(),
+                        atan10.half_turn().get(),
+                        (-atan9).get(),
+                        atan11.half_turn().get(),
+                    ],
+                    [
                         atan12.get(),
                         atan14.get(),
-                    ],
-                    [
-                        atan1.get(),
-                        atan11.get(),
-                        atan10.get(),
+                        atan13.get(),
                         atan16.get(),
                         atan15.get(),
                         atan17.get(),
                     ],
                     [
-                        atan18.get(),
-                        atan20.get(),
+                        atan12.get(),
+                        atan14.get(),
+                        atan13.get(),
+                        atan16.half_turn().get(),
+                        (-atan15).get(),
+                        atan17.half_turn().get(),
+                    ],
+                    [
+                        atan12.get(),
                         atan19.get(),
-                        atan22.get(),
+                        atan18.get(),
                         atan21.get(),
-                        atan23.get(),
-                    ],
-                    [
-                        atan18.get(),
                         atan20.get(),
+                        atan22.get(),
+                    ],
+                    [
+                        atan12.get(),
                         atan19.get(),
-                        atan25.get(),
-                        atan24.get(),
-                        atan26.get(),
-                    ],
-                    [
                         atan18.get(),
-                        atan28.get(),
-                        atan27.get(),
-                        atan30.get(),
-                        atan29.get(),
-                        atan31.get(),
-                    ],
-                    [
-                        atan18.get(),
-                        atan28.get(),
-                        atan27.get(),
-                        atan33.get(),
-                        atan32.get(),
-                        atan34.get(),
+                        atan21.half_turn().get(),
+                        (-atan20).get(),
+                        atan22.half_turn().get(),
                     ],
                 ],
                 [

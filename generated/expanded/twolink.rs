@@ -1027,7 +1027,7 @@ impl ::dh_model::BaseParameters<2, 28, 11> for TwoLink {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormPositionIk<2> for TwoLink {
     const STRUCTURE: &'static str = "planar two-link: two revolute joints with parallel axes";
-    /// Straight-line code: 9 additions, 9 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 4 arc tangents.
+    /// Straight-line code: 9 additions, 9 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 3 arc tangents.
     #[inline]
     fn closed_form_position_ik<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1051,12 +1051,12 @@ impl ::dh_model::ClosedFormPositionIk<2> for TwoLink {
         let x6 = y * x3;
         let x7 = y * x4;
         let x8 = x * x3;
-        let [atan1, atan2, atan3, atan4] = ::dh_model::__private::atan2(
-            [x3, x7 - x8, -x3, x7 + x8],
-            [x2, x5 + x6, x2, x5 - x6],
+        let [atan1, atan2, atan3] = ::dh_model::__private::atan2(
+            [x3, x7 - x8, x7 + x8],
+            [x2, x5 + x6, x5 - x6],
         );
         ::dh_model::IkBranches::from_candidates(
-            [[atan2.get(), atan1.get()], [atan4.get(), atan3.get()]],
+            [[atan2.get(), atan1.get()], [atan3.get(), (-atan1).get()]],
             [x1.get(), x1.get()],
         )
     }

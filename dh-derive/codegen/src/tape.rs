@@ -7,7 +7,7 @@
 //! [`Tape`] does that once. It computes exactly what the graph walk computes, operation for
 //! operation, and a test holds the two equal.
 
-use crate::graph::{Graph, Id, Node, Var, VarKind, sign};
+use crate::graph::{Graph, Id, Node, Var, VarKind, half_turn, sign};
 
 /// One instruction: its result goes to the next slot.
 #[derive(Debug, Clone, Copy)]
@@ -29,6 +29,7 @@ enum Op {
     Sqrt(u32),
     Sign(u32),
     Atan2(u32, u32),
+    HalfTurn(u32),
 }
 
 /// A function ready for repeated evaluation; see the module documentation.
@@ -87,6 +88,7 @@ impl Tape {
                 Node::Sqrt(a) => Op::Sqrt(at(&slot, *a)),
                 Node::Sign(a) => Op::Sign(at(&slot, *a)),
                 Node::Atan2(y, x) => Op::Atan2(at(&slot, *y), at(&slot, *x)),
+                Node::HalfTurn(a) => Op::HalfTurn(at(&slot, *a)),
                 Node::Div(a, b) => Op::Div(at(&slot, *a), at(&slot, *b)),
                 Node::Sum { terms: t, constant } => {
                     let start = terms.len() as u32;
@@ -164,6 +166,7 @@ impl Tape {
                 Op::Sqrt(a) => v(a).sqrt(),
                 Op::Sign(a) => sign(v(a)),
                 Op::Atan2(y, x) => v(y).atan2(v(x)),
+                Op::HalfTurn(a) => half_turn(v(a)),
                 Op::Div(a, b) => v(a) / v(b),
                 // The same order of operations as the graph walk, so the results are equal.
                 Op::Sum {

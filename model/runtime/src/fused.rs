@@ -152,6 +152,17 @@ impl<T: RealField + Copy, const F: bool> Value<T, F> {
     pub fn atan2(self, x: impl Into<Value<T, F>>) -> Self {
         Value(self.0.atan2(x.into().0))
     }
+
+    /// The angle turned by half a turn, in `(-π, π]` for an angle in it: `self - π` where
+    /// the sign is positive, `self + π` where negative. For `self = atan2(y, x)` it is
+    /// `atan2(-y, -x)`, signed zeros included, within an ulp.
+    ///
+    /// Without a branch (the sign is copied), which a closed form's random targets would
+    /// mispredict half the time.
+    #[inline(always)]
+    pub fn half_turn(self) -> Self {
+        Value(self.0 - T::pi().copysign(self.0))
+    }
 }
 
 impl<T: RealField + Copy, const F: bool> Product<T, F> {
@@ -309,6 +320,47 @@ mod tests {
 
     fn same(x: f64, y: f64) -> bool {
         x.to_bits() == y.to_bits()
+    }
+
+    /// The half turn of `atan2(y, x)` is `atan2(-y, -x)` to an ulp of π in every quadrant and on
+    /// every axis, signed zeros included (`+0` turns to `-π`, `-0` to `π`), for `f64` and
+    /// `f32`.
+    #[test]
+    fn a_half_turn_is_the_arc_tangent_of_the_negated_pair() {
+        let values = [
+            0.0f64, -0.0, 1.0, -1.0, 0.3, -2.5, 1e-300, -7e150, 3.0, -1e-3,
+        ];
+        for &y in &values {
+            for &x in &values {
+                let got = Value::<f64, false>(y.atan2(x)).half_turn().get();
+                let want = (-y).atan2(-x);
+                // An ulp of π at most: an angle that rounded to π turns to 0, whatever the
+                // sign of what it lost.
+                let ulp = f64::EPSILON * want.abs().max(core::f64::consts::PI);
+                assert!(
+                    (got - want).abs() <= ulp,
+                    "({y:e}, {x:e}): {got:e}, not {want:e}"
+                );
+                assert!(want.abs() <= ulp || got.is_sign_negative() == want.is_sign_negative());
+                let (y, x) = (y as f32, x as f32);
+                let got = Value::<f32, false>(y.atan2(x)).half_turn().get();
+                let want = (-y).atan2(-x);
+                let ulp = f32::EPSILON * want.abs().max(core::f32::consts::PI);
+                assert!(
+                    (got - want).abs() <= ulp,
+                    "({y:e}, {x:e}): {got:e}, not {want:e}"
+                );
+            }
+        }
+        assert_eq!(
+            Value::<f64, false>(0.0).half_turn().get(),
+            -core::f64::consts::PI
+        );
+        assert_eq!(
+            Value::<f64, false>(-0.0).half_turn().get(),
+            core::f64::consts::PI
+        );
+        assert!(Value::<f64, false>(f64::NAN).half_turn().get().is_nan());
     }
 
     #[test]

@@ -47,13 +47,12 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
         }
     }
     let before_trig: HashSet<Id> = graph.reachable(&angles).into_iter().collect();
-    let arc_tangents = batched_arc_tangents(graph, &nodes);
+    let (arc_tangents, turned) = batched_arc_tangents(graph, &nodes);
     let mut statements = Vec::new();
     let bind = |em: &mut Emitter, names: &mut Names, statements: &mut Vec<_>, angles: bool| {
-        for &id in nodes
-            .iter()
-            .filter(|id| before_trig.contains(id) == angles && !arc_tangents.contains(id))
-        {
+        for &id in nodes.iter().filter(|id| {
+            before_trig.contains(id) == angles && !arc_tangents.contains(id) && !turned.contains(id)
+        }) {
             if let Some(s) = bind_node(em, names, function, &uses, &wanted, id) {
                 statements.extend(s);
             }
@@ -69,6 +68,11 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
     bind(&mut em, &mut names, &mut statements, false);
     if !arc_tangents.is_empty() {
         statements.push(atan2_statement(&mut em, &mut names, &arc_tangents));
+        for &id in &turned {
+            if let Some(s) = bind_node(&mut em, &mut names, function, &uses, &wanted, id) {
+                statements.extend(s);
+            }
+        }
     }
 
     let ret = return_value(&mut em, function);
@@ -346,22 +350,33 @@ fn trig_statement(
     }
 }
 
-/// The arc tangents computed together by one batched `atan2` call, after everything else: every
-/// `atan2` of the function, where there are several and none is an operand of another node
-/// (they are the joints a closed form returns); else none, and each is written inline.
-fn batched_arc_tangents(graph: &Graph, nodes: &[Id]) -> Vec<Id> {
+/// The arc tangents computed together by one batched `atan2` call, after everything else, and
+/// the nodes that use them: every `atan2` of the function, where there are several and
+/// nothing uses one but its half turn or its negation, which nothing uses in turn (they are the
+/// joints a closed form returns, a wrist's second solution from its first); else none, and
+/// each is written inline.
+fn batched_arc_tangents(graph: &Graph, nodes: &[Id]) -> (Vec<Id>, Vec<Id>) {
     let arcs: Vec<Id> = nodes
         .iter()
         .copied()
         .filter(|&id| matches!(graph.node(id), Node::Atan2(..)))
         .collect();
-    let operand_of_another = nodes
+    let turned: Vec<Id> = nodes
         .iter()
-        .any(|&id| graph.operands(id).iter().any(|op| arcs.contains(op)));
-    if arcs.len() < 2 || operand_of_another {
-        return Vec::new();
+        .copied()
+        .filter(|&id| graph.operands(id).iter().any(|op| arcs.contains(op)))
+        .collect();
+    let only_turned = turned.iter().all(|&id| match graph.node(id) {
+        Node::HalfTurn(_) => true,
+        _ => graph.scaled_term(id).1 == -1.0,
+    });
+    let turned_used = nodes
+        .iter()
+        .any(|&id| graph.operands(id).iter().any(|op| turned.contains(op)));
+    if arcs.len() < 2 || !only_turned || turned_used {
+        return (Vec::new(), Vec::new());
     }
-    arcs
+    (arcs, turned)
 }
 
 /// `let [atan1, …] = ::dh_model::__private::atan2([y, …], [x, …]);`, each bound under its name.

@@ -41,6 +41,8 @@ pub fn count_nodes(graph: &Graph, roots: &[Id]) -> OpCount {
             Node::Sqrt(_) => ops.sqrt += 1,
             Node::Sign(_) => ops.sign += 1,
             Node::Atan2(..) => ops.atan2 += 1,
+            // A choice of sign, then an addition.
+            Node::HalfTurn(_) => ops.add += 1,
             Node::Div(..) => ops.div += 1,
             Node::Prod(f) => ops.mul += f.len() - 1,
             Node::Sum { terms, constant } => {

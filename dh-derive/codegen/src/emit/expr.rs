@@ -116,6 +116,10 @@ impl<'g> Emitter<'g> {
                 let x = self.operand(x, Prec::Add);
                 (quote!(#y.atan2(#x)), Prec::Atom, Kind::Value)
             }
+            Node::HalfTurn(a) => {
+                let a = self.operand(a, Prec::Atom);
+                (quote!(#a.half_turn()), Prec::Atom, Kind::Value)
+            }
             Node::Div(a, b) => {
                 let a = self.operand(a, Prec::Mul);
                 let b = self.operand(b, Prec::Atom);

@@ -17,7 +17,7 @@ impl<'g> Emitter<'g> {
             Node::Const(_) | Node::Var(_) => 0,
             Node::Sin(a) | Node::Cos(a) => self.ready(a) + latency(Op::Trig),
             Node::Sqrt(a) => self.ready(a) + latency(Op::Sqrt),
-            Node::Sign(a) => self.ready(a) + latency(Op::Arith),
+            Node::Sign(a) | Node::HalfTurn(a) => self.ready(a) + latency(Op::Arith),
             Node::Atan2(y, x) => self.ready(y).max(self.ready(x)) + latency(Op::Trig),
             Node::Div(a, b) => self.ready(a).max(self.ready(b)) + latency(Op::Div),
             Node::Prod(factors) => {

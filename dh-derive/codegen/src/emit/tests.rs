@@ -121,6 +121,45 @@ fn arc_tangents_are_batched_only_when_several_and_last() {
     assert!(!arcs(true, 2).contains(batched), "{}", arcs(true, 2));
 }
 
+/// An arc tangent's half turn and its negation (a wrist's second solution from its first)
+/// leave the batch whole: written after it, not computed in it. Used again, a half turn is
+/// bound after the batch too; a node that uses it takes the arc tangents out of the batch.
+#[test]
+fn half_turns_and_negations_of_arc_tangents_follow_the_batch() {
+    let batched = "__private :: atan2 ([";
+    let turned = |uses: usize| {
+        let mut g = Graph::new();
+        let [q1, q2, q3] = [0, 1, 2].map(|i| g.var(VarKind::Q, i));
+        let first = g.atan2(q1, q2);
+        let second = g.atan2(q2, q3);
+        let (n1, n2) = (g.neg(q1), g.neg(q2));
+        let opposite = g.atan2(n1, n2);
+        let mirrored = g.atan2(n1, q2);
+        let mut outputs = vec![first, second, opposite, mirrored];
+        match uses {
+            2 => outputs.push(opposite),
+            3 => outputs.push(g.mul(opposite, q3)),
+            _ => {}
+        }
+        body_of(g, &outputs)
+    };
+    let once = turned(1);
+    let batch = once.find(batched).expect("batched");
+    let [half, negated] = ["atan1 . half_turn ()", "(- atan1)"].map(|s| once.find(s));
+    assert!(half.is_some_and(|at| at > batch), "{once}");
+    assert!(negated.is_some_and(|at| at > batch), "{once}");
+    assert!(!once.contains(". atan2 ("), "{once}");
+    assert!(once.contains("let [atan1 , atan2] ="), "{once}");
+    let twice = turned(2);
+    let bound = twice.find("= atan1 . half_turn () ;");
+    assert!(
+        bound.is_some_and(|at| at > twice.find(batched).unwrap()),
+        "{twice}"
+    );
+    let used = turned(3);
+    assert!(!used.contains(batched), "{used}");
+}
+
 /// A division, a square root or an arc tangent is ready its latency after its operands, so a
 /// sum writes a product ready before it first: the slow operation arrives last and waits for
 /// one addition.

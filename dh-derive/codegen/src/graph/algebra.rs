@@ -228,10 +228,36 @@ impl Graph {
     }
 
     /// `atan2(y, x)`.
+    ///
+    /// Where the graph already has the angle of `(-x, -y)`, of `(x, -y)` or of `(-x, y)`, this
+    /// one is that angle turned by half a turn, negated, or both: one addition at most, where
+    /// an arc tangent is the dearest operation a closed form has (its wrist's second solution
+    /// is the first's `q4 ± π, -q5, q6 ± π`; a planar elbow's is `-q2`).
     pub fn atan2(&mut self, y: Id, x: Id) -> Id {
-        match (self.as_const(y), self.as_const(x)) {
-            (Some(y), Some(x)) => self.constant(y.atan2(x)),
-            _ => self.intern(Node::Atan2(y, x)),
+        if let (Some(y), Some(x)) = (self.as_const(y), self.as_const(x)) {
+            return self.constant(y.atan2(x));
+        }
+        let (neg_y, neg_x) = (self.neg(y), self.neg(x));
+        if let Some(opposite) = self.lookup(&Node::Atan2(neg_y, neg_x)) {
+            return self.half_turn(opposite);
+        }
+        // atan2 is odd in y, signed zeros included: atan2(-y, x) = -atan2(y, x), and
+        // atan2(y, -x) = atan2(-(-y), -x), the half turn of -atan2(-y, x).
+        if let Some(mirrored) = self.lookup(&Node::Atan2(neg_y, x)) {
+            return self.neg(mirrored);
+        }
+        if let Some(mirrored) = self.lookup(&Node::Atan2(y, neg_x)) {
+            let negated = self.neg(mirrored);
+            return self.half_turn(negated);
+        }
+        self.intern(Node::Atan2(y, x))
+    }
+
+    /// `a` turned by half a turn, in `(-π, π]` ([`super::half_turn`]).
+    pub fn half_turn(&mut self, a: Id) -> Id {
+        match self.as_const(a) {
+            Some(v) => self.constant(super::half_turn(v)),
+            None => self.intern(Node::HalfTurn(a)),
         }
     }
 

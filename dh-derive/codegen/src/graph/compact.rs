@@ -43,6 +43,7 @@ impl Graph {
                 Node::Sqrt(a) => out.sqrt(map[&a]),
                 Node::Sign(a) => out.sign(map[&a]),
                 Node::Atan2(y, x) => out.atan2(map[&y], map[&x]),
+                Node::HalfTurn(a) => out.half_turn(map[&a]),
                 Node::Div(a, b) => out.div(map[&a], map[&b]),
                 Node::Prod(f) => {
                     let kept: Vec<Id> = f

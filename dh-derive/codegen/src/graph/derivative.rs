@@ -94,6 +94,7 @@ impl Graph {
                 let r2 = self.add(xx, yy);
                 self.div(numerator, r2)
             }
+            Node::HalfTurn(a) => self.derivative(a, dir),
         };
         self.derivatives.insert((id, dir), d);
         d

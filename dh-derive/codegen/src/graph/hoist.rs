@@ -193,6 +193,7 @@ impl Graph {
                         Node::Sqrt(a) => out.sqrt(op(a)),
                         Node::Sign(a) => out.sign(op(a)),
                         Node::Atan2(y, x) => out.atan2(op(y), op(x)),
+                        Node::HalfTurn(a) => out.half_turn(op(a)),
                         Node::Div(a, b) => out.div(op(a), op(b)),
                         Node::Const(_) | Node::Sum { .. } | Node::Prod(_) => {
                             unreachable!("matched above")

@@ -34,6 +34,13 @@ pub fn sign(x: f64) -> f64 {
     }
 }
 
+/// `a` turned by half a turn, in `(-π, π]` for `a` in it: `a - π` where `a`'s sign is
+/// positive, `a + π` where negative. So `atan2(-y, -x)` from `atan2(y, x)`, zeros included
+/// (`+0` gives `-π`, `-0` gives `π`), within an ulp.
+pub fn half_turn(a: f64) -> f64 {
+    a - core::f64::consts::PI.copysign(a)
+}
+
 /// A node's index in its graph.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Id(pub u32);
@@ -132,6 +139,10 @@ pub enum Node {
     /// `atan2(y, x)`, the angle of `(x, y)` in `(-π, π]`: the joint angles of a closed-form
     /// inverse kinematics.
     Atan2(Id, Id),
+    /// An angle in `(-π, π]` turned by half a turn, back into `(-π, π]`: `atan2(-y, -x)`
+    /// from `atan2(y, x)` (a closed form's second wrist solution), one addition where the
+    /// arc tangent would be a second.
+    HalfTurn(Id),
 }
 
 /// The arena.
@@ -214,6 +225,7 @@ impl Graph {
                 Node::Sqrt(a) => values[a.0 as usize].sqrt(),
                 Node::Sign(a) => sign(values[a.0 as usize]),
                 Node::Atan2(y, x) => values[y.0 as usize].atan2(values[x.0 as usize]),
+                Node::HalfTurn(a) => half_turn(values[a.0 as usize]),
             };
         }
         outputs.iter().map(|o| values[o.0 as usize]).collect()
@@ -250,7 +262,9 @@ impl Graph {
     pub fn operands(&self, id: Id) -> Vec<Id> {
         match self.node(id) {
             Node::Const(_) | Node::Var(_) => vec![],
-            Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) | Node::Sign(a) => vec![*a],
+            Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) | Node::Sign(a) | Node::HalfTurn(a) => {
+                vec![*a]
+            }
             Node::Sum { terms, .. } => terms.iter().map(|t| t.0).collect(),
             Node::Prod(f) => f.clone(),
             Node::Div(a, b) | Node::Atan2(a, b) => vec![*a, *b],

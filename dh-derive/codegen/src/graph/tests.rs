@@ -43,6 +43,83 @@ fn local_algebra() {
     assert_eq!((v(ymx), v(xmy), v(nxm3)), (3.0, -3.0, -5.0));
 }
 
+/// Pairs of points in every quadrant and next to every axis. Not on one: the graph's sums
+/// give `+0` for `-0` (`0 + (-1) 0`), so its negations of zero are not the emitted code's
+/// (the runtime's tests hold the half turn at signed zeros).
+fn angle_points() -> Vec<(f64, f64)> {
+    let values = [1.0, -1.0, 0.3, -2.5, 1e-300, -7e150];
+    values
+        .iter()
+        .flat_map(|&y| values.iter().map(move |&x| (y, x)))
+        .collect()
+}
+
+/// The arc tangents of `(y, x)`, `(-y, -x)`, `(-y, x)` and `(y, -x)`, whichever of the first
+/// two is built first: one arc tangent is in the graph, the others its half turn, negation
+/// or both, and each value is the platform's `atan2` of its own pair to an ulp of π (the
+/// negation to the bit).
+#[test]
+fn an_arc_tangent_of_the_negated_pair_reuses_the_first() {
+    for opposite_first in [false, true] {
+        let mut g = Graph::new();
+        let [y, x] = [0, 1].map(|i| g.var(VarKind::Q, i));
+        let (ny, nx) = (g.neg(y), g.neg(x));
+        let (angle, opposite) = if opposite_first {
+            let opposite = g.atan2(ny, nx);
+            (g.atan2(y, x), opposite)
+        } else {
+            let angle = g.atan2(y, x);
+            (angle, g.atan2(ny, nx))
+        };
+        let mirrored = g.atan2(ny, x);
+        let other = g.atan2(y, nx);
+        let arcs = g
+            .reachable(&[angle, opposite, mirrored, other])
+            .into_iter()
+            .filter(|&id| matches!(g.node(id), Node::Atan2(..)))
+            .count();
+        assert_eq!(arcs, 1, "opposite first: {opposite_first}");
+        let turned = if opposite_first { angle } else { opposite };
+        assert!(matches!(g.node(turned), Node::HalfTurn(_)));
+        let first = if opposite_first { opposite } else { angle };
+        let negated = if opposite_first { other } else { mirrored };
+        assert_eq!(g.scaled_term(negated), (first, -1.0));
+        for (yv, xv) in angle_points() {
+            let got = g.evaluate(&[angle, opposite, mirrored, other], &|v: Var| {
+                if v.index == 0 { yv } else { xv }
+            });
+            let want = [
+                yv.atan2(xv),
+                (-yv).atan2(-xv),
+                (-yv).atan2(xv),
+                yv.atan2(-xv),
+            ];
+            for (k, (g, w)) in got.iter().zip(want).enumerate() {
+                // An ulp of the angle's size, or of π's for an angle next to zero (the half
+                // turn of an angle that rounded to π is 0, whatever the sign it lost).
+                let ulp = f64::EPSILON * w.abs().max(std::f64::consts::PI);
+                let sign_kept = g.is_sign_negative() == w.is_sign_negative() || w.abs() <= ulp;
+                assert!(
+                    (g - w).abs() <= ulp && sign_kept,
+                    "pair {k} at ({yv:e}, {xv:e}): {g:e}, not {w:e} (opposite first: {opposite_first})"
+                );
+            }
+            let k = if opposite_first { 3 } else { 2 };
+            assert_eq!(
+                got[k].to_bits(),
+                want[k].to_bits(),
+                "negation at ({yv:e}, {xv:e})"
+            );
+        }
+    }
+    let mut g = Graph::new();
+    let turned = {
+        let c = g.constant(0.25);
+        g.half_turn(c)
+    };
+    assert_eq!(g.as_const(turned), Some(0.25 - std::f64::consts::PI));
+}
+
 /// Coulomb friction's direction: 0 at rest, unlike `f64::signum`; folded for a constant and
 /// evaluated for a variable by the same rule.
 #[test]
