@@ -417,7 +417,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 13 additions, 18 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 13 additions, 14 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -441,25 +441,24 @@ impl ::dh_model::Robot<3> for Planar3R {
             let k0: Value<Real, F> = Value::constant(0.5);
             let k1: Value<Real, F> = Value::constant(1.5);
             let [(s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([q2, q3]);
-            let x1 = k0 * qd3;
-            let x2 = c2 * s3;
-            let x3 = k0 * x2 + s2 * (k0 * c3 + k1);
-            let x4 = s3 + x2 + c3 * s2;
-            let x5 = qd2 * x3;
-            let x6 = (x1 * x4).value();
-            let cm11 = -x6 - x5;
-            let x7 = qd1 * x3;
-            let cm12 = -x6 - x5 - x7;
-            let x8 = qd1 * x4;
-            let cm13 = -x6 - k0 * (x8 + qd2 * x4);
-            let x9 = x1 * s3;
-            let cm21 = x7 - x9;
-            let cm22 = -x9;
-            let x10 = qd2 * s3;
-            let x11 = qd1 * s3 + x10;
-            let cm23 = -x9 - k0 * x11;
-            let cm31 = k0 * (x10 + x8);
-            let cm32 = k0 * x11;
+            let x1 = k0 * c3;
+            let x2 = k0 * s3;
+            let x3 = qd1 + qd2;
+            let x4 = qd3 + x3;
+            let x5 = qd1 * s2;
+            let x6 = x4 * x1;
+            let x7 = (x4 * x2).value();
+            let x8 = c2 * x7;
+            let x9 = x8 + s2 * (k1 * x3 + x6);
+            let cm31 = x1 * x5 + x2 * (x3 + qd1 * c2);
+            let cm21 = k1 * x5 - x7 + cm31;
+            let cm32 = x3 * x2;
+            let x10 = x7 - cm32;
+            let cm23 = -x7;
+            let cm11 = cm21 - x9;
+            let cm12 = -x10 - x9;
+            let cm13 = -x7 - x8 - s2 * x6;
+            let cm22 = -x10;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 3,

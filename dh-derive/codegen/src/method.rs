@@ -367,9 +367,10 @@ impl Method {
             Method::InverseDynamics if christoffel => {
                 vec![model.inverse_dynamics_assembled().into()]
             }
-            Method::CoriolisMatrix if christoffel => {
-                vec![model.coriolis_matrix_recursive().into()]
-            }
+            Method::CoriolisMatrix if christoffel => vec![
+                model.coriolis_matrix_recursive().into(),
+                model.coriolis_matrix_from_torques().into(),
+            ],
             _ => Vec::new(),
         }
     }

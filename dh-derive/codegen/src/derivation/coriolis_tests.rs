@@ -1,7 +1,8 @@
-//! Both derivations of the Coriolis matrix, each evaluated on the graph whether or not the
-//! emitter picks it, on random arms (revolute and prismatic joints, both conventions, a base
-//! and a tool): against the numeric model's `C` (the polarisation of Newton–Euler's velocity
-//! torques, which shares no code with the generator), and each with `Ṁ − 2C` skew-symmetric.
+//! The three derivations of the Coriolis matrix, each evaluated on the graph whether or not
+//! the emitter picks it, on random arms (revolute and prismatic joints, both conventions, a
+//! base and a tool): against the numeric model's `C` (the polarisation of Newton–Euler's
+//! velocity torques, which shares no code with the generator), and each with `Ṁ − 2C`
+//! skew-symmetric.
 
 use dh_model::arbitrary::robot_and_state;
 use dh_model::nalgebra::DMatrix;
@@ -31,6 +32,7 @@ fn check(spec: &RobotSpec, q: &[f64], qd: &[f64]) -> Result<(), TestCaseError> {
     let mut model = Model::new(spec);
     let christoffel = model.coriolis_matrix();
     let recursive = model.coriolis_matrix_recursive();
+    let from_torques = model.coriolis_matrix_from_torques();
     // Ṁ on the graph, along the motion: the rate the skew-symmetry is about.
     let m = model.mass_matrix();
     let m_rate: Vec<Id> = m
@@ -38,7 +40,11 @@ fn check(spec: &RobotSpec, q: &[f64], qd: &[f64]) -> Result<(), TestCaseError> {
         .map(|&x| model.graph.derivative(x, Direction::Rate))
         .collect();
     let m_rate = evaluate(&model, &m_rate, q, qd);
-    for (name, ids) in [("Christoffel", christoffel), ("recursive", recursive)] {
+    for (name, ids) in [
+        ("Christoffel", christoffel),
+        ("recursive", recursive),
+        ("from the torques", from_torques),
+    ] {
         let got = evaluate(&model, &ids, q, qd);
         let err = max_abs(&(&got - &want));
         prop_assert!(
@@ -56,7 +62,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
     #[test]
-    fn both_derivations_are_christoffel((spec, (q, qd, _)) in robot_and_state(1..=7)) {
+    fn every_derivation_is_christoffel((spec, (q, qd, _)) in robot_and_state(1..=7)) {
         check(&spec, &q, &qd)?;
     }
 }
@@ -81,9 +87,9 @@ fn chain(n: usize) -> RobotSpec {
 }
 
 /// Up to `CHRISTOFFEL_MAX_JOINTS` the Coriolis matrix is first derived as the Christoffel
-/// form, the recursive construction its alternative, and inverse dynamics is also assembled
-/// from `C`; past it the recursive construction is the only derivation of `C` and inverse
-/// dynamics has no alternative. (The ids are hash-consed: deriving a form again gives the
+/// form, the recursive construction and the torques' Jacobian its alternatives, and inverse
+/// dynamics is also assembled from `C`; past it the recursive construction is the only
+/// derivation of `C` and inverse dynamics has no alternative. (The ids are hash-consed: deriving a form again gives the
 /// same ones.)
 #[test]
 fn long_chains_derive_only_the_recursive_coriolis_matrix() {
@@ -96,7 +102,8 @@ fn long_chains_derive_only_the_recursive_coriolis_matrix() {
         if n <= CHRISTOFFEL_MAX_JOINTS {
             assert_eq!(derived, model.coriolis_matrix(), "{n} joints");
             let alternatives: Vec<Vec<Id>> = alternatives.into_iter().map(|d| d.outputs).collect();
-            assert_eq!(alternatives, vec![recursive], "{n} joints");
+            let from_torques = model.coriolis_matrix_from_torques();
+            assert_eq!(alternatives, vec![recursive, from_torques], "{n} joints");
             assert_eq!(assembled.len(), 1, "{n} joints");
         } else {
             assert_eq!(derived, recursive, "{n} joints");

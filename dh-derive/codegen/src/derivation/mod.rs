@@ -22,6 +22,7 @@ mod base_parameters;
 mod chain;
 mod christoffel;
 mod closed_form_ik;
+mod coriolis_from_torques;
 mod coriolis_recursive;
 mod dynamics_derivatives;
 mod energy;
