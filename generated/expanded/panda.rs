@@ -1111,7 +1111,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 811 additions, 994 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 745 additions, 983 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1192,10 +1192,11 @@ impl ::dh_model::Robot<7> for Panda {
             let k49: Value<Real, F> = Value::constant(0.632);
             let k50: Value<Real, F> = Value::constant(0.870966015662838);
             let k51: Value<Real, F> = Value::constant(4.0);
-            let k52: Value<Real, F> = Value::constant(0.00484188755704246);
-            let k53: Value<Real, F> = Value::constant(0.001580434873263008);
-            let k54: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k55: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k52: Value<Real, F> = Value::constant(0.25);
+            let k53: Value<Real, F> = Value::constant(0.00484188755704246);
+            let k54: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k55: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k56: Value<Real, F> = Value::constant(0.0007689361029464);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -1314,7 +1315,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x108 = (x100 * x78).value();
             let x109 = x108 + x107;
             let x110 = k32 * x82 + k29 + x72;
-            let x111 = x102 - (k33 * x40 - k32 * x82) + x106;
+            let x111 = k33 * x40 - k32 * x82 - x102 - x106;
             let x112 = x82 + k34;
             let x113 = x40 - k35;
             let x114 = k33 * x40 - k36 - x102 + x106;
@@ -1325,12 +1326,12 @@ impl ::dh_model::Robot<7> for Panda {
             let x119 = s4 * x113 - c4 * x112;
             let x120 = s4 * x117 + c4 * x116;
             let x121 = s4 * x116 - c4 * x117;
-            let x122 = k7 * x119 + k40 + x111;
+            let x122 = x111 - k40 - k7 * x119;
             let x123 = c3 * x118;
             let x124 = s3 * x118;
             let x125 = c3 * x120;
             let x126 = s3 * x120;
-            let x127 = k8 * x124 + x125 - s3 * x122;
+            let x127 = k8 * x124 + x125 + s3 * x122;
             let x128 = s2 * x121 + c2 * x127;
             let x129 = c4 * c4 - s4 * s4;
             let x130 = c4 * s4;
@@ -1343,7 +1344,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x137 = (x130 * x132).value();
             let x138 = (x129 * x115).value();
             let x139 = x138 + x137;
-            let x140 = k32 * x119 + k40 + x111;
+            let x140 = x111 - k40 - k32 * x119;
             let x141 = k32 * x119 + k21 * x131 + x135;
             let x142 = k8 * x119 + k41;
             let x143 = k8 * x81 + k42;
@@ -1356,7 +1357,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x150 = x149 + s2 * (x141 + k46);
             let x151 = c3 * c3 - s3 * s3;
             let x152 = c3 * s3;
-            let x153 = x136 + k47 - x140;
+            let x153 = x140 + k47 + x136;
             let x154 = (x151 * x153).value();
             let x155 = x152 * x144;
             let x156 = (x152 * x153).value();
@@ -1367,20 +1368,20 @@ impl ::dh_model::Robot<7> for Panda {
             let x161 = x159 * (x147 + k48)
                 + x160
                     * (k49 * x118 - k50 - k23 * x155 + x141
-                        - k21 * (x140 + x136 + x154));
-            let x162 = k23 * (x160 * x148) + x158 - x159 * x158;
+                        - k21 * (x136 - x140 + x154));
+            let x162 = x160 * x148 + k21 * (x158 - x159 * x158);
             let x163 = x149 - s2 * (k51 * x155 + x154);
-            let x164 = s2 * (k8 * x123 - x126 - c3 * x122);
+            let x164 = s2 * (k8 * x123 - x126 + c3 * x122);
             let x165 = s2 * (k8 * x96 + c3 * x93 - s3 * x91);
             let x166 = s2 * (k8 * x60 + c3 * x57 - s3 * x55);
             let x167 = s2 * (k8 * x26 + c3 * x23 - s3 * x21);
             let x168 = k32 * x118 - k23 * x139;
-            let x169 = k7 * x118 + x139;
+            let x169 = k32 * x118 + k23 * x139;
             let x170 = k21 * (x151 * x168) - k23 * (x152 * x121);
-            let x171 = k49 * x119 + x169 - x170;
+            let x171 = k49 * x119 + k21 * x169 - x170;
             let x172 = k7 * x119 - k51 * x134 + x133;
             let x173 = k8 * x123 + x126 + c3 * x172;
-            let x174 = k23 * (x160 * x173) + k21 * (x168 + x171 + x159 * (x168 - x171));
+            let x174 = x160 * x173 + k52 * (x168 + x171 + x159 * (x168 - x171));
             let x175 = k8 * x124 - x125 + s3 * x172;
             let x176 = s2 * (x151 * x121 + x152 * x168) - c2 * x175;
             let x177 = s2 * x173 + c2 * x168;
@@ -1390,7 +1391,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x181 = c2 * x55 + s2 * (k7 * x59 + k8 * x180 + c3 * x56);
             let x182 = s3 * x20;
             let x183 = c2 * x21 + s2 * (k7 * x25 + k8 * x182 + c3 * x22);
-            let x184 = k49 * x119 + x169 + x170;
+            let x184 = k8 * x119 + k52 * x169 + k21 * x170;
             let x185 = c3 * x88;
             let x186 = k7 * x94 + k8 * x185 - s3 * x92;
             let x187 = c3 * x54;
@@ -1413,7 +1414,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x204 = k7 * x88 + x129 * x86 - x130 * x191;
             let x205 = x89 - s4 * x199;
             let x206 = k8 * x96 - s3 * x205 + c3 * x204;
-            let x207 = k23 * (x160 * x206) + k21 * (x194 + x203 + x159 * (x194 - x203));
+            let x207 = x160 * x206 + k52 * (x194 + x203 + x159 * (x194 - x203));
             let x208 = k8 * x97 + c3 * x205 + s3 * x204;
             let x209 = s2 * (x151 * x201 + x152 * x198) - c2 * x208;
             let x210 = s2 * x206 + c2 * x194;
@@ -1439,376 +1440,293 @@ impl ::dh_model::Robot<7> for Panda {
             let x230 = x15 - k7 * x229;
             let x231 = s4 * x227 - k7 * (x12 - x17);
             let x232 = c2 * x231 + s2 * (k8 * x226 + s3 * x230 + c3 * x228);
-            let x233 = k49 * x88 - k21 * x197 + x202;
+            let x233 = k8 * x88 - k52 * x197 + k21 * x202;
             let x234 = k8 * x185 + s3 * x200 + c3 * x211;
             let x235 = s3 * x44 + c3 * x217;
             let x236 = k8 * x235 + c3 * x222 - s3 * x220;
             let x237 = s3 * x12 + c3 * x225;
             let x238 = k8 * x237 + c3 * x230 - s3 * x228;
-            let x239 = k33 * x41 - k32 * x44;
-            let x240 = k33 * x41 - x239 + k23 * x75;
-            let x241 = x100 * x75 - k23 * (x101 * x43);
-            let x242 = k33 * x41 + x75 + x241;
-            let x243 = x240 - x242;
-            let x244 = x240 + x242;
-            let x245 = k51 * x69 + x68;
-            let x246 = x47 - c5 * x245;
-            let x247 = k7 * x41 - k6 * x44 + x246;
-            let x248 = k21 * (x129 * x244) - k23 * (x130 * x247);
-            let x249 = k32 * x53 - k21 * x243 - x248;
-            let x250 = k21 * x243 - x248;
-            let x251 = x75 + x239 - x241;
-            let x252 = k32 * x53 + x251;
-            let x253 = x250 - x252;
-            let x254 = x252 + x250;
-            let x255 = k7 * x45 + x100 * x43 + k23 * (x101 * x75);
-            let x256 = k6 * x45 + x46 + s5 * x245;
-            let x257 = s4 * x256 + c4 * x255;
-            let x258 = k7 * x45 - x257;
-            let x259 = k21 * (x151 * x254) - k23 * (x152 * x258);
-            let x260 = k49 * x54 - k21 * x253 - x259;
-            let x261 = k7 * x54 - x129 * x247 - x130 * x244;
-            let x262 = s4 * x255 - c4 * x256;
-            let x263 = k8 * x60 + s3 * x262 + c3 * x261;
-            let x264 = k23 * (x160 * x263) + k21 * (x249 + x260 + x159 * (x249 - x260));
-            let x265 = k8 * x61 - c3 * x262 + s3 * x261;
-            let x266 = s2 * (x151 * x258 + x152 * x254) - c2 * x265;
-            let x267 = s2 * x263 + c2 * x249;
-            let x268 = k7 * x53 + x251;
-            let x269 = c2 * x262 + s2 * (k8 * x180 + s3 * x268 - c3 * x257);
-            let x270 = k6 * x44 - x246;
-            let x271 = k7 * x44 + k23 * x75;
-            let x272 = c4 * x270 - s4 * x271;
-            let x273 = k7 * x221 - x256;
-            let x274 = k7 * x44 - c4 * x271 - s4 * x270;
-            let x275 = s2 * (k8 * x218 - s3 * x273 - c3 * x272) - c2 * x274;
-            let x276 = c5 * x41;
-            let x277 = s4 * x40 + c4 * x276;
-            let x278 = s5 * x41;
-            let x279 = k6 * x278 - c5 * x43;
-            let x280 = x42 + k7 * x278;
-            let x281 = c4 * x279 - s4 * x280;
-            let x282 = k7 * x40 - k6 * x276 - s5 * x43;
-            let x283 = x282 + k7 * (s4 * x276 - c4 * x40);
-            let x284 = k7 * x278 - c4 * x280 - s4 * x279;
-            let x285 = c5 * x7;
-            let x286 = s4 * x6 + c4 * x285;
-            let x287 = s5 * x7;
-            let x288 = c3 * x287 + s3 * x286;
-            let x289 = k6 * x287 + c5 * x11;
-            let x290 = x10 - k7 * x287;
-            let x291 = s4 * x290 + c4 * x289;
-            let x292 = k7 * x6 - k6 * x285;
-            let x293 = x292 + s5 * x11;
-            let x294 = s4 * x285 - c4 * x6;
-            let x295 = k7 * x294 + x293;
-            let x296 = k7 * x287 + c4 * x290 - s4 * x289;
-            let x297 = c2 * x296 + s2 * (k8 * x288 - s3 * x295 + c3 * x291);
-            let x298 = k49 * x54 - k21 * x253 + x259;
-            let x299 = k8 * x187 + c3 * x268 + s3 * x257;
-            let x300 = k8 * x235 - c3 * x273 + s3 * x272;
-            let x301 = c3 * x286 - s3 * x287;
-            let x302 = k8 * x301 - c3 * x295 - s3 * x291;
-            let x303 = k52 * x31 + k11 * x1 - k9 * x30;
-            let x304 = k11 * x1 - k21 * x303;
-            let x305 = k21 * (x64 * x303) - k23 * (x65 * x5);
-            let x306 = x304 + x305;
-            let x307 = k32 * x12 - x306;
-            let x308 = x304 - x305;
-            let x309 = x303 + x308;
-            let x310 = x303 - x308;
-            let x311 = k4 * x2 - k53 * x31 - k14 * x30;
-            let x312 = x9 + c6 * x311;
-            let x313 = k23 * (x101 * x312) + k21 * (x100 * x310);
-            let x314 = k33 * x7 + k21 * x309 - x313;
-            let x315 = x307 - x314;
-            let x316 = x307 + x314;
-            let x317 = x5 * x64 + x65 * x303;
-            let x318 = x8 - s6 * x311;
-            let x319 = c5 * x317 - s5 * x318;
-            let x320 = k7 * x7 - k6 * x12 - x319;
-            let x321 = k21 * (x129 * x316) - k23 * (x130 * x320);
-            let x322 = k32 * x19 - k21 * x315 - x321;
-            let x323 = k21 * x315 - x321;
-            let x324 = k33 * x7 - k32 * x12 + k21 * x309 + x313;
-            let x325 = k32 * x19 + x324;
-            let x326 = x323 - x325;
-            let x327 = x325 + x323;
-            let x328 = k7 * x13 + x100 * x312 - x101 * x310;
-            let x329 = k6 * x13 + s5 * x317 + c5 * x318;
-            let x330 = s4 * x329 + c4 * x328;
-            let x331 = k7 * x13 - x330;
-            let x332 = k21 * (x151 * x327) - k23 * (x152 * x331);
-            let x333 = k49 * x20 - k21 * x326 - x332;
-            let x334 = k7 * x20 - x129 * x320 - x130 * x316;
-            let x335 = s4 * x328 - c4 * x329;
-            let x336 = k8 * x26 + s3 * x335 + c3 * x334;
-            let x337 = k23 * (x160 * x336) + k21 * (x322 + x333 + x159 * (x322 - x333));
-            let x338 = k8 * x27 - c3 * x335 + s3 * x334;
-            let x339 = s2 * (x151 * x331 + x152 * x327) - c2 * x338;
-            let x340 = s2 * x336 + c2 * x322;
-            let x341 = k7 * x19 + x324;
-            let x342 = c2 * x335 + s2 * (k8 * x182 - c3 * x330 + s3 * x341);
-            let x343 = k6 * x12 + x319;
-            let x344 = k7 * x12 - x306;
-            let x345 = c4 * x343 - s4 * x344;
-            let x346 = k7 * x229 - x329;
-            let x347 = k7 * x12 - s4 * x343 - c4 * x344;
-            let x348 = s2 * (k8 * x226 - s3 * x346 - c3 * x345) - c2 * x347;
-            let x349 = k6 * x287 + s5 * x303 - c5 * x312;
-            let x350 = k7 * x287 + x318;
-            let x351 = c4 * x349 - s4 * x350;
-            let x352 = x292 - c5 * x303 - s5 * x312;
-            let x353 = k7 * x294 + x352;
-            let x354 = k7 * x287 - c4 * x350 - s4 * x349;
-            let x355 = c2 * x354 + s2 * (k8 * x288 - s3 * x353 + c3 * x351);
-            let x356 = c6 * x2;
-            let x357 = c5 * x356 - s5 * x1;
-            let x358 = s6 * x2;
-            let x359 = c4 * x357 - s4 * x358;
-            let x360 = c5 * x1 + s5 * x356;
-            let x361 = c6 * x5 + k4 * x7;
-            let x362 = k6 * x360 - s5 * x3 + c5 * x361;
-            let x363 = k4 * x6 - s6 * x5;
-            let x364 = k7 * x360 - x363;
-            let x365 = c4 * x362 - s4 * x364;
-            let x366 = k7 * x358 - c5 * x3 + k6 * x357 - s5 * x361;
-            let x367 = x366 - k7 * (c4 * x358 + s4 * x357);
-            let x368 = k7 * x360 - c4 * x364 - s4 * x362;
-            let x369 = k49 * x20 - k21 * x326 + x332;
-            let x370 = k8 * x189 + s3 * x330 + c3 * x341;
-            let x371 = k8 * x237 - c3 * x346 + s3 * x345;
-            let x372 = k8 * x301 - c3 * x353 - s3 * x351;
-            let cm11 = -qd2 * x161
-                - k21 * (qd3 * x162 - qd6 * x264 + qd5 * x207 - qd4 * x174 - qd7 * x337);
-            let x373 = qd1 * x161;
-            let x374 = x150 - x163;
-            let x375 = x128 + x176;
-            let x376 = x99 + x209;
-            let x377 = x63 + x266;
-            let x378 = x29 + x339;
-            let cm12 = -qd2 * (c2 * (x156 + k54 - x157) - s2 * (x148 + k55)) - x373
-                - k21 * (qd5 * x376 - qd6 * x377 - qd4 * x375 - qd7 * x378 + qd3 * x374);
-            let x379 = qd1 * x162;
-            let x380 = x164 + x177;
-            let x381 = x165 + x210;
-            let x382 = x166 + x267;
-            let x383 = x167 + x340;
-            let cm13 = -qd3 * (s2 * x148)
+            let x239 = k32 * x44 + k23 * x75;
+            let x240 = x100 * x75 - k23 * (x101 * x43);
+            let x241 = k33 * x41 + x75 + x240;
+            let x242 = x239 - x241;
+            let x243 = x239 + x241;
+            let x244 = k51 * x69 + x68;
+            let x245 = x47 - c5 * x244;
+            let x246 = k7 * x41 - k6 * x44 + x245;
+            let x247 = k21 * (x129 * x243) - k23 * (x130 * x246);
+            let x248 = k32 * x53 - k21 * x242 - x247;
+            let x249 = k21 * x242 - x247;
+            let x250 = x75 + (k33 * x41 - k32 * x44) - x240;
+            let x251 = k32 * x53 + x250;
+            let x252 = x249 - x251;
+            let x253 = x251 + x249;
+            let x254 = k7 * x45 + x100 * x43 + k23 * (x101 * x75);
+            let x255 = k6 * x45 + x46 + s5 * x244;
+            let x256 = s4 * x255 + c4 * x254;
+            let x257 = k7 * x45 - x256;
+            let x258 = k21 * (x151 * x253) - k23 * (x152 * x257);
+            let x259 = k49 * x54 - k21 * x252 - x258;
+            let x260 = k7 * x54 - x129 * x246 - x130 * x243;
+            let x261 = s4 * x254 - c4 * x255;
+            let x262 = k8 * x60 + s3 * x261 + c3 * x260;
+            let x263 = x160 * x262 + k52 * (x248 + x259 + x159 * (x248 - x259));
+            let x264 = k8 * x61 - c3 * x261 + s3 * x260;
+            let x265 = s2 * (x151 * x257 + x152 * x253) - c2 * x264;
+            let x266 = s2 * x262 + c2 * x248;
+            let x267 = k7 * x53 + x250;
+            let x268 = c2 * x261 + s2 * (k8 * x180 + s3 * x267 - c3 * x256);
+            let x269 = k6 * x44 - x245;
+            let x270 = k7 * x44 + k23 * x75;
+            let x271 = c4 * x269 - s4 * x270;
+            let x272 = k7 * x221 - x255;
+            let x273 = k7 * x44 - c4 * x270 - s4 * x269;
+            let x274 = s2 * (k8 * x218 - s3 * x272 - c3 * x271) - c2 * x273;
+            let x275 = c5 * x41;
+            let x276 = s4 * x40 + c4 * x275;
+            let x277 = s5 * x41;
+            let x278 = k6 * x277 - c5 * x43;
+            let x279 = x42 + k7 * x277;
+            let x280 = c4 * x278 - s4 * x279;
+            let x281 = k7 * x40 - k6 * x275 - s5 * x43;
+            let x282 = x281 + k7 * (s4 * x275 - c4 * x40);
+            let x283 = k7 * x277 - c4 * x279 - s4 * x278;
+            let x284 = c5 * x7;
+            let x285 = s4 * x6 + c4 * x284;
+            let x286 = s5 * x7;
+            let x287 = c3 * x286 + s3 * x285;
+            let x288 = k6 * x286 + c5 * x11;
+            let x289 = x10 - k7 * x286;
+            let x290 = s4 * x289 + c4 * x288;
+            let x291 = k7 * x6 - k6 * x284;
+            let x292 = x291 + s5 * x11;
+            let x293 = s4 * x284 - c4 * x6;
+            let x294 = k7 * x293 + x292;
+            let x295 = k7 * x286 + c4 * x289 - s4 * x288;
+            let x296 = c2 * x295 + s2 * (k8 * x287 - s3 * x294 + c3 * x290);
+            let x297 = k8 * x54 - k52 * x252 + k21 * x258;
+            let x298 = k8 * x187 + c3 * x267 + s3 * x256;
+            let x299 = k8 * x235 - c3 * x272 + s3 * x271;
+            let x300 = c3 * x285 - s3 * x286;
+            let x301 = k8 * x300 - c3 * x294 - s3 * x290;
+            let x302 = k53 * x31 + k11 * x1 - k9 * x30;
+            let x303 = k11 * x1 - k21 * x302;
+            let x304 = k21 * (x64 * x302) - k23 * (x65 * x5);
+            let x305 = x303 + x304;
+            let x306 = k32 * x12 - x305;
+            let x307 = x303 - x304;
+            let x308 = x302 + x307;
+            let x309 = x302 - x307;
+            let x310 = k4 * x2 - k54 * x31 - k14 * x30;
+            let x311 = x9 + c6 * x310;
+            let x312 = k23 * (x101 * x311) + k21 * (x100 * x309);
+            let x313 = k33 * x7 + k21 * x308 - x312;
+            let x314 = x306 - x313;
+            let x315 = x306 + x313;
+            let x316 = x5 * x64 + x65 * x302;
+            let x317 = x8 - s6 * x310;
+            let x318 = c5 * x316 - s5 * x317;
+            let x319 = k7 * x7 - k6 * x12 - x318;
+            let x320 = k21 * (x129 * x315) - k23 * (x130 * x319);
+            let x321 = k32 * x19 - k21 * x314 - x320;
+            let x322 = k21 * x314 - x320;
+            let x323 = k33 * x7 - k32 * x12 + k21 * x308 + x312;
+            let x324 = k32 * x19 + x323;
+            let x325 = x322 - x324;
+            let x326 = x324 + x322;
+            let x327 = k7 * x13 + x100 * x311 - x101 * x309;
+            let x328 = k6 * x13 + s5 * x316 + c5 * x317;
+            let x329 = s4 * x328 + c4 * x327;
+            let x330 = k7 * x13 - x329;
+            let x331 = k21 * (x151 * x326) - k23 * (x152 * x330);
+            let x332 = k49 * x20 - k21 * x325 - x331;
+            let x333 = k7 * x20 - x129 * x319 - x130 * x315;
+            let x334 = s4 * x327 - c4 * x328;
+            let x335 = k8 * x26 + s3 * x334 + c3 * x333;
+            let x336 = x160 * x335 + k52 * (x321 + x332 + x159 * (x321 - x332));
+            let x337 = k8 * x27 - c3 * x334 + s3 * x333;
+            let x338 = s2 * (x151 * x330 + x152 * x326) - c2 * x337;
+            let x339 = s2 * x335 + c2 * x321;
+            let x340 = k7 * x19 + x323;
+            let x341 = c2 * x334 + s2 * (k8 * x182 - c3 * x329 + s3 * x340);
+            let x342 = k6 * x12 + x318;
+            let x343 = k7 * x12 - x305;
+            let x344 = c4 * x342 - s4 * x343;
+            let x345 = k7 * x229 - x328;
+            let x346 = k7 * x12 - s4 * x342 - c4 * x343;
+            let x347 = s2 * (k8 * x226 - s3 * x345 - c3 * x344) - c2 * x346;
+            let x348 = k6 * x286 + s5 * x302 - c5 * x311;
+            let x349 = k7 * x286 + x317;
+            let x350 = c4 * x348 - s4 * x349;
+            let x351 = x291 - c5 * x302 - s5 * x311;
+            let x352 = k7 * x293 + x351;
+            let x353 = k7 * x286 - c4 * x349 - s4 * x348;
+            let x354 = c2 * x353 + s2 * (k8 * x287 - s3 * x352 + c3 * x350);
+            let x355 = c6 * x2;
+            let x356 = c5 * x355 - s5 * x1;
+            let x357 = s6 * x2;
+            let x358 = c4 * x356 - s4 * x357;
+            let x359 = c5 * x1 + s5 * x355;
+            let x360 = c6 * x5 + k4 * x7;
+            let x361 = k6 * x359 - s5 * x3 + c5 * x360;
+            let x362 = k4 * x6 - s6 * x5;
+            let x363 = k7 * x359 - x362;
+            let x364 = c4 * x361 - s4 * x363;
+            let x365 = k7 * x357 - c5 * x3 + k6 * x356 - s5 * x360;
+            let x366 = x365 - k7 * (c4 * x357 + s4 * x356);
+            let x367 = k7 * x359 - c4 * x363 - s4 * x361;
+            let x368 = k8 * x20 - k52 * x325 + k21 * x331;
+            let x369 = k8 * x189 + s3 * x329 + c3 * x340;
+            let x370 = k8 * x237 - c3 * x345 + s3 * x344;
+            let x371 = k8 * x300 - c3 * x352 - s3 * x350;
+            let cm11 = qd6 * x263 - qd2 * x161 - qd3 * x162 + qd4 * x174 + qd7 * x336
+                - qd5 * x207;
+            let x372 = x150 + x163;
+            let x373 = x128 - x176;
+            let x374 = x99 - x209;
+            let x375 = x63 - x265;
+            let x376 = x29 - x338;
+            let cm21 = qd1 * x161
+                + k21 * (qd5 * x374 - qd6 * x375 - qd4 * x373 - qd7 * x376 + qd3 * x372);
+            let cm22 = qd6 * x297 + qd3 * x158 + qd4 * x184 + qd7 * x368 - qd5 * x233;
+            let x377 = x164 - x177;
+            let x378 = x165 - x210;
+            let x379 = x166 - x266;
+            let x380 = x167 - x339;
+            let cm31 = qd1 * x162
+                - k21 * (qd6 * x379 + qd7 * x380 - qd5 * x378 + qd4 * x377 + qd2 * x372);
+            let x381 = x127 - x175;
+            let x382 = x98 - x208;
+            let x383 = x62 - x264;
+            let x384 = x28 - x337;
+            let x385 = qd2 * x158
+                + k21 * (qd5 * x382 - qd6 * x383 - qd7 * x384 - qd4 * x381 + qd1 * x372);
+            let cm32 = -x385;
+            let cm33 = k21 * (qd6 * x248 + qd7 * x321 - qd5 * x194 + qd4 * x168);
+            let x386 = x179 - x212;
+            let x387 = x181 - x268;
+            let x388 = x183 - x341;
+            let x389 = qd1 * x174
+                - k21 * (qd6 * x387 + qd7 * x388 - qd5 * x386 + qd3 * x377 + qd2 * x373);
+            let cm41 = -x389;
+            let x390 = x186 - x234;
+            let x391 = x188 - x298;
+            let x392 = x190 - x369;
+            let x393 = qd2 * x184
+                - k21 * (qd6 * x391 + qd7 * x392 - qd5 * x390 - qd3 * x381 + qd1 * x373);
+            let cm42 = -x393;
+            let x394 = x91 + x205;
+            let x395 = x55 - x261;
+            let x396 = x21 - x334;
+            let x397 = qd6 * x395 + qd7 * x396 - qd5 * x394 - qd3 * x168 - qd2 * x381
+                + qd1 * x377;
+            let cm43 = k21 * x397;
+            let cm44 = k21 * (qd6 * x250 + qd7 * x323 + qd5 * x191);
+            let x398 = x224 - x274;
+            let x399 = x232 - x347;
+            let cm51 = qd1 * x207
                 - k21
-                    * (qd5 * x381 - qd6 * x382 - qd7 * x383 - qd4 * x380 + x379
-                        + qd2 * x374);
-            let x384 = qd1 * x174;
-            let x385 = x179 + x212;
-            let x386 = x181 + x269;
-            let x387 = x183 + x342;
-            let cm14 = k21
-                * (-qd6 * x386 - qd7 * x387 + qd5 * x385 + qd3 * x380 + qd2 * x375
-                    + x384)
-                - qd4 * (c2 * x120 + s2 * (k7 * x124 + k8 * (s3 * x119) + c3 * x121));
-            let x388 = qd1 * x207;
-            let x389 = x224 + x275;
-            let x390 = x232 + x348;
-            let cm15 = qd5
-                * (c2 * x216
-                    + s2 * (k8 * (s3 * x213 - c3 * x81) + c3 * x214 + s3 * x215))
+                    * (-qd7 * x399 - qd6 * x398 - qd4 * x386 + qd3 * x378 + qd2 * x374);
+            let x400 = x236 - x299;
+            let x401 = x238 - x370;
+            let cm52 = qd2 * x233
                 - k21
-                    * (qd7 * x390 + qd6 * x389 - qd4 * x385 + qd3 * x381 + qd2 * x376
-                        + x388);
-            let x391 = qd1 * x264;
-            let x392 = x297 + x355;
-            let cm16 = k21
-                * (-qd7 * x392 - qd4 * x386 - qd5 * x389 + qd3 * x382 + qd2 * x377
-                    + x391)
+                    * (-qd7 * x401 - qd6 * x400 - qd4 * x390 - qd3 * x382 + qd1 * x374);
+            let x402 = x223 + x273;
+            let x403 = x231 + x346;
+            let x404 = -qd6 * x402 - qd7 * x403 - qd4 * x394 - qd3 * x194 - qd2 * x382
+                + qd1 * x378;
+            let cm53 = -k21 * x404;
+            let x405 = x49 - x255;
+            let x406 = x15 - x328;
+            let x407 = -qd6 * x405 - qd7 * x406 - qd4 * x191 + qd3 * x394 + qd2 * x390
+                + qd1 * x386;
+            let cm54 = k21 * x407;
+            let cm55 = k21 * (qd7 * x305) - qd6 * x75;
+            let x408 = x296 - x354;
+            let x409 = qd1 * x263
+                - k21 * (qd7 * x408 - qd4 * x387 - qd5 * x398 + qd3 * x379 + qd2 * x375);
+            let cm61 = -x409;
+            let x410 = x301 - x371;
+            let x411 = qd2 * x297
+                - k21 * (qd7 * x410 - qd4 * x391 - qd5 * x400 - qd3 * x383 + qd1 * x375);
+            let cm62 = -x411;
+            let x412 = x295 - x353;
+            let x413 = qd7 * x412 - qd4 * x395 - qd5 * x402 - qd3 * x248 - qd2 * x383
+                + qd1 * x379;
+            let cm63 = k21 * x413;
+            let x414 = x292 - x351;
+            let x415 = qd4 * x250 - qd7 * x414 - qd5 * x405 + qd3 * x395 + qd2 * x391
+                + qd1 * x387;
+            let cm64 = -k21 * x415;
+            let x416 = x10 + x317;
+            let cm65 = qd5 * x75
+                - k21
+                    * (-qd7 * x416 - qd4 * x405 + qd3 * x402 + qd2 * x400 + qd1 * x398);
+            let cm66 = k21 * (qd7 * x302);
+            let x417 = qd1 * x336
+                - k21
+                    * (-qd6 * x408 - qd5 * x399 - qd4 * x388 + qd3 * x380 + qd2 * x376);
+            let cm71 = -x417;
+            let x418 = qd2 * x368
+                - k21
+                    * (-qd6 * x410 - qd5 * x401 - qd4 * x392 - qd3 * x384 + qd1 * x376);
+            let cm72 = -x418;
+            let x419 = -qd6 * x412 - qd5 * x403 - qd4 * x396 - qd3 * x321 - qd2 * x384
+                + qd1 * x380;
+            let cm73 = k21 * x419;
+            let x420 = qd6 * x414 - qd5 * x406 + qd4 * x323 + qd3 * x396 + qd2 * x392
+                + qd1 * x388;
+            let cm74 = -k21 * x420;
+            let x421 = qd6 * x416 + qd5 * x305 - qd4 * x406 + qd3 * x403 + qd2 * x401
+                + qd1 * x399;
+            let cm75 = -k21 * x421;
+            let x422 = qd6 * x302 + qd5 * x416 + qd4 * x414 + qd3 * x412 + qd2 * x410
+                + qd1 * x408;
+            let cm76 = -k21 * x422;
+            let cm12 = qd6 * x265 + qd4 * x176 + qd7 * x338 - qd5 * x209 + qd3 * x163
+                - qd2 * (c2 * (x156 + k55 - x157) - s2 * (x148 + k56)) - cm21;
+            let cm13 = qd6 * x266 + qd7 * x339 - qd3 * (s2 * x148) - qd5 * x210
+                + qd4 * x177 - qd2 * x150 - cm31;
+            let cm14 = -qd6 * x268
+                - qd4 * (c2 * x120 + s2 * (k7 * x124 + k8 * (s3 * x119) + c3 * x121))
+                - qd7 * x341 + qd3 * x164 + qd5 * x212 + qd2 * x128 + x389;
+            let cm15 = -qd7 * x347 - qd3 * x165 - qd6 * x274
+                + qd5
+                    * (c2 * x216
+                        + s2 * (k8 * (s3 * x213 - c3 * x81) + c3 * x214 + s3 * x215))
+                + qd4 * x179 - qd2 * x99 - cm51;
+            let cm16 = qd3 * x166
                 - qd6
-                    * (c2 * x284
-                        + s2 * (k8 * (c3 * x278 + s3 * x277) - s3 * x283 + c3 * x281));
-            let x393 = qd1 * x337;
-            let cm17 = k21
-                * (-qd6 * x392 - qd5 * x390 - qd4 * x387 + qd3 * x383 + qd2 * x378
-                    + x393)
+                    * (c2 * x283
+                        + s2 * (k8 * (c3 * x277 + s3 * x276) - s3 * x282 + c3 * x280))
+                - qd4 * x181 - qd7 * x354 + qd2 * x63 - qd5 * x224 + x409;
+            let cm17 = qd3 * x167
                 - qd7
-                    * (c2 * x368
-                        + s2 * (k8 * (c3 * x360 + s3 * x359) + s3 * x367 + c3 * x365));
-            let x394 = x150 + x163;
-            let x395 = x128 - x176;
-            let x396 = x99 - x209;
-            let x397 = x63 - x266;
-            let x398 = x29 - x339;
-            let cm21 = x373
-                + k21 * (qd5 * x396 - qd6 * x397 - qd4 * x395 - qd7 * x398 + qd3 * x394);
-            let cm22 = qd3 * x158
-                + k21 * (qd6 * x298 + qd4 * x184 + qd7 * x369 - qd5 * x233);
-            let x399 = qd1 * x394;
-            let x400 = qd2 * x158;
-            let x401 = x127 + x175;
-            let x402 = x98 + x208;
-            let x403 = x62 + x265;
-            let x404 = x28 + x338;
-            let cm23 = qd3 * x147 + x400
-                + k21 * (qd5 * x402 - qd6 * x403 - qd7 * x404 - qd4 * x401 + x399);
-            let x405 = qd1 * x395;
-            let x406 = qd2 * x184;
-            let x407 = x186 + x234;
-            let x408 = x188 + x299;
-            let x409 = x190 + x370;
-            let cm24 = -qd4 * (k7 * x123 + k8 * (c3 * x119) - s3 * x121)
-                - k21
-                    * (qd6 * x408 + qd7 * x409 - qd5 * x407 + qd3 * x401 - x406 + x405);
-            let x410 = qd1 * x396;
-            let x411 = qd2 * x233;
-            let x412 = x236 + x300;
-            let x413 = x238 + x371;
-            let cm25 = qd5 * (k8 * (s3 * x81 + c3 * x213) + c3 * x215 - s3 * x214)
-                + k21
-                    * (-qd7 * x413 - qd6 * x412 + qd4 * x407 + qd3 * x402 - x411 + x410);
-            let x414 = qd1 * x397;
-            let x415 = qd2 * x298;
-            let x416 = x302 + x372;
-            let cm26 = -qd6 * (k8 * (c3 * x277 - s3 * x278) - c3 * x283 - s3 * x281)
-                - k21
-                    * (qd7 * x416 + qd4 * x408 + qd5 * x412 + qd3 * x403 - x415 + x414);
-            let x417 = qd1 * x398;
-            let x418 = qd2 * x369;
-            let cm27 = -qd7 * (k8 * (c3 * x359 - s3 * x360) + c3 * x367 - s3 * x365)
-                - k21
-                    * (qd6 * x416 + qd5 * x413 + qd4 * x409 + qd3 * x404 - x418 + x417);
-            let x419 = x164 - x177;
-            let x420 = x165 - x210;
-            let x421 = x166 - x267;
-            let x422 = x167 - x340;
-            let cm31 = k21
-                * (qd5 * x420 - qd6 * x421 - qd7 * x422 - qd4 * x419 + x379
-                    - qd2 * x394);
-            let x423 = x127 - x175;
-            let x424 = x98 - x208;
-            let x425 = x62 - x265;
-            let x426 = x28 - x338;
-            let cm32 = -x400
-                - k21 * (qd5 * x424 - qd6 * x425 - qd7 * x426 - qd4 * x423 + x399);
-            let cm33 = k21 * (qd6 * x249 + qd7 * x322 - qd5 * x194 + qd4 * x168);
-            let x427 = qd1 * x419;
-            let x428 = qd2 * x423;
-            let x429 = qd3 * x168;
-            let x430 = x91 - x205;
-            let x431 = x55 + x262;
-            let x432 = x21 + x335;
-            let cm34 = -qd4 * x120
-                - k21 * (qd6 * x431 + qd7 * x432 - qd5 * x430 - x429 - x428 + x427);
-            let x433 = qd1 * x420;
-            let x434 = qd2 * x424;
-            let x435 = qd3 * x194;
-            let x436 = x223 - x274;
-            let x437 = x231 - x347;
-            let cm35 = qd5 * x216
-                + k21 * (-qd6 * x436 - qd7 * x437 + qd4 * x430 - x435 - x434 + x433);
-            let x438 = qd1 * x421;
-            let x439 = qd2 * x425;
-            let x440 = qd3 * x249;
-            let x441 = x296 + x354;
-            let cm36 = -qd6 * x284
-                - k21 * (qd7 * x441 + qd4 * x431 + qd5 * x436 - x440 - x439 + x438);
-            let x442 = qd1 * x422;
-            let x443 = qd2 * x426;
-            let x444 = qd3 * x322;
-            let cm37 = -qd7 * x368
-                - k21 * (qd6 * x441 + qd5 * x437 + qd4 * x432 - x444 - x443 + x442);
-            let x445 = x179 - x212;
-            let x446 = x181 - x269;
-            let x447 = x183 - x342;
-            let cm41 = -k21
-                * (-qd6 * x446 - qd7 * x447 + qd5 * x445 - qd3 * x419 - qd2 * x395
-                    + x384);
-            let x448 = x186 - x234;
-            let x449 = x188 - x299;
-            let x450 = x190 - x370;
-            let cm42 = k21
-                * (qd6 * x449 + qd7 * x450 - qd5 * x448 - qd3 * x423 - x406 + x405);
-            let x451 = x91 + x205;
-            let x452 = x55 - x262;
-            let x453 = x21 - x335;
-            let cm43 = k21 * (qd6 * x452 + qd7 * x453 - qd5 * x451 - x429 - x428 + x427);
-            let cm44 = k21 * (qd6 * x251 + qd7 * x324 + qd5 * x191);
-            let x454 = qd1 * x445;
-            let x455 = qd2 * x448;
-            let x456 = qd3 * x451;
-            let x457 = qd4 * x191;
-            let x458 = x49 + x256;
-            let x459 = x15 + x329;
-            let cm45 = -qd5 * x84
-                - k21 * (-qd6 * x458 - qd7 * x459 - x457 + x456 + x455 + x454);
-            let x460 = qd1 * x446;
-            let x461 = qd2 * x449;
-            let x462 = qd3 * x452;
-            let x463 = qd4 * x251;
-            let x464 = x293 + x352;
-            let cm46 = k21 * (x463 - qd7 * x464 + qd5 * x458 + x462 + x461 + x460)
-                - qd6 * x282;
-            let x465 = qd1 * x447;
-            let x466 = qd2 * x450;
-            let x467 = qd3 * x453;
-            let x468 = qd4 * x324;
-            let cm47 = qd7 * x366
-                + k21 * (qd5 * x459 - qd6 * x464 + x468 + x467 + x466 + x465);
-            let x469 = x224 - x275;
-            let x470 = x232 - x348;
-            let cm51 = k21
-                * (qd7 * x470 + qd6 * x469 + qd4 * x445 - qd3 * x420 - qd2 * x396
-                    + x388);
-            let x471 = x236 - x300;
-            let x472 = x238 - x371;
-            let cm52 = -k21
-                * (-qd7 * x472 - qd6 * x471 - qd4 * x448 - qd3 * x424 - x411 + x410);
-            let x473 = x223 + x274;
-            let x474 = x231 + x347;
-            let cm53 = -k21
-                * (-qd6 * x473 - qd7 * x474 - qd4 * x451 - x435 - x434 + x433);
-            let x475 = x49 - x256;
-            let x476 = x15 - x329;
-            let cm54 = k21 * (-qd6 * x475 - qd7 * x476 - x457 + x456 + x455 + x454);
-            let cm55 = k21 * (qd7 * x306) - qd6 * x75;
-            let x477 = qd1 * x469;
-            let x478 = qd2 * x471;
-            let x479 = qd3 * x473;
-            let x480 = qd4 * x475;
-            let x481 = qd5 * x75;
-            let x482 = x10 - x318;
-            let cm56 = qd6 * x42 - x481
-                + k21 * (-qd7 * x482 - x480 + x479 + x478 + x477);
-            let x483 = qd1 * x470;
-            let x484 = qd2 * x472;
-            let x485 = qd3 * x474;
-            let x486 = qd4 * x476;
-            let x487 = qd5 * x306;
-            let cm57 = k21 * (x487 - qd6 * x482 - x486 + x485 + x484 + x483)
-                - qd7 * x363;
-            let x488 = x297 - x355;
-            let cm61 = -k21
-                * (qd4 * x446 - qd7 * x488 + qd5 * x469 - qd3 * x421 - qd2 * x397
-                    + x391);
-            let x489 = x302 - x372;
-            let cm62 = k21
-                * (qd7 * x489 - qd4 * x449 - qd5 * x471 - qd3 * x425 - x415 + x414);
-            let x490 = x296 - x354;
-            let cm63 = k21 * (qd7 * x490 - qd4 * x452 - qd5 * x473 - x440 - x439 + x438);
-            let x491 = x293 - x352;
-            let cm64 = -k21 * (x463 - qd7 * x491 - qd5 * x475 + x462 + x461 + x460);
-            let x492 = x10 + x318;
-            let cm65 = x481 - k21 * (-qd7 * x492 - x480 + x479 + x478 + x477);
-            let cm66 = k21 * (qd7 * x303);
-            let x493 = qd6 * x303 + qd5 * x492 + qd4 * x491 + qd3 * x490 + qd2 * x489
-                + qd1 * x488;
-            let cm67 = k21 * x493 - qd7 * x3;
-            let cm71 = -k21
-                * (qd6 * x488 + qd5 * x470 + qd4 * x447 - qd3 * x422 - qd2 * x398
-                    + x393);
-            let cm72 = k21
-                * (-qd6 * x489 - qd5 * x472 - qd4 * x450 - qd3 * x426 - x418 + x417);
-            let cm73 = k21
-                * (-qd6 * x490 - qd5 * x474 - qd4 * x453 - x444 - x443 + x442);
-            let cm74 = -k21 * (qd6 * x491 - qd5 * x476 + x468 + x467 + x466 + x465);
-            let cm75 = -k21 * (qd6 * x492 + x487 - x486 + x485 + x484 + x483);
-            let cm76 = -k21 * x493;
+                    * (c2 * x367
+                        + s2 * (k8 * (c3 * x359 + s3 * x358) + s3 * x366 + c3 * x364))
+                - qd4 * x183 - qd6 * x296 + qd2 * x29 - qd5 * x232 + x417;
+            let cm23 = qd5 * x208 - qd6 * x264 - qd7 * x337 + qd3 * x147 - qd4 * x175
+                + x385;
+            let cm24 = -qd6 * x298 - qd4 * (k7 * x123 + k8 * (c3 * x119) - s3 * x121)
+                - qd7 * x369 + qd5 * x234 - qd3 * x127 + x393;
+            let cm25 = -qd7 * x370 - qd6 * x299
+                + qd5 * (k8 * (s3 * x81 + c3 * x213) + c3 * x215 - s3 * x214) + qd3 * x98
+                + qd4 * x186 - cm52;
+            let cm26 = -qd6 * (k8 * (c3 * x276 - s3 * x277) - c3 * x282 - s3 * x280)
+                - qd4 * x188 - qd7 * x371 - qd3 * x62 - qd5 * x236 + x411;
+            let cm27 = -qd7 * (k8 * (c3 * x358 - s3 * x359) + c3 * x366 - s3 * x364)
+                - qd4 * x190 - qd6 * x301 - qd3 * x28 - qd5 * x238 + x418;
+            let cm34 = -qd6 * x261 - qd7 * x334 - qd4 * x120 - qd5 * x205 - k21 * x397;
+            let cm35 = qd5 * x216 + qd6 * x273 + qd7 * x346 + qd4 * x91 + k21 * x404;
+            let cm36 = -qd6 * x283 - qd4 * x55 - qd7 * x353 - qd5 * x223 - k21 * x413;
+            let cm37 = -qd7 * x367 - qd4 * x21 - qd6 * x295 - qd5 * x231 - k21 * x419;
+            let cm45 = qd6 * x255 + qd7 * x328 - qd5 * x84 - k21 * x407;
+            let cm46 = qd5 * x49 - qd6 * x281 - qd7 * x351 + k21 * x415;
+            let cm47 = qd7 * x365 + qd5 * x15 - qd6 * x292 + k21 * x420;
+            let cm56 = qd6 * x42 + qd7 * x317 - cm65;
+            let cm57 = -qd7 * x362 - qd6 * x10 + k21 * x421;
+            let cm67 = k21 * x422 - qd7 * x3;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 7,

@@ -69,7 +69,8 @@ pub enum Method {
 /// and inverse dynamics is not also assembled as `M q̈ + C q̇ + G` (which takes the Christoffel
 /// form's `C`). The Christoffel symbols of `∂M/∂q` grow as about n^3.2 in nodes, the recursive
 /// construction as n². On chains of revolute joints with full inertias the Christoffel form's
-/// `C` is the one emitted up to 9 joints (and the Panda's, 994 multiplications against 1046),
+/// `C` is the one emitted up to 9 joints (and the Panda's, 983 multiplications with one
+/// triangle's symbols, against 1046),
 /// the recursive one from 10; at 12 they take 7101 and 4492 operations, and the assembled
 /// inverse dynamics 8086 against Newton–Euler's 1086. Deriving them past that only costs
 /// expansion time: docs/performance.md, "Expansion time".
@@ -370,6 +371,7 @@ impl Method {
             Method::CoriolisMatrix if christoffel => vec![
                 model.coriolis_matrix_recursive().into(),
                 model.coriolis_matrix_from_torques().into(),
+                model.coriolis_matrix_from_rate().into(),
             ],
             _ => Vec::new(),
         }

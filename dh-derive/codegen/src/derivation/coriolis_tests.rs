@@ -1,4 +1,4 @@
-//! The three derivations of the Coriolis matrix, each evaluated on the graph whether or not
+//! The four derivations of the Coriolis matrix, each evaluated on the graph whether or not
 //! the emitter picks it, on random arms (revolute and prismatic joints, both conventions, a
 //! base and a tool): against the numeric model's `C` (the polarisation of Newton–Euler's
 //! velocity torques, which shares no code with the generator), and each with `Ṁ − 2C`
@@ -33,6 +33,7 @@ fn check(spec: &RobotSpec, q: &[f64], qd: &[f64]) -> Result<(), TestCaseError> {
     let christoffel = model.coriolis_matrix();
     let recursive = model.coriolis_matrix_recursive();
     let from_torques = model.coriolis_matrix_from_torques();
+    let from_rate = model.coriolis_matrix_from_rate();
     // Ṁ on the graph, along the motion: the rate the skew-symmetry is about.
     let m = model.mass_matrix();
     let m_rate: Vec<Id> = m
@@ -44,6 +45,7 @@ fn check(spec: &RobotSpec, q: &[f64], qd: &[f64]) -> Result<(), TestCaseError> {
         ("Christoffel", christoffel),
         ("recursive", recursive),
         ("from the torques", from_torques),
+        ("symbols below the diagonal", from_rate),
     ] {
         let got = evaluate(&model, &ids, q, qd);
         let err = max_abs(&(&got - &want));
@@ -87,7 +89,8 @@ fn chain(n: usize) -> RobotSpec {
 }
 
 /// Up to `CHRISTOFFEL_MAX_JOINTS` the Coriolis matrix is first derived as the Christoffel
-/// form, the recursive construction and the torques' Jacobian its alternatives, and inverse
+/// form, the recursive construction, the torques' Jacobian and the symbols of one triangle
+/// its alternatives, and inverse
 /// dynamics is also assembled from `C`; past it the recursive construction is the only
 /// derivation of `C` and inverse dynamics has no alternative. (The ids are hash-consed: deriving a form again gives the
 /// same ones.)
@@ -103,7 +106,12 @@ fn long_chains_derive_only_the_recursive_coriolis_matrix() {
             assert_eq!(derived, model.coriolis_matrix(), "{n} joints");
             let alternatives: Vec<Vec<Id>> = alternatives.into_iter().map(|d| d.outputs).collect();
             let from_torques = model.coriolis_matrix_from_torques();
-            assert_eq!(alternatives, vec![recursive, from_torques], "{n} joints");
+            let from_rate = model.coriolis_matrix_from_rate();
+            assert_eq!(
+                alternatives,
+                vec![recursive, from_torques, from_rate],
+                "{n} joints"
+            );
             assert_eq!(assembled.len(), 1, "{n} joints");
         } else {
             assert_eq!(derived, recursive, "{n} joints");
