@@ -322,7 +322,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 3 additions, 4 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 3 additions, 3 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -331,21 +331,20 @@ impl ::dh_model::Robot<2> for Paper2R {
         const F: bool = ::dh_model::__private::FUSED;
         use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.0075332);
-        let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
-        let k2: Value<Real, F> = Value::constant(0.2);
-        let k3: Value<Real, F> = Value::constant(0.00160329233);
-        let k4: Value<Real, F> = Value::constant(0.4);
-        let k5: Value<Real, F> = Value::constant(0.004395464795700001);
+        let k0: Value<Real, F> = Value::constant(0.00150664);
+        let k1: Value<Real, F> = Value::constant(0.0003824800000000001);
+        let k2: Value<Real, F> = Value::constant(0.00160329233);
+        let k3: Value<Real, F> = Value::constant(2.0);
+        let k4: Value<Real, F> = Value::constant(0.004395464795700001);
         let (s2, c2) = q2.sin_cos();
         let x1 = k0 * c2 + k1 * s2;
-        let m12 = k2 * x1 + k3;
-        let m11 = k4 * x1 + k5;
+        let m12 = x1 + k2;
+        let m11 = k3 * x1 + k4;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             2,
             2,
-        >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k3.get()])
+        >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k2.get()])
     }
     /// Straight-line code: 2 additions, 4 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
