@@ -1111,7 +1111,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 745 additions, 983 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 745 additions, 969 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1164,39 +1164,44 @@ impl ::dh_model::Robot<7> for Panda {
             let k21: Value<Real, F> = Value::constant(0.5);
             let k22: Value<Real, F> = Value::constant(0.005793775497868747);
             let k23: Value<Real, F> = Value::constant(2.0);
-            let k24: Value<Real, F> = Value::constant(0.014653732538);
-            let k25: Value<Real, F> = Value::constant(0.067870631425);
+            let k24: Value<Real, F> = Value::constant(0.001208932934385);
+            let k25: Value<Real, F> = Value::constant(0.0055993270925625);
             let k26: Value<Real, F> = Value::constant(0.0015152444733270301);
             let k27: Value<Real, F> = Value::constant(0.004600245517563105);
             let k28: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k29: Value<Real, F> = Value::constant(0.02713315926393551);
-            let k30: Value<Real, F> = Value::constant(0.027310177172274692);
-            let k31: Value<Real, F> = Value::constant(0.02423084713388208);
-            let k32: Value<Real, F> = Value::constant(0.165);
-            let k33: Value<Real, F> = Value::constant(0.768);
-            let k34: Value<Real, F> = Value::constant(0.49008027465000004);
-            let k35: Value<Real, F> = Value::constant(1.720683553603);
-            let k36: Value<Real, F> = Value::constant(0.540829284939183);
-            let k37: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k38: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k39: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k40: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k41: Value<Real, F> = Value::constant(0.216193915319552);
-            let k42: Value<Real, F> = Value::constant(0.008919761981448004);
-            let k43: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k44: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k45: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k46: Value<Real, F> = Value::constant(0.12445520614822148);
-            let k47: Value<Real, F> = Value::constant(0.011595864095166067);
-            let k48: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k49: Value<Real, F> = Value::constant(0.632);
-            let k50: Value<Real, F> = Value::constant(0.870966015662838);
-            let k51: Value<Real, F> = Value::constant(4.0);
-            let k52: Value<Real, F> = Value::constant(0.25);
-            let k53: Value<Real, F> = Value::constant(0.00484188755704246);
-            let k54: Value<Real, F> = Value::constant(0.001580434873263008);
-            let k55: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k56: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k29: Value<Real, F> = Value::constant(4.654545454545454);
+            let k30: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k31: Value<Real, F> = Value::constant(3.83030303030303);
+            let k32: Value<Real, F> = Value::constant(0.027310177172274692);
+            let k33: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k34: Value<Real, F> = Value::constant(0.768);
+            let k35: Value<Real, F> = Value::constant(12.121212121212121);
+            let k36: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k37: Value<Real, F> = Value::constant(1.720683553603);
+            let k38: Value<Real, F> = Value::constant(0.540829284939183);
+            let k39: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k40: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k41: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k42: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k43: Value<Real, F> = Value::constant(0.165);
+            let k44: Value<Real, F> = Value::constant(0.216193915319552);
+            let k45: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k46: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k47: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k48: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k49: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k50: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k51: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k52: Value<Real, F> = Value::constant(0.632);
+            let k53: Value<Real, F> = Value::constant(0.870966015662838);
+            let k54: Value<Real, F> = Value::constant(4.0);
+            let k55: Value<Real, F> = Value::constant(0.04125);
+            let k56: Value<Real, F> = Value::constant(0.25);
+            let k57: Value<Real, F> = Value::constant(7.66060606060606);
+            let k58: Value<Real, F> = Value::constant(0.00484188755704246);
+            let k59: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k60: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k61: Value<Real, F> = Value::constant(0.0007689361029464);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -1280,53 +1285,53 @@ impl ::dh_model::Robot<7> for Panda {
             let x73 = (x65 * x67).value();
             let x74 = (x64 * x36).value();
             let x75 = x73 - x74;
-            let x76 = x41 - k24;
-            let x77 = x1 + k25;
+            let x76 = k7 * x41 - k24;
+            let x77 = k7 * x1 + k25;
             let x78 = x42 + k26;
             let x79 = x73 + k27 - x74;
             let x80 = x43 - k28;
             let x81 = c5 * x77 + s5 * x76;
             let x82 = s5 * x77 - c5 * x76;
             let x83 = c5 * x79 - s5 * x80;
-            let x84 = k6 * x82 - x83;
-            let x85 = k7 * x82 + k29 + x72;
-            let x86 = k6 * x81 + c5 * x80 + s5 * x79;
+            let x84 = k29 * x82 - x83;
+            let x85 = x82 + k30 + x72;
+            let x86 = c5 * x80 + k29 * x81 + s5 * x79;
             let x87 = c4 * x81;
             let x88 = s4 * x81;
             let x89 = c4 * x84;
             let x90 = s4 * x84;
             let x91 = x89 - s4 * x85;
             let x92 = c4 * x85 + x90;
-            let x93 = x86 - k7 * x88;
+            let x93 = x86 - x88;
             let x94 = c3 * x87;
             let x95 = s3 * x87;
             let x96 = x94 - s3 * x82;
             let x97 = c3 * x82 + x95;
-            let x98 = k8 * x97 + s3 * x93 + c3 * x91;
-            let x99 = c2 * x98 - s2 * (k7 * x82 - x92);
+            let x98 = k31 * x97 + s3 * x93 + c3 * x91;
+            let x99 = c2 * x98 - s2 * (x82 - x92);
             let x100 = c5 * c5 - s5 * s5;
             let x101 = c5 * s5;
-            let x102 = k21 * (x34 + x71) + k30;
-            let x103 = x39 - k31 - x71;
+            let x102 = k21 * (x34 + x71) + k32;
+            let x103 = x39 - k33 - x71;
             let x104 = x100 * x103;
             let x105 = x101 * x78;
             let x106 = k21 * x104 - k23 * x105;
             let x107 = (x101 * x103).value();
             let x108 = (x100 * x78).value();
             let x109 = x108 + x107;
-            let x110 = k32 * x82 + k29 + x72;
-            let x111 = k33 * x40 - k32 * x82 - x102 - x106;
-            let x112 = x82 + k34;
-            let x113 = x40 - k35;
-            let x114 = k33 * x40 - k36 - x102 + x106;
-            let x115 = k7 * x40 - k37 - k6 * x82 + x83;
-            let x116 = k7 * x81 - k38 - x108 - x107;
-            let x117 = x86 - k39;
+            let x110 = x72 + k30 + k23 * x82;
+            let x111 = k34 * x40 - k23 * x82 - x102 - x106;
+            let x112 = k35 * x82 + k36;
+            let x113 = x40 - k37;
+            let x114 = k34 * x40 - k38 - x102 + x106;
+            let x115 = k7 * x40 - k39 - k29 * x82 + x83;
+            let x116 = x81 - k40 - x108 - x107;
+            let x117 = x86 - k41;
             let x118 = c4 * x113 + s4 * x112;
             let x119 = s4 * x113 - c4 * x112;
-            let x120 = s4 * x117 + c4 * x116;
+            let x120 = c4 * x116 + s4 * x117;
             let x121 = s4 * x116 - c4 * x117;
-            let x122 = x111 - k40 - k7 * x119;
+            let x122 = x111 - k42 - k7 * x119;
             let x123 = c3 * x118;
             let x124 = s3 * x118;
             let x125 = c3 * x120;
@@ -1344,20 +1349,20 @@ impl ::dh_model::Robot<7> for Panda {
             let x137 = (x130 * x132).value();
             let x138 = (x129 * x115).value();
             let x139 = x138 + x137;
-            let x140 = x111 - k40 - k32 * x119;
-            let x141 = k32 * x119 + k21 * x131 + x135;
-            let x142 = k8 * x119 + k41;
-            let x143 = k8 * x81 + k42;
-            let x144 = k7 * x81 + k43 - x120;
-            let x145 = k7 * x118 - k44 - x138 - x137;
-            let x146 = x121 - k45;
+            let x140 = x111 - k42 - k43 * x119;
+            let x141 = k43 * x119 + k21 * x131 + x135;
+            let x142 = k8 * x119 + k44;
+            let x143 = k31 * x81 + k45;
+            let x144 = x81 + k46 - x120;
+            let x145 = k7 * x118 - k47 - x138 - x137;
+            let x146 = x121 - k48;
             let x147 = s3 * x143 - c3 * x142 - s3 * x146 + c3 * x145;
             let x148 = c3 * x143 + s3 * x142 - c3 * x146 - s3 * x145;
             let x149 = c2 * x147;
-            let x150 = x149 + s2 * (x141 + k46);
+            let x150 = x149 + s2 * (x141 + k49);
             let x151 = c3 * c3 - s3 * s3;
             let x152 = c3 * s3;
-            let x153 = x140 + k47 + x136;
+            let x153 = x140 + k50 + x136;
             let x154 = (x151 * x153).value();
             let x155 = x152 * x144;
             let x156 = (x152 * x153).value();
@@ -1365,65 +1370,65 @@ impl ::dh_model::Robot<7> for Panda {
             let x158 = x156 - x157;
             let x159 = c2 * c2 - s2 * s2;
             let x160 = c2 * s2;
-            let x161 = x159 * (x147 + k48)
+            let x161 = x159 * (x147 + k51)
                 + x160
-                    * (k49 * x118 - k50 - k23 * x155 + x141
+                    * (k52 * x118 - k53 - k23 * x155 + x141
                         - k21 * (x136 - x140 + x154));
             let x162 = x160 * x148 + k21 * (x158 - x159 * x158);
-            let x163 = x149 - s2 * (k51 * x155 + x154);
+            let x163 = x149 - s2 * (k54 * x155 + x154);
             let x164 = s2 * (k8 * x123 - x126 + c3 * x122);
-            let x165 = s2 * (k8 * x96 + c3 * x93 - s3 * x91);
+            let x165 = s2 * (k31 * x96 + c3 * x93 - s3 * x91);
             let x166 = s2 * (k8 * x60 + c3 * x57 - s3 * x55);
             let x167 = s2 * (k8 * x26 + c3 * x23 - s3 * x21);
-            let x168 = k32 * x118 - k23 * x139;
-            let x169 = k32 * x118 + k23 * x139;
+            let x168 = k43 * x118 - k23 * x139;
+            let x169 = k55 * x118 + k21 * x139;
             let x170 = k21 * (x151 * x168) - k23 * (x152 * x121);
-            let x171 = k49 * x119 + k21 * x169 - x170;
-            let x172 = k7 * x119 - k51 * x134 + x133;
+            let x171 = k52 * x119 + k23 * x169 - x170;
+            let x172 = k7 * x119 - k54 * x134 + x133;
             let x173 = k8 * x123 + x126 + c3 * x172;
-            let x174 = x160 * x173 + k52 * (x168 + x171 + x159 * (x168 - x171));
+            let x174 = x160 * x173 + k56 * (x168 + x171 + x159 * (x168 - x171));
             let x175 = k8 * x124 - x125 + s3 * x172;
             let x176 = s2 * (x151 * x121 + x152 * x168) - c2 * x175;
             let x177 = s2 * x173 + c2 * x168;
             let x178 = s3 * x88;
-            let x179 = c2 * x91 + s2 * (k7 * x95 + k8 * x178 + c3 * x92);
+            let x179 = c2 * x91 + s2 * (x95 + k31 * x178 + c3 * x92);
             let x180 = s3 * x54;
             let x181 = c2 * x55 + s2 * (k7 * x59 + k8 * x180 + c3 * x56);
             let x182 = s3 * x20;
             let x183 = c2 * x21 + s2 * (k7 * x25 + k8 * x182 + c3 * x22);
-            let x184 = k8 * x119 + k52 * x169 + k21 * x170;
+            let x184 = k8 * x119 + x169 + k21 * x170;
             let x185 = c3 * x88;
-            let x186 = k7 * x94 + k8 * x185 - s3 * x92;
+            let x186 = x94 + k31 * x185 - s3 * x92;
             let x187 = c3 * x54;
             let x188 = k7 * x58 + k8 * x187 - s3 * x56;
             let x189 = c3 * x20;
             let x190 = k7 * x24 + k8 * x189 - s3 * x22;
-            let x191 = k32 * x81 - k23 * x109;
-            let x192 = k7 * x81 + x109;
-            let x193 = k23 * (x130 * x86) + k21 * (x129 * x191);
-            let x194 = k32 * x87 - x192 - x193;
+            let x191 = x81 - x109;
+            let x192 = x81 + x109;
+            let x193 = k23 * (x130 * x86) + x129 * x191;
+            let x194 = k23 * x87 - x192 - x193;
             let x195 = x192 - x193;
-            let x196 = k32 * x87 - x191;
-            let x197 = x195 - x196;
-            let x198 = x196 + x195;
-            let x199 = k7 * x82 - k51 * x105 + x104;
+            let x196 = x87 - x191;
+            let x197 = k56 * x195 - k21 * x196;
+            let x198 = k23 * x196 + x195;
+            let x199 = x82 - k54 * x105 + x104;
             let x200 = x90 + c4 * x199;
-            let x201 = k7 * x82 - x200;
+            let x201 = x82 - x200;
             let x202 = k21 * (x151 * x198) - k23 * (x152 * x201);
-            let x203 = k49 * x88 - k21 * x197 - x202;
-            let x204 = k7 * x88 + x129 * x86 - x130 * x191;
+            let x203 = k57 * x88 - k23 * x197 - x202;
+            let x204 = x88 + x129 * x86 - k23 * (x130 * x191);
             let x205 = x89 - s4 * x199;
-            let x206 = k8 * x96 - s3 * x205 + c3 * x204;
-            let x207 = x160 * x206 + k52 * (x194 + x203 + x159 * (x194 - x203));
-            let x208 = k8 * x97 + c3 * x205 + s3 * x204;
+            let x206 = k31 * x96 - s3 * x205 + c3 * x204;
+            let x207 = x160 * x206 + k56 * (x194 + x203 + x159 * (x194 - x203));
+            let x208 = k31 * x97 + c3 * x205 + s3 * x204;
             let x209 = s2 * (x151 * x201 + x152 * x198) - c2 * x208;
-            let x210 = s2 * x206 + c2 * x194;
-            let x211 = k7 * x87 - x191;
-            let x212 = s2 * (k8 * x178 - c3 * x200 + s3 * x211) - c2 * x205;
+            let x210 = c2 * x194 + s2 * x206;
+            let x211 = x87 - k23 * x191;
+            let x212 = s2 * (k31 * x178 - c3 * x200 + s3 * x211) - c2 * x205;
             let x213 = c4 * x82;
-            let x214 = k7 * x88 - c4 * x86;
-            let x215 = x84 - k7 * (s4 * x82);
-            let x216 = s4 * x86 - k7 * (x81 - x87);
+            let x214 = x88 - c4 * x86;
+            let x215 = x84 - s4 * x82;
+            let x216 = x81 - x87 - s4 * x86;
             let x217 = c4 * x45;
             let x218 = s3 * x217 - c3 * x44;
             let x219 = k6 * x44 + x48;
@@ -1440,25 +1445,25 @@ impl ::dh_model::Robot<7> for Panda {
             let x230 = x15 - k7 * x229;
             let x231 = s4 * x227 - k7 * (x12 - x17);
             let x232 = c2 * x231 + s2 * (k8 * x226 + s3 * x230 + c3 * x228);
-            let x233 = k8 * x88 - k52 * x197 + k21 * x202;
-            let x234 = k8 * x185 + s3 * x200 + c3 * x211;
+            let x233 = k31 * x88 - x197 + k21 * x202;
+            let x234 = k31 * x185 + s3 * x200 + c3 * x211;
             let x235 = s3 * x44 + c3 * x217;
             let x236 = k8 * x235 + c3 * x222 - s3 * x220;
             let x237 = s3 * x12 + c3 * x225;
             let x238 = k8 * x237 + c3 * x230 - s3 * x228;
-            let x239 = k32 * x44 + k23 * x75;
+            let x239 = k43 * x44 + k23 * x75;
             let x240 = x100 * x75 - k23 * (x101 * x43);
-            let x241 = k33 * x41 + x75 + x240;
+            let x241 = k34 * x41 + x75 + x240;
             let x242 = x239 - x241;
             let x243 = x239 + x241;
-            let x244 = k51 * x69 + x68;
+            let x244 = k54 * x69 + x68;
             let x245 = x47 - c5 * x244;
             let x246 = k7 * x41 - k6 * x44 + x245;
             let x247 = k21 * (x129 * x243) - k23 * (x130 * x246);
-            let x248 = k32 * x53 - k21 * x242 - x247;
+            let x248 = k43 * x53 - k21 * x242 - x247;
             let x249 = k21 * x242 - x247;
-            let x250 = x75 + (k33 * x41 - k32 * x44) - x240;
-            let x251 = k32 * x53 + x250;
+            let x250 = x75 + (k34 * x41 - k43 * x44) - x240;
+            let x251 = k43 * x53 + x250;
             let x252 = x249 - x251;
             let x253 = x251 + x249;
             let x254 = k7 * x45 + x100 * x43 + k23 * (x101 * x75);
@@ -1466,11 +1471,11 @@ impl ::dh_model::Robot<7> for Panda {
             let x256 = s4 * x255 + c4 * x254;
             let x257 = k7 * x45 - x256;
             let x258 = k21 * (x151 * x253) - k23 * (x152 * x257);
-            let x259 = k49 * x54 - k21 * x252 - x258;
+            let x259 = k52 * x54 - k21 * x252 - x258;
             let x260 = k7 * x54 - x129 * x246 - x130 * x243;
             let x261 = s4 * x254 - c4 * x255;
             let x262 = k8 * x60 + s3 * x261 + c3 * x260;
-            let x263 = x160 * x262 + k52 * (x248 + x259 + x159 * (x248 - x259));
+            let x263 = x160 * x262 + k56 * (x248 + x259 + x159 * (x248 - x259));
             let x264 = k8 * x61 - c3 * x261 + s3 * x260;
             let x265 = s2 * (x151 * x257 + x152 * x253) - c2 * x264;
             let x266 = s2 * x262 + c2 * x248;
@@ -1504,23 +1509,23 @@ impl ::dh_model::Robot<7> for Panda {
             let x294 = k7 * x293 + x292;
             let x295 = k7 * x286 + c4 * x289 - s4 * x288;
             let x296 = c2 * x295 + s2 * (k8 * x287 - s3 * x294 + c3 * x290);
-            let x297 = k8 * x54 - k52 * x252 + k21 * x258;
+            let x297 = k8 * x54 - k56 * x252 + k21 * x258;
             let x298 = k8 * x187 + c3 * x267 + s3 * x256;
             let x299 = k8 * x235 - c3 * x272 + s3 * x271;
             let x300 = c3 * x285 - s3 * x286;
             let x301 = k8 * x300 - c3 * x294 - s3 * x290;
-            let x302 = k53 * x31 + k11 * x1 - k9 * x30;
+            let x302 = k58 * x31 + k11 * x1 - k9 * x30;
             let x303 = k11 * x1 - k21 * x302;
             let x304 = k21 * (x64 * x302) - k23 * (x65 * x5);
             let x305 = x303 + x304;
-            let x306 = k32 * x12 - x305;
+            let x306 = k43 * x12 - x305;
             let x307 = x303 - x304;
             let x308 = x302 + x307;
             let x309 = x302 - x307;
-            let x310 = k4 * x2 - k54 * x31 - k14 * x30;
+            let x310 = k4 * x2 - k59 * x31 - k14 * x30;
             let x311 = x9 + c6 * x310;
             let x312 = k23 * (x101 * x311) + k21 * (x100 * x309);
-            let x313 = k33 * x7 + k21 * x308 - x312;
+            let x313 = k34 * x7 + k21 * x308 - x312;
             let x314 = x306 - x313;
             let x315 = x306 + x313;
             let x316 = x5 * x64 + x65 * x302;
@@ -1528,10 +1533,10 @@ impl ::dh_model::Robot<7> for Panda {
             let x318 = c5 * x316 - s5 * x317;
             let x319 = k7 * x7 - k6 * x12 - x318;
             let x320 = k21 * (x129 * x315) - k23 * (x130 * x319);
-            let x321 = k32 * x19 - k21 * x314 - x320;
+            let x321 = k43 * x19 - k21 * x314 - x320;
             let x322 = k21 * x314 - x320;
-            let x323 = k33 * x7 - k32 * x12 + k21 * x308 + x312;
-            let x324 = k32 * x19 + x323;
+            let x323 = k34 * x7 - k43 * x12 + k21 * x308 + x312;
+            let x324 = k43 * x19 + x323;
             let x325 = x322 - x324;
             let x326 = x324 + x322;
             let x327 = k7 * x13 + x100 * x311 - x101 * x309;
@@ -1539,11 +1544,11 @@ impl ::dh_model::Robot<7> for Panda {
             let x329 = s4 * x328 + c4 * x327;
             let x330 = k7 * x13 - x329;
             let x331 = k21 * (x151 * x326) - k23 * (x152 * x330);
-            let x332 = k49 * x20 - k21 * x325 - x331;
+            let x332 = k52 * x20 - k21 * x325 - x331;
             let x333 = k7 * x20 - x129 * x319 - x130 * x315;
             let x334 = s4 * x327 - c4 * x328;
             let x335 = k8 * x26 + s3 * x334 + c3 * x333;
-            let x336 = x160 * x335 + k52 * (x321 + x332 + x159 * (x321 - x332));
+            let x336 = x160 * x335 + k56 * (x321 + x332 + x159 * (x321 - x332));
             let x337 = k8 * x27 - c3 * x334 + s3 * x333;
             let x338 = s2 * (x151 * x330 + x152 * x326) - c2 * x337;
             let x339 = s2 * x335 + c2 * x321;
@@ -1575,12 +1580,12 @@ impl ::dh_model::Robot<7> for Panda {
             let x365 = k7 * x357 - c5 * x3 + k6 * x356 - s5 * x360;
             let x366 = x365 - k7 * (c4 * x357 + s4 * x356);
             let x367 = k7 * x359 - c4 * x363 - s4 * x361;
-            let x368 = k8 * x20 - k52 * x325 + k21 * x331;
+            let x368 = k8 * x20 - k56 * x325 + k21 * x331;
             let x369 = k8 * x189 + s3 * x329 + c3 * x340;
             let x370 = k8 * x237 - c3 * x345 + s3 * x344;
             let x371 = k8 * x300 - c3 * x352 - s3 * x350;
-            let cm11 = qd6 * x263 - qd2 * x161 - qd3 * x162 + qd4 * x174 + qd7 * x336
-                - qd5 * x207;
+            let cm11 = qd6 * x263 - qd2 * x161 - qd3 * x162 - qd5 * x207 + qd4 * x174
+                + qd7 * x336;
             let x372 = x150 + x163;
             let x373 = x128 - x176;
             let x374 = x99 - x209;
@@ -1588,7 +1593,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x376 = x29 - x338;
             let cm21 = qd1 * x161
                 + k21 * (qd5 * x374 - qd6 * x375 - qd4 * x373 - qd7 * x376 + qd3 * x372);
-            let cm22 = qd6 * x297 + qd3 * x158 + qd4 * x184 + qd7 * x368 - qd5 * x233;
+            let cm22 = qd6 * x297 + qd3 * x158 - qd5 * x233 + qd4 * x184 + qd7 * x368;
             let x377 = x164 - x177;
             let x378 = x165 - x210;
             let x379 = x166 - x266;
@@ -1602,7 +1607,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x385 = qd2 * x158
                 + k21 * (qd5 * x382 - qd6 * x383 - qd7 * x384 - qd4 * x381 + qd1 * x372);
             let cm32 = -x385;
-            let cm33 = k21 * (qd6 * x248 + qd7 * x321 - qd5 * x194 + qd4 * x168);
+            let cm33 = k21 * (qd6 * x248 - qd5 * x194 + qd7 * x321 + qd4 * x168);
             let x386 = x179 - x212;
             let x387 = x181 - x268;
             let x388 = x183 - x341;
@@ -1621,7 +1626,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x397 = qd6 * x395 + qd7 * x396 - qd5 * x394 - qd3 * x168 - qd2 * x381
                 + qd1 * x377;
             let cm43 = k21 * x397;
-            let cm44 = k21 * (qd6 * x250 + qd7 * x323 + qd5 * x191);
+            let cm44 = qd5 * x191 + k21 * (qd6 * x250 + qd7 * x323);
             let x398 = x224 - x274;
             let x399 = x232 - x347;
             let cm51 = qd1 * x207
@@ -1639,9 +1644,10 @@ impl ::dh_model::Robot<7> for Panda {
             let cm53 = -k21 * x404;
             let x405 = x49 - x255;
             let x406 = x15 - x328;
-            let x407 = -qd6 * x405 - qd7 * x406 - qd4 * x191 + qd3 * x394 + qd2 * x390
-                + qd1 * x386;
-            let cm54 = k21 * x407;
+            let x407 = qd4 * x191
+                - k21
+                    * (-qd6 * x405 - qd7 * x406 + qd3 * x394 + qd2 * x390 + qd1 * x386);
+            let cm54 = -x407;
             let cm55 = k21 * (qd7 * x305) - qd6 * x75;
             let x408 = x296 - x354;
             let x409 = qd1 * x263
@@ -1684,8 +1690,8 @@ impl ::dh_model::Robot<7> for Panda {
             let x422 = qd6 * x302 + qd5 * x416 + qd4 * x414 + qd3 * x412 + qd2 * x410
                 + qd1 * x408;
             let cm76 = -k21 * x422;
-            let cm12 = qd6 * x265 + qd4 * x176 + qd7 * x338 - qd5 * x209 + qd3 * x163
-                - qd2 * (c2 * (x156 + k55 - x157) - s2 * (x148 + k56)) - cm21;
+            let cm12 = qd6 * x265 - qd5 * x209 + qd4 * x176 + qd7 * x338 + qd3 * x163
+                - qd2 * (c2 * (x156 + k60 - x157) - s2 * (x148 + k61)) - cm21;
             let cm13 = qd6 * x266 + qd7 * x339 - qd3 * (s2 * x148) - qd5 * x210
                 + qd4 * x177 - qd2 * x150 - cm31;
             let cm14 = -qd6 * x268
@@ -1693,9 +1699,8 @@ impl ::dh_model::Robot<7> for Panda {
                 - qd7 * x341 + qd3 * x164 + qd5 * x212 + qd2 * x128 + x389;
             let cm15 = -qd7 * x347 - qd3 * x165 - qd6 * x274
                 + qd5
-                    * (c2 * x216
-                        + s2 * (k8 * (s3 * x213 - c3 * x81) + c3 * x214 + s3 * x215))
-                + qd4 * x179 - qd2 * x99 - cm51;
+                    * (s2 * (k31 * (s3 * x213 - c3 * x81) + s3 * x215 + c3 * x214)
+                        - c2 * x216) + qd4 * x179 - qd2 * x99 - cm51;
             let cm16 = qd3 * x166
                 - qd6
                     * (c2 * x283
@@ -1711,17 +1716,17 @@ impl ::dh_model::Robot<7> for Panda {
             let cm24 = -qd6 * x298 - qd4 * (k7 * x123 + k8 * (c3 * x119) - s3 * x121)
                 - qd7 * x369 + qd5 * x234 - qd3 * x127 + x393;
             let cm25 = -qd7 * x370 - qd6 * x299
-                + qd5 * (k8 * (s3 * x81 + c3 * x213) + c3 * x215 - s3 * x214) + qd3 * x98
-                + qd4 * x186 - cm52;
+                + qd5 * (k31 * (s3 * x81 + c3 * x213) + c3 * x215 - s3 * x214)
+                + qd3 * x98 + qd4 * x186 - cm52;
             let cm26 = -qd6 * (k8 * (c3 * x276 - s3 * x277) - c3 * x282 - s3 * x280)
                 - qd4 * x188 - qd7 * x371 - qd3 * x62 - qd5 * x236 + x411;
             let cm27 = -qd7 * (k8 * (c3 * x358 - s3 * x359) + c3 * x366 - s3 * x364)
                 - qd4 * x190 - qd6 * x301 - qd3 * x28 - qd5 * x238 + x418;
             let cm34 = -qd6 * x261 - qd7 * x334 - qd4 * x120 - qd5 * x205 - k21 * x397;
-            let cm35 = qd5 * x216 + qd6 * x273 + qd7 * x346 + qd4 * x91 + k21 * x404;
+            let cm35 = qd6 * x273 + qd7 * x346 + qd4 * x91 - qd5 * x216 + k21 * x404;
             let cm36 = -qd6 * x283 - qd4 * x55 - qd7 * x353 - qd5 * x223 - k21 * x413;
             let cm37 = -qd7 * x367 - qd4 * x21 - qd6 * x295 - qd5 * x231 - k21 * x419;
-            let cm45 = qd6 * x255 + qd7 * x328 - qd5 * x84 - k21 * x407;
+            let cm45 = qd6 * x255 + qd7 * x328 - qd5 * x84 + x407;
             let cm46 = qd5 * x49 - qd6 * x281 - qd7 * x351 + k21 * x415;
             let cm47 = qd7 * x365 + qd5 * x15 - qd6 * x292 + k21 * x420;
             let cm56 = qd6 * x42 + qd7 * x317 - cm65;
@@ -1876,7 +1881,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 294 additions, 320 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 294 additions, 317 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1918,57 +1923,77 @@ impl ::dh_model::Robot<7> for Panda {
             let k1: Value<Real, F> = Value::constant(0.316);
             let k2: Value<Real, F> = Value::constant(0.0825);
             let k3: Value<Real, F> = Value::constant(0.384);
-            let k4: Value<Real, F> = Value::constant(0.088);
-            let k5: Value<Real, F> = Value::constant(0.107);
-            let k6: Value<Real, F> = Value::constant(0.007735484874);
-            let k7: Value<Real, F> = Value::constant(0.0031274395439999996);
-            let k8: Value<Real, F> = Value::constant(0.004909651967360946);
-            let k9: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k10: Value<Real, F> = Value::constant(0.00242094377852123);
-            let k11: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k12: Value<Real, F> = Value::constant(0.000395108718315752);
-            let k13: Value<Real, F> = Value::constant(0.0024887081888397156);
-            let k14: Value<Real, F> = Value::constant(0.16496755269500002);
-            let k15: Value<Real, F> = Value::constant(0.06883270556900001);
-            let k16: Value<Real, F> = Value::constant(0.030389507210667303);
-            let k17: Value<Real, F> = Value::constant(0.000093569097314605);
-            let k18: Value<Real, F> = Value::constant(0.0008841235305078014);
-            let k19: Value<Real, F> = Value::constant(0.00010375891721868492);
-            let k20: Value<Real, F> = Value::constant(0.005511034382675315);
-            let k21: Value<Real, F> = Value::constant(0.031273630741175104);
-            let k22: Value<Real, F> = Value::constant(0.014653732538);
-            let k23: Value<Real, F> = Value::constant(0.067870631425);
-            let k24: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k25: Value<Real, F> = Value::constant(0.02713315926393551);
-            let k26: Value<Real, F> = Value::constant(0.02423084713388208);
-            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k28: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k29: Value<Real, F> = Value::constant(0.0029023121300534305);
-            let k30: Value<Real, F> = Value::constant(0.49008027465000004);
-            let k31: Value<Real, F> = Value::constant(1.720683553603);
-            let k32: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k33: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k34: Value<Real, F> = Value::constant(0.540829284939183);
-            let k35: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k36: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k37: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k38: Value<Real, F> = Value::constant(0.684157959872);
-            let k39: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k40: Value<Real, F> = Value::constant(0.12445520614822148);
-            let k41: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k42: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k43: Value<Real, F> = Value::constant(0.011595864095166067);
-            let k44: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k45: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k46: Value<Real, F> = Value::constant(1.0357790547533403);
-            let k47: Value<Real, F> = Value::constant(0.01993386669246);
-            let k48: Value<Real, F> = Value::constant(30.453575826852717);
-            let k49: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k50: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k51: Value<Real, F> = Value::constant(0.9896232897634765);
-            let k52: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k53: Value<Real, F> = Value::constant(0.0373374484894064);
-            let k54: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k4: Value<Real, F> = Value::constant(0.0006807226689119999);
+            let k5: Value<Real, F> = Value::constant(0.0008276968815179999);
+            let k6: Value<Real, F> = Value::constant(0.007735484874000001);
+            let k7: Value<Real, F> = Value::constant(0.0008276968815179998);
+            let k8: Value<Real, F> = Value::constant(0.007735484874);
+            let k9: Value<Real, F> = Value::constant(0.000638177502105);
+            let k10: Value<Real, F> = Value::constant(0.00025801376238);
+            let k11: Value<Real, F> = Value::constant(0.000275214679872);
+            let k12: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k13: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k14: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k15: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k16: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k17: Value<Real, F> = Value::constant(0.40429780355614714);
+            let k18: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k19: Value<Real, F> = Value::constant(0.013609823097337503);
+            let k20: Value<Real, F> = Value::constant(0.005678698209442501);
+            let k21: Value<Real, F> = Value::constant(0.013609823097337504);
+            let k22: Value<Real, F> = Value::constant(0.9375000000000001);
+            let k23: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k24: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k25: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k26: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k27: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k28: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k29: Value<Real, F> = Value::constant(1.2969696969696969);
+            let k30: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k31: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k32: Value<Real, F> = Value::constant(1.0666666666666667);
+            let k33: Value<Real, F> = Value::constant(0.001208932934385);
+            let k34: Value<Real, F> = Value::constant(0.0055993270925625);
+            let k35: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k36: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k37: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k38: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k39: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k40: Value<Real, F> = Value::constant(0.067870631425);
+            let k41: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k42: Value<Real, F> = Value::constant(0.014653732538);
+            let k43: Value<Real, F> = Value::constant(0.040431622658625);
+            let k44: Value<Real, F> = Value::constant(0.1419563931722475);
+            let k45: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k46: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k47: Value<Real, F> = Value::constant(1.720683553603);
+            let k48: Value<Real, F> = Value::constant(0.540829284939183);
+            let k49: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k50: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k51: Value<Real, F> = Value::constant(4.654545454545454);
+            let k52: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k53: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k54: Value<Real, F> = Value::constant(0.216193915319552);
+            let k55: Value<Real, F> = Value::constant(0.008919761981448003);
+            let k56: Value<Real, F> = Value::constant(3.83030303030303);
+            let k57: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k58: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k59: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k60: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k61: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k62: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k63: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k64: Value<Real, F> = Value::constant(0.684157959872);
+            let k65: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k66: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k67: Value<Real, F> = Value::constant(0.01993386669246);
+            let k68: Value<Real, F> = Value::constant(30.453575826852717);
+            let k69: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k70: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k71: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k72: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k73: Value<Real, F> = Value::constant(0.0373374484894064);
+            let k74: Value<Real, F> = Value::constant(0.046155764989863846);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2075,9 +2100,9 @@ impl ::dh_model::Robot<7> for Panda {
             let x96 = x89 + x87;
             let x97 = x91 + x85;
             let x98 = x84 - x92;
-            let x99 = k4 * x93 - k5 * x94 + x81;
-            let x100 = k5 * x96 + k4 * x95 + x82;
-            let x101 = x64 + k4 * x97 - k5 * x98;
+            let x99 = k4 * x93 - k5 * x94 + k6 * x81;
+            let x100 = k7 * x96 + k4 * x95 + k8 * x82;
+            let x101 = k4 * x97 - k7 * x98 + k8 * x64;
             let x102 = c7 * x79 - s7 * x83;
             let x103 = c7 * x83 + s7 * x79;
             let x104 = qd7 - x80;
@@ -2094,68 +2119,65 @@ impl ::dh_model::Robot<7> for Panda {
             let x115 = x107 - x111;
             let x116 = x112 + x106;
             let x117 = x105 - x113;
-            let x118 = k6 * (x110 + x109) - k7 * x114;
-            let x119 = k7 * (x110 + x108) + k6 * x115;
-            let x120 = k6 * x116 - k7 * x117;
-            let x121 = k8 * x113 - k9 * (x109 - x110) - k10 * x105 - k11 * x115
-                - k12 * x116 + k7 * x100;
-            let x122 = k13 * x112 + k11 * (x108 - x110) - k9 * x114 + k12 * x117
-                + k6 * x100;
-            let x123 = k12 * (x108 - x109) - k10 * x111 - k8 * x107 + k9 * (x106 - x112)
-                - k11 * (x113 + x105) + k7 * (s7 * x101 + c7 * x99)
-                + k6 * (c7 * x101 - s7 * x99);
+            let x118 = k9 * (x110 + x109) - k10 * x114;
+            let x119 = k10 * (x110 + x108) + k9 * x115;
+            let x120 = k4 * x116 - k11 * x117;
+            let x121 = k12 * x113 - k13 * (x109 - x110) - k14 * x105 - k15 * x115
+                - k16 * x116 + k17 * x100;
+            let x122 = k18 * x112 + k15 * (x108 - x110) - k13 * x114 + k16 * x117 + x100;
+            let x123 = k16 * (x108 - x109) - k14 * x111 - k12 * x107
+                + k13 * (x106 - x112) - k15 * (x113 + x105) + c7 * x101 - s7 * x99
+                + k17 * (s7 * x101 + c7 * x99);
             let tau7 = -x123;
             let x124 = c7 * x118 + s7 * x119;
             let x125 = s7 * x118 - c7 * x119;
-            let x126 = k14 * x93 - k15 * x94 + x124;
-            let x127 = k15 * x96 + k14 * x95 + x120;
-            let x128 = k16 * x92 + k17 * (x88 - x89) + k18 * x84 - k19 * x95 + k20 * x97
-                + k15 * x64 + k5 * x125 + c7 * x121 - s7 * x122;
-            let x129 = k21 * x91 + k19 * (x87 - x89) + k17 * x94 - k20 * x98 + k14 * x64
-                + k4 * x125 + x123;
-            let x130 = k18 * x90 - k16 * x86 - k20 * (x87 - x88) - k17 * (x85 - x91)
-                - k19 * (x92 + x84) + k15 * x81 - k14 * x82 - k4 * x120 + k5 * x124
-                - s7 * x121 - c7 * x122;
+            let x126 = k19 * x93 - k20 * x94 + x124;
+            let x127 = k20 * x96 + k21 * x95 + k22 * x120;
+            let x128 = k23 * x92 + k24 * (x88 - x89) + k25 * x84 - k26 * x95 + k27 * x97
+                + k28 * x64 + k29 * x125 - s7 * x122 + c7 * x121;
+            let x129 = k30 * x91 + k26 * (x87 - x89) + k24 * x94 - k27 * x98 + k31 * x64
+                + k32 * x125 + x123;
+            let x130 = k25 * x90 - k23 * x86 - k27 * (x87 - x88) - k24 * (x85 - x91)
+                - k26 * (x92 + x84) + k28 * x81 - k31 * x82 - x120 + k29 * x124
+                - c7 * x122 - s7 * x121;
             let tau6 = -x130;
-            let x131 = k22 * (x71 + x70) - k23 * x75 - s6 * x127 - c6 * x126;
-            let x132 = k23 * (x71 + x69) + k22 * x76 + k15 * x98 - k14 * x97 - x125;
-            let x133 = k22 * x77 + k23 * x78 - c6 * x127 + s6 * x126;
-            let x134 = k24 * (x70 - x71) - k25 * x74 - k26 * x66 - k27 * x76 + k28 * x77
-                + k23 * x59 + c6 * x128 - s6 * x129;
-            let x135 = k29 * x73 + k27 * (x69 - x71) + k24 * x75 + k28 * x78 + k22 * x59
+            let x131 = k33 * (x71 + x70) - k34 * x75 - c6 * x126 - s6 * x127;
+            let x132 = k34 * (x71 + x69) + k33 * x76 + k20 * x98 - k19 * x97 - x125;
+            let x133 = k33 * x77 + k34 * x78 + s6 * x126 - c6 * x127;
+            let x134 = k35 * (x70 - x71) - k36 * x74 - k37 * x66 - k38 * x76 + k39 * x77
+                + k40 * x59 + c6 * x128 - s6 * x129;
+            let x135 = k41 * x73 + k38 * (x69 - x71) + k35 * x75 + k39 * x78 + k42 * x59
                 + x130;
-            let tau5 = k25 * x68 - k26 * x72 - k28 * (x69 - x70) + k27 * (x66 - x74)
-                - k24 * (x73 + x67) + k23 * x63 - k22 * x64 + s6 * x128 + c6 * x129;
+            let tau5 = k36 * x68 - k37 * x72 - k39 * (x69 - x70) + k38 * (x66 - x74)
+                - k35 * (x73 + x67) + k40 * x63 - k42 * x64 + s6 * x128 + c6 * x129;
             let x136 = s5 * x132 + c5 * x131;
             let x137 = s5 * x131 - c5 * x132;
-            let x138 = k30 * x52 - k31 * x53 + x136;
-            let x139 = k31 * x55 + k30 * x54 + x133;
-            let x140 = k30 * x56 - k31 * x57 - x137;
-            let x141 = k32 * (x47 - x48) - k33 * x51 + k31 * x36 + k34 * x43 - k35 * x54
-                - k36 * x56 + k3 * x137 + s5 * x135 - c5 * x134;
-            let x142 = k35 * (x46 - x48) - k37 * x50 + k30 * x36 + k32 * x53 + k36 * x57
-                + k2 * x137 - tau5;
-            let tau4 = k34 * x49 + k33 * x45 + k36 * (x46 - x47) - k32 * (x44 - x50)
-                - k35 * (x51 + x43) + k31 * x40 - k30 * x41 + k2 * x133 - k3 * x136
+            let x138 = k43 * x52 - k44 * x53 + x136;
+            let x139 = k44 * x55 + k43 * x54 + x133;
+            let x140 = k43 * x56 - k44 * x57 - x137;
+            let x141 = k45 * (x47 - x48) - k46 * x51 + k47 * x36 + k48 * x43 - k49 * x54
+                - k50 * x56 + k51 * x137 + s5 * x135 - c5 * x134;
+            let x142 = k49 * (x46 - x48) - k52 * x50 + k53 * x36 + k45 * x53 + k50 * x57
+                + x137 - tau5;
+            let tau4 = k48 * x49 + k46 * x45 + k50 * (x46 - x47) - k45 * (x44 - x50)
+                - k49 * (x51 + x43) + k47 * x40 - k53 * x41 + x133 - k51 * x136
                 - c5 * x135 - s5 * x134;
-            let x143 = k38 * x31 + k39 * x32 - s4 * x139 - c4 * x138;
-            let x144 = k38 * x33 - k39 * (x27 + x25) - x140;
-            let x145 = k40 * x30 + k39 * x16 - k41 * x33 - k42 * (x26 - x27) - k43 * x22
-                - k44 * x34 + s4 * x142 - c4 * x141;
-            let x146 = k38 * x16 - k45 * x29 + k42 * x32 - k41 * (x25 - x27)
-                - k44 * (x22 - x30) + tau4 + k2 * (s4 * x138 - c4 * x139);
-            let tau3 = k40 * x24 + k43 * x28 - k44 * (x25 - x26) + k39 * x19 + k38 * x20
-                + k41 * (x30 + x22) - k42 * (x23 - x29) - k2 * x140 - c4 * x142
-                - s4 * x141;
-            let tau2 = k46 * qdd2 + k47 * c2 - k48 * s2 - k49 * x3 - k50 * x4 - k51 * x12
-                - k52 * (x9 - x10) - k1 * (s3 * x144 + c3 * x143) + s3 * x145
-                - c3 * x146;
-            let tau1 = k53 * qdd1
-                - c2 * (k54 * x6 + k50 * x13 - k49 * (x9 - x11) + k52 * x14 - tau3)
+            let x143 = k54 * x31 + k55 * x32 - k56 * (s4 * x139 + c4 * x138);
+            let x144 = k54 * x33 - k57 * (x27 + x25) - k56 * x140;
+            let x145 = k58 * x30 + k59 * x16 - k60 * x33 - k61 * (x26 - x27) - k62 * x22
+                - k63 * x34 + s4 * x142 - c4 * x141;
+            let x146 = k64 * x16 - k65 * x29 + k61 * x32 - k60 * (x25 - x27)
+                - k63 * (x22 - x30) - c4 * x139 + s4 * x138 + tau4;
+            let tau3 = k58 * x24 + k62 * x28 - k63 * (x25 - x26) + k59 * x19 + k64 * x20
+                + k60 * (x30 + x22) - k61 * (x23 - x29) - x140 - c4 * x142 - s4 * x141;
+            let tau2 = k66 * qdd2 + k67 * c2 - k68 * s2 - k69 * x3 - k70 * x4 - k71 * x12
+                - k72 * (x9 - x10) - s3 * x144 - c3 * x143 - c3 * x146 + s3 * x145;
+            let tau1 = k73 * qdd1
+                - c2 * (k74 * x6 + k70 * x13 - k69 * (x9 - x11) + k72 * x14 - tau3)
                 + s2
-                    * (k46 * x5 + k51 * x7 - k49 * (qdd2 + x12) - k50 * (x10 - x11)
-                        + k52 * (x6 - x8) - k1 * (s3 * x143 - c3 * x144) - c3 * x145
-                        - s3 * x146);
+                    * (k66 * x5 + k71 * x7 - k69 * (qdd2 + x12) - k70 * (x10 - x11)
+                        + k72 * (x6 - x8) + c3 * x144 - s3 * x143 - s3 * x146
+                        - c3 * x145);
             ::dh_model::nalgebra::SVector::<
                 Real,
                 7,
@@ -2180,7 +2202,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 567 additions, 659 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 567 additions, 657 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -2274,29 +2296,50 @@ impl ::dh_model::Robot<7> for Panda {
             let k53: Value<Real, F> = Value::constant(0.0373374484894064);
             let k54: Value<Real, F> = Value::constant(0.000000000001);
             let k55: Value<Real, F> = Value::constant(9.81);
-            let k56: Value<Real, F> = Value::constant(0.107);
-            let k57: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k58: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k59: Value<Real, F> = Value::constant(0.0024887081888397156);
-            let k60: Value<Real, F> = Value::constant(0.0008841235305078014);
-            let k61: Value<Real, F> = Value::constant(0.031273630741175104);
-            let k62: Value<Real, F> = Value::constant(0.0029023121300534305);
-            let k63: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k64: Value<Real, F> = Value::constant(0.684157959872);
-            let k65: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k66: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k67: Value<Real, F> = Value::constant(0.046155764989863846);
-            let k68: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k69: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k70: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k71: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
-            let k72: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
-            let k73: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
-            let k74: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
-            let k75: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
-            let k76: Value<Real, F> = Value::constant(30.453575826852717);
-            let k77: Value<Real, F> = Value::constant(0.01993386669246);
-            let k78: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k56: Value<Real, F> = Value::constant(0.0006807226689119999);
+            let k57: Value<Real, F> = Value::constant(0.0008276968815179999);
+            let k58: Value<Real, F> = Value::constant(0.007735484874000001);
+            let k59: Value<Real, F> = Value::constant(0.0008276968815179998);
+            let k60: Value<Real, F> = Value::constant(0.000638177502105);
+            let k61: Value<Real, F> = Value::constant(0.00025801376238);
+            let k62: Value<Real, F> = Value::constant(0.000275214679872);
+            let k63: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k64: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k65: Value<Real, F> = Value::constant(0.40429780355614714);
+            let k66: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k67: Value<Real, F> = Value::constant(0.013609823097337503);
+            let k68: Value<Real, F> = Value::constant(0.005678698209442501);
+            let k69: Value<Real, F> = Value::constant(0.013609823097337504);
+            let k70: Value<Real, F> = Value::constant(0.9375000000000001);
+            let k71: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k72: Value<Real, F> = Value::constant(1.2969696969696969);
+            let k73: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k74: Value<Real, F> = Value::constant(1.0666666666666667);
+            let k75: Value<Real, F> = Value::constant(0.00009356909731460498);
+            let k76: Value<Real, F> = Value::constant(0.001208932934385);
+            let k77: Value<Real, F> = Value::constant(0.0055993270925625);
+            let k78: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k79: Value<Real, F> = Value::constant(0.040431622658625);
+            let k80: Value<Real, F> = Value::constant(0.1419563931722475);
+            let k81: Value<Real, F> = Value::constant(4.654545454545454);
+            let k82: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k83: Value<Real, F> = Value::constant(0.008919761981448003);
+            let k84: Value<Real, F> = Value::constant(3.83030303030303);
+            let k85: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k86: Value<Real, F> = Value::constant(0.684157959872);
+            let k87: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k88: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k89: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k90: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k91: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k92: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
+            let k93: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
+            let k94: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
+            let k95: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
+            let k96: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
+            let k97: Value<Real, F> = Value::constant(30.453575826852717);
+            let k98: Value<Real, F> = Value::constant(0.01993386669246);
+            let k99: Value<Real, F> = Value::constant(0.00398335888393552);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2461,7 +2504,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x149 = (x146 * x146).value();
             let x150 = (x147 * x147).value();
             let x151 = (x145 * x146).value();
-            let x152 = (x147 * x145).value();
+            let x152 = x147 * x145;
             let x153 = (x147 * x146).value();
             let x154 = x150 + x149;
             let x155 = x150 + x148;
@@ -2514,74 +2557,73 @@ impl ::dh_model::Robot<7> for Panda {
             let x202 = x151 + x192;
             let x203 = x152 + x200;
             let x204 = x153 + x199;
-            let x205 = k4 * x154 - k56 * x201 - x197;
-            let x206 = k56 * x155 - k4 * x202 - x198;
-            let x207 = x190 + k4 * x203 + k56 * x204;
+            let x205 = k56 * x154 - k57 * x201 - k58 * x197;
+            let x206 = k59 * x155 - k56 * x202 - k1 * x198;
+            let x207 = k56 * x203 + k59 * x204 + k1 * x190;
             let x208 = qd7 * x157 - s7 * x192 + c7 * x199;
             let x209 = qd7 * x156 - c7 * x192 - s7 * x199;
             let x210 = x162 - x200;
             let x211 = x162 + x200;
             let x212 = x163 + x209;
             let x213 = x164 + x208;
-            let x214 = k1 * (x161 + x160) - k0 * x210;
-            let x215 = k0 * (x161 + x159) - k1 * x211;
-            let x216 = k1 * x212 + k0 * x213;
-            let x217 = k5 * x164 + k57 * x211 - k58 * (x160 - x161) + k13 * x208
-                - k15 * x212 + k0 * x206;
-            let x218 = k59 * x163 + k57 * (x159 - x161) - k58 * x210 - k15 * x213
-                + k1 * x206;
-            let x219 = k13 * x162 - k5 * x200 - k15 * (x159 - x160) + k58 * (x163 - x209)
-                + k57 * (x164 - x208) - k0 * (s7 * x207 + c7 * x205)
-                - k1 * (c7 * x207 - s7 * x205);
+            let x214 = k60 * (x161 + x160) - k61 * x210;
+            let x215 = k61 * (x161 + x159) - k60 * x211;
+            let x216 = k56 * x212 + k62 * x213;
+            let x217 = k5 * x164 + k63 * x211 - k64 * (x160 - x161) + k13 * x208
+                - k15 * x212 + k65 * x206;
+            let x218 = k66 * x163 + k63 * (x159 - x161) - k64 * x210 - k15 * x213 + x206;
+            let x219 = k13 * x162 - k5 * x200 - k15 * (x159 - x160) + k64 * (x163 - x209)
+                + k63 * (x164 - x208) - c7 * x207 + s7 * x205
+                - k65 * (s7 * x207 + c7 * x205);
             let x220 = c7 * x214 + s7 * x215;
             let x221 = s7 * x214 - c7 * x215;
-            let x222 = k11 * x154 - k18 * x201 + x220;
-            let x223 = k18 * x155 - k11 * x202 + x216;
-            let x224 = k17 * x153 + k16 * (x149 - x150) + k14 * x202 - k60 * x199
-                + k12 * x203 + k18 * x190 + k56 * x221 + c7 * x217 - s7 * x218;
-            let x225 = k61 * x152 + k14 * (x148 - x150) + k16 * x201 + k12 * x204
-                + k11 * x190 + k4 * x221 - x219;
-            let x226 = k60 * x151 + k17 * x192 - k12 * (x148 - x149)
-                + k16 * (x152 - x200) - k14 * (x153 - x199) + k11 * x198 - k18 * x197
-                + k56 * x220 - k4 * x216 - s7 * x217 - c7 * x218;
-            let x227 = k23 * (x141 + x140) + k24 * x193 - c6 * x222 - s6 * x223;
-            let x228 = k24 * (x141 + x139) + k23 * x194 - k11 * x203 - k18 * x204 - x221;
-            let x229 = k23 * x195 - k24 * x196 + c6 * x223 - s6 * x222;
+            let x222 = k67 * x154 - k68 * x201 + x220;
+            let x223 = k68 * x155 - k69 * x202 + k70 * x216;
+            let x224 = k17 * x153 + k16 * (x149 - x150) + k14 * x202 - k71 * x199
+                + k12 * x203 + k18 * x190 + k72 * x221 - s7 * x218 + c7 * x217;
+            let x225 = k73 * x152 + k14 * (x148 - x150) + k16 * x201 + k12 * x204
+                + k11 * x190 + k74 * x221 - x219;
+            let x226 = k71 * x151 + k16 * x152 + k17 * x192 - k12 * (x148 - x149)
+                - k75 * x200 - k14 * (x153 - x199) + k11 * x198 - k18 * x197 - x216
+                + k72 * x220 - c7 * x218 - s7 * x217;
+            let x227 = k76 * (x141 + x140) + k77 * x193 - c6 * x222 - s6 * x223;
+            let x228 = k77 * (x141 + x139) + k76 * x194 - k67 * x203 - k68 * x204 - x221;
+            let x229 = k76 * x195 - k77 * x196 - s6 * x222 + c6 * x223;
             let x230 = k28 * x144 + k26 * x194 - k27 * (x140 - x141) + k30 * x191
                 + k24 * x187 + k25 * x195 - c6 * x224 + s6 * x225;
-            let x231 = k62 * x143 + k26 * (x139 - x141) - k27 * x193 + k25 * x196
+            let x231 = k78 * x143 + k26 * (x139 - x141) - k27 * x193 + k25 * x196
                 - k23 * x187 + x226;
             let x232 = k30 * x142 - k28 * x181 + k25 * (x139 - x140)
                 + k27 * (x143 - x192) + k26 * (x144 - x191) + k24 * x189 + k23 * x190
                 - s6 * x224 - c6 * x225;
             let x233 = s5 * x228 + c5 * x227;
             let x234 = s5 * x227 - c5 * x228;
-            let x235 = k33 * x134 - k34 * x182 + x233;
-            let x236 = k34 * x135 - k33 * x183 - x229;
-            let x237 = k33 * x184 + k34 * x185 - x234;
+            let x235 = k79 * x134 - k80 * x182 + x233;
+            let x236 = k80 * x135 - k79 * x183 - x229;
+            let x237 = k79 * x184 + k80 * x185 - x234;
             let x238 = k39 * x133 - k38 * (x129 - x130) - k34 * x176 - k37 * x183
-                + k35 * x180 + k36 * x184 - k6 * x234 - s5 * x231 - c5 * x230;
-            let x239 = k63 * x132 - k37 * (x128 - x130) - k33 * x176 - k38 * x182
-                + k36 * x185 - k7 * x234 - x232;
+                + k35 * x180 + k36 * x184 - k81 * x234 - s5 * x231 - c5 * x230;
+            let x239 = k82 * x132 - k37 * (x128 - x130) - k33 * x176 - k38 * x182
+                + k36 * x185 - x234 - x232;
             let x240 = k35 * x131 - k39 * x171 + k36 * (x128 - x129)
                 + k38 * (x132 - x181) - k37 * (x133 - x180) + k34 * x178 - k33 * x179
-                - k7 * x229 - k6 * x233 - c5 * x231 + s5 * x230;
-            let x241 = k64 * x124 - k65 * x172 - s4 * x236 - c4 * x235;
-            let x242 = k65 * (x120 + x118) + k64 * x173 + x237;
-            let x243 = k46 * x123 + k65 * x114 + k48 * x170 + k44 * x173
+                - x229 - k81 * x233 - c5 * x231 + s5 * x230;
+            let x241 = k41 * x124 - k83 * x172 - k84 * (s4 * x236 + c4 * x235);
+            let x242 = k42 * (x120 + x118) + k41 * x173 + k84 * x237;
+            let x243 = k46 * x123 + k85 * x114 + k48 * x170 + k44 * x173
                 - k45 * (x119 - x120) - k43 * x174 - s4 * x239 + c4 * x238;
-            let x244 = k64 * x114 - k66 * x122 - k44 * (x118 - x120) - k45 * x172
-                + k43 * (x123 + x170) + x240 + k7 * (s4 * x235 - c4 * x236);
-            let x245 = k46 * x109 - k48 * x121 + k43 * (x118 - x119) + k65 * x168
-                - k64 * x169 - k45 * (x122 - x171) - k44 * (x123 - x170) + k7 * x237
+            let x244 = k86 * x114 - k87 * x122 - k44 * (x118 - x120) - k45 * x172
+                + k43 * (x123 + x170) - c4 * x236 + s4 * x235 + x240;
+            let x245 = k46 * x109 - k48 * x121 + k43 * (x118 - x119) + k85 * x168
+                - k86 * x169 - k45 * (x122 - x171) - k44 * (x123 - x170) + x237
                 - c4 * x239 - s4 * x238;
             let x246 = tau1
                 + c2
-                    * (k52 * x108 + k67 * x109 - k68 * x113 - k69 * (x110 - x112) + x245)
+                    * (k52 * x108 + k88 * x109 - k89 * x113 - k90 * (x110 - x112) + x245)
                 - s2
-                    * (k70 * x108 + k52 * x109 - k69 * x113 - k68 * (x111 - x112)
-                        - k40 * (c3 * x242 + s3 * x241) - c3 * x243 - s3 * x244);
-            let x247 = (-c2 * (x97 + k68) - s2 * (x99 * x101 + k69 - x98 * x92))
+                    * (k91 * x108 + k52 * x109 - k90 * x113 - k89 * (x111 - x112)
+                        - c3 * x242 - s3 * x241 - s3 * x244 - c3 * x243);
+            let x247 = (-c2 * (x97 + k89) - s2 * (x99 * x101 + k90 - x98 * x92))
                 / pivot1;
             let x248 = (c2 * x95 - s2 * x96) / pivot1;
             let x249 = (s2 * (k40 * (s3 * x77) + c3 * x79 - s3 * x81) - c2 * x80)
@@ -2609,7 +2651,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x260 = x105 * x248;
             let x261 = x254 * x255;
             let pivot3 = x89 + k46 + x248 * x260 + x255 * x261;
-            if !(pivot3.get() > (k54 * x89 + k71).get()) {
+            if !(pivot3.get() > (k54 * x89 + k92).get()) {
                 return ::core::option::Option::None;
             }
             let x262 = (x249 * x260 - x80 + x256 * x261) / pivot3;
@@ -2620,7 +2662,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x267 = x254 * x256;
             let x268 = pivot3 * x262;
             let pivot4 = x70 + k39 + x249 * x266 + x256 * x267 - x262 * x268;
-            if !(pivot4.get() > (k54 * x70 + k72).get()) {
+            if !(pivot4.get() > (k54 * x70 + k93).get()) {
                 return ::core::option::Option::None;
             }
             let x269 = (x59 + x250 * x266 + x257 * x267 - x263 * x268) / pivot4;
@@ -2632,7 +2674,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x275 = pivot4 * x269;
             let pivot5 = x48 + k28 + x250 * x272 + x257 * x273 - x263 * x274
                 - x269 * x275;
-            if !(pivot5.get() > (k54 * x48 + k73).get()) {
+            if !(pivot5.get() > (k54 * x48 + k94).get()) {
                 return ::core::option::Option::None;
             }
             let x276 = (x32 + x251 * x272 + x258 * x273 - x264 * x274 - x270 * x275)
@@ -2646,7 +2688,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x282 = pivot5 * x276;
             let pivot6 = x23 + k17 + x251 * x278 + x258 * x279 - x264 * x280
                 - x270 * x281 - x276 * x282;
-            if !(pivot6.get() > (k54 * x23 + k74).get()) {
+            if !(pivot6.get() > (k54 * x23 + k95).get()) {
                 return ::core::option::Option::None;
             }
             let x283 = (x252 * x278 - x5 + x259 * x279 - x265 * x280 - x271 * x281
@@ -2654,11 +2696,11 @@ impl ::dh_model::Robot<7> for Panda {
             let pivot7 = x252 * (x105 * x252) + k5 + x259 * (x254 * x259)
                 - x265 * (pivot3 * x265) - x271 * (pivot4 * x271)
                 - x277 * (pivot5 * x277) - x283 * (pivot6 * x283);
-            if !(pivot7.get() > k75.get()) {
+            if !(pivot7.get() > k96.get()) {
                 return ::core::option::Option::None;
             }
-            let x284 = tau2 + k76 * s2 - k77 * c2 + k50 * x113 + k78 * (x110 - x111)
-                + k40 * (c3 * x241 - s3 * x242) + c3 * x244 - s3 * x243 - x246 * x247;
+            let x284 = tau2 + k97 * s2 - k98 * c2 + k50 * x113 + k99 * (x110 - x111)
+                - s3 * x242 + c3 * x241 + c3 * x244 - s3 * x243 - x246 * x247;
             let x285 = tau3 + x245 - x246 * x248 - x284 * x255;
             let x286 = tau4 - x240 - x246 * x249 - x284 * x256 - x285 * x262;
             let x287 = tau5 + x232 - x246 * x250 - x284 * x257 - x285 * x263
@@ -3287,7 +3329,7 @@ impl ::dh_model::Robot<7> for Panda {
             ],
         )
     }
-    /// Straight-line code: 2472 additions, 2851 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 2470 additions, 2851 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -3337,111 +3379,145 @@ impl ::dh_model::Robot<7> for Panda {
             let k1: Value<Real, F> = Value::constant(0.316);
             let k2: Value<Real, F> = Value::constant(0.0825);
             let k3: Value<Real, F> = Value::constant(0.384);
-            let k4: Value<Real, F> = Value::constant(0.088);
-            let k5: Value<Real, F> = Value::constant(0.107);
-            let k6: Value<Real, F> = Value::constant(0.007735484874);
-            let k7: Value<Real, F> = Value::constant(0.0031274395439999996);
-            let k8: Value<Real, F> = Value::constant(0.004909651967360946);
-            let k9: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k10: Value<Real, F> = Value::constant(0.00242094377852123);
-            let k11: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k12: Value<Real, F> = Value::constant(0.000395108718315752);
-            let k13: Value<Real, F> = Value::constant(0.0024887081888397156);
-            let k14: Value<Real, F> = Value::constant(0.16496755269500002);
-            let k15: Value<Real, F> = Value::constant(0.06883270556900001);
-            let k16: Value<Real, F> = Value::constant(0.030389507210667303);
-            let k17: Value<Real, F> = Value::constant(0.000093569097314605);
-            let k18: Value<Real, F> = Value::constant(0.0008841235305078014);
-            let k19: Value<Real, F> = Value::constant(0.00010375891721868492);
-            let k20: Value<Real, F> = Value::constant(0.005511034382675315);
-            let k21: Value<Real, F> = Value::constant(0.031273630741175104);
-            let k22: Value<Real, F> = Value::constant(0.014653732538);
-            let k23: Value<Real, F> = Value::constant(0.067870631425);
-            let k24: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k25: Value<Real, F> = Value::constant(0.02713315926393551);
-            let k26: Value<Real, F> = Value::constant(0.02423084713388208);
-            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k28: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k29: Value<Real, F> = Value::constant(0.0029023121300534305);
-            let k30: Value<Real, F> = Value::constant(0.49008027465000004);
-            let k31: Value<Real, F> = Value::constant(1.720683553603);
-            let k32: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k33: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k34: Value<Real, F> = Value::constant(0.540829284939183);
-            let k35: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k36: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k37: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k38: Value<Real, F> = Value::constant(0.684157959872);
-            let k39: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k40: Value<Real, F> = Value::constant(0.12445520614822148);
-            let k41: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k42: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k43: Value<Real, F> = Value::constant(0.011595864095166067);
-            let k44: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k45: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k46: Value<Real, F> = Value::constant(0.015470969748);
-            let k47: Value<Real, F> = Value::constant(0.006254879087999999);
-            let k48: Value<Real, F> = Value::constant(0.32993510539000004);
-            let k49: Value<Real, F> = Value::constant(0.13766541113800002);
-            let k50: Value<Real, F> = Value::constant(0.029307465076);
-            let k51: Value<Real, F> = Value::constant(0.13574126285);
-            let k52: Value<Real, F> = Value::constant(0.9801605493000001);
-            let k53: Value<Real, F> = Value::constant(3.441367107206);
-            let k54: Value<Real, F> = Value::constant(1.368315919744);
-            let k55: Value<Real, F> = Value::constant(0.05645418975600003);
-            let k56: Value<Real, F> = Value::constant(0.632);
-            let k57: Value<Real, F> = Value::constant(0.165);
-            let k58: Value<Real, F> = Value::constant(0.768);
-            let k59: Value<Real, F> = Value::constant(0.214);
-            let k60: Value<Real, F> = Value::constant(0.001765990275232464);
-            let k61: Value<Real, F> = Value::constant(0.001689571560531556);
-            let k62: Value<Real, F> = Value::constant(0.00018713819462921);
-            let k63: Value<Real, F> = Value::constant(0.176);
-            let k64: Value<Real, F> = Value::constant(0.000790217436631504);
-            let k65: Value<Real, F> = Value::constant(0.00020751783443736984);
-            let k66: Value<Real, F> = Value::constant(0.004328104104196259);
-            let k67: Value<Real, F> = Value::constant(0.01102206876535063);
-            let k68: Value<Real, F> = Value::constant(0.00920049103512621);
-            let k69: Value<Real, F> = Value::constant(0.003288975154738541);
-            let k70: Value<Real, F> = Value::constant(0.0030304889466540603);
-            let k71: Value<Real, F> = Value::constant(0.007810710052552201);
-            let k72: Value<Real, F> = Value::constant(0.008754514243679169);
-            let k73: Value<Real, F> = Value::constant(0.27752814537092174);
-            let k74: Value<Real, F> = Value::constant(0.010975296213124512);
-            let k75: Value<Real, F> = Value::constant(0.00024382484190148615);
-            let k76: Value<Real, F> = Value::constant(0.046155764989863846);
-            let k77: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k78: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k79: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k80: Value<Real, F> = Value::constant(0.02052220364201634);
-            let k81: Value<Real, F> = Value::constant(1.0357790547533403);
-            let k82: Value<Real, F> = Value::constant(0.9896232897634765);
-            let k83: Value<Real, F> = Value::constant(0.0015378722058928);
-            let k84: Value<Real, F> = Value::constant(0.0004876496838029723);
-            let k85: Value<Real, F> = Value::constant(0.5550562907418435);
-            let k86: Value<Real, F> = Value::constant(0.0060609778933081206);
-            let k87: Value<Real, F> = Value::constant(0.02204413753070126);
-            let k88: Value<Real, F> = Value::constant(0.001580434873263008);
-            let k89: Value<Real, F> = Value::constant(30.453575826852717);
-            let k90: Value<Real, F> = Value::constant(0.01993386669246);
-            let k91: Value<Real, F> = Value::constant(0.01593343553574208);
-            let k92: Value<Real, F> = Value::constant(0.01783952396289601);
-            let k93: Value<Real, F> = Value::constant(0.432387830639104);
-            let k94: Value<Real, F> = Value::constant(0.00796671776787104);
-            let k95: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k96: Value<Real, F> = Value::constant(0.13605107024338753);
-            let k97: Value<Real, F> = Value::constant(0.08086324531725);
-            let k98: Value<Real, F> = Value::constant(0.283912786344495);
-            let k99: Value<Real, F> = Value::constant(0.0521246449344);
-            let k100: Value<Real, F> = Value::constant(0.011254066589184);
-            let k101: Value<Real, F> = Value::constant(1.173353342191997);
-            let k102: Value<Real, F> = Value::constant(0.05136400639781759);
-            let k103: Value<Real, F> = Value::constant(0.0006692720624159999);
-            let k104: Value<Real, F> = Value::constant(0.0016553937630359998);
-            let k105: Value<Real, F> = Value::constant(0.0295053836801595);
-            let k106: Value<Real, F> = Value::constant(0.000550429359744);
-            let k107: Value<Real, F> = Value::constant(0.0013614453378239999);
-            let k108: Value<Real, F> = Value::constant(0.007330595745882176);
+            let k4: Value<Real, F> = Value::constant(0.000275214679872);
+            let k5: Value<Real, F> = Value::constant(0.00033463603120799997);
+            let k6: Value<Real, F> = Value::constant(0.003127439544);
+            let k7: Value<Real, F> = Value::constant(0.0008276968815179999);
+            let k8: Value<Real, F> = Value::constant(0.0006807226689119999);
+            let k9: Value<Real, F> = Value::constant(0.007735484874);
+            let k10: Value<Real, F> = Value::constant(0.0031274395439999996);
+            let k11: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k12: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k13: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k14: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k15: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k16: Value<Real, F> = Value::constant(0.40429780355614714);
+            let k17: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k18: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k19: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k20: Value<Real, F> = Value::constant(0.030389507210667303);
+            let k21: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k22: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k23: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k24: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k25: Value<Real, F> = Value::constant(0.107);
+            let k26: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k27: Value<Real, F> = Value::constant(0.088);
+            let k28: Value<Real, F> = Value::constant(2.4734242709313268);
+            let k29: Value<Real, F> = Value::constant(0.014653732538);
+            let k30: Value<Real, F> = Value::constant(0.067870631425);
+            let k31: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k32: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k33: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k34: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k35: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k36: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k37: Value<Real, F> = Value::constant(0.00010375891721868493);
+            let k38: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k39: Value<Real, F> = Value::constant(1.7206835536029998);
+            let k40: Value<Real, F> = Value::constant(1.720683553603);
+            let k41: Value<Real, F> = Value::constant(0.040431622658625);
+            let k42: Value<Real, F> = Value::constant(0.1419563931722475);
+            let k43: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k44: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k45: Value<Real, F> = Value::constant(0.540829284939183);
+            let k46: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k47: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k48: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k49: Value<Real, F> = Value::constant(0.0015152444733270304);
+            let k50: Value<Real, F> = Value::constant(0.216193915319552);
+            let k51: Value<Real, F> = Value::constant(0.008919761981448003);
+            let k52: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k53: Value<Real, F> = Value::constant(3.83030303030303);
+            let k54: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k55: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k56: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k57: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k58: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k59: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k60: Value<Real, F> = Value::constant(0.684157959872);
+            let k61: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k62: Value<Real, F> = Value::constant(0.0013614453378239999);
+            let k63: Value<Real, F> = Value::constant(0.000550429359744);
+            let k64: Value<Real, F> = Value::constant(0.027219646194675005);
+            let k65: Value<Real, F> = Value::constant(0.005678698209442501);
+            let k66: Value<Real, F> = Value::constant(0.9375000000000001);
+            let k67: Value<Real, F> = Value::constant(0.011357396418885002);
+            let k68: Value<Real, F> = Value::constant(0.013609823097337504);
+            let k69: Value<Real, F> = Value::constant(0.00241786586877);
+            let k70: Value<Real, F> = Value::constant(0.0055993270925625);
+            let k71: Value<Real, F> = Value::constant(0.011198654185125);
+            let k72: Value<Real, F> = Value::constant(0.001208932934385);
+            let k73: Value<Real, F> = Value::constant(0.013609823097337503);
+            let k74: Value<Real, F> = Value::constant(0.08086324531725);
+            let k75: Value<Real, F> = Value::constant(0.283912786344495);
+            let k76: Value<Real, F> = Value::constant(0.432387830639104);
+            let k77: Value<Real, F> = Value::constant(0.01783952396289601);
+            let k78: Value<Real, F> = Value::constant(0.632);
+            let k79: Value<Real, F> = Value::constant(0.165);
+            let k80: Value<Real, F> = Value::constant(0.768);
+            let k81: Value<Real, F> = Value::constant(0.0016553937630359998);
+            let k82: Value<Real, F> = Value::constant(0.001765990275232464);
+            let k83: Value<Real, F> = Value::constant(0.001689571560531556);
+            let k84: Value<Real, F> = Value::constant(0.030389507210667306);
+            let k85: Value<Real, F> = Value::constant(0.00018713819462921);
+            let k86: Value<Real, F> = Value::constant(1.215909090909091);
+            let k87: Value<Real, F> = Value::constant(0.007735484874000001);
+            let k88: Value<Real, F> = Value::constant(0.000790217436631504);
+            let k89: Value<Real, F> = Value::constant(0.00020751783443736984);
+            let k90: Value<Real, F> = Value::constant(0.004328104104196259);
+            let k91: Value<Real, F> = Value::constant(0.01102206876535063);
+            let k92: Value<Real, F> = Value::constant(0.00920049103512621);
+            let k93: Value<Real, F> = Value::constant(0.003288975154738541);
+            let k94: Value<Real, F> = Value::constant(4.654545454545454);
+            let k95: Value<Real, F> = Value::constant(0.0030304889466540603);
+            let k96: Value<Real, F> = Value::constant(0.007810710052552201);
+            let k97: Value<Real, F> = Value::constant(0.008754514243679169);
+            let k98: Value<Real, F> = Value::constant(0.27752814537092174);
+            let k99: Value<Real, F> = Value::constant(0.010975296213124512);
+            let k100: Value<Real, F> = Value::constant(0.00024382484190148615);
+            let k101: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k102: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k103: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k104: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k105: Value<Real, F> = Value::constant(0.005487648106562255);
+            let k106: Value<Real, F> = Value::constant(0.02052220364201634);
+            let k107: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k108: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k109: Value<Real, F> = Value::constant(0.0015378722058928);
+            let k110: Value<Real, F> = Value::constant(0.0004876496838029723);
+            let k111: Value<Real, F> = Value::constant(0.015470969748);
+            let k112: Value<Real, F> = Value::constant(0.006254879087999999);
+            let k113: Value<Real, F> = Value::constant(0.32993510539000004);
+            let k114: Value<Real, F> = Value::constant(0.13766541113800002);
+            let k115: Value<Real, F> = Value::constant(0.029307465076);
+            let k116: Value<Real, F> = Value::constant(0.13574126285);
+            let k117: Value<Real, F> = Value::constant(0.5550562907418435);
+            let k118: Value<Real, F> = Value::constant(0.0060609778933081206);
+            let k119: Value<Real, F> = Value::constant(0.02204413753070126);
+            let k120: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k121: Value<Real, F> = Value::constant(30.453575826852717);
+            let k122: Value<Real, F> = Value::constant(0.01993386669246);
+            let k123: Value<Real, F> = Value::constant(0.01593343553574208);
+            let k124: Value<Real, F> = Value::constant(0.00796671776787104);
+            let k125: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k126: Value<Real, F> = Value::constant(0.13605107024338753);
+            let k127: Value<Real, F> = Value::constant(0.9801605493000001);
+            let k128: Value<Real, F> = Value::constant(3.441367107206);
+            let k129: Value<Real, F> = Value::constant(0.12669508046976002);
+            let k130: Value<Real, F> = Value::constant(0.04689094762957258);
+            let k131: Value<Real, F> = Value::constant(4.697281418949289);
+            let k132: Value<Real, F> = Value::constant(0.052863517876992006);
+            let k133: Value<Real, F> = Value::constant(0.11238095045160928);
+            let k134: Value<Real, F> = Value::constant(0.527884950400205);
+            let k135: Value<Real, F> = Value::constant(11.257715552485132);
+            let k136: Value<Real, F> = Value::constant(0.0521246449344);
+            let k137: Value<Real, F> = Value::constant(0.011254066589184);
+            let k138: Value<Real, F> = Value::constant(1.173353342191997);
+            let k139: Value<Real, F> = Value::constant(0.05136400639781759);
+            let k140: Value<Real, F> = Value::constant(0.0006692720624159999);
+            let k141: Value<Real, F> = Value::constant(0.0295053836801595);
+            let k142: Value<Real, F> = Value::constant(0.007330595745882176);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -3575,9 +3651,9 @@ impl ::dh_model::Robot<7> for Panda {
             let x123 = x115 + x109;
             let x124 = x108 - x116;
             let x125 = x111 - x112;
-            let x126 = k4 * x117 - k5 * x118 + x105;
-            let x127 = k5 * x121 + k4 * x120 + x106;
-            let x128 = x85 + k4 * x123 - k5 * x124;
+            let x126 = k4 * x117 - k5 * x118 + k6 * x105;
+            let x127 = k7 * x121 + k8 * x120 + k9 * x106;
+            let x128 = k4 * x123 - k5 * x124 + k10 * x85;
             let x129 = s7 * x107;
             let x130 = c7 * x107;
             let x131 = c7 * x103 - x129;
@@ -3600,14 +3676,13 @@ impl ::dh_model::Robot<7> for Panda {
             let x148 = x144 + x136;
             let x149 = x143 + x137;
             let x150 = x136 - x144;
-            let x151 = k6 * (x141 + x140) - k7 * x145;
-            let x152 = k7 * (x141 + x139) + k6 * x147;
-            let x153 = k6 * x149 - k7 * x150;
+            let x151 = k9 * (x141 + x140) - k10 * x145;
+            let x152 = k10 * (x141 + x139) + k9 * x147;
+            let x153 = k9 * x149 - k10 * x150;
             let x154 = x139 - x140;
-            let x155 = k8 * x144 - k9 * (x140 - x141) - k10 * x136 - k11 * x147
-                - k12 * x149 + k7 * x127;
-            let x156 = k13 * x143 + k11 * (x139 - x141) - k9 * x145 + k12 * x150
-                + k6 * x127;
+            let x155 = k11 * x144 - k12 * (x140 - x141) - k13 * x136 - k14 * x147
+                - k15 * x149 + k16 * x127;
+            let x156 = k17 * x143 + k14 * (x139 - x141) - k12 * x145 + k15 * x150 + x127;
             let x157 = c7 * x151;
             let x158 = s7 * x152;
             let x159 = s7 * x151;
@@ -3618,13 +3693,13 @@ impl ::dh_model::Robot<7> for Panda {
             let x164 = s7 * x156;
             let x165 = s7 * x155;
             let x166 = c7 * x156;
-            let x167 = k14 * x117 - k15 * x118 + x161;
-            let x168 = k15 * x121 + k14 * x120 + x153;
-            let x169 = k16 * x116 + k17 * (x112 - x113) + k18 * x108 - k19 * x120
-                + k20 * x123 + k15 * x85 + k5 * x162 + x163 - x164;
-            let x170 = k21 * x115 + k19 * (x111 - x113) + k17 * x118 - k10 * x142
-                + k12 * x154 - k20 * x124 - k8 * x138 + k14 * x85 + k9 * x146
-                - k11 * x148 + k4 * x162 + k7 * x133 + k6 * x134;
+            let x167 = k18 * x117 - k19 * x118 + x161;
+            let x168 = k19 * x121 + k18 * x120 + x153;
+            let x169 = k20 * x116 + k21 * (x112 - x113) + k22 * x108 - k23 * x120
+                + k24 * x123 + k19 * x85 + k25 * x162 - x164 + x163;
+            let x170 = k26 * x115 + k23 * (x111 - x113) + k21 * x118 - k13 * x142
+                + k15 * x154 - k24 * x124 - k11 * x138 + k18 * x85 + k12 * x146
+                - k14 * x148 + k27 * x162 + x133 + k28 * x134;
             let x171 = c6 * x167;
             let x172 = s6 * x168;
             let x173 = s6 * x167;
@@ -3633,15 +3708,15 @@ impl ::dh_model::Robot<7> for Panda {
             let x176 = s6 * x170;
             let x177 = s6 * x169;
             let x178 = c6 * x170;
-            let x179 = k22 * (x92 + x91) - k23 * x96 - x172 - x171;
-            let x180 = k23 * (x92 + x90) + k22 * x98 + k15 * x124 - k14 * x123 - x162;
-            let x181 = k22 * x100 + k23 * x101 - x174 + x173;
-            let x182 = k24 * (x91 - x92) - k25 * x95 - k26 * x87 - k27 * x98 + k28 * x100
-                + k23 * x78 + x175 - x176;
-            let x183 = k29 * x94 + k27 * (x90 - x92) + k24 * x96 + k18 * x114
-                + k28 * x101 - k16 * x110 - k20 * x125 + k22 * x78 - k17 * x119
-                - k19 * x122 + k15 * x105 - k14 * x106 - k4 * x153 + k5 * x161 - x165
-                - x166;
+            let x179 = k29 * (x92 + x91) - k30 * x96 - x172 - x171;
+            let x180 = k30 * (x92 + x90) + k29 * x98 + k19 * x124 - k18 * x123 - x162;
+            let x181 = k29 * x100 + k30 * x101 - x174 + x173;
+            let x182 = k31 * (x91 - x92) - k32 * x95 - k33 * x87 - k34 * x98 + k35 * x100
+                + k30 * x78 + x175 - x176;
+            let x183 = k36 * x94 + k34 * (x90 - x92) + k31 * x96 + k22 * x114
+                + k35 * x101 - k20 * x110 - k24 * x125 + k29 * x78 - k21 * x119
+                - k37 * x122 + k19 * x105 - k18 * x106 - k27 * x153 + k25 * x161 - x166
+                - x165;
             let x184 = c5 * x179;
             let x185 = s5 * x180;
             let x186 = s5 * x179;
@@ -3652,1271 +3727,1268 @@ impl ::dh_model::Robot<7> for Panda {
             let x191 = s5 * x183;
             let x192 = s5 * x182;
             let x193 = c5 * x183;
-            let x194 = k30 * x68 - k31 * x69 + x188;
-            let x195 = k31 * x72 + k30 * x71 + x181;
-            let x196 = k30 * x74 - k31 * x75 - x189;
-            let x197 = k32 * (x63 - x64) - k33 * x67 + k31 * x52 + k34 * x59 - k35 * x71
-                - k36 * x74 + k3 * x189 + x191 - x190;
-            let x198 = k35 * (x62 - x64) - k37 * x66 + k30 * x52 + k32 * x69 + k26 * x93
-                + k36 * x75 + k28 * x102 - k25 * x89 + k24 * x97 - k27 * x99 + k22 * x85
-                - k23 * x84 - x177 + k2 * x189 - x178;
-            let x199 = c4 * x194;
-            let x200 = s4 * x195;
-            let x201 = s4 * x194;
-            let x202 = c4 * x195;
-            let x203 = c4 * x197;
-            let x204 = s4 * x198;
-            let x205 = s4 * x197;
-            let x206 = c4 * x198;
-            let x207 = k38 * x43 + k39 * x44 - x200 - x199;
-            let x208 = k38 * x46 - k39 * (x39 + x37) - x196;
-            let x209 = k40 * x42 + k39 * x28 - k41 * x46 - k42 * (x38 - x39) - k43 * x34
-                - k44 * x48 + x204 - x203;
-            let x210 = k38 * x28 - k45 * x41 + k42 * x44 - k41 * (x37 - x39) + k34 * x65
-                + k33 * x61 + k36 * x76 - k44 * x49 - k32 * x70 - k35 * x73 + k31 * x56
-                - k30 * x57 - k3 * x188 - x193 - x192 + k2 * (x181 + (x201 - x202));
-            let x211 = s3 * x207;
-            let x212 = c3 * x208;
-            let x213 = c3 * x209;
-            let x214 = s3 * x210;
-            let x215 = s4 * x30;
-            let x216 = c4 * x30;
-            let x217 = s6 * x85;
-            let x218 = c6 * x85;
-            let x219 = s3 * x12;
-            let x220 = (x219 * x30).value();
-            let x221 = (x11 * x33).value();
-            let x222 = x220 - x221;
-            let x223 = c3 * x12;
-            let x224 = x223 * x30 + x219 * x29;
-            let x225 = x17 - x224;
-            let x226 = c4 * x11;
-            let x227 = x226 - s4 * x223;
-            let x228 = (x227 * x55).value();
-            let x229 = (x219 * x58).value();
-            let x230 = x229 + x228;
-            let x231 = qd3 * x223 + s3 * x18;
-            let x232 = s4 * x11;
-            let x233 = x232 + c4 * x223;
-            let x234 = x233 * x55 - x227 * x54;
-            let x235 = x231 - x234;
-            let x236 = c5 * x219 + s5 * x233;
-            let x237 = (x236 * x83).value();
-            let x238 = (x227 * x86).value();
-            let x239 = c3 * x18 - qd3 * x219;
-            let x240 = c4 * x17 - qd4 * x233 - s4 * x239;
-            let x241 = c5 * x233 - s5 * x219;
-            let x242 = x241 * x83 - x236 * x82;
-            let x243 = x240 + x242;
-            let x244 = c6 * x227 - s6 * x241;
-            let x245 = (x244 * x104).value();
-            let x246 = (x236 * x107).value();
-            let x247 = x246 + x245;
-            let x248 = s4 * x17 + qd4 * x227 + c4 * x239;
-            let x249 = c5 * x231 + qd5 * x241 + s5 * x248;
-            let x250 = s6 * x227 + c6 * x241;
-            let x251 = x250 * x104 - x244 * x103;
-            let x252 = x249 - x251;
-            let x253 = c7 * x236 - s7 * x250;
-            let x254 = (x253 * x132).value();
-            let x255 = (x244 * x135).value();
-            let x256 = -s5 * x231 - qd5 * x236 + c5 * x248;
-            let x257 = c6 * x240 - qd6 * x250 - s6 * x256;
-            let x258 = s7 * x236 + c7 * x250;
-            let x259 = x258 * x132 - x253 * x131;
-            let x260 = x257 + x259;
-            let x261 = k46 * (x254 - x255) + k7 * x260;
-            let x262 = x257 - x259;
-            let x263 = (x258 * x131).value();
-            let x264 = k47 * (x255 + x263) + k6 * x262;
-            let x265 = c7 * x261 - s7 * x264;
-            let x266 = k48 * x247 - k15 * x252 + x265;
-            let x267 = x249 + x251;
-            let x268 = (x250 * x103).value();
-            let x269 = x246 - x268;
-            let x270 = s6 * x240 + qd6 * x244 + c6 * x256;
-            let x271 = c7 * x249 - qd7 * x258 - s7 * x270;
-            let x272 = x135 * x258 + x244 * x131;
-            let x273 = x271 - x272;
-            let x274 = s7 * x249 + qd7 * x253 + c7 * x270;
-            let x275 = x135 * x253 - x244 * x132;
-            let x276 = x274 + x275;
-            let x277 = k6 * x273 + k7 * x276;
-            let x278 = k49 * x269 + k14 * x267 + x277;
-            let x279 = k50 * (x238 + x237) - k23 * x243 - s6 * x278 - c6 * x266;
-            let x280 = x240 - x242;
-            let x281 = (x241 * x82).value();
-            let x282 = x107 * x250 - x236 * x103;
-            let x283 = x257 - x282;
-            let x284 = x107 * x244 + x236 * x104;
-            let x285 = x270 + x284;
-            let x286 = s7 * x261 + c7 * x264;
-            let x287 = k51 * (x238 - x281) + k22 * x280 - k14 * x283 - k15 * x285 - x286;
-            let x288 = s5 * x287 + c5 * x279;
-            let x289 = k52 * x230 - k31 * x235 + x288;
-            let x290 = x231 + x234;
-            let x291 = (x233 * x54).value();
-            let x292 = x229 - x291;
-            let x293 = x86 * x241 - x227 * x82;
-            let x294 = x249 + x293;
-            let x295 = x86 * x236 + x227 * x83;
-            let x296 = x256 - x295;
-            let x297 = k22 * x294 - k23 * x296 - c6 * x278 + s6 * x266;
-            let x298 = k53 * x292 + k30 * x290 + x297;
-            let x299 = k54 * x222 - k39 * x225 + s4 * x298 + c4 * x289;
-            let x300 = x17 + x224;
-            let x301 = (x223 * x29).value();
-            let x302 = x58 * x233 - x219 * x54;
-            let x303 = x240 - x302;
-            let x304 = x58 * x227 + x219 * x55;
-            let x305 = x248 + x304;
-            let x306 = s5 * x279 - c5 * x287;
-            let x307 = k30 * x303 + k31 * x305 - x306;
-            let x308 = k38 * x300 - k55 * (x221 - x301) - x307;
-            let x309 = k0 * s2 + k56 * x22;
-            let x310 = x33 * x219 - x11 * x30;
-            let x311 = x33 * x223 - x11 * x29;
-            let x312 = x231 + x311;
-            let x313 = k0 * c2 - k1 * x26;
-            let x314 = k1 * (c3 * x24) - s3 * x313;
-            let x315 = k2 * x300 + x314;
-            let x316 = x309 + k2 * x312;
-            let x317 = c3 * x313 + k1 * (s3 * x24);
-            let x318 = k57 * x222 + x317;
-            let x319 = c4 * x316 - s4 * x318;
-            let x320 = k58 * x292 + k2 * x290 - x319;
-            let x321 = k2 * x303 - x315 + k3 * x305;
-            let x322 = c4 * x318 + s4 * x316;
-            let x323 = k57 * x230 - k3 * x235 + x322;
-            let x324 = c5 * x321 + s5 * x323;
-            let x325 = c5 * x323 - s5 * x321;
-            let x326 = c6 * x320 + s6 * x325;
-            let x327 = k59 * x269 + k4 * x267 - x326;
-            let x328 = k10 * x274 + k8 * x275 - k60 * (x255 + x254) + k11 * x262
-                - k12 * x273 + k7 * x327;
-            let x329 = k61 * (x255 - x263) - k13 * x272 + k9 * x260 - k12 * x276
-                + k6 * x327;
-            let x330 = k18 * x270 - k16 * x284 - k62 * (x245 - x246) + k19 * x267
-                - k20 * x283 + k15 * x324 + s7 * x329 - k5 * x286 - c7 * x328;
-            let x331 = c6 * x325 - s6 * x320;
-            let x332 = k63 * x247 - k5 * x252 - x331;
-            let x333 = k4 * x283 + k5 * x285 - x324;
-            let dtau_dq72 = k8 * x257 + k10 * x259 - k64 * (x254 + x263)
-                + k9 * (x271 + x272) + k11 * (x274 - x275) + k7 * (s7 * x333 + c7 * x332)
-                + k6 * (c7 * x333 - s7 * x332);
-            let x334 = -k21 * x282 - k65 * (x246 + x268) + k17 * x252 + k20 * x285
-                - k14 * x324 + k4 * x286 + dtau_dq72;
-            let x335 = k26 * x256 + k66 * (x237 - x238) - k25 * x295 + k28 * x294
-                - k27 * x280 - k23 * x320 - c6 * x330 - s6 * x334;
-            let x336 = k16 * x249 + k18 * x251 - k67 * (x245 + x268)
-                + k17 * (x257 + x282) - k19 * (x270 - x284) + k15 * x331 - k14 * x326
-                + k4 * x277 + c7 * x329 - k5 * x265 + s7 * x328;
-            let dtau_dq62 = -x336;
-            let x337 = -k29 * x293 - k68 * (x238 + x281) + k24 * x243 - k28 * x296
-                - k22 * x320 - x336;
-            let x338 = k34 * x248 + k33 * x304 - k69 * (x228 - x229) + k35 * x290
-                + k36 * x303 - k31 * x315 - k3 * x306 - s5 * x337 + c5 * x335;
-            let x339 = k25 * x240 + k26 * x242 + k70 * (x237 + x281)
-                - k24 * (x249 - x293) - k27 * (x256 + x295) + k22 * x324 - k23 * x325
-                + c6 * x334 - s6 * x330;
-            let dtau_dq52 = -x339;
-            let x340 = k37 * x302 - k71 * (x229 + x291) + k32 * x235 + k30 * x315
-                - k36 * x305 + k2 * x306 - x339;
-            let x341 = k39 * x309 + k43 * x239 + k72 * (x221 + x220) - k40 * x310
-                + k44 * x312 - k41 * x300 + s4 * x340 + c4 * x338;
-            let x342 = k33 * x231 - k34 * x234 - k73 * (x228 + x291)
-                + k35 * (x248 - x304) - k32 * (x240 + x302) - k30 * x319 - k31 * x322
-                + k2 * x297 - k3 * x288 - c5 * x337 - s5 * x335;
-            let dtau_dq42 = -x342;
-            let x343 = k38 * x309 + k45 * x311 + k74 * (x221 + x301) + k42 * x225
-                + k44 * (x239 - x310) + k2 * (s4 * x289 - c4 * x298) + x342;
-            let x344 = k40 * x17 - k43 * x224 - k75 * (x220 - x301) + k42 * (x231 - x311)
-                - k41 * (x239 + x310) + k38 * x314 - k39 * x317 - k2 * x307 - c4 * x340
-                + s4 * x338;
-            let dtau_dq32 = -x344;
+            let x194 = k38 * x68 - k39 * x69 + x188;
+            let x195 = k40 * x72 + k38 * x71 + x181;
+            let x196 = k41 * x74 - k42 * x75 - k2 * x189;
+            let x197 = k43 * (x63 - x64) - k44 * x67 + k40 * x52 + k45 * x59 - k46 * x71
+                - k47 * x74 + k3 * x189 + x191 - x190;
+            let x198 = k46 * (x62 - x64) - k48 * x66 + k38 * x52 + k43 * x69 + k33 * x93
+                + k47 * x75 + k49 * x102 - k32 * x89 + k31 * x97 - k34 * x99 + k29 * x85
+                - k30 * x84 - x177 + k2 * x189 - x178;
+            let x199 = s4 * x194 - c4 * x195;
+            let x200 = c4 * x197;
+            let x201 = s4 * x198;
+            let x202 = s4 * x197;
+            let x203 = c4 * x198;
+            let x204 = s4 * x195 + c4 * x194;
+            let x205 = k50 * x43 + k51 * x44 - k1 * x204;
+            let x206 = k50 * x46 - k52 * (x39 + x37) - k53 * x196;
+            let x207 = k54 * x42 + k55 * x28 - k56 * x46 - k57 * (x38 - x39) - k58 * x34
+                - k59 * x48 + x201 - x200;
+            let x208 = k60 * x28 - k61 * x41 + k57 * x44 - k56 * (x37 - x39) + k45 * x65
+                + k44 * x61 + k47 * x76 - k59 * x49 - k43 * x70 - k46 * x73 + k40 * x56
+                - k38 * x57 - k3 * x188 - x193 - x192 + k2 * (x181 + x199);
+            let x209 = s3 * x205;
+            let x210 = c3 * x206;
+            let x211 = c3 * x207;
+            let x212 = s3 * x208;
+            let x213 = s4 * x30;
+            let x214 = c4 * x30;
+            let x215 = s6 * x85;
+            let x216 = c6 * x85;
+            let x217 = s3 * x12;
+            let x218 = (x217 * x30).value();
+            let x219 = (x11 * x33).value();
+            let x220 = x218 - x219;
+            let x221 = c3 * x12;
+            let x222 = x221 * x30 + x217 * x29;
+            let x223 = x17 - x222;
+            let x224 = c4 * x11;
+            let x225 = x224 - s4 * x221;
+            let x226 = (x225 * x55).value();
+            let x227 = (x217 * x58).value();
+            let x228 = x227 + x226;
+            let x229 = qd3 * x221 + s3 * x18;
+            let x230 = s4 * x11;
+            let x231 = x230 + c4 * x221;
+            let x232 = x231 * x55 - x225 * x54;
+            let x233 = x229 - x232;
+            let x234 = c5 * x217 + s5 * x231;
+            let x235 = (x234 * x83).value();
+            let x236 = (x225 * x86).value();
+            let x237 = c3 * x18 - qd3 * x217;
+            let x238 = c4 * x17 - qd4 * x231 - s4 * x237;
+            let x239 = c5 * x231 - s5 * x217;
+            let x240 = x239 * x83 - x234 * x82;
+            let x241 = x238 + x240;
+            let x242 = c6 * x225 - s6 * x239;
+            let x243 = (x242 * x104).value();
+            let x244 = (x234 * x107).value();
+            let x245 = x244 + x243;
+            let x246 = s4 * x17 + qd4 * x225 + c4 * x237;
+            let x247 = c5 * x229 + qd5 * x239 + s5 * x246;
+            let x248 = s6 * x225 + c6 * x239;
+            let x249 = x248 * x104 - x242 * x103;
+            let x250 = x247 - x249;
+            let x251 = c7 * x234 - s7 * x248;
+            let x252 = (x251 * x132).value();
+            let x253 = (x242 * x135).value();
+            let x254 = -s5 * x229 - qd5 * x234 + c5 * x246;
+            let x255 = c6 * x238 - qd6 * x248 - s6 * x254;
+            let x256 = s7 * x234 + c7 * x248;
+            let x257 = x256 * x132 - x251 * x131;
+            let x258 = x255 + x257;
+            let x259 = k62 * (x252 - x253) + k4 * x258;
+            let x260 = x255 - x257;
+            let x261 = (x256 * x131).value();
+            let x262 = k63 * (x253 + x261) + k8 * x260;
+            let x263 = c7 * x259 - s7 * x262;
+            let x264 = k64 * x245 - k65 * x250 + k66 * x263;
+            let x265 = x247 + x249;
+            let x266 = (x248 * x103).value();
+            let x267 = x244 - x266;
+            let x268 = s6 * x238 + qd6 * x242 + c6 * x254;
+            let x269 = c7 * x247 - qd7 * x256 - s7 * x268;
+            let x270 = x135 * x256 + x242 * x131;
+            let x271 = x269 - x270;
+            let x272 = s7 * x247 + qd7 * x251 + c7 * x268;
+            let x273 = x135 * x251 - x242 * x132;
+            let x274 = x272 + x273;
+            let x275 = k8 * x271 + k4 * x274;
+            let x276 = k67 * x267 + k68 * x265 + k66 * x275;
+            let x277 = k69 * (x236 + x235) - k70 * x241 - s6 * x276 - c6 * x264;
+            let x278 = x238 - x240;
+            let x279 = (x239 * x82).value();
+            let x280 = x107 * x248 - x234 * x103;
+            let x281 = x255 - x280;
+            let x282 = x107 * x242 + x234 * x104;
+            let x283 = x268 + x282;
+            let x284 = s7 * x259 + c7 * x262;
+            let x285 = k71 * (x236 - x279) + k72 * x278 - k73 * x281 - k65 * x283
+                - k66 * x284;
+            let x286 = s5 * x285 + c5 * x277;
+            let x287 = k74 * x228 - k42 * x233 + x286;
+            let x288 = x229 + x232;
+            let x289 = (x231 * x54).value();
+            let x290 = x227 - x289;
+            let x291 = x86 * x239 - x225 * x82;
+            let x292 = x247 + x291;
+            let x293 = x86 * x234 + x225 * x83;
+            let x294 = x254 - x293;
+            let x295 = k72 * x292 - k70 * x294 - c6 * x276 + s6 * x264;
+            let x296 = k75 * x290 + k41 * x288 + x295;
+            let x297 = k76 * x220 - k51 * x223 + k53 * (s4 * x296 + c4 * x287);
+            let x298 = x17 + x222;
+            let x299 = (x221 * x29).value();
+            let x300 = x58 * x231 - x217 * x54;
+            let x301 = x238 - x300;
+            let x302 = x58 * x225 + x217 * x55;
+            let x303 = x246 + x302;
+            let x304 = s5 * x277 - c5 * x285;
+            let x305 = k41 * x301 + k42 * x303 - x304;
+            let x306 = k50 * x298 - k77 * (x219 - x299) - k53 * x305;
+            let x307 = k0 * s2 + k78 * x22;
+            let x308 = x33 * x217 - x11 * x30;
+            let x309 = x33 * x221 - x11 * x29;
+            let x310 = x229 + x309;
+            let x311 = k0 * c2 - k1 * x26;
+            let x312 = k1 * (c3 * x24) - s3 * x311;
+            let x313 = k2 * x298 + x312;
+            let x314 = x307 + k2 * x310;
+            let x315 = c3 * x311 + k1 * (s3 * x24);
+            let x316 = k79 * x220 + x315;
+            let x317 = c4 * x314 - s4 * x316;
+            let x318 = k80 * x290 + k2 * x288 - x317;
+            let x319 = k2 * x301 - x313 + k3 * x303;
+            let x320 = c4 * x316 + s4 * x314;
+            let x321 = k79 * x228 - k3 * x233 + x320;
+            let x322 = c5 * x319 + s5 * x321;
+            let x323 = c5 * x321 - s5 * x319;
+            let x324 = c6 * x318 + s6 * x323;
+            let x325 = k81 * x267 + k8 * x265 - k9 * x324;
+            let x326 = k13 * x272 + k11 * x273 - k82 * (x253 + x252) + k14 * x260
+                - k15 * x271 + k16 * x325;
+            let x327 = k83 * (x253 - x261) - k17 * x270 + k12 * x258 - k15 * x274 + x325;
+            let x328 = k22 * x268 - k84 * x282 - k85 * (x243 - x244) + k23 * x265
+                - k24 * x281 + k19 * x322 + s7 * x327 - k86 * x284 - c7 * x326;
+            let x329 = c6 * x323 - s6 * x318;
+            let x330 = k62 * x245 - k7 * x250 - k87 * x329;
+            let x331 = k8 * x281 + k7 * x283 - k9 * x322;
+            let dtau_dq72 = k11 * x255 + k13 * x257 - k88 * (x252 + x261)
+                + k12 * (x269 + x270) + k14 * (x272 - x273) + c7 * x331 - s7 * x330
+                + k16 * (s7 * x331 + c7 * x330);
+            let x332 = -k26 * x280 - k89 * (x244 + x266) + k21 * x250 + k24 * x283
+                - k18 * x322 + x284 + dtau_dq72;
+            let x333 = k33 * x254 + k90 * (x235 - x236) - k32 * x293 + k35 * x292
+                - k34 * x278 - k30 * x318 - c6 * x328 - s6 * x332;
+            let x334 = k20 * x247 + k22 * x249 - k91 * (x243 + x266)
+                + k21 * (x255 + x280) - k23 * (x268 - x282) + x275 + k19 * x329
+                - k18 * x324 + c7 * x327 - k86 * x263 + s7 * x326;
+            let dtau_dq62 = -x334;
+            let x335 = -k36 * x291 - k92 * (x236 + x279) + k31 * x241 - k35 * x294
+                - k29 * x318 - x334;
+            let x336 = k45 * x246 + k44 * x302 - k93 * (x226 - x227) + k46 * x288
+                + k47 * x301 - k40 * x313 - s5 * x335 - k94 * x304 + c5 * x333;
+            let x337 = k32 * x238 + k33 * x240 + k95 * (x235 + x279)
+                - k31 * (x247 - x291) - k34 * (x254 + x293) + k29 * x322 - k30 * x323
+                + c6 * x332 - s6 * x328;
+            let dtau_dq52 = -x337;
+            let x338 = k48 * x300 - k96 * (x227 + x289) + k43 * x233 + k38 * x313
+                - k47 * x303 + x304 - x337;
+            let x339 = k55 * x307 + k58 * x237 + k97 * (x219 + x218) - k54 * x308
+                + k59 * x310 - k56 * x298 + s4 * x338 + c4 * x336;
+            let x340 = k44 * x229 - k45 * x232 - k98 * (x226 + x289)
+                + k46 * (x246 - x302) - k43 * (x238 + x300) - k38 * x317 - k40 * x320
+                + x295 - c5 * x335 - k94 * x286 - s5 * x333;
+            let dtau_dq42 = -x340;
+            let x341 = k60 * x307 + k61 * x309 + k99 * (x219 + x299) + k57 * x223
+                + k59 * (x237 - x308) - c4 * x296 + s4 * x287 + x340;
+            let x342 = k54 * x17 - k58 * x222 - k100 * (x218 - x299)
+                + k57 * (x229 - x309) - k56 * (x237 + x308) + k60 * x312 - k55 * x315
+                - x305 - c4 * x338 + s4 * x336;
+            let dtau_dq32 = -x342;
             let dtau_dq12 = s2
-                * (k76 * x16 + k77 * x23 - k78 * (x19 - x21) + k79 * x25 - k40 * x36
-                    - k43 * x40 + k44 * x50 + k42 * x45 - k39 * x31 - k38 * x32
-                    - k41 * x47 + k2 * x196 + x206 + x205)
-                - c2 * (k76 * x15 - k80 * x22 + k77 * x26 - k79 * x24 + x344)
+                * (k101 * x16 + k102 * x23 - k103 * (x19 - x21) + k104 * x25 - k54 * x36
+                    - k58 * x40 + k59 * x50 + k57 * x45 - k55 * x31 - k60 * x32
+                    - k105 * x47 + x196 + x203 + x202)
+                - c2 * (k101 * x15 - k106 * x22 + k102 * x26 - k104 * x24 + x342)
                 + c2
-                    * (k81 * x15 + k82 * x17 - k78 * (qdd2 + x22) - k77 * (x20 - x21)
-                        + k79 * x24 - k1 * (x211 - x212) - x214 - x213)
+                    * (k107 * x15 + k108 * x17 - k103 * (qdd2 + x22) - k102 * (x20 - x21)
+                        + k104 * x24 + x210 - x209 - x212 - x211)
                 - s2
-                    * (k81 * x16 - k83 * x22 - k82 * x18 - k78 * x26 - k79 * x25
-                        + k1 * (c3 * x308 + s3 * x299) - c3 * x341 - s3 * x343);
-            let x345 = (x215 * x55).value();
-            let x346 = (x29 * x58).value();
-            let x347 = x346 + x345;
-            let x348 = x216 * x55 + x215 * x54;
-            let x349 = x34 + x348;
-            let x350 = c5 * x29;
-            let x351 = x350 - s5 * x216;
-            let x352 = (x351 * x83).value();
-            let x353 = (x215 * x86).value();
-            let x354 = qd4 * x216 + s4 * x35;
-            let x355 = s5 * x29;
-            let x356 = x355 + c5 * x216;
-            let x357 = x356 * x83 + x351 * x82;
-            let x358 = x354 - x357;
-            let x359 = c6 * x215 + s6 * x356;
-            let x360 = (x359 * x104).value();
-            let x361 = (x351 * x107).value();
-            let x362 = x361 + x360;
-            let x363 = c4 * x35 - qd4 * x215;
-            let x364 = c5 * x34 - qd5 * x356 - s5 * x363;
-            let x365 = c6 * x356 - s6 * x215;
-            let x366 = x365 * x104 + x359 * x103;
-            let x367 = x364 + x366;
-            let x368 = c7 * x351 + s7 * x365;
-            let x369 = (x368 * x132).value();
-            let x370 = (x359 * x135).value();
-            let x371 = s5 * x34 + qd5 * x351 + c5 * x363;
-            let x372 = c6 * x354 + qd6 * x365 + s6 * x371;
-            let x373 = c7 * x365 - s7 * x351;
-            let x374 = x373 * x132 + x368 * x131;
-            let x375 = x372 - x374;
-            let x376 = k46 * (x369 - x370) + k7 * x375;
-            let x377 = x372 + x374;
-            let x378 = (x373 * x131).value();
-            let x379 = k47 * (x370 - x378) + k6 * x377;
-            let x380 = c7 * x376 - s7 * x379;
-            let x381 = k48 * x362 - k15 * x367 + x380;
-            let x382 = x364 - x366;
-            let x383 = (x365 * x103).value();
-            let x384 = x361 + x383;
-            let x385 = -s6 * x354 - qd6 * x359 + c6 * x371;
-            let x386 = c7 * x364 + qd7 * x373 + s7 * x385;
-            let x387 = x135 * x373 - x359 * x131;
-            let x388 = x387 + x386;
-            let x389 = -s7 * x364 - qd7 * x368 + c7 * x385;
-            let x390 = x135 * x368 - x359 * x132;
-            let x391 = x389 - x390;
-            let x392 = k6 * x388 - k7 * x391;
-            let x393 = k49 * x384 + k14 * x382 + x392;
-            let x394 = k50 * (x353 + x352) - k23 * x358 - s6 * x393 - c6 * x381;
-            let x395 = x354 + x357;
-            let x396 = (x356 * x82).value();
-            let x397 = x107 * x365 + x351 * x103;
-            let x398 = x397 + x372;
-            let x399 = x107 * x359 + x351 * x104;
-            let x400 = x385 - x399;
-            let x401 = s7 * x376 + c7 * x379;
-            let x402 = k51 * (x353 + x396) + k22 * x395 + k15 * x400 - k14 * x398 - x401;
-            let x403 = s5 * x402 + c5 * x394;
-            let x404 = k52 * x347 - k31 * x349 + x403;
-            let x405 = x34 - x348;
-            let x406 = (x216 * x54).value();
-            let x407 = x346 + x406;
-            let x408 = x86 * x356 + x215 * x82;
-            let x409 = x364 - x408;
-            let x410 = x86 * x351 + x215 * x83;
-            let x411 = x410 + x371;
-            let x412 = k22 * x409 + k23 * x411 - c6 * x393 + s6 * x381;
-            let x413 = k53 * x407 + k30 * x405 + x412;
-            let x414 = k54 * x40 + k39 * x50 + s4 * x413 + c4 * x404;
-            let x415 = x58 * x216 + x29 * x54;
-            let x416 = x415 + x354;
-            let x417 = x58 * x215 + x29 * x55;
-            let x418 = x363 - x417;
-            let x419 = s5 * x394 - c5 * x402;
-            let x420 = k30 * x416 - k31 * x418 - x419;
-            let x421 = k55 * x40 - k38 * x50 + x420;
-            let x422 = x31 - k2 * x50;
-            let x423 = x32 - k57 * x40;
-            let x424 = k2 * (c4 * x49) + s4 * x423;
-            let x425 = k58 * x407 + k2 * x405 - x424;
-            let x426 = x422 + k2 * x416 - k3 * x418;
-            let x427 = c4 * x423 - k2 * (s4 * x49);
-            let x428 = k57 * x347 - k3 * x349 - x427;
-            let x429 = s5 * x428 + c5 * x426;
-            let x430 = c5 * x428 - s5 * x426;
-            let x431 = c6 * x425 + s6 * x430;
-            let x432 = k59 * x384 + k4 * x382 - x431;
-            let x433 = k8 * x390 - k60 * (x370 + x369) + k11 * x377 - k10 * x389
-                - k12 * x388 + k7 * x432;
-            let x434 = k13 * x387 + k61 * (x370 + x378) + k9 * x375 + k12 * x391
-                + k6 * x432;
-            let x435 = -k16 * x399 - k62 * (x360 - x361) + k19 * x382 - k18 * x385
-                - k20 * x398 + k15 * x429 - k5 * x401 + s7 * x434 - c7 * x433;
-            let x436 = c6 * x430 - s6 * x425;
-            let x437 = k63 * x362 - k5 * x367 - x436;
-            let x438 = k4 * x398 - k5 * x400 - x429;
-            let dtau_dq73 = k8 * x372 - k10 * x374 - k64 * (x369 - x378)
-                + k9 * (x386 - x387) - k11 * (x390 + x389) + k7 * (s7 * x438 + c7 * x437)
-                + k6 * (c7 * x438 - s7 * x437);
-            let x439 = k21 * x397 - k65 * (x361 - x383) + k17 * x367 - k20 * x400
-                - k14 * x429 + k4 * x401 + dtau_dq73;
-            let x440 = k25 * x410 - k66 * (x352 - x353) + k26 * x371 + k27 * x395
-                + k23 * x425 - k28 * x409 + c6 * x435 + s6 * x439;
-            let x441 = k16 * x364 - k18 * x366 - k67 * (x360 - x383)
-                + k17 * (x372 - x397) + k19 * (x399 + x385) + k15 * x436 - k14 * x431
-                + k4 * x392 - k5 * x380 + s7 * x433 + c7 * x434;
-            let dtau_dq63 = -x441;
-            let x442 = k29 * x408 - k68 * (x353 - x396) + k24 * x358 + k28 * x411
-                - k22 * x425 - x441;
-            let x443 = k69 * (x345 - x346) - k33 * x417 + k34 * x363 - k35 * x405
-                - k31 * x422 - k36 * x416 + k3 * x419 + s5 * x442 + c5 * x440;
-            let x444 = k25 * x354 + k70 * (x352 - x396) - k26 * x357
-                + k27 * (x371 - x410) - k24 * (x408 + x364) + k22 * x429 - k23 * x430
-                - s6 * x435 + c6 * x439;
-            let dtau_dq53 = -x444;
-            let x445 = -k37 * x415 - k71 * (x346 - x406) + k32 * x349 - k30 * x422
-                + k36 * x418 + k2 * x419 - x444;
-            let x446 = k40 * x41 - k72 * x40 + k41 * x50 + k43 * x35 - k44 * x49
-                - s4 * x445 + c4 * x443;
-            let x447 = k33 * x34 + k34 * x348 - k73 * (x345 - x406) - k32 * (x354 - x415)
-                - k35 * (x417 + x363) + k31 * x427 - k30 * x424 + k2 * x412 - k3 * x403
-                - c5 * x442 + s5 * x440;
-            let dtau_dq43 = -x447;
-            let x448 = k74 * x40 + k45 * x42 + k42 * x50 + k44 * x48
-                - k2 * (s4 * x404 - c4 * x413) - x447;
-            let dtau_dq33 = k84 * x40 + k43 * x50 + k38 * x31 - k39 * x32 - k41 * x45
-                - k42 * x47 + k2 * x420 + c4 * x445 + s4 * x443;
+                    * (k107 * x16 - k109 * x22 - k108 * x18 - k103 * x26 - k104 * x25
+                        + c3 * x306 - s3 * x341 + s3 * x297 - c3 * x339);
+            let x343 = (x213 * x55).value();
+            let x344 = (x29 * x58).value();
+            let x345 = x344 + x343;
+            let x346 = x214 * x55 + x213 * x54;
+            let x347 = x34 + x346;
+            let x348 = c5 * x29;
+            let x349 = x348 - s5 * x214;
+            let x350 = (x349 * x83).value();
+            let x351 = (x213 * x86).value();
+            let x352 = qd4 * x214 + s4 * x35;
+            let x353 = s5 * x29;
+            let x354 = x353 + c5 * x214;
+            let x355 = x354 * x83 + x349 * x82;
+            let x356 = x352 - x355;
+            let x357 = c6 * x213 + s6 * x354;
+            let x358 = (x357 * x104).value();
+            let x359 = (x349 * x107).value();
+            let x360 = x359 + x358;
+            let x361 = c4 * x35 - qd4 * x213;
+            let x362 = c5 * x34 - qd5 * x354 - s5 * x361;
+            let x363 = c6 * x354 - s6 * x213;
+            let x364 = x363 * x104 + x357 * x103;
+            let x365 = x362 + x364;
+            let x366 = c7 * x349 + s7 * x363;
+            let x367 = (x366 * x132).value();
+            let x368 = (x357 * x135).value();
+            let x369 = s5 * x34 + qd5 * x349 + c5 * x361;
+            let x370 = c6 * x352 + qd6 * x363 + s6 * x369;
+            let x371 = c7 * x363 - s7 * x349;
+            let x372 = x371 * x132 + x366 * x131;
+            let x373 = x370 - x372;
+            let x374 = k62 * (x367 - x368) + k4 * x373;
+            let x375 = x370 + x372;
+            let x376 = (x371 * x131).value();
+            let x377 = k63 * (x368 - x376) + k8 * x375;
+            let x378 = c7 * x374 - s7 * x377;
+            let x379 = k64 * x360 - k65 * x365 + k66 * x378;
+            let x380 = x362 - x364;
+            let x381 = (x363 * x103).value();
+            let x382 = x359 + x381;
+            let x383 = -s6 * x352 - qd6 * x357 + c6 * x369;
+            let x384 = c7 * x362 + qd7 * x371 + s7 * x383;
+            let x385 = x135 * x371 - x357 * x131;
+            let x386 = x385 + x384;
+            let x387 = -s7 * x362 - qd7 * x366 + c7 * x383;
+            let x388 = x135 * x366 - x357 * x132;
+            let x389 = x387 - x388;
+            let x390 = k8 * x386 - k4 * x389;
+            let x391 = k67 * x382 + k68 * x380 + k66 * x390;
+            let x392 = k69 * (x351 + x350) - k70 * x356 - s6 * x391 - c6 * x379;
+            let x393 = x352 + x355;
+            let x394 = (x354 * x82).value();
+            let x395 = x107 * x363 + x349 * x103;
+            let x396 = x395 + x370;
+            let x397 = x107 * x357 + x349 * x104;
+            let x398 = x383 - x397;
+            let x399 = s7 * x374 + c7 * x377;
+            let x400 = k71 * (x351 + x394) + k72 * x393 + k65 * x398 - k73 * x396
+                - k66 * x399;
+            let x401 = s5 * x400 + c5 * x392;
+            let x402 = k74 * x345 - k42 * x347 + x401;
+            let x403 = x34 - x346;
+            let x404 = (x214 * x54).value();
+            let x405 = x344 + x404;
+            let x406 = x86 * x354 + x213 * x82;
+            let x407 = x362 - x406;
+            let x408 = x86 * x349 + x213 * x83;
+            let x409 = x408 + x369;
+            let x410 = k72 * x407 + k70 * x409 - c6 * x391 + s6 * x379;
+            let x411 = k75 * x405 + k41 * x403 + x410;
+            let x412 = k76 * x40 + k52 * x50 + k53 * (s4 * x411 + c4 * x402);
+            let x413 = x58 * x214 + x29 * x54;
+            let x414 = x413 + x352;
+            let x415 = x58 * x213 + x29 * x55;
+            let x416 = x361 - x415;
+            let x417 = s5 * x392 - c5 * x400;
+            let x418 = k41 * x414 - k42 * x416 - x417;
+            let x419 = k77 * x40 - k50 * x50 + k53 * x418;
+            let x420 = x31 - k2 * x50;
+            let x421 = x32 - k79 * x40;
+            let x422 = k2 * (c4 * x49) + s4 * x421;
+            let x423 = k80 * x405 + k2 * x403 - x422;
+            let x424 = x420 + k2 * x414 - k3 * x416;
+            let x425 = c4 * x421 - k2 * (s4 * x49);
+            let x426 = k79 * x345 - k3 * x347 - x425;
+            let x427 = s5 * x426 + c5 * x424;
+            let x428 = c5 * x426 - s5 * x424;
+            let x429 = c6 * x423 + s6 * x428;
+            let x430 = k81 * x382 + k8 * x380 - k9 * x429;
+            let x431 = k11 * x388 - k82 * (x368 + x367) + k14 * x375 - k13 * x387
+                - k15 * x386 + k16 * x430;
+            let x432 = k17 * x385 + k83 * (x368 + x376) + k12 * x373 + k15 * x389 + x430;
+            let x433 = -k84 * x397 - k85 * (x358 - x359) + k23 * x380 - k22 * x383
+                - k24 * x396 + k19 * x427 - k86 * x399 + s7 * x432 - c7 * x431;
+            let x434 = c6 * x428 - s6 * x423;
+            let x435 = k62 * x360 - k7 * x365 - k87 * x434;
+            let x436 = k8 * x396 - k7 * x398 - k9 * x427;
+            let dtau_dq73 = k11 * x370 - k13 * x372 - k88 * (x367 - x376)
+                + k12 * (x384 - x385) - k14 * (x388 + x387) + c7 * x436 - s7 * x435
+                + k16 * (s7 * x436 + c7 * x435);
+            let x437 = k26 * x395 - k89 * (x359 - x381) + k21 * x365 - k24 * x398
+                - k18 * x427 + x399 + dtau_dq73;
+            let x438 = k32 * x408 - k90 * (x350 - x351) + k33 * x369 + k34 * x393
+                + k30 * x423 - k35 * x407 + c6 * x433 + s6 * x437;
+            let x439 = k20 * x362 - k22 * x364 - k91 * (x358 - x381)
+                + k21 * (x370 - x395) + k23 * (x397 + x383) + x390 + k19 * x434
+                - k18 * x429 - k86 * x378 + c7 * x432 + s7 * x431;
+            let dtau_dq63 = -x439;
+            let x440 = k36 * x406 - k92 * (x351 - x394) + k31 * x356 + k35 * x409
+                - k29 * x423 - x439;
+            let x441 = k93 * (x343 - x344) - k44 * x415 + k45 * x361 - k46 * x403
+                - k40 * x420 - k47 * x414 + k94 * x417 + s5 * x440 + c5 * x438;
+            let x442 = k32 * x352 + k95 * (x350 - x394) - k33 * x355
+                + k34 * (x369 - x408) - k31 * (x406 + x362) + k29 * x427 - k30 * x428
+                - s6 * x433 + c6 * x437;
+            let dtau_dq53 = -x442;
+            let x443 = -k48 * x413 - k96 * (x344 - x404) + k43 * x347 - k38 * x420
+                + k47 * x416 + x417 - x442;
+            let x444 = k54 * x41 - k97 * x40 + k56 * x50 + k58 * x35 - k59 * x49
+                - s4 * x443 + c4 * x441;
+            let x445 = k44 * x34 + k45 * x346 - k98 * (x343 - x404) - k43 * (x352 - x413)
+                - k46 * (x415 + x361) + k40 * x425 - k38 * x422 + x410 - k94 * x401
+                - c5 * x440 + s5 * x438;
+            let dtau_dq43 = -x445;
+            let x446 = k99 * x40 + k61 * x42 + k57 * x50 + k59 * x48 + c4 * x411
+                - s4 * x402 - x445;
+            let dtau_dq33 = k110 * x40 + k58 * x50 + k60 * x31 - k55 * x32 - k56 * x45
+                - k57 * x47 + x418 + c4 * x443 + s4 * x441;
             let dtau_dq13 = c2 * dtau_dq33
-                + s2
-                    * (-c3 * x210 - k1 * (s3 * x208 - c3 * x421 + c3 * x207 + s3 * x414)
-                        - c3 * x446 - s3 * x448 + s3 * x209);
-            let x449 = s5 * x55;
-            let x450 = (x449 * x83).value();
-            let x451 = (x54 * x86).value();
-            let x452 = c5 * x55;
-            let x453 = x452 * x83 - x449 * x82;
-            let x454 = x59 + x453;
-            let x455 = c6 * x54;
-            let x456 = x455 - s6 * x452;
-            let x457 = (x456 * x104).value();
-            let x458 = (x449 * x107).value();
-            let x459 = x458 + x457;
-            let x460 = qd5 * x452 + s5 * x60;
-            let x461 = s6 * x54;
-            let x462 = x461 + c6 * x452;
-            let x463 = x462 * x104 - x456 * x103;
-            let x464 = x460 - x463;
-            let x465 = c7 * x449 - s7 * x462;
-            let x466 = (x465 * x132).value();
-            let x467 = (x456 * x135).value();
-            let x468 = c5 * x60 - qd5 * x449;
-            let x469 = c6 * x59 - qd6 * x462 - s6 * x468;
-            let x470 = s7 * x449 + c7 * x462;
-            let x471 = x470 * x132 - x465 * x131;
-            let x472 = x469 + x471;
-            let x473 = k46 * (x466 - x467) + k7 * x472;
-            let x474 = x469 - x471;
-            let x475 = (x470 * x131).value();
-            let x476 = k47 * (x467 + x475) + k6 * x474;
-            let x477 = c7 * x473 - s7 * x476;
-            let x478 = k48 * x459 - k15 * x464 + x477;
-            let x479 = x460 + x463;
-            let x480 = (x462 * x103).value();
-            let x481 = x458 - x480;
-            let x482 = s6 * x59 + qd6 * x456 + c6 * x468;
-            let x483 = c7 * x460 - qd7 * x470 - s7 * x482;
-            let x484 = x135 * x470 + x456 * x131;
-            let x485 = x483 - x484;
-            let x486 = s7 * x460 + qd7 * x465 + c7 * x482;
-            let x487 = x135 * x465 - x456 * x132;
-            let x488 = x487 + x486;
-            let x489 = k6 * x485 + k7 * x488;
-            let x490 = k49 * x481 + k14 * x479 + x489;
-            let x491 = k50 * (x451 + x450) - k23 * x454 - s6 * x490 - c6 * x478;
-            let x492 = x59 - x453;
-            let x493 = (x452 * x82).value();
-            let x494 = x107 * x462 - x449 * x103;
-            let x495 = x469 - x494;
-            let x496 = x107 * x456 + x449 * x104;
-            let x497 = x496 + x482;
-            let x498 = s7 * x473 + c7 * x476;
-            let x499 = k51 * (x451 - x493) + k22 * x492 - k14 * x495 - k15 * x497 - x498;
-            let x500 = s5 * x499 + c5 * x491;
-            let x501 = k52 * x65 - k31 * x76 + x500;
-            let x502 = x86 * x452 - x54 * x82;
-            let x503 = x502 + x460;
-            let x504 = x86 * x449 + x54 * x83;
-            let x505 = x468 - x504;
-            let x506 = k22 * x503 - k23 * x505 - c6 * x490 + s6 * x478;
-            let x507 = k53 * x65 + k30 * x76 - x506;
-            let x508 = s4 * x507 - x202 + x201 - c4 * x501;
-            let x509 = s5 * x491 - c5 * x499;
-            let x510 = k31 * x74 + k30 * x75 - x509;
-            let x511 = k58 * x65 + k2 * x76 + x56;
-            let x512 = k3 * x74 + k2 * x75;
-            let x513 = k57 * x65 - k3 * x76 + x57;
-            let x514 = c5 * x512 + s5 * x513;
-            let x515 = c5 * x513 - s5 * x512;
-            let x516 = c6 * x511 - s6 * x515;
-            let x517 = k59 * x481 + k4 * x479 + x516;
-            let x518 = k8 * x487 - k60 * (x467 + x466) + k11 * x474 + k10 * x486
-                - k12 * x485 + k7 * x517;
-            let x519 = k61 * (x467 - x475) - k13 * x484 + k9 * x472 - k12 * x488
-                + k6 * x517;
-            let x520 = -k16 * x496 - k62 * (x457 - x458) + k19 * x479 + k18 * x482
-                - k20 * x495 + k15 * x514 - k5 * x498 + s7 * x519 - c7 * x518;
-            let x521 = s6 * x511 + c6 * x515;
-            let x522 = k63 * x459 - k5 * x464 - x521;
-            let x523 = k4 * x495 + k5 * x497 - x514;
-            let x524 = k8 * x469 + k10 * x471 - k64 * (x466 + x475) + k9 * (x484 + x483)
-                + k11 * (x486 - x487) + k7 * (s7 * x523 + c7 * x522)
-                + k6 * (c7 * x523 - s7 * x522);
-            let dtau_dq74 = -x524;
-            let x525 = -k21 * x494 - k65 * (x458 + x480) + k17 * x464 + k20 * x497
-                - k14 * x514 + k4 * x498 + x524;
-            let x526 = k66 * (x450 - x451) - k25 * x504 + k26 * x468 - k27 * x492
-                + k28 * x503 + k23 * x511 - c6 * x520 - s6 * x525;
-            let dtau_dq64 = k16 * x460 + k18 * x463 - k67 * (x457 + x480)
-                + k17 * (x494 + x469) - k19 * (x482 - x496) + k14 * x516 + k15 * x521
-                + k4 * x489 - k5 * x477 + s7 * x518 + c7 * x519;
-            let x527 = -k29 * x502 - k68 * (x451 + x493) + k24 * x454 - k28 * x505
-                + k22 * x511 - dtau_dq64;
-            let x528 = k33 * x66 - k69 * x65 - k35 * x76 + k34 * x60 + k36 * x75
-                - k3 * x509 - s5 * x527 + c5 * x526;
-            let dtau_dq54 = k25 * x59 + k26 * x453 + k70 * (x450 + x493)
-                - k24 * (x460 - x502) - k27 * (x504 + x468) + k22 * x514 - k23 * x515
-                - s6 * x520 + c6 * x525;
-            let x529 = k71 * x65 - k37 * x67 - k32 * x76 + k36 * x74 - k2 * x509
+                - s2
+                    * (s3 * x206 - c3 * x419 + c3 * x205 + c3 * x208 + s3 * x412
+                        + s3 * x446 + c3 * x444 - s3 * x207);
+            let x447 = s5 * x55;
+            let x448 = (x447 * x83).value();
+            let x449 = (x54 * x86).value();
+            let x450 = c5 * x55;
+            let x451 = x450 * x83 - x447 * x82;
+            let x452 = x59 + x451;
+            let x453 = c6 * x54;
+            let x454 = x453 - s6 * x450;
+            let x455 = (x454 * x104).value();
+            let x456 = (x447 * x107).value();
+            let x457 = x456 + x455;
+            let x458 = qd5 * x450 + s5 * x60;
+            let x459 = s6 * x54;
+            let x460 = x459 + c6 * x450;
+            let x461 = x460 * x104 - x454 * x103;
+            let x462 = x458 - x461;
+            let x463 = c7 * x447 - s7 * x460;
+            let x464 = (x463 * x132).value();
+            let x465 = (x454 * x135).value();
+            let x466 = c5 * x60 - qd5 * x447;
+            let x467 = c6 * x59 - qd6 * x460 - s6 * x466;
+            let x468 = s7 * x447 + c7 * x460;
+            let x469 = x468 * x132 - x463 * x131;
+            let x470 = x467 + x469;
+            let x471 = k111 * (x464 - x465) + k10 * x470;
+            let x472 = x467 - x469;
+            let x473 = (x468 * x131).value();
+            let x474 = k112 * (x465 + x473) + k9 * x472;
+            let x475 = c7 * x471 - s7 * x474;
+            let x476 = k113 * x457 - k19 * x462 + x475;
+            let x477 = x458 + x461;
+            let x478 = (x460 * x103).value();
+            let x479 = x456 - x478;
+            let x480 = s6 * x59 + qd6 * x454 + c6 * x466;
+            let x481 = c7 * x458 - qd7 * x468 - s7 * x480;
+            let x482 = x135 * x468 + x454 * x131;
+            let x483 = x481 - x482;
+            let x484 = s7 * x458 + qd7 * x463 + c7 * x480;
+            let x485 = x135 * x463 - x454 * x132;
+            let x486 = x485 + x484;
+            let x487 = k9 * x483 + k10 * x486;
+            let x488 = k114 * x479 + k18 * x477 + x487;
+            let x489 = k115 * (x449 + x448) - k30 * x452 - s6 * x488 - c6 * x476;
+            let x490 = x59 - x451;
+            let x491 = (x450 * x82).value();
+            let x492 = x107 * x460 - x447 * x103;
+            let x493 = x467 - x492;
+            let x494 = x107 * x454 + x447 * x104;
+            let x495 = x494 + x480;
+            let x496 = s7 * x471 + c7 * x474;
+            let x497 = k116 * (x449 - x491) + k29 * x490 - k18 * x493 - k19 * x495
+                - x496;
+            let x498 = s5 * x497 + c5 * x489;
+            let x499 = k74 * x65 - k42 * x76 + k2 * x498;
+            let x500 = x86 * x450 - x54 * x82;
+            let x501 = x500 + x458;
+            let x502 = x86 * x447 + x54 * x83;
+            let x503 = x466 - x502;
+            let x504 = k72 * x501 - k70 * x503 + k2 * (s6 * x476 - c6 * x488);
+            let x505 = k75 * x65 + k41 * x76 - x504;
+            let x506 = k1 * x199 - k53 * (c4 * x499 - s4 * x505);
+            let x507 = s5 * x489 - c5 * x497;
+            let x508 = k40 * x74 + k38 * x75 - x507;
+            let x509 = k80 * x65 + k2 * x76 + x56;
+            let x510 = k3 * x74 + k2 * x75;
+            let x511 = k79 * x65 - k3 * x76 + x57;
+            let x512 = c5 * x510 + s5 * x511;
+            let x513 = c5 * x511 - s5 * x510;
+            let x514 = c6 * x509 - s6 * x513;
+            let x515 = k81 * x479 + k8 * x477 + k9 * x514;
+            let x516 = k11 * x485 - k82 * (x465 + x464) + k14 * x472 + k13 * x484
+                - k15 * x483 + k16 * x515;
+            let x517 = k83 * (x465 - x473) - k17 * x482 + k12 * x470 - k15 * x486 + x515;
+            let x518 = -k84 * x494 - k85 * (x455 - x456) + k23 * x477 + k22 * x480
+                - k24 * x493 + k19 * x512 - k25 * x496 + s7 * x517 - c7 * x516;
+            let x519 = s6 * x509 + c6 * x513;
+            let x520 = k62 * x457 - k7 * x462 - k87 * x519;
+            let x521 = k8 * x493 + k7 * x495 - k9 * x512;
+            let x522 = k11 * x467 + k13 * x469 - k88 * (x464 + x473)
+                + k12 * (x482 + x481) + k14 * (x484 - x485) + c7 * x521 - s7 * x520
+                + k16 * (s7 * x521 + c7 * x520);
+            let dtau_dq74 = -x522;
+            let x523 = -k26 * x492 - k89 * (x456 + x478) + k21 * x462 + k24 * x495
+                - k18 * x512 + k27 * x496 + x522;
+            let x524 = k90 * (x448 - x449) - k32 * x502 + k33 * x466 - k34 * x490
+                + k35 * x501 + k30 * x509 - c6 * x518 - s6 * x523;
+            let dtau_dq64 = k20 * x458 + k22 * x461 - k91 * (x455 + x478)
+                + k21 * (x492 + x467) - k23 * (x480 - x494) + k18 * x514 + k19 * x519
+                + k27 * x487 - k25 * x475 + c7 * x517 + s7 * x516;
+            let x525 = -k36 * x500 - k92 * (x449 + x491) + k31 * x452 - k35 * x503
+                + k29 * x509 - dtau_dq64;
+            let x526 = k44 * x66 - k93 * x65 - k46 * x76 + k45 * x60 + k47 * x75
+                - k3 * x507 - s5 * x525 + c5 * x524;
+            let dtau_dq54 = k32 * x59 + k33 * x451 + k95 * (x448 + x491)
+                - k31 * (x458 - x500) - k34 * (x502 + x466) + k29 * x512 - k30 * x513
+                - s6 * x518 + c6 * x523;
+            let x527 = k96 * x65 - k48 * x67 - k43 * x76 + k47 * x74 - k2 * x507
                 + dtau_dq54;
-            let x530 = x206 - s4 * x529 + c4 * x528 + x205;
-            let x531 = k85 * x65 - k34 * x76 + k32 * x73 - k35 * x70 + k30 * x56
-                + k31 * x57 - k2 * x506 + k3 * x500 + c5 * x527 + s5 * x526;
-            let dtau_dq44 = -x531;
-            let x532 = k2 * (x200 + c4 * x507 + x199 + s4 * x501) - x531;
-            let x533 = k2 * x510 - x204 - c4 * x529 - s4 * x528 + x203;
-            let dtau_dq14 = -c2 * x533
-                - s2 * (k1 * (c3 * x510 + s3 * x508) + s3 * x532 + c3 * x530);
-            let x534 = s6 * x83;
-            let x535 = (x534 * x104).value();
-            let x536 = (x82 * x107).value();
-            let x537 = x535 - x536;
-            let x538 = c6 * x83;
-            let x539 = x538 * x104 + x534 * x103;
-            let x540 = x87 - x539;
-            let x541 = c7 * x82;
-            let x542 = x541 - s7 * x538;
-            let x543 = (x542 * x132).value();
-            let x544 = (x534 * x135).value();
-            let x545 = qd6 * x538 + s6 * x88;
-            let x546 = s7 * x82;
-            let x547 = x546 + c7 * x538;
-            let x548 = x547 * x132 - x542 * x131;
-            let x549 = x545 - x548;
-            let x550 = k46 * (x544 + x543) - k7 * x549;
-            let x551 = x545 + x548;
-            let x552 = (x547 * x131).value();
-            let x553 = k47 * (x544 - x552) + k6 * x551;
-            let x554 = c7 * x550 + s7 * x553;
-            let x555 = k48 * x537 + k15 * x540 - x554;
-            let x556 = x87 + x539;
-            let x557 = (x538 * x103).value();
-            let x558 = x536 - x557;
-            let x559 = c6 * x88 - qd6 * x534;
-            let x560 = c7 * x87 - qd7 * x547 - s7 * x559;
-            let x561 = x135 * x547 - x534 * x131;
-            let x562 = x560 - x561;
-            let x563 = s7 * x87 + qd7 * x542 + c7 * x559;
-            let x564 = x135 * x542 + x534 * x132;
-            let x565 = x564 + x563;
-            let x566 = k6 * x562 + k7 * x565;
-            let x567 = k49 * x558 + k14 * x556 + x566;
-            let x568 = k50 * x93 + k23 * x102 - s6 * x567 + c6 * x555;
-            let x569 = x107 * x538 - x82 * x103;
-            let x570 = x569 + x545;
-            let x571 = x107 * x534 - x82 * x104;
-            let x572 = x559 - x571;
-            let x573 = s7 * x550 - c7 * x553;
-            let x574 = k51 * x93 - k22 * x102 + k15 * x572 - k14 * x570 + x573;
-            let x575 = -x187 - s5 * x574 + x186 + c5 * x568;
-            let x576 = k23 * x100 - k22 * x101 + c6 * x567 + s6 * x555;
-            let x577 = c4 * x575 - s4 * x576;
-            let x578 = x185 - c5 * x574 + x184 - s5 * x568;
-            let x579 = k59 * x558 + k4 * x556 + x217;
-            let x580 = k60 * (x543 - x544) - k8 * x564 + k11 * x551 - k10 * x563
-                + k12 * x562 - k7 * x579;
-            let x581 = k13 * x561 + k61 * (x544 + x552) + k9 * x549 + k12 * x565
-                - k6 * x579;
-            let x582 = k16 * x571 + k62 * (x536 + x535) + k19 * x556 + k18 * x559
-                + k20 * x570 + k15 * x84 - k5 * x573 - s7 * x581 + c7 * x580;
-            let x583 = -k63 * x537 - k5 * x540 + x218;
-            let x584 = x84 + k4 * x570 - k5 * x572;
-            let x585 = k8 * x545 + k64 * (x543 + x552) - k10 * x548 - k9 * (x561 + x560)
-                - k11 * (x563 - x564) + k6 * (c7 * x584 + s7 * x583)
-                - k7 * (c7 * x583 - s7 * x584);
-            let dtau_dq75 = -x585;
-            let x586 = k21 * x569 + k65 * (x536 + x557) - k17 * x540 - k20 * x572
-                + k14 * x84 - k4 * x573 + x585;
-            let x587 = k66 * x93 - k25 * x94 - k27 * x102 + k26 * x88 + k28 * x101
-                + s6 * x586 - c6 * x582;
-            let x588 = k16 * x87 + k18 * x539 + k67 * (x535 - x557) - k17 * (x545 - x569)
-                - k19 * (x571 + x559) + k14 * x217 - k15 * x218 + k4 * x566 - k5 * x554
-                - c7 * x581 - s7 * x580;
-            let dtau_dq65 = -x588;
-            let x589 = k68 * x93 + k29 * x95 + k24 * x102 + k28 * x100 + x588;
-            let x590 = s5 * x589 + k3 * x578 + x193 + c5 * x587 + x192;
-            let x591 = k86 * x93 - k26 * x102 - k27 * x97 - k24 * x99 + k22 * x84
-                + k23 * x85 - s6 * x582 - c6 * x586;
-            let dtau_dq55 = -x591;
-            let x592 = k2 * x578 + x591;
-            let x593 = c4 * x590 - s4 * x592;
-            let x594 = c5 * x589 - k2 * x576 - k3 * x575 - x191 - s5 * x587 + x190;
-            let dtau_dq45 = -x594;
-            let x595 = k2 * (c4 * x576 + s4 * x575) + x594;
-            let dtau_dq35 = k2 * x578 - c4 * x592 - s4 * x590;
+            let x528 = x203 - s4 * x527 + c4 * x526 + x202;
+            let x529 = k117 * x65 - k45 * x76 + k43 * x73 - k46 * x70 + k38 * x56
+                + k40 * x57 - x504 + k3 * x498 + c5 * x525 + s5 * x524;
+            let dtau_dq44 = -x529;
+            let x530 = c4 * x505 + s4 * x499 + k2 * x204 - x529;
+            let x531 = k2 * x508 - x201 - c4 * x527 - s4 * x526 + x200;
+            let dtau_dq14 = -c2 * x531
+                - s2 * (k1 * (c3 * x508) + s3 * x506 + s3 * x530 + c3 * x528);
+            let x532 = s6 * x83;
+            let x533 = (x532 * x104).value();
+            let x534 = (x82 * x107).value();
+            let x535 = x533 - x534;
+            let x536 = c6 * x83;
+            let x537 = x536 * x104 + x532 * x103;
+            let x538 = x87 - x537;
+            let x539 = c7 * x82;
+            let x540 = x539 - s7 * x536;
+            let x541 = (x540 * x132).value();
+            let x542 = (x532 * x135).value();
+            let x543 = qd6 * x536 + s6 * x88;
+            let x544 = s7 * x82;
+            let x545 = x544 + c7 * x536;
+            let x546 = x545 * x132 - x540 * x131;
+            let x547 = x543 - x546;
+            let x548 = k111 * (x542 + x541) - k10 * x547;
+            let x549 = x543 + x546;
+            let x550 = (x545 * x131).value();
+            let x551 = k112 * (x542 - x550) + k9 * x549;
+            let x552 = c7 * x548 + s7 * x551;
+            let x553 = k113 * x535 + k19 * x538 - x552;
+            let x554 = x87 + x537;
+            let x555 = (x536 * x103).value();
+            let x556 = x534 - x555;
+            let x557 = c6 * x88 - qd6 * x532;
+            let x558 = c7 * x87 - qd7 * x545 - s7 * x557;
+            let x559 = x135 * x545 - x532 * x131;
+            let x560 = x558 - x559;
+            let x561 = s7 * x87 + qd7 * x540 + c7 * x557;
+            let x562 = x135 * x540 + x532 * x132;
+            let x563 = x562 + x561;
+            let x564 = k9 * x560 + k10 * x563;
+            let x565 = k114 * x556 + k18 * x554 + x564;
+            let x566 = k115 * x93 + k30 * x102 - s6 * x565 + c6 * x553;
+            let x567 = x107 * x536 - x82 * x103;
+            let x568 = x567 + x543;
+            let x569 = x107 * x532 - x82 * x104;
+            let x570 = x557 - x569;
+            let x571 = s7 * x548 - c7 * x551;
+            let x572 = k116 * x93 - k29 * x102 + k19 * x570 - k18 * x568 + x571;
+            let x573 = -x187 - s5 * x572 + x186 + c5 * x566;
+            let x574 = k70 * x100 - k72 * x101 + k2 * (c6 * x565 + s6 * x553);
+            let x575 = k1 * (c4 * x573) - k53 * (s4 * x574);
+            let x576 = x185 - c5 * x572 + x184 - s5 * x566;
+            let x577 = k81 * x556 + k8 * x554 + k9 * x215;
+            let x578 = k82 * (x541 - x542) - k11 * x562 + k14 * x549 - k13 * x561
+                + k15 * x560 - k16 * x577;
+            let x579 = k17 * x559 + k83 * (x542 + x550) + k12 * x547 + k15 * x563 - x577;
+            let x580 = k84 * x569 + k85 * (x534 + x533) + k23 * x554 + k22 * x557
+                + k24 * x568 + k19 * x84 - k25 * x571 - s7 * x579 + c7 * x578;
+            let x581 = -k62 * x535 - k7 * x538 + k9 * x216;
+            let x582 = k8 * x568 - k7 * x570 + k9 * x84;
+            let x583 = k11 * x543 + k88 * (x541 + x550) - k13 * x546
+                - k12 * (x559 + x558) - k14 * (x561 - x562) + c7 * x582 + s7 * x581
+                - k16 * (c7 * x581 - s7 * x582);
+            let dtau_dq75 = -x583;
+            let x584 = k26 * x567 + k89 * (x534 + x555) - k21 * x538 - k24 * x570
+                + k18 * x84 - k27 * x571 + x583;
+            let x585 = k90 * x93 - k32 * x94 - k34 * x102 + k33 * x88 + k35 * x101
+                + s6 * x584 - c6 * x580;
+            let x586 = k20 * x87 + k22 * x537 + k91 * (x533 - x555) - k21 * (x543 - x567)
+                - k23 * (x569 + x557) + k18 * x215 - k19 * x216 + k27 * x564 - k25 * x552
+                - c7 * x579 - s7 * x578;
+            let dtau_dq65 = -x586;
+            let x587 = k92 * x93 + k36 * x95 + k31 * x102 + k35 * x100 + x586;
+            let x588 = s5 * x587 + k3 * x576 + x193 + c5 * x585 + x192;
+            let x589 = k118 * x93 - k33 * x102 - k34 * x97 - k31 * x99 + k29 * x84
+                + k30 * x85 - s6 * x580 - c6 * x584;
+            let dtau_dq55 = -x589;
+            let x590 = k2 * x576 + x589;
+            let x591 = c4 * x588 - s4 * x590;
+            let x592 = c5 * x587 - x574 - k3 * x573 - x191 - s5 * x585 + x190;
+            let dtau_dq45 = -x592;
+            let x593 = c4 * x574 + k2 * (s4 * x573) + x592;
+            let dtau_dq35 = k2 * x576 - c4 * x590 - s4 * x588;
             let dtau_dq15 = c2 * dtau_dq35
-                - s2 * (k1 * (s3 * x577 - c3 * x578) - s3 * x595 - c3 * x593);
-            let x596 = s7 * x104;
-            let x597 = (x596 * x132).value();
-            let x598 = (x103 * x135).value();
-            let x599 = c7 * x104;
-            let x600 = x599 * x132 + x596 * x131;
-            let x601 = x108 + x600;
-            let x602 = k46 * (x598 + x597) - k7 * x601;
-            let x603 = x108 - x600;
-            let x604 = (x599 * x131).value();
-            let x605 = k47 * (x598 + x604) + k6 * x603;
-            let x606 = c7 * x602 + s7 * x605;
-            let x607 = k48 * x114 - k15 * x125 - x606;
-            let x608 = qd7 * x599 + s7 * x109;
-            let x609 = x135 * x599 + x103 * x131;
-            let x610 = x609 + x608;
-            let x611 = c7 * x109 - qd7 * x596;
-            let x612 = x135 * x596 + x103 * x132;
-            let x613 = x611 - x612;
-            let x614 = k6 * x610 - k7 * x613;
-            let x615 = k49 * x114 + k14 * x125 + x614;
-            let x616 = s6 * x615 - x174 + x173 - c6 * x607;
-            let x617 = s7 * x602 - c7 * x605;
-            let x618 = k15 * x123 + k14 * x124 - x617;
-            let x619 = c5 * x616 - s5 * x618;
-            let x620 = x172 + c6 * x615 + x171 + s6 * x607;
-            let x621 = s4 * x620 + c4 * x619;
-            let x622 = c5 * x618 + s5 * x616;
-            let x623 = -k59 * x114 - k4 * x125 + x105;
-            let x624 = k60 * (x597 - x598) - k8 * x612 + k11 * x603 + k10 * x611
-                + k12 * x610 + k7 * x623;
-            let x625 = k61 * (x598 - x604) - k13 * x609 + k9 * x601 - k12 * x613
-                + k6 * x623;
-            let x626 = -k62 * x114 - k16 * x115 - k19 * x125 + k18 * x109 - k20 * x124
-                + k5 * x617 + s7 * x625 - c7 * x624;
-            let x627 = k5 * x125 - k63 * x114 + x106;
-            let x628 = k5 * x123 + k4 * x124;
-            let x629 = k8 * x108 + k10 * x600 + k64 * (x597 - x604) + k11 * (x612 + x611)
-                - k9 * (x608 - x609) + k6 * (c7 * x628 + s7 * x627)
-                - k7 * (c7 * x627 - s7 * x628);
-            let dtau_dq76 = -x629;
-            let x630 = k65 * x114 + k21 * x116 - k17 * x125 - k20 * x123 + k4 * x617
-                - x629;
-            let x631 = x177 + c6 * x626 - s6 * x630 + x178;
-            let dtau_dq66 = -k87 * x114 - k18 * x125 + k17 * x122 - k19 * x119
-                + k14 * x105 + k15 * x106 - k4 * x614 + k5 * x606 + s7 * x624
-                + c7 * x625;
-            let x632 = k3 * x622 - s5 * dtau_dq66 + c5 * x631;
-            let dtau_dq56 = x175 - s6 * x626 - c6 * x630 - x176;
-            let x633 = k2 * x622 - dtau_dq56;
-            let x634 = c4 * x632 - s4 * x633;
-            let x635 = -k2 * x620 - c5 * dtau_dq66 + k3 * x619 - s5 * x631;
-            let dtau_dq46 = -x635;
-            let x636 = k2 * (s4 * x619 - c4 * x620) - x635;
-            let dtau_dq36 = k2 * x622 - c4 * x633 - s4 * x632;
+                - s2 * (s3 * x575 - k1 * (c3 * x576) - s3 * x593 - c3 * x591);
+            let x594 = s7 * x104;
+            let x595 = (x594 * x132).value();
+            let x596 = (x103 * x135).value();
+            let x597 = c7 * x104;
+            let x598 = x597 * x132 + x594 * x131;
+            let x599 = x108 + x598;
+            let x600 = k111 * (x596 + x595) - k10 * x599;
+            let x601 = x108 - x598;
+            let x602 = (x597 * x131).value();
+            let x603 = k112 * (x596 + x602) + k9 * x601;
+            let x604 = c7 * x600 + s7 * x603;
+            let x605 = k113 * x114 - k19 * x125 - x604;
+            let x606 = qd7 * x597 + s7 * x109;
+            let x607 = x135 * x597 + x103 * x131;
+            let x608 = x607 + x606;
+            let x609 = c7 * x109 - qd7 * x594;
+            let x610 = x135 * x594 + x103 * x132;
+            let x611 = x609 - x610;
+            let x612 = k9 * x608 - k10 * x611;
+            let x613 = k114 * x114 + k18 * x125 + x612;
+            let x614 = s6 * x613 - x174 + x173 - c6 * x605;
+            let x615 = s7 * x600 - c7 * x603;
+            let x616 = k19 * x123 + k18 * x124 - x615;
+            let x617 = c5 * x614 - s5 * x616;
+            let x618 = x172 + c6 * x613 + x171 + s6 * x605;
+            let x619 = s4 * x618 + c4 * x617;
+            let x620 = c5 * x616 + s5 * x614;
+            let x621 = -k81 * x114 - k8 * x125 + k9 * x105;
+            let x622 = k82 * (x595 - x596) - k11 * x610 + k14 * x601 + k13 * x609
+                + k15 * x608 + k16 * x621;
+            let x623 = k83 * (x596 - x602) - k17 * x607 + k12 * x599 - k15 * x611 + x621;
+            let x624 = -k85 * x114 - k20 * x115 - k23 * x125 + k22 * x109 - k24 * x124
+                + k25 * x615 + s7 * x623 - c7 * x622;
+            let x625 = k7 * x125 - k62 * x114 + k9 * x106;
+            let x626 = k7 * x123 + k8 * x124;
+            let x627 = k11 * x108 + k13 * x598 + k88 * (x595 - x602)
+                + k14 * (x610 + x609) + c7 * x626 - k12 * (x606 - x607) + s7 * x625
+                - k16 * (c7 * x625 - s7 * x626);
+            let dtau_dq76 = -x627;
+            let x628 = k89 * x114 + k26 * x116 - k21 * x125 - k24 * x123 + k27 * x615
+                - x627;
+            let x629 = x177 + c6 * x624 - s6 * x628 + x178;
+            let dtau_dq66 = -k119 * x114 - k22 * x125 + k21 * x122 - k23 * x119
+                + k18 * x105 + k19 * x106 - k27 * x612 + k25 * x604 + c7 * x623
+                + s7 * x622;
+            let x630 = k3 * x620 - s5 * dtau_dq66 + c5 * x629;
+            let dtau_dq56 = x175 - s6 * x624 - c6 * x628 - x176;
+            let x631 = k2 * x620 - dtau_dq56;
+            let x632 = c4 * x630 - s4 * x631;
+            let x633 = -k2 * x618 - c5 * dtau_dq66 + k3 * x617 - s5 * x629;
+            let dtau_dq46 = -x633;
+            let x634 = k2 * (s4 * x617 - c4 * x618) - x633;
+            let dtau_dq36 = k2 * x620 - c4 * x631 - s4 * x630;
             let dtau_dq16 = c2 * dtau_dq36
-                + s2 * (k1 * (c3 * x622 + s3 * x621) - s3 * x636 + c3 * x634);
-            let x637 = k46 * x142 - k7 * x154;
-            let x638 = k47 * x142 + k6 * x154;
-            let x639 = s7 * x638 - c7 * x637 + x159 - x160;
-            let x640 = k7 * x149 + k6 * x150;
-            let x641 = c6 * x639 - s6 * x640;
-            let x642 = s7 * x637 + c7 * x638 + x157 + x158;
-            let x643 = c5 * x641 - s5 * x642;
-            let x644 = c6 * x640 + s6 * x639;
-            let x645 = c4 * x643 - s4 * x644;
-            let x646 = c5 * x642 + s5 * x641;
-            let x647 = k8 * x143 - k60 * x142 + k11 * x154 + k10 * x137 - k12 * x150;
-            let x648 = k61 * x142 + k13 * x144 + k9 * x154 + k12 * x149;
-            let x649 = -c7 * x647 - s7 * x648 + x165 + x166 - k5 * x642;
-            let dtau_dq77 = k88 * x142 + k10 * x154 - k11 * x146 - k9 * x148 + k6 * x133
-                - k7 * x134;
-            let x650 = k4 * x642 - dtau_dq77;
-            let x651 = c6 * x649 + s6 * x650;
-            let dtau_dq67 = k4 * x640 + s7 * x647 - c7 * x648 + x163 + k5 * x639 - x164;
-            let x652 = k3 * x646 - s5 * dtau_dq67 + c5 * x651;
-            let x653 = s6 * x649 - c6 * x650;
-            let dtau_dq57 = -x653;
-            let x654 = k2 * x646 + x653;
-            let x655 = c4 * x652 - s4 * x654;
-            let x656 = k2 * x644 + k3 * x643 - c5 * dtau_dq67 - s5 * x651;
-            let dtau_dq47 = -x656;
-            let x657 = k2 * (c4 * x644 + s4 * x643) - x656;
-            let dtau_dq37 = k2 * x646 - c4 * x654 - s4 * x652;
+                + s2 * (k1 * (c3 * x620 + s3 * x619) - s3 * x634 + c3 * x632);
+            let x635 = k111 * x142 - k10 * x154;
+            let x636 = k112 * x142 + k9 * x154;
+            let x637 = s7 * x636 - c7 * x635 + x159 - x160;
+            let x638 = k10 * x149 + k9 * x150;
+            let x639 = c6 * x637 - s6 * x638;
+            let x640 = s7 * x635 + c7 * x636 + x157 + x158;
+            let x641 = c5 * x639 - s5 * x640;
+            let x642 = c6 * x638 + s6 * x637;
+            let x643 = c4 * x641 - s4 * x642;
+            let x644 = c5 * x640 + s5 * x639;
+            let x645 = k11 * x143 - k82 * x142 + k14 * x154 + k13 * x137 - k15 * x150;
+            let x646 = k83 * x142 + k17 * x144 + k12 * x154 + k15 * x149;
+            let x647 = -c7 * x645 - s7 * x646 + x166 - k25 * x640 + x165;
+            let dtau_dq77 = k120 * x142 + k13 * x154 - k14 * x146 - k12 * x148 - x134
+                + k28 * x133;
+            let x648 = k27 * x640 - dtau_dq77;
+            let x649 = c6 * x647 + s6 * x648;
+            let dtau_dq67 = k27 * x638 + s7 * x645 - c7 * x646 + k25 * x637 - x164
+                + x163;
+            let x650 = k3 * x644 - s5 * dtau_dq67 + c5 * x649;
+            let x651 = s6 * x647 - c6 * x648;
+            let dtau_dq57 = -x651;
+            let x652 = k2 * x644 + x651;
+            let x653 = c4 * x650 - s4 * x652;
+            let x654 = k2 * x642 + k3 * x641 - c5 * dtau_dq67 - s5 * x649;
+            let dtau_dq47 = -x654;
+            let x655 = k2 * (c4 * x642 + s4 * x641) - x654;
+            let dtau_dq37 = k2 * x644 - c4 * x652 - s4 * x650;
             let dtau_dq17 = c2 * dtau_dq37
-                + s2 * (k1 * (c3 * x646 + s3 * x645) - s3 * x657 + c3 * x655);
-            let dtau_dq22 = -k89 * c2 - k90 * s2 + k77 * x13 - k78 * x14 - k91 * x22
-                + k82 * x26 - k1 * (c3 * x299 - s3 * x308) + c3 * x343 - s3 * x341;
-            let dtau_dq23 = x214 + k1 * (-x212 - s3 * x421 + x211 - c3 * x414)
-                + s3 * x446 - c3 * x448 + x213;
-            let dtau_dq24 = -k1 * (c3 * x508 - s3 * x510) - c3 * x532 + s3 * x530;
-            let dtau_dq25 = c3 * x595 - k1 * (s3 * x578 + c3 * x577) - s3 * x593;
-            let dtau_dq26 = k1 * (c3 * x621 - s3 * x622) - c3 * x636 - s3 * x634;
-            let dtau_dq27 = k1 * (c3 * x645 - s3 * x646) - c3 * x657 - s3 * x655;
-            let dtau_dq34 = -x533;
-            let x658 = (x2 * x30).value();
-            let x659 = c2 * x33;
-            let x660 = x659 + x658;
-            let x661 = qd2 * s2;
-            let x662 = x1 * x30 + x2 * x29;
-            let x663 = x661 - x662;
-            let x664 = (x4 * x55).value();
-            let x665 = (x2 * x58).value();
-            let x666 = x664 - x665;
-            let x667 = qd2 * c2;
-            let x668 = s3 * x667;
-            let x669 = x668 + qd3 * x1;
-            let x670 = x3 * x55 + x4 * x54;
-            let x671 = x669 - x670;
-            let x672 = (x6 * x83).value();
-            let x673 = (x4 * x86).value();
-            let x674 = c3 * x667;
-            let x675 = x674 - qd3 * x2;
-            let x676 = c4 * x661 - s4 * x675 - qd4 * x3;
-            let x677 = x5 * x83 - x6 * x82;
-            let x678 = x676 + x677;
-            let x679 = (x8 * x104).value();
-            let x680 = (x6 * x107).value();
-            let x681 = x679 - x680;
-            let x682 = s4 * x661 + c4 * x675 - qd4 * x4;
-            let x683 = c5 * x669 + qd5 * x5 + s5 * x682;
-            let x684 = x7 * x104 + x8 * x103;
-            let x685 = x683 - x684;
-            let x686 = (x10 * x132).value();
-            let x687 = (x8 * x135).value();
-            let x688 = -s5 * x669 - qd5 * x6 + c5 * x682;
-            let x689 = c6 * x676 - qd6 * x7 - s6 * x688;
-            let x690 = x9 * x132 + x10 * x131;
-            let x691 = x689 + x690;
-            let x692 = k46 * (x686 - x687) - k7 * x691;
-            let x693 = x689 - x690;
-            let x694 = (x9 * x131).value();
-            let x695 = k6 * x693 - k47 * (x687 - x694);
-            let x696 = c7 * x692 + s7 * x695;
-            let x697 = k48 * x681 + k15 * x685 + x696;
-            let x698 = x683 + x684;
-            let x699 = (x7 * x103).value();
-            let x700 = x680 - x699;
-            let x701 = s6 * x676 - qd6 * x8 + c6 * x688;
-            let x702 = c7 * x683 - qd7 * x9 - s7 * x701;
-            let x703 = x9 * x135 - x8 * x131;
-            let x704 = x702 - x703;
-            let x705 = s7 * x683 - qd7 * x10 + c7 * x701;
-            let x706 = x10 * x135 - x8 * x132;
-            let x707 = x705 - x706;
-            let x708 = k6 * x704 + k7 * x707;
-            let x709 = k49 * x700 + k14 * x698 + x708;
-            let x710 = k50 * (x672 - x673) - k23 * x678 - s6 * x709 + c6 * x697;
-            let x711 = x676 - x677;
-            let x712 = (x5 * x82).value();
-            let x713 = x7 * x107 - x6 * x103;
-            let x714 = x689 - x713;
-            let x715 = x8 * x107 - x6 * x104;
-            let x716 = x701 - x715;
-            let x717 = s7 * x692 - c7 * x695;
-            let x718 = k22 * x711 - k51 * (x673 + x712) - k14 * x714 - k15 * x716 + x717;
-            let x719 = s5 * x718 + c5 * x710;
-            let x720 = k52 * x666 + k31 * x671 - x719;
-            let x721 = x669 + x670;
-            let x722 = (x3 * x54).value();
-            let x723 = x665 - x722;
-            let x724 = x5 * x86 + x4 * x82;
-            let x725 = x683 + x724;
-            let x726 = x6 * x86 - x4 * x83;
-            let x727 = x688 - x726;
-            let x728 = k22 * x725 - k23 * x727 - c6 * x709 - s6 * x697;
-            let x729 = k53 * x723 + k30 * x721 + x728;
-            let x730 = k54 * x660 - k39 * x663 + s4 * x729 - c4 * x720;
-            let x731 = x661 + x662;
-            let x732 = (x1 * x29).value();
-            let x733 = x3 * x58 - x2 * x54;
-            let x734 = x676 - x733;
-            let x735 = x4 * x58 - x2 * x55;
-            let x736 = x682 - x735;
-            let x737 = s5 * x710 - c5 * x718;
-            let x738 = k30 * x734 + k31 * x736 - x737;
-            let x739 = k55 * (x659 + x732) + k38 * x731 - x738;
-            let x740 = s2 * x12 + c2 * x11;
-            let x741 = c2 * x12;
-            let x742 = s2 * x11;
-            let x743 = x2 * x33 + c2 * x30;
-            let x744 = x1 * x33 + c2 * x29;
-            let x745 = x669 + x744;
-            let x746 = k56 * x674 + k1 * (s3 * x740);
-            let x747 = k2 * x731 - x746;
-            let x748 = k56 * x742 + k2 * x745;
-            let x749 = k56 * x668 - k1 * (c3 * x740);
-            let x750 = k57 * x660 - x749;
-            let x751 = c4 * x748 - s4 * x750;
-            let x752 = k58 * x723 + k2 * x721 - x751;
-            let x753 = k2 * x734 - x747 + k3 * x736;
-            let x754 = c4 * x750 + s4 * x748;
-            let x755 = k57 * x666 + k3 * x671 - x754;
-            let x756 = c5 * x753 - s5 * x755;
-            let x757 = c5 * x755 + s5 * x753;
-            let x758 = c6 * x752 - s6 * x757;
-            let x759 = k59 * x700 + k4 * x698 - x758;
-            let x760 = k10 * x705 + k60 * (x687 + x686) - k8 * x706 + k11 * x693
-                - k12 * x704 + k7 * x759;
-            let x761 = -k13 * x703 - k61 * (x687 + x694) + k9 * x691 - k12 * x707
-                + k6 * x759;
-            let x762 = k18 * x701 + k16 * x715 + k62 * (x680 + x679) + k19 * x698
-                - k20 * x714 + k15 * x756 + k5 * x717 + s7 * x761 - c7 * x760;
-            let x763 = s6 * x752 + c6 * x757;
-            let x764 = k63 * x681 + k5 * x685 - x763;
-            let x765 = k4 * x714 + k5 * x716 - x756;
-            let dtau_dqd71 = k8 * x689 + k10 * x690 + k64 * (x686 - x694)
-                + k9 * (x702 + x703) + k11 * (x705 + x706) + k6 * (c7 * x765 + s7 * x764)
-                - k7 * (c7 * x764 - s7 * x765);
-            let x766 = -k21 * x713 - k65 * (x680 + x699) + k17 * x685 + k20 * x716
-                - k14 * x756 - k4 * x717 + dtau_dqd71;
-            let x767 = k26 * x688 + k66 * (x673 + x672) - k25 * x726 + k28 * x725
-                - k27 * x711 - k23 * x752 - c6 * x762 - s6 * x766;
-            let x768 = k16 * x683 + k18 * x684 + k67 * (x679 - x699)
-                + k17 * (x689 + x713) - k19 * (x701 + x715) - k14 * x758 - k15 * x763
-                + k4 * x708 + k5 * x696 + c7 * x761 + s7 * x760;
-            let dtau_dqd61 = -x768;
-            let x769 = k68 * (x673 - x712) - k29 * x724 + k24 * x678 - k28 * x727
-                - k22 * x752 - x768;
-            let x770 = k34 * x682 + k69 * (x665 + x664) - k33 * x735 + k35 * x721
-                + k36 * x734 - k31 * x747 - k3 * x737 - s5 * x769 + c5 * x767;
-            let x771 = k25 * x676 + k26 * x677 + k70 * (x672 + x712)
-                - k24 * (x683 - x724) - k27 * (x688 + x726) + k22 * x756 + k23 * x757
-                + c6 * x766 - s6 * x762;
-            let dtau_dqd51 = -x771;
-            let x772 = k37 * x733 - k71 * (x665 + x722) + k32 * x671 + k30 * x747
-                - k36 * x736 + k2 * x737 - x771;
-            let x773 = k92 * x742 + k43 * x675 + k72 * (x658 - x659) - k40 * x743
-                + k44 * x745 - k41 * x731 + s4 * x772 + c4 * x770;
-            let x774 = k33 * x669 + k73 * (x664 - x722) - k34 * x670
-                + k35 * (x682 + x735) - k32 * (x676 + x733) - k30 * x751 - k31 * x754
-                + k2 * x728 - k3 * x719 - c5 * x769 - s5 * x767;
-            let dtau_dqd41 = -x774;
-            let x775 = k93 * x742 + k45 * x744 - k74 * (x659 - x732) + k42 * x663
-                + k44 * (x675 - x743) + x774 - k2 * (c4 * x729 + s4 * x720);
-            let x776 = k40 * x661 - k43 * x662 - k75 * (x658 - x732) + k39 * x749
-                + k42 * (x669 - x744) - k38 * x746 - k41 * (x675 + x743) - k2 * x738
-                - c4 * x772 + s4 * x770;
-            let dtau_dqd31 = -x776;
+                + s2 * (k1 * (c3 * x644 + s3 * x643) - s3 * x655 + c3 * x653);
+            let dtau_dq22 = -k121 * c2 - k122 * s2 + k102 * x13 - k103 * x14 - k123 * x22
+                + k108 * x26 + s3 * x306 + c3 * x341 - c3 * x297 - s3 * x339;
+            let dtau_dq23 = -x210 - s3 * x419 + x209 + x212 - c3 * x412 - c3 * x446
+                + x211 + s3 * x444;
+            let dtau_dq24 = k1 * (s3 * x508) - c3 * x506 - c3 * x530 + s3 * x528;
+            let dtau_dq25 = -k1 * (s3 * x576) - c3 * x575 + c3 * x593 - s3 * x591;
+            let dtau_dq26 = k1 * (c3 * x619 - s3 * x620) - c3 * x634 - s3 * x632;
+            let dtau_dq27 = k1 * (c3 * x643 - s3 * x644) - c3 * x655 - s3 * x653;
+            let dtau_dq34 = -x531;
+            let x656 = (x2 * x30).value();
+            let x657 = c2 * x33;
+            let x658 = x657 + x656;
+            let x659 = qd2 * s2;
+            let x660 = x1 * x30 + x2 * x29;
+            let x661 = x659 - x660;
+            let x662 = (x4 * x55).value();
+            let x663 = (x2 * x58).value();
+            let x664 = x662 - x663;
+            let x665 = qd2 * c2;
+            let x666 = s3 * x665;
+            let x667 = x666 + qd3 * x1;
+            let x668 = x3 * x55 + x4 * x54;
+            let x669 = x667 - x668;
+            let x670 = (x6 * x83).value();
+            let x671 = (x4 * x86).value();
+            let x672 = c3 * x665;
+            let x673 = x672 - qd3 * x2;
+            let x674 = c4 * x659 - s4 * x673 - qd4 * x3;
+            let x675 = x5 * x83 - x6 * x82;
+            let x676 = x674 + x675;
+            let x677 = (x8 * x104).value();
+            let x678 = (x6 * x107).value();
+            let x679 = x677 - x678;
+            let x680 = s4 * x659 + c4 * x673 - qd4 * x4;
+            let x681 = c5 * x667 + qd5 * x5 + s5 * x680;
+            let x682 = x7 * x104 + x8 * x103;
+            let x683 = x681 - x682;
+            let x684 = (x10 * x132).value();
+            let x685 = (x8 * x135).value();
+            let x686 = -s5 * x667 - qd5 * x6 + c5 * x680;
+            let x687 = c6 * x674 - qd6 * x7 - s6 * x686;
+            let x688 = x9 * x132 + x10 * x131;
+            let x689 = x687 + x688;
+            let x690 = k62 * (x684 - x685) - k4 * x689;
+            let x691 = x687 - x688;
+            let x692 = (x9 * x131).value();
+            let x693 = k8 * x691 - k63 * (x685 - x692);
+            let x694 = c7 * x690 + s7 * x693;
+            let x695 = k64 * x679 + k65 * x683 + k66 * x694;
+            let x696 = x681 + x682;
+            let x697 = (x7 * x103).value();
+            let x698 = x678 - x697;
+            let x699 = s6 * x674 - qd6 * x8 + c6 * x686;
+            let x700 = c7 * x681 - qd7 * x9 - s7 * x699;
+            let x701 = x9 * x135 - x8 * x131;
+            let x702 = x700 - x701;
+            let x703 = s7 * x681 - qd7 * x10 + c7 * x699;
+            let x704 = x10 * x135 - x8 * x132;
+            let x705 = x703 - x704;
+            let x706 = k8 * x702 + k4 * x705;
+            let x707 = k67 * x698 + k68 * x696 + k66 * x706;
+            let x708 = k69 * (x670 - x671) - k70 * x676 - s6 * x707 + c6 * x695;
+            let x709 = x674 - x675;
+            let x710 = (x5 * x82).value();
+            let x711 = x7 * x107 - x6 * x103;
+            let x712 = x687 - x711;
+            let x713 = x8 * x107 - x6 * x104;
+            let x714 = x699 - x713;
+            let x715 = s7 * x690 - c7 * x693;
+            let x716 = k72 * x709 - k71 * (x671 + x710) - k73 * x712 - k65 * x714
+                + k66 * x715;
+            let x717 = s5 * x716 + c5 * x708;
+            let x718 = k74 * x664 + k42 * x669 - x717;
+            let x719 = x667 + x668;
+            let x720 = (x3 * x54).value();
+            let x721 = x663 - x720;
+            let x722 = x5 * x86 + x4 * x82;
+            let x723 = x681 + x722;
+            let x724 = x6 * x86 - x4 * x83;
+            let x725 = x686 - x724;
+            let x726 = k72 * x723 - k70 * x725 - c6 * x707 - s6 * x695;
+            let x727 = k75 * x721 + k41 * x719 + x726;
+            let x728 = k76 * x658 - k51 * x661 - k53 * (c4 * x718 - s4 * x727);
+            let x729 = x659 + x660;
+            let x730 = (x1 * x29).value();
+            let x731 = x3 * x58 - x2 * x54;
+            let x732 = x674 - x731;
+            let x733 = x4 * x58 - x2 * x55;
+            let x734 = x680 - x733;
+            let x735 = s5 * x708 - c5 * x716;
+            let x736 = k41 * x732 + k42 * x734 - x735;
+            let x737 = k77 * (x657 + x730) + k50 * x729 - k53 * x736;
+            let x738 = s2 * x12 + c2 * x11;
+            let x739 = c2 * x12;
+            let x740 = s2 * x11;
+            let x741 = x2 * x33 + c2 * x30;
+            let x742 = x1 * x33 + c2 * x29;
+            let x743 = x667 + x742;
+            let x744 = k78 * x672 + k1 * (s3 * x738);
+            let x745 = k2 * x729 - x744;
+            let x746 = k78 * x740 + k2 * x743;
+            let x747 = k78 * x666 - k1 * (c3 * x738);
+            let x748 = k79 * x658 - x747;
+            let x749 = c4 * x746 - s4 * x748;
+            let x750 = k80 * x721 + k2 * x719 - x749;
+            let x751 = k2 * x732 - x745 + k3 * x734;
+            let x752 = c4 * x748 + s4 * x746;
+            let x753 = k79 * x664 + k3 * x669 - x752;
+            let x754 = c5 * x751 - s5 * x753;
+            let x755 = c5 * x753 + s5 * x751;
+            let x756 = c6 * x750 - s6 * x755;
+            let x757 = k81 * x698 + k8 * x696 - k9 * x756;
+            let x758 = k13 * x703 + k82 * (x685 + x684) - k11 * x704 + k14 * x691
+                - k15 * x702 + k16 * x757;
+            let x759 = -k17 * x701 - k83 * (x685 + x692) + k12 * x689 - k15 * x705
+                + x757;
+            let x760 = k22 * x699 + k84 * x713 + k85 * (x678 + x677) + k23 * x696
+                - k24 * x712 + k19 * x754 + k86 * x715 + s7 * x759 - c7 * x758;
+            let x761 = s6 * x750 + c6 * x755;
+            let x762 = k62 * x679 + k7 * x683 - k87 * x761;
+            let x763 = k8 * x712 + k7 * x714 - k9 * x754;
+            let dtau_dqd71 = k11 * x687 + k13 * x688 + k88 * (x684 - x692)
+                + k12 * (x700 + x701) + k14 * (x703 + x704) + c7 * x763 + s7 * x762
+                - k16 * (c7 * x762 - s7 * x763);
+            let x764 = -k26 * x711 - k89 * (x678 + x697) + k21 * x683 + k24 * x714
+                - k18 * x754 - x715 + dtau_dqd71;
+            let x765 = k33 * x686 + k90 * (x671 + x670) - k32 * x724 + k35 * x723
+                - k34 * x709 - k30 * x750 - c6 * x760 - s6 * x764;
+            let x766 = k20 * x681 + k22 * x682 + k91 * (x677 - x697)
+                + k21 * (x687 + x711) - k23 * (x699 + x713) + x706 - k18 * x756
+                - k19 * x761 + k86 * x694 + c7 * x759 + s7 * x758;
+            let dtau_dqd61 = -x766;
+            let x767 = k92 * (x671 - x710) - k36 * x722 + k31 * x676 - k35 * x725
+                - k29 * x750 - x766;
+            let x768 = k45 * x680 + k93 * (x663 + x662) - k44 * x733 + k46 * x719
+                + k47 * x732 - k40 * x745 - s5 * x767 - k94 * x735 + c5 * x765;
+            let x769 = k32 * x674 + k33 * x675 + k95 * (x670 + x710)
+                - k31 * (x681 - x722) - k34 * (x686 + x724) + k29 * x754 + k30 * x755
+                + c6 * x764 - s6 * x760;
+            let dtau_dqd51 = -x769;
+            let x770 = k48 * x731 - k96 * (x663 + x720) + k43 * x669 + k38 * x745
+                - k47 * x734 + x735 - x769;
+            let x771 = k77 * x740 + k58 * x673 + k97 * (x656 - x657) - k54 * x741
+                + k59 * x743 - k56 * x729 + s4 * x770 + c4 * x768;
+            let x772 = k44 * x667 + k98 * (x662 - x720) - k45 * x668
+                + k46 * (x680 + x733) - k43 * (x674 + x731) - k38 * x749 - k40 * x752
+                + x726 - c5 * x767 - k94 * x717 - s5 * x765;
+            let dtau_dqd41 = -x772;
+            let x773 = k76 * x740 + k61 * x742 - k99 * (x657 - x730) + k57 * x661
+                + k59 * (x673 - x741) - c4 * x727 - s4 * x718 + x772;
+            let x774 = k54 * x659 - k58 * x660 - k100 * (x656 - x730) + k55 * x747
+                + k57 * (x667 - x742) - k60 * x744 - k56 * (x673 + x741) - x736
+                - c4 * x770 + s4 * x768;
+            let dtau_dqd31 = -x774;
             let dtau_dqd11 = s2
-                * (k94 * x661 + k95 * x667 - k83 * x741 - k78 * x740
-                    - k1 * (c3 * x739 + s3 * x730) + c3 * x773 + s3 * x775)
-                - c2 * (k76 * x661 + k94 * x667 - k80 * x742 - k77 * x740 + x776);
-            let x777 = c3 * x30;
-            let x778 = s3 * x30 - c3 * x29;
-            let x779 = x11 + x778;
-            let x780 = s3 * s4;
-            let x781 = (x780 * x55).value();
-            let x782 = c3 * x58;
-            let x783 = x782 + x781;
-            let x784 = x219 - qd3 * s3;
-            let x785 = c4 * s3;
-            let x786 = x785 * x55 + x780 * x54;
-            let x787 = x784 + x786;
-            let x788 = c3 * c5 - s5 * x785;
-            let x789 = (x788 * x83).value();
-            let x790 = (x780 * x86).value();
-            let x791 = x223 - qd3 * c3;
-            let x792 = x226 + qd4 * x785 - s4 * x791;
-            let x793 = c3 * s5 + c5 * x785;
-            let x794 = x793 * x83 + x788 * x82;
-            let x795 = x792 - x794;
-            let x796 = c6 * x780 + s6 * x793;
-            let x797 = (x796 * x104).value();
-            let x798 = (x788 * x107).value();
-            let x799 = x798 + x797;
-            let x800 = x232 + qd4 * x780 + c4 * x791;
-            let x801 = c5 * x784 - qd5 * x793 + s5 * x800;
-            let x802 = c6 * x793 - s6 * x780;
-            let x803 = x802 * x104 + x796 * x103;
-            let x804 = x801 + x803;
-            let x805 = c7 * x788 + s7 * x802;
-            let x806 = (x805 * x132).value();
-            let x807 = (x796 * x135).value();
-            let x808 = -s5 * x784 - qd5 * x788 + c5 * x800;
-            let x809 = c6 * x792 + qd6 * x802 - s6 * x808;
-            let x810 = c7 * x802 - s7 * x788;
-            let x811 = x810 * x132 + x805 * x131;
-            let x812 = x809 - x811;
-            let x813 = k46 * (x806 - x807) + k7 * x812;
-            let x814 = x809 + x811;
-            let x815 = (x810 * x131).value();
-            let x816 = k47 * (x807 - x815) + k6 * x814;
-            let x817 = c7 * x813 - s7 * x816;
-            let x818 = k48 * x799 - k15 * x804 + x817;
-            let x819 = x801 - x803;
-            let x820 = (x802 * x103).value();
-            let x821 = x798 + x820;
-            let x822 = s6 * x792 + qd6 * x796 + c6 * x808;
-            let x823 = c7 * x801 + qd7 * x810 - s7 * x822;
-            let x824 = x810 * x135 - x796 * x131;
-            let x825 = x823 + x824;
-            let x826 = s7 * x801 + qd7 * x805 + c7 * x822;
-            let x827 = x805 * x135 - x796 * x132;
-            let x828 = x826 + x827;
-            let x829 = k6 * x825 + k7 * x828;
-            let x830 = k49 * x821 + k14 * x819 + x829;
-            let x831 = k50 * (x790 + x789) - k23 * x795 - s6 * x830 - c6 * x818;
-            let x832 = x792 + x794;
-            let x833 = (x793 * x82).value();
-            let x834 = x802 * x107 + x788 * x103;
-            let x835 = x809 + x834;
-            let x836 = x796 * x107 + x788 * x104;
-            let x837 = x822 + x836;
-            let x838 = s7 * x813 + c7 * x816;
-            let x839 = k51 * (x790 + x833) + k22 * x832 - k14 * x835 - k15 * x837 - x838;
-            let x840 = s5 * x839 + c5 * x831;
-            let x841 = k52 * x783 - k31 * x787 + x840;
-            let x842 = x784 - x786;
-            let x843 = (x785 * x54).value();
-            let x844 = x782 + x843;
-            let x845 = x793 * x86 + x780 * x82;
-            let x846 = x801 - x845;
-            let x847 = x788 * x86 + x780 * x83;
-            let x848 = x808 - x847;
-            let x849 = k22 * x846 - k23 * x848 - c6 * x830 + s6 * x818;
-            let x850 = k53 * x844 + k30 * x842 + x849;
-            let x851 = k54 * x777 - k39 * x779 + s4 * x850 + c4 * x841;
-            let x852 = x11 - x778;
-            let x853 = s3 * x29;
-            let x854 = x785 * x58 + c3 * x54;
-            let x855 = x792 + x854;
-            let x856 = x780 * x58 + c3 * x55;
-            let x857 = x800 + x856;
-            let x858 = s5 * x831 - c5 * x839;
-            let x859 = k30 * x855 + k31 * x857 - x858;
-            let x860 = k38 * x852 - k55 * x853 - x859;
-            let x861 = c3 * x33;
-            let x862 = s3 * x33;
-            let x863 = x784 - x862;
-            let x864 = k56 * x223 - k2 * x852;
-            let x865 = k56 * qd2 + k2 * x863;
-            let x866 = k56 * x219 - k57 * x777;
-            let x867 = c4 * x865 + s4 * x866;
-            let x868 = k58 * x844 - x867 + k2 * x842;
-            let x869 = x864 + k2 * x855 + k3 * x857;
-            let x870 = c4 * x866 - s4 * x865;
-            let x871 = k57 * x783 - x870 - k3 * x787;
-            let x872 = s5 * x871 + c5 * x869;
-            let x873 = c5 * x871 - s5 * x869;
-            let x874 = c6 * x868 + s6 * x873;
-            let x875 = k59 * x821 + k4 * x819 - x874;
-            let x876 = k10 * x826 + k8 * x827 - k60 * (x807 + x806) + k11 * x814
-                - k12 * x825 + k7 * x875;
-            let x877 = k13 * x824 + k61 * (x807 + x815) + k9 * x812 - k12 * x828
-                + k6 * x875;
-            let x878 = k18 * x822 - k16 * x836 - k62 * (x797 - x798) + k19 * x819
-                - k20 * x835 + k15 * x872 + s7 * x877 - k5 * x838 - c7 * x876;
-            let x879 = c6 * x873 - s6 * x868;
-            let x880 = k63 * x799 - k5 * x804 - x879;
-            let x881 = k4 * x835 + k5 * x837 - x872;
-            let dtau_dqd72 = k8 * x809 - k10 * x811 - k64 * (x806 - x815)
-                + k9 * (x823 - x824) + k11 * (x826 - x827) + k7 * (s7 * x881 + c7 * x880)
-                + k6 * (c7 * x881 - s7 * x880);
-            let x882 = k21 * x834 - k65 * (x798 - x820) + k17 * x804 + k20 * x837
-                - k14 * x872 + k4 * x838 + dtau_dqd72;
-            let x883 = k26 * x808 + k66 * (x789 - x790) - k25 * x847 + k28 * x846
-                - k27 * x832 - k23 * x868 - c6 * x878 - s6 * x882;
-            let x884 = k16 * x801 - k18 * x803 - k67 * (x797 - x820)
-                + k17 * (x809 - x834) - k19 * (x822 - x836) + k15 * x879 - k14 * x874
-                + k4 * x829 + c7 * x877 - k5 * x817 + s7 * x876;
-            let dtau_dqd62 = -x884;
-            let x885 = k29 * x845 - k68 * (x790 - x833) + k24 * x795 - k28 * x848
-                - k22 * x868 - x884;
-            let x886 = k34 * x800 + k33 * x856 - k69 * (x781 - x782) + k35 * x842
-                + k36 * x855 + k31 * x864 - k3 * x858 - s5 * x885 + c5 * x883;
-            let x887 = k25 * x792 + k70 * (x789 - x833) - k26 * x794
-                - k24 * (x801 + x845) - k27 * (x808 + x847) + k22 * x872 - k23 * x873
-                + c6 * x882 - s6 * x878;
-            let dtau_dqd52 = -x887;
-            let x888 = -k37 * x854 - k71 * (x782 - x843) + k32 * x787 - k36 * x857
-                - k30 * x864 + k2 * x858 - x887;
-            let x889 = k92 * qd2 + k43 * x791 - k40 * x861 + k72 * x777 + k44 * x863
-                - k41 * x852 + s4 * x888 + c4 * x886;
-            let x890 = k33 * x784 + k34 * x786 - k73 * (x781 - x843) + k31 * x870
-                + k35 * (x800 - x856) - k30 * x867 - k32 * (x792 - x854) + k2 * x849
-                - k3 * x840 - c5 * x885 - s5 * x883;
-            let dtau_dqd42 = -x890;
-            let x891 = k93 * qd2 - k45 * x862 + k44 * (x791 - x861) - k74 * x853
-                + k42 * x779 + k2 * (s4 * x841 - c4 * x850) + x890;
-            let x892 = k40 * x11 + k92 * x219 - k93 * x223 + k42 * (x784 + x862)
-                - k41 * (x791 + x861) + k43 * x778 - k75 * (x777 + x853) - k2 * x859
-                - c4 * x888 + s4 * x886;
-            let dtau_dqd32 = -x892;
+                * (k124 * x659 + k125 * x665 - k109 * x739 - k103 * x738 - c3 * x737
+                    + s3 * x773 + c3 * x771 - s3 * x728)
+                - c2 * (k101 * x659 + k124 * x665 - k106 * x740 - k102 * x738 + x774);
+            let x775 = c3 * x30;
+            let x776 = s3 * x30 - c3 * x29;
+            let x777 = x11 + x776;
+            let x778 = s3 * s4;
+            let x779 = (x778 * x55).value();
+            let x780 = c3 * x58;
+            let x781 = x780 + x779;
+            let x782 = x217 - qd3 * s3;
+            let x783 = c4 * s3;
+            let x784 = x783 * x55 + x778 * x54;
+            let x785 = x782 + x784;
+            let x786 = c3 * c5 - s5 * x783;
+            let x787 = (x786 * x83).value();
+            let x788 = (x778 * x86).value();
+            let x789 = x221 - qd3 * c3;
+            let x790 = x224 + qd4 * x783 - s4 * x789;
+            let x791 = c3 * s5 + c5 * x783;
+            let x792 = x791 * x83 + x786 * x82;
+            let x793 = x790 - x792;
+            let x794 = c6 * x778 + s6 * x791;
+            let x795 = (x794 * x104).value();
+            let x796 = (x786 * x107).value();
+            let x797 = x796 + x795;
+            let x798 = x230 + qd4 * x778 + c4 * x789;
+            let x799 = c5 * x782 - qd5 * x791 + s5 * x798;
+            let x800 = c6 * x791 - s6 * x778;
+            let x801 = x800 * x104 + x794 * x103;
+            let x802 = x799 + x801;
+            let x803 = c7 * x786 + s7 * x800;
+            let x804 = (x803 * x132).value();
+            let x805 = (x794 * x135).value();
+            let x806 = -s5 * x782 - qd5 * x786 + c5 * x798;
+            let x807 = c6 * x790 + qd6 * x800 - s6 * x806;
+            let x808 = c7 * x800 - s7 * x786;
+            let x809 = x808 * x132 + x803 * x131;
+            let x810 = x807 - x809;
+            let x811 = k62 * (x804 - x805) + k4 * x810;
+            let x812 = x807 + x809;
+            let x813 = (x808 * x131).value();
+            let x814 = k63 * (x805 - x813) + k8 * x812;
+            let x815 = c7 * x811 - s7 * x814;
+            let x816 = k64 * x797 - k65 * x802 + k66 * x815;
+            let x817 = x799 - x801;
+            let x818 = (x800 * x103).value();
+            let x819 = x796 + x818;
+            let x820 = s6 * x790 + qd6 * x794 + c6 * x806;
+            let x821 = c7 * x799 + qd7 * x808 - s7 * x820;
+            let x822 = x808 * x135 - x794 * x131;
+            let x823 = x821 + x822;
+            let x824 = s7 * x799 + qd7 * x803 + c7 * x820;
+            let x825 = x803 * x135 - x794 * x132;
+            let x826 = x824 + x825;
+            let x827 = k8 * x823 + k4 * x826;
+            let x828 = k67 * x819 + k68 * x817 + k66 * x827;
+            let x829 = k69 * (x788 + x787) - k70 * x793 - s6 * x828 - c6 * x816;
+            let x830 = x790 + x792;
+            let x831 = (x791 * x82).value();
+            let x832 = x800 * x107 + x786 * x103;
+            let x833 = x807 + x832;
+            let x834 = x794 * x107 + x786 * x104;
+            let x835 = x820 + x834;
+            let x836 = s7 * x811 + c7 * x814;
+            let x837 = k71 * (x788 + x831) + k72 * x830 - k73 * x833 - k65 * x835
+                - k66 * x836;
+            let x838 = s5 * x837 + c5 * x829;
+            let x839 = k74 * x781 - k42 * x785 + x838;
+            let x840 = x782 - x784;
+            let x841 = (x783 * x54).value();
+            let x842 = x780 + x841;
+            let x843 = x791 * x86 + x778 * x82;
+            let x844 = x799 - x843;
+            let x845 = x786 * x86 + x778 * x83;
+            let x846 = x806 - x845;
+            let x847 = k72 * x844 - k70 * x846 - c6 * x828 + s6 * x816;
+            let x848 = k75 * x842 + k41 * x840 + x847;
+            let x849 = k76 * x775 - k51 * x777 + k53 * (s4 * x848 + c4 * x839);
+            let x850 = x11 - x776;
+            let x851 = s3 * x29;
+            let x852 = x783 * x58 + c3 * x54;
+            let x853 = x790 + x852;
+            let x854 = x778 * x58 + c3 * x55;
+            let x855 = x798 + x854;
+            let x856 = s5 * x829 - c5 * x837;
+            let x857 = k41 * x853 + k42 * x855 - x856;
+            let x858 = k50 * x850 - k77 * x851 - k53 * x857;
+            let x859 = c3 * x33;
+            let x860 = s3 * x33;
+            let x861 = x782 - x860;
+            let x862 = k78 * x221 - k2 * x850;
+            let x863 = k78 * qd2 + k2 * x861;
+            let x864 = k78 * x217 - k79 * x775;
+            let x865 = c4 * x863 + s4 * x864;
+            let x866 = k80 * x842 - x865 + k2 * x840;
+            let x867 = x862 + k2 * x853 + k3 * x855;
+            let x868 = c4 * x864 - s4 * x863;
+            let x869 = k79 * x781 - x868 - k3 * x785;
+            let x870 = s5 * x869 + c5 * x867;
+            let x871 = c5 * x869 - s5 * x867;
+            let x872 = c6 * x866 + s6 * x871;
+            let x873 = k81 * x819 + k8 * x817 - k9 * x872;
+            let x874 = k13 * x824 + k11 * x825 - k82 * (x805 + x804) + k14 * x812
+                - k15 * x823 + k16 * x873;
+            let x875 = k17 * x822 + k83 * (x805 + x813) + k12 * x810 - k15 * x826 + x873;
+            let x876 = k22 * x820 - k84 * x834 - k85 * (x795 - x796) + k23 * x817
+                - k24 * x833 + k19 * x870 + s7 * x875 - k86 * x836 - c7 * x874;
+            let x877 = c6 * x871 - s6 * x866;
+            let x878 = k62 * x797 - k7 * x802 - k87 * x877;
+            let x879 = k8 * x833 + k7 * x835 - k9 * x870;
+            let dtau_dqd72 = k11 * x807 - k13 * x809 - k88 * (x804 - x813)
+                + k12 * (x821 - x822) + k14 * (x824 - x825) + c7 * x879 - s7 * x878
+                + k16 * (s7 * x879 + c7 * x878);
+            let x880 = k26 * x832 - k89 * (x796 - x818) + k21 * x802 + k24 * x835
+                - k18 * x870 + x836 + dtau_dqd72;
+            let x881 = k33 * x806 + k90 * (x787 - x788) - k32 * x845 + k35 * x844
+                - k34 * x830 - k30 * x866 - c6 * x876 - s6 * x880;
+            let x882 = k20 * x799 - k22 * x801 - k91 * (x795 - x818)
+                + k21 * (x807 - x832) - k23 * (x820 - x834) + x827 + k19 * x877
+                - k18 * x872 + c7 * x875 - k86 * x815 + s7 * x874;
+            let dtau_dqd62 = -x882;
+            let x883 = k36 * x843 - k92 * (x788 - x831) + k31 * x793 - k35 * x846
+                - k29 * x866 - x882;
+            let x884 = k45 * x798 + k44 * x854 - k93 * (x779 - x780) + k46 * x840
+                + k47 * x853 + k40 * x862 - s5 * x883 - k94 * x856 + c5 * x881;
+            let x885 = k32 * x790 + k95 * (x787 - x831) - k33 * x792
+                - k31 * (x799 + x843) - k34 * (x806 + x845) + k29 * x870 - k30 * x871
+                + c6 * x880 - s6 * x876;
+            let dtau_dqd52 = -x885;
+            let x886 = -k48 * x852 - k96 * (x780 - x841) + k43 * x785 - k47 * x855
+                - k38 * x862 + x856 - x885;
+            let x887 = k77 * qd2 + k58 * x789 - k54 * x859 + k97 * x775 + k59 * x861
+                - k56 * x850 + s4 * x886 + c4 * x884;
+            let x888 = k44 * x782 + k45 * x784 - k98 * (x779 - x841) + k40 * x868
+                + k46 * (x798 - x854) - k38 * x865 - k43 * (x790 - x852) + x847
+                - c5 * x883 - k94 * x838 - s5 * x881;
+            let dtau_dqd42 = -x888;
+            let x889 = k76 * qd2 - k61 * x860 + k59 * (x789 - x859) - k99 * x851
+                + k57 * x777 - c4 * x848 + s4 * x839 + x888;
+            let x890 = k54 * x11 + k77 * x217 - k76 * x221 + k57 * (x782 + x860)
+                - k56 * (x789 + x859) + k58 * x776 - k100 * (x775 + x851) - x857
+                - c4 * x886 + s4 * x884;
+            let dtau_dqd32 = -x890;
             let dtau_dqd12 = s2
-                * (k83 * qd2 + k94 * x11 + k95 * x12 - k1 * (c3 * x860 + s3 * x851)
-                    + c3 * x889 + s3 * x891)
-                - c2 * (k80 * qd2 + k76 * x11 + k94 * x12 + x892);
-            let x893 = c4 * x55;
-            let x894 = s4 * x55 - c4 * x54;
-            let x895 = x29 + x894;
-            let x896 = s4 * s5;
-            let x897 = (x896 * x83).value();
-            let x898 = c4 * x86;
-            let x899 = qd4 * s4 + x215;
-            let x900 = c5 * s4;
-            let x901 = x900 * x83 - x896 * x82;
-            let x902 = x899 - x901;
-            let x903 = c4 * c6 - s6 * x900;
-            let x904 = (x903 * x104).value();
-            let x905 = (x896 * x107).value();
-            let x906 = x905 + x904;
-            let x907 = qd4 * c4 + x216;
-            let x908 = x350 - qd5 * x900 - s5 * x907;
-            let x909 = c4 * s6 + c6 * x900;
-            let x910 = x909 * x104 - x903 * x103;
-            let x911 = x908 + x910;
-            let x912 = c7 * x896 - s7 * x909;
-            let x913 = (x912 * x132).value();
-            let x914 = (x903 * x135).value();
-            let x915 = x355 - qd5 * x896 + c5 * x907;
-            let x916 = qd6 * x909 + c6 * x899 + s6 * x915;
-            let x917 = s7 * x896 + c7 * x909;
-            let x918 = x917 * x132 - x912 * x131;
-            let x919 = x916 - x918;
-            let x920 = k46 * (x913 - x914) - k7 * x919;
-            let x921 = x916 + x918;
-            let x922 = (x917 * x131).value();
-            let x923 = k6 * x921 - k47 * (x914 + x922);
-            let x924 = c7 * x920 + s7 * x923;
-            let x925 = k48 * x906 + k15 * x911 + x924;
-            let x926 = x908 - x910;
-            let x927 = (x909 * x103).value();
-            let x928 = x905 - x927;
-            let x929 = qd6 * x903 - s6 * x899 + c6 * x915;
-            let x930 = qd7 * x917 + c7 * x908 + s7 * x929;
-            let x931 = x917 * x135 + x903 * x131;
-            let x932 = x930 + x931;
-            let x933 = qd7 * x912 - s7 * x908 + c7 * x929;
-            let x934 = x912 * x135 - x903 * x132;
-            let x935 = x933 + x934;
-            let x936 = k6 * x932 - k7 * x935;
-            let x937 = k14 * x926 - k49 * x928 + x936;
-            let x938 = k50 * (x898 + x897) + k23 * x902 + s6 * x937 - c6 * x925;
-            let x939 = x899 + x901;
-            let x940 = (x900 * x82).value();
-            let x941 = x909 * x107 - x896 * x103;
-            let x942 = x916 + x941;
-            let x943 = x903 * x107 + x896 * x104;
-            let x944 = x929 + x943;
-            let x945 = s7 * x920 - c7 * x923;
-            let x946 = k22 * x939 - k51 * (x898 - x940) + k15 * x944 - k14 * x942 + x945;
-            let x947 = c5 * x938 - s5 * x946;
-            let x948 = k52 * x893 + k31 * x895 + x947;
-            let x949 = x29 - x894;
-            let x950 = s4 * x54;
-            let x951 = x900 * x86 - c4 * x82;
-            let x952 = x908 - x951;
-            let x953 = x896 * x86 + c4 * x83;
-            let x954 = x915 - x953;
-            let x955 = k22 * x952 + k23 * x954 - c6 * x937 - s6 * x925;
-            let x956 = k53 * x950 + k30 * x949 + x955;
-            let x957 = k54 * x33 + s4 * x956 - c4 * x948;
-            let x958 = s4 * x58;
-            let x959 = x899 + x958;
-            let x960 = c4 * x58;
-            let x961 = x907 + x960;
-            let x962 = c5 * x946 + s5 * x938;
-            let x963 = k30 * x959 - k31 * x961 + x962;
-            let x964 = k55 * x33 - x963;
-            let x965 = k57 * x54 - k58 * x950 - k2 * x949;
-            let x966 = k2 * x959 - k3 * x961;
-            let x967 = k3 * x895 - k57 * (x55 - x893);
-            let x968 = c5 * x966 - s5 * x967;
-            let x969 = s5 * x966 + c5 * x967;
-            let x970 = c6 * x965 + s6 * x969;
-            let x971 = k4 * x926 - k59 * x928 + x970;
-            let x972 = k60 * (x914 + x913) - k10 * x933 - k8 * x934 + k11 * x921
-                - k12 * x932 + k7 * x971;
-            let x973 = k13 * x931 - k61 * (x914 - x922) + k9 * x919 + k12 * x935
-                + k6 * x971;
-            let x974 = k16 * x943 - k18 * x929 + k62 * (x904 - x905) + k19 * x926
-                + k15 * x968 - k20 * x942 + k5 * x945 + s7 * x973 - c7 * x972;
-            let x975 = c6 * x969 - s6 * x965;
-            let x976 = k63 * x906 + k5 * x911 - x975;
-            let x977 = k4 * x942 - x968 - k5 * x944;
-            let dtau_dqd73 = k8 * x916 + k64 * (x913 + x922) - k10 * x918
-                + k9 * (x930 - x931) - k11 * (x933 - x934) + k6 * (c7 * x977 + s7 * x976)
-                - k7 * (c7 * x976 - s7 * x977);
-            let x978 = k21 * x941 + k65 * (x905 + x927) + k17 * x911 - k20 * x944
-                - k14 * x968 - k4 * x945 + dtau_dqd73;
-            let x979 = k26 * x915 + k66 * (x897 - x898) - k25 * x953 + k27 * x939
-                - k28 * x952 - k23 * x965 + s6 * x978 + c6 * x974;
-            let x980 = k16 * x908 + k67 * (x904 + x927) - k18 * x910
-                + k17 * (x916 - x941) + k19 * (x929 - x943) + k14 * x970 - k15 * x975
-                + k4 * x936 + k5 * x924 + c7 * x973 + s7 * x972;
-            let dtau_dqd63 = -x980;
-            let x981 = k29 * x951 + k68 * (x898 + x940) + k24 * x902 + k28 * x954
-                + k22 * x965 - x980;
-            let x982 = -k34 * x907 - k33 * x960 + k69 * x893 + k36 * x959 + k35 * x949
-                + k3 * x962 - s5 * x981 - c5 * x979;
-            let x983 = k25 * x899 - k26 * x901 - k70 * (x897 + x940)
-                + k27 * (x915 + x953) - k24 * (x908 + x951) + k22 * x968 + k23 * x969
-                + c6 * x978 - s6 * x974;
-            let dtau_dqd53 = -x983;
-            let x984 = k71 * x950 - k37 * x958 + k36 * x961 + k32 * x895 - k2 * x962
-                - x983;
-            let x985 = k75 * x29 - k72 * x33 - k96 * x30 + s4 * x984 + c4 * x982;
-            let x986 = k33 * x29 - k97 * x54 - k98 * x55 - k32 * (x899 - x958)
-                - k35 * (x907 - x960) + k34 * x894 + k73 * (x893 + x950) + k2 * x955
-                + k3 * x947 - c5 * x981 + s5 * x979;
-            let dtau_dqd43 = -x986;
-            let x987 = k45 * x29 - k74 * x33 - k75 * x30 + x986
-                - k2 * (c4 * x956 + s4 * x948);
-            let dtau_dqd33 = k2 * x963 + c4 * x984 - s4 * x982;
+                * (k109 * qd2 + k124 * x11 + k125 * x12 - c3 * x858 + s3 * x889
+                    + c3 * x887 - s3 * x849)
+                - c2 * (k106 * qd2 + k101 * x11 + k124 * x12 + x890);
+            let x891 = c4 * x55;
+            let x892 = s4 * x55 - c4 * x54;
+            let x893 = x29 + x892;
+            let x894 = s4 * s5;
+            let x895 = (x894 * x83).value();
+            let x896 = c4 * x86;
+            let x897 = qd4 * s4 + x213;
+            let x898 = c5 * s4;
+            let x899 = x898 * x83 - x894 * x82;
+            let x900 = x897 - x899;
+            let x901 = c4 * c6 - s6 * x898;
+            let x902 = (x901 * x104).value();
+            let x903 = (x894 * x107).value();
+            let x904 = x903 + x902;
+            let x905 = qd4 * c4 + x214;
+            let x906 = x348 - qd5 * x898 - s5 * x905;
+            let x907 = c4 * s6 + c6 * x898;
+            let x908 = x907 * x104 - x901 * x103;
+            let x909 = x906 + x908;
+            let x910 = c7 * x894 - s7 * x907;
+            let x911 = (x910 * x132).value();
+            let x912 = (x901 * x135).value();
+            let x913 = x353 - qd5 * x894 + c5 * x905;
+            let x914 = qd6 * x907 + c6 * x897 + s6 * x913;
+            let x915 = s7 * x894 + c7 * x907;
+            let x916 = x915 * x132 - x910 * x131;
+            let x917 = x914 - x916;
+            let x918 = k62 * (x911 - x912) - k4 * x917;
+            let x919 = x914 + x916;
+            let x920 = (x915 * x131).value();
+            let x921 = k8 * x919 - k63 * (x912 + x920);
+            let x922 = c7 * x918 + s7 * x921;
+            let x923 = k64 * x904 + k65 * x909 + k66 * x922;
+            let x924 = x906 - x908;
+            let x925 = (x907 * x103).value();
+            let x926 = x903 - x925;
+            let x927 = qd6 * x901 - s6 * x897 + c6 * x913;
+            let x928 = qd7 * x915 + c7 * x906 + s7 * x927;
+            let x929 = x915 * x135 + x901 * x131;
+            let x930 = x928 + x929;
+            let x931 = qd7 * x910 - s7 * x906 + c7 * x927;
+            let x932 = x910 * x135 - x901 * x132;
+            let x933 = x931 + x932;
+            let x934 = k8 * x930 - k4 * x933;
+            let x935 = k68 * x924 - k67 * x926 + k66 * x934;
+            let x936 = k69 * (x896 + x895) + k70 * x900 + s6 * x935 - c6 * x923;
+            let x937 = x897 + x899;
+            let x938 = (x898 * x82).value();
+            let x939 = x907 * x107 - x894 * x103;
+            let x940 = x914 + x939;
+            let x941 = x901 * x107 + x894 * x104;
+            let x942 = x927 + x941;
+            let x943 = s7 * x918 - c7 * x921;
+            let x944 = k72 * x937 - k71 * (x896 - x938) + k65 * x942 - k73 * x940
+                + k66 * x943;
+            let x945 = c5 * x936 - s5 * x944;
+            let x946 = k74 * x891 + k42 * x893 + x945;
+            let x947 = x29 - x892;
+            let x948 = s4 * x54;
+            let x949 = x898 * x86 - c4 * x82;
+            let x950 = x906 - x949;
+            let x951 = x894 * x86 + c4 * x83;
+            let x952 = x913 - x951;
+            let x953 = k72 * x950 + k70 * x952 - c6 * x935 - s6 * x923;
+            let x954 = k75 * x948 + k41 * x947 + x953;
+            let x955 = k76 * x33 - k53 * (c4 * x946 - s4 * x954);
+            let x956 = s4 * x58;
+            let x957 = x897 + x956;
+            let x958 = c4 * x58;
+            let x959 = x905 + x958;
+            let x960 = c5 * x944 + s5 * x936;
+            let x961 = k41 * x957 - k42 * x959 + x960;
+            let x962 = k77 * x33 - k53 * x961;
+            let x963 = k79 * x54 - k80 * x948 - k2 * x947;
+            let x964 = k2 * x957 - k3 * x959;
+            let x965 = k3 * x893 - k79 * (x55 - x891);
+            let x966 = c5 * x964 - s5 * x965;
+            let x967 = s5 * x964 + c5 * x965;
+            let x968 = c6 * x963 + s6 * x967;
+            let x969 = k8 * x924 - k81 * x926 + k9 * x968;
+            let x970 = k82 * (x912 + x911) - k13 * x931 - k11 * x932 + k14 * x919
+                - k15 * x930 + k16 * x969;
+            let x971 = k17 * x929 - k83 * (x912 - x920) + k12 * x917 + k15 * x933 + x969;
+            let x972 = k84 * x941 - k22 * x927 + k85 * (x902 - x903) + k23 * x924
+                + k19 * x966 - k24 * x940 + k86 * x943 + s7 * x971 - c7 * x970;
+            let x973 = c6 * x967 - s6 * x963;
+            let x974 = k62 * x904 + k7 * x909 - k87 * x973;
+            let x975 = k8 * x940 - k7 * x942 - k9 * x966;
+            let dtau_dqd73 = k11 * x914 + k88 * (x911 + x920) - k13 * x916
+                + k12 * (x928 - x929) - k14 * (x931 - x932) + c7 * x975 + s7 * x974
+                - k16 * (c7 * x974 - s7 * x975);
+            let x976 = k26 * x939 + k89 * (x903 + x925) + k21 * x909 - k24 * x942
+                - k18 * x966 - x943 + dtau_dqd73;
+            let x977 = k33 * x913 + k90 * (x895 - x896) - k32 * x951 + k34 * x937
+                - k35 * x950 - k30 * x963 + c6 * x972 + s6 * x976;
+            let x978 = k20 * x906 + k91 * (x902 + x925) - k22 * x908
+                + k21 * (x914 - x939) + k23 * (x927 - x941) + k18 * x968 - k19 * x973
+                + x934 + k86 * x922 + c7 * x971 + s7 * x970;
+            let dtau_dqd63 = -x978;
+            let x979 = k36 * x949 + k92 * (x896 + x938) + k31 * x900 + k35 * x952
+                + k29 * x963 - x978;
+            let x980 = -k45 * x905 - k44 * x958 + k93 * x891 + k47 * x957 + k46 * x947
+                - s5 * x979 + k94 * x960 - c5 * x977;
+            let x981 = k32 * x897 - k33 * x899 - k95 * (x895 + x938)
+                + k34 * (x913 + x951) - k31 * (x906 + x949) + k29 * x966 + k30 * x967
+                + c6 * x976 - s6 * x972;
+            let dtau_dqd53 = -x981;
+            let x982 = k96 * x948 - k48 * x956 + k47 * x959 + k43 * x893 - x960 - x981;
+            let x983 = k100 * x29 - k97 * x33 - k126 * x30 + s4 * x982 + c4 * x980;
+            let x984 = k44 * x29 - k74 * x54 - k75 * x55 - k43 * (x897 - x956)
+                - k46 * (x905 - x958) + k45 * x892 + k98 * (x891 + x948) + x953
+                - c5 * x979 + k94 * x945 + s5 * x977;
+            let dtau_dqd43 = -x984;
+            let x985 = k61 * x29 - k99 * x33 - k100 * x30 - c4 * x954 - s4 * x946 + x984;
+            let dtau_dqd33 = x961 + c4 * x982 - s4 * x980;
             let dtau_dqd13 = c2 * dtau_dqd33
-                - s2 * (k1 * (c3 * x964 + s3 * x957) - c3 * x985 - s3 * x987);
-            let x988 = c5 * x83;
-            let x989 = s5 * x83 + c5 * x82;
-            let x990 = x54 - x989;
-            let x991 = s5 * s6;
-            let x992 = (x991 * x104).value();
-            let x993 = c5 * x107;
-            let x994 = x993 + x992;
-            let x995 = x449 - qd5 * s5;
-            let x996 = c6 * s5;
-            let x997 = x996 * x104 + x991 * x103;
-            let x998 = x995 + x997;
-            let x999 = c5 * c7 + s7 * x996;
-            let x1000 = (x999 * x132).value();
-            let x1001 = (x991 * x135).value();
-            let x1002 = x452 - qd5 * c5;
-            let x1003 = qd6 * x996 + x455 - s6 * x1002;
-            let x1004 = c7 * x996 - c5 * s7;
-            let x1005 = x1004 * x132 + x999 * x131;
-            let x1006 = x1003 - x1005;
-            let x1007 = k46 * (x1000 - x1001) + k7 * x1006;
-            let x1008 = x1003 + x1005;
-            let x1009 = (x1004 * x131).value();
-            let x1010 = k47 * (x1001 - x1009) + k6 * x1008;
-            let x1011 = c7 * x1007 - s7 * x1010;
-            let x1012 = k48 * x994 - k15 * x998 + x1011;
-            let x1013 = x995 - x997;
-            let x1014 = (x996 * x103).value();
-            let x1015 = x993 + x1014;
-            let x1016 = qd6 * x991 + x461 + c6 * x1002;
-            let x1017 = qd7 * x1004 + c7 * x995 - s7 * x1016;
-            let x1018 = x1004 * x135 - x991 * x131;
-            let x1019 = x1017 + x1018;
-            let x1020 = qd7 * x999 + s7 * x995 + c7 * x1016;
-            let x1021 = x999 * x135 - x991 * x132;
-            let x1022 = x1020 + x1021;
-            let x1023 = k6 * x1019 + k7 * x1022;
-            let x1024 = k49 * x1015 + k14 * x1013 + x1023;
-            let x1025 = k50 * x988 - k23 * x990 - s6 * x1024 - c6 * x1012;
-            let x1026 = x54 + x989;
-            let x1027 = s5 * x82;
-            let x1028 = x996 * x107 + c5 * x103;
-            let x1029 = x1003 + x1028;
-            let x1030 = x991 * x107 + c5 * x104;
-            let x1031 = x1016 + x1030;
-            let x1032 = s7 * x1007 + c7 * x1010;
-            let x1033 = k51 * x1027 + k22 * x1026 - k14 * x1029 - k15 * x1031 - x1032;
-            let x1034 = s5 * x1033 + c5 * x1025;
-            let x1035 = k52 * x58 + x1034;
-            let x1036 = s5 * x86;
-            let x1037 = x995 - x1036;
-            let x1038 = c5 * x86;
-            let x1039 = x1002 - x1038;
-            let x1040 = k22 * x1037 - k23 * x1039 - c6 * x1024 + s6 * x1012;
-            let x1041 = k53 * x58 + x1040;
-            let x1042 = s4 * x1041 + c4 * x1035;
-            let x1043 = s5 * x1025 - c5 * x1033;
-            let x1044 = k52 * x54 + k53 * x55 - x1043;
-            let x1045 = k57 * x54 + k58 * x55;
-            let x1046 = k57 * x80 + c5 * x1045;
-            let x1047 = k57 * x81 - s5 * x1045;
-            let x1048 = k58 * (c6 * x58) + s6 * x1047;
-            let x1049 = k59 * x1015 - x1048 + k4 * x1013;
-            let x1050 = k10 * x1020 + k8 * x1021 - k60 * (x1001 + x1000) + k11 * x1008
-                + k7 * x1049 - k12 * x1019;
-            let x1051 = k13 * x1018 + k61 * (x1001 + x1009) + k9 * x1006 + k6 * x1049
-                - k12 * x1022;
-            let x1052 = k18 * x1016 + k15 * x1046 - k16 * x1030 - k62 * (x992 - x993)
-                + k19 * x1013 - k20 * x1029 + s7 * x1051 - k5 * x1032 - c7 * x1050;
-            let x1053 = c6 * x1047 - k58 * (s6 * x58);
-            let x1054 = k63 * x994 - x1053 - k5 * x998;
-            let x1055 = k4 * x1029 - x1046 + k5 * x1031;
-            let x1056 = k8 * x1003 - k10 * x1005 - k64 * (x1000 - x1009)
-                + k9 * (x1017 - x1018) + k11 * (x1020 - x1021)
-                + k7 * (c7 * x1054 + s7 * x1055) + k6 * (c7 * x1055 - s7 * x1054);
-            let dtau_dqd74 = -x1056;
-            let x1057 = k21 * x1028 - k14 * x1046 - k65 * (x993 - x1014) + k17 * x998
-                + k20 * x1031 + k4 * x1032 + x1056;
-            let x1058 = k99 * x58 + k25 * x1038 - k26 * x1002 - k66 * x988 - k28 * x1037
-                + k27 * x1026 + s6 * x1057 + c6 * x1052;
-            let dtau_dqd64 = k16 * x995 + k15 * x1053 - k18 * x997 - k14 * x1048
-                - k67 * (x992 - x1014) + k17 * (x1003 - x1028) - k19 * (x1016 - x1030)
-                + k4 * x1023 + c7 * x1051 - k5 * x1011 + s7 * x1050;
-            let x1059 = k100 * x58 - k29 * x1036 + k28 * x1039 - k68 * x1027 - k24 * x990
+                - s2 * (c3 * x962 - s3 * x985 + s3 * x955 - c3 * x983);
+            let x986 = c5 * x83;
+            let x987 = s5 * x83 + c5 * x82;
+            let x988 = x54 - x987;
+            let x989 = s5 * s6;
+            let x990 = (x989 * x104).value();
+            let x991 = c5 * x107;
+            let x992 = x991 + x990;
+            let x993 = x447 - qd5 * s5;
+            let x994 = c6 * s5;
+            let x995 = x994 * x104 + x989 * x103;
+            let x996 = x993 + x995;
+            let x997 = c5 * c7 + s7 * x994;
+            let x998 = (x997 * x132).value();
+            let x999 = (x989 * x135).value();
+            let x1000 = x450 - qd5 * c5;
+            let x1001 = qd6 * x994 + x453 - s6 * x1000;
+            let x1002 = c7 * x994 - c5 * s7;
+            let x1003 = x1002 * x132 + x997 * x131;
+            let x1004 = x1001 - x1003;
+            let x1005 = k111 * (x998 - x999) + k10 * x1004;
+            let x1006 = x1001 + x1003;
+            let x1007 = (x1002 * x131).value();
+            let x1008 = k112 * (x999 - x1007) + k9 * x1006;
+            let x1009 = c7 * x1005 - s7 * x1008;
+            let x1010 = k113 * x992 - k19 * x996 + x1009;
+            let x1011 = x993 - x995;
+            let x1012 = (x994 * x103).value();
+            let x1013 = x991 + x1012;
+            let x1014 = qd6 * x989 + x459 + c6 * x1000;
+            let x1015 = qd7 * x1002 + c7 * x993 - s7 * x1014;
+            let x1016 = x1002 * x135 - x989 * x131;
+            let x1017 = x1015 + x1016;
+            let x1018 = qd7 * x997 + s7 * x993 + c7 * x1014;
+            let x1019 = x997 * x135 - x989 * x132;
+            let x1020 = x1018 + x1019;
+            let x1021 = k9 * x1017 + k10 * x1020;
+            let x1022 = k114 * x1013 + k18 * x1011 + x1021;
+            let x1023 = k115 * x986 - k30 * x988 - s6 * x1022 - c6 * x1010;
+            let x1024 = x54 + x987;
+            let x1025 = s5 * x82;
+            let x1026 = x994 * x107 + c5 * x103;
+            let x1027 = x1001 + x1026;
+            let x1028 = x989 * x107 + c5 * x104;
+            let x1029 = x1014 + x1028;
+            let x1030 = s7 * x1005 + c7 * x1008;
+            let x1031 = k116 * x1025 + k29 * x1024 - k18 * x1027 - k19 * x1029 - x1030;
+            let x1032 = s5 * x1031 + c5 * x1023;
+            let x1033 = k74 * x58 + k2 * x1032;
+            let x1034 = s5 * x86;
+            let x1035 = x993 - x1034;
+            let x1036 = c5 * x86;
+            let x1037 = x1000 - x1036;
+            let x1038 = k72 * x1035 - k70 * x1037 + k2 * (s6 * x1010 - c6 * x1022);
+            let x1039 = k75 * x58 + x1038;
+            let x1040 = s4 * x1039 + c4 * x1033;
+            let x1041 = s5 * x1023 - c5 * x1031;
+            let x1042 = k127 * x54 + k128 * x55 - x1041;
+            let x1043 = k79 * x54 + k80 * x55;
+            let x1044 = k69 * x80 + k29 * (c5 * x1043);
+            let x1045 = k79 * x81 - s5 * x1043;
+            let x1046 = k129 * (c6 * x58) + k18 * (s6 * x1045);
+            let x1047 = k81 * x1013 + k8 * x1011 - k130 * x1046;
+            let x1048 = k13 * x1018 + k11 * x1019 - k82 * (x999 + x998) + k14 * x1006
+                - k15 * x1017 + k16 * x1047;
+            let x1049 = k17 * x1016 + k83 * (x999 + x1007) + k12 * x1004 + x1047
+                - k15 * x1020;
+            let x1050 = k22 * x1014 + k131 * x1044 - k84 * x1028 - k85 * (x990 - x991)
+                + k23 * x1011 - k24 * x1027 + s7 * x1049 - k25 * x1030 - c7 * x1048;
+            let x1051 = k19 * (c6 * x1045) - k132 * (s6 * x58);
+            let x1052 = k62 * x992 - k7 * x996 - k133 * x1051;
+            let x1053 = k8 * x1027 - k134 * x1044 + k7 * x1029;
+            let x1054 = k11 * x1001 - k13 * x1003 - k88 * (x998 - x1007)
+                + k12 * (x1015 - x1016) + k14 * (x1018 - x1019) + c7 * x1053 - s7 * x1052
+                + k16 * (c7 * x1052 + s7 * x1053);
+            let dtau_dqd74 = -x1054;
+            let x1055 = k26 * x1026 - k135 * x1044 - k89 * (x991 - x1012) + k21 * x996
+                + k24 * x1029 + k27 * x1030 + x1054;
+            let x1056 = k136 * x58 + k32 * x1036 - k33 * x1000 - k90 * x986 - k35 * x1035
+                + k34 * x1024 + c6 * x1050 + s6 * x1055;
+            let dtau_dqd64 = k20 * x993 + x1051 - k22 * x995 - x1046
+                - k91 * (x990 - x1012) + k21 * (x1001 - x1026) - k23 * (x1014 - x1028)
+                + k27 * x1021 + c7 * x1049 - k25 * x1009 + s7 * x1048;
+            let x1057 = k137 * x58 - k36 * x1034 + k35 * x1037 - k92 * x1025 - k31 * x988
                 + dtau_dqd64;
-            let x1060 = k69 * x58 + k73 * x54 + k101 * x55 + s5 * x1059 - k3 * x1043
-                - c5 * x1058;
-            let dtau_dqd54 = k25 * x54 - k24 * (x995 + x1036) - k27 * (x1002 + x1038)
-                + k22 * x1046 + k70 * (x988 - x1027) - k26 * x989 - k23 * x1047
-                + c6 * x1057 - s6 * x1052;
-            let x1061 = k71 * x58 + k37 * x54 + k73 * x55 + dtau_dqd54 - k2 * x1043;
-            let x1062 = c4 * x1060 - s4 * x1061;
-            let x1063 = k3 * x1034 - k2 * x1040 - c5 * x1059 - s5 * x1058;
-            let dtau_dqd44 = -x1063;
-            let x1064 = k2 * (s4 * x1035 - c4 * x1041) - x1063;
-            let x1065 = k2 * x1044 - c4 * x1061 - s4 * x1060;
+            let x1058 = k93 * x58 + k98 * x54 + k138 * x55 + s5 * x1057 - k3 * x1041
+                - c5 * x1056;
+            let dtau_dqd54 = k32 * x54 - k31 * (x993 + x1034) - k34 * (x1000 + x1036)
+                + x1044 + k95 * (x986 - x1025) - k33 * x987 - k30 * x1045 + c6 * x1055
+                - s6 * x1050;
+            let x1059 = k96 * x58 + k48 * x54 + k98 * x55 - k2 * x1041 + dtau_dqd54;
+            let x1060 = c4 * x1058 - s4 * x1059;
+            let x1061 = k3 * x1032 - x1038 - c5 * x1057 - s5 * x1056;
+            let dtau_dqd44 = -x1061;
+            let x1062 = s4 * x1033 - c4 * x1039 - x1061;
+            let x1063 = k2 * x1042 - c4 * x1059 - s4 * x1058;
             let dtau_dqd14 = s2
-                * (k1 * (s3 * x1042 - c3 * x1044) - s3 * x1064 - c3 * x1062)
-                - c2 * x1065;
-            let x1066 = c6 * x104;
-            let x1067 = s6 * x104 - c6 * x103;
-            let x1068 = x82 + x1067;
-            let x1069 = s6 * s7;
-            let x1070 = (x1069 * x132).value();
-            let x1071 = c6 * x135;
-            let x1072 = x534 - qd6 * s6;
-            let x1073 = c7 * s6;
-            let x1074 = x1073 * x132 + x1069 * x131;
-            let x1075 = x1072 + x1074;
-            let x1076 = k46 * (x1071 + x1070) - k7 * x1075;
-            let x1077 = x1072 - x1074;
-            let x1078 = (x1073 * x131).value();
-            let x1079 = k47 * (x1071 + x1078) + k6 * x1077;
-            let x1080 = c7 * x1076 + s7 * x1079;
-            let x1081 = k48 * x1066 + k15 * x1068 - x1080;
-            let x1082 = x82 - x1067;
-            let x1083 = s6 * x103;
-            let x1084 = x538 - qd6 * c6;
-            let x1085 = qd7 * x1073 + x541 - s7 * x1084;
-            let x1086 = x1073 * x135 + c6 * x131;
-            let x1087 = x1085 + x1086;
-            let x1088 = qd7 * x1069 + x546 + c7 * x1084;
-            let x1089 = x1069 * x135 + c6 * x132;
-            let x1090 = x1088 + x1089;
-            let x1091 = k6 * x1087 + k7 * x1090;
-            let x1092 = k49 * x1083 + k14 * x1082 + x1091;
-            let x1093 = k50 * x86 + s6 * x1092 - c6 * x1081;
-            let x1094 = s6 * x107;
-            let x1095 = x1072 - x1094;
-            let x1096 = c6 * x107;
-            let x1097 = x1084 - x1096;
-            let x1098 = s7 * x1076 - c7 * x1079;
-            let x1099 = k51 * x86 + k15 * x1097 - k14 * x1095 + x1098;
-            let x1100 = s5 * x1099 + c5 * x1093;
-            let x1101 = k50 * x82 - k51 * x83 - c6 * x1092 - s6 * x1081;
-            let x1102 = c4 * x1100 - s4 * x1101;
-            let x1103 = s5 * x1093 - c5 * x1099;
-            let x1104 = k59 * x1083 + k4 * x1082;
-            let x1105 = k60 * (x1070 - x1071) - k10 * x1088 - k8 * x1089 + k11 * x1077
-                + k12 * x1087 - k7 * x1104;
-            let x1106 = k61 * (x1071 - x1078) - k13 * x1086 + k9 * x1075 + k12 * x1090
-                - k6 * x1104;
-            let x1107 = k18 * x1084 + k16 * x1096 + k62 * x1066 + k20 * x1095
-                + k19 * x1082 - k5 * x1098 - s7 * x1106 + c7 * x1105;
-            let x1108 = k63 * x1066 + k5 * x1068;
-            let x1109 = k4 * x1095 - k5 * x1097;
-            let x1110 = k8 * x1072 + k10 * x1074 + k64 * (x1070 - x1078)
-                - k9 * (x1085 - x1086) - k11 * (x1088 - x1089)
-                + k7 * (s7 * x1109 + c7 * x1108) + k6 * (c7 * x1109 - s7 * x1108);
-            let dtau_dqd75 = -x1110;
-            let x1111 = k21 * x1094 + k65 * x1083 + k20 * x1097 + k17 * x1068
-                + k4 * x1098 - x1110;
-            let x1112 = k66 * x86 + k70 * x82 + k102 * x83 - s6 * x1111 - c6 * x1107;
-            let x1113 = k16 * x82 - k17 * (x1072 + x1094) - k19 * (x1084 + x1096)
-                + k67 * (x1066 + x1083) - k18 * x1067 + k4 * x1091 - k5 * x1080
-                - c7 * x1106 - s7 * x1105;
-            let dtau_dqd65 = -x1113;
-            let x1114 = k29 * x82 - k68 * x86 + k70 * x83 + x1113;
-            let x1115 = k3 * x1103 + s5 * x1114 + c5 * x1112;
-            let dtau_dqd55 = s6 * x1107 - c6 * x1111;
-            let x1116 = k2 * x1103 - dtau_dqd55;
-            let x1117 = c4 * x1115 - s4 * x1116;
-            let x1118 = k2 * x1101 + k3 * x1100 + c5 * x1114 - s5 * x1112;
-            let dtau_dqd45 = -x1118;
-            let x1119 = k2 * (c4 * x1101 + s4 * x1100) - x1118;
-            let dtau_dqd35 = k2 * x1103 - c4 * x1116 - s4 * x1115;
+                * (k53 * (s3 * x1040) - k1 * (c3 * x1042) - s3 * x1062 - c3 * x1060)
+                - c2 * x1063;
+            let x1064 = c6 * x104;
+            let x1065 = s6 * x104 - c6 * x103;
+            let x1066 = x82 + x1065;
+            let x1067 = s6 * s7;
+            let x1068 = (x1067 * x132).value();
+            let x1069 = c6 * x135;
+            let x1070 = x532 - qd6 * s6;
+            let x1071 = c7 * s6;
+            let x1072 = x1071 * x132 + x1067 * x131;
+            let x1073 = x1070 + x1072;
+            let x1074 = k111 * (x1069 + x1068) - k10 * x1073;
+            let x1075 = x1070 - x1072;
+            let x1076 = (x1071 * x131).value();
+            let x1077 = k112 * (x1069 + x1076) + k9 * x1075;
+            let x1078 = c7 * x1074 + s7 * x1077;
+            let x1079 = k113 * x1064 + k19 * x1066 - x1078;
+            let x1080 = x82 - x1065;
+            let x1081 = s6 * x103;
+            let x1082 = x536 - qd6 * c6;
+            let x1083 = qd7 * x1071 + x539 - s7 * x1082;
+            let x1084 = x1071 * x135 + c6 * x131;
+            let x1085 = x1083 + x1084;
+            let x1086 = qd7 * x1067 + x544 + c7 * x1082;
+            let x1087 = x1067 * x135 + c6 * x132;
+            let x1088 = x1086 + x1087;
+            let x1089 = k9 * x1085 + k10 * x1088;
+            let x1090 = k114 * x1081 + k18 * x1080 + x1089;
+            let x1091 = k115 * x86 + s6 * x1090 - c6 * x1079;
+            let x1092 = s6 * x107;
+            let x1093 = x1070 - x1092;
+            let x1094 = c6 * x107;
+            let x1095 = x1082 - x1094;
+            let x1096 = s7 * x1074 - c7 * x1077;
+            let x1097 = k116 * x86 + k19 * x1095 - k18 * x1093 + x1096;
+            let x1098 = s5 * x1097 + c5 * x1091;
+            let x1099 = k69 * x82 - k71 * x83 - k2 * (c6 * x1090 + s6 * x1079);
+            let x1100 = k1 * (c4 * x1098) - k53 * (s4 * x1099);
+            let x1101 = s5 * x1091 - c5 * x1097;
+            let x1102 = k81 * x1081 + k8 * x1080;
+            let x1103 = k82 * (x1068 - x1069) - k13 * x1086 - k11 * x1087 + k14 * x1075
+                + k15 * x1085 - k16 * x1102;
+            let x1104 = k83 * (x1069 - x1076) - k17 * x1084 - x1102 + k12 * x1073
+                + k15 * x1088;
+            let x1105 = k22 * x1082 + k20 * x1094 + k85 * x1064 + k24 * x1093
+                + k23 * x1080 - k25 * x1096 - s7 * x1104 + c7 * x1103;
+            let x1106 = k62 * x1064 + k7 * x1066;
+            let x1107 = k8 * x1093 - k7 * x1095;
+            let x1108 = k11 * x1070 + c7 * x1107 + k13 * x1072 + k88 * (x1068 - x1076)
+                - k12 * (x1083 - x1084) - k14 * (x1086 - x1087) - s7 * x1106
+                + k16 * (s7 * x1107 + c7 * x1106);
+            let dtau_dqd75 = -x1108;
+            let x1109 = k26 * x1092 + k89 * x1081 + k24 * x1095 + k21 * x1066
+                + k27 * x1096 - x1108;
+            let x1110 = k90 * x86 + k95 * x82 + k139 * x83 - s6 * x1109 - c6 * x1105;
+            let x1111 = k20 * x82 - k21 * (x1070 + x1092) - k23 * (x1082 + x1094)
+                + k91 * (x1064 + x1081) - k22 * x1065 + k27 * x1089 - k25 * x1078
+                - c7 * x1104 - s7 * x1103;
+            let dtau_dqd65 = -x1111;
+            let x1112 = k36 * x82 - k92 * x86 + k95 * x83 + x1111;
+            let x1113 = k3 * x1101 + s5 * x1112 + c5 * x1110;
+            let dtau_dqd55 = s6 * x1105 - c6 * x1109;
+            let x1114 = k2 * x1101 - dtau_dqd55;
+            let x1115 = c4 * x1113 - s4 * x1114;
+            let x1116 = x1099 + k3 * x1098 + c5 * x1112 - s5 * x1110;
+            let dtau_dqd45 = -x1116;
+            let x1117 = c4 * x1099 + k2 * (s4 * x1098) - x1116;
+            let dtau_dqd35 = k2 * x1101 - c4 * x1114 - s4 * x1113;
             let dtau_dqd15 = c2 * dtau_dqd35
-                + s2 * (k1 * (c3 * x1103 + s3 * x1102) + c3 * x1117 - s3 * x1119);
-            let x1120 = c7 * x132;
-            let x1121 = s7 * x132 - c7 * x131;
-            let x1122 = x103 + x1121;
-            let x1123 = k46 * x1120 + k7 * x1122;
-            let x1124 = x103 - x1121;
-            let x1125 = s7 * x131;
-            let x1126 = k47 * x1125 + k6 * x1124;
-            let x1127 = c7 * x1123 - s7 * x1126;
-            let x1128 = k48 * x107 + x1127;
-            let x1129 = qd7 * s7 + x596;
-            let x1130 = s7 * x135;
-            let x1131 = x1129 + x1130;
-            let x1132 = qd7 * c7 + x599;
-            let x1133 = c7 * x135;
-            let x1134 = x1132 + x1133;
-            let x1135 = k6 * x1131 - k7 * x1134;
-            let x1136 = k49 * x107 - x1135;
-            let x1137 = s6 * x1136 + c6 * x1128;
-            let x1138 = s7 * x1123 + c7 * x1126;
-            let x1139 = k48 * x103 + k49 * x104 + x1138;
-            let x1140 = s5 * x1139 + c5 * x1137;
-            let x1141 = s6 * x1128 - c6 * x1136;
-            let x1142 = c4 * x1140 - s4 * x1141;
-            let x1143 = s5 * x1137 - c5 * x1139;
-            let x1144 = k103 * x107 + k10 * x1132 + k8 * x1133 + k12 * x1131
-                - k60 * x1120 + k11 * x1124;
-            let x1145 = k104 * x107 - k13 * x1130 - k61 * x1125 - k12 * x1134
-                + k9 * x1122;
-            let x1146 = k67 * x103 - k62 * x107 + k105 * x104 - s7 * x1145 + c7 * x1144
-                + k5 * x1138;
-            let x1147 = k63 * x103 + k59 * x104;
-            let x1148 = k8 * x103 + k106 * x130 - k107 * x129 + k11 * (x1132 - x1133)
-                + k7 * (s7 * x1147) + k6 * (c7 * x1147) - k9 * (x1129 - x1130)
-                + k10 * x1121 - k64 * (x1120 + x1125);
-            let dtau_dqd76 = -x1148;
-            let x1149 = k21 * x103 - k65 * x107 + k67 * x104 + k4 * x1138 + x1148;
-            let x1150 = c6 * x1146 - s6 * x1149;
-            let x1151 = k4 * x1135 - c7 * x1145 - s7 * x1144 + k5 * x1127;
-            let dtau_dqd66 = -x1151;
-            let x1152 = k3 * x1143 - s5 * x1151 + c5 * x1150;
-            let dtau_dqd56 = s6 * x1146 + c6 * x1149;
-            let x1153 = dtau_dqd56 + k2 * x1143;
-            let x1154 = c4 * x1152 - s4 * x1153;
-            let dtau_dqd46 = k2 * x1141 - c5 * x1151 + k3 * x1140 - s5 * x1150;
-            let x1155 = k2 * (c4 * x1141 + s4 * x1140) - dtau_dqd46;
-            let x1156 = k2 * x1143 - c4 * x1153 - s4 * x1152;
-            let dtau_dqd16 = -c2 * x1156
-                - s2 * (k1 * (c3 * x1143 + s3 * x1142) - s3 * x1155 + c3 * x1154);
-            let x1157 = k47 * x1130 + k46 * x1133;
-            let x1158 = k46 * x131 + k47 * x132;
-            let x1159 = c6 * x1157 + s6 * x1158;
-            let x1160 = k46 * x1130 - k47 * x1133;
-            let x1161 = s5 * x1160 + c5 * x1159;
-            let x1162 = s6 * x1157 - c6 * x1158;
-            let x1163 = c4 * x1161 - s4 * x1162;
-            let x1164 = s5 * x1159 - c5 * x1160;
-            let x1165 = k64 * x131 - k60 * x135 - k108 * x132;
-            let x1166 = k13 * x131 - k61 * x135 - k64 * x132;
-            let x1167 = k5 * x1160 - c7 * x1165 - s7 * x1166;
-            let x1168 = c6 * x1167 - k4 * (s6 * x1160);
-            let x1169 = k5 * x1157 - k4 * x1158 + s7 * x1165 - c7 * x1166;
-            let dtau_dqd67 = -x1169;
-            let x1170 = k3 * x1164 - s5 * x1169 + c5 * x1168;
-            let dtau_dqd57 = k4 * (c6 * x1160) + s6 * x1167;
-            let x1171 = k2 * x1164 + dtau_dqd57;
-            let x1172 = c4 * x1170 - s4 * x1171;
-            let dtau_dqd47 = k2 * x1162 + k3 * x1161 - c5 * x1169 - s5 * x1168;
-            let x1173 = k2 * (c4 * x1162 + s4 * x1161) - dtau_dqd47;
-            let x1174 = k2 * x1164 - c4 * x1171 - s4 * x1170;
-            let dtau_dqd17 = -c2 * x1174
-                - s2 * (k1 * (c3 * x1164 + s3 * x1163) - s3 * x1173 + c3 * x1172);
-            let dtau_dqd21 = k94 * (x741 - x742) - k82 * x740
-                - k1 * (c3 * x730 - s3 * x739) + c3 * x775 - s3 * x773;
-            let dtau_dqd22 = c3 * x891 - k1 * (c3 * x851 - s3 * x860) - s3 * x889;
-            let dtau_dqd23 = c3 * x987 - k1 * (c3 * x957 - s3 * x964) - s3 * x985;
-            let dtau_dqd24 = k1 * (s3 * x1044 + c3 * x1042) - c3 * x1064 + s3 * x1062;
-            let dtau_dqd25 = k1 * (c3 * x1102 - s3 * x1103) - s3 * x1117 - c3 * x1119;
-            let dtau_dqd26 = c3 * x1155 - k1 * (c3 * x1142 - s3 * x1143) + s3 * x1154;
-            let dtau_dqd27 = c3 * x1173 - k1 * (c3 * x1163 - s3 * x1164) + s3 * x1172;
-            let dtau_dqd34 = -x1065;
-            let dtau_dqd36 = -x1156;
-            let dtau_dqd37 = -x1174;
+                + s2 * (k1 * (c3 * x1101) + s3 * x1100 + c3 * x1115 - s3 * x1117);
+            let x1118 = c7 * x132;
+            let x1119 = s7 * x132 - c7 * x131;
+            let x1120 = x103 + x1119;
+            let x1121 = k111 * x1118 + k10 * x1120;
+            let x1122 = x103 - x1119;
+            let x1123 = s7 * x131;
+            let x1124 = k112 * x1123 + k9 * x1122;
+            let x1125 = c7 * x1121 - s7 * x1124;
+            let x1126 = k113 * x107 + x1125;
+            let x1127 = qd7 * s7 + x594;
+            let x1128 = s7 * x135;
+            let x1129 = x1127 + x1128;
+            let x1130 = qd7 * c7 + x597;
+            let x1131 = c7 * x135;
+            let x1132 = x1130 + x1131;
+            let x1133 = k9 * x1129 - k10 * x1132;
+            let x1134 = k114 * x107 - x1133;
+            let x1135 = s6 * x1134 + c6 * x1126;
+            let x1136 = s7 * x1121 + c7 * x1124;
+            let x1137 = k113 * x103 + k114 * x104 + x1136;
+            let x1138 = s5 * x1137 + c5 * x1135;
+            let x1139 = s6 * x1126 - c6 * x1134;
+            let x1140 = c4 * x1138 - s4 * x1139;
+            let x1141 = s5 * x1135 - c5 * x1137;
+            let x1142 = k140 * x107 + k13 * x1130 + k11 * x1131 + k15 * x1129
+                - k82 * x1118 + k14 * x1122;
+            let x1143 = k81 * x107 - k17 * x1128 - k83 * x1123 - k15 * x1132
+                + k12 * x1120;
+            let x1144 = k91 * x103 - k85 * x107 + k141 * x104 - s7 * x1143 + c7 * x1142
+                + k25 * x1136;
+            let x1145 = k62 * x103 + k81 * x104;
+            let x1146 = k11 * x103 + k63 * x130 - k62 * x129 + c7 * x1145
+                + k14 * (x1130 - x1131) + k16 * (s7 * x1145) - k12 * (x1127 - x1128)
+                + k13 * x1119 - k88 * (x1118 + x1123);
+            let dtau_dqd76 = -x1146;
+            let x1147 = k26 * x103 - k89 * x107 + k91 * x104 + x1146 + k27 * x1136;
+            let x1148 = c6 * x1144 - s6 * x1147;
+            let x1149 = k27 * x1133 - c7 * x1143 - s7 * x1142 + k25 * x1125;
+            let dtau_dqd66 = -x1149;
+            let x1150 = c5 * x1148 - s5 * x1149 + k3 * x1141;
+            let dtau_dqd56 = s6 * x1144 + c6 * x1147;
+            let x1151 = dtau_dqd56 + k2 * x1141;
+            let x1152 = c4 * x1150 - s4 * x1151;
+            let dtau_dqd46 = k2 * x1139 - c5 * x1149 - s5 * x1148 + k3 * x1138;
+            let x1153 = k2 * (c4 * x1139 + s4 * x1138) - dtau_dqd46;
+            let x1154 = k2 * x1141 - s4 * x1150 - c4 * x1151;
+            let dtau_dqd16 = -c2 * x1154
+                - s2 * (k1 * (c3 * x1141 + s3 * x1140) + c3 * x1152 - s3 * x1153);
+            let x1155 = k112 * x1128 + k111 * x1131;
+            let x1156 = k111 * x131 + k112 * x132;
+            let x1157 = c6 * x1155 + s6 * x1156;
+            let x1158 = k111 * x1128 - k112 * x1131;
+            let x1159 = s5 * x1158 + c5 * x1157;
+            let x1160 = s6 * x1155 - c6 * x1156;
+            let x1161 = c4 * x1159 - s4 * x1160;
+            let x1162 = s5 * x1157 - c5 * x1158;
+            let x1163 = k88 * x131 - k82 * x135 - k142 * x132;
+            let x1164 = k17 * x131 - k83 * x135 - k88 * x132;
+            let x1165 = k25 * x1158 - c7 * x1163 - s7 * x1164;
+            let x1166 = c6 * x1165 - k27 * (s6 * x1158);
+            let x1167 = k25 * x1155 - k27 * x1156 + s7 * x1163 - c7 * x1164;
+            let dtau_dqd67 = -x1167;
+            let x1168 = k3 * x1162 - s5 * x1167 + c5 * x1166;
+            let dtau_dqd57 = k27 * (c6 * x1158) + s6 * x1165;
+            let x1169 = k2 * x1162 + dtau_dqd57;
+            let x1170 = c4 * x1168 - s4 * x1169;
+            let dtau_dqd47 = k2 * x1160 + k3 * x1159 - c5 * x1167 - s5 * x1166;
+            let x1171 = k2 * (c4 * x1160 + s4 * x1159) - dtau_dqd47;
+            let x1172 = k2 * x1162 - c4 * x1169 - s4 * x1168;
+            let dtau_dqd17 = -c2 * x1172
+                - s2 * (k1 * (c3 * x1162 + s3 * x1161) - s3 * x1171 + c3 * x1170);
+            let dtau_dqd21 = k124 * (x739 - x740) - k108 * x738 + s3 * x737 + c3 * x773
+                - c3 * x728 - s3 * x771;
+            let dtau_dqd22 = s3 * x858 + c3 * x889 - c3 * x849 - s3 * x887;
+            let dtau_dqd23 = s3 * x962 + c3 * x985 - c3 * x955 - s3 * x983;
+            let dtau_dqd24 = k1 * (s3 * x1042) + k53 * (c3 * x1040) - c3 * x1062
+                + s3 * x1060;
+            let dtau_dqd25 = c3 * x1100 - k1 * (s3 * x1101) - s3 * x1115 - c3 * x1117;
+            let dtau_dqd26 = s3 * x1152 + c3 * x1153 - k1 * (c3 * x1140 - s3 * x1141);
+            let dtau_dqd27 = c3 * x1171 - k1 * (c3 * x1161 - s3 * x1162) + s3 * x1170;
+            let dtau_dqd34 = -x1063;
+            let dtau_dqd36 = -x1154;
+            let dtau_dqd37 = -x1172;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -5043,7 +5115,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 3922 additions, 4704 multiplications, 35 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 3921 additions, 4690 multiplications, 35 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -5119,110 +5191,148 @@ impl ::dh_model::Robot<7> for Panda {
             let k21: Value<Real, F> = Value::constant(0.5);
             let k22: Value<Real, F> = Value::constant(0.005793775497868747);
             let k23: Value<Real, F> = Value::constant(2.0);
-            let k24: Value<Real, F> = Value::constant(0.014653732538);
-            let k25: Value<Real, F> = Value::constant(0.067870631425);
+            let k24: Value<Real, F> = Value::constant(0.001208932934385);
+            let k25: Value<Real, F> = Value::constant(0.0055993270925625);
             let k26: Value<Real, F> = Value::constant(0.0015152444733270301);
             let k27: Value<Real, F> = Value::constant(0.004600245517563105);
             let k28: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k29: Value<Real, F> = Value::constant(0.02713315926393551);
-            let k30: Value<Real, F> = Value::constant(0.027310177172274692);
-            let k31: Value<Real, F> = Value::constant(0.02423084713388208);
-            let k32: Value<Real, F> = Value::constant(0.165);
-            let k33: Value<Real, F> = Value::constant(0.768);
-            let k34: Value<Real, F> = Value::constant(0.49008027465000004);
-            let k35: Value<Real, F> = Value::constant(1.720683553603);
-            let k36: Value<Real, F> = Value::constant(0.540829284939183);
-            let k37: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k38: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k39: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k40: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k41: Value<Real, F> = Value::constant(0.216193915319552);
-            let k42: Value<Real, F> = Value::constant(0.008919761981448004);
-            let k43: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k44: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k45: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k46: Value<Real, F> = Value::constant(0.12445520614822148);
-            let k47: Value<Real, F> = Value::constant(0.005797932047583033);
-            let k48: Value<Real, F> = Value::constant(0.011595864095166067);
-            let k49: Value<Real, F> = Value::constant(0.632);
-            let k50: Value<Real, F> = Value::constant(0.9896232897634765);
-            let k51: Value<Real, F> = Value::constant(0.00796671776787104);
-            let k52: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k53: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k54: Value<Real, F> = Value::constant(1.0357790547533403);
-            let k55: Value<Real, F> = Value::constant(0.0373374484894064);
-            let k56: Value<Real, F> = Value::constant(0.000000000001);
-            let k57: Value<Real, F> = Value::constant(4.0);
-            let k58: Value<Real, F> = Value::constant(0.00484188755704246);
-            let k59: Value<Real, F> = Value::constant(0.001580434873263008);
-            let k60: Value<Real, F> = Value::constant(9.81);
-            let k61: Value<Real, F> = Value::constant(0.107);
-            let k62: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k63: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k64: Value<Real, F> = Value::constant(0.0024887081888397156);
-            let k65: Value<Real, F> = Value::constant(0.0008841235305078014);
-            let k66: Value<Real, F> = Value::constant(0.031273630741175104);
-            let k67: Value<Real, F> = Value::constant(0.0029023121300534305);
-            let k68: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k69: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k70: Value<Real, F> = Value::constant(0.684157959872);
-            let k71: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k72: Value<Real, F> = Value::constant(0.046155764989863846);
-            let k73: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k74: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
-            let k75: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
-            let k76: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
-            let k77: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
-            let k78: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
-            let k79: Value<Real, F> = Value::constant(30.453575826852717);
-            let k80: Value<Real, F> = Value::constant(0.01993386669246);
-            let k81: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k82: Value<Real, F> = Value::constant(0.015470969748);
-            let k83: Value<Real, F> = Value::constant(0.006254879087999999);
-            let k84: Value<Real, F> = Value::constant(0.32993510539000004);
-            let k85: Value<Real, F> = Value::constant(0.13766541113800002);
-            let k86: Value<Real, F> = Value::constant(0.029307465076);
-            let k87: Value<Real, F> = Value::constant(0.13574126285);
-            let k88: Value<Real, F> = Value::constant(0.9801605493000001);
-            let k89: Value<Real, F> = Value::constant(3.441367107206);
-            let k90: Value<Real, F> = Value::constant(0.432387830639104);
-            let k91: Value<Real, F> = Value::constant(0.01783952396289601);
-            let k92: Value<Real, F> = Value::constant(0.214);
-            let k93: Value<Real, F> = Value::constant(0.001765990275232464);
-            let k94: Value<Real, F> = Value::constant(0.001689571560531556);
-            let k95: Value<Real, F> = Value::constant(0.00018713819462921);
-            let k96: Value<Real, F> = Value::constant(0.00020751783443736984);
-            let k97: Value<Real, F> = Value::constant(0.004328104104196259);
-            let k98: Value<Real, F> = Value::constant(0.01102206876535063);
-            let k99: Value<Real, F> = Value::constant(0.00920049103512621);
-            let k100: Value<Real, F> = Value::constant(0.003288975154738541);
-            let k101: Value<Real, F> = Value::constant(0.0030304889466540603);
-            let k102: Value<Real, F> = Value::constant(0.007810710052552201);
-            let k103: Value<Real, F> = Value::constant(0.008754514243679169);
-            let k104: Value<Real, F> = Value::constant(0.27752814537092174);
-            let k105: Value<Real, F> = Value::constant(0.010975296213124512);
-            let k106: Value<Real, F> = Value::constant(0.00024382484190148615);
-            let k107: Value<Real, F> = Value::constant(0.0015378722058928);
-            let k108: Value<Real, F> = Value::constant(0.02052220364201634);
-            let k109: Value<Real, F> = Value::constant(0.13605107024338753);
-            let k110: Value<Real, F> = Value::constant(0.08086324531725);
-            let k111: Value<Real, F> = Value::constant(0.283912786344495);
-            let k112: Value<Real, F> = Value::constant(0.0521246449344);
-            let k113: Value<Real, F> = Value::constant(0.011254066589184);
-            let k114: Value<Real, F> = Value::constant(1.173353342191997);
-            let k115: Value<Real, F> = Value::constant(0.05136400639781759);
-            let k116: Value<Real, F> = Value::constant(0.0006692720624159999);
-            let k117: Value<Real, F> = Value::constant(0.0016553937630359998);
-            let k118: Value<Real, F> = Value::constant(0.0295053836801595);
-            let k119: Value<Real, F> = Value::constant(0.000550429359744);
-            let k120: Value<Real, F> = Value::constant(0.0013614453378239999);
-            let k121: Value<Real, F> = Value::constant(0.007330595745882176);
-            let k122: Value<Real, F> = Value::constant(0.0004876496838029723);
-            let k123: Value<Real, F> = Value::constant(0.5550562907418435);
-            let k124: Value<Real, F> = Value::constant(0.0060609778933081206);
-            let k125: Value<Real, F> = Value::constant(0.02204413753070126);
-            let k126: Value<Real, F> = Value::constant(0.01593343553574208);
-            let k127: Value<Real, F> = Value::constant(1.0);
+            let k29: Value<Real, F> = Value::constant(4.654545454545454);
+            let k30: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k31: Value<Real, F> = Value::constant(3.83030303030303);
+            let k32: Value<Real, F> = Value::constant(0.027310177172274692);
+            let k33: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k34: Value<Real, F> = Value::constant(0.768);
+            let k35: Value<Real, F> = Value::constant(12.121212121212121);
+            let k36: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k37: Value<Real, F> = Value::constant(1.720683553603);
+            let k38: Value<Real, F> = Value::constant(0.540829284939183);
+            let k39: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k40: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k41: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k42: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k43: Value<Real, F> = Value::constant(0.165);
+            let k44: Value<Real, F> = Value::constant(0.216193915319552);
+            let k45: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k46: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k47: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k48: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k49: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k50: Value<Real, F> = Value::constant(0.005797932047583033);
+            let k51: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k52: Value<Real, F> = Value::constant(0.632);
+            let k53: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k54: Value<Real, F> = Value::constant(0.00796671776787104);
+            let k55: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k56: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k57: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k58: Value<Real, F> = Value::constant(0.0373374484894064);
+            let k59: Value<Real, F> = Value::constant(0.000000000001);
+            let k60: Value<Real, F> = Value::constant(4.0);
+            let k61: Value<Real, F> = Value::constant(7.66060606060606);
+            let k62: Value<Real, F> = Value::constant(0.00484188755704246);
+            let k63: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k64: Value<Real, F> = Value::constant(9.81);
+            let k65: Value<Real, F> = Value::constant(0.000275214679872);
+            let k66: Value<Real, F> = Value::constant(0.00033463603120799997);
+            let k67: Value<Real, F> = Value::constant(0.003127439544);
+            let k68: Value<Real, F> = Value::constant(0.0008276968815179999);
+            let k69: Value<Real, F> = Value::constant(0.0006807226689119999);
+            let k70: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k71: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k72: Value<Real, F> = Value::constant(0.40429780355614714);
+            let k73: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k74: Value<Real, F> = Value::constant(2.4734242709313268);
+            let k75: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k76: Value<Real, F> = Value::constant(0.107);
+            let k77: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k78: Value<Real, F> = Value::constant(0.00010375891721868493);
+            let k79: Value<Real, F> = Value::constant(0.014653732538);
+            let k80: Value<Real, F> = Value::constant(0.067870631425);
+            let k81: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k82: Value<Real, F> = Value::constant(0.0015152444733270304);
+            let k83: Value<Real, F> = Value::constant(1.7206835536029998);
+            let k84: Value<Real, F> = Value::constant(0.040431622658625);
+            let k85: Value<Real, F> = Value::constant(0.1419563931722475);
+            let k86: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k87: Value<Real, F> = Value::constant(0.008919761981448003);
+            let k88: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k89: Value<Real, F> = Value::constant(0.684157959872);
+            let k90: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k91: Value<Real, F> = Value::constant(0.005487648106562255);
+            let k92: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k93: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k94: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
+            let k95: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
+            let k96: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
+            let k97: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
+            let k98: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
+            let k99: Value<Real, F> = Value::constant(30.453575826852717);
+            let k100: Value<Real, F> = Value::constant(0.01993386669246);
+            let k101: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k102: Value<Real, F> = Value::constant(0.015470969748);
+            let k103: Value<Real, F> = Value::constant(0.006254879087999999);
+            let k104: Value<Real, F> = Value::constant(0.0013614453378239999);
+            let k105: Value<Real, F> = Value::constant(0.000550429359744);
+            let k106: Value<Real, F> = Value::constant(0.027219646194675005);
+            let k107: Value<Real, F> = Value::constant(0.005678698209442501);
+            let k108: Value<Real, F> = Value::constant(0.9375000000000001);
+            let k109: Value<Real, F> = Value::constant(0.011357396418885002);
+            let k110: Value<Real, F> = Value::constant(0.013609823097337504);
+            let k111: Value<Real, F> = Value::constant(0.00241786586877);
+            let k112: Value<Real, F> = Value::constant(0.011198654185125);
+            let k113: Value<Real, F> = Value::constant(0.013609823097337503);
+            let k114: Value<Real, F> = Value::constant(0.08086324531725);
+            let k115: Value<Real, F> = Value::constant(0.283912786344495);
+            let k116: Value<Real, F> = Value::constant(0.432387830639104);
+            let k117: Value<Real, F> = Value::constant(0.01783952396289601);
+            let k118: Value<Real, F> = Value::constant(0.0016553937630359998);
+            let k119: Value<Real, F> = Value::constant(0.001765990275232464);
+            let k120: Value<Real, F> = Value::constant(0.001689571560531556);
+            let k121: Value<Real, F> = Value::constant(0.030389507210667306);
+            let k122: Value<Real, F> = Value::constant(0.00018713819462921);
+            let k123: Value<Real, F> = Value::constant(1.215909090909091);
+            let k124: Value<Real, F> = Value::constant(0.007735484874000001);
+            let k125: Value<Real, F> = Value::constant(0.00020751783443736984);
+            let k126: Value<Real, F> = Value::constant(0.004328104104196259);
+            let k127: Value<Real, F> = Value::constant(0.01102206876535063);
+            let k128: Value<Real, F> = Value::constant(0.00920049103512621);
+            let k129: Value<Real, F> = Value::constant(0.003288975154738541);
+            let k130: Value<Real, F> = Value::constant(0.0030304889466540603);
+            let k131: Value<Real, F> = Value::constant(0.007810710052552201);
+            let k132: Value<Real, F> = Value::constant(0.008754514243679169);
+            let k133: Value<Real, F> = Value::constant(0.27752814537092174);
+            let k134: Value<Real, F> = Value::constant(0.010975296213124512);
+            let k135: Value<Real, F> = Value::constant(0.00024382484190148615);
+            let k136: Value<Real, F> = Value::constant(0.0015378722058928);
+            let k137: Value<Real, F> = Value::constant(0.02052220364201634);
+            let k138: Value<Real, F> = Value::constant(0.13605107024338753);
+            let k139: Value<Real, F> = Value::constant(0.32993510539000004);
+            let k140: Value<Real, F> = Value::constant(0.13766541113800002);
+            let k141: Value<Real, F> = Value::constant(0.029307465076);
+            let k142: Value<Real, F> = Value::constant(0.13574126285);
+            let k143: Value<Real, F> = Value::constant(0.9801605493000001);
+            let k144: Value<Real, F> = Value::constant(3.441367107206);
+            let k145: Value<Real, F> = Value::constant(0.12669508046976002);
+            let k146: Value<Real, F> = Value::constant(0.04689094762957258);
+            let k147: Value<Real, F> = Value::constant(4.697281418949289);
+            let k148: Value<Real, F> = Value::constant(0.052863517876992006);
+            let k149: Value<Real, F> = Value::constant(0.11238095045160928);
+            let k150: Value<Real, F> = Value::constant(0.527884950400205);
+            let k151: Value<Real, F> = Value::constant(11.257715552485132);
+            let k152: Value<Real, F> = Value::constant(0.0521246449344);
+            let k153: Value<Real, F> = Value::constant(0.011254066589184);
+            let k154: Value<Real, F> = Value::constant(1.173353342191997);
+            let k155: Value<Real, F> = Value::constant(0.05136400639781759);
+            let k156: Value<Real, F> = Value::constant(0.0006692720624159999);
+            let k157: Value<Real, F> = Value::constant(0.0295053836801595);
+            let k158: Value<Real, F> = Value::constant(0.007330595745882176);
+            let k159: Value<Real, F> = Value::constant(0.0004876496838029723);
+            let k160: Value<Real, F> = Value::constant(0.5550562907418435);
+            let k161: Value<Real, F> = Value::constant(0.0060609778933081206);
+            let k162: Value<Real, F> = Value::constant(0.0008841235305078013);
+            let k163: Value<Real, F> = Value::constant(0.02204413753070126);
+            let k164: Value<Real, F> = Value::constant(0.01593343553574208);
+            let k165: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -5322,61 +5432,61 @@ impl ::dh_model::Robot<7> for Panda {
             let x89 = (x81 * x83).value();
             let x90 = (x80 * x49).value();
             let x91 = x89 - x90;
-            let x92 = x54 - k24;
-            let x93 = x11 + k25;
+            let x92 = k7 * x54 - k24;
+            let x93 = k7 * x11 + k25;
             let x94 = x55 + k26;
             let x95 = x89 + k27 - x90;
             let x96 = x56 - k28;
             let x97 = c5 * x93 + s5 * x92;
             let x98 = s5 * x93 - c5 * x92;
             let x99 = c5 * x95 - s5 * x96;
-            let x100 = k6 * x98 - x99;
-            let x101 = k7 * x98 + k29 + x88;
-            let x102 = k6 * x97 + c5 * x96 + s5 * x95;
+            let x100 = k29 * x98 - x99;
+            let x101 = x98 + k30 + x88;
+            let x102 = c5 * x96 + k29 * x97 + s5 * x95;
             let x103 = c4 * x97;
             let x104 = s4 * x97;
             let x105 = c4 * x100;
             let x106 = s4 * x100;
             let x107 = x105 - s4 * x101;
             let x108 = c4 * x101 + x106;
-            let x109 = x102 - k7 * x104;
-            let x110 = k7 * x98 - x108;
+            let x109 = x102 - x104;
+            let x110 = x98 - x108;
             let x111 = c3 * x103;
             let x112 = s3 * x103;
             let x113 = x111 - s3 * x98;
             let x114 = c3 * x98 + x112;
-            let x115 = k8 * x114 + s3 * x109 + c3 * x107;
-            let x116 = k8 * x113 + c3 * x109 - s3 * x107;
+            let x115 = k31 * x114 + s3 * x109 + c3 * x107;
+            let x116 = k31 * x113 + c3 * x109 - s3 * x107;
             let x117 = c2 * x115 - s2 * x110;
             let x118 = c5 * c5 - s5 * s5;
             let x119 = c5 * s5;
-            let x120 = k21 * (x47 + x87) + k30;
-            let x121 = x52 - k31 - x87;
+            let x120 = k21 * (x47 + x87) + k32;
+            let x121 = x52 - k33 - x87;
             let x122 = x118 * x121;
             let x123 = x119 * x94;
             let x124 = k21 * x122 - k23 * x123;
             let x125 = (x119 * x121).value();
             let x126 = (x118 * x94).value();
             let x127 = x126 + x125;
-            let x128 = k32 * x98 + k29 + x88;
-            let x129 = k33 * x53 - k32 * x98 - x120 - x124;
-            let x130 = x98 + k34;
-            let x131 = x53 - k35;
-            let x132 = k33 * x53 - k36 - x120 + x124;
-            let x133 = k7 * x53 - k37 - k6 * x98 + x99;
-            let x134 = k7 * x97 - k38 - x126 - x125;
-            let x135 = x102 - k39;
+            let x128 = x88 + k30 + k23 * x98;
+            let x129 = x120 - (k34 * x53 - k23 * x98) + x124;
+            let x130 = k35 * x98 + k36;
+            let x131 = x53 - k37;
+            let x132 = k34 * x53 - k38 - x120 + x124;
+            let x133 = k7 * x53 - k39 - k29 * x98 + x99;
+            let x134 = x97 - k40 - x126 - x125;
+            let x135 = x102 - k41;
             let x136 = c4 * x131 + s4 * x130;
             let x137 = s4 * x131 - c4 * x130;
-            let x138 = s4 * x135 + c4 * x134;
+            let x138 = c4 * x134 + s4 * x135;
             let x139 = s4 * x134 - c4 * x135;
-            let x140 = x129 - k40 - k7 * x137;
+            let x140 = k7 * x137 + k42 + x129;
             let x141 = c3 * x136;
             let x142 = s3 * x136;
             let x143 = c3 * x138;
             let x144 = s3 * x138;
-            let x145 = k8 * x142 + x143 + s3 * x140;
-            let x146 = k8 * x141 - x144 + c3 * x140;
+            let x145 = k8 * x142 + x143 - s3 * x140;
+            let x146 = k8 * x141 - x144 - c3 * x140;
             let x147 = s2 * x139 + c2 * x145;
             let x148 = c4 * c4 - s4 * s4;
             let x149 = c4 * s4;
@@ -5389,98 +5499,98 @@ impl ::dh_model::Robot<7> for Panda {
             let x156 = (x149 * x151).value();
             let x157 = (x148 * x133).value();
             let x158 = x157 + x156;
-            let x159 = x129 - k40 - k32 * x137;
-            let x160 = k32 * x137 + k21 * x150 + x154;
-            let x161 = k8 * x137 + k41;
-            let x162 = k8 * x97 + k42;
-            let x163 = k7 * x97 + k43 - x138;
-            let x164 = k7 * x136 - k44 - x157 - x156;
-            let x165 = x139 - k45;
-            let x166 = x160 + k46;
+            let x159 = k43 * x137 + k42 + x129;
+            let x160 = k43 * x137 + k21 * x150 + x154;
+            let x161 = k8 * x137 + k44;
+            let x162 = k31 * x97 + k45;
+            let x163 = x97 + k46 - x138;
+            let x164 = k7 * x136 - k47 - x157 - x156;
+            let x165 = x139 - k48;
+            let x166 = x160 + k49;
             let x167 = s3 * x162 - c3 * x161 - s3 * x165 + c3 * x164;
             let x168 = c3 * x162 + s3 * x161 - c3 * x165 - s3 * x164;
             let x169 = c2 * x167;
             let x170 = x169 + s2 * x166;
             let x171 = c3 * c3 - s3 * s3;
             let x172 = c3 * s3;
-            let x173 = k21 * (x155 - x159) + k47;
-            let x174 = x159 + k48 + x155;
+            let x173 = k21 * (x159 + x155) + k50;
+            let x174 = x155 + k51 - x159;
             let x175 = x171 * x174;
             let x176 = x172 * x163;
             let x177 = k23 * x176 + k21 * x175;
             let x178 = (x172 * x174).value();
             let x179 = (x171 * x163).value();
             let x180 = x178 - x179;
-            let x181 = k49 * x136 - k50 - x173 - x177;
-            let x182 = k23 * x167 + k51;
-            let x183 = x178 + k52 - x179;
-            let x184 = x168 + k53;
-            let x185 = k49 * x136 - k54 - x173 + x177;
+            let x181 = k52 * x136 - k53 - x173 - x177;
+            let x182 = k23 * x167 + k54;
+            let x183 = x178 + k55 - x179;
+            let x184 = x168 + k56;
+            let x185 = k52 * x136 - k57 - x173 + x177;
             let x186 = c2 * x183 - s2 * x184;
             let x187 = c2 * c2 - s2 * s2;
             let x188 = c2 * s2;
             let x189 = x166 + x181;
-            let x190 = x188 * x182 - k55 - k21 * (x166 - x181 + x187 * x189);
+            let x190 = x188 * x182 - k58 - k21 * (x166 - x181 + x187 * x189);
             let pivot1 = -x190;
-            if !(pivot1.get() > (-k56 * x190).get()) {
+            if !(pivot1.get() > (-k59 * x190).get()) {
                 return ::core::option::Option::None;
             }
-            let x191 = x169 - s2 * (k57 * x176 + x175);
+            let x191 = x169 - s2 * (k60 * x176 + x175);
             let x192 = s2 * x168;
             let x193 = s2 * x146;
             let x194 = s2 * x116;
             let x195 = s2 * x78;
             let x196 = s2 * x41;
-            let x197 = k32 * x136 - k23 * x158;
+            let x197 = k43 * x136 - k23 * x158;
             let x198 = k7 * x136 + x158;
             let x199 = k21 * (x171 * x197) - k23 * (x172 * x139);
-            let x200 = k49 * x137 + x198 - x199;
-            let x201 = k7 * x137 - k57 * x153 + x152;
+            let x200 = k52 * x137 + x198 - x199;
+            let x201 = k7 * x137 - k60 * x153 + x152;
             let x202 = k8 * x141 + x144 + c3 * x201;
             let x203 = k8 * x142 - x143 + s3 * x201;
             let x204 = s2 * (x171 * x139 + x172 * x197) - c2 * x203;
             let x205 = s2 * x202 + c2 * x197;
             let x206 = c2 * x138 + s2 * (k7 * x142 + k8 * (s3 * x137) + c3 * x139);
             let x207 = s3 * x104;
-            let x208 = c2 * x107 + s2 * (k7 * x112 + k8 * x207 + c3 * x108);
+            let x208 = c2 * x107 + s2 * (x112 + k31 * x207 + c3 * x108);
             let x209 = s3 * x68;
             let x210 = c2 * x69 + s2 * (k7 * x74 + k8 * x209 + c3 * x70);
             let x211 = s3 * x31;
             let x212 = c2 * x32 + s2 * (k7 * x37 + k8 * x211 + c3 * x33);
             let x213 = k7 * x141 + k8 * (c3 * x137) - s3 * x139;
             let x214 = c3 * x104;
-            let x215 = k7 * x111 + k8 * x214 - s3 * x108;
+            let x215 = x111 + k31 * x214 - s3 * x108;
             let x216 = c3 * x68;
             let x217 = k7 * x73 + k8 * x216 - s3 * x70;
             let x218 = c3 * x31;
             let x219 = k7 * x36 + k8 * x218 - s3 * x33;
-            let x220 = k32 * x97 - k23 * x127;
-            let x221 = k7 * x97 + x127;
-            let x222 = k23 * (x149 * x102) + k21 * (x148 * x220);
-            let x223 = k32 * x103 - x221 - x222;
+            let x220 = x97 - x127;
+            let x221 = x97 + x127;
+            let x222 = k23 * (x149 * x102) + x148 * x220;
+            let x223 = k23 * x103 - x221 - x222;
             let x224 = x221 - x222;
-            let x225 = k32 * x103 - x220;
-            let x226 = x224 - x225;
-            let x227 = x225 + x224;
-            let x228 = k7 * x98 - k57 * x123 + x122;
+            let x225 = x103 - x220;
+            let x226 = k21 * x224 - x225;
+            let x227 = k23 * x225 + x224;
+            let x228 = x98 - k60 * x123 + x122;
             let x229 = x106 + c4 * x228;
-            let x230 = k7 * x98 - x229;
+            let x230 = x98 - x229;
             let x231 = k21 * (x171 * x227) - k23 * (x172 * x230);
-            let x232 = k49 * x104 - k21 * x226 - x231;
-            let x233 = k7 * x104 + x148 * x102 - x149 * x220;
+            let x232 = k61 * x104 - x226 - x231;
+            let x233 = x104 + x148 * x102 - k23 * (x149 * x220);
             let x234 = x105 - s4 * x228;
-            let x235 = k8 * x113 - s3 * x234 + c3 * x233;
-            let x236 = k8 * x114 + c3 * x234 + s3 * x233;
+            let x235 = k31 * x113 - s3 * x234 + c3 * x233;
+            let x236 = k31 * x114 + c3 * x234 + s3 * x233;
             let x237 = s2 * (x171 * x230 + x172 * x227) - c2 * x236;
-            let x238 = s2 * x235 + c2 * x223;
-            let x239 = k7 * x103 - x220;
-            let x240 = s2 * (k8 * x207 - c3 * x229 + s3 * x239) - c2 * x234;
+            let x238 = c2 * x223 + s2 * x235;
+            let x239 = x103 - k23 * x220;
+            let x240 = s2 * (k31 * x207 - c3 * x229 + s3 * x239) - c2 * x234;
             let x241 = c4 * x98;
-            let x242 = k7 * x104 - c4 * x102;
-            let x243 = x100 - k7 * (s4 * x98);
-            let x244 = s4 * x102 - k7 * (x97 - x103);
-            let x245 = c2 * x244
-                + s2 * (k8 * (s3 * x241 - c3 * x97) + c3 * x242 + s3 * x243);
+            let x242 = x104 - c4 * x102;
+            let x243 = x100 - s4 * x98;
+            let x244 = x97 - x103 - s4 * x102;
+            let x245 = s2 * (k31 * (s3 * x241 - c3 * x97) + s3 * x243 + c3 * x242)
+                - c2 * x244;
             let x246 = c4 * x58;
             let x247 = s3 * x246 - c3 * x57;
             let x248 = k6 * x57 + x61;
@@ -5497,1987 +5607,1989 @@ impl ::dh_model::Robot<7> for Panda {
             let x259 = x25 - k7 * x258;
             let x260 = s4 * x256 - k7 * (x22 - x28);
             let x261 = c2 * x260 + s2 * (k8 * x255 + s3 * x259 + c3 * x257);
-            let x262 = k8 * x214 + s3 * x229 + c3 * x239;
-            let x263 = k8 * (s3 * x97 + c3 * x241) + c3 * x243 - s3 * x242;
+            let x262 = k31 * x214 + s3 * x229 + c3 * x239;
+            let x263 = k31 * (s3 * x97 + c3 * x241) + c3 * x243 - s3 * x242;
             let x264 = s3 * x57 + c3 * x246;
             let x265 = k8 * x264 + c3 * x251 - s3 * x249;
             let x266 = s3 * x22 + c3 * x254;
             let x267 = k8 * x266 + c3 * x259 - s3 * x257;
-            let x268 = k32 * x57 + k23 * x91;
-            let x269 = x118 * x91 - k23 * (x119 * x56);
-            let x270 = k33 * x54 + x91 + x269;
-            let x271 = x268 - x270;
-            let x272 = x268 + x270;
-            let x273 = k57 * x85 + x84;
-            let x274 = x60 - c5 * x273;
-            let x275 = k7 * x54 - k6 * x57 + x274;
-            let x276 = k21 * (x148 * x272) - k23 * (x149 * x275);
-            let x277 = k32 * x67 - k21 * x271 - x276;
-            let x278 = k21 * x271 - x276;
-            let x279 = x91 + (k33 * x54 - k32 * x57) - x269;
-            let x280 = k32 * x67 + x279;
-            let x281 = x278 - x280;
-            let x282 = x280 + x278;
-            let x283 = k7 * x58 + x118 * x56 + k23 * (x119 * x91);
-            let x284 = k6 * x58 + x59 + s5 * x273;
-            let x285 = s4 * x284 + c4 * x283;
-            let x286 = k7 * x58 - x285;
-            let x287 = k21 * (x171 * x282) - k23 * (x172 * x286);
-            let x288 = k49 * x68 - k21 * x281 - x287;
-            let x289 = k7 * x68 - x148 * x275 - x149 * x272;
-            let x290 = s4 * x283 - c4 * x284;
-            let x291 = k8 * x75 + s3 * x290 + c3 * x289;
-            let x292 = k8 * x76 - c3 * x290 + s3 * x289;
-            let x293 = s2 * (x171 * x286 + x172 * x282) - c2 * x292;
-            let x294 = s2 * x291 + c2 * x277;
-            let x295 = k7 * x67 + x279;
-            let x296 = c2 * x290 + s2 * (k8 * x209 + s3 * x295 - c3 * x285);
-            let x297 = k6 * x57 - x274;
-            let x298 = k7 * x57 + k23 * x91;
-            let x299 = c4 * x297 - s4 * x298;
-            let x300 = k7 * x250 - x284;
-            let x301 = k7 * x57 - c4 * x298 - s4 * x297;
-            let x302 = s2 * (k8 * x247 - s3 * x300 - c3 * x299) - c2 * x301;
-            let x303 = c5 * x54;
-            let x304 = s4 * x53 + c4 * x303;
-            let x305 = s5 * x54;
-            let x306 = k6 * x305 - c5 * x56;
-            let x307 = x55 + k7 * x305;
-            let x308 = c4 * x306 - s4 * x307;
-            let x309 = k7 * x53 - k6 * x303 - s5 * x56;
-            let x310 = x309 + k7 * (s4 * x303 - c4 * x53);
-            let x311 = k7 * x305 - c4 * x307 - s4 * x306;
-            let x312 = c2 * x311
-                + s2 * (k8 * (c3 * x305 + s3 * x304) - s3 * x310 + c3 * x308);
-            let x313 = c5 * x17;
-            let x314 = s4 * x16 + c4 * x313;
-            let x315 = s5 * x17;
-            let x316 = c3 * x315 + s3 * x314;
-            let x317 = k6 * x315 + c5 * x21;
-            let x318 = x20 - k7 * x315;
-            let x319 = s4 * x318 + c4 * x317;
-            let x320 = k7 * x16 - k6 * x313;
-            let x321 = x320 + s5 * x21;
-            let x322 = s4 * x313 - c4 * x16;
-            let x323 = k7 * x322 + x321;
-            let x324 = k7 * x315 + c4 * x318 - s4 * x317;
-            let x325 = c2 * x324 + s2 * (k8 * x316 - s3 * x323 + c3 * x319);
-            let x326 = k8 * x216 + c3 * x295 + s3 * x285;
-            let x327 = k8 * x264 - c3 * x300 + s3 * x299;
-            let x328 = k8 * (c3 * x304 - s3 * x305) - c3 * x310 - s3 * x308;
-            let x329 = c3 * x314 - s3 * x315;
-            let x330 = k8 * x329 - c3 * x323 - s3 * x319;
-            let x331 = k58 * x44 + k11 * x11 - k9 * x43;
-            let x332 = k11 * x11 - k21 * x331;
-            let x333 = k21 * (x80 * x331) - k23 * (x81 * x15);
-            let x334 = x332 + x333;
-            let x335 = k32 * x22 - x334;
-            let x336 = x332 - x333;
-            let x337 = x331 + x336;
-            let x338 = x331 - x336;
-            let x339 = k4 * x12 - k59 * x44 - k14 * x43;
-            let x340 = x19 + c6 * x339;
-            let x341 = k23 * (x119 * x340) + k21 * (x118 * x338);
-            let x342 = k33 * x17 + k21 * x337 - x341;
-            let x343 = x335 - x342;
-            let x344 = x335 + x342;
-            let x345 = x15 * x80 + x81 * x331;
-            let x346 = x18 - s6 * x339;
-            let x347 = c5 * x345 - s5 * x346;
-            let x348 = k7 * x17 - k6 * x22 - x347;
-            let x349 = k21 * (x148 * x344) - k23 * (x149 * x348);
-            let x350 = k32 * x30 - k21 * x343 - x349;
-            let x351 = k21 * x343 - x349;
-            let x352 = k33 * x17 - k32 * x22 + k21 * x337 + x341;
-            let x353 = k32 * x30 + x352;
-            let x354 = x351 - x353;
-            let x355 = x353 + x351;
-            let x356 = k7 * x23 + x118 * x340 - x119 * x338;
-            let x357 = k6 * x23 + s5 * x345 + c5 * x346;
-            let x358 = s4 * x357 + c4 * x356;
-            let x359 = k7 * x23 - x358;
-            let x360 = k21 * (x171 * x355) - k23 * (x172 * x359);
-            let x361 = k49 * x31 - k21 * x354 - x360;
-            let x362 = k7 * x31 - x148 * x348 - x149 * x344;
-            let x363 = s4 * x356 - c4 * x357;
-            let x364 = k8 * x38 + s3 * x363 + c3 * x362;
-            let x365 = k8 * x39 - c3 * x363 + s3 * x362;
-            let x366 = s2 * (x171 * x359 + x172 * x355) - c2 * x365;
-            let x367 = s2 * x364 + c2 * x350;
-            let x368 = k7 * x30 + x352;
-            let x369 = c2 * x363 + s2 * (k8 * x211 - c3 * x358 + s3 * x368);
-            let x370 = k6 * x22 + x347;
-            let x371 = k7 * x22 - x334;
-            let x372 = c4 * x370 - s4 * x371;
-            let x373 = k7 * x258 - x357;
-            let x374 = k7 * x22 - s4 * x370 - c4 * x371;
-            let x375 = s2 * (k8 * x255 - s3 * x373 - c3 * x372) - c2 * x374;
-            let x376 = k6 * x315 + s5 * x331 - c5 * x340;
-            let x377 = k7 * x315 + x346;
-            let x378 = c4 * x376 - s4 * x377;
-            let x379 = x320 - c5 * x331 - s5 * x340;
-            let x380 = k7 * x322 + x379;
-            let x381 = k7 * x315 - c4 * x377 - s4 * x376;
-            let x382 = c2 * x381 + s2 * (k8 * x316 - s3 * x380 + c3 * x378);
-            let x383 = c6 * x12;
-            let x384 = c5 * x383 - s5 * x11;
-            let x385 = s6 * x12;
-            let x386 = c4 * x384 - s4 * x385;
-            let x387 = c5 * x11 + s5 * x383;
-            let x388 = c6 * x15 + k4 * x17;
-            let x389 = k6 * x387 - s5 * x13 + c5 * x388;
-            let x390 = k4 * x16 - s6 * x15;
-            let x391 = k7 * x387 - x390;
-            let x392 = c4 * x389 - s4 * x391;
-            let x393 = k7 * x385 - c5 * x13 + k6 * x384 - s5 * x388;
-            let x394 = x393 - k7 * (c4 * x385 + s4 * x384);
-            let x395 = k7 * x387 - c4 * x391 - s4 * x389;
-            let x396 = c2 * x395
-                + s2 * (k8 * (c3 * x387 + s3 * x386) + s3 * x394 + c3 * x392);
-            let x397 = k8 * x218 + s3 * x358 + c3 * x368;
-            let x398 = k8 * x266 - c3 * x373 + s3 * x372;
-            let x399 = k8 * x329 - c3 * x380 - s3 * x378;
-            let x400 = k8 * (c3 * x386 - s3 * x387) + c3 * x394 - s3 * x392;
-            let x401 = qd1 * s2;
-            let x402 = qd1 * c2;
-            let x403 = qd2 * x402;
-            let x404 = qd2 * x401;
-            let x405 = (x401 * x401).value();
+            let x268 = k34 * x54 - k43 * x57;
+            let x269 = k34 * x54 - x268 + k23 * x91;
+            let x270 = x118 * x91 - k23 * (x119 * x56);
+            let x271 = k34 * x54 + x91 + x270;
+            let x272 = x269 - x271;
+            let x273 = x269 + x271;
+            let x274 = k60 * x85 + x84;
+            let x275 = x60 - c5 * x274;
+            let x276 = k7 * x54 - k6 * x57 + x275;
+            let x277 = k21 * (x148 * x273) - k23 * (x149 * x276);
+            let x278 = k43 * x67 - k21 * x272 - x277;
+            let x279 = k21 * x272 - x277;
+            let x280 = x91 + x268 - x270;
+            let x281 = k43 * x67 + x280;
+            let x282 = x279 - x281;
+            let x283 = x281 + x279;
+            let x284 = k7 * x58 + x118 * x56 + k23 * (x119 * x91);
+            let x285 = k6 * x58 + x59 + s5 * x274;
+            let x286 = s4 * x285 + c4 * x284;
+            let x287 = k7 * x58 - x286;
+            let x288 = k21 * (x171 * x283) - k23 * (x172 * x287);
+            let x289 = k52 * x68 - k21 * x282 - x288;
+            let x290 = k7 * x68 - x148 * x276 - x149 * x273;
+            let x291 = s4 * x284 - c4 * x285;
+            let x292 = k8 * x75 + s3 * x291 + c3 * x290;
+            let x293 = k8 * x76 - c3 * x291 + s3 * x290;
+            let x294 = s2 * (x171 * x287 + x172 * x283) - c2 * x293;
+            let x295 = s2 * x292 + c2 * x278;
+            let x296 = k7 * x67 + x280;
+            let x297 = c2 * x291 + s2 * (k8 * x209 + s3 * x296 - c3 * x286);
+            let x298 = k6 * x57 - x275;
+            let x299 = k7 * x57 + k23 * x91;
+            let x300 = c4 * x298 - s4 * x299;
+            let x301 = k7 * x250 - x285;
+            let x302 = k7 * x57 - c4 * x299 - s4 * x298;
+            let x303 = s2 * (k8 * x247 - s3 * x301 - c3 * x300) - c2 * x302;
+            let x304 = c5 * x54;
+            let x305 = s4 * x53 + c4 * x304;
+            let x306 = s5 * x54;
+            let x307 = k6 * x306 - c5 * x56;
+            let x308 = x55 + k7 * x306;
+            let x309 = c4 * x307 - s4 * x308;
+            let x310 = k7 * x53 - k6 * x304 - s5 * x56;
+            let x311 = x310 + k7 * (s4 * x304 - c4 * x53);
+            let x312 = k7 * x306 - c4 * x308 - s4 * x307;
+            let x313 = c2 * x312
+                + s2 * (k8 * (c3 * x306 + s3 * x305) - s3 * x311 + c3 * x309);
+            let x314 = c5 * x17;
+            let x315 = s4 * x16 + c4 * x314;
+            let x316 = s5 * x17;
+            let x317 = c3 * x316 + s3 * x315;
+            let x318 = k6 * x316 + c5 * x21;
+            let x319 = x20 - k7 * x316;
+            let x320 = s4 * x319 + c4 * x318;
+            let x321 = k7 * x16 - k6 * x314;
+            let x322 = x321 + s5 * x21;
+            let x323 = s4 * x314 - c4 * x16;
+            let x324 = k7 * x323 + x322;
+            let x325 = k7 * x316 + c4 * x319 - s4 * x318;
+            let x326 = c2 * x325 + s2 * (k8 * x317 - s3 * x324 + c3 * x320);
+            let x327 = k8 * x216 + c3 * x296 + s3 * x286;
+            let x328 = k8 * x264 - c3 * x301 + s3 * x300;
+            let x329 = k8 * (c3 * x305 - s3 * x306) - c3 * x311 - s3 * x309;
+            let x330 = c3 * x315 - s3 * x316;
+            let x331 = k8 * x330 - c3 * x324 - s3 * x320;
+            let x332 = k62 * x44 + k11 * x11 - k9 * x43;
+            let x333 = k11 * x11 - k21 * x332;
+            let x334 = k21 * (x80 * x332) - k23 * (x81 * x15);
+            let x335 = x333 + x334;
+            let x336 = k43 * x22 - x335;
+            let x337 = x333 - x334;
+            let x338 = x332 + x337;
+            let x339 = x332 - x337;
+            let x340 = k4 * x12 - k63 * x44 - k14 * x43;
+            let x341 = x19 + c6 * x340;
+            let x342 = k23 * (x119 * x341) + k21 * (x118 * x339);
+            let x343 = k34 * x17 + k21 * x338 - x342;
+            let x344 = x336 - x343;
+            let x345 = x336 + x343;
+            let x346 = x15 * x80 + x81 * x332;
+            let x347 = x18 - s6 * x340;
+            let x348 = c5 * x346 - s5 * x347;
+            let x349 = k7 * x17 - k6 * x22 - x348;
+            let x350 = k21 * (x148 * x345) - k23 * (x149 * x349);
+            let x351 = k43 * x30 - k21 * x344 - x350;
+            let x352 = k21 * x344 - x350;
+            let x353 = k34 * x17 - k43 * x22 + k21 * x338 + x342;
+            let x354 = k43 * x30 + x353;
+            let x355 = x352 - x354;
+            let x356 = x354 + x352;
+            let x357 = k7 * x23 + x118 * x341 - x119 * x339;
+            let x358 = k6 * x23 + s5 * x346 + c5 * x347;
+            let x359 = s4 * x358 + c4 * x357;
+            let x360 = k7 * x23 - x359;
+            let x361 = k21 * (x171 * x356) - k23 * (x172 * x360);
+            let x362 = k52 * x31 - k21 * x355 - x361;
+            let x363 = k7 * x31 - x148 * x349 - x149 * x345;
+            let x364 = s4 * x357 - c4 * x358;
+            let x365 = k8 * x38 + s3 * x364 + c3 * x363;
+            let x366 = k8 * x39 - c3 * x364 + s3 * x363;
+            let x367 = s2 * (x171 * x360 + x172 * x356) - c2 * x366;
+            let x368 = s2 * x365 + c2 * x351;
+            let x369 = k7 * x30 + x353;
+            let x370 = c2 * x364 + s2 * (k8 * x211 - c3 * x359 + s3 * x369);
+            let x371 = k6 * x22 + x348;
+            let x372 = k7 * x22 - x335;
+            let x373 = c4 * x371 - s4 * x372;
+            let x374 = k7 * x258 - x358;
+            let x375 = k7 * x22 - s4 * x371 - c4 * x372;
+            let x376 = s2 * (k8 * x255 - s3 * x374 - c3 * x373) - c2 * x375;
+            let x377 = k6 * x316 + s5 * x332 - c5 * x341;
+            let x378 = k7 * x316 + x347;
+            let x379 = c4 * x377 - s4 * x378;
+            let x380 = x321 - c5 * x332 - s5 * x341;
+            let x381 = k7 * x323 + x380;
+            let x382 = k7 * x316 - c4 * x378 - s4 * x377;
+            let x383 = c2 * x382 + s2 * (k8 * x317 - s3 * x381 + c3 * x379);
+            let x384 = c6 * x12;
+            let x385 = c5 * x384 - s5 * x11;
+            let x386 = s6 * x12;
+            let x387 = c4 * x385 - s4 * x386;
+            let x388 = c5 * x11 + s5 * x384;
+            let x389 = c6 * x15 + k4 * x17;
+            let x390 = k6 * x388 - s5 * x13 + c5 * x389;
+            let x391 = k4 * x16 - s6 * x15;
+            let x392 = k7 * x388 - x391;
+            let x393 = c4 * x390 - s4 * x392;
+            let x394 = k7 * x386 - c5 * x13 + k6 * x385 - s5 * x389;
+            let x395 = x394 - k7 * (c4 * x386 + s4 * x385);
+            let x396 = k7 * x388 - c4 * x392 - s4 * x390;
+            let x397 = c2 * x396
+                + s2 * (k8 * (c3 * x388 + s3 * x387) + s3 * x395 + c3 * x393);
+            let x398 = k8 * x218 + s3 * x359 + c3 * x369;
+            let x399 = k8 * x266 - c3 * x374 + s3 * x373;
+            let x400 = k8 * x330 - c3 * x381 - s3 * x379;
+            let x401 = k8 * (c3 * x387 - s3 * x388) + c3 * x395 - s3 * x393;
+            let x402 = qd1 * s2;
+            let x403 = qd1 * c2;
+            let x404 = qd2 * x403;
+            let x405 = qd2 * x402;
             let x406 = (x402 * x402).value();
-            let x407 = qd2 * qd2;
-            let x408 = x401 * x402;
-            let x409 = x405 - x406;
-            let x410 = k60 * c2 - k8 * (x407 + x405);
-            let x411 = c3 * x401 - qd2 * s3;
-            let x412 = qd2 * c3 + s3 * x401;
-            let x413 = qd3 + x402;
-            let x414 = (x411 * x411).value();
+            let x407 = (x403 * x403).value();
+            let x408 = qd2 * qd2;
+            let x409 = x402 * x403;
+            let x410 = x406 - x407;
+            let x411 = k64 * c2 - k8 * (x408 + x406);
+            let x412 = c3 * x402 - qd2 * s3;
+            let x413 = qd2 * c3 + s3 * x402;
+            let x414 = qd3 + x403;
             let x415 = (x412 * x412).value();
             let x416 = (x413 * x413).value();
-            let x417 = (x411 * x412).value();
-            let x418 = (x413 * x411).value();
-            let x419 = (x413 * x412).value();
-            let x420 = x416 + x415;
-            let x421 = x414 - x415;
-            let x422 = c4 * x411 - s4 * x413;
-            let x423 = c4 * x413 + s4 * x411;
-            let x424 = qd4 - x412;
-            let x425 = (x422 * x422).value();
+            let x417 = (x414 * x414).value();
+            let x418 = (x412 * x413).value();
+            let x419 = (x414 * x412).value();
+            let x420 = (x414 * x413).value();
+            let x421 = x417 + x416;
+            let x422 = x415 - x416;
+            let x423 = c4 * x412 - s4 * x414;
+            let x424 = c4 * x414 + s4 * x412;
+            let x425 = qd4 - x413;
             let x426 = (x423 * x423).value();
             let x427 = (x424 * x424).value();
-            let x428 = (x422 * x423).value();
-            let x429 = (x424 * x422).value();
-            let x430 = (x424 * x423).value();
-            let x431 = x427 + x426;
-            let x432 = x427 + x425;
-            let x433 = x425 - x426;
-            let x434 = s5 * x424;
-            let x435 = c5 * x424;
-            let x436 = x434 + c5 * x422;
-            let x437 = x435 - s5 * x422;
-            let x438 = qd5 + x423;
-            let x439 = (x436 * x436).value();
+            let x428 = (x425 * x425).value();
+            let x429 = (x423 * x424).value();
+            let x430 = (x425 * x423).value();
+            let x431 = (x425 * x424).value();
+            let x432 = x428 + x427;
+            let x433 = x428 + x426;
+            let x434 = x426 - x427;
+            let x435 = s5 * x425;
+            let x436 = c5 * x425;
+            let x437 = x435 + c5 * x423;
+            let x438 = x436 - s5 * x423;
+            let x439 = qd5 + x424;
             let x440 = (x437 * x437).value();
             let x441 = (x438 * x438).value();
-            let x442 = (x436 * x437).value();
-            let x443 = (x438 * x436).value();
-            let x444 = (x438 * x437).value();
-            let x445 = x439 - x440;
-            let x446 = c6 * x436 - s6 * x438;
-            let x447 = c6 * x438 + s6 * x436;
-            let x448 = qd6 + x437;
-            let x449 = (x446 * x446).value();
+            let x442 = (x439 * x439).value();
+            let x443 = (x437 * x438).value();
+            let x444 = (x439 * x437).value();
+            let x445 = (x439 * x438).value();
+            let x446 = x440 - x441;
+            let x447 = c6 * x437 - s6 * x439;
+            let x448 = c6 * x439 + s6 * x437;
+            let x449 = qd6 + x438;
             let x450 = (x447 * x447).value();
             let x451 = (x448 * x448).value();
-            let x452 = (x446 * x447).value();
-            let x453 = (x448 * x446).value();
-            let x454 = (x448 * x447).value();
-            let x455 = x451 + x450;
-            let x456 = x451 + x449;
-            let x457 = x449 - x450;
-            let x458 = s7 * x448;
-            let x459 = c7 * x448;
-            let x460 = c7 * x446 - x458;
-            let x461 = x459 + s7 * x446;
-            let x462 = qd7 - x447;
-            let x463 = (x460 * x460).value();
+            let x452 = (x449 * x449).value();
+            let x453 = (x447 * x448).value();
+            let x454 = (x449 * x447).value();
+            let x455 = (x449 * x448).value();
+            let x456 = x452 + x451;
+            let x457 = x452 + x450;
+            let x458 = x450 - x451;
+            let x459 = s7 * x449;
+            let x460 = c7 * x449;
+            let x461 = c7 * x447 - x459;
+            let x462 = x460 + s7 * x447;
+            let x463 = qd7 - x448;
             let x464 = (x461 * x461).value();
             let x465 = (x462 * x462).value();
-            let x466 = (x460 * x461).value();
-            let x467 = (x462 * x460).value();
-            let x468 = (x462 * x461).value();
-            let x469 = x463 - x464;
-            let x470 = k60 * s2 + k8 * x408;
-            let x471 = c3 * x403;
-            let x472 = s3 * x403;
-            let x473 = k49 * x472 - c3 * x470;
-            let x474 = k49 * x471 + s3 * x470;
-            let x475 = qd3 * x412 - x471;
-            let x476 = x472 + qd3 * x411;
-            let x477 = x404 - x417;
-            let x478 = x418 - x476;
-            let x479 = x404 + x417;
-            let x480 = x419 - x475;
-            let x481 = x418 + x476;
-            let x482 = x419 + x475;
-            let x483 = k7 * x420 - x473;
-            let x484 = x474 - k7 * x479;
-            let x485 = x410 - k7 * x481;
-            let x486 = c4 * x483 - s4 * x485;
-            let x487 = s4 * x483 + c4 * x485;
-            let x488 = qd4 * x423 - s4 * x404 + c4 * x475;
-            let x489 = qd4 * x422 - c4 * x404 - s4 * x475;
-            let x490 = x428 - x476;
-            let x491 = x429 - x489;
-            let x492 = x476 + x428;
-            let x493 = x430 - x488;
-            let x494 = x429 + x489;
-            let x495 = x430 + x488;
-            let x496 = k7 * x431 - k6 * x490 - x486;
-            let x497 = k6 * x432 - k7 * x492 - x487;
-            let x498 = x484 - k7 * x494 - k6 * x495;
-            let x499 = c5 * x496 + s5 * x498;
-            let x500 = c5 * x498 - s5 * x496;
-            let x501 = qd5 * x437 - s5 * x476 - c5 * x488;
-            let x502 = c5 * x476 + qd5 * x436 - s5 * x488;
-            let x503 = x442 - x489;
-            let x504 = x443 - x502;
-            let x505 = x442 + x489;
-            let x506 = x444 - x501;
-            let x507 = x443 + x502;
-            let x508 = x444 + x501;
-            let x509 = c6 * x499 - s6 * x497;
-            let x510 = c6 * x497 + s6 * x499;
-            let x511 = s6 * x489 + qd6 * x447 - c6 * x501;
-            let x512 = c6 * x489 + qd6 * x446 + s6 * x501;
-            let x513 = x452 - x502;
-            let x514 = x453 - x512;
-            let x515 = x452 + x502;
-            let x516 = x454 - x511;
-            let x517 = x453 + x512;
-            let x518 = x454 + x511;
-            let x519 = k4 * x455 - k61 * x513 - x509;
-            let x520 = k61 * x456 - k4 * x515 - x510;
-            let x521 = x500 + k4 * x517 + k61 * x518;
-            let x522 = s7 * x521 + c7 * x519;
-            let x523 = c7 * x521 - s7 * x519;
-            let x524 = qd7 * x461 - s7 * x502 + c7 * x511;
-            let x525 = qd7 * x460 - c7 * x502 - s7 * x511;
-            let x526 = x466 - x512;
-            let x527 = x467 - x525;
-            let x528 = x466 + x512;
-            let x529 = x468 - x524;
-            let x530 = x467 + x525;
-            let x531 = x468 + x524;
-            let x532 = k1 * (x465 + x464) - k0 * x526;
-            let x533 = k0 * (x465 + x463) - k1 * x528;
-            let x534 = k1 * x530 + k0 * x531;
-            let x535 = k5 * x468 + k62 * x528 - k63 * (x464 - x465) + k14 * x524
-                - k16 * x530 + k0 * x520;
-            let x536 = k64 * x467 + k62 * (x463 - x465) - k63 * x526 - k16 * x531
-                + k1 * x520;
-            let x537 = k14 * x466 - k5 * x512 - k16 * x469 + k63 * x527 + k62 * x529
-                - k0 * x522 - k1 * x523;
-            let x538 = c7 * x532;
-            let x539 = s7 * x533;
-            let x540 = s7 * x532;
-            let x541 = c7 * x533;
-            let x542 = x538 + x539;
-            let x543 = x540 - x541;
-            let x544 = c7 * x535;
-            let x545 = s7 * x536;
-            let x546 = s7 * x535;
-            let x547 = c7 * x536;
-            let x548 = k12 * x455 - k19 * x513 + x542;
-            let x549 = k19 * x456 - k12 * x515 + x534;
-            let x550 = k18 * x454 + k17 * (x450 - x451) + k15 * x515 - k65 * x511
-                + k13 * x517 + k19 * x500 + k61 * x543 + x544 - x545;
-            let x551 = k66 * x453 + k15 * (x449 - x451) + k17 * x513 + k13 * x518
-                + k12 * x500 + k4 * x543 - x537;
-            let x552 = k65 * x452 + k18 * x502 - k13 * x457 + k17 * x514 - k15 * x516
-                + k12 * x510 - k19 * x509 + k61 * x542 - k4 * x534 - x546 - x547;
-            let x553 = c6 * x548;
-            let x554 = s6 * x549;
-            let x555 = s6 * x548;
-            let x556 = c6 * x549;
+            let x466 = (x463 * x463).value();
+            let x467 = (x461 * x462).value();
+            let x468 = (x463 * x461).value();
+            let x469 = (x463 * x462).value();
+            let x470 = x464 - x465;
+            let x471 = k64 * s2 + k8 * x409;
+            let x472 = c3 * x404;
+            let x473 = s3 * x404;
+            let x474 = k52 * x473 - c3 * x471;
+            let x475 = k52 * x472 + s3 * x471;
+            let x476 = qd3 * x413 - x472;
+            let x477 = x473 + qd3 * x412;
+            let x478 = x405 - x418;
+            let x479 = x419 - x477;
+            let x480 = x405 + x418;
+            let x481 = x420 - x476;
+            let x482 = x419 + x477;
+            let x483 = x420 + x476;
+            let x484 = k7 * x421 - x474;
+            let x485 = x475 - k7 * x480;
+            let x486 = x411 - k7 * x482;
+            let x487 = c4 * x484 - s4 * x486;
+            let x488 = s4 * x484 + c4 * x486;
+            let x489 = qd4 * x424 - s4 * x405 + c4 * x476;
+            let x490 = qd4 * x423 - c4 * x405 - s4 * x476;
+            let x491 = x429 - x477;
+            let x492 = x430 - x490;
+            let x493 = x477 + x429;
+            let x494 = x431 - x489;
+            let x495 = x430 + x490;
+            let x496 = x431 + x489;
+            let x497 = k7 * x432 - k6 * x491 - x487;
+            let x498 = k6 * x433 - k7 * x493 - x488;
+            let x499 = x485 - k7 * x495 - k6 * x496;
+            let x500 = c5 * x497 + s5 * x499;
+            let x501 = c5 * x499 - s5 * x497;
+            let x502 = qd5 * x438 - s5 * x477 - c5 * x489;
+            let x503 = c5 * x477 + qd5 * x437 - s5 * x489;
+            let x504 = x443 - x490;
+            let x505 = x444 - x503;
+            let x506 = x443 + x490;
+            let x507 = x445 - x502;
+            let x508 = x444 + x503;
+            let x509 = x445 + x502;
+            let x510 = c6 * x500 - s6 * x498;
+            let x511 = c6 * x498 + s6 * x500;
+            let x512 = s6 * x490 + qd6 * x448 - c6 * x502;
+            let x513 = c6 * x490 + qd6 * x447 + s6 * x502;
+            let x514 = x453 - x503;
+            let x515 = x454 - x513;
+            let x516 = x453 + x503;
+            let x517 = x455 - x512;
+            let x518 = x454 + x513;
+            let x519 = x455 + x512;
+            let x520 = k65 * x456 - k66 * x514 - k67 * x510;
+            let x521 = k68 * x457 - k69 * x516 - k1 * x511;
+            let x522 = k65 * x518 + k66 * x519 + k0 * x501;
+            let x523 = s7 * x522 + c7 * x520;
+            let x524 = c7 * x522 - s7 * x520;
+            let x525 = qd7 * x462 - s7 * x503 + c7 * x512;
+            let x526 = qd7 * x461 - c7 * x503 - s7 * x512;
+            let x527 = x467 - x513;
+            let x528 = x468 - x526;
+            let x529 = x467 + x513;
+            let x530 = x469 - x525;
+            let x531 = x468 + x526;
+            let x532 = x469 + x525;
+            let x533 = k1 * (x466 + x465) - k0 * x527;
+            let x534 = k0 * (x466 + x464) - k1 * x529;
+            let x535 = k1 * x531 + k0 * x532;
+            let x536 = k5 * x469 + k70 * x529 - k71 * (x465 - x466) + k14 * x525
+                - k16 * x531 + k72 * x521;
+            let x537 = k73 * x468 + k70 * (x464 - x466) - k71 * x527 - k16 * x532 + x521;
+            let x538 = k14 * x467 - k5 * x513 - k16 * x470 + k71 * x528 + k70 * x530
+                - x523 - k74 * x524;
+            let x539 = c7 * x533;
+            let x540 = s7 * x534;
+            let x541 = s7 * x533;
+            let x542 = c7 * x534;
+            let x543 = x539 + x540;
+            let x544 = x541 - x542;
+            let x545 = c7 * x536;
+            let x546 = s7 * x537;
+            let x547 = s7 * x536;
+            let x548 = c7 * x537;
+            let x549 = k12 * x456 - k19 * x514 + x543;
+            let x550 = k19 * x457 - k12 * x516 + x535;
+            let x551 = k18 * x455 + k17 * (x451 - x452) + k15 * x516 - k75 * x512
+                + k13 * x518 + k19 * x501 + k76 * x544 - x546 + x545;
+            let x552 = k77 * x454 + k15 * (x450 - x452) + k17 * x514 + k13 * x519
+                + k12 * x501 + k4 * x544 - x538;
+            let x553 = k75 * x453 + k18 * x503 - k13 * x458 + k17 * x515 - k78 * x517
+                + k12 * x511 - k19 * x510 + k76 * x543 - k4 * x535 - x548 - x547;
+            let x554 = c6 * x549;
+            let x555 = s6 * x550;
+            let x556 = s6 * x549;
             let x557 = c6 * x550;
-            let x558 = s6 * x551;
-            let x559 = s6 * x550;
-            let x560 = c6 * x551;
-            let x561 = k24 * (x441 + x440) + k25 * x503 - x553 - x554;
-            let x562 = k25 * (x441 + x439) + k24 * x505 - k12 * x517 - k19 * x518 - x543;
-            let x563 = k24 * x507 - k25 * x508 + x556 - x555;
-            let x564 = k29 * x444 + k27 * x505 - k28 * (x440 - x441) + k31 * x501
-                + k25 * x497 + k26 * x507 - x557 + x558;
-            let x565 = k67 * x443 + k27 * (x439 - x441) - k28 * x503 + k26 * x508
-                - k24 * x497 + x552;
-            let x566 = k31 * x442 - k29 * x489 + k26 * x445 + k28 * x504 + k27 * x506
-                + k25 * x499 + k24 * x500 - x559 - x560;
-            let x567 = c5 * x561;
-            let x568 = s5 * x562;
-            let x569 = s5 * x561;
-            let x570 = c5 * x562;
-            let x571 = x568 + x567;
-            let x572 = x569 - x570;
-            let x573 = c5 * x564;
-            let x574 = s5 * x565;
-            let x575 = s5 * x564;
-            let x576 = c5 * x565;
-            let x577 = k34 * x431 - k35 * x490 + x571;
-            let x578 = k35 * x432 - k34 * x492 - x563;
-            let x579 = k34 * x494 + k35 * x495 - x572;
-            let x580 = k40 * x430 - k39 * (x426 - x427) - k35 * x484 - k38 * x492
-                + k36 * x488 + k37 * x494 - k6 * x572 - x574 - x573;
-            let x581 = k68 * x429 - k38 * (x425 - x427) - k34 * x484 - k39 * x490
-                + k37 * x495 - k7 * x572 - x566;
-            let x582 = k36 * x428 - k40 * x476 + k37 * x433 + k39 * x491 - k38 * x493
-                + k35 * x486 - k34 * x487 - k7 * x563 - k6 * x571 - x576 + x575;
-            let x583 = c4 * x577;
-            let x584 = s4 * x578;
-            let x585 = s4 * x577;
-            let x586 = c4 * x578;
-            let x587 = c4 * x580;
-            let x588 = s4 * x581;
-            let x589 = s4 * x580;
-            let x590 = c4 * x581;
-            let x591 = k41 * x420 - k42 * x477 - k8 * (x584 + x583);
-            let x592 = k42 * (x416 + x414) + k41 * x479 + k8 * x579;
-            let x593 = k46 * x419 + k69 * x410 + k48 * x475 + k44 * x479
-                - k45 * (x415 - x416) - k43 * x481 - x588 + x587;
-            let x594 = k70 * x410 - k71 * x418 - k44 * (x414 - x416) - k45 * x477
-                + k43 * x482 + x582 + k7 * (x585 - x586);
-            let x595 = k46 * x404 - k48 * x417 + k43 * x421 + k69 * x473 - k70 * x474
-                - k45 * x478 - k44 * x480 + k7 * x579 - x590 - x589;
-            let x596 = c3 * x591;
-            let x597 = s3 * x592;
-            let x598 = s3 * x591;
+            let x558 = c6 * x551;
+            let x559 = s6 * x552;
+            let x560 = s6 * x551;
+            let x561 = c6 * x552;
+            let x562 = k79 * (x442 + x441) + k80 * x504 - x554 - x555;
+            let x563 = k80 * (x442 + x440) + k79 * x506 - k12 * x518 - k19 * x519 - x544;
+            let x564 = k79 * x508 - k80 * x509 + x557 - x556;
+            let x565 = k30 * x445 + k27 * x506 - k28 * (x441 - x442) + k33 * x502
+                + k80 * x498 + k26 * x508 - x558 + x559;
+            let x566 = k81 * x444 + k27 * (x440 - x442) - k28 * x504 + k26 * x509
+                - k79 * x498 + x553;
+            let x567 = k33 * x443 - k30 * x490 + k82 * x446 + k28 * x505 + k27 * x507
+                + k80 * x500 + k79 * x501 - x560 - x561;
+            let x568 = c5 * x562;
+            let x569 = s5 * x563;
+            let x570 = s5 * x562;
+            let x571 = c5 * x563;
+            let x572 = x569 + x568;
+            let x573 = x570 - x571;
+            let x574 = c5 * x565;
+            let x575 = s5 * x566;
+            let x576 = s5 * x565;
+            let x577 = c5 * x566;
+            let x578 = k36 * x432 - k83 * x491 + x572;
+            let x579 = k37 * x433 - k36 * x493 - x564;
+            let x580 = k84 * x495 + k85 * x496 - k7 * x573;
+            let x581 = k42 * x431 - k41 * (x427 - x428) - k37 * x485 - k40 * x493
+                + k38 * x489 + k39 * x495 - k6 * x573 - x575 - x574;
+            let x582 = k86 * x430 - k40 * (x426 - x428) - k36 * x485 - k41 * x491
+                + k39 * x496 - k7 * x573 - x567;
+            let x583 = k38 * x429 - k42 * x477 + k39 * x434 + k41 * x492 - k40 * x494
+                + k37 * x487 - k36 * x488 - k7 * x564 - k6 * x572 - x577 + x576;
+            let x584 = s4 * x578 - c4 * x579;
+            let x585 = c4 * x581;
+            let x586 = s4 * x582;
+            let x587 = s4 * x581;
+            let x588 = c4 * x582;
+            let x589 = s4 * x579 + c4 * x578;
+            let x590 = k44 * x421 - k87 * x478 - k8 * x589;
+            let x591 = k45 * (x417 + x415) + k44 * x480 + k31 * x580;
+            let x592 = k49 * x420 + k88 * x411 + k51 * x476 + k47 * x480
+                - k48 * (x416 - x417) - k46 * x482 - x586 + x585;
+            let x593 = k89 * x411 - k90 * x419 - k47 * (x415 - x417) - k48 * x478
+                + k46 * x483 + x583 + k7 * x584;
+            let x594 = k49 * x405 - k51 * x418 + k46 * x422 + k88 * x474 - k89 * x475
+                - k48 * x479 - k91 * x481 + x580 - x588 - x587;
+            let x595 = c3 * x590;
+            let x596 = s3 * x591;
+            let x597 = s3 * x590;
+            let x598 = c3 * x591;
             let x599 = c3 * x592;
-            let x600 = c3 * x593;
-            let x601 = s3 * x594;
-            let x602 = s3 * x593;
-            let x603 = c3 * x594;
-            let x604 = k51 * x403 + k72 * x404 - k53 * x408 - k52 * (x405 - x407) + x595;
-            let x605 = k73 * x403 + k51 * x404 - k52 * x408 - k53 * (x406 - x407) - x599
-                - x598 - x600 - x601;
-            let x606 = tau1 + c2 * x604 - s2 * x605;
-            let x607 = (-c2 * x184 - s2 * x183) / pivot1;
-            let x608 = (c2 * x166 - s2 * x167) / pivot1;
-            let x609 = (s2 * x145 - c2 * x139) / pivot1;
-            let x610 = (-c2 * x110 - s2 * x115) / pivot1;
-            let x611 = (c2 * x72 + s2 * x77) / pivot1;
-            let x612 = (c2 * x35 + s2 * x40) / pivot1;
-            let x613 = x190 * x607;
-            let x614 = x185 - x607 * x613;
-            let pivot2 = -x614;
-            if !(pivot2.get() > (-k56 * x185).get()) {
+            let x600 = s3 * x593;
+            let x601 = s3 * x592;
+            let x602 = c3 * x593;
+            let x603 = k54 * x404 + k92 * x405 - k56 * x409 - k55 * (x406 - x408) + x594;
+            let x604 = k93 * x404 + k54 * x405 - k55 * x409 - k56 * (x407 - x408) - x598
+                - x597 - x599 - x600;
+            let x605 = tau1 + c2 * x603 - s2 * x604;
+            let x606 = (-c2 * x184 - s2 * x183) / pivot1;
+            let x607 = (c2 * x166 - s2 * x167) / pivot1;
+            let x608 = (s2 * x145 - c2 * x139) / pivot1;
+            let x609 = (-c2 * x110 - s2 * x115) / pivot1;
+            let x610 = (c2 * x72 + s2 * x77) / pivot1;
+            let x611 = (c2 * x35 + s2 * x40) / pivot1;
+            let x612 = x190 * x606;
+            let x613 = x185 - x606 * x612;
+            let pivot2 = -x613;
+            if !(pivot2.get() > (-k59 * x185).get()) {
                 return ::core::option::Option::None;
             }
-            let x615 = (x608 * x613 - x168) / pivot2;
-            let x616 = (x146 + x609 * x613) / pivot2;
-            let x617 = (x610 * x613 - x116) / pivot2;
-            let x618 = (x78 + x611 * x613) / pivot2;
-            let x619 = (x41 + x612 * x613) / pivot2;
-            let x620 = x190 * x608;
-            let x621 = x614 * x615;
-            let pivot3 = x160 + k46 + x608 * x620 + x615 * x621;
-            if !(pivot3.get() > (k56 * x160 + k74).get()) {
+            let x614 = (x607 * x612 - x168) / pivot2;
+            let x615 = (x146 + x608 * x612) / pivot2;
+            let x616 = (x609 * x612 - x116) / pivot2;
+            let x617 = (x78 + x610 * x612) / pivot2;
+            let x618 = (x41 + x611 * x612) / pivot2;
+            let x619 = x190 * x607;
+            let x620 = x613 * x614;
+            let pivot3 = x160 + k49 + x607 * x619 + x614 * x620;
+            if !(pivot3.get() > (k59 * x160 + k94).get()) {
                 return ::core::option::Option::None;
             }
-            let x622 = (x609 * x620 - x139 + x616 * x621) / pivot3;
-            let x623 = (x610 * x620 - x110 + x617 * x621) / pivot3;
-            let x624 = (x72 + x611 * x620 + x618 * x621) / pivot3;
-            let x625 = (x35 + x612 * x620 + x619 * x621) / pivot3;
-            let x626 = x190 * x609;
-            let x627 = x614 * x616;
-            let x628 = pivot3 * x622;
-            let x629 = x129 - k40 - x609 * x626 - x616 * x627 + x622 * x628;
-            let pivot4 = -x629;
-            if !(pivot4.get() > (-k56 * x129 + k75).get()) {
+            let x621 = (x608 * x619 - x139 + x615 * x620) / pivot3;
+            let x622 = (x609 * x619 - x110 + x616 * x620) / pivot3;
+            let x623 = (x72 + x610 * x619 + x617 * x620) / pivot3;
+            let x624 = (x35 + x611 * x619 + x618 * x620) / pivot3;
+            let x625 = x190 * x608;
+            let x626 = x613 * x615;
+            let x627 = pivot3 * x621;
+            let pivot4 = x129 + k42 + x608 * x625 + x615 * x626 - x621 * x627;
+            if !(pivot4.get() > (k59 * x129 + k95).get()) {
                 return ::core::option::Option::None;
             }
-            let x630 = (x102 + x610 * x626 + x617 * x627 - x623 * x628) / pivot4;
-            let x631 = (x611 * x626 - x64 + x618 * x627 - x624 * x628) / pivot4;
-            let x632 = (x612 * x626 - x27 + x619 * x627 - x625 * x628) / pivot4;
-            let x633 = x190 * x610;
-            let x634 = x614 * x617;
-            let x635 = pivot3 * x623;
-            let x636 = x629 * x630;
-            let pivot5 = x88 + k29 + x610 * x633 + x617 * x634 - x623 * x635
-                + x630 * x636;
-            if !(pivot5.get() > (k56 * x88 + k76).get()) {
+            let x628 = (x102 + x609 * x625 + x616 * x626 - x622 * x627) / pivot4;
+            let x629 = (x610 * x625 - x64 + x617 * x626 - x623 * x627) / pivot4;
+            let x630 = (x611 * x625 - x27 + x618 * x626 - x624 * x627) / pivot4;
+            let x631 = x190 * x609;
+            let x632 = x613 * x616;
+            let x633 = pivot3 * x622;
+            let x634 = pivot4 * x628;
+            let pivot5 = x88 + k30 + x609 * x631 + x616 * x632 - x622 * x633
+                - x628 * x634;
+            if !(pivot5.get() > (k59 * x88 + k96).get()) {
                 return ::core::option::Option::None;
             }
-            let x637 = (x56 + x611 * x633 + x618 * x634 - x624 * x635 + x631 * x636)
+            let x635 = (x56 + x610 * x631 + x617 * x632 - x623 * x633 - x629 * x634)
                 / pivot5;
-            let x638 = (x612 * x633 - x21 + x619 * x634 - x625 * x635 + x632 * x636)
+            let x636 = (x611 * x631 - x21 + x618 * x632 - x624 * x633 - x630 * x634)
                 / pivot5;
-            let x639 = x190 * x611;
-            let x640 = x614 * x618;
-            let x641 = pivot3 * x624;
-            let x642 = x629 * x631;
-            let x643 = pivot5 * x637;
-            let pivot6 = x47 + k18 + x611 * x639 + x618 * x640 - x624 * x641
-                + x631 * x642 - x637 * x643;
-            if !(pivot6.get() > (k56 * x47 + k77).get()) {
+            let x637 = x190 * x610;
+            let x638 = x613 * x617;
+            let x639 = pivot3 * x623;
+            let x640 = pivot4 * x629;
+            let x641 = pivot5 * x635;
+            let pivot6 = x47 + k18 + x610 * x637 + x617 * x638 - x623 * x639
+                - x629 * x640 - x635 * x641;
+            if !(pivot6.get() > (k59 * x47 + k97).get()) {
                 return ::core::option::Option::None;
             }
-            let x644 = (x612 * x639 - x15 + x619 * x640 - x625 * x641 + x632 * x642
-                - x638 * x643) / pivot6;
-            let pivot7 = x612 * (x190 * x612) + k5 + x619 * (x614 * x619)
-                - x625 * (pivot3 * x625) + x632 * (x629 * x632) - x638 * (pivot5 * x638)
-                - x644 * (pivot6 * x644);
-            if !(pivot7.get() > k78.get()) {
+            let x642 = (x611 * x637 - x15 + x618 * x638 - x624 * x639 - x630 * x640
+                - x636 * x641) / pivot6;
+            let pivot7 = x611 * (x190 * x611) + k5 + x618 * (x613 * x618)
+                - x624 * (pivot3 * x624) - x630 * (pivot4 * x630)
+                - x636 * (pivot5 * x636) - x642 * (pivot6 * x642);
+            if !(pivot7.get() > k98.get()) {
                 return ::core::option::Option::None;
             }
-            let x645 = tau2 + k79 * s2 - k80 * c2 + k50 * x408 + k81 * x409 - x597 + x596
-                + x603 - x602 - x607 * x606;
-            let x646 = tau3 + x595 - x608 * x606 - x645 * x615;
-            let x647 = tau4 - x582 - x609 * x606 - x645 * x616 - x646 * x622;
-            let x648 = tau5 + x566 - x610 * x606 - x645 * x617 - x646 * x623
-                - x647 * x630;
-            let x649 = tau6 + x552 - x611 * x606 - x645 * x618 - x646 * x624
-                - x647 * x631 - x648 * x637;
-            let x650 = (tau7 - x537 - x612 * x606 - x645 * x619 - x646 * x625
-                - x647 * x632 - x648 * x638 - x649 * x644) / pivot7;
-            let x651 = x649 / pivot6 - x644 * x650;
-            let x652 = x648 / pivot5 - x638 * x650 - x637 * x651;
-            let x653 = x647 / pivot4 - x632 * x650 - x631 * x651 - x630 * x652;
-            let x654 = x646 / pivot3 - x625 * x650 - x624 * x651 - x623 * x652
-                - x622 * x653;
-            let x655 = x645 / pivot2 - x619 * x650 - x618 * x651 - x617 * x652
-                - x616 * x653 - x615 * x654;
-            let x656 = x606 / pivot1 - x612 * x650 - x611 * x651 - x610 * x652
-                - x609 * x653 - x608 * x654 - x607 * x655;
-            let x657 = s4 * x412;
-            let x658 = c4 * x412;
-            let x659 = s3 * x402;
-            let x660 = (x659 * x412).value();
-            let x661 = (x401 * x413).value();
-            let x662 = x660 - x661;
-            let x663 = c3 * x402;
-            let x664 = x663 * x412 + x659 * x411;
-            let x665 = c4 * x401;
-            let x666 = x665 - s4 * x663;
-            let x667 = (x666 * x423).value();
-            let x668 = (x659 * x424).value();
-            let x669 = x668 + x667;
-            let x670 = s4 * x401;
-            let x671 = x670 + c4 * x663;
-            let x672 = x671 * x423 - x666 * x422;
-            let x673 = c5 * x659 + s5 * x671;
-            let x674 = (x673 * x437).value();
-            let x675 = (x666 * x438).value();
-            let x676 = c5 * x671 - s5 * x659;
-            let x677 = x676 * x437 - x673 * x436;
-            let x678 = c6 * x666 - s6 * x676;
-            let x679 = (x678 * x447).value();
-            let x680 = (x673 * x448).value();
-            let x681 = x680 + x679;
-            let x682 = s6 * x666 + c6 * x676;
-            let x683 = x682 * x447 - x678 * x446;
-            let x684 = c7 * x673 - s7 * x682;
-            let x685 = (x684 * x461).value();
-            let x686 = (x678 * x462).value();
-            let x687 = s7 * x673 + c7 * x682;
-            let x688 = x687 * x461 - x684 * x460;
-            let x689 = (x687 * x460).value();
-            let x690 = (x682 * x446).value();
-            let x691 = x680 - x690;
-            let x692 = x462 * x687 + x678 * x460;
-            let x693 = x462 * x684 - x678 * x461;
-            let x694 = (x676 * x436).value();
-            let x695 = x448 * x682 - x673 * x446;
-            let x696 = x448 * x678 + x673 * x447;
-            let x697 = (x671 * x422).value();
-            let x698 = x668 - x697;
-            let x699 = x438 * x676 - x666 * x436;
-            let x700 = x438 * x673 + x666 * x437;
-            let x701 = (x663 * x411).value();
-            let x702 = x424 * x671 - x659 * x422;
-            let x703 = x424 * x666 + x659 * x423;
-            let x704 = k60 * s2 + k49 * x408;
-            let x705 = x413 * x659 - x401 * x412;
-            let x706 = x413 * x663 - x401 * x411;
-            let x707 = k60 * c2 - k8 * x409;
-            let x708 = (x657 * x423).value();
-            let x709 = (x411 * x424).value();
-            let x710 = x709 + x708;
-            let x711 = x658 * x423 + x657 * x422;
-            let x712 = c5 * x411;
-            let x713 = x712 - s5 * x658;
-            let x714 = (x713 * x437).value();
-            let x715 = (x657 * x438).value();
-            let x716 = s5 * x411;
-            let x717 = x716 + c5 * x658;
-            let x718 = x717 * x437 + x713 * x436;
-            let x719 = c6 * x657 + s6 * x717;
-            let x720 = (x719 * x447).value();
-            let x721 = (x713 * x448).value();
-            let x722 = x721 + x720;
-            let x723 = c6 * x717 - s6 * x657;
-            let x724 = x723 * x447 + x719 * x446;
-            let x725 = c7 * x713 + s7 * x723;
-            let x726 = (x725 * x461).value();
-            let x727 = (x719 * x462).value();
-            let x728 = c7 * x723 - s7 * x713;
-            let x729 = x728 * x461 + x725 * x460;
-            let x730 = (x728 * x460).value();
-            let x731 = (x723 * x446).value();
-            let x732 = x721 + x731;
-            let x733 = x462 * x728 - x719 * x460;
-            let x734 = x462 * x725 - x719 * x461;
-            let x735 = (x717 * x436).value();
-            let x736 = x448 * x723 + x713 * x446;
-            let x737 = x448 * x719 + x713 * x447;
-            let x738 = (x658 * x422).value();
-            let x739 = x709 + x738;
-            let x740 = x438 * x717 + x657 * x436;
-            let x741 = x438 * x713 + x657 * x437;
-            let x742 = x424 * x658 + x411 * x422;
-            let x743 = x424 * x657 + x411 * x423;
-            let x744 = s5 * x423;
-            let x745 = (x744 * x437).value();
-            let x746 = (x422 * x438).value();
-            let x747 = c5 * x423;
-            let x748 = x747 * x437 - x744 * x436;
-            let x749 = c6 * x422;
-            let x750 = x749 - s6 * x747;
-            let x751 = (x750 * x447).value();
-            let x752 = (x744 * x448).value();
-            let x753 = x752 + x751;
-            let x754 = s6 * x422;
-            let x755 = x754 + c6 * x747;
-            let x756 = x755 * x447 - x750 * x446;
-            let x757 = c7 * x744 - s7 * x755;
-            let x758 = (x757 * x461).value();
-            let x759 = (x750 * x462).value();
-            let x760 = s7 * x744 + c7 * x755;
-            let x761 = x760 * x461 - x757 * x460;
-            let x762 = (x760 * x460).value();
-            let x763 = (x755 * x446).value();
-            let x764 = x752 - x763;
-            let x765 = x462 * x760 + x750 * x460;
-            let x766 = x462 * x757 - x750 * x461;
-            let x767 = (x747 * x436).value();
-            let x768 = x448 * x755 - x744 * x446;
-            let x769 = x448 * x750 + x744 * x447;
-            let x770 = x438 * x747 - x422 * x436;
-            let x771 = x438 * x744 + x422 * x437;
-            let x772 = s6 * x437;
-            let x773 = (x772 * x447).value();
-            let x774 = (x436 * x448).value();
-            let x775 = x773 - x774;
-            let x776 = c6 * x437;
-            let x777 = x776 * x447 + x772 * x446;
-            let x778 = c7 * x436;
-            let x779 = x778 - s7 * x776;
-            let x780 = (x779 * x461).value();
-            let x781 = (x772 * x462).value();
-            let x782 = s7 * x436;
-            let x783 = x782 + c7 * x776;
-            let x784 = x783 * x461 - x779 * x460;
-            let x785 = (x783 * x460).value();
-            let x786 = (x776 * x446).value();
-            let x787 = x774 - x786;
-            let x788 = x462 * x783 - x772 * x460;
-            let x789 = x462 * x779 + x772 * x461;
-            let x790 = x448 * x776 - x436 * x446;
-            let x791 = x448 * x772 - x436 * x447;
-            let x792 = s7 * x447;
-            let x793 = (x792 * x461).value();
-            let x794 = (x446 * x462).value();
-            let x795 = c7 * x447;
-            let x796 = x795 * x461 + x792 * x460;
-            let x797 = (x795 * x460).value();
-            let x798 = x462 * x795 + x446 * x460;
-            let x799 = x462 * x792 + x446 * x461;
-            let x800 = k82 * x466 - k0 * x469;
-            let x801 = k83 * x466 + k1 * x469;
-            let x802 = (x2 * x412).value();
-            let x803 = c2 * x413;
-            let x804 = x803 + x802;
-            let x805 = qd2 * s2;
-            let x806 = x1 * x412 + x2 * x411;
-            let x807 = x805 - x806;
-            let x808 = (x4 * x423).value();
-            let x809 = (x2 * x424).value();
-            let x810 = x808 - x809;
-            let x811 = qd2 * c2;
-            let x812 = s3 * x811;
-            let x813 = x812 + qd3 * x1;
-            let x814 = x3 * x423 + x4 * x422;
-            let x815 = x813 - x814;
-            let x816 = (x6 * x437).value();
-            let x817 = (x4 * x438).value();
-            let x818 = c3 * x811;
-            let x819 = x818 - qd3 * x2;
-            let x820 = c4 * x805 - s4 * x819 - qd4 * x3;
-            let x821 = x5 * x437 - x6 * x436;
-            let x822 = x820 + x821;
-            let x823 = (x8 * x447).value();
-            let x824 = (x6 * x448).value();
-            let x825 = x823 - x824;
-            let x826 = s4 * x805 + c4 * x819 - qd4 * x4;
-            let x827 = c5 * x813 + qd5 * x5 + s5 * x826;
-            let x828 = x7 * x447 + x8 * x446;
-            let x829 = x827 - x828;
-            let x830 = (x10 * x461).value();
-            let x831 = (x8 * x462).value();
-            let x832 = -s5 * x813 - qd5 * x6 + c5 * x826;
-            let x833 = c6 * x820 - qd6 * x7 - s6 * x832;
-            let x834 = x9 * x461 + x10 * x460;
-            let x835 = x833 + x834;
-            let x836 = k82 * (x830 - x831) - k0 * x835;
-            let x837 = x833 - x834;
-            let x838 = (x9 * x460).value();
-            let x839 = k1 * x837 - k83 * (x831 - x838);
-            let x840 = c7 * x836 + s7 * x839;
-            let x841 = k84 * x825 + k19 * x829 + x840;
-            let x842 = x827 + x828;
-            let x843 = (x7 * x446).value();
-            let x844 = x824 - x843;
-            let x845 = s6 * x820 - qd6 * x8 + c6 * x832;
-            let x846 = c7 * x827 - qd7 * x9 - s7 * x845;
-            let x847 = x9 * x462 - x8 * x460;
-            let x848 = x846 - x847;
-            let x849 = s7 * x827 - qd7 * x10 + c7 * x845;
-            let x850 = x10 * x462 - x8 * x461;
-            let x851 = x849 - x850;
-            let x852 = k1 * x848 + k0 * x851;
-            let x853 = k85 * x844 + k12 * x842 + x852;
-            let x854 = k86 * (x816 - x817) - k25 * x822 - s6 * x853 + c6 * x841;
-            let x855 = x820 - x821;
-            let x856 = (x5 * x436).value();
-            let x857 = x7 * x448 - x6 * x446;
-            let x858 = x833 - x857;
-            let x859 = x8 * x448 - x6 * x447;
-            let x860 = x845 - x859;
-            let x861 = s7 * x836 - c7 * x839;
-            let x862 = k24 * x855 - k87 * (x817 + x856) - k12 * x858 - k19 * x860 + x861;
-            let x863 = s5 * x862 + c5 * x854;
-            let x864 = k88 * x810 + k35 * x815 - x863;
-            let x865 = x813 + x814;
-            let x866 = (x3 * x422).value();
-            let x867 = x809 - x866;
-            let x868 = x5 * x438 + x4 * x436;
-            let x869 = x827 + x868;
-            let x870 = x6 * x438 - x4 * x437;
-            let x871 = x832 - x870;
-            let x872 = k24 * x869 - k25 * x871 - c6 * x853 - s6 * x841;
-            let x873 = k89 * x867 + k34 * x865 + x872;
-            let x874 = k90 * x804 - k42 * x807 - k8 * (c4 * x864 - s4 * x873);
-            let x875 = x805 + x806;
-            let x876 = (x1 * x411).value();
-            let x877 = x3 * x424 - x2 * x422;
-            let x878 = x820 - x877;
-            let x879 = x4 * x424 - x2 * x423;
-            let x880 = x826 - x879;
-            let x881 = s5 * x854 - c5 * x862;
-            let x882 = k34 * x878 + k35 * x880 - x881;
-            let x883 = k91 * (x803 + x876) + k41 * x875 - k8 * x882;
-            let x884 = s2 * x402 + c2 * x401;
-            let x885 = c2 * x402;
-            let x886 = s2 * x401;
-            let x887 = x2 * x413 + c2 * x412;
-            let x888 = x1 * x413 + c2 * x411;
-            let x889 = x813 + x888;
-            let x890 = k49 * x818 + k8 * (s3 * x884);
-            let x891 = k7 * x875 - x890;
-            let x892 = k49 * x886 + k7 * x889;
-            let x893 = k49 * x812 - k8 * (c3 * x884);
-            let x894 = k32 * x804 - x893;
-            let x895 = c4 * x892 - s4 * x894;
-            let x896 = k33 * x867 + k7 * x865 - x895;
-            let x897 = k7 * x878 - x891 + k6 * x880;
-            let x898 = c4 * x894 + s4 * x892;
-            let x899 = k32 * x810 + k6 * x815 - x898;
-            let x900 = c5 * x897 - s5 * x899;
-            let x901 = c5 * x899 + s5 * x897;
-            let x902 = c6 * x896 - s6 * x901;
-            let x903 = k92 * x844 + k4 * x842 - x902;
-            let x904 = k14 * x849 + k93 * (x831 + x830) - k5 * x850 + k62 * x837
-                - k16 * x848 + k0 * x903;
-            let x905 = -k64 * x847 - k94 * (x831 + x838) + k63 * x835 - k16 * x851
-                + k1 * x903;
-            let x906 = k65 * x845 + k18 * x859 + k95 * (x824 + x823) + k15 * x842
-                - k13 * x858 + k19 * x900 + k61 * x861 + s7 * x905 - c7 * x904;
-            let x907 = s6 * x896 + c6 * x901;
-            let x908 = k11 * x825 + k61 * x829 - x907;
-            let x909 = k4 * x858 + k61 * x860 - x900;
-            let x910 = k5 * x833 + k14 * x834 + k9 * (x830 - x838) + k63 * (x846 + x847)
-                + k62 * (x849 + x850) + k1 * (c7 * x909 + s7 * x908)
-                - k0 * (c7 * x908 - s7 * x909);
-            let x911 = -k66 * x857 - k96 * (x824 + x843) + k17 * x829 + k13 * x860
-                - k12 * x900 - k4 * x861 + x910;
-            let x912 = k31 * x832 + k97 * (x817 + x816) - k29 * x870 + k26 * x869
-                - k27 * x855 - k25 * x896 - c6 * x906 - s6 * x911;
-            let x913 = k18 * x827 + k65 * x828 + k98 * (x823 - x843)
-                + k17 * (x833 + x857) - k15 * (x845 + x859) - k12 * x902 - k19 * x907
-                + k4 * x852 + k61 * x840 + c7 * x905 + s7 * x904;
-            let x914 = k99 * (x817 - x856) - k67 * x868 + k28 * x822 - k26 * x871
-                - k24 * x896 - x913;
-            let x915 = k36 * x826 + k100 * (x809 + x808) - k40 * x879 + k38 * x865
-                + k37 * x878 - k35 * x891 - k6 * x881 - s5 * x914 + c5 * x912;
-            let x916 = k29 * x820 + k31 * x821 + k101 * (x816 + x856)
-                - k28 * (x827 - x868) - k27 * (x832 + x870) + k24 * x900 + k25 * x901
-                + c6 * x911 - s6 * x906;
-            let x917 = k68 * x877 - k102 * (x809 + x866) + k39 * x815 + k34 * x891
-                - k37 * x880 + k7 * x881 - x916;
-            let x918 = k91 * x886 + k48 * x819 + k103 * (x802 - x803) - k46 * x887
-                + k43 * x889 - k44 * x875 + s4 * x917 + c4 * x915;
-            let x919 = k40 * x813 + k104 * (x808 - x866) - k36 * x814
-                + k38 * (x826 + x879) - k39 * (x820 + x877) - k34 * x895 - k35 * x898
-                + k7 * x872 - k6 * x863 - c5 * x914 - s5 * x912;
-            let x920 = k90 * x886 + k71 * x888 - k105 * (x803 - x876) + k45 * x807
-                + k43 * (x819 - x887) + x919 - k7 * (c4 * x873 + s4 * x864);
-            let x921 = k46 * x805 - k48 * x806 - k106 * (x802 - x876) + k69 * x893
-                + k45 * (x813 - x888) - k70 * x890 - k44 * (x819 + x887) - k7 * x882
-                - c4 * x917 + s4 * x915;
-            let x922 = s2
-                * (k51 * x805 + k73 * x811 - k107 * x885 - k52 * x884 - c3 * x883
-                    - s3 * x874 + c3 * x918 + s3 * x920)
-                - c2 * (k72 * x805 + k51 * x811 - k108 * x886 - k53 * x884 + x921);
-            let x923 = c3 * x412;
-            let x924 = s3 * x412 - c3 * x411;
-            let x925 = x401 + x924;
-            let x926 = s3 * s4;
-            let x927 = (x926 * x423).value();
-            let x928 = c3 * x424;
-            let x929 = x928 + x927;
-            let x930 = x659 - qd3 * s3;
-            let x931 = c4 * s3;
-            let x932 = x931 * x423 + x926 * x422;
-            let x933 = x930 + x932;
-            let x934 = c3 * c5 - s5 * x931;
-            let x935 = (x934 * x437).value();
-            let x936 = (x926 * x438).value();
-            let x937 = x663 - qd3 * c3;
-            let x938 = x665 + qd4 * x931 - s4 * x937;
-            let x939 = c3 * s5 + c5 * x931;
-            let x940 = x939 * x437 + x934 * x436;
-            let x941 = x938 - x940;
-            let x942 = c6 * x926 + s6 * x939;
-            let x943 = (x942 * x447).value();
-            let x944 = (x934 * x448).value();
-            let x945 = x944 + x943;
-            let x946 = x670 + qd4 * x926 + c4 * x937;
-            let x947 = c5 * x930 - qd5 * x939 + s5 * x946;
-            let x948 = c6 * x939 - s6 * x926;
-            let x949 = x948 * x447 + x942 * x446;
-            let x950 = x947 + x949;
-            let x951 = c7 * x934 + s7 * x948;
-            let x952 = (x951 * x461).value();
-            let x953 = (x942 * x462).value();
-            let x954 = -s5 * x930 - qd5 * x934 + c5 * x946;
-            let x955 = c6 * x938 + qd6 * x948 - s6 * x954;
-            let x956 = c7 * x948 - s7 * x934;
-            let x957 = x956 * x461 + x951 * x460;
-            let x958 = x955 - x957;
-            let x959 = k82 * (x952 - x953) + k0 * x958;
-            let x960 = x955 + x957;
-            let x961 = (x956 * x460).value();
-            let x962 = k83 * (x953 - x961) + k1 * x960;
-            let x963 = c7 * x959 - s7 * x962;
-            let x964 = k84 * x945 - k19 * x950 + x963;
-            let x965 = x947 - x949;
-            let x966 = (x948 * x446).value();
-            let x967 = x944 + x966;
-            let x968 = s6 * x938 + qd6 * x942 + c6 * x954;
-            let x969 = c7 * x947 + qd7 * x956 - s7 * x968;
-            let x970 = x956 * x462 - x942 * x460;
-            let x971 = x969 + x970;
-            let x972 = s7 * x947 + qd7 * x951 + c7 * x968;
-            let x973 = x951 * x462 - x942 * x461;
-            let x974 = x972 + x973;
-            let x975 = k1 * x971 + k0 * x974;
-            let x976 = k85 * x967 + k12 * x965 + x975;
-            let x977 = k86 * (x936 + x935) - k25 * x941 - s6 * x976 - c6 * x964;
-            let x978 = x938 + x940;
-            let x979 = (x939 * x436).value();
-            let x980 = x948 * x448 + x934 * x446;
-            let x981 = x955 + x980;
-            let x982 = x942 * x448 + x934 * x447;
-            let x983 = x968 + x982;
-            let x984 = s7 * x959 + c7 * x962;
-            let x985 = k87 * (x936 + x979) + k24 * x978 - k12 * x981 - k19 * x983 - x984;
-            let x986 = s5 * x985 + c5 * x977;
-            let x987 = k88 * x929 - k35 * x933 + x986;
-            let x988 = x930 - x932;
-            let x989 = (x931 * x422).value();
-            let x990 = x928 + x989;
-            let x991 = x939 * x438 + x926 * x436;
-            let x992 = x947 - x991;
-            let x993 = x934 * x438 + x926 * x437;
-            let x994 = x954 - x993;
-            let x995 = k24 * x992 - k25 * x994 - c6 * x976 + s6 * x964;
-            let x996 = k89 * x990 + k34 * x988 + x995;
-            let x997 = k90 * x923 - k42 * x925 + k8 * (s4 * x996 + c4 * x987);
-            let x998 = x401 - x924;
-            let x999 = s3 * x411;
-            let x1000 = x931 * x424 + c3 * x422;
-            let x1001 = x938 + x1000;
-            let x1002 = x926 * x424 + c3 * x423;
-            let x1003 = x946 + x1002;
-            let x1004 = s5 * x977 - c5 * x985;
-            let x1005 = k34 * x1001 + k35 * x1003 - x1004;
-            let x1006 = k41 * x998 - k91 * x999 - k8 * x1005;
-            let x1007 = c3 * x413;
-            let x1008 = s3 * x413;
-            let x1009 = x930 - x1008;
-            let x1010 = k49 * x663 - k7 * x998;
-            let x1011 = k49 * qd2 + k7 * x1009;
-            let x1012 = k49 * x659 - k32 * x923;
-            let x1013 = c4 * x1011 + s4 * x1012;
-            let x1014 = k33 * x990 - x1013 + k7 * x988;
-            let x1015 = x1010 + k7 * x1001 + k6 * x1003;
-            let x1016 = c4 * x1012 - s4 * x1011;
-            let x1017 = k32 * x929 - x1016 - k6 * x933;
-            let x1018 = s5 * x1017 + c5 * x1015;
-            let x1019 = c5 * x1017 - s5 * x1015;
-            let x1020 = c6 * x1014 + s6 * x1019;
-            let x1021 = k92 * x967 + k4 * x965 - x1020;
-            let x1022 = k14 * x972 + k5 * x973 - k93 * (x953 + x952) + k62 * x960
-                - k16 * x971 + k0 * x1021;
-            let x1023 = k64 * x970 + k94 * (x953 + x961) + k63 * x958 - k16 * x974
-                + k1 * x1021;
-            let x1024 = k65 * x968 - k18 * x982 - k95 * (x943 - x944) + k15 * x965
-                - k13 * x981 + k19 * x1018 + s7 * x1023 - k61 * x984 - c7 * x1022;
-            let x1025 = c6 * x1019 - s6 * x1014;
-            let x1026 = k11 * x945 - k61 * x950 - x1025;
-            let x1027 = k4 * x981 + k61 * x983 - x1018;
-            let x1028 = k5 * x955 - k14 * x957 - k9 * (x952 - x961) + k63 * (x969 - x970)
-                + k62 * (x972 - x973) + k0 * (s7 * x1027 + c7 * x1026)
-                + k1 * (c7 * x1027 - s7 * x1026);
-            let x1029 = k66 * x980 - k96 * (x944 - x966) + k17 * x950 + k13 * x983
-                - k12 * x1018 + k4 * x984 + x1028;
-            let x1030 = k31 * x954 + k97 * (x935 - x936) - k29 * x993 + k26 * x992
-                - k27 * x978 - k25 * x1014 - c6 * x1024 - s6 * x1029;
-            let x1031 = k18 * x947 - k65 * x949 - k98 * (x943 - x966)
-                + k17 * (x955 - x980) - k15 * (x968 - x982) + k19 * x1025 - k12 * x1020
-                + k4 * x975 + c7 * x1023 - k61 * x963 + s7 * x1022;
-            let x1032 = k67 * x991 - k99 * (x936 - x979) + k28 * x941 - k26 * x994
-                - k24 * x1014 - x1031;
-            let x1033 = k36 * x946 + k40 * x1002 - k100 * (x927 - x928) + k38 * x988
-                + k37 * x1001 + k35 * x1010 - k6 * x1004 - s5 * x1032 + c5 * x1030;
-            let x1034 = k29 * x938 + k101 * (x935 - x979) - k31 * x940
-                - k28 * (x947 + x991) - k27 * (x954 + x993) + k24 * x1018 - k25 * x1019
-                + c6 * x1029 - s6 * x1024;
-            let x1035 = -k68 * x1000 - k102 * (x928 - x989) + k39 * x933 - k37 * x1003
-                - k34 * x1010 + k7 * x1004 - x1034;
-            let x1036 = k91 * qd2 + k48 * x937 - k46 * x1007 + k103 * x923 + k43 * x1009
-                - k44 * x998 + s4 * x1035 + c4 * x1033;
-            let x1037 = k40 * x930 + k36 * x932 - k104 * (x927 - x989) + k35 * x1016
-                + k38 * (x946 - x1002) - k34 * x1013 - k39 * (x938 - x1000) + k7 * x995
-                - k6 * x986 - c5 * x1032 - s5 * x1030;
-            let x1038 = k90 * qd2 - k71 * x1008 + k43 * (x937 - x1007) - k105 * x999
-                + k45 * x925 + k7 * (s4 * x987 - c4 * x996) + x1037;
-            let x1039 = k46 * x401 + k91 * x659 - k90 * x663 + k45 * (x930 + x1008)
-                - k44 * (x937 + x1007) + k48 * x924 - k106 * (x923 + x999) - k7 * x1005
-                - c4 * x1035 + s4 * x1033;
-            let x1040 = s2
-                * (k107 * qd2 + k51 * x401 + k73 * x402 - c3 * x1006 - s3 * x997
-                    + c3 * x1036 + s3 * x1038)
-                - c2 * (k108 * qd2 + k72 * x401 + k51 * x402 + x1039);
-            let x1041 = c4 * x423;
-            let x1042 = s4 * x423 - c4 * x422;
-            let x1043 = x411 + x1042;
-            let x1044 = s4 * s5;
-            let x1045 = (x1044 * x437).value();
-            let x1046 = c4 * x438;
-            let x1047 = qd4 * s4 + x657;
-            let x1048 = c5 * s4;
-            let x1049 = x1048 * x437 - x1044 * x436;
-            let x1050 = x1047 - x1049;
-            let x1051 = c4 * c6 - s6 * x1048;
-            let x1052 = (x1051 * x447).value();
-            let x1053 = (x1044 * x448).value();
-            let x1054 = x1053 + x1052;
-            let x1055 = qd4 * c4 + x658;
-            let x1056 = x712 - qd5 * x1048 - s5 * x1055;
-            let x1057 = c4 * s6 + c6 * x1048;
-            let x1058 = x1057 * x447 - x1051 * x446;
-            let x1059 = x1056 + x1058;
-            let x1060 = c7 * x1044 - s7 * x1057;
-            let x1061 = (x1060 * x461).value();
-            let x1062 = (x1051 * x462).value();
-            let x1063 = x716 - qd5 * x1044 + c5 * x1055;
-            let x1064 = qd6 * x1057 + c6 * x1047 + s6 * x1063;
-            let x1065 = s7 * x1044 + c7 * x1057;
-            let x1066 = x1065 * x461 - x1060 * x460;
-            let x1067 = x1064 - x1066;
-            let x1068 = k82 * (x1061 - x1062) - k0 * x1067;
-            let x1069 = x1064 + x1066;
-            let x1070 = (x1065 * x460).value();
-            let x1071 = k1 * x1069 - k83 * (x1062 + x1070);
-            let x1072 = c7 * x1068 + s7 * x1071;
-            let x1073 = k84 * x1054 + k19 * x1059 + x1072;
-            let x1074 = x1056 - x1058;
-            let x1075 = (x1057 * x446).value();
-            let x1076 = x1053 - x1075;
-            let x1077 = qd6 * x1051 - s6 * x1047 + c6 * x1063;
-            let x1078 = qd7 * x1065 + c7 * x1056 + s7 * x1077;
-            let x1079 = x1065 * x462 + x1051 * x460;
-            let x1080 = x1078 + x1079;
-            let x1081 = qd7 * x1060 - s7 * x1056 + c7 * x1077;
-            let x1082 = x1060 * x462 - x1051 * x461;
-            let x1083 = x1081 + x1082;
-            let x1084 = k1 * x1080 - k0 * x1083;
-            let x1085 = k12 * x1074 - k85 * x1076 + x1084;
-            let x1086 = k86 * (x1046 + x1045) + k25 * x1050 + s6 * x1085 - c6 * x1073;
-            let x1087 = x1047 + x1049;
-            let x1088 = (x1048 * x436).value();
-            let x1089 = x1057 * x448 - x1044 * x446;
-            let x1090 = x1064 + x1089;
-            let x1091 = x1051 * x448 + x1044 * x447;
-            let x1092 = x1077 + x1091;
-            let x1093 = s7 * x1068 - c7 * x1071;
-            let x1094 = k24 * x1087 - k87 * (x1046 - x1088) + k19 * x1092 - k12 * x1090
-                + x1093;
-            let x1095 = c5 * x1086 - s5 * x1094;
-            let x1096 = k88 * x1041 + k35 * x1043 + x1095;
-            let x1097 = x411 - x1042;
-            let x1098 = s4 * x422;
-            let x1099 = x1048 * x438 - c4 * x436;
-            let x1100 = x1056 - x1099;
-            let x1101 = x1044 * x438 + c4 * x437;
-            let x1102 = x1063 - x1101;
-            let x1103 = k24 * x1100 + k25 * x1102 - c6 * x1085 - s6 * x1073;
-            let x1104 = k89 * x1098 + k34 * x1097 + x1103;
-            let x1105 = k90 * x413 - k8 * (c4 * x1096 - s4 * x1104);
-            let x1106 = s4 * x424;
-            let x1107 = x1047 + x1106;
-            let x1108 = c4 * x424;
-            let x1109 = x1055 + x1108;
-            let x1110 = c5 * x1094 + s5 * x1086;
-            let x1111 = k34 * x1107 - k35 * x1109 + x1110;
-            let x1112 = k91 * x413 - k8 * x1111;
-            let x1113 = k32 * x422 - k33 * x1098 - k7 * x1097;
-            let x1114 = k7 * x1107 - k6 * x1109;
-            let x1115 = k6 * x1043 - k32 * (x423 - x1041);
-            let x1116 = c5 * x1114 - s5 * x1115;
-            let x1117 = s5 * x1114 + c5 * x1115;
-            let x1118 = c6 * x1113 + s6 * x1117;
-            let x1119 = k4 * x1074 - k92 * x1076 + x1118;
-            let x1120 = k93 * (x1062 + x1061) - k14 * x1081 - k5 * x1082 + k62 * x1069
-                - k16 * x1080 + k0 * x1119;
-            let x1121 = k64 * x1079 - k94 * (x1062 - x1070) + k63 * x1067 + k16 * x1083
-                + k1 * x1119;
-            let x1122 = k18 * x1091 - k65 * x1077 + k95 * (x1052 - x1053) + k15 * x1074
-                + k19 * x1116 - k13 * x1090 + k61 * x1093 + s7 * x1121 - c7 * x1120;
-            let x1123 = c6 * x1117 - s6 * x1113;
-            let x1124 = k11 * x1054 + k61 * x1059 - x1123;
-            let x1125 = k4 * x1090 - x1116 - k61 * x1092;
-            let x1126 = k5 * x1064 + k9 * (x1061 + x1070) - k14 * x1066
-                + k63 * (x1078 - x1079) - k62 * (x1081 - x1082)
-                + k1 * (c7 * x1125 + s7 * x1124) - k0 * (c7 * x1124 - s7 * x1125);
-            let x1127 = k66 * x1089 + k96 * (x1053 + x1075) + k17 * x1059 - k13 * x1092
-                - k12 * x1116 - k4 * x1093 + x1126;
-            let x1128 = k31 * x1063 + k97 * (x1045 - x1046) - k29 * x1101 + k27 * x1087
-                - k26 * x1100 - k25 * x1113 + s6 * x1127 + c6 * x1122;
-            let x1129 = k18 * x1056 + k98 * (x1052 + x1075) - k65 * x1058
-                + k17 * (x1064 - x1089) + k15 * (x1077 - x1091) + k12 * x1118
-                - k19 * x1123 + k4 * x1084 + k61 * x1072 + c7 * x1121 + s7 * x1120;
-            let x1130 = k67 * x1099 + k99 * (x1046 + x1088) + k28 * x1050 + k26 * x1102
-                + k24 * x1113 - x1129;
-            let x1131 = -k36 * x1055 - k40 * x1108 + k100 * x1041 + k37 * x1107
-                + k38 * x1097 + k6 * x1110 - s5 * x1130 - c5 * x1128;
-            let x1132 = k29 * x1047 - k31 * x1049 - k101 * (x1045 + x1088)
-                + k27 * (x1063 + x1101) - k28 * (x1056 + x1099) + k24 * x1116
-                + k25 * x1117 + c6 * x1127 - s6 * x1122;
-            let x1133 = k102 * x1098 - k68 * x1106 + k37 * x1109 + k39 * x1043
-                - k7 * x1110 - x1132;
-            let x1134 = k106 * x411 - k103 * x413 - k109 * x412 + s4 * x1133
-                + c4 * x1131;
-            let x1135 = k40 * x411 - k110 * x422 - k111 * x423 - k39 * (x1047 - x1106)
-                - k38 * (x1055 - x1108) + k36 * x1042 + k104 * (x1041 + x1098)
-                + k7 * x1103 + k6 * x1095 - c5 * x1130 + s5 * x1128;
-            let x1136 = k71 * x411 - k105 * x413 - k106 * x412 + x1135
-                - k7 * (c4 * x1104 + s4 * x1096);
-            let x1137 = k7 * x1111 + c4 * x1133 - s4 * x1131;
-            let x1138 = s2 * (c3 * x1112 + s3 * x1105 - c3 * x1134 - s3 * x1136)
-                - c2 * x1137;
-            let x1139 = c5 * x437;
-            let x1140 = s5 * x437 + c5 * x436;
-            let x1141 = x422 - x1140;
-            let x1142 = s5 * s6;
-            let x1143 = (x1142 * x447).value();
-            let x1144 = c5 * x448;
-            let x1145 = x1144 + x1143;
-            let x1146 = x744 - qd5 * s5;
-            let x1147 = c6 * s5;
-            let x1148 = x1147 * x447 + x1142 * x446;
-            let x1149 = x1146 + x1148;
-            let x1150 = c5 * c7 + s7 * x1147;
-            let x1151 = (x1150 * x461).value();
-            let x1152 = (x1142 * x462).value();
-            let x1153 = x747 - qd5 * c5;
-            let x1154 = qd6 * x1147 + x749 - s6 * x1153;
-            let x1155 = c7 * x1147 - c5 * s7;
-            let x1156 = x1155 * x461 + x1150 * x460;
-            let x1157 = x1154 - x1156;
-            let x1158 = k82 * (x1151 - x1152) + k0 * x1157;
-            let x1159 = x1154 + x1156;
-            let x1160 = (x1155 * x460).value();
-            let x1161 = k83 * (x1152 - x1160) + k1 * x1159;
-            let x1162 = c7 * x1158 - s7 * x1161;
-            let x1163 = k84 * x1145 - k19 * x1149 + x1162;
-            let x1164 = x1146 - x1148;
-            let x1165 = (x1147 * x446).value();
-            let x1166 = x1144 + x1165;
-            let x1167 = qd6 * x1142 + x754 + c6 * x1153;
-            let x1168 = qd7 * x1155 + c7 * x1146 - s7 * x1167;
-            let x1169 = x1155 * x462 - x1142 * x460;
-            let x1170 = x1168 + x1169;
-            let x1171 = qd7 * x1150 + s7 * x1146 + c7 * x1167;
-            let x1172 = x1150 * x462 - x1142 * x461;
-            let x1173 = x1171 + x1172;
-            let x1174 = k1 * x1170 + k0 * x1173;
-            let x1175 = k85 * x1166 + k12 * x1164 + x1174;
-            let x1176 = k86 * x1139 - k25 * x1141 - s6 * x1175 - c6 * x1163;
-            let x1177 = x422 + x1140;
-            let x1178 = s5 * x436;
-            let x1179 = x1147 * x448 + c5 * x446;
-            let x1180 = x1154 + x1179;
-            let x1181 = x1142 * x448 + c5 * x447;
-            let x1182 = x1167 + x1181;
-            let x1183 = s7 * x1158 + c7 * x1161;
-            let x1184 = k87 * x1178 + k24 * x1177 - k12 * x1180 - k19 * x1182 - x1183;
-            let x1185 = s5 * x1184 + c5 * x1176;
-            let x1186 = k88 * x424 + x1185;
-            let x1187 = s5 * x438;
-            let x1188 = x1146 - x1187;
-            let x1189 = c5 * x438;
-            let x1190 = x1153 - x1189;
-            let x1191 = k24 * x1188 - k25 * x1190 - c6 * x1175 + s6 * x1163;
-            let x1192 = k89 * x424 + x1191;
-            let x1193 = s4 * x1192 + c4 * x1186;
-            let x1194 = s5 * x1176 - c5 * x1184;
-            let x1195 = k88 * x422 + k89 * x423 - x1194;
-            let x1196 = k32 * x422 + k33 * x423;
-            let x1197 = k32 * x434 + c5 * x1196;
-            let x1198 = k32 * x435 - s5 * x1196;
-            let x1199 = k33 * (c6 * x424) + s6 * x1198;
-            let x1200 = k92 * x1166 - x1199 + k4 * x1164;
-            let x1201 = k14 * x1171 + k5 * x1172 - k93 * (x1152 + x1151) + k62 * x1159
-                + k0 * x1200 - k16 * x1170;
-            let x1202 = k64 * x1169 + k94 * (x1152 + x1160) + k63 * x1157 + k1 * x1200
-                - k16 * x1173;
-            let x1203 = k65 * x1167 + k19 * x1197 - k18 * x1181 - k95 * (x1143 - x1144)
-                + k15 * x1164 - k13 * x1180 + s7 * x1202 - k61 * x1183 - c7 * x1201;
-            let x1204 = c6 * x1198 - k33 * (s6 * x424);
-            let x1205 = k11 * x1145 - x1204 - k61 * x1149;
-            let x1206 = k4 * x1180 - x1197 + k61 * x1182;
-            let x1207 = k5 * x1154 - k14 * x1156 - k9 * (x1151 - x1160)
-                + k63 * (x1168 - x1169) + k62 * (x1171 - x1172)
-                + k0 * (c7 * x1205 + s7 * x1206) + k1 * (c7 * x1206 - s7 * x1205);
-            let x1208 = k66 * x1179 - k12 * x1197 - k96 * (x1144 - x1165) + k17 * x1149
-                + k13 * x1182 + k4 * x1183 + x1207;
-            let x1209 = k112 * x424 + k29 * x1189 - k31 * x1153 - k97 * x1139
-                - k26 * x1188 + k27 * x1177 + s6 * x1208 + c6 * x1203;
-            let x1210 = k18 * x1146 + k19 * x1204 - k65 * x1148 - k12 * x1199
-                - k98 * (x1143 - x1165) + k17 * (x1154 - x1179) - k15 * (x1167 - x1181)
-                + k4 * x1174 + c7 * x1202 - k61 * x1162 + s7 * x1201;
-            let x1211 = k113 * x424 - k67 * x1187 + k26 * x1190 - k99 * x1178
-                - k28 * x1141 + x1210;
-            let x1212 = k100 * x424 + k104 * x422 + k114 * x423 + s5 * x1211 - k6 * x1194
-                - c5 * x1209;
-            let x1213 = k29 * x422 - k28 * (x1146 + x1187) - k27 * (x1153 + x1189)
-                + k24 * x1197 + k101 * (x1139 - x1178) - k31 * x1140 - k25 * x1198
-                + c6 * x1208 - s6 * x1203;
-            let x1214 = k102 * x424 + k68 * x422 + k104 * x423 + x1213 - k7 * x1194;
-            let x1215 = c4 * x1212 - s4 * x1214;
-            let x1216 = k6 * x1185 - k7 * x1191 - c5 * x1211 - s5 * x1209;
-            let x1217 = k7 * (s4 * x1186 - c4 * x1192) - x1216;
-            let x1218 = k7 * x1195 - c4 * x1214 - s4 * x1212;
-            let x1219 = s2 * (k8 * (s3 * x1193 - c3 * x1195) - s3 * x1217 - c3 * x1215)
-                - c2 * x1218;
-            let x1220 = c6 * x447;
-            let x1221 = s6 * x447 - c6 * x446;
-            let x1222 = x436 + x1221;
-            let x1223 = s6 * s7;
-            let x1224 = (x1223 * x461).value();
-            let x1225 = c6 * x462;
-            let x1226 = x772 - qd6 * s6;
-            let x1227 = c7 * s6;
-            let x1228 = x1227 * x461 + x1223 * x460;
-            let x1229 = x1226 + x1228;
-            let x1230 = k82 * (x1225 + x1224) - k0 * x1229;
-            let x1231 = x1226 - x1228;
-            let x1232 = (x1227 * x460).value();
-            let x1233 = k83 * (x1225 + x1232) + k1 * x1231;
-            let x1234 = c7 * x1230 + s7 * x1233;
-            let x1235 = k84 * x1220 + k19 * x1222 - x1234;
-            let x1236 = x436 - x1221;
-            let x1237 = s6 * x446;
-            let x1238 = x776 - qd6 * c6;
-            let x1239 = qd7 * x1227 + x778 - s7 * x1238;
-            let x1240 = x1227 * x462 + c6 * x460;
-            let x1241 = x1239 + x1240;
-            let x1242 = qd7 * x1223 + x782 + c7 * x1238;
-            let x1243 = x1223 * x462 + c6 * x461;
-            let x1244 = x1242 + x1243;
-            let x1245 = k1 * x1241 + k0 * x1244;
-            let x1246 = k85 * x1237 + k12 * x1236 + x1245;
-            let x1247 = k86 * x438 + s6 * x1246 - c6 * x1235;
-            let x1248 = s6 * x448;
-            let x1249 = x1226 - x1248;
-            let x1250 = c6 * x448;
-            let x1251 = x1238 - x1250;
-            let x1252 = s7 * x1230 - c7 * x1233;
-            let x1253 = k87 * x438 + k19 * x1251 - k12 * x1249 + x1252;
-            let x1254 = s5 * x1253 + c5 * x1247;
-            let x1255 = k86 * x436 - k87 * x437 - c6 * x1246 - s6 * x1235;
-            let x1256 = c4 * x1254 - s4 * x1255;
-            let x1257 = s5 * x1247 - c5 * x1253;
-            let x1258 = k92 * x1237 + k4 * x1236;
-            let x1259 = k93 * (x1224 - x1225) - k14 * x1242 - k5 * x1243 + k62 * x1231
-                + k16 * x1241 - k0 * x1258;
-            let x1260 = k94 * (x1225 - x1232) - k64 * x1240 + k63 * x1229 + k16 * x1244
-                - k1 * x1258;
-            let x1261 = k65 * x1238 + k18 * x1250 + k95 * x1220 + k13 * x1249
-                + k15 * x1236 - k61 * x1252 - s7 * x1260 + c7 * x1259;
-            let x1262 = k11 * x1220 + k61 * x1222;
-            let x1263 = k4 * x1249 - k61 * x1251;
-            let x1264 = k5 * x1226 + k14 * x1228 + k9 * (x1224 - x1232)
-                - k63 * (x1239 - x1240) - k62 * (x1242 - x1243)
-                + k0 * (s7 * x1263 + c7 * x1262) + k1 * (c7 * x1263 - s7 * x1262);
-            let x1265 = k66 * x1248 + k96 * x1237 + k13 * x1251 + k17 * x1222
-                + k4 * x1252 - x1264;
-            let x1266 = k97 * x438 + k101 * x436 + k115 * x437 - s6 * x1265 - c6 * x1261;
-            let x1267 = k18 * x436 - k17 * (x1226 + x1248) - k15 * (x1238 + x1250)
-                + k98 * (x1220 + x1237) - k65 * x1221 + k4 * x1245 - k61 * x1234
-                - c7 * x1260 - s7 * x1259;
-            let x1268 = k67 * x436 - k99 * x438 + k101 * x437 + x1267;
-            let x1269 = k6 * x1257 + s5 * x1268 + c5 * x1266;
-            let x1270 = s6 * x1261 - c6 * x1265;
-            let x1271 = k7 * x1257 - x1270;
-            let x1272 = c4 * x1269 - s4 * x1271;
-            let x1273 = k7 * x1255 + k6 * x1254 + c5 * x1268 - s5 * x1266;
-            let x1274 = k7 * (c4 * x1255 + s4 * x1254) - x1273;
-            let x1275 = k7 * x1257 - c4 * x1271 - s4 * x1269;
-            let x1276 = c2 * x1275
-                + s2 * (k8 * (c3 * x1257 + s3 * x1256) + c3 * x1272 - s3 * x1274);
-            let x1277 = c7 * x461;
-            let x1278 = s7 * x461 - c7 * x460;
-            let x1279 = x446 + x1278;
-            let x1280 = k82 * x1277 + k0 * x1279;
-            let x1281 = x446 - x1278;
-            let x1282 = s7 * x460;
-            let x1283 = k83 * x1282 + k1 * x1281;
-            let x1284 = c7 * x1280 - s7 * x1283;
-            let x1285 = k84 * x448 + x1284;
-            let x1286 = qd7 * s7 + x792;
-            let x1287 = s7 * x462;
-            let x1288 = x1286 + x1287;
-            let x1289 = qd7 * c7 + x795;
-            let x1290 = c7 * x462;
-            let x1291 = x1289 + x1290;
-            let x1292 = k1 * x1288 - k0 * x1291;
-            let x1293 = k85 * x448 - x1292;
-            let x1294 = s6 * x1293 + c6 * x1285;
-            let x1295 = s7 * x1280 + c7 * x1283;
-            let x1296 = k84 * x446 + k85 * x447 + x1295;
-            let x1297 = s5 * x1296 + c5 * x1294;
-            let x1298 = s6 * x1285 - c6 * x1293;
-            let x1299 = c4 * x1297 - s4 * x1298;
-            let x1300 = s5 * x1294 - c5 * x1296;
-            let x1301 = k116 * x448 + k14 * x1289 + k5 * x1290 + k16 * x1288
-                - k93 * x1277 + k62 * x1281;
-            let x1302 = k117 * x448 - k64 * x1287 - k94 * x1282 - k16 * x1291
-                + k63 * x1279;
-            let x1303 = k98 * x446 - k95 * x448 + k118 * x447 - s7 * x1302 + c7 * x1301
-                + k61 * x1295;
-            let x1304 = k11 * x446 + k92 * x447;
-            let x1305 = k5 * x446 + k119 * x459 - k120 * x458 + k62 * (x1289 - x1290)
-                + k0 * (s7 * x1304) + k1 * (c7 * x1304) - k63 * (x1286 - x1287)
-                + k14 * x1278 - k9 * (x1277 + x1282);
-            let x1306 = k66 * x446 - k96 * x448 + k98 * x447 + k4 * x1295 + x1305;
-            let x1307 = c6 * x1303 - s6 * x1306;
-            let x1308 = k4 * x1292 - c7 * x1302 - s7 * x1301 + k61 * x1284;
-            let x1309 = k6 * x1300 - s5 * x1308 + c5 * x1307;
-            let x1310 = s6 * x1303 + c6 * x1306;
-            let x1311 = x1310 + k7 * x1300;
-            let x1312 = c4 * x1309 - s4 * x1311;
-            let x1313 = k7 * x1298 - c5 * x1308 + k6 * x1297 - s5 * x1307;
-            let x1314 = k7 * (c4 * x1298 + s4 * x1297) - x1313;
-            let x1315 = k7 * x1300 - c4 * x1311 - s4 * x1309;
-            let x1316 = c2 * x1315
-                + s2 * (k8 * (c3 * x1300 + s3 * x1299) - s3 * x1314 + c3 * x1312);
-            let x1317 = k83 * x1287 + k82 * x1290;
-            let x1318 = k82 * x460 + k83 * x461;
-            let x1319 = c6 * x1317 + s6 * x1318;
-            let x1320 = k82 * x1287 - k83 * x1290;
-            let x1321 = s5 * x1320 + c5 * x1319;
-            let x1322 = s6 * x1317 - c6 * x1318;
-            let x1323 = c4 * x1321 - s4 * x1322;
-            let x1324 = s5 * x1319 - c5 * x1320;
-            let x1325 = k9 * x460 - k93 * x462 - k121 * x461;
-            let x1326 = k64 * x460 - k94 * x462 - k9 * x461;
-            let x1327 = k61 * x1320 - c7 * x1325 - s7 * x1326;
-            let x1328 = c6 * x1327 - k4 * (s6 * x1320);
-            let x1329 = k61 * x1317 - k4 * x1318 + s7 * x1325 - c7 * x1326;
-            let x1330 = k6 * x1324 - s5 * x1329 + c5 * x1328;
-            let x1331 = k4 * (c6 * x1320) + s6 * x1327;
-            let x1332 = k7 * x1324 + x1331;
-            let x1333 = c4 * x1330 - s4 * x1332;
-            let x1334 = k7 * x1322 + k6 * x1321 - c5 * x1329 - s5 * x1328;
-            let x1335 = k7 * (c4 * x1322 + s4 * x1321) - x1334;
-            let x1336 = k7 * x1324 - c4 * x1332 - s4 * x1330;
-            let x1337 = c2 * x1336
-                + s2 * (k8 * (c3 * x1324 + s3 * x1323) - s3 * x1335 + c3 * x1333);
-            let x1338 = k50 * x884 - k51 * (x885 - x886) - s3 * x883 + c3 * x874
-                + s3 * x918 - c3 * x920;
-            let x1339 = c3 * x997 - s3 * x1006 + s3 * x1036 - c3 * x1038;
-            let x1340 = c3 * x1105 - s3 * x1112 + s3 * x1134 - c3 * x1136;
-            let x1341 = k8 * (s3 * x1195 + c3 * x1193) - c3 * x1217 + s3 * x1215;
-            let x1342 = k8 * (c3 * x1256 - s3 * x1257) - s3 * x1272 - c3 * x1274;
-            let x1343 = k8 * (c3 * x1299 - s3 * x1300) - c3 * x1314 - s3 * x1312;
-            let x1344 = k8 * (c3 * x1323 - s3 * x1324) - c3 * x1335 - s3 * x1333;
-            let x1345 = x403 - x664;
-            let x1346 = s3 * x404;
-            let x1347 = qd3 * x663 - x1346;
-            let x1348 = x672 - x1347;
-            let x1349 = c3 * x404;
-            let x1350 = qd3 * x659 + x1349;
-            let x1351 = qd4 * x671 - c4 * x403 - s4 * x1350;
-            let x1352 = x677 - x1351;
-            let x1353 = s4 * x403 + qd4 * x666 - c4 * x1350;
-            let x1354 = c5 * x1347 + qd5 * x676 + s5 * x1353;
-            let x1355 = x683 - x1354;
-            let x1356 = s5 * x1347 + qd5 * x673 - c5 * x1353;
-            let x1357 = c6 * x1351 + qd6 * x682 - s6 * x1356;
-            let x1358 = x688 - x1357;
-            let x1359 = k82 * (x685 - x686) + k0 * x1358;
-            let x1360 = x1357 + x688;
-            let x1361 = k83 * (x686 + x689) - k1 * x1360;
-            let x1362 = c7 * x1359 - s7 * x1361;
-            let x1363 = k84 * x681 + k19 * x1355 + x1362;
-            let x1364 = x1354 + x683;
-            let x1365 = qd6 * x678 - s6 * x1351 - c6 * x1356;
-            let x1366 = qd7 * x687 - c7 * x1354 + s7 * x1365;
-            let x1367 = x692 + x1366;
-            let x1368 = s7 * x1354 + qd7 * x684 + c7 * x1365;
-            let x1369 = x693 + x1368;
-            let x1370 = k1 * x1367 - k0 * x1369;
-            let x1371 = k85 * x691 + k12 * x1364 - x1370;
-            let x1372 = k86 * (x675 + x674) - k25 * x1352 - s6 * x1371 - c6 * x1363;
-            let x1373 = x1351 + x677;
-            let x1374 = x695 + x1357;
-            let x1375 = x696 + x1365;
-            let x1376 = s7 * x1359 + c7 * x1361;
-            let x1377 = k87 * (x675 - x694) - k24 * x1373 + k12 * x1374 - k19 * x1375
-                - x1376;
-            let x1378 = s5 * x1377 + c5 * x1372;
-            let x1379 = k88 * x669 + k35 * x1348 + x1378;
-            let x1380 = x1347 + x672;
-            let x1381 = x699 + x1354;
-            let x1382 = x700 + x1356;
-            let x1383 = k24 * x1381 + k25 * x1382 - c6 * x1371 + s6 * x1363;
-            let x1384 = k89 * x698 + k34 * x1380 + x1383;
-            let x1385 = k90 * x662 - k42 * x1345 + k8 * (s4 * x1384 + c4 * x1379);
-            let x1386 = x403 + x664;
-            let x1387 = x702 + x1351;
-            let x1388 = x703 + x1353;
-            let x1389 = s5 * x1372 - c5 * x1377;
-            let x1390 = k34 * x1387 - k35 * x1388 + x1389;
-            let x1391 = k91 * (x661 - x701) - k41 * x1386 - k8 * x1390;
-            let x1392 = x1347 + x706;
-            let x1393 = s3 * x707 - k49 * x1349;
-            let x1394 = k7 * x1386 - x1393;
-            let x1395 = x704 + k7 * x1392;
-            let x1396 = k49 * x1346 + c3 * x707;
-            let x1397 = k32 * x662 + x1396;
-            let x1398 = c4 * x1395 - s4 * x1397;
-            let x1399 = k33 * x698 + k7 * x1380 - x1398;
-            let x1400 = x1394 + k7 * x1387 - k6 * x1388;
-            let x1401 = c4 * x1397 + s4 * x1395;
-            let x1402 = k32 * x669 + k6 * x1348 + x1401;
-            let x1403 = c5 * x1400 - s5 * x1402;
-            let x1404 = c5 * x1402 + s5 * x1400;
-            let x1405 = c6 * x1399 + s6 * x1404;
-            let x1406 = k92 * x691 + k4 * x1364 - x1405;
-            let x1407 = k5 * x693 + k14 * x1368 - k93 * (x686 + x685) + k16 * x1367
-                - k62 * x1360 + k0 * x1406;
-            let x1408 = k64 * x692 - k94 * (x686 - x689) + k16 * x1369 - k63 * x1358
-                - k1 * x1406;
-            let x1409 = k18 * x696 + k95 * (x679 - x680) - k65 * x1365 - k15 * x1364
-                - k13 * x1374 + k19 * x1403 + k61 * x1376 + s7 * x1408 + c7 * x1407;
-            let x1410 = c6 * x1404 - s6 * x1399;
-            let x1411 = k11 * x681 + k61 * x1355 - x1410;
-            let x1412 = k4 * x1374 - k61 * x1375 - x1403;
-            let x1413 = k14 * x688 - k5 * x1357 - k9 * (x685 + x689)
-                + k63 * (x692 - x1366) - k62 * (x693 - x1368)
-                + k0 * (c7 * x1411 - s7 * x1412) - k1 * (c7 * x1412 + s7 * x1411);
-            let x1414 = k66 * x695 + k96 * (x680 + x690) + k17 * x1355 - k13 * x1375
-                - k12 * x1403 - k4 * x1376 - x1413;
-            let x1415 = k29 * x700 + k31 * x1356 - k97 * (x674 - x675) - k27 * x1373
-                - k26 * x1381 + k25 * x1399 - c6 * x1409 - s6 * x1414;
-            let x1416 = k18 * x1354 + k65 * x683 - k98 * (x679 + x690)
-                + k17 * (x695 - x1357) + k15 * (x696 - x1365) + k19 * x1410 - k12 * x1405
-                - k4 * x1370 - k61 * x1362 - c7 * x1408 + s7 * x1407;
-            let x1417 = k67 * x699 + k99 * (x675 + x694) - k28 * x1352 - k26 * x1382
-                + k24 * x1399 + x1416;
-            let x1418 = k40 * x703 + k36 * x1353 - k100 * (x667 - x668) + k38 * x1380
-                - k37 * x1387 - k35 * x1394 + s5 * x1417 - k6 * x1389 - c5 * x1415;
-            let x1419 = k31 * x677 - k29 * x1351 + k101 * (x674 + x694)
-                + k28 * (x699 - x1354) - k27 * (x700 - x1356) - k24 * x1403 - k25 * x1404
-                + s6 * x1409 - c6 * x1414;
-            let x1420 = k68 * x702 - k102 * (x668 + x697) + k34 * x1394 - k39 * x1348
-                - k37 * x1388 + k7 * x1389 - x1419;
-            let x1421 = k69 * x704 - k48 * x1350 + k103 * (x661 + x660) - k46 * x705
-                + k43 * x1392 - k44 * x1386 + s4 * x1420 + c4 * x1418;
-            let x1422 = k36 * x672 - k40 * x1347 + k104 * (x667 + x697)
-                + k39 * (x702 - x1351) + k38 * (x703 - x1353) + k34 * x1398 + k35 * x1401
-                - k7 * x1383 + k6 * x1378 - c5 * x1417 - s5 * x1415;
-            let x1423 = k70 * x704 + k71 * x706 + k105 * (x661 + x701) + k45 * x1345
-                - k43 * (x1350 + x705) + k7 * (s4 * x1379 - c4 * x1384) - x1422;
-            let x1424 = k46 * x403 - k48 * x664 - k106 * (x660 - x701)
-                - k45 * (x706 - x1347) - k44 * (x705 - x1350) - k70 * x1393 - k69 * x1396
-                + k7 * x1390 - c4 * x1420 + s4 * x1418;
-            let x1425 = x475 - x711;
-            let x1426 = qd4 * x658 + s4 * x476;
-            let x1427 = x718 - x1426;
-            let x1428 = qd4 * x657 - c4 * x476;
-            let x1429 = c5 * x475 + qd5 * x717 - s5 * x1428;
-            let x1430 = x724 - x1429;
-            let x1431 = qd5 * x713 - s5 * x475 - c5 * x1428;
-            let x1432 = c6 * x1426 + qd6 * x723 + s6 * x1431;
-            let x1433 = x729 - x1432;
-            let x1434 = k82 * (x726 - x727) - k0 * x1433;
-            let x1435 = x1432 + x729;
-            let x1436 = k83 * (x727 - x730) + k1 * x1435;
-            let x1437 = c7 * x1434 - s7 * x1436;
-            let x1438 = k84 * x722 - k19 * x1430 + x1437;
-            let x1439 = x1429 + x724;
-            let x1440 = s6 * x1426 + qd6 * x719 - c6 * x1431;
-            let x1441 = qd7 * x728 - c7 * x1429 - s7 * x1440;
-            let x1442 = x733 + x1441;
-            let x1443 = qd7 * x725 - s7 * x1429 + c7 * x1440;
-            let x1444 = x734 + x1443;
-            let x1445 = k1 * x1442 + k0 * x1444;
-            let x1446 = k85 * x732 - k12 * x1439 + x1445;
-            let x1447 = k86 * (x715 + x714) + k25 * x1427 - s6 * x1446 - c6 * x1438;
-            let x1448 = x1426 + x718;
-            let x1449 = x736 + x1432;
-            let x1450 = x737 + x1440;
-            let x1451 = s7 * x1434 + c7 * x1436;
-            let x1452 = k87 * (x715 + x735) + k24 * x1448 - k12 * x1449 - k19 * x1450
-                - x1451;
-            let x1453 = s5 * x1452 + c5 * x1447;
-            let x1454 = k88 * x710 + k35 * x1425 + x1453;
-            let x1455 = x475 + x711;
-            let x1456 = x740 + x1429;
-            let x1457 = x741 + x1431;
-            let x1458 = k24 * x1456 - k25 * x1457 + c6 * x1446 - s6 * x1438;
-            let x1459 = k89 * x739 - k34 * x1455 - x1458;
-            let x1460 = k90 * x417 + k42 * x421 + k8 * (s4 * x1459 + c4 * x1454);
-            let x1461 = x742 + x1426;
-            let x1462 = x743 + x1428;
-            let x1463 = s5 * x1447 - c5 * x1452;
-            let x1464 = k34 * x1461 + k35 * x1462 - x1463;
-            let x1465 = k91 * x417 - k41 * x421 + k8 * x1464;
-            let x1466 = k7 * x421 + x473;
-            let x1467 = k32 * x417 - x474;
-            let x1468 = k7 * (c4 * x482) + s4 * x1467;
-            let x1469 = k33 * x739 + x1468 - k7 * x1455;
-            let x1470 = k7 * x1461 - x1466 + k6 * x1462;
-            let x1471 = c4 * x1467 - k7 * (s4 * x482);
-            let x1472 = k32 * x710 + k6 * x1425 + x1471;
-            let x1473 = c5 * x1470 + s5 * x1472;
-            let x1474 = c5 * x1472 - s5 * x1470;
-            let x1475 = c6 * x1469 + s6 * x1474;
-            let x1476 = k92 * x732 - k4 * x1439 - x1475;
-            let x1477 = k5 * x734 + k14 * x1443 - k93 * (x727 + x726) + k62 * x1435
-                - k16 * x1442 + k0 * x1476;
-            let x1478 = k64 * x733 + k94 * (x727 + x730) - k63 * x1433 - k16 * x1444
-                + k1 * x1476;
-            let x1479 = k18 * x737 + k95 * (x720 - x721) - k65 * x1440 + k15 * x1439
-                + k13 * x1449 - k19 * x1473 + k61 * x1451 - s7 * x1478 + c7 * x1477;
-            let x1480 = c6 * x1474 - s6 * x1469;
-            let x1481 = k11 * x722 - k61 * x1430 - x1480;
-            let x1482 = k4 * x1449 + k61 * x1450 - x1473;
-            let x1483 = k14 * x729 - k5 * x1432 + k9 * (x726 - x730)
-                + k63 * (x733 - x1441) + k62 * (x734 - x1443)
-                - k0 * (s7 * x1482 + c7 * x1481) - k1 * (c7 * x1482 - s7 * x1481);
-            let x1484 = k66 * x736 - k96 * (x721 - x731) + k17 * x1430 + k13 * x1450
-                - k12 * x1473 + k4 * x1451 - x1483;
-            let x1485 = k29 * x741 + k31 * x1431 - k97 * (x714 - x715) + k27 * x1448
-                + k26 * x1456 + k25 * x1469 + s6 * x1484 - c6 * x1479;
-            let x1486 = k18 * x1429 + k65 * x724 + k98 * (x720 - x731)
-                + k17 * (x736 - x1432) - k15 * (x737 - x1440) + k12 * x1475 - k19 * x1480
-                - k4 * x1445 + k61 * x1437 - c7 * x1478 - s7 * x1477;
-            let x1487 = k67 * x740 - k99 * (x715 - x735) + k26 * x1457 - k28 * x1427
-                - k24 * x1469 + x1486;
-            let x1488 = k40 * x743 + k36 * x1428 - k100 * (x708 - x709) - k35 * x1466
-                + k37 * x1461 - k38 * x1455 - k6 * x1463 - s5 * x1487 - c5 * x1485;
-            let x1489 = k31 * x718 - k29 * x1426 - k101 * (x714 - x735)
-                + k28 * (x740 - x1429) + k27 * (x741 - x1431) + k25 * x1474 - k24 * x1473
-                - s6 * x1479 - c6 * x1484;
-            let x1490 = k68 * x742 + k102 * (x709 - x738) - k34 * x1466 + k39 * x1425
-                + k37 * x1462 - k7 * x1463 - x1489;
-            let x1491 = k103 * x417 - k46 * x418 - k44 * x421 - k48 * x476 - k43 * x482
-                - s4 * x1490 + c4 * x1488;
-            let x1492 = k40 * x475 + k104 * (x708 - x738) - k36 * x711
-                + k38 * (x743 - x1428) - k39 * (x742 - x1426) + k35 * x1471 - k34 * x1468
-                + k7 * x1458 + k6 * x1453 + c5 * x1487 - s5 * x1485;
-            let x1493 = k105 * x417 + k71 * x419 + k45 * x421 + k43 * x481 + x1492
-                - k7 * (s4 * x1454 - c4 * x1459);
-            let x1494 = k122 * x417 + k48 * x421 + k44 * x478 - k70 * x473 - k69 * x474
-                - k45 * x480 + k7 * x1464 - c4 * x1490 - s4 * x1488;
-            let x1495 = x488 - x748;
-            let x1496 = qd5 * x747 + s5 * x489;
-            let x1497 = x756 - x1496;
-            let x1498 = qd5 * x744 - c5 * x489;
-            let x1499 = qd6 * x755 + c6 * x488 - s6 * x1498;
-            let x1500 = x761 - x1499;
-            let x1501 = k82 * (x758 - x759) + k0 * x1500;
-            let x1502 = x1499 + x761;
-            let x1503 = k83 * (x759 + x762) - k1 * x1502;
-            let x1504 = c7 * x1501 - s7 * x1503;
-            let x1505 = k84 * x753 + k19 * x1497 + x1504;
-            let x1506 = x1496 + x756;
-            let x1507 = qd6 * x750 - s6 * x488 - c6 * x1498;
-            let x1508 = qd7 * x760 - c7 * x1496 + s7 * x1507;
-            let x1509 = x765 + x1508;
-            let x1510 = qd7 * x757 + s7 * x1496 + c7 * x1507;
-            let x1511 = x766 + x1510;
-            let x1512 = k1 * x1509 - k0 * x1511;
-            let x1513 = k85 * x764 + k12 * x1506 - x1512;
-            let x1514 = k86 * (x746 + x745) + k25 * x1495 - s6 * x1513 - c6 * x1505;
-            let x1515 = x488 + x748;
-            let x1516 = x768 + x1499;
-            let x1517 = x769 + x1507;
-            let x1518 = s7 * x1501 + c7 * x1503;
-            let x1519 = k87 * (x746 - x767) - k24 * x1515 + k12 * x1516 - k19 * x1517
-                - x1518;
-            let x1520 = s5 * x1519 + c5 * x1514;
-            let x1521 = k88 * x428 - k35 * x433 + x1520;
-            let x1522 = x770 + x1496;
-            let x1523 = x771 + x1498;
-            let x1524 = k24 * x1522 + k25 * x1523 - c6 * x1513 + s6 * x1505;
-            let x1525 = k89 * x428 + k34 * x433 - x1524;
-            let x1526 = s4 * x1525 - x586 + x585 - c4 * x1521;
-            let x1527 = s5 * x1514 - c5 * x1519;
-            let x1528 = k35 * x494 - k34 * x495 - x1527;
-            let x1529 = k33 * x428 + k7 * x433 + x486;
-            let x1530 = k6 * x494 - k7 * x495;
-            let x1531 = k32 * x428 - k6 * x433 + x487;
-            let x1532 = c5 * x1530 + s5 * x1531;
-            let x1533 = c5 * x1531 - s5 * x1530;
-            let x1534 = c6 * x1529 - s6 * x1533;
-            let x1535 = k92 * x764 + k4 * x1506 + x1534;
-            let x1536 = k5 * x766 - k93 * (x759 + x758) + k14 * x1510 - k62 * x1502
-                + k16 * x1509 + k0 * x1535;
-            let x1537 = k64 * x765 - k94 * (x759 - x762) - k63 * x1500 + k16 * x1511
-                - k1 * x1535;
-            let x1538 = k18 * x769 + k95 * (x751 - x752) - k15 * x1506 - k65 * x1507
-                - k13 * x1516 - k19 * x1532 + k61 * x1518 + s7 * x1537 + c7 * x1536;
-            let x1539 = s6 * x1529 + c6 * x1533;
-            let x1540 = k11 * x753 + k61 * x1497 - x1539;
-            let x1541 = x1532 + k4 * x1516 - k61 * x1517;
-            let x1542 = k14 * x761 - k5 * x1499 - k9 * (x758 + x762)
-                + k63 * (x765 - x1508) - k62 * (x766 - x1510)
-                + k0 * (c7 * x1540 - s7 * x1541) - k1 * (c7 * x1541 + s7 * x1540);
-            let x1543 = k66 * x768 + k96 * (x752 + x763) + k17 * x1497 + k12 * x1532
-                - k13 * x1517 - k4 * x1518 - x1542;
-            let x1544 = k29 * x771 - k97 * (x745 - x746) + k31 * x1498 - k27 * x1515
-                - k26 * x1522 - k25 * x1529 - c6 * x1538 - s6 * x1543;
-            let x1545 = k18 * x1496 + k65 * x756 - k98 * (x751 + x763)
-                + k17 * (x768 - x1499) + k15 * (x769 - x1507) + k12 * x1534 + k19 * x1539
-                - k4 * x1512 - k61 * x1504 - c7 * x1537 + s7 * x1536;
-            let x1546 = k67 * x770 + k99 * (x746 + x767) + k28 * x1495 - k26 * x1523
-                - k24 * x1529 + x1545;
-            let x1547 = k100 * x428 - k40 * x429 + k38 * x433 - k36 * x489 + k37 * x495
-                + k6 * x1527 - s5 * x1546 + c5 * x1544;
-            let x1548 = k29 * x488 - k31 * x748 - k101 * (x745 + x767)
-                + k27 * (x771 - x1498) - k28 * (x770 - x1496) + k25 * x1533 - k24 * x1532
-                + c6 * x1543 - s6 * x1538;
-            let x1549 = k102 * x428 - k68 * x430 - k39 * x433 + k37 * x494 - k7 * x1527
-                - x1548;
-            let x1550 = x590 + s4 * x1549 + x589 + c4 * x1547;
-            let x1551 = k123 * x428 - k36 * x433 + k38 * x491 + k39 * x493 + k34 * x486
-                + k35 * x487 - k7 * x1524 + k6 * x1520 - c5 * x1546 - s5 * x1544;
-            let x1552 = k7 * (x584 + c4 * x1525 + x583 + s4 * x1521) - x1551;
-            let x1553 = c4 * x1549 - k7 * x1528 - x588 + x587 - s4 * x1547;
-            let x1554 = x501 - x777;
-            let x1555 = qd6 * x776 - s6 * x502;
-            let x1556 = x784 - x1555;
-            let x1557 = k82 * (x781 + x780) + k0 * x1556;
-            let x1558 = x1555 + x784;
-            let x1559 = k83 * (x781 - x785) + k1 * x1558;
-            let x1560 = c7 * x1557 + s7 * x1559;
-            let x1561 = k84 * x775 + k19 * x1554 - x1560;
-            let x1562 = x501 + x777;
-            let x1563 = qd6 * x772 + c6 * x502;
-            let x1564 = qd7 * x783 - c7 * x501 - s7 * x1563;
-            let x1565 = x788 + x1564;
-            let x1566 = qd7 * x779 + s7 * x501 - c7 * x1563;
-            let x1567 = x789 + x1566;
-            let x1568 = k1 * x1565 - k0 * x1567;
-            let x1569 = k85 * x787 + k12 * x1562 - x1568;
-            let x1570 = k86 * x442 + k25 * x445 - s6 * x1569 + c6 * x1561;
-            let x1571 = x790 + x1555;
-            let x1572 = x791 + x1563;
-            let x1573 = s7 * x1557 - c7 * x1559;
-            let x1574 = k87 * x442 - k24 * x445 - k12 * x1571 - k19 * x1572 + x1573;
-            let x1575 = -x570 - s5 * x1574 + x569 + c5 * x1570;
-            let x1576 = k25 * x507 + k24 * x508 - c6 * x1569 - s6 * x1561;
-            let x1577 = s4 * x1576 + c4 * x1575;
-            let x1578 = x568 - c5 * x1574 + x567 - s5 * x1570;
-            let x1579 = s6 * x500;
-            let x1580 = k92 * x787 + k4 * x1562 + x1579;
-            let x1581 = k5 * x789 - k93 * (x780 - x781) + k14 * x1566 - k62 * x1558
-                + k16 * x1565 + k0 * x1580;
-            let x1582 = k64 * x788 + k94 * (x781 + x785) - k63 * x1556 + k16 * x1567
-                - k1 * x1580;
-            let x1583 = -k18 * x791 - k95 * (x774 + x773) + k65 * x1563 - k15 * x1562
-                - k13 * x1571 + k19 * x499 + k61 * x1573 + s7 * x1582 + c7 * x1581;
-            let x1584 = c6 * x500;
-            let x1585 = k11 * x775 + k61 * x1554 - x1584;
-            let x1586 = x499 - k4 * x1571 - k61 * x1572;
-            let x1587 = k14 * x784 - k5 * x1555 - k9 * (x780 + x785)
-                + k63 * (x788 - x1564) - k62 * (x789 - x1566)
-                + k1 * (c7 * x1586 + s7 * x1585) - k0 * (c7 * x1585 - s7 * x1586);
-            let x1588 = -k66 * x790 - k96 * (x774 + x786) + k17 * x1554 - k13 * x1572
-                + k12 * x499 + k4 * x1573 + x1587;
-            let x1589 = k97 * x442 - k29 * x443 - k27 * x445 - k31 * x502 + k26 * x508
-                + c6 * x1583 - s6 * x1588;
-            let x1590 = k18 * x501 + k65 * x777 + k98 * (x773 - x786)
-                + k17 * (x790 - x1555) - k15 * (x791 - x1563) + k12 * x1579 - k19 * x1584
-                - k4 * x1568 - k61 * x1560 - c7 * x1582 + s7 * x1581;
-            let x1591 = k99 * x442 + k67 * x444 + k28 * x445 - k26 * x507 + x1590;
-            let x1592 = -s5 * x1591 - x576 - k6 * x1578 + x575 - c5 * x1589;
-            let x1593 = k124 * x442 - k31 * x445 + k28 * x506 - k27 * x504 + k25 * x500
-                - k24 * x499 + s6 * x1583 + c6 * x1588;
-            let x1594 = k7 * x1578 + x1593;
-            let x1595 = s4 * x1594 + c4 * x1592;
-            let x1596 = -k7 * x1576 - c5 * x1591 + x574 + k6 * x1575 + x573 + s5 * x1589;
-            let x1597 = k7 * (s4 * x1575 - c4 * x1576) - x1596;
-            let x1598 = k7 * x1578 - c4 * x1594 + s4 * x1592;
-            let x1599 = x511 - x796;
-            let x1600 = k82 * (x794 + x793) + k0 * x1599;
-            let x1601 = x511 + x796;
-            let x1602 = k83 * (x794 + x797) - k1 * x1601;
-            let x1603 = c7 * x1600 + s7 * x1602;
-            let x1604 = k84 * x452 - k19 * x457 - x1603;
-            let x1605 = qd7 * x795 + s7 * x512;
-            let x1606 = x798 + x1605;
-            let x1607 = qd7 * x792 - c7 * x512;
-            let x1608 = x799 + x1607;
-            let x1609 = k1 * x1606 + k0 * x1608;
-            let x1610 = k85 * x452 + k12 * x457 + x1609;
-            let x1611 = x555 + s6 * x1610 - x556 - c6 * x1604;
-            let x1612 = s7 * x1600 - c7 * x1602;
-            let x1613 = k19 * x517 - k12 * x518 - x1612;
-            let x1614 = c5 * x1611 - s5 * x1613;
-            let x1615 = x553 + x554 + c6 * x1610 + s6 * x1604;
-            let x1616 = s4 * x1615 + c4 * x1614;
-            let x1617 = c5 * x1613 + s5 * x1611;
-            let x1618 = k92 * x452 + k4 * x457 + x509;
-            let x1619 = k5 * x799 - k93 * (x793 - x794) + k62 * x1601 + k14 * x1607
-                - k16 * x1606 + k0 * x1618;
-            let x1620 = k64 * x798 - k94 * (x794 - x797) + k63 * x1599 - k16 * x1608
-                + k1 * x1618;
-            let x1621 = k95 * x452 + k18 * x453 + k15 * x457 - k65 * x512 - k13 * x518
-                - k61 * x1612 + s7 * x1620 - c7 * x1619;
-            let x1622 = k11 * x452 - k61 * x457 + x510;
-            let x1623 = k61 * x517 - k4 * x518;
-            let x1624 = k5 * x511 - k14 * x796 - k9 * (x793 - x797)
-                - k63 * (x798 - x1605) - k62 * (x799 - x1607)
-                - k0 * (s7 * x1623 + c7 * x1622) - k1 * (c7 * x1623 - s7 * x1622);
-            let x1625 = k96 * x452 + k66 * x454 - k17 * x457 - k13 * x517 + k4 * x1612
-                + x1624;
-            let x1626 = x559 - c6 * x1621 + x560 - s6 * x1625;
-            let x1627 = k125 * x452 + k65 * x457 - k15 * x514 - k17 * x516 + k12 * x509
-                + k19 * x510 + k4 * x1609 - k61 * x1603 + s7 * x1619 + c7 * x1620;
-            let x1628 = s5 * x1627 + k6 * x1617 + c5 * x1626;
-            let x1629 = x557 + s6 * x1621 - x558 - c6 * x1625;
-            let x1630 = k7 * x1617 - x1629;
-            let x1631 = c4 * x1628 - s4 * x1630;
-            let x1632 = c5 * x1627 - k7 * x1615 + k6 * x1614 - s5 * x1626;
-            let x1633 = k7 * (s4 * x1614 - c4 * x1615) - x1632;
-            let x1634 = k7 * x1617 - c4 * x1630 - s4 * x1628;
-            let x1635 = x540 + s7 * x801 - x541 - c7 * x800;
-            let x1636 = k0 * x530 - k1 * x531;
-            let x1637 = c6 * x1635 - s6 * x1636;
-            let x1638 = x538 + x539 + s7 * x800 + c7 * x801;
-            let x1639 = c5 * x1637 - s5 * x1638;
-            let x1640 = c6 * x1636 + s6 * x1635;
-            let x1641 = c4 * x1639 - s4 * x1640;
-            let x1642 = c5 * x1638 + s5 * x1637;
-            let x1643 = k93 * x466 - k5 * x467 - k62 * x469 - k14 * x525 - k16 * x531;
-            let x1644 = k94 * x466 + k64 * x468 + k63 * x469 + k16 * x530;
-            let x1645 = c7 * x1643 - s7 * x1644 + x546 + x547 - k61 * x1638;
-            let x1646 = k59 * x466 + k14 * x469 + k62 * x527 - k63 * x529 + k1 * x522
-                - k0 * x523;
-            let x1647 = k4 * x1638 - x1646;
-            let x1648 = c6 * x1645 + s6 * x1647;
-            let x1649 = k4 * x1636 - s7 * x1643 - c7 * x1644 + x544 + k61 * x1635 - x545;
-            let x1650 = k6 * x1642 - s5 * x1649 + c5 * x1648;
-            let x1651 = s6 * x1645 - c6 * x1647;
-            let x1652 = k7 * x1642 + x1651;
-            let x1653 = c4 * x1650 - s4 * x1652;
-            let x1654 = k7 * x1640 + k6 * x1639 - c5 * x1649 - s5 * x1648;
-            let x1655 = k7 * (c4 * x1640 + s4 * x1639) - x1654;
-            let x1656 = k7 * x1642 - c4 * x1652 - s4 * x1650;
-            let x1657 = s2 * x604
-                - c2 * (k72 * x403 - k51 * x404 - k108 * x408 + k53 * x409 + x1424)
-                + c2 * x605
+            let x643 = tau2 + k99 * s2 - k100 * c2 + k53 * x409 + k101 * x410 - x596
+                + x595 + x602 - x601 - x605 * x606;
+            let x644 = tau3 + x594 - x605 * x607 - x643 * x614;
+            let x645 = tau4 - x583 - x605 * x608 - x643 * x615 - x644 * x621;
+            let x646 = tau5 + x567 - x605 * x609 - x643 * x616 - x644 * x622
+                - x645 * x628;
+            let x647 = tau6 + x553 - x605 * x610 - x643 * x617 - x644 * x623
+                - x645 * x629 - x646 * x635;
+            let x648 = (tau7 - x538 - x605 * x611 - x643 * x618 - x644 * x624
+                - x645 * x630 - x646 * x636 - x647 * x642) / pivot7;
+            let x649 = x647 / pivot6 - x642 * x648;
+            let x650 = x646 / pivot5 - x636 * x648 - x635 * x649;
+            let x651 = x645 / pivot4 - x630 * x648 - x629 * x649 - x628 * x650;
+            let x652 = x644 / pivot3 - x624 * x648 - x623 * x649 - x622 * x650
+                - x621 * x651;
+            let x653 = x643 / pivot2 - x618 * x648 - x617 * x649 - x616 * x650
+                - x615 * x651 - x614 * x652;
+            let x654 = x605 / pivot1 - x611 * x648 - x610 * x649 - x609 * x650
+                - x608 * x651 - x607 * x652 - x606 * x653;
+            let x655 = s4 * x413;
+            let x656 = c4 * x413;
+            let x657 = s3 * x403;
+            let x658 = (x657 * x413).value();
+            let x659 = (x402 * x414).value();
+            let x660 = x658 - x659;
+            let x661 = c3 * x403;
+            let x662 = x661 * x413 + x657 * x412;
+            let x663 = c4 * x402;
+            let x664 = x663 - s4 * x661;
+            let x665 = (x664 * x424).value();
+            let x666 = (x657 * x425).value();
+            let x667 = x666 + x665;
+            let x668 = s4 * x402;
+            let x669 = x668 + c4 * x661;
+            let x670 = x669 * x424 - x664 * x423;
+            let x671 = c5 * x657 + s5 * x669;
+            let x672 = (x671 * x438).value();
+            let x673 = (x664 * x439).value();
+            let x674 = c5 * x669 - s5 * x657;
+            let x675 = x674 * x438 - x671 * x437;
+            let x676 = c6 * x664 - s6 * x674;
+            let x677 = (x676 * x448).value();
+            let x678 = (x671 * x449).value();
+            let x679 = x678 + x677;
+            let x680 = s6 * x664 + c6 * x674;
+            let x681 = x680 * x448 - x676 * x447;
+            let x682 = c7 * x671 - s7 * x680;
+            let x683 = (x682 * x462).value();
+            let x684 = (x676 * x463).value();
+            let x685 = s7 * x671 + c7 * x680;
+            let x686 = x685 * x462 - x682 * x461;
+            let x687 = (x685 * x461).value();
+            let x688 = (x680 * x447).value();
+            let x689 = x678 - x688;
+            let x690 = x463 * x685 + x676 * x461;
+            let x691 = x463 * x682 - x676 * x462;
+            let x692 = (x674 * x437).value();
+            let x693 = x449 * x680 - x671 * x447;
+            let x694 = x449 * x676 + x671 * x448;
+            let x695 = (x669 * x423).value();
+            let x696 = x666 - x695;
+            let x697 = x439 * x674 - x664 * x437;
+            let x698 = x439 * x671 + x664 * x438;
+            let x699 = (x661 * x412).value();
+            let x700 = x425 * x669 - x657 * x423;
+            let x701 = x425 * x664 + x657 * x424;
+            let x702 = k64 * s2 + k52 * x409;
+            let x703 = x414 * x657 - x402 * x413;
+            let x704 = x414 * x661 - x402 * x412;
+            let x705 = k64 * c2 - k8 * x410;
+            let x706 = (x655 * x424).value();
+            let x707 = (x412 * x425).value();
+            let x708 = x707 + x706;
+            let x709 = x656 * x424 + x655 * x423;
+            let x710 = c5 * x412;
+            let x711 = x710 - s5 * x656;
+            let x712 = (x711 * x438).value();
+            let x713 = (x655 * x439).value();
+            let x714 = s5 * x412;
+            let x715 = x714 + c5 * x656;
+            let x716 = x715 * x438 + x711 * x437;
+            let x717 = c6 * x655 + s6 * x715;
+            let x718 = (x717 * x448).value();
+            let x719 = (x711 * x449).value();
+            let x720 = x719 + x718;
+            let x721 = c6 * x715 - s6 * x655;
+            let x722 = x721 * x448 + x717 * x447;
+            let x723 = c7 * x711 + s7 * x721;
+            let x724 = (x723 * x462).value();
+            let x725 = (x717 * x463).value();
+            let x726 = c7 * x721 - s7 * x711;
+            let x727 = x726 * x462 + x723 * x461;
+            let x728 = (x726 * x461).value();
+            let x729 = (x721 * x447).value();
+            let x730 = x719 + x729;
+            let x731 = x463 * x726 - x717 * x461;
+            let x732 = x463 * x723 - x717 * x462;
+            let x733 = (x715 * x437).value();
+            let x734 = x449 * x721 + x711 * x447;
+            let x735 = x449 * x717 + x711 * x448;
+            let x736 = (x656 * x423).value();
+            let x737 = x707 + x736;
+            let x738 = x439 * x715 + x655 * x437;
+            let x739 = x439 * x711 + x655 * x438;
+            let x740 = x425 * x656 + x412 * x423;
+            let x741 = x425 * x655 + x412 * x424;
+            let x742 = s5 * x424;
+            let x743 = (x742 * x438).value();
+            let x744 = (x423 * x439).value();
+            let x745 = c5 * x424;
+            let x746 = x745 * x438 - x742 * x437;
+            let x747 = c6 * x423;
+            let x748 = x747 - s6 * x745;
+            let x749 = (x748 * x448).value();
+            let x750 = (x742 * x449).value();
+            let x751 = x750 + x749;
+            let x752 = s6 * x423;
+            let x753 = x752 + c6 * x745;
+            let x754 = x753 * x448 - x748 * x447;
+            let x755 = c7 * x742 - s7 * x753;
+            let x756 = (x755 * x462).value();
+            let x757 = (x748 * x463).value();
+            let x758 = s7 * x742 + c7 * x753;
+            let x759 = x758 * x462 - x755 * x461;
+            let x760 = (x758 * x461).value();
+            let x761 = (x753 * x447).value();
+            let x762 = x750 - x761;
+            let x763 = x463 * x758 + x748 * x461;
+            let x764 = x463 * x755 - x748 * x462;
+            let x765 = (x745 * x437).value();
+            let x766 = x449 * x753 - x742 * x447;
+            let x767 = x449 * x748 + x742 * x448;
+            let x768 = x439 * x745 - x423 * x437;
+            let x769 = x439 * x742 + x423 * x438;
+            let x770 = s6 * x438;
+            let x771 = (x770 * x448).value();
+            let x772 = (x437 * x449).value();
+            let x773 = x771 - x772;
+            let x774 = c6 * x438;
+            let x775 = x774 * x448 + x770 * x447;
+            let x776 = c7 * x437;
+            let x777 = x776 - s7 * x774;
+            let x778 = (x777 * x462).value();
+            let x779 = (x770 * x463).value();
+            let x780 = s7 * x437;
+            let x781 = x780 + c7 * x774;
+            let x782 = x781 * x462 - x777 * x461;
+            let x783 = (x781 * x461).value();
+            let x784 = (x774 * x447).value();
+            let x785 = x772 - x784;
+            let x786 = x463 * x781 - x770 * x461;
+            let x787 = x463 * x777 + x770 * x462;
+            let x788 = x449 * x774 - x437 * x447;
+            let x789 = x449 * x770 - x437 * x448;
+            let x790 = s7 * x448;
+            let x791 = (x790 * x462).value();
+            let x792 = (x447 * x463).value();
+            let x793 = c7 * x448;
+            let x794 = x793 * x462 + x790 * x461;
+            let x795 = (x793 * x461).value();
+            let x796 = x463 * x793 + x447 * x461;
+            let x797 = x463 * x790 + x447 * x462;
+            let x798 = k102 * x467 - k0 * x470;
+            let x799 = k103 * x467 + k1 * x470;
+            let x800 = (x2 * x413).value();
+            let x801 = c2 * x414;
+            let x802 = x801 + x800;
+            let x803 = qd2 * s2;
+            let x804 = x1 * x413 + x2 * x412;
+            let x805 = x803 - x804;
+            let x806 = (x4 * x424).value();
+            let x807 = (x2 * x425).value();
+            let x808 = x806 - x807;
+            let x809 = qd2 * c2;
+            let x810 = s3 * x809;
+            let x811 = x810 + qd3 * x1;
+            let x812 = x3 * x424 + x4 * x423;
+            let x813 = x811 - x812;
+            let x814 = (x6 * x438).value();
+            let x815 = (x4 * x439).value();
+            let x816 = c3 * x809;
+            let x817 = x816 - qd3 * x2;
+            let x818 = c4 * x803 - s4 * x817 - qd4 * x3;
+            let x819 = x5 * x438 - x6 * x437;
+            let x820 = x818 + x819;
+            let x821 = (x8 * x448).value();
+            let x822 = (x6 * x449).value();
+            let x823 = x821 - x822;
+            let x824 = s4 * x803 + c4 * x817 - qd4 * x4;
+            let x825 = c5 * x811 + qd5 * x5 + s5 * x824;
+            let x826 = x7 * x448 + x8 * x447;
+            let x827 = x825 - x826;
+            let x828 = (x10 * x462).value();
+            let x829 = (x8 * x463).value();
+            let x830 = -s5 * x811 - qd5 * x6 + c5 * x824;
+            let x831 = c6 * x818 - qd6 * x7 - s6 * x830;
+            let x832 = x9 * x462 + x10 * x461;
+            let x833 = x831 + x832;
+            let x834 = k104 * (x828 - x829) - k65 * x833;
+            let x835 = x831 - x832;
+            let x836 = (x9 * x461).value();
+            let x837 = k69 * x835 - k105 * (x829 - x836);
+            let x838 = c7 * x834 + s7 * x837;
+            let x839 = k106 * x823 + k107 * x827 + k108 * x838;
+            let x840 = x825 + x826;
+            let x841 = (x7 * x447).value();
+            let x842 = x822 - x841;
+            let x843 = s6 * x818 - qd6 * x8 + c6 * x830;
+            let x844 = c7 * x825 - qd7 * x9 - s7 * x843;
+            let x845 = x9 * x463 - x8 * x461;
+            let x846 = x844 - x845;
+            let x847 = s7 * x825 - qd7 * x10 + c7 * x843;
+            let x848 = x10 * x463 - x8 * x462;
+            let x849 = x847 - x848;
+            let x850 = k69 * x846 + k65 * x849;
+            let x851 = k109 * x842 + k110 * x840 + k108 * x850;
+            let x852 = k111 * (x814 - x815) - k25 * x820 - s6 * x851 + c6 * x839;
+            let x853 = x818 - x819;
+            let x854 = (x5 * x437).value();
+            let x855 = x7 * x449 - x6 * x447;
+            let x856 = x831 - x855;
+            let x857 = x8 * x449 - x6 * x448;
+            let x858 = x843 - x857;
+            let x859 = s7 * x834 - c7 * x837;
+            let x860 = k24 * x853 - k112 * (x815 + x854) - k113 * x856 - k107 * x858
+                + k108 * x859;
+            let x861 = s5 * x860 + c5 * x852;
+            let x862 = k114 * x808 + k85 * x813 - x861;
+            let x863 = x811 + x812;
+            let x864 = (x3 * x423).value();
+            let x865 = x807 - x864;
+            let x866 = x5 * x439 + x4 * x437;
+            let x867 = x825 + x866;
+            let x868 = x6 * x439 - x4 * x438;
+            let x869 = x830 - x868;
+            let x870 = k24 * x867 - k25 * x869 - c6 * x851 - s6 * x839;
+            let x871 = k115 * x865 + k84 * x863 + x870;
+            let x872 = k116 * x802 - k87 * x805 - k31 * (c4 * x862 - s4 * x871);
+            let x873 = x803 + x804;
+            let x874 = (x1 * x412).value();
+            let x875 = x3 * x425 - x2 * x423;
+            let x876 = x818 - x875;
+            let x877 = x4 * x425 - x2 * x424;
+            let x878 = x824 - x877;
+            let x879 = s5 * x852 - c5 * x860;
+            let x880 = k84 * x876 + k85 * x878 - x879;
+            let x881 = k117 * (x801 + x874) + k44 * x873 - k31 * x880;
+            let x882 = s2 * x403 + c2 * x402;
+            let x883 = c2 * x403;
+            let x884 = s2 * x402;
+            let x885 = x2 * x414 + c2 * x413;
+            let x886 = x1 * x414 + c2 * x412;
+            let x887 = x811 + x886;
+            let x888 = k52 * x816 + k8 * (s3 * x882);
+            let x889 = k7 * x873 - x888;
+            let x890 = k52 * x884 + k7 * x887;
+            let x891 = k52 * x810 - k8 * (c3 * x882);
+            let x892 = k43 * x802 - x891;
+            let x893 = c4 * x890 - s4 * x892;
+            let x894 = k34 * x865 + k7 * x863 - x893;
+            let x895 = k7 * x876 - x889 + k6 * x878;
+            let x896 = c4 * x892 + s4 * x890;
+            let x897 = k43 * x808 + k6 * x813 - x896;
+            let x898 = c5 * x895 - s5 * x897;
+            let x899 = c5 * x897 + s5 * x895;
+            let x900 = c6 * x894 - s6 * x899;
+            let x901 = k118 * x842 + k69 * x840 - k1 * x900;
+            let x902 = k14 * x847 + k119 * (x829 + x828) - k5 * x848 + k70 * x835
+                - k16 * x846 + k72 * x901;
+            let x903 = -k73 * x845 - k120 * (x829 + x836) + k71 * x833 - k16 * x849
+                + x901;
+            let x904 = k75 * x843 + k121 * x857 + k122 * (x822 + x821) + k15 * x840
+                - k13 * x856 + k19 * x898 + k123 * x859 + s7 * x903 - c7 * x902;
+            let x905 = s6 * x894 + c6 * x899;
+            let x906 = k104 * x823 + k68 * x827 - k124 * x905;
+            let x907 = k69 * x856 + k68 * x858 - k1 * x898;
+            let x908 = k5 * x831 + k14 * x832 + k9 * (x828 - x836) + k71 * (x844 + x845)
+                + k70 * (x847 + x848) + c7 * x907 + s7 * x906
+                - k72 * (c7 * x906 - s7 * x907);
+            let x909 = -k77 * x855 - k125 * (x822 + x841) + k17 * x827 + k13 * x858
+                - k12 * x898 - x859 + x908;
+            let x910 = k33 * x830 + k126 * (x815 + x814) - k30 * x868 + k26 * x867
+                - k27 * x853 - k80 * x894 - c6 * x904 - s6 * x909;
+            let x911 = k18 * x825 + k75 * x826 + k127 * (x821 - x841)
+                + k17 * (x831 + x855) - k15 * (x843 + x857) + x850 - k12 * x900
+                - k19 * x905 + k123 * x838 + c7 * x903 + s7 * x902;
+            let x912 = k128 * (x815 - x854) - k81 * x866 + k28 * x820 - k26 * x869
+                - k79 * x894 - x911;
+            let x913 = k38 * x824 + k129 * (x807 + x806) - k42 * x877 + k40 * x863
+                + k39 * x876 - k37 * x889 - s5 * x912 - k29 * x879 + c5 * x910;
+            let x914 = k30 * x818 + k33 * x819 + k130 * (x814 + x854)
+                - k28 * (x825 - x866) - k27 * (x830 + x868) + k79 * x898 + k80 * x899
+                + c6 * x909 - s6 * x904;
+            let x915 = k86 * x875 - k131 * (x807 + x864) + k41 * x813 + k36 * x889
+                - k39 * x878 + x879 - x914;
+            let x916 = k117 * x884 + k51 * x817 + k132 * (x800 - x801) - k49 * x885
+                + k46 * x887 - k47 * x873 + s4 * x915 + c4 * x913;
+            let x917 = k42 * x811 + k133 * (x806 - x864) - k38 * x812
+                + k40 * (x824 + x877) - k41 * (x818 + x875) - k36 * x893 - k37 * x896
+                + x870 - c5 * x912 - k29 * x861 - s5 * x910;
+            let x918 = k116 * x884 + k90 * x886 - k134 * (x801 - x874) + k48 * x805
+                + k46 * (x817 - x885) - c4 * x871 - s4 * x862 + x917;
+            let x919 = k49 * x803 - k51 * x804 - k135 * (x800 - x874) + k88 * x891
+                + k48 * (x811 - x886) - k89 * x888 - k47 * (x817 + x885) - x880
+                - c4 * x915 + s4 * x913;
+            let x920 = s2
+                * (k54 * x803 + k93 * x809 - k136 * x883 - k55 * x882 - c3 * x881
+                    + s3 * x918 + c3 * x916 - s3 * x872)
+                - c2 * (k92 * x803 + k54 * x809 - k137 * x884 - k56 * x882 + x919);
+            let x921 = c3 * x413;
+            let x922 = s3 * x413 - c3 * x412;
+            let x923 = x402 + x922;
+            let x924 = s3 * s4;
+            let x925 = (x924 * x424).value();
+            let x926 = c3 * x425;
+            let x927 = x926 + x925;
+            let x928 = x657 - qd3 * s3;
+            let x929 = c4 * s3;
+            let x930 = x929 * x424 + x924 * x423;
+            let x931 = x928 + x930;
+            let x932 = c3 * c5 - s5 * x929;
+            let x933 = (x932 * x438).value();
+            let x934 = (x924 * x439).value();
+            let x935 = x661 - qd3 * c3;
+            let x936 = x663 + qd4 * x929 - s4 * x935;
+            let x937 = c3 * s5 + c5 * x929;
+            let x938 = x937 * x438 + x932 * x437;
+            let x939 = x936 - x938;
+            let x940 = c6 * x924 + s6 * x937;
+            let x941 = (x940 * x448).value();
+            let x942 = (x932 * x449).value();
+            let x943 = x942 + x941;
+            let x944 = x668 + qd4 * x924 + c4 * x935;
+            let x945 = c5 * x928 - qd5 * x937 + s5 * x944;
+            let x946 = c6 * x937 - s6 * x924;
+            let x947 = x946 * x448 + x940 * x447;
+            let x948 = x945 + x947;
+            let x949 = c7 * x932 + s7 * x946;
+            let x950 = (x949 * x462).value();
+            let x951 = (x940 * x463).value();
+            let x952 = -s5 * x928 - qd5 * x932 + c5 * x944;
+            let x953 = c6 * x936 + qd6 * x946 - s6 * x952;
+            let x954 = c7 * x946 - s7 * x932;
+            let x955 = x954 * x462 + x949 * x461;
+            let x956 = x953 - x955;
+            let x957 = k104 * (x950 - x951) + k65 * x956;
+            let x958 = x953 + x955;
+            let x959 = (x954 * x461).value();
+            let x960 = k105 * (x951 - x959) + k69 * x958;
+            let x961 = c7 * x957 - s7 * x960;
+            let x962 = k106 * x943 - k107 * x948 + k108 * x961;
+            let x963 = x945 - x947;
+            let x964 = (x946 * x447).value();
+            let x965 = x942 + x964;
+            let x966 = s6 * x936 + qd6 * x940 + c6 * x952;
+            let x967 = c7 * x945 + qd7 * x954 - s7 * x966;
+            let x968 = x954 * x463 - x940 * x461;
+            let x969 = x967 + x968;
+            let x970 = s7 * x945 + qd7 * x949 + c7 * x966;
+            let x971 = x949 * x463 - x940 * x462;
+            let x972 = x970 + x971;
+            let x973 = k69 * x969 + k65 * x972;
+            let x974 = k109 * x965 + k110 * x963 + k108 * x973;
+            let x975 = k111 * (x934 + x933) - k25 * x939 - s6 * x974 - c6 * x962;
+            let x976 = x936 + x938;
+            let x977 = (x937 * x437).value();
+            let x978 = x946 * x449 + x932 * x447;
+            let x979 = x953 + x978;
+            let x980 = x940 * x449 + x932 * x448;
+            let x981 = x966 + x980;
+            let x982 = s7 * x957 + c7 * x960;
+            let x983 = k112 * (x934 + x977) + k24 * x976 - k113 * x979 - k107 * x981
+                - k108 * x982;
+            let x984 = s5 * x983 + c5 * x975;
+            let x985 = k114 * x927 - k85 * x931 + x984;
+            let x986 = x928 - x930;
+            let x987 = (x929 * x423).value();
+            let x988 = x926 + x987;
+            let x989 = x937 * x439 + x924 * x437;
+            let x990 = x945 - x989;
+            let x991 = x932 * x439 + x924 * x438;
+            let x992 = x952 - x991;
+            let x993 = k24 * x990 - k25 * x992 - c6 * x974 + s6 * x962;
+            let x994 = k115 * x988 + k84 * x986 + x993;
+            let x995 = k116 * x921 - k87 * x923 + k31 * (s4 * x994 + c4 * x985);
+            let x996 = x402 - x922;
+            let x997 = s3 * x412;
+            let x998 = x929 * x425 + c3 * x423;
+            let x999 = x936 + x998;
+            let x1000 = x924 * x425 + c3 * x424;
+            let x1001 = x944 + x1000;
+            let x1002 = s5 * x975 - c5 * x983;
+            let x1003 = k84 * x999 + k85 * x1001 - x1002;
+            let x1004 = k44 * x996 - k117 * x997 - k31 * x1003;
+            let x1005 = c3 * x414;
+            let x1006 = s3 * x414;
+            let x1007 = x928 - x1006;
+            let x1008 = k52 * x661 - k7 * x996;
+            let x1009 = k52 * qd2 + k7 * x1007;
+            let x1010 = k52 * x657 - k43 * x921;
+            let x1011 = c4 * x1009 + s4 * x1010;
+            let x1012 = k34 * x988 - x1011 + k7 * x986;
+            let x1013 = x1008 + k7 * x999 + k6 * x1001;
+            let x1014 = c4 * x1010 - s4 * x1009;
+            let x1015 = k43 * x927 - x1014 - k6 * x931;
+            let x1016 = s5 * x1015 + c5 * x1013;
+            let x1017 = c5 * x1015 - s5 * x1013;
+            let x1018 = c6 * x1012 + s6 * x1017;
+            let x1019 = k118 * x965 + k69 * x963 - k1 * x1018;
+            let x1020 = k14 * x970 + k5 * x971 - k119 * (x951 + x950) + k70 * x958
+                - k16 * x969 + k72 * x1019;
+            let x1021 = k73 * x968 + k120 * (x951 + x959) + k71 * x956 - k16 * x972
+                + x1019;
+            let x1022 = k75 * x966 - k121 * x980 - k122 * (x941 - x942) + k15 * x963
+                - k13 * x979 + k19 * x1016 + s7 * x1021 - k123 * x982 - c7 * x1020;
+            let x1023 = c6 * x1017 - s6 * x1012;
+            let x1024 = k104 * x943 - k68 * x948 - k124 * x1023;
+            let x1025 = k69 * x979 + k68 * x981 - k1 * x1016;
+            let x1026 = k5 * x953 - k14 * x955 - k9 * (x950 - x959) + k71 * (x967 - x968)
+                + k70 * (x970 - x971) + c7 * x1025 - s7 * x1024
+                + k72 * (s7 * x1025 + c7 * x1024);
+            let x1027 = k77 * x978 - k125 * (x942 - x964) + k17 * x948 + k13 * x981
+                - k12 * x1016 + x982 + x1026;
+            let x1028 = k33 * x952 + k126 * (x933 - x934) - k30 * x991 + k26 * x990
+                - k27 * x976 - k80 * x1012 - c6 * x1022 - s6 * x1027;
+            let x1029 = k18 * x945 - k75 * x947 - k127 * (x941 - x964)
+                + k17 * (x953 - x978) - k15 * (x966 - x980) + x973 + k19 * x1023
+                - k12 * x1018 + c7 * x1021 - k123 * x961 + s7 * x1020;
+            let x1030 = k81 * x989 - k128 * (x934 - x977) + k28 * x939 - k26 * x992
+                - k79 * x1012 - x1029;
+            let x1031 = k38 * x944 + k42 * x1000 - k129 * (x925 - x926) + k40 * x986
+                + k39 * x999 + k37 * x1008 - s5 * x1030 - k29 * x1002 + c5 * x1028;
+            let x1032 = k30 * x936 + k130 * (x933 - x977) - k33 * x938
+                - k28 * (x945 + x989) - k27 * (x952 + x991) + k79 * x1016 - k80 * x1017
+                + c6 * x1027 - s6 * x1022;
+            let x1033 = -k86 * x998 - k131 * (x926 - x987) + k41 * x931 - k39 * x1001
+                - k36 * x1008 + x1002 - x1032;
+            let x1034 = k117 * qd2 + k51 * x935 - k49 * x1005 + k132 * x921 + k46 * x1007
+                - k47 * x996 + s4 * x1033 + c4 * x1031;
+            let x1035 = k42 * x928 + k38 * x930 - k133 * (x925 - x987) + k37 * x1014
+                + k40 * (x944 - x1000) - k36 * x1011 - k41 * (x936 - x998) + x993
+                - c5 * x1030 - k29 * x984 - s5 * x1028;
+            let x1036 = k116 * qd2 - k90 * x1006 + k46 * (x935 - x1005) - k134 * x997
+                + k48 * x923 - c4 * x994 + s4 * x985 + x1035;
+            let x1037 = k49 * x402 + k117 * x657 - k116 * x661 + k48 * (x928 + x1006)
+                - k47 * (x935 + x1005) + k51 * x922 - k135 * (x921 + x997) - x1003
+                - c4 * x1033 + s4 * x1031;
+            let x1038 = s2
+                * (k136 * qd2 + k54 * x402 + k93 * x403 - c3 * x1004 + s3 * x1036
+                    + c3 * x1034 - s3 * x995)
+                - c2 * (k137 * qd2 + k92 * x402 + k54 * x403 + x1037);
+            let x1039 = c4 * x424;
+            let x1040 = s4 * x424 - c4 * x423;
+            let x1041 = x412 + x1040;
+            let x1042 = s4 * s5;
+            let x1043 = (x1042 * x438).value();
+            let x1044 = c4 * x439;
+            let x1045 = qd4 * s4 + x655;
+            let x1046 = c5 * s4;
+            let x1047 = x1046 * x438 - x1042 * x437;
+            let x1048 = x1045 - x1047;
+            let x1049 = c4 * c6 - s6 * x1046;
+            let x1050 = (x1049 * x448).value();
+            let x1051 = (x1042 * x449).value();
+            let x1052 = x1051 + x1050;
+            let x1053 = qd4 * c4 + x656;
+            let x1054 = x710 - qd5 * x1046 - s5 * x1053;
+            let x1055 = c4 * s6 + c6 * x1046;
+            let x1056 = x1055 * x448 - x1049 * x447;
+            let x1057 = x1054 + x1056;
+            let x1058 = c7 * x1042 - s7 * x1055;
+            let x1059 = (x1058 * x462).value();
+            let x1060 = (x1049 * x463).value();
+            let x1061 = x714 - qd5 * x1042 + c5 * x1053;
+            let x1062 = qd6 * x1055 + c6 * x1045 + s6 * x1061;
+            let x1063 = s7 * x1042 + c7 * x1055;
+            let x1064 = x1063 * x462 - x1058 * x461;
+            let x1065 = x1062 - x1064;
+            let x1066 = k104 * (x1059 - x1060) - k65 * x1065;
+            let x1067 = x1062 + x1064;
+            let x1068 = (x1063 * x461).value();
+            let x1069 = k69 * x1067 - k105 * (x1060 + x1068);
+            let x1070 = c7 * x1066 + s7 * x1069;
+            let x1071 = k106 * x1052 + k107 * x1057 + k108 * x1070;
+            let x1072 = x1054 - x1056;
+            let x1073 = (x1055 * x447).value();
+            let x1074 = x1051 - x1073;
+            let x1075 = qd6 * x1049 - s6 * x1045 + c6 * x1061;
+            let x1076 = qd7 * x1063 + c7 * x1054 + s7 * x1075;
+            let x1077 = x1063 * x463 + x1049 * x461;
+            let x1078 = x1076 + x1077;
+            let x1079 = qd7 * x1058 - s7 * x1054 + c7 * x1075;
+            let x1080 = x1058 * x463 - x1049 * x462;
+            let x1081 = x1079 + x1080;
+            let x1082 = k69 * x1078 - k65 * x1081;
+            let x1083 = k110 * x1072 - k109 * x1074 + k108 * x1082;
+            let x1084 = k111 * (x1044 + x1043) + k25 * x1048 + s6 * x1083 - c6 * x1071;
+            let x1085 = x1045 + x1047;
+            let x1086 = (x1046 * x437).value();
+            let x1087 = x1055 * x449 - x1042 * x447;
+            let x1088 = x1062 + x1087;
+            let x1089 = x1049 * x449 + x1042 * x448;
+            let x1090 = x1075 + x1089;
+            let x1091 = s7 * x1066 - c7 * x1069;
+            let x1092 = k24 * x1085 - k112 * (x1044 - x1086) + k107 * x1090
+                - k113 * x1088 + k108 * x1091;
+            let x1093 = c5 * x1084 - s5 * x1092;
+            let x1094 = k114 * x1039 + k85 * x1041 + x1093;
+            let x1095 = x412 - x1040;
+            let x1096 = s4 * x423;
+            let x1097 = x1046 * x439 - c4 * x437;
+            let x1098 = x1054 - x1097;
+            let x1099 = x1042 * x439 + c4 * x438;
+            let x1100 = x1061 - x1099;
+            let x1101 = k24 * x1098 + k25 * x1100 - c6 * x1083 - s6 * x1071;
+            let x1102 = k115 * x1096 + k84 * x1095 + x1101;
+            let x1103 = k116 * x414 - k31 * (c4 * x1094 - s4 * x1102);
+            let x1104 = s4 * x425;
+            let x1105 = x1045 + x1104;
+            let x1106 = c4 * x425;
+            let x1107 = x1053 + x1106;
+            let x1108 = c5 * x1092 + s5 * x1084;
+            let x1109 = k84 * x1105 - k85 * x1107 + x1108;
+            let x1110 = k117 * x414 - k31 * x1109;
+            let x1111 = k43 * x423 - k34 * x1096 - k7 * x1095;
+            let x1112 = k7 * x1105 - k6 * x1107;
+            let x1113 = k6 * x1041 - k43 * (x424 - x1039);
+            let x1114 = c5 * x1112 - s5 * x1113;
+            let x1115 = s5 * x1112 + c5 * x1113;
+            let x1116 = c6 * x1111 + s6 * x1115;
+            let x1117 = k69 * x1072 - k118 * x1074 + k1 * x1116;
+            let x1118 = k119 * (x1060 + x1059) - k14 * x1079 - k5 * x1080 + k70 * x1067
+                - k16 * x1078 + k72 * x1117;
+            let x1119 = k73 * x1077 - k120 * (x1060 - x1068) + k71 * x1065 + k16 * x1081
+                + x1117;
+            let x1120 = k121 * x1089 - k75 * x1075 + k122 * (x1050 - x1051) + k15 * x1072
+                + k19 * x1114 - k13 * x1088 + k123 * x1091 + s7 * x1119 - c7 * x1118;
+            let x1121 = c6 * x1115 - s6 * x1111;
+            let x1122 = k104 * x1052 + k68 * x1057 - k124 * x1121;
+            let x1123 = k69 * x1088 - k68 * x1090 - k1 * x1114;
+            let x1124 = k5 * x1062 + k9 * (x1059 + x1068) - k14 * x1064
+                + k71 * (x1076 - x1077) - k70 * (x1079 - x1080) + c7 * x1123 + s7 * x1122
+                - k72 * (c7 * x1122 - s7 * x1123);
+            let x1125 = k77 * x1087 + k125 * (x1051 + x1073) + k17 * x1057 - k13 * x1090
+                - k12 * x1114 - x1091 + x1124;
+            let x1126 = k33 * x1061 + k126 * (x1043 - x1044) - k30 * x1099 + k27 * x1085
+                - k26 * x1098 - k80 * x1111 + c6 * x1120 + s6 * x1125;
+            let x1127 = k18 * x1054 + k127 * (x1050 + x1073) - k75 * x1056
+                + k17 * (x1062 - x1087) + k15 * (x1075 - x1089) + k12 * x1116
+                - k19 * x1121 + x1082 + k123 * x1070 + c7 * x1119 + s7 * x1118;
+            let x1128 = k81 * x1097 + k128 * (x1044 + x1086) + k28 * x1048 + k26 * x1100
+                + k79 * x1111 - x1127;
+            let x1129 = -k38 * x1053 - k42 * x1106 + k129 * x1039 + k39 * x1105
+                + k40 * x1095 - s5 * x1128 + k29 * x1108 - c5 * x1126;
+            let x1130 = k30 * x1045 - k33 * x1047 - k130 * (x1043 + x1086)
+                + k27 * (x1061 + x1099) - k28 * (x1054 + x1097) + k79 * x1114
+                + k80 * x1115 + c6 * x1125 - s6 * x1120;
+            let x1131 = k131 * x1096 - k86 * x1104 + k39 * x1107 + k41 * x1041 - x1108
+                - x1130;
+            let x1132 = k135 * x412 - k132 * x414 - k138 * x413 + s4 * x1131
+                + c4 * x1129;
+            let x1133 = k42 * x412 - k114 * x423 - k115 * x424 - k41 * (x1045 - x1104)
+                - k40 * (x1053 - x1106) + k38 * x1040 + k133 * (x1039 + x1096) + x1101
+                - c5 * x1128 + k29 * x1093 + s5 * x1126;
+            let x1134 = k90 * x412 - k134 * x414 - k135 * x413 - c4 * x1102 - s4 * x1094
+                + x1133;
+            let x1135 = x1109 + c4 * x1131 - s4 * x1129;
+            let x1136 = s2 * (c3 * x1110 - s3 * x1134 + s3 * x1103 - c3 * x1132)
+                - c2 * x1135;
+            let x1137 = c5 * x438;
+            let x1138 = s5 * x438 + c5 * x437;
+            let x1139 = x423 - x1138;
+            let x1140 = s5 * s6;
+            let x1141 = (x1140 * x448).value();
+            let x1142 = c5 * x449;
+            let x1143 = x1142 + x1141;
+            let x1144 = x742 - qd5 * s5;
+            let x1145 = c6 * s5;
+            let x1146 = x1145 * x448 + x1140 * x447;
+            let x1147 = x1144 + x1146;
+            let x1148 = c5 * c7 + s7 * x1145;
+            let x1149 = (x1148 * x462).value();
+            let x1150 = (x1140 * x463).value();
+            let x1151 = x745 - qd5 * c5;
+            let x1152 = qd6 * x1145 + x747 - s6 * x1151;
+            let x1153 = c7 * x1145 - c5 * s7;
+            let x1154 = x1153 * x462 + x1148 * x461;
+            let x1155 = x1152 - x1154;
+            let x1156 = k102 * (x1149 - x1150) + k0 * x1155;
+            let x1157 = x1152 + x1154;
+            let x1158 = (x1153 * x461).value();
+            let x1159 = k103 * (x1150 - x1158) + k1 * x1157;
+            let x1160 = c7 * x1156 - s7 * x1159;
+            let x1161 = k139 * x1143 - k19 * x1147 + x1160;
+            let x1162 = x1144 - x1146;
+            let x1163 = (x1145 * x447).value();
+            let x1164 = x1142 + x1163;
+            let x1165 = qd6 * x1140 + x752 + c6 * x1151;
+            let x1166 = qd7 * x1153 + c7 * x1144 - s7 * x1165;
+            let x1167 = x1153 * x463 - x1140 * x461;
+            let x1168 = x1166 + x1167;
+            let x1169 = qd7 * x1148 + s7 * x1144 + c7 * x1165;
+            let x1170 = x1148 * x463 - x1140 * x462;
+            let x1171 = x1169 + x1170;
+            let x1172 = k1 * x1168 + k0 * x1171;
+            let x1173 = k140 * x1164 + k12 * x1162 + x1172;
+            let x1174 = k141 * x1137 - k80 * x1139 - s6 * x1173 - c6 * x1161;
+            let x1175 = x423 + x1138;
+            let x1176 = s5 * x437;
+            let x1177 = x1145 * x449 + c5 * x447;
+            let x1178 = x1152 + x1177;
+            let x1179 = x1140 * x449 + c5 * x448;
+            let x1180 = x1165 + x1179;
+            let x1181 = s7 * x1156 + c7 * x1159;
+            let x1182 = k142 * x1176 + k79 * x1175 - k12 * x1178 - k19 * x1180 - x1181;
+            let x1183 = s5 * x1182 + c5 * x1174;
+            let x1184 = k114 * x425 + k7 * x1183;
+            let x1185 = s5 * x439;
+            let x1186 = x1144 - x1185;
+            let x1187 = c5 * x439;
+            let x1188 = x1151 - x1187;
+            let x1189 = k24 * x1186 - k25 * x1188 + k7 * (s6 * x1161 - c6 * x1173);
+            let x1190 = k115 * x425 + x1189;
+            let x1191 = s4 * x1190 + c4 * x1184;
+            let x1192 = s5 * x1174 - c5 * x1182;
+            let x1193 = k143 * x423 + k144 * x424 - x1192;
+            let x1194 = k43 * x423 + k34 * x424;
+            let x1195 = k111 * x435 + k79 * (c5 * x1194);
+            let x1196 = k43 * x436 - s5 * x1194;
+            let x1197 = k145 * (c6 * x425) + k12 * (s6 * x1196);
+            let x1198 = k118 * x1164 + k69 * x1162 - k146 * x1197;
+            let x1199 = k14 * x1169 + k5 * x1170 - k119 * (x1150 + x1149) + k70 * x1157
+                - k16 * x1168 + k72 * x1198;
+            let x1200 = k73 * x1167 + k120 * (x1150 + x1158) + k71 * x1155 + x1198
+                - k16 * x1171;
+            let x1201 = k75 * x1165 + k147 * x1195 - k121 * x1179
+                - k122 * (x1141 - x1142) + k15 * x1162 - k13 * x1178 + s7 * x1200
+                - k76 * x1181 - c7 * x1199;
+            let x1202 = k19 * (c6 * x1196) - k148 * (s6 * x425);
+            let x1203 = k104 * x1143 - k68 * x1147 - k149 * x1202;
+            let x1204 = k69 * x1178 - k150 * x1195 + k68 * x1180;
+            let x1205 = k5 * x1152 - k14 * x1154 - k9 * (x1149 - x1158)
+                + k71 * (x1166 - x1167) + k70 * (x1169 - x1170) + c7 * x1204 - s7 * x1203
+                + k72 * (c7 * x1203 + s7 * x1204);
+            let x1206 = k77 * x1177 - k151 * x1195 - k125 * (x1142 - x1163) + k17 * x1147
+                + k13 * x1180 + k4 * x1181 + x1205;
+            let x1207 = k152 * x425 + k30 * x1187 - k33 * x1151 - k126 * x1137
+                - k26 * x1186 + k27 * x1175 + c6 * x1201 + s6 * x1206;
+            let x1208 = k18 * x1144 + x1202 - k75 * x1146 - x1197
+                - k127 * (x1141 - x1163) + k17 * (x1152 - x1177) - k15 * (x1165 - x1179)
+                + k4 * x1172 + c7 * x1200 - k76 * x1160 + s7 * x1199;
+            let x1209 = k153 * x425 - k81 * x1185 + k26 * x1188 - k128 * x1176
+                - k28 * x1139 + x1208;
+            let x1210 = k129 * x425 + k133 * x423 + k154 * x424 + s5 * x1209 - k6 * x1192
+                - c5 * x1207;
+            let x1211 = k30 * x423 - k28 * (x1144 + x1185) - k27 * (x1151 + x1187)
+                + x1195 + k130 * (x1137 - x1176) - k33 * x1138 - k80 * x1196 + c6 * x1206
+                - s6 * x1201;
+            let x1212 = k131 * x425 + k86 * x423 + k133 * x424 - k7 * x1192 + x1211;
+            let x1213 = c4 * x1210 - s4 * x1212;
+            let x1214 = k6 * x1183 - x1189 - c5 * x1209 - s5 * x1207;
+            let x1215 = s4 * x1184 - c4 * x1190 - x1214;
+            let x1216 = k7 * x1193 - c4 * x1212 - s4 * x1210;
+            let x1217 = s2
+                * (k31 * (s3 * x1191) - k8 * (c3 * x1193) - s3 * x1215 - c3 * x1213)
+                - c2 * x1216;
+            let x1218 = c6 * x448;
+            let x1219 = s6 * x448 - c6 * x447;
+            let x1220 = x437 + x1219;
+            let x1221 = s6 * s7;
+            let x1222 = (x1221 * x462).value();
+            let x1223 = c6 * x463;
+            let x1224 = x770 - qd6 * s6;
+            let x1225 = c7 * s6;
+            let x1226 = x1225 * x462 + x1221 * x461;
+            let x1227 = x1224 + x1226;
+            let x1228 = k102 * (x1223 + x1222) - k0 * x1227;
+            let x1229 = x1224 - x1226;
+            let x1230 = (x1225 * x461).value();
+            let x1231 = k103 * (x1223 + x1230) + k1 * x1229;
+            let x1232 = c7 * x1228 + s7 * x1231;
+            let x1233 = k139 * x1218 + k19 * x1220 - x1232;
+            let x1234 = x437 - x1219;
+            let x1235 = s6 * x447;
+            let x1236 = x774 - qd6 * c6;
+            let x1237 = qd7 * x1225 + x776 - s7 * x1236;
+            let x1238 = x1225 * x463 + c6 * x461;
+            let x1239 = x1237 + x1238;
+            let x1240 = qd7 * x1221 + x780 + c7 * x1236;
+            let x1241 = x1221 * x463 + c6 * x462;
+            let x1242 = x1240 + x1241;
+            let x1243 = k1 * x1239 + k0 * x1242;
+            let x1244 = k140 * x1235 + k12 * x1234 + x1243;
+            let x1245 = k141 * x439 + s6 * x1244 - c6 * x1233;
+            let x1246 = s6 * x449;
+            let x1247 = x1224 - x1246;
+            let x1248 = c6 * x449;
+            let x1249 = x1236 - x1248;
+            let x1250 = s7 * x1228 - c7 * x1231;
+            let x1251 = k142 * x439 + k19 * x1249 - k12 * x1247 + x1250;
+            let x1252 = s5 * x1251 + c5 * x1245;
+            let x1253 = k111 * x437 - k112 * x438 - k7 * (c6 * x1244 + s6 * x1233);
+            let x1254 = k8 * (c4 * x1252) - k31 * (s4 * x1253);
+            let x1255 = s5 * x1245 - c5 * x1251;
+            let x1256 = k118 * x1235 + k69 * x1234;
+            let x1257 = k119 * (x1222 - x1223) - k14 * x1240 - k5 * x1241 + k70 * x1229
+                + k16 * x1239 - k72 * x1256;
+            let x1258 = k120 * (x1223 - x1230) - k73 * x1238 - x1256 + k71 * x1227
+                + k16 * x1242;
+            let x1259 = k75 * x1236 + k18 * x1248 + k122 * x1218 + k13 * x1247
+                + k15 * x1234 - k76 * x1250 - s7 * x1258 + c7 * x1257;
+            let x1260 = k104 * x1218 + k68 * x1220;
+            let x1261 = k69 * x1247 - k68 * x1249;
+            let x1262 = k5 * x1224 + c7 * x1261 + k14 * x1226 + k9 * (x1222 - x1230)
+                - k71 * (x1237 - x1238) - k70 * (x1240 - x1241) - s7 * x1260
+                + k72 * (s7 * x1261 + c7 * x1260);
+            let x1263 = k77 * x1246 + k125 * x1235 + k13 * x1249 + k17 * x1220
+                + k4 * x1250 - x1262;
+            let x1264 = k126 * x439 + k130 * x437 + k155 * x438 - s6 * x1263
+                - c6 * x1259;
+            let x1265 = k18 * x437 - k17 * (x1224 + x1246) - k15 * (x1236 + x1248)
+                + k127 * (x1218 + x1235) - k75 * x1219 + k4 * x1243 - k76 * x1232
+                - c7 * x1258 - s7 * x1257;
+            let x1266 = k81 * x437 - k128 * x439 + k130 * x438 + x1265;
+            let x1267 = k6 * x1255 + s5 * x1266 + c5 * x1264;
+            let x1268 = s6 * x1259 - c6 * x1263;
+            let x1269 = k7 * x1255 - x1268;
+            let x1270 = c4 * x1267 - s4 * x1269;
+            let x1271 = x1253 + k6 * x1252 + c5 * x1266 - s5 * x1264;
+            let x1272 = c4 * x1253 + k7 * (s4 * x1252) - x1271;
+            let x1273 = k7 * x1255 - c4 * x1269 - s4 * x1267;
+            let x1274 = c2 * x1273
+                + s2 * (k8 * (c3 * x1255) + s3 * x1254 + c3 * x1270 - s3 * x1272);
+            let x1275 = c7 * x462;
+            let x1276 = s7 * x462 - c7 * x461;
+            let x1277 = x447 + x1276;
+            let x1278 = k102 * x1275 + k0 * x1277;
+            let x1279 = x447 - x1276;
+            let x1280 = s7 * x461;
+            let x1281 = k103 * x1280 + k1 * x1279;
+            let x1282 = c7 * x1278 - s7 * x1281;
+            let x1283 = k139 * x449 + x1282;
+            let x1284 = qd7 * s7 + x790;
+            let x1285 = s7 * x463;
+            let x1286 = x1284 + x1285;
+            let x1287 = qd7 * c7 + x793;
+            let x1288 = c7 * x463;
+            let x1289 = x1287 + x1288;
+            let x1290 = k1 * x1286 - k0 * x1289;
+            let x1291 = k140 * x449 - x1290;
+            let x1292 = s6 * x1291 + c6 * x1283;
+            let x1293 = s7 * x1278 + c7 * x1281;
+            let x1294 = k139 * x447 + k140 * x448 + x1293;
+            let x1295 = s5 * x1294 + c5 * x1292;
+            let x1296 = s6 * x1283 - c6 * x1291;
+            let x1297 = c4 * x1295 - s4 * x1296;
+            let x1298 = s5 * x1292 - c5 * x1294;
+            let x1299 = k156 * x449 + k14 * x1287 + k5 * x1288 + k16 * x1286
+                - k119 * x1275 + k70 * x1279;
+            let x1300 = k118 * x449 - k73 * x1285 - k120 * x1280 - k16 * x1289
+                + k71 * x1277;
+            let x1301 = k127 * x447 - k122 * x449 + k157 * x448 - s7 * x1300 + c7 * x1299
+                + k76 * x1293;
+            let x1302 = k104 * x447 + k118 * x448;
+            let x1303 = k5 * x447 + k105 * x460 - k104 * x459 + c7 * x1302
+                + k70 * (x1287 - x1288) + k72 * (s7 * x1302) - k71 * (x1284 - x1285)
+                + k14 * x1276 - k9 * (x1275 + x1280);
+            let x1304 = k77 * x447 - k125 * x449 + k127 * x448 + x1303 + k4 * x1293;
+            let x1305 = c6 * x1301 - s6 * x1304;
+            let x1306 = k4 * x1290 - c7 * x1300 - s7 * x1299 + k76 * x1282;
+            let x1307 = c5 * x1305 - s5 * x1306 + k6 * x1298;
+            let x1308 = s6 * x1301 + c6 * x1304;
+            let x1309 = x1308 + k7 * x1298;
+            let x1310 = c4 * x1307 - s4 * x1309;
+            let x1311 = k7 * x1296 - c5 * x1306 - s5 * x1305 + k6 * x1295;
+            let x1312 = k7 * (c4 * x1296 + s4 * x1295) - x1311;
+            let x1313 = k7 * x1298 - s4 * x1307 - c4 * x1309;
+            let x1314 = c2 * x1313
+                + s2 * (k8 * (c3 * x1298 + s3 * x1297) + c3 * x1310 - s3 * x1312);
+            let x1315 = k103 * x1285 + k102 * x1288;
+            let x1316 = k102 * x461 + k103 * x462;
+            let x1317 = c6 * x1315 + s6 * x1316;
+            let x1318 = k102 * x1285 - k103 * x1288;
+            let x1319 = s5 * x1318 + c5 * x1317;
+            let x1320 = s6 * x1315 - c6 * x1316;
+            let x1321 = c4 * x1319 - s4 * x1320;
+            let x1322 = s5 * x1317 - c5 * x1318;
+            let x1323 = k9 * x461 - k119 * x463 - k158 * x462;
+            let x1324 = k73 * x461 - k120 * x463 - k9 * x462;
+            let x1325 = k76 * x1318 - c7 * x1323 - s7 * x1324;
+            let x1326 = c6 * x1325 - k4 * (s6 * x1318);
+            let x1327 = k76 * x1315 - k4 * x1316 + s7 * x1323 - c7 * x1324;
+            let x1328 = k6 * x1322 - s5 * x1327 + c5 * x1326;
+            let x1329 = k4 * (c6 * x1318) + s6 * x1325;
+            let x1330 = k7 * x1322 + x1329;
+            let x1331 = c4 * x1328 - s4 * x1330;
+            let x1332 = k7 * x1320 + k6 * x1319 - c5 * x1327 - s5 * x1326;
+            let x1333 = k7 * (c4 * x1320 + s4 * x1319) - x1332;
+            let x1334 = k7 * x1322 - c4 * x1330 - s4 * x1328;
+            let x1335 = c2 * x1334
+                + s2 * (k8 * (c3 * x1322 + s3 * x1321) - s3 * x1333 + c3 * x1331);
+            let x1336 = k53 * x882 - k54 * (x883 - x884) - s3 * x881 - c3 * x918
+                + c3 * x872 + s3 * x916;
+            let x1337 = -s3 * x1004 - c3 * x1036 + c3 * x995 + s3 * x1034;
+            let x1338 = -s3 * x1110 - c3 * x1134 + c3 * x1103 + s3 * x1132;
+            let x1339 = k8 * (s3 * x1193) + k31 * (c3 * x1191) - c3 * x1215 + s3 * x1213;
+            let x1340 = c3 * x1254 - k8 * (s3 * x1255) - s3 * x1270 - c3 * x1272;
+            let x1341 = k8 * (c3 * x1297 - s3 * x1298) - s3 * x1310 - c3 * x1312;
+            let x1342 = k8 * (c3 * x1321 - s3 * x1322) - c3 * x1333 - s3 * x1331;
+            let x1343 = x404 - x662;
+            let x1344 = s3 * x405;
+            let x1345 = qd3 * x661 - x1344;
+            let x1346 = x670 - x1345;
+            let x1347 = c3 * x405;
+            let x1348 = qd3 * x657 + x1347;
+            let x1349 = qd4 * x669 - c4 * x404 - s4 * x1348;
+            let x1350 = x675 - x1349;
+            let x1351 = s4 * x404 + qd4 * x664 - c4 * x1348;
+            let x1352 = c5 * x1345 + qd5 * x674 + s5 * x1351;
+            let x1353 = x681 - x1352;
+            let x1354 = s5 * x1345 + qd5 * x671 - c5 * x1351;
+            let x1355 = c6 * x1349 + qd6 * x680 - s6 * x1354;
+            let x1356 = x686 - x1355;
+            let x1357 = k104 * (x683 - x684) + k65 * x1356;
+            let x1358 = x1355 + x686;
+            let x1359 = k105 * (x684 + x687) - k69 * x1358;
+            let x1360 = c7 * x1357 - s7 * x1359;
+            let x1361 = k106 * x679 + k107 * x1353 + k108 * x1360;
+            let x1362 = x1352 + x681;
+            let x1363 = qd6 * x676 - s6 * x1349 - c6 * x1354;
+            let x1364 = qd7 * x685 - c7 * x1352 + s7 * x1363;
+            let x1365 = x690 + x1364;
+            let x1366 = s7 * x1352 + qd7 * x682 + c7 * x1363;
+            let x1367 = x691 + x1366;
+            let x1368 = k69 * x1365 - k65 * x1367;
+            let x1369 = k109 * x689 + k110 * x1362 - k108 * x1368;
+            let x1370 = k111 * (x673 + x672) - k25 * x1350 - s6 * x1369 - c6 * x1361;
+            let x1371 = x1349 + x675;
+            let x1372 = x693 + x1355;
+            let x1373 = x694 + x1363;
+            let x1374 = s7 * x1357 + c7 * x1359;
+            let x1375 = k112 * (x673 - x692) - k24 * x1371 + k113 * x1372 - k107 * x1373
+                - k108 * x1374;
+            let x1376 = s5 * x1375 + c5 * x1370;
+            let x1377 = k114 * x667 + k85 * x1346 + x1376;
+            let x1378 = x1345 + x670;
+            let x1379 = x697 + x1352;
+            let x1380 = x698 + x1354;
+            let x1381 = k24 * x1379 + k25 * x1380 - c6 * x1369 + s6 * x1361;
+            let x1382 = k115 * x696 + k84 * x1378 + x1381;
+            let x1383 = k116 * x660 - k87 * x1343 + k31 * (s4 * x1382 + c4 * x1377);
+            let x1384 = x404 + x662;
+            let x1385 = x700 + x1349;
+            let x1386 = x701 + x1351;
+            let x1387 = s5 * x1370 - c5 * x1375;
+            let x1388 = k84 * x1385 - k85 * x1386 + x1387;
+            let x1389 = k117 * (x659 - x699) - k44 * x1384 - k31 * x1388;
+            let x1390 = x1345 + x704;
+            let x1391 = s3 * x705 - k52 * x1347;
+            let x1392 = k7 * x1384 - x1391;
+            let x1393 = x702 + k7 * x1390;
+            let x1394 = k52 * x1344 + c3 * x705;
+            let x1395 = k43 * x660 + x1394;
+            let x1396 = c4 * x1393 - s4 * x1395;
+            let x1397 = k34 * x696 + k7 * x1378 - x1396;
+            let x1398 = x1392 + k7 * x1385 - k6 * x1386;
+            let x1399 = c4 * x1395 + s4 * x1393;
+            let x1400 = k43 * x667 + k6 * x1346 + x1399;
+            let x1401 = c5 * x1398 - s5 * x1400;
+            let x1402 = c5 * x1400 + s5 * x1398;
+            let x1403 = c6 * x1397 + s6 * x1402;
+            let x1404 = k118 * x689 + k69 * x1362 - k1 * x1403;
+            let x1405 = k5 * x691 + k14 * x1366 - k119 * (x684 + x683) + k16 * x1365
+                - k70 * x1358 + k72 * x1404;
+            let x1406 = k73 * x690 - k120 * (x684 - x687) + k16 * x1367 - k71 * x1356
+                - x1404;
+            let x1407 = k121 * x694 + k122 * (x677 - x678) - k75 * x1363 - k15 * x1362
+                - k13 * x1372 + k19 * x1401 + k123 * x1374 + s7 * x1406 + c7 * x1405;
+            let x1408 = c6 * x1402 - s6 * x1397;
+            let x1409 = k104 * x679 + k68 * x1353 - k124 * x1408;
+            let x1410 = k69 * x1372 - k68 * x1373 - k1 * x1401;
+            let x1411 = k14 * x686 - k5 * x1355 - k9 * (x683 + x687)
+                + k71 * (x690 - x1364) - k70 * (x691 - x1366) - c7 * x1410 - s7 * x1409
+                + k72 * (c7 * x1409 - s7 * x1410);
+            let x1412 = k77 * x693 + k125 * (x678 + x688) + k17 * x1353 - k13 * x1373
+                - k12 * x1401 - x1374 - x1411;
+            let x1413 = k30 * x698 + k33 * x1354 - k126 * (x672 - x673) - k27 * x1371
+                - k26 * x1379 + k80 * x1397 - c6 * x1407 - s6 * x1412;
+            let x1414 = k18 * x1352 + k75 * x681 - k127 * (x677 + x688)
+                + k17 * (x693 - x1355) + k15 * (x694 - x1363) + k19 * x1408 - x1368
+                - k12 * x1403 - k123 * x1360 - c7 * x1406 + s7 * x1405;
+            let x1415 = k81 * x697 + k128 * (x673 + x692) - k28 * x1350 - k26 * x1380
+                + k79 * x1397 + x1414;
+            let x1416 = k42 * x701 + k38 * x1351 - k129 * (x665 - x666) + k40 * x1378
+                - k39 * x1385 - k37 * x1392 + s5 * x1415 - k29 * x1387 - c5 * x1413;
+            let x1417 = k33 * x675 - k30 * x1349 + k130 * (x672 + x692)
+                + k28 * (x697 - x1352) - k27 * (x698 - x1354) - k79 * x1401 - k80 * x1402
+                + s6 * x1407 - c6 * x1412;
+            let x1418 = k86 * x700 - k131 * (x666 + x695) + k36 * x1392 - k41 * x1346
+                - k39 * x1386 + x1387 - x1417;
+            let x1419 = k88 * x702 - k51 * x1348 + k132 * (x659 + x658) - k49 * x703
+                + k46 * x1390 - k47 * x1384 + s4 * x1418 + c4 * x1416;
+            let x1420 = k38 * x670 - k42 * x1345 + k133 * (x665 + x695)
+                + k41 * (x700 - x1349) + k40 * (x701 - x1351) + k36 * x1396 + k37 * x1399
+                - x1381 - c5 * x1415 + k29 * x1376 - s5 * x1413;
+            let x1421 = k89 * x702 + k90 * x704 + k134 * (x659 + x699) + k48 * x1343
+                - k46 * (x1348 + x703) - c4 * x1382 + s4 * x1377 - x1420;
+            let x1422 = k49 * x404 - k51 * x662 - k135 * (x658 - x699)
+                - k48 * (x704 - x1345) - k47 * (x703 - x1348) - k89 * x1391 - k88 * x1394
+                + x1388 - c4 * x1418 + s4 * x1416;
+            let x1423 = x476 - x709;
+            let x1424 = qd4 * x656 + s4 * x477;
+            let x1425 = x716 - x1424;
+            let x1426 = qd4 * x655 - c4 * x477;
+            let x1427 = c5 * x476 + qd5 * x715 - s5 * x1426;
+            let x1428 = x722 - x1427;
+            let x1429 = qd5 * x711 - s5 * x476 - c5 * x1426;
+            let x1430 = c6 * x1424 + qd6 * x721 + s6 * x1429;
+            let x1431 = x727 - x1430;
+            let x1432 = k104 * (x724 - x725) - k65 * x1431;
+            let x1433 = x1430 + x727;
+            let x1434 = k105 * (x725 - x728) + k69 * x1433;
+            let x1435 = c7 * x1432 - s7 * x1434;
+            let x1436 = k106 * x720 - k107 * x1428 + k108 * x1435;
+            let x1437 = x1427 + x722;
+            let x1438 = s6 * x1424 + qd6 * x717 - c6 * x1429;
+            let x1439 = qd7 * x726 - c7 * x1427 - s7 * x1438;
+            let x1440 = x731 + x1439;
+            let x1441 = qd7 * x723 - s7 * x1427 + c7 * x1438;
+            let x1442 = x732 + x1441;
+            let x1443 = k69 * x1440 + k65 * x1442;
+            let x1444 = k109 * x730 - k110 * x1437 + k108 * x1443;
+            let x1445 = k111 * (x713 + x712) + k25 * x1425 - s6 * x1444 - c6 * x1436;
+            let x1446 = x1424 + x716;
+            let x1447 = x734 + x1430;
+            let x1448 = x735 + x1438;
+            let x1449 = s7 * x1432 + c7 * x1434;
+            let x1450 = k112 * (x713 + x733) + k24 * x1446 - k113 * x1447 - k107 * x1448
+                - k108 * x1449;
+            let x1451 = s5 * x1450 + c5 * x1445;
+            let x1452 = k114 * x708 + k85 * x1423 + x1451;
+            let x1453 = x476 + x709;
+            let x1454 = x738 + x1427;
+            let x1455 = x739 + x1429;
+            let x1456 = k24 * x1454 - k25 * x1455 + c6 * x1444 - s6 * x1436;
+            let x1457 = k115 * x737 - k84 * x1453 - x1456;
+            let x1458 = k116 * x418 + k45 * x422 + k31 * (s4 * x1457 + c4 * x1452);
+            let x1459 = x740 + x1424;
+            let x1460 = x741 + x1426;
+            let x1461 = s5 * x1445 - c5 * x1450;
+            let x1462 = k84 * x1459 + k85 * x1460 - x1461;
+            let x1463 = k117 * x418 - k44 * x422 + k31 * x1462;
+            let x1464 = k7 * x422 + x474;
+            let x1465 = k43 * x418 - x475;
+            let x1466 = k7 * (c4 * x483) + s4 * x1465;
+            let x1467 = k34 * x737 + x1466 - k7 * x1453;
+            let x1468 = k7 * x1459 - x1464 + k6 * x1460;
+            let x1469 = c4 * x1465 - k7 * (s4 * x483);
+            let x1470 = k43 * x708 + k6 * x1423 + x1469;
+            let x1471 = c5 * x1468 + s5 * x1470;
+            let x1472 = c5 * x1470 - s5 * x1468;
+            let x1473 = c6 * x1467 + s6 * x1472;
+            let x1474 = k118 * x730 - k69 * x1437 - k1 * x1473;
+            let x1475 = k5 * x732 + k14 * x1441 - k119 * (x725 + x724) + k70 * x1433
+                - k16 * x1440 + k72 * x1474;
+            let x1476 = k73 * x731 + k120 * (x725 + x728) - k71 * x1431 - k16 * x1442
+                + x1474;
+            let x1477 = k121 * x735 + k122 * (x718 - x719) - k75 * x1438 + k15 * x1437
+                + k13 * x1447 - k19 * x1471 + k123 * x1449 - s7 * x1476 + c7 * x1475;
+            let x1478 = c6 * x1472 - s6 * x1467;
+            let x1479 = k104 * x720 - k68 * x1428 - k124 * x1478;
+            let x1480 = k69 * x1447 + k68 * x1448 - k1 * x1471;
+            let x1481 = k14 * x727 - k5 * x1430 + k9 * (x724 - x728)
+                + k71 * (x731 - x1439) + k70 * (x732 - x1441) - c7 * x1480 + s7 * x1479
+                - k72 * (s7 * x1480 + c7 * x1479);
+            let x1482 = k77 * x734 - k125 * (x719 - x729) + k17 * x1428 + k13 * x1448
+                - k12 * x1471 + x1449 - x1481;
+            let x1483 = k30 * x739 + k33 * x1429 - k126 * (x712 - x713) + k27 * x1446
+                + k26 * x1454 + k80 * x1467 + s6 * x1482 - c6 * x1477;
+            let x1484 = k18 * x1427 + k75 * x722 + k127 * (x718 - x729)
+                + k17 * (x734 - x1430) - k15 * (x735 - x1438) + k12 * x1473 - x1443
+                - k19 * x1478 + k123 * x1435 - c7 * x1476 - s7 * x1475;
+            let x1485 = k81 * x738 - k128 * (x713 - x733) + k26 * x1455 - k28 * x1425
+                - k79 * x1467 + x1484;
+            let x1486 = k42 * x741 + k38 * x1426 - k129 * (x706 - x707) - k37 * x1464
+                + k39 * x1459 - k40 * x1453 - s5 * x1485 - k29 * x1461 - c5 * x1483;
+            let x1487 = k33 * x716 - k30 * x1424 - k130 * (x712 - x733)
+                + k28 * (x738 - x1427) + k27 * (x739 - x1429) + k80 * x1472 - k79 * x1471
+                - s6 * x1477 - c6 * x1482;
+            let x1488 = k86 * x740 + k131 * (x707 - x736) - k36 * x1464 + k41 * x1423
+                + k39 * x1460 - x1461 - x1487;
+            let x1489 = k132 * x418 - k49 * x419 - k47 * x422 - k51 * x477 - k46 * x483
+                - s4 * x1488 + c4 * x1486;
+            let x1490 = k42 * x476 + k133 * (x706 - x736) - k38 * x709
+                + k40 * (x741 - x1426) - k41 * (x740 - x1424) + k37 * x1469 - k36 * x1466
+                + x1456 + c5 * x1485 + k29 * x1451 - s5 * x1483;
+            let x1491 = k134 * x418 + k90 * x420 + k48 * x422 + k46 * x482 + c4 * x1457
+                - s4 * x1452 + x1490;
+            let x1492 = k159 * x418 + k51 * x422 + k47 * x479 - k89 * x474 - k88 * x475
+                - k48 * x481 + x1462 - c4 * x1488 - s4 * x1486;
+            let x1493 = x489 - x746;
+            let x1494 = qd5 * x745 + s5 * x490;
+            let x1495 = x754 - x1494;
+            let x1496 = qd5 * x742 - c5 * x490;
+            let x1497 = qd6 * x753 + c6 * x489 - s6 * x1496;
+            let x1498 = x759 - x1497;
+            let x1499 = k102 * (x756 - x757) + k0 * x1498;
+            let x1500 = x1497 + x759;
+            let x1501 = k103 * (x757 + x760) - k1 * x1500;
+            let x1502 = c7 * x1499 - s7 * x1501;
+            let x1503 = k139 * x751 + k19 * x1495 + x1502;
+            let x1504 = x1494 + x754;
+            let x1505 = qd6 * x748 - s6 * x489 - c6 * x1496;
+            let x1506 = qd7 * x758 - c7 * x1494 + s7 * x1505;
+            let x1507 = x763 + x1506;
+            let x1508 = qd7 * x755 + s7 * x1494 + c7 * x1505;
+            let x1509 = x764 + x1508;
+            let x1510 = k1 * x1507 - k0 * x1509;
+            let x1511 = k140 * x762 + k12 * x1504 - x1510;
+            let x1512 = k141 * (x744 + x743) + k80 * x1493 - s6 * x1511 - c6 * x1503;
+            let x1513 = x489 + x746;
+            let x1514 = x766 + x1497;
+            let x1515 = x767 + x1505;
+            let x1516 = s7 * x1499 + c7 * x1501;
+            let x1517 = k142 * (x744 - x765) - k79 * x1513 + k12 * x1514 - k19 * x1515
+                - x1516;
+            let x1518 = s5 * x1517 + c5 * x1512;
+            let x1519 = k114 * x429 - k85 * x434 + k7 * x1518;
+            let x1520 = x768 + x1494;
+            let x1521 = x769 + x1496;
+            let x1522 = k24 * x1520 + k25 * x1521 + k7 * (s6 * x1503 - c6 * x1511);
+            let x1523 = k115 * x429 + k84 * x434 - x1522;
+            let x1524 = k8 * x584 - k31 * (c4 * x1519 - s4 * x1523);
+            let x1525 = s5 * x1512 - c5 * x1517;
+            let x1526 = k37 * x495 - k36 * x496 - x1525;
+            let x1527 = k34 * x429 + k7 * x434 + x487;
+            let x1528 = k6 * x495 - k7 * x496;
+            let x1529 = k43 * x429 - k6 * x434 + x488;
+            let x1530 = c5 * x1528 + s5 * x1529;
+            let x1531 = c5 * x1529 - s5 * x1528;
+            let x1532 = c6 * x1527 - s6 * x1531;
+            let x1533 = k118 * x762 + k69 * x1504 + k1 * x1532;
+            let x1534 = k5 * x764 - k119 * (x757 + x756) + k14 * x1508 - k70 * x1500
+                + k16 * x1507 + k72 * x1533;
+            let x1535 = k73 * x763 - k120 * (x757 - x760) - k71 * x1498 + k16 * x1509
+                - x1533;
+            let x1536 = k121 * x767 + k122 * (x749 - x750) - k15 * x1504 - k75 * x1505
+                - k13 * x1514 - k19 * x1530 + k76 * x1516 + s7 * x1535 + c7 * x1534;
+            let x1537 = s6 * x1527 + c6 * x1531;
+            let x1538 = k104 * x751 + k68 * x1495 - k124 * x1537;
+            let x1539 = k69 * x1514 + k1 * x1530 - k68 * x1515;
+            let x1540 = k14 * x759 - k5 * x1497 - k9 * (x756 + x760)
+                + k71 * (x763 - x1506) - k70 * (x764 - x1508) - c7 * x1539 - s7 * x1538
+                + k72 * (c7 * x1538 - s7 * x1539);
+            let x1541 = k77 * x766 + k125 * (x750 + x761) + k17 * x1495 + k12 * x1530
+                - k13 * x1515 - k4 * x1516 - x1540;
+            let x1542 = k30 * x769 - k126 * (x743 - x744) + k33 * x1496 - k27 * x1513
+                - k26 * x1520 - k80 * x1527 - c6 * x1536 - s6 * x1541;
+            let x1543 = k18 * x1494 + k75 * x754 - k127 * (x749 + x761)
+                + k17 * (x766 - x1497) + k15 * (x767 - x1505) + k12 * x1532 + k19 * x1537
+                - k4 * x1510 - k76 * x1502 - c7 * x1535 + s7 * x1534;
+            let x1544 = k81 * x768 + k128 * (x744 + x765) + k28 * x1493 - k26 * x1521
+                - k79 * x1527 + x1543;
+            let x1545 = k129 * x429 - k42 * x430 + k40 * x434 - k38 * x490 + k39 * x496
+                + k6 * x1525 - s5 * x1544 + c5 * x1542;
+            let x1546 = k30 * x489 - k33 * x746 - k130 * (x743 + x765)
+                + k27 * (x769 - x1496) - k28 * (x768 - x1494) + k80 * x1531 - k79 * x1530
+                + c6 * x1541 - s6 * x1536;
+            let x1547 = k131 * x429 - k86 * x431 - k41 * x434 + k39 * x495 - k7 * x1525
+                - x1546;
+            let x1548 = x588 + s4 * x1547 + x587 + c4 * x1545;
+            let x1549 = k160 * x429 - k38 * x434 + k40 * x492 + k41 * x494 + k36 * x487
+                + k37 * x488 - x1522 + k6 * x1518 - c5 * x1544 - s5 * x1542;
+            let x1550 = c4 * x1523 + s4 * x1519 + k7 * x589 - x1549;
+            let x1551 = c4 * x1547 - k7 * x1526 - x586 + x585 - s4 * x1545;
+            let x1552 = x502 - x775;
+            let x1553 = qd6 * x774 - s6 * x503;
+            let x1554 = x782 - x1553;
+            let x1555 = k102 * (x779 + x778) + k0 * x1554;
+            let x1556 = x1553 + x782;
+            let x1557 = k103 * (x779 - x783) + k1 * x1556;
+            let x1558 = c7 * x1555 + s7 * x1557;
+            let x1559 = k139 * x773 + k19 * x1552 - x1558;
+            let x1560 = x502 + x775;
+            let x1561 = qd6 * x770 + c6 * x503;
+            let x1562 = qd7 * x781 - c7 * x502 - s7 * x1561;
+            let x1563 = x786 + x1562;
+            let x1564 = qd7 * x777 + s7 * x502 - c7 * x1561;
+            let x1565 = x787 + x1564;
+            let x1566 = k1 * x1563 - k0 * x1565;
+            let x1567 = k140 * x785 + k12 * x1560 - x1566;
+            let x1568 = k141 * x443 + k80 * x446 - s6 * x1567 + c6 * x1559;
+            let x1569 = x788 + x1553;
+            let x1570 = x789 + x1561;
+            let x1571 = s7 * x1555 - c7 * x1557;
+            let x1572 = k142 * x443 - k79 * x446 - k12 * x1569 - k19 * x1570 + x1571;
+            let x1573 = -x571 - s5 * x1572 + x570 + c5 * x1568;
+            let x1574 = k25 * x508 + k24 * x509 - k7 * (c6 * x1567 + s6 * x1559);
+            let x1575 = k31 * (s4 * x1574) + k8 * (c4 * x1573);
+            let x1576 = x569 - c5 * x1572 + x568 - s5 * x1568;
+            let x1577 = s6 * x501;
+            let x1578 = k118 * x785 + k69 * x1560 + k1 * x1577;
+            let x1579 = k5 * x787 - k119 * (x778 - x779) + k14 * x1564 - k70 * x1556
+                + k16 * x1563 + k72 * x1578;
+            let x1580 = k73 * x786 + k120 * (x779 + x783) - k71 * x1554 + k16 * x1565
+                - x1578;
+            let x1581 = -k121 * x789 - k122 * (x772 + x771) + k75 * x1561 - k15 * x1560
+                - k13 * x1569 + k19 * x500 + k76 * x1571 + s7 * x1580 + c7 * x1579;
+            let x1582 = c6 * x501;
+            let x1583 = k104 * x773 + k68 * x1552 - k1 * x1582;
+            let x1584 = -k69 * x1569 - k68 * x1570 + k1 * x500;
+            let x1585 = k14 * x782 - k5 * x1553 - k9 * (x778 + x783)
+                + k71 * (x786 - x1562) - k70 * (x787 - x1564) + c7 * x1584 + s7 * x1583
+                - k72 * (c7 * x1583 - s7 * x1584);
+            let x1586 = -k77 * x788 - k125 * (x772 + x784) + k17 * x1552 - k13 * x1570
+                + k12 * x500 + k4 * x1571 + x1585;
+            let x1587 = k126 * x443 - k30 * x444 - k27 * x446 - k33 * x503 + k26 * x509
+                + c6 * x1581 - s6 * x1586;
+            let x1588 = k18 * x502 + k75 * x775 + k127 * (x771 - x784)
+                + k17 * (x788 - x1553) - k15 * (x789 - x1561) + k12 * x1577 - k19 * x1582
+                - k4 * x1566 - k76 * x1558 - c7 * x1580 + s7 * x1579;
+            let x1589 = k128 * x443 + k81 * x445 + k28 * x446 - k26 * x508 + x1588;
+            let x1590 = -s5 * x1589 - x577 - k6 * x1576 + x576 - c5 * x1587;
+            let x1591 = k161 * x443 - k33 * x446 + k28 * x507 - k27 * x505 + k80 * x501
+                - k79 * x500 + s6 * x1581 + c6 * x1586;
+            let x1592 = k7 * x1576 + x1591;
+            let x1593 = s4 * x1592 + c4 * x1590;
+            let x1594 = -x1574 - c5 * x1589 + x575 + k6 * x1573 + x574 + s5 * x1587;
+            let x1595 = k7 * (s4 * x1573) - c4 * x1574 - x1594;
+            let x1596 = k7 * x1576 - c4 * x1592 + s4 * x1590;
+            let x1597 = x512 - x794;
+            let x1598 = k102 * (x792 + x791) + k0 * x1597;
+            let x1599 = x512 + x794;
+            let x1600 = k103 * (x792 + x795) - k1 * x1599;
+            let x1601 = c7 * x1598 + s7 * x1600;
+            let x1602 = k139 * x453 - k19 * x458 - x1601;
+            let x1603 = qd7 * x793 + s7 * x513;
+            let x1604 = x796 + x1603;
+            let x1605 = qd7 * x790 - c7 * x513;
+            let x1606 = x797 + x1605;
+            let x1607 = k1 * x1604 + k0 * x1606;
+            let x1608 = k140 * x453 + k12 * x458 + x1607;
+            let x1609 = x556 + s6 * x1608 - x557 - c6 * x1602;
+            let x1610 = s7 * x1598 - c7 * x1600;
+            let x1611 = k19 * x518 - k12 * x519 - x1610;
+            let x1612 = c5 * x1609 - s5 * x1611;
+            let x1613 = x554 + x555 + c6 * x1608 + s6 * x1602;
+            let x1614 = s4 * x1613 + c4 * x1612;
+            let x1615 = c5 * x1611 + s5 * x1609;
+            let x1616 = k118 * x453 + k69 * x458 + k1 * x510;
+            let x1617 = k5 * x797 - k119 * (x791 - x792) + k70 * x1599 + k14 * x1605
+                - k16 * x1604 + k72 * x1616;
+            let x1618 = k73 * x796 - k120 * (x792 - x795) + k71 * x1597 - k16 * x1606
+                + x1616;
+            let x1619 = k122 * x453 + k18 * x454 + k15 * x458 - k162 * x513 - k13 * x519
+                - k76 * x1610 + s7 * x1618 - c7 * x1617;
+            let x1620 = k11 * x453 - k76 * x458 + x511;
+            let x1621 = k76 * x518 - k4 * x519;
+            let x1622 = k5 * x512 - k14 * x794 - k9 * (x791 - x795)
+                - k71 * (x796 - x1603) - k70 * (x797 - x1605)
+                - k0 * (s7 * x1621 + c7 * x1620) - k1 * (c7 * x1621 - s7 * x1620);
+            let x1623 = k125 * x453 + k77 * x455 - k17 * x458 - k13 * x518 + k4 * x1610
+                + x1622;
+            let x1624 = x560 - c6 * x1619 + x561 - s6 * x1623;
+            let x1625 = k163 * x453 + k75 * x458 - k15 * x515 - k17 * x517 + k12 * x510
+                + k19 * x511 + k4 * x1607 - k76 * x1601 + c7 * x1618 + s7 * x1617;
+            let x1626 = s5 * x1625 + k6 * x1615 + c5 * x1624;
+            let x1627 = x558 + s6 * x1619 - x559 - c6 * x1623;
+            let x1628 = k7 * x1615 - x1627;
+            let x1629 = c4 * x1626 - s4 * x1628;
+            let x1630 = c5 * x1625 - k7 * x1613 + k6 * x1612 - s5 * x1624;
+            let x1631 = k7 * (s4 * x1612 - c4 * x1613) - x1630;
+            let x1632 = k7 * x1615 - c4 * x1628 - s4 * x1626;
+            let x1633 = x541 + s7 * x799 - x542 - c7 * x798;
+            let x1634 = k0 * x531 - k1 * x532;
+            let x1635 = c6 * x1633 - s6 * x1634;
+            let x1636 = x539 + x540 + s7 * x798 + c7 * x799;
+            let x1637 = c5 * x1635 - s5 * x1636;
+            let x1638 = c6 * x1634 + s6 * x1633;
+            let x1639 = c4 * x1637 - s4 * x1638;
+            let x1640 = c5 * x1636 + s5 * x1635;
+            let x1641 = k119 * x467 - k5 * x468 - k70 * x470 - k14 * x526 - k16 * x532;
+            let x1642 = k120 * x467 + k73 * x469 + k71 * x470 + k16 * x531;
+            let x1643 = c7 * x1641 - s7 * x1642 + x548 - k76 * x1636 + x547;
+            let x1644 = k63 * x467 + k14 * x470 + k70 * x528 - k71 * x530 - x524
+                + k74 * x523;
+            let x1645 = k4 * x1636 - x1644;
+            let x1646 = c6 * x1643 + s6 * x1645;
+            let x1647 = k4 * x1634 - s7 * x1641 - c7 * x1642 + k76 * x1633 - x546 + x545;
+            let x1648 = k6 * x1640 - s5 * x1647 + c5 * x1646;
+            let x1649 = s6 * x1643 - c6 * x1645;
+            let x1650 = k7 * x1640 + x1649;
+            let x1651 = c4 * x1648 - s4 * x1650;
+            let x1652 = k7 * x1638 + k6 * x1637 - c5 * x1647 - s5 * x1646;
+            let x1653 = k7 * (c4 * x1638 + s4 * x1637) - x1652;
+            let x1654 = k7 * x1640 - c4 * x1650 - s4 * x1648;
+            let x1655 = s2 * x603
+                - c2 * (k92 * x404 - k54 * x405 - k137 * x409 + k56 * x410 + x1422)
+                + c2 * x604
                 + s2
-                    * (k51 * x403 + k107 * x408 - k73 * x404 + k52 * x409 + c3 * x1391
-                        - s3 * x1385 + c3 * x1421 + s3 * x1423) + x42 * x650 + x79 * x651
-                - x117 * x652 + x147 * x653 - x170 * x654 - x186 * x655
-                - (x187 * x182 + k23 * (x188 * x189)) * x656;
-            let x1658 = k79 * c2 + k80 * s2 + k126 * x408 - k50 * x409 + s3 * x1391
-                + c3 * x1385 + s3 * x1421 - c3 * x1423 + x186 * x656;
-            let x1659 = x1424 + x170 * x656;
-            let x1660 = x1422 + x147 * x656;
-            let x1661 = x1419 + x117 * x656;
-            let x1662 = x1416 - x79 * x656;
-            let x1663 = x1413 + x42 * x656;
-            let x1664 = s2
-                * (-x597 - c3 * x1465 + x596 + s3 * x1460 + x603 + s3 * x1493 - x602
-                    - c3 * x1491) - c2 * x1494 - x196 * x650 - x195 * x651 + x194 * x652
-                - x193 * x653 + x192 * x654 - x191 * x655
-                + (k23 * (x188 * x168) + x180 - x187 * x180) * x656;
-            let x1665 = x599 - s3 * x1465 + x598 - c3 * x1460 + x600 + x601 - s3 * x1491
-                - c3 * x1493 - x40 * x650 - x77 * x651 + x115 * x652 - x145 * x653
-                + x167 * x654 + k23 * (x180 * x655) + x191 * x656;
-            let x1666 = x1494 + x167 * x655 - x192 * x656;
-            let x1667 = x1492 - x145 * x655 + x193 * x656;
-            let x1668 = x1489 + x115 * x655 - x194 * x656;
-            let x1669 = x1486 - x77 * x655 + x195 * x656;
-            let x1670 = x1483 + x40 * x655 - x196 * x656;
-            let x1671 = s2 * (k8 * (c3 * x1528 + s3 * x1526) + s3 * x1552 - c3 * x1550)
-                - c2 * x1553 + x212 * x650 + x210 * x651 - x208 * x652 + x206 * x653
-                - x205 * x654 - x204 * x655
+                    * (k54 * x404 + k136 * x409 - k93 * x405 + k55 * x410 + c3 * x1389
+                        + s3 * x1421 + c3 * x1419 - s3 * x1383) + x42 * x648 + x79 * x649
+                - x117 * x650 + x147 * x651 - x170 * x652 - x186 * x653
+                - (x187 * x182 + k23 * (x188 * x189)) * x654;
+            let x1656 = k99 * c2 + k100 * s2 + k164 * x409 - k53 * x410 + s3 * x1389
+                - c3 * x1421 + c3 * x1383 + s3 * x1419 + x186 * x654;
+            let x1657 = x1422 + x170 * x654;
+            let x1658 = x1420 + x147 * x654;
+            let x1659 = x1417 + x117 * x654;
+            let x1660 = x1414 - x79 * x654;
+            let x1661 = x1411 + x42 * x654;
+            let x1662 = s2
+                * (-x596 - c3 * x1463 + x595 + s3 * x1491 + x602 + s3 * x1458 - x601
+                    - c3 * x1489) - c2 * x1492 - x196 * x648 - x195 * x649 + x194 * x650
+                - x193 * x651 + x192 * x652 - x191 * x653
+                + (k23 * (x188 * x168) + x180 - x187 * x180) * x654;
+            let x1663 = x598 - s3 * x1463 + x597 - c3 * x1491 + x599 + x600 - c3 * x1458
+                - s3 * x1489 - x40 * x648 - x77 * x649 + x115 * x650 - x145 * x651
+                + x167 * x652 + k23 * (x180 * x653) + x191 * x654;
+            let x1664 = x1492 + x167 * x653 - x192 * x654;
+            let x1665 = x1490 - x145 * x653 + x193 * x654;
+            let x1666 = x1487 + x115 * x653 - x194 * x654;
+            let x1667 = x1484 - x77 * x653 + x195 * x654;
+            let x1668 = x1481 + x40 * x653 - x196 * x654;
+            let x1669 = s2 * (k8 * (c3 * x1526) + s3 * x1524 + s3 * x1550 - c3 * x1548)
+                - c2 * x1551 + x212 * x648 + x210 * x649 - x208 * x650 + x206 * x651
+                - x205 * x652 - x204 * x653
                 - (k23 * (x188 * x202) + k21 * (x197 + x200 + x187 * (x197 - x200)))
-                    * x656;
-            let x1672 = k8 * (c3 * x1526 - s3 * x1528) + c3 * x1552 + s3 * x1550
-                + x219 * x650 + x217 * x651 - x215 * x652 + x213 * x653 + x203 * x654
-                - (k49 * x137 + x198 + x199) * x655 - x204 * x656;
-            let x1673 = x1553 - x32 * x650 - x69 * x651 + x107 * x652 - x138 * x653
-                + x197 * x654 - x203 * x655 + x205 * x656;
-            let x1674 = x1551 + x138 * x654 + x213 * x655 + x206 * x656;
-            let x1675 = x1548 - x107 * x654 - x215 * x655 - x208 * x656;
-            let x1676 = x1545 - x69 * x654 - x217 * x655 - x210 * x656;
-            let x1677 = x1542 + x32 * x654 + x219 * x655 + x212 * x656;
-            let x1678 = s2 * (k8 * (s3 * x1577 - c3 * x1578) - s3 * x1597 + c3 * x1595)
-                - c2 * x1598 + x261 * x650 + x253 * x651 - x245 * x652 - x240 * x653
-                + x238 * x654 + x237 * x655
+                    * x654;
+            let x1670 = c3 * x1524 - k8 * (s3 * x1526) + c3 * x1550 + s3 * x1548
+                + x219 * x648 + x217 * x649 - x215 * x650 + x213 * x651 + x203 * x652
+                - (k52 * x137 + x198 + x199) * x653 - x204 * x654;
+            let x1671 = x1551 - x32 * x648 - x69 * x649 + x107 * x650 - x138 * x651
+                + x197 * x652 - x203 * x653 + x205 * x654;
+            let x1672 = x1549 + x138 * x652 + x213 * x653 + x206 * x654;
+            let x1673 = x1546 - x107 * x652 - x215 * x653 - x208 * x654;
+            let x1674 = x1543 - x69 * x652 - x217 * x653 - x210 * x654;
+            let x1675 = x1540 + x32 * x652 + x219 * x653 + x212 * x654;
+            let x1676 = s2 * (s3 * x1575 - k8 * (c3 * x1576) - s3 * x1595 + c3 * x1593)
+                - c2 * x1596 + x261 * x648 + x253 * x649 - x245 * x650 - x240 * x651
+                + x238 * x652 + x237 * x653
                 + (k23 * (x188 * x235) + k21 * (x223 + x232 + x187 * (x223 - x232)))
-                    * x656;
-            let x1679 = k8 * (s3 * x1578 + c3 * x1577) - c3 * x1597 - s3 * x1595
-                + x267 * x650 + x265 * x651 - x263 * x652 - x262 * x653 - x236 * x654
-                + (k49 * x104 - k21 * x226 + x231) * x655 + x237 * x656;
-            let x1680 = x1598 - x260 * x650 - x252 * x651 + x244 * x652 - x234 * x653
-                - x223 * x654 + x236 * x655 - x238 * x656;
-            let x1681 = x1596 + x25 * x650 + x62 * x651 - x100 * x652 + x220 * x653
-                - x234 * x654 + x262 * x655 + x240 * x656;
-            let x1682 = x1593 + x100 * x653 - x244 * x654 - x263 * x655 - x245 * x656;
-            let x1683 = x1590 - x62 * x653 + x252 * x654 + x265 * x655 + x253 * x656;
-            let x1684 = x1587 + x25 * x653 - x260 * x654 - x267 * x655 - x261 * x656;
-            let x1685 = c2 * x1634
-                + s2 * (k8 * (c3 * x1617 + s3 * x1616) - s3 * x1633 + c3 * x1631)
-                - x325 * x650 - x312 * x651 - x302 * x652 - x296 * x653 + x294 * x654
-                + x293 * x655
-                + (k23 * (x188 * x291) + k21 * (x277 + x288 + x187 * (x277 - x288)))
-                    * x656;
-            let x1686 = k8 * (c3 * x1616 - s3 * x1617) - c3 * x1633 - s3 * x1631
-                - x330 * x650 - x328 * x651 - x327 * x652 - x326 * x653 - x292 * x654
-                + (k49 * x68 - k21 * x281 + x287) * x655 + x293 * x656;
-            let x1687 = x1634 - x324 * x650 - x311 * x651 + x301 * x652 - x290 * x653
-                + x277 * x654 - x292 * x655 + x294 * x656;
-            let x1688 = x1632 + x321 * x650 + x309 * x651 - x284 * x652 - x279 * x653
-                + x290 * x654 + x326 * x655 + x296 * x656;
-            let x1689 = x1629 - x20 * x650 + x55 * x651 - k23 * (x91 * x652)
-                + x284 * x653 + x301 * x654 - x327 * x655 - x302 * x656;
-            let x1690 = x1627 - x55 * x652 + x309 * x653 + x311 * x654 + x328 * x655
-                + x312 * x656;
-            let x1691 = x1624 - x20 * x652 - x321 * x653 - x324 * x654 - x330 * x655
-                - x325 * x656;
-            let x1692 = c2 * x1656
-                + s2 * (k8 * (c3 * x1642 + s3 * x1641) - s3 * x1655 + c3 * x1653)
-                - x396 * x650 - x382 * x651 - x375 * x652 - x369 * x653 + x367 * x654
-                + x366 * x655
-                + (k23 * (x188 * x364) + k21 * (x350 + x361 + x187 * (x350 - x361)))
-                    * x656;
-            let x1693 = k8 * (c3 * x1641 - s3 * x1642) - c3 * x1655 - s3 * x1653
-                - x400 * x650 - x399 * x651 - x398 * x652 - x397 * x653 - x365 * x654
-                + (k49 * x31 - k21 * x354 + x360) * x655 + x366 * x656;
-            let x1694 = x1656 - x395 * x650 - x381 * x651 + x374 * x652 - x363 * x653
-                + x350 * x654 - x365 * x655 + x367 * x656;
-            let x1695 = x1654 - x393 * x650 + x379 * x651 - x357 * x652 - x352 * x653
-                + x363 * x654 + x397 * x655 + x369 * x656;
-            let x1696 = x1651 + x390 * x650 - x346 * x651 - x334 * x652 - x357 * x653
-                - x374 * x654 + x398 * x655 + x375 * x656;
-            let x1697 = x1649 - x13 * x650 + x331 * x651 + x346 * x652 - x379 * x653
-                - x381 * x654 - x399 * x655 - x382 * x656;
-            let x1698 = x1646 - x13 * x651 - x390 * x652 + x393 * x653 - x395 * x654
-                - x400 * x655 - x396 * x656;
-            let x1699 = x608 - x607 * x615;
-            let x1700 = x609 - x607 * x616 - x1699 * x622;
-            let x1701 = x610 - x607 * x617 - x1699 * x623 - x1700 * x630;
-            let x1702 = x611 - x607 * x618 - x1699 * x624 - x1700 * x631 - x1701 * x637;
-            let x1703 = x612 - x607 * x619 - x1699 * x625 - x1700 * x632 - x1701 * x638
-                - x1702 * x644;
-            let x1704 = x616 - x615 * x622;
-            let x1705 = x617 - x615 * x623 - x1704 * x630;
-            let x1706 = x618 - x615 * x624 - x1704 * x631 - x1705 * x637;
-            let x1707 = x619 - x615 * x625 - x1704 * x632 - x1705 * x638 - x1706 * x644;
-            let x1708 = x623 - x622 * x630;
-            let x1709 = x624 - x622 * x631 - x1708 * x637;
-            let x1710 = x625 - x622 * x632 - x1708 * x638 - x1709 * x644;
-            let x1711 = x631 - x630 * x637;
-            let x1712 = x632 - x630 * x638 - x1711 * x644;
-            let x1713 = x638 - x637 * x644;
-            let x1714 = k127 / pivot2;
-            let x1715 = k127 / pivot3;
-            let x1716 = k127 / pivot4;
-            let x1717 = k127 / pivot5;
-            let x1718 = k127 / pivot6;
-            let minv77 = k127 / pivot7;
-            let minv11 = k127 / pivot1 + x607 * x607 * x1714 + x1699 * x1699 * x1715
-                + x1700 * x1700 * x1716 + x1701 * x1701 * x1717 + x1702 * x1702 * x1718
-                + x1703 * x1703 * minv77;
-            let x1719 = x607 * x1714 - x615 * x1699 * x1715 - x1700 * x1704 * x1716
-                - x1701 * x1705 * x1717 - x1702 * x1706 * x1718 - x1703 * x1707 * minv77;
-            let minv12 = -x1719;
-            let minv22 = x1714 + x615 * x615 * x1715 + x1704 * x1704 * x1716
-                + x1705 * x1705 * x1717 + x1706 * x1706 * x1718 + x1707 * x1707 * minv77;
-            let x1720 = x1699 * x1715 - x622 * x1700 * x1716 - x1701 * x1708 * x1717
-                - x1702 * x1709 * x1718 - x1703 * x1710 * minv77;
-            let minv13 = -x1720;
-            let x1721 = x615 * x1715 - x622 * x1704 * x1716 - x1705 * x1708 * x1717
-                - x1706 * x1709 * x1718 - x1707 * x1710 * minv77;
-            let minv23 = -x1721;
-            let minv33 = x1715 + x622 * x622 * x1716 + x1708 * x1708 * x1717
-                + x1709 * x1709 * x1718 + x1710 * x1710 * minv77;
-            let x1722 = x1700 * x1716 - x630 * x1701 * x1717 - x1702 * x1711 * x1718
-                - x1703 * x1712 * minv77;
-            let minv14 = -x1722;
-            let x1723 = x1704 * x1716 - x630 * x1705 * x1717 - x1706 * x1711 * x1718
-                - x1707 * x1712 * minv77;
-            let minv24 = -x1723;
-            let x1724 = x622 * x1716 - x630 * x1708 * x1717 - x1709 * x1711 * x1718
-                - x1710 * x1712 * minv77;
-            let minv34 = -x1724;
-            let minv44 = x1716 + x630 * x630 * x1717 + x1711 * x1711 * x1718
-                + x1712 * x1712 * minv77;
-            let x1725 = x1701 * x1717 - x637 * x1702 * x1718 - x1703 * x1713 * minv77;
-            let minv15 = -x1725;
-            let x1726 = x1705 * x1717 - x637 * x1706 * x1718 - x1707 * x1713 * minv77;
-            let minv25 = -x1726;
-            let x1727 = x1708 * x1717 - x637 * x1709 * x1718 - x1710 * x1713 * minv77;
-            let minv35 = -x1727;
-            let x1728 = x630 * x1717 - x637 * x1711 * x1718 - x1712 * x1713 * minv77;
-            let minv45 = -x1728;
-            let minv55 = x1717 + x637 * x637 * x1718 + x1713 * x1713 * minv77;
-            let x1729 = x1702 * x1718 - x644 * x1703 * minv77;
-            let minv16 = -x1729;
-            let x1730 = x1706 * x1718 - x644 * x1707 * minv77;
-            let minv26 = -x1730;
-            let x1731 = x1709 * x1718 - x644 * x1710 * minv77;
-            let minv36 = -x1731;
-            let x1732 = x1711 * x1718 - x644 * x1712 * minv77;
-            let minv46 = -x1732;
-            let x1733 = x637 * x1718 - x644 * x1713 * minv77;
-            let minv56 = -x1733;
-            let minv66 = x1718 + x644 * x644 * minv77;
-            let x1734 = x1703 * minv77;
-            let minv17 = -x1734;
-            let x1735 = x1707 * minv77;
-            let minv27 = -x1735;
-            let x1736 = x1710 * minv77;
-            let minv37 = -x1736;
-            let x1737 = x1712 * minv77;
-            let minv47 = -x1737;
-            let x1738 = x1713 * minv77;
-            let minv57 = -x1738;
-            let x1739 = x644 * minv77;
-            let minv67 = -x1739;
-            let dqdd_dq12 = x1722 * x1660 + x1734 * x1663 - minv11 * x1657
-                - x1719 * x1658 - x1720 * x1659 - x1725 * x1661 - x1729 * x1662;
-            let dqdd_dq13 = minv11 * x1664 + x1719 * x1665 + x1720 * x1666
-                + x1722 * x1667 + x1725 * x1668 + x1729 * x1669 - x1734 * x1670;
-            let dqdd_dq14 = minv11 * x1671 + x1720 * x1673 + x1729 * x1676
-                - x1719 * x1672 - x1722 * x1674 - x1725 * x1675 - x1734 * x1677;
-            let dqdd_dq15 = minv11 * x1678 + x1720 * x1680 + x1722 * x1681
-                + x1734 * x1684 - x1719 * x1679 - x1725 * x1682 - x1729 * x1683;
-            let dqdd_dq16 = x1719 * x1686 + x1720 * x1687 + x1725 * x1689 + x1734 * x1691
-                - minv11 * x1685 - x1722 * x1688 - x1729 * x1690;
-            let dqdd_dq17 = x1719 * x1693 + x1720 * x1694 + x1729 * x1697 + x1734 * x1698
-                - minv11 * x1692 - x1722 * x1695 - x1725 * x1696;
-            let dqdd_dq22 = x1719 * x1657 + minv22 * x1658 + x1723 * x1660
-                + x1735 * x1663 - x1721 * x1659 - x1726 * x1661 - x1730 * x1662;
-            let dqdd_dq23 = x1721 * x1666 + x1723 * x1667 + x1726 * x1668 + x1730 * x1669
-                - x1719 * x1664 - minv22 * x1665 - x1735 * x1670;
-            let dqdd_dq24 = minv22 * x1672 + x1721 * x1673 + x1730 * x1676
-                - x1719 * x1671 - x1723 * x1674 - x1726 * x1675 - x1735 * x1677;
-            let dqdd_dq25 = minv22 * x1679 + x1721 * x1680 + x1723 * x1681
-                + x1735 * x1684 - x1719 * x1678 - x1726 * x1682 - x1730 * x1683;
-            let dqdd_dq26 = x1719 * x1685 + x1721 * x1687 + x1726 * x1689 + x1735 * x1691
-                - minv22 * x1686 - x1723 * x1688 - x1730 * x1690;
-            let dqdd_dq27 = x1719 * x1692 + x1721 * x1694 + x1730 * x1697 + x1735 * x1698
-                - minv22 * x1693 - x1723 * x1695 - x1726 * x1696;
-            let dqdd_dq32 = x1720 * x1657 + minv33 * x1659 + x1724 * x1660
-                + x1736 * x1663 - x1721 * x1658 - x1727 * x1661 - x1731 * x1662;
-            let dqdd_dq33 = x1721 * x1665 + x1724 * x1667 + x1727 * x1668 + x1731 * x1669
-                - x1720 * x1664 - minv33 * x1666 - x1736 * x1670;
-            let dqdd_dq34 = x1731 * x1676 - x1720 * x1671 - x1721 * x1672
-                - minv33 * x1673 - x1724 * x1674 - x1727 * x1675 - x1736 * x1677;
-            let dqdd_dq35 = x1724 * x1681 + x1736 * x1684 - x1720 * x1678 - x1721 * x1679
-                - minv33 * x1680 - x1727 * x1682 - x1731 * x1683;
-            let dqdd_dq36 = x1720 * x1685 + x1721 * x1686 + x1727 * x1689 + x1736 * x1691
-                - minv33 * x1687 - x1724 * x1688 - x1731 * x1690;
-            let dqdd_dq37 = x1720 * x1692 + x1721 * x1693 + x1731 * x1697 + x1736 * x1698
-                - minv33 * x1694 - x1724 * x1695 - x1727 * x1696;
-            let dqdd_dq42 = x1722 * x1657 + x1737 * x1663 - x1723 * x1658 - x1724 * x1659
-                - minv44 * x1660 - x1728 * x1661 - x1732 * x1662;
-            let dqdd_dq43 = x1723 * x1665 + x1724 * x1666 + x1728 * x1668 + x1732 * x1669
-                - x1722 * x1664 - minv44 * x1667 - x1737 * x1670;
-            let dqdd_dq44 = x1724 * x1673 + minv44 * x1674 + x1732 * x1676
-                - x1722 * x1671 - x1723 * x1672 - x1728 * x1675 - x1737 * x1677;
-            let dqdd_dq45 = x1724 * x1680 + x1737 * x1684 - x1722 * x1678 - x1723 * x1679
-                - minv44 * x1681 - x1728 * x1682 - x1732 * x1683;
-            let dqdd_dq46 = x1722 * x1685 + x1723 * x1686 + x1724 * x1687
-                + minv44 * x1688 + x1728 * x1689 + x1737 * x1691 - x1732 * x1690;
-            let dqdd_dq47 = x1722 * x1692 + x1723 * x1693 + x1724 * x1694
-                + minv44 * x1695 + x1732 * x1697 + x1737 * x1698 - x1728 * x1696;
-            let dqdd_dq52 = x1725 * x1657 + x1728 * x1660 + minv55 * x1661
-                + x1738 * x1663 - x1726 * x1658 - x1727 * x1659 - x1733 * x1662;
-            let dqdd_dq53 = x1726 * x1665 + x1727 * x1666 + x1728 * x1667 + x1733 * x1669
-                - x1725 * x1664 - minv55 * x1668 - x1738 * x1670;
-            let dqdd_dq54 = x1727 * x1673 + minv55 * x1675 + x1733 * x1676
-                - x1725 * x1671 - x1726 * x1672 - x1728 * x1674 - x1738 * x1677;
-            let dqdd_dq55 = x1727 * x1680 + x1728 * x1681 + minv55 * x1682
-                + x1738 * x1684 - x1725 * x1678 - x1726 * x1679 - x1733 * x1683;
-            let dqdd_dq56 = x1725 * x1685 + x1726 * x1686 + x1727 * x1687 + x1738 * x1691
-                - x1728 * x1688 - minv55 * x1689 - x1733 * x1690;
-            let dqdd_dq57 = x1725 * x1692 + x1726 * x1693 + x1727 * x1694
-                + minv55 * x1696 + x1733 * x1697 + x1738 * x1698 - x1728 * x1695;
-            let dqdd_dq62 = x1729 * x1657 + x1732 * x1660 + minv66 * x1662
-                + x1739 * x1663 - x1730 * x1658 - x1731 * x1659 - x1733 * x1661;
-            let dqdd_dq63 = x1730 * x1665 + x1731 * x1666 + x1732 * x1667 + x1733 * x1668
-                - x1729 * x1664 - minv66 * x1669 - x1739 * x1670;
-            let dqdd_dq64 = x1731 * x1673 - x1729 * x1671 - x1730 * x1672 - x1732 * x1674
-                - x1733 * x1675 - minv66 * x1676 - x1739 * x1677;
-            let dqdd_dq65 = x1731 * x1680 + x1732 * x1681 + minv66 * x1683
-                + x1739 * x1684 - x1729 * x1678 - x1730 * x1679 - x1733 * x1682;
-            let dqdd_dq66 = x1729 * x1685 + x1730 * x1686 + x1731 * x1687 + x1733 * x1689
-                + minv66 * x1690 + x1739 * x1691 - x1732 * x1688;
-            let dqdd_dq67 = x1729 * x1692 + x1730 * x1693 + x1731 * x1694 + x1739 * x1698
-                - x1732 * x1695 - x1733 * x1696 - minv66 * x1697;
-            let dqdd_dq72 = x1734 * x1657 + x1737 * x1660 - x1735 * x1658 - x1736 * x1659
-                - x1738 * x1661 - x1739 * x1662 - minv77 * x1663;
-            let dqdd_dq73 = x1735 * x1665 + x1736 * x1666 + x1737 * x1667 + x1738 * x1668
-                + x1739 * x1669 + minv77 * x1670 - x1734 * x1664;
-            let dqdd_dq74 = x1736 * x1673 + x1739 * x1676 + minv77 * x1677
-                - x1734 * x1671 - x1735 * x1672 - x1737 * x1674 - x1738 * x1675;
-            let dqdd_dq75 = x1736 * x1680 + x1737 * x1681 - x1734 * x1678 - x1735 * x1679
-                - x1738 * x1682 - x1739 * x1683 - minv77 * x1684;
-            let dqdd_dq76 = x1734 * x1685 + x1735 * x1686 + x1736 * x1687 + x1738 * x1689
-                - x1737 * x1688 - x1739 * x1690 - minv77 * x1691;
-            let dqdd_dq77 = x1734 * x1692 + x1735 * x1693 + x1736 * x1694 + x1739 * x1697
-                - x1737 * x1695 - x1738 * x1696 - minv77 * x1698;
-            let dqdd_dqd11 = x910 * x1734 - x922 * minv11 - x1338 * x1719 - x921 * x1720
-                - x919 * x1722 - x916 * x1725 - x913 * x1729;
-            let dqdd_dqd12 = x1028 * x1734 - x1040 * minv11 - x1339 * x1719
-                - x1039 * x1720 - x1037 * x1722 - x1034 * x1725 - x1031 * x1729;
-            let dqdd_dqd13 = x1126 * x1734 + x1138 * minv11 + x1137 * x1720
-                - x1340 * x1719 - x1135 * x1722 - x1132 * x1725 - x1129 * x1729;
-            let dqdd_dqd14 = x1341 * x1719 - x1207 * x1734 + x1213 * x1725
-                + x1210 * x1729 - x1219 * minv11 - x1218 * x1720 - x1216 * x1722;
-            let dqdd_dqd15 = x1342 * x1719 - x1264 * x1734 + x1275 * x1720
-                + x1270 * x1725 - x1276 * minv11 - x1273 * x1722 - x1267 * x1729;
-            let dqdd_dqd16 = x1316 * minv11 - x1305 * x1734 + x1313 * x1722
-                + x1310 * x1725 - x1343 * x1719 - x1315 * x1720 - x1308 * x1729;
-            let dqdd_dqd17 = x1337 * minv11 + x1334 * x1722 + x1331 * x1725
-                - x1344 * x1719 - x1336 * x1720 - x1329 * x1729;
-            let dqdd_dqd21 = x910 * x1735 + x922 * x1719 + x1338 * minv22 - x921 * x1721
-                - x919 * x1723 - x916 * x1726 - x913 * x1730;
-            let dqdd_dqd22 = x1028 * x1735 + x1040 * x1719 + x1339 * minv22
-                - x1039 * x1721 - x1037 * x1723 - x1034 * x1726 - x1031 * x1730;
-            let dqdd_dqd23 = x1126 * x1735 + x1340 * minv22 + x1137 * x1721
-                - x1138 * x1719 - x1135 * x1723 - x1132 * x1726 - x1129 * x1730;
-            let dqdd_dqd24 = x1219 * x1719 - x1207 * x1735 + x1213 * x1726
-                + x1210 * x1730 - x1341 * minv22 - x1218 * x1721 - x1216 * x1723;
-            let dqdd_dqd25 = x1276 * x1719 - x1264 * x1735 + x1275 * x1721
-                + x1270 * x1726 - x1342 * minv22 - x1273 * x1723 - x1267 * x1730;
-            let dqdd_dqd26 = x1343 * minv22 - x1305 * x1735 + x1313 * x1723
-                + x1310 * x1726 - x1316 * x1719 - x1315 * x1721 - x1308 * x1730;
-            let dqdd_dqd27 = x1344 * minv22 + x1334 * x1723 + x1331 * x1726
-                - x1337 * x1719 - x1336 * x1721 - x1329 * x1730;
-            let dqdd_dqd31 = x910 * x1736 + x922 * x1720 + x921 * minv33 - x1338 * x1721
-                - x919 * x1724 - x916 * x1727 - x913 * x1731;
-            let dqdd_dqd32 = x1028 * x1736 + x1040 * x1720 + x1039 * minv33
-                - x1339 * x1721 - x1037 * x1724 - x1034 * x1727 - x1031 * x1731;
-            let dqdd_dqd33 = x1126 * x1736 - x1138 * x1720 - x1340 * x1721
-                - x1137 * minv33 - x1135 * x1724 - x1132 * x1727 - x1129 * x1731;
-            let dqdd_dqd34 = x1219 * x1720 - x1207 * x1736 + x1341 * x1721
-                + x1218 * minv33 + x1213 * x1727 + x1210 * x1731 - x1216 * x1724;
-            let dqdd_dqd35 = x1276 * x1720 - x1264 * x1736 + x1342 * x1721
-                + x1270 * x1727 - x1275 * minv33 - x1273 * x1724 - x1267 * x1731;
-            let dqdd_dqd36 = x1315 * minv33 - x1305 * x1736 + x1313 * x1724
-                + x1310 * x1727 - x1316 * x1720 - x1343 * x1721 - x1308 * x1731;
-            let dqdd_dqd37 = x1336 * minv33 + x1334 * x1724 + x1331 * x1727
-                - x1337 * x1720 - x1344 * x1721 - x1329 * x1731;
-            let dqdd_dqd41 = x910 * x1737 + x922 * x1722 + x919 * minv44 - x1338 * x1723
-                - x921 * x1724 - x916 * x1728 - x913 * x1732;
-            let dqdd_dqd42 = x1028 * x1737 + x1040 * x1722 + x1037 * minv44
-                - x1339 * x1723 - x1039 * x1724 - x1034 * x1728 - x1031 * x1732;
-            let dqdd_dqd43 = x1126 * x1737 + x1137 * x1724 + x1135 * minv44
-                - x1138 * x1722 - x1340 * x1723 - x1132 * x1728 - x1129 * x1732;
-            let dqdd_dqd44 = x1219 * x1722 - x1207 * x1737 + x1341 * x1723
-                + x1216 * minv44 + x1213 * x1728 + x1210 * x1732 - x1218 * x1724;
-            let dqdd_dqd45 = x1276 * x1722 - x1264 * x1737 + x1342 * x1723
-                + x1275 * x1724 + x1273 * minv44 + x1270 * x1728 - x1267 * x1732;
-            let dqdd_dqd46 = x1310 * x1728 - x1305 * x1737 - x1316 * x1722
-                - x1343 * x1723 - x1315 * x1724 - x1313 * minv44 - x1308 * x1732;
-            let dqdd_dqd47 = x1331 * x1728 - x1337 * x1722 - x1344 * x1723
-                - x1336 * x1724 - x1334 * minv44 - x1329 * x1732;
-            let dqdd_dqd51 = x910 * x1738 + x922 * x1725 + x916 * minv55 - x1338 * x1726
-                - x921 * x1727 - x919 * x1728 - x913 * x1733;
-            let dqdd_dqd52 = x1028 * x1738 + x1040 * x1725 + x1034 * minv55
-                - x1339 * x1726 - x1039 * x1727 - x1037 * x1728 - x1031 * x1733;
-            let dqdd_dqd53 = x1126 * x1738 + x1137 * x1727 + x1132 * minv55
-                - x1138 * x1725 - x1340 * x1726 - x1135 * x1728 - x1129 * x1733;
-            let dqdd_dqd54 = x1219 * x1725 - x1207 * x1738 + x1341 * x1726
-                + x1210 * x1733 - x1218 * x1727 - x1216 * x1728 - x1213 * minv55;
-            let dqdd_dqd55 = x1276 * x1725 - x1264 * x1738 + x1342 * x1726
-                + x1275 * x1727 - x1273 * x1728 - x1270 * minv55 - x1267 * x1733;
-            let dqdd_dqd56 = x1313 * x1728 - x1305 * x1738 - x1316 * x1725
-                - x1343 * x1726 - x1315 * x1727 - x1310 * minv55 - x1308 * x1733;
-            let dqdd_dqd57 = x1334 * x1728 - x1337 * x1725 - x1344 * x1726
-                - x1336 * x1727 - x1331 * minv55 - x1329 * x1733;
-            let dqdd_dqd61 = x910 * x1739 + x922 * x1729 + x913 * minv66 - x1338 * x1730
-                - x921 * x1731 - x919 * x1732 - x916 * x1733;
-            let dqdd_dqd62 = x1028 * x1739 + x1040 * x1729 + x1031 * minv66
-                - x1339 * x1730 - x1039 * x1731 - x1037 * x1732 - x1034 * x1733;
-            let dqdd_dqd63 = x1126 * x1739 + x1137 * x1731 + x1129 * minv66
-                - x1138 * x1729 - x1340 * x1730 - x1135 * x1732 - x1132 * x1733;
-            let dqdd_dqd64 = x1219 * x1729 - x1207 * x1739 + x1341 * x1730
-                + x1213 * x1733 - x1218 * x1731 - x1216 * x1732 - x1210 * minv66;
-            let dqdd_dqd65 = x1276 * x1729 - x1264 * x1739 + x1342 * x1730
-                + x1275 * x1731 + x1270 * x1733 + x1267 * minv66 - x1273 * x1732;
-            let dqdd_dqd66 = x1313 * x1732 - x1305 * x1739 + x1310 * x1733
-                + x1308 * minv66 - x1316 * x1729 - x1343 * x1730 - x1315 * x1731;
-            let dqdd_dqd67 = x1334 * x1732 + x1331 * x1733 + x1329 * minv66
-                - x1337 * x1729 - x1344 * x1730 - x1336 * x1731;
-            let dqdd_dqd71 = x922 * x1734 - x910 * minv77 - x1338 * x1735 - x921 * x1736
-                - x919 * x1737 - x916 * x1738 - x913 * x1739;
-            let dqdd_dqd72 = x1040 * x1734 - x1028 * minv77 - x1339 * x1735
-                - x1039 * x1736 - x1037 * x1737 - x1034 * x1738 - x1031 * x1739;
-            let dqdd_dqd73 = x1137 * x1736 - x1126 * minv77 - x1138 * x1734
-                - x1340 * x1735 - x1135 * x1737 - x1132 * x1738 - x1129 * x1739;
-            let dqdd_dqd74 = x1207 * minv77 + x1219 * x1734 + x1341 * x1735
-                + x1213 * x1738 + x1210 * x1739 - x1218 * x1736 - x1216 * x1737;
-            let dqdd_dqd75 = x1264 * minv77 + x1276 * x1734 + x1342 * x1735
-                + x1275 * x1736 + x1270 * x1738 - x1273 * x1737 - x1267 * x1739;
-            let dqdd_dqd76 = x1305 * minv77 + x1313 * x1737 + x1310 * x1738
-                - x1316 * x1734 - x1343 * x1735 - x1315 * x1736 - x1308 * x1739;
-            let dqdd_dqd77 = x1334 * x1737 + x1331 * x1738 - x1337 * x1734
-                - x1344 * x1735 - x1336 * x1736 - x1329 * x1739;
+                    * x654;
+            let x1677 = k8 * (s3 * x1576) + c3 * x1575 - c3 * x1595 - s3 * x1593
+                + x267 * x648 + x265 * x649 - x263 * x650 - x262 * x651 - x236 * x652
+                + (k61 * x104 - x226 + x231) * x653 + x237 * x654;
+            let x1678 = x1596 - x260 * x648 - x252 * x649 - x244 * x650 - x234 * x651
+                - x223 * x652 + x236 * x653 - x238 * x654;
+            let x1679 = x1594 + x25 * x648 + x62 * x649 - x100 * x650
+                + k23 * (x220 * x651) - x234 * x652 + x262 * x653 + x240 * x654;
+            let x1680 = x1591 + x100 * x651 + x244 * x652 - x263 * x653 - x245 * x654;
+            let x1681 = x1588 - x62 * x651 + x252 * x652 + x265 * x653 + x253 * x654;
+            let x1682 = x1585 + x25 * x651 - x260 * x652 - x267 * x653 - x261 * x654;
+            let x1683 = c2 * x1632
+                + s2 * (k8 * (c3 * x1615 + s3 * x1614) - s3 * x1631 + c3 * x1629)
+                - x326 * x648 - x313 * x649 - x303 * x650 - x297 * x651 + x295 * x652
+                + x294 * x653
+                + (k23 * (x188 * x292) + k21 * (x278 + x289 + x187 * (x278 - x289)))
+                    * x654;
+            let x1684 = k8 * (c3 * x1614 - s3 * x1615) - c3 * x1631 - s3 * x1629
+                - x331 * x648 - x329 * x649 - x328 * x650 - x327 * x651 - x293 * x652
+                + (k52 * x68 - k21 * x282 + x288) * x653 + x294 * x654;
+            let x1685 = x1632 - x325 * x648 - x312 * x649 + x302 * x650 - x291 * x651
+                + x278 * x652 - x293 * x653 + x295 * x654;
+            let x1686 = x1630 + x322 * x648 + x310 * x649 - x285 * x650 - x280 * x651
+                + x291 * x652 + x327 * x653 + x297 * x654;
+            let x1687 = x1627 - x20 * x648 + x55 * x649 - k23 * (x91 * x650)
+                + x285 * x651 + x302 * x652 - x328 * x653 - x303 * x654;
+            let x1688 = x1625 - x55 * x650 + x310 * x651 + x312 * x652 + x329 * x653
+                + x313 * x654;
+            let x1689 = x1622 - x20 * x650 - x322 * x651 - x325 * x652 - x331 * x653
+                - x326 * x654;
+            let x1690 = c2 * x1654
+                + s2 * (k8 * (c3 * x1640 + s3 * x1639) - s3 * x1653 + c3 * x1651)
+                - x397 * x648 - x383 * x649 - x376 * x650 - x370 * x651 + x368 * x652
+                + x367 * x653
+                + (k23 * (x188 * x365) + k21 * (x351 + x362 + x187 * (x351 - x362)))
+                    * x654;
+            let x1691 = k8 * (c3 * x1639 - s3 * x1640) - c3 * x1653 - s3 * x1651
+                - x401 * x648 - x400 * x649 - x399 * x650 - x398 * x651 - x366 * x652
+                + (k52 * x31 - k21 * x355 + x361) * x653 + x367 * x654;
+            let x1692 = x1654 - x396 * x648 - x382 * x649 + x375 * x650 - x364 * x651
+                + x351 * x652 - x366 * x653 + x368 * x654;
+            let x1693 = x1652 - x394 * x648 + x380 * x649 - x358 * x650 - x353 * x651
+                + x364 * x652 + x398 * x653 + x370 * x654;
+            let x1694 = x1649 + x391 * x648 - x347 * x649 - x335 * x650 - x358 * x651
+                - x375 * x652 + x399 * x653 + x376 * x654;
+            let x1695 = x1647 - x13 * x648 + x332 * x649 + x347 * x650 - x380 * x651
+                - x382 * x652 - x400 * x653 - x383 * x654;
+            let x1696 = x1644 - x13 * x649 - x391 * x650 + x394 * x651 - x396 * x652
+                - x401 * x653 - x397 * x654;
+            let x1697 = x607 - x606 * x614;
+            let x1698 = x608 - x606 * x615 - x1697 * x621;
+            let x1699 = x609 - x606 * x616 - x1697 * x622 - x1698 * x628;
+            let x1700 = x610 - x606 * x617 - x1697 * x623 - x1698 * x629 - x1699 * x635;
+            let x1701 = x611 - x606 * x618 - x1697 * x624 - x1698 * x630 - x1699 * x636
+                - x1700 * x642;
+            let x1702 = x615 - x614 * x621;
+            let x1703 = x616 - x614 * x622 - x1702 * x628;
+            let x1704 = x617 - x614 * x623 - x1702 * x629 - x1703 * x635;
+            let x1705 = x618 - x614 * x624 - x1702 * x630 - x1703 * x636 - x1704 * x642;
+            let x1706 = x622 - x621 * x628;
+            let x1707 = x623 - x621 * x629 - x1706 * x635;
+            let x1708 = x624 - x621 * x630 - x1706 * x636 - x1707 * x642;
+            let x1709 = x629 - x628 * x635;
+            let x1710 = x630 - x628 * x636 - x1709 * x642;
+            let x1711 = x636 - x635 * x642;
+            let x1712 = k165 / pivot2;
+            let x1713 = k165 / pivot3;
+            let x1714 = k165 / pivot4;
+            let x1715 = k165 / pivot5;
+            let x1716 = k165 / pivot6;
+            let minv77 = k165 / pivot7;
+            let minv11 = k165 / pivot1 + x606 * x606 * x1712 + x1697 * x1697 * x1713
+                + x1698 * x1698 * x1714 + x1699 * x1699 * x1715 + x1700 * x1700 * x1716
+                + x1701 * x1701 * minv77;
+            let x1717 = x606 * x1712 - x614 * x1697 * x1713 - x1698 * x1702 * x1714
+                - x1699 * x1703 * x1715 - x1700 * x1704 * x1716 - x1701 * x1705 * minv77;
+            let minv12 = -x1717;
+            let minv22 = x1712 + x614 * x614 * x1713 + x1702 * x1702 * x1714
+                + x1703 * x1703 * x1715 + x1704 * x1704 * x1716 + x1705 * x1705 * minv77;
+            let x1718 = x1697 * x1713 - x621 * x1698 * x1714 - x1699 * x1706 * x1715
+                - x1700 * x1707 * x1716 - x1701 * x1708 * minv77;
+            let minv13 = -x1718;
+            let x1719 = x614 * x1713 - x621 * x1702 * x1714 - x1703 * x1706 * x1715
+                - x1704 * x1707 * x1716 - x1705 * x1708 * minv77;
+            let minv23 = -x1719;
+            let minv33 = x1713 + x621 * x621 * x1714 + x1706 * x1706 * x1715
+                + x1707 * x1707 * x1716 + x1708 * x1708 * minv77;
+            let x1720 = x1698 * x1714 - x628 * x1699 * x1715 - x1700 * x1709 * x1716
+                - x1701 * x1710 * minv77;
+            let minv14 = -x1720;
+            let x1721 = x1702 * x1714 - x628 * x1703 * x1715 - x1704 * x1709 * x1716
+                - x1705 * x1710 * minv77;
+            let minv24 = -x1721;
+            let x1722 = x621 * x1714 - x628 * x1706 * x1715 - x1707 * x1709 * x1716
+                - x1708 * x1710 * minv77;
+            let minv34 = -x1722;
+            let minv44 = x1714 + x628 * x628 * x1715 + x1709 * x1709 * x1716
+                + x1710 * x1710 * minv77;
+            let x1723 = x1699 * x1715 - x635 * x1700 * x1716 - x1701 * x1711 * minv77;
+            let minv15 = -x1723;
+            let x1724 = x1703 * x1715 - x635 * x1704 * x1716 - x1705 * x1711 * minv77;
+            let minv25 = -x1724;
+            let x1725 = x1706 * x1715 - x635 * x1707 * x1716 - x1708 * x1711 * minv77;
+            let minv35 = -x1725;
+            let x1726 = x628 * x1715 - x635 * x1709 * x1716 - x1710 * x1711 * minv77;
+            let minv45 = -x1726;
+            let minv55 = x1715 + x635 * x635 * x1716 + x1711 * x1711 * minv77;
+            let x1727 = x1700 * x1716 - x642 * x1701 * minv77;
+            let minv16 = -x1727;
+            let x1728 = x1704 * x1716 - x642 * x1705 * minv77;
+            let minv26 = -x1728;
+            let x1729 = x1707 * x1716 - x642 * x1708 * minv77;
+            let minv36 = -x1729;
+            let x1730 = x1709 * x1716 - x642 * x1710 * minv77;
+            let minv46 = -x1730;
+            let x1731 = x635 * x1716 - x642 * x1711 * minv77;
+            let minv56 = -x1731;
+            let minv66 = x1716 + x642 * x642 * minv77;
+            let x1732 = x1701 * minv77;
+            let minv17 = -x1732;
+            let x1733 = x1705 * minv77;
+            let minv27 = -x1733;
+            let x1734 = x1708 * minv77;
+            let minv37 = -x1734;
+            let x1735 = x1710 * minv77;
+            let minv47 = -x1735;
+            let x1736 = x1711 * minv77;
+            let minv57 = -x1736;
+            let x1737 = x642 * minv77;
+            let minv67 = -x1737;
+            let dqdd_dq12 = x1720 * x1658 + x1732 * x1661 - minv11 * x1655
+                - x1717 * x1656 - x1718 * x1657 - x1723 * x1659 - x1727 * x1660;
+            let dqdd_dq13 = minv11 * x1662 + x1717 * x1663 + x1718 * x1664
+                + x1720 * x1665 + x1723 * x1666 + x1727 * x1667 - x1732 * x1668;
+            let dqdd_dq14 = minv11 * x1669 + x1718 * x1671 + x1727 * x1674
+                - x1717 * x1670 - x1720 * x1672 - x1723 * x1673 - x1732 * x1675;
+            let dqdd_dq15 = minv11 * x1676 + x1718 * x1678 + x1720 * x1679
+                + x1732 * x1682 - x1717 * x1677 - x1723 * x1680 - x1727 * x1681;
+            let dqdd_dq16 = x1717 * x1684 + x1718 * x1685 + x1723 * x1687 + x1732 * x1689
+                - minv11 * x1683 - x1720 * x1686 - x1727 * x1688;
+            let dqdd_dq17 = x1717 * x1691 + x1718 * x1692 + x1727 * x1695 + x1732 * x1696
+                - minv11 * x1690 - x1720 * x1693 - x1723 * x1694;
+            let dqdd_dq22 = x1717 * x1655 + minv22 * x1656 + x1721 * x1658
+                + x1733 * x1661 - x1719 * x1657 - x1724 * x1659 - x1728 * x1660;
+            let dqdd_dq23 = x1719 * x1664 + x1721 * x1665 + x1724 * x1666 + x1728 * x1667
+                - x1717 * x1662 - minv22 * x1663 - x1733 * x1668;
+            let dqdd_dq24 = minv22 * x1670 + x1719 * x1671 + x1728 * x1674
+                - x1717 * x1669 - x1721 * x1672 - x1724 * x1673 - x1733 * x1675;
+            let dqdd_dq25 = minv22 * x1677 + x1719 * x1678 + x1721 * x1679
+                + x1733 * x1682 - x1717 * x1676 - x1724 * x1680 - x1728 * x1681;
+            let dqdd_dq26 = x1717 * x1683 + x1719 * x1685 + x1724 * x1687 + x1733 * x1689
+                - minv22 * x1684 - x1721 * x1686 - x1728 * x1688;
+            let dqdd_dq27 = x1717 * x1690 + x1719 * x1692 + x1728 * x1695 + x1733 * x1696
+                - minv22 * x1691 - x1721 * x1693 - x1724 * x1694;
+            let dqdd_dq32 = x1718 * x1655 + minv33 * x1657 + x1722 * x1658
+                + x1734 * x1661 - x1719 * x1656 - x1725 * x1659 - x1729 * x1660;
+            let dqdd_dq33 = x1719 * x1663 + x1722 * x1665 + x1725 * x1666 + x1729 * x1667
+                - x1718 * x1662 - minv33 * x1664 - x1734 * x1668;
+            let dqdd_dq34 = x1729 * x1674 - x1718 * x1669 - x1719 * x1670
+                - minv33 * x1671 - x1722 * x1672 - x1725 * x1673 - x1734 * x1675;
+            let dqdd_dq35 = x1722 * x1679 + x1734 * x1682 - x1718 * x1676 - x1719 * x1677
+                - minv33 * x1678 - x1725 * x1680 - x1729 * x1681;
+            let dqdd_dq36 = x1718 * x1683 + x1719 * x1684 + x1725 * x1687 + x1734 * x1689
+                - minv33 * x1685 - x1722 * x1686 - x1729 * x1688;
+            let dqdd_dq37 = x1718 * x1690 + x1719 * x1691 + x1729 * x1695 + x1734 * x1696
+                - minv33 * x1692 - x1722 * x1693 - x1725 * x1694;
+            let dqdd_dq42 = x1720 * x1655 + x1735 * x1661 - x1721 * x1656 - x1722 * x1657
+                - minv44 * x1658 - x1726 * x1659 - x1730 * x1660;
+            let dqdd_dq43 = x1721 * x1663 + x1722 * x1664 + x1726 * x1666 + x1730 * x1667
+                - x1720 * x1662 - minv44 * x1665 - x1735 * x1668;
+            let dqdd_dq44 = x1722 * x1671 + minv44 * x1672 + x1730 * x1674
+                - x1720 * x1669 - x1721 * x1670 - x1726 * x1673 - x1735 * x1675;
+            let dqdd_dq45 = x1722 * x1678 + x1735 * x1682 - x1720 * x1676 - x1721 * x1677
+                - minv44 * x1679 - x1726 * x1680 - x1730 * x1681;
+            let dqdd_dq46 = x1720 * x1683 + x1721 * x1684 + x1722 * x1685
+                + minv44 * x1686 + x1726 * x1687 + x1735 * x1689 - x1730 * x1688;
+            let dqdd_dq47 = x1720 * x1690 + x1721 * x1691 + x1722 * x1692
+                + minv44 * x1693 + x1730 * x1695 + x1735 * x1696 - x1726 * x1694;
+            let dqdd_dq52 = x1723 * x1655 + x1726 * x1658 + minv55 * x1659
+                + x1736 * x1661 - x1724 * x1656 - x1725 * x1657 - x1731 * x1660;
+            let dqdd_dq53 = x1724 * x1663 + x1725 * x1664 + x1726 * x1665 + x1731 * x1667
+                - x1723 * x1662 - minv55 * x1666 - x1736 * x1668;
+            let dqdd_dq54 = x1725 * x1671 + minv55 * x1673 + x1731 * x1674
+                - x1723 * x1669 - x1724 * x1670 - x1726 * x1672 - x1736 * x1675;
+            let dqdd_dq55 = x1725 * x1678 + x1726 * x1679 + minv55 * x1680
+                + x1736 * x1682 - x1723 * x1676 - x1724 * x1677 - x1731 * x1681;
+            let dqdd_dq56 = x1723 * x1683 + x1724 * x1684 + x1725 * x1685 + x1736 * x1689
+                - x1726 * x1686 - minv55 * x1687 - x1731 * x1688;
+            let dqdd_dq57 = x1723 * x1690 + x1724 * x1691 + x1725 * x1692
+                + minv55 * x1694 + x1731 * x1695 + x1736 * x1696 - x1726 * x1693;
+            let dqdd_dq62 = x1727 * x1655 + x1730 * x1658 + minv66 * x1660
+                + x1737 * x1661 - x1728 * x1656 - x1729 * x1657 - x1731 * x1659;
+            let dqdd_dq63 = x1728 * x1663 + x1729 * x1664 + x1730 * x1665 + x1731 * x1666
+                - x1727 * x1662 - minv66 * x1667 - x1737 * x1668;
+            let dqdd_dq64 = x1729 * x1671 - x1727 * x1669 - x1728 * x1670 - x1730 * x1672
+                - x1731 * x1673 - minv66 * x1674 - x1737 * x1675;
+            let dqdd_dq65 = x1729 * x1678 + x1730 * x1679 + minv66 * x1681
+                + x1737 * x1682 - x1727 * x1676 - x1728 * x1677 - x1731 * x1680;
+            let dqdd_dq66 = x1727 * x1683 + x1728 * x1684 + x1729 * x1685 + x1731 * x1687
+                + minv66 * x1688 + x1737 * x1689 - x1730 * x1686;
+            let dqdd_dq67 = x1727 * x1690 + x1728 * x1691 + x1729 * x1692 + x1737 * x1696
+                - x1730 * x1693 - x1731 * x1694 - minv66 * x1695;
+            let dqdd_dq72 = x1732 * x1655 + x1735 * x1658 - x1733 * x1656 - x1734 * x1657
+                - x1736 * x1659 - x1737 * x1660 - minv77 * x1661;
+            let dqdd_dq73 = x1733 * x1663 + x1734 * x1664 + x1735 * x1665 + x1736 * x1666
+                + x1737 * x1667 + minv77 * x1668 - x1732 * x1662;
+            let dqdd_dq74 = x1734 * x1671 + x1737 * x1674 + minv77 * x1675
+                - x1732 * x1669 - x1733 * x1670 - x1735 * x1672 - x1736 * x1673;
+            let dqdd_dq75 = x1734 * x1678 + x1735 * x1679 - x1732 * x1676 - x1733 * x1677
+                - x1736 * x1680 - x1737 * x1681 - minv77 * x1682;
+            let dqdd_dq76 = x1732 * x1683 + x1733 * x1684 + x1734 * x1685 + x1736 * x1687
+                - x1735 * x1686 - x1737 * x1688 - minv77 * x1689;
+            let dqdd_dq77 = x1732 * x1690 + x1733 * x1691 + x1734 * x1692 + x1737 * x1695
+                - x1735 * x1693 - x1736 * x1694 - minv77 * x1696;
+            let dqdd_dqd11 = x908 * x1732 - x920 * minv11 - x1336 * x1717 - x919 * x1718
+                - x917 * x1720 - x914 * x1723 - x911 * x1727;
+            let dqdd_dqd12 = x1026 * x1732 - x1038 * minv11 - x1337 * x1717
+                - x1037 * x1718 - x1035 * x1720 - x1032 * x1723 - x1029 * x1727;
+            let dqdd_dqd13 = x1124 * x1732 + x1136 * minv11 + x1135 * x1718
+                - x1338 * x1717 - x1133 * x1720 - x1130 * x1723 - x1127 * x1727;
+            let dqdd_dqd14 = x1339 * x1717 - x1205 * x1732 + x1211 * x1723
+                + x1208 * x1727 - x1217 * minv11 - x1216 * x1718 - x1214 * x1720;
+            let dqdd_dqd15 = x1340 * x1717 - x1262 * x1732 + x1273 * x1718
+                + x1268 * x1723 - x1274 * minv11 - x1271 * x1720 - x1265 * x1727;
+            let dqdd_dqd16 = x1314 * minv11 - x1303 * x1732 + x1311 * x1720
+                + x1308 * x1723 - x1341 * x1717 - x1313 * x1718 - x1306 * x1727;
+            let dqdd_dqd17 = x1335 * minv11 + x1332 * x1720 + x1329 * x1723
+                - x1342 * x1717 - x1334 * x1718 - x1327 * x1727;
+            let dqdd_dqd21 = x908 * x1733 + x920 * x1717 + x1336 * minv22 - x919 * x1719
+                - x917 * x1721 - x914 * x1724 - x911 * x1728;
+            let dqdd_dqd22 = x1026 * x1733 + x1038 * x1717 + x1337 * minv22
+                - x1037 * x1719 - x1035 * x1721 - x1032 * x1724 - x1029 * x1728;
+            let dqdd_dqd23 = x1124 * x1733 + x1338 * minv22 + x1135 * x1719
+                - x1136 * x1717 - x1133 * x1721 - x1130 * x1724 - x1127 * x1728;
+            let dqdd_dqd24 = x1217 * x1717 - x1205 * x1733 + x1211 * x1724
+                + x1208 * x1728 - x1339 * minv22 - x1216 * x1719 - x1214 * x1721;
+            let dqdd_dqd25 = x1274 * x1717 - x1262 * x1733 + x1273 * x1719
+                + x1268 * x1724 - x1340 * minv22 - x1271 * x1721 - x1265 * x1728;
+            let dqdd_dqd26 = x1341 * minv22 - x1303 * x1733 + x1311 * x1721
+                + x1308 * x1724 - x1314 * x1717 - x1313 * x1719 - x1306 * x1728;
+            let dqdd_dqd27 = x1342 * minv22 + x1332 * x1721 + x1329 * x1724
+                - x1335 * x1717 - x1334 * x1719 - x1327 * x1728;
+            let dqdd_dqd31 = x908 * x1734 + x920 * x1718 + x919 * minv33 - x1336 * x1719
+                - x917 * x1722 - x914 * x1725 - x911 * x1729;
+            let dqdd_dqd32 = x1026 * x1734 + x1038 * x1718 + x1037 * minv33
+                - x1337 * x1719 - x1035 * x1722 - x1032 * x1725 - x1029 * x1729;
+            let dqdd_dqd33 = x1124 * x1734 - x1136 * x1718 - x1338 * x1719
+                - x1135 * minv33 - x1133 * x1722 - x1130 * x1725 - x1127 * x1729;
+            let dqdd_dqd34 = x1217 * x1718 - x1205 * x1734 + x1339 * x1719
+                + x1216 * minv33 + x1211 * x1725 + x1208 * x1729 - x1214 * x1722;
+            let dqdd_dqd35 = x1274 * x1718 - x1262 * x1734 + x1340 * x1719
+                + x1268 * x1725 - x1273 * minv33 - x1271 * x1722 - x1265 * x1729;
+            let dqdd_dqd36 = x1313 * minv33 - x1303 * x1734 + x1311 * x1722
+                + x1308 * x1725 - x1314 * x1718 - x1341 * x1719 - x1306 * x1729;
+            let dqdd_dqd37 = x1334 * minv33 + x1332 * x1722 + x1329 * x1725
+                - x1335 * x1718 - x1342 * x1719 - x1327 * x1729;
+            let dqdd_dqd41 = x908 * x1735 + x920 * x1720 + x917 * minv44 - x1336 * x1721
+                - x919 * x1722 - x914 * x1726 - x911 * x1730;
+            let dqdd_dqd42 = x1026 * x1735 + x1038 * x1720 + x1035 * minv44
+                - x1337 * x1721 - x1037 * x1722 - x1032 * x1726 - x1029 * x1730;
+            let dqdd_dqd43 = x1124 * x1735 + x1135 * x1722 + x1133 * minv44
+                - x1136 * x1720 - x1338 * x1721 - x1130 * x1726 - x1127 * x1730;
+            let dqdd_dqd44 = x1217 * x1720 - x1205 * x1735 + x1339 * x1721
+                + x1214 * minv44 + x1211 * x1726 + x1208 * x1730 - x1216 * x1722;
+            let dqdd_dqd45 = x1274 * x1720 - x1262 * x1735 + x1340 * x1721
+                + x1273 * x1722 + x1271 * minv44 + x1268 * x1726 - x1265 * x1730;
+            let dqdd_dqd46 = x1308 * x1726 - x1303 * x1735 - x1314 * x1720
+                - x1341 * x1721 - x1313 * x1722 - x1311 * minv44 - x1306 * x1730;
+            let dqdd_dqd47 = x1329 * x1726 - x1335 * x1720 - x1342 * x1721
+                - x1334 * x1722 - x1332 * minv44 - x1327 * x1730;
+            let dqdd_dqd51 = x908 * x1736 + x920 * x1723 + x914 * minv55 - x1336 * x1724
+                - x919 * x1725 - x917 * x1726 - x911 * x1731;
+            let dqdd_dqd52 = x1026 * x1736 + x1038 * x1723 + x1032 * minv55
+                - x1337 * x1724 - x1037 * x1725 - x1035 * x1726 - x1029 * x1731;
+            let dqdd_dqd53 = x1124 * x1736 + x1135 * x1725 + x1130 * minv55
+                - x1136 * x1723 - x1338 * x1724 - x1133 * x1726 - x1127 * x1731;
+            let dqdd_dqd54 = x1217 * x1723 - x1205 * x1736 + x1339 * x1724
+                + x1208 * x1731 - x1216 * x1725 - x1214 * x1726 - x1211 * minv55;
+            let dqdd_dqd55 = x1274 * x1723 - x1262 * x1736 + x1340 * x1724
+                + x1273 * x1725 - x1271 * x1726 - x1268 * minv55 - x1265 * x1731;
+            let dqdd_dqd56 = x1311 * x1726 - x1303 * x1736 - x1314 * x1723
+                - x1341 * x1724 - x1313 * x1725 - x1308 * minv55 - x1306 * x1731;
+            let dqdd_dqd57 = x1332 * x1726 - x1335 * x1723 - x1342 * x1724
+                - x1334 * x1725 - x1329 * minv55 - x1327 * x1731;
+            let dqdd_dqd61 = x908 * x1737 + x920 * x1727 + x911 * minv66 - x1336 * x1728
+                - x919 * x1729 - x917 * x1730 - x914 * x1731;
+            let dqdd_dqd62 = x1026 * x1737 + x1038 * x1727 + x1029 * minv66
+                - x1337 * x1728 - x1037 * x1729 - x1035 * x1730 - x1032 * x1731;
+            let dqdd_dqd63 = x1124 * x1737 + x1135 * x1729 + x1127 * minv66
+                - x1136 * x1727 - x1338 * x1728 - x1133 * x1730 - x1130 * x1731;
+            let dqdd_dqd64 = x1217 * x1727 - x1205 * x1737 + x1339 * x1728
+                + x1211 * x1731 - x1216 * x1729 - x1214 * x1730 - x1208 * minv66;
+            let dqdd_dqd65 = x1274 * x1727 - x1262 * x1737 + x1340 * x1728
+                + x1273 * x1729 + x1268 * x1731 + x1265 * minv66 - x1271 * x1730;
+            let dqdd_dqd66 = x1311 * x1730 - x1303 * x1737 + x1308 * x1731
+                + x1306 * minv66 - x1314 * x1727 - x1341 * x1728 - x1313 * x1729;
+            let dqdd_dqd67 = x1332 * x1730 + x1329 * x1731 + x1327 * minv66
+                - x1335 * x1727 - x1342 * x1728 - x1334 * x1729;
+            let dqdd_dqd71 = x920 * x1732 - x908 * minv77 - x1336 * x1733 - x919 * x1734
+                - x917 * x1735 - x914 * x1736 - x911 * x1737;
+            let dqdd_dqd72 = x1038 * x1732 - x1026 * minv77 - x1337 * x1733
+                - x1037 * x1734 - x1035 * x1735 - x1032 * x1736 - x1029 * x1737;
+            let dqdd_dqd73 = x1135 * x1734 - x1124 * minv77 - x1136 * x1732
+                - x1338 * x1733 - x1133 * x1735 - x1130 * x1736 - x1127 * x1737;
+            let dqdd_dqd74 = x1205 * minv77 + x1217 * x1732 + x1339 * x1733
+                + x1211 * x1736 + x1208 * x1737 - x1216 * x1734 - x1214 * x1735;
+            let dqdd_dqd75 = x1262 * minv77 + x1274 * x1732 + x1340 * x1733
+                + x1273 * x1734 + x1268 * x1736 - x1271 * x1735 - x1265 * x1737;
+            let dqdd_dqd76 = x1303 * minv77 + x1311 * x1735 + x1308 * x1736
+                - x1314 * x1732 - x1341 * x1733 - x1313 * x1734 - x1306 * x1737;
+            let dqdd_dqd77 = x1332 * x1735 + x1329 * x1736 - x1335 * x1732
+                - x1342 * x1733 - x1334 * x1734 - x1327 * x1737;
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

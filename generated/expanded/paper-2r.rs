@@ -331,20 +331,20 @@ impl ::dh_model::Robot<2> for Paper2R {
         const F: bool = ::dh_model::__private::FUSED;
         use ::dh_model::__private::Value;
         let q2: Value<Real, F> = Value(q[1]);
-        let k0: Value<Real, F> = Value::constant(0.00150664);
-        let k1: Value<Real, F> = Value::constant(0.0003824800000000001);
-        let k2: Value<Real, F> = Value::constant(0.00160329233);
-        let k3: Value<Real, F> = Value::constant(2.0);
+        let k0: Value<Real, F> = Value::constant(0.00301328);
+        let k1: Value<Real, F> = Value::constant(0.0007649600000000002);
+        let k2: Value<Real, F> = Value::constant(0.5);
+        let k3: Value<Real, F> = Value::constant(0.00160329233);
         let k4: Value<Real, F> = Value::constant(0.004395464795700001);
         let (s2, c2) = q2.sin_cos();
         let x1 = k0 * c2 + k1 * s2;
-        let m12 = x1 + k2;
-        let m11 = k3 * x1 + k4;
+        let m12 = k2 * x1 + k3;
+        let m11 = x1 + k4;
         ::dh_model::nalgebra::SMatrix::<
             Real,
             2,
             2,
-        >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k2.get()])
+        >::from_row_slice(&[m11.get(), m12.get(), m12.get(), k3.get()])
     }
     /// Straight-line code: 2 additions, 4 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
@@ -412,7 +412,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 15 additions, 22 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 15 additions, 21 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -436,25 +436,23 @@ impl ::dh_model::Robot<2> for Paper2R {
             let qd2: Value<Real, F> = Value(qd[1]);
             let qdd1: Value<Real, F> = Value(qdd[0]);
             let qdd2: Value<Real, F> = Value(qdd[1]);
-            let k0: Value<Real, F> = Value::constant(9.81);
-            let k1: Value<Real, F> = Value::constant(0.2);
+            let k0: Value<Real, F> = Value::constant(0.073900692);
+            let k1: Value<Real, F> = Value::constant(0.00150664);
             let k2: Value<Real, F> = Value::constant(0.00160329233);
-            let k3: Value<Real, F> = Value::constant(0.0019124000000000003);
-            let k4: Value<Real, F> = Value::constant(0.0075332);
-            let k5: Value<Real, F> = Value::constant(0.0027921724657);
-            let k6: Value<Real, F> = Value::constant(0.12366623340000002);
-            let k7: Value<Real, F> = Value::constant(0.009849338100000004);
-            let k8: Value<Real, F> = Value::constant(0.0003824800000000001);
-            let k9: Value<Real, F> = Value::constant(0.00150664);
+            let k3: Value<Real, F> = Value::constant(0.25386290022832264);
+            let k4: Value<Real, F> = Value::constant(0.0027921724657);
+            let k5: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k6: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k7: Value<Real, F> = Value::constant(0.0003824800000000001);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * s1 - k1 * (qd1 * qd1);
             let x2 = k1 * qdd1 + k0 * c1;
             let x3 = qd1 + qd2;
             let x4 = qdd1 + qdd2;
             let x5 = x3 * x3;
-            let tau2 = k2 * x4 + k3 * (c2 * x1 + s2 * x2) + k4 * (c2 * x2 - s2 * x1);
-            let tau1 = k5 * qdd1 + k6 * c1 + k7 * s1 + (k8 * x4 - k9 * x5) * s2
-                + (k9 * x4 + k8 * x5) * c2 + tau2;
+            let tau2 = k2 * x4 + c2 * x2 - s2 * x1 + k3 * (c2 * x1 + s2 * x2);
+            let tau1 = k4 * qdd1 + k5 * c1 + k6 * s1 + (k7 * x4 - k1 * x5) * s2
+                + (k1 * x4 + k7 * x5) * c2 + tau2;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 2,
@@ -469,7 +467,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 18 additions, 27 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 18 additions, 25 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -493,36 +491,35 @@ impl ::dh_model::Robot<2> for Paper2R {
             let qd2: Value<Real, F> = Value(qd[1]);
             let tau1: Value<Real, F> = Value(tau[0]);
             let tau2: Value<Real, F> = Value(tau[1]);
-            let k0: Value<Real, F> = Value::constant(0.0075332);
-            let k1: Value<Real, F> = Value::constant(0.0019124000000000003);
-            let k2: Value<Real, F> = Value::constant(0.4);
+            let k0: Value<Real, F> = Value::constant(0.0000000000000030132800000000003);
+            let k1: Value<Real, F> = Value::constant(0.0000000000000007649600000000001);
+            let k2: Value<Real, F> = Value::constant(1000000000000.0);
             let k3: Value<Real, F> = Value::constant(0.004395464795700001);
-            let k4: Value<Real, F> = Value::constant(0.0000000000004);
-            let k5: Value<Real, F> = Value::constant(0.0000000000000043954647957);
-            let k6: Value<Real, F> = Value::constant(9.81);
-            let k7: Value<Real, F> = Value::constant(0.2);
-            let k8: Value<Real, F> = Value::constant(0.018760644000000003);
-            let k9: Value<Real, F> = Value::constant(0.073900692);
-            let k10: Value<Real, F> = Value::constant(0.12366623340000002);
-            let k11: Value<Real, F> = Value::constant(0.009849338100000004);
-            let k12: Value<Real, F> = Value::constant(0.00150664);
-            let k13: Value<Real, F> = Value::constant(0.0003824800000000001);
-            let k14: Value<Real, F> = Value::constant(0.00160329233);
-            let k15: Value<Real, F> = Value::constant(0.00000000000000160329233);
+            let k4: Value<Real, F> = Value::constant(0.0000000000000043954647957);
+            let k5: Value<Real, F> = Value::constant(0.073900692);
+            let k6: Value<Real, F> = Value::constant(0.00150664);
+            let k7: Value<Real, F> = Value::constant(0.018760644000000003);
+            let k8: Value<Real, F> = Value::constant(0.25386290022832264);
+            let k9: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k10: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k11: Value<Real, F> = Value::constant(0.0003824800000000001);
+            let k12: Value<Real, F> = Value::constant(500000000000.0);
+            let k13: Value<Real, F> = Value::constant(0.00160329233);
+            let k14: Value<Real, F> = Value::constant(0.00000000000000160329233);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * c2 + k1 * s2;
             let pivot1 = k2 * x1 + k3;
-            if !(pivot1.get() > (k4 * x1 + k5).get()) {
+            if !(pivot1.get() > (x1 + k4).get()) {
                 return ::core::option::Option::None;
             }
-            let x2 = k6 * s1 - k7 * (qd1 * qd1);
+            let x2 = k5 * s1 - k6 * (qd1 * qd1);
             let x3 = qd1 + qd2;
             let x4 = x3 * x3;
-            let x5 = k8 * (c1 * s2) + k9 * (c1 * c2) + k1 * (c2 * x2) - k0 * (s2 * x2);
-            let x6 = tau1 - k10 * c1 - k11 * s1 + k12 * (x4 * s2) - k13 * (x4 * c2) - x5;
-            let x7 = (k7 * x1 + k14) / pivot1;
-            let pivot2 = -x7 * (pivot1 * x7) + k14;
-            if !(pivot2.get() > k15.get()) {
+            let x5 = k7 * (c1 * s2) + k5 * (c1 * c2) - s2 * x2 + k8 * (c2 * x2);
+            let x6 = tau1 - k9 * c1 - k10 * s1 + k6 * (x4 * s2) - k11 * (x4 * c2) - x5;
+            let x7 = (k12 * x1 + k13) / pivot1;
+            let pivot2 = -x7 * (pivot1 * x7) + k13;
+            if !(pivot2.get() > k14.get()) {
                 return ::core::option::Option::None;
             }
             let qdd2 = (tau2 - x5 - x6 * x7) / pivot2;
@@ -667,7 +664,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             &[::dh_model::nalgebra::zero::<Real>(), ::dh_model::nalgebra::zero::<Real>()],
         )
     }
-    /// Straight-line code: 19 additions, 34 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 19 additions, 33 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -699,34 +696,31 @@ impl ::dh_model::Robot<2> for Paper2R {
             let qd2: Value<Real, F> = Value(qd[1]);
             let qdd1: Value<Real, F> = Value(qdd[0]);
             let qdd2: Value<Real, F> = Value(qdd[1]);
-            let k0: Value<Real, F> = Value::constant(9.81);
-            let k1: Value<Real, F> = Value::constant(0.2);
+            let k0: Value<Real, F> = Value::constant(0.018760644000000003);
+            let k1: Value<Real, F> = Value::constant(0.0003824800000000001);
             let k2: Value<Real, F> = Value::constant(0.073900692);
-            let k3: Value<Real, F> = Value::constant(0.018760644000000003);
-            let k4: Value<Real, F> = Value::constant(0.009849338100000004);
-            let k5: Value<Real, F> = Value::constant(0.12366623340000002);
-            let k6: Value<Real, F> = Value::constant(0.0075332);
-            let k7: Value<Real, F> = Value::constant(0.0019124000000000003);
-            let k8: Value<Real, F> = Value::constant(0.0003824800000000001);
-            let k9: Value<Real, F> = Value::constant(0.00150664);
-            let k10: Value<Real, F> = Value::constant(0.00301328);
-            let k11: Value<Real, F> = Value::constant(0.0007649600000000002);
+            let k3: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k4: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k5: Value<Real, F> = Value::constant(3.9391340723697965);
+            let k6: Value<Real, F> = Value::constant(0.00150664);
+            let k7: Value<Real, F> = Value::constant(0.00301328);
+            let k8: Value<Real, F> = Value::constant(0.0007649600000000002);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * s1 - k1 * (qd1 * qd1);
             let x2 = k1 * qdd1 + k0 * c1;
             let x3 = qd1 + qd2;
             let x4 = qdd1 + qdd2;
             let x5 = x3 * x3;
-            let x6 = k2 * (c2 * s1 + c1 * s2) - k3 * (c1 * c2 - s1 * s2);
+            let x6 = k2 * (c2 * s1 + c1 * s2) - k0 * (c1 * c2 - s1 * s2);
             let dtau_dq21 = -x6;
-            let dtau_dq11 = k4 * c1 - k5 * s1 - x6;
-            let x7 = k6 * (c2 * x1 + s2 * x2) - k7 * (c2 * x2 - s2 * x1);
-            let dtau_dq22 = -x7;
-            let dtau_dq12 = (k8 * x4 - k9 * x5) * c2 - (k9 * x4 + k8 * x5) * s2 - x7;
-            let x8 = k10 * (x3 * s2) - k11 * (x3 * c2);
-            let dtau_dqd12 = -x8;
-            let dtau_dqd21 = k10 * (qd1 * s2) - k11 * (qd1 * c2);
-            let dtau_dqd11 = dtau_dqd21 - x8;
+            let dtau_dq11 = k3 * c1 - k4 * s1 - x6;
+            let dtau_dq22 = c2 * x2 - s2 * x1 - k5 * (c2 * x1 + s2 * x2);
+            let dtau_dq12 = (k1 * x4 - k6 * x5) * c2 - (k6 * x4 + k1 * x5) * s2
+                + dtau_dq22;
+            let x7 = k7 * (x3 * s2) - k8 * (x3 * c2);
+            let dtau_dqd12 = -x7;
+            let dtau_dqd21 = k7 * (qd1 * s2) - k8 * (qd1 * c2);
+            let dtau_dqd11 = dtau_dqd21 - x7;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -758,7 +752,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 40 additions, 69 multiplications, 5 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 40 additions, 67 multiplications, 5 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -798,58 +792,62 @@ impl ::dh_model::Robot<2> for Paper2R {
             let tau2: Value<Real, F> = Value(tau[1]);
             let k0: Value<Real, F> = Value::constant(0.0019124000000000003);
             let k1: Value<Real, F> = Value::constant(0.0075332);
-            let k2: Value<Real, F> = Value::constant(0.4);
-            let k3: Value<Real, F> = Value::constant(0.004395464795700001);
-            let k4: Value<Real, F> = Value::constant(0.0000000000004);
-            let k5: Value<Real, F> = Value::constant(0.0000000000000043954647957);
-            let k6: Value<Real, F> = Value::constant(9.81);
-            let k7: Value<Real, F> = Value::constant(0.2);
-            let k8: Value<Real, F> = Value::constant(0.12366623340000002);
-            let k9: Value<Real, F> = Value::constant(0.009849338100000004);
-            let k10: Value<Real, F> = Value::constant(0.00150664);
-            let k11: Value<Real, F> = Value::constant(0.0003824800000000001);
-            let k12: Value<Real, F> = Value::constant(0.00160329233);
-            let k13: Value<Real, F> = Value::constant(0.00000000000000160329233);
-            let k14: Value<Real, F> = Value::constant(0.073900692);
-            let k15: Value<Real, F> = Value::constant(0.018760644000000003);
-            let k16: Value<Real, F> = Value::constant(0.00301328);
-            let k17: Value<Real, F> = Value::constant(0.0007649600000000002);
-            let k18: Value<Real, F> = Value::constant(1.0);
+            let k2: Value<Real, F> = Value::constant(0.0000000000000030132800000000003);
+            let k3: Value<Real, F> = Value::constant(0.0000000000000007649600000000001);
+            let k4: Value<Real, F> = Value::constant(1000000000000.0);
+            let k5: Value<Real, F> = Value::constant(0.004395464795700001);
+            let k6: Value<Real, F> = Value::constant(0.0000000000000043954647957);
+            let k7: Value<Real, F> = Value::constant(0.018760644000000003);
+            let k8: Value<Real, F> = Value::constant(0.0003824800000000001);
+            let k9: Value<Real, F> = Value::constant(0.073900692);
+            let k10: Value<Real, F> = Value::constant(3.9391340723697965);
+            let k11: Value<Real, F> = Value::constant(0.25386290022832264);
+            let k12: Value<Real, F> = Value::constant(0.12366623340000002);
+            let k13: Value<Real, F> = Value::constant(0.009849338100000004);
+            let k14: Value<Real, F> = Value::constant(0.00150664);
+            let k15: Value<Real, F> = Value::constant(500000000000.0);
+            let k16: Value<Real, F> = Value::constant(0.00160329233);
+            let k17: Value<Real, F> = Value::constant(0.00000000000000160329233);
+            let k18: Value<Real, F> = Value::constant(0.00301328);
+            let k19: Value<Real, F> = Value::constant(0.0007649600000000002);
+            let k20: Value<Real, F> = Value::constant(0.2);
+            let k21: Value<Real, F> = Value::constant(0.4);
+            let k22: Value<Real, F> = Value::constant(1.0);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * c2 - k1 * s2;
-            let x2 = k1 * c2 + k0 * s2;
-            let pivot1 = k2 * x2 + k3;
-            if !(pivot1.get() > (k4 * x2 + k5).get()) {
+            let x2 = k2 * c2 + k3 * s2;
+            let pivot1 = k4 * x2 + k5;
+            if !(pivot1.get() > (x2 + k6).get()) {
                 return ::core::option::Option::None;
             }
             let x3 = c1 * s2;
             let x4 = c1 * c2;
-            let x5 = k6 * s1 - k7 * (qd1 * qd1);
+            let x5 = k7 * s1 - k8 * (qd1 * qd1);
             let x6 = qd1 + qd2;
             let x7 = x6 * x6;
-            let x8 = k6 * x3 + c2 * x5;
-            let x9 = k6 * x4 - s2 * x5;
-            let x10 = k0 * x8 + k1 * x9;
+            let x8 = k9 * x3 + k10 * (c2 * x5);
+            let x9 = k7 * x4 - s2 * x5;
+            let x10 = k10 * x9 + k11 * x8;
             let x11 = x7 * c2;
             let x12 = x7 * s2;
-            let x13 = tau1 - k8 * c1 - k9 * s1 + k10 * x12 - k11 * x11 - x10;
-            let x14 = (k7 * x2 + k12) / pivot1;
-            let pivot2 = -x14 * (pivot1 * x14) + k12;
-            if !(pivot2.get() > k13.get()) {
+            let x13 = tau1 - k12 * c1 - k13 * s1 + k14 * x12 - k8 * x11 - x10;
+            let x14 = (k15 * x2 + k16) / pivot1;
+            let pivot2 = -x14 * (pivot1 * x14) + k16;
+            if !(pivot2.get() > k17.get()) {
                 return ::core::option::Option::None;
             }
-            let x15 = (tau2 - x10 - x13 * x14) / pivot2;
-            let x16 = k14 * (c2 * s1 + x3) - k15 * (x4 - s1 * s2);
-            let x17 = k9 * c1 - k8 * s1 - x16;
-            let x18 = k16 * (x6 * s2) - k17 * (x6 * c2);
-            let x19 = k16 * (qd1 * s2) - k17 * (qd1 * c2);
+            let x15 = (tau2 - x10 - x14 * x13) / pivot2;
+            let x16 = k9 * (c2 * s1 + x3) - k7 * (x4 - s1 * s2);
+            let x17 = k13 * c1 - k12 * s1 - x16;
+            let x18 = k18 * (x6 * s2) - k19 * (x6 * c2);
+            let x19 = k18 * (qd1 * s2) - k19 * (qd1 * c2);
             let x20 = x18 - x19;
-            let x21 = k1 * x8 - k0 * x9;
+            let x21 = x8 - x9;
             let x22 = x1 * (x13 / pivot1 - x14 * x15);
-            let x23 = k10 * x11 + k11 * x12 + x21 - k7 * (x1 * x15) - k2 * x22;
-            let x24 = x21 - k7 * x22;
-            let minv22 = k18 / pivot2;
-            let minv11 = k18 / pivot1 + x14 * x14 * minv22;
+            let x23 = k14 * x11 + k8 * x12 + x21 - k20 * (x1 * x15) - k21 * x22;
+            let x24 = x21 - k20 * x22;
+            let minv22 = k22 / pivot2;
+            let minv11 = k22 / pivot1 + x14 * x14 * minv22;
             let x25 = x14 * minv22;
             let minv12 = -x25;
             let dqdd_dq11 = -x16 * x25 - x17 * minv11;

@@ -681,7 +681,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 83 additions, 114 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 83 additions, 111 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -713,30 +713,27 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k11: Value<Real, F> = Value::constant(0.00054162);
             let k12: Value<Real, F> = Value::constant(2.0);
             let k13: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k14: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k15: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k16: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k17: Value<Real, F> = Value::constant(0.022546398);
-            let k18: Value<Real, F> = Value::constant(0.00040432);
-            let k19: Value<Real, F> = Value::constant(0.0047376);
-            let k20: Value<Real, F> = Value::constant(0.15005);
-            let k21: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k22: Value<Real, F> = Value::constant(0.4318);
-            let k23: Value<Real, F> = Value::constant(0.5);
-            let k24: Value<Real, F> = Value::constant(0.16255992275000003);
-            let k25: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k26: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k27: Value<Real, F> = Value::constant(0.8636);
-            let k28: Value<Real, F> = Value::constant(0.6903913435);
-            let k29: Value<Real, F> = Value::constant(0.023751);
-            let k30: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k31: Value<Real, F> = Value::constant(3.1366416532670005);
-            let k32: Value<Real, F> = Value::constant(0.0141984);
-            let k33: Value<Real, F> = Value::constant(4.4315789175);
-            let k34: Value<Real, F> = Value::constant(0.9355234024379999);
-            let k35: Value<Real, F> = Value::constant(0.19079062612368);
-            let k36: Value<Real, F> = Value::constant(0.17134845165700002);
-            let k37: Value<Real, F> = Value::constant(0.19410450566800005);
+            let k14: Value<Real, F> = Value::constant(0.02191385);
+            let k15: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k16: Value<Real, F> = Value::constant(0.022546398);
+            let k17: Value<Real, F> = Value::constant(0.00040432);
+            let k18: Value<Real, F> = Value::constant(0.0047376);
+            let k19: Value<Real, F> = Value::constant(0.1737494210282538);
+            let k20: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k21: Value<Real, F> = Value::constant(0.5);
+            let k22: Value<Real, F> = Value::constant(0.16255992275000003);
+            let k23: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k24: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k25: Value<Real, F> = Value::constant(0.6903913435);
+            let k26: Value<Real, F> = Value::constant(0.023751);
+            let k27: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k28: Value<Real, F> = Value::constant(3.1366416532670005);
+            let k29: Value<Real, F> = Value::constant(0.0141984);
+            let k30: Value<Real, F> = Value::constant(4.4315789175);
+            let k31: Value<Real, F> = Value::constant(0.9355234024379999);
+            let k32: Value<Real, F> = Value::constant(0.19079062612368);
+            let k33: Value<Real, F> = Value::constant(0.17134845165700002);
+            let k34: Value<Real, F> = Value::constant(0.19410450566800005);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -773,30 +770,30 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x17 = k10 * c5 + k11 + k8 * x7 + x16;
             let x18 = k3 * x2 + k12 * ((c4 * s4) * x15);
             let x19 = k13 * x1 + x9;
-            let x20 = k8 * x7 + k11 + (k10 * c5 - k13 * x1) - x16;
-            let x21 = k14 * x1 - k15;
-            let x22 = k14 * c5 + k16;
-            let x23 = k13 * c5 + k17 - k10 * x1 - k18 * x10;
-            let x24 = x13 + k19;
+            let x20 = k10 * c5 + k11 - k13 * x1 + k8 * x7 - x16;
+            let x21 = k10 * x1 - k14;
+            let x22 = k10 * c5 + k15;
+            let x23 = k13 * c5 + k16 - k10 * x1 - k17 * x10;
+            let x24 = x13 + k18;
             let x25 = c3 * x22 - s3 * x21;
             let x26 = s3 * x22 + c3 * x21;
             let x27 = c3 * x18 - s3 * x24;
-            let x28 = k20 * x25 + c3 * x24 + s3 * x18;
-            let m23 = x20 + k21 - k22 * x26;
-            let m13 = s2 * (k20 * x26 - x27) - c2 * x28;
+            let x28 = k19 * x25 + c3 * x24 + s3 * x18;
+            let m23 = x20 + k20 - k21 * x26;
+            let m13 = s2 * (k19 * x26 - x27) - c2 * x28;
             let x29 = c3 * c3 - s3 * s3;
             let x30 = c3 * s3;
-            let x31 = k23 * (x17 - x19) + k24;
-            let x32 = x19 + k25 + x17;
-            let x33 = x30 * x23 + k23 * (x29 * x32);
-            let x34 = k26 * x2 + x31 + x33;
-            let x35 = k26 * x2 - k27 * x26 + x31 - x33;
-            let m12 = -s2 * (k2 * x2 + k28 - k20 * x26 + x27) - c2 * (x28 + k29);
-            let m11 = k23 * (x34 + x35 - (c2 * c2 - s2 * s2) * (x34 - k30 - x35)) + k31
-                - (c2 * s2) * (x29 * x23 + k32 + k27 * x25 - k12 * (x30 * x32));
-            let m22 = x20 + k33 - k27 * x26;
-            let m33 = x20 + k34;
-            let m44 = -x9 + k35;
+            let x31 = k21 * (x17 - x19) + k22;
+            let x32 = x19 + k23 + x17;
+            let x33 = x30 * x23 + k21 * (x29 * x32);
+            let x34 = k24 * x2 + x31 + x33;
+            let x35 = k24 * x2 - x26 + x31 - x33;
+            let m12 = -s2 * (k2 * x2 + k25 - k19 * x26 + x27) - c2 * (x28 + k26);
+            let m11 = k21 * (x34 + x35 - (c2 * c2 - s2 * s2) * (x34 - k27 - x35)) + k28
+                - (c2 * s2) * (x25 + k29 + x29 * x23 - k12 * (x30 * x32));
+            let m22 = x20 + k30 - x26;
+            let m33 = x20 + k31;
+            let m44 = -x9 + k32;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -831,14 +828,14 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                     m25.get(),
                     m35.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    k36.get(),
+                    k33.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     m16.get(),
                     m26.get(),
                     m26.get(),
                     m46.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    k37.get(),
+                    k34.get(),
                 ],
             )
         }
@@ -851,7 +848,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 272 additions, 343 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 272 additions, 337 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -891,27 +888,26 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k11: Value<Real, F> = Value::constant(0.00010054000000000004);
             let k12: Value<Real, F> = Value::constant(0.00005846399999999999);
             let k13: Value<Real, F> = Value::constant(2.0);
-            let k14: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k15: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k16: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k14: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k15: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k16: Value<Real, F> = Value::constant(0.1337440665);
             let k17: Value<Real, F> = Value::constant(0.011273199);
             let k18: Value<Real, F> = Value::constant(0.0047376);
-            let k19: Value<Real, F> = Value::constant(0.15005);
-            let k20: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k21: Value<Real, F> = Value::constant(0.3239203855000001);
-            let k22: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k23: Value<Real, F> = Value::constant(0.00015162);
-            let k24: Value<Real, F> = Value::constant(0.8636);
-            let k25: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k26: Value<Real, F> = Value::constant(4.0);
-            let k27: Value<Real, F> = Value::constant(0.0070992);
-            let k28: Value<Real, F> = Value::constant(0.4318);
-            let k29: Value<Real, F> = Value::constant(0.25);
-            let k30: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k31: Value<Real, F> = Value::constant(0.00040432);
+            let k19: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k20: Value<Real, F> = Value::constant(0.3239203855000001);
+            let k21: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k22: Value<Real, F> = Value::constant(0.00015162);
+            let k23: Value<Real, F> = Value::constant(5.755414861712763);
+            let k24: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k25: Value<Real, F> = Value::constant(4.0);
+            let k26: Value<Real, F> = Value::constant(0.0070992);
+            let k27: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k28: Value<Real, F> = Value::constant(0.25);
+            let k29: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k30: Value<Real, F> = Value::constant(0.00040432);
+            let k31: Value<Real, F> = Value::constant(0.9999999999999999);
             let k32: Value<Real, F> = Value::constant(0.6903913435);
             let k33: Value<Real, F> = Value::constant(0.023751);
-            let k34: Value<Real, F> = Value::constant(0.0004321439999999999);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -964,11 +960,11 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x44 = c3 * x41 - s3 * x40;
             let x45 = s3 * x41 + c3 * x40;
             let x46 = c3 * x39 - s3 * x43;
-            let x47 = k19 * x44 + c3 * x43 + s3 * x39;
-            let x48 = s2 * x47 + c2 * (k19 * x45 - x46);
+            let x47 = x44 + c3 * x43 + s3 * x39;
+            let x48 = s2 * x47 + c2 * (x45 - x46);
             let x49 = c3 * c3 - s3 * s3;
             let x50 = c3 * s3;
-            let x51 = k20 * c5 + k21 + k22 * x2 + k23 * x21 + x37;
+            let x51 = k19 * c5 + k20 + k21 * x2 + k22 * x21 + x37;
             let x52 = (x49 * x51).value();
             let x53 = x50 * x42;
             let x54 = (x50 * x51).value();
@@ -976,148 +972,147 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x56 = x54 - x55;
             let x57 = c2 * c2 - s2 * s2;
             let x58 = c2 * s2;
-            let x59 = x58 * (k24 * x45 - k25 + k26 * x53 + x52)
-                - x57 * (x55 + k27 + k28 * x44 - x54);
-            let x60 = k24 * x44 - k13 * x56;
-            let x61 = k7 * x56 - x58 * (k28 * x45 + k26 * x53 + x52)
-                + k29 * (x60 - x57 * (k13 * x56 - x60));
+            let x59 = x58 * (k23 * x45 - k24 + k25 * x53 + x52)
+                - x57 * (x55 + k26 + k27 * x44 - x54);
+            let x60 = k23 * x44 - k13 * x56;
+            let x61 = k7 * x56 - x58 * (k27 * x45 + k25 * x53 + x52)
+                + k28 * (x60 - x57 * (k13 * x56 - x60));
             let x62 = x32 + s2 * (k4 * x27 + x31);
             let x63 = x19 + s2 * (k4 * x14 - x18);
-            let x64 = k22 * x3 + k26 * x38;
-            let x65 = k12 * x3 - k13 * x38;
-            let x66 = k7 * (x49 * x64) - k13 * (x50 * x26);
-            let x67 = k30 * x2 + x65 - x66;
-            let x68 = k30 * x2 + k20 * x27 + x65 + x66;
-            let x69 = x58 * (k5 * x28 + x49 * x26 + x50 * x64)
-                - k29 * (x67 + x68 - x57 * (x67 - x68));
-            let x70 = k3 * x2 + x37;
-            let x71 = k7 * x30 - c3 * x70;
-            let x72 = c2 * (k4 * x28 + k7 * x29 + s3 * x70);
-            let x73 = x72 + s2 * (k2 * x2 + k4 * x27 - x71);
-            let x74 = x72 + s2 * (k4 * x27 - x71);
-            let x75 = k1 * c4 + k2 * x9;
-            let x76 = k2 * x9 - k4 * x17;
-            let x77 = s2 * (k3 * x13 - k4 * x16 + c3 * x75)
-                - c2 * (k3 * x12 + x76 - s3 * x75);
-            let x78 = s2 * x27 + c2 * x28;
-            let x79 = k5 * x27 + k7 * x64;
-            let x80 = x11 - k2 * x16;
-            let x81 = (x22 * x34).value();
-            let x82 = k20 * s5 + k6 * (x22 + x81);
-            let x83 = k22 * x9 - k31 * x22;
-            let x84 = x83 + x82;
-            let x85 = x82 - x83;
-            let x86 = c4 * x21;
-            let x87 = k12 * s5 + k5 * x9 + k6 * x86;
-            let x88 = k13 * (x50 * x87) + k7 * (x49 * x85);
-            let x89 = k30 * x10 - k7 * x84 - x88;
-            let x90 = k30 * x10 - k20 * x14 - k7 * x84 + x88;
-            let x91 = x58 * (k5 * x15 + x49 * x87 - x50 * x85)
-                + k29 * (x89 + x90 - x57 * (x89 - x90));
-            let x92 = k3 * x10 - k6 * (x22 * x35);
-            let x93 = k2 * x10 + k8 * (s4 * x21);
-            let x94 = c3 * x92 - s3 * x93;
-            let x95 = c2 * (k4 * x15 - s3 * x92 - c3 * x93);
-            let x96 = s2 * (k2 * x10 - k4 * x14 + x94) - x95;
-            let x97 = x95 + s2 * (k4 * x14 - x94);
-            let x98 = k2 * x9 + k8 * x86;
-            let x99 = k3 * x9 - k6 * x22;
-            let x100 = s2 * (k4 * x16 - s3 * x99 - c3 * x98)
-                + c2 * (x76 + c3 * x99 - s3 * x98);
-            let x101 = s2 * x14 + c2 * x15;
-            let x102 = k5 * s5 + k12 * x9 + k8 * (x22 - x81);
-            let x103 = k5 * x14 + x102;
-            let x104 = k2 * x16 - x93;
-            let x105 = k12 * c5 + k5 * x2;
-            let cm11 = qd2 * x59 - qd3 * x61 + qd5 * x91 - qd4 * x69;
-            let x106 = qd1 * x59;
-            let x107 = qd3 * x48;
-            let x108 = x33 + x73;
-            let x109 = x20 - x96;
-            let x110 = (x1 * x8).value();
-            let cm12 = x106 - x110 + qd5 * x109 + x107
-                - qd2 * (c2 * (k5 * x3 + k32 - k19 * x45 + x46) - s2 * (x47 + k33))
-                - qd4 * x108;
-            let x111 = qd1 * x61;
-            let x112 = x62 + x74;
-            let x113 = x63 + x97;
-            let cm13 = qd5 * x113 - x110 + x107 + qd2 * x48 - qd4 * x112 - x111;
-            let x114 = qd1 * x69;
-            let x115 = x77 - x100;
-            let x116 = (x1 * x78).value();
-            let cm14 = x116
+            let x64 = k12 * x3 - k13 * x38;
+            let x65 = x49 * x39 - k13 * (x50 * x26);
+            let x66 = k29 * x2 + x64 - x65;
+            let x67 = k29 * x2 + k19 * x27 + x64 + x65;
+            let x68 = x58 * (k5 * x28 + x49 * x26 + k13 * (x50 * x39))
+                - k28 * (x66 + x67 - x57 * (x66 - x67));
+            let x69 = k3 * x2 + x37;
+            let x70 = k7 * x30 - c3 * x69;
+            let x71 = c2 * (k4 * x28 + k7 * x29 + s3 * x69);
+            let x72 = x71 + s2 * (k2 * x2 + k4 * x27 - x70);
+            let x73 = x71 + s2 * (k4 * x27 - x70);
+            let x74 = k1 * c4 + k2 * x9;
+            let x75 = k2 * x9 - k4 * x17;
+            let x76 = s2 * (k3 * x13 - k4 * x16 + c3 * x74)
+                - c2 * (k3 * x12 + x75 - s3 * x74);
+            let x77 = s2 * x27 + c2 * x28;
+            let x78 = k5 * x27 + x39;
+            let x79 = x11 - k2 * x16;
+            let x80 = (x22 * x34).value();
+            let x81 = k19 * s5 + k6 * (x22 + x80);
+            let x82 = k21 * x9 - k30 * x22;
+            let x83 = x82 + x81;
+            let x84 = x81 - x82;
+            let x85 = c4 * x21;
+            let x86 = k12 * s5 + k5 * x9 + k6 * x85;
+            let x87 = k13 * (x50 * x86) + k7 * (x49 * x84);
+            let x88 = k29 * x10 - k7 * x83 - x87;
+            let x89 = k29 * x10 - k19 * x14 - k7 * x83 + x87;
+            let x90 = x58 * (k5 * x15 + x49 * x86 - x50 * x84)
+                + k28 * (x88 + x89 - x57 * (x88 - x89));
+            let x91 = k3 * x10 - k6 * (x22 * x35);
+            let x92 = k2 * x10 + k8 * (s4 * x21);
+            let x93 = c3 * x91 - s3 * x92;
+            let x94 = c2 * (k4 * x15 - s3 * x91 - c3 * x92);
+            let x95 = s2 * (k2 * x10 - k4 * x14 + x93) - x94;
+            let x96 = x94 + s2 * (k4 * x14 - x93);
+            let x97 = k2 * x9 + k8 * x85;
+            let x98 = k3 * x9 - k6 * x22;
+            let x99 = s2 * (k4 * x16 - s3 * x98 - c3 * x97)
+                + c2 * (x75 + c3 * x98 - s3 * x97);
+            let x100 = s2 * x14 + c2 * x15;
+            let x101 = k5 * s5 + k12 * x9 + k8 * (x22 - x80);
+            let x102 = k5 * x14 + x101;
+            let x103 = k2 * x16 - x92;
+            let x104 = k12 * c5 + k5 * x2;
+            let cm11 = qd2 * x59 - qd3 * x61 - qd4 * x68 + qd5 * x90;
+            let x105 = qd1 * x59;
+            let x106 = qd3 * x48;
+            let x107 = x33 + x72;
+            let x108 = x20 - x95;
+            let x109 = x1 * x8;
+            let cm12 = x105 - k31 * x109 + qd5 * x108 + x106
+                - qd2 * (c2 * (k5 * x3 + k32 - x45 + x46) - s2 * (x47 + k33))
+                - qd4 * x107;
+            let x110 = qd1 * x61;
+            let x111 = x62 + x73;
+            let x112 = x63 + x96;
+            let cm13 = qd5 * x112 - k31 * x109 + x106 + qd2 * x48 - qd4 * x111 - x110;
+            let x113 = qd1 * x68;
+            let x114 = x76 - x99;
+            let x115 = (x1 * x77).value();
+            let cm14 = x115
                 - qd4
-                    * (s2 * (k34 * x5 + k12 * x28 + c3 * x26)
-                        - c2 * (k5 * x3 + k34 * x4 + k12 * x27 - s3 * x26)) + qd5 * x115
-                - qd2 * x108 - qd3 * x112 - x114;
-            let x117 = qd1 * x91;
-            let x118 = (x1 * x101).value();
-            let cm15 = -x118
+                    * (s2 * (k14 * x5 + k12 * x28 + c3 * x26)
+                        - c2 * (k5 * x3 + k14 * x4 + k12 * x27 - s3 * x26)) + qd5 * x114
+                - qd2 * x107 - qd3 * x111 - x113;
+            let x116 = qd1 * x90;
+            let x117 = (x1 * x100).value();
+            let cm15 = -x117
                 - qd5
-                    * (s2 * (k5 * x27 + k12 * x28 + k34 * x7)
-                        - c2 * (k12 * x27 + k34 * x6 + k5 * (x3 - x28))) + qd4 * x115
-                + qd2 * x109 + qd3 * x113 + x117;
-            let cm16 = -k0 * (qd2 * x8 - qd4 * x78 + qd3 * x8 + qd5 * x101);
-            let x119 = x33 - x73;
-            let x120 = x20 + x96;
-            let cm21 = x110 - x106 - qd5 * x120 + qd4 * x119;
-            let x121 = qd3 * x44;
-            let x122 = qd4 * x79;
-            let x123 = qd5 * x103;
-            let cm22 = -k28 * x121 - x123 + x122;
-            let x124 = qd2 * x44;
-            let cm23 = -x123 - k28 * (x121 + x124) + x122;
-            let x125 = qd1 * x119;
-            let x126 = qd2 * x79;
-            let x127 = x80 - x104;
-            let x128 = (x1 * x2).value();
-            let cm24 = x128 + qd4 * (k5 * x5 - x24) - qd5 * x127 + x126 + qd3 * x79
-                + x125;
-            let x129 = qd1 * x120;
-            let x130 = qd2 * x103;
-            let x131 = (x1 * x10).value();
-            let cm25 = x131 + qd5 * (k5 * x7 - x105) - x130 - qd3 * x103 - qd4 * x127
-                - x129;
-            let x132 = qd1 * x8;
-            let x133 = qd4 * x2;
-            let x134 = qd5 * x10;
-            let cm26 = k0 * (x133 + x134 + x132);
-            let x135 = x62 - x74;
-            let x136 = x63 - x97;
-            let cm31 = x110 - qd5 * x136 + qd4 * x135 + x111;
-            let cm33 = k7 * (qd4 * x64) - qd5 * x102;
-            let cm32 = k28 * x124 + cm33;
-            let x137 = qd1 * x135;
-            let x138 = qd3 * x64;
-            let x139 = x11 + x93;
-            let x140 = qd2 * x64 + x138;
-            let cm34 = x128 - qd4 * x24 - qd5 * x139 + k7 * x140 + x137;
-            let x141 = qd1 * x136;
-            let x142 = qd2 * x102;
-            let x143 = qd3 * x102;
-            let cm35 = x131 - qd5 * x105 - x142 - x143 - qd4 * x139 - x141;
-            let x144 = x77 + x100;
-            let cm41 = -x116 - qd5 * x144 - qd2 * x119 - qd3 * x135 + x114;
-            let x145 = x80 + x104;
-            let cm42 = qd5 * x145 - x128 - k7 * x138 - x126 - x125;
-            let x146 = x11 - x93;
-            let cm43 = qd5 * x146 - x128 - k7 * x140 - x137;
+                    * (s2 * (k5 * x27 + k12 * x28 + k14 * x7)
+                        - c2 * (k12 * x27 + k14 * x6 + k5 * (x3 - x28))) + qd4 * x114
+                + qd2 * x108 + qd3 * x112 + x116;
+            let cm16 = -k0 * (qd2 * x8 - qd4 * x77 + qd3 * x8 + qd5 * x100);
+            let x118 = x33 - x72;
+            let x119 = x20 + x95;
+            let cm21 = k31 * x109 - x105 - qd5 * x119 + qd4 * x118;
+            let x120 = qd3 * x44;
+            let x121 = qd4 * x78;
+            let x122 = qd5 * x102;
+            let cm22 = -k27 * x120 - x122 + x121;
+            let x123 = qd2 * x44;
+            let cm23 = -x122 - k27 * (x120 + x123) + x121;
+            let x124 = qd1 * x118;
+            let x125 = qd2 * x78;
+            let x126 = x79 - x103;
+            let x127 = (x1 * x2).value();
+            let cm24 = x127 + qd4 * (k5 * x5 - x24) - qd5 * x126 + x125 + qd3 * x78
+                + x124;
+            let x128 = qd1 * x119;
+            let x129 = qd2 * x102;
+            let x130 = (x1 * x10).value();
+            let cm25 = x130 + qd5 * (k5 * x7 - x104) - x129 - qd3 * x102 - qd4 * x126
+                - x128;
+            let x131 = qd1 * x8;
+            let x132 = qd4 * x2;
+            let x133 = qd5 * x10;
+            let cm26 = k0 * (x132 + x133 + x131);
+            let x134 = x62 - x73;
+            let x135 = x63 - x96;
+            let cm31 = k31 * x109 - qd5 * x135 + qd4 * x134 + x110;
+            let cm33 = qd4 * x39 - qd5 * x101;
+            let cm32 = k27 * x123 + cm33;
+            let x136 = qd1 * x134;
+            let x137 = qd2 * x39;
+            let x138 = qd3 * x39;
+            let x139 = x11 + x92;
+            let cm34 = x127 - qd4 * x24 - qd5 * x139 + x137 + x138 + x136;
+            let x140 = qd1 * x135;
+            let x141 = qd2 * x101;
+            let x142 = qd3 * x101;
+            let cm35 = x130 - qd5 * x104 - x141 - x142 - qd4 * x139 - x140;
+            let x143 = x76 + x99;
+            let cm41 = -x115 - qd5 * x143 - qd2 * x118 - qd3 * x134 + x113;
+            let x144 = x79 + x103;
+            let cm42 = qd5 * x144 - x127 - x138 - x125 - x124;
+            let x145 = x11 - x92;
+            let cm43 = qd5 * x145 - x127 - x137 - x138 - x136;
             let cm44 = k6 * (qd5 * x22);
-            let cm54 = x1 * s5 - k6 * (qd4 * x22) - qd3 * x146 - qd2 * x145 + qd1 * x144;
+            let cm54 = x1 * s5 - k6 * (qd4 * x22) - qd3 * x145 - qd2 * x144 + qd1 * x143;
             let cm45 = -cm54;
-            let x147 = qd1 * x78;
-            let x148 = qd2 * x2;
-            let x149 = qd3 * x2;
-            let x150 = qd5 * s5;
-            let cm46 = -k0 * (x150 + x148 + x149 + x147);
-            let cm51 = x118 + qd4 * x144 + qd2 * x120 + qd3 * x136 - x117;
-            let cm52 = x143 - x131 + x130 - qd4 * x145 + x129;
-            let cm53 = x142 - x131 + x143 - qd4 * x146 + x141;
-            let x151 = qd4 * s5 - qd2 * x10 - qd3 * x10 + qd1 * x101;
-            let cm56 = k0 * x151;
-            let cm62 = -k0 * (-x133 - x134 + x132);
-            let cm64 = k0 * (x148 - x150 + x149 + x147);
-            let cm65 = -k0 * x151;
+            let x146 = qd1 * x77;
+            let x147 = qd2 * x2;
+            let x148 = qd3 * x2;
+            let x149 = qd5 * s5;
+            let cm46 = -k0 * (x149 + x147 + x148 + x146);
+            let cm51 = x117 + qd4 * x143 + qd2 * x119 + qd3 * x135 - x116;
+            let cm52 = x142 - x130 + x129 - qd4 * x144 + x128;
+            let cm53 = x141 - x130 + x142 - qd4 * x145 + x140;
+            let x150 = qd4 * s5 - qd2 * x10 - qd3 * x10 + qd1 * x100;
+            let cm56 = k0 * x150;
+            let cm62 = -k0 * (-x132 - x133 + x131);
+            let cm64 = k0 * (x147 - x149 + x148 + x146);
+            let cm65 = -k0 * x150;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -1234,7 +1229,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 162 additions, 206 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 162 additions, 204 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1269,39 +1264,39 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let qdd4: Value<Real, F> = Value(qdd[3]);
             let qdd5: Value<Real, F> = Value(qdd[4]);
             let qdd6: Value<Real, F> = Value(qdd[5]);
-            let k0: Value<Real, F> = Value::constant(0.4318);
-            let k1: Value<Real, F> = Value::constant(0.15005);
-            let k2: Value<Real, F> = Value::constant(9.81);
-            let k3: Value<Real, F> = Value::constant(0.0203);
-            let k4: Value<Real, F> = Value::constant(0.00064216);
-            let k5: Value<Real, F> = Value::constant(0.00024216);
-            let k6: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k7: Value<Real, F> = Value::constant(0.00004);
-            let k8: Value<Real, F> = Value::constant(0.0004);
-            let k9: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k10: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k11: Value<Real, F> = Value::constant(0.0013);
-            let k12: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k13: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k14: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k15: Value<Real, F> = Value::constant(0.0047376);
-            let k16: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k17: Value<Real, F> = Value::constant(0.011273199);
-            let k18: Value<Real, F> = Value::constant(0.0012435839999999998);
-            let k19: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k20: Value<Real, F> = Value::constant(0.00005846399999999999);
-            let k21: Value<Real, F> = Value::constant(5.8018217679508);
-            let k22: Value<Real, F> = Value::constant(3.9375722542670006);
-            let k23: Value<Real, F> = Value::constant(25.9836065);
-            let k24: Value<Real, F> = Value::constant(1.2522219999999997);
-            let k25: Value<Real, F> = Value::constant(1.748114002);
-            let k26: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k27: Value<Real, F> = Value::constant(0.6903913435);
-            let k28: Value<Real, F> = Value::constant(0.023751);
-            let k29: Value<Real, F> = Value::constant(0.0070992);
-            let k30: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k31: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k32: Value<Real, F> = Value::constant(0.010956925);
+            let k0: Value<Real, F> = Value::constant(0.010956925);
+            let k1: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k2: Value<Real, F> = Value::constant(0.24892875);
+            let k3: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k4: Value<Real, F> = Value::constant(0.001243584);
+            let k5: Value<Real, F> = Value::constant(0.1134975369458128);
+            let k6: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k7: Value<Real, F> = Value::constant(0.00064216);
+            let k8: Value<Real, F> = Value::constant(0.00024216);
+            let k9: Value<Real, F> = Value::constant(0.00004);
+            let k10: Value<Real, F> = Value::constant(0.0004);
+            let k11: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k12: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k13: Value<Real, F> = Value::constant(0.0013);
+            let k14: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k15: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k16: Value<Real, F> = Value::constant(0.0047376);
+            let k17: Value<Real, F> = Value::constant(35.12630541871922);
+            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k19: Value<Real, F> = Value::constant(0.011273199);
+            let k20: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k21: Value<Real, F> = Value::constant(0.000058463999999999995);
+            let k22: Value<Real, F> = Value::constant(5.8018217679508);
+            let k23: Value<Real, F> = Value::constant(3.9375722542670006);
+            let k24: Value<Real, F> = Value::constant(25.9836065);
+            let k25: Value<Real, F> = Value::constant(1.2522219999999997);
+            let k26: Value<Real, F> = Value::constant(1.748114002);
+            let k27: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k28: Value<Real, F> = Value::constant(0.6903913435);
+            let k29: Value<Real, F> = Value::constant(0.023751);
+            let k30: Value<Real, F> = Value::constant(0.0070992);
+            let k31: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k32: Value<Real, F> = Value::constant(3.3499752040000006);
             let k33: Value<Real, F> = Value::constant(9.496868641825001);
             let k34: Value<Real, F> = Value::constant(4.072928847);
             let k35: Value<Real, F> = Value::constant(10.6197775);
@@ -1368,8 +1363,8 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x35 = x28 + x26;
             let x36 = x24 - x30;
             let x37 = x31 + x23;
-            let x38 = -k3 * x32 - k0 * x33 + x20;
-            let x39 = x15 + k0 * x37 - k3 * x36;
+            let x38 = -k3 * x32 - k4 * x33 + k5 * x20;
+            let x39 = k5 * x15 + k6 * x37 - k3 * x36;
             let x40 = c4 * x18 - x22 * s4;
             let x41 = x22 * c4 + s4 * x18;
             let x42 = qd4 + x19;
@@ -1389,40 +1384,39 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x56 = qdd6 + c5 * x44 - qd5 * x45 - s5 * x43;
             let x57 = x55 * (c6 * x45 - s6 * x47);
             let x58 = x55 * (c6 * x47 + s6 * x45);
-            let x59 = k4 * x51 + k5 * x48 + k6 * (s4 * x38 + c4 * x39)
-                - k7 * (c6 * x58 - s6 * x57);
-            let x60 = k8 * (x47 * x45) - k7 * x56;
-            let x61 = k5 * x50 - k4 * x49 - k7 * (s6 * x58 + c6 * x57)
-                + k6 * (s5 * (k3 * x34 - k0 * x35 + x21) + c5 * (c4 * x38 - s4 * x39));
+            let x59 = k7 * x51 + s4 * x38 + c4 * x39 + k8 * x48
+                - k9 * (c6 * x58 - s6 * x57);
+            let x60 = k10 * (x47 * x45) - k9 * x56;
+            let x61 = k8 * x50 - k7 * x49 + s5 * (k3 * x34 - k6 * x35 + k5 * x21)
+                + c5 * (c4 * x38 - s4 * x39) - k9 * (s6 * x58 + c6 * x57);
             let x62 = c5 * x52 - s5 * x53;
             let x63 = s5 * x52 + c5 * x53;
-            let x64 = k9 * x43 - k10 * (x42 * x41) + s5 * x60 + c5 * x59;
-            let x65 = k11 * (x42 * x40) - x61;
-            let x66 = k9 * (x40 * x41) + k10 * x44 - c5 * x60 + s5 * x59;
+            let x64 = k11 * x43 - k12 * (x42 * x41) + s5 * x60 + c5 * x59;
+            let x65 = k13 * (x42 * x40) - x61;
+            let x66 = k11 * (x40 * x41) + k12 * x44 - c5 * x60 + s5 * x59;
             let x67 = c4 * x62 - s4 * x54;
             let x68 = s4 * x62 + c4 * x54;
-            let x69 = k12 * x32 + k13 * x33 + k6 * x67;
-            let x70 = k12 * x34 - k13 * x35 - k6 * x63;
-            let x71 = k14 * x31 - k15 * (x27 - x28) + k13 * x15 + k16 * x23 - k17 * x36
-                + k18 * x68 + c4 * x64 + s4 * x65;
-            let x72 = k19 * x30 + k15 * x33 + k12 * x15 + k17 * x37 + k20 * x68 - x66;
-            let x73 = k16 * x29 - k14 * x25 + k17 * (x26 - x27) + k13 * x20
-                + k15 * (x30 + x24) - k12 * x21 + k20 * x63 - k18 * x67 + s4 * x64
-                - c4 * x65;
+            let x69 = k0 * x32 + k14 * x33 + k4 * x67;
+            let x70 = k0 * x34 - k14 * x35 - k6 * x63;
+            let x71 = k15 * x31 - k16 * (x27 - x28) + k17 * x15 + k18 * x23 - k19 * x36
+                + k6 * x68 + c4 * x64 + s4 * x65;
+            let x72 = k20 * x30 + x15 + k16 * x33 + k19 * x37 + k21 * x68 - x66;
+            let x73 = k18 * x29 - k15 * x25 + k19 * (x26 - x27) - x21 + k17 * x20
+                + k16 * (x30 + x24) + k3 * x63 - k6 * x67 + s4 * x64 - c4 * x65;
             let x74 = s3 * x69 - c3 * x70;
             let x75 = qd1.sign();
-            let tau1 = k21 * qd1 + k22 * qdd1 + k23 * x75 - k24 * (x75 * x75)
+            let tau1 = k22 * qd1 + k23 * qdd1 + k24 * x75 - k25 * (x75 * x75)
                 + s2
-                    * (k25 * x5 - k26 * x7 - k27 * x13 - k28 * (x10 - x11) + k29 * x14
-                        + k1 * x74 + s3 * x72 + c3 * x71)
+                    * (k26 * x5 - k27 * x7 - k28 * x13 - k29 * (x10 - x11) + k30 * x14
+                        + k31 * x74 + s3 * x72 + c3 * x71)
                 - c2
-                    * (k30 * x6 + k28 * (qdd2 - x12) - k27 * (x9 - x11) + k29 * (x5 + x7)
-                        + k31 * x37 - k32 * x36 + k18 * x68 + k1 * (s3 * x70 + c3 * x69)
+                    * (k32 * x6 + k29 * (qdd2 - x12) - k28 * (x9 - x11) + k30 * (x5 + x7)
+                        + k14 * x37 - k0 * x36 + k6 * x68 + k31 * (s3 * x70 + c3 * x69)
                         + c3 * x72 - s3 * x71);
             let x76 = qd2.sign();
             let tau2 = k33 * qd2 + k34 * qdd2 + k35 * x76 + k36 * (x76 * x76) + k37 * c2
-                - k38 * s2 - k27 * x3 - k28 * x4 + k26 * x12 - k29 * (x9 - x10)
-                - k0 * x74 - x73;
+                - k38 * s2 - k28 * x3 - k29 * x4 + k27 * x12 - k30 * (x9 - x10) - x74
+                - x73;
             let x77 = qd3.sign();
             let tau3 = k39 * qd3 + k40 * qdd3 + k41 * x77 + k42 * (x77 * x77) - x73;
             let x78 = qd4.sign();
@@ -1430,7 +1424,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x79 = qd5.sign();
             let tau5 = k47 * qd5 + k48 * qdd5 + k49 * x79 - k50 * (x79 * x79) - x61;
             let x80 = qd6.sign();
-            let tau6 = k51 * qd6 + k52 * qdd6 + k53 * x80 - k54 * (x80 * x80) + k7 * x56;
+            let tau6 = k51 * qd6 + k52 * qdd6 + k53 * x80 - k54 * (x80 * x80) + k9 * x56;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
@@ -1447,7 +1441,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 293 additions, 389 multiplications, 21 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 293 additions, 384 multiplications, 21 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1494,73 +1488,76 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k9: Value<Real, F> = Value::constant(0.00054162);
             let k10: Value<Real, F> = Value::constant(2.0);
             let k11: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k12: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k13: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k14: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k12: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k13: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k14: Value<Real, F> = Value::constant(0.1337440665);
             let k15: Value<Real, F> = Value::constant(0.022546398);
             let k16: Value<Real, F> = Value::constant(0.00040432);
             let k17: Value<Real, F> = Value::constant(0.0047376);
-            let k18: Value<Real, F> = Value::constant(0.15005);
-            let k19: Value<Real, F> = Value::constant(0.5);
-            let k20: Value<Real, F> = Value::constant(0.16255992275000003);
-            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k22: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k23: Value<Real, F> = Value::constant(0.8636);
-            let k24: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k25: Value<Real, F> = Value::constant(0.0141984);
-            let k26: Value<Real, F> = Value::constant(0.8009306010000002);
-            let k27: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k28: Value<Real, F> = Value::constant(3.9375722542670006);
-            let k29: Value<Real, F> = Value::constant(0.000000000001);
-            let k30: Value<Real, F> = Value::constant(0.0000000000039375722542670005);
-            let k31: Value<Real, F> = Value::constant(0.19079062612368);
-            let k32: Value<Real, F> = Value::constant(9.81);
-            let k33: Value<Real, F> = Value::constant(0.4318);
-            let k34: Value<Real, F> = Value::constant(0.0203);
+            let k18: Value<Real, F> = Value::constant(0.5);
+            let k19: Value<Real, F> = Value::constant(0.16255992275000003);
+            let k20: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k21: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k22: Value<Real, F> = Value::constant(5.755414861712763);
+            let k23: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k24: Value<Real, F> = Value::constant(0.0141984);
+            let k25: Value<Real, F> = Value::constant(0.8009306010000002);
+            let k26: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k27: Value<Real, F> = Value::constant(3.9375722542670006);
+            let k28: Value<Real, F> = Value::constant(0.000000000001);
+            let k29: Value<Real, F> = Value::constant(0.0000000000039375722542670005);
+            let k30: Value<Real, F> = Value::constant(0.19079062612368);
+            let k31: Value<Real, F> = Value::constant(0.02191385);
+            let k32: Value<Real, F> = Value::constant(0.24892875);
+            let k33: Value<Real, F> = Value::constant(0.010956925);
+            let k34: Value<Real, F> = Value::constant(0.1134975369458128);
             let k35: Value<Real, F> = Value::constant(0.00024216);
             let k36: Value<Real, F> = Value::constant(0.00004);
             let k37: Value<Real, F> = Value::constant(0.0004);
             let k38: Value<Real, F> = Value::constant(0.0015999999999999999);
             let k39: Value<Real, F> = Value::constant(0.0002999999999999999);
             let k40: Value<Real, F> = Value::constant(0.0013);
-            let k41: Value<Real, F> = Value::constant(0.011273199);
-            let k42: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k43: Value<Real, F> = Value::constant(5.8018217679508);
-            let k44: Value<Real, F> = Value::constant(25.9836065);
-            let k45: Value<Real, F> = Value::constant(1.2522219999999997);
-            let k46: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k47: Value<Real, F> = Value::constant(0.6903913435);
-            let k48: Value<Real, F> = Value::constant(0.023751);
-            let k49: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k50: Value<Real, F> = Value::constant(0.010956925);
-            let k51: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k52: Value<Real, F> = Value::constant(0.0004321439999999999);
-            let k53: Value<Real, F> = Value::constant(4.072928847);
-            let k54: Value<Real, F> = Value::constant(0.000000000004072928847);
-            let k55: Value<Real, F> = Value::constant(0.9355234024379999);
-            let k56: Value<Real, F> = Value::constant(0.000000000000935523402438);
-            let k57: Value<Real, F> = Value::constant(0.17134845165700002);
-            let k58: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
-            let k59: Value<Real, F> = Value::constant(0.19410450566800005);
-            let k60: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
-            let k61: Value<Real, F> = Value::constant(9.496868641825001);
-            let k62: Value<Real, F> = Value::constant(10.6197775);
-            let k63: Value<Real, F> = Value::constant(2.9649125000000005);
-            let k64: Value<Real, F> = Value::constant(37.2347379);
-            let k65: Value<Real, F> = Value::constant(1.024164);
-            let k66: Value<Real, F> = Value::constant(0.0070992);
-            let k67: Value<Real, F> = Value::constant(3.9804259903721997);
-            let k68: Value<Real, F> = Value::constant(6.364196549999999);
-            let k69: Value<Real, F> = Value::constant(0.7250350500000002);
-            let k70: Value<Real, F> = Value::constant(0.41164522969715195);
-            let k71: Value<Real, F> = Value::constant(1.06831142);
-            let k72: Value<Real, F> = Value::constant(0.21670373999999998);
-            let k73: Value<Real, F> = Value::constant(0.42728302093540005);
-            let k74: Value<Real, F> = Value::constant(0.85444524);
-            let k75: Value<Real, F> = Value::constant(0.18843826000000008);
-            let k76: Value<Real, F> = Value::constant(0.2158232532732);
-            let k77: Value<Real, F> = Value::constant(0.55443978);
-            let k78: Value<Real, F> = Value::constant(0.25076322000000006);
+            let k41: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k42: Value<Real, F> = Value::constant(0.001243584);
+            let k43: Value<Real, F> = Value::constant(35.12630541871922);
+            let k44: Value<Real, F> = Value::constant(0.011273199);
+            let k45: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k46: Value<Real, F> = Value::constant(0.000058463999999999995);
+            let k47: Value<Real, F> = Value::constant(5.8018217679508);
+            let k48: Value<Real, F> = Value::constant(25.9836065);
+            let k49: Value<Real, F> = Value::constant(1.2522219999999997);
+            let k50: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k51: Value<Real, F> = Value::constant(0.6903913435);
+            let k52: Value<Real, F> = Value::constant(0.023751);
+            let k53: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k54: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k55: Value<Real, F> = Value::constant(4.072928847);
+            let k56: Value<Real, F> = Value::constant(0.000000000004072928847);
+            let k57: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k58: Value<Real, F> = Value::constant(0.9355234024379999);
+            let k59: Value<Real, F> = Value::constant(0.000000000000935523402438);
+            let k60: Value<Real, F> = Value::constant(0.17134845165700002);
+            let k61: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
+            let k62: Value<Real, F> = Value::constant(0.19410450566800005);
+            let k63: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
+            let k64: Value<Real, F> = Value::constant(9.496868641825001);
+            let k65: Value<Real, F> = Value::constant(10.6197775);
+            let k66: Value<Real, F> = Value::constant(2.9649125000000005);
+            let k67: Value<Real, F> = Value::constant(37.2347379);
+            let k68: Value<Real, F> = Value::constant(1.024164);
+            let k69: Value<Real, F> = Value::constant(0.0070992);
+            let k70: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k71: Value<Real, F> = Value::constant(6.364196549999999);
+            let k72: Value<Real, F> = Value::constant(0.7250350500000002);
+            let k73: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k74: Value<Real, F> = Value::constant(1.06831142);
+            let k75: Value<Real, F> = Value::constant(0.21670373999999998);
+            let k76: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k77: Value<Real, F> = Value::constant(0.85444524);
+            let k78: Value<Real, F> = Value::constant(0.18843826000000008);
+            let k79: Value<Real, F> = Value::constant(0.2158232532732);
+            let k80: Value<Real, F> = Value::constant(0.55443978);
+            let k81: Value<Real, F> = Value::constant(0.25076322000000006);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -1588,7 +1585,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x18 = k8 * c5 + k9 + k6 * x8 + x17;
             let x19 = k2 * x2 + k10 * ((c4 * s4) * x16);
             let x20 = k11 * x1 + x10;
-            let x21 = k6 * x8 + k9 + (k8 * c5 - k11 * x1) - x17;
+            let x21 = k8 * c5 + k9 - k11 * x1 + k6 * x8 - x17;
             let x22 = k12 * x1 - k13;
             let x23 = k12 * c5 + k14;
             let x24 = k11 * c5 + k15 - k8 * x1 - k16 * x11;
@@ -1596,23 +1593,23 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x26 = c3 * x23 - s3 * x22;
             let x27 = s3 * x23 + c3 * x22;
             let x28 = c3 * x19 - s3 * x25;
-            let x29 = k18 * x26 + c3 * x25 + s3 * x19;
+            let x29 = x26 + c3 * x25 + s3 * x19;
             let x30 = c3 * c3 - s3 * s3;
             let x31 = c3 * s3;
-            let x32 = k19 * (x18 - x20) + k20;
-            let x33 = x20 + k21 + x18;
-            let x34 = x31 * x24 + k19 * (x30 * x33);
-            let x35 = k22 * x2 + x32 + x34;
-            let x36 = k22 * x2 - k23 * x27 + x32 - x34;
-            let x37 = x21 + k24 - k23 * x27;
-            let x38 = (c2 * s2) * (x30 * x24 + k25 + k23 * x26 - k10 * (x31 * x33)) + k26
-                - k19 * (x35 + x36 - (c2 * c2 - s2 * s2) * (x35 - k27 - x36));
-            let x39 = x38 - k28;
+            let x32 = k18 * (x18 - x20) + k19;
+            let x33 = x20 + k20 + x18;
+            let x34 = x31 * x24 + k18 * (x30 * x33);
+            let x35 = k21 * x2 + x32 + x34;
+            let x36 = k21 * x2 - k22 * x27 + x32 - x34;
+            let x37 = x21 + k23 - k22 * x27;
+            let x38 = (c2 * s2) * (x30 * x24 + k24 + k22 * x26 - k10 * (x31 * x33)) + k25
+                - k18 * (x35 + x36 - (c2 * c2 - s2 * s2) * (x35 - k26 - x36));
+            let x39 = x38 - k27;
             let pivot1 = -x39;
-            if !(pivot1.get() > (-k29 * x38 + k30).get()) {
+            if !(pivot1.get() > (-k28 * x38 + k29).get()) {
                 return ::core::option::Option::None;
             }
-            let x40 = x10 - k31;
+            let x40 = x10 - k30;
             let x41 = qd1 * s2;
             let x42 = qd1 * c2;
             let x43 = qd2 * x42;
@@ -1650,7 +1647,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x75 = qd4.sign();
             let x76 = qd5.sign();
             let x77 = qd6.sign();
-            let x78 = k23 * x44 - k18 * (x45 + x46);
+            let x78 = k31 * x44 - k13 * (x45 + x46);
             let x79 = k32 * s2 - k33 * (x47 + x46);
             let x80 = k32 * c2 + k33 * x48;
             let x81 = s3 * x80 + c3 * x79;
@@ -1659,20 +1656,19 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x84 = c3 * x44 + s3 * x43 + qd3 * x49;
             let x85 = x56 + x84;
             let x86 = x57 + x83;
-            let x87 = k33 * x55 - k34 * x58 + x81;
-            let x88 = x78 + k34 * x85 + k33 * x86;
+            let x87 = k1 * x55 - k2 * x58 + k34 * x81;
+            let x88 = k34 * x78 + k2 * x85 + k1 * x86;
             let x89 = qd4 * x61 - c4 * x83;
             let x90 = qd4 * x60 + s4 * x83;
             let x91 = qd5 * x64 - s5 * x84 - c5 * x89;
             let x92 = c5 * x84 + qd5 * x63 - s5 * x89;
             let x93 = x66 - x90;
             let x94 = x67 + x91;
-            let x95 = k0 * x67 + k35 * x91 + k12 * (s4 * x87 + c4 * x88)
+            let x95 = k0 * x67 + c4 * x88 + s4 * x87 + k35 * x91
                 - k36 * (c6 * x71 - s6 * x70);
             let x96 = k37 * (x65 * x63) + k36 * x92;
-            let x97 = k35 * x66 - k0 * x90 - k36 * (s6 * x71 + c6 * x70)
-                + k12
-                    * (s5 * (k34 * x55 - k33 * x59 + x82) + c5 * (c4 * x87 - s4 * x88));
+            let x97 = k35 * x66 - k0 * x90 + s5 * (k2 * x55 - k1 * x59 + k34 * x82)
+                + c5 * (c4 * x87 - s4 * x88) - k36 * (s6 * x71 + c6 * x70);
             let x98 = s5 * x68 + c5 * x93;
             let x99 = c5 * x68 - s5 * x93;
             let x100 = k38 * (x62 * x61) + k39 * x89 - s5 * x96 - c5 * x95;
@@ -1680,45 +1676,44 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x102 = k39 * (x60 * x61) - k38 * x84 - c5 * x96 + s5 * x95;
             let x103 = c4 * x98 + s4 * x94;
             let x104 = s4 * x98 - c4 * x94;
-            let x105 = k14 * x55 - k13 * x58 + k12 * x103;
-            let x106 = k13 * x55 - k14 * x59 - k12 * x99;
-            let x107 = k24 * x57 + k14 * x78 + k21 * x83 - k17 * (x53 - x54) + k41 * x85
+            let x105 = k41 * x55 - k33 * x58 + k42 * x103;
+            let x106 = k33 * x55 - k41 * x59 - k1 * x99;
+            let x107 = k23 * x57 + k43 * x78 + k20 * x83 - k17 * (x53 - x54) + k44 * x85
                 - k1 * x104 + s4 * x101 - c4 * x100;
-            let x108 = k17 * x55 - k42 * x56 - k13 * x78 - k41 * x86 + k2 * x104 + x102;
-            let x109 = k21 * x55 + k41 * (x52 - x53) + k17 * (x56 - x84) + k14 * x81
-                - k13 * x82 + k2 * x99 + k1 * x103 - s4 * x100 - c4 * x101;
+            let x108 = k17 * x55 - k45 * x56 - x78 - k44 * x86 + k46 * x104 + x102;
+            let x109 = k20 * x55 + k44 * (x52 - x53) + k17 * (x56 - x84) - x82
+                + k43 * x81 + k2 * x99 + k1 * x103 - c4 * x101 - s4 * x100;
             let x110 = c3 * x106 + s3 * x105;
-            let x111 = k43 * qd1 - tau1 + k44 * x72 - k45 * (x72 * x72)
+            let x111 = k47 * qd1 - tau1 + k48 * x72 - k49 * (x72 * x72)
                 + s2
-                    * (k46 * x43 + k25 * x44 - k47 * x48 - k48 * (x46 - x47) - k18 * x110
+                    * (k50 * x43 + k24 * x44 - k51 * x48 - k52 * (x46 - x47) - k53 * x110
                         - s3 * x108 + c3 * x107)
                 - c2
-                    * (k25 * x43 + k49 * x44 - k48 * x48 - k47 * (x45 - x47) + k50 * x85
-                        + k51 * x86 - k1 * x104 - k18 * (c3 * x105 - s3 * x106)
+                    * (k24 * x43 + k54 * x44 - k52 * x48 - k51 * (x45 - x47) + k33 * x85
+                        + k41 * x86 - k1 * x104 - k53 * (c3 * x105 - s3 * x106)
                         - c3 * x108 - s3 * x107);
-            let x112 = (-s2 * (k1 * x2 + k47 - k18 * x27 + x28) - c2 * (x29 + k48))
-                / pivot1;
-            let x113 = (s2 * (k18 * x27 - x28) - c2 * x29) / pivot1;
-            let x114 = (-s2 * (k52 * x15 - c3 * x12 - s3 * x13)
-                - c2 * (k1 * x1 - k52 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
-            let x115 = (s2 * (k2 * (s3 * x4) + k52 * x7 + c3 * x5)
-                - c2 * (k1 * x4 + k2 * (c3 * x4) + k52 * (c3 * x3 - s3 * s5) - s3 * x5))
+            let x112 = (-s2 * (k1 * x2 + k51 - x27 + x28) - c2 * (x29 + k52)) / pivot1;
+            let x113 = (s2 * (x27 - x28) - c2 * x29) / pivot1;
+            let x114 = (-s2 * (k12 * x15 - c3 * x12 - s3 * x13)
+                - c2 * (k1 * x1 - k12 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
+            let x115 = (s2 * (k2 * (s3 * x4) + k12 * x7 + c3 * x5)
+                - c2 * (k1 * x4 + k2 * (c3 * x4) + k12 * (c3 * x3 - s3 * s5) - s3 * x5))
                 / pivot1;
             let x116 = (-k36 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
                 / pivot1;
             let x117 = x39 * x112;
-            let pivot2 = x37 + k53 + x112 * x117;
-            if !(pivot2.get() > (k29 * x37 + k54).get()) {
+            let pivot2 = x37 + k55 + x112 * x117;
+            if !(pivot2.get() > (k28 * x37 + k56).get()) {
                 return ::core::option::Option::None;
             }
-            let x118 = (x21 + k24 - k33 * x27 + x113 * x117) / pivot2;
+            let x118 = (x21 + k23 - k57 * x27 + x113 * x117) / pivot2;
             let x119 = (k1 * x15 - x14 + x114 * x117) / pivot2;
             let x120 = (x6 - k1 * x7 + x115 * x117) / pivot2;
             let x121 = (k36 * x2 + x116 * x117) / pivot2;
             let x122 = x39 * x113;
             let x123 = pivot2 * x118;
-            let pivot3 = x21 + k55 + x113 * x122 - x118 * x123;
-            if !(pivot3.get() > (k29 * x21 + k56).get()) {
+            let pivot3 = x21 + k58 + x113 * x122 - x118 * x123;
+            if !(pivot3.get() > (k28 * x21 + k59).get()) {
                 return ::core::option::Option::None;
             }
             let x124 = (x114 * x122 - x14 - x119 * x123) / pivot3;
@@ -1729,7 +1724,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x129 = pivot3 * x124;
             let x130 = x40 - x114 * x127 + x119 * x128 + x124 * x129;
             let pivot4 = -x130;
-            if !(pivot4.get() > (-k29 * x40).get()) {
+            if !(pivot4.get() > (-k28 * x40).get()) {
                 return ::core::option::Option::None;
             }
             let x131 = (x115 * x127 - x120 * x128 - x125 * x129) / pivot4;
@@ -1738,26 +1733,25 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x134 = pivot2 * x120;
             let x135 = pivot3 * x125;
             let x136 = x130 * x131;
-            let pivot5 = x115 * x133 + k57 - x120 * x134 - x125 * x135 + x131 * x136;
-            if !(pivot5.get() > k58.get()) {
+            let pivot5 = x115 * x133 + k60 - x120 * x134 - x125 * x135 + x131 * x136;
+            if !(pivot5.get() > k61.get()) {
                 return ::core::option::Option::None;
             }
             let x137 = (x116 * x133 - x121 * x134 - x126 * x135 + x132 * x136) / pivot5;
-            let pivot6 = x116 * (x39 * x116) + k59 - x121 * (pivot2 * x121)
+            let pivot6 = x116 * (x39 * x116) + k62 - x121 * (pivot2 * x121)
                 - x126 * (pivot3 * x126) + x132 * (x130 * x132) - x137 * (pivot5 * x137);
-            if !(pivot6.get() > k60.get()) {
+            if !(pivot6.get() > k63.get()) {
                 return ::core::option::Option::None;
             }
-            let x138 = k61 * qd2 - tau2 + k62 * x73 + k63 * (x73 * x73) + k64 * c2
-                - k65 * s2 + k27 * x48 - k66 * (x45 - x46) + k33 * x110 - x109
-                - x112 * x111;
-            let x139 = k67 * qd3 - tau3 + k68 * x74 + k69 * (x74 * x74) - x109
+            let x138 = k64 * qd2 - tau2 + k65 * x73 + k66 * (x73 * x73) + k67 * c2
+                - k68 * s2 + k26 * x48 - k69 * (x45 - x46) + x110 - x109 - x112 * x111;
+            let x139 = k70 * qd3 - tau3 + k71 * x74 + k72 * (x74 * x74) - x109
                 - x113 * x111 - x138 * x118;
-            let x140 = k70 * qd4 - tau4 + k71 * x75 - k72 * (x75 * x75) + x102
+            let x140 = k73 * qd4 - tau4 + k74 * x75 - k75 * (x75 * x75) + x102
                 - x114 * x111 - x138 * x119 - x139 * x124;
-            let x141 = k73 * qd5 - tau5 + k74 * x76 - k75 * (x76 * x76) - x97
+            let x141 = k76 * qd5 - tau5 + k77 * x76 - k78 * (x76 * x76) - x97
                 - x115 * x111 - x138 * x120 - x139 * x125 - x140 * x131;
-            let qdd6 = (tau6 - k76 * qd6 - k77 * x77 + k78 * (x77 * x77) + k36 * x92
+            let qdd6 = (tau6 - k79 * qd6 - k80 * x77 + k81 * (x77 * x77) + k36 * x92
                 + x116 * x111 + x138 * x121 + x139 * x126 + x140 * x132 + x141 * x137)
                 / pivot6;
             let qdd5 = (-x141) / pivot5 - x137 * qdd6;
@@ -2131,7 +2125,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             ],
         )
     }
-    /// Straight-line code: 652 additions, 937 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 648 additions, 907 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2174,65 +2168,81 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let qdd4: Value<Real, F> = Value(qdd[3]);
             let qdd5: Value<Real, F> = Value(qdd[4]);
             let qdd6: Value<Real, F> = Value(qdd[5]);
-            let k0: Value<Real, F> = Value::constant(0.4318);
-            let k1: Value<Real, F> = Value::constant(0.15005);
-            let k2: Value<Real, F> = Value::constant(9.81);
-            let k3: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k0: Value<Real, F> = Value::constant(0.010956925);
+            let k1: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k2: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k3: Value<Real, F> = Value::constant(0.0004321439999999999);
             let k4: Value<Real, F> = Value::constant(0.0012435839999999998);
-            let k5: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k6: Value<Real, F> = Value::constant(0.00064216);
-            let k7: Value<Real, F> = Value::constant(0.00024216);
-            let k8: Value<Real, F> = Value::constant(0.00004);
-            let k9: Value<Real, F> = Value::constant(0.0004);
-            let k10: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k11: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k12: Value<Real, F> = Value::constant(0.0013);
-            let k13: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k14: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k15: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k16: Value<Real, F> = Value::constant(0.0047376);
-            let k17: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k18: Value<Real, F> = Value::constant(0.011273199);
-            let k19: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k20: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k21: Value<Real, F> = Value::constant(0.050749999999999997);
-            let k22: Value<Real, F> = Value::constant(1.7826600000000004);
-            let k23: Value<Real, F> = Value::constant(0.0094752);
-            let k24: Value<Real, F> = Value::constant(0.8636);
-            let k25: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k26: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k27: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k28: Value<Real, F> = Value::constant(0.010956925);
-            let k29: Value<Real, F> = Value::constant(0.0203);
-            let k30: Value<Real, F> = Value::constant(1.748114002);
-            let k31: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k32: Value<Real, F> = Value::constant(0.6903913435);
-            let k33: Value<Real, F> = Value::constant(0.023751);
-            let k34: Value<Real, F> = Value::constant(0.0070992);
-            let k35: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k36: Value<Real, F> = Value::constant(0.047502);
-            let k37: Value<Real, F> = Value::constant(1.380782687);
-            let k38: Value<Real, F> = Value::constant(0.045092796);
-            let k39: Value<Real, F> = Value::constant(1.024164);
-            let k40: Value<Real, F> = Value::constant(37.2347379);
-            let k41: Value<Real, F> = Value::constant(0.0283968);
-            let k42: Value<Real, F> = Value::constant(0.3001);
-            let k43: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k44: Value<Real, F> = Value::constant(0.0141984);
-            let k45: Value<Real, F> = Value::constant(5.8018217679508);
-            let k46: Value<Real, F> = Value::constant(0.022546398);
-            let k47: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k48: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k49: Value<Real, F> = Value::constant(0.02191385);
-            let k50: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k51: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k52: Value<Real, F> = Value::constant(0.00044);
-            let k53: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k54: Value<Real, F> = Value::constant(9.496868641825001);
-            let k55: Value<Real, F> = Value::constant(3.9804259903721997);
-            let k56: Value<Real, F> = Value::constant(0.41164522969715195);
-            let k57: Value<Real, F> = Value::constant(0.42728302093540005);
-            let k58: Value<Real, F> = Value::constant(0.2158232532732);
+            let k5: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k6: Value<Real, F> = Value::constant(0.001243584);
+            let k7: Value<Real, F> = Value::constant(0.1134975369458128);
+            let k8: Value<Real, F> = Value::constant(0.00005846399999999998);
+            let k9: Value<Real, F> = Value::constant(0.9999999999999999);
+            let k10: Value<Real, F> = Value::constant(0.00064216);
+            let k11: Value<Real, F> = Value::constant(0.00024216);
+            let k12: Value<Real, F> = Value::constant(0.00004);
+            let k13: Value<Real, F> = Value::constant(0.0004);
+            let k14: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k15: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k16: Value<Real, F> = Value::constant(0.0013);
+            let k17: Value<Real, F> = Value::constant(0.1337440665);
+            let k18: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k19: Value<Real, F> = Value::constant(0.0047376);
+            let k20: Value<Real, F> = Value::constant(35.12630541871922);
+            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k22: Value<Real, F> = Value::constant(0.011273199);
+            let k23: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k24: Value<Real, F> = Value::constant(0.000058463999999999995);
+            let k25: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k26: Value<Real, F> = Value::constant(0.007615037499999999);
+            let k27: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k28: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k29: Value<Real, F> = Value::constant(0.267488133);
+            let k30: Value<Real, F> = Value::constant(0.00380751875);
+            let k31: Value<Real, F> = Value::constant(7.391625615763547);
+            let k32: Value<Real, F> = Value::constant(0.0094752);
+            let k33: Value<Real, F> = Value::constant(0.24892875);
+            let k34: Value<Real, F> = Value::constant(0.02191385);
+            let k35: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k36: Value<Real, F> = Value::constant(0.047012505789717454);
+            let k37: Value<Real, F> = Value::constant(1.748114002);
+            let k38: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k39: Value<Real, F> = Value::constant(0.6903913435);
+            let k40: Value<Real, F> = Value::constant(0.023751);
+            let k41: Value<Real, F> = Value::constant(0.0070992);
+            let k42: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k43: Value<Real, F> = Value::constant(1.380782687);
+            let k44: Value<Real, F> = Value::constant(0.047502);
+            let k45: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k46: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k47: Value<Real, F> = Value::constant(0.00288);
+            let k48: Value<Real, F> = Value::constant(0.4318);
+            let k49: Value<Real, F> = Value::constant(0.15005);
+            let k50: Value<Real, F> = Value::constant(0.045092796);
+            let k51: Value<Real, F> = Value::constant(1.024164);
+            let k52: Value<Real, F> = Value::constant(37.2347379);
+            let k53: Value<Real, F> = Value::constant(0.0283968);
+            let k54: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k55: Value<Real, F> = Value::constant(8.81076388888889);
+            let k56: Value<Real, F> = Value::constant(309.4895833333334);
+            let k57: Value<Real, F> = Value::constant(0.0203);
+            let k58: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k59: Value<Real, F> = Value::constant(0.003231126518797751);
+            let k60: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k61: Value<Real, F> = Value::constant(0.0141984);
+            let k62: Value<Real, F> = Value::constant(5.8018217679508);
+            let k63: Value<Real, F> = Value::constant(0.022546398);
+            let k64: Value<Real, F> = Value::constant(0.6837699160000001);
+            let k65: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k66: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k67: Value<Real, F> = Value::constant(0.00044);
+            let k68: Value<Real, F> = Value::constant(0.00011692799999999999);
+            let k69: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k70: Value<Real, F> = Value::constant(9.496868641825001);
+            let k71: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k72: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k73: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k74: Value<Real, F> = Value::constant(0.2158232532732);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2259,8 +2269,8 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x17 = x7 + x9;
             let x18 = x11 - x12;
             let x19 = k0 * x16 - k1 * (x11 + x12);
-            let x20 = k2 * s2 + k1 * x6 - k0 * (x13 + x12);
-            let x21 = k2 * c2 - k1 * x5 + k0 * x15;
+            let x20 = k2 * s2 + k3 * x6 - k4 * (x13 + x12);
+            let x21 = k2 * c2 - k3 * x5 + k4 * x15;
             let x22 = c3 * x3 + s3 * x4;
             let x23 = c3 * x4 - s3 * x3;
             let x24 = c3 * x20 + s3 * x21;
@@ -2282,9 +2292,9 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x40 = x28 - x34;
             let x41 = x35 + x27;
             let x42 = x30 - x31;
-            let x43 = -k3 * x36 - k4 * x37 + k5 * x24;
-            let x44 = k3 * x38 - k4 * x39 + k5 * x25;
-            let x45 = k5 * x19 + k4 * x41 - k3 * x40;
+            let x43 = -k5 * x36 - k6 * x37 + x24;
+            let x44 = k5 * x38 - k4 * x39 + x25;
+            let x45 = k7 * x19 + k4 * x41 - k8 * x40;
             let x46 = x26 * s4;
             let x47 = x26 * c4;
             let x48 = c4 * x22 - x46;
@@ -2310,15 +2320,15 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x68 = x63 - x65;
             let x69 = x60 * x60 + x64;
             let x70 = x62 - x66;
-            let x71 = x67 + x61;
+            let x71 = x67 + k9 * x61;
             let x72 = x64 - x59 * x59;
             let x73 = c6 * x58 - s6 * x60;
             let x74 = c6 * x60 + s6 * x58;
             let x75 = qd6 + x59;
             let x76 = x75 * x73;
             let x77 = x75 * x74;
-            let x78 = k6 * x67 + k7 * x61 + x51 - k8 * (c6 * x77 - s6 * x76);
-            let x79 = k9 * x66 - k8 * (qdd6 + x62);
+            let x78 = k10 * x67 + k11 * x61 + x51 - k12 * (c6 * x77 - s6 * x76);
+            let x79 = k13 * x66 - k12 * (qdd6 + x62);
             let x80 = c5 * x68;
             let x81 = s5 * x69;
             let x82 = s5 * x68;
@@ -2328,383 +2338,370 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x86 = s5 * x79;
             let x87 = s5 * x78;
             let x88 = c5 * x79;
-            let x89 = k10 * x53 - k11 * x57 + x86 + x85;
-            let x90 = k12 * x56 - k7 * x65 + k6 * x63 - s5 * x44
-                + k8 * (s6 * x77 + c6 * x76) - c5 * x50;
+            let x89 = k14 * x53 - k15 * x57 + x86 + x85;
+            let x90 = k16 * x56 - s5 * x44 - k11 * x65 + k10 * x63
+                + k12 * (s6 * x77 + c6 * x76) - c5 * x50;
             let x91 = c4 * x84;
             let x92 = s4 * x71;
-            let x93 = s4 * x84;
-            let x94 = c4 * x71;
-            let x95 = x94 + x93;
-            let x96 = c4 * x89;
-            let x97 = s4 * x90;
-            let x98 = k13 * x36 + k14 * x37 + k5 * (x91 - x92);
-            let x99 = k13 * x38 - k14 * x39 - k5 * (x83 + x82);
-            let x100 = k15 * x35 - k16 * (x31 - x32) + k14 * x19 + k17 * x27 - k18 * x40
-                + k4 * x95 + x97 + x96;
-            let x101 = k19 * x34 + k16 * x37 + k13 * x19 - k10 * (x48 * x49) + k18 * x41
-                - k11 * x55 + x88 + k3 * x95 - x87;
+            let x93 = s4 * x84 + c4 * x71;
+            let x94 = c4 * x89;
+            let x95 = s4 * x90;
+            let x96 = k1 * x36 + k17 * x37 + k3 * (x91 - x92);
+            let x97 = k1 * x38 - k17 * x39 - k3 * (x83 + x82);
+            let x98 = k18 * x35 - k19 * (x31 - x32) + k20 * x19 + k21 * x27 - k22 * x40
+                + k4 * x93 + x95 + x94;
+            let x99 = k23 * x34 + x19 + k19 * x37 - k14 * (x48 * x49) + k22 * x41
+                - k15 * x55 + x88 + k24 * x93 - x87;
+            let x100 = s3 * x97 + c3 * x96;
+            let x101 = s3 * x96 - c3 * x97;
             let x102 = c3 * x98;
             let x103 = s3 * x99;
             let x104 = s3 * x98;
             let x105 = c3 * x99;
-            let x106 = c3 * x100;
-            let x107 = s3 * x101;
-            let x108 = s3 * x100;
-            let x109 = c3 * x101;
-            let x110 = c4 * x23;
-            let x111 = qd4 * x110 + s4 * x28;
-            let x112 = s5 * x22;
-            let x113 = c5 * x110 - x112;
-            let x114 = c5 * x22;
-            let x115 = x114 + s5 * x110;
-            let x116 = x113 * x59 - x115 * x58;
-            let x117 = x111 - x116;
-            let x118 = s4 * x23;
-            let x119 = x118 * x60 + x113 * x58;
-            let x120 = k5 * (c5 * x117) - k20 * (s5 * x119);
-            let x121 = c4 * x28 - qd4 * x118;
-            let x122 = -s5 * x27 - qd5 * x115 + c5 * x121;
-            let x123 = x60 * x115 - x118 * x59;
-            let x124 = x122 - x123;
-            let x125 = c4 * x120 - k5 * (s4 * x124);
-            let x126 = k21 * x33 - k14 * x42 - x125;
-            let x127 = s3 * x126;
-            let x128 = k20 * (c5 * x119) + k5 * (s5 * x117);
-            let x129 = k22 * x33 + k13 * x42 + x128;
-            let x130 = c3 * x129;
-            let x131 = x127 - x130;
-            let x132 = k5 * (c4 * x124) + s4 * x120;
-            let x133 = k23 * x33 - k15 * x34 + k17 * x28 + k18 * x41;
-            let x134 = k10 * x121 - k11 * (x52 * x118 - x22 * x49);
-            let x135 = k4 * x40 + k3 * x41;
-            let x136 = k4 * x17 + x135;
-            let x137 = k2 * c2 - k1 * x5 + k24 * x14;
-            let x138 = k2 * s2 + k1 * x6 + k0 * x18;
-            let x139 = c3 * x137 - s3 * x138;
-            let x140 = k25 * x33 - k4 * x42;
-            let x141 = x140 + k5 * x139;
-            let x142 = k7 * x122 - k6 * x123;
-            let x143 = x75 * (c6 * x118 + s6 * x113) - x115 * x74;
-            let x144 = x75 * (c6 * x113 - s6 * x118) - x115 * x73;
-            let x145 = c6 * x143 - s6 * x144;
-            let x146 = s4 * x141 + c4 * x136 + x142 - k8 * x145;
-            let x147 = c5 * x27 + qd5 * x113 + s5 * x121;
-            let x148 = k9 * (x60 * x113 + x118 * x58) + k8 * x147;
-            let x149 = s5 * x148;
-            let x150 = x134 + x149 + c5 * x146;
-            let x151 = x52 * x110 - x22 * x48;
-            let x152 = s3 * x137 + c3 * x138;
-            let x153 = k26 * x33 + k3 * x42;
-            let x154 = k6 * x111 - k7 * x116;
-            let x155 = s6 * x143 + c6 * x144;
-            let x156 = -s5 * (x153 + k5 * x152) - x154 + c5 * (c4 * x141 - s4 * x136)
-                - k8 * x155;
-            let dtau_dq52 = -x156;
-            let x157 = k12 * x151 - x156;
-            let x158 = k27 * x17 + x133 + k0 * x132 + s4 * x157 + c4 * x150;
-            let x159 = k19 * x35 + k16 * x42 + k18 * x40;
-            let x160 = k11 * x27 - k10 * (x110 * x49 + x118 * x48);
-            let x161 = c5 * x148;
-            let x162 = x160 + x161 - s5 * x146;
-            let dtau_dq42 = -x162;
-            let x163 = k28 * x17 + x159 + k29 * x132 + x162;
-            let x164 = k27 * x40 + k28 * x41 + k0 * x132;
-            let x165 = c3 * x126;
-            let x166 = s3 * x129;
+            let x106 = c4 * x23;
+            let x107 = qd4 * x106 + s4 * x28;
+            let x108 = s5 * x22;
+            let x109 = c5 * x106 - x108;
+            let x110 = c5 * x22;
+            let x111 = x110 + s5 * x106;
+            let x112 = x109 * x59 - x111 * x58;
+            let x113 = x107 - x112;
+            let x114 = s4 * x23;
+            let x115 = x114 * x60 + x109 * x58;
+            let x116 = k4 * (c5 * x113) - k25 * (s5 * x115);
+            let x117 = c4 * x28 - qd4 * x114;
+            let x118 = -s5 * x27 - qd5 * x111 + c5 * x117;
+            let x119 = x60 * x111 - x114 * x59;
+            let x120 = x118 - x119;
+            let x121 = c4 * x116 - k4 * (s4 * x120);
+            let x122 = k26 * x33 - k17 * x42 - k27 * x121;
+            let x123 = k28 * (c5 * x115) + k5 * (s5 * x113);
+            let x124 = k29 * x33 + k30 * x42 + k31 * x123;
+            let x125 = s3 * x122 - c3 * x124;
+            let x126 = k4 * (c4 * x120) + s4 * x116;
+            let x127 = k32 * x33 - k18 * x34 + k21 * x28 + k22 * x41;
+            let x128 = k14 * x117 - k15 * (x52 * x114 - x22 * x49);
+            let x129 = k4 * x40 + k8 * x41;
+            let x130 = k4 * x17 + x129;
+            let x131 = k33 * c2 - k1 * x5 + k34 * x14;
+            let x132 = k33 * s2 + k1 * x6 + k0 * x18;
+            let x133 = c3 * x131 - s3 * x132;
+            let x134 = k28 * x33 - k4 * x42;
+            let x135 = x134 + k7 * x133;
+            let x136 = k11 * x118 - k10 * x119;
+            let x137 = x75 * (c6 * x114 + s6 * x109) - x111 * x74;
+            let x138 = x75 * (c6 * x109 - s6 * x114) - x111 * x73;
+            let x139 = c6 * x137 - s6 * x138;
+            let x140 = s4 * x135 + c4 * x130 + x136 - k12 * x139;
+            let x141 = c5 * x27 + qd5 * x109 + s5 * x117;
+            let x142 = k13 * (x60 * x109 + x114 * x58) + k12 * x141;
+            let x143 = s5 * x142;
+            let x144 = x128 + x143 + c5 * x140;
+            let x145 = x52 * x106 - x22 * x48;
+            let x146 = s3 * x131 + c3 * x132;
+            let x147 = k25 * x33 + k5 * x42;
+            let x148 = k10 * x107 - k11 * x112;
+            let x149 = s6 * x137 + c6 * x138;
+            let x150 = -s5 * (x147 + k7 * x146) - x148 + c5 * (c4 * x135 - s4 * x130)
+                - k12 * x149;
+            let dtau_dq52 = -x150;
+            let x151 = k16 * x145 - x150;
+            let x152 = k35 * x17 + x127 + x126 + s4 * x151 + c4 * x144;
+            let x153 = k23 * x35 + k19 * x42 + k22 * x40;
+            let x154 = k15 * x27 - k14 * (x106 * x49 + x114 * x48);
+            let x155 = c5 * x142;
+            let x156 = x154 + x155 - s5 * x140;
+            let dtau_dq42 = -x156;
+            let x157 = k0 * x17 + x153 + k36 * x126 + x156;
+            let x158 = k35 * x40 + k0 * x41 + x126;
+            let x159 = c3 * x122;
+            let x160 = s3 * x124;
             let dtau_dq12 = c2
-                * (k30 * x7 - k31 * x9 - k32 * x15 - k33 * (x12 - x13) + k34 * x16 + x107
-                    + k1 * (x104 - x105) + x106)
+                * (k37 * x7 - k38 * x9 - k39 * x15 - k40 * (x12 - x13) + k41 * x16 + x101
+                    + x103 + x102)
                 + s2
-                    * (k35 * x8 + k33 * (qdd2 - x14) - k32 * (x11 - x13) + k34 * x17
-                        + k27 * x41 - k28 * x40 + k4 * x95 + x109 + k1 * (x103 + x102)
-                        - x108)
+                    * (k42 * x8 + k40 * (qdd2 - x14) - k39 * (x11 - x13) + k41 * x17
+                        + k35 * x41 - k0 * x40 + k4 * x93 + x100 + x105 - x104)
+                - c2
+                    * (k42 * x7 - k43 * x14 + k40 * x18 - k41 * x16 + x158 - x160 - x159
+                        + c3 * x157 - s3 * x152)
                 - s2
-                    * (k30 * x8 - k36 * x14 + k31 * x10 - k32 * x18 - k34 * x17
-                        + k1 * x131 - s3 * x163 - c3 * x158)
-                - c2
-                    * (k35 * x7 - k37 * x14 + k33 * x18 - k34 * x16 + x164 + c3 * x163
-                        - k1 * (x166 + x165) - s3 * x158);
-            let x167 = x103 + x130 + x102 - x127;
-            let x168 = x140 + k5 * x25;
-            let x169 = c4 * x135 + s4 * x168 + x142 - k8 * x145;
-            let x170 = x134 + x149 + c5 * x169;
-            let dtau_dq53 = s5 * (x153 + k5 * x24) + x154 - c5 * (c4 * x168 - s4 * x135)
-                + k8 * x155;
-            let x171 = k12 * x151 + dtau_dq53;
-            let x172 = x133 + k0 * x132 + s4 * x171 + c4 * x170;
-            let x173 = x160 + x161 - s5 * x169;
-            let dtau_dq43 = -x173;
-            let x174 = x159 + k29 * x132 + x173;
+                    * (k37 * x8 - k44 * x14 + k38 * x10 - k39 * x18 - k41 * x17 + x125
+                        - s3 * x157 - c3 * x152);
+            let x161 = x100 - x125;
+            let x162 = x25 + x134;
+            let x163 = s4 * x162 + c4 * x129 + x136 - k12 * x139;
+            let x164 = x128 + x143 + c5 * x163;
+            let dtau_dq53 = s5 * (x24 + x147) + x148 - c5 * (c4 * x162 - s4 * x129)
+                + k12 * x149;
+            let x165 = k16 * x145 + dtau_dq53;
+            let x166 = x127 + x126 + s4 * x165 + c4 * x164;
+            let x167 = x154 + x155 - s5 * x163;
+            let dtau_dq43 = -x167;
+            let x168 = x153 + k36 * x126 + x167;
             let dtau_dq13 = c2
-                * (x107 - x164 + x106 - c3 * x174 + k1 * (x166 - x105 + x104 + x165)
-                    + s3 * x172)
-                - s2 * (x108 - x109 - s3 * x174 - k1 * x167 - c3 * x172);
-            let x175 = c5 * x49;
-            let x176 = s5 * x49;
-            let x177 = x175 * x59 - x176 * x58;
-            let x178 = x53 + x177;
-            let x179 = x175 * x58 - x48 * x60;
-            let x180 = k20 * (s5 * x179) + k5 * (c5 * x178);
-            let x181 = c5 * x54 - qd5 * x176;
-            let x182 = x60 * x176 + x48 * x59;
-            let x183 = x181 - x182;
-            let x184 = c4 * x180 - k5 * (x94 - s4 * x183 + x93);
-            let x185 = k5 * (s5 * x178) - k20 * (c5 * x179);
-            let x186 = c3 * x185 + s3 * x184;
-            let x187 = s4 * x180 + k5 * (-x92 - c4 * x183 + x91);
-            let x188 = x75 * (c6 * x48 - s6 * x175) + x176 * x74;
-            let x189 = x75 * (s6 * x48 + c6 * x175) - x176 * x73;
-            let x190 = k6 * x182 - k7 * x181 + x50 - k8 * (c6 * x188 + s6 * x189);
-            let x191 = qd5 * x175 + s5 * x54;
-            let dtau_dq64 = k8 * x191;
-            let x192 = k9 * (x60 * x175 - x48 * x58) + k8 * x191;
-            let x193 = k11 * x56 + k10 * x54 + s5 * x192 - c5 * x190;
-            let dtau_dq54 = k6 * x53 + k7 * x177 + c5 * x51
-                + k8 * (s6 * x188 - c6 * x189);
-            let x194 = k12 * x57 - dtau_dq54;
-            let x195 = s4 * x89 - c4 * x90 + s4 * x194 - k0 * x187 + c4 * x193;
-            let dtau_dq44 = k10 * (x48 * x48 - x49 * x49) + c5 * x192 + s5 * x190;
-            let x196 = k29 * x187 - dtau_dq44;
-            let dtau_dq14 = s2 * (k1 * x186 + s3 * x196 - c3 * x195)
-                - c2
-                    * (k0 * x187 + k1 * (c3 * x184 - s3 * x185) + c3 * x196 + s3 * x195);
-            let x197 = k20 * (s5 * x65) + k5 * (x83 - c5 * x72 + x82);
-            let x198 = k5 * (s4 * x70) + c4 * x197;
-            let x199 = k20 * (c5 * x65) + k5 * (s5 * x72 - x81 + x80);
-            let x200 = s3 * x198 - c3 * x199;
-            let x201 = k5 * (c4 * x70) - s4 * x197;
-            let x202 = x75 * (s6 * x59) - x58 * x74;
-            let x203 = x75 * (c6 * x59) - x58 * x73;
-            let x204 = k7 * x62 - k6 * x66 - k8 * (c6 * x202 - s6 * x203);
-            let x205 = k9 * x67 + k8 * x61;
-            let x206 = -s5 * x205 - x88 + x87 - c5 * x204;
-            let x207 = c5 * x44 - k7 * x72 - s5 * x50 - k8 * (s6 * x202 + c6 * x203);
-            let dtau_dq55 = -x207;
-            let x208 = k0 * x201 - s4 * x207 - c4 * x206;
-            let dtau_dq45 = x86 - c5 * x205 + x85 + s5 * x204;
-            let x209 = k29 * x201 - dtau_dq45;
-            let dtau_dq15 = -s2 * (k1 * x200 - s3 * x209 - c3 * x208)
-                - c2
-                    * (k0 * x201 + c3 * x209 - k1 * (s3 * x199 + c3 * x198) - s3 * x208);
-            let x210 = k0 * x125 - k29 * x128;
-            let x211 = k38 * x33 - k17 * x42 - k16 * (x27 - x35);
-            let x212 = k14 * x139 + k13 * x152 + x211 - x210 - c4 * x157 + s4 * x150;
-            let dtau_dq32 = -x212;
-            let dtau_dq22 = -k39 * c2 - k40 * s2 + k33 * x5 - k32 * x6 - k41 * x14
-                - k31 * x18 + k0 * x131 - x212;
-            let x213 = k13 * x24 + k14 * x25 + x211 - x210 - c4 * x171 + s4 * x170;
-            let dtau_dq33 = -x213;
-            let dtau_dq23 = -k0 * x167 - x213;
-            let x214 = k29 * x185 + x97 + x96 + c4 * x194 - k0 * x184 - s4 * x193;
-            let dtau_dq34 = -x214;
-            let dtau_dq24 = -k0 * x186 - x214;
-            let x215 = k29 * x199 + c4 * x207 + k0 * x198 - s4 * x206;
-            let dtau_dq35 = -x215;
-            let dtau_dq25 = k0 * x200 - x215;
-            let dtau_dq62 = -k8 * x147;
-            let dtau_dq65 = -k8 * x61;
-            let x216 = c2 * c3 - s2 * s3;
-            let x217 = x216 * x23;
-            let x218 = c3 * s2 + c2 * s3;
-            let x219 = x218 * x23 + x216 * x22;
-            let x220 = qd2 * c2;
-            let x221 = qd2 * s2;
-            let x222 = c3 * x220 - s3 * x221 + qd3 * x216;
-            let x223 = c4 * x218;
-            let x224 = qd4 * x223 + s4 * x222;
-            let x225 = s5 * x216 + c5 * x223;
-            let x226 = c5 * x216 - s5 * x223;
-            let x227 = x225 * x59 + x226 * x58;
-            let x228 = x224 - x227;
-            let x229 = s4 * x218;
-            let x230 = x229 * x60 + x225 * x58;
-            let x231 = k5 * (c5 * x228) - k20 * (s5 * x230);
-            let x232 = c4 * x222 - qd4 * x229;
-            let x233 = c3 * x221 + s3 * x220 + qd3 * x218;
-            let x234 = qd5 * x226 - s5 * x233 + c5 * x232;
-            let x235 = x226 * x60 + x229 * x59;
-            let x236 = x234 + x235;
-            let x237 = c4 * x231 - k5 * (s4 * x236);
-            let x238 = k21 * x217 - k14 * x219 + x237;
-            let x239 = x218 * x22;
-            let x240 = k20 * (c5 * x230) + k5 * (s5 * x228);
-            let x241 = k13 * x219 - k22 * x239 - x240;
-            let x242 = s3 * x238 - c3 * x241;
-            let x243 = s2 * x4 + c2 * x3;
-            let x244 = c2 * x4;
-            let x245 = k5 * (c4 * x236) + s4 * x231;
-            let x246 = s2 * x3;
-            let x247 = k24 * x221 - k42 * (x244 + x246);
-            let x248 = x26 * x216;
-            let x249 = (x26 * x218).value();
-            let x250 = x249 + x233;
-            let x251 = x248 + x222;
-            let x252 = k5 * x247 + k3 * x250 + k4 * x251;
-            let x253 = k24 * (c3 * x244) - k0 * (s3 * x243);
-            let x254 = k25 * x217 - k4 * x219 + k5 * x253;
-            let x255 = (c6 * x229 + s6 * x225) * x75 + x226 * x74;
-            let x256 = (c6 * x225 - s6 * x229) * x75 + x226 * x73;
-            let x257 = k7 * x234 + c4 * x252 - s4 * x254 + k6 * x235
-                - k8 * (c6 * x255 - s6 * x256);
-            let x258 = c5 * x233 + qd5 * x225 + s5 * x232;
-            let x259 = k8 * x258 + k9 * (x225 * x60 + x229 * x58);
-            let x260 = k10 * x232 - k11 * (x229 * x52 + x216 * x49) + s5 * x259
-                + c5 * x257;
-            let x261 = k24 * (s3 * x244) + k0 * (c3 * x243);
-            let dtau_dqd51 = k6 * x224 - s5 * (k3 * x219 - k26 * x239 + k5 * x261)
-                - k7 * x227 + c5 * (c4 * x254 + s4 * x252)
-                + k8 * (s6 * x255 + c6 * x256);
-            let x262 = k12 * (x223 * x52 + x216 * x48) + dtau_dqd51;
-            let x263 = k23 * x217 - k15 * x248 - k17 * x222 - k14 * x247 - k18 * x250
-                - k0 * x245 - s4 * x262 - c4 * x260;
-            let x264 = k11 * x233 - k10 * (x223 * x49 + x229 * x48) + c5 * x259
-                - s5 * x257;
-            let dtau_dqd41 = -x264;
-            let x265 = k16 * x219 - k19 * x249 - k13 * x247 - k18 * x251 - k29 * x245
-                - x264;
+                * (x160 - x158 + x101 + x103 + x159 + x102 - c3 * x168 + s3 * x166)
+                - s2 * (x104 - x105 - s3 * x168 - x161 - c3 * x166);
+            let x169 = c5 * x49;
+            let x170 = s5 * x49;
+            let x171 = x169 * x59 - x170 * x58;
+            let x172 = x53 + x171;
+            let x173 = x169 * x58 - x48 * x60;
+            let x174 = k45 * (s5 * x173) + k46 * (c5 * x172);
+            let x175 = c5 * x54 - qd5 * x170;
+            let x176 = x60 * x170 + x48 * x59;
+            let x177 = x175 - x176;
+            let x178 = c4 * x174 - k47 * (x93 - s4 * x177);
+            let x179 = k46 * (s5 * x172) - k45 * (c5 * x173);
+            let x180 = c3 * x179 + s3 * x178;
+            let x181 = k48 * (s4 * x174) + k4 * (x91 - c4 * x177 - x92);
+            let x182 = x75 * (c6 * x48 - s6 * x169) + x170 * x74;
+            let x183 = x75 * (s6 * x48 + c6 * x169) - x170 * x73;
+            let x184 = k10 * x176 - k11 * x175 + x50 - k12 * (c6 * x182 + s6 * x183);
+            let x185 = qd5 * x169 + s5 * x54;
+            let dtau_dq64 = k12 * x185;
+            let x186 = k13 * (x60 * x169 - x48 * x58) + k12 * x185;
+            let x187 = k15 * x56 + k14 * x54 + s5 * x186 - c5 * x184;
+            let dtau_dq54 = k10 * x53 + k11 * x171 + c5 * x51
+                + k12 * (s6 * x182 - c6 * x183);
+            let x188 = k16 * x57 - dtau_dq54;
+            let x189 = s4 * x89 - c4 * x90 + s4 * x188 - x181 + c4 * x187;
+            let dtau_dq44 = k14 * (x48 * x48 - x49 * x49) + c5 * x186 + s5 * x184;
+            let x190 = k36 * x181 - dtau_dq44;
+            let dtau_dq14 = s2 * (k49 * x180 + s3 * x190 - c3 * x189)
+                - c2 * (x181 + k49 * (c3 * x178 - s3 * x179) + c3 * x190 + s3 * x189);
+            let x191 = k45 * (s5 * x65) + k46 * (x83 - c5 * x72 + x82);
+            let x192 = k47 * (s4 * x70) + c4 * x191;
+            let x193 = k45 * (c5 * x65) + k46 * (s5 * x72 - x81 + x80);
+            let x194 = s3 * x192 - c3 * x193;
+            let x195 = k4 * (c4 * x70) - k48 * (s4 * x191);
+            let x196 = x75 * (s6 * x59) - x58 * x74;
+            let x197 = x75 * (c6 * x59) - x58 * x73;
+            let x198 = k11 * x62 - k10 * x66 - k12 * (c6 * x196 - s6 * x197);
+            let x199 = k13 * x67 + k12 * x61;
+            let x200 = -s5 * x199 - x88 + x87 - c5 * x198;
+            let x201 = c5 * x44 - k11 * x72 - s5 * x50 - k12 * (s6 * x196 + c6 * x197);
+            let dtau_dq55 = -x201;
+            let x202 = x195 - s4 * x201 - c4 * x200;
+            let dtau_dq45 = x86 - c5 * x199 + x85 + s5 * x198;
+            let x203 = k36 * x195 - dtau_dq45;
+            let dtau_dq15 = -s2 * (k49 * x194 - c3 * x202 - s3 * x203)
+                - c2 * (x195 - k49 * (s3 * x193 + c3 * x192) + c3 * x203 - s3 * x202);
+            let x204 = x121 - x123;
+            let x205 = k50 * x33 - k21 * x42 - k19 * (x27 - x35);
+            let x206 = x146 + k20 * x133 + x205 - x204 - c4 * x151 + s4 * x144;
+            let dtau_dq32 = -x206;
+            let dtau_dq22 = -k51 * c2 - k52 * s2 + k40 * x5 - k39 * x6 - k53 * x14
+                - k38 * x18 - x206 + k54 * x125;
+            let x207 = k55 * x24 + k56 * x25 + x205 - x204 - c4 * x165 + s4 * x164;
+            let dtau_dq33 = -x207;
+            let dtau_dq23 = -x207 - k54 * x161;
+            let x208 = k57 * x179 + x95 + x94 + c4 * x188 - k48 * x178 - s4 * x187;
+            let dtau_dq34 = -x208;
+            let dtau_dq24 = -k48 * x180 - x208;
+            let x209 = k57 * x193 + c4 * x201 + k48 * x192 - s4 * x200;
+            let dtau_dq35 = -x209;
+            let dtau_dq25 = k48 * x194 - x209;
+            let dtau_dq62 = -k12 * x141;
+            let dtau_dq65 = -k12 * x61;
+            let x210 = c2 * c3 - s2 * s3;
+            let x211 = x210 * x23;
+            let x212 = c3 * s2 + c2 * s3;
+            let x213 = x212 * x23 + x210 * x22;
+            let x214 = qd2 * c2;
+            let x215 = qd2 * s2;
+            let x216 = c3 * x214 - s3 * x215 + qd3 * x210;
+            let x217 = c4 * x212;
+            let x218 = qd4 * x217 + s4 * x216;
+            let x219 = s5 * x210 + c5 * x217;
+            let x220 = c5 * x210 - s5 * x217;
+            let x221 = x219 * x59 + x220 * x58;
+            let x222 = x218 - x221;
+            let x223 = s4 * x212;
+            let x224 = x223 * x60 + x219 * x58;
+            let x225 = k4 * (c5 * x222) - k25 * (s5 * x224);
+            let x226 = c4 * x216 - qd4 * x223;
+            let x227 = c3 * x215 + s3 * x214 + qd3 * x212;
+            let x228 = qd5 * x220 - s5 * x227 + c5 * x226;
+            let x229 = x220 * x60 + x223 * x59;
+            let x230 = x228 + x229;
+            let x231 = c4 * x225 - k4 * (s4 * x230);
+            let x232 = k26 * x211 - k17 * x213 + k27 * x231;
+            let x233 = x212 * x22;
+            let x234 = k28 * (c5 * x224) + k5 * (s5 * x222);
+            let x235 = k30 * x213 - k29 * x233 - k31 * x234;
+            let x236 = s3 * x232 - c3 * x235;
+            let x237 = s2 * x4 + c2 * x3;
+            let x238 = c2 * x4;
+            let x239 = k4 * (c4 * x230) + s4 * x225;
+            let x240 = s2 * x3;
+            let x241 = k34 * x215 - k26 * (x238 + x240);
+            let x242 = x26 * x210;
+            let x243 = (x26 * x212).value();
+            let x244 = x243 + x227;
+            let x245 = x242 + x216;
+            let x246 = k7 * x241 + k5 * x244 + k4 * x245;
+            let x247 = k58 * (c3 * x238) - k35 * (s3 * x237);
+            let x248 = k28 * x211 - k4 * x213 + k59 * x247;
+            let x249 = (c6 * x223 + s6 * x219) * x75 + x220 * x74;
+            let x250 = (c6 * x219 - s6 * x223) * x75 + x220 * x73;
+            let x251 = k11 * x228 + c4 * x246 - s4 * x248 + k10 * x229
+                - k12 * (c6 * x249 - s6 * x250);
+            let x252 = c5 * x227 + qd5 * x219 + s5 * x226;
+            let x253 = k12 * x252 + k13 * (x219 * x60 + x223 * x58);
+            let x254 = k14 * x226 - k15 * (x223 * x52 + x210 * x49) + s5 * x253
+                + c5 * x251;
+            let x255 = k34 * (s3 * x238) + k0 * (c3 * x237);
+            let dtau_dqd51 = k10 * x218 - s5 * (k5 * x213 - k25 * x233 + k7 * x255)
+                - k11 * x221 + c5 * (c4 * x248 + s4 * x246)
+                + k12 * (s6 * x249 + c6 * x250);
+            let x256 = k16 * (x217 * x52 + x210 * x48) + dtau_dqd51;
+            let x257 = k32 * x211 - k18 * x242 - k21 * x216 - k20 * x241 - k22 * x244
+                - x239 - s4 * x256 - c4 * x254;
+            let x258 = k15 * x227 - k14 * (x217 * x49 + x223 * x48) + c5 * x253
+                - s5 * x251;
+            let dtau_dqd41 = -x258;
+            let x259 = -k23 * x243 - x241 + k19 * x213 - k22 * x245 - k36 * x239 - x258;
             let dtau_dqd11 = s2
-                * (k43 * x220 + k44 * x221 - k36 * x244 - k32 * x243 + k1 * x242
-                    - s3 * x265 - c3 * x263) + k45
+                * (k60 * x214 + k61 * x215 - k44 * x238 - k39 * x237 + x236 - s3 * x259
+                    - c3 * x257) + k62
                 - c2
-                    * (k44 * x220 + k35 * x221 - k37 * x246 - k33 * x243 + k28 * x250
-                        + k27 * x251 + k0 * x245 + k1 * (s3 * x241 + c3 * x238)
-                        - c3 * x265 + s3 * x263);
-            let x266 = x118 - qd4 * s4;
-            let x267 = x2 * x59 - x1 * x58;
-            let x268 = x266 + x267;
-            let x269 = x2 * x58 - c4 * x60;
-            let x270 = k20 * (s5 * x269) + k5 * (c5 * x268);
-            let x271 = x110 - qd4 * c4;
-            let x272 = x112 - qd5 * x1 - c5 * x271;
-            let x273 = c4 * x59;
-            let x274 = x1 * x60 + x273;
-            let x275 = x272 - x274;
-            let x276 = k5 * (s4 * x275) + c4 * x270;
-            let x277 = k21 * x26 + x276;
-            let x278 = k5 * (s5 * x268) - k20 * (c5 * x269);
-            let x279 = k22 * x26 + x278;
-            let x280 = c3 * x279 + s3 * x277;
-            let x281 = s4 * x270 - k5 * (c4 * x275);
-            let x282 = k23 * x26 + k46 * x22 + k47 * x23;
-            let x283 = k10 * x271 - k11 * (c4 * x52);
-            let x284 = k25 * x22 + k26 * x23;
-            let x285 = k26 * x3 + x284;
-            let x286 = qd2 * c3;
-            let x287 = k25 * x26 + k26 * x286;
-            let x288 = k7 * x272 - k6 * x274;
-            let x289 = (c4 * c6 - s6 * x2) * x75 + x1 * x74;
-            let x290 = (c4 * s6 + c6 * x2) * x75 - x1 * x73;
-            let x291 = c6 * x289 + s6 * x290;
-            let x292 = c4 * x285 - s4 * x287 - x288 - k8 * x291;
-            let x293 = qd5 * x2 - x114 - s5 * x271;
-            let dtau_dqd62 = k8 * x293;
-            let x294 = k8 * x293 + k9 * (x2 * x60 - c4 * x58);
-            let x295 = s5 * x294;
-            let x296 = x283 - x295 + c5 * x292;
-            let x297 = s4 * x52;
-            let x298 = qd2 * s3;
-            let x299 = k6 * x266 + k7 * x267;
-            let x300 = s6 * x289 - c6 * x290;
-            let dtau_dqd52 = k26 * (s5 * (x26 - x298)) + c5 * (c4 * x287 + s4 * x285)
-                + x299 + k8 * x300;
-            let x301 = k12 * x297 - dtau_dqd52;
-            let x302 = k48 * x3 + x282 + k0 * x281 - s4 * x301 + c4 * x296;
-            let x303 = k19 * x22 + k46 * x23;
-            let x304 = k11 * x22 + k10 * (s4 * x49 - c4 * x48);
-            let x305 = c5 * x294;
-            let x306 = x304 - x305 - s5 * x292;
-            let dtau_dqd42 = -x306;
-            let x307 = k49 * x3 + x303 + k29 * x281 + x306;
-            let x308 = k49 * x22 + k48 * x23 + k0 * x281 + k1 * (c3 * x277 - s3 * x279);
+                    * (k61 * x214 + k42 * x215 - k43 * x240 - k40 * x237 + k0 * x244
+                        + k35 * x245 + x239 + s3 * x235 + c3 * x232 - c3 * x259
+                        + s3 * x257);
+            let x260 = x114 - qd4 * s4;
+            let x261 = x2 * x59 - x1 * x58;
+            let x262 = x260 + x261;
+            let x263 = x2 * x58 - c4 * x60;
+            let x264 = k25 * (s5 * x263) + k4 * (c5 * x262);
+            let x265 = x106 - qd4 * c4;
+            let x266 = x108 - qd5 * x1 - c5 * x265;
+            let x267 = c4 * x59;
+            let x268 = x1 * x60 + x267;
+            let x269 = x266 - x268;
+            let x270 = k4 * (s4 * x269) + c4 * x264;
+            let x271 = k26 * x26 + k27 * x270;
+            let x272 = k5 * (s5 * x262) - k28 * (c5 * x263);
+            let x273 = k29 * x26 + k31 * x272;
+            let x274 = c3 * x273 + s3 * x271;
+            let x275 = s4 * x264 - k4 * (c4 * x269);
+            let x276 = k32 * x26 + k63 * x22 + k64 * x23;
+            let x277 = k14 * x265 - k15 * (c4 * x52);
+            let x278 = k28 * x22 + k25 * x23;
+            let x279 = k25 * x3 + x278;
+            let x280 = qd2 * c3;
+            let x281 = k28 * x26 + k25 * x280;
+            let x282 = k11 * x266 - k10 * x268;
+            let x283 = (c4 * c6 - s6 * x2) * x75 + x1 * x74;
+            let x284 = (c4 * s6 + c6 * x2) * x75 - x1 * x73;
+            let x285 = c6 * x283 + s6 * x284;
+            let x286 = c4 * x279 - s4 * x281 - x282 - k12 * x285;
+            let x287 = qd5 * x2 - x110 - s5 * x265;
+            let dtau_dqd62 = k12 * x287;
+            let x288 = k12 * x287 + k13 * (x2 * x60 - c4 * x58);
+            let x289 = s5 * x288;
+            let x290 = x277 - x289 + c5 * x286;
+            let x291 = s4 * x52;
+            let x292 = qd2 * s3;
+            let x293 = k10 * x260 + k11 * x261;
+            let x294 = s6 * x283 - c6 * x284;
+            let dtau_dqd52 = k25 * (s5 * (x26 - x292)) + c5 * (c4 * x281 + s4 * x279)
+                + x293 + k12 * x294;
+            let x295 = k16 * x291 - dtau_dqd52;
+            let x296 = k58 * x3 + x276 + x275 - s4 * x295 + c4 * x290;
+            let x297 = k23 * x22 + k63 * x23;
+            let x298 = k15 * x22 + k14 * (s4 * x49 - c4 * x48);
+            let x299 = c5 * x288;
+            let x300 = x298 - x299 - s5 * x286;
+            let dtau_dqd42 = -x300;
+            let x301 = k34 * x3 + x297 + k36 * x275 + x300;
+            let x302 = k34 * x22 + k58 * x23 + x275 - s3 * x273 + c3 * x271;
             let dtau_dqd12 = s2
-                * (k36 * qd2 + k44 * x3 + k43 * x4 + k1 * x280 + s3 * x307 + c3 * x302)
-                - c2 * (k37 * qd2 + k35 * x3 + k44 * x4 + c3 * x307 + x308 - s3 * x302);
-            let x309 = k25 * x46 - c4 * x284 + x288 + k8 * x291;
-            let x310 = x283 - x295 - c5 * x309;
-            let dtau_dqd53 = k26 * (x26 * s5) + c5 * (k25 * x47 + s4 * x284) + x299
-                + k8 * x300;
-            let x311 = k12 * x297 - dtau_dqd53;
-            let x312 = x282 + k0 * x281 - s4 * x311 + c4 * x310;
-            let x313 = x304 - x305 + s5 * x309;
-            let dtau_dqd43 = -x313;
-            let x314 = x303 + k29 * x281 + x313;
-            let dtau_dqd13 = s2 * (k1 * x280 + s3 * x314 + c3 * x312)
-                - c2 * (c3 * x314 + x308 - s3 * x312);
-            let x315 = c5 * x58;
-            let x316 = s5 * x59 + x315;
-            let x317 = x48 - x316;
-            let x318 = s5 * x58;
-            let x319 = k5 * (c5 * x317) - k20 * (s5 * x318);
-            let x320 = x175 - qd5 * c5;
-            let x321 = c5 * x60;
-            let x322 = x320 - x321;
-            let x323 = k5 * (s4 * x322) + c4 * x319;
-            let x324 = k20 * (c5 * x318) + k5 * (s5 * x317);
-            let x325 = c3 * x324 + s3 * x323;
-            let x326 = s4 * x319 - k5 * (c4 * x322);
-            let x327 = (s5 * s6) * x75 + c5 * x74;
-            let x328 = (c6 * s5) * x75 + c5 * x73;
-            let x329 = k7 * x320 - k6 * x321 + k8 * (c6 * x327 - s6 * x328);
-            let x330 = s5 * x60;
-            let x331 = qd5 * s5 - x176;
-            let x332 = k9 * x330 + k8 * x331;
-            let x333 = k50 * x49 - s5 * x332 + c5 * x329;
-            let dtau_dqd54 = k6 * x48 - k7 * x316 + k8 * (s6 * x327 + c6 * x328);
-            let x334 = k12 * x48 + dtau_dqd54;
-            let x335 = k0 * x326 + s4 * x334 - c4 * x333;
-            let x336 = c5 * x332 + s5 * x329;
-            let x337 = k29 * x326 + x336;
-            let dtau_dqd14 = s2 * (k1 * x325 + s3 * x337 + c3 * x335)
+                * (k44 * qd2 + k61 * x3 + k60 * x4 + x274 + s3 * x301 + c3 * x296)
+                - c2 * (k43 * qd2 + k42 * x3 + k61 * x4 + x302 + c3 * x301 - s3 * x296);
+            let x303 = k28 * x46 - c4 * x278 + x282 + k12 * x285;
+            let x304 = x277 - x289 - c5 * x303;
+            let dtau_dqd53 = k25 * (x26 * s5) + c5 * (k28 * x47 + s4 * x278) + x293
+                + k12 * x294;
+            let x305 = k16 * x291 - dtau_dqd53;
+            let x306 = x276 + x275 - s4 * x305 + c4 * x304;
+            let x307 = x298 - x299 + s5 * x303;
+            let dtau_dqd43 = -x307;
+            let x308 = x297 + k36 * x275 + x307;
+            let dtau_dqd13 = s2 * (x274 + s3 * x308 + c3 * x306)
+                - c2 * (x302 + c3 * x308 - s3 * x306);
+            let x309 = c5 * x58;
+            let x310 = s5 * x59 + x309;
+            let x311 = x48 - x310;
+            let x312 = s5 * x58;
+            let x313 = k46 * (c5 * x311) - k45 * (s5 * x312);
+            let x314 = x169 - qd5 * c5;
+            let x315 = c5 * x60;
+            let x316 = x314 - x315;
+            let x317 = k47 * (s4 * x316) + c4 * x313;
+            let x318 = k45 * (c5 * x312) + k46 * (s5 * x311);
+            let x319 = c3 * x318 + s3 * x317;
+            let x320 = k48 * (s4 * x313) - k4 * (c4 * x316);
+            let x321 = (s5 * s6) * x75 + c5 * x74;
+            let x322 = (c6 * s5) * x75 + c5 * x73;
+            let x323 = k11 * x314 - k10 * x315 + k12 * (c6 * x321 - s6 * x322);
+            let x324 = s5 * x60;
+            let x325 = qd5 * s5 - x170;
+            let x326 = k13 * x324 + k12 * x325;
+            let x327 = k65 * x49 - s5 * x326 + c5 * x323;
+            let dtau_dqd54 = k10 * x48 - k11 * x310 + k12 * (s6 * x321 + c6 * x322);
+            let x328 = k16 * x48 + dtau_dqd54;
+            let x329 = x320 + s4 * x328 - c4 * x327;
+            let x330 = c5 * x326 + s5 * x323;
+            let x331 = k36 * x320 + x330;
+            let dtau_dqd14 = s2 * (k49 * x319 + s3 * x331 + c3 * x329)
+                - c2 * (x320 + k49 * (c3 * x317 - s3 * x318) + c3 * x331 - s3 * x329);
+            let x332 = c4 * x324 + s4 * x59;
+            let x333 = s3 * x332 - c3 * x315;
+            let x334 = x267 - s4 * x324;
+            let x335 = c6 * x75;
+            let x336 = s6 * x75;
+            let x337 = k66 * x59 - k12 * (c6 * x335 + s6 * x336);
+            let x338 = k67 * x312 + c5 * x337;
+            let x339 = s6 * x335 - c6 * x336;
+            let x340 = k25 * x334 + k12 * (s4 * x339) + c4 * x338;
+            let x341 = k67 * x309 - s5 * x337;
+            let dtau_dqd45 = -x341;
+            let x342 = k68 * x334 + x341;
+            let dtau_dqd15 = -s2 * (k69 * x333 - s3 * x342 - c3 * x340)
                 - c2
-                    * (k0 * x326 + k1 * (c3 * x323 - s3 * x324) + c3 * x337 - s3 * x335);
-            let x338 = c4 * x330 + s4 * x59;
-            let x339 = s3 * x338 - c3 * x321;
-            let x340 = x273 - s4 * x330;
-            let x341 = c6 * x75;
-            let x342 = s6 * x75;
-            let x343 = k51 * x59 - k8 * (c6 * x341 + s6 * x342);
-            let x344 = k52 * x318 + c5 * x343;
-            let x345 = s6 * x341 - c6 * x342;
-            let x346 = k26 * x340 + k8 * (s4 * x345) + c4 * x344;
-            let x347 = k52 * x315 - s5 * x343;
-            let dtau_dqd45 = -x347;
-            let x348 = k25 * x340 + x347;
-            let dtau_dqd15 = -s2 * (k53 * x339 - s3 * x348 - c3 * x346)
-                - c2
-                    * (k26 * x340 - k53 * (s3 * x321 + c3 * x338) + c3 * x348
-                        - s3 * x346);
-            let x349 = c6 * x74 - s6 * x73;
-            let x350 = c5 * x349;
-            let x351 = s6 * x74 + c6 * x73;
-            let dtau_dqd56 = k8 * x351;
-            let x352 = c4 * x350 - s4 * x351;
-            let x353 = s5 * x349;
-            let dtau_dqd46 = -k8 * x353;
-            let dtau_dqd16 = -k8
-                * (s2 * (c3 * x352 - s3 * x353) + c2 * (c3 * x353 + s3 * x352));
-            let x354 = k17 * x219 - k16 * (x233 - x249) - k46 * (x217 - x239)
-                - k14 * x253 - k13 * x261 + k29 * x240 - k0 * x237 - c4 * x262
-                + s4 * x260;
-            let dtau_dqd31 = -x354;
-            let dtau_dqd21 = k31 * x243 + k44 * (x244 - x246) - k0 * x242 - x354;
-            let x355 = k0 * x276 - k29 * x278;
-            let dtau_dqd32 = k48 * x286 + k49 * x298 + x355 - c4 * x301 - s4 * x296;
-            let dtau_dqd22 = dtau_dqd32 + k54 - k0 * x280;
-            let x356 = x355 - c4 * x311 - s4 * x310;
-            let dtau_dqd23 = x356 - k0 * x280;
-            let dtau_dqd34 = k0 * x323 - k29 * x324 + c4 * x334 + s4 * x333;
-            let dtau_dqd24 = dtau_dqd34 - k0 * x325;
-            let x357 = k25 * x321 + k26 * x338 - k8 * (c4 * x345) + s4 * x344;
-            let dtau_dqd35 = -x357;
-            let dtau_dqd25 = k26 * x339 - x357;
-            let dtau_dqd26 = k8 * (c4 * x351 + s4 * x350);
-            let dtau_dqd33 = x356 + k55;
-            let dtau_dqd44 = -x336 + k56;
-            let dtau_dqd55 = k8 * x345 + k57;
-            let dtau_dqd61 = -k8 * x258;
-            let dtau_dqd64 = -k8 * x331;
-            let dtau_dqd65 = -k8 * x58;
+                    * (k25 * x334 - k69 * (s3 * x315 + c3 * x332) + c3 * x342
+                        - s3 * x340);
+            let x343 = c6 * x74 - s6 * x73;
+            let x344 = c5 * x343;
+            let x345 = s6 * x74 + c6 * x73;
+            let dtau_dqd56 = k12 * x345;
+            let x346 = c4 * x344 - s4 * x345;
+            let x347 = s5 * x343;
+            let dtau_dqd46 = -k12 * x347;
+            let dtau_dqd16 = -k12
+                * (s2 * (c3 * x346 - s3 * x347) + c2 * (c3 * x347 + s3 * x346));
+            let x348 = k21 * x213 - x247 - x255 - k19 * (x227 - x243)
+                - k63 * (x211 - x233) + x234 - x231 - c4 * x256 + s4 * x254;
+            let dtau_dqd31 = -x348;
+            let dtau_dqd21 = k38 * x237 + k61 * (x238 - x240) - x348 - k54 * x236;
+            let x349 = x270 - x272;
+            let dtau_dqd32 = k58 * x280 + k34 * x292 + x349 - c4 * x295 - s4 * x290;
+            let dtau_dqd22 = dtau_dqd32 + k70 - k54 * x274;
+            let x350 = x349 - c4 * x305 - s4 * x304;
+            let dtau_dqd23 = x350 - k54 * x274;
+            let dtau_dqd34 = k48 * x317 - k57 * x318 + c4 * x328 + s4 * x327;
+            let dtau_dqd24 = dtau_dqd34 - k48 * x319;
+            let x351 = k28 * x315 + k25 * x332 - k12 * (c4 * x339) + s4 * x338;
+            let dtau_dqd35 = -x351;
+            let dtau_dqd25 = k25 * x333 - x351;
+            let dtau_dqd26 = k12 * (c4 * x345 + s4 * x344);
+            let dtau_dqd33 = x350 + k71;
+            let dtau_dqd44 = -x330 + k72;
+            let dtau_dqd55 = k12 * x339 + k73;
+            let dtau_dqd61 = -k12 * x252;
+            let dtau_dqd64 = -k12 * x325;
+            let dtau_dqd65 = -k12 * x58;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -2791,7 +2788,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                         dtau_dqd62.get(),
                         dtau_dqd64.get(),
                         dtau_dqd65.get(),
-                        k58.get(),
+                        k74.get(),
                     ],
                 ),
             )
@@ -2805,7 +2802,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 1369 additions, 1909 multiplications, 27 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 1365 additions, 1872 multiplications, 27 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2867,90 +2864,109 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k10: Value<Real, F> = Value::constant(0.00054162);
             let k11: Value<Real, F> = Value::constant(2.0);
             let k12: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k13: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k14: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k15: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k16: Value<Real, F> = Value::constant(0.011273199);
-            let k17: Value<Real, F> = Value::constant(0.0047376);
-            let k18: Value<Real, F> = Value::constant(0.15005);
-            let k19: Value<Real, F> = Value::constant(0.5);
-            let k20: Value<Real, F> = Value::constant(0.16255992275000003);
-            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k22: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k23: Value<Real, F> = Value::constant(0.8636);
-            let k24: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k25: Value<Real, F> = Value::constant(0.0141984);
-            let k26: Value<Real, F> = Value::constant(0.6903913435);
-            let k27: Value<Real, F> = Value::constant(0.023751);
-            let k28: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k29: Value<Real, F> = Value::constant(0.8009306010000002);
-            let k30: Value<Real, F> = Value::constant(3.9375722542670006);
-            let k31: Value<Real, F> = Value::constant(0.000000000001);
-            let k32: Value<Real, F> = Value::constant(0.0000000000039375722542670005);
-            let k33: Value<Real, F> = Value::constant(0.19079062612368);
-            let k34: Value<Real, F> = Value::constant(4.0);
-            let k35: Value<Real, F> = Value::constant(0.00040432);
-            let k36: Value<Real, F> = Value::constant(9.81);
-            let k37: Value<Real, F> = Value::constant(0.4318);
-            let k38: Value<Real, F> = Value::constant(0.00024216);
-            let k39: Value<Real, F> = Value::constant(0.00004);
-            let k40: Value<Real, F> = Value::constant(0.0004);
-            let k41: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k42: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k43: Value<Real, F> = Value::constant(0.0013);
-            let k44: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k45: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k46: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k47: Value<Real, F> = Value::constant(0.010956925);
-            let k48: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k49: Value<Real, F> = Value::constant(5.8018217679508);
-            let k50: Value<Real, F> = Value::constant(25.9836065);
-            let k51: Value<Real, F> = Value::constant(1.2522219999999997);
-            let k52: Value<Real, F> = Value::constant(4.072928847);
-            let k53: Value<Real, F> = Value::constant(0.000000000004072928847);
-            let k54: Value<Real, F> = Value::constant(0.9355234024379999);
-            let k55: Value<Real, F> = Value::constant(0.000000000000935523402438);
-            let k56: Value<Real, F> = Value::constant(0.17134845165700002);
-            let k57: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
-            let k58: Value<Real, F> = Value::constant(0.19410450566800005);
-            let k59: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
-            let k60: Value<Real, F> = Value::constant(9.496868641825001);
-            let k61: Value<Real, F> = Value::constant(10.6197775);
-            let k62: Value<Real, F> = Value::constant(2.9649125000000005);
-            let k63: Value<Real, F> = Value::constant(37.2347379);
-            let k64: Value<Real, F> = Value::constant(1.024164);
-            let k65: Value<Real, F> = Value::constant(0.0070992);
-            let k66: Value<Real, F> = Value::constant(3.9804259903721997);
-            let k67: Value<Real, F> = Value::constant(6.364196549999999);
-            let k68: Value<Real, F> = Value::constant(0.7250350500000002);
-            let k69: Value<Real, F> = Value::constant(0.41164522969715195);
-            let k70: Value<Real, F> = Value::constant(1.06831142);
-            let k71: Value<Real, F> = Value::constant(0.21670373999999998);
-            let k72: Value<Real, F> = Value::constant(0.42728302093540005);
-            let k73: Value<Real, F> = Value::constant(0.85444524);
-            let k74: Value<Real, F> = Value::constant(0.18843826000000008);
-            let k75: Value<Real, F> = Value::constant(0.2158232532732);
-            let k76: Value<Real, F> = Value::constant(0.55443978);
-            let k77: Value<Real, F> = Value::constant(0.25076322000000006);
-            let k78: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k79: Value<Real, F> = Value::constant(0.050749999999999997);
-            let k80: Value<Real, F> = Value::constant(1.7826600000000004);
-            let k81: Value<Real, F> = Value::constant(0.3001);
-            let k82: Value<Real, F> = Value::constant(0.0094752);
-            let k83: Value<Real, F> = Value::constant(0.0203);
-            let k84: Value<Real, F> = Value::constant(0.047502);
-            let k85: Value<Real, F> = Value::constant(1.380782687);
-            let k86: Value<Real, F> = Value::constant(0.022546398);
-            let k87: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k88: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k89: Value<Real, F> = Value::constant(0.02191385);
-            let k90: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k91: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k92: Value<Real, F> = Value::constant(0.00044);
-            let k93: Value<Real, F> = Value::constant(0.045092796);
-            let k94: Value<Real, F> = Value::constant(0.0283968);
-            let k95: Value<Real, F> = Value::constant(8.0);
-            let k96: Value<Real, F> = Value::constant(1.0);
+            let k13: Value<Real, F> = Value::constant(0.010956925);
+            let k14: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k15: Value<Real, F> = Value::constant(0.011273199);
+            let k16: Value<Real, F> = Value::constant(0.0047376);
+            let k17: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k19: Value<Real, F> = Value::constant(4.0);
+            let k20: Value<Real, F> = Value::constant(0.0017285759999999997);
+            let k21: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k22: Value<Real, F> = Value::constant(0.0141984);
+            let k23: Value<Real, F> = Value::constant(0.6903913435);
+            let k24: Value<Real, F> = Value::constant(0.023751);
+            let k25: Value<Real, F> = Value::constant(3.203722404000001);
+            let k26: Value<Real, F> = Value::constant(0.8009306010000002);
+            let k27: Value<Real, F> = Value::constant(0.25);
+            let k28: Value<Real, F> = Value::constant(3.9375722542670006);
+            let k29: Value<Real, F> = Value::constant(0.000000000001);
+            let k30: Value<Real, F> = Value::constant(0.0000000000039375722542670005);
+            let k31: Value<Real, F> = Value::constant(0.19079062612368);
+            let k32: Value<Real, F> = Value::constant(0.5);
+            let k33: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k34: Value<Real, F> = Value::constant(0.00040432);
+            let k35: Value<Real, F> = Value::constant(0.02191385);
+            let k36: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k37: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k38: Value<Real, F> = Value::constant(0.1134975369458128);
+            let k39: Value<Real, F> = Value::constant(0.00005846399999999998);
+            let k40: Value<Real, F> = Value::constant(0.0012435839999999996);
+            let k41: Value<Real, F> = Value::constant(0.00024216);
+            let k42: Value<Real, F> = Value::constant(0.00004);
+            let k43: Value<Real, F> = Value::constant(0.0004);
+            let k44: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k45: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k46: Value<Real, F> = Value::constant(0.0013);
+            let k47: Value<Real, F> = Value::constant(0.1337440665);
+            let k48: Value<Real, F> = Value::constant(0.34749884205650766);
+            let k49: Value<Real, F> = Value::constant(35.12630541871922);
+            let k50: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k51: Value<Real, F> = Value::constant(0.04701250578971746);
+            let k52: Value<Real, F> = Value::constant(309.4895833333334);
+            let k53: Value<Real, F> = Value::constant(8.81076388888889);
+            let k54: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k55: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k56: Value<Real, F> = Value::constant(5.8018217679508);
+            let k57: Value<Real, F> = Value::constant(25.9836065);
+            let k58: Value<Real, F> = Value::constant(1.2522219999999997);
+            let k59: Value<Real, F> = Value::constant(4.072928847);
+            let k60: Value<Real, F> = Value::constant(0.000000000004072928847);
+            let k61: Value<Real, F> = Value::constant(0.9355234024379999);
+            let k62: Value<Real, F> = Value::constant(0.000000000000935523402438);
+            let k63: Value<Real, F> = Value::constant(0.17134845165700002);
+            let k64: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
+            let k65: Value<Real, F> = Value::constant(0.19410450566800005);
+            let k66: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
+            let k67: Value<Real, F> = Value::constant(9.496868641825001);
+            let k68: Value<Real, F> = Value::constant(10.6197775);
+            let k69: Value<Real, F> = Value::constant(2.9649125000000005);
+            let k70: Value<Real, F> = Value::constant(37.2347379);
+            let k71: Value<Real, F> = Value::constant(1.024164);
+            let k72: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k73: Value<Real, F> = Value::constant(0.0070992);
+            let k74: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k75: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k76: Value<Real, F> = Value::constant(6.364196549999999);
+            let k77: Value<Real, F> = Value::constant(0.7250350500000002);
+            let k78: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k79: Value<Real, F> = Value::constant(1.06831142);
+            let k80: Value<Real, F> = Value::constant(0.21670373999999998);
+            let k81: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k82: Value<Real, F> = Value::constant(0.85444524);
+            let k83: Value<Real, F> = Value::constant(0.18843826000000008);
+            let k84: Value<Real, F> = Value::constant(0.2158232532732);
+            let k85: Value<Real, F> = Value::constant(0.55443978);
+            let k86: Value<Real, F> = Value::constant(0.25076322000000006);
+            let k87: Value<Real, F> = Value::constant(0.24892875);
+            let k88: Value<Real, F> = Value::constant(0.007615037499999999);
+            let k89: Value<Real, F> = Value::constant(0.00380751875);
+            let k90: Value<Real, F> = Value::constant(0.267488133);
+            let k91: Value<Real, F> = Value::constant(7.391625615763547);
+            let k92: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k93: Value<Real, F> = Value::constant(0.003231126518797751);
+            let k94: Value<Real, F> = Value::constant(0.0094752);
+            let k95: Value<Real, F> = Value::constant(0.047012505789717454);
+            let k96: Value<Real, F> = Value::constant(0.047502);
+            let k97: Value<Real, F> = Value::constant(1.380782687);
+            let k98: Value<Real, F> = Value::constant(0.022546398);
+            let k99: Value<Real, F> = Value::constant(0.6837699160000001);
+            let k100: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k101: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k102: Value<Real, F> = Value::constant(0.00288);
+            let k103: Value<Real, F> = Value::constant(0.4318);
+            let k104: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k105: Value<Real, F> = Value::constant(0.15005);
+            let k106: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k107: Value<Real, F> = Value::constant(0.00044);
+            let k108: Value<Real, F> = Value::constant(0.00011692799999999999);
+            let k109: Value<Real, F> = Value::constant(0.9999999999999999);
+            let k110: Value<Real, F> = Value::constant(0.0203);
+            let k111: Value<Real, F> = Value::constant(2.315886984715146);
+            let k112: Value<Real, F> = Value::constant(0.045092796);
+            let k113: Value<Real, F> = Value::constant(0.0283968);
+            let k114: Value<Real, F> = Value::constant(8.0);
+            let k115: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -3005,842 +3021,822 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x45 = k2 * x2 + k11 * x43;
             let x46 = k12 * x1 + x25;
             let x47 = k9 * c5 + k10 - k12 * x1 + k7 * x23 - x42;
-            let x48 = k13 * x1 - k14;
-            let x49 = k13 * c5 + k15;
-            let x50 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
-            let x51 = x29 + k17;
+            let x48 = k1 * x1 - k13;
+            let x49 = k1 * c5 + k14;
+            let x50 = k2 * c5 + k15 - k1 * x1 - k6 * x26;
+            let x51 = x29 + k16;
             let x52 = c3 * x49 - s3 * x48;
             let x53 = s3 * x49 + c3 * x48;
             let x54 = c3 * x45 - s3 * x51;
-            let x55 = k18 * x53 - x54;
-            let x56 = k18 * x52 + c3 * x51 + s3 * x45;
+            let x55 = k17 * x53 - x54;
+            let x56 = k17 * x52 + c3 * x51 + s3 * x45;
             let x57 = s2 * x56 + c2 * x55;
             let x58 = c3 * c3 - s3 * s3;
             let x59 = c3 * s3;
-            let x60 = k19 * (x44 - x46) + k20;
-            let x61 = x46 + k21 + x44;
-            let x62 = x58 * x61;
+            let x60 = x44 + k18 - x46;
+            let x61 = x46 + k18 + x44;
+            let x62 = (x58 * x61).value();
             let x63 = x59 * x50;
-            let x64 = k11 * x63 + k19 * x62;
-            let x65 = x59 * x61 - x58 * x50;
-            let x66 = k22 * x2 + x60 + x64;
-            let x67 = k22 * x2 - k23 * x53 + x60 - x64;
-            let x68 = x47 + k24 - k23 * x53;
-            let x69 = k23 * x52 + k25 - k11 * x65;
-            let x70 = k1 * x2 + k26 - k18 * x53 + x54;
-            let x71 = x56 + k27;
-            let x72 = c2 * x70 - s2 * x71;
-            let x73 = c2 * c2 - s2 * s2;
-            let x74 = c2 * s2;
-            let x75 = x66 - k28 - x67;
-            let x76 = x74 * x69 + k29 - k19 * (x66 + x67 - x73 * x75);
-            let x77 = x76 - k30;
-            let pivot1 = -x77;
-            if !(pivot1.get() > (-k31 * x76 + k32).get()) {
+            let x64 = k19 * x63 + x62;
+            let x65 = (x59 * x61).value();
+            let x66 = (x58 * x50).value();
+            let x67 = x65 - x66;
+            let x68 = k20 * x2 + x60 + x64;
+            let x69 = k20 * x2 - k19 * x53 + x60 - x64;
+            let x70 = x47 + k21 - k11 * x53;
+            let x71 = k11 * (x52 + x66 - x65) + k22;
+            let x72 = k1 * x2 + k23 - k17 * x53 + x54;
+            let x73 = x56 + k24;
+            let x74 = c2 * x72 - s2 * x73;
+            let x75 = c2 * c2 - s2 * s2;
+            let x76 = c2 * s2;
+            let x77 = x68 - k25 - x69;
+            let x78 = x76 * x71 + k26 - k27 * (x68 + x69 - x75 * x77);
+            let x79 = x78 - k28;
+            let pivot1 = -x79;
+            if !(pivot1.get() > (-k29 * x78 + k30).get()) {
                 return ::core::option::Option::None;
             }
-            let x78 = x25 - k33;
-            let x79 = k23 * x52 - k11 * x65;
-            let x80 = x37 + s2 * (k3 * x30 + x34);
-            let x81 = x21 + s2 * (k3 * x14 - x18);
-            let x82 = k12 * x2 + k34 * x43;
-            let x83 = k2 * x2 - k11 * x43;
-            let x84 = k19 * (x58 * x82) - k11 * (x59 * x29);
-            let x85 = k22 * x1 + x83 - x84;
-            let x86 = k22 * x1 + k9 * x30 + x83 + x84;
-            let x87 = k2 * x1 + k11 * x42;
-            let x88 = x33 - c3 * x87;
-            let x89 = c2 * (k3 * x31 + x32 + s3 * x87);
-            let x90 = x89 + s2 * (k1 * x1 + k3 * x30 - x88);
-            let x91 = x89 + s2 * (k3 * x30 - x88);
-            let x92 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
+            let x80 = x25 - k31;
+            let x81 = x37 + s2 * (k3 * x30 + x34);
+            let x82 = x21 + s2 * (k3 * x14 - x18);
+            let x83 = k12 * x2 + k19 * x43;
+            let x84 = k2 * x2 - k11 * x43;
+            let x85 = k32 * (x58 * x83) - k11 * (x59 * x29);
+            let x86 = k33 * x1 + x84 - x85;
+            let x87 = k33 * x1 + k9 * x30 + x84 + x85;
+            let x88 = k2 * x1 + k11 * x42;
+            let x89 = x33 - c3 * x88;
+            let x90 = c2 * (k3 * x31 + x32 + s3 * x88);
+            let x91 = x90 + s2 * (k1 * x1 + k3 * x30 - x89);
+            let x92 = x90 + s2 * (k3 * x30 - x89);
+            let x93 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
                 - c2 * (k1 * x2 + k3 * x3 + k2 * x30 - s3 * x29);
-            let x93 = k0 * c4 + k1 * x8;
-            let x94 = k1 * x8 - k3 * x17;
-            let x95 = s2 * (k2 * x13 - k3 * x16 + c3 * x93)
-                - c2 * (k2 * x12 + x94 - s3 * x93);
-            let x96 = s2 * x30 + c2 * x31;
-            let x97 = k1 * x30 + x82;
-            let x98 = k1 * x4 - x27;
-            let x99 = x10 - k1 * x16;
-            let x100 = (x24 * x39).value();
-            let x101 = k9 * s5 + k6 * (x24 + x100);
-            let x102 = k12 * x8 - k35 * x24;
-            let x103 = x102 + x101;
-            let x104 = x101 - x102;
-            let x105 = c4 * x23;
-            let x106 = k2 * s5 + k1 * x8 + k6 * x105;
-            let x107 = k11 * (x59 * x106) + k19 * (x58 * x104);
-            let x108 = k22 * x9 - k19 * x103 - x107;
-            let x109 = k22 * x9 - k9 * x14 - k19 * x103 + x107;
-            let x110 = k2 * x9 - k35 * (x24 * x40);
-            let x111 = k1 * x9 + k6 * (s4 * x23);
-            let x112 = c3 * x110 - s3 * x111;
-            let x113 = c2 * (k3 * x15 - s3 * x110 - c3 * x111);
-            let x114 = s2 * (k1 * x9 - k3 * x14 + x112) - x113;
-            let x115 = x113 + s2 * (k3 * x14 - x112);
-            let x116 = k1 * x8 + k6 * x105;
-            let x117 = k2 * x8 - k35 * x24;
-            let x118 = s2 * (k3 * x16 - s3 * x117 - c3 * x116)
-                + c2 * (x94 + c3 * x117 - s3 * x116);
-            let x119 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
+            let x94 = k0 * c4 + k1 * x8;
+            let x95 = k1 * x8 - k3 * x17;
+            let x96 = s2 * (k2 * x13 - k3 * x16 + c3 * x94)
+                - c2 * (k2 * x12 + x95 - s3 * x94);
+            let x97 = s2 * x30 + c2 * x31;
+            let x98 = k1 * x30 + x83;
+            let x99 = k1 * x4 - x27;
+            let x100 = x10 - k1 * x16;
+            let x101 = (x24 * x39).value();
+            let x102 = k9 * s5 + k6 * (x24 + x101);
+            let x103 = k12 * x8 - k34 * x24;
+            let x104 = x103 + x102;
+            let x105 = x102 - x103;
+            let x106 = c4 * x23;
+            let x107 = k2 * s5 + k1 * x8 + k6 * x106;
+            let x108 = k11 * (x59 * x107) + k32 * (x58 * x105);
+            let x109 = k33 * x9 - k32 * x104 - x108;
+            let x110 = k33 * x9 - k9 * x14 - k32 * x104 + x108;
+            let x111 = k2 * x9 - k34 * (x24 * x40);
+            let x112 = k1 * x9 + k6 * (s4 * x23);
+            let x113 = c3 * x111 - s3 * x112;
+            let x114 = c2 * (k3 * x15 - s3 * x111 - c3 * x112);
+            let x115 = s2 * (k1 * x9 - k3 * x14 + x113) - x114;
+            let x116 = x114 + s2 * (k3 * x14 - x113);
+            let x117 = k1 * x8 + k6 * x106;
+            let x118 = k2 * x8 - k34 * x24;
+            let x119 = s2 * (k3 * x16 - s3 * x118 - c3 * x117)
+                + c2 * (x95 + c3 * x118 - s3 * x117);
+            let x120 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
                 - c2 * (k2 * x30 + k3 * x5 + k1 * (x2 - x31));
-            let x120 = s2 * x14 + c2 * x15;
-            let x121 = k9 * s5 + k12 * x8 + k6 * (x24 - x100);
-            let x122 = k1 * x14 + x121;
-            let x123 = k1 * x16 - x111;
-            let x124 = k2 * c5 + k1 * x1;
-            let x125 = k1 * x6 - x124;
-            let x126 = qd1 * s2;
-            let x127 = qd1 * c2;
-            let x128 = qd2 * x127;
-            let x129 = qd2 * x126;
-            let x130 = (x126 * x126).value();
+            let x121 = s2 * x14 + c2 * x15;
+            let x122 = k9 * s5 + k12 * x8 + k6 * (x24 - x101);
+            let x123 = k1 * x14 + x122;
+            let x124 = k1 * x16 - x112;
+            let x125 = k2 * c5 + k1 * x1;
+            let x126 = k1 * x6 - x125;
+            let x127 = qd1 * s2;
+            let x128 = qd1 * c2;
+            let x129 = qd2 * x128;
+            let x130 = qd2 * x127;
             let x131 = (x127 * x127).value();
-            let x132 = qd2 * qd2;
-            let x133 = x126 * x127;
-            let x134 = x130 - x131;
-            let x135 = c3 * x126 + s3 * x127;
-            let x136 = c3 * x127 - s3 * x126;
-            let x137 = qd2 + qd3;
-            let x138 = (x135 * x135).value();
+            let x132 = (x128 * x128).value();
+            let x133 = qd2 * qd2;
+            let x134 = x127 * x128;
+            let x135 = x131 - x132;
+            let x136 = c3 * x127 + s3 * x128;
+            let x137 = c3 * x128 - s3 * x127;
+            let x138 = qd2 + qd3;
             let x139 = (x136 * x136).value();
             let x140 = (x137 * x137).value();
-            let x141 = x135 * x136;
-            let x142 = (x137 * x135).value();
-            let x143 = (x137 * x136).value();
-            let x144 = x140 + x139;
-            let x145 = x140 + x138;
-            let x146 = x138 - x139;
-            let x147 = x137 * s4;
-            let x148 = x137 * c4;
-            let x149 = c4 * x135 - x147;
-            let x150 = x148 + s4 * x135;
-            let x151 = qd4 + x136;
-            let x152 = x151 * x149;
-            let x153 = x151 * x150;
-            let x154 = s5 * x151 + c5 * x149;
-            let x155 = c5 * x151 - s5 * x149;
-            let x156 = qd5 + x150;
-            let x157 = (x154 * x154).value();
-            let x158 = x154 * x155;
-            let x159 = x156 * x154;
-            let x160 = x156 * x155;
-            let x161 = x156 * x156 + x157;
-            let x162 = x157 - x155 * x155;
-            let x163 = c6 * x154 - s6 * x156;
-            let x164 = c6 * x156 + s6 * x154;
-            let x165 = qd6 + x155;
-            let x166 = x165 * x163;
-            let x167 = x165 * x164;
-            let x168 = s5 * x161;
-            let x169 = c5 * x161;
-            let x170 = qd1.sign();
-            let x171 = qd2.sign();
-            let x172 = qd3.sign();
-            let x173 = qd4.sign();
-            let x174 = qd5.sign();
-            let x175 = qd6.sign();
-            let x176 = k23 * x129 - k18 * (x130 + x131);
-            let x177 = k36 * s2 - k37 * (x132 + x131);
-            let x178 = k36 * c2 + k37 * x133;
-            let x179 = s3 * x178 + c3 * x177;
-            let x180 = c3 * x178 - s3 * x177;
-            let x181 = c3 * x128 - s3 * x129 + qd3 * x136;
-            let x182 = c3 * x129 + s3 * x128 + qd3 * x135;
-            let x183 = x142 + x182;
-            let x184 = x143 + x181;
-            let x185 = k1 * x141 - k2 * x144 + k13 * x179;
-            let x186 = k2 * x141 - k1 * x145 + k13 * x180;
-            let x187 = k13 * x176 + k2 * x183 + k1 * x184;
-            let x188 = c4 * x185 - s4 * x187;
-            let x189 = c4 * x187 + s4 * x185;
-            let x190 = qd4 * x150 - c4 * x181;
-            let x191 = qd4 * x149 + s4 * x181;
-            let x192 = qd5 * x155 - s5 * x182 - c5 * x190;
-            let x193 = c5 * x182 + qd5 * x154 - s5 * x190;
-            let x194 = x158 - x191;
-            let x195 = x159 + x193;
-            let x196 = x160 + x192;
-            let x197 = k0 * x160 + x189 + k38 * x192 - k39 * (c6 * x167 - s6 * x166);
-            let x198 = k40 * x159 + k39 * x193;
-            let x199 = k38 * x158 - k0 * x191 + s5 * x186 + c5 * x188
-                - k39 * (s6 * x167 + c6 * x166);
-            let x200 = c5 * x194;
-            let x201 = s5 * x194;
-            let x202 = x168 + x200;
-            let x203 = x169 - x201;
-            let x204 = c5 * x197;
-            let x205 = s5 * x198;
-            let x206 = s5 * x197;
-            let x207 = c5 * x198;
-            let x208 = k41 * x153 + k42 * x190 - x205 - x204;
-            let x209 = k43 * x152 - x199;
-            let x210 = k42 * (x149 * x150) - k41 * x182 - x207 + x206;
-            let x211 = c4 * x202;
-            let x212 = s4 * x196;
-            let x213 = s4 * x202;
-            let x214 = c4 * x196;
-            let x215 = x211 + x212;
-            let x216 = x213 - x214;
-            let x217 = c4 * x208;
+            let x141 = (x138 * x138).value();
+            let x142 = x136 * x137;
+            let x143 = (x138 * x136).value();
+            let x144 = (x138 * x137).value();
+            let x145 = x141 + x140;
+            let x146 = x141 + x139;
+            let x147 = x139 - x140;
+            let x148 = x138 * s4;
+            let x149 = x138 * c4;
+            let x150 = c4 * x136 - x148;
+            let x151 = x149 + s4 * x136;
+            let x152 = qd4 + x137;
+            let x153 = x152 * x150;
+            let x154 = x152 * x151;
+            let x155 = s5 * x152 + c5 * x150;
+            let x156 = c5 * x152 - s5 * x150;
+            let x157 = qd5 + x151;
+            let x158 = (x155 * x155).value();
+            let x159 = x155 * x156;
+            let x160 = x157 * x155;
+            let x161 = x157 * x156;
+            let x162 = x157 * x157 + x158;
+            let x163 = x158 - x156 * x156;
+            let x164 = c6 * x155 - s6 * x157;
+            let x165 = c6 * x157 + s6 * x155;
+            let x166 = qd6 + x156;
+            let x167 = x166 * x164;
+            let x168 = x166 * x165;
+            let x169 = s5 * x162;
+            let x170 = c5 * x162;
+            let x171 = qd1.sign();
+            let x172 = qd2.sign();
+            let x173 = qd3.sign();
+            let x174 = qd4.sign();
+            let x175 = qd5.sign();
+            let x176 = qd6.sign();
+            let x177 = k35 * x130 - k36 * (x131 + x132);
+            let x178 = k37 * s2 - k1 * (x133 + x132);
+            let x179 = k37 * c2 + k1 * x134;
+            let x180 = s3 * x179 + c3 * x178;
+            let x181 = c3 * x179 - s3 * x178;
+            let x182 = c3 * x129 - s3 * x130 + qd3 * x137;
+            let x183 = c3 * x130 + s3 * x129 + qd3 * x136;
+            let x184 = x143 + x183;
+            let x185 = x144 + x182;
+            let x186 = k1 * x142 - k2 * x145 + x180;
+            let x187 = k2 * x142 - k1 * x146 + x181;
+            let x188 = k38 * x177 + k39 * x184 + k1 * x185;
+            let x189 = c4 * x186 - s4 * x188;
+            let x190 = s4 * x186 + c4 * x188;
+            let x191 = qd4 * x151 - c4 * x182;
+            let x192 = qd4 * x150 + s4 * x182;
+            let x193 = qd5 * x156 - s5 * x183 - c5 * x191;
+            let x194 = c5 * x183 + qd5 * x155 - s5 * x191;
+            let x195 = x159 - x192;
+            let x196 = k1 * x160 + k40 * x194;
+            let x197 = k1 * x161 + k40 * x193;
+            let x198 = k0 * x161 + x190 + k41 * x193 - k42 * (c6 * x168 - s6 * x167);
+            let x199 = k43 * x160 + k42 * x194;
+            let x200 = k41 * x159 - k0 * x192 + s5 * x187 + c5 * x189
+                - k42 * (s6 * x168 + c6 * x167);
+            let x201 = c5 * x195;
+            let x202 = s5 * x195;
+            let x203 = x169 + x201;
+            let x204 = x170 - x202;
+            let x205 = c5 * x198;
+            let x206 = s5 * x199;
+            let x207 = s5 * x198;
+            let x208 = c5 * x199;
+            let x209 = k44 * x154 + k45 * x191 - x206 - x205;
+            let x210 = k46 * x153 - x200;
+            let x211 = k45 * (x150 * x151) - k44 * x183 - x208 + x207;
+            let x212 = c4 * x203;
+            let x213 = s4 * x197;
+            let x214 = k1 * x212 + x213;
+            let x215 = k1 * (s4 * x203) - c4 * x197;
+            let x216 = c4 * x209;
+            let x217 = s4 * x210;
             let x218 = s4 * x209;
-            let x219 = s4 * x208;
-            let x220 = c4 * x209;
-            let x221 = k15 * x141 - k14 * x144 + k13 * x215;
-            let x222 = k14 * x141 - k15 * x145 - k13 * x203;
-            let x223 = k24 * x143 + k15 * x176 + k21 * x181 - k17 * (x139 - x140)
-                + k16 * x183 - k1 * x216 + x218 - x217;
-            let x224 = k17 * x141 - k44 * x142 - k14 * x176 - k16 * x184 + k2 * x216
-                + x210;
-            let x225 = k21 * x141 + k16 * x146 + k17 * (x142 - x182) + k15 * x179
-                - k14 * x180 + k2 * x203 + k1 * x215 - x220 - x219;
-            let x226 = c3 * x221;
-            let x227 = s3 * x222;
-            let x228 = s3 * x221;
-            let x229 = c3 * x222;
-            let x230 = x229 + x228;
-            let x231 = c3 * x223;
-            let x232 = s3 * x224;
-            let x233 = s3 * x223;
-            let x234 = c3 * x224;
-            let x235 = k45 * x128 + k25 * x129 - k26 * x133 - k27 * (x131 - x132)
-                - k18 * x230 - x232 + x231;
-            let x236 = k25 * x128 + k46 * x129 - k27 * x133 - k26 * (x130 - x132)
-                + k47 * x183 + k48 * x184 - k1 * x216 - k18 * (x226 - x227) - x234
-                - x233;
-            let x237 = k49 * qd1 - tau1 + k50 * x170 - k51 * (x170 * x170) + s2 * x235
-                - c2 * x236;
-            let x238 = (-s2 * x70 - c2 * x71) / pivot1;
-            let x239 = (s2 * x55 - c2 * x56) / pivot1;
-            let x240 = (-s2 * x35 - c2 * x36) / pivot1;
-            let x241 = (s2 * x19 - c2 * x20) / pivot1;
-            let x242 = (-k39 * (s2 * x5 + c2 * x6)) / pivot1;
-            let x243 = x77 * x238;
-            let pivot2 = x68 + k52 + x238 * x243;
-            if !(pivot2.get() > (k31 * x68 + k53).get()) {
+            let x219 = c4 * x210;
+            let x220 = k47 * x142 - k36 * x145 + k48 * x214;
+            let x221 = k36 * x142 - k47 * x146 - k3 * x204;
+            let x222 = k21 * x144 + k49 * x177 + k18 * x182 - k16 * (x140 - x141)
+                + k15 * x184 - x215 + x217 - x216;
+            let x223 = k16 * x142 - k50 * x143 - x177 - k15 * x185 + k51 * x215 + x211;
+            let x224 = k18 * x142 + k15 * x147 + k16 * (x143 - x183) + k52 * x180
+                - k53 * x181 + k2 * x204 + x214 - x219 - x218;
+            let x225 = c3 * x220 - s3 * x221;
+            let x226 = c3 * x221 + s3 * x220;
+            let x227 = c3 * x222;
+            let x228 = s3 * x223;
+            let x229 = s3 * x222;
+            let x230 = c3 * x223;
+            let x231 = k54 * x129 + k22 * x130 - k23 * x134 - k24 * (x132 - x133) - x226
+                - x228 + x227;
+            let x232 = k22 * x129 + k55 * x130 - k24 * x134 - k23 * (x131 - x133)
+                + k13 * x184 + k14 * x185 - x215 - x225 - x230 - x229;
+            let x233 = k56 * qd1 - tau1 + k57 * x171 - k58 * (x171 * x171) + s2 * x231
+                - c2 * x232;
+            let x234 = (-s2 * x72 - c2 * x73) / pivot1;
+            let x235 = (s2 * x55 - c2 * x56) / pivot1;
+            let x236 = (-s2 * x35 - c2 * x36) / pivot1;
+            let x237 = (s2 * x19 - c2 * x20) / pivot1;
+            let x238 = (-k42 * (s2 * x5 + c2 * x6)) / pivot1;
+            let x239 = x79 * x234;
+            let pivot2 = x70 + k59 + x234 * x239;
+            if !(pivot2.get() > (k29 * x70 + k60).get()) {
                 return ::core::option::Option::None;
             }
-            let x244 = (x47 + k24 - k37 * x53 + x239 * x243) / pivot2;
-            let x245 = (k1 * x31 - x29 + x240 * x243) / pivot2;
-            let x246 = (x11 - k1 * x15 + x241 * x243) / pivot2;
-            let x247 = (k39 * x2 + x242 * x243) / pivot2;
-            let x248 = x77 * x239;
-            let x249 = pivot2 * x244;
-            let pivot3 = x47 + k54 + x239 * x248 - x244 * x249;
-            if !(pivot3.get() > (k31 * x47 + k55).get()) {
+            let x240 = (x47 + k21 - x53 + x235 * x239) / pivot2;
+            let x241 = (k1 * x31 - x29 + x236 * x239) / pivot2;
+            let x242 = (x11 - k1 * x15 + x237 * x239) / pivot2;
+            let x243 = (k42 * x2 + x238 * x239) / pivot2;
+            let x244 = x79 * x235;
+            let x245 = pivot2 * x240;
+            let pivot3 = x47 + k61 + x235 * x244 - x240 * x245;
+            if !(pivot3.get() > (k29 * x47 + k62).get()) {
                 return ::core::option::Option::None;
             }
-            let x250 = (x240 * x248 - x29 - x245 * x249) / pivot3;
-            let x251 = (x11 + x241 * x248 - x246 * x249) / pivot3;
-            let x252 = (k39 * x2 + x242 * x248 - x247 * x249) / pivot3;
-            let x253 = x77 * x240;
-            let x254 = pivot2 * x245;
-            let x255 = pivot3 * x250;
-            let x256 = x78 - x240 * x253 + x245 * x254 + x250 * x255;
-            let pivot4 = -x256;
-            if !(pivot4.get() > (-k31 * x78).get()) {
+            let x246 = (x236 * x244 - x29 - x241 * x245) / pivot3;
+            let x247 = (x11 + x237 * x244 - x242 * x245) / pivot3;
+            let x248 = (k42 * x2 + x238 * x244 - x243 * x245) / pivot3;
+            let x249 = x79 * x236;
+            let x250 = pivot2 * x241;
+            let x251 = pivot3 * x246;
+            let x252 = x80 - x236 * x249 + x241 * x250 + x246 * x251;
+            let pivot4 = -x252;
+            if !(pivot4.get() > (-k29 * x80).get()) {
                 return ::core::option::Option::None;
             }
-            let x257 = (x241 * x253 - x246 * x254 - x251 * x255) / pivot4;
-            let x258 = (k39 * c5 + x242 * x253 - x247 * x254 - x252 * x255) / pivot4;
-            let x259 = x77 * x241;
-            let x260 = pivot2 * x246;
-            let x261 = pivot3 * x251;
-            let x262 = x256 * x257;
-            let pivot5 = x241 * x259 + k56 - x246 * x260 - x251 * x261 + x257 * x262;
-            if !(pivot5.get() > k57.get()) {
+            let x253 = (x237 * x249 - x242 * x250 - x247 * x251) / pivot4;
+            let x254 = (k42 * c5 + x238 * x249 - x243 * x250 - x248 * x251) / pivot4;
+            let x255 = x79 * x237;
+            let x256 = pivot2 * x242;
+            let x257 = pivot3 * x247;
+            let x258 = x252 * x253;
+            let pivot5 = x237 * x255 + k63 - x242 * x256 - x247 * x257 + x253 * x258;
+            if !(pivot5.get() > k64.get()) {
                 return ::core::option::Option::None;
             }
-            let x263 = (x242 * x259 - x247 * x260 - x252 * x261 + x258 * x262) / pivot5;
-            let pivot6 = x242 * (x77 * x242) + k58 - x247 * (pivot2 * x247)
-                - x252 * (pivot3 * x252) + x258 * (x256 * x258) - x263 * (pivot5 * x263);
-            if !(pivot6.get() > k59.get()) {
+            let x259 = (x238 * x255 - x243 * x256 - x248 * x257 + x254 * x258) / pivot5;
+            let pivot6 = x238 * (x79 * x238) + k65 - x243 * (pivot2 * x243)
+                - x248 * (pivot3 * x248) + x254 * (x252 * x254) - x259 * (pivot5 * x259);
+            if !(pivot6.get() > k66.get()) {
                 return ::core::option::Option::None;
             }
-            let x264 = k60 * qd2 - tau2 + k61 * x171 + k62 * (x171 * x171) + k63 * c2
-                - k64 * s2 + k28 * x133 - k65 * x134 + k37 * x230 - x225 - x238 * x237;
-            let x265 = k66 * qd3 - tau3 + k67 * x172 + k68 * (x172 * x172) - x225
-                - x239 * x237 - x264 * x244;
-            let x266 = k69 * qd4 - tau4 + k70 * x173 - k71 * (x173 * x173) + x210
-                - x240 * x237 - x264 * x245 - x265 * x250;
-            let x267 = k72 * qd5 - tau5 + k73 * x174 - k74 * (x174 * x174) - x199
-                - x241 * x237 - x264 * x246 - x265 * x251 - x266 * x257;
-            let x268 = (tau6 - k75 * qd6 - k76 * x175 + k77 * (x175 * x175) + k39 * x193
-                + x242 * x237 + x264 * x247 + x265 * x252 + x266 * x258 + x267 * x263)
+            let x260 = k67 * qd2 - tau2 + k68 * x172 + k69 * (x172 * x172) + k70 * c2
+                - k71 * s2 + k72 * x134 - k73 * x135 - x224 + k74 * x226 - x234 * x233;
+            let x261 = k75 * qd3 - tau3 + k76 * x173 + k77 * (x173 * x173) - x224
+                - x235 * x233 - x260 * x240;
+            let x262 = k78 * qd4 - tau4 + k79 * x174 - k80 * (x174 * x174) + x211
+                - x236 * x233 - x260 * x241 - x261 * x246;
+            let x263 = k81 * qd5 - tau5 + k82 * x175 - k83 * (x175 * x175) - x200
+                - x237 * x233 - x260 * x242 - x261 * x247 - x262 * x253;
+            let x264 = (tau6 - k84 * qd6 - k85 * x176 + k86 * (x176 * x176) + k42 * x194
+                + x238 * x233 + x260 * x243 + x261 * x248 + x262 * x254 + x263 * x259)
                 / pivot6;
-            let x269 = (-x267) / pivot5 - x263 * x268;
-            let x270 = (-x266) / pivot4 - x258 * x268 - x257 * x269;
-            let x271 = (-x265) / pivot3 - x252 * x268 - x251 * x269 - x250 * x270;
-            let x272 = (-x264) / pivot2 - x247 * x268 - x246 * x269 - x245 * x270
-                - x244 * x271;
-            let x273 = (-x237) / pivot1 - x242 * x268 - x241 * x269 - x240 * x270
-                - x239 * x271 - x238 * x272;
-            let x274 = k36 * s2 + k37 * x134;
-            let x275 = c4 * x136;
-            let x276 = s5 * x135;
-            let x277 = c5 * x275 - x276;
-            let x278 = c5 * x135;
-            let x279 = x278 + s5 * x275;
-            let x280 = x277 * x155 - x279 * x154;
-            let x281 = s4 * x136;
-            let x282 = x281 * x156 + x277 * x154;
-            let x283 = x156 * x279 - x281 * x155;
-            let x284 = k12 * x141 - k1 * x146;
-            let x285 = x165 * (c6 * x281 + s6 * x277) - x279 * x164;
-            let x286 = x165 * (c6 * x277 - s6 * x281) - x279 * x163;
-            let x287 = c6 * x285 - s6 * x286;
-            let x288 = x151 * x275 - x135 * x149;
-            let x289 = k9 * x141 + k2 * x146;
-            let x290 = s6 * x285 + c6 * x286;
-            let x291 = c5 * x150;
-            let x292 = s5 * x150;
-            let x293 = x291 * x155 - x292 * x154;
-            let x294 = x291 * x154 - x149 * x156;
-            let x295 = x156 * x292 + x149 * x155;
-            let x296 = x165 * (c6 * x149 - s6 * x291) + x292 * x164;
-            let x297 = x165 * (s6 * x149 + c6 * x291) - x292 * x163;
-            let x298 = x165 * (s6 * x155) - x154 * x164;
-            let x299 = x165 * (c6 * x155) - x154 * x163;
-            let x300 = c2 * c3 - s2 * s3;
-            let x301 = x300 * x136;
-            let x302 = c3 * s2 + c2 * s3;
-            let x303 = x302 * x136 + x300 * x135;
-            let x304 = qd2 * c2;
-            let x305 = qd2 * s2;
-            let x306 = c3 * x304 - s3 * x305 + qd3 * x300;
-            let x307 = c4 * x302;
-            let x308 = qd4 * x307 + s4 * x306;
-            let x309 = s5 * x300 + c5 * x307;
-            let x310 = c5 * x300 - s5 * x307;
-            let x311 = x309 * x155 + x310 * x154;
-            let x312 = x308 - x311;
-            let x313 = s4 * x302;
-            let x314 = x313 * x156 + x309 * x154;
-            let x315 = k13 * (c5 * x312) - k78 * (s5 * x314);
-            let x316 = c4 * x306 - qd4 * x313;
-            let x317 = c3 * x305 + s3 * x304 + qd3 * x302;
-            let x318 = qd5 * x310 - s5 * x317 + c5 * x316;
-            let x319 = x310 * x156 + x313 * x155;
-            let x320 = x318 + x319;
-            let x321 = c4 * x315 - k13 * (s4 * x320);
-            let x322 = k79 * x301 - k15 * x303 + x321;
-            let x323 = x302 * x135;
-            let x324 = k78 * (c5 * x314) + k13 * (s5 * x312);
-            let x325 = k14 * x303 - k80 * x323 - x324;
-            let x326 = s3 * x322 - c3 * x325;
-            let x327 = s2 * x127 + c2 * x126;
-            let x328 = c2 * x127;
-            let x329 = k13 * (c4 * x320) + s4 * x315;
-            let x330 = s2 * x126;
-            let x331 = k23 * x305 - k81 * (x328 + x330);
-            let x332 = x137 * x300;
-            let x333 = (x137 * x302).value();
-            let x334 = x333 + x317;
-            let x335 = x332 + x306;
-            let x336 = k13 * x331 + k2 * x334 + k1 * x335;
-            let x337 = k23 * (c3 * x328) - k37 * (s3 * x327);
-            let x338 = k12 * x301 - k1 * x303 + k13 * x337;
-            let x339 = (c6 * x313 + s6 * x309) * x165 + x310 * x164;
-            let x340 = (c6 * x309 - s6 * x313) * x165 + x310 * x163;
-            let x341 = k38 * x318 + c4 * x336 - s4 * x338 + k0 * x319
-                - k39 * (c6 * x339 - s6 * x340);
-            let x342 = c5 * x317 + qd5 * x309 + s5 * x316;
-            let x343 = k39 * x342 + k40 * (x309 * x156 + x313 * x154);
-            let x344 = k42 * x316 - k41 * (x313 * x151 + x300 * x150) + s5 * x343
-                + c5 * x341;
-            let x345 = k23 * (s3 * x328) + k37 * (c3 * x327);
-            let x346 = k0 * x308 - s5 * (k2 * x303 - k9 * x323 + k13 * x345) - k38 * x311
-                + c5 * (c4 * x338 + s4 * x336) + k39 * (s6 * x339 + c6 * x340);
-            let x347 = k43 * (x307 * x151 + x300 * x149) + x346;
-            let x348 = k82 * x301 - k24 * x332 - k21 * x306 - k15 * x331 - k16 * x334
-                - k37 * x329 - s4 * x347 - c4 * x344;
-            let x349 = k41 * x317 - k42 * (x307 * x150 + x313 * x149) + c5 * x343
-                - s5 * x341;
-            let x350 = k17 * x303 - k44 * x333 - k14 * x331 - k16 * x335 - k83 * x329
-                - x349;
-            let x351 = s2
-                * (k45 * x304 + k25 * x305 - k84 * x328 - k26 * x327 + k18 * x326
-                    - s3 * x350 - c3 * x348) + k49
+            let x265 = (-x263) / pivot5 - x259 * x264;
+            let x266 = (-x262) / pivot4 - x254 * x264 - x253 * x265;
+            let x267 = (-x261) / pivot3 - x248 * x264 - x247 * x265 - x246 * x266;
+            let x268 = (-x260) / pivot2 - x243 * x264 - x242 * x265 - x241 * x266
+                - x240 * x267;
+            let x269 = (-x233) / pivot1 - x238 * x264 - x237 * x265 - x236 * x266
+                - x235 * x267 - x234 * x268;
+            let x270 = k87 * s2 + k13 * x135;
+            let x271 = c4 * x137;
+            let x272 = s5 * x136;
+            let x273 = c5 * x271 - x272;
+            let x274 = c5 * x136;
+            let x275 = x274 + s5 * x271;
+            let x276 = x273 * x156 - x275 * x155;
+            let x277 = s4 * x137;
+            let x278 = x277 * x157 + x273 * x155;
+            let x279 = x157 * x275 - x277 * x156;
+            let x280 = k12 * x142 - k1 * x147;
+            let x281 = x166 * (c6 * x277 + s6 * x273) - x275 * x165;
+            let x282 = x166 * (c6 * x273 - s6 * x277) - x275 * x164;
+            let x283 = c6 * x281 - s6 * x282;
+            let x284 = x152 * x271 - x136 * x150;
+            let x285 = k9 * x142 + k2 * x147;
+            let x286 = s6 * x281 + c6 * x282;
+            let x287 = c5 * x151;
+            let x288 = s5 * x151;
+            let x289 = x287 * x156 - x288 * x155;
+            let x290 = x287 * x155 - x150 * x157;
+            let x291 = x157 * x288 + x150 * x156;
+            let x292 = x166 * (c6 * x150 - s6 * x287) + x288 * x165;
+            let x293 = x166 * (s6 * x150 + c6 * x287) - x288 * x164;
+            let x294 = x166 * (s6 * x156) - x155 * x165;
+            let x295 = x166 * (c6 * x156) - x155 * x164;
+            let x296 = c2 * c3 - s2 * s3;
+            let x297 = x296 * x137;
+            let x298 = c3 * s2 + c2 * s3;
+            let x299 = x298 * x137 + x296 * x136;
+            let x300 = qd2 * c2;
+            let x301 = qd2 * s2;
+            let x302 = c3 * x300 - s3 * x301 + qd3 * x296;
+            let x303 = c4 * x298;
+            let x304 = qd4 * x303 + s4 * x302;
+            let x305 = s5 * x296 + c5 * x303;
+            let x306 = c5 * x296 - s5 * x303;
+            let x307 = x305 * x156 + x306 * x155;
+            let x308 = x304 - x307;
+            let x309 = s4 * x298;
+            let x310 = x309 * x157 + x305 * x155;
+            let x311 = k1 * (c5 * x308) - k9 * (s5 * x310);
+            let x312 = c4 * x302 - qd4 * x309;
+            let x313 = c3 * x301 + s3 * x300 + qd3 * x298;
+            let x314 = qd5 * x306 - s5 * x313 + c5 * x312;
+            let x315 = x306 * x157 + x309 * x156;
+            let x316 = x314 + x315;
+            let x317 = c4 * x311 - k1 * (s4 * x316);
+            let x318 = k88 * x297 - k47 * x299 + k17 * x317;
+            let x319 = x298 * x136;
+            let x320 = k12 * (c5 * x310) + k2 * (s5 * x308);
+            let x321 = k89 * x299 - k90 * x319 - k91 * x320;
+            let x322 = s3 * x318 - c3 * x321;
+            let x323 = s2 * x128 + c2 * x127;
+            let x324 = c2 * x128;
+            let x325 = k1 * (c4 * x316) + s4 * x311;
+            let x326 = s2 * x127;
+            let x327 = k35 * x301 - k88 * (x324 + x326);
+            let x328 = x138 * x296;
+            let x329 = (x138 * x298).value();
+            let x330 = x329 + x313;
+            let x331 = x328 + x302;
+            let x332 = k38 * x327 + k2 * x330 + k1 * x331;
+            let x333 = k92 * (c3 * x324) - k14 * (s3 * x323);
+            let x334 = k12 * x297 - k1 * x299 + k93 * x333;
+            let x335 = (c6 * x309 + s6 * x305) * x166 + x306 * x165;
+            let x336 = (c6 * x305 - s6 * x309) * x166 + x306 * x164;
+            let x337 = k41 * x314 + c4 * x332 - s4 * x334 + k0 * x315
+                - k42 * (c6 * x335 - s6 * x336);
+            let x338 = c5 * x313 + qd5 * x305 + s5 * x312;
+            let x339 = k42 * x338 + k43 * (x305 * x157 + x309 * x155);
+            let x340 = k45 * x312 - k44 * (x309 * x152 + x296 * x151) + s5 * x339
+                + c5 * x337;
+            let x341 = k35 * (s3 * x324) + k13 * (c3 * x323);
+            let x342 = k0 * x304 - s5 * (k2 * x299 - k9 * x319 + k38 * x341) - k41 * x307
+                + c5 * (c4 * x334 + s4 * x332) + k42 * (s6 * x335 + c6 * x336);
+            let x343 = k46 * (x303 * x152 + x296 * x150) + x342;
+            let x344 = k94 * x297 - k21 * x328 - k18 * x302 - k49 * x327 - k15 * x330
+                - x325 - s4 * x343 - c4 * x340;
+            let x345 = k44 * x313 - k45 * (x303 * x151 + x309 * x150) + c5 * x339
+                - s5 * x337;
+            let x346 = -k50 * x329 - x327 + k16 * x299 - k15 * x331 - k95 * x325 - x345;
+            let x347 = s2
+                * (k54 * x300 + k22 * x301 - k96 * x324 - k23 * x323 + x322 - s3 * x346
+                    - c3 * x344) + k56
                 - c2
-                    * (k25 * x304 + k46 * x305 - k85 * x330 - k27 * x327 + k47 * x334
-                        + k48 * x335 + k37 * x329 + k18 * (s3 * x325 + c3 * x322)
-                        - c3 * x350 + s3 * x348);
-            let x352 = x281 - qd4 * s4;
-            let x353 = x9 * x155 - x2 * x154;
-            let x354 = x352 + x353;
-            let x355 = x9 * x154 - c4 * x156;
-            let x356 = k78 * (s5 * x355) + k13 * (c5 * x354);
-            let x357 = x275 - qd4 * c4;
-            let x358 = x276 - qd5 * x2 - c5 * x357;
-            let x359 = c4 * x155;
-            let x360 = x2 * x156 + x359;
-            let x361 = x358 - x360;
-            let x362 = k13 * (s4 * x361) + c4 * x356;
-            let x363 = k79 * x137 + x362;
-            let x364 = k13 * (s5 * x354) - k78 * (c5 * x355);
-            let x365 = k80 * x137 + x364;
-            let x366 = c3 * x365 + s3 * x363;
-            let x367 = s4 * x356 - k13 * (c4 * x361);
-            let x368 = k82 * x137 + k86 * x135 + k87 * x136;
-            let x369 = k42 * x357 - k41 * (c4 * x151);
-            let x370 = k12 * x135 + k9 * x136;
-            let x371 = k9 * x126 + x370;
-            let x372 = qd2 * c3;
-            let x373 = k12 * x137 + k9 * x372;
-            let x374 = k38 * x358 - k0 * x360;
-            let x375 = (c4 * c6 - s6 * x9) * x165 + x2 * x164;
-            let x376 = (c4 * s6 + c6 * x9) * x165 - x2 * x163;
-            let x377 = c6 * x375 + s6 * x376;
-            let x378 = c4 * x371 - s4 * x373 - x374 - k39 * x377;
-            let x379 = qd5 * x9 - x278 - s5 * x357;
-            let x380 = k39 * x379 + k40 * (x9 * x156 - c4 * x154);
-            let x381 = s5 * x380;
-            let x382 = x369 - x381 + c5 * x378;
-            let x383 = s4 * x151;
-            let x384 = qd2 * s3;
-            let x385 = k0 * x352 + k38 * x353;
-            let x386 = s6 * x375 - c6 * x376;
-            let x387 = k9 * (s5 * (x137 - x384)) + c5 * (c4 * x373 + s4 * x371) + x385
-                + k39 * x386;
-            let x388 = k43 * x383 - x387;
-            let x389 = k88 * x126 + x368 + k37 * x367 - s4 * x388 + c4 * x382;
-            let x390 = k44 * x135 + k86 * x136;
-            let x391 = k41 * x135 + k42 * (s4 * x150 - c4 * x149);
-            let x392 = c5 * x380;
-            let x393 = x391 - x392 - s5 * x378;
-            let x394 = k89 * x126 + x390 + k83 * x367 + x393;
-            let x395 = k89 * x135 + k88 * x136 + k37 * x367
-                + k18 * (c3 * x363 - s3 * x365);
-            let x396 = s2
-                * (k84 * qd2 + k25 * x126 + k45 * x127 + k18 * x366 + s3 * x394
-                    + c3 * x389)
+                    * (k22 * x300 + k55 * x301 - k97 * x326 - k24 * x323 + k13 * x330
+                        + k14 * x331 + x325 + s3 * x321 + c3 * x318 - c3 * x346
+                        + s3 * x344);
+            let x348 = x277 - qd4 * s4;
+            let x349 = x9 * x156 - x2 * x155;
+            let x350 = x348 + x349;
+            let x351 = x9 * x155 - c4 * x157;
+            let x352 = k9 * (s5 * x351) + k1 * (c5 * x350);
+            let x353 = x271 - qd4 * c4;
+            let x354 = x272 - qd5 * x2 - c5 * x353;
+            let x355 = c4 * x156;
+            let x356 = x2 * x157 + x355;
+            let x357 = x354 - x356;
+            let x358 = k1 * (s4 * x357) + c4 * x352;
+            let x359 = k88 * x138 + k17 * x358;
+            let x360 = k2 * (s5 * x350) - k12 * (c5 * x351);
+            let x361 = k90 * x138 + k91 * x360;
+            let x362 = c3 * x361 + s3 * x359;
+            let x363 = s4 * x352 - k1 * (c4 * x357);
+            let x364 = k94 * x138 + k98 * x136 + k99 * x137;
+            let x365 = k45 * x353 - k44 * (c4 * x152);
+            let x366 = k12 * x136 + k9 * x137;
+            let x367 = k9 * x127 + x366;
+            let x368 = qd2 * c3;
+            let x369 = k12 * x138 + k9 * x368;
+            let x370 = k41 * x354 - k0 * x356;
+            let x371 = (c4 * c6 - s6 * x9) * x166 + x2 * x165;
+            let x372 = (c4 * s6 + c6 * x9) * x166 - x2 * x164;
+            let x373 = c6 * x371 + s6 * x372;
+            let x374 = c4 * x367 - s4 * x369 - x370 - k42 * x373;
+            let x375 = qd5 * x9 - x274 - s5 * x353;
+            let x376 = k42 * x375 + k43 * (x9 * x157 - c4 * x155);
+            let x377 = s5 * x376;
+            let x378 = x365 - x377 + c5 * x374;
+            let x379 = s4 * x152;
+            let x380 = qd2 * s3;
+            let x381 = k0 * x348 + k41 * x349;
+            let x382 = s6 * x371 - c6 * x372;
+            let x383 = k9 * (s5 * (x138 - x380)) + c5 * (c4 * x369 + s4 * x367) + x381
+                + k42 * x382;
+            let x384 = k46 * x379 - x383;
+            let x385 = k92 * x127 + x364 + x363 - s4 * x384 + c4 * x378;
+            let x386 = k50 * x136 + k98 * x137;
+            let x387 = k44 * x136 + k45 * (s4 * x151 - c4 * x150);
+            let x388 = c5 * x376;
+            let x389 = x387 - x388 - s5 * x374;
+            let x390 = k35 * x127 + x386 + k95 * x363 + x389;
+            let x391 = k35 * x136 + k92 * x137 + x363 - s3 * x361 + c3 * x359;
+            let x392 = s2
+                * (k96 * qd2 + k22 * x127 + k54 * x128 + x362 + s3 * x390 + c3 * x385)
                 - c2
-                    * (k85 * qd2 + k46 * x126 + k25 * x127 + c3 * x394 + x395
-                        - s3 * x389);
-            let x397 = k12 * x147 - c4 * x370 + x374 + k39 * x377;
-            let x398 = x369 - x381 - c5 * x397;
-            let x399 = k9 * (x137 * s5) + c5 * (k12 * x148 + s4 * x370) + x385
-                + k39 * x386;
-            let x400 = k43 * x383 - x399;
-            let x401 = x368 + k37 * x367 - s4 * x400 + c4 * x398;
-            let x402 = x391 - x392 + s5 * x397;
-            let x403 = x390 + k83 * x367 + x402;
-            let x404 = s2 * (k18 * x366 + s3 * x403 + c3 * x401)
-                - c2 * (c3 * x403 + x395 - s3 * x401);
-            let x405 = c5 * x154;
-            let x406 = s5 * x155 + x405;
-            let x407 = x149 - x406;
-            let x408 = s5 * x154;
-            let x409 = k13 * (c5 * x407) - k78 * (s5 * x408);
-            let x410 = x291 - qd5 * c5;
-            let x411 = c5 * x156;
-            let x412 = x410 - x411;
-            let x413 = k13 * (s4 * x412) + c4 * x409;
-            let x414 = k78 * (c5 * x408) + k13 * (s5 * x407);
-            let x415 = c3 * x414 + s3 * x413;
-            let x416 = s4 * x409 - k13 * (c4 * x412);
-            let x417 = (s5 * s6) * x165 + c5 * x164;
-            let x418 = (c6 * s5) * x165 + c5 * x163;
-            let x419 = k38 * x410 - k0 * x411 + k39 * (c6 * x417 - s6 * x418);
-            let x420 = s5 * x156;
-            let x421 = qd5 * s5 - x292;
-            let x422 = k40 * x420 + k39 * x421;
-            let x423 = k90 * x150 - s5 * x422 + c5 * x419;
-            let x424 = k0 * x149 - k38 * x406 + k39 * (s6 * x417 + c6 * x418);
-            let x425 = k43 * x149 + x424;
-            let x426 = k37 * x416 + s4 * x425 - c4 * x423;
-            let x427 = c5 * x422 + s5 * x419;
-            let x428 = k83 * x416 + x427;
-            let x429 = s2 * (k18 * x415 + s3 * x428 + c3 * x426)
-                - c2
-                    * (k37 * x416 + k18 * (c3 * x413 - s3 * x414) + c3 * x428
-                        - s3 * x426);
-            let x430 = c4 * x420 + s4 * x155;
-            let x431 = s3 * x430 - c3 * x411;
-            let x432 = x359 - s4 * x420;
-            let x433 = c6 * x165;
-            let x434 = s6 * x165;
-            let x435 = k91 * x155 - k39 * (c6 * x433 + s6 * x434);
-            let x436 = k92 * x408 + c5 * x435;
-            let x437 = s6 * x433 - c6 * x434;
-            let x438 = k9 * x432 + k39 * (s4 * x437) + c4 * x436;
-            let x439 = k92 * x405 - s5 * x435;
-            let x440 = k12 * x432 + x439;
-            let x441 = s2 * (k22 * x431 - s3 * x440 - c3 * x438)
+                    * (k97 * qd2 + k55 * x127 + k22 * x128 + x391 + c3 * x390
+                        - s3 * x385);
+            let x393 = k12 * x148 - c4 * x366 + x370 + k42 * x373;
+            let x394 = x365 - x377 - c5 * x393;
+            let x395 = k9 * (x138 * s5) + c5 * (k12 * x149 + s4 * x366) + x381
+                + k42 * x382;
+            let x396 = k46 * x379 - x395;
+            let x397 = x364 + x363 - s4 * x396 + c4 * x394;
+            let x398 = x387 - x388 + s5 * x393;
+            let x399 = x386 + k95 * x363 + x398;
+            let x400 = s2 * (x362 + s3 * x399 + c3 * x397)
+                - c2 * (x391 + c3 * x399 - s3 * x397);
+            let x401 = c5 * x155;
+            let x402 = s5 * x156 + x401;
+            let x403 = x150 - x402;
+            let x404 = s5 * x155;
+            let x405 = k100 * (c5 * x403) - k101 * (s5 * x404);
+            let x406 = x287 - qd5 * c5;
+            let x407 = c5 * x157;
+            let x408 = x406 - x407;
+            let x409 = k102 * (s4 * x408) + c4 * x405;
+            let x410 = k101 * (c5 * x404) + k100 * (s5 * x403);
+            let x411 = c3 * x410 + s3 * x409;
+            let x412 = k103 * (s4 * x405) - k1 * (c4 * x408);
+            let x413 = (s5 * s6) * x166 + c5 * x165;
+            let x414 = (c6 * s5) * x166 + c5 * x164;
+            let x415 = k41 * x406 - k0 * x407 + k42 * (c6 * x413 - s6 * x414);
+            let x416 = s5 * x157;
+            let x417 = qd5 * s5 - x288;
+            let x418 = k43 * x416 + k42 * x417;
+            let x419 = k104 * x151 - s5 * x418 + c5 * x415;
+            let x420 = k0 * x150 - k41 * x402 + k42 * (s6 * x413 + c6 * x414);
+            let x421 = k46 * x150 + x420;
+            let x422 = x412 + s4 * x421 - c4 * x419;
+            let x423 = c5 * x418 + s5 * x415;
+            let x424 = k95 * x412 + x423;
+            let x425 = s2 * (k105 * x411 + s3 * x424 + c3 * x422)
+                - c2 * (x412 + k105 * (c3 * x409 - s3 * x410) + c3 * x424 - s3 * x422);
+            let x426 = c4 * x416 + s4 * x156;
+            let x427 = s3 * x426 - c3 * x407;
+            let x428 = x355 - s4 * x416;
+            let x429 = c6 * x166;
+            let x430 = s6 * x166;
+            let x431 = k106 * x156 - k42 * (c6 * x429 + s6 * x430);
+            let x432 = k107 * x404 + c5 * x431;
+            let x433 = s6 * x429 - c6 * x430;
+            let x434 = k9 * x428 + k42 * (s4 * x433) + c4 * x432;
+            let x435 = k107 * x401 - s5 * x431;
+            let x436 = k108 * x428 + x435;
+            let x437 = s2 * (k33 * x427 - s3 * x436 - c3 * x434)
                 + c2
-                    * (k9 * x432 - k22 * (s3 * x411 + c3 * x430) + c3 * x440
-                        - s3 * x438);
-            let x442 = c6 * x164 - s6 * x163;
-            let x443 = c5 * x442;
-            let x444 = s6 * x164 + c6 * x163;
-            let x445 = c4 * x443 - s4 * x444;
-            let x446 = s5 * x442;
-            let x447 = s2 * (c3 * x445 - s3 * x446) + c2 * (c3 * x446 + s3 * x445);
-            let x448 = k21 * x303 - k17 * (x317 - x333) - k86 * (x301 - x323)
-                - k15 * x337 - k14 * x345 + k83 * x324 - k37 * x321 - c4 * x347
-                + s4 * x344;
-            let x449 = -k28 * x327 - k25 * (x328 - x330) + k37 * x326 + x448;
-            let x450 = k37 * x362 - k83 * x364;
-            let x451 = k88 * x372 + k89 * x384 + x450 - c4 * x388 - s4 * x382;
-            let x452 = k37 * x366 - k60 - x451;
-            let x453 = x450 - c4 * x400 - s4 * x398;
-            let x454 = k37 * x366 - x453;
-            let x455 = k37 * x413 - k83 * x414 + c4 * x425 + s4 * x423;
-            let x456 = k37 * x415 - x455;
-            let x457 = k12 * x411 + k9 * x430 - k39 * (c4 * x437) + s4 * x436;
-            let x458 = k9 * x431 - x457;
-            let x459 = c4 * x444 + s4 * x443;
-            let x460 = x453 + k66;
-            let x461 = x427 - k69;
-            let x462 = k39 * x437 + k72;
-            let x463 = qd4 * x275 - s4 * x182;
-            let x464 = x280 - x463;
-            let x465 = k78 * (s5 * x282) + k13 * (c5 * x464);
-            let x466 = qd4 * x281 + c4 * x182;
-            let x467 = s5 * x181 + qd5 * x279 + c5 * x466;
-            let x468 = x283 + x467;
-            let x469 = c4 * x465 - k13 * (s4 * x468);
-            let x470 = k79 * x141 - k15 * x146 + x469;
-            let x471 = s3 * x470;
-            let x472 = k78 * (c5 * x282) - k13 * (s5 * x464);
-            let x473 = k80 * x141 + k14 * x146 + x472;
-            let x474 = c3 * x473;
-            let x475 = x471 - x474;
-            let x476 = k13 * (c4 * x468) + s4 * x465;
-            let x477 = k82 * x141 - k24 * x142 - k21 * x182 + k16 * x184;
-            let x478 = k41 * (x151 * x281 - x135 * x150) + k42 * x466;
-            let x479 = k1 * x183 - k2 * x184;
-            let x480 = k9 * x128 - x479;
-            let x481 = k36 * c2 + k23 * x133;
-            let x482 = c3 * x481 - s3 * x274;
-            let x483 = x284 + k13 * x482;
-            let x484 = k0 * x283 + k38 * x467;
-            let x485 = -c4 * x480 - s4 * x483 + x484 + k39 * x287;
-            let x486 = c5 * x181 + qd5 * x277 - s5 * x466;
-            let x487 = k40 * (x156 * x277 + x281 * x154) + k39 * x486;
-            let x488 = s5 * x487;
-            let x489 = x478 - x488 + c5 * x485;
-            let x490 = s3 * x481 + c3 * x274;
-            let x491 = k38 * x280 - k0 * x463;
-            let x492 = s5 * (x289 + k13 * x490) - x491 - c5 * (c4 * x483 - s4 * x480)
-                + k39 * x290;
-            let x493 = k43 * x288 + x492;
-            let x494 = k88 * x128 + x477 - k37 * x476 + s4 * x493 - c4 * x489;
-            let x495 = k44 * x143 + k17 * x146 - k16 * x183;
-            let x496 = k41 * x181 - k42 * (x275 * x150 + x281 * x149);
-            let x497 = c5 * x487;
-            let x498 = x496 + x497 + s5 * x485;
-            let x499 = k89 * x128 + x495 - k83 * x476 + x498;
-            let x500 = k48 * x183 - k47 * x184 + k37 * x476;
-            let x501 = c3 * x470;
-            let x502 = s3 * x473;
-            let x503 = -x227 - x474 + x226 + x471;
-            let x504 = x284 + k13 * x180;
-            let x505 = c4 * x479 - s4 * x504 + x484 + k39 * x287;
-            let x506 = x478 - x488 + c5 * x505;
-            let x507 = s5 * (x289 + k13 * x179) - x491 - c5 * (s4 * x479 + c4 * x504)
-                + k39 * x290;
-            let x508 = k43 * x288 + x507;
-            let x509 = k37 * x476 - x477 - s4 * x508 + c4 * x506;
-            let x510 = x496 + x497 + s5 * x505;
-            let x511 = k83 * x476 - x495 - x510;
-            let x512 = x190 - x293;
-            let x513 = k78 * (s5 * x294) - k13 * (c5 * x512);
-            let x514 = qd5 * x292 - c5 * x191;
-            let x515 = x295 + x514;
-            let x516 = c4 * x513 + k13 * (x213 - s4 * x515 - x214);
-            let x517 = k78 * (c5 * x294) + k13 * (s5 * x512);
-            let x518 = s3 * x516 - c3 * x517;
-            let x519 = s4 * x513 - k13 * (x211 - c4 * x515 + x212);
-            let x520 = k0 * x295 + k38 * x514 + x188 - k39 * (c6 * x296 + s6 * x297);
-            let x521 = qd5 * x291 + s5 * x191;
-            let x522 = k40 * (x156 * x291 - x149 * x154) + k39 * x521;
-            let x523 = k41 * x152 + k42 * x191 + s5 * x522 - c5 * x520;
-            let x524 = k0 * x190 - k38 * x293 - c5 * x189
-                - k39 * (s6 * x296 - c6 * x297);
-            let x525 = k43 * x153 + x524;
-            let x526 = x220 + x219 + k37 * x519 - s4 * x525 - c4 * x523;
-            let x527 = k42 * (x149 * x149 - x150 * x150) + c5 * x522 + s5 * x520;
-            let x528 = k83 * x519 - x527;
-            let x529 = k78 * (s5 * x158) + k13 * (x169 - x201 - c5 * x162);
-            let x530 = c4 * x529 - k13 * (s4 * x195);
-            let x531 = k78 * (c5 * x158) - k13 * (x168 + x200 - s5 * x162);
-            let x532 = s3 * x530 - c3 * x531;
-            let x533 = k13 * (c4 * x195) + s4 * x529;
-            let x534 = k0 * x159 + k38 * x193 + k39 * (c6 * x298 - s6 * x299);
-            let x535 = k40 * x160 + k39 * x192;
-            let x536 = -x207 - s5 * x535 + x206 + c5 * x534;
-            let x537 = k38 * x162 - c5 * x186 + s5 * x188
-                + k39 * (s6 * x298 + c6 * x299);
-            let x538 = k37 * x533 - s4 * x537 + c4 * x536;
-            let x539 = x205 - c5 * x535 + x204 - s5 * x534;
-            let x540 = k83 * x533 + x539;
-            let x541 = k83 * x472 + k37 * x469;
-            let x542 = k93 * x141 - k21 * x146 + k17 * (x143 - x181);
-            let x543 = k15 * x482 + k14 * x490 + x542 + x541 - c4 * x493 - s4 * x489;
-            let x544 = k14 * x179 + k15 * x180 + x542 + x541 - c4 * x508 - s4 * x506;
-            let x545 = k83 * x517 - x218 + x217 + k37 * x516 - c4 * x525 + s4 * x523;
-            let x546 = k83 * x531 - c4 * x537 + k37 * x530 - s4 * x536;
-            let x547 = (x57 * x271).value();
-            let x548 = x7 * x268;
-            let x549 = c2 * x235 + s2 * x236
+                    * (k9 * x428 - k33 * (s3 * x407 + c3 * x426) + c3 * x436
+                        - s3 * x434);
+            let x438 = c6 * x165 - s6 * x164;
+            let x439 = c5 * x438;
+            let x440 = s6 * x165 + c6 * x164;
+            let x441 = c4 * x439 - k109 * (s4 * x440);
+            let x442 = s5 * x438;
+            let x443 = s2 * (c3 * x441 - s3 * x442) + c2 * (c3 * x442 + s3 * x441);
+            let x444 = k18 * x299 - x333 - x341 - k16 * (x313 - x329)
+                - k98 * (x297 - x319) + x320 - x317 - c4 * x343 + s4 * x340;
+            let x445 = -k72 * x323 - k22 * (x324 - x326) + x444 + k74 * x322;
+            let x446 = x358 - x360;
+            let x447 = k92 * x368 + k35 * x380 + x446 - c4 * x384 - s4 * x378;
+            let x448 = k74 * x362 - k67 - x447;
+            let x449 = x446 - c4 * x396 - s4 * x394;
+            let x450 = k74 * x362 - x449;
+            let x451 = k103 * x409 - k110 * x410 + c4 * x421 + s4 * x419;
+            let x452 = k103 * x411 - x451;
+            let x453 = k12 * x407 + k9 * x426 - k42 * (c4 * x433) + s4 * x432;
+            let x454 = k9 * x427 - x453;
+            let x455 = s4 * x439 + k109 * (c4 * x440);
+            let x456 = x449 + k75;
+            let x457 = x423 - k78;
+            let x458 = k42 * x433 + k81;
+            let x459 = qd4 * x271 - s4 * x183;
+            let x460 = x276 - x459;
+            let x461 = k9 * (s5 * x278) + k1 * (c5 * x460);
+            let x462 = qd4 * x277 + c4 * x183;
+            let x463 = s5 * x182 + qd5 * x275 + c5 * x462;
+            let x464 = x279 + x463;
+            let x465 = c4 * x461 - k1 * (s4 * x464);
+            let x466 = k88 * x142 - k47 * x147 + k17 * x465;
+            let x467 = k12 * (c5 * x278) - k2 * (s5 * x460);
+            let x468 = k90 * x142 + k89 * x147 + k91 * x467;
+            let x469 = s3 * x466 - c3 * x468;
+            let x470 = k1 * (c4 * x464) + s4 * x461;
+            let x471 = k94 * x142 - k21 * x143 - k18 * x183 + k15 * x185;
+            let x472 = k44 * (x152 * x277 - x136 * x151) + k45 * x462;
+            let x473 = k1 * x184 - k39 * x185;
+            let x474 = k9 * x129 - x473;
+            let x475 = k87 * c2 + k35 * x134;
+            let x476 = c3 * x475 - s3 * x270;
+            let x477 = x280 + k38 * x476;
+            let x478 = k0 * x279 + k41 * x463;
+            let x479 = -c4 * x474 - s4 * x477 + x478 + k42 * x283;
+            let x480 = c5 * x182 + qd5 * x273 - s5 * x462;
+            let x481 = k43 * (x157 * x273 + x277 * x155) + k42 * x480;
+            let x482 = s5 * x481;
+            let x483 = x472 - x482 + c5 * x479;
+            let x484 = s3 * x475 + c3 * x270;
+            let x485 = k41 * x276 - k0 * x459;
+            let x486 = s5 * (x285 + k38 * x484) - x485 - c5 * (c4 * x477 - s4 * x474)
+                + k42 * x286;
+            let x487 = k46 * x284 + x486;
+            let x488 = k92 * x129 + x471 - x470 + s4 * x487 - c4 * x483;
+            let x489 = k50 * x144 + k16 * x147 - k15 * x184;
+            let x490 = k44 * x182 - k45 * (x271 * x151 + x277 * x150);
+            let x491 = c5 * x481;
+            let x492 = x490 + x491 + s5 * x479;
+            let x493 = k35 * x129 + x489 - k95 * x470 + x492;
+            let x494 = k14 * x184 - k13 * x185 + x470;
+            let x495 = c3 * x466;
+            let x496 = s3 * x468;
+            let x497 = x225 + x469;
+            let x498 = x181 + x280;
+            let x499 = c4 * x473 - s4 * x498 + x478 + k42 * x283;
+            let x500 = x472 - x482 + c5 * x499;
+            let x501 = s5 * (x180 + x285) - x485 - c5 * (c4 * x498 + s4 * x473)
+                + k42 * x286;
+            let x502 = k46 * x284 + x501;
+            let x503 = x470 - x471 - s4 * x502 + c4 * x500;
+            let x504 = x490 + x491 + s5 * x499;
+            let x505 = k95 * x470 - x489 - x504;
+            let x506 = x191 - x289;
+            let x507 = k101 * (s5 * x290) - k100 * (c5 * x506);
+            let x508 = qd5 * x288 - c5 * x192;
+            let x509 = x291 + x508;
+            let x510 = c4 * x507 - k102 * (s4 * x509) + k111 * x215;
+            let x511 = k101 * (c5 * x290) + k100 * (s5 * x506);
+            let x512 = s3 * x510 - c3 * x511;
+            let x513 = x213 + k1 * (x212 - c4 * x509) - k103 * (s4 * x507);
+            let x514 = k0 * x291 + k41 * x508 + x189 - k42 * (c6 * x292 + s6 * x293);
+            let x515 = qd5 * x287 + s5 * x192;
+            let x516 = k43 * (x157 * x287 - x150 * x155) + k42 * x515;
+            let x517 = k44 * x153 + k45 * x192 + s5 * x516 - c5 * x514;
+            let x518 = k0 * x191 - k41 * x289 - c5 * x190
+                - k42 * (s6 * x292 - c6 * x293);
+            let x519 = k46 * x154 + x518;
+            let x520 = x219 - x513 + x218 - s4 * x519 - c4 * x517;
+            let x521 = k45 * (x150 * x150 - x151 * x151) + c5 * x516 + s5 * x514;
+            let x522 = k95 * x513 + x521;
+            let x523 = k101 * (s5 * x159) + k100 * (x170 - x202 - c5 * x163);
+            let x524 = c4 * x523 - k111 * (s4 * x196);
+            let x525 = k101 * (c5 * x159) - k100 * (x169 + x201 - s5 * x163);
+            let x526 = s3 * x524 - c3 * x525;
+            let x527 = c4 * x196 + k103 * (s4 * x523);
+            let x528 = k0 * x160 + k41 * x194 + k42 * (c6 * x294 - s6 * x295);
+            let x529 = k43 * x161 + k42 * x193;
+            let x530 = -x208 - s5 * x529 + x207 + c5 * x528;
+            let x531 = k41 * x163 - c5 * x187 + s5 * x189
+                + k42 * (s6 * x294 + c6 * x295);
+            let x532 = x527 - s4 * x531 + c4 * x530;
+            let x533 = x206 - c5 * x529 + x205 - s5 * x528;
+            let x534 = x533 + k95 * x527;
+            let x535 = x467 + x465;
+            let x536 = k112 * x142 - k18 * x147 + k16 * (x144 - x182);
+            let x537 = x484 + k49 * x476 + x536 + x535 - c4 * x487 - s4 * x483;
+            let x538 = k53 * x180 + k52 * x181 + x536 + x535 - c4 * x502 - s4 * x500;
+            let x539 = k110 * x511 - x217 + x216 + k103 * x510 - c4 * x519 + s4 * x517;
+            let x540 = k110 * x525 - c4 * x531 + k103 * x524 - s4 * x530;
+            let x541 = (x57 * x267).value();
+            let x542 = x7 * x264;
+            let x543 = c2 * x231 + s2 * x232
+                - c2
+                    * (k55 * x129 - k22 * x130 - k97 * x134 + k24 * x135 - x494 - x496
+                        - x495 + c3 * x493 - s3 * x488)
                 + s2
-                    * (k25 * x128 + k84 * x133 - k45 * x129 + k26 * x134 + s3 * x499
-                        - k18 * x475 + c3 * x494)
-                - c2
-                    * (k46 * x128 - k25 * x129 - k85 * x133 + k27 * x134 - x500
-                        + c3 * x499 - k18 * (x502 + x501) - s3 * x494) - k39 * x548
-                + x22 * x269 - x38 * x270 + x547 - x72 * x272
-                + (k11 * (x74 * x75) - x73 * x69) * x273;
-            let x550 = k64 * c2 + k63 * s2 + k94 * x133 + k28 * x134 - k37 * x475 + x543
-                + x72 * x273;
-            let x551 = (x57 * x273).value();
-            let x552 = x543 - x551;
-            let x553 = x498 + x38 * x273;
-            let x554 = x492 + x22 * x273;
-            let x555 = x486 + x7 * x273;
-            let x556 = s2 * (x234 + x233 + k18 * x503 + s3 * x511 + c3 * x509)
-                - c2
-                    * (x500 - x232 + x231 + c3 * x511 - k18 * (x229 - x502 + x228 - x501)
-                        - s3 * x509) + k39 * x548 - x81 * x269 + x80 * x270 - x547
-                - x57 * x272
-                + (x65 - x74 * (k23 * x53 + k95 * x63 + k11 * x62)
-                    + k19 * (x79 - x73 * (k11 * x65 - x79))) * x273;
-            let x557 = x52 * x272;
-            let x558 = x544 - k1 * (x30 * x270 - x14 * x269) - k37 * (x503 - x52 * x271)
-                + k23 * x557 - x551;
-            let x559 = x544 + k37 * x557 - x551;
-            let x560 = x510 - k1 * (x30 * x272) + x80 * x273;
-            let x561 = x507 - k1 * (x14 * x272) + x81 * x273;
-            let x562 = s2 * (k18 * x518 + s3 * x528 + c3 * x526)
-                - c2
-                    * (k37 * x519 + k18 * (s3 * x517 + c3 * x516) + c3 * x528
-                        - s3 * x526) + k39 * (x96 * x268) + x95 * x269 - x92 * x270
-                - x91 * x271 - x90 * x272
-                - (x74 * (k9 * x31 + k11 * (x58 * x29 + x59 * x82))
-                    - k19 * (x85 + x86 - x73 * (x85 - x86))) * x273;
-            let x563 = x1 * x268;
-            let x564 = k37 * x518 - x545 - k39 * x563 + x99 * x269 - x98 * x270
-                - x97 * x271 - (k9 * x30 + x82) * x272 + x90 * x273;
-            let x565 = x545 + k39 * x563 - x10 * x269 - x27 * x270 + x82 * x271
-                + x97 * x272 - x91 * x273;
-            let x566 = x527 - x27 * x271 + x98 * x272 - x92 * x273;
-            let x567 = x524 + x10 * x271 + x99 * x272 - x95 * x273;
-            let x568 = x521 + x1 * x271 + x1 * x272 + x96 * x273;
-            let x569 = s2 * (k18 * x532 + s3 * x540 + c3 * x538)
-                - c2
-                    * (k37 * x533 + k18 * (s3 * x531 + c3 * x530) + c3 * x540
-                        - s3 * x538) + k39 * (x120 * x268) + x119 * x269 + x118 * x270
-                - x115 * x271 + x114 * x272
-                - (x74 * (k9 * x15 - k11 * (x59 * x104 - x58 * x106))
-                    + k19 * (x108 + x109 - x73 * (x108 - x109))) * x273;
-            let x570 = x9 * x268;
-            let x571 = k37 * x532 - x546 + k39 * x570 + x125 * x269 + x123 * x270
-                - x122 * x271 - (k9 * x14 + x121) * x272 - x114 * x273;
-            let x572 = x546 - k39 * x570 + x124 * x269 + x111 * x270 + x121 * x271
-                + x122 * x272 - x115 * x273;
-            let x573 = x539 - k39 * (s5 * x268) + k35 * (x24 * x270) - x111 * x271
-                + x123 * x272 - x118 * x273;
-            let x574 = x537 - x124 * x271 + x125 * x272 - x119 * x273;
-            let x575 = x192 + s5 * x270 - x9 * x271 - x9 * x272 + x120 * x273;
-            let x576 = x239 - x238 * x244;
-            let x577 = x240 - x238 * x245 - x576 * x250;
-            let x578 = x241 - x238 * x246 - x576 * x251 - x577 * x257;
-            let x579 = x242 - x238 * x247 - x576 * x252 - x577 * x258 - x578 * x263;
-            let x580 = x245 - x244 * x250;
-            let x581 = x246 - x244 * x251 - x580 * x257;
-            let x582 = x247 - x244 * x252 - x580 * x258 - x581 * x263;
-            let x583 = x251 - x250 * x257;
-            let x584 = x252 - x250 * x258 - x583 * x263;
-            let x585 = x258 - x257 * x263;
-            let x586 = k96 / pivot2;
-            let x587 = k96 / pivot3;
-            let x588 = k96 / pivot4;
-            let x589 = k96 / pivot5;
-            let minv66 = k96 / pivot6;
-            let minv11 = k96 / pivot1 + x238 * x238 * x586 + x576 * x576 * x587
-                + x577 * x577 * x588 + x578 * x578 * x589 + x579 * x579 * minv66;
-            let x590 = x238 * x586 - x244 * x576 * x587 - x577 * x580 * x588
-                - x578 * x581 * x589 - x579 * x582 * minv66;
-            let minv12 = -x590;
-            let minv22 = x586 + x244 * x244 * x587 + x580 * x580 * x588
-                + x581 * x581 * x589 + x582 * x582 * minv66;
-            let x591 = x576 * x587 - x250 * x577 * x588 - x578 * x583 * x589
-                - x579 * x584 * minv66;
-            let minv13 = -x591;
-            let x592 = x244 * x587 - x250 * x580 * x588 - x581 * x583 * x589
-                - x582 * x584 * minv66;
-            let minv23 = -x592;
-            let minv33 = x587 + x250 * x250 * x588 + x583 * x583 * x589
-                + x584 * x584 * minv66;
-            let x593 = x577 * x588 - x257 * x578 * x589 - x579 * x585 * minv66;
-            let minv14 = -x593;
-            let x594 = x580 * x588 - x257 * x581 * x589 - x582 * x585 * minv66;
-            let minv24 = -x594;
-            let x595 = x250 * x588 - x257 * x583 * x589 - x584 * x585 * minv66;
-            let minv34 = -x595;
-            let minv44 = x588 + x257 * x257 * x589 + x585 * x585 * minv66;
-            let x596 = x578 * x589 - x263 * x579 * minv66;
-            let minv15 = -x596;
-            let x597 = x581 * x589 - x263 * x582 * minv66;
-            let minv25 = -x597;
-            let x598 = x583 * x589 - x263 * x584 * minv66;
-            let minv35 = -x598;
-            let x599 = x257 * x589 - x263 * x585 * minv66;
-            let minv45 = -x599;
-            let minv55 = x589 + x263 * x263 * minv66;
-            let x600 = x579 * minv66;
-            let minv16 = -x600;
-            let x601 = x582 * minv66;
-            let minv26 = -x601;
-            let x602 = x584 * minv66;
-            let minv36 = -x602;
-            let x603 = x585 * minv66;
-            let minv46 = -x603;
-            let x604 = x263 * minv66;
-            let minv56 = -x604;
-            let x605 = x600 * x555;
-            let dqdd_dq12 = x596 * x554 - minv11 * x549 - x590 * x550 - x591 * x552
-                - x593 * x553 - k39 * x605;
-            let dqdd_dq13 = minv11 * x556 + x596 * x561 - x590 * x558 - x591 * x559
-                - x593 * x560 - k39 * x605;
-            let dqdd_dq14 = x591 * x565 + x593 * x566 - minv11 * x562 - x590 * x564
-                - x596 * x567 + k39 * (x600 * x568);
-            let dqdd_dq15 = minv11 * x569 + x590 * x571 + x593 * x573 + x596 * x574
-                - x591 * x572 - k39 * (x600 * x575);
-            let x606 = x601 * x555;
-            let dqdd_dq22 = x590 * x549 + minv22 * x550 + x597 * x554 - x592 * x552
-                - x594 * x553 - k39 * x606;
-            let dqdd_dq23 = minv22 * x558 + x597 * x561 - x590 * x556 - x592 * x559
-                - x594 * x560 - k39 * x606;
-            let dqdd_dq24 = x590 * x562 + minv22 * x564 + x592 * x565 + x594 * x566
-                - x597 * x567 + k39 * (x601 * x568);
-            let dqdd_dq25 = x594 * x573 + x597 * x574 - x590 * x569 - minv22 * x571
-                - x592 * x572 - k39 * (x601 * x575);
-            let x607 = x602 * x555;
-            let dqdd_dq32 = x591 * x549 + minv33 * x552 + x598 * x554 - x592 * x550
-                - x595 * x553 - k39 * x607;
-            let dqdd_dq33 = minv33 * x559 + x598 * x561 - x591 * x556 - x592 * x558
-                - x595 * x560 - k39 * x607;
-            let dqdd_dq34 = x591 * x562 + x595 * x566 - x592 * x564 - minv33 * x565
-                - x598 * x567 + k39 * (x602 * x568);
-            let dqdd_dq35 = x592 * x571 + minv33 * x572 + x595 * x573 + x598 * x574
-                - x591 * x569 - k39 * (x602 * x575);
-            let x608 = x603 * x555;
-            let dqdd_dq42 = x593 * x549 + minv44 * x553 + x599 * x554 - x594 * x550
-                - x595 * x552 - k39 * x608;
-            let dqdd_dq43 = minv44 * x560 + x599 * x561 - x593 * x556 - x594 * x558
-                - x595 * x559 - k39 * x608;
-            let dqdd_dq44 = x593 * x562 + x595 * x565 - x594 * x564 - minv44 * x566
-                - x599 * x567 + k39 * (x603 * x568);
-            let dqdd_dq45 = x594 * x571 + x599 * x574 - x593 * x569 - x595 * x572
-                - minv44 * x573 - k39 * (x603 * x575);
-            let x609 = x604 * x555;
-            let dqdd_dq52 = x596 * x549 - x597 * x550 - x598 * x552 - x599 * x553
-                - minv55 * x554 - k39 * x609;
-            let dqdd_dq53 = -x596 * x556 - x597 * x558 - x598 * x559 - x599 * x560
-                - minv55 * x561 - k39 * x609;
-            let dqdd_dq54 = x596 * x562 + x598 * x565 + x599 * x566 + minv55 * x567
-                - x597 * x564 + k39 * (x604 * x568);
-            let dqdd_dq55 = x597 * x571 + x599 * x573 - x596 * x569 - x598 * x572
-                - minv55 * x574 - k39 * (x604 * x575);
-            let x610 = minv66 * x555;
-            let dqdd_dq62 = x600 * x549 + x604 * x554 - x601 * x550 - x602 * x552
-                - x603 * x553 + k39 * x610;
-            let dqdd_dq63 = x604 * x561 - x600 * x556 - x601 * x558 - x602 * x559
-                - x603 * x560 + k39 * x610;
-            let dqdd_dq64 = x600 * x562 + x602 * x565 + x603 * x566 - x601 * x564
-                - x604 * x567 - k39 * (minv66 * x568);
-            let dqdd_dq65 = x601 * x571 + x603 * x573 + x604 * x574 - x600 * x569
-                - x602 * x572 + k39 * (minv66 * x575);
-            let dqdd_dqd11 = x346 * x596 - x351 * minv11 - x449 * x590 - x448 * x591
-                - x349 * x593 - k39 * (x342 * x600);
-            let x611 = x379 * x600;
-            let dqdd_dqd12 = x451 * x591 + x387 * x596 + k39 * x611 - x396 * minv11
-                - x452 * x590 - x393 * x593;
-            let dqdd_dqd13 = k39 * x611 + x460 * x591 + x399 * x596 - x404 * minv11
-                - x454 * x590 - x402 * x593;
-            let dqdd_dqd14 = x455 * x591 + x424 * x596 - x429 * minv11 - x456 * x590
-                - x461 * x593 - k39 * (x421 * x600);
-            let dqdd_dqd15 = x441 * minv11 + x458 * x590 + x462 * x596 - x457 * x591
-                - x439 * x593 - k39 * (x154 * x600);
-            let dqdd_dqd16 = k75 * x600
-                + k39
-                    * (x447 * minv11 + x459 * x590 + x459 * x591 + x444 * x596
-                        - x446 * x593);
-            let dqdd_dqd21 = x351 * x590 + x449 * minv22 + x346 * x597 - x448 * x592
-                - x349 * x594 - k39 * (x342 * x601);
-            let x612 = x379 * x601;
-            let dqdd_dqd22 = x396 * x590 + x452 * minv22 + x451 * x592 + x387 * x597
-                + k39 * x612 - x393 * x594;
-            let dqdd_dqd23 = k39 * x612 + x404 * x590 + x454 * minv22 + x460 * x592
-                + x399 * x597 - x402 * x594;
-            let dqdd_dqd24 = x429 * x590 + x456 * minv22 + x455 * x592 + x424 * x597
-                - x461 * x594 - k39 * (x421 * x601);
-            let dqdd_dqd25 = x462 * x597 - x441 * x590 - x458 * minv22 - x457 * x592
-                - x439 * x594 - k39 * (x154 * x601);
-            let x613 = (x459 * x592).value();
-            let dqdd_dqd26 = k75 * x601
-                - k39 * (x447 * x590 + x459 * minv22 + x446 * x594 - x613 - x444 * x597);
-            let dqdd_dqd31 = x351 * x591 + x448 * minv33 + x346 * x598 - x449 * x592
-                - x349 * x595 - k39 * (x342 * x602);
-            let x614 = x379 * x602;
-            let dqdd_dqd32 = x396 * x591 + x387 * x598 + k39 * x614 - x452 * x592
-                - x451 * minv33 - x393 * x595;
-            let dqdd_dqd33 = k39 * x614 + x404 * x591 + x399 * x598 - x454 * x592
-                - x460 * minv33 - x402 * x595;
-            let dqdd_dqd34 = x429 * x591 + x424 * x598 - x456 * x592 - x455 * minv33
-                - x461 * x595 - k39 * (x421 * x602);
-            let dqdd_dqd35 = x458 * x592 + x457 * minv33 + x462 * x598 - x441 * x591
-                - x439 * x595 - k39 * (x154 * x602);
-            let dqdd_dqd36 = k75 * x602
-                + k39 * (x613 + x444 * x598 - x447 * x591 - x459 * minv33 - x446 * x595);
-            let dqdd_dqd41 = x351 * x593 + x349 * minv44 + x346 * x599 - x449 * x594
-                - x448 * x595 - k39 * (x342 * x603);
-            let x615 = x379 * x603;
-            let dqdd_dqd42 = x396 * x593 + x451 * x595 + x393 * minv44 + x387 * x599
-                + k39 * x615 - x452 * x594;
-            let dqdd_dqd43 = k39 * x615 + x404 * x593 + x460 * x595 + x402 * minv44
-                + x399 * x599 - x454 * x594;
-            let dqdd_dqd44 = x429 * x593 + x455 * x595 + x461 * minv44 + x424 * x599
-                - x456 * x594 - k39 * (x421 * x603);
-            let dqdd_dqd45 = x458 * x594 + x439 * minv44 + x462 * x599 - x441 * x593
-                - x457 * x595 - k39 * (x154 * x603);
-            let dqdd_dqd46 = k75 * x603
-                - k39
-                    * (x447 * x593 - x459 * x594 - x459 * x595 - x446 * minv44
-                        - x444 * x599);
-            let dqdd_dqd51 = x351 * x596 - x449 * x597 - x448 * x598 - x349 * x599
-                - x346 * minv55 - k39 * (x342 * x604);
-            let x616 = x379 * x604;
-            let dqdd_dqd52 = x396 * x596 + x451 * x598 + k39 * x616 - x452 * x597
-                - x393 * x599 - x387 * minv55;
-            let dqdd_dqd53 = k39 * x616 + x404 * x596 + x460 * x598 - x454 * x597
-                - x402 * x599 - x399 * minv55;
-            let dqdd_dqd54 = x429 * x596 + x455 * x598 - x456 * x597 - x461 * x599
-                - x424 * minv55 - k39 * (x421 * x604);
-            let dqdd_dqd55 = x458 * x597 - x441 * x596 - x457 * x598 - x439 * x599
-                - x462 * minv55 - k39 * (x154 * x604);
-            let dqdd_dqd56 = k75 * x604
-                - k39
-                    * (x447 * x596 + x446 * x599 + x444 * minv55 - x459 * x597
-                        - x459 * x598);
-            let dqdd_dqd61 = x351 * x600 + x346 * x604 + k39 * (x342 * minv66)
-                - x449 * x601 - x448 * x602 - x349 * x603;
-            let x617 = x379 * minv66;
-            let dqdd_dqd62 = x396 * x600 + x451 * x602 + x387 * x604 - x452 * x601
-                - x393 * x603 - k39 * x617;
-            let dqdd_dqd63 = x404 * x600 + x460 * x602 + x399 * x604 - k39 * x617
-                - x454 * x601 - x402 * x603;
-            let dqdd_dqd64 = x429 * x600 + x455 * x602 + x424 * x604
-                + k39 * (x421 * minv66) - x456 * x601 - x461 * x603;
-            let dqdd_dqd65 = x458 * x601 + x462 * x604 + k39 * (x154 * minv66)
-                - x441 * x600 - x457 * x602 - x439 * x603;
-            let dqdd_dqd66 = -k75 * minv66
-                - k39
-                    * (x447 * x600 + x446 * x603 - x459 * x601 - x459 * x602
-                        - x444 * x604);
+                    * (k22 * x129 + k96 * x134 - k54 * x130 + k23 * x135 + s3 * x493
+                        - x469 + c3 * x488) - k42 * x542 + x22 * x265 - x38 * x266 + x541
+                - x74 * x268 + (x76 * x77 - x75 * x71) * x269;
+            let x544 = k71 * c2 + k70 * s2 + k113 * x134 + k72 * x135 + x537 - k74 * x469
+                + x74 * x269;
+            let x545 = (x57 * x269).value();
+            let x546 = x537 - x545;
+            let x547 = x492 + x38 * x269;
+            let x548 = x486 + x22 * x269;
+            let x549 = x480 + x7 * x269;
+            let x550 = s2 * (x230 + x229 + s3 * x505 + x497 + c3 * x503)
+                + c2 * (-x494 - x496 + x226 + x228 - x495 - x227 - c3 * x505 + s3 * x503)
+                + k42 * x542 - x82 * x265 + x81 * x266 - x541 - x57 * x268
+                + (x52 - x75 * (x67 - (x52 - x67))
+                    - x76 * (k114 * x63 + k11 * (x53 + x62))) * x269;
+            let x551 = x52 * x268;
+            let x552 = k74 * x497 - x538 + k1 * (x30 * x266 - x14 * x265) - x52 * x267
+                - k11 * x551 + x545;
+            let x553 = x538 + x551 - x545;
+            let x554 = x504 - k1 * (x30 * x268) + x81 * x269;
+            let x555 = x501 - k1 * (x14 * x268) + x82 * x269;
+            let x556 = s2 * (k105 * x512 - s3 * x522 + c3 * x520)
+                + c2 * (x513 + c3 * x522 - k105 * (s3 * x511 + c3 * x510) + s3 * x520)
+                + k42 * (x97 * x264) + x96 * x265 - x93 * x266 - x92 * x267 - x91 * x268
+                - (x76 * (k9 * x31 + k11 * (x58 * x29 + x59 * x83))
+                    - k32 * (x86 + x87 - x75 * (x86 - x87))) * x269;
+            let x557 = x1 * x264;
+            let x558 = k103 * x512 - x539 - k42 * x557 + x100 * x265 - x99 * x266
+                - x98 * x267 - (k9 * x30 + x83) * x268 + x91 * x269;
+            let x559 = x539 + k42 * x557 - x10 * x265 - x27 * x266 + x83 * x267
+                + x98 * x268 - x92 * x269;
+            let x560 = x521 - x27 * x267 + x99 * x268 - x93 * x269;
+            let x561 = x518 + x10 * x267 + x100 * x268 - x96 * x269;
+            let x562 = x515 + x1 * x267 + x1 * x268 + x97 * x269;
+            let x563 = s2 * (k105 * x526 + c3 * x532 + s3 * x534)
+                - c2 * (x527 + k105 * (s3 * x525 + c3 * x524) + c3 * x534 - s3 * x532)
+                + k42 * (x121 * x264) + x120 * x265 + x119 * x266 - x116 * x267
+                + x115 * x268
+                - (x76 * (k9 * x15 - k11 * (x59 * x105 - x58 * x107))
+                    + k32 * (x109 + x110 - x75 * (x109 - x110))) * x269;
+            let x564 = x9 * x264;
+            let x565 = k103 * x526 - x540 + k42 * x564 + x126 * x265 + x124 * x266
+                - x123 * x267 - (k9 * x14 + x122) * x268 - x115 * x269;
+            let x566 = x540 - k42 * x564 + x125 * x265 + x112 * x266 + x122 * x267
+                + x123 * x268 - x116 * x269;
+            let x567 = x533 - k42 * (s5 * x264) + k34 * (x24 * x266) - x112 * x267
+                + x124 * x268 - x119 * x269;
+            let x568 = x531 - x125 * x267 + x126 * x268 - x120 * x269;
+            let x569 = x193 + s5 * x266 - x9 * x267 - x9 * x268 + x121 * x269;
+            let x570 = x235 - x234 * x240;
+            let x571 = x236 - x234 * x241 - x570 * x246;
+            let x572 = x237 - x234 * x242 - x570 * x247 - x571 * x253;
+            let x573 = x238 - x234 * x243 - x570 * x248 - x571 * x254 - x572 * x259;
+            let x574 = x241 - x240 * x246;
+            let x575 = x242 - x240 * x247 - x574 * x253;
+            let x576 = x243 - x240 * x248 - x574 * x254 - x575 * x259;
+            let x577 = x247 - x246 * x253;
+            let x578 = x248 - x246 * x254 - x577 * x259;
+            let x579 = x254 - x253 * x259;
+            let x580 = k115 / pivot2;
+            let x581 = k115 / pivot3;
+            let x582 = k115 / pivot4;
+            let x583 = k115 / pivot5;
+            let minv66 = k115 / pivot6;
+            let minv11 = k115 / pivot1 + x234 * x234 * x580 + x570 * x570 * x581
+                + x571 * x571 * x582 + x572 * x572 * x583 + x573 * x573 * minv66;
+            let x584 = x234 * x580 - x240 * x570 * x581 - x571 * x574 * x582
+                - x572 * x575 * x583 - x573 * x576 * minv66;
+            let minv12 = -x584;
+            let minv22 = x580 + x240 * x240 * x581 + x574 * x574 * x582
+                + x575 * x575 * x583 + x576 * x576 * minv66;
+            let x585 = x570 * x581 - x246 * x571 * x582 - x572 * x577 * x583
+                - x573 * x578 * minv66;
+            let minv13 = -x585;
+            let x586 = x240 * x581 - x246 * x574 * x582 - x575 * x577 * x583
+                - x576 * x578 * minv66;
+            let minv23 = -x586;
+            let minv33 = x581 + x246 * x246 * x582 + x577 * x577 * x583
+                + x578 * x578 * minv66;
+            let x587 = x571 * x582 - x253 * x572 * x583 - x573 * x579 * minv66;
+            let minv14 = -x587;
+            let x588 = x574 * x582 - x253 * x575 * x583 - x576 * x579 * minv66;
+            let minv24 = -x588;
+            let x589 = x246 * x582 - x253 * x577 * x583 - x578 * x579 * minv66;
+            let minv34 = -x589;
+            let minv44 = x582 + x253 * x253 * x583 + x579 * x579 * minv66;
+            let x590 = x572 * x583 - x259 * x573 * minv66;
+            let minv15 = -x590;
+            let x591 = x575 * x583 - x259 * x576 * minv66;
+            let minv25 = -x591;
+            let x592 = x577 * x583 - x259 * x578 * minv66;
+            let minv35 = -x592;
+            let x593 = x253 * x583 - x259 * x579 * minv66;
+            let minv45 = -x593;
+            let minv55 = x583 + x259 * x259 * minv66;
+            let x594 = x573 * minv66;
+            let minv16 = -x594;
+            let x595 = x576 * minv66;
+            let minv26 = -x595;
+            let x596 = x578 * minv66;
+            let minv36 = -x596;
+            let x597 = x579 * minv66;
+            let minv46 = -x597;
+            let x598 = x259 * minv66;
+            let minv56 = -x598;
+            let x599 = x594 * x549;
+            let dqdd_dq12 = x590 * x548 - minv11 * x543 - x584 * x544 - x585 * x546
+                - x587 * x547 - k42 * x599;
+            let dqdd_dq13 = minv11 * x550 + x584 * x552 + x590 * x555 - x585 * x553
+                - x587 * x554 - k42 * x599;
+            let dqdd_dq14 = x585 * x559 + x587 * x560 - minv11 * x556 - x584 * x558
+                - x590 * x561 + k42 * (x594 * x562);
+            let dqdd_dq15 = minv11 * x563 + x584 * x565 + x587 * x567 + x590 * x568
+                - x585 * x566 - k42 * (x594 * x569);
+            let x600 = x595 * x549;
+            let dqdd_dq22 = x584 * x543 + minv22 * x544 + x591 * x548 - x586 * x546
+                - x588 * x547 - k42 * x600;
+            let dqdd_dq23 = x591 * x555 - x584 * x550 - minv22 * x552 - x586 * x553
+                - x588 * x554 - k42 * x600;
+            let dqdd_dq24 = x584 * x556 + minv22 * x558 + x586 * x559 + x588 * x560
+                - x591 * x561 + k42 * (x595 * x562);
+            let dqdd_dq25 = x588 * x567 + x591 * x568 - x584 * x563 - minv22 * x565
+                - x586 * x566 - k42 * (x595 * x569);
+            let x601 = x596 * x549;
+            let dqdd_dq32 = x585 * x543 + minv33 * x546 + x592 * x548 - x586 * x544
+                - x589 * x547 - k42 * x601;
+            let dqdd_dq33 = x586 * x552 + minv33 * x553 + x592 * x555 - x585 * x550
+                - x589 * x554 - k42 * x601;
+            let dqdd_dq34 = x585 * x556 + x589 * x560 - x586 * x558 - minv33 * x559
+                - x592 * x561 + k42 * (x596 * x562);
+            let dqdd_dq35 = x586 * x565 + minv33 * x566 + x589 * x567 + x592 * x568
+                - x585 * x563 - k42 * (x596 * x569);
+            let x602 = x597 * x549;
+            let dqdd_dq42 = x587 * x543 + minv44 * x547 + x593 * x548 - x588 * x544
+                - x589 * x546 - k42 * x602;
+            let dqdd_dq43 = x588 * x552 + minv44 * x554 + x593 * x555 - x587 * x550
+                - x589 * x553 - k42 * x602;
+            let dqdd_dq44 = x587 * x556 + x589 * x559 - x588 * x558 - minv44 * x560
+                - x593 * x561 + k42 * (x597 * x562);
+            let dqdd_dq45 = x588 * x565 + x593 * x568 - x587 * x563 - x589 * x566
+                - minv44 * x567 - k42 * (x597 * x569);
+            let x603 = x598 * x549;
+            let dqdd_dq52 = x590 * x543 - x591 * x544 - x592 * x546 - x593 * x547
+                - minv55 * x548 - k42 * x603;
+            let dqdd_dq53 = x591 * x552 - x590 * x550 - x592 * x553 - x593 * x554
+                - minv55 * x555 - k42 * x603;
+            let dqdd_dq54 = x590 * x556 + x592 * x559 + x593 * x560 + minv55 * x561
+                - x591 * x558 + k42 * (x598 * x562);
+            let dqdd_dq55 = x591 * x565 + x593 * x567 - x590 * x563 - x592 * x566
+                - minv55 * x568 - k42 * (x598 * x569);
+            let x604 = minv66 * x549;
+            let dqdd_dq62 = x594 * x543 + x598 * x548 - x595 * x544 - x596 * x546
+                - x597 * x547 + k42 * x604;
+            let dqdd_dq63 = x595 * x552 + x598 * x555 - x594 * x550 - x596 * x553
+                - x597 * x554 + k42 * x604;
+            let dqdd_dq64 = x594 * x556 + x596 * x559 + x597 * x560 - x595 * x558
+                - x598 * x561 - k42 * (minv66 * x562);
+            let dqdd_dq65 = x595 * x565 + x597 * x567 + x598 * x568 - x594 * x563
+                - x596 * x566 + k42 * (minv66 * x569);
+            let dqdd_dqd11 = x342 * x590 - x347 * minv11 - x445 * x584 - x444 * x585
+                - x345 * x587 - k42 * (x338 * x594);
+            let x605 = x375 * x594;
+            let dqdd_dqd12 = x447 * x585 + x383 * x590 + k42 * x605 - x392 * minv11
+                - x448 * x584 - x389 * x587;
+            let dqdd_dqd13 = k42 * x605 + x456 * x585 + x395 * x590 - x400 * minv11
+                - x450 * x584 - x398 * x587;
+            let dqdd_dqd14 = x451 * x585 + x420 * x590 - x425 * minv11 - x452 * x584
+                - x457 * x587 - k42 * (x417 * x594);
+            let dqdd_dqd15 = x437 * minv11 + x454 * x584 + x458 * x590 - x453 * x585
+                - x435 * x587 - k42 * (x155 * x594);
+            let dqdd_dqd16 = k84 * x594
+                + k42
+                    * (x443 * minv11 + x455 * x584 + x455 * x585 + x440 * x590
+                        - x442 * x587);
+            let dqdd_dqd21 = x347 * x584 + x445 * minv22 + x342 * x591 - x444 * x586
+                - x345 * x588 - k42 * (x338 * x595);
+            let x606 = x375 * x595;
+            let dqdd_dqd22 = x392 * x584 + x448 * minv22 + x447 * x586 + x383 * x591
+                + k42 * x606 - x389 * x588;
+            let dqdd_dqd23 = k42 * x606 + x400 * x584 + x450 * minv22 + x456 * x586
+                + x395 * x591 - x398 * x588;
+            let dqdd_dqd24 = x425 * x584 + x452 * minv22 + x451 * x586 + x420 * x591
+                - x457 * x588 - k42 * (x417 * x595);
+            let dqdd_dqd25 = x458 * x591 - x437 * x584 - x454 * minv22 - x453 * x586
+                - x435 * x588 - k42 * (x155 * x595);
+            let x607 = (x455 * x586).value();
+            let dqdd_dqd26 = k84 * x595
+                - k42 * (x443 * x584 + x455 * minv22 + x442 * x588 - x607 - x440 * x591);
+            let dqdd_dqd31 = x347 * x585 + x444 * minv33 + x342 * x592 - x445 * x586
+                - x345 * x589 - k42 * (x338 * x596);
+            let x608 = x375 * x596;
+            let dqdd_dqd32 = x392 * x585 + x383 * x592 + k42 * x608 - x448 * x586
+                - x447 * minv33 - x389 * x589;
+            let dqdd_dqd33 = k42 * x608 + x400 * x585 + x395 * x592 - x450 * x586
+                - x456 * minv33 - x398 * x589;
+            let dqdd_dqd34 = x425 * x585 + x420 * x592 - x452 * x586 - x451 * minv33
+                - x457 * x589 - k42 * (x417 * x596);
+            let dqdd_dqd35 = x454 * x586 + x453 * minv33 + x458 * x592 - x437 * x585
+                - x435 * x589 - k42 * (x155 * x596);
+            let dqdd_dqd36 = k84 * x596
+                + k42 * (x607 + x440 * x592 - x443 * x585 - x455 * minv33 - x442 * x589);
+            let dqdd_dqd41 = x347 * x587 + x345 * minv44 + x342 * x593 - x445 * x588
+                - x444 * x589 - k42 * (x338 * x597);
+            let x609 = x375 * x597;
+            let dqdd_dqd42 = x392 * x587 + x447 * x589 + x389 * minv44 + x383 * x593
+                + k42 * x609 - x448 * x588;
+            let dqdd_dqd43 = k42 * x609 + x400 * x587 + x456 * x589 + x398 * minv44
+                + x395 * x593 - x450 * x588;
+            let dqdd_dqd44 = x425 * x587 + x451 * x589 + x457 * minv44 + x420 * x593
+                - x452 * x588 - k42 * (x417 * x597);
+            let dqdd_dqd45 = x454 * x588 + x435 * minv44 + x458 * x593 - x437 * x587
+                - x453 * x589 - k42 * (x155 * x597);
+            let dqdd_dqd46 = k84 * x597
+                - k42
+                    * (x443 * x587 - x455 * x588 - x455 * x589 - x442 * minv44
+                        - x440 * x593);
+            let dqdd_dqd51 = x347 * x590 - x445 * x591 - x444 * x592 - x345 * x593
+                - x342 * minv55 - k42 * (x338 * x598);
+            let x610 = x375 * x598;
+            let dqdd_dqd52 = x392 * x590 + x447 * x592 + k42 * x610 - x448 * x591
+                - x389 * x593 - x383 * minv55;
+            let dqdd_dqd53 = k42 * x610 + x400 * x590 + x456 * x592 - x450 * x591
+                - x398 * x593 - x395 * minv55;
+            let dqdd_dqd54 = x425 * x590 + x451 * x592 - x452 * x591 - x457 * x593
+                - x420 * minv55 - k42 * (x417 * x598);
+            let dqdd_dqd55 = x454 * x591 - x437 * x590 - x453 * x592 - x435 * x593
+                - x458 * minv55 - k42 * (x155 * x598);
+            let dqdd_dqd56 = k84 * x598
+                - k42
+                    * (x443 * x590 + x442 * x593 + x440 * minv55 - x455 * x591
+                        - x455 * x592);
+            let dqdd_dqd61 = x347 * x594 + x342 * x598 + k42 * (x338 * minv66)
+                - x445 * x595 - x444 * x596 - x345 * x597;
+            let x611 = x375 * minv66;
+            let dqdd_dqd62 = x392 * x594 + x447 * x596 + x383 * x598 - x448 * x595
+                - x389 * x597 - k42 * x611;
+            let dqdd_dqd63 = x400 * x594 + x456 * x596 + x395 * x598 - k42 * x611
+                - x450 * x595 - x398 * x597;
+            let dqdd_dqd64 = x425 * x594 + x451 * x596 + x420 * x598
+                + k42 * (x417 * minv66) - x452 * x595 - x457 * x597;
+            let dqdd_dqd65 = x454 * x595 + x458 * x598 + k42 * (x155 * minv66)
+                - x437 * x594 - x453 * x596 - x435 * x597;
+            let dqdd_dqd66 = -k84 * minv66
+                - k42
+                    * (x443 * x594 + x442 * x597 - x455 * x595 - x455 * x596
+                        - x440 * x598);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

@@ -681,7 +681,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 82 additions, 114 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 82 additions, 111 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -713,26 +713,23 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k11: Value<Real, F> = Value::constant(0.00054162);
             let k12: Value<Real, F> = Value::constant(2.0);
             let k13: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k14: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k15: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k16: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k17: Value<Real, F> = Value::constant(0.022546398);
-            let k18: Value<Real, F> = Value::constant(0.00040432);
-            let k19: Value<Real, F> = Value::constant(0.0047376);
-            let k20: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k21: Value<Real, F> = Value::constant(0.15005);
-            let k22: Value<Real, F> = Value::constant(0.4318);
-            let k23: Value<Real, F> = Value::constant(0.5);
-            let k24: Value<Real, F> = Value::constant(0.16255992275000003);
-            let k25: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k26: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k27: Value<Real, F> = Value::constant(0.8636);
-            let k28: Value<Real, F> = Value::constant(2.1067640725);
-            let k29: Value<Real, F> = Value::constant(0.6903913435);
-            let k30: Value<Real, F> = Value::constant(0.023751);
-            let k31: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k32: Value<Real, F> = Value::constant(2.3526116846250003);
-            let k33: Value<Real, F> = Value::constant(0.0141984);
+            let k14: Value<Real, F> = Value::constant(0.02191385);
+            let k15: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k16: Value<Real, F> = Value::constant(0.022546398);
+            let k17: Value<Real, F> = Value::constant(0.00040432);
+            let k18: Value<Real, F> = Value::constant(0.0047376);
+            let k19: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k20: Value<Real, F> = Value::constant(0.1737494210282538);
+            let k21: Value<Real, F> = Value::constant(0.5);
+            let k22: Value<Real, F> = Value::constant(0.16255992275000003);
+            let k23: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k24: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k25: Value<Real, F> = Value::constant(2.1067640725);
+            let k26: Value<Real, F> = Value::constant(0.6903913435);
+            let k27: Value<Real, F> = Value::constant(0.023751);
+            let k28: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k29: Value<Real, F> = Value::constant(2.3526116846250003);
+            let k30: Value<Real, F> = Value::constant(0.0141984);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -770,29 +767,29 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x17 = k10 * c5 + k11 + k8 * x7 + x16;
             let x18 = k3 * x2 + k12 * ((c4 * s4) * x15);
             let x19 = k13 * x1 + x9;
-            let x20 = k8 * x7 + k11 + (k10 * c5 - k13 * x1) - x16;
-            let x21 = k14 * x1 - k15;
-            let x22 = k14 * c5 + k16;
-            let x23 = k13 * c5 + k17 - k10 * x1 - k18 * x10;
-            let x24 = x13 + k19;
-            let m33 = x20 + k20;
+            let x20 = k10 * c5 + k11 - k13 * x1 + k8 * x7 - x16;
+            let x21 = k10 * x1 - k14;
+            let x22 = k10 * c5 + k15;
+            let x23 = k13 * c5 + k16 - k10 * x1 - k17 * x10;
+            let x24 = x13 + k18;
+            let m33 = x20 + k19;
             let x25 = c3 * x22 - s3 * x21;
             let x26 = s3 * x22 + c3 * x21;
             let x27 = c3 * x18 - s3 * x24;
-            let x28 = k21 * x25 + c3 * x24 + s3 * x18;
-            let m23 = x20 + k20 - k22 * x26;
-            let m13 = s2 * (k21 * x26 - x27) - c2 * x28;
+            let x28 = k20 * x25 + c3 * x24 + s3 * x18;
+            let m23 = x20 + k19 - k21 * x26;
+            let m13 = s2 * (k20 * x26 - x27) - c2 * x28;
             let x29 = c3 * c3 - s3 * s3;
             let x30 = c3 * s3;
-            let x31 = k23 * (x17 - x19) + k24;
-            let x32 = x19 + k25 + x17;
-            let x33 = x30 * x23 + k23 * (x29 * x32);
-            let x34 = k26 * x2 + x31 + x33;
-            let x35 = k26 * x2 - k27 * x26 + x31 - x33;
-            let m22 = x20 + k28 - k27 * x26;
-            let m12 = -s2 * (k2 * x2 + k29 - k21 * x26 + x27) - c2 * (x28 + k30);
-            let m11 = k23 * (x34 + x35 - (c2 * c2 - s2 * s2) * (x34 - k31 - x35)) + k32
-                - (c2 * s2) * (x29 * x23 + k33 + k27 * x25 - k12 * (x30 * x32));
+            let x31 = k21 * (x17 - x19) + k22;
+            let x32 = x19 + k23 + x17;
+            let x33 = x30 * x23 + k21 * (x29 * x32);
+            let x34 = k24 * x2 + x31 + x33;
+            let x35 = k24 * x2 - x26 + x31 - x33;
+            let m22 = x20 + k25 - x26;
+            let m12 = -s2 * (k2 * x2 + k26 - k20 * x26 + x27) - c2 * (x28 + k27);
+            let m11 = k21 * (x34 + x35 - (c2 * c2 - s2 * s2) * (x34 - k28 - x35)) + k29
+                - (c2 * s2) * (x25 + k30 + x29 * x23 - k12 * (x30 * x32));
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -847,7 +844,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 272 additions, 343 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 272 additions, 337 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -887,27 +884,26 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k11: Value<Real, F> = Value::constant(0.00010054000000000004);
             let k12: Value<Real, F> = Value::constant(0.00005846399999999999);
             let k13: Value<Real, F> = Value::constant(2.0);
-            let k14: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k15: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k16: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k14: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k15: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k16: Value<Real, F> = Value::constant(0.1337440665);
             let k17: Value<Real, F> = Value::constant(0.011273199);
             let k18: Value<Real, F> = Value::constant(0.0047376);
-            let k19: Value<Real, F> = Value::constant(0.15005);
-            let k20: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k21: Value<Real, F> = Value::constant(0.3239203855000001);
-            let k22: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k23: Value<Real, F> = Value::constant(0.00015162);
-            let k24: Value<Real, F> = Value::constant(0.8636);
-            let k25: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k26: Value<Real, F> = Value::constant(4.0);
-            let k27: Value<Real, F> = Value::constant(0.0070992);
-            let k28: Value<Real, F> = Value::constant(0.4318);
-            let k29: Value<Real, F> = Value::constant(0.25);
-            let k30: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k31: Value<Real, F> = Value::constant(0.00040432);
+            let k19: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k20: Value<Real, F> = Value::constant(0.3239203855000001);
+            let k21: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k22: Value<Real, F> = Value::constant(0.00015162);
+            let k23: Value<Real, F> = Value::constant(5.755414861712763);
+            let k24: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k25: Value<Real, F> = Value::constant(4.0);
+            let k26: Value<Real, F> = Value::constant(0.0070992);
+            let k27: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k28: Value<Real, F> = Value::constant(0.25);
+            let k29: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k30: Value<Real, F> = Value::constant(0.00040432);
+            let k31: Value<Real, F> = Value::constant(0.9999999999999999);
             let k32: Value<Real, F> = Value::constant(0.6903913435);
             let k33: Value<Real, F> = Value::constant(0.023751);
-            let k34: Value<Real, F> = Value::constant(0.0004321439999999999);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -960,11 +956,11 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x44 = c3 * x41 - s3 * x40;
             let x45 = s3 * x41 + c3 * x40;
             let x46 = c3 * x39 - s3 * x43;
-            let x47 = k19 * x44 + c3 * x43 + s3 * x39;
-            let x48 = s2 * x47 + c2 * (k19 * x45 - x46);
+            let x47 = x44 + c3 * x43 + s3 * x39;
+            let x48 = s2 * x47 + c2 * (x45 - x46);
             let x49 = c3 * c3 - s3 * s3;
             let x50 = c3 * s3;
-            let x51 = k20 * c5 + k21 + k22 * x2 + k23 * x21 + x37;
+            let x51 = k19 * c5 + k20 + k21 * x2 + k22 * x21 + x37;
             let x52 = (x49 * x51).value();
             let x53 = x50 * x42;
             let x54 = (x50 * x51).value();
@@ -972,148 +968,147 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x56 = x54 - x55;
             let x57 = c2 * c2 - s2 * s2;
             let x58 = c2 * s2;
-            let x59 = x58 * (k24 * x45 - k25 + k26 * x53 + x52)
-                - x57 * (x55 + k27 + k28 * x44 - x54);
-            let x60 = k24 * x44 - k13 * x56;
-            let x61 = k7 * x56 - x58 * (k28 * x45 + k26 * x53 + x52)
-                + k29 * (x60 - x57 * (k13 * x56 - x60));
+            let x59 = x58 * (k23 * x45 - k24 + k25 * x53 + x52)
+                - x57 * (x55 + k26 + k27 * x44 - x54);
+            let x60 = k23 * x44 - k13 * x56;
+            let x61 = k7 * x56 - x58 * (k27 * x45 + k25 * x53 + x52)
+                + k28 * (x60 - x57 * (k13 * x56 - x60));
             let x62 = x32 + s2 * (k4 * x27 + x31);
             let x63 = x19 + s2 * (k4 * x14 - x18);
-            let x64 = k22 * x3 + k26 * x38;
-            let x65 = k12 * x3 - k13 * x38;
-            let x66 = k7 * (x49 * x64) - k13 * (x50 * x26);
-            let x67 = k30 * x2 + x65 - x66;
-            let x68 = k30 * x2 + k20 * x27 + x65 + x66;
-            let x69 = x58 * (k5 * x28 + x49 * x26 + x50 * x64)
-                - k29 * (x67 + x68 - x57 * (x67 - x68));
-            let x70 = k3 * x2 + x37;
-            let x71 = k7 * x30 - c3 * x70;
-            let x72 = c2 * (k4 * x28 + k7 * x29 + s3 * x70);
-            let x73 = x72 + s2 * (k2 * x2 + k4 * x27 - x71);
-            let x74 = x72 + s2 * (k4 * x27 - x71);
-            let x75 = k1 * c4 + k2 * x9;
-            let x76 = k2 * x9 - k4 * x17;
-            let x77 = s2 * (k3 * x13 - k4 * x16 + c3 * x75)
-                - c2 * (k3 * x12 + x76 - s3 * x75);
-            let x78 = s2 * x27 + c2 * x28;
-            let x79 = k5 * x27 + k7 * x64;
-            let x80 = x11 - k2 * x16;
-            let x81 = (x22 * x34).value();
-            let x82 = k20 * s5 + k6 * (x22 + x81);
-            let x83 = k22 * x9 - k31 * x22;
-            let x84 = x83 + x82;
-            let x85 = x82 - x83;
-            let x86 = c4 * x21;
-            let x87 = k12 * s5 + k5 * x9 + k6 * x86;
-            let x88 = k13 * (x50 * x87) + k7 * (x49 * x85);
-            let x89 = k30 * x10 - k7 * x84 - x88;
-            let x90 = k30 * x10 - k20 * x14 - k7 * x84 + x88;
-            let x91 = x58 * (k5 * x15 + x49 * x87 - x50 * x85)
-                + k29 * (x89 + x90 - x57 * (x89 - x90));
-            let x92 = k3 * x10 - k6 * (x22 * x35);
-            let x93 = k2 * x10 + k8 * (s4 * x21);
-            let x94 = c3 * x92 - s3 * x93;
-            let x95 = c2 * (k4 * x15 - s3 * x92 - c3 * x93);
-            let x96 = s2 * (k2 * x10 - k4 * x14 + x94) - x95;
-            let x97 = x95 + s2 * (k4 * x14 - x94);
-            let x98 = k2 * x9 + k8 * x86;
-            let x99 = k3 * x9 - k6 * x22;
-            let x100 = s2 * (k4 * x16 - s3 * x99 - c3 * x98)
-                + c2 * (x76 + c3 * x99 - s3 * x98);
-            let x101 = s2 * x14 + c2 * x15;
-            let x102 = k5 * s5 + k12 * x9 + k8 * (x22 - x81);
-            let x103 = k5 * x14 + x102;
-            let x104 = k2 * x16 - x93;
-            let x105 = k12 * c5 + k5 * x2;
-            let cm11 = qd2 * x59 - qd3 * x61 + qd5 * x91 - qd4 * x69;
-            let x106 = qd1 * x59;
-            let x107 = qd3 * x48;
-            let x108 = x33 + x73;
-            let x109 = x20 - x96;
-            let x110 = (x1 * x8).value();
-            let cm12 = x106 - x110 + qd5 * x109 + x107
-                - qd2 * (c2 * (k5 * x3 + k32 - k19 * x45 + x46) - s2 * (x47 + k33))
-                - qd4 * x108;
-            let x111 = qd1 * x61;
-            let x112 = x62 + x74;
-            let x113 = x63 + x97;
-            let cm13 = qd5 * x113 - x110 + x107 + qd2 * x48 - qd4 * x112 - x111;
-            let x114 = qd1 * x69;
-            let x115 = x77 - x100;
-            let x116 = (x1 * x78).value();
-            let cm14 = x116
+            let x64 = k12 * x3 - k13 * x38;
+            let x65 = x49 * x39 - k13 * (x50 * x26);
+            let x66 = k29 * x2 + x64 - x65;
+            let x67 = k29 * x2 + k19 * x27 + x64 + x65;
+            let x68 = x58 * (k5 * x28 + x49 * x26 + k13 * (x50 * x39))
+                - k28 * (x66 + x67 - x57 * (x66 - x67));
+            let x69 = k3 * x2 + x37;
+            let x70 = k7 * x30 - c3 * x69;
+            let x71 = c2 * (k4 * x28 + k7 * x29 + s3 * x69);
+            let x72 = x71 + s2 * (k2 * x2 + k4 * x27 - x70);
+            let x73 = x71 + s2 * (k4 * x27 - x70);
+            let x74 = k1 * c4 + k2 * x9;
+            let x75 = k2 * x9 - k4 * x17;
+            let x76 = s2 * (k3 * x13 - k4 * x16 + c3 * x74)
+                - c2 * (k3 * x12 + x75 - s3 * x74);
+            let x77 = s2 * x27 + c2 * x28;
+            let x78 = k5 * x27 + x39;
+            let x79 = x11 - k2 * x16;
+            let x80 = (x22 * x34).value();
+            let x81 = k19 * s5 + k6 * (x22 + x80);
+            let x82 = k21 * x9 - k30 * x22;
+            let x83 = x82 + x81;
+            let x84 = x81 - x82;
+            let x85 = c4 * x21;
+            let x86 = k12 * s5 + k5 * x9 + k6 * x85;
+            let x87 = k13 * (x50 * x86) + k7 * (x49 * x84);
+            let x88 = k29 * x10 - k7 * x83 - x87;
+            let x89 = k29 * x10 - k19 * x14 - k7 * x83 + x87;
+            let x90 = x58 * (k5 * x15 + x49 * x86 - x50 * x84)
+                + k28 * (x88 + x89 - x57 * (x88 - x89));
+            let x91 = k3 * x10 - k6 * (x22 * x35);
+            let x92 = k2 * x10 + k8 * (s4 * x21);
+            let x93 = c3 * x91 - s3 * x92;
+            let x94 = c2 * (k4 * x15 - s3 * x91 - c3 * x92);
+            let x95 = s2 * (k2 * x10 - k4 * x14 + x93) - x94;
+            let x96 = x94 + s2 * (k4 * x14 - x93);
+            let x97 = k2 * x9 + k8 * x85;
+            let x98 = k3 * x9 - k6 * x22;
+            let x99 = s2 * (k4 * x16 - s3 * x98 - c3 * x97)
+                + c2 * (x75 + c3 * x98 - s3 * x97);
+            let x100 = s2 * x14 + c2 * x15;
+            let x101 = k5 * s5 + k12 * x9 + k8 * (x22 - x80);
+            let x102 = k5 * x14 + x101;
+            let x103 = k2 * x16 - x92;
+            let x104 = k12 * c5 + k5 * x2;
+            let cm11 = qd2 * x59 - qd3 * x61 - qd4 * x68 + qd5 * x90;
+            let x105 = qd1 * x59;
+            let x106 = qd3 * x48;
+            let x107 = x33 + x72;
+            let x108 = x20 - x95;
+            let x109 = x1 * x8;
+            let cm12 = x105 - k31 * x109 + qd5 * x108 + x106
+                - qd2 * (c2 * (k5 * x3 + k32 - x45 + x46) - s2 * (x47 + k33))
+                - qd4 * x107;
+            let x110 = qd1 * x61;
+            let x111 = x62 + x73;
+            let x112 = x63 + x96;
+            let cm13 = qd5 * x112 - k31 * x109 + x106 + qd2 * x48 - qd4 * x111 - x110;
+            let x113 = qd1 * x68;
+            let x114 = x76 - x99;
+            let x115 = (x1 * x77).value();
+            let cm14 = x115
                 - qd4
-                    * (s2 * (k34 * x5 + k12 * x28 + c3 * x26)
-                        - c2 * (k5 * x3 + k34 * x4 + k12 * x27 - s3 * x26)) + qd5 * x115
-                - qd2 * x108 - qd3 * x112 - x114;
-            let x117 = qd1 * x91;
-            let x118 = (x1 * x101).value();
-            let cm15 = -x118
+                    * (s2 * (k14 * x5 + k12 * x28 + c3 * x26)
+                        - c2 * (k5 * x3 + k14 * x4 + k12 * x27 - s3 * x26)) + qd5 * x114
+                - qd2 * x107 - qd3 * x111 - x113;
+            let x116 = qd1 * x90;
+            let x117 = (x1 * x100).value();
+            let cm15 = -x117
                 - qd5
-                    * (s2 * (k5 * x27 + k12 * x28 + k34 * x7)
-                        - c2 * (k12 * x27 + k34 * x6 + k5 * (x3 - x28))) + qd4 * x115
-                + qd2 * x109 + qd3 * x113 + x117;
-            let cm16 = -k0 * (qd2 * x8 - qd4 * x78 + qd3 * x8 + qd5 * x101);
-            let x119 = x33 - x73;
-            let x120 = x20 + x96;
-            let cm21 = x110 - x106 - qd5 * x120 + qd4 * x119;
-            let x121 = qd3 * x44;
-            let x122 = qd4 * x79;
-            let x123 = qd5 * x103;
-            let cm22 = -k28 * x121 - x123 + x122;
-            let x124 = qd2 * x44;
-            let cm23 = -x123 - k28 * (x121 + x124) + x122;
-            let x125 = qd1 * x119;
-            let x126 = qd2 * x79;
-            let x127 = x80 - x104;
-            let x128 = (x1 * x2).value();
-            let cm24 = x128 + qd4 * (k5 * x5 - x24) - qd5 * x127 + x126 + qd3 * x79
-                + x125;
-            let x129 = qd1 * x120;
-            let x130 = qd2 * x103;
-            let x131 = (x1 * x10).value();
-            let cm25 = x131 + qd5 * (k5 * x7 - x105) - x130 - qd3 * x103 - qd4 * x127
-                - x129;
-            let x132 = qd1 * x8;
-            let x133 = qd4 * x2;
-            let x134 = qd5 * x10;
-            let cm26 = k0 * (x133 + x134 + x132);
-            let x135 = x62 - x74;
-            let x136 = x63 - x97;
-            let cm31 = x110 - qd5 * x136 + qd4 * x135 + x111;
-            let cm33 = k7 * (qd4 * x64) - qd5 * x102;
-            let cm32 = k28 * x124 + cm33;
-            let x137 = qd1 * x135;
-            let x138 = qd3 * x64;
-            let x139 = x11 + x93;
-            let x140 = qd2 * x64 + x138;
-            let cm34 = x128 - qd4 * x24 - qd5 * x139 + k7 * x140 + x137;
-            let x141 = qd1 * x136;
-            let x142 = qd2 * x102;
-            let x143 = qd3 * x102;
-            let cm35 = x131 - qd5 * x105 - x142 - x143 - qd4 * x139 - x141;
-            let x144 = x77 + x100;
-            let cm41 = -x116 - qd5 * x144 - qd2 * x119 - qd3 * x135 + x114;
-            let x145 = x80 + x104;
-            let cm42 = qd5 * x145 - x128 - k7 * x138 - x126 - x125;
-            let x146 = x11 - x93;
-            let cm43 = qd5 * x146 - x128 - k7 * x140 - x137;
+                    * (s2 * (k5 * x27 + k12 * x28 + k14 * x7)
+                        - c2 * (k12 * x27 + k14 * x6 + k5 * (x3 - x28))) + qd4 * x114
+                + qd2 * x108 + qd3 * x112 + x116;
+            let cm16 = -k0 * (qd2 * x8 - qd4 * x77 + qd3 * x8 + qd5 * x100);
+            let x118 = x33 - x72;
+            let x119 = x20 + x95;
+            let cm21 = k31 * x109 - x105 - qd5 * x119 + qd4 * x118;
+            let x120 = qd3 * x44;
+            let x121 = qd4 * x78;
+            let x122 = qd5 * x102;
+            let cm22 = -k27 * x120 - x122 + x121;
+            let x123 = qd2 * x44;
+            let cm23 = -x122 - k27 * (x120 + x123) + x121;
+            let x124 = qd1 * x118;
+            let x125 = qd2 * x78;
+            let x126 = x79 - x103;
+            let x127 = (x1 * x2).value();
+            let cm24 = x127 + qd4 * (k5 * x5 - x24) - qd5 * x126 + x125 + qd3 * x78
+                + x124;
+            let x128 = qd1 * x119;
+            let x129 = qd2 * x102;
+            let x130 = (x1 * x10).value();
+            let cm25 = x130 + qd5 * (k5 * x7 - x104) - x129 - qd3 * x102 - qd4 * x126
+                - x128;
+            let x131 = qd1 * x8;
+            let x132 = qd4 * x2;
+            let x133 = qd5 * x10;
+            let cm26 = k0 * (x132 + x133 + x131);
+            let x134 = x62 - x73;
+            let x135 = x63 - x96;
+            let cm31 = k31 * x109 - qd5 * x135 + qd4 * x134 + x110;
+            let cm33 = qd4 * x39 - qd5 * x101;
+            let cm32 = k27 * x123 + cm33;
+            let x136 = qd1 * x134;
+            let x137 = qd2 * x39;
+            let x138 = qd3 * x39;
+            let x139 = x11 + x92;
+            let cm34 = x127 - qd4 * x24 - qd5 * x139 + x137 + x138 + x136;
+            let x140 = qd1 * x135;
+            let x141 = qd2 * x101;
+            let x142 = qd3 * x101;
+            let cm35 = x130 - qd5 * x104 - x141 - x142 - qd4 * x139 - x140;
+            let x143 = x76 + x99;
+            let cm41 = -x115 - qd5 * x143 - qd2 * x118 - qd3 * x134 + x113;
+            let x144 = x79 + x103;
+            let cm42 = qd5 * x144 - x127 - x138 - x125 - x124;
+            let x145 = x11 - x92;
+            let cm43 = qd5 * x145 - x127 - x137 - x138 - x136;
             let cm44 = k6 * (qd5 * x22);
-            let cm54 = x1 * s5 - k6 * (qd4 * x22) - qd3 * x146 - qd2 * x145 + qd1 * x144;
+            let cm54 = x1 * s5 - k6 * (qd4 * x22) - qd3 * x145 - qd2 * x144 + qd1 * x143;
             let cm45 = -cm54;
-            let x147 = qd1 * x78;
-            let x148 = qd2 * x2;
-            let x149 = qd3 * x2;
-            let x150 = qd5 * s5;
-            let cm46 = -k0 * (x150 + x148 + x149 + x147);
-            let cm51 = x118 + qd4 * x144 + qd2 * x120 + qd3 * x136 - x117;
-            let cm52 = x143 - x131 + x130 - qd4 * x145 + x129;
-            let cm53 = x142 - x131 + x143 - qd4 * x146 + x141;
-            let x151 = qd4 * s5 - qd2 * x10 - qd3 * x10 + qd1 * x101;
-            let cm56 = k0 * x151;
-            let cm62 = -k0 * (-x133 - x134 + x132);
-            let cm64 = k0 * (x148 - x150 + x149 + x147);
-            let cm65 = -k0 * x151;
+            let x146 = qd1 * x77;
+            let x147 = qd2 * x2;
+            let x148 = qd3 * x2;
+            let x149 = qd5 * s5;
+            let cm46 = -k0 * (x149 + x147 + x148 + x146);
+            let cm51 = x117 + qd4 * x143 + qd2 * x119 + qd3 * x135 - x116;
+            let cm52 = x142 - x130 + x129 - qd4 * x144 + x128;
+            let cm53 = x141 - x130 + x142 - qd4 * x145 + x140;
+            let x150 = qd4 * s5 - qd2 * x10 - qd3 * x10 + qd1 * x100;
+            let cm56 = k0 * x150;
+            let cm62 = -k0 * (-x132 - x133 + x131);
+            let cm64 = k0 * (x147 - x149 + x148 + x146);
+            let cm65 = -k0 * x150;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -1230,7 +1225,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 140 additions, 178 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 140 additions, 176 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1265,38 +1260,38 @@ impl ::dh_model::Robot<6> for Puma560 {
             let qdd4: Value<Real, F> = Value(qdd[3]);
             let qdd5: Value<Real, F> = Value(qdd[4]);
             let qdd6: Value<Real, F> = Value(qdd[5]);
-            let k0: Value<Real, F> = Value::constant(0.4318);
-            let k1: Value<Real, F> = Value::constant(0.15005);
-            let k2: Value<Real, F> = Value::constant(9.81);
-            let k3: Value<Real, F> = Value::constant(0.0203);
-            let k4: Value<Real, F> = Value::constant(0.00004);
-            let k5: Value<Real, F> = Value::constant(0.00064216);
-            let k6: Value<Real, F> = Value::constant(0.00024216);
-            let k7: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k8: Value<Real, F> = Value::constant(0.0004);
-            let k9: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k10: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k11: Value<Real, F> = Value::constant(0.0013);
-            let k12: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k13: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k14: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k15: Value<Real, F> = Value::constant(0.0047376);
-            let k16: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k17: Value<Real, F> = Value::constant(0.011273199);
-            let k18: Value<Real, F> = Value::constant(0.0012435839999999998);
-            let k19: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k20: Value<Real, F> = Value::constant(0.00005846399999999999);
-            let k21: Value<Real, F> = Value::constant(1.748114002);
-            let k22: Value<Real, F> = Value::constant(37.2347379);
-            let k23: Value<Real, F> = Value::constant(1.024164);
-            let k24: Value<Real, F> = Value::constant(0.6903913435);
-            let k25: Value<Real, F> = Value::constant(0.023751);
-            let k26: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k27: Value<Real, F> = Value::constant(0.0070992);
-            let k28: Value<Real, F> = Value::constant(3.1535422856250004);
-            let k29: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k30: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k31: Value<Real, F> = Value::constant(0.010956925);
+            let k0: Value<Real, F> = Value::constant(0.010956925);
+            let k1: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k2: Value<Real, F> = Value::constant(0.24892875);
+            let k3: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k4: Value<Real, F> = Value::constant(0.001243584);
+            let k5: Value<Real, F> = Value::constant(0.1134975369458128);
+            let k6: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k7: Value<Real, F> = Value::constant(0.00004);
+            let k8: Value<Real, F> = Value::constant(0.00064216);
+            let k9: Value<Real, F> = Value::constant(0.00024216);
+            let k10: Value<Real, F> = Value::constant(0.0004);
+            let k11: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k12: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k13: Value<Real, F> = Value::constant(0.0013);
+            let k14: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k15: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k16: Value<Real, F> = Value::constant(0.0047376);
+            let k17: Value<Real, F> = Value::constant(35.12630541871922);
+            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k19: Value<Real, F> = Value::constant(0.011273199);
+            let k20: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k21: Value<Real, F> = Value::constant(0.000058463999999999995);
+            let k22: Value<Real, F> = Value::constant(1.748114002);
+            let k23: Value<Real, F> = Value::constant(37.2347379);
+            let k24: Value<Real, F> = Value::constant(1.024164);
+            let k25: Value<Real, F> = Value::constant(0.6903913435);
+            let k26: Value<Real, F> = Value::constant(0.023751);
+            let k27: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k28: Value<Real, F> = Value::constant(0.0070992);
+            let k29: Value<Real, F> = Value::constant(3.1535422856250004);
+            let k30: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k31: Value<Real, F> = Value::constant(3.3499752040000006);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -1341,8 +1336,8 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x35 = x28 + x26;
             let x36 = x24 - x30;
             let x37 = x31 + x23;
-            let x38 = -k3 * x32 - k0 * x33 + x20;
-            let x39 = x15 + k0 * x37 - k3 * x36;
+            let x38 = -k3 * x32 - k4 * x33 + k5 * x20;
+            let x39 = k5 * x15 + k6 * x37 - k3 * x36;
             let x40 = c4 * x18 - x22 * s4;
             let x41 = x22 * c4 + s4 * x18;
             let x42 = qd4 + x19;
@@ -1362,39 +1357,38 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x56 = qdd6 + c5 * x44 - qd5 * x45 - s5 * x43;
             let x57 = x55 * (c6 * x45 - s6 * x47);
             let x58 = x55 * (c6 * x47 + s6 * x45);
-            let tau6 = k4 * x56;
-            let x59 = k5 * x51 + k6 * x48 + k7 * (s4 * x38 + c4 * x39)
-                - k4 * (c6 * x58 - s6 * x57);
-            let x60 = k8 * (x47 * x45) - k4 * x56;
-            let x61 = k6 * x50 - k5 * x49 - k4 * (s6 * x58 + c6 * x57)
-                + k7 * (s5 * (k3 * x34 - k0 * x35 + x21) + c5 * (c4 * x38 - s4 * x39));
+            let tau6 = k7 * x56;
+            let x59 = k8 * x51 + s4 * x38 + c4 * x39 + k9 * x48
+                - k7 * (c6 * x58 - s6 * x57);
+            let x60 = k10 * (x47 * x45) - k7 * x56;
+            let x61 = k9 * x50 - k8 * x49 + s5 * (k3 * x34 - k6 * x35 + k5 * x21)
+                + c5 * (c4 * x38 - s4 * x39) - k7 * (s6 * x58 + c6 * x57);
             let tau5 = -x61;
             let x62 = c5 * x52 - s5 * x53;
             let x63 = s5 * x52 + c5 * x53;
-            let x64 = k9 * x43 - k10 * (x42 * x41) + s5 * x60 + c5 * x59;
-            let x65 = k11 * (x42 * x40) - x61;
-            let tau4 = k9 * (x40 * x41) + k10 * x44 - c5 * x60 + s5 * x59;
+            let x64 = k11 * x43 - k12 * (x42 * x41) + s5 * x60 + c5 * x59;
+            let x65 = k13 * (x42 * x40) - x61;
+            let tau4 = k11 * (x40 * x41) + k12 * x44 - c5 * x60 + s5 * x59;
             let x66 = c4 * x62 - s4 * x54;
             let x67 = s4 * x62 + c4 * x54;
-            let x68 = k12 * x32 + k13 * x33 + k7 * x66;
-            let x69 = k12 * x34 - k13 * x35 - k7 * x63;
-            let x70 = k14 * x31 - k15 * (x27 - x28) + k13 * x15 + k16 * x23 - k17 * x36
-                + k18 * x67 + c4 * x64 + s4 * x65;
-            let x71 = k19 * x30 + k15 * x33 + k12 * x15 + k17 * x37 + k20 * x67 - tau4;
-            let x72 = k16 * x29 - k14 * x25 + k17 * (x26 - x27) + k13 * x20
-                + k15 * (x30 + x24) - k12 * x21 + k20 * x63 - k18 * x66 + s4 * x64
-                - c4 * x65;
+            let x68 = k0 * x32 + k14 * x33 + k4 * x66;
+            let x69 = k0 * x34 - k14 * x35 - k6 * x63;
+            let x70 = k15 * x31 - k16 * (x27 - x28) + k17 * x15 + k18 * x23 - k19 * x36
+                + k6 * x67 + c4 * x64 + s4 * x65;
+            let x71 = k20 * x30 + x15 + k16 * x33 + k19 * x37 + k21 * x67 - tau4;
+            let x72 = k18 * x29 - k15 * x25 + k19 * (x26 - x27) - x21 + k17 * x20
+                + k16 * (x30 + x24) + k3 * x63 - k6 * x66 + s4 * x64 - c4 * x65;
             let tau3 = -x72;
             let x73 = s3 * x68 - c3 * x69;
-            let tau2 = k21 * qdd2 + k22 * c2 - k23 * s2 - k24 * x3 - k25 * x4 + k26 * x12
-                - k27 * (x9 - x10) - k0 * x73 - x72;
-            let tau1 = k28 * qdd1
+            let tau2 = k22 * qdd2 + k23 * c2 - k24 * s2 - k25 * x3 - k26 * x4 + k27 * x12
+                - k28 * (x9 - x10) - x73 - x72;
+            let tau1 = k29 * qdd1
                 + s2
-                    * (k21 * x5 - k26 * x7 - k24 * x13 - k25 * (x10 - x11) + k27 * x14
-                        + k1 * x73 + s3 * x71 + c3 * x70)
+                    * (k22 * x5 - k27 * x7 - k25 * x13 - k26 * (x10 - x11) + k28 * x14
+                        + k30 * x73 + s3 * x71 + c3 * x70)
                 - c2
-                    * (k29 * x6 + k25 * (qdd2 - x12) - k24 * (x9 - x11) + k27 * (x5 + x7)
-                        + k30 * x37 - k31 * x36 + k18 * x67 + k1 * (s3 * x69 + c3 * x68)
+                    * (k31 * x6 + k26 * (qdd2 - x12) - k25 * (x9 - x11) + k28 * (x5 + x7)
+                        + k14 * x37 - k0 * x36 + k6 * x67 + k30 * (s3 * x69 + c3 * x68)
                         + c3 * x71 - s3 * x70);
             ::dh_model::nalgebra::SVector::<
                 Real,
@@ -1412,7 +1406,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 274 additions, 365 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 274 additions, 360 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1459,51 +1453,54 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k9: Value<Real, F> = Value::constant(0.00054162);
             let k10: Value<Real, F> = Value::constant(2.0);
             let k11: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k12: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k13: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k14: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k12: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k13: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k14: Value<Real, F> = Value::constant(0.1337440665);
             let k15: Value<Real, F> = Value::constant(0.022546398);
             let k16: Value<Real, F> = Value::constant(0.00040432);
             let k17: Value<Real, F> = Value::constant(0.0047376);
-            let k18: Value<Real, F> = Value::constant(0.15005);
-            let k19: Value<Real, F> = Value::constant(0.5);
-            let k20: Value<Real, F> = Value::constant(0.16255992275000003);
-            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k22: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k23: Value<Real, F> = Value::constant(0.8636);
-            let k24: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k25: Value<Real, F> = Value::constant(0.0141984);
-            let k26: Value<Real, F> = Value::constant(0.8009306010000002);
-            let k27: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k28: Value<Real, F> = Value::constant(3.1535422856250004);
-            let k29: Value<Real, F> = Value::constant(0.000000000001);
-            let k30: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
-            let k31: Value<Real, F> = Value::constant(9.81);
-            let k32: Value<Real, F> = Value::constant(0.4318);
-            let k33: Value<Real, F> = Value::constant(0.0203);
+            let k18: Value<Real, F> = Value::constant(0.5);
+            let k19: Value<Real, F> = Value::constant(0.16255992275000003);
+            let k20: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k21: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k22: Value<Real, F> = Value::constant(5.755414861712763);
+            let k23: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k24: Value<Real, F> = Value::constant(0.0141984);
+            let k25: Value<Real, F> = Value::constant(0.8009306010000002);
+            let k26: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k27: Value<Real, F> = Value::constant(3.1535422856250004);
+            let k28: Value<Real, F> = Value::constant(0.000000000001);
+            let k29: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
+            let k30: Value<Real, F> = Value::constant(0.02191385);
+            let k31: Value<Real, F> = Value::constant(0.24892875);
+            let k32: Value<Real, F> = Value::constant(0.010956925);
+            let k33: Value<Real, F> = Value::constant(0.1134975369458128);
             let k34: Value<Real, F> = Value::constant(0.00024216);
             let k35: Value<Real, F> = Value::constant(0.00004);
             let k36: Value<Real, F> = Value::constant(0.0004);
             let k37: Value<Real, F> = Value::constant(0.0015999999999999999);
             let k38: Value<Real, F> = Value::constant(0.0002999999999999999);
             let k39: Value<Real, F> = Value::constant(0.0013);
-            let k40: Value<Real, F> = Value::constant(0.011273199);
-            let k41: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k42: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k43: Value<Real, F> = Value::constant(0.023751);
-            let k44: Value<Real, F> = Value::constant(0.6903913435);
-            let k45: Value<Real, F> = Value::constant(0.010956925);
-            let k46: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k47: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k48: Value<Real, F> = Value::constant(0.0004321439999999999);
-            let k49: Value<Real, F> = Value::constant(1.748114002);
-            let k50: Value<Real, F> = Value::constant(0.000000000001748114002);
-            let k51: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
-            let k52: Value<Real, F> = Value::constant(0.00000000000000064216);
-            let k53: Value<Real, F> = Value::constant(0.00000000000000004);
-            let k54: Value<Real, F> = Value::constant(1.024164);
-            let k55: Value<Real, F> = Value::constant(37.2347379);
-            let k56: Value<Real, F> = Value::constant(0.0070992);
+            let k40: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k41: Value<Real, F> = Value::constant(0.001243584);
+            let k42: Value<Real, F> = Value::constant(35.12630541871922);
+            let k43: Value<Real, F> = Value::constant(0.011273199);
+            let k44: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k45: Value<Real, F> = Value::constant(0.000058463999999999995);
+            let k46: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k47: Value<Real, F> = Value::constant(0.023751);
+            let k48: Value<Real, F> = Value::constant(0.6903913435);
+            let k49: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k50: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k51: Value<Real, F> = Value::constant(1.748114002);
+            let k52: Value<Real, F> = Value::constant(0.000000000001748114002);
+            let k53: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k54: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
+            let k55: Value<Real, F> = Value::constant(0.00000000000000064216);
+            let k56: Value<Real, F> = Value::constant(0.00000000000000004);
+            let k57: Value<Real, F> = Value::constant(1.024164);
+            let k58: Value<Real, F> = Value::constant(37.2347379);
+            let k59: Value<Real, F> = Value::constant(0.0070992);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -1531,7 +1528,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x18 = k8 * c5 + k9 + k6 * x8 + x17;
             let x19 = k2 * x2 + k10 * ((c4 * s4) * x16);
             let x20 = k11 * x1 + x10;
-            let x21 = k6 * x8 + k9 + (k8 * c5 - k11 * x1) - x17;
+            let x21 = k8 * c5 + k9 - k11 * x1 + k6 * x8 - x17;
             let x22 = k12 * x1 - k13;
             let x23 = k12 * c5 + k14;
             let x24 = k11 * c5 + k15 - k8 * x1 - k16 * x11;
@@ -1539,20 +1536,20 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x26 = c3 * x23 - s3 * x22;
             let x27 = s3 * x23 + c3 * x22;
             let x28 = c3 * x19 - s3 * x25;
-            let x29 = k18 * x26 + c3 * x25 + s3 * x19;
+            let x29 = x26 + c3 * x25 + s3 * x19;
             let x30 = c3 * c3 - s3 * s3;
             let x31 = c3 * s3;
-            let x32 = k19 * (x18 - x20) + k20;
-            let x33 = x20 + k21 + x18;
-            let x34 = x31 * x24 + k19 * (x30 * x33);
-            let x35 = k22 * x2 + x32 + x34;
-            let x36 = k22 * x2 - k23 * x27 + x32 - x34;
-            let x37 = x21 + k24 - k23 * x27;
-            let x38 = (c2 * s2) * (x30 * x24 + k25 + k23 * x26 - k10 * (x31 * x33)) + k26
-                - k19 * (x35 + x36 - (c2 * c2 - s2 * s2) * (x35 - k27 - x36));
-            let x39 = x38 - k28;
+            let x32 = k18 * (x18 - x20) + k19;
+            let x33 = x20 + k20 + x18;
+            let x34 = x31 * x24 + k18 * (x30 * x33);
+            let x35 = k21 * x2 + x32 + x34;
+            let x36 = k21 * x2 - k22 * x27 + x32 - x34;
+            let x37 = x21 + k23 - k22 * x27;
+            let x38 = (c2 * s2) * (x30 * x24 + k24 + k22 * x26 - k10 * (x31 * x33)) + k25
+                - k18 * (x35 + x36 - (c2 * c2 - s2 * s2) * (x35 - k26 - x36));
+            let x39 = x38 - k27;
             let pivot1 = -x39;
-            if !(pivot1.get() > (-k29 * x38 + k30).get()) {
+            if !(pivot1.get() > (-k28 * x38 + k29).get()) {
                 return ::core::option::Option::None;
             }
             let x40 = qd1 * s2;
@@ -1586,7 +1583,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x68 = qd6 + x63;
             let x69 = x68 * (c6 * x62 - s6 * x64);
             let x70 = x68 * (c6 * x64 + s6 * x62);
-            let x71 = k23 * x43 - k18 * (x44 + x45);
+            let x71 = k30 * x43 - k13 * (x44 + x45);
             let x72 = k31 * s2 - k32 * (x46 + x45);
             let x73 = k31 * c2 + k32 * x47;
             let x74 = s3 * x73 + c3 * x72;
@@ -1595,20 +1592,19 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x77 = c3 * x43 + s3 * x42 + qd3 * x48;
             let x78 = x55 + x77;
             let x79 = x56 + x76;
-            let x80 = k32 * x54 - k33 * x57 + x74;
-            let x81 = x71 + k33 * x78 + k32 * x79;
+            let x80 = k1 * x54 - k2 * x57 + k33 * x74;
+            let x81 = k33 * x71 + k2 * x78 + k1 * x79;
             let x82 = qd4 * x60 - c4 * x76;
             let x83 = qd4 * x59 + s4 * x76;
             let x84 = qd5 * x63 - s5 * x77 - c5 * x82;
             let x85 = c5 * x77 + qd5 * x62 - s5 * x82;
             let x86 = x65 - x83;
             let x87 = x66 + x84;
-            let x88 = k0 * x66 + k34 * x84 + k12 * (s4 * x80 + c4 * x81)
+            let x88 = k0 * x66 + c4 * x81 + s4 * x80 + k34 * x84
                 - k35 * (c6 * x70 - s6 * x69);
             let x89 = k36 * (x64 * x62) + k35 * x85;
-            let x90 = k34 * x65 - k0 * x83 - k35 * (s6 * x70 + c6 * x69)
-                + k12
-                    * (s5 * (k33 * x54 - k32 * x58 + x75) + c5 * (c4 * x80 - s4 * x81));
+            let x90 = k34 * x65 - k0 * x83 + s5 * (k2 * x54 - k1 * x58 + k33 * x75)
+                + c5 * (c4 * x80 - s4 * x81) - k35 * (s6 * x70 + c6 * x69);
             let x91 = s5 * x67 + c5 * x86;
             let x92 = c5 * x67 - s5 * x86;
             let x93 = k37 * (x61 * x60) + k38 * x82 - s5 * x89 - c5 * x88;
@@ -1616,45 +1612,44 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x95 = k38 * (x59 * x60) - k37 * x77 - c5 * x89 + s5 * x88;
             let x96 = c4 * x91 + s4 * x87;
             let x97 = s4 * x91 - c4 * x87;
-            let x98 = k14 * x54 - k13 * x57 + k12 * x96;
-            let x99 = k13 * x54 - k14 * x58 - k12 * x92;
-            let x100 = k24 * x56 + k14 * x71 + k21 * x76 - k17 * (x52 - x53) + k40 * x78
+            let x98 = k40 * x54 - k32 * x57 + k41 * x96;
+            let x99 = k32 * x54 - k40 * x58 - k1 * x92;
+            let x100 = k23 * x56 + k42 * x71 + k20 * x76 - k17 * (x52 - x53) + k43 * x78
                 - k1 * x97 + s4 * x94 - c4 * x93;
-            let x101 = k17 * x54 - k41 * x55 - k13 * x71 - k40 * x79 + k2 * x97 + x95;
-            let x102 = k21 * x54 + k40 * (x51 - x52) + k17 * (x55 - x77) + k14 * x74
-                - k13 * x75 + k2 * x92 + k1 * x96 - s4 * x93 - c4 * x94;
+            let x101 = k17 * x54 - k44 * x55 - x71 - k43 * x79 + k45 * x97 + x95;
+            let x102 = k20 * x54 + k43 * (x51 - x52) + k17 * (x55 - x77) - x75
+                + k42 * x74 + k2 * x92 + k1 * x96 - c4 * x94 - s4 * x93;
             let x103 = c3 * x99 + s3 * x98;
             let x104 = tau1
                 + c2
-                    * (k25 * x42 + k42 * x43 - k43 * x47 - k44 * (x44 - x46) + k45 * x78
-                        + k46 * x79 - k1 * x97 - k18 * (c3 * x98 - s3 * x99) - c3 * x101
+                    * (k24 * x42 + k46 * x43 - k47 * x47 - k48 * (x44 - x46) + k32 * x78
+                        + k40 * x79 - k1 * x97 - k49 * (c3 * x98 - s3 * x99) - c3 * x101
                         - s3 * x100)
                 - s2
-                    * (k47 * x42 + k25 * x43 - k44 * x47 - k43 * (x45 - x46) - k18 * x103
+                    * (k50 * x42 + k24 * x43 - k48 * x47 - k47 * (x45 - x46) - k49 * x103
                         - s3 * x101 + c3 * x100);
-            let x105 = (-s2 * (k1 * x2 + k44 - k18 * x27 + x28) - c2 * (x29 + k43))
-                / pivot1;
-            let x106 = (s2 * (k18 * x27 - x28) - c2 * x29) / pivot1;
-            let x107 = (-s2 * (k48 * x15 - c3 * x12 - s3 * x13)
-                - c2 * (k1 * x1 - k48 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
-            let x108 = (s2 * (k2 * (s3 * x4) + k48 * x7 + c3 * x5)
-                - c2 * (k1 * x4 + k2 * (c3 * x4) + k48 * (c3 * x3 - s3 * s5) - s3 * x5))
+            let x105 = (-s2 * (k1 * x2 + k48 - x27 + x28) - c2 * (x29 + k47)) / pivot1;
+            let x106 = (s2 * (x27 - x28) - c2 * x29) / pivot1;
+            let x107 = (-s2 * (k12 * x15 - c3 * x12 - s3 * x13)
+                - c2 * (k1 * x1 - k12 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
+            let x108 = (s2 * (k2 * (s3 * x4) + k12 * x7 + c3 * x5)
+                - c2 * (k1 * x4 + k2 * (c3 * x4) + k12 * (c3 * x3 - s3 * s5) - s3 * x5))
                 / pivot1;
             let x109 = (-k35 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
                 / pivot1;
             let x110 = x39 * x105;
-            let pivot2 = x37 + k49 + x105 * x110;
-            if !(pivot2.get() > (k29 * x37 + k50).get()) {
+            let pivot2 = x37 + k51 + x105 * x110;
+            if !(pivot2.get() > (k28 * x37 + k52).get()) {
                 return ::core::option::Option::None;
             }
-            let x111 = (x21 + k24 - k32 * x27 + x106 * x110) / pivot2;
+            let x111 = (x21 + k23 - k53 * x27 + x106 * x110) / pivot2;
             let x112 = (k1 * x15 - x14 + x107 * x110) / pivot2;
             let x113 = (x6 - k1 * x7 + x108 * x110) / pivot2;
             let x114 = (k35 * x2 + x109 * x110) / pivot2;
             let x115 = x39 * x106;
             let x116 = pivot2 * x111;
-            let pivot3 = x21 + k24 + x106 * x115 - x111 * x116;
-            if !(pivot3.get() > (k29 * x21 + k51).get()) {
+            let pivot3 = x21 + k23 + x106 * x115 - x111 * x116;
+            if !(pivot3.get() > (k28 * x21 + k54).get()) {
                 return ::core::option::Option::None;
             }
             let x117 = (x107 * x115 - x14 - x112 * x116) / pivot3;
@@ -1665,7 +1660,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x122 = pivot3 * x117;
             let x123 = x10 - x107 * x120 + x112 * x121 + x117 * x122;
             let pivot4 = -x123;
-            if !(pivot4.get() > (-k29 * x10).get()) {
+            if !(pivot4.get() > (-k28 * x10).get()) {
                 return ::core::option::Option::None;
             }
             let x124 = (x108 * x120 - x113 * x121 - x118 * x122) / pivot4;
@@ -1675,17 +1670,17 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x128 = pivot3 * x118;
             let x129 = x123 * x124;
             let pivot5 = x108 * x126 + k0 - x113 * x127 - x118 * x128 + x124 * x129;
-            if !(pivot5.get() > k52.get()) {
+            if !(pivot5.get() > k55.get()) {
                 return ::core::option::Option::None;
             }
             let x130 = (x109 * x126 - x114 * x127 - x119 * x128 + x125 * x129) / pivot5;
             let pivot6 = x109 * (x39 * x109) + k35 - x114 * (pivot2 * x114)
                 - x119 * (pivot3 * x119) + x125 * (x123 * x125) - x130 * (pivot5 * x130);
-            if !(pivot6.get() > k53.get()) {
+            if !(pivot6.get() > k56.get()) {
                 return ::core::option::Option::None;
             }
-            let x131 = tau2 + k54 * s2 - k55 * c2 - k27 * x47 + k56 * (x44 - x45)
-                - k32 * x103 + x102 - x105 * x104;
+            let x131 = tau2 + k57 * s2 - k58 * c2 - k26 * x47 + k59 * (x44 - x45) - x103
+                + x102 - x105 * x104;
             let x132 = tau3 + x102 - x106 * x104 - x131 * x111;
             let x133 = tau4 - x95 - x107 * x104 - x131 * x112 - x132 * x117;
             let x134 = tau5 + x90 - x108 * x104 - x131 * x113 - x132 * x118
@@ -2021,7 +2016,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 647 additions, 937 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 643 additions, 907 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2064,59 +2059,75 @@ impl ::dh_model::Robot<6> for Puma560 {
             let qdd4: Value<Real, F> = Value(qdd[3]);
             let qdd5: Value<Real, F> = Value(qdd[4]);
             let qdd6: Value<Real, F> = Value(qdd[5]);
-            let k0: Value<Real, F> = Value::constant(0.4318);
-            let k1: Value<Real, F> = Value::constant(0.15005);
-            let k2: Value<Real, F> = Value::constant(9.81);
-            let k3: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k0: Value<Real, F> = Value::constant(0.010956925);
+            let k1: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k2: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k3: Value<Real, F> = Value::constant(0.0004321439999999999);
             let k4: Value<Real, F> = Value::constant(0.0012435839999999998);
-            let k5: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k6: Value<Real, F> = Value::constant(0.00064216);
-            let k7: Value<Real, F> = Value::constant(0.00024216);
-            let k8: Value<Real, F> = Value::constant(0.00004);
-            let k9: Value<Real, F> = Value::constant(0.0004);
-            let k10: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k11: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k12: Value<Real, F> = Value::constant(0.0013);
-            let k13: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k14: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k15: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k16: Value<Real, F> = Value::constant(0.0047376);
-            let k17: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k18: Value<Real, F> = Value::constant(0.011273199);
-            let k19: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k20: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k21: Value<Real, F> = Value::constant(0.050749999999999997);
-            let k22: Value<Real, F> = Value::constant(1.7826600000000004);
-            let k23: Value<Real, F> = Value::constant(0.0094752);
-            let k24: Value<Real, F> = Value::constant(0.8636);
-            let k25: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k26: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k27: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k28: Value<Real, F> = Value::constant(0.010956925);
-            let k29: Value<Real, F> = Value::constant(0.0203);
-            let k30: Value<Real, F> = Value::constant(1.748114002);
-            let k31: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k32: Value<Real, F> = Value::constant(0.6903913435);
-            let k33: Value<Real, F> = Value::constant(0.023751);
-            let k34: Value<Real, F> = Value::constant(0.0070992);
-            let k35: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k36: Value<Real, F> = Value::constant(0.047502);
-            let k37: Value<Real, F> = Value::constant(1.380782687);
-            let k38: Value<Real, F> = Value::constant(0.045092796);
-            let k39: Value<Real, F> = Value::constant(1.024164);
-            let k40: Value<Real, F> = Value::constant(37.2347379);
-            let k41: Value<Real, F> = Value::constant(0.0283968);
-            let k42: Value<Real, F> = Value::constant(0.3001);
-            let k43: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k44: Value<Real, F> = Value::constant(0.0141984);
-            let k45: Value<Real, F> = Value::constant(0.022546398);
-            let k46: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k47: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k48: Value<Real, F> = Value::constant(0.02191385);
-            let k49: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k50: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k51: Value<Real, F> = Value::constant(0.00044);
-            let k52: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k5: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k6: Value<Real, F> = Value::constant(0.001243584);
+            let k7: Value<Real, F> = Value::constant(0.1134975369458128);
+            let k8: Value<Real, F> = Value::constant(0.00005846399999999998);
+            let k9: Value<Real, F> = Value::constant(0.9999999999999999);
+            let k10: Value<Real, F> = Value::constant(0.00064216);
+            let k11: Value<Real, F> = Value::constant(0.00024216);
+            let k12: Value<Real, F> = Value::constant(0.00004);
+            let k13: Value<Real, F> = Value::constant(0.0004);
+            let k14: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k15: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k16: Value<Real, F> = Value::constant(0.0013);
+            let k17: Value<Real, F> = Value::constant(0.1337440665);
+            let k18: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k19: Value<Real, F> = Value::constant(0.0047376);
+            let k20: Value<Real, F> = Value::constant(35.12630541871922);
+            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k22: Value<Real, F> = Value::constant(0.011273199);
+            let k23: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k24: Value<Real, F> = Value::constant(0.000058463999999999995);
+            let k25: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k26: Value<Real, F> = Value::constant(0.007615037499999999);
+            let k27: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k28: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k29: Value<Real, F> = Value::constant(0.267488133);
+            let k30: Value<Real, F> = Value::constant(0.00380751875);
+            let k31: Value<Real, F> = Value::constant(7.391625615763547);
+            let k32: Value<Real, F> = Value::constant(0.0094752);
+            let k33: Value<Real, F> = Value::constant(0.24892875);
+            let k34: Value<Real, F> = Value::constant(0.02191385);
+            let k35: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k36: Value<Real, F> = Value::constant(0.047012505789717454);
+            let k37: Value<Real, F> = Value::constant(1.748114002);
+            let k38: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k39: Value<Real, F> = Value::constant(0.6903913435);
+            let k40: Value<Real, F> = Value::constant(0.023751);
+            let k41: Value<Real, F> = Value::constant(0.0070992);
+            let k42: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k43: Value<Real, F> = Value::constant(1.380782687);
+            let k44: Value<Real, F> = Value::constant(0.047502);
+            let k45: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k46: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k47: Value<Real, F> = Value::constant(0.00288);
+            let k48: Value<Real, F> = Value::constant(0.4318);
+            let k49: Value<Real, F> = Value::constant(0.15005);
+            let k50: Value<Real, F> = Value::constant(0.045092796);
+            let k51: Value<Real, F> = Value::constant(1.024164);
+            let k52: Value<Real, F> = Value::constant(37.2347379);
+            let k53: Value<Real, F> = Value::constant(0.0283968);
+            let k54: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k55: Value<Real, F> = Value::constant(8.81076388888889);
+            let k56: Value<Real, F> = Value::constant(309.4895833333334);
+            let k57: Value<Real, F> = Value::constant(0.0203);
+            let k58: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k59: Value<Real, F> = Value::constant(0.003231126518797751);
+            let k60: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k61: Value<Real, F> = Value::constant(0.0141984);
+            let k62: Value<Real, F> = Value::constant(0.022546398);
+            let k63: Value<Real, F> = Value::constant(0.6837699160000001);
+            let k64: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k65: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k66: Value<Real, F> = Value::constant(0.00044);
+            let k67: Value<Real, F> = Value::constant(0.00011692799999999999);
+            let k68: Value<Real, F> = Value::constant(0.0008642879999999998);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2143,8 +2154,8 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x17 = x7 + x9;
             let x18 = x11 - x12;
             let x19 = k0 * x16 - k1 * (x11 + x12);
-            let x20 = k2 * s2 + k1 * x6 - k0 * (x13 + x12);
-            let x21 = k2 * c2 - k1 * x5 + k0 * x15;
+            let x20 = k2 * s2 + k3 * x6 - k4 * (x13 + x12);
+            let x21 = k2 * c2 - k3 * x5 + k4 * x15;
             let x22 = c3 * x3 + s3 * x4;
             let x23 = c3 * x4 - s3 * x3;
             let x24 = c3 * x20 + s3 * x21;
@@ -2166,9 +2177,9 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x40 = x28 - x34;
             let x41 = x35 + x27;
             let x42 = x30 - x31;
-            let x43 = -k3 * x36 - k4 * x37 + k5 * x24;
-            let x44 = k3 * x38 - k4 * x39 + k5 * x25;
-            let x45 = k5 * x19 + k4 * x41 - k3 * x40;
+            let x43 = -k5 * x36 - k6 * x37 + x24;
+            let x44 = k5 * x38 - k4 * x39 + x25;
+            let x45 = k7 * x19 + k4 * x41 - k8 * x40;
             let x46 = x26 * s4;
             let x47 = x26 * c4;
             let x48 = c4 * x22 - x46;
@@ -2194,15 +2205,15 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x68 = x63 - x65;
             let x69 = x60 * x60 + x64;
             let x70 = x62 - x66;
-            let x71 = x67 + x61;
+            let x71 = x67 + k9 * x61;
             let x72 = x64 - x59 * x59;
             let x73 = c6 * x58 - s6 * x60;
             let x74 = c6 * x60 + s6 * x58;
             let x75 = qd6 + x59;
             let x76 = x75 * x73;
             let x77 = x75 * x74;
-            let x78 = k6 * x67 + k7 * x61 + x51 - k8 * (c6 * x77 - s6 * x76);
-            let x79 = k9 * x66 - k8 * (qdd6 + x62);
+            let x78 = k10 * x67 + k11 * x61 + x51 - k12 * (c6 * x77 - s6 * x76);
+            let x79 = k13 * x66 - k12 * (qdd6 + x62);
             let x80 = c5 * x68;
             let x81 = s5 * x69;
             let x82 = s5 * x68;
@@ -2212,382 +2223,369 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x86 = s5 * x79;
             let x87 = s5 * x78;
             let x88 = c5 * x79;
-            let x89 = k10 * x53 - k11 * x57 + x86 + x85;
-            let x90 = k12 * x56 - k7 * x65 + k6 * x63 - s5 * x44
-                + k8 * (s6 * x77 + c6 * x76) - c5 * x50;
+            let x89 = k14 * x53 - k15 * x57 + x86 + x85;
+            let x90 = k16 * x56 - s5 * x44 - k11 * x65 + k10 * x63
+                + k12 * (s6 * x77 + c6 * x76) - c5 * x50;
             let x91 = c4 * x84;
             let x92 = s4 * x71;
-            let x93 = s4 * x84;
-            let x94 = c4 * x71;
-            let x95 = x94 + x93;
-            let x96 = c4 * x89;
-            let x97 = s4 * x90;
-            let x98 = k13 * x36 + k14 * x37 + k5 * (x91 - x92);
-            let x99 = k13 * x38 - k14 * x39 - k5 * (x83 + x82);
-            let x100 = k15 * x35 - k16 * (x31 - x32) + k14 * x19 + k17 * x27 - k18 * x40
-                + k4 * x95 + x97 + x96;
-            let x101 = k19 * x34 + k16 * x37 + k13 * x19 - k10 * (x48 * x49) + k18 * x41
-                - k11 * x55 + x88 + k3 * x95 - x87;
+            let x93 = s4 * x84 + c4 * x71;
+            let x94 = c4 * x89;
+            let x95 = s4 * x90;
+            let x96 = k1 * x36 + k17 * x37 + k3 * (x91 - x92);
+            let x97 = k1 * x38 - k17 * x39 - k3 * (x83 + x82);
+            let x98 = k18 * x35 - k19 * (x31 - x32) + k20 * x19 + k21 * x27 - k22 * x40
+                + k4 * x93 + x95 + x94;
+            let x99 = k23 * x34 + x19 + k19 * x37 - k14 * (x48 * x49) + k22 * x41
+                - k15 * x55 + x88 + k24 * x93 - x87;
+            let x100 = s3 * x97 + c3 * x96;
+            let x101 = s3 * x96 - c3 * x97;
             let x102 = c3 * x98;
             let x103 = s3 * x99;
             let x104 = s3 * x98;
             let x105 = c3 * x99;
-            let x106 = c3 * x100;
-            let x107 = s3 * x101;
-            let x108 = s3 * x100;
-            let x109 = c3 * x101;
-            let x110 = c4 * x23;
-            let x111 = qd4 * x110 + s4 * x28;
-            let x112 = s5 * x22;
-            let x113 = c5 * x110 - x112;
-            let x114 = c5 * x22;
-            let x115 = x114 + s5 * x110;
-            let x116 = x113 * x59 - x115 * x58;
-            let x117 = x111 - x116;
-            let x118 = s4 * x23;
-            let x119 = x118 * x60 + x113 * x58;
-            let x120 = k5 * (c5 * x117) - k20 * (s5 * x119);
-            let x121 = c4 * x28 - qd4 * x118;
-            let x122 = -s5 * x27 - qd5 * x115 + c5 * x121;
-            let x123 = x60 * x115 - x118 * x59;
-            let x124 = x122 - x123;
-            let x125 = c4 * x120 - k5 * (s4 * x124);
-            let x126 = k21 * x33 - k14 * x42 - x125;
-            let x127 = s3 * x126;
-            let x128 = k20 * (c5 * x119) + k5 * (s5 * x117);
-            let x129 = k22 * x33 + k13 * x42 + x128;
-            let x130 = c3 * x129;
-            let x131 = x127 - x130;
-            let x132 = k5 * (c4 * x124) + s4 * x120;
-            let x133 = k23 * x33 - k15 * x34 + k17 * x28 + k18 * x41;
-            let x134 = k10 * x121 - k11 * (x52 * x118 - x22 * x49);
-            let x135 = k4 * x40 + k3 * x41;
-            let x136 = k4 * x17 + x135;
-            let x137 = k2 * c2 - k1 * x5 + k24 * x14;
-            let x138 = k2 * s2 + k1 * x6 + k0 * x18;
-            let x139 = c3 * x137 - s3 * x138;
-            let x140 = k25 * x33 - k4 * x42;
-            let x141 = x140 + k5 * x139;
-            let x142 = k7 * x122 - k6 * x123;
-            let x143 = x75 * (c6 * x118 + s6 * x113) - x115 * x74;
-            let x144 = x75 * (c6 * x113 - s6 * x118) - x115 * x73;
-            let x145 = c6 * x143 - s6 * x144;
-            let x146 = s4 * x141 + c4 * x136 + x142 - k8 * x145;
-            let x147 = c5 * x27 + qd5 * x113 + s5 * x121;
-            let x148 = k9 * (x60 * x113 + x118 * x58) + k8 * x147;
-            let x149 = s5 * x148;
-            let x150 = x134 + x149 + c5 * x146;
-            let x151 = x52 * x110 - x22 * x48;
-            let x152 = s3 * x137 + c3 * x138;
-            let x153 = k26 * x33 + k3 * x42;
-            let x154 = k6 * x111 - k7 * x116;
-            let x155 = s6 * x143 + c6 * x144;
-            let x156 = -s5 * (x153 + k5 * x152) - x154 + c5 * (c4 * x141 - s4 * x136)
-                - k8 * x155;
-            let dtau_dq52 = -x156;
-            let x157 = k12 * x151 - x156;
-            let x158 = k27 * x17 + x133 + k0 * x132 + s4 * x157 + c4 * x150;
-            let x159 = k19 * x35 + k16 * x42 + k18 * x40;
-            let x160 = k11 * x27 - k10 * (x110 * x49 + x118 * x48);
-            let x161 = c5 * x148;
-            let x162 = x160 + x161 - s5 * x146;
-            let dtau_dq42 = -x162;
-            let x163 = k28 * x17 + x159 + k29 * x132 + x162;
-            let x164 = k27 * x40 + k28 * x41 + k0 * x132;
-            let x165 = c3 * x126;
-            let x166 = s3 * x129;
+            let x106 = c4 * x23;
+            let x107 = qd4 * x106 + s4 * x28;
+            let x108 = s5 * x22;
+            let x109 = c5 * x106 - x108;
+            let x110 = c5 * x22;
+            let x111 = x110 + s5 * x106;
+            let x112 = x109 * x59 - x111 * x58;
+            let x113 = x107 - x112;
+            let x114 = s4 * x23;
+            let x115 = x114 * x60 + x109 * x58;
+            let x116 = k4 * (c5 * x113) - k25 * (s5 * x115);
+            let x117 = c4 * x28 - qd4 * x114;
+            let x118 = -s5 * x27 - qd5 * x111 + c5 * x117;
+            let x119 = x60 * x111 - x114 * x59;
+            let x120 = x118 - x119;
+            let x121 = c4 * x116 - k4 * (s4 * x120);
+            let x122 = k26 * x33 - k17 * x42 - k27 * x121;
+            let x123 = k28 * (c5 * x115) + k5 * (s5 * x113);
+            let x124 = k29 * x33 + k30 * x42 + k31 * x123;
+            let x125 = s3 * x122 - c3 * x124;
+            let x126 = k4 * (c4 * x120) + s4 * x116;
+            let x127 = k32 * x33 - k18 * x34 + k21 * x28 + k22 * x41;
+            let x128 = k14 * x117 - k15 * (x52 * x114 - x22 * x49);
+            let x129 = k4 * x40 + k8 * x41;
+            let x130 = k4 * x17 + x129;
+            let x131 = k33 * c2 - k1 * x5 + k34 * x14;
+            let x132 = k33 * s2 + k1 * x6 + k0 * x18;
+            let x133 = c3 * x131 - s3 * x132;
+            let x134 = k28 * x33 - k4 * x42;
+            let x135 = x134 + k7 * x133;
+            let x136 = k11 * x118 - k10 * x119;
+            let x137 = x75 * (c6 * x114 + s6 * x109) - x111 * x74;
+            let x138 = x75 * (c6 * x109 - s6 * x114) - x111 * x73;
+            let x139 = c6 * x137 - s6 * x138;
+            let x140 = s4 * x135 + c4 * x130 + x136 - k12 * x139;
+            let x141 = c5 * x27 + qd5 * x109 + s5 * x117;
+            let x142 = k13 * (x60 * x109 + x114 * x58) + k12 * x141;
+            let x143 = s5 * x142;
+            let x144 = x128 + x143 + c5 * x140;
+            let x145 = x52 * x106 - x22 * x48;
+            let x146 = s3 * x131 + c3 * x132;
+            let x147 = k25 * x33 + k5 * x42;
+            let x148 = k10 * x107 - k11 * x112;
+            let x149 = s6 * x137 + c6 * x138;
+            let x150 = -s5 * (x147 + k7 * x146) - x148 + c5 * (c4 * x135 - s4 * x130)
+                - k12 * x149;
+            let dtau_dq52 = -x150;
+            let x151 = k16 * x145 - x150;
+            let x152 = k35 * x17 + x127 + x126 + s4 * x151 + c4 * x144;
+            let x153 = k23 * x35 + k19 * x42 + k22 * x40;
+            let x154 = k15 * x27 - k14 * (x106 * x49 + x114 * x48);
+            let x155 = c5 * x142;
+            let x156 = x154 + x155 - s5 * x140;
+            let dtau_dq42 = -x156;
+            let x157 = k0 * x17 + x153 + k36 * x126 + x156;
+            let x158 = k35 * x40 + k0 * x41 + x126;
+            let x159 = c3 * x122;
+            let x160 = s3 * x124;
             let dtau_dq12 = c2
-                * (k30 * x7 - k31 * x9 - k32 * x15 - k33 * (x12 - x13) + k34 * x16 + x107
-                    + k1 * (x104 - x105) + x106)
+                * (k37 * x7 - k38 * x9 - k39 * x15 - k40 * (x12 - x13) + k41 * x16 + x101
+                    + x103 + x102)
                 + s2
-                    * (k35 * x8 + k33 * (qdd2 - x14) - k32 * (x11 - x13) + k34 * x17
-                        + k27 * x41 - k28 * x40 + k4 * x95 + x109 + k1 * (x103 + x102)
-                        - x108)
+                    * (k42 * x8 + k40 * (qdd2 - x14) - k39 * (x11 - x13) + k41 * x17
+                        + k35 * x41 - k0 * x40 + k4 * x93 + x100 + x105 - x104)
+                - c2
+                    * (k42 * x7 - k43 * x14 + k40 * x18 - k41 * x16 + x158 - x160 - x159
+                        + c3 * x157 - s3 * x152)
                 - s2
-                    * (k30 * x8 - k36 * x14 + k31 * x10 - k32 * x18 - k34 * x17
-                        + k1 * x131 - s3 * x163 - c3 * x158)
-                - c2
-                    * (k35 * x7 - k37 * x14 + k33 * x18 - k34 * x16 + x164 + c3 * x163
-                        - k1 * (x166 + x165) - s3 * x158);
-            let x167 = x103 + x130 + x102 - x127;
-            let x168 = x140 + k5 * x25;
-            let x169 = c4 * x135 + s4 * x168 + x142 - k8 * x145;
-            let x170 = x134 + x149 + c5 * x169;
-            let dtau_dq53 = s5 * (x153 + k5 * x24) + x154 - c5 * (c4 * x168 - s4 * x135)
-                + k8 * x155;
-            let x171 = k12 * x151 + dtau_dq53;
-            let x172 = x133 + k0 * x132 + s4 * x171 + c4 * x170;
-            let x173 = x160 + x161 - s5 * x169;
-            let dtau_dq43 = -x173;
-            let x174 = x159 + k29 * x132 + x173;
+                    * (k37 * x8 - k44 * x14 + k38 * x10 - k39 * x18 - k41 * x17 + x125
+                        - s3 * x157 - c3 * x152);
+            let x161 = x100 - x125;
+            let x162 = x25 + x134;
+            let x163 = s4 * x162 + c4 * x129 + x136 - k12 * x139;
+            let x164 = x128 + x143 + c5 * x163;
+            let dtau_dq53 = s5 * (x24 + x147) + x148 - c5 * (c4 * x162 - s4 * x129)
+                + k12 * x149;
+            let x165 = k16 * x145 + dtau_dq53;
+            let x166 = x127 + x126 + s4 * x165 + c4 * x164;
+            let x167 = x154 + x155 - s5 * x163;
+            let dtau_dq43 = -x167;
+            let x168 = x153 + k36 * x126 + x167;
             let dtau_dq13 = c2
-                * (x107 - x164 + x106 - c3 * x174 + k1 * (x166 - x105 + x104 + x165)
-                    + s3 * x172)
-                - s2 * (x108 - x109 - s3 * x174 - k1 * x167 - c3 * x172);
-            let x175 = c5 * x49;
-            let x176 = s5 * x49;
-            let x177 = x175 * x59 - x176 * x58;
-            let x178 = x53 + x177;
-            let x179 = x175 * x58 - x48 * x60;
-            let x180 = k20 * (s5 * x179) + k5 * (c5 * x178);
-            let x181 = c5 * x54 - qd5 * x176;
-            let x182 = x60 * x176 + x48 * x59;
-            let x183 = x181 - x182;
-            let x184 = c4 * x180 - k5 * (x94 - s4 * x183 + x93);
-            let x185 = k5 * (s5 * x178) - k20 * (c5 * x179);
-            let x186 = c3 * x185 + s3 * x184;
-            let x187 = s4 * x180 + k5 * (-x92 - c4 * x183 + x91);
-            let x188 = x75 * (c6 * x48 - s6 * x175) + x176 * x74;
-            let x189 = x75 * (s6 * x48 + c6 * x175) - x176 * x73;
-            let x190 = k6 * x182 - k7 * x181 + x50 - k8 * (c6 * x188 + s6 * x189);
-            let x191 = qd5 * x175 + s5 * x54;
-            let dtau_dq64 = k8 * x191;
-            let x192 = k9 * (x60 * x175 - x48 * x58) + k8 * x191;
-            let x193 = k11 * x56 + k10 * x54 + s5 * x192 - c5 * x190;
-            let dtau_dq54 = k6 * x53 + k7 * x177 + c5 * x51
-                + k8 * (s6 * x188 - c6 * x189);
-            let x194 = k12 * x57 - dtau_dq54;
-            let x195 = s4 * x89 - c4 * x90 + s4 * x194 - k0 * x187 + c4 * x193;
-            let dtau_dq44 = k10 * (x48 * x48 - x49 * x49) + c5 * x192 + s5 * x190;
-            let x196 = k29 * x187 - dtau_dq44;
-            let dtau_dq14 = s2 * (k1 * x186 + s3 * x196 - c3 * x195)
-                - c2
-                    * (k0 * x187 + k1 * (c3 * x184 - s3 * x185) + c3 * x196 + s3 * x195);
-            let x197 = k20 * (s5 * x65) + k5 * (x83 - c5 * x72 + x82);
-            let x198 = k5 * (s4 * x70) + c4 * x197;
-            let x199 = k20 * (c5 * x65) + k5 * (s5 * x72 - x81 + x80);
-            let x200 = s3 * x198 - c3 * x199;
-            let x201 = k5 * (c4 * x70) - s4 * x197;
-            let x202 = x75 * (s6 * x59) - x58 * x74;
-            let x203 = x75 * (c6 * x59) - x58 * x73;
-            let x204 = k7 * x62 - k6 * x66 - k8 * (c6 * x202 - s6 * x203);
-            let x205 = k9 * x67 + k8 * x61;
-            let x206 = -s5 * x205 - x88 + x87 - c5 * x204;
-            let x207 = c5 * x44 - k7 * x72 - s5 * x50 - k8 * (s6 * x202 + c6 * x203);
-            let dtau_dq55 = -x207;
-            let x208 = k0 * x201 - s4 * x207 - c4 * x206;
-            let dtau_dq45 = x86 - c5 * x205 + x85 + s5 * x204;
-            let x209 = k29 * x201 - dtau_dq45;
-            let dtau_dq15 = -s2 * (k1 * x200 - s3 * x209 - c3 * x208)
-                - c2
-                    * (k0 * x201 + c3 * x209 - k1 * (s3 * x199 + c3 * x198) - s3 * x208);
-            let x210 = k0 * x125 - k29 * x128;
-            let x211 = k38 * x33 - k17 * x42 - k16 * (x27 - x35);
-            let x212 = k14 * x139 + k13 * x152 + x211 - x210 - c4 * x157 + s4 * x150;
-            let dtau_dq32 = -x212;
-            let dtau_dq22 = -k39 * c2 - k40 * s2 + k33 * x5 - k32 * x6 - k41 * x14
-                - k31 * x18 + k0 * x131 - x212;
-            let x213 = k13 * x24 + k14 * x25 + x211 - x210 - c4 * x171 + s4 * x170;
-            let dtau_dq33 = -x213;
-            let dtau_dq23 = -k0 * x167 - x213;
-            let x214 = k29 * x185 + x97 + x96 + c4 * x194 - k0 * x184 - s4 * x193;
-            let dtau_dq34 = -x214;
-            let dtau_dq24 = -k0 * x186 - x214;
-            let x215 = k29 * x199 + c4 * x207 + k0 * x198 - s4 * x206;
-            let dtau_dq35 = -x215;
-            let dtau_dq25 = k0 * x200 - x215;
-            let dtau_dq62 = -k8 * x147;
-            let dtau_dq65 = -k8 * x61;
-            let x216 = c2 * c3 - s2 * s3;
-            let x217 = x216 * x23;
-            let x218 = c3 * s2 + c2 * s3;
-            let x219 = x218 * x23 + x216 * x22;
-            let x220 = qd2 * c2;
-            let x221 = qd2 * s2;
-            let x222 = c3 * x220 - s3 * x221 + qd3 * x216;
-            let x223 = c4 * x218;
-            let x224 = qd4 * x223 + s4 * x222;
-            let x225 = s5 * x216 + c5 * x223;
-            let x226 = c5 * x216 - s5 * x223;
-            let x227 = x225 * x59 + x226 * x58;
-            let x228 = x224 - x227;
-            let x229 = s4 * x218;
-            let x230 = x229 * x60 + x225 * x58;
-            let x231 = k5 * (c5 * x228) - k20 * (s5 * x230);
-            let x232 = c4 * x222 - qd4 * x229;
-            let x233 = c3 * x221 + s3 * x220 + qd3 * x218;
-            let x234 = qd5 * x226 - s5 * x233 + c5 * x232;
-            let x235 = x226 * x60 + x229 * x59;
-            let x236 = x234 + x235;
-            let x237 = c4 * x231 - k5 * (s4 * x236);
-            let x238 = k21 * x217 - k14 * x219 + x237;
-            let x239 = x218 * x22;
-            let x240 = k20 * (c5 * x230) + k5 * (s5 * x228);
-            let x241 = k13 * x219 - k22 * x239 - x240;
-            let x242 = s3 * x238 - c3 * x241;
-            let x243 = s2 * x4 + c2 * x3;
-            let x244 = c2 * x4;
-            let x245 = k5 * (c4 * x236) + s4 * x231;
-            let x246 = s2 * x3;
-            let x247 = k24 * x221 - k42 * (x244 + x246);
-            let x248 = x26 * x216;
-            let x249 = (x26 * x218).value();
-            let x250 = x249 + x233;
-            let x251 = x248 + x222;
-            let x252 = k5 * x247 + k3 * x250 + k4 * x251;
-            let x253 = k24 * (c3 * x244) - k0 * (s3 * x243);
-            let x254 = k25 * x217 - k4 * x219 + k5 * x253;
-            let x255 = (c6 * x229 + s6 * x225) * x75 + x226 * x74;
-            let x256 = (c6 * x225 - s6 * x229) * x75 + x226 * x73;
-            let x257 = k7 * x234 + c4 * x252 - s4 * x254 + k6 * x235
-                - k8 * (c6 * x255 - s6 * x256);
-            let x258 = c5 * x233 + qd5 * x225 + s5 * x232;
-            let x259 = k8 * x258 + k9 * (x225 * x60 + x229 * x58);
-            let x260 = k10 * x232 - k11 * (x229 * x52 + x216 * x49) + s5 * x259
-                + c5 * x257;
-            let x261 = k24 * (s3 * x244) + k0 * (c3 * x243);
-            let dtau_dqd51 = k6 * x224 - s5 * (k3 * x219 - k26 * x239 + k5 * x261)
-                - k7 * x227 + c5 * (c4 * x254 + s4 * x252)
-                + k8 * (s6 * x255 + c6 * x256);
-            let x262 = k12 * (x223 * x52 + x216 * x48) + dtau_dqd51;
-            let x263 = k23 * x217 - k15 * x248 - k17 * x222 - k14 * x247 - k18 * x250
-                - k0 * x245 - s4 * x262 - c4 * x260;
-            let x264 = k11 * x233 - k10 * (x223 * x49 + x229 * x48) + c5 * x259
-                - s5 * x257;
-            let dtau_dqd41 = -x264;
-            let x265 = k16 * x219 - k19 * x249 - k13 * x247 - k18 * x251 - k29 * x245
-                - x264;
+                * (x160 - x158 + x101 + x103 + x159 + x102 - c3 * x168 + s3 * x166)
+                - s2 * (x104 - x105 - s3 * x168 - x161 - c3 * x166);
+            let x169 = c5 * x49;
+            let x170 = s5 * x49;
+            let x171 = x169 * x59 - x170 * x58;
+            let x172 = x53 + x171;
+            let x173 = x169 * x58 - x48 * x60;
+            let x174 = k45 * (s5 * x173) + k46 * (c5 * x172);
+            let x175 = c5 * x54 - qd5 * x170;
+            let x176 = x60 * x170 + x48 * x59;
+            let x177 = x175 - x176;
+            let x178 = c4 * x174 - k47 * (x93 - s4 * x177);
+            let x179 = k46 * (s5 * x172) - k45 * (c5 * x173);
+            let x180 = c3 * x179 + s3 * x178;
+            let x181 = k48 * (s4 * x174) + k4 * (x91 - c4 * x177 - x92);
+            let x182 = x75 * (c6 * x48 - s6 * x169) + x170 * x74;
+            let x183 = x75 * (s6 * x48 + c6 * x169) - x170 * x73;
+            let x184 = k10 * x176 - k11 * x175 + x50 - k12 * (c6 * x182 + s6 * x183);
+            let x185 = qd5 * x169 + s5 * x54;
+            let dtau_dq64 = k12 * x185;
+            let x186 = k13 * (x60 * x169 - x48 * x58) + k12 * x185;
+            let x187 = k15 * x56 + k14 * x54 + s5 * x186 - c5 * x184;
+            let dtau_dq54 = k10 * x53 + k11 * x171 + c5 * x51
+                + k12 * (s6 * x182 - c6 * x183);
+            let x188 = k16 * x57 - dtau_dq54;
+            let x189 = s4 * x89 - c4 * x90 + s4 * x188 - x181 + c4 * x187;
+            let dtau_dq44 = k14 * (x48 * x48 - x49 * x49) + c5 * x186 + s5 * x184;
+            let x190 = k36 * x181 - dtau_dq44;
+            let dtau_dq14 = s2 * (k49 * x180 + s3 * x190 - c3 * x189)
+                - c2 * (x181 + k49 * (c3 * x178 - s3 * x179) + c3 * x190 + s3 * x189);
+            let x191 = k45 * (s5 * x65) + k46 * (x83 - c5 * x72 + x82);
+            let x192 = k47 * (s4 * x70) + c4 * x191;
+            let x193 = k45 * (c5 * x65) + k46 * (s5 * x72 - x81 + x80);
+            let x194 = s3 * x192 - c3 * x193;
+            let x195 = k4 * (c4 * x70) - k48 * (s4 * x191);
+            let x196 = x75 * (s6 * x59) - x58 * x74;
+            let x197 = x75 * (c6 * x59) - x58 * x73;
+            let x198 = k11 * x62 - k10 * x66 - k12 * (c6 * x196 - s6 * x197);
+            let x199 = k13 * x67 + k12 * x61;
+            let x200 = -s5 * x199 - x88 + x87 - c5 * x198;
+            let x201 = c5 * x44 - k11 * x72 - s5 * x50 - k12 * (s6 * x196 + c6 * x197);
+            let dtau_dq55 = -x201;
+            let x202 = x195 - s4 * x201 - c4 * x200;
+            let dtau_dq45 = x86 - c5 * x199 + x85 + s5 * x198;
+            let x203 = k36 * x195 - dtau_dq45;
+            let dtau_dq15 = -s2 * (k49 * x194 - c3 * x202 - s3 * x203)
+                - c2 * (x195 - k49 * (s3 * x193 + c3 * x192) + c3 * x203 - s3 * x202);
+            let x204 = x121 - x123;
+            let x205 = k50 * x33 - k21 * x42 - k19 * (x27 - x35);
+            let x206 = x146 + k20 * x133 + x205 - x204 - c4 * x151 + s4 * x144;
+            let dtau_dq32 = -x206;
+            let dtau_dq22 = -k51 * c2 - k52 * s2 + k40 * x5 - k39 * x6 - k53 * x14
+                - k38 * x18 - x206 + k54 * x125;
+            let x207 = k55 * x24 + k56 * x25 + x205 - x204 - c4 * x165 + s4 * x164;
+            let dtau_dq33 = -x207;
+            let dtau_dq23 = -x207 - k54 * x161;
+            let x208 = k57 * x179 + x95 + x94 + c4 * x188 - k48 * x178 - s4 * x187;
+            let dtau_dq34 = -x208;
+            let dtau_dq24 = -k48 * x180 - x208;
+            let x209 = k57 * x193 + c4 * x201 + k48 * x192 - s4 * x200;
+            let dtau_dq35 = -x209;
+            let dtau_dq25 = k48 * x194 - x209;
+            let dtau_dq62 = -k12 * x141;
+            let dtau_dq65 = -k12 * x61;
+            let x210 = c2 * c3 - s2 * s3;
+            let x211 = x210 * x23;
+            let x212 = c3 * s2 + c2 * s3;
+            let x213 = x212 * x23 + x210 * x22;
+            let x214 = qd2 * c2;
+            let x215 = qd2 * s2;
+            let x216 = c3 * x214 - s3 * x215 + qd3 * x210;
+            let x217 = c4 * x212;
+            let x218 = qd4 * x217 + s4 * x216;
+            let x219 = s5 * x210 + c5 * x217;
+            let x220 = c5 * x210 - s5 * x217;
+            let x221 = x219 * x59 + x220 * x58;
+            let x222 = x218 - x221;
+            let x223 = s4 * x212;
+            let x224 = x223 * x60 + x219 * x58;
+            let x225 = k4 * (c5 * x222) - k25 * (s5 * x224);
+            let x226 = c4 * x216 - qd4 * x223;
+            let x227 = c3 * x215 + s3 * x214 + qd3 * x212;
+            let x228 = qd5 * x220 - s5 * x227 + c5 * x226;
+            let x229 = x220 * x60 + x223 * x59;
+            let x230 = x228 + x229;
+            let x231 = c4 * x225 - k4 * (s4 * x230);
+            let x232 = k26 * x211 - k17 * x213 + k27 * x231;
+            let x233 = x212 * x22;
+            let x234 = k28 * (c5 * x224) + k5 * (s5 * x222);
+            let x235 = k30 * x213 - k29 * x233 - k31 * x234;
+            let x236 = s3 * x232 - c3 * x235;
+            let x237 = s2 * x4 + c2 * x3;
+            let x238 = c2 * x4;
+            let x239 = k4 * (c4 * x230) + s4 * x225;
+            let x240 = s2 * x3;
+            let x241 = k34 * x215 - k26 * (x238 + x240);
+            let x242 = x26 * x210;
+            let x243 = (x26 * x212).value();
+            let x244 = x243 + x227;
+            let x245 = x242 + x216;
+            let x246 = k7 * x241 + k5 * x244 + k4 * x245;
+            let x247 = k58 * (c3 * x238) - k35 * (s3 * x237);
+            let x248 = k28 * x211 - k4 * x213 + k59 * x247;
+            let x249 = (c6 * x223 + s6 * x219) * x75 + x220 * x74;
+            let x250 = (c6 * x219 - s6 * x223) * x75 + x220 * x73;
+            let x251 = k11 * x228 + c4 * x246 - s4 * x248 + k10 * x229
+                - k12 * (c6 * x249 - s6 * x250);
+            let x252 = c5 * x227 + qd5 * x219 + s5 * x226;
+            let x253 = k12 * x252 + k13 * (x219 * x60 + x223 * x58);
+            let x254 = k14 * x226 - k15 * (x223 * x52 + x210 * x49) + s5 * x253
+                + c5 * x251;
+            let x255 = k34 * (s3 * x238) + k0 * (c3 * x237);
+            let dtau_dqd51 = k10 * x218 - s5 * (k5 * x213 - k25 * x233 + k7 * x255)
+                - k11 * x221 + c5 * (c4 * x248 + s4 * x246)
+                + k12 * (s6 * x249 + c6 * x250);
+            let x256 = k16 * (x217 * x52 + x210 * x48) + dtau_dqd51;
+            let x257 = k32 * x211 - k18 * x242 - k21 * x216 - k20 * x241 - k22 * x244
+                - x239 - s4 * x256 - c4 * x254;
+            let x258 = k15 * x227 - k14 * (x217 * x49 + x223 * x48) + c5 * x253
+                - s5 * x251;
+            let dtau_dqd41 = -x258;
+            let x259 = -k23 * x243 - x241 + k19 * x213 - k22 * x245 - k36 * x239 - x258;
             let dtau_dqd11 = s2
-                * (k43 * x220 + k44 * x221 - k36 * x244 - k32 * x243 + k1 * x242
-                    - s3 * x265 - c3 * x263)
+                * (k60 * x214 + k61 * x215 - k44 * x238 - k39 * x237 + x236 - s3 * x259
+                    - c3 * x257)
                 - c2
-                    * (k44 * x220 + k35 * x221 - k37 * x246 - k33 * x243 + k28 * x250
-                        + k27 * x251 + k0 * x245 + k1 * (s3 * x241 + c3 * x238)
-                        - c3 * x265 + s3 * x263);
-            let x266 = x118 - qd4 * s4;
-            let x267 = x2 * x59 - x1 * x58;
-            let x268 = x266 + x267;
-            let x269 = x2 * x58 - c4 * x60;
-            let x270 = k20 * (s5 * x269) + k5 * (c5 * x268);
-            let x271 = x110 - qd4 * c4;
-            let x272 = x112 - qd5 * x1 - c5 * x271;
-            let x273 = c4 * x59;
-            let x274 = x1 * x60 + x273;
-            let x275 = x272 - x274;
-            let x276 = k5 * (s4 * x275) + c4 * x270;
-            let x277 = k21 * x26 + x276;
-            let x278 = k5 * (s5 * x268) - k20 * (c5 * x269);
-            let x279 = k22 * x26 + x278;
-            let x280 = c3 * x279 + s3 * x277;
-            let x281 = s4 * x270 - k5 * (c4 * x275);
-            let x282 = k23 * x26 + k45 * x22 + k46 * x23;
-            let x283 = k10 * x271 - k11 * (c4 * x52);
-            let x284 = k25 * x22 + k26 * x23;
-            let x285 = k26 * x3 + x284;
-            let x286 = qd2 * c3;
-            let x287 = k25 * x26 + k26 * x286;
-            let x288 = k7 * x272 - k6 * x274;
-            let x289 = (c4 * c6 - s6 * x2) * x75 + x1 * x74;
-            let x290 = (c4 * s6 + c6 * x2) * x75 - x1 * x73;
-            let x291 = c6 * x289 + s6 * x290;
-            let x292 = c4 * x285 - s4 * x287 - x288 - k8 * x291;
-            let x293 = qd5 * x2 - x114 - s5 * x271;
-            let dtau_dqd62 = k8 * x293;
-            let x294 = k8 * x293 + k9 * (x2 * x60 - c4 * x58);
-            let x295 = s5 * x294;
-            let x296 = x283 - x295 + c5 * x292;
-            let x297 = s4 * x52;
-            let x298 = qd2 * s3;
-            let x299 = k6 * x266 + k7 * x267;
-            let x300 = s6 * x289 - c6 * x290;
-            let dtau_dqd52 = k26 * (s5 * (x26 - x298)) + c5 * (c4 * x287 + s4 * x285)
-                + x299 + k8 * x300;
-            let x301 = k12 * x297 - dtau_dqd52;
-            let x302 = k47 * x3 + x282 + k0 * x281 - s4 * x301 + c4 * x296;
-            let x303 = k19 * x22 + k45 * x23;
-            let x304 = k11 * x22 + k10 * (s4 * x49 - c4 * x48);
-            let x305 = c5 * x294;
-            let x306 = x304 - x305 - s5 * x292;
-            let dtau_dqd42 = -x306;
-            let x307 = k48 * x3 + x303 + k29 * x281 + x306;
-            let x308 = k48 * x22 + k47 * x23 + k0 * x281 + k1 * (c3 * x277 - s3 * x279);
+                    * (k61 * x214 + k42 * x215 - k43 * x240 - k40 * x237 + k0 * x244
+                        + k35 * x245 + x239 + s3 * x235 + c3 * x232 - c3 * x259
+                        + s3 * x257);
+            let x260 = x114 - qd4 * s4;
+            let x261 = x2 * x59 - x1 * x58;
+            let x262 = x260 + x261;
+            let x263 = x2 * x58 - c4 * x60;
+            let x264 = k25 * (s5 * x263) + k4 * (c5 * x262);
+            let x265 = x106 - qd4 * c4;
+            let x266 = x108 - qd5 * x1 - c5 * x265;
+            let x267 = c4 * x59;
+            let x268 = x1 * x60 + x267;
+            let x269 = x266 - x268;
+            let x270 = k4 * (s4 * x269) + c4 * x264;
+            let x271 = k26 * x26 + k27 * x270;
+            let x272 = k5 * (s5 * x262) - k28 * (c5 * x263);
+            let x273 = k29 * x26 + k31 * x272;
+            let x274 = c3 * x273 + s3 * x271;
+            let x275 = s4 * x264 - k4 * (c4 * x269);
+            let x276 = k32 * x26 + k62 * x22 + k63 * x23;
+            let x277 = k14 * x265 - k15 * (c4 * x52);
+            let x278 = k28 * x22 + k25 * x23;
+            let x279 = k25 * x3 + x278;
+            let x280 = qd2 * c3;
+            let x281 = k28 * x26 + k25 * x280;
+            let x282 = k11 * x266 - k10 * x268;
+            let x283 = (c4 * c6 - s6 * x2) * x75 + x1 * x74;
+            let x284 = (c4 * s6 + c6 * x2) * x75 - x1 * x73;
+            let x285 = c6 * x283 + s6 * x284;
+            let x286 = c4 * x279 - s4 * x281 - x282 - k12 * x285;
+            let x287 = qd5 * x2 - x110 - s5 * x265;
+            let dtau_dqd62 = k12 * x287;
+            let x288 = k12 * x287 + k13 * (x2 * x60 - c4 * x58);
+            let x289 = s5 * x288;
+            let x290 = x277 - x289 + c5 * x286;
+            let x291 = s4 * x52;
+            let x292 = qd2 * s3;
+            let x293 = k10 * x260 + k11 * x261;
+            let x294 = s6 * x283 - c6 * x284;
+            let dtau_dqd52 = k25 * (s5 * (x26 - x292)) + c5 * (c4 * x281 + s4 * x279)
+                + x293 + k12 * x294;
+            let x295 = k16 * x291 - dtau_dqd52;
+            let x296 = k58 * x3 + x276 + x275 - s4 * x295 + c4 * x290;
+            let x297 = k23 * x22 + k62 * x23;
+            let x298 = k15 * x22 + k14 * (s4 * x49 - c4 * x48);
+            let x299 = c5 * x288;
+            let x300 = x298 - x299 - s5 * x286;
+            let dtau_dqd42 = -x300;
+            let x301 = k34 * x3 + x297 + k36 * x275 + x300;
+            let x302 = k34 * x22 + k58 * x23 + x275 - s3 * x273 + c3 * x271;
             let dtau_dqd12 = s2
-                * (k36 * qd2 + k44 * x3 + k43 * x4 + k1 * x280 + s3 * x307 + c3 * x302)
-                - c2 * (k37 * qd2 + k35 * x3 + k44 * x4 + c3 * x307 + x308 - s3 * x302);
-            let x309 = k25 * x46 - c4 * x284 + x288 + k8 * x291;
-            let x310 = x283 - x295 - c5 * x309;
-            let dtau_dqd53 = k26 * (x26 * s5) + c5 * (k25 * x47 + s4 * x284) + x299
-                + k8 * x300;
-            let x311 = k12 * x297 - dtau_dqd53;
-            let x312 = x282 + k0 * x281 - s4 * x311 + c4 * x310;
-            let x313 = x304 - x305 + s5 * x309;
-            let dtau_dqd43 = -x313;
-            let x314 = x303 + k29 * x281 + x313;
-            let dtau_dqd13 = s2 * (k1 * x280 + s3 * x314 + c3 * x312)
-                - c2 * (c3 * x314 + x308 - s3 * x312);
-            let x315 = c5 * x58;
-            let x316 = s5 * x59 + x315;
-            let x317 = x48 - x316;
-            let x318 = s5 * x58;
-            let x319 = k5 * (c5 * x317) - k20 * (s5 * x318);
-            let x320 = x175 - qd5 * c5;
-            let x321 = c5 * x60;
-            let x322 = x320 - x321;
-            let x323 = k5 * (s4 * x322) + c4 * x319;
-            let x324 = k20 * (c5 * x318) + k5 * (s5 * x317);
-            let x325 = c3 * x324 + s3 * x323;
-            let x326 = s4 * x319 - k5 * (c4 * x322);
-            let x327 = (s5 * s6) * x75 + c5 * x74;
-            let x328 = (c6 * s5) * x75 + c5 * x73;
-            let x329 = k7 * x320 - k6 * x321 + k8 * (c6 * x327 - s6 * x328);
-            let x330 = s5 * x60;
-            let x331 = qd5 * s5 - x176;
-            let x332 = k9 * x330 + k8 * x331;
-            let x333 = k49 * x49 - s5 * x332 + c5 * x329;
-            let dtau_dqd54 = k6 * x48 - k7 * x316 + k8 * (s6 * x327 + c6 * x328);
-            let x334 = k12 * x48 + dtau_dqd54;
-            let x335 = k0 * x326 + s4 * x334 - c4 * x333;
-            let x336 = c5 * x332 + s5 * x329;
-            let dtau_dqd44 = -x336;
-            let x337 = k29 * x326 + x336;
-            let dtau_dqd14 = s2 * (k1 * x325 + s3 * x337 + c3 * x335)
+                * (k44 * qd2 + k61 * x3 + k60 * x4 + x274 + s3 * x301 + c3 * x296)
+                - c2 * (k43 * qd2 + k42 * x3 + k61 * x4 + x302 + c3 * x301 - s3 * x296);
+            let x303 = k28 * x46 - c4 * x278 + x282 + k12 * x285;
+            let x304 = x277 - x289 - c5 * x303;
+            let dtau_dqd53 = k25 * (x26 * s5) + c5 * (k28 * x47 + s4 * x278) + x293
+                + k12 * x294;
+            let x305 = k16 * x291 - dtau_dqd53;
+            let x306 = x276 + x275 - s4 * x305 + c4 * x304;
+            let x307 = x298 - x299 + s5 * x303;
+            let dtau_dqd43 = -x307;
+            let x308 = x297 + k36 * x275 + x307;
+            let dtau_dqd13 = s2 * (x274 + s3 * x308 + c3 * x306)
+                - c2 * (x302 + c3 * x308 - s3 * x306);
+            let x309 = c5 * x58;
+            let x310 = s5 * x59 + x309;
+            let x311 = x48 - x310;
+            let x312 = s5 * x58;
+            let x313 = k46 * (c5 * x311) - k45 * (s5 * x312);
+            let x314 = x169 - qd5 * c5;
+            let x315 = c5 * x60;
+            let x316 = x314 - x315;
+            let x317 = k47 * (s4 * x316) + c4 * x313;
+            let x318 = k45 * (c5 * x312) + k46 * (s5 * x311);
+            let x319 = c3 * x318 + s3 * x317;
+            let x320 = k48 * (s4 * x313) - k4 * (c4 * x316);
+            let x321 = (s5 * s6) * x75 + c5 * x74;
+            let x322 = (c6 * s5) * x75 + c5 * x73;
+            let x323 = k11 * x314 - k10 * x315 + k12 * (c6 * x321 - s6 * x322);
+            let x324 = s5 * x60;
+            let x325 = qd5 * s5 - x170;
+            let x326 = k13 * x324 + k12 * x325;
+            let x327 = k64 * x49 - s5 * x326 + c5 * x323;
+            let dtau_dqd54 = k10 * x48 - k11 * x310 + k12 * (s6 * x321 + c6 * x322);
+            let x328 = k16 * x48 + dtau_dqd54;
+            let x329 = x320 + s4 * x328 - c4 * x327;
+            let x330 = c5 * x326 + s5 * x323;
+            let dtau_dqd44 = -x330;
+            let x331 = k36 * x320 + x330;
+            let dtau_dqd14 = s2 * (k49 * x319 + s3 * x331 + c3 * x329)
+                - c2 * (x320 + k49 * (c3 * x317 - s3 * x318) + c3 * x331 - s3 * x329);
+            let x332 = c4 * x324 + s4 * x59;
+            let x333 = s3 * x332 - c3 * x315;
+            let x334 = x267 - s4 * x324;
+            let x335 = c6 * x75;
+            let x336 = s6 * x75;
+            let x337 = k65 * x59 - k12 * (c6 * x335 + s6 * x336);
+            let x338 = k66 * x312 + c5 * x337;
+            let x339 = s6 * x335 - c6 * x336;
+            let dtau_dqd55 = k12 * x339;
+            let x340 = k25 * x334 + k12 * (s4 * x339) + c4 * x338;
+            let x341 = k66 * x309 - s5 * x337;
+            let dtau_dqd45 = -x341;
+            let x342 = k67 * x334 + x341;
+            let dtau_dqd15 = -s2 * (k68 * x333 - s3 * x342 - c3 * x340)
                 - c2
-                    * (k0 * x326 + k1 * (c3 * x323 - s3 * x324) + c3 * x337 - s3 * x335);
-            let x338 = c4 * x330 + s4 * x59;
-            let x339 = s3 * x338 - c3 * x321;
-            let x340 = x273 - s4 * x330;
-            let x341 = c6 * x75;
-            let x342 = s6 * x75;
-            let x343 = k50 * x59 - k8 * (c6 * x341 + s6 * x342);
-            let x344 = k51 * x318 + c5 * x343;
-            let x345 = s6 * x341 - c6 * x342;
-            let dtau_dqd55 = k8 * x345;
-            let x346 = k26 * x340 + k8 * (s4 * x345) + c4 * x344;
-            let x347 = k51 * x315 - s5 * x343;
-            let dtau_dqd45 = -x347;
-            let x348 = k25 * x340 + x347;
-            let dtau_dqd15 = -s2 * (k52 * x339 - s3 * x348 - c3 * x346)
-                - c2
-                    * (k26 * x340 - k52 * (s3 * x321 + c3 * x338) + c3 * x348
-                        - s3 * x346);
-            let x349 = c6 * x74 - s6 * x73;
-            let x350 = c5 * x349;
-            let x351 = s6 * x74 + c6 * x73;
-            let dtau_dqd56 = k8 * x351;
-            let x352 = c4 * x350 - s4 * x351;
-            let x353 = s5 * x349;
-            let dtau_dqd46 = -k8 * x353;
-            let dtau_dqd16 = -k8
-                * (s2 * (c3 * x352 - s3 * x353) + c2 * (c3 * x353 + s3 * x352));
-            let x354 = k17 * x219 - k16 * (x233 - x249) - k45 * (x217 - x239)
-                - k14 * x253 - k13 * x261 + k29 * x240 - k0 * x237 - c4 * x262
-                + s4 * x260;
-            let dtau_dqd31 = -x354;
-            let dtau_dqd21 = k31 * x243 + k44 * (x244 - x246) - k0 * x242 - x354;
-            let x355 = k0 * x276 - k29 * x278;
-            let dtau_dqd32 = k47 * x286 + k48 * x298 + x355 - c4 * x301 - s4 * x296;
-            let dtau_dqd22 = dtau_dqd32 - k0 * x280;
-            let dtau_dqd33 = x355 - c4 * x311 - s4 * x310;
-            let dtau_dqd23 = dtau_dqd33 - k0 * x280;
-            let dtau_dqd34 = k0 * x323 - k29 * x324 + c4 * x334 + s4 * x333;
-            let dtau_dqd24 = dtau_dqd34 - k0 * x325;
-            let x356 = k25 * x321 + k26 * x338 - k8 * (c4 * x345) + s4 * x344;
-            let dtau_dqd35 = -x356;
-            let dtau_dqd25 = k26 * x339 - x356;
-            let dtau_dqd26 = k8 * (c4 * x351 + s4 * x350);
-            let dtau_dqd61 = -k8 * x258;
-            let dtau_dqd64 = -k8 * x331;
-            let dtau_dqd65 = -k8 * x58;
+                    * (k25 * x334 - k68 * (s3 * x315 + c3 * x332) + c3 * x342
+                        - s3 * x340);
+            let x343 = c6 * x74 - s6 * x73;
+            let x344 = c5 * x343;
+            let x345 = s6 * x74 + c6 * x73;
+            let dtau_dqd56 = k12 * x345;
+            let x346 = c4 * x344 - s4 * x345;
+            let x347 = s5 * x343;
+            let dtau_dqd46 = -k12 * x347;
+            let dtau_dqd16 = -k12
+                * (s2 * (c3 * x346 - s3 * x347) + c2 * (c3 * x347 + s3 * x346));
+            let x348 = k21 * x213 - x247 - x255 - k19 * (x227 - x243)
+                - k62 * (x211 - x233) + x234 - x231 - c4 * x256 + s4 * x254;
+            let dtau_dqd31 = -x348;
+            let dtau_dqd21 = k38 * x237 + k61 * (x238 - x240) - x348 - k54 * x236;
+            let x349 = x270 - x272;
+            let dtau_dqd32 = k58 * x280 + k34 * x292 + x349 - c4 * x295 - s4 * x290;
+            let dtau_dqd22 = dtau_dqd32 - k54 * x274;
+            let dtau_dqd33 = x349 - c4 * x305 - s4 * x304;
+            let dtau_dqd23 = dtau_dqd33 - k54 * x274;
+            let dtau_dqd34 = k48 * x317 - k57 * x318 + c4 * x328 + s4 * x327;
+            let dtau_dqd24 = dtau_dqd34 - k48 * x319;
+            let x350 = k28 * x315 + k25 * x332 - k12 * (c4 * x339) + s4 * x338;
+            let dtau_dqd35 = -x350;
+            let dtau_dqd25 = k25 * x333 - x350;
+            let dtau_dqd26 = k12 * (c4 * x345 + s4 * x344);
+            let dtau_dqd61 = -k12 * x252;
+            let dtau_dqd64 = -k12 * x325;
+            let dtau_dqd65 = -k12 * x58;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -2688,7 +2686,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 1339 additions, 1878 multiplications, 27 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 1335 additions, 1841 multiplications, 27 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2750,68 +2748,87 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k10: Value<Real, F> = Value::constant(0.00054162);
             let k11: Value<Real, F> = Value::constant(2.0);
             let k12: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k13: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k14: Value<Real, F> = Value::constant(0.025374999999999998);
-            let k15: Value<Real, F> = Value::constant(0.8913300000000002);
-            let k16: Value<Real, F> = Value::constant(0.011273199);
-            let k17: Value<Real, F> = Value::constant(0.0047376);
-            let k18: Value<Real, F> = Value::constant(0.15005);
-            let k19: Value<Real, F> = Value::constant(0.5);
-            let k20: Value<Real, F> = Value::constant(0.16255992275000003);
-            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k22: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k23: Value<Real, F> = Value::constant(0.8636);
-            let k24: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k25: Value<Real, F> = Value::constant(0.0141984);
-            let k26: Value<Real, F> = Value::constant(0.6903913435);
-            let k27: Value<Real, F> = Value::constant(0.023751);
-            let k28: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k29: Value<Real, F> = Value::constant(0.8009306010000002);
-            let k30: Value<Real, F> = Value::constant(3.1535422856250004);
-            let k31: Value<Real, F> = Value::constant(0.000000000001);
-            let k32: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
-            let k33: Value<Real, F> = Value::constant(4.0);
-            let k34: Value<Real, F> = Value::constant(0.00040432);
-            let k35: Value<Real, F> = Value::constant(9.81);
-            let k36: Value<Real, F> = Value::constant(0.4318);
-            let k37: Value<Real, F> = Value::constant(0.00024216);
-            let k38: Value<Real, F> = Value::constant(0.00004);
-            let k39: Value<Real, F> = Value::constant(0.0004);
-            let k40: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k41: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k42: Value<Real, F> = Value::constant(0.0013);
-            let k43: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k44: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k45: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k46: Value<Real, F> = Value::constant(0.010956925);
-            let k47: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k48: Value<Real, F> = Value::constant(1.748114002);
-            let k49: Value<Real, F> = Value::constant(0.000000000001748114002);
-            let k50: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
-            let k51: Value<Real, F> = Value::constant(0.00000000000000064216);
-            let k52: Value<Real, F> = Value::constant(0.00000000000000004);
-            let k53: Value<Real, F> = Value::constant(1.024164);
-            let k54: Value<Real, F> = Value::constant(37.2347379);
-            let k55: Value<Real, F> = Value::constant(0.0070992);
-            let k56: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k57: Value<Real, F> = Value::constant(0.050749999999999997);
-            let k58: Value<Real, F> = Value::constant(1.7826600000000004);
-            let k59: Value<Real, F> = Value::constant(0.3001);
-            let k60: Value<Real, F> = Value::constant(0.0094752);
-            let k61: Value<Real, F> = Value::constant(0.0203);
-            let k62: Value<Real, F> = Value::constant(0.047502);
-            let k63: Value<Real, F> = Value::constant(1.380782687);
-            let k64: Value<Real, F> = Value::constant(0.022546398);
-            let k65: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k66: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k67: Value<Real, F> = Value::constant(0.02191385);
-            let k68: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k69: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k70: Value<Real, F> = Value::constant(0.00044);
-            let k71: Value<Real, F> = Value::constant(0.045092796);
-            let k72: Value<Real, F> = Value::constant(0.0283968);
-            let k73: Value<Real, F> = Value::constant(8.0);
-            let k74: Value<Real, F> = Value::constant(1.0);
+            let k13: Value<Real, F> = Value::constant(0.010956925);
+            let k14: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k15: Value<Real, F> = Value::constant(0.011273199);
+            let k16: Value<Real, F> = Value::constant(0.0047376);
+            let k17: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k19: Value<Real, F> = Value::constant(4.0);
+            let k20: Value<Real, F> = Value::constant(0.0017285759999999997);
+            let k21: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k22: Value<Real, F> = Value::constant(0.0141984);
+            let k23: Value<Real, F> = Value::constant(0.6903913435);
+            let k24: Value<Real, F> = Value::constant(0.023751);
+            let k25: Value<Real, F> = Value::constant(3.203722404000001);
+            let k26: Value<Real, F> = Value::constant(0.8009306010000002);
+            let k27: Value<Real, F> = Value::constant(0.25);
+            let k28: Value<Real, F> = Value::constant(3.1535422856250004);
+            let k29: Value<Real, F> = Value::constant(0.000000000001);
+            let k30: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
+            let k31: Value<Real, F> = Value::constant(0.5);
+            let k32: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k33: Value<Real, F> = Value::constant(0.00040432);
+            let k34: Value<Real, F> = Value::constant(0.02191385);
+            let k35: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k36: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k37: Value<Real, F> = Value::constant(0.1134975369458128);
+            let k38: Value<Real, F> = Value::constant(0.00005846399999999998);
+            let k39: Value<Real, F> = Value::constant(0.0012435839999999996);
+            let k40: Value<Real, F> = Value::constant(0.00024216);
+            let k41: Value<Real, F> = Value::constant(0.00004);
+            let k42: Value<Real, F> = Value::constant(0.0004);
+            let k43: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k44: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k45: Value<Real, F> = Value::constant(0.0013);
+            let k46: Value<Real, F> = Value::constant(0.1337440665);
+            let k47: Value<Real, F> = Value::constant(0.34749884205650766);
+            let k48: Value<Real, F> = Value::constant(35.12630541871922);
+            let k49: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k50: Value<Real, F> = Value::constant(0.04701250578971746);
+            let k51: Value<Real, F> = Value::constant(309.4895833333334);
+            let k52: Value<Real, F> = Value::constant(8.81076388888889);
+            let k53: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k54: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k55: Value<Real, F> = Value::constant(1.748114002);
+            let k56: Value<Real, F> = Value::constant(0.000000000001748114002);
+            let k57: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
+            let k58: Value<Real, F> = Value::constant(0.00000000000000064216);
+            let k59: Value<Real, F> = Value::constant(0.00000000000000004);
+            let k60: Value<Real, F> = Value::constant(1.024164);
+            let k61: Value<Real, F> = Value::constant(37.2347379);
+            let k62: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k63: Value<Real, F> = Value::constant(0.0070992);
+            let k64: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k65: Value<Real, F> = Value::constant(0.24892875);
+            let k66: Value<Real, F> = Value::constant(0.007615037499999999);
+            let k67: Value<Real, F> = Value::constant(0.00380751875);
+            let k68: Value<Real, F> = Value::constant(0.267488133);
+            let k69: Value<Real, F> = Value::constant(7.391625615763547);
+            let k70: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k71: Value<Real, F> = Value::constant(0.003231126518797751);
+            let k72: Value<Real, F> = Value::constant(0.0094752);
+            let k73: Value<Real, F> = Value::constant(0.047012505789717454);
+            let k74: Value<Real, F> = Value::constant(0.047502);
+            let k75: Value<Real, F> = Value::constant(1.380782687);
+            let k76: Value<Real, F> = Value::constant(0.022546398);
+            let k77: Value<Real, F> = Value::constant(0.6837699160000001);
+            let k78: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k79: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k80: Value<Real, F> = Value::constant(0.00288);
+            let k81: Value<Real, F> = Value::constant(0.4318);
+            let k82: Value<Real, F> = Value::constant(0.0018999999999999998);
+            let k83: Value<Real, F> = Value::constant(0.15005);
+            let k84: Value<Real, F> = Value::constant(0.0008843200000000001);
+            let k85: Value<Real, F> = Value::constant(0.00044);
+            let k86: Value<Real, F> = Value::constant(0.00011692799999999999);
+            let k87: Value<Real, F> = Value::constant(0.9999999999999999);
+            let k88: Value<Real, F> = Value::constant(0.0203);
+            let k89: Value<Real, F> = Value::constant(2.315886984715146);
+            let k90: Value<Real, F> = Value::constant(0.045092796);
+            let k91: Value<Real, F> = Value::constant(0.0283968);
+            let k92: Value<Real, F> = Value::constant(8.0);
+            let k93: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2866,823 +2883,803 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x45 = k2 * x2 + k11 * x43;
             let x46 = k12 * x1 + x25;
             let x47 = k9 * c5 + k10 - k12 * x1 + k7 * x23 - x42;
-            let x48 = k13 * x1 - k14;
-            let x49 = k13 * c5 + k15;
-            let x50 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
-            let x51 = x29 + k17;
+            let x48 = k1 * x1 - k13;
+            let x49 = k1 * c5 + k14;
+            let x50 = k2 * c5 + k15 - k1 * x1 - k6 * x26;
+            let x51 = x29 + k16;
             let x52 = c3 * x49 - s3 * x48;
             let x53 = s3 * x49 + c3 * x48;
             let x54 = c3 * x45 - s3 * x51;
-            let x55 = k18 * x53 - x54;
-            let x56 = k18 * x52 + c3 * x51 + s3 * x45;
+            let x55 = k17 * x53 - x54;
+            let x56 = k17 * x52 + c3 * x51 + s3 * x45;
             let x57 = s2 * x56 + c2 * x55;
             let x58 = c3 * c3 - s3 * s3;
             let x59 = c3 * s3;
-            let x60 = k19 * (x44 - x46) + k20;
-            let x61 = x46 + k21 + x44;
-            let x62 = x58 * x61;
+            let x60 = x44 + k18 - x46;
+            let x61 = x46 + k18 + x44;
+            let x62 = (x58 * x61).value();
             let x63 = x59 * x50;
-            let x64 = k11 * x63 + k19 * x62;
-            let x65 = x59 * x61 - x58 * x50;
-            let x66 = k22 * x2 + x60 + x64;
-            let x67 = k22 * x2 - k23 * x53 + x60 - x64;
-            let x68 = x47 + k24 - k23 * x53;
-            let x69 = k23 * x52 + k25 - k11 * x65;
-            let x70 = k1 * x2 + k26 - k18 * x53 + x54;
-            let x71 = x56 + k27;
-            let x72 = c2 * x70 - s2 * x71;
-            let x73 = c2 * c2 - s2 * s2;
-            let x74 = c2 * s2;
-            let x75 = x66 - k28 - x67;
-            let x76 = x74 * x69 + k29 - k19 * (x66 + x67 - x73 * x75);
-            let x77 = x76 - k30;
-            let pivot1 = -x77;
-            if !(pivot1.get() > (-k31 * x76 + k32).get()) {
+            let x64 = k19 * x63 + x62;
+            let x65 = (x59 * x61).value();
+            let x66 = (x58 * x50).value();
+            let x67 = x65 - x66;
+            let x68 = k20 * x2 + x60 + x64;
+            let x69 = k20 * x2 - k19 * x53 + x60 - x64;
+            let x70 = x47 + k21 - k11 * x53;
+            let x71 = k11 * (x52 + x66 - x65) + k22;
+            let x72 = k1 * x2 + k23 - k17 * x53 + x54;
+            let x73 = x56 + k24;
+            let x74 = c2 * x72 - s2 * x73;
+            let x75 = c2 * c2 - s2 * s2;
+            let x76 = c2 * s2;
+            let x77 = x68 - k25 - x69;
+            let x78 = x76 * x71 + k26 - k27 * (x68 + x69 - x75 * x77);
+            let x79 = x78 - k28;
+            let pivot1 = -x79;
+            if !(pivot1.get() > (-k29 * x78 + k30).get()) {
                 return ::core::option::Option::None;
             }
-            let x78 = k23 * x52 - k11 * x65;
-            let x79 = x37 + s2 * (k3 * x30 + x34);
-            let x80 = x21 + s2 * (k3 * x14 - x18);
-            let x81 = k12 * x2 + k33 * x43;
-            let x82 = k2 * x2 - k11 * x43;
-            let x83 = k19 * (x58 * x81) - k11 * (x59 * x29);
-            let x84 = k22 * x1 + x82 - x83;
-            let x85 = k22 * x1 + k9 * x30 + x82 + x83;
-            let x86 = k2 * x1 + k11 * x42;
-            let x87 = x33 - c3 * x86;
-            let x88 = c2 * (k3 * x31 + x32 + s3 * x86);
-            let x89 = x88 + s2 * (k1 * x1 + k3 * x30 - x87);
-            let x90 = x88 + s2 * (k3 * x30 - x87);
-            let x91 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
+            let x80 = x37 + s2 * (k3 * x30 + x34);
+            let x81 = x21 + s2 * (k3 * x14 - x18);
+            let x82 = k12 * x2 + k19 * x43;
+            let x83 = k2 * x2 - k11 * x43;
+            let x84 = k31 * (x58 * x82) - k11 * (x59 * x29);
+            let x85 = k32 * x1 + x83 - x84;
+            let x86 = k32 * x1 + k9 * x30 + x83 + x84;
+            let x87 = k2 * x1 + k11 * x42;
+            let x88 = x33 - c3 * x87;
+            let x89 = c2 * (k3 * x31 + x32 + s3 * x87);
+            let x90 = x89 + s2 * (k1 * x1 + k3 * x30 - x88);
+            let x91 = x89 + s2 * (k3 * x30 - x88);
+            let x92 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
                 - c2 * (k1 * x2 + k3 * x3 + k2 * x30 - s3 * x29);
-            let x92 = k0 * c4 + k1 * x8;
-            let x93 = k1 * x8 - k3 * x17;
-            let x94 = s2 * (k2 * x13 - k3 * x16 + c3 * x92)
-                - c2 * (k2 * x12 + x93 - s3 * x92);
-            let x95 = s2 * x30 + c2 * x31;
-            let x96 = k1 * x30 + x81;
-            let x97 = k1 * x4 - x27;
-            let x98 = x10 - k1 * x16;
-            let x99 = (x24 * x39).value();
-            let x100 = k9 * s5 + k6 * (x24 + x99);
-            let x101 = k12 * x8 - k34 * x24;
-            let x102 = x101 + x100;
-            let x103 = x100 - x101;
-            let x104 = c4 * x23;
-            let x105 = k2 * s5 + k1 * x8 + k6 * x104;
-            let x106 = k11 * (x59 * x105) + k19 * (x58 * x103);
-            let x107 = k22 * x9 - k19 * x102 - x106;
-            let x108 = k22 * x9 - k9 * x14 - k19 * x102 + x106;
-            let x109 = k2 * x9 - k34 * (x24 * x40);
-            let x110 = k1 * x9 + k6 * (s4 * x23);
-            let x111 = c3 * x109 - s3 * x110;
-            let x112 = c2 * (k3 * x15 - s3 * x109 - c3 * x110);
-            let x113 = s2 * (k1 * x9 - k3 * x14 + x111) - x112;
-            let x114 = x112 + s2 * (k3 * x14 - x111);
-            let x115 = k1 * x8 + k6 * x104;
-            let x116 = k2 * x8 - k34 * x24;
-            let x117 = s2 * (k3 * x16 - s3 * x116 - c3 * x115)
-                + c2 * (x93 + c3 * x116 - s3 * x115);
-            let x118 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
+            let x93 = k0 * c4 + k1 * x8;
+            let x94 = k1 * x8 - k3 * x17;
+            let x95 = s2 * (k2 * x13 - k3 * x16 + c3 * x93)
+                - c2 * (k2 * x12 + x94 - s3 * x93);
+            let x96 = s2 * x30 + c2 * x31;
+            let x97 = k1 * x30 + x82;
+            let x98 = k1 * x4 - x27;
+            let x99 = x10 - k1 * x16;
+            let x100 = (x24 * x39).value();
+            let x101 = k9 * s5 + k6 * (x24 + x100);
+            let x102 = k12 * x8 - k33 * x24;
+            let x103 = x102 + x101;
+            let x104 = x101 - x102;
+            let x105 = c4 * x23;
+            let x106 = k2 * s5 + k1 * x8 + k6 * x105;
+            let x107 = k11 * (x59 * x106) + k31 * (x58 * x104);
+            let x108 = k32 * x9 - k31 * x103 - x107;
+            let x109 = k32 * x9 - k9 * x14 - k31 * x103 + x107;
+            let x110 = k2 * x9 - k33 * (x24 * x40);
+            let x111 = k1 * x9 + k6 * (s4 * x23);
+            let x112 = c3 * x110 - s3 * x111;
+            let x113 = c2 * (k3 * x15 - s3 * x110 - c3 * x111);
+            let x114 = s2 * (k1 * x9 - k3 * x14 + x112) - x113;
+            let x115 = x113 + s2 * (k3 * x14 - x112);
+            let x116 = k1 * x8 + k6 * x105;
+            let x117 = k2 * x8 - k33 * x24;
+            let x118 = s2 * (k3 * x16 - s3 * x117 - c3 * x116)
+                + c2 * (x94 + c3 * x117 - s3 * x116);
+            let x119 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
                 - c2 * (k2 * x30 + k3 * x5 + k1 * (x2 - x31));
-            let x119 = s2 * x14 + c2 * x15;
-            let x120 = k9 * s5 + k12 * x8 + k6 * (x24 - x99);
-            let x121 = k1 * x14 + x120;
-            let x122 = k1 * x16 - x110;
-            let x123 = k2 * c5 + k1 * x1;
-            let x124 = k1 * x6 - x123;
-            let x125 = qd1 * s2;
-            let x126 = qd1 * c2;
-            let x127 = qd2 * x126;
-            let x128 = qd2 * x125;
-            let x129 = (x125 * x125).value();
+            let x120 = s2 * x14 + c2 * x15;
+            let x121 = k9 * s5 + k12 * x8 + k6 * (x24 - x100);
+            let x122 = k1 * x14 + x121;
+            let x123 = k1 * x16 - x111;
+            let x124 = k2 * c5 + k1 * x1;
+            let x125 = k1 * x6 - x124;
+            let x126 = qd1 * s2;
+            let x127 = qd1 * c2;
+            let x128 = qd2 * x127;
+            let x129 = qd2 * x126;
             let x130 = (x126 * x126).value();
-            let x131 = qd2 * qd2;
-            let x132 = x125 * x126;
-            let x133 = x129 - x130;
-            let x134 = c3 * x125 + s3 * x126;
-            let x135 = c3 * x126 - s3 * x125;
-            let x136 = qd2 + qd3;
-            let x137 = (x134 * x134).value();
+            let x131 = (x127 * x127).value();
+            let x132 = qd2 * qd2;
+            let x133 = x126 * x127;
+            let x134 = x130 - x131;
+            let x135 = c3 * x126 + s3 * x127;
+            let x136 = c3 * x127 - s3 * x126;
+            let x137 = qd2 + qd3;
             let x138 = (x135 * x135).value();
             let x139 = (x136 * x136).value();
-            let x140 = x134 * x135;
-            let x141 = (x136 * x134).value();
-            let x142 = (x136 * x135).value();
-            let x143 = x139 + x138;
-            let x144 = x139 + x137;
-            let x145 = x137 - x138;
-            let x146 = x136 * s4;
-            let x147 = x136 * c4;
-            let x148 = c4 * x134 - x146;
-            let x149 = x147 + s4 * x134;
-            let x150 = qd4 + x135;
-            let x151 = x150 * x148;
-            let x152 = x150 * x149;
-            let x153 = s5 * x150 + c5 * x148;
-            let x154 = c5 * x150 - s5 * x148;
-            let x155 = qd5 + x149;
-            let x156 = (x153 * x153).value();
-            let x157 = x153 * x154;
-            let x158 = x155 * x153;
-            let x159 = x155 * x154;
-            let x160 = x155 * x155 + x156;
-            let x161 = x156 - x154 * x154;
-            let x162 = c6 * x153 - s6 * x155;
-            let x163 = c6 * x155 + s6 * x153;
-            let x164 = qd6 + x154;
-            let x165 = x164 * x162;
-            let x166 = x164 * x163;
-            let x167 = s5 * x160;
-            let x168 = c5 * x160;
-            let x169 = k23 * x128 - k18 * (x129 + x130);
-            let x170 = k35 * s2 - k36 * (x131 + x130);
-            let x171 = k35 * c2 + k36 * x132;
-            let x172 = s3 * x171 + c3 * x170;
-            let x173 = c3 * x171 - s3 * x170;
-            let x174 = c3 * x127 - s3 * x128 + qd3 * x135;
-            let x175 = c3 * x128 + s3 * x127 + qd3 * x134;
-            let x176 = x141 + x175;
-            let x177 = x142 + x174;
-            let x178 = k1 * x140 - k2 * x143 + k13 * x172;
-            let x179 = k2 * x140 - k1 * x144 + k13 * x173;
-            let x180 = k13 * x169 + k2 * x176 + k1 * x177;
-            let x181 = c4 * x178 - s4 * x180;
-            let x182 = c4 * x180 + s4 * x178;
-            let x183 = qd4 * x149 - c4 * x174;
-            let x184 = qd4 * x148 + s4 * x174;
-            let x185 = qd5 * x154 - s5 * x175 - c5 * x183;
-            let x186 = c5 * x175 + qd5 * x153 - s5 * x183;
-            let x187 = x157 - x184;
-            let x188 = x158 + x186;
-            let x189 = x159 + x185;
-            let x190 = k0 * x159 + x182 + k37 * x185 - k38 * (c6 * x166 - s6 * x165);
-            let x191 = k39 * x158 + k38 * x186;
-            let x192 = k37 * x157 - k0 * x184 + s5 * x179 + c5 * x181
-                - k38 * (s6 * x166 + c6 * x165);
-            let x193 = c5 * x187;
-            let x194 = s5 * x187;
-            let x195 = x167 + x193;
-            let x196 = x168 - x194;
-            let x197 = c5 * x190;
-            let x198 = s5 * x191;
-            let x199 = s5 * x190;
-            let x200 = c5 * x191;
-            let x201 = k40 * x152 + k41 * x183 - x198 - x197;
-            let x202 = k42 * x151 - x192;
-            let x203 = k41 * (x148 * x149) - k40 * x175 - x200 + x199;
-            let x204 = c4 * x195;
-            let x205 = s4 * x189;
-            let x206 = s4 * x195;
-            let x207 = c4 * x189;
-            let x208 = x204 + x205;
-            let x209 = x206 - x207;
-            let x210 = c4 * x201;
+            let x140 = (x137 * x137).value();
+            let x141 = x135 * x136;
+            let x142 = (x137 * x135).value();
+            let x143 = (x137 * x136).value();
+            let x144 = x140 + x139;
+            let x145 = x140 + x138;
+            let x146 = x138 - x139;
+            let x147 = x137 * s4;
+            let x148 = x137 * c4;
+            let x149 = c4 * x135 - x147;
+            let x150 = x148 + s4 * x135;
+            let x151 = qd4 + x136;
+            let x152 = x151 * x149;
+            let x153 = x151 * x150;
+            let x154 = s5 * x151 + c5 * x149;
+            let x155 = c5 * x151 - s5 * x149;
+            let x156 = qd5 + x150;
+            let x157 = (x154 * x154).value();
+            let x158 = x154 * x155;
+            let x159 = x156 * x154;
+            let x160 = x156 * x155;
+            let x161 = x156 * x156 + x157;
+            let x162 = x157 - x155 * x155;
+            let x163 = c6 * x154 - s6 * x156;
+            let x164 = c6 * x156 + s6 * x154;
+            let x165 = qd6 + x155;
+            let x166 = x165 * x163;
+            let x167 = x165 * x164;
+            let x168 = s5 * x161;
+            let x169 = c5 * x161;
+            let x170 = k34 * x129 - k35 * (x130 + x131);
+            let x171 = k36 * s2 - k1 * (x132 + x131);
+            let x172 = k36 * c2 + k1 * x133;
+            let x173 = s3 * x172 + c3 * x171;
+            let x174 = c3 * x172 - s3 * x171;
+            let x175 = c3 * x128 - s3 * x129 + qd3 * x136;
+            let x176 = c3 * x129 + s3 * x128 + qd3 * x135;
+            let x177 = x142 + x176;
+            let x178 = x143 + x175;
+            let x179 = k1 * x141 - k2 * x144 + x173;
+            let x180 = k2 * x141 - k1 * x145 + x174;
+            let x181 = k37 * x170 + k38 * x177 + k1 * x178;
+            let x182 = c4 * x179 - s4 * x181;
+            let x183 = s4 * x179 + c4 * x181;
+            let x184 = qd4 * x150 - c4 * x175;
+            let x185 = qd4 * x149 + s4 * x175;
+            let x186 = qd5 * x155 - s5 * x176 - c5 * x184;
+            let x187 = c5 * x176 + qd5 * x154 - s5 * x184;
+            let x188 = x158 - x185;
+            let x189 = k1 * x159 + k39 * x187;
+            let x190 = k1 * x160 + k39 * x186;
+            let x191 = k0 * x160 + x183 + k40 * x186 - k41 * (c6 * x167 - s6 * x166);
+            let x192 = k42 * x159 + k41 * x187;
+            let x193 = k40 * x158 - k0 * x185 + s5 * x180 + c5 * x182
+                - k41 * (s6 * x167 + c6 * x166);
+            let x194 = c5 * x188;
+            let x195 = s5 * x188;
+            let x196 = x168 + x194;
+            let x197 = x169 - x195;
+            let x198 = c5 * x191;
+            let x199 = s5 * x192;
+            let x200 = s5 * x191;
+            let x201 = c5 * x192;
+            let x202 = k43 * x153 + k44 * x184 - x199 - x198;
+            let x203 = k45 * x152 - x193;
+            let x204 = k44 * (x149 * x150) - k43 * x176 - x201 + x200;
+            let x205 = c4 * x196;
+            let x206 = s4 * x190;
+            let x207 = k1 * x205 + x206;
+            let x208 = k1 * (s4 * x196) - c4 * x190;
+            let x209 = c4 * x202;
+            let x210 = s4 * x203;
             let x211 = s4 * x202;
-            let x212 = s4 * x201;
-            let x213 = c4 * x202;
-            let x214 = k15 * x140 - k14 * x143 + k13 * x208;
-            let x215 = k14 * x140 - k15 * x144 - k13 * x196;
-            let x216 = k24 * x142 + k15 * x169 + k21 * x174 - k17 * (x138 - x139)
-                + k16 * x176 - k1 * x209 + x211 - x210;
-            let x217 = k17 * x140 - k43 * x141 - k14 * x169 - k16 * x177 + k2 * x209
-                + x203;
-            let x218 = k21 * x140 + k16 * x145 + k17 * (x141 - x175) + k15 * x172
-                - k14 * x173 + k2 * x196 + k1 * x208 - x213 - x212;
-            let x219 = c3 * x214;
-            let x220 = s3 * x215;
-            let x221 = s3 * x214;
-            let x222 = c3 * x215;
-            let x223 = x222 + x221;
-            let x224 = c3 * x216;
-            let x225 = s3 * x217;
-            let x226 = s3 * x216;
-            let x227 = c3 * x217;
-            let x228 = k44 * x127 + k25 * x128 - k26 * x132 - k27 * (x130 - x131)
-                - k18 * x223 - x225 + x224;
-            let x229 = k25 * x127 + k45 * x128 - k27 * x132 - k26 * (x129 - x131)
-                + k46 * x176 + k47 * x177 - k1 * x209 - k18 * (x219 - x220) - x227
-                - x226;
-            let x230 = tau1 + c2 * x229 - s2 * x228;
-            let x231 = (-s2 * x70 - c2 * x71) / pivot1;
-            let x232 = (s2 * x55 - c2 * x56) / pivot1;
-            let x233 = (-s2 * x35 - c2 * x36) / pivot1;
-            let x234 = (s2 * x19 - c2 * x20) / pivot1;
-            let x235 = (-k38 * (s2 * x5 + c2 * x6)) / pivot1;
-            let x236 = x77 * x231;
-            let pivot2 = x68 + k48 + x231 * x236;
-            if !(pivot2.get() > (k31 * x68 + k49).get()) {
+            let x212 = c4 * x203;
+            let x213 = k46 * x141 - k35 * x144 + k47 * x207;
+            let x214 = k35 * x141 - k46 * x145 - k3 * x197;
+            let x215 = k21 * x143 + k48 * x170 + k18 * x175 - k16 * (x139 - x140)
+                + k15 * x177 - x208 + x210 - x209;
+            let x216 = k16 * x141 - k49 * x142 - x170 - k15 * x178 + k50 * x208 + x204;
+            let x217 = k18 * x141 + k15 * x146 + k16 * (x142 - x176) + k51 * x173
+                - k52 * x174 + k2 * x197 + x207 - x212 - x211;
+            let x218 = c3 * x213 - s3 * x214;
+            let x219 = c3 * x214 + s3 * x213;
+            let x220 = c3 * x215;
+            let x221 = s3 * x216;
+            let x222 = s3 * x215;
+            let x223 = c3 * x216;
+            let x224 = k53 * x128 + k22 * x129 - k23 * x133 - k24 * (x131 - x132) - x219
+                - x221 + x220;
+            let x225 = k22 * x128 + k54 * x129 - k24 * x133 - k23 * (x130 - x132)
+                + k13 * x177 + k14 * x178 - x208 - x218 - x223 - x222;
+            let x226 = tau1 + c2 * x225 - s2 * x224;
+            let x227 = (-s2 * x72 - c2 * x73) / pivot1;
+            let x228 = (s2 * x55 - c2 * x56) / pivot1;
+            let x229 = (-s2 * x35 - c2 * x36) / pivot1;
+            let x230 = (s2 * x19 - c2 * x20) / pivot1;
+            let x231 = (-k41 * (s2 * x5 + c2 * x6)) / pivot1;
+            let x232 = x79 * x227;
+            let pivot2 = x70 + k55 + x227 * x232;
+            if !(pivot2.get() > (k29 * x70 + k56).get()) {
                 return ::core::option::Option::None;
             }
-            let x237 = (x47 + k24 - k36 * x53 + x232 * x236) / pivot2;
-            let x238 = (k1 * x31 - x29 + x233 * x236) / pivot2;
-            let x239 = (x11 - k1 * x15 + x234 * x236) / pivot2;
-            let x240 = (k38 * x2 + x235 * x236) / pivot2;
-            let x241 = x77 * x232;
-            let x242 = pivot2 * x237;
-            let pivot3 = x47 + k24 + x232 * x241 - x237 * x242;
-            if !(pivot3.get() > (k31 * x47 + k50).get()) {
+            let x233 = (x47 + k21 - x53 + x228 * x232) / pivot2;
+            let x234 = (k1 * x31 - x29 + x229 * x232) / pivot2;
+            let x235 = (x11 - k1 * x15 + x230 * x232) / pivot2;
+            let x236 = (k41 * x2 + x231 * x232) / pivot2;
+            let x237 = x79 * x228;
+            let x238 = pivot2 * x233;
+            let pivot3 = x47 + k21 + x228 * x237 - x233 * x238;
+            if !(pivot3.get() > (k29 * x47 + k57).get()) {
                 return ::core::option::Option::None;
             }
-            let x243 = (x233 * x241 - x29 - x238 * x242) / pivot3;
-            let x244 = (x11 + x234 * x241 - x239 * x242) / pivot3;
-            let x245 = (k38 * x2 + x235 * x241 - x240 * x242) / pivot3;
-            let x246 = x77 * x233;
-            let x247 = pivot2 * x238;
-            let x248 = pivot3 * x243;
-            let x249 = x25 - x233 * x246 + x238 * x247 + x243 * x248;
-            let pivot4 = -x249;
-            if !(pivot4.get() > (-k31 * x25).get()) {
+            let x239 = (x229 * x237 - x29 - x234 * x238) / pivot3;
+            let x240 = (x11 + x230 * x237 - x235 * x238) / pivot3;
+            let x241 = (k41 * x2 + x231 * x237 - x236 * x238) / pivot3;
+            let x242 = x79 * x229;
+            let x243 = pivot2 * x234;
+            let x244 = pivot3 * x239;
+            let x245 = x25 - x229 * x242 + x234 * x243 + x239 * x244;
+            let pivot4 = -x245;
+            if !(pivot4.get() > (-k29 * x25).get()) {
                 return ::core::option::Option::None;
             }
-            let x250 = (x234 * x246 - x239 * x247 - x244 * x248) / pivot4;
-            let x251 = (k38 * c5 + x235 * x246 - x240 * x247 - x245 * x248) / pivot4;
-            let x252 = x77 * x234;
-            let x253 = pivot2 * x239;
-            let x254 = pivot3 * x244;
-            let x255 = x249 * x250;
-            let pivot5 = x234 * x252 + k0 - x239 * x253 - x244 * x254 + x250 * x255;
-            if !(pivot5.get() > k51.get()) {
+            let x246 = (x230 * x242 - x235 * x243 - x240 * x244) / pivot4;
+            let x247 = (k41 * c5 + x231 * x242 - x236 * x243 - x241 * x244) / pivot4;
+            let x248 = x79 * x230;
+            let x249 = pivot2 * x235;
+            let x250 = pivot3 * x240;
+            let x251 = x245 * x246;
+            let pivot5 = x230 * x248 + k0 - x235 * x249 - x240 * x250 + x246 * x251;
+            if !(pivot5.get() > k58.get()) {
                 return ::core::option::Option::None;
             }
-            let x256 = (x235 * x252 - x240 * x253 - x245 * x254 + x251 * x255) / pivot5;
-            let pivot6 = x235 * (x77 * x235) + k38 - x240 * (pivot2 * x240)
-                - x245 * (pivot3 * x245) + x251 * (x249 * x251) - x256 * (pivot5 * x256);
-            if !(pivot6.get() > k52.get()) {
+            let x252 = (x231 * x248 - x236 * x249 - x241 * x250 + x247 * x251) / pivot5;
+            let pivot6 = x231 * (x79 * x231) + k41 - x236 * (pivot2 * x236)
+                - x241 * (pivot3 * x241) + x247 * (x245 * x247) - x252 * (pivot5 * x252);
+            if !(pivot6.get() > k59.get()) {
                 return ::core::option::Option::None;
             }
-            let x257 = tau2 + k53 * s2 - k54 * c2 - k28 * x132 + k55 * x133 + x218
-                - k36 * x223 - x231 * x230;
-            let x258 = tau3 + x218 - x232 * x230 - x257 * x237;
-            let x259 = tau4 - x203 - x233 * x230 - x257 * x238 - x258 * x243;
-            let x260 = tau5 + x192 - x234 * x230 - x257 * x239 - x258 * x244
-                - x259 * x250;
-            let x261 = (tau6 + k38 * x186 - x235 * x230 - x257 * x240 - x258 * x245
-                - x259 * x251 - x260 * x256) / pivot6;
-            let x262 = x260 / pivot5 - x256 * x261;
-            let x263 = x259 / pivot4 - x251 * x261 - x250 * x262;
-            let x264 = x258 / pivot3 - x245 * x261 - x244 * x262 - x243 * x263;
-            let x265 = x257 / pivot2 - x240 * x261 - x239 * x262 - x238 * x263
-                - x237 * x264;
-            let x266 = x230 / pivot1 - x235 * x261 - x234 * x262 - x233 * x263
-                - x232 * x264 - x231 * x265;
-            let x267 = k35 * s2 + k36 * x133;
-            let x268 = c4 * x135;
-            let x269 = s5 * x134;
-            let x270 = c5 * x268 - x269;
-            let x271 = c5 * x134;
-            let x272 = x271 + s5 * x268;
-            let x273 = x270 * x154 - x272 * x153;
-            let x274 = s4 * x135;
-            let x275 = x274 * x155 + x270 * x153;
-            let x276 = x155 * x272 - x274 * x154;
-            let x277 = k12 * x140 - k1 * x145;
-            let x278 = x164 * (c6 * x274 + s6 * x270) - x272 * x163;
-            let x279 = x164 * (c6 * x270 - s6 * x274) - x272 * x162;
-            let x280 = c6 * x278 - s6 * x279;
-            let x281 = x150 * x268 - x134 * x148;
-            let x282 = k9 * x140 + k2 * x145;
-            let x283 = s6 * x278 + c6 * x279;
-            let x284 = c5 * x149;
-            let x285 = s5 * x149;
-            let x286 = x284 * x154 - x285 * x153;
-            let x287 = x284 * x153 - x148 * x155;
-            let x288 = x155 * x285 + x148 * x154;
-            let x289 = x164 * (c6 * x148 - s6 * x284) + x285 * x163;
-            let x290 = x164 * (s6 * x148 + c6 * x284) - x285 * x162;
-            let x291 = x164 * (s6 * x154) - x153 * x163;
-            let x292 = x164 * (c6 * x154) - x153 * x162;
-            let x293 = c2 * c3 - s2 * s3;
-            let x294 = x293 * x135;
-            let x295 = c3 * s2 + c2 * s3;
-            let x296 = x295 * x135 + x293 * x134;
-            let x297 = qd2 * c2;
-            let x298 = qd2 * s2;
-            let x299 = c3 * x297 - s3 * x298 + qd3 * x293;
-            let x300 = c4 * x295;
-            let x301 = qd4 * x300 + s4 * x299;
-            let x302 = s5 * x293 + c5 * x300;
-            let x303 = c5 * x293 - s5 * x300;
-            let x304 = x302 * x154 + x303 * x153;
-            let x305 = x301 - x304;
-            let x306 = s4 * x295;
-            let x307 = x306 * x155 + x302 * x153;
-            let x308 = k13 * (c5 * x305) - k56 * (s5 * x307);
-            let x309 = c4 * x299 - qd4 * x306;
-            let x310 = c3 * x298 + s3 * x297 + qd3 * x295;
-            let x311 = qd5 * x303 - s5 * x310 + c5 * x309;
-            let x312 = x303 * x155 + x306 * x154;
-            let x313 = x311 + x312;
-            let x314 = c4 * x308 - k13 * (s4 * x313);
-            let x315 = k57 * x294 - k15 * x296 + x314;
-            let x316 = x295 * x134;
-            let x317 = k56 * (c5 * x307) + k13 * (s5 * x305);
-            let x318 = k14 * x296 - k58 * x316 - x317;
-            let x319 = s3 * x315 - c3 * x318;
-            let x320 = s2 * x126 + c2 * x125;
-            let x321 = c2 * x126;
-            let x322 = k13 * (c4 * x313) + s4 * x308;
-            let x323 = s2 * x125;
-            let x324 = k23 * x298 - k59 * (x321 + x323);
-            let x325 = x136 * x293;
-            let x326 = (x136 * x295).value();
-            let x327 = x326 + x310;
-            let x328 = x325 + x299;
-            let x329 = k13 * x324 + k2 * x327 + k1 * x328;
-            let x330 = k23 * (c3 * x321) - k36 * (s3 * x320);
-            let x331 = k12 * x294 - k1 * x296 + k13 * x330;
-            let x332 = (c6 * x306 + s6 * x302) * x164 + x303 * x163;
-            let x333 = (c6 * x302 - s6 * x306) * x164 + x303 * x162;
-            let x334 = k37 * x311 + c4 * x329 - s4 * x331 + k0 * x312
-                - k38 * (c6 * x332 - s6 * x333);
-            let x335 = c5 * x310 + qd5 * x302 + s5 * x309;
-            let x336 = k38 * x335 + k39 * (x302 * x155 + x306 * x153);
-            let x337 = k41 * x309 - k40 * (x306 * x150 + x293 * x149) + s5 * x336
-                + c5 * x334;
-            let x338 = k23 * (s3 * x321) + k36 * (c3 * x320);
-            let x339 = k0 * x301 - s5 * (k2 * x296 - k9 * x316 + k13 * x338) - k37 * x304
-                + c5 * (c4 * x331 + s4 * x329) + k38 * (s6 * x332 + c6 * x333);
-            let x340 = k42 * (x300 * x150 + x293 * x148) + x339;
-            let x341 = k60 * x294 - k24 * x325 - k21 * x299 - k15 * x324 - k16 * x327
-                - k36 * x322 - s4 * x340 - c4 * x337;
-            let x342 = k40 * x310 - k41 * (x300 * x149 + x306 * x148) + c5 * x336
-                - s5 * x334;
-            let x343 = k17 * x296 - k43 * x326 - k14 * x324 - k16 * x328 - k61 * x322
-                - x342;
-            let x344 = s2
-                * (k44 * x297 + k25 * x298 - k62 * x321 - k26 * x320 + k18 * x319
-                    - s3 * x343 - c3 * x341)
+            let x253 = tau2 + k60 * s2 - k61 * c2 - k62 * x133 + k63 * x134 + x217
+                - k64 * x219 - x227 * x226;
+            let x254 = tau3 + x217 - x228 * x226 - x253 * x233;
+            let x255 = tau4 - x204 - x229 * x226 - x253 * x234 - x254 * x239;
+            let x256 = tau5 + x193 - x230 * x226 - x253 * x235 - x254 * x240
+                - x255 * x246;
+            let x257 = (tau6 + k41 * x187 - x231 * x226 - x253 * x236 - x254 * x241
+                - x255 * x247 - x256 * x252) / pivot6;
+            let x258 = x256 / pivot5 - x252 * x257;
+            let x259 = x255 / pivot4 - x247 * x257 - x246 * x258;
+            let x260 = x254 / pivot3 - x241 * x257 - x240 * x258 - x239 * x259;
+            let x261 = x253 / pivot2 - x236 * x257 - x235 * x258 - x234 * x259
+                - x233 * x260;
+            let x262 = x226 / pivot1 - x231 * x257 - x230 * x258 - x229 * x259
+                - x228 * x260 - x227 * x261;
+            let x263 = k65 * s2 + k13 * x134;
+            let x264 = c4 * x136;
+            let x265 = s5 * x135;
+            let x266 = c5 * x264 - x265;
+            let x267 = c5 * x135;
+            let x268 = x267 + s5 * x264;
+            let x269 = x266 * x155 - x268 * x154;
+            let x270 = s4 * x136;
+            let x271 = x270 * x156 + x266 * x154;
+            let x272 = x156 * x268 - x270 * x155;
+            let x273 = k12 * x141 - k1 * x146;
+            let x274 = x165 * (c6 * x270 + s6 * x266) - x268 * x164;
+            let x275 = x165 * (c6 * x266 - s6 * x270) - x268 * x163;
+            let x276 = c6 * x274 - s6 * x275;
+            let x277 = x151 * x264 - x135 * x149;
+            let x278 = k9 * x141 + k2 * x146;
+            let x279 = s6 * x274 + c6 * x275;
+            let x280 = c5 * x150;
+            let x281 = s5 * x150;
+            let x282 = x280 * x155 - x281 * x154;
+            let x283 = x280 * x154 - x149 * x156;
+            let x284 = x156 * x281 + x149 * x155;
+            let x285 = x165 * (c6 * x149 - s6 * x280) + x281 * x164;
+            let x286 = x165 * (s6 * x149 + c6 * x280) - x281 * x163;
+            let x287 = x165 * (s6 * x155) - x154 * x164;
+            let x288 = x165 * (c6 * x155) - x154 * x163;
+            let x289 = c2 * c3 - s2 * s3;
+            let x290 = x289 * x136;
+            let x291 = c3 * s2 + c2 * s3;
+            let x292 = x291 * x136 + x289 * x135;
+            let x293 = qd2 * c2;
+            let x294 = qd2 * s2;
+            let x295 = c3 * x293 - s3 * x294 + qd3 * x289;
+            let x296 = c4 * x291;
+            let x297 = qd4 * x296 + s4 * x295;
+            let x298 = s5 * x289 + c5 * x296;
+            let x299 = c5 * x289 - s5 * x296;
+            let x300 = x298 * x155 + x299 * x154;
+            let x301 = x297 - x300;
+            let x302 = s4 * x291;
+            let x303 = x302 * x156 + x298 * x154;
+            let x304 = k1 * (c5 * x301) - k9 * (s5 * x303);
+            let x305 = c4 * x295 - qd4 * x302;
+            let x306 = c3 * x294 + s3 * x293 + qd3 * x291;
+            let x307 = qd5 * x299 - s5 * x306 + c5 * x305;
+            let x308 = x299 * x156 + x302 * x155;
+            let x309 = x307 + x308;
+            let x310 = c4 * x304 - k1 * (s4 * x309);
+            let x311 = k66 * x290 - k46 * x292 + k17 * x310;
+            let x312 = x291 * x135;
+            let x313 = k12 * (c5 * x303) + k2 * (s5 * x301);
+            let x314 = k67 * x292 - k68 * x312 - k69 * x313;
+            let x315 = s3 * x311 - c3 * x314;
+            let x316 = s2 * x127 + c2 * x126;
+            let x317 = c2 * x127;
+            let x318 = k1 * (c4 * x309) + s4 * x304;
+            let x319 = s2 * x126;
+            let x320 = k34 * x294 - k66 * (x317 + x319);
+            let x321 = x137 * x289;
+            let x322 = (x137 * x291).value();
+            let x323 = x322 + x306;
+            let x324 = x321 + x295;
+            let x325 = k37 * x320 + k2 * x323 + k1 * x324;
+            let x326 = k70 * (c3 * x317) - k14 * (s3 * x316);
+            let x327 = k12 * x290 - k1 * x292 + k71 * x326;
+            let x328 = (c6 * x302 + s6 * x298) * x165 + x299 * x164;
+            let x329 = (c6 * x298 - s6 * x302) * x165 + x299 * x163;
+            let x330 = k40 * x307 + c4 * x325 - s4 * x327 + k0 * x308
+                - k41 * (c6 * x328 - s6 * x329);
+            let x331 = c5 * x306 + qd5 * x298 + s5 * x305;
+            let x332 = k41 * x331 + k42 * (x298 * x156 + x302 * x154);
+            let x333 = k44 * x305 - k43 * (x302 * x151 + x289 * x150) + s5 * x332
+                + c5 * x330;
+            let x334 = k34 * (s3 * x317) + k13 * (c3 * x316);
+            let x335 = k0 * x297 - s5 * (k2 * x292 - k9 * x312 + k37 * x334) - k40 * x300
+                + c5 * (c4 * x327 + s4 * x325) + k41 * (s6 * x328 + c6 * x329);
+            let x336 = k45 * (x296 * x151 + x289 * x149) + x335;
+            let x337 = k72 * x290 - k21 * x321 - k18 * x295 - k48 * x320 - k15 * x323
+                - x318 - s4 * x336 - c4 * x333;
+            let x338 = k43 * x306 - k44 * (x296 * x150 + x302 * x149) + c5 * x332
+                - s5 * x330;
+            let x339 = -k49 * x322 - x320 + k16 * x292 - k15 * x324 - k73 * x318 - x338;
+            let x340 = s2
+                * (k53 * x293 + k22 * x294 - k74 * x317 - k23 * x316 + x315 - s3 * x339
+                    - c3 * x337)
                 - c2
-                    * (k25 * x297 + k45 * x298 - k63 * x323 - k27 * x320 + k46 * x327
-                        + k47 * x328 + k36 * x322 + k18 * (s3 * x318 + c3 * x315)
-                        - c3 * x343 + s3 * x341);
-            let x345 = x274 - qd4 * s4;
-            let x346 = x9 * x154 - x2 * x153;
-            let x347 = x345 + x346;
-            let x348 = x9 * x153 - c4 * x155;
-            let x349 = k56 * (s5 * x348) + k13 * (c5 * x347);
-            let x350 = x268 - qd4 * c4;
-            let x351 = x269 - qd5 * x2 - c5 * x350;
-            let x352 = c4 * x154;
-            let x353 = x2 * x155 + x352;
-            let x354 = x351 - x353;
-            let x355 = k13 * (s4 * x354) + c4 * x349;
-            let x356 = k57 * x136 + x355;
-            let x357 = k13 * (s5 * x347) - k56 * (c5 * x348);
-            let x358 = k58 * x136 + x357;
-            let x359 = c3 * x358 + s3 * x356;
-            let x360 = s4 * x349 - k13 * (c4 * x354);
-            let x361 = k60 * x136 + k64 * x134 + k65 * x135;
-            let x362 = k41 * x350 - k40 * (c4 * x150);
-            let x363 = k12 * x134 + k9 * x135;
-            let x364 = k9 * x125 + x363;
-            let x365 = qd2 * c3;
-            let x366 = k12 * x136 + k9 * x365;
-            let x367 = k37 * x351 - k0 * x353;
-            let x368 = (c4 * c6 - s6 * x9) * x164 + x2 * x163;
-            let x369 = (c4 * s6 + c6 * x9) * x164 - x2 * x162;
-            let x370 = c6 * x368 + s6 * x369;
-            let x371 = c4 * x364 - s4 * x366 - x367 - k38 * x370;
-            let x372 = qd5 * x9 - x271 - s5 * x350;
-            let x373 = k38 * x372 + k39 * (x9 * x155 - c4 * x153);
-            let x374 = s5 * x373;
-            let x375 = x362 - x374 + c5 * x371;
-            let x376 = s4 * x150;
-            let x377 = qd2 * s3;
-            let x378 = k0 * x345 + k37 * x346;
-            let x379 = s6 * x368 - c6 * x369;
-            let x380 = k9 * (s5 * (x136 - x377)) + c5 * (c4 * x366 + s4 * x364) + x378
-                + k38 * x379;
-            let x381 = k42 * x376 - x380;
-            let x382 = k66 * x125 + x361 + k36 * x360 - s4 * x381 + c4 * x375;
-            let x383 = k43 * x134 + k64 * x135;
-            let x384 = k40 * x134 + k41 * (s4 * x149 - c4 * x148);
-            let x385 = c5 * x373;
-            let x386 = x384 - x385 - s5 * x371;
-            let x387 = k67 * x125 + x383 + k61 * x360 + x386;
-            let x388 = k67 * x134 + k66 * x135 + k36 * x360
-                + k18 * (c3 * x356 - s3 * x358);
-            let x389 = s2
-                * (k62 * qd2 + k25 * x125 + k44 * x126 + k18 * x359 + s3 * x387
-                    + c3 * x382)
+                    * (k22 * x293 + k54 * x294 - k75 * x319 - k24 * x316 + k13 * x323
+                        + k14 * x324 + x318 + s3 * x314 + c3 * x311 - c3 * x339
+                        + s3 * x337);
+            let x341 = x270 - qd4 * s4;
+            let x342 = x9 * x155 - x2 * x154;
+            let x343 = x341 + x342;
+            let x344 = x9 * x154 - c4 * x156;
+            let x345 = k9 * (s5 * x344) + k1 * (c5 * x343);
+            let x346 = x264 - qd4 * c4;
+            let x347 = x265 - qd5 * x2 - c5 * x346;
+            let x348 = c4 * x155;
+            let x349 = x2 * x156 + x348;
+            let x350 = x347 - x349;
+            let x351 = k1 * (s4 * x350) + c4 * x345;
+            let x352 = k66 * x137 + k17 * x351;
+            let x353 = k2 * (s5 * x343) - k12 * (c5 * x344);
+            let x354 = k68 * x137 + k69 * x353;
+            let x355 = c3 * x354 + s3 * x352;
+            let x356 = s4 * x345 - k1 * (c4 * x350);
+            let x357 = k72 * x137 + k76 * x135 + k77 * x136;
+            let x358 = k44 * x346 - k43 * (c4 * x151);
+            let x359 = k12 * x135 + k9 * x136;
+            let x360 = k9 * x126 + x359;
+            let x361 = qd2 * c3;
+            let x362 = k12 * x137 + k9 * x361;
+            let x363 = k40 * x347 - k0 * x349;
+            let x364 = (c4 * c6 - s6 * x9) * x165 + x2 * x164;
+            let x365 = (c4 * s6 + c6 * x9) * x165 - x2 * x163;
+            let x366 = c6 * x364 + s6 * x365;
+            let x367 = c4 * x360 - s4 * x362 - x363 - k41 * x366;
+            let x368 = qd5 * x9 - x267 - s5 * x346;
+            let x369 = k41 * x368 + k42 * (x9 * x156 - c4 * x154);
+            let x370 = s5 * x369;
+            let x371 = x358 - x370 + c5 * x367;
+            let x372 = s4 * x151;
+            let x373 = qd2 * s3;
+            let x374 = k0 * x341 + k40 * x342;
+            let x375 = s6 * x364 - c6 * x365;
+            let x376 = k9 * (s5 * (x137 - x373)) + c5 * (c4 * x362 + s4 * x360) + x374
+                + k41 * x375;
+            let x377 = k45 * x372 - x376;
+            let x378 = k70 * x126 + x357 + x356 - s4 * x377 + c4 * x371;
+            let x379 = k49 * x135 + k76 * x136;
+            let x380 = k43 * x135 + k44 * (s4 * x150 - c4 * x149);
+            let x381 = c5 * x369;
+            let x382 = x380 - x381 - s5 * x367;
+            let x383 = k34 * x126 + x379 + k73 * x356 + x382;
+            let x384 = k34 * x135 + k70 * x136 + x356 - s3 * x354 + c3 * x352;
+            let x385 = s2
+                * (k74 * qd2 + k22 * x126 + k53 * x127 + x355 + s3 * x383 + c3 * x378)
                 - c2
-                    * (k63 * qd2 + k45 * x125 + k25 * x126 + c3 * x387 + x388
-                        - s3 * x382);
-            let x390 = k12 * x146 - c4 * x363 + x367 + k38 * x370;
-            let x391 = x362 - x374 - c5 * x390;
-            let x392 = k9 * (x136 * s5) + c5 * (k12 * x147 + s4 * x363) + x378
-                + k38 * x379;
-            let x393 = k42 * x376 - x392;
-            let x394 = x361 + k36 * x360 - s4 * x393 + c4 * x391;
-            let x395 = x384 - x385 + s5 * x390;
-            let x396 = x383 + k61 * x360 + x395;
-            let x397 = s2 * (k18 * x359 + s3 * x396 + c3 * x394)
-                - c2 * (c3 * x396 + x388 - s3 * x394);
-            let x398 = c5 * x153;
-            let x399 = s5 * x154 + x398;
-            let x400 = x148 - x399;
-            let x401 = s5 * x153;
-            let x402 = k13 * (c5 * x400) - k56 * (s5 * x401);
-            let x403 = x284 - qd5 * c5;
-            let x404 = c5 * x155;
-            let x405 = x403 - x404;
-            let x406 = k13 * (s4 * x405) + c4 * x402;
-            let x407 = k56 * (c5 * x401) + k13 * (s5 * x400);
-            let x408 = c3 * x407 + s3 * x406;
-            let x409 = s4 * x402 - k13 * (c4 * x405);
-            let x410 = (s5 * s6) * x164 + c5 * x163;
-            let x411 = (c6 * s5) * x164 + c5 * x162;
-            let x412 = k37 * x403 - k0 * x404 + k38 * (c6 * x410 - s6 * x411);
-            let x413 = s5 * x155;
-            let x414 = qd5 * s5 - x285;
-            let x415 = k39 * x413 + k38 * x414;
-            let x416 = k68 * x149 - s5 * x415 + c5 * x412;
-            let x417 = k0 * x148 - k37 * x399 + k38 * (s6 * x410 + c6 * x411);
-            let x418 = k42 * x148 + x417;
-            let x419 = k36 * x409 + s4 * x418 - c4 * x416;
-            let x420 = c5 * x415 + s5 * x412;
-            let x421 = k61 * x409 + x420;
-            let x422 = s2 * (k18 * x408 + s3 * x421 + c3 * x419)
-                - c2
-                    * (k36 * x409 + k18 * (c3 * x406 - s3 * x407) + c3 * x421
-                        - s3 * x419);
-            let x423 = c4 * x413 + s4 * x154;
-            let x424 = s3 * x423 - c3 * x404;
-            let x425 = x352 - s4 * x413;
-            let x426 = c6 * x164;
-            let x427 = s6 * x164;
-            let x428 = k69 * x154 - k38 * (c6 * x426 + s6 * x427);
-            let x429 = k70 * x401 + c5 * x428;
-            let x430 = s6 * x426 - c6 * x427;
-            let x431 = k9 * x425 + k38 * (s4 * x430) + c4 * x429;
-            let x432 = k70 * x398 - s5 * x428;
-            let x433 = k12 * x425 + x432;
-            let x434 = s2 * (k22 * x424 - s3 * x433 - c3 * x431)
+                    * (k75 * qd2 + k54 * x126 + k22 * x127 + x384 + c3 * x383
+                        - s3 * x378);
+            let x386 = k12 * x147 - c4 * x359 + x363 + k41 * x366;
+            let x387 = x358 - x370 - c5 * x386;
+            let x388 = k9 * (x137 * s5) + c5 * (k12 * x148 + s4 * x359) + x374
+                + k41 * x375;
+            let x389 = k45 * x372 - x388;
+            let x390 = x357 + x356 - s4 * x389 + c4 * x387;
+            let x391 = x380 - x381 + s5 * x386;
+            let x392 = x379 + k73 * x356 + x391;
+            let x393 = s2 * (x355 + s3 * x392 + c3 * x390)
+                - c2 * (x384 + c3 * x392 - s3 * x390);
+            let x394 = c5 * x154;
+            let x395 = s5 * x155 + x394;
+            let x396 = x149 - x395;
+            let x397 = s5 * x154;
+            let x398 = k78 * (c5 * x396) - k79 * (s5 * x397);
+            let x399 = x280 - qd5 * c5;
+            let x400 = c5 * x156;
+            let x401 = x399 - x400;
+            let x402 = k80 * (s4 * x401) + c4 * x398;
+            let x403 = k79 * (c5 * x397) + k78 * (s5 * x396);
+            let x404 = c3 * x403 + s3 * x402;
+            let x405 = k81 * (s4 * x398) - k1 * (c4 * x401);
+            let x406 = (s5 * s6) * x165 + c5 * x164;
+            let x407 = (c6 * s5) * x165 + c5 * x163;
+            let x408 = k40 * x399 - k0 * x400 + k41 * (c6 * x406 - s6 * x407);
+            let x409 = s5 * x156;
+            let x410 = qd5 * s5 - x281;
+            let x411 = k42 * x409 + k41 * x410;
+            let x412 = k82 * x150 - s5 * x411 + c5 * x408;
+            let x413 = k0 * x149 - k40 * x395 + k41 * (s6 * x406 + c6 * x407);
+            let x414 = k45 * x149 + x413;
+            let x415 = x405 + s4 * x414 - c4 * x412;
+            let x416 = c5 * x411 + s5 * x408;
+            let x417 = k73 * x405 + x416;
+            let x418 = s2 * (k83 * x404 + s3 * x417 + c3 * x415)
+                - c2 * (x405 + k83 * (c3 * x402 - s3 * x403) + c3 * x417 - s3 * x415);
+            let x419 = c4 * x409 + s4 * x155;
+            let x420 = s3 * x419 - c3 * x400;
+            let x421 = x348 - s4 * x409;
+            let x422 = c6 * x165;
+            let x423 = s6 * x165;
+            let x424 = k84 * x155 - k41 * (c6 * x422 + s6 * x423);
+            let x425 = k85 * x397 + c5 * x424;
+            let x426 = s6 * x422 - c6 * x423;
+            let x427 = k9 * x421 + k41 * (s4 * x426) + c4 * x425;
+            let x428 = k85 * x394 - s5 * x424;
+            let x429 = k86 * x421 + x428;
+            let x430 = s2 * (k32 * x420 - s3 * x429 - c3 * x427)
                 + c2
-                    * (k9 * x425 - k22 * (s3 * x404 + c3 * x423) + c3 * x433
-                        - s3 * x431);
-            let x435 = c6 * x163 - s6 * x162;
-            let x436 = c5 * x435;
-            let x437 = s6 * x163 + c6 * x162;
-            let x438 = c4 * x436 - s4 * x437;
-            let x439 = s5 * x435;
-            let x440 = s2 * (c3 * x438 - s3 * x439) + c2 * (c3 * x439 + s3 * x438);
-            let x441 = k21 * x296 - k17 * (x310 - x326) - k64 * (x294 - x316)
-                - k15 * x330 - k14 * x338 + k61 * x317 - k36 * x314 - c4 * x340
-                + s4 * x337;
-            let x442 = -k28 * x320 - k25 * (x321 - x323) + k36 * x319 + x441;
-            let x443 = k36 * x355 - k61 * x357;
-            let x444 = k66 * x365 + k67 * x377 + x443 - c4 * x381 - s4 * x375;
-            let x445 = k36 * x359 - x444;
-            let x446 = x443 - c4 * x393 - s4 * x391;
-            let x447 = k36 * x359 - x446;
-            let x448 = k36 * x406 - k61 * x407 + c4 * x418 + s4 * x416;
-            let x449 = k36 * x408 - x448;
-            let x450 = k12 * x404 + k9 * x423 - k38 * (c4 * x430) + s4 * x429;
-            let x451 = k9 * x424 - x450;
-            let x452 = c4 * x437 + s4 * x436;
-            let x453 = qd4 * x268 - s4 * x175;
-            let x454 = x273 - x453;
-            let x455 = k56 * (s5 * x275) + k13 * (c5 * x454);
-            let x456 = qd4 * x274 + c4 * x175;
-            let x457 = s5 * x174 + qd5 * x272 + c5 * x456;
-            let x458 = x276 + x457;
-            let x459 = c4 * x455 - k13 * (s4 * x458);
-            let x460 = k57 * x140 - k15 * x145 + x459;
-            let x461 = s3 * x460;
-            let x462 = k56 * (c5 * x275) - k13 * (s5 * x454);
-            let x463 = k58 * x140 + k14 * x145 + x462;
-            let x464 = c3 * x463;
-            let x465 = x461 - x464;
-            let x466 = k13 * (c4 * x458) + s4 * x455;
-            let x467 = k60 * x140 - k24 * x141 - k21 * x175 + k16 * x177;
-            let x468 = k40 * (x150 * x274 - x134 * x149) + k41 * x456;
-            let x469 = k1 * x176 - k2 * x177;
-            let x470 = k9 * x127 - x469;
-            let x471 = k35 * c2 + k23 * x132;
-            let x472 = c3 * x471 - s3 * x267;
-            let x473 = x277 + k13 * x472;
-            let x474 = k0 * x276 + k37 * x457;
-            let x475 = -c4 * x470 - s4 * x473 + x474 + k38 * x280;
-            let x476 = c5 * x174 + qd5 * x270 - s5 * x456;
-            let x477 = k39 * (x155 * x270 + x274 * x153) + k38 * x476;
-            let x478 = s5 * x477;
-            let x479 = x468 - x478 + c5 * x475;
-            let x480 = s3 * x471 + c3 * x267;
-            let x481 = k37 * x273 - k0 * x453;
-            let x482 = s5 * (x282 + k13 * x480) - x481 - c5 * (c4 * x473 - s4 * x470)
-                + k38 * x283;
-            let x483 = k42 * x281 + x482;
-            let x484 = k66 * x127 + x467 - k36 * x466 + s4 * x483 - c4 * x479;
-            let x485 = k43 * x142 + k17 * x145 - k16 * x176;
-            let x486 = k40 * x174 - k41 * (x268 * x149 + x274 * x148);
-            let x487 = c5 * x477;
-            let x488 = x486 + x487 + s5 * x475;
-            let x489 = k67 * x127 + x485 - k61 * x466 + x488;
-            let x490 = k47 * x176 - k46 * x177 + k36 * x466;
-            let x491 = c3 * x460;
-            let x492 = s3 * x463;
-            let x493 = -x220 - x464 + x219 + x461;
-            let x494 = x277 + k13 * x173;
-            let x495 = c4 * x469 - s4 * x494 + x474 + k38 * x280;
-            let x496 = x468 - x478 + c5 * x495;
-            let x497 = s5 * (x282 + k13 * x172) - x481 - c5 * (s4 * x469 + c4 * x494)
-                + k38 * x283;
-            let x498 = k42 * x281 + x497;
-            let x499 = k36 * x466 - x467 - s4 * x498 + c4 * x496;
-            let x500 = x486 + x487 + s5 * x495;
-            let x501 = k61 * x466 - x485 - x500;
-            let x502 = x183 - x286;
-            let x503 = k56 * (s5 * x287) - k13 * (c5 * x502);
-            let x504 = qd5 * x285 - c5 * x184;
-            let x505 = x288 + x504;
-            let x506 = c4 * x503 + k13 * (x206 - s4 * x505 - x207);
-            let x507 = k56 * (c5 * x287) + k13 * (s5 * x502);
-            let x508 = s3 * x506 - c3 * x507;
-            let x509 = s4 * x503 - k13 * (x204 - c4 * x505 + x205);
-            let x510 = k0 * x288 + k37 * x504 + x181 - k38 * (c6 * x289 + s6 * x290);
-            let x511 = qd5 * x284 + s5 * x184;
-            let x512 = k39 * (x155 * x284 - x148 * x153) + k38 * x511;
-            let x513 = k40 * x151 + k41 * x184 + s5 * x512 - c5 * x510;
-            let x514 = k0 * x183 - k37 * x286 - c5 * x182
-                - k38 * (s6 * x289 - c6 * x290);
-            let x515 = k42 * x152 + x514;
-            let x516 = x213 + x212 + k36 * x509 - s4 * x515 - c4 * x513;
-            let x517 = k41 * (x148 * x148 - x149 * x149) + c5 * x512 + s5 * x510;
-            let x518 = k61 * x509 - x517;
-            let x519 = k56 * (s5 * x157) + k13 * (x168 - x194 - c5 * x161);
-            let x520 = c4 * x519 - k13 * (s4 * x188);
-            let x521 = k56 * (c5 * x157) - k13 * (x167 + x193 - s5 * x161);
-            let x522 = s3 * x520 - c3 * x521;
-            let x523 = k13 * (c4 * x188) + s4 * x519;
-            let x524 = k0 * x158 + k37 * x186 + k38 * (c6 * x291 - s6 * x292);
-            let x525 = k39 * x159 + k38 * x185;
-            let x526 = -x200 - s5 * x525 + x199 + c5 * x524;
-            let x527 = k37 * x161 - c5 * x179 + s5 * x181
-                + k38 * (s6 * x291 + c6 * x292);
-            let x528 = k36 * x523 - s4 * x527 + c4 * x526;
-            let x529 = x198 - c5 * x525 + x197 - s5 * x524;
-            let x530 = k61 * x523 + x529;
-            let x531 = k61 * x462 + k36 * x459;
-            let x532 = k71 * x140 - k21 * x145 + k17 * (x142 - x174);
-            let x533 = k15 * x472 + k14 * x480 + x532 + x531 - c4 * x483 - s4 * x479;
-            let x534 = k14 * x172 + k15 * x173 + x532 + x531 - c4 * x498 - s4 * x496;
-            let x535 = k61 * x507 - x211 + x210 + k36 * x506 - c4 * x515 + s4 * x513;
-            let x536 = k61 * x521 - c4 * x527 + k36 * x520 - s4 * x526;
-            let x537 = (x57 * x264).value();
-            let x538 = x7 * x261;
-            let x539 = c2 * x228 + s2 * x229
+                    * (k9 * x421 - k32 * (s3 * x400 + c3 * x419) + c3 * x429
+                        - s3 * x427);
+            let x431 = c6 * x164 - s6 * x163;
+            let x432 = c5 * x431;
+            let x433 = s6 * x164 + c6 * x163;
+            let x434 = c4 * x432 - k87 * (s4 * x433);
+            let x435 = s5 * x431;
+            let x436 = s2 * (c3 * x434 - s3 * x435) + c2 * (c3 * x435 + s3 * x434);
+            let x437 = k18 * x292 - x326 - x334 - k16 * (x306 - x322)
+                - k76 * (x290 - x312) + x313 - x310 - c4 * x336 + s4 * x333;
+            let x438 = -k62 * x316 - k22 * (x317 - x319) + x437 + k64 * x315;
+            let x439 = x351 - x353;
+            let x440 = k70 * x361 + k34 * x373 + x439 - c4 * x377 - s4 * x371;
+            let x441 = k64 * x355 - x440;
+            let x442 = x439 - c4 * x389 - s4 * x387;
+            let x443 = k64 * x355 - x442;
+            let x444 = k81 * x402 - k88 * x403 + c4 * x414 + s4 * x412;
+            let x445 = k81 * x404 - x444;
+            let x446 = k12 * x400 + k9 * x419 - k41 * (c4 * x426) + s4 * x425;
+            let x447 = k9 * x420 - x446;
+            let x448 = s4 * x432 + k87 * (c4 * x433);
+            let x449 = qd4 * x264 - s4 * x176;
+            let x450 = x269 - x449;
+            let x451 = k9 * (s5 * x271) + k1 * (c5 * x450);
+            let x452 = qd4 * x270 + c4 * x176;
+            let x453 = s5 * x175 + qd5 * x268 + c5 * x452;
+            let x454 = x272 + x453;
+            let x455 = c4 * x451 - k1 * (s4 * x454);
+            let x456 = k66 * x141 - k46 * x146 + k17 * x455;
+            let x457 = k12 * (c5 * x271) - k2 * (s5 * x450);
+            let x458 = k68 * x141 + k67 * x146 + k69 * x457;
+            let x459 = s3 * x456 - c3 * x458;
+            let x460 = k1 * (c4 * x454) + s4 * x451;
+            let x461 = k72 * x141 - k21 * x142 - k18 * x176 + k15 * x178;
+            let x462 = k43 * (x151 * x270 - x135 * x150) + k44 * x452;
+            let x463 = k1 * x177 - k38 * x178;
+            let x464 = k9 * x128 - x463;
+            let x465 = k65 * c2 + k34 * x133;
+            let x466 = c3 * x465 - s3 * x263;
+            let x467 = x273 + k37 * x466;
+            let x468 = k0 * x272 + k40 * x453;
+            let x469 = -c4 * x464 - s4 * x467 + x468 + k41 * x276;
+            let x470 = c5 * x175 + qd5 * x266 - s5 * x452;
+            let x471 = k42 * (x156 * x266 + x270 * x154) + k41 * x470;
+            let x472 = s5 * x471;
+            let x473 = x462 - x472 + c5 * x469;
+            let x474 = s3 * x465 + c3 * x263;
+            let x475 = k40 * x269 - k0 * x449;
+            let x476 = s5 * (x278 + k37 * x474) - x475 - c5 * (c4 * x467 - s4 * x464)
+                + k41 * x279;
+            let x477 = k45 * x277 + x476;
+            let x478 = k70 * x128 + x461 - x460 + s4 * x477 - c4 * x473;
+            let x479 = k49 * x143 + k16 * x146 - k15 * x177;
+            let x480 = k43 * x175 - k44 * (x264 * x150 + x270 * x149);
+            let x481 = c5 * x471;
+            let x482 = x480 + x481 + s5 * x469;
+            let x483 = k34 * x128 + x479 - k73 * x460 + x482;
+            let x484 = k14 * x177 - k13 * x178 + x460;
+            let x485 = c3 * x456;
+            let x486 = s3 * x458;
+            let x487 = x218 + x459;
+            let x488 = x174 + x273;
+            let x489 = c4 * x463 - s4 * x488 + x468 + k41 * x276;
+            let x490 = x462 - x472 + c5 * x489;
+            let x491 = s5 * (x173 + x278) - x475 - c5 * (c4 * x488 + s4 * x463)
+                + k41 * x279;
+            let x492 = k45 * x277 + x491;
+            let x493 = x460 - x461 - s4 * x492 + c4 * x490;
+            let x494 = x480 + x481 + s5 * x489;
+            let x495 = k73 * x460 - x479 - x494;
+            let x496 = x184 - x282;
+            let x497 = k79 * (s5 * x283) - k78 * (c5 * x496);
+            let x498 = qd5 * x281 - c5 * x185;
+            let x499 = x284 + x498;
+            let x500 = c4 * x497 - k80 * (s4 * x499) + k89 * x208;
+            let x501 = k79 * (c5 * x283) + k78 * (s5 * x496);
+            let x502 = s3 * x500 - c3 * x501;
+            let x503 = x206 + k1 * (x205 - c4 * x499) - k81 * (s4 * x497);
+            let x504 = k0 * x284 + k40 * x498 + x182 - k41 * (c6 * x285 + s6 * x286);
+            let x505 = qd5 * x280 + s5 * x185;
+            let x506 = k42 * (x156 * x280 - x149 * x154) + k41 * x505;
+            let x507 = k43 * x152 + k44 * x185 + s5 * x506 - c5 * x504;
+            let x508 = k0 * x184 - k40 * x282 - c5 * x183
+                - k41 * (s6 * x285 - c6 * x286);
+            let x509 = k45 * x153 + x508;
+            let x510 = x212 - x503 + x211 - s4 * x509 - c4 * x507;
+            let x511 = k44 * (x149 * x149 - x150 * x150) + c5 * x506 + s5 * x504;
+            let x512 = k73 * x503 + x511;
+            let x513 = k79 * (s5 * x158) + k78 * (x169 - x195 - c5 * x162);
+            let x514 = c4 * x513 - k89 * (s4 * x189);
+            let x515 = k79 * (c5 * x158) - k78 * (x168 + x194 - s5 * x162);
+            let x516 = s3 * x514 - c3 * x515;
+            let x517 = c4 * x189 + k81 * (s4 * x513);
+            let x518 = k0 * x159 + k40 * x187 + k41 * (c6 * x287 - s6 * x288);
+            let x519 = k42 * x160 + k41 * x186;
+            let x520 = -x201 - s5 * x519 + x200 + c5 * x518;
+            let x521 = k40 * x162 - c5 * x180 + s5 * x182
+                + k41 * (s6 * x287 + c6 * x288);
+            let x522 = x517 - s4 * x521 + c4 * x520;
+            let x523 = x199 - c5 * x519 + x198 - s5 * x518;
+            let x524 = x523 + k73 * x517;
+            let x525 = x457 + x455;
+            let x526 = k90 * x141 - k18 * x146 + k16 * (x143 - x175);
+            let x527 = x474 + k48 * x466 + x526 + x525 - c4 * x477 - s4 * x473;
+            let x528 = k52 * x173 + k51 * x174 + x526 + x525 - c4 * x492 - s4 * x490;
+            let x529 = k88 * x501 - x210 + x209 + k81 * x500 - c4 * x509 + s4 * x507;
+            let x530 = k88 * x515 - c4 * x521 + k81 * x514 - s4 * x520;
+            let x531 = (x57 * x260).value();
+            let x532 = x7 * x257;
+            let x533 = c2 * x224 + s2 * x225
+                - c2
+                    * (k54 * x128 - k22 * x129 - k75 * x133 + k24 * x134 - x484 - x486
+                        - x485 + c3 * x483 - s3 * x478)
                 + s2
-                    * (k25 * x127 + k62 * x132 - k44 * x128 + k26 * x133 + s3 * x489
-                        - k18 * x465 + c3 * x484)
-                - c2
-                    * (k45 * x127 - k25 * x128 - k63 * x132 + k27 * x133 - x490
-                        + c3 * x489 - k18 * (x492 + x491) - s3 * x484) - k38 * x538
-                + x22 * x262 - x38 * x263 + x537 - x72 * x265
-                + (k11 * (x74 * x75) - x73 * x69) * x266;
-            let x540 = k53 * c2 + k54 * s2 + k72 * x132 + k28 * x133 - k36 * x465 + x533
-                + x72 * x266;
-            let x541 = (x57 * x266).value();
-            let x542 = x533 - x541;
-            let x543 = x488 + x38 * x266;
-            let x544 = x482 + x22 * x266;
-            let x545 = x476 + x7 * x266;
-            let x546 = s2 * (x227 + x226 + k18 * x493 + s3 * x501 + c3 * x499)
-                - c2
-                    * (x490 - x225 + x224 + c3 * x501 - k18 * (x222 - x492 + x221 - x491)
-                        - s3 * x499) + k38 * x538 - x80 * x262 + x79 * x263 - x537
-                - x57 * x265
-                + (x65 - x74 * (k23 * x53 + k73 * x63 + k11 * x62)
-                    + k19 * (x78 - x73 * (k11 * x65 - x78))) * x266;
-            let x547 = x52 * x265;
-            let x548 = x534 - k1 * (x30 * x263 - x14 * x262) - k36 * (x493 - x52 * x264)
-                + k23 * x547 - x541;
-            let x549 = x534 + k36 * x547 - x541;
-            let x550 = x500 - k1 * (x30 * x265) + x79 * x266;
-            let x551 = x497 - k1 * (x14 * x265) + x80 * x266;
-            let x552 = s2 * (k18 * x508 + s3 * x518 + c3 * x516)
-                - c2
-                    * (k36 * x509 + k18 * (s3 * x507 + c3 * x506) + c3 * x518
-                        - s3 * x516) + k38 * (x95 * x261) + x94 * x262 - x91 * x263
-                - x90 * x264 - x89 * x265
-                - (x74 * (k9 * x31 + k11 * (x58 * x29 + x59 * x81))
-                    - k19 * (x84 + x85 - x73 * (x84 - x85))) * x266;
-            let x553 = x1 * x261;
-            let x554 = k36 * x508 - x535 - k38 * x553 + x98 * x262 - x97 * x263
-                - x96 * x264 - (k9 * x30 + x81) * x265 + x89 * x266;
-            let x555 = x535 + k38 * x553 - x10 * x262 - x27 * x263 + x81 * x264
-                + x96 * x265 - x90 * x266;
-            let x556 = x517 - x27 * x264 + x97 * x265 - x91 * x266;
-            let x557 = x514 + x10 * x264 + x98 * x265 - x94 * x266;
-            let x558 = x511 + x1 * x264 + x1 * x265 + x95 * x266;
-            let x559 = s2 * (k18 * x522 + s3 * x530 + c3 * x528)
-                - c2
-                    * (k36 * x523 + k18 * (s3 * x521 + c3 * x520) + c3 * x530
-                        - s3 * x528) + k38 * (x119 * x261) + x118 * x262 + x117 * x263
-                - x114 * x264 + x113 * x265
-                - (x74 * (k9 * x15 - k11 * (x59 * x103 - x58 * x105))
-                    + k19 * (x107 + x108 - x73 * (x107 - x108))) * x266;
-            let x560 = x9 * x261;
-            let x561 = k36 * x522 - x536 + k38 * x560 + x124 * x262 + x122 * x263
-                - x121 * x264 - (k9 * x14 + x120) * x265 - x113 * x266;
-            let x562 = x536 - k38 * x560 + x123 * x262 + x110 * x263 + x120 * x264
-                + x121 * x265 - x114 * x266;
-            let x563 = x529 - k38 * (s5 * x261) + k34 * (x24 * x263) - x110 * x264
-                + x122 * x265 - x117 * x266;
-            let x564 = x527 - x123 * x264 + x124 * x265 - x118 * x266;
-            let x565 = x185 + s5 * x263 - x9 * x264 - x9 * x265 + x119 * x266;
-            let x566 = x232 - x231 * x237;
-            let x567 = x233 - x231 * x238 - x566 * x243;
-            let x568 = x234 - x231 * x239 - x566 * x244 - x567 * x250;
-            let x569 = x235 - x231 * x240 - x566 * x245 - x567 * x251 - x568 * x256;
-            let x570 = x238 - x237 * x243;
-            let x571 = x239 - x237 * x244 - x570 * x250;
-            let x572 = x240 - x237 * x245 - x570 * x251 - x571 * x256;
-            let x573 = x244 - x243 * x250;
-            let x574 = x245 - x243 * x251 - x573 * x256;
-            let x575 = x251 - x250 * x256;
-            let x576 = k74 / pivot2;
-            let x577 = k74 / pivot3;
-            let x578 = k74 / pivot4;
-            let x579 = k74 / pivot5;
-            let minv66 = k74 / pivot6;
-            let minv11 = k74 / pivot1 + x231 * x231 * x576 + x566 * x566 * x577
-                + x567 * x567 * x578 + x568 * x568 * x579 + x569 * x569 * minv66;
-            let x580 = x231 * x576 - x237 * x566 * x577 - x567 * x570 * x578
-                - x568 * x571 * x579 - x569 * x572 * minv66;
-            let minv12 = -x580;
-            let minv22 = x576 + x237 * x237 * x577 + x570 * x570 * x578
-                + x571 * x571 * x579 + x572 * x572 * minv66;
-            let x581 = x566 * x577 - x243 * x567 * x578 - x568 * x573 * x579
-                - x569 * x574 * minv66;
-            let minv13 = -x581;
-            let x582 = x237 * x577 - x243 * x570 * x578 - x571 * x573 * x579
-                - x572 * x574 * minv66;
-            let minv23 = -x582;
-            let minv33 = x577 + x243 * x243 * x578 + x573 * x573 * x579
-                + x574 * x574 * minv66;
-            let x583 = x567 * x578 - x250 * x568 * x579 - x569 * x575 * minv66;
-            let minv14 = -x583;
-            let x584 = x570 * x578 - x250 * x571 * x579 - x572 * x575 * minv66;
-            let minv24 = -x584;
-            let x585 = x243 * x578 - x250 * x573 * x579 - x574 * x575 * minv66;
-            let minv34 = -x585;
-            let minv44 = x578 + x250 * x250 * x579 + x575 * x575 * minv66;
-            let x586 = x568 * x579 - x256 * x569 * minv66;
-            let minv15 = -x586;
-            let x587 = x571 * x579 - x256 * x572 * minv66;
-            let minv25 = -x587;
-            let x588 = x573 * x579 - x256 * x574 * minv66;
-            let minv35 = -x588;
-            let x589 = x250 * x579 - x256 * x575 * minv66;
-            let minv45 = -x589;
-            let minv55 = x579 + x256 * x256 * minv66;
-            let x590 = x569 * minv66;
-            let minv16 = -x590;
-            let x591 = x572 * minv66;
-            let minv26 = -x591;
-            let x592 = x574 * minv66;
-            let minv36 = -x592;
-            let x593 = x575 * minv66;
-            let minv46 = -x593;
-            let x594 = x256 * minv66;
-            let minv56 = -x594;
-            let x595 = x590 * x545;
-            let dqdd_dq12 = x586 * x544 - minv11 * x539 - x580 * x540 - x581 * x542
-                - x583 * x543 - k38 * x595;
-            let dqdd_dq13 = minv11 * x546 + x586 * x551 - x580 * x548 - x581 * x549
-                - x583 * x550 - k38 * x595;
-            let dqdd_dq14 = x581 * x555 + x583 * x556 - minv11 * x552 - x580 * x554
-                - x586 * x557 + k38 * (x590 * x558);
-            let dqdd_dq15 = minv11 * x559 + x580 * x561 + x583 * x563 + x586 * x564
-                - x581 * x562 - k38 * (x590 * x565);
-            let x596 = x591 * x545;
-            let dqdd_dq22 = x580 * x539 + minv22 * x540 + x587 * x544 - x582 * x542
-                - x584 * x543 - k38 * x596;
-            let dqdd_dq23 = minv22 * x548 + x587 * x551 - x580 * x546 - x582 * x549
-                - x584 * x550 - k38 * x596;
-            let dqdd_dq24 = x580 * x552 + minv22 * x554 + x582 * x555 + x584 * x556
-                - x587 * x557 + k38 * (x591 * x558);
-            let dqdd_dq25 = x584 * x563 + x587 * x564 - x580 * x559 - minv22 * x561
-                - x582 * x562 - k38 * (x591 * x565);
-            let x597 = x592 * x545;
-            let dqdd_dq32 = x581 * x539 + minv33 * x542 + x588 * x544 - x582 * x540
-                - x585 * x543 - k38 * x597;
-            let dqdd_dq33 = minv33 * x549 + x588 * x551 - x581 * x546 - x582 * x548
-                - x585 * x550 - k38 * x597;
-            let dqdd_dq34 = x581 * x552 + x585 * x556 - x582 * x554 - minv33 * x555
-                - x588 * x557 + k38 * (x592 * x558);
-            let dqdd_dq35 = x582 * x561 + minv33 * x562 + x585 * x563 + x588 * x564
-                - x581 * x559 - k38 * (x592 * x565);
-            let x598 = x593 * x545;
-            let dqdd_dq42 = x583 * x539 + minv44 * x543 + x589 * x544 - x584 * x540
-                - x585 * x542 - k38 * x598;
-            let dqdd_dq43 = minv44 * x550 + x589 * x551 - x583 * x546 - x584 * x548
-                - x585 * x549 - k38 * x598;
-            let dqdd_dq44 = x583 * x552 + x585 * x555 - x584 * x554 - minv44 * x556
-                - x589 * x557 + k38 * (x593 * x558);
-            let dqdd_dq45 = x584 * x561 + x589 * x564 - x583 * x559 - x585 * x562
-                - minv44 * x563 - k38 * (x593 * x565);
-            let x599 = x594 * x545;
-            let dqdd_dq52 = x586 * x539 - x587 * x540 - x588 * x542 - x589 * x543
-                - minv55 * x544 - k38 * x599;
-            let dqdd_dq53 = -x586 * x546 - x587 * x548 - x588 * x549 - x589 * x550
-                - minv55 * x551 - k38 * x599;
-            let dqdd_dq54 = x586 * x552 + x588 * x555 + x589 * x556 + minv55 * x557
-                - x587 * x554 + k38 * (x594 * x558);
-            let dqdd_dq55 = x587 * x561 + x589 * x563 - x586 * x559 - x588 * x562
-                - minv55 * x564 - k38 * (x594 * x565);
-            let x600 = minv66 * x545;
-            let dqdd_dq62 = x590 * x539 + x594 * x544 - x591 * x540 - x592 * x542
-                - x593 * x543 + k38 * x600;
-            let dqdd_dq63 = x594 * x551 - x590 * x546 - x591 * x548 - x592 * x549
-                - x593 * x550 + k38 * x600;
-            let dqdd_dq64 = x590 * x552 + x592 * x555 + x593 * x556 - x591 * x554
-                - x594 * x557 - k38 * (minv66 * x558);
-            let dqdd_dq65 = x591 * x561 + x593 * x563 + x594 * x564 - x590 * x559
-                - x592 * x562 + k38 * (minv66 * x565);
-            let dqdd_dqd11 = x339 * x586 - x344 * minv11 - x442 * x580 - x441 * x581
-                - x342 * x583 - k38 * (x335 * x590);
-            let x601 = x372 * x590;
-            let dqdd_dqd12 = x444 * x581 + x380 * x586 + k38 * x601 - x389 * minv11
-                - x445 * x580 - x386 * x583;
-            let dqdd_dqd13 = k38 * x601 + x446 * x581 + x392 * x586 - x397 * minv11
-                - x447 * x580 - x395 * x583;
-            let dqdd_dqd14 = x448 * x581 + x417 * x586 - x422 * minv11 - x449 * x580
-                - x420 * x583 - k38 * (x414 * x590);
-            let dqdd_dqd15 = x434 * minv11 + x451 * x580 - x450 * x581 - x432 * x583
-                + k38 * (x430 * x586 - x153 * x590);
-            let dqdd_dqd16 = k38
-                * (x440 * minv11 + x452 * x580 + x452 * x581 + x437 * x586
-                    - x439 * x583);
-            let dqdd_dqd21 = x344 * x580 + x442 * minv22 + x339 * x587 - x441 * x582
-                - x342 * x584 - k38 * (x335 * x591);
-            let x602 = x372 * x591;
-            let dqdd_dqd22 = x389 * x580 + x445 * minv22 + x444 * x582 + x380 * x587
-                + k38 * x602 - x386 * x584;
-            let dqdd_dqd23 = k38 * x602 + x397 * x580 + x447 * minv22 + x446 * x582
-                + x392 * x587 - x395 * x584;
-            let dqdd_dqd24 = x422 * x580 + x449 * minv22 + x448 * x582 + x417 * x587
-                - x420 * x584 - k38 * (x414 * x591);
-            let dqdd_dqd25 = -x434 * x580 - x451 * minv22 - x450 * x582 - x432 * x584
-                + k38 * (x430 * x587 - x153 * x591);
-            let x603 = (x452 * x582).value();
-            let dqdd_dqd26 = -k38
-                * (x440 * x580 + x452 * minv22 + x439 * x584 - x603 - x437 * x587);
-            let dqdd_dqd31 = x344 * x581 + x441 * minv33 + x339 * x588 - x442 * x582
-                - x342 * x585 - k38 * (x335 * x592);
-            let x604 = x372 * x592;
-            let dqdd_dqd32 = x389 * x581 + x380 * x588 + k38 * x604 - x445 * x582
-                - x444 * minv33 - x386 * x585;
-            let dqdd_dqd33 = k38 * x604 + x397 * x581 + x392 * x588 - x447 * x582
-                - x446 * minv33 - x395 * x585;
-            let dqdd_dqd34 = x422 * x581 + x417 * x588 - x449 * x582 - x448 * minv33
-                - x420 * x585 - k38 * (x414 * x592);
-            let dqdd_dqd35 = x451 * x582 + x450 * minv33 - x434 * x581 - x432 * x585
-                + k38 * (x430 * x588 - x153 * x592);
-            let dqdd_dqd36 = k38
-                * (x603 + x437 * x588 - x440 * x581 - x452 * minv33 - x439 * x585);
-            let dqdd_dqd41 = x344 * x583 + x342 * minv44 + x339 * x589 - x442 * x584
-                - x441 * x585 - k38 * (x335 * x593);
-            let x605 = x372 * x593;
-            let dqdd_dqd42 = x389 * x583 + x444 * x585 + x386 * minv44 + x380 * x589
-                + k38 * x605 - x445 * x584;
-            let dqdd_dqd43 = k38 * x605 + x397 * x583 + x446 * x585 + x395 * minv44
-                + x392 * x589 - x447 * x584;
-            let dqdd_dqd44 = x422 * x583 + x448 * x585 + x420 * minv44 + x417 * x589
-                - x449 * x584 - k38 * (x414 * x593);
-            let dqdd_dqd45 = x451 * x584 + x432 * minv44 - x434 * x583 - x450 * x585
-                + k38 * (x430 * x589 - x153 * x593);
-            let dqdd_dqd46 = -k38
-                * (x440 * x583 - x452 * x584 - x452 * x585 - x439 * minv44
-                    - x437 * x589);
-            let dqdd_dqd51 = x344 * x586 - x442 * x587 - x441 * x588 - x342 * x589
-                - x339 * minv55 - k38 * (x335 * x594);
-            let x606 = x372 * x594;
-            let dqdd_dqd52 = x389 * x586 + x444 * x588 + k38 * x606 - x445 * x587
-                - x386 * x589 - x380 * minv55;
-            let dqdd_dqd53 = k38 * x606 + x397 * x586 + x446 * x588 - x447 * x587
-                - x395 * x589 - x392 * minv55;
-            let dqdd_dqd54 = x422 * x586 + x448 * x588 - x449 * x587 - x420 * x589
-                - x417 * minv55 - k38 * (x414 * x594);
-            let dqdd_dqd55 = x451 * x587 - x434 * x586 - x450 * x588 - x432 * x589
-                - k38 * (x153 * x594 + x430 * minv55);
-            let dqdd_dqd56 = -k38
-                * (x440 * x586 + x439 * x589 + x437 * minv55 - x452 * x587
-                    - x452 * x588);
-            let dqdd_dqd61 = x344 * x590 + x339 * x594 + k38 * (x335 * minv66)
-                - x442 * x591 - x441 * x592 - x342 * x593;
-            let x607 = x372 * minv66;
-            let dqdd_dqd62 = x389 * x590 + x444 * x592 + x380 * x594 - x445 * x591
-                - x386 * x593 - k38 * x607;
-            let dqdd_dqd63 = x397 * x590 + x446 * x592 + x392 * x594 - k38 * x607
-                - x447 * x591 - x395 * x593;
-            let dqdd_dqd64 = x422 * x590 + x448 * x592 + x417 * x594
-                + k38 * (x414 * minv66) - x449 * x591 - x420 * x593;
-            let dqdd_dqd65 = x451 * x591 - x434 * x590 - x450 * x592 - x432 * x593
-                + k38 * (x153 * minv66 + x430 * x594);
-            let dqdd_dqd66 = -k38
-                * (x440 * x590 + x439 * x593 - x452 * x591 - x452 * x592 - x437 * x594);
+                    * (k22 * x128 + k74 * x133 - k53 * x129 + k23 * x134 + s3 * x483
+                        - x459 + c3 * x478) - k41 * x532 + x22 * x258 - x38 * x259 + x531
+                - x74 * x261 + (x76 * x77 - x75 * x71) * x262;
+            let x534 = k60 * c2 + k61 * s2 + k91 * x133 + k62 * x134 + x527 - k64 * x459
+                + x74 * x262;
+            let x535 = (x57 * x262).value();
+            let x536 = x527 - x535;
+            let x537 = x482 + x38 * x262;
+            let x538 = x476 + x22 * x262;
+            let x539 = x470 + x7 * x262;
+            let x540 = s2 * (x223 + x222 + s3 * x495 + x487 + c3 * x493)
+                + c2 * (-x484 - x486 + x219 + x221 - x485 - x220 - c3 * x495 + s3 * x493)
+                + k41 * x532 - x81 * x258 + x80 * x259 - x531 - x57 * x261
+                + (x52 - x75 * (x67 - (x52 - x67))
+                    - x76 * (k92 * x63 + k11 * (x53 + x62))) * x262;
+            let x541 = x52 * x261;
+            let x542 = k64 * x487 - x528 + k1 * (x30 * x259 - x14 * x258) - x52 * x260
+                - k11 * x541 + x535;
+            let x543 = x528 + x541 - x535;
+            let x544 = x494 - k1 * (x30 * x261) + x80 * x262;
+            let x545 = x491 - k1 * (x14 * x261) + x81 * x262;
+            let x546 = s2 * (k83 * x502 - s3 * x512 + c3 * x510)
+                + c2 * (x503 + c3 * x512 - k83 * (s3 * x501 + c3 * x500) + s3 * x510)
+                + k41 * (x96 * x257) + x95 * x258 - x92 * x259 - x91 * x260 - x90 * x261
+                - (x76 * (k9 * x31 + k11 * (x58 * x29 + x59 * x82))
+                    - k31 * (x85 + x86 - x75 * (x85 - x86))) * x262;
+            let x547 = x1 * x257;
+            let x548 = k81 * x502 - x529 - k41 * x547 + x99 * x258 - x98 * x259
+                - x97 * x260 - (k9 * x30 + x82) * x261 + x90 * x262;
+            let x549 = x529 + k41 * x547 - x10 * x258 - x27 * x259 + x82 * x260
+                + x97 * x261 - x91 * x262;
+            let x550 = x511 - x27 * x260 + x98 * x261 - x92 * x262;
+            let x551 = x508 + x10 * x260 + x99 * x261 - x95 * x262;
+            let x552 = x505 + x1 * x260 + x1 * x261 + x96 * x262;
+            let x553 = s2 * (k83 * x516 + c3 * x522 + s3 * x524)
+                - c2 * (x517 + k83 * (s3 * x515 + c3 * x514) + c3 * x524 - s3 * x522)
+                + k41 * (x120 * x257) + x119 * x258 + x118 * x259 - x115 * x260
+                + x114 * x261
+                - (x76 * (k9 * x15 - k11 * (x59 * x104 - x58 * x106))
+                    + k31 * (x108 + x109 - x75 * (x108 - x109))) * x262;
+            let x554 = x9 * x257;
+            let x555 = k81 * x516 - x530 + k41 * x554 + x125 * x258 + x123 * x259
+                - x122 * x260 - (k9 * x14 + x121) * x261 - x114 * x262;
+            let x556 = x530 - k41 * x554 + x124 * x258 + x111 * x259 + x121 * x260
+                + x122 * x261 - x115 * x262;
+            let x557 = x523 - k41 * (s5 * x257) + k33 * (x24 * x259) - x111 * x260
+                + x123 * x261 - x118 * x262;
+            let x558 = x521 - x124 * x260 + x125 * x261 - x119 * x262;
+            let x559 = x186 + s5 * x259 - x9 * x260 - x9 * x261 + x120 * x262;
+            let x560 = x228 - x227 * x233;
+            let x561 = x229 - x227 * x234 - x560 * x239;
+            let x562 = x230 - x227 * x235 - x560 * x240 - x561 * x246;
+            let x563 = x231 - x227 * x236 - x560 * x241 - x561 * x247 - x562 * x252;
+            let x564 = x234 - x233 * x239;
+            let x565 = x235 - x233 * x240 - x564 * x246;
+            let x566 = x236 - x233 * x241 - x564 * x247 - x565 * x252;
+            let x567 = x240 - x239 * x246;
+            let x568 = x241 - x239 * x247 - x567 * x252;
+            let x569 = x247 - x246 * x252;
+            let x570 = k93 / pivot2;
+            let x571 = k93 / pivot3;
+            let x572 = k93 / pivot4;
+            let x573 = k93 / pivot5;
+            let minv66 = k93 / pivot6;
+            let minv11 = k93 / pivot1 + x227 * x227 * x570 + x560 * x560 * x571
+                + x561 * x561 * x572 + x562 * x562 * x573 + x563 * x563 * minv66;
+            let x574 = x227 * x570 - x233 * x560 * x571 - x561 * x564 * x572
+                - x562 * x565 * x573 - x563 * x566 * minv66;
+            let minv12 = -x574;
+            let minv22 = x570 + x233 * x233 * x571 + x564 * x564 * x572
+                + x565 * x565 * x573 + x566 * x566 * minv66;
+            let x575 = x560 * x571 - x239 * x561 * x572 - x562 * x567 * x573
+                - x563 * x568 * minv66;
+            let minv13 = -x575;
+            let x576 = x233 * x571 - x239 * x564 * x572 - x565 * x567 * x573
+                - x566 * x568 * minv66;
+            let minv23 = -x576;
+            let minv33 = x571 + x239 * x239 * x572 + x567 * x567 * x573
+                + x568 * x568 * minv66;
+            let x577 = x561 * x572 - x246 * x562 * x573 - x563 * x569 * minv66;
+            let minv14 = -x577;
+            let x578 = x564 * x572 - x246 * x565 * x573 - x566 * x569 * minv66;
+            let minv24 = -x578;
+            let x579 = x239 * x572 - x246 * x567 * x573 - x568 * x569 * minv66;
+            let minv34 = -x579;
+            let minv44 = x572 + x246 * x246 * x573 + x569 * x569 * minv66;
+            let x580 = x562 * x573 - x252 * x563 * minv66;
+            let minv15 = -x580;
+            let x581 = x565 * x573 - x252 * x566 * minv66;
+            let minv25 = -x581;
+            let x582 = x567 * x573 - x252 * x568 * minv66;
+            let minv35 = -x582;
+            let x583 = x246 * x573 - x252 * x569 * minv66;
+            let minv45 = -x583;
+            let minv55 = x573 + x252 * x252 * minv66;
+            let x584 = x563 * minv66;
+            let minv16 = -x584;
+            let x585 = x566 * minv66;
+            let minv26 = -x585;
+            let x586 = x568 * minv66;
+            let minv36 = -x586;
+            let x587 = x569 * minv66;
+            let minv46 = -x587;
+            let x588 = x252 * minv66;
+            let minv56 = -x588;
+            let x589 = x584 * x539;
+            let dqdd_dq12 = x580 * x538 - minv11 * x533 - x574 * x534 - x575 * x536
+                - x577 * x537 - k41 * x589;
+            let dqdd_dq13 = minv11 * x540 + x574 * x542 + x580 * x545 - x575 * x543
+                - x577 * x544 - k41 * x589;
+            let dqdd_dq14 = x575 * x549 + x577 * x550 - minv11 * x546 - x574 * x548
+                - x580 * x551 + k41 * (x584 * x552);
+            let dqdd_dq15 = minv11 * x553 + x574 * x555 + x577 * x557 + x580 * x558
+                - x575 * x556 - k41 * (x584 * x559);
+            let x590 = x585 * x539;
+            let dqdd_dq22 = x574 * x533 + minv22 * x534 + x581 * x538 - x576 * x536
+                - x578 * x537 - k41 * x590;
+            let dqdd_dq23 = x581 * x545 - x574 * x540 - minv22 * x542 - x576 * x543
+                - x578 * x544 - k41 * x590;
+            let dqdd_dq24 = x574 * x546 + minv22 * x548 + x576 * x549 + x578 * x550
+                - x581 * x551 + k41 * (x585 * x552);
+            let dqdd_dq25 = x578 * x557 + x581 * x558 - x574 * x553 - minv22 * x555
+                - x576 * x556 - k41 * (x585 * x559);
+            let x591 = x586 * x539;
+            let dqdd_dq32 = x575 * x533 + minv33 * x536 + x582 * x538 - x576 * x534
+                - x579 * x537 - k41 * x591;
+            let dqdd_dq33 = x576 * x542 + minv33 * x543 + x582 * x545 - x575 * x540
+                - x579 * x544 - k41 * x591;
+            let dqdd_dq34 = x575 * x546 + x579 * x550 - x576 * x548 - minv33 * x549
+                - x582 * x551 + k41 * (x586 * x552);
+            let dqdd_dq35 = x576 * x555 + minv33 * x556 + x579 * x557 + x582 * x558
+                - x575 * x553 - k41 * (x586 * x559);
+            let x592 = x587 * x539;
+            let dqdd_dq42 = x577 * x533 + minv44 * x537 + x583 * x538 - x578 * x534
+                - x579 * x536 - k41 * x592;
+            let dqdd_dq43 = x578 * x542 + minv44 * x544 + x583 * x545 - x577 * x540
+                - x579 * x543 - k41 * x592;
+            let dqdd_dq44 = x577 * x546 + x579 * x549 - x578 * x548 - minv44 * x550
+                - x583 * x551 + k41 * (x587 * x552);
+            let dqdd_dq45 = x578 * x555 + x583 * x558 - x577 * x553 - x579 * x556
+                - minv44 * x557 - k41 * (x587 * x559);
+            let x593 = x588 * x539;
+            let dqdd_dq52 = x580 * x533 - x581 * x534 - x582 * x536 - x583 * x537
+                - minv55 * x538 - k41 * x593;
+            let dqdd_dq53 = x581 * x542 - x580 * x540 - x582 * x543 - x583 * x544
+                - minv55 * x545 - k41 * x593;
+            let dqdd_dq54 = x580 * x546 + x582 * x549 + x583 * x550 + minv55 * x551
+                - x581 * x548 + k41 * (x588 * x552);
+            let dqdd_dq55 = x581 * x555 + x583 * x557 - x580 * x553 - x582 * x556
+                - minv55 * x558 - k41 * (x588 * x559);
+            let x594 = minv66 * x539;
+            let dqdd_dq62 = x584 * x533 + x588 * x538 - x585 * x534 - x586 * x536
+                - x587 * x537 + k41 * x594;
+            let dqdd_dq63 = x585 * x542 + x588 * x545 - x584 * x540 - x586 * x543
+                - x587 * x544 + k41 * x594;
+            let dqdd_dq64 = x584 * x546 + x586 * x549 + x587 * x550 - x585 * x548
+                - x588 * x551 - k41 * (minv66 * x552);
+            let dqdd_dq65 = x585 * x555 + x587 * x557 + x588 * x558 - x584 * x553
+                - x586 * x556 + k41 * (minv66 * x559);
+            let dqdd_dqd11 = x335 * x580 - x340 * minv11 - x438 * x574 - x437 * x575
+                - x338 * x577 - k41 * (x331 * x584);
+            let x595 = x368 * x584;
+            let dqdd_dqd12 = x440 * x575 + x376 * x580 + k41 * x595 - x385 * minv11
+                - x441 * x574 - x382 * x577;
+            let dqdd_dqd13 = k41 * x595 + x442 * x575 + x388 * x580 - x393 * minv11
+                - x443 * x574 - x391 * x577;
+            let dqdd_dqd14 = x444 * x575 + x413 * x580 - x418 * minv11 - x445 * x574
+                - x416 * x577 - k41 * (x410 * x584);
+            let dqdd_dqd15 = x430 * minv11 + x447 * x574 - x446 * x575 - x428 * x577
+                + k41 * (x426 * x580 - x154 * x584);
+            let dqdd_dqd16 = k41
+                * (x436 * minv11 + x448 * x574 + x448 * x575 + x433 * x580
+                    - x435 * x577);
+            let dqdd_dqd21 = x340 * x574 + x438 * minv22 + x335 * x581 - x437 * x576
+                - x338 * x578 - k41 * (x331 * x585);
+            let x596 = x368 * x585;
+            let dqdd_dqd22 = x385 * x574 + x441 * minv22 + x440 * x576 + x376 * x581
+                + k41 * x596 - x382 * x578;
+            let dqdd_dqd23 = k41 * x596 + x393 * x574 + x443 * minv22 + x442 * x576
+                + x388 * x581 - x391 * x578;
+            let dqdd_dqd24 = x418 * x574 + x445 * minv22 + x444 * x576 + x413 * x581
+                - x416 * x578 - k41 * (x410 * x585);
+            let dqdd_dqd25 = -x430 * x574 - x447 * minv22 - x446 * x576 - x428 * x578
+                + k41 * (x426 * x581 - x154 * x585);
+            let x597 = (x448 * x576).value();
+            let dqdd_dqd26 = -k41
+                * (x436 * x574 + x448 * minv22 + x435 * x578 - x597 - x433 * x581);
+            let dqdd_dqd31 = x340 * x575 + x437 * minv33 + x335 * x582 - x438 * x576
+                - x338 * x579 - k41 * (x331 * x586);
+            let x598 = x368 * x586;
+            let dqdd_dqd32 = x385 * x575 + x376 * x582 + k41 * x598 - x441 * x576
+                - x440 * minv33 - x382 * x579;
+            let dqdd_dqd33 = k41 * x598 + x393 * x575 + x388 * x582 - x443 * x576
+                - x442 * minv33 - x391 * x579;
+            let dqdd_dqd34 = x418 * x575 + x413 * x582 - x445 * x576 - x444 * minv33
+                - x416 * x579 - k41 * (x410 * x586);
+            let dqdd_dqd35 = x447 * x576 + x446 * minv33 - x430 * x575 - x428 * x579
+                + k41 * (x426 * x582 - x154 * x586);
+            let dqdd_dqd36 = k41
+                * (x597 + x433 * x582 - x436 * x575 - x448 * minv33 - x435 * x579);
+            let dqdd_dqd41 = x340 * x577 + x338 * minv44 + x335 * x583 - x438 * x578
+                - x437 * x579 - k41 * (x331 * x587);
+            let x599 = x368 * x587;
+            let dqdd_dqd42 = x385 * x577 + x440 * x579 + x382 * minv44 + x376 * x583
+                + k41 * x599 - x441 * x578;
+            let dqdd_dqd43 = k41 * x599 + x393 * x577 + x442 * x579 + x391 * minv44
+                + x388 * x583 - x443 * x578;
+            let dqdd_dqd44 = x418 * x577 + x444 * x579 + x416 * minv44 + x413 * x583
+                - x445 * x578 - k41 * (x410 * x587);
+            let dqdd_dqd45 = x447 * x578 + x428 * minv44 - x430 * x577 - x446 * x579
+                + k41 * (x426 * x583 - x154 * x587);
+            let dqdd_dqd46 = -k41
+                * (x436 * x577 - x448 * x578 - x448 * x579 - x435 * minv44
+                    - x433 * x583);
+            let dqdd_dqd51 = x340 * x580 - x438 * x581 - x437 * x582 - x338 * x583
+                - x335 * minv55 - k41 * (x331 * x588);
+            let x600 = x368 * x588;
+            let dqdd_dqd52 = x385 * x580 + x440 * x582 + k41 * x600 - x441 * x581
+                - x382 * x583 - x376 * minv55;
+            let dqdd_dqd53 = k41 * x600 + x393 * x580 + x442 * x582 - x443 * x581
+                - x391 * x583 - x388 * minv55;
+            let dqdd_dqd54 = x418 * x580 + x444 * x582 - x445 * x581 - x416 * x583
+                - x413 * minv55 - k41 * (x410 * x588);
+            let dqdd_dqd55 = x447 * x581 - x430 * x580 - x446 * x582 - x428 * x583
+                - k41 * (x154 * x588 + x426 * minv55);
+            let dqdd_dqd56 = -k41
+                * (x436 * x580 + x435 * x583 + x433 * minv55 - x448 * x581
+                    - x448 * x582);
+            let dqdd_dqd61 = x340 * x584 + x335 * x588 + k41 * (x331 * minv66)
+                - x438 * x585 - x437 * x586 - x338 * x587;
+            let x601 = x368 * minv66;
+            let dqdd_dqd62 = x385 * x584 + x440 * x586 + x376 * x588 - x441 * x585
+                - x382 * x587 - k41 * x601;
+            let dqdd_dqd63 = x393 * x584 + x442 * x586 + x388 * x588 - k41 * x601
+                - x443 * x585 - x391 * x587;
+            let dqdd_dqd64 = x418 * x584 + x444 * x586 + x413 * x588
+                + k41 * (x410 * minv66) - x445 * x585 - x416 * x587;
+            let dqdd_dqd65 = x447 * x585 - x430 * x584 - x446 * x586 - x428 * x587
+                + k41 * (x154 * minv66 + x426 * x588);
+            let dqdd_dqd66 = -k41
+                * (x436 * x584 + x435 * x587 - x448 * x585 - x448 * x586 - x433 * x588);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

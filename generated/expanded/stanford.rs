@@ -815,7 +815,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 181 additions, 262 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 181 additions, 253 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -860,29 +860,26 @@ impl ::dh_model::Robot<6> for Stanford {
             let k16: Value<Real, F> = Value::constant(0.31182820750000007);
             let k17: Value<Real, F> = Value::constant(0.20754142750000004);
             let k18: Value<Real, F> = Value::constant(0.13134099999999999);
-            let k19: Value<Real, F> = Value::constant(27.49911);
-            let k20: Value<Real, F> = Value::constant(0.99638);
-            let k21: Value<Real, F> = Value::constant(6.470000000000001);
-            let k22: Value<Real, F> = Value::constant(180.20580077249997);
-            let k23: Value<Real, F> = Value::constant(0.00213948);
-            let k24: Value<Real, F> = Value::constant(2.0);
-            let k25: Value<Real, F> = Value::constant(12.940000000000001);
-            let k26: Value<Real, F> = Value::constant(54.99822);
-            let k27: Value<Real, F> = Value::constant(1.58886);
-            let k28: Value<Real, F> = Value::constant(0.25);
-            let k29: Value<Real, F> = Value::constant(0.0406);
-            let k30: Value<Real, F> = Value::constant(4.0);
-            let k31: Value<Real, F> = Value::constant(0.14385);
-            let k32: Value<Real, F> = Value::constant(0.125);
-            let k33: Value<Real, F> = Value::constant(0.053107645499999995);
-            let k34: Value<Real, F> = Value::constant(0.032253857999999996);
-            let k35: Value<Real, F> = Value::constant(2.4946256600000005);
-            let k36: Value<Real, F> = Value::constant(0.12234221999999999);
-            let k37: Value<Real, F> = Value::constant(0.154);
-            let k38: Value<Real, F> = Value::constant(0.016126928999999998);
-            let k39: Value<Real, F> = Value::constant(0.558231933);
-            let k40: Value<Real, F> = Value::constant(0.0203);
-            let k41: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k19: Value<Real, F> = Value::constant(1.58886);
+            let k20: Value<Real, F> = Value::constant(54.99822);
+            let k21: Value<Real, F> = Value::constant(0.99638);
+            let k22: Value<Real, F> = Value::constant(6.470000000000001);
+            let k23: Value<Real, F> = Value::constant(180.20580077249997);
+            let k24: Value<Real, F> = Value::constant(0.00213948);
+            let k25: Value<Real, F> = Value::constant(27.49911);
+            let k26: Value<Real, F> = Value::constant(0.14385);
+            let k27: Value<Real, F> = Value::constant(0.25);
+            let k28: Value<Real, F> = Value::constant(0.0406);
+            let k29: Value<Real, F> = Value::constant(2.0);
+            let k30: Value<Real, F> = Value::constant(0.053107645499999995);
+            let k31: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k32: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k33: Value<Real, F> = Value::constant(0.12234221999999999);
+            let k34: Value<Real, F> = Value::constant(0.154);
+            let k35: Value<Real, F> = Value::constant(0.016126928999999998);
+            let k36: Value<Real, F> = Value::constant(0.558231933);
+            let k37: Value<Real, F> = Value::constant(0.0203);
+            let k38: Value<Real, F> = Value::constant(0.13369999999999999);
             let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -920,47 +917,47 @@ impl ::dh_model::Robot<6> for Stanford {
             let x29 = x25 * x26;
             let x30 = s5 * x24;
             let x31 = x17 - k18;
-            let x32 = k11 * c5 - k19;
-            let x33 = k20 * c2 + c2 * x31;
+            let x32 = k19 * c5 - k20;
+            let x33 = k21 * c2 + c2 * x31;
             let x34 = s2 * x16;
             let x35 = c2 * x16;
             let x36 = c2 * c2 - s2 * s2;
             let x37 = c2 * s2;
             let x38 = x36 * x19
                 + x37
-                    * (k21 * (q3 * q3) + k22 + k16 * x12 - k23 * x28 + x15
-                        + k24 * (q3 * x32) - x27);
-            let x39 = k25 * q3 - k26 + k27 * c5;
-            let x40 = x37 * x16 + k28 * (x39 - x36 * x39);
+                    * (k22 * (q3 * q3) + k23 + k16 * x12 + q3 * x32 - k24 * x28 + x15
+                        - x27);
+            let x39 = k22 * q3 - k25 + k11 * c5;
+            let x40 = x37 * x16 + k14 * (x39 - x36 * x39);
             let x41 = s2 * x5;
-            let x42 = k29 * x16 + k23 * x30 - k30 * x29;
-            let x43 = k29 * x16 - x42;
+            let x42 = k15 * x16 + k2 * x30 - x29;
+            let x43 = k15 * x16 - x42;
             let x44 = x42 + x43;
             let x45 = x42 - x43;
             let x46 = x44 + x45;
-            let x47 = k31 * x16 + x37 * x20 - k32 * x46
-                - k28 * (x36 * (k29 * x16 - k14 * x46));
-            let x48 = k13 * x21 + k14 * x22 - s2 * (k23 * x28 + k15 * x17 + x27);
+            let x47 = k26 * x16 + x37 * x20 - k14 * x46
+                - k27 * (x36 * (k28 * x16 - k29 * x46));
+            let x48 = k13 * x21 + k14 * x22 - s2 * (k24 * x28 + k15 * x17 + x27);
             let x49 = c2 * x5;
-            let x50 = k33 * x49 - s2 * (k1 * s4 + k2 * x2 + k5 * x9);
+            let x50 = k30 * x49 - s2 * (k1 * s4 + k2 * x2 + k5 * x9);
             let x51 = s2 * x2;
             let x52 = x44 - x45;
             let x53 = x7 + k5 * x8;
             let x54 = q3 * s5;
-            let x55 = k34 * x5 + k35 * x13;
-            let x56 = k12 * (x13 * x24) - k23 * (c5 * x25);
-            let x57 = k12 * x13 + x56;
-            let x58 = k34 * x5 - k12 * x13 + x56;
+            let x55 = k31 * x5 + k32 * x13;
+            let x56 = k16 * (x13 * x24) - k2 * (c5 * x25);
+            let x57 = k16 * x13 + x56;
+            let x58 = k4 * x5 - k16 * x13 + x56;
             let x59 = x57 - x58;
             let x60 = x57 + x58;
-            let x61 = k27 * x54 + k14 * (x59 - x60);
+            let x61 = k19 * x54 + k29 * (x59 - x60);
             let x62 = k6 * x2 - k11 * x9 - k12 * (s4 * x12);
-            let x63 = k36 * x5 + x37 * x62 - k28 * (x55 - x61 + x36 * (x55 + x61));
+            let x63 = k33 * x5 + x37 * x62 - k27 * (x55 - x61 + x36 * (x55 + x61));
             let x64 = k2 * x3 + k8 * (c4 * x12);
             let x65 = k3 * x10 - s2 * (k4 * x6 + k12 * (x13 * x25) + k2 * (c5 * x24))
                 - c2 * (k4 * s5 - k5 * x8 - x64);
             let x66 = k3 * x49 - c2 * (k4 * x5 + k12 * x13) + k14 * (s2 * x62);
-            let x67 = k11 * x54 + k28 * (x59 + x60);
+            let x67 = k11 * x54 + x59 + x60;
             let x68 = k5 * x8 + x64;
             let cm11 = qd3 * x40 + qd2 * x38 + qd4 * x47 - qd5 * x63;
             let x69 = qd1 * x38;
@@ -969,71 +966,70 @@ impl ::dh_model::Robot<6> for Stanford {
             let x72 = (x1 * x4).value();
             let cm12 = -x72 - qd3 * x33
                 + qd2
-                    * (s2 * (k20 * q3 + k37 * x32) + k37 * x35
-                        - s2 * (k38 * c5 - k39 + x18 - q3 * x31)
-                        - c2 * (k40 * x16 + k6 * x30 - k24 * x29)) + qd5 * x71 + x69
+                    * (s2 * (k21 * q3 + k13 * x32) + k34 * x35
+                        - s2 * (k35 * c5 - k36 + x18 - q3 * x31)
+                        - c2 * (k37 * x16 + k6 * x30 - k29 * x29)) + qd5 * x71 + x69
                 - qd4 * x70;
             let x73 = qd1 * x40;
             let cm13 = x73 - qd2 * x33;
             let x74 = qd1 * x47;
             let x75 = x50 + x66;
             let x76 = (x1 * x51).value();
-            let cm14 = qd4 * (k41 * x35 + s2 * x20) - x76 - qd5 * x75 - qd2 * x70 + x74;
+            let cm14 = qd4 * (k38 * x35 + s2 * x20) - x76 - qd5 * x75 - qd2 * x70 + x74;
             let x77 = qd1 * x63;
             let x78 = (x1 * x10).value();
             let cm15 = qd5
-                * (k36 * x4 + c2 * (k6 * s5 - k38 * x3)
-                    - s2 * (k38 * c5 - k6 * x6 - k11 * (q3 * x2))) - x78 + qd2 * x71
+                * (k33 * x4 + c2 * (k6 * s5 - k35 * x3)
+                    - s2 * (k35 * c5 - k6 * x6 - k11 * (q3 * x2))) - x78 + qd2 * x71
                 - qd4 * x75 - x77;
             let cm16 = -k0 * (qd4 * x51 + qd2 * x4 + qd5 * x10);
             let x79 = x23 - x48;
             let x80 = x11 - x65;
             let cm21 = x72 - qd5 * x80 + qd4 * x79 - x69;
-            let cm22 = k14 * (qd3 * x39) - qd5 * x67 - k28 * (qd4 * x52);
-            let x81 = qd2 * x39;
-            let cm23 = k14 * x81;
-            let x82 = qd1 * x79;
-            let x83 = qd2 * x52;
-            let x84 = x53 + x68;
-            let x85 = (x1 * x3).value();
-            let cm24 = x85 - qd4 * x19 + qd5 * x84 + x82 - k28 * x83;
-            let x86 = qd1 * x80;
-            let x87 = qd2 * x67;
-            let x88 = (x1 * x5).value();
-            let cm25 = qd5 * (k6 * x5 - k11 * (q3 * x3)) - x88 + qd4 * x84 - x86 - x87;
-            let x89 = qd1 * x4;
-            let x90 = qd4 * x3;
-            let x91 = qd5 * x5;
-            let cm26 = k0 * (x90 - x91 + x89);
+            let cm22 = qd3 * x39 - qd4 * x52 - qd5 * x67;
+            let cm23 = qd2 * x39;
+            let x81 = qd1 * x79;
+            let x82 = qd2 * x52;
+            let x83 = x53 + x68;
+            let x84 = (x1 * x3).value();
+            let cm24 = x84 - qd4 * x19 + qd5 * x83 - x82 + x81;
+            let x85 = qd1 * x80;
+            let x86 = qd2 * x67;
+            let x87 = (x1 * x5).value();
+            let cm25 = qd5 * (k6 * x5 - k11 * (q3 * x3)) - x87 + qd4 * x83 - x85 - x86;
+            let x88 = qd1 * x4;
+            let x89 = qd4 * x3;
+            let x90 = qd5 * x5;
+            let cm26 = k0 * (x89 - x90 + x88);
             let cm31 = k11 * (qd5 * x41) - qd4 * x34 - x73;
-            let cm32 = qd4 * x17 - k11 * (qd5 * x6) - k14 * x81;
+            let cm32 = -cm23 - k11 * (qd5 * x6) + qd4 * x17;
             let cm43 = qd1 * x34 - qd2 * x17;
             let cm34 = -cm43;
-            let x92 = qd1 * x41;
-            let x93 = qd2 * x6;
-            let cm35 = k11 * (-qd5 * c5 - x93 + x92);
-            let x94 = x50 - x66;
-            let cm41 = x76 + qd3 * x34 + qd5 * x94 - qd2 * x79 - x74;
-            let x95 = x53 - x68;
-            let cm42 = -x85 - qd3 * x17 - qd5 * x95 - x82 + k28 * x83;
+            let x91 = qd1 * x41;
+            let x92 = qd2 * x6;
+            let cm35 = k11 * (-qd5 * c5 - x92 + x91);
+            let x93 = x50 - x66;
+            let cm41 = x76 + qd3 * x34 + qd5 * x93 - qd2 * x79 - x74;
+            let x94 = x53 - x68;
+            let cm42 = -x84 - qd3 * x17 - qd5 * x94 + x82 - x81;
             let cm44 = k12 * (qd5 * x13);
-            let x96 = qd4 * x13;
-            let x97 = qd5 * s5;
-            let x98 = x1 * s5;
-            let x99 = qd1 * x94 - qd2 * x95;
-            let cm45 = k6 * x97 - x98 + k12 * x96 + x99;
-            let x100 = qd1 * x51;
-            let x101 = qd2 * x3;
-            let cm46 = -k0 * (x97 + x101 - x100);
-            let cm51 = x78 - k11 * (qd3 * x41) + qd2 * x80 - qd4 * x94 + x77;
-            let cm52 = x88 + k11 * (qd3 * x6) + qd4 * x95 + x86 + x87;
-            let cm53 = -k11 * (x92 - x93);
-            let cm54 = x98 - k12 * x96 - x99;
-            let x102 = qd4 * s5 + qd2 * x5 + qd1 * x10;
-            let cm56 = k0 * x102;
-            let cm62 = -k0 * (x91 - x90 + x89);
-            let cm64 = -k0 * (x97 - x101 + x100);
-            let cm65 = -k0 * x102;
+            let x95 = qd4 * x13;
+            let x96 = qd5 * s5;
+            let x97 = x1 * s5;
+            let x98 = qd1 * x93 - qd2 * x94;
+            let cm45 = k6 * x96 - x97 + k12 * x95 + x98;
+            let x99 = qd1 * x51;
+            let x100 = qd2 * x3;
+            let cm46 = -k0 * (x96 + x100 - x99);
+            let cm51 = x78 - k11 * (qd3 * x41) + qd2 * x80 - qd4 * x93 + x77;
+            let cm52 = x87 + k11 * (qd3 * x6) + qd4 * x94 + x85 + x86;
+            let cm53 = -k11 * (x91 - x92);
+            let cm54 = x97 - k12 * x95 - x98;
+            let x101 = qd4 * s5 + qd2 * x5 + qd1 * x10;
+            let cm56 = k0 * x101;
+            let cm62 = -k0 * (x90 - x89 + x88);
+            let cm64 = -k0 * (x96 - x100 + x99);
+            let cm65 = -k0 * x101;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -2425,7 +2421,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 1126 additions, 1655 multiplications, 27 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 1124 additions, 1649 multiplications, 27 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2493,56 +2489,66 @@ impl ::dh_model::Robot<6> for Stanford {
             let k16: Value<Real, F> = Value::constant(0.15591410375000003);
             let k17: Value<Real, F> = Value::constant(0.51873570125);
             let k18: Value<Real, F> = Value::constant(0.13134099999999999);
-            let k19: Value<Real, F> = Value::constant(27.49911);
-            let k20: Value<Real, F> = Value::constant(90.10190038624998);
-            let k21: Value<Real, F> = Value::constant(0.99638);
-            let k22: Value<Real, F> = Value::constant(89.58449779614999);
-            let k23: Value<Real, F> = Value::constant(6.470000000000001);
-            let k24: Value<Real, F> = Value::constant(0.008666222299989517);
-            let k25: Value<Real, F> = Value::constant(0.0406);
-            let k26: Value<Real, F> = Value::constant(0.558231933);
-            let k27: Value<Real, F> = Value::constant(0.008000000000000007);
-            let k28: Value<Real, F> = Value::constant(0.018);
-            let k29: Value<Real, F> = Value::constant(0.308);
-            let k30: Value<Real, F> = Value::constant(0.11298949200000002);
-            let k31: Value<Real, F> = Value::constant(4.5265332224999995);
-            let k32: Value<Real, F> = Value::constant(0.000000000001);
-            let k33: Value<Real, F> = Value::constant(0.000000000004526533222499999);
-            let k34: Value<Real, F> = Value::constant(12.940000000000001);
-            let k35: Value<Real, F> = Value::constant(54.99822);
-            let k36: Value<Real, F> = Value::constant(1.58886);
-            let k37: Value<Real, F> = Value::constant(0.00213948);
-            let k38: Value<Real, F> = Value::constant(4.0);
-            let k39: Value<Real, F> = Value::constant(0.00427896);
-            let k40: Value<Real, F> = Value::constant(0.13369999999999999);
-            let k41: Value<Real, F> = Value::constant(0.10621529099999999);
-            let k42: Value<Real, F> = Value::constant(0.032253857999999996);
-            let k43: Value<Real, F> = Value::constant(2.4946256600000005);
-            let k44: Value<Real, F> = Value::constant(9.81);
-            let k45: Value<Real, F> = Value::constant(1.2476128300000002);
-            let k46: Value<Real, F> = Value::constant(0.0003);
-            let k47: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k19: Value<Real, F> = Value::constant(1.58886);
+            let k20: Value<Real, F> = Value::constant(54.99822);
+            let k21: Value<Real, F> = Value::constant(90.10190038624998);
+            let k22: Value<Real, F> = Value::constant(0.99638);
+            let k23: Value<Real, F> = Value::constant(89.58449779614999);
+            let k24: Value<Real, F> = Value::constant(0.077);
+            let k25: Value<Real, F> = Value::constant(6.470000000000001);
+            let k26: Value<Real, F> = Value::constant(0.008666222299989517);
+            let k27: Value<Real, F> = Value::constant(0.0406);
+            let k28: Value<Real, F> = Value::constant(0.558231933);
+            let k29: Value<Real, F> = Value::constant(0.008000000000000007);
+            let k30: Value<Real, F> = Value::constant(0.018);
+            let k31: Value<Real, F> = Value::constant(0.308);
+            let k32: Value<Real, F> = Value::constant(0.11298949200000002);
+            let k33: Value<Real, F> = Value::constant(4.5265332224999995);
+            let k34: Value<Real, F> = Value::constant(0.000000000001);
+            let k35: Value<Real, F> = Value::constant(0.000000000004526533222499999);
+            let k36: Value<Real, F> = Value::constant(12.940000000000001);
+            let k37: Value<Real, F> = Value::constant(0.00427896);
+            let k38: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k39: Value<Real, F> = Value::constant(0.10621529099999999);
+            let k40: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k41: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k42: Value<Real, F> = Value::constant(9.81);
+            let k43: Value<Real, F> = Value::constant(0.7944299999999999);
+            let k44: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k45: Value<Real, F> = Value::constant(0.0003);
+            let k46: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k47: Value<Real, F> = Value::constant(0.0013465503568596353);
             let k48: Value<Real, F> = Value::constant(0.20597355999999994);
-            let k49: Value<Real, F> = Value::constant(0.01599999999998216);
-            let k50: Value<Real, F> = Value::constant(358.35265874);
-            let k51: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
-            let k52: Value<Real, F> = Value::constant(0.00000000000124501283);
-            let k53: Value<Real, F> = Value::constant(
+            let k49: Value<Real, F> = Value::constant(27.49911);
+            let k50: Value<Real, F> = Value::constant(0.01599999999998216);
+            let k51: Value<Real, F> = Value::constant(358.35265874);
+            let k52: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
+            let k53: Value<Real, F> = Value::constant(0.00000000000124501283);
+            let k54: Value<Real, F> = Value::constant(
                 0.00000000000000029999999999999994,
             );
-            let k54: Value<Real, F> = Value::constant(179.16832937);
-            let k55: Value<Real, F> = Value::constant(0.5965199999999999);
-            let k56: Value<Real, F> = Value::constant(0.010730880000000002);
-            let k57: Value<Real, F> = Value::constant(1.116463866);
-            let k58: Value<Real, F> = Value::constant(0.26268199999999997);
-            let k59: Value<Real, F> = Value::constant(1.99276);
-            let k60: Value<Real, F> = Value::constant(0.4119471199999999);
-            let k61: Value<Real, F> = Value::constant(2.4926256600000003);
-            let k62: Value<Real, F> = Value::constant(0.002300000000000158);
-            let k63: Value<Real, F> = Value::constant(0.24468443999999998);
-            let k64: Value<Real, F> = Value::constant(0.2877);
-            let k65: Value<Real, F> = Value::constant(0.25);
-            let k66: Value<Real, F> = Value::constant(1.0);
+            let k55: Value<Real, F> = Value::constant(179.16832937);
+            let k56: Value<Real, F> = Value::constant(0.5965199999999999);
+            let k57: Value<Real, F> = Value::constant(8.46972588);
+            let k58: Value<Real, F> = Value::constant(0.010846169203294214);
+            let k59: Value<Real, F> = Value::constant(0.012109355999999998);
+            let k60: Value<Real, F> = Value::constant(0.00213948);
+            let k61: Value<Real, F> = Value::constant(2.663548581774291);
+            let k62: Value<Real, F> = Value::constant(0.010730880000000002);
+            let k63: Value<Real, F> = Value::constant(1.116463866);
+            let k64: Value<Real, F> = Value::constant(0.26268199999999997);
+            let k65: Value<Real, F> = Value::constant(0.2352803418001528);
+            let k66: Value<Real, F> = Value::constant(1.99276);
+            let k67: Value<Real, F> = Value::constant(0.4119471199999999);
+            let k68: Value<Real, F> = Value::constant(2.4926256600000003);
+            let k69: Value<Real, F> = Value::constant(0.002300000000000158);
+            let k70: Value<Real, F> = Value::constant(0.24468443999999998);
+            let k71: Value<Real, F> = Value::constant(1.28845521);
+            let k72: Value<Real, F> = Value::constant(49.26108374384238);
+            let k73: Value<Real, F> = Value::constant(2.270882664209957);
+            let k74: Value<Real, F> = Value::constant(6.048606299632255);
+            let k75: Value<Real, F> = Value::constant(0.2877);
+            let k76: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -2583,683 +2589,681 @@ impl ::dh_model::Robot<6> for Stanford {
             let x32 = x29 * x31;
             let x33 = s5 * x30;
             let x34 = k1 * x33 + k14 * x32;
-            let x35 = x30 * x31;
-            let x36 = s5 * x29;
-            let x37 = k10 * x20 + k1 * x36 - k15 * x35;
-            let x38 = k16 * x16 + k17 - k10 * x21 - x34;
-            let x39 = x21 - k18;
-            let x40 = k3 * c5 - k19;
-            let x41 = k16 * x16 + k20 + x34;
-            let x42 = k21 * c2 + c2 * x39;
-            let x43 = x38 + k22 + x41;
-            let x44 = x38 + k22 - x41;
-            let x45 = k21 * q3 + k11 * x40;
-            let x46 = k23 * (q3 * q3) + k15 * (q3 * x40);
-            let x47 = x19 - k24 + k25 * x21;
-            let x48 = k2 * c5 - k26 + x22 - q3 * x39;
-            let x49 = x46 + k27 + x43 + x44;
-            let x50 = x46 + k28 + x43 - x44;
-            let x51 = s2 * x20;
-            let x52 = c2 * x20;
-            let x53 = s2 * x45 + k11 * x52 - s2 * x48 - c2 * x37;
-            let x54 = c2 * c2 - s2 * s2;
-            let x55 = c2 * s2;
-            let x56 = x47 + x49;
-            let x57 = k29 * x21 + k30 + k15 * (x55 * x24)
-                - k14 * (x47 - x49 + x54 * x56);
-            let pivot1 = x57 + k31;
-            if !(pivot1.get() > (k32 * x57 + k33).get()) {
+            let x35 = k10 * x20 + k1 * (s5 * x29) - k15 * (x30 * x31);
+            let x36 = k16 * x16 + k17 - k10 * x21 - x34;
+            let x37 = x21 - k18;
+            let x38 = k19 * c5 - k20;
+            let x39 = k16 * x16 + k21 + x34;
+            let x40 = k22 * c2 + c2 * x37;
+            let x41 = x36 + k23 + x39;
+            let x42 = x36 + k23 - x39;
+            let x43 = k22 * q3 + k24 * x38;
+            let x44 = k25 * (q3 * q3) + q3 * x38;
+            let x45 = x19 - k26 + k27 * x21;
+            let x46 = k2 * c5 - k28 + x22 - q3 * x37;
+            let x47 = x44 + k29 + x41 + x42;
+            let x48 = x44 + k30 + x41 - x42;
+            let x49 = s2 * x20;
+            let x50 = c2 * x20;
+            let x51 = s2 * x43 + k11 * x50 - s2 * x46 - c2 * x35;
+            let x52 = c2 * c2 - s2 * s2;
+            let x53 = c2 * s2;
+            let x54 = x45 + x47;
+            let x55 = k31 * x21 + k32 + k15 * (x53 * x24)
+                - k14 * (x45 - x47 + x52 * x54);
+            let pivot1 = x55 + k33;
+            if !(pivot1.get() > (k34 * x55 + k35).get()) {
                 return ::core::option::Option::None;
             }
-            let x58 = k34 * q3 - k35 + k36 * c5;
-            let x59 = s2 * x6;
-            let x60 = k25 * x20 + k37 * x36 - k38 * x35;
-            let x61 = k25 * x20 - x60;
-            let x62 = x60 + x61;
-            let x63 = x60 - x61;
-            let x64 = x62 + x63;
-            let x65 = k11 * x26 + x27 - s2 * (k39 * x33 + k10 * x21 + k15 * x32);
-            let x66 = k40 * x52 + s2 * x25;
-            let x67 = c2 * x6;
-            let x68 = k41 * x67 - s2 * x13;
-            let x69 = s2 * x3;
-            let x70 = x8 + k3 * x10;
-            let x71 = q3 * s5;
-            let x72 = k42 * x6 + k43 * x17;
-            let x73 = k6 * (x17 * x29) - k1 * (c5 * x30);
-            let x74 = k6 * x17 + x73;
-            let x75 = k2 * x6 - k6 * x17 + x73;
-            let x76 = x74 - x75;
-            let x77 = x74 + x75;
-            let x78 = k36 * x71 + x76 - x77;
-            let x79 = k1 * x3 - k3 * x11 - k9 * (s4 * x16);
-            let x80 = k1 * x4 + k9 * (c4 * x16);
-            let x81 = k4 * x14 - s2 * (k2 * x7 + k43 * (x17 * x30) + k1 * (c5 * x29))
-                - c2 * (k2 * s5 - k3 * x10 - x80);
-            let x82 = k4 * x67 - c2 * (k2 * x6 + k43 * x17) + s2 * x79;
-            let x83 = k4 * x5 + c2 * (k1 * s5 - k2 * x4)
+            let x56 = k36 * q3 - k20 + k19 * c5;
+            let x57 = s2 * x6;
+            let x58 = k10 * x20 - x35;
+            let x59 = x35 + x58;
+            let x60 = x35 - x58;
+            let x61 = x59 + x60;
+            let x62 = k11 * x26 + x27 - s2 * (k37 * x33 + k10 * x21 + k15 * x32);
+            let x63 = k38 * x50 + s2 * x25;
+            let x64 = c2 * x6;
+            let x65 = k39 * x64 - s2 * x13;
+            let x66 = s2 * x3;
+            let x67 = x8 + k3 * x10;
+            let x68 = q3 * s5;
+            let x69 = k40 * x6 + k41 * x17;
+            let x70 = k6 * (x17 * x29) - k1 * (c5 * x30);
+            let x71 = k6 * x17 + x70;
+            let x72 = k2 * x6 - k6 * x17 + x70;
+            let x73 = x71 - x72;
+            let x74 = x71 + x72;
+            let x75 = k19 * x68 + x73 - x74;
+            let x76 = k1 * x3 - k3 * x11 - k9 * (s4 * x16);
+            let x77 = k1 * x4 + k9 * (c4 * x16);
+            let x78 = k4 * x14 - s2 * (k2 * x7 + k41 * (x17 * x30) + k1 * (c5 * x29))
+                - c2 * (k2 * s5 - k3 * x10 - x77);
+            let x79 = k4 * x64 - c2 * (k2 * x6 + k41 * x17) + s2 * x76;
+            let x80 = k4 * x5 + c2 * (k1 * s5 - k2 * x4)
                 - s2 * (k2 * c5 - k1 * x7 - k3 * (q3 * x3));
-            let x84 = k3 * x10 + x80;
-            let x85 = k1 * x6 - k3 * (q3 * x4);
-            let x86 = s2 * s4;
-            let x87 = c4 * s2;
-            let x88 = qd1 * s2;
-            let x89 = qd1 * c2;
-            let x90 = qd2 * x89;
-            let x91 = qd2 * x88;
-            let x92 = (x88 * x88).value();
-            let x93 = (x89 * x89).value();
-            let x94 = qd2 * qd2;
-            let x95 = x88 * x89;
-            let x96 = x94 + x92;
-            let x97 = x92 + x93;
-            let x98 = x92 - x93;
-            let x99 = qd2 * c4 + s4 * x88;
-            let x100 = c4 * x88 - qd2 * s4;
-            let x101 = qd4 + x89;
-            let x102 = (x99 * x99).value();
-            let x103 = (x100 * x100).value();
-            let x104 = (x101 * x101).value();
-            let x105 = x99 * x100;
-            let x106 = (x101 * x99).value();
-            let x107 = (x101 * x100).value();
-            let x108 = x102 - x103;
-            let x109 = c5 * x99;
-            let x110 = s5 * x99;
-            let x111 = s5 * x101 + x109;
-            let x112 = c5 * x101 - x110;
-            let x113 = qd5 - x100;
-            let x114 = (x111 * x111).value();
-            let x115 = (x112 * x112).value();
-            let x116 = (x113 * x113).value();
-            let x117 = x111 * x112;
-            let x118 = (x113 * x111).value();
-            let x119 = (x113 * x112).value();
-            let x120 = x116 + x114;
-            let x121 = x114 - x115;
-            let x122 = c6 * x111 - s6 * x113;
-            let x123 = c6 * x113 + s6 * x111;
-            let x124 = qd6 + x112;
-            let x125 = x124 * x122;
-            let x126 = x124 * x123;
-            let x127 = s5 * x120;
-            let x128 = c5 * x120;
-            let x129 = q3 * x95;
-            let x130 = q3 * x90;
-            let x131 = k44 * c2 - q3 * x96;
-            let x132 = k11 * (qd1 * qd1) - k15 * (qd3 * x88 + x130);
-            let x133 = k44 * s2 - k15 * (qd2 * qd3) + x129;
-            let x134 = k10 * x97 - x132;
-            let x135 = s4 * x90;
-            let x136 = c4 * x90;
-            let x137 = s4 * x133 + c4 * x134;
-            let x138 = c4 * x133 - s4 * x134;
-            let x139 = x135 + qd4 * x100;
-            let x140 = qd4 * x99 - x136;
-            let x141 = x91 + x105;
-            let x142 = x106 + x140;
-            let x143 = x107 + x139;
-            let x144 = qd5 * x112 - s5 * x91 + c5 * x139;
-            let x145 = c5 * x91 + qd5 * x111 + s5 * x139;
-            let x146 = x117 - x140;
-            let x147 = x118 + x145;
-            let x148 = k0 * x119 - k1 * (x115 - x116) + k45 * x144 - k3 * x138
-                - k46 * (c6 * x126 - s6 * x125);
-            let x149 = k47 * x118 + k1 * x146 - k46 * x145;
-            let x150 = k45 * x117 - k0 * x140 + k1 * (x118 - x145)
-                - k46 * (s6 * x126 + c6 * x125) + k3 * (s5 * x131 + c5 * x137);
-            let x151 = c5 * x146;
-            let x152 = s5 * x146;
-            let x153 = c5 * x148;
-            let x154 = s5 * x149;
-            let x155 = s5 * x148;
-            let x156 = c5 * x149;
-            let x157 = k8 * x141 - k3 * (x127 + x151);
-            let x158 = k8 * (x104 + x102) - k3 * (x119 + x144);
-            let x159 = k8 * x143 + k3 * (x128 - x152);
-            let x160 = k5 * (x103 - x104) - k8 * x131 + k48 * x143 - x154 + x153;
-            let x161 = k5 * x141 - x150;
-            let x162 = k5 * (x106 - x140) - k48 * x141 + k8 * x137 + x156 + x155;
-            let x163 = c4 * x157;
-            let x164 = s4 * x158;
-            let x165 = s4 * x157;
-            let x166 = c4 * x158;
-            let x167 = x165 - x166;
-            let x168 = c4 * x160;
-            let x169 = s4 * x161;
-            let x170 = s4 * x160;
-            let x171 = c4 * x161;
-            let x172 = k35 * x90 - k18 * x97 + k23 * x132 + x163 + x164;
-            let x173 = k19 * x95 - k23 * x133 + x167;
-            let x174 = k19 * x96 + k23 * x131 - x159;
-            let x175 = k49 * x91 - k26 * x95 + k18 * x133 - x162 - k10 * x167;
-            let x176 = k50 * x90 - k26 * (x93 - x94) + k18 * x131 + k19 * x132
-                - k10 * x159 + x170 - x171 - q3 * x172;
-            let x177 = tau1 + k11 * (s2 * x174 + c2 * x173) + c2 * x175 - s2 * x176;
-            let x178 = (k11 * x51 - c2 * x45 + c2 * x48 - s2 * x37) / pivot1;
-            let x179 = (-k21 * s2 - s2 * x39) / pivot1;
-            let x180 = (k11 * (c2 * x21) + s2 * x24 - c2 * x23) / pivot1;
-            let x181 = (-k4 * (c2 * x7 - s2 * s5) - c2 * x9 - s2 * x12) / pivot1;
-            let x182 = (k46 * (x2 - s2 * x4)) / pivot1;
-            let x183 = pivot1 * x178;
-            let pivot2 = x50 - x178 * x183;
-            if !(pivot2.get() > (k32 * x50).get()) {
+            let x81 = k3 * x10 + x77;
+            let x82 = k1 * x6 - k3 * (q3 * x4);
+            let x83 = s2 * s4;
+            let x84 = c4 * s2;
+            let x85 = qd1 * s2;
+            let x86 = qd1 * c2;
+            let x87 = qd2 * x86;
+            let x88 = qd2 * x85;
+            let x89 = (x85 * x85).value();
+            let x90 = (x86 * x86).value();
+            let x91 = qd2 * qd2;
+            let x92 = x85 * x86;
+            let x93 = x91 + x89;
+            let x94 = x89 + x90;
+            let x95 = x89 - x90;
+            let x96 = qd2 * c4 + s4 * x85;
+            let x97 = c4 * x85 - qd2 * s4;
+            let x98 = qd4 + x86;
+            let x99 = (x96 * x96).value();
+            let x100 = (x97 * x97).value();
+            let x101 = (x98 * x98).value();
+            let x102 = x96 * x97;
+            let x103 = (x98 * x96).value();
+            let x104 = (x98 * x97).value();
+            let x105 = x99 - x100;
+            let x106 = c5 * x96;
+            let x107 = s5 * x96;
+            let x108 = s5 * x98 + x106;
+            let x109 = c5 * x98 - x107;
+            let x110 = qd5 - x97;
+            let x111 = (x108 * x108).value();
+            let x112 = (x109 * x109).value();
+            let x113 = (x110 * x110).value();
+            let x114 = x108 * x109;
+            let x115 = (x110 * x108).value();
+            let x116 = x110 * x109;
+            let x117 = x113 + x111;
+            let x118 = x111 - x112;
+            let x119 = c6 * x108 - s6 * x110;
+            let x120 = c6 * x110 + s6 * x108;
+            let x121 = qd6 + x109;
+            let x122 = x121 * x119;
+            let x123 = x121 * x120;
+            let x124 = s5 * x117;
+            let x125 = c5 * x117;
+            let x126 = q3 * x92;
+            let x127 = q3 * x87;
+            let x128 = k42 * c2 - q3 * x93;
+            let x129 = k11 * (qd1 * qd1) - k15 * (qd3 * x85 + x127);
+            let x130 = k42 * s2 - k15 * (qd2 * qd3) + x126;
+            let x131 = k10 * x94 - x129;
+            let x132 = s4 * x87;
+            let x133 = c4 * x87;
+            let x134 = s4 * x130 + c4 * x131;
+            let x135 = c4 * x130 - s4 * x131;
+            let x136 = x132 + qd4 * x97;
+            let x137 = qd4 * x96 - x133;
+            let x138 = x88 + x102;
+            let x139 = x103 + x137;
+            let x140 = x104 + x136;
+            let x141 = qd5 * x109 - s5 * x88 + c5 * x136;
+            let x142 = c5 * x88 + qd5 * x108 + s5 * x136;
+            let x143 = k3 * x114 - k43 * x137;
+            let x144 = x115 + x142;
+            let x145 = k0 * x116 - k1 * (x112 - x113) + k44 * x141 - k3 * x135
+                - k45 * (c6 * x123 - s6 * x122);
+            let x146 = k46 * x115 + k47 * x143 - k45 * x142;
+            let x147 = k44 * x114 - k0 * x137 + k1 * (x115 - x142)
+                - k45 * (s6 * x123 + c6 * x122) + k3 * (s5 * x128 + c5 * x134);
+            let x148 = c5 * x143;
+            let x149 = s5 * x143;
+            let x150 = c5 * x145;
+            let x151 = s5 * x146;
+            let x152 = s5 * x145;
+            let x153 = c5 * x146;
+            let x154 = k3 * x124 - k8 * x138 + x148;
+            let x155 = k8 * (x101 + x99) - k3 * x116 - k43 * x141;
+            let x156 = k8 * x140 + k3 * x125 - x149;
+            let x157 = k5 * (x100 - x101) - k8 * x128 + k48 * x140 - x151 + x150;
+            let x158 = k5 * x138 - x147;
+            let x159 = k5 * (x103 - x137) - k48 * x138 + k8 * x134 + x153 + x152;
+            let x160 = c4 * x154;
+            let x161 = s4 * x155;
+            let x162 = s4 * x154;
+            let x163 = c4 * x155;
+            let x164 = x163 + x162;
+            let x165 = c4 * x157;
+            let x166 = s4 * x158;
+            let x167 = s4 * x157;
+            let x168 = c4 * x158;
+            let x169 = k20 * x87 - k18 * x94 + k25 * x129 + x161 - x160;
+            let x170 = k49 * x92 - k25 * x130 - x164;
+            let x171 = k49 * x93 + k25 * x128 - x156;
+            let x172 = k50 * x88 - k28 * x92 + k18 * x130 + k10 * x164 - x159;
+            let x173 = k51 * x87 - k28 * (x90 - x91) + k18 * x128 + k49 * x129
+                - k10 * x156 - q3 * x169 + x167 - x168;
+            let x174 = tau1 + k11 * (s2 * x171 + c2 * x170) + c2 * x172 - s2 * x173;
+            let x175 = (k11 * x49 - c2 * x43 + c2 * x46 - s2 * x35) / pivot1;
+            let x176 = (-k22 * s2 - s2 * x37) / pivot1;
+            let x177 = (k11 * (c2 * x21) + s2 * x24 - c2 * x23) / pivot1;
+            let x178 = (-k4 * (c2 * x7 - s2 * s5) - c2 * x9 - s2 * x12) / pivot1;
+            let x179 = (k45 * (x2 - s2 * x4)) / pivot1;
+            let x180 = pivot1 * x175;
+            let pivot2 = x48 - x175 * x180;
+            if !(pivot2.get() > (k34 * x48).get()) {
                 return ::core::option::Option::None;
             }
-            let x184 = (-x20 - x179 * x183) / pivot2;
-            let x185 = (x25 - x180 * x183) / pivot2;
-            let x186 = (x13 - x181 * x183) / pivot2;
-            let x187 = (-k46 * x3 - x182 * x183) / pivot2;
-            let x188 = pivot1 * x179;
-            let x189 = pivot2 * x184;
-            let x190 = x179 * x188 - k23 + x184 * x189;
-            let pivot3 = -x190;
-            if !(pivot3.get() > k51.get()) {
+            let x181 = (-x20 - x176 * x180) / pivot2;
+            let x182 = (x25 - x177 * x180) / pivot2;
+            let x183 = (x13 - x178 * x180) / pivot2;
+            let x184 = (-k45 * x3 - x179 * x180) / pivot2;
+            let x185 = pivot1 * x176;
+            let x186 = pivot2 * x181;
+            let x187 = x176 * x185 - k25 + x181 * x186;
+            let pivot3 = -x187;
+            if !(pivot3.get() > k52.get()) {
                 return ::core::option::Option::None;
             }
-            let x191 = (-x180 * x188 - x185 * x189) / pivot3;
-            let x192 = (-k3 * s5 - x181 * x188 - x186 * x189) / pivot3;
-            let x193 = (-x182 * x188 - x187 * x189) / pivot3;
-            let x194 = pivot1 * x180;
-            let x195 = pivot2 * x185;
-            let x196 = x190 * x191;
-            let x197 = x19 + x180 * x194 + x185 * x195 - x191 * x196;
-            let pivot4 = -x197;
-            if !(pivot4.get() > (-k32 * x19).get()) {
+            let x188 = (-x177 * x185 - x182 * x186) / pivot3;
+            let x189 = (-k3 * s5 - x178 * x185 - x183 * x186) / pivot3;
+            let x190 = (-x179 * x185 - x184 * x186) / pivot3;
+            let x191 = pivot1 * x177;
+            let x192 = pivot2 * x182;
+            let x193 = x187 * x188;
+            let x194 = x19 + x177 * x191 + x182 * x192 - x188 * x193;
+            let pivot4 = -x194;
+            if !(pivot4.get() > (-k34 * x19).get()) {
                 return ::core::option::Option::None;
             }
-            let x198 = (-k1 * c5 - x181 * x194 - x186 * x195 + x192 * x196) / pivot4;
-            let x199 = (k46 * c5 - x182 * x194 - x187 * x195 + x193 * x196) / pivot4;
-            let x200 = pivot1 * x181;
-            let x201 = pivot2 * x186;
-            let x202 = x190 * x192;
-            let x203 = x197 * x198;
-            let x204 = x181 * x200 - k0 + x186 * x201 - x192 * x202 - x198 * x203;
-            let pivot5 = -x204;
-            if !(pivot5.get() > k52.get()) {
+            let x195 = (-k1 * c5 - x178 * x191 - x183 * x192 + x189 * x193) / pivot4;
+            let x196 = (k45 * c5 - x179 * x191 - x184 * x192 + x190 * x193) / pivot4;
+            let x197 = pivot1 * x178;
+            let x198 = pivot2 * x183;
+            let x199 = x187 * x189;
+            let x200 = x194 * x195;
+            let x201 = x178 * x197 - k0 + x183 * x198 - x189 * x199 - x195 * x200;
+            let pivot5 = -x201;
+            if !(pivot5.get() > k53.get()) {
                 return ::core::option::Option::None;
             }
-            let x205 = (-x182 * x200 - x187 * x201 + x193 * x202 + x199 * x203) / pivot5;
-            let pivot6 = -x182 * (pivot1 * x182) + k46 - x187 * (pivot2 * x187)
-                + x193 * (x190 * x193) + x199 * (x197 * x199) + x205 * (x204 * x205);
-            if !(pivot6.get() > k53.get()) {
+            let x202 = (-x179 * x197 - x184 * x198 + x190 * x199 + x196 * x200) / pivot5;
+            let pivot6 = -x179 * (pivot1 * x179) + k45 - x184 * (pivot2 * x184)
+                + x190 * (x187 * x190) + x196 * (x194 * x196) + x202 * (x201 * x202);
+            if !(pivot6.get() > k54.get()) {
                 return ::core::option::Option::None;
             }
-            let x206 = tau2 + k54 * x95 - k19 * x133 - x168 - x169 - q3 * x173
-                - x177 * x178;
-            let x207 = tau3 - x174 - x177 * x179 - x206 * x184;
-            let x208 = tau4 - x162 - x177 * x180 - x206 * x185 - x207 * x191;
-            let x209 = tau5 + x150 - x177 * x181 - x206 * x186 - x207 * x192
-                - x208 * x198;
-            let x210 = (tau6 + k46 * x145 - x177 * x182 - x206 * x187 - x207 * x193
-                - x208 * x199 - x209 * x205) / pivot6;
-            let x211 = x209 / pivot5 - x205 * x210;
-            let x212 = x208 / pivot4 - x199 * x210 - x198 * x211;
-            let x213 = x207 / pivot3 - x193 * x210 - x192 * x211 - x191 * x212;
-            let x214 = x206 / pivot2 - x187 * x210 - x186 * x211 - x185 * x212
-                - x184 * x213;
-            let x215 = x177 / pivot1 - x182 * x210 - x181 * x211 - x180 * x212
-                - x179 * x213 - x178 * x214;
-            let x216 = q3 * qd2;
-            let x217 = s4 * x89;
-            let x218 = c4 * x89;
-            let x219 = s5 * x88;
-            let x220 = c5 * x217 - x219;
-            let x221 = c5 * x88;
-            let x222 = x221 + s5 * x217;
-            let x223 = x220 * x112 - x222 * x111;
-            let x224 = (x218 * x113).value();
-            let x225 = x220 * x111 - x224;
-            let x226 = (x88 * x101).value();
-            let x227 = x113 * x222 + x218 * x112;
-            let x228 = x124 * (c6 * x218 - s6 * x220) + x222 * x123;
-            let x229 = x124 * (s6 * x218 + c6 * x220) - x222 * x122;
-            let x230 = x113 * x220 - x218 * x111;
-            let x231 = c5 * x100;
-            let x232 = s5 * x100;
-            let x233 = x231 * x112 - x232 * x111;
-            let x234 = (x99 * x113).value();
-            let x235 = x234 + x231 * x111;
-            let x236 = x113 * x232 - x99 * x112;
-            let x237 = x124 * (c6 * x99 + s6 * x231) - x232 * x123;
-            let x238 = x124 * (c6 * x231 - s6 * x99) - x232 * x122;
-            let x239 = x113 * x231 + x99 * x111;
-            let x240 = x124 * (s6 * x112) - x111 * x123;
-            let x241 = x124 * (c6 * x112) - x111 * x122;
-            let x242 = s2 * x89 + c2 * x88;
-            let x243 = q3 * x242;
-            let x244 = qd2 * s2;
-            let x245 = x244 + x86 * x100 + x87 * x99;
-            let x246 = qd2 * c2;
-            let x247 = c4 * x246 - qd4 * x86;
-            let x248 = x1 + c5 * x86;
-            let x249 = x2 - s5 * x86;
-            let x250 = x248 * x112 + x249 * x111;
-            let x251 = x247 + x250;
-            let x252 = (x87 * x113).value();
-            let x253 = x248 * x111 - x252;
-            let x254 = k8 * x245 - k36 * (s5 * x253) - k3 * (c5 * x251);
-            let x255 = c2 * x101;
-            let x256 = s4 * x246 + qd4 * x87;
-            let x257 = c5 * x256 - s5 * x244 + qd5 * x249;
-            let x258 = x249 * x113 - x87 * x112;
-            let x259 = k55 * (x255 + x86 * x99) - k3 * (x257 + x258);
-            let x260 = s4 * x254 - c4 * x259;
-            let x261 = k19 * x242 - k23 * x243 + x260;
-            let x262 = s2 * x88;
-            let x263 = q3 * x262;
-            let x264 = x256 + x87 * x101 + c2 * x100;
-            let x265 = k8 * x264 + k36 * (c5 * x253) - k3 * (s5 * x251);
-            let x266 = k35 * x262 - k34 * x263 - x265;
-            let x267 = k29 * qd1 - k15 * (qd3 * s2 + q3 * x246);
-            let x268 = c2 * x89;
-            let x269 = x262 + x268;
-            let x270 = x267 - k25 * x269;
-            let x271 = (c6 * x87 - s6 * x248) * x124 - x249 * x123;
-            let x272 = (s6 * x87 + c6 * x248) * x124 + x249 * x122;
-            let x273 = k45 * x257 + k0 * x258 - k37 * (x252 + x249 * x112)
-                - k3 * (c4 * x243 + s4 * x270) + k46 * (c6 * x271 + s6 * x272);
-            let x274 = x248 * x113 - x87 * x111;
-            let x275 = c5 * x244 + s5 * x256 + qd5 * x248;
-            let x276 = k47 * x274 - k46 * x275 + k1 * x251;
-            let x277 = k55 * x263 + k48 * x264 - k56 * (x255 - x87 * x100) - s5 * x276
-                + c5 * x273;
-            let x278 = c4 * x270 - s4 * x243;
-            let x279 = k0 * x247 - k36 * (s5 * x263) + k45 * x250 + k1 * (x274 - x275)
-                - k3 * (c5 * x278) + k46 * (s6 * x271 - c6 * x272);
-            let x280 = k5 * x245 - x279;
-            let x281 = k48 * x245 - k5 * (x247 + x86 * x101 + c2 * x99) + k8 * x278
-                - c5 * x276 - s5 * x273;
-            let x282 = k11 * (s2 * x266 + c2 * x261)
-                - c2 * (k26 * x242 - k49 * x244 - k18 * x243 + k10 * x260 - x281)
+            let x203 = tau2 + k55 * x92 - k49 * x130 - x165 - x166 - q3 * x170
+                - x174 * x175;
+            let x204 = tau3 - x171 - x174 * x176 - x203 * x181;
+            let x205 = tau4 - x159 - x174 * x177 - x203 * x182 - x204 * x188;
+            let x206 = tau5 + x147 - x174 * x178 - x203 * x183 - x204 * x189
+                - x205 * x195;
+            let x207 = (tau6 + k45 * x142 - x174 * x179 - x203 * x184 - x204 * x190
+                - x205 * x196 - x206 * x202) / pivot6;
+            let x208 = x206 / pivot5 - x202 * x207;
+            let x209 = x205 / pivot4 - x196 * x207 - x195 * x208;
+            let x210 = x204 / pivot3 - x190 * x207 - x189 * x208 - x188 * x209;
+            let x211 = x203 / pivot2 - x184 * x207 - x183 * x208 - x182 * x209
+                - x181 * x210;
+            let x212 = x174 / pivot1 - x179 * x207 - x178 * x208 - x177 * x209
+                - x176 * x210 - x175 * x211;
+            let x213 = q3 * qd2;
+            let x214 = s4 * x86;
+            let x215 = c4 * x86;
+            let x216 = s5 * x85;
+            let x217 = c5 * x214 - x216;
+            let x218 = c5 * x85;
+            let x219 = x218 + s5 * x214;
+            let x220 = x217 * x109 - x219 * x108;
+            let x221 = (x215 * x110).value();
+            let x222 = x217 * x108 - x221;
+            let x223 = (x85 * x98).value();
+            let x224 = x110 * x219 + x215 * x109;
+            let x225 = x121 * (c6 * x215 - s6 * x217) + x219 * x120;
+            let x226 = x121 * (s6 * x215 + c6 * x217) - x219 * x119;
+            let x227 = x110 * x217 - x215 * x108;
+            let x228 = c5 * x97;
+            let x229 = s5 * x97;
+            let x230 = x228 * x109 - x229 * x108;
+            let x231 = (x96 * x110).value();
+            let x232 = x231 + x228 * x108;
+            let x233 = x110 * x229 - x96 * x109;
+            let x234 = x121 * (c6 * x96 + s6 * x228) - x229 * x120;
+            let x235 = x121 * (c6 * x228 - s6 * x96) - x229 * x119;
+            let x236 = x110 * x228 + x96 * x108;
+            let x237 = x121 * (s6 * x109) - x108 * x120;
+            let x238 = x121 * (c6 * x109) - x108 * x119;
+            let x239 = s2 * x86 + c2 * x85;
+            let x240 = q3 * x239;
+            let x241 = qd2 * s2;
+            let x242 = x241 + x83 * x97 + x84 * x96;
+            let x243 = qd2 * c2;
+            let x244 = c4 * x243 - qd4 * x83;
+            let x245 = x1 + c5 * x83;
+            let x246 = x2 - s5 * x83;
+            let x247 = x245 * x109 + x246 * x108;
+            let x248 = x244 + x247;
+            let x249 = (x84 * x110).value();
+            let x250 = x245 * x108 - x249;
+            let x251 = k8 * x242 - k19 * (s5 * x250) - k3 * (c5 * x248);
+            let x252 = c2 * x98;
+            let x253 = s4 * x243 + qd4 * x84;
+            let x254 = c5 * x253 - s5 * x241 + qd5 * x246;
+            let x255 = x246 * x110 - x84 * x109;
+            let x256 = k56 * (x252 + x83 * x96) - k43 * (x254 + x255);
+            let x257 = s4 * x251 - c4 * x256;
+            let x258 = k49 * x239 - k25 * x240 + x257;
+            let x259 = s2 * x85;
+            let x260 = q3 * x259;
+            let x261 = x253 + x84 * x98 + c2 * x97;
+            let x262 = k8 * x261 + k19 * (c5 * x250) - k3 * (s5 * x248);
+            let x263 = k20 * x259 - k36 * x260 - x262;
+            let x264 = k57 * qd1 - k20 * (qd3 * s2 + q3 * x243);
+            let x265 = c2 * x86;
+            let x266 = x259 + x265;
+            let x267 = k58 * x264 - k59 * x266;
+            let x268 = (c6 * x84 - s6 * x245) * x121 - x246 * x120;
+            let x269 = (s6 * x84 + c6 * x245) * x121 + x246 * x119;
+            let x270 = k44 * x254 - k3 * (c4 * x240) + k0 * x255
+                - k60 * (x249 + x246 * x109) - k61 * (s4 * x267)
+                + k45 * (c6 * x268 + s6 * x269);
+            let x271 = x245 * x110 - x84 * x108;
+            let x272 = c5 * x241 + s5 * x253 + qd5 * x245;
+            let x273 = k46 * x271 - k45 * x272 + k1 * x248;
+            let x274 = k56 * x260 + k48 * x261 - k62 * (x252 - x84 * x97) - s5 * x273
+                + c5 * x270;
+            let x275 = c4 * x267 - k8 * (s4 * x240);
+            let x276 = k0 * x244 - k19 * (s5 * x260) + k44 * x247 + k1 * (x271 - x272)
+                - k61 * (c5 * x275) + k45 * (s6 * x268 - c6 * x269);
+            let x277 = k5 * x242 - x276;
+            let x278 = k48 * x242 - k5 * (x244 + x83 * x98 + c2 * x96) + x275 - c5 * x273
+                - s5 * x270;
+            let x279 = k11 * (s2 * x263 + c2 * x258)
+                - c2 * (k28 * x239 - k50 * x241 - k18 * x240 + k10 * x257 - x278)
                 - s2
-                    * (k50 * x246 - k57 * x268 - k58 * x263 + k19 * x267 - k10 * x265
+                    * (k51 * x243 - k63 * x265 - k64 * x260 + x264 - k10 * x262
                         - q3
-                            * (k35 * x246 - k58 * x269 + k23 * x267 + s4 * x259
-                                + c4 * x254) - c4 * x280 + s4 * x277);
-            let x283 = x88 + c4 * x100 - s4 * x99;
-            let x284 = x218 - qd4 * c4;
-            let x285 = x6 * x112 - x3 * x111;
-            let x286 = x284 + x285;
-            let x287 = s4 * x113;
-            let x288 = x287 + x6 * x111;
-            let x289 = k8 * x283 - k36 * (s5 * x288) - k3 * (c5 * x286);
-            let x290 = x217 - qd4 * s4;
-            let x291 = x219 + qd5 * x3 - c5 * x290;
-            let x292 = s4 * x112;
-            let x293 = x3 * x113 - x292;
-            let x294 = k55 * (c4 * x99) + k3 * (x291 + x293);
-            let x295 = s4 * x289 - c4 * x294;
-            let x296 = k34 * qd3 + x295;
-            let x297 = x290 - s4 * x101;
-            let x298 = k8 * x297 + k36 * (c5 * x288) - k3 * (s5 * x286);
-            let x299 = k35 * qd2 - k34 * x216 - x298;
-            let x300 = q3 * x89;
-            let x301 = (c6 * s4 + s6 * x6) * x124 - x3 * x123;
-            let x302 = (c6 * x6 - s4 * s6) * x124 - x3 * x122;
-            let x303 = k45 * x291 - k36 * (qd3 * c4 + s4 * x300) + k0 * x293
-                - k37 * (x287 + x3 * x112) + k46 * (c6 * x301 - s6 * x302);
-            let x304 = x6 * x113 + s4 * x111;
-            let x305 = qd5 * x6 + x221 + s5 * x290;
-            let x306 = k47 * x304 - k46 * x305 + k1 * x286;
-            let x307 = k55 * x216 + k48 * x297 - k56 * (s4 * x100) - s5 * x306
-                - c5 * x303;
-            let x308 = c4 * x300 - qd3 * s4;
-            let x309 = k0 * x284 + k36 * (c5 * x308 - x216 * s5) + k45 * x285
-                + k1 * (x304 - x305) - k46 * (s6 * x301 + c6 * x302);
-            let x310 = k5 * x283 - x309;
-            let x311 = -k55 * x308 - k5 * (x284 + c4 * x101) + k48 * x283 - c5 * x306
-                + s5 * x303;
-            let x312 = k11 * (s2 * x299 + c2 * x296)
-                - c2 * (k58 * qd3 - k49 * x88 + k10 * x295 - x311)
+                            * (k20 * x243 - k64 * x266 + k65 * x264 + s4 * x256
+                                + c4 * x251) - c4 * x277 + s4 * x274);
+            let x280 = x85 + c4 * x97 - s4 * x96;
+            let x281 = x215 - qd4 * c4;
+            let x282 = x6 * x109 - x3 * x108;
+            let x283 = x281 + x282;
+            let x284 = s4 * x110;
+            let x285 = x284 + x6 * x108;
+            let x286 = k8 * x280 - k19 * (s5 * x285) - k3 * (c5 * x283);
+            let x287 = x214 - qd4 * s4;
+            let x288 = x216 + qd5 * x3 - c5 * x287;
+            let x289 = s4 * x109;
+            let x290 = x3 * x110 - x289;
+            let x291 = k56 * (c4 * x96) + k43 * (x288 + x290);
+            let x292 = s4 * x286 - c4 * x291;
+            let x293 = k36 * qd3 + x292;
+            let x294 = x287 - s4 * x98;
+            let x295 = k8 * x294 + k19 * (c5 * x285) - k3 * (s5 * x283);
+            let x296 = k20 * qd2 - k36 * x213 - x295;
+            let x297 = q3 * x86;
+            let x298 = (c6 * s4 + s6 * x6) * x121 - x3 * x120;
+            let x299 = (c6 * x6 - s4 * s6) * x121 - x3 * x119;
+            let x300 = k44 * x288 - k19 * (qd3 * c4 + s4 * x297) + k0 * x290
+                - k60 * (x284 + x3 * x109) + k45 * (c6 * x298 - s6 * x299);
+            let x301 = x6 * x110 + s4 * x108;
+            let x302 = qd5 * x6 + x218 + s5 * x287;
+            let x303 = k46 * x301 - k45 * x302 + k1 * x283;
+            let x304 = k56 * x213 + k48 * x294 - k62 * (s4 * x97) - s5 * x303
+                - c5 * x300;
+            let x305 = c4 * x297 - qd3 * s4;
+            let x306 = k0 * x281 + k19 * (c5 * x305 - x213 * s5) + k44 * x282
+                + k1 * (x301 - x302) - k45 * (s6 * x298 + c6 * x299);
+            let x307 = k5 * x280 - x306;
+            let x308 = -k56 * x305 - k5 * (x281 + c4 * x98) + k48 * x280 - c5 * x303
+                + s5 * x300;
+            let x309 = k11 * (s2 * x296 + c2 * x293)
+                - c2 * (k64 * qd3 - k50 * x85 + k10 * x292 - x308)
                 - s2
-                    * (k57 * qd2 - k58 * x216 + k50 * x89 - k35 * x300 - k10 * x298
-                        - q3 * (k35 * x89 - k34 * x300 + s4 * x294 + c4 * x289)
-                        - c4 * x310 + s4 * x307);
-            let x313 = k55 * x100 + k36 * x110;
-            let x314 = k59 * x246 - c2 * (k58 * qd2 + x313)
-                + s2 * (k35 * x88 - k34 * (q3 * x88) - k36 * (s4 * x109 + c4 * x231));
-            let x315 = c5 * x111;
-            let x316 = s5 * x112 + x315;
-            let x317 = x99 - x316;
-            let x318 = s5 * x111;
-            let x319 = k3 * (c5 * x317) - k36 * (s5 * x318);
-            let x320 = qd5 * c5 + x231;
-            let x321 = c5 * x113;
-            let x322 = k55 * x101 - k3 * (x320 + x321);
-            let x323 = s4 * x319 - c4 * x322;
-            let x324 = k55 * x100 + k36 * (c5 * x318) + k3 * (s5 * x317);
-            let x325 = (s5 * s6) * x124 + c5 * x123;
-            let x326 = (c6 * s5) * x124 + c5 * x122;
-            let x327 = k45 * x320 + k0 * x321 - k37 * (c5 * x112)
-                - k46 * (c6 * x325 - s6 * x326);
-            let x328 = s5 * x113;
-            let x329 = qd5 * s5 + x232;
-            let x330 = k46 * x329 - k47 * x328 + k1 * x317;
-            let x331 = k60 * x100 - k56 * x101 + s5 * x330 + c5 * x327;
-            let x332 = k0 * x99 - k1 * (x328 - x329) - k45 * x316
-                + k46 * (s6 * x325 + c6 * x326);
-            let x333 = s5 * x327 - c5 * x330;
-            let x334 = k11 * (c2 * x323 - s2 * x324) - c2 * (k10 * x323 + x333)
+                    * (k63 * qd2 - k64 * x213 + k51 * x86 - k20 * x297 - k10 * x295
+                        - q3 * (k20 * x86 - k36 * x297 + s4 * x291 + c4 * x286)
+                        - c4 * x307 + s4 * x304);
+            let x310 = k56 * x97 + k19 * x107;
+            let x311 = k66 * x243 - c2 * (k64 * qd2 + x310)
+                + s2 * (k20 * x85 - k36 * (q3 * x85) - k19 * (s4 * x106 + c4 * x228));
+            let x312 = c5 * x108;
+            let x313 = s5 * x109 + x312;
+            let x314 = x96 - x313;
+            let x315 = s5 * x108;
+            let x316 = k3 * (c5 * x314) - k19 * (s5 * x315);
+            let x317 = qd5 * c5 + x228;
+            let x318 = c5 * x110;
+            let x319 = k56 * x98 - k43 * x317 - k3 * x318;
+            let x320 = s4 * x316 - c4 * x319;
+            let x321 = k56 * x97 + k19 * (c5 * x315) + k3 * (s5 * x314);
+            let x322 = (s5 * s6) * x121 + c5 * x120;
+            let x323 = (c6 * s5) * x121 + c5 * x119;
+            let x324 = k44 * x317 + k0 * x318 - k60 * (c5 * x109)
+                - k45 * (c6 * x322 - s6 * x323);
+            let x325 = s5 * x110;
+            let x326 = qd5 * s5 + x229;
+            let x327 = k45 * x326 - k46 * x325 + k1 * x314;
+            let x328 = k67 * x97 - k62 * x98 + s5 * x327 + c5 * x324;
+            let x329 = k0 * x96 - k1 * (x325 - x326) - k44 * x313
+                + k45 * (s6 * x322 + c6 * x323);
+            let x330 = s5 * x324 - c5 * x327;
+            let x331 = k11 * (c2 * x320 - s2 * x321) - c2 * (k10 * x320 + x330)
                 + s2
-                    * (k10 * x324 + q3 * (s4 * x322 + c4 * x319) + c4 * x332
-                        - s4 * x331);
-            let x335 = s4 * x328 - c4 * x112;
-            let x336 = c6 * x124;
-            let x337 = s6 * x124;
-            let x338 = k37 * x113 + k61 * x112 - k46 * (c6 * x336 + s6 * x337);
-            let x339 = k62 * x318 - c5 * x338;
-            let x340 = s6 * x336 - c6 * x337;
-            let x341 = k62 * x315 + s5 * x338;
-            let x342 = k63 * (s2 * x321 + c2 * x335) - c2 * (k42 * x335 - x341)
+                    * (k10 * x321 + q3 * (s4 * x319 + c4 * x316) + c4 * x329
+                        - s4 * x328);
+            let x332 = s4 * x325 - c4 * x109;
+            let x333 = c6 * x121;
+            let x334 = s6 * x121;
+            let x335 = k60 * x110 + k68 * x109 - k45 * (c6 * x333 + s6 * x334);
+            let x336 = k69 * x315 - c5 * x335;
+            let x337 = s6 * x333 - c6 * x334;
+            let x338 = k69 * x312 + s5 * x335;
+            let x339 = k70 * (s2 * x318 + c2 * x332) - c2 * (k40 * x332 - x338)
                 - s2
-                    * (k42 * x321 - k36 * (q3 * (x292 + c4 * x328)) + k46 * (c4 * x340)
-                        + s4 * x339);
-            let x343 = c6 * x123 - s6 * x122;
-            let x344 = c5 * x343;
-            let x345 = s6 * x123 + c6 * x122;
-            let x346 = s5 * x343;
-            let x347 = c2 * x346 + s2 * (c4 * x345 + s4 * x344);
-            let x348 = k54 * x242 - k19 * x243 - q3 * x261 - s4 * x280 - c4 * x277;
-            let x349 = k35 * qd3 - q3 * x296 - s4 * x310 - c4 * x307;
-            let x350 = k35 * qd2 - k34 * x216 - k36 * (c4 * x109 - s4 * x231);
-            let x351 = q3 * x323 + s4 * x332 + c4 * x331;
-            let x352 = k36 * (q3 * x335) - k46 * (s4 * x340) + c4 * x339;
-            let x353 = c4 * x344 - s4 * x345;
-            let x354 = k44 * c2 - q3 * x98;
-            let x355 = x90 + x217 * x100 + x218 * x99;
-            let x356 = qd4 * x217 + c4 * x91;
-            let x357 = x223 - x356;
-            let x358 = k36 * (s5 * x225) - k8 * x355 + k3 * (c5 * x357);
-            let x359 = qd4 * x218 - s4 * x91;
-            let x360 = s5 * x90 + qd5 * x222 - c5 * x359;
-            let x361 = k55 * (x217 * x99 - x226) + k3 * (x227 + x360);
-            let x362 = c4 * x361 + s4 * x358;
-            let x363 = k19 * x98 + k23 * x354 + x362;
-            let x364 = k44 * s2 + k15 * x129;
-            let x365 = x101 * x218 + x359 - x88 * x100;
-            let x366 = k8 * x365 + k36 * (c5 * x225) - k3 * (s5 * x357);
-            let x367 = k35 * x95 - k23 * x364 - x366;
-            let x368 = qd3 * x89 - q3 * x91;
-            let x369 = k3 * (c4 * x354) - k36 * (s4 * x368) + k0 * x227
-                + k37 * (x224 - x222 * x112) + k45 * x360
-                - k46 * (c6 * x228 + s6 * x229);
-            let x370 = c5 * x90 + qd5 * x220 + s5 * x359;
-            let x371 = k47 * x230 - k46 * x370 + k1 * x357;
-            let x372 = k56 * (x226 + x218 * x100) + k8 * x364 + k48 * x365 - s5 * x371
-                - c5 * x369;
-            let x373 = k15 * (c4 * x368) + s4 * x354;
-            let x374 = k45 * x223 - k0 * x356 + k1 * (x230 - x370)
-                + k3 * (c5 * x373 - s5 * x364) + k46 * (s6 * x228 - c6 * x229);
-            let x375 = k5 * x355 - x374;
-            let x376 = k48 * x355 - k5 * (x101 * x217 - x88 * x99 - x356) - k8 * x373
-                - c5 * x371 + s5 * x369;
-            let x377 = k36 * x135 - k3 * (c4 * x95);
-            let x378 = k8 * x96 + c5 * x377;
-            let x379 = s4 * x95 + k15 * x136;
-            let x380 = s5 * x96 - c5 * x379;
-            let x381 = k8 * x379 + s5 * x377;
-            let x382 = x139 - x233;
-            let x383 = k8 * x108 + k36 * (s5 * x235) - k3 * (c5 * x382);
-            let x384 = qd5 * x232 + c5 * x140;
-            let x385 = k55 * x105 + k3 * (x236 + x384);
-            let x386 = x163 - c4 * x385 + x164 - s4 * x383;
-            let x387 = k8 * x142 - k36 * (c5 * x235) - k3 * (s5 * x382);
-            let x388 = k37 * (x234 + x232 * x112) - k0 * x236 - k45 * x384 + k3 * x137
-                - k46 * (c6 * x237 - s6 * x238);
-            let x389 = qd5 * x231 - s5 * x140;
-            let x390 = k47 * x239 - k46 * x389 - k1 * x382;
-            let x391 = k56 * x105 + k48 * x142 + s5 * x390 - c5 * x388;
-            let x392 = k0 * x139 - k45 * x233 - k1 * (x239 - x389) - k3 * (c5 * x138)
-                + k46 * (s6 * x237 + c6 * x238);
-            let x393 = k5 * x108 - x392;
-            let x394 = k48 * x108 + k5 * (x107 - x139) + k8 * x138 + c5 * x390
-                + s5 * x388;
-            let x395 = k36 * (s5 * x117) + k3 * (x128 - x152 - c5 * x121);
-            let x396 = k3 * (c4 * x147) + s4 * x395;
-            let x397 = k36 * (c5 * x117) - k3 * (x127 + x151 - s5 * x121);
-            let x398 = k37 * x117 - k0 * x118 - k45 * x145
-                - k46 * (c6 * x240 - s6 * x241);
-            let x399 = k47 * x119 - k1 * x121 - k46 * x144;
-            let x400 = x156 + s5 * x399 + x155 - c5 * x398;
-            let x401 = k45 * x121 - k1 * (x119 - x144) + k46 * (s6 * x240 + c6 * x241)
-                - k3 * (c5 * x131 - s5 * x137);
-            let x402 = c5 * x399 - x154 + x153 + s5 * x398;
-            let x403 = s2 * x175
-                - c2 * (k49 * x90 + k26 * x98 + k18 * x354 + k10 * x362 + x376)
-                + k11 * (-c2 * x174 - s2 * x367 + s2 * x173 + c2 * x363)
+                    * (k40 * x318 - k19 * (q3 * (x289 + c4 * x325)) + k45 * (c4 * x337)
+                        + s4 * x336);
+            let x340 = c6 * x120 - s6 * x119;
+            let x341 = c5 * x340;
+            let x342 = s6 * x120 + c6 * x119;
+            let x343 = s5 * x340;
+            let x344 = c2 * x343 + s2 * (c4 * x342 + s4 * x341);
+            let x345 = k55 * x239 - k49 * x240 - q3 * x258 - s4 * x277 - c4 * x274;
+            let x346 = k20 * qd3 - q3 * x293 - s4 * x307 - c4 * x304;
+            let x347 = k20 * qd2 - k36 * x213 - k19 * (c4 * x106 - s4 * x228);
+            let x348 = q3 * x320 + s4 * x329 + c4 * x328;
+            let x349 = k19 * (q3 * x332) - k45 * (s4 * x337) + c4 * x336;
+            let x350 = c4 * x341 - s4 * x342;
+            let x351 = k42 * c2 - q3 * x95;
+            let x352 = x87 + x214 * x97 + x215 * x96;
+            let x353 = qd4 * x214 + c4 * x88;
+            let x354 = x220 - x353;
+            let x355 = k19 * (s5 * x222) - k8 * x352 + k3 * (c5 * x354);
+            let x356 = qd4 * x215 - s4 * x88;
+            let x357 = s5 * x87 + qd5 * x219 - c5 * x356;
+            let x358 = k56 * (x214 * x96 - x223) + k43 * (x224 + x357);
+            let x359 = c4 * x358 + s4 * x355;
+            let x360 = k49 * x95 + k25 * x351 + x359;
+            let x361 = k71 * s2 + k64 * x126;
+            let x362 = x98 * x215 + x356 - x85 * x97;
+            let x363 = k8 * x362 + k19 * (c5 * x222) - k3 * (s5 * x354);
+            let x364 = k20 * x92 - k72 * x361 - x363;
+            let x365 = qd3 * x86 - q3 * x88;
+            let x366 = k3 * (c4 * x351) - k19 * (s4 * x365) + k0 * x224
+                + k60 * (x221 - x219 * x109) + k44 * x357
+                - k45 * (c6 * x225 + s6 * x226);
+            let x367 = c5 * x87 + qd5 * x217 + s5 * x356;
+            let x368 = k46 * x227 - k45 * x367 + k1 * x354;
+            let x369 = k62 * (x223 + x215 * x97) + k73 * x361 + k48 * x362 - s5 * x368
+                - c5 * x366;
+            let x370 = k56 * (c4 * x365) + k8 * (s4 * x351);
+            let x371 = -k0 * x353 - k74 * (s5 * x361) + k44 * x220 + k1 * (x227 - x367)
+                + k61 * (c5 * x370) + k45 * (s6 * x225 - c6 * x226);
+            let x372 = k5 * x352 - x371;
+            let x373 = k48 * x352 - k5 * (x98 * x214 - x85 * x96 - x353) - x370
+                - c5 * x368 + s5 * x366;
+            let x374 = k19 * x132 - k3 * (c4 * x92);
+            let x375 = k8 * x93 + c5 * x374;
+            let x376 = k56 * x133 + k8 * (s4 * x92);
+            let x377 = k3 * (s5 * x93) - k61 * (c5 * x376);
+            let x378 = x376 + s5 * x374;
+            let x379 = x136 - x230;
+            let x380 = k8 * x105 + k19 * (s5 * x232) - k3 * (c5 * x379);
+            let x381 = qd5 * x229 + c5 * x137;
+            let x382 = k56 * x102 + k43 * (x233 + x381);
+            let x383 = c4 * x382 - x161 + x160 + s4 * x380;
+            let x384 = k8 * x139 - k19 * (c5 * x232) - k3 * (s5 * x379);
+            let x385 = k60 * (x231 + x229 * x109) - k0 * x233 - k44 * x381 + k3 * x134
+                - k45 * (c6 * x234 - s6 * x235);
+            let x386 = qd5 * x228 - s5 * x137;
+            let x387 = k46 * x236 - k45 * x386 - k1 * x379;
+            let x388 = k62 * x102 + k48 * x139 + s5 * x387 - c5 * x385;
+            let x389 = k0 * x136 - k44 * x230 - k1 * (x236 - x386) - k3 * (c5 * x135)
+                + k45 * (s6 * x234 + c6 * x235);
+            let x390 = k5 * x105 - x389;
+            let x391 = k48 * x105 + k5 * (x104 - x136) + k8 * x135 + c5 * x387
+                + s5 * x385;
+            let x392 = x149 - k19 * (s5 * x114) - k3 * (x125 - c5 * x118);
+            let x393 = s4 * x392 - k3 * (c4 * x144);
+            let x394 = x148 - k19 * (c5 * x114) + k3 * (x124 - s5 * x118);
+            let x395 = k60 * x114 - k0 * x115 - k44 * x142
+                - k45 * (c6 * x237 - s6 * x238);
+            let x396 = k46 * x116 - k1 * x118 - k45 * x141;
+            let x397 = s5 * x396 + x153 + x152 - c5 * x395;
+            let x398 = k44 * x118 - k1 * (x116 - x141) + k45 * (s6 * x237 + c6 * x238)
+                - k3 * (c5 * x128 - s5 * x134);
+            let x399 = c5 * x396 - x151 + x150 + s5 * x395;
+            let x400 = s2 * x172
+                - c2 * (k50 * x87 + k28 * x95 + k18 * x351 + k10 * x359 + x373)
+                + c2 * x173 + k11 * (-c2 * x171 - s2 * x364 + s2 * x170 + c2 * x360)
                 - s2
-                    * (k50 * x91 - k57 * x95 + k35 * x368 + k18 * x364 + k10 * x366
-                        - q3 * (k35 * x91 + k34 * x368 - s4 * x361 + c4 * x358)
-                        + c4 * x375 - s4 * x372) + c2 * x176 - k46 * (x5 * x210)
-                + x15 * x211 - x28 * x212 - x42 * x213 + x53 * x214
-                + k15 * ((x54 * x24 + x55 * x56) * x215);
-            let x404 = k54 * x98 + k19 * x354 + s4 * x375 - q3 * x363 + c4 * x372
-                + x53 * x215;
-            let x405 = (x42 * x215).value();
-            let x406 = x367 - x405;
-            let x407 = x376 + x28 * x215;
-            let x408 = x374 - x15 * x215;
-            let x409 = x370 + x5 * x215;
-            let x410 = k21 * (c2 * x95 + s2 * x96) - c2 * (k18 * x95 - x381)
+                    * (k51 * x88 - k63 * x92 + x361 + k20 * x365 + k10 * x363
+                        - q3 * (k20 * x88 + k36 * x365 - s4 * x358 + c4 * x355)
+                        + c4 * x372 - s4 * x369) - k45 * (x5 * x207) + x15 * x208
+                - x28 * x209 - x40 * x210 + x51 * x211
+                + k15 * ((x52 * x24 + x53 * x54) * x212);
+            let x401 = k55 * x95 + k49 * x351 + s4 * x372 - q3 * x360 + c4 * x369
+                + x51 * x212;
+            let x402 = (x40 * x212).value();
+            let x403 = x364 - x402;
+            let x404 = x373 + x28 * x212;
+            let x405 = x371 - x15 * x212;
+            let x406 = x367 + x5 * x212;
+            let x407 = k22 * (c2 * x92 + s2 * x93) - c2 * (k18 * x92 - x378)
                 - s2
-                    * (k35 * x90 + k18 * x96 - k34 * x130 - s4 * x378 + k3 * (c4 * x380)
-                        + x172) - k3 * (x59 * x211) + x51 * x212 - x42 * x214
-                + (k15 * (x55 * x20) + k14 * (x58 - x54 * x58)) * x215;
-            let x411 = k19 * x95 - k23 * x129 + c4 * x378 + x173
-                + k3 * (s4 * x380 + x7 * x211) - x21 * x212 + x58 * x214 - x405;
-            let x412 = (x51 * x215).value();
-            let x413 = (x21 * x214).value();
-            let x414 = x381 - x413 + x412;
-            let x415 = (x59 * x215).value();
-            let x416 = (x7 * x214).value();
-            let x417 = x380 + x416 - x415;
-            let x418 = k11 * (s2 * x387 + c2 * x386) - c2 * (x394 + k10 * x386)
+                    * (k20 * x87 + k18 * x93 - k36 * x127 - s4 * x375 + c4 * x377 + x169)
+                - k3 * (x57 * x208) + x49 * x209 - x40 * x211
+                + (k15 * (x53 * x20) + k14 * (x56 - x52 * x56)) * x212;
+            let x408 = k49 * x92 - k25 * x126 + c4 * x375 + s4 * x377 + x170
+                + k3 * (x7 * x208) - x21 * x209 + x56 * x211 - x402;
+            let x409 = (x49 * x212).value();
+            let x410 = (x21 * x211).value();
+            let x411 = x378 - x410 + x409;
+            let x412 = (x57 * x212).value();
+            let x413 = (x7 * x211).value();
+            let x414 = x377 - k3 * (x412 - x413);
+            let x415 = k11 * (c2 * x383 - s2 * x384) - c2 * (k10 * x383 - x391)
+                + s2
+                    * (k10 * x384 + x165 + x166 + c4 * x390
+                        - q3 * (x163 + s4 * x382 + x162 - c4 * x380) - s4 * x388)
+                - k45 * (x66 * x207) - x65 * x208 + x63 * x209 - x49 * x210 - x62 * x211
+                + (k75 * x20 + k15 * (x53 * x25) - k14 * (x61 + x52 * (k27 * x20 - x61)))
+                    * x212;
+            let x416 = x167 + q3 * x383 + s4 * x390 - x168 + c4 * x388
+                - k45 * (x4 * x207) - x67 * x208 + x24 * x209 - x21 * x210
+                + (x59 - x60) * x211 + x62 * x212;
+            let x417 = x384 + x410 - x409;
+            let x418 = x391 - x24 * x211 + x63 * x212;
+            let x419 = x389 + x67 * x211 - x65 * x212;
+            let x420 = x386 - x4 * x211 + x66 * x212;
+            let x421 = k11 * (s2 * x394 + c2 * x393) - c2 * (k10 * x393 + x399)
                 - s2
-                    * (k10 * x387 + x168 + x169 + c4 * x393
-                        + q3 * (x165 - s4 * x385 + c4 * x383 - x166) - s4 * x391)
-                + k46 * (x69 * x210) + x68 * x211 - x66 * x212 + x51 * x213 + x65 * x214
-                - (k64 * x20 + k15 * (x55 * x25) - k65 * x64
-                    - k14 * (x54 * (k25 * x20 - k14 * x64))) * x215;
-            let x419 = x170 + s4 * x393 - x171 + c4 * x391 - q3 * x386
-                - k46 * (x4 * x210) - x70 * x211 + x24 * x212 - x21 * x213
-                + k14 * ((x62 - x63) * x214) + x65 * x215;
-            let x420 = x387 + x413 - x412;
-            let x421 = x394 - x24 * x214 + x66 * x215;
-            let x422 = x392 + x70 * x214 - x68 * x215;
-            let x423 = x389 - x4 * x214 + x69 * x215;
-            let x424 = k11 * (s2 * x397 + c2 * x396) - c2 * (k10 * x396 - x402)
-                - s2
-                    * (k10 * x397 + c4 * x401 - q3 * (c4 * x395 - k3 * (s4 * x147))
-                        + s4 * x400) - k46 * (x14 * x210) + x83 * x211 - x82 * x212
-                + k3 * (x59 * x213) + x81 * x214
-                - (k63 * x6 + k15 * (x55 * x79) - k14 * (x72 - x78 + x54 * (x72 + x78)))
-                    * x215;
-            let x425 = q3 * x396 - s4 * x401 + c4 * x400 + k46 * (x6 * x210) - x85 * x211
-                - x84 * x212 + k3 * (x7 * x213) + (k36 * x71 + x76 + x77) * x214
-                - x81 * x215;
-            let x426 = x397 - k3 * (-c5 * x211 - x416 + x415);
-            let x427 = x402 - k46 * (s5 * x210) + k1 * (s5 * x211) + k43 * (x17 * x212)
-                + x84 * x214 - x82 * x215;
-            let x428 = s5 * x212;
-            let x429 = x401 + k1 * x428 - k3 * (c5 * x213) + x85 * x214 + x83 * x215;
-            let x430 = x144 + x428 + x6 * x214 + x14 * x215;
-            let x431 = x179 - x178 * x184;
-            let x432 = x180 - x178 * x185 - x431 * x191;
-            let x433 = x181 - x178 * x186 - x431 * x192 - x432 * x198;
-            let x434 = x182 - x178 * x187 - x431 * x193 - x432 * x199 - x433 * x205;
-            let x435 = x185 - x184 * x191;
-            let x436 = x186 - x184 * x192 - x435 * x198;
-            let x437 = x187 - x184 * x193 - x435 * x199 - x436 * x205;
-            let x438 = x192 - x191 * x198;
-            let x439 = x193 - x191 * x199 - x438 * x205;
-            let x440 = x199 - x198 * x205;
-            let x441 = k66 / pivot2;
-            let x442 = k66 / pivot3;
-            let x443 = k66 / pivot4;
-            let x444 = k66 / pivot5;
-            let minv66 = k66 / pivot6;
-            let minv11 = k66 / pivot1 + x178 * x178 * x441 + x431 * x431 * x442
-                + x432 * x432 * x443 + x433 * x433 * x444 + x434 * x434 * minv66;
-            let x445 = x178 * x441 - x184 * x431 * x442 - x432 * x435 * x443
-                - x433 * x436 * x444 - x434 * x437 * minv66;
-            let minv12 = -x445;
-            let minv22 = x441 + x184 * x184 * x442 + x435 * x435 * x443
-                + x436 * x436 * x444 + x437 * x437 * minv66;
-            let x446 = x431 * x442 - x191 * x432 * x443 - x433 * x438 * x444
-                - x434 * x439 * minv66;
-            let minv13 = -x446;
-            let x447 = x184 * x442 - x191 * x435 * x443 - x436 * x438 * x444
-                - x437 * x439 * minv66;
-            let minv23 = -x447;
-            let minv33 = x442 + x191 * x191 * x443 + x438 * x438 * x444
-                + x439 * x439 * minv66;
-            let x448 = x432 * x443 - x198 * x433 * x444 - x434 * x440 * minv66;
-            let minv14 = -x448;
-            let x449 = x435 * x443 - x198 * x436 * x444 - x437 * x440 * minv66;
-            let minv24 = -x449;
-            let x450 = x191 * x443 - x198 * x438 * x444 - x439 * x440 * minv66;
-            let minv34 = -x450;
-            let minv44 = x443 + x198 * x198 * x444 + x440 * x440 * minv66;
-            let x451 = x433 * x444 - x205 * x434 * minv66;
-            let minv15 = -x451;
-            let x452 = x436 * x444 - x205 * x437 * minv66;
-            let minv25 = -x452;
-            let x453 = x438 * x444 - x205 * x439 * minv66;
-            let minv35 = -x453;
-            let x454 = x198 * x444 - x205 * x440 * minv66;
-            let minv45 = -x454;
-            let minv55 = x444 + x205 * x205 * minv66;
-            let x455 = x434 * minv66;
-            let minv16 = -x455;
-            let x456 = x437 * minv66;
-            let minv26 = -x456;
-            let x457 = x439 * minv66;
-            let minv36 = -x457;
-            let x458 = x440 * minv66;
-            let minv46 = -x458;
-            let x459 = x205 * minv66;
-            let minv56 = -x459;
-            let dqdd_dq12 = x445 * x404 + x446 * x406 - x448 * x407 - x451 * x408
-                - minv11 * x403 - k46 * (x455 * x409);
-            let dqdd_dq13 = x445 * x411 - k23 * (x96 * x446) + x448 * x414
-                - minv11 * x410 + k3 * (x451 * x417);
-            let dqdd_dq14 = minv11 * x418 + x446 * x420 + x448 * x421 + x451 * x422
-                - x445 * x419 - k46 * (x455 * x423);
-            let dqdd_dq15 = x448 * x427 + x451 * x429 - minv11 * x424 - x445 * x425
-                - k46 * (x455 * x430) - x446 * x426;
-            let dqdd_dq22 = x447 * x406 - minv22 * x404 - x449 * x407 - x452 * x408
-                + x445 * x403 - k46 * (x456 * x409);
-            let dqdd_dq23 = x445 * x410 - k23 * (x96 * x447) + x449 * x414
-                - minv22 * x411 + k3 * (x452 * x417);
-            let dqdd_dq24 = minv22 * x419 + x447 * x420 + x449 * x421 + x452 * x422
-                - x445 * x418 - k46 * (x456 * x423);
-            let dqdd_dq25 = x445 * x424 + minv22 * x425 + x449 * x427 + x452 * x429
-                - k46 * (x456 * x430) - x447 * x426;
-            let dqdd_dq32 = x447 * x404 - minv33 * x406 - x450 * x407 - x453 * x408
-                + x446 * x403 - k46 * (x457 * x409);
-            let dqdd_dq33 = k23 * (x96 * minv33) + x446 * x410 + x447 * x411
-                + x450 * x414 + k3 * (x453 * x417);
-            let dqdd_dq34 = x450 * x421 + x453 * x422 - x446 * x418 - x447 * x419
-                - minv33 * x420 - k46 * (x457 * x423);
-            let dqdd_dq35 = x446 * x424 + x450 * x427 + x453 * x429 - x447 * x425
-                - k46 * (x457 * x430) + minv33 * x426;
-            let dqdd_dq42 = x449 * x404 + x450 * x406 + minv44 * x407 - x454 * x408
-                + x448 * x403 - k46 * (x458 * x409);
-            let dqdd_dq43 = x448 * x410 - k23 * (x96 * x450) + x449 * x411
-                - minv44 * x414 + k3 * (x454 * x417);
-            let dqdd_dq44 = x450 * x420 + x454 * x422 - x448 * x418 - x449 * x419
-                - minv44 * x421 - k46 * (x458 * x423);
-            let dqdd_dq45 = x448 * x424 + x454 * x429 - x449 * x425 - minv44 * x427
-                - k46 * (x458 * x430) - x450 * x426;
-            let dqdd_dq52 = x452 * x404 + x453 * x406 + minv55 * x408 - x454 * x407
-                + x451 * x403 - k46 * (x459 * x409);
-            let dqdd_dq53 = x451 * x410 - k23 * (x96 * x453) + x452 * x411 + x454 * x414
-                - k3 * (minv55 * x417);
-            let dqdd_dq54 = x453 * x420 + x454 * x421 - x451 * x418 - x452 * x419
-                - minv55 * x422 - k46 * (x459 * x423);
-            let dqdd_dq55 = x451 * x424 + x454 * x427 - x452 * x425 - minv55 * x429
-                - k46 * (x459 * x430) - x453 * x426;
-            let dqdd_dq62 = x456 * x404 + x457 * x406 - x458 * x407 - x459 * x408
-                + x455 * x403 + k46 * (minv66 * x409);
-            let dqdd_dq63 = x455 * x410 - k23 * (x96 * x457) + x456 * x411 + x458 * x414
-                + k3 * (x459 * x417);
-            let dqdd_dq64 = x457 * x420 + x458 * x421 + x459 * x422 - x455 * x418
-                - x456 * x419 + k46 * (minv66 * x423);
-            let dqdd_dq65 = x455 * x424 + x458 * x427 + x459 * x429 - x456 * x425
-                + k46 * (minv66 * x430) - x457 * x426;
-            let dqdd_dqd11 = x282 * minv11 + x266 * x446 - x348 * x445 - x281 * x448
-                - x279 * x451 - k46 * (x275 * x455);
-            let dqdd_dqd12 = x312 * minv11 + x299 * x446 - x349 * x445 - x311 * x448
-                - x309 * x451 - k46 * (x305 * x455);
-            let dqdd_dqd13 = x314 * minv11 + x313 * x448 - x350 * x445
-                - k36 * (x231 * x451);
-            let dqdd_dqd14 = x334 * minv11 + x351 * x445 + x333 * x448 + x332 * x451
-                - x324 * x446 - k46 * (x329 * x455);
-            let dqdd_dqd15 = x341 * x448 - x342 * minv11 - x352 * x445
-                - k36 * (x321 * x446) + k46 * (x340 * x451 - x111 * x455);
-            let dqdd_dqd16 = k46
-                * (x347 * minv11 + x345 * x451 - x353 * x445 - x346 * x448);
-            let dqdd_dqd21 = x348 * minv22 + x266 * x447 - x282 * x445 - x281 * x449
-                - x279 * x452 - k46 * (x275 * x456);
-            let dqdd_dqd22 = x349 * minv22 + x299 * x447 - x312 * x445 - x311 * x449
-                - x309 * x452 - k46 * (x305 * x456);
-            let dqdd_dqd23 = x350 * minv22 + x313 * x449 - x314 * x445
-                - k36 * (x231 * x452);
-            let dqdd_dqd24 = x333 * x449 + x332 * x452 - x334 * x445 - x351 * minv22
-                - x324 * x447 - k46 * (x329 * x456);
-            let dqdd_dqd25 = x342 * x445 + x352 * minv22 + x341 * x449
-                - k36 * (x321 * x447) + k46 * (x340 * x452 - x111 * x456);
-            let dqdd_dqd26 = -k46
-                * (x347 * x445 + x346 * x449 - x353 * minv22 - x345 * x452);
-            let dqdd_dqd31 = -x282 * x446 - x348 * x447 - x266 * minv33 - x281 * x450
-                - x279 * x453 - k46 * (x275 * x457);
-            let dqdd_dqd32 = -x312 * x446 - x349 * x447 - x299 * minv33 - x311 * x450
-                - x309 * x453 - k46 * (x305 * x457);
-            let dqdd_dqd33 = x313 * x450 - x314 * x446 - x350 * x447
-                - k36 * (x231 * x453);
-            let dqdd_dqd34 = x351 * x447 + x324 * minv33 + x333 * x450 + x332 * x453
-                - x334 * x446 - k46 * (x329 * x457);
-            let dqdd_dqd35 = x342 * x446 + x341 * x450 - x352 * x447
-                + k36 * (x321 * minv33) + k46 * (x340 * x453 - x111 * x457);
-            let dqdd_dqd36 = -k46
-                * (x347 * x446 + x353 * x447 + x346 * x450 - x345 * x453);
-            let dqdd_dqd41 = x266 * x450 + x281 * minv44 - x282 * x448 - x348 * x449
-                - x279 * x454 - k46 * (x275 * x458);
-            let dqdd_dqd42 = x299 * x450 + x311 * minv44 - x312 * x448 - x349 * x449
-                - x309 * x454 - k46 * (x305 * x458);
-            let dqdd_dqd43 = -x314 * x448 - x350 * x449 - x313 * minv44
-                - k36 * (x231 * x454);
-            let dqdd_dqd44 = x351 * x449 + x332 * x454 - x334 * x448 - x324 * x450
-                - x333 * minv44 - k46 * (x329 * x458);
-            let dqdd_dqd45 = x342 * x448 - x352 * x449 - x341 * minv44
-                - k36 * (x321 * x450) + k46 * (x340 * x454 - x111 * x458);
-            let dqdd_dqd46 = -k46
-                * (x347 * x448 + x353 * x449 - x346 * minv44 - x345 * x454);
-            let dqdd_dqd51 = x266 * x453 + x279 * minv55 - x282 * x451 - x348 * x452
-                - x281 * x454 - k46 * (x275 * x459);
-            let dqdd_dqd52 = x299 * x453 + x309 * minv55 - x312 * x451 - x349 * x452
-                - x311 * x454 - k46 * (x305 * x459);
-            let dqdd_dqd53 = x313 * x454 - x314 * x451 - x350 * x452
-                + k36 * (x231 * minv55);
-            let dqdd_dqd54 = x351 * x452 + x333 * x454 - x334 * x451 - x324 * x453
-                - x332 * minv55 - k46 * (x329 * x459);
-            let dqdd_dqd55 = x342 * x451 + x341 * x454 - x352 * x452
-                - k36 * (x321 * x453) - k46 * (x111 * x459 + x340 * minv55);
-            let dqdd_dqd56 = -k46
-                * (x347 * x451 + x353 * x452 + x346 * x454 + x345 * minv55);
-            let dqdd_dqd61 = x266 * x457 + k46 * (x275 * minv66) - x282 * x455
-                - x348 * x456 - x281 * x458 - x279 * x459;
-            let dqdd_dqd62 = x299 * x457 + k46 * (x305 * minv66) - x312 * x455
-                - x349 * x456 - x311 * x458 - x309 * x459;
-            let dqdd_dqd63 = x313 * x458 - x314 * x455 - x350 * x456
-                - k36 * (x231 * x459);
-            let dqdd_dqd64 = x351 * x456 + x333 * x458 + x332 * x459
-                + k46 * (x329 * minv66) - x334 * x455 - x324 * x457;
-            let dqdd_dqd65 = x342 * x455 + x341 * x458 - x352 * x456
-                - k36 * (x321 * x457) + k46 * (x111 * minv66 + x340 * x459);
-            let dqdd_dqd66 = -k46
-                * (x347 * x455 + x353 * x456 + x346 * x458 - x345 * x459);
+                    * (k10 * x394 - q3 * (k3 * (s4 * x144) + c4 * x392) - c4 * x398
+                        - s4 * x397) + k45 * (x14 * x207) - x80 * x208 + x79 * x209
+                - k3 * (x57 * x210) - x78 * x211
+                + (k70 * x6 + k15 * (x53 * x76) - k14 * (x69 - x75 + x52 * (x69 + x75)))
+                    * x212;
+            let x422 = q3 * x393 + s4 * x398 - c4 * x397 - k45 * (x6 * x207) + x82 * x208
+                + x81 * x209 - k3 * (x7 * x210) - (k19 * x68 + x73 + x74) * x211
+                + x78 * x212;
+            let x423 = x394 + k3 * (-c5 * x208 - x413 + x412);
+            let x424 = x399 - k45 * (s5 * x207) + k1 * (s5 * x208) + k41 * (x17 * x209)
+                + x81 * x211 - x79 * x212;
+            let x425 = s5 * x209;
+            let x426 = x398 + k1 * x425 - k3 * (c5 * x210) + x82 * x211 + x80 * x212;
+            let x427 = x141 + x425 + x6 * x211 + x14 * x212;
+            let x428 = x176 - x175 * x181;
+            let x429 = x177 - x175 * x182 - x428 * x188;
+            let x430 = x178 - x175 * x183 - x428 * x189 - x429 * x195;
+            let x431 = x179 - x175 * x184 - x428 * x190 - x429 * x196 - x430 * x202;
+            let x432 = x182 - x181 * x188;
+            let x433 = x183 - x181 * x189 - x432 * x195;
+            let x434 = x184 - x181 * x190 - x432 * x196 - x433 * x202;
+            let x435 = x189 - x188 * x195;
+            let x436 = x190 - x188 * x196 - x435 * x202;
+            let x437 = x196 - x195 * x202;
+            let x438 = k76 / pivot2;
+            let x439 = k76 / pivot3;
+            let x440 = k76 / pivot4;
+            let x441 = k76 / pivot5;
+            let minv66 = k76 / pivot6;
+            let minv11 = k76 / pivot1 + x175 * x175 * x438 + x428 * x428 * x439
+                + x429 * x429 * x440 + x430 * x430 * x441 + x431 * x431 * minv66;
+            let x442 = x175 * x438 - x181 * x428 * x439 - x429 * x432 * x440
+                - x430 * x433 * x441 - x431 * x434 * minv66;
+            let minv12 = -x442;
+            let minv22 = x438 + x181 * x181 * x439 + x432 * x432 * x440
+                + x433 * x433 * x441 + x434 * x434 * minv66;
+            let x443 = x428 * x439 - x188 * x429 * x440 - x430 * x435 * x441
+                - x431 * x436 * minv66;
+            let minv13 = -x443;
+            let x444 = x181 * x439 - x188 * x432 * x440 - x433 * x435 * x441
+                - x434 * x436 * minv66;
+            let minv23 = -x444;
+            let minv33 = x439 + x188 * x188 * x440 + x435 * x435 * x441
+                + x436 * x436 * minv66;
+            let x445 = x429 * x440 - x195 * x430 * x441 - x431 * x437 * minv66;
+            let minv14 = -x445;
+            let x446 = x432 * x440 - x195 * x433 * x441 - x434 * x437 * minv66;
+            let minv24 = -x446;
+            let x447 = x188 * x440 - x195 * x435 * x441 - x436 * x437 * minv66;
+            let minv34 = -x447;
+            let minv44 = x440 + x195 * x195 * x441 + x437 * x437 * minv66;
+            let x448 = x430 * x441 - x202 * x431 * minv66;
+            let minv15 = -x448;
+            let x449 = x433 * x441 - x202 * x434 * minv66;
+            let minv25 = -x449;
+            let x450 = x435 * x441 - x202 * x436 * minv66;
+            let minv35 = -x450;
+            let x451 = x195 * x441 - x202 * x437 * minv66;
+            let minv45 = -x451;
+            let minv55 = x441 + x202 * x202 * minv66;
+            let x452 = x431 * minv66;
+            let minv16 = -x452;
+            let x453 = x434 * minv66;
+            let minv26 = -x453;
+            let x454 = x436 * minv66;
+            let minv36 = -x454;
+            let x455 = x437 * minv66;
+            let minv46 = -x455;
+            let x456 = x202 * minv66;
+            let minv56 = -x456;
+            let dqdd_dq12 = x442 * x401 + x443 * x403 - x445 * x404 - x448 * x405
+                - minv11 * x400 - k45 * (x452 * x406);
+            let dqdd_dq13 = x442 * x408 - k25 * (x93 * x443) + x445 * x411
+                - minv11 * x407 + x448 * x414;
+            let dqdd_dq14 = x443 * x417 + x445 * x418 + x448 * x419 - minv11 * x415
+                - x442 * x416 - k45 * (x452 * x420);
+            let dqdd_dq15 = minv11 * x421 + x442 * x422 + x445 * x424 + x448 * x426
+                - k45 * (x452 * x427) + x443 * x423;
+            let dqdd_dq22 = x444 * x403 - minv22 * x401 - x446 * x404 - x449 * x405
+                + x442 * x400 - k45 * (x453 * x406);
+            let dqdd_dq23 = x442 * x407 - k25 * (x93 * x444) + x446 * x411
+                - minv22 * x408 + x449 * x414;
+            let dqdd_dq24 = x442 * x415 + minv22 * x416 + x444 * x417 + x446 * x418
+                + x449 * x419 - k45 * (x453 * x420);
+            let dqdd_dq25 = x446 * x424 + x449 * x426 - x442 * x421 - minv22 * x422
+                - k45 * (x453 * x427) + x444 * x423;
+            let dqdd_dq32 = x444 * x401 - minv33 * x403 - x447 * x404 - x450 * x405
+                + x443 * x400 - k45 * (x454 * x406);
+            let dqdd_dq33 = k25 * (x93 * minv33) + x443 * x407 + x444 * x408
+                + x447 * x411 + x450 * x414;
+            let dqdd_dq34 = x443 * x415 + x447 * x418 + x450 * x419 - x444 * x416
+                - minv33 * x417 - k45 * (x454 * x420);
+            let dqdd_dq35 = x444 * x422 + x447 * x424 + x450 * x426 - x443 * x421
+                - k45 * (x454 * x427) - minv33 * x423;
+            let dqdd_dq42 = x446 * x401 + x447 * x403 + minv44 * x404 - x451 * x405
+                + x445 * x400 - k45 * (x455 * x406);
+            let dqdd_dq43 = x445 * x407 - k25 * (x93 * x447) + x446 * x408
+                - minv44 * x411 + x451 * x414;
+            let dqdd_dq44 = x445 * x415 + x447 * x417 + x451 * x419 - x446 * x416
+                - minv44 * x418 - k45 * (x455 * x420);
+            let dqdd_dq45 = x446 * x422 + x451 * x426 - x445 * x421 - minv44 * x424
+                - k45 * (x455 * x427) + x447 * x423;
+            let dqdd_dq52 = x449 * x401 + x450 * x403 + minv55 * x405 - x451 * x404
+                + x448 * x400 - k45 * (x456 * x406);
+            let dqdd_dq53 = x448 * x407 - k25 * (x93 * x450) + x449 * x408 + x451 * x411
+                - minv55 * x414;
+            let dqdd_dq54 = x448 * x415 + x450 * x417 + x451 * x418 - x449 * x416
+                - minv55 * x419 - k45 * (x456 * x420);
+            let dqdd_dq55 = x449 * x422 + x451 * x424 - x448 * x421 - minv55 * x426
+                - k45 * (x456 * x427) + x450 * x423;
+            let dqdd_dq62 = x453 * x401 + x454 * x403 - x455 * x404 - x456 * x405
+                + x452 * x400 + k45 * (minv66 * x406);
+            let dqdd_dq63 = x452 * x407 - k25 * (x93 * x454) + x453 * x408 + x455 * x411
+                + x456 * x414;
+            let dqdd_dq64 = x452 * x415 + x454 * x417 + x455 * x418 + x456 * x419
+                - x453 * x416 + k45 * (minv66 * x420);
+            let dqdd_dq65 = x453 * x422 + x455 * x424 + x456 * x426 - x452 * x421
+                + k45 * (minv66 * x427) + x454 * x423;
+            let dqdd_dqd11 = x279 * minv11 + x263 * x443 - x345 * x442 - x278 * x445
+                - x276 * x448 - k45 * (x272 * x452);
+            let dqdd_dqd12 = x309 * minv11 + x296 * x443 - x346 * x442 - x308 * x445
+                - x306 * x448 - k45 * (x302 * x452);
+            let dqdd_dqd13 = x311 * minv11 + x310 * x445 - x347 * x442
+                - k19 * (x228 * x448);
+            let dqdd_dqd14 = x331 * minv11 + x348 * x442 + x330 * x445 + x329 * x448
+                - x321 * x443 - k45 * (x326 * x452);
+            let dqdd_dqd15 = x338 * x445 - x339 * minv11 - x349 * x442
+                - k19 * (x318 * x443) + k45 * (x337 * x448 - x108 * x452);
+            let dqdd_dqd16 = k45
+                * (x344 * minv11 + x342 * x448 - x350 * x442 - x343 * x445);
+            let dqdd_dqd21 = x345 * minv22 + x263 * x444 - x279 * x442 - x278 * x446
+                - x276 * x449 - k45 * (x272 * x453);
+            let dqdd_dqd22 = x346 * minv22 + x296 * x444 - x309 * x442 - x308 * x446
+                - x306 * x449 - k45 * (x302 * x453);
+            let dqdd_dqd23 = x347 * minv22 + x310 * x446 - x311 * x442
+                - k19 * (x228 * x449);
+            let dqdd_dqd24 = x330 * x446 + x329 * x449 - x331 * x442 - x348 * minv22
+                - x321 * x444 - k45 * (x326 * x453);
+            let dqdd_dqd25 = x339 * x442 + x349 * minv22 + x338 * x446
+                - k19 * (x318 * x444) + k45 * (x337 * x449 - x108 * x453);
+            let dqdd_dqd26 = -k45
+                * (x344 * x442 + x343 * x446 - x350 * minv22 - x342 * x449);
+            let dqdd_dqd31 = -x279 * x443 - x345 * x444 - x263 * minv33 - x278 * x447
+                - x276 * x450 - k45 * (x272 * x454);
+            let dqdd_dqd32 = -x309 * x443 - x346 * x444 - x296 * minv33 - x308 * x447
+                - x306 * x450 - k45 * (x302 * x454);
+            let dqdd_dqd33 = x310 * x447 - x311 * x443 - x347 * x444
+                - k19 * (x228 * x450);
+            let dqdd_dqd34 = x348 * x444 + x321 * minv33 + x330 * x447 + x329 * x450
+                - x331 * x443 - k45 * (x326 * x454);
+            let dqdd_dqd35 = x339 * x443 + x338 * x447 - x349 * x444
+                + k19 * (x318 * minv33) + k45 * (x337 * x450 - x108 * x454);
+            let dqdd_dqd36 = -k45
+                * (x344 * x443 + x350 * x444 + x343 * x447 - x342 * x450);
+            let dqdd_dqd41 = x263 * x447 + x278 * minv44 - x279 * x445 - x345 * x446
+                - x276 * x451 - k45 * (x272 * x455);
+            let dqdd_dqd42 = x296 * x447 + x308 * minv44 - x309 * x445 - x346 * x446
+                - x306 * x451 - k45 * (x302 * x455);
+            let dqdd_dqd43 = -x311 * x445 - x347 * x446 - x310 * minv44
+                - k19 * (x228 * x451);
+            let dqdd_dqd44 = x348 * x446 + x329 * x451 - x331 * x445 - x321 * x447
+                - x330 * minv44 - k45 * (x326 * x455);
+            let dqdd_dqd45 = x339 * x445 - x349 * x446 - x338 * minv44
+                - k19 * (x318 * x447) + k45 * (x337 * x451 - x108 * x455);
+            let dqdd_dqd46 = -k45
+                * (x344 * x445 + x350 * x446 - x343 * minv44 - x342 * x451);
+            let dqdd_dqd51 = x263 * x450 + x276 * minv55 - x279 * x448 - x345 * x449
+                - x278 * x451 - k45 * (x272 * x456);
+            let dqdd_dqd52 = x296 * x450 + x306 * minv55 - x309 * x448 - x346 * x449
+                - x308 * x451 - k45 * (x302 * x456);
+            let dqdd_dqd53 = x310 * x451 - x311 * x448 - x347 * x449
+                + k19 * (x228 * minv55);
+            let dqdd_dqd54 = x348 * x449 + x330 * x451 - x331 * x448 - x321 * x450
+                - x329 * minv55 - k45 * (x326 * x456);
+            let dqdd_dqd55 = x339 * x448 + x338 * x451 - x349 * x449
+                - k19 * (x318 * x450) - k45 * (x108 * x456 + x337 * minv55);
+            let dqdd_dqd56 = -k45
+                * (x344 * x448 + x350 * x449 + x343 * x451 + x342 * minv55);
+            let dqdd_dqd61 = x263 * x454 + k45 * (x272 * minv66) - x279 * x452
+                - x345 * x453 - x278 * x455 - x276 * x456;
+            let dqdd_dqd62 = x296 * x454 + k45 * (x302 * minv66) - x309 * x452
+                - x346 * x453 - x308 * x455 - x306 * x456;
+            let dqdd_dqd63 = x310 * x455 - x311 * x452 - x347 * x453
+                - k19 * (x228 * x456);
+            let dqdd_dqd64 = x348 * x453 + x330 * x455 + x329 * x456
+                + k45 * (x326 * minv66) - x331 * x452 - x321 * x454;
+            let dqdd_dqd65 = x339 * x452 + x338 * x455 - x349 * x453
+                - k19 * (x318 * x454) + k45 * (x108 * minv66 + x337 * x456);
+            let dqdd_dqd66 = -k45
+                * (x344 * x452 + x350 * x453 + x343 * x455 - x342 * x456);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

@@ -244,24 +244,26 @@ fn function(
 }
 
 /// A compacted graph with its constant factors hoisted, then compacted again, where that
-/// leaves less to compute. Hoisting is tried without and with atoms taking numbers, and with
-/// the two ways of choosing which factor takes a number ([`graph::Taker`]) in both orders,
-/// each chain from the graph as compacted: the way tried first can leave a graph from which
+/// leaves less to compute. Hoisting is tried without and with atoms taking numbers, without
+/// and with sums taking the number most of their uses share, and with the two ways of
+/// choosing which factor takes a number ([`graph::Taker`]) in both orders, each chain from
+/// the graph as compacted: the way tried first can leave a graph from which
 /// the other finds nothing, where alone it would have found more (the paper's 2R's `C`: 7
 /// multiplications, 6 after `First`, 4 after `MostUsed` alone). The first chain is the one
 /// that was tried alone before atoms could take numbers, and a later chain's result is
-/// taken only where it is cheaper still, so no count rises over it.
+/// taken only where it is cheaper still, so no count rises over it. (The chains with sums
+/// taking a shared number come last: their results are kept only where cheaper still.)
 fn cheapest_hoisting(compacted: (graph::Graph, Vec<graph::Id>)) -> (graph::Graph, Vec<graph::Id>) {
     use graph::Taker::{First, MostUsed};
     use graph::{Graph, Id};
     let cost = |g: &(Graph, Vec<Id>)| emit::count_nodes(&g.0, &g.1);
     let mut best: Option<(Graph, Vec<Id>)> = None;
-    for scale_atoms in [false, true] {
+    for (scale_atoms, mixed) in [(false, false), (true, false), (false, true), (true, true)] {
         for order in [[First, MostUsed], [MostUsed, First]] {
             let mut current: Option<(Graph, Vec<Id>)> = None;
             for taker in order {
                 let from = current.as_ref().unwrap_or(&compacted);
-                let (hoisted, ids) = from.0.hoisted(&from.1, taker, scale_atoms);
+                let (hoisted, ids) = from.0.hoisted(&from.1, taker, scale_atoms, mixed);
                 let candidate = hoisted.compact(&ids);
                 if tuning::cheaper(&cost(&candidate), &cost(from)) {
                     current = Some(candidate);

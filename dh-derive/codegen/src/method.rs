@@ -365,7 +365,6 @@ impl Method {
         let christoffel = model.dof <= CHRISTOFFEL_MAX_JOINTS;
         match self {
             Method::GravityTorques => vec![model.gravity_from_potential().into()],
-            Method::MassMatrix => vec![model.mass_matrix_from_torques().into()],
             Method::InverseDynamics if christoffel => {
                 vec![model.inverse_dynamics_assembled().into()]
             }

@@ -9,8 +9,10 @@
 //! sine takes it as one multiplication, `h = k s₂`, which the products sharing `s₂` then
 //! share: the TwoLink's `C` is `q̇₂ h`, `q̇₂ h + q̇₁ h` and `q̇₁ h` (negated), three
 //! multiplications where `k (q̇₂ s₂)`, `k (q̇₂ s₂ + q̇₁ s₂)` and `k (q̇₁ s₂)` took five.
+//! And a sum whose uses scale it by different numbers can take the one most of them share:
+//! `0.2 h` and `0.4 h` become `h'` and `2 h'`.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use super::algebra::is_atom;
 use super::{Graph, Id, Node};
@@ -43,6 +45,30 @@ fn record(uses: &mut HashMap<Id, Uses>, id: Id, scale: f64) {
         Some(_) => Uses::Mixed,
     };
     uses.insert(id, next);
+}
+
+/// [`record`], and the magnitude among every use's.
+fn note(uses: &mut HashMap<Id, Uses>, magnitudes: &mut HashMap<Id, Vec<f64>>, id: Id, scale: f64) {
+    record(uses, id, scale);
+    magnitudes.entry(id).or_default().push(scale);
+}
+
+/// For a node whose uses scale it by different magnitudes: the one to take, that leaves the
+/// most uses without a multiplication, counting each use it gives one (a use by 1); `None`
+/// where no magnitude spares more than it costs.
+fn most_spared(magnitudes: &[f64]) -> Option<f64> {
+    let unscaled = magnitudes.iter().filter(|&&m| m == 1.0).count();
+    let mut best: Option<(usize, f64)> = None;
+    for &m in magnitudes {
+        if m == 1.0 {
+            continue;
+        }
+        let spared = magnitudes.iter().filter(|&&x| x == m).count();
+        if spared > unscaled && best.is_none_or(|(b, _)| spared > b) {
+            best = Some((spared, m));
+        }
+    }
+    best.map(|(_, m)| m)
 }
 
 /// Whether a node can be computed already scaled at no cost: a sum (in its coefficients) or
@@ -83,26 +109,46 @@ impl Graph {
     /// With `scale_atoms`, inputs, sines and the other atoms take numbers too (`h = k s₂`,
     /// one multiplication that the products sharing it no longer make); without, only sums
     /// and products take one. Neither is best for every function; the emitter tries both.
-    pub fn hoisted(&self, outputs: &[Id], taker: Taker, scale_atoms: bool) -> (Graph, Vec<Id>) {
+    ///
+    /// With `mixed`, also a sum whose uses scale it by different magnitudes takes the one
+    /// that spares the most of them ([`most_spared`]), the others then scaling it by their
+    /// ratio to it, where every use is by a sum or a product (`0.2 h` and `0.4 h` become
+    /// `h'` and `2 h'`, one multiplication fewer).
+    pub fn hoisted(
+        &self,
+        outputs: &[Id],
+        taker: Taker,
+        scale_atoms: bool,
+        mixed: bool,
+    ) -> (Graph, Vec<Id>) {
         let nodes = self.reachable(outputs);
         let users = self.users(&nodes);
         let mut uses: HashMap<Id, Uses> = HashMap::new();
+        let mut magnitudes: HashMap<Id, Vec<f64>> = HashMap::new();
+        // Nodes an output or an atom uses as they are: they keep their value.
+        let mut fixed: HashSet<Id> = outputs.iter().copied().collect();
         for &o in outputs {
-            record(&mut uses, o, 1.0);
+            note(&mut uses, &mut magnitudes, o, 1.0);
         }
+
         // Users come after what they use, so walking down the ids sees every use of a node
         // before the node: its factor is known when it is reached.
         let mut factor: HashMap<Id, f64> = HashMap::new();
         for &id in nodes.iter().rev() {
             let k = match (self.node(id), uses.get(&id)) {
                 (node, Some(&Uses::Scaled(k))) if takes(self, node, scale_atoms) => k,
+                (node @ Node::Sum { .. }, Some(Uses::Mixed))
+                    if mixed && !fixed.contains(&id) && takes_freely(self, node) =>
+                {
+                    most_spared(&magnitudes[&id]).unwrap_or(1.0)
+                }
                 _ => 1.0,
             };
             factor.insert(id, k);
             match self.node(id) {
                 Node::Sum { terms, .. } => {
                     for &(t, c) in terms {
-                        record(&mut uses, t, (k * c.get()).abs());
+                        note(&mut uses, &mut magnitudes, t, (k * c.get()).abs());
                     }
                 }
                 Node::Prod(factors) => {
@@ -128,12 +174,18 @@ impl Graph {
                         })
                         .copied();
                     for &f in factors {
-                        record(&mut uses, f, if Some(f) == taker { k } else { 1.0 });
+                        note(
+                            &mut uses,
+                            &mut magnitudes,
+                            f,
+                            if Some(f) == taker { k } else { 1.0 },
+                        );
                     }
                 }
                 _ => {
                     for op in self.operands(id) {
-                        record(&mut uses, op, 1.0);
+                        note(&mut uses, &mut magnitudes, op, 1.0);
+                        fixed.insert(op);
                     }
                 }
             }

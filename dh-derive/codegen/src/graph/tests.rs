@@ -230,6 +230,69 @@ fn the_rate_is_the_partials_times_the_velocities() {
     assert!((fd - values[0]).abs() < 1e-8, "{fd} vs {}", values[0]);
 }
 
+/// The paper's 2R mass-matrix pattern: `h = a c + b s` used as `0.2 h + k`, `0.4 h + k'` and
+/// `0.2 h + z`. No one number scales every use, but with `mixed` the sum takes `0.2` (two
+/// uses spared, none given a multiplication): `h' + k`, `2 h' + k'`, `h' + z`, 3
+/// multiplications where 5 were, the values unchanged. A use as it is (an output, a square root's operand)
+/// keeps `h` whole, and so does a magnitude that would give more uses a multiplication than
+/// it spares (`0.2 h`, `h + 1`, `h + 2`).
+#[test]
+fn a_sum_takes_the_number_most_of_its_uses_share() {
+    use crate::emit::count_nodes;
+    let mut g = Graph::new();
+    let [q, z] = [0, 1].map(|i| g.var(VarKind::Q, i));
+    let (c, s) = (g.cos(q), g.sin(q));
+    let (ac, bs) = (g.scale(0.3, c), g.scale(1.7, s));
+    let h = g.add(ac, bs);
+    let o1 = {
+        let t = g.scale(0.2, h);
+        let k = g.constant(0.7);
+        g.add(t, k)
+    };
+    let o2 = {
+        let t = g.scale(0.4, h);
+        let k = g.constant(0.9);
+        g.add(t, k)
+    };
+    let o3 = {
+        let t = g.scale(0.2, h);
+        g.add(t, z)
+    };
+    let root = g.sqrt(h);
+    let (plus1, plus2) = {
+        let (one, two) = (g.constant(1.0), g.constant(2.0));
+        (g.add(h, one), g.add(h, two))
+    };
+    let cases = [
+        (vec![o1, o2, o3], 5, 3),
+        (vec![o1, o2, o3, h], 5, 5),
+        (vec![o1, o2, o3, root], 5, 5),
+        (vec![o1, plus1, plus2], 3, 3),
+    ];
+    for (outputs, before, after) in cases {
+        let (g, outputs) = g.compact(&outputs);
+        assert_eq!(
+            count_nodes(&g, &outputs).mul,
+            before,
+            "{outputs:?} as compacted"
+        );
+        for taker in [Taker::First, Taker::MostUsed] {
+            for (mixed, want) in [(false, before), (true, after)] {
+                let (h, ids) = g.hoisted(&outputs, taker, false, mixed);
+                let (h, ids) = h.compact(&ids);
+                assert_eq!(count_nodes(&h, &ids).mul, want, "{taker:?}, mixed: {mixed}");
+                for point in [[0.3, 1.2], [1.0, -0.5]] {
+                    let input = |v: Var| point[v.index];
+                    let (a, b) = (g.evaluate(&outputs, &input), h.evaluate(&ids, &input));
+                    for (a, b) in a.iter().zip(&b) {
+                        assert!((a - b).abs() <= 1e-15 * a.abs().max(1.0), "{a} vs {b}");
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// The paper's 2R Coriolis pattern: `h = a c − b s` reaches every output through `k`.
 #[test]
 fn a_number_every_use_shares_is_hoisted() {
@@ -256,7 +319,7 @@ fn a_number_every_use_shares_is_hoisted() {
             (Taker::First, true),
             (Taker::MostUsed, true),
         ] {
-            let (h, ids) = g.hoisted(&outputs, taker, scale_atoms);
+            let (h, ids) = g.hoisted(&outputs, taker, scale_atoms, false);
             let (h, ids) = h.compact(&ids);
             let after = count_nodes(&h, &ids);
             match (hoisted, taker, scale_atoms) {
@@ -308,7 +371,7 @@ fn a_sine_every_product_shares_takes_the_number() {
         // Each product's first factor, a velocity, takes the number: `k q̇₂`, `k q̇₁`.
         (Taker::First, true, 4),
     ] {
-        let (h, ids) = g.hoisted(&outputs, taker, scale_atoms);
+        let (h, ids) = g.hoisted(&outputs, taker, scale_atoms, false);
         let (h, ids) = h.compact(&ids);
         assert_eq!(count_nodes(&h, &ids).mul, mul, "{taker:?} {scale_atoms}");
         // Compacted again, nothing changes: the scaled sine stays a factor.
@@ -343,7 +406,7 @@ fn a_sine_every_product_shares_takes_the_number() {
     let plus = g2.add(ks, v1);
     let (g2, outputs) = g2.compact(&[c11, c21, plus]);
     assert_eq!(count_nodes(&g2, &outputs).mul, 5);
-    let (h, ids) = g2.hoisted(&outputs, Taker::MostUsed, true);
+    let (h, ids) = g2.hoisted(&outputs, Taker::MostUsed, true, false);
     let (h, ids) = h.compact(&ids);
     assert_eq!(count_nodes(&h, &ids).mul, 3);
 }
