@@ -70,7 +70,7 @@ impl Model {
 }
 
 /// `∂f_i/∂x_j` for the joint variables `x` of `kind`, n × n row-major.
-fn jacobian_in(g: &mut Graph, f: &[Id], kind: VarKind) -> Vec<Id> {
+pub(super) fn jacobian_in(g: &mut Graph, f: &[Id], kind: VarKind) -> Vec<Id> {
     let n = f.len();
     let mut out = Vec::with_capacity(n * n);
     for &fi in f {

@@ -15,27 +15,17 @@
 //! against 4, until hoisting a number most uses share gave the composite bodies' M the same 3.)
 
 use super::Model;
+use super::dynamics_derivatives::jacobian_in;
 use super::newton_euler::newton_euler;
-use crate::graph::{Direction, Graph, Id, Var, VarKind};
+use crate::graph::{Id, VarKind};
 
 impl Model {
     /// Christoffel `C(q, q̇)` as `½ ∂τ/∂q̇` of the velocity torques, n × n row-major.
     pub fn coriolis_matrix_from_torques(&mut self) -> Vec<Id> {
         let (qd, zeros) = (self.inputs.qd.clone(), self.zeros());
-        let tau = newton_euler(&mut self.graph, &self.dynamics, &qd, &zeros, [0.0; 3]);
-        jacobian(&mut self.graph, &tau, VarKind::Qd, 0.5)
+        let g = &mut self.graph;
+        let tau = newton_euler(g, &self.dynamics, &qd, &zeros, [0.0; 3]);
+        let jacobian = jacobian_in(g, &tau, VarKind::Qd);
+        jacobian.into_iter().map(|d| g.scale(0.5, d)).collect()
     }
-}
-
-/// `k ∂τ_i/∂x_j` for the joint variables `x` of `kind`, n × n row-major.
-fn jacobian(g: &mut Graph, tau: &[Id], kind: VarKind, k: f64) -> Vec<Id> {
-    let n = tau.len();
-    let mut out = Vec::with_capacity(n * n);
-    for &tau_i in tau {
-        for index in 0..n {
-            let d = g.derivative(tau_i, Direction::Partial(Var { kind, index }));
-            out.push(g.scale(k, d));
-        }
-    }
-    out
 }
