@@ -38,19 +38,24 @@ enum Uses {
     Mixed,
 }
 
-fn record(uses: &mut HashMap<Id, Uses>, id: Id, scale: f64) {
-    let next = match uses.get(&id) {
-        None => Uses::Scaled(scale),
-        Some(Uses::Scaled(k)) if *k == scale => Uses::Scaled(scale),
-        Some(_) => Uses::Mixed,
-    };
-    uses.insert(id, next);
-}
+/// The magnitude each use of each node seen so far scales it by.
+#[derive(Debug, Default)]
+struct Magnitudes(HashMap<Id, Vec<f64>>);
 
-/// [`record`], and the magnitude among every use's.
-fn note(uses: &mut HashMap<Id, Uses>, magnitudes: &mut HashMap<Id, Vec<f64>>, id: Id, scale: f64) {
-    record(uses, id, scale);
-    magnitudes.entry(id).or_default().push(scale);
+impl Magnitudes {
+    fn record(&mut self, id: Id, scale: f64) {
+        self.0.entry(id).or_default().push(scale);
+    }
+
+    /// What the uses of `id` scale it by, if it has any yet.
+    fn uses(&self, id: &Id) -> Option<Uses> {
+        let all = self.0.get(id)?;
+        Some(if all.iter().all(|&m| m == all[0]) {
+            Uses::Scaled(all[0])
+        } else {
+            Uses::Mixed
+        })
+    }
 }
 
 /// For a node whose uses scale it by different magnitudes: the one to take, that leaves the
@@ -123,24 +128,23 @@ impl Graph {
     ) -> (Graph, Vec<Id>) {
         let nodes = self.reachable(outputs);
         let users = self.users(&nodes);
-        let mut uses: HashMap<Id, Uses> = HashMap::new();
-        let mut magnitudes: HashMap<Id, Vec<f64>> = HashMap::new();
+        let mut uses = Magnitudes::default();
         // Nodes an output or an atom uses as they are: they keep their value.
         let mut fixed: HashSet<Id> = outputs.iter().copied().collect();
         for &o in outputs {
-            note(&mut uses, &mut magnitudes, o, 1.0);
+            uses.record(o, 1.0);
         }
 
         // Users come after what they use, so walking down the ids sees every use of a node
         // before the node: its factor is known when it is reached.
         let mut factor: HashMap<Id, f64> = HashMap::new();
         for &id in nodes.iter().rev() {
-            let k = match (self.node(id), uses.get(&id)) {
-                (node, Some(&Uses::Scaled(k))) if takes(self, node, scale_atoms) => k,
+            let k = match (self.node(id), uses.uses(&id)) {
+                (node, Some(Uses::Scaled(k))) if takes(self, node, scale_atoms) => k,
                 (node @ Node::Sum { .. }, Some(Uses::Mixed))
                     if mixed && !fixed.contains(&id) && takes_freely(self, node) =>
                 {
-                    most_spared(&magnitudes[&id]).unwrap_or(1.0)
+                    most_spared(&uses.0[&id]).unwrap_or(1.0)
                 }
                 _ => 1.0,
             };
@@ -148,16 +152,16 @@ impl Graph {
             match self.node(id) {
                 Node::Sum { terms, .. } => {
                     for &(t, c) in terms {
-                        note(&mut uses, &mut magnitudes, t, (k * c.get()).abs());
+                        uses.record(t, (k * c.get()).abs());
                     }
                 }
                 Node::Prod(factors) => {
                     // One factor takes the product's number: one already scaled by it
                     // elsewhere, else as `taker` says.
-                    let free = |f: &&Id| !matches!(uses.get(f), Some(Uses::Mixed));
+                    let free = |f: &&Id| !matches!(uses.uses(f), Some(Uses::Mixed));
                     let taker = factors
                         .iter()
-                        .find(|f| matches!(uses.get(f), Some(Uses::Scaled(s)) if *s == k))
+                        .find(|f| matches!(uses.uses(f), Some(Uses::Scaled(s)) if s == k))
                         .or_else(|| match taker {
                             Taker::First => factors.iter().find(free),
                             Taker::MostUsed => factors
@@ -174,17 +178,12 @@ impl Graph {
                         })
                         .copied();
                     for &f in factors {
-                        note(
-                            &mut uses,
-                            &mut magnitudes,
-                            f,
-                            if Some(f) == taker { k } else { 1.0 },
-                        );
+                        uses.record(f, if Some(f) == taker { k } else { 1.0 });
                     }
                 }
                 _ => {
                     for op in self.operands(id) {
-                        note(&mut uses, &mut magnitudes, op, 1.0);
+                        uses.record(op, 1.0);
                         fixed.insert(op);
                     }
                 }
