@@ -256,28 +256,34 @@ fn function(
 fn cheapest_hoisting(compacted: (graph::Graph, Vec<graph::Id>)) -> (graph::Graph, Vec<graph::Id>) {
     use graph::Taker::{First, MostUsed};
     use graph::{Graph, Id};
+    // Each graph kept with its count, so that no graph is counted twice.
+    type Counted = ((Graph, Vec<Id>), OpCount);
     let cost = |g: &(Graph, Vec<Id>)| emit::count_nodes(&g.0, &g.1);
-    let mut best: Option<(Graph, Vec<Id>)> = None;
+    let compacted_cost = cost(&compacted);
+    let mut best: Option<Counted> = None;
     for (scale_atoms, mixed) in [(false, false), (true, false), (false, true), (true, true)] {
         for order in [[First, MostUsed], [MostUsed, First]] {
-            let mut current: Option<(Graph, Vec<Id>)> = None;
+            let mut current: Option<Counted> = None;
             for taker in order {
-                let from = current.as_ref().unwrap_or(&compacted);
+                let (from, from_cost) = current
+                    .as_ref()
+                    .map_or((&compacted, &compacted_cost), |(g, c)| (g, c));
                 let (hoisted, ids) = from.0.hoisted(&from.1, taker, scale_atoms, mixed);
                 let candidate = hoisted.compact(&ids);
-                if tuning::cheaper(&cost(&candidate), &cost(from)) {
-                    current = Some(candidate);
+                let candidate_cost = cost(&candidate);
+                if tuning::cheaper(&candidate_cost, from_cost) {
+                    current = Some((candidate, candidate_cost));
                 }
             }
             if let Some(current) = current {
-                let so_far = best.as_ref().unwrap_or(&compacted);
-                if tuning::cheaper(&cost(&current), &cost(so_far)) {
+                let so_far = best.as_ref().map_or(&compacted_cost, |(_, c)| c);
+                if tuning::cheaper(&current.1, so_far) {
                     best = Some(current);
                 }
             }
         }
     }
-    best.unwrap_or(compacted)
+    best.map_or(compacted, |(graph, _)| graph)
 }
 
 /// The `spec()` method's body: the validated description, SI units, as a literal.

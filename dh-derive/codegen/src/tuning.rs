@@ -4,7 +4,7 @@
 //! computes, only how the emitted code is arranged; the instruction counts they were tuned on
 //! are those of recent x86-64 cores (Intel's since Golden Cove, AMD's Zen).
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use crate::emit::OpCount;
 use crate::graph::{Graph, Id, Node};

@@ -1,7 +1,7 @@
 //! One method's body: its inputs read, its constants bound, its sines and cosines in one batch,
 //! its shared nodes bound in topological order, its guards checked and its result returned.
 
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -26,10 +26,10 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
     let uses = Uses::count(graph, &nodes, &roots);
     let mut em = Emitter {
         graph,
-        names: HashMap::new(),
-        products: HashSet::new(),
+        names: HashMap::default(),
+        products: HashSet::default(),
         constants: Vec::new(),
-        ready: HashMap::new(),
+        ready: HashMap::default(),
     };
     let mut names = Names::default();
     let reads = read_inputs(&mut em, &nodes, &mut names);
@@ -143,8 +143,8 @@ struct Uses {
 
 impl Uses {
     fn count(graph: &Graph, nodes: &[Id], roots: &[Id]) -> Uses {
-        let mut all: HashMap<Id, usize> = HashMap::new();
-        let mut in_sums: HashMap<Id, usize> = HashMap::new();
+        let mut all: HashMap<Id, usize> = HashMap::default();
+        let mut in_sums: HashMap<Id, usize> = HashMap::default();
         for &id in nodes {
             for op in graph.operands(id) {
                 *all.entry(op).or_default() += 1;
@@ -232,7 +232,7 @@ fn read_inputs(
 /// The names the outputs and the guards are bound under (`m12`, `pivot1`), where they are
 /// computed (not a constant or an input).
 fn wanted_names(function: &Function) -> HashMap<Id, String> {
-    let mut wanted: HashMap<Id, String> = HashMap::new();
+    let mut wanted: HashMap<Id, String> = HashMap::default();
     for (id, name) in function.outputs.iter().zip(&function.output_names) {
         if !name.is_empty() && !matches!(function.graph.node(*id), Node::Const(_) | Node::Var(_)) {
             wanted.entry(*id).or_insert_with(|| name.clone());
@@ -364,7 +364,7 @@ fn batched_arc_tangents(graph: &Graph, nodes: &[Id]) -> (Vec<Id>, Vec<Id>) {
     let turned: Vec<Id> = nodes
         .iter()
         .copied()
-        .filter(|&id| graph.operands(id).iter().any(|op| arcs.contains(op)))
+        .filter(|&id| graph.operands(id).any(|op| arcs.contains(&op)))
         .collect();
     let only_turned = turned.iter().all(|&id| match graph.node(id) {
         Node::HalfTurn(_) => true,
@@ -372,7 +372,7 @@ fn batched_arc_tangents(graph: &Graph, nodes: &[Id]) -> (Vec<Id>, Vec<Id>) {
     });
     let turned_used = nodes
         .iter()
-        .any(|&id| graph.operands(id).iter().any(|op| turned.contains(op)));
+        .any(|&id| graph.operands(id).any(|op| turned.contains(&op)));
     if arcs.len() < 2 || !only_turned || turned_used {
         return (Vec::new(), Vec::new());
     }

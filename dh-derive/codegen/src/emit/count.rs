@@ -1,6 +1,6 @@
 //! Operation counts of a function as emitted.
 
-use std::collections::HashSet;
+use rustc_hash::FxHashSet;
 
 use super::Function;
 use crate::graph::{Graph, Id, Node};
@@ -34,10 +34,14 @@ pub fn count(function: &Function) -> OpCount {
 /// Counts what computing `roots` of `graph` takes, as [`count`] does for a function.
 pub fn count_nodes(graph: &Graph, roots: &[Id]) -> OpCount {
     let mut ops = OpCount::default();
+    let mut angles: FxHashSet<Id> = FxHashSet::default();
     for id in graph.reachable(roots) {
         match graph.node(id) {
             Node::Const(_) | Node::Var(_) => {}
-            Node::Sin(_) | Node::Cos(_) => ops.trig += 1,
+            Node::Sin(a) | Node::Cos(a) => {
+                ops.trig += 1;
+                angles.insert(*a);
+            }
             Node::Sqrt(_) => ops.sqrt += 1,
             Node::Sign(_) => ops.sign += 1,
             Node::Atan2(..) => ops.atan2 += 1,
@@ -51,9 +55,8 @@ pub fn count_nodes(graph: &Graph, roots: &[Id]) -> OpCount {
             }
         }
     }
-    let angles = angles(graph, roots);
-    if angles > 1 {
-        ops.trig = 2 * angles;
+    if angles.len() > 1 {
+        ops.trig = 2 * angles.len();
     }
     ops
 }
@@ -66,7 +69,7 @@ pub fn batches_trig(function: &Function) -> bool {
 
 /// The number of angles whose sine or cosine `roots` use.
 fn angles(graph: &Graph, roots: &[Id]) -> usize {
-    let angles: HashSet<Id> = graph
+    let angles: FxHashSet<Id> = graph
         .reachable(roots)
         .into_iter()
         .filter_map(|id| match graph.node(id) {

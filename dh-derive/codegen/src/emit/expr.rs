@@ -1,7 +1,7 @@
 //! One node as an expression: written inline from its operands, or its binding's name; with
 //! its precedence and whether it is a `Product` (which an addition fuses) or a `Value`.
 
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};

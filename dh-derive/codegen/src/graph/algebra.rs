@@ -121,11 +121,12 @@ impl Graph {
         if k == 0.0 {
             return self.constant(0.0);
         }
-        match self.node(a).clone() {
-            Node::Const(c) => self.constant(k * c.get()),
+        match self.node(a) {
+            &Node::Const(c) => self.constant(k * c.get()),
             // A scaled term stays a scaled term; a longer sum becomes one scaled term.
             Node::Sum { terms, constant } if terms.len() == 1 => {
-                self.make_sum(k * constant.get(), vec![(terms[0].0, k * terms[0].1.get())])
+                let (constant, term) = (constant.get(), (terms[0].0, terms[0].1.get()));
+                self.make_sum(k * constant, vec![(term.0, k * term.1)])
             }
             _ => self.make_sum(0.0, vec![(a, k)]),
         }

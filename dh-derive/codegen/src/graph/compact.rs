@@ -1,8 +1,6 @@
 //! Compaction: a function's nodes copied into a graph of their own, sums used once merged into
 //! their user.
 
-use std::collections::{HashMap, HashSet};
-
 use super::algebra::sum_cost;
 use super::{Graph, Id, Node};
 
@@ -18,51 +16,50 @@ impl Graph {
         let nodes = self.reachable(outputs);
         let mut uses = self.users(&nodes);
         for &o in outputs {
-            *uses.entry(o).or_default() += 1;
+            uses[o.0 as usize] += 1;
         }
         // Scaled atoms that products keep as a factor (hoisting's `h = k s`, shared): kept
         // whole, in products and where a sum adds them as they are.
-        let shared_scaled: HashSet<Id> = nodes
-            .iter()
-            .filter_map(|&id| match self.node(id) {
-                Node::Prod(f) => Some(f),
-                _ => None,
-            })
-            .flatten()
-            .copied()
-            .filter(|&f| self.is_scaled_atom(f))
-            .collect();
-        let mut out = Graph::new();
-        let mut map: HashMap<Id, Id> = HashMap::new();
+        let mut shared_scaled = vec![false; self.nodes.len()];
         for &id in &nodes {
-            let new = match self.node(id).clone() {
+            if let Node::Prod(factors) = self.node(id) {
+                for &f in factors {
+                    if self.is_scaled_atom(f) {
+                        shared_scaled[f.0 as usize] = true;
+                    }
+                }
+            }
+        }
+        let shared_scaled = |x: &Id| shared_scaled[x.0 as usize];
+        let mut out = Graph::new();
+        // Each node's image in `out`, by id.
+        let mut images: Vec<Option<Id>> = vec![None; self.nodes.len()];
+        for &id in &nodes {
+            let map = |x: &Id| images[x.0 as usize].expect("operands come first");
+            let new = match self.node(id) {
                 Node::Const(c) => out.constant(c.get()),
                 Node::Var(v) => out.var(v.kind, v.index),
-                Node::Sin(a) => out.sin(map[&a]),
-                Node::Cos(a) => out.cos(map[&a]),
-                Node::Sqrt(a) => out.sqrt(map[&a]),
-                Node::Sign(a) => out.sign(map[&a]),
-                Node::Atan2(y, x) => out.atan2(map[&y], map[&x]),
-                Node::HalfTurn(a) => out.half_turn(map[&a]),
-                Node::Div(a, b) => out.div(map[&a], map[&b]),
+                Node::Sin(a) => out.sin(map(a)),
+                Node::Cos(a) => out.cos(map(a)),
+                Node::Sqrt(a) => out.sqrt(map(a)),
+                Node::Sign(a) => out.sign(map(a)),
+                Node::Atan2(y, x) => out.atan2(map(y), map(x)),
+                Node::HalfTurn(a) => out.half_turn(map(a)),
+                Node::Div(a, b) => out.div(map(a), map(b)),
                 Node::Prod(f) => {
-                    let kept: Vec<Id> = f
-                        .iter()
-                        .filter(|x| shared_scaled.contains(x))
-                        .map(|x| map[x])
-                        .collect();
-                    let f: Vec<Id> = f.iter().map(|x| map[x]).collect();
+                    let kept: Vec<Id> = f.iter().filter(|x| shared_scaled(x)).map(map).collect();
+                    let f: Vec<Id> = f.iter().map(map).collect();
                     out.product_keeping(&f, |image| kept.contains(&image))
                 }
                 Node::Sum { terms, constant } => {
                     let mut k = constant.get();
                     let mut merged: Vec<(Id, f64)> = Vec::new();
-                    for (t, c) in terms {
-                        if shared_scaled.contains(&t) && c.get().abs() == 1.0 {
-                            merged.push((map[&t], c.get()));
+                    for &(t, c) in terms {
+                        if shared_scaled(&t) && c.get().abs() == 1.0 {
+                            merged.push((map(&t), c.get()));
                             continue;
                         }
-                        let (nt, factor) = out.scaled_term(map[&t]);
+                        let (nt, factor) = out.scaled_term(map(&t));
                         let c = c.get() * factor;
                         let inner = match out.node(nt) {
                             Node::Sum {
@@ -84,7 +81,7 @@ impl Graph {
                             let inner_terms: Vec<(Id, f64)> =
                                 inner.iter().map(|(x, ci)| (*x, ci.get())).collect();
                             let cost_with = sum_cost(k + c * ic, &with);
-                            let merge = if uses.get(&t) == Some(&1) {
+                            let merge = if uses[t.0 as usize] == 1 {
                                 cost_with <= sum_cost(k, &apart) + sum_cost(ic, &inner_terms)
                             } else {
                                 cost_with < sum_cost(k, &apart)
@@ -100,9 +97,12 @@ impl Graph {
                     out.factored_sum(k, merged)
                 }
             };
-            map.insert(id, new);
+            images[id.0 as usize] = Some(new);
         }
-        let outputs = outputs.iter().map(|o| map[o]).collect();
+        let outputs = outputs
+            .iter()
+            .map(|o| images[o.0 as usize].expect("an output is reached"))
+            .collect();
         (out, outputs)
     }
 }

@@ -12,8 +12,6 @@
 //! And a sum whose uses scale it by different numbers can take the one most of them share:
 //! `0.2 h` and `0.4 h` become `h'` and `2 h'`.
 
-use std::collections::{HashMap, HashSet};
-
 use super::algebra::is_atom;
 use super::{Graph, Id, Node};
 
@@ -38,20 +36,31 @@ enum Uses {
     Mixed,
 }
 
-/// The magnitude each use of each node seen so far scales it by.
-#[derive(Debug, Default)]
-struct Magnitudes(HashMap<Id, Vec<f64>>);
+/// The magnitude each use of each node seen so far scales it by, by id.
+#[derive(Debug)]
+struct Magnitudes(Vec<Vec<f64>>);
 
 impl Magnitudes {
+    /// No uses yet, for a graph of `len` nodes.
+    fn new(len: usize) -> Self {
+        Magnitudes(vec![Vec::new(); len])
+    }
+
     fn record(&mut self, id: Id, scale: f64) {
-        self.0.entry(id).or_default().push(scale);
+        self.0[id.0 as usize].push(scale);
+    }
+
+    /// The magnitudes of the uses of `id` seen so far.
+    fn of(&self, id: Id) -> &[f64] {
+        &self.0[id.0 as usize]
     }
 
     /// What the uses of `id` scale it by, if it has any yet.
-    fn uses(&self, id: &Id) -> Option<Uses> {
-        let all = self.0.get(id)?;
-        Some(if all.iter().all(|&m| m == all[0]) {
-            Uses::Scaled(all[0])
+    fn uses(&self, id: Id) -> Option<Uses> {
+        let all = self.of(id);
+        let first = *all.first()?;
+        Some(if all.iter().all(|&m| m == first) {
+            Uses::Scaled(first)
         } else {
             Uses::Mixed
         })
@@ -128,27 +137,29 @@ impl Graph {
     ) -> (Graph, Vec<Id>) {
         let nodes = self.reachable(outputs);
         let users = self.users(&nodes);
-        let mut uses = Magnitudes::default();
+        let mut uses = Magnitudes::new(self.nodes.len());
         // Nodes an output or an atom uses as they are: they keep their value.
-        let mut fixed: HashSet<Id> = outputs.iter().copied().collect();
+        let mut fixed = vec![false; self.nodes.len()];
         for &o in outputs {
             uses.record(o, 1.0);
+            fixed[o.0 as usize] = true;
         }
 
         // Users come after what they use, so walking down the ids sees every use of a node
         // before the node: its factor is known when it is reached.
-        let mut factor: HashMap<Id, f64> = HashMap::new();
+        // Each node's factor, by id; 1 for those not reached.
+        let mut factor = vec![1.0; self.nodes.len()];
         for &id in nodes.iter().rev() {
-            let k = match (self.node(id), uses.uses(&id)) {
+            let k = match (self.node(id), uses.uses(id)) {
                 (node, Some(Uses::Scaled(k))) if takes(self, node, scale_atoms) => k,
                 (node @ Node::Sum { .. }, Some(Uses::Mixed))
-                    if mixed && !fixed.contains(&id) && takes_freely(self, node) =>
+                    if mixed && !fixed[id.0 as usize] && takes_freely(self, node) =>
                 {
-                    most_spared(&uses.0[&id]).unwrap_or(1.0)
+                    most_spared(uses.of(id)).unwrap_or(1.0)
                 }
                 _ => 1.0,
             };
-            factor.insert(id, k);
+            factor[id.0 as usize] = k;
             match self.node(id) {
                 Node::Sum { terms, .. } => {
                     for &(t, c) in terms {
@@ -158,10 +169,10 @@ impl Graph {
                 Node::Prod(factors) => {
                     // One factor takes the product's number: one already scaled by it
                     // elsewhere, else as `taker` says.
-                    let free = |f: &&Id| !matches!(uses.uses(f), Some(Uses::Mixed));
+                    let free = |f: &&Id| !matches!(uses.uses(**f), Some(Uses::Mixed));
                     let taker = factors
                         .iter()
-                        .find(|f| matches!(uses.uses(f), Some(Uses::Scaled(s)) if s == k))
+                        .find(|f| matches!(uses.uses(**f), Some(Uses::Scaled(s)) if s == k))
                         .or_else(|| match taker {
                             Taker::First => factors.iter().find(free),
                             Taker::MostUsed => factors
@@ -171,7 +182,7 @@ impl Graph {
                                 .max_by_key(|f| {
                                     (
                                         takes_freely(self, self.node(**f)),
-                                        users.get(f).copied().unwrap_or(0),
+                                        users[f.0 as usize],
                                         std::cmp::Reverse(**f),
                                     )
                                 }),
@@ -184,35 +195,37 @@ impl Graph {
                 _ => {
                     for op in self.operands(id) {
                         uses.record(op, 1.0);
-                        fixed.insert(op);
+                        fixed[op.0 as usize] = true;
                     }
                 }
             }
         }
         let mut out = Graph::new();
         // Each node's image is its factor times its value.
-        let mut map: HashMap<Id, Id> = HashMap::new();
+        let mut map: Vec<Option<Id>> = vec![None; self.nodes.len()];
+        let image = |map: &[Option<Id>], x: Id| map[x.0 as usize].expect("operands come first");
+        let factor_of = |x: &Id| factor[x.0 as usize];
         for &id in &nodes {
-            let k = factor[&id];
+            let k = factor_of(&id);
             let op = |x: Id| {
-                debug_assert_eq!(factor[&x], 1.0, "an operand used unscaled");
-                map[&x]
+                debug_assert_eq!(factor_of(&x), 1.0, "an operand used unscaled");
+                image(&map, x)
             };
-            let new = match self.node(id).clone() {
+            let new = match self.node(id) {
                 Node::Prod(factors) => {
                     let mut rest = k;
                     let images: Vec<Id> = factors
                         .iter()
                         .map(|f| {
-                            rest /= factor[f];
-                            map[f]
+                            rest /= factor_of(f);
+                            image(&map, *f)
                         })
                         .collect();
                     // An atom's image computed scaled stays a factor, shared.
                     let kept: Vec<Id> = factors
                         .iter()
-                        .filter(|f| factor[f] != 1.0 && is_atom(self.node(**f)))
-                        .map(|f| map[f])
+                        .filter(|f| factor_of(f) != 1.0 && is_atom(self.node(**f)))
+                        .map(|f| image(&map, *f))
                         .collect();
                     let p = out.product_keeping(&images, |image| kept.contains(&image));
                     out.scale(rest, p)
@@ -223,12 +236,12 @@ impl Graph {
                         .map(|&(t, c)| {
                             // An atom computed scaled is added as it is, not unscaled
                             // again: the products that share it compute it anyway.
-                            let (image, inner) = if factor[&t] != 1.0 && is_atom(self.node(t)) {
-                                (map[&t], 1.0)
+                            let (term, inner) = if factor_of(&t) != 1.0 && is_atom(self.node(t)) {
+                                (image(&map, t), 1.0)
                             } else {
-                                out.scaled_term(map[&t])
+                                out.scaled_term(image(&map, t))
                             };
-                            (image, k * c.get() / factor[&t] * inner)
+                            (term, k * c.get() / factor_of(&t) * inner)
                         })
                         .collect();
                     out.factored_sum(k * constant.get(), terms)
@@ -239,13 +252,13 @@ impl Graph {
                 atom => {
                     let plain = match atom {
                         Node::Var(v) => out.var(v.kind, v.index),
-                        Node::Sin(a) => out.sin(op(a)),
-                        Node::Cos(a) => out.cos(op(a)),
-                        Node::Sqrt(a) => out.sqrt(op(a)),
-                        Node::Sign(a) => out.sign(op(a)),
-                        Node::Atan2(y, x) => out.atan2(op(y), op(x)),
-                        Node::HalfTurn(a) => out.half_turn(op(a)),
-                        Node::Div(a, b) => out.div(op(a), op(b)),
+                        Node::Sin(a) => out.sin(op(*a)),
+                        Node::Cos(a) => out.cos(op(*a)),
+                        Node::Sqrt(a) => out.sqrt(op(*a)),
+                        Node::Sign(a) => out.sign(op(*a)),
+                        Node::Atan2(y, x) => out.atan2(op(*y), op(*x)),
+                        Node::HalfTurn(a) => out.half_turn(op(*a)),
+                        Node::Div(a, b) => out.div(op(*a), op(*b)),
                         Node::Const(_) | Node::Sum { .. } | Node::Prod(_) => {
                             unreachable!("matched above")
                         }
@@ -253,9 +266,9 @@ impl Graph {
                     out.scale(k, plain)
                 }
             };
-            map.insert(id, new);
+            map[id.0 as usize] = Some(new);
         }
-        let outputs = outputs.iter().map(|o| map[o]).collect();
+        let outputs = outputs.iter().map(|&o| image(&map, o)).collect();
         (out, outputs)
     }
 }

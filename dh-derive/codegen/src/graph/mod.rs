@@ -9,7 +9,7 @@
 //! another sum is not flattened into it, so a partial sum shared by several expressions is
 //! computed once. Products are flattened (they are cheap and flattening finds more sharing).
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 mod algebra;
 mod compact;
@@ -149,8 +149,8 @@ pub enum Node {
 #[derive(Debug, Default, Clone)]
 pub struct Graph {
     nodes: Vec<Node>,
-    index: HashMap<Node, Id>,
-    derivatives: HashMap<(Id, Direction), Id>,
+    index: FxHashMap<Node, Id>,
+    derivatives: FxHashMap<(Id, Direction), Id>,
 }
 
 impl Graph {
@@ -247,27 +247,51 @@ impl Graph {
             .collect()
     }
 
-    /// How many of `nodes` use each node as an operand.
-    pub fn users(&self, nodes: &[Id]) -> HashMap<Id, usize> {
-        let mut users: HashMap<Id, usize> = HashMap::new();
+    /// How many of `nodes` use each node as an operand, by id (a table as long as the graph).
+    pub fn users(&self, nodes: &[Id]) -> Vec<usize> {
+        let mut users = vec![0; self.nodes.len()];
         for &id in nodes {
             for op in self.operands(id) {
-                *users.entry(op).or_default() += 1;
+                users[op.0 as usize] += 1;
             }
         }
         users
     }
 
-    /// The direct operands of a node.
-    pub fn operands(&self, id: Id) -> Vec<Id> {
+    /// The direct operands of a node, in order.
+    pub fn operands(&self, id: Id) -> Operands<'_> {
         match self.node(id) {
-            Node::Const(_) | Node::Var(_) => vec![],
+            Node::Const(_) | Node::Var(_) => Operands::Fixed([Id(0); 2], 0..0),
             Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) | Node::Sign(a) | Node::HalfTurn(a) => {
-                vec![*a]
+                Operands::Fixed([*a, *a], 0..1)
             }
-            Node::Sum { terms, .. } => terms.iter().map(|t| t.0).collect(),
-            Node::Prod(f) => f.clone(),
-            Node::Div(a, b) | Node::Atan2(a, b) => vec![*a, *b],
+            Node::Sum { terms, .. } => Operands::Terms(terms.iter()),
+            Node::Prod(f) => Operands::Factors(f.iter()),
+            Node::Div(a, b) | Node::Atan2(a, b) => Operands::Fixed([*a, *b], 0..2),
+        }
+    }
+}
+
+/// The direct operands of a node ([`Graph::operands`]), read in place: the walks over a
+/// graph ask for them once per node, and a vector each time was an allocation each.
+#[derive(Debug, Clone)]
+pub enum Operands<'a> {
+    /// One or two operands held here, the range saying which.
+    Fixed([Id; 2], std::ops::Range<usize>),
+    /// A sum's terms.
+    Terms(std::slice::Iter<'a, (Id, Num)>),
+    /// A product's factors.
+    Factors(std::slice::Iter<'a, Id>),
+}
+
+impl Iterator for Operands<'_> {
+    type Item = Id;
+
+    fn next(&mut self) -> Option<Id> {
+        match self {
+            Operands::Fixed(ids, range) => range.next().map(|k| ids[k]),
+            Operands::Terms(terms) => terms.next().map(|t| t.0),
+            Operands::Factors(factors) => factors.next().copied(),
         }
     }
 }

@@ -1,7 +1,7 @@
 //! The emission policies as docs/performance.md states them, with the switches on as
 //! shipped: each rule's edges.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use super::*;
 use crate::graph::VarKind;
@@ -49,15 +49,15 @@ fn products_of_computed_values_that_two_sums_take_are_rounded_once() {
     let s = g.sin(x);
     let with_sine = g.mul(a, s);
     let with_input = g.mul(a, z);
-    let uses = |n: usize| HashMap::from([(computed, n), (with_sine, n), (with_input, n)]);
+    let uses = |n: usize| HashMap::from_iter([(computed, n), (with_sine, n), (with_input, n)]);
     assert!(rounded_once(&g, computed, &uses(2)));
     assert!(rounded_once(&g, computed, &uses(5)));
     assert!(!rounded_once(&g, computed, &uses(1)));
-    assert!(!rounded_once(&g, computed, &HashMap::new()));
+    assert!(!rounded_once(&g, computed, &HashMap::default()));
     assert!(!rounded_once(&g, with_sine, &uses(2)));
     assert!(!rounded_once(&g, with_input, &uses(2)));
     // Not a product.
-    assert!(!rounded_once(&g, a, &HashMap::from([(a, 3)])));
+    assert!(!rounded_once(&g, a, &HashMap::from_iter([(a, 3)])));
 }
 
 /// A sine, a cosine, a square root or a division weighs ten additions or multiplications.
