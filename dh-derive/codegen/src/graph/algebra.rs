@@ -299,15 +299,75 @@ pub(super) fn collect_terms(mut terms: Vec<(Id, f64)>) -> Vec<(Id, f64)> {
     merged
 }
 
-/// What a sum costs as emitted: additions plus multiplications by coefficients other than ±1.
-pub(super) fn sum_cost(constant: f64, terms: &[(Id, f64)]) -> usize {
-    let terms = collect_terms(terms.to_vec());
-    if terms.is_empty() {
-        return 0;
+/// A sum's terms collected as they are added: each term's coefficient, the terms in the order
+/// they first came, and the counts its cost needs. So what adding more terms would cost is
+/// known from those terms alone, where collecting the whole sum again for each question made
+/// compacting a sum of `k` sums `O(k²)`.
+#[derive(Debug, Default)]
+pub(super) struct CollectedSum {
+    coefficients: rustc_hash::FxHashMap<Id, f64>,
+    order: Vec<Id>,
+    /// Terms whose coefficient is not zero.
+    nonzero: usize,
+    /// Of those, the ones whose coefficient is not ±1 (a multiplication each).
+    scaled: usize,
+}
+
+/// Whether a coefficient counts as a term, and as a multiplication.
+fn counts(c: f64) -> (usize, usize) {
+    (
+        usize::from(c != 0.0),
+        usize::from(c != 0.0 && c.abs() != 1.0),
+    )
+}
+
+impl CollectedSum {
+    /// `term`'s coefficient after `c` more of it: added to what it has, in the order added
+    /// (as collecting the terms in that order would add them).
+    fn after(&self, term: Id, c: f64) -> (Option<f64>, f64) {
+        let before = self.coefficients.get(&term).copied();
+        (before, before.map_or(c, |b| b + c))
     }
-    terms.len() - 1
-        + usize::from(constant != 0.0)
-        + terms.iter().filter(|t| t.1.abs() != 1.0).count()
+
+    /// Adds `c` times `term`.
+    pub(super) fn add(&mut self, term: Id, c: f64) {
+        let (before, after) = self.after(term, c);
+        let (was, was_scaled) = counts(before.unwrap_or(0.0));
+        let (is, is_scaled) = counts(after);
+        self.nonzero = self.nonzero + is - was;
+        self.scaled = self.scaled + is_scaled - was_scaled;
+        if before.is_none() {
+            self.order.push(term);
+        }
+        self.coefficients.insert(term, after);
+    }
+
+    /// What the sum would cost as emitted with `constant` and `more` added, each of `more`'s
+    /// terms at most once: additions, and multiplications by coefficients other than ±1.
+    pub(super) fn cost_with(&self, constant: f64, more: &[(Id, f64)]) -> usize {
+        let (mut nonzero, mut scaled) = (self.nonzero, self.scaled);
+        for &(term, c) in more {
+            debug_assert!(more.iter().filter(|m| m.0 == term).count() == 1);
+            let (before, after) = self.after(term, c);
+            let (was, was_scaled) = counts(before.unwrap_or(0.0));
+            let (is, is_scaled) = counts(after);
+            nonzero = nonzero + is - was;
+            scaled = scaled + is_scaled - was_scaled;
+        }
+        if nonzero == 0 {
+            return 0;
+        }
+        nonzero - 1 + usize::from(constant != 0.0) + scaled
+    }
+
+    /// The terms with their coefficients, in the order they first came (zeros included).
+    pub(super) fn into_terms(self) -> Vec<(Id, f64)> {
+        let coefficients = self.coefficients;
+        self.order
+            .into_iter()
+            .map(|t| (t, coefficients[&t]))
+            .collect()
+    }
 }
 
 /// Angles within this of a multiple of π/2 are taken to be exactly that multiple, so that

@@ -1,7 +1,7 @@
 //! Compaction: a function's nodes copied into a graph of their own, sums used once merged into
 //! their user.
 
-use super::algebra::sum_cost;
+use super::algebra::CollectedSum;
 use super::{Graph, Id, Node};
 
 impl Graph {
@@ -53,48 +53,49 @@ impl Graph {
                 }
                 Node::Sum { terms, constant } => {
                     let mut k = constant.get();
-                    let mut merged: Vec<(Id, f64)> = Vec::new();
+                    let mut merged = CollectedSum::default();
                     for &(t, c) in terms {
                         if shared_scaled(&t) && c.get().abs() == 1.0 {
-                            merged.push((map(&t), c.get()));
+                            merged.add(map(&t), c.get());
                             continue;
                         }
                         let (nt, factor) = out.scaled_term(map(&t));
                         let c = c.get() * factor;
-                        let inner = match out.node(nt) {
-                            Node::Sum {
-                                terms: inner,
-                                constant: ic,
-                            } => Some((inner.clone(), ic.get())),
-                            _ => None,
-                        };
                         // Merge a sum into this one when that is no dearer than computing it
                         // apart: spreading c over its terms may cost multiplications,
                         // collecting like terms may save some. A sum used only here is
                         // then not computed at all; one used elsewhere too still is, so it
                         // is merged only where that alone saves work here.
-                        if let Some((inner, ic)) = inner {
-                            let mut with = merged.clone();
-                            with.extend(inner.iter().map(|(x, ci)| (*x, c * ci.get())));
-                            let mut apart = merged.clone();
-                            apart.push((nt, c));
-                            let inner_terms: Vec<(Id, f64)> =
-                                inner.iter().map(|(x, ci)| (*x, ci.get())).collect();
-                            let cost_with = sum_cost(k + c * ic, &with);
+                        if let Node::Sum {
+                            terms: inner,
+                            constant: ic,
+                        } = out.node(nt)
+                        {
+                            let ic = ic.get();
+                            let spread: Vec<(Id, f64)> =
+                                inner.iter().map(|&(x, ci)| (x, c * ci.get())).collect();
+                            let cost_with = merged.cost_with(k + c * ic, &spread);
+                            let cost_apart = merged.cost_with(k, &[(nt, c)]);
+                            // The inner sum as it is: its terms distinct and not zero.
+                            let inner_cost = inner.len() - 1
+                                + usize::from(ic != 0.0)
+                                + inner.iter().filter(|t| t.1.get().abs() != 1.0).count();
                             let merge = if uses[t.0 as usize] == 1 {
-                                cost_with <= sum_cost(k, &apart) + sum_cost(ic, &inner_terms)
+                                cost_with <= cost_apart + inner_cost
                             } else {
-                                cost_with < sum_cost(k, &apart)
+                                cost_with < cost_apart
                             };
                             if merge {
-                                merged = with;
+                                for (x, cx) in spread {
+                                    merged.add(x, cx);
+                                }
                                 k += c * ic;
                                 continue;
                             }
                         }
-                        merged.push((nt, c));
+                        merged.add(nt, c);
                     }
-                    out.factored_sum(k, merged)
+                    out.factored_sum(k, merged.into_terms())
                 }
             };
             images[id.0 as usize] = Some(new);

@@ -513,15 +513,30 @@ fn constant_divisors_and_arc_tangents_fold() {
 /// multiplication per coefficient other than ±1, after like terms are collected.
 #[test]
 fn the_cost_of_a_sum() {
-    use super::algebra::sum_cost;
+    use super::algebra::CollectedSum;
     let mut g = Graph::new();
     let (x, y, z) = three_angles(&mut g);
-    assert_eq!(sum_cost(0.0, &[(x, 1.0), (y, -1.0)]), 1);
-    assert_eq!(sum_cost(2.0, &[(x, 1.0), (y, -1.0)]), 2);
-    assert_eq!(sum_cost(0.0, &[(x, 3.0), (y, 1.0), (z, -0.5)]), 4);
-    assert_eq!(sum_cost(0.0, &[(x, 2.0)]), 1);
-    assert_eq!(sum_cost(1.0, &[(x, 1.0), (x, -1.0)]), 0);
-    assert_eq!(sum_cost(0.0, &[(x, 1.0), (x, 1.0), (y, 1.0)]), 2);
+    let cost = |constant: f64, terms: &[(Id, f64)]| {
+        // Added one at a time, repeats and all, and asked with nothing more.
+        let mut sum = CollectedSum::default();
+        for &(t, c) in terms {
+            sum.add(t, c);
+        }
+        sum.cost_with(constant, &[])
+    };
+    assert_eq!(cost(0.0, &[(x, 1.0), (y, -1.0)]), 1);
+    assert_eq!(cost(2.0, &[(x, 1.0), (y, -1.0)]), 2);
+    assert_eq!(cost(0.0, &[(x, 3.0), (y, 1.0), (z, -0.5)]), 4);
+    assert_eq!(cost(0.0, &[(x, 2.0)]), 1);
+    assert_eq!(cost(1.0, &[(x, 1.0), (x, -1.0)]), 0);
+    assert_eq!(cost(0.0, &[(x, 1.0), (x, 1.0), (y, 1.0)]), 2);
+    // Asked about more terms without adding them: x's 1 + 1 is 2, a multiplication; y
+    // cancels; z is new.
+    let mut sum = CollectedSum::default();
+    sum.add(x, 1.0);
+    sum.add(y, 1.0);
+    assert_eq!(sum.cost_with(0.0, &[(x, 1.0), (y, -1.0), (z, 1.0)]), 2);
+    assert_eq!(sum.cost_with(0.0, &[]), 1);
 }
 
 /// How many values each kind of input has.
