@@ -209,6 +209,28 @@ proptest! {
     }
 }
 
+/// A known defect, kept as a failing case: on an arm with two nearly parallel joint axes the
+/// base parameters' combinations (`K`, a least-squares fit on nearly dependent columns) are
+/// determined only to about 1e-8, and `M(β)` misses the numeric `M` by 2.6e-9 of its largest
+/// entry, over the 1e-9 this check allows. The torques `Y_b β` at the same state agree.
+#[test]
+#[ignore = "known defect: M(β) on nearly parallel axes, 1.3 times over the tolerance"]
+fn nearly_parallel_axes_keep_m_of_the_base_parameters() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data");
+    let spec = RobotSpec::from_toml_file(format!("{dir}/nearly_parallel_axes.toml")).unwrap();
+    let q = [
+        0.0,
+        -0.8973716566244658,
+        -1.7102574637806829,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ];
+    let rest = [0.0; 7];
+    compare(&spec, &q, &rest, &rest).unwrap();
+}
+
 #[test]
 fn a_joint_that_moves_nothing_has_no_forward_dynamics() {
     // Modified DH: link 2's point mass sits on joint 2's axis, so M22 = 0 at every q.
