@@ -289,7 +289,8 @@ fn file_errors_name_the_file() {
             .starts_with("no/such/robot.toml: cannot read the spec file"),
         "{err}"
     );
-    let dir = std::env::temp_dir().join(format!("dh-model-test-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("dh-model-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("bad.toml");
     std::fs::write(&file, BASE.replace("mass = 1.0", "mass = -1.0")).unwrap();

@@ -5,7 +5,8 @@ mod common;
 use common::{dh_verify, robot};
 
 fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("dh-verify-cli-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("dh-verify-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
@@ -75,7 +76,8 @@ fn ops_json_has_every_function_and_the_puma_targets() {
 
 #[test]
 fn paper_writes_the_report_and_the_plots() {
-    let dir = std::env::temp_dir().join(format!("dh-verify-paper-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("dh-verify-paper-{}", std::process::id()));
     let (code, out, err) = dh_verify(&["paper", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("8 of 13 audited claims fail"), "{out}");
@@ -103,7 +105,8 @@ fn help_explains_the_commands() {
 
 #[test]
 fn report_checks_every_bundled_robot_and_exits_0() {
-    let dir = std::env::temp_dir().join(format!("dh-verify-report-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("dh-verify-report-{}", std::process::id()));
     let (code, out, err) = dh_verify(&["report", "--cases", "20", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}{err}");
     for robot in [
@@ -240,7 +243,8 @@ fn urdf(name: &str) -> String {
 
 #[test]
 fn import_writes_a_spec_that_check_passes() {
-    let out = std::env::temp_dir().join(format!("dh-verify-import-{}.toml", std::process::id()));
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("dh-verify-import-{}.toml", std::process::id()));
     let (code, _, err) = dh_verify(&[
         "import",
         &urdf("ur5_robot.urdf"),

@@ -8,7 +8,8 @@ use std::path::PathBuf;
 use common::{dh_verify, robot};
 
 fn dir() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("dh-verify-identify-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("dh-verify-identify-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
