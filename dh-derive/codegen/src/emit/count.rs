@@ -34,14 +34,11 @@ pub fn count(function: &Function) -> OpCount {
 /// Counts what computing `roots` of `graph` takes, as [`count`] does for a function.
 pub fn count_nodes(graph: &Graph, roots: &[Id]) -> OpCount {
     let mut ops = OpCount::default();
-    let mut angles: FxHashSet<Id> = FxHashSet::default();
-    for id in graph.reachable(roots) {
+    let nodes = graph.reachable(roots);
+    for &id in &nodes {
         match graph.node(id) {
             Node::Const(_) | Node::Var(_) => {}
-            Node::Sin(a) | Node::Cos(a) => {
-                ops.trig += 1;
-                angles.insert(*a);
-            }
+            Node::Sin(_) | Node::Cos(_) => ops.trig += 1,
             Node::Sqrt(_) => ops.sqrt += 1,
             Node::Sign(_) => ops.sign += 1,
             Node::Atan2(..) => ops.atan2 += 1,
@@ -55,8 +52,9 @@ pub fn count_nodes(graph: &Graph, roots: &[Id]) -> OpCount {
             }
         }
     }
-    if angles.len() > 1 {
-        ops.trig = 2 * angles.len();
+    let angles = angles_among(graph, &nodes);
+    if angles > 1 {
+        ops.trig = 2 * angles;
     }
     ops
 }
@@ -64,15 +62,15 @@ pub fn count_nodes(graph: &Graph, roots: &[Id]) -> OpCount {
 /// Whether `function` takes its sines and cosines in one batched `sin_cos` call: it has more
 /// than one angle.
 pub fn batches_trig(function: &Function) -> bool {
-    angles(&function.graph, &roots(function)) > 1
+    let graph = &function.graph;
+    angles_among(graph, &graph.reachable(&roots(function))) > 1
 }
 
-/// The number of angles whose sine or cosine `roots` use.
-fn angles(graph: &Graph, roots: &[Id]) -> usize {
-    let angles: FxHashSet<Id> = graph
-        .reachable(roots)
-        .into_iter()
-        .filter_map(|id| match graph.node(id) {
+/// The number of angles whose sine or cosine one of `nodes` is.
+fn angles_among(graph: &Graph, nodes: &[Id]) -> usize {
+    let angles: FxHashSet<Id> = nodes
+        .iter()
+        .filter_map(|&id| match graph.node(id) {
             Node::Sin(a) | Node::Cos(a) => Some(*a),
             _ => None,
         })

@@ -313,12 +313,28 @@ pub(super) struct CollectedSum {
     scaled: usize,
 }
 
-/// Whether a coefficient counts as a term, and as a multiplication.
-fn counts(c: f64) -> (usize, usize) {
-    (
-        usize::from(c != 0.0),
-        usize::from(c != 0.0 && c.abs() != 1.0),
-    )
+/// What a sum of `terms` terms costs as emitted, `scaled` of them by a coefficient other than
+/// ±1: an addition fewer than its terms, one for a constant, a multiplication per scaled term.
+/// Nothing for no terms.
+pub(super) fn sum_cost(terms: usize, constant: f64, scaled: usize) -> usize {
+    if terms == 0 {
+        return 0;
+    }
+    terms - 1 + usize::from(constant != 0.0) + scaled
+}
+
+/// `(terms, scaled)` as counted by [`CollectedSum`] once a term's coefficient goes from
+/// `before` (none: a new term) to `after`.
+fn recounted((terms, scaled): (usize, usize), before: Option<f64>, after: f64) -> (usize, usize) {
+    let counts = |c: f64| {
+        (
+            usize::from(c != 0.0),
+            usize::from(c != 0.0 && c.abs() != 1.0),
+        )
+    };
+    let (was, was_scaled) = counts(before.unwrap_or(0.0));
+    let (is, is_scaled) = counts(after);
+    (terms + is - was, scaled + is_scaled - was_scaled)
 }
 
 impl CollectedSum {
@@ -332,32 +348,22 @@ impl CollectedSum {
     /// Adds `c` times `term`.
     pub(super) fn add(&mut self, term: Id, c: f64) {
         let (before, after) = self.after(term, c);
-        let (was, was_scaled) = counts(before.unwrap_or(0.0));
-        let (is, is_scaled) = counts(after);
-        self.nonzero = self.nonzero + is - was;
-        self.scaled = self.scaled + is_scaled - was_scaled;
+        (self.nonzero, self.scaled) = recounted((self.nonzero, self.scaled), before, after);
         if before.is_none() {
             self.order.push(term);
         }
         self.coefficients.insert(term, after);
     }
 
-    /// What the sum would cost as emitted with `constant` and `more` added, each of `more`'s
-    /// terms at most once: additions, and multiplications by coefficients other than ±1.
+    /// What the sum would cost as emitted ([`sum_cost`]) with `constant` and `more` added,
+    /// each of `more`'s terms at most once (a canonical sum's terms are distinct).
     pub(super) fn cost_with(&self, constant: f64, more: &[(Id, f64)]) -> usize {
-        let (mut nonzero, mut scaled) = (self.nonzero, self.scaled);
+        let mut counts = (self.nonzero, self.scaled);
         for &(term, c) in more {
-            debug_assert!(more.iter().filter(|m| m.0 == term).count() == 1);
             let (before, after) = self.after(term, c);
-            let (was, was_scaled) = counts(before.unwrap_or(0.0));
-            let (is, is_scaled) = counts(after);
-            nonzero = nonzero + is - was;
-            scaled = scaled + is_scaled - was_scaled;
+            counts = recounted(counts, before, after);
         }
-        if nonzero == 0 {
-            return 0;
-        }
-        nonzero - 1 + usize::from(constant != 0.0) + scaled
+        sum_cost(counts.0, constant, counts.1)
     }
 
     /// The terms with their coefficients, in the order they first came (zeros included).

@@ -1,7 +1,7 @@
 //! Compaction: a function's nodes copied into a graph of their own, sums used once merged into
 //! their user.
 
-use super::algebra::CollectedSum;
+use super::algebra::{CollectedSum, sum_cost};
 use super::{Graph, Id, Node};
 
 impl Graph {
@@ -77,9 +77,8 @@ impl Graph {
                             let cost_with = merged.cost_with(k + c * ic, &spread);
                             let cost_apart = merged.cost_with(k, &[(nt, c)]);
                             // The inner sum as it is: its terms distinct and not zero.
-                            let inner_cost = inner.len() - 1
-                                + usize::from(ic != 0.0)
-                                + inner.iter().filter(|t| t.1.get().abs() != 1.0).count();
+                            let scaled = inner.iter().filter(|t| t.1.get().abs() != 1.0);
+                            let inner_cost = sum_cost(inner.len(), ic, scaled.count());
                             let merge = if uses[t.0 as usize] == 1 {
                                 cost_with <= cost_apart + inner_cost
                             } else {
