@@ -209,12 +209,11 @@ proptest! {
     }
 }
 
-/// A known defect, kept as a failing case: on an arm with two nearly parallel joint axes the
-/// base parameters' combinations (`K`, a least-squares fit on nearly dependent columns) are
-/// determined only to about 1e-8, and `M(β)` misses the numeric `M` by 2.6e-9 of its largest
-/// entry, over the 1e-9 this check allows. The torques `Y_b β` at the same state agree.
+/// Two joint axes 0.0009 rad from parallel: the base parameters' combinations `K` then have
+/// true terms of 1e-10 to 1e-9 of their columns' size, which `M(β)` needs to meet `M` to 1e-9.
+/// When they were taken for rounding and dropped, `M(β)` missed by 2.6e-9 (found by the random
+/// robots above, shrunk by proptest).
 #[test]
-#[ignore = "known defect: M(β) on nearly parallel axes, 1.3 times over the tolerance"]
 fn nearly_parallel_axes_keep_m_of_the_base_parameters() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data");
     let spec = RobotSpec::from_toml_file(format!("{dir}/nearly_parallel_axes.toml")).unwrap();

@@ -54,11 +54,15 @@ const AT_REST: f64 = 0.125;
 /// A unit column closer than this to the span of the columns before it is dependent.
 const DEPENDENT: f64 = 1e-8;
 #[cfg(feature = "base-parameters")]
-/// A coefficient of `K` whose term is below this share of its column's size is rounding.
-const NEGLIGIBLE: f64 = 1e-9;
+/// A coefficient of `K` whose term is below this share of its column's size is rounding. The
+/// rounding in `K` is of the order of 1e-15 (at most 1.4e-15 on the bundled robots); true
+/// terms can be far smaller than 1e-9: on two axes 0.0009 rad from parallel, terms of 1e-10 to
+/// 1e-9 carry the tilt, and dropping them put `M(β)` 2.6e-9 away from `M`.
+const NEGLIGIBLE: f64 = 1e-12;
 #[cfg(feature = "base-parameters")]
-/// A coefficient this close to an integer is that integer (`ZZ2`'s coefficient 1 in `ZZR1`).
-const INTEGER: f64 = 1e-10;
+/// A coefficient this close to an integer is that integer (`ZZ2`'s coefficient 1 in `ZZR1`):
+/// rounding leaves such coefficients within 2.3e-15 of it on the bundled robots.
+const INTEGER: f64 = 1e-12;
 
 #[cfg(feature = "base-parameters")]
 /// A small deterministic generator (SplitMix64): the same states in every expansion.
