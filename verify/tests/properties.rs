@@ -76,9 +76,18 @@ fn panda_properties() {
     compiled_properties(Panda);
 }
 
+// The random robots as two tests of half proptest's number of cases each, drawn independently:
+// as many robots as one test would check, on two threads of the test harness instead of one.
 proptest! {
+    #![proptest_config(ProptestConfig::with_cases(ProptestConfig::default().cases.div_ceil(2)))]
     #[test]
     fn random_robot_properties((spec, (q, qd, qdd)) in robot_and_state(1..=8)) {
+        let numeric = NumericModel::new(&spec).unwrap();
+        report(&SymbolicModel::new(&spec).expect("a valid spec"), &numeric, &q, &qd, &qdd)?;
+    }
+
+    #[test]
+    fn more_random_robot_properties((spec, (q, qd, qdd)) in robot_and_state(1..=8)) {
         let numeric = NumericModel::new(&spec).unwrap();
         report(&SymbolicModel::new(&spec).expect("a valid spec"), &numeric, &q, &qd, &qdd)?;
     }

@@ -202,9 +202,18 @@ fn bundled_reference_robots_match_the_numeric_model() {
     }
 }
 
+// The random robots as two tests of half proptest's number of cases each, drawn independently:
+// as many robots as one test would check, on two threads of the test harness instead of one
+// (this test was one core's work for most of this binary's time).
 proptest! {
+    #![proptest_config(ProptestConfig::with_cases(ProptestConfig::default().cases.div_ceil(2)))]
     #[test]
     fn random_robots_match_the_numeric_model((spec, (q, qd, qdd)) in robot_and_state(1..=8)) {
+        compare(&spec, &q, &qd, &qdd).map_err(TestCaseError::fail)?;
+    }
+
+    #[test]
+    fn more_random_robots_match_the_numeric_model((spec, (q, qd, qdd)) in robot_and_state(1..=8)) {
         compare(&spec, &q, &qd, &qdd).map_err(TestCaseError::fail)?;
     }
 }
