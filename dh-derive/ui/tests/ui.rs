@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-/// The folder trybuild builds its test crate in, `<target>/tests/trybuild/dh-derive`, wherever
+/// The folder trybuild builds its test crate in, `<target>/tests/trybuild/dh-derive-ui`, wherever
 /// the target directory is (`CARGO_TARGET_DIR` may point outside the workspace). A test case's
 /// `spec = "data/…"` is relative to that crate's manifest, so the data files go there.
 fn trybuild_crate_dir() -> PathBuf {
