@@ -125,7 +125,8 @@ pub enum IkError {
     /// The target lies beyond the arm's reach, or every start settled at a nonzero error with
     /// no step left that lowers it: most likely out of the workspace.
     #[error(
-        "the target is unreachable: {reason}; the closest found is {position_error:e} m and {orientation_error:e} rad away"
+        "the target is unreachable: {reason}; the closest found is {} away",
+        Distance(*position_error, *orientation_error)
     )]
     Unreachable {
         /// Why it is taken for unreachable.
@@ -137,7 +138,8 @@ pub enum IkError {
     },
     /// The best start settled against joint limits: reachable, maybe, but not within them.
     #[error(
-        "no solution within the joint limits: the closest found ({position_error:e} m, {orientation_error:e} rad away) has joints {joints:?} (1-based) at their limits"
+        "no solution within the joint limits: the closest found ({} away) has joints {joints:?} (1-based) at their limits",
+        Distance(*position_error, *orientation_error)
     )]
     Limits {
         /// The joints at a limit.
@@ -149,7 +151,8 @@ pub enum IkError {
     },
     /// Every start used its iterations while still improving.
     #[error(
-        "no convergence in {iterations} iterations over {starts} starts; the closest found is {position_error:e} m and {orientation_error:e} rad away (raise max_iterations or restarts)"
+        "no convergence in {iterations} iterations over {starts} starts; the closest found is {} away (raise max_iterations or restarts)",
+        Distance(*position_error, *orientation_error)
     )]
     NoConvergence {
         /// Iterations, summed.
@@ -164,6 +167,30 @@ pub enum IkError {
     /// The target has a non-finite number or a rotation that is not one.
     #[error("the target is not a pose: {0}")]
     InvalidTarget(String),
+}
+
+/// An error's distance from the target as a message says it: three significant digits, and
+/// no orientation part where there is none (a position target, or the orientation reached).
+struct Distance(f64, f64);
+
+impl core::fmt::Display for Distance {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        fn short(x: f64) -> String {
+            if x == 0.0 {
+                "0".into()
+            } else if (1e-3..1e4).contains(&x.abs()) {
+                let decimals = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+                format!("{x:.decimals$}")
+            } else {
+                format!("{x:.2e}")
+            }
+        }
+        write!(f, "{} m", short(self.0))?;
+        if self.1 != 0.0 {
+            write!(f, " and {} rad", short(self.1))?;
+        }
+        Ok(())
+    }
 }
 
 /// How one start ended.
@@ -472,4 +499,24 @@ pub fn solve<K: Kinematics<N>, const N: usize>(
             orientation_error,
         },
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Distance;
+
+    #[test]
+    fn distances_read_with_three_significant_digits() {
+        assert_eq!(Distance(1.9127106968827734, 0.0).to_string(), "1.91 m");
+        assert_eq!(
+            Distance(0.0123456, 0.5).to_string(),
+            "0.0123 m and 0.500 rad"
+        );
+        assert_eq!(
+            Distance(1.2224e-12, 3.0e-5).to_string(),
+            "1.22e-12 m and 3.00e-5 rad"
+        );
+        assert_eq!(Distance(0.0, 2.0).to_string(), "0 m and 2.00 rad");
+        assert_eq!(Distance(123.4, 0.0).to_string(), "123 m");
+    }
 }
