@@ -91,6 +91,19 @@ fn bench_robot<const N: usize, const W: usize, R: Robot<N>>(c: &mut Criterion, r
             ));
         })
     });
+    // The same three matrices from three generated functions and a Cholesky factorisation:
+    // what a user could compose today, and a measure of what one monolithic function costs.
+    group.bench_function("composed/forward_dynamics_derivatives", |b| {
+        b.iter(|| {
+            let [q, qd, tau] = pick();
+            let (q, qd, tau) = (black_box(q), black_box(qd), black_box(tau));
+            black_box(&robot.forward_dynamics(q, qd, tau).and_then(|qdd| {
+                let (dq, dqd) = robot.inverse_dynamics_derivatives(q, qd, &qdd);
+                let m_inv = robot.mass_matrix(q).cholesky()?.inverse();
+                Some((-(m_inv * dq), -(m_inv * dqd), m_inv))
+            }));
+        })
+    });
     group.bench_function("dual/inverse_dynamics_2n_passes", |b| {
         b.iter(|| {
             let [q, qd, qdd] = black_box(pick());
