@@ -109,18 +109,23 @@ pub(crate) fn atan2_with<T: RealField + Copy, const K: usize, const F: bool>(
 }
 
 /// [`atan2`] for `f64`: the kernel unless a pair is `(0, 0)` or has an infinity.
+///
+/// The lanes find such a pair as they go, beside the kernel: the kernel's values are then
+/// dropped and every pair goes to the platform. (A test of each pair before the kernel, in
+/// scalar code, cost more than a sixth of a closed form's eight branches.)
 #[inline(always)]
 fn atan2_f64<const K: usize, const F: bool>(ys: [f64; K], xs: [f64; K]) -> [f64; K] {
-    let mut usual = true;
-    for k in 0..K {
-        let larger = xs[k].abs().max(ys[k].abs());
-        // False for a NaN pair too, which the kernel carries through.
-        usual &= !(larger == 0.0 || larger == f64::INFINITY);
-    }
-    if !usual {
+    let (out, unusual) = kernel_lanes::<K, F>(ys, xs);
+    if unusual {
         core::hint::cold_path();
         return core::array::from_fn(|k| ys[k].atan2(xs[k]));
     }
+    out
+}
+
+/// The kernel on every pair, and whether some pair is [`unusual`].
+#[inline(always)]
+fn kernel_lanes<const K: usize, const F: bool>(ys: [f64; K], xs: [f64; K]) -> ([f64; K], bool) {
     #[cfg(target_arch = "x86_64")]
     {
         if F {
@@ -142,8 +147,19 @@ fn atan2_f64<const K: usize, const F: bool>(ys: [f64; K], xs: [f64; K]) -> [f64;
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        core::array::from_fn(|k| kernel(ys[k], xs[k]))
+        let out = core::array::from_fn(|k| kernel(ys[k], xs[k]));
+        let unusual = (0..K).fold(false, |any, k| any | unusual(ys[k], xs[k]));
+        (out, unusual)
     }
+}
+
+/// Whether `atan2(y, x)` is defined by a limit, which the kernel does not take: both zero, or
+/// either infinite. (A NaN is not: the kernel carries it.)
+#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
+#[inline(always)]
+pub(crate) fn unusual(y: f64, x: f64) -> bool {
+    let (ax, ay) = (x.abs(), y.abs());
+    (ax == f64::INFINITY) | (ay == f64::INFINITY) | ((ax == 0.0) & (ay == 0.0))
 }
 
 /// The unfused two-lane kernel, out of line: for a call that asks to fuse on a processor
@@ -151,18 +167,18 @@ fn atan2_f64<const K: usize, const F: bool>(ys: [f64; K], xs: [f64; K]) -> [f64;
 #[cfg(target_arch = "x86_64")]
 #[cold]
 #[inline(never)]
-fn unfused_out_of_line<const K: usize>(ys: [f64; K], xs: [f64; K]) -> [f64; K] {
+fn unfused_out_of_line<const K: usize>(ys: [f64; K], xs: [f64; K]) -> ([f64; K], bool) {
     unfused_sse2(ys, xs)
 }
 
 /// Every pair by the unfused kernel, two at a time in SSE2.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn unfused_sse2<const K: usize>(ys: [f64; K], xs: [f64; K]) -> [f64; K] {
+fn unfused_sse2<const K: usize>(ys: [f64; K], xs: [f64; K]) -> ([f64; K], bool) {
     let mut out = [0.0; K];
     // SAFETY: unfused, the kernel needs only SSE2, part of the x86-64 baseline.
-    unsafe { x86::sse2::atan2_from::<K, false>(&ys, &xs, 0, &mut out) };
-    out
+    let unusual = unsafe { x86::sse2::atan2_from::<K, false>(&ys, &xs, 0, &mut out) };
+    (out, unusual)
 }
 
 /// `a` where `choose`, else `b`, by bit masks, as the lanes select.

@@ -104,6 +104,52 @@ fn limits_go_to_the_platform_and_nan_stays_nan() {
     assert_eq!(got[2], core::f64::consts::FRAC_PI_4);
 }
 
+/// A limit in any place of a batch, in the lanes of four, of two or in the last single one,
+/// sends the whole batch to the platform; a NaN beside a zero or an infinity is no limit
+/// there, and stays NaN.
+#[test]
+fn a_limit_anywhere_in_the_batch_is_found() {
+    let limits = [
+        (0.0, 0.0),
+        (-0.0, -0.0),
+        (1.0, f64::INFINITY),
+        (f64::NEG_INFINITY, 2.0),
+        (f64::INFINITY, f64::NAN),
+    ];
+    for (y, x) in limits {
+        assert!(unusual(y, x), "({y}, {x})");
+        for at in 0..11 {
+            let (mut ys, mut xs) = pairs::<11>(5);
+            (ys[at], xs[at]) = (y, x);
+            #[cfg(target_arch = "x86_64")]
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: AVX2 was detected.
+                let (_, found) = unsafe { x86::avx2::atan2(ys, xs) };
+                assert!(found, "AVX2: ({y}, {x}) at {at}");
+            }
+            let got = atan2(ys, xs);
+            for k in 0..11 {
+                let want = ys[k].atan2(xs[k]);
+                assert!(
+                    got[k].to_bits() == want.to_bits() || got[k].is_nan() && want.is_nan(),
+                    "limit ({y}, {x}) at {at}: pair {k}"
+                );
+            }
+        }
+    }
+    for (y, x) in [
+        (0.0, f64::NAN),
+        (f64::NAN, -0.0),
+        (1e308, 1e308),
+        (5e-324, 0.0),
+    ] {
+        assert!(!unusual(y, x), "({y}, {x})");
+    }
+    let got = atan2([0.0, 0.5, 0.25], [f64::NAN, 0.5, 1.0]);
+    assert!(got[0].is_nan());
+    assert_eq!(got[1], core::f64::consts::FRAC_PI_4);
+}
+
 #[test]
 fn other_scalars_use_their_own() {
     let got = atan2([0.25f32, -1.0], [0.5, -2.0]);
@@ -146,7 +192,8 @@ fn sse2_lanes_give_the_scalar_kernel_bits() {
         let (ys, xs) = pairs::<7>(seed);
         let mut out = [0.0; 7];
         // SAFETY: unfused, SSE2 only: the x86-64 baseline.
-        unsafe { x86::sse2::atan2_from::<7, false>(&ys, &xs, 0, &mut out) };
+        let unusual = unsafe { x86::sse2::atan2_from::<7, false>(&ys, &xs, 0, &mut out) };
+        assert!(!unusual);
         assert_bits(&out, &ys, &xs, false);
     }
 }
@@ -160,11 +207,13 @@ fn avx2_lanes_give_the_scalar_kernel_bits() {
     for seed in 1..200 {
         let (ys, xs) = pairs::<11>(seed);
         // SAFETY: AVX2 was detected above.
-        let got = unsafe { x86::avx2::atan2(ys, xs) };
+        let (got, unusual) = unsafe { x86::avx2::atan2(ys, xs) };
+        assert!(!unusual);
         assert_bits(&got, &ys, &xs, false);
         if std::is_x86_feature_detected!("fma") {
             // SAFETY: AVX2 and FMA were detected.
-            let fused = unsafe { x86::avx2::atan2_fma(ys, xs) };
+            let (fused, unusual) = unsafe { x86::avx2::atan2_fma(ys, xs) };
+            assert!(!unusual);
             assert_bits(&fused, &ys, &xs, true);
         }
     }

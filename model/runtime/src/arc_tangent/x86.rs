@@ -15,6 +15,23 @@ macro_rules! simd_kernel {
             unsafe { or_pd(and_pd(mask, a), andnot_pd(mask, b)) }
         }
 
+        /// The lanes where `(y, x)` is [`super::super::unusual`]: both zero, or either
+        /// infinite.
+        ///
+        /// # Safety
+        /// Needs the module's instruction set.
+        #[inline(always)]
+        unsafe fn unusual(y: V, x: V) -> V {
+            // SAFETY: the caller guarantees the module's instruction set.
+            unsafe {
+                let sign = set1_pd(-0.0);
+                let (ax, ay) = (andnot_pd(sign, x), andnot_pd(sign, y));
+                let (zero, infinity) = (set1_pd(0.0), set1_pd(f64::INFINITY));
+                let infinite = or_pd(eq(ax, infinity), eq(ay, infinity));
+                or_pd(infinite, and_pd(eq(ax, zero), eq(ay, zero)))
+            }
+        }
+
         /// [`super::super::kernel_by`] on every lane of `(y, x)`.
         ///
         /// # Safety
@@ -89,10 +106,10 @@ macro_rules! simd_kernel {
 pub(super) mod sse2 {
     use core::arch::x86_64::{
         __m128d as V, _mm_add_pd as add_pd, _mm_and_pd as and_pd, _mm_andnot_pd as andnot_pd,
-        _mm_cmpge_pd, _mm_cmpgt_pd, _mm_cmplt_pd, _mm_cvtsd_f64, _mm_div_pd as div_pd,
-        _mm_max_pd as max_pd, _mm_min_pd as min_pd, _mm_mul_pd as mul_pd, _mm_or_pd as or_pd,
-        _mm_set_pd, _mm_set1_pd as set1_pd, _mm_sub_pd as sub_pd, _mm_unpackhi_pd,
-        _mm_xor_pd as xor_pd,
+        _mm_cmpeq_pd, _mm_cmpge_pd, _mm_cmpgt_pd, _mm_cmplt_pd, _mm_cvtsd_f64,
+        _mm_div_pd as div_pd, _mm_max_pd as max_pd, _mm_min_pd as min_pd, _mm_movemask_pd,
+        _mm_mul_pd as mul_pd, _mm_or_pd as or_pd, _mm_set_pd, _mm_set1_pd as set1_pd,
+        _mm_setzero_pd, _mm_sub_pd as sub_pd, _mm_unpackhi_pd, _mm_xor_pd as xor_pd,
     };
 
     use crate::lanes::sse2::madd;
@@ -117,6 +134,16 @@ pub(super) mod sse2 {
         unsafe { _mm_cmpge_pd(a, b) }
     }
 
+    /// The lanes where `a == b`.
+    ///
+    /// # Safety
+    /// SSE2, part of the x86-64 baseline.
+    #[inline(always)]
+    unsafe fn eq(a: V, b: V) -> V {
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe { _mm_cmpeq_pd(a, b) }
+    }
+
     /// The lanes where `a < b`.
     ///
     /// # Safety
@@ -130,7 +157,7 @@ pub(super) mod sse2 {
     simd_kernel!();
 
     /// Pairs `from..K`, two at a time, the second lane `(0, 1)` when one is left; fused
-    /// where `F`.
+    /// where `F`. Whether one of them is unusual.
     ///
     /// # Safety
     /// With `F`, the processor must have FMA. (SSE2 is part of the x86-64 baseline.)
@@ -140,7 +167,9 @@ pub(super) mod sse2 {
         xs: &[f64; K],
         from: usize,
         out: &mut [f64; K],
-    ) {
+    ) -> bool {
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        let mut flagged = unsafe { _mm_setzero_pd() };
         let mut i = from;
         while i < K {
             let (y1, x1) = if i + 1 < K {
@@ -151,7 +180,9 @@ pub(super) mod sse2 {
             // SAFETY: SSE2 is part of the x86-64 baseline, FMA is the caller's guarantee; the
             // intrinsics touch no memory.
             unsafe {
-                let v = kernel::<F>(_mm_set_pd(y1, ys[i]), _mm_set_pd(x1, xs[i]));
+                let (y, x) = (_mm_set_pd(y1, ys[i]), _mm_set_pd(x1, xs[i]));
+                flagged = or_pd(flagged, unusual(y, x));
+                let v = kernel::<F>(y, x);
                 out[i] = _mm_cvtsd_f64(v);
                 if i + 1 < K {
                     out[i + 1] = _mm_cvtsd_f64(_mm_unpackhi_pd(v, v));
@@ -159,6 +190,8 @@ pub(super) mod sse2 {
             }
             i += 2;
         }
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe { _mm_movemask_pd(flagged) != 0 }
     }
 }
 
@@ -168,11 +201,12 @@ pub(super) mod sse2 {
 #[cfg_attr(not(target_feature = "avx2"), allow(dead_code))]
 pub(super) mod avx2 {
     use core::arch::x86_64::{
-        __m256d as V, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _mm256_add_pd as add_pd,
+        __m256d as V, _CMP_EQ_OQ, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _mm256_add_pd as add_pd,
         _mm256_and_pd as and_pd, _mm256_andnot_pd as andnot_pd, _mm256_cmp_pd,
         _mm256_div_pd as div_pd, _mm256_max_pd as max_pd, _mm256_min_pd as min_pd,
-        _mm256_mul_pd as mul_pd, _mm256_or_pd as or_pd, _mm256_set_pd, _mm256_set1_pd as set1_pd,
-        _mm256_storeu_pd, _mm256_sub_pd as sub_pd, _mm256_xor_pd as xor_pd,
+        _mm256_movemask_pd, _mm256_mul_pd as mul_pd, _mm256_or_pd as or_pd, _mm256_set_pd,
+        _mm256_set1_pd as set1_pd, _mm256_setzero_pd, _mm256_storeu_pd, _mm256_sub_pd as sub_pd,
+        _mm256_xor_pd as xor_pd,
     };
 
     use crate::lanes::avx2::madd;
@@ -207,9 +241,20 @@ pub(super) mod avx2 {
         unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(a, b) }
     }
 
+    /// The lanes where `a == b`.
+    ///
+    /// # Safety
+    /// Needs AVX2.
+    #[inline(always)]
+    unsafe fn eq(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX2.
+        unsafe { _mm256_cmp_pd::<_CMP_EQ_OQ>(a, b) }
+    }
+
     simd_kernel!();
 
     /// Every pair: four at a time while more than two are left, the rest in SSE2; unfused.
+    /// Whether one of them is unusual.
     ///
     /// # Safety
     /// The processor must have AVX2.
@@ -219,7 +264,7 @@ pub(super) mod avx2 {
     pub(in crate::arc_tangent) unsafe fn atan2<const K: usize>(
         ys: [f64; K],
         xs: [f64; K],
-    ) -> [f64; K] {
+    ) -> ([f64; K], bool) {
         // SAFETY: the caller guarantees AVX2.
         unsafe { blocks::<K, false>(ys, xs) }
     }
@@ -233,7 +278,7 @@ pub(super) mod avx2 {
     pub(in crate::arc_tangent) unsafe fn atan2_fma<const K: usize>(
         ys: [f64; K],
         xs: [f64; K],
-    ) -> [f64; K] {
+    ) -> ([f64; K], bool) {
         // SAFETY: the caller guarantees AVX2 and FMA.
         unsafe { blocks::<K, true>(ys, xs) }
     }
@@ -241,8 +286,13 @@ pub(super) mod avx2 {
     /// # Safety
     /// The processor must have AVX2, and FMA where `F`.
     #[inline(always)]
-    unsafe fn blocks<const K: usize, const F: bool>(ys: [f64; K], xs: [f64; K]) -> [f64; K] {
+    unsafe fn blocks<const K: usize, const F: bool>(
+        ys: [f64; K],
+        xs: [f64; K],
+    ) -> ([f64; K], bool) {
         let mut out = [0.0; K];
+        // SAFETY: the caller guarantees AVX2.
+        let mut flagged = unsafe { _mm256_setzero_pd() };
         let mut i = 0;
         // Lanes past the end take (0, 1).
         let at = |v: &[f64; K], j: usize, pad: f64| if j < K { v[j] } else { pad };
@@ -252,10 +302,10 @@ pub(super) mod avx2 {
             // values, not loaded from a freshly written array (whose four stores a load of
             // all four cannot take from the store buffer: a stall of some ten cycles).
             let r = unsafe {
-                kernel::<F>(
-                    _mm256_set_pd(at(&ys, i + 3, 0.0), at(&ys, i + 2, 0.0), ys[i + 1], ys[i]),
-                    _mm256_set_pd(at(&xs, i + 3, 1.0), at(&xs, i + 2, 1.0), xs[i + 1], xs[i]),
-                )
+                let y = _mm256_set_pd(at(&ys, i + 3, 0.0), at(&ys, i + 2, 0.0), ys[i + 1], ys[i]);
+                let x = _mm256_set_pd(at(&xs, i + 3, 1.0), at(&xs, i + 2, 1.0), xs[i + 1], xs[i]);
+                flagged = or_pd(flagged, unusual(y, x));
+                kernel::<F>(y, x)
             };
             let mut v = [0.0; 4];
             // SAFETY: a store to a four-element local array.
@@ -264,7 +314,9 @@ pub(super) mod avx2 {
             i += 4;
         }
         // SAFETY: as above.
-        unsafe { super::sse2::atan2_from::<K, F>(&ys, &xs, i, &mut out) };
-        out
+        let rest = unsafe { super::sse2::atan2_from::<K, F>(&ys, &xs, i, &mut out) };
+        // SAFETY: the caller guarantees AVX2.
+        let unusual = unsafe { _mm256_movemask_pd(flagged) != 0 } || rest;
+        (out, unusual)
     }
 }
