@@ -6816,7 +6816,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
     const STRUCTURE: &'static str = "spherical wrist: axes 2 and 3 parallel, axes 4, 5 and 6 through one point";
-    /// Straight-line code: 114 additions, 227 multiplications, 5 divisions, 11 square roots, 0 sines and cosines, 22 arc tangents.
+    /// Straight-line code: 92 additions, 170 multiplications, 5 divisions, 10 square roots, 0 sines and cosines, 20 arc tangents.
     #[inline]
     fn closed_form_ik<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6843,177 +6843,163 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let pose24: Value<Real, F> = Value(pose[13]);
             let pose34: Value<Real, F> = Value(pose[14]);
             let k0: Value<Real, F> = Value::constant(28.70189954322772);
-            let k1: Value<Real, F> = Value::constant(0.022515002499999996);
-            let k2: Value<Real, F> = Value::constant(1.0);
-            let k3: Value<Real, F> = Value::constant(0.15005);
-            let k4: Value<Real, F> = Value::constant(0.0);
-            let k5: Value<Real, F> = Value::constant(0.6718299999999999);
-            let k6: Value<Real, F> = Value::constant(0.5);
-            let k7: Value<Real, F> = Value::constant(0.19791478625);
-            let k8: Value<Real, F> = Value::constant(0.034840899589029195);
-            let k9: Value<Real, F> = Value::constant(0.09322562);
-            let k10: Value<Real, F> = Value::constant(0.03690145731064745);
-            let k11: Value<Real, F> = Value::constant(0.004382769999999997);
-            let k12: Value<Real, F> = Value::constant(0.0017348299754658238);
-            let k13: Value<Real, F> = Value::constant(0.18645124);
-            let k14: Value<Real, F> = Value::constant(0.008765539999999994);
-            let k15: Value<Real, F> = Value::constant(12.39348022276573);
-            let k16: Value<Real, F> = Value::constant(0.5826485607275224);
-            let k17: Value<Real, F> = Value::constant(0.4318);
-            let k18: Value<Real, F> = Value::constant(823.7990373895357);
+            let k1: Value<Real, F> = Value::constant(0.6718299999999999);
+            let k2: Value<Real, F> = Value::constant(0.022515002499999996);
+            let k3: Value<Real, F> = Value::constant(1.0);
+            let k4: Value<Real, F> = Value::constant(0.15005);
+            let k5: Value<Real, F> = Value::constant(0.5);
+            let k6: Value<Real, F> = Value::constant(0.19791478625);
+            let k7: Value<Real, F> = Value::constant(0.034840899589029195);
+            let k8: Value<Real, F> = Value::constant(0.09322562);
+            let k9: Value<Real, F> = Value::constant(0.03690145731064745);
+            let k10: Value<Real, F> = Value::constant(0.004382769999999997);
+            let k11: Value<Real, F> = Value::constant(0.0017348299754658238);
+            let k12: Value<Real, F> = Value::constant(0.18645124);
+            let k13: Value<Real, F> = Value::constant(0.008765539999999994);
+            let k14: Value<Real, F> = Value::constant(12.39348022276573);
+            let k15: Value<Real, F> = Value::constant(0.5826485607275224);
+            let k16: Value<Real, F> = Value::constant(0.4318);
+            let k17: Value<Real, F> = Value::constant(823.7990373895357);
             let x1 = k0 * pose11;
             let x2 = k0 * pose12;
             let x3 = k0 * pose21;
             let x4 = k0 * pose22;
             let x5 = k0 * pose31;
             let x6 = k0 * pose32;
-            let x7 = pose24 * pose24 + pose14 * pose14;
-            let x8 = (x7 - k1).sqrt();
-            let x9 = pose14 * x8;
-            let x10 = pose24 * x8;
-            let x11 = k2 / x7;
-            let x12 = x11 * (k3 * pose24 - x9);
-            let x13 = x11 * (k3 * pose14 + x10);
-            let x14 = x11 * (k3 * pose24 + x9);
-            let x15 = x11 * (k3 * pose14 - x10);
-            let x16 = pose14 * x12 - pose24 * x13;
-            let x17 = pose24 * x12 + pose14 * x13;
-            let x18 = k4 + k5 - pose34;
-            let x19 = (x18 * x18).value();
-            let x20 = x19 + x16 * x16 + x17 * x17;
-            let x21 = k6 * x20 - k7;
-            let x22 = (-x21 * x21 + k8).sqrt();
-            let x23 = k9 * x20 - k10;
-            let x24 = k11 * x20 - k12 + k13 * x22;
-            let x25 = k14 * x22 - x23;
-            let x26 = k11 * x20 - k12 - k13 * x22;
-            let x27 = x23 + k14 * x22;
-            let x28 = k15 * x24 + k16 * x25;
-            let x29 = k16 * x24 + k17 - k15 * x25;
-            let x30 = x18 * x28 + x16 * x29;
-            let x31 = x16 * x28 - x18 * x29;
-            let x32 = k2 / (x30 * x30 + x31 * x31).sqrt();
-            let x33 = x30 * x32;
-            let x34 = x31 * x32;
-            let x35 = pose13 * x12 - pose23 * x13;
-            let x36 = pose23 * x12 + pose13 * x13;
-            let x37 = x35 * x33 + pose33 * x34;
-            let x38 = pose33 * x33 - x35 * x34;
-            let x39 = x24 * x37 - x25 * x38;
-            let x40 = x25 * x33 - x24 * x34;
-            let x41 = x24 * x33 + x25 * x34;
-            let x42 = x12 * x40;
-            let x43 = x13 * x40;
-            let x44 = (x36 * x36).value();
-            let x45 = (x44 + k18 * (x39 * x39)).sqrt();
-            let x46 = k15 * x26 - k16 * x27;
-            let x47 = k16 * x26 + k17 + k15 * x27;
-            let x48 = x18 * x46 + x16 * x47;
-            let x49 = x16 * x46 - x18 * x47;
-            let x50 = k2 / (x48 * x48 + x49 * x49).sqrt();
-            let x51 = x48 * x50;
-            let x52 = x49 * x50;
-            let x53 = x35 * x51 + pose33 * x52;
-            let x54 = pose33 * x51 - x35 * x52;
-            let x55 = x26 * x53 + x27 * x54;
-            let x56 = x27 * x51 + x26 * x52;
-            let x57 = x26 * x51 - x27 * x52;
-            let x58 = x12 * x56;
-            let x59 = x13 * x56;
-            let x60 = (x44 + k18 * (x55 * x55)).sqrt();
-            let x61 = pose14 * x14 - pose24 * x15;
-            let x62 = pose24 * x14 + pose14 * x15;
-            let x63 = x19 + x61 * x61 + x62 * x62;
-            let x64 = k6 * x63 - k7;
-            let x65 = (-x64 * x64 + k8).sqrt();
-            let x66 = k9 * x63 - k10;
-            let x67 = k11 * x63 - k12 + k13 * x65;
-            let x68 = k14 * x65 - x66;
-            let x69 = k11 * x63 - k12 - k13 * x65;
-            let x70 = x66 + k14 * x65;
-            let x71 = k15 * x67 + k16 * x68;
-            let x72 = k16 * x67 + k17 - k15 * x68;
-            let x73 = x18 * x71 + x61 * x72;
-            let x74 = x61 * x71 - x18 * x72;
-            let x75 = k2 / (x73 * x73 + x74 * x74).sqrt();
-            let x76 = x73 * x75;
-            let x77 = x74 * x75;
-            let x78 = pose13 * x14 - pose23 * x15;
-            let x79 = pose23 * x14 + pose13 * x15;
-            let x80 = x78 * x76 + pose33 * x77;
-            let x81 = pose33 * x76 - x78 * x77;
-            let x82 = x67 * x80 - x68 * x81;
-            let x83 = x68 * x76 - x67 * x77;
-            let x84 = x67 * x76 + x68 * x77;
-            let x85 = x14 * x83;
-            let x86 = x15 * x83;
-            let x87 = (x79 * x79).value();
-            let x88 = (x87 + k18 * (x82 * x82)).sqrt();
-            let x89 = k15 * x69 - k16 * x70;
-            let x90 = k16 * x69 + k17 + k15 * x70;
-            let x91 = x18 * x89 + x61 * x90;
-            let x92 = x61 * x89 - x18 * x90;
-            let x93 = k2 / (x91 * x91 + x92 * x92).sqrt();
-            let x94 = x91 * x93;
-            let x95 = x92 * x93;
-            let x96 = x78 * x94 + pose33 * x95;
-            let x97 = pose33 * x94 - x78 * x95;
-            let x98 = x69 * x96 + x70 * x97;
-            let x99 = x70 * x94 + x69 * x95;
-            let x100 = x69 * x94 - x70 * x95;
-            let x101 = x14 * x99;
-            let x102 = x15 * x99;
-            let x103 = (x87 + k18 * (x98 * x98)).sqrt();
+            let x7 = pose34 - k1;
+            let x8 = pose24 * pose24;
+            let x9 = pose14 * pose14;
+            let x10 = x8 + x9;
+            let x11 = (x10 - k2).sqrt();
+            let x12 = pose14 * x11;
+            let x13 = pose24 * x11;
+            let x14 = k3 / x10;
+            let x15 = x14 * (k4 * pose24 - x12);
+            let x16 = x14 * (k4 * pose14 + x13);
+            let x17 = x14 * (k4 * pose24 + x12);
+            let x18 = x14 * (k4 * pose14 - x13);
+            let x19 = x8 + x9 + x7 * x7;
+            let x20 = k5 * x19 - k6;
+            let x21 = (-x20 * x20 + k7).sqrt();
+            let x22 = k8 * x19 - k9;
+            let x23 = k10 * x19 - k11 + k12 * x21;
+            let x24 = k13 * x21 - x22;
+            let x25 = k10 * x19 - k11 - k12 * x21;
+            let x26 = x22 + k13 * x21;
+            let x27 = k14 * x23 + k15 * x24;
+            let x28 = k15 * x23 + k16 - k14 * x24;
+            let x29 = (x11 * x28).value();
+            let x30 = (x7 * x27).value();
+            let x31 = x30 + x29;
+            let x32 = (x11 * x27).value();
+            let x33 = (x7 * x28).value();
+            let x34 = x32 - x33;
+            let x35 = k3 / (x31 * x31 + x34 * x34).sqrt();
+            let x36 = x31 * x35;
+            let x37 = x34 * x35;
+            let x38 = pose13 * x15 - pose23 * x16;
+            let x39 = pose23 * x15 + pose13 * x16;
+            let x40 = -x39;
+            let x41 = x38 * x36 + pose33 * x37;
+            let x42 = pose33 * x36 - x38 * x37;
+            let x43 = x23 * x41 - x24 * x42;
+            let x44 = x24 * x36 - x23 * x37;
+            let x45 = x23 * x36 + x24 * x37;
+            let x46 = x15 * x44;
+            let x47 = x16 * x44;
+            let x48 = (x39 * x39).value();
+            let x49 = k14 * x25 - k15 * x26;
+            let x50 = k15 * x25 + k16 + k14 * x26;
+            let x51 = (x11 * x50).value();
+            let x52 = (x7 * x49).value();
+            let x53 = x52 + x51;
+            let x54 = (x11 * x49).value();
+            let x55 = (x7 * x50).value();
+            let x56 = x54 - x55;
+            let x57 = k3 / (x53 * x53 + x56 * x56).sqrt();
+            let x58 = x53 * x57;
+            let x59 = x56 * x57;
+            let x60 = x38 * x58 + pose33 * x59;
+            let x61 = pose33 * x58 - x38 * x59;
+            let x62 = x25 * x60 + x26 * x61;
+            let x63 = x26 * x58 + x25 * x59;
+            let x64 = x25 * x58 - x26 * x59;
+            let x65 = x15 * x63;
+            let x66 = x16 * x63;
+            let x67 = x29 - x30;
+            let x68 = x32 + x33;
+            let x69 = k3 / (x67 * x67 + x68 * x68).sqrt();
+            let x70 = x67 * x69;
+            let x71 = x68 * x69;
+            let x72 = pose13 * x17 - pose23 * x18;
+            let x73 = pose23 * x17 + pose13 * x18;
+            let x74 = -x73;
+            let x75 = x72 * x70 + pose33 * x71;
+            let x76 = pose33 * x70 - x72 * x71;
+            let x77 = x23 * x75 - x24 * x76;
+            let x78 = x24 * x70 - x23 * x71;
+            let x79 = x23 * x70 + x24 * x71;
+            let x80 = x17 * x78;
+            let x81 = x18 * x78;
+            let x82 = (x73 * x73).value();
+            let x83 = x51 - x52;
+            let x84 = x54 + x55;
+            let x85 = k3 / (x83 * x83 + x84 * x84).sqrt();
+            let x86 = x83 * x85;
+            let x87 = x84 * x85;
+            let x88 = x72 * x86 + pose33 * x87;
+            let x89 = pose33 * x86 - x72 * x87;
+            let x90 = x25 * x88 + x26 * x89;
+            let x91 = x26 * x86 + x25 * x87;
+            let x92 = x25 * x86 - x26 * x87;
+            let x93 = x17 * x91;
+            let x94 = x18 * x91;
             let [atan1, atan2, atan3, atan4, atan5, atan6, atan7, atan8, atan9, atan10,
             atan11, atan12, atan13, atan14, atan15, atan16, atan17, atan18, atan19,
-            atan20, atan21, atan22] = ::dh_model::__private::atan2(
+            atan20] = ::dh_model::__private::atan2(
                 [
-                    x13.value(),
-                    (k0 * x25).value(),
-                    x31,
-                    -x45,
-                    (-x36 * x45).value(),
-                    (-(x6 * x41 + x2 * x42 - x4 * x43) * x45).value(),
-                    (-k0 * x27).value(),
-                    x49,
-                    -x60,
-                    (-x36 * x60).value(),
-                    ((x2 * x58 - x6 * x57 - x4 * x59) * x60).value(),
-                    x15.value(),
-                    (k0 * x68).value(),
+                    x16.value(),
+                    (k0 * x24).value(),
+                    -x34,
+                    -(x48 + k17 * (x43 * x43)).sqrt(),
+                    x40,
+                    x6 * x45 + x2 * x46 - x4 * x47,
+                    (-k0 * x26).value(),
+                    -x56,
+                    -(x48 + k17 * (x62 * x62)).sqrt(),
+                    x40,
+                    x6 * x64 + x4 * x66 - x2 * x65,
+                    x18.value(),
+                    x68,
+                    -(x82 + k17 * (x77 * x77)).sqrt(),
                     x74,
-                    -x88,
-                    (-x79 * x88).value(),
-                    (-(x6 * x84 + x2 * x85 - x4 * x86) * x88).value(),
-                    (-k0 * x70).value(),
-                    x92,
-                    -x103,
-                    (-x79 * x103).value(),
-                    ((x2 * x101 - x6 * x100 - x4 * x102) * x103).value(),
+                    x4 * x81 - x6 * x79 - x2 * x80,
+                    x84,
+                    -(x82 + k17 * (x90 * x90)).sqrt(),
+                    x74,
+                    x2 * x93 - x6 * x92 - x4 * x94,
                 ],
                 [
-                    (-x12).value(),
-                    (k0 * x24).value(),
-                    -x30,
-                    (-k0 * (x24 * x38 + x25 * x37)).value(),
-                    (k0 * (x39 * x45)).value(),
-                    ((x5 * x41 + x1 * x42 - x3 * x43) * x45).value(),
-                    (k0 * x26).value(),
-                    -x48,
-                    (-k0 * (x26 * x54 - x27 * x53)).value(),
-                    (k0 * (x55 * x60)).value(),
-                    (-(x1 * x58 - x5 * x57 - x3 * x59) * x60).value(),
-                    (-x14).value(),
-                    (k0 * x67).value(),
-                    -x73,
-                    (-k0 * (x67 * x81 + x68 * x80)).value(),
-                    (k0 * (x82 * x88)).value(),
-                    ((x5 * x84 + x1 * x85 - x3 * x86) * x88).value(),
-                    (k0 * x69).value(),
-                    -x91,
-                    (-k0 * (x69 * x97 - x70 * x96)).value(),
-                    (k0 * (x98 * x103)).value(),
-                    (-(x1 * x101 - x5 * x100 - x3 * x102) * x103).value(),
+                    (-x15).value(),
+                    (k0 * x23).value(),
+                    x31,
+                    (k0 * (x23 * x42 + x24 * x41)).value(),
+                    (-k0 * x43).value(),
+                    x3 * x47 - x5 * x45 - x1 * x46,
+                    (k0 * x25).value(),
+                    x53,
+                    (k0 * (x25 * x61 - x26 * x60)).value(),
+                    (-k0 * x62).value(),
+                    x1 * x65 - x5 * x64 - x3 * x66,
+                    (-x17).value(),
+                    -x67,
+                    (-k0 * (x23 * x76 + x24 * x75)).value(),
+                    (k0 * x77).value(),
+                    x5 * x79 + x1 * x80 - x3 * x81,
+                    -x83,
+                    (-k0 * (x25 * x89 - x26 * x88)).value(),
+                    (k0 * x90).value(),
+                    x5 * x92 + x3 * x94 - x1 * x93,
                 ],
             );
             ::dh_model::IkBranches::from_candidates(
@@ -7052,35 +7038,35 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
                     ],
                     [
                         atan12.get(),
-                        atan14.get(),
                         atan13.get(),
-                        atan16.get(),
+                        atan2.get(),
                         atan15.get(),
-                        atan17.get(),
-                    ],
-                    [
-                        atan12.get(),
                         atan14.get(),
+                        atan16.get(),
+                    ],
+                    [
+                        atan12.get(),
                         atan13.get(),
+                        atan2.get(),
+                        atan15.half_turn().get(),
+                        (-atan14).get(),
                         atan16.half_turn().get(),
-                        (-atan15).get(),
-                        atan17.half_turn().get(),
                     ],
                     [
                         atan12.get(),
+                        atan17.get(),
+                        atan7.get(),
                         atan19.get(),
                         atan18.get(),
-                        atan21.get(),
                         atan20.get(),
-                        atan22.get(),
                     ],
                     [
                         atan12.get(),
-                        atan19.get(),
-                        atan18.get(),
-                        atan21.half_turn().get(),
-                        (-atan20).get(),
-                        atan22.half_turn().get(),
+                        atan17.get(),
+                        atan7.get(),
+                        atan19.half_turn().get(),
+                        (-atan18).get(),
+                        atan20.half_turn().get(),
                     ],
                 ],
                 [
@@ -7104,7 +7090,7 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             || body::<Real, true>(pose),
         )
     }
-    /// Straight-line code: 35 additions, 74 multiplications, 2 divisions, 4 square roots, 0 sines and cosines, 6 arc tangents.
+    /// Straight-line code: 32 additions, 69 multiplications, 2 divisions, 4 square roots, 0 sines and cosines, 6 arc tangents.
     #[inline]
     fn closed_form_ik_branch<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -7146,71 +7132,72 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let beta3: Value<Real, F> = Value::constant(
                 if (branch >> 2) & 1 == 0 { 1.0 } else { -1.0 },
             );
-            let k0: Value<Real, F> = Value::constant(0.022515002499999996);
-            let k1: Value<Real, F> = Value::constant(1.0);
-            let k2: Value<Real, F> = Value::constant(0.15005);
-            let k3: Value<Real, F> = Value::constant(0.0);
-            let k4: Value<Real, F> = Value::constant(0.6718299999999999);
-            let k5: Value<Real, F> = Value::constant(0.5);
-            let k6: Value<Real, F> = Value::constant(0.19791478625);
-            let k7: Value<Real, F> = Value::constant(0.034840899589029195);
-            let k8: Value<Real, F> = Value::constant(0.004382769999999997);
-            let k9: Value<Real, F> = Value::constant(0.0017348299754658238);
-            let k10: Value<Real, F> = Value::constant(0.18645124);
-            let k11: Value<Real, F> = Value::constant(0.09322562);
-            let k12: Value<Real, F> = Value::constant(0.03690145731064745);
-            let k13: Value<Real, F> = Value::constant(0.008765539999999994);
-            let k14: Value<Real, F> = Value::constant(12.39348022276573);
-            let k15: Value<Real, F> = Value::constant(0.5826485607275224);
-            let k16: Value<Real, F> = Value::constant(0.4318);
+            let k0: Value<Real, F> = Value::constant(0.6718299999999999);
+            let k1: Value<Real, F> = Value::constant(0.022515002499999996);
+            let k2: Value<Real, F> = Value::constant(1.0);
+            let k3: Value<Real, F> = Value::constant(0.5);
+            let k4: Value<Real, F> = Value::constant(0.19791478625);
+            let k5: Value<Real, F> = Value::constant(0.15005);
+            let k6: Value<Real, F> = Value::constant(0.034840899589029195);
+            let k7: Value<Real, F> = Value::constant(0.004382769999999997);
+            let k8: Value<Real, F> = Value::constant(0.0017348299754658238);
+            let k9: Value<Real, F> = Value::constant(0.18645124);
+            let k10: Value<Real, F> = Value::constant(0.09322562);
+            let k11: Value<Real, F> = Value::constant(0.03690145731064745);
+            let k12: Value<Real, F> = Value::constant(0.008765539999999994);
+            let k13: Value<Real, F> = Value::constant(12.39348022276573);
+            let k14: Value<Real, F> = Value::constant(0.5826485607275224);
+            let k15: Value<Real, F> = Value::constant(0.4318);
+            let k16: Value<Real, F> = Value::constant(28.70189954322772);
             let k17: Value<Real, F> = Value::constant(823.7990373895357);
-            let k18: Value<Real, F> = Value::constant(28.70189954322772);
-            let x1 = pose24 * pose24 + pose14 * pose14;
-            let x2 = (x1 - k0).sqrt();
-            let x3 = k1 / x1;
-            let x4 = x3 * (k2 * pose24 - beta3 * (pose14 * x2));
-            let x5 = x3 * (k2 * pose14 + beta3 * (pose24 * x2));
-            let x6 = pose14 * x4 - pose24 * x5;
-            let x7 = pose24 * x4 + pose14 * x5;
-            let x8 = k3 + k4 - pose34;
-            let x9 = x8 * x8 + x6 * x6 + x7 * x7;
-            let x10 = k5 * x9 - k6;
-            let x11 = beta2 * (-x10 * x10 + k7).sqrt();
-            let x12 = k8 * x9 - k9 + k10 * x11;
-            let x13 = k11 * x9 - k12 - k13 * x11;
-            let x14 = k14 * x12 - k15 * x13;
-            let x15 = k15 * x12 + k16 + k14 * x13;
-            let x16 = x8 * x14 + x6 * x15;
-            let x17 = x6 * x14 - x8 * x15;
-            let x18 = k1 / (x16 * x16 + x17 * x17).sqrt();
-            let x19 = x16 * x18;
-            let x20 = x17 * x18;
-            let x21 = pose13 * x4 - pose23 * x5;
-            let x22 = pose23 * x4 + pose13 * x5;
-            let x23 = x21 * x19 + pose33 * x20;
-            let x24 = pose33 * x19 - x21 * x20;
-            let x25 = x12 * x23 + x13 * x24;
-            let x26 = x13 * x19 + x12 * x20;
-            let x27 = x12 * x19 - x13 * x20;
-            let x28 = x4 * x26;
-            let x29 = x5 * x26;
-            let x30 = beta1 * (x22 * x22 + k17 * (x25 * x25)).sqrt();
+            let x1 = pose34 - k0;
+            let x2 = pose24 * pose24;
+            let x3 = pose14 * pose14;
+            let x4 = x2 + x3;
+            let x5 = (x4 - k1).sqrt();
+            let x6 = k2 / x4;
+            let x7 = x2 + x3 + x1 * x1;
+            let x8 = k3 * x7 - k4;
+            let x9 = x6 * (k5 * pose24 - beta3 * (pose14 * x5));
+            let x10 = x6 * (k5 * pose14 + beta3 * (pose24 * x5));
+            let x11 = beta3 * x5;
+            let x12 = beta2 * (-x8 * x8 + k6).sqrt();
+            let x13 = k7 * x7 - k8 + k9 * x12;
+            let x14 = k10 * x7 - k11 - k12 * x12;
+            let x15 = k13 * x13 - k14 * x14;
+            let x16 = k14 * x13 + k15 + k13 * x14;
+            let x17 = x1 * x15 + x11 * x16;
+            let x18 = x11 * x15 - x1 * x16;
+            let x19 = k2 / (x17 * x17 + x18 * x18).sqrt();
+            let x20 = x17 * x19;
+            let x21 = x18 * x19;
+            let x22 = pose13 * x9 - pose23 * x10;
+            let x23 = pose23 * x9 + pose13 * x10;
+            let x24 = x22 * x20 + pose33 * x21;
+            let x25 = pose33 * x20 - x22 * x21;
+            let x26 = x13 * x24 + x14 * x25;
+            let x27 = x14 * x20 + x13 * x21;
+            let x28 = x13 * x20 - x14 * x21;
+            let x29 = x9 * x27;
+            let x30 = x10 * x27;
             let [atan1, atan2, atan3, atan4, atan5, atan6] = ::dh_model::__private::atan2(
                 [
-                    x5.value(),
-                    (-k18 * x13).value(),
-                    x17,
-                    (-x30).value(),
-                    (-x22 * x30).value(),
-                    (k18 * ((pose12 * x28 - pose32 * x27 - pose22 * x29) * x30)).value(),
+                    x10.value(),
+                    (-k16 * x14).value(),
+                    -x18,
+                    (-beta1 * (x23 * x23 + k17 * (x26 * x26)).sqrt()).value(),
+                    (-beta1 * x23).value(),
+                    (-k16 * (beta1 * (pose12 * x29 - pose32 * x28 - pose22 * x30)))
+                        .value(),
                 ],
                 [
-                    (-x4).value(),
-                    (k18 * x12).value(),
-                    -x16,
-                    (-k18 * (x12 * x24 - x13 * x23)).value(),
-                    (k18 * (x25 * x30)).value(),
-                    (-k18 * ((pose11 * x28 - pose31 * x27 - pose21 * x29) * x30)).value(),
+                    (-x9).value(),
+                    (k16 * x13).value(),
+                    x17,
+                    (k16 * (x13 * x25 - x14 * x24)).value(),
+                    (-k16 * (beta1 * x26)).value(),
+                    (k16 * (beta1 * (pose11 * x29 - pose31 * x28 - pose21 * x30)))
+                        .value(),
                 ],
             );
             ::dh_model::closed_form::one_branch(

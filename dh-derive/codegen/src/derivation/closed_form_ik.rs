@@ -340,13 +340,21 @@ fn one_rotation(g: &mut Graph, h: [f64; 3], u: V3, v: V3) -> (Turn, Id) {
     (turn, angle)
 }
 
-/// The angles with `a cos θ + b sin θ = c` that the signs `betas` choose (+1 the first), as
-/// cosines and sines: NaN where `c² > a² + b²`.
-fn linear_equation(g: &mut Graph, a: Id, b: Id, c: Id, betas: &[Id]) -> Vec<(Id, Id)> {
+/// `√(a² + b² − c²)`, NaN where `c² > a² + b²`: the root of `a cos θ + b sin θ = c`'s two
+/// solutions, and for each its `b cos θ − a sin θ` (`β` times it).
+fn linear_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
     let (aa, bb, cc) = (g.mul(a, a), g.mul(b, b), g.mul(c, c));
     let r2 = g.add(aa, bb);
     let disc = g.sub(r2, cc);
-    let root = g.sqrt(disc);
+    g.sqrt(disc)
+}
+
+/// The angles with `a cos θ + b sin θ = c` that the signs `betas` choose (+1 the first), as
+/// cosines and sines: NaN where `c² > a² + b²`.
+fn linear_equation(g: &mut Graph, a: Id, b: Id, c: Id, betas: &[Id]) -> Vec<(Id, Id)> {
+    let root = linear_root(g, a, b, c);
+    let (aa, bb) = (g.mul(a, a), g.mul(b, b));
+    let r2 = g.add(aa, bb);
     let (ac, bc) = (g.mul(a, c), g.mul(b, c));
     let (b_root, a_root) = (g.mul(b, root), g.mul(a, root));
     let one = g.constant(1.0);
@@ -435,16 +443,30 @@ fn planar_two_link(g: &mut Graph, zero: &Zero, choice: &Choice) -> Derivation {
     outputs.into()
 }
 
+/// One solution of the first joint: its turn, and `R1ᵀ (p_w − p1)`, the wrist centre from
+/// axis 1 with that turn undone.
+#[derive(Debug, Clone, Copy)]
+struct Shoulder {
+    turn: Turn,
+    back: V3,
+}
+
 /// The first joint's two solutions: the wrist centre `p_w` (target frame, `w` at zero), turned
 /// back about axis 1, must have the component along the parallel axes' direction `h2` that
 /// `w` has, since turns about those axes keep it.
-fn shoulder(g: &mut Graph, zero: &Zero, w: [f64; 3], p_w: V3, betas: &[Id]) -> Vec<Turn> {
+///
+/// The turned-back centre is written in the frame `e1 = h1`, `e2 = h2' / |h2'|`,
+/// `e3 = e1 × e2` (`h2'` the part of `h2` across `h1`): its components are `h1·u`, `c / |h2'|`
+/// and `β √(a² + b² − c²) / |h2'|`, the two sides of the linear equation, so that it waits
+/// for one square root rather than for the turn's cosine and sine (a division after it).
+fn shoulder(g: &mut Graph, zero: &Zero, w: [f64; 3], p_w: V3, betas: &[Id]) -> Vec<Shoulder> {
     let [a1, a2] = [zero.axes[0], zero.axes[1]];
     let p1 = g.v3(a1.p);
     let u = g.vsub(p_w, p1);
-    // (R1 h2)·u = h2·(w − p1), with R1 h2 = h1 (h1·h2) + cos h2' + sin (h1 × h2).
+    // (R1 h2)·u = h2·(w − p1), with R1 h2 = h1 (h1·h2) + cos h2' + sin (h1 × h2').
     let k = dot(a1.h, a2.h);
-    let h2_across = g.v3(perpendicular(a1.h, a2.h));
+    let across = perpendicular(a1.h, a2.h);
+    let h2_across = g.v3(across);
     let h1xh2 = g.v3(cross(a1.h, a2.h));
     let h1 = g.v3(a1.h);
     let a = g.dot(h2_across, u);
@@ -452,9 +474,25 @@ fn shoulder(g: &mut Graph, zero: &Zero, w: [f64; 3], p_w: V3, betas: &[Id]) -> V
     let u_along = g.dot(h1, u);
     let d = g.constant(dot(a2.h, sub(w, a1.p)));
     let c = add_scaled(g, d, -k, u_along);
+    let root = linear_root(g, a, b, c);
+    // Axes 1 and 2 are not parallel (the structure's condition), so |h2'| is not zero.
+    let n = norm(across);
+    let e2 = scale(1.0 / n, across);
+    let e3 = cross(a1.h, e2);
     linear_equation(g, a, b, c, betas)
         .into_iter()
-        .map(|(cos, sin)| Turn { h: a1.h, cos, sin })
+        .zip(betas)
+        .map(|((cos, sin), &beta)| {
+            let signed_root = g.mul(beta, root);
+            let back = [0, 1, 2].map(|i| {
+                let along = g.scale(a1.h[i], u_along);
+                let second = g.scale(e2[i] / n, c);
+                let third = g.scale(e3[i] / n, signed_root);
+                g.sum(&[along, second, third])
+            });
+            let turn = Turn { h: a1.h, cos, sin };
+            Shoulder { turn, back }
+        })
         .collect()
 }
 
@@ -500,13 +538,20 @@ fn spherical_wrist(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> 
     let p1 = g.v3(a[0].p);
     let p2 = g.v3(a[1].p);
     let mut branches = Vec::new();
-    for t1 in shoulder(g, zero, w, p_w, choice.bit(2)) {
+    // Axis 2's point from axis 1's.
+    let v12 = sub(a[1].p, a[0].p);
+    for Shoulder { turn: t1, back } in shoulder(g, zero, w, p_w, choice.bit(2)) {
         let q1 = g.atan2(t1.sin, t1.cos);
-        let u = g.vsub(p_w, p1);
-        let back = t1.apply_inverse(g, u);
         let y = g.vadd(back, p1);
         let y_from_2 = g.vsub(y, p2);
-        let d2 = length2(g, y_from_2);
+        // |R1ᵀ u − v12|² = |u − R1 v12|²: where axis 2 meets axis 1 (or its point lies on
+        // it), R1 v12 = v12 and the distance is a polynomial in the target, the same for
+        // both shoulders, that does not wait for joint 1.
+        let u = g.vsub(p_w, p1);
+        let v12v = g.v3(v12);
+        let v12_turned = t1.apply(g, v12v);
+        let from_2 = g.vsub(u, v12_turned);
+        let d2 = length2(g, from_2);
         for t3 in distance(g, a[2].h, a[2].p, w, a[1].p, d2, choice.bit(1)) {
             let q3 = g.atan2(t3.sin, t3.cos);
             let arm = g.v3(sub(w, a[2].p));
@@ -562,7 +607,8 @@ fn wrist(g: &mut Graph, h: [[f64; 3]; 3], v6: V3, u4: V3, betas: &[Id]) -> Vec<[
     let k = dot(h4, h5);
     let cross45 = cross(h4, h5);
     let cross65 = cross(h6, h5);
-    let gamma2 = if k == 0.0 && dot(h5, h6) == 0.0 {
+    let perpendicular_axes = k == 0.0 && dot(h5, h6) == 0.0;
+    let gamma2 = if perpendicular_axes {
         // Perpendicular axes, h6 across h5 (the common wrist): γ² = 1 − (h4·v6)², written as
         // |h4 × v6|², which keeps its digits where γ is small (near the wrist's singularity)
         // instead of cancelling.
@@ -594,8 +640,23 @@ fn wrist(g: &mut Graph, h: [[f64; 3]; 3], v6: V3, u4: V3, betas: &[Id]) -> Vec<[
         let c6 = combine(g, h6, h5, cross65, alpha6, beta6, signed6);
         let h6v = g.v3(h6);
         let (_, q5) = one_rotation(g, h5, h6v, c);
-        let (_, q4) = one_rotation(g, h4, c, v6);
-        let (_, q6) = one_rotation(g, h6, u4, c6);
+        let (q4, q6) = if perpendicular_axes {
+            // The parts of c across h4 and of c6 across h6 are then ±γ (h4 × h5) and
+            // ∓γ (h6 × h5): joints 4 and 6 take their directions alone, scaled by the sign
+            // and not by γ > 0, so they do not wait for γ's square root. (At γ = 0 both ways
+            // give atan2(0, 0): joints 4 and 6 are not fixed there, only their sum.)
+            let d4 = g.v3(cross45);
+            let d4 = g.vscale(sign, d4);
+            let d6 = g.v3(scale(ratio, cross65));
+            let d6 = g.vscale(sign, d6);
+            let (_, q4) = one_rotation(g, h4, d4, v6);
+            let (_, q6) = one_rotation(g, h6, u4, d6);
+            (q4, q6)
+        } else {
+            let (_, q4) = one_rotation(g, h4, c, v6);
+            let (_, q6) = one_rotation(g, h6, u4, c6);
+            (q4, q6)
+        };
         out.push([q4, q5, q6]);
     }
     out
@@ -617,7 +678,7 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
     let p2 = g.v3(a[1].p);
     let x2 = across(h2);
     let mut branches = Vec::new();
-    for t1 in shoulder(g, zero, w, p_w, choice.bit(2)) {
+    for Shoulder { turn: t1, back } in shoulder(g, zero, w, p_w, choice.bit(2)) {
         let q1 = g.atan2(t1.sin, t1.cos);
         let h2v = g.v3(h2);
         let h2_moved = t1.apply(g, h2v);
@@ -649,8 +710,6 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
             let x = t1.apply_inverse(g, x);
             let (t234, _) = one_rotation(g, h2, x2v, x);
             // Joints 2 and 3 take a point p4 of axis 4 to y' = R1ᵀ(p_w − p1) + p1 − R234 (w − p4).
-            let u1 = g.vsub(p_w, p1);
-            let back = t1.apply_inverse(g, u1);
             let y = g.vadd(back, p1);
             let wrist = g.v3(sub(w, a[3].p));
             let wrist = t234.apply(g, wrist);
