@@ -3329,7 +3329,7 @@ impl ::dh_model::Robot<7> for Panda {
             ],
         )
     }
-    /// Straight-line code: 2470 additions, 2851 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 2132 additions, 2465 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -3375,149 +3375,113 @@ impl ::dh_model::Robot<7> for Panda {
             let qdd5: Value<Real, F> = Value(qdd[4]);
             let qdd6: Value<Real, F> = Value(qdd[5]);
             let qdd7: Value<Real, F> = Value(qdd[6]);
-            let k0: Value<Real, F> = Value::constant(9.81);
-            let k1: Value<Real, F> = Value::constant(0.316);
-            let k2: Value<Real, F> = Value::constant(0.0825);
-            let k3: Value<Real, F> = Value::constant(0.384);
-            let k4: Value<Real, F> = Value::constant(0.000275214679872);
-            let k5: Value<Real, F> = Value::constant(0.00033463603120799997);
-            let k6: Value<Real, F> = Value::constant(0.003127439544);
-            let k7: Value<Real, F> = Value::constant(0.0008276968815179999);
-            let k8: Value<Real, F> = Value::constant(0.0006807226689119999);
-            let k9: Value<Real, F> = Value::constant(0.007735484874);
-            let k10: Value<Real, F> = Value::constant(0.0031274395439999996);
-            let k11: Value<Real, F> = Value::constant(0.004909651967360946);
-            let k12: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k13: Value<Real, F> = Value::constant(0.00242094377852123);
-            let k14: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k15: Value<Real, F> = Value::constant(0.000395108718315752);
-            let k16: Value<Real, F> = Value::constant(0.40429780355614714);
-            let k17: Value<Real, F> = Value::constant(0.0024887081888397156);
-            let k18: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k0: Value<Real, F> = Value::constant(0.0031274395439999996);
+            let k1: Value<Real, F> = Value::constant(0.007735484874);
+            let k2: Value<Real, F> = Value::constant(0.0016724826617837778);
+            let k3: Value<Real, F> = Value::constant(0.000548359106408232);
+            let k4: Value<Real, F> = Value::constant(0.088);
+            let k5: Value<Real, F> = Value::constant(0.004909651967360946);
+            let k6: Value<Real, F> = Value::constant(0.384);
+            let k7: Value<Real, F> = Value::constant(0.0825);
+            let k8: Value<Real, F> = Value::constant(0.316);
+            let k9: Value<Real, F> = Value::constant(0.000790217436631504);
+            let k10: Value<Real, F> = Value::constant(0.001210471889260615);
+            let k11: Value<Real, F> = Value::constant(0.176);
+            let k12: Value<Real, F> = Value::constant(0.16496755269500002);
+            let k13: Value<Real, F> = Value::constant(0.005511034382675315);
+            let k14: Value<Real, F> = Value::constant(0.00242094377852123);
+            let k15: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k16: Value<Real, F> = Value::constant(0.000395108718315752);
+            let k17: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k18: Value<Real, F> = Value::constant(0.030389507210667303);
             let k19: Value<Real, F> = Value::constant(0.06883270556900001);
-            let k20: Value<Real, F> = Value::constant(0.030389507210667303);
-            let k21: Value<Real, F> = Value::constant(0.000093569097314605);
-            let k22: Value<Real, F> = Value::constant(0.0008841235305078014);
-            let k23: Value<Real, F> = Value::constant(0.00010375891721868492);
-            let k24: Value<Real, F> = Value::constant(0.005511034382675315);
-            let k25: Value<Real, F> = Value::constant(0.107);
-            let k26: Value<Real, F> = Value::constant(0.031273630741175104);
-            let k27: Value<Real, F> = Value::constant(0.088);
-            let k28: Value<Real, F> = Value::constant(2.4734242709313268);
-            let k29: Value<Real, F> = Value::constant(0.014653732538);
-            let k30: Value<Real, F> = Value::constant(0.067870631425);
-            let k31: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k32: Value<Real, F> = Value::constant(0.02713315926393551);
-            let k33: Value<Real, F> = Value::constant(0.02423084713388208);
-            let k34: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k35: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k36: Value<Real, F> = Value::constant(0.0029023121300534305);
-            let k37: Value<Real, F> = Value::constant(0.00010375891721868493);
-            let k38: Value<Real, F> = Value::constant(0.49008027465000004);
-            let k39: Value<Real, F> = Value::constant(1.7206835536029998);
-            let k40: Value<Real, F> = Value::constant(1.720683553603);
-            let k41: Value<Real, F> = Value::constant(0.040431622658625);
-            let k42: Value<Real, F> = Value::constant(0.1419563931722475);
-            let k43: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k44: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k45: Value<Real, F> = Value::constant(0.540829284939183);
-            let k46: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k47: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k48: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k49: Value<Real, F> = Value::constant(0.0015152444733270304);
-            let k50: Value<Real, F> = Value::constant(0.216193915319552);
-            let k51: Value<Real, F> = Value::constant(0.008919761981448003);
-            let k52: Value<Real, F> = Value::constant(0.008919761981448004);
-            let k53: Value<Real, F> = Value::constant(3.83030303030303);
-            let k54: Value<Real, F> = Value::constant(0.12445520614822148);
-            let k55: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k56: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k57: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k58: Value<Real, F> = Value::constant(0.011595864095166067);
-            let k59: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k60: Value<Real, F> = Value::constant(0.684157959872);
-            let k61: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k62: Value<Real, F> = Value::constant(0.0013614453378239999);
-            let k63: Value<Real, F> = Value::constant(0.000550429359744);
-            let k64: Value<Real, F> = Value::constant(0.027219646194675005);
-            let k65: Value<Real, F> = Value::constant(0.005678698209442501);
-            let k66: Value<Real, F> = Value::constant(0.9375000000000001);
-            let k67: Value<Real, F> = Value::constant(0.011357396418885002);
-            let k68: Value<Real, F> = Value::constant(0.013609823097337504);
-            let k69: Value<Real, F> = Value::constant(0.00241786586877);
-            let k70: Value<Real, F> = Value::constant(0.0055993270925625);
-            let k71: Value<Real, F> = Value::constant(0.011198654185125);
-            let k72: Value<Real, F> = Value::constant(0.001208932934385);
-            let k73: Value<Real, F> = Value::constant(0.013609823097337503);
-            let k74: Value<Real, F> = Value::constant(0.08086324531725);
-            let k75: Value<Real, F> = Value::constant(0.283912786344495);
-            let k76: Value<Real, F> = Value::constant(0.432387830639104);
-            let k77: Value<Real, F> = Value::constant(0.01783952396289601);
-            let k78: Value<Real, F> = Value::constant(0.632);
-            let k79: Value<Real, F> = Value::constant(0.165);
-            let k80: Value<Real, F> = Value::constant(0.768);
-            let k81: Value<Real, F> = Value::constant(0.0016553937630359998);
-            let k82: Value<Real, F> = Value::constant(0.001765990275232464);
-            let k83: Value<Real, F> = Value::constant(0.001689571560531556);
-            let k84: Value<Real, F> = Value::constant(0.030389507210667306);
-            let k85: Value<Real, F> = Value::constant(0.00018713819462921);
-            let k86: Value<Real, F> = Value::constant(1.215909090909091);
-            let k87: Value<Real, F> = Value::constant(0.007735484874000001);
-            let k88: Value<Real, F> = Value::constant(0.000790217436631504);
-            let k89: Value<Real, F> = Value::constant(0.00020751783443736984);
-            let k90: Value<Real, F> = Value::constant(0.004328104104196259);
-            let k91: Value<Real, F> = Value::constant(0.01102206876535063);
-            let k92: Value<Real, F> = Value::constant(0.00920049103512621);
-            let k93: Value<Real, F> = Value::constant(0.003288975154738541);
-            let k94: Value<Real, F> = Value::constant(4.654545454545454);
-            let k95: Value<Real, F> = Value::constant(0.0030304889466540603);
-            let k96: Value<Real, F> = Value::constant(0.007810710052552201);
-            let k97: Value<Real, F> = Value::constant(0.008754514243679169);
-            let k98: Value<Real, F> = Value::constant(0.27752814537092174);
-            let k99: Value<Real, F> = Value::constant(0.010975296213124512);
-            let k100: Value<Real, F> = Value::constant(0.00024382484190148615);
-            let k101: Value<Real, F> = Value::constant(0.046155764989863846);
-            let k102: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k103: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k104: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k105: Value<Real, F> = Value::constant(0.005487648106562255);
-            let k106: Value<Real, F> = Value::constant(0.02052220364201634);
-            let k107: Value<Real, F> = Value::constant(1.0357790547533403);
-            let k108: Value<Real, F> = Value::constant(0.9896232897634765);
-            let k109: Value<Real, F> = Value::constant(0.0015378722058928);
-            let k110: Value<Real, F> = Value::constant(0.0004876496838029723);
-            let k111: Value<Real, F> = Value::constant(0.015470969748);
-            let k112: Value<Real, F> = Value::constant(0.006254879087999999);
-            let k113: Value<Real, F> = Value::constant(0.32993510539000004);
-            let k114: Value<Real, F> = Value::constant(0.13766541113800002);
-            let k115: Value<Real, F> = Value::constant(0.029307465076);
-            let k116: Value<Real, F> = Value::constant(0.13574126285);
-            let k117: Value<Real, F> = Value::constant(0.5550562907418435);
-            let k118: Value<Real, F> = Value::constant(0.0060609778933081206);
-            let k119: Value<Real, F> = Value::constant(0.02204413753070126);
-            let k120: Value<Real, F> = Value::constant(0.001580434873263008);
-            let k121: Value<Real, F> = Value::constant(30.453575826852717);
-            let k122: Value<Real, F> = Value::constant(0.01993386669246);
-            let k123: Value<Real, F> = Value::constant(0.01593343553574208);
-            let k124: Value<Real, F> = Value::constant(0.00796671776787104);
-            let k125: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k126: Value<Real, F> = Value::constant(0.13605107024338753);
-            let k127: Value<Real, F> = Value::constant(0.9801605493000001);
-            let k128: Value<Real, F> = Value::constant(3.441367107206);
-            let k129: Value<Real, F> = Value::constant(0.12669508046976002);
-            let k130: Value<Real, F> = Value::constant(0.04689094762957258);
-            let k131: Value<Real, F> = Value::constant(4.697281418949289);
-            let k132: Value<Real, F> = Value::constant(0.052863517876992006);
-            let k133: Value<Real, F> = Value::constant(0.11238095045160928);
-            let k134: Value<Real, F> = Value::constant(0.527884950400205);
-            let k135: Value<Real, F> = Value::constant(11.257715552485132);
-            let k136: Value<Real, F> = Value::constant(0.0521246449344);
-            let k137: Value<Real, F> = Value::constant(0.011254066589184);
-            let k138: Value<Real, F> = Value::constant(1.173353342191997);
-            let k139: Value<Real, F> = Value::constant(0.05136400639781759);
-            let k140: Value<Real, F> = Value::constant(0.0006692720624159999);
-            let k141: Value<Real, F> = Value::constant(0.0295053836801595);
-            let k142: Value<Real, F> = Value::constant(0.007330595745882176);
+            let k20: Value<Real, F> = Value::constant(0.002012764218426572);
+            let k21: Value<Real, F> = Value::constant(0.5);
+            let k22: Value<Real, F> = Value::constant(0.005793775497868747);
+            let k23: Value<Real, F> = Value::constant(2.0);
+            let k24: Value<Real, F> = Value::constant(0.014653732538);
+            let k25: Value<Real, F> = Value::constant(0.067870631425);
+            let k26: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k28: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k29: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k30: Value<Real, F> = Value::constant(0.027310177172274692);
+            let k31: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k32: Value<Real, F> = Value::constant(0.165);
+            let k33: Value<Real, F> = Value::constant(0.768);
+            let k34: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k35: Value<Real, F> = Value::constant(1.720683553603);
+            let k36: Value<Real, F> = Value::constant(0.540829284939183);
+            let k37: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k38: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k39: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k40: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k41: Value<Real, F> = Value::constant(0.684157959872);
+            let k42: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k43: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k44: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k45: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k46: Value<Real, F> = Value::constant(0.632);
+            let k47: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k48: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k49: Value<Real, F> = Value::constant(0.00796671776787104);
+            let k50: Value<Real, F> = Value::constant(1.264);
+            let k51: Value<Real, F> = Value::constant(1.741932031325676);
+            let k52: Value<Real, F> = Value::constant(4.0);
+            let k53: Value<Real, F> = Value::constant(0.00484188755704246);
+            let k54: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k55: Value<Real, F> = Value::constant(9.81);
+            let k56: Value<Real, F> = Value::constant(0.107);
+            let k57: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k58: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k59: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k60: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k61: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k62: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k63: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k64: Value<Real, F> = Value::constant(0.216193915319552);
+            let k65: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k66: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k67: Value<Real, F> = Value::constant(0.015470969748);
+            let k68: Value<Real, F> = Value::constant(0.006254879087999999);
+            let k69: Value<Real, F> = Value::constant(0.32993510539000004);
+            let k70: Value<Real, F> = Value::constant(0.13766541113800002);
+            let k71: Value<Real, F> = Value::constant(0.029307465076);
+            let k72: Value<Real, F> = Value::constant(0.13574126285);
+            let k73: Value<Real, F> = Value::constant(0.9801605493000001);
+            let k74: Value<Real, F> = Value::constant(3.441367107206);
+            let k75: Value<Real, F> = Value::constant(0.432387830639104);
+            let k76: Value<Real, F> = Value::constant(0.01783952396289601);
+            let k77: Value<Real, F> = Value::constant(0.214);
+            let k78: Value<Real, F> = Value::constant(0.001765990275232464);
+            let k79: Value<Real, F> = Value::constant(0.001689571560531556);
+            let k80: Value<Real, F> = Value::constant(0.00018713819462921);
+            let k81: Value<Real, F> = Value::constant(0.00020751783443736984);
+            let k82: Value<Real, F> = Value::constant(0.004328104104196259);
+            let k83: Value<Real, F> = Value::constant(0.01102206876535063);
+            let k84: Value<Real, F> = Value::constant(0.00920049103512621);
+            let k85: Value<Real, F> = Value::constant(0.003288975154738541);
+            let k86: Value<Real, F> = Value::constant(0.0030304889466540603);
+            let k87: Value<Real, F> = Value::constant(0.007810710052552201);
+            let k88: Value<Real, F> = Value::constant(0.008754514243679169);
+            let k89: Value<Real, F> = Value::constant(0.27752814537092174);
+            let k90: Value<Real, F> = Value::constant(0.010975296213124512);
+            let k91: Value<Real, F> = Value::constant(0.00024382484190148615);
+            let k92: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k93: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k94: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k95: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k96: Value<Real, F> = Value::constant(0.02052220364201634);
+            let k97: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k98: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k99: Value<Real, F> = Value::constant(0.0015378722058928);
+            let k100: Value<Real, F> = Value::constant(0.0004876496838029723);
+            let k101: Value<Real, F> = Value::constant(0.5550562907418435);
+            let k102: Value<Real, F> = Value::constant(0.0060609778933081206);
+            let k103: Value<Real, F> = Value::constant(0.02204413753070126);
+            let k104: Value<Real, F> = Value::constant(30.453575826852717);
+            let k105: Value<Real, F> = Value::constant(0.01993386669246);
+            let k106: Value<Real, F> = Value::constant(0.01593343553574208);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -3526,1469 +3490,1380 @@ impl ::dh_model::Robot<7> for Panda {
                 q6,
                 q7,
             ]);
-            let x1 = c3 * s2;
-            let x2 = s2 * s3;
-            let x3 = c4 * x1 - c2 * s4;
-            let x4 = c2 * c4 + s4 * x1;
-            let x5 = c5 * x3 - s5 * x2;
-            let x6 = c5 * x2 + s5 * x3;
-            let x7 = c6 * x5 - s6 * x4;
-            let x8 = c6 * x4 + s6 * x5;
-            let x9 = s7 * x6 + c7 * x7;
-            let x10 = s7 * x7 - c7 * x6;
-            let x11 = qd1 * s2;
-            let x12 = qd1 * c2;
-            let x13 = qdd1 * s2;
-            let x14 = qdd1 * c2;
-            let x15 = qd2 * x12;
-            let x16 = qd2 * x11;
-            let x17 = x13 + x15;
-            let x18 = x14 - x16;
-            let x19 = (x11 * x11).value();
-            let x20 = (x12 * x12).value();
-            let x21 = qd2 * qd2;
-            let x22 = (x11 * x12).value();
-            let x23 = qdd2 - x22;
-            let x24 = x16 - x18;
-            let x25 = x15 + x17;
-            let x26 = x19 - x20;
-            let x27 = k0 * s2 - k1 * x23;
-            let x28 = k0 * c2 - k1 * (x21 + x19);
-            let x29 = c3 * x11 - qd2 * s3;
-            let x30 = qd2 * c3 + s3 * x11;
-            let x31 = c3 * x27 - k1 * (s3 * x25);
-            let x32 = k1 * (c3 * x25) + s3 * x27;
-            let x33 = qd3 + x12;
-            let x34 = c3 * x17 - qdd2 * s3 - qd3 * x30;
-            let x35 = qdd2 * c3 + s3 * x17 + qd3 * x29;
-            let x36 = qdd3 + x18;
-            let x37 = (x29 * x29).value();
-            let x38 = (x30 * x30).value();
-            let x39 = (x33 * x33).value();
-            let x40 = (x29 * x30).value();
-            let x41 = (x33 * x29).value();
-            let x42 = (x33 * x30).value();
-            let x43 = x39 + x38;
-            let x44 = x36 + x40;
-            let x45 = x35 - x41;
-            let x46 = x36 - x40;
-            let x47 = x42 + x34;
-            let x48 = x41 + x35;
-            let x49 = x34 - x42;
-            let x50 = x37 - x38;
-            let x51 = k2 * x43 + x31;
-            let x52 = k2 * x46 + x32;
-            let x53 = x28 - k2 * x48;
-            let x54 = c4 * x29 - s4 * x33;
-            let x55 = c4 * x33 + s4 * x29;
-            let x56 = c4 * x51 - s4 * x53;
-            let x57 = s4 * x51 + c4 * x53;
-            let x58 = qd4 - x30;
-            let x59 = -s4 * x36 - qd4 * x55 + c4 * x34;
-            let x60 = c4 * x36 + qd4 * x54 + s4 * x34;
-            let x61 = qdd4 - x35;
-            let x62 = (x54 * x54).value();
-            let x63 = (x55 * x55).value();
-            let x64 = (x58 * x58).value();
-            let x65 = (x54 * x55).value();
-            let x66 = (x58 * x54).value();
-            let x67 = (x58 * x55).value();
-            let x68 = x64 + x63;
-            let x69 = x65 + x61;
-            let x70 = x60 - x66;
-            let x71 = x61 - x65;
-            let x72 = x64 + x62;
-            let x73 = x67 + x59;
-            let x74 = x66 + x60;
-            let x75 = x59 - x67;
-            let x76 = x62 - x63;
-            let x77 = k3 * x69 - k2 * x68 + x56;
-            let x78 = -k3 * x72 - k2 * x71 + x57;
-            let x79 = x52 + k3 * x75 - k2 * x74;
-            let x80 = s5 * x58;
-            let x81 = c5 * x58;
-            let x82 = x80 + c5 * x54;
-            let x83 = x81 - s5 * x54;
-            let x84 = c5 * x77 - s5 * x79;
-            let x85 = c5 * x79 + s5 * x77;
-            let x86 = qd5 + x55;
-            let x87 = s5 * x61 + qd5 * x83 + c5 * x59;
-            let x88 = c5 * x61 - qd5 * x82 - s5 * x59;
-            let x89 = qdd5 + x60;
-            let x90 = (x82 * x82).value();
-            let x91 = (x83 * x83).value();
-            let x92 = (x86 * x86).value();
-            let x93 = (x82 * x83).value();
-            let x94 = (x86 * x82).value();
-            let x95 = (x86 * x83).value();
-            let x96 = x89 - x93;
-            let x97 = x94 + x88;
-            let x98 = x93 + x89;
-            let x99 = x87 - x95;
-            let x100 = x88 - x94;
-            let x101 = x95 + x87;
-            let x102 = x90 - x91;
-            let x103 = c6 * x82 - s6 * x86;
-            let x104 = c6 * x86 + s6 * x82;
-            let x105 = c6 * x84 - s6 * x78;
-            let x106 = c6 * x78 + s6 * x84;
-            let x107 = qd6 + x83;
-            let x108 = -s6 * x89 - qd6 * x104 + c6 * x87;
-            let x109 = c6 * x89 + qd6 * x103 + s6 * x87;
-            let x110 = qdd6 + x88;
-            let x111 = (x103 * x103).value();
-            let x112 = (x104 * x104).value();
-            let x113 = (x107 * x107).value();
-            let x114 = (x103 * x104).value();
-            let x115 = (x107 * x103).value();
-            let x116 = (x107 * x104).value();
-            let x117 = x113 + x112;
-            let x118 = x114 + x110;
-            let x119 = x109 - x115;
-            let x120 = x110 - x114;
-            let x121 = x113 + x111;
-            let x122 = x116 + x108;
-            let x123 = x115 + x109;
-            let x124 = x108 - x116;
-            let x125 = x111 - x112;
-            let x126 = k4 * x117 - k5 * x118 + k6 * x105;
-            let x127 = k7 * x121 + k8 * x120 + k9 * x106;
-            let x128 = k4 * x123 - k5 * x124 + k10 * x85;
-            let x129 = s7 * x107;
-            let x130 = c7 * x107;
-            let x131 = c7 * x103 - x129;
-            let x132 = x130 + s7 * x103;
-            let x133 = s7 * x128 + c7 * x126;
-            let x134 = c7 * x128 - s7 * x126;
-            let x135 = qd7 - x104;
-            let x136 = -s7 * x110 - qd7 * x132 + c7 * x108;
-            let x137 = c7 * x110 + qd7 * x131 + s7 * x108;
-            let x138 = qdd7 - x109;
-            let x139 = (x131 * x131).value();
-            let x140 = (x132 * x132).value();
-            let x141 = (x135 * x135).value();
-            let x142 = (x131 * x132).value();
-            let x143 = (x135 * x131).value();
-            let x144 = (x135 * x132).value();
-            let x145 = x142 + x138;
-            let x146 = x137 - x143;
-            let x147 = x138 - x142;
-            let x148 = x144 + x136;
-            let x149 = x143 + x137;
-            let x150 = x136 - x144;
-            let x151 = k9 * (x141 + x140) - k10 * x145;
-            let x152 = k10 * (x141 + x139) + k9 * x147;
-            let x153 = k9 * x149 - k10 * x150;
-            let x154 = x139 - x140;
-            let x155 = k11 * x144 - k12 * (x140 - x141) - k13 * x136 - k14 * x147
-                - k15 * x149 + k16 * x127;
-            let x156 = k17 * x143 + k14 * (x139 - x141) - k12 * x145 + k15 * x150 + x127;
-            let x157 = c7 * x151;
-            let x158 = s7 * x152;
-            let x159 = s7 * x151;
-            let x160 = c7 * x152;
-            let x161 = x157 + x158;
-            let x162 = x159 - x160;
-            let x163 = c7 * x155;
-            let x164 = s7 * x156;
-            let x165 = s7 * x155;
-            let x166 = c7 * x156;
-            let x167 = k18 * x117 - k19 * x118 + x161;
-            let x168 = k19 * x121 + k18 * x120 + x153;
-            let x169 = k20 * x116 + k21 * (x112 - x113) + k22 * x108 - k23 * x120
-                + k24 * x123 + k19 * x85 + k25 * x162 - x164 + x163;
-            let x170 = k26 * x115 + k23 * (x111 - x113) + k21 * x118 - k13 * x142
-                + k15 * x154 - k24 * x124 - k11 * x138 + k18 * x85 + k12 * x146
-                - k14 * x148 + k27 * x162 + x133 + k28 * x134;
-            let x171 = c6 * x167;
-            let x172 = s6 * x168;
-            let x173 = s6 * x167;
-            let x174 = c6 * x168;
-            let x175 = c6 * x169;
-            let x176 = s6 * x170;
-            let x177 = s6 * x169;
-            let x178 = c6 * x170;
-            let x179 = k29 * (x92 + x91) - k30 * x96 - x172 - x171;
-            let x180 = k30 * (x92 + x90) + k29 * x98 + k19 * x124 - k18 * x123 - x162;
-            let x181 = k29 * x100 + k30 * x101 - x174 + x173;
-            let x182 = k31 * (x91 - x92) - k32 * x95 - k33 * x87 - k34 * x98 + k35 * x100
-                + k30 * x78 + x175 - x176;
-            let x183 = k36 * x94 + k34 * (x90 - x92) + k31 * x96 + k22 * x114
-                + k35 * x101 - k20 * x110 - k24 * x125 + k29 * x78 - k21 * x119
-                - k37 * x122 + k19 * x105 - k18 * x106 - k27 * x153 + k25 * x161 - x166
-                - x165;
-            let x184 = c5 * x179;
-            let x185 = s5 * x180;
-            let x186 = s5 * x179;
-            let x187 = c5 * x180;
-            let x188 = x185 + x184;
-            let x189 = x186 - x187;
-            let x190 = c5 * x182;
-            let x191 = s5 * x183;
-            let x192 = s5 * x182;
-            let x193 = c5 * x183;
-            let x194 = k38 * x68 - k39 * x69 + x188;
-            let x195 = k40 * x72 + k38 * x71 + x181;
-            let x196 = k41 * x74 - k42 * x75 - k2 * x189;
-            let x197 = k43 * (x63 - x64) - k44 * x67 + k40 * x52 + k45 * x59 - k46 * x71
-                - k47 * x74 + k3 * x189 + x191 - x190;
-            let x198 = k46 * (x62 - x64) - k48 * x66 + k38 * x52 + k43 * x69 + k33 * x93
-                + k47 * x75 + k49 * x102 - k32 * x89 + k31 * x97 - k34 * x99 + k29 * x85
-                - k30 * x84 - x177 + k2 * x189 - x178;
-            let x199 = s4 * x194 - c4 * x195;
-            let x200 = c4 * x197;
-            let x201 = s4 * x198;
-            let x202 = s4 * x197;
-            let x203 = c4 * x198;
-            let x204 = s4 * x195 + c4 * x194;
-            let x205 = k50 * x43 + k51 * x44 - k1 * x204;
-            let x206 = k50 * x46 - k52 * (x39 + x37) - k53 * x196;
-            let x207 = k54 * x42 + k55 * x28 - k56 * x46 - k57 * (x38 - x39) - k58 * x34
-                - k59 * x48 + x201 - x200;
-            let x208 = k60 * x28 - k61 * x41 + k57 * x44 - k56 * (x37 - x39) + k45 * x65
-                + k44 * x61 + k47 * x76 - k59 * x49 - k43 * x70 - k46 * x73 + k40 * x56
-                - k38 * x57 - k3 * x188 - x193 - x192 + k2 * (x181 + x199);
-            let x209 = s3 * x205;
-            let x210 = c3 * x206;
-            let x211 = c3 * x207;
-            let x212 = s3 * x208;
-            let x213 = s4 * x30;
-            let x214 = c4 * x30;
-            let x215 = s6 * x85;
-            let x216 = c6 * x85;
-            let x217 = s3 * x12;
-            let x218 = (x217 * x30).value();
-            let x219 = (x11 * x33).value();
-            let x220 = x218 - x219;
-            let x221 = c3 * x12;
-            let x222 = x221 * x30 + x217 * x29;
-            let x223 = x17 - x222;
-            let x224 = c4 * x11;
-            let x225 = x224 - s4 * x221;
-            let x226 = (x225 * x55).value();
-            let x227 = (x217 * x58).value();
-            let x228 = x227 + x226;
-            let x229 = qd3 * x221 + s3 * x18;
-            let x230 = s4 * x11;
-            let x231 = x230 + c4 * x221;
-            let x232 = x231 * x55 - x225 * x54;
-            let x233 = x229 - x232;
-            let x234 = c5 * x217 + s5 * x231;
-            let x235 = (x234 * x83).value();
-            let x236 = (x225 * x86).value();
-            let x237 = c3 * x18 - qd3 * x217;
-            let x238 = c4 * x17 - qd4 * x231 - s4 * x237;
-            let x239 = c5 * x231 - s5 * x217;
-            let x240 = x239 * x83 - x234 * x82;
-            let x241 = x238 + x240;
-            let x242 = c6 * x225 - s6 * x239;
-            let x243 = (x242 * x104).value();
-            let x244 = (x234 * x107).value();
-            let x245 = x244 + x243;
-            let x246 = s4 * x17 + qd4 * x225 + c4 * x237;
-            let x247 = c5 * x229 + qd5 * x239 + s5 * x246;
-            let x248 = s6 * x225 + c6 * x239;
-            let x249 = x248 * x104 - x242 * x103;
+            let x1 = k0 * c7 - k1 * s7;
+            let x2 = k1 * c7 + k0 * s7;
+            let x3 = k2 * c7 - k3 * s7;
+            let x4 = k4 * x2 + k5;
+            let x5 = k3 * c7 + k2 * s7;
+            let x6 = c6 * x1;
+            let x7 = s6 * x1;
+            let x8 = c6 * x3;
+            let x9 = s6 * x3;
+            let x10 = x8 - s6 * x4;
+            let x11 = x9 + c6 * x4;
+            let x12 = s5 * x2 + c5 * x6;
+            let x13 = s5 * x6 - c5 * x2;
+            let x14 = s5 * x10 - c5 * x5;
+            let x15 = s5 * x5 + k6 * x13 + c5 * x10;
+            let x16 = x11 + k7 * x13;
+            let x17 = c4 * x12;
+            let x18 = s4 * x12;
+            let x19 = x17 - s4 * x7;
+            let x20 = c4 * x7 + x18;
+            let x21 = c4 * x15 - s4 * x16;
+            let x22 = c4 * x16 + s4 * x15;
+            let x23 = k6 * x12 - x14 + k7 * (x7 - x20);
+            let x24 = c3 * x19;
+            let x25 = s3 * x19;
+            let x26 = x24 - s3 * x13;
+            let x27 = c3 * x13 + x25;
+            let x28 = k8 * x27 + c3 * x21 + s3 * x23;
+            let x29 = c2 * x28 - s2 * (k7 * x13 - x22);
+            let x30 = c7 * c7 - s7 * s7;
+            let x31 = c7 * s7;
+            let x32 = k9 * x31 + k10 * x30;
+            let x33 = x32 + k10;
+            let x34 = k11 * x2 + k10 - x32;
+            let x35 = x2 + k12;
+            let x36 = x3 + k13;
+            let x37 = k14 * x31 - k15 + k4 * x1 - k16 * x30;
+            let x38 = x5 + k17;
+            let x39 = x34 + k18;
+            let x40 = k19 * c6 - s6 * x35;
+            let x41 = k19 * s6 + c6 * x35;
+            let x42 = c6 * x37 - s6 * x38;
+            let x43 = c6 * x38 + s6 * x37;
+            let x44 = c5 * x40;
+            let x45 = s5 * x40;
+            let x46 = c5 * x42;
+            let x47 = s5 * x42;
+            let x48 = x47 - c5 * x39;
+            let x49 = k6 * x45 - s5 * x39 - x46;
+            let x50 = x43 - k7 * x45;
+            let x51 = c4 * x44;
+            let x52 = s4 * x44;
+            let x53 = x51 - s4 * x41;
+            let x54 = c4 * x41 + x52;
+            let x55 = s4 * x50 + c4 * x49;
+            let x56 = s4 * x49 - c4 * x50;
+            let x57 = k6 * x44 + x48 + k7 * (x41 - x54);
+            let x58 = c3 * x53;
+            let x59 = s3 * x53;
+            let x60 = x58 - s3 * x45;
+            let x61 = c3 * x45 + x59;
+            let x62 = k8 * x61 + c3 * x55 + s3 * x57;
+            let x63 = c2 * x62 - s2 * (k7 * x45 - x56);
+            let x64 = c6 * c6 - s6 * s6;
+            let x65 = c6 * s6;
+            let x66 = k4 * x2 + k20 + k21 * x33;
+            let x67 = k11 * x2 + k22 - x33;
+            let x68 = x64 * x67;
+            let x69 = x65 * x36;
+            let x70 = k23 * x69 + k21 * x68;
+            let x71 = x66 - x70;
+            let x72 = x66 + x70;
+            let x73 = (x65 * x67).value();
+            let x74 = (x64 * x36).value();
+            let x75 = x73 - x74;
+            let x76 = x41 - k24;
+            let x77 = x1 + k25;
+            let x78 = x42 + k26;
+            let x79 = x73 + k27 - x74;
+            let x80 = x43 - k28;
+            let x81 = c5 * x77 + s5 * x76;
+            let x82 = s5 * x77 - c5 * x76;
+            let x83 = c5 * x79 - s5 * x80;
+            let x84 = k6 * x82 - x83;
+            let x85 = k7 * x82 + k29 + x72;
+            let x86 = k6 * x81 + c5 * x80 + s5 * x79;
+            let x87 = c4 * x81;
+            let x88 = s4 * x81;
+            let x89 = c4 * x84;
+            let x90 = s4 * x84;
+            let x91 = x89 - s4 * x85;
+            let x92 = c4 * x85 + x90;
+            let x93 = x86 - k7 * x88;
+            let x94 = c3 * x87;
+            let x95 = s3 * x87;
+            let x96 = x94 - s3 * x82;
+            let x97 = c3 * x82 + x95;
+            let x98 = k8 * x97 + s3 * x93 + c3 * x91;
+            let x99 = c2 * x98 - s2 * (k7 * x82 - x92);
+            let x100 = c5 * c5 - s5 * s5;
+            let x101 = c5 * s5;
+            let x102 = k21 * (x34 + x71) + k30;
+            let x103 = x39 - k31 - x71;
+            let x104 = x100 * x103;
+            let x105 = x101 * x78;
+            let x106 = k21 * x104 - k23 * x105;
+            let x107 = (x101 * x103).value();
+            let x108 = (x100 * x78).value();
+            let x109 = x108 + x107;
+            let x110 = k32 * x82 + k29 + x72;
+            let x111 = k33 * x40 - k32 * x82 - x102 - x106;
+            let x112 = x82 + k34;
+            let x113 = x40 - k35;
+            let x114 = k33 * x40 - k36 - x102 + x106;
+            let x115 = k7 * x40 - k37 - k6 * x82 + x83;
+            let x116 = k7 * x81 - k38 - x108 - x107;
+            let x117 = x86 - k39;
+            let x118 = c4 * x113 + s4 * x112;
+            let x119 = s4 * x113 - c4 * x112;
+            let x120 = s4 * x117 + c4 * x116;
+            let x121 = s4 * x116 - c4 * x117;
+            let x122 = x111 - k40 - k7 * x119;
+            let x123 = c3 * x118;
+            let x124 = s3 * x118;
+            let x125 = c3 * x120;
+            let x126 = s3 * x120;
+            let x127 = k8 * x124 + x125 + s3 * x122;
+            let x128 = s2 * x121 + c2 * x127;
+            let x129 = c4 * c4 - s4 * s4;
+            let x130 = c4 * s4;
+            let x131 = x110 - x114;
+            let x132 = x110 + x114;
+            let x133 = x129 * x132;
+            let x134 = x130 * x115;
+            let x135 = k21 * x133 - k23 * x134;
+            let x136 = k21 * x131 - x135;
+            let x137 = (x130 * x132).value();
+            let x138 = (x129 * x115).value();
+            let x139 = x138 + x137;
+            let x140 = x111 - k40 - k32 * x119;
+            let x141 = k32 * x119 + k21 * x131 + x135;
+            let x142 = x119 + k41;
+            let x143 = x81 + k42;
+            let x144 = k7 * x81 + k43 - x120;
+            let x145 = k7 * x118 - k44 - x138 - x137;
+            let x146 = x121 - k45;
+            let x147 = k8 * (s3 * x143 - c3 * x142) - s3 * x146 + c3 * x145;
+            let x148 = k46 * (c3 * x143 + s3 * x142) - k23 * (c3 * x146 + s3 * x145);
+            let x149 = c2 * x147;
+            let x150 = x149 + s2 * (x141 + k47);
+            let x151 = c3 * c3 - s3 * s3;
+            let x152 = c3 * s3;
+            let x153 = x140 + k48 + x136;
+            let x154 = (x151 * x153).value();
+            let x155 = x152 * x144;
+            let x156 = x152 * x153 - x151 * x144;
+            let x157 = c2 * c2 - s2 * s2;
+            let x158 = c2 * s2;
+            let x159 = x157 * (k23 * x147 + k49)
+                + x158
+                    * (k50 * x118 - k51 + x140 - k52 * x155 - x136 + k23 * x141 - x154);
+            let x160 = x156 + x158 * x148 - x157 * x156;
+            let x161 = x149 - s2 * (k52 * x155 + x154);
+            let x162 = s2 * (k8 * x123 - x126 + c3 * x122);
+            let x163 = s2 * (k8 * x96 + c3 * x93 - s3 * x91);
+            let x164 = s2 * (k8 * x60 + c3 * x57 - s3 * x55);
+            let x165 = s2 * (k8 * x26 + c3 * x23 - s3 * x21);
+            let x166 = k32 * x118 - k23 * x139;
+            let x167 = k7 * x118 + x139;
+            let x168 = k21 * (x151 * x166) - k23 * (x152 * x121);
+            let x169 = k46 * x119 + x167 - x168;
+            let x170 = k7 * x119 - k52 * x134 + x133;
+            let x171 = k8 * x123 + x126 + c3 * x170;
+            let x172 = k23 * (x158 * x171) + k21 * (x166 + x169 + x157 * (x166 - x169));
+            let x173 = k8 * x124 - x125 + s3 * x170;
+            let x174 = s2 * (x151 * x121 + x152 * x166) - c2 * x173;
+            let x175 = s2 * x171 + c2 * x166;
+            let x176 = s3 * x88;
+            let x177 = c2 * x91 + s2 * (k7 * x95 + k8 * x176 + c3 * x92);
+            let x178 = s3 * x54;
+            let x179 = c2 * x55 + s2 * (k7 * x59 + k8 * x178 + c3 * x56);
+            let x180 = s3 * x20;
+            let x181 = c2 * x21 + s2 * (k7 * x25 + k8 * x180 + c3 * x22);
+            let x182 = k46 * x119 + x167 + x168;
+            let x183 = c3 * x88;
+            let x184 = k7 * x94 + k8 * x183 - s3 * x92;
+            let x185 = c3 * x54;
+            let x186 = k7 * x58 + k8 * x185 - s3 * x56;
+            let x187 = c3 * x20;
+            let x188 = k7 * x24 + k8 * x187 - s3 * x22;
+            let x189 = k32 * x81 - k23 * x109;
+            let x190 = k7 * x81 + x109;
+            let x191 = k23 * (x130 * x86) + k21 * (x129 * x189);
+            let x192 = k32 * x87 - x190 - x191;
+            let x193 = x190 - x191;
+            let x194 = k32 * x87 - x189;
+            let x195 = x193 - x194;
+            let x196 = x194 + x193;
+            let x197 = k7 * x82 - k52 * x105 + x104;
+            let x198 = x90 + c4 * x197;
+            let x199 = k7 * x82 - x198;
+            let x200 = k21 * (x151 * x196) - k23 * (x152 * x199);
+            let x201 = k46 * x88 - k21 * x195 - x200;
+            let x202 = k7 * x88 + x129 * x86 - x130 * x189;
+            let x203 = x89 - s4 * x197;
+            let x204 = k8 * x96 - s3 * x203 + c3 * x202;
+            let x205 = k23 * (x158 * x204) + k21 * (x192 + x201 + x157 * (x192 - x201));
+            let x206 = k8 * x97 + c3 * x203 + s3 * x202;
+            let x207 = s2 * (x151 * x199 + x152 * x196) - c2 * x206;
+            let x208 = s2 * x204 + c2 * x192;
+            let x209 = k7 * x87 - x189;
+            let x210 = s2 * (k8 * x176 - c3 * x198 + s3 * x209) - c2 * x203;
+            let x211 = c4 * x82;
+            let x212 = k32 * x88 - k23 * (c4 * x86);
+            let x213 = k23 * x84 - k32 * (s4 * x82);
+            let x214 = k23 * (s4 * x86) - k32 * (x81 - x87);
+            let x215 = c4 * x45;
+            let x216 = s3 * x215 - c3 * x44;
+            let x217 = k6 * x44 + x48;
+            let x218 = k7 * x52 - c4 * x217;
+            let x219 = s4 * x45;
+            let x220 = x49 - k7 * x219;
+            let x221 = s4 * x217 - k7 * (x44 - x51);
+            let x222 = c2 * x221 + s2 * (k8 * x216 + s3 * x220 + c3 * x218);
+            let x223 = c4 * x13;
+            let x224 = s3 * x223 - c3 * x12;
+            let x225 = k6 * x12 - x14;
+            let x226 = k7 * x18 - c4 * x225;
+            let x227 = s4 * x13;
+            let x228 = x15 - k7 * x227;
+            let x229 = s4 * x225 - k7 * (x12 - x17);
+            let x230 = c2 * x229 + s2 * (k8 * x224 + s3 * x228 + c3 * x226);
+            let x231 = k46 * x88 - k21 * x195 + x200;
+            let x232 = k8 * x183 + s3 * x198 + c3 * x209;
+            let x233 = s3 * x44 + c3 * x215;
+            let x234 = k8 * x233 + c3 * x220 - s3 * x218;
+            let x235 = s3 * x12 + c3 * x223;
+            let x236 = k8 * x235 + c3 * x228 - s3 * x226;
+            let x237 = k32 * x44 + k23 * x75;
+            let x238 = x100 * x75 - k23 * (x101 * x43);
+            let x239 = k33 * x41 + x75 + x238;
+            let x240 = x237 - x239;
+            let x241 = x237 + x239;
+            let x242 = k52 * x69 + x68;
+            let x243 = x47 - c5 * x242;
+            let x244 = k7 * x41 - k6 * x44 + x243;
+            let x245 = k21 * (x129 * x241) - k23 * (x130 * x244);
+            let x246 = k32 * x53 - k21 * x240 - x245;
+            let x247 = k21 * x240 - x245;
+            let x248 = x75 + (k33 * x41 - k32 * x44) - x238;
+            let x249 = k32 * x53 + x248;
             let x250 = x247 - x249;
-            let x251 = c7 * x234 - s7 * x248;
-            let x252 = (x251 * x132).value();
-            let x253 = (x242 * x135).value();
-            let x254 = -s5 * x229 - qd5 * x234 + c5 * x246;
-            let x255 = c6 * x238 - qd6 * x248 - s6 * x254;
-            let x256 = s7 * x234 + c7 * x248;
-            let x257 = x256 * x132 - x251 * x131;
-            let x258 = x255 + x257;
-            let x259 = k62 * (x252 - x253) + k4 * x258;
-            let x260 = x255 - x257;
-            let x261 = (x256 * x131).value();
-            let x262 = k63 * (x253 + x261) + k8 * x260;
-            let x263 = c7 * x259 - s7 * x262;
-            let x264 = k64 * x245 - k65 * x250 + k66 * x263;
-            let x265 = x247 + x249;
-            let x266 = (x248 * x103).value();
-            let x267 = x244 - x266;
-            let x268 = s6 * x238 + qd6 * x242 + c6 * x254;
-            let x269 = c7 * x247 - qd7 * x256 - s7 * x268;
-            let x270 = x135 * x256 + x242 * x131;
-            let x271 = x269 - x270;
-            let x272 = s7 * x247 + qd7 * x251 + c7 * x268;
-            let x273 = x135 * x251 - x242 * x132;
-            let x274 = x272 + x273;
-            let x275 = k8 * x271 + k4 * x274;
-            let x276 = k67 * x267 + k68 * x265 + k66 * x275;
-            let x277 = k69 * (x236 + x235) - k70 * x241 - s6 * x276 - c6 * x264;
-            let x278 = x238 - x240;
-            let x279 = (x239 * x82).value();
-            let x280 = x107 * x248 - x234 * x103;
-            let x281 = x255 - x280;
-            let x282 = x107 * x242 + x234 * x104;
-            let x283 = x268 + x282;
-            let x284 = s7 * x259 + c7 * x262;
-            let x285 = k71 * (x236 - x279) + k72 * x278 - k73 * x281 - k65 * x283
-                - k66 * x284;
-            let x286 = s5 * x285 + c5 * x277;
-            let x287 = k74 * x228 - k42 * x233 + x286;
-            let x288 = x229 + x232;
-            let x289 = (x231 * x54).value();
-            let x290 = x227 - x289;
-            let x291 = x86 * x239 - x225 * x82;
-            let x292 = x247 + x291;
-            let x293 = x86 * x234 + x225 * x83;
-            let x294 = x254 - x293;
-            let x295 = k72 * x292 - k70 * x294 - c6 * x276 + s6 * x264;
-            let x296 = k75 * x290 + k41 * x288 + x295;
-            let x297 = k76 * x220 - k51 * x223 + k53 * (s4 * x296 + c4 * x287);
-            let x298 = x17 + x222;
-            let x299 = (x221 * x29).value();
-            let x300 = x58 * x231 - x217 * x54;
-            let x301 = x238 - x300;
-            let x302 = x58 * x225 + x217 * x55;
-            let x303 = x246 + x302;
-            let x304 = s5 * x277 - c5 * x285;
-            let x305 = k41 * x301 + k42 * x303 - x304;
-            let x306 = k50 * x298 - k77 * (x219 - x299) - k53 * x305;
-            let x307 = k0 * s2 + k78 * x22;
-            let x308 = x33 * x217 - x11 * x30;
-            let x309 = x33 * x221 - x11 * x29;
-            let x310 = x229 + x309;
-            let x311 = k0 * c2 - k1 * x26;
-            let x312 = k1 * (c3 * x24) - s3 * x311;
-            let x313 = k2 * x298 + x312;
-            let x314 = x307 + k2 * x310;
-            let x315 = c3 * x311 + k1 * (s3 * x24);
-            let x316 = k79 * x220 + x315;
-            let x317 = c4 * x314 - s4 * x316;
-            let x318 = k80 * x290 + k2 * x288 - x317;
-            let x319 = k2 * x301 - x313 + k3 * x303;
-            let x320 = c4 * x316 + s4 * x314;
-            let x321 = k79 * x228 - k3 * x233 + x320;
-            let x322 = c5 * x319 + s5 * x321;
-            let x323 = c5 * x321 - s5 * x319;
-            let x324 = c6 * x318 + s6 * x323;
-            let x325 = k81 * x267 + k8 * x265 - k9 * x324;
-            let x326 = k13 * x272 + k11 * x273 - k82 * (x253 + x252) + k14 * x260
-                - k15 * x271 + k16 * x325;
-            let x327 = k83 * (x253 - x261) - k17 * x270 + k12 * x258 - k15 * x274 + x325;
-            let x328 = k22 * x268 - k84 * x282 - k85 * (x243 - x244) + k23 * x265
-                - k24 * x281 + k19 * x322 + s7 * x327 - k86 * x284 - c7 * x326;
-            let x329 = c6 * x323 - s6 * x318;
-            let x330 = k62 * x245 - k7 * x250 - k87 * x329;
-            let x331 = k8 * x281 + k7 * x283 - k9 * x322;
-            let dtau_dq72 = k11 * x255 + k13 * x257 - k88 * (x252 + x261)
-                + k12 * (x269 + x270) + k14 * (x272 - x273) + c7 * x331 - s7 * x330
-                + k16 * (s7 * x331 + c7 * x330);
-            let x332 = -k26 * x280 - k89 * (x244 + x266) + k21 * x250 + k24 * x283
-                - k18 * x322 + x284 + dtau_dq72;
-            let x333 = k33 * x254 + k90 * (x235 - x236) - k32 * x293 + k35 * x292
-                - k34 * x278 - k30 * x318 - c6 * x328 - s6 * x332;
-            let x334 = k20 * x247 + k22 * x249 - k91 * (x243 + x266)
-                + k21 * (x255 + x280) - k23 * (x268 - x282) + x275 + k19 * x329
-                - k18 * x324 + c7 * x327 - k86 * x263 + s7 * x326;
-            let dtau_dq62 = -x334;
-            let x335 = -k36 * x291 - k92 * (x236 + x279) + k31 * x241 - k35 * x294
-                - k29 * x318 - x334;
-            let x336 = k45 * x246 + k44 * x302 - k93 * (x226 - x227) + k46 * x288
-                + k47 * x301 - k40 * x313 - s5 * x335 - k94 * x304 + c5 * x333;
-            let x337 = k32 * x238 + k33 * x240 + k95 * (x235 + x279)
-                - k31 * (x247 - x291) - k34 * (x254 + x293) + k29 * x322 - k30 * x323
-                + c6 * x332 - s6 * x328;
-            let dtau_dq52 = -x337;
-            let x338 = k48 * x300 - k96 * (x227 + x289) + k43 * x233 + k38 * x313
-                - k47 * x303 + x304 - x337;
-            let x339 = k55 * x307 + k58 * x237 + k97 * (x219 + x218) - k54 * x308
-                + k59 * x310 - k56 * x298 + s4 * x338 + c4 * x336;
-            let x340 = k44 * x229 - k45 * x232 - k98 * (x226 + x289)
-                + k46 * (x246 - x302) - k43 * (x238 + x300) - k38 * x317 - k40 * x320
-                + x295 - c5 * x335 - k94 * x286 - s5 * x333;
-            let dtau_dq42 = -x340;
-            let x341 = k60 * x307 + k61 * x309 + k99 * (x219 + x299) + k57 * x223
-                + k59 * (x237 - x308) - c4 * x296 + s4 * x287 + x340;
-            let x342 = k54 * x17 - k58 * x222 - k100 * (x218 - x299)
-                + k57 * (x229 - x309) - k56 * (x237 + x308) + k60 * x312 - k55 * x315
-                - x305 - c4 * x338 + s4 * x336;
-            let dtau_dq32 = -x342;
+            let x251 = x249 + x247;
+            let x252 = k7 * x45 + x100 * x43 + k23 * (x101 * x75);
+            let x253 = k6 * x45 + x46 + s5 * x242;
+            let x254 = s4 * x253 + c4 * x252;
+            let x255 = k7 * x45 - x254;
+            let x256 = k21 * (x151 * x251) - k23 * (x152 * x255);
+            let x257 = k46 * x54 - k21 * x250 - x256;
+            let x258 = k7 * x54 - x129 * x244 - x130 * x241;
+            let x259 = s4 * x252 - c4 * x253;
+            let x260 = k8 * x60 + s3 * x259 + c3 * x258;
+            let x261 = k23 * (x158 * x260) + k21 * (x246 + x257 + x157 * (x246 - x257));
+            let x262 = k8 * x61 - c3 * x259 + s3 * x258;
+            let x263 = s2 * (x151 * x255 + x152 * x251) - c2 * x262;
+            let x264 = s2 * x260 + c2 * x246;
+            let x265 = k7 * x53 + x248;
+            let x266 = c2 * x259 + s2 * (k8 * x178 + s3 * x265 - c3 * x254);
+            let x267 = k6 * x44 - x243;
+            let x268 = k7 * x44 + k23 * x75;
+            let x269 = c4 * x267 - s4 * x268;
+            let x270 = k7 * x219 - x253;
+            let x271 = k7 * x44 - c4 * x268 - s4 * x267;
+            let x272 = s2 * (k8 * x216 - s3 * x270 - c3 * x269) - c2 * x271;
+            let x273 = c5 * x41;
+            let x274 = s4 * x40 + c4 * x273;
+            let x275 = s5 * x41;
+            let x276 = k33 * x275 - k23 * (c5 * x43);
+            let x277 = k32 * x275 + k23 * x42;
+            let x278 = c4 * x276 - s4 * x277;
+            let x279 = k32 * x40 - k33 * x273 - k23 * (s5 * x43);
+            let x280 = k32 * (s4 * x273 - c4 * x40) + x279;
+            let x281 = k32 * x275 - c4 * x277 - s4 * x276;
+            let x282 = c5 * x7;
+            let x283 = s4 * x6 + c4 * x282;
+            let x284 = s5 * x7;
+            let x285 = c3 * x284 + s3 * x283;
+            let x286 = k6 * x284 + c5 * x11;
+            let x287 = x10 - k7 * x284;
+            let x288 = s4 * x287 + c4 * x286;
+            let x289 = k7 * x6 - k6 * x282;
+            let x290 = x289 + s5 * x11;
+            let x291 = s4 * x282 - c4 * x6;
+            let x292 = k7 * x291 + x290;
+            let x293 = k7 * x284 + c4 * x287 - s4 * x286;
+            let x294 = c2 * x293 + s2 * (k8 * x285 - s3 * x292 + c3 * x288);
+            let x295 = k46 * x54 - k21 * x250 + x256;
+            let x296 = k8 * x185 + c3 * x265 + s3 * x254;
+            let x297 = k8 * x233 - c3 * x270 + s3 * x269;
+            let x298 = c3 * x283 - s3 * x284;
+            let x299 = k8 * x298 - c3 * x292 - s3 * x288;
+            let x300 = k53 * x31 + k11 * x1 - k9 * x30;
+            let x301 = k11 * x1 - k21 * x300;
+            let x302 = k21 * (x64 * x300) - k23 * (x65 * x5);
+            let x303 = x301 + x302;
+            let x304 = k32 * x12 - x303;
+            let x305 = x301 - x302;
+            let x306 = x300 + x305;
+            let x307 = x300 - x305;
+            let x308 = k4 * x2 - k54 * x31 - k14 * x30;
+            let x309 = x9 + c6 * x308;
+            let x310 = k23 * (x101 * x309) + k21 * (x100 * x307);
+            let x311 = k33 * x7 + k21 * x306 - x310;
+            let x312 = x304 - x311;
+            let x313 = x304 + x311;
+            let x314 = x5 * x64 + x65 * x300;
+            let x315 = x8 - s6 * x308;
+            let x316 = c5 * x314 - s5 * x315;
+            let x317 = k7 * x7 - k6 * x12 - x316;
+            let x318 = k21 * (x129 * x313) - k23 * (x130 * x317);
+            let x319 = k32 * x19 - k21 * x312 - x318;
+            let x320 = k21 * x312 - x318;
+            let x321 = k33 * x7 - k32 * x12 + k21 * x306 + x310;
+            let x322 = k32 * x19 + x321;
+            let x323 = x320 - x322;
+            let x324 = x322 + x320;
+            let x325 = k7 * x13 + x100 * x309 - x101 * x307;
+            let x326 = k6 * x13 + s5 * x314 + c5 * x315;
+            let x327 = s4 * x326 + c4 * x325;
+            let x328 = k7 * x13 - x327;
+            let x329 = k21 * (x151 * x324) - k23 * (x152 * x328);
+            let x330 = k46 * x20 - k21 * x323 - x329;
+            let x331 = k7 * x20 - x129 * x317 - x130 * x313;
+            let x332 = s4 * x325 - c4 * x326;
+            let x333 = k8 * x26 + s3 * x332 + c3 * x331;
+            let x334 = k23 * (x158 * x333) + k21 * (x319 + x330 + x157 * (x319 - x330));
+            let x335 = k8 * x27 - c3 * x332 + s3 * x331;
+            let x336 = s2 * (x151 * x328 + x152 * x324) - c2 * x335;
+            let x337 = s2 * x333 + c2 * x319;
+            let x338 = k7 * x19 + x321;
+            let x339 = c2 * x332 + s2 * (k8 * x180 - c3 * x327 + s3 * x338);
+            let x340 = k6 * x12 + x316;
+            let x341 = k7 * x12 - x303;
+            let x342 = c4 * x340 - s4 * x341;
+            let x343 = k7 * x227 - x326;
+            let x344 = k7 * x12 - s4 * x340 - c4 * x341;
+            let x345 = s2 * (k8 * x224 - s3 * x343 - c3 * x342) - c2 * x344;
+            let x346 = k6 * x284 + s5 * x300 - c5 * x309;
+            let x347 = k7 * x284 + x315;
+            let x348 = c4 * x346 - s4 * x347;
+            let x349 = x289 - c5 * x300 - s5 * x309;
+            let x350 = k7 * x291 + x349;
+            let x351 = k7 * x284 - c4 * x347 - s4 * x346;
+            let x352 = c2 * x351 + s2 * (k8 * x285 - s3 * x350 + c3 * x348);
+            let x353 = c6 * x2;
+            let x354 = c5 * x353 - s5 * x1;
+            let x355 = s6 * x2;
+            let x356 = c4 * x354 - s4 * x355;
+            let x357 = c5 * x1 + s5 * x353;
+            let x358 = k11 * x7 + k23 * (c6 * x5);
+            let x359 = k33 * x357 - k23 * (s5 * x3) + c5 * x358;
+            let x360 = k11 * x6 - k23 * (s6 * x5);
+            let x361 = k32 * x357 - x360;
+            let x362 = c4 * x359 - s4 * x361;
+            let x363 = k32 * x355 - k23 * (c5 * x3) + k33 * x354 - s5 * x358;
+            let x364 = x363 - k32 * (c4 * x355 + s4 * x354);
+            let x365 = k32 * x357 - c4 * x361 - s4 * x359;
+            let x366 = k46 * x20 - k21 * x323 + x329;
+            let x367 = k8 * x187 + s3 * x327 + c3 * x338;
+            let x368 = k8 * x235 - c3 * x343 + s3 * x342;
+            let x369 = k8 * x298 - c3 * x350 - s3 * x348;
+            let x370 = qd1 * x159;
+            let x371 = x150 - x161;
+            let x372 = x128 + x174;
+            let x373 = x99 + x207;
+            let x374 = x63 + x263;
+            let x375 = x29 + x336;
+            let x376 = qd1 * x160;
+            let x377 = x162 + x175;
+            let x378 = x163 + x208;
+            let x379 = x164 + x264;
+            let x380 = x165 + x337;
+            let x381 = qd1 * x172;
+            let x382 = x177 + x210;
+            let x383 = x179 + x266;
+            let x384 = x181 + x339;
+            let x385 = qd1 * x205;
+            let x386 = x222 + x272;
+            let x387 = x230 + x345;
+            let x388 = qd1 * x261;
+            let x389 = x294 + x352;
+            let x390 = qd1 * x334;
+            let x391 = x150 + x161;
+            let x392 = x128 - x174;
+            let x393 = x99 - x207;
+            let x394 = x63 - x263;
+            let x395 = x29 - x336;
+            let x396 = qd1 * x391;
+            let x397 = qd2 * x156;
+            let x398 = x127 + x173;
+            let x399 = x98 + x206;
+            let x400 = x62 + x262;
+            let x401 = x28 + x335;
+            let x402 = qd1 * x392;
+            let x403 = qd2 * x182;
+            let x404 = x184 + x232;
+            let x405 = x186 + x296;
+            let x406 = x188 + x367;
+            let x407 = qd1 * x393;
+            let x408 = qd2 * x231;
+            let x409 = x234 + x297;
+            let x410 = x236 + x368;
+            let x411 = qd1 * x394;
+            let x412 = qd2 * x295;
+            let x413 = x299 + x369;
+            let x414 = qd1 * x395;
+            let x415 = qd2 * x366;
+            let x416 = x162 - x175;
+            let x417 = x163 - x208;
+            let x418 = x164 - x264;
+            let x419 = x165 - x337;
+            let dtau_dqd31 = qd5 * x417 - qd6 * x418 - qd7 * x419 - qd4 * x416 + x376
+                - qd2 * x391;
+            let x420 = x127 - x173;
+            let x421 = x98 - x206;
+            let x422 = x62 - x262;
+            let x423 = x28 - x335;
+            let dtau_dqd33 = qd6 * x246 + qd7 * x319 - qd5 * x192 + qd4 * x166;
+            let x424 = qd1 * x416;
+            let x425 = qd2 * x420;
+            let x426 = qd3 * x166;
+            let x427 = x91 - x203;
+            let x428 = x55 + x259;
+            let x429 = x21 + x332;
+            let x430 = qd1 * x417;
+            let x431 = qd2 * x421;
+            let x432 = qd3 * x192;
+            let x433 = x221 - x271;
+            let x434 = x229 - x344;
+            let x435 = qd1 * x418;
+            let x436 = qd2 * x422;
+            let x437 = qd3 * x246;
+            let x438 = x293 + x351;
+            let x439 = qd1 * x419;
+            let x440 = qd2 * x423;
+            let x441 = qd3 * x319;
+            let x442 = x177 - x210;
+            let x443 = x179 - x266;
+            let x444 = x181 - x339;
+            let x445 = x184 - x232;
+            let x446 = x186 - x296;
+            let x447 = x188 - x367;
+            let dtau_dqd42 = qd6 * x446 + qd7 * x447 - qd5 * x445 - qd3 * x420 - x403
+                + x402;
+            let x448 = x91 + x203;
+            let x449 = x55 - x259;
+            let x450 = x21 - x332;
+            let dtau_dqd43 = qd6 * x449 + qd7 * x450 - qd5 * x448 - x426 - x425 + x424;
+            let dtau_dqd44 = qd6 * x248 + qd7 * x321 + qd5 * x189;
+            let x451 = qd1 * x442;
+            let x452 = qd2 * x445;
+            let x453 = qd3 * x448;
+            let x454 = qd4 * x189;
+            let x455 = x49 + x253;
+            let x456 = x15 + x326;
+            let x457 = qd1 * x443;
+            let x458 = qd2 * x446;
+            let x459 = qd3 * x449;
+            let x460 = qd4 * x248;
+            let x461 = x290 + x349;
+            let x462 = qd1 * x444;
+            let x463 = qd2 * x447;
+            let x464 = qd3 * x450;
+            let x465 = qd4 * x321;
+            let x466 = x222 - x272;
+            let x467 = x230 - x345;
+            let dtau_dqd51 = qd7 * x467 + qd6 * x466 + qd4 * x442 - qd3 * x417
+                - qd2 * x393 + x385;
+            let x468 = x234 - x297;
+            let x469 = x236 - x368;
+            let x470 = x221 + x271;
+            let x471 = x229 + x344;
+            let x472 = x49 - x253;
+            let x473 = x15 - x326;
+            let dtau_dqd54 = -qd6 * x472 - qd7 * x473 - x454 + x453 + x452 + x451;
+            let x474 = qd1 * x466;
+            let x475 = qd2 * x468;
+            let x476 = qd3 * x470;
+            let x477 = qd4 * x472;
+            let x478 = qd5 * x75;
+            let x479 = x10 - x315;
+            let x480 = qd1 * x467;
+            let x481 = qd2 * x469;
+            let x482 = qd3 * x471;
+            let x483 = qd4 * x473;
+            let x484 = qd5 * x303;
+            let x485 = x294 - x352;
+            let x486 = x299 - x369;
+            let dtau_dqd62 = qd7 * x486 - qd4 * x446 - qd5 * x468 - qd3 * x422 - x412
+                + x411;
+            let x487 = x293 - x351;
+            let dtau_dqd63 = qd7 * x487 - qd4 * x449 - qd5 * x470 - x437 - x436 + x435;
+            let x488 = x290 - x349;
+            let x489 = x10 + x315;
+            let dtau_dqd66 = qd7 * x300;
+            let x490 = qd6 * x300 + qd5 * x489 + qd4 * x488 + qd3 * x487 + qd2 * x486
+                + qd1 * x485;
+            let dtau_dqd72 = -qd6 * x486 - qd5 * x469 - qd4 * x447 - qd3 * x423 - x415
+                + x414;
+            let dtau_dqd73 = -qd6 * x487 - qd5 * x471 - qd4 * x450 - x441 - x440 + x439;
+            let x491 = qd1 * s2;
+            let x492 = qd1 * c2;
+            let x493 = qdd1 * s2;
+            let x494 = qdd1 * c2;
+            let x495 = qd2 * x492;
+            let x496 = qd2 * x491;
+            let x497 = x493 + x495;
+            let x498 = x494 - x496;
+            let x499 = (x491 * x491).value();
+            let x500 = (x492 * x492).value();
+            let x501 = qd2 * qd2;
+            let x502 = (x491 * x492).value();
+            let x503 = qdd2 - x502;
+            let x504 = x496 - x498;
+            let x505 = x495 + x497;
+            let x506 = x499 - x500;
+            let x507 = k55 * s2 - k8 * x503;
+            let x508 = k55 * c2 - k8 * (x501 + x499);
+            let x509 = c3 * x491 - qd2 * s3;
+            let x510 = qd2 * c3 + s3 * x491;
+            let x511 = c3 * x507 - k8 * (s3 * x505);
+            let x512 = k8 * (c3 * x505) + s3 * x507;
+            let x513 = qd3 + x492;
+            let x514 = c3 * x497 - qdd2 * s3 - qd3 * x510;
+            let x515 = qdd2 * c3 + s3 * x497 + qd3 * x509;
+            let x516 = qdd3 + x498;
+            let x517 = (x509 * x509).value();
+            let x518 = (x510 * x510).value();
+            let x519 = (x513 * x513).value();
+            let x520 = (x509 * x510).value();
+            let x521 = (x513 * x509).value();
+            let x522 = (x513 * x510).value();
+            let x523 = x519 + x518;
+            let x524 = x516 + x520;
+            let x525 = x515 - x521;
+            let x526 = x516 - x520;
+            let x527 = x522 + x514;
+            let x528 = x521 + x515;
+            let x529 = x514 - x522;
+            let x530 = x517 - x518;
+            let x531 = k7 * x523 + x511;
+            let x532 = k7 * x526 + x512;
+            let x533 = x508 - k7 * x528;
+            let x534 = c4 * x509 - s4 * x513;
+            let x535 = c4 * x513 + s4 * x509;
+            let x536 = c4 * x531 - s4 * x533;
+            let x537 = s4 * x531 + c4 * x533;
+            let x538 = qd4 - x510;
+            let x539 = -s4 * x516 - qd4 * x535 + c4 * x514;
+            let x540 = c4 * x516 + qd4 * x534 + s4 * x514;
+            let x541 = qdd4 - x515;
+            let x542 = (x534 * x534).value();
+            let x543 = (x535 * x535).value();
+            let x544 = (x538 * x538).value();
+            let x545 = (x534 * x535).value();
+            let x546 = (x538 * x534).value();
+            let x547 = (x538 * x535).value();
+            let x548 = x544 + x543;
+            let x549 = x545 + x541;
+            let x550 = x540 - x546;
+            let x551 = x541 - x545;
+            let x552 = x544 + x542;
+            let x553 = x547 + x539;
+            let x554 = x546 + x540;
+            let x555 = x539 - x547;
+            let x556 = x542 - x543;
+            let x557 = k6 * x549 - k7 * x548 + x536;
+            let x558 = -k6 * x552 - k7 * x551 + x537;
+            let x559 = x532 + k6 * x555 - k7 * x554;
+            let x560 = s5 * x538 + c5 * x534;
+            let x561 = c5 * x538 - s5 * x534;
+            let x562 = c5 * x557 - s5 * x559;
+            let x563 = c5 * x559 + s5 * x557;
+            let x564 = qd5 + x535;
+            let x565 = s5 * x541 + qd5 * x561 + c5 * x539;
+            let x566 = c5 * x541 - qd5 * x560 - s5 * x539;
+            let x567 = qdd5 + x540;
+            let x568 = (x560 * x560).value();
+            let x569 = (x561 * x561).value();
+            let x570 = (x564 * x564).value();
+            let x571 = (x560 * x561).value();
+            let x572 = (x564 * x560).value();
+            let x573 = (x564 * x561).value();
+            let x574 = x567 - x571;
+            let x575 = x572 + x566;
+            let x576 = x571 + x567;
+            let x577 = x565 - x573;
+            let x578 = x566 - x572;
+            let x579 = x573 + x565;
+            let x580 = x568 - x569;
+            let x581 = c6 * x560 - s6 * x564;
+            let x582 = c6 * x564 + s6 * x560;
+            let x583 = c6 * x562 - s6 * x558;
+            let x584 = c6 * x558 + s6 * x562;
+            let x585 = qd6 + x561;
+            let x586 = -s6 * x567 - qd6 * x582 + c6 * x565;
+            let x587 = c6 * x567 + qd6 * x581 + s6 * x565;
+            let x588 = qdd6 + x566;
+            let x589 = (x581 * x581).value();
+            let x590 = (x582 * x582).value();
+            let x591 = (x585 * x585).value();
+            let x592 = (x581 * x582).value();
+            let x593 = (x585 * x581).value();
+            let x594 = (x585 * x582).value();
+            let x595 = x591 + x590;
+            let x596 = x592 + x588;
+            let x597 = x587 - x593;
+            let x598 = x588 - x592;
+            let x599 = x591 + x589;
+            let x600 = x594 + x586;
+            let x601 = x593 + x587;
+            let x602 = x586 - x594;
+            let x603 = x589 - x590;
+            let x604 = k4 * x595 - k56 * x596 + x583;
+            let x605 = k56 * x599 + k4 * x598 + x584;
+            let x606 = x563 + k4 * x601 - k56 * x602;
+            let x607 = c7 * x581 - s7 * x585;
+            let x608 = c7 * x585 + s7 * x581;
+            let x609 = s7 * x606 + c7 * x604;
+            let x610 = c7 * x606 - s7 * x604;
+            let x611 = qd7 - x582;
+            let x612 = -s7 * x588 - qd7 * x608 + c7 * x586;
+            let x613 = c7 * x588 + qd7 * x607 + s7 * x586;
+            let x614 = qdd7 - x587;
+            let x615 = (x607 * x607).value();
+            let x616 = (x608 * x608).value();
+            let x617 = (x611 * x611).value();
+            let x618 = (x607 * x608).value();
+            let x619 = (x611 * x607).value();
+            let x620 = (x611 * x608).value();
+            let x621 = x618 + x614;
+            let x622 = x613 - x619;
+            let x623 = x614 - x618;
+            let x624 = x620 + x612;
+            let x625 = x619 + x613;
+            let x626 = x612 - x620;
+            let x627 = k1 * (x617 + x616) - k0 * x621;
+            let x628 = k0 * (x617 + x615) + k1 * x623;
+            let x629 = k1 * x625 - k0 * x626;
+            let x630 = x615 - x616;
+            let x631 = k5 * x620 - k57 * (x616 - x617) - k14 * x612 - k58 * x623
+                - k16 * x625 + k0 * x605;
+            let x632 = k59 * x619 + k58 * (x615 - x617) - k57 * x621 + k16 * x626
+                + k1 * x605;
+            let x633 = c7 * x627;
+            let x634 = s7 * x628;
+            let x635 = s7 * x627;
+            let x636 = c7 * x628;
+            let x637 = x633 + x634;
+            let x638 = x635 - x636;
+            let x639 = c7 * x631;
+            let x640 = s7 * x632;
+            let x641 = s7 * x631;
+            let x642 = c7 * x632;
+            let x643 = k12 * x595 - k19 * x596 + x637;
+            let x644 = k19 * x599 + k12 * x598 + x629;
+            let x645 = k18 * x594 + k17 * (x590 - x591) + k60 * x586 - k15 * x598
+                + k13 * x601 + k19 * x563 + k56 * x638 + x639 - x640;
+            let x646 = k61 * x593 + k15 * (x589 - x591) + k17 * x596 - k14 * x618
+                + k16 * x630 - k13 * x602 - k5 * x614 + k12 * x563 + k57 * x622
+                - k58 * x624 + k4 * x638 + k0 * x609 + k1 * x610;
+            let x647 = c6 * x643;
+            let x648 = s6 * x644;
+            let x649 = s6 * x643;
+            let x650 = c6 * x644;
+            let x651 = c6 * x645;
+            let x652 = s6 * x646;
+            let x653 = s6 * x645;
+            let x654 = c6 * x646;
+            let x655 = k24 * (x570 + x569) - k25 * x574 - x648 - x647;
+            let x656 = k25 * (x570 + x568) + k24 * x576 + k19 * x602 - k12 * x601 - x638;
+            let x657 = k24 * x578 + k25 * x579 - x650 + x649;
+            let x658 = k28 * (x569 - x570) - k29 * x573 - k31 * x565 - k27 * x576
+                + k26 * x578 + k25 * x558 + x651 - x652;
+            let x659 = k62 * x572 + k27 * (x568 - x570) + k28 * x574 + k60 * x592
+                + k26 * x579 - k18 * x588 - k13 * x603 + k24 * x558 - k17 * x597
+                - k15 * x600 + k19 * x583 - k12 * x584 - k4 * x629 + k56 * x637 - x641
+                - x642;
+            let x660 = c5 * x655;
+            let x661 = s5 * x656;
+            let x662 = s5 * x655;
+            let x663 = c5 * x656;
+            let x664 = x661 + x660;
+            let x665 = x662 - x663;
+            let x666 = c5 * x658;
+            let x667 = s5 * x659;
+            let x668 = s5 * x658;
+            let x669 = c5 * x659;
+            let x670 = k34 * x548 - k35 * x549 + x664;
+            let x671 = k35 * x552 + k34 * x551 + x657;
+            let x672 = k34 * x554 - k35 * x555 - x665;
+            let x673 = k39 * (x543 - x544) - k40 * x547 + k35 * x532 + k36 * x539
+                - k38 * x551 - k37 * x554 + k6 * x665 + x667 - x666;
+            let x674 = k38 * (x542 - x544) - k63 * x546 + k34 * x532 + k39 * x549
+                + k31 * x571 + k37 * x555 + k26 * x580 - k29 * x567 + k28 * x575
+                - k27 * x577 + k24 * x563 - k25 * x562 - x653 + k7 * x665 - x654;
+            let x675 = c4 * x670;
+            let x676 = s4 * x671;
+            let x677 = s4 * x670;
+            let x678 = c4 * x671;
+            let x679 = c4 * x673;
+            let x680 = s4 * x674;
+            let x681 = s4 * x673;
+            let x682 = c4 * x674;
+            let x683 = k64 * x523 + k65 * x524 - k8 * (x676 + x675);
+            let x684 = k64 * x526 - k65 * (x519 + x517) - k8 * x672;
+            let x685 = k47 * x522 + k42 * x508 - k44 * x526 - k45 * (x518 - x519)
+                - k48 * x514 - k43 * x528 + x680 - x679;
+            let x686 = k41 * x508 - k66 * x521 + k45 * x524 - k44 * (x517 - x519)
+                + k36 * x545 + k40 * x541 + k37 * x556 - k43 * x529 - k39 * x550
+                - k38 * x553 + k35 * x536 - k34 * x537 - k6 * x664 - x669
+                + k7 * (x657 - x678 + x677) - x668;
+            let x687 = s3 * x683;
+            let x688 = c3 * x684;
+            let x689 = c3 * x685;
+            let x690 = s3 * x686;
+            let x691 = s4 * x510;
+            let x692 = c4 * x510;
+            let x693 = s6 * x563;
+            let x694 = c6 * x563;
+            let x695 = s3 * x492;
+            let x696 = (x695 * x510).value();
+            let x697 = (x491 * x513).value();
+            let x698 = x696 - x697;
+            let x699 = c3 * x492;
+            let x700 = x699 * x510 + x695 * x509;
+            let x701 = x497 - x700;
+            let x702 = c4 * x491 - s4 * x699;
+            let x703 = (x702 * x535).value();
+            let x704 = (x695 * x538).value();
+            let x705 = x704 + x703;
+            let x706 = qd3 * x699 + s3 * x498;
+            let x707 = s4 * x491 + c4 * x699;
+            let x708 = x707 * x535 - x702 * x534;
+            let x709 = x706 - x708;
+            let x710 = c5 * x695 + s5 * x707;
+            let x711 = (x710 * x561).value();
+            let x712 = (x702 * x564).value();
+            let x713 = c3 * x498 - qd3 * x695;
+            let x714 = c4 * x497 - qd4 * x707 - s4 * x713;
+            let x715 = c5 * x707 - s5 * x695;
+            let x716 = x715 * x561 - x710 * x560;
+            let x717 = x714 + x716;
+            let x718 = c6 * x702 - s6 * x715;
+            let x719 = (x718 * x582).value();
+            let x720 = (x710 * x585).value();
+            let x721 = x720 + x719;
+            let x722 = s4 * x497 + qd4 * x702 + c4 * x713;
+            let x723 = c5 * x706 + qd5 * x715 + s5 * x722;
+            let x724 = s6 * x702 + c6 * x715;
+            let x725 = x724 * x582 - x718 * x581;
+            let x726 = x723 - x725;
+            let x727 = c7 * x710 - s7 * x724;
+            let x728 = (x727 * x608).value();
+            let x729 = (x718 * x611).value();
+            let x730 = -s5 * x706 - qd5 * x710 + c5 * x722;
+            let x731 = c6 * x714 - qd6 * x724 - s6 * x730;
+            let x732 = s7 * x710 + c7 * x724;
+            let x733 = x732 * x608 - x727 * x607;
+            let x734 = x731 + x733;
+            let x735 = k67 * (x728 - x729) + k0 * x734;
+            let x736 = x731 - x733;
+            let x737 = (x732 * x607).value();
+            let x738 = k68 * (x729 + x737) + k1 * x736;
+            let x739 = c7 * x735 - s7 * x738;
+            let x740 = k69 * x721 - k19 * x726 + x739;
+            let x741 = x723 + x725;
+            let x742 = (x724 * x581).value();
+            let x743 = x720 - x742;
+            let x744 = s6 * x714 + qd6 * x718 + c6 * x730;
+            let x745 = c7 * x723 - qd7 * x732 - s7 * x744;
+            let x746 = x611 * x732 + x718 * x607;
+            let x747 = x745 - x746;
+            let x748 = s7 * x723 + qd7 * x727 + c7 * x744;
+            let x749 = x611 * x727 - x718 * x608;
+            let x750 = x748 + x749;
+            let x751 = k1 * x747 + k0 * x750;
+            let x752 = k70 * x743 + k12 * x741 + x751;
+            let x753 = k71 * (x712 + x711) - k25 * x717 - s6 * x752 - c6 * x740;
+            let x754 = x714 - x716;
+            let x755 = (x715 * x560).value();
+            let x756 = x585 * x724 - x710 * x581;
+            let x757 = x731 - x756;
+            let x758 = x585 * x718 + x710 * x582;
+            let x759 = x744 + x758;
+            let x760 = s7 * x735 + c7 * x738;
+            let x761 = k72 * (x712 - x755) + k24 * x754 - k12 * x757 - k19 * x759 - x760;
+            let x762 = s5 * x761 + c5 * x753;
+            let x763 = k73 * x705 - k35 * x709 + x762;
+            let x764 = x706 + x708;
+            let x765 = (x707 * x534).value();
+            let x766 = x704 - x765;
+            let x767 = x564 * x715 - x702 * x560;
+            let x768 = x723 + x767;
+            let x769 = x564 * x710 + x702 * x561;
+            let x770 = x730 - x769;
+            let x771 = k24 * x768 - k25 * x770 - c6 * x752 + s6 * x740;
+            let x772 = k74 * x766 + k34 * x764 + x771;
+            let x773 = k75 * x698 - k65 * x701 + k8 * (s4 * x772 + c4 * x763);
+            let x774 = x497 + x700;
+            let x775 = (x699 * x509).value();
+            let x776 = x538 * x707 - x695 * x534;
+            let x777 = x714 - x776;
+            let x778 = x538 * x702 + x695 * x535;
+            let x779 = x722 + x778;
+            let x780 = s5 * x753 - c5 * x761;
+            let x781 = k34 * x777 + k35 * x779 - x780;
+            let x782 = k64 * x774 - k76 * (x697 - x775) - k8 * x781;
+            let x783 = k55 * s2 + k46 * x502;
+            let x784 = x513 * x695 - x491 * x510;
+            let x785 = x513 * x699 - x491 * x509;
+            let x786 = x706 + x785;
+            let x787 = k55 * c2 - k8 * x506;
+            let x788 = k8 * (c3 * x504) - s3 * x787;
+            let x789 = k7 * x774 + x788;
+            let x790 = x783 + k7 * x786;
+            let x791 = c3 * x787 + k8 * (s3 * x504);
+            let x792 = k32 * x698 + x791;
+            let x793 = c4 * x790 - s4 * x792;
+            let x794 = k33 * x766 + k7 * x764 - x793;
+            let x795 = k7 * x777 - x789 + k6 * x779;
+            let x796 = c4 * x792 + s4 * x790;
+            let x797 = k32 * x705 - k6 * x709 + x796;
+            let x798 = c5 * x795 + s5 * x797;
+            let x799 = c5 * x797 - s5 * x795;
+            let x800 = c6 * x794 + s6 * x799;
+            let x801 = k77 * x743 + k4 * x741 - x800;
+            let x802 = k14 * x748 + k5 * x749 - k78 * (x729 + x728) + k58 * x736
+                - k16 * x747 + k0 * x801;
+            let x803 = k79 * (x729 - x737) - k59 * x746 + k57 * x734 - k16 * x750
+                + k1 * x801;
+            let x804 = k60 * x744 - k18 * x758 - k80 * (x719 - x720) + k15 * x741
+                - k13 * x757 + k19 * x798 + s7 * x803 - k56 * x760 - c7 * x802;
+            let x805 = c6 * x799 - s6 * x794;
+            let x806 = k11 * x721 - k56 * x726 - x805;
+            let x807 = k4 * x757 + k56 * x759 - x798;
+            let dtau_dq72 = k5 * x731 + k14 * x733 - k9 * (x728 + x737)
+                + k57 * (x745 + x746) + k58 * (x748 - x749)
+                + k0 * (s7 * x807 + c7 * x806) + k1 * (c7 * x807 - s7 * x806);
+            let x808 = -k61 * x756 - k81 * (x720 + x742) + k17 * x726 + k13 * x759
+                - k12 * x798 + k4 * x760 + dtau_dq72;
+            let x809 = k31 * x730 + k82 * (x711 - x712) - k29 * x769 + k26 * x768
+                - k27 * x754 - k25 * x794 - c6 * x804 - s6 * x808;
+            let x810 = k18 * x723 + k60 * x725 - k83 * (x719 + x742)
+                + k17 * (x731 + x756) - k15 * (x744 - x758) + k19 * x805 - k12 * x800
+                + k4 * x751 + c7 * x803 - k56 * x739 + s7 * x802;
+            let dtau_dq62 = -x810;
+            let x811 = -k62 * x767 - k84 * (x712 + x755) + k28 * x717 - k26 * x770
+                - k24 * x794 - x810;
+            let x812 = k36 * x722 + k40 * x778 - k85 * (x703 - x704) + k38 * x764
+                + k37 * x777 - k35 * x789 - k6 * x780 - s5 * x811 + c5 * x809;
+            let x813 = k29 * x714 + k31 * x716 + k86 * (x711 + x755)
+                - k28 * (x723 - x767) - k27 * (x730 + x769) + k24 * x798 - k25 * x799
+                + c6 * x808 - s6 * x804;
+            let dtau_dq52 = -x813;
+            let x814 = k63 * x776 - k87 * (x704 + x765) + k39 * x709 + k34 * x789
+                - k37 * x779 + k7 * x780 - x813;
+            let x815 = k42 * x783 + k48 * x713 + k88 * (x697 + x696) - k47 * x784
+                + k43 * x786 - k44 * x774 + s4 * x814 + c4 * x812;
+            let x816 = k40 * x706 - k36 * x708 - k89 * (x703 + x765)
+                + k38 * (x722 - x778) - k39 * (x714 + x776) - k34 * x793 - k35 * x796
+                + k7 * x771 - k6 * x762 - c5 * x811 - s5 * x809;
+            let dtau_dq42 = -x816;
+            let x817 = k41 * x783 + k66 * x785 + k90 * (x697 + x775) + k45 * x701
+                + k43 * (x713 - x784) + k7 * (s4 * x763 - c4 * x772) + x816;
+            let x818 = k47 * x497 - k48 * x700 - k91 * (x696 - x775)
+                + k45 * (x706 - x785) - k44 * (x713 + x784) + k41 * x788 - k42 * x791
+                - k7 * x781 - c4 * x814 + s4 * x812;
+            let dtau_dq32 = -x818;
             let dtau_dq12 = s2
-                * (k101 * x16 + k102 * x23 - k103 * (x19 - x21) + k104 * x25 - k54 * x36
-                    - k58 * x40 + k59 * x50 + k57 * x45 - k55 * x31 - k60 * x32
-                    - k105 * x47 + x196 + x203 + x202)
-                - c2 * (k101 * x15 - k106 * x22 + k102 * x26 - k104 * x24 + x342)
+                * (k92 * x496 + k93 * x503 - k94 * (x499 - x501) + k95 * x505
+                    - k47 * x516 - k48 * x520 + k43 * x530 + k45 * x525 - k42 * x511
+                    - k41 * x512 - k44 * x527 + k7 * x672 + x682 + x681)
+                - c2 * (k92 * x495 - k96 * x502 + k93 * x506 - k95 * x504 + x818)
                 + c2
-                    * (k107 * x15 + k108 * x17 - k103 * (qdd2 + x22) - k102 * (x20 - x21)
-                        + k104 * x24 + x210 - x209 - x212 - x211)
+                    * (k97 * x495 + k98 * x497 - k94 * (qdd2 + x502)
+                        - k93 * (x500 - x501) + k95 * x504 + x688 - x687 - x690 - x689)
                 - s2
-                    * (k107 * x16 - k109 * x22 - k108 * x18 - k103 * x26 - k104 * x25
-                        + c3 * x306 - s3 * x341 + s3 * x297 - c3 * x339);
-            let x343 = (x213 * x55).value();
-            let x344 = (x29 * x58).value();
-            let x345 = x344 + x343;
-            let x346 = x214 * x55 + x213 * x54;
-            let x347 = x34 + x346;
-            let x348 = c5 * x29;
-            let x349 = x348 - s5 * x214;
-            let x350 = (x349 * x83).value();
-            let x351 = (x213 * x86).value();
-            let x352 = qd4 * x214 + s4 * x35;
-            let x353 = s5 * x29;
-            let x354 = x353 + c5 * x214;
-            let x355 = x354 * x83 + x349 * x82;
-            let x356 = x352 - x355;
-            let x357 = c6 * x213 + s6 * x354;
-            let x358 = (x357 * x104).value();
-            let x359 = (x349 * x107).value();
-            let x360 = x359 + x358;
-            let x361 = c4 * x35 - qd4 * x213;
-            let x362 = c5 * x34 - qd5 * x354 - s5 * x361;
-            let x363 = c6 * x354 - s6 * x213;
-            let x364 = x363 * x104 + x357 * x103;
-            let x365 = x362 + x364;
-            let x366 = c7 * x349 + s7 * x363;
-            let x367 = (x366 * x132).value();
-            let x368 = (x357 * x135).value();
-            let x369 = s5 * x34 + qd5 * x349 + c5 * x361;
-            let x370 = c6 * x352 + qd6 * x363 + s6 * x369;
-            let x371 = c7 * x363 - s7 * x349;
-            let x372 = x371 * x132 + x366 * x131;
-            let x373 = x370 - x372;
-            let x374 = k62 * (x367 - x368) + k4 * x373;
-            let x375 = x370 + x372;
-            let x376 = (x371 * x131).value();
-            let x377 = k63 * (x368 - x376) + k8 * x375;
-            let x378 = c7 * x374 - s7 * x377;
-            let x379 = k64 * x360 - k65 * x365 + k66 * x378;
-            let x380 = x362 - x364;
-            let x381 = (x363 * x103).value();
-            let x382 = x359 + x381;
-            let x383 = -s6 * x352 - qd6 * x357 + c6 * x369;
-            let x384 = c7 * x362 + qd7 * x371 + s7 * x383;
-            let x385 = x135 * x371 - x357 * x131;
-            let x386 = x385 + x384;
-            let x387 = -s7 * x362 - qd7 * x366 + c7 * x383;
-            let x388 = x135 * x366 - x357 * x132;
-            let x389 = x387 - x388;
-            let x390 = k8 * x386 - k4 * x389;
-            let x391 = k67 * x382 + k68 * x380 + k66 * x390;
-            let x392 = k69 * (x351 + x350) - k70 * x356 - s6 * x391 - c6 * x379;
-            let x393 = x352 + x355;
-            let x394 = (x354 * x82).value();
-            let x395 = x107 * x363 + x349 * x103;
-            let x396 = x395 + x370;
-            let x397 = x107 * x357 + x349 * x104;
-            let x398 = x383 - x397;
-            let x399 = s7 * x374 + c7 * x377;
-            let x400 = k71 * (x351 + x394) + k72 * x393 + k65 * x398 - k73 * x396
-                - k66 * x399;
-            let x401 = s5 * x400 + c5 * x392;
-            let x402 = k74 * x345 - k42 * x347 + x401;
-            let x403 = x34 - x346;
-            let x404 = (x214 * x54).value();
-            let x405 = x344 + x404;
-            let x406 = x86 * x354 + x213 * x82;
-            let x407 = x362 - x406;
-            let x408 = x86 * x349 + x213 * x83;
-            let x409 = x408 + x369;
-            let x410 = k72 * x407 + k70 * x409 - c6 * x391 + s6 * x379;
-            let x411 = k75 * x405 + k41 * x403 + x410;
-            let x412 = k76 * x40 + k52 * x50 + k53 * (s4 * x411 + c4 * x402);
-            let x413 = x58 * x214 + x29 * x54;
-            let x414 = x413 + x352;
-            let x415 = x58 * x213 + x29 * x55;
-            let x416 = x361 - x415;
-            let x417 = s5 * x392 - c5 * x400;
-            let x418 = k41 * x414 - k42 * x416 - x417;
-            let x419 = k77 * x40 - k50 * x50 + k53 * x418;
-            let x420 = x31 - k2 * x50;
-            let x421 = x32 - k79 * x40;
-            let x422 = k2 * (c4 * x49) + s4 * x421;
-            let x423 = k80 * x405 + k2 * x403 - x422;
-            let x424 = x420 + k2 * x414 - k3 * x416;
-            let x425 = c4 * x421 - k2 * (s4 * x49);
-            let x426 = k79 * x345 - k3 * x347 - x425;
-            let x427 = s5 * x426 + c5 * x424;
-            let x428 = c5 * x426 - s5 * x424;
-            let x429 = c6 * x423 + s6 * x428;
-            let x430 = k81 * x382 + k8 * x380 - k9 * x429;
-            let x431 = k11 * x388 - k82 * (x368 + x367) + k14 * x375 - k13 * x387
-                - k15 * x386 + k16 * x430;
-            let x432 = k17 * x385 + k83 * (x368 + x376) + k12 * x373 + k15 * x389 + x430;
-            let x433 = -k84 * x397 - k85 * (x358 - x359) + k23 * x380 - k22 * x383
-                - k24 * x396 + k19 * x427 - k86 * x399 + s7 * x432 - c7 * x431;
-            let x434 = c6 * x428 - s6 * x423;
-            let x435 = k62 * x360 - k7 * x365 - k87 * x434;
-            let x436 = k8 * x396 - k7 * x398 - k9 * x427;
-            let dtau_dq73 = k11 * x370 - k13 * x372 - k88 * (x367 - x376)
-                + k12 * (x384 - x385) - k14 * (x388 + x387) + c7 * x436 - s7 * x435
-                + k16 * (s7 * x436 + c7 * x435);
-            let x437 = k26 * x395 - k89 * (x359 - x381) + k21 * x365 - k24 * x398
-                - k18 * x427 + x399 + dtau_dq73;
-            let x438 = k32 * x408 - k90 * (x350 - x351) + k33 * x369 + k34 * x393
-                + k30 * x423 - k35 * x407 + c6 * x433 + s6 * x437;
-            let x439 = k20 * x362 - k22 * x364 - k91 * (x358 - x381)
-                + k21 * (x370 - x395) + k23 * (x397 + x383) + x390 + k19 * x434
-                - k18 * x429 - k86 * x378 + c7 * x432 + s7 * x431;
-            let dtau_dq63 = -x439;
-            let x440 = k36 * x406 - k92 * (x351 - x394) + k31 * x356 + k35 * x409
-                - k29 * x423 - x439;
-            let x441 = k93 * (x343 - x344) - k44 * x415 + k45 * x361 - k46 * x403
-                - k40 * x420 - k47 * x414 + k94 * x417 + s5 * x440 + c5 * x438;
-            let x442 = k32 * x352 + k95 * (x350 - x394) - k33 * x355
-                + k34 * (x369 - x408) - k31 * (x406 + x362) + k29 * x427 - k30 * x428
-                - s6 * x433 + c6 * x437;
-            let dtau_dq53 = -x442;
-            let x443 = -k48 * x413 - k96 * (x344 - x404) + k43 * x347 - k38 * x420
-                + k47 * x416 + x417 - x442;
-            let x444 = k54 * x41 - k97 * x40 + k56 * x50 + k58 * x35 - k59 * x49
-                - s4 * x443 + c4 * x441;
-            let x445 = k44 * x34 + k45 * x346 - k98 * (x343 - x404) - k43 * (x352 - x413)
-                - k46 * (x415 + x361) + k40 * x425 - k38 * x422 + x410 - k94 * x401
-                - c5 * x440 + s5 * x438;
-            let dtau_dq43 = -x445;
-            let x446 = k99 * x40 + k61 * x42 + k57 * x50 + k59 * x48 + c4 * x411
-                - s4 * x402 - x445;
-            let dtau_dq33 = k110 * x40 + k58 * x50 + k60 * x31 - k55 * x32 - k56 * x45
-                - k57 * x47 + x418 + c4 * x443 + s4 * x441;
+                    * (k97 * x496 - k99 * x502 - k98 * x498 - k94 * x506 - k95 * x505
+                        + c3 * x782 + s3 * x773 - c3 * x815 - s3 * x817);
+            let x819 = (x691 * x535).value();
+            let x820 = (x509 * x538).value();
+            let x821 = x820 + x819;
+            let x822 = x692 * x535 + x691 * x534;
+            let x823 = x514 + x822;
+            let x824 = c5 * x509 - s5 * x692;
+            let x825 = (x824 * x561).value();
+            let x826 = (x691 * x564).value();
+            let x827 = qd4 * x692 + s4 * x515;
+            let x828 = s5 * x509 + c5 * x692;
+            let x829 = x828 * x561 + x824 * x560;
+            let x830 = x827 - x829;
+            let x831 = c6 * x691 + s6 * x828;
+            let x832 = (x831 * x582).value();
+            let x833 = (x824 * x585).value();
+            let x834 = x833 + x832;
+            let x835 = c4 * x515 - qd4 * x691;
+            let x836 = c5 * x514 - qd5 * x828 - s5 * x835;
+            let x837 = c6 * x828 - s6 * x691;
+            let x838 = x837 * x582 + x831 * x581;
+            let x839 = x836 + x838;
+            let x840 = c7 * x824 + s7 * x837;
+            let x841 = (x840 * x608).value();
+            let x842 = (x831 * x611).value();
+            let x843 = s5 * x514 + qd5 * x824 + c5 * x835;
+            let x844 = c6 * x827 + qd6 * x837 + s6 * x843;
+            let x845 = c7 * x837 - s7 * x824;
+            let x846 = x845 * x608 + x840 * x607;
+            let x847 = x844 - x846;
+            let x848 = k67 * (x841 - x842) + k0 * x847;
+            let x849 = x844 + x846;
+            let x850 = (x845 * x607).value();
+            let x851 = k68 * (x842 - x850) + k1 * x849;
+            let x852 = c7 * x848 - s7 * x851;
+            let x853 = k69 * x834 - k19 * x839 + x852;
+            let x854 = x836 - x838;
+            let x855 = (x837 * x581).value();
+            let x856 = x833 + x855;
+            let x857 = -s6 * x827 - qd6 * x831 + c6 * x843;
+            let x858 = c7 * x836 + qd7 * x845 + s7 * x857;
+            let x859 = x611 * x845 - x831 * x607;
+            let x860 = x859 + x858;
+            let x861 = -s7 * x836 - qd7 * x840 + c7 * x857;
+            let x862 = x611 * x840 - x831 * x608;
+            let x863 = x861 - x862;
+            let x864 = k1 * x860 - k0 * x863;
+            let x865 = k70 * x856 + k12 * x854 + x864;
+            let x866 = k71 * (x826 + x825) - k25 * x830 - s6 * x865 - c6 * x853;
+            let x867 = x827 + x829;
+            let x868 = (x828 * x560).value();
+            let x869 = x585 * x837 + x824 * x581;
+            let x870 = x869 + x844;
+            let x871 = x585 * x831 + x824 * x582;
+            let x872 = x857 - x871;
+            let x873 = s7 * x848 + c7 * x851;
+            let x874 = k72 * (x826 + x868) + k24 * x867 + k19 * x872 - k12 * x870 - x873;
+            let x875 = s5 * x874 + c5 * x866;
+            let x876 = k73 * x821 - k35 * x823 + x875;
+            let x877 = x514 - x822;
+            let x878 = (x692 * x534).value();
+            let x879 = x820 + x878;
+            let x880 = x564 * x828 + x691 * x560;
+            let x881 = x836 - x880;
+            let x882 = x564 * x824 + x691 * x561;
+            let x883 = x882 + x843;
+            let x884 = k24 * x881 + k25 * x883 - c6 * x865 + s6 * x853;
+            let x885 = k74 * x879 + k34 * x877 + x884;
+            let x886 = k75 * x520 + k65 * x530 + k8 * (s4 * x885 + c4 * x876);
+            let x887 = x538 * x692 + x509 * x534;
+            let x888 = x887 + x827;
+            let x889 = x538 * x691 + x509 * x535;
+            let x890 = x835 - x889;
+            let x891 = s5 * x866 - c5 * x874;
+            let x892 = k34 * x888 - k35 * x890 - x891;
+            let x893 = k76 * x520 - k64 * x530 + k8 * x892;
+            let x894 = x511 - k7 * x530;
+            let x895 = x512 - k32 * x520;
+            let x896 = k7 * (c4 * x529) + s4 * x895;
+            let x897 = k33 * x879 + k7 * x877 - x896;
+            let x898 = x894 + k7 * x888 - k6 * x890;
+            let x899 = c4 * x895 - k7 * (s4 * x529);
+            let x900 = k32 * x821 - k6 * x823 - x899;
+            let x901 = s5 * x900 + c5 * x898;
+            let x902 = c5 * x900 - s5 * x898;
+            let x903 = c6 * x897 + s6 * x902;
+            let x904 = k77 * x856 + k4 * x854 - x903;
+            let x905 = k5 * x862 - k78 * (x842 + x841) + k58 * x849 - k14 * x861
+                - k16 * x860 + k0 * x904;
+            let x906 = k59 * x859 + k79 * (x842 + x850) + k57 * x847 + k16 * x863
+                + k1 * x904;
+            let x907 = -k18 * x871 - k80 * (x832 - x833) + k15 * x854 - k60 * x857
+                - k13 * x870 + k19 * x901 - k56 * x873 + s7 * x906 - c7 * x905;
+            let x908 = c6 * x902 - s6 * x897;
+            let x909 = k11 * x834 - k56 * x839 - x908;
+            let x910 = k4 * x870 - k56 * x872 - x901;
+            let dtau_dq73 = k5 * x844 - k14 * x846 - k9 * (x841 - x850)
+                + k57 * (x858 - x859) - k58 * (x862 + x861)
+                + k0 * (s7 * x910 + c7 * x909) + k1 * (c7 * x910 - s7 * x909);
+            let x911 = k61 * x869 - k81 * (x833 - x855) + k17 * x839 - k13 * x872
+                - k12 * x901 + k4 * x873 + dtau_dq73;
+            let x912 = k29 * x882 - k82 * (x825 - x826) + k31 * x843 + k27 * x867
+                + k25 * x897 - k26 * x881 + c6 * x907 + s6 * x911;
+            let x913 = k18 * x836 - k60 * x838 - k83 * (x832 - x855)
+                + k17 * (x844 - x869) + k15 * (x871 + x857) + k19 * x908 - k12 * x903
+                + k4 * x864 - k56 * x852 + s7 * x905 + c7 * x906;
+            let dtau_dq63 = -x913;
+            let x914 = k62 * x880 - k84 * (x826 - x868) + k28 * x830 + k26 * x883
+                - k24 * x897 - x913;
+            let x915 = k85 * (x819 - x820) - k40 * x889 + k36 * x835 - k38 * x877
+                - k35 * x894 - k37 * x888 + k6 * x891 + s5 * x914 + c5 * x912;
+            let x916 = k29 * x827 + k86 * (x825 - x868) - k31 * x829
+                + k27 * (x843 - x882) - k28 * (x880 + x836) + k24 * x901 - k25 * x902
+                - s6 * x907 + c6 * x911;
+            let dtau_dq53 = -x916;
+            let x917 = -k63 * x887 - k87 * (x820 - x878) + k39 * x823 - k34 * x894
+                + k37 * x890 + k7 * x891 - x916;
+            let x918 = k47 * x521 - k88 * x520 + k44 * x530 + k48 * x515 - k43 * x529
+                - s4 * x917 + c4 * x915;
+            let x919 = k40 * x514 + k36 * x822 - k89 * (x819 - x878)
+                - k39 * (x827 - x887) - k38 * (x889 + x835) + k35 * x899 - k34 * x896
+                + k7 * x884 - k6 * x875 - c5 * x914 + s5 * x912;
+            let dtau_dq43 = -x919;
+            let x920 = k90 * x520 + k66 * x522 + k45 * x530 + k43 * x528
+                - k7 * (s4 * x876 - c4 * x885) - x919;
+            let dtau_dq33 = k100 * x520 + k48 * x530 + k41 * x511 - k42 * x512
+                - k44 * x525 - k45 * x527 + k7 * x892 + c4 * x917 + s4 * x915;
             let dtau_dq13 = c2 * dtau_dq33
                 - s2
-                    * (s3 * x206 - c3 * x419 + c3 * x205 + c3 * x208 + s3 * x412
-                        + s3 * x446 + c3 * x444 - s3 * x207);
-            let x447 = s5 * x55;
-            let x448 = (x447 * x83).value();
-            let x449 = (x54 * x86).value();
-            let x450 = c5 * x55;
-            let x451 = x450 * x83 - x447 * x82;
-            let x452 = x59 + x451;
-            let x453 = c6 * x54;
-            let x454 = x453 - s6 * x450;
-            let x455 = (x454 * x104).value();
-            let x456 = (x447 * x107).value();
-            let x457 = x456 + x455;
-            let x458 = qd5 * x450 + s5 * x60;
-            let x459 = s6 * x54;
-            let x460 = x459 + c6 * x450;
-            let x461 = x460 * x104 - x454 * x103;
-            let x462 = x458 - x461;
-            let x463 = c7 * x447 - s7 * x460;
-            let x464 = (x463 * x132).value();
-            let x465 = (x454 * x135).value();
-            let x466 = c5 * x60 - qd5 * x447;
-            let x467 = c6 * x59 - qd6 * x460 - s6 * x466;
-            let x468 = s7 * x447 + c7 * x460;
-            let x469 = x468 * x132 - x463 * x131;
-            let x470 = x467 + x469;
-            let x471 = k111 * (x464 - x465) + k10 * x470;
-            let x472 = x467 - x469;
-            let x473 = (x468 * x131).value();
-            let x474 = k112 * (x465 + x473) + k9 * x472;
-            let x475 = c7 * x471 - s7 * x474;
-            let x476 = k113 * x457 - k19 * x462 + x475;
-            let x477 = x458 + x461;
-            let x478 = (x460 * x103).value();
-            let x479 = x456 - x478;
-            let x480 = s6 * x59 + qd6 * x454 + c6 * x466;
-            let x481 = c7 * x458 - qd7 * x468 - s7 * x480;
-            let x482 = x135 * x468 + x454 * x131;
-            let x483 = x481 - x482;
-            let x484 = s7 * x458 + qd7 * x463 + c7 * x480;
-            let x485 = x135 * x463 - x454 * x132;
-            let x486 = x485 + x484;
-            let x487 = k9 * x483 + k10 * x486;
-            let x488 = k114 * x479 + k18 * x477 + x487;
-            let x489 = k115 * (x449 + x448) - k30 * x452 - s6 * x488 - c6 * x476;
-            let x490 = x59 - x451;
-            let x491 = (x450 * x82).value();
-            let x492 = x107 * x460 - x447 * x103;
-            let x493 = x467 - x492;
-            let x494 = x107 * x454 + x447 * x104;
-            let x495 = x494 + x480;
-            let x496 = s7 * x471 + c7 * x474;
-            let x497 = k116 * (x449 - x491) + k29 * x490 - k18 * x493 - k19 * x495
-                - x496;
-            let x498 = s5 * x497 + c5 * x489;
-            let x499 = k74 * x65 - k42 * x76 + k2 * x498;
-            let x500 = x86 * x450 - x54 * x82;
-            let x501 = x500 + x458;
-            let x502 = x86 * x447 + x54 * x83;
-            let x503 = x466 - x502;
-            let x504 = k72 * x501 - k70 * x503 + k2 * (s6 * x476 - c6 * x488);
-            let x505 = k75 * x65 + k41 * x76 - x504;
-            let x506 = k1 * x199 - k53 * (c4 * x499 - s4 * x505);
-            let x507 = s5 * x489 - c5 * x497;
-            let x508 = k40 * x74 + k38 * x75 - x507;
-            let x509 = k80 * x65 + k2 * x76 + x56;
-            let x510 = k3 * x74 + k2 * x75;
-            let x511 = k79 * x65 - k3 * x76 + x57;
-            let x512 = c5 * x510 + s5 * x511;
-            let x513 = c5 * x511 - s5 * x510;
-            let x514 = c6 * x509 - s6 * x513;
-            let x515 = k81 * x479 + k8 * x477 + k9 * x514;
-            let x516 = k11 * x485 - k82 * (x465 + x464) + k14 * x472 + k13 * x484
-                - k15 * x483 + k16 * x515;
-            let x517 = k83 * (x465 - x473) - k17 * x482 + k12 * x470 - k15 * x486 + x515;
-            let x518 = -k84 * x494 - k85 * (x455 - x456) + k23 * x477 + k22 * x480
-                - k24 * x493 + k19 * x512 - k25 * x496 + s7 * x517 - c7 * x516;
-            let x519 = s6 * x509 + c6 * x513;
-            let x520 = k62 * x457 - k7 * x462 - k87 * x519;
-            let x521 = k8 * x493 + k7 * x495 - k9 * x512;
-            let x522 = k11 * x467 + k13 * x469 - k88 * (x464 + x473)
-                + k12 * (x482 + x481) + k14 * (x484 - x485) + c7 * x521 - s7 * x520
-                + k16 * (s7 * x521 + c7 * x520);
-            let dtau_dq74 = -x522;
-            let x523 = -k26 * x492 - k89 * (x456 + x478) + k21 * x462 + k24 * x495
-                - k18 * x512 + k27 * x496 + x522;
-            let x524 = k90 * (x448 - x449) - k32 * x502 + k33 * x466 - k34 * x490
-                + k35 * x501 + k30 * x509 - c6 * x518 - s6 * x523;
-            let dtau_dq64 = k20 * x458 + k22 * x461 - k91 * (x455 + x478)
-                + k21 * (x492 + x467) - k23 * (x480 - x494) + k18 * x514 + k19 * x519
-                + k27 * x487 - k25 * x475 + c7 * x517 + s7 * x516;
-            let x525 = -k36 * x500 - k92 * (x449 + x491) + k31 * x452 - k35 * x503
-                + k29 * x509 - dtau_dq64;
-            let x526 = k44 * x66 - k93 * x65 - k46 * x76 + k45 * x60 + k47 * x75
-                - k3 * x507 - s5 * x525 + c5 * x524;
-            let dtau_dq54 = k32 * x59 + k33 * x451 + k95 * (x448 + x491)
-                - k31 * (x458 - x500) - k34 * (x502 + x466) + k29 * x512 - k30 * x513
-                - s6 * x518 + c6 * x523;
-            let x527 = k96 * x65 - k48 * x67 - k43 * x76 + k47 * x74 - k2 * x507
+                    * (s3 * x684 - c3 * x893 + c3 * x683 + s3 * x886 + c3 * x686
+                        + c3 * x918 + s3 * x920 - s3 * x685);
+            let x921 = s5 * x535;
+            let x922 = (x921 * x561).value();
+            let x923 = (x534 * x564).value();
+            let x924 = c5 * x535;
+            let x925 = x924 * x561 - x921 * x560;
+            let x926 = x539 + x925;
+            let x927 = c6 * x534 - s6 * x924;
+            let x928 = (x927 * x582).value();
+            let x929 = (x921 * x585).value();
+            let x930 = x929 + x928;
+            let x931 = qd5 * x924 + s5 * x540;
+            let x932 = s6 * x534 + c6 * x924;
+            let x933 = x932 * x582 - x927 * x581;
+            let x934 = x931 - x933;
+            let x935 = c7 * x921 - s7 * x932;
+            let x936 = (x935 * x608).value();
+            let x937 = (x927 * x611).value();
+            let x938 = c5 * x540 - qd5 * x921;
+            let x939 = c6 * x539 - qd6 * x932 - s6 * x938;
+            let x940 = s7 * x921 + c7 * x932;
+            let x941 = x940 * x608 - x935 * x607;
+            let x942 = x939 + x941;
+            let x943 = k67 * (x936 - x937) + k0 * x942;
+            let x944 = x939 - x941;
+            let x945 = (x940 * x607).value();
+            let x946 = k68 * (x937 + x945) + k1 * x944;
+            let x947 = c7 * x943 - s7 * x946;
+            let x948 = k69 * x930 - k19 * x934 + x947;
+            let x949 = x931 + x933;
+            let x950 = (x932 * x581).value();
+            let x951 = x929 - x950;
+            let x952 = s6 * x539 + qd6 * x927 + c6 * x938;
+            let x953 = c7 * x931 - qd7 * x940 - s7 * x952;
+            let x954 = x611 * x940 + x927 * x607;
+            let x955 = x953 - x954;
+            let x956 = s7 * x931 + qd7 * x935 + c7 * x952;
+            let x957 = x611 * x935 - x927 * x608;
+            let x958 = x957 + x956;
+            let x959 = k1 * x955 + k0 * x958;
+            let x960 = k70 * x951 + k12 * x949 + x959;
+            let x961 = k71 * (x923 + x922) - k25 * x926 - s6 * x960 - c6 * x948;
+            let x962 = x539 - x925;
+            let x963 = (x924 * x560).value();
+            let x964 = x585 * x932 - x921 * x581;
+            let x965 = x939 - x964;
+            let x966 = x585 * x927 + x921 * x582;
+            let x967 = x966 + x952;
+            let x968 = s7 * x943 + c7 * x946;
+            let x969 = k72 * (x923 - x963) + k24 * x962 - k12 * x965 - k19 * x967 - x968;
+            let x970 = s5 * x969 + c5 * x961;
+            let x971 = k73 * x545 - k35 * x556 + x970;
+            let x972 = x564 * x924 - x534 * x560;
+            let x973 = x972 + x931;
+            let x974 = x564 * x921 + x534 * x561;
+            let x975 = x938 - x974;
+            let x976 = k24 * x973 - k25 * x975 - c6 * x960 + s6 * x948;
+            let x977 = k74 * x545 + k34 * x556 - x976;
+            let x978 = s4 * x977 - x678 + x677 - c4 * x971;
+            let x979 = s5 * x961 - c5 * x969;
+            let x980 = k35 * x554 + k34 * x555 - x979;
+            let x981 = k33 * x545 + k7 * x556 + x536;
+            let x982 = k6 * x554 + k7 * x555;
+            let x983 = k32 * x545 - k6 * x556 + x537;
+            let x984 = c5 * x982 + s5 * x983;
+            let x985 = c5 * x983 - s5 * x982;
+            let x986 = c6 * x981 - s6 * x985;
+            let x987 = k77 * x951 + k4 * x949 + x986;
+            let x988 = k5 * x957 - k78 * (x937 + x936) + k58 * x944 + k14 * x956
+                - k16 * x955 + k0 * x987;
+            let x989 = k79 * (x937 - x945) - k59 * x954 + k57 * x942 - k16 * x958
+                + k1 * x987;
+            let x990 = -k18 * x966 - k80 * (x928 - x929) + k15 * x949 + k60 * x952
+                - k13 * x965 + k19 * x984 - k56 * x968 + s7 * x989 - c7 * x988;
+            let x991 = s6 * x981 + c6 * x985;
+            let x992 = k11 * x930 - k56 * x934 - x991;
+            let x993 = k4 * x965 + k56 * x967 - x984;
+            let x994 = k5 * x939 + k14 * x941 - k9 * (x936 + x945) + k57 * (x954 + x953)
+                + k58 * (x956 - x957) + k0 * (s7 * x993 + c7 * x992)
+                + k1 * (c7 * x993 - s7 * x992);
+            let dtau_dq74 = -x994;
+            let x995 = -k61 * x964 - k81 * (x929 + x950) + k17 * x934 + k13 * x967
+                - k12 * x984 + k4 * x968 + x994;
+            let x996 = k82 * (x922 - x923) - k29 * x974 + k31 * x938 - k27 * x962
+                + k26 * x973 + k25 * x981 - c6 * x990 - s6 * x995;
+            let dtau_dq64 = k18 * x931 + k60 * x933 - k83 * (x928 + x950)
+                + k17 * (x964 + x939) - k15 * (x952 - x966) + k12 * x986 + k19 * x991
+                + k4 * x959 - k56 * x947 + s7 * x988 + c7 * x989;
+            let x997 = -k62 * x972 - k84 * (x923 + x963) + k28 * x926 - k26 * x975
+                + k24 * x981 - dtau_dq64;
+            let x998 = k40 * x546 - k85 * x545 - k38 * x556 + k36 * x540 + k37 * x555
+                - k6 * x979 - s5 * x997 + c5 * x996;
+            let dtau_dq54 = k29 * x539 + k31 * x925 + k86 * (x922 + x963)
+                - k28 * (x931 - x972) - k27 * (x974 + x938) + k24 * x984 - k25 * x985
+                - s6 * x990 + c6 * x995;
+            let x999 = k87 * x545 - k63 * x547 - k39 * x556 + k37 * x554 - k7 * x979
                 + dtau_dq54;
-            let x528 = x203 - s4 * x527 + c4 * x526 + x202;
-            let x529 = k117 * x65 - k45 * x76 + k43 * x73 - k46 * x70 + k38 * x56
-                + k40 * x57 - x504 + k3 * x498 + c5 * x525 + s5 * x524;
-            let dtau_dq44 = -x529;
-            let x530 = c4 * x505 + s4 * x499 + k2 * x204 - x529;
-            let x531 = k2 * x508 - x201 - c4 * x527 - s4 * x526 + x200;
-            let dtau_dq14 = -c2 * x531
-                - s2 * (k1 * (c3 * x508) + s3 * x506 + s3 * x530 + c3 * x528);
-            let x532 = s6 * x83;
-            let x533 = (x532 * x104).value();
-            let x534 = (x82 * x107).value();
-            let x535 = x533 - x534;
-            let x536 = c6 * x83;
-            let x537 = x536 * x104 + x532 * x103;
-            let x538 = x87 - x537;
-            let x539 = c7 * x82;
-            let x540 = x539 - s7 * x536;
-            let x541 = (x540 * x132).value();
-            let x542 = (x532 * x135).value();
-            let x543 = qd6 * x536 + s6 * x88;
-            let x544 = s7 * x82;
-            let x545 = x544 + c7 * x536;
-            let x546 = x545 * x132 - x540 * x131;
-            let x547 = x543 - x546;
-            let x548 = k111 * (x542 + x541) - k10 * x547;
-            let x549 = x543 + x546;
-            let x550 = (x545 * x131).value();
-            let x551 = k112 * (x542 - x550) + k9 * x549;
-            let x552 = c7 * x548 + s7 * x551;
-            let x553 = k113 * x535 + k19 * x538 - x552;
-            let x554 = x87 + x537;
-            let x555 = (x536 * x103).value();
-            let x556 = x534 - x555;
-            let x557 = c6 * x88 - qd6 * x532;
-            let x558 = c7 * x87 - qd7 * x545 - s7 * x557;
-            let x559 = x135 * x545 - x532 * x131;
-            let x560 = x558 - x559;
-            let x561 = s7 * x87 + qd7 * x540 + c7 * x557;
-            let x562 = x135 * x540 + x532 * x132;
-            let x563 = x562 + x561;
-            let x564 = k9 * x560 + k10 * x563;
-            let x565 = k114 * x556 + k18 * x554 + x564;
-            let x566 = k115 * x93 + k30 * x102 - s6 * x565 + c6 * x553;
-            let x567 = x107 * x536 - x82 * x103;
-            let x568 = x567 + x543;
-            let x569 = x107 * x532 - x82 * x104;
-            let x570 = x557 - x569;
-            let x571 = s7 * x548 - c7 * x551;
-            let x572 = k116 * x93 - k29 * x102 + k19 * x570 - k18 * x568 + x571;
-            let x573 = -x187 - s5 * x572 + x186 + c5 * x566;
-            let x574 = k70 * x100 - k72 * x101 + k2 * (c6 * x565 + s6 * x553);
-            let x575 = k1 * (c4 * x573) - k53 * (s4 * x574);
-            let x576 = x185 - c5 * x572 + x184 - s5 * x566;
-            let x577 = k81 * x556 + k8 * x554 + k9 * x215;
-            let x578 = k82 * (x541 - x542) - k11 * x562 + k14 * x549 - k13 * x561
-                + k15 * x560 - k16 * x577;
-            let x579 = k17 * x559 + k83 * (x542 + x550) + k12 * x547 + k15 * x563 - x577;
-            let x580 = k84 * x569 + k85 * (x534 + x533) + k23 * x554 + k22 * x557
-                + k24 * x568 + k19 * x84 - k25 * x571 - s7 * x579 + c7 * x578;
-            let x581 = -k62 * x535 - k7 * x538 + k9 * x216;
-            let x582 = k8 * x568 - k7 * x570 + k9 * x84;
-            let x583 = k11 * x543 + k88 * (x541 + x550) - k13 * x546
-                - k12 * (x559 + x558) - k14 * (x561 - x562) + c7 * x582 + s7 * x581
-                - k16 * (c7 * x581 - s7 * x582);
-            let dtau_dq75 = -x583;
-            let x584 = k26 * x567 + k89 * (x534 + x555) - k21 * x538 - k24 * x570
-                + k18 * x84 - k27 * x571 + x583;
-            let x585 = k90 * x93 - k32 * x94 - k34 * x102 + k33 * x88 + k35 * x101
-                + s6 * x584 - c6 * x580;
-            let x586 = k20 * x87 + k22 * x537 + k91 * (x533 - x555) - k21 * (x543 - x567)
-                - k23 * (x569 + x557) + k18 * x215 - k19 * x216 + k27 * x564 - k25 * x552
-                - c7 * x579 - s7 * x578;
-            let dtau_dq65 = -x586;
-            let x587 = k92 * x93 + k36 * x95 + k31 * x102 + k35 * x100 + x586;
-            let x588 = s5 * x587 + k3 * x576 + x193 + c5 * x585 + x192;
-            let x589 = k118 * x93 - k33 * x102 - k34 * x97 - k31 * x99 + k29 * x84
-                + k30 * x85 - s6 * x580 - c6 * x584;
-            let dtau_dq55 = -x589;
-            let x590 = k2 * x576 + x589;
-            let x591 = c4 * x588 - s4 * x590;
-            let x592 = c5 * x587 - x574 - k3 * x573 - x191 - s5 * x585 + x190;
-            let dtau_dq45 = -x592;
-            let x593 = c4 * x574 + k2 * (s4 * x573) + x592;
-            let dtau_dq35 = k2 * x576 - c4 * x590 - s4 * x588;
+            let x1000 = x682 - s4 * x999 + c4 * x998 + x681;
+            let x1001 = k101 * x545 - k36 * x556 + k39 * x553 - k38 * x550 + k34 * x536
+                + k35 * x537 - k7 * x976 + k6 * x970 + c5 * x997 + s5 * x996;
+            let dtau_dq44 = -x1001;
+            let x1002 = k7 * (x676 + c4 * x977 + x675 + s4 * x971) - x1001;
+            let x1003 = k7 * x980 - x680 - c4 * x999 - s4 * x998 + x679;
+            let dtau_dq14 = -c2 * x1003
+                - s2 * (k8 * (c3 * x980 + s3 * x978) + s3 * x1002 + c3 * x1000);
+            let x1004 = s6 * x561;
+            let x1005 = (x1004 * x582).value();
+            let x1006 = (x560 * x585).value();
+            let x1007 = x1005 - x1006;
+            let x1008 = c6 * x561;
+            let x1009 = x1008 * x582 + x1004 * x581;
+            let x1010 = x565 - x1009;
+            let x1011 = c7 * x560 - s7 * x1008;
+            let x1012 = (x1011 * x608).value();
+            let x1013 = (x1004 * x611).value();
+            let x1014 = qd6 * x1008 + s6 * x566;
+            let x1015 = s7 * x560 + c7 * x1008;
+            let x1016 = x1015 * x608 - x1011 * x607;
+            let x1017 = x1014 - x1016;
+            let x1018 = k67 * (x1013 + x1012) - k0 * x1017;
+            let x1019 = x1014 + x1016;
+            let x1020 = (x1015 * x607).value();
+            let x1021 = k68 * (x1013 - x1020) + k1 * x1019;
+            let x1022 = c7 * x1018 + s7 * x1021;
+            let x1023 = k69 * x1007 + k19 * x1010 - x1022;
+            let x1024 = x565 + x1009;
+            let x1025 = (x1008 * x581).value();
+            let x1026 = x1006 - x1025;
+            let x1027 = c6 * x566 - qd6 * x1004;
+            let x1028 = c7 * x565 - qd7 * x1015 - s7 * x1027;
+            let x1029 = x611 * x1015 - x1004 * x607;
+            let x1030 = x1028 - x1029;
+            let x1031 = s7 * x565 + qd7 * x1011 + c7 * x1027;
+            let x1032 = x611 * x1011 + x1004 * x608;
+            let x1033 = x1032 + x1031;
+            let x1034 = k1 * x1030 + k0 * x1033;
+            let x1035 = k70 * x1026 + k12 * x1024 + x1034;
+            let x1036 = k71 * x571 + k25 * x580 - s6 * x1035 + c6 * x1023;
+            let x1037 = x585 * x1008 - x560 * x581;
+            let x1038 = x1037 + x1014;
+            let x1039 = x585 * x1004 - x560 * x582;
+            let x1040 = x1027 - x1039;
+            let x1041 = s7 * x1018 - c7 * x1021;
+            let x1042 = k72 * x571 - k24 * x580 + k19 * x1040 - k12 * x1038 + x1041;
+            let x1043 = -x663 - s5 * x1042 + x662 + c5 * x1036;
+            let x1044 = k25 * x578 - k24 * x579 + c6 * x1035 + s6 * x1023;
+            let x1045 = c4 * x1043 - s4 * x1044;
+            let x1046 = x661 - c5 * x1042 + x660 - s5 * x1036;
+            let x1047 = k77 * x1026 + k4 * x1024 + x693;
+            let x1048 = k78 * (x1012 - x1013) - k5 * x1032 + k58 * x1019 - k14 * x1031
+                + k16 * x1030 - k0 * x1047;
+            let x1049 = k59 * x1029 + k79 * (x1013 + x1020) + k57 * x1017 + k16 * x1033
+                - k1 * x1047;
+            let x1050 = k18 * x1039 + k80 * (x1006 + x1005) + k15 * x1024 + k60 * x1027
+                + k13 * x1038 + k19 * x562 - k56 * x1041 - s7 * x1049 + c7 * x1048;
+            let x1051 = -k11 * x1007 - k56 * x1010 + x694;
+            let x1052 = x562 + k4 * x1038 - k56 * x1040;
+            let x1053 = k5 * x1014 + k9 * (x1012 + x1020) - k14 * x1016
+                - k57 * (x1029 + x1028) - k58 * (x1031 - x1032)
+                + k1 * (c7 * x1052 + s7 * x1051) - k0 * (c7 * x1051 - s7 * x1052);
+            let dtau_dq75 = -x1053;
+            let x1054 = k61 * x1037 + k81 * (x1006 + x1025) - k17 * x1010 - k13 * x1040
+                + k12 * x562 - k4 * x1041 + x1053;
+            let x1055 = k82 * x571 - k29 * x572 - k27 * x580 + k31 * x566 + k26 * x579
+                + s6 * x1054 - c6 * x1050;
+            let x1056 = k18 * x565 + k60 * x1009 + k83 * (x1005 - x1025)
+                - k17 * (x1014 - x1037) - k15 * (x1039 + x1027) + k12 * x693 - k19 * x694
+                + k4 * x1034 - k56 * x1022 - c7 * x1049 - s7 * x1048;
+            let dtau_dq65 = -x1056;
+            let x1057 = k84 * x571 + k62 * x573 + k28 * x580 + k26 * x578 + x1056;
+            let x1058 = s5 * x1057 + k6 * x1046 + x669 + c5 * x1055 + x668;
+            let x1059 = k102 * x571 - k31 * x580 - k27 * x575 - k28 * x577 + k24 * x562
+                + k25 * x563 - s6 * x1050 - c6 * x1054;
+            let dtau_dq55 = -x1059;
+            let x1060 = k7 * x1046 + x1059;
+            let x1061 = c4 * x1058 - s4 * x1060;
+            let x1062 = c5 * x1057 - k7 * x1044 - k6 * x1043 - x667 - s5 * x1055 + x666;
+            let dtau_dq45 = -x1062;
+            let x1063 = k7 * (c4 * x1044 + s4 * x1043) + x1062;
+            let dtau_dq35 = k7 * x1046 - c4 * x1060 - s4 * x1058;
             let dtau_dq15 = c2 * dtau_dq35
-                - s2 * (s3 * x575 - k1 * (c3 * x576) - s3 * x593 - c3 * x591);
-            let x594 = s7 * x104;
-            let x595 = (x594 * x132).value();
-            let x596 = (x103 * x135).value();
-            let x597 = c7 * x104;
-            let x598 = x597 * x132 + x594 * x131;
-            let x599 = x108 + x598;
-            let x600 = k111 * (x596 + x595) - k10 * x599;
-            let x601 = x108 - x598;
-            let x602 = (x597 * x131).value();
-            let x603 = k112 * (x596 + x602) + k9 * x601;
-            let x604 = c7 * x600 + s7 * x603;
-            let x605 = k113 * x114 - k19 * x125 - x604;
-            let x606 = qd7 * x597 + s7 * x109;
-            let x607 = x135 * x597 + x103 * x131;
-            let x608 = x607 + x606;
-            let x609 = c7 * x109 - qd7 * x594;
-            let x610 = x135 * x594 + x103 * x132;
-            let x611 = x609 - x610;
-            let x612 = k9 * x608 - k10 * x611;
-            let x613 = k114 * x114 + k18 * x125 + x612;
-            let x614 = s6 * x613 - x174 + x173 - c6 * x605;
-            let x615 = s7 * x600 - c7 * x603;
-            let x616 = k19 * x123 + k18 * x124 - x615;
-            let x617 = c5 * x614 - s5 * x616;
-            let x618 = x172 + c6 * x613 + x171 + s6 * x605;
-            let x619 = s4 * x618 + c4 * x617;
-            let x620 = c5 * x616 + s5 * x614;
-            let x621 = -k81 * x114 - k8 * x125 + k9 * x105;
-            let x622 = k82 * (x595 - x596) - k11 * x610 + k14 * x601 + k13 * x609
-                + k15 * x608 + k16 * x621;
-            let x623 = k83 * (x596 - x602) - k17 * x607 + k12 * x599 - k15 * x611 + x621;
-            let x624 = -k85 * x114 - k20 * x115 - k23 * x125 + k22 * x109 - k24 * x124
-                + k25 * x615 + s7 * x623 - c7 * x622;
-            let x625 = k7 * x125 - k62 * x114 + k9 * x106;
-            let x626 = k7 * x123 + k8 * x124;
-            let x627 = k11 * x108 + k13 * x598 + k88 * (x595 - x602)
-                + k14 * (x610 + x609) + c7 * x626 - k12 * (x606 - x607) + s7 * x625
-                - k16 * (c7 * x625 - s7 * x626);
-            let dtau_dq76 = -x627;
-            let x628 = k89 * x114 + k26 * x116 - k21 * x125 - k24 * x123 + k27 * x615
-                - x627;
-            let x629 = x177 + c6 * x624 - s6 * x628 + x178;
-            let dtau_dq66 = -k119 * x114 - k22 * x125 + k21 * x122 - k23 * x119
-                + k18 * x105 + k19 * x106 - k27 * x612 + k25 * x604 + c7 * x623
-                + s7 * x622;
-            let x630 = k3 * x620 - s5 * dtau_dq66 + c5 * x629;
-            let dtau_dq56 = x175 - s6 * x624 - c6 * x628 - x176;
-            let x631 = k2 * x620 - dtau_dq56;
-            let x632 = c4 * x630 - s4 * x631;
-            let x633 = -k2 * x618 - c5 * dtau_dq66 + k3 * x617 - s5 * x629;
-            let dtau_dq46 = -x633;
-            let x634 = k2 * (s4 * x617 - c4 * x618) - x633;
-            let dtau_dq36 = k2 * x620 - c4 * x631 - s4 * x630;
+                - s2 * (k8 * (s3 * x1045 - c3 * x1046) - s3 * x1063 - c3 * x1061);
+            let x1064 = s7 * x582;
+            let x1065 = (x1064 * x608).value();
+            let x1066 = (x581 * x611).value();
+            let x1067 = c7 * x582;
+            let x1068 = x1067 * x608 + x1064 * x607;
+            let x1069 = x586 + x1068;
+            let x1070 = k67 * (x1066 + x1065) - k0 * x1069;
+            let x1071 = x586 - x1068;
+            let x1072 = (x1067 * x607).value();
+            let x1073 = k68 * (x1066 + x1072) + k1 * x1071;
+            let x1074 = c7 * x1070 + s7 * x1073;
+            let x1075 = k69 * x592 - k19 * x603 - x1074;
+            let x1076 = qd7 * x1067 + s7 * x587;
+            let x1077 = x611 * x1067 + x581 * x607;
+            let x1078 = x1077 + x1076;
+            let x1079 = c7 * x587 - qd7 * x1064;
+            let x1080 = x611 * x1064 + x581 * x608;
+            let x1081 = x1079 - x1080;
+            let x1082 = k1 * x1078 - k0 * x1081;
+            let x1083 = k70 * x592 + k12 * x603 + x1082;
+            let x1084 = s6 * x1083 - x650 + x649 - c6 * x1075;
+            let x1085 = s7 * x1070 - c7 * x1073;
+            let x1086 = k19 * x601 + k12 * x602 - x1085;
+            let x1087 = c5 * x1084 - s5 * x1086;
+            let x1088 = x648 + c6 * x1083 + x647 + s6 * x1075;
+            let x1089 = s4 * x1088 + c4 * x1087;
+            let x1090 = c5 * x1086 + s5 * x1084;
+            let x1091 = -k77 * x592 - k4 * x603 + x583;
+            let x1092 = k78 * (x1065 - x1066) - k5 * x1080 + k58 * x1071 + k14 * x1079
+                + k16 * x1078 + k0 * x1091;
+            let x1093 = k79 * (x1066 - x1072) - k59 * x1077 + k57 * x1069 - k16 * x1081
+                + k1 * x1091;
+            let x1094 = -k80 * x592 - k18 * x593 - k15 * x603 + k60 * x587 - k13 * x602
+                + k56 * x1085 + s7 * x1093 - c7 * x1092;
+            let x1095 = k56 * x603 - k11 * x592 + x584;
+            let x1096 = k56 * x601 + k4 * x602;
+            let x1097 = k5 * x586 + k14 * x1068 + k9 * (x1065 - x1072)
+                + k58 * (x1080 + x1079) - k57 * (x1076 - x1077)
+                + k1 * (c7 * x1096 + s7 * x1095) - k0 * (c7 * x1095 - s7 * x1096);
+            let dtau_dq76 = -x1097;
+            let x1098 = k81 * x592 + k61 * x594 - k17 * x603 - k13 * x601 + k4 * x1085
+                - x1097;
+            let x1099 = x653 + c6 * x1094 - s6 * x1098 + x654;
+            let dtau_dq66 = -k103 * x592 - k60 * x603 + k17 * x600 - k15 * x597
+                + k12 * x583 + k19 * x584 - k4 * x1082 + k56 * x1074 + s7 * x1092
+                + c7 * x1093;
+            let x1100 = k6 * x1090 - s5 * dtau_dq66 + c5 * x1099;
+            let dtau_dq56 = x651 - s6 * x1094 - c6 * x1098 - x652;
+            let x1101 = k7 * x1090 - dtau_dq56;
+            let x1102 = c4 * x1100 - s4 * x1101;
+            let x1103 = -k7 * x1088 - c5 * dtau_dq66 + k6 * x1087 - s5 * x1099;
+            let dtau_dq46 = -x1103;
+            let x1104 = k7 * (s4 * x1087 - c4 * x1088) - x1103;
+            let dtau_dq36 = k7 * x1090 - c4 * x1101 - s4 * x1100;
             let dtau_dq16 = c2 * dtau_dq36
-                + s2 * (k1 * (c3 * x620 + s3 * x619) - s3 * x634 + c3 * x632);
-            let x635 = k111 * x142 - k10 * x154;
-            let x636 = k112 * x142 + k9 * x154;
-            let x637 = s7 * x636 - c7 * x635 + x159 - x160;
-            let x638 = k10 * x149 + k9 * x150;
-            let x639 = c6 * x637 - s6 * x638;
-            let x640 = s7 * x635 + c7 * x636 + x157 + x158;
-            let x641 = c5 * x639 - s5 * x640;
-            let x642 = c6 * x638 + s6 * x637;
-            let x643 = c4 * x641 - s4 * x642;
-            let x644 = c5 * x640 + s5 * x639;
-            let x645 = k11 * x143 - k82 * x142 + k14 * x154 + k13 * x137 - k15 * x150;
-            let x646 = k83 * x142 + k17 * x144 + k12 * x154 + k15 * x149;
-            let x647 = -c7 * x645 - s7 * x646 + x166 - k25 * x640 + x165;
-            let dtau_dq77 = k120 * x142 + k13 * x154 - k14 * x146 - k12 * x148 - x134
-                + k28 * x133;
-            let x648 = k27 * x640 - dtau_dq77;
-            let x649 = c6 * x647 + s6 * x648;
-            let dtau_dq67 = k27 * x638 + s7 * x645 - c7 * x646 + k25 * x637 - x164
-                + x163;
-            let x650 = k3 * x644 - s5 * dtau_dq67 + c5 * x649;
-            let x651 = s6 * x647 - c6 * x648;
-            let dtau_dq57 = -x651;
-            let x652 = k2 * x644 + x651;
-            let x653 = c4 * x650 - s4 * x652;
-            let x654 = k2 * x642 + k3 * x641 - c5 * dtau_dq67 - s5 * x649;
-            let dtau_dq47 = -x654;
-            let x655 = k2 * (c4 * x642 + s4 * x641) - x654;
-            let dtau_dq37 = k2 * x644 - c4 * x652 - s4 * x650;
+                + s2 * (k8 * (c3 * x1090 + s3 * x1089) - s3 * x1104 + c3 * x1102);
+            let x1105 = k67 * x618 - k0 * x630;
+            let x1106 = k68 * x618 + k1 * x630;
+            let x1107 = s7 * x1106 - c7 * x1105 + x635 - x636;
+            let x1108 = k0 * x625 + k1 * x626;
+            let x1109 = c6 * x1107 - s6 * x1108;
+            let x1110 = s7 * x1105 + c7 * x1106 + x633 + x634;
+            let x1111 = c5 * x1109 - s5 * x1110;
+            let x1112 = c6 * x1108 + s6 * x1107;
+            let x1113 = c4 * x1111 - s4 * x1112;
+            let x1114 = c5 * x1110 + s5 * x1109;
+            let x1115 = k5 * x619 - k78 * x618 + k58 * x630 + k14 * x613 - k16 * x626;
+            let x1116 = k79 * x618 + k59 * x620 + k57 * x630 + k16 * x625;
+            let x1117 = -c7 * x1115 - s7 * x1116 + x641 + x642 - k56 * x1110;
+            let dtau_dq77 = k54 * x618 + k14 * x630 - k58 * x622 - k57 * x624 + k1 * x609
+                - k0 * x610;
+            let x1118 = k4 * x1110 - dtau_dq77;
+            let x1119 = c6 * x1117 + s6 * x1118;
+            let dtau_dq67 = k4 * x1108 + s7 * x1115 - c7 * x1116 + x639 + k56 * x1107
+                - x640;
+            let x1120 = k6 * x1114 - s5 * dtau_dq67 + c5 * x1119;
+            let x1121 = s6 * x1117 - c6 * x1118;
+            let dtau_dq57 = -x1121;
+            let x1122 = k7 * x1114 + x1121;
+            let x1123 = c4 * x1120 - s4 * x1122;
+            let x1124 = k7 * x1112 + k6 * x1111 - c5 * dtau_dq67 - s5 * x1119;
+            let dtau_dq47 = -x1124;
+            let x1125 = k7 * (c4 * x1112 + s4 * x1111) - x1124;
+            let dtau_dq37 = k7 * x1114 - c4 * x1122 - s4 * x1120;
             let dtau_dq17 = c2 * dtau_dq37
-                + s2 * (k1 * (c3 * x644 + s3 * x643) - s3 * x655 + c3 * x653);
-            let dtau_dq22 = -k121 * c2 - k122 * s2 + k102 * x13 - k103 * x14 - k123 * x22
-                + k108 * x26 + s3 * x306 + c3 * x341 - c3 * x297 - s3 * x339;
-            let dtau_dq23 = -x210 - s3 * x419 + x209 + x212 - c3 * x412 - c3 * x446
-                + x211 + s3 * x444;
-            let dtau_dq24 = k1 * (s3 * x508) - c3 * x506 - c3 * x530 + s3 * x528;
-            let dtau_dq25 = -k1 * (s3 * x576) - c3 * x575 + c3 * x593 - s3 * x591;
-            let dtau_dq26 = k1 * (c3 * x619 - s3 * x620) - c3 * x634 - s3 * x632;
-            let dtau_dq27 = k1 * (c3 * x643 - s3 * x644) - c3 * x655 - s3 * x653;
-            let dtau_dq34 = -x531;
-            let x656 = (x2 * x30).value();
-            let x657 = c2 * x33;
-            let x658 = x657 + x656;
-            let x659 = qd2 * s2;
-            let x660 = x1 * x30 + x2 * x29;
-            let x661 = x659 - x660;
-            let x662 = (x4 * x55).value();
-            let x663 = (x2 * x58).value();
-            let x664 = x662 - x663;
-            let x665 = qd2 * c2;
-            let x666 = s3 * x665;
-            let x667 = x666 + qd3 * x1;
-            let x668 = x3 * x55 + x4 * x54;
-            let x669 = x667 - x668;
-            let x670 = (x6 * x83).value();
-            let x671 = (x4 * x86).value();
-            let x672 = c3 * x665;
-            let x673 = x672 - qd3 * x2;
-            let x674 = c4 * x659 - s4 * x673 - qd4 * x3;
-            let x675 = x5 * x83 - x6 * x82;
-            let x676 = x674 + x675;
-            let x677 = (x8 * x104).value();
-            let x678 = (x6 * x107).value();
-            let x679 = x677 - x678;
-            let x680 = s4 * x659 + c4 * x673 - qd4 * x4;
-            let x681 = c5 * x667 + qd5 * x5 + s5 * x680;
-            let x682 = x7 * x104 + x8 * x103;
-            let x683 = x681 - x682;
-            let x684 = (x10 * x132).value();
-            let x685 = (x8 * x135).value();
-            let x686 = -s5 * x667 - qd5 * x6 + c5 * x680;
-            let x687 = c6 * x674 - qd6 * x7 - s6 * x686;
-            let x688 = x9 * x132 + x10 * x131;
-            let x689 = x687 + x688;
-            let x690 = k62 * (x684 - x685) - k4 * x689;
-            let x691 = x687 - x688;
-            let x692 = (x9 * x131).value();
-            let x693 = k8 * x691 - k63 * (x685 - x692);
-            let x694 = c7 * x690 + s7 * x693;
-            let x695 = k64 * x679 + k65 * x683 + k66 * x694;
-            let x696 = x681 + x682;
-            let x697 = (x7 * x103).value();
-            let x698 = x678 - x697;
-            let x699 = s6 * x674 - qd6 * x8 + c6 * x686;
-            let x700 = c7 * x681 - qd7 * x9 - s7 * x699;
-            let x701 = x9 * x135 - x8 * x131;
-            let x702 = x700 - x701;
-            let x703 = s7 * x681 - qd7 * x10 + c7 * x699;
-            let x704 = x10 * x135 - x8 * x132;
-            let x705 = x703 - x704;
-            let x706 = k8 * x702 + k4 * x705;
-            let x707 = k67 * x698 + k68 * x696 + k66 * x706;
-            let x708 = k69 * (x670 - x671) - k70 * x676 - s6 * x707 + c6 * x695;
-            let x709 = x674 - x675;
-            let x710 = (x5 * x82).value();
-            let x711 = x7 * x107 - x6 * x103;
-            let x712 = x687 - x711;
-            let x713 = x8 * x107 - x6 * x104;
-            let x714 = x699 - x713;
-            let x715 = s7 * x690 - c7 * x693;
-            let x716 = k72 * x709 - k71 * (x671 + x710) - k73 * x712 - k65 * x714
-                + k66 * x715;
-            let x717 = s5 * x716 + c5 * x708;
-            let x718 = k74 * x664 + k42 * x669 - x717;
-            let x719 = x667 + x668;
-            let x720 = (x3 * x54).value();
-            let x721 = x663 - x720;
-            let x722 = x5 * x86 + x4 * x82;
-            let x723 = x681 + x722;
-            let x724 = x6 * x86 - x4 * x83;
-            let x725 = x686 - x724;
-            let x726 = k72 * x723 - k70 * x725 - c6 * x707 - s6 * x695;
-            let x727 = k75 * x721 + k41 * x719 + x726;
-            let x728 = k76 * x658 - k51 * x661 - k53 * (c4 * x718 - s4 * x727);
-            let x729 = x659 + x660;
-            let x730 = (x1 * x29).value();
-            let x731 = x3 * x58 - x2 * x54;
-            let x732 = x674 - x731;
-            let x733 = x4 * x58 - x2 * x55;
-            let x734 = x680 - x733;
-            let x735 = s5 * x708 - c5 * x716;
-            let x736 = k41 * x732 + k42 * x734 - x735;
-            let x737 = k77 * (x657 + x730) + k50 * x729 - k53 * x736;
-            let x738 = s2 * x12 + c2 * x11;
-            let x739 = c2 * x12;
-            let x740 = s2 * x11;
-            let x741 = x2 * x33 + c2 * x30;
-            let x742 = x1 * x33 + c2 * x29;
-            let x743 = x667 + x742;
-            let x744 = k78 * x672 + k1 * (s3 * x738);
-            let x745 = k2 * x729 - x744;
-            let x746 = k78 * x740 + k2 * x743;
-            let x747 = k78 * x666 - k1 * (c3 * x738);
-            let x748 = k79 * x658 - x747;
-            let x749 = c4 * x746 - s4 * x748;
-            let x750 = k80 * x721 + k2 * x719 - x749;
-            let x751 = k2 * x732 - x745 + k3 * x734;
-            let x752 = c4 * x748 + s4 * x746;
-            let x753 = k79 * x664 + k3 * x669 - x752;
-            let x754 = c5 * x751 - s5 * x753;
-            let x755 = c5 * x753 + s5 * x751;
-            let x756 = c6 * x750 - s6 * x755;
-            let x757 = k81 * x698 + k8 * x696 - k9 * x756;
-            let x758 = k13 * x703 + k82 * (x685 + x684) - k11 * x704 + k14 * x691
-                - k15 * x702 + k16 * x757;
-            let x759 = -k17 * x701 - k83 * (x685 + x692) + k12 * x689 - k15 * x705
-                + x757;
-            let x760 = k22 * x699 + k84 * x713 + k85 * (x678 + x677) + k23 * x696
-                - k24 * x712 + k19 * x754 + k86 * x715 + s7 * x759 - c7 * x758;
-            let x761 = s6 * x750 + c6 * x755;
-            let x762 = k62 * x679 + k7 * x683 - k87 * x761;
-            let x763 = k8 * x712 + k7 * x714 - k9 * x754;
-            let dtau_dqd71 = k11 * x687 + k13 * x688 + k88 * (x684 - x692)
-                + k12 * (x700 + x701) + k14 * (x703 + x704) + c7 * x763 + s7 * x762
-                - k16 * (c7 * x762 - s7 * x763);
-            let x764 = -k26 * x711 - k89 * (x678 + x697) + k21 * x683 + k24 * x714
-                - k18 * x754 - x715 + dtau_dqd71;
-            let x765 = k33 * x686 + k90 * (x671 + x670) - k32 * x724 + k35 * x723
-                - k34 * x709 - k30 * x750 - c6 * x760 - s6 * x764;
-            let x766 = k20 * x681 + k22 * x682 + k91 * (x677 - x697)
-                + k21 * (x687 + x711) - k23 * (x699 + x713) + x706 - k18 * x756
-                - k19 * x761 + k86 * x694 + c7 * x759 + s7 * x758;
-            let dtau_dqd61 = -x766;
-            let x767 = k92 * (x671 - x710) - k36 * x722 + k31 * x676 - k35 * x725
-                - k29 * x750 - x766;
-            let x768 = k45 * x680 + k93 * (x663 + x662) - k44 * x733 + k46 * x719
-                + k47 * x732 - k40 * x745 - s5 * x767 - k94 * x735 + c5 * x765;
-            let x769 = k32 * x674 + k33 * x675 + k95 * (x670 + x710)
-                - k31 * (x681 - x722) - k34 * (x686 + x724) + k29 * x754 + k30 * x755
-                + c6 * x764 - s6 * x760;
-            let dtau_dqd51 = -x769;
-            let x770 = k48 * x731 - k96 * (x663 + x720) + k43 * x669 + k38 * x745
-                - k47 * x734 + x735 - x769;
-            let x771 = k77 * x740 + k58 * x673 + k97 * (x656 - x657) - k54 * x741
-                + k59 * x743 - k56 * x729 + s4 * x770 + c4 * x768;
-            let x772 = k44 * x667 + k98 * (x662 - x720) - k45 * x668
-                + k46 * (x680 + x733) - k43 * (x674 + x731) - k38 * x749 - k40 * x752
-                + x726 - c5 * x767 - k94 * x717 - s5 * x765;
-            let dtau_dqd41 = -x772;
-            let x773 = k76 * x740 + k61 * x742 - k99 * (x657 - x730) + k57 * x661
-                + k59 * (x673 - x741) - c4 * x727 - s4 * x718 + x772;
-            let x774 = k54 * x659 - k58 * x660 - k100 * (x656 - x730) + k55 * x747
-                + k57 * (x667 - x742) - k60 * x744 - k56 * (x673 + x741) - x736
-                - c4 * x770 + s4 * x768;
-            let dtau_dqd31 = -x774;
-            let dtau_dqd11 = s2
-                * (k124 * x659 + k125 * x665 - k109 * x739 - k103 * x738 - c3 * x737
-                    + s3 * x773 + c3 * x771 - s3 * x728)
-                - c2 * (k101 * x659 + k124 * x665 - k106 * x740 - k102 * x738 + x774);
-            let x775 = c3 * x30;
-            let x776 = s3 * x30 - c3 * x29;
-            let x777 = x11 + x776;
-            let x778 = s3 * s4;
-            let x779 = (x778 * x55).value();
-            let x780 = c3 * x58;
-            let x781 = x780 + x779;
-            let x782 = x217 - qd3 * s3;
-            let x783 = c4 * s3;
-            let x784 = x783 * x55 + x778 * x54;
-            let x785 = x782 + x784;
-            let x786 = c3 * c5 - s5 * x783;
-            let x787 = (x786 * x83).value();
-            let x788 = (x778 * x86).value();
-            let x789 = x221 - qd3 * c3;
-            let x790 = x224 + qd4 * x783 - s4 * x789;
-            let x791 = c3 * s5 + c5 * x783;
-            let x792 = x791 * x83 + x786 * x82;
-            let x793 = x790 - x792;
-            let x794 = c6 * x778 + s6 * x791;
-            let x795 = (x794 * x104).value();
-            let x796 = (x786 * x107).value();
-            let x797 = x796 + x795;
-            let x798 = x230 + qd4 * x778 + c4 * x789;
-            let x799 = c5 * x782 - qd5 * x791 + s5 * x798;
-            let x800 = c6 * x791 - s6 * x778;
-            let x801 = x800 * x104 + x794 * x103;
-            let x802 = x799 + x801;
-            let x803 = c7 * x786 + s7 * x800;
-            let x804 = (x803 * x132).value();
-            let x805 = (x794 * x135).value();
-            let x806 = -s5 * x782 - qd5 * x786 + c5 * x798;
-            let x807 = c6 * x790 + qd6 * x800 - s6 * x806;
-            let x808 = c7 * x800 - s7 * x786;
-            let x809 = x808 * x132 + x803 * x131;
-            let x810 = x807 - x809;
-            let x811 = k62 * (x804 - x805) + k4 * x810;
-            let x812 = x807 + x809;
-            let x813 = (x808 * x131).value();
-            let x814 = k63 * (x805 - x813) + k8 * x812;
-            let x815 = c7 * x811 - s7 * x814;
-            let x816 = k64 * x797 - k65 * x802 + k66 * x815;
-            let x817 = x799 - x801;
-            let x818 = (x800 * x103).value();
-            let x819 = x796 + x818;
-            let x820 = s6 * x790 + qd6 * x794 + c6 * x806;
-            let x821 = c7 * x799 + qd7 * x808 - s7 * x820;
-            let x822 = x808 * x135 - x794 * x131;
-            let x823 = x821 + x822;
-            let x824 = s7 * x799 + qd7 * x803 + c7 * x820;
-            let x825 = x803 * x135 - x794 * x132;
-            let x826 = x824 + x825;
-            let x827 = k8 * x823 + k4 * x826;
-            let x828 = k67 * x819 + k68 * x817 + k66 * x827;
-            let x829 = k69 * (x788 + x787) - k70 * x793 - s6 * x828 - c6 * x816;
-            let x830 = x790 + x792;
-            let x831 = (x791 * x82).value();
-            let x832 = x800 * x107 + x786 * x103;
-            let x833 = x807 + x832;
-            let x834 = x794 * x107 + x786 * x104;
-            let x835 = x820 + x834;
-            let x836 = s7 * x811 + c7 * x814;
-            let x837 = k71 * (x788 + x831) + k72 * x830 - k73 * x833 - k65 * x835
-                - k66 * x836;
-            let x838 = s5 * x837 + c5 * x829;
-            let x839 = k74 * x781 - k42 * x785 + x838;
-            let x840 = x782 - x784;
-            let x841 = (x783 * x54).value();
-            let x842 = x780 + x841;
-            let x843 = x791 * x86 + x778 * x82;
-            let x844 = x799 - x843;
-            let x845 = x786 * x86 + x778 * x83;
-            let x846 = x806 - x845;
-            let x847 = k72 * x844 - k70 * x846 - c6 * x828 + s6 * x816;
-            let x848 = k75 * x842 + k41 * x840 + x847;
-            let x849 = k76 * x775 - k51 * x777 + k53 * (s4 * x848 + c4 * x839);
-            let x850 = x11 - x776;
-            let x851 = s3 * x29;
-            let x852 = x783 * x58 + c3 * x54;
-            let x853 = x790 + x852;
-            let x854 = x778 * x58 + c3 * x55;
-            let x855 = x798 + x854;
-            let x856 = s5 * x829 - c5 * x837;
-            let x857 = k41 * x853 + k42 * x855 - x856;
-            let x858 = k50 * x850 - k77 * x851 - k53 * x857;
-            let x859 = c3 * x33;
-            let x860 = s3 * x33;
-            let x861 = x782 - x860;
-            let x862 = k78 * x221 - k2 * x850;
-            let x863 = k78 * qd2 + k2 * x861;
-            let x864 = k78 * x217 - k79 * x775;
-            let x865 = c4 * x863 + s4 * x864;
-            let x866 = k80 * x842 - x865 + k2 * x840;
-            let x867 = x862 + k2 * x853 + k3 * x855;
-            let x868 = c4 * x864 - s4 * x863;
-            let x869 = k79 * x781 - x868 - k3 * x785;
-            let x870 = s5 * x869 + c5 * x867;
-            let x871 = c5 * x869 - s5 * x867;
-            let x872 = c6 * x866 + s6 * x871;
-            let x873 = k81 * x819 + k8 * x817 - k9 * x872;
-            let x874 = k13 * x824 + k11 * x825 - k82 * (x805 + x804) + k14 * x812
-                - k15 * x823 + k16 * x873;
-            let x875 = k17 * x822 + k83 * (x805 + x813) + k12 * x810 - k15 * x826 + x873;
-            let x876 = k22 * x820 - k84 * x834 - k85 * (x795 - x796) + k23 * x817
-                - k24 * x833 + k19 * x870 + s7 * x875 - k86 * x836 - c7 * x874;
-            let x877 = c6 * x871 - s6 * x866;
-            let x878 = k62 * x797 - k7 * x802 - k87 * x877;
-            let x879 = k8 * x833 + k7 * x835 - k9 * x870;
-            let dtau_dqd72 = k11 * x807 - k13 * x809 - k88 * (x804 - x813)
-                + k12 * (x821 - x822) + k14 * (x824 - x825) + c7 * x879 - s7 * x878
-                + k16 * (s7 * x879 + c7 * x878);
-            let x880 = k26 * x832 - k89 * (x796 - x818) + k21 * x802 + k24 * x835
-                - k18 * x870 + x836 + dtau_dqd72;
-            let x881 = k33 * x806 + k90 * (x787 - x788) - k32 * x845 + k35 * x844
-                - k34 * x830 - k30 * x866 - c6 * x876 - s6 * x880;
-            let x882 = k20 * x799 - k22 * x801 - k91 * (x795 - x818)
-                + k21 * (x807 - x832) - k23 * (x820 - x834) + x827 + k19 * x877
-                - k18 * x872 + c7 * x875 - k86 * x815 + s7 * x874;
-            let dtau_dqd62 = -x882;
-            let x883 = k36 * x843 - k92 * (x788 - x831) + k31 * x793 - k35 * x846
-                - k29 * x866 - x882;
-            let x884 = k45 * x798 + k44 * x854 - k93 * (x779 - x780) + k46 * x840
-                + k47 * x853 + k40 * x862 - s5 * x883 - k94 * x856 + c5 * x881;
-            let x885 = k32 * x790 + k95 * (x787 - x831) - k33 * x792
-                - k31 * (x799 + x843) - k34 * (x806 + x845) + k29 * x870 - k30 * x871
-                + c6 * x880 - s6 * x876;
-            let dtau_dqd52 = -x885;
-            let x886 = -k48 * x852 - k96 * (x780 - x841) + k43 * x785 - k47 * x855
-                - k38 * x862 + x856 - x885;
-            let x887 = k77 * qd2 + k58 * x789 - k54 * x859 + k97 * x775 + k59 * x861
-                - k56 * x850 + s4 * x886 + c4 * x884;
-            let x888 = k44 * x782 + k45 * x784 - k98 * (x779 - x841) + k40 * x868
-                + k46 * (x798 - x854) - k38 * x865 - k43 * (x790 - x852) + x847
-                - c5 * x883 - k94 * x838 - s5 * x881;
-            let dtau_dqd42 = -x888;
-            let x889 = k76 * qd2 - k61 * x860 + k59 * (x789 - x859) - k99 * x851
-                + k57 * x777 - c4 * x848 + s4 * x839 + x888;
-            let x890 = k54 * x11 + k77 * x217 - k76 * x221 + k57 * (x782 + x860)
-                - k56 * (x789 + x859) + k58 * x776 - k100 * (x775 + x851) - x857
-                - c4 * x886 + s4 * x884;
-            let dtau_dqd32 = -x890;
-            let dtau_dqd12 = s2
-                * (k109 * qd2 + k124 * x11 + k125 * x12 - c3 * x858 + s3 * x889
-                    + c3 * x887 - s3 * x849)
-                - c2 * (k106 * qd2 + k101 * x11 + k124 * x12 + x890);
-            let x891 = c4 * x55;
-            let x892 = s4 * x55 - c4 * x54;
-            let x893 = x29 + x892;
-            let x894 = s4 * s5;
-            let x895 = (x894 * x83).value();
-            let x896 = c4 * x86;
-            let x897 = qd4 * s4 + x213;
-            let x898 = c5 * s4;
-            let x899 = x898 * x83 - x894 * x82;
-            let x900 = x897 - x899;
-            let x901 = c4 * c6 - s6 * x898;
-            let x902 = (x901 * x104).value();
-            let x903 = (x894 * x107).value();
-            let x904 = x903 + x902;
-            let x905 = qd4 * c4 + x214;
-            let x906 = x348 - qd5 * x898 - s5 * x905;
-            let x907 = c4 * s6 + c6 * x898;
-            let x908 = x907 * x104 - x901 * x103;
-            let x909 = x906 + x908;
-            let x910 = c7 * x894 - s7 * x907;
-            let x911 = (x910 * x132).value();
-            let x912 = (x901 * x135).value();
-            let x913 = x353 - qd5 * x894 + c5 * x905;
-            let x914 = qd6 * x907 + c6 * x897 + s6 * x913;
-            let x915 = s7 * x894 + c7 * x907;
-            let x916 = x915 * x132 - x910 * x131;
-            let x917 = x914 - x916;
-            let x918 = k62 * (x911 - x912) - k4 * x917;
-            let x919 = x914 + x916;
-            let x920 = (x915 * x131).value();
-            let x921 = k8 * x919 - k63 * (x912 + x920);
-            let x922 = c7 * x918 + s7 * x921;
-            let x923 = k64 * x904 + k65 * x909 + k66 * x922;
-            let x924 = x906 - x908;
-            let x925 = (x907 * x103).value();
-            let x926 = x903 - x925;
-            let x927 = qd6 * x901 - s6 * x897 + c6 * x913;
-            let x928 = qd7 * x915 + c7 * x906 + s7 * x927;
-            let x929 = x915 * x135 + x901 * x131;
-            let x930 = x928 + x929;
-            let x931 = qd7 * x910 - s7 * x906 + c7 * x927;
-            let x932 = x910 * x135 - x901 * x132;
-            let x933 = x931 + x932;
-            let x934 = k8 * x930 - k4 * x933;
-            let x935 = k68 * x924 - k67 * x926 + k66 * x934;
-            let x936 = k69 * (x896 + x895) + k70 * x900 + s6 * x935 - c6 * x923;
-            let x937 = x897 + x899;
-            let x938 = (x898 * x82).value();
-            let x939 = x907 * x107 - x894 * x103;
-            let x940 = x914 + x939;
-            let x941 = x901 * x107 + x894 * x104;
-            let x942 = x927 + x941;
-            let x943 = s7 * x918 - c7 * x921;
-            let x944 = k72 * x937 - k71 * (x896 - x938) + k65 * x942 - k73 * x940
-                + k66 * x943;
-            let x945 = c5 * x936 - s5 * x944;
-            let x946 = k74 * x891 + k42 * x893 + x945;
-            let x947 = x29 - x892;
-            let x948 = s4 * x54;
-            let x949 = x898 * x86 - c4 * x82;
-            let x950 = x906 - x949;
-            let x951 = x894 * x86 + c4 * x83;
-            let x952 = x913 - x951;
-            let x953 = k72 * x950 + k70 * x952 - c6 * x935 - s6 * x923;
-            let x954 = k75 * x948 + k41 * x947 + x953;
-            let x955 = k76 * x33 - k53 * (c4 * x946 - s4 * x954);
-            let x956 = s4 * x58;
-            let x957 = x897 + x956;
-            let x958 = c4 * x58;
-            let x959 = x905 + x958;
-            let x960 = c5 * x944 + s5 * x936;
-            let x961 = k41 * x957 - k42 * x959 + x960;
-            let x962 = k77 * x33 - k53 * x961;
-            let x963 = k79 * x54 - k80 * x948 - k2 * x947;
-            let x964 = k2 * x957 - k3 * x959;
-            let x965 = k3 * x893 - k79 * (x55 - x891);
-            let x966 = c5 * x964 - s5 * x965;
-            let x967 = s5 * x964 + c5 * x965;
-            let x968 = c6 * x963 + s6 * x967;
-            let x969 = k8 * x924 - k81 * x926 + k9 * x968;
-            let x970 = k82 * (x912 + x911) - k13 * x931 - k11 * x932 + k14 * x919
-                - k15 * x930 + k16 * x969;
-            let x971 = k17 * x929 - k83 * (x912 - x920) + k12 * x917 + k15 * x933 + x969;
-            let x972 = k84 * x941 - k22 * x927 + k85 * (x902 - x903) + k23 * x924
-                + k19 * x966 - k24 * x940 + k86 * x943 + s7 * x971 - c7 * x970;
-            let x973 = c6 * x967 - s6 * x963;
-            let x974 = k62 * x904 + k7 * x909 - k87 * x973;
-            let x975 = k8 * x940 - k7 * x942 - k9 * x966;
-            let dtau_dqd73 = k11 * x914 + k88 * (x911 + x920) - k13 * x916
-                + k12 * (x928 - x929) - k14 * (x931 - x932) + c7 * x975 + s7 * x974
-                - k16 * (c7 * x974 - s7 * x975);
-            let x976 = k26 * x939 + k89 * (x903 + x925) + k21 * x909 - k24 * x942
-                - k18 * x966 - x943 + dtau_dqd73;
-            let x977 = k33 * x913 + k90 * (x895 - x896) - k32 * x951 + k34 * x937
-                - k35 * x950 - k30 * x963 + c6 * x972 + s6 * x976;
-            let x978 = k20 * x906 + k91 * (x902 + x925) - k22 * x908
-                + k21 * (x914 - x939) + k23 * (x927 - x941) + k18 * x968 - k19 * x973
-                + x934 + k86 * x922 + c7 * x971 + s7 * x970;
-            let dtau_dqd63 = -x978;
-            let x979 = k36 * x949 + k92 * (x896 + x938) + k31 * x900 + k35 * x952
-                + k29 * x963 - x978;
-            let x980 = -k45 * x905 - k44 * x958 + k93 * x891 + k47 * x957 + k46 * x947
-                - s5 * x979 + k94 * x960 - c5 * x977;
-            let x981 = k32 * x897 - k33 * x899 - k95 * (x895 + x938)
-                + k34 * (x913 + x951) - k31 * (x906 + x949) + k29 * x966 + k30 * x967
-                + c6 * x976 - s6 * x972;
-            let dtau_dqd53 = -x981;
-            let x982 = k96 * x948 - k48 * x956 + k47 * x959 + k43 * x893 - x960 - x981;
-            let x983 = k100 * x29 - k97 * x33 - k126 * x30 + s4 * x982 + c4 * x980;
-            let x984 = k44 * x29 - k74 * x54 - k75 * x55 - k43 * (x897 - x956)
-                - k46 * (x905 - x958) + k45 * x892 + k98 * (x891 + x948) + x953
-                - c5 * x979 + k94 * x945 + s5 * x977;
-            let dtau_dqd43 = -x984;
-            let x985 = k61 * x29 - k99 * x33 - k100 * x30 - c4 * x954 - s4 * x946 + x984;
-            let dtau_dqd33 = x961 + c4 * x982 - s4 * x980;
-            let dtau_dqd13 = c2 * dtau_dqd33
-                - s2 * (c3 * x962 - s3 * x985 + s3 * x955 - c3 * x983);
-            let x986 = c5 * x83;
-            let x987 = s5 * x83 + c5 * x82;
-            let x988 = x54 - x987;
-            let x989 = s5 * s6;
-            let x990 = (x989 * x104).value();
-            let x991 = c5 * x107;
-            let x992 = x991 + x990;
-            let x993 = x447 - qd5 * s5;
-            let x994 = c6 * s5;
-            let x995 = x994 * x104 + x989 * x103;
-            let x996 = x993 + x995;
-            let x997 = c5 * c7 + s7 * x994;
-            let x998 = (x997 * x132).value();
-            let x999 = (x989 * x135).value();
-            let x1000 = x450 - qd5 * c5;
-            let x1001 = qd6 * x994 + x453 - s6 * x1000;
-            let x1002 = c7 * x994 - c5 * s7;
-            let x1003 = x1002 * x132 + x997 * x131;
-            let x1004 = x1001 - x1003;
-            let x1005 = k111 * (x998 - x999) + k10 * x1004;
-            let x1006 = x1001 + x1003;
-            let x1007 = (x1002 * x131).value();
-            let x1008 = k112 * (x999 - x1007) + k9 * x1006;
-            let x1009 = c7 * x1005 - s7 * x1008;
-            let x1010 = k113 * x992 - k19 * x996 + x1009;
-            let x1011 = x993 - x995;
-            let x1012 = (x994 * x103).value();
-            let x1013 = x991 + x1012;
-            let x1014 = qd6 * x989 + x459 + c6 * x1000;
-            let x1015 = qd7 * x1002 + c7 * x993 - s7 * x1014;
-            let x1016 = x1002 * x135 - x989 * x131;
-            let x1017 = x1015 + x1016;
-            let x1018 = qd7 * x997 + s7 * x993 + c7 * x1014;
-            let x1019 = x997 * x135 - x989 * x132;
-            let x1020 = x1018 + x1019;
-            let x1021 = k9 * x1017 + k10 * x1020;
-            let x1022 = k114 * x1013 + k18 * x1011 + x1021;
-            let x1023 = k115 * x986 - k30 * x988 - s6 * x1022 - c6 * x1010;
-            let x1024 = x54 + x987;
-            let x1025 = s5 * x82;
-            let x1026 = x994 * x107 + c5 * x103;
-            let x1027 = x1001 + x1026;
-            let x1028 = x989 * x107 + c5 * x104;
-            let x1029 = x1014 + x1028;
-            let x1030 = s7 * x1005 + c7 * x1008;
-            let x1031 = k116 * x1025 + k29 * x1024 - k18 * x1027 - k19 * x1029 - x1030;
-            let x1032 = s5 * x1031 + c5 * x1023;
-            let x1033 = k74 * x58 + k2 * x1032;
-            let x1034 = s5 * x86;
-            let x1035 = x993 - x1034;
-            let x1036 = c5 * x86;
-            let x1037 = x1000 - x1036;
-            let x1038 = k72 * x1035 - k70 * x1037 + k2 * (s6 * x1010 - c6 * x1022);
-            let x1039 = k75 * x58 + x1038;
-            let x1040 = s4 * x1039 + c4 * x1033;
-            let x1041 = s5 * x1023 - c5 * x1031;
-            let x1042 = k127 * x54 + k128 * x55 - x1041;
-            let x1043 = k79 * x54 + k80 * x55;
-            let x1044 = k69 * x80 + k29 * (c5 * x1043);
-            let x1045 = k79 * x81 - s5 * x1043;
-            let x1046 = k129 * (c6 * x58) + k18 * (s6 * x1045);
-            let x1047 = k81 * x1013 + k8 * x1011 - k130 * x1046;
-            let x1048 = k13 * x1018 + k11 * x1019 - k82 * (x999 + x998) + k14 * x1006
-                - k15 * x1017 + k16 * x1047;
-            let x1049 = k17 * x1016 + k83 * (x999 + x1007) + k12 * x1004 + x1047
-                - k15 * x1020;
-            let x1050 = k22 * x1014 + k131 * x1044 - k84 * x1028 - k85 * (x990 - x991)
-                + k23 * x1011 - k24 * x1027 + s7 * x1049 - k25 * x1030 - c7 * x1048;
-            let x1051 = k19 * (c6 * x1045) - k132 * (s6 * x58);
-            let x1052 = k62 * x992 - k7 * x996 - k133 * x1051;
-            let x1053 = k8 * x1027 - k134 * x1044 + k7 * x1029;
-            let x1054 = k11 * x1001 - k13 * x1003 - k88 * (x998 - x1007)
-                + k12 * (x1015 - x1016) + k14 * (x1018 - x1019) + c7 * x1053 - s7 * x1052
-                + k16 * (c7 * x1052 + s7 * x1053);
-            let dtau_dqd74 = -x1054;
-            let x1055 = k26 * x1026 - k135 * x1044 - k89 * (x991 - x1012) + k21 * x996
-                + k24 * x1029 + k27 * x1030 + x1054;
-            let x1056 = k136 * x58 + k32 * x1036 - k33 * x1000 - k90 * x986 - k35 * x1035
-                + k34 * x1024 + c6 * x1050 + s6 * x1055;
-            let dtau_dqd64 = k20 * x993 + x1051 - k22 * x995 - x1046
-                - k91 * (x990 - x1012) + k21 * (x1001 - x1026) - k23 * (x1014 - x1028)
-                + k27 * x1021 + c7 * x1049 - k25 * x1009 + s7 * x1048;
-            let x1057 = k137 * x58 - k36 * x1034 + k35 * x1037 - k92 * x1025 - k31 * x988
-                + dtau_dqd64;
-            let x1058 = k93 * x58 + k98 * x54 + k138 * x55 + s5 * x1057 - k3 * x1041
-                - c5 * x1056;
-            let dtau_dqd54 = k32 * x54 - k31 * (x993 + x1034) - k34 * (x1000 + x1036)
-                + x1044 + k95 * (x986 - x1025) - k33 * x987 - k30 * x1045 + c6 * x1055
-                - s6 * x1050;
-            let x1059 = k96 * x58 + k48 * x54 + k98 * x55 - k2 * x1041 + dtau_dqd54;
-            let x1060 = c4 * x1058 - s4 * x1059;
-            let x1061 = k3 * x1032 - x1038 - c5 * x1057 - s5 * x1056;
-            let dtau_dqd44 = -x1061;
-            let x1062 = s4 * x1033 - c4 * x1039 - x1061;
-            let x1063 = k2 * x1042 - c4 * x1059 - s4 * x1058;
-            let dtau_dqd14 = s2
-                * (k53 * (s3 * x1040) - k1 * (c3 * x1042) - s3 * x1062 - c3 * x1060)
-                - c2 * x1063;
-            let x1064 = c6 * x104;
-            let x1065 = s6 * x104 - c6 * x103;
-            let x1066 = x82 + x1065;
-            let x1067 = s6 * s7;
-            let x1068 = (x1067 * x132).value();
-            let x1069 = c6 * x135;
-            let x1070 = x532 - qd6 * s6;
-            let x1071 = c7 * s6;
-            let x1072 = x1071 * x132 + x1067 * x131;
-            let x1073 = x1070 + x1072;
-            let x1074 = k111 * (x1069 + x1068) - k10 * x1073;
-            let x1075 = x1070 - x1072;
-            let x1076 = (x1071 * x131).value();
-            let x1077 = k112 * (x1069 + x1076) + k9 * x1075;
-            let x1078 = c7 * x1074 + s7 * x1077;
-            let x1079 = k113 * x1064 + k19 * x1066 - x1078;
-            let x1080 = x82 - x1065;
-            let x1081 = s6 * x103;
-            let x1082 = x536 - qd6 * c6;
-            let x1083 = qd7 * x1071 + x539 - s7 * x1082;
-            let x1084 = x1071 * x135 + c6 * x131;
-            let x1085 = x1083 + x1084;
-            let x1086 = qd7 * x1067 + x544 + c7 * x1082;
-            let x1087 = x1067 * x135 + c6 * x132;
-            let x1088 = x1086 + x1087;
-            let x1089 = k9 * x1085 + k10 * x1088;
-            let x1090 = k114 * x1081 + k18 * x1080 + x1089;
-            let x1091 = k115 * x86 + s6 * x1090 - c6 * x1079;
-            let x1092 = s6 * x107;
-            let x1093 = x1070 - x1092;
-            let x1094 = c6 * x107;
-            let x1095 = x1082 - x1094;
-            let x1096 = s7 * x1074 - c7 * x1077;
-            let x1097 = k116 * x86 + k19 * x1095 - k18 * x1093 + x1096;
-            let x1098 = s5 * x1097 + c5 * x1091;
-            let x1099 = k69 * x82 - k71 * x83 - k2 * (c6 * x1090 + s6 * x1079);
-            let x1100 = k1 * (c4 * x1098) - k53 * (s4 * x1099);
-            let x1101 = s5 * x1091 - c5 * x1097;
-            let x1102 = k81 * x1081 + k8 * x1080;
-            let x1103 = k82 * (x1068 - x1069) - k13 * x1086 - k11 * x1087 + k14 * x1075
-                + k15 * x1085 - k16 * x1102;
-            let x1104 = k83 * (x1069 - x1076) - k17 * x1084 - x1102 + k12 * x1073
-                + k15 * x1088;
-            let x1105 = k22 * x1082 + k20 * x1094 + k85 * x1064 + k24 * x1093
-                + k23 * x1080 - k25 * x1096 - s7 * x1104 + c7 * x1103;
-            let x1106 = k62 * x1064 + k7 * x1066;
-            let x1107 = k8 * x1093 - k7 * x1095;
-            let x1108 = k11 * x1070 + c7 * x1107 + k13 * x1072 + k88 * (x1068 - x1076)
-                - k12 * (x1083 - x1084) - k14 * (x1086 - x1087) - s7 * x1106
-                + k16 * (s7 * x1107 + c7 * x1106);
-            let dtau_dqd75 = -x1108;
-            let x1109 = k26 * x1092 + k89 * x1081 + k24 * x1095 + k21 * x1066
-                + k27 * x1096 - x1108;
-            let x1110 = k90 * x86 + k95 * x82 + k139 * x83 - s6 * x1109 - c6 * x1105;
-            let x1111 = k20 * x82 - k21 * (x1070 + x1092) - k23 * (x1082 + x1094)
-                + k91 * (x1064 + x1081) - k22 * x1065 + k27 * x1089 - k25 * x1078
-                - c7 * x1104 - s7 * x1103;
-            let dtau_dqd65 = -x1111;
-            let x1112 = k36 * x82 - k92 * x86 + k95 * x83 + x1111;
-            let x1113 = k3 * x1101 + s5 * x1112 + c5 * x1110;
-            let dtau_dqd55 = s6 * x1105 - c6 * x1109;
-            let x1114 = k2 * x1101 - dtau_dqd55;
-            let x1115 = c4 * x1113 - s4 * x1114;
-            let x1116 = x1099 + k3 * x1098 + c5 * x1112 - s5 * x1110;
-            let dtau_dqd45 = -x1116;
-            let x1117 = c4 * x1099 + k2 * (s4 * x1098) - x1116;
-            let dtau_dqd35 = k2 * x1101 - c4 * x1114 - s4 * x1113;
-            let dtau_dqd15 = c2 * dtau_dqd35
-                + s2 * (k1 * (c3 * x1101) + s3 * x1100 + c3 * x1115 - s3 * x1117);
-            let x1118 = c7 * x132;
-            let x1119 = s7 * x132 - c7 * x131;
-            let x1120 = x103 + x1119;
-            let x1121 = k111 * x1118 + k10 * x1120;
-            let x1122 = x103 - x1119;
-            let x1123 = s7 * x131;
-            let x1124 = k112 * x1123 + k9 * x1122;
-            let x1125 = c7 * x1121 - s7 * x1124;
-            let x1126 = k113 * x107 + x1125;
-            let x1127 = qd7 * s7 + x594;
-            let x1128 = s7 * x135;
-            let x1129 = x1127 + x1128;
-            let x1130 = qd7 * c7 + x597;
-            let x1131 = c7 * x135;
-            let x1132 = x1130 + x1131;
-            let x1133 = k9 * x1129 - k10 * x1132;
-            let x1134 = k114 * x107 - x1133;
-            let x1135 = s6 * x1134 + c6 * x1126;
-            let x1136 = s7 * x1121 + c7 * x1124;
-            let x1137 = k113 * x103 + k114 * x104 + x1136;
-            let x1138 = s5 * x1137 + c5 * x1135;
-            let x1139 = s6 * x1126 - c6 * x1134;
-            let x1140 = c4 * x1138 - s4 * x1139;
-            let x1141 = s5 * x1135 - c5 * x1137;
-            let x1142 = k140 * x107 + k13 * x1130 + k11 * x1131 + k15 * x1129
-                - k82 * x1118 + k14 * x1122;
-            let x1143 = k81 * x107 - k17 * x1128 - k83 * x1123 - k15 * x1132
-                + k12 * x1120;
-            let x1144 = k91 * x103 - k85 * x107 + k141 * x104 - s7 * x1143 + c7 * x1142
-                + k25 * x1136;
-            let x1145 = k62 * x103 + k81 * x104;
-            let x1146 = k11 * x103 + k63 * x130 - k62 * x129 + c7 * x1145
-                + k14 * (x1130 - x1131) + k16 * (s7 * x1145) - k12 * (x1127 - x1128)
-                + k13 * x1119 - k88 * (x1118 + x1123);
-            let dtau_dqd76 = -x1146;
-            let x1147 = k26 * x103 - k89 * x107 + k91 * x104 + x1146 + k27 * x1136;
-            let x1148 = c6 * x1144 - s6 * x1147;
-            let x1149 = k27 * x1133 - c7 * x1143 - s7 * x1142 + k25 * x1125;
-            let dtau_dqd66 = -x1149;
-            let x1150 = c5 * x1148 - s5 * x1149 + k3 * x1141;
-            let dtau_dqd56 = s6 * x1144 + c6 * x1147;
-            let x1151 = dtau_dqd56 + k2 * x1141;
-            let x1152 = c4 * x1150 - s4 * x1151;
-            let dtau_dqd46 = k2 * x1139 - c5 * x1149 - s5 * x1148 + k3 * x1138;
-            let x1153 = k2 * (c4 * x1139 + s4 * x1138) - dtau_dqd46;
-            let x1154 = k2 * x1141 - s4 * x1150 - c4 * x1151;
-            let dtau_dqd16 = -c2 * x1154
-                - s2 * (k1 * (c3 * x1141 + s3 * x1140) + c3 * x1152 - s3 * x1153);
-            let x1155 = k112 * x1128 + k111 * x1131;
-            let x1156 = k111 * x131 + k112 * x132;
-            let x1157 = c6 * x1155 + s6 * x1156;
-            let x1158 = k111 * x1128 - k112 * x1131;
-            let x1159 = s5 * x1158 + c5 * x1157;
-            let x1160 = s6 * x1155 - c6 * x1156;
-            let x1161 = c4 * x1159 - s4 * x1160;
-            let x1162 = s5 * x1157 - c5 * x1158;
-            let x1163 = k88 * x131 - k82 * x135 - k142 * x132;
-            let x1164 = k17 * x131 - k83 * x135 - k88 * x132;
-            let x1165 = k25 * x1158 - c7 * x1163 - s7 * x1164;
-            let x1166 = c6 * x1165 - k27 * (s6 * x1158);
-            let x1167 = k25 * x1155 - k27 * x1156 + s7 * x1163 - c7 * x1164;
-            let dtau_dqd67 = -x1167;
-            let x1168 = k3 * x1162 - s5 * x1167 + c5 * x1166;
-            let dtau_dqd57 = k27 * (c6 * x1158) + s6 * x1165;
-            let x1169 = k2 * x1162 + dtau_dqd57;
-            let x1170 = c4 * x1168 - s4 * x1169;
-            let dtau_dqd47 = k2 * x1160 + k3 * x1159 - c5 * x1167 - s5 * x1166;
-            let x1171 = k2 * (c4 * x1160 + s4 * x1159) - dtau_dqd47;
-            let x1172 = k2 * x1162 - c4 * x1169 - s4 * x1168;
-            let dtau_dqd17 = -c2 * x1172
-                - s2 * (k1 * (c3 * x1162 + s3 * x1161) - s3 * x1171 + c3 * x1170);
-            let dtau_dqd21 = k124 * (x739 - x740) - k108 * x738 + s3 * x737 + c3 * x773
-                - c3 * x728 - s3 * x771;
-            let dtau_dqd22 = s3 * x858 + c3 * x889 - c3 * x849 - s3 * x887;
-            let dtau_dqd23 = s3 * x962 + c3 * x985 - c3 * x955 - s3 * x983;
-            let dtau_dqd24 = k1 * (s3 * x1042) + k53 * (c3 * x1040) - c3 * x1062
-                + s3 * x1060;
-            let dtau_dqd25 = c3 * x1100 - k1 * (s3 * x1101) - s3 * x1115 - c3 * x1117;
-            let dtau_dqd26 = s3 * x1152 + c3 * x1153 - k1 * (c3 * x1140 - s3 * x1141);
-            let dtau_dqd27 = c3 * x1171 - k1 * (c3 * x1161 - s3 * x1162) + s3 * x1170;
-            let dtau_dqd34 = -x1063;
-            let dtau_dqd36 = -x1154;
-            let dtau_dqd37 = -x1172;
+                + s2 * (k8 * (c3 * x1114 + s3 * x1113) - s3 * x1125 + c3 * x1123);
+            let dtau_dq22 = -k104 * c2 - k105 * s2 + k93 * x493 - k94 * x494
+                - k106 * x502 + k98 * x506 + s3 * x782 - c3 * x773 + c3 * x817
+                - s3 * x815;
+            let dtau_dq23 = -x688 - s3 * x893 + x687 - c3 * x886 + x690 + s3 * x918
+                - c3 * x920 + x689;
+            let dtau_dq24 = -k8 * (c3 * x978 - s3 * x980) - c3 * x1002 + s3 * x1000;
+            let dtau_dq25 = c3 * x1063 - k8 * (s3 * x1046 + c3 * x1045) - s3 * x1061;
+            let dtau_dq26 = k8 * (c3 * x1089 - s3 * x1090) - c3 * x1104 - s3 * x1102;
+            let dtau_dq27 = k8 * (c3 * x1113 - s3 * x1114) - c3 * x1125 - s3 * x1123;
+            let dtau_dq34 = -x1003;
+            let dtau_dqd11 = -qd2 * x159 - qd3 * x160 + qd6 * x261 + qd4 * x172
+                + qd7 * x334 - qd5 * x205;
+            let dtau_dqd12 = qd6 * x374 + qd4 * x372 + qd7 * x375 - x370 - qd5 * x373
+                - qd3 * x371 - qd2 * (c2 * (k23 * x156 + k96) - s2 * (x148 + k99));
+            let dtau_dqd13 = qd6 * x379 + qd7 * x380 - qd5 * x378 + qd4 * x377
+                - qd3 * (s2 * x148) - x376 - qd2 * x371;
+            let dtau_dqd14 = -qd6 * x383
+                - qd4
+                    * (k23 * (c2 * x120)
+                        + s2 * (k32 * x124 + k46 * (s3 * x119) + k23 * (c3 * x121)))
+                - qd7 * x384 + qd5 * x382 + qd3 * x377 + qd2 * x372 + x381;
+            let dtau_dqd15 = -qd7 * x387 - qd6 * x386
+                + qd5
+                    * (c2 * x214
+                        + s2 * (k46 * (s3 * x211 - c3 * x81) + c3 * x212 + s3 * x213))
+                + qd4 * x382 - qd3 * x378 - qd2 * x373 - x385;
+            let dtau_dqd16 = -qd6
+                * (c2 * x281
+                    + s2 * (k46 * (c3 * x275 + s3 * x274) - s3 * x280 + c3 * x278))
+                - qd7 * x389 - qd4 * x383 - qd5 * x386 + qd3 * x379 + qd2 * x374 + x388;
+            let dtau_dqd17 = -qd7
+                * (c2 * x365
+                    + s2 * (k46 * (c3 * x357 + s3 * x356) + s3 * x364 + c3 * x362))
+                - qd6 * x389 - qd5 * x387 - qd4 * x384 + qd3 * x380 + qd2 * x375 + x390;
+            let dtau_dqd21 = x370 - qd6 * x394 + qd5 * x393 - qd4 * x392 - qd7 * x395
+                + qd3 * x391;
+            let dtau_dqd22 = qd6 * x295 + k23 * (qd3 * x156) + qd4 * x182 + qd7 * x366
+                - qd5 * x231;
+            let dtau_dqd23 = qd5 * x399 - qd6 * x400 - qd7 * x401 - qd4 * x398
+                + k23 * (qd3 * x147 + x397) + x396;
+            let dtau_dqd24 = -qd6 * x405
+                - qd4 * (k32 * x123 + k46 * (c3 * x119) - k23 * (s3 * x121)) - qd7 * x406
+                + qd5 * x404 - qd3 * x398 + x403 - x402;
+            let dtau_dqd25 = -qd7 * x410 - qd6 * x409
+                + qd5 * (k46 * (s3 * x81 + c3 * x211) + c3 * x213 - s3 * x212)
+                + qd4 * x404 + qd3 * x399 - x408 + x407;
+            let dtau_dqd26 = -qd6
+                * (k46 * (c3 * x274 - s3 * x275) - c3 * x280 - s3 * x278) - qd7 * x413
+                - qd4 * x405 - qd5 * x409 - qd3 * x400 + x412 - x411;
+            let dtau_dqd27 = -qd7
+                * (k46 * (c3 * x356 - s3 * x357) + c3 * x364 - s3 * x362) - qd6 * x413
+                - qd5 * x410 - qd4 * x406 - qd3 * x401 + x415 - x414;
+            let dtau_dqd32 = qd6 * x422 + qd7 * x423 - qd5 * x421 + qd4 * x420
+                - k23 * x397 - x396;
+            let dtau_dqd34 = -qd6 * x428 - qd7 * x429 + qd5 * x427 - k23 * (qd4 * x120)
+                + x426 + x425 - x424;
+            let dtau_dqd35 = qd5 * x214 - qd6 * x433 - qd7 * x434 + qd4 * x427 - x432
+                - x431 + x430;
+            let dtau_dqd36 = -qd6 * x281 - qd7 * x438 - qd4 * x428 - qd5 * x433 + x437
+                + x436 - x435;
+            let dtau_dqd37 = -qd7 * x365 - qd6 * x438 - qd5 * x434 - qd4 * x429 + x441
+                + x440 - x439;
+            let dtau_dqd41 = qd6 * x443 + qd7 * x444 - qd5 * x442 + qd3 * x416
+                + qd2 * x392 - x381;
+            let dtau_dqd45 = qd6 * x455 + qd7 * x456 - k23 * (qd5 * x84) + x454 - x453
+                - x452 - x451;
+            let dtau_dqd46 = -qd6 * x279 - qd7 * x461 + x460 + qd5 * x455 + x459 + x458
+                + x457;
+            let dtau_dqd47 = qd7 * x363 - qd6 * x461 + qd5 * x456 + x465 + x464 + x463
+                + x462;
+            let dtau_dqd52 = qd7 * x469 + qd6 * x468 + qd4 * x445 + qd3 * x421 + x408
+                - x407;
+            let dtau_dqd53 = qd6 * x470 + qd7 * x471 + qd4 * x448 + x432 + x431 - x430;
+            let dtau_dqd55 = qd7 * x303 - k23 * (qd6 * x75);
+            let dtau_dqd56 = -qd7 * x479 - k23 * (x478 - qd6 * x42) - x477 + x476 + x475
+                + x474;
+            let dtau_dqd57 = -qd7 * x360 - qd6 * x479 + x484 - x483 + x482 + x481 + x480;
+            let dtau_dqd61 = qd7 * x485 - qd4 * x443 - qd5 * x466 + qd3 * x418
+                + qd2 * x394 - x388;
+            let dtau_dqd64 = qd7 * x488 + qd5 * x472 - x460 - x459 - x458 - x457;
+            let dtau_dqd65 = qd7 * x489 + k23 * x478 + x477 - x476 - x475 - x474;
+            let dtau_dqd67 = x490 - k23 * (qd7 * x3);
+            let dtau_dqd71 = -qd6 * x485 - qd5 * x467 - qd4 * x444 + qd3 * x419
+                + qd2 * x395 - x390;
+            let dtau_dqd74 = qd5 * x473 - qd6 * x488 - x465 - x464 - x463 - x462;
+            let dtau_dqd75 = -qd6 * x489 - x484 + x483 - x482 - x481 - x480;
+            let dtau_dqd76 = -x490;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -5115,7 +4990,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 3921 additions, 4690 multiplications, 35 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 3082 additions, 3602 multiplications, 35 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -5250,89 +5125,77 @@ impl ::dh_model::Robot<7> for Panda {
             let k80: Value<Real, F> = Value::constant(0.067870631425);
             let k81: Value<Real, F> = Value::constant(0.0029023121300534305);
             let k82: Value<Real, F> = Value::constant(0.0015152444733270304);
-            let k83: Value<Real, F> = Value::constant(1.7206835536029998);
-            let k84: Value<Real, F> = Value::constant(0.040431622658625);
-            let k85: Value<Real, F> = Value::constant(0.1419563931722475);
-            let k86: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k87: Value<Real, F> = Value::constant(0.008919761981448003);
-            let k88: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k89: Value<Real, F> = Value::constant(0.684157959872);
-            let k90: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k91: Value<Real, F> = Value::constant(0.005487648106562255);
-            let k92: Value<Real, F> = Value::constant(0.046155764989863846);
-            let k93: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k94: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
-            let k95: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
-            let k96: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
-            let k97: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
-            let k98: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
-            let k99: Value<Real, F> = Value::constant(30.453575826852717);
-            let k100: Value<Real, F> = Value::constant(0.01993386669246);
-            let k101: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k102: Value<Real, F> = Value::constant(0.015470969748);
-            let k103: Value<Real, F> = Value::constant(0.006254879087999999);
-            let k104: Value<Real, F> = Value::constant(0.0013614453378239999);
-            let k105: Value<Real, F> = Value::constant(0.000550429359744);
-            let k106: Value<Real, F> = Value::constant(0.027219646194675005);
-            let k107: Value<Real, F> = Value::constant(0.005678698209442501);
-            let k108: Value<Real, F> = Value::constant(0.9375000000000001);
-            let k109: Value<Real, F> = Value::constant(0.011357396418885002);
-            let k110: Value<Real, F> = Value::constant(0.013609823097337504);
-            let k111: Value<Real, F> = Value::constant(0.00241786586877);
-            let k112: Value<Real, F> = Value::constant(0.011198654185125);
-            let k113: Value<Real, F> = Value::constant(0.013609823097337503);
-            let k114: Value<Real, F> = Value::constant(0.08086324531725);
-            let k115: Value<Real, F> = Value::constant(0.283912786344495);
-            let k116: Value<Real, F> = Value::constant(0.432387830639104);
-            let k117: Value<Real, F> = Value::constant(0.01783952396289601);
-            let k118: Value<Real, F> = Value::constant(0.0016553937630359998);
-            let k119: Value<Real, F> = Value::constant(0.001765990275232464);
-            let k120: Value<Real, F> = Value::constant(0.001689571560531556);
-            let k121: Value<Real, F> = Value::constant(0.030389507210667306);
-            let k122: Value<Real, F> = Value::constant(0.00018713819462921);
-            let k123: Value<Real, F> = Value::constant(1.215909090909091);
-            let k124: Value<Real, F> = Value::constant(0.007735484874000001);
-            let k125: Value<Real, F> = Value::constant(0.00020751783443736984);
-            let k126: Value<Real, F> = Value::constant(0.004328104104196259);
-            let k127: Value<Real, F> = Value::constant(0.01102206876535063);
-            let k128: Value<Real, F> = Value::constant(0.00920049103512621);
-            let k129: Value<Real, F> = Value::constant(0.003288975154738541);
-            let k130: Value<Real, F> = Value::constant(0.0030304889466540603);
-            let k131: Value<Real, F> = Value::constant(0.007810710052552201);
-            let k132: Value<Real, F> = Value::constant(0.008754514243679169);
-            let k133: Value<Real, F> = Value::constant(0.27752814537092174);
-            let k134: Value<Real, F> = Value::constant(0.010975296213124512);
-            let k135: Value<Real, F> = Value::constant(0.00024382484190148615);
-            let k136: Value<Real, F> = Value::constant(0.0015378722058928);
-            let k137: Value<Real, F> = Value::constant(0.02052220364201634);
-            let k138: Value<Real, F> = Value::constant(0.13605107024338753);
-            let k139: Value<Real, F> = Value::constant(0.32993510539000004);
-            let k140: Value<Real, F> = Value::constant(0.13766541113800002);
-            let k141: Value<Real, F> = Value::constant(0.029307465076);
-            let k142: Value<Real, F> = Value::constant(0.13574126285);
-            let k143: Value<Real, F> = Value::constant(0.9801605493000001);
-            let k144: Value<Real, F> = Value::constant(3.441367107206);
-            let k145: Value<Real, F> = Value::constant(0.12669508046976002);
-            let k146: Value<Real, F> = Value::constant(0.04689094762957258);
-            let k147: Value<Real, F> = Value::constant(4.697281418949289);
-            let k148: Value<Real, F> = Value::constant(0.052863517876992006);
-            let k149: Value<Real, F> = Value::constant(0.11238095045160928);
-            let k150: Value<Real, F> = Value::constant(0.527884950400205);
-            let k151: Value<Real, F> = Value::constant(11.257715552485132);
-            let k152: Value<Real, F> = Value::constant(0.0521246449344);
-            let k153: Value<Real, F> = Value::constant(0.011254066589184);
-            let k154: Value<Real, F> = Value::constant(1.173353342191997);
-            let k155: Value<Real, F> = Value::constant(0.05136400639781759);
-            let k156: Value<Real, F> = Value::constant(0.0006692720624159999);
-            let k157: Value<Real, F> = Value::constant(0.0295053836801595);
-            let k158: Value<Real, F> = Value::constant(0.007330595745882176);
-            let k159: Value<Real, F> = Value::constant(0.0004876496838029723);
-            let k160: Value<Real, F> = Value::constant(0.5550562907418435);
-            let k161: Value<Real, F> = Value::constant(0.0060609778933081206);
-            let k162: Value<Real, F> = Value::constant(0.0008841235305078013);
-            let k163: Value<Real, F> = Value::constant(0.02204413753070126);
-            let k164: Value<Real, F> = Value::constant(0.01593343553574208);
-            let k165: Value<Real, F> = Value::constant(1.0);
+            let k83: Value<Real, F> = Value::constant(0.15486536678940002);
+            let k84: Value<Real, F> = Value::constant(0.543736002938548);
+            let k85: Value<Real, F> = Value::constant(0.5437360029385481);
+            let k86: Value<Real, F> = Value::constant(0.040431622658625);
+            let k87: Value<Real, F> = Value::constant(0.1419563931722475);
+            let k88: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k89: Value<Real, F> = Value::constant(0.008919761981448003);
+            let k90: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k91: Value<Real, F> = Value::constant(0.684157959872);
+            let k92: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k93: Value<Real, F> = Value::constant(0.2610759493670886);
+            let k94: Value<Real, F> = Value::constant(0.005487648106562255);
+            let k95: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k96: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k97: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
+            let k98: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
+            let k99: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
+            let k100: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
+            let k101: Value<Real, F> = Value::constant(
+                0.0000000000000049096519673609456,
+            );
+            let k102: Value<Real, F> = Value::constant(30.453575826852717);
+            let k103: Value<Real, F> = Value::constant(0.01993386669246);
+            let k104: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k105: Value<Real, F> = Value::constant(0.015470969748);
+            let k106: Value<Real, F> = Value::constant(0.006254879087999999);
+            let k107: Value<Real, F> = Value::constant(0.0013614453378239999);
+            let k108: Value<Real, F> = Value::constant(0.000550429359744);
+            let k109: Value<Real, F> = Value::constant(0.027219646194675005);
+            let k110: Value<Real, F> = Value::constant(0.005678698209442501);
+            let k111: Value<Real, F> = Value::constant(0.9375000000000001);
+            let k112: Value<Real, F> = Value::constant(0.011357396418885002);
+            let k113: Value<Real, F> = Value::constant(0.013609823097337504);
+            let k114: Value<Real, F> = Value::constant(0.00241786586877);
+            let k115: Value<Real, F> = Value::constant(0.011198654185125);
+            let k116: Value<Real, F> = Value::constant(0.013609823097337503);
+            let k117: Value<Real, F> = Value::constant(0.08086324531725);
+            let k118: Value<Real, F> = Value::constant(0.283912786344495);
+            let k119: Value<Real, F> = Value::constant(0.432387830639104);
+            let k120: Value<Real, F> = Value::constant(0.01783952396289601);
+            let k121: Value<Real, F> = Value::constant(0.0016553937630359998);
+            let k122: Value<Real, F> = Value::constant(0.001765990275232464);
+            let k123: Value<Real, F> = Value::constant(0.001689571560531556);
+            let k124: Value<Real, F> = Value::constant(0.030389507210667306);
+            let k125: Value<Real, F> = Value::constant(0.00018713819462921);
+            let k126: Value<Real, F> = Value::constant(1.215909090909091);
+            let k127: Value<Real, F> = Value::constant(0.007735484874000001);
+            let k128: Value<Real, F> = Value::constant(0.00020751783443736984);
+            let k129: Value<Real, F> = Value::constant(0.004328104104196259);
+            let k130: Value<Real, F> = Value::constant(0.01102206876535063);
+            let k131: Value<Real, F> = Value::constant(0.00920049103512621);
+            let k132: Value<Real, F> = Value::constant(0.003288975154738541);
+            let k133: Value<Real, F> = Value::constant(0.0030304889466540603);
+            let k134: Value<Real, F> = Value::constant(0.007810710052552201);
+            let k135: Value<Real, F> = Value::constant(0.008754514243679169);
+            let k136: Value<Real, F> = Value::constant(0.27752814537092174);
+            let k137: Value<Real, F> = Value::constant(0.010975296213124512);
+            let k138: Value<Real, F> = Value::constant(0.00024382484190148615);
+            let k139: Value<Real, F> = Value::constant(0.0004876496838029723);
+            let k140: Value<Real, F> = Value::constant(0.32993510539000004);
+            let k141: Value<Real, F> = Value::constant(0.13766541113800002);
+            let k142: Value<Real, F> = Value::constant(0.029307465076);
+            let k143: Value<Real, F> = Value::constant(0.13574126285);
+            let k144: Value<Real, F> = Value::constant(0.5550562907418435);
+            let k145: Value<Real, F> = Value::constant(0.0060609778933081206);
+            let k146: Value<Real, F> = Value::constant(0.0008841235305078013);
+            let k147: Value<Real, F> = Value::constant(0.02204413753070126);
+            let k148: Value<Real, F> = Value::constant(0.02052220364201634);
+            let k149: Value<Real, F> = Value::constant(0.0015378722058928);
+            let k150: Value<Real, F> = Value::constant(0.01593343553574208);
+            let k151: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -5341,2255 +5204,1786 @@ impl ::dh_model::Robot<7> for Panda {
                 q6,
                 q7,
             ]);
-            let x1 = c3 * s2;
-            let x2 = s2 * s3;
-            let x3 = c4 * x1 - c2 * s4;
-            let x4 = c2 * c4 + s4 * x1;
-            let x5 = c5 * x3 - s5 * x2;
-            let x6 = c5 * x2 + s5 * x3;
-            let x7 = c6 * x5 - s6 * x4;
-            let x8 = c6 * x4 + s6 * x5;
-            let x9 = s7 * x6 + c7 * x7;
-            let x10 = s7 * x7 - c7 * x6;
-            let x11 = k0 * c7 - k1 * s7;
-            let x12 = k1 * c7 + k0 * s7;
-            let x13 = k2 * c7 - k3 * s7;
-            let x14 = k4 * x12 + k5;
-            let x15 = k3 * c7 + k2 * s7;
-            let x16 = c6 * x11;
-            let x17 = s6 * x11;
-            let x18 = c6 * x13;
-            let x19 = s6 * x13;
-            let x20 = x18 - s6 * x14;
-            let x21 = x19 + c6 * x14;
-            let x22 = s5 * x12 + c5 * x16;
-            let x23 = s5 * x16 - c5 * x12;
-            let x24 = s5 * x20 - c5 * x15;
-            let x25 = s5 * x15 + k6 * x23 + c5 * x20;
-            let x26 = x21 + k7 * x23;
-            let x27 = k7 * x17 + k6 * x22 - x24;
-            let x28 = c4 * x22;
-            let x29 = s4 * x22;
-            let x30 = x28 - s4 * x17;
-            let x31 = c4 * x17 + x29;
-            let x32 = c4 * x25 - s4 * x26;
-            let x33 = c4 * x26 + s4 * x25;
-            let x34 = x27 - k7 * x31;
-            let x35 = k7 * x23 - x33;
-            let x36 = c3 * x30;
-            let x37 = s3 * x30;
-            let x38 = x36 - s3 * x23;
-            let x39 = c3 * x23 + x37;
-            let x40 = k8 * x39 + c3 * x32 + s3 * x34;
-            let x41 = k8 * x38 + c3 * x34 - s3 * x32;
-            let x42 = c2 * x40 - s2 * x35;
-            let x43 = c7 * c7 - s7 * s7;
-            let x44 = c7 * s7;
-            let x45 = k9 * x44 + k10 * x43;
-            let x46 = x45 + k10;
-            let x47 = k11 * x12 + k10 - x45;
-            let x48 = x12 + k12;
-            let x49 = x13 + k13;
-            let x50 = k14 * x44 - k15 + k4 * x11 - k16 * x43;
-            let x51 = x15 + k17;
-            let x52 = x47 + k18;
-            let x53 = k19 * c6 - s6 * x48;
-            let x54 = k19 * s6 + c6 * x48;
-            let x55 = c6 * x50 - s6 * x51;
-            let x56 = c6 * x51 + s6 * x50;
-            let x57 = c5 * x53;
-            let x58 = s5 * x53;
-            let x59 = c5 * x55;
-            let x60 = s5 * x55;
-            let x61 = x60 - c5 * x52;
-            let x62 = k6 * x58 - s5 * x52 - x59;
-            let x63 = x56 - k7 * x58;
-            let x64 = k7 * x54 + k6 * x57 + x61;
-            let x65 = c4 * x57;
-            let x66 = s4 * x57;
-            let x67 = x65 - s4 * x54;
-            let x68 = c4 * x54 + x66;
-            let x69 = s4 * x63 + c4 * x62;
-            let x70 = s4 * x62 - c4 * x63;
-            let x71 = x64 - k7 * x68;
-            let x72 = k7 * x58 - x70;
-            let x73 = c3 * x67;
-            let x74 = s3 * x67;
-            let x75 = x73 - s3 * x58;
-            let x76 = c3 * x58 + x74;
-            let x77 = k8 * x76 + c3 * x69 + s3 * x71;
-            let x78 = k8 * x75 + c3 * x71 - s3 * x69;
-            let x79 = c2 * x77 - s2 * x72;
-            let x80 = c6 * c6 - s6 * s6;
-            let x81 = c6 * s6;
-            let x82 = k4 * x12 + k20 + k21 * x46;
-            let x83 = k11 * x12 + k22 - x46;
-            let x84 = x80 * x83;
-            let x85 = x81 * x49;
-            let x86 = k23 * x85 + k21 * x84;
-            let x87 = x82 - x86;
-            let x88 = x82 + x86;
-            let x89 = (x81 * x83).value();
-            let x90 = (x80 * x49).value();
-            let x91 = x89 - x90;
-            let x92 = k7 * x54 - k24;
-            let x93 = k7 * x11 + k25;
-            let x94 = x55 + k26;
-            let x95 = x89 + k27 - x90;
-            let x96 = x56 - k28;
-            let x97 = c5 * x93 + s5 * x92;
-            let x98 = s5 * x93 - c5 * x92;
-            let x99 = c5 * x95 - s5 * x96;
-            let x100 = k29 * x98 - x99;
-            let x101 = x98 + k30 + x88;
-            let x102 = c5 * x96 + k29 * x97 + s5 * x95;
-            let x103 = c4 * x97;
-            let x104 = s4 * x97;
-            let x105 = c4 * x100;
-            let x106 = s4 * x100;
-            let x107 = x105 - s4 * x101;
-            let x108 = c4 * x101 + x106;
-            let x109 = x102 - x104;
-            let x110 = x98 - x108;
-            let x111 = c3 * x103;
-            let x112 = s3 * x103;
-            let x113 = x111 - s3 * x98;
-            let x114 = c3 * x98 + x112;
-            let x115 = k31 * x114 + s3 * x109 + c3 * x107;
-            let x116 = k31 * x113 + c3 * x109 - s3 * x107;
-            let x117 = c2 * x115 - s2 * x110;
-            let x118 = c5 * c5 - s5 * s5;
-            let x119 = c5 * s5;
-            let x120 = k21 * (x47 + x87) + k32;
-            let x121 = x52 - k33 - x87;
-            let x122 = x118 * x121;
-            let x123 = x119 * x94;
-            let x124 = k21 * x122 - k23 * x123;
-            let x125 = (x119 * x121).value();
-            let x126 = (x118 * x94).value();
-            let x127 = x126 + x125;
-            let x128 = x88 + k30 + k23 * x98;
-            let x129 = x120 - (k34 * x53 - k23 * x98) + x124;
-            let x130 = k35 * x98 + k36;
-            let x131 = x53 - k37;
-            let x132 = k34 * x53 - k38 - x120 + x124;
-            let x133 = k7 * x53 - k39 - k29 * x98 + x99;
-            let x134 = x97 - k40 - x126 - x125;
-            let x135 = x102 - k41;
-            let x136 = c4 * x131 + s4 * x130;
-            let x137 = s4 * x131 - c4 * x130;
-            let x138 = c4 * x134 + s4 * x135;
-            let x139 = s4 * x134 - c4 * x135;
-            let x140 = k7 * x137 + k42 + x129;
-            let x141 = c3 * x136;
-            let x142 = s3 * x136;
-            let x143 = c3 * x138;
-            let x144 = s3 * x138;
-            let x145 = k8 * x142 + x143 - s3 * x140;
-            let x146 = k8 * x141 - x144 - c3 * x140;
-            let x147 = s2 * x139 + c2 * x145;
-            let x148 = c4 * c4 - s4 * s4;
-            let x149 = c4 * s4;
-            let x150 = x128 - x132;
-            let x151 = x128 + x132;
-            let x152 = x148 * x151;
-            let x153 = x149 * x133;
-            let x154 = k21 * x152 - k23 * x153;
-            let x155 = k21 * x150 - x154;
-            let x156 = (x149 * x151).value();
-            let x157 = (x148 * x133).value();
-            let x158 = x157 + x156;
-            let x159 = k43 * x137 + k42 + x129;
-            let x160 = k43 * x137 + k21 * x150 + x154;
-            let x161 = k8 * x137 + k44;
-            let x162 = k31 * x97 + k45;
-            let x163 = x97 + k46 - x138;
-            let x164 = k7 * x136 - k47 - x157 - x156;
-            let x165 = x139 - k48;
-            let x166 = x160 + k49;
-            let x167 = s3 * x162 - c3 * x161 - s3 * x165 + c3 * x164;
-            let x168 = c3 * x162 + s3 * x161 - c3 * x165 - s3 * x164;
-            let x169 = c2 * x167;
-            let x170 = x169 + s2 * x166;
-            let x171 = c3 * c3 - s3 * s3;
-            let x172 = c3 * s3;
-            let x173 = k21 * (x159 + x155) + k50;
-            let x174 = x155 + k51 - x159;
-            let x175 = x171 * x174;
-            let x176 = x172 * x163;
-            let x177 = k23 * x176 + k21 * x175;
-            let x178 = (x172 * x174).value();
-            let x179 = (x171 * x163).value();
-            let x180 = x178 - x179;
-            let x181 = k52 * x136 - k53 - x173 - x177;
-            let x182 = k23 * x167 + k54;
-            let x183 = x178 + k55 - x179;
-            let x184 = x168 + k56;
-            let x185 = k52 * x136 - k57 - x173 + x177;
-            let x186 = c2 * x183 - s2 * x184;
-            let x187 = c2 * c2 - s2 * s2;
-            let x188 = c2 * s2;
-            let x189 = x166 + x181;
-            let x190 = x188 * x182 - k58 - k21 * (x166 - x181 + x187 * x189);
-            let pivot1 = -x190;
-            if !(pivot1.get() > (-k59 * x190).get()) {
+            let x1 = k0 * c7 - k1 * s7;
+            let x2 = k1 * c7 + k0 * s7;
+            let x3 = k2 * c7 - k3 * s7;
+            let x4 = k4 * x2 + k5;
+            let x5 = k3 * c7 + k2 * s7;
+            let x6 = c6 * x1;
+            let x7 = s6 * x1;
+            let x8 = c6 * x3;
+            let x9 = s6 * x3;
+            let x10 = x8 - s6 * x4;
+            let x11 = x9 + c6 * x4;
+            let x12 = s5 * x2 + c5 * x6;
+            let x13 = s5 * x6 - c5 * x2;
+            let x14 = s5 * x10 - c5 * x5;
+            let x15 = s5 * x5 + k6 * x13 + c5 * x10;
+            let x16 = x11 + k7 * x13;
+            let x17 = k7 * x7 + k6 * x12 - x14;
+            let x18 = c4 * x12;
+            let x19 = s4 * x12;
+            let x20 = x18 - s4 * x7;
+            let x21 = c4 * x7 + x19;
+            let x22 = c4 * x15 - s4 * x16;
+            let x23 = c4 * x16 + s4 * x15;
+            let x24 = x17 - k7 * x21;
+            let x25 = k7 * x13 - x23;
+            let x26 = c3 * x20;
+            let x27 = s3 * x20;
+            let x28 = x26 - s3 * x13;
+            let x29 = c3 * x13 + x27;
+            let x30 = k8 * x29 + c3 * x22 + s3 * x24;
+            let x31 = k8 * x28 + c3 * x24 - s3 * x22;
+            let x32 = c2 * x30 - s2 * x25;
+            let x33 = c7 * c7 - s7 * s7;
+            let x34 = c7 * s7;
+            let x35 = k9 * x34 + k10 * x33;
+            let x36 = x35 + k10;
+            let x37 = k11 * x2 + k10 - x35;
+            let x38 = x2 + k12;
+            let x39 = x3 + k13;
+            let x40 = k14 * x34 - k15 + k4 * x1 - k16 * x33;
+            let x41 = x5 + k17;
+            let x42 = x37 + k18;
+            let x43 = k19 * c6 - s6 * x38;
+            let x44 = k19 * s6 + c6 * x38;
+            let x45 = c6 * x40 - s6 * x41;
+            let x46 = c6 * x41 + s6 * x40;
+            let x47 = c5 * x43;
+            let x48 = s5 * x43;
+            let x49 = c5 * x45;
+            let x50 = s5 * x45;
+            let x51 = x50 - c5 * x42;
+            let x52 = k6 * x48 - s5 * x42 - x49;
+            let x53 = x46 - k7 * x48;
+            let x54 = k7 * x44 + k6 * x47 + x51;
+            let x55 = c4 * x47;
+            let x56 = s4 * x47;
+            let x57 = x55 - s4 * x44;
+            let x58 = c4 * x44 + x56;
+            let x59 = s4 * x53 + c4 * x52;
+            let x60 = s4 * x52 - c4 * x53;
+            let x61 = x54 - k7 * x58;
+            let x62 = k7 * x48 - x60;
+            let x63 = c3 * x57;
+            let x64 = s3 * x57;
+            let x65 = x63 - s3 * x48;
+            let x66 = c3 * x48 + x64;
+            let x67 = k8 * x66 + c3 * x59 + s3 * x61;
+            let x68 = k8 * x65 + c3 * x61 - s3 * x59;
+            let x69 = c2 * x67 - s2 * x62;
+            let x70 = c6 * c6 - s6 * s6;
+            let x71 = c6 * s6;
+            let x72 = k4 * x2 + k20 + k21 * x36;
+            let x73 = k11 * x2 + k22 - x36;
+            let x74 = x70 * x73;
+            let x75 = x71 * x39;
+            let x76 = k23 * x75 + k21 * x74;
+            let x77 = x72 - x76;
+            let x78 = x72 + x76;
+            let x79 = (x71 * x73).value();
+            let x80 = (x70 * x39).value();
+            let x81 = x79 - x80;
+            let x82 = k7 * x44 - k24;
+            let x83 = k7 * x1 + k25;
+            let x84 = x45 + k26;
+            let x85 = x79 + k27 - x80;
+            let x86 = x46 - k28;
+            let x87 = c5 * x83 + s5 * x82;
+            let x88 = s5 * x83 - c5 * x82;
+            let x89 = c5 * x85 - s5 * x86;
+            let x90 = k29 * x88 - x89;
+            let x91 = x88 + k30 + x78;
+            let x92 = c5 * x86 + k29 * x87 + s5 * x85;
+            let x93 = c4 * x87;
+            let x94 = s4 * x87;
+            let x95 = c4 * x90;
+            let x96 = s4 * x90;
+            let x97 = x95 - s4 * x91;
+            let x98 = c4 * x91 + x96;
+            let x99 = x92 - x94;
+            let x100 = x88 - x98;
+            let x101 = c3 * x93;
+            let x102 = s3 * x93;
+            let x103 = x101 - s3 * x88;
+            let x104 = c3 * x88 + x102;
+            let x105 = k31 * x104 + s3 * x99 + c3 * x97;
+            let x106 = k31 * x103 + c3 * x99 - s3 * x97;
+            let x107 = c2 * x105 - s2 * x100;
+            let x108 = c5 * c5 - s5 * s5;
+            let x109 = c5 * s5;
+            let x110 = k21 * (x37 + x77) + k32;
+            let x111 = x42 - k33 - x77;
+            let x112 = x108 * x111;
+            let x113 = x109 * x84;
+            let x114 = k21 * x112 - k23 * x113;
+            let x115 = (x109 * x111).value();
+            let x116 = (x108 * x84).value();
+            let x117 = x116 + x115;
+            let x118 = x78 + k30 + k23 * x88;
+            let x119 = k34 * x43 - k23 * x88 - x110 - x114;
+            let x120 = k35 * x88 + k36;
+            let x121 = x43 - k37;
+            let x122 = k34 * x43 - k38 - x110 + x114;
+            let x123 = k7 * x43 - k39 - k29 * x88 + x89;
+            let x124 = x87 - k40 - x116 - x115;
+            let x125 = x92 - k41;
+            let x126 = c4 * x121 + s4 * x120;
+            let x127 = s4 * x121 - c4 * x120;
+            let x128 = c4 * x124 + s4 * x125;
+            let x129 = s4 * x124 - c4 * x125;
+            let x130 = x119 - k42 - k7 * x127;
+            let x131 = c3 * x126;
+            let x132 = s3 * x126;
+            let x133 = c3 * x128;
+            let x134 = s3 * x128;
+            let x135 = k8 * x132 + x133 + s3 * x130;
+            let x136 = k8 * x131 - x134 + c3 * x130;
+            let x137 = s2 * x129 + c2 * x135;
+            let x138 = c4 * c4 - s4 * s4;
+            let x139 = c4 * s4;
+            let x140 = x118 - x122;
+            let x141 = x118 + x122;
+            let x142 = x138 * x141;
+            let x143 = x139 * x123;
+            let x144 = k21 * x142 - k23 * x143;
+            let x145 = k21 * x140 - x144;
+            let x146 = (x139 * x141).value();
+            let x147 = (x138 * x123).value();
+            let x148 = x147 + x146;
+            let x149 = x119 - k42 - k43 * x127;
+            let x150 = k43 * x127 + k21 * x140 + x144;
+            let x151 = k8 * x127 + k44;
+            let x152 = k31 * x87 + k45;
+            let x153 = x87 + k46 - x128;
+            let x154 = k7 * x126 - k47 - x147 - x146;
+            let x155 = x129 - k48;
+            let x156 = x150 + k49;
+            let x157 = s3 * x152 - c3 * x151 - s3 * x155 + c3 * x154;
+            let x158 = c3 * x152 + s3 * x151 - c3 * x155 - s3 * x154;
+            let x159 = c2 * x157;
+            let x160 = x159 + s2 * x156;
+            let x161 = c3 * c3 - s3 * s3;
+            let x162 = c3 * s3;
+            let x163 = k21 * (x145 - x149) + k50;
+            let x164 = x149 + k51 + x145;
+            let x165 = x161 * x164;
+            let x166 = x162 * x153;
+            let x167 = k23 * x166 + k21 * x165;
+            let x168 = (x162 * x164).value();
+            let x169 = (x161 * x153).value();
+            let x170 = x168 - x169;
+            let x171 = k52 * x126 - k53 - x163 - x167;
+            let x172 = k23 * x157 + k54;
+            let x173 = x168 + k55 - x169;
+            let x174 = x158 + k56;
+            let x175 = k52 * x126 - k57 - x163 + x167;
+            let x176 = c2 * x173 - s2 * x174;
+            let x177 = c2 * c2 - s2 * s2;
+            let x178 = c2 * s2;
+            let x179 = x156 + x171;
+            let x180 = x178 * x172 - k58 - k21 * (x156 - x171 + x177 * x179);
+            let pivot1 = -x180;
+            if !(pivot1.get() > (-k59 * x180).get()) {
                 return ::core::option::Option::None;
             }
-            let x191 = x169 - s2 * (k60 * x176 + x175);
-            let x192 = s2 * x168;
-            let x193 = s2 * x146;
-            let x194 = s2 * x116;
-            let x195 = s2 * x78;
-            let x196 = s2 * x41;
-            let x197 = k43 * x136 - k23 * x158;
-            let x198 = k7 * x136 + x158;
-            let x199 = k21 * (x171 * x197) - k23 * (x172 * x139);
-            let x200 = k52 * x137 + x198 - x199;
-            let x201 = k7 * x137 - k60 * x153 + x152;
-            let x202 = k8 * x141 + x144 + c3 * x201;
-            let x203 = k8 * x142 - x143 + s3 * x201;
-            let x204 = s2 * (x171 * x139 + x172 * x197) - c2 * x203;
-            let x205 = s2 * x202 + c2 * x197;
-            let x206 = c2 * x138 + s2 * (k7 * x142 + k8 * (s3 * x137) + c3 * x139);
-            let x207 = s3 * x104;
-            let x208 = c2 * x107 + s2 * (x112 + k31 * x207 + c3 * x108);
-            let x209 = s3 * x68;
-            let x210 = c2 * x69 + s2 * (k7 * x74 + k8 * x209 + c3 * x70);
-            let x211 = s3 * x31;
-            let x212 = c2 * x32 + s2 * (k7 * x37 + k8 * x211 + c3 * x33);
-            let x213 = k7 * x141 + k8 * (c3 * x137) - s3 * x139;
-            let x214 = c3 * x104;
-            let x215 = x111 + k31 * x214 - s3 * x108;
-            let x216 = c3 * x68;
-            let x217 = k7 * x73 + k8 * x216 - s3 * x70;
-            let x218 = c3 * x31;
-            let x219 = k7 * x36 + k8 * x218 - s3 * x33;
-            let x220 = x97 - x127;
-            let x221 = x97 + x127;
-            let x222 = k23 * (x149 * x102) + x148 * x220;
-            let x223 = k23 * x103 - x221 - x222;
-            let x224 = x221 - x222;
-            let x225 = x103 - x220;
-            let x226 = k21 * x224 - x225;
-            let x227 = k23 * x225 + x224;
-            let x228 = x98 - k60 * x123 + x122;
-            let x229 = x106 + c4 * x228;
-            let x230 = x98 - x229;
-            let x231 = k21 * (x171 * x227) - k23 * (x172 * x230);
-            let x232 = k61 * x104 - x226 - x231;
-            let x233 = x104 + x148 * x102 - k23 * (x149 * x220);
-            let x234 = x105 - s4 * x228;
-            let x235 = k31 * x113 - s3 * x234 + c3 * x233;
-            let x236 = k31 * x114 + c3 * x234 + s3 * x233;
-            let x237 = s2 * (x171 * x230 + x172 * x227) - c2 * x236;
-            let x238 = c2 * x223 + s2 * x235;
-            let x239 = x103 - k23 * x220;
-            let x240 = s2 * (k31 * x207 - c3 * x229 + s3 * x239) - c2 * x234;
-            let x241 = c4 * x98;
-            let x242 = x104 - c4 * x102;
-            let x243 = x100 - s4 * x98;
-            let x244 = x97 - x103 - s4 * x102;
-            let x245 = s2 * (k31 * (s3 * x241 - c3 * x97) + s3 * x243 + c3 * x242)
-                - c2 * x244;
-            let x246 = c4 * x58;
-            let x247 = s3 * x246 - c3 * x57;
-            let x248 = k6 * x57 + x61;
-            let x249 = k7 * x66 - c4 * x248;
-            let x250 = s4 * x58;
-            let x251 = x62 - k7 * x250;
-            let x252 = s4 * x248 - k7 * (x57 - x65);
-            let x253 = c2 * x252 + s2 * (k8 * x247 + s3 * x251 + c3 * x249);
-            let x254 = c4 * x23;
-            let x255 = s3 * x254 - c3 * x22;
-            let x256 = k6 * x22 - x24;
-            let x257 = k7 * x29 - c4 * x256;
-            let x258 = s4 * x23;
-            let x259 = x25 - k7 * x258;
-            let x260 = s4 * x256 - k7 * (x22 - x28);
-            let x261 = c2 * x260 + s2 * (k8 * x255 + s3 * x259 + c3 * x257);
-            let x262 = k31 * x214 + s3 * x229 + c3 * x239;
-            let x263 = k31 * (s3 * x97 + c3 * x241) + c3 * x243 - s3 * x242;
-            let x264 = s3 * x57 + c3 * x246;
-            let x265 = k8 * x264 + c3 * x251 - s3 * x249;
-            let x266 = s3 * x22 + c3 * x254;
-            let x267 = k8 * x266 + c3 * x259 - s3 * x257;
-            let x268 = k34 * x54 - k43 * x57;
-            let x269 = k34 * x54 - x268 + k23 * x91;
-            let x270 = x118 * x91 - k23 * (x119 * x56);
-            let x271 = k34 * x54 + x91 + x270;
-            let x272 = x269 - x271;
-            let x273 = x269 + x271;
-            let x274 = k60 * x85 + x84;
-            let x275 = x60 - c5 * x274;
-            let x276 = k7 * x54 - k6 * x57 + x275;
-            let x277 = k21 * (x148 * x273) - k23 * (x149 * x276);
-            let x278 = k43 * x67 - k21 * x272 - x277;
-            let x279 = k21 * x272 - x277;
-            let x280 = x91 + x268 - x270;
-            let x281 = k43 * x67 + x280;
-            let x282 = x279 - x281;
-            let x283 = x281 + x279;
-            let x284 = k7 * x58 + x118 * x56 + k23 * (x119 * x91);
-            let x285 = k6 * x58 + x59 + s5 * x274;
-            let x286 = s4 * x285 + c4 * x284;
-            let x287 = k7 * x58 - x286;
-            let x288 = k21 * (x171 * x283) - k23 * (x172 * x287);
-            let x289 = k52 * x68 - k21 * x282 - x288;
-            let x290 = k7 * x68 - x148 * x276 - x149 * x273;
-            let x291 = s4 * x284 - c4 * x285;
-            let x292 = k8 * x75 + s3 * x291 + c3 * x290;
-            let x293 = k8 * x76 - c3 * x291 + s3 * x290;
-            let x294 = s2 * (x171 * x287 + x172 * x283) - c2 * x293;
-            let x295 = s2 * x292 + c2 * x278;
-            let x296 = k7 * x67 + x280;
-            let x297 = c2 * x291 + s2 * (k8 * x209 + s3 * x296 - c3 * x286);
-            let x298 = k6 * x57 - x275;
-            let x299 = k7 * x57 + k23 * x91;
-            let x300 = c4 * x298 - s4 * x299;
-            let x301 = k7 * x250 - x285;
-            let x302 = k7 * x57 - c4 * x299 - s4 * x298;
-            let x303 = s2 * (k8 * x247 - s3 * x301 - c3 * x300) - c2 * x302;
-            let x304 = c5 * x54;
-            let x305 = s4 * x53 + c4 * x304;
-            let x306 = s5 * x54;
-            let x307 = k6 * x306 - c5 * x56;
-            let x308 = x55 + k7 * x306;
-            let x309 = c4 * x307 - s4 * x308;
-            let x310 = k7 * x53 - k6 * x304 - s5 * x56;
-            let x311 = x310 + k7 * (s4 * x304 - c4 * x53);
-            let x312 = k7 * x306 - c4 * x308 - s4 * x307;
-            let x313 = c2 * x312
-                + s2 * (k8 * (c3 * x306 + s3 * x305) - s3 * x311 + c3 * x309);
-            let x314 = c5 * x17;
-            let x315 = s4 * x16 + c4 * x314;
-            let x316 = s5 * x17;
-            let x317 = c3 * x316 + s3 * x315;
-            let x318 = k6 * x316 + c5 * x21;
-            let x319 = x20 - k7 * x316;
-            let x320 = s4 * x319 + c4 * x318;
-            let x321 = k7 * x16 - k6 * x314;
-            let x322 = x321 + s5 * x21;
-            let x323 = s4 * x314 - c4 * x16;
-            let x324 = k7 * x323 + x322;
-            let x325 = k7 * x316 + c4 * x319 - s4 * x318;
-            let x326 = c2 * x325 + s2 * (k8 * x317 - s3 * x324 + c3 * x320);
-            let x327 = k8 * x216 + c3 * x296 + s3 * x286;
-            let x328 = k8 * x264 - c3 * x301 + s3 * x300;
-            let x329 = k8 * (c3 * x305 - s3 * x306) - c3 * x311 - s3 * x309;
-            let x330 = c3 * x315 - s3 * x316;
-            let x331 = k8 * x330 - c3 * x324 - s3 * x320;
-            let x332 = k62 * x44 + k11 * x11 - k9 * x43;
-            let x333 = k11 * x11 - k21 * x332;
-            let x334 = k21 * (x80 * x332) - k23 * (x81 * x15);
-            let x335 = x333 + x334;
-            let x336 = k43 * x22 - x335;
-            let x337 = x333 - x334;
-            let x338 = x332 + x337;
-            let x339 = x332 - x337;
-            let x340 = k4 * x12 - k63 * x44 - k14 * x43;
-            let x341 = x19 + c6 * x340;
-            let x342 = k23 * (x119 * x341) + k21 * (x118 * x339);
-            let x343 = k34 * x17 + k21 * x338 - x342;
-            let x344 = x336 - x343;
-            let x345 = x336 + x343;
-            let x346 = x15 * x80 + x81 * x332;
-            let x347 = x18 - s6 * x340;
-            let x348 = c5 * x346 - s5 * x347;
-            let x349 = k7 * x17 - k6 * x22 - x348;
-            let x350 = k21 * (x148 * x345) - k23 * (x149 * x349);
-            let x351 = k43 * x30 - k21 * x344 - x350;
-            let x352 = k21 * x344 - x350;
-            let x353 = k34 * x17 - k43 * x22 + k21 * x338 + x342;
-            let x354 = k43 * x30 + x353;
-            let x355 = x352 - x354;
-            let x356 = x354 + x352;
-            let x357 = k7 * x23 + x118 * x341 - x119 * x339;
-            let x358 = k6 * x23 + s5 * x346 + c5 * x347;
-            let x359 = s4 * x358 + c4 * x357;
-            let x360 = k7 * x23 - x359;
-            let x361 = k21 * (x171 * x356) - k23 * (x172 * x360);
-            let x362 = k52 * x31 - k21 * x355 - x361;
-            let x363 = k7 * x31 - x148 * x349 - x149 * x345;
-            let x364 = s4 * x357 - c4 * x358;
-            let x365 = k8 * x38 + s3 * x364 + c3 * x363;
-            let x366 = k8 * x39 - c3 * x364 + s3 * x363;
-            let x367 = s2 * (x171 * x360 + x172 * x356) - c2 * x366;
-            let x368 = s2 * x365 + c2 * x351;
-            let x369 = k7 * x30 + x353;
-            let x370 = c2 * x364 + s2 * (k8 * x211 - c3 * x359 + s3 * x369);
-            let x371 = k6 * x22 + x348;
-            let x372 = k7 * x22 - x335;
-            let x373 = c4 * x371 - s4 * x372;
-            let x374 = k7 * x258 - x358;
-            let x375 = k7 * x22 - s4 * x371 - c4 * x372;
-            let x376 = s2 * (k8 * x255 - s3 * x374 - c3 * x373) - c2 * x375;
-            let x377 = k6 * x316 + s5 * x332 - c5 * x341;
-            let x378 = k7 * x316 + x347;
-            let x379 = c4 * x377 - s4 * x378;
-            let x380 = x321 - c5 * x332 - s5 * x341;
-            let x381 = k7 * x323 + x380;
-            let x382 = k7 * x316 - c4 * x378 - s4 * x377;
-            let x383 = c2 * x382 + s2 * (k8 * x317 - s3 * x381 + c3 * x379);
-            let x384 = c6 * x12;
-            let x385 = c5 * x384 - s5 * x11;
-            let x386 = s6 * x12;
-            let x387 = c4 * x385 - s4 * x386;
-            let x388 = c5 * x11 + s5 * x384;
-            let x389 = c6 * x15 + k4 * x17;
-            let x390 = k6 * x388 - s5 * x13 + c5 * x389;
-            let x391 = k4 * x16 - s6 * x15;
-            let x392 = k7 * x388 - x391;
-            let x393 = c4 * x390 - s4 * x392;
-            let x394 = k7 * x386 - c5 * x13 + k6 * x385 - s5 * x389;
-            let x395 = x394 - k7 * (c4 * x386 + s4 * x385);
-            let x396 = k7 * x388 - c4 * x392 - s4 * x390;
-            let x397 = c2 * x396
-                + s2 * (k8 * (c3 * x388 + s3 * x387) + s3 * x395 + c3 * x393);
-            let x398 = k8 * x218 + s3 * x359 + c3 * x369;
-            let x399 = k8 * x266 - c3 * x374 + s3 * x373;
-            let x400 = k8 * x330 - c3 * x381 - s3 * x379;
-            let x401 = k8 * (c3 * x387 - s3 * x388) + c3 * x395 - s3 * x393;
-            let x402 = qd1 * s2;
-            let x403 = qd1 * c2;
-            let x404 = qd2 * x403;
-            let x405 = qd2 * x402;
-            let x406 = (x402 * x402).value();
-            let x407 = (x403 * x403).value();
-            let x408 = qd2 * qd2;
-            let x409 = x402 * x403;
-            let x410 = x406 - x407;
-            let x411 = k64 * c2 - k8 * (x408 + x406);
-            let x412 = c3 * x402 - qd2 * s3;
-            let x413 = qd2 * c3 + s3 * x402;
-            let x414 = qd3 + x403;
-            let x415 = (x412 * x412).value();
-            let x416 = (x413 * x413).value();
-            let x417 = (x414 * x414).value();
-            let x418 = (x412 * x413).value();
-            let x419 = (x414 * x412).value();
-            let x420 = (x414 * x413).value();
-            let x421 = x417 + x416;
-            let x422 = x415 - x416;
-            let x423 = c4 * x412 - s4 * x414;
-            let x424 = c4 * x414 + s4 * x412;
-            let x425 = qd4 - x413;
-            let x426 = (x423 * x423).value();
-            let x427 = (x424 * x424).value();
-            let x428 = (x425 * x425).value();
-            let x429 = (x423 * x424).value();
-            let x430 = (x425 * x423).value();
-            let x431 = (x425 * x424).value();
-            let x432 = x428 + x427;
-            let x433 = x428 + x426;
-            let x434 = x426 - x427;
-            let x435 = s5 * x425;
-            let x436 = c5 * x425;
-            let x437 = x435 + c5 * x423;
-            let x438 = x436 - s5 * x423;
-            let x439 = qd5 + x424;
-            let x440 = (x437 * x437).value();
-            let x441 = (x438 * x438).value();
-            let x442 = (x439 * x439).value();
-            let x443 = (x437 * x438).value();
-            let x444 = (x439 * x437).value();
-            let x445 = (x439 * x438).value();
-            let x446 = x440 - x441;
-            let x447 = c6 * x437 - s6 * x439;
-            let x448 = c6 * x439 + s6 * x437;
-            let x449 = qd6 + x438;
-            let x450 = (x447 * x447).value();
-            let x451 = (x448 * x448).value();
-            let x452 = (x449 * x449).value();
-            let x453 = (x447 * x448).value();
-            let x454 = (x449 * x447).value();
-            let x455 = (x449 * x448).value();
-            let x456 = x452 + x451;
-            let x457 = x452 + x450;
-            let x458 = x450 - x451;
-            let x459 = s7 * x449;
-            let x460 = c7 * x449;
-            let x461 = c7 * x447 - x459;
-            let x462 = x460 + s7 * x447;
-            let x463 = qd7 - x448;
-            let x464 = (x461 * x461).value();
-            let x465 = (x462 * x462).value();
-            let x466 = (x463 * x463).value();
-            let x467 = (x461 * x462).value();
-            let x468 = (x463 * x461).value();
-            let x469 = (x463 * x462).value();
-            let x470 = x464 - x465;
-            let x471 = k64 * s2 + k8 * x409;
-            let x472 = c3 * x404;
-            let x473 = s3 * x404;
-            let x474 = k52 * x473 - c3 * x471;
-            let x475 = k52 * x472 + s3 * x471;
-            let x476 = qd3 * x413 - x472;
-            let x477 = x473 + qd3 * x412;
-            let x478 = x405 - x418;
-            let x479 = x419 - x477;
-            let x480 = x405 + x418;
-            let x481 = x420 - x476;
-            let x482 = x419 + x477;
-            let x483 = x420 + x476;
-            let x484 = k7 * x421 - x474;
-            let x485 = x475 - k7 * x480;
-            let x486 = x411 - k7 * x482;
-            let x487 = c4 * x484 - s4 * x486;
-            let x488 = s4 * x484 + c4 * x486;
-            let x489 = qd4 * x424 - s4 * x405 + c4 * x476;
-            let x490 = qd4 * x423 - c4 * x405 - s4 * x476;
-            let x491 = x429 - x477;
-            let x492 = x430 - x490;
-            let x493 = x477 + x429;
-            let x494 = x431 - x489;
-            let x495 = x430 + x490;
-            let x496 = x431 + x489;
-            let x497 = k7 * x432 - k6 * x491 - x487;
-            let x498 = k6 * x433 - k7 * x493 - x488;
-            let x499 = x485 - k7 * x495 - k6 * x496;
-            let x500 = c5 * x497 + s5 * x499;
-            let x501 = c5 * x499 - s5 * x497;
-            let x502 = qd5 * x438 - s5 * x477 - c5 * x489;
-            let x503 = c5 * x477 + qd5 * x437 - s5 * x489;
-            let x504 = x443 - x490;
-            let x505 = x444 - x503;
-            let x506 = x443 + x490;
-            let x507 = x445 - x502;
-            let x508 = x444 + x503;
-            let x509 = x445 + x502;
-            let x510 = c6 * x500 - s6 * x498;
-            let x511 = c6 * x498 + s6 * x500;
-            let x512 = s6 * x490 + qd6 * x448 - c6 * x502;
-            let x513 = c6 * x490 + qd6 * x447 + s6 * x502;
-            let x514 = x453 - x503;
-            let x515 = x454 - x513;
-            let x516 = x453 + x503;
-            let x517 = x455 - x512;
-            let x518 = x454 + x513;
-            let x519 = x455 + x512;
-            let x520 = k65 * x456 - k66 * x514 - k67 * x510;
-            let x521 = k68 * x457 - k69 * x516 - k1 * x511;
-            let x522 = k65 * x518 + k66 * x519 + k0 * x501;
-            let x523 = s7 * x522 + c7 * x520;
-            let x524 = c7 * x522 - s7 * x520;
-            let x525 = qd7 * x462 - s7 * x503 + c7 * x512;
-            let x526 = qd7 * x461 - c7 * x503 - s7 * x512;
-            let x527 = x467 - x513;
-            let x528 = x468 - x526;
-            let x529 = x467 + x513;
-            let x530 = x469 - x525;
-            let x531 = x468 + x526;
-            let x532 = x469 + x525;
-            let x533 = k1 * (x466 + x465) - k0 * x527;
-            let x534 = k0 * (x466 + x464) - k1 * x529;
-            let x535 = k1 * x531 + k0 * x532;
-            let x536 = k5 * x469 + k70 * x529 - k71 * (x465 - x466) + k14 * x525
-                - k16 * x531 + k72 * x521;
-            let x537 = k73 * x468 + k70 * (x464 - x466) - k71 * x527 - k16 * x532 + x521;
-            let x538 = k14 * x467 - k5 * x513 - k16 * x470 + k71 * x528 + k70 * x530
-                - x523 - k74 * x524;
-            let x539 = c7 * x533;
-            let x540 = s7 * x534;
-            let x541 = s7 * x533;
-            let x542 = c7 * x534;
-            let x543 = x539 + x540;
-            let x544 = x541 - x542;
-            let x545 = c7 * x536;
-            let x546 = s7 * x537;
-            let x547 = s7 * x536;
-            let x548 = c7 * x537;
-            let x549 = k12 * x456 - k19 * x514 + x543;
-            let x550 = k19 * x457 - k12 * x516 + x535;
-            let x551 = k18 * x455 + k17 * (x451 - x452) + k15 * x516 - k75 * x512
-                + k13 * x518 + k19 * x501 + k76 * x544 - x546 + x545;
-            let x552 = k77 * x454 + k15 * (x450 - x452) + k17 * x514 + k13 * x519
-                + k12 * x501 + k4 * x544 - x538;
-            let x553 = k75 * x453 + k18 * x503 - k13 * x458 + k17 * x515 - k78 * x517
-                + k12 * x511 - k19 * x510 + k76 * x543 - k4 * x535 - x548 - x547;
-            let x554 = c6 * x549;
-            let x555 = s6 * x550;
-            let x556 = s6 * x549;
-            let x557 = c6 * x550;
-            let x558 = c6 * x551;
-            let x559 = s6 * x552;
-            let x560 = s6 * x551;
-            let x561 = c6 * x552;
-            let x562 = k79 * (x442 + x441) + k80 * x504 - x554 - x555;
-            let x563 = k80 * (x442 + x440) + k79 * x506 - k12 * x518 - k19 * x519 - x544;
-            let x564 = k79 * x508 - k80 * x509 + x557 - x556;
-            let x565 = k30 * x445 + k27 * x506 - k28 * (x441 - x442) + k33 * x502
-                + k80 * x498 + k26 * x508 - x558 + x559;
-            let x566 = k81 * x444 + k27 * (x440 - x442) - k28 * x504 + k26 * x509
-                - k79 * x498 + x553;
-            let x567 = k33 * x443 - k30 * x490 + k82 * x446 + k28 * x505 + k27 * x507
-                + k80 * x500 + k79 * x501 - x560 - x561;
-            let x568 = c5 * x562;
-            let x569 = s5 * x563;
-            let x570 = s5 * x562;
-            let x571 = c5 * x563;
-            let x572 = x569 + x568;
-            let x573 = x570 - x571;
-            let x574 = c5 * x565;
-            let x575 = s5 * x566;
-            let x576 = s5 * x565;
-            let x577 = c5 * x566;
-            let x578 = k36 * x432 - k83 * x491 + x572;
-            let x579 = k37 * x433 - k36 * x493 - x564;
-            let x580 = k84 * x495 + k85 * x496 - k7 * x573;
-            let x581 = k42 * x431 - k41 * (x427 - x428) - k37 * x485 - k40 * x493
-                + k38 * x489 + k39 * x495 - k6 * x573 - x575 - x574;
-            let x582 = k86 * x430 - k40 * (x426 - x428) - k36 * x485 - k41 * x491
-                + k39 * x496 - k7 * x573 - x567;
-            let x583 = k38 * x429 - k42 * x477 + k39 * x434 + k41 * x492 - k40 * x494
-                + k37 * x487 - k36 * x488 - k7 * x564 - k6 * x572 - x577 + x576;
-            let x584 = s4 * x578 - c4 * x579;
-            let x585 = c4 * x581;
-            let x586 = s4 * x582;
-            let x587 = s4 * x581;
-            let x588 = c4 * x582;
-            let x589 = s4 * x579 + c4 * x578;
-            let x590 = k44 * x421 - k87 * x478 - k8 * x589;
-            let x591 = k45 * (x417 + x415) + k44 * x480 + k31 * x580;
-            let x592 = k49 * x420 + k88 * x411 + k51 * x476 + k47 * x480
-                - k48 * (x416 - x417) - k46 * x482 - x586 + x585;
-            let x593 = k89 * x411 - k90 * x419 - k47 * (x415 - x417) - k48 * x478
-                + k46 * x483 + x583 + k7 * x584;
-            let x594 = k49 * x405 - k51 * x418 + k46 * x422 + k88 * x474 - k89 * x475
-                - k48 * x479 - k91 * x481 + x580 - x588 - x587;
-            let x595 = c3 * x590;
-            let x596 = s3 * x591;
-            let x597 = s3 * x590;
-            let x598 = c3 * x591;
-            let x599 = c3 * x592;
-            let x600 = s3 * x593;
-            let x601 = s3 * x592;
-            let x602 = c3 * x593;
-            let x603 = k54 * x404 + k92 * x405 - k56 * x409 - k55 * (x406 - x408) + x594;
-            let x604 = k93 * x404 + k54 * x405 - k55 * x409 - k56 * (x407 - x408) - x598
-                - x597 - x599 - x600;
-            let x605 = tau1 + c2 * x603 - s2 * x604;
-            let x606 = (-c2 * x184 - s2 * x183) / pivot1;
-            let x607 = (c2 * x166 - s2 * x167) / pivot1;
-            let x608 = (s2 * x145 - c2 * x139) / pivot1;
-            let x609 = (-c2 * x110 - s2 * x115) / pivot1;
-            let x610 = (c2 * x72 + s2 * x77) / pivot1;
-            let x611 = (c2 * x35 + s2 * x40) / pivot1;
-            let x612 = x190 * x606;
-            let x613 = x185 - x606 * x612;
-            let pivot2 = -x613;
-            if !(pivot2.get() > (-k59 * x185).get()) {
+            let x181 = x177 * x172 + k23 * (x178 * x179);
+            let x182 = k23 * (x178 * x158) + x170 - x177 * x170;
+            let x183 = x159 - s2 * (k60 * x166 + x165);
+            let x184 = s2 * x158;
+            let x185 = s2 * x136;
+            let x186 = s2 * x106;
+            let x187 = s2 * x68;
+            let x188 = s2 * x31;
+            let x189 = k43 * x126 - k23 * x148;
+            let x190 = k7 * x126 + x148;
+            let x191 = k21 * (x161 * x189) - k23 * (x162 * x129);
+            let x192 = k52 * x127 + x190 - x191;
+            let x193 = k7 * x127 - k60 * x143 + x142;
+            let x194 = k8 * x131 + x134 + c3 * x193;
+            let x195 = k23 * (x178 * x194) + k21 * (x189 + x192 + x177 * (x189 - x192));
+            let x196 = k8 * x132 - x133 + s3 * x193;
+            let x197 = s2 * (x161 * x129 + x162 * x189) - c2 * x196;
+            let x198 = s2 * x194 + c2 * x189;
+            let x199 = c2 * x128 + s2 * (k7 * x132 + k8 * (s3 * x127) + c3 * x129);
+            let x200 = s3 * x94;
+            let x201 = c2 * x97 + s2 * (x102 + k31 * x200 + c3 * x98);
+            let x202 = s3 * x58;
+            let x203 = c2 * x59 + s2 * (k7 * x64 + k8 * x202 + c3 * x60);
+            let x204 = s3 * x21;
+            let x205 = c2 * x22 + s2 * (k7 * x27 + k8 * x204 + c3 * x23);
+            let x206 = k52 * x127 + x190 + x191;
+            let x207 = k7 * x131 + k8 * (c3 * x127) - s3 * x129;
+            let x208 = c3 * x94;
+            let x209 = x101 + k31 * x208 - s3 * x98;
+            let x210 = c3 * x58;
+            let x211 = k7 * x63 + k8 * x210 - s3 * x60;
+            let x212 = c3 * x21;
+            let x213 = k7 * x26 + k8 * x212 - s3 * x23;
+            let x214 = x87 - x117;
+            let x215 = x87 + x117;
+            let x216 = k23 * (x139 * x92) + x138 * x214;
+            let x217 = k23 * x93 - x215 - x216;
+            let x218 = x215 - x216;
+            let x219 = x93 - x214;
+            let x220 = k21 * x218 - x219;
+            let x221 = k23 * x219 + x218;
+            let x222 = x88 - k60 * x113 + x112;
+            let x223 = x96 + c4 * x222;
+            let x224 = x88 - x223;
+            let x225 = k21 * (x161 * x221) - k23 * (x162 * x224);
+            let x226 = k61 * x94 - x220 - x225;
+            let x227 = x94 + x138 * x92 - k23 * (x139 * x214);
+            let x228 = x95 - s4 * x222;
+            let x229 = k31 * x103 - s3 * x228 + c3 * x227;
+            let x230 = k23 * (x178 * x229) + k21 * (x217 + x226 + x177 * (x217 - x226));
+            let x231 = k31 * x104 + c3 * x228 + s3 * x227;
+            let x232 = s2 * (x161 * x224 + x162 * x221) - c2 * x231;
+            let x233 = c2 * x217 + s2 * x229;
+            let x234 = x93 - k23 * x214;
+            let x235 = s2 * (k31 * x200 - c3 * x223 + s3 * x234) - c2 * x228;
+            let x236 = c4 * x88;
+            let x237 = x94 - c4 * x92;
+            let x238 = x90 - s4 * x88;
+            let x239 = x87 - x93 - s4 * x92;
+            let x240 = s2 * (k31 * (s3 * x236 - c3 * x87) + s3 * x238 + c3 * x237)
+                - c2 * x239;
+            let x241 = c4 * x48;
+            let x242 = s3 * x241 - c3 * x47;
+            let x243 = k6 * x47 + x51;
+            let x244 = k7 * x56 - c4 * x243;
+            let x245 = s4 * x48;
+            let x246 = x52 - k7 * x245;
+            let x247 = s4 * x243 - k7 * (x47 - x55);
+            let x248 = c2 * x247 + s2 * (k8 * x242 + s3 * x246 + c3 * x244);
+            let x249 = c4 * x13;
+            let x250 = s3 * x249 - c3 * x12;
+            let x251 = k6 * x12 - x14;
+            let x252 = k7 * x19 - c4 * x251;
+            let x253 = s4 * x13;
+            let x254 = x15 - k7 * x253;
+            let x255 = s4 * x251 - k7 * (x12 - x18);
+            let x256 = c2 * x255 + s2 * (k8 * x250 + s3 * x254 + c3 * x252);
+            let x257 = k61 * x94 - x220 + x225;
+            let x258 = k31 * x208 + s3 * x223 + c3 * x234;
+            let x259 = k31 * (s3 * x87 + c3 * x236) + c3 * x238 - s3 * x237;
+            let x260 = s3 * x47 + c3 * x241;
+            let x261 = k8 * x260 + c3 * x246 - s3 * x244;
+            let x262 = s3 * x12 + c3 * x249;
+            let x263 = k8 * x262 + c3 * x254 - s3 * x252;
+            let x264 = k43 * x47 + k23 * x81;
+            let x265 = x108 * x81 - k23 * (x109 * x46);
+            let x266 = k34 * x44 + x81 + x265;
+            let x267 = x264 - x266;
+            let x268 = x264 + x266;
+            let x269 = k60 * x75 + x74;
+            let x270 = x50 - c5 * x269;
+            let x271 = k7 * x44 - k6 * x47 + x270;
+            let x272 = k21 * (x138 * x268) - k23 * (x139 * x271);
+            let x273 = k43 * x57 - k21 * x267 - x272;
+            let x274 = k21 * x267 - x272;
+            let x275 = x81 + (k34 * x44 - k43 * x47) - x265;
+            let x276 = k43 * x57 + x275;
+            let x277 = x274 - x276;
+            let x278 = x276 + x274;
+            let x279 = k7 * x48 + x108 * x46 + k23 * (x109 * x81);
+            let x280 = k6 * x48 + x49 + s5 * x269;
+            let x281 = s4 * x280 + c4 * x279;
+            let x282 = k7 * x48 - x281;
+            let x283 = k21 * (x161 * x278) - k23 * (x162 * x282);
+            let x284 = k52 * x58 - k21 * x277 - x283;
+            let x285 = k7 * x58 - x138 * x271 - x139 * x268;
+            let x286 = s4 * x279 - c4 * x280;
+            let x287 = k8 * x65 + s3 * x286 + c3 * x285;
+            let x288 = k23 * (x178 * x287) + k21 * (x273 + x284 + x177 * (x273 - x284));
+            let x289 = k8 * x66 - c3 * x286 + s3 * x285;
+            let x290 = s2 * (x161 * x282 + x162 * x278) - c2 * x289;
+            let x291 = s2 * x287 + c2 * x273;
+            let x292 = k7 * x57 + x275;
+            let x293 = c2 * x286 + s2 * (k8 * x202 + s3 * x292 - c3 * x281);
+            let x294 = k6 * x47 - x270;
+            let x295 = k7 * x47 + k23 * x81;
+            let x296 = c4 * x294 - s4 * x295;
+            let x297 = k7 * x245 - x280;
+            let x298 = k7 * x47 - c4 * x295 - s4 * x294;
+            let x299 = s2 * (k8 * x242 - s3 * x297 - c3 * x296) - c2 * x298;
+            let x300 = c5 * x44;
+            let x301 = s4 * x43 + c4 * x300;
+            let x302 = s5 * x44;
+            let x303 = k6 * x302 - c5 * x46;
+            let x304 = x45 + k7 * x302;
+            let x305 = c4 * x303 - s4 * x304;
+            let x306 = k7 * x43 - k6 * x300 - s5 * x46;
+            let x307 = x306 + k7 * (s4 * x300 - c4 * x43);
+            let x308 = k7 * x302 - c4 * x304 - s4 * x303;
+            let x309 = c2 * x308
+                + s2 * (k8 * (c3 * x302 + s3 * x301) - s3 * x307 + c3 * x305);
+            let x310 = c5 * x7;
+            let x311 = s4 * x6 + c4 * x310;
+            let x312 = s5 * x7;
+            let x313 = c3 * x312 + s3 * x311;
+            let x314 = k6 * x312 + c5 * x11;
+            let x315 = x10 - k7 * x312;
+            let x316 = s4 * x315 + c4 * x314;
+            let x317 = k7 * x6 - k6 * x310;
+            let x318 = x317 + s5 * x11;
+            let x319 = s4 * x310 - c4 * x6;
+            let x320 = k7 * x319 + x318;
+            let x321 = k7 * x312 + c4 * x315 - s4 * x314;
+            let x322 = c2 * x321 + s2 * (k8 * x313 - s3 * x320 + c3 * x316);
+            let x323 = k52 * x58 - k21 * x277 + x283;
+            let x324 = k8 * x210 + c3 * x292 + s3 * x281;
+            let x325 = k8 * x260 - c3 * x297 + s3 * x296;
+            let x326 = k8 * (c3 * x301 - s3 * x302) - c3 * x307 - s3 * x305;
+            let x327 = c3 * x311 - s3 * x312;
+            let x328 = k8 * x327 - c3 * x320 - s3 * x316;
+            let x329 = k62 * x34 + k11 * x1 - k9 * x33;
+            let x330 = k11 * x1 - k21 * x329;
+            let x331 = k21 * (x70 * x329) - k23 * (x71 * x5);
+            let x332 = x330 + x331;
+            let x333 = k43 * x12 - x332;
+            let x334 = x330 - x331;
+            let x335 = x329 + x334;
+            let x336 = x329 - x334;
+            let x337 = k4 * x2 - k63 * x34 - k14 * x33;
+            let x338 = x9 + c6 * x337;
+            let x339 = k23 * (x109 * x338) + k21 * (x108 * x336);
+            let x340 = k34 * x7 + k21 * x335 - x339;
+            let x341 = x333 - x340;
+            let x342 = x333 + x340;
+            let x343 = x5 * x70 + x71 * x329;
+            let x344 = x8 - s6 * x337;
+            let x345 = c5 * x343 - s5 * x344;
+            let x346 = k7 * x7 - k6 * x12 - x345;
+            let x347 = k21 * (x138 * x342) - k23 * (x139 * x346);
+            let x348 = k43 * x20 - k21 * x341 - x347;
+            let x349 = k21 * x341 - x347;
+            let x350 = k34 * x7 - k43 * x12 + k21 * x335 + x339;
+            let x351 = k43 * x20 + x350;
+            let x352 = x349 - x351;
+            let x353 = x351 + x349;
+            let x354 = k7 * x13 + x108 * x338 - x109 * x336;
+            let x355 = k6 * x13 + s5 * x343 + c5 * x344;
+            let x356 = s4 * x355 + c4 * x354;
+            let x357 = k7 * x13 - x356;
+            let x358 = k21 * (x161 * x353) - k23 * (x162 * x357);
+            let x359 = k52 * x21 - k21 * x352 - x358;
+            let x360 = k7 * x21 - x138 * x346 - x139 * x342;
+            let x361 = s4 * x354 - c4 * x355;
+            let x362 = k8 * x28 + s3 * x361 + c3 * x360;
+            let x363 = k23 * (x178 * x362) + k21 * (x348 + x359 + x177 * (x348 - x359));
+            let x364 = k8 * x29 - c3 * x361 + s3 * x360;
+            let x365 = s2 * (x161 * x357 + x162 * x353) - c2 * x364;
+            let x366 = s2 * x362 + c2 * x348;
+            let x367 = k7 * x20 + x350;
+            let x368 = c2 * x361 + s2 * (k8 * x204 - c3 * x356 + s3 * x367);
+            let x369 = k6 * x12 + x345;
+            let x370 = k7 * x12 - x332;
+            let x371 = c4 * x369 - s4 * x370;
+            let x372 = k7 * x253 - x355;
+            let x373 = k7 * x12 - s4 * x369 - c4 * x370;
+            let x374 = s2 * (k8 * x250 - s3 * x372 - c3 * x371) - c2 * x373;
+            let x375 = k6 * x312 + s5 * x329 - c5 * x338;
+            let x376 = k7 * x312 + x344;
+            let x377 = c4 * x375 - s4 * x376;
+            let x378 = x317 - c5 * x329 - s5 * x338;
+            let x379 = k7 * x319 + x378;
+            let x380 = k7 * x312 - c4 * x376 - s4 * x375;
+            let x381 = c2 * x380 + s2 * (k8 * x313 - s3 * x379 + c3 * x377);
+            let x382 = c6 * x2;
+            let x383 = c5 * x382 - s5 * x1;
+            let x384 = s6 * x2;
+            let x385 = c4 * x383 - s4 * x384;
+            let x386 = c5 * x1 + s5 * x382;
+            let x387 = c6 * x5 + k4 * x7;
+            let x388 = k6 * x386 - s5 * x3 + c5 * x387;
+            let x389 = k4 * x6 - s6 * x5;
+            let x390 = k7 * x386 - x389;
+            let x391 = c4 * x388 - s4 * x390;
+            let x392 = k7 * x384 - c5 * x3 + k6 * x383 - s5 * x387;
+            let x393 = x392 - k7 * (c4 * x384 + s4 * x383);
+            let x394 = k7 * x386 - c4 * x390 - s4 * x388;
+            let x395 = c2 * x394
+                + s2 * (k8 * (c3 * x386 + s3 * x385) + s3 * x393 + c3 * x391);
+            let x396 = k52 * x21 - k21 * x352 + x358;
+            let x397 = k8 * x212 + s3 * x356 + c3 * x367;
+            let x398 = k8 * x262 - c3 * x372 + s3 * x371;
+            let x399 = k8 * x327 - c3 * x379 - s3 * x377;
+            let x400 = k8 * (c3 * x385 - s3 * x386) + c3 * x393 - s3 * x391;
+            let x401 = qd3 * x182 - qd6 * x288 + qd5 * x230 + qd2 * x181 - qd4 * x195
+                - qd7 * x363;
+            let x402 = qd1 * x181;
+            let x403 = x160 - x183;
+            let x404 = x137 + x197;
+            let x405 = x107 + x232;
+            let x406 = x69 + x290;
+            let x407 = x32 + x365;
+            let x408 = qd5 * x405 - qd6 * x406 - qd4 * x404 - qd7 * x407 + qd3 * x403
+                + k23 * (qd2 * x176) + x402;
+            let x409 = qd1 * x182;
+            let x410 = x185 + x198;
+            let x411 = x186 + x233;
+            let x412 = x187 + x291;
+            let x413 = x188 + x366;
+            let x414 = k23 * (qd3 * x184) - qd6 * x412 + qd5 * x411 - qd7 * x413
+                - qd4 * x410 + x409 + qd2 * x403;
+            let x415 = qd1 * x195;
+            let x416 = x201 + x235;
+            let x417 = x203 + x293;
+            let x418 = x205 + x368;
+            let x419 = -qd6 * x417 - k23 * (qd4 * x199) - qd7 * x418 + qd5 * x416
+                + qd3 * x410 + qd2 * x404 + x415;
+            let x420 = qd1 * x230;
+            let x421 = x248 + x299;
+            let x422 = x256 + x374;
+            let x423 = qd7 * x422 + qd6 * x421 - k23 * (qd5 * x240) - qd4 * x416
+                + qd3 * x411 + qd2 * x405 + x420;
+            let x424 = qd1 * x288;
+            let x425 = x322 + x381;
+            let x426 = -k23 * (qd6 * x309) - qd7 * x425 - qd4 * x417 - qd5 * x421
+                + qd3 * x412 + qd2 * x406 + x424;
+            let x427 = qd1 * x363;
+            let x428 = -k23 * (qd7 * x395) - qd6 * x425 - qd5 * x422 - qd4 * x418
+                + qd3 * x413 + qd2 * x407 + x427;
+            let x429 = x160 + x183;
+            let x430 = x137 - x197;
+            let x431 = x107 - x232;
+            let x432 = x69 - x290;
+            let x433 = x32 - x365;
+            let x434 = qd5 * x431 - qd6 * x432 - qd4 * x430 - qd7 * x433 + qd3 * x429
+                + x402;
+            let x435 = qd6 * x323 - qd5 * x257 + k23 * (qd3 * x170) + qd4 * x206
+                + qd7 * x396;
+            let x436 = qd1 * x429;
+            let x437 = qd2 * x170;
+            let x438 = x135 + x196;
+            let x439 = x105 + x231;
+            let x440 = x67 + x289;
+            let x441 = x30 + x364;
+            let x442 = qd5 * x439 - qd6 * x440 - qd7 * x441 - qd4 * x438
+                + k23 * (qd3 * x157 + x437) + x436;
+            let x443 = qd1 * x430;
+            let x444 = qd2 * x206;
+            let x445 = x209 + x258;
+            let x446 = x211 + x324;
+            let x447 = x213 + x397;
+            let x448 = qd6 * x446 + k23 * (qd4 * x207) + qd7 * x447 - qd5 * x445
+                + qd3 * x438 - x444 + x443;
+            let x449 = qd1 * x431;
+            let x450 = qd2 * x257;
+            let x451 = x261 + x325;
+            let x452 = x263 + x398;
+            let x453 = -qd7 * x452 - qd6 * x451 + k23 * (qd5 * x259) + qd4 * x445
+                + qd3 * x439 - x450 + x449;
+            let x454 = qd1 * x432;
+            let x455 = qd2 * x323;
+            let x456 = x328 + x399;
+            let x457 = k23 * (qd6 * x326) + qd7 * x456 + qd4 * x446 + qd5 * x451
+                + qd3 * x440 - x455 + x454;
+            let x458 = qd1 * x433;
+            let x459 = qd2 * x396;
+            let x460 = k23 * (qd7 * x400) + qd6 * x456 + qd5 * x452 + qd4 * x447
+                + qd3 * x441 - x459 + x458;
+            let x461 = x185 - x198;
+            let x462 = x186 - x233;
+            let x463 = x187 - x291;
+            let x464 = x188 - x366;
+            let x465 = qd5 * x462 - qd6 * x463 - qd7 * x464 - qd4 * x461 + x409
+                - qd2 * x429;
+            let x466 = x135 - x196;
+            let x467 = x105 - x231;
+            let x468 = x67 - x289;
+            let x469 = x30 - x364;
+            let x470 = qd5 * x467 - qd6 * x468 - qd7 * x469 - qd4 * x466 + k23 * x437
+                + x436;
+            let x471 = qd6 * x273 - qd5 * x217 + qd7 * x348 + qd4 * x189;
+            let x472 = qd1 * x461;
+            let x473 = qd2 * x466;
+            let x474 = qd3 * x189;
+            let x475 = x97 - x228;
+            let x476 = x59 + x286;
+            let x477 = x22 + x361;
+            let x478 = qd6 * x476 + qd7 * x477 + k23 * (qd4 * x128) - qd5 * x475 - x474
+                - x473 + x472;
+            let x479 = qd1 * x462;
+            let x480 = qd2 * x467;
+            let x481 = qd3 * x217;
+            let x482 = x247 - x298;
+            let x483 = x255 - x373;
+            let x484 = -qd6 * x482 - qd7 * x483 - k23 * (qd5 * x239) + qd4 * x475 - x481
+                - x480 + x479;
+            let x485 = qd1 * x463;
+            let x486 = qd2 * x468;
+            let x487 = qd3 * x273;
+            let x488 = x321 + x380;
+            let x489 = k23 * (qd6 * x308) + qd7 * x488 + qd4 * x476 + qd5 * x482 - x487
+                - x486 + x485;
+            let x490 = qd1 * x464;
+            let x491 = qd2 * x469;
+            let x492 = qd3 * x348;
+            let x493 = k23 * (qd7 * x394) + qd6 * x488 + qd5 * x483 + qd4 * x477 - x492
+                - x491 + x490;
+            let x494 = x201 - x235;
+            let x495 = x203 - x293;
+            let x496 = x205 - x368;
+            let x497 = -qd6 * x495 - qd7 * x496 + qd5 * x494 - qd3 * x461 - qd2 * x430
+                + x415;
+            let x498 = x209 - x258;
+            let x499 = x211 - x324;
+            let x500 = x213 - x397;
+            let x501 = qd6 * x499 + qd7 * x500 - qd5 * x498 - qd3 * x466 - x444 + x443;
+            let x502 = x97 + x228;
+            let x503 = x59 - x286;
+            let x504 = x22 - x361;
+            let x505 = qd6 * x503 + qd7 * x504 - qd5 * x502 - x474 - x473 + x472;
+            let x506 = qd6 * x275 + qd7 * x350 + k23 * (qd5 * x214);
+            let x507 = qd1 * x494;
+            let x508 = qd2 * x498;
+            let x509 = qd3 * x502;
+            let x510 = qd4 * x214;
+            let x511 = x52 + x280;
+            let x512 = x15 + x355;
+            let x513 = -qd6 * x511 - qd7 * x512 + x509 - k23 * (x510 - qd5 * x90) + x508
+                + x507;
+            let x514 = qd1 * x495;
+            let x515 = qd2 * x499;
+            let x516 = qd3 * x503;
+            let x517 = qd4 * x275;
+            let x518 = x318 + x378;
+            let x519 = -k23 * (qd6 * x306) - qd7 * x518 + x517 + qd5 * x511 + x516 + x515
+                + x514;
+            let x520 = qd1 * x496;
+            let x521 = qd2 * x500;
+            let x522 = qd3 * x504;
+            let x523 = qd4 * x350;
+            let x524 = k23 * (qd7 * x392) - qd6 * x518 + qd5 * x512 + x523 + x522 + x521
+                + x520;
+            let x525 = x248 - x299;
+            let x526 = x256 - x374;
+            let x527 = qd7 * x526 + qd6 * x525 + qd4 * x494 - qd3 * x462 - qd2 * x431
+                + x420;
+            let x528 = x261 - x325;
+            let x529 = x263 - x398;
+            let x530 = -qd7 * x529 - qd6 * x528 - qd4 * x498 - qd3 * x467 - x450 + x449;
+            let x531 = x247 + x298;
+            let x532 = x255 + x373;
+            let x533 = -qd6 * x531 - qd7 * x532 - qd4 * x502 - x481 - x480 + x479;
+            let x534 = x52 - x280;
+            let x535 = x15 - x355;
+            let x536 = -qd6 * x534 - qd7 * x535 - k23 * x510 + x509 + x508 + x507;
+            let x537 = k23 * (qd6 * x81) - qd7 * x332;
+            let x538 = qd1 * x525;
+            let x539 = qd2 * x528;
+            let x540 = qd3 * x531;
+            let x541 = qd4 * x534;
+            let x542 = qd5 * x81;
+            let x543 = x10 - x344;
+            let x544 = -qd7 * x543 - k23 * (x542 - qd6 * x45) - x541 + x540 + x539
+                + x538;
+            let x545 = qd1 * x526;
+            let x546 = qd2 * x529;
+            let x547 = qd3 * x532;
+            let x548 = qd4 * x535;
+            let x549 = qd5 * x332;
+            let x550 = -k23 * (qd7 * x389) - qd6 * x543 + x549 - x548 + x547 + x546
+                + x545;
+            let x551 = x322 - x381;
+            let x552 = qd4 * x495 - qd7 * x551 + qd5 * x525 - qd3 * x463 - qd2 * x432
+                + x424;
+            let x553 = x328 - x399;
+            let x554 = qd7 * x553 - qd4 * x499 - qd5 * x528 - qd3 * x468 - x455 + x454;
+            let x555 = x321 - x380;
+            let x556 = qd7 * x555 - qd4 * x503 - qd5 * x531 - x487 - x486 + x485;
+            let x557 = x318 - x378;
+            let x558 = x517 - qd7 * x557 - qd5 * x534 + x516 + x515 + x514;
+            let x559 = x10 + x344;
+            let x560 = -qd7 * x559 - k23 * x542 - x541 + x540 + x539 + x538;
+            let x561 = qd7 * x329;
+            let x562 = qd6 * x329 + qd5 * x559 + qd4 * x557 + qd3 * x555 + qd2 * x553
+                + qd1 * x551;
+            let x563 = k23 * (qd7 * x3) - x562;
+            let x564 = qd6 * x551 + qd5 * x526 + qd4 * x496 - qd3 * x464 - qd2 * x433
+                + x427;
+            let x565 = -qd6 * x553 - qd5 * x529 - qd4 * x500 - qd3 * x469 - x459 + x458;
+            let x566 = -qd6 * x555 - qd5 * x532 - qd4 * x504 - x492 - x491 + x490;
+            let x567 = qd6 * x557 - qd5 * x535 + x523 + x522 + x521 + x520;
+            let x568 = qd6 * x559 + x549 - x548 + x547 + x546 + x545;
+            let x569 = qd1 * s2;
+            let x570 = qd1 * c2;
+            let x571 = qd2 * x570;
+            let x572 = qd2 * x569;
+            let x573 = (x569 * x569).value();
+            let x574 = (x570 * x570).value();
+            let x575 = qd2 * qd2;
+            let x576 = x569 * x570;
+            let x577 = x573 - x574;
+            let x578 = k64 * c2 - k8 * (x575 + x573);
+            let x579 = c3 * x569 - qd2 * s3;
+            let x580 = qd2 * c3 + s3 * x569;
+            let x581 = qd3 + x570;
+            let x582 = (x579 * x579).value();
+            let x583 = (x580 * x580).value();
+            let x584 = (x581 * x581).value();
+            let x585 = (x579 * x580).value();
+            let x586 = (x581 * x579).value();
+            let x587 = (x581 * x580).value();
+            let x588 = x584 + x583;
+            let x589 = x582 - x583;
+            let x590 = c4 * x579 - s4 * x581;
+            let x591 = c4 * x581 + s4 * x579;
+            let x592 = qd4 - x580;
+            let x593 = (x590 * x590).value();
+            let x594 = (x591 * x591).value();
+            let x595 = (x592 * x592).value();
+            let x596 = (x590 * x591).value();
+            let x597 = (x592 * x590).value();
+            let x598 = (x592 * x591).value();
+            let x599 = x595 + x594;
+            let x600 = x595 + x593;
+            let x601 = x593 - x594;
+            let x602 = s5 * x592 + c5 * x590;
+            let x603 = c5 * x592 - s5 * x590;
+            let x604 = qd5 + x591;
+            let x605 = (x602 * x602).value();
+            let x606 = (x603 * x603).value();
+            let x607 = (x604 * x604).value();
+            let x608 = (x602 * x603).value();
+            let x609 = (x604 * x602).value();
+            let x610 = (x604 * x603).value();
+            let x611 = x605 - x606;
+            let x612 = c6 * x602 - s6 * x604;
+            let x613 = c6 * x604 + s6 * x602;
+            let x614 = qd6 + x603;
+            let x615 = (x612 * x612).value();
+            let x616 = (x613 * x613).value();
+            let x617 = (x614 * x614).value();
+            let x618 = (x612 * x613).value();
+            let x619 = (x614 * x612).value();
+            let x620 = (x614 * x613).value();
+            let x621 = x617 + x616;
+            let x622 = x617 + x615;
+            let x623 = x615 - x616;
+            let x624 = c7 * x612 - s7 * x614;
+            let x625 = c7 * x614 + s7 * x612;
+            let x626 = qd7 - x613;
+            let x627 = (x624 * x624).value();
+            let x628 = (x625 * x625).value();
+            let x629 = (x626 * x626).value();
+            let x630 = (x624 * x625).value();
+            let x631 = (x626 * x624).value();
+            let x632 = (x626 * x625).value();
+            let x633 = x627 - x628;
+            let x634 = k64 * s2 + k8 * x576;
+            let x635 = c3 * x571;
+            let x636 = s3 * x571;
+            let x637 = k52 * x636 - c3 * x634;
+            let x638 = k52 * x635 + s3 * x634;
+            let x639 = qd3 * x580 - x635;
+            let x640 = x636 + qd3 * x579;
+            let x641 = x572 - x585;
+            let x642 = x586 - x640;
+            let x643 = x572 + x585;
+            let x644 = x587 - x639;
+            let x645 = x586 + x640;
+            let x646 = x587 + x639;
+            let x647 = k7 * x588 - x637;
+            let x648 = x638 - k7 * x643;
+            let x649 = x578 - k7 * x645;
+            let x650 = c4 * x647 - s4 * x649;
+            let x651 = s4 * x647 + c4 * x649;
+            let x652 = qd4 * x591 - s4 * x572 + c4 * x639;
+            let x653 = qd4 * x590 - c4 * x572 - s4 * x639;
+            let x654 = x596 - x640;
+            let x655 = x597 - x653;
+            let x656 = x640 + x596;
+            let x657 = x598 - x652;
+            let x658 = x597 + x653;
+            let x659 = x598 + x652;
+            let x660 = k7 * x599 - k6 * x654 - x650;
+            let x661 = k6 * x600 - k7 * x656 - x651;
+            let x662 = x648 - k7 * x658 - k6 * x659;
+            let x663 = c5 * x660 + s5 * x662;
+            let x664 = c5 * x662 - s5 * x660;
+            let x665 = qd5 * x603 - s5 * x640 - c5 * x652;
+            let x666 = c5 * x640 + qd5 * x602 - s5 * x652;
+            let x667 = x608 - x653;
+            let x668 = x609 - x666;
+            let x669 = x608 + x653;
+            let x670 = x610 - x665;
+            let x671 = x609 + x666;
+            let x672 = x610 + x665;
+            let x673 = c6 * x663 - s6 * x661;
+            let x674 = c6 * x661 + s6 * x663;
+            let x675 = s6 * x653 + qd6 * x613 - c6 * x665;
+            let x676 = c6 * x653 + qd6 * x612 + s6 * x665;
+            let x677 = x618 - x666;
+            let x678 = x619 - x676;
+            let x679 = x618 + x666;
+            let x680 = x620 - x675;
+            let x681 = x619 + x676;
+            let x682 = x620 + x675;
+            let x683 = k65 * x621 - k66 * x677 - k67 * x673;
+            let x684 = k68 * x622 - k69 * x679 - k1 * x674;
+            let x685 = k65 * x681 + k66 * x682 + k0 * x664;
+            let x686 = s7 * x685 + c7 * x683;
+            let x687 = c7 * x685 - s7 * x683;
+            let x688 = qd7 * x625 - s7 * x666 + c7 * x675;
+            let x689 = qd7 * x624 - c7 * x666 - s7 * x675;
+            let x690 = x630 - x676;
+            let x691 = x631 - x689;
+            let x692 = x630 + x676;
+            let x693 = x632 - x688;
+            let x694 = x631 + x689;
+            let x695 = x632 + x688;
+            let x696 = k1 * (x629 + x628) - k0 * x690;
+            let x697 = k0 * (x629 + x627) - k1 * x692;
+            let x698 = k1 * x694 + k0 * x695;
+            let x699 = k5 * x632 + k70 * x692 - k71 * (x628 - x629) + k14 * x688
+                - k16 * x694 + k72 * x684;
+            let x700 = k73 * x631 + k70 * (x627 - x629) - k71 * x690 - k16 * x695 + x684;
+            let x701 = k14 * x630 - k5 * x676 - k16 * x633 + k71 * x691 + k70 * x693
+                - x686 - k74 * x687;
+            let x702 = c7 * x696;
+            let x703 = s7 * x697;
+            let x704 = s7 * x696;
+            let x705 = c7 * x697;
+            let x706 = x702 + x703;
+            let x707 = x704 - x705;
+            let x708 = c7 * x699;
+            let x709 = s7 * x700;
+            let x710 = s7 * x699;
+            let x711 = c7 * x700;
+            let x712 = k12 * x621 - k19 * x677 + x706;
+            let x713 = k19 * x622 - k12 * x679 + x698;
+            let x714 = k18 * x620 + k17 * (x616 - x617) + k15 * x679 - k75 * x675
+                + k13 * x681 + k19 * x664 + k76 * x707 - x709 + x708;
+            let x715 = k77 * x619 + k15 * (x615 - x617) + k17 * x677 + k13 * x682
+                + k12 * x664 + k4 * x707 - x701;
+            let x716 = k75 * x618 + k18 * x666 - k13 * x623 + k17 * x678 - k78 * x680
+                + k12 * x674 - k19 * x673 + k76 * x706 - k4 * x698 - x711 - x710;
+            let x717 = c6 * x712;
+            let x718 = s6 * x713;
+            let x719 = s6 * x712;
+            let x720 = c6 * x713;
+            let x721 = c6 * x714;
+            let x722 = s6 * x715;
+            let x723 = s6 * x714;
+            let x724 = c6 * x715;
+            let x725 = k79 * (x607 + x606) + k80 * x667 - x717 - x718;
+            let x726 = k80 * (x607 + x605) + k79 * x669 - k12 * x681 - k19 * x682 - x707;
+            let x727 = k24 * x671 - k25 * x672 - k7 * (x719 - x720);
+            let x728 = k30 * x610 + k27 * x669 - k28 * (x606 - x607) + k33 * x665
+                + k80 * x661 + k26 * x671 - x721 + x722;
+            let x729 = k81 * x609 + k27 * (x605 - x607) - k28 * x667 + k26 * x672
+                - k79 * x661 + x716;
+            let x730 = k33 * x608 - k30 * x653 + k82 * x611 + k28 * x668 + k27 * x670
+                + k80 * x663 + k79 * x664 - x723 - x724;
+            let x731 = c5 * x725;
+            let x732 = s5 * x726;
+            let x733 = s5 * x725;
+            let x734 = c5 * x726;
+            let x735 = x732 + x731;
+            let x736 = x733 - x734;
+            let x737 = c5 * x728;
+            let x738 = s5 * x729;
+            let x739 = s5 * x728;
+            let x740 = c5 * x729;
+            let x741 = k83 * x599 - k84 * x654 + k8 * x735;
+            let x742 = k85 * x600 - k83 * x656 - k31 * x727;
+            let x743 = k86 * x658 + k87 * x659 - k7 * x736;
+            let x744 = k42 * x598 - k41 * (x594 - x595) - k37 * x648 - k40 * x656
+                + k38 * x652 + k39 * x658 - k6 * x736 - x738 - x737;
+            let x745 = k88 * x597 - k40 * (x593 - x595) - k36 * x648 - k41 * x654
+                + k39 * x659 - k7 * x736 - x730;
+            let x746 = k38 * x596 - k42 * x640 + k39 * x601 + k41 * x655 - k40 * x657
+                + k37 * x650 - k36 * x651 - x727 - k6 * x735 - x740 + x739;
+            let x747 = s4 * x741 - c4 * x742;
+            let x748 = c4 * x744;
+            let x749 = s4 * x745;
+            let x750 = s4 * x744;
+            let x751 = c4 * x745;
+            let x752 = s4 * x742 + c4 * x741;
+            let x753 = k44 * x588 - k89 * x641 - x752;
+            let x754 = k45 * (x584 + x582) + k44 * x643 + k31 * x743;
+            let x755 = k49 * x587 + k90 * x578 + k51 * x639 + k47 * x643
+                - k48 * (x583 - x584) - k46 * x645 - x749 + x748;
+            let x756 = k91 * x578 - k92 * x586 - k47 * (x582 - x584) - k48 * x641
+                + k46 * x646 + x746 + k93 * x747;
+            let x757 = k49 * x572 - k51 * x585 + k46 * x589 + k90 * x637 - k91 * x638
+                - k48 * x642 - k94 * x644 + x743 - x751 - x750;
+            let x758 = c3 * x753;
+            let x759 = s3 * x754;
+            let x760 = s3 * x753;
+            let x761 = c3 * x754;
+            let x762 = c3 * x755;
+            let x763 = s3 * x756;
+            let x764 = s3 * x755;
+            let x765 = c3 * x756;
+            let x766 = k54 * x571 + k95 * x572 - k56 * x576 - k55 * (x573 - x575) + x757;
+            let x767 = k96 * x571 + k54 * x572 - k55 * x576 - k56 * (x574 - x575) - x761
+                - x760 - x762 - x763;
+            let x768 = tau1 + c2 * x766 - s2 * x767;
+            let x769 = (-c2 * x174 - s2 * x173) / pivot1;
+            let x770 = (c2 * x156 - s2 * x157) / pivot1;
+            let x771 = (s2 * x135 - c2 * x129) / pivot1;
+            let x772 = (-c2 * x100 - s2 * x105) / pivot1;
+            let x773 = (c2 * x62 + s2 * x67) / pivot1;
+            let x774 = (c2 * x25 + s2 * x30) / pivot1;
+            let x775 = x180 * x769;
+            let x776 = x175 - x769 * x775;
+            let pivot2 = -x776;
+            if !(pivot2.get() > (-k59 * x175).get()) {
                 return ::core::option::Option::None;
             }
-            let x614 = (x607 * x612 - x168) / pivot2;
-            let x615 = (x146 + x608 * x612) / pivot2;
-            let x616 = (x609 * x612 - x116) / pivot2;
-            let x617 = (x78 + x610 * x612) / pivot2;
-            let x618 = (x41 + x611 * x612) / pivot2;
-            let x619 = x190 * x607;
-            let x620 = x613 * x614;
-            let pivot3 = x160 + k49 + x607 * x619 + x614 * x620;
-            if !(pivot3.get() > (k59 * x160 + k94).get()) {
+            let x777 = (x770 * x775 - x158) / pivot2;
+            let x778 = (x136 + x771 * x775) / pivot2;
+            let x779 = (x772 * x775 - x106) / pivot2;
+            let x780 = (x68 + x773 * x775) / pivot2;
+            let x781 = (x31 + x774 * x775) / pivot2;
+            let x782 = x180 * x770;
+            let x783 = x776 * x777;
+            let pivot3 = x150 + k49 + x770 * x782 + x777 * x783;
+            if !(pivot3.get() > (k59 * x150 + k97).get()) {
                 return ::core::option::Option::None;
             }
-            let x621 = (x608 * x619 - x139 + x615 * x620) / pivot3;
-            let x622 = (x609 * x619 - x110 + x616 * x620) / pivot3;
-            let x623 = (x72 + x610 * x619 + x617 * x620) / pivot3;
-            let x624 = (x35 + x611 * x619 + x618 * x620) / pivot3;
-            let x625 = x190 * x608;
-            let x626 = x613 * x615;
-            let x627 = pivot3 * x621;
-            let pivot4 = x129 + k42 + x608 * x625 + x615 * x626 - x621 * x627;
-            if !(pivot4.get() > (k59 * x129 + k95).get()) {
+            let x784 = (x771 * x782 - x129 + x778 * x783) / pivot3;
+            let x785 = (x772 * x782 - x100 + x779 * x783) / pivot3;
+            let x786 = (x62 + x773 * x782 + x780 * x783) / pivot3;
+            let x787 = (x25 + x774 * x782 + x781 * x783) / pivot3;
+            let x788 = x180 * x771;
+            let x789 = x776 * x778;
+            let x790 = pivot3 * x784;
+            let x791 = x119 - k42 - x771 * x788 - x778 * x789 + x784 * x790;
+            let pivot4 = -x791;
+            if !(pivot4.get() > (-k59 * x119 + k98).get()) {
                 return ::core::option::Option::None;
             }
-            let x628 = (x102 + x609 * x625 + x616 * x626 - x622 * x627) / pivot4;
-            let x629 = (x610 * x625 - x64 + x617 * x626 - x623 * x627) / pivot4;
-            let x630 = (x611 * x625 - x27 + x618 * x626 - x624 * x627) / pivot4;
-            let x631 = x190 * x609;
-            let x632 = x613 * x616;
-            let x633 = pivot3 * x622;
-            let x634 = pivot4 * x628;
-            let pivot5 = x88 + k30 + x609 * x631 + x616 * x632 - x622 * x633
-                - x628 * x634;
-            if !(pivot5.get() > (k59 * x88 + k96).get()) {
+            let x792 = (x92 + x772 * x788 + x779 * x789 - x785 * x790) / pivot4;
+            let x793 = (x773 * x788 - x54 + x780 * x789 - x786 * x790) / pivot4;
+            let x794 = (x774 * x788 - x17 + x781 * x789 - x787 * x790) / pivot4;
+            let x795 = x180 * x772;
+            let x796 = x776 * x779;
+            let x797 = pivot3 * x785;
+            let x798 = x791 * x792;
+            let pivot5 = x78 + k30 + x772 * x795 + x779 * x796 - x785 * x797
+                + x792 * x798;
+            if !(pivot5.get() > (k59 * x78 + k99).get()) {
                 return ::core::option::Option::None;
             }
-            let x635 = (x56 + x610 * x631 + x617 * x632 - x623 * x633 - x629 * x634)
+            let x799 = (x46 + x773 * x795 + x780 * x796 - x786 * x797 + x793 * x798)
                 / pivot5;
-            let x636 = (x611 * x631 - x21 + x618 * x632 - x624 * x633 - x630 * x634)
+            let x800 = (x774 * x795 - x11 + x781 * x796 - x787 * x797 + x794 * x798)
                 / pivot5;
-            let x637 = x190 * x610;
-            let x638 = x613 * x617;
-            let x639 = pivot3 * x623;
-            let x640 = pivot4 * x629;
-            let x641 = pivot5 * x635;
-            let pivot6 = x47 + k18 + x610 * x637 + x617 * x638 - x623 * x639
-                - x629 * x640 - x635 * x641;
-            if !(pivot6.get() > (k59 * x47 + k97).get()) {
+            let x801 = x180 * x773;
+            let x802 = x776 * x780;
+            let x803 = pivot3 * x786;
+            let x804 = x791 * x793;
+            let x805 = pivot5 * x799;
+            let pivot6 = x37 + k18 + x773 * x801 + x780 * x802 - x786 * x803
+                + x793 * x804 - x799 * x805;
+            if !(pivot6.get() > (k59 * x37 + k100).get()) {
                 return ::core::option::Option::None;
             }
-            let x642 = (x611 * x637 - x15 + x618 * x638 - x624 * x639 - x630 * x640
-                - x636 * x641) / pivot6;
-            let pivot7 = x611 * (x190 * x611) + k5 + x618 * (x613 * x618)
-                - x624 * (pivot3 * x624) - x630 * (pivot4 * x630)
-                - x636 * (pivot5 * x636) - x642 * (pivot6 * x642);
-            if !(pivot7.get() > k98.get()) {
+            let x806 = (x774 * x801 - x5 + x781 * x802 - x787 * x803 + x794 * x804
+                - x800 * x805) / pivot6;
+            let pivot7 = x774 * (x180 * x774) + k5 + x781 * (x776 * x781)
+                - x787 * (pivot3 * x787) + x794 * (x791 * x794) - x800 * (pivot5 * x800)
+                - x806 * (pivot6 * x806);
+            if !(pivot7.get() > k101.get()) {
                 return ::core::option::Option::None;
             }
-            let x643 = tau2 + k99 * s2 - k100 * c2 + k53 * x409 + k101 * x410 - x596
-                + x595 + x602 - x601 - x605 * x606;
-            let x644 = tau3 + x594 - x605 * x607 - x643 * x614;
-            let x645 = tau4 - x583 - x605 * x608 - x643 * x615 - x644 * x621;
-            let x646 = tau5 + x567 - x605 * x609 - x643 * x616 - x644 * x622
-                - x645 * x628;
-            let x647 = tau6 + x553 - x605 * x610 - x643 * x617 - x644 * x623
-                - x645 * x629 - x646 * x635;
-            let x648 = (tau7 - x538 - x605 * x611 - x643 * x618 - x644 * x624
-                - x645 * x630 - x646 * x636 - x647 * x642) / pivot7;
-            let x649 = x647 / pivot6 - x642 * x648;
-            let x650 = x646 / pivot5 - x636 * x648 - x635 * x649;
-            let x651 = x645 / pivot4 - x630 * x648 - x629 * x649 - x628 * x650;
-            let x652 = x644 / pivot3 - x624 * x648 - x623 * x649 - x622 * x650
-                - x621 * x651;
-            let x653 = x643 / pivot2 - x618 * x648 - x617 * x649 - x616 * x650
-                - x615 * x651 - x614 * x652;
-            let x654 = x605 / pivot1 - x611 * x648 - x610 * x649 - x609 * x650
-                - x608 * x651 - x607 * x652 - x606 * x653;
-            let x655 = s4 * x413;
-            let x656 = c4 * x413;
-            let x657 = s3 * x403;
-            let x658 = (x657 * x413).value();
-            let x659 = (x402 * x414).value();
-            let x660 = x658 - x659;
-            let x661 = c3 * x403;
-            let x662 = x661 * x413 + x657 * x412;
-            let x663 = c4 * x402;
-            let x664 = x663 - s4 * x661;
-            let x665 = (x664 * x424).value();
-            let x666 = (x657 * x425).value();
-            let x667 = x666 + x665;
-            let x668 = s4 * x402;
-            let x669 = x668 + c4 * x661;
-            let x670 = x669 * x424 - x664 * x423;
-            let x671 = c5 * x657 + s5 * x669;
-            let x672 = (x671 * x438).value();
-            let x673 = (x664 * x439).value();
-            let x674 = c5 * x669 - s5 * x657;
-            let x675 = x674 * x438 - x671 * x437;
-            let x676 = c6 * x664 - s6 * x674;
-            let x677 = (x676 * x448).value();
-            let x678 = (x671 * x449).value();
-            let x679 = x678 + x677;
-            let x680 = s6 * x664 + c6 * x674;
-            let x681 = x680 * x448 - x676 * x447;
-            let x682 = c7 * x671 - s7 * x680;
-            let x683 = (x682 * x462).value();
-            let x684 = (x676 * x463).value();
-            let x685 = s7 * x671 + c7 * x680;
-            let x686 = x685 * x462 - x682 * x461;
-            let x687 = (x685 * x461).value();
-            let x688 = (x680 * x447).value();
-            let x689 = x678 - x688;
-            let x690 = x463 * x685 + x676 * x461;
-            let x691 = x463 * x682 - x676 * x462;
-            let x692 = (x674 * x437).value();
-            let x693 = x449 * x680 - x671 * x447;
-            let x694 = x449 * x676 + x671 * x448;
-            let x695 = (x669 * x423).value();
-            let x696 = x666 - x695;
-            let x697 = x439 * x674 - x664 * x437;
-            let x698 = x439 * x671 + x664 * x438;
-            let x699 = (x661 * x412).value();
-            let x700 = x425 * x669 - x657 * x423;
-            let x701 = x425 * x664 + x657 * x424;
-            let x702 = k64 * s2 + k52 * x409;
-            let x703 = x414 * x657 - x402 * x413;
-            let x704 = x414 * x661 - x402 * x412;
-            let x705 = k64 * c2 - k8 * x410;
-            let x706 = (x655 * x424).value();
-            let x707 = (x412 * x425).value();
-            let x708 = x707 + x706;
-            let x709 = x656 * x424 + x655 * x423;
-            let x710 = c5 * x412;
-            let x711 = x710 - s5 * x656;
-            let x712 = (x711 * x438).value();
-            let x713 = (x655 * x439).value();
-            let x714 = s5 * x412;
-            let x715 = x714 + c5 * x656;
-            let x716 = x715 * x438 + x711 * x437;
-            let x717 = c6 * x655 + s6 * x715;
-            let x718 = (x717 * x448).value();
-            let x719 = (x711 * x449).value();
-            let x720 = x719 + x718;
-            let x721 = c6 * x715 - s6 * x655;
-            let x722 = x721 * x448 + x717 * x447;
-            let x723 = c7 * x711 + s7 * x721;
-            let x724 = (x723 * x462).value();
-            let x725 = (x717 * x463).value();
-            let x726 = c7 * x721 - s7 * x711;
-            let x727 = x726 * x462 + x723 * x461;
-            let x728 = (x726 * x461).value();
-            let x729 = (x721 * x447).value();
-            let x730 = x719 + x729;
-            let x731 = x463 * x726 - x717 * x461;
-            let x732 = x463 * x723 - x717 * x462;
-            let x733 = (x715 * x437).value();
-            let x734 = x449 * x721 + x711 * x447;
-            let x735 = x449 * x717 + x711 * x448;
-            let x736 = (x656 * x423).value();
-            let x737 = x707 + x736;
-            let x738 = x439 * x715 + x655 * x437;
-            let x739 = x439 * x711 + x655 * x438;
-            let x740 = x425 * x656 + x412 * x423;
-            let x741 = x425 * x655 + x412 * x424;
-            let x742 = s5 * x424;
-            let x743 = (x742 * x438).value();
-            let x744 = (x423 * x439).value();
-            let x745 = c5 * x424;
-            let x746 = x745 * x438 - x742 * x437;
-            let x747 = c6 * x423;
-            let x748 = x747 - s6 * x745;
-            let x749 = (x748 * x448).value();
-            let x750 = (x742 * x449).value();
-            let x751 = x750 + x749;
-            let x752 = s6 * x423;
-            let x753 = x752 + c6 * x745;
-            let x754 = x753 * x448 - x748 * x447;
-            let x755 = c7 * x742 - s7 * x753;
-            let x756 = (x755 * x462).value();
-            let x757 = (x748 * x463).value();
-            let x758 = s7 * x742 + c7 * x753;
-            let x759 = x758 * x462 - x755 * x461;
-            let x760 = (x758 * x461).value();
-            let x761 = (x753 * x447).value();
-            let x762 = x750 - x761;
-            let x763 = x463 * x758 + x748 * x461;
-            let x764 = x463 * x755 - x748 * x462;
-            let x765 = (x745 * x437).value();
-            let x766 = x449 * x753 - x742 * x447;
-            let x767 = x449 * x748 + x742 * x448;
-            let x768 = x439 * x745 - x423 * x437;
-            let x769 = x439 * x742 + x423 * x438;
-            let x770 = s6 * x438;
-            let x771 = (x770 * x448).value();
-            let x772 = (x437 * x449).value();
-            let x773 = x771 - x772;
-            let x774 = c6 * x438;
-            let x775 = x774 * x448 + x770 * x447;
-            let x776 = c7 * x437;
-            let x777 = x776 - s7 * x774;
-            let x778 = (x777 * x462).value();
-            let x779 = (x770 * x463).value();
-            let x780 = s7 * x437;
-            let x781 = x780 + c7 * x774;
-            let x782 = x781 * x462 - x777 * x461;
-            let x783 = (x781 * x461).value();
-            let x784 = (x774 * x447).value();
-            let x785 = x772 - x784;
-            let x786 = x463 * x781 - x770 * x461;
-            let x787 = x463 * x777 + x770 * x462;
-            let x788 = x449 * x774 - x437 * x447;
-            let x789 = x449 * x770 - x437 * x448;
-            let x790 = s7 * x448;
-            let x791 = (x790 * x462).value();
-            let x792 = (x447 * x463).value();
-            let x793 = c7 * x448;
-            let x794 = x793 * x462 + x790 * x461;
-            let x795 = (x793 * x461).value();
-            let x796 = x463 * x793 + x447 * x461;
-            let x797 = x463 * x790 + x447 * x462;
-            let x798 = k102 * x467 - k0 * x470;
-            let x799 = k103 * x467 + k1 * x470;
-            let x800 = (x2 * x413).value();
-            let x801 = c2 * x414;
-            let x802 = x801 + x800;
-            let x803 = qd2 * s2;
-            let x804 = x1 * x413 + x2 * x412;
-            let x805 = x803 - x804;
-            let x806 = (x4 * x424).value();
-            let x807 = (x2 * x425).value();
-            let x808 = x806 - x807;
-            let x809 = qd2 * c2;
-            let x810 = s3 * x809;
-            let x811 = x810 + qd3 * x1;
-            let x812 = x3 * x424 + x4 * x423;
-            let x813 = x811 - x812;
-            let x814 = (x6 * x438).value();
-            let x815 = (x4 * x439).value();
-            let x816 = c3 * x809;
-            let x817 = x816 - qd3 * x2;
-            let x818 = c4 * x803 - s4 * x817 - qd4 * x3;
-            let x819 = x5 * x438 - x6 * x437;
-            let x820 = x818 + x819;
-            let x821 = (x8 * x448).value();
-            let x822 = (x6 * x449).value();
-            let x823 = x821 - x822;
-            let x824 = s4 * x803 + c4 * x817 - qd4 * x4;
-            let x825 = c5 * x811 + qd5 * x5 + s5 * x824;
-            let x826 = x7 * x448 + x8 * x447;
-            let x827 = x825 - x826;
-            let x828 = (x10 * x462).value();
-            let x829 = (x8 * x463).value();
-            let x830 = -s5 * x811 - qd5 * x6 + c5 * x824;
-            let x831 = c6 * x818 - qd6 * x7 - s6 * x830;
-            let x832 = x9 * x462 + x10 * x461;
-            let x833 = x831 + x832;
-            let x834 = k104 * (x828 - x829) - k65 * x833;
-            let x835 = x831 - x832;
-            let x836 = (x9 * x461).value();
-            let x837 = k69 * x835 - k105 * (x829 - x836);
-            let x838 = c7 * x834 + s7 * x837;
-            let x839 = k106 * x823 + k107 * x827 + k108 * x838;
-            let x840 = x825 + x826;
-            let x841 = (x7 * x447).value();
-            let x842 = x822 - x841;
-            let x843 = s6 * x818 - qd6 * x8 + c6 * x830;
-            let x844 = c7 * x825 - qd7 * x9 - s7 * x843;
-            let x845 = x9 * x463 - x8 * x461;
-            let x846 = x844 - x845;
-            let x847 = s7 * x825 - qd7 * x10 + c7 * x843;
-            let x848 = x10 * x463 - x8 * x462;
-            let x849 = x847 - x848;
-            let x850 = k69 * x846 + k65 * x849;
-            let x851 = k109 * x842 + k110 * x840 + k108 * x850;
-            let x852 = k111 * (x814 - x815) - k25 * x820 - s6 * x851 + c6 * x839;
-            let x853 = x818 - x819;
-            let x854 = (x5 * x437).value();
-            let x855 = x7 * x449 - x6 * x447;
-            let x856 = x831 - x855;
-            let x857 = x8 * x449 - x6 * x448;
-            let x858 = x843 - x857;
-            let x859 = s7 * x834 - c7 * x837;
-            let x860 = k24 * x853 - k112 * (x815 + x854) - k113 * x856 - k107 * x858
-                + k108 * x859;
-            let x861 = s5 * x860 + c5 * x852;
-            let x862 = k114 * x808 + k85 * x813 - x861;
-            let x863 = x811 + x812;
-            let x864 = (x3 * x423).value();
-            let x865 = x807 - x864;
-            let x866 = x5 * x439 + x4 * x437;
-            let x867 = x825 + x866;
-            let x868 = x6 * x439 - x4 * x438;
-            let x869 = x830 - x868;
-            let x870 = k24 * x867 - k25 * x869 - c6 * x851 - s6 * x839;
-            let x871 = k115 * x865 + k84 * x863 + x870;
-            let x872 = k116 * x802 - k87 * x805 - k31 * (c4 * x862 - s4 * x871);
-            let x873 = x803 + x804;
-            let x874 = (x1 * x412).value();
-            let x875 = x3 * x425 - x2 * x423;
-            let x876 = x818 - x875;
-            let x877 = x4 * x425 - x2 * x424;
-            let x878 = x824 - x877;
-            let x879 = s5 * x852 - c5 * x860;
-            let x880 = k84 * x876 + k85 * x878 - x879;
-            let x881 = k117 * (x801 + x874) + k44 * x873 - k31 * x880;
-            let x882 = s2 * x403 + c2 * x402;
-            let x883 = c2 * x403;
-            let x884 = s2 * x402;
-            let x885 = x2 * x414 + c2 * x413;
-            let x886 = x1 * x414 + c2 * x412;
-            let x887 = x811 + x886;
-            let x888 = k52 * x816 + k8 * (s3 * x882);
-            let x889 = k7 * x873 - x888;
-            let x890 = k52 * x884 + k7 * x887;
-            let x891 = k52 * x810 - k8 * (c3 * x882);
-            let x892 = k43 * x802 - x891;
-            let x893 = c4 * x890 - s4 * x892;
-            let x894 = k34 * x865 + k7 * x863 - x893;
-            let x895 = k7 * x876 - x889 + k6 * x878;
-            let x896 = c4 * x892 + s4 * x890;
-            let x897 = k43 * x808 + k6 * x813 - x896;
-            let x898 = c5 * x895 - s5 * x897;
-            let x899 = c5 * x897 + s5 * x895;
-            let x900 = c6 * x894 - s6 * x899;
-            let x901 = k118 * x842 + k69 * x840 - k1 * x900;
-            let x902 = k14 * x847 + k119 * (x829 + x828) - k5 * x848 + k70 * x835
-                - k16 * x846 + k72 * x901;
-            let x903 = -k73 * x845 - k120 * (x829 + x836) + k71 * x833 - k16 * x849
-                + x901;
-            let x904 = k75 * x843 + k121 * x857 + k122 * (x822 + x821) + k15 * x840
-                - k13 * x856 + k19 * x898 + k123 * x859 + s7 * x903 - c7 * x902;
-            let x905 = s6 * x894 + c6 * x899;
-            let x906 = k104 * x823 + k68 * x827 - k124 * x905;
-            let x907 = k69 * x856 + k68 * x858 - k1 * x898;
-            let x908 = k5 * x831 + k14 * x832 + k9 * (x828 - x836) + k71 * (x844 + x845)
-                + k70 * (x847 + x848) + c7 * x907 + s7 * x906
-                - k72 * (c7 * x906 - s7 * x907);
-            let x909 = -k77 * x855 - k125 * (x822 + x841) + k17 * x827 + k13 * x858
-                - k12 * x898 - x859 + x908;
-            let x910 = k33 * x830 + k126 * (x815 + x814) - k30 * x868 + k26 * x867
-                - k27 * x853 - k80 * x894 - c6 * x904 - s6 * x909;
-            let x911 = k18 * x825 + k75 * x826 + k127 * (x821 - x841)
-                + k17 * (x831 + x855) - k15 * (x843 + x857) + x850 - k12 * x900
-                - k19 * x905 + k123 * x838 + c7 * x903 + s7 * x902;
-            let x912 = k128 * (x815 - x854) - k81 * x866 + k28 * x820 - k26 * x869
-                - k79 * x894 - x911;
-            let x913 = k38 * x824 + k129 * (x807 + x806) - k42 * x877 + k40 * x863
-                + k39 * x876 - k37 * x889 - s5 * x912 - k29 * x879 + c5 * x910;
-            let x914 = k30 * x818 + k33 * x819 + k130 * (x814 + x854)
-                - k28 * (x825 - x866) - k27 * (x830 + x868) + k79 * x898 + k80 * x899
-                + c6 * x909 - s6 * x904;
-            let x915 = k86 * x875 - k131 * (x807 + x864) + k41 * x813 + k36 * x889
-                - k39 * x878 + x879 - x914;
-            let x916 = k117 * x884 + k51 * x817 + k132 * (x800 - x801) - k49 * x885
-                + k46 * x887 - k47 * x873 + s4 * x915 + c4 * x913;
-            let x917 = k42 * x811 + k133 * (x806 - x864) - k38 * x812
-                + k40 * (x824 + x877) - k41 * (x818 + x875) - k36 * x893 - k37 * x896
-                + x870 - c5 * x912 - k29 * x861 - s5 * x910;
-            let x918 = k116 * x884 + k90 * x886 - k134 * (x801 - x874) + k48 * x805
-                + k46 * (x817 - x885) - c4 * x871 - s4 * x862 + x917;
-            let x919 = k49 * x803 - k51 * x804 - k135 * (x800 - x874) + k88 * x891
-                + k48 * (x811 - x886) - k89 * x888 - k47 * (x817 + x885) - x880
-                - c4 * x915 + s4 * x913;
-            let x920 = s2
-                * (k54 * x803 + k93 * x809 - k136 * x883 - k55 * x882 - c3 * x881
-                    + s3 * x918 + c3 * x916 - s3 * x872)
-                - c2 * (k92 * x803 + k54 * x809 - k137 * x884 - k56 * x882 + x919);
-            let x921 = c3 * x413;
-            let x922 = s3 * x413 - c3 * x412;
-            let x923 = x402 + x922;
-            let x924 = s3 * s4;
-            let x925 = (x924 * x424).value();
-            let x926 = c3 * x425;
-            let x927 = x926 + x925;
-            let x928 = x657 - qd3 * s3;
-            let x929 = c4 * s3;
-            let x930 = x929 * x424 + x924 * x423;
-            let x931 = x928 + x930;
-            let x932 = c3 * c5 - s5 * x929;
-            let x933 = (x932 * x438).value();
-            let x934 = (x924 * x439).value();
-            let x935 = x661 - qd3 * c3;
-            let x936 = x663 + qd4 * x929 - s4 * x935;
-            let x937 = c3 * s5 + c5 * x929;
-            let x938 = x937 * x438 + x932 * x437;
-            let x939 = x936 - x938;
-            let x940 = c6 * x924 + s6 * x937;
-            let x941 = (x940 * x448).value();
-            let x942 = (x932 * x449).value();
-            let x943 = x942 + x941;
-            let x944 = x668 + qd4 * x924 + c4 * x935;
-            let x945 = c5 * x928 - qd5 * x937 + s5 * x944;
-            let x946 = c6 * x937 - s6 * x924;
-            let x947 = x946 * x448 + x940 * x447;
-            let x948 = x945 + x947;
-            let x949 = c7 * x932 + s7 * x946;
-            let x950 = (x949 * x462).value();
-            let x951 = (x940 * x463).value();
-            let x952 = -s5 * x928 - qd5 * x932 + c5 * x944;
-            let x953 = c6 * x936 + qd6 * x946 - s6 * x952;
-            let x954 = c7 * x946 - s7 * x932;
-            let x955 = x954 * x462 + x949 * x461;
-            let x956 = x953 - x955;
-            let x957 = k104 * (x950 - x951) + k65 * x956;
-            let x958 = x953 + x955;
-            let x959 = (x954 * x461).value();
-            let x960 = k105 * (x951 - x959) + k69 * x958;
-            let x961 = c7 * x957 - s7 * x960;
-            let x962 = k106 * x943 - k107 * x948 + k108 * x961;
-            let x963 = x945 - x947;
-            let x964 = (x946 * x447).value();
-            let x965 = x942 + x964;
-            let x966 = s6 * x936 + qd6 * x940 + c6 * x952;
-            let x967 = c7 * x945 + qd7 * x954 - s7 * x966;
-            let x968 = x954 * x463 - x940 * x461;
-            let x969 = x967 + x968;
-            let x970 = s7 * x945 + qd7 * x949 + c7 * x966;
-            let x971 = x949 * x463 - x940 * x462;
-            let x972 = x970 + x971;
-            let x973 = k69 * x969 + k65 * x972;
-            let x974 = k109 * x965 + k110 * x963 + k108 * x973;
-            let x975 = k111 * (x934 + x933) - k25 * x939 - s6 * x974 - c6 * x962;
-            let x976 = x936 + x938;
-            let x977 = (x937 * x437).value();
-            let x978 = x946 * x449 + x932 * x447;
-            let x979 = x953 + x978;
-            let x980 = x940 * x449 + x932 * x448;
-            let x981 = x966 + x980;
-            let x982 = s7 * x957 + c7 * x960;
-            let x983 = k112 * (x934 + x977) + k24 * x976 - k113 * x979 - k107 * x981
-                - k108 * x982;
-            let x984 = s5 * x983 + c5 * x975;
-            let x985 = k114 * x927 - k85 * x931 + x984;
-            let x986 = x928 - x930;
-            let x987 = (x929 * x423).value();
-            let x988 = x926 + x987;
-            let x989 = x937 * x439 + x924 * x437;
-            let x990 = x945 - x989;
-            let x991 = x932 * x439 + x924 * x438;
-            let x992 = x952 - x991;
-            let x993 = k24 * x990 - k25 * x992 - c6 * x974 + s6 * x962;
-            let x994 = k115 * x988 + k84 * x986 + x993;
-            let x995 = k116 * x921 - k87 * x923 + k31 * (s4 * x994 + c4 * x985);
-            let x996 = x402 - x922;
-            let x997 = s3 * x412;
-            let x998 = x929 * x425 + c3 * x423;
-            let x999 = x936 + x998;
-            let x1000 = x924 * x425 + c3 * x424;
-            let x1001 = x944 + x1000;
-            let x1002 = s5 * x975 - c5 * x983;
-            let x1003 = k84 * x999 + k85 * x1001 - x1002;
-            let x1004 = k44 * x996 - k117 * x997 - k31 * x1003;
-            let x1005 = c3 * x414;
-            let x1006 = s3 * x414;
-            let x1007 = x928 - x1006;
-            let x1008 = k52 * x661 - k7 * x996;
-            let x1009 = k52 * qd2 + k7 * x1007;
-            let x1010 = k52 * x657 - k43 * x921;
-            let x1011 = c4 * x1009 + s4 * x1010;
-            let x1012 = k34 * x988 - x1011 + k7 * x986;
-            let x1013 = x1008 + k7 * x999 + k6 * x1001;
-            let x1014 = c4 * x1010 - s4 * x1009;
-            let x1015 = k43 * x927 - x1014 - k6 * x931;
-            let x1016 = s5 * x1015 + c5 * x1013;
-            let x1017 = c5 * x1015 - s5 * x1013;
-            let x1018 = c6 * x1012 + s6 * x1017;
-            let x1019 = k118 * x965 + k69 * x963 - k1 * x1018;
-            let x1020 = k14 * x970 + k5 * x971 - k119 * (x951 + x950) + k70 * x958
-                - k16 * x969 + k72 * x1019;
-            let x1021 = k73 * x968 + k120 * (x951 + x959) + k71 * x956 - k16 * x972
-                + x1019;
-            let x1022 = k75 * x966 - k121 * x980 - k122 * (x941 - x942) + k15 * x963
-                - k13 * x979 + k19 * x1016 + s7 * x1021 - k123 * x982 - c7 * x1020;
-            let x1023 = c6 * x1017 - s6 * x1012;
-            let x1024 = k104 * x943 - k68 * x948 - k124 * x1023;
-            let x1025 = k69 * x979 + k68 * x981 - k1 * x1016;
-            let x1026 = k5 * x953 - k14 * x955 - k9 * (x950 - x959) + k71 * (x967 - x968)
-                + k70 * (x970 - x971) + c7 * x1025 - s7 * x1024
-                + k72 * (s7 * x1025 + c7 * x1024);
-            let x1027 = k77 * x978 - k125 * (x942 - x964) + k17 * x948 + k13 * x981
-                - k12 * x1016 + x982 + x1026;
-            let x1028 = k33 * x952 + k126 * (x933 - x934) - k30 * x991 + k26 * x990
-                - k27 * x976 - k80 * x1012 - c6 * x1022 - s6 * x1027;
-            let x1029 = k18 * x945 - k75 * x947 - k127 * (x941 - x964)
-                + k17 * (x953 - x978) - k15 * (x966 - x980) + x973 + k19 * x1023
-                - k12 * x1018 + c7 * x1021 - k123 * x961 + s7 * x1020;
-            let x1030 = k81 * x989 - k128 * (x934 - x977) + k28 * x939 - k26 * x992
-                - k79 * x1012 - x1029;
-            let x1031 = k38 * x944 + k42 * x1000 - k129 * (x925 - x926) + k40 * x986
-                + k39 * x999 + k37 * x1008 - s5 * x1030 - k29 * x1002 + c5 * x1028;
-            let x1032 = k30 * x936 + k130 * (x933 - x977) - k33 * x938
-                - k28 * (x945 + x989) - k27 * (x952 + x991) + k79 * x1016 - k80 * x1017
-                + c6 * x1027 - s6 * x1022;
-            let x1033 = -k86 * x998 - k131 * (x926 - x987) + k41 * x931 - k39 * x1001
-                - k36 * x1008 + x1002 - x1032;
-            let x1034 = k117 * qd2 + k51 * x935 - k49 * x1005 + k132 * x921 + k46 * x1007
-                - k47 * x996 + s4 * x1033 + c4 * x1031;
-            let x1035 = k42 * x928 + k38 * x930 - k133 * (x925 - x987) + k37 * x1014
-                + k40 * (x944 - x1000) - k36 * x1011 - k41 * (x936 - x998) + x993
-                - c5 * x1030 - k29 * x984 - s5 * x1028;
-            let x1036 = k116 * qd2 - k90 * x1006 + k46 * (x935 - x1005) - k134 * x997
-                + k48 * x923 - c4 * x994 + s4 * x985 + x1035;
-            let x1037 = k49 * x402 + k117 * x657 - k116 * x661 + k48 * (x928 + x1006)
-                - k47 * (x935 + x1005) + k51 * x922 - k135 * (x921 + x997) - x1003
-                - c4 * x1033 + s4 * x1031;
-            let x1038 = s2
-                * (k136 * qd2 + k54 * x402 + k93 * x403 - c3 * x1004 + s3 * x1036
-                    + c3 * x1034 - s3 * x995)
-                - c2 * (k137 * qd2 + k92 * x402 + k54 * x403 + x1037);
-            let x1039 = c4 * x424;
-            let x1040 = s4 * x424 - c4 * x423;
-            let x1041 = x412 + x1040;
-            let x1042 = s4 * s5;
-            let x1043 = (x1042 * x438).value();
-            let x1044 = c4 * x439;
-            let x1045 = qd4 * s4 + x655;
-            let x1046 = c5 * s4;
-            let x1047 = x1046 * x438 - x1042 * x437;
-            let x1048 = x1045 - x1047;
-            let x1049 = c4 * c6 - s6 * x1046;
-            let x1050 = (x1049 * x448).value();
-            let x1051 = (x1042 * x449).value();
-            let x1052 = x1051 + x1050;
-            let x1053 = qd4 * c4 + x656;
-            let x1054 = x710 - qd5 * x1046 - s5 * x1053;
-            let x1055 = c4 * s6 + c6 * x1046;
-            let x1056 = x1055 * x448 - x1049 * x447;
-            let x1057 = x1054 + x1056;
-            let x1058 = c7 * x1042 - s7 * x1055;
-            let x1059 = (x1058 * x462).value();
-            let x1060 = (x1049 * x463).value();
-            let x1061 = x714 - qd5 * x1042 + c5 * x1053;
-            let x1062 = qd6 * x1055 + c6 * x1045 + s6 * x1061;
-            let x1063 = s7 * x1042 + c7 * x1055;
-            let x1064 = x1063 * x462 - x1058 * x461;
-            let x1065 = x1062 - x1064;
-            let x1066 = k104 * (x1059 - x1060) - k65 * x1065;
-            let x1067 = x1062 + x1064;
-            let x1068 = (x1063 * x461).value();
-            let x1069 = k69 * x1067 - k105 * (x1060 + x1068);
-            let x1070 = c7 * x1066 + s7 * x1069;
-            let x1071 = k106 * x1052 + k107 * x1057 + k108 * x1070;
-            let x1072 = x1054 - x1056;
-            let x1073 = (x1055 * x447).value();
-            let x1074 = x1051 - x1073;
-            let x1075 = qd6 * x1049 - s6 * x1045 + c6 * x1061;
-            let x1076 = qd7 * x1063 + c7 * x1054 + s7 * x1075;
-            let x1077 = x1063 * x463 + x1049 * x461;
-            let x1078 = x1076 + x1077;
-            let x1079 = qd7 * x1058 - s7 * x1054 + c7 * x1075;
-            let x1080 = x1058 * x463 - x1049 * x462;
-            let x1081 = x1079 + x1080;
-            let x1082 = k69 * x1078 - k65 * x1081;
-            let x1083 = k110 * x1072 - k109 * x1074 + k108 * x1082;
-            let x1084 = k111 * (x1044 + x1043) + k25 * x1048 + s6 * x1083 - c6 * x1071;
-            let x1085 = x1045 + x1047;
-            let x1086 = (x1046 * x437).value();
-            let x1087 = x1055 * x449 - x1042 * x447;
-            let x1088 = x1062 + x1087;
-            let x1089 = x1049 * x449 + x1042 * x448;
-            let x1090 = x1075 + x1089;
-            let x1091 = s7 * x1066 - c7 * x1069;
-            let x1092 = k24 * x1085 - k112 * (x1044 - x1086) + k107 * x1090
-                - k113 * x1088 + k108 * x1091;
-            let x1093 = c5 * x1084 - s5 * x1092;
-            let x1094 = k114 * x1039 + k85 * x1041 + x1093;
-            let x1095 = x412 - x1040;
-            let x1096 = s4 * x423;
-            let x1097 = x1046 * x439 - c4 * x437;
-            let x1098 = x1054 - x1097;
-            let x1099 = x1042 * x439 + c4 * x438;
-            let x1100 = x1061 - x1099;
-            let x1101 = k24 * x1098 + k25 * x1100 - c6 * x1083 - s6 * x1071;
-            let x1102 = k115 * x1096 + k84 * x1095 + x1101;
-            let x1103 = k116 * x414 - k31 * (c4 * x1094 - s4 * x1102);
-            let x1104 = s4 * x425;
-            let x1105 = x1045 + x1104;
-            let x1106 = c4 * x425;
-            let x1107 = x1053 + x1106;
-            let x1108 = c5 * x1092 + s5 * x1084;
-            let x1109 = k84 * x1105 - k85 * x1107 + x1108;
-            let x1110 = k117 * x414 - k31 * x1109;
-            let x1111 = k43 * x423 - k34 * x1096 - k7 * x1095;
-            let x1112 = k7 * x1105 - k6 * x1107;
-            let x1113 = k6 * x1041 - k43 * (x424 - x1039);
-            let x1114 = c5 * x1112 - s5 * x1113;
-            let x1115 = s5 * x1112 + c5 * x1113;
-            let x1116 = c6 * x1111 + s6 * x1115;
-            let x1117 = k69 * x1072 - k118 * x1074 + k1 * x1116;
-            let x1118 = k119 * (x1060 + x1059) - k14 * x1079 - k5 * x1080 + k70 * x1067
-                - k16 * x1078 + k72 * x1117;
-            let x1119 = k73 * x1077 - k120 * (x1060 - x1068) + k71 * x1065 + k16 * x1081
-                + x1117;
-            let x1120 = k121 * x1089 - k75 * x1075 + k122 * (x1050 - x1051) + k15 * x1072
-                + k19 * x1114 - k13 * x1088 + k123 * x1091 + s7 * x1119 - c7 * x1118;
-            let x1121 = c6 * x1115 - s6 * x1111;
-            let x1122 = k104 * x1052 + k68 * x1057 - k124 * x1121;
-            let x1123 = k69 * x1088 - k68 * x1090 - k1 * x1114;
-            let x1124 = k5 * x1062 + k9 * (x1059 + x1068) - k14 * x1064
-                + k71 * (x1076 - x1077) - k70 * (x1079 - x1080) + c7 * x1123 + s7 * x1122
-                - k72 * (c7 * x1122 - s7 * x1123);
-            let x1125 = k77 * x1087 + k125 * (x1051 + x1073) + k17 * x1057 - k13 * x1090
-                - k12 * x1114 - x1091 + x1124;
-            let x1126 = k33 * x1061 + k126 * (x1043 - x1044) - k30 * x1099 + k27 * x1085
-                - k26 * x1098 - k80 * x1111 + c6 * x1120 + s6 * x1125;
-            let x1127 = k18 * x1054 + k127 * (x1050 + x1073) - k75 * x1056
-                + k17 * (x1062 - x1087) + k15 * (x1075 - x1089) + k12 * x1116
-                - k19 * x1121 + x1082 + k123 * x1070 + c7 * x1119 + s7 * x1118;
-            let x1128 = k81 * x1097 + k128 * (x1044 + x1086) + k28 * x1048 + k26 * x1100
-                + k79 * x1111 - x1127;
-            let x1129 = -k38 * x1053 - k42 * x1106 + k129 * x1039 + k39 * x1105
-                + k40 * x1095 - s5 * x1128 + k29 * x1108 - c5 * x1126;
-            let x1130 = k30 * x1045 - k33 * x1047 - k130 * (x1043 + x1086)
-                + k27 * (x1061 + x1099) - k28 * (x1054 + x1097) + k79 * x1114
-                + k80 * x1115 + c6 * x1125 - s6 * x1120;
-            let x1131 = k131 * x1096 - k86 * x1104 + k39 * x1107 + k41 * x1041 - x1108
-                - x1130;
-            let x1132 = k135 * x412 - k132 * x414 - k138 * x413 + s4 * x1131
-                + c4 * x1129;
-            let x1133 = k42 * x412 - k114 * x423 - k115 * x424 - k41 * (x1045 - x1104)
-                - k40 * (x1053 - x1106) + k38 * x1040 + k133 * (x1039 + x1096) + x1101
-                - c5 * x1128 + k29 * x1093 + s5 * x1126;
-            let x1134 = k90 * x412 - k134 * x414 - k135 * x413 - c4 * x1102 - s4 * x1094
-                + x1133;
-            let x1135 = x1109 + c4 * x1131 - s4 * x1129;
-            let x1136 = s2 * (c3 * x1110 - s3 * x1134 + s3 * x1103 - c3 * x1132)
-                - c2 * x1135;
-            let x1137 = c5 * x438;
-            let x1138 = s5 * x438 + c5 * x437;
-            let x1139 = x423 - x1138;
-            let x1140 = s5 * s6;
-            let x1141 = (x1140 * x448).value();
-            let x1142 = c5 * x449;
-            let x1143 = x1142 + x1141;
-            let x1144 = x742 - qd5 * s5;
-            let x1145 = c6 * s5;
-            let x1146 = x1145 * x448 + x1140 * x447;
-            let x1147 = x1144 + x1146;
-            let x1148 = c5 * c7 + s7 * x1145;
-            let x1149 = (x1148 * x462).value();
-            let x1150 = (x1140 * x463).value();
-            let x1151 = x745 - qd5 * c5;
-            let x1152 = qd6 * x1145 + x747 - s6 * x1151;
-            let x1153 = c7 * x1145 - c5 * s7;
-            let x1154 = x1153 * x462 + x1148 * x461;
-            let x1155 = x1152 - x1154;
-            let x1156 = k102 * (x1149 - x1150) + k0 * x1155;
-            let x1157 = x1152 + x1154;
-            let x1158 = (x1153 * x461).value();
-            let x1159 = k103 * (x1150 - x1158) + k1 * x1157;
-            let x1160 = c7 * x1156 - s7 * x1159;
-            let x1161 = k139 * x1143 - k19 * x1147 + x1160;
-            let x1162 = x1144 - x1146;
-            let x1163 = (x1145 * x447).value();
-            let x1164 = x1142 + x1163;
-            let x1165 = qd6 * x1140 + x752 + c6 * x1151;
-            let x1166 = qd7 * x1153 + c7 * x1144 - s7 * x1165;
-            let x1167 = x1153 * x463 - x1140 * x461;
-            let x1168 = x1166 + x1167;
-            let x1169 = qd7 * x1148 + s7 * x1144 + c7 * x1165;
-            let x1170 = x1148 * x463 - x1140 * x462;
-            let x1171 = x1169 + x1170;
-            let x1172 = k1 * x1168 + k0 * x1171;
-            let x1173 = k140 * x1164 + k12 * x1162 + x1172;
-            let x1174 = k141 * x1137 - k80 * x1139 - s6 * x1173 - c6 * x1161;
-            let x1175 = x423 + x1138;
-            let x1176 = s5 * x437;
-            let x1177 = x1145 * x449 + c5 * x447;
-            let x1178 = x1152 + x1177;
-            let x1179 = x1140 * x449 + c5 * x448;
-            let x1180 = x1165 + x1179;
-            let x1181 = s7 * x1156 + c7 * x1159;
-            let x1182 = k142 * x1176 + k79 * x1175 - k12 * x1178 - k19 * x1180 - x1181;
-            let x1183 = s5 * x1182 + c5 * x1174;
-            let x1184 = k114 * x425 + k7 * x1183;
-            let x1185 = s5 * x439;
-            let x1186 = x1144 - x1185;
-            let x1187 = c5 * x439;
-            let x1188 = x1151 - x1187;
-            let x1189 = k24 * x1186 - k25 * x1188 + k7 * (s6 * x1161 - c6 * x1173);
-            let x1190 = k115 * x425 + x1189;
-            let x1191 = s4 * x1190 + c4 * x1184;
-            let x1192 = s5 * x1174 - c5 * x1182;
-            let x1193 = k143 * x423 + k144 * x424 - x1192;
-            let x1194 = k43 * x423 + k34 * x424;
-            let x1195 = k111 * x435 + k79 * (c5 * x1194);
-            let x1196 = k43 * x436 - s5 * x1194;
-            let x1197 = k145 * (c6 * x425) + k12 * (s6 * x1196);
-            let x1198 = k118 * x1164 + k69 * x1162 - k146 * x1197;
-            let x1199 = k14 * x1169 + k5 * x1170 - k119 * (x1150 + x1149) + k70 * x1157
-                - k16 * x1168 + k72 * x1198;
-            let x1200 = k73 * x1167 + k120 * (x1150 + x1158) + k71 * x1155 + x1198
-                - k16 * x1171;
-            let x1201 = k75 * x1165 + k147 * x1195 - k121 * x1179
-                - k122 * (x1141 - x1142) + k15 * x1162 - k13 * x1178 + s7 * x1200
-                - k76 * x1181 - c7 * x1199;
-            let x1202 = k19 * (c6 * x1196) - k148 * (s6 * x425);
-            let x1203 = k104 * x1143 - k68 * x1147 - k149 * x1202;
-            let x1204 = k69 * x1178 - k150 * x1195 + k68 * x1180;
-            let x1205 = k5 * x1152 - k14 * x1154 - k9 * (x1149 - x1158)
-                + k71 * (x1166 - x1167) + k70 * (x1169 - x1170) + c7 * x1204 - s7 * x1203
-                + k72 * (c7 * x1203 + s7 * x1204);
-            let x1206 = k77 * x1177 - k151 * x1195 - k125 * (x1142 - x1163) + k17 * x1147
-                + k13 * x1180 + k4 * x1181 + x1205;
-            let x1207 = k152 * x425 + k30 * x1187 - k33 * x1151 - k126 * x1137
-                - k26 * x1186 + k27 * x1175 + c6 * x1201 + s6 * x1206;
-            let x1208 = k18 * x1144 + x1202 - k75 * x1146 - x1197
-                - k127 * (x1141 - x1163) + k17 * (x1152 - x1177) - k15 * (x1165 - x1179)
-                + k4 * x1172 + c7 * x1200 - k76 * x1160 + s7 * x1199;
-            let x1209 = k153 * x425 - k81 * x1185 + k26 * x1188 - k128 * x1176
-                - k28 * x1139 + x1208;
-            let x1210 = k129 * x425 + k133 * x423 + k154 * x424 + s5 * x1209 - k6 * x1192
-                - c5 * x1207;
-            let x1211 = k30 * x423 - k28 * (x1144 + x1185) - k27 * (x1151 + x1187)
-                + x1195 + k130 * (x1137 - x1176) - k33 * x1138 - k80 * x1196 + c6 * x1206
-                - s6 * x1201;
-            let x1212 = k131 * x425 + k86 * x423 + k133 * x424 - k7 * x1192 + x1211;
-            let x1213 = c4 * x1210 - s4 * x1212;
-            let x1214 = k6 * x1183 - x1189 - c5 * x1209 - s5 * x1207;
-            let x1215 = s4 * x1184 - c4 * x1190 - x1214;
-            let x1216 = k7 * x1193 - c4 * x1212 - s4 * x1210;
-            let x1217 = s2
-                * (k31 * (s3 * x1191) - k8 * (c3 * x1193) - s3 * x1215 - c3 * x1213)
-                - c2 * x1216;
-            let x1218 = c6 * x448;
-            let x1219 = s6 * x448 - c6 * x447;
-            let x1220 = x437 + x1219;
-            let x1221 = s6 * s7;
-            let x1222 = (x1221 * x462).value();
-            let x1223 = c6 * x463;
-            let x1224 = x770 - qd6 * s6;
-            let x1225 = c7 * s6;
-            let x1226 = x1225 * x462 + x1221 * x461;
-            let x1227 = x1224 + x1226;
-            let x1228 = k102 * (x1223 + x1222) - k0 * x1227;
-            let x1229 = x1224 - x1226;
-            let x1230 = (x1225 * x461).value();
-            let x1231 = k103 * (x1223 + x1230) + k1 * x1229;
-            let x1232 = c7 * x1228 + s7 * x1231;
-            let x1233 = k139 * x1218 + k19 * x1220 - x1232;
-            let x1234 = x437 - x1219;
-            let x1235 = s6 * x447;
-            let x1236 = x774 - qd6 * c6;
-            let x1237 = qd7 * x1225 + x776 - s7 * x1236;
-            let x1238 = x1225 * x463 + c6 * x461;
-            let x1239 = x1237 + x1238;
-            let x1240 = qd7 * x1221 + x780 + c7 * x1236;
-            let x1241 = x1221 * x463 + c6 * x462;
-            let x1242 = x1240 + x1241;
-            let x1243 = k1 * x1239 + k0 * x1242;
-            let x1244 = k140 * x1235 + k12 * x1234 + x1243;
-            let x1245 = k141 * x439 + s6 * x1244 - c6 * x1233;
-            let x1246 = s6 * x449;
-            let x1247 = x1224 - x1246;
-            let x1248 = c6 * x449;
-            let x1249 = x1236 - x1248;
-            let x1250 = s7 * x1228 - c7 * x1231;
-            let x1251 = k142 * x439 + k19 * x1249 - k12 * x1247 + x1250;
-            let x1252 = s5 * x1251 + c5 * x1245;
-            let x1253 = k111 * x437 - k112 * x438 - k7 * (c6 * x1244 + s6 * x1233);
-            let x1254 = k8 * (c4 * x1252) - k31 * (s4 * x1253);
-            let x1255 = s5 * x1245 - c5 * x1251;
-            let x1256 = k118 * x1235 + k69 * x1234;
-            let x1257 = k119 * (x1222 - x1223) - k14 * x1240 - k5 * x1241 + k70 * x1229
-                + k16 * x1239 - k72 * x1256;
-            let x1258 = k120 * (x1223 - x1230) - k73 * x1238 - x1256 + k71 * x1227
-                + k16 * x1242;
-            let x1259 = k75 * x1236 + k18 * x1248 + k122 * x1218 + k13 * x1247
-                + k15 * x1234 - k76 * x1250 - s7 * x1258 + c7 * x1257;
-            let x1260 = k104 * x1218 + k68 * x1220;
-            let x1261 = k69 * x1247 - k68 * x1249;
-            let x1262 = k5 * x1224 + c7 * x1261 + k14 * x1226 + k9 * (x1222 - x1230)
-                - k71 * (x1237 - x1238) - k70 * (x1240 - x1241) - s7 * x1260
-                + k72 * (s7 * x1261 + c7 * x1260);
-            let x1263 = k77 * x1246 + k125 * x1235 + k13 * x1249 + k17 * x1220
-                + k4 * x1250 - x1262;
-            let x1264 = k126 * x439 + k130 * x437 + k155 * x438 - s6 * x1263
-                - c6 * x1259;
-            let x1265 = k18 * x437 - k17 * (x1224 + x1246) - k15 * (x1236 + x1248)
-                + k127 * (x1218 + x1235) - k75 * x1219 + k4 * x1243 - k76 * x1232
-                - c7 * x1258 - s7 * x1257;
-            let x1266 = k81 * x437 - k128 * x439 + k130 * x438 + x1265;
-            let x1267 = k6 * x1255 + s5 * x1266 + c5 * x1264;
-            let x1268 = s6 * x1259 - c6 * x1263;
-            let x1269 = k7 * x1255 - x1268;
-            let x1270 = c4 * x1267 - s4 * x1269;
-            let x1271 = x1253 + k6 * x1252 + c5 * x1266 - s5 * x1264;
-            let x1272 = c4 * x1253 + k7 * (s4 * x1252) - x1271;
-            let x1273 = k7 * x1255 - c4 * x1269 - s4 * x1267;
-            let x1274 = c2 * x1273
-                + s2 * (k8 * (c3 * x1255) + s3 * x1254 + c3 * x1270 - s3 * x1272);
-            let x1275 = c7 * x462;
-            let x1276 = s7 * x462 - c7 * x461;
-            let x1277 = x447 + x1276;
-            let x1278 = k102 * x1275 + k0 * x1277;
-            let x1279 = x447 - x1276;
-            let x1280 = s7 * x461;
-            let x1281 = k103 * x1280 + k1 * x1279;
-            let x1282 = c7 * x1278 - s7 * x1281;
-            let x1283 = k139 * x449 + x1282;
-            let x1284 = qd7 * s7 + x790;
-            let x1285 = s7 * x463;
-            let x1286 = x1284 + x1285;
-            let x1287 = qd7 * c7 + x793;
-            let x1288 = c7 * x463;
-            let x1289 = x1287 + x1288;
-            let x1290 = k1 * x1286 - k0 * x1289;
-            let x1291 = k140 * x449 - x1290;
-            let x1292 = s6 * x1291 + c6 * x1283;
-            let x1293 = s7 * x1278 + c7 * x1281;
-            let x1294 = k139 * x447 + k140 * x448 + x1293;
-            let x1295 = s5 * x1294 + c5 * x1292;
-            let x1296 = s6 * x1283 - c6 * x1291;
-            let x1297 = c4 * x1295 - s4 * x1296;
-            let x1298 = s5 * x1292 - c5 * x1294;
-            let x1299 = k156 * x449 + k14 * x1287 + k5 * x1288 + k16 * x1286
-                - k119 * x1275 + k70 * x1279;
-            let x1300 = k118 * x449 - k73 * x1285 - k120 * x1280 - k16 * x1289
-                + k71 * x1277;
-            let x1301 = k127 * x447 - k122 * x449 + k157 * x448 - s7 * x1300 + c7 * x1299
-                + k76 * x1293;
-            let x1302 = k104 * x447 + k118 * x448;
-            let x1303 = k5 * x447 + k105 * x460 - k104 * x459 + c7 * x1302
-                + k70 * (x1287 - x1288) + k72 * (s7 * x1302) - k71 * (x1284 - x1285)
-                + k14 * x1276 - k9 * (x1275 + x1280);
-            let x1304 = k77 * x447 - k125 * x449 + k127 * x448 + x1303 + k4 * x1293;
-            let x1305 = c6 * x1301 - s6 * x1304;
-            let x1306 = k4 * x1290 - c7 * x1300 - s7 * x1299 + k76 * x1282;
-            let x1307 = c5 * x1305 - s5 * x1306 + k6 * x1298;
-            let x1308 = s6 * x1301 + c6 * x1304;
-            let x1309 = x1308 + k7 * x1298;
-            let x1310 = c4 * x1307 - s4 * x1309;
-            let x1311 = k7 * x1296 - c5 * x1306 - s5 * x1305 + k6 * x1295;
-            let x1312 = k7 * (c4 * x1296 + s4 * x1295) - x1311;
-            let x1313 = k7 * x1298 - s4 * x1307 - c4 * x1309;
-            let x1314 = c2 * x1313
-                + s2 * (k8 * (c3 * x1298 + s3 * x1297) + c3 * x1310 - s3 * x1312);
-            let x1315 = k103 * x1285 + k102 * x1288;
-            let x1316 = k102 * x461 + k103 * x462;
-            let x1317 = c6 * x1315 + s6 * x1316;
-            let x1318 = k102 * x1285 - k103 * x1288;
-            let x1319 = s5 * x1318 + c5 * x1317;
-            let x1320 = s6 * x1315 - c6 * x1316;
-            let x1321 = c4 * x1319 - s4 * x1320;
-            let x1322 = s5 * x1317 - c5 * x1318;
-            let x1323 = k9 * x461 - k119 * x463 - k158 * x462;
-            let x1324 = k73 * x461 - k120 * x463 - k9 * x462;
-            let x1325 = k76 * x1318 - c7 * x1323 - s7 * x1324;
-            let x1326 = c6 * x1325 - k4 * (s6 * x1318);
-            let x1327 = k76 * x1315 - k4 * x1316 + s7 * x1323 - c7 * x1324;
-            let x1328 = k6 * x1322 - s5 * x1327 + c5 * x1326;
-            let x1329 = k4 * (c6 * x1318) + s6 * x1325;
-            let x1330 = k7 * x1322 + x1329;
-            let x1331 = c4 * x1328 - s4 * x1330;
-            let x1332 = k7 * x1320 + k6 * x1319 - c5 * x1327 - s5 * x1326;
-            let x1333 = k7 * (c4 * x1320 + s4 * x1319) - x1332;
-            let x1334 = k7 * x1322 - c4 * x1330 - s4 * x1328;
-            let x1335 = c2 * x1334
-                + s2 * (k8 * (c3 * x1322 + s3 * x1321) - s3 * x1333 + c3 * x1331);
-            let x1336 = k53 * x882 - k54 * (x883 - x884) - s3 * x881 - c3 * x918
-                + c3 * x872 + s3 * x916;
-            let x1337 = -s3 * x1004 - c3 * x1036 + c3 * x995 + s3 * x1034;
-            let x1338 = -s3 * x1110 - c3 * x1134 + c3 * x1103 + s3 * x1132;
-            let x1339 = k8 * (s3 * x1193) + k31 * (c3 * x1191) - c3 * x1215 + s3 * x1213;
-            let x1340 = c3 * x1254 - k8 * (s3 * x1255) - s3 * x1270 - c3 * x1272;
-            let x1341 = k8 * (c3 * x1297 - s3 * x1298) - s3 * x1310 - c3 * x1312;
-            let x1342 = k8 * (c3 * x1321 - s3 * x1322) - c3 * x1333 - s3 * x1331;
-            let x1343 = x404 - x662;
-            let x1344 = s3 * x405;
-            let x1345 = qd3 * x661 - x1344;
-            let x1346 = x670 - x1345;
-            let x1347 = c3 * x405;
-            let x1348 = qd3 * x657 + x1347;
-            let x1349 = qd4 * x669 - c4 * x404 - s4 * x1348;
-            let x1350 = x675 - x1349;
-            let x1351 = s4 * x404 + qd4 * x664 - c4 * x1348;
-            let x1352 = c5 * x1345 + qd5 * x674 + s5 * x1351;
-            let x1353 = x681 - x1352;
-            let x1354 = s5 * x1345 + qd5 * x671 - c5 * x1351;
-            let x1355 = c6 * x1349 + qd6 * x680 - s6 * x1354;
-            let x1356 = x686 - x1355;
-            let x1357 = k104 * (x683 - x684) + k65 * x1356;
-            let x1358 = x1355 + x686;
-            let x1359 = k105 * (x684 + x687) - k69 * x1358;
-            let x1360 = c7 * x1357 - s7 * x1359;
-            let x1361 = k106 * x679 + k107 * x1353 + k108 * x1360;
-            let x1362 = x1352 + x681;
-            let x1363 = qd6 * x676 - s6 * x1349 - c6 * x1354;
-            let x1364 = qd7 * x685 - c7 * x1352 + s7 * x1363;
-            let x1365 = x690 + x1364;
-            let x1366 = s7 * x1352 + qd7 * x682 + c7 * x1363;
-            let x1367 = x691 + x1366;
-            let x1368 = k69 * x1365 - k65 * x1367;
-            let x1369 = k109 * x689 + k110 * x1362 - k108 * x1368;
-            let x1370 = k111 * (x673 + x672) - k25 * x1350 - s6 * x1369 - c6 * x1361;
-            let x1371 = x1349 + x675;
-            let x1372 = x693 + x1355;
-            let x1373 = x694 + x1363;
-            let x1374 = s7 * x1357 + c7 * x1359;
-            let x1375 = k112 * (x673 - x692) - k24 * x1371 + k113 * x1372 - k107 * x1373
-                - k108 * x1374;
-            let x1376 = s5 * x1375 + c5 * x1370;
-            let x1377 = k114 * x667 + k85 * x1346 + x1376;
-            let x1378 = x1345 + x670;
-            let x1379 = x697 + x1352;
-            let x1380 = x698 + x1354;
-            let x1381 = k24 * x1379 + k25 * x1380 - c6 * x1369 + s6 * x1361;
-            let x1382 = k115 * x696 + k84 * x1378 + x1381;
-            let x1383 = k116 * x660 - k87 * x1343 + k31 * (s4 * x1382 + c4 * x1377);
-            let x1384 = x404 + x662;
-            let x1385 = x700 + x1349;
-            let x1386 = x701 + x1351;
-            let x1387 = s5 * x1370 - c5 * x1375;
-            let x1388 = k84 * x1385 - k85 * x1386 + x1387;
-            let x1389 = k117 * (x659 - x699) - k44 * x1384 - k31 * x1388;
-            let x1390 = x1345 + x704;
-            let x1391 = s3 * x705 - k52 * x1347;
-            let x1392 = k7 * x1384 - x1391;
-            let x1393 = x702 + k7 * x1390;
-            let x1394 = k52 * x1344 + c3 * x705;
-            let x1395 = k43 * x660 + x1394;
-            let x1396 = c4 * x1393 - s4 * x1395;
-            let x1397 = k34 * x696 + k7 * x1378 - x1396;
-            let x1398 = x1392 + k7 * x1385 - k6 * x1386;
-            let x1399 = c4 * x1395 + s4 * x1393;
-            let x1400 = k43 * x667 + k6 * x1346 + x1399;
-            let x1401 = c5 * x1398 - s5 * x1400;
-            let x1402 = c5 * x1400 + s5 * x1398;
-            let x1403 = c6 * x1397 + s6 * x1402;
-            let x1404 = k118 * x689 + k69 * x1362 - k1 * x1403;
-            let x1405 = k5 * x691 + k14 * x1366 - k119 * (x684 + x683) + k16 * x1365
-                - k70 * x1358 + k72 * x1404;
-            let x1406 = k73 * x690 - k120 * (x684 - x687) + k16 * x1367 - k71 * x1356
-                - x1404;
-            let x1407 = k121 * x694 + k122 * (x677 - x678) - k75 * x1363 - k15 * x1362
-                - k13 * x1372 + k19 * x1401 + k123 * x1374 + s7 * x1406 + c7 * x1405;
-            let x1408 = c6 * x1402 - s6 * x1397;
-            let x1409 = k104 * x679 + k68 * x1353 - k124 * x1408;
-            let x1410 = k69 * x1372 - k68 * x1373 - k1 * x1401;
-            let x1411 = k14 * x686 - k5 * x1355 - k9 * (x683 + x687)
-                + k71 * (x690 - x1364) - k70 * (x691 - x1366) - c7 * x1410 - s7 * x1409
-                + k72 * (c7 * x1409 - s7 * x1410);
-            let x1412 = k77 * x693 + k125 * (x678 + x688) + k17 * x1353 - k13 * x1373
-                - k12 * x1401 - x1374 - x1411;
-            let x1413 = k30 * x698 + k33 * x1354 - k126 * (x672 - x673) - k27 * x1371
-                - k26 * x1379 + k80 * x1397 - c6 * x1407 - s6 * x1412;
-            let x1414 = k18 * x1352 + k75 * x681 - k127 * (x677 + x688)
-                + k17 * (x693 - x1355) + k15 * (x694 - x1363) + k19 * x1408 - x1368
-                - k12 * x1403 - k123 * x1360 - c7 * x1406 + s7 * x1405;
-            let x1415 = k81 * x697 + k128 * (x673 + x692) - k28 * x1350 - k26 * x1380
-                + k79 * x1397 + x1414;
-            let x1416 = k42 * x701 + k38 * x1351 - k129 * (x665 - x666) + k40 * x1378
-                - k39 * x1385 - k37 * x1392 + s5 * x1415 - k29 * x1387 - c5 * x1413;
-            let x1417 = k33 * x675 - k30 * x1349 + k130 * (x672 + x692)
-                + k28 * (x697 - x1352) - k27 * (x698 - x1354) - k79 * x1401 - k80 * x1402
-                + s6 * x1407 - c6 * x1412;
-            let x1418 = k86 * x700 - k131 * (x666 + x695) + k36 * x1392 - k41 * x1346
-                - k39 * x1386 + x1387 - x1417;
-            let x1419 = k88 * x702 - k51 * x1348 + k132 * (x659 + x658) - k49 * x703
-                + k46 * x1390 - k47 * x1384 + s4 * x1418 + c4 * x1416;
-            let x1420 = k38 * x670 - k42 * x1345 + k133 * (x665 + x695)
-                + k41 * (x700 - x1349) + k40 * (x701 - x1351) + k36 * x1396 + k37 * x1399
-                - x1381 - c5 * x1415 + k29 * x1376 - s5 * x1413;
-            let x1421 = k89 * x702 + k90 * x704 + k134 * (x659 + x699) + k48 * x1343
-                - k46 * (x1348 + x703) - c4 * x1382 + s4 * x1377 - x1420;
-            let x1422 = k49 * x404 - k51 * x662 - k135 * (x658 - x699)
-                - k48 * (x704 - x1345) - k47 * (x703 - x1348) - k89 * x1391 - k88 * x1394
-                + x1388 - c4 * x1418 + s4 * x1416;
-            let x1423 = x476 - x709;
-            let x1424 = qd4 * x656 + s4 * x477;
-            let x1425 = x716 - x1424;
-            let x1426 = qd4 * x655 - c4 * x477;
-            let x1427 = c5 * x476 + qd5 * x715 - s5 * x1426;
-            let x1428 = x722 - x1427;
-            let x1429 = qd5 * x711 - s5 * x476 - c5 * x1426;
-            let x1430 = c6 * x1424 + qd6 * x721 + s6 * x1429;
-            let x1431 = x727 - x1430;
-            let x1432 = k104 * (x724 - x725) - k65 * x1431;
-            let x1433 = x1430 + x727;
-            let x1434 = k105 * (x725 - x728) + k69 * x1433;
-            let x1435 = c7 * x1432 - s7 * x1434;
-            let x1436 = k106 * x720 - k107 * x1428 + k108 * x1435;
-            let x1437 = x1427 + x722;
-            let x1438 = s6 * x1424 + qd6 * x717 - c6 * x1429;
-            let x1439 = qd7 * x726 - c7 * x1427 - s7 * x1438;
-            let x1440 = x731 + x1439;
-            let x1441 = qd7 * x723 - s7 * x1427 + c7 * x1438;
-            let x1442 = x732 + x1441;
-            let x1443 = k69 * x1440 + k65 * x1442;
-            let x1444 = k109 * x730 - k110 * x1437 + k108 * x1443;
-            let x1445 = k111 * (x713 + x712) + k25 * x1425 - s6 * x1444 - c6 * x1436;
-            let x1446 = x1424 + x716;
-            let x1447 = x734 + x1430;
-            let x1448 = x735 + x1438;
-            let x1449 = s7 * x1432 + c7 * x1434;
-            let x1450 = k112 * (x713 + x733) + k24 * x1446 - k113 * x1447 - k107 * x1448
-                - k108 * x1449;
-            let x1451 = s5 * x1450 + c5 * x1445;
-            let x1452 = k114 * x708 + k85 * x1423 + x1451;
-            let x1453 = x476 + x709;
-            let x1454 = x738 + x1427;
-            let x1455 = x739 + x1429;
-            let x1456 = k24 * x1454 - k25 * x1455 + c6 * x1444 - s6 * x1436;
-            let x1457 = k115 * x737 - k84 * x1453 - x1456;
-            let x1458 = k116 * x418 + k45 * x422 + k31 * (s4 * x1457 + c4 * x1452);
-            let x1459 = x740 + x1424;
-            let x1460 = x741 + x1426;
-            let x1461 = s5 * x1445 - c5 * x1450;
-            let x1462 = k84 * x1459 + k85 * x1460 - x1461;
-            let x1463 = k117 * x418 - k44 * x422 + k31 * x1462;
-            let x1464 = k7 * x422 + x474;
-            let x1465 = k43 * x418 - x475;
-            let x1466 = k7 * (c4 * x483) + s4 * x1465;
-            let x1467 = k34 * x737 + x1466 - k7 * x1453;
-            let x1468 = k7 * x1459 - x1464 + k6 * x1460;
-            let x1469 = c4 * x1465 - k7 * (s4 * x483);
-            let x1470 = k43 * x708 + k6 * x1423 + x1469;
-            let x1471 = c5 * x1468 + s5 * x1470;
-            let x1472 = c5 * x1470 - s5 * x1468;
-            let x1473 = c6 * x1467 + s6 * x1472;
-            let x1474 = k118 * x730 - k69 * x1437 - k1 * x1473;
-            let x1475 = k5 * x732 + k14 * x1441 - k119 * (x725 + x724) + k70 * x1433
-                - k16 * x1440 + k72 * x1474;
-            let x1476 = k73 * x731 + k120 * (x725 + x728) - k71 * x1431 - k16 * x1442
-                + x1474;
-            let x1477 = k121 * x735 + k122 * (x718 - x719) - k75 * x1438 + k15 * x1437
-                + k13 * x1447 - k19 * x1471 + k123 * x1449 - s7 * x1476 + c7 * x1475;
-            let x1478 = c6 * x1472 - s6 * x1467;
-            let x1479 = k104 * x720 - k68 * x1428 - k124 * x1478;
-            let x1480 = k69 * x1447 + k68 * x1448 - k1 * x1471;
-            let x1481 = k14 * x727 - k5 * x1430 + k9 * (x724 - x728)
-                + k71 * (x731 - x1439) + k70 * (x732 - x1441) - c7 * x1480 + s7 * x1479
-                - k72 * (s7 * x1480 + c7 * x1479);
-            let x1482 = k77 * x734 - k125 * (x719 - x729) + k17 * x1428 + k13 * x1448
-                - k12 * x1471 + x1449 - x1481;
-            let x1483 = k30 * x739 + k33 * x1429 - k126 * (x712 - x713) + k27 * x1446
-                + k26 * x1454 + k80 * x1467 + s6 * x1482 - c6 * x1477;
-            let x1484 = k18 * x1427 + k75 * x722 + k127 * (x718 - x729)
-                + k17 * (x734 - x1430) - k15 * (x735 - x1438) + k12 * x1473 - x1443
-                - k19 * x1478 + k123 * x1435 - c7 * x1476 - s7 * x1475;
-            let x1485 = k81 * x738 - k128 * (x713 - x733) + k26 * x1455 - k28 * x1425
-                - k79 * x1467 + x1484;
-            let x1486 = k42 * x741 + k38 * x1426 - k129 * (x706 - x707) - k37 * x1464
-                + k39 * x1459 - k40 * x1453 - s5 * x1485 - k29 * x1461 - c5 * x1483;
-            let x1487 = k33 * x716 - k30 * x1424 - k130 * (x712 - x733)
-                + k28 * (x738 - x1427) + k27 * (x739 - x1429) + k80 * x1472 - k79 * x1471
-                - s6 * x1477 - c6 * x1482;
-            let x1488 = k86 * x740 + k131 * (x707 - x736) - k36 * x1464 + k41 * x1423
-                + k39 * x1460 - x1461 - x1487;
-            let x1489 = k132 * x418 - k49 * x419 - k47 * x422 - k51 * x477 - k46 * x483
-                - s4 * x1488 + c4 * x1486;
-            let x1490 = k42 * x476 + k133 * (x706 - x736) - k38 * x709
-                + k40 * (x741 - x1426) - k41 * (x740 - x1424) + k37 * x1469 - k36 * x1466
-                + x1456 + c5 * x1485 + k29 * x1451 - s5 * x1483;
-            let x1491 = k134 * x418 + k90 * x420 + k48 * x422 + k46 * x482 + c4 * x1457
-                - s4 * x1452 + x1490;
-            let x1492 = k159 * x418 + k51 * x422 + k47 * x479 - k89 * x474 - k88 * x475
-                - k48 * x481 + x1462 - c4 * x1488 - s4 * x1486;
-            let x1493 = x489 - x746;
-            let x1494 = qd5 * x745 + s5 * x490;
-            let x1495 = x754 - x1494;
-            let x1496 = qd5 * x742 - c5 * x490;
-            let x1497 = qd6 * x753 + c6 * x489 - s6 * x1496;
-            let x1498 = x759 - x1497;
-            let x1499 = k102 * (x756 - x757) + k0 * x1498;
-            let x1500 = x1497 + x759;
-            let x1501 = k103 * (x757 + x760) - k1 * x1500;
-            let x1502 = c7 * x1499 - s7 * x1501;
-            let x1503 = k139 * x751 + k19 * x1495 + x1502;
-            let x1504 = x1494 + x754;
-            let x1505 = qd6 * x748 - s6 * x489 - c6 * x1496;
-            let x1506 = qd7 * x758 - c7 * x1494 + s7 * x1505;
-            let x1507 = x763 + x1506;
-            let x1508 = qd7 * x755 + s7 * x1494 + c7 * x1505;
-            let x1509 = x764 + x1508;
-            let x1510 = k1 * x1507 - k0 * x1509;
-            let x1511 = k140 * x762 + k12 * x1504 - x1510;
-            let x1512 = k141 * (x744 + x743) + k80 * x1493 - s6 * x1511 - c6 * x1503;
-            let x1513 = x489 + x746;
-            let x1514 = x766 + x1497;
-            let x1515 = x767 + x1505;
-            let x1516 = s7 * x1499 + c7 * x1501;
-            let x1517 = k142 * (x744 - x765) - k79 * x1513 + k12 * x1514 - k19 * x1515
-                - x1516;
-            let x1518 = s5 * x1517 + c5 * x1512;
-            let x1519 = k114 * x429 - k85 * x434 + k7 * x1518;
-            let x1520 = x768 + x1494;
-            let x1521 = x769 + x1496;
-            let x1522 = k24 * x1520 + k25 * x1521 + k7 * (s6 * x1503 - c6 * x1511);
-            let x1523 = k115 * x429 + k84 * x434 - x1522;
-            let x1524 = k8 * x584 - k31 * (c4 * x1519 - s4 * x1523);
-            let x1525 = s5 * x1512 - c5 * x1517;
-            let x1526 = k37 * x495 - k36 * x496 - x1525;
-            let x1527 = k34 * x429 + k7 * x434 + x487;
-            let x1528 = k6 * x495 - k7 * x496;
-            let x1529 = k43 * x429 - k6 * x434 + x488;
-            let x1530 = c5 * x1528 + s5 * x1529;
-            let x1531 = c5 * x1529 - s5 * x1528;
-            let x1532 = c6 * x1527 - s6 * x1531;
-            let x1533 = k118 * x762 + k69 * x1504 + k1 * x1532;
-            let x1534 = k5 * x764 - k119 * (x757 + x756) + k14 * x1508 - k70 * x1500
-                + k16 * x1507 + k72 * x1533;
-            let x1535 = k73 * x763 - k120 * (x757 - x760) - k71 * x1498 + k16 * x1509
-                - x1533;
-            let x1536 = k121 * x767 + k122 * (x749 - x750) - k15 * x1504 - k75 * x1505
-                - k13 * x1514 - k19 * x1530 + k76 * x1516 + s7 * x1535 + c7 * x1534;
-            let x1537 = s6 * x1527 + c6 * x1531;
-            let x1538 = k104 * x751 + k68 * x1495 - k124 * x1537;
-            let x1539 = k69 * x1514 + k1 * x1530 - k68 * x1515;
-            let x1540 = k14 * x759 - k5 * x1497 - k9 * (x756 + x760)
-                + k71 * (x763 - x1506) - k70 * (x764 - x1508) - c7 * x1539 - s7 * x1538
-                + k72 * (c7 * x1538 - s7 * x1539);
-            let x1541 = k77 * x766 + k125 * (x750 + x761) + k17 * x1495 + k12 * x1530
-                - k13 * x1515 - k4 * x1516 - x1540;
-            let x1542 = k30 * x769 - k126 * (x743 - x744) + k33 * x1496 - k27 * x1513
-                - k26 * x1520 - k80 * x1527 - c6 * x1536 - s6 * x1541;
-            let x1543 = k18 * x1494 + k75 * x754 - k127 * (x749 + x761)
-                + k17 * (x766 - x1497) + k15 * (x767 - x1505) + k12 * x1532 + k19 * x1537
-                - k4 * x1510 - k76 * x1502 - c7 * x1535 + s7 * x1534;
-            let x1544 = k81 * x768 + k128 * (x744 + x765) + k28 * x1493 - k26 * x1521
-                - k79 * x1527 + x1543;
-            let x1545 = k129 * x429 - k42 * x430 + k40 * x434 - k38 * x490 + k39 * x496
-                + k6 * x1525 - s5 * x1544 + c5 * x1542;
-            let x1546 = k30 * x489 - k33 * x746 - k130 * (x743 + x765)
-                + k27 * (x769 - x1496) - k28 * (x768 - x1494) + k80 * x1531 - k79 * x1530
-                + c6 * x1541 - s6 * x1536;
-            let x1547 = k131 * x429 - k86 * x431 - k41 * x434 + k39 * x495 - k7 * x1525
-                - x1546;
-            let x1548 = x588 + s4 * x1547 + x587 + c4 * x1545;
-            let x1549 = k160 * x429 - k38 * x434 + k40 * x492 + k41 * x494 + k36 * x487
-                + k37 * x488 - x1522 + k6 * x1518 - c5 * x1544 - s5 * x1542;
-            let x1550 = c4 * x1523 + s4 * x1519 + k7 * x589 - x1549;
-            let x1551 = c4 * x1547 - k7 * x1526 - x586 + x585 - s4 * x1545;
-            let x1552 = x502 - x775;
-            let x1553 = qd6 * x774 - s6 * x503;
-            let x1554 = x782 - x1553;
-            let x1555 = k102 * (x779 + x778) + k0 * x1554;
-            let x1556 = x1553 + x782;
-            let x1557 = k103 * (x779 - x783) + k1 * x1556;
-            let x1558 = c7 * x1555 + s7 * x1557;
-            let x1559 = k139 * x773 + k19 * x1552 - x1558;
-            let x1560 = x502 + x775;
-            let x1561 = qd6 * x770 + c6 * x503;
-            let x1562 = qd7 * x781 - c7 * x502 - s7 * x1561;
-            let x1563 = x786 + x1562;
-            let x1564 = qd7 * x777 + s7 * x502 - c7 * x1561;
-            let x1565 = x787 + x1564;
-            let x1566 = k1 * x1563 - k0 * x1565;
-            let x1567 = k140 * x785 + k12 * x1560 - x1566;
-            let x1568 = k141 * x443 + k80 * x446 - s6 * x1567 + c6 * x1559;
-            let x1569 = x788 + x1553;
-            let x1570 = x789 + x1561;
-            let x1571 = s7 * x1555 - c7 * x1557;
-            let x1572 = k142 * x443 - k79 * x446 - k12 * x1569 - k19 * x1570 + x1571;
-            let x1573 = -x571 - s5 * x1572 + x570 + c5 * x1568;
-            let x1574 = k25 * x508 + k24 * x509 - k7 * (c6 * x1567 + s6 * x1559);
-            let x1575 = k31 * (s4 * x1574) + k8 * (c4 * x1573);
-            let x1576 = x569 - c5 * x1572 + x568 - s5 * x1568;
-            let x1577 = s6 * x501;
-            let x1578 = k118 * x785 + k69 * x1560 + k1 * x1577;
-            let x1579 = k5 * x787 - k119 * (x778 - x779) + k14 * x1564 - k70 * x1556
-                + k16 * x1563 + k72 * x1578;
-            let x1580 = k73 * x786 + k120 * (x779 + x783) - k71 * x1554 + k16 * x1565
-                - x1578;
-            let x1581 = -k121 * x789 - k122 * (x772 + x771) + k75 * x1561 - k15 * x1560
-                - k13 * x1569 + k19 * x500 + k76 * x1571 + s7 * x1580 + c7 * x1579;
-            let x1582 = c6 * x501;
-            let x1583 = k104 * x773 + k68 * x1552 - k1 * x1582;
-            let x1584 = -k69 * x1569 - k68 * x1570 + k1 * x500;
-            let x1585 = k14 * x782 - k5 * x1553 - k9 * (x778 + x783)
-                + k71 * (x786 - x1562) - k70 * (x787 - x1564) + c7 * x1584 + s7 * x1583
-                - k72 * (c7 * x1583 - s7 * x1584);
-            let x1586 = -k77 * x788 - k125 * (x772 + x784) + k17 * x1552 - k13 * x1570
-                + k12 * x500 + k4 * x1571 + x1585;
-            let x1587 = k126 * x443 - k30 * x444 - k27 * x446 - k33 * x503 + k26 * x509
-                + c6 * x1581 - s6 * x1586;
-            let x1588 = k18 * x502 + k75 * x775 + k127 * (x771 - x784)
-                + k17 * (x788 - x1553) - k15 * (x789 - x1561) + k12 * x1577 - k19 * x1582
-                - k4 * x1566 - k76 * x1558 - c7 * x1580 + s7 * x1579;
-            let x1589 = k128 * x443 + k81 * x445 + k28 * x446 - k26 * x508 + x1588;
-            let x1590 = -s5 * x1589 - x577 - k6 * x1576 + x576 - c5 * x1587;
-            let x1591 = k161 * x443 - k33 * x446 + k28 * x507 - k27 * x505 + k80 * x501
-                - k79 * x500 + s6 * x1581 + c6 * x1586;
-            let x1592 = k7 * x1576 + x1591;
-            let x1593 = s4 * x1592 + c4 * x1590;
-            let x1594 = -x1574 - c5 * x1589 + x575 + k6 * x1573 + x574 + s5 * x1587;
-            let x1595 = k7 * (s4 * x1573) - c4 * x1574 - x1594;
-            let x1596 = k7 * x1576 - c4 * x1592 + s4 * x1590;
-            let x1597 = x512 - x794;
-            let x1598 = k102 * (x792 + x791) + k0 * x1597;
-            let x1599 = x512 + x794;
-            let x1600 = k103 * (x792 + x795) - k1 * x1599;
-            let x1601 = c7 * x1598 + s7 * x1600;
-            let x1602 = k139 * x453 - k19 * x458 - x1601;
-            let x1603 = qd7 * x793 + s7 * x513;
-            let x1604 = x796 + x1603;
-            let x1605 = qd7 * x790 - c7 * x513;
-            let x1606 = x797 + x1605;
-            let x1607 = k1 * x1604 + k0 * x1606;
-            let x1608 = k140 * x453 + k12 * x458 + x1607;
-            let x1609 = x556 + s6 * x1608 - x557 - c6 * x1602;
-            let x1610 = s7 * x1598 - c7 * x1600;
-            let x1611 = k19 * x518 - k12 * x519 - x1610;
-            let x1612 = c5 * x1609 - s5 * x1611;
-            let x1613 = x554 + x555 + c6 * x1608 + s6 * x1602;
-            let x1614 = s4 * x1613 + c4 * x1612;
-            let x1615 = c5 * x1611 + s5 * x1609;
-            let x1616 = k118 * x453 + k69 * x458 + k1 * x510;
-            let x1617 = k5 * x797 - k119 * (x791 - x792) + k70 * x1599 + k14 * x1605
-                - k16 * x1604 + k72 * x1616;
-            let x1618 = k73 * x796 - k120 * (x792 - x795) + k71 * x1597 - k16 * x1606
-                + x1616;
-            let x1619 = k122 * x453 + k18 * x454 + k15 * x458 - k162 * x513 - k13 * x519
-                - k76 * x1610 + s7 * x1618 - c7 * x1617;
-            let x1620 = k11 * x453 - k76 * x458 + x511;
-            let x1621 = k76 * x518 - k4 * x519;
-            let x1622 = k5 * x512 - k14 * x794 - k9 * (x791 - x795)
-                - k71 * (x796 - x1603) - k70 * (x797 - x1605)
-                - k0 * (s7 * x1621 + c7 * x1620) - k1 * (c7 * x1621 - s7 * x1620);
-            let x1623 = k125 * x453 + k77 * x455 - k17 * x458 - k13 * x518 + k4 * x1610
-                + x1622;
-            let x1624 = x560 - c6 * x1619 + x561 - s6 * x1623;
-            let x1625 = k163 * x453 + k75 * x458 - k15 * x515 - k17 * x517 + k12 * x510
-                + k19 * x511 + k4 * x1607 - k76 * x1601 + c7 * x1618 + s7 * x1617;
-            let x1626 = s5 * x1625 + k6 * x1615 + c5 * x1624;
-            let x1627 = x558 + s6 * x1619 - x559 - c6 * x1623;
-            let x1628 = k7 * x1615 - x1627;
-            let x1629 = c4 * x1626 - s4 * x1628;
-            let x1630 = c5 * x1625 - k7 * x1613 + k6 * x1612 - s5 * x1624;
-            let x1631 = k7 * (s4 * x1612 - c4 * x1613) - x1630;
-            let x1632 = k7 * x1615 - c4 * x1628 - s4 * x1626;
-            let x1633 = x541 + s7 * x799 - x542 - c7 * x798;
-            let x1634 = k0 * x531 - k1 * x532;
-            let x1635 = c6 * x1633 - s6 * x1634;
-            let x1636 = x539 + x540 + s7 * x798 + c7 * x799;
-            let x1637 = c5 * x1635 - s5 * x1636;
-            let x1638 = c6 * x1634 + s6 * x1633;
-            let x1639 = c4 * x1637 - s4 * x1638;
-            let x1640 = c5 * x1636 + s5 * x1635;
-            let x1641 = k119 * x467 - k5 * x468 - k70 * x470 - k14 * x526 - k16 * x532;
-            let x1642 = k120 * x467 + k73 * x469 + k71 * x470 + k16 * x531;
-            let x1643 = c7 * x1641 - s7 * x1642 + x548 - k76 * x1636 + x547;
-            let x1644 = k63 * x467 + k14 * x470 + k70 * x528 - k71 * x530 - x524
-                + k74 * x523;
-            let x1645 = k4 * x1636 - x1644;
-            let x1646 = c6 * x1643 + s6 * x1645;
-            let x1647 = k4 * x1634 - s7 * x1641 - c7 * x1642 + k76 * x1633 - x546 + x545;
-            let x1648 = k6 * x1640 - s5 * x1647 + c5 * x1646;
-            let x1649 = s6 * x1643 - c6 * x1645;
-            let x1650 = k7 * x1640 + x1649;
-            let x1651 = c4 * x1648 - s4 * x1650;
-            let x1652 = k7 * x1638 + k6 * x1637 - c5 * x1647 - s5 * x1646;
-            let x1653 = k7 * (c4 * x1638 + s4 * x1637) - x1652;
-            let x1654 = k7 * x1640 - c4 * x1650 - s4 * x1648;
-            let x1655 = s2 * x603
-                - c2 * (k92 * x404 - k54 * x405 - k137 * x409 + k56 * x410 + x1422)
-                + c2 * x604
+            let x807 = tau2 + k102 * s2 - k103 * c2 + k53 * x576 + k104 * x577 - x759
+                + x758 + x765 - x764 - x769 * x768;
+            let x808 = tau3 + x757 - x770 * x768 - x807 * x777;
+            let x809 = tau4 - x746 - x771 * x768 - x807 * x778 - x808 * x784;
+            let x810 = tau5 + x730 - x772 * x768 - x807 * x779 - x808 * x785
+                - x809 * x792;
+            let x811 = tau6 + x716 - x773 * x768 - x807 * x780 - x808 * x786
+                - x809 * x793 - x810 * x799;
+            let x812 = (tau7 - x701 - x774 * x768 - x807 * x781 - x808 * x787
+                - x809 * x794 - x810 * x800 - x811 * x806) / pivot7;
+            let x813 = x811 / pivot6 - x806 * x812;
+            let x814 = x810 / pivot5 - x800 * x812 - x799 * x813;
+            let x815 = x809 / pivot4 - x794 * x812 - x793 * x813 - x792 * x814;
+            let x816 = x808 / pivot3 - x787 * x812 - x786 * x813 - x785 * x814
+                - x784 * x815;
+            let x817 = x807 / pivot2 - x781 * x812 - x780 * x813 - x779 * x814
+                - x778 * x815 - x777 * x816;
+            let x818 = x768 / pivot1 - x774 * x812 - x773 * x813 - x772 * x814
+                - x771 * x815 - x770 * x816 - x769 * x817;
+            let x819 = s4 * x580;
+            let x820 = c4 * x580;
+            let x821 = s3 * x570;
+            let x822 = (x821 * x580).value();
+            let x823 = (x569 * x581).value();
+            let x824 = x822 - x823;
+            let x825 = c3 * x570;
+            let x826 = x825 * x580 + x821 * x579;
+            let x827 = c4 * x569 - s4 * x825;
+            let x828 = (x827 * x591).value();
+            let x829 = (x821 * x592).value();
+            let x830 = x829 + x828;
+            let x831 = s4 * x569 + c4 * x825;
+            let x832 = x831 * x591 - x827 * x590;
+            let x833 = c5 * x821 + s5 * x831;
+            let x834 = (x833 * x603).value();
+            let x835 = (x827 * x604).value();
+            let x836 = c5 * x831 - s5 * x821;
+            let x837 = x836 * x603 - x833 * x602;
+            let x838 = c6 * x827 - s6 * x836;
+            let x839 = (x838 * x613).value();
+            let x840 = (x833 * x614).value();
+            let x841 = x840 + x839;
+            let x842 = s6 * x827 + c6 * x836;
+            let x843 = x842 * x613 - x838 * x612;
+            let x844 = c7 * x833 - s7 * x842;
+            let x845 = (x844 * x625).value();
+            let x846 = (x838 * x626).value();
+            let x847 = s7 * x833 + c7 * x842;
+            let x848 = x847 * x625 - x844 * x624;
+            let x849 = (x847 * x624).value();
+            let x850 = (x842 * x612).value();
+            let x851 = x840 - x850;
+            let x852 = x626 * x847 + x838 * x624;
+            let x853 = x626 * x844 - x838 * x625;
+            let x854 = (x836 * x602).value();
+            let x855 = x614 * x842 - x833 * x612;
+            let x856 = x614 * x838 + x833 * x613;
+            let x857 = (x831 * x590).value();
+            let x858 = x829 - x857;
+            let x859 = x604 * x836 - x827 * x602;
+            let x860 = x604 * x833 + x827 * x603;
+            let x861 = (x825 * x579).value();
+            let x862 = x592 * x831 - x821 * x590;
+            let x863 = x592 * x827 + x821 * x591;
+            let x864 = k64 * s2 + k52 * x576;
+            let x865 = x581 * x821 - x569 * x580;
+            let x866 = x581 * x825 - x569 * x579;
+            let x867 = k64 * c2 - k8 * x577;
+            let x868 = (x819 * x591).value();
+            let x869 = (x579 * x592).value();
+            let x870 = x869 + x868;
+            let x871 = x820 * x591 + x819 * x590;
+            let x872 = c5 * x579 - s5 * x820;
+            let x873 = (x872 * x603).value();
+            let x874 = (x819 * x604).value();
+            let x875 = s5 * x579 + c5 * x820;
+            let x876 = x875 * x603 + x872 * x602;
+            let x877 = c6 * x819 + s6 * x875;
+            let x878 = (x877 * x613).value();
+            let x879 = (x872 * x614).value();
+            let x880 = x879 + x878;
+            let x881 = c6 * x875 - s6 * x819;
+            let x882 = x881 * x613 + x877 * x612;
+            let x883 = c7 * x872 + s7 * x881;
+            let x884 = (x883 * x625).value();
+            let x885 = (x877 * x626).value();
+            let x886 = c7 * x881 - s7 * x872;
+            let x887 = x886 * x625 + x883 * x624;
+            let x888 = (x886 * x624).value();
+            let x889 = (x881 * x612).value();
+            let x890 = x879 + x889;
+            let x891 = x626 * x886 - x877 * x624;
+            let x892 = x626 * x883 - x877 * x625;
+            let x893 = (x875 * x602).value();
+            let x894 = x614 * x881 + x872 * x612;
+            let x895 = x614 * x877 + x872 * x613;
+            let x896 = (x820 * x590).value();
+            let x897 = x869 + x896;
+            let x898 = x604 * x875 + x819 * x602;
+            let x899 = x604 * x872 + x819 * x603;
+            let x900 = x592 * x820 + x579 * x590;
+            let x901 = x592 * x819 + x579 * x591;
+            let x902 = s5 * x591;
+            let x903 = (x902 * x603).value();
+            let x904 = (x590 * x604).value();
+            let x905 = c5 * x591;
+            let x906 = x905 * x603 - x902 * x602;
+            let x907 = c6 * x590 - s6 * x905;
+            let x908 = (x907 * x613).value();
+            let x909 = (x902 * x614).value();
+            let x910 = x909 + x908;
+            let x911 = s6 * x590 + c6 * x905;
+            let x912 = x911 * x613 - x907 * x612;
+            let x913 = c7 * x902 - s7 * x911;
+            let x914 = (x913 * x625).value();
+            let x915 = (x907 * x626).value();
+            let x916 = s7 * x902 + c7 * x911;
+            let x917 = x916 * x625 - x913 * x624;
+            let x918 = (x916 * x624).value();
+            let x919 = (x911 * x612).value();
+            let x920 = x909 - x919;
+            let x921 = x626 * x916 + x907 * x624;
+            let x922 = x626 * x913 - x907 * x625;
+            let x923 = (x905 * x602).value();
+            let x924 = x614 * x911 - x902 * x612;
+            let x925 = x614 * x907 + x902 * x613;
+            let x926 = x604 * x905 - x590 * x602;
+            let x927 = x604 * x902 + x590 * x603;
+            let x928 = s6 * x603;
+            let x929 = (x928 * x613).value();
+            let x930 = (x602 * x614).value();
+            let x931 = x929 - x930;
+            let x932 = c6 * x603;
+            let x933 = x932 * x613 + x928 * x612;
+            let x934 = c7 * x602 - s7 * x932;
+            let x935 = (x934 * x625).value();
+            let x936 = (x928 * x626).value();
+            let x937 = s7 * x602 + c7 * x932;
+            let x938 = x937 * x625 - x934 * x624;
+            let x939 = (x937 * x624).value();
+            let x940 = (x932 * x612).value();
+            let x941 = x930 - x940;
+            let x942 = x626 * x937 - x928 * x624;
+            let x943 = x626 * x934 + x928 * x625;
+            let x944 = x614 * x932 - x602 * x612;
+            let x945 = x614 * x928 - x602 * x613;
+            let x946 = s7 * x613;
+            let x947 = (x946 * x625).value();
+            let x948 = (x612 * x626).value();
+            let x949 = c7 * x613;
+            let x950 = x949 * x625 + x946 * x624;
+            let x951 = (x949 * x624).value();
+            let x952 = x626 * x949 + x612 * x624;
+            let x953 = x626 * x946 + x612 * x625;
+            let x954 = k105 * x630 - k0 * x633;
+            let x955 = k106 * x630 + k1 * x633;
+            let x956 = x571 - x826;
+            let x957 = s3 * x572;
+            let x958 = qd3 * x825 - x957;
+            let x959 = x832 - x958;
+            let x960 = c3 * x572;
+            let x961 = qd3 * x821 + x960;
+            let x962 = qd4 * x831 - c4 * x571 - s4 * x961;
+            let x963 = x837 - x962;
+            let x964 = s4 * x571 + qd4 * x827 - c4 * x961;
+            let x965 = c5 * x958 + qd5 * x836 + s5 * x964;
+            let x966 = x843 - x965;
+            let x967 = s5 * x958 + qd5 * x833 - c5 * x964;
+            let x968 = c6 * x962 + qd6 * x842 - s6 * x967;
+            let x969 = x848 - x968;
+            let x970 = k107 * (x845 - x846) + k65 * x969;
+            let x971 = x968 + x848;
+            let x972 = k108 * (x846 + x849) - k69 * x971;
+            let x973 = c7 * x970 - s7 * x972;
+            let x974 = k109 * x841 + k110 * x966 + k111 * x973;
+            let x975 = x965 + x843;
+            let x976 = qd6 * x838 - s6 * x962 - c6 * x967;
+            let x977 = qd7 * x847 - c7 * x965 + s7 * x976;
+            let x978 = x852 + x977;
+            let x979 = s7 * x965 + qd7 * x844 + c7 * x976;
+            let x980 = x853 + x979;
+            let x981 = k69 * x978 - k65 * x980;
+            let x982 = k112 * x851 + k113 * x975 - k111 * x981;
+            let x983 = k114 * (x835 + x834) - k25 * x963 - s6 * x982 - c6 * x974;
+            let x984 = x962 + x837;
+            let x985 = x855 + x968;
+            let x986 = x856 + x976;
+            let x987 = s7 * x970 + c7 * x972;
+            let x988 = k115 * (x835 - x854) - k24 * x984 + k116 * x985 - k110 * x986
+                - k111 * x987;
+            let x989 = s5 * x988 + c5 * x983;
+            let x990 = k117 * x830 + k87 * x959 + x989;
+            let x991 = x958 + x832;
+            let x992 = x859 + x965;
+            let x993 = x860 + x967;
+            let x994 = k24 * x992 + k25 * x993 - c6 * x982 + s6 * x974;
+            let x995 = k118 * x858 + k86 * x991 + x994;
+            let x996 = k119 * x824 - k89 * x956 + k31 * (s4 * x995 + c4 * x990);
+            let x997 = x571 + x826;
+            let x998 = x862 + x962;
+            let x999 = x863 + x964;
+            let x1000 = s5 * x983 - c5 * x988;
+            let x1001 = k86 * x998 - k87 * x999 + x1000;
+            let x1002 = k120 * (x823 - x861) - k44 * x997 - k31 * x1001;
+            let x1003 = x958 + x866;
+            let x1004 = s3 * x867 - k52 * x960;
+            let x1005 = k7 * x997 - x1004;
+            let x1006 = x864 + k7 * x1003;
+            let x1007 = k52 * x957 + c3 * x867;
+            let x1008 = k43 * x824 + x1007;
+            let x1009 = c4 * x1006 - s4 * x1008;
+            let x1010 = k34 * x858 + k7 * x991 - x1009;
+            let x1011 = x1005 + k7 * x998 - k6 * x999;
+            let x1012 = c4 * x1008 + s4 * x1006;
+            let x1013 = k43 * x830 + k6 * x959 + x1012;
+            let x1014 = c5 * x1011 - s5 * x1013;
+            let x1015 = c5 * x1013 + s5 * x1011;
+            let x1016 = c6 * x1010 + s6 * x1015;
+            let x1017 = k121 * x851 + k69 * x975 - k1 * x1016;
+            let x1018 = k5 * x853 + k14 * x979 - k122 * (x846 + x845) + k16 * x978
+                - k70 * x971 + k72 * x1017;
+            let x1019 = k73 * x852 - k123 * (x846 - x849) + k16 * x980 - k71 * x969
+                - x1017;
+            let x1020 = k124 * x856 + k125 * (x839 - x840) - k75 * x976 - k15 * x975
+                - k13 * x985 + k19 * x1014 + k126 * x987 + s7 * x1019 + c7 * x1018;
+            let x1021 = c6 * x1015 - s6 * x1010;
+            let x1022 = k107 * x841 + k68 * x966 - k127 * x1021;
+            let x1023 = k69 * x985 - k68 * x986 - k1 * x1014;
+            let x1024 = k14 * x848 - k5 * x968 - k9 * (x845 + x849) + k71 * (x852 - x977)
+                - k70 * (x853 - x979) - c7 * x1023 - s7 * x1022
+                + k72 * (c7 * x1022 - s7 * x1023);
+            let x1025 = k77 * x855 + k128 * (x840 + x850) + k17 * x966 - k13 * x986
+                - k12 * x1014 - x987 - x1024;
+            let x1026 = k30 * x860 + k33 * x967 - k129 * (x834 - x835) - k27 * x984
+                - k26 * x992 + k80 * x1010 - c6 * x1020 - s6 * x1025;
+            let x1027 = k18 * x965 + k75 * x843 - k130 * (x839 + x850)
+                + k17 * (x855 - x968) + k15 * (x856 - x976) + k19 * x1021 - x981
+                - k12 * x1016 - k126 * x973 - c7 * x1019 + s7 * x1018;
+            let x1028 = k81 * x859 + k131 * (x835 + x854) - k28 * x963 - k26 * x993
+                + k79 * x1010 + x1027;
+            let x1029 = k42 * x863 + k38 * x964 - k132 * (x828 - x829) + k40 * x991
+                - k39 * x998 - k37 * x1005 + s5 * x1028 - k29 * x1000 - c5 * x1026;
+            let x1030 = k33 * x837 - k30 * x962 + k133 * (x834 + x854)
+                + k28 * (x859 - x965) - k27 * (x860 - x967) - k79 * x1014 - k80 * x1015
+                + s6 * x1020 - c6 * x1025;
+            let x1031 = k88 * x862 - k134 * (x829 + x857) + k36 * x1005 - k41 * x959
+                - k39 * x999 + x1000 - x1030;
+            let x1032 = k90 * x864 - k51 * x961 + k135 * (x823 + x822) - k49 * x865
+                + k46 * x1003 - k47 * x997 + s4 * x1031 + c4 * x1029;
+            let x1033 = k38 * x832 - k42 * x958 + k136 * (x828 + x857)
+                + k41 * (x862 - x962) + k40 * (x863 - x964) + k36 * x1009 + k37 * x1012
+                - x994 - c5 * x1028 + k29 * x989 - s5 * x1026;
+            let x1034 = k91 * x864 + k92 * x866 + k137 * (x823 + x861) + k48 * x956
+                - k46 * (x961 + x865) - c4 * x995 + s4 * x990 - x1033;
+            let x1035 = k49 * x571 - k51 * x826 - k138 * (x822 - x861)
+                - k48 * (x866 - x958) - k47 * (x865 - x961) - k91 * x1004 - k90 * x1007
+                + x1001 - c4 * x1031 + s4 * x1029;
+            let x1036 = x639 - x871;
+            let x1037 = qd4 * x820 + s4 * x640;
+            let x1038 = x876 - x1037;
+            let x1039 = qd4 * x819 - c4 * x640;
+            let x1040 = c5 * x639 + qd5 * x875 - s5 * x1039;
+            let x1041 = x882 - x1040;
+            let x1042 = qd5 * x872 - s5 * x639 - c5 * x1039;
+            let x1043 = c6 * x1037 + qd6 * x881 + s6 * x1042;
+            let x1044 = x887 - x1043;
+            let x1045 = k107 * (x884 - x885) - k65 * x1044;
+            let x1046 = x1043 + x887;
+            let x1047 = k108 * (x885 - x888) + k69 * x1046;
+            let x1048 = c7 * x1045 - s7 * x1047;
+            let x1049 = k109 * x880 - k110 * x1041 + k111 * x1048;
+            let x1050 = x1040 + x882;
+            let x1051 = s6 * x1037 + qd6 * x877 - c6 * x1042;
+            let x1052 = qd7 * x886 - c7 * x1040 - s7 * x1051;
+            let x1053 = x891 + x1052;
+            let x1054 = qd7 * x883 - s7 * x1040 + c7 * x1051;
+            let x1055 = x892 + x1054;
+            let x1056 = k69 * x1053 + k65 * x1055;
+            let x1057 = k112 * x890 - k113 * x1050 + k111 * x1056;
+            let x1058 = k114 * (x874 + x873) + k25 * x1038 - s6 * x1057 - c6 * x1049;
+            let x1059 = x1037 + x876;
+            let x1060 = x894 + x1043;
+            let x1061 = x895 + x1051;
+            let x1062 = s7 * x1045 + c7 * x1047;
+            let x1063 = k115 * (x874 + x893) + k24 * x1059 - k116 * x1060 - k110 * x1061
+                - k111 * x1062;
+            let x1064 = s5 * x1063 + c5 * x1058;
+            let x1065 = k117 * x870 + k87 * x1036 + x1064;
+            let x1066 = x639 + x871;
+            let x1067 = x898 + x1040;
+            let x1068 = x899 + x1042;
+            let x1069 = k24 * x1067 - k25 * x1068 + c6 * x1057 - s6 * x1049;
+            let x1070 = k118 * x897 - k86 * x1066 - x1069;
+            let x1071 = k119 * x585 + k45 * x589 + k31 * (s4 * x1070 + c4 * x1065);
+            let x1072 = x900 + x1037;
+            let x1073 = x901 + x1039;
+            let x1074 = s5 * x1058 - c5 * x1063;
+            let x1075 = k86 * x1072 + k87 * x1073 - x1074;
+            let x1076 = k120 * x585 - k44 * x589 + k31 * x1075;
+            let x1077 = k7 * x589 + x637;
+            let x1078 = k43 * x585 - x638;
+            let x1079 = k7 * (c4 * x646) + s4 * x1078;
+            let x1080 = k34 * x897 + x1079 - k7 * x1066;
+            let x1081 = k7 * x1072 - x1077 + k6 * x1073;
+            let x1082 = c4 * x1078 - k7 * (s4 * x646);
+            let x1083 = k43 * x870 + k6 * x1036 + x1082;
+            let x1084 = c5 * x1081 + s5 * x1083;
+            let x1085 = c5 * x1083 - s5 * x1081;
+            let x1086 = c6 * x1080 + s6 * x1085;
+            let x1087 = k121 * x890 - k69 * x1050 - k1 * x1086;
+            let x1088 = k5 * x892 + k14 * x1054 - k122 * (x885 + x884) + k70 * x1046
+                - k16 * x1053 + k72 * x1087;
+            let x1089 = k73 * x891 + k123 * (x885 + x888) - k71 * x1044 - k16 * x1055
+                + x1087;
+            let x1090 = k124 * x895 + k125 * (x878 - x879) - k75 * x1051 + k15 * x1050
+                + k13 * x1060 - k19 * x1084 + k126 * x1062 - s7 * x1089 + c7 * x1088;
+            let x1091 = c6 * x1085 - s6 * x1080;
+            let x1092 = k107 * x880 - k68 * x1041 - k127 * x1091;
+            let x1093 = k69 * x1060 + k68 * x1061 - k1 * x1084;
+            let x1094 = k14 * x887 - k5 * x1043 + k9 * (x884 - x888)
+                + k71 * (x891 - x1052) + k70 * (x892 - x1054) - c7 * x1093 + s7 * x1092
+                - k72 * (s7 * x1093 + c7 * x1092);
+            let x1095 = k77 * x894 - k128 * (x879 - x889) + k17 * x1041 + k13 * x1061
+                - k12 * x1084 + x1062 - x1094;
+            let x1096 = k30 * x899 + k33 * x1042 - k129 * (x873 - x874) + k27 * x1059
+                + k26 * x1067 + k80 * x1080 + s6 * x1095 - c6 * x1090;
+            let x1097 = k18 * x1040 + k75 * x882 + k130 * (x878 - x889)
+                + k17 * (x894 - x1043) - k15 * (x895 - x1051) + k12 * x1086 - x1056
+                - k19 * x1091 + k126 * x1048 - c7 * x1089 - s7 * x1088;
+            let x1098 = k81 * x898 - k131 * (x874 - x893) + k26 * x1068 - k28 * x1038
+                - k79 * x1080 + x1097;
+            let x1099 = k42 * x901 + k38 * x1039 - k132 * (x868 - x869) - k37 * x1077
+                + k39 * x1072 - k40 * x1066 - s5 * x1098 - k29 * x1074 - c5 * x1096;
+            let x1100 = k33 * x876 - k30 * x1037 - k133 * (x873 - x893)
+                + k28 * (x898 - x1040) + k27 * (x899 - x1042) + k80 * x1085 - k79 * x1084
+                - s6 * x1090 - c6 * x1095;
+            let x1101 = k88 * x900 + k134 * (x869 - x896) - k36 * x1077 + k41 * x1036
+                + k39 * x1073 - x1074 - x1100;
+            let x1102 = k135 * x585 - k49 * x586 - k47 * x589 - k51 * x640 - k46 * x646
+                - s4 * x1101 + c4 * x1099;
+            let x1103 = k42 * x639 + k136 * (x868 - x896) - k38 * x871
+                + k40 * (x901 - x1039) - k41 * (x900 - x1037) + k37 * x1082 - k36 * x1079
+                + x1069 + c5 * x1098 + k29 * x1064 - s5 * x1096;
+            let x1104 = k137 * x585 + k92 * x587 + k48 * x589 + k46 * x645 + c4 * x1070
+                - s4 * x1065 + x1103;
+            let x1105 = k139 * x585 + k51 * x589 + k47 * x642 - k91 * x637 - k90 * x638
+                - k48 * x644 + x1075 - c4 * x1101 - s4 * x1099;
+            let x1106 = x652 - x906;
+            let x1107 = qd5 * x905 + s5 * x653;
+            let x1108 = x912 - x1107;
+            let x1109 = qd5 * x902 - c5 * x653;
+            let x1110 = qd6 * x911 + c6 * x652 - s6 * x1109;
+            let x1111 = x917 - x1110;
+            let x1112 = k105 * (x914 - x915) + k0 * x1111;
+            let x1113 = x1110 + x917;
+            let x1114 = k106 * (x915 + x918) - k1 * x1113;
+            let x1115 = c7 * x1112 - s7 * x1114;
+            let x1116 = k140 * x910 + k19 * x1108 + x1115;
+            let x1117 = x1107 + x912;
+            let x1118 = qd6 * x907 - s6 * x652 - c6 * x1109;
+            let x1119 = qd7 * x916 - c7 * x1107 + s7 * x1118;
+            let x1120 = x921 + x1119;
+            let x1121 = qd7 * x913 + s7 * x1107 + c7 * x1118;
+            let x1122 = x922 + x1121;
+            let x1123 = k1 * x1120 - k0 * x1122;
+            let x1124 = k141 * x920 + k12 * x1117 - x1123;
+            let x1125 = k142 * (x904 + x903) + k80 * x1106 - s6 * x1124 - c6 * x1116;
+            let x1126 = x652 + x906;
+            let x1127 = x924 + x1110;
+            let x1128 = x925 + x1118;
+            let x1129 = s7 * x1112 + c7 * x1114;
+            let x1130 = k143 * (x904 - x923) - k79 * x1126 + k12 * x1127 - k19 * x1128
+                - x1129;
+            let x1131 = s5 * x1130 + c5 * x1125;
+            let x1132 = k117 * x596 - k87 * x601 + k7 * x1131;
+            let x1133 = x926 + x1107;
+            let x1134 = x927 + x1109;
+            let x1135 = k24 * x1133 + k25 * x1134 + k7 * (s6 * x1116 - c6 * x1124);
+            let x1136 = k118 * x596 + k86 * x601 - x1135;
+            let x1137 = x747 - k31 * (c4 * x1132 - s4 * x1136);
+            let x1138 = s5 * x1125 - c5 * x1130;
+            let x1139 = k37 * x658 - k36 * x659 - x1138;
+            let x1140 = k34 * x596 + k7 * x601 + x650;
+            let x1141 = k6 * x658 - k7 * x659;
+            let x1142 = k43 * x596 - k6 * x601 + x651;
+            let x1143 = c5 * x1141 + s5 * x1142;
+            let x1144 = c5 * x1142 - s5 * x1141;
+            let x1145 = c6 * x1140 - s6 * x1144;
+            let x1146 = k121 * x920 + k69 * x1117 + k1 * x1145;
+            let x1147 = k5 * x922 - k122 * (x915 + x914) + k14 * x1121 - k70 * x1113
+                + k16 * x1120 + k72 * x1146;
+            let x1148 = k73 * x921 - k123 * (x915 - x918) - k71 * x1111 + k16 * x1122
+                - x1146;
+            let x1149 = k124 * x925 + k125 * (x908 - x909) - k15 * x1117 - k75 * x1118
+                - k13 * x1127 - k19 * x1143 + k76 * x1129 + s7 * x1148 + c7 * x1147;
+            let x1150 = s6 * x1140 + c6 * x1144;
+            let x1151 = k107 * x910 + k68 * x1108 - k127 * x1150;
+            let x1152 = k69 * x1127 + k1 * x1143 - k68 * x1128;
+            let x1153 = k14 * x917 - k5 * x1110 - k9 * (x914 + x918)
+                + k71 * (x921 - x1119) - k70 * (x922 - x1121) - c7 * x1152 - s7 * x1151
+                + k72 * (c7 * x1151 - s7 * x1152);
+            let x1154 = k77 * x924 + k128 * (x909 + x919) + k17 * x1108 + k12 * x1143
+                - k13 * x1128 - k4 * x1129 - x1153;
+            let x1155 = k30 * x927 - k129 * (x903 - x904) + k33 * x1109 - k27 * x1126
+                - k26 * x1133 - k80 * x1140 - c6 * x1149 - s6 * x1154;
+            let x1156 = k18 * x1107 + k75 * x912 - k130 * (x908 + x919)
+                + k17 * (x924 - x1110) + k15 * (x925 - x1118) + k12 * x1145 + k19 * x1150
+                - k4 * x1123 - k76 * x1115 - c7 * x1148 + s7 * x1147;
+            let x1157 = k81 * x926 + k131 * (x904 + x923) + k28 * x1106 - k26 * x1134
+                - k79 * x1140 + x1156;
+            let x1158 = k132 * x596 - k42 * x597 + k40 * x601 - k38 * x653 + k39 * x659
+                + k6 * x1138 - s5 * x1157 + c5 * x1155;
+            let x1159 = k30 * x652 - k33 * x906 - k133 * (x903 + x923)
+                + k27 * (x927 - x1109) - k28 * (x926 - x1107) + k80 * x1144 - k79 * x1143
+                + c6 * x1154 - s6 * x1149;
+            let x1160 = k134 * x596 - k88 * x598 - k41 * x601 + k39 * x658 - k7 * x1138
+                - x1159;
+            let x1161 = x751 + s4 * x1160 + x750 + c4 * x1158;
+            let x1162 = k144 * x596 - k38 * x601 + k40 * x655 + k41 * x657 + k36 * x650
+                + k37 * x651 - x1135 + k6 * x1131 - c5 * x1157 - s5 * x1155;
+            let x1163 = c4 * x1136 + s4 * x1132 - x1162 + k93 * x752;
+            let x1164 = c4 * x1160 - k7 * x1139 - x749 + x748 - s4 * x1158;
+            let x1165 = x665 - x933;
+            let x1166 = qd6 * x932 - s6 * x666;
+            let x1167 = x938 - x1166;
+            let x1168 = k105 * (x936 + x935) + k0 * x1167;
+            let x1169 = x1166 + x938;
+            let x1170 = k106 * (x936 - x939) + k1 * x1169;
+            let x1171 = c7 * x1168 + s7 * x1170;
+            let x1172 = k140 * x931 + k19 * x1165 - x1171;
+            let x1173 = x665 + x933;
+            let x1174 = qd6 * x928 + c6 * x666;
+            let x1175 = qd7 * x937 - c7 * x665 - s7 * x1174;
+            let x1176 = x942 + x1175;
+            let x1177 = qd7 * x934 + s7 * x665 - c7 * x1174;
+            let x1178 = x943 + x1177;
+            let x1179 = k1 * x1176 - k0 * x1178;
+            let x1180 = k141 * x941 + k12 * x1173 - x1179;
+            let x1181 = k142 * x608 + k80 * x611 - s6 * x1180 + c6 * x1172;
+            let x1182 = x944 + x1166;
+            let x1183 = x945 + x1174;
+            let x1184 = s7 * x1168 - c7 * x1170;
+            let x1185 = k143 * x608 - k79 * x611 - k12 * x1182 - k19 * x1183 + x1184;
+            let x1186 = -x734 - s5 * x1185 + x733 + c5 * x1181;
+            let x1187 = k25 * x671 + k24 * x672 - k7 * (c6 * x1180 + s6 * x1172);
+            let x1188 = k31 * (s4 * x1187) + k8 * (c4 * x1186);
+            let x1189 = x732 - c5 * x1185 + x731 - s5 * x1181;
+            let x1190 = s6 * x664;
+            let x1191 = k121 * x941 + k69 * x1173 + k1 * x1190;
+            let x1192 = k5 * x943 - k122 * (x935 - x936) + k14 * x1177 - k70 * x1169
+                + k16 * x1176 + k72 * x1191;
+            let x1193 = k73 * x942 + k123 * (x936 + x939) - k71 * x1167 + k16 * x1178
+                - x1191;
+            let x1194 = -k124 * x945 - k125 * (x930 + x929) + k75 * x1174 - k15 * x1173
+                - k13 * x1182 + k19 * x663 + k76 * x1184 + s7 * x1193 + c7 * x1192;
+            let x1195 = c6 * x664;
+            let x1196 = k107 * x931 + k68 * x1165 - k1 * x1195;
+            let x1197 = -k69 * x1182 - k68 * x1183 + k1 * x663;
+            let x1198 = k14 * x938 - k5 * x1166 - k9 * (x935 + x939)
+                + k71 * (x942 - x1175) - k70 * (x943 - x1177) + c7 * x1197 + s7 * x1196
+                - k72 * (c7 * x1196 - s7 * x1197);
+            let x1199 = -k77 * x944 - k128 * (x930 + x940) + k17 * x1165 - k13 * x1183
+                + k12 * x663 + k4 * x1184 + x1198;
+            let x1200 = k129 * x608 - k30 * x609 - k27 * x611 - k33 * x666 + k26 * x672
+                + c6 * x1194 - s6 * x1199;
+            let x1201 = k18 * x665 + k75 * x933 + k130 * (x929 - x940)
+                + k17 * (x944 - x1166) - k15 * (x945 - x1174) + k12 * x1190 - k19 * x1195
+                - k4 * x1179 - k76 * x1171 - c7 * x1193 + s7 * x1192;
+            let x1202 = k131 * x608 + k81 * x610 + k28 * x611 - k26 * x671 + x1201;
+            let x1203 = -s5 * x1202 - x740 - k6 * x1189 + x739 - c5 * x1200;
+            let x1204 = k145 * x608 - k33 * x611 + k28 * x670 - k27 * x668 + k80 * x664
+                - k79 * x663 + s6 * x1194 + c6 * x1199;
+            let x1205 = k7 * x1189 + x1204;
+            let x1206 = s4 * x1205 + c4 * x1203;
+            let x1207 = -x1187 - c5 * x1202 + x738 + k6 * x1186 + x737 + s5 * x1200;
+            let x1208 = k7 * (s4 * x1186) - c4 * x1187 - x1207;
+            let x1209 = k7 * x1189 - c4 * x1205 + s4 * x1203;
+            let x1210 = x675 - x950;
+            let x1211 = k105 * (x948 + x947) + k0 * x1210;
+            let x1212 = x675 + x950;
+            let x1213 = k106 * (x948 + x951) - k1 * x1212;
+            let x1214 = c7 * x1211 + s7 * x1213;
+            let x1215 = k140 * x618 - k19 * x623 - x1214;
+            let x1216 = qd7 * x949 + s7 * x676;
+            let x1217 = x952 + x1216;
+            let x1218 = qd7 * x946 - c7 * x676;
+            let x1219 = x953 + x1218;
+            let x1220 = k1 * x1217 + k0 * x1219;
+            let x1221 = k141 * x618 + k12 * x623 + x1220;
+            let x1222 = x719 + s6 * x1221 - x720 - c6 * x1215;
+            let x1223 = s7 * x1211 - c7 * x1213;
+            let x1224 = k19 * x681 - k12 * x682 - x1223;
+            let x1225 = c5 * x1222 - s5 * x1224;
+            let x1226 = x717 + x718 + c6 * x1221 + s6 * x1215;
+            let x1227 = s4 * x1226 + c4 * x1225;
+            let x1228 = c5 * x1224 + s5 * x1222;
+            let x1229 = k121 * x618 + k69 * x623 + k1 * x673;
+            let x1230 = k5 * x953 - k122 * (x947 - x948) + k70 * x1212 + k14 * x1218
+                - k16 * x1217 + k72 * x1229;
+            let x1231 = k73 * x952 - k123 * (x948 - x951) + k71 * x1210 - k16 * x1219
+                + x1229;
+            let x1232 = k125 * x618 + k18 * x619 + k15 * x623 - k146 * x676 - k13 * x682
+                - k76 * x1223 + s7 * x1231 - c7 * x1230;
+            let x1233 = k107 * x618 - k68 * x623 + k1 * x674;
+            let x1234 = k68 * x681 - k69 * x682;
+            let x1235 = k5 * x675 - k14 * x950 - k9 * (x947 - x951)
+                - k71 * (x952 - x1216) - k70 * (x953 - x1218) - c7 * x1234 + s7 * x1233
+                - k72 * (s7 * x1234 + c7 * x1233);
+            let x1236 = k128 * x618 + k77 * x620 - k17 * x623 - k13 * x681 + k4 * x1223
+                + x1235;
+            let x1237 = x723 - c6 * x1232 + x724 - s6 * x1236;
+            let x1238 = k147 * x618 + k75 * x623 - k15 * x678 - k17 * x680 + k12 * x673
+                + k19 * x674 + k4 * x1220 - k76 * x1214 + c7 * x1231 + s7 * x1230;
+            let x1239 = s5 * x1238 + k6 * x1228 + c5 * x1237;
+            let x1240 = x721 + s6 * x1232 - x722 - c6 * x1236;
+            let x1241 = k7 * x1228 - x1240;
+            let x1242 = c4 * x1239 - s4 * x1241;
+            let x1243 = c5 * x1238 - k7 * x1226 + k6 * x1225 - s5 * x1237;
+            let x1244 = k7 * (s4 * x1225 - c4 * x1226) - x1243;
+            let x1245 = k7 * x1228 - c4 * x1241 - s4 * x1239;
+            let x1246 = x704 + s7 * x955 - x705 - c7 * x954;
+            let x1247 = k0 * x694 - k1 * x695;
+            let x1248 = c6 * x1246 - s6 * x1247;
+            let x1249 = x702 + x703 + s7 * x954 + c7 * x955;
+            let x1250 = c5 * x1248 - s5 * x1249;
+            let x1251 = c6 * x1247 + s6 * x1246;
+            let x1252 = c4 * x1250 - s4 * x1251;
+            let x1253 = c5 * x1249 + s5 * x1248;
+            let x1254 = k122 * x630 - k5 * x631 - k70 * x633 - k14 * x689 - k16 * x695;
+            let x1255 = k123 * x630 + k73 * x632 + k71 * x633 + k16 * x694;
+            let x1256 = c7 * x1254 - s7 * x1255 + x711 - k76 * x1249 + x710;
+            let x1257 = k63 * x630 + k14 * x633 + k70 * x691 - k71 * x693 - x687
+                + k74 * x686;
+            let x1258 = k4 * x1249 - x1257;
+            let x1259 = c6 * x1256 + s6 * x1258;
+            let x1260 = k4 * x1247 - s7 * x1254 - c7 * x1255 + k76 * x1246 - x709 + x708;
+            let x1261 = k6 * x1253 - s5 * x1260 + c5 * x1259;
+            let x1262 = s6 * x1256 - c6 * x1258;
+            let x1263 = k7 * x1253 + x1262;
+            let x1264 = c4 * x1261 - s4 * x1263;
+            let x1265 = k7 * x1251 + k6 * x1250 - c5 * x1260 - s5 * x1259;
+            let x1266 = k7 * (c4 * x1251 + s4 * x1250) - x1265;
+            let x1267 = k7 * x1253 - c4 * x1263 - s4 * x1261;
+            let x1268 = s2 * x766
+                - c2 * (k95 * x571 - k54 * x572 - k148 * x576 + k56 * x577 + x1035)
+                + c2 * x767
                 + s2
-                    * (k54 * x404 + k136 * x409 - k93 * x405 + k55 * x410 + c3 * x1389
-                        + s3 * x1421 + c3 * x1419 - s3 * x1383) + x42 * x648 + x79 * x649
-                - x117 * x650 + x147 * x651 - x170 * x652 - x186 * x653
-                - (x187 * x182 + k23 * (x188 * x189)) * x654;
-            let x1656 = k99 * c2 + k100 * s2 + k164 * x409 - k53 * x410 + s3 * x1389
-                - c3 * x1421 + c3 * x1383 + s3 * x1419 + x186 * x654;
-            let x1657 = x1422 + x170 * x654;
-            let x1658 = x1420 + x147 * x654;
-            let x1659 = x1417 + x117 * x654;
-            let x1660 = x1414 - x79 * x654;
-            let x1661 = x1411 + x42 * x654;
-            let x1662 = s2
-                * (-x596 - c3 * x1463 + x595 + s3 * x1491 + x602 + s3 * x1458 - x601
-                    - c3 * x1489) - c2 * x1492 - x196 * x648 - x195 * x649 + x194 * x650
-                - x193 * x651 + x192 * x652 - x191 * x653
-                + (k23 * (x188 * x168) + x180 - x187 * x180) * x654;
-            let x1663 = x598 - s3 * x1463 + x597 - c3 * x1491 + x599 + x600 - c3 * x1458
-                - s3 * x1489 - x40 * x648 - x77 * x649 + x115 * x650 - x145 * x651
-                + x167 * x652 + k23 * (x180 * x653) + x191 * x654;
-            let x1664 = x1492 + x167 * x653 - x192 * x654;
-            let x1665 = x1490 - x145 * x653 + x193 * x654;
-            let x1666 = x1487 + x115 * x653 - x194 * x654;
-            let x1667 = x1484 - x77 * x653 + x195 * x654;
-            let x1668 = x1481 + x40 * x653 - x196 * x654;
-            let x1669 = s2 * (k8 * (c3 * x1526) + s3 * x1524 + s3 * x1550 - c3 * x1548)
-                - c2 * x1551 + x212 * x648 + x210 * x649 - x208 * x650 + x206 * x651
-                - x205 * x652 - x204 * x653
-                - (k23 * (x188 * x202) + k21 * (x197 + x200 + x187 * (x197 - x200)))
-                    * x654;
-            let x1670 = c3 * x1524 - k8 * (s3 * x1526) + c3 * x1550 + s3 * x1548
-                + x219 * x648 + x217 * x649 - x215 * x650 + x213 * x651 + x203 * x652
-                - (k52 * x137 + x198 + x199) * x653 - x204 * x654;
-            let x1671 = x1551 - x32 * x648 - x69 * x649 + x107 * x650 - x138 * x651
-                + x197 * x652 - x203 * x653 + x205 * x654;
-            let x1672 = x1549 + x138 * x652 + x213 * x653 + x206 * x654;
-            let x1673 = x1546 - x107 * x652 - x215 * x653 - x208 * x654;
-            let x1674 = x1543 - x69 * x652 - x217 * x653 - x210 * x654;
-            let x1675 = x1540 + x32 * x652 + x219 * x653 + x212 * x654;
-            let x1676 = s2 * (s3 * x1575 - k8 * (c3 * x1576) - s3 * x1595 + c3 * x1593)
-                - c2 * x1596 + x261 * x648 + x253 * x649 - x245 * x650 - x240 * x651
-                + x238 * x652 + x237 * x653
-                + (k23 * (x188 * x235) + k21 * (x223 + x232 + x187 * (x223 - x232)))
-                    * x654;
-            let x1677 = k8 * (s3 * x1576) + c3 * x1575 - c3 * x1595 - s3 * x1593
-                + x267 * x648 + x265 * x649 - x263 * x650 - x262 * x651 - x236 * x652
-                + (k61 * x104 - x226 + x231) * x653 + x237 * x654;
-            let x1678 = x1596 - x260 * x648 - x252 * x649 - x244 * x650 - x234 * x651
-                - x223 * x652 + x236 * x653 - x238 * x654;
-            let x1679 = x1594 + x25 * x648 + x62 * x649 - x100 * x650
-                + k23 * (x220 * x651) - x234 * x652 + x262 * x653 + x240 * x654;
-            let x1680 = x1591 + x100 * x651 + x244 * x652 - x263 * x653 - x245 * x654;
-            let x1681 = x1588 - x62 * x651 + x252 * x652 + x265 * x653 + x253 * x654;
-            let x1682 = x1585 + x25 * x651 - x260 * x652 - x267 * x653 - x261 * x654;
-            let x1683 = c2 * x1632
-                + s2 * (k8 * (c3 * x1615 + s3 * x1614) - s3 * x1631 + c3 * x1629)
-                - x326 * x648 - x313 * x649 - x303 * x650 - x297 * x651 + x295 * x652
-                + x294 * x653
-                + (k23 * (x188 * x292) + k21 * (x278 + x289 + x187 * (x278 - x289)))
-                    * x654;
-            let x1684 = k8 * (c3 * x1614 - s3 * x1615) - c3 * x1631 - s3 * x1629
-                - x331 * x648 - x329 * x649 - x328 * x650 - x327 * x651 - x293 * x652
-                + (k52 * x68 - k21 * x282 + x288) * x653 + x294 * x654;
-            let x1685 = x1632 - x325 * x648 - x312 * x649 + x302 * x650 - x291 * x651
-                + x278 * x652 - x293 * x653 + x295 * x654;
-            let x1686 = x1630 + x322 * x648 + x310 * x649 - x285 * x650 - x280 * x651
-                + x291 * x652 + x327 * x653 + x297 * x654;
-            let x1687 = x1627 - x20 * x648 + x55 * x649 - k23 * (x91 * x650)
-                + x285 * x651 + x302 * x652 - x328 * x653 - x303 * x654;
-            let x1688 = x1625 - x55 * x650 + x310 * x651 + x312 * x652 + x329 * x653
-                + x313 * x654;
-            let x1689 = x1622 - x20 * x650 - x322 * x651 - x325 * x652 - x331 * x653
-                - x326 * x654;
-            let x1690 = c2 * x1654
-                + s2 * (k8 * (c3 * x1640 + s3 * x1639) - s3 * x1653 + c3 * x1651)
-                - x397 * x648 - x383 * x649 - x376 * x650 - x370 * x651 + x368 * x652
-                + x367 * x653
-                + (k23 * (x188 * x365) + k21 * (x351 + x362 + x187 * (x351 - x362)))
-                    * x654;
-            let x1691 = k8 * (c3 * x1639 - s3 * x1640) - c3 * x1653 - s3 * x1651
-                - x401 * x648 - x400 * x649 - x399 * x650 - x398 * x651 - x366 * x652
-                + (k52 * x31 - k21 * x355 + x361) * x653 + x367 * x654;
-            let x1692 = x1654 - x396 * x648 - x382 * x649 + x375 * x650 - x364 * x651
-                + x351 * x652 - x366 * x653 + x368 * x654;
-            let x1693 = x1652 - x394 * x648 + x380 * x649 - x358 * x650 - x353 * x651
-                + x364 * x652 + x398 * x653 + x370 * x654;
-            let x1694 = x1649 + x391 * x648 - x347 * x649 - x335 * x650 - x358 * x651
-                - x375 * x652 + x399 * x653 + x376 * x654;
-            let x1695 = x1647 - x13 * x648 + x332 * x649 + x347 * x650 - x380 * x651
-                - x382 * x652 - x400 * x653 - x383 * x654;
-            let x1696 = x1644 - x13 * x649 - x391 * x650 + x394 * x651 - x396 * x652
-                - x401 * x653 - x397 * x654;
-            let x1697 = x607 - x606 * x614;
-            let x1698 = x608 - x606 * x615 - x1697 * x621;
-            let x1699 = x609 - x606 * x616 - x1697 * x622 - x1698 * x628;
-            let x1700 = x610 - x606 * x617 - x1697 * x623 - x1698 * x629 - x1699 * x635;
-            let x1701 = x611 - x606 * x618 - x1697 * x624 - x1698 * x630 - x1699 * x636
-                - x1700 * x642;
-            let x1702 = x615 - x614 * x621;
-            let x1703 = x616 - x614 * x622 - x1702 * x628;
-            let x1704 = x617 - x614 * x623 - x1702 * x629 - x1703 * x635;
-            let x1705 = x618 - x614 * x624 - x1702 * x630 - x1703 * x636 - x1704 * x642;
-            let x1706 = x622 - x621 * x628;
-            let x1707 = x623 - x621 * x629 - x1706 * x635;
-            let x1708 = x624 - x621 * x630 - x1706 * x636 - x1707 * x642;
-            let x1709 = x629 - x628 * x635;
-            let x1710 = x630 - x628 * x636 - x1709 * x642;
-            let x1711 = x636 - x635 * x642;
-            let x1712 = k165 / pivot2;
-            let x1713 = k165 / pivot3;
-            let x1714 = k165 / pivot4;
-            let x1715 = k165 / pivot5;
-            let x1716 = k165 / pivot6;
-            let minv77 = k165 / pivot7;
-            let minv11 = k165 / pivot1 + x606 * x606 * x1712 + x1697 * x1697 * x1713
-                + x1698 * x1698 * x1714 + x1699 * x1699 * x1715 + x1700 * x1700 * x1716
-                + x1701 * x1701 * minv77;
-            let x1717 = x606 * x1712 - x614 * x1697 * x1713 - x1698 * x1702 * x1714
-                - x1699 * x1703 * x1715 - x1700 * x1704 * x1716 - x1701 * x1705 * minv77;
-            let minv12 = -x1717;
-            let minv22 = x1712 + x614 * x614 * x1713 + x1702 * x1702 * x1714
-                + x1703 * x1703 * x1715 + x1704 * x1704 * x1716 + x1705 * x1705 * minv77;
-            let x1718 = x1697 * x1713 - x621 * x1698 * x1714 - x1699 * x1706 * x1715
-                - x1700 * x1707 * x1716 - x1701 * x1708 * minv77;
-            let minv13 = -x1718;
-            let x1719 = x614 * x1713 - x621 * x1702 * x1714 - x1703 * x1706 * x1715
-                - x1704 * x1707 * x1716 - x1705 * x1708 * minv77;
-            let minv23 = -x1719;
-            let minv33 = x1713 + x621 * x621 * x1714 + x1706 * x1706 * x1715
-                + x1707 * x1707 * x1716 + x1708 * x1708 * minv77;
-            let x1720 = x1698 * x1714 - x628 * x1699 * x1715 - x1700 * x1709 * x1716
-                - x1701 * x1710 * minv77;
-            let minv14 = -x1720;
-            let x1721 = x1702 * x1714 - x628 * x1703 * x1715 - x1704 * x1709 * x1716
-                - x1705 * x1710 * minv77;
-            let minv24 = -x1721;
-            let x1722 = x621 * x1714 - x628 * x1706 * x1715 - x1707 * x1709 * x1716
-                - x1708 * x1710 * minv77;
-            let minv34 = -x1722;
-            let minv44 = x1714 + x628 * x628 * x1715 + x1709 * x1709 * x1716
-                + x1710 * x1710 * minv77;
-            let x1723 = x1699 * x1715 - x635 * x1700 * x1716 - x1701 * x1711 * minv77;
-            let minv15 = -x1723;
-            let x1724 = x1703 * x1715 - x635 * x1704 * x1716 - x1705 * x1711 * minv77;
-            let minv25 = -x1724;
-            let x1725 = x1706 * x1715 - x635 * x1707 * x1716 - x1708 * x1711 * minv77;
-            let minv35 = -x1725;
-            let x1726 = x628 * x1715 - x635 * x1709 * x1716 - x1710 * x1711 * minv77;
-            let minv45 = -x1726;
-            let minv55 = x1715 + x635 * x635 * x1716 + x1711 * x1711 * minv77;
-            let x1727 = x1700 * x1716 - x642 * x1701 * minv77;
-            let minv16 = -x1727;
-            let x1728 = x1704 * x1716 - x642 * x1705 * minv77;
-            let minv26 = -x1728;
-            let x1729 = x1707 * x1716 - x642 * x1708 * minv77;
-            let minv36 = -x1729;
-            let x1730 = x1709 * x1716 - x642 * x1710 * minv77;
-            let minv46 = -x1730;
-            let x1731 = x635 * x1716 - x642 * x1711 * minv77;
-            let minv56 = -x1731;
-            let minv66 = x1716 + x642 * x642 * minv77;
-            let x1732 = x1701 * minv77;
-            let minv17 = -x1732;
-            let x1733 = x1705 * minv77;
-            let minv27 = -x1733;
-            let x1734 = x1708 * minv77;
-            let minv37 = -x1734;
-            let x1735 = x1710 * minv77;
-            let minv47 = -x1735;
-            let x1736 = x1711 * minv77;
-            let minv57 = -x1736;
-            let x1737 = x642 * minv77;
-            let minv67 = -x1737;
-            let dqdd_dq12 = x1720 * x1658 + x1732 * x1661 - minv11 * x1655
-                - x1717 * x1656 - x1718 * x1657 - x1723 * x1659 - x1727 * x1660;
-            let dqdd_dq13 = minv11 * x1662 + x1717 * x1663 + x1718 * x1664
-                + x1720 * x1665 + x1723 * x1666 + x1727 * x1667 - x1732 * x1668;
-            let dqdd_dq14 = minv11 * x1669 + x1718 * x1671 + x1727 * x1674
-                - x1717 * x1670 - x1720 * x1672 - x1723 * x1673 - x1732 * x1675;
-            let dqdd_dq15 = minv11 * x1676 + x1718 * x1678 + x1720 * x1679
-                + x1732 * x1682 - x1717 * x1677 - x1723 * x1680 - x1727 * x1681;
-            let dqdd_dq16 = x1717 * x1684 + x1718 * x1685 + x1723 * x1687 + x1732 * x1689
-                - minv11 * x1683 - x1720 * x1686 - x1727 * x1688;
-            let dqdd_dq17 = x1717 * x1691 + x1718 * x1692 + x1727 * x1695 + x1732 * x1696
-                - minv11 * x1690 - x1720 * x1693 - x1723 * x1694;
-            let dqdd_dq22 = x1717 * x1655 + minv22 * x1656 + x1721 * x1658
-                + x1733 * x1661 - x1719 * x1657 - x1724 * x1659 - x1728 * x1660;
-            let dqdd_dq23 = x1719 * x1664 + x1721 * x1665 + x1724 * x1666 + x1728 * x1667
-                - x1717 * x1662 - minv22 * x1663 - x1733 * x1668;
-            let dqdd_dq24 = minv22 * x1670 + x1719 * x1671 + x1728 * x1674
-                - x1717 * x1669 - x1721 * x1672 - x1724 * x1673 - x1733 * x1675;
-            let dqdd_dq25 = minv22 * x1677 + x1719 * x1678 + x1721 * x1679
-                + x1733 * x1682 - x1717 * x1676 - x1724 * x1680 - x1728 * x1681;
-            let dqdd_dq26 = x1717 * x1683 + x1719 * x1685 + x1724 * x1687 + x1733 * x1689
-                - minv22 * x1684 - x1721 * x1686 - x1728 * x1688;
-            let dqdd_dq27 = x1717 * x1690 + x1719 * x1692 + x1728 * x1695 + x1733 * x1696
-                - minv22 * x1691 - x1721 * x1693 - x1724 * x1694;
-            let dqdd_dq32 = x1718 * x1655 + minv33 * x1657 + x1722 * x1658
-                + x1734 * x1661 - x1719 * x1656 - x1725 * x1659 - x1729 * x1660;
-            let dqdd_dq33 = x1719 * x1663 + x1722 * x1665 + x1725 * x1666 + x1729 * x1667
-                - x1718 * x1662 - minv33 * x1664 - x1734 * x1668;
-            let dqdd_dq34 = x1729 * x1674 - x1718 * x1669 - x1719 * x1670
-                - minv33 * x1671 - x1722 * x1672 - x1725 * x1673 - x1734 * x1675;
-            let dqdd_dq35 = x1722 * x1679 + x1734 * x1682 - x1718 * x1676 - x1719 * x1677
-                - minv33 * x1678 - x1725 * x1680 - x1729 * x1681;
-            let dqdd_dq36 = x1718 * x1683 + x1719 * x1684 + x1725 * x1687 + x1734 * x1689
-                - minv33 * x1685 - x1722 * x1686 - x1729 * x1688;
-            let dqdd_dq37 = x1718 * x1690 + x1719 * x1691 + x1729 * x1695 + x1734 * x1696
-                - minv33 * x1692 - x1722 * x1693 - x1725 * x1694;
-            let dqdd_dq42 = x1720 * x1655 + x1735 * x1661 - x1721 * x1656 - x1722 * x1657
-                - minv44 * x1658 - x1726 * x1659 - x1730 * x1660;
-            let dqdd_dq43 = x1721 * x1663 + x1722 * x1664 + x1726 * x1666 + x1730 * x1667
-                - x1720 * x1662 - minv44 * x1665 - x1735 * x1668;
-            let dqdd_dq44 = x1722 * x1671 + minv44 * x1672 + x1730 * x1674
-                - x1720 * x1669 - x1721 * x1670 - x1726 * x1673 - x1735 * x1675;
-            let dqdd_dq45 = x1722 * x1678 + x1735 * x1682 - x1720 * x1676 - x1721 * x1677
-                - minv44 * x1679 - x1726 * x1680 - x1730 * x1681;
-            let dqdd_dq46 = x1720 * x1683 + x1721 * x1684 + x1722 * x1685
-                + minv44 * x1686 + x1726 * x1687 + x1735 * x1689 - x1730 * x1688;
-            let dqdd_dq47 = x1720 * x1690 + x1721 * x1691 + x1722 * x1692
-                + minv44 * x1693 + x1730 * x1695 + x1735 * x1696 - x1726 * x1694;
-            let dqdd_dq52 = x1723 * x1655 + x1726 * x1658 + minv55 * x1659
-                + x1736 * x1661 - x1724 * x1656 - x1725 * x1657 - x1731 * x1660;
-            let dqdd_dq53 = x1724 * x1663 + x1725 * x1664 + x1726 * x1665 + x1731 * x1667
-                - x1723 * x1662 - minv55 * x1666 - x1736 * x1668;
-            let dqdd_dq54 = x1725 * x1671 + minv55 * x1673 + x1731 * x1674
-                - x1723 * x1669 - x1724 * x1670 - x1726 * x1672 - x1736 * x1675;
-            let dqdd_dq55 = x1725 * x1678 + x1726 * x1679 + minv55 * x1680
-                + x1736 * x1682 - x1723 * x1676 - x1724 * x1677 - x1731 * x1681;
-            let dqdd_dq56 = x1723 * x1683 + x1724 * x1684 + x1725 * x1685 + x1736 * x1689
-                - x1726 * x1686 - minv55 * x1687 - x1731 * x1688;
-            let dqdd_dq57 = x1723 * x1690 + x1724 * x1691 + x1725 * x1692
-                + minv55 * x1694 + x1731 * x1695 + x1736 * x1696 - x1726 * x1693;
-            let dqdd_dq62 = x1727 * x1655 + x1730 * x1658 + minv66 * x1660
-                + x1737 * x1661 - x1728 * x1656 - x1729 * x1657 - x1731 * x1659;
-            let dqdd_dq63 = x1728 * x1663 + x1729 * x1664 + x1730 * x1665 + x1731 * x1666
-                - x1727 * x1662 - minv66 * x1667 - x1737 * x1668;
-            let dqdd_dq64 = x1729 * x1671 - x1727 * x1669 - x1728 * x1670 - x1730 * x1672
-                - x1731 * x1673 - minv66 * x1674 - x1737 * x1675;
-            let dqdd_dq65 = x1729 * x1678 + x1730 * x1679 + minv66 * x1681
-                + x1737 * x1682 - x1727 * x1676 - x1728 * x1677 - x1731 * x1680;
-            let dqdd_dq66 = x1727 * x1683 + x1728 * x1684 + x1729 * x1685 + x1731 * x1687
-                + minv66 * x1688 + x1737 * x1689 - x1730 * x1686;
-            let dqdd_dq67 = x1727 * x1690 + x1728 * x1691 + x1729 * x1692 + x1737 * x1696
-                - x1730 * x1693 - x1731 * x1694 - minv66 * x1695;
-            let dqdd_dq72 = x1732 * x1655 + x1735 * x1658 - x1733 * x1656 - x1734 * x1657
-                - x1736 * x1659 - x1737 * x1660 - minv77 * x1661;
-            let dqdd_dq73 = x1733 * x1663 + x1734 * x1664 + x1735 * x1665 + x1736 * x1666
-                + x1737 * x1667 + minv77 * x1668 - x1732 * x1662;
-            let dqdd_dq74 = x1734 * x1671 + x1737 * x1674 + minv77 * x1675
-                - x1732 * x1669 - x1733 * x1670 - x1735 * x1672 - x1736 * x1673;
-            let dqdd_dq75 = x1734 * x1678 + x1735 * x1679 - x1732 * x1676 - x1733 * x1677
-                - x1736 * x1680 - x1737 * x1681 - minv77 * x1682;
-            let dqdd_dq76 = x1732 * x1683 + x1733 * x1684 + x1734 * x1685 + x1736 * x1687
-                - x1735 * x1686 - x1737 * x1688 - minv77 * x1689;
-            let dqdd_dq77 = x1732 * x1690 + x1733 * x1691 + x1734 * x1692 + x1737 * x1695
-                - x1735 * x1693 - x1736 * x1694 - minv77 * x1696;
-            let dqdd_dqd11 = x908 * x1732 - x920 * minv11 - x1336 * x1717 - x919 * x1718
-                - x917 * x1720 - x914 * x1723 - x911 * x1727;
-            let dqdd_dqd12 = x1026 * x1732 - x1038 * minv11 - x1337 * x1717
-                - x1037 * x1718 - x1035 * x1720 - x1032 * x1723 - x1029 * x1727;
-            let dqdd_dqd13 = x1124 * x1732 + x1136 * minv11 + x1135 * x1718
-                - x1338 * x1717 - x1133 * x1720 - x1130 * x1723 - x1127 * x1727;
-            let dqdd_dqd14 = x1339 * x1717 - x1205 * x1732 + x1211 * x1723
-                + x1208 * x1727 - x1217 * minv11 - x1216 * x1718 - x1214 * x1720;
-            let dqdd_dqd15 = x1340 * x1717 - x1262 * x1732 + x1273 * x1718
-                + x1268 * x1723 - x1274 * minv11 - x1271 * x1720 - x1265 * x1727;
-            let dqdd_dqd16 = x1314 * minv11 - x1303 * x1732 + x1311 * x1720
-                + x1308 * x1723 - x1341 * x1717 - x1313 * x1718 - x1306 * x1727;
-            let dqdd_dqd17 = x1335 * minv11 + x1332 * x1720 + x1329 * x1723
-                - x1342 * x1717 - x1334 * x1718 - x1327 * x1727;
-            let dqdd_dqd21 = x908 * x1733 + x920 * x1717 + x1336 * minv22 - x919 * x1719
-                - x917 * x1721 - x914 * x1724 - x911 * x1728;
-            let dqdd_dqd22 = x1026 * x1733 + x1038 * x1717 + x1337 * minv22
-                - x1037 * x1719 - x1035 * x1721 - x1032 * x1724 - x1029 * x1728;
-            let dqdd_dqd23 = x1124 * x1733 + x1338 * minv22 + x1135 * x1719
-                - x1136 * x1717 - x1133 * x1721 - x1130 * x1724 - x1127 * x1728;
-            let dqdd_dqd24 = x1217 * x1717 - x1205 * x1733 + x1211 * x1724
-                + x1208 * x1728 - x1339 * minv22 - x1216 * x1719 - x1214 * x1721;
-            let dqdd_dqd25 = x1274 * x1717 - x1262 * x1733 + x1273 * x1719
-                + x1268 * x1724 - x1340 * minv22 - x1271 * x1721 - x1265 * x1728;
-            let dqdd_dqd26 = x1341 * minv22 - x1303 * x1733 + x1311 * x1721
-                + x1308 * x1724 - x1314 * x1717 - x1313 * x1719 - x1306 * x1728;
-            let dqdd_dqd27 = x1342 * minv22 + x1332 * x1721 + x1329 * x1724
-                - x1335 * x1717 - x1334 * x1719 - x1327 * x1728;
-            let dqdd_dqd31 = x908 * x1734 + x920 * x1718 + x919 * minv33 - x1336 * x1719
-                - x917 * x1722 - x914 * x1725 - x911 * x1729;
-            let dqdd_dqd32 = x1026 * x1734 + x1038 * x1718 + x1037 * minv33
-                - x1337 * x1719 - x1035 * x1722 - x1032 * x1725 - x1029 * x1729;
-            let dqdd_dqd33 = x1124 * x1734 - x1136 * x1718 - x1338 * x1719
-                - x1135 * minv33 - x1133 * x1722 - x1130 * x1725 - x1127 * x1729;
-            let dqdd_dqd34 = x1217 * x1718 - x1205 * x1734 + x1339 * x1719
-                + x1216 * minv33 + x1211 * x1725 + x1208 * x1729 - x1214 * x1722;
-            let dqdd_dqd35 = x1274 * x1718 - x1262 * x1734 + x1340 * x1719
-                + x1268 * x1725 - x1273 * minv33 - x1271 * x1722 - x1265 * x1729;
-            let dqdd_dqd36 = x1313 * minv33 - x1303 * x1734 + x1311 * x1722
-                + x1308 * x1725 - x1314 * x1718 - x1341 * x1719 - x1306 * x1729;
-            let dqdd_dqd37 = x1334 * minv33 + x1332 * x1722 + x1329 * x1725
-                - x1335 * x1718 - x1342 * x1719 - x1327 * x1729;
-            let dqdd_dqd41 = x908 * x1735 + x920 * x1720 + x917 * minv44 - x1336 * x1721
-                - x919 * x1722 - x914 * x1726 - x911 * x1730;
-            let dqdd_dqd42 = x1026 * x1735 + x1038 * x1720 + x1035 * minv44
-                - x1337 * x1721 - x1037 * x1722 - x1032 * x1726 - x1029 * x1730;
-            let dqdd_dqd43 = x1124 * x1735 + x1135 * x1722 + x1133 * minv44
-                - x1136 * x1720 - x1338 * x1721 - x1130 * x1726 - x1127 * x1730;
-            let dqdd_dqd44 = x1217 * x1720 - x1205 * x1735 + x1339 * x1721
-                + x1214 * minv44 + x1211 * x1726 + x1208 * x1730 - x1216 * x1722;
-            let dqdd_dqd45 = x1274 * x1720 - x1262 * x1735 + x1340 * x1721
-                + x1273 * x1722 + x1271 * minv44 + x1268 * x1726 - x1265 * x1730;
-            let dqdd_dqd46 = x1308 * x1726 - x1303 * x1735 - x1314 * x1720
-                - x1341 * x1721 - x1313 * x1722 - x1311 * minv44 - x1306 * x1730;
-            let dqdd_dqd47 = x1329 * x1726 - x1335 * x1720 - x1342 * x1721
-                - x1334 * x1722 - x1332 * minv44 - x1327 * x1730;
-            let dqdd_dqd51 = x908 * x1736 + x920 * x1723 + x914 * minv55 - x1336 * x1724
-                - x919 * x1725 - x917 * x1726 - x911 * x1731;
-            let dqdd_dqd52 = x1026 * x1736 + x1038 * x1723 + x1032 * minv55
-                - x1337 * x1724 - x1037 * x1725 - x1035 * x1726 - x1029 * x1731;
-            let dqdd_dqd53 = x1124 * x1736 + x1135 * x1725 + x1130 * minv55
-                - x1136 * x1723 - x1338 * x1724 - x1133 * x1726 - x1127 * x1731;
-            let dqdd_dqd54 = x1217 * x1723 - x1205 * x1736 + x1339 * x1724
-                + x1208 * x1731 - x1216 * x1725 - x1214 * x1726 - x1211 * minv55;
-            let dqdd_dqd55 = x1274 * x1723 - x1262 * x1736 + x1340 * x1724
-                + x1273 * x1725 - x1271 * x1726 - x1268 * minv55 - x1265 * x1731;
-            let dqdd_dqd56 = x1311 * x1726 - x1303 * x1736 - x1314 * x1723
-                - x1341 * x1724 - x1313 * x1725 - x1308 * minv55 - x1306 * x1731;
-            let dqdd_dqd57 = x1332 * x1726 - x1335 * x1723 - x1342 * x1724
-                - x1334 * x1725 - x1329 * minv55 - x1327 * x1731;
-            let dqdd_dqd61 = x908 * x1737 + x920 * x1727 + x911 * minv66 - x1336 * x1728
-                - x919 * x1729 - x917 * x1730 - x914 * x1731;
-            let dqdd_dqd62 = x1026 * x1737 + x1038 * x1727 + x1029 * minv66
-                - x1337 * x1728 - x1037 * x1729 - x1035 * x1730 - x1032 * x1731;
-            let dqdd_dqd63 = x1124 * x1737 + x1135 * x1729 + x1127 * minv66
-                - x1136 * x1727 - x1338 * x1728 - x1133 * x1730 - x1130 * x1731;
-            let dqdd_dqd64 = x1217 * x1727 - x1205 * x1737 + x1339 * x1728
-                + x1211 * x1731 - x1216 * x1729 - x1214 * x1730 - x1208 * minv66;
-            let dqdd_dqd65 = x1274 * x1727 - x1262 * x1737 + x1340 * x1728
-                + x1273 * x1729 + x1268 * x1731 + x1265 * minv66 - x1271 * x1730;
-            let dqdd_dqd66 = x1311 * x1730 - x1303 * x1737 + x1308 * x1731
-                + x1306 * minv66 - x1314 * x1727 - x1341 * x1728 - x1313 * x1729;
-            let dqdd_dqd67 = x1332 * x1730 + x1329 * x1731 + x1327 * minv66
-                - x1335 * x1727 - x1342 * x1728 - x1334 * x1729;
-            let dqdd_dqd71 = x920 * x1732 - x908 * minv77 - x1336 * x1733 - x919 * x1734
-                - x917 * x1735 - x914 * x1736 - x911 * x1737;
-            let dqdd_dqd72 = x1038 * x1732 - x1026 * minv77 - x1337 * x1733
-                - x1037 * x1734 - x1035 * x1735 - x1032 * x1736 - x1029 * x1737;
-            let dqdd_dqd73 = x1135 * x1734 - x1124 * minv77 - x1136 * x1732
-                - x1338 * x1733 - x1133 * x1735 - x1130 * x1736 - x1127 * x1737;
-            let dqdd_dqd74 = x1205 * minv77 + x1217 * x1732 + x1339 * x1733
-                + x1211 * x1736 + x1208 * x1737 - x1216 * x1734 - x1214 * x1735;
-            let dqdd_dqd75 = x1262 * minv77 + x1274 * x1732 + x1340 * x1733
-                + x1273 * x1734 + x1268 * x1736 - x1271 * x1735 - x1265 * x1737;
-            let dqdd_dqd76 = x1303 * minv77 + x1311 * x1735 + x1308 * x1736
-                - x1314 * x1732 - x1341 * x1733 - x1313 * x1734 - x1306 * x1737;
-            let dqdd_dqd77 = x1332 * x1735 + x1329 * x1736 - x1335 * x1732
-                - x1342 * x1733 - x1334 * x1734 - x1327 * x1737;
+                    * (k54 * x571 + k149 * x576 - k96 * x572 + k55 * x577 + c3 * x1002
+                        + s3 * x1034 + c3 * x1032 - s3 * x996) + x32 * x812 + x69 * x813
+                - x107 * x814 + x137 * x815 - x160 * x816 - x176 * x817 - x181 * x818;
+            let x1269 = k102 * c2 + k103 * s2 + k150 * x576 - k53 * x577 + s3 * x1002
+                - c3 * x1034 + c3 * x996 + s3 * x1032 + x176 * x818;
+            let x1270 = x1035 + x160 * x818;
+            let x1271 = x1033 + x137 * x818;
+            let x1272 = x1030 + x107 * x818;
+            let x1273 = x1027 - x69 * x818;
+            let x1274 = x1024 + x32 * x818;
+            let x1275 = s2
+                * (-x759 - c3 * x1076 + x758 + s3 * x1104 + x765 + s3 * x1071 - x764
+                    - c3 * x1102) - c2 * x1105 - x188 * x812 - x187 * x813 + x186 * x814
+                - x185 * x815 + x184 * x816 - x183 * x817 + x182 * x818;
+            let x1276 = x761 - s3 * x1076 + x760 - c3 * x1104 + x762 + x763 - c3 * x1071
+                - s3 * x1102 - x30 * x812 - x67 * x813 + x105 * x814 - x135 * x815
+                + x157 * x816 + k23 * (x170 * x817) + x183 * x818;
+            let x1277 = x1105 + x157 * x817 - x184 * x818;
+            let x1278 = x1103 - x135 * x817 + x185 * x818;
+            let x1279 = x1100 + x105 * x817 - x186 * x818;
+            let x1280 = x1097 - x67 * x817 + x187 * x818;
+            let x1281 = x1094 + x30 * x817 - x188 * x818;
+            let x1282 = s2 * (k8 * (c3 * x1139) + s3 * x1137 + s3 * x1163 - c3 * x1161)
+                - c2 * x1164 + x205 * x812 + x203 * x813 - x201 * x814 + x199 * x815
+                - x198 * x816 - x197 * x817 - x195 * x818;
+            let x1283 = c3 * x1137 - k8 * (s3 * x1139) + c3 * x1163 + s3 * x1161
+                + x213 * x812 + x211 * x813 - x209 * x814 + x207 * x815 + x196 * x816
+                - x206 * x817 - x197 * x818;
+            let x1284 = x1164 - x22 * x812 - x59 * x813 + x97 * x814 - x128 * x815
+                + x189 * x816 - x196 * x817 + x198 * x818;
+            let x1285 = x1162 + x128 * x816 + x207 * x817 + x199 * x818;
+            let x1286 = x1159 - x97 * x816 - x209 * x817 - x201 * x818;
+            let x1287 = x1156 - x59 * x816 - x211 * x817 - x203 * x818;
+            let x1288 = x1153 + x22 * x816 + x213 * x817 + x205 * x818;
+            let x1289 = s2 * (s3 * x1188 - k8 * (c3 * x1189) - s3 * x1208 + c3 * x1206)
+                - c2 * x1209 + x256 * x812 + x248 * x813 - x240 * x814 - x235 * x815
+                + x233 * x816 + x232 * x817 + x230 * x818;
+            let x1290 = k8 * (s3 * x1189) + c3 * x1188 - c3 * x1208 - s3 * x1206
+                + x263 * x812 + x261 * x813 - x259 * x814 - x258 * x815 - x231 * x816
+                + x257 * x817 + x232 * x818;
+            let x1291 = x1209 - x255 * x812 - x247 * x813 - x239 * x814 - x228 * x815
+                - x217 * x816 + x231 * x817 - x233 * x818;
+            let x1292 = x1207 + x15 * x812 + x52 * x813 - x90 * x814
+                + k23 * (x214 * x815) - x228 * x816 + x258 * x817 + x235 * x818;
+            let x1293 = x1204 + x90 * x815 + x239 * x816 - x259 * x817 - x240 * x818;
+            let x1294 = x1201 - x52 * x815 + x247 * x816 + x261 * x817 + x248 * x818;
+            let x1295 = x1198 + x15 * x815 - x255 * x816 - x263 * x817 - x256 * x818;
+            let x1296 = c2 * x1245
+                + s2 * (k8 * (c3 * x1228 + s3 * x1227) - s3 * x1244 + c3 * x1242)
+                - x322 * x812 - x309 * x813 - x299 * x814 - x293 * x815 + x291 * x816
+                + x290 * x817 + x288 * x818;
+            let x1297 = k8 * (c3 * x1227 - s3 * x1228) - c3 * x1244 - s3 * x1242
+                - x328 * x812 - x326 * x813 - x325 * x814 - x324 * x815 - x289 * x816
+                + x323 * x817 + x290 * x818;
+            let x1298 = x1245 - x321 * x812 - x308 * x813 + x298 * x814 - x286 * x815
+                + x273 * x816 - x289 * x817 + x291 * x818;
+            let x1299 = x1243 + x318 * x812 + x306 * x813 - x280 * x814 - x275 * x815
+                + x286 * x816 + x324 * x817 + x293 * x818;
+            let x1300 = x1240 - x10 * x812 + x45 * x813 - k23 * (x81 * x814)
+                + x280 * x815 + x298 * x816 - x325 * x817 - x299 * x818;
+            let x1301 = x1238 - x45 * x814 + x306 * x815 + x308 * x816 + x326 * x817
+                + x309 * x818;
+            let x1302 = x1235 - x10 * x814 - x318 * x815 - x321 * x816 - x328 * x817
+                - x322 * x818;
+            let x1303 = c2 * x1267
+                + s2 * (k8 * (c3 * x1253 + s3 * x1252) - s3 * x1266 + c3 * x1264)
+                - x395 * x812 - x381 * x813 - x374 * x814 - x368 * x815 + x366 * x816
+                + x365 * x817 + x363 * x818;
+            let x1304 = k8 * (c3 * x1252 - s3 * x1253) - c3 * x1266 - s3 * x1264
+                - x400 * x812 - x399 * x813 - x398 * x814 - x397 * x815 - x364 * x816
+                + x396 * x817 + x365 * x818;
+            let x1305 = x1267 - x394 * x812 - x380 * x813 + x373 * x814 - x361 * x815
+                + x348 * x816 - x364 * x817 + x366 * x818;
+            let x1306 = x1265 - x392 * x812 + x378 * x813 - x355 * x814 - x350 * x815
+                + x361 * x816 + x397 * x817 + x368 * x818;
+            let x1307 = x1262 + x389 * x812 - x344 * x813 - x332 * x814 - x355 * x815
+                - x373 * x816 + x398 * x817 + x374 * x818;
+            let x1308 = x1260 - x3 * x812 + x329 * x813 + x344 * x814 - x378 * x815
+                - x380 * x816 - x399 * x817 - x381 * x818;
+            let x1309 = x1257 - x3 * x813 - x389 * x814 + x392 * x815 - x394 * x816
+                - x400 * x817 - x395 * x818;
+            let x1310 = x770 - x769 * x777;
+            let x1311 = x771 - x769 * x778 - x1310 * x784;
+            let x1312 = x772 - x769 * x779 - x1310 * x785 - x1311 * x792;
+            let x1313 = x773 - x769 * x780 - x1310 * x786 - x1311 * x793 - x1312 * x799;
+            let x1314 = x774 - x769 * x781 - x1310 * x787 - x1311 * x794 - x1312 * x800
+                - x1313 * x806;
+            let x1315 = x778 - x777 * x784;
+            let x1316 = x779 - x777 * x785 - x1315 * x792;
+            let x1317 = x780 - x777 * x786 - x1315 * x793 - x1316 * x799;
+            let x1318 = x781 - x777 * x787 - x1315 * x794 - x1316 * x800 - x1317 * x806;
+            let x1319 = x785 - x784 * x792;
+            let x1320 = x786 - x784 * x793 - x1319 * x799;
+            let x1321 = x787 - x784 * x794 - x1319 * x800 - x1320 * x806;
+            let x1322 = x793 - x792 * x799;
+            let x1323 = x794 - x792 * x800 - x1322 * x806;
+            let x1324 = x800 - x799 * x806;
+            let x1325 = k151 / pivot2;
+            let x1326 = k151 / pivot3;
+            let x1327 = k151 / pivot4;
+            let x1328 = k151 / pivot5;
+            let x1329 = k151 / pivot6;
+            let minv77 = k151 / pivot7;
+            let minv11 = k151 / pivot1 + x769 * x769 * x1325 + x1310 * x1310 * x1326
+                + x1311 * x1311 * x1327 + x1312 * x1312 * x1328 + x1313 * x1313 * x1329
+                + x1314 * x1314 * minv77;
+            let x1330 = x769 * x1325 - x777 * x1310 * x1326 - x1311 * x1315 * x1327
+                - x1312 * x1316 * x1328 - x1313 * x1317 * x1329 - x1314 * x1318 * minv77;
+            let minv12 = -x1330;
+            let minv22 = x1325 + x777 * x777 * x1326 + x1315 * x1315 * x1327
+                + x1316 * x1316 * x1328 + x1317 * x1317 * x1329 + x1318 * x1318 * minv77;
+            let x1331 = x1310 * x1326 - x784 * x1311 * x1327 - x1312 * x1319 * x1328
+                - x1313 * x1320 * x1329 - x1314 * x1321 * minv77;
+            let minv13 = -x1331;
+            let x1332 = x777 * x1326 - x784 * x1315 * x1327 - x1316 * x1319 * x1328
+                - x1317 * x1320 * x1329 - x1318 * x1321 * minv77;
+            let minv23 = -x1332;
+            let minv33 = x1326 + x784 * x784 * x1327 + x1319 * x1319 * x1328
+                + x1320 * x1320 * x1329 + x1321 * x1321 * minv77;
+            let x1333 = x1311 * x1327 - x792 * x1312 * x1328 - x1313 * x1322 * x1329
+                - x1314 * x1323 * minv77;
+            let minv14 = -x1333;
+            let x1334 = x1315 * x1327 - x792 * x1316 * x1328 - x1317 * x1322 * x1329
+                - x1318 * x1323 * minv77;
+            let minv24 = -x1334;
+            let x1335 = x784 * x1327 - x792 * x1319 * x1328 - x1320 * x1322 * x1329
+                - x1321 * x1323 * minv77;
+            let minv34 = -x1335;
+            let minv44 = x1327 + x792 * x792 * x1328 + x1322 * x1322 * x1329
+                + x1323 * x1323 * minv77;
+            let x1336 = x1312 * x1328 - x799 * x1313 * x1329 - x1314 * x1324 * minv77;
+            let minv15 = -x1336;
+            let x1337 = x1316 * x1328 - x799 * x1317 * x1329 - x1318 * x1324 * minv77;
+            let minv25 = -x1337;
+            let x1338 = x1319 * x1328 - x799 * x1320 * x1329 - x1321 * x1324 * minv77;
+            let minv35 = -x1338;
+            let x1339 = x792 * x1328 - x799 * x1322 * x1329 - x1323 * x1324 * minv77;
+            let minv45 = -x1339;
+            let minv55 = x1328 + x799 * x799 * x1329 + x1324 * x1324 * minv77;
+            let x1340 = x1313 * x1329 - x806 * x1314 * minv77;
+            let minv16 = -x1340;
+            let x1341 = x1317 * x1329 - x806 * x1318 * minv77;
+            let minv26 = -x1341;
+            let x1342 = x1320 * x1329 - x806 * x1321 * minv77;
+            let minv36 = -x1342;
+            let x1343 = x1322 * x1329 - x806 * x1323 * minv77;
+            let minv46 = -x1343;
+            let x1344 = x799 * x1329 - x806 * x1324 * minv77;
+            let minv56 = -x1344;
+            let minv66 = x1329 + x806 * x806 * minv77;
+            let x1345 = x1314 * minv77;
+            let minv17 = -x1345;
+            let x1346 = x1318 * minv77;
+            let minv27 = -x1346;
+            let x1347 = x1321 * minv77;
+            let minv37 = -x1347;
+            let x1348 = x1323 * minv77;
+            let minv47 = -x1348;
+            let x1349 = x1324 * minv77;
+            let minv57 = -x1349;
+            let x1350 = x806 * minv77;
+            let minv67 = -x1350;
+            let dqdd_dq12 = x1333 * x1271 + x1345 * x1274 - minv11 * x1268
+                - x1330 * x1269 - x1331 * x1270 - x1336 * x1272 - x1340 * x1273;
+            let dqdd_dq13 = minv11 * x1275 + x1330 * x1276 + x1331 * x1277
+                + x1333 * x1278 + x1336 * x1279 + x1340 * x1280 - x1345 * x1281;
+            let dqdd_dq14 = minv11 * x1282 + x1331 * x1284 + x1340 * x1287
+                - x1330 * x1283 - x1333 * x1285 - x1336 * x1286 - x1345 * x1288;
+            let dqdd_dq15 = minv11 * x1289 + x1331 * x1291 + x1333 * x1292
+                + x1345 * x1295 - x1330 * x1290 - x1336 * x1293 - x1340 * x1294;
+            let dqdd_dq16 = x1330 * x1297 + x1331 * x1298 + x1336 * x1300 + x1345 * x1302
+                - minv11 * x1296 - x1333 * x1299 - x1340 * x1301;
+            let dqdd_dq17 = x1330 * x1304 + x1331 * x1305 + x1340 * x1308 + x1345 * x1309
+                - minv11 * x1303 - x1333 * x1306 - x1336 * x1307;
+            let dqdd_dq22 = x1330 * x1268 + minv22 * x1269 + x1334 * x1271
+                + x1346 * x1274 - x1332 * x1270 - x1337 * x1272 - x1341 * x1273;
+            let dqdd_dq23 = x1332 * x1277 + x1334 * x1278 + x1337 * x1279 + x1341 * x1280
+                - x1330 * x1275 - minv22 * x1276 - x1346 * x1281;
+            let dqdd_dq24 = minv22 * x1283 + x1332 * x1284 + x1341 * x1287
+                - x1330 * x1282 - x1334 * x1285 - x1337 * x1286 - x1346 * x1288;
+            let dqdd_dq25 = minv22 * x1290 + x1332 * x1291 + x1334 * x1292
+                + x1346 * x1295 - x1330 * x1289 - x1337 * x1293 - x1341 * x1294;
+            let dqdd_dq26 = x1330 * x1296 + x1332 * x1298 + x1337 * x1300 + x1346 * x1302
+                - minv22 * x1297 - x1334 * x1299 - x1341 * x1301;
+            let dqdd_dq27 = x1330 * x1303 + x1332 * x1305 + x1341 * x1308 + x1346 * x1309
+                - minv22 * x1304 - x1334 * x1306 - x1337 * x1307;
+            let dqdd_dq32 = x1331 * x1268 + minv33 * x1270 + x1335 * x1271
+                + x1347 * x1274 - x1332 * x1269 - x1338 * x1272 - x1342 * x1273;
+            let dqdd_dq33 = x1332 * x1276 + x1335 * x1278 + x1338 * x1279 + x1342 * x1280
+                - x1331 * x1275 - minv33 * x1277 - x1347 * x1281;
+            let dqdd_dq34 = x1342 * x1287 - x1331 * x1282 - x1332 * x1283
+                - minv33 * x1284 - x1335 * x1285 - x1338 * x1286 - x1347 * x1288;
+            let dqdd_dq35 = x1335 * x1292 + x1347 * x1295 - x1331 * x1289 - x1332 * x1290
+                - minv33 * x1291 - x1338 * x1293 - x1342 * x1294;
+            let dqdd_dq36 = x1331 * x1296 + x1332 * x1297 + x1338 * x1300 + x1347 * x1302
+                - minv33 * x1298 - x1335 * x1299 - x1342 * x1301;
+            let dqdd_dq37 = x1331 * x1303 + x1332 * x1304 + x1342 * x1308 + x1347 * x1309
+                - minv33 * x1305 - x1335 * x1306 - x1338 * x1307;
+            let dqdd_dq42 = x1333 * x1268 + x1348 * x1274 - x1334 * x1269 - x1335 * x1270
+                - minv44 * x1271 - x1339 * x1272 - x1343 * x1273;
+            let dqdd_dq43 = x1334 * x1276 + x1335 * x1277 + x1339 * x1279 + x1343 * x1280
+                - x1333 * x1275 - minv44 * x1278 - x1348 * x1281;
+            let dqdd_dq44 = x1335 * x1284 + minv44 * x1285 + x1343 * x1287
+                - x1333 * x1282 - x1334 * x1283 - x1339 * x1286 - x1348 * x1288;
+            let dqdd_dq45 = x1335 * x1291 + x1348 * x1295 - x1333 * x1289 - x1334 * x1290
+                - minv44 * x1292 - x1339 * x1293 - x1343 * x1294;
+            let dqdd_dq46 = x1333 * x1296 + x1334 * x1297 + x1335 * x1298
+                + minv44 * x1299 + x1339 * x1300 + x1348 * x1302 - x1343 * x1301;
+            let dqdd_dq47 = x1333 * x1303 + x1334 * x1304 + x1335 * x1305
+                + minv44 * x1306 + x1343 * x1308 + x1348 * x1309 - x1339 * x1307;
+            let dqdd_dq52 = x1336 * x1268 + x1339 * x1271 + minv55 * x1272
+                + x1349 * x1274 - x1337 * x1269 - x1338 * x1270 - x1344 * x1273;
+            let dqdd_dq53 = x1337 * x1276 + x1338 * x1277 + x1339 * x1278 + x1344 * x1280
+                - x1336 * x1275 - minv55 * x1279 - x1349 * x1281;
+            let dqdd_dq54 = x1338 * x1284 + minv55 * x1286 + x1344 * x1287
+                - x1336 * x1282 - x1337 * x1283 - x1339 * x1285 - x1349 * x1288;
+            let dqdd_dq55 = x1338 * x1291 + x1339 * x1292 + minv55 * x1293
+                + x1349 * x1295 - x1336 * x1289 - x1337 * x1290 - x1344 * x1294;
+            let dqdd_dq56 = x1336 * x1296 + x1337 * x1297 + x1338 * x1298 + x1349 * x1302
+                - x1339 * x1299 - minv55 * x1300 - x1344 * x1301;
+            let dqdd_dq57 = x1336 * x1303 + x1337 * x1304 + x1338 * x1305
+                + minv55 * x1307 + x1344 * x1308 + x1349 * x1309 - x1339 * x1306;
+            let dqdd_dq62 = x1340 * x1268 + x1343 * x1271 + minv66 * x1273
+                + x1350 * x1274 - x1341 * x1269 - x1342 * x1270 - x1344 * x1272;
+            let dqdd_dq63 = x1341 * x1276 + x1342 * x1277 + x1343 * x1278 + x1344 * x1279
+                - x1340 * x1275 - minv66 * x1280 - x1350 * x1281;
+            let dqdd_dq64 = x1342 * x1284 - x1340 * x1282 - x1341 * x1283 - x1343 * x1285
+                - x1344 * x1286 - minv66 * x1287 - x1350 * x1288;
+            let dqdd_dq65 = x1342 * x1291 + x1343 * x1292 + minv66 * x1294
+                + x1350 * x1295 - x1340 * x1289 - x1341 * x1290 - x1344 * x1293;
+            let dqdd_dq66 = x1340 * x1296 + x1341 * x1297 + x1342 * x1298 + x1344 * x1300
+                + minv66 * x1301 + x1350 * x1302 - x1343 * x1299;
+            let dqdd_dq67 = x1340 * x1303 + x1341 * x1304 + x1342 * x1305 + x1350 * x1309
+                - x1343 * x1306 - x1344 * x1307 - minv66 * x1308;
+            let dqdd_dq72 = x1345 * x1268 + x1348 * x1271 - x1346 * x1269 - x1347 * x1270
+                - x1349 * x1272 - x1350 * x1273 - minv77 * x1274;
+            let dqdd_dq73 = x1346 * x1276 + x1347 * x1277 + x1348 * x1278 + x1349 * x1279
+                + x1350 * x1280 + minv77 * x1281 - x1345 * x1275;
+            let dqdd_dq74 = x1347 * x1284 + x1350 * x1287 + minv77 * x1288
+                - x1345 * x1282 - x1346 * x1283 - x1348 * x1285 - x1349 * x1286;
+            let dqdd_dq75 = x1347 * x1291 + x1348 * x1292 - x1345 * x1289 - x1346 * x1290
+                - x1349 * x1293 - x1350 * x1294 - minv77 * x1295;
+            let dqdd_dq76 = x1345 * x1296 + x1346 * x1297 + x1347 * x1298 + x1349 * x1300
+                - x1348 * x1299 - x1350 * x1301 - minv77 * x1302;
+            let dqdd_dq77 = x1345 * x1303 + x1346 * x1304 + x1347 * x1305 + x1350 * x1308
+                - x1348 * x1306 - x1349 * x1307 - minv77 * x1309;
+            let dqdd_dqd11 = x401 * minv11 - x564 * x1345 + x434 * x1330 + x465 * x1331
+                + x527 * x1336 - x497 * x1333 - x552 * x1340;
+            let dqdd_dqd12 = x565 * x1345 + x408 * minv11 + x435 * x1330 + x501 * x1333
+                + x554 * x1340 - x470 * x1331 - x530 * x1336;
+            let dqdd_dqd13 = x566 * x1345 + x414 * minv11 + x442 * x1330 + x471 * x1331
+                + x505 * x1333 + x556 * x1340 - x533 * x1336;
+            let dqdd_dqd14 = x506 * x1333 - x567 * x1345 + x536 * x1336 - x419 * minv11
+                - x448 * x1330 - x478 * x1331 - x558 * x1340;
+            let dqdd_dqd15 = x423 * minv11 - x568 * x1345 + x453 * x1330 + x484 * x1331
+                - x513 * x1333 - x537 * x1336 - x560 * x1340;
+            let dqdd_dqd16 = x519 * x1333 - x562 * x1345 + x544 * x1336 + x561 * x1340
+                - x426 * minv11 - x457 * x1330 - x489 * x1331;
+            let dqdd_dqd17 = x524 * x1333 + x550 * x1336 - x428 * minv11 - x460 * x1330
+                - x493 * x1331 - x563 * x1340;
+            let dqdd_dqd21 = x465 * x1332 - x564 * x1346 + x527 * x1337 - x401 * x1330
+                - x434 * minv22 - x497 * x1334 - x552 * x1341;
+            let dqdd_dqd22 = x565 * x1346 + x501 * x1334 + x554 * x1341 - x408 * x1330
+                - x435 * minv22 - x470 * x1332 - x530 * x1337;
+            let dqdd_dqd23 = x566 * x1346 + x471 * x1332 + x505 * x1334 + x556 * x1341
+                - x414 * x1330 - x442 * minv22 - x533 * x1337;
+            let dqdd_dqd24 = x419 * x1330 - x567 * x1346 + x448 * minv22 + x506 * x1334
+                + x536 * x1337 - x478 * x1332 - x558 * x1341;
+            let dqdd_dqd25 = x484 * x1332 - x568 * x1346 - x423 * x1330 - x453 * minv22
+                - x513 * x1334 - x537 * x1337 - x560 * x1341;
+            let dqdd_dqd26 = x426 * x1330 - x562 * x1346 + x457 * minv22 + x519 * x1334
+                + x544 * x1337 + x561 * x1341 - x489 * x1332;
+            let dqdd_dqd27 = x428 * x1330 + x460 * minv22 + x524 * x1334 + x550 * x1337
+                - x493 * x1332 - x563 * x1341;
+            let dqdd_dqd31 = x434 * x1332 - x564 * x1347 + x527 * x1338 - x401 * x1331
+                - x465 * minv33 - x497 * x1335 - x552 * x1342;
+            let dqdd_dqd32 = x565 * x1347 + x435 * x1332 + x470 * minv33 + x501 * x1335
+                + x554 * x1342 - x408 * x1331 - x530 * x1338;
+            let dqdd_dqd33 = x566 * x1347 + x442 * x1332 + x505 * x1335 + x556 * x1342
+                - x414 * x1331 - x471 * minv33 - x533 * x1338;
+            let dqdd_dqd34 = x419 * x1331 - x567 * x1347 + x478 * minv33 + x506 * x1335
+                + x536 * x1338 - x448 * x1332 - x558 * x1342;
+            let dqdd_dqd35 = x453 * x1332 - x568 * x1347 - x423 * x1331 - x484 * minv33
+                - x513 * x1335 - x537 * x1338 - x560 * x1342;
+            let dqdd_dqd36 = x426 * x1331 - x562 * x1347 + x489 * minv33 + x519 * x1335
+                + x544 * x1338 + x561 * x1342 - x457 * x1332;
+            let dqdd_dqd37 = x428 * x1331 + x493 * minv33 + x524 * x1335 + x550 * x1338
+                - x460 * x1332 - x563 * x1342;
+            let dqdd_dqd41 = x434 * x1334 - x564 * x1348 + x465 * x1335 + x497 * minv44
+                + x527 * x1339 - x401 * x1333 - x552 * x1343;
+            let dqdd_dqd42 = x565 * x1348 + x435 * x1334 + x554 * x1343 - x408 * x1333
+                - x470 * x1335 - x501 * minv44 - x530 * x1339;
+            let dqdd_dqd43 = x566 * x1348 + x442 * x1334 + x471 * x1335 + x556 * x1343
+                - x414 * x1333 - x505 * minv44 - x533 * x1339;
+            let dqdd_dqd44 = x419 * x1333 - x567 * x1348 + x536 * x1339 - x448 * x1334
+                - x478 * x1335 - x506 * minv44 - x558 * x1343;
+            let dqdd_dqd45 = x453 * x1334 - x568 * x1348 + x484 * x1335 + x513 * minv44
+                - x423 * x1333 - x537 * x1339 - x560 * x1343;
+            let dqdd_dqd46 = x426 * x1333 - x562 * x1348 + x544 * x1339 + x561 * x1343
+                - x457 * x1334 - x489 * x1335 - x519 * minv44;
+            let dqdd_dqd47 = x428 * x1333 + x550 * x1339 - x460 * x1334 - x493 * x1335
+                - x524 * minv44 - x563 * x1343;
+            let dqdd_dqd51 = x434 * x1337 - x564 * x1349 + x465 * x1338 - x401 * x1336
+                - x497 * x1339 - x527 * minv55 - x552 * x1344;
+            let dqdd_dqd52 = x565 * x1349 + x435 * x1337 + x501 * x1339 + x530 * minv55
+                + x554 * x1344 - x408 * x1336 - x470 * x1338;
+            let dqdd_dqd53 = x566 * x1349 + x442 * x1337 + x471 * x1338 + x505 * x1339
+                + x533 * minv55 + x556 * x1344 - x414 * x1336;
+            let dqdd_dqd54 = x419 * x1336 - x567 * x1349 + x506 * x1339 - x448 * x1337
+                - x478 * x1338 - x536 * minv55 - x558 * x1344;
+            let dqdd_dqd55 = x453 * x1337 - x568 * x1349 + x484 * x1338 + x537 * minv55
+                - x423 * x1336 - x513 * x1339 - x560 * x1344;
+            let dqdd_dqd56 = x426 * x1336 - x562 * x1349 + x519 * x1339 + x561 * x1344
+                - x457 * x1337 - x489 * x1338 - x544 * minv55;
+            let dqdd_dqd57 = x428 * x1336 + x524 * x1339 - x460 * x1337 - x493 * x1338
+                - x550 * minv55 - x563 * x1344;
+            let dqdd_dqd61 = x434 * x1341 - x564 * x1350 + x465 * x1342 + x527 * x1344
+                + x552 * minv66 - x401 * x1340 - x497 * x1343;
+            let dqdd_dqd62 = x565 * x1350 + x435 * x1341 + x501 * x1343 - x408 * x1340
+                - x470 * x1342 - x530 * x1344 - x554 * minv66;
+            let dqdd_dqd63 = x566 * x1350 + x442 * x1341 + x471 * x1342 + x505 * x1343
+                - x414 * x1340 - x533 * x1344 - x556 * minv66;
+            let dqdd_dqd64 = x419 * x1340 - x567 * x1350 + x506 * x1343 + x536 * x1344
+                + x558 * minv66 - x448 * x1341 - x478 * x1342;
+            let dqdd_dqd65 = x453 * x1341 - x568 * x1350 + x484 * x1342 + x560 * minv66
+                - x423 * x1340 - x513 * x1343 - x537 * x1344;
+            let dqdd_dqd66 = x426 * x1340 - x562 * x1350 + x519 * x1343 + x544 * x1344
+                - x457 * x1341 - x489 * x1342 - x561 * minv66;
+            let dqdd_dqd67 = x428 * x1340 + x524 * x1343 + x550 * x1344 + x563 * minv66
+                - x460 * x1341 - x493 * x1342;
+            let dqdd_dqd71 = x564 * minv77 + x434 * x1346 + x465 * x1347 + x527 * x1349
+                - x401 * x1345 - x497 * x1348 - x552 * x1350;
+            let dqdd_dqd72 = x435 * x1346 - x565 * minv77 + x501 * x1348 + x554 * x1350
+                - x408 * x1345 - x470 * x1347 - x530 * x1349;
+            let dqdd_dqd73 = x442 * x1346 - x566 * minv77 + x471 * x1347 + x505 * x1348
+                + x556 * x1350 - x414 * x1345 - x533 * x1349;
+            let dqdd_dqd74 = x567 * minv77 + x419 * x1345 + x506 * x1348 + x536 * x1349
+                - x448 * x1346 - x478 * x1347 - x558 * x1350;
+            let dqdd_dqd75 = x568 * minv77 + x453 * x1346 + x484 * x1347 - x423 * x1345
+                - x513 * x1348 - x537 * x1349 - x560 * x1350;
+            let dqdd_dqd76 = x562 * minv77 + x426 * x1345 + x519 * x1348 + x544 * x1349
+                + x561 * x1350 - x457 * x1346 - x489 * x1347;
+            let dqdd_dqd77 = x428 * x1345 + x524 * x1348 + x550 * x1349 - x460 * x1346
+                - x493 * x1347 - x563 * x1350;
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

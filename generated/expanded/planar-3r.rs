@@ -417,7 +417,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 13 additions, 14 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 13 additions, 16 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -439,26 +439,26 @@ impl ::dh_model::Robot<3> for Planar3R {
             let qd2: Value<Real, F> = Value(qd[1]);
             let qd3: Value<Real, F> = Value(qd[2]);
             let k0: Value<Real, F> = Value::constant(0.5);
-            let k1: Value<Real, F> = Value::constant(1.5);
+            let k1: Value<Real, F> = Value::constant(3.0);
+            let k2: Value<Real, F> = Value::constant(1.5);
             let [(s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([q2, q3]);
-            let x1 = k0 * c3;
-            let x2 = k0 * s3;
-            let x3 = qd1 + qd2;
-            let x4 = qd3 + x3;
-            let x5 = qd1 * s2;
-            let x6 = x4 * x1;
-            let x7 = (x4 * x2).value();
-            let x8 = c2 * x7;
-            let x9 = x8 + s2 * (k1 * x3 + x6);
-            let cm31 = x1 * x5 + x2 * (x3 + qd1 * c2);
-            let cm21 = k1 * x5 - x7 + cm31;
-            let cm32 = x3 * x2;
-            let x10 = x7 - cm32;
-            let cm23 = -x7;
-            let cm11 = cm21 - x9;
-            let cm12 = -x10 - x9;
-            let cm13 = -x7 - x8 - s2 * x6;
-            let cm22 = -x10;
+            let x1 = k0 * s3;
+            let x2 = qd1 + qd2;
+            let x3 = qd3 + x2;
+            let x4 = qd1 * s2;
+            let x5 = x3 * c3;
+            let x6 = (x3 * x1).value();
+            let cm23 = -x6;
+            let x7 = c2 * x6;
+            let cm32 = x2 * x1;
+            let x8 = x7 + k0 * (s2 * (k1 * x2 + x5));
+            let cm31 = k0 * (c3 * x4) + x1 * (x2 + qd1 * c2);
+            let cm21 = k2 * x4 - x6 + cm31;
+            let x9 = x6 - cm32;
+            let cm11 = cm21 - x8;
+            let cm12 = -x9 - x8;
+            let cm13 = -x6 - k0 * (s2 * x5) - x7;
+            let cm22 = -x9;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 3,
@@ -854,7 +854,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             ],
         )
     }
-    /// Straight-line code: 38 additions, 53 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 41 additions, 52 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -889,60 +889,65 @@ impl ::dh_model::Robot<3> for Planar3R {
             let qdd1: Value<Real, F> = Value(qdd[0]);
             let qdd2: Value<Real, F> = Value(qdd[1]);
             let qdd3: Value<Real, F> = Value(qdd[2]);
-            let k0: Value<Real, F> = Value::constant(9.81);
-            let k1: Value<Real, F> = Value::constant(4.905);
-            let k2: Value<Real, F> = Value::constant(14.715);
-            let k3: Value<Real, F> = Value::constant(24.525000000000002);
-            let k4: Value<Real, F> = Value::constant(0.5);
-            let k5: Value<Real, F> = Value::constant(1.5);
-            let k6: Value<Real, F> = Value::constant(3.0);
+            let k0: Value<Real, F> = Value::constant(3.0);
+            let k1: Value<Real, F> = Value::constant(9.81);
+            let k2: Value<Real, F> = Value::constant(4.905);
+            let k3: Value<Real, F> = Value::constant(14.715);
+            let k4: Value<Real, F> = Value::constant(24.525000000000002);
+            let k5: Value<Real, F> = Value::constant(0.5);
+            let k6: Value<Real, F> = Value::constant(1.5);
             let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q3,
             ]);
-            let x1 = c2 * s1 + c1 * s2;
-            let x2 = c3 * x1 + s3 * (c1 * c2 - s1 * s2);
-            let x3 = k0 * s1 - qd1 * qd1;
-            let x4 = qdd1 + k0 * c1;
-            let x5 = c2 * x3 + s2 * x4;
-            let x6 = c2 * x4 - s2 * x3;
-            let x7 = qd1 + qd2;
-            let x8 = qdd1 + qdd2;
-            let x9 = x7 * x7;
-            let x10 = c3 * (x5 - x9) + s3 * (x8 + x6);
-            let x11 = qd3 + x7;
-            let x12 = qdd3 + x8;
-            let x13 = x11 * x11;
-            let x14 = x13 * c3 + x12 * s3;
-            let x15 = x13 * s3 - x12 * c3;
-            let x16 = qd1 * s2;
-            let dtau_dq31 = -k1 * x2;
-            let x17 = k2 * x1 + k1 * x2;
-            let dtau_dq21 = -x17;
-            let dtau_dq11 = -k3 * s1 - x17;
-            let x18 = c3 * x5 + s3 * x6;
-            let dtau_dq32 = -k4 * x18;
-            let x19 = k5 * x5 + k4 * x18;
-            let dtau_dq22 = -x19;
-            let dtau_dq12 = -c2 * (k5 * x9 + k4 * x14) - s2 * (k5 * x8 - k4 * x15) - x19;
-            let dtau_dq33 = -k4 * x10;
-            let x20 = x14 + x10;
-            let dtau_dq23 = -k4 * x20;
-            let dtau_dq13 = k4 * (s2 * x15 - c2 * x14 - x20);
-            let x21 = x11 * c3;
-            let x22 = x11 * s3;
-            let dtau_dqd23 = -x22;
-            let x23 = c2 * x22;
-            let x24 = x23 + s2 * (k6 * x7 + x21);
-            let dtau_dqd31 = c3 * x16 + s3 * (x7 + qd1 * c2);
-            let dtau_dqd21 = k6 * x16 - x22 + dtau_dqd31;
-            let dtau_dqd11 = dtau_dqd21 - x24;
-            let dtau_dqd32 = x7 * s3;
-            let x25 = x22 - dtau_dqd32;
-            let dtau_dqd22 = -x25;
-            let dtau_dqd12 = -x25 - x24;
-            let dtau_dqd13 = -x22 - x23 - s2 * x21;
+            let x1 = c2 * s3;
+            let x2 = x1 + s2 * (c3 + k0);
+            let x3 = s3 + x1 + c3 * s2;
+            let x4 = qd2 * x2;
+            let x5 = qd3 * x3;
+            let x6 = qd1 * x2;
+            let x7 = qd1 * x3;
+            let x8 = qd3 * s3;
+            let dtau_dqd22 = -x8;
+            let x9 = qd1 * s3;
+            let x10 = qd2 * s3;
+            let dtau_dqd31 = x10 + x7;
+            let dtau_dqd32 = x9 + x10;
+            let x11 = c2 * s1 + c1 * s2;
+            let x12 = c3 * x11 + s3 * (c1 * c2 - s1 * s2);
+            let x13 = k1 * s1 - qd1 * qd1;
+            let x14 = qdd1 + k1 * c1;
+            let x15 = c2 * x13 + s2 * x14;
+            let x16 = c2 * x14 - s2 * x13;
+            let x17 = qd1 + qd2;
+            let x18 = qdd1 + qdd2;
+            let x19 = x17 * x17;
+            let x20 = c3 * (x15 - x19) + s3 * (x18 + x16);
+            let x21 = qd3 + x17;
+            let x22 = qdd3 + x18;
+            let x23 = x21 * x21;
+            let x24 = x23 * c3 + x22 * s3;
+            let x25 = x23 * s3 - x22 * c3;
+            let dtau_dq31 = -k2 * x12;
+            let x26 = k3 * x11 + k2 * x12;
+            let dtau_dq21 = -x26;
+            let dtau_dq11 = -k4 * s1 - x26;
+            let x27 = c3 * x15 + s3 * x16;
+            let dtau_dq32 = -k5 * x27;
+            let x28 = k6 * x15 + k5 * x27;
+            let dtau_dq22 = -x28;
+            let dtau_dq12 = -c2 * (k6 * x19 + k5 * x24) - s2 * (k6 * x18 - k5 * x25)
+                - x28;
+            let dtau_dq33 = -k5 * x20;
+            let x29 = x24 + x20;
+            let dtau_dq23 = -k5 * x29;
+            let dtau_dq13 = k5 * (s2 * x25 - c2 * x24 - x29);
+            let dtau_dqd11 = -x4 - x5;
+            let dtau_dqd12 = -x4 - x5 - x6;
+            let dtau_dqd13 = -x5 - x7 - qd2 * x3;
+            let dtau_dqd21 = x6 - x8;
+            let dtau_dqd23 = -x8 - x9 - x10;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -989,7 +994,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 119 additions, 164 multiplications, 9 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 118 additions, 163 multiplications, 9 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1043,8 +1048,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             let k10: Value<Real, F> = Value::constant(0.00000000000025);
             let k11: Value<Real, F> = Value::constant(14.715);
             let k12: Value<Real, F> = Value::constant(4.905);
-            let k13: Value<Real, F> = Value::constant(3.0);
-            let k14: Value<Real, F> = Value::constant(1.0);
+            let k13: Value<Real, F> = Value::constant(1.0);
             let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
@@ -1063,98 +1067,100 @@ impl ::dh_model::Robot<3> for Planar3R {
             }
             let x8 = s3 + x3;
             let x9 = s3 + k0 * x3;
-            let x10 = c1 * s2;
-            let x11 = c1 * c2;
-            let x12 = c2 * s1 + x10;
-            let x13 = c3 * x12 + s3 * (x11 - s1 * s2);
-            let x14 = k6 * s1 - qd1 * qd1;
-            let x15 = qd1 + qd2;
-            let x16 = x15 * x15;
-            let x17 = qd3 + x15;
-            let x18 = x17 * x17;
-            let x19 = x18 * c3;
-            let x20 = x18 * s3;
-            let x21 = k6 * x10 + c2 * x14;
-            let x22 = k6 * x11 - s2 * x14;
-            let x23 = x16 - x21;
-            let x24 = s3 * x22;
-            let x25 = c3 * x23 - x24;
-            let x26 = c3 * x22 + s3 * x23;
-            let x27 = k1 * x16 + k0 * x19;
-            let x28 = k1 * x22 - k0 * (x20 - x26);
-            let x29 = s2 * x20;
-            let x30 = tau1 - k7 * c1 + k0 * (c2 * x20) + s2 * x27 - x28;
-            let x31 = (c3 + k1 - x6) / pivot1;
-            let x32 = (k0 * (c3 - (x2 - c2 * c3)) + k8) / pivot1;
-            let x33 = pivot1 * x31;
-            let pivot2 = c3 + k1 - x31 * x33;
+            let x10 = qd2 * x5;
+            let x11 = qd3 * x8;
+            let x12 = x11 + k2 * x10;
+            let x13 = qd1 * x5;
+            let x14 = x11 + k2 * (x10 + x13);
+            let x15 = qd1 * x8;
+            let x16 = x11 + x15 + qd2 * x8;
+            let x17 = qd3 * s3;
+            let x18 = k2 * x13 - x17;
+            let x19 = qd1 * s3;
+            let x20 = qd2 * s3;
+            let x21 = x17 + x19 + x20;
+            let x22 = x20 + x15;
+            let x23 = x19 + x20;
+            let x24 = c1 * s2;
+            let x25 = c1 * c2;
+            let x26 = c2 * s1 + x24;
+            let x27 = c3 * x26 + s3 * (x25 - s1 * s2);
+            let x28 = k6 * s1 - qd1 * qd1;
+            let x29 = qd1 + qd2;
+            let x30 = x29 * x29;
+            let x31 = qd3 + x29;
+            let x32 = x31 * x31;
+            let x33 = x32 * c3;
+            let x34 = x32 * s3;
+            let x35 = k6 * x24 + c2 * x28;
+            let x36 = k6 * x25 - s2 * x28;
+            let x37 = x30 - x35;
+            let x38 = s3 * x36;
+            let x39 = c3 * x37 - x38;
+            let x40 = c3 * x36 + s3 * x37;
+            let x41 = k1 * x30 + k0 * x33;
+            let x42 = k1 * x36 - k0 * (x34 - x40);
+            let x43 = s2 * x34;
+            let x44 = tau1 - k7 * c1 + k0 * (c2 * x34) + s2 * x41 - x42;
+            let x45 = (c3 + k1 - x6) / pivot1;
+            let x46 = (k0 * (c3 + c2 * c3 - x2) + k8) / pivot1;
+            let x47 = pivot1 * x45;
+            let pivot2 = c3 + k1 - x45 * x47;
             if !(pivot2.get() > (k4 * c3 + k9).get()) {
                 return ::core::option::Option::None;
             }
-            let x34 = (k0 * c3 + k8 - x32 * x33) / pivot2;
-            let pivot3 = -x32 * (pivot1 * x32) + k8 - x34 * (pivot2 * x34);
+            let x48 = (k0 * c3 + k8 - x46 * x47) / pivot2;
+            let pivot3 = -x46 * (pivot1 * x46) + k8 - x48 * (pivot2 * x48);
             if !(pivot3.get() > k10.get()) {
                 return ::core::option::Option::None;
             }
-            let x35 = tau2 - x28 - x31 * x30;
-            let x36 = (tau3 - k0 * x26 - x32 * x30 - x35 * x34) / pivot3;
-            let x37 = x35 / pivot2 - x34 * x36;
-            let x38 = x30 / pivot1 - x32 * x36 - x31 * x37;
-            let x39 = qd1 * s2;
-            let x40 = k11 * x12 + k12 * x13;
-            let x41 = k7 * s1 + x40;
-            let x42 = x17 * c3;
-            let x43 = x17 * s3;
-            let x44 = c2 * x43;
-            let x45 = x44 + s2 * (k13 * x15 + x42);
-            let x46 = c3 * x39 + s3 * (x15 + qd1 * c2);
-            let x47 = k13 * x39 - x43 + x46;
-            let x48 = x45 - x47;
-            let x49 = x15 * s3;
-            let x50 = x43 - x49;
-            let x51 = x50 + x45;
-            let x52 = x43 + x44 + s2 * x42;
-            let x53 = x24 + c3 * x21;
-            let x54 = k1 * x21 + k0 * x53;
-            let x55 = x19 - x25;
-            let x56 = x5 * x38;
-            let x57 = c2 * x27 + x54 + x5 * x37 - k0 * (x29 - x3 * x36) + k2 * x56;
-            let x58 = x54 + x56;
-            let x59 = x53 + x3 * x38;
-            let x60 = (x8 * x38).value();
-            let x61 = x9 * x37 - k0 * (x29 - c2 * x19 - x55 - x8 * x36) + x60;
-            let x62 = s3 * x37;
-            let x63 = x62 + k0 * (x55 + s3 * x36) + x9 * x38;
-            let x64 = x25 - x62 - x60;
-            let x65 = x32 - x31 * x34;
-            let x66 = k14 / pivot2;
-            let minv33 = k14 / pivot3;
-            let minv11 = k14 / pivot1 + x31 * x31 * x66 + x65 * x65 * minv33;
-            let x67 = x31 * x66 - x34 * x65 * minv33;
-            let minv12 = -x67;
-            let minv22 = x66 + x34 * x34 * minv33;
-            let x68 = x65 * minv33;
-            let minv13 = -x68;
-            let x69 = x34 * minv33;
-            let minv23 = -x69;
-            let dqdd_dq11 = x41 * minv11 - x40 * x67 - k12 * (x13 * x68);
-            let dqdd_dq12 = minv11 * x57 - x67 * x58 - k0 * (x68 * x59);
-            let dqdd_dq13 = minv11 * x61 - x67 * x63 + k0 * (x68 * x64);
-            let dqdd_dq21 = x40 * minv22 - x41 * x67 - k12 * (x13 * x69);
-            let dqdd_dq22 = minv22 * x58 - x67 * x57 - k0 * (x69 * x59);
-            let dqdd_dq23 = minv22 * x63 - x67 * x61 + k0 * (x69 * x64);
-            let dqdd_dq31 = k12 * (x13 * minv33) - x41 * x68 - x40 * x69;
-            let dqdd_dq32 = k0 * (minv33 * x59) - x69 * x58 - x68 * x57;
-            let dqdd_dq33 = -x68 * x61 - x69 * x63 - k0 * (minv33 * x64);
-            let dqdd_dqd11 = x46 * x68 + x48 * minv11 + x47 * x67;
-            let dqdd_dqd12 = x49 * x68 + x51 * minv11 - x50 * x67;
-            let dqdd_dqd13 = x52 * minv11 - x43 * x67;
-            let dqdd_dqd21 = x46 * x69 - x48 * x67 - x47 * minv22;
-            let dqdd_dqd22 = x49 * x69 + x50 * minv22 - x51 * x67;
-            let dqdd_dqd23 = x43 * minv22 - x52 * x67;
-            let dqdd_dqd31 = x47 * x69 - x46 * minv33 - x48 * x68;
-            let dqdd_dqd32 = -x49 * minv33 - x51 * x68 - x50 * x69;
-            let dqdd_dqd33 = -x52 * x68 - x43 * x69;
+            let x49 = tau2 - x42 - x45 * x44;
+            let x50 = (tau3 - k0 * x40 - x46 * x44 - x49 * x48) / pivot3;
+            let x51 = x49 / pivot2 - x48 * x50;
+            let x52 = x44 / pivot1 - x46 * x50 - x45 * x51;
+            let x53 = k11 * x26 + k12 * x27;
+            let x54 = k7 * s1 + x53;
+            let x55 = x38 + c3 * x35;
+            let x56 = k1 * x35 + k0 * x55;
+            let x57 = x33 - x39;
+            let x58 = x5 * x52;
+            let x59 = c2 * x41 + x56 + x5 * x51 - k0 * (x43 - x3 * x50) + k2 * x58;
+            let x60 = x56 + x58;
+            let x61 = x55 + x3 * x52;
+            let x62 = (x8 * x52).value();
+            let x63 = x9 * x51 - k0 * (x43 - c2 * x33 - x57 - x8 * x50) + x62;
+            let x64 = s3 * x51;
+            let x65 = x64 + k0 * (x57 + s3 * x50) + x9 * x52;
+            let x66 = x39 - x64 - x62;
+            let x67 = x46 - x45 * x48;
+            let x68 = k13 / pivot2;
+            let minv33 = k13 / pivot3;
+            let minv11 = k13 / pivot1 + x45 * x45 * x68 + x67 * x67 * minv33;
+            let x69 = x45 * x68 - x48 * x67 * minv33;
+            let minv12 = -x69;
+            let minv22 = x68 + x48 * x48 * minv33;
+            let x70 = x67 * minv33;
+            let minv13 = -x70;
+            let x71 = x48 * minv33;
+            let minv23 = -x71;
+            let dqdd_dq11 = x54 * minv11 - x53 * x69 - k12 * (x27 * x70);
+            let dqdd_dq12 = minv11 * x59 - x69 * x60 - k0 * (x70 * x61);
+            let dqdd_dq13 = minv11 * x63 - x69 * x65 + k0 * (x70 * x66);
+            let dqdd_dq21 = x53 * minv22 - x54 * x69 - k12 * (x27 * x71);
+            let dqdd_dq22 = minv22 * x60 - x69 * x59 - k0 * (x71 * x61);
+            let dqdd_dq23 = minv22 * x65 - x69 * x63 + k0 * (x71 * x66);
+            let dqdd_dq31 = k12 * (x27 * minv33) - x54 * x70 - x53 * x71;
+            let dqdd_dq32 = k0 * (minv33 * x61) - x71 * x60 - x70 * x59;
+            let dqdd_dq33 = -x70 * x63 - x71 * x65 - k0 * (minv33 * x66);
+            let dqdd_dqd11 = x22 * x70 + x12 * minv11 + x18 * x69;
+            let dqdd_dqd12 = x23 * x70 + x14 * minv11 - x17 * x69;
+            let dqdd_dqd13 = x16 * minv11 - x21 * x69;
+            let dqdd_dqd21 = x22 * x71 - x12 * x69 - x18 * minv22;
+            let dqdd_dqd22 = x23 * x71 + x17 * minv22 - x14 * x69;
+            let dqdd_dqd23 = x21 * minv22 - x16 * x69;
+            let dqdd_dqd31 = x18 * x71 - x22 * minv33 - x12 * x70;
+            let dqdd_dqd32 = -x23 * minv33 - x14 * x70 - x17 * x71;
+            let dqdd_dqd33 = -x16 * x70 - x21 * x71;
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

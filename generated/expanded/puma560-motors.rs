@@ -2125,7 +2125,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             ],
         )
     }
-    /// Straight-line code: 648 additions, 907 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 640 additions, 820 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2168,81 +2168,87 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let qdd4: Value<Real, F> = Value(qdd[3]);
             let qdd5: Value<Real, F> = Value(qdd[4]);
             let qdd6: Value<Real, F> = Value(qdd[5]);
-            let k0: Value<Real, F> = Value::constant(0.010956925);
-            let k1: Value<Real, F> = Value::constant(0.0038075187499999994);
-            let k2: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k0: Value<Real, F> = Value::constant(0.00064216);
+            let k1: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k2: Value<Real, F> = Value::constant(0.00005846399999999999);
             let k3: Value<Real, F> = Value::constant(0.0004321439999999999);
-            let k4: Value<Real, F> = Value::constant(0.0012435839999999998);
-            let k5: Value<Real, F> = Value::constant(0.00005846399999999999);
-            let k6: Value<Real, F> = Value::constant(0.001243584);
-            let k7: Value<Real, F> = Value::constant(0.1134975369458128);
-            let k8: Value<Real, F> = Value::constant(0.00005846399999999998);
-            let k9: Value<Real, F> = Value::constant(0.9999999999999999);
-            let k10: Value<Real, F> = Value::constant(0.00064216);
-            let k11: Value<Real, F> = Value::constant(0.00024216);
-            let k12: Value<Real, F> = Value::constant(0.00004);
-            let k13: Value<Real, F> = Value::constant(0.0004);
-            let k14: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k15: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k16: Value<Real, F> = Value::constant(0.0013);
-            let k17: Value<Real, F> = Value::constant(0.1337440665);
-            let k18: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k19: Value<Real, F> = Value::constant(0.0047376);
-            let k20: Value<Real, F> = Value::constant(35.12630541871922);
-            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k22: Value<Real, F> = Value::constant(0.011273199);
-            let k23: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k24: Value<Real, F> = Value::constant(0.000058463999999999995);
-            let k25: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k26: Value<Real, F> = Value::constant(0.007615037499999999);
-            let k27: Value<Real, F> = Value::constant(0.3474988420565076);
-            let k28: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k29: Value<Real, F> = Value::constant(0.267488133);
-            let k30: Value<Real, F> = Value::constant(0.00380751875);
-            let k31: Value<Real, F> = Value::constant(7.391625615763547);
-            let k32: Value<Real, F> = Value::constant(0.0094752);
-            let k33: Value<Real, F> = Value::constant(0.24892875);
-            let k34: Value<Real, F> = Value::constant(0.02191385);
-            let k35: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k36: Value<Real, F> = Value::constant(0.047012505789717454);
-            let k37: Value<Real, F> = Value::constant(1.748114002);
-            let k38: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k39: Value<Real, F> = Value::constant(0.6903913435);
-            let k40: Value<Real, F> = Value::constant(0.023751);
-            let k41: Value<Real, F> = Value::constant(0.0070992);
-            let k42: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k43: Value<Real, F> = Value::constant(1.380782687);
-            let k44: Value<Real, F> = Value::constant(0.047502);
-            let k45: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k46: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k47: Value<Real, F> = Value::constant(0.00288);
-            let k48: Value<Real, F> = Value::constant(0.4318);
-            let k49: Value<Real, F> = Value::constant(0.15005);
-            let k50: Value<Real, F> = Value::constant(0.045092796);
-            let k51: Value<Real, F> = Value::constant(1.024164);
-            let k52: Value<Real, F> = Value::constant(37.2347379);
-            let k53: Value<Real, F> = Value::constant(0.0283968);
-            let k54: Value<Real, F> = Value::constant(2.8777074308563817);
-            let k55: Value<Real, F> = Value::constant(8.81076388888889);
-            let k56: Value<Real, F> = Value::constant(309.4895833333334);
-            let k57: Value<Real, F> = Value::constant(0.0203);
-            let k58: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k59: Value<Real, F> = Value::constant(0.003231126518797751);
-            let k60: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k61: Value<Real, F> = Value::constant(0.0141984);
-            let k62: Value<Real, F> = Value::constant(5.8018217679508);
-            let k63: Value<Real, F> = Value::constant(0.022546398);
-            let k64: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k65: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k66: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k67: Value<Real, F> = Value::constant(0.00044);
-            let k68: Value<Real, F> = Value::constant(0.00011692799999999999);
-            let k69: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k70: Value<Real, F> = Value::constant(9.496868641825001);
-            let k71: Value<Real, F> = Value::constant(3.9804259903721997);
-            let k72: Value<Real, F> = Value::constant(0.41164522969715195);
-            let k73: Value<Real, F> = Value::constant(0.42728302093540005);
-            let k74: Value<Real, F> = Value::constant(0.2158232532732);
+            let k4: Value<Real, F> = Value::constant(0.00010108);
+            let k5: Value<Real, F> = Value::constant(0.0017410799999999999);
+            let k6: Value<Real, F> = Value::constant(0.00020216);
+            let k7: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k8: Value<Real, F> = Value::constant(0.00040432);
+            let k9: Value<Real, F> = Value::constant(0.00005054);
+            let k10: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k11: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k12: Value<Real, F> = Value::constant(4.0);
+            let k13: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k14: Value<Real, F> = Value::constant(0.007615037499999999);
+            let k15: Value<Real, F> = Value::constant(0.267488133);
+            let k16: Value<Real, F> = Value::constant(0.022546398);
+            let k17: Value<Real, F> = Value::constant(0.0094752);
+            let k18: Value<Real, F> = Value::constant(0.004974335999999999);
+            let k19: Value<Real, F> = Value::constant(0.6513229310000002);
+            let k20: Value<Real, F> = Value::constant(0.00023385599999999995);
+            let k21: Value<Real, F> = Value::constant(2.0);
+            let k22: Value<Real, F> = Value::constant(5.755414861712763);
+            let k23: Value<Real, F> = Value::constant(3.203722404000001);
+            let k24: Value<Real, F> = Value::constant(0.0141984);
+            let k25: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k26: Value<Real, F> = Value::constant(0.5);
+            let k27: Value<Real, F> = Value::constant(0.00004);
+            let k28: Value<Real, F> = Value::constant(1.380782687);
+            let k29: Value<Real, F> = Value::constant(0.047502);
+            let k30: Value<Real, F> = Value::constant(0.010956925);
+            let k31: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k32: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k33: Value<Real, F> = Value::constant(0.001243584);
+            let k34: Value<Real, F> = Value::constant(0.1134975369458128);
+            let k35: Value<Real, F> = Value::constant(0.00005846399999999998);
+            let k36: Value<Real, F> = Value::constant(0.9999999999999999);
+            let k37: Value<Real, F> = Value::constant(0.00024216);
+            let k38: Value<Real, F> = Value::constant(0.0004);
+            let k39: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k40: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k41: Value<Real, F> = Value::constant(0.0013);
+            let k42: Value<Real, F> = Value::constant(0.1337440665);
+            let k43: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k44: Value<Real, F> = Value::constant(0.0047376);
+            let k45: Value<Real, F> = Value::constant(35.12630541871922);
+            let k46: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k47: Value<Real, F> = Value::constant(0.011273199);
+            let k48: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k49: Value<Real, F> = Value::constant(0.000058463999999999995);
+            let k50: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k51: Value<Real, F> = Value::constant(0.00380751875);
+            let k52: Value<Real, F> = Value::constant(7.391625615763547);
+            let k53: Value<Real, F> = Value::constant(0.24892875);
+            let k54: Value<Real, F> = Value::constant(0.02191385);
+            let k55: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k56: Value<Real, F> = Value::constant(0.047012505789717454);
+            let k57: Value<Real, F> = Value::constant(1.748114002);
+            let k58: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k59: Value<Real, F> = Value::constant(0.6903913435);
+            let k60: Value<Real, F> = Value::constant(0.023751);
+            let k61: Value<Real, F> = Value::constant(0.0070992);
+            let k62: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k63: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k64: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k65: Value<Real, F> = Value::constant(0.00288);
+            let k66: Value<Real, F> = Value::constant(0.4318);
+            let k67: Value<Real, F> = Value::constant(0.15005);
+            let k68: Value<Real, F> = Value::constant(0.045092796);
+            let k69: Value<Real, F> = Value::constant(1.024164);
+            let k70: Value<Real, F> = Value::constant(37.2347379);
+            let k71: Value<Real, F> = Value::constant(0.0283968);
+            let k72: Value<Real, F> = Value::constant(8.81076388888889);
+            let k73: Value<Real, F> = Value::constant(309.4895833333334);
+            let k74: Value<Real, F> = Value::constant(0.0203);
+            let k75: Value<Real, F> = Value::constant(5.8018217679508);
+            let k76: Value<Real, F> = Value::constant(9.496868641825001);
+            let k77: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k78: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k79: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k80: Value<Real, F> = Value::constant(0.2158232532732);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2250,458 +2256,460 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                 q5,
                 q6,
             ]);
-            let x1 = s4 * s5;
-            let x2 = c5 * s4;
-            let x3 = qd1 * s2;
-            let x4 = qd1 * c2;
-            let x5 = qdd1 * s2;
-            let x6 = qdd1 * c2;
-            let x7 = qd2 * x4;
-            let x8 = qd2 * x3;
-            let x9 = x5 + x7;
-            let x10 = x6 - x8;
-            let x11 = (x3 * x3).value();
-            let x12 = (x4 * x4).value();
-            let x13 = qd2 * qd2;
-            let x14 = (x3 * x4).value();
-            let x15 = qdd2 + x14;
-            let x16 = x8 - x10;
-            let x17 = x7 + x9;
-            let x18 = x11 - x12;
-            let x19 = k0 * x16 - k1 * (x11 + x12);
-            let x20 = k2 * s2 + k3 * x6 - k4 * (x13 + x12);
-            let x21 = k2 * c2 - k3 * x5 + k4 * x15;
-            let x22 = c3 * x3 + s3 * x4;
-            let x23 = c3 * x4 - s3 * x3;
-            let x24 = c3 * x20 + s3 * x21;
-            let x25 = c3 * x21 - s3 * x20;
-            let x26 = qd2 + qd3;
-            let x27 = c3 * x9 + s3 * x10 + qd3 * x23;
-            let x28 = c3 * x10 - s3 * x9 - qd3 * x22;
-            let x29 = qdd2 + qdd3;
-            let x30 = (x22 * x22).value();
-            let x31 = (x23 * x23).value();
-            let x32 = (x26 * x26).value();
-            let x33 = (x22 * x23).value();
-            let x34 = x26 * x22;
-            let x35 = (x26 * x23).value();
-            let x36 = x32 + x31;
-            let x37 = x29 - x33;
-            let x38 = x29 + x33;
-            let x39 = x32 + x30;
-            let x40 = x28 - x34;
-            let x41 = x35 + x27;
-            let x42 = x30 - x31;
-            let x43 = -k5 * x36 - k6 * x37 + x24;
-            let x44 = k5 * x38 - k4 * x39 + x25;
-            let x45 = k7 * x19 + k4 * x41 - k8 * x40;
-            let x46 = x26 * s4;
-            let x47 = x26 * c4;
-            let x48 = c4 * x22 - x46;
-            let x49 = x47 + s4 * x22;
-            let x50 = c4 * x43 - s4 * x45;
-            let x51 = s4 * x43 + c4 * x45;
-            let x52 = qd4 + x23;
-            let x53 = -x29 * s4 - qd4 * x49 + c4 * x27;
-            let x54 = x29 * c4 + qd4 * x48 + s4 * x27;
-            let x55 = qdd4 + x28;
-            let x56 = x52 * x48;
-            let x57 = x52 * x49;
-            let x58 = s5 * x52 + c5 * x48;
-            let x59 = c5 * x52 - s5 * x48;
-            let x60 = qd5 + x49;
-            let x61 = s5 * x55 + qd5 * x59 + c5 * x53;
-            let x62 = c5 * x55 - qd5 * x58 - s5 * x53;
-            let x63 = qdd5 + x54;
-            let x64 = (x58 * x58).value();
-            let x65 = x58 * x59;
-            let x66 = x60 * x58;
-            let x67 = x60 * x59;
-            let x68 = x63 - x65;
-            let x69 = x60 * x60 + x64;
-            let x70 = x62 - x66;
-            let x71 = x67 + k9 * x61;
-            let x72 = x64 - x59 * x59;
-            let x73 = c6 * x58 - s6 * x60;
-            let x74 = c6 * x60 + s6 * x58;
-            let x75 = qd6 + x59;
-            let x76 = x75 * x73;
-            let x77 = x75 * x74;
-            let x78 = k10 * x67 + k11 * x61 + x51 - k12 * (c6 * x77 - s6 * x76);
-            let x79 = k13 * x66 - k12 * (qdd6 + x62);
-            let x80 = c5 * x68;
-            let x81 = s5 * x69;
-            let x82 = s5 * x68;
-            let x83 = c5 * x69;
-            let x84 = x80 - x81;
-            let x85 = c5 * x78;
-            let x86 = s5 * x79;
-            let x87 = s5 * x78;
-            let x88 = c5 * x79;
-            let x89 = k14 * x53 - k15 * x57 + x86 + x85;
-            let x90 = k16 * x56 - s5 * x44 - k11 * x65 + k10 * x63
-                + k12 * (s6 * x77 + c6 * x76) - c5 * x50;
-            let x91 = c4 * x84;
-            let x92 = s4 * x71;
-            let x93 = s4 * x84 + c4 * x71;
-            let x94 = c4 * x89;
-            let x95 = s4 * x90;
-            let x96 = k1 * x36 + k17 * x37 + k3 * (x91 - x92);
-            let x97 = k1 * x38 - k17 * x39 - k3 * (x83 + x82);
-            let x98 = k18 * x35 - k19 * (x31 - x32) + k20 * x19 + k21 * x27 - k22 * x40
-                + k4 * x93 + x95 + x94;
-            let x99 = k23 * x34 + x19 + k19 * x37 - k14 * (x48 * x49) + k22 * x41
-                - k15 * x55 + x88 + k24 * x93 - x87;
-            let x100 = s3 * x97 + c3 * x96;
-            let x101 = s3 * x96 - c3 * x97;
-            let x102 = c3 * x98;
-            let x103 = s3 * x99;
-            let x104 = s3 * x98;
-            let x105 = c3 * x99;
-            let x106 = c4 * x23;
-            let x107 = qd4 * x106 + s4 * x28;
-            let x108 = s5 * x22;
-            let x109 = c5 * x106 - x108;
-            let x110 = c5 * x22;
-            let x111 = x110 + s5 * x106;
-            let x112 = x109 * x59 - x111 * x58;
-            let x113 = x107 - x112;
-            let x114 = s4 * x23;
-            let x115 = x114 * x60 + x109 * x58;
-            let x116 = k4 * (c5 * x113) - k25 * (s5 * x115);
-            let x117 = c4 * x28 - qd4 * x114;
-            let x118 = -s5 * x27 - qd5 * x111 + c5 * x117;
-            let x119 = x60 * x111 - x114 * x59;
-            let x120 = x118 - x119;
-            let x121 = c4 * x116 - k4 * (s4 * x120);
-            let x122 = k26 * x33 - k17 * x42 - k27 * x121;
-            let x123 = k28 * (c5 * x115) + k5 * (s5 * x113);
-            let x124 = k29 * x33 + k30 * x42 + k31 * x123;
-            let x125 = s3 * x122 - c3 * x124;
-            let x126 = k4 * (c4 * x120) + s4 * x116;
-            let x127 = k32 * x33 - k18 * x34 + k21 * x28 + k22 * x41;
-            let x128 = k14 * x117 - k15 * (x52 * x114 - x22 * x49);
-            let x129 = k4 * x40 + k8 * x41;
-            let x130 = k4 * x17 + x129;
-            let x131 = k33 * c2 - k1 * x5 + k34 * x14;
-            let x132 = k33 * s2 + k1 * x6 + k0 * x18;
-            let x133 = c3 * x131 - s3 * x132;
-            let x134 = k28 * x33 - k4 * x42;
-            let x135 = x134 + k7 * x133;
-            let x136 = k11 * x118 - k10 * x119;
-            let x137 = x75 * (c6 * x114 + s6 * x109) - x111 * x74;
-            let x138 = x75 * (c6 * x109 - s6 * x114) - x111 * x73;
-            let x139 = c6 * x137 - s6 * x138;
-            let x140 = s4 * x135 + c4 * x130 + x136 - k12 * x139;
-            let x141 = c5 * x27 + qd5 * x109 + s5 * x117;
-            let x142 = k13 * (x60 * x109 + x114 * x58) + k12 * x141;
-            let x143 = s5 * x142;
-            let x144 = x128 + x143 + c5 * x140;
-            let x145 = x52 * x106 - x22 * x48;
-            let x146 = s3 * x131 + c3 * x132;
-            let x147 = k25 * x33 + k5 * x42;
-            let x148 = k10 * x107 - k11 * x112;
-            let x149 = s6 * x137 + c6 * x138;
-            let x150 = -s5 * (x147 + k7 * x146) - x148 + c5 * (c4 * x135 - s4 * x130)
-                - k12 * x149;
-            let dtau_dq52 = -x150;
-            let x151 = k16 * x145 - x150;
-            let x152 = k35 * x17 + x127 + x126 + s4 * x151 + c4 * x144;
-            let x153 = k23 * x35 + k19 * x42 + k22 * x40;
-            let x154 = k15 * x27 - k14 * (x106 * x49 + x114 * x48);
-            let x155 = c5 * x142;
-            let x156 = x154 + x155 - s5 * x140;
-            let dtau_dq42 = -x156;
-            let x157 = k0 * x17 + x153 + k36 * x126 + x156;
-            let x158 = k35 * x40 + k0 * x41 + x126;
-            let x159 = c3 * x122;
-            let x160 = s3 * x124;
-            let dtau_dq12 = c2
-                * (k37 * x7 - k38 * x9 - k39 * x15 - k40 * (x12 - x13) + k41 * x16 + x101
-                    + x103 + x102)
-                + s2
-                    * (k42 * x8 + k40 * (qdd2 - x14) - k39 * (x11 - x13) + k41 * x17
-                        + k35 * x41 - k0 * x40 + k4 * x93 + x100 + x105 - x104)
-                - c2
-                    * (k42 * x7 - k43 * x14 + k40 * x18 - k41 * x16 + x158 - x160 - x159
-                        + c3 * x157 - s3 * x152)
-                - s2
-                    * (k37 * x8 - k44 * x14 + k38 * x10 - k39 * x18 - k41 * x17 + x125
-                        - s3 * x157 - c3 * x152);
-            let x161 = x100 - x125;
-            let x162 = x25 + x134;
-            let x163 = s4 * x162 + c4 * x129 + x136 - k12 * x139;
-            let x164 = x128 + x143 + c5 * x163;
-            let dtau_dq53 = s5 * (x24 + x147) + x148 - c5 * (c4 * x162 - s4 * x129)
-                + k12 * x149;
-            let x165 = k16 * x145 + dtau_dq53;
-            let x166 = x127 + x126 + s4 * x165 + c4 * x164;
-            let x167 = x154 + x155 - s5 * x163;
-            let dtau_dq43 = -x167;
-            let x168 = x153 + k36 * x126 + x167;
-            let dtau_dq13 = c2
-                * (x160 - x158 + x101 + x103 + x159 + x102 - c3 * x168 + s3 * x166)
-                - s2 * (x104 - x105 - s3 * x168 - x161 - c3 * x166);
-            let x169 = c5 * x49;
-            let x170 = s5 * x49;
-            let x171 = x169 * x59 - x170 * x58;
-            let x172 = x53 + x171;
-            let x173 = x169 * x58 - x48 * x60;
-            let x174 = k45 * (s5 * x173) + k46 * (c5 * x172);
-            let x175 = c5 * x54 - qd5 * x170;
-            let x176 = x60 * x170 + x48 * x59;
-            let x177 = x175 - x176;
-            let x178 = c4 * x174 - k47 * (x93 - s4 * x177);
-            let x179 = k46 * (s5 * x172) - k45 * (c5 * x173);
-            let x180 = c3 * x179 + s3 * x178;
-            let x181 = k48 * (s4 * x174) + k4 * (x91 - c4 * x177 - x92);
-            let x182 = x75 * (c6 * x48 - s6 * x169) + x170 * x74;
-            let x183 = x75 * (s6 * x48 + c6 * x169) - x170 * x73;
-            let x184 = k10 * x176 - k11 * x175 + x50 - k12 * (c6 * x182 + s6 * x183);
-            let x185 = qd5 * x169 + s5 * x54;
-            let dtau_dq64 = k12 * x185;
-            let x186 = k13 * (x60 * x169 - x48 * x58) + k12 * x185;
-            let x187 = k15 * x56 + k14 * x54 + s5 * x186 - c5 * x184;
-            let dtau_dq54 = k10 * x53 + k11 * x171 + c5 * x51
-                + k12 * (s6 * x182 - c6 * x183);
-            let x188 = k16 * x57 - dtau_dq54;
-            let x189 = s4 * x89 - c4 * x90 + s4 * x188 - x181 + c4 * x187;
-            let dtau_dq44 = k14 * (x48 * x48 - x49 * x49) + c5 * x186 + s5 * x184;
-            let x190 = k36 * x181 - dtau_dq44;
-            let dtau_dq14 = s2 * (k49 * x180 + s3 * x190 - c3 * x189)
-                - c2 * (x181 + k49 * (c3 * x178 - s3 * x179) + c3 * x190 + s3 * x189);
-            let x191 = k45 * (s5 * x65) + k46 * (x83 - c5 * x72 + x82);
-            let x192 = k47 * (s4 * x70) + c4 * x191;
-            let x193 = k45 * (c5 * x65) + k46 * (s5 * x72 - x81 + x80);
-            let x194 = s3 * x192 - c3 * x193;
-            let x195 = k4 * (c4 * x70) - k48 * (s4 * x191);
-            let x196 = x75 * (s6 * x59) - x58 * x74;
-            let x197 = x75 * (c6 * x59) - x58 * x73;
-            let x198 = k11 * x62 - k10 * x66 - k12 * (c6 * x196 - s6 * x197);
-            let x199 = k13 * x67 + k12 * x61;
-            let x200 = -s5 * x199 - x88 + x87 - c5 * x198;
-            let x201 = c5 * x44 - k11 * x72 - s5 * x50 - k12 * (s6 * x196 + c6 * x197);
-            let dtau_dq55 = -x201;
-            let x202 = x195 - s4 * x201 - c4 * x200;
-            let dtau_dq45 = x86 - c5 * x199 + x85 + s5 * x198;
-            let x203 = k36 * x195 - dtau_dq45;
-            let dtau_dq15 = -s2 * (k49 * x194 - c3 * x202 - s3 * x203)
-                - c2 * (x195 - k49 * (s3 * x193 + c3 * x192) + c3 * x203 - s3 * x202);
-            let x204 = x121 - x123;
-            let x205 = k50 * x33 - k21 * x42 - k19 * (x27 - x35);
-            let x206 = x146 + k20 * x133 + x205 - x204 - c4 * x151 + s4 * x144;
-            let dtau_dq32 = -x206;
-            let dtau_dq22 = -k51 * c2 - k52 * s2 + k40 * x5 - k39 * x6 - k53 * x14
-                - k38 * x18 - x206 + k54 * x125;
-            let x207 = k55 * x24 + k56 * x25 + x205 - x204 - c4 * x165 + s4 * x164;
-            let dtau_dq33 = -x207;
-            let dtau_dq23 = -x207 - k54 * x161;
-            let x208 = k57 * x179 + x95 + x94 + c4 * x188 - k48 * x178 - s4 * x187;
-            let dtau_dq34 = -x208;
-            let dtau_dq24 = -k48 * x180 - x208;
-            let x209 = k57 * x193 + c4 * x201 + k48 * x192 - s4 * x200;
-            let dtau_dq35 = -x209;
-            let dtau_dq25 = k48 * x194 - x209;
-            let dtau_dq62 = -k12 * x141;
-            let dtau_dq65 = -k12 * x61;
-            let x210 = c2 * c3 - s2 * s3;
-            let x211 = x210 * x23;
-            let x212 = c3 * s2 + c2 * s3;
-            let x213 = x212 * x23 + x210 * x22;
-            let x214 = qd2 * c2;
-            let x215 = qd2 * s2;
-            let x216 = c3 * x214 - s3 * x215 + qd3 * x210;
-            let x217 = c4 * x212;
-            let x218 = qd4 * x217 + s4 * x216;
-            let x219 = s5 * x210 + c5 * x217;
-            let x220 = c5 * x210 - s5 * x217;
-            let x221 = x219 * x59 + x220 * x58;
-            let x222 = x218 - x221;
-            let x223 = s4 * x212;
-            let x224 = x223 * x60 + x219 * x58;
-            let x225 = k4 * (c5 * x222) - k25 * (s5 * x224);
-            let x226 = c4 * x216 - qd4 * x223;
-            let x227 = c3 * x215 + s3 * x214 + qd3 * x212;
-            let x228 = qd5 * x220 - s5 * x227 + c5 * x226;
-            let x229 = x220 * x60 + x223 * x59;
-            let x230 = x228 + x229;
-            let x231 = c4 * x225 - k4 * (s4 * x230);
-            let x232 = k26 * x211 - k17 * x213 + k27 * x231;
-            let x233 = x212 * x22;
-            let x234 = k28 * (c5 * x224) + k5 * (s5 * x222);
-            let x235 = k30 * x213 - k29 * x233 - k31 * x234;
-            let x236 = s3 * x232 - c3 * x235;
-            let x237 = s2 * x4 + c2 * x3;
-            let x238 = c2 * x4;
-            let x239 = k4 * (c4 * x230) + s4 * x225;
-            let x240 = s2 * x3;
-            let x241 = k34 * x215 - k26 * (x238 + x240);
-            let x242 = x26 * x210;
-            let x243 = (x26 * x212).value();
-            let x244 = x243 + x227;
-            let x245 = x242 + x216;
-            let x246 = k7 * x241 + k5 * x244 + k4 * x245;
-            let x247 = k58 * (c3 * x238) - k35 * (s3 * x237);
-            let x248 = k28 * x211 - k4 * x213 + k59 * x247;
-            let x249 = (c6 * x223 + s6 * x219) * x75 + x220 * x74;
-            let x250 = (c6 * x219 - s6 * x223) * x75 + x220 * x73;
-            let x251 = k11 * x228 + c4 * x246 - s4 * x248 + k10 * x229
-                - k12 * (c6 * x249 - s6 * x250);
-            let x252 = c5 * x227 + qd5 * x219 + s5 * x226;
-            let x253 = k12 * x252 + k13 * (x219 * x60 + x223 * x58);
-            let x254 = k14 * x226 - k15 * (x223 * x52 + x210 * x49) + s5 * x253
-                + c5 * x251;
-            let x255 = k34 * (s3 * x238) + k0 * (c3 * x237);
-            let dtau_dqd51 = k10 * x218 - s5 * (k5 * x213 - k25 * x233 + k7 * x255)
-                - k11 * x221 + c5 * (c4 * x248 + s4 * x246)
-                + k12 * (s6 * x249 + c6 * x250);
-            let x256 = k16 * (x217 * x52 + x210 * x48) + dtau_dqd51;
-            let x257 = k32 * x211 - k18 * x242 - k21 * x216 - k20 * x241 - k22 * x244
-                - x239 - s4 * x256 - c4 * x254;
-            let x258 = k15 * x227 - k14 * (x217 * x49 + x223 * x48) + c5 * x253
-                - s5 * x251;
-            let dtau_dqd41 = -x258;
-            let x259 = -k23 * x243 - x241 + k19 * x213 - k22 * x245 - k36 * x239 - x258;
-            let dtau_dqd11 = s2
-                * (k60 * x214 + k61 * x215 - k44 * x238 - k39 * x237 + x236 - s3 * x259
-                    - c3 * x257) + k62
-                - c2
-                    * (k61 * x214 + k42 * x215 - k43 * x240 - k40 * x237 + k0 * x244
-                        + k35 * x245 + x239 + s3 * x235 + c3 * x232 - c3 * x259
-                        + s3 * x257);
-            let x260 = x114 - qd4 * s4;
-            let x261 = x2 * x59 - x1 * x58;
-            let x262 = x260 + x261;
-            let x263 = x2 * x58 - c4 * x60;
-            let x264 = k25 * (s5 * x263) + k4 * (c5 * x262);
-            let x265 = x106 - qd4 * c4;
-            let x266 = x108 - qd5 * x1 - c5 * x265;
-            let x267 = c4 * x59;
-            let x268 = x1 * x60 + x267;
-            let x269 = x266 - x268;
-            let x270 = k4 * (s4 * x269) + c4 * x264;
-            let x271 = k26 * x26 + k27 * x270;
-            let x272 = k5 * (s5 * x262) - k28 * (c5 * x263);
-            let x273 = k29 * x26 + k31 * x272;
-            let x274 = c3 * x273 + s3 * x271;
-            let x275 = s4 * x264 - k4 * (c4 * x269);
-            let x276 = k32 * x26 + k63 * x22 + k64 * x23;
-            let x277 = k14 * x265 - k15 * (c4 * x52);
-            let x278 = k28 * x22 + k25 * x23;
-            let x279 = k25 * x3 + x278;
-            let x280 = qd2 * c3;
-            let x281 = k28 * x26 + k25 * x280;
-            let x282 = k11 * x266 - k10 * x268;
-            let x283 = (c4 * c6 - s6 * x2) * x75 + x1 * x74;
-            let x284 = (c4 * s6 + c6 * x2) * x75 - x1 * x73;
-            let x285 = c6 * x283 + s6 * x284;
-            let x286 = c4 * x279 - s4 * x281 - x282 - k12 * x285;
-            let x287 = qd5 * x2 - x110 - s5 * x265;
-            let dtau_dqd62 = k12 * x287;
-            let x288 = k12 * x287 + k13 * (x2 * x60 - c4 * x58);
+            let x1 = c4 * s5;
+            let x2 = s4 * s5;
+            let x3 = c3 * x1;
+            let x4 = s3 * x1;
+            let x5 = c5 * s3 + x3;
+            let x6 = x4 - c3 * c5;
+            let x7 = c2 * x5 - s2 * x6;
+            let x8 = c4 * c5;
+            let x9 = c5 * s4;
+            let x10 = k0 * s4 + k1 * x9;
+            let x11 = c3 * x8;
+            let x12 = s3 * x8;
+            let x13 = x11 - s3 * s5;
+            let x14 = c3 * s5 + x12;
+            let x15 = s3 * x9;
+            let x16 = c3 * x9;
+            let x17 = s3 * x10 - k2 * x16;
+            let x18 = c2 * (k2 * x15 + k3 * x14 + c3 * x10);
+            let x19 = x18 + s2 * (k1 * x9 + k3 * x13 - x17);
+            let x20 = c5 * c5 - s5 * s5;
+            let x21 = c5 * s5;
+            let x22 = k4 * x20 - k5;
+            let x23 = c4 * x21;
+            let x24 = k1 * x1 + k6 * x23;
+            let x25 = k2 * x1 + x22;
+            let x26 = k7 * x2 + k8 * (s4 * x21);
+            let x27 = c3 * x2;
+            let x28 = s3 * x2;
+            let x29 = c3 * x24;
+            let x30 = s3 * x24;
+            let x31 = x30 - c3 * x25;
+            let x32 = c2 * (k3 * x28 - x29 - s3 * x25);
+            let x33 = x32 - s2 * (k1 * x1 - k3 * x27 - x31);
+            let x34 = c4 * c4 - s4 * s4;
+            let x35 = c4 * s4;
+            let x36 = k9 * x20 - k10;
+            let x37 = x34 * x36;
+            let x38 = x35 * x36;
+            let x39 = k11 * x2 + k12 * x38;
+            let x40 = k13 * x1 - k14;
+            let x41 = k13 * c5 + k15;
+            let x42 = k11 * c5 + k16 - k7 * x1 - k8 * x23;
+            let x43 = x26 + k17;
+            let x44 = c3 * x41 - s3 * x40;
+            let x45 = s3 * x41 + c3 * x40;
+            let x46 = c3 * x39 - s3 * x43;
+            let x47 = x44 + c3 * x43 + s3 * x39;
+            let x48 = s2 * x47 + c2 * (x45 - x46);
+            let x49 = c3 * c3 - s3 * s3;
+            let x50 = c3 * s3;
+            let x51 = k18 * c5 + k19 + k20 * x1 + k4 * x20 + k21 * (x22 + x37);
+            let x52 = (x49 * x51).value();
+            let x53 = x50 * x42;
+            let x54 = (x50 * x51).value();
+            let x55 = (x49 * x42).value();
+            let x56 = x54 - x55;
+            let x57 = c2 * c2 - s2 * s2;
+            let x58 = c2 * s2;
+            let x59 = x58 * (k22 * x45 - k23 + k12 * x53 + x52)
+                - x57 * (x55 + k24 + k25 * x44 - x54);
+            let x60 = k25 * x44 - x56;
+            let x61 = x58 * (k25 * x45 + k12 * x53 + x52)
+                - k26 * (x56 + x60 - x57 * (x56 - x60));
+            let x62 = x32 + s2 * (k3 * x27 + x31);
+            let x63 = x18 + s2 * (k3 * x13 - x17);
+            let x64 = k2 * x2 - k21 * x38;
+            let x65 = k26 * (x49 * x39) - x50 * x26;
+            let x66 = k13 * x1 + x64 - x65;
+            let x67 = k13 * x1 + k7 * x27 + x64 + x65;
+            let x68 = x58 * (k7 * x28 + x49 * x26 + k21 * (x50 * x39))
+                - k26 * (x66 + x67 - x57 * (x66 - x67));
+            let x69 = k2 * x1 + k21 * x37;
+            let x70 = x30 - c3 * x69;
+            let x71 = c2 * (k3 * x28 + x29 + s3 * x69);
+            let x72 = x71 + s2 * (k1 * x1 + k3 * x27 - x70);
+            let x73 = x71 + s2 * (k3 * x27 - x70);
+            let x74 = k0 * c4 + k1 * x8;
+            let x75 = k1 * x8 - k3 * x16;
+            let x76 = s2 * (k2 * x12 - k3 * x15 + c3 * x74)
+                - c2 * (k2 * x11 + x75 - s3 * x74);
+            let x77 = s2 * x27 + c2 * x28;
+            let x78 = k7 * x27 + x39;
+            let x79 = x10 - k1 * x15;
+            let x80 = (x21 * x34).value();
+            let x81 = k7 * s5 + k6 * (x21 + x80);
+            let x82 = k11 * x8 - k8 * x21;
+            let x83 = x82 + x81;
+            let x84 = x81 - x82;
+            let x85 = c4 * x20;
+            let x86 = k2 * s5 + k1 * x8 + k6 * x85;
+            let x87 = k21 * (x50 * x86) + k26 * (x49 * x84);
+            let x88 = k13 * x9 - k26 * x83 - x87;
+            let x89 = k13 * x9 - k7 * x13 - k26 * x83 + x87;
+            let x90 = x58 * (k7 * x14 - k21 * (x50 * x84 - x49 * x86))
+                + k26 * (x88 + x89 - x57 * (x88 - x89));
+            let x91 = k2 * x9 - k8 * (x21 * x35);
+            let x92 = k1 * x9 + k6 * (s4 * x20);
+            let x93 = c3 * x91 - s3 * x92;
+            let x94 = c2 * (k3 * x14 - s3 * x91 - c3 * x92);
+            let x95 = s2 * (k1 * x9 - k3 * x13 + x93) - x94;
+            let x96 = x94 + s2 * (k3 * x13 - x93);
+            let x97 = k1 * x8 + k6 * x85;
+            let x98 = k2 * x8 - k8 * x21;
+            let x99 = s2 * (k3 * x15 - s3 * x98 - c3 * x97)
+                + c2 * (x75 + c3 * x98 - s3 * x97);
+            let x100 = s2 * x13 + c2 * x14;
+            let x101 = k7 * s5 + k11 * x8 + k6 * (x21 - x80);
+            let x102 = k7 * x13 + x101;
+            let x103 = k1 * x15 - x92;
+            let x104 = k11 * c5 + k7 * x1;
+            let x105 = qd1 * x59;
+            let x106 = qd3 * x48;
+            let x107 = x33 + x72;
+            let x108 = x19 - x95;
+            let x109 = qd6 * x7;
+            let dtau_dqd12 = qd5 * x108 - k27 * x109 + x105 + x106
+                - qd2 * (c2 * (k7 * x2 + k28 - x45 + x46) - s2 * (x47 + k29))
+                - qd4 * x107;
+            let x110 = qd1 * x61;
+            let x111 = x62 + x73;
+            let x112 = x63 + x96;
+            let x113 = qd1 * x68;
+            let x114 = x76 - x99;
+            let x115 = qd6 * x77;
+            let x116 = qd1 * x90;
+            let x117 = qd6 * x100;
+            let x118 = x33 - x72;
+            let x119 = x19 + x95;
+            let x120 = qd3 * x44;
+            let x121 = qd4 * x78;
+            let x122 = qd5 * x102;
+            let x123 = qd2 * x44;
+            let x124 = qd1 * x118;
+            let x125 = qd2 * x78;
+            let x126 = x79 - x103;
+            let x127 = qd6 * x1;
+            let x128 = qd1 * x119;
+            let x129 = qd2 * x102;
+            let x130 = qd6 * x9;
+            let x131 = qd1 * x7;
+            let x132 = qd4 * x1;
+            let x133 = qd5 * x9;
+            let dtau_dqd26 = k27 * (x132 + x133 + x131);
+            let x134 = x62 - x73;
+            let x135 = x63 - x96;
+            let x136 = qd4 * x39;
+            let x137 = qd5 * x101;
+            let x138 = qd1 * x134;
+            let x139 = qd2 * x39;
+            let x140 = qd3 * x39;
+            let x141 = x10 + x92;
+            let x142 = qd1 * x135;
+            let x143 = qd2 * x101;
+            let x144 = qd3 * x101;
+            let x145 = x76 + x99;
+            let x146 = x79 + x103;
+            let x147 = x10 - x92;
+            let dtau_dqd54 = k27 * (qd6 * s5) - k8 * (qd4 * x21) - qd3 * x147
+                - qd2 * x146 + qd1 * x145;
+            let dtau_dqd45 = -dtau_dqd54;
+            let x148 = qd1 * x77;
+            let x149 = qd2 * x1;
+            let x150 = qd3 * x1;
+            let x151 = qd5 * s5;
+            let x152 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x100;
+            let dtau_dqd56 = k27 * x152;
+            let dtau_dqd64 = k27 * (x149 - x151 + x150 + x148);
+            let x153 = qd1 * s2;
+            let x154 = qd1 * c2;
+            let x155 = qdd1 * s2;
+            let x156 = qdd1 * c2;
+            let x157 = qd2 * x154;
+            let x158 = qd2 * x153;
+            let x159 = x155 + x157;
+            let x160 = x156 - x158;
+            let x161 = (x153 * x153).value();
+            let x162 = (x154 * x154).value();
+            let x163 = qd2 * qd2;
+            let x164 = (x153 * x154).value();
+            let x165 = qdd2 + x164;
+            let x166 = x158 - x160;
+            let x167 = x157 + x159;
+            let x168 = x161 - x162;
+            let x169 = k30 * x166 - k31 * (x161 + x162);
+            let x170 = k32 * s2 + k3 * x156 - k1 * (x163 + x162);
+            let x171 = k32 * c2 - k3 * x155 + k1 * x165;
+            let x172 = c3 * x153 + s3 * x154;
+            let x173 = c3 * x154 - s3 * x153;
+            let x174 = c3 * x170 + s3 * x171;
+            let x175 = c3 * x171 - s3 * x170;
+            let x176 = qd2 + qd3;
+            let x177 = c3 * x159 + s3 * x160 + qd3 * x173;
+            let x178 = c3 * x160 - s3 * x159 - qd3 * x172;
+            let x179 = qdd2 + qdd3;
+            let x180 = (x172 * x172).value();
+            let x181 = (x173 * x173).value();
+            let x182 = (x176 * x176).value();
+            let x183 = (x172 * x173).value();
+            let x184 = x176 * x172;
+            let x185 = (x176 * x173).value();
+            let x186 = x182 + x181;
+            let x187 = x179 - x183;
+            let x188 = x179 + x183;
+            let x189 = x182 + x180;
+            let x190 = x178 - x184;
+            let x191 = x185 + x177;
+            let x192 = x180 - x181;
+            let x193 = -k2 * x186 - k33 * x187 + x174;
+            let x194 = k2 * x188 - k1 * x189 + x175;
+            let x195 = k34 * x169 + k1 * x191 - k35 * x190;
+            let x196 = c4 * x172 - x176 * s4;
+            let x197 = x176 * c4 + s4 * x172;
+            let x198 = c4 * x193 - s4 * x195;
+            let x199 = s4 * x193 + c4 * x195;
+            let x200 = qd4 + x173;
+            let x201 = -x179 * s4 - qd4 * x197 + c4 * x177;
+            let x202 = x179 * c4 + qd4 * x196 + s4 * x177;
+            let x203 = qdd4 + x178;
+            let x204 = x200 * x196;
+            let x205 = x200 * x197;
+            let x206 = s5 * x200 + c5 * x196;
+            let x207 = c5 * x200 - s5 * x196;
+            let x208 = qd5 + x197;
+            let x209 = s5 * x203 + qd5 * x207 + c5 * x201;
+            let x210 = c5 * x203 - qd5 * x206 - s5 * x201;
+            let x211 = qdd5 + x202;
+            let x212 = (x206 * x206).value();
+            let x213 = x206 * x207;
+            let x214 = x208 * x206;
+            let x215 = x208 * x207;
+            let x216 = x211 - x213;
+            let x217 = x208 * x208 + x212;
+            let x218 = x210 - x214;
+            let x219 = x215 + k36 * x209;
+            let x220 = x212 - x207 * x207;
+            let x221 = c6 * x206 - s6 * x208;
+            let x222 = c6 * x208 + s6 * x206;
+            let x223 = qd6 + x207;
+            let x224 = x223 * x221;
+            let x225 = x223 * x222;
+            let x226 = k0 * x215 + k37 * x209 + x199 - k27 * (c6 * x225 - s6 * x224);
+            let x227 = k38 * x214 - k27 * (qdd6 + x210);
+            let x228 = c5 * x216;
+            let x229 = s5 * x217;
+            let x230 = s5 * x216;
+            let x231 = c5 * x217;
+            let x232 = x228 - x229;
+            let x233 = c5 * x226;
+            let x234 = s5 * x227;
+            let x235 = s5 * x226;
+            let x236 = c5 * x227;
+            let x237 = k39 * x201 - k40 * x205 + x234 + x233;
+            let x238 = k41 * x204 - s5 * x194 - k37 * x213 + k0 * x211
+                + k27 * (s6 * x225 + c6 * x224) - c5 * x198;
+            let x239 = c4 * x232;
+            let x240 = s4 * x219;
+            let x241 = s4 * x232 + c4 * x219;
+            let x242 = c4 * x237;
+            let x243 = s4 * x238;
+            let x244 = k31 * x186 + k42 * x187 + k3 * (x239 - x240);
+            let x245 = k31 * x188 - k42 * x189 - k3 * (x231 + x230);
+            let x246 = k43 * x185 - k44 * (x181 - x182) + k45 * x169 + k46 * x177
+                - k47 * x190 + k1 * x241 + x243 + x242;
+            let x247 = k48 * x184 + x169 + k44 * x187 - k39 * (x196 * x197) + k47 * x191
+                - k40 * x203 + x236 + k49 * x241 - x235;
+            let x248 = s3 * x245 + c3 * x244;
+            let x249 = s3 * x244 - c3 * x245;
+            let x250 = c3 * x246;
+            let x251 = s3 * x247;
+            let x252 = s3 * x246;
+            let x253 = c3 * x247;
+            let x254 = c4 * x173;
+            let x255 = qd4 * x254 + s4 * x178;
+            let x256 = c5 * x254 - s5 * x172;
+            let x257 = c5 * x172 + s5 * x254;
+            let x258 = x256 * x207 - x257 * x206;
+            let x259 = x255 - x258;
+            let x260 = s4 * x173;
+            let x261 = x260 * x208 + x256 * x206;
+            let x262 = k1 * (c5 * x259) - k7 * (s5 * x261);
+            let x263 = c4 * x178 - qd4 * x260;
+            let x264 = -s5 * x177 - qd5 * x257 + c5 * x263;
+            let x265 = x208 * x257 - x260 * x207;
+            let x266 = x264 - x265;
+            let x267 = c4 * x262 - k1 * (s4 * x266);
+            let x268 = k14 * x183 - k42 * x192 - k50 * x267;
+            let x269 = k11 * (c5 * x261) + k2 * (s5 * x259);
+            let x270 = k15 * x183 + k51 * x192 + k52 * x269;
+            let x271 = s3 * x268 - c3 * x270;
+            let x272 = k1 * (c4 * x266) + s4 * x262;
+            let x273 = k17 * x183 - k43 * x184 + k46 * x178 + k47 * x191;
+            let x274 = k39 * x263 - k40 * (x200 * x260 - x172 * x197);
+            let x275 = k1 * x190 + k35 * x191;
+            let x276 = k1 * x167 + x275;
+            let x277 = k53 * c2 - k31 * x155 + k54 * x164;
+            let x278 = k53 * s2 + k31 * x156 + k30 * x168;
+            let x279 = c3 * x277 - s3 * x278;
+            let x280 = k11 * x183 - k1 * x192;
+            let x281 = x280 + k34 * x279;
+            let x282 = k37 * x264 - k0 * x265;
+            let x283 = x223 * (c6 * x260 + s6 * x256) - x257 * x222;
+            let x284 = x223 * (c6 * x256 - s6 * x260) - x257 * x221;
+            let x285 = c6 * x283 - s6 * x284;
+            let x286 = s4 * x281 + c4 * x276 + x282 - k27 * x285;
+            let x287 = c5 * x177 + qd5 * x256 + s5 * x263;
+            let x288 = k38 * (x208 * x256 + x260 * x206) + k27 * x287;
             let x289 = s5 * x288;
-            let x290 = x277 - x289 + c5 * x286;
-            let x291 = s4 * x52;
-            let x292 = qd2 * s3;
-            let x293 = k10 * x260 + k11 * x261;
-            let x294 = s6 * x283 - c6 * x284;
-            let dtau_dqd52 = k25 * (s5 * (x26 - x292)) + c5 * (c4 * x281 + s4 * x279)
-                + x293 + k12 * x294;
-            let x295 = k16 * x291 - dtau_dqd52;
-            let x296 = k58 * x3 + x276 + x275 - s4 * x295 + c4 * x290;
-            let x297 = k23 * x22 + k63 * x23;
-            let x298 = k15 * x22 + k14 * (s4 * x49 - c4 * x48);
-            let x299 = c5 * x288;
-            let x300 = x298 - x299 - s5 * x286;
-            let dtau_dqd42 = -x300;
-            let x301 = k34 * x3 + x297 + k36 * x275 + x300;
-            let x302 = k34 * x22 + k58 * x23 + x275 - s3 * x273 + c3 * x271;
-            let dtau_dqd12 = s2
-                * (k44 * qd2 + k61 * x3 + k60 * x4 + x274 + s3 * x301 + c3 * x296)
-                - c2 * (k43 * qd2 + k42 * x3 + k61 * x4 + x302 + c3 * x301 - s3 * x296);
-            let x303 = k28 * x46 - c4 * x278 + x282 + k12 * x285;
-            let x304 = x277 - x289 - c5 * x303;
-            let dtau_dqd53 = k25 * (x26 * s5) + c5 * (k28 * x47 + s4 * x278) + x293
-                + k12 * x294;
-            let x305 = k16 * x291 - dtau_dqd53;
-            let x306 = x276 + x275 - s4 * x305 + c4 * x304;
-            let x307 = x298 - x299 + s5 * x303;
-            let dtau_dqd43 = -x307;
-            let x308 = x297 + k36 * x275 + x307;
-            let dtau_dqd13 = s2 * (x274 + s3 * x308 + c3 * x306)
-                - c2 * (x302 + c3 * x308 - s3 * x306);
-            let x309 = c5 * x58;
-            let x310 = s5 * x59 + x309;
-            let x311 = x48 - x310;
-            let x312 = s5 * x58;
-            let x313 = k46 * (c5 * x311) - k45 * (s5 * x312);
-            let x314 = x169 - qd5 * c5;
-            let x315 = c5 * x60;
-            let x316 = x314 - x315;
-            let x317 = k47 * (s4 * x316) + c4 * x313;
-            let x318 = k45 * (c5 * x312) + k46 * (s5 * x311);
-            let x319 = c3 * x318 + s3 * x317;
-            let x320 = k48 * (s4 * x313) - k4 * (c4 * x316);
-            let x321 = (s5 * s6) * x75 + c5 * x74;
-            let x322 = (c6 * s5) * x75 + c5 * x73;
-            let x323 = k11 * x314 - k10 * x315 + k12 * (c6 * x321 - s6 * x322);
-            let x324 = s5 * x60;
-            let x325 = qd5 * s5 - x170;
-            let x326 = k13 * x324 + k12 * x325;
-            let x327 = k65 * x49 - s5 * x326 + c5 * x323;
-            let dtau_dqd54 = k10 * x48 - k11 * x310 + k12 * (s6 * x321 + c6 * x322);
-            let x328 = k16 * x48 + dtau_dqd54;
-            let x329 = x320 + s4 * x328 - c4 * x327;
-            let x330 = c5 * x326 + s5 * x323;
-            let x331 = k36 * x320 + x330;
-            let dtau_dqd14 = s2 * (k49 * x319 + s3 * x331 + c3 * x329)
-                - c2 * (x320 + k49 * (c3 * x317 - s3 * x318) + c3 * x331 - s3 * x329);
-            let x332 = c4 * x324 + s4 * x59;
-            let x333 = s3 * x332 - c3 * x315;
-            let x334 = x267 - s4 * x324;
-            let x335 = c6 * x75;
-            let x336 = s6 * x75;
-            let x337 = k66 * x59 - k12 * (c6 * x335 + s6 * x336);
-            let x338 = k67 * x312 + c5 * x337;
-            let x339 = s6 * x335 - c6 * x336;
-            let x340 = k25 * x334 + k12 * (s4 * x339) + c4 * x338;
-            let x341 = k67 * x309 - s5 * x337;
-            let dtau_dqd45 = -x341;
-            let x342 = k68 * x334 + x341;
-            let dtau_dqd15 = -s2 * (k69 * x333 - s3 * x342 - c3 * x340)
+            let x290 = x274 + x289 + c5 * x286;
+            let x291 = x200 * x254 - x172 * x196;
+            let x292 = s3 * x277 + c3 * x278;
+            let x293 = k7 * x183 + k2 * x192;
+            let x294 = k0 * x255 - k37 * x258;
+            let x295 = s6 * x283 + c6 * x284;
+            let x296 = -s5 * (x293 + k34 * x292) - x294 + c5 * (c4 * x281 - s4 * x276)
+                - k27 * x295;
+            let dtau_dq52 = -x296;
+            let x297 = k41 * x291 - x296;
+            let x298 = k55 * x167 + x273 + x272 + s4 * x297 + c4 * x290;
+            let x299 = k48 * x185 + k44 * x192 + k47 * x190;
+            let x300 = k40 * x177 - k39 * (x254 * x197 + x260 * x196);
+            let x301 = c5 * x288;
+            let x302 = x300 + x301 - s5 * x286;
+            let dtau_dq42 = -x302;
+            let x303 = k30 * x167 + x299 + k56 * x272 + x302;
+            let x304 = k55 * x190 + k30 * x191 + x272;
+            let x305 = c3 * x268;
+            let x306 = s3 * x270;
+            let dtau_dq12 = c2
+                * (k57 * x157 - k58 * x159 - k59 * x165 - k60 * (x162 - x163)
+                    + k61 * x166 + x249 + x251 + x250)
+                + s2
+                    * (k62 * x158 + k60 * (qdd2 - x164) - k59 * (x161 - x163)
+                        + k61 * x167 + k55 * x191 - k30 * x190 + k1 * x241 + x248 + x253
+                        - x252)
                 - c2
-                    * (k25 * x334 - k69 * (s3 * x315 + c3 * x332) + c3 * x342
-                        - s3 * x340);
-            let x343 = c6 * x74 - s6 * x73;
-            let x344 = c5 * x343;
-            let x345 = s6 * x74 + c6 * x73;
-            let dtau_dqd56 = k12 * x345;
-            let x346 = c4 * x344 - s4 * x345;
-            let x347 = s5 * x343;
-            let dtau_dqd46 = -k12 * x347;
-            let dtau_dqd16 = -k12
-                * (s2 * (c3 * x346 - s3 * x347) + c2 * (c3 * x347 + s3 * x346));
-            let x348 = k21 * x213 - x247 - x255 - k19 * (x227 - x243)
-                - k63 * (x211 - x233) + x234 - x231 - c4 * x256 + s4 * x254;
-            let dtau_dqd31 = -x348;
-            let dtau_dqd21 = k38 * x237 + k61 * (x238 - x240) - x348 - k54 * x236;
-            let x349 = x270 - x272;
-            let dtau_dqd32 = k58 * x280 + k34 * x292 + x349 - c4 * x295 - s4 * x290;
-            let dtau_dqd22 = dtau_dqd32 + k70 - k54 * x274;
-            let x350 = x349 - c4 * x305 - s4 * x304;
-            let dtau_dqd23 = x350 - k54 * x274;
-            let dtau_dqd34 = k48 * x317 - k57 * x318 + c4 * x328 + s4 * x327;
-            let dtau_dqd24 = dtau_dqd34 - k48 * x319;
-            let x351 = k28 * x315 + k25 * x332 - k12 * (c4 * x339) + s4 * x338;
-            let dtau_dqd35 = -x351;
-            let dtau_dqd25 = k25 * x333 - x351;
-            let dtau_dqd26 = k12 * (c4 * x345 + s4 * x344);
-            let dtau_dqd33 = x350 + k71;
-            let dtau_dqd44 = -x330 + k72;
-            let dtau_dqd55 = k12 * x339 + k73;
-            let dtau_dqd61 = -k12 * x252;
-            let dtau_dqd64 = -k12 * x325;
-            let dtau_dqd65 = -k12 * x58;
+                    * (k62 * x157 - k28 * x164 + k60 * x168 - k61 * x166 + x304 - x306
+                        - x305 + c3 * x303 - s3 * x298)
+                - s2
+                    * (k57 * x158 - k29 * x164 + k58 * x160 - k59 * x168 - k61 * x167
+                        + x271 - s3 * x303 - c3 * x298);
+            let x307 = x248 - x271;
+            let x308 = x175 + x280;
+            let x309 = s4 * x308 + c4 * x275 + x282 - k27 * x285;
+            let x310 = x274 + x289 + c5 * x309;
+            let dtau_dq53 = s5 * (x174 + x293) + x294 - c5 * (c4 * x308 - s4 * x275)
+                + k27 * x295;
+            let x311 = k41 * x291 + dtau_dq53;
+            let x312 = x273 + x272 + s4 * x311 + c4 * x310;
+            let x313 = x300 + x301 - s5 * x309;
+            let dtau_dq43 = -x313;
+            let x314 = x299 + k56 * x272 + x313;
+            let dtau_dq13 = c2
+                * (x306 - x304 + x249 + x251 + x305 + x250 - c3 * x314 + s3 * x312)
+                - s2 * (x252 - x253 - s3 * x314 - x307 - c3 * x312);
+            let x315 = c5 * x197;
+            let x316 = s5 * x197;
+            let x317 = x315 * x207 - x316 * x206;
+            let x318 = x201 + x317;
+            let x319 = x315 * x206 - x196 * x208;
+            let x320 = k63 * (s5 * x319) + k64 * (c5 * x318);
+            let x321 = c5 * x202 - qd5 * x316;
+            let x322 = x208 * x316 + x196 * x207;
+            let x323 = x321 - x322;
+            let x324 = c4 * x320 - k65 * (x241 - s4 * x323);
+            let x325 = k64 * (s5 * x318) - k63 * (c5 * x319);
+            let x326 = c3 * x325 + s3 * x324;
+            let x327 = k66 * (s4 * x320) + k1 * (x239 - c4 * x323 - x240);
+            let x328 = x223 * (c6 * x196 - s6 * x315) + x316 * x222;
+            let x329 = x223 * (s6 * x196 + c6 * x315) - x316 * x221;
+            let x330 = k0 * x322 - k37 * x321 + x198 - k27 * (c6 * x328 + s6 * x329);
+            let x331 = qd5 * x315 + s5 * x202;
+            let dtau_dq64 = k27 * x331;
+            let x332 = k38 * (x208 * x315 - x196 * x206) + k27 * x331;
+            let x333 = k40 * x204 + k39 * x202 + s5 * x332 - c5 * x330;
+            let dtau_dq54 = k0 * x201 + k37 * x317 + c5 * x199
+                + k27 * (s6 * x328 - c6 * x329);
+            let x334 = k41 * x205 - dtau_dq54;
+            let x335 = s4 * x237 - c4 * x238 + s4 * x334 - x327 + c4 * x333;
+            let dtau_dq44 = k39 * (x196 * x196 - x197 * x197) + c5 * x332 + s5 * x330;
+            let x336 = k56 * x327 - dtau_dq44;
+            let dtau_dq14 = s2 * (k67 * x326 + s3 * x336 - c3 * x335)
+                - c2 * (x327 + k67 * (c3 * x324 - s3 * x325) + c3 * x336 + s3 * x335);
+            let x337 = k63 * (s5 * x213) + k64 * (x231 - c5 * x220 + x230);
+            let x338 = k65 * (s4 * x218) + c4 * x337;
+            let x339 = k63 * (c5 * x213) + k64 * (s5 * x220 - x229 + x228);
+            let x340 = s3 * x338 - c3 * x339;
+            let x341 = k1 * (c4 * x218) - k66 * (s4 * x337);
+            let x342 = x223 * (s6 * x207) - x206 * x222;
+            let x343 = x223 * (c6 * x207) - x206 * x221;
+            let x344 = k37 * x210 - k0 * x214 - k27 * (c6 * x342 - s6 * x343);
+            let x345 = k38 * x215 + k27 * x209;
+            let x346 = -s5 * x345 - x236 + x235 - c5 * x344;
+            let x347 = c5 * x194 - k37 * x220 - s5 * x198
+                - k27 * (s6 * x342 + c6 * x343);
+            let dtau_dq55 = -x347;
+            let x348 = x341 - s4 * x347 - c4 * x346;
+            let dtau_dq45 = x234 - c5 * x345 + x233 + s5 * x344;
+            let x349 = k56 * x341 - dtau_dq45;
+            let dtau_dq15 = -s2 * (k67 * x340 - c3 * x348 - s3 * x349)
+                - c2 * (x341 - k67 * (s3 * x339 + c3 * x338) + c3 * x349 - s3 * x348);
+            let x350 = x267 - x269;
+            let x351 = k68 * x183 - k46 * x192 - k44 * (x177 - x185);
+            let x352 = x292 + k45 * x279 + x351 - x350 - c4 * x297 + s4 * x290;
+            let dtau_dq32 = -x352;
+            let dtau_dq22 = -k69 * c2 - k70 * s2 + k60 * x155 - k59 * x156 - k71 * x164
+                - k58 * x168 - x352 + k25 * x271;
+            let x353 = k72 * x174 + k73 * x175 + x351 - x350 - c4 * x311 + s4 * x310;
+            let dtau_dq33 = -x353;
+            let dtau_dq23 = -x353 - k25 * x307;
+            let x354 = k74 * x325 + x243 + x242 + c4 * x334 - k66 * x324 - s4 * x333;
+            let dtau_dq34 = -x354;
+            let dtau_dq24 = -k66 * x326 - x354;
+            let x355 = k74 * x339 + c4 * x347 + k66 * x338 - s4 * x346;
+            let dtau_dq35 = -x355;
+            let dtau_dq25 = k66 * x340 - x355;
+            let dtau_dq62 = -k27 * x287;
+            let dtau_dq65 = -k27 * x209;
+            let dtau_dqd11 = qd2 * x59 + k75 + qd3 * x61 + qd5 * x90 - qd4 * x68;
+            let dtau_dqd13 = qd5 * x112 - k27 * x109 + x106 + qd2 * x48 - qd4 * x111
+                + x110;
+            let dtau_dqd14 = k27 * x115
+                - qd4
+                    * (s2 * (k13 * x4 + k11 * x28 + c3 * x26)
+                        - c2 * (k7 * x2 + k13 * x3 + k11 * x27 - s3 * x26)) + qd5 * x114
+                - qd2 * x107 - qd3 * x111 - x113;
+            let dtau_dqd15 = -k27 * x117
+                - qd5
+                    * (s2 * (k7 * x27 + k11 * x28 + k13 * x6)
+                        - c2 * (k11 * x27 + k13 * x5 + k7 * (x2 - x28))) + qd4 * x114
+                + qd2 * x108 + qd3 * x112 + x116;
+            let dtau_dqd16 = -k27 * (qd2 * x7 - qd4 * x77 + qd3 * x7 + qd5 * x100);
+            let dtau_dqd21 = k27 * x109 - qd5 * x119 - x105 + qd4 * x118;
+            let dtau_dqd22 = -k25 * x120 + k76 - x122 + x121;
+            let dtau_dqd23 = -x122 - k25 * (x120 + x123) + x121;
+            let dtau_dqd24 = k27 * x127 + qd4 * (k7 * x4 - k21 * x24) - qd5 * x126 + x125
+                + qd3 * x78 + x124;
+            let dtau_dqd25 = k27 * x130 + qd5 * (k7 * x6 - x104) - x129 - qd3 * x102
+                - qd4 * x126 - x128;
+            let dtau_dqd31 = k27 * x109 - qd5 * x135 + qd4 * x134 - x110;
+            let dtau_dqd32 = k25 * x123 - x137 + x136;
+            let dtau_dqd33 = x136 + k77 - x137;
+            let dtau_dqd34 = k27 * x127 - k21 * (qd4 * x24) - qd5 * x141 + x139 + x140
+                + x138;
+            let dtau_dqd35 = k27 * x130 - qd5 * x104 - x143 - x144 - qd4 * x141 - x142;
+            let dtau_dqd41 = -k27 * x115 - qd5 * x145 - qd2 * x118 - qd3 * x134 + x113;
+            let dtau_dqd42 = qd5 * x146 - k27 * x127 - x140 - x125 - x124;
+            let dtau_dqd43 = qd5 * x147 - k27 * x127 - x139 - x140 - x138;
+            let dtau_dqd44 = k8 * (qd5 * x21) + k78;
+            let dtau_dqd46 = -k27 * (x151 + x149 + x150 + x148);
+            let dtau_dqd51 = k27 * x117 + qd4 * x145 + qd2 * x119 + qd3 * x135 - x116;
+            let dtau_dqd52 = x144 - k27 * x130 + x129 - qd4 * x146 + x128;
+            let dtau_dqd53 = x143 - k27 * x130 + x144 - qd4 * x147 + x142;
+            let dtau_dqd62 = -k27 * (-x132 - x133 + x131);
+            let dtau_dqd65 = -k27 * x152;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -2781,14 +2789,14 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                         dtau_dqd52.get(),
                         dtau_dqd53.get(),
                         dtau_dqd54.get(),
-                        dtau_dqd55.get(),
+                        k79.get(),
                         dtau_dqd56.get(),
-                        dtau_dqd61.get(),
+                        dtau_dqd16.get(),
                         dtau_dqd62.get(),
                         dtau_dqd62.get(),
                         dtau_dqd64.get(),
                         dtau_dqd65.get(),
-                        k74.get(),
+                        k80.get(),
                     ],
                 ),
             )
@@ -2802,7 +2810,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 1365 additions, 1872 multiplications, 27 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 1200 additions, 1576 multiplications, 27 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2864,109 +2872,105 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k10: Value<Real, F> = Value::constant(0.00054162);
             let k11: Value<Real, F> = Value::constant(2.0);
             let k12: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k13: Value<Real, F> = Value::constant(0.010956925);
-            let k14: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k15: Value<Real, F> = Value::constant(0.011273199);
-            let k16: Value<Real, F> = Value::constant(0.0047376);
-            let k17: Value<Real, F> = Value::constant(0.3474988420565076);
-            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k19: Value<Real, F> = Value::constant(4.0);
-            let k20: Value<Real, F> = Value::constant(0.0017285759999999997);
-            let k21: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k22: Value<Real, F> = Value::constant(0.0141984);
-            let k23: Value<Real, F> = Value::constant(0.6903913435);
-            let k24: Value<Real, F> = Value::constant(0.023751);
-            let k25: Value<Real, F> = Value::constant(3.203722404000001);
-            let k26: Value<Real, F> = Value::constant(0.8009306010000002);
-            let k27: Value<Real, F> = Value::constant(0.25);
-            let k28: Value<Real, F> = Value::constant(3.9375722542670006);
-            let k29: Value<Real, F> = Value::constant(0.000000000001);
-            let k30: Value<Real, F> = Value::constant(0.0000000000039375722542670005);
-            let k31: Value<Real, F> = Value::constant(0.19079062612368);
-            let k32: Value<Real, F> = Value::constant(0.5);
-            let k33: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k34: Value<Real, F> = Value::constant(0.00040432);
-            let k35: Value<Real, F> = Value::constant(0.02191385);
-            let k36: Value<Real, F> = Value::constant(0.0038075187499999994);
-            let k37: Value<Real, F> = Value::constant(0.028252799999999998);
-            let k38: Value<Real, F> = Value::constant(0.1134975369458128);
-            let k39: Value<Real, F> = Value::constant(0.00005846399999999998);
-            let k40: Value<Real, F> = Value::constant(0.0012435839999999996);
-            let k41: Value<Real, F> = Value::constant(0.00024216);
-            let k42: Value<Real, F> = Value::constant(0.00004);
-            let k43: Value<Real, F> = Value::constant(0.0004);
-            let k44: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k45: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k46: Value<Real, F> = Value::constant(0.0013);
-            let k47: Value<Real, F> = Value::constant(0.1337440665);
-            let k48: Value<Real, F> = Value::constant(0.34749884205650766);
-            let k49: Value<Real, F> = Value::constant(35.12630541871922);
-            let k50: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k51: Value<Real, F> = Value::constant(0.04701250578971746);
-            let k52: Value<Real, F> = Value::constant(309.4895833333334);
-            let k53: Value<Real, F> = Value::constant(8.81076388888889);
-            let k54: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k55: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k56: Value<Real, F> = Value::constant(5.8018217679508);
-            let k57: Value<Real, F> = Value::constant(25.9836065);
-            let k58: Value<Real, F> = Value::constant(1.2522219999999997);
-            let k59: Value<Real, F> = Value::constant(4.072928847);
-            let k60: Value<Real, F> = Value::constant(0.000000000004072928847);
-            let k61: Value<Real, F> = Value::constant(0.9355234024379999);
-            let k62: Value<Real, F> = Value::constant(0.000000000000935523402438);
-            let k63: Value<Real, F> = Value::constant(0.17134845165700002);
-            let k64: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
-            let k65: Value<Real, F> = Value::constant(0.19410450566800005);
-            let k66: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
-            let k67: Value<Real, F> = Value::constant(9.496868641825001);
-            let k68: Value<Real, F> = Value::constant(10.6197775);
-            let k69: Value<Real, F> = Value::constant(2.9649125000000005);
-            let k70: Value<Real, F> = Value::constant(37.2347379);
-            let k71: Value<Real, F> = Value::constant(1.024164);
-            let k72: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k73: Value<Real, F> = Value::constant(0.0070992);
-            let k74: Value<Real, F> = Value::constant(2.8777074308563817);
-            let k75: Value<Real, F> = Value::constant(3.9804259903721997);
-            let k76: Value<Real, F> = Value::constant(6.364196549999999);
-            let k77: Value<Real, F> = Value::constant(0.7250350500000002);
-            let k78: Value<Real, F> = Value::constant(0.41164522969715195);
-            let k79: Value<Real, F> = Value::constant(1.06831142);
-            let k80: Value<Real, F> = Value::constant(0.21670373999999998);
-            let k81: Value<Real, F> = Value::constant(0.42728302093540005);
-            let k82: Value<Real, F> = Value::constant(0.85444524);
-            let k83: Value<Real, F> = Value::constant(0.18843826000000008);
-            let k84: Value<Real, F> = Value::constant(0.2158232532732);
-            let k85: Value<Real, F> = Value::constant(0.55443978);
-            let k86: Value<Real, F> = Value::constant(0.25076322000000006);
-            let k87: Value<Real, F> = Value::constant(0.24892875);
-            let k88: Value<Real, F> = Value::constant(0.007615037499999999);
-            let k89: Value<Real, F> = Value::constant(0.00380751875);
-            let k90: Value<Real, F> = Value::constant(0.267488133);
-            let k91: Value<Real, F> = Value::constant(7.391625615763547);
-            let k92: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k93: Value<Real, F> = Value::constant(0.003231126518797751);
-            let k94: Value<Real, F> = Value::constant(0.0094752);
-            let k95: Value<Real, F> = Value::constant(0.047012505789717454);
-            let k96: Value<Real, F> = Value::constant(0.047502);
-            let k97: Value<Real, F> = Value::constant(1.380782687);
-            let k98: Value<Real, F> = Value::constant(0.022546398);
-            let k99: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k100: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k101: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k102: Value<Real, F> = Value::constant(0.00288);
-            let k103: Value<Real, F> = Value::constant(0.4318);
-            let k104: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k105: Value<Real, F> = Value::constant(0.15005);
-            let k106: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k107: Value<Real, F> = Value::constant(0.00044);
-            let k108: Value<Real, F> = Value::constant(0.00011692799999999999);
-            let k109: Value<Real, F> = Value::constant(0.9999999999999999);
-            let k110: Value<Real, F> = Value::constant(0.0203);
-            let k111: Value<Real, F> = Value::constant(2.315886984715146);
-            let k112: Value<Real, F> = Value::constant(0.045092796);
-            let k113: Value<Real, F> = Value::constant(0.0283968);
-            let k114: Value<Real, F> = Value::constant(8.0);
-            let k115: Value<Real, F> = Value::constant(1.0);
+            let k13: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k14: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k15: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k16: Value<Real, F> = Value::constant(0.011273199);
+            let k17: Value<Real, F> = Value::constant(0.0047376);
+            let k18: Value<Real, F> = Value::constant(0.15005);
+            let k19: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k20: Value<Real, F> = Value::constant(4.0);
+            let k21: Value<Real, F> = Value::constant(0.0017285759999999997);
+            let k22: Value<Real, F> = Value::constant(1.7272);
+            let k23: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k24: Value<Real, F> = Value::constant(0.8636);
+            let k25: Value<Real, F> = Value::constant(0.0141984);
+            let k26: Value<Real, F> = Value::constant(0.6903913435);
+            let k27: Value<Real, F> = Value::constant(0.023751);
+            let k28: Value<Real, F> = Value::constant(3.203722404000001);
+            let k29: Value<Real, F> = Value::constant(0.8009306010000002);
+            let k30: Value<Real, F> = Value::constant(0.25);
+            let k31: Value<Real, F> = Value::constant(3.9375722542670006);
+            let k32: Value<Real, F> = Value::constant(0.000000000001);
+            let k33: Value<Real, F> = Value::constant(0.0000000000039375722542670005);
+            let k34: Value<Real, F> = Value::constant(0.19079062612368);
+            let k35: Value<Real, F> = Value::constant(8.0);
+            let k36: Value<Real, F> = Value::constant(0.5);
+            let k37: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k38: Value<Real, F> = Value::constant(0.00040432);
+            let k39: Value<Real, F> = Value::constant(0.00004);
+            let k40: Value<Real, F> = Value::constant(0.02191385);
+            let k41: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k42: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k43: Value<Real, F> = Value::constant(0.1134975369458128);
+            let k44: Value<Real, F> = Value::constant(0.00005846399999999998);
+            let k45: Value<Real, F> = Value::constant(0.0012435839999999996);
+            let k46: Value<Real, F> = Value::constant(0.00024216);
+            let k47: Value<Real, F> = Value::constant(0.0004);
+            let k48: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k49: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k50: Value<Real, F> = Value::constant(0.0013);
+            let k51: Value<Real, F> = Value::constant(0.1337440665);
+            let k52: Value<Real, F> = Value::constant(0.34749884205650766);
+            let k53: Value<Real, F> = Value::constant(35.12630541871922);
+            let k54: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k55: Value<Real, F> = Value::constant(0.04701250578971746);
+            let k56: Value<Real, F> = Value::constant(309.4895833333334);
+            let k57: Value<Real, F> = Value::constant(8.81076388888889);
+            let k58: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k59: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k60: Value<Real, F> = Value::constant(0.010956925);
+            let k61: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k62: Value<Real, F> = Value::constant(5.8018217679508);
+            let k63: Value<Real, F> = Value::constant(25.9836065);
+            let k64: Value<Real, F> = Value::constant(1.2522219999999997);
+            let k65: Value<Real, F> = Value::constant(4.072928847);
+            let k66: Value<Real, F> = Value::constant(0.000000000004072928847);
+            let k67: Value<Real, F> = Value::constant(0.4318);
+            let k68: Value<Real, F> = Value::constant(0.9355234024379999);
+            let k69: Value<Real, F> = Value::constant(0.000000000000935523402438);
+            let k70: Value<Real, F> = Value::constant(0.17134845165700002);
+            let k71: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
+            let k72: Value<Real, F> = Value::constant(0.19410450566800005);
+            let k73: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
+            let k74: Value<Real, F> = Value::constant(9.496868641825001);
+            let k75: Value<Real, F> = Value::constant(10.6197775);
+            let k76: Value<Real, F> = Value::constant(2.9649125000000005);
+            let k77: Value<Real, F> = Value::constant(37.2347379);
+            let k78: Value<Real, F> = Value::constant(1.024164);
+            let k79: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k80: Value<Real, F> = Value::constant(0.0070992);
+            let k81: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k82: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k83: Value<Real, F> = Value::constant(6.364196549999999);
+            let k84: Value<Real, F> = Value::constant(0.7250350500000002);
+            let k85: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k86: Value<Real, F> = Value::constant(1.06831142);
+            let k87: Value<Real, F> = Value::constant(0.21670373999999998);
+            let k88: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k89: Value<Real, F> = Value::constant(0.85444524);
+            let k90: Value<Real, F> = Value::constant(0.18843826000000008);
+            let k91: Value<Real, F> = Value::constant(0.2158232532732);
+            let k92: Value<Real, F> = Value::constant(0.55443978);
+            let k93: Value<Real, F> = Value::constant(0.25076322000000006);
+            let k94: Value<Real, F> = Value::constant(0.24892875);
+            let k95: Value<Real, F> = Value::constant(0.007615037499999999);
+            let k96: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k97: Value<Real, F> = Value::constant(0.267488133);
+            let k98: Value<Real, F> = Value::constant(0.00380751875);
+            let k99: Value<Real, F> = Value::constant(7.391625615763547);
+            let k100: Value<Real, F> = Value::constant(0.0094752);
+            let k101: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k102: Value<Real, F> = Value::constant(0.047012505789717454);
+            let k103: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k104: Value<Real, F> = Value::constant(0.00288);
+            let k105: Value<Real, F> = Value::constant(2.315886984715146);
+            let k106: Value<Real, F> = Value::constant(0.045092796);
+            let k107: Value<Real, F> = Value::constant(0.0203);
+            let k108: Value<Real, F> = Value::constant(1.380782687);
+            let k109: Value<Real, F> = Value::constant(0.047502);
+            let k110: Value<Real, F> = Value::constant(0.0283968);
+            let k111: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -3021,822 +3025,719 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x45 = k2 * x2 + k11 * x43;
             let x46 = k12 * x1 + x25;
             let x47 = k9 * c5 + k10 - k12 * x1 + k7 * x23 - x42;
-            let x48 = k1 * x1 - k13;
-            let x49 = k1 * c5 + k14;
-            let x50 = k2 * c5 + k15 - k1 * x1 - k6 * x26;
-            let x51 = x29 + k16;
+            let x48 = k13 * x1 - k14;
+            let x49 = k13 * c5 + k15;
+            let x50 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
+            let x51 = x29 + k17;
             let x52 = c3 * x49 - s3 * x48;
             let x53 = s3 * x49 + c3 * x48;
             let x54 = c3 * x45 - s3 * x51;
-            let x55 = k17 * x53 - x54;
-            let x56 = k17 * x52 + c3 * x51 + s3 * x45;
+            let x55 = k18 * x53 - x54;
+            let x56 = k18 * x52 + c3 * x51 + s3 * x45;
             let x57 = s2 * x56 + c2 * x55;
             let x58 = c3 * c3 - s3 * s3;
             let x59 = c3 * s3;
-            let x60 = x44 + k18 - x46;
-            let x61 = x46 + k18 + x44;
-            let x62 = (x58 * x61).value();
+            let x60 = x44 + k19 - x46;
+            let x61 = x46 + k19 + x44;
+            let x62 = x58 * x61;
             let x63 = x59 * x50;
-            let x64 = k19 * x63 + x62;
-            let x65 = (x59 * x61).value();
-            let x66 = (x58 * x50).value();
-            let x67 = x65 - x66;
-            let x68 = k20 * x2 + x60 + x64;
-            let x69 = k20 * x2 - k19 * x53 + x60 - x64;
-            let x70 = x47 + k21 - k11 * x53;
-            let x71 = k11 * (x52 + x66 - x65) + k22;
-            let x72 = k1 * x2 + k23 - k17 * x53 + x54;
-            let x73 = x56 + k24;
-            let x74 = c2 * x72 - s2 * x73;
-            let x75 = c2 * c2 - s2 * s2;
-            let x76 = c2 * s2;
-            let x77 = x68 - k25 - x69;
-            let x78 = x76 * x71 + k26 - k27 * (x68 + x69 - x75 * x77);
-            let x79 = x78 - k28;
-            let pivot1 = -x79;
-            if !(pivot1.get() > (-k29 * x78 + k30).get()) {
+            let x64 = k20 * x63 + x62;
+            let x65 = x59 * x61 - x58 * x50;
+            let x66 = k21 * x2 + x60 + x64;
+            let x67 = k21 * x2 - k22 * x53 + x60 - x64;
+            let x68 = x47 + k23 - k24 * x53;
+            let x69 = k24 * x52 + k25 - k11 * x65;
+            let x70 = k1 * x2 + k26 - k18 * x53 + x54;
+            let x71 = x56 + k27;
+            let x72 = c2 * x70 - s2 * x71;
+            let x73 = c2 * c2 - s2 * s2;
+            let x74 = c2 * s2;
+            let x75 = x66 - k28 - x67;
+            let x76 = x74 * x69 + k29 - k30 * (x66 + x67 - x73 * x75);
+            let x77 = x76 - k31;
+            let pivot1 = -x77;
+            if !(pivot1.get() > (-k32 * x76 + k33).get()) {
                 return ::core::option::Option::None;
             }
-            let x80 = x25 - k31;
-            let x81 = x37 + s2 * (k3 * x30 + x34);
-            let x82 = x21 + s2 * (k3 * x14 - x18);
-            let x83 = k12 * x2 + k19 * x43;
-            let x84 = k2 * x2 - k11 * x43;
-            let x85 = k32 * (x58 * x83) - k11 * (x59 * x29);
-            let x86 = k33 * x1 + x84 - x85;
-            let x87 = k33 * x1 + k9 * x30 + x84 + x85;
-            let x88 = k2 * x1 + k11 * x42;
-            let x89 = x33 - c3 * x88;
-            let x90 = c2 * (k3 * x31 + x32 + s3 * x88);
-            let x91 = x90 + s2 * (k1 * x1 + k3 * x30 - x89);
-            let x92 = x90 + s2 * (k3 * x30 - x89);
-            let x93 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
+            let x78 = x25 - k34;
+            let x79 = x74 * x75 - x73 * x69;
+            let x80 = k24 * x52 - k11 * x65;
+            let x81 = x65 - x74 * (k24 * x53 + k35 * x63 + k11 * x62)
+                + k36 * (x80 - x73 * (k11 * x65 - x80));
+            let x82 = x37 + s2 * (k3 * x30 + x34);
+            let x83 = x21 + s2 * (k3 * x14 - x18);
+            let x84 = k12 * x2 + k20 * x43;
+            let x85 = k2 * x2 - k11 * x43;
+            let x86 = k36 * (x58 * x84) - k11 * (x59 * x29);
+            let x87 = k37 * x1 + x85 - x86;
+            let x88 = k37 * x1 + k9 * x30 + x85 + x86;
+            let x89 = x74 * (k9 * x31 + k11 * (x58 * x29 + x59 * x84))
+                - k36 * (x87 + x88 - x73 * (x87 - x88));
+            let x90 = k2 * x1 + k11 * x42;
+            let x91 = x33 - c3 * x90;
+            let x92 = c2 * (k3 * x31 + x32 + s3 * x90);
+            let x93 = x92 + s2 * (k1 * x1 + k3 * x30 - x91);
+            let x94 = x92 + s2 * (k3 * x30 - x91);
+            let x95 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
                 - c2 * (k1 * x2 + k3 * x3 + k2 * x30 - s3 * x29);
-            let x94 = k0 * c4 + k1 * x8;
-            let x95 = k1 * x8 - k3 * x17;
-            let x96 = s2 * (k2 * x13 - k3 * x16 + c3 * x94)
-                - c2 * (k2 * x12 + x95 - s3 * x94);
-            let x97 = s2 * x30 + c2 * x31;
-            let x98 = k1 * x30 + x83;
-            let x99 = k1 * x4 - x27;
-            let x100 = x10 - k1 * x16;
-            let x101 = (x24 * x39).value();
-            let x102 = k9 * s5 + k6 * (x24 + x101);
-            let x103 = k12 * x8 - k34 * x24;
-            let x104 = x103 + x102;
-            let x105 = x102 - x103;
-            let x106 = c4 * x23;
-            let x107 = k2 * s5 + k1 * x8 + k6 * x106;
-            let x108 = k11 * (x59 * x107) + k32 * (x58 * x105);
-            let x109 = k33 * x9 - k32 * x104 - x108;
-            let x110 = k33 * x9 - k9 * x14 - k32 * x104 + x108;
-            let x111 = k2 * x9 - k34 * (x24 * x40);
-            let x112 = k1 * x9 + k6 * (s4 * x23);
-            let x113 = c3 * x111 - s3 * x112;
-            let x114 = c2 * (k3 * x15 - s3 * x111 - c3 * x112);
-            let x115 = s2 * (k1 * x9 - k3 * x14 + x113) - x114;
-            let x116 = x114 + s2 * (k3 * x14 - x113);
-            let x117 = k1 * x8 + k6 * x106;
-            let x118 = k2 * x8 - k34 * x24;
-            let x119 = s2 * (k3 * x16 - s3 * x118 - c3 * x117)
-                + c2 * (x95 + c3 * x118 - s3 * x117);
-            let x120 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
+            let x96 = k0 * c4 + k1 * x8;
+            let x97 = k1 * x8 - k3 * x17;
+            let x98 = s2 * (k2 * x13 - k3 * x16 + c3 * x96)
+                - c2 * (k2 * x12 + x97 - s3 * x96);
+            let x99 = s2 * x30 + c2 * x31;
+            let x100 = k9 * x30 + x84;
+            let x101 = k1 * x30 + x84;
+            let x102 = k1 * x4 - x27;
+            let x103 = x10 - k1 * x16;
+            let x104 = (x24 * x39).value();
+            let x105 = k9 * s5 + k6 * (x24 + x104);
+            let x106 = k12 * x8 - k38 * x24;
+            let x107 = x106 + x105;
+            let x108 = x105 - x106;
+            let x109 = c4 * x23;
+            let x110 = k2 * s5 + k1 * x8 + k6 * x109;
+            let x111 = k11 * (x59 * x110) + k36 * (x58 * x108);
+            let x112 = k37 * x9 - k36 * x107 - x111;
+            let x113 = k37 * x9 - k9 * x14 - k36 * x107 + x111;
+            let x114 = x74 * (k9 * x15 - k11 * (x59 * x108 - x58 * x110))
+                + k36 * (x112 + x113 - x73 * (x112 - x113));
+            let x115 = k2 * x9 - k38 * (x24 * x40);
+            let x116 = k1 * x9 + k6 * (s4 * x23);
+            let x117 = c3 * x115 - s3 * x116;
+            let x118 = c2 * (k3 * x15 - s3 * x115 - c3 * x116);
+            let x119 = s2 * (k1 * x9 - k3 * x14 + x117) - x118;
+            let x120 = x118 + s2 * (k3 * x14 - x117);
+            let x121 = k1 * x8 + k6 * x109;
+            let x122 = k2 * x8 - k38 * x24;
+            let x123 = s2 * (k3 * x16 - s3 * x122 - c3 * x121)
+                + c2 * (x97 + c3 * x122 - s3 * x121);
+            let x124 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
                 - c2 * (k2 * x30 + k3 * x5 + k1 * (x2 - x31));
-            let x121 = s2 * x14 + c2 * x15;
-            let x122 = k9 * s5 + k12 * x8 + k6 * (x24 - x101);
-            let x123 = k1 * x14 + x122;
-            let x124 = k1 * x16 - x112;
-            let x125 = k2 * c5 + k1 * x1;
-            let x126 = k1 * x6 - x125;
-            let x127 = qd1 * s2;
-            let x128 = qd1 * c2;
-            let x129 = qd2 * x128;
-            let x130 = qd2 * x127;
-            let x131 = (x127 * x127).value();
-            let x132 = (x128 * x128).value();
-            let x133 = qd2 * qd2;
-            let x134 = x127 * x128;
-            let x135 = x131 - x132;
-            let x136 = c3 * x127 + s3 * x128;
-            let x137 = c3 * x128 - s3 * x127;
-            let x138 = qd2 + qd3;
-            let x139 = (x136 * x136).value();
-            let x140 = (x137 * x137).value();
-            let x141 = (x138 * x138).value();
-            let x142 = x136 * x137;
-            let x143 = (x138 * x136).value();
-            let x144 = (x138 * x137).value();
-            let x145 = x141 + x140;
-            let x146 = x141 + x139;
-            let x147 = x139 - x140;
-            let x148 = x138 * s4;
-            let x149 = x138 * c4;
-            let x150 = c4 * x136 - x148;
-            let x151 = x149 + s4 * x136;
-            let x152 = qd4 + x137;
-            let x153 = x152 * x150;
-            let x154 = x152 * x151;
-            let x155 = s5 * x152 + c5 * x150;
-            let x156 = c5 * x152 - s5 * x150;
-            let x157 = qd5 + x151;
-            let x158 = (x155 * x155).value();
-            let x159 = x155 * x156;
-            let x160 = x157 * x155;
-            let x161 = x157 * x156;
-            let x162 = x157 * x157 + x158;
-            let x163 = x158 - x156 * x156;
-            let x164 = c6 * x155 - s6 * x157;
-            let x165 = c6 * x157 + s6 * x155;
-            let x166 = qd6 + x156;
-            let x167 = x166 * x164;
-            let x168 = x166 * x165;
-            let x169 = s5 * x162;
-            let x170 = c5 * x162;
-            let x171 = qd1.sign();
-            let x172 = qd2.sign();
-            let x173 = qd3.sign();
-            let x174 = qd4.sign();
-            let x175 = qd5.sign();
-            let x176 = qd6.sign();
-            let x177 = k35 * x130 - k36 * (x131 + x132);
-            let x178 = k37 * s2 - k1 * (x133 + x132);
-            let x179 = k37 * c2 + k1 * x134;
-            let x180 = s3 * x179 + c3 * x178;
-            let x181 = c3 * x179 - s3 * x178;
-            let x182 = c3 * x129 - s3 * x130 + qd3 * x137;
-            let x183 = c3 * x130 + s3 * x129 + qd3 * x136;
-            let x184 = x143 + x183;
-            let x185 = x144 + x182;
-            let x186 = k1 * x142 - k2 * x145 + x180;
-            let x187 = k2 * x142 - k1 * x146 + x181;
-            let x188 = k38 * x177 + k39 * x184 + k1 * x185;
-            let x189 = c4 * x186 - s4 * x188;
-            let x190 = s4 * x186 + c4 * x188;
-            let x191 = qd4 * x151 - c4 * x182;
-            let x192 = qd4 * x150 + s4 * x182;
-            let x193 = qd5 * x156 - s5 * x183 - c5 * x191;
-            let x194 = c5 * x183 + qd5 * x155 - s5 * x191;
-            let x195 = x159 - x192;
-            let x196 = k1 * x160 + k40 * x194;
-            let x197 = k1 * x161 + k40 * x193;
-            let x198 = k0 * x161 + x190 + k41 * x193 - k42 * (c6 * x168 - s6 * x167);
-            let x199 = k43 * x160 + k42 * x194;
-            let x200 = k41 * x159 - k0 * x192 + s5 * x187 + c5 * x189
-                - k42 * (s6 * x168 + c6 * x167);
-            let x201 = c5 * x195;
-            let x202 = s5 * x195;
-            let x203 = x169 + x201;
-            let x204 = x170 - x202;
-            let x205 = c5 * x198;
-            let x206 = s5 * x199;
-            let x207 = s5 * x198;
-            let x208 = c5 * x199;
-            let x209 = k44 * x154 + k45 * x191 - x206 - x205;
-            let x210 = k46 * x153 - x200;
-            let x211 = k45 * (x150 * x151) - k44 * x183 - x208 + x207;
-            let x212 = c4 * x203;
-            let x213 = s4 * x197;
-            let x214 = k1 * x212 + x213;
-            let x215 = k1 * (s4 * x203) - c4 * x197;
-            let x216 = c4 * x209;
-            let x217 = s4 * x210;
-            let x218 = s4 * x209;
-            let x219 = c4 * x210;
-            let x220 = k47 * x142 - k36 * x145 + k48 * x214;
-            let x221 = k36 * x142 - k47 * x146 - k3 * x204;
-            let x222 = k21 * x144 + k49 * x177 + k18 * x182 - k16 * (x140 - x141)
-                + k15 * x184 - x215 + x217 - x216;
-            let x223 = k16 * x142 - k50 * x143 - x177 - k15 * x185 + k51 * x215 + x211;
-            let x224 = k18 * x142 + k15 * x147 + k16 * (x143 - x183) + k52 * x180
-                - k53 * x181 + k2 * x204 + x214 - x219 - x218;
-            let x225 = c3 * x220 - s3 * x221;
-            let x226 = c3 * x221 + s3 * x220;
-            let x227 = c3 * x222;
-            let x228 = s3 * x223;
-            let x229 = s3 * x222;
-            let x230 = c3 * x223;
-            let x231 = k54 * x129 + k22 * x130 - k23 * x134 - k24 * (x132 - x133) - x226
-                - x228 + x227;
-            let x232 = k22 * x129 + k55 * x130 - k24 * x134 - k23 * (x131 - x133)
-                + k13 * x184 + k14 * x185 - x215 - x225 - x230 - x229;
-            let x233 = k56 * qd1 - tau1 + k57 * x171 - k58 * (x171 * x171) + s2 * x231
-                - c2 * x232;
-            let x234 = (-s2 * x72 - c2 * x73) / pivot1;
-            let x235 = (s2 * x55 - c2 * x56) / pivot1;
-            let x236 = (-s2 * x35 - c2 * x36) / pivot1;
-            let x237 = (s2 * x19 - c2 * x20) / pivot1;
-            let x238 = (-k42 * (s2 * x5 + c2 * x6)) / pivot1;
-            let x239 = x79 * x234;
-            let pivot2 = x70 + k59 + x234 * x239;
-            if !(pivot2.get() > (k29 * x70 + k60).get()) {
+            let x125 = s2 * x14 + c2 * x15;
+            let x126 = k9 * s5 + k12 * x8 + k6 * (x24 - x104);
+            let x127 = k9 * x14 + x126;
+            let x128 = k1 * x14 + x126;
+            let x129 = k1 * x16 - x116;
+            let x130 = k2 * c5 + k1 * x1;
+            let x131 = k1 * x6 - x130;
+            let x132 = qd1 * x79;
+            let x133 = qd3 * x57;
+            let x134 = x38 + x93;
+            let x135 = x22 - x119;
+            let x136 = qd6 * x7;
+            let x137 = qd5 * x135 - k39 * x136 - qd4 * x134 + x132
+                - k11 * (qd2 * x72 - x133);
+            let x138 = qd1 * x81;
+            let x139 = x82 + x94;
+            let x140 = x83 + x120;
+            let x141 = k39 * x136 - qd5 * x140 + qd4 * x139 - k11 * (x133 + qd2 * x57)
+                + x138;
+            let x142 = qd1 * x89;
+            let x143 = x98 - x123;
+            let x144 = qd6 * x99;
+            let x145 = k11 * (qd4 * x95) - k39 * x144 - qd5 * x143 + qd2 * x134
+                + qd3 * x139 + x142;
+            let x146 = qd1 * x114;
+            let x147 = qd6 * x125;
+            let x148 = -k39 * x147 - k11 * (qd5 * x124) + qd4 * x143 + qd2 * x135
+                + qd3 * x140 + x146;
+            let x149 = qd2 * x7 - qd4 * x99 + qd3 * x7 + qd5 * x125;
+            let x150 = x38 - x93;
+            let x151 = x22 + x119;
+            let x152 = qd5 * x151 - k39 * x136 - qd4 * x150 + x132;
+            let x153 = qd3 * x52;
+            let x154 = qd2 * x52;
+            let x155 = k1 * x30 + x101;
+            let x156 = k1 * x14 + x128;
+            let x157 = -k24 * (x153 + x154) - qd5 * x156 + qd4 * x155;
+            let x158 = qd1 * x150;
+            let x159 = qd2 * x100;
+            let x160 = x103 - x129;
+            let x161 = qd6 * x1;
+            let x162 = k39 * x161 + k11 * (qd4 * x102) - qd5 * x160 + x159 + qd3 * x155
+                + x158;
+            let x163 = qd1 * x151;
+            let x164 = qd2 * x127;
+            let x165 = qd6 * x9;
+            let x166 = -k39 * x165 - k11 * (qd5 * x131) + x164 + qd4 * x160 + qd3 * x156
+                + x163;
+            let x167 = qd1 * x7;
+            let x168 = qd4 * x1;
+            let x169 = qd5 * x9;
+            let x170 = x168 + x169 + x167;
+            let x171 = x82 - x94;
+            let x172 = x83 - x120;
+            let x173 = k39 * x136 - qd5 * x172 + qd4 * x171 + x138;
+            let x174 = qd4 * x84;
+            let x175 = qd5 * x126;
+            let x176 = k24 * x154 - x175 + x174;
+            let x177 = qd1 * x171;
+            let x178 = qd2 * x84;
+            let x179 = qd3 * x84;
+            let x180 = x10 + x116;
+            let x181 = k39 * x161 - k11 * (qd4 * x27) - qd5 * x180 + x178 + x179 + x177;
+            let x182 = qd1 * x172;
+            let x183 = qd2 * x126;
+            let x184 = qd3 * x126;
+            let x185 = k39 * x165 - k11 * (qd5 * x130) - x183 - x184 - qd4 * x180 - x182;
+            let x186 = x98 + x123;
+            let x187 = -k39 * x144 - qd5 * x186 - qd2 * x150 - qd3 * x171 + x142;
+            let x188 = x103 + x129;
+            let x189 = k39 * x161 + x179 - qd5 * x188 + x159 + x158;
+            let x190 = x10 - x116;
+            let x191 = k39 * x161 - qd5 * x190 + x178 + x179 + x177;
+            let x192 = k39 * (qd6 * s5) - k38 * (qd4 * x24) - qd3 * x190 - qd2 * x188
+                + qd1 * x186;
+            let x193 = qd1 * x99;
+            let x194 = qd2 * x1;
+            let x195 = qd3 * x1;
+            let x196 = qd5 * s5;
+            let x197 = x196 + x194 + x195 + x193;
+            let x198 = -k39 * x147 - qd4 * x186 - qd2 * x151 - qd3 * x172 + x146;
+            let x199 = x184 - k39 * x165 + x164 - qd4 * x188 + x163;
+            let x200 = k39 * x165 + qd4 * x190 - x183 - x184 - x182;
+            let x201 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x125;
+            let x202 = -x168 - x169 + x167;
+            let x203 = x194 - x196 + x195 + x193;
+            let x204 = qd1 * s2;
+            let x205 = qd1 * c2;
+            let x206 = qd2 * x205;
+            let x207 = qd2 * x204;
+            let x208 = (x204 * x204).value();
+            let x209 = (x205 * x205).value();
+            let x210 = qd2 * qd2;
+            let x211 = x204 * x205;
+            let x212 = x208 - x209;
+            let x213 = c3 * x204 + s3 * x205;
+            let x214 = c3 * x205 - s3 * x204;
+            let x215 = qd2 + qd3;
+            let x216 = (x213 * x213).value();
+            let x217 = (x214 * x214).value();
+            let x218 = (x215 * x215).value();
+            let x219 = x213 * x214;
+            let x220 = (x215 * x213).value();
+            let x221 = (x215 * x214).value();
+            let x222 = x218 + x217;
+            let x223 = x218 + x216;
+            let x224 = x216 - x217;
+            let x225 = c4 * x213 - x215 * s4;
+            let x226 = x215 * c4 + s4 * x213;
+            let x227 = qd4 + x214;
+            let x228 = x227 * x225;
+            let x229 = x227 * x226;
+            let x230 = s5 * x227 + c5 * x225;
+            let x231 = c5 * x227 - s5 * x225;
+            let x232 = qd5 + x226;
+            let x233 = (x230 * x230).value();
+            let x234 = x230 * x231;
+            let x235 = x232 * x230;
+            let x236 = x232 * x231;
+            let x237 = x232 * x232 + x233;
+            let x238 = x233 - x231 * x231;
+            let x239 = c6 * x230 - s6 * x232;
+            let x240 = c6 * x232 + s6 * x230;
+            let x241 = qd6 + x231;
+            let x242 = x241 * x239;
+            let x243 = x241 * x240;
+            let x244 = s5 * x237;
+            let x245 = c5 * x237;
+            let x246 = qd1.sign();
+            let x247 = qd2.sign();
+            let x248 = qd3.sign();
+            let x249 = qd4.sign();
+            let x250 = qd5.sign();
+            let x251 = qd6.sign();
+            let x252 = k40 * x207 - k41 * (x208 + x209);
+            let x253 = k42 * s2 - k1 * (x210 + x209);
+            let x254 = k42 * c2 + k1 * x211;
+            let x255 = s3 * x254 + c3 * x253;
+            let x256 = c3 * x254 - s3 * x253;
+            let x257 = c3 * x206 - s3 * x207 + qd3 * x214;
+            let x258 = c3 * x207 + s3 * x206 + qd3 * x213;
+            let x259 = x220 + x258;
+            let x260 = x221 + x257;
+            let x261 = k1 * x219 - k2 * x222 + x255;
+            let x262 = k2 * x219 - k1 * x223 + x256;
+            let x263 = k43 * x252 + k44 * x259 + k1 * x260;
+            let x264 = c4 * x261 - s4 * x263;
+            let x265 = s4 * x261 + c4 * x263;
+            let x266 = qd4 * x226 - c4 * x257;
+            let x267 = qd4 * x225 + s4 * x257;
+            let x268 = qd5 * x231 - s5 * x258 - c5 * x266;
+            let x269 = c5 * x258 + qd5 * x230 - s5 * x266;
+            let x270 = x234 - x267;
+            let x271 = k1 * x235 + k45 * x269;
+            let x272 = k1 * x236 + k45 * x268;
+            let x273 = k0 * x236 + x265 + k46 * x268 - k39 * (c6 * x243 - s6 * x242);
+            let x274 = k47 * x235 + k39 * x269;
+            let x275 = k46 * x234 - k0 * x267 + s5 * x262 + c5 * x264
+                - k39 * (s6 * x243 + c6 * x242);
+            let x276 = c5 * x270;
+            let x277 = s5 * x270;
+            let x278 = x244 + x276;
+            let x279 = x245 - x277;
+            let x280 = c5 * x273;
+            let x281 = s5 * x274;
+            let x282 = s5 * x273;
+            let x283 = c5 * x274;
+            let x284 = k48 * x229 + k49 * x266 - x281 - x280;
+            let x285 = k50 * x228 - x275;
+            let x286 = k49 * (x225 * x226) - k48 * x258 - x283 + x282;
+            let x287 = c4 * x278;
+            let x288 = s4 * x272;
+            let x289 = k1 * x287 + x288;
+            let x290 = k1 * (s4 * x278) - c4 * x272;
+            let x291 = c4 * x284;
+            let x292 = s4 * x285;
+            let x293 = s4 * x284;
+            let x294 = c4 * x285;
+            let x295 = k51 * x219 - k41 * x222 + k52 * x289;
+            let x296 = k41 * x219 - k51 * x223 - k3 * x279;
+            let x297 = k23 * x221 + k53 * x252 + k19 * x257 - k17 * (x217 - x218)
+                + k16 * x259 - x290 + x292 - x291;
+            let x298 = k17 * x219 - k54 * x220 - x252 - k16 * x260 + k55 * x290 + x286;
+            let x299 = k19 * x219 + k16 * x224 + k17 * (x220 - x258) + k56 * x255
+                - k57 * x256 + k2 * x279 + x289 - x294 - x293;
+            let x300 = c3 * x295 - s3 * x296;
+            let x301 = c3 * x296 + s3 * x295;
+            let x302 = c3 * x297;
+            let x303 = s3 * x298;
+            let x304 = s3 * x297;
+            let x305 = c3 * x298;
+            let x306 = k58 * x206 + k25 * x207 - k26 * x211 - k27 * (x209 - x210) - x301
+                - x303 + x302;
+            let x307 = k25 * x206 + k59 * x207 - k27 * x211 - k26 * (x208 - x210)
+                + k60 * x259 + k61 * x260 - x290 - x300 - x305 - x304;
+            let x308 = k62 * qd1 - tau1 + k63 * x246 - k64 * (x246 * x246) + s2 * x306
+                - c2 * x307;
+            let x309 = (-s2 * x70 - c2 * x71) / pivot1;
+            let x310 = (s2 * x55 - c2 * x56) / pivot1;
+            let x311 = (-s2 * x35 - c2 * x36) / pivot1;
+            let x312 = (s2 * x19 - c2 * x20) / pivot1;
+            let x313 = (-k39 * (s2 * x5 + c2 * x6)) / pivot1;
+            let x314 = x77 * x309;
+            let pivot2 = x68 + k65 + x309 * x314;
+            if !(pivot2.get() > (k32 * x68 + k66).get()) {
                 return ::core::option::Option::None;
             }
-            let x240 = (x47 + k21 - x53 + x235 * x239) / pivot2;
-            let x241 = (k1 * x31 - x29 + x236 * x239) / pivot2;
-            let x242 = (x11 - k1 * x15 + x237 * x239) / pivot2;
-            let x243 = (k42 * x2 + x238 * x239) / pivot2;
-            let x244 = x79 * x235;
-            let x245 = pivot2 * x240;
-            let pivot3 = x47 + k61 + x235 * x244 - x240 * x245;
-            if !(pivot3.get() > (k29 * x47 + k62).get()) {
+            let x315 = (x47 + k23 - k67 * x53 + x310 * x314) / pivot2;
+            let x316 = (k1 * x31 - x29 + x311 * x314) / pivot2;
+            let x317 = (x11 - k1 * x15 + x312 * x314) / pivot2;
+            let x318 = (k39 * x2 + x313 * x314) / pivot2;
+            let x319 = x77 * x310;
+            let x320 = pivot2 * x315;
+            let pivot3 = x47 + k68 + x310 * x319 - x315 * x320;
+            if !(pivot3.get() > (k32 * x47 + k69).get()) {
                 return ::core::option::Option::None;
             }
-            let x246 = (x236 * x244 - x29 - x241 * x245) / pivot3;
-            let x247 = (x11 + x237 * x244 - x242 * x245) / pivot3;
-            let x248 = (k42 * x2 + x238 * x244 - x243 * x245) / pivot3;
-            let x249 = x79 * x236;
-            let x250 = pivot2 * x241;
-            let x251 = pivot3 * x246;
-            let x252 = x80 - x236 * x249 + x241 * x250 + x246 * x251;
-            let pivot4 = -x252;
-            if !(pivot4.get() > (-k29 * x80).get()) {
+            let x321 = (x311 * x319 - x29 - x316 * x320) / pivot3;
+            let x322 = (x11 + x312 * x319 - x317 * x320) / pivot3;
+            let x323 = (k39 * x2 + x313 * x319 - x318 * x320) / pivot3;
+            let x324 = x77 * x311;
+            let x325 = pivot2 * x316;
+            let x326 = pivot3 * x321;
+            let x327 = x78 - x311 * x324 + x316 * x325 + x321 * x326;
+            let pivot4 = -x327;
+            if !(pivot4.get() > (-k32 * x78).get()) {
                 return ::core::option::Option::None;
             }
-            let x253 = (x237 * x249 - x242 * x250 - x247 * x251) / pivot4;
-            let x254 = (k42 * c5 + x238 * x249 - x243 * x250 - x248 * x251) / pivot4;
-            let x255 = x79 * x237;
-            let x256 = pivot2 * x242;
-            let x257 = pivot3 * x247;
-            let x258 = x252 * x253;
-            let pivot5 = x237 * x255 + k63 - x242 * x256 - x247 * x257 + x253 * x258;
-            if !(pivot5.get() > k64.get()) {
+            let x328 = (x312 * x324 - x317 * x325 - x322 * x326) / pivot4;
+            let x329 = (k39 * c5 + x313 * x324 - x318 * x325 - x323 * x326) / pivot4;
+            let x330 = x77 * x312;
+            let x331 = pivot2 * x317;
+            let x332 = pivot3 * x322;
+            let x333 = x327 * x328;
+            let pivot5 = x312 * x330 + k70 - x317 * x331 - x322 * x332 + x328 * x333;
+            if !(pivot5.get() > k71.get()) {
                 return ::core::option::Option::None;
             }
-            let x259 = (x238 * x255 - x243 * x256 - x248 * x257 + x254 * x258) / pivot5;
-            let pivot6 = x238 * (x79 * x238) + k65 - x243 * (pivot2 * x243)
-                - x248 * (pivot3 * x248) + x254 * (x252 * x254) - x259 * (pivot5 * x259);
-            if !(pivot6.get() > k66.get()) {
+            let x334 = (x313 * x330 - x318 * x331 - x323 * x332 + x329 * x333) / pivot5;
+            let pivot6 = x313 * (x77 * x313) + k72 - x318 * (pivot2 * x318)
+                - x323 * (pivot3 * x323) + x329 * (x327 * x329) - x334 * (pivot5 * x334);
+            if !(pivot6.get() > k73.get()) {
                 return ::core::option::Option::None;
             }
-            let x260 = k67 * qd2 - tau2 + k68 * x172 + k69 * (x172 * x172) + k70 * c2
-                - k71 * s2 + k72 * x134 - k73 * x135 - x224 + k74 * x226 - x234 * x233;
-            let x261 = k75 * qd3 - tau3 + k76 * x173 + k77 * (x173 * x173) - x224
-                - x235 * x233 - x260 * x240;
-            let x262 = k78 * qd4 - tau4 + k79 * x174 - k80 * (x174 * x174) + x211
-                - x236 * x233 - x260 * x241 - x261 * x246;
-            let x263 = k81 * qd5 - tau5 + k82 * x175 - k83 * (x175 * x175) - x200
-                - x237 * x233 - x260 * x242 - x261 * x247 - x262 * x253;
-            let x264 = (tau6 - k84 * qd6 - k85 * x176 + k86 * (x176 * x176) + k42 * x194
-                + x238 * x233 + x260 * x243 + x261 * x248 + x262 * x254 + x263 * x259)
+            let x335 = k74 * qd2 - tau2 + k75 * x247 + k76 * (x247 * x247) + k77 * c2
+                - k78 * s2 + k79 * x211 - k80 * x212 - x299 + k81 * x301 - x309 * x308;
+            let x336 = k82 * qd3 - tau3 + k83 * x248 + k84 * (x248 * x248) - x299
+                - x310 * x308 - x335 * x315;
+            let x337 = k85 * qd4 - tau4 + k86 * x249 - k87 * (x249 * x249) + x286
+                - x311 * x308 - x335 * x316 - x336 * x321;
+            let x338 = k88 * qd5 - tau5 + k89 * x250 - k90 * (x250 * x250) - x275
+                - x312 * x308 - x335 * x317 - x336 * x322 - x337 * x328;
+            let x339 = (tau6 - k91 * qd6 - k92 * x251 + k93 * (x251 * x251) + k39 * x269
+                + x313 * x308 + x335 * x318 + x336 * x323 + x337 * x329 + x338 * x334)
                 / pivot6;
-            let x265 = (-x263) / pivot5 - x259 * x264;
-            let x266 = (-x262) / pivot4 - x254 * x264 - x253 * x265;
-            let x267 = (-x261) / pivot3 - x248 * x264 - x247 * x265 - x246 * x266;
-            let x268 = (-x260) / pivot2 - x243 * x264 - x242 * x265 - x241 * x266
-                - x240 * x267;
-            let x269 = (-x233) / pivot1 - x238 * x264 - x237 * x265 - x236 * x266
-                - x235 * x267 - x234 * x268;
-            let x270 = k87 * s2 + k13 * x135;
-            let x271 = c4 * x137;
-            let x272 = s5 * x136;
-            let x273 = c5 * x271 - x272;
-            let x274 = c5 * x136;
-            let x275 = x274 + s5 * x271;
-            let x276 = x273 * x156 - x275 * x155;
-            let x277 = s4 * x137;
-            let x278 = x277 * x157 + x273 * x155;
-            let x279 = x157 * x275 - x277 * x156;
-            let x280 = k12 * x142 - k1 * x147;
-            let x281 = x166 * (c6 * x277 + s6 * x273) - x275 * x165;
-            let x282 = x166 * (c6 * x273 - s6 * x277) - x275 * x164;
-            let x283 = c6 * x281 - s6 * x282;
-            let x284 = x152 * x271 - x136 * x150;
-            let x285 = k9 * x142 + k2 * x147;
-            let x286 = s6 * x281 + c6 * x282;
-            let x287 = c5 * x151;
-            let x288 = s5 * x151;
-            let x289 = x287 * x156 - x288 * x155;
-            let x290 = x287 * x155 - x150 * x157;
-            let x291 = x157 * x288 + x150 * x156;
-            let x292 = x166 * (c6 * x150 - s6 * x287) + x288 * x165;
-            let x293 = x166 * (s6 * x150 + c6 * x287) - x288 * x164;
-            let x294 = x166 * (s6 * x156) - x155 * x165;
-            let x295 = x166 * (c6 * x156) - x155 * x164;
-            let x296 = c2 * c3 - s2 * s3;
-            let x297 = x296 * x137;
-            let x298 = c3 * s2 + c2 * s3;
-            let x299 = x298 * x137 + x296 * x136;
-            let x300 = qd2 * c2;
-            let x301 = qd2 * s2;
-            let x302 = c3 * x300 - s3 * x301 + qd3 * x296;
-            let x303 = c4 * x298;
-            let x304 = qd4 * x303 + s4 * x302;
-            let x305 = s5 * x296 + c5 * x303;
-            let x306 = c5 * x296 - s5 * x303;
-            let x307 = x305 * x156 + x306 * x155;
-            let x308 = x304 - x307;
-            let x309 = s4 * x298;
-            let x310 = x309 * x157 + x305 * x155;
-            let x311 = k1 * (c5 * x308) - k9 * (s5 * x310);
-            let x312 = c4 * x302 - qd4 * x309;
-            let x313 = c3 * x301 + s3 * x300 + qd3 * x298;
-            let x314 = qd5 * x306 - s5 * x313 + c5 * x312;
-            let x315 = x306 * x157 + x309 * x156;
-            let x316 = x314 + x315;
-            let x317 = c4 * x311 - k1 * (s4 * x316);
-            let x318 = k88 * x297 - k47 * x299 + k17 * x317;
-            let x319 = x298 * x136;
-            let x320 = k12 * (c5 * x310) + k2 * (s5 * x308);
-            let x321 = k89 * x299 - k90 * x319 - k91 * x320;
-            let x322 = s3 * x318 - c3 * x321;
-            let x323 = s2 * x128 + c2 * x127;
-            let x324 = c2 * x128;
-            let x325 = k1 * (c4 * x316) + s4 * x311;
-            let x326 = s2 * x127;
-            let x327 = k35 * x301 - k88 * (x324 + x326);
-            let x328 = x138 * x296;
-            let x329 = (x138 * x298).value();
-            let x330 = x329 + x313;
-            let x331 = x328 + x302;
-            let x332 = k38 * x327 + k2 * x330 + k1 * x331;
-            let x333 = k92 * (c3 * x324) - k14 * (s3 * x323);
-            let x334 = k12 * x297 - k1 * x299 + k93 * x333;
-            let x335 = (c6 * x309 + s6 * x305) * x166 + x306 * x165;
-            let x336 = (c6 * x305 - s6 * x309) * x166 + x306 * x164;
-            let x337 = k41 * x314 + c4 * x332 - s4 * x334 + k0 * x315
-                - k42 * (c6 * x335 - s6 * x336);
-            let x338 = c5 * x313 + qd5 * x305 + s5 * x312;
-            let x339 = k42 * x338 + k43 * (x305 * x157 + x309 * x155);
-            let x340 = k45 * x312 - k44 * (x309 * x152 + x296 * x151) + s5 * x339
-                + c5 * x337;
-            let x341 = k35 * (s3 * x324) + k13 * (c3 * x323);
-            let x342 = k0 * x304 - s5 * (k2 * x299 - k9 * x319 + k38 * x341) - k41 * x307
-                + c5 * (c4 * x334 + s4 * x332) + k42 * (s6 * x335 + c6 * x336);
-            let x343 = k46 * (x303 * x152 + x296 * x150) + x342;
-            let x344 = k94 * x297 - k21 * x328 - k18 * x302 - k49 * x327 - k15 * x330
-                - x325 - s4 * x343 - c4 * x340;
-            let x345 = k44 * x313 - k45 * (x303 * x151 + x309 * x150) + c5 * x339
-                - s5 * x337;
-            let x346 = -k50 * x329 - x327 + k16 * x299 - k15 * x331 - k95 * x325 - x345;
-            let x347 = s2
-                * (k54 * x300 + k22 * x301 - k96 * x324 - k23 * x323 + x322 - s3 * x346
-                    - c3 * x344) + k56
+            let x340 = (-x338) / pivot5 - x334 * x339;
+            let x341 = (-x337) / pivot4 - x329 * x339 - x328 * x340;
+            let x342 = (-x336) / pivot3 - x323 * x339 - x322 * x340 - x321 * x341;
+            let x343 = (-x335) / pivot2 - x318 * x339 - x317 * x340 - x316 * x341
+                - x315 * x342;
+            let x344 = (-x308) / pivot1 - x313 * x339 - x312 * x340 - x311 * x341
+                - x310 * x342 - x309 * x343;
+            let x345 = k94 * s2 + k60 * x212;
+            let x346 = c4 * x214;
+            let x347 = c5 * x346 - s5 * x213;
+            let x348 = c5 * x213 + s5 * x346;
+            let x349 = x347 * x231 - x348 * x230;
+            let x350 = s4 * x214;
+            let x351 = x350 * x232 + x347 * x230;
+            let x352 = x232 * x348 - x350 * x231;
+            let x353 = k12 * x219 - k1 * x224;
+            let x354 = x241 * (c6 * x350 + s6 * x347) - x348 * x240;
+            let x355 = x241 * (c6 * x347 - s6 * x350) - x348 * x239;
+            let x356 = c6 * x354 - s6 * x355;
+            let x357 = x227 * x346 - x213 * x225;
+            let x358 = k9 * x219 + k2 * x224;
+            let x359 = s6 * x354 + c6 * x355;
+            let x360 = c5 * x226;
+            let x361 = s5 * x226;
+            let x362 = x360 * x231 - x361 * x230;
+            let x363 = x360 * x230 - x225 * x232;
+            let x364 = x232 * x361 + x225 * x231;
+            let x365 = x241 * (c6 * x225 - s6 * x360) + x361 * x240;
+            let x366 = x241 * (s6 * x225 + c6 * x360) - x361 * x239;
+            let x367 = x241 * (s6 * x231) - x230 * x240;
+            let x368 = x241 * (c6 * x231) - x230 * x239;
+            let x369 = qd2 * x79 + k62 + qd5 * x114 - qd3 * x81 - qd4 * x89;
+            let x370 = k24 * x153 - k74 + qd5 * x127 - qd4 * x100;
+            let x371 = x174 + k82 - x175;
+            let x372 = k38 * (qd5 * x24) + k85;
+            let x373 = qd4 * x346 - s4 * x258;
+            let x374 = x349 - x373;
+            let x375 = k9 * (s5 * x351) + k1 * (c5 * x374);
+            let x376 = qd4 * x350 + c4 * x258;
+            let x377 = s5 * x257 + qd5 * x348 + c5 * x376;
+            let x378 = x352 + x377;
+            let x379 = c4 * x375 - k1 * (s4 * x378);
+            let x380 = k95 * x219 - k51 * x224 + k96 * x379;
+            let x381 = k12 * (c5 * x351) - k2 * (s5 * x374);
+            let x382 = k97 * x219 + k98 * x224 + k99 * x381;
+            let x383 = s3 * x380 - c3 * x382;
+            let x384 = k1 * (c4 * x378) + s4 * x375;
+            let x385 = k100 * x219 - k23 * x220 - k19 * x258 + k16 * x260;
+            let x386 = k48 * (x227 * x350 - x213 * x226) + k49 * x376;
+            let x387 = k1 * x259 - k44 * x260;
+            let x388 = k9 * x206 - x387;
+            let x389 = k94 * c2 + k40 * x211;
+            let x390 = c3 * x389 - s3 * x345;
+            let x391 = x353 + k43 * x390;
+            let x392 = k0 * x352 + k46 * x377;
+            let x393 = -c4 * x388 - s4 * x391 + x392 + k39 * x356;
+            let x394 = c5 * x257 + qd5 * x347 - s5 * x376;
+            let x395 = k47 * (x232 * x347 + x350 * x230) + k39 * x394;
+            let x396 = s5 * x395;
+            let x397 = x386 - x396 + c5 * x393;
+            let x398 = s3 * x389 + c3 * x345;
+            let x399 = k46 * x349 - k0 * x373;
+            let x400 = s5 * (x358 + k43 * x398) - x399 - c5 * (c4 * x391 - s4 * x388)
+                + k39 * x359;
+            let x401 = k50 * x357 + x400;
+            let x402 = k101 * x206 + x385 - x384 + s4 * x401 - c4 * x397;
+            let x403 = k54 * x221 + k17 * x224 - k16 * x259;
+            let x404 = k48 * x257 - k49 * (x346 * x226 + x350 * x225);
+            let x405 = c5 * x395;
+            let x406 = x404 + x405 + s5 * x393;
+            let x407 = k40 * x206 + x403 - k102 * x384 + x406;
+            let x408 = k61 * x259 - k60 * x260 + x384;
+            let x409 = c3 * x380;
+            let x410 = s3 * x382;
+            let x411 = x300 + x383;
+            let x412 = x256 + x353;
+            let x413 = c4 * x387 - s4 * x412 + x392 + k39 * x356;
+            let x414 = x386 - x396 + c5 * x413;
+            let x415 = s5 * (x255 + x358) - x399 - c5 * (c4 * x412 + s4 * x387)
+                + k39 * x359;
+            let x416 = k50 * x357 + x415;
+            let x417 = x384 - x385 - s4 * x416 + c4 * x414;
+            let x418 = x404 + x405 + s5 * x413;
+            let x419 = k102 * x384 - x403 - x418;
+            let x420 = x266 - x362;
+            let x421 = k103 * (s5 * x363) - k13 * (c5 * x420);
+            let x422 = qd5 * x361 - c5 * x267;
+            let x423 = x364 + x422;
+            let x424 = c4 * x421 - k104 * (s4 * x423) + k105 * x290;
+            let x425 = k103 * (c5 * x363) + k13 * (s5 * x420);
+            let x426 = s3 * x424 - c3 * x425;
+            let x427 = x288 + k1 * (x287 - c4 * x423) - k67 * (s4 * x421);
+            let x428 = k0 * x364 + k46 * x422 + x264 - k39 * (c6 * x365 + s6 * x366);
+            let x429 = qd5 * x360 + s5 * x267;
+            let x430 = k47 * (x232 * x360 - x225 * x230) + k39 * x429;
+            let x431 = k48 * x228 + k49 * x267 + s5 * x430 - c5 * x428;
+            let x432 = k0 * x266 - k46 * x362 - c5 * x265
+                - k39 * (s6 * x365 - c6 * x366);
+            let x433 = k50 * x229 + x432;
+            let x434 = x294 - x427 + x293 - s4 * x433 - c4 * x431;
+            let x435 = k49 * (x225 * x225 - x226 * x226) + c5 * x430 + s5 * x428;
+            let x436 = k102 * x427 + x435;
+            let x437 = k103 * (s5 * x234) + k13 * (x245 - x277 - c5 * x238);
+            let x438 = c4 * x437 - k105 * (s4 * x271);
+            let x439 = k103 * (c5 * x234) - k13 * (x244 + x276 - s5 * x238);
+            let x440 = s3 * x438 - c3 * x439;
+            let x441 = c4 * x271 + k67 * (s4 * x437);
+            let x442 = k0 * x235 + k46 * x269 + k39 * (c6 * x367 - s6 * x368);
+            let x443 = k47 * x236 + k39 * x268;
+            let x444 = -x283 - s5 * x443 + x282 + c5 * x442;
+            let x445 = k46 * x238 - c5 * x262 + s5 * x264
+                + k39 * (s6 * x367 + c6 * x368);
+            let x446 = x441 - s4 * x445 + c4 * x444;
+            let x447 = x281 - c5 * x443 + x280 - s5 * x442;
+            let x448 = x447 + k102 * x441;
+            let x449 = x381 + x379;
+            let x450 = k106 * x219 - k19 * x224 + k17 * (x221 - x257);
+            let x451 = x398 + k53 * x390 + x450 + x449 - c4 * x401 - s4 * x397;
+            let x452 = k57 * x255 + k56 * x256 + x450 + x449 - c4 * x416 - s4 * x414;
+            let x453 = k107 * x425 - x292 + x291 + k67 * x424 - c4 * x433 + s4 * x431;
+            let x454 = k107 * x439 - c4 * x445 + k67 * x438 - s4 * x444;
+            let x455 = (x57 * x342).value();
+            let x456 = x7 * x339;
+            let x457 = c2 * x306 + s2 * x307
                 - c2
-                    * (k22 * x300 + k55 * x301 - k97 * x326 - k24 * x323 + k13 * x330
-                        + k14 * x331 + x325 + s3 * x321 + c3 * x318 - c3 * x346
-                        + s3 * x344);
-            let x348 = x277 - qd4 * s4;
-            let x349 = x9 * x156 - x2 * x155;
-            let x350 = x348 + x349;
-            let x351 = x9 * x155 - c4 * x157;
-            let x352 = k9 * (s5 * x351) + k1 * (c5 * x350);
-            let x353 = x271 - qd4 * c4;
-            let x354 = x272 - qd5 * x2 - c5 * x353;
-            let x355 = c4 * x156;
-            let x356 = x2 * x157 + x355;
-            let x357 = x354 - x356;
-            let x358 = k1 * (s4 * x357) + c4 * x352;
-            let x359 = k88 * x138 + k17 * x358;
-            let x360 = k2 * (s5 * x350) - k12 * (c5 * x351);
-            let x361 = k90 * x138 + k91 * x360;
-            let x362 = c3 * x361 + s3 * x359;
-            let x363 = s4 * x352 - k1 * (c4 * x357);
-            let x364 = k94 * x138 + k98 * x136 + k99 * x137;
-            let x365 = k45 * x353 - k44 * (c4 * x152);
-            let x366 = k12 * x136 + k9 * x137;
-            let x367 = k9 * x127 + x366;
-            let x368 = qd2 * c3;
-            let x369 = k12 * x138 + k9 * x368;
-            let x370 = k41 * x354 - k0 * x356;
-            let x371 = (c4 * c6 - s6 * x9) * x166 + x2 * x165;
-            let x372 = (c4 * s6 + c6 * x9) * x166 - x2 * x164;
-            let x373 = c6 * x371 + s6 * x372;
-            let x374 = c4 * x367 - s4 * x369 - x370 - k42 * x373;
-            let x375 = qd5 * x9 - x274 - s5 * x353;
-            let x376 = k42 * x375 + k43 * (x9 * x157 - c4 * x155);
-            let x377 = s5 * x376;
-            let x378 = x365 - x377 + c5 * x374;
-            let x379 = s4 * x152;
-            let x380 = qd2 * s3;
-            let x381 = k0 * x348 + k41 * x349;
-            let x382 = s6 * x371 - c6 * x372;
-            let x383 = k9 * (s5 * (x138 - x380)) + c5 * (c4 * x369 + s4 * x367) + x381
-                + k42 * x382;
-            let x384 = k46 * x379 - x383;
-            let x385 = k92 * x127 + x364 + x363 - s4 * x384 + c4 * x378;
-            let x386 = k50 * x136 + k98 * x137;
-            let x387 = k44 * x136 + k45 * (s4 * x151 - c4 * x150);
-            let x388 = c5 * x376;
-            let x389 = x387 - x388 - s5 * x374;
-            let x390 = k35 * x127 + x386 + k95 * x363 + x389;
-            let x391 = k35 * x136 + k92 * x137 + x363 - s3 * x361 + c3 * x359;
-            let x392 = s2
-                * (k96 * qd2 + k22 * x127 + k54 * x128 + x362 + s3 * x390 + c3 * x385)
-                - c2
-                    * (k97 * qd2 + k55 * x127 + k22 * x128 + x391 + c3 * x390
-                        - s3 * x385);
-            let x393 = k12 * x148 - c4 * x366 + x370 + k42 * x373;
-            let x394 = x365 - x377 - c5 * x393;
-            let x395 = k9 * (x138 * s5) + c5 * (k12 * x149 + s4 * x366) + x381
-                + k42 * x382;
-            let x396 = k46 * x379 - x395;
-            let x397 = x364 + x363 - s4 * x396 + c4 * x394;
-            let x398 = x387 - x388 + s5 * x393;
-            let x399 = x386 + k95 * x363 + x398;
-            let x400 = s2 * (x362 + s3 * x399 + c3 * x397)
-                - c2 * (x391 + c3 * x399 - s3 * x397);
-            let x401 = c5 * x155;
-            let x402 = s5 * x156 + x401;
-            let x403 = x150 - x402;
-            let x404 = s5 * x155;
-            let x405 = k100 * (c5 * x403) - k101 * (s5 * x404);
-            let x406 = x287 - qd5 * c5;
-            let x407 = c5 * x157;
-            let x408 = x406 - x407;
-            let x409 = k102 * (s4 * x408) + c4 * x405;
-            let x410 = k101 * (c5 * x404) + k100 * (s5 * x403);
-            let x411 = c3 * x410 + s3 * x409;
-            let x412 = k103 * (s4 * x405) - k1 * (c4 * x408);
-            let x413 = (s5 * s6) * x166 + c5 * x165;
-            let x414 = (c6 * s5) * x166 + c5 * x164;
-            let x415 = k41 * x406 - k0 * x407 + k42 * (c6 * x413 - s6 * x414);
-            let x416 = s5 * x157;
-            let x417 = qd5 * s5 - x288;
-            let x418 = k43 * x416 + k42 * x417;
-            let x419 = k104 * x151 - s5 * x418 + c5 * x415;
-            let x420 = k0 * x150 - k41 * x402 + k42 * (s6 * x413 + c6 * x414);
-            let x421 = k46 * x150 + x420;
-            let x422 = x412 + s4 * x421 - c4 * x419;
-            let x423 = c5 * x418 + s5 * x415;
-            let x424 = k95 * x412 + x423;
-            let x425 = s2 * (k105 * x411 + s3 * x424 + c3 * x422)
-                - c2 * (x412 + k105 * (c3 * x409 - s3 * x410) + c3 * x424 - s3 * x422);
-            let x426 = c4 * x416 + s4 * x156;
-            let x427 = s3 * x426 - c3 * x407;
-            let x428 = x355 - s4 * x416;
-            let x429 = c6 * x166;
-            let x430 = s6 * x166;
-            let x431 = k106 * x156 - k42 * (c6 * x429 + s6 * x430);
-            let x432 = k107 * x404 + c5 * x431;
-            let x433 = s6 * x429 - c6 * x430;
-            let x434 = k9 * x428 + k42 * (s4 * x433) + c4 * x432;
-            let x435 = k107 * x401 - s5 * x431;
-            let x436 = k108 * x428 + x435;
-            let x437 = s2 * (k33 * x427 - s3 * x436 - c3 * x434)
-                + c2
-                    * (k9 * x428 - k33 * (s3 * x407 + c3 * x426) + c3 * x436
-                        - s3 * x434);
-            let x438 = c6 * x165 - s6 * x164;
-            let x439 = c5 * x438;
-            let x440 = s6 * x165 + c6 * x164;
-            let x441 = c4 * x439 - k109 * (s4 * x440);
-            let x442 = s5 * x438;
-            let x443 = s2 * (c3 * x441 - s3 * x442) + c2 * (c3 * x442 + s3 * x441);
-            let x444 = k18 * x299 - x333 - x341 - k16 * (x313 - x329)
-                - k98 * (x297 - x319) + x320 - x317 - c4 * x343 + s4 * x340;
-            let x445 = -k72 * x323 - k22 * (x324 - x326) + x444 + k74 * x322;
-            let x446 = x358 - x360;
-            let x447 = k92 * x368 + k35 * x380 + x446 - c4 * x384 - s4 * x378;
-            let x448 = k74 * x362 - k67 - x447;
-            let x449 = x446 - c4 * x396 - s4 * x394;
-            let x450 = k74 * x362 - x449;
-            let x451 = k103 * x409 - k110 * x410 + c4 * x421 + s4 * x419;
-            let x452 = k103 * x411 - x451;
-            let x453 = k12 * x407 + k9 * x426 - k42 * (c4 * x433) + s4 * x432;
-            let x454 = k9 * x427 - x453;
-            let x455 = s4 * x439 + k109 * (c4 * x440);
-            let x456 = x449 + k75;
-            let x457 = x423 - k78;
-            let x458 = k42 * x433 + k81;
-            let x459 = qd4 * x271 - s4 * x183;
-            let x460 = x276 - x459;
-            let x461 = k9 * (s5 * x278) + k1 * (c5 * x460);
-            let x462 = qd4 * x277 + c4 * x183;
-            let x463 = s5 * x182 + qd5 * x275 + c5 * x462;
-            let x464 = x279 + x463;
-            let x465 = c4 * x461 - k1 * (s4 * x464);
-            let x466 = k88 * x142 - k47 * x147 + k17 * x465;
-            let x467 = k12 * (c5 * x278) - k2 * (s5 * x460);
-            let x468 = k90 * x142 + k89 * x147 + k91 * x467;
-            let x469 = s3 * x466 - c3 * x468;
-            let x470 = k1 * (c4 * x464) + s4 * x461;
-            let x471 = k94 * x142 - k21 * x143 - k18 * x183 + k15 * x185;
-            let x472 = k44 * (x152 * x277 - x136 * x151) + k45 * x462;
-            let x473 = k1 * x184 - k39 * x185;
-            let x474 = k9 * x129 - x473;
-            let x475 = k87 * c2 + k35 * x134;
-            let x476 = c3 * x475 - s3 * x270;
-            let x477 = x280 + k38 * x476;
-            let x478 = k0 * x279 + k41 * x463;
-            let x479 = -c4 * x474 - s4 * x477 + x478 + k42 * x283;
-            let x480 = c5 * x182 + qd5 * x273 - s5 * x462;
-            let x481 = k43 * (x157 * x273 + x277 * x155) + k42 * x480;
-            let x482 = s5 * x481;
-            let x483 = x472 - x482 + c5 * x479;
-            let x484 = s3 * x475 + c3 * x270;
-            let x485 = k41 * x276 - k0 * x459;
-            let x486 = s5 * (x285 + k38 * x484) - x485 - c5 * (c4 * x477 - s4 * x474)
-                + k42 * x286;
-            let x487 = k46 * x284 + x486;
-            let x488 = k92 * x129 + x471 - x470 + s4 * x487 - c4 * x483;
-            let x489 = k50 * x144 + k16 * x147 - k15 * x184;
-            let x490 = k44 * x182 - k45 * (x271 * x151 + x277 * x150);
-            let x491 = c5 * x481;
-            let x492 = x490 + x491 + s5 * x479;
-            let x493 = k35 * x129 + x489 - k95 * x470 + x492;
-            let x494 = k14 * x184 - k13 * x185 + x470;
-            let x495 = c3 * x466;
-            let x496 = s3 * x468;
-            let x497 = x225 + x469;
-            let x498 = x181 + x280;
-            let x499 = c4 * x473 - s4 * x498 + x478 + k42 * x283;
-            let x500 = x472 - x482 + c5 * x499;
-            let x501 = s5 * (x180 + x285) - x485 - c5 * (c4 * x498 + s4 * x473)
-                + k42 * x286;
-            let x502 = k46 * x284 + x501;
-            let x503 = x470 - x471 - s4 * x502 + c4 * x500;
-            let x504 = x490 + x491 + s5 * x499;
-            let x505 = k95 * x470 - x489 - x504;
-            let x506 = x191 - x289;
-            let x507 = k101 * (s5 * x290) - k100 * (c5 * x506);
-            let x508 = qd5 * x288 - c5 * x192;
-            let x509 = x291 + x508;
-            let x510 = c4 * x507 - k102 * (s4 * x509) + k111 * x215;
-            let x511 = k101 * (c5 * x290) + k100 * (s5 * x506);
-            let x512 = s3 * x510 - c3 * x511;
-            let x513 = x213 + k1 * (x212 - c4 * x509) - k103 * (s4 * x507);
-            let x514 = k0 * x291 + k41 * x508 + x189 - k42 * (c6 * x292 + s6 * x293);
-            let x515 = qd5 * x287 + s5 * x192;
-            let x516 = k43 * (x157 * x287 - x150 * x155) + k42 * x515;
-            let x517 = k44 * x153 + k45 * x192 + s5 * x516 - c5 * x514;
-            let x518 = k0 * x191 - k41 * x289 - c5 * x190
-                - k42 * (s6 * x292 - c6 * x293);
-            let x519 = k46 * x154 + x518;
-            let x520 = x219 - x513 + x218 - s4 * x519 - c4 * x517;
-            let x521 = k45 * (x150 * x150 - x151 * x151) + c5 * x516 + s5 * x514;
-            let x522 = k95 * x513 + x521;
-            let x523 = k101 * (s5 * x159) + k100 * (x170 - x202 - c5 * x163);
-            let x524 = c4 * x523 - k111 * (s4 * x196);
-            let x525 = k101 * (c5 * x159) - k100 * (x169 + x201 - s5 * x163);
-            let x526 = s3 * x524 - c3 * x525;
-            let x527 = c4 * x196 + k103 * (s4 * x523);
-            let x528 = k0 * x160 + k41 * x194 + k42 * (c6 * x294 - s6 * x295);
-            let x529 = k43 * x161 + k42 * x193;
-            let x530 = -x208 - s5 * x529 + x207 + c5 * x528;
-            let x531 = k41 * x163 - c5 * x187 + s5 * x189
-                + k42 * (s6 * x294 + c6 * x295);
-            let x532 = x527 - s4 * x531 + c4 * x530;
-            let x533 = x206 - c5 * x529 + x205 - s5 * x528;
-            let x534 = x533 + k95 * x527;
-            let x535 = x467 + x465;
-            let x536 = k112 * x142 - k18 * x147 + k16 * (x144 - x182);
-            let x537 = x484 + k49 * x476 + x536 + x535 - c4 * x487 - s4 * x483;
-            let x538 = k53 * x180 + k52 * x181 + x536 + x535 - c4 * x502 - s4 * x500;
-            let x539 = k110 * x511 - x217 + x216 + k103 * x510 - c4 * x519 + s4 * x517;
-            let x540 = k110 * x525 - c4 * x531 + k103 * x524 - s4 * x530;
-            let x541 = (x57 * x267).value();
-            let x542 = x7 * x264;
-            let x543 = c2 * x231 + s2 * x232
-                - c2
-                    * (k55 * x129 - k22 * x130 - k97 * x134 + k24 * x135 - x494 - x496
-                        - x495 + c3 * x493 - s3 * x488)
+                    * (k59 * x206 - k25 * x207 - k108 * x211 + k27 * x212 - x408 - x410
+                        - x409 + c3 * x407 - s3 * x402)
                 + s2
-                    * (k22 * x129 + k96 * x134 - k54 * x130 + k23 * x135 + s3 * x493
-                        - x469 + c3 * x488) - k42 * x542 + x22 * x265 - x38 * x266 + x541
-                - x74 * x268 + (x76 * x77 - x75 * x71) * x269;
-            let x544 = k71 * c2 + k70 * s2 + k113 * x134 + k72 * x135 + x537 - k74 * x469
-                + x74 * x269;
-            let x545 = (x57 * x269).value();
-            let x546 = x537 - x545;
-            let x547 = x492 + x38 * x269;
-            let x548 = x486 + x22 * x269;
-            let x549 = x480 + x7 * x269;
-            let x550 = s2 * (x230 + x229 + s3 * x505 + x497 + c3 * x503)
-                + c2 * (-x494 - x496 + x226 + x228 - x495 - x227 - c3 * x505 + s3 * x503)
-                + k42 * x542 - x82 * x265 + x81 * x266 - x541 - x57 * x268
-                + (x52 - x75 * (x67 - (x52 - x67))
-                    - x76 * (k114 * x63 + k11 * (x53 + x62))) * x269;
-            let x551 = x52 * x268;
-            let x552 = k74 * x497 - x538 + k1 * (x30 * x266 - x14 * x265) - x52 * x267
-                - k11 * x551 + x545;
-            let x553 = x538 + x551 - x545;
-            let x554 = x504 - k1 * (x30 * x268) + x81 * x269;
-            let x555 = x501 - k1 * (x14 * x268) + x82 * x269;
-            let x556 = s2 * (k105 * x512 - s3 * x522 + c3 * x520)
-                + c2 * (x513 + c3 * x522 - k105 * (s3 * x511 + c3 * x510) + s3 * x520)
-                + k42 * (x97 * x264) + x96 * x265 - x93 * x266 - x92 * x267 - x91 * x268
-                - (x76 * (k9 * x31 + k11 * (x58 * x29 + x59 * x83))
-                    - k32 * (x86 + x87 - x75 * (x86 - x87))) * x269;
-            let x557 = x1 * x264;
-            let x558 = k103 * x512 - x539 - k42 * x557 + x100 * x265 - x99 * x266
-                - x98 * x267 - (k9 * x30 + x83) * x268 + x91 * x269;
-            let x559 = x539 + k42 * x557 - x10 * x265 - x27 * x266 + x83 * x267
-                + x98 * x268 - x92 * x269;
-            let x560 = x521 - x27 * x267 + x99 * x268 - x93 * x269;
-            let x561 = x518 + x10 * x267 + x100 * x268 - x96 * x269;
-            let x562 = x515 + x1 * x267 + x1 * x268 + x97 * x269;
-            let x563 = s2 * (k105 * x526 + c3 * x532 + s3 * x534)
-                - c2 * (x527 + k105 * (s3 * x525 + c3 * x524) + c3 * x534 - s3 * x532)
-                + k42 * (x121 * x264) + x120 * x265 + x119 * x266 - x116 * x267
-                + x115 * x268
-                - (x76 * (k9 * x15 - k11 * (x59 * x105 - x58 * x107))
-                    + k32 * (x109 + x110 - x75 * (x109 - x110))) * x269;
-            let x564 = x9 * x264;
-            let x565 = k103 * x526 - x540 + k42 * x564 + x126 * x265 + x124 * x266
-                - x123 * x267 - (k9 * x14 + x122) * x268 - x115 * x269;
-            let x566 = x540 - k42 * x564 + x125 * x265 + x112 * x266 + x122 * x267
-                + x123 * x268 - x116 * x269;
-            let x567 = x533 - k42 * (s5 * x264) + k34 * (x24 * x266) - x112 * x267
-                + x124 * x268 - x119 * x269;
-            let x568 = x531 - x125 * x267 + x126 * x268 - x120 * x269;
-            let x569 = x193 + s5 * x266 - x9 * x267 - x9 * x268 + x121 * x269;
-            let x570 = x235 - x234 * x240;
-            let x571 = x236 - x234 * x241 - x570 * x246;
-            let x572 = x237 - x234 * x242 - x570 * x247 - x571 * x253;
-            let x573 = x238 - x234 * x243 - x570 * x248 - x571 * x254 - x572 * x259;
-            let x574 = x241 - x240 * x246;
-            let x575 = x242 - x240 * x247 - x574 * x253;
-            let x576 = x243 - x240 * x248 - x574 * x254 - x575 * x259;
-            let x577 = x247 - x246 * x253;
-            let x578 = x248 - x246 * x254 - x577 * x259;
-            let x579 = x254 - x253 * x259;
-            let x580 = k115 / pivot2;
-            let x581 = k115 / pivot3;
-            let x582 = k115 / pivot4;
-            let x583 = k115 / pivot5;
-            let minv66 = k115 / pivot6;
-            let minv11 = k115 / pivot1 + x234 * x234 * x580 + x570 * x570 * x581
-                + x571 * x571 * x582 + x572 * x572 * x583 + x573 * x573 * minv66;
-            let x584 = x234 * x580 - x240 * x570 * x581 - x571 * x574 * x582
-                - x572 * x575 * x583 - x573 * x576 * minv66;
-            let minv12 = -x584;
-            let minv22 = x580 + x240 * x240 * x581 + x574 * x574 * x582
-                + x575 * x575 * x583 + x576 * x576 * minv66;
-            let x585 = x570 * x581 - x246 * x571 * x582 - x572 * x577 * x583
-                - x573 * x578 * minv66;
-            let minv13 = -x585;
-            let x586 = x240 * x581 - x246 * x574 * x582 - x575 * x577 * x583
-                - x576 * x578 * minv66;
-            let minv23 = -x586;
-            let minv33 = x581 + x246 * x246 * x582 + x577 * x577 * x583
-                + x578 * x578 * minv66;
-            let x587 = x571 * x582 - x253 * x572 * x583 - x573 * x579 * minv66;
-            let minv14 = -x587;
-            let x588 = x574 * x582 - x253 * x575 * x583 - x576 * x579 * minv66;
-            let minv24 = -x588;
-            let x589 = x246 * x582 - x253 * x577 * x583 - x578 * x579 * minv66;
-            let minv34 = -x589;
-            let minv44 = x582 + x253 * x253 * x583 + x579 * x579 * minv66;
-            let x590 = x572 * x583 - x259 * x573 * minv66;
-            let minv15 = -x590;
-            let x591 = x575 * x583 - x259 * x576 * minv66;
-            let minv25 = -x591;
-            let x592 = x577 * x583 - x259 * x578 * minv66;
-            let minv35 = -x592;
-            let x593 = x253 * x583 - x259 * x579 * minv66;
-            let minv45 = -x593;
-            let minv55 = x583 + x259 * x259 * minv66;
-            let x594 = x573 * minv66;
-            let minv16 = -x594;
-            let x595 = x576 * minv66;
-            let minv26 = -x595;
-            let x596 = x578 * minv66;
-            let minv36 = -x596;
-            let x597 = x579 * minv66;
-            let minv46 = -x597;
-            let x598 = x259 * minv66;
-            let minv56 = -x598;
-            let x599 = x594 * x549;
-            let dqdd_dq12 = x590 * x548 - minv11 * x543 - x584 * x544 - x585 * x546
-                - x587 * x547 - k42 * x599;
-            let dqdd_dq13 = minv11 * x550 + x584 * x552 + x590 * x555 - x585 * x553
-                - x587 * x554 - k42 * x599;
-            let dqdd_dq14 = x585 * x559 + x587 * x560 - minv11 * x556 - x584 * x558
-                - x590 * x561 + k42 * (x594 * x562);
-            let dqdd_dq15 = minv11 * x563 + x584 * x565 + x587 * x567 + x590 * x568
-                - x585 * x566 - k42 * (x594 * x569);
-            let x600 = x595 * x549;
-            let dqdd_dq22 = x584 * x543 + minv22 * x544 + x591 * x548 - x586 * x546
-                - x588 * x547 - k42 * x600;
-            let dqdd_dq23 = x591 * x555 - x584 * x550 - minv22 * x552 - x586 * x553
-                - x588 * x554 - k42 * x600;
-            let dqdd_dq24 = x584 * x556 + minv22 * x558 + x586 * x559 + x588 * x560
-                - x591 * x561 + k42 * (x595 * x562);
-            let dqdd_dq25 = x588 * x567 + x591 * x568 - x584 * x563 - minv22 * x565
-                - x586 * x566 - k42 * (x595 * x569);
-            let x601 = x596 * x549;
-            let dqdd_dq32 = x585 * x543 + minv33 * x546 + x592 * x548 - x586 * x544
-                - x589 * x547 - k42 * x601;
-            let dqdd_dq33 = x586 * x552 + minv33 * x553 + x592 * x555 - x585 * x550
-                - x589 * x554 - k42 * x601;
-            let dqdd_dq34 = x585 * x556 + x589 * x560 - x586 * x558 - minv33 * x559
-                - x592 * x561 + k42 * (x596 * x562);
-            let dqdd_dq35 = x586 * x565 + minv33 * x566 + x589 * x567 + x592 * x568
-                - x585 * x563 - k42 * (x596 * x569);
-            let x602 = x597 * x549;
-            let dqdd_dq42 = x587 * x543 + minv44 * x547 + x593 * x548 - x588 * x544
-                - x589 * x546 - k42 * x602;
-            let dqdd_dq43 = x588 * x552 + minv44 * x554 + x593 * x555 - x587 * x550
-                - x589 * x553 - k42 * x602;
-            let dqdd_dq44 = x587 * x556 + x589 * x559 - x588 * x558 - minv44 * x560
-                - x593 * x561 + k42 * (x597 * x562);
-            let dqdd_dq45 = x588 * x565 + x593 * x568 - x587 * x563 - x589 * x566
-                - minv44 * x567 - k42 * (x597 * x569);
-            let x603 = x598 * x549;
-            let dqdd_dq52 = x590 * x543 - x591 * x544 - x592 * x546 - x593 * x547
-                - minv55 * x548 - k42 * x603;
-            let dqdd_dq53 = x591 * x552 - x590 * x550 - x592 * x553 - x593 * x554
-                - minv55 * x555 - k42 * x603;
-            let dqdd_dq54 = x590 * x556 + x592 * x559 + x593 * x560 + minv55 * x561
-                - x591 * x558 + k42 * (x598 * x562);
-            let dqdd_dq55 = x591 * x565 + x593 * x567 - x590 * x563 - x592 * x566
-                - minv55 * x568 - k42 * (x598 * x569);
-            let x604 = minv66 * x549;
-            let dqdd_dq62 = x594 * x543 + x598 * x548 - x595 * x544 - x596 * x546
-                - x597 * x547 + k42 * x604;
-            let dqdd_dq63 = x595 * x552 + x598 * x555 - x594 * x550 - x596 * x553
-                - x597 * x554 + k42 * x604;
-            let dqdd_dq64 = x594 * x556 + x596 * x559 + x597 * x560 - x595 * x558
-                - x598 * x561 - k42 * (minv66 * x562);
-            let dqdd_dq65 = x595 * x565 + x597 * x567 + x598 * x568 - x594 * x563
-                - x596 * x566 + k42 * (minv66 * x569);
-            let dqdd_dqd11 = x342 * x590 - x347 * minv11 - x445 * x584 - x444 * x585
-                - x345 * x587 - k42 * (x338 * x594);
-            let x605 = x375 * x594;
-            let dqdd_dqd12 = x447 * x585 + x383 * x590 + k42 * x605 - x392 * minv11
-                - x448 * x584 - x389 * x587;
-            let dqdd_dqd13 = k42 * x605 + x456 * x585 + x395 * x590 - x400 * minv11
-                - x450 * x584 - x398 * x587;
-            let dqdd_dqd14 = x451 * x585 + x420 * x590 - x425 * minv11 - x452 * x584
-                - x457 * x587 - k42 * (x417 * x594);
-            let dqdd_dqd15 = x437 * minv11 + x454 * x584 + x458 * x590 - x453 * x585
-                - x435 * x587 - k42 * (x155 * x594);
-            let dqdd_dqd16 = k84 * x594
-                + k42
-                    * (x443 * minv11 + x455 * x584 + x455 * x585 + x440 * x590
-                        - x442 * x587);
-            let dqdd_dqd21 = x347 * x584 + x445 * minv22 + x342 * x591 - x444 * x586
-                - x345 * x588 - k42 * (x338 * x595);
-            let x606 = x375 * x595;
-            let dqdd_dqd22 = x392 * x584 + x448 * minv22 + x447 * x586 + x383 * x591
-                + k42 * x606 - x389 * x588;
-            let dqdd_dqd23 = k42 * x606 + x400 * x584 + x450 * minv22 + x456 * x586
-                + x395 * x591 - x398 * x588;
-            let dqdd_dqd24 = x425 * x584 + x452 * minv22 + x451 * x586 + x420 * x591
-                - x457 * x588 - k42 * (x417 * x595);
-            let dqdd_dqd25 = x458 * x591 - x437 * x584 - x454 * minv22 - x453 * x586
-                - x435 * x588 - k42 * (x155 * x595);
-            let x607 = (x455 * x586).value();
-            let dqdd_dqd26 = k84 * x595
-                - k42 * (x443 * x584 + x455 * minv22 + x442 * x588 - x607 - x440 * x591);
-            let dqdd_dqd31 = x347 * x585 + x444 * minv33 + x342 * x592 - x445 * x586
-                - x345 * x589 - k42 * (x338 * x596);
-            let x608 = x375 * x596;
-            let dqdd_dqd32 = x392 * x585 + x383 * x592 + k42 * x608 - x448 * x586
-                - x447 * minv33 - x389 * x589;
-            let dqdd_dqd33 = k42 * x608 + x400 * x585 + x395 * x592 - x450 * x586
-                - x456 * minv33 - x398 * x589;
-            let dqdd_dqd34 = x425 * x585 + x420 * x592 - x452 * x586 - x451 * minv33
-                - x457 * x589 - k42 * (x417 * x596);
-            let dqdd_dqd35 = x454 * x586 + x453 * minv33 + x458 * x592 - x437 * x585
-                - x435 * x589 - k42 * (x155 * x596);
-            let dqdd_dqd36 = k84 * x596
-                + k42 * (x607 + x440 * x592 - x443 * x585 - x455 * minv33 - x442 * x589);
-            let dqdd_dqd41 = x347 * x587 + x345 * minv44 + x342 * x593 - x445 * x588
-                - x444 * x589 - k42 * (x338 * x597);
-            let x609 = x375 * x597;
-            let dqdd_dqd42 = x392 * x587 + x447 * x589 + x389 * minv44 + x383 * x593
-                + k42 * x609 - x448 * x588;
-            let dqdd_dqd43 = k42 * x609 + x400 * x587 + x456 * x589 + x398 * minv44
-                + x395 * x593 - x450 * x588;
-            let dqdd_dqd44 = x425 * x587 + x451 * x589 + x457 * minv44 + x420 * x593
-                - x452 * x588 - k42 * (x417 * x597);
-            let dqdd_dqd45 = x454 * x588 + x435 * minv44 + x458 * x593 - x437 * x587
-                - x453 * x589 - k42 * (x155 * x597);
-            let dqdd_dqd46 = k84 * x597
-                - k42
-                    * (x443 * x587 - x455 * x588 - x455 * x589 - x442 * minv44
-                        - x440 * x593);
-            let dqdd_dqd51 = x347 * x590 - x445 * x591 - x444 * x592 - x345 * x593
-                - x342 * minv55 - k42 * (x338 * x598);
-            let x610 = x375 * x598;
-            let dqdd_dqd52 = x392 * x590 + x447 * x592 + k42 * x610 - x448 * x591
-                - x389 * x593 - x383 * minv55;
-            let dqdd_dqd53 = k42 * x610 + x400 * x590 + x456 * x592 - x450 * x591
-                - x398 * x593 - x395 * minv55;
-            let dqdd_dqd54 = x425 * x590 + x451 * x592 - x452 * x591 - x457 * x593
-                - x420 * minv55 - k42 * (x417 * x598);
-            let dqdd_dqd55 = x454 * x591 - x437 * x590 - x453 * x592 - x435 * x593
-                - x458 * minv55 - k42 * (x155 * x598);
-            let dqdd_dqd56 = k84 * x598
-                - k42
-                    * (x443 * x590 + x442 * x593 + x440 * minv55 - x455 * x591
-                        - x455 * x592);
-            let dqdd_dqd61 = x347 * x594 + x342 * x598 + k42 * (x338 * minv66)
-                - x445 * x595 - x444 * x596 - x345 * x597;
-            let x611 = x375 * minv66;
-            let dqdd_dqd62 = x392 * x594 + x447 * x596 + x383 * x598 - x448 * x595
-                - x389 * x597 - k42 * x611;
-            let dqdd_dqd63 = x400 * x594 + x456 * x596 + x395 * x598 - k42 * x611
-                - x450 * x595 - x398 * x597;
-            let dqdd_dqd64 = x425 * x594 + x451 * x596 + x420 * x598
-                + k42 * (x417 * minv66) - x452 * x595 - x457 * x597;
-            let dqdd_dqd65 = x454 * x595 + x458 * x598 + k42 * (x155 * minv66)
-                - x437 * x594 - x453 * x596 - x435 * x597;
-            let dqdd_dqd66 = -k84 * minv66
-                - k42
-                    * (x443 * x594 + x442 * x597 - x455 * x595 - x455 * x596
-                        - x440 * x598);
+                    * (k25 * x206 + k109 * x211 - k58 * x207 + k26 * x212 + s3 * x407
+                        - x383 + c3 * x402) - k39 * x456 + x22 * x340 - x38 * x341 + x455
+                - x72 * x343 + x79 * x344;
+            let x458 = k78 * c2 + k77 * s2 + k110 * x211 + k79 * x212 + x451 - k81 * x383
+                + x72 * x344;
+            let x459 = (x57 * x344).value();
+            let x460 = x451 - x459;
+            let x461 = x406 + x38 * x344;
+            let x462 = x400 + x22 * x344;
+            let x463 = x394 + x7 * x344;
+            let x464 = s2 * (x305 + x304 + s3 * x419 + x411 + c3 * x417)
+                + c2 * (-x408 - x410 + x301 + x303 - x409 - x302 - c3 * x419 + s3 * x417)
+                + k39 * x456 - x83 * x340 + x82 * x341 - x455 - x57 * x343 + x81 * x344;
+            let x465 = x52 * x343;
+            let x466 = k81 * x411 - x452 + k1 * (x30 * x341 - x14 * x340)
+                - k67 * (x52 * x342) - k24 * x465 + x459;
+            let x467 = x452 + k67 * x465 - x459;
+            let x468 = x418 - k1 * (x30 * x343) + x82 * x344;
+            let x469 = x415 - k1 * (x14 * x343) + x83 * x344;
+            let x470 = s2 * (k18 * x426 - s3 * x436 + c3 * x434)
+                + c2 * (x427 + c3 * x436 - k18 * (s3 * x425 + c3 * x424) + s3 * x434)
+                + k39 * (x99 * x339) + x98 * x340 - x95 * x341 - x94 * x342 - x93 * x343
+                - x89 * x344;
+            let x471 = x1 * x339;
+            let x472 = k67 * x426 - x453 - k39 * x471 + x103 * x340 - x102 * x341
+                - x101 * x342 - x100 * x343 + x93 * x344;
+            let x473 = x453 + k39 * x471 - x10 * x340 - x27 * x341 + x84 * x342
+                + x101 * x343 - x94 * x344;
+            let x474 = x435 - x27 * x342 + x102 * x343 - x95 * x344;
+            let x475 = x432 + x10 * x342 + x103 * x343 - x98 * x344;
+            let x476 = x429 + x1 * x342 + x1 * x343 + x99 * x344;
+            let x477 = s2 * (k18 * x440 + c3 * x446 + s3 * x448)
+                - c2 * (x441 + k18 * (s3 * x439 + c3 * x438) + c3 * x448 - s3 * x446)
+                + k39 * (x125 * x339) + x124 * x340 + x123 * x341 - x120 * x342
+                + x119 * x343 - x114 * x344;
+            let x478 = x9 * x339;
+            let x479 = k67 * x440 - x454 + k39 * x478 + x131 * x340 + x129 * x341
+                - x128 * x342 - x127 * x343 - x119 * x344;
+            let x480 = x454 - k39 * x478 + x130 * x340 + x116 * x341 + x126 * x342
+                + x128 * x343 - x120 * x344;
+            let x481 = x447 - k39 * (s5 * x339) + k38 * (x24 * x341) - x116 * x342
+                + x129 * x343 - x123 * x344;
+            let x482 = x445 - x130 * x342 + x131 * x343 - x124 * x344;
+            let x483 = x268 + s5 * x341 - x9 * x342 - x9 * x343 + x125 * x344;
+            let x484 = x310 - x309 * x315;
+            let x485 = x311 - x309 * x316 - x484 * x321;
+            let x486 = x312 - x309 * x317 - x484 * x322 - x485 * x328;
+            let x487 = x313 - x309 * x318 - x484 * x323 - x485 * x329 - x486 * x334;
+            let x488 = x316 - x315 * x321;
+            let x489 = x317 - x315 * x322 - x488 * x328;
+            let x490 = x318 - x315 * x323 - x488 * x329 - x489 * x334;
+            let x491 = x322 - x321 * x328;
+            let x492 = x323 - x321 * x329 - x491 * x334;
+            let x493 = x329 - x328 * x334;
+            let x494 = k111 / pivot2;
+            let x495 = k111 / pivot3;
+            let x496 = k111 / pivot4;
+            let x497 = k111 / pivot5;
+            let minv66 = k111 / pivot6;
+            let minv11 = k111 / pivot1 + x309 * x309 * x494 + x484 * x484 * x495
+                + x485 * x485 * x496 + x486 * x486 * x497 + x487 * x487 * minv66;
+            let x498 = x309 * x494 - x315 * x484 * x495 - x485 * x488 * x496
+                - x486 * x489 * x497 - x487 * x490 * minv66;
+            let minv12 = -x498;
+            let minv22 = x494 + x315 * x315 * x495 + x488 * x488 * x496
+                + x489 * x489 * x497 + x490 * x490 * minv66;
+            let x499 = x484 * x495 - x321 * x485 * x496 - x486 * x491 * x497
+                - x487 * x492 * minv66;
+            let minv13 = -x499;
+            let x500 = x315 * x495 - x321 * x488 * x496 - x489 * x491 * x497
+                - x490 * x492 * minv66;
+            let minv23 = -x500;
+            let minv33 = x495 + x321 * x321 * x496 + x491 * x491 * x497
+                + x492 * x492 * minv66;
+            let x501 = x485 * x496 - x328 * x486 * x497 - x487 * x493 * minv66;
+            let minv14 = -x501;
+            let x502 = x488 * x496 - x328 * x489 * x497 - x490 * x493 * minv66;
+            let minv24 = -x502;
+            let x503 = x321 * x496 - x328 * x491 * x497 - x492 * x493 * minv66;
+            let minv34 = -x503;
+            let minv44 = x496 + x328 * x328 * x497 + x493 * x493 * minv66;
+            let x504 = x486 * x497 - x334 * x487 * minv66;
+            let minv15 = -x504;
+            let x505 = x489 * x497 - x334 * x490 * minv66;
+            let minv25 = -x505;
+            let x506 = x491 * x497 - x334 * x492 * minv66;
+            let minv35 = -x506;
+            let x507 = x328 * x497 - x334 * x493 * minv66;
+            let minv45 = -x507;
+            let minv55 = x497 + x334 * x334 * minv66;
+            let x508 = x487 * minv66;
+            let minv16 = -x508;
+            let x509 = x490 * minv66;
+            let minv26 = -x509;
+            let x510 = x492 * minv66;
+            let minv36 = -x510;
+            let x511 = x493 * minv66;
+            let minv46 = -x511;
+            let x512 = x334 * minv66;
+            let minv56 = -x512;
+            let x513 = x508 * x463;
+            let dqdd_dq12 = x504 * x462 - minv11 * x457 - x498 * x458 - x499 * x460
+                - x501 * x461 - k39 * x513;
+            let dqdd_dq13 = minv11 * x464 + x498 * x466 + x504 * x469 - x499 * x467
+                - x501 * x468 - k39 * x513;
+            let dqdd_dq14 = x499 * x473 + x501 * x474 - minv11 * x470 - x498 * x472
+                - x504 * x475 + k39 * (x508 * x476);
+            let dqdd_dq15 = minv11 * x477 + x498 * x479 + x501 * x481 + x504 * x482
+                - x499 * x480 - k39 * (x508 * x483);
+            let x514 = x509 * x463;
+            let dqdd_dq22 = x498 * x457 + minv22 * x458 + x505 * x462 - x500 * x460
+                - x502 * x461 - k39 * x514;
+            let dqdd_dq23 = x505 * x469 - x498 * x464 - minv22 * x466 - x500 * x467
+                - x502 * x468 - k39 * x514;
+            let dqdd_dq24 = x498 * x470 + minv22 * x472 + x500 * x473 + x502 * x474
+                - x505 * x475 + k39 * (x509 * x476);
+            let dqdd_dq25 = x502 * x481 + x505 * x482 - x498 * x477 - minv22 * x479
+                - x500 * x480 - k39 * (x509 * x483);
+            let x515 = x510 * x463;
+            let dqdd_dq32 = x499 * x457 + minv33 * x460 + x506 * x462 - x500 * x458
+                - x503 * x461 - k39 * x515;
+            let dqdd_dq33 = x500 * x466 + minv33 * x467 + x506 * x469 - x499 * x464
+                - x503 * x468 - k39 * x515;
+            let dqdd_dq34 = x499 * x470 + x503 * x474 - x500 * x472 - minv33 * x473
+                - x506 * x475 + k39 * (x510 * x476);
+            let dqdd_dq35 = x500 * x479 + minv33 * x480 + x503 * x481 + x506 * x482
+                - x499 * x477 - k39 * (x510 * x483);
+            let x516 = x511 * x463;
+            let dqdd_dq42 = x501 * x457 + minv44 * x461 + x507 * x462 - x502 * x458
+                - x503 * x460 - k39 * x516;
+            let dqdd_dq43 = x502 * x466 + minv44 * x468 + x507 * x469 - x501 * x464
+                - x503 * x467 - k39 * x516;
+            let dqdd_dq44 = x501 * x470 + x503 * x473 - x502 * x472 - minv44 * x474
+                - x507 * x475 + k39 * (x511 * x476);
+            let dqdd_dq45 = x502 * x479 + x507 * x482 - x501 * x477 - x503 * x480
+                - minv44 * x481 - k39 * (x511 * x483);
+            let x517 = x512 * x463;
+            let dqdd_dq52 = x504 * x457 - x505 * x458 - x506 * x460 - x507 * x461
+                - minv55 * x462 - k39 * x517;
+            let dqdd_dq53 = x505 * x466 - x504 * x464 - x506 * x467 - x507 * x468
+                - minv55 * x469 - k39 * x517;
+            let dqdd_dq54 = x504 * x470 + x506 * x473 + x507 * x474 + minv55 * x475
+                - x505 * x472 + k39 * (x512 * x476);
+            let dqdd_dq55 = x505 * x479 + x507 * x481 - x504 * x477 - x506 * x480
+                - minv55 * x482 - k39 * (x512 * x483);
+            let x518 = minv66 * x463;
+            let dqdd_dq62 = x508 * x457 + x512 * x462 - x509 * x458 - x510 * x460
+                - x511 * x461 + k39 * x518;
+            let dqdd_dq63 = x509 * x466 + x512 * x469 - x508 * x464 - x510 * x467
+                - x511 * x468 + k39 * x518;
+            let dqdd_dq64 = x508 * x470 + x510 * x473 + x511 * x474 - x509 * x472
+                - x512 * x475 - k39 * (minv66 * x476);
+            let dqdd_dq65 = x509 * x479 + x511 * x481 + x512 * x482 - x508 * x477
+                - x510 * x480 + k39 * (minv66 * x483);
+            let x519 = x149 * x508;
+            let dqdd_dqd11 = x173 * x499 + x187 * x501 - x369 * minv11 - x152 * x498
+                - x198 * x504 - k39 * x519;
+            let x520 = x202 * x508;
+            let dqdd_dqd12 = x176 * x499 + x199 * x504 - x137 * minv11 - x370 * x498
+                - x189 * x501 - k39 * x520;
+            let dqdd_dqd13 = x141 * minv11 + x157 * x498 + x371 * x499 - k39 * x520
+                - x191 * x501 - x200 * x504;
+            let dqdd_dqd14 = x145 * minv11 + x162 * x498 + x181 * x499 + x372 * x501
+                + x192 * x504 + k39 * (x203 * x508);
+            let dqdd_dqd15 = k88 * x504 + x185 * x499 - x148 * minv11 - x166 * x498
+                - x192 * x501 - k39 * (x201 * x508);
+            let dqdd_dqd16 = k91 * x508
+                + k39
+                    * (x149 * minv11 + x170 * x498 + x170 * x499 + x201 * x504
+                        - x197 * x501);
+            let dqdd_dqd21 = x369 * x498 + x152 * minv22 + x173 * x500 + x187 * x502
+                - x198 * x505 - k39 * (x149 * x509);
+            let x521 = x202 * x509;
+            let dqdd_dqd22 = x137 * x498 + x370 * minv22 + x176 * x500 + x199 * x505
+                - x189 * x502 - k39 * x521;
+            let dqdd_dqd23 = x371 * x500 - k39 * x521 - x141 * x498 - x157 * minv22
+                - x191 * x502 - x200 * x505;
+            let dqdd_dqd24 = x181 * x500 + x372 * x502 + x192 * x505
+                + k39 * (x203 * x509) - x145 * x498 - x162 * minv22;
+            let dqdd_dqd25 = k88 * x505 + x148 * x498 + x166 * minv22 + x185 * x500
+                - x192 * x502 - k39 * (x201 * x509);
+            let x522 = (x170 * x500).value();
+            let dqdd_dqd26 = k91 * x509
+                - k39 * (x149 * x498 + x170 * minv22 + x197 * x502 - x522 - x201 * x505);
+            let dqdd_dqd31 = x369 * x499 + x187 * x503 - x152 * x500 - x173 * minv33
+                - x198 * x506 - k39 * (x149 * x510);
+            let x523 = x202 * x510;
+            let dqdd_dqd32 = x137 * x499 + x199 * x506 - x370 * x500 - x176 * minv33
+                - x189 * x503 - k39 * x523;
+            let dqdd_dqd33 = x157 * x500 - k39 * x523 - x141 * x499 - x371 * minv33
+                - x191 * x503 - x200 * x506;
+            let dqdd_dqd34 = x162 * x500 + x372 * x503 + x192 * x506
+                + k39 * (x203 * x510) - x145 * x499 - x181 * minv33;
+            let dqdd_dqd35 = k88 * x506 + x148 * x499 - x166 * x500 - x185 * minv33
+                - x192 * x503 - k39 * (x201 * x510);
+            let dqdd_dqd36 = k91 * x510
+                + k39 * (x522 + x201 * x506 - x149 * x499 - x170 * minv33 - x197 * x503);
+            let dqdd_dqd41 = x369 * x501 + x173 * x503 - x152 * x502 - x187 * minv44
+                - x198 * x507 - k39 * (x149 * x511);
+            let x524 = x202 * x511;
+            let dqdd_dqd42 = x137 * x501 + x176 * x503 + x189 * minv44 + x199 * x507
+                - x370 * x502 - k39 * x524;
+            let dqdd_dqd43 = x157 * x502 + x371 * x503 + x191 * minv44 - k39 * x524
+                - x141 * x501 - x200 * x507;
+            let x525 = (x192 * x507).value();
+            let dqdd_dqd44 = x162 * x502 + x181 * x503 + x525 + k39 * (x203 * x511)
+                - x145 * x501 - x372 * minv44;
+            let dqdd_dqd45 = k88 * x507 + x148 * x501 + x185 * x503 + x192 * minv44
+                - x166 * x502 - k39 * (x201 * x511);
+            let dqdd_dqd46 = k91 * x511
+                - k39
+                    * (x149 * x501 - x170 * x502 - x170 * x503 - x197 * minv44
+                        - x201 * x507);
+            let dqdd_dqd51 = x369 * x504 + x173 * x506 + x187 * x507 + x198 * minv55
+                - x152 * x505 - k39 * (x149 * x512);
+            let x526 = x202 * x512;
+            let dqdd_dqd52 = x137 * x504 + x176 * x506 - x370 * x505 - x189 * x507
+                - x199 * minv55 - k39 * x526;
+            let dqdd_dqd53 = x157 * x505 + x371 * x506 + x200 * minv55 - k39 * x526
+                - x141 * x504 - x191 * x507;
+            let dqdd_dqd54 = x162 * x505 + x181 * x506 + x372 * x507
+                + k39 * (x203 * x512) - x145 * x504 - x192 * minv55;
+            let x527 = x201 * x512;
+            let dqdd_dqd55 = x148 * x504 + x185 * x506 - k88 * minv55 - x525
+                - x166 * x505 - k39 * x527;
+            let dqdd_dqd56 = k91 * x512
+                - k39
+                    * (x149 * x504 + x197 * x507 + x201 * minv55 - x170 * x505
+                        - x170 * x506);
+            let dqdd_dqd61 = x369 * x508 + x173 * x510 + x187 * x511
+                + k39 * (x149 * minv66) - x152 * x509 - x198 * x512;
+            let x528 = x202 * minv66;
+            let dqdd_dqd62 = x137 * x508 + x176 * x510 + x199 * x512 + k39 * x528
+                - x370 * x509 - x189 * x511;
+            let dqdd_dqd63 = k39 * x528 + x157 * x509 + x371 * x510 - x141 * x508
+                - x191 * x511 - x200 * x512;
+            let dqdd_dqd64 = x162 * x509 + x181 * x510 + x372 * x511 + x192 * x512
+                - x145 * x508 - k39 * (x203 * minv66);
+            let dqdd_dqd65 = k88 * x512 + x148 * x508 + x185 * x510
+                + k39 * (x201 * minv66) - x166 * x509 - x192 * x511;
+            let dqdd_dqd66 = -k91 * minv66
+                - k39 * (x519 + x197 * x511 - x527 - x170 * x509 - x170 * x510);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

@@ -2016,7 +2016,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 643 additions, 907 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 635 additions, 820 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2059,75 +2059,81 @@ impl ::dh_model::Robot<6> for Puma560 {
             let qdd4: Value<Real, F> = Value(qdd[3]);
             let qdd5: Value<Real, F> = Value(qdd[4]);
             let qdd6: Value<Real, F> = Value(qdd[5]);
-            let k0: Value<Real, F> = Value::constant(0.010956925);
-            let k1: Value<Real, F> = Value::constant(0.0038075187499999994);
-            let k2: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k0: Value<Real, F> = Value::constant(0.00064216);
+            let k1: Value<Real, F> = Value::constant(0.0012435839999999998);
+            let k2: Value<Real, F> = Value::constant(0.00005846399999999999);
             let k3: Value<Real, F> = Value::constant(0.0004321439999999999);
-            let k4: Value<Real, F> = Value::constant(0.0012435839999999998);
-            let k5: Value<Real, F> = Value::constant(0.00005846399999999999);
-            let k6: Value<Real, F> = Value::constant(0.001243584);
-            let k7: Value<Real, F> = Value::constant(0.1134975369458128);
-            let k8: Value<Real, F> = Value::constant(0.00005846399999999998);
-            let k9: Value<Real, F> = Value::constant(0.9999999999999999);
-            let k10: Value<Real, F> = Value::constant(0.00064216);
-            let k11: Value<Real, F> = Value::constant(0.00024216);
-            let k12: Value<Real, F> = Value::constant(0.00004);
-            let k13: Value<Real, F> = Value::constant(0.0004);
-            let k14: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k15: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k16: Value<Real, F> = Value::constant(0.0013);
-            let k17: Value<Real, F> = Value::constant(0.1337440665);
-            let k18: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k19: Value<Real, F> = Value::constant(0.0047376);
-            let k20: Value<Real, F> = Value::constant(35.12630541871922);
-            let k21: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k22: Value<Real, F> = Value::constant(0.011273199);
-            let k23: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k24: Value<Real, F> = Value::constant(0.000058463999999999995);
-            let k25: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k26: Value<Real, F> = Value::constant(0.007615037499999999);
-            let k27: Value<Real, F> = Value::constant(0.3474988420565076);
-            let k28: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k29: Value<Real, F> = Value::constant(0.267488133);
-            let k30: Value<Real, F> = Value::constant(0.00380751875);
-            let k31: Value<Real, F> = Value::constant(7.391625615763547);
-            let k32: Value<Real, F> = Value::constant(0.0094752);
-            let k33: Value<Real, F> = Value::constant(0.24892875);
-            let k34: Value<Real, F> = Value::constant(0.02191385);
-            let k35: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k36: Value<Real, F> = Value::constant(0.047012505789717454);
-            let k37: Value<Real, F> = Value::constant(1.748114002);
-            let k38: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k39: Value<Real, F> = Value::constant(0.6903913435);
-            let k40: Value<Real, F> = Value::constant(0.023751);
-            let k41: Value<Real, F> = Value::constant(0.0070992);
-            let k42: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k43: Value<Real, F> = Value::constant(1.380782687);
-            let k44: Value<Real, F> = Value::constant(0.047502);
-            let k45: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k46: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k47: Value<Real, F> = Value::constant(0.00288);
-            let k48: Value<Real, F> = Value::constant(0.4318);
-            let k49: Value<Real, F> = Value::constant(0.15005);
-            let k50: Value<Real, F> = Value::constant(0.045092796);
-            let k51: Value<Real, F> = Value::constant(1.024164);
-            let k52: Value<Real, F> = Value::constant(37.2347379);
-            let k53: Value<Real, F> = Value::constant(0.0283968);
-            let k54: Value<Real, F> = Value::constant(2.8777074308563817);
-            let k55: Value<Real, F> = Value::constant(8.81076388888889);
-            let k56: Value<Real, F> = Value::constant(309.4895833333334);
-            let k57: Value<Real, F> = Value::constant(0.0203);
-            let k58: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k59: Value<Real, F> = Value::constant(0.003231126518797751);
-            let k60: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k61: Value<Real, F> = Value::constant(0.0141984);
-            let k62: Value<Real, F> = Value::constant(0.022546398);
-            let k63: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k64: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k65: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k66: Value<Real, F> = Value::constant(0.00044);
-            let k67: Value<Real, F> = Value::constant(0.00011692799999999999);
-            let k68: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k4: Value<Real, F> = Value::constant(0.00010108);
+            let k5: Value<Real, F> = Value::constant(0.0017410799999999999);
+            let k6: Value<Real, F> = Value::constant(0.00020216);
+            let k7: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k8: Value<Real, F> = Value::constant(0.00040432);
+            let k9: Value<Real, F> = Value::constant(0.00005054);
+            let k10: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k11: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k12: Value<Real, F> = Value::constant(4.0);
+            let k13: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k14: Value<Real, F> = Value::constant(0.007615037499999999);
+            let k15: Value<Real, F> = Value::constant(0.267488133);
+            let k16: Value<Real, F> = Value::constant(0.022546398);
+            let k17: Value<Real, F> = Value::constant(0.0094752);
+            let k18: Value<Real, F> = Value::constant(0.004974335999999999);
+            let k19: Value<Real, F> = Value::constant(0.6513229310000002);
+            let k20: Value<Real, F> = Value::constant(0.00023385599999999995);
+            let k21: Value<Real, F> = Value::constant(2.0);
+            let k22: Value<Real, F> = Value::constant(5.755414861712763);
+            let k23: Value<Real, F> = Value::constant(3.203722404000001);
+            let k24: Value<Real, F> = Value::constant(0.0141984);
+            let k25: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k26: Value<Real, F> = Value::constant(0.5);
+            let k27: Value<Real, F> = Value::constant(0.00004);
+            let k28: Value<Real, F> = Value::constant(1.380782687);
+            let k29: Value<Real, F> = Value::constant(0.047502);
+            let k30: Value<Real, F> = Value::constant(0.010956925);
+            let k31: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k32: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k33: Value<Real, F> = Value::constant(0.001243584);
+            let k34: Value<Real, F> = Value::constant(0.1134975369458128);
+            let k35: Value<Real, F> = Value::constant(0.00005846399999999998);
+            let k36: Value<Real, F> = Value::constant(0.9999999999999999);
+            let k37: Value<Real, F> = Value::constant(0.00024216);
+            let k38: Value<Real, F> = Value::constant(0.0004);
+            let k39: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k40: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k41: Value<Real, F> = Value::constant(0.0013);
+            let k42: Value<Real, F> = Value::constant(0.1337440665);
+            let k43: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k44: Value<Real, F> = Value::constant(0.0047376);
+            let k45: Value<Real, F> = Value::constant(35.12630541871922);
+            let k46: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k47: Value<Real, F> = Value::constant(0.011273199);
+            let k48: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k49: Value<Real, F> = Value::constant(0.000058463999999999995);
+            let k50: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k51: Value<Real, F> = Value::constant(0.00380751875);
+            let k52: Value<Real, F> = Value::constant(7.391625615763547);
+            let k53: Value<Real, F> = Value::constant(0.24892875);
+            let k54: Value<Real, F> = Value::constant(0.02191385);
+            let k55: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k56: Value<Real, F> = Value::constant(0.047012505789717454);
+            let k57: Value<Real, F> = Value::constant(1.748114002);
+            let k58: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k59: Value<Real, F> = Value::constant(0.6903913435);
+            let k60: Value<Real, F> = Value::constant(0.023751);
+            let k61: Value<Real, F> = Value::constant(0.0070992);
+            let k62: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k63: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k64: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k65: Value<Real, F> = Value::constant(0.00288);
+            let k66: Value<Real, F> = Value::constant(0.4318);
+            let k67: Value<Real, F> = Value::constant(0.15005);
+            let k68: Value<Real, F> = Value::constant(0.045092796);
+            let k69: Value<Real, F> = Value::constant(1.024164);
+            let k70: Value<Real, F> = Value::constant(37.2347379);
+            let k71: Value<Real, F> = Value::constant(0.0283968);
+            let k72: Value<Real, F> = Value::constant(8.81076388888889);
+            let k73: Value<Real, F> = Value::constant(309.4895833333334);
+            let k74: Value<Real, F> = Value::constant(0.0203);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2135,457 +2141,458 @@ impl ::dh_model::Robot<6> for Puma560 {
                 q5,
                 q6,
             ]);
-            let x1 = s4 * s5;
-            let x2 = c5 * s4;
-            let x3 = qd1 * s2;
-            let x4 = qd1 * c2;
-            let x5 = qdd1 * s2;
-            let x6 = qdd1 * c2;
-            let x7 = qd2 * x4;
-            let x8 = qd2 * x3;
-            let x9 = x5 + x7;
-            let x10 = x6 - x8;
-            let x11 = (x3 * x3).value();
-            let x12 = (x4 * x4).value();
-            let x13 = qd2 * qd2;
-            let x14 = (x3 * x4).value();
-            let x15 = qdd2 + x14;
-            let x16 = x8 - x10;
-            let x17 = x7 + x9;
-            let x18 = x11 - x12;
-            let x19 = k0 * x16 - k1 * (x11 + x12);
-            let x20 = k2 * s2 + k3 * x6 - k4 * (x13 + x12);
-            let x21 = k2 * c2 - k3 * x5 + k4 * x15;
-            let x22 = c3 * x3 + s3 * x4;
-            let x23 = c3 * x4 - s3 * x3;
-            let x24 = c3 * x20 + s3 * x21;
-            let x25 = c3 * x21 - s3 * x20;
-            let x26 = qd2 + qd3;
-            let x27 = c3 * x9 + s3 * x10 + qd3 * x23;
-            let x28 = c3 * x10 - s3 * x9 - qd3 * x22;
-            let x29 = qdd2 + qdd3;
-            let x30 = (x22 * x22).value();
-            let x31 = (x23 * x23).value();
-            let x32 = (x26 * x26).value();
-            let x33 = (x22 * x23).value();
-            let x34 = x26 * x22;
-            let x35 = (x26 * x23).value();
-            let x36 = x32 + x31;
-            let x37 = x29 - x33;
-            let x38 = x29 + x33;
-            let x39 = x32 + x30;
-            let x40 = x28 - x34;
-            let x41 = x35 + x27;
-            let x42 = x30 - x31;
-            let x43 = -k5 * x36 - k6 * x37 + x24;
-            let x44 = k5 * x38 - k4 * x39 + x25;
-            let x45 = k7 * x19 + k4 * x41 - k8 * x40;
-            let x46 = x26 * s4;
-            let x47 = x26 * c4;
-            let x48 = c4 * x22 - x46;
-            let x49 = x47 + s4 * x22;
-            let x50 = c4 * x43 - s4 * x45;
-            let x51 = s4 * x43 + c4 * x45;
-            let x52 = qd4 + x23;
-            let x53 = -x29 * s4 - qd4 * x49 + c4 * x27;
-            let x54 = x29 * c4 + qd4 * x48 + s4 * x27;
-            let x55 = qdd4 + x28;
-            let x56 = x52 * x48;
-            let x57 = x52 * x49;
-            let x58 = s5 * x52 + c5 * x48;
-            let x59 = c5 * x52 - s5 * x48;
-            let x60 = qd5 + x49;
-            let x61 = s5 * x55 + qd5 * x59 + c5 * x53;
-            let x62 = c5 * x55 - qd5 * x58 - s5 * x53;
-            let x63 = qdd5 + x54;
-            let x64 = (x58 * x58).value();
-            let x65 = x58 * x59;
-            let x66 = x60 * x58;
-            let x67 = x60 * x59;
-            let x68 = x63 - x65;
-            let x69 = x60 * x60 + x64;
-            let x70 = x62 - x66;
-            let x71 = x67 + k9 * x61;
-            let x72 = x64 - x59 * x59;
-            let x73 = c6 * x58 - s6 * x60;
-            let x74 = c6 * x60 + s6 * x58;
-            let x75 = qd6 + x59;
-            let x76 = x75 * x73;
-            let x77 = x75 * x74;
-            let x78 = k10 * x67 + k11 * x61 + x51 - k12 * (c6 * x77 - s6 * x76);
-            let x79 = k13 * x66 - k12 * (qdd6 + x62);
-            let x80 = c5 * x68;
-            let x81 = s5 * x69;
-            let x82 = s5 * x68;
-            let x83 = c5 * x69;
-            let x84 = x80 - x81;
-            let x85 = c5 * x78;
-            let x86 = s5 * x79;
-            let x87 = s5 * x78;
-            let x88 = c5 * x79;
-            let x89 = k14 * x53 - k15 * x57 + x86 + x85;
-            let x90 = k16 * x56 - s5 * x44 - k11 * x65 + k10 * x63
-                + k12 * (s6 * x77 + c6 * x76) - c5 * x50;
-            let x91 = c4 * x84;
-            let x92 = s4 * x71;
-            let x93 = s4 * x84 + c4 * x71;
-            let x94 = c4 * x89;
-            let x95 = s4 * x90;
-            let x96 = k1 * x36 + k17 * x37 + k3 * (x91 - x92);
-            let x97 = k1 * x38 - k17 * x39 - k3 * (x83 + x82);
-            let x98 = k18 * x35 - k19 * (x31 - x32) + k20 * x19 + k21 * x27 - k22 * x40
-                + k4 * x93 + x95 + x94;
-            let x99 = k23 * x34 + x19 + k19 * x37 - k14 * (x48 * x49) + k22 * x41
-                - k15 * x55 + x88 + k24 * x93 - x87;
-            let x100 = s3 * x97 + c3 * x96;
-            let x101 = s3 * x96 - c3 * x97;
-            let x102 = c3 * x98;
-            let x103 = s3 * x99;
-            let x104 = s3 * x98;
-            let x105 = c3 * x99;
-            let x106 = c4 * x23;
-            let x107 = qd4 * x106 + s4 * x28;
-            let x108 = s5 * x22;
-            let x109 = c5 * x106 - x108;
-            let x110 = c5 * x22;
-            let x111 = x110 + s5 * x106;
-            let x112 = x109 * x59 - x111 * x58;
-            let x113 = x107 - x112;
-            let x114 = s4 * x23;
-            let x115 = x114 * x60 + x109 * x58;
-            let x116 = k4 * (c5 * x113) - k25 * (s5 * x115);
-            let x117 = c4 * x28 - qd4 * x114;
-            let x118 = -s5 * x27 - qd5 * x111 + c5 * x117;
-            let x119 = x60 * x111 - x114 * x59;
-            let x120 = x118 - x119;
-            let x121 = c4 * x116 - k4 * (s4 * x120);
-            let x122 = k26 * x33 - k17 * x42 - k27 * x121;
-            let x123 = k28 * (c5 * x115) + k5 * (s5 * x113);
-            let x124 = k29 * x33 + k30 * x42 + k31 * x123;
-            let x125 = s3 * x122 - c3 * x124;
-            let x126 = k4 * (c4 * x120) + s4 * x116;
-            let x127 = k32 * x33 - k18 * x34 + k21 * x28 + k22 * x41;
-            let x128 = k14 * x117 - k15 * (x52 * x114 - x22 * x49);
-            let x129 = k4 * x40 + k8 * x41;
-            let x130 = k4 * x17 + x129;
-            let x131 = k33 * c2 - k1 * x5 + k34 * x14;
-            let x132 = k33 * s2 + k1 * x6 + k0 * x18;
-            let x133 = c3 * x131 - s3 * x132;
-            let x134 = k28 * x33 - k4 * x42;
-            let x135 = x134 + k7 * x133;
-            let x136 = k11 * x118 - k10 * x119;
-            let x137 = x75 * (c6 * x114 + s6 * x109) - x111 * x74;
-            let x138 = x75 * (c6 * x109 - s6 * x114) - x111 * x73;
-            let x139 = c6 * x137 - s6 * x138;
-            let x140 = s4 * x135 + c4 * x130 + x136 - k12 * x139;
-            let x141 = c5 * x27 + qd5 * x109 + s5 * x117;
-            let x142 = k13 * (x60 * x109 + x114 * x58) + k12 * x141;
-            let x143 = s5 * x142;
-            let x144 = x128 + x143 + c5 * x140;
-            let x145 = x52 * x106 - x22 * x48;
-            let x146 = s3 * x131 + c3 * x132;
-            let x147 = k25 * x33 + k5 * x42;
-            let x148 = k10 * x107 - k11 * x112;
-            let x149 = s6 * x137 + c6 * x138;
-            let x150 = -s5 * (x147 + k7 * x146) - x148 + c5 * (c4 * x135 - s4 * x130)
-                - k12 * x149;
-            let dtau_dq52 = -x150;
-            let x151 = k16 * x145 - x150;
-            let x152 = k35 * x17 + x127 + x126 + s4 * x151 + c4 * x144;
-            let x153 = k23 * x35 + k19 * x42 + k22 * x40;
-            let x154 = k15 * x27 - k14 * (x106 * x49 + x114 * x48);
-            let x155 = c5 * x142;
-            let x156 = x154 + x155 - s5 * x140;
-            let dtau_dq42 = -x156;
-            let x157 = k0 * x17 + x153 + k36 * x126 + x156;
-            let x158 = k35 * x40 + k0 * x41 + x126;
-            let x159 = c3 * x122;
-            let x160 = s3 * x124;
+            let x1 = c4 * s5;
+            let x2 = s4 * s5;
+            let x3 = c3 * x1;
+            let x4 = s3 * x1;
+            let x5 = c5 * s3 + x3;
+            let x6 = x4 - c3 * c5;
+            let x7 = c2 * x5 - s2 * x6;
+            let x8 = c4 * c5;
+            let x9 = c5 * s4;
+            let x10 = k0 * s4 + k1 * x9;
+            let x11 = c3 * x8;
+            let x12 = s3 * x8;
+            let x13 = x11 - s3 * s5;
+            let x14 = c3 * s5 + x12;
+            let x15 = s3 * x9;
+            let x16 = c3 * x9;
+            let x17 = s3 * x10 - k2 * x16;
+            let x18 = c2 * (k2 * x15 + k3 * x14 + c3 * x10);
+            let x19 = x18 + s2 * (k1 * x9 + k3 * x13 - x17);
+            let x20 = c5 * c5 - s5 * s5;
+            let x21 = c5 * s5;
+            let x22 = k4 * x20 - k5;
+            let x23 = c4 * x21;
+            let x24 = k1 * x1 + k6 * x23;
+            let x25 = k2 * x1 + x22;
+            let x26 = k7 * x2 + k8 * (s4 * x21);
+            let x27 = c3 * x2;
+            let x28 = s3 * x2;
+            let x29 = c3 * x24;
+            let x30 = s3 * x24;
+            let x31 = x30 - c3 * x25;
+            let x32 = c2 * (k3 * x28 - x29 - s3 * x25);
+            let x33 = x32 - s2 * (k1 * x1 - k3 * x27 - x31);
+            let x34 = c4 * c4 - s4 * s4;
+            let x35 = c4 * s4;
+            let x36 = k9 * x20 - k10;
+            let x37 = x34 * x36;
+            let x38 = x35 * x36;
+            let x39 = k11 * x2 + k12 * x38;
+            let x40 = k13 * x1 - k14;
+            let x41 = k13 * c5 + k15;
+            let x42 = k11 * c5 + k16 - k7 * x1 - k8 * x23;
+            let x43 = x26 + k17;
+            let x44 = c3 * x41 - s3 * x40;
+            let x45 = s3 * x41 + c3 * x40;
+            let x46 = c3 * x39 - s3 * x43;
+            let x47 = x44 + c3 * x43 + s3 * x39;
+            let x48 = s2 * x47 + c2 * (x45 - x46);
+            let x49 = c3 * c3 - s3 * s3;
+            let x50 = c3 * s3;
+            let x51 = k18 * c5 + k19 + k20 * x1 + k4 * x20 + k21 * (x22 + x37);
+            let x52 = (x49 * x51).value();
+            let x53 = x50 * x42;
+            let x54 = (x50 * x51).value();
+            let x55 = (x49 * x42).value();
+            let x56 = x54 - x55;
+            let x57 = c2 * c2 - s2 * s2;
+            let x58 = c2 * s2;
+            let x59 = x58 * (k22 * x45 - k23 + k12 * x53 + x52)
+                - x57 * (x55 + k24 + k25 * x44 - x54);
+            let x60 = k25 * x44 - x56;
+            let x61 = x58 * (k25 * x45 + k12 * x53 + x52)
+                - k26 * (x56 + x60 - x57 * (x56 - x60));
+            let x62 = x32 + s2 * (k3 * x27 + x31);
+            let x63 = x18 + s2 * (k3 * x13 - x17);
+            let x64 = k2 * x2 - k21 * x38;
+            let x65 = k26 * (x49 * x39) - x50 * x26;
+            let x66 = k13 * x1 + x64 - x65;
+            let x67 = k13 * x1 + k7 * x27 + x64 + x65;
+            let x68 = x58 * (k7 * x28 + x49 * x26 + k21 * (x50 * x39))
+                - k26 * (x66 + x67 - x57 * (x66 - x67));
+            let x69 = k2 * x1 + k21 * x37;
+            let x70 = x30 - c3 * x69;
+            let x71 = c2 * (k3 * x28 + x29 + s3 * x69);
+            let x72 = x71 + s2 * (k1 * x1 + k3 * x27 - x70);
+            let x73 = x71 + s2 * (k3 * x27 - x70);
+            let x74 = k0 * c4 + k1 * x8;
+            let x75 = k1 * x8 - k3 * x16;
+            let x76 = s2 * (k2 * x12 - k3 * x15 + c3 * x74)
+                - c2 * (k2 * x11 + x75 - s3 * x74);
+            let x77 = s2 * x27 + c2 * x28;
+            let x78 = k7 * x27 + x39;
+            let x79 = x10 - k1 * x15;
+            let x80 = (x21 * x34).value();
+            let x81 = k7 * s5 + k6 * (x21 + x80);
+            let x82 = k11 * x8 - k8 * x21;
+            let x83 = x82 + x81;
+            let x84 = x81 - x82;
+            let x85 = c4 * x20;
+            let x86 = k2 * s5 + k1 * x8 + k6 * x85;
+            let x87 = k21 * (x50 * x86) + k26 * (x49 * x84);
+            let x88 = k13 * x9 - k26 * x83 - x87;
+            let x89 = k13 * x9 - k7 * x13 - k26 * x83 + x87;
+            let x90 = x58 * (k7 * x14 - k21 * (x50 * x84 - x49 * x86))
+                + k26 * (x88 + x89 - x57 * (x88 - x89));
+            let x91 = k2 * x9 - k8 * (x21 * x35);
+            let x92 = k1 * x9 + k6 * (s4 * x20);
+            let x93 = c3 * x91 - s3 * x92;
+            let x94 = c2 * (k3 * x14 - s3 * x91 - c3 * x92);
+            let x95 = s2 * (k1 * x9 - k3 * x13 + x93) - x94;
+            let x96 = x94 + s2 * (k3 * x13 - x93);
+            let x97 = k1 * x8 + k6 * x85;
+            let x98 = k2 * x8 - k8 * x21;
+            let x99 = s2 * (k3 * x15 - s3 * x98 - c3 * x97)
+                + c2 * (x75 + c3 * x98 - s3 * x97);
+            let x100 = s2 * x13 + c2 * x14;
+            let x101 = k7 * s5 + k11 * x8 + k6 * (x21 - x80);
+            let x102 = k7 * x13 + x101;
+            let x103 = k1 * x15 - x92;
+            let x104 = k11 * c5 + k7 * x1;
+            let x105 = qd1 * x59;
+            let x106 = qd3 * x48;
+            let x107 = x33 + x72;
+            let x108 = x19 - x95;
+            let x109 = qd6 * x7;
+            let dtau_dqd12 = qd5 * x108 - k27 * x109 + x105 + x106
+                - qd2 * (c2 * (k7 * x2 + k28 - x45 + x46) - s2 * (x47 + k29))
+                - qd4 * x107;
+            let x110 = qd1 * x61;
+            let x111 = x62 + x73;
+            let x112 = x63 + x96;
+            let x113 = qd1 * x68;
+            let x114 = x76 - x99;
+            let x115 = qd6 * x77;
+            let x116 = qd1 * x90;
+            let x117 = qd6 * x100;
+            let x118 = x33 - x72;
+            let x119 = x19 + x95;
+            let x120 = qd3 * x44;
+            let x121 = qd4 * x78;
+            let x122 = qd5 * x102;
+            let x123 = qd2 * x44;
+            let x124 = qd1 * x118;
+            let x125 = qd2 * x78;
+            let x126 = x79 - x103;
+            let x127 = qd6 * x1;
+            let x128 = qd1 * x119;
+            let x129 = qd2 * x102;
+            let x130 = qd6 * x9;
+            let x131 = qd1 * x7;
+            let x132 = qd4 * x1;
+            let x133 = qd5 * x9;
+            let dtau_dqd26 = k27 * (x132 + x133 + x131);
+            let x134 = x62 - x73;
+            let x135 = x63 - x96;
+            let dtau_dqd33 = qd4 * x39 - qd5 * x101;
+            let x136 = qd1 * x134;
+            let x137 = qd2 * x39;
+            let x138 = qd3 * x39;
+            let x139 = x10 + x92;
+            let x140 = qd1 * x135;
+            let x141 = qd2 * x101;
+            let x142 = qd3 * x101;
+            let x143 = x76 + x99;
+            let x144 = x79 + x103;
+            let x145 = x10 - x92;
+            let dtau_dqd44 = k8 * (qd5 * x21);
+            let dtau_dqd54 = k27 * (qd6 * s5) - k8 * (qd4 * x21) - qd3 * x145
+                - qd2 * x144 + qd1 * x143;
+            let dtau_dqd45 = -dtau_dqd54;
+            let x146 = qd1 * x77;
+            let x147 = qd2 * x1;
+            let x148 = qd3 * x1;
+            let x149 = qd5 * s5;
+            let x150 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x100;
+            let dtau_dqd56 = k27 * x150;
+            let dtau_dqd64 = k27 * (x147 - x149 + x148 + x146);
+            let x151 = qd1 * s2;
+            let x152 = qd1 * c2;
+            let x153 = qdd1 * s2;
+            let x154 = qdd1 * c2;
+            let x155 = qd2 * x152;
+            let x156 = qd2 * x151;
+            let x157 = x153 + x155;
+            let x158 = x154 - x156;
+            let x159 = (x151 * x151).value();
+            let x160 = (x152 * x152).value();
+            let x161 = qd2 * qd2;
+            let x162 = (x151 * x152).value();
+            let x163 = qdd2 + x162;
+            let x164 = x156 - x158;
+            let x165 = x155 + x157;
+            let x166 = x159 - x160;
+            let x167 = k30 * x164 - k31 * (x159 + x160);
+            let x168 = k32 * s2 + k3 * x154 - k1 * (x161 + x160);
+            let x169 = k32 * c2 - k3 * x153 + k1 * x163;
+            let x170 = c3 * x151 + s3 * x152;
+            let x171 = c3 * x152 - s3 * x151;
+            let x172 = c3 * x168 + s3 * x169;
+            let x173 = c3 * x169 - s3 * x168;
+            let x174 = qd2 + qd3;
+            let x175 = c3 * x157 + s3 * x158 + qd3 * x171;
+            let x176 = c3 * x158 - s3 * x157 - qd3 * x170;
+            let x177 = qdd2 + qdd3;
+            let x178 = (x170 * x170).value();
+            let x179 = (x171 * x171).value();
+            let x180 = (x174 * x174).value();
+            let x181 = (x170 * x171).value();
+            let x182 = x174 * x170;
+            let x183 = (x174 * x171).value();
+            let x184 = x180 + x179;
+            let x185 = x177 - x181;
+            let x186 = x177 + x181;
+            let x187 = x180 + x178;
+            let x188 = x176 - x182;
+            let x189 = x183 + x175;
+            let x190 = x178 - x179;
+            let x191 = -k2 * x184 - k33 * x185 + x172;
+            let x192 = k2 * x186 - k1 * x187 + x173;
+            let x193 = k34 * x167 + k1 * x189 - k35 * x188;
+            let x194 = c4 * x170 - x174 * s4;
+            let x195 = x174 * c4 + s4 * x170;
+            let x196 = c4 * x191 - s4 * x193;
+            let x197 = s4 * x191 + c4 * x193;
+            let x198 = qd4 + x171;
+            let x199 = -x177 * s4 - qd4 * x195 + c4 * x175;
+            let x200 = x177 * c4 + qd4 * x194 + s4 * x175;
+            let x201 = qdd4 + x176;
+            let x202 = x198 * x194;
+            let x203 = x198 * x195;
+            let x204 = s5 * x198 + c5 * x194;
+            let x205 = c5 * x198 - s5 * x194;
+            let x206 = qd5 + x195;
+            let x207 = s5 * x201 + qd5 * x205 + c5 * x199;
+            let x208 = c5 * x201 - qd5 * x204 - s5 * x199;
+            let x209 = qdd5 + x200;
+            let x210 = (x204 * x204).value();
+            let x211 = x204 * x205;
+            let x212 = x206 * x204;
+            let x213 = x206 * x205;
+            let x214 = x209 - x211;
+            let x215 = x206 * x206 + x210;
+            let x216 = x208 - x212;
+            let x217 = x213 + k36 * x207;
+            let x218 = x210 - x205 * x205;
+            let x219 = c6 * x204 - s6 * x206;
+            let x220 = c6 * x206 + s6 * x204;
+            let x221 = qd6 + x205;
+            let x222 = x221 * x219;
+            let x223 = x221 * x220;
+            let x224 = k0 * x213 + k37 * x207 + x197 - k27 * (c6 * x223 - s6 * x222);
+            let x225 = k38 * x212 - k27 * (qdd6 + x208);
+            let x226 = c5 * x214;
+            let x227 = s5 * x215;
+            let x228 = s5 * x214;
+            let x229 = c5 * x215;
+            let x230 = x226 - x227;
+            let x231 = c5 * x224;
+            let x232 = s5 * x225;
+            let x233 = s5 * x224;
+            let x234 = c5 * x225;
+            let x235 = k39 * x199 - k40 * x203 + x232 + x231;
+            let x236 = k41 * x202 - s5 * x192 - k37 * x211 + k0 * x209
+                + k27 * (s6 * x223 + c6 * x222) - c5 * x196;
+            let x237 = c4 * x230;
+            let x238 = s4 * x217;
+            let x239 = s4 * x230 + c4 * x217;
+            let x240 = c4 * x235;
+            let x241 = s4 * x236;
+            let x242 = k31 * x184 + k42 * x185 + k3 * (x237 - x238);
+            let x243 = k31 * x186 - k42 * x187 - k3 * (x229 + x228);
+            let x244 = k43 * x183 - k44 * (x179 - x180) + k45 * x167 + k46 * x175
+                - k47 * x188 + k1 * x239 + x241 + x240;
+            let x245 = k48 * x182 + x167 + k44 * x185 - k39 * (x194 * x195) + k47 * x189
+                - k40 * x201 + x234 + k49 * x239 - x233;
+            let x246 = s3 * x243 + c3 * x242;
+            let x247 = s3 * x242 - c3 * x243;
+            let x248 = c3 * x244;
+            let x249 = s3 * x245;
+            let x250 = s3 * x244;
+            let x251 = c3 * x245;
+            let x252 = c4 * x171;
+            let x253 = qd4 * x252 + s4 * x176;
+            let x254 = c5 * x252 - s5 * x170;
+            let x255 = c5 * x170 + s5 * x252;
+            let x256 = x254 * x205 - x255 * x204;
+            let x257 = x253 - x256;
+            let x258 = s4 * x171;
+            let x259 = x258 * x206 + x254 * x204;
+            let x260 = k1 * (c5 * x257) - k7 * (s5 * x259);
+            let x261 = c4 * x176 - qd4 * x258;
+            let x262 = -s5 * x175 - qd5 * x255 + c5 * x261;
+            let x263 = x206 * x255 - x258 * x205;
+            let x264 = x262 - x263;
+            let x265 = c4 * x260 - k1 * (s4 * x264);
+            let x266 = k14 * x181 - k42 * x190 - k50 * x265;
+            let x267 = k11 * (c5 * x259) + k2 * (s5 * x257);
+            let x268 = k15 * x181 + k51 * x190 + k52 * x267;
+            let x269 = s3 * x266 - c3 * x268;
+            let x270 = k1 * (c4 * x264) + s4 * x260;
+            let x271 = k17 * x181 - k43 * x182 + k46 * x176 + k47 * x189;
+            let x272 = k39 * x261 - k40 * (x198 * x258 - x170 * x195);
+            let x273 = k1 * x188 + k35 * x189;
+            let x274 = k1 * x165 + x273;
+            let x275 = k53 * c2 - k31 * x153 + k54 * x162;
+            let x276 = k53 * s2 + k31 * x154 + k30 * x166;
+            let x277 = c3 * x275 - s3 * x276;
+            let x278 = k11 * x181 - k1 * x190;
+            let x279 = x278 + k34 * x277;
+            let x280 = k37 * x262 - k0 * x263;
+            let x281 = x221 * (c6 * x258 + s6 * x254) - x255 * x220;
+            let x282 = x221 * (c6 * x254 - s6 * x258) - x255 * x219;
+            let x283 = c6 * x281 - s6 * x282;
+            let x284 = s4 * x279 + c4 * x274 + x280 - k27 * x283;
+            let x285 = c5 * x175 + qd5 * x254 + s5 * x261;
+            let x286 = k38 * (x206 * x254 + x258 * x204) + k27 * x285;
+            let x287 = s5 * x286;
+            let x288 = x272 + x287 + c5 * x284;
+            let x289 = x198 * x252 - x170 * x194;
+            let x290 = s3 * x275 + c3 * x276;
+            let x291 = k7 * x181 + k2 * x190;
+            let x292 = k0 * x253 - k37 * x256;
+            let x293 = s6 * x281 + c6 * x282;
+            let x294 = -s5 * (x291 + k34 * x290) - x292 + c5 * (c4 * x279 - s4 * x274)
+                - k27 * x293;
+            let dtau_dq52 = -x294;
+            let x295 = k41 * x289 - x294;
+            let x296 = k55 * x165 + x271 + x270 + s4 * x295 + c4 * x288;
+            let x297 = k48 * x183 + k44 * x190 + k47 * x188;
+            let x298 = k40 * x175 - k39 * (x252 * x195 + x258 * x194);
+            let x299 = c5 * x286;
+            let x300 = x298 + x299 - s5 * x284;
+            let dtau_dq42 = -x300;
+            let x301 = k30 * x165 + x297 + k56 * x270 + x300;
+            let x302 = k55 * x188 + k30 * x189 + x270;
+            let x303 = c3 * x266;
+            let x304 = s3 * x268;
             let dtau_dq12 = c2
-                * (k37 * x7 - k38 * x9 - k39 * x15 - k40 * (x12 - x13) + k41 * x16 + x101
-                    + x103 + x102)
+                * (k57 * x155 - k58 * x157 - k59 * x163 - k60 * (x160 - x161)
+                    + k61 * x164 + x247 + x249 + x248)
                 + s2
-                    * (k42 * x8 + k40 * (qdd2 - x14) - k39 * (x11 - x13) + k41 * x17
-                        + k35 * x41 - k0 * x40 + k4 * x93 + x100 + x105 - x104)
+                    * (k62 * x156 + k60 * (qdd2 - x162) - k59 * (x159 - x161)
+                        + k61 * x165 + k55 * x189 - k30 * x188 + k1 * x239 + x246 + x251
+                        - x250)
                 - c2
-                    * (k42 * x7 - k43 * x14 + k40 * x18 - k41 * x16 + x158 - x160 - x159
-                        + c3 * x157 - s3 * x152)
+                    * (k62 * x155 - k28 * x162 + k60 * x166 - k61 * x164 + x302 - x304
+                        - x303 + c3 * x301 - s3 * x296)
                 - s2
-                    * (k37 * x8 - k44 * x14 + k38 * x10 - k39 * x18 - k41 * x17 + x125
-                        - s3 * x157 - c3 * x152);
-            let x161 = x100 - x125;
-            let x162 = x25 + x134;
-            let x163 = s4 * x162 + c4 * x129 + x136 - k12 * x139;
-            let x164 = x128 + x143 + c5 * x163;
-            let dtau_dq53 = s5 * (x24 + x147) + x148 - c5 * (c4 * x162 - s4 * x129)
-                + k12 * x149;
-            let x165 = k16 * x145 + dtau_dq53;
-            let x166 = x127 + x126 + s4 * x165 + c4 * x164;
-            let x167 = x154 + x155 - s5 * x163;
-            let dtau_dq43 = -x167;
-            let x168 = x153 + k36 * x126 + x167;
+                    * (k57 * x156 - k29 * x162 + k58 * x158 - k59 * x166 - k61 * x165
+                        + x269 - s3 * x301 - c3 * x296);
+            let x305 = x246 - x269;
+            let x306 = x173 + x278;
+            let x307 = s4 * x306 + c4 * x273 + x280 - k27 * x283;
+            let x308 = x272 + x287 + c5 * x307;
+            let dtau_dq53 = s5 * (x172 + x291) + x292 - c5 * (c4 * x306 - s4 * x273)
+                + k27 * x293;
+            let x309 = k41 * x289 + dtau_dq53;
+            let x310 = x271 + x270 + s4 * x309 + c4 * x308;
+            let x311 = x298 + x299 - s5 * x307;
+            let dtau_dq43 = -x311;
+            let x312 = x297 + k56 * x270 + x311;
             let dtau_dq13 = c2
-                * (x160 - x158 + x101 + x103 + x159 + x102 - c3 * x168 + s3 * x166)
-                - s2 * (x104 - x105 - s3 * x168 - x161 - c3 * x166);
-            let x169 = c5 * x49;
-            let x170 = s5 * x49;
-            let x171 = x169 * x59 - x170 * x58;
-            let x172 = x53 + x171;
-            let x173 = x169 * x58 - x48 * x60;
-            let x174 = k45 * (s5 * x173) + k46 * (c5 * x172);
-            let x175 = c5 * x54 - qd5 * x170;
-            let x176 = x60 * x170 + x48 * x59;
-            let x177 = x175 - x176;
-            let x178 = c4 * x174 - k47 * (x93 - s4 * x177);
-            let x179 = k46 * (s5 * x172) - k45 * (c5 * x173);
-            let x180 = c3 * x179 + s3 * x178;
-            let x181 = k48 * (s4 * x174) + k4 * (x91 - c4 * x177 - x92);
-            let x182 = x75 * (c6 * x48 - s6 * x169) + x170 * x74;
-            let x183 = x75 * (s6 * x48 + c6 * x169) - x170 * x73;
-            let x184 = k10 * x176 - k11 * x175 + x50 - k12 * (c6 * x182 + s6 * x183);
-            let x185 = qd5 * x169 + s5 * x54;
-            let dtau_dq64 = k12 * x185;
-            let x186 = k13 * (x60 * x169 - x48 * x58) + k12 * x185;
-            let x187 = k15 * x56 + k14 * x54 + s5 * x186 - c5 * x184;
-            let dtau_dq54 = k10 * x53 + k11 * x171 + c5 * x51
-                + k12 * (s6 * x182 - c6 * x183);
-            let x188 = k16 * x57 - dtau_dq54;
-            let x189 = s4 * x89 - c4 * x90 + s4 * x188 - x181 + c4 * x187;
-            let dtau_dq44 = k14 * (x48 * x48 - x49 * x49) + c5 * x186 + s5 * x184;
-            let x190 = k36 * x181 - dtau_dq44;
-            let dtau_dq14 = s2 * (k49 * x180 + s3 * x190 - c3 * x189)
-                - c2 * (x181 + k49 * (c3 * x178 - s3 * x179) + c3 * x190 + s3 * x189);
-            let x191 = k45 * (s5 * x65) + k46 * (x83 - c5 * x72 + x82);
-            let x192 = k47 * (s4 * x70) + c4 * x191;
-            let x193 = k45 * (c5 * x65) + k46 * (s5 * x72 - x81 + x80);
-            let x194 = s3 * x192 - c3 * x193;
-            let x195 = k4 * (c4 * x70) - k48 * (s4 * x191);
-            let x196 = x75 * (s6 * x59) - x58 * x74;
-            let x197 = x75 * (c6 * x59) - x58 * x73;
-            let x198 = k11 * x62 - k10 * x66 - k12 * (c6 * x196 - s6 * x197);
-            let x199 = k13 * x67 + k12 * x61;
-            let x200 = -s5 * x199 - x88 + x87 - c5 * x198;
-            let x201 = c5 * x44 - k11 * x72 - s5 * x50 - k12 * (s6 * x196 + c6 * x197);
-            let dtau_dq55 = -x201;
-            let x202 = x195 - s4 * x201 - c4 * x200;
-            let dtau_dq45 = x86 - c5 * x199 + x85 + s5 * x198;
-            let x203 = k36 * x195 - dtau_dq45;
-            let dtau_dq15 = -s2 * (k49 * x194 - c3 * x202 - s3 * x203)
-                - c2 * (x195 - k49 * (s3 * x193 + c3 * x192) + c3 * x203 - s3 * x202);
-            let x204 = x121 - x123;
-            let x205 = k50 * x33 - k21 * x42 - k19 * (x27 - x35);
-            let x206 = x146 + k20 * x133 + x205 - x204 - c4 * x151 + s4 * x144;
-            let dtau_dq32 = -x206;
-            let dtau_dq22 = -k51 * c2 - k52 * s2 + k40 * x5 - k39 * x6 - k53 * x14
-                - k38 * x18 - x206 + k54 * x125;
-            let x207 = k55 * x24 + k56 * x25 + x205 - x204 - c4 * x165 + s4 * x164;
-            let dtau_dq33 = -x207;
-            let dtau_dq23 = -x207 - k54 * x161;
-            let x208 = k57 * x179 + x95 + x94 + c4 * x188 - k48 * x178 - s4 * x187;
-            let dtau_dq34 = -x208;
-            let dtau_dq24 = -k48 * x180 - x208;
-            let x209 = k57 * x193 + c4 * x201 + k48 * x192 - s4 * x200;
-            let dtau_dq35 = -x209;
-            let dtau_dq25 = k48 * x194 - x209;
-            let dtau_dq62 = -k12 * x141;
-            let dtau_dq65 = -k12 * x61;
-            let x210 = c2 * c3 - s2 * s3;
-            let x211 = x210 * x23;
-            let x212 = c3 * s2 + c2 * s3;
-            let x213 = x212 * x23 + x210 * x22;
-            let x214 = qd2 * c2;
-            let x215 = qd2 * s2;
-            let x216 = c3 * x214 - s3 * x215 + qd3 * x210;
-            let x217 = c4 * x212;
-            let x218 = qd4 * x217 + s4 * x216;
-            let x219 = s5 * x210 + c5 * x217;
-            let x220 = c5 * x210 - s5 * x217;
-            let x221 = x219 * x59 + x220 * x58;
-            let x222 = x218 - x221;
-            let x223 = s4 * x212;
-            let x224 = x223 * x60 + x219 * x58;
-            let x225 = k4 * (c5 * x222) - k25 * (s5 * x224);
-            let x226 = c4 * x216 - qd4 * x223;
-            let x227 = c3 * x215 + s3 * x214 + qd3 * x212;
-            let x228 = qd5 * x220 - s5 * x227 + c5 * x226;
-            let x229 = x220 * x60 + x223 * x59;
-            let x230 = x228 + x229;
-            let x231 = c4 * x225 - k4 * (s4 * x230);
-            let x232 = k26 * x211 - k17 * x213 + k27 * x231;
-            let x233 = x212 * x22;
-            let x234 = k28 * (c5 * x224) + k5 * (s5 * x222);
-            let x235 = k30 * x213 - k29 * x233 - k31 * x234;
-            let x236 = s3 * x232 - c3 * x235;
-            let x237 = s2 * x4 + c2 * x3;
-            let x238 = c2 * x4;
-            let x239 = k4 * (c4 * x230) + s4 * x225;
-            let x240 = s2 * x3;
-            let x241 = k34 * x215 - k26 * (x238 + x240);
-            let x242 = x26 * x210;
-            let x243 = (x26 * x212).value();
-            let x244 = x243 + x227;
-            let x245 = x242 + x216;
-            let x246 = k7 * x241 + k5 * x244 + k4 * x245;
-            let x247 = k58 * (c3 * x238) - k35 * (s3 * x237);
-            let x248 = k28 * x211 - k4 * x213 + k59 * x247;
-            let x249 = (c6 * x223 + s6 * x219) * x75 + x220 * x74;
-            let x250 = (c6 * x219 - s6 * x223) * x75 + x220 * x73;
-            let x251 = k11 * x228 + c4 * x246 - s4 * x248 + k10 * x229
-                - k12 * (c6 * x249 - s6 * x250);
-            let x252 = c5 * x227 + qd5 * x219 + s5 * x226;
-            let x253 = k12 * x252 + k13 * (x219 * x60 + x223 * x58);
-            let x254 = k14 * x226 - k15 * (x223 * x52 + x210 * x49) + s5 * x253
-                + c5 * x251;
-            let x255 = k34 * (s3 * x238) + k0 * (c3 * x237);
-            let dtau_dqd51 = k10 * x218 - s5 * (k5 * x213 - k25 * x233 + k7 * x255)
-                - k11 * x221 + c5 * (c4 * x248 + s4 * x246)
-                + k12 * (s6 * x249 + c6 * x250);
-            let x256 = k16 * (x217 * x52 + x210 * x48) + dtau_dqd51;
-            let x257 = k32 * x211 - k18 * x242 - k21 * x216 - k20 * x241 - k22 * x244
-                - x239 - s4 * x256 - c4 * x254;
-            let x258 = k15 * x227 - k14 * (x217 * x49 + x223 * x48) + c5 * x253
-                - s5 * x251;
-            let dtau_dqd41 = -x258;
-            let x259 = -k23 * x243 - x241 + k19 * x213 - k22 * x245 - k36 * x239 - x258;
-            let dtau_dqd11 = s2
-                * (k60 * x214 + k61 * x215 - k44 * x238 - k39 * x237 + x236 - s3 * x259
-                    - c3 * x257)
-                - c2
-                    * (k61 * x214 + k42 * x215 - k43 * x240 - k40 * x237 + k0 * x244
-                        + k35 * x245 + x239 + s3 * x235 + c3 * x232 - c3 * x259
-                        + s3 * x257);
-            let x260 = x114 - qd4 * s4;
-            let x261 = x2 * x59 - x1 * x58;
-            let x262 = x260 + x261;
-            let x263 = x2 * x58 - c4 * x60;
-            let x264 = k25 * (s5 * x263) + k4 * (c5 * x262);
-            let x265 = x106 - qd4 * c4;
-            let x266 = x108 - qd5 * x1 - c5 * x265;
-            let x267 = c4 * x59;
-            let x268 = x1 * x60 + x267;
-            let x269 = x266 - x268;
-            let x270 = k4 * (s4 * x269) + c4 * x264;
-            let x271 = k26 * x26 + k27 * x270;
-            let x272 = k5 * (s5 * x262) - k28 * (c5 * x263);
-            let x273 = k29 * x26 + k31 * x272;
-            let x274 = c3 * x273 + s3 * x271;
-            let x275 = s4 * x264 - k4 * (c4 * x269);
-            let x276 = k32 * x26 + k62 * x22 + k63 * x23;
-            let x277 = k14 * x265 - k15 * (c4 * x52);
-            let x278 = k28 * x22 + k25 * x23;
-            let x279 = k25 * x3 + x278;
-            let x280 = qd2 * c3;
-            let x281 = k28 * x26 + k25 * x280;
-            let x282 = k11 * x266 - k10 * x268;
-            let x283 = (c4 * c6 - s6 * x2) * x75 + x1 * x74;
-            let x284 = (c4 * s6 + c6 * x2) * x75 - x1 * x73;
-            let x285 = c6 * x283 + s6 * x284;
-            let x286 = c4 * x279 - s4 * x281 - x282 - k12 * x285;
-            let x287 = qd5 * x2 - x110 - s5 * x265;
-            let dtau_dqd62 = k12 * x287;
-            let x288 = k12 * x287 + k13 * (x2 * x60 - c4 * x58);
-            let x289 = s5 * x288;
-            let x290 = x277 - x289 + c5 * x286;
-            let x291 = s4 * x52;
-            let x292 = qd2 * s3;
-            let x293 = k10 * x260 + k11 * x261;
-            let x294 = s6 * x283 - c6 * x284;
-            let dtau_dqd52 = k25 * (s5 * (x26 - x292)) + c5 * (c4 * x281 + s4 * x279)
-                + x293 + k12 * x294;
-            let x295 = k16 * x291 - dtau_dqd52;
-            let x296 = k58 * x3 + x276 + x275 - s4 * x295 + c4 * x290;
-            let x297 = k23 * x22 + k62 * x23;
-            let x298 = k15 * x22 + k14 * (s4 * x49 - c4 * x48);
-            let x299 = c5 * x288;
-            let x300 = x298 - x299 - s5 * x286;
-            let dtau_dqd42 = -x300;
-            let x301 = k34 * x3 + x297 + k36 * x275 + x300;
-            let x302 = k34 * x22 + k58 * x23 + x275 - s3 * x273 + c3 * x271;
-            let dtau_dqd12 = s2
-                * (k44 * qd2 + k61 * x3 + k60 * x4 + x274 + s3 * x301 + c3 * x296)
-                - c2 * (k43 * qd2 + k42 * x3 + k61 * x4 + x302 + c3 * x301 - s3 * x296);
-            let x303 = k28 * x46 - c4 * x278 + x282 + k12 * x285;
-            let x304 = x277 - x289 - c5 * x303;
-            let dtau_dqd53 = k25 * (x26 * s5) + c5 * (k28 * x47 + s4 * x278) + x293
-                + k12 * x294;
-            let x305 = k16 * x291 - dtau_dqd53;
-            let x306 = x276 + x275 - s4 * x305 + c4 * x304;
-            let x307 = x298 - x299 + s5 * x303;
-            let dtau_dqd43 = -x307;
-            let x308 = x297 + k36 * x275 + x307;
-            let dtau_dqd13 = s2 * (x274 + s3 * x308 + c3 * x306)
-                - c2 * (x302 + c3 * x308 - s3 * x306);
-            let x309 = c5 * x58;
-            let x310 = s5 * x59 + x309;
-            let x311 = x48 - x310;
-            let x312 = s5 * x58;
-            let x313 = k46 * (c5 * x311) - k45 * (s5 * x312);
-            let x314 = x169 - qd5 * c5;
-            let x315 = c5 * x60;
-            let x316 = x314 - x315;
-            let x317 = k47 * (s4 * x316) + c4 * x313;
-            let x318 = k45 * (c5 * x312) + k46 * (s5 * x311);
-            let x319 = c3 * x318 + s3 * x317;
-            let x320 = k48 * (s4 * x313) - k4 * (c4 * x316);
-            let x321 = (s5 * s6) * x75 + c5 * x74;
-            let x322 = (c6 * s5) * x75 + c5 * x73;
-            let x323 = k11 * x314 - k10 * x315 + k12 * (c6 * x321 - s6 * x322);
-            let x324 = s5 * x60;
-            let x325 = qd5 * s5 - x170;
-            let x326 = k13 * x324 + k12 * x325;
-            let x327 = k64 * x49 - s5 * x326 + c5 * x323;
-            let dtau_dqd54 = k10 * x48 - k11 * x310 + k12 * (s6 * x321 + c6 * x322);
-            let x328 = k16 * x48 + dtau_dqd54;
-            let x329 = x320 + s4 * x328 - c4 * x327;
-            let x330 = c5 * x326 + s5 * x323;
-            let dtau_dqd44 = -x330;
-            let x331 = k36 * x320 + x330;
-            let dtau_dqd14 = s2 * (k49 * x319 + s3 * x331 + c3 * x329)
-                - c2 * (x320 + k49 * (c3 * x317 - s3 * x318) + c3 * x331 - s3 * x329);
-            let x332 = c4 * x324 + s4 * x59;
-            let x333 = s3 * x332 - c3 * x315;
-            let x334 = x267 - s4 * x324;
-            let x335 = c6 * x75;
-            let x336 = s6 * x75;
-            let x337 = k65 * x59 - k12 * (c6 * x335 + s6 * x336);
-            let x338 = k66 * x312 + c5 * x337;
-            let x339 = s6 * x335 - c6 * x336;
-            let dtau_dqd55 = k12 * x339;
-            let x340 = k25 * x334 + k12 * (s4 * x339) + c4 * x338;
-            let x341 = k66 * x309 - s5 * x337;
-            let dtau_dqd45 = -x341;
-            let x342 = k67 * x334 + x341;
-            let dtau_dqd15 = -s2 * (k68 * x333 - s3 * x342 - c3 * x340)
-                - c2
-                    * (k25 * x334 - k68 * (s3 * x315 + c3 * x332) + c3 * x342
-                        - s3 * x340);
-            let x343 = c6 * x74 - s6 * x73;
-            let x344 = c5 * x343;
-            let x345 = s6 * x74 + c6 * x73;
-            let dtau_dqd56 = k12 * x345;
-            let x346 = c4 * x344 - s4 * x345;
-            let x347 = s5 * x343;
-            let dtau_dqd46 = -k12 * x347;
-            let dtau_dqd16 = -k12
-                * (s2 * (c3 * x346 - s3 * x347) + c2 * (c3 * x347 + s3 * x346));
-            let x348 = k21 * x213 - x247 - x255 - k19 * (x227 - x243)
-                - k62 * (x211 - x233) + x234 - x231 - c4 * x256 + s4 * x254;
-            let dtau_dqd31 = -x348;
-            let dtau_dqd21 = k38 * x237 + k61 * (x238 - x240) - x348 - k54 * x236;
-            let x349 = x270 - x272;
-            let dtau_dqd32 = k58 * x280 + k34 * x292 + x349 - c4 * x295 - s4 * x290;
-            let dtau_dqd22 = dtau_dqd32 - k54 * x274;
-            let dtau_dqd33 = x349 - c4 * x305 - s4 * x304;
-            let dtau_dqd23 = dtau_dqd33 - k54 * x274;
-            let dtau_dqd34 = k48 * x317 - k57 * x318 + c4 * x328 + s4 * x327;
-            let dtau_dqd24 = dtau_dqd34 - k48 * x319;
-            let x350 = k28 * x315 + k25 * x332 - k12 * (c4 * x339) + s4 * x338;
-            let dtau_dqd35 = -x350;
-            let dtau_dqd25 = k25 * x333 - x350;
-            let dtau_dqd26 = k12 * (c4 * x345 + s4 * x344);
-            let dtau_dqd61 = -k12 * x252;
-            let dtau_dqd64 = -k12 * x325;
-            let dtau_dqd65 = -k12 * x58;
+                * (x304 - x302 + x247 + x249 + x303 + x248 - c3 * x312 + s3 * x310)
+                - s2 * (x250 - x251 - s3 * x312 - x305 - c3 * x310);
+            let x313 = c5 * x195;
+            let x314 = s5 * x195;
+            let x315 = x313 * x205 - x314 * x204;
+            let x316 = x199 + x315;
+            let x317 = x313 * x204 - x194 * x206;
+            let x318 = k63 * (s5 * x317) + k64 * (c5 * x316);
+            let x319 = c5 * x200 - qd5 * x314;
+            let x320 = x206 * x314 + x194 * x205;
+            let x321 = x319 - x320;
+            let x322 = c4 * x318 - k65 * (x239 - s4 * x321);
+            let x323 = k64 * (s5 * x316) - k63 * (c5 * x317);
+            let x324 = c3 * x323 + s3 * x322;
+            let x325 = k66 * (s4 * x318) + k1 * (x237 - c4 * x321 - x238);
+            let x326 = x221 * (c6 * x194 - s6 * x313) + x314 * x220;
+            let x327 = x221 * (s6 * x194 + c6 * x313) - x314 * x219;
+            let x328 = k0 * x320 - k37 * x319 + x196 - k27 * (c6 * x326 + s6 * x327);
+            let x329 = qd5 * x313 + s5 * x200;
+            let dtau_dq64 = k27 * x329;
+            let x330 = k38 * (x206 * x313 - x194 * x204) + k27 * x329;
+            let x331 = k40 * x202 + k39 * x200 + s5 * x330 - c5 * x328;
+            let dtau_dq54 = k0 * x199 + k37 * x315 + c5 * x197
+                + k27 * (s6 * x326 - c6 * x327);
+            let x332 = k41 * x203 - dtau_dq54;
+            let x333 = s4 * x235 - c4 * x236 + s4 * x332 - x325 + c4 * x331;
+            let dtau_dq44 = k39 * (x194 * x194 - x195 * x195) + c5 * x330 + s5 * x328;
+            let x334 = k56 * x325 - dtau_dq44;
+            let dtau_dq14 = s2 * (k67 * x324 + s3 * x334 - c3 * x333)
+                - c2 * (x325 + k67 * (c3 * x322 - s3 * x323) + c3 * x334 + s3 * x333);
+            let x335 = k63 * (s5 * x211) + k64 * (x229 - c5 * x218 + x228);
+            let x336 = k65 * (s4 * x216) + c4 * x335;
+            let x337 = k63 * (c5 * x211) + k64 * (s5 * x218 - x227 + x226);
+            let x338 = s3 * x336 - c3 * x337;
+            let x339 = k1 * (c4 * x216) - k66 * (s4 * x335);
+            let x340 = x221 * (s6 * x205) - x204 * x220;
+            let x341 = x221 * (c6 * x205) - x204 * x219;
+            let x342 = k37 * x208 - k0 * x212 - k27 * (c6 * x340 - s6 * x341);
+            let x343 = k38 * x213 + k27 * x207;
+            let x344 = -s5 * x343 - x234 + x233 - c5 * x342;
+            let x345 = c5 * x192 - k37 * x218 - s5 * x196
+                - k27 * (s6 * x340 + c6 * x341);
+            let dtau_dq55 = -x345;
+            let x346 = x339 - s4 * x345 - c4 * x344;
+            let dtau_dq45 = x232 - c5 * x343 + x231 + s5 * x342;
+            let x347 = k56 * x339 - dtau_dq45;
+            let dtau_dq15 = -s2 * (k67 * x338 - c3 * x346 - s3 * x347)
+                - c2 * (x339 - k67 * (s3 * x337 + c3 * x336) + c3 * x347 - s3 * x346);
+            let x348 = x265 - x267;
+            let x349 = k68 * x181 - k46 * x190 - k44 * (x175 - x183);
+            let x350 = x290 + k45 * x277 + x349 - x348 - c4 * x295 + s4 * x288;
+            let dtau_dq32 = -x350;
+            let dtau_dq22 = -k69 * c2 - k70 * s2 + k60 * x153 - k59 * x154 - k71 * x162
+                - k58 * x166 - x350 + k25 * x269;
+            let x351 = k72 * x172 + k73 * x173 + x349 - x348 - c4 * x309 + s4 * x308;
+            let dtau_dq33 = -x351;
+            let dtau_dq23 = -x351 - k25 * x305;
+            let x352 = k74 * x323 + x241 + x240 + c4 * x332 - k66 * x322 - s4 * x331;
+            let dtau_dq34 = -x352;
+            let dtau_dq24 = -k66 * x324 - x352;
+            let x353 = k74 * x337 + c4 * x345 + k66 * x336 - s4 * x344;
+            let dtau_dq35 = -x353;
+            let dtau_dq25 = k66 * x338 - x353;
+            let dtau_dq62 = -k27 * x285;
+            let dtau_dq65 = -k27 * x207;
+            let dtau_dqd11 = qd2 * x59 + qd3 * x61 + qd5 * x90 - qd4 * x68;
+            let dtau_dqd13 = qd5 * x112 - k27 * x109 + x106 + qd2 * x48 - qd4 * x111
+                + x110;
+            let dtau_dqd14 = k27 * x115
+                - qd4
+                    * (s2 * (k13 * x4 + k11 * x28 + c3 * x26)
+                        - c2 * (k7 * x2 + k13 * x3 + k11 * x27 - s3 * x26)) + qd5 * x114
+                - qd2 * x107 - qd3 * x111 - x113;
+            let dtau_dqd15 = -k27 * x117
+                - qd5
+                    * (s2 * (k7 * x27 + k11 * x28 + k13 * x6)
+                        - c2 * (k11 * x27 + k13 * x5 + k7 * (x2 - x28))) + qd4 * x114
+                + qd2 * x108 + qd3 * x112 + x116;
+            let dtau_dqd16 = -k27 * (qd2 * x7 - qd4 * x77 + qd3 * x7 + qd5 * x100);
+            let dtau_dqd21 = k27 * x109 - qd5 * x119 - x105 + qd4 * x118;
+            let dtau_dqd22 = -k25 * x120 - x122 + x121;
+            let dtau_dqd23 = -x122 - k25 * (x120 + x123) + x121;
+            let dtau_dqd24 = k27 * x127 + qd4 * (k7 * x4 - k21 * x24) - qd5 * x126 + x125
+                + qd3 * x78 + x124;
+            let dtau_dqd25 = k27 * x130 + qd5 * (k7 * x6 - x104) - x129 - qd3 * x102
+                - qd4 * x126 - x128;
+            let dtau_dqd31 = k27 * x109 - qd5 * x135 + qd4 * x134 - x110;
+            let dtau_dqd32 = k25 * x123 + dtau_dqd33;
+            let dtau_dqd34 = k27 * x127 - k21 * (qd4 * x24) - qd5 * x139 + x137 + x138
+                + x136;
+            let dtau_dqd35 = k27 * x130 - qd5 * x104 - x141 - x142 - qd4 * x139 - x140;
+            let dtau_dqd41 = -k27 * x115 - qd5 * x143 - qd2 * x118 - qd3 * x134 + x113;
+            let dtau_dqd42 = qd5 * x144 - k27 * x127 - x138 - x125 - x124;
+            let dtau_dqd43 = qd5 * x145 - k27 * x127 - x137 - x138 - x136;
+            let dtau_dqd46 = -k27 * (x149 + x147 + x148 + x146);
+            let dtau_dqd51 = k27 * x117 + qd4 * x143 + qd2 * x119 + qd3 * x135 - x116;
+            let dtau_dqd52 = x142 - k27 * x130 + x129 - qd4 * x144 + x128;
+            let dtau_dqd53 = x141 - k27 * x130 + x142 - qd4 * x145 + x140;
+            let dtau_dqd62 = -k27 * (-x132 - x133 + x131);
+            let dtau_dqd65 = -k27 * x150;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -2665,9 +2672,9 @@ impl ::dh_model::Robot<6> for Puma560 {
                         dtau_dqd52.get(),
                         dtau_dqd53.get(),
                         dtau_dqd54.get(),
-                        dtau_dqd55.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
                         dtau_dqd56.get(),
-                        dtau_dqd61.get(),
+                        dtau_dqd16.get(),
                         dtau_dqd62.get(),
                         dtau_dqd62.get(),
                         dtau_dqd64.get(),
@@ -2686,7 +2693,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 1335 additions, 1841 multiplications, 27 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 1164 additions, 1545 multiplications, 27 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2748,87 +2755,83 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k10: Value<Real, F> = Value::constant(0.00054162);
             let k11: Value<Real, F> = Value::constant(2.0);
             let k12: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k13: Value<Real, F> = Value::constant(0.010956925);
-            let k14: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k15: Value<Real, F> = Value::constant(0.011273199);
-            let k16: Value<Real, F> = Value::constant(0.0047376);
-            let k17: Value<Real, F> = Value::constant(0.3474988420565076);
-            let k18: Value<Real, F> = Value::constant(0.32511984550000006);
-            let k19: Value<Real, F> = Value::constant(4.0);
-            let k20: Value<Real, F> = Value::constant(0.0017285759999999997);
-            let k21: Value<Real, F> = Value::constant(0.35865007050000003);
-            let k22: Value<Real, F> = Value::constant(0.0141984);
-            let k23: Value<Real, F> = Value::constant(0.6903913435);
-            let k24: Value<Real, F> = Value::constant(0.023751);
-            let k25: Value<Real, F> = Value::constant(3.203722404000001);
-            let k26: Value<Real, F> = Value::constant(0.8009306010000002);
-            let k27: Value<Real, F> = Value::constant(0.25);
-            let k28: Value<Real, F> = Value::constant(3.1535422856250004);
-            let k29: Value<Real, F> = Value::constant(0.000000000001);
-            let k30: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
-            let k31: Value<Real, F> = Value::constant(0.5);
-            let k32: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k33: Value<Real, F> = Value::constant(0.00040432);
-            let k34: Value<Real, F> = Value::constant(0.02191385);
-            let k35: Value<Real, F> = Value::constant(0.0038075187499999994);
-            let k36: Value<Real, F> = Value::constant(0.028252799999999998);
-            let k37: Value<Real, F> = Value::constant(0.1134975369458128);
-            let k38: Value<Real, F> = Value::constant(0.00005846399999999998);
-            let k39: Value<Real, F> = Value::constant(0.0012435839999999996);
-            let k40: Value<Real, F> = Value::constant(0.00024216);
-            let k41: Value<Real, F> = Value::constant(0.00004);
-            let k42: Value<Real, F> = Value::constant(0.0004);
-            let k43: Value<Real, F> = Value::constant(0.0015999999999999999);
-            let k44: Value<Real, F> = Value::constant(0.0002999999999999999);
-            let k45: Value<Real, F> = Value::constant(0.0013);
-            let k46: Value<Real, F> = Value::constant(0.1337440665);
-            let k47: Value<Real, F> = Value::constant(0.34749884205650766);
-            let k48: Value<Real, F> = Value::constant(35.12630541871922);
-            let k49: Value<Real, F> = Value::constant(0.03353022499999997);
-            let k50: Value<Real, F> = Value::constant(0.04701250578971746);
-            let k51: Value<Real, F> = Value::constant(309.4895833333334);
-            let k52: Value<Real, F> = Value::constant(8.81076388888889);
-            let k53: Value<Real, F> = Value::constant(0.1462527999999994);
-            let k54: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k55: Value<Real, F> = Value::constant(1.748114002);
-            let k56: Value<Real, F> = Value::constant(0.000000000001748114002);
-            let k57: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
-            let k58: Value<Real, F> = Value::constant(0.00000000000000064216);
-            let k59: Value<Real, F> = Value::constant(0.00000000000000004);
-            let k60: Value<Real, F> = Value::constant(1.024164);
-            let k61: Value<Real, F> = Value::constant(37.2347379);
-            let k62: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k63: Value<Real, F> = Value::constant(0.0070992);
-            let k64: Value<Real, F> = Value::constant(2.8777074308563817);
-            let k65: Value<Real, F> = Value::constant(0.24892875);
-            let k66: Value<Real, F> = Value::constant(0.007615037499999999);
-            let k67: Value<Real, F> = Value::constant(0.00380751875);
-            let k68: Value<Real, F> = Value::constant(0.267488133);
-            let k69: Value<Real, F> = Value::constant(7.391625615763547);
-            let k70: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k71: Value<Real, F> = Value::constant(0.003231126518797751);
-            let k72: Value<Real, F> = Value::constant(0.0094752);
-            let k73: Value<Real, F> = Value::constant(0.047012505789717454);
-            let k74: Value<Real, F> = Value::constant(0.047502);
-            let k75: Value<Real, F> = Value::constant(1.380782687);
-            let k76: Value<Real, F> = Value::constant(0.022546398);
-            let k77: Value<Real, F> = Value::constant(0.6837699160000001);
-            let k78: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k79: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k80: Value<Real, F> = Value::constant(0.00288);
-            let k81: Value<Real, F> = Value::constant(0.4318);
-            let k82: Value<Real, F> = Value::constant(0.0018999999999999998);
-            let k83: Value<Real, F> = Value::constant(0.15005);
-            let k84: Value<Real, F> = Value::constant(0.0008843200000000001);
-            let k85: Value<Real, F> = Value::constant(0.00044);
-            let k86: Value<Real, F> = Value::constant(0.00011692799999999999);
-            let k87: Value<Real, F> = Value::constant(0.9999999999999999);
-            let k88: Value<Real, F> = Value::constant(0.0203);
-            let k89: Value<Real, F> = Value::constant(2.315886984715146);
-            let k90: Value<Real, F> = Value::constant(0.045092796);
-            let k91: Value<Real, F> = Value::constant(0.0283968);
-            let k92: Value<Real, F> = Value::constant(8.0);
-            let k93: Value<Real, F> = Value::constant(1.0);
+            let k13: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k14: Value<Real, F> = Value::constant(0.025374999999999998);
+            let k15: Value<Real, F> = Value::constant(0.8913300000000002);
+            let k16: Value<Real, F> = Value::constant(0.011273199);
+            let k17: Value<Real, F> = Value::constant(0.0047376);
+            let k18: Value<Real, F> = Value::constant(0.15005);
+            let k19: Value<Real, F> = Value::constant(0.32511984550000006);
+            let k20: Value<Real, F> = Value::constant(4.0);
+            let k21: Value<Real, F> = Value::constant(0.0017285759999999997);
+            let k22: Value<Real, F> = Value::constant(1.7272);
+            let k23: Value<Real, F> = Value::constant(0.35865007050000003);
+            let k24: Value<Real, F> = Value::constant(0.8636);
+            let k25: Value<Real, F> = Value::constant(0.0141984);
+            let k26: Value<Real, F> = Value::constant(0.6903913435);
+            let k27: Value<Real, F> = Value::constant(0.023751);
+            let k28: Value<Real, F> = Value::constant(3.203722404000001);
+            let k29: Value<Real, F> = Value::constant(0.8009306010000002);
+            let k30: Value<Real, F> = Value::constant(0.25);
+            let k31: Value<Real, F> = Value::constant(3.1535422856250004);
+            let k32: Value<Real, F> = Value::constant(0.000000000001);
+            let k33: Value<Real, F> = Value::constant(0.0000000000031535422856250005);
+            let k34: Value<Real, F> = Value::constant(8.0);
+            let k35: Value<Real, F> = Value::constant(0.5);
+            let k36: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k37: Value<Real, F> = Value::constant(0.00040432);
+            let k38: Value<Real, F> = Value::constant(0.00004);
+            let k39: Value<Real, F> = Value::constant(0.02191385);
+            let k40: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k41: Value<Real, F> = Value::constant(0.028252799999999998);
+            let k42: Value<Real, F> = Value::constant(0.1134975369458128);
+            let k43: Value<Real, F> = Value::constant(0.00005846399999999998);
+            let k44: Value<Real, F> = Value::constant(0.0012435839999999996);
+            let k45: Value<Real, F> = Value::constant(0.00024216);
+            let k46: Value<Real, F> = Value::constant(0.0004);
+            let k47: Value<Real, F> = Value::constant(0.0015999999999999999);
+            let k48: Value<Real, F> = Value::constant(0.0002999999999999999);
+            let k49: Value<Real, F> = Value::constant(0.0013);
+            let k50: Value<Real, F> = Value::constant(0.1337440665);
+            let k51: Value<Real, F> = Value::constant(0.34749884205650766);
+            let k52: Value<Real, F> = Value::constant(35.12630541871922);
+            let k53: Value<Real, F> = Value::constant(0.03353022499999997);
+            let k54: Value<Real, F> = Value::constant(0.04701250578971746);
+            let k55: Value<Real, F> = Value::constant(309.4895833333334);
+            let k56: Value<Real, F> = Value::constant(8.81076388888889);
+            let k57: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k58: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k59: Value<Real, F> = Value::constant(0.010956925);
+            let k60: Value<Real, F> = Value::constant(0.3848762940000001);
+            let k61: Value<Real, F> = Value::constant(1.748114002);
+            let k62: Value<Real, F> = Value::constant(0.000000000001748114002);
+            let k63: Value<Real, F> = Value::constant(0.4318);
+            let k64: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
+            let k65: Value<Real, F> = Value::constant(0.00000000000000064216);
+            let k66: Value<Real, F> = Value::constant(0.00000000000000004);
+            let k67: Value<Real, F> = Value::constant(1.024164);
+            let k68: Value<Real, F> = Value::constant(37.2347379);
+            let k69: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k70: Value<Real, F> = Value::constant(0.0070992);
+            let k71: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k72: Value<Real, F> = Value::constant(0.24892875);
+            let k73: Value<Real, F> = Value::constant(0.007615037499999999);
+            let k74: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k75: Value<Real, F> = Value::constant(0.267488133);
+            let k76: Value<Real, F> = Value::constant(0.00380751875);
+            let k77: Value<Real, F> = Value::constant(7.391625615763547);
+            let k78: Value<Real, F> = Value::constant(0.0094752);
+            let k79: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k80: Value<Real, F> = Value::constant(0.047012505789717454);
+            let k81: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k82: Value<Real, F> = Value::constant(0.00288);
+            let k83: Value<Real, F> = Value::constant(2.315886984715146);
+            let k84: Value<Real, F> = Value::constant(0.045092796);
+            let k85: Value<Real, F> = Value::constant(0.0203);
+            let k86: Value<Real, F> = Value::constant(1.380782687);
+            let k87: Value<Real, F> = Value::constant(0.047502);
+            let k88: Value<Real, F> = Value::constant(0.0283968);
+            let k89: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2883,803 +2886,702 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x45 = k2 * x2 + k11 * x43;
             let x46 = k12 * x1 + x25;
             let x47 = k9 * c5 + k10 - k12 * x1 + k7 * x23 - x42;
-            let x48 = k1 * x1 - k13;
-            let x49 = k1 * c5 + k14;
-            let x50 = k2 * c5 + k15 - k1 * x1 - k6 * x26;
-            let x51 = x29 + k16;
+            let x48 = k13 * x1 - k14;
+            let x49 = k13 * c5 + k15;
+            let x50 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
+            let x51 = x29 + k17;
             let x52 = c3 * x49 - s3 * x48;
             let x53 = s3 * x49 + c3 * x48;
             let x54 = c3 * x45 - s3 * x51;
-            let x55 = k17 * x53 - x54;
-            let x56 = k17 * x52 + c3 * x51 + s3 * x45;
+            let x55 = k18 * x53 - x54;
+            let x56 = k18 * x52 + c3 * x51 + s3 * x45;
             let x57 = s2 * x56 + c2 * x55;
             let x58 = c3 * c3 - s3 * s3;
             let x59 = c3 * s3;
-            let x60 = x44 + k18 - x46;
-            let x61 = x46 + k18 + x44;
-            let x62 = (x58 * x61).value();
+            let x60 = x44 + k19 - x46;
+            let x61 = x46 + k19 + x44;
+            let x62 = x58 * x61;
             let x63 = x59 * x50;
-            let x64 = k19 * x63 + x62;
-            let x65 = (x59 * x61).value();
-            let x66 = (x58 * x50).value();
-            let x67 = x65 - x66;
-            let x68 = k20 * x2 + x60 + x64;
-            let x69 = k20 * x2 - k19 * x53 + x60 - x64;
-            let x70 = x47 + k21 - k11 * x53;
-            let x71 = k11 * (x52 + x66 - x65) + k22;
-            let x72 = k1 * x2 + k23 - k17 * x53 + x54;
-            let x73 = x56 + k24;
-            let x74 = c2 * x72 - s2 * x73;
-            let x75 = c2 * c2 - s2 * s2;
-            let x76 = c2 * s2;
-            let x77 = x68 - k25 - x69;
-            let x78 = x76 * x71 + k26 - k27 * (x68 + x69 - x75 * x77);
-            let x79 = x78 - k28;
-            let pivot1 = -x79;
-            if !(pivot1.get() > (-k29 * x78 + k30).get()) {
+            let x64 = k20 * x63 + x62;
+            let x65 = x59 * x61 - x58 * x50;
+            let x66 = k21 * x2 + x60 + x64;
+            let x67 = k21 * x2 - k22 * x53 + x60 - x64;
+            let x68 = x47 + k23 - k24 * x53;
+            let x69 = k24 * x52 + k25 - k11 * x65;
+            let x70 = k1 * x2 + k26 - k18 * x53 + x54;
+            let x71 = x56 + k27;
+            let x72 = c2 * x70 - s2 * x71;
+            let x73 = c2 * c2 - s2 * s2;
+            let x74 = c2 * s2;
+            let x75 = x66 - k28 - x67;
+            let x76 = x74 * x69 + k29 - k30 * (x66 + x67 - x73 * x75);
+            let x77 = x76 - k31;
+            let pivot1 = -x77;
+            if !(pivot1.get() > (-k32 * x76 + k33).get()) {
                 return ::core::option::Option::None;
             }
-            let x80 = x37 + s2 * (k3 * x30 + x34);
-            let x81 = x21 + s2 * (k3 * x14 - x18);
-            let x82 = k12 * x2 + k19 * x43;
-            let x83 = k2 * x2 - k11 * x43;
-            let x84 = k31 * (x58 * x82) - k11 * (x59 * x29);
-            let x85 = k32 * x1 + x83 - x84;
-            let x86 = k32 * x1 + k9 * x30 + x83 + x84;
-            let x87 = k2 * x1 + k11 * x42;
-            let x88 = x33 - c3 * x87;
-            let x89 = c2 * (k3 * x31 + x32 + s3 * x87);
-            let x90 = x89 + s2 * (k1 * x1 + k3 * x30 - x88);
-            let x91 = x89 + s2 * (k3 * x30 - x88);
-            let x92 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
+            let x78 = x74 * x75 - x73 * x69;
+            let x79 = k24 * x52 - k11 * x65;
+            let x80 = x65 - x74 * (k24 * x53 + k34 * x63 + k11 * x62)
+                + k35 * (x79 - x73 * (k11 * x65 - x79));
+            let x81 = x37 + s2 * (k3 * x30 + x34);
+            let x82 = x21 + s2 * (k3 * x14 - x18);
+            let x83 = k12 * x2 + k20 * x43;
+            let x84 = k2 * x2 - k11 * x43;
+            let x85 = k35 * (x58 * x83) - k11 * (x59 * x29);
+            let x86 = k36 * x1 + x84 - x85;
+            let x87 = k36 * x1 + k9 * x30 + x84 + x85;
+            let x88 = x74 * (k9 * x31 + k11 * (x58 * x29 + x59 * x83))
+                - k35 * (x86 + x87 - x73 * (x86 - x87));
+            let x89 = k2 * x1 + k11 * x42;
+            let x90 = x33 - c3 * x89;
+            let x91 = c2 * (k3 * x31 + x32 + s3 * x89);
+            let x92 = x91 + s2 * (k1 * x1 + k3 * x30 - x90);
+            let x93 = x91 + s2 * (k3 * x30 - x90);
+            let x94 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
                 - c2 * (k1 * x2 + k3 * x3 + k2 * x30 - s3 * x29);
-            let x93 = k0 * c4 + k1 * x8;
-            let x94 = k1 * x8 - k3 * x17;
-            let x95 = s2 * (k2 * x13 - k3 * x16 + c3 * x93)
-                - c2 * (k2 * x12 + x94 - s3 * x93);
-            let x96 = s2 * x30 + c2 * x31;
-            let x97 = k1 * x30 + x82;
-            let x98 = k1 * x4 - x27;
-            let x99 = x10 - k1 * x16;
-            let x100 = (x24 * x39).value();
-            let x101 = k9 * s5 + k6 * (x24 + x100);
-            let x102 = k12 * x8 - k33 * x24;
-            let x103 = x102 + x101;
-            let x104 = x101 - x102;
-            let x105 = c4 * x23;
-            let x106 = k2 * s5 + k1 * x8 + k6 * x105;
-            let x107 = k11 * (x59 * x106) + k31 * (x58 * x104);
-            let x108 = k32 * x9 - k31 * x103 - x107;
-            let x109 = k32 * x9 - k9 * x14 - k31 * x103 + x107;
-            let x110 = k2 * x9 - k33 * (x24 * x40);
-            let x111 = k1 * x9 + k6 * (s4 * x23);
-            let x112 = c3 * x110 - s3 * x111;
-            let x113 = c2 * (k3 * x15 - s3 * x110 - c3 * x111);
-            let x114 = s2 * (k1 * x9 - k3 * x14 + x112) - x113;
-            let x115 = x113 + s2 * (k3 * x14 - x112);
-            let x116 = k1 * x8 + k6 * x105;
-            let x117 = k2 * x8 - k33 * x24;
-            let x118 = s2 * (k3 * x16 - s3 * x117 - c3 * x116)
-                + c2 * (x94 + c3 * x117 - s3 * x116);
-            let x119 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
+            let x95 = k0 * c4 + k1 * x8;
+            let x96 = k1 * x8 - k3 * x17;
+            let x97 = s2 * (k2 * x13 - k3 * x16 + c3 * x95)
+                - c2 * (k2 * x12 + x96 - s3 * x95);
+            let x98 = s2 * x30 + c2 * x31;
+            let x99 = k9 * x30 + x83;
+            let x100 = k1 * x30 + x83;
+            let x101 = k1 * x4 - x27;
+            let x102 = x10 - k1 * x16;
+            let x103 = (x24 * x39).value();
+            let x104 = k9 * s5 + k6 * (x24 + x103);
+            let x105 = k12 * x8 - k37 * x24;
+            let x106 = x105 + x104;
+            let x107 = x104 - x105;
+            let x108 = c4 * x23;
+            let x109 = k2 * s5 + k1 * x8 + k6 * x108;
+            let x110 = k11 * (x59 * x109) + k35 * (x58 * x107);
+            let x111 = k36 * x9 - k35 * x106 - x110;
+            let x112 = k36 * x9 - k9 * x14 - k35 * x106 + x110;
+            let x113 = x74 * (k9 * x15 - k11 * (x59 * x107 - x58 * x109))
+                + k35 * (x111 + x112 - x73 * (x111 - x112));
+            let x114 = k2 * x9 - k37 * (x24 * x40);
+            let x115 = k1 * x9 + k6 * (s4 * x23);
+            let x116 = c3 * x114 - s3 * x115;
+            let x117 = c2 * (k3 * x15 - s3 * x114 - c3 * x115);
+            let x118 = s2 * (k1 * x9 - k3 * x14 + x116) - x117;
+            let x119 = x117 + s2 * (k3 * x14 - x116);
+            let x120 = k1 * x8 + k6 * x108;
+            let x121 = k2 * x8 - k37 * x24;
+            let x122 = s2 * (k3 * x16 - s3 * x121 - c3 * x120)
+                + c2 * (x96 + c3 * x121 - s3 * x120);
+            let x123 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
                 - c2 * (k2 * x30 + k3 * x5 + k1 * (x2 - x31));
-            let x120 = s2 * x14 + c2 * x15;
-            let x121 = k9 * s5 + k12 * x8 + k6 * (x24 - x100);
-            let x122 = k1 * x14 + x121;
-            let x123 = k1 * x16 - x111;
-            let x124 = k2 * c5 + k1 * x1;
-            let x125 = k1 * x6 - x124;
-            let x126 = qd1 * s2;
-            let x127 = qd1 * c2;
-            let x128 = qd2 * x127;
-            let x129 = qd2 * x126;
-            let x130 = (x126 * x126).value();
-            let x131 = (x127 * x127).value();
-            let x132 = qd2 * qd2;
-            let x133 = x126 * x127;
-            let x134 = x130 - x131;
-            let x135 = c3 * x126 + s3 * x127;
-            let x136 = c3 * x127 - s3 * x126;
-            let x137 = qd2 + qd3;
-            let x138 = (x135 * x135).value();
-            let x139 = (x136 * x136).value();
-            let x140 = (x137 * x137).value();
-            let x141 = x135 * x136;
-            let x142 = (x137 * x135).value();
-            let x143 = (x137 * x136).value();
-            let x144 = x140 + x139;
-            let x145 = x140 + x138;
-            let x146 = x138 - x139;
-            let x147 = x137 * s4;
-            let x148 = x137 * c4;
-            let x149 = c4 * x135 - x147;
-            let x150 = x148 + s4 * x135;
-            let x151 = qd4 + x136;
-            let x152 = x151 * x149;
-            let x153 = x151 * x150;
-            let x154 = s5 * x151 + c5 * x149;
-            let x155 = c5 * x151 - s5 * x149;
-            let x156 = qd5 + x150;
-            let x157 = (x154 * x154).value();
-            let x158 = x154 * x155;
-            let x159 = x156 * x154;
-            let x160 = x156 * x155;
-            let x161 = x156 * x156 + x157;
-            let x162 = x157 - x155 * x155;
-            let x163 = c6 * x154 - s6 * x156;
-            let x164 = c6 * x156 + s6 * x154;
-            let x165 = qd6 + x155;
-            let x166 = x165 * x163;
-            let x167 = x165 * x164;
-            let x168 = s5 * x161;
-            let x169 = c5 * x161;
-            let x170 = k34 * x129 - k35 * (x130 + x131);
-            let x171 = k36 * s2 - k1 * (x132 + x131);
-            let x172 = k36 * c2 + k1 * x133;
-            let x173 = s3 * x172 + c3 * x171;
-            let x174 = c3 * x172 - s3 * x171;
-            let x175 = c3 * x128 - s3 * x129 + qd3 * x136;
-            let x176 = c3 * x129 + s3 * x128 + qd3 * x135;
-            let x177 = x142 + x176;
-            let x178 = x143 + x175;
-            let x179 = k1 * x141 - k2 * x144 + x173;
-            let x180 = k2 * x141 - k1 * x145 + x174;
-            let x181 = k37 * x170 + k38 * x177 + k1 * x178;
-            let x182 = c4 * x179 - s4 * x181;
-            let x183 = s4 * x179 + c4 * x181;
-            let x184 = qd4 * x150 - c4 * x175;
-            let x185 = qd4 * x149 + s4 * x175;
-            let x186 = qd5 * x155 - s5 * x176 - c5 * x184;
-            let x187 = c5 * x176 + qd5 * x154 - s5 * x184;
-            let x188 = x158 - x185;
-            let x189 = k1 * x159 + k39 * x187;
-            let x190 = k1 * x160 + k39 * x186;
-            let x191 = k0 * x160 + x183 + k40 * x186 - k41 * (c6 * x167 - s6 * x166);
-            let x192 = k42 * x159 + k41 * x187;
-            let x193 = k40 * x158 - k0 * x185 + s5 * x180 + c5 * x182
-                - k41 * (s6 * x167 + c6 * x166);
-            let x194 = c5 * x188;
-            let x195 = s5 * x188;
-            let x196 = x168 + x194;
-            let x197 = x169 - x195;
-            let x198 = c5 * x191;
-            let x199 = s5 * x192;
-            let x200 = s5 * x191;
-            let x201 = c5 * x192;
-            let x202 = k43 * x153 + k44 * x184 - x199 - x198;
-            let x203 = k45 * x152 - x193;
-            let x204 = k44 * (x149 * x150) - k43 * x176 - x201 + x200;
-            let x205 = c4 * x196;
-            let x206 = s4 * x190;
-            let x207 = k1 * x205 + x206;
-            let x208 = k1 * (s4 * x196) - c4 * x190;
-            let x209 = c4 * x202;
-            let x210 = s4 * x203;
-            let x211 = s4 * x202;
-            let x212 = c4 * x203;
-            let x213 = k46 * x141 - k35 * x144 + k47 * x207;
-            let x214 = k35 * x141 - k46 * x145 - k3 * x197;
-            let x215 = k21 * x143 + k48 * x170 + k18 * x175 - k16 * (x139 - x140)
-                + k15 * x177 - x208 + x210 - x209;
-            let x216 = k16 * x141 - k49 * x142 - x170 - k15 * x178 + k50 * x208 + x204;
-            let x217 = k18 * x141 + k15 * x146 + k16 * (x142 - x176) + k51 * x173
-                - k52 * x174 + k2 * x197 + x207 - x212 - x211;
-            let x218 = c3 * x213 - s3 * x214;
-            let x219 = c3 * x214 + s3 * x213;
-            let x220 = c3 * x215;
-            let x221 = s3 * x216;
-            let x222 = s3 * x215;
-            let x223 = c3 * x216;
-            let x224 = k53 * x128 + k22 * x129 - k23 * x133 - k24 * (x131 - x132) - x219
-                - x221 + x220;
-            let x225 = k22 * x128 + k54 * x129 - k24 * x133 - k23 * (x130 - x132)
-                + k13 * x177 + k14 * x178 - x208 - x218 - x223 - x222;
-            let x226 = tau1 + c2 * x225 - s2 * x224;
-            let x227 = (-s2 * x72 - c2 * x73) / pivot1;
-            let x228 = (s2 * x55 - c2 * x56) / pivot1;
-            let x229 = (-s2 * x35 - c2 * x36) / pivot1;
-            let x230 = (s2 * x19 - c2 * x20) / pivot1;
-            let x231 = (-k41 * (s2 * x5 + c2 * x6)) / pivot1;
-            let x232 = x79 * x227;
-            let pivot2 = x70 + k55 + x227 * x232;
-            if !(pivot2.get() > (k29 * x70 + k56).get()) {
+            let x124 = s2 * x14 + c2 * x15;
+            let x125 = k9 * s5 + k12 * x8 + k6 * (x24 - x103);
+            let x126 = k9 * x14 + x125;
+            let x127 = k1 * x14 + x125;
+            let x128 = k1 * x16 - x115;
+            let x129 = k2 * c5 + k1 * x1;
+            let x130 = k1 * x6 - x129;
+            let x131 = qd2 * x78 + qd5 * x113 - qd3 * x80 - qd4 * x88;
+            let x132 = qd1 * x78;
+            let x133 = qd3 * x57;
+            let x134 = x38 + x92;
+            let x135 = x22 - x118;
+            let x136 = qd6 * x7;
+            let x137 = qd5 * x135 - k38 * x136 - qd4 * x134 + x132
+                - k11 * (qd2 * x72 - x133);
+            let x138 = qd1 * x80;
+            let x139 = x81 + x93;
+            let x140 = x82 + x119;
+            let x141 = k38 * x136 - qd5 * x140 + qd4 * x139 - k11 * (x133 + qd2 * x57)
+                + x138;
+            let x142 = qd1 * x88;
+            let x143 = x97 - x122;
+            let x144 = qd6 * x98;
+            let x145 = k11 * (qd4 * x94) - k38 * x144 - qd5 * x143 + qd2 * x134
+                + qd3 * x139 + x142;
+            let x146 = qd1 * x113;
+            let x147 = qd6 * x124;
+            let x148 = -k38 * x147 - k11 * (qd5 * x123) + qd4 * x143 + qd2 * x135
+                + qd3 * x140 + x146;
+            let x149 = qd2 * x7 - qd4 * x98 + qd3 * x7 + qd5 * x124;
+            let x150 = x38 - x92;
+            let x151 = x22 + x118;
+            let x152 = qd5 * x151 - k38 * x136 - qd4 * x150 + x132;
+            let x153 = qd3 * x52;
+            let x154 = k24 * x153 + qd5 * x126 - qd4 * x99;
+            let x155 = qd2 * x52;
+            let x156 = k1 * x30 + x100;
+            let x157 = k1 * x14 + x127;
+            let x158 = -k24 * (x153 + x155) - qd5 * x157 + qd4 * x156;
+            let x159 = qd1 * x150;
+            let x160 = qd2 * x99;
+            let x161 = x102 - x128;
+            let x162 = qd6 * x1;
+            let x163 = k38 * x162 + k11 * (qd4 * x101) - qd5 * x161 + x160 + qd3 * x156
+                + x159;
+            let x164 = qd1 * x151;
+            let x165 = qd2 * x126;
+            let x166 = qd6 * x9;
+            let x167 = -k38 * x166 - k11 * (qd5 * x130) + x165 + qd4 * x161 + qd3 * x157
+                + x164;
+            let x168 = qd1 * x7;
+            let x169 = qd4 * x1;
+            let x170 = qd5 * x9;
+            let x171 = x169 + x170 + x168;
+            let x172 = x81 - x93;
+            let x173 = x82 - x119;
+            let x174 = k38 * x136 - qd5 * x173 + qd4 * x172 + x138;
+            let x175 = qd4 * x83 - qd5 * x125;
+            let x176 = k24 * x155 + x175;
+            let x177 = qd1 * x172;
+            let x178 = qd2 * x83;
+            let x179 = qd3 * x83;
+            let x180 = x10 + x115;
+            let x181 = k38 * x162 - k11 * (qd4 * x27) - qd5 * x180 + x178 + x179 + x177;
+            let x182 = qd1 * x173;
+            let x183 = qd2 * x125;
+            let x184 = qd3 * x125;
+            let x185 = k38 * x166 - k11 * (qd5 * x129) - x183 - x184 - qd4 * x180 - x182;
+            let x186 = x97 + x122;
+            let x187 = -k38 * x144 - qd5 * x186 - qd2 * x150 - qd3 * x172 + x142;
+            let x188 = x102 + x128;
+            let x189 = k38 * x162 + x179 - qd5 * x188 + x160 + x159;
+            let x190 = x10 - x115;
+            let x191 = k38 * x162 - qd5 * x190 + x178 + x179 + x177;
+            let x192 = qd5 * x24;
+            let x193 = k38 * (qd6 * s5) - k37 * (qd4 * x24) - qd3 * x190 - qd2 * x188
+                + qd1 * x186;
+            let x194 = qd1 * x98;
+            let x195 = qd2 * x1;
+            let x196 = qd3 * x1;
+            let x197 = qd5 * s5;
+            let x198 = x197 + x195 + x196 + x194;
+            let x199 = -k38 * x147 - qd4 * x186 - qd2 * x151 - qd3 * x173 + x146;
+            let x200 = x184 - k38 * x166 + x165 - qd4 * x188 + x164;
+            let x201 = k38 * x166 + qd4 * x190 - x183 - x184 - x182;
+            let x202 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x124;
+            let x203 = -x169 - x170 + x168;
+            let x204 = x195 - x197 + x196 + x194;
+            let x205 = qd1 * s2;
+            let x206 = qd1 * c2;
+            let x207 = qd2 * x206;
+            let x208 = qd2 * x205;
+            let x209 = (x205 * x205).value();
+            let x210 = (x206 * x206).value();
+            let x211 = qd2 * qd2;
+            let x212 = x205 * x206;
+            let x213 = x209 - x210;
+            let x214 = c3 * x205 + s3 * x206;
+            let x215 = c3 * x206 - s3 * x205;
+            let x216 = qd2 + qd3;
+            let x217 = (x214 * x214).value();
+            let x218 = (x215 * x215).value();
+            let x219 = (x216 * x216).value();
+            let x220 = x214 * x215;
+            let x221 = (x216 * x214).value();
+            let x222 = (x216 * x215).value();
+            let x223 = x219 + x218;
+            let x224 = x219 + x217;
+            let x225 = x217 - x218;
+            let x226 = c4 * x214 - x216 * s4;
+            let x227 = x216 * c4 + s4 * x214;
+            let x228 = qd4 + x215;
+            let x229 = x228 * x226;
+            let x230 = x228 * x227;
+            let x231 = s5 * x228 + c5 * x226;
+            let x232 = c5 * x228 - s5 * x226;
+            let x233 = qd5 + x227;
+            let x234 = (x231 * x231).value();
+            let x235 = x231 * x232;
+            let x236 = x233 * x231;
+            let x237 = x233 * x232;
+            let x238 = x233 * x233 + x234;
+            let x239 = x234 - x232 * x232;
+            let x240 = c6 * x231 - s6 * x233;
+            let x241 = c6 * x233 + s6 * x231;
+            let x242 = qd6 + x232;
+            let x243 = x242 * x240;
+            let x244 = x242 * x241;
+            let x245 = s5 * x238;
+            let x246 = c5 * x238;
+            let x247 = k39 * x208 - k40 * (x209 + x210);
+            let x248 = k41 * s2 - k1 * (x211 + x210);
+            let x249 = k41 * c2 + k1 * x212;
+            let x250 = s3 * x249 + c3 * x248;
+            let x251 = c3 * x249 - s3 * x248;
+            let x252 = c3 * x207 - s3 * x208 + qd3 * x215;
+            let x253 = c3 * x208 + s3 * x207 + qd3 * x214;
+            let x254 = x221 + x253;
+            let x255 = x222 + x252;
+            let x256 = k1 * x220 - k2 * x223 + x250;
+            let x257 = k2 * x220 - k1 * x224 + x251;
+            let x258 = k42 * x247 + k43 * x254 + k1 * x255;
+            let x259 = c4 * x256 - s4 * x258;
+            let x260 = s4 * x256 + c4 * x258;
+            let x261 = qd4 * x227 - c4 * x252;
+            let x262 = qd4 * x226 + s4 * x252;
+            let x263 = qd5 * x232 - s5 * x253 - c5 * x261;
+            let x264 = c5 * x253 + qd5 * x231 - s5 * x261;
+            let x265 = x235 - x262;
+            let x266 = k1 * x236 + k44 * x264;
+            let x267 = k1 * x237 + k44 * x263;
+            let x268 = k0 * x237 + x260 + k45 * x263 - k38 * (c6 * x244 - s6 * x243);
+            let x269 = k46 * x236 + k38 * x264;
+            let x270 = k45 * x235 - k0 * x262 + s5 * x257 + c5 * x259
+                - k38 * (s6 * x244 + c6 * x243);
+            let x271 = c5 * x265;
+            let x272 = s5 * x265;
+            let x273 = x245 + x271;
+            let x274 = x246 - x272;
+            let x275 = c5 * x268;
+            let x276 = s5 * x269;
+            let x277 = s5 * x268;
+            let x278 = c5 * x269;
+            let x279 = k47 * x230 + k48 * x261 - x276 - x275;
+            let x280 = k49 * x229 - x270;
+            let x281 = k48 * (x226 * x227) - k47 * x253 - x278 + x277;
+            let x282 = c4 * x273;
+            let x283 = s4 * x267;
+            let x284 = k1 * x282 + x283;
+            let x285 = k1 * (s4 * x273) - c4 * x267;
+            let x286 = c4 * x279;
+            let x287 = s4 * x280;
+            let x288 = s4 * x279;
+            let x289 = c4 * x280;
+            let x290 = k50 * x220 - k40 * x223 + k51 * x284;
+            let x291 = k40 * x220 - k50 * x224 - k3 * x274;
+            let x292 = k23 * x222 + k52 * x247 + k19 * x252 - k17 * (x218 - x219)
+                + k16 * x254 - x285 + x287 - x286;
+            let x293 = k17 * x220 - k53 * x221 - x247 - k16 * x255 + k54 * x285 + x281;
+            let x294 = k19 * x220 + k16 * x225 + k17 * (x221 - x253) + k55 * x250
+                - k56 * x251 + k2 * x274 + x284 - x289 - x288;
+            let x295 = c3 * x290 - s3 * x291;
+            let x296 = c3 * x291 + s3 * x290;
+            let x297 = c3 * x292;
+            let x298 = s3 * x293;
+            let x299 = s3 * x292;
+            let x300 = c3 * x293;
+            let x301 = k57 * x207 + k25 * x208 - k26 * x212 - k27 * (x210 - x211) - x296
+                - x298 + x297;
+            let x302 = k25 * x207 + k58 * x208 - k27 * x212 - k26 * (x209 - x211)
+                + k59 * x254 + k60 * x255 - x285 - x295 - x300 - x299;
+            let x303 = tau1 + c2 * x302 - s2 * x301;
+            let x304 = (-s2 * x70 - c2 * x71) / pivot1;
+            let x305 = (s2 * x55 - c2 * x56) / pivot1;
+            let x306 = (-s2 * x35 - c2 * x36) / pivot1;
+            let x307 = (s2 * x19 - c2 * x20) / pivot1;
+            let x308 = (-k38 * (s2 * x5 + c2 * x6)) / pivot1;
+            let x309 = x77 * x304;
+            let pivot2 = x68 + k61 + x304 * x309;
+            if !(pivot2.get() > (k32 * x68 + k62).get()) {
                 return ::core::option::Option::None;
             }
-            let x233 = (x47 + k21 - x53 + x228 * x232) / pivot2;
-            let x234 = (k1 * x31 - x29 + x229 * x232) / pivot2;
-            let x235 = (x11 - k1 * x15 + x230 * x232) / pivot2;
-            let x236 = (k41 * x2 + x231 * x232) / pivot2;
-            let x237 = x79 * x228;
-            let x238 = pivot2 * x233;
-            let pivot3 = x47 + k21 + x228 * x237 - x233 * x238;
-            if !(pivot3.get() > (k29 * x47 + k57).get()) {
+            let x310 = (x47 + k23 - k63 * x53 + x305 * x309) / pivot2;
+            let x311 = (k1 * x31 - x29 + x306 * x309) / pivot2;
+            let x312 = (x11 - k1 * x15 + x307 * x309) / pivot2;
+            let x313 = (k38 * x2 + x308 * x309) / pivot2;
+            let x314 = x77 * x305;
+            let x315 = pivot2 * x310;
+            let pivot3 = x47 + k23 + x305 * x314 - x310 * x315;
+            if !(pivot3.get() > (k32 * x47 + k64).get()) {
                 return ::core::option::Option::None;
             }
-            let x239 = (x229 * x237 - x29 - x234 * x238) / pivot3;
-            let x240 = (x11 + x230 * x237 - x235 * x238) / pivot3;
-            let x241 = (k41 * x2 + x231 * x237 - x236 * x238) / pivot3;
-            let x242 = x79 * x229;
-            let x243 = pivot2 * x234;
-            let x244 = pivot3 * x239;
-            let x245 = x25 - x229 * x242 + x234 * x243 + x239 * x244;
-            let pivot4 = -x245;
-            if !(pivot4.get() > (-k29 * x25).get()) {
+            let x316 = (x306 * x314 - x29 - x311 * x315) / pivot3;
+            let x317 = (x11 + x307 * x314 - x312 * x315) / pivot3;
+            let x318 = (k38 * x2 + x308 * x314 - x313 * x315) / pivot3;
+            let x319 = x77 * x306;
+            let x320 = pivot2 * x311;
+            let x321 = pivot3 * x316;
+            let x322 = x25 - x306 * x319 + x311 * x320 + x316 * x321;
+            let pivot4 = -x322;
+            if !(pivot4.get() > (-k32 * x25).get()) {
                 return ::core::option::Option::None;
             }
-            let x246 = (x230 * x242 - x235 * x243 - x240 * x244) / pivot4;
-            let x247 = (k41 * c5 + x231 * x242 - x236 * x243 - x241 * x244) / pivot4;
-            let x248 = x79 * x230;
-            let x249 = pivot2 * x235;
-            let x250 = pivot3 * x240;
-            let x251 = x245 * x246;
-            let pivot5 = x230 * x248 + k0 - x235 * x249 - x240 * x250 + x246 * x251;
-            if !(pivot5.get() > k58.get()) {
+            let x323 = (x307 * x319 - x312 * x320 - x317 * x321) / pivot4;
+            let x324 = (k38 * c5 + x308 * x319 - x313 * x320 - x318 * x321) / pivot4;
+            let x325 = x77 * x307;
+            let x326 = pivot2 * x312;
+            let x327 = pivot3 * x317;
+            let x328 = x322 * x323;
+            let pivot5 = x307 * x325 + k0 - x312 * x326 - x317 * x327 + x323 * x328;
+            if !(pivot5.get() > k65.get()) {
                 return ::core::option::Option::None;
             }
-            let x252 = (x231 * x248 - x236 * x249 - x241 * x250 + x247 * x251) / pivot5;
-            let pivot6 = x231 * (x79 * x231) + k41 - x236 * (pivot2 * x236)
-                - x241 * (pivot3 * x241) + x247 * (x245 * x247) - x252 * (pivot5 * x252);
-            if !(pivot6.get() > k59.get()) {
+            let x329 = (x308 * x325 - x313 * x326 - x318 * x327 + x324 * x328) / pivot5;
+            let pivot6 = x308 * (x77 * x308) + k38 - x313 * (pivot2 * x313)
+                - x318 * (pivot3 * x318) + x324 * (x322 * x324) - x329 * (pivot5 * x329);
+            if !(pivot6.get() > k66.get()) {
                 return ::core::option::Option::None;
             }
-            let x253 = tau2 + k60 * s2 - k61 * c2 - k62 * x133 + k63 * x134 + x217
-                - k64 * x219 - x227 * x226;
-            let x254 = tau3 + x217 - x228 * x226 - x253 * x233;
-            let x255 = tau4 - x204 - x229 * x226 - x253 * x234 - x254 * x239;
-            let x256 = tau5 + x193 - x230 * x226 - x253 * x235 - x254 * x240
-                - x255 * x246;
-            let x257 = (tau6 + k41 * x187 - x231 * x226 - x253 * x236 - x254 * x241
-                - x255 * x247 - x256 * x252) / pivot6;
-            let x258 = x256 / pivot5 - x252 * x257;
-            let x259 = x255 / pivot4 - x247 * x257 - x246 * x258;
-            let x260 = x254 / pivot3 - x241 * x257 - x240 * x258 - x239 * x259;
-            let x261 = x253 / pivot2 - x236 * x257 - x235 * x258 - x234 * x259
-                - x233 * x260;
-            let x262 = x226 / pivot1 - x231 * x257 - x230 * x258 - x229 * x259
-                - x228 * x260 - x227 * x261;
-            let x263 = k65 * s2 + k13 * x134;
-            let x264 = c4 * x136;
-            let x265 = s5 * x135;
-            let x266 = c5 * x264 - x265;
-            let x267 = c5 * x135;
-            let x268 = x267 + s5 * x264;
-            let x269 = x266 * x155 - x268 * x154;
-            let x270 = s4 * x136;
-            let x271 = x270 * x156 + x266 * x154;
-            let x272 = x156 * x268 - x270 * x155;
-            let x273 = k12 * x141 - k1 * x146;
-            let x274 = x165 * (c6 * x270 + s6 * x266) - x268 * x164;
-            let x275 = x165 * (c6 * x266 - s6 * x270) - x268 * x163;
-            let x276 = c6 * x274 - s6 * x275;
-            let x277 = x151 * x264 - x135 * x149;
-            let x278 = k9 * x141 + k2 * x146;
-            let x279 = s6 * x274 + c6 * x275;
-            let x280 = c5 * x150;
-            let x281 = s5 * x150;
-            let x282 = x280 * x155 - x281 * x154;
-            let x283 = x280 * x154 - x149 * x156;
-            let x284 = x156 * x281 + x149 * x155;
-            let x285 = x165 * (c6 * x149 - s6 * x280) + x281 * x164;
-            let x286 = x165 * (s6 * x149 + c6 * x280) - x281 * x163;
-            let x287 = x165 * (s6 * x155) - x154 * x164;
-            let x288 = x165 * (c6 * x155) - x154 * x163;
-            let x289 = c2 * c3 - s2 * s3;
-            let x290 = x289 * x136;
-            let x291 = c3 * s2 + c2 * s3;
-            let x292 = x291 * x136 + x289 * x135;
-            let x293 = qd2 * c2;
-            let x294 = qd2 * s2;
-            let x295 = c3 * x293 - s3 * x294 + qd3 * x289;
-            let x296 = c4 * x291;
-            let x297 = qd4 * x296 + s4 * x295;
-            let x298 = s5 * x289 + c5 * x296;
-            let x299 = c5 * x289 - s5 * x296;
-            let x300 = x298 * x155 + x299 * x154;
-            let x301 = x297 - x300;
-            let x302 = s4 * x291;
-            let x303 = x302 * x156 + x298 * x154;
-            let x304 = k1 * (c5 * x301) - k9 * (s5 * x303);
-            let x305 = c4 * x295 - qd4 * x302;
-            let x306 = c3 * x294 + s3 * x293 + qd3 * x291;
-            let x307 = qd5 * x299 - s5 * x306 + c5 * x305;
-            let x308 = x299 * x156 + x302 * x155;
-            let x309 = x307 + x308;
-            let x310 = c4 * x304 - k1 * (s4 * x309);
-            let x311 = k66 * x290 - k46 * x292 + k17 * x310;
-            let x312 = x291 * x135;
-            let x313 = k12 * (c5 * x303) + k2 * (s5 * x301);
-            let x314 = k67 * x292 - k68 * x312 - k69 * x313;
-            let x315 = s3 * x311 - c3 * x314;
-            let x316 = s2 * x127 + c2 * x126;
-            let x317 = c2 * x127;
-            let x318 = k1 * (c4 * x309) + s4 * x304;
-            let x319 = s2 * x126;
-            let x320 = k34 * x294 - k66 * (x317 + x319);
-            let x321 = x137 * x289;
-            let x322 = (x137 * x291).value();
-            let x323 = x322 + x306;
-            let x324 = x321 + x295;
-            let x325 = k37 * x320 + k2 * x323 + k1 * x324;
-            let x326 = k70 * (c3 * x317) - k14 * (s3 * x316);
-            let x327 = k12 * x290 - k1 * x292 + k71 * x326;
-            let x328 = (c6 * x302 + s6 * x298) * x165 + x299 * x164;
-            let x329 = (c6 * x298 - s6 * x302) * x165 + x299 * x163;
-            let x330 = k40 * x307 + c4 * x325 - s4 * x327 + k0 * x308
-                - k41 * (c6 * x328 - s6 * x329);
-            let x331 = c5 * x306 + qd5 * x298 + s5 * x305;
-            let x332 = k41 * x331 + k42 * (x298 * x156 + x302 * x154);
-            let x333 = k44 * x305 - k43 * (x302 * x151 + x289 * x150) + s5 * x332
-                + c5 * x330;
-            let x334 = k34 * (s3 * x317) + k13 * (c3 * x316);
-            let x335 = k0 * x297 - s5 * (k2 * x292 - k9 * x312 + k37 * x334) - k40 * x300
-                + c5 * (c4 * x327 + s4 * x325) + k41 * (s6 * x328 + c6 * x329);
-            let x336 = k45 * (x296 * x151 + x289 * x149) + x335;
-            let x337 = k72 * x290 - k21 * x321 - k18 * x295 - k48 * x320 - k15 * x323
-                - x318 - s4 * x336 - c4 * x333;
-            let x338 = k43 * x306 - k44 * (x296 * x150 + x302 * x149) + c5 * x332
-                - s5 * x330;
-            let x339 = -k49 * x322 - x320 + k16 * x292 - k15 * x324 - k73 * x318 - x338;
-            let x340 = s2
-                * (k53 * x293 + k22 * x294 - k74 * x317 - k23 * x316 + x315 - s3 * x339
-                    - c3 * x337)
+            let x330 = tau2 + k67 * s2 - k68 * c2 - k69 * x212 + k70 * x213 + x294
+                - k71 * x296 - x304 * x303;
+            let x331 = tau3 + x294 - x305 * x303 - x330 * x310;
+            let x332 = tau4 - x281 - x306 * x303 - x330 * x311 - x331 * x316;
+            let x333 = tau5 + x270 - x307 * x303 - x330 * x312 - x331 * x317
+                - x332 * x323;
+            let x334 = (tau6 + k38 * x264 - x308 * x303 - x330 * x313 - x331 * x318
+                - x332 * x324 - x333 * x329) / pivot6;
+            let x335 = x333 / pivot5 - x329 * x334;
+            let x336 = x332 / pivot4 - x324 * x334 - x323 * x335;
+            let x337 = x331 / pivot3 - x318 * x334 - x317 * x335 - x316 * x336;
+            let x338 = x330 / pivot2 - x313 * x334 - x312 * x335 - x311 * x336
+                - x310 * x337;
+            let x339 = x303 / pivot1 - x308 * x334 - x307 * x335 - x306 * x336
+                - x305 * x337 - x304 * x338;
+            let x340 = k72 * s2 + k59 * x213;
+            let x341 = c4 * x215;
+            let x342 = c5 * x341 - s5 * x214;
+            let x343 = c5 * x214 + s5 * x341;
+            let x344 = x342 * x232 - x343 * x231;
+            let x345 = s4 * x215;
+            let x346 = x345 * x233 + x342 * x231;
+            let x347 = x233 * x343 - x345 * x232;
+            let x348 = k12 * x220 - k1 * x225;
+            let x349 = x242 * (c6 * x345 + s6 * x342) - x343 * x241;
+            let x350 = x242 * (c6 * x342 - s6 * x345) - x343 * x240;
+            let x351 = c6 * x349 - s6 * x350;
+            let x352 = x228 * x341 - x214 * x226;
+            let x353 = k9 * x220 + k2 * x225;
+            let x354 = s6 * x349 + c6 * x350;
+            let x355 = c5 * x227;
+            let x356 = s5 * x227;
+            let x357 = x355 * x232 - x356 * x231;
+            let x358 = x355 * x231 - x226 * x233;
+            let x359 = x233 * x356 + x226 * x232;
+            let x360 = x242 * (c6 * x226 - s6 * x355) + x356 * x241;
+            let x361 = x242 * (s6 * x226 + c6 * x355) - x356 * x240;
+            let x362 = x242 * (s6 * x232) - x231 * x241;
+            let x363 = x242 * (c6 * x232) - x231 * x240;
+            let x364 = qd4 * x341 - s4 * x253;
+            let x365 = x344 - x364;
+            let x366 = k9 * (s5 * x346) + k1 * (c5 * x365);
+            let x367 = qd4 * x345 + c4 * x253;
+            let x368 = s5 * x252 + qd5 * x343 + c5 * x367;
+            let x369 = x347 + x368;
+            let x370 = c4 * x366 - k1 * (s4 * x369);
+            let x371 = k73 * x220 - k50 * x225 + k74 * x370;
+            let x372 = k12 * (c5 * x346) - k2 * (s5 * x365);
+            let x373 = k75 * x220 + k76 * x225 + k77 * x372;
+            let x374 = s3 * x371 - c3 * x373;
+            let x375 = k1 * (c4 * x369) + s4 * x366;
+            let x376 = k78 * x220 - k23 * x221 - k19 * x253 + k16 * x255;
+            let x377 = k47 * (x228 * x345 - x214 * x227) + k48 * x367;
+            let x378 = k1 * x254 - k43 * x255;
+            let x379 = k9 * x207 - x378;
+            let x380 = k72 * c2 + k39 * x212;
+            let x381 = c3 * x380 - s3 * x340;
+            let x382 = x348 + k42 * x381;
+            let x383 = k0 * x347 + k45 * x368;
+            let x384 = -c4 * x379 - s4 * x382 + x383 + k38 * x351;
+            let x385 = c5 * x252 + qd5 * x342 - s5 * x367;
+            let x386 = k46 * (x233 * x342 + x345 * x231) + k38 * x385;
+            let x387 = s5 * x386;
+            let x388 = x377 - x387 + c5 * x384;
+            let x389 = s3 * x380 + c3 * x340;
+            let x390 = k45 * x344 - k0 * x364;
+            let x391 = s5 * (x353 + k42 * x389) - x390 - c5 * (c4 * x382 - s4 * x379)
+                + k38 * x354;
+            let x392 = k49 * x352 + x391;
+            let x393 = k79 * x207 + x376 - x375 + s4 * x392 - c4 * x388;
+            let x394 = k53 * x222 + k17 * x225 - k16 * x254;
+            let x395 = k47 * x252 - k48 * (x341 * x227 + x345 * x226);
+            let x396 = c5 * x386;
+            let x397 = x395 + x396 + s5 * x384;
+            let x398 = k39 * x207 + x394 - k80 * x375 + x397;
+            let x399 = k60 * x254 - k59 * x255 + x375;
+            let x400 = c3 * x371;
+            let x401 = s3 * x373;
+            let x402 = x295 + x374;
+            let x403 = x251 + x348;
+            let x404 = c4 * x378 - s4 * x403 + x383 + k38 * x351;
+            let x405 = x377 - x387 + c5 * x404;
+            let x406 = s5 * (x250 + x353) - x390 - c5 * (c4 * x403 + s4 * x378)
+                + k38 * x354;
+            let x407 = k49 * x352 + x406;
+            let x408 = x375 - x376 - s4 * x407 + c4 * x405;
+            let x409 = x395 + x396 + s5 * x404;
+            let x410 = k80 * x375 - x394 - x409;
+            let x411 = x261 - x357;
+            let x412 = k81 * (s5 * x358) - k13 * (c5 * x411);
+            let x413 = qd5 * x356 - c5 * x262;
+            let x414 = x359 + x413;
+            let x415 = c4 * x412 - k82 * (s4 * x414) + k83 * x285;
+            let x416 = k81 * (c5 * x358) + k13 * (s5 * x411);
+            let x417 = s3 * x415 - c3 * x416;
+            let x418 = x283 + k1 * (x282 - c4 * x414) - k63 * (s4 * x412);
+            let x419 = k0 * x359 + k45 * x413 + x259 - k38 * (c6 * x360 + s6 * x361);
+            let x420 = qd5 * x355 + s5 * x262;
+            let x421 = k46 * (x233 * x355 - x226 * x231) + k38 * x420;
+            let x422 = k47 * x229 + k48 * x262 + s5 * x421 - c5 * x419;
+            let x423 = k0 * x261 - k45 * x357 - c5 * x260
+                - k38 * (s6 * x360 - c6 * x361);
+            let x424 = k49 * x230 + x423;
+            let x425 = x289 - x418 + x288 - s4 * x424 - c4 * x422;
+            let x426 = k48 * (x226 * x226 - x227 * x227) + c5 * x421 + s5 * x419;
+            let x427 = k80 * x418 + x426;
+            let x428 = k81 * (s5 * x235) + k13 * (x246 - x272 - c5 * x239);
+            let x429 = c4 * x428 - k83 * (s4 * x266);
+            let x430 = k81 * (c5 * x235) - k13 * (x245 + x271 - s5 * x239);
+            let x431 = s3 * x429 - c3 * x430;
+            let x432 = c4 * x266 + k63 * (s4 * x428);
+            let x433 = k0 * x236 + k45 * x264 + k38 * (c6 * x362 - s6 * x363);
+            let x434 = k46 * x237 + k38 * x263;
+            let x435 = -x278 - s5 * x434 + x277 + c5 * x433;
+            let x436 = k45 * x239 - c5 * x257 + s5 * x259
+                + k38 * (s6 * x362 + c6 * x363);
+            let x437 = x432 - s4 * x436 + c4 * x435;
+            let x438 = x276 - c5 * x434 + x275 - s5 * x433;
+            let x439 = x438 + k80 * x432;
+            let x440 = x372 + x370;
+            let x441 = k84 * x220 - k19 * x225 + k17 * (x222 - x252);
+            let x442 = x389 + k52 * x381 + x441 + x440 - c4 * x392 - s4 * x388;
+            let x443 = k56 * x250 + k55 * x251 + x441 + x440 - c4 * x407 - s4 * x405;
+            let x444 = k85 * x416 - x287 + x286 + k63 * x415 - c4 * x424 + s4 * x422;
+            let x445 = k85 * x430 - c4 * x436 + k63 * x429 - s4 * x435;
+            let x446 = (x57 * x337).value();
+            let x447 = x7 * x334;
+            let x448 = c2 * x301 + s2 * x302
                 - c2
-                    * (k22 * x293 + k54 * x294 - k75 * x319 - k24 * x316 + k13 * x323
-                        + k14 * x324 + x318 + s3 * x314 + c3 * x311 - c3 * x339
-                        + s3 * x337);
-            let x341 = x270 - qd4 * s4;
-            let x342 = x9 * x155 - x2 * x154;
-            let x343 = x341 + x342;
-            let x344 = x9 * x154 - c4 * x156;
-            let x345 = k9 * (s5 * x344) + k1 * (c5 * x343);
-            let x346 = x264 - qd4 * c4;
-            let x347 = x265 - qd5 * x2 - c5 * x346;
-            let x348 = c4 * x155;
-            let x349 = x2 * x156 + x348;
-            let x350 = x347 - x349;
-            let x351 = k1 * (s4 * x350) + c4 * x345;
-            let x352 = k66 * x137 + k17 * x351;
-            let x353 = k2 * (s5 * x343) - k12 * (c5 * x344);
-            let x354 = k68 * x137 + k69 * x353;
-            let x355 = c3 * x354 + s3 * x352;
-            let x356 = s4 * x345 - k1 * (c4 * x350);
-            let x357 = k72 * x137 + k76 * x135 + k77 * x136;
-            let x358 = k44 * x346 - k43 * (c4 * x151);
-            let x359 = k12 * x135 + k9 * x136;
-            let x360 = k9 * x126 + x359;
-            let x361 = qd2 * c3;
-            let x362 = k12 * x137 + k9 * x361;
-            let x363 = k40 * x347 - k0 * x349;
-            let x364 = (c4 * c6 - s6 * x9) * x165 + x2 * x164;
-            let x365 = (c4 * s6 + c6 * x9) * x165 - x2 * x163;
-            let x366 = c6 * x364 + s6 * x365;
-            let x367 = c4 * x360 - s4 * x362 - x363 - k41 * x366;
-            let x368 = qd5 * x9 - x267 - s5 * x346;
-            let x369 = k41 * x368 + k42 * (x9 * x156 - c4 * x154);
-            let x370 = s5 * x369;
-            let x371 = x358 - x370 + c5 * x367;
-            let x372 = s4 * x151;
-            let x373 = qd2 * s3;
-            let x374 = k0 * x341 + k40 * x342;
-            let x375 = s6 * x364 - c6 * x365;
-            let x376 = k9 * (s5 * (x137 - x373)) + c5 * (c4 * x362 + s4 * x360) + x374
-                + k41 * x375;
-            let x377 = k45 * x372 - x376;
-            let x378 = k70 * x126 + x357 + x356 - s4 * x377 + c4 * x371;
-            let x379 = k49 * x135 + k76 * x136;
-            let x380 = k43 * x135 + k44 * (s4 * x150 - c4 * x149);
-            let x381 = c5 * x369;
-            let x382 = x380 - x381 - s5 * x367;
-            let x383 = k34 * x126 + x379 + k73 * x356 + x382;
-            let x384 = k34 * x135 + k70 * x136 + x356 - s3 * x354 + c3 * x352;
-            let x385 = s2
-                * (k74 * qd2 + k22 * x126 + k53 * x127 + x355 + s3 * x383 + c3 * x378)
-                - c2
-                    * (k75 * qd2 + k54 * x126 + k22 * x127 + x384 + c3 * x383
-                        - s3 * x378);
-            let x386 = k12 * x147 - c4 * x359 + x363 + k41 * x366;
-            let x387 = x358 - x370 - c5 * x386;
-            let x388 = k9 * (x137 * s5) + c5 * (k12 * x148 + s4 * x359) + x374
-                + k41 * x375;
-            let x389 = k45 * x372 - x388;
-            let x390 = x357 + x356 - s4 * x389 + c4 * x387;
-            let x391 = x380 - x381 + s5 * x386;
-            let x392 = x379 + k73 * x356 + x391;
-            let x393 = s2 * (x355 + s3 * x392 + c3 * x390)
-                - c2 * (x384 + c3 * x392 - s3 * x390);
-            let x394 = c5 * x154;
-            let x395 = s5 * x155 + x394;
-            let x396 = x149 - x395;
-            let x397 = s5 * x154;
-            let x398 = k78 * (c5 * x396) - k79 * (s5 * x397);
-            let x399 = x280 - qd5 * c5;
-            let x400 = c5 * x156;
-            let x401 = x399 - x400;
-            let x402 = k80 * (s4 * x401) + c4 * x398;
-            let x403 = k79 * (c5 * x397) + k78 * (s5 * x396);
-            let x404 = c3 * x403 + s3 * x402;
-            let x405 = k81 * (s4 * x398) - k1 * (c4 * x401);
-            let x406 = (s5 * s6) * x165 + c5 * x164;
-            let x407 = (c6 * s5) * x165 + c5 * x163;
-            let x408 = k40 * x399 - k0 * x400 + k41 * (c6 * x406 - s6 * x407);
-            let x409 = s5 * x156;
-            let x410 = qd5 * s5 - x281;
-            let x411 = k42 * x409 + k41 * x410;
-            let x412 = k82 * x150 - s5 * x411 + c5 * x408;
-            let x413 = k0 * x149 - k40 * x395 + k41 * (s6 * x406 + c6 * x407);
-            let x414 = k45 * x149 + x413;
-            let x415 = x405 + s4 * x414 - c4 * x412;
-            let x416 = c5 * x411 + s5 * x408;
-            let x417 = k73 * x405 + x416;
-            let x418 = s2 * (k83 * x404 + s3 * x417 + c3 * x415)
-                - c2 * (x405 + k83 * (c3 * x402 - s3 * x403) + c3 * x417 - s3 * x415);
-            let x419 = c4 * x409 + s4 * x155;
-            let x420 = s3 * x419 - c3 * x400;
-            let x421 = x348 - s4 * x409;
-            let x422 = c6 * x165;
-            let x423 = s6 * x165;
-            let x424 = k84 * x155 - k41 * (c6 * x422 + s6 * x423);
-            let x425 = k85 * x397 + c5 * x424;
-            let x426 = s6 * x422 - c6 * x423;
-            let x427 = k9 * x421 + k41 * (s4 * x426) + c4 * x425;
-            let x428 = k85 * x394 - s5 * x424;
-            let x429 = k86 * x421 + x428;
-            let x430 = s2 * (k32 * x420 - s3 * x429 - c3 * x427)
-                + c2
-                    * (k9 * x421 - k32 * (s3 * x400 + c3 * x419) + c3 * x429
-                        - s3 * x427);
-            let x431 = c6 * x164 - s6 * x163;
-            let x432 = c5 * x431;
-            let x433 = s6 * x164 + c6 * x163;
-            let x434 = c4 * x432 - k87 * (s4 * x433);
-            let x435 = s5 * x431;
-            let x436 = s2 * (c3 * x434 - s3 * x435) + c2 * (c3 * x435 + s3 * x434);
-            let x437 = k18 * x292 - x326 - x334 - k16 * (x306 - x322)
-                - k76 * (x290 - x312) + x313 - x310 - c4 * x336 + s4 * x333;
-            let x438 = -k62 * x316 - k22 * (x317 - x319) + x437 + k64 * x315;
-            let x439 = x351 - x353;
-            let x440 = k70 * x361 + k34 * x373 + x439 - c4 * x377 - s4 * x371;
-            let x441 = k64 * x355 - x440;
-            let x442 = x439 - c4 * x389 - s4 * x387;
-            let x443 = k64 * x355 - x442;
-            let x444 = k81 * x402 - k88 * x403 + c4 * x414 + s4 * x412;
-            let x445 = k81 * x404 - x444;
-            let x446 = k12 * x400 + k9 * x419 - k41 * (c4 * x426) + s4 * x425;
-            let x447 = k9 * x420 - x446;
-            let x448 = s4 * x432 + k87 * (c4 * x433);
-            let x449 = qd4 * x264 - s4 * x176;
-            let x450 = x269 - x449;
-            let x451 = k9 * (s5 * x271) + k1 * (c5 * x450);
-            let x452 = qd4 * x270 + c4 * x176;
-            let x453 = s5 * x175 + qd5 * x268 + c5 * x452;
-            let x454 = x272 + x453;
-            let x455 = c4 * x451 - k1 * (s4 * x454);
-            let x456 = k66 * x141 - k46 * x146 + k17 * x455;
-            let x457 = k12 * (c5 * x271) - k2 * (s5 * x450);
-            let x458 = k68 * x141 + k67 * x146 + k69 * x457;
-            let x459 = s3 * x456 - c3 * x458;
-            let x460 = k1 * (c4 * x454) + s4 * x451;
-            let x461 = k72 * x141 - k21 * x142 - k18 * x176 + k15 * x178;
-            let x462 = k43 * (x151 * x270 - x135 * x150) + k44 * x452;
-            let x463 = k1 * x177 - k38 * x178;
-            let x464 = k9 * x128 - x463;
-            let x465 = k65 * c2 + k34 * x133;
-            let x466 = c3 * x465 - s3 * x263;
-            let x467 = x273 + k37 * x466;
-            let x468 = k0 * x272 + k40 * x453;
-            let x469 = -c4 * x464 - s4 * x467 + x468 + k41 * x276;
-            let x470 = c5 * x175 + qd5 * x266 - s5 * x452;
-            let x471 = k42 * (x156 * x266 + x270 * x154) + k41 * x470;
-            let x472 = s5 * x471;
-            let x473 = x462 - x472 + c5 * x469;
-            let x474 = s3 * x465 + c3 * x263;
-            let x475 = k40 * x269 - k0 * x449;
-            let x476 = s5 * (x278 + k37 * x474) - x475 - c5 * (c4 * x467 - s4 * x464)
-                + k41 * x279;
-            let x477 = k45 * x277 + x476;
-            let x478 = k70 * x128 + x461 - x460 + s4 * x477 - c4 * x473;
-            let x479 = k49 * x143 + k16 * x146 - k15 * x177;
-            let x480 = k43 * x175 - k44 * (x264 * x150 + x270 * x149);
-            let x481 = c5 * x471;
-            let x482 = x480 + x481 + s5 * x469;
-            let x483 = k34 * x128 + x479 - k73 * x460 + x482;
-            let x484 = k14 * x177 - k13 * x178 + x460;
-            let x485 = c3 * x456;
-            let x486 = s3 * x458;
-            let x487 = x218 + x459;
-            let x488 = x174 + x273;
-            let x489 = c4 * x463 - s4 * x488 + x468 + k41 * x276;
-            let x490 = x462 - x472 + c5 * x489;
-            let x491 = s5 * (x173 + x278) - x475 - c5 * (c4 * x488 + s4 * x463)
-                + k41 * x279;
-            let x492 = k45 * x277 + x491;
-            let x493 = x460 - x461 - s4 * x492 + c4 * x490;
-            let x494 = x480 + x481 + s5 * x489;
-            let x495 = k73 * x460 - x479 - x494;
-            let x496 = x184 - x282;
-            let x497 = k79 * (s5 * x283) - k78 * (c5 * x496);
-            let x498 = qd5 * x281 - c5 * x185;
-            let x499 = x284 + x498;
-            let x500 = c4 * x497 - k80 * (s4 * x499) + k89 * x208;
-            let x501 = k79 * (c5 * x283) + k78 * (s5 * x496);
-            let x502 = s3 * x500 - c3 * x501;
-            let x503 = x206 + k1 * (x205 - c4 * x499) - k81 * (s4 * x497);
-            let x504 = k0 * x284 + k40 * x498 + x182 - k41 * (c6 * x285 + s6 * x286);
-            let x505 = qd5 * x280 + s5 * x185;
-            let x506 = k42 * (x156 * x280 - x149 * x154) + k41 * x505;
-            let x507 = k43 * x152 + k44 * x185 + s5 * x506 - c5 * x504;
-            let x508 = k0 * x184 - k40 * x282 - c5 * x183
-                - k41 * (s6 * x285 - c6 * x286);
-            let x509 = k45 * x153 + x508;
-            let x510 = x212 - x503 + x211 - s4 * x509 - c4 * x507;
-            let x511 = k44 * (x149 * x149 - x150 * x150) + c5 * x506 + s5 * x504;
-            let x512 = k73 * x503 + x511;
-            let x513 = k79 * (s5 * x158) + k78 * (x169 - x195 - c5 * x162);
-            let x514 = c4 * x513 - k89 * (s4 * x189);
-            let x515 = k79 * (c5 * x158) - k78 * (x168 + x194 - s5 * x162);
-            let x516 = s3 * x514 - c3 * x515;
-            let x517 = c4 * x189 + k81 * (s4 * x513);
-            let x518 = k0 * x159 + k40 * x187 + k41 * (c6 * x287 - s6 * x288);
-            let x519 = k42 * x160 + k41 * x186;
-            let x520 = -x201 - s5 * x519 + x200 + c5 * x518;
-            let x521 = k40 * x162 - c5 * x180 + s5 * x182
-                + k41 * (s6 * x287 + c6 * x288);
-            let x522 = x517 - s4 * x521 + c4 * x520;
-            let x523 = x199 - c5 * x519 + x198 - s5 * x518;
-            let x524 = x523 + k73 * x517;
-            let x525 = x457 + x455;
-            let x526 = k90 * x141 - k18 * x146 + k16 * (x143 - x175);
-            let x527 = x474 + k48 * x466 + x526 + x525 - c4 * x477 - s4 * x473;
-            let x528 = k52 * x173 + k51 * x174 + x526 + x525 - c4 * x492 - s4 * x490;
-            let x529 = k88 * x501 - x210 + x209 + k81 * x500 - c4 * x509 + s4 * x507;
-            let x530 = k88 * x515 - c4 * x521 + k81 * x514 - s4 * x520;
-            let x531 = (x57 * x260).value();
-            let x532 = x7 * x257;
-            let x533 = c2 * x224 + s2 * x225
-                - c2
-                    * (k54 * x128 - k22 * x129 - k75 * x133 + k24 * x134 - x484 - x486
-                        - x485 + c3 * x483 - s3 * x478)
+                    * (k58 * x207 - k25 * x208 - k86 * x212 + k27 * x213 - x399 - x401
+                        - x400 + c3 * x398 - s3 * x393)
                 + s2
-                    * (k22 * x128 + k74 * x133 - k53 * x129 + k23 * x134 + s3 * x483
-                        - x459 + c3 * x478) - k41 * x532 + x22 * x258 - x38 * x259 + x531
-                - x74 * x261 + (x76 * x77 - x75 * x71) * x262;
-            let x534 = k60 * c2 + k61 * s2 + k91 * x133 + k62 * x134 + x527 - k64 * x459
-                + x74 * x262;
-            let x535 = (x57 * x262).value();
-            let x536 = x527 - x535;
-            let x537 = x482 + x38 * x262;
-            let x538 = x476 + x22 * x262;
-            let x539 = x470 + x7 * x262;
-            let x540 = s2 * (x223 + x222 + s3 * x495 + x487 + c3 * x493)
-                + c2 * (-x484 - x486 + x219 + x221 - x485 - x220 - c3 * x495 + s3 * x493)
-                + k41 * x532 - x81 * x258 + x80 * x259 - x531 - x57 * x261
-                + (x52 - x75 * (x67 - (x52 - x67))
-                    - x76 * (k92 * x63 + k11 * (x53 + x62))) * x262;
-            let x541 = x52 * x261;
-            let x542 = k64 * x487 - x528 + k1 * (x30 * x259 - x14 * x258) - x52 * x260
-                - k11 * x541 + x535;
-            let x543 = x528 + x541 - x535;
-            let x544 = x494 - k1 * (x30 * x261) + x80 * x262;
-            let x545 = x491 - k1 * (x14 * x261) + x81 * x262;
-            let x546 = s2 * (k83 * x502 - s3 * x512 + c3 * x510)
-                + c2 * (x503 + c3 * x512 - k83 * (s3 * x501 + c3 * x500) + s3 * x510)
-                + k41 * (x96 * x257) + x95 * x258 - x92 * x259 - x91 * x260 - x90 * x261
-                - (x76 * (k9 * x31 + k11 * (x58 * x29 + x59 * x82))
-                    - k31 * (x85 + x86 - x75 * (x85 - x86))) * x262;
-            let x547 = x1 * x257;
-            let x548 = k81 * x502 - x529 - k41 * x547 + x99 * x258 - x98 * x259
-                - x97 * x260 - (k9 * x30 + x82) * x261 + x90 * x262;
-            let x549 = x529 + k41 * x547 - x10 * x258 - x27 * x259 + x82 * x260
-                + x97 * x261 - x91 * x262;
-            let x550 = x511 - x27 * x260 + x98 * x261 - x92 * x262;
-            let x551 = x508 + x10 * x260 + x99 * x261 - x95 * x262;
-            let x552 = x505 + x1 * x260 + x1 * x261 + x96 * x262;
-            let x553 = s2 * (k83 * x516 + c3 * x522 + s3 * x524)
-                - c2 * (x517 + k83 * (s3 * x515 + c3 * x514) + c3 * x524 - s3 * x522)
-                + k41 * (x120 * x257) + x119 * x258 + x118 * x259 - x115 * x260
-                + x114 * x261
-                - (x76 * (k9 * x15 - k11 * (x59 * x104 - x58 * x106))
-                    + k31 * (x108 + x109 - x75 * (x108 - x109))) * x262;
-            let x554 = x9 * x257;
-            let x555 = k81 * x516 - x530 + k41 * x554 + x125 * x258 + x123 * x259
-                - x122 * x260 - (k9 * x14 + x121) * x261 - x114 * x262;
-            let x556 = x530 - k41 * x554 + x124 * x258 + x111 * x259 + x121 * x260
-                + x122 * x261 - x115 * x262;
-            let x557 = x523 - k41 * (s5 * x257) + k33 * (x24 * x259) - x111 * x260
-                + x123 * x261 - x118 * x262;
-            let x558 = x521 - x124 * x260 + x125 * x261 - x119 * x262;
-            let x559 = x186 + s5 * x259 - x9 * x260 - x9 * x261 + x120 * x262;
-            let x560 = x228 - x227 * x233;
-            let x561 = x229 - x227 * x234 - x560 * x239;
-            let x562 = x230 - x227 * x235 - x560 * x240 - x561 * x246;
-            let x563 = x231 - x227 * x236 - x560 * x241 - x561 * x247 - x562 * x252;
-            let x564 = x234 - x233 * x239;
-            let x565 = x235 - x233 * x240 - x564 * x246;
-            let x566 = x236 - x233 * x241 - x564 * x247 - x565 * x252;
-            let x567 = x240 - x239 * x246;
-            let x568 = x241 - x239 * x247 - x567 * x252;
-            let x569 = x247 - x246 * x252;
-            let x570 = k93 / pivot2;
-            let x571 = k93 / pivot3;
-            let x572 = k93 / pivot4;
-            let x573 = k93 / pivot5;
-            let minv66 = k93 / pivot6;
-            let minv11 = k93 / pivot1 + x227 * x227 * x570 + x560 * x560 * x571
-                + x561 * x561 * x572 + x562 * x562 * x573 + x563 * x563 * minv66;
-            let x574 = x227 * x570 - x233 * x560 * x571 - x561 * x564 * x572
-                - x562 * x565 * x573 - x563 * x566 * minv66;
-            let minv12 = -x574;
-            let minv22 = x570 + x233 * x233 * x571 + x564 * x564 * x572
-                + x565 * x565 * x573 + x566 * x566 * minv66;
-            let x575 = x560 * x571 - x239 * x561 * x572 - x562 * x567 * x573
-                - x563 * x568 * minv66;
-            let minv13 = -x575;
-            let x576 = x233 * x571 - x239 * x564 * x572 - x565 * x567 * x573
-                - x566 * x568 * minv66;
-            let minv23 = -x576;
-            let minv33 = x571 + x239 * x239 * x572 + x567 * x567 * x573
-                + x568 * x568 * minv66;
-            let x577 = x561 * x572 - x246 * x562 * x573 - x563 * x569 * minv66;
-            let minv14 = -x577;
-            let x578 = x564 * x572 - x246 * x565 * x573 - x566 * x569 * minv66;
-            let minv24 = -x578;
-            let x579 = x239 * x572 - x246 * x567 * x573 - x568 * x569 * minv66;
-            let minv34 = -x579;
-            let minv44 = x572 + x246 * x246 * x573 + x569 * x569 * minv66;
-            let x580 = x562 * x573 - x252 * x563 * minv66;
-            let minv15 = -x580;
-            let x581 = x565 * x573 - x252 * x566 * minv66;
-            let minv25 = -x581;
-            let x582 = x567 * x573 - x252 * x568 * minv66;
-            let minv35 = -x582;
-            let x583 = x246 * x573 - x252 * x569 * minv66;
-            let minv45 = -x583;
-            let minv55 = x573 + x252 * x252 * minv66;
-            let x584 = x563 * minv66;
-            let minv16 = -x584;
-            let x585 = x566 * minv66;
-            let minv26 = -x585;
-            let x586 = x568 * minv66;
-            let minv36 = -x586;
-            let x587 = x569 * minv66;
-            let minv46 = -x587;
-            let x588 = x252 * minv66;
-            let minv56 = -x588;
-            let x589 = x584 * x539;
-            let dqdd_dq12 = x580 * x538 - minv11 * x533 - x574 * x534 - x575 * x536
-                - x577 * x537 - k41 * x589;
-            let dqdd_dq13 = minv11 * x540 + x574 * x542 + x580 * x545 - x575 * x543
-                - x577 * x544 - k41 * x589;
-            let dqdd_dq14 = x575 * x549 + x577 * x550 - minv11 * x546 - x574 * x548
-                - x580 * x551 + k41 * (x584 * x552);
-            let dqdd_dq15 = minv11 * x553 + x574 * x555 + x577 * x557 + x580 * x558
-                - x575 * x556 - k41 * (x584 * x559);
-            let x590 = x585 * x539;
-            let dqdd_dq22 = x574 * x533 + minv22 * x534 + x581 * x538 - x576 * x536
-                - x578 * x537 - k41 * x590;
-            let dqdd_dq23 = x581 * x545 - x574 * x540 - minv22 * x542 - x576 * x543
-                - x578 * x544 - k41 * x590;
-            let dqdd_dq24 = x574 * x546 + minv22 * x548 + x576 * x549 + x578 * x550
-                - x581 * x551 + k41 * (x585 * x552);
-            let dqdd_dq25 = x578 * x557 + x581 * x558 - x574 * x553 - minv22 * x555
-                - x576 * x556 - k41 * (x585 * x559);
-            let x591 = x586 * x539;
-            let dqdd_dq32 = x575 * x533 + minv33 * x536 + x582 * x538 - x576 * x534
-                - x579 * x537 - k41 * x591;
-            let dqdd_dq33 = x576 * x542 + minv33 * x543 + x582 * x545 - x575 * x540
-                - x579 * x544 - k41 * x591;
-            let dqdd_dq34 = x575 * x546 + x579 * x550 - x576 * x548 - minv33 * x549
-                - x582 * x551 + k41 * (x586 * x552);
-            let dqdd_dq35 = x576 * x555 + minv33 * x556 + x579 * x557 + x582 * x558
-                - x575 * x553 - k41 * (x586 * x559);
-            let x592 = x587 * x539;
-            let dqdd_dq42 = x577 * x533 + minv44 * x537 + x583 * x538 - x578 * x534
-                - x579 * x536 - k41 * x592;
-            let dqdd_dq43 = x578 * x542 + minv44 * x544 + x583 * x545 - x577 * x540
-                - x579 * x543 - k41 * x592;
-            let dqdd_dq44 = x577 * x546 + x579 * x549 - x578 * x548 - minv44 * x550
-                - x583 * x551 + k41 * (x587 * x552);
-            let dqdd_dq45 = x578 * x555 + x583 * x558 - x577 * x553 - x579 * x556
-                - minv44 * x557 - k41 * (x587 * x559);
-            let x593 = x588 * x539;
-            let dqdd_dq52 = x580 * x533 - x581 * x534 - x582 * x536 - x583 * x537
-                - minv55 * x538 - k41 * x593;
-            let dqdd_dq53 = x581 * x542 - x580 * x540 - x582 * x543 - x583 * x544
-                - minv55 * x545 - k41 * x593;
-            let dqdd_dq54 = x580 * x546 + x582 * x549 + x583 * x550 + minv55 * x551
-                - x581 * x548 + k41 * (x588 * x552);
-            let dqdd_dq55 = x581 * x555 + x583 * x557 - x580 * x553 - x582 * x556
-                - minv55 * x558 - k41 * (x588 * x559);
-            let x594 = minv66 * x539;
-            let dqdd_dq62 = x584 * x533 + x588 * x538 - x585 * x534 - x586 * x536
-                - x587 * x537 + k41 * x594;
-            let dqdd_dq63 = x585 * x542 + x588 * x545 - x584 * x540 - x586 * x543
-                - x587 * x544 + k41 * x594;
-            let dqdd_dq64 = x584 * x546 + x586 * x549 + x587 * x550 - x585 * x548
-                - x588 * x551 - k41 * (minv66 * x552);
-            let dqdd_dq65 = x585 * x555 + x587 * x557 + x588 * x558 - x584 * x553
-                - x586 * x556 + k41 * (minv66 * x559);
-            let dqdd_dqd11 = x335 * x580 - x340 * minv11 - x438 * x574 - x437 * x575
-                - x338 * x577 - k41 * (x331 * x584);
-            let x595 = x368 * x584;
-            let dqdd_dqd12 = x440 * x575 + x376 * x580 + k41 * x595 - x385 * minv11
-                - x441 * x574 - x382 * x577;
-            let dqdd_dqd13 = k41 * x595 + x442 * x575 + x388 * x580 - x393 * minv11
-                - x443 * x574 - x391 * x577;
-            let dqdd_dqd14 = x444 * x575 + x413 * x580 - x418 * minv11 - x445 * x574
-                - x416 * x577 - k41 * (x410 * x584);
-            let dqdd_dqd15 = x430 * minv11 + x447 * x574 - x446 * x575 - x428 * x577
-                + k41 * (x426 * x580 - x154 * x584);
-            let dqdd_dqd16 = k41
-                * (x436 * minv11 + x448 * x574 + x448 * x575 + x433 * x580
-                    - x435 * x577);
-            let dqdd_dqd21 = x340 * x574 + x438 * minv22 + x335 * x581 - x437 * x576
-                - x338 * x578 - k41 * (x331 * x585);
-            let x596 = x368 * x585;
-            let dqdd_dqd22 = x385 * x574 + x441 * minv22 + x440 * x576 + x376 * x581
-                + k41 * x596 - x382 * x578;
-            let dqdd_dqd23 = k41 * x596 + x393 * x574 + x443 * minv22 + x442 * x576
-                + x388 * x581 - x391 * x578;
-            let dqdd_dqd24 = x418 * x574 + x445 * minv22 + x444 * x576 + x413 * x581
-                - x416 * x578 - k41 * (x410 * x585);
-            let dqdd_dqd25 = -x430 * x574 - x447 * minv22 - x446 * x576 - x428 * x578
-                + k41 * (x426 * x581 - x154 * x585);
-            let x597 = (x448 * x576).value();
-            let dqdd_dqd26 = -k41
-                * (x436 * x574 + x448 * minv22 + x435 * x578 - x597 - x433 * x581);
-            let dqdd_dqd31 = x340 * x575 + x437 * minv33 + x335 * x582 - x438 * x576
-                - x338 * x579 - k41 * (x331 * x586);
-            let x598 = x368 * x586;
-            let dqdd_dqd32 = x385 * x575 + x376 * x582 + k41 * x598 - x441 * x576
-                - x440 * minv33 - x382 * x579;
-            let dqdd_dqd33 = k41 * x598 + x393 * x575 + x388 * x582 - x443 * x576
-                - x442 * minv33 - x391 * x579;
-            let dqdd_dqd34 = x418 * x575 + x413 * x582 - x445 * x576 - x444 * minv33
-                - x416 * x579 - k41 * (x410 * x586);
-            let dqdd_dqd35 = x447 * x576 + x446 * minv33 - x430 * x575 - x428 * x579
-                + k41 * (x426 * x582 - x154 * x586);
-            let dqdd_dqd36 = k41
-                * (x597 + x433 * x582 - x436 * x575 - x448 * minv33 - x435 * x579);
-            let dqdd_dqd41 = x340 * x577 + x338 * minv44 + x335 * x583 - x438 * x578
-                - x437 * x579 - k41 * (x331 * x587);
-            let x599 = x368 * x587;
-            let dqdd_dqd42 = x385 * x577 + x440 * x579 + x382 * minv44 + x376 * x583
-                + k41 * x599 - x441 * x578;
-            let dqdd_dqd43 = k41 * x599 + x393 * x577 + x442 * x579 + x391 * minv44
-                + x388 * x583 - x443 * x578;
-            let dqdd_dqd44 = x418 * x577 + x444 * x579 + x416 * minv44 + x413 * x583
-                - x445 * x578 - k41 * (x410 * x587);
-            let dqdd_dqd45 = x447 * x578 + x428 * minv44 - x430 * x577 - x446 * x579
-                + k41 * (x426 * x583 - x154 * x587);
-            let dqdd_dqd46 = -k41
-                * (x436 * x577 - x448 * x578 - x448 * x579 - x435 * minv44
-                    - x433 * x583);
-            let dqdd_dqd51 = x340 * x580 - x438 * x581 - x437 * x582 - x338 * x583
-                - x335 * minv55 - k41 * (x331 * x588);
-            let x600 = x368 * x588;
-            let dqdd_dqd52 = x385 * x580 + x440 * x582 + k41 * x600 - x441 * x581
-                - x382 * x583 - x376 * minv55;
-            let dqdd_dqd53 = k41 * x600 + x393 * x580 + x442 * x582 - x443 * x581
-                - x391 * x583 - x388 * minv55;
-            let dqdd_dqd54 = x418 * x580 + x444 * x582 - x445 * x581 - x416 * x583
-                - x413 * minv55 - k41 * (x410 * x588);
-            let dqdd_dqd55 = x447 * x581 - x430 * x580 - x446 * x582 - x428 * x583
-                - k41 * (x154 * x588 + x426 * minv55);
-            let dqdd_dqd56 = -k41
-                * (x436 * x580 + x435 * x583 + x433 * minv55 - x448 * x581
-                    - x448 * x582);
-            let dqdd_dqd61 = x340 * x584 + x335 * x588 + k41 * (x331 * minv66)
-                - x438 * x585 - x437 * x586 - x338 * x587;
-            let x601 = x368 * minv66;
-            let dqdd_dqd62 = x385 * x584 + x440 * x586 + x376 * x588 - x441 * x585
-                - x382 * x587 - k41 * x601;
-            let dqdd_dqd63 = x393 * x584 + x442 * x586 + x388 * x588 - k41 * x601
-                - x443 * x585 - x391 * x587;
-            let dqdd_dqd64 = x418 * x584 + x444 * x586 + x413 * x588
-                + k41 * (x410 * minv66) - x445 * x585 - x416 * x587;
-            let dqdd_dqd65 = x447 * x585 - x430 * x584 - x446 * x586 - x428 * x587
-                + k41 * (x154 * minv66 + x426 * x588);
-            let dqdd_dqd66 = -k41
-                * (x436 * x584 + x435 * x587 - x448 * x585 - x448 * x586 - x433 * x588);
+                    * (k25 * x207 + k87 * x212 - k57 * x208 + k26 * x213 + s3 * x398
+                        - x374 + c3 * x393) - k38 * x447 + x22 * x335 - x38 * x336 + x446
+                - x72 * x338 + x78 * x339;
+            let x449 = k67 * c2 + k68 * s2 + k88 * x212 + k69 * x213 + x442 - k71 * x374
+                + x72 * x339;
+            let x450 = (x57 * x339).value();
+            let x451 = x442 - x450;
+            let x452 = x397 + x38 * x339;
+            let x453 = x391 + x22 * x339;
+            let x454 = x385 + x7 * x339;
+            let x455 = s2 * (x300 + x299 + s3 * x410 + x402 + c3 * x408)
+                + c2 * (-x399 - x401 + x296 + x298 - x400 - x297 - c3 * x410 + s3 * x408)
+                + k38 * x447 - x82 * x335 + x81 * x336 - x446 - x57 * x338 + x80 * x339;
+            let x456 = x52 * x338;
+            let x457 = k71 * x402 - x443 + k1 * (x30 * x336 - x14 * x335)
+                - k63 * (x52 * x337) - k24 * x456 + x450;
+            let x458 = x443 + k63 * x456 - x450;
+            let x459 = x409 - k1 * (x30 * x338) + x81 * x339;
+            let x460 = x406 - k1 * (x14 * x338) + x82 * x339;
+            let x461 = s2 * (k18 * x417 - s3 * x427 + c3 * x425)
+                + c2 * (x418 + c3 * x427 - k18 * (s3 * x416 + c3 * x415) + s3 * x425)
+                + k38 * (x98 * x334) + x97 * x335 - x94 * x336 - x93 * x337 - x92 * x338
+                - x88 * x339;
+            let x462 = x1 * x334;
+            let x463 = k63 * x417 - x444 - k38 * x462 + x102 * x335 - x101 * x336
+                - x100 * x337 - x99 * x338 + x92 * x339;
+            let x464 = x444 + k38 * x462 - x10 * x335 - x27 * x336 + x83 * x337
+                + x100 * x338 - x93 * x339;
+            let x465 = x426 - x27 * x337 + x101 * x338 - x94 * x339;
+            let x466 = x423 + x10 * x337 + x102 * x338 - x97 * x339;
+            let x467 = x420 + x1 * x337 + x1 * x338 + x98 * x339;
+            let x468 = s2 * (k18 * x431 + c3 * x437 + s3 * x439)
+                - c2 * (x432 + k18 * (s3 * x430 + c3 * x429) + c3 * x439 - s3 * x437)
+                + k38 * (x124 * x334) + x123 * x335 + x122 * x336 - x119 * x337
+                + x118 * x338 - x113 * x339;
+            let x469 = x9 * x334;
+            let x470 = k63 * x431 - x445 + k38 * x469 + x130 * x335 + x128 * x336
+                - x127 * x337 - x126 * x338 - x118 * x339;
+            let x471 = x445 - k38 * x469 + x129 * x335 + x115 * x336 + x125 * x337
+                + x127 * x338 - x119 * x339;
+            let x472 = x438 - k38 * (s5 * x334) + k37 * (x24 * x336) - x115 * x337
+                + x128 * x338 - x122 * x339;
+            let x473 = x436 - x129 * x337 + x130 * x338 - x123 * x339;
+            let x474 = x263 + s5 * x336 - x9 * x337 - x9 * x338 + x124 * x339;
+            let x475 = x305 - x304 * x310;
+            let x476 = x306 - x304 * x311 - x475 * x316;
+            let x477 = x307 - x304 * x312 - x475 * x317 - x476 * x323;
+            let x478 = x308 - x304 * x313 - x475 * x318 - x476 * x324 - x477 * x329;
+            let x479 = x311 - x310 * x316;
+            let x480 = x312 - x310 * x317 - x479 * x323;
+            let x481 = x313 - x310 * x318 - x479 * x324 - x480 * x329;
+            let x482 = x317 - x316 * x323;
+            let x483 = x318 - x316 * x324 - x482 * x329;
+            let x484 = x324 - x323 * x329;
+            let x485 = k89 / pivot2;
+            let x486 = k89 / pivot3;
+            let x487 = k89 / pivot4;
+            let x488 = k89 / pivot5;
+            let minv66 = k89 / pivot6;
+            let minv11 = k89 / pivot1 + x304 * x304 * x485 + x475 * x475 * x486
+                + x476 * x476 * x487 + x477 * x477 * x488 + x478 * x478 * minv66;
+            let x489 = x304 * x485 - x310 * x475 * x486 - x476 * x479 * x487
+                - x477 * x480 * x488 - x478 * x481 * minv66;
+            let minv12 = -x489;
+            let minv22 = x485 + x310 * x310 * x486 + x479 * x479 * x487
+                + x480 * x480 * x488 + x481 * x481 * minv66;
+            let x490 = x475 * x486 - x316 * x476 * x487 - x477 * x482 * x488
+                - x478 * x483 * minv66;
+            let minv13 = -x490;
+            let x491 = x310 * x486 - x316 * x479 * x487 - x480 * x482 * x488
+                - x481 * x483 * minv66;
+            let minv23 = -x491;
+            let minv33 = x486 + x316 * x316 * x487 + x482 * x482 * x488
+                + x483 * x483 * minv66;
+            let x492 = x476 * x487 - x323 * x477 * x488 - x478 * x484 * minv66;
+            let minv14 = -x492;
+            let x493 = x479 * x487 - x323 * x480 * x488 - x481 * x484 * minv66;
+            let minv24 = -x493;
+            let x494 = x316 * x487 - x323 * x482 * x488 - x483 * x484 * minv66;
+            let minv34 = -x494;
+            let minv44 = x487 + x323 * x323 * x488 + x484 * x484 * minv66;
+            let x495 = x477 * x488 - x329 * x478 * minv66;
+            let minv15 = -x495;
+            let x496 = x480 * x488 - x329 * x481 * minv66;
+            let minv25 = -x496;
+            let x497 = x482 * x488 - x329 * x483 * minv66;
+            let minv35 = -x497;
+            let x498 = x323 * x488 - x329 * x484 * minv66;
+            let minv45 = -x498;
+            let minv55 = x488 + x329 * x329 * minv66;
+            let x499 = x478 * minv66;
+            let minv16 = -x499;
+            let x500 = x481 * minv66;
+            let minv26 = -x500;
+            let x501 = x483 * minv66;
+            let minv36 = -x501;
+            let x502 = x484 * minv66;
+            let minv46 = -x502;
+            let x503 = x329 * minv66;
+            let minv56 = -x503;
+            let x504 = x499 * x454;
+            let dqdd_dq12 = x495 * x453 - minv11 * x448 - x489 * x449 - x490 * x451
+                - x492 * x452 - k38 * x504;
+            let dqdd_dq13 = minv11 * x455 + x489 * x457 + x495 * x460 - x490 * x458
+                - x492 * x459 - k38 * x504;
+            let dqdd_dq14 = x490 * x464 + x492 * x465 - minv11 * x461 - x489 * x463
+                - x495 * x466 + k38 * (x499 * x467);
+            let dqdd_dq15 = minv11 * x468 + x489 * x470 + x492 * x472 + x495 * x473
+                - x490 * x471 - k38 * (x499 * x474);
+            let x505 = x500 * x454;
+            let dqdd_dq22 = x489 * x448 + minv22 * x449 + x496 * x453 - x491 * x451
+                - x493 * x452 - k38 * x505;
+            let dqdd_dq23 = x496 * x460 - x489 * x455 - minv22 * x457 - x491 * x458
+                - x493 * x459 - k38 * x505;
+            let dqdd_dq24 = x489 * x461 + minv22 * x463 + x491 * x464 + x493 * x465
+                - x496 * x466 + k38 * (x500 * x467);
+            let dqdd_dq25 = x493 * x472 + x496 * x473 - x489 * x468 - minv22 * x470
+                - x491 * x471 - k38 * (x500 * x474);
+            let x506 = x501 * x454;
+            let dqdd_dq32 = x490 * x448 + minv33 * x451 + x497 * x453 - x491 * x449
+                - x494 * x452 - k38 * x506;
+            let dqdd_dq33 = x491 * x457 + minv33 * x458 + x497 * x460 - x490 * x455
+                - x494 * x459 - k38 * x506;
+            let dqdd_dq34 = x490 * x461 + x494 * x465 - x491 * x463 - minv33 * x464
+                - x497 * x466 + k38 * (x501 * x467);
+            let dqdd_dq35 = x491 * x470 + minv33 * x471 + x494 * x472 + x497 * x473
+                - x490 * x468 - k38 * (x501 * x474);
+            let x507 = x502 * x454;
+            let dqdd_dq42 = x492 * x448 + minv44 * x452 + x498 * x453 - x493 * x449
+                - x494 * x451 - k38 * x507;
+            let dqdd_dq43 = x493 * x457 + minv44 * x459 + x498 * x460 - x492 * x455
+                - x494 * x458 - k38 * x507;
+            let dqdd_dq44 = x492 * x461 + x494 * x464 - x493 * x463 - minv44 * x465
+                - x498 * x466 + k38 * (x502 * x467);
+            let dqdd_dq45 = x493 * x470 + x498 * x473 - x492 * x468 - x494 * x471
+                - minv44 * x472 - k38 * (x502 * x474);
+            let x508 = x503 * x454;
+            let dqdd_dq52 = x495 * x448 - x496 * x449 - x497 * x451 - x498 * x452
+                - minv55 * x453 - k38 * x508;
+            let dqdd_dq53 = x496 * x457 - x495 * x455 - x497 * x458 - x498 * x459
+                - minv55 * x460 - k38 * x508;
+            let dqdd_dq54 = x495 * x461 + x497 * x464 + x498 * x465 + minv55 * x466
+                - x496 * x463 + k38 * (x503 * x467);
+            let dqdd_dq55 = x496 * x470 + x498 * x472 - x495 * x468 - x497 * x471
+                - minv55 * x473 - k38 * (x503 * x474);
+            let x509 = minv66 * x454;
+            let dqdd_dq62 = x499 * x448 + x503 * x453 - x500 * x449 - x501 * x451
+                - x502 * x452 + k38 * x509;
+            let dqdd_dq63 = x500 * x457 + x503 * x460 - x499 * x455 - x501 * x458
+                - x502 * x459 + k38 * x509;
+            let dqdd_dq64 = x499 * x461 + x501 * x464 + x502 * x465 - x500 * x463
+                - x503 * x466 - k38 * (minv66 * x467);
+            let dqdd_dq65 = x500 * x470 + x502 * x472 + x503 * x473 - x499 * x468
+                - x501 * x471 + k38 * (minv66 * x474);
+            let x510 = x149 * x499;
+            let dqdd_dqd11 = x174 * x490 + x187 * x492 - x131 * minv11 - x152 * x489
+                - x199 * x495 - k38 * x510;
+            let x511 = x203 * x499;
+            let dqdd_dqd12 = x176 * x490 + x200 * x495 - x137 * minv11 - x154 * x489
+                - x189 * x492 - k38 * x511;
+            let dqdd_dqd13 = x141 * minv11 + x158 * x489 + x175 * x490 - k38 * x511
+                - x191 * x492 - x201 * x495;
+            let dqdd_dqd14 = x145 * minv11 + x163 * x489 + x181 * x490 + x193 * x495
+                + k38 * (x204 * x499) + k37 * (x192 * x492);
+            let dqdd_dqd15 = x185 * x490 - x148 * minv11 - x167 * x489 - x193 * x492
+                - k38 * (x202 * x499);
+            let dqdd_dqd16 = k38
+                * (x149 * minv11 + x171 * x489 + x171 * x490 + x202 * x495
+                    - x198 * x492);
+            let dqdd_dqd21 = x131 * x489 + x152 * minv22 + x174 * x491 + x187 * x493
+                - x199 * x496 - k38 * (x149 * x500);
+            let x512 = x203 * x500;
+            let dqdd_dqd22 = x137 * x489 + x154 * minv22 + x176 * x491 + x200 * x496
+                - x189 * x493 - k38 * x512;
+            let dqdd_dqd23 = x175 * x491 - k38 * x512 - x141 * x489 - x158 * minv22
+                - x191 * x493 - x201 * x496;
+            let dqdd_dqd24 = x181 * x491 + x193 * x496 + k38 * (x204 * x500)
+                - x145 * x489 - x163 * minv22 + k37 * (x192 * x493);
+            let dqdd_dqd25 = x148 * x489 + x167 * minv22 + x185 * x491 - x193 * x493
+                - k38 * (x202 * x500);
+            let x513 = (x171 * x491).value();
+            let dqdd_dqd26 = -k38
+                * (x149 * x489 + x171 * minv22 + x198 * x493 - x513 - x202 * x496);
+            let dqdd_dqd31 = x131 * x490 + x187 * x494 - x152 * x491 - x174 * minv33
+                - x199 * x497 - k38 * (x149 * x501);
+            let x514 = x203 * x501;
+            let dqdd_dqd32 = x137 * x490 + x200 * x497 - x154 * x491 - x176 * minv33
+                - x189 * x494 - k38 * x514;
+            let dqdd_dqd33 = x158 * x491 - k38 * x514 - x141 * x490 - x175 * minv33
+                - x191 * x494 - x201 * x497;
+            let dqdd_dqd34 = x163 * x491 + x193 * x497 + k38 * (x204 * x501)
+                - x145 * x490 - x181 * minv33 + k37 * (x192 * x494);
+            let dqdd_dqd35 = x148 * x490 - x167 * x491 - x185 * minv33 - x193 * x494
+                - k38 * (x202 * x501);
+            let dqdd_dqd36 = k38
+                * (x513 + x202 * x497 - x149 * x490 - x171 * minv33 - x198 * x494);
+            let dqdd_dqd41 = x131 * x492 + x174 * x494 - x152 * x493 - x187 * minv44
+                - x199 * x498 - k38 * (x149 * x502);
+            let x515 = x203 * x502;
+            let dqdd_dqd42 = x137 * x492 + x176 * x494 + x189 * minv44 + x200 * x498
+                - x154 * x493 - k38 * x515;
+            let dqdd_dqd43 = x158 * x493 + x175 * x494 + x191 * minv44 - k38 * x515
+                - x141 * x492 - x201 * x498;
+            let x516 = (x193 * x498).value();
+            let dqdd_dqd44 = x163 * x493 + x181 * x494 + x516 + k38 * (x204 * x502)
+                - x145 * x492 - k37 * (x192 * minv44);
+            let dqdd_dqd45 = x148 * x492 + x185 * x494 + x193 * minv44 - x167 * x493
+                - k38 * (x202 * x502);
+            let dqdd_dqd46 = -k38
+                * (x149 * x492 - x171 * x493 - x171 * x494 - x198 * minv44
+                    - x202 * x498);
+            let dqdd_dqd51 = x131 * x495 + x174 * x497 + x187 * x498 + x199 * minv55
+                - x152 * x496 - k38 * (x149 * x503);
+            let x517 = x203 * x503;
+            let dqdd_dqd52 = x137 * x495 + x176 * x497 - x154 * x496 - x189 * x498
+                - x200 * minv55 - k38 * x517;
+            let dqdd_dqd53 = x158 * x496 + x175 * x497 + x201 * minv55 - k38 * x517
+                - x141 * x495 - x191 * x498;
+            let dqdd_dqd54 = x163 * x496 + x181 * x497 + k38 * (x204 * x503)
+                - x145 * x495 - x193 * minv55 + k37 * (x192 * x498);
+            let x518 = x202 * x503;
+            let dqdd_dqd55 = x148 * x495 + x185 * x497 - x516 - x167 * x496 - k38 * x518;
+            let dqdd_dqd56 = -k38
+                * (x149 * x495 + x198 * x498 + x202 * minv55 - x171 * x496
+                    - x171 * x497);
+            let dqdd_dqd61 = x131 * x499 + x174 * x501 + x187 * x502
+                + k38 * (x149 * minv66) - x152 * x500 - x199 * x503;
+            let x519 = x203 * minv66;
+            let dqdd_dqd62 = x137 * x499 + x176 * x501 + x200 * x503 + k38 * x519
+                - x154 * x500 - x189 * x502;
+            let dqdd_dqd63 = k38 * x519 + x158 * x500 + x175 * x501 - x141 * x499
+                - x191 * x502 - x201 * x503;
+            let dqdd_dqd64 = x163 * x500 + x181 * x501 + x193 * x503 - x145 * x499
+                - k38 * (x204 * minv66) + k37 * (x192 * x502);
+            let dqdd_dqd65 = x148 * x499 + x185 * x501 + k38 * (x202 * minv66)
+                - x167 * x500 - x193 * x502;
+            let dqdd_dqd66 = -k38
+                * (x510 + x198 * x502 - x518 - x171 * x500 - x171 * x501);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

@@ -1850,7 +1850,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 550 additions, 821 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 497 additions, 719 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1893,47 +1893,60 @@ impl ::dh_model::Robot<6> for Stanford {
             let qdd4: Value<Real, F> = Value(qdd[3]);
             let qdd5: Value<Real, F> = Value(qdd[4]);
             let qdd6: Value<Real, F> = Value(qdd[5]);
-            let k0: Value<Real, F> = Value::constant(9.81);
-            let k1: Value<Real, F> = Value::constant(0.154);
-            let k2: Value<Real, F> = Value::constant(2.0);
-            let k3: Value<Real, F> = Value::constant(0.0203);
-            let k4: Value<Real, F> = Value::constant(1.24501283);
-            let k5: Value<Real, F> = Value::constant(0.00106974);
-            let k6: Value<Real, F> = Value::constant(1.2476128300000002);
-            let k7: Value<Real, F> = Value::constant(0.79443);
-            let k8: Value<Real, F> = Value::constant(0.0003);
-            let k9: Value<Real, F> = Value::constant(0.0026000000000001577);
-            let k10: Value<Real, F> = Value::constant(0.29825999999999997);
-            let k11: Value<Real, F> = Value::constant(0.005365440000000001);
-            let k12: Value<Real, F> = Value::constant(0.20597355999999994);
-            let k13: Value<Real, F> = Value::constant(27.49911);
-            let k14: Value<Real, F> = Value::constant(0.13134099999999999);
-            let k15: Value<Real, F> = Value::constant(6.470000000000001);
-            let k16: Value<Real, F> = Value::constant(1.58886);
-            let k17: Value<Real, F> = Value::constant(0.5965199999999999);
-            let k18: Value<Real, F> = Value::constant(54.99822);
-            let k19: Value<Real, F> = Value::constant(0.00213948);
-            let k20: Value<Real, F> = Value::constant(0.010730880000000002);
-            let k21: Value<Real, F> = Value::constant(0.007333777699992643);
-            let k22: Value<Real, F> = Value::constant(0.558231933);
-            let k23: Value<Real, F> = Value::constant(0.008666222299989517);
-            let k24: Value<Real, F> = Value::constant(179.1756631477);
-            let k25: Value<Real, F> = Value::constant(179.1769955923);
-            let k26: Value<Real, F> = Value::constant(1.116463866);
-            let k27: Value<Real, F> = Value::constant(0.99638);
-            let k28: Value<Real, F> = Value::constant(179.16832937);
-            let k29: Value<Real, F> = Value::constant(12.940000000000001);
-            let k30: Value<Real, F> = Value::constant(0.308);
-            let k31: Value<Real, F> = Value::constant(0.0406);
-            let k32: Value<Real, F> = Value::constant(0.01599999999998216);
-            let k33: Value<Real, F> = Value::constant(358.35265874);
-            let k34: Value<Real, F> = Value::constant(0.26268199999999997);
-            let k35: Value<Real, F> = Value::constant(1.99276);
-            let k36: Value<Real, F> = Value::constant(0.4119471199999999);
-            let k37: Value<Real, F> = Value::constant(2.4926256600000003);
-            let k38: Value<Real, F> = Value::constant(0.002300000000000158);
-            let k39: Value<Real, F> = Value::constant(0.24468443999999998);
-            let k40: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k0: Value<Real, F> = Value::constant(1.24501283);
+            let k1: Value<Real, F> = Value::constant(0.00106974);
+            let k2: Value<Real, F> = Value::constant(0.12234221999999999);
+            let k3: Value<Real, F> = Value::constant(0.016126928999999998);
+            let k4: Value<Real, F> = Value::constant(0.79443);
+            let k5: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k6: Value<Real, F> = Value::constant(0.6236564150000001);
+            let k7: Value<Real, F> = Value::constant(0.829929975);
+            let k8: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k9: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k10: Value<Real, F> = Value::constant(2.0);
+            let k11: Value<Real, F> = Value::constant(1.2473128300000003);
+            let k12: Value<Real, F> = Value::constant(0.154);
+            let k13: Value<Real, F> = Value::constant(0.0203);
+            let k14: Value<Real, F> = Value::constant(0.31182820750000007);
+            let k15: Value<Real, F> = Value::constant(0.20754142750000004);
+            let k16: Value<Real, F> = Value::constant(0.0406);
+            let k17: Value<Real, F> = Value::constant(0.00213948);
+            let k18: Value<Real, F> = Value::constant(4.0);
+            let k19: Value<Real, F> = Value::constant(0.26268199999999997);
+            let k20: Value<Real, F> = Value::constant(27.49911);
+            let k21: Value<Real, F> = Value::constant(1.99276);
+            let k22: Value<Real, F> = Value::constant(12.940000000000001);
+            let k23: Value<Real, F> = Value::constant(360.41160154499994);
+            let k24: Value<Real, F> = Value::constant(0.00427896);
+            let k25: Value<Real, F> = Value::constant(54.99822);
+            let k26: Value<Real, F> = Value::constant(1.58886);
+            let k27: Value<Real, F> = Value::constant(0.5);
+            let k28: Value<Real, F> = Value::constant(0.2877);
+            let k29: Value<Real, F> = Value::constant(0.25);
+            let k30: Value<Real, F> = Value::constant(0.10621529099999999);
+            let k31: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k32: Value<Real, F> = Value::constant(0.24468443999999998);
+            let k33: Value<Real, F> = Value::constant(0.0003);
+            let k34: Value<Real, F> = Value::constant(0.308);
+            let k35: Value<Real, F> = Value::constant(1.116463866);
+            let k36: Value<Real, F> = Value::constant(9.81);
+            let k37: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k38: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k39: Value<Real, F> = Value::constant(0.20597355999999994);
+            let k40: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k41: Value<Real, F> = Value::constant(6.470000000000001);
+            let k42: Value<Real, F> = Value::constant(0.5965199999999999);
+            let k43: Value<Real, F> = Value::constant(0.010730880000000002);
+            let k44: Value<Real, F> = Value::constant(0.007333777699992643);
+            let k45: Value<Real, F> = Value::constant(0.558231933);
+            let k46: Value<Real, F> = Value::constant(0.008666222299989517);
+            let k47: Value<Real, F> = Value::constant(0.020226513999999998);
+            let k48: Value<Real, F> = Value::constant(4.23486294);
+            let k49: Value<Real, F> = Value::constant(0.99638);
+            let k50: Value<Real, F> = Value::constant(179.1756631477);
+            let k51: Value<Real, F> = Value::constant(179.1769955923);
+            let k52: Value<Real, F> = Value::constant(179.16832937);
+            let k53: Value<Real, F> = Value::constant(0.26739999999999997);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -1941,386 +1954,370 @@ impl ::dh_model::Robot<6> for Stanford {
                 q6,
             ]);
             let x1 = c4 * s5;
-            let x2 = c4 * c5;
-            let x3 = s2 * s4;
-            let x4 = c4 * s2;
-            let x5 = qd1 * s2;
-            let x6 = qd1 * c2;
-            let x7 = qdd1 * s2;
-            let x8 = qdd1 * c2;
-            let x9 = k0 * s2 + k1 * x8;
-            let x10 = k0 * c2 - k1 * x7;
-            let x11 = qd2 * x6;
-            let x12 = qd2 * x5;
-            let x13 = x7 + x11;
-            let x14 = x8 - x12;
-            let x15 = (x5 * x5).value();
-            let x16 = (x6 * x6).value();
-            let x17 = qd2 * qd2;
-            let x18 = x5 * x6;
-            let x19 = qdd2 - x18;
-            let x20 = x17 + x15;
-            let x21 = x12 - x14;
-            let x22 = x11 + x13;
-            let x23 = x15 + x16;
-            let x24 = x15 - x16;
-            let x25 = q3 * x19;
-            let x26 = q3 * x22;
-            let x27 = k1 * (qd1 * qd1) - k2 * (qd3 * x5) - x26;
-            let x28 = x9 - k2 * (qd2 * qd3) - x25;
-            let x29 = qdd3 + x10 - q3 * x20;
-            let x30 = k3 * x23 - x27;
-            let x31 = k3 * x8 - x28;
-            let x32 = k3 * x7 + x29;
-            let x33 = qd2 * c4 + s4 * x5;
-            let x34 = c4 * x5 - qd2 * s4;
-            let x35 = c4 * x30 - s4 * x31;
-            let x36 = c4 * x31 + s4 * x30;
-            let x37 = qd4 + x6;
-            let x38 = qdd2 * c4 + s4 * x13 + qd4 * x34;
-            let x39 = c4 * x13 - qdd2 * s4 - qd4 * x33;
-            let x40 = qdd4 + x14;
-            let x41 = (x33 * x33).value();
-            let x42 = (x34 * x34).value();
-            let x43 = (x37 * x37).value();
-            let x44 = x33 * x34;
-            let x45 = (x37 * x33).value();
-            let x46 = (x37 * x34).value();
-            let x47 = x40 - x44;
-            let x48 = x39 - x45;
-            let x49 = x46 + x38;
-            let x50 = x41 - x42;
-            let x51 = c5 * x33;
-            let x52 = s5 * x33;
-            let x53 = s5 * x37 + x51;
-            let x54 = c5 * x37 - x52;
-            let x55 = qd5 - x34;
-            let x56 = s5 * x40 + qd5 * x54 + c5 * x38;
-            let x57 = c5 * x40 - qd5 * x53 - s5 * x38;
-            let x58 = qdd5 - x39;
-            let x59 = (x53 * x53).value();
-            let x60 = (x54 * x54).value();
-            let x61 = (x55 * x55).value();
-            let x62 = x53 * x54;
-            let x63 = (x55 * x53).value();
-            let x64 = (x55 * x54).value();
-            let x65 = x58 - x62;
-            let x66 = x61 + x59;
-            let x67 = x57 - x63;
-            let x68 = x59 - x60;
-            let x69 = c6 * x53 - s6 * x55;
-            let x70 = c6 * x55 + s6 * x53;
-            let x71 = qd6 + x54;
-            let x72 = x71 * x69;
-            let x73 = x71 * x70;
-            let x74 = k4 * x64 - k5 * (x60 - x61) + k6 * x56 + k7 * x36
-                - k8 * (c6 * x73 - s6 * x72);
-            let x75 = k9 * x63 - k5 * x65 + k8 * (qdd6 + x57);
-            let x76 = c5 * x65;
-            let x77 = s5 * x66;
-            let x78 = s5 * x65;
-            let x79 = c5 * x66;
-            let x80 = c5 * x74;
-            let x81 = s5 * x75;
-            let x82 = s5 * x74;
-            let x83 = c5 * x75;
-            let x84 = k10 * x47 - k7 * (x76 - x77);
-            let x85 = k10 * (x43 + x41) - k7 * (x64 + x56);
-            let x86 = k10 * x49 + k7 * (x79 + x78);
-            let x87 = k10 * x32 - k11 * (x42 - x43) - k12 * x49 + x81 - x80;
-            let x88 = k11 * x47 + k6 * x62 - k4 * x58 + k5 * (x63 + x57)
-                - k8 * (s6 * x73 + c6 * x72) + k7 * (s5 * x32 + c5 * x35);
-            let x89 = c4 * x84;
-            let x90 = s4 * x85;
-            let x91 = s4 * x84;
-            let x92 = c4 * x85;
-            let x93 = x92 + x91;
-            let x94 = s4 * x87;
-            let x95 = c4 * x88;
-            let x96 = k13 * x22 - k14 * x23 + k15 * x27 + x90 - x89;
-            let x97 = k14 * x8 - k13 * x19 - k15 * x28 - x93;
-            let x98 = q3 * qd2;
-            let x99 = x10 - q3 * x24;
-            let x100 = s4 * x6;
-            let x101 = c4 * x6;
-            let x102 = x13 + (x100 * x34 + x101 * x33);
-            let x103 = c4 * x14 - qd4 * x100;
-            let x104 = s5 * x5;
-            let x105 = c5 * x100 - x104;
-            let x106 = c5 * x5;
-            let x107 = x106 + s5 * x100;
-            let x108 = x105 * x54 - x107 * x53;
-            let x109 = x103 + x108;
-            let x110 = (x101 * x55).value();
-            let x111 = x105 * x53 - x110;
-            let x112 = k10 * x102 - k16 * (s5 * x111) - k7 * (c5 * x109);
-            let x113 = (x5 * x37).value();
-            let x114 = qd4 * x101 + s4 * x14;
-            let x115 = -s5 * x13 - qd5 * x107 + c5 * x114;
-            let x116 = x55 * x107 + x101 * x54;
-            let x117 = k17 * (x100 * x33 - x113) - k7 * (x115 - x116);
-            let x118 = s4 * x112 - c4 * x117;
-            let x119 = k14 * x7 + k13 * x24 + k15 * x99 - x118;
-            let x120 = x9 + k2 * (q3 * x18);
-            let x121 = x114 + (x37 * x101 - x5 * x34);
-            let x122 = k10 * x121 + k16 * (c5 * x111) - k7 * (s5 * x109);
-            let dtau_dq32 = k14 * x8 + k18 * x18 - k15 * x120 - x122;
-            let x123 = q3 * x21 - k2 * (qd3 * x6);
-            let x124 = k3 * x8 - x120;
-            let x125 = k3 * x7 + x99;
-            let x126 = x71 * (c6 * x101 - s6 * x105) + x107 * x70;
-            let x127 = x71 * (s6 * x101 + c6 * x105) - x107 * x69;
-            let x128 = k6 * x115 - k4 * x116 - k19 * (x110 - x107 * x54)
-                - k7 * (c4 * x125 + s4 * x123) + k8 * (c6 * x126 + s6 * x127);
-            let x129 = x55 * x105 - x101 * x53;
-            let x130 = c5 * x13 + qd5 * x105 + s5 * x114;
-            let dtau_dq62 = -k8 * x130;
-            let x131 = k9 * x129 - k8 * x130 + k5 * x109;
-            let x132 = k20 * (x113 + x101 * x34) + k12 * x121 - k10 * x124 - s5 * x131
-                + c5 * x128;
-            let x133 = c4 * x123 - s4 * x125;
-            let x134 = k4 * x103 + k6 * x108 + k5 * (x129 - x130)
-                - k7 * (c5 * x133 - s5 * x124) + k8 * (s6 * x126 - c6 * x127);
-            let dtau_dq52 = -x134;
-            let x135 = k11 * x102 - x134;
-            let x136 = k12 * x102 - k11 * (x37 * x100 - x5 * x33 + x103) + k10 * x133
-                - c5 * x131 - s5 * x128;
-            let dtau_dq42 = -x136;
+            let x2 = s4 * s5;
+            let x3 = c5 * s2 + c2 * x2;
+            let x4 = c4 * c5;
+            let x5 = c5 * s4;
+            let x6 = k0 * c4 - k1 * x2;
+            let x7 = q3 * x4;
+            let x8 = q3 * x5;
+            let x9 = c2 * s5 + s2 * x5;
+            let x10 = k2 * x9 + s2 * (k1 * c5 - k3 * x5) - c2 * (k3 * s5 + x6 + k4 * x7);
+            let x11 = c5 * c5 - s5 * s5;
+            let x12 = c5 * s5;
+            let x13 = k1 * c5 + k5;
+            let x14 = k6 * x11 - k7;
+            let x15 = k8 * c4 + k4 * x2;
+            let x16 = k8 * s4 - k4 * x1;
+            let x17 = k9 * (c4 * x12) - k10 * (s4 * x13);
+            let x18 = k11 * (s4 * x12) + c4 * x13 + q3 * x15;
+            let x19 = x17 - k10 * (q3 * x16);
+            let x20 = s2 * x16;
+            let x21 = c2 * x18;
+            let x22 = k12 * x20 - x21 - s2 * (x14 + k13 * x16);
+            let x23 = c4 * c4 - s4 * s4;
+            let x24 = c4 * s4;
+            let x25 = k14 * x11 - k15;
+            let x26 = x23 * x25;
+            let x27 = s5 * x24;
+            let x28 = k16 * x15 + k17 * (s5 * x23) - k18 * (x24 * x25);
+            let x29 = k10 * x16 - k19;
+            let x30 = k4 * c5 - k20;
+            let x31 = k21 * c2 + c2 * x29;
+            let x32 = s2 * x15;
+            let x33 = c2 * x15;
+            let x34 = c2 * c2 - s2 * s2;
+            let x35 = c2 * s2;
+            let x36 = k10 * (x34 * x18)
+                + x35
+                    * (k22 * (q3 * q3) + k23 + k6 * x11 - k24 * x27 + k18 * (q3 * x30)
+                        + k10 * (x14 - x26));
+            let x37 = k22 * q3 - k25 + k26 * c5;
+            let x38 = k10 * (x35 * x15) + k27 * (x37 - x34 * x37);
+            let x39 = s2 * x4;
+            let x40 = k16 * x15 - x28;
+            let x41 = x28 + x40;
+            let x42 = x28 - x40;
+            let x43 = x41 + x42;
+            let x44 = k28 * x15 + x35 * x19 - k29 * x43
+                - k27 * (x34 * (k16 * x15 - k27 * x43));
+            let x45 = k12 * x20 + x21 - s2 * (k24 * x27 + k13 * x16 + k10 * x26);
+            let x46 = c2 * x4;
+            let x47 = k30 * x46 - s2 * (k0 * s4 + k1 * x1 + k4 * x8);
+            let x48 = s2 * x1;
+            let x49 = x41 - x42;
+            let x50 = x6 + k4 * x7;
+            let x51 = q3 * s5;
+            let x52 = k31 * x4 + k9 * x12;
+            let x53 = k6 * (x12 * x23) - k1 * (c5 * x24);
+            let x54 = k6 * x12 + x53;
+            let x55 = k3 * x4 - k6 * x12 + x53;
+            let x56 = x54 - x55;
+            let x57 = x54 + x55;
+            let x58 = k26 * x51 + x56 - x57;
+            let x59 = k1 * x1 - k4 * x8 - k11 * (s4 * x11);
+            let x60 = k32 * x4 + k10 * (x35 * x59)
+                - k27 * (x52 - x58 + x34 * (x52 + x58));
+            let x61 = k1 * x2 + k11 * (c4 * x11);
+            let x62 = k2 * x9 - s2 * (k3 * x5 + k9 * (x12 * x24) + k1 * (c5 * x23))
+                - c2 * (k3 * s5 - k4 * x7 - x61);
+            let x63 = k2 * x46 - c2 * (k3 * x4 + k9 * x12) + s2 * x59;
+            let x64 = k26 * x51 + x56 + x57;
+            let x65 = k4 * x7 + x61;
+            let x66 = qd1 * x36;
+            let x67 = x22 + x45;
+            let x68 = x10 + x62;
+            let x69 = qd6 * x3;
+            let dtau_dqd12 = -k33 * x69 - qd3 * x31 + qd5 * x68 + x66
+                + qd2
+                    * (s2 * (k21 * q3 + k34 * x30) + k34 * x33 - c2 * x28
+                        - s2 * (k31 * c5 - k35 + x17 - q3 * x29)) - qd4 * x67;
+            let x70 = qd1 * x38;
+            let x71 = qd1 * x44;
+            let x72 = x47 + x63;
+            let x73 = qd6 * x48;
+            let x74 = qd1 * x60;
+            let x75 = qd6 * x9;
+            let x76 = x22 - x45;
+            let x77 = x10 - x62;
+            let dtau_dqd23 = qd2 * x37;
+            let x78 = qd1 * x76;
+            let x79 = qd2 * x49;
+            let x80 = x50 + x65;
+            let x81 = qd6 * x2;
+            let x82 = qd1 * x77;
+            let x83 = qd2 * x64;
+            let x84 = qd6 * x4;
+            let x85 = qd1 * x3;
+            let x86 = qd4 * x2;
+            let x87 = qd5 * x4;
+            let dtau_dqd26 = k33 * (x86 - x87 + x85);
+            let x88 = qd1 * x32 - qd2 * x16;
+            let dtau_dqd43 = k10 * x88;
+            let x89 = qd1 * x39;
+            let x90 = qd2 * x5;
+            let dtau_dqd35 = k26 * (-qd5 * c5 - x90 + x89);
+            let x91 = x47 - x63;
+            let x92 = x50 - x65;
+            let dtau_dqd44 = k9 * (qd5 * x12);
+            let x93 = qd4 * x12;
+            let x94 = qd5 * s5;
+            let x95 = qd6 * s5;
+            let x96 = qd1 * x91 - qd2 * x92;
+            let x97 = qd1 * x48;
+            let x98 = qd2 * x2;
+            let x99 = qd4 * s5 + qd2 * x4 + qd1 * x9;
+            let dtau_dqd56 = k33 * x99;
+            let x100 = qd1 * s2;
+            let x101 = qd1 * c2;
+            let x102 = qdd1 * s2;
+            let x103 = qdd1 * c2;
+            let x104 = k36 * s2 + k12 * x103;
+            let x105 = k36 * c2 - k12 * x102;
+            let x106 = qd2 * x101;
+            let x107 = qd2 * x100;
+            let x108 = x102 + x106;
+            let x109 = x103 - x107;
+            let x110 = (x100 * x100).value();
+            let x111 = (x101 * x101).value();
+            let x112 = qd2 * qd2;
+            let x113 = x100 * x101;
+            let x114 = qdd2 - x113;
+            let x115 = x112 + x110;
+            let x116 = x107 - x109;
+            let x117 = x106 + x108;
+            let x118 = x110 + x111;
+            let x119 = x110 - x111;
+            let x120 = q3 * x114;
+            let x121 = q3 * x117;
+            let x122 = k12 * (qd1 * qd1) - k10 * (qd3 * x100) - x121;
+            let x123 = x104 - k10 * (qd2 * qd3) - x120;
+            let x124 = qdd3 + x105 - q3 * x115;
+            let x125 = k13 * x118 - x122;
+            let x126 = k13 * x103 - x123;
+            let x127 = k13 * x102 + x124;
+            let x128 = qd2 * c4 + s4 * x100;
+            let x129 = c4 * x100 - qd2 * s4;
+            let x130 = c4 * x125 - s4 * x126;
+            let x131 = c4 * x126 + s4 * x125;
+            let x132 = qd4 + x101;
+            let x133 = qdd2 * c4 + s4 * x108 + qd4 * x129;
+            let x134 = c4 * x108 - qdd2 * s4 - qd4 * x128;
+            let x135 = qdd4 + x109;
+            let x136 = (x128 * x128).value();
+            let x137 = (x129 * x129).value();
+            let x138 = (x132 * x132).value();
+            let x139 = x128 * x129;
+            let x140 = (x132 * x128).value();
+            let x141 = (x132 * x129).value();
+            let x142 = x135 - x139;
+            let x143 = x134 - x140;
+            let x144 = x141 + x133;
+            let x145 = x136 - x137;
+            let x146 = s5 * x132 + c5 * x128;
+            let x147 = c5 * x132 - s5 * x128;
+            let x148 = qd5 - x129;
+            let x149 = s5 * x135 + qd5 * x147 + c5 * x133;
+            let x150 = c5 * x135 - qd5 * x146 - s5 * x133;
+            let x151 = qdd5 - x134;
+            let x152 = (x146 * x146).value();
+            let x153 = (x147 * x147).value();
+            let x154 = (x148 * x148).value();
+            let x155 = x146 * x147;
+            let x156 = (x148 * x146).value();
+            let x157 = (x148 * x147).value();
+            let x158 = x151 - x155;
+            let x159 = x154 + x152;
+            let x160 = x150 - x156;
+            let x161 = x152 - x153;
+            let x162 = c6 * x146 - s6 * x148;
+            let x163 = c6 * x148 + s6 * x146;
+            let x164 = qd6 + x147;
+            let x165 = x164 * x162;
+            let x166 = x164 * x163;
+            let x167 = k0 * x157 - k1 * (x153 - x154) + k37 * x149 + k4 * x131
+                - k33 * (c6 * x166 - s6 * x165);
+            let x168 = k38 * x156 - k1 * x158 + k33 * (qdd6 + x150);
+            let x169 = c5 * x158;
+            let x170 = s5 * x159;
+            let x171 = s5 * x158;
+            let x172 = c5 * x159;
+            let x173 = c5 * x167;
+            let x174 = s5 * x168;
+            let x175 = s5 * x167;
+            let x176 = c5 * x168;
+            let x177 = k8 * x142 - k4 * (x169 - x170);
+            let x178 = k8 * (x138 + x136) - k4 * (x157 + x149);
+            let x179 = k8 * x144 + k4 * (x172 + x171);
+            let x180 = k8 * x127 - k5 * (x137 - x138) - k39 * x144 + x174 - x173;
+            let x181 = k5 * x142 + k37 * x155 - k0 * x151 + k1 * (x156 + x150)
+                - k33 * (s6 * x166 + c6 * x165) + k4 * (s5 * x127 + c5 * x130);
+            let x182 = c4 * x177;
+            let x183 = s4 * x178;
+            let x184 = s4 * x177;
+            let x185 = c4 * x178;
+            let x186 = x185 + x184;
+            let x187 = s4 * x180;
+            let x188 = c4 * x181;
+            let x189 = k20 * x117 - k40 * x118 + k41 * x122 + x183 - x182;
+            let x190 = k40 * x103 - k20 * x114 - k41 * x123 - x186;
+            let x191 = x105 - q3 * x119;
+            let x192 = s4 * x101;
+            let x193 = c4 * x101;
+            let x194 = x108 + x192 * x129 + x193 * x128;
+            let x195 = c4 * x109 - qd4 * x192;
+            let x196 = c5 * x192 - s5 * x100;
+            let x197 = c5 * x100 + s5 * x192;
+            let x198 = x196 * x147 - x197 * x146;
+            let x199 = x195 + x198;
+            let x200 = (x193 * x148).value();
+            let x201 = x196 * x146 - x200;
+            let x202 = k8 * x194 - k26 * (s5 * x201) - k4 * (c5 * x199);
+            let x203 = (x100 * x132).value();
+            let x204 = qd4 * x193 + s4 * x109;
+            let x205 = -s5 * x108 - qd5 * x197 + c5 * x204;
+            let x206 = x148 * x197 + x193 * x147;
+            let x207 = k42 * (x192 * x128 - x203) - k4 * (x205 - x206);
+            let x208 = s4 * x202 - c4 * x207;
+            let x209 = k40 * x102 + k20 * x119 + k41 * x191 - x208;
+            let x210 = x104 + k10 * (q3 * x113);
+            let x211 = x132 * x193 - x100 * x129 + x204;
+            let x212 = k8 * x211 + k26 * (c5 * x201) - k4 * (s5 * x199);
+            let dtau_dq32 = k40 * x103 + k25 * x113 - k41 * x210 - x212;
+            let x213 = q3 * x116 - k10 * (qd3 * x101);
+            let x214 = k13 * x103 - x210;
+            let x215 = k13 * x102 + x191;
+            let x216 = x164 * (c6 * x193 - s6 * x196) + x197 * x163;
+            let x217 = x164 * (s6 * x193 + c6 * x196) - x197 * x162;
+            let x218 = k37 * x205 - k0 * x206 - k17 * (x200 - x197 * x147)
+                - k4 * (c4 * x215 + s4 * x213) + k33 * (c6 * x216 + s6 * x217);
+            let x219 = x148 * x196 - x193 * x146;
+            let x220 = c5 * x108 + qd5 * x196 + s5 * x204;
+            let dtau_dq62 = -k33 * x220;
+            let x221 = k38 * x219 - k33 * x220 + k1 * x199;
+            let x222 = k43 * (x203 + x193 * x129) + k39 * x211 - k8 * x214 - s5 * x221
+                + c5 * x218;
+            let x223 = c4 * x213 - s4 * x215;
+            let x224 = k0 * x195 + k37 * x198 + k1 * (x219 - x220)
+                - k4 * (c5 * x223 - s5 * x214) + k33 * (s6 * x216 - c6 * x217);
+            let dtau_dq52 = -x224;
+            let x225 = k5 * x194 - x224;
+            let x226 = k39 * x194 - k5 * (x132 * x192 - x100 * x128 + x195) + k8 * x223
+                - c5 * x221 - s5 * x218;
+            let dtau_dq42 = -x226;
             let dtau_dq12 = s2
-                * (k21 * x12 + k22 * x19 - k23 * x14 + k14 * x28 - k12 * x47
-                    - k11 * (x45 + x39) - k10 * x35 - x83 - x82 + k3 * x93)
-                - c2 * (k21 * x11 + k23 * x13 + k22 * x24 + k14 * x99 - k3 * x118 + x136)
+                * (k44 * x107 + k45 * x114 - k46 * x109 + k40 * x123 - k39 * x142
+                    - k5 * (x140 + x134) - k8 * x130 - x176 - x175 + k13 * x186)
+                - c2 * (k47 * x102 + k48 * x115 + k49 * x124 - k12 * x179)
+                - c2
+                    * (k44 * x106 + k46 * x108 + k45 * x119 + k40 * x191 - k13 * x208
+                        + x226)
                 + c2
-                    * (k24 * x11 + k25 * x13 - k22 * (x16 - x17) + k14 * x29 + k13 * x27
-                        - k3 * x86 + x95 - x94 - q3 * x96)
-                + k1
-                    * (-s2 * dtau_dq32 - c2 * (k14 * x7 + k13 * x20 + k15 * x29 - x86)
-                        + c2 * x119 + s2 * x97)
+                    * (k50 * x106 + k51 * x108 - k45 * (x111 - x112) + k40 * x124
+                        + k20 * x122 - k13 * x179 + x188 - x187 - q3 * x189)
+                + k12 * (c2 * x209 - s2 * dtau_dq32 + s2 * x190)
                 - s2
-                    * (k24 * x12 - k26 * x18 - k25 * x14 + k14 * x120 - k13 * x123
-                        + k3 * x122
-                        - q3 * (k13 * x21 - k15 * x123 - s4 * x117 - c4 * x112)
-                        + c4 * x135 - s4 * x132);
-            let dtau_dq33 = -k15 * x20;
-            let x137 = c4 * x19 + s4 * x22;
-            let x138 = k10 * x20 + k7 * (c5 * x137);
-            let x139 = c4 * x22 - s4 * x19;
-            let x140 = c5 * x139 - s5 * x20;
-            let dtau_dq43 = k10 * x139 + k7 * (s5 * x137);
-            let dtau_dq13 = c2 * (k14 * x19 + dtau_dq43) - k27 * (c2 * x19 - s2 * x20)
+                    * (k50 * x107 - k35 * x113 - k51 * x109 + k40 * x210 - k20 * x213
+                        + k13 * x212
+                        - q3 * (k20 * x116 - k41 * x213 - s4 * x207 - c4 * x202)
+                        + c4 * x225 - s4 * x222);
+            let dtau_dq33 = -k41 * x115;
+            let x227 = c4 * x114 + s4 * x117;
+            let x228 = k8 * x115 + k4 * (c5 * x227);
+            let x229 = c4 * x117 - s4 * x114;
+            let x230 = c5 * x229 - s5 * x115;
+            let dtau_dq43 = k8 * x229 + k4 * (s5 * x227);
+            let dtau_dq13 = c2 * (k40 * x114 + dtau_dq43) - k49 * (c2 * x114 - s2 * x115)
                 - s2
-                    * (k14 * x20 + k13 * x22 - k15 * x26 - s4 * x138 - k7 * (c4 * x140)
-                        + x96);
-            let x141 = c5 * x34;
-            let x142 = s5 * x34;
-            let x143 = x141 * x54 - x142 * x53;
-            let x144 = x38 - x143;
-            let x145 = (x33 * x55).value();
-            let x146 = x145 + x141 * x53;
-            let x147 = k10 * x50 + k16 * (s5 * x146) - k7 * (c5 * x144);
-            let x148 = c5 * x39 - qd5 * x142;
-            let x149 = x55 * x142 - x33 * x54;
-            let x150 = k17 * x44 - k7 * (x148 - x149);
-            let x151 = s4 * x147 + c4 * x150 - x90 + x89;
-            let x152 = k10 * x48 + k16 * (c5 * x146) + k7 * (s5 * x144);
-            let dtau_dq34 = -x152;
-            let x153 = x71 * (c6 * x33 + s6 * x141) - x142 * x70;
-            let x154 = x71 * (c6 * x141 - s6 * x33) - x142 * x69;
-            let x155 = k19 * (x145 + x142 * x54) - k4 * x149 + k6 * x148 + k7 * x35
-                - k8 * (c6 * x153 - s6 * x154);
-            let x156 = x55 * x141 + x33 * x53;
-            let x157 = qd5 * x141 + s5 * x39;
-            let dtau_dq64 = -k8 * x157;
-            let x158 = k5 * x144 - k9 * x156 + k8 * x157;
-            let x159 = k20 * x44 - k12 * x48 - s5 * x158 - c5 * x155;
-            let dtau_dq54 = k4 * x38 - k6 * x143 - k5 * (x156 - x157) + k7 * (c5 * x36)
-                + k8 * (s6 * x153 + c6 * x154);
-            let x160 = k11 * x50 - dtau_dq54;
-            let x161 = k11 * (x38 - x46) - k12 * x50 + k10 * x36 + c5 * x158 - s5 * x155;
-            let dtau_dq44 = -x161;
-            let dtau_dq14 = k1 * (s2 * x152 + c2 * x151) - c2 * (x161 + k3 * x151)
+                    * (k40 * x115 + k20 * x117 - k41 * x121 - s4 * x228
+                        - k4 * (c4 * x230) + x189);
+            let x231 = c5 * x129;
+            let x232 = s5 * x129;
+            let x233 = x231 * x147 - x232 * x146;
+            let x234 = x133 - x233;
+            let x235 = (x128 * x148).value();
+            let x236 = x235 + x231 * x146;
+            let x237 = k8 * x145 + k26 * (s5 * x236) - k4 * (c5 * x234);
+            let x238 = c5 * x134 - qd5 * x232;
+            let x239 = x148 * x232 - x128 * x147;
+            let x240 = k42 * x139 - k4 * (x238 - x239);
+            let x241 = s4 * x237 + c4 * x240 - x183 + x182;
+            let x242 = k8 * x143 + k26 * (c5 * x236) + k4 * (s5 * x234);
+            let dtau_dq34 = -x242;
+            let x243 = x164 * (c6 * x128 + s6 * x231) - x232 * x163;
+            let x244 = x164 * (c6 * x231 - s6 * x128) - x232 * x162;
+            let x245 = k17 * (x235 + x232 * x147) - k0 * x239 + k37 * x238 + k4 * x130
+                - k33 * (c6 * x243 - s6 * x244);
+            let x246 = x148 * x231 + x128 * x146;
+            let x247 = qd5 * x231 + s5 * x134;
+            let dtau_dq64 = -k33 * x247;
+            let x248 = k1 * x234 - k38 * x246 + k33 * x247;
+            let x249 = k43 * x139 - k39 * x143 - s5 * x248 - c5 * x245;
+            let dtau_dq54 = k0 * x133 - k37 * x233 - k1 * (x246 - x247)
+                + k4 * (c5 * x131) + k33 * (s6 * x243 + c6 * x244);
+            let x250 = k5 * x145 - dtau_dq54;
+            let x251 = k5 * (x133 - x141) - k39 * x145 + k8 * x131 + c5 * x248
+                - s5 * x245;
+            let dtau_dq44 = -x251;
+            let dtau_dq14 = k12 * (s2 * x242 + c2 * x241) - c2 * (x251 + k13 * x241)
                 - s2
-                    * (k3 * x152 + s4 * x88 + c4 * x87 - c4 * x160
-                        + q3 * (x92 + s4 * x150 - c4 * x147 + x91) + s4 * x159);
-            let x162 = k16 * (s5 * x62) + k7 * (x79 + (x78 - c5 * x68));
-            let x163 = k7 * (c4 * x67) - s4 * x162;
-            let x164 = k16 * (c5 * x62) - k7 * (x77 - (s5 * x68 + x76));
-            let dtau_dq35 = -x164;
-            let x165 = x71 * (s6 * x54) - x53 * x70;
-            let x166 = x71 * (c6 * x54) - x53 * x69;
-            let x167 = k19 * x62 - k4 * x63 + k6 * x57 - k8 * (c6 * x165 - s6 * x166);
-            let dtau_dq65 = -k8 * x56;
-            let x168 = k5 * x68 - k9 * x64 + k8 * x56;
-            let x169 = x83 - s5 * x168 + x82 - c5 * x167;
-            let x170 = -k6 * x68 - k5 * (x56 - x64) + k7 * (c5 * x32 - s5 * x35)
-                - k8 * (s6 * x165 + c6 * x166);
-            let dtau_dq55 = -x170;
-            let dtau_dq45 = -c5 * x168 - x81 + x80 + s5 * x167;
-            let dtau_dq15 = c2 * (dtau_dq45 + k3 * x163) - k1 * (c2 * x163 - s2 * x164)
+                    * (k13 * x242 + s4 * x181 + c4 * x180 - c4 * x250
+                        + q3 * (x185 + s4 * x240 - c4 * x237 + x184) + s4 * x249);
+            let x252 = k26 * (s5 * x155) + k4 * (x172 - c5 * x161 + x171);
+            let x253 = k4 * (c4 * x160) - s4 * x252;
+            let x254 = k26 * (c5 * x155) + k4 * (s5 * x161 - x170 + x169);
+            let dtau_dq35 = -x254;
+            let x255 = x164 * (s6 * x147) - x146 * x163;
+            let x256 = x164 * (c6 * x147) - x146 * x162;
+            let x257 = k17 * x155 - k0 * x156 + k37 * x150
+                - k33 * (c6 * x255 - s6 * x256);
+            let dtau_dq65 = -k33 * x149;
+            let x258 = k1 * x161 - k38 * x157 + k33 * x149;
+            let x259 = x176 - s5 * x258 + x175 - c5 * x257;
+            let x260 = -k37 * x161 - k1 * (x149 - x157) + k4 * (c5 * x127 - s5 * x130)
+                - k33 * (s6 * x255 + c6 * x256);
+            let dtau_dq55 = -x260;
+            let dtau_dq45 = -c5 * x258 - x174 + x173 + s5 * x257;
+            let dtau_dq15 = c2 * (k13 * x253 + dtau_dq45) - k12 * (c2 * x253 - s2 * x254)
                 - s2
-                    * (k3 * x164 - c4 * x170 + s4 * x169
-                        - q3 * (k7 * (s4 * x67) + c4 * x162));
-            let dtau_dq22 = k22 * x7 + k28 * x24 + k13 * x99 + s4 * x135 - q3 * x119
-                + c4 * x132;
-            let dtau_dq23 = k15 * x25 - k13 * x19 + c4 * x138 - k7 * (s4 * x140) + x97;
-            let dtau_dq24 = x94 - x95 - s4 * x160 - q3 * x151 - c4 * x159;
-            let dtau_dq25 = q3 * x163 - s4 * x170 - c4 * x169;
-            let dtau_dq53 = -k7 * x140;
-            let x171 = s2 * x6 + c2 * x5;
-            let x172 = q3 * x171;
-            let x173 = qd2 * s2;
-            let x174 = x173 + (x3 * x34 + x4 * x33);
-            let x175 = qd2 * c2;
-            let x176 = c4 * x175 - qd4 * x3;
-            let x177 = c2 * s5 + c5 * x3;
-            let x178 = c2 * c5 - s5 * x3;
-            let x179 = x177 * x54 + x178 * x53;
-            let x180 = x176 + x179;
-            let x181 = (x4 * x55).value();
-            let x182 = x177 * x53 - x181;
-            let x183 = k10 * x174 - k16 * (s5 * x182) - k7 * (c5 * x180);
-            let x184 = c2 * x37;
-            let x185 = s4 * x175 + qd4 * x4;
-            let x186 = c5 * x185 - s5 * x173 + qd5 * x178;
-            let x187 = x178 * x55 - x4 * x54;
-            let x188 = k17 * (x184 + x3 * x33) - k7 * (x186 + x187);
-            let x189 = s4 * x183 - c4 * x188;
-            let x190 = k13 * x171 - k15 * x172 + x189;
-            let x191 = s2 * x5;
-            let x192 = q3 * x191;
-            let x193 = x185 + (x4 * x37 + c2 * x34);
-            let x194 = k10 * x193 + k16 * (c5 * x182) - k7 * (s5 * x180);
-            let dtau_dqd31 = k18 * x191 - k29 * x192 - x194;
-            let x195 = k30 * qd1 - k2 * (qd3 * s2 + q3 * x175);
-            let x196 = c2 * x6;
-            let x197 = x191 + x196;
-            let x198 = x195 - k31 * x197;
-            let x199 = (c6 * x4 - s6 * x177) * x71 - x178 * x70;
-            let x200 = (s6 * x4 + c6 * x177) * x71 + x178 * x69;
-            let x201 = k6 * x186 + k4 * x187 - k19 * (x181 + x178 * x54)
-                - k7 * (c4 * x172 + s4 * x198) + k8 * (c6 * x199 + s6 * x200);
-            let x202 = x177 * x55 - x4 * x53;
-            let x203 = c5 * x173 + s5 * x185 + qd5 * x177;
-            let dtau_dqd61 = -k8 * x203;
-            let x204 = k9 * x202 - k8 * x203 + k5 * x180;
-            let x205 = k17 * x192 - k20 * (x184 - x4 * x34) + k12 * x193 - s5 * x204
-                + c5 * x201;
-            let x206 = c4 * x198 - s4 * x172;
-            let x207 = k4 * x176 - k16 * (s5 * x192) + k6 * x179 + k5 * (x202 - x203)
-                - k7 * (c5 * x206) + k8 * (s6 * x199 - c6 * x200);
-            let x208 = k11 * x174 - x207;
-            let x209 = k12 * x174 - k11 * (x176 + x3 * x37 + c2 * x33) + k10 * x206
-                - c5 * x204 - s5 * x201;
-            let dtau_dqd41 = -x209;
-            let dtau_dqd11 = c2
-                * (k22 * x171 - k32 * x173 - k14 * x172 + k3 * x189 - x209)
-                - k1 * (s2 * dtau_dqd31 + c2 * x190)
-                + s2
-                    * (k33 * x175 - k26 * x196 - k34 * x192 + k13 * x195 - k3 * x194
-                        - q3
-                            * (k18 * x175 - k34 * x197 + k15 * x195 + s4 * x188
-                                + c4 * x183) - c4 * x208 + s4 * x205);
-            let x210 = x5 + (c4 * x34 - s4 * x33);
-            let x211 = x101 - qd4 * c4;
-            let x212 = x2 * x54 - x1 * x53;
-            let x213 = x211 + x212;
-            let x214 = s4 * x55;
-            let x215 = x214 + x2 * x53;
-            let x216 = k10 * x210 - k16 * (s5 * x215) - k7 * (c5 * x213);
-            let x217 = x100 - qd4 * s4;
-            let x218 = x104 + qd5 * x1 - c5 * x217;
-            let x219 = s4 * x54;
-            let x220 = x1 * x55 - x219;
-            let x221 = k17 * (c4 * x33) + k7 * (x218 + x220);
-            let x222 = s4 * x216 - c4 * x221;
-            let x223 = k29 * qd3 + x222;
-            let x224 = x217 - s4 * x37;
-            let x225 = k10 * x224 + k16 * (c5 * x215) - k7 * (s5 * x213);
-            let dtau_dqd32 = k18 * qd2 - k29 * x98 - x225;
-            let x226 = q3 * x6;
-            let x227 = (c6 * s4 + s6 * x2) * x71 - x1 * x70;
-            let x228 = (c6 * x2 - s4 * s6) * x71 - x1 * x69;
-            let x229 = k6 * x218 - k16 * (qd3 * c4 + s4 * x226) + k4 * x220
-                - k19 * (x214 + x1 * x54) + k8 * (c6 * x227 - s6 * x228);
-            let x230 = x2 * x55 + s4 * x53;
-            let x231 = qd5 * x2 + x106 + s5 * x217;
-            let dtau_dqd62 = -k8 * x231;
-            let x232 = k9 * x230 - k8 * x231 + k5 * x213;
-            let x233 = k17 * x98 + k12 * x224 - k20 * (s4 * x34) - s5 * x232 - c5 * x229;
-            let x234 = c4 * x226 - qd3 * s4;
-            let x235 = k4 * x211 + k16 * (c5 * x234 - x98 * s5) + k6 * x212
-                + k5 * (x230 - x231) - k8 * (s6 * x227 + c6 * x228);
-            let x236 = k11 * x210 - x235;
-            let x237 = -k17 * x234 - k11 * (x211 + c4 * x37) + k12 * x210 - c5 * x232
-                + s5 * x229;
-            let dtau_dqd42 = -x237;
-            let dtau_dqd12 = c2 * (k34 * qd3 - k32 * x5 + k3 * x222 - x237)
-                - k1 * (s2 * dtau_dqd32 + c2 * x223)
-                + s2
-                    * (k26 * qd2 - k34 * x98 + k33 * x6 - k18 * x226 - k3 * x225
-                        - q3 * (k18 * x6 - k29 * x226 + s4 * x221 + c4 * x216)
-                        - c4 * x236 + s4 * x233);
-            let dtau_dqd43 = k17 * x34 + k16 * x52;
-            let dtau_dqd13 = c2 * (k34 * qd2 + dtau_dqd43) - k35 * x175
-                - s2 * (k18 * x5 - k29 * (q3 * x5) - k16 * (s4 * x51 + c4 * x141));
-            let x238 = c5 * x53;
-            let x239 = s5 * x54 + x238;
-            let x240 = x33 - x239;
-            let x241 = s5 * x53;
-            let x242 = k7 * (c5 * x240) - k16 * (s5 * x241);
-            let x243 = qd5 * c5 + x141;
-            let x244 = c5 * x55;
-            let x245 = k17 * x37 - k7 * (x243 + x244);
-            let x246 = s4 * x242 - c4 * x245;
-            let x247 = k17 * x34 + k16 * (c5 * x241) + k7 * (s5 * x240);
-            let dtau_dqd34 = -x247;
-            let x248 = (s5 * s6) * x71 + c5 * x70;
-            let x249 = (c6 * s5) * x71 + c5 * x69;
-            let x250 = k6 * x243 + k4 * x244 - k19 * (c5 * x54)
-                - k8 * (c6 * x248 - s6 * x249);
-            let x251 = s5 * x55;
-            let x252 = qd5 * s5 + x142;
-            let dtau_dqd64 = -k8 * x252;
-            let x253 = k8 * x252 - k9 * x251 + k5 * x240;
-            let x254 = k36 * x34 - k20 * x37 + s5 * x253 + c5 * x250;
-            let dtau_dqd54 = k4 * x33 - k5 * (x251 - x252) - k6 * x239
-                + k8 * (s6 * x248 + c6 * x249);
-            let dtau_dqd44 = s5 * x250 - c5 * x253;
-            let dtau_dqd14 = c2 * (k3 * x246 + dtau_dqd44) - k1 * (c2 * x246 - s2 * x247)
-                - s2
-                    * (k3 * x247 + q3 * (s4 * x245 + c4 * x242) + c4 * dtau_dqd54
-                        - s4 * x254);
-            let x255 = s4 * x251 - c4 * x54;
-            let dtau_dqd35 = -k16 * x244;
-            let x256 = c6 * x71;
-            let x257 = s6 * x71;
-            let x258 = k19 * x55 + k37 * x54 - k8 * (c6 * x256 + s6 * x257);
-            let dtau_dqd65 = -k8 * x53;
-            let x259 = k38 * x241 - c5 * x258;
-            let x260 = s6 * x256 - c6 * x257;
-            let dtau_dqd55 = k8 * x260;
-            let dtau_dqd45 = k38 * x238 + s5 * x258;
-            let dtau_dqd15 = k39 * (s2 * x244 + c2 * x255)
-                - c2 * (k40 * x255 - dtau_dqd45)
-                - s2
-                    * (k40 * x244 - k16 * (q3 * (x219 + c4 * x251)) + k8 * (c4 * x260)
+                    * (k13 * x254 - q3 * (k4 * (s4 * x160) + c4 * x252) - c4 * x260
                         + s4 * x259);
-            let x261 = c6 * x70 - s6 * x69;
-            let x262 = c5 * x261;
-            let x263 = s6 * x70 + c6 * x69;
-            let dtau_dqd56 = k8 * x263;
-            let x264 = s5 * x261;
-            let dtau_dqd46 = -k8 * x264;
-            let dtau_dqd16 = -k8 * (c2 * x264 + s2 * (c4 * x263 + s4 * x262));
-            let dtau_dqd21 = k13 * x172 - k28 * x171 + q3 * x190 + s4 * x208 + c4 * x205;
-            let dtau_dqd22 = q3 * x223 - k18 * qd3 + s4 * x236 + c4 * x233;
-            let dtau_dqd23 = k29 * x98 - k18 * qd2 + k16 * (c4 * x51 - s4 * x141);
-            let dtau_dqd24 = q3 * x246 + s4 * dtau_dqd54 + c4 * x254;
-            let dtau_dqd25 = k8 * (s4 * x260) - k16 * (q3 * x255) - c4 * x259;
-            let dtau_dqd26 = -k8 * (c4 * x262 - s4 * x263);
-            let dtau_dqd51 = -x207;
-            let dtau_dqd52 = -x235;
-            let dtau_dqd53 = -k16 * x141;
+            let dtau_dq22 = k45 * x102 + k52 * x119 + k20 * x191 + s4 * x225 - q3 * x209
+                + c4 * x222;
+            let dtau_dq23 = k41 * x120 - k20 * x114 + c4 * x228 - k4 * (s4 * x230)
+                + x190;
+            let dtau_dq24 = x187 - x188 - s4 * x250 - q3 * x241 - c4 * x249;
+            let dtau_dq25 = q3 * x253 - s4 * x260 - c4 * x259;
+            let dtau_dq53 = -k4 * x230;
+            let dtau_dqd11 = qd3 * x38 + qd2 * x36 - qd5 * x60 + qd4 * x44;
+            let dtau_dqd13 = x70 - qd2 * x31;
+            let dtau_dqd14 = qd4 * (k53 * x33 + s2 * x19) - k33 * x73 - qd5 * x72
+                - qd2 * x67 + x71;
+            let dtau_dqd15 = qd5
+                * (k32 * x3 + c2 * (k17 * s5 - k31 * x2)
+                    - s2 * (k31 * c5 - k17 * x5 - k26 * (q3 * x1))) - k33 * x75
+                - qd4 * x72 + qd2 * x68 - x74;
+            let dtau_dqd16 = -k33 * (qd4 * x48 + qd2 * x3 + qd5 * x9);
+            let dtau_dqd21 = k33 * x69 - qd5 * x77 + qd4 * x76 - x66;
+            let dtau_dqd22 = qd3 * x37 - qd5 * x64 - k27 * (qd4 * x49);
+            let dtau_dqd24 = k33 * x81 - k10 * (qd4 * x18) + qd5 * x80 + x78 - k27 * x79;
+            let dtau_dqd25 = qd5 * (k17 * x4 - k26 * (q3 * x2)) - k33 * x84 + qd4 * x80
+                - x82 - x83;
+            let dtau_dqd31 = k26 * (qd5 * x39) - k10 * (qd4 * x32) - x70;
+            let dtau_dqd32 = -dtau_dqd23 - k26 * (qd5 * x5) + k10 * (qd4 * x16);
+            let dtau_dqd34 = -k10 * x88;
+            let dtau_dqd41 = k33 * x73 + k10 * (qd3 * x32) + qd5 * x91 - qd2 * x76 - x71;
+            let dtau_dqd42 = -k33 * x81 - k10 * (qd3 * x16) - qd5 * x92 - x78
+                + k27 * x79;
+            let dtau_dqd45 = k17 * x94 - k33 * x95 + k9 * x93 + x96;
+            let dtau_dqd46 = -k33 * (x94 + x98 - x97);
+            let dtau_dqd51 = k33 * x75 - k26 * (qd3 * x39) - qd4 * x91 + qd2 * x77 + x74;
+            let dtau_dqd52 = k33 * x84 + k26 * (qd3 * x5) + qd4 * x92 + x82 + x83;
+            let dtau_dqd53 = -k26 * (x89 - x90);
+            let dtau_dqd54 = k33 * x95 - k9 * x93 - x96;
+            let dtau_dqd62 = -k33 * (x87 - x86 + x85);
+            let dtau_dqd64 = -k33 * (x94 - x98 + x97);
+            let dtau_dqd65 = -k33 * x99;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -2400,9 +2397,9 @@ impl ::dh_model::Robot<6> for Stanford {
                         dtau_dqd52.get(),
                         dtau_dqd53.get(),
                         dtau_dqd54.get(),
-                        dtau_dqd55.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
                         dtau_dqd56.get(),
-                        dtau_dqd61.get(),
+                        dtau_dqd16.get(),
                         dtau_dqd62.get(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         dtau_dqd64.get(),
@@ -2421,7 +2418,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 1124 additions, 1649 multiplications, 27 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 966 additions, 1397 multiplications, 27 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2507,763 +2504,670 @@ impl ::dh_model::Robot<6> for Stanford {
             let k34: Value<Real, F> = Value::constant(0.000000000001);
             let k35: Value<Real, F> = Value::constant(0.000000000004526533222499999);
             let k36: Value<Real, F> = Value::constant(12.940000000000001);
-            let k37: Value<Real, F> = Value::constant(0.00427896);
-            let k38: Value<Real, F> = Value::constant(0.13369999999999999);
-            let k39: Value<Real, F> = Value::constant(0.10621529099999999);
-            let k40: Value<Real, F> = Value::constant(0.032253857999999996);
-            let k41: Value<Real, F> = Value::constant(2.4946256600000005);
-            let k42: Value<Real, F> = Value::constant(9.81);
-            let k43: Value<Real, F> = Value::constant(0.7944299999999999);
-            let k44: Value<Real, F> = Value::constant(1.2476128300000002);
-            let k45: Value<Real, F> = Value::constant(0.0003);
-            let k46: Value<Real, F> = Value::constant(0.0026000000000001577);
-            let k47: Value<Real, F> = Value::constant(0.0013465503568596353);
-            let k48: Value<Real, F> = Value::constant(0.20597355999999994);
-            let k49: Value<Real, F> = Value::constant(27.49911);
-            let k50: Value<Real, F> = Value::constant(0.01599999999998216);
-            let k51: Value<Real, F> = Value::constant(358.35265874);
-            let k52: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
-            let k53: Value<Real, F> = Value::constant(0.00000000000124501283);
-            let k54: Value<Real, F> = Value::constant(
+            let k37: Value<Real, F> = Value::constant(0.2877);
+            let k38: Value<Real, F> = Value::constant(0.00427896);
+            let k39: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k40: Value<Real, F> = Value::constant(0.10621529099999999);
+            let k41: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k42: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k43: Value<Real, F> = Value::constant(0.24468443999999998);
+            let k44: Value<Real, F> = Value::constant(0.0003);
+            let k45: Value<Real, F> = Value::constant(0.00213948);
+            let k46: Value<Real, F> = Value::constant(9.81);
+            let k47: Value<Real, F> = Value::constant(0.7944299999999999);
+            let k48: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k49: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k50: Value<Real, F> = Value::constant(0.0013465503568596353);
+            let k51: Value<Real, F> = Value::constant(0.20597355999999994);
+            let k52: Value<Real, F> = Value::constant(27.49911);
+            let k53: Value<Real, F> = Value::constant(0.01599999999998216);
+            let k54: Value<Real, F> = Value::constant(358.35265874);
+            let k55: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
+            let k56: Value<Real, F> = Value::constant(0.00000000000124501283);
+            let k57: Value<Real, F> = Value::constant(
                 0.00000000000000029999999999999994,
             );
-            let k55: Value<Real, F> = Value::constant(179.16832937);
-            let k56: Value<Real, F> = Value::constant(0.5965199999999999);
-            let k57: Value<Real, F> = Value::constant(8.46972588);
-            let k58: Value<Real, F> = Value::constant(0.010846169203294214);
-            let k59: Value<Real, F> = Value::constant(0.012109355999999998);
-            let k60: Value<Real, F> = Value::constant(0.00213948);
-            let k61: Value<Real, F> = Value::constant(2.663548581774291);
-            let k62: Value<Real, F> = Value::constant(0.010730880000000002);
-            let k63: Value<Real, F> = Value::constant(1.116463866);
-            let k64: Value<Real, F> = Value::constant(0.26268199999999997);
-            let k65: Value<Real, F> = Value::constant(0.2352803418001528);
-            let k66: Value<Real, F> = Value::constant(1.99276);
-            let k67: Value<Real, F> = Value::constant(0.4119471199999999);
-            let k68: Value<Real, F> = Value::constant(2.4926256600000003);
-            let k69: Value<Real, F> = Value::constant(0.002300000000000158);
-            let k70: Value<Real, F> = Value::constant(0.24468443999999998);
-            let k71: Value<Real, F> = Value::constant(1.28845521);
-            let k72: Value<Real, F> = Value::constant(49.26108374384238);
-            let k73: Value<Real, F> = Value::constant(2.270882664209957);
-            let k74: Value<Real, F> = Value::constant(6.048606299632255);
-            let k75: Value<Real, F> = Value::constant(0.2877);
-            let k76: Value<Real, F> = Value::constant(1.0);
+            let k58: Value<Real, F> = Value::constant(179.16832937);
+            let k59: Value<Real, F> = Value::constant(0.5965199999999999);
+            let k60: Value<Real, F> = Value::constant(1.28845521);
+            let k61: Value<Real, F> = Value::constant(0.26268199999999997);
+            let k62: Value<Real, F> = Value::constant(49.26108374384238);
+            let k63: Value<Real, F> = Value::constant(0.010730880000000002);
+            let k64: Value<Real, F> = Value::constant(2.270882664209957);
+            let k65: Value<Real, F> = Value::constant(6.048606299632255);
+            let k66: Value<Real, F> = Value::constant(2.663548581774291);
+            let k67: Value<Real, F> = Value::constant(1.116463866);
+            let k68: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
                 q5,
                 q6,
             ]);
-            let x1 = c2 * s5;
-            let x2 = c2 * c5;
-            let x3 = c4 * s5;
-            let x4 = s4 * s5;
-            let x5 = c5 * s2 + c2 * x4;
-            let x6 = c4 * c5;
-            let x7 = c5 * s4;
-            let x8 = k0 * c4 - k1 * x4;
-            let x9 = k1 * c5 - k2 * x7;
-            let x10 = q3 * x6;
-            let x11 = q3 * x7;
-            let x12 = k2 * s5 + x8 + k3 * x10;
-            let x13 = k0 * s4 + k1 * x3 + k3 * x11;
-            let x14 = x1 + s2 * x7;
-            let x15 = k4 * x14 + s2 * x9 - c2 * x12;
-            let x16 = c5 * c5 - s5 * s5;
-            let x17 = c5 * s5;
-            let x18 = k1 * c5 + k5;
-            let x19 = k6 * x16 - k7;
-            let x20 = k8 * c4 + k3 * x4;
-            let x21 = k8 * s4 - k3 * x3;
-            let x22 = k9 * (c4 * x17) - s4 * x18;
-            let x23 = x19 + k10 * x21;
-            let x24 = k9 * (s4 * x17) + c4 * x18 + q3 * x20;
-            let x25 = x22 - q3 * x21;
-            let x26 = s2 * x21;
-            let x27 = c2 * x24;
-            let x28 = k11 * x26 - x27 - s2 * x23;
-            let x29 = c4 * c4 - s4 * s4;
-            let x30 = c4 * s4;
-            let x31 = k12 * x16 - k13;
-            let x32 = x29 * x31;
-            let x33 = s5 * x30;
-            let x34 = k1 * x33 + k14 * x32;
-            let x35 = k10 * x20 + k1 * (s5 * x29) - k15 * (x30 * x31);
-            let x36 = k16 * x16 + k17 - k10 * x21 - x34;
-            let x37 = x21 - k18;
-            let x38 = k19 * c5 - k20;
-            let x39 = k16 * x16 + k21 + x34;
-            let x40 = k22 * c2 + c2 * x37;
-            let x41 = x36 + k23 + x39;
-            let x42 = x36 + k23 - x39;
-            let x43 = k22 * q3 + k24 * x38;
-            let x44 = k25 * (q3 * q3) + q3 * x38;
-            let x45 = x19 - k26 + k27 * x21;
-            let x46 = k2 * c5 - k28 + x22 - q3 * x37;
-            let x47 = x44 + k29 + x41 + x42;
-            let x48 = x44 + k30 + x41 - x42;
-            let x49 = s2 * x20;
-            let x50 = c2 * x20;
-            let x51 = s2 * x43 + k11 * x50 - s2 * x46 - c2 * x35;
-            let x52 = c2 * c2 - s2 * s2;
-            let x53 = c2 * s2;
-            let x54 = x45 + x47;
-            let x55 = k31 * x21 + k32 + k15 * (x53 * x24)
-                - k14 * (x45 - x47 + x52 * x54);
-            let pivot1 = x55 + k33;
-            if !(pivot1.get() > (k34 * x55 + k35).get()) {
+            let x1 = c4 * s5;
+            let x2 = s4 * s5;
+            let x3 = c5 * s2 + c2 * x2;
+            let x4 = c4 * c5;
+            let x5 = c5 * s4;
+            let x6 = k0 * c4 - k1 * x2;
+            let x7 = k1 * c5 - k2 * x5;
+            let x8 = q3 * x4;
+            let x9 = q3 * x5;
+            let x10 = k2 * s5 + x6 + k3 * x8;
+            let x11 = k0 * s4 + k1 * x1 + k3 * x9;
+            let x12 = c2 * s5 + s2 * x5;
+            let x13 = k4 * x12 + s2 * x7 - c2 * x10;
+            let x14 = c5 * c5 - s5 * s5;
+            let x15 = c5 * s5;
+            let x16 = k1 * c5 + k5;
+            let x17 = k6 * x14 - k7;
+            let x18 = k8 * c4 + k3 * x2;
+            let x19 = k8 * s4 - k3 * x1;
+            let x20 = k9 * (c4 * x15) - s4 * x16;
+            let x21 = x17 + k10 * x19;
+            let x22 = k9 * (s4 * x15) + c4 * x16 + q3 * x18;
+            let x23 = x20 - q3 * x19;
+            let x24 = s2 * x19;
+            let x25 = c2 * x22;
+            let x26 = k11 * x24 - x25 - s2 * x21;
+            let x27 = c4 * c4 - s4 * s4;
+            let x28 = c4 * s4;
+            let x29 = k12 * x14 - k13;
+            let x30 = x27 * x29;
+            let x31 = s5 * x28;
+            let x32 = k1 * x31 + k14 * x30;
+            let x33 = k10 * x18 + k1 * (s5 * x27) - k15 * (x28 * x29);
+            let x34 = k16 * x14 + k17 - k10 * x19 - x32;
+            let x35 = x19 - k18;
+            let x36 = k19 * c5 - k20;
+            let x37 = k16 * x14 + k21 + x32;
+            let x38 = k22 * c2 + c2 * x35;
+            let x39 = x34 + k23 + x37;
+            let x40 = x34 + k23 - x37;
+            let x41 = k22 * q3 + k24 * x36;
+            let x42 = k25 * (q3 * q3) + q3 * x36;
+            let x43 = x17 - k26 + k27 * x19;
+            let x44 = k2 * c5 - k28 + x20 - q3 * x35;
+            let x45 = x42 + k29 + x39 + x40;
+            let x46 = x42 + k30 + x39 - x40;
+            let x47 = s2 * x18;
+            let x48 = c2 * x18;
+            let x49 = s2 * x41 + k11 * x48 - s2 * x44 - c2 * x33;
+            let x50 = c2 * c2 - s2 * s2;
+            let x51 = c2 * s2;
+            let x52 = x43 + x45;
+            let x53 = k31 * x19 + k32 + k15 * (x51 * x22)
+                - k14 * (x43 - x45 + x50 * x52);
+            let pivot1 = x53 + k33;
+            if !(pivot1.get() > (k34 * x53 + k35).get()) {
                 return ::core::option::Option::None;
             }
-            let x56 = k36 * q3 - k20 + k19 * c5;
-            let x57 = s2 * x6;
-            let x58 = k10 * x20 - x35;
-            let x59 = x35 + x58;
-            let x60 = x35 - x58;
+            let x54 = x50 * x22 + x51 * x52;
+            let x55 = k36 * q3 - k20 + k19 * c5;
+            let x56 = k15 * (x51 * x18) + k14 * (x55 - x50 * x55);
+            let x57 = s2 * x4;
+            let x58 = k10 * x18 - x33;
+            let x59 = x33 + x58;
+            let x60 = x33 - x58;
             let x61 = x59 + x60;
-            let x62 = k11 * x26 + x27 - s2 * (k37 * x33 + k10 * x21 + k15 * x32);
-            let x63 = k38 * x50 + s2 * x25;
-            let x64 = c2 * x6;
-            let x65 = k39 * x64 - s2 * x13;
-            let x66 = s2 * x3;
-            let x67 = x8 + k3 * x10;
-            let x68 = q3 * s5;
-            let x69 = k40 * x6 + k41 * x17;
-            let x70 = k6 * (x17 * x29) - k1 * (c5 * x30);
-            let x71 = k6 * x17 + x70;
-            let x72 = k2 * x6 - k6 * x17 + x70;
-            let x73 = x71 - x72;
-            let x74 = x71 + x72;
-            let x75 = k19 * x68 + x73 - x74;
-            let x76 = k1 * x3 - k3 * x11 - k9 * (s4 * x16);
-            let x77 = k1 * x4 + k9 * (c4 * x16);
-            let x78 = k4 * x14 - s2 * (k2 * x7 + k41 * (x17 * x30) + k1 * (c5 * x29))
-                - c2 * (k2 * s5 - k3 * x10 - x77);
-            let x79 = k4 * x64 - c2 * (k2 * x6 + k41 * x17) + s2 * x76;
-            let x80 = k4 * x5 + c2 * (k1 * s5 - k2 * x4)
-                - s2 * (k2 * c5 - k1 * x7 - k3 * (q3 * x3));
-            let x81 = k3 * x10 + x77;
-            let x82 = k1 * x6 - k3 * (q3 * x4);
-            let x83 = s2 * s4;
-            let x84 = c4 * s2;
-            let x85 = qd1 * s2;
-            let x86 = qd1 * c2;
-            let x87 = qd2 * x86;
-            let x88 = qd2 * x85;
-            let x89 = (x85 * x85).value();
-            let x90 = (x86 * x86).value();
-            let x91 = qd2 * qd2;
-            let x92 = x85 * x86;
-            let x93 = x91 + x89;
-            let x94 = x89 + x90;
-            let x95 = x89 - x90;
-            let x96 = qd2 * c4 + s4 * x85;
-            let x97 = c4 * x85 - qd2 * s4;
-            let x98 = qd4 + x86;
-            let x99 = (x96 * x96).value();
-            let x100 = (x97 * x97).value();
-            let x101 = (x98 * x98).value();
-            let x102 = x96 * x97;
-            let x103 = (x98 * x96).value();
-            let x104 = (x98 * x97).value();
-            let x105 = x99 - x100;
-            let x106 = c5 * x96;
-            let x107 = s5 * x96;
-            let x108 = s5 * x98 + x106;
-            let x109 = c5 * x98 - x107;
-            let x110 = qd5 - x97;
-            let x111 = (x108 * x108).value();
-            let x112 = (x109 * x109).value();
-            let x113 = (x110 * x110).value();
-            let x114 = x108 * x109;
-            let x115 = (x110 * x108).value();
-            let x116 = x110 * x109;
-            let x117 = x113 + x111;
-            let x118 = x111 - x112;
-            let x119 = c6 * x108 - s6 * x110;
-            let x120 = c6 * x110 + s6 * x108;
-            let x121 = qd6 + x109;
-            let x122 = x121 * x119;
-            let x123 = x121 * x120;
-            let x124 = s5 * x117;
-            let x125 = c5 * x117;
-            let x126 = q3 * x92;
-            let x127 = q3 * x87;
-            let x128 = k42 * c2 - q3 * x93;
-            let x129 = k11 * (qd1 * qd1) - k15 * (qd3 * x85 + x127);
-            let x130 = k42 * s2 - k15 * (qd2 * qd3) + x126;
-            let x131 = k10 * x94 - x129;
-            let x132 = s4 * x87;
-            let x133 = c4 * x87;
-            let x134 = s4 * x130 + c4 * x131;
-            let x135 = c4 * x130 - s4 * x131;
-            let x136 = x132 + qd4 * x97;
-            let x137 = qd4 * x96 - x133;
-            let x138 = x88 + x102;
-            let x139 = x103 + x137;
-            let x140 = x104 + x136;
-            let x141 = qd5 * x109 - s5 * x88 + c5 * x136;
-            let x142 = c5 * x88 + qd5 * x108 + s5 * x136;
-            let x143 = k3 * x114 - k43 * x137;
-            let x144 = x115 + x142;
-            let x145 = k0 * x116 - k1 * (x112 - x113) + k44 * x141 - k3 * x135
-                - k45 * (c6 * x123 - s6 * x122);
-            let x146 = k46 * x115 + k47 * x143 - k45 * x142;
-            let x147 = k44 * x114 - k0 * x137 + k1 * (x115 - x142)
-                - k45 * (s6 * x123 + c6 * x122) + k3 * (s5 * x128 + c5 * x134);
-            let x148 = c5 * x143;
-            let x149 = s5 * x143;
-            let x150 = c5 * x145;
-            let x151 = s5 * x146;
-            let x152 = s5 * x145;
-            let x153 = c5 * x146;
-            let x154 = k3 * x124 - k8 * x138 + x148;
-            let x155 = k8 * (x101 + x99) - k3 * x116 - k43 * x141;
-            let x156 = k8 * x140 + k3 * x125 - x149;
-            let x157 = k5 * (x100 - x101) - k8 * x128 + k48 * x140 - x151 + x150;
-            let x158 = k5 * x138 - x147;
-            let x159 = k5 * (x103 - x137) - k48 * x138 + k8 * x134 + x153 + x152;
-            let x160 = c4 * x154;
-            let x161 = s4 * x155;
-            let x162 = s4 * x154;
-            let x163 = c4 * x155;
-            let x164 = x163 + x162;
-            let x165 = c4 * x157;
-            let x166 = s4 * x158;
-            let x167 = s4 * x157;
-            let x168 = c4 * x158;
-            let x169 = k20 * x87 - k18 * x94 + k25 * x129 + x161 - x160;
-            let x170 = k49 * x92 - k25 * x130 - x164;
-            let x171 = k49 * x93 + k25 * x128 - x156;
-            let x172 = k50 * x88 - k28 * x92 + k18 * x130 + k10 * x164 - x159;
-            let x173 = k51 * x87 - k28 * (x90 - x91) + k18 * x128 + k49 * x129
-                - k10 * x156 - q3 * x169 + x167 - x168;
-            let x174 = tau1 + k11 * (s2 * x171 + c2 * x170) + c2 * x172 - s2 * x173;
-            let x175 = (k11 * x49 - c2 * x43 + c2 * x46 - s2 * x35) / pivot1;
-            let x176 = (-k22 * s2 - s2 * x37) / pivot1;
-            let x177 = (k11 * (c2 * x21) + s2 * x24 - c2 * x23) / pivot1;
-            let x178 = (-k4 * (c2 * x7 - s2 * s5) - c2 * x9 - s2 * x12) / pivot1;
-            let x179 = (k45 * (x2 - s2 * x4)) / pivot1;
-            let x180 = pivot1 * x175;
-            let pivot2 = x48 - x175 * x180;
-            if !(pivot2.get() > (k34 * x48).get()) {
+            let x62 = k37 * x18 + k15 * (x51 * x23)
+                - k14 * (x61 + x50 * (k27 * x18 - x61));
+            let x63 = k11 * x24 + x25 - s2 * (k38 * x31 + k10 * x19 + k15 * x30);
+            let x64 = k39 * x48 + s2 * x23;
+            let x65 = c2 * x4;
+            let x66 = k40 * x65 - s2 * x11;
+            let x67 = s2 * x1;
+            let x68 = x59 - x60;
+            let x69 = x6 + k3 * x8;
+            let x70 = q3 * s5;
+            let x71 = k41 * x4 + k42 * x15;
+            let x72 = k6 * (x15 * x27) - k1 * (c5 * x28);
+            let x73 = k6 * x15 + x72;
+            let x74 = k2 * x4 - k6 * x15 + x72;
+            let x75 = x73 - x74;
+            let x76 = x73 + x74;
+            let x77 = k19 * x70 + x75 - x76;
+            let x78 = k1 * x1 - k3 * x9 - k9 * (s4 * x14);
+            let x79 = k43 * x4 + k15 * (x51 * x78)
+                - k14 * (x71 - x77 + x50 * (x71 + x77));
+            let x80 = k1 * x2 + k9 * (c4 * x14);
+            let x81 = k4 * x12 - s2 * (k2 * x5 + k42 * (x15 * x28) + k1 * (c5 * x27))
+                - c2 * (k2 * s5 - k3 * x8 - x80);
+            let x82 = k4 * x65 - c2 * (k2 * x4 + k42 * x15) + s2 * x78;
+            let x83 = k4 * x3 + c2 * (k1 * s5 - k2 * x2)
+                - s2 * (k2 * c5 - k1 * x5 - k3 * (q3 * x1));
+            let x84 = k19 * x70 + x75 + x76;
+            let x85 = k3 * x8 + x80;
+            let x86 = k1 * x4 - k3 * (q3 * x2);
+            let x87 = qd3 * x56 - qd5 * x79 + qd4 * x62 + k15 * (qd2 * x54);
+            let x88 = qd1 * x54;
+            let x89 = x26 + x63;
+            let x90 = x13 + x81;
+            let x91 = qd6 * x3;
+            let x92 = k44 * x91 - qd5 * x90 + qd4 * x89
+                - k15 * (qd2 * x49 - qd3 * x38 + x88);
+            let x93 = qd1 * x56;
+            let x94 = x93 - k15 * (qd2 * x38);
+            let x95 = qd1 * x62;
+            let x96 = x66 + x82;
+            let x97 = qd6 * x67;
+            let x98 = k15 * (qd4 * x64) - k44 * x97 - qd5 * x96 - qd2 * x89 + x95;
+            let x99 = qd1 * x79;
+            let x100 = qd6 * x12;
+            let x101 = k44 * x100 - k15 * (qd5 * x83) + qd4 * x96 - qd2 * x90 + x99;
+            let x102 = qd4 * x67 + qd2 * x3 + qd5 * x12;
+            let x103 = x26 - x63;
+            let x104 = x13 - x81;
+            let x105 = qd5 * x104 - k44 * x91 - qd4 * x103 + k15 * x88;
+            let x106 = qd3 * x55 - qd5 * x84 - qd4 * x68;
+            let x107 = qd2 * x55;
+            let x108 = qd1 * x103;
+            let x109 = qd2 * x68;
+            let x110 = x69 + x85;
+            let x111 = qd6 * x2;
+            let x112 = k44 * x111 - k15 * (qd4 * x22) + qd5 * x110 + x108 - x109;
+            let x113 = qd1 * x104;
+            let x114 = qd2 * x84;
+            let x115 = qd6 * x4;
+            let x116 = k44 * x115 - k15 * (qd5 * x86) - qd4 * x110 + x113 + x114;
+            let x117 = qd1 * x3;
+            let x118 = qd4 * x2;
+            let x119 = qd5 * x4;
+            let x120 = x118 - x119 + x117;
+            let x121 = k15 * (qd4 * x47) - k19 * (qd5 * x57) + x93;
+            let x122 = x107 + k19 * (qd5 * x5) - k15 * (qd4 * x19);
+            let x123 = qd1 * x47 - qd2 * x19;
+            let x124 = qd1 * x57;
+            let x125 = qd2 * x5;
+            let x126 = -qd5 * c5 - x125 + x124;
+            let x127 = x66 - x82;
+            let x128 = -k44 * x97 - k15 * (qd3 * x47) - qd5 * x127 + qd2 * x103 + x95;
+            let x129 = x69 - x85;
+            let x130 = k44 * x111 + k15 * (qd3 * x19) + qd5 * x129 + x108 - x109;
+            let x131 = qd5 * x15;
+            let x132 = qd4 * x15;
+            let x133 = qd5 * s5;
+            let x134 = qd6 * s5;
+            let x135 = qd1 * x127 - qd2 * x129;
+            let x136 = k45 * x133 - k44 * x134 + k42 * x132 + x135;
+            let x137 = qd1 * x67;
+            let x138 = qd2 * x2;
+            let x139 = x133 + x138 - x137;
+            let x140 = k44 * x100 - k19 * (qd3 * x57) - qd4 * x127 + qd2 * x104 + x99;
+            let x141 = k44 * x115 + k19 * (qd3 * x5) + qd4 * x129 + x113 + x114;
+            let x142 = x124 - x125;
+            let x143 = k42 * x132 - k44 * x134 + x135;
+            let x144 = qd4 * s5 + qd2 * x4 + qd1 * x12;
+            let x145 = x119 - x118 + x117;
+            let x146 = x133 - x138 + x137;
+            let x147 = qd1 * s2;
+            let x148 = qd1 * c2;
+            let x149 = qd2 * x148;
+            let x150 = qd2 * x147;
+            let x151 = (x147 * x147).value();
+            let x152 = (x148 * x148).value();
+            let x153 = qd2 * qd2;
+            let x154 = x147 * x148;
+            let x155 = x153 + x151;
+            let x156 = x151 + x152;
+            let x157 = x151 - x152;
+            let x158 = qd2 * c4 + s4 * x147;
+            let x159 = c4 * x147 - qd2 * s4;
+            let x160 = qd4 + x148;
+            let x161 = (x158 * x158).value();
+            let x162 = (x159 * x159).value();
+            let x163 = (x160 * x160).value();
+            let x164 = x158 * x159;
+            let x165 = (x160 * x158).value();
+            let x166 = (x160 * x159).value();
+            let x167 = x161 - x162;
+            let x168 = s5 * x160 + c5 * x158;
+            let x169 = c5 * x160 - s5 * x158;
+            let x170 = qd5 - x159;
+            let x171 = (x168 * x168).value();
+            let x172 = (x169 * x169).value();
+            let x173 = (x170 * x170).value();
+            let x174 = x168 * x169;
+            let x175 = (x170 * x168).value();
+            let x176 = x170 * x169;
+            let x177 = x173 + x171;
+            let x178 = x171 - x172;
+            let x179 = c6 * x168 - s6 * x170;
+            let x180 = c6 * x170 + s6 * x168;
+            let x181 = qd6 + x169;
+            let x182 = x181 * x179;
+            let x183 = x181 * x180;
+            let x184 = s5 * x177;
+            let x185 = c5 * x177;
+            let x186 = q3 * x154;
+            let x187 = q3 * x149;
+            let x188 = k46 * c2 - q3 * x155;
+            let x189 = k11 * (qd1 * qd1) - k15 * (qd3 * x147 + x187);
+            let x190 = k46 * s2 - k15 * (qd2 * qd3) + x186;
+            let x191 = k10 * x156 - x189;
+            let x192 = s4 * x149;
+            let x193 = c4 * x149;
+            let x194 = s4 * x190 + c4 * x191;
+            let x195 = c4 * x190 - s4 * x191;
+            let x196 = x192 + qd4 * x159;
+            let x197 = qd4 * x158 - x193;
+            let x198 = x150 + x164;
+            let x199 = x165 + x197;
+            let x200 = x166 + x196;
+            let x201 = qd5 * x169 - s5 * x150 + c5 * x196;
+            let x202 = c5 * x150 + qd5 * x168 + s5 * x196;
+            let x203 = k3 * x174 - k47 * x197;
+            let x204 = x175 + x202;
+            let x205 = k0 * x176 - k1 * (x172 - x173) + k48 * x201 - k3 * x195
+                - k44 * (c6 * x183 - s6 * x182);
+            let x206 = k49 * x175 + k50 * x203 - k44 * x202;
+            let x207 = k48 * x174 - k0 * x197 + k1 * (x175 - x202)
+                - k44 * (s6 * x183 + c6 * x182) + k3 * (s5 * x188 + c5 * x194);
+            let x208 = c5 * x203;
+            let x209 = s5 * x203;
+            let x210 = c5 * x205;
+            let x211 = s5 * x206;
+            let x212 = s5 * x205;
+            let x213 = c5 * x206;
+            let x214 = k3 * x184 - k8 * x198 + x208;
+            let x215 = k8 * (x163 + x161) - k3 * x176 - k47 * x201;
+            let x216 = k8 * x200 + k3 * x185 - x209;
+            let x217 = k5 * (x162 - x163) - k8 * x188 + k51 * x200 - x211 + x210;
+            let x218 = k5 * x198 - x207;
+            let x219 = k5 * (x165 - x197) - k51 * x198 + k8 * x194 + x213 + x212;
+            let x220 = c4 * x214;
+            let x221 = s4 * x215;
+            let x222 = s4 * x214;
+            let x223 = c4 * x215;
+            let x224 = x223 + x222;
+            let x225 = c4 * x217;
+            let x226 = s4 * x218;
+            let x227 = s4 * x217;
+            let x228 = c4 * x218;
+            let x229 = k20 * x149 - k18 * x156 + k25 * x189 + x221 - x220;
+            let x230 = k52 * x154 - k25 * x190 - x224;
+            let x231 = k52 * x155 + k25 * x188 - x216;
+            let x232 = k53 * x150 - k28 * x154 + k18 * x190 + k10 * x224 - x219;
+            let x233 = k54 * x149 - k28 * (x152 - x153) + k18 * x188 + k52 * x189
+                - k10 * x216 - q3 * x229 + x227 - x228;
+            let x234 = tau1 + k11 * (s2 * x231 + c2 * x230) + c2 * x232 - s2 * x233;
+            let x235 = (k11 * x47 - c2 * x41 + c2 * x44 - s2 * x33) / pivot1;
+            let x236 = (-k22 * s2 - s2 * x35) / pivot1;
+            let x237 = (k11 * (c2 * x19) + s2 * x22 - c2 * x21) / pivot1;
+            let x238 = (-k4 * (c2 * x5 - s2 * s5) - c2 * x7 - s2 * x10) / pivot1;
+            let x239 = (k44 * (c2 * c5 - s2 * x2)) / pivot1;
+            let x240 = pivot1 * x235;
+            let pivot2 = x46 - x235 * x240;
+            if !(pivot2.get() > (k34 * x46).get()) {
                 return ::core::option::Option::None;
             }
-            let x181 = (-x20 - x176 * x180) / pivot2;
-            let x182 = (x25 - x177 * x180) / pivot2;
-            let x183 = (x13 - x178 * x180) / pivot2;
-            let x184 = (-k45 * x3 - x179 * x180) / pivot2;
-            let x185 = pivot1 * x176;
-            let x186 = pivot2 * x181;
-            let x187 = x176 * x185 - k25 + x181 * x186;
-            let pivot3 = -x187;
-            if !(pivot3.get() > k52.get()) {
+            let x241 = (-x18 - x236 * x240) / pivot2;
+            let x242 = (x23 - x237 * x240) / pivot2;
+            let x243 = (x11 - x238 * x240) / pivot2;
+            let x244 = (-k44 * x1 - x239 * x240) / pivot2;
+            let x245 = pivot1 * x236;
+            let x246 = pivot2 * x241;
+            let x247 = x236 * x245 - k25 + x241 * x246;
+            let pivot3 = -x247;
+            if !(pivot3.get() > k55.get()) {
                 return ::core::option::Option::None;
             }
-            let x188 = (-x177 * x185 - x182 * x186) / pivot3;
-            let x189 = (-k3 * s5 - x178 * x185 - x183 * x186) / pivot3;
-            let x190 = (-x179 * x185 - x184 * x186) / pivot3;
-            let x191 = pivot1 * x177;
-            let x192 = pivot2 * x182;
-            let x193 = x187 * x188;
-            let x194 = x19 + x177 * x191 + x182 * x192 - x188 * x193;
-            let pivot4 = -x194;
-            if !(pivot4.get() > (-k34 * x19).get()) {
+            let x248 = (-x237 * x245 - x242 * x246) / pivot3;
+            let x249 = (-k3 * s5 - x238 * x245 - x243 * x246) / pivot3;
+            let x250 = (-x239 * x245 - x244 * x246) / pivot3;
+            let x251 = pivot1 * x237;
+            let x252 = pivot2 * x242;
+            let x253 = x247 * x248;
+            let x254 = x17 + x237 * x251 + x242 * x252 - x248 * x253;
+            let pivot4 = -x254;
+            if !(pivot4.get() > (-k34 * x17).get()) {
                 return ::core::option::Option::None;
             }
-            let x195 = (-k1 * c5 - x178 * x191 - x183 * x192 + x189 * x193) / pivot4;
-            let x196 = (k45 * c5 - x179 * x191 - x184 * x192 + x190 * x193) / pivot4;
-            let x197 = pivot1 * x178;
-            let x198 = pivot2 * x183;
-            let x199 = x187 * x189;
-            let x200 = x194 * x195;
-            let x201 = x178 * x197 - k0 + x183 * x198 - x189 * x199 - x195 * x200;
-            let pivot5 = -x201;
-            if !(pivot5.get() > k53.get()) {
+            let x255 = (-k1 * c5 - x238 * x251 - x243 * x252 + x249 * x253) / pivot4;
+            let x256 = (k44 * c5 - x239 * x251 - x244 * x252 + x250 * x253) / pivot4;
+            let x257 = pivot1 * x238;
+            let x258 = pivot2 * x243;
+            let x259 = x247 * x249;
+            let x260 = x254 * x255;
+            let x261 = x238 * x257 - k0 + x243 * x258 - x249 * x259 - x255 * x260;
+            let pivot5 = -x261;
+            if !(pivot5.get() > k56.get()) {
                 return ::core::option::Option::None;
             }
-            let x202 = (-x179 * x197 - x184 * x198 + x190 * x199 + x196 * x200) / pivot5;
-            let pivot6 = -x179 * (pivot1 * x179) + k45 - x184 * (pivot2 * x184)
-                + x190 * (x187 * x190) + x196 * (x194 * x196) + x202 * (x201 * x202);
-            if !(pivot6.get() > k54.get()) {
+            let x262 = (-x239 * x257 - x244 * x258 + x250 * x259 + x256 * x260) / pivot5;
+            let pivot6 = -x239 * (pivot1 * x239) + k44 - x244 * (pivot2 * x244)
+                + x250 * (x247 * x250) + x256 * (x254 * x256) + x262 * (x261 * x262);
+            if !(pivot6.get() > k57.get()) {
                 return ::core::option::Option::None;
             }
-            let x203 = tau2 + k55 * x92 - k49 * x130 - x165 - x166 - q3 * x170
-                - x174 * x175;
-            let x204 = tau3 - x171 - x174 * x176 - x203 * x181;
-            let x205 = tau4 - x159 - x174 * x177 - x203 * x182 - x204 * x188;
-            let x206 = tau5 + x147 - x174 * x178 - x203 * x183 - x204 * x189
-                - x205 * x195;
-            let x207 = (tau6 + k45 * x142 - x174 * x179 - x203 * x184 - x204 * x190
-                - x205 * x196 - x206 * x202) / pivot6;
-            let x208 = x206 / pivot5 - x202 * x207;
-            let x209 = x205 / pivot4 - x196 * x207 - x195 * x208;
-            let x210 = x204 / pivot3 - x190 * x207 - x189 * x208 - x188 * x209;
-            let x211 = x203 / pivot2 - x184 * x207 - x183 * x208 - x182 * x209
-                - x181 * x210;
-            let x212 = x174 / pivot1 - x179 * x207 - x178 * x208 - x177 * x209
-                - x176 * x210 - x175 * x211;
-            let x213 = q3 * qd2;
-            let x214 = s4 * x86;
-            let x215 = c4 * x86;
-            let x216 = s5 * x85;
-            let x217 = c5 * x214 - x216;
-            let x218 = c5 * x85;
-            let x219 = x218 + s5 * x214;
-            let x220 = x217 * x109 - x219 * x108;
-            let x221 = (x215 * x110).value();
-            let x222 = x217 * x108 - x221;
-            let x223 = (x85 * x98).value();
-            let x224 = x110 * x219 + x215 * x109;
-            let x225 = x121 * (c6 * x215 - s6 * x217) + x219 * x120;
-            let x226 = x121 * (s6 * x215 + c6 * x217) - x219 * x119;
-            let x227 = x110 * x217 - x215 * x108;
-            let x228 = c5 * x97;
-            let x229 = s5 * x97;
-            let x230 = x228 * x109 - x229 * x108;
-            let x231 = (x96 * x110).value();
-            let x232 = x231 + x228 * x108;
-            let x233 = x110 * x229 - x96 * x109;
-            let x234 = x121 * (c6 * x96 + s6 * x228) - x229 * x120;
-            let x235 = x121 * (c6 * x228 - s6 * x96) - x229 * x119;
-            let x236 = x110 * x228 + x96 * x108;
-            let x237 = x121 * (s6 * x109) - x108 * x120;
-            let x238 = x121 * (c6 * x109) - x108 * x119;
-            let x239 = s2 * x86 + c2 * x85;
-            let x240 = q3 * x239;
-            let x241 = qd2 * s2;
-            let x242 = x241 + x83 * x97 + x84 * x96;
-            let x243 = qd2 * c2;
-            let x244 = c4 * x243 - qd4 * x83;
-            let x245 = x1 + c5 * x83;
-            let x246 = x2 - s5 * x83;
-            let x247 = x245 * x109 + x246 * x108;
-            let x248 = x244 + x247;
-            let x249 = (x84 * x110).value();
-            let x250 = x245 * x108 - x249;
-            let x251 = k8 * x242 - k19 * (s5 * x250) - k3 * (c5 * x248);
-            let x252 = c2 * x98;
-            let x253 = s4 * x243 + qd4 * x84;
-            let x254 = c5 * x253 - s5 * x241 + qd5 * x246;
-            let x255 = x246 * x110 - x84 * x109;
-            let x256 = k56 * (x252 + x83 * x96) - k43 * (x254 + x255);
-            let x257 = s4 * x251 - c4 * x256;
-            let x258 = k49 * x239 - k25 * x240 + x257;
-            let x259 = s2 * x85;
-            let x260 = q3 * x259;
-            let x261 = x253 + x84 * x98 + c2 * x97;
-            let x262 = k8 * x261 + k19 * (c5 * x250) - k3 * (s5 * x248);
-            let x263 = k20 * x259 - k36 * x260 - x262;
-            let x264 = k57 * qd1 - k20 * (qd3 * s2 + q3 * x243);
-            let x265 = c2 * x86;
-            let x266 = x259 + x265;
-            let x267 = k58 * x264 - k59 * x266;
-            let x268 = (c6 * x84 - s6 * x245) * x121 - x246 * x120;
-            let x269 = (s6 * x84 + c6 * x245) * x121 + x246 * x119;
-            let x270 = k44 * x254 - k3 * (c4 * x240) + k0 * x255
-                - k60 * (x249 + x246 * x109) - k61 * (s4 * x267)
-                + k45 * (c6 * x268 + s6 * x269);
-            let x271 = x245 * x110 - x84 * x108;
-            let x272 = c5 * x241 + s5 * x253 + qd5 * x245;
-            let x273 = k46 * x271 - k45 * x272 + k1 * x248;
-            let x274 = k56 * x260 + k48 * x261 - k62 * (x252 - x84 * x97) - s5 * x273
-                + c5 * x270;
-            let x275 = c4 * x267 - k8 * (s4 * x240);
-            let x276 = k0 * x244 - k19 * (s5 * x260) + k44 * x247 + k1 * (x271 - x272)
-                - k61 * (c5 * x275) + k45 * (s6 * x268 - c6 * x269);
-            let x277 = k5 * x242 - x276;
-            let x278 = k48 * x242 - k5 * (x244 + x83 * x98 + c2 * x96) + x275 - c5 * x273
-                - s5 * x270;
-            let x279 = k11 * (s2 * x263 + c2 * x258)
-                - c2 * (k28 * x239 - k50 * x241 - k18 * x240 + k10 * x257 - x278)
+            let x263 = tau2 + k58 * x154 - k52 * x190 - x225 - x226 - q3 * x230
+                - x234 * x235;
+            let x264 = tau3 - x231 - x234 * x236 - x263 * x241;
+            let x265 = tau4 - x219 - x234 * x237 - x263 * x242 - x264 * x248;
+            let x266 = tau5 + x207 - x234 * x238 - x263 * x243 - x264 * x249
+                - x265 * x255;
+            let x267 = (tau6 + k44 * x202 - x234 * x239 - x263 * x244 - x264 * x250
+                - x265 * x256 - x266 * x262) / pivot6;
+            let x268 = x266 / pivot5 - x262 * x267;
+            let x269 = x265 / pivot4 - x256 * x267 - x255 * x268;
+            let x270 = x264 / pivot3 - x250 * x267 - x249 * x268 - x248 * x269;
+            let x271 = x263 / pivot2 - x244 * x267 - x243 * x268 - x242 * x269
+                - x241 * x270;
+            let x272 = x234 / pivot1 - x239 * x267 - x238 * x268 - x237 * x269
+                - x236 * x270 - x235 * x271;
+            let x273 = s4 * x148;
+            let x274 = c4 * x148;
+            let x275 = c5 * x273 - s5 * x147;
+            let x276 = c5 * x147 + s5 * x273;
+            let x277 = x275 * x169 - x276 * x168;
+            let x278 = (x274 * x170).value();
+            let x279 = x275 * x168 - x278;
+            let x280 = (x147 * x160).value();
+            let x281 = x170 * x276 + x274 * x169;
+            let x282 = x181 * (c6 * x274 - s6 * x275) + x276 * x180;
+            let x283 = x181 * (s6 * x274 + c6 * x275) - x276 * x179;
+            let x284 = x170 * x275 - x274 * x168;
+            let x285 = c5 * x159;
+            let x286 = s5 * x159;
+            let x287 = x285 * x169 - x286 * x168;
+            let x288 = (x158 * x170).value();
+            let x289 = x288 + x285 * x168;
+            let x290 = x170 * x286 - x158 * x169;
+            let x291 = x181 * (c6 * x158 + s6 * x285) - x286 * x180;
+            let x292 = x181 * (c6 * x285 - s6 * x158) - x286 * x179;
+            let x293 = x170 * x285 + x158 * x168;
+            let x294 = x181 * (s6 * x169) - x168 * x180;
+            let x295 = x181 * (c6 * x169) - x168 * x179;
+            let x296 = k46 * c2 - q3 * x157;
+            let x297 = x149 + x273 * x159 + x274 * x158;
+            let x298 = qd4 * x273 + c4 * x150;
+            let x299 = x277 - x298;
+            let x300 = k19 * (s5 * x279) - k8 * x297 + k3 * (c5 * x299);
+            let x301 = qd4 * x274 - s4 * x150;
+            let x302 = s5 * x149 + qd5 * x276 - c5 * x301;
+            let x303 = k59 * (x273 * x158 - x280) + k47 * (x281 + x302);
+            let x304 = c4 * x303 + s4 * x300;
+            let x305 = k52 * x157 + k25 * x296 + x304;
+            let x306 = k60 * s2 + k61 * x186;
+            let x307 = x160 * x274 + x301 - x147 * x159;
+            let x308 = k8 * x307 + k19 * (c5 * x279) - k3 * (s5 * x299);
+            let x309 = k20 * x154 - k62 * x306 - x308;
+            let x310 = qd3 * x148 - q3 * x150;
+            let x311 = k3 * (c4 * x296) - k19 * (s4 * x310) + k0 * x281
+                + k45 * (x278 - x276 * x169) + k48 * x302
+                - k44 * (c6 * x282 + s6 * x283);
+            let x312 = c5 * x149 + qd5 * x275 + s5 * x301;
+            let x313 = k49 * x284 - k44 * x312 + k1 * x299;
+            let x314 = k63 * (x280 + x274 * x159) + k64 * x306 + k51 * x307 - s5 * x313
+                - c5 * x311;
+            let x315 = k59 * (c4 * x310) + k8 * (s4 * x296);
+            let x316 = -k0 * x298 - k65 * (s5 * x306) + k48 * x277 + k1 * (x284 - x312)
+                + k66 * (c5 * x315) + k44 * (s6 * x282 - c6 * x283);
+            let x317 = k5 * x297 - x316;
+            let x318 = k51 * x297 - k5 * (x160 * x273 - x147 * x158 - x298) - x315
+                - c5 * x313 + s5 * x311;
+            let x319 = k19 * x192 - k3 * (c4 * x154);
+            let x320 = k8 * x155 + c5 * x319;
+            let x321 = k59 * x193 + k8 * (s4 * x154);
+            let x322 = k3 * (s5 * x155) - k66 * (c5 * x321);
+            let x323 = x321 + s5 * x319;
+            let x324 = x196 - x287;
+            let x325 = k8 * x167 + k19 * (s5 * x289) - k3 * (c5 * x324);
+            let x326 = qd5 * x286 + c5 * x197;
+            let x327 = k59 * x164 + k47 * (x290 + x326);
+            let x328 = c4 * x327 - x221 + x220 + s4 * x325;
+            let x329 = k8 * x199 - k19 * (c5 * x289) - k3 * (s5 * x324);
+            let x330 = k45 * (x288 + x286 * x169) - k0 * x290 - k48 * x326 + k3 * x194
+                - k44 * (c6 * x291 - s6 * x292);
+            let x331 = qd5 * x285 - s5 * x197;
+            let x332 = k49 * x293 - k44 * x331 - k1 * x324;
+            let x333 = k63 * x164 + k51 * x199 + s5 * x332 - c5 * x330;
+            let x334 = k0 * x196 - k48 * x287 - k1 * (x293 - x331) - k3 * (c5 * x195)
+                + k44 * (s6 * x291 + c6 * x292);
+            let x335 = k5 * x167 - x334;
+            let x336 = k51 * x167 + k5 * (x166 - x196) + k8 * x195 + c5 * x332
+                + s5 * x330;
+            let x337 = x209 - k19 * (s5 * x174) - k3 * (x185 - c5 * x178);
+            let x338 = s4 * x337 - k3 * (c4 * x204);
+            let x339 = x208 - k19 * (c5 * x174) + k3 * (x184 - s5 * x178);
+            let x340 = k45 * x174 - k0 * x175 - k48 * x202
+                - k44 * (c6 * x294 - s6 * x295);
+            let x341 = k49 * x176 - k1 * x178 - k44 * x201;
+            let x342 = s5 * x341 + x213 + x212 - c5 * x340;
+            let x343 = k48 * x178 - k1 * (x176 - x201) + k44 * (s6 * x294 + c6 * x295)
+                - k3 * (c5 * x188 - s5 * x194);
+            let x344 = c5 * x341 - x211 + x210 + s5 * x340;
+            let x345 = s2 * x232
+                - c2 * (k53 * x149 + k28 * x157 + k18 * x296 + k10 * x304 + x318)
+                + c2 * x233 + k11 * (-c2 * x231 - s2 * x309 + s2 * x230 + c2 * x305)
                 - s2
-                    * (k51 * x243 - k63 * x265 - k64 * x260 + x264 - k10 * x262
-                        - q3
-                            * (k20 * x243 - k64 * x266 + k65 * x264 + s4 * x256
-                                + c4 * x251) - c4 * x277 + s4 * x274);
-            let x280 = x85 + c4 * x97 - s4 * x96;
-            let x281 = x215 - qd4 * c4;
-            let x282 = x6 * x109 - x3 * x108;
-            let x283 = x281 + x282;
-            let x284 = s4 * x110;
-            let x285 = x284 + x6 * x108;
-            let x286 = k8 * x280 - k19 * (s5 * x285) - k3 * (c5 * x283);
-            let x287 = x214 - qd4 * s4;
-            let x288 = x216 + qd5 * x3 - c5 * x287;
-            let x289 = s4 * x109;
-            let x290 = x3 * x110 - x289;
-            let x291 = k56 * (c4 * x96) + k43 * (x288 + x290);
-            let x292 = s4 * x286 - c4 * x291;
-            let x293 = k36 * qd3 + x292;
-            let x294 = x287 - s4 * x98;
-            let x295 = k8 * x294 + k19 * (c5 * x285) - k3 * (s5 * x283);
-            let x296 = k20 * qd2 - k36 * x213 - x295;
-            let x297 = q3 * x86;
-            let x298 = (c6 * s4 + s6 * x6) * x121 - x3 * x120;
-            let x299 = (c6 * x6 - s4 * s6) * x121 - x3 * x119;
-            let x300 = k44 * x288 - k19 * (qd3 * c4 + s4 * x297) + k0 * x290
-                - k60 * (x284 + x3 * x109) + k45 * (c6 * x298 - s6 * x299);
-            let x301 = x6 * x110 + s4 * x108;
-            let x302 = qd5 * x6 + x218 + s5 * x287;
-            let x303 = k46 * x301 - k45 * x302 + k1 * x283;
-            let x304 = k56 * x213 + k48 * x294 - k62 * (s4 * x97) - s5 * x303
-                - c5 * x300;
-            let x305 = c4 * x297 - qd3 * s4;
-            let x306 = k0 * x281 + k19 * (c5 * x305 - x213 * s5) + k44 * x282
-                + k1 * (x301 - x302) - k45 * (s6 * x298 + c6 * x299);
-            let x307 = k5 * x280 - x306;
-            let x308 = -k56 * x305 - k5 * (x281 + c4 * x98) + k48 * x280 - c5 * x303
-                + s5 * x300;
-            let x309 = k11 * (s2 * x296 + c2 * x293)
-                - c2 * (k64 * qd3 - k50 * x85 + k10 * x292 - x308)
+                    * (k54 * x150 - k67 * x154 + x306 + k20 * x310 + k10 * x308
+                        - q3 * (k20 * x150 + k36 * x310 - s4 * x303 + c4 * x300)
+                        + c4 * x317 - s4 * x314) - k44 * (x3 * x267) + x13 * x268
+                - x26 * x269 - x38 * x270 + x49 * x271 + k15 * (x54 * x272);
+            let x346 = k58 * x157 + k52 * x296 + s4 * x317 - q3 * x305 + c4 * x314
+                + x49 * x272;
+            let x347 = (x38 * x272).value();
+            let x348 = x309 - x347;
+            let x349 = x318 + x26 * x272;
+            let x350 = x316 - x13 * x272;
+            let x351 = x312 + x3 * x272;
+            let x352 = k22 * (c2 * x154 + s2 * x155) - c2 * (k18 * x154 - x323)
                 - s2
-                    * (k63 * qd2 - k64 * x213 + k51 * x86 - k20 * x297 - k10 * x295
-                        - q3 * (k20 * x86 - k36 * x297 + s4 * x291 + c4 * x286)
-                        - c4 * x307 + s4 * x304);
-            let x310 = k56 * x97 + k19 * x107;
-            let x311 = k66 * x243 - c2 * (k64 * qd2 + x310)
-                + s2 * (k20 * x85 - k36 * (q3 * x85) - k19 * (s4 * x106 + c4 * x228));
-            let x312 = c5 * x108;
-            let x313 = s5 * x109 + x312;
-            let x314 = x96 - x313;
-            let x315 = s5 * x108;
-            let x316 = k3 * (c5 * x314) - k19 * (s5 * x315);
-            let x317 = qd5 * c5 + x228;
-            let x318 = c5 * x110;
-            let x319 = k56 * x98 - k43 * x317 - k3 * x318;
-            let x320 = s4 * x316 - c4 * x319;
-            let x321 = k56 * x97 + k19 * (c5 * x315) + k3 * (s5 * x314);
-            let x322 = (s5 * s6) * x121 + c5 * x120;
-            let x323 = (c6 * s5) * x121 + c5 * x119;
-            let x324 = k44 * x317 + k0 * x318 - k60 * (c5 * x109)
-                - k45 * (c6 * x322 - s6 * x323);
-            let x325 = s5 * x110;
-            let x326 = qd5 * s5 + x229;
-            let x327 = k45 * x326 - k46 * x325 + k1 * x314;
-            let x328 = k67 * x97 - k62 * x98 + s5 * x327 + c5 * x324;
-            let x329 = k0 * x96 - k1 * (x325 - x326) - k44 * x313
-                + k45 * (s6 * x322 + c6 * x323);
-            let x330 = s5 * x324 - c5 * x327;
-            let x331 = k11 * (c2 * x320 - s2 * x321) - c2 * (k10 * x320 + x330)
+                    * (k20 * x149 + k18 * x155 - k36 * x187 - s4 * x320 + c4 * x322
+                        + x229) - k3 * (x57 * x268) + x47 * x269 - x38 * x271
+                + x56 * x272;
+            let x353 = k52 * x154 - k25 * x186 + c4 * x320 + s4 * x322 + x230
+                + k3 * (x5 * x268) - x19 * x269 + x55 * x271 - x347;
+            let x354 = (x47 * x272).value();
+            let x355 = (x19 * x271).value();
+            let x356 = x323 - x355 + x354;
+            let x357 = (x57 * x272).value();
+            let x358 = (x5 * x271).value();
+            let x359 = x322 - k3 * (x357 - x358);
+            let x360 = k11 * (c2 * x328 - s2 * x329) - c2 * (k10 * x328 - x336)
                 + s2
-                    * (k10 * x321 + q3 * (s4 * x319 + c4 * x316) + c4 * x329
-                        - s4 * x328);
-            let x332 = s4 * x325 - c4 * x109;
-            let x333 = c6 * x121;
-            let x334 = s6 * x121;
-            let x335 = k60 * x110 + k68 * x109 - k45 * (c6 * x333 + s6 * x334);
-            let x336 = k69 * x315 - c5 * x335;
-            let x337 = s6 * x333 - c6 * x334;
-            let x338 = k69 * x312 + s5 * x335;
-            let x339 = k70 * (s2 * x318 + c2 * x332) - c2 * (k40 * x332 - x338)
+                    * (k10 * x329 + x225 + x226 + c4 * x335
+                        - q3 * (x223 + s4 * x327 + x222 - c4 * x325) - s4 * x333)
+                - k44 * (x67 * x267) - x66 * x268 + x64 * x269 - x47 * x270 - x63 * x271
+                + x62 * x272;
+            let x361 = x227 + q3 * x328 + s4 * x335 - x228 + c4 * x333
+                - k44 * (x2 * x267) - x69 * x268 + x22 * x269 - x19 * x270 + x68 * x271
+                + x63 * x272;
+            let x362 = x329 + x355 - x354;
+            let x363 = x336 - x22 * x271 + x64 * x272;
+            let x364 = x334 + x69 * x271 - x66 * x272;
+            let x365 = x331 - x2 * x271 + x67 * x272;
+            let x366 = k11 * (s2 * x339 + c2 * x338) - c2 * (k10 * x338 + x344)
                 - s2
-                    * (k40 * x318 - k19 * (q3 * (x289 + c4 * x325)) + k45 * (c4 * x337)
-                        + s4 * x336);
-            let x340 = c6 * x120 - s6 * x119;
-            let x341 = c5 * x340;
-            let x342 = s6 * x120 + c6 * x119;
-            let x343 = s5 * x340;
-            let x344 = c2 * x343 + s2 * (c4 * x342 + s4 * x341);
-            let x345 = k55 * x239 - k49 * x240 - q3 * x258 - s4 * x277 - c4 * x274;
-            let x346 = k20 * qd3 - q3 * x293 - s4 * x307 - c4 * x304;
-            let x347 = k20 * qd2 - k36 * x213 - k19 * (c4 * x106 - s4 * x228);
-            let x348 = q3 * x320 + s4 * x329 + c4 * x328;
-            let x349 = k19 * (q3 * x332) - k45 * (s4 * x337) + c4 * x336;
-            let x350 = c4 * x341 - s4 * x342;
-            let x351 = k42 * c2 - q3 * x95;
-            let x352 = x87 + x214 * x97 + x215 * x96;
-            let x353 = qd4 * x214 + c4 * x88;
-            let x354 = x220 - x353;
-            let x355 = k19 * (s5 * x222) - k8 * x352 + k3 * (c5 * x354);
-            let x356 = qd4 * x215 - s4 * x88;
-            let x357 = s5 * x87 + qd5 * x219 - c5 * x356;
-            let x358 = k56 * (x214 * x96 - x223) + k43 * (x224 + x357);
-            let x359 = c4 * x358 + s4 * x355;
-            let x360 = k49 * x95 + k25 * x351 + x359;
-            let x361 = k71 * s2 + k64 * x126;
-            let x362 = x98 * x215 + x356 - x85 * x97;
-            let x363 = k8 * x362 + k19 * (c5 * x222) - k3 * (s5 * x354);
-            let x364 = k20 * x92 - k72 * x361 - x363;
-            let x365 = qd3 * x86 - q3 * x88;
-            let x366 = k3 * (c4 * x351) - k19 * (s4 * x365) + k0 * x224
-                + k60 * (x221 - x219 * x109) + k44 * x357
-                - k45 * (c6 * x225 + s6 * x226);
-            let x367 = c5 * x87 + qd5 * x217 + s5 * x356;
-            let x368 = k46 * x227 - k45 * x367 + k1 * x354;
-            let x369 = k62 * (x223 + x215 * x97) + k73 * x361 + k48 * x362 - s5 * x368
-                - c5 * x366;
-            let x370 = k56 * (c4 * x365) + k8 * (s4 * x351);
-            let x371 = -k0 * x353 - k74 * (s5 * x361) + k44 * x220 + k1 * (x227 - x367)
-                + k61 * (c5 * x370) + k45 * (s6 * x225 - c6 * x226);
-            let x372 = k5 * x352 - x371;
-            let x373 = k48 * x352 - k5 * (x98 * x214 - x85 * x96 - x353) - x370
-                - c5 * x368 + s5 * x366;
-            let x374 = k19 * x132 - k3 * (c4 * x92);
-            let x375 = k8 * x93 + c5 * x374;
-            let x376 = k56 * x133 + k8 * (s4 * x92);
-            let x377 = k3 * (s5 * x93) - k61 * (c5 * x376);
-            let x378 = x376 + s5 * x374;
-            let x379 = x136 - x230;
-            let x380 = k8 * x105 + k19 * (s5 * x232) - k3 * (c5 * x379);
-            let x381 = qd5 * x229 + c5 * x137;
-            let x382 = k56 * x102 + k43 * (x233 + x381);
-            let x383 = c4 * x382 - x161 + x160 + s4 * x380;
-            let x384 = k8 * x139 - k19 * (c5 * x232) - k3 * (s5 * x379);
-            let x385 = k60 * (x231 + x229 * x109) - k0 * x233 - k44 * x381 + k3 * x134
-                - k45 * (c6 * x234 - s6 * x235);
-            let x386 = qd5 * x228 - s5 * x137;
-            let x387 = k46 * x236 - k45 * x386 - k1 * x379;
-            let x388 = k62 * x102 + k48 * x139 + s5 * x387 - c5 * x385;
-            let x389 = k0 * x136 - k44 * x230 - k1 * (x236 - x386) - k3 * (c5 * x135)
-                + k45 * (s6 * x234 + c6 * x235);
-            let x390 = k5 * x105 - x389;
-            let x391 = k48 * x105 + k5 * (x104 - x136) + k8 * x135 + c5 * x387
-                + s5 * x385;
-            let x392 = x149 - k19 * (s5 * x114) - k3 * (x125 - c5 * x118);
-            let x393 = s4 * x392 - k3 * (c4 * x144);
-            let x394 = x148 - k19 * (c5 * x114) + k3 * (x124 - s5 * x118);
-            let x395 = k60 * x114 - k0 * x115 - k44 * x142
-                - k45 * (c6 * x237 - s6 * x238);
-            let x396 = k46 * x116 - k1 * x118 - k45 * x141;
-            let x397 = s5 * x396 + x153 + x152 - c5 * x395;
-            let x398 = k44 * x118 - k1 * (x116 - x141) + k45 * (s6 * x237 + c6 * x238)
-                - k3 * (c5 * x128 - s5 * x134);
-            let x399 = c5 * x396 - x151 + x150 + s5 * x395;
-            let x400 = s2 * x172
-                - c2 * (k50 * x87 + k28 * x95 + k18 * x351 + k10 * x359 + x373)
-                + c2 * x173 + k11 * (-c2 * x171 - s2 * x364 + s2 * x170 + c2 * x360)
-                - s2
-                    * (k51 * x88 - k63 * x92 + x361 + k20 * x365 + k10 * x363
-                        - q3 * (k20 * x88 + k36 * x365 - s4 * x358 + c4 * x355)
-                        + c4 * x372 - s4 * x369) - k45 * (x5 * x207) + x15 * x208
-                - x28 * x209 - x40 * x210 + x51 * x211
-                + k15 * ((x52 * x24 + x53 * x54) * x212);
-            let x401 = k55 * x95 + k49 * x351 + s4 * x372 - q3 * x360 + c4 * x369
-                + x51 * x212;
-            let x402 = (x40 * x212).value();
-            let x403 = x364 - x402;
-            let x404 = x373 + x28 * x212;
-            let x405 = x371 - x15 * x212;
-            let x406 = x367 + x5 * x212;
-            let x407 = k22 * (c2 * x92 + s2 * x93) - c2 * (k18 * x92 - x378)
-                - s2
-                    * (k20 * x87 + k18 * x93 - k36 * x127 - s4 * x375 + c4 * x377 + x169)
-                - k3 * (x57 * x208) + x49 * x209 - x40 * x211
-                + (k15 * (x53 * x20) + k14 * (x56 - x52 * x56)) * x212;
-            let x408 = k49 * x92 - k25 * x126 + c4 * x375 + s4 * x377 + x170
-                + k3 * (x7 * x208) - x21 * x209 + x56 * x211 - x402;
-            let x409 = (x49 * x212).value();
-            let x410 = (x21 * x211).value();
-            let x411 = x378 - x410 + x409;
-            let x412 = (x57 * x212).value();
-            let x413 = (x7 * x211).value();
-            let x414 = x377 - k3 * (x412 - x413);
-            let x415 = k11 * (c2 * x383 - s2 * x384) - c2 * (k10 * x383 - x391)
-                + s2
-                    * (k10 * x384 + x165 + x166 + c4 * x390
-                        - q3 * (x163 + s4 * x382 + x162 - c4 * x380) - s4 * x388)
-                - k45 * (x66 * x207) - x65 * x208 + x63 * x209 - x49 * x210 - x62 * x211
-                + (k75 * x20 + k15 * (x53 * x25) - k14 * (x61 + x52 * (k27 * x20 - x61)))
-                    * x212;
-            let x416 = x167 + q3 * x383 + s4 * x390 - x168 + c4 * x388
-                - k45 * (x4 * x207) - x67 * x208 + x24 * x209 - x21 * x210
-                + (x59 - x60) * x211 + x62 * x212;
-            let x417 = x384 + x410 - x409;
-            let x418 = x391 - x24 * x211 + x63 * x212;
-            let x419 = x389 + x67 * x211 - x65 * x212;
-            let x420 = x386 - x4 * x211 + x66 * x212;
-            let x421 = k11 * (s2 * x394 + c2 * x393) - c2 * (k10 * x393 + x399)
-                - s2
-                    * (k10 * x394 - q3 * (k3 * (s4 * x144) + c4 * x392) - c4 * x398
-                        - s4 * x397) + k45 * (x14 * x207) - x80 * x208 + x79 * x209
-                - k3 * (x57 * x210) - x78 * x211
-                + (k70 * x6 + k15 * (x53 * x76) - k14 * (x69 - x75 + x52 * (x69 + x75)))
-                    * x212;
-            let x422 = q3 * x393 + s4 * x398 - c4 * x397 - k45 * (x6 * x207) + x82 * x208
-                + x81 * x209 - k3 * (x7 * x210) - (k19 * x68 + x73 + x74) * x211
-                + x78 * x212;
-            let x423 = x394 + k3 * (-c5 * x208 - x413 + x412);
-            let x424 = x399 - k45 * (s5 * x207) + k1 * (s5 * x208) + k41 * (x17 * x209)
-                + x81 * x211 - x79 * x212;
-            let x425 = s5 * x209;
-            let x426 = x398 + k1 * x425 - k3 * (c5 * x210) + x82 * x211 + x80 * x212;
-            let x427 = x141 + x425 + x6 * x211 + x14 * x212;
-            let x428 = x176 - x175 * x181;
-            let x429 = x177 - x175 * x182 - x428 * x188;
-            let x430 = x178 - x175 * x183 - x428 * x189 - x429 * x195;
-            let x431 = x179 - x175 * x184 - x428 * x190 - x429 * x196 - x430 * x202;
-            let x432 = x182 - x181 * x188;
-            let x433 = x183 - x181 * x189 - x432 * x195;
-            let x434 = x184 - x181 * x190 - x432 * x196 - x433 * x202;
-            let x435 = x189 - x188 * x195;
-            let x436 = x190 - x188 * x196 - x435 * x202;
-            let x437 = x196 - x195 * x202;
-            let x438 = k76 / pivot2;
-            let x439 = k76 / pivot3;
-            let x440 = k76 / pivot4;
-            let x441 = k76 / pivot5;
-            let minv66 = k76 / pivot6;
-            let minv11 = k76 / pivot1 + x175 * x175 * x438 + x428 * x428 * x439
-                + x429 * x429 * x440 + x430 * x430 * x441 + x431 * x431 * minv66;
-            let x442 = x175 * x438 - x181 * x428 * x439 - x429 * x432 * x440
-                - x430 * x433 * x441 - x431 * x434 * minv66;
-            let minv12 = -x442;
-            let minv22 = x438 + x181 * x181 * x439 + x432 * x432 * x440
-                + x433 * x433 * x441 + x434 * x434 * minv66;
-            let x443 = x428 * x439 - x188 * x429 * x440 - x430 * x435 * x441
-                - x431 * x436 * minv66;
-            let minv13 = -x443;
-            let x444 = x181 * x439 - x188 * x432 * x440 - x433 * x435 * x441
-                - x434 * x436 * minv66;
-            let minv23 = -x444;
-            let minv33 = x439 + x188 * x188 * x440 + x435 * x435 * x441
-                + x436 * x436 * minv66;
-            let x445 = x429 * x440 - x195 * x430 * x441 - x431 * x437 * minv66;
-            let minv14 = -x445;
-            let x446 = x432 * x440 - x195 * x433 * x441 - x434 * x437 * minv66;
-            let minv24 = -x446;
-            let x447 = x188 * x440 - x195 * x435 * x441 - x436 * x437 * minv66;
-            let minv34 = -x447;
-            let minv44 = x440 + x195 * x195 * x441 + x437 * x437 * minv66;
-            let x448 = x430 * x441 - x202 * x431 * minv66;
-            let minv15 = -x448;
-            let x449 = x433 * x441 - x202 * x434 * minv66;
-            let minv25 = -x449;
-            let x450 = x435 * x441 - x202 * x436 * minv66;
-            let minv35 = -x450;
-            let x451 = x195 * x441 - x202 * x437 * minv66;
-            let minv45 = -x451;
-            let minv55 = x441 + x202 * x202 * minv66;
-            let x452 = x431 * minv66;
-            let minv16 = -x452;
-            let x453 = x434 * minv66;
-            let minv26 = -x453;
-            let x454 = x436 * minv66;
-            let minv36 = -x454;
-            let x455 = x437 * minv66;
-            let minv46 = -x455;
-            let x456 = x202 * minv66;
-            let minv56 = -x456;
-            let dqdd_dq12 = x442 * x401 + x443 * x403 - x445 * x404 - x448 * x405
-                - minv11 * x400 - k45 * (x452 * x406);
-            let dqdd_dq13 = x442 * x408 - k25 * (x93 * x443) + x445 * x411
-                - minv11 * x407 + x448 * x414;
-            let dqdd_dq14 = x443 * x417 + x445 * x418 + x448 * x419 - minv11 * x415
-                - x442 * x416 - k45 * (x452 * x420);
-            let dqdd_dq15 = minv11 * x421 + x442 * x422 + x445 * x424 + x448 * x426
-                - k45 * (x452 * x427) + x443 * x423;
-            let dqdd_dq22 = x444 * x403 - minv22 * x401 - x446 * x404 - x449 * x405
-                + x442 * x400 - k45 * (x453 * x406);
-            let dqdd_dq23 = x442 * x407 - k25 * (x93 * x444) + x446 * x411
-                - minv22 * x408 + x449 * x414;
-            let dqdd_dq24 = x442 * x415 + minv22 * x416 + x444 * x417 + x446 * x418
-                + x449 * x419 - k45 * (x453 * x420);
-            let dqdd_dq25 = x446 * x424 + x449 * x426 - x442 * x421 - minv22 * x422
-                - k45 * (x453 * x427) + x444 * x423;
-            let dqdd_dq32 = x444 * x401 - minv33 * x403 - x447 * x404 - x450 * x405
-                + x443 * x400 - k45 * (x454 * x406);
-            let dqdd_dq33 = k25 * (x93 * minv33) + x443 * x407 + x444 * x408
-                + x447 * x411 + x450 * x414;
-            let dqdd_dq34 = x443 * x415 + x447 * x418 + x450 * x419 - x444 * x416
-                - minv33 * x417 - k45 * (x454 * x420);
-            let dqdd_dq35 = x444 * x422 + x447 * x424 + x450 * x426 - x443 * x421
-                - k45 * (x454 * x427) - minv33 * x423;
-            let dqdd_dq42 = x446 * x401 + x447 * x403 + minv44 * x404 - x451 * x405
-                + x445 * x400 - k45 * (x455 * x406);
-            let dqdd_dq43 = x445 * x407 - k25 * (x93 * x447) + x446 * x408
-                - minv44 * x411 + x451 * x414;
-            let dqdd_dq44 = x445 * x415 + x447 * x417 + x451 * x419 - x446 * x416
-                - minv44 * x418 - k45 * (x455 * x420);
-            let dqdd_dq45 = x446 * x422 + x451 * x426 - x445 * x421 - minv44 * x424
-                - k45 * (x455 * x427) + x447 * x423;
-            let dqdd_dq52 = x449 * x401 + x450 * x403 + minv55 * x405 - x451 * x404
-                + x448 * x400 - k45 * (x456 * x406);
-            let dqdd_dq53 = x448 * x407 - k25 * (x93 * x450) + x449 * x408 + x451 * x411
-                - minv55 * x414;
-            let dqdd_dq54 = x448 * x415 + x450 * x417 + x451 * x418 - x449 * x416
-                - minv55 * x419 - k45 * (x456 * x420);
-            let dqdd_dq55 = x449 * x422 + x451 * x424 - x448 * x421 - minv55 * x426
-                - k45 * (x456 * x427) + x450 * x423;
-            let dqdd_dq62 = x453 * x401 + x454 * x403 - x455 * x404 - x456 * x405
-                + x452 * x400 + k45 * (minv66 * x406);
-            let dqdd_dq63 = x452 * x407 - k25 * (x93 * x454) + x453 * x408 + x455 * x411
-                + x456 * x414;
-            let dqdd_dq64 = x452 * x415 + x454 * x417 + x455 * x418 + x456 * x419
-                - x453 * x416 + k45 * (minv66 * x420);
-            let dqdd_dq65 = x453 * x422 + x455 * x424 + x456 * x426 - x452 * x421
-                + k45 * (minv66 * x427) + x454 * x423;
-            let dqdd_dqd11 = x279 * minv11 + x263 * x443 - x345 * x442 - x278 * x445
-                - x276 * x448 - k45 * (x272 * x452);
-            let dqdd_dqd12 = x309 * minv11 + x296 * x443 - x346 * x442 - x308 * x445
-                - x306 * x448 - k45 * (x302 * x452);
-            let dqdd_dqd13 = x311 * minv11 + x310 * x445 - x347 * x442
-                - k19 * (x228 * x448);
-            let dqdd_dqd14 = x331 * minv11 + x348 * x442 + x330 * x445 + x329 * x448
-                - x321 * x443 - k45 * (x326 * x452);
-            let dqdd_dqd15 = x338 * x445 - x339 * minv11 - x349 * x442
-                - k19 * (x318 * x443) + k45 * (x337 * x448 - x108 * x452);
-            let dqdd_dqd16 = k45
-                * (x344 * minv11 + x342 * x448 - x350 * x442 - x343 * x445);
-            let dqdd_dqd21 = x345 * minv22 + x263 * x444 - x279 * x442 - x278 * x446
-                - x276 * x449 - k45 * (x272 * x453);
-            let dqdd_dqd22 = x346 * minv22 + x296 * x444 - x309 * x442 - x308 * x446
-                - x306 * x449 - k45 * (x302 * x453);
-            let dqdd_dqd23 = x347 * minv22 + x310 * x446 - x311 * x442
-                - k19 * (x228 * x449);
-            let dqdd_dqd24 = x330 * x446 + x329 * x449 - x331 * x442 - x348 * minv22
-                - x321 * x444 - k45 * (x326 * x453);
-            let dqdd_dqd25 = x339 * x442 + x349 * minv22 + x338 * x446
-                - k19 * (x318 * x444) + k45 * (x337 * x449 - x108 * x453);
-            let dqdd_dqd26 = -k45
-                * (x344 * x442 + x343 * x446 - x350 * minv22 - x342 * x449);
-            let dqdd_dqd31 = -x279 * x443 - x345 * x444 - x263 * minv33 - x278 * x447
-                - x276 * x450 - k45 * (x272 * x454);
-            let dqdd_dqd32 = -x309 * x443 - x346 * x444 - x296 * minv33 - x308 * x447
-                - x306 * x450 - k45 * (x302 * x454);
-            let dqdd_dqd33 = x310 * x447 - x311 * x443 - x347 * x444
-                - k19 * (x228 * x450);
-            let dqdd_dqd34 = x348 * x444 + x321 * minv33 + x330 * x447 + x329 * x450
-                - x331 * x443 - k45 * (x326 * x454);
-            let dqdd_dqd35 = x339 * x443 + x338 * x447 - x349 * x444
-                + k19 * (x318 * minv33) + k45 * (x337 * x450 - x108 * x454);
-            let dqdd_dqd36 = -k45
-                * (x344 * x443 + x350 * x444 + x343 * x447 - x342 * x450);
-            let dqdd_dqd41 = x263 * x447 + x278 * minv44 - x279 * x445 - x345 * x446
-                - x276 * x451 - k45 * (x272 * x455);
-            let dqdd_dqd42 = x296 * x447 + x308 * minv44 - x309 * x445 - x346 * x446
-                - x306 * x451 - k45 * (x302 * x455);
-            let dqdd_dqd43 = -x311 * x445 - x347 * x446 - x310 * minv44
-                - k19 * (x228 * x451);
-            let dqdd_dqd44 = x348 * x446 + x329 * x451 - x331 * x445 - x321 * x447
-                - x330 * minv44 - k45 * (x326 * x455);
-            let dqdd_dqd45 = x339 * x445 - x349 * x446 - x338 * minv44
-                - k19 * (x318 * x447) + k45 * (x337 * x451 - x108 * x455);
-            let dqdd_dqd46 = -k45
-                * (x344 * x445 + x350 * x446 - x343 * minv44 - x342 * x451);
-            let dqdd_dqd51 = x263 * x450 + x276 * minv55 - x279 * x448 - x345 * x449
-                - x278 * x451 - k45 * (x272 * x456);
-            let dqdd_dqd52 = x296 * x450 + x306 * minv55 - x309 * x448 - x346 * x449
-                - x308 * x451 - k45 * (x302 * x456);
-            let dqdd_dqd53 = x310 * x451 - x311 * x448 - x347 * x449
-                + k19 * (x228 * minv55);
-            let dqdd_dqd54 = x348 * x449 + x330 * x451 - x331 * x448 - x321 * x450
-                - x329 * minv55 - k45 * (x326 * x456);
-            let dqdd_dqd55 = x339 * x448 + x338 * x451 - x349 * x449
-                - k19 * (x318 * x450) - k45 * (x108 * x456 + x337 * minv55);
-            let dqdd_dqd56 = -k45
-                * (x344 * x448 + x350 * x449 + x343 * x451 + x342 * minv55);
-            let dqdd_dqd61 = x263 * x454 + k45 * (x272 * minv66) - x279 * x452
-                - x345 * x453 - x278 * x455 - x276 * x456;
-            let dqdd_dqd62 = x296 * x454 + k45 * (x302 * minv66) - x309 * x452
-                - x346 * x453 - x308 * x455 - x306 * x456;
-            let dqdd_dqd63 = x310 * x455 - x311 * x452 - x347 * x453
-                - k19 * (x228 * x456);
-            let dqdd_dqd64 = x348 * x453 + x330 * x455 + x329 * x456
-                + k45 * (x326 * minv66) - x331 * x452 - x321 * x454;
-            let dqdd_dqd65 = x339 * x452 + x338 * x455 - x349 * x453
-                - k19 * (x318 * x454) + k45 * (x108 * minv66 + x337 * x456);
-            let dqdd_dqd66 = -k45
-                * (x344 * x452 + x350 * x453 + x343 * x455 - x342 * x456);
+                    * (k10 * x339 - q3 * (k3 * (s4 * x204) + c4 * x337) - c4 * x343
+                        - s4 * x342) + k44 * (x12 * x267) - x83 * x268 + x82 * x269
+                - k3 * (x57 * x270) - x81 * x271 + x79 * x272;
+            let x367 = q3 * x338 + s4 * x343 - c4 * x342 - k44 * (x4 * x267) + x86 * x268
+                + x85 * x269 - k3 * (x5 * x270) - x84 * x271 + x81 * x272;
+            let x368 = x339 + k3 * (-c5 * x268 - x358 + x357);
+            let x369 = x344 - k44 * (s5 * x267) + k1 * (s5 * x268) + k42 * (x15 * x269)
+                + x85 * x271 - x82 * x272;
+            let x370 = s5 * x269;
+            let x371 = x343 + k1 * x370 - k3 * (c5 * x270) + x86 * x271 + x83 * x272;
+            let x372 = x201 + x370 + x4 * x271 + x12 * x272;
+            let x373 = x236 - x235 * x241;
+            let x374 = x237 - x235 * x242 - x373 * x248;
+            let x375 = x238 - x235 * x243 - x373 * x249 - x374 * x255;
+            let x376 = x239 - x235 * x244 - x373 * x250 - x374 * x256 - x375 * x262;
+            let x377 = x242 - x241 * x248;
+            let x378 = x243 - x241 * x249 - x377 * x255;
+            let x379 = x244 - x241 * x250 - x377 * x256 - x378 * x262;
+            let x380 = x249 - x248 * x255;
+            let x381 = x250 - x248 * x256 - x380 * x262;
+            let x382 = x256 - x255 * x262;
+            let x383 = k68 / pivot2;
+            let x384 = k68 / pivot3;
+            let x385 = k68 / pivot4;
+            let x386 = k68 / pivot5;
+            let minv66 = k68 / pivot6;
+            let minv11 = k68 / pivot1 + x235 * x235 * x383 + x373 * x373 * x384
+                + x374 * x374 * x385 + x375 * x375 * x386 + x376 * x376 * minv66;
+            let x387 = x235 * x383 - x241 * x373 * x384 - x374 * x377 * x385
+                - x375 * x378 * x386 - x376 * x379 * minv66;
+            let minv12 = -x387;
+            let minv22 = x383 + x241 * x241 * x384 + x377 * x377 * x385
+                + x378 * x378 * x386 + x379 * x379 * minv66;
+            let x388 = x373 * x384 - x248 * x374 * x385 - x375 * x380 * x386
+                - x376 * x381 * minv66;
+            let minv13 = -x388;
+            let x389 = x241 * x384 - x248 * x377 * x385 - x378 * x380 * x386
+                - x379 * x381 * minv66;
+            let minv23 = -x389;
+            let minv33 = x384 + x248 * x248 * x385 + x380 * x380 * x386
+                + x381 * x381 * minv66;
+            let x390 = x374 * x385 - x255 * x375 * x386 - x376 * x382 * minv66;
+            let minv14 = -x390;
+            let x391 = x377 * x385 - x255 * x378 * x386 - x379 * x382 * minv66;
+            let minv24 = -x391;
+            let x392 = x248 * x385 - x255 * x380 * x386 - x381 * x382 * minv66;
+            let minv34 = -x392;
+            let minv44 = x385 + x255 * x255 * x386 + x382 * x382 * minv66;
+            let x393 = x375 * x386 - x262 * x376 * minv66;
+            let minv15 = -x393;
+            let x394 = x378 * x386 - x262 * x379 * minv66;
+            let minv25 = -x394;
+            let x395 = x380 * x386 - x262 * x381 * minv66;
+            let minv35 = -x395;
+            let x396 = x255 * x386 - x262 * x382 * minv66;
+            let minv45 = -x396;
+            let minv55 = x386 + x262 * x262 * minv66;
+            let x397 = x376 * minv66;
+            let minv16 = -x397;
+            let x398 = x379 * minv66;
+            let minv26 = -x398;
+            let x399 = x381 * minv66;
+            let minv36 = -x399;
+            let x400 = x382 * minv66;
+            let minv46 = -x400;
+            let x401 = x262 * minv66;
+            let minv56 = -x401;
+            let dqdd_dq12 = x387 * x346 + x388 * x348 - x390 * x349 - x393 * x350
+                - minv11 * x345 - k44 * (x397 * x351);
+            let dqdd_dq13 = x387 * x353 - k25 * (x155 * x388) + x390 * x356
+                - minv11 * x352 + x393 * x359;
+            let dqdd_dq14 = x388 * x362 + x390 * x363 + x393 * x364 - minv11 * x360
+                - x387 * x361 - k44 * (x397 * x365);
+            let dqdd_dq15 = minv11 * x366 + x387 * x367 + x390 * x369 + x393 * x371
+                - k44 * (x397 * x372) + x388 * x368;
+            let dqdd_dq22 = x389 * x348 - minv22 * x346 - x391 * x349 - x394 * x350
+                + x387 * x345 - k44 * (x398 * x351);
+            let dqdd_dq23 = x387 * x352 - k25 * (x155 * x389) + x391 * x356
+                - minv22 * x353 + x394 * x359;
+            let dqdd_dq24 = x387 * x360 + minv22 * x361 + x389 * x362 + x391 * x363
+                + x394 * x364 - k44 * (x398 * x365);
+            let dqdd_dq25 = x391 * x369 + x394 * x371 - x387 * x366 - minv22 * x367
+                - k44 * (x398 * x372) + x389 * x368;
+            let dqdd_dq32 = x389 * x346 - minv33 * x348 - x392 * x349 - x395 * x350
+                + x388 * x345 - k44 * (x399 * x351);
+            let dqdd_dq33 = k25 * (x155 * minv33) + x388 * x352 + x389 * x353
+                + x392 * x356 + x395 * x359;
+            let dqdd_dq34 = x388 * x360 + x392 * x363 + x395 * x364 - x389 * x361
+                - minv33 * x362 - k44 * (x399 * x365);
+            let dqdd_dq35 = x389 * x367 + x392 * x369 + x395 * x371 - x388 * x366
+                - k44 * (x399 * x372) - minv33 * x368;
+            let dqdd_dq42 = x391 * x346 + x392 * x348 + minv44 * x349 - x396 * x350
+                + x390 * x345 - k44 * (x400 * x351);
+            let dqdd_dq43 = x390 * x352 - k25 * (x155 * x392) + x391 * x353
+                - minv44 * x356 + x396 * x359;
+            let dqdd_dq44 = x390 * x360 + x392 * x362 + x396 * x364 - x391 * x361
+                - minv44 * x363 - k44 * (x400 * x365);
+            let dqdd_dq45 = x391 * x367 + x396 * x371 - x390 * x366 - minv44 * x369
+                - k44 * (x400 * x372) + x392 * x368;
+            let dqdd_dq52 = x394 * x346 + x395 * x348 + minv55 * x350 - x396 * x349
+                + x393 * x345 - k44 * (x401 * x351);
+            let dqdd_dq53 = x393 * x352 - k25 * (x155 * x395) + x394 * x353 + x396 * x356
+                - minv55 * x359;
+            let dqdd_dq54 = x393 * x360 + x395 * x362 + x396 * x363 - x394 * x361
+                - minv55 * x364 - k44 * (x401 * x365);
+            let dqdd_dq55 = x394 * x367 + x396 * x369 - x393 * x366 - minv55 * x371
+                - k44 * (x401 * x372) + x395 * x368;
+            let dqdd_dq62 = x398 * x346 + x399 * x348 - x400 * x349 - x401 * x350
+                + x397 * x345 + k44 * (minv66 * x351);
+            let dqdd_dq63 = x397 * x352 - k25 * (x155 * x399) + x398 * x353 + x400 * x356
+                + x401 * x359;
+            let dqdd_dq64 = x397 * x360 + x399 * x362 + x400 * x363 + x401 * x364
+                - x398 * x361 + k44 * (minv66 * x365);
+            let dqdd_dq65 = x398 * x367 + x400 * x369 + x401 * x371 - x397 * x366
+                + k44 * (minv66 * x372) + x399 * x368;
+            let x402 = x102 * x397;
+            let dqdd_dqd11 = x140 * x393 - x87 * minv11 - x105 * x387 - x121 * x388
+                - x128 * x390 - k44 * x402;
+            let dqdd_dqd12 = x92 * minv11 + x106 * x387 + x141 * x393 - x122 * x388
+                - x130 * x390 - k44 * (x145 * x397);
+            let dqdd_dqd13 = x107 * x387 - x94 * minv11 + k15 * (x123 * x390)
+                - k19 * (x142 * x393);
+            let dqdd_dqd14 = x112 * x387 - x98 * minv11 - x143 * x393
+                - k44 * (x146 * x397) + k42 * (x131 * x390) - k15 * (x123 * x388);
+            let dqdd_dqd15 = x101 * minv11 + x136 * x390 - x116 * x387
+                - k44 * (x144 * x397) + k19 * (x126 * x388);
+            let dqdd_dqd16 = k44
+                * (x102 * minv11 + x120 * x387 + x144 * x393 - x139 * x390);
+            let dqdd_dqd21 = x87 * x387 + x105 * minv22 + x140 * x394 - x121 * x389
+                - x128 * x391 - k44 * (x102 * x398);
+            let dqdd_dqd22 = x141 * x394 - x92 * x387 - x106 * minv22 - x122 * x389
+                - x130 * x391 - k44 * (x145 * x398);
+            let dqdd_dqd23 = x94 * x387 - x107 * minv22 + k15 * (x123 * x391)
+                - k19 * (x142 * x394);
+            let dqdd_dqd24 = x98 * x387 - x112 * minv22 - x143 * x394
+                - k44 * (x146 * x398) + k42 * (x131 * x391) - k15 * (x123 * x389);
+            let dqdd_dqd25 = x116 * minv22 + x136 * x391 - x101 * x387
+                - k44 * (x144 * x398) + k19 * (x126 * x389);
+            let dqdd_dqd26 = -k44
+                * (x102 * x387 + x120 * minv22 + x139 * x391 - x144 * x394);
+            let dqdd_dqd31 = x87 * x388 + x121 * minv33 + x140 * x395 - x105 * x389
+                - x128 * x392 - k44 * (x102 * x399);
+            let dqdd_dqd32 = x106 * x389 + x122 * minv33 + x141 * x395 - x92 * x388
+                - x130 * x392 - k44 * (x145 * x399);
+            let x403 = x123 * x392;
+            let dqdd_dqd33 = x94 * x388 + x107 * x389 + k15 * x403 - k19 * (x142 * x395);
+            let dqdd_dqd34 = x98 * x388 + x112 * x389 - x143 * x395 - k44 * (x146 * x399)
+                + k15 * (x123 * minv33) + k42 * (x131 * x392);
+            let dqdd_dqd35 = x136 * x392 - x101 * x388 - x116 * x389
+                - k44 * (x144 * x399) - k19 * (x126 * minv33);
+            let dqdd_dqd36 = -k44
+                * (x102 * x388 + x139 * x392 - x120 * x389 - x144 * x395);
+            let dqdd_dqd41 = x87 * x390 + x128 * minv44 + x140 * x396 - x105 * x391
+                - x121 * x392 - k44 * (x102 * x400);
+            let dqdd_dqd42 = x106 * x391 + x130 * minv44 + x141 * x396 - x92 * x390
+                - x122 * x392 - k44 * (x145 * x400);
+            let dqdd_dqd43 = x94 * x390 + x107 * x391 - k15 * (x123 * minv44)
+                - k19 * (x142 * x396);
+            let dqdd_dqd44 = x98 * x390 + x112 * x391 - x143 * x396 - k44 * (x146 * x400)
+                - k15 * x403 - k42 * (x131 * minv44);
+            let dqdd_dqd45 = -x101 * x390 - x116 * x391 - x136 * minv44
+                - k44 * (x144 * x400) + k19 * (x126 * x392);
+            let dqdd_dqd46 = -k44
+                * (x102 * x390 - x120 * x391 - x139 * minv44 - x144 * x396);
+            let dqdd_dqd51 = x87 * x393 - x105 * x394 - x121 * x395 - x128 * x396
+                - x140 * minv55 - k44 * (x102 * x401);
+            let dqdd_dqd52 = x106 * x394 - x92 * x393 - x122 * x395 - x130 * x396
+                - x141 * minv55 - k44 * (x145 * x401);
+            let dqdd_dqd53 = x94 * x393 + x107 * x394 + k15 * (x123 * x396)
+                + k19 * (x142 * minv55);
+            let dqdd_dqd54 = x98 * x393 + x112 * x394 + x143 * minv55
+                - k44 * (x146 * x401) + k42 * (x131 * x396) - k15 * (x123 * x395);
+            let x404 = x144 * x401;
+            let dqdd_dqd55 = x136 * x396 - x101 * x393 - x116 * x394 - k44 * x404
+                + k19 * (x126 * x395);
+            let dqdd_dqd56 = -k44
+                * (x102 * x393 + x139 * x396 + x144 * minv55 - x120 * x394);
+            let dqdd_dqd61 = x87 * x397 + x140 * x401 + k44 * (x102 * minv66)
+                - x105 * x398 - x121 * x399 - x128 * x400;
+            let dqdd_dqd62 = x106 * x398 + x141 * x401 + k44 * (x145 * minv66)
+                - x92 * x397 - x122 * x399 - x130 * x400;
+            let dqdd_dqd63 = x94 * x397 + x107 * x398 + k15 * (x123 * x400)
+                - k19 * (x142 * x401);
+            let dqdd_dqd64 = x98 * x397 + x112 * x398 + k44 * (x146 * minv66)
+                - x143 * x401 + k42 * (x131 * x400) - k15 * (x123 * x399);
+            let dqdd_dqd65 = x136 * x400 + k44 * (x144 * minv66) - x101 * x397
+                - x116 * x398 + k19 * (x126 * x399);
+            let dqdd_dqd66 = -k44 * (x402 + x139 * x400 - x404 - x120 * x398);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
