@@ -1,7 +1,8 @@
-//! The partial derivatives of inverse and forward dynamics, for optimal control: the
-//! Newton–Euler pass differentiated in the graph (forward mode, one direction per joint
-//! variable, memoised, so the derivatives of shared subexpressions stay shared), and forward
-//! dynamics' through `∂q̈/∂x = −M⁻¹ ∂τ/∂x` on the `L D Lᵀ` factors of `M` it already has.
+//! The partial derivatives of inverse and forward dynamics, for optimal control: `∂τ/∂q` by
+//! the Newton–Euler pass differentiated in the graph (forward mode, one direction per joint,
+//! memoised, so the derivatives of shared subexpressions stay shared), `∂τ/∂q̇` as twice the
+//! Coriolis matrix plus friction's derivative, and forward dynamics' through
+//! `∂q̈/∂x = −M⁻¹ ∂τ/∂x` on the `L D Lᵀ` factors of `M` it already has.
 //!
 //! Coulomb friction's torque is constant on each side of `q̇ = 0` and jumps there: its
 //! derivative is taken to be that of its sides, zero. Viscous friction's is its coefficient.
