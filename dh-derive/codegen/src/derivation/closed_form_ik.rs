@@ -340,8 +340,8 @@ fn one_rotation(g: &mut Graph, h: [f64; 3], u: V3, v: V3) -> (Turn, Id) {
     (turn, angle)
 }
 
-/// `√(a² + b² − c²)`, NaN where `c² > a² + b²`: the root of `a cos θ + b sin θ = c`'s two
-/// solutions, and for each its `b cos θ − a sin θ` (`β` times it).
+/// `√(a² + b² − c²)` (NaN where `c² > a² + b²`), the square root in the two solutions of
+/// `a cos θ + b sin θ = c`: each solution's `b cos θ − a sin θ` is `β` times it.
 fn linear_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
     let (aa, bb, cc) = (g.mul(a, a), g.mul(b, b), g.mul(c, c));
     let r2 = g.add(aa, bb);
