@@ -112,7 +112,8 @@ pub(crate) fn atan2_with<T: RealField + Copy, const K: usize, const F: bool>(
 ///
 /// The lanes find such a pair as they go, beside the kernel: the kernel's values are then
 /// dropped and every pair goes to the platform. (A test of each pair before the kernel, in
-/// scalar code, cost more than a sixth of a closed form's eight branches.)
+/// scalar code, was an eighth of the instructions of the Puma's eight-branch closed form, and
+/// its call took 225 ns with it against 200 without.)
 #[inline(always)]
 fn atan2_f64<const K: usize, const F: bool>(ys: [f64; K], xs: [f64; K]) -> [f64; K] {
     let (out, unusual) = kernel_lanes::<K, F>(ys, xs);
