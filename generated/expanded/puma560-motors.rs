@@ -6717,7 +6717,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
     const STRUCTURE: &'static str = "spherical wrist: axes 2 and 3 parallel, axes 4, 5 and 6 through one point";
-    /// Straight-line code: 92 additions, 170 multiplications, 5 divisions, 10 square roots, 0 sines and cosines, 20 arc tangents.
+    /// Straight-line code: 84 additions, 154 multiplications, 5 divisions, 10 square roots, 0 sines and cosines, 20 arc tangents.
     #[inline]
     fn closed_form_ik<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6798,63 +6798,55 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let x35 = k3 / (x31 * x31 + x34 * x34).sqrt();
             let x36 = x31 * x35;
             let x37 = x34 * x35;
-            let x38 = pose13 * x15 - pose23 * x16;
-            let x39 = pose23 * x15 + pose13 * x16;
-            let x40 = -x39;
-            let x41 = x38 * x36 + pose33 * x37;
-            let x42 = pose33 * x36 - x38 * x37;
-            let x43 = x23 * x41 - x24 * x42;
-            let x44 = x24 * x36 - x23 * x37;
-            let x45 = x23 * x36 + x24 * x37;
-            let x46 = x15 * x44;
-            let x47 = x16 * x44;
-            let x48 = (x39 * x39).value();
-            let x49 = k14 * x25 - k15 * x26;
-            let x50 = k15 * x25 + k16 + k14 * x26;
-            let x51 = (x11 * x50).value();
-            let x52 = (x7 * x49).value();
-            let x53 = x52 + x51;
-            let x54 = (x11 * x49).value();
-            let x55 = (x7 * x50).value();
-            let x56 = x54 - x55;
-            let x57 = k3 / (x53 * x53 + x56 * x56).sqrt();
-            let x58 = x53 * x57;
-            let x59 = x56 * x57;
-            let x60 = x38 * x58 + pose33 * x59;
-            let x61 = pose33 * x58 - x38 * x59;
-            let x62 = x25 * x60 + x26 * x61;
-            let x63 = x26 * x58 + x25 * x59;
-            let x64 = x25 * x58 - x26 * x59;
-            let x65 = x15 * x63;
-            let x66 = x16 * x63;
-            let x67 = x29 - x30;
-            let x68 = x32 + x33;
-            let x69 = k3 / (x67 * x67 + x68 * x68).sqrt();
-            let x70 = x67 * x69;
-            let x71 = x68 * x69;
-            let x72 = pose13 * x17 - pose23 * x18;
-            let x73 = pose23 * x17 + pose13 * x18;
-            let x74 = -x73;
-            let x75 = x72 * x70 + pose33 * x71;
-            let x76 = pose33 * x70 - x72 * x71;
-            let x77 = x23 * x75 - x24 * x76;
-            let x78 = x24 * x70 - x23 * x71;
-            let x79 = x23 * x70 + x24 * x71;
-            let x80 = x17 * x78;
-            let x81 = x18 * x78;
-            let x82 = (x73 * x73).value();
-            let x83 = x51 - x52;
-            let x84 = x54 + x55;
-            let x85 = k3 / (x83 * x83 + x84 * x84).sqrt();
-            let x86 = x83 * x85;
-            let x87 = x84 * x85;
-            let x88 = x72 * x86 + pose33 * x87;
-            let x89 = pose33 * x86 - x72 * x87;
-            let x90 = x25 * x88 + x26 * x89;
-            let x91 = x26 * x86 + x25 * x87;
-            let x92 = x25 * x86 - x26 * x87;
-            let x93 = x17 * x91;
-            let x94 = x18 * x91;
+            let x38 = x23 * x36 + x24 * x37;
+            let x39 = x24 * x36 - x23 * x37;
+            let x40 = pose13 * x15 - pose23 * x16;
+            let x41 = pose23 * x15 + pose13 * x16;
+            let x42 = -x41;
+            let x43 = x40 * x38 - pose33 * x39;
+            let x44 = x15 * x39;
+            let x45 = x16 * x39;
+            let x46 = (x41 * x41).value();
+            let x47 = k14 * x25 - k15 * x26;
+            let x48 = k15 * x25 + k16 + k14 * x26;
+            let x49 = (x11 * x48).value();
+            let x50 = (x7 * x47).value();
+            let x51 = x50 + x49;
+            let x52 = (x11 * x47).value();
+            let x53 = (x7 * x48).value();
+            let x54 = x52 - x53;
+            let x55 = k3 / (x51 * x51 + x54 * x54).sqrt();
+            let x56 = x51 * x55;
+            let x57 = x54 * x55;
+            let x58 = x25 * x56 - x26 * x57;
+            let x59 = x26 * x56 + x25 * x57;
+            let x60 = x40 * x58 + pose33 * x59;
+            let x61 = x15 * x59;
+            let x62 = x16 * x59;
+            let x63 = x29 - x30;
+            let x64 = x32 + x33;
+            let x65 = k3 / (x63 * x63 + x64 * x64).sqrt();
+            let x66 = x63 * x65;
+            let x67 = x64 * x65;
+            let x68 = x23 * x66 + x24 * x67;
+            let x69 = x24 * x66 - x23 * x67;
+            let x70 = pose13 * x17 - pose23 * x18;
+            let x71 = pose23 * x17 + pose13 * x18;
+            let x72 = -x71;
+            let x73 = x70 * x68 - pose33 * x69;
+            let x74 = x17 * x69;
+            let x75 = x18 * x69;
+            let x76 = (x71 * x71).value();
+            let x77 = x49 - x50;
+            let x78 = x52 + x53;
+            let x79 = k3 / (x77 * x77 + x78 * x78).sqrt();
+            let x80 = x77 * x79;
+            let x81 = x78 * x79;
+            let x82 = x25 * x80 - x26 * x81;
+            let x83 = x26 * x80 + x25 * x81;
+            let x84 = x70 * x82 + pose33 * x83;
+            let x85 = x17 * x83;
+            let x86 = x18 * x83;
             let [atan1, atan2, atan3, atan4, atan5, atan6, atan7, atan8, atan9, atan10,
             atan11, atan12, atan13, atan14, atan15, atan16, atan17, atan18, atan19,
             atan20] = ::dh_model::__private::atan2(
@@ -6862,45 +6854,45 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
                     x16.value(),
                     (k0 * x24).value(),
                     -x34,
-                    -(x48 + k17 * (x43 * x43)).sqrt(),
-                    x40,
-                    x6 * x45 + x2 * x46 - x4 * x47,
+                    -(x46 + k17 * (x43 * x43)).sqrt(),
+                    x42,
+                    x6 * x38 + x2 * x44 - x4 * x45,
                     (-k0 * x26).value(),
-                    -x56,
-                    -(x48 + k17 * (x62 * x62)).sqrt(),
-                    x40,
-                    x6 * x64 + x4 * x66 - x2 * x65,
+                    -x54,
+                    -(x46 + k17 * (x60 * x60)).sqrt(),
+                    x42,
+                    x6 * x58 + x4 * x62 - x2 * x61,
                     x18.value(),
-                    x68,
-                    -(x82 + k17 * (x77 * x77)).sqrt(),
-                    x74,
-                    x4 * x81 - x6 * x79 - x2 * x80,
-                    x84,
-                    -(x82 + k17 * (x90 * x90)).sqrt(),
-                    x74,
-                    x2 * x93 - x6 * x92 - x4 * x94,
+                    x64,
+                    -(x76 + k17 * (x73 * x73)).sqrt(),
+                    x72,
+                    x4 * x75 - x6 * x68 - x2 * x74,
+                    x78,
+                    -(x76 + k17 * (x84 * x84)).sqrt(),
+                    x72,
+                    x2 * x85 - x6 * x82 - x4 * x86,
                 ],
                 [
                     (-x15).value(),
                     (k0 * x23).value(),
                     x31,
-                    (k0 * (x23 * x42 + x24 * x41)).value(),
+                    (k0 * (pose33 * x38 + x40 * x39)).value(),
                     (-k0 * x43).value(),
-                    x3 * x47 - x5 * x45 - x1 * x46,
+                    x3 * x45 - x5 * x38 - x1 * x44,
                     (k0 * x25).value(),
-                    x53,
-                    (k0 * (x25 * x61 - x26 * x60)).value(),
-                    (-k0 * x62).value(),
-                    x1 * x65 - x5 * x64 - x3 * x66,
+                    x51,
+                    (k0 * (pose33 * x58 - x40 * x59)).value(),
+                    (-k0 * x60).value(),
+                    x1 * x61 - x5 * x58 - x3 * x62,
                     (-x17).value(),
-                    -x67,
-                    (-k0 * (x23 * x76 + x24 * x75)).value(),
-                    (k0 * x77).value(),
-                    x5 * x79 + x1 * x80 - x3 * x81,
-                    -x83,
-                    (-k0 * (x25 * x89 - x26 * x88)).value(),
-                    (k0 * x90).value(),
-                    x5 * x92 + x3 * x94 - x1 * x93,
+                    -x63,
+                    (-k0 * (pose33 * x68 + x70 * x69)).value(),
+                    (k0 * x73).value(),
+                    x5 * x68 + x1 * x74 - x3 * x75,
+                    -x77,
+                    (-k0 * (pose33 * x82 - x70 * x83)).value(),
+                    (k0 * x84).value(),
+                    x5 * x82 + x3 * x86 - x1 * x85,
                 ],
             );
             ::dh_model::IkBranches::from_candidates(
@@ -6991,7 +6983,7 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             || body::<Real, true>(pose),
         )
     }
-    /// Straight-line code: 32 additions, 69 multiplications, 2 divisions, 4 square roots, 0 sines and cosines, 6 arc tangents.
+    /// Straight-line code: 30 additions, 58 multiplications, 2 divisions, 4 square roots, 0 sines and cosines, 6 arc tangents.
     #[inline]
     fn closed_form_ik_branch<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -7040,17 +7032,15 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let k4: Value<Real, F> = Value::constant(0.19791478625);
             let k5: Value<Real, F> = Value::constant(0.15005);
             let k6: Value<Real, F> = Value::constant(0.034840899589029195);
-            let k7: Value<Real, F> = Value::constant(0.004382769999999997);
-            let k8: Value<Real, F> = Value::constant(0.0017348299754658238);
-            let k9: Value<Real, F> = Value::constant(0.18645124);
-            let k10: Value<Real, F> = Value::constant(0.09322562);
-            let k11: Value<Real, F> = Value::constant(0.03690145731064745);
-            let k12: Value<Real, F> = Value::constant(0.008765539999999994);
-            let k13: Value<Real, F> = Value::constant(12.39348022276573);
-            let k14: Value<Real, F> = Value::constant(0.5826485607275224);
+            let k7: Value<Real, F> = Value::constant(0.12579382426107208);
+            let k8: Value<Real, F> = Value::constant(0.049792915680400285);
+            let k9: Value<Real, F> = Value::constant(5.351504760190242);
+            let k10: Value<Real, F> = Value::constant(2.675752380095121);
+            let k11: Value<Real, F> = Value::constant(1.0591419207289092);
+            let k12: Value<Real, F> = Value::constant(0.25158764852214416);
+            let k13: Value<Real, F> = Value::constant(0.43179999999999996);
+            let k14: Value<Real, F> = Value::constant(0.020299999999999985);
             let k15: Value<Real, F> = Value::constant(0.4318);
-            let k16: Value<Real, F> = Value::constant(28.70189954322772);
-            let k17: Value<Real, F> = Value::constant(823.7990373895357);
             let x1 = pose34 - k0;
             let x2 = pose24 * pose24;
             let x3 = pose14 * pose14;
@@ -7072,33 +7062,29 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let x19 = k2 / (x17 * x17 + x18 * x18).sqrt();
             let x20 = x17 * x19;
             let x21 = x18 * x19;
-            let x22 = pose13 * x9 - pose23 * x10;
-            let x23 = pose23 * x9 + pose13 * x10;
-            let x24 = x22 * x20 + pose33 * x21;
-            let x25 = pose33 * x20 - x22 * x21;
-            let x26 = x13 * x24 + x14 * x25;
-            let x27 = x14 * x20 + x13 * x21;
-            let x28 = x13 * x20 - x14 * x21;
-            let x29 = x9 * x27;
-            let x30 = x10 * x27;
+            let x22 = x13 * x20 - x14 * x21;
+            let x23 = x14 * x20 + x13 * x21;
+            let x24 = pose13 * x9 - pose23 * x10;
+            let x25 = pose23 * x9 + pose13 * x10;
+            let x26 = x24 * x22 + pose33 * x23;
+            let x27 = x9 * x23;
+            let x28 = x10 * x23;
             let [atan1, atan2, atan3, atan4, atan5, atan6] = ::dh_model::__private::atan2(
                 [
                     x10.value(),
-                    (-k16 * x14).value(),
+                    -x14,
                     -x18,
-                    (-beta1 * (x23 * x23 + k17 * (x26 * x26)).sqrt()).value(),
-                    (-beta1 * x23).value(),
-                    (-k16 * (beta1 * (pose12 * x29 - pose32 * x28 - pose22 * x30)))
-                        .value(),
+                    (-beta1 * (x25 * x25 + x26 * x26).sqrt()).value(),
+                    (-beta1 * x25).value(),
+                    (-beta1 * (pose12 * x27 - pose32 * x22 - pose22 * x28)).value(),
                 ],
                 [
                     (-x9).value(),
-                    (k16 * x13).value(),
+                    x13,
                     x17,
-                    (k16 * (x13 * x25 - x14 * x24)).value(),
-                    (-k16 * (beta1 * x26)).value(),
-                    (k16 * (beta1 * (pose11 * x29 - pose31 * x28 - pose21 * x30)))
-                        .value(),
+                    pose33 * x22 - x24 * x23,
+                    (-beta1 * x26).value(),
+                    (beta1 * (pose11 * x27 - pose31 * x22 - pose21 * x28)).value(),
                 ],
             );
             ::dh_model::closed_form::one_branch(

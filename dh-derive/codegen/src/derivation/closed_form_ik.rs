@@ -561,13 +561,21 @@ fn spherical_wrist(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> 
             let z_from_2 = g.vsub(z, p2);
             let (t2, q2) = one_rotation(g, a[1].h, z_from_2, y_from_2);
             // What the wrist must do, R_w = (R1 R2 R3)ᵀ R_g: where it takes h6, and where its
-            // inverse takes h4 (R_wᵀ = R_gᵀ R1 R2 R3).
+            // inverse takes h4 (R_wᵀ = R_gᵀ R1 R2 R3). On directions, R2 R3 is one turn about
+            // the parallel axes, by q2 + σ q3 (σ = ±1 as axis 3 points along axis 2 or
+            // against it): one turn applied to each direction instead of two.
+            let sigma = dot(a[1].h, a[2].h).signum();
+            let s3 = g.scale(sigma, t3.sin);
+            let (cos, sin) = complex_times(g, (t2.cos, t2.sin), (t3.cos, s3));
+            let t23 = Turn {
+                h: a[1].h,
+                cos,
+                sin,
+            };
             let v6 = t1.apply_inverse(g, h6_moved);
-            let v6 = t2.apply_inverse(g, v6);
-            let v6 = t3.apply_inverse(g, v6);
+            let v6 = t23.apply_inverse(g, v6);
             let h4 = g.v3(a[3].h);
-            let u4 = t3.apply(g, h4);
-            let u4 = t2.apply(g, u4);
+            let u4 = t23.apply(g, h4);
             let u4 = t1.apply(g, u4);
             let u4 = moved_back(g, zero, &r_t, u4);
             for [q4, q5, q6] in wrist(g, [a[3].h, a[4].h, a[5].h], v6, u4, choice.bit(0)) {
