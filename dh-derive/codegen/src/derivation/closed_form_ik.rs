@@ -644,27 +644,24 @@ fn wrist(g: &mut Graph, h: [[f64; 3]; 3], v6: V3, u4: V3, betas: &[Id]) -> Vec<[
     for &sign in betas {
         let signed = g.mul(sign, gamma);
         let c = combine(g, h4, h5, cross45, alpha, beta, signed);
-        let signed6 = g.scale(ratio, signed);
-        let c6 = combine(g, h6, h5, cross65, alpha6, beta6, signed6);
         let h6v = g.v3(h6);
         let (_, q5) = one_rotation(g, h5, h6v, c);
-        let (q4, q6) = if perpendicular_axes {
+        // Joint 4 takes c to v6, and joint 6 takes u4 to c6; only their parts across the
+        // joint's axis count.
+        let (c4, c6) = if perpendicular_axes {
             // The parts of c across h4 and of c6 across h6 are then ±γ (h4 × h5) and
             // ∓γ (h6 × h5): joints 4 and 6 take their directions alone, scaled by the sign
             // and not by γ > 0, so they do not wait for γ's square root. (At γ = 0 both ways
             // give atan2(0, 0): joints 4 and 6 are not fixed there, only their sum.)
             let d4 = g.v3(cross45);
-            let d4 = g.vscale(sign, d4);
             let d6 = g.v3(scale(ratio, cross65));
-            let d6 = g.vscale(sign, d6);
-            let (_, q4) = one_rotation(g, h4, d4, v6);
-            let (_, q6) = one_rotation(g, h6, u4, d6);
-            (q4, q6)
+            (g.vscale(sign, d4), g.vscale(sign, d6))
         } else {
-            let (_, q4) = one_rotation(g, h4, c, v6);
-            let (_, q6) = one_rotation(g, h6, u4, c6);
-            (q4, q6)
+            let signed6 = g.scale(ratio, signed);
+            (c, combine(g, h6, h5, cross65, alpha6, beta6, signed6))
         };
+        let (_, q4) = one_rotation(g, h4, c4, v6);
+        let (_, q6) = one_rotation(g, h6, u4, c6);
         out.push([q4, q5, q6]);
     }
     out
