@@ -649,16 +649,16 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let k3: Value<Real, F> = Value::constant(0.12159691200000002);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * s1;
-            let x2 = qd2 * s2;
-            let x3 = qd1 * s2;
-            let dtau_dqd21 = k1 * x3;
+            let x2 = qd1 * s2;
+            let dtau_dqd21 = k1 * x2;
             let dtau_dq21 = k0 * (c1 * c2) - s2 * x1;
             let dtau_dq22 = c2 * (k2 * (qd1 * qd1) + k0 * c1) - s2 * (k2 * qdd1 + x1);
-            let x4 = qd1 + qd2;
+            let x3 = qd1 + qd2;
             let dtau_dq11 = k3 * c1 + dtau_dq21;
-            let dtau_dq12 = dtau_dq22 - k2 * ((x4 * x4) * c2 + (qdd1 + qdd2) * s2);
-            let dtau_dqd11 = -k1 * x2;
-            let dtau_dqd12 = -k1 * (x2 + x3);
+            let dtau_dq12 = dtau_dq22 - k2 * ((x3 * x3) * c2 + (qdd1 + qdd2) * s2);
+            let x4 = x3 * s2;
+            let dtau_dqd11 = k1 * (x2 - x4);
+            let dtau_dqd12 = -k1 * x4;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -743,39 +743,39 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             if !(pivot1.get() > (k2 * c2 + k3).get()) {
                 return ::core::option::Option::None;
             }
-            let x1 = qd2 * s2;
-            let x2 = qd1 * s2;
-            let x3 = x1 + x2;
-            let x4 = s1 * s2;
-            let x5 = c1 * c2 - x4;
-            let x6 = k4 * (qd1 * qd1) + k5 * c1;
-            let x7 = qd1 + qd2;
-            let x8 = x7 * x7;
-            let x9 = k5 * x4 - c2 * x6;
-            let x10 = k5 * (c2 * s1) + s2 * x6;
-            let x11 = tau1 - k6 * s1 + k4 * (x8 * s2) - x10;
-            let x12 = (k4 * c2 + k7) / pivot1;
-            let pivot2 = -x12 * (pivot1 * x12) + k7;
+            let x1 = qd1 * s2;
+            let x2 = s1 * s2;
+            let x3 = c1 * c2 - x2;
+            let x4 = k4 * (qd1 * qd1) + k5 * c1;
+            let x5 = qd1 + qd2;
+            let x6 = x5 * x5;
+            let x7 = k5 * x2 - c2 * x4;
+            let x8 = k5 * (c2 * s1) + s2 * x4;
+            let x9 = tau1 - k6 * s1 + k4 * (x6 * s2) - x8;
+            let x10 = (k4 * c2 + k7) / pivot1;
+            let pivot2 = -x10 * (pivot1 * x10) + k7;
             if !(pivot2.get() > k8.get()) {
                 return ::core::option::Option::None;
             }
-            let x13 = (tau2 - x10 - x11 * x12) / pivot2;
-            let x14 = k6 * c1 + k5 * x5;
-            let x15 = s2 * (x11 / pivot1 - x12 * x13);
-            let x16 = x9 + k4 * (x8 * c2 + s2 * x13) + k0 * x15;
-            let x17 = x9 + k4 * x15;
+            let x11 = (tau2 - x8 - x9 * x10) / pivot2;
+            let x12 = k6 * c1 + k5 * x3;
+            let x13 = x5 * s2;
+            let x14 = x1 - x13;
+            let x15 = s2 * (x9 / pivot1 - x10 * x11);
+            let x16 = x7 + k4 * (x6 * c2 + s2 * x11) + k0 * x15;
+            let x17 = x7 + k4 * x15;
             let minv22 = k9 / pivot2;
-            let minv11 = k9 / pivot1 + x12 * x12 * minv22;
-            let x18 = x12 * minv22;
+            let minv11 = k9 / pivot1 + x10 * x10 * minv22;
+            let x18 = x10 * minv22;
             let minv12 = -x18;
-            let dqdd_dq11 = k5 * (x5 * x18) - x14 * minv11;
+            let dqdd_dq11 = k5 * (x3 * x18) - x12 * minv11;
             let dqdd_dq12 = minv11 * x16 - x18 * x17;
-            let dqdd_dq21 = x14 * x18 - k5 * (x5 * minv22);
+            let dqdd_dq21 = x12 * x18 - k5 * (x3 * minv22);
             let dqdd_dq22 = minv22 * x17 - x18 * x16;
-            let dqdd_dqd11 = k0 * (x2 * x18 + x1 * minv11);
-            let dqdd_dqd12 = k0 * (x3 * minv11);
-            let dqdd_dqd21 = -k0 * (x2 * minv22 + x1 * x18);
-            let dqdd_dqd22 = -k0 * (x3 * x18);
+            let dqdd_dqd11 = -k0 * (x14 * minv11 - x1 * x18);
+            let dqdd_dqd12 = k0 * (x13 * minv11);
+            let dqdd_dqd21 = k0 * (x14 * x18 - x1 * minv22);
+            let dqdd_dqd22 = -k0 * (x13 * x18);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

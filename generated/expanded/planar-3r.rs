@@ -417,7 +417,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 13 additions, 16 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 13 additions, 14 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -439,26 +439,26 @@ impl ::dh_model::Robot<3> for Planar3R {
             let qd2: Value<Real, F> = Value(qd[1]);
             let qd3: Value<Real, F> = Value(qd[2]);
             let k0: Value<Real, F> = Value::constant(0.5);
-            let k1: Value<Real, F> = Value::constant(3.0);
-            let k2: Value<Real, F> = Value::constant(1.5);
+            let k1: Value<Real, F> = Value::constant(1.5);
             let [(s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([q2, q3]);
-            let x1 = k0 * s3;
-            let x2 = qd1 + qd2;
-            let x3 = qd3 + x2;
-            let x4 = qd1 * s2;
-            let x5 = x3 * c3;
-            let x6 = (x3 * x1).value();
-            let cm23 = -x6;
-            let x7 = c2 * x6;
-            let cm32 = x2 * x1;
-            let x8 = x7 + k0 * (s2 * (k1 * x2 + x5));
-            let cm31 = k0 * (c3 * x4) + x1 * (x2 + qd1 * c2);
-            let cm21 = k2 * x4 - x6 + cm31;
-            let x9 = x6 - cm32;
-            let cm11 = cm21 - x8;
-            let cm12 = -x9 - x8;
-            let cm13 = -x6 - k0 * (s2 * x5) - x7;
-            let cm22 = -x9;
+            let x1 = k0 * c3;
+            let x2 = k0 * s3;
+            let x3 = qd1 + qd2;
+            let x4 = qd3 + x3;
+            let x5 = qd1 * s2;
+            let x6 = x4 * x1;
+            let x7 = (x4 * x2).value();
+            let x8 = c2 * x7;
+            let x9 = x8 + s2 * (k1 * x3 + x6);
+            let cm31 = x1 * x5 + x2 * (x3 + qd1 * c2);
+            let cm21 = k1 * x5 - x7 + cm31;
+            let cm32 = x3 * x2;
+            let x10 = x7 - cm32;
+            let cm23 = -x7;
+            let cm11 = cm21 - x9;
+            let cm12 = -x10 - x9;
+            let cm13 = -x7 - x8 - s2 * x6;
+            let cm22 = -x10;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 3,
@@ -854,7 +854,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             ],
         )
     }
-    /// Straight-line code: 41 additions, 52 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 38 additions, 53 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -889,65 +889,60 @@ impl ::dh_model::Robot<3> for Planar3R {
             let qdd1: Value<Real, F> = Value(qdd[0]);
             let qdd2: Value<Real, F> = Value(qdd[1]);
             let qdd3: Value<Real, F> = Value(qdd[2]);
-            let k0: Value<Real, F> = Value::constant(3.0);
-            let k1: Value<Real, F> = Value::constant(9.81);
-            let k2: Value<Real, F> = Value::constant(4.905);
-            let k3: Value<Real, F> = Value::constant(14.715);
-            let k4: Value<Real, F> = Value::constant(24.525000000000002);
-            let k5: Value<Real, F> = Value::constant(0.5);
-            let k6: Value<Real, F> = Value::constant(1.5);
+            let k0: Value<Real, F> = Value::constant(9.81);
+            let k1: Value<Real, F> = Value::constant(4.905);
+            let k2: Value<Real, F> = Value::constant(14.715);
+            let k3: Value<Real, F> = Value::constant(24.525000000000002);
+            let k4: Value<Real, F> = Value::constant(0.5);
+            let k5: Value<Real, F> = Value::constant(1.5);
+            let k6: Value<Real, F> = Value::constant(3.0);
             let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
                 q3,
             ]);
-            let x1 = c2 * s3;
-            let x2 = x1 + s2 * (c3 + k0);
-            let x3 = s3 + x1 + c3 * s2;
-            let x4 = qd2 * x2;
-            let x5 = qd3 * x3;
-            let x6 = qd1 * x2;
-            let x7 = qd1 * x3;
-            let x8 = qd3 * s3;
-            let dtau_dqd22 = -x8;
-            let x9 = qd1 * s3;
-            let x10 = qd2 * s3;
-            let dtau_dqd31 = x10 + x7;
-            let dtau_dqd32 = x9 + x10;
-            let x11 = c2 * s1 + c1 * s2;
-            let x12 = c3 * x11 + s3 * (c1 * c2 - s1 * s2);
-            let x13 = k1 * s1 - qd1 * qd1;
-            let x14 = qdd1 + k1 * c1;
-            let x15 = c2 * x13 + s2 * x14;
-            let x16 = c2 * x14 - s2 * x13;
-            let x17 = qd1 + qd2;
-            let x18 = qdd1 + qdd2;
-            let x19 = x17 * x17;
-            let x20 = c3 * (x15 - x19) + s3 * (x18 + x16);
-            let x21 = qd3 + x17;
-            let x22 = qdd3 + x18;
-            let x23 = x21 * x21;
-            let x24 = x23 * c3 + x22 * s3;
-            let x25 = x23 * s3 - x22 * c3;
-            let dtau_dq31 = -k2 * x12;
-            let x26 = k3 * x11 + k2 * x12;
-            let dtau_dq21 = -x26;
-            let dtau_dq11 = -k4 * s1 - x26;
-            let x27 = c3 * x15 + s3 * x16;
-            let dtau_dq32 = -k5 * x27;
-            let x28 = k6 * x15 + k5 * x27;
-            let dtau_dq22 = -x28;
-            let dtau_dq12 = -c2 * (k6 * x19 + k5 * x24) - s2 * (k6 * x18 - k5 * x25)
-                - x28;
-            let dtau_dq33 = -k5 * x20;
-            let x29 = x24 + x20;
-            let dtau_dq23 = -k5 * x29;
-            let dtau_dq13 = k5 * (s2 * x25 - c2 * x24 - x29);
-            let dtau_dqd11 = -x4 - x5;
-            let dtau_dqd12 = -x4 - x5 - x6;
-            let dtau_dqd13 = -x5 - x7 - qd2 * x3;
-            let dtau_dqd21 = x6 - x8;
-            let dtau_dqd23 = -x8 - x9 - x10;
+            let x1 = c2 * s1 + c1 * s2;
+            let x2 = c3 * x1 + s3 * (c1 * c2 - s1 * s2);
+            let x3 = k0 * s1 - qd1 * qd1;
+            let x4 = qdd1 + k0 * c1;
+            let x5 = c2 * x3 + s2 * x4;
+            let x6 = c2 * x4 - s2 * x3;
+            let x7 = qd1 + qd2;
+            let x8 = qdd1 + qdd2;
+            let x9 = x7 * x7;
+            let x10 = c3 * (x5 - x9) + s3 * (x8 + x6);
+            let x11 = qd3 + x7;
+            let x12 = qdd3 + x8;
+            let x13 = x11 * x11;
+            let x14 = x13 * c3 + x12 * s3;
+            let x15 = x13 * s3 - x12 * c3;
+            let x16 = qd1 * s2;
+            let dtau_dq31 = -k1 * x2;
+            let x17 = k2 * x1 + k1 * x2;
+            let dtau_dq21 = -x17;
+            let dtau_dq11 = -k3 * s1 - x17;
+            let x18 = c3 * x5 + s3 * x6;
+            let dtau_dq32 = -k4 * x18;
+            let x19 = k5 * x5 + k4 * x18;
+            let dtau_dq22 = -x19;
+            let dtau_dq12 = -c2 * (k5 * x9 + k4 * x14) - s2 * (k5 * x8 - k4 * x15) - x19;
+            let dtau_dq33 = -k4 * x10;
+            let x20 = x14 + x10;
+            let dtau_dq23 = -k4 * x20;
+            let dtau_dq13 = k4 * (s2 * x15 - c2 * x14 - x20);
+            let x21 = x11 * c3;
+            let x22 = x11 * s3;
+            let dtau_dqd23 = -x22;
+            let x23 = c2 * x22;
+            let x24 = x23 + s2 * (k6 * x7 + x21);
+            let dtau_dqd31 = c3 * x16 + s3 * (x7 + qd1 * c2);
+            let dtau_dqd21 = k6 * x16 - x22 + dtau_dqd31;
+            let dtau_dqd11 = dtau_dqd21 - x24;
+            let dtau_dqd32 = x7 * s3;
+            let x25 = x22 - dtau_dqd32;
+            let dtau_dqd22 = -x25;
+            let dtau_dqd12 = -x25 - x24;
+            let dtau_dqd13 = -x22 - x23 - s2 * x21;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

@@ -3399,345 +3399,345 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x366 = x241 * (s6 * x225 + c6 * x360) - x361 * x239;
             let x367 = x241 * (s6 * x231) - x230 * x240;
             let x368 = x241 * (c6 * x231) - x230 * x239;
-            let x369 = qd2 * x79 + k62 + qd5 * x114 - qd3 * x81 - qd4 * x89;
-            let x370 = k24 * x153 - k74 + qd5 * x127 - qd4 * x100;
-            let x371 = x174 + k82 - x175;
-            let x372 = k38 * (qd5 * x24) + k85;
-            let x373 = qd4 * x346 - s4 * x258;
-            let x374 = x349 - x373;
-            let x375 = k9 * (s5 * x351) + k1 * (c5 * x374);
-            let x376 = qd4 * x350 + c4 * x258;
-            let x377 = s5 * x257 + qd5 * x348 + c5 * x376;
-            let x378 = x352 + x377;
-            let x379 = c4 * x375 - k1 * (s4 * x378);
-            let x380 = k95 * x219 - k51 * x224 + k96 * x379;
-            let x381 = k12 * (c5 * x351) - k2 * (s5 * x374);
-            let x382 = k97 * x219 + k98 * x224 + k99 * x381;
-            let x383 = s3 * x380 - c3 * x382;
-            let x384 = k1 * (c4 * x378) + s4 * x375;
-            let x385 = k100 * x219 - k23 * x220 - k19 * x258 + k16 * x260;
-            let x386 = k48 * (x227 * x350 - x213 * x226) + k49 * x376;
-            let x387 = k1 * x259 - k44 * x260;
-            let x388 = k9 * x206 - x387;
-            let x389 = k94 * c2 + k40 * x211;
-            let x390 = c3 * x389 - s3 * x345;
-            let x391 = x353 + k43 * x390;
-            let x392 = k0 * x352 + k46 * x377;
-            let x393 = -c4 * x388 - s4 * x391 + x392 + k39 * x356;
-            let x394 = c5 * x257 + qd5 * x347 - s5 * x376;
-            let x395 = k47 * (x232 * x347 + x350 * x230) + k39 * x394;
-            let x396 = s5 * x395;
-            let x397 = x386 - x396 + c5 * x393;
-            let x398 = s3 * x389 + c3 * x345;
-            let x399 = k46 * x349 - k0 * x373;
-            let x400 = s5 * (x358 + k43 * x398) - x399 - c5 * (c4 * x391 - s4 * x388)
+            let x369 = qd4 * x346 - s4 * x258;
+            let x370 = x349 - x369;
+            let x371 = k9 * (s5 * x351) + k1 * (c5 * x370);
+            let x372 = qd4 * x350 + c4 * x258;
+            let x373 = s5 * x257 + qd5 * x348 + c5 * x372;
+            let x374 = x352 + x373;
+            let x375 = c4 * x371 - k1 * (s4 * x374);
+            let x376 = k95 * x219 - k51 * x224 + k96 * x375;
+            let x377 = k12 * (c5 * x351) - k2 * (s5 * x370);
+            let x378 = k97 * x219 + k98 * x224 + k99 * x377;
+            let x379 = s3 * x376 - c3 * x378;
+            let x380 = k1 * (c4 * x374) + s4 * x371;
+            let x381 = k100 * x219 - k23 * x220 - k19 * x258 + k16 * x260;
+            let x382 = k48 * (x227 * x350 - x213 * x226) + k49 * x372;
+            let x383 = k1 * x259 - k44 * x260;
+            let x384 = k9 * x206 - x383;
+            let x385 = k94 * c2 + k40 * x211;
+            let x386 = c3 * x385 - s3 * x345;
+            let x387 = x353 + k43 * x386;
+            let x388 = k0 * x352 + k46 * x373;
+            let x389 = -c4 * x384 - s4 * x387 + x388 + k39 * x356;
+            let x390 = c5 * x257 + qd5 * x347 - s5 * x372;
+            let x391 = k47 * (x232 * x347 + x350 * x230) + k39 * x390;
+            let x392 = s5 * x391;
+            let x393 = x382 - x392 + c5 * x389;
+            let x394 = s3 * x385 + c3 * x345;
+            let x395 = k46 * x349 - k0 * x369;
+            let x396 = s5 * (x358 + k43 * x394) - x395 - c5 * (c4 * x387 - s4 * x384)
                 + k39 * x359;
-            let x401 = k50 * x357 + x400;
-            let x402 = k101 * x206 + x385 - x384 + s4 * x401 - c4 * x397;
-            let x403 = k54 * x221 + k17 * x224 - k16 * x259;
-            let x404 = k48 * x257 - k49 * (x346 * x226 + x350 * x225);
-            let x405 = c5 * x395;
-            let x406 = x404 + x405 + s5 * x393;
-            let x407 = k40 * x206 + x403 - k102 * x384 + x406;
-            let x408 = k61 * x259 - k60 * x260 + x384;
-            let x409 = c3 * x380;
-            let x410 = s3 * x382;
-            let x411 = x300 + x383;
-            let x412 = x256 + x353;
-            let x413 = c4 * x387 - s4 * x412 + x392 + k39 * x356;
-            let x414 = x386 - x396 + c5 * x413;
-            let x415 = s5 * (x255 + x358) - x399 - c5 * (c4 * x412 + s4 * x387)
+            let x397 = k50 * x357 + x396;
+            let x398 = k101 * x206 + x381 - x380 + s4 * x397 - c4 * x393;
+            let x399 = k54 * x221 + k17 * x224 - k16 * x259;
+            let x400 = k48 * x257 - k49 * (x346 * x226 + x350 * x225);
+            let x401 = c5 * x391;
+            let x402 = x400 + x401 + s5 * x389;
+            let x403 = k40 * x206 + x399 - k102 * x380 + x402;
+            let x404 = k61 * x259 - k60 * x260 + x380;
+            let x405 = c3 * x376;
+            let x406 = s3 * x378;
+            let x407 = x300 + x379;
+            let x408 = x256 + x353;
+            let x409 = c4 * x383 - s4 * x408 + x388 + k39 * x356;
+            let x410 = x382 - x392 + c5 * x409;
+            let x411 = s5 * (x255 + x358) - x395 - c5 * (c4 * x408 + s4 * x383)
                 + k39 * x359;
-            let x416 = k50 * x357 + x415;
-            let x417 = x384 - x385 - s4 * x416 + c4 * x414;
-            let x418 = x404 + x405 + s5 * x413;
-            let x419 = k102 * x384 - x403 - x418;
-            let x420 = x266 - x362;
-            let x421 = k103 * (s5 * x363) - k13 * (c5 * x420);
-            let x422 = qd5 * x361 - c5 * x267;
-            let x423 = x364 + x422;
-            let x424 = c4 * x421 - k104 * (s4 * x423) + k105 * x290;
-            let x425 = k103 * (c5 * x363) + k13 * (s5 * x420);
-            let x426 = s3 * x424 - c3 * x425;
-            let x427 = x288 + k1 * (x287 - c4 * x423) - k67 * (s4 * x421);
-            let x428 = k0 * x364 + k46 * x422 + x264 - k39 * (c6 * x365 + s6 * x366);
-            let x429 = qd5 * x360 + s5 * x267;
-            let x430 = k47 * (x232 * x360 - x225 * x230) + k39 * x429;
-            let x431 = k48 * x228 + k49 * x267 + s5 * x430 - c5 * x428;
-            let x432 = k0 * x266 - k46 * x362 - c5 * x265
+            let x412 = k50 * x357 + x411;
+            let x413 = x380 - x381 - s4 * x412 + c4 * x410;
+            let x414 = x400 + x401 + s5 * x409;
+            let x415 = k102 * x380 - x399 - x414;
+            let x416 = x266 - x362;
+            let x417 = k103 * (s5 * x363) - k13 * (c5 * x416);
+            let x418 = qd5 * x361 - c5 * x267;
+            let x419 = x364 + x418;
+            let x420 = c4 * x417 - k104 * (s4 * x419) + k105 * x290;
+            let x421 = k103 * (c5 * x363) + k13 * (s5 * x416);
+            let x422 = s3 * x420 - c3 * x421;
+            let x423 = x288 + k1 * (x287 - c4 * x419) - k67 * (s4 * x417);
+            let x424 = k0 * x364 + k46 * x418 + x264 - k39 * (c6 * x365 + s6 * x366);
+            let x425 = qd5 * x360 + s5 * x267;
+            let x426 = k47 * (x232 * x360 - x225 * x230) + k39 * x425;
+            let x427 = k48 * x228 + k49 * x267 + s5 * x426 - c5 * x424;
+            let x428 = k0 * x266 - k46 * x362 - c5 * x265
                 - k39 * (s6 * x365 - c6 * x366);
-            let x433 = k50 * x229 + x432;
-            let x434 = x294 - x427 + x293 - s4 * x433 - c4 * x431;
-            let x435 = k49 * (x225 * x225 - x226 * x226) + c5 * x430 + s5 * x428;
-            let x436 = k102 * x427 + x435;
-            let x437 = k103 * (s5 * x234) + k13 * (x245 - x277 - c5 * x238);
-            let x438 = c4 * x437 - k105 * (s4 * x271);
-            let x439 = k103 * (c5 * x234) - k13 * (x244 + x276 - s5 * x238);
-            let x440 = s3 * x438 - c3 * x439;
-            let x441 = c4 * x271 + k67 * (s4 * x437);
-            let x442 = k0 * x235 + k46 * x269 + k39 * (c6 * x367 - s6 * x368);
-            let x443 = k47 * x236 + k39 * x268;
-            let x444 = -x283 - s5 * x443 + x282 + c5 * x442;
-            let x445 = k46 * x238 - c5 * x262 + s5 * x264
+            let x429 = k50 * x229 + x428;
+            let x430 = x294 - x423 + x293 - s4 * x429 - c4 * x427;
+            let x431 = k49 * (x225 * x225 - x226 * x226) + c5 * x426 + s5 * x424;
+            let x432 = k102 * x423 + x431;
+            let x433 = k103 * (s5 * x234) + k13 * (x245 - x277 - c5 * x238);
+            let x434 = c4 * x433 - k105 * (s4 * x271);
+            let x435 = k103 * (c5 * x234) - k13 * (x244 + x276 - s5 * x238);
+            let x436 = s3 * x434 - c3 * x435;
+            let x437 = c4 * x271 + k67 * (s4 * x433);
+            let x438 = k0 * x235 + k46 * x269 + k39 * (c6 * x367 - s6 * x368);
+            let x439 = k47 * x236 + k39 * x268;
+            let x440 = -x283 - s5 * x439 + x282 + c5 * x438;
+            let x441 = k46 * x238 - c5 * x262 + s5 * x264
                 + k39 * (s6 * x367 + c6 * x368);
-            let x446 = x441 - s4 * x445 + c4 * x444;
-            let x447 = x281 - c5 * x443 + x280 - s5 * x442;
-            let x448 = x447 + k102 * x441;
-            let x449 = x381 + x379;
-            let x450 = k106 * x219 - k19 * x224 + k17 * (x221 - x257);
-            let x451 = x398 + k53 * x390 + x450 + x449 - c4 * x401 - s4 * x397;
-            let x452 = k57 * x255 + k56 * x256 + x450 + x449 - c4 * x416 - s4 * x414;
-            let x453 = k107 * x425 - x292 + x291 + k67 * x424 - c4 * x433 + s4 * x431;
-            let x454 = k107 * x439 - c4 * x445 + k67 * x438 - s4 * x444;
-            let x455 = (x57 * x342).value();
-            let x456 = x7 * x339;
-            let x457 = c2 * x306 + s2 * x307
+            let x442 = x437 - s4 * x441 + c4 * x440;
+            let x443 = x281 - c5 * x439 + x280 - s5 * x438;
+            let x444 = x443 + k102 * x437;
+            let x445 = x377 + x375;
+            let x446 = k106 * x219 - k19 * x224 + k17 * (x221 - x257);
+            let x447 = x394 + k53 * x386 + x446 + x445 - c4 * x397 - s4 * x393;
+            let x448 = k57 * x255 + k56 * x256 + x446 + x445 - c4 * x412 - s4 * x410;
+            let x449 = k107 * x421 - x292 + x291 + k67 * x420 - c4 * x429 + s4 * x427;
+            let x450 = k107 * x435 - c4 * x441 + k67 * x434 - s4 * x440;
+            let x451 = (x57 * x342).value();
+            let x452 = x7 * x339;
+            let x453 = c2 * x306 + s2 * x307
                 - c2
-                    * (k59 * x206 - k25 * x207 - k108 * x211 + k27 * x212 - x408 - x410
-                        - x409 + c3 * x407 - s3 * x402)
+                    * (k59 * x206 - k25 * x207 - k108 * x211 + k27 * x212 - x404 - x406
+                        - x405 + c3 * x403 - s3 * x398)
                 + s2
-                    * (k25 * x206 + k109 * x211 - k58 * x207 + k26 * x212 + s3 * x407
-                        - x383 + c3 * x402) - k39 * x456 + x22 * x340 - x38 * x341 + x455
+                    * (k25 * x206 + k109 * x211 - k58 * x207 + k26 * x212 + s3 * x403
+                        - x379 + c3 * x398) - k39 * x452 + x22 * x340 - x38 * x341 + x451
                 - x72 * x343 + x79 * x344;
-            let x458 = k78 * c2 + k77 * s2 + k110 * x211 + k79 * x212 + x451 - k81 * x383
+            let x454 = k78 * c2 + k77 * s2 + k110 * x211 + k79 * x212 + x447 - k81 * x379
                 + x72 * x344;
-            let x459 = (x57 * x344).value();
-            let x460 = x451 - x459;
-            let x461 = x406 + x38 * x344;
-            let x462 = x400 + x22 * x344;
-            let x463 = x394 + x7 * x344;
-            let x464 = s2 * (x305 + x304 + s3 * x419 + x411 + c3 * x417)
-                + c2 * (-x408 - x410 + x301 + x303 - x409 - x302 - c3 * x419 + s3 * x417)
-                + k39 * x456 - x83 * x340 + x82 * x341 - x455 - x57 * x343 + x81 * x344;
-            let x465 = x52 * x343;
-            let x466 = k81 * x411 - x452 + k1 * (x30 * x341 - x14 * x340)
-                - k67 * (x52 * x342) - k24 * x465 + x459;
-            let x467 = x452 + k67 * x465 - x459;
-            let x468 = x418 - k1 * (x30 * x343) + x82 * x344;
-            let x469 = x415 - k1 * (x14 * x343) + x83 * x344;
-            let x470 = s2 * (k18 * x426 - s3 * x436 + c3 * x434)
-                + c2 * (x427 + c3 * x436 - k18 * (s3 * x425 + c3 * x424) + s3 * x434)
+            let x455 = (x57 * x344).value();
+            let x456 = x447 - x455;
+            let x457 = x402 + x38 * x344;
+            let x458 = x396 + x22 * x344;
+            let x459 = x390 + x7 * x344;
+            let x460 = s2 * (x305 + x304 + s3 * x415 + x407 + c3 * x413)
+                + c2 * (-x404 - x406 + x301 + x303 - x405 - x302 - c3 * x415 + s3 * x413)
+                + k39 * x452 - x83 * x340 + x82 * x341 - x451 - x57 * x343 + x81 * x344;
+            let x461 = x52 * x343;
+            let x462 = k81 * x407 - x448 + k1 * (x30 * x341 - x14 * x340)
+                - k67 * (x52 * x342) - k24 * x461 + x455;
+            let x463 = x448 + k67 * x461 - x455;
+            let x464 = x414 - k1 * (x30 * x343) + x82 * x344;
+            let x465 = x411 - k1 * (x14 * x343) + x83 * x344;
+            let x466 = s2 * (k18 * x422 - s3 * x432 + c3 * x430)
+                + c2 * (x423 + c3 * x432 - k18 * (s3 * x421 + c3 * x420) + s3 * x430)
                 + k39 * (x99 * x339) + x98 * x340 - x95 * x341 - x94 * x342 - x93 * x343
                 - x89 * x344;
-            let x471 = x1 * x339;
-            let x472 = k67 * x426 - x453 - k39 * x471 + x103 * x340 - x102 * x341
+            let x467 = x1 * x339;
+            let x468 = k67 * x422 - x449 - k39 * x467 + x103 * x340 - x102 * x341
                 - x101 * x342 - x100 * x343 + x93 * x344;
-            let x473 = x453 + k39 * x471 - x10 * x340 - x27 * x341 + x84 * x342
+            let x469 = x449 + k39 * x467 - x10 * x340 - x27 * x341 + x84 * x342
                 + x101 * x343 - x94 * x344;
-            let x474 = x435 - x27 * x342 + x102 * x343 - x95 * x344;
-            let x475 = x432 + x10 * x342 + x103 * x343 - x98 * x344;
-            let x476 = x429 + x1 * x342 + x1 * x343 + x99 * x344;
-            let x477 = s2 * (k18 * x440 + c3 * x446 + s3 * x448)
-                - c2 * (x441 + k18 * (s3 * x439 + c3 * x438) + c3 * x448 - s3 * x446)
+            let x470 = x431 - x27 * x342 + x102 * x343 - x95 * x344;
+            let x471 = x428 + x10 * x342 + x103 * x343 - x98 * x344;
+            let x472 = x425 + x1 * x342 + x1 * x343 + x99 * x344;
+            let x473 = s2 * (k18 * x436 + c3 * x442 + s3 * x444)
+                - c2 * (x437 + k18 * (s3 * x435 + c3 * x434) + c3 * x444 - s3 * x442)
                 + k39 * (x125 * x339) + x124 * x340 + x123 * x341 - x120 * x342
                 + x119 * x343 - x114 * x344;
-            let x478 = x9 * x339;
-            let x479 = k67 * x440 - x454 + k39 * x478 + x131 * x340 + x129 * x341
+            let x474 = x9 * x339;
+            let x475 = k67 * x436 - x450 + k39 * x474 + x131 * x340 + x129 * x341
                 - x128 * x342 - x127 * x343 - x119 * x344;
-            let x480 = x454 - k39 * x478 + x130 * x340 + x116 * x341 + x126 * x342
+            let x476 = x450 - k39 * x474 + x130 * x340 + x116 * x341 + x126 * x342
                 + x128 * x343 - x120 * x344;
-            let x481 = x447 - k39 * (s5 * x339) + k38 * (x24 * x341) - x116 * x342
+            let x477 = x443 - k39 * (s5 * x339) + k38 * (x24 * x341) - x116 * x342
                 + x129 * x343 - x123 * x344;
-            let x482 = x445 - x130 * x342 + x131 * x343 - x124 * x344;
-            let x483 = x268 + s5 * x341 - x9 * x342 - x9 * x343 + x125 * x344;
-            let x484 = x310 - x309 * x315;
-            let x485 = x311 - x309 * x316 - x484 * x321;
-            let x486 = x312 - x309 * x317 - x484 * x322 - x485 * x328;
-            let x487 = x313 - x309 * x318 - x484 * x323 - x485 * x329 - x486 * x334;
-            let x488 = x316 - x315 * x321;
-            let x489 = x317 - x315 * x322 - x488 * x328;
-            let x490 = x318 - x315 * x323 - x488 * x329 - x489 * x334;
-            let x491 = x322 - x321 * x328;
-            let x492 = x323 - x321 * x329 - x491 * x334;
-            let x493 = x329 - x328 * x334;
-            let x494 = k111 / pivot2;
-            let x495 = k111 / pivot3;
-            let x496 = k111 / pivot4;
-            let x497 = k111 / pivot5;
+            let x478 = x441 - x130 * x342 + x131 * x343 - x124 * x344;
+            let x479 = x268 + s5 * x341 - x9 * x342 - x9 * x343 + x125 * x344;
+            let x480 = x310 - x309 * x315;
+            let x481 = x311 - x309 * x316 - x480 * x321;
+            let x482 = x312 - x309 * x317 - x480 * x322 - x481 * x328;
+            let x483 = x313 - x309 * x318 - x480 * x323 - x481 * x329 - x482 * x334;
+            let x484 = x316 - x315 * x321;
+            let x485 = x317 - x315 * x322 - x484 * x328;
+            let x486 = x318 - x315 * x323 - x484 * x329 - x485 * x334;
+            let x487 = x322 - x321 * x328;
+            let x488 = x323 - x321 * x329 - x487 * x334;
+            let x489 = x329 - x328 * x334;
+            let x490 = k111 / pivot2;
+            let x491 = k111 / pivot3;
+            let x492 = k111 / pivot4;
+            let x493 = k111 / pivot5;
             let minv66 = k111 / pivot6;
-            let minv11 = k111 / pivot1 + x309 * x309 * x494 + x484 * x484 * x495
-                + x485 * x485 * x496 + x486 * x486 * x497 + x487 * x487 * minv66;
-            let x498 = x309 * x494 - x315 * x484 * x495 - x485 * x488 * x496
-                - x486 * x489 * x497 - x487 * x490 * minv66;
-            let minv12 = -x498;
-            let minv22 = x494 + x315 * x315 * x495 + x488 * x488 * x496
-                + x489 * x489 * x497 + x490 * x490 * minv66;
-            let x499 = x484 * x495 - x321 * x485 * x496 - x486 * x491 * x497
-                - x487 * x492 * minv66;
-            let minv13 = -x499;
-            let x500 = x315 * x495 - x321 * x488 * x496 - x489 * x491 * x497
-                - x490 * x492 * minv66;
-            let minv23 = -x500;
-            let minv33 = x495 + x321 * x321 * x496 + x491 * x491 * x497
-                + x492 * x492 * minv66;
-            let x501 = x485 * x496 - x328 * x486 * x497 - x487 * x493 * minv66;
-            let minv14 = -x501;
-            let x502 = x488 * x496 - x328 * x489 * x497 - x490 * x493 * minv66;
-            let minv24 = -x502;
-            let x503 = x321 * x496 - x328 * x491 * x497 - x492 * x493 * minv66;
-            let minv34 = -x503;
-            let minv44 = x496 + x328 * x328 * x497 + x493 * x493 * minv66;
-            let x504 = x486 * x497 - x334 * x487 * minv66;
-            let minv15 = -x504;
-            let x505 = x489 * x497 - x334 * x490 * minv66;
-            let minv25 = -x505;
-            let x506 = x491 * x497 - x334 * x492 * minv66;
-            let minv35 = -x506;
-            let x507 = x328 * x497 - x334 * x493 * minv66;
-            let minv45 = -x507;
-            let minv55 = x497 + x334 * x334 * minv66;
-            let x508 = x487 * minv66;
-            let minv16 = -x508;
-            let x509 = x490 * minv66;
-            let minv26 = -x509;
-            let x510 = x492 * minv66;
-            let minv36 = -x510;
-            let x511 = x493 * minv66;
-            let minv46 = -x511;
-            let x512 = x334 * minv66;
-            let minv56 = -x512;
-            let x513 = x508 * x463;
-            let dqdd_dq12 = x504 * x462 - minv11 * x457 - x498 * x458 - x499 * x460
-                - x501 * x461 - k39 * x513;
-            let dqdd_dq13 = minv11 * x464 + x498 * x466 + x504 * x469 - x499 * x467
-                - x501 * x468 - k39 * x513;
-            let dqdd_dq14 = x499 * x473 + x501 * x474 - minv11 * x470 - x498 * x472
-                - x504 * x475 + k39 * (x508 * x476);
-            let dqdd_dq15 = minv11 * x477 + x498 * x479 + x501 * x481 + x504 * x482
-                - x499 * x480 - k39 * (x508 * x483);
-            let x514 = x509 * x463;
-            let dqdd_dq22 = x498 * x457 + minv22 * x458 + x505 * x462 - x500 * x460
-                - x502 * x461 - k39 * x514;
-            let dqdd_dq23 = x505 * x469 - x498 * x464 - minv22 * x466 - x500 * x467
-                - x502 * x468 - k39 * x514;
-            let dqdd_dq24 = x498 * x470 + minv22 * x472 + x500 * x473 + x502 * x474
-                - x505 * x475 + k39 * (x509 * x476);
-            let dqdd_dq25 = x502 * x481 + x505 * x482 - x498 * x477 - minv22 * x479
-                - x500 * x480 - k39 * (x509 * x483);
-            let x515 = x510 * x463;
-            let dqdd_dq32 = x499 * x457 + minv33 * x460 + x506 * x462 - x500 * x458
-                - x503 * x461 - k39 * x515;
-            let dqdd_dq33 = x500 * x466 + minv33 * x467 + x506 * x469 - x499 * x464
-                - x503 * x468 - k39 * x515;
-            let dqdd_dq34 = x499 * x470 + x503 * x474 - x500 * x472 - minv33 * x473
-                - x506 * x475 + k39 * (x510 * x476);
-            let dqdd_dq35 = x500 * x479 + minv33 * x480 + x503 * x481 + x506 * x482
-                - x499 * x477 - k39 * (x510 * x483);
-            let x516 = x511 * x463;
-            let dqdd_dq42 = x501 * x457 + minv44 * x461 + x507 * x462 - x502 * x458
-                - x503 * x460 - k39 * x516;
-            let dqdd_dq43 = x502 * x466 + minv44 * x468 + x507 * x469 - x501 * x464
-                - x503 * x467 - k39 * x516;
-            let dqdd_dq44 = x501 * x470 + x503 * x473 - x502 * x472 - minv44 * x474
-                - x507 * x475 + k39 * (x511 * x476);
-            let dqdd_dq45 = x502 * x479 + x507 * x482 - x501 * x477 - x503 * x480
-                - minv44 * x481 - k39 * (x511 * x483);
-            let x517 = x512 * x463;
-            let dqdd_dq52 = x504 * x457 - x505 * x458 - x506 * x460 - x507 * x461
-                - minv55 * x462 - k39 * x517;
-            let dqdd_dq53 = x505 * x466 - x504 * x464 - x506 * x467 - x507 * x468
-                - minv55 * x469 - k39 * x517;
-            let dqdd_dq54 = x504 * x470 + x506 * x473 + x507 * x474 + minv55 * x475
-                - x505 * x472 + k39 * (x512 * x476);
-            let dqdd_dq55 = x505 * x479 + x507 * x481 - x504 * x477 - x506 * x480
-                - minv55 * x482 - k39 * (x512 * x483);
-            let x518 = minv66 * x463;
-            let dqdd_dq62 = x508 * x457 + x512 * x462 - x509 * x458 - x510 * x460
-                - x511 * x461 + k39 * x518;
-            let dqdd_dq63 = x509 * x466 + x512 * x469 - x508 * x464 - x510 * x467
-                - x511 * x468 + k39 * x518;
-            let dqdd_dq64 = x508 * x470 + x510 * x473 + x511 * x474 - x509 * x472
-                - x512 * x475 - k39 * (minv66 * x476);
-            let dqdd_dq65 = x509 * x479 + x511 * x481 + x512 * x482 - x508 * x477
-                - x510 * x480 + k39 * (minv66 * x483);
-            let x519 = x149 * x508;
-            let dqdd_dqd11 = x173 * x499 + x187 * x501 - x369 * minv11 - x152 * x498
-                - x198 * x504 - k39 * x519;
-            let x520 = x202 * x508;
-            let dqdd_dqd12 = x176 * x499 + x199 * x504 - x137 * minv11 - x370 * x498
-                - x189 * x501 - k39 * x520;
-            let dqdd_dqd13 = x141 * minv11 + x157 * x498 + x371 * x499 - k39 * x520
-                - x191 * x501 - x200 * x504;
-            let dqdd_dqd14 = x145 * minv11 + x162 * x498 + x181 * x499 + x372 * x501
-                + x192 * x504 + k39 * (x203 * x508);
-            let dqdd_dqd15 = k88 * x504 + x185 * x499 - x148 * minv11 - x166 * x498
-                - x192 * x501 - k39 * (x201 * x508);
-            let dqdd_dqd16 = k91 * x508
+            let minv11 = k111 / pivot1 + x309 * x309 * x490 + x480 * x480 * x491
+                + x481 * x481 * x492 + x482 * x482 * x493 + x483 * x483 * minv66;
+            let x494 = x309 * x490 - x315 * x480 * x491 - x481 * x484 * x492
+                - x482 * x485 * x493 - x483 * x486 * minv66;
+            let minv12 = -x494;
+            let minv22 = x490 + x315 * x315 * x491 + x484 * x484 * x492
+                + x485 * x485 * x493 + x486 * x486 * minv66;
+            let x495 = x480 * x491 - x321 * x481 * x492 - x482 * x487 * x493
+                - x483 * x488 * minv66;
+            let minv13 = -x495;
+            let x496 = x315 * x491 - x321 * x484 * x492 - x485 * x487 * x493
+                - x486 * x488 * minv66;
+            let minv23 = -x496;
+            let minv33 = x491 + x321 * x321 * x492 + x487 * x487 * x493
+                + x488 * x488 * minv66;
+            let x497 = x481 * x492 - x328 * x482 * x493 - x483 * x489 * minv66;
+            let minv14 = -x497;
+            let x498 = x484 * x492 - x328 * x485 * x493 - x486 * x489 * minv66;
+            let minv24 = -x498;
+            let x499 = x321 * x492 - x328 * x487 * x493 - x488 * x489 * minv66;
+            let minv34 = -x499;
+            let minv44 = x492 + x328 * x328 * x493 + x489 * x489 * minv66;
+            let x500 = x482 * x493 - x334 * x483 * minv66;
+            let minv15 = -x500;
+            let x501 = x485 * x493 - x334 * x486 * minv66;
+            let minv25 = -x501;
+            let x502 = x487 * x493 - x334 * x488 * minv66;
+            let minv35 = -x502;
+            let x503 = x328 * x493 - x334 * x489 * minv66;
+            let minv45 = -x503;
+            let minv55 = x493 + x334 * x334 * minv66;
+            let x504 = x483 * minv66;
+            let minv16 = -x504;
+            let x505 = x486 * minv66;
+            let minv26 = -x505;
+            let x506 = x488 * minv66;
+            let minv36 = -x506;
+            let x507 = x489 * minv66;
+            let minv46 = -x507;
+            let x508 = x334 * minv66;
+            let minv56 = -x508;
+            let x509 = x504 * x459;
+            let dqdd_dq12 = x500 * x458 - minv11 * x453 - x494 * x454 - x495 * x456
+                - x497 * x457 - k39 * x509;
+            let dqdd_dq13 = minv11 * x460 + x494 * x462 + x500 * x465 - x495 * x463
+                - x497 * x464 - k39 * x509;
+            let dqdd_dq14 = x495 * x469 + x497 * x470 - minv11 * x466 - x494 * x468
+                - x500 * x471 + k39 * (x504 * x472);
+            let dqdd_dq15 = minv11 * x473 + x494 * x475 + x497 * x477 + x500 * x478
+                - x495 * x476 - k39 * (x504 * x479);
+            let x510 = x505 * x459;
+            let dqdd_dq22 = x494 * x453 + minv22 * x454 + x501 * x458 - x496 * x456
+                - x498 * x457 - k39 * x510;
+            let dqdd_dq23 = x501 * x465 - x494 * x460 - minv22 * x462 - x496 * x463
+                - x498 * x464 - k39 * x510;
+            let dqdd_dq24 = x494 * x466 + minv22 * x468 + x496 * x469 + x498 * x470
+                - x501 * x471 + k39 * (x505 * x472);
+            let dqdd_dq25 = x498 * x477 + x501 * x478 - x494 * x473 - minv22 * x475
+                - x496 * x476 - k39 * (x505 * x479);
+            let x511 = x506 * x459;
+            let dqdd_dq32 = x495 * x453 + minv33 * x456 + x502 * x458 - x496 * x454
+                - x499 * x457 - k39 * x511;
+            let dqdd_dq33 = x496 * x462 + minv33 * x463 + x502 * x465 - x495 * x460
+                - x499 * x464 - k39 * x511;
+            let dqdd_dq34 = x495 * x466 + x499 * x470 - x496 * x468 - minv33 * x469
+                - x502 * x471 + k39 * (x506 * x472);
+            let dqdd_dq35 = x496 * x475 + minv33 * x476 + x499 * x477 + x502 * x478
+                - x495 * x473 - k39 * (x506 * x479);
+            let x512 = x507 * x459;
+            let dqdd_dq42 = x497 * x453 + minv44 * x457 + x503 * x458 - x498 * x454
+                - x499 * x456 - k39 * x512;
+            let dqdd_dq43 = x498 * x462 + minv44 * x464 + x503 * x465 - x497 * x460
+                - x499 * x463 - k39 * x512;
+            let dqdd_dq44 = x497 * x466 + x499 * x469 - x498 * x468 - minv44 * x470
+                - x503 * x471 + k39 * (x507 * x472);
+            let dqdd_dq45 = x498 * x475 + x503 * x478 - x497 * x473 - x499 * x476
+                - minv44 * x477 - k39 * (x507 * x479);
+            let x513 = x508 * x459;
+            let dqdd_dq52 = x500 * x453 - x501 * x454 - x502 * x456 - x503 * x457
+                - minv55 * x458 - k39 * x513;
+            let dqdd_dq53 = x501 * x462 - x500 * x460 - x502 * x463 - x503 * x464
+                - minv55 * x465 - k39 * x513;
+            let dqdd_dq54 = x500 * x466 + x502 * x469 + x503 * x470 + minv55 * x471
+                - x501 * x468 + k39 * (x508 * x472);
+            let dqdd_dq55 = x501 * x475 + x503 * x477 - x500 * x473 - x502 * x476
+                - minv55 * x478 - k39 * (x508 * x479);
+            let x514 = minv66 * x459;
+            let dqdd_dq62 = x504 * x453 + x508 * x458 - x505 * x454 - x506 * x456
+                - x507 * x457 + k39 * x514;
+            let dqdd_dq63 = x505 * x462 + x508 * x465 - x504 * x460 - x506 * x463
+                - x507 * x464 + k39 * x514;
+            let dqdd_dq64 = x504 * x466 + x506 * x469 + x507 * x470 - x505 * x468
+                - x508 * x471 - k39 * (minv66 * x472);
+            let dqdd_dq65 = x505 * x475 + x507 * x477 + x508 * x478 - x504 * x473
+                - x506 * x476 + k39 * (minv66 * x479);
+            let x515 = qd2 * x79 + k62 + qd5 * x114 - qd3 * x81 - qd4 * x89;
+            let x516 = k24 * x153 - k74 + qd5 * x127 - qd4 * x100;
+            let x517 = x174 + k82 - x175;
+            let x518 = k38 * (qd5 * x24) + k85;
+            let x519 = x149 * x504;
+            let dqdd_dqd11 = x173 * x495 + x187 * x497 - x515 * minv11 - x152 * x494
+                - x198 * x500 - k39 * x519;
+            let x520 = x202 * x504;
+            let dqdd_dqd12 = x176 * x495 + x199 * x500 - x137 * minv11 - x516 * x494
+                - x189 * x497 - k39 * x520;
+            let dqdd_dqd13 = x141 * minv11 + x157 * x494 + x517 * x495 - k39 * x520
+                - x191 * x497 - x200 * x500;
+            let dqdd_dqd14 = x145 * minv11 + x162 * x494 + x181 * x495 + x518 * x497
+                + x192 * x500 + k39 * (x203 * x504);
+            let dqdd_dqd15 = k88 * x500 + x185 * x495 - x148 * minv11 - x166 * x494
+                - x192 * x497 - k39 * (x201 * x504);
+            let dqdd_dqd16 = k91 * x504
                 + k39
-                    * (x149 * minv11 + x170 * x498 + x170 * x499 + x201 * x504
-                        - x197 * x501);
-            let dqdd_dqd21 = x369 * x498 + x152 * minv22 + x173 * x500 + x187 * x502
-                - x198 * x505 - k39 * (x149 * x509);
-            let x521 = x202 * x509;
-            let dqdd_dqd22 = x137 * x498 + x370 * minv22 + x176 * x500 + x199 * x505
-                - x189 * x502 - k39 * x521;
-            let dqdd_dqd23 = x371 * x500 - k39 * x521 - x141 * x498 - x157 * minv22
-                - x191 * x502 - x200 * x505;
-            let dqdd_dqd24 = x181 * x500 + x372 * x502 + x192 * x505
-                + k39 * (x203 * x509) - x145 * x498 - x162 * minv22;
-            let dqdd_dqd25 = k88 * x505 + x148 * x498 + x166 * minv22 + x185 * x500
-                - x192 * x502 - k39 * (x201 * x509);
-            let x522 = (x170 * x500).value();
-            let dqdd_dqd26 = k91 * x509
-                - k39 * (x149 * x498 + x170 * minv22 + x197 * x502 - x522 - x201 * x505);
-            let dqdd_dqd31 = x369 * x499 + x187 * x503 - x152 * x500 - x173 * minv33
-                - x198 * x506 - k39 * (x149 * x510);
-            let x523 = x202 * x510;
-            let dqdd_dqd32 = x137 * x499 + x199 * x506 - x370 * x500 - x176 * minv33
-                - x189 * x503 - k39 * x523;
-            let dqdd_dqd33 = x157 * x500 - k39 * x523 - x141 * x499 - x371 * minv33
-                - x191 * x503 - x200 * x506;
-            let dqdd_dqd34 = x162 * x500 + x372 * x503 + x192 * x506
-                + k39 * (x203 * x510) - x145 * x499 - x181 * minv33;
-            let dqdd_dqd35 = k88 * x506 + x148 * x499 - x166 * x500 - x185 * minv33
-                - x192 * x503 - k39 * (x201 * x510);
-            let dqdd_dqd36 = k91 * x510
-                + k39 * (x522 + x201 * x506 - x149 * x499 - x170 * minv33 - x197 * x503);
-            let dqdd_dqd41 = x369 * x501 + x173 * x503 - x152 * x502 - x187 * minv44
-                - x198 * x507 - k39 * (x149 * x511);
-            let x524 = x202 * x511;
-            let dqdd_dqd42 = x137 * x501 + x176 * x503 + x189 * minv44 + x199 * x507
-                - x370 * x502 - k39 * x524;
-            let dqdd_dqd43 = x157 * x502 + x371 * x503 + x191 * minv44 - k39 * x524
-                - x141 * x501 - x200 * x507;
-            let x525 = (x192 * x507).value();
-            let dqdd_dqd44 = x162 * x502 + x181 * x503 + x525 + k39 * (x203 * x511)
-                - x145 * x501 - x372 * minv44;
-            let dqdd_dqd45 = k88 * x507 + x148 * x501 + x185 * x503 + x192 * minv44
-                - x166 * x502 - k39 * (x201 * x511);
-            let dqdd_dqd46 = k91 * x511
+                    * (x149 * minv11 + x170 * x494 + x170 * x495 + x201 * x500
+                        - x197 * x497);
+            let dqdd_dqd21 = x515 * x494 + x152 * minv22 + x173 * x496 + x187 * x498
+                - x198 * x501 - k39 * (x149 * x505);
+            let x521 = x202 * x505;
+            let dqdd_dqd22 = x137 * x494 + x516 * minv22 + x176 * x496 + x199 * x501
+                - x189 * x498 - k39 * x521;
+            let dqdd_dqd23 = x517 * x496 - k39 * x521 - x141 * x494 - x157 * minv22
+                - x191 * x498 - x200 * x501;
+            let dqdd_dqd24 = x181 * x496 + x518 * x498 + x192 * x501
+                + k39 * (x203 * x505) - x145 * x494 - x162 * minv22;
+            let dqdd_dqd25 = k88 * x501 + x148 * x494 + x166 * minv22 + x185 * x496
+                - x192 * x498 - k39 * (x201 * x505);
+            let x522 = (x170 * x496).value();
+            let dqdd_dqd26 = k91 * x505
+                - k39 * (x149 * x494 + x170 * minv22 + x197 * x498 - x522 - x201 * x501);
+            let dqdd_dqd31 = x515 * x495 + x187 * x499 - x152 * x496 - x173 * minv33
+                - x198 * x502 - k39 * (x149 * x506);
+            let x523 = x202 * x506;
+            let dqdd_dqd32 = x137 * x495 + x199 * x502 - x516 * x496 - x176 * minv33
+                - x189 * x499 - k39 * x523;
+            let dqdd_dqd33 = x157 * x496 - k39 * x523 - x141 * x495 - x517 * minv33
+                - x191 * x499 - x200 * x502;
+            let dqdd_dqd34 = x162 * x496 + x518 * x499 + x192 * x502
+                + k39 * (x203 * x506) - x145 * x495 - x181 * minv33;
+            let dqdd_dqd35 = k88 * x502 + x148 * x495 - x166 * x496 - x185 * minv33
+                - x192 * x499 - k39 * (x201 * x506);
+            let dqdd_dqd36 = k91 * x506
+                + k39 * (x522 + x201 * x502 - x149 * x495 - x170 * minv33 - x197 * x499);
+            let dqdd_dqd41 = x515 * x497 + x173 * x499 - x152 * x498 - x187 * minv44
+                - x198 * x503 - k39 * (x149 * x507);
+            let x524 = x202 * x507;
+            let dqdd_dqd42 = x137 * x497 + x176 * x499 + x189 * minv44 + x199 * x503
+                - x516 * x498 - k39 * x524;
+            let dqdd_dqd43 = x157 * x498 + x517 * x499 + x191 * minv44 - k39 * x524
+                - x141 * x497 - x200 * x503;
+            let x525 = (x192 * x503).value();
+            let dqdd_dqd44 = x162 * x498 + x181 * x499 + x525 + k39 * (x203 * x507)
+                - x145 * x497 - x518 * minv44;
+            let dqdd_dqd45 = k88 * x503 + x148 * x497 + x185 * x499 + x192 * minv44
+                - x166 * x498 - k39 * (x201 * x507);
+            let dqdd_dqd46 = k91 * x507
                 - k39
-                    * (x149 * x501 - x170 * x502 - x170 * x503 - x197 * minv44
-                        - x201 * x507);
-            let dqdd_dqd51 = x369 * x504 + x173 * x506 + x187 * x507 + x198 * minv55
-                - x152 * x505 - k39 * (x149 * x512);
-            let x526 = x202 * x512;
-            let dqdd_dqd52 = x137 * x504 + x176 * x506 - x370 * x505 - x189 * x507
+                    * (x149 * x497 - x170 * x498 - x170 * x499 - x197 * minv44
+                        - x201 * x503);
+            let dqdd_dqd51 = x515 * x500 + x173 * x502 + x187 * x503 + x198 * minv55
+                - x152 * x501 - k39 * (x149 * x508);
+            let x526 = x202 * x508;
+            let dqdd_dqd52 = x137 * x500 + x176 * x502 - x516 * x501 - x189 * x503
                 - x199 * minv55 - k39 * x526;
-            let dqdd_dqd53 = x157 * x505 + x371 * x506 + x200 * minv55 - k39 * x526
-                - x141 * x504 - x191 * x507;
-            let dqdd_dqd54 = x162 * x505 + x181 * x506 + x372 * x507
-                + k39 * (x203 * x512) - x145 * x504 - x192 * minv55;
-            let x527 = x201 * x512;
-            let dqdd_dqd55 = x148 * x504 + x185 * x506 - k88 * minv55 - x525
-                - x166 * x505 - k39 * x527;
-            let dqdd_dqd56 = k91 * x512
+            let dqdd_dqd53 = x157 * x501 + x517 * x502 + x200 * minv55 - k39 * x526
+                - x141 * x500 - x191 * x503;
+            let dqdd_dqd54 = x162 * x501 + x181 * x502 + x518 * x503
+                + k39 * (x203 * x508) - x145 * x500 - x192 * minv55;
+            let x527 = x201 * x508;
+            let dqdd_dqd55 = x148 * x500 + x185 * x502 - k88 * minv55 - x525
+                - x166 * x501 - k39 * x527;
+            let dqdd_dqd56 = k91 * x508
                 - k39
-                    * (x149 * x504 + x197 * x507 + x201 * minv55 - x170 * x505
-                        - x170 * x506);
-            let dqdd_dqd61 = x369 * x508 + x173 * x510 + x187 * x511
-                + k39 * (x149 * minv66) - x152 * x509 - x198 * x512;
+                    * (x149 * x500 + x197 * x503 + x201 * minv55 - x170 * x501
+                        - x170 * x502);
+            let dqdd_dqd61 = x515 * x504 + x173 * x506 + x187 * x507
+                + k39 * (x149 * minv66) - x152 * x505 - x198 * x508;
             let x528 = x202 * minv66;
-            let dqdd_dqd62 = x137 * x508 + x176 * x510 + x199 * x512 + k39 * x528
-                - x370 * x509 - x189 * x511;
-            let dqdd_dqd63 = k39 * x528 + x157 * x509 + x371 * x510 - x141 * x508
-                - x191 * x511 - x200 * x512;
-            let dqdd_dqd64 = x162 * x509 + x181 * x510 + x372 * x511 + x192 * x512
-                - x145 * x508 - k39 * (x203 * minv66);
-            let dqdd_dqd65 = k88 * x512 + x148 * x508 + x185 * x510
-                + k39 * (x201 * minv66) - x166 * x509 - x192 * x511;
+            let dqdd_dqd62 = x137 * x504 + x176 * x506 + x199 * x508 + k39 * x528
+                - x516 * x505 - x189 * x507;
+            let dqdd_dqd63 = k39 * x528 + x157 * x505 + x517 * x506 - x141 * x504
+                - x191 * x507 - x200 * x508;
+            let dqdd_dqd64 = x162 * x505 + x181 * x506 + x518 * x507 + x192 * x508
+                - x145 * x504 - k39 * (x203 * minv66);
+            let dqdd_dqd65 = k88 * x508 + x148 * x504 + x185 * x506
+                + k39 * (x201 * minv66) - x166 * x505 - x192 * x507;
             let dqdd_dqd66 = -k91 * minv66
-                - k39 * (x519 + x197 * x511 - x527 - x170 * x509 - x170 * x510);
+                - k39 * (x519 + x197 * x507 - x527 - x170 * x505 - x170 * x506);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

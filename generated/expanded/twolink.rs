@@ -537,14 +537,14 @@ impl ::dh_model::Robot<2> for TwoLink {
         let qdd2: Value<Real, F> = Value(qdd[1]);
         let k0: Value<Real, F> = Value::constant(0.5);
         let (s2, c2) = q2.sin_cos();
-        let x1 = qd2 * s2;
         let dtau_dqd21 = qd1 * s2;
-        let x2 = (qd1 * qd1) * c2 - qdd1 * s2;
-        let x3 = qd1 + qd2;
-        let dtau_dq22 = k0 * x2;
-        let dtau_dq12 = k0 * (x2 - ((x3 * x3) * c2 + (qdd1 + qdd2) * s2));
-        let dtau_dqd11 = -x1;
-        let dtau_dqd12 = -x1 - dtau_dqd21;
+        let x1 = (qd1 * qd1) * c2 - qdd1 * s2;
+        let x2 = qd1 + qd2;
+        let dtau_dq22 = k0 * x1;
+        let dtau_dq12 = k0 * (x1 - ((x2 * x2) * c2 + (qdd1 + qdd2) * s2));
+        let x3 = x2 * s2;
+        let dtau_dqd11 = dtau_dqd21 - x3;
+        let dtau_dqd12 = -x3;
         (
             ::dh_model::nalgebra::SMatrix::<
                 Real,
@@ -607,34 +607,34 @@ impl ::dh_model::Robot<2> for TwoLink {
         if !(pivot1.get() > (k1 * c2 + k2).get()) {
             return ::core::option::Option::None;
         }
-        let x1 = qd2 * s2;
-        let x2 = qd1 * s2;
-        let x3 = x1 + x2;
-        let x4 = qd1 * qd1;
-        let x5 = x4 * c2;
-        let x6 = x4 * s2;
-        let x7 = qd1 + qd2;
-        let x8 = x7 * x7;
-        let x9 = tau1 - k3 * (x6 - x8 * s2);
-        let x10 = (k3 * c2 + k4) / pivot1;
-        let pivot2 = -x10 * (pivot1 * x10) + k4;
+        let x1 = qd1 * s2;
+        let x2 = qd1 * qd1;
+        let x3 = x2 * c2;
+        let x4 = x2 * s2;
+        let x5 = qd1 + qd2;
+        let x6 = x5 * x5;
+        let x7 = tau1 - k3 * (x4 - x6 * s2);
+        let x8 = (k3 * c2 + k4) / pivot1;
+        let pivot2 = -x8 * (pivot1 * x8) + k4;
         if !(pivot2.get() > k5.get()) {
             return ::core::option::Option::None;
         }
-        let x11 = (tau2 - k3 * x6 - x9 * x10) / pivot2;
-        let x12 = s2 * (x9 / pivot1 - x10 * x11);
-        let x13 = x12 - k3 * (x5 - x8 * c2 - s2 * x11);
-        let x14 = x5 - x12;
+        let x9 = (tau2 - k3 * x4 - x7 * x8) / pivot2;
+        let x10 = x5 * s2;
+        let x11 = x1 - x10;
+        let x12 = s2 * (x7 / pivot1 - x8 * x9);
+        let x13 = x12 - k3 * (x3 - x6 * c2 - s2 * x9);
+        let x14 = x3 - x12;
         let minv22 = k6 / pivot2;
-        let minv11 = k6 / pivot1 + x10 * x10 * minv22;
-        let x15 = x10 * minv22;
+        let minv11 = k6 / pivot1 + x8 * x8 * minv22;
+        let x15 = x8 * minv22;
         let minv12 = -x15;
         let dqdd_dq12 = minv11 * x13 + k3 * (x15 * x14);
         let dqdd_dq22 = -x15 * x13 - k3 * (minv22 * x14);
-        let dqdd_dqd11 = x2 * x15 + x1 * minv11;
-        let dqdd_dqd12 = x3 * minv11;
-        let dqdd_dqd21 = -x2 * minv22 - x1 * x15;
-        let dqdd_dqd22 = -x3 * x15;
+        let dqdd_dqd11 = x1 * x15 - x11 * minv11;
+        let dqdd_dqd12 = x10 * minv11;
+        let dqdd_dqd21 = x11 * x15 - x1 * minv22;
+        let dqdd_dqd22 = -x10 * x15;
         ::core::option::Option::Some((
             ::dh_model::nalgebra::SMatrix::<
                 Real,

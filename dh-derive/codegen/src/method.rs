@@ -348,8 +348,8 @@ impl Method {
             Method::InverseDynamicsWith => model.inverse_dynamics_with().into(),
             Method::GravityTorquesWith => model.gravity_torques_with().into(),
             Method::MassMatrixWith => model.mass_matrix_with().into(),
-            Method::InverseDynamicsDerivatives => model.inverse_dynamics_derivatives().into(),
-            Method::ForwardDynamicsDerivatives => return model.forward_dynamics_derivatives(),
+            Method::InverseDynamicsDerivatives => model.inverse_dynamics_derivatives(false).into(),
+            Method::ForwardDynamicsDerivatives => return model.forward_dynamics_derivatives(false),
             // `None`: the arm has no such closed form, and the trait is not implemented.
             Method::ClosedFormPositionIk => return model.closed_form_position_ik(false),
             Method::ClosedFormIk => return model.closed_form_ik(false),
@@ -373,6 +373,13 @@ impl Method {
                 model.coriolis_matrix_from_torques().into(),
                 model.coriolis_matrix_from_rate().into(),
             ],
+            Method::InverseDynamicsDerivatives => {
+                vec![model.inverse_dynamics_derivatives(true).into()]
+            }
+            Method::ForwardDynamicsDerivatives => model
+                .forward_dynamics_derivatives(true)
+                .into_iter()
+                .collect(),
             _ => Vec::new(),
         }
     }

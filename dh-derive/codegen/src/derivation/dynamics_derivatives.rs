@@ -1,7 +1,8 @@
 //! The partial derivatives of inverse and forward dynamics, for optimal control: `∂τ/∂q` by
 //! the Newton–Euler pass differentiated in the graph (forward mode, one direction per joint,
-//! memoised, so the derivatives of shared subexpressions stay shared), `∂τ/∂q̇` as twice the
-//! Coriolis matrix plus friction's derivative, and forward dynamics' through
+//! memoised, so the derivatives of shared subexpressions stay shared), `∂τ/∂q̇` the same way
+//! or as twice the Coriolis matrix plus friction's derivative (the emitter takes the cheaper),
+//! and forward dynamics' through
 //! `∂q̈/∂x = −M⁻¹ ∂τ/∂x` on the `L D Lᵀ` factors of `M` it already has.
 //!
 //! Coulomb friction's torque is constant on each side of `q̇ = 0` and jumps there: its
@@ -14,13 +15,23 @@ use crate::method::CHRISTOFFEL_MAX_JOINTS;
 impl Model {
     /// `∂τ/∂q` then `∂τ/∂q̇` at `(q, q̇, q̈)`, each n × n row-major (`∂τ/∂q̈` is `M`).
     ///
-    /// `∂τ/∂q` differentiates the Newton–Euler pass; `∂τ/∂q̇` is `2 C + ∂F/∂q̇`
-    /// ([`Model::velocity_jacobian`]).
-    pub fn inverse_dynamics_derivatives(&mut self) -> Vec<Id> {
+    /// `∂τ/∂q` differentiates the Newton–Euler pass; so does `∂τ/∂q̇`, or, `by_coriolis`, it
+    /// is `2 C + ∂F/∂q̇` ([`Model::velocity_jacobian_by_coriolis`]).
+    pub fn inverse_dynamics_derivatives(&mut self, by_coriolis: bool) -> Vec<Id> {
         let tau = self.inverse_dynamics().outputs;
         let mut out = jacobian_in(&mut self.graph, &tau, VarKind::Q);
-        out.extend(self.velocity_jacobian());
+        out.extend(self.velocity_jacobian(&tau, by_coriolis));
         out
+    }
+
+    /// `∂τ/∂q̇` of the torques `tau`: the pass differentiated, or `by_coriolis`
+    /// [`Model::velocity_jacobian_by_coriolis`].
+    fn velocity_jacobian(&mut self, tau: &[Id], by_coriolis: bool) -> Vec<Id> {
+        if by_coriolis {
+            self.velocity_jacobian_by_coriolis()
+        } else {
+            jacobian_in(&mut self.graph, tau, VarKind::Qd)
+        }
     }
 
     /// `∂τ/∂q̇ = 2 C + ∂F/∂q̇`, n × n row-major.
@@ -30,9 +41,13 @@ impl Model {
     /// `2 Σ_k Γ_ilk q̇_k = 2 C_il`. The rotors' armature only adds to `M`, and friction `F(q̇)`
     /// is the rest (its viscous coefficients on the diagonal). `C` is the Christoffel symbols'
     /// up to [`CHRISTOFFEL_MAX_JOINTS`], the recursive construction's beyond: on the bundled
-    /// arms this takes 8–22% fewer multiplications than differentiating the Newton–Euler
-    /// pass in `q̇` (which is `2 C` by way of [`Model::coriolis_matrix_from_torques`]).
-    fn velocity_jacobian(&mut self) -> Vec<Id> {
+    /// spatial arms this takes 8–22% fewer multiplications than differentiating the
+    /// Newton–Euler pass in `q̇` (which is `2 C` by way of
+    /// [`Model::coriolis_matrix_from_torques`]). Derived as an alternative
+    /// ([`crate::method::Method::alternatives`]): derived first, it shifted the nodes of the
+    /// Coriolis alternatives derived after it, and hoisting, which depends on their order,
+    /// made the Planar 3R's `C` two multiplications dearer.
+    fn velocity_jacobian_by_coriolis(&mut self) -> Vec<Id> {
         let coriolis = if self.dof <= CHRISTOFFEL_MAX_JOINTS {
             self.coriolis_matrix()
         } else {
@@ -60,10 +75,11 @@ impl Model {
     /// `∂τ/∂q_k = ∂b/∂q_k + (∂M/∂q_k) q̈`: only that last product waits for forward dynamics'
     /// solution, where differentiating the Newton–Euler pass at `q̈ = FD` would run its whole
     /// recursion after it.
-    pub fn forward_dynamics_derivatives(&mut self) -> Option<Derivation> {
+    ///
+    /// `∂τ/∂q̇` as [`Model::inverse_dynamics_derivatives`] takes it.
+    pub fn forward_dynamics_derivatives(&mut self, by_coriolis: bool) -> Option<Derivation> {
         let n = self.dof;
         let (factors, qdd) = self.factored_forward_dynamics()?;
-        let dtau_dqd = self.velocity_jacobian();
         let (m, bias) = (self.mass_matrix(), self.bias_torques());
         let g = &mut self.graph;
         let mut dtau_dq = jacobian_in(g, &bias, VarKind::Q);
@@ -81,6 +97,8 @@ impl Model {
                 dtau_dq[i * n + k] = g.sum(&terms);
             }
         }
+        let dtau_dqd = self.velocity_jacobian(&bias, by_coriolis);
+        let g = &mut self.graph;
         let inverse = factors.inverse(g);
         let mut outputs = Vec::with_capacity(3 * n * n);
         for block in [&dtau_dq, &dtau_dqd] {
