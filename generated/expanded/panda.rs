@@ -835,7 +835,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 179 additions, 225 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 177 additions, 221 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -958,92 +958,94 @@ impl ::dh_model::Robot<7> for Panda {
             let m56 = c6 * x26 + s6 * x25;
             let x30 = c5 * x27;
             let x31 = s5 * x27;
-            let x32 = k6 * x31 - s5 * m66 - c5 * x29;
-            let x33 = m56 - k7 * x31;
-            let x34 = k7 * x28 + k6 * x30 - c5 * m66 + s5 * x29;
-            let m46 = -x34;
-            let x35 = c4 * x30 - s4 * x28;
-            let x36 = s4 * x33 + c4 * x32;
-            let x37 = x34 - k7 * (c4 * x28 + s4 * x30);
-            let m36 = k7 * x31 + c4 * x33 - s4 * x32;
-            let m26 = k8 * (c3 * x35 - s3 * x31) + c3 * x37 - s3 * x36;
-            let m16 = c2 * m36 + s2 * (k8 * (c3 * x31 + s3 * x35) + c3 * x36 + s3 * x37);
-            let x38 = c6 * c6 - s6 * s6;
-            let x39 = c6 * s6;
-            let x40 = k4 * x2 + k20 + k21 * x21;
-            let x41 = k11 * x2 + k22 - x21;
-            let x42 = k23 * (x39 * x24) + k21 * (x38 * x41);
-            let x43 = x40 - x42;
-            let x44 = x40 + x42;
-            let x45 = x28 - k24;
-            let x46 = x1 + k25;
-            let x47 = x29 + k26;
-            let x48 = x39 * x41 + k27 - x38 * x24;
-            let x49 = m56 - k28;
-            let m55 = x44 + k29;
-            let x50 = c5 * x46 + s5 * x45;
-            let x51 = s5 * x46 - c5 * x45;
-            let x52 = c5 * x48 - s5 * x49;
-            let x53 = k6 * x51 - x52;
-            let x54 = k7 * x51 + k29 + x44;
-            let m45 = k6 * x50 + c5 * x49 + s5 * x48;
-            let x55 = c4 * x50;
-            let x56 = c4 * x53 - s4 * x54;
-            let x57 = m45 - k7 * (s4 * x50);
-            let x58 = k7 * x51 - c4 * x54 - s4 * x53;
-            let m35 = -x58;
-            let m25 = -k8 * (c3 * x55 - s3 * x51) - c3 * x57 + s3 * x56;
-            let m15 = -c2 * x58
-                - s2 * (k8 * (c3 * x51 + s3 * x55) + s3 * x57 + c3 * x56);
-            let x59 = c5 * c5 - s5 * s5;
-            let x60 = c5 * s5;
-            let x61 = k21 * (x22 + x43) + k30;
-            let x62 = m66 - k31 - x43;
-            let x63 = k21 * (x59 * x62) - k23 * (x60 * x47);
-            let x64 = k32 * x51 + k29 + x44;
-            let x65 = x61 - (k33 * x27 - k32 * x51) + x63;
-            let x66 = x51 + k34;
-            let x67 = x27 - k35;
-            let x68 = k33 * x27 - k36 - x61 + x63;
-            let x69 = k7 * x27 - k37 - k6 * x51 + x52;
-            let x70 = k7 * x50 - k38 - x59 * x47 - x60 * x62;
-            let x71 = m45 - k39;
-            let m44 = x65 + k40;
-            let x72 = c4 * x67 + s4 * x66;
-            let x73 = s4 * x67 - c4 * x66;
-            let x74 = s4 * x71 + c4 * x70;
-            let x75 = s4 * x70 - c4 * x71;
-            let m34 = -x75;
-            let x76 = k7 * x73 + m44;
-            let m24 = k8 * (c3 * x72) - s3 * x74 - c3 * x76;
-            let m14 = s2 * (k8 * (s3 * x72) + c3 * x74 - s3 * x76) - c2 * x75;
-            let x77 = c4 * c4 - s4 * s4;
-            let x78 = c4 * s4;
-            let x79 = x64 - x68;
-            let x80 = x64 + x68;
-            let x81 = k21 * (x77 * x80) - k23 * (x78 * x69);
-            let x82 = k21 * x79 - x81;
-            let x83 = k32 * x73 + k40 + x65;
-            let x84 = x73 + k41;
-            let x85 = x50 + k42;
-            let x86 = k7 * x50 + k43 - x74;
-            let x87 = k7 * x72 - k44 - x77 * x69 - x78 * x80;
-            let x88 = x75 - k45;
-            let m33 = k32 * x73 + k46 + k21 * x79 + x81;
-            let x89 = k8 * (s3 * x85 - c3 * x84) - s3 * x88 + c3 * x87;
-            let x90 = k8 * (c3 * x85 + s3 * x84) - c3 * x88 - s3 * x87;
-            let m23 = -x90;
-            let m13 = c2 * m33 - s2 * x89;
-            let x91 = c3 * c3 - s3 * s3;
-            let x92 = c3 * s3;
-            let x93 = k21 * (x83 + x82) + k47;
-            let x94 = x82 + k48 - x83;
-            let x95 = k23 * (x92 * x86) + k21 * (x91 * x94);
-            let x96 = k49 * x72 - k50 - x93 - x95;
-            let m22 = x93 + k51 - k49 * x72 - x95;
-            let m12 = -c2 * (x90 + k52) - s2 * (x92 * x94 + k53 - x91 * x86);
-            let m11 = k21 * (m33 - x96 + (c2 * c2 - s2 * s2) * (m33 + x96)) + k54
-                - (c2 * s2) * (k23 * x89 + k55);
+            let x32 = m66 - k6 * x27;
+            let x33 = c5 * x29 + s5 * x32;
+            let x34 = m56 - k7 * x31;
+            let x35 = k7 * x28 + s5 * x29 - c5 * x32;
+            let m46 = -x35;
+            let x36 = c4 * x30 - s4 * x28;
+            let x37 = c4 * x33 - s4 * x34;
+            let x38 = x35 - k7 * (c4 * x28 + s4 * x30);
+            let m36 = k7 * x31 + c4 * x34 + s4 * x33;
+            let m26 = k8 * (c3 * x36 - s3 * x31) + s3 * x37 + c3 * x38;
+            let m16 = c2 * m36 + s2 * (k8 * (c3 * x31 + s3 * x36) + s3 * x38 - c3 * x37);
+            let x39 = c6 * c6 - s6 * s6;
+            let x40 = c6 * s6;
+            let x41 = k4 * x2 + k20 + k21 * x21;
+            let x42 = k11 * x2 + k22 - x21;
+            let x43 = k23 * (x40 * x24) + k21 * (x39 * x42);
+            let x44 = x41 - x43;
+            let x45 = x41 + x43;
+            let x46 = x28 - k24;
+            let x47 = x1 + k25;
+            let x48 = x29 + k26;
+            let x49 = x40 * x42 + k27 - x39 * x24;
+            let x50 = m56 - k28;
+            let m55 = x45 + k29;
+            let x51 = c5 * x47 + s5 * x46;
+            let x52 = s5 * x47 - c5 * x46;
+            let x53 = c5 * x49 - s5 * x50;
+            let x54 = k6 * x52 - x53;
+            let x55 = k7 * x52 + k29 + x45;
+            let m45 = k6 * x51 + c5 * x50 + s5 * x49;
+            let x56 = c4 * x51;
+            let x57 = c4 * x54 - s4 * x55;
+            let x58 = m45 - k7 * (s4 * x51);
+            let x59 = k7 * x52 - c4 * x55 - s4 * x54;
+            let m35 = -x59;
+            let m25 = -k8 * (c3 * x56 - s3 * x52) - c3 * x58 + s3 * x57;
+            let m15 = -c2 * x59
+                - s2 * (k8 * (c3 * x52 + s3 * x56) + s3 * x58 + c3 * x57);
+            let x60 = c5 * c5 - s5 * s5;
+            let x61 = c5 * s5;
+            let x62 = k21 * (x22 + x44) + k30;
+            let x63 = m66 - k31 - x44;
+            let x64 = k21 * (x60 * x63) - k23 * (x61 * x48);
+            let x65 = k32 * x52 + k29 + x45;
+            let x66 = k33 * x27 - k32 * x52 - x62 - x64;
+            let x67 = x52 + k34;
+            let x68 = x27 - k35;
+            let x69 = k33 * x27 - k36 - x62 + x64;
+            let x70 = k7 * x27 - k37 - k6 * x52 + x53;
+            let x71 = k7 * x51 - k38 - x60 * x48 - x61 * x63;
+            let x72 = m45 - k39;
+            let x73 = x66 - k40;
+            let m44 = -x73;
+            let x74 = c4 * x68 + s4 * x67;
+            let x75 = s4 * x68 - c4 * x67;
+            let x76 = s4 * x72 + c4 * x71;
+            let x77 = s4 * x71 - c4 * x72;
+            let m34 = -x77;
+            let x78 = k8 * x74 - k7 * x75 + x73;
+            let m24 = c3 * x78 - s3 * x76;
+            let m14 = s2 * (c3 * x76 + s3 * x78) - c2 * x77;
+            let x79 = c4 * c4 - s4 * s4;
+            let x80 = c4 * s4;
+            let x81 = x65 - x69;
+            let x82 = x65 + x69;
+            let x83 = k21 * (x79 * x82) - k23 * (x80 * x70);
+            let x84 = k21 * x81 - x83;
+            let x85 = x66 - k40 - k32 * x75;
+            let x86 = x75 + k41;
+            let x87 = x51 + k42;
+            let x88 = k7 * x51 + k43 - x76;
+            let x89 = k7 * x74 - k44 - x79 * x70 - x80 * x82;
+            let x90 = x77 - k45;
+            let m33 = k32 * x75 + k46 + k21 * x81 + x83;
+            let x91 = k8 * (s3 * x87 - c3 * x86) - s3 * x90 + c3 * x89;
+            let x92 = k8 * (c3 * x87 + s3 * x86) - c3 * x90 - s3 * x89;
+            let m23 = -x92;
+            let m13 = c2 * m33 - s2 * x91;
+            let x93 = c3 * c3 - s3 * s3;
+            let x94 = c3 * s3;
+            let x95 = k21 * (x84 - x85) + k47;
+            let x96 = x85 + k48 + x84;
+            let x97 = k23 * (x94 * x88) + k21 * (x93 * x96);
+            let x98 = k49 * x74 - k50 - x95 - x97;
+            let m22 = x95 + k51 - k49 * x74 - x97;
+            let m12 = -c2 * (x92 + k52) - s2 * (x94 * x96 + k53 - x93 * x88);
+            let m11 = k21 * (m33 - x98 + (c2 * c2 - s2 * s2) * (m33 + x98)) + k54
+                - (c2 * s2) * (k23 * x91 + k55);
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 7,
@@ -1111,7 +1113,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 745 additions, 969 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 732 additions, 935 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1159,49 +1161,51 @@ impl ::dh_model::Robot<7> for Panda {
             let k16: Value<Real, F> = Value::constant(0.000395108718315752);
             let k17: Value<Real, F> = Value::constant(0.000093569097314605);
             let k18: Value<Real, F> = Value::constant(0.030389507210667303);
-            let k19: Value<Real, F> = Value::constant(0.06883270556900001);
-            let k20: Value<Real, F> = Value::constant(0.002012764218426572);
-            let k21: Value<Real, F> = Value::constant(0.5);
-            let k22: Value<Real, F> = Value::constant(0.005793775497868747);
-            let k23: Value<Real, F> = Value::constant(2.0);
-            let k24: Value<Real, F> = Value::constant(0.001208932934385);
-            let k25: Value<Real, F> = Value::constant(0.0055993270925625);
-            let k26: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k28: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k29: Value<Real, F> = Value::constant(4.654545454545454);
-            let k30: Value<Real, F> = Value::constant(0.02713315926393551);
-            let k31: Value<Real, F> = Value::constant(3.83030303030303);
-            let k32: Value<Real, F> = Value::constant(0.027310177172274692);
-            let k33: Value<Real, F> = Value::constant(0.02423084713388208);
-            let k34: Value<Real, F> = Value::constant(0.768);
-            let k35: Value<Real, F> = Value::constant(12.121212121212121);
-            let k36: Value<Real, F> = Value::constant(0.49008027465000004);
-            let k37: Value<Real, F> = Value::constant(1.720683553603);
-            let k38: Value<Real, F> = Value::constant(0.540829284939183);
-            let k39: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k40: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k41: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k42: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k43: Value<Real, F> = Value::constant(0.165);
-            let k44: Value<Real, F> = Value::constant(0.216193915319552);
-            let k45: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k19: Value<Real, F> = Value::constant(0.005678698209442501);
+            let k20: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k21: Value<Real, F> = Value::constant(4.654545454545454);
+            let k22: Value<Real, F> = Value::constant(12.121212121212121);
+            let k23: Value<Real, F> = Value::constant(3.83030303030303);
+            let k24: Value<Real, F> = Value::constant(0.2610759493670886);
+            let k25: Value<Real, F> = Value::constant(0.002012764218426572);
+            let k26: Value<Real, F> = Value::constant(0.5);
+            let k27: Value<Real, F> = Value::constant(0.005793775497868747);
+            let k28: Value<Real, F> = Value::constant(2.0);
+            let k29: Value<Real, F> = Value::constant(0.001208932934385);
+            let k30: Value<Real, F> = Value::constant(0.0055993270925625);
+            let k31: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k32: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k33: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k34: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k35: Value<Real, F> = Value::constant(0.027310177172274692);
+            let k36: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k37: Value<Real, F> = Value::constant(9.309090909090909);
+            let k38: Value<Real, F> = Value::constant(0.15486536678940002);
+            let k39: Value<Real, F> = Value::constant(0.5437360029385481);
+            let k40: Value<Real, F> = Value::constant(0.540829284939183);
+            let k41: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k42: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k43: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k44: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k45: Value<Real, F> = Value::constant(0.5221518987341772);
             let k46: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k47: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k48: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k47: Value<Real, F> = Value::constant(0.22168156342611425);
+            let k48: Value<Real, F> = Value::constant(0.013297019103287589);
             let k49: Value<Real, F> = Value::constant(0.12445520614822148);
             let k50: Value<Real, F> = Value::constant(0.011595864095166067);
             let k51: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k52: Value<Real, F> = Value::constant(0.632);
-            let k53: Value<Real, F> = Value::constant(0.870966015662838);
-            let k54: Value<Real, F> = Value::constant(4.0);
-            let k55: Value<Real, F> = Value::constant(0.04125);
-            let k56: Value<Real, F> = Value::constant(0.25);
-            let k57: Value<Real, F> = Value::constant(7.66060606060606);
-            let k58: Value<Real, F> = Value::constant(0.00484188755704246);
-            let k59: Value<Real, F> = Value::constant(0.001580434873263008);
-            let k60: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k61: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k52: Value<Real, F> = Value::constant(0.870966015662838);
+            let k53: Value<Real, F> = Value::constant(4.0);
+            let k54: Value<Real, F> = Value::constant(0.1305379746835443);
+            let k55: Value<Real, F> = Value::constant(0.25);
+            let k56: Value<Real, F> = Value::constant(7.66060606060606);
+            let k57: Value<Real, F> = Value::constant(0.768);
+            let k58: Value<Real, F> = Value::constant(0.165);
+            let k59: Value<Real, F> = Value::constant(0.00484188755704246);
+            let k60: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k61: Value<Real, F> = Value::constant(0.632);
+            let k62: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k63: Value<Real, F> = Value::constant(0.0007689361029464);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -1233,505 +1237,489 @@ impl ::dh_model::Robot<7> for Panda {
             let x21 = c4 * x15 - s4 * x16;
             let x22 = c4 * x16 + s4 * x15;
             let x23 = k6 * x12 - x14 + k7 * (x7 - x20);
-            let x24 = c3 * x19;
-            let x25 = s3 * x19;
-            let x26 = x24 - s3 * x13;
-            let x27 = c3 * x13 + x25;
-            let x28 = k8 * x27 + c3 * x21 + s3 * x23;
-            let x29 = c2 * x28 - s2 * (k7 * x13 - x22);
-            let x30 = c7 * c7 - s7 * s7;
-            let x31 = c7 * s7;
-            let x32 = k9 * x31 + k10 * x30;
-            let x33 = x32 + k10;
-            let x34 = k11 * x2 + k10 - x32;
-            let x35 = x2 + k12;
-            let x36 = x3 + k13;
-            let x37 = k14 * x31 - k15 + k4 * x1 - k16 * x30;
-            let x38 = x5 + k17;
-            let x39 = x34 + k18;
-            let x40 = k19 * c6 - s6 * x35;
-            let x41 = k19 * s6 + c6 * x35;
-            let x42 = c6 * x37 - s6 * x38;
-            let x43 = c6 * x38 + s6 * x37;
+            let x24 = c3 * x19 - s3 * x13;
+            let x25 = c3 * x13 + s3 * x19;
+            let x26 = k8 * x25 + c3 * x21 + s3 * x23;
+            let x27 = c2 * x26 - s2 * (k7 * x13 - x22);
+            let x28 = c7 * c7 - s7 * s7;
+            let x29 = c7 * s7;
+            let x30 = k9 * x29 + k10 * x28;
+            let x31 = x30 + k10;
+            let x32 = k11 * x2 + k10 - x30;
+            let x33 = x2 + k12;
+            let x34 = x3 + k13;
+            let x35 = k14 * x29 - k15 + k4 * x1 - k16 * x28;
+            let x36 = x5 + k17;
+            let x37 = x32 + k18;
+            let x38 = k19 * c6 - k7 * (s6 * x33);
+            let x39 = k20 * s6 + c6 * x33;
+            let x40 = c6 * x35 - s6 * x36;
+            let x41 = c6 * x36 + s6 * x35;
+            let x42 = c5 * x38;
+            let x43 = s5 * x38;
             let x44 = c5 * x40;
             let x45 = s5 * x40;
-            let x46 = c5 * x42;
-            let x47 = s5 * x42;
-            let x48 = x47 - c5 * x39;
-            let x49 = k6 * x45 - s5 * x39 - x46;
-            let x50 = x43 - k7 * x45;
-            let x51 = c4 * x44;
-            let x52 = s4 * x44;
-            let x53 = x51 - s4 * x41;
-            let x54 = c4 * x41 + x52;
-            let x55 = s4 * x50 + c4 * x49;
-            let x56 = s4 * x49 - c4 * x50;
-            let x57 = k6 * x44 + x48 + k7 * (x41 - x54);
-            let x58 = c3 * x53;
-            let x59 = s3 * x53;
-            let x60 = x58 - s3 * x45;
-            let x61 = c3 * x45 + x59;
-            let x62 = k8 * x61 + c3 * x55 + s3 * x57;
-            let x63 = c2 * x62 - s2 * (k7 * x45 - x56);
-            let x64 = c6 * c6 - s6 * s6;
-            let x65 = c6 * s6;
-            let x66 = k4 * x2 + k20 + k21 * x33;
-            let x67 = k11 * x2 + k22 - x33;
-            let x68 = x64 * x67;
-            let x69 = x65 * x36;
-            let x70 = k23 * x69 + k21 * x68;
-            let x71 = x66 - x70;
-            let x72 = x66 + x70;
-            let x73 = (x65 * x67).value();
-            let x74 = (x64 * x36).value();
-            let x75 = x73 - x74;
-            let x76 = k7 * x41 - k24;
-            let x77 = k7 * x1 + k25;
-            let x78 = x42 + k26;
-            let x79 = x73 + k27 - x74;
-            let x80 = x43 - k28;
-            let x81 = c5 * x77 + s5 * x76;
-            let x82 = s5 * x77 - c5 * x76;
-            let x83 = c5 * x79 - s5 * x80;
-            let x84 = k29 * x82 - x83;
-            let x85 = x82 + k30 + x72;
-            let x86 = c5 * x80 + k29 * x81 + s5 * x79;
-            let x87 = c4 * x81;
-            let x88 = s4 * x81;
-            let x89 = c4 * x84;
-            let x90 = s4 * x84;
-            let x91 = x89 - s4 * x85;
-            let x92 = c4 * x85 + x90;
-            let x93 = x86 - x88;
-            let x94 = c3 * x87;
-            let x95 = s3 * x87;
-            let x96 = x94 - s3 * x82;
-            let x97 = c3 * x82 + x95;
-            let x98 = k31 * x97 + s3 * x93 + c3 * x91;
-            let x99 = c2 * x98 - s2 * (x82 - x92);
-            let x100 = c5 * c5 - s5 * s5;
-            let x101 = c5 * s5;
-            let x102 = k21 * (x34 + x71) + k32;
-            let x103 = x39 - k33 - x71;
-            let x104 = x100 * x103;
-            let x105 = x101 * x78;
-            let x106 = k21 * x104 - k23 * x105;
-            let x107 = (x101 * x103).value();
-            let x108 = (x100 * x78).value();
-            let x109 = x108 + x107;
-            let x110 = x72 + k30 + k23 * x82;
-            let x111 = k34 * x40 - k23 * x82 - x102 - x106;
-            let x112 = k35 * x82 + k36;
-            let x113 = x40 - k37;
-            let x114 = k34 * x40 - k38 - x102 + x106;
-            let x115 = k7 * x40 - k39 - k29 * x82 + x83;
-            let x116 = x81 - k40 - x108 - x107;
-            let x117 = x86 - k41;
-            let x118 = c4 * x113 + s4 * x112;
-            let x119 = s4 * x113 - c4 * x112;
-            let x120 = c4 * x116 + s4 * x117;
-            let x121 = s4 * x116 - c4 * x117;
-            let x122 = x111 - k42 - k7 * x119;
-            let x123 = c3 * x118;
-            let x124 = s3 * x118;
-            let x125 = c3 * x120;
-            let x126 = s3 * x120;
-            let x127 = k8 * x124 + x125 + s3 * x122;
-            let x128 = s2 * x121 + c2 * x127;
-            let x129 = c4 * c4 - s4 * s4;
-            let x130 = c4 * s4;
-            let x131 = x110 - x114;
-            let x132 = x110 + x114;
-            let x133 = x129 * x132;
-            let x134 = x130 * x115;
-            let x135 = k21 * x133 - k23 * x134;
-            let x136 = k21 * x131 - x135;
-            let x137 = (x130 * x132).value();
-            let x138 = (x129 * x115).value();
-            let x139 = x138 + x137;
-            let x140 = x111 - k42 - k43 * x119;
-            let x141 = k43 * x119 + k21 * x131 + x135;
-            let x142 = k8 * x119 + k44;
-            let x143 = k31 * x81 + k45;
-            let x144 = x81 + k46 - x120;
-            let x145 = k7 * x118 - k47 - x138 - x137;
-            let x146 = x121 - k48;
-            let x147 = s3 * x143 - c3 * x142 - s3 * x146 + c3 * x145;
-            let x148 = c3 * x143 + s3 * x142 - c3 * x146 - s3 * x145;
-            let x149 = c2 * x147;
-            let x150 = x149 + s2 * (x141 + k49);
-            let x151 = c3 * c3 - s3 * s3;
-            let x152 = c3 * s3;
-            let x153 = x140 + k50 + x136;
-            let x154 = (x151 * x153).value();
-            let x155 = x152 * x144;
-            let x156 = (x152 * x153).value();
-            let x157 = (x151 * x144).value();
-            let x158 = x156 - x157;
-            let x159 = c2 * c2 - s2 * s2;
-            let x160 = c2 * s2;
-            let x161 = x159 * (x147 + k51)
-                + x160
-                    * (k52 * x118 - k53 - k23 * x155 + x141
-                        - k21 * (x136 - x140 + x154));
-            let x162 = x160 * x148 + k21 * (x158 - x159 * x158);
-            let x163 = x149 - s2 * (k54 * x155 + x154);
-            let x164 = s2 * (k8 * x123 - x126 + c3 * x122);
-            let x165 = s2 * (k31 * x96 + c3 * x93 - s3 * x91);
-            let x166 = s2 * (k8 * x60 + c3 * x57 - s3 * x55);
-            let x167 = s2 * (k8 * x26 + c3 * x23 - s3 * x21);
-            let x168 = k43 * x118 - k23 * x139;
-            let x169 = k55 * x118 + k21 * x139;
-            let x170 = k21 * (x151 * x168) - k23 * (x152 * x121);
-            let x171 = k52 * x119 + k23 * x169 - x170;
-            let x172 = k7 * x119 - k54 * x134 + x133;
-            let x173 = k8 * x123 + x126 + c3 * x172;
-            let x174 = x160 * x173 + k56 * (x168 + x171 + x159 * (x168 - x171));
-            let x175 = k8 * x124 - x125 + s3 * x172;
-            let x176 = s2 * (x151 * x121 + x152 * x168) - c2 * x175;
-            let x177 = s2 * x173 + c2 * x168;
-            let x178 = s3 * x88;
-            let x179 = c2 * x91 + s2 * (x95 + k31 * x178 + c3 * x92);
-            let x180 = s3 * x54;
-            let x181 = c2 * x55 + s2 * (k7 * x59 + k8 * x180 + c3 * x56);
-            let x182 = s3 * x20;
-            let x183 = c2 * x21 + s2 * (k7 * x25 + k8 * x182 + c3 * x22);
-            let x184 = k8 * x119 + x169 + k21 * x170;
-            let x185 = c3 * x88;
-            let x186 = x94 + k31 * x185 - s3 * x92;
-            let x187 = c3 * x54;
-            let x188 = k7 * x58 + k8 * x187 - s3 * x56;
-            let x189 = c3 * x20;
-            let x190 = k7 * x24 + k8 * x189 - s3 * x22;
-            let x191 = x81 - x109;
-            let x192 = x81 + x109;
-            let x193 = k23 * (x130 * x86) + x129 * x191;
-            let x194 = k23 * x87 - x192 - x193;
-            let x195 = x192 - x193;
-            let x196 = x87 - x191;
-            let x197 = k56 * x195 - k21 * x196;
-            let x198 = k23 * x196 + x195;
-            let x199 = x82 - k54 * x105 + x104;
-            let x200 = x90 + c4 * x199;
-            let x201 = x82 - x200;
-            let x202 = k21 * (x151 * x198) - k23 * (x152 * x201);
-            let x203 = k57 * x88 - k23 * x197 - x202;
-            let x204 = x88 + x129 * x86 - k23 * (x130 * x191);
-            let x205 = x89 - s4 * x199;
-            let x206 = k31 * x96 - s3 * x205 + c3 * x204;
-            let x207 = x160 * x206 + k56 * (x194 + x203 + x159 * (x194 - x203));
-            let x208 = k31 * x97 + c3 * x205 + s3 * x204;
-            let x209 = s2 * (x151 * x201 + x152 * x198) - c2 * x208;
-            let x210 = c2 * x194 + s2 * x206;
-            let x211 = x87 - k23 * x191;
-            let x212 = s2 * (k31 * x178 - c3 * x200 + s3 * x211) - c2 * x205;
-            let x213 = c4 * x82;
-            let x214 = x88 - c4 * x86;
-            let x215 = x84 - s4 * x82;
-            let x216 = x81 - x87 - s4 * x86;
-            let x217 = c4 * x45;
-            let x218 = s3 * x217 - c3 * x44;
-            let x219 = k6 * x44 + x48;
-            let x220 = k7 * x52 - c4 * x219;
-            let x221 = s4 * x45;
-            let x222 = x49 - k7 * x221;
-            let x223 = s4 * x219 - k7 * (x44 - x51);
-            let x224 = c2 * x223 + s2 * (k8 * x218 + s3 * x222 + c3 * x220);
-            let x225 = c4 * x13;
-            let x226 = s3 * x225 - c3 * x12;
-            let x227 = k6 * x12 - x14;
-            let x228 = k7 * x18 - c4 * x227;
-            let x229 = s4 * x13;
-            let x230 = x15 - k7 * x229;
-            let x231 = s4 * x227 - k7 * (x12 - x17);
-            let x232 = c2 * x231 + s2 * (k8 * x226 + s3 * x230 + c3 * x228);
-            let x233 = k31 * x88 - x197 + k21 * x202;
-            let x234 = k31 * x185 + s3 * x200 + c3 * x211;
-            let x235 = s3 * x44 + c3 * x217;
-            let x236 = k8 * x235 + c3 * x222 - s3 * x220;
-            let x237 = s3 * x12 + c3 * x225;
-            let x238 = k8 * x237 + c3 * x230 - s3 * x228;
-            let x239 = k43 * x44 + k23 * x75;
-            let x240 = x100 * x75 - k23 * (x101 * x43);
-            let x241 = k34 * x41 + x75 + x240;
-            let x242 = x239 - x241;
-            let x243 = x239 + x241;
-            let x244 = k54 * x69 + x68;
-            let x245 = x47 - c5 * x244;
-            let x246 = k7 * x41 - k6 * x44 + x245;
-            let x247 = k21 * (x129 * x243) - k23 * (x130 * x246);
-            let x248 = k43 * x53 - k21 * x242 - x247;
-            let x249 = k21 * x242 - x247;
-            let x250 = x75 + (k34 * x41 - k43 * x44) - x240;
-            let x251 = k43 * x53 + x250;
-            let x252 = x249 - x251;
-            let x253 = x251 + x249;
-            let x254 = k7 * x45 + x100 * x43 + k23 * (x101 * x75);
-            let x255 = k6 * x45 + x46 + s5 * x244;
-            let x256 = s4 * x255 + c4 * x254;
-            let x257 = k7 * x45 - x256;
-            let x258 = k21 * (x151 * x253) - k23 * (x152 * x257);
-            let x259 = k52 * x54 - k21 * x252 - x258;
-            let x260 = k7 * x54 - x129 * x246 - x130 * x243;
-            let x261 = s4 * x254 - c4 * x255;
-            let x262 = k8 * x60 + s3 * x261 + c3 * x260;
-            let x263 = x160 * x262 + k56 * (x248 + x259 + x159 * (x248 - x259));
-            let x264 = k8 * x61 - c3 * x261 + s3 * x260;
-            let x265 = s2 * (x151 * x257 + x152 * x253) - c2 * x264;
-            let x266 = s2 * x262 + c2 * x248;
-            let x267 = k7 * x53 + x250;
-            let x268 = c2 * x261 + s2 * (k8 * x180 + s3 * x267 - c3 * x256);
-            let x269 = k6 * x44 - x245;
-            let x270 = k7 * x44 + k23 * x75;
-            let x271 = c4 * x269 - s4 * x270;
-            let x272 = k7 * x221 - x255;
-            let x273 = k7 * x44 - c4 * x270 - s4 * x269;
-            let x274 = s2 * (k8 * x218 - s3 * x272 - c3 * x271) - c2 * x273;
-            let x275 = c5 * x41;
-            let x276 = s4 * x40 + c4 * x275;
-            let x277 = s5 * x41;
-            let x278 = k6 * x277 - c5 * x43;
-            let x279 = x42 + k7 * x277;
-            let x280 = c4 * x278 - s4 * x279;
-            let x281 = k7 * x40 - k6 * x275 - s5 * x43;
-            let x282 = x281 + k7 * (s4 * x275 - c4 * x40);
-            let x283 = k7 * x277 - c4 * x279 - s4 * x278;
-            let x284 = c5 * x7;
-            let x285 = s4 * x6 + c4 * x284;
-            let x286 = s5 * x7;
-            let x287 = c3 * x286 + s3 * x285;
-            let x288 = k6 * x286 + c5 * x11;
-            let x289 = x10 - k7 * x286;
-            let x290 = s4 * x289 + c4 * x288;
-            let x291 = k7 * x6 - k6 * x284;
-            let x292 = x291 + s5 * x11;
-            let x293 = s4 * x284 - c4 * x6;
-            let x294 = k7 * x293 + x292;
-            let x295 = k7 * x286 + c4 * x289 - s4 * x288;
-            let x296 = c2 * x295 + s2 * (k8 * x287 - s3 * x294 + c3 * x290);
-            let x297 = k8 * x54 - k56 * x252 + k21 * x258;
-            let x298 = k8 * x187 + c3 * x267 + s3 * x256;
-            let x299 = k8 * x235 - c3 * x272 + s3 * x271;
-            let x300 = c3 * x285 - s3 * x286;
-            let x301 = k8 * x300 - c3 * x294 - s3 * x290;
-            let x302 = k58 * x31 + k11 * x1 - k9 * x30;
-            let x303 = k11 * x1 - k21 * x302;
-            let x304 = k21 * (x64 * x302) - k23 * (x65 * x5);
-            let x305 = x303 + x304;
-            let x306 = k43 * x12 - x305;
-            let x307 = x303 - x304;
-            let x308 = x302 + x307;
-            let x309 = x302 - x307;
-            let x310 = k4 * x2 - k59 * x31 - k14 * x30;
-            let x311 = x9 + c6 * x310;
-            let x312 = k23 * (x101 * x311) + k21 * (x100 * x309);
-            let x313 = k34 * x7 + k21 * x308 - x312;
-            let x314 = x306 - x313;
-            let x315 = x306 + x313;
-            let x316 = x5 * x64 + x65 * x302;
-            let x317 = x8 - s6 * x310;
-            let x318 = c5 * x316 - s5 * x317;
-            let x319 = k7 * x7 - k6 * x12 - x318;
-            let x320 = k21 * (x129 * x315) - k23 * (x130 * x319);
-            let x321 = k43 * x19 - k21 * x314 - x320;
-            let x322 = k21 * x314 - x320;
-            let x323 = k34 * x7 - k43 * x12 + k21 * x308 + x312;
-            let x324 = k43 * x19 + x323;
-            let x325 = x322 - x324;
-            let x326 = x324 + x322;
-            let x327 = k7 * x13 + x100 * x311 - x101 * x309;
-            let x328 = k6 * x13 + s5 * x316 + c5 * x317;
-            let x329 = s4 * x328 + c4 * x327;
-            let x330 = k7 * x13 - x329;
-            let x331 = k21 * (x151 * x326) - k23 * (x152 * x330);
-            let x332 = k52 * x20 - k21 * x325 - x331;
-            let x333 = k7 * x20 - x129 * x319 - x130 * x315;
-            let x334 = s4 * x327 - c4 * x328;
-            let x335 = k8 * x26 + s3 * x334 + c3 * x333;
-            let x336 = x160 * x335 + k56 * (x321 + x332 + x159 * (x321 - x332));
-            let x337 = k8 * x27 - c3 * x334 + s3 * x333;
-            let x338 = s2 * (x151 * x330 + x152 * x326) - c2 * x337;
-            let x339 = s2 * x335 + c2 * x321;
-            let x340 = k7 * x19 + x323;
-            let x341 = c2 * x334 + s2 * (k8 * x182 - c3 * x329 + s3 * x340);
-            let x342 = k6 * x12 + x318;
-            let x343 = k7 * x12 - x305;
-            let x344 = c4 * x342 - s4 * x343;
-            let x345 = k7 * x229 - x328;
-            let x346 = k7 * x12 - s4 * x342 - c4 * x343;
-            let x347 = s2 * (k8 * x226 - s3 * x345 - c3 * x344) - c2 * x346;
-            let x348 = k6 * x286 + s5 * x302 - c5 * x311;
-            let x349 = k7 * x286 + x317;
-            let x350 = c4 * x348 - s4 * x349;
-            let x351 = x291 - c5 * x302 - s5 * x311;
-            let x352 = k7 * x293 + x351;
-            let x353 = k7 * x286 - c4 * x349 - s4 * x348;
-            let x354 = c2 * x353 + s2 * (k8 * x287 - s3 * x352 + c3 * x350);
-            let x355 = c6 * x2;
-            let x356 = c5 * x355 - s5 * x1;
-            let x357 = s6 * x2;
-            let x358 = c4 * x356 - s4 * x357;
-            let x359 = c5 * x1 + s5 * x355;
-            let x360 = c6 * x5 + k4 * x7;
-            let x361 = k6 * x359 - s5 * x3 + c5 * x360;
-            let x362 = k4 * x6 - s6 * x5;
-            let x363 = k7 * x359 - x362;
-            let x364 = c4 * x361 - s4 * x363;
-            let x365 = k7 * x357 - c5 * x3 + k6 * x356 - s5 * x360;
-            let x366 = x365 - k7 * (c4 * x357 + s4 * x356);
-            let x367 = k7 * x359 - c4 * x363 - s4 * x361;
-            let x368 = k8 * x20 - k56 * x325 + k21 * x331;
-            let x369 = k8 * x189 + s3 * x329 + c3 * x340;
-            let x370 = k8 * x237 - c3 * x345 + s3 * x344;
-            let x371 = k8 * x300 - c3 * x352 - s3 * x350;
-            let cm11 = qd6 * x263 - qd2 * x161 - qd3 * x162 - qd5 * x207 + qd4 * x174
-                + qd7 * x336;
-            let x372 = x150 + x163;
-            let x373 = x128 - x176;
-            let x374 = x99 - x209;
-            let x375 = x63 - x265;
-            let x376 = x29 - x338;
-            let cm21 = qd1 * x161
-                + k21 * (qd5 * x374 - qd6 * x375 - qd4 * x373 - qd7 * x376 + qd3 * x372);
-            let cm22 = qd6 * x297 + qd3 * x158 - qd5 * x233 + qd4 * x184 + qd7 * x368;
-            let x377 = x164 - x177;
-            let x378 = x165 - x210;
-            let x379 = x166 - x266;
-            let x380 = x167 - x339;
-            let cm31 = qd1 * x162
-                - k21 * (qd6 * x379 + qd7 * x380 - qd5 * x378 + qd4 * x377 + qd2 * x372);
-            let x381 = x127 - x175;
-            let x382 = x98 - x208;
-            let x383 = x62 - x264;
-            let x384 = x28 - x337;
-            let x385 = qd2 * x158
-                + k21 * (qd5 * x382 - qd6 * x383 - qd7 * x384 - qd4 * x381 + qd1 * x372);
-            let cm32 = -x385;
-            let cm33 = k21 * (qd6 * x248 - qd5 * x194 + qd7 * x321 + qd4 * x168);
-            let x386 = x179 - x212;
-            let x387 = x181 - x268;
-            let x388 = x183 - x341;
-            let x389 = qd1 * x174
-                - k21 * (qd6 * x387 + qd7 * x388 - qd5 * x386 + qd3 * x377 + qd2 * x373);
-            let cm41 = -x389;
-            let x390 = x186 - x234;
-            let x391 = x188 - x298;
-            let x392 = x190 - x369;
-            let x393 = qd2 * x184
-                - k21 * (qd6 * x391 + qd7 * x392 - qd5 * x390 - qd3 * x381 + qd1 * x373);
-            let cm42 = -x393;
-            let x394 = x91 + x205;
-            let x395 = x55 - x261;
-            let x396 = x21 - x334;
-            let x397 = qd6 * x395 + qd7 * x396 - qd5 * x394 - qd3 * x168 - qd2 * x381
-                + qd1 * x377;
-            let cm43 = k21 * x397;
-            let cm44 = qd5 * x191 + k21 * (qd6 * x250 + qd7 * x323);
-            let x398 = x224 - x274;
-            let x399 = x232 - x347;
-            let cm51 = qd1 * x207
-                - k21
-                    * (-qd7 * x399 - qd6 * x398 - qd4 * x386 + qd3 * x378 + qd2 * x374);
-            let x400 = x236 - x299;
-            let x401 = x238 - x370;
-            let cm52 = qd2 * x233
-                - k21
-                    * (-qd7 * x401 - qd6 * x400 - qd4 * x390 - qd3 * x382 + qd1 * x374);
-            let x402 = x223 + x273;
-            let x403 = x231 + x346;
-            let x404 = -qd6 * x402 - qd7 * x403 - qd4 * x394 - qd3 * x194 - qd2 * x382
-                + qd1 * x378;
-            let cm53 = -k21 * x404;
-            let x405 = x49 - x255;
-            let x406 = x15 - x328;
-            let x407 = qd4 * x191
-                - k21
-                    * (-qd6 * x405 - qd7 * x406 + qd3 * x394 + qd2 * x390 + qd1 * x386);
-            let cm54 = -x407;
-            let cm55 = k21 * (qd7 * x305) - qd6 * x75;
-            let x408 = x296 - x354;
-            let x409 = qd1 * x263
-                - k21 * (qd7 * x408 - qd4 * x387 - qd5 * x398 + qd3 * x379 + qd2 * x375);
-            let cm61 = -x409;
-            let x410 = x301 - x371;
-            let x411 = qd2 * x297
-                - k21 * (qd7 * x410 - qd4 * x391 - qd5 * x400 - qd3 * x383 + qd1 * x375);
-            let cm62 = -x411;
-            let x412 = x295 - x353;
-            let x413 = qd7 * x412 - qd4 * x395 - qd5 * x402 - qd3 * x248 - qd2 * x383
-                + qd1 * x379;
-            let cm63 = k21 * x413;
-            let x414 = x292 - x351;
-            let x415 = qd4 * x250 - qd7 * x414 - qd5 * x405 + qd3 * x395 + qd2 * x391
+            let x46 = x45 - c5 * x37;
+            let x47 = x44 + s5 * (x37 - k21 * x38);
+            let x48 = x41 - x43;
+            let x49 = c4 * x42;
+            let x50 = s4 * x42;
+            let x51 = k22 * x49 - s4 * x39;
+            let x52 = k8 * (c4 * x39) + k23 * x50;
+            let x53 = c4 * x47 - s4 * x48;
+            let x54 = c4 * x48 + s4 * x47;
+            let x55 = k7 * x39 + k21 * x42 + x46 - k24 * x52;
+            let x56 = k8 * (c3 * x51) - k23 * (s3 * x43);
+            let x57 = k23 * (c3 * x43) + k8 * (s3 * x51);
+            let x58 = x57 + s3 * x55 - c3 * x53;
+            let x59 = c2 * x58 - s2 * (x43 + x54);
+            let x60 = c6 * c6 - s6 * s6;
+            let x61 = c6 * s6;
+            let x62 = k4 * x2 + k25 + k26 * x31;
+            let x63 = k11 * x2 + k27 - x31;
+            let x64 = x60 * x63;
+            let x65 = x61 * x34;
+            let x66 = k28 * x65 + k26 * x64;
+            let x67 = x62 - x66;
+            let x68 = x62 + x66;
+            let x69 = (x61 * x63).value();
+            let x70 = (x60 * x34).value();
+            let x71 = x69 - x70;
+            let x72 = k7 * x39 - k29;
+            let x73 = k7 * x1 + k30;
+            let x74 = x40 + k31;
+            let x75 = x69 + k32 - x70;
+            let x76 = x41 - k33;
+            let x77 = c5 * x73 + s5 * x72;
+            let x78 = s5 * x73 - c5 * x72;
+            let x79 = c5 * x75 - s5 * x76;
+            let x80 = k21 * x78 - x79;
+            let x81 = x78 + k34 + x68;
+            let x82 = c5 * x76 + k21 * x77 + s5 * x75;
+            let x83 = c4 * x77;
+            let x84 = s4 * x77;
+            let x85 = c4 * x80;
+            let x86 = s4 * x80;
+            let x87 = x85 - s4 * x81;
+            let x88 = c4 * x81 + x86;
+            let x89 = x82 - x84;
+            let x90 = c3 * x83 - s3 * x78;
+            let x91 = c3 * x78 + s3 * x83;
+            let x92 = k23 * x91 + s3 * x89 + c3 * x87;
+            let x93 = c2 * x92 - s2 * (x78 - x88);
+            let x94 = c5 * c5 - s5 * s5;
+            let x95 = c5 * s5;
+            let x96 = k26 * (x32 + x67) + k35;
+            let x97 = x37 - k36 - x67;
+            let x98 = x94 * x97;
+            let x99 = x95 * x74;
+            let x100 = k26 * x98 - k28 * x99;
+            let x101 = (x95 * x97).value();
+            let x102 = (x94 * x74).value();
+            let x103 = x102 + x101;
+            let x104 = x68 + k34 + k28 * x78;
+            let x105 = k37 * x38 - k28 * x78 - x96 - x100;
+            let x106 = k23 * x78 + k38;
+            let x107 = k23 * x38 - k39;
+            let x108 = k37 * x38 - k40 - x96 + x100;
+            let x109 = x38 - k41 - k21 * x78 + x79;
+            let x110 = x77 - k42 - x102 - x101;
+            let x111 = x82 - k43;
+            let x112 = c4 * x107 + s4 * x106;
+            let x113 = s4 * x107 - c4 * x106;
+            let x114 = c4 * x110 + s4 * x111;
+            let x115 = s4 * x110 - c4 * x111;
+            let x116 = c3 * x114;
+            let x117 = s3 * x114;
+            let x118 = x112 - k44 - k24 * x113 + x105;
+            let x119 = x116 + s3 * x118;
+            let x120 = s2 * x115 + c2 * x119;
+            let x121 = c4 * c4 - s4 * s4;
+            let x122 = c4 * s4;
+            let x123 = x104 - x108;
+            let x124 = x104 + x108;
+            let x125 = x121 * x124;
+            let x126 = x122 * x109;
+            let x127 = k26 * x125 - k28 * x126;
+            let x128 = k26 * x123 - x127;
+            let x129 = (x122 * x124).value();
+            let x130 = (x121 * x109).value();
+            let x131 = x130 + x129;
+            let x132 = x105 - k44 - k45 * x113;
+            let x133 = k45 * x113 + k26 * x123 + x127;
+            let x134 = x77 + k46 - x114;
+            let x135 = -x113 - k47 - x130 + k24 * x112 - x129;
+            let x136 = k23 * x77 + k48 - x115;
+            let x137 = s3 * x136 + c3 * x135;
+            let x138 = c3 * x136 - s3 * x135;
+            let x139 = c2 * x137;
+            let x140 = x139 + s2 * (x133 + k49);
+            let x141 = c3 * c3 - s3 * s3;
+            let x142 = c3 * s3;
+            let x143 = x132 + k50 + x128;
+            let x144 = (x141 * x143).value();
+            let x145 = x142 * x134;
+            let x146 = (x142 * x143).value();
+            let x147 = (x141 * x134).value();
+            let x148 = x146 - x147;
+            let x149 = c2 * c2 - s2 * s2;
+            let x150 = c2 * s2;
+            let x151 = x149 * (x137 + k51)
+                + x150 * (k28 * (x112 - x145) - k52 + x133 - k26 * (x128 - x132 + x144));
+            let x152 = x150 * x138 + k26 * (x148 - x149 * x148);
+            let x153 = x139 - s2 * (k53 * x145 + x144);
+            let x154 = s2 * (x117 - c3 * x118);
+            let x155 = s2 * (k23 * x90 + c3 * x89 - s3 * x87);
+            let x156 = s2 * (x56 + s3 * x53 + c3 * x55);
+            let x157 = s2 * (k8 * x24 + c3 * x23 - s3 * x21);
+            let x158 = k45 * x112 - k28 * x131;
+            let x159 = k54 * x112 + k26 * x131;
+            let x160 = k26 * (x141 * x158) - k28 * (x142 * x115);
+            let x161 = x160 - k28 * (x113 + x159);
+            let x162 = x112 + k24 * x113 - k53 * x126 + x125;
+            let x163 = x117 + c3 * x162;
+            let x164 = x150 * x163 + k55 * (x158 - x161 + x149 * (x158 + x161));
+            let x165 = x116 - s3 * x162;
+            let x166 = c2 * x165 + s2 * (x141 * x115 + x142 * x158);
+            let x167 = s2 * x163 + c2 * x158;
+            let x168 = x113 + k24 * x112;
+            let x169 = x83 + k23 * x84;
+            let x170 = c2 * x87 + s2 * (s3 * x169 + c3 * x88);
+            let x171 = x52 + k7 * x51;
+            let x172 = c2 * x53 + s2 * (c3 * x54 - s3 * x171);
+            let x173 = k7 * x19 + k8 * x20;
+            let x174 = c2 * x21 + s2 * (s3 * x173 + c3 * x22);
+            let x175 = x113 + x159 + k26 * x160;
+            let x176 = s3 * x88 - c3 * x169;
+            let x177 = s3 * x54 + c3 * x171;
+            let x178 = s3 * x22 - c3 * x173;
+            let x179 = x77 - x103;
+            let x180 = x77 + x103;
+            let x181 = k28 * (x122 * x82) + x121 * x179;
+            let x182 = k28 * x83 - x180 - x181;
+            let x183 = x180 - x181;
+            let x184 = x83 - x179;
+            let x185 = k55 * x183 - k26 * x184;
+            let x186 = k28 * x184 + x183;
+            let x187 = x78 - k53 * x99 + x98;
+            let x188 = x86 + c4 * x187;
+            let x189 = x78 - x188;
+            let x190 = k26 * (x141 * x186) - k28 * (x142 * x189);
+            let x191 = k56 * x84 - k28 * x185 - x190;
+            let x192 = x84 + x121 * x82 - k28 * (x122 * x179);
+            let x193 = x85 - s4 * x187;
+            let x194 = k23 * x90 - s3 * x193 + c3 * x192;
+            let x195 = x150 * x194 + k55 * (x182 + x191 + x149 * (x182 - x191));
+            let x196 = k23 * x91 + c3 * x193 + s3 * x192;
+            let x197 = s2 * (x141 * x189 + x142 * x186) - c2 * x196;
+            let x198 = c2 * x182 + s2 * x194;
+            let x199 = x83 + k23 * x84 - k28 * x179;
+            let x200 = c2 * x193 + s2 * (c3 * x188 - s3 * x199);
+            let x201 = c4 * x78;
+            let x202 = x84 - c4 * x82;
+            let x203 = x80 - s4 * x78;
+            let x204 = x77 - x83 - s4 * x82;
+            let x205 = c4 * x43;
+            let x206 = s3 * x205 - c3 * x42;
+            let x207 = k21 * x42 + x46;
+            let x208 = x50 - c4 * x207;
+            let x209 = s4 * x43;
+            let x210 = x209 + x47;
+            let x211 = x42 - x49 - s4 * x207;
+            let x212 = s2 * (k23 * x206 - s3 * x210 + c3 * x208) - c2 * x211;
+            let x213 = c4 * x13;
+            let x214 = s3 * x213 - c3 * x12;
+            let x215 = k6 * x12 - x14;
+            let x216 = k7 * x18 - c4 * x215;
+            let x217 = s4 * x13;
+            let x218 = x15 - k7 * x217;
+            let x219 = s4 * x215 - k7 * (x12 - x17);
+            let x220 = c2 * x219 + s2 * (k8 * x214 + s3 * x218 + c3 * x216);
+            let x221 = k23 * x84 - x185 + k26 * x190;
+            let x222 = s3 * x188 + c3 * x199;
+            let x223 = s3 * x42 + c3 * x205;
+            let x224 = k23 * x223 - c3 * x210 - s3 * x208;
+            let x225 = s3 * x12 + c3 * x213;
+            let x226 = k8 * x225 + c3 * x218 - s3 * x216;
+            let x227 = x42 + x71;
+            let x228 = x94 * x71 - k28 * (x95 * x41);
+            let x229 = k57 * x39 + x71 + x228;
+            let x230 = x227 - k26 * x229;
+            let x231 = k28 * x227 + x229;
+            let x232 = k53 * x65 + x64;
+            let x233 = x45 - c5 * x232;
+            let x234 = k7 * x39 - k21 * x42 + x233;
+            let x235 = k26 * (x121 * x231) - k28 * (x122 * x234);
+            let x236 = k58 * x51 - x230 - x235;
+            let x237 = x230 - x235;
+            let x238 = k57 * x39 + x71 - k28 * x42 - x228;
+            let x239 = k58 * x51 + x238;
+            let x240 = x237 - x239;
+            let x241 = x239 + x237;
+            let x242 = x43 + x94 * x41 + k28 * (x95 * x71);
+            let x243 = x44 + s5 * (k21 * x38 + x232);
+            let x244 = c4 * x242 + s4 * x243;
+            let x245 = x43 - x244;
+            let x246 = k26 * (x141 * x241) - k28 * (x142 * x245);
+            let x247 = k28 * x52 - k26 * x240 - x246;
+            let x248 = k24 * x52 - x121 * x234 - x122 * x231;
+            let x249 = s4 * x242 - c4 * x243;
+            let x250 = x56 + s3 * x249 + c3 * x248;
+            let x251 = x150 * x250 + k55 * (x236 + x247 + x149 * (x236 - x247));
+            let x252 = x57 - c3 * x249 + s3 * x248;
+            let x253 = s2 * (x141 * x245 + x142 * x241) - c2 * x252;
+            let x254 = s2 * x250 + c2 * x236;
+            let x255 = x52 + k7 * x51 + x238;
+            let x256 = s2 * (c3 * x244 - s3 * x255) - c2 * x249;
+            let x257 = k21 * x42 - x233;
+            let x258 = x42 + k28 * x71;
+            let x259 = c4 * x257 - s4 * x258;
+            let x260 = x209 - x243;
+            let x261 = x42 - c4 * x258 - s4 * x257;
+            let x262 = s2 * (k23 * x206 - s3 * x260 - c3 * x259) - c2 * x261;
+            let x263 = c5 * x39;
+            let x264 = k8 * (c4 * x263) + k23 * (s4 * x38);
+            let x265 = s5 * x39;
+            let x266 = k6 * x265 - c5 * x41;
+            let x267 = x40 + k7 * x265;
+            let x268 = c4 * x266 - s4 * x267;
+            let x269 = x38 - k6 * x263 - s5 * x41;
+            let x270 = k7 * (s4 * x263) - c4 * x38 + x269;
+            let x271 = k7 * x265 - c4 * x267 - s4 * x266;
+            let x272 = c5 * x7;
+            let x273 = s4 * x6 + c4 * x272;
+            let x274 = s5 * x7;
+            let x275 = c3 * x274 + s3 * x273;
+            let x276 = k6 * x274 + c5 * x11;
+            let x277 = x10 - k7 * x274;
+            let x278 = s4 * x277 + c4 * x276;
+            let x279 = k7 * x6 - k6 * x272;
+            let x280 = x279 + s5 * x11;
+            let x281 = s4 * x272 - c4 * x6;
+            let x282 = k7 * x281 + x280;
+            let x283 = k7 * x274 + c4 * x277 - s4 * x276;
+            let x284 = c2 * x283 + s2 * (k8 * x275 - s3 * x282 + c3 * x278);
+            let x285 = x52 - k55 * x240 + k26 * x246;
+            let x286 = s3 * x244 + c3 * x255;
+            let x287 = k23 * x223 - c3 * x260 + s3 * x259;
+            let x288 = c3 * x273 - s3 * x274;
+            let x289 = k8 * x288 - c3 * x282 - s3 * x278;
+            let x290 = k59 * x29 + k11 * x1 - k9 * x28;
+            let x291 = k11 * x1 - k26 * x290;
+            let x292 = k26 * (x60 * x290) - k28 * (x61 * x5);
+            let x293 = x291 + x292;
+            let x294 = k58 * x12 - x293;
+            let x295 = x291 - x292;
+            let x296 = x290 + x295;
+            let x297 = x290 - x295;
+            let x298 = k4 * x2 - k60 * x29 - k14 * x28;
+            let x299 = x9 + c6 * x298;
+            let x300 = k28 * (x95 * x299) + k26 * (x94 * x297);
+            let x301 = k57 * x7 + k26 * x296 - x300;
+            let x302 = x294 - x301;
+            let x303 = x294 + x301;
+            let x304 = x5 * x60 + x61 * x290;
+            let x305 = x8 - s6 * x298;
+            let x306 = c5 * x304 - s5 * x305;
+            let x307 = k7 * x7 - k6 * x12 - x306;
+            let x308 = k26 * (x121 * x303) - k28 * (x122 * x307);
+            let x309 = k58 * x19 - k26 * x302 - x308;
+            let x310 = k26 * x302 - x308;
+            let x311 = k57 * x7 - k58 * x12 + k26 * x296 + x300;
+            let x312 = k58 * x19 + x311;
+            let x313 = x310 - x312;
+            let x314 = x312 + x310;
+            let x315 = k7 * x13 + x94 * x299 - x95 * x297;
+            let x316 = k6 * x13 + s5 * x304 + c5 * x305;
+            let x317 = s4 * x316 + c4 * x315;
+            let x318 = k7 * x13 - x317;
+            let x319 = k26 * (x141 * x314) - k28 * (x142 * x318);
+            let x320 = k61 * x20 - k26 * x313 - x319;
+            let x321 = k7 * x20 - x121 * x307 - x122 * x303;
+            let x322 = s4 * x315 - c4 * x316;
+            let x323 = k8 * x24 + s3 * x322 + c3 * x321;
+            let x324 = x150 * x323 + k55 * (x309 + x320 + x149 * (x309 - x320));
+            let x325 = k8 * x25 - c3 * x322 + s3 * x321;
+            let x326 = s2 * (x141 * x318 + x142 * x314) - c2 * x325;
+            let x327 = s2 * x323 + c2 * x309;
+            let x328 = k7 * x19 + k8 * x20 + x311;
+            let x329 = s2 * (c3 * x317 - s3 * x328) - c2 * x322;
+            let x330 = k6 * x12 + x306;
+            let x331 = k7 * x12 - x293;
+            let x332 = c4 * x330 - s4 * x331;
+            let x333 = k7 * x217 - x316;
+            let x334 = k7 * x12 - s4 * x330 - c4 * x331;
+            let x335 = s2 * (k8 * x214 - s3 * x333 - c3 * x332) - c2 * x334;
+            let x336 = c5 * x299 - s5 * (k6 * x7 + x290);
+            let x337 = k7 * x274 + x305;
+            let x338 = s4 * x337 + c4 * x336;
+            let x339 = x279 - c5 * x290 - s5 * x299;
+            let x340 = k7 * x281 + x339;
+            let x341 = k7 * x274 - c4 * x337 + s4 * x336;
+            let x342 = c2 * x341 + s2 * (k8 * x275 - s3 * x340 - c3 * x338);
+            let x343 = c6 * x2;
+            let x344 = c5 * x343 - s5 * x1;
+            let x345 = s6 * x2;
+            let x346 = c4 * x344 - s4 * x345;
+            let x347 = c5 * x1 + s5 * x343;
+            let x348 = c6 * x5 + k4 * x7;
+            let x349 = k6 * x347 - s5 * x3 + c5 * x348;
+            let x350 = k4 * x6 - s6 * x5;
+            let x351 = k7 * x347 - x350;
+            let x352 = c4 * x349 - s4 * x351;
+            let x353 = k7 * x345 - c5 * x3 + k6 * x344 - s5 * x348;
+            let x354 = x353 - k7 * (c4 * x345 + s4 * x344);
+            let x355 = k7 * x347 - c4 * x351 - s4 * x349;
+            let x356 = k8 * x20 - k55 * x313 + k26 * x319;
+            let x357 = s3 * x317 + c3 * x328;
+            let x358 = k8 * x225 - c3 * x333 + s3 * x332;
+            let x359 = k8 * x288 - c3 * x340 + s3 * x338;
+            let cm11 = qd6 * x251 - qd2 * x151 - qd3 * x152 - qd5 * x195 + qd4 * x164
+                + qd7 * x324;
+            let x360 = x140 + x153;
+            let x361 = x120 - x166;
+            let x362 = x93 - x197;
+            let x363 = x59 - x253;
+            let x364 = x27 - x326;
+            let cm21 = qd1 * x151
+                + k26 * (qd5 * x362 - qd6 * x363 - qd4 * x361 - qd7 * x364 + qd3 * x360);
+            let cm22 = qd6 * x285 + qd3 * x148 - qd5 * x221 + qd4 * x175 + qd7 * x356;
+            let x365 = x154 + x167;
+            let x366 = x155 - x198;
+            let x367 = x156 - x254;
+            let x368 = x157 - x327;
+            let cm31 = qd1 * x152
+                - k26 * (qd6 * x367 + qd7 * x368 - qd5 * x366 - qd4 * x365 + qd2 * x360);
+            let x369 = x119 + x165;
+            let x370 = x92 - x196;
+            let x371 = x58 - x252;
+            let x372 = x26 - x325;
+            let x373 = qd2 * x148
+                + k26 * (qd5 * x370 - qd6 * x371 - qd7 * x372 - qd4 * x369 + qd1 * x360);
+            let cm32 = -x373;
+            let cm33 = k26 * (qd6 * x236 - qd5 * x182 + qd7 * x309 + qd4 * x158);
+            let x374 = x170 + x200;
+            let x375 = x172 - x256;
+            let x376 = x174 + x329;
+            let x377 = qd1 * x164
+                - k26 * (qd7 * x376 - qd6 * x375 - qd5 * x374 - qd3 * x365 + qd2 * x361);
+            let cm41 = -x377;
+            let x378 = x176 + x222;
+            let x379 = x177 - x286;
+            let x380 = x178 + x357;
+            let x381 = qd2 * x175
+                - k26 * (qd6 * x379 - qd7 * x380 + qd5 * x378 - qd3 * x369 + qd1 * x361);
+            let cm42 = -x381;
+            let x382 = x87 + x193;
+            let x383 = x53 + x249;
+            let x384 = x21 - x322;
+            let x385 = qd6 * x383 - qd7 * x384 + qd5 * x382 + qd3 * x158 + qd2 * x369
+                + qd1 * x365;
+            let cm43 = -k26 * x385;
+            let cm44 = qd5 * x179 + k26 * (qd6 * x238 + qd7 * x311);
+            let x386 = x212 - x262;
+            let x387 = x220 - x335;
+            let cm51 = qd1 * x195
+                - k26
+                    * (-qd7 * x387 - qd6 * x386 - qd4 * x374 + qd3 * x366 + qd2 * x362);
+            let x388 = x224 - x287;
+            let x389 = x226 - x358;
+            let cm52 = qd2 * x221
+                - k26
+                    * (-qd7 * x389 - qd6 * x388 + qd4 * x378 - qd3 * x370 + qd1 * x362);
+            let x390 = x211 - x261;
+            let x391 = x219 + x334;
+            let x392 = qd6 * x390 - qd7 * x391 - qd4 * x382 - qd3 * x182 - qd2 * x370
+                + qd1 * x366;
+            let cm53 = -k26 * x392;
+            let x393 = x47 + x243;
+            let x394 = x15 - x316;
+            let x395 = qd4 * x179
+                - k26 * (qd6 * x393 - qd7 * x394 + qd3 * x382 - qd2 * x378 + qd1 * x374);
+            let cm54 = -x395;
+            let cm55 = k26 * (qd7 * x293) - qd6 * x71;
+            let x396 = x284 - x342;
+            let x397 = qd1 * x251
+                - k26 * (qd7 * x396 + qd4 * x375 - qd5 * x386 + qd3 * x367 + qd2 * x363);
+            let cm61 = -x397;
+            let x398 = x289 - x359;
+            let x399 = qd2 * x285
+                - k26 * (qd7 * x398 - qd4 * x379 - qd5 * x388 - qd3 * x371 + qd1 * x363);
+            let cm62 = -x399;
+            let x400 = x283 - x341;
+            let x401 = qd7 * x400 + qd4 * x383 + qd5 * x390 - qd3 * x236 - qd2 * x371
+                + qd1 * x367;
+            let cm63 = k26 * x401;
+            let x402 = x280 - x339;
+            let x403 = qd7 * x402 - qd4 * x238 - qd5 * x393 + qd3 * x383 - qd2 * x379
+                + qd1 * x375;
+            let cm64 = k26 * x403;
+            let x404 = x10 + x305;
+            let cm65 = qd5 * x71
+                - k26 * (qd4 * x393 - qd7 * x404 - qd3 * x390 + qd2 * x388 + qd1 * x386);
+            let cm66 = k26 * (qd7 * x290);
+            let x405 = qd1 * x324
+                - k26
+                    * (-qd6 * x396 - qd5 * x387 - qd4 * x376 + qd3 * x368 + qd2 * x364);
+            let cm71 = -x405;
+            let x406 = qd2 * x356
+                - k26
+                    * (-qd6 * x398 - qd5 * x389 + qd4 * x380 - qd3 * x372 + qd1 * x364);
+            let cm72 = -x406;
+            let x407 = -qd6 * x400 - qd5 * x391 - qd4 * x384 - qd3 * x309 - qd2 * x372
+                + qd1 * x368;
+            let cm73 = k26 * x407;
+            let x408 = qd6 * x402 - qd5 * x394 + qd4 * x311 + qd3 * x384 - qd2 * x380
+                + qd1 * x376;
+            let cm74 = -k26 * x408;
+            let x409 = qd6 * x404 + qd5 * x293 - qd4 * x394 + qd3 * x391 + qd2 * x389
                 + qd1 * x387;
-            let cm64 = -k21 * x415;
-            let x416 = x10 + x317;
-            let cm65 = qd5 * x75
-                - k21
-                    * (-qd7 * x416 - qd4 * x405 + qd3 * x402 + qd2 * x400 + qd1 * x398);
-            let cm66 = k21 * (qd7 * x302);
-            let x417 = qd1 * x336
-                - k21
-                    * (-qd6 * x408 - qd5 * x399 - qd4 * x388 + qd3 * x380 + qd2 * x376);
-            let cm71 = -x417;
-            let x418 = qd2 * x368
-                - k21
-                    * (-qd6 * x410 - qd5 * x401 - qd4 * x392 - qd3 * x384 + qd1 * x376);
-            let cm72 = -x418;
-            let x419 = -qd6 * x412 - qd5 * x403 - qd4 * x396 - qd3 * x321 - qd2 * x384
-                + qd1 * x380;
-            let cm73 = k21 * x419;
-            let x420 = qd6 * x414 - qd5 * x406 + qd4 * x323 + qd3 * x396 + qd2 * x392
-                + qd1 * x388;
-            let cm74 = -k21 * x420;
-            let x421 = qd6 * x416 + qd5 * x305 - qd4 * x406 + qd3 * x403 + qd2 * x401
-                + qd1 * x399;
-            let cm75 = -k21 * x421;
-            let x422 = qd6 * x302 + qd5 * x416 + qd4 * x414 + qd3 * x412 + qd2 * x410
-                + qd1 * x408;
-            let cm76 = -k21 * x422;
-            let cm12 = qd6 * x265 - qd5 * x209 + qd4 * x176 + qd7 * x338 + qd3 * x163
-                - qd2 * (c2 * (x156 + k60 - x157) - s2 * (x148 + k61)) - cm21;
-            let cm13 = qd6 * x266 + qd7 * x339 - qd3 * (s2 * x148) - qd5 * x210
-                + qd4 * x177 - qd2 * x150 - cm31;
-            let cm14 = -qd6 * x268
-                - qd4 * (c2 * x120 + s2 * (k7 * x124 + k8 * (s3 * x119) + c3 * x121))
-                - qd7 * x341 + qd3 * x164 + qd5 * x212 + qd2 * x128 + x389;
-            let cm15 = -qd7 * x347 - qd3 * x165 - qd6 * x274
+            let cm75 = -k26 * x409;
+            let x410 = qd6 * x290 + qd5 * x404 + qd4 * x402 + qd3 * x400 + qd2 * x398
+                + qd1 * x396;
+            let cm76 = -k26 * x410;
+            let cm12 = qd6 * x253 - qd5 * x197 + qd4 * x166 + qd7 * x326 + qd3 * x153
+                - qd2 * (c2 * (x146 + k62 - x147) - s2 * (x138 + k63)) - cm21;
+            let cm13 = qd6 * x254 + qd7 * x327 - qd3 * (s2 * x138) - qd5 * x198
+                + qd4 * x167 - qd2 * x140 - cm31;
+            let cm14 = qd6 * x256 + qd7 * x329
+                - qd4 * (c2 * x114 + s2 * (c3 * x115 + s3 * x168)) - qd3 * x154
+                + qd2 * x120 - qd5 * x200 + x377;
+            let cm15 = -qd7 * x335 - qd3 * x155 - qd6 * x262
                 + qd5
-                    * (s2 * (k31 * (s3 * x213 - c3 * x81) + s3 * x215 + c3 * x214)
-                        - c2 * x216) + qd4 * x179 - qd2 * x99 - cm51;
-            let cm16 = qd3 * x166
-                - qd6
-                    * (c2 * x283
-                        + s2 * (k8 * (c3 * x277 + s3 * x276) - s3 * x282 + c3 * x280))
-                - qd4 * x181 - qd7 * x354 + qd2 * x63 - qd5 * x224 + x409;
-            let cm17 = qd3 * x167
+                    * (s2 * (k23 * (s3 * x201 - c3 * x77) + s3 * x203 + c3 * x202)
+                        - c2 * x204) + qd4 * x170 - qd2 * x93 - cm51;
+            let cm16 = -qd6
+                * (c2 * x271
+                    + s2 * (k8 * (c3 * x265) + s3 * x264 - s3 * x270 + c3 * x268))
+                - qd7 * x342 + qd3 * x156 + qd4 * x172 - qd5 * x212 + qd2 * x59 + x397;
+            let cm17 = qd3 * x157
                 - qd7
-                    * (c2 * x367
-                        + s2 * (k8 * (c3 * x359 + s3 * x358) + s3 * x366 + c3 * x364))
-                - qd4 * x183 - qd6 * x296 + qd2 * x29 - qd5 * x232 + x417;
-            let cm23 = qd5 * x208 - qd6 * x264 - qd7 * x337 + qd3 * x147 - qd4 * x175
-                + x385;
-            let cm24 = -qd6 * x298 - qd4 * (k7 * x123 + k8 * (c3 * x119) - s3 * x121)
-                - qd7 * x369 + qd5 * x234 - qd3 * x127 + x393;
-            let cm25 = -qd7 * x370 - qd6 * x299
-                + qd5 * (k31 * (s3 * x81 + c3 * x213) + c3 * x215 - s3 * x214)
-                + qd3 * x98 + qd4 * x186 - cm52;
-            let cm26 = -qd6 * (k8 * (c3 * x276 - s3 * x277) - c3 * x282 - s3 * x280)
-                - qd4 * x188 - qd7 * x371 - qd3 * x62 - qd5 * x236 + x411;
-            let cm27 = -qd7 * (k8 * (c3 * x358 - s3 * x359) + c3 * x366 - s3 * x364)
-                - qd4 * x190 - qd6 * x301 - qd3 * x28 - qd5 * x238 + x418;
-            let cm34 = -qd6 * x261 - qd7 * x334 - qd4 * x120 - qd5 * x205 - k21 * x397;
-            let cm35 = qd6 * x273 + qd7 * x346 + qd4 * x91 - qd5 * x216 + k21 * x404;
-            let cm36 = -qd6 * x283 - qd4 * x55 - qd7 * x353 - qd5 * x223 - k21 * x413;
-            let cm37 = -qd7 * x367 - qd4 * x21 - qd6 * x295 - qd5 * x231 - k21 * x419;
-            let cm45 = qd6 * x255 + qd7 * x328 - qd5 * x84 + x407;
-            let cm46 = qd5 * x49 - qd6 * x281 - qd7 * x351 + k21 * x415;
-            let cm47 = qd7 * x365 + qd5 * x15 - qd6 * x292 + k21 * x420;
-            let cm56 = qd6 * x42 + qd7 * x317 - cm65;
-            let cm57 = -qd7 * x362 - qd6 * x10 + k21 * x421;
-            let cm67 = k21 * x422 - qd7 * x3;
+                    * (c2 * x355
+                        + s2 * (k8 * (c3 * x347 + s3 * x346) + s3 * x354 + c3 * x352))
+                - qd4 * x174 - qd6 * x284 + qd2 * x27 - qd5 * x220 + x405;
+            let cm23 = qd5 * x196 - qd6 * x252 - qd7 * x325 + qd3 * x137 + qd4 * x165
+                + x373;
+            let cm24 = qd4 * (s3 * x115 - c3 * x168) - qd6 * x286 - qd7 * x357
+                + qd5 * x222 - qd3 * x119 + x381;
+            let cm25 = -qd7 * x358 - qd6 * x287
+                + qd5 * (k23 * (s3 * x77 + c3 * x201) + c3 * x203 - s3 * x202)
+                + qd3 * x92 - qd4 * x176 - cm52;
+            let cm26 = -qd6 * (c3 * x264 - k8 * (s3 * x265) - c3 * x270 - s3 * x268)
+                - qd7 * x359 - qd4 * x177 - qd5 * x224 - qd3 * x58 + x399;
+            let cm27 = qd4 * x178
+                - qd7 * (k8 * (c3 * x346 - s3 * x347) + c3 * x354 - s3 * x352)
+                - qd6 * x289 - qd3 * x26 - qd5 * x226 + x406;
+            let cm34 = -qd6 * x249 - qd7 * x322 - qd4 * x114 - qd5 * x193 + k26 * x385;
+            let cm35 = qd6 * x261 + qd7 * x334 + qd4 * x87 - qd5 * x204 + k26 * x392;
+            let cm36 = -qd6 * x271 - qd7 * x341 + qd4 * x53 + qd5 * x211 - k26 * x401;
+            let cm37 = -qd7 * x355 - qd4 * x21 - qd6 * x283 - qd5 * x219 - k26 * x407;
+            let cm45 = qd7 * x316 + qd6 * x243 - qd5 * x80 + x395;
+            let cm46 = -qd6 * x269 - qd7 * x339 - qd5 * x47 - k26 * x403;
+            let cm47 = qd7 * x353 + qd5 * x15 - qd6 * x280 + k26 * x408;
+            let cm56 = qd6 * x40 + qd7 * x305 - cm65;
+            let cm57 = -qd7 * x350 - qd6 * x10 + k26 * x409;
+            let cm67 = k26 * x410 - qd7 * x3;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 7,
@@ -1881,7 +1869,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 294 additions, 317 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 290 additions, 311 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn inverse_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1973,27 +1961,28 @@ impl ::dh_model::Robot<7> for Panda {
             let k51: Value<Real, F> = Value::constant(4.654545454545454);
             let k52: Value<Real, F> = Value::constant(0.0916947723136311);
             let k53: Value<Real, F> = Value::constant(0.49008027465000004);
-            let k54: Value<Real, F> = Value::constant(0.216193915319552);
-            let k55: Value<Real, F> = Value::constant(0.008919761981448003);
-            let k56: Value<Real, F> = Value::constant(3.83030303030303);
-            let k57: Value<Real, F> = Value::constant(0.008919761981448004);
-            let k58: Value<Real, F> = Value::constant(0.12445520614822148);
-            let k59: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k60: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k61: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k62: Value<Real, F> = Value::constant(0.011595864095166067);
-            let k63: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k64: Value<Real, F> = Value::constant(0.684157959872);
-            let k65: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k66: Value<Real, F> = Value::constant(1.0357790547533403);
-            let k67: Value<Real, F> = Value::constant(0.01993386669246);
-            let k68: Value<Real, F> = Value::constant(30.453575826852717);
-            let k69: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k70: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k71: Value<Real, F> = Value::constant(0.9896232897634765);
-            let k72: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k73: Value<Real, F> = Value::constant(0.0373374484894064);
-            let k74: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k54: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k55: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k56: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k57: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k58: Value<Real, F> = Value::constant(0.684157959872);
+            let k59: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k60: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k61: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k62: Value<Real, F> = Value::constant(0.22168156342611425);
+            let k63: Value<Real, F> = Value::constant(3.83030303030303);
+            let k64: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k65: Value<Real, F> = Value::constant(0.216193915319552);
+            let k66: Value<Real, F> = Value::constant(0.013297019103287587);
+            let k67: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k68: Value<Real, F> = Value::constant(0.01993386669246);
+            let k69: Value<Real, F> = Value::constant(30.453575826852717);
+            let k70: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k71: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k72: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k73: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k74: Value<Real, F> = Value::constant(0.0373374484894064);
+            let k75: Value<Real, F> = Value::constant(0.046155764989863846);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2033,151 +2022,149 @@ impl ::dh_model::Robot<7> for Panda {
             let x29 = (x21 * x17).value();
             let x30 = (x21 * x18).value();
             let x31 = x27 + x26;
-            let x32 = x24 + x28;
-            let x33 = x24 - x28;
-            let x34 = x29 + x23;
-            let x35 = k2 * x31 + x19;
-            let x36 = k2 * x33 + x20;
-            let x37 = x16 - k2 * x34;
-            let x38 = c4 * x17 - s4 * x21;
-            let x39 = c4 * x21 + s4 * x17;
-            let x40 = c4 * x35 - s4 * x37;
-            let x41 = s4 * x35 + c4 * x37;
-            let x42 = qd4 - x18;
-            let x43 = -s4 * x24 - qd4 * x39 + c4 * x22;
-            let x44 = c4 * x24 + qd4 * x38 + s4 * x22;
-            let x45 = qdd4 - x23;
+            let x32 = x24 - x28;
+            let x33 = x29 + x23;
+            let x34 = k2 * x31 + x19;
+            let x35 = k2 * x32 + x20;
+            let x36 = x16 - k2 * x33;
+            let x37 = c4 * x17 - s4 * x21;
+            let x38 = c4 * x21 + s4 * x17;
+            let x39 = c4 * x34 - s4 * x36;
+            let x40 = s4 * x34 + c4 * x36;
+            let x41 = qd4 - x18;
+            let x42 = -s4 * x24 - qd4 * x38 + c4 * x22;
+            let x43 = c4 * x24 + qd4 * x37 + s4 * x22;
+            let x44 = qdd4 - x23;
+            let x45 = (x37 * x37).value();
             let x46 = (x38 * x38).value();
-            let x47 = (x39 * x39).value();
-            let x48 = (x42 * x42).value();
-            let x49 = (x38 * x39).value();
-            let x50 = (x42 * x38).value();
-            let x51 = (x42 * x39).value();
-            let x52 = x48 + x47;
-            let x53 = x49 + x45;
-            let x54 = x45 - x49;
-            let x55 = x48 + x46;
-            let x56 = x50 + x44;
-            let x57 = x43 - x51;
-            let x58 = k3 * x53 - k2 * x52 + x40;
-            let x59 = -k3 * x55 - k2 * x54 + x41;
-            let x60 = x36 + k3 * x57 - k2 * x56;
-            let x61 = s5 * x42 + c5 * x38;
-            let x62 = c5 * x42 - s5 * x38;
-            let x63 = c5 * x58 - s5 * x60;
-            let x64 = c5 * x60 + s5 * x58;
-            let x65 = qd5 + x39;
-            let x66 = s5 * x45 + qd5 * x62 + c5 * x43;
-            let x67 = c5 * x45 - qd5 * x61 - s5 * x43;
-            let x68 = qdd5 + x44;
+            let x47 = (x41 * x41).value();
+            let x48 = (x37 * x38).value();
+            let x49 = (x41 * x37).value();
+            let x50 = (x41 * x38).value();
+            let x51 = x47 + x46;
+            let x52 = x48 + x44;
+            let x53 = x44 - x48;
+            let x54 = x47 + x45;
+            let x55 = x49 + x43;
+            let x56 = x42 - x50;
+            let x57 = k3 * x52 - k2 * x51 + x39;
+            let x58 = -k3 * x54 - k2 * x53 + x40;
+            let x59 = x35 + k3 * x56 - k2 * x55;
+            let x60 = s5 * x41 + c5 * x37;
+            let x61 = c5 * x41 - s5 * x37;
+            let x62 = c5 * x57 - s5 * x59;
+            let x63 = c5 * x59 + s5 * x57;
+            let x64 = qd5 + x38;
+            let x65 = s5 * x44 + qd5 * x61 + c5 * x42;
+            let x66 = c5 * x44 - qd5 * x60 - s5 * x42;
+            let x67 = qdd5 + x43;
+            let x68 = (x60 * x60).value();
             let x69 = (x61 * x61).value();
-            let x70 = (x62 * x62).value();
-            let x71 = (x65 * x65).value();
-            let x72 = (x61 * x62).value();
-            let x73 = (x65 * x61).value();
-            let x74 = (x65 * x62).value();
-            let x75 = x68 - x72;
-            let x76 = x72 + x68;
-            let x77 = x67 - x73;
-            let x78 = x74 + x66;
-            let x79 = c6 * x61 - s6 * x65;
-            let x80 = c6 * x65 + s6 * x61;
-            let x81 = c6 * x63 - s6 * x59;
-            let x82 = c6 * x59 + s6 * x63;
-            let x83 = qd6 + x62;
-            let x84 = -s6 * x68 - qd6 * x80 + c6 * x66;
-            let x85 = c6 * x68 + qd6 * x79 + s6 * x66;
-            let x86 = qdd6 + x67;
+            let x70 = (x64 * x64).value();
+            let x71 = (x60 * x61).value();
+            let x72 = (x64 * x60).value();
+            let x73 = (x64 * x61).value();
+            let x74 = x67 - x71;
+            let x75 = x71 + x67;
+            let x76 = x66 - x72;
+            let x77 = x73 + x65;
+            let x78 = c6 * x60 - s6 * x64;
+            let x79 = c6 * x64 + s6 * x60;
+            let x80 = c6 * x62 - s6 * x58;
+            let x81 = c6 * x58 + s6 * x62;
+            let x82 = qd6 + x61;
+            let x83 = -s6 * x67 - qd6 * x79 + c6 * x65;
+            let x84 = c6 * x67 + qd6 * x78 + s6 * x65;
+            let x85 = qdd6 + x66;
+            let x86 = (x78 * x78).value();
             let x87 = (x79 * x79).value();
-            let x88 = (x80 * x80).value();
-            let x89 = (x83 * x83).value();
-            let x90 = (x79 * x80).value();
-            let x91 = (x83 * x79).value();
-            let x92 = (x83 * x80).value();
-            let x93 = x89 + x88;
-            let x94 = x90 + x86;
-            let x95 = x86 - x90;
-            let x96 = x89 + x87;
-            let x97 = x91 + x85;
-            let x98 = x84 - x92;
-            let x99 = k4 * x93 - k5 * x94 + k6 * x81;
-            let x100 = k7 * x96 + k4 * x95 + k8 * x82;
-            let x101 = k4 * x97 - k7 * x98 + k8 * x64;
-            let x102 = c7 * x79 - s7 * x83;
-            let x103 = c7 * x83 + s7 * x79;
-            let x104 = qd7 - x80;
-            let x105 = -s7 * x86 - qd7 * x103 + c7 * x84;
-            let x106 = c7 * x86 + qd7 * x102 + s7 * x84;
-            let x107 = qdd7 - x85;
+            let x88 = (x82 * x82).value();
+            let x89 = (x78 * x79).value();
+            let x90 = (x82 * x78).value();
+            let x91 = (x82 * x79).value();
+            let x92 = x88 + x87;
+            let x93 = x89 + x85;
+            let x94 = x85 - x89;
+            let x95 = x88 + x86;
+            let x96 = x90 + x84;
+            let x97 = x83 - x91;
+            let x98 = k4 * x92 - k5 * x93 + k6 * x80;
+            let x99 = k7 * x95 + k4 * x94 + k8 * x81;
+            let x100 = k4 * x96 - k7 * x97 + k8 * x63;
+            let x101 = c7 * x78 - s7 * x82;
+            let x102 = c7 * x82 + s7 * x78;
+            let x103 = qd7 - x79;
+            let x104 = -s7 * x85 - qd7 * x102 + c7 * x83;
+            let x105 = c7 * x85 + qd7 * x101 + s7 * x83;
+            let x106 = qdd7 - x84;
+            let x107 = (x101 * x101).value();
             let x108 = (x102 * x102).value();
             let x109 = (x103 * x103).value();
-            let x110 = (x104 * x104).value();
-            let x111 = (x102 * x103).value();
-            let x112 = (x104 * x102).value();
-            let x113 = (x104 * x103).value();
-            let x114 = x111 + x107;
-            let x115 = x107 - x111;
-            let x116 = x112 + x106;
-            let x117 = x105 - x113;
-            let x118 = k9 * (x110 + x109) - k10 * x114;
-            let x119 = k10 * (x110 + x108) + k9 * x115;
-            let x120 = k4 * x116 - k11 * x117;
-            let x121 = k12 * x113 - k13 * (x109 - x110) - k14 * x105 - k15 * x115
-                - k16 * x116 + k17 * x100;
-            let x122 = k18 * x112 + k15 * (x108 - x110) - k13 * x114 + k16 * x117 + x100;
-            let x123 = k16 * (x108 - x109) - k14 * x111 - k12 * x107
-                + k13 * (x106 - x112) - k15 * (x113 + x105) + c7 * x101 - s7 * x99
-                + k17 * (s7 * x101 + c7 * x99);
-            let tau7 = -x123;
-            let x124 = c7 * x118 + s7 * x119;
-            let x125 = s7 * x118 - c7 * x119;
-            let x126 = k19 * x93 - k20 * x94 + x124;
-            let x127 = k20 * x96 + k21 * x95 + k22 * x120;
-            let x128 = k23 * x92 + k24 * (x88 - x89) + k25 * x84 - k26 * x95 + k27 * x97
-                + k28 * x64 + k29 * x125 - s7 * x122 + c7 * x121;
-            let x129 = k30 * x91 + k26 * (x87 - x89) + k24 * x94 - k27 * x98 + k31 * x64
-                + k32 * x125 + x123;
-            let x130 = k25 * x90 - k23 * x86 - k27 * (x87 - x88) - k24 * (x85 - x91)
-                - k26 * (x92 + x84) + k28 * x81 - k31 * x82 - x120 + k29 * x124
-                - c7 * x122 - s7 * x121;
-            let tau6 = -x130;
-            let x131 = k33 * (x71 + x70) - k34 * x75 - c6 * x126 - s6 * x127;
-            let x132 = k34 * (x71 + x69) + k33 * x76 + k20 * x98 - k19 * x97 - x125;
-            let x133 = k33 * x77 + k34 * x78 + s6 * x126 - c6 * x127;
-            let x134 = k35 * (x70 - x71) - k36 * x74 - k37 * x66 - k38 * x76 + k39 * x77
-                + k40 * x59 + c6 * x128 - s6 * x129;
-            let x135 = k41 * x73 + k38 * (x69 - x71) + k35 * x75 + k39 * x78 + k42 * x59
-                + x130;
-            let tau5 = k36 * x68 - k37 * x72 - k39 * (x69 - x70) + k38 * (x66 - x74)
-                - k35 * (x73 + x67) + k40 * x63 - k42 * x64 + s6 * x128 + c6 * x129;
-            let x136 = s5 * x132 + c5 * x131;
-            let x137 = s5 * x131 - c5 * x132;
-            let x138 = k43 * x52 - k44 * x53 + x136;
-            let x139 = k44 * x55 + k43 * x54 + x133;
-            let x140 = k43 * x56 - k44 * x57 - x137;
-            let x141 = k45 * (x47 - x48) - k46 * x51 + k47 * x36 + k48 * x43 - k49 * x54
-                - k50 * x56 + k51 * x137 + s5 * x135 - c5 * x134;
-            let x142 = k49 * (x46 - x48) - k52 * x50 + k53 * x36 + k45 * x53 + k50 * x57
-                + x137 - tau5;
-            let tau4 = k48 * x49 + k46 * x45 + k50 * (x46 - x47) - k45 * (x44 - x50)
-                - k49 * (x51 + x43) + k47 * x40 - k53 * x41 + x133 - k51 * x136
-                - c5 * x135 - s5 * x134;
-            let x143 = k54 * x31 + k55 * x32 - k56 * (s4 * x139 + c4 * x138);
-            let x144 = k54 * x33 - k57 * (x27 + x25) - k56 * x140;
-            let x145 = k58 * x30 + k59 * x16 - k60 * x33 - k61 * (x26 - x27) - k62 * x22
-                - k63 * x34 + s4 * x142 - c4 * x141;
-            let x146 = k64 * x16 - k65 * x29 + k61 * x32 - k60 * (x25 - x27)
-                - k63 * (x22 - x30) - c4 * x139 + s4 * x138 + tau4;
-            let tau3 = k58 * x24 + k62 * x28 - k63 * (x25 - x26) + k59 * x19 + k64 * x20
-                + k60 * (x30 + x22) - k61 * (x23 - x29) - x140 - c4 * x142 - s4 * x141;
-            let tau2 = k66 * qdd2 + k67 * c2 - k68 * s2 - k69 * x3 - k70 * x4 - k71 * x12
-                - k72 * (x9 - x10) - s3 * x144 - c3 * x143 - c3 * x146 + s3 * x145;
-            let tau1 = k73 * qdd1
-                - c2 * (k74 * x6 + k70 * x13 - k69 * (x9 - x11) + k72 * x14 - tau3)
+            let x110 = (x101 * x102).value();
+            let x111 = (x103 * x101).value();
+            let x112 = (x103 * x102).value();
+            let x113 = x110 + x106;
+            let x114 = x106 - x110;
+            let x115 = x111 + x105;
+            let x116 = x104 - x112;
+            let x117 = k9 * (x109 + x108) - k10 * x113;
+            let x118 = k10 * (x109 + x107) + k9 * x114;
+            let x119 = k4 * x115 - k11 * x116;
+            let x120 = k12 * x112 - k13 * (x108 - x109) - k14 * x104 - k15 * x114
+                - k16 * x115 + k17 * x99;
+            let x121 = k18 * x111 + k15 * (x107 - x109) - k13 * x113 + k16 * x116 + x99;
+            let x122 = k16 * (x107 - x108) - k14 * x110 - k12 * x106
+                + k13 * (x105 - x111) - k15 * (x112 + x104) + c7 * x100 - s7 * x98
+                + k17 * (s7 * x100 + c7 * x98);
+            let tau7 = -x122;
+            let x123 = c7 * x117 + s7 * x118;
+            let x124 = s7 * x117 - c7 * x118;
+            let x125 = k19 * x92 - k20 * x93 + x123;
+            let x126 = k20 * x95 + k21 * x94 + k22 * x119;
+            let x127 = k23 * x91 + k24 * (x87 - x88) + k25 * x83 - k26 * x94 + k27 * x96
+                + k28 * x63 + k29 * x124 - s7 * x121 + c7 * x120;
+            let x128 = k30 * x90 + k26 * (x86 - x88) + k24 * x93 - k27 * x97 + k31 * x63
+                + k32 * x124 + x122;
+            let x129 = k25 * x89 - k23 * x85 - k27 * (x86 - x87) - k24 * (x84 - x90)
+                - k26 * (x91 + x83) + k28 * x80 - k31 * x81 - x119 + k29 * x123
+                - c7 * x121 - s7 * x120;
+            let tau6 = -x129;
+            let x130 = k33 * (x70 + x69) - k34 * x74 - c6 * x125 - s6 * x126;
+            let x131 = k34 * (x70 + x68) + k33 * x75 + k20 * x97 - k19 * x96 - x124;
+            let x132 = k33 * x76 + k34 * x77 + s6 * x125 - c6 * x126;
+            let x133 = k35 * (x69 - x70) - k36 * x73 - k37 * x65 - k38 * x75 + k39 * x76
+                + k40 * x58 + c6 * x127 - s6 * x128;
+            let x134 = k41 * x72 + k38 * (x68 - x70) + k35 * x74 + k39 * x77 + k42 * x58
+                + x129;
+            let tau5 = k36 * x67 - k37 * x71 - k39 * (x68 - x69) + k38 * (x65 - x73)
+                - k35 * (x72 + x66) + k40 * x62 - k42 * x63 + s6 * x127 + c6 * x128;
+            let x135 = s5 * x131 + c5 * x130;
+            let x136 = s5 * x130 - c5 * x131;
+            let x137 = k43 * x51 - k44 * x52 + x135;
+            let x138 = k44 * x54 + k43 * x53 + x132;
+            let x139 = k43 * x55 - k44 * x56 - x136;
+            let x140 = k45 * (x46 - x47) - k46 * x50 + k47 * x35 + k48 * x42 - k49 * x53
+                - k50 * x55 + k51 * x136 + s5 * x134 - c5 * x133;
+            let x141 = k49 * (x45 - x47) - k52 * x49 + k53 * x35 + k45 * x52 + k50 * x56
+                + x136 - tau5;
+            let tau4 = k48 * x48 + k46 * x44 + k50 * (x45 - x46) - k45 * (x43 - x49)
+                - k49 * (x50 + x42) + k47 * x39 - k53 * x40 + x132 - k51 * x135
+                - c5 * x134 - s5 * x133;
+            let tau3 = k54 * x24 + k55 * x28 - k56 * (x25 - x26) + k57 * x19 + k58 * x20
+                + k59 * (x30 + x22) - k60 * (x23 - x29) - x139 - c4 * x141 - s4 * x140;
+            let x142 = k54 * x30 + k57 * x16 + k61 * (x27 + x25) - k62 * x32
+                - k60 * (x26 - x27) - k55 * x22 - k56 * x33 + k63 * x139 + s4 * x141
+                - c4 * x140;
+            let x143 = k58 * x16 - k64 * x29 + k65 * x31 + k66 * (x24 + x28)
+                - k59 * (x25 - x27) - k56 * (x22 - x30) - c4 * x138 + s4 * x137 + tau4
+                - k63 * (s4 * x138 + c4 * x137);
+            let tau2 = k67 * qdd2 + k68 * c2 - k69 * s2 - k70 * x3 - k71 * x4 - k72 * x12
+                - k73 * (x9 - x10) + s3 * x142 - c3 * x143;
+            let tau1 = k74 * qdd1
+                - c2 * (k75 * x6 + k71 * x13 - k70 * (x9 - x11) + k73 * x14 - tau3)
                 + s2
-                    * (k66 * x5 + k71 * x7 - k69 * (qdd2 + x12) - k70 * (x10 - x11)
-                        + k72 * (x6 - x8) + c3 * x144 - s3 * x143 - s3 * x146
-                        - c3 * x145);
+                    * (k67 * x5 + k72 * x7 - k70 * (qdd2 + x12) - k71 * (x10 - x11)
+                        + k73 * (x6 - x8) - c3 * x142 - s3 * x143);
             ::dh_model::nalgebra::SVector::<
                 Real,
                 7,
@@ -2202,7 +2189,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 567 additions, 657 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 558 additions, 644 multiplications, 28 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -2279,67 +2266,69 @@ impl ::dh_model::Robot<7> for Panda {
             let k36: Value<Real, F> = Value::constant(0.13876407268546087);
             let k37: Value<Real, F> = Value::constant(0.0039053550262761003);
             let k38: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k39: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k40: Value<Real, F> = Value::constant(0.316);
-            let k41: Value<Real, F> = Value::constant(0.216193915319552);
-            let k42: Value<Real, F> = Value::constant(0.008919761981448004);
-            let k43: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k44: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k45: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k46: Value<Real, F> = Value::constant(0.12445520614822148);
-            let k47: Value<Real, F> = Value::constant(0.005797932047583033);
-            let k48: Value<Real, F> = Value::constant(0.011595864095166067);
-            let k49: Value<Real, F> = Value::constant(0.632);
-            let k50: Value<Real, F> = Value::constant(0.9896232897634765);
-            let k51: Value<Real, F> = Value::constant(1.0357790547533403);
-            let k52: Value<Real, F> = Value::constant(0.00796671776787104);
-            let k53: Value<Real, F> = Value::constant(0.0373374484894064);
-            let k54: Value<Real, F> = Value::constant(0.000000000001);
-            let k55: Value<Real, F> = Value::constant(9.81);
-            let k56: Value<Real, F> = Value::constant(0.0006807226689119999);
-            let k57: Value<Real, F> = Value::constant(0.0008276968815179999);
-            let k58: Value<Real, F> = Value::constant(0.007735484874000001);
-            let k59: Value<Real, F> = Value::constant(0.0008276968815179998);
-            let k60: Value<Real, F> = Value::constant(0.000638177502105);
-            let k61: Value<Real, F> = Value::constant(0.00025801376238);
-            let k62: Value<Real, F> = Value::constant(0.000275214679872);
-            let k63: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k64: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k65: Value<Real, F> = Value::constant(0.40429780355614714);
-            let k66: Value<Real, F> = Value::constant(0.0024887081888397156);
-            let k67: Value<Real, F> = Value::constant(0.013609823097337503);
-            let k68: Value<Real, F> = Value::constant(0.005678698209442501);
-            let k69: Value<Real, F> = Value::constant(0.013609823097337504);
-            let k70: Value<Real, F> = Value::constant(0.9375000000000001);
-            let k71: Value<Real, F> = Value::constant(0.0008841235305078014);
-            let k72: Value<Real, F> = Value::constant(1.2969696969696969);
-            let k73: Value<Real, F> = Value::constant(0.031273630741175104);
-            let k74: Value<Real, F> = Value::constant(1.0666666666666667);
-            let k75: Value<Real, F> = Value::constant(0.00009356909731460498);
-            let k76: Value<Real, F> = Value::constant(0.001208932934385);
-            let k77: Value<Real, F> = Value::constant(0.0055993270925625);
-            let k78: Value<Real, F> = Value::constant(0.0029023121300534305);
-            let k79: Value<Real, F> = Value::constant(0.040431622658625);
-            let k80: Value<Real, F> = Value::constant(0.1419563931722475);
-            let k81: Value<Real, F> = Value::constant(4.654545454545454);
-            let k82: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k83: Value<Real, F> = Value::constant(0.008919761981448003);
-            let k84: Value<Real, F> = Value::constant(3.83030303030303);
-            let k85: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k86: Value<Real, F> = Value::constant(0.684157959872);
+            let k39: Value<Real, F> = Value::constant(0.316);
+            let k40: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k41: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k42: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k43: Value<Real, F> = Value::constant(0.22168156342611425);
+            let k44: Value<Real, F> = Value::constant(0.013297019103287589);
+            let k45: Value<Real, F> = Value::constant(0.005797932047583033);
+            let k46: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k47: Value<Real, F> = Value::constant(0.632);
+            let k48: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k49: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k50: Value<Real, F> = Value::constant(0.00796671776787104);
+            let k51: Value<Real, F> = Value::constant(0.0373374484894064);
+            let k52: Value<Real, F> = Value::constant(0.000000000001);
+            let k53: Value<Real, F> = Value::constant(9.81);
+            let k54: Value<Real, F> = Value::constant(0.0006807226689119999);
+            let k55: Value<Real, F> = Value::constant(0.0008276968815179999);
+            let k56: Value<Real, F> = Value::constant(0.007735484874000001);
+            let k57: Value<Real, F> = Value::constant(0.0008276968815179998);
+            let k58: Value<Real, F> = Value::constant(0.000638177502105);
+            let k59: Value<Real, F> = Value::constant(0.00025801376238);
+            let k60: Value<Real, F> = Value::constant(0.000275214679872);
+            let k61: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k62: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k63: Value<Real, F> = Value::constant(0.40429780355614714);
+            let k64: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k65: Value<Real, F> = Value::constant(0.013609823097337503);
+            let k66: Value<Real, F> = Value::constant(0.005678698209442501);
+            let k67: Value<Real, F> = Value::constant(0.013609823097337504);
+            let k68: Value<Real, F> = Value::constant(0.9375000000000001);
+            let k69: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k70: Value<Real, F> = Value::constant(1.2969696969696969);
+            let k71: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k72: Value<Real, F> = Value::constant(1.0666666666666667);
+            let k73: Value<Real, F> = Value::constant(0.00009356909731460498);
+            let k74: Value<Real, F> = Value::constant(0.001208932934385);
+            let k75: Value<Real, F> = Value::constant(0.0055993270925625);
+            let k76: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k77: Value<Real, F> = Value::constant(0.040431622658625);
+            let k78: Value<Real, F> = Value::constant(0.1419563931722475);
+            let k79: Value<Real, F> = Value::constant(4.654545454545454);
+            let k80: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k81: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k82: Value<Real, F> = Value::constant(0.684157959872);
+            let k83: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k84: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k85: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k86: Value<Real, F> = Value::constant(3.83030303030303);
             let k87: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k88: Value<Real, F> = Value::constant(0.046155764989863846);
-            let k89: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k90: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k91: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k92: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
-            let k93: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
-            let k94: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
-            let k95: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
-            let k96: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
-            let k97: Value<Real, F> = Value::constant(30.453575826852717);
-            let k98: Value<Real, F> = Value::constant(0.01993386669246);
-            let k99: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k88: Value<Real, F> = Value::constant(0.216193915319552);
+            let k89: Value<Real, F> = Value::constant(0.013297019103287587);
+            let k90: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k91: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k92: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k93: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k94: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
+            let k95: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
+            let k96: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
+            let k97: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
+            let k98: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
+            let k99: Value<Real, F> = Value::constant(30.453575826852717);
+            let k100: Value<Real, F> = Value::constant(0.01993386669246);
+            let k101: Value<Real, F> = Value::constant(0.00398335888393552);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2417,7 +2406,7 @@ impl ::dh_model::Robot<7> for Panda {
             let x67 = x28 - k30 - x47;
             let x68 = k20 * (x64 * x67) - k22 * (x65 * x51);
             let x69 = k31 * x55 + k28 + x48;
-            let x70 = x66 - (k32 * x29 - k31 * x55) + x68;
+            let x70 = k32 * x29 - k31 * x55 - x66 - x68;
             let x71 = x55 + k33;
             let x72 = x29 - k34;
             let x73 = k32 * x29 - k35 - x66 + x68;
@@ -2428,296 +2417,292 @@ impl ::dh_model::Robot<7> for Panda {
             let x78 = s4 * x72 - c4 * x71;
             let x79 = s4 * x76 + c4 * x75;
             let x80 = s4 * x75 - c4 * x76;
-            let x81 = k7 * x78 + k39 + x70;
+            let x81 = k39 * x77 - k40 - k7 * x78 + x70;
             let x82 = c4 * c4 - s4 * s4;
             let x83 = c4 * s4;
             let x84 = x69 - x73;
             let x85 = x69 + x73;
             let x86 = k20 * (x82 * x85) - k22 * (x83 * x74);
             let x87 = k20 * x84 - x86;
-            let x88 = k31 * x78 + k39 + x70;
+            let x88 = x70 - k40 - k31 * x78;
             let x89 = k31 * x78 + k20 * x84 + x86;
-            let x90 = k40 * x78 + k41;
-            let x91 = k40 * x54 + k42;
-            let x92 = k7 * x54 + k43 - x79;
-            let x93 = k7 * x77 - k44 - x82 * x74 - x83 * x85;
-            let x94 = x80 - k45;
-            let x95 = x89 + k46;
-            let x96 = s3 * x91 - c3 * x90 - s3 * x94 + c3 * x93;
-            let x97 = c3 * x91 + s3 * x90 - c3 * x94 - s3 * x93;
-            let x98 = c3 * c3 - s3 * s3;
-            let x99 = c3 * s3;
-            let x100 = k20 * (x88 + x87) + k47;
-            let x101 = x87 + k48 - x88;
-            let x102 = k22 * (x99 * x92) + k20 * (x98 * x101);
-            let x103 = k49 * x77 - k50 - x100 - x102;
-            let x104 = k49 * x77 - k51 - x100 + x102;
-            let x105 = (c2 * s2) * (k22 * x96 + k52) - k53
-                - k20 * (x95 - x103 + (c2 * c2 - s2 * s2) * (x95 + x103));
-            let pivot1 = -x105;
-            if !(pivot1.get() > (-k54 * x105).get()) {
+            let x90 = k7 * x54 + k41 - x79;
+            let x91 = x89 + k42;
+            let x92 = k7 * x77 - k43 - k39 * x78 - x82 * x74 - x83 * x85;
+            let x93 = k39 * x54 + k44 - x80;
+            let x94 = s3 * x93 + c3 * x92;
+            let x95 = c3 * x93 - s3 * x92;
+            let x96 = c3 * c3 - s3 * s3;
+            let x97 = c3 * s3;
+            let x98 = k20 * (x87 - x88) + k45;
+            let x99 = x88 + k46 + x87;
+            let x100 = k22 * (x97 * x90) + k20 * (x96 * x99);
+            let x101 = k47 * x77 - k48 - x98 - x100;
+            let x102 = k47 * x77 - k49 - x98 + x100;
+            let x103 = (c2 * s2) * (k22 * x94 + k50) - k51
+                - k20 * (x91 - x101 + (c2 * c2 - s2 * s2) * (x91 + x101));
+            let pivot1 = -x103;
+            if !(pivot1.get() > (-k52 * x103).get()) {
                 return ::core::option::Option::None;
             }
-            let x106 = qd1 * s2;
-            let x107 = qd1 * c2;
-            let x108 = qd2 * x107;
-            let x109 = qd2 * x106;
-            let x110 = (x106 * x106).value();
-            let x111 = (x107 * x107).value();
-            let x112 = qd2 * qd2;
-            let x113 = x106 * x107;
-            let x114 = k55 * c2 - k40 * (x112 + x110);
-            let x115 = c3 * x106 - qd2 * s3;
-            let x116 = qd2 * c3 + s3 * x106;
-            let x117 = qd3 + x107;
+            let x104 = qd1 * s2;
+            let x105 = qd1 * c2;
+            let x106 = qd2 * x105;
+            let x107 = qd2 * x104;
+            let x108 = (x104 * x104).value();
+            let x109 = (x105 * x105).value();
+            let x110 = qd2 * qd2;
+            let x111 = x104 * x105;
+            let x112 = k53 * c2 - k39 * (x110 + x108);
+            let x113 = c3 * x104 - qd2 * s3;
+            let x114 = qd2 * c3 + s3 * x104;
+            let x115 = qd3 + x105;
+            let x116 = (x113 * x113).value();
+            let x117 = (x114 * x114).value();
             let x118 = (x115 * x115).value();
-            let x119 = (x116 * x116).value();
-            let x120 = (x117 * x117).value();
-            let x121 = (x115 * x116).value();
-            let x122 = (x117 * x115).value();
-            let x123 = (x117 * x116).value();
-            let x124 = x120 + x119;
-            let x125 = c4 * x115 - s4 * x117;
-            let x126 = c4 * x117 + s4 * x115;
-            let x127 = qd4 - x116;
+            let x119 = (x113 * x114).value();
+            let x120 = (x115 * x113).value();
+            let x121 = (x115 * x114).value();
+            let x122 = x118 + x117;
+            let x123 = c4 * x113 - s4 * x115;
+            let x124 = c4 * x115 + s4 * x113;
+            let x125 = qd4 - x114;
+            let x126 = (x123 * x123).value();
+            let x127 = (x124 * x124).value();
             let x128 = (x125 * x125).value();
-            let x129 = (x126 * x126).value();
-            let x130 = (x127 * x127).value();
-            let x131 = (x125 * x126).value();
-            let x132 = (x127 * x125).value();
-            let x133 = (x127 * x126).value();
-            let x134 = x130 + x129;
-            let x135 = x130 + x128;
-            let x136 = s5 * x127 + c5 * x125;
-            let x137 = c5 * x127 - s5 * x125;
-            let x138 = qd5 + x126;
+            let x129 = (x123 * x124).value();
+            let x130 = (x125 * x123).value();
+            let x131 = (x125 * x124).value();
+            let x132 = x128 + x127;
+            let x133 = x128 + x126;
+            let x134 = s5 * x125 + c5 * x123;
+            let x135 = c5 * x125 - s5 * x123;
+            let x136 = qd5 + x124;
+            let x137 = (x134 * x134).value();
+            let x138 = (x135 * x135).value();
             let x139 = (x136 * x136).value();
-            let x140 = (x137 * x137).value();
-            let x141 = (x138 * x138).value();
-            let x142 = (x136 * x137).value();
-            let x143 = (x138 * x136).value();
-            let x144 = (x138 * x137).value();
-            let x145 = c6 * x136 - s6 * x138;
-            let x146 = c6 * x138 + s6 * x136;
-            let x147 = qd6 + x137;
+            let x140 = (x134 * x135).value();
+            let x141 = (x136 * x134).value();
+            let x142 = (x136 * x135).value();
+            let x143 = c6 * x134 - s6 * x136;
+            let x144 = c6 * x136 + s6 * x134;
+            let x145 = qd6 + x135;
+            let x146 = (x143 * x143).value();
+            let x147 = (x144 * x144).value();
             let x148 = (x145 * x145).value();
-            let x149 = (x146 * x146).value();
-            let x150 = (x147 * x147).value();
-            let x151 = (x145 * x146).value();
-            let x152 = x147 * x145;
-            let x153 = (x147 * x146).value();
-            let x154 = x150 + x149;
-            let x155 = x150 + x148;
-            let x156 = c7 * x145 - s7 * x147;
-            let x157 = c7 * x147 + s7 * x145;
-            let x158 = qd7 - x146;
+            let x149 = (x143 * x144).value();
+            let x150 = x145 * x143;
+            let x151 = (x145 * x144).value();
+            let x152 = x148 + x147;
+            let x153 = x148 + x146;
+            let x154 = c7 * x143 - s7 * x145;
+            let x155 = c7 * x145 + s7 * x143;
+            let x156 = qd7 - x144;
+            let x157 = (x154 * x154).value();
+            let x158 = (x155 * x155).value();
             let x159 = (x156 * x156).value();
-            let x160 = (x157 * x157).value();
-            let x161 = (x158 * x158).value();
-            let x162 = (x156 * x157).value();
-            let x163 = (x158 * x156).value();
-            let x164 = (x158 * x157).value();
-            let x165 = k55 * s2 + k40 * x113;
-            let x166 = c3 * x108;
-            let x167 = s3 * x108;
-            let x168 = k49 * x167 - c3 * x165;
-            let x169 = k49 * x166 + s3 * x165;
-            let x170 = qd3 * x116 - x166;
-            let x171 = x167 + qd3 * x115;
-            let x172 = x109 - x121;
-            let x173 = x109 + x121;
-            let x174 = x122 + x171;
-            let x175 = k7 * x124 - x168;
-            let x176 = x169 - k7 * x173;
-            let x177 = x114 - k7 * x174;
-            let x178 = c4 * x175 - s4 * x177;
-            let x179 = s4 * x175 + c4 * x177;
-            let x180 = qd4 * x126 - s4 * x109 + c4 * x170;
-            let x181 = qd4 * x125 - c4 * x109 - s4 * x170;
-            let x182 = x131 - x171;
-            let x183 = x171 + x131;
-            let x184 = x132 + x181;
-            let x185 = x133 + x180;
-            let x186 = k7 * x134 - k6 * x182 - x178;
-            let x187 = k6 * x135 - k7 * x183 - x179;
-            let x188 = x176 - k7 * x184 - k6 * x185;
-            let x189 = c5 * x186 + s5 * x188;
-            let x190 = c5 * x188 - s5 * x186;
-            let x191 = qd5 * x137 - s5 * x171 - c5 * x180;
-            let x192 = c5 * x171 + qd5 * x136 - s5 * x180;
-            let x193 = x142 - x181;
-            let x194 = x142 + x181;
-            let x195 = x143 + x192;
-            let x196 = x144 + x191;
-            let x197 = c6 * x189 - s6 * x187;
-            let x198 = c6 * x187 + s6 * x189;
-            let x199 = s6 * x181 + qd6 * x146 - c6 * x191;
-            let x200 = c6 * x181 + qd6 * x145 + s6 * x191;
-            let x201 = x151 - x192;
-            let x202 = x151 + x192;
-            let x203 = x152 + x200;
-            let x204 = x153 + x199;
-            let x205 = k56 * x154 - k57 * x201 - k58 * x197;
-            let x206 = k59 * x155 - k56 * x202 - k1 * x198;
-            let x207 = k56 * x203 + k59 * x204 + k1 * x190;
-            let x208 = qd7 * x157 - s7 * x192 + c7 * x199;
-            let x209 = qd7 * x156 - c7 * x192 - s7 * x199;
-            let x210 = x162 - x200;
-            let x211 = x162 + x200;
-            let x212 = x163 + x209;
-            let x213 = x164 + x208;
-            let x214 = k60 * (x161 + x160) - k61 * x210;
-            let x215 = k61 * (x161 + x159) - k60 * x211;
-            let x216 = k56 * x212 + k62 * x213;
-            let x217 = k5 * x164 + k63 * x211 - k64 * (x160 - x161) + k13 * x208
-                - k15 * x212 + k65 * x206;
-            let x218 = k66 * x163 + k63 * (x159 - x161) - k64 * x210 - k15 * x213 + x206;
-            let x219 = k13 * x162 - k5 * x200 - k15 * (x159 - x160) + k64 * (x163 - x209)
-                + k63 * (x164 - x208) - c7 * x207 + s7 * x205
-                - k65 * (s7 * x207 + c7 * x205);
-            let x220 = c7 * x214 + s7 * x215;
-            let x221 = s7 * x214 - c7 * x215;
-            let x222 = k67 * x154 - k68 * x201 + x220;
-            let x223 = k68 * x155 - k69 * x202 + k70 * x216;
-            let x224 = k17 * x153 + k16 * (x149 - x150) + k14 * x202 - k71 * x199
-                + k12 * x203 + k18 * x190 + k72 * x221 - s7 * x218 + c7 * x217;
-            let x225 = k73 * x152 + k14 * (x148 - x150) + k16 * x201 + k12 * x204
-                + k11 * x190 + k74 * x221 - x219;
-            let x226 = k71 * x151 + k16 * x152 + k17 * x192 - k12 * (x148 - x149)
-                - k75 * x200 - k14 * (x153 - x199) + k11 * x198 - k18 * x197 - x216
-                + k72 * x220 - c7 * x218 - s7 * x217;
-            let x227 = k76 * (x141 + x140) + k77 * x193 - c6 * x222 - s6 * x223;
-            let x228 = k77 * (x141 + x139) + k76 * x194 - k67 * x203 - k68 * x204 - x221;
-            let x229 = k76 * x195 - k77 * x196 - s6 * x222 + c6 * x223;
-            let x230 = k28 * x144 + k26 * x194 - k27 * (x140 - x141) + k30 * x191
-                + k24 * x187 + k25 * x195 - c6 * x224 + s6 * x225;
-            let x231 = k78 * x143 + k26 * (x139 - x141) - k27 * x193 + k25 * x196
-                - k23 * x187 + x226;
-            let x232 = k30 * x142 - k28 * x181 + k25 * (x139 - x140)
-                + k27 * (x143 - x192) + k26 * (x144 - x191) + k24 * x189 + k23 * x190
-                - s6 * x224 - c6 * x225;
-            let x233 = s5 * x228 + c5 * x227;
-            let x234 = s5 * x227 - c5 * x228;
-            let x235 = k79 * x134 - k80 * x182 + x233;
-            let x236 = k80 * x135 - k79 * x183 - x229;
-            let x237 = k79 * x184 + k80 * x185 - x234;
-            let x238 = k39 * x133 - k38 * (x129 - x130) - k34 * x176 - k37 * x183
-                + k35 * x180 + k36 * x184 - k81 * x234 - s5 * x231 - c5 * x230;
-            let x239 = k82 * x132 - k37 * (x128 - x130) - k33 * x176 - k38 * x182
-                + k36 * x185 - x234 - x232;
-            let x240 = k35 * x131 - k39 * x171 + k36 * (x128 - x129)
-                + k38 * (x132 - x181) - k37 * (x133 - x180) + k34 * x178 - k33 * x179
-                - x229 - k81 * x233 - c5 * x231 + s5 * x230;
-            let x241 = k41 * x124 - k83 * x172 - k84 * (s4 * x236 + c4 * x235);
-            let x242 = k42 * (x120 + x118) + k41 * x173 + k84 * x237;
-            let x243 = k46 * x123 + k85 * x114 + k48 * x170 + k44 * x173
-                - k45 * (x119 - x120) - k43 * x174 - s4 * x239 + c4 * x238;
-            let x244 = k86 * x114 - k87 * x122 - k44 * (x118 - x120) - k45 * x172
-                + k43 * (x123 + x170) - c4 * x236 + s4 * x235 + x240;
-            let x245 = k46 * x109 - k48 * x121 + k43 * (x118 - x119) + k85 * x168
-                - k86 * x169 - k45 * (x122 - x171) - k44 * (x123 - x170) + x237
-                - c4 * x239 - s4 * x238;
-            let x246 = tau1
+            let x160 = (x154 * x155).value();
+            let x161 = (x156 * x154).value();
+            let x162 = (x156 * x155).value();
+            let x163 = k53 * s2 + k39 * x111;
+            let x164 = c3 * x106;
+            let x165 = s3 * x106;
+            let x166 = k47 * x165 - c3 * x163;
+            let x167 = k47 * x164 + s3 * x163;
+            let x168 = qd3 * x114 - x164;
+            let x169 = x165 + qd3 * x113;
+            let x170 = x107 + x119;
+            let x171 = x120 + x169;
+            let x172 = k7 * x122 - x166;
+            let x173 = x167 - k7 * x170;
+            let x174 = x112 - k7 * x171;
+            let x175 = c4 * x172 - s4 * x174;
+            let x176 = s4 * x172 + c4 * x174;
+            let x177 = qd4 * x124 - s4 * x107 + c4 * x168;
+            let x178 = qd4 * x123 - c4 * x107 - s4 * x168;
+            let x179 = x129 - x169;
+            let x180 = x169 + x129;
+            let x181 = x130 + x178;
+            let x182 = x131 + x177;
+            let x183 = k7 * x132 - k6 * x179 - x175;
+            let x184 = k6 * x133 - k7 * x180 - x176;
+            let x185 = x173 - k7 * x181 - k6 * x182;
+            let x186 = c5 * x183 + s5 * x185;
+            let x187 = c5 * x185 - s5 * x183;
+            let x188 = qd5 * x135 - s5 * x169 - c5 * x177;
+            let x189 = c5 * x169 + qd5 * x134 - s5 * x177;
+            let x190 = x140 - x178;
+            let x191 = x140 + x178;
+            let x192 = x141 + x189;
+            let x193 = x142 + x188;
+            let x194 = c6 * x186 - s6 * x184;
+            let x195 = c6 * x184 + s6 * x186;
+            let x196 = s6 * x178 + qd6 * x144 - c6 * x188;
+            let x197 = c6 * x178 + qd6 * x143 + s6 * x188;
+            let x198 = x149 - x189;
+            let x199 = x149 + x189;
+            let x200 = x150 + x197;
+            let x201 = x151 + x196;
+            let x202 = k54 * x152 - k55 * x198 - k56 * x194;
+            let x203 = k57 * x153 - k54 * x199 - k1 * x195;
+            let x204 = k54 * x200 + k57 * x201 + k1 * x187;
+            let x205 = qd7 * x155 - s7 * x189 + c7 * x196;
+            let x206 = qd7 * x154 - c7 * x189 - s7 * x196;
+            let x207 = x160 - x197;
+            let x208 = x160 + x197;
+            let x209 = x161 + x206;
+            let x210 = x162 + x205;
+            let x211 = k58 * (x159 + x158) - k59 * x207;
+            let x212 = k59 * (x159 + x157) - k58 * x208;
+            let x213 = k54 * x209 + k60 * x210;
+            let x214 = k5 * x162 + k61 * x208 - k62 * (x158 - x159) + k13 * x205
+                - k15 * x209 + k63 * x203;
+            let x215 = k64 * x161 + k61 * (x157 - x159) - k62 * x207 - k15 * x210 + x203;
+            let x216 = k13 * x160 - k5 * x197 - k15 * (x157 - x158) + k62 * (x161 - x206)
+                + k61 * (x162 - x205) - c7 * x204 + s7 * x202
+                - k63 * (s7 * x204 + c7 * x202);
+            let x217 = c7 * x211 + s7 * x212;
+            let x218 = s7 * x211 - c7 * x212;
+            let x219 = k65 * x152 - k66 * x198 + x217;
+            let x220 = k66 * x153 - k67 * x199 + k68 * x213;
+            let x221 = k17 * x151 + k16 * (x147 - x148) + k14 * x199 - k69 * x196
+                + k12 * x200 + k18 * x187 + k70 * x218 - s7 * x215 + c7 * x214;
+            let x222 = k71 * x150 + k14 * (x146 - x148) + k16 * x198 + k12 * x201
+                + k11 * x187 + k72 * x218 - x216;
+            let x223 = k69 * x149 + k16 * x150 + k17 * x189 - k12 * (x146 - x147)
+                - k73 * x197 - k14 * (x151 - x196) + k11 * x195 - k18 * x194 - x213
+                + k70 * x217 - c7 * x215 - s7 * x214;
+            let x224 = k74 * (x139 + x138) + k75 * x190 - c6 * x219 - s6 * x220;
+            let x225 = k75 * (x139 + x137) + k74 * x191 - k65 * x200 - k66 * x201 - x218;
+            let x226 = k74 * x192 - k75 * x193 - s6 * x219 + c6 * x220;
+            let x227 = k28 * x142 + k26 * x191 - k27 * (x138 - x139) + k30 * x188
+                + k24 * x184 + k25 * x192 - c6 * x221 + s6 * x222;
+            let x228 = k76 * x141 + k26 * (x137 - x139) - k27 * x190 + k25 * x193
+                - k23 * x184 + x223;
+            let x229 = k30 * x140 - k28 * x178 + k25 * (x137 - x138)
+                + k27 * (x141 - x189) + k26 * (x142 - x188) + k24 * x186 + k23 * x187
+                - s6 * x221 - c6 * x222;
+            let x230 = s5 * x225 + c5 * x224;
+            let x231 = s5 * x224 - c5 * x225;
+            let x232 = k77 * x132 - k78 * x179 + x230;
+            let x233 = k78 * x133 - k77 * x180 - x226;
+            let x234 = k77 * x181 + k78 * x182 - x231;
+            let x235 = k40 * x131 - k38 * (x127 - x128) - k34 * x173 - k37 * x180
+                + k35 * x177 + k36 * x181 - k79 * x231 - s5 * x228 - c5 * x227;
+            let x236 = k80 * x130 - k37 * (x126 - x128) - k33 * x173 - k38 * x179
+                + k36 * x182 - x231 - x229;
+            let x237 = k35 * x129 - k40 * x169 + k36 * (x126 - x127)
+                + k38 * (x130 - x178) - k37 * (x131 - x177) + k34 * x175 - k33 * x176
+                - x226 - k79 * x230 - c5 * x228 + s5 * x227;
+            let x238 = k42 * x107 - k46 * x119 + k41 * (x116 - x117) + k81 * x166
+                - k82 * x167 - k83 * (x120 - x169) - k84 * (x121 - x168) + x234
+                - c4 * x236 - s4 * x235;
+            let x239 = k42 * x121 + k81 * x112 + k85 * (x118 + x116) + k46 * x168
+                + k43 * x170 - k83 * (x117 - x118) - k41 * x171 + k86 * x234 - s4 * x236
+                + c4 * x235;
+            let x240 = k82 * x112 - k87 * x120 + k88 * x122 - k84 * (x116 - x118)
+                - k89 * (x107 - x119) + k41 * (x121 + x168) - c4 * x233 + s4 * x232
+                + x237 - k86 * (s4 * x233 + c4 * x232);
+            let x241 = tau1
                 + c2
-                    * (k52 * x108 + k88 * x109 - k89 * x113 - k90 * (x110 - x112) + x245)
+                    * (k50 * x106 + k90 * x107 - k91 * x111 - k92 * (x108 - x110) + x238)
                 - s2
-                    * (k91 * x108 + k52 * x109 - k90 * x113 - k89 * (x111 - x112)
-                        - c3 * x242 - s3 * x241 - s3 * x244 - c3 * x243);
-            let x247 = (-c2 * (x97 + k89) - s2 * (x99 * x101 + k90 - x98 * x92))
-                / pivot1;
-            let x248 = (c2 * x95 - s2 * x96) / pivot1;
-            let x249 = (s2 * (k40 * (s3 * x77) + c3 * x79 - s3 * x81) - c2 * x80)
-                / pivot1;
-            let x250 = (-c2 * x63
-                - s2 * (k40 * (c3 * x55 + s3 * x60) + s3 * x62 + c3 * x61)) / pivot1;
-            let x251 = (c2 * x41
-                + s2 * (k40 * (c3 * x34 + s3 * x38) + c3 * x39 + s3 * x40)) / pivot1;
-            let x252 = (c2 * x18
-                + s2 * (k40 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16)) / pivot1;
-            let x253 = x105 * x247;
-            let x254 = x104 - x247 * x253;
-            let pivot2 = -x254;
-            if !(pivot2.get() > (-k54 * x104).get()) {
+                    * (k93 * x106 + k50 * x107 - k92 * x111 - k91 * (x109 - x110)
+                        - c3 * x239 - s3 * x240);
+            let x242 = (-c2 * (x95 + k91) - s2 * (x97 * x99 + k92 - x96 * x90)) / pivot1;
+            let x243 = (c2 * x91 - s2 * x94) / pivot1;
+            let x244 = (s2 * (c3 * x79 + s3 * x81) - c2 * x80) / pivot1;
+            let x245 = (-c2 * x63
+                - s2 * (k39 * (c3 * x55 + s3 * x60) + s3 * x62 + c3 * x61)) / pivot1;
+            let x246 = (c2 * x41
+                + s2 * (k39 * (c3 * x34 + s3 * x38) + c3 * x39 + s3 * x40)) / pivot1;
+            let x247 = (c2 * x18
+                + s2 * (k39 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16)) / pivot1;
+            let x248 = x103 * x242;
+            let x249 = x102 - x242 * x248;
+            let pivot2 = -x249;
+            if !(pivot2.get() > (-k52 * x102).get()) {
                 return ::core::option::Option::None;
             }
-            let x255 = (x248 * x253 - x97) / pivot2;
-            let x256 = (k40 * (c3 * x77) - s3 * x79 - c3 * x81 + x249 * x253) / pivot2;
-            let x257 = (-k40 * (c3 * x60 - s3 * x55) - c3 * x62 + s3 * x61 + x250 * x253)
+            let x250 = (x243 * x248 - x95) / pivot2;
+            let x251 = (c3 * x81 - s3 * x79 + x244 * x248) / pivot2;
+            let x252 = (-k39 * (c3 * x60 - s3 * x55) - c3 * x62 + s3 * x61 + x245 * x248)
                 / pivot2;
-            let x258 = (k40 * (c3 * x38 - s3 * x34) + c3 * x40 - s3 * x39 + x251 * x253)
+            let x253 = (k39 * (c3 * x38 - s3 * x34) + c3 * x40 - s3 * x39 + x246 * x248)
                 / pivot2;
-            let x259 = (k40 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16 + x252 * x253)
+            let x254 = (k39 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16 + x247 * x248)
                 / pivot2;
-            let x260 = x105 * x248;
-            let x261 = x254 * x255;
-            let pivot3 = x89 + k46 + x248 * x260 + x255 * x261;
-            if !(pivot3.get() > (k54 * x89 + k92).get()) {
+            let x255 = x103 * x243;
+            let x256 = x249 * x250;
+            let pivot3 = x89 + k42 + x243 * x255 + x250 * x256;
+            if !(pivot3.get() > (k52 * x89 + k94).get()) {
                 return ::core::option::Option::None;
             }
-            let x262 = (x249 * x260 - x80 + x256 * x261) / pivot3;
-            let x263 = (x250 * x260 - x63 + x257 * x261) / pivot3;
-            let x264 = (x41 + x251 * x260 + x258 * x261) / pivot3;
-            let x265 = (x18 + x252 * x260 + x259 * x261) / pivot3;
-            let x266 = x105 * x249;
-            let x267 = x254 * x256;
-            let x268 = pivot3 * x262;
-            let pivot4 = x70 + k39 + x249 * x266 + x256 * x267 - x262 * x268;
-            if !(pivot4.get() > (k54 * x70 + k93).get()) {
+            let x257 = (x244 * x255 - x80 + x251 * x256) / pivot3;
+            let x258 = (x245 * x255 - x63 + x252 * x256) / pivot3;
+            let x259 = (x41 + x246 * x255 + x253 * x256) / pivot3;
+            let x260 = (x18 + x247 * x255 + x254 * x256) / pivot3;
+            let x261 = x103 * x244;
+            let x262 = x249 * x251;
+            let x263 = pivot3 * x257;
+            let x264 = x70 - k40 - x244 * x261 - x251 * x262 + x257 * x263;
+            let pivot4 = -x264;
+            if !(pivot4.get() > (-k52 * x70 + k95).get()) {
                 return ::core::option::Option::None;
             }
-            let x269 = (x59 + x250 * x266 + x257 * x267 - x263 * x268) / pivot4;
-            let x270 = (x251 * x266 - x37 + x258 * x267 - x264 * x268) / pivot4;
-            let x271 = (x252 * x266 - x14 + x259 * x267 - x265 * x268) / pivot4;
-            let x272 = x105 * x250;
-            let x273 = x254 * x257;
-            let x274 = pivot3 * x263;
-            let x275 = pivot4 * x269;
-            let pivot5 = x48 + k28 + x250 * x272 + x257 * x273 - x263 * x274
-                - x269 * x275;
-            if !(pivot5.get() > (k54 * x48 + k94).get()) {
+            let x265 = (x59 + x245 * x261 + x252 * x262 - x258 * x263) / pivot4;
+            let x266 = (x246 * x261 - x37 + x253 * x262 - x259 * x263) / pivot4;
+            let x267 = (x247 * x261 - x14 + x254 * x262 - x260 * x263) / pivot4;
+            let x268 = x103 * x245;
+            let x269 = x249 * x252;
+            let x270 = pivot3 * x258;
+            let x271 = x264 * x265;
+            let pivot5 = x48 + k28 + x245 * x268 + x252 * x269 - x258 * x270
+                + x265 * x271;
+            if !(pivot5.get() > (k52 * x48 + k96).get()) {
                 return ::core::option::Option::None;
             }
-            let x276 = (x32 + x251 * x272 + x258 * x273 - x264 * x274 - x270 * x275)
+            let x272 = (x32 + x246 * x268 + x253 * x269 - x259 * x270 + x266 * x271)
                 / pivot5;
-            let x277 = (x252 * x272 - x9 + x259 * x273 - x265 * x274 - x271 * x275)
+            let x273 = (x247 * x268 - x9 + x254 * x269 - x260 * x270 + x267 * x271)
                 / pivot5;
-            let x278 = x105 * x251;
-            let x279 = x254 * x258;
-            let x280 = pivot3 * x264;
-            let x281 = pivot4 * x270;
-            let x282 = pivot5 * x276;
-            let pivot6 = x23 + k17 + x251 * x278 + x258 * x279 - x264 * x280
-                - x270 * x281 - x276 * x282;
-            if !(pivot6.get() > (k54 * x23 + k95).get()) {
+            let x274 = x103 * x246;
+            let x275 = x249 * x253;
+            let x276 = pivot3 * x259;
+            let x277 = x264 * x266;
+            let x278 = pivot5 * x272;
+            let pivot6 = x23 + k17 + x246 * x274 + x253 * x275 - x259 * x276
+                + x266 * x277 - x272 * x278;
+            if !(pivot6.get() > (k52 * x23 + k97).get()) {
                 return ::core::option::Option::None;
             }
-            let x283 = (x252 * x278 - x5 + x259 * x279 - x265 * x280 - x271 * x281
-                - x277 * x282) / pivot6;
-            let pivot7 = x252 * (x105 * x252) + k5 + x259 * (x254 * x259)
-                - x265 * (pivot3 * x265) - x271 * (pivot4 * x271)
-                - x277 * (pivot5 * x277) - x283 * (pivot6 * x283);
-            if !(pivot7.get() > k96.get()) {
+            let x279 = (x247 * x274 - x5 + x254 * x275 - x260 * x276 + x267 * x277
+                - x273 * x278) / pivot6;
+            let pivot7 = x247 * (x103 * x247) + k5 + x254 * (x249 * x254)
+                - x260 * (pivot3 * x260) + x267 * (x264 * x267) - x273 * (pivot5 * x273)
+                - x279 * (pivot6 * x279);
+            if !(pivot7.get() > k98.get()) {
                 return ::core::option::Option::None;
             }
-            let x284 = tau2 + k97 * s2 - k98 * c2 + k50 * x113 + k99 * (x110 - x111)
-                - s3 * x242 + c3 * x241 + c3 * x244 - s3 * x243 - x246 * x247;
-            let x285 = tau3 + x245 - x246 * x248 - x284 * x255;
-            let x286 = tau4 - x240 - x246 * x249 - x284 * x256 - x285 * x262;
-            let x287 = tau5 + x232 - x246 * x250 - x284 * x257 - x285 * x263
-                - x286 * x269;
-            let x288 = tau6 + x226 - x246 * x251 - x284 * x258 - x285 * x264
-                - x286 * x270 - x287 * x276;
-            let qdd7 = (tau7 - x219 - x246 * x252 - x284 * x259 - x285 * x265
-                - x286 * x271 - x287 * x277 - x288 * x283) / pivot7;
-            let qdd6 = x288 / pivot6 - x283 * qdd7;
-            let qdd5 = x287 / pivot5 - x277 * qdd7 - x276 * qdd6;
-            let qdd4 = x286 / pivot4 - x271 * qdd7 - x270 * qdd6 - x269 * qdd5;
-            let qdd3 = x285 / pivot3 - x265 * qdd7 - x264 * qdd6 - x263 * qdd5
-                - x262 * qdd4;
-            let qdd2 = x284 / pivot2 - x259 * qdd7 - x258 * qdd6 - x257 * qdd5
-                - x256 * qdd4 - x255 * qdd3;
-            let qdd1 = x246 / pivot1 - x252 * qdd7 - x251 * qdd6 - x250 * qdd5
-                - x249 * qdd4 - x248 * qdd3 - x247 * qdd2;
+            let x280 = tau2 + k99 * s2 - k100 * c2 + k48 * x111 + k101 * (x108 - x109)
+                + c3 * x240 - s3 * x239 - x242 * x241;
+            let x281 = tau3 + x238 - x243 * x241 - x280 * x250;
+            let x282 = tau4 - x237 - x244 * x241 - x280 * x251 - x281 * x257;
+            let x283 = tau5 + x229 - x245 * x241 - x280 * x252 - x281 * x258
+                - x282 * x265;
+            let x284 = tau6 + x223 - x246 * x241 - x280 * x253 - x281 * x259
+                - x282 * x266 - x283 * x272;
+            let qdd7 = (tau7 - x216 - x247 * x241 - x280 * x254 - x281 * x260
+                - x282 * x267 - x283 * x273 - x284 * x279) / pivot7;
+            let qdd6 = x284 / pivot6 - x279 * qdd7;
+            let qdd5 = x283 / pivot5 - x273 * qdd7 - x272 * qdd6;
+            let qdd4 = x282 / pivot4 - x267 * qdd7 - x266 * qdd6 - x265 * qdd5;
+            let qdd3 = x281 / pivot3 - x260 * qdd7 - x259 * qdd6 - x258 * qdd5
+                - x257 * qdd4;
+            let qdd2 = x280 / pivot2 - x254 * qdd7 - x253 * qdd6 - x252 * qdd5
+                - x251 * qdd4 - x250 * qdd3;
+            let qdd1 = x241 / pivot1 - x247 * qdd7 - x246 * qdd6 - x245 * qdd5
+                - x244 * qdd4 - x243 * qdd3 - x242 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -2744,7 +2729,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 128 additions, 185 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 128 additions, 184 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -2793,9 +2778,9 @@ impl ::dh_model::Robot<7> for Panda {
             let k17: Value<Real, F> = Value::constant(0.05034347249);
             let k18: Value<Real, F> = Value::constant(0.014653732538);
             let k19: Value<Real, F> = Value::constant(0.047121686402);
-            let k20: Value<Real, F> = Value::constant(0.023526756935);
-            let k21: Value<Real, F> = Value::constant(0.10024161669500001);
-            let k22: Value<Real, F> = Value::constant(0.017527158935000002);
+            let k20: Value<Real, F> = Value::constant(0.017527158935000002);
+            let k21: Value<Real, F> = Value::constant(0.023526756935);
+            let k22: Value<Real, F> = Value::constant(0.10024161669500001);
             let k23: Value<Real, F> = Value::constant(0.005897280115119474);
             let k24: Value<Real, F> = Value::constant(0.00005187945860934246);
             let k25: Value<Real, F> = Value::constant(0.0000467845486573025);
@@ -2806,34 +2791,34 @@ impl ::dh_model::Robot<7> for Panda {
             let k30: Value<Real, F> = Value::constant(0.033394905366);
             let k31: Value<Real, F> = Value::constant(0.367761);
             let k32: Value<Real, F> = Value::constant(0.5);
-            let k33: Value<Real, F> = Value::constant(0.06767727025085991);
-            let k34: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k35: Value<Real, F> = Value::constant(0.02771584317362585);
-            let k36: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k37: Value<Real, F> = Value::constant(0.03239943042445132);
-            let k38: Value<Real, F> = Value::constant(0.00010375891721868492);
-            let k39: Value<Real, F> = Value::constant(0.0024804603581707893);
-            let k40: Value<Real, F> = Value::constant(0.001524110902883315);
-            let k41: Value<Real, F> = Value::constant(0.000093569097314605);
-            let k42: Value<Real, F> = Value::constant(0.01056776613310695);
-            let k43: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k44: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k45: Value<Real, F> = Value::constant(0.00850351162402155);
-            let k46: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k47: Value<Real, F> = Value::constant(0.028124284712194955);
-            let k48: Value<Real, F> = Value::constant(0.026534991901690206);
-            let k49: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k50: Value<Real, F> = Value::constant(0.05649492601407083);
-            let k51: Value<Real, F> = Value::constant(0.008248333140675744);
-            let k52: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k53: Value<Real, F> = Value::constant(0.05287838199960611);
-            let k54: Value<Real, F> = Value::constant(0.01824920229252011);
-            let k55: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k56: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k57: Value<Real, F> = Value::constant(0.03146037232526039);
-            let k58: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k59: Value<Real, F> = Value::constant(0.03942757095803552);
-            let k60: Value<Real, F> = Value::constant(0.010869510762828563);
+            let k33: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k34: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k35: Value<Real, F> = Value::constant(0.00850351162402155);
+            let k36: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k37: Value<Real, F> = Value::constant(0.028124284712194955);
+            let k38: Value<Real, F> = Value::constant(0.026534991901690206);
+            let k39: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k40: Value<Real, F> = Value::constant(0.05649492601407083);
+            let k41: Value<Real, F> = Value::constant(0.008248333140675744);
+            let k42: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k43: Value<Real, F> = Value::constant(0.05287838199960611);
+            let k44: Value<Real, F> = Value::constant(0.01824920229252011);
+            let k45: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k46: Value<Real, F> = Value::constant(0.02771584317362585);
+            let k47: Value<Real, F> = Value::constant(0.03239943042445132);
+            let k48: Value<Real, F> = Value::constant(0.06767727025085991);
+            let k49: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k50: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k51: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k52: Value<Real, F> = Value::constant(0.03146037232526039);
+            let k53: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k54: Value<Real, F> = Value::constant(0.03942757095803552);
+            let k55: Value<Real, F> = Value::constant(0.010869510762828563);
+            let k56: Value<Real, F> = Value::constant(0.001524110902883315);
+            let k57: Value<Real, F> = Value::constant(0.000093569097314605);
+            let k58: Value<Real, F> = Value::constant(0.01056776613310695);
+            let k59: Value<Real, F> = Value::constant(0.00010375891721868492);
+            let k60: Value<Real, F> = Value::constant(0.0024804603581707893);
             let k61: Value<Real, F> = Value::constant(0.000844785780265778);
             let k62: Value<Real, F> = Value::constant(0.014045526761273585);
             let k63: Value<Real, F> = Value::constant(0.000395108718315752);
@@ -2889,30 +2874,30 @@ impl ::dh_model::Robot<7> for Panda {
                 - x22 * (k10 * x6 - k12 * x8) - x8 * (k13 * x6 - k14 * x8 + k15 * x7)
                 + k16 * (x18 * x18 + x21 * x21 + x22 * x22)
                 + x24 * (k17 * x9 + k18 * x10) - (k19 * x10 - k17 * x11) * x26
-                - (k18 * x11 + k19 * x9) * x27 - x27 * (k20 * x12 - k21 * x13)
-                + (k22 * x13 - k20 * x14) * x29 + (k22 * x12 - k21 * x14) * x30
+                + (k20 * x13 - k21 * x14) * x29 + (k20 * x12 - k22 * x14) * x30
                 + x14 * (k23 * x14 + k24 * x12 + k25 * x13)
+                - x27 * (k18 * x11 + k19 * x9 + k21 * x12 - k22 * x13)
                 + k26 * (x24 * x24 + x26 * x26 + x28) - x32 * (k27 * x15 - k28 * x16)
                 + k29 * (x28 + x29 * x29 + x30 * x30) - (k30 * x16 - k27 * x17) * x34
                 - (k30 * x15 - k28 * x17) * x35
                 + k31 * (x32 * x32 + x34 * x34 + x35 * x35)
-                + k32
-                    * (x6 * (k33 * x6 - k34 * x8 - k35 * x7)
-                        - x7 * (k36 * x8 + k35 * x6 - k37 * x7)
-                        + (x12 * (k38 * x14 + k39 * x12 - k40 * x13)
-                            - x13 * (k40 * x12 - k41 * x14 - k42 * x13))
-                        - (x1 * (k43 * qd2 + k44 * x2 - k45 * x1)
-                            + x2 * (k46 * qd2 + k44 * x1 - k47 * x2)
-                            - qd2 * (k48 * qd2 - k43 * x1 - k46 * x2)
-                            - x3 * (k49 * x5 + k50 * x3 + k51 * x4)
-                            - x4 * (k51 * x3 - k52 * x5 + k53 * x4)
-                            - x5 * (k54 * x5 + k49 * x3 - k52 * x4)
-                            + x10 * (k55 * x11 + k56 * x9 - k57 * x10)
-                            - x9 * (k58 * x11 + k59 * x9 - k56 * x10)
-                            - x11 * (k60 * x11 + k58 * x9 - k55 * x10)
-                            - x15 * (k61 * x17 + k62 * x15 + k63 * x16)
-                            - x16 * (k63 * x15 - k64 * x17 + k65 * x16)
-                            - x17 * (k66 * x17 + k61 * x15 - k64 * x16)));
+                - k32
+                    * (x1 * (k33 * qd2 + k34 * x2 - k35 * x1)
+                        + x2 * (k36 * qd2 + k34 * x1 - k37 * x2)
+                        - qd2 * (k38 * qd2 - k33 * x1 - k36 * x2)
+                        - x3 * (k39 * x5 + k40 * x3 + k41 * x4)
+                        - x4 * (k41 * x3 - k42 * x5 + k43 * x4)
+                        - x5 * (k44 * x5 + k39 * x3 - k42 * x4)
+                        + x7 * (k45 * x8 + k46 * x6 - k47 * x7)
+                        - x6 * (k48 * x6 - k49 * x8 - k46 * x7)
+                        + x10 * (k50 * x11 + k51 * x9 - k52 * x10)
+                        - x9 * (k53 * x11 + k54 * x9 - k51 * x10)
+                        - x11 * (k55 * x11 + k53 * x9 - k50 * x10)
+                        + x13 * (k56 * x12 - k57 * x14 - k58 * x13)
+                        - x12 * (k59 * x14 + k60 * x12 - k56 * x13)
+                        - x15 * (k61 * x17 + k62 * x15 + k63 * x16)
+                        - x16 * (k63 * x15 - k64 * x17 + k65 * x16)
+                        - x17 * (k66 * x17 + k61 * x15 - k64 * x16));
             kinetic.get()
         }
         ::dh_model::__private::dispatch::<
@@ -2984,7 +2969,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 426 additions, 633 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 424 additions, 629 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -3130,64 +3115,62 @@ impl ::dh_model::Robot<7> for Panda {
             let x101 = x92 - x95;
             let x102 = s5 * x17;
             let x103 = s5 * x19;
-            let x104 = s6 * x26;
-            let x105 = k4 * (c6 * x26) + k5 * x104;
-            let x106 = s6 * x28;
-            let x107 = k4 * (c6 * x28) + k5 * x106;
-            let x108 = k5 * x31 - k4 * x32;
-            let x109 = k5 * x33 - k4 * x34;
-            let x110 = c3 * x2;
-            let x111 = k0 * x1 - k1 * x110;
-            let x112 = c4 * x110 - s4 * x1;
-            let x113 = c4 * x1 + s4 * x110;
-            let x114 = x111 + k1 * x112 + k3 * x113;
-            let x115 = s3 * x2;
-            let x116 = c5 * x112 - s5 * x115;
-            let x117 = c6 * x113 + s6 * x116;
-            let x118 = x114 - k4 * (c6 * x116 - s6 * x113) - k5 * x117;
-            let x119 = k0 * x1 - x118;
-            let x120 = x111 - x118;
-            let x121 = x114 - x118;
-            let x122 = c5 * x115 + s5 * x112;
-            let x123 = c4 * x6;
-            let x124 = s4 * x6;
-            let x125 = k3 * x124 - k1 * (x6 - x123);
-            let x126 = s5 * x5 + c5 * x123;
-            let x127 = c6 * x124 + s6 * x126;
-            let x128 = x125 - k4 * (c6 * x126 - s6 * x124) - k5 * x127;
-            let x129 = k1 * x6 + x128;
-            let x130 = x125 - x128;
-            let x131 = s5 * x123 - c5 * x5;
-            let x132 = k3 * x14 - k1 * x15;
-            let x133 = c5 * x15;
-            let x134 = s6 * x133 - c6 * x14;
-            let x135 = x132 + k4 * (s6 * x14 + c6 * x133) + k5 * x134;
-            let x136 = x132 - x135;
-            let x137 = s5 * x15;
-            let x138 = s6 * x24;
-            let x139 = k4 * (c6 * x24) + k5 * x138;
-            let x140 = k5 * x29 - k4 * x30;
+            let x104 = k4 * c6 + k5 * s6;
+            let x105 = x104 * x26;
+            let x106 = x104 * x28;
+            let x107 = k5 * x31 - k4 * x32;
+            let x108 = k5 * x33 - k4 * x34;
+            let x109 = c3 * x2;
+            let x110 = k0 * x1 - k1 * x109;
+            let x111 = c4 * x109 - s4 * x1;
+            let x112 = c4 * x1 + s4 * x109;
+            let x113 = x110 + k1 * x111 + k3 * x112;
+            let x114 = s3 * x2;
+            let x115 = c5 * x111 - s5 * x114;
+            let x116 = c6 * x112 + s6 * x115;
+            let x117 = x113 - k4 * (c6 * x115 - s6 * x112) - k5 * x116;
+            let x118 = k0 * x1 - x117;
+            let x119 = x110 - x117;
+            let x120 = x113 - x117;
+            let x121 = c5 * x114 + s5 * x111;
+            let x122 = c4 * x6;
+            let x123 = s4 * x6;
+            let x124 = k3 * x123 - k1 * (x6 - x122);
+            let x125 = s5 * x5 + c5 * x122;
+            let x126 = c6 * x123 + s6 * x125;
+            let x127 = x124 - k4 * (c6 * x125 - s6 * x123) - k5 * x126;
+            let x128 = k1 * x6 + x127;
+            let x129 = x124 - x127;
+            let x130 = s5 * x122 - c5 * x5;
+            let x131 = k3 * x14 - k1 * x15;
+            let x132 = c5 * x15;
+            let x133 = s6 * x132 - c6 * x14;
+            let x134 = x131 + k4 * (s6 * x14 + c6 * x132) + k5 * x133;
+            let x135 = x131 - x134;
+            let x136 = s5 * x15;
+            let x137 = x104 * x24;
+            let x138 = k5 * x29 - k4 * x30;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
                     (qd5
-                        * (qd2 * (c1 * x107) + qd1 * x105 + qd3 * (x4 * x107 + c2 * x105)
-                            + qd4 * (x8 * x107 - x10 * x105)
-                            - qd5 * (x17 * x107 - x19 * x105)
-                            - qd6 * (x28 * x105 - x26 * x107 + x25 * x47 + x27 * x46))
+                        * (qd2 * (c1 * x106) + qd1 * x105 + qd3 * (x4 * x106 + c2 * x105)
+                            + qd4 * (x8 * x106 - x10 * x105)
+                            - qd5 * (x17 * x106 - x19 * x105)
+                            - qd6 * (x28 * x105 - x106 * x26 + x25 * x47 + x27 * x46))
                         + qd4
                             * (qd2 * (c1 * x99) + qd1 * x95 + qd3 * (x4 * x99 + c2 * x95)
                                 + qd4 * (x8 * x99 - x10 * x95)
                                 + qd5 * (x17 * x100 + x16 * x47 - x19 * x101 + x18 * x46)
                                 + qd6 * (x102 * x47 - x26 * x100 + x28 * x101 + x103 * x46))
                         - qd6
-                            * (qd2 * (c1 * x109) + qd1 * x108
-                                + qd3 * (x4 * x109 + c2 * x108)
-                                + qd4 * (x8 * x109 - x10 * x108)
-                                + qd6 * (x26 * x109 - x28 * x108)
-                                - qd5 * (x17 * x109 - x19 * x108))
+                            * (qd2 * (c1 * x108) + qd1 * x107
+                                + qd3 * (x4 * x108 + c2 * x107)
+                                + qd4 * (x8 * x108 - x10 * x107)
+                                + qd6 * (x26 * x108 - x28 * x107)
+                                - qd5 * (x17 * x108 - x19 * x107))
                         - qd3
                             * (qd2 * (c1 * x85) + qd1 * x79 + qd3 * (x4 * x85 + c2 * x79)
                                 + qd4 * (x8 * x86 + x7 * x44 - x10 * x87 + x9 * x43)
@@ -3207,34 +3190,34 @@ impl ::dh_model::Robot<7> for Panda {
                                 - qd6 * (x72 * x47 + x26 * x70 - x28 * x71 - x73 * x46)))
                         .get(),
                     (qd6
-                        * (qd1 * x140 - qd2 * (s1 * x109) + qd3 * (x2 * x109 + c2 * x140)
-                            + qd5 * (x19 * x140 - x15 * x109)
-                            - qd4 * (x10 * x140 - x6 * x109)
-                            - qd6 * (x28 * x140 - x24 * x109))
+                        * (qd1 * x138 - qd2 * (s1 * x108) + qd3 * (x2 * x108 + c2 * x138)
+                            + qd5 * (x19 * x138 - x15 * x108)
+                            - qd4 * (x10 * x138 - x6 * x108)
+                            - qd6 * (x28 * x138 - x24 * x108))
                         - qd5
-                            * (qd1 * x139 - qd2 * (s1 * x107)
-                                + qd3 * (x2 * x107 + c2 * x139)
-                                + qd5 * (x19 * x139 - x15 * x107)
-                                - qd4 * (x10 * x139 - x6 * x107)
-                                - qd6 * (x28 * x139 - x24 * x107 + x23 * x47 + x27 * x45))
+                            * (qd1 * x137 - qd2 * (s1 * x106)
+                                + qd3 * (x2 * x106 + c2 * x137)
+                                + qd5 * (x19 * x137 - x15 * x106)
+                                - qd4 * (x10 * x137 - x6 * x106)
+                                - qd6 * (x28 * x137 - x106 * x24 + x23 * x47 + x27 * x45))
                         - qd4
-                            * (qd1 * x135 - qd2 * (s1 * x99)
-                                + qd3 * (x2 * x99 + c2 * x135)
-                                - qd4 * (x10 * x135 - x6 * x99)
-                                + qd5 * (x15 * x100 + x14 * x47 - x19 * x136 + x18 * x45)
-                                + qd6 * (x137 * x47 - x24 * x100 + x28 * x136 + x103 * x45))
+                            * (qd1 * x134 - qd2 * (s1 * x99)
+                                + qd3 * (x2 * x99 + c2 * x134)
+                                - qd4 * (x10 * x134 - x6 * x99)
+                                + qd5 * (x15 * x100 + x14 * x47 - x19 * x135 + x18 * x45)
+                                + qd6 * (x136 * x47 - x24 * x100 + x28 * x135 + x103 * x45))
                         + qd3
-                            * (qd1 * x128 - qd2 * (s1 * x85)
-                                + qd3 * (x2 * x85 + c2 * x128)
-                                + qd4 * (x6 * x86 + x5 * x44 - x10 * x129 + x9 * x42)
-                                + qd5 * (x15 * x88 + x124 * x47 - x19 * x130 + x81 * x45)
-                                - qd6 * (x24 * x88 + x131 * x47 - x28 * x130 + x91 * x45))
+                            * (qd1 * x127 - qd2 * (s1 * x85)
+                                + qd3 * (x2 * x85 + c2 * x127)
+                                + qd4 * (x6 * x86 + x5 * x44 - x10 * x128 + x9 * x42)
+                                + qd5 * (x15 * x88 + x123 * x47 - x19 * x129 + x81 * x45)
+                                - qd6 * (x24 * x88 + x130 * x47 - x28 * x129 + x91 * x45))
                         + qd2
-                            * (qd1 * x118 - qd2 * (s1 * x65)
-                                + qd3 * (x1 * x41 - x2 * x66 - c2 * x119 + s2 * x39)
-                                + qd4 * (-x115 * x44 - x6 * x68 + x10 * x120 + x62 * x42)
-                                + qd6 * (-x122 * x47 - x24 * x70 + x28 * x121 + x73 * x45)
-                                - qd5 * (-x113 * x47 - x15 * x70 + x19 * x121 + x60 * x45))
+                            * (qd1 * x117 - qd2 * (s1 * x65)
+                                + qd3 * (x1 * x41 - x2 * x66 - c2 * x118 + s2 * x39)
+                                + qd4 * (-x114 * x44 - x6 * x68 + x10 * x119 + x62 * x42)
+                                + qd6 * (-x121 * x47 - x24 * x70 + x28 * x120 + x73 * x45)
+                                - qd5 * (-x112 * x47 - x15 * x70 + x19 * x120 + x60 * x45))
                         - qd1
                             * (qd1 * x36 - qd2 * (c1 * x38) + qd3 * (x4 * x41 - c2 * x40)
                                 + qd4 * (x8 * x44 + x10 * x43)
@@ -3242,47 +3225,47 @@ impl ::dh_model::Robot<7> for Panda {
                                 - qd5 * (x17 * x47 + x19 * x46)))
                         .get(),
                     (qd5
-                        * (qd2 * (s1 * x105 + c1 * x139)
-                            + qd5 * (x15 * x105 - x17 * x139)
-                            - qd3 * (x2 * x105 - x4 * x139)
-                            - qd4 * (x6 * x105 - x8 * x139)
-                            - qd6 * (x24 * x105 - x26 * x139 + x23 * x46 - x25 * x45))
+                        * (qd2 * (s1 * x105 + c1 * x137)
+                            + qd5 * (x15 * x105 - x17 * x137)
+                            - qd3 * (x2 * x105 - x4 * x137)
+                            - qd4 * (x6 * x105 - x8 * x137)
+                            - qd6 * (x24 * x105 - x26 * x137 + x23 * x46 - x25 * x45))
                         - qd6
-                            * (qd2 * (s1 * x108 + c1 * x140)
-                                + qd5 * (x15 * x108 - x17 * x140)
-                                - qd3 * (x2 * x108 - x4 * x140)
-                                - qd4 * (x6 * x108 - x8 * x140)
-                                - qd6 * (x24 * x108 - x26 * x140))
+                            * (qd2 * (s1 * x107 + c1 * x138)
+                                + qd5 * (x15 * x107 - x17 * x138)
+                                - qd3 * (x2 * x107 - x4 * x138)
+                                - qd4 * (x6 * x107 - x8 * x138)
+                                - qd6 * (x24 * x107 - x26 * x138))
                         + qd4
-                            * (qd2 * (s1 * x95 + c1 * x135)
-                                - qd3 * (x2 * x95 - x4 * x135)
-                                - qd4 * (x6 * x95 - x8 * x135)
-                                + qd5 * (x17 * x136 - x15 * x101 + x14 * x46 - x16 * x45)
-                                + qd6 * (x24 * x101 - x26 * x136 + x137 * x46 - x102 * x45))
+                            * (qd2 * (s1 * x95 + c1 * x134)
+                                - qd3 * (x2 * x95 - x4 * x134)
+                                - qd4 * (x6 * x95 - x8 * x134)
+                                + qd5 * (x17 * x135 - x15 * x101 + x14 * x46 - x16 * x45)
+                                + qd6 * (x24 * x101 - x26 * x135 + x136 * x46 - x102 * x45))
                         - qd3
-                            * (qd2 * (s1 * x79 + c1 * x128)
-                                - qd3 * (x2 * x79 - x4 * x128)
-                                + qd4 * (x8 * x129 - x6 * x87 + x5 * x43 - x7 * x42)
-                                + qd5 * (x17 * x130 - x15 * x89 + x124 * x46 - x75 * x45)
-                                - qd6 * (x26 * x130 - x24 * x89 + x131 * x46 - x90 * x45))
+                            * (qd2 * (s1 * x79 + c1 * x127)
+                                - qd3 * (x2 * x79 - x4 * x127)
+                                + qd4 * (x8 * x128 - x6 * x87 + x5 * x43 - x7 * x42)
+                                + qd5 * (x17 * x129 - x15 * x89 + x123 * x46 - x75 * x45)
+                                - qd6 * (x26 * x129 - x24 * x89 + x130 * x46 - x90 * x45))
                         - qd2
-                            * (qd2 * (s1 * x56 + c1 * x118)
-                                + qd3 * (x2 * x67 - x4 * x119 + x1 * x40 - x3 * x39)
-                                + qd5 * (x17 * x121 - x15 * x71 + x113 * x46 - x51 * x45)
-                                - qd4 * (x8 * x120 - x6 * x69 + x115 * x43 - x53 * x42)
-                                - qd6 * (x26 * x121 - x24 * x71 + x122 * x46 - x72 * x45)))
+                            * (qd2 * (s1 * x56 + c1 * x117)
+                                + qd3 * (x2 * x67 - x4 * x118 + x1 * x40 - x3 * x39)
+                                + qd5 * (x17 * x120 - x15 * x71 + x112 * x46 - x51 * x45)
+                                - qd4 * (x8 * x119 - x6 * x69 + x114 * x43 - x53 * x42)
+                                - qd6 * (x26 * x120 - x24 * x71 + x121 * x46 - x72 * x45)))
                         .get(),
-                    (qd2 * (qd3 * x1 - qd4 * x115 + qd5 * x113 - qd6 * x122 - qd7 * x117)
-                        + qd3 * (qd4 * x5 + qd5 * x124 - qd6 * x131 - qd7 * x127)
-                        + qd5 * (qd6 * x23 - qd7 * x138) + qd6 * (qd7 * x29)
-                        - qd4 * (qd5 * x14 + qd6 * x137 + qd7 * x134)
+                    (qd2 * (qd3 * x1 - qd4 * x114 + qd5 * x112 - qd6 * x121 - qd7 * x116)
+                        + qd3 * (qd4 * x5 + qd5 * x123 - qd6 * x130 - qd7 * x126)
+                        + qd5 * (qd6 * x23 - qd7 * (s6 * x24)) + qd6 * (qd7 * x29)
+                        - qd4 * (qd5 * x14 + qd6 * x136 + qd7 * x133)
                         - qd1
                             * (qd2 * c1 + qd3 * x4 + qd4 * x8 - qd5 * x17 + qd6 * x26
                                 + qd7 * x32))
                         .get(),
                     (qd2 * (qd3 * x3 - qd4 * x53 + qd5 * x51 - qd6 * x72 - qd7 * x55)
                         + qd3 * (qd4 * x7 + qd5 * x75 - qd6 * x90 - qd7 * x78)
-                        + qd5 * (qd6 * x25 - qd7 * x104) + qd6 * (qd7 * x31)
+                        + qd5 * (qd6 * x25 - qd7 * (s6 * x26)) + qd6 * (qd7 * x31)
                         - qd4 * (qd5 * x16 + qd6 * x102 + qd7 * x94)
                         - qd1
                             * (qd2 * s1 - qd3 * x2 - qd4 * x6 + qd5 * x15 - qd6 * x24
@@ -3290,7 +3273,7 @@ impl ::dh_model::Robot<7> for Panda {
                         .get(),
                     (qd4 * (qd5 * x18 + qd6 * x103 + qd7 * x98)
                         - qd3 * (qd4 * x9 + qd5 * x81 - qd6 * x91 - qd7 * x84)
-                        - qd5 * (qd6 * x27 - qd7 * x106) - qd6 * (qd7 * x33)
+                        - qd5 * (qd6 * x27 - qd7 * (s6 * x28)) - qd6 * (qd7 * x33)
                         - qd2
                             * (qd3 * s2 + qd4 * x62 - qd5 * x60 + qd6 * x73 + qd7 * x64))
                         .get(),
@@ -3329,7 +3312,7 @@ impl ::dh_model::Robot<7> for Panda {
             ],
         )
     }
-    /// Straight-line code: 2132 additions, 2465 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 2090 additions, 2440 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -3409,79 +3392,113 @@ impl ::dh_model::Robot<7> for Panda {
             let k31: Value<Real, F> = Value::constant(0.02423084713388208);
             let k32: Value<Real, F> = Value::constant(0.165);
             let k33: Value<Real, F> = Value::constant(0.768);
-            let k34: Value<Real, F> = Value::constant(0.49008027465000004);
-            let k35: Value<Real, F> = Value::constant(1.720683553603);
-            let k36: Value<Real, F> = Value::constant(0.540829284939183);
-            let k37: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k38: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k39: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k40: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k41: Value<Real, F> = Value::constant(0.684157959872);
-            let k42: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k43: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k44: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k45: Value<Real, F> = Value::constant(0.004377257121839584);
-            let k46: Value<Real, F> = Value::constant(0.632);
-            let k47: Value<Real, F> = Value::constant(0.12445520614822148);
-            let k48: Value<Real, F> = Value::constant(0.011595864095166067);
-            let k49: Value<Real, F> = Value::constant(0.00796671776787104);
-            let k50: Value<Real, F> = Value::constant(1.264);
+            let k34: Value<Real, F> = Value::constant(0.632);
+            let k35: Value<Real, F> = Value::constant(0.30973073357880004);
+            let k36: Value<Real, F> = Value::constant(1.0874720058770961);
+            let k37: Value<Real, F> = Value::constant(0.540829284939183);
+            let k38: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k39: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k40: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k41: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k42: Value<Real, F> = Value::constant(0.1305379746835443);
+            let k43: Value<Real, F> = Value::constant(0.2610759493670886);
+            let k44: Value<Real, F> = Value::constant(0.432387830639104);
+            let k45: Value<Real, F> = Value::constant(0.01783952396289601);
+            let k46: Value<Real, F> = Value::constant(0.00024382484190148615);
+            let k47: Value<Real, F> = Value::constant(0.010975296213124512);
+            let k48: Value<Real, F> = Value::constant(0.008754514243679169);
+            let k49: Value<Real, F> = Value::constant(0.12445520614822148);
+            let k50: Value<Real, F> = Value::constant(0.011595864095166067);
             let k51: Value<Real, F> = Value::constant(1.741932031325676);
-            let k52: Value<Real, F> = Value::constant(4.0);
-            let k53: Value<Real, F> = Value::constant(0.00484188755704246);
-            let k54: Value<Real, F> = Value::constant(0.001580434873263008);
-            let k55: Value<Real, F> = Value::constant(9.81);
-            let k56: Value<Real, F> = Value::constant(0.107);
-            let k57: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k58: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k59: Value<Real, F> = Value::constant(0.0024887081888397156);
-            let k60: Value<Real, F> = Value::constant(0.0008841235305078014);
-            let k61: Value<Real, F> = Value::constant(0.031273630741175104);
-            let k62: Value<Real, F> = Value::constant(0.0029023121300534305);
-            let k63: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k64: Value<Real, F> = Value::constant(0.216193915319552);
-            let k65: Value<Real, F> = Value::constant(0.008919761981448004);
-            let k66: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k67: Value<Real, F> = Value::constant(0.015470969748);
-            let k68: Value<Real, F> = Value::constant(0.006254879087999999);
-            let k69: Value<Real, F> = Value::constant(0.32993510539000004);
-            let k70: Value<Real, F> = Value::constant(0.13766541113800002);
-            let k71: Value<Real, F> = Value::constant(0.029307465076);
-            let k72: Value<Real, F> = Value::constant(0.13574126285);
-            let k73: Value<Real, F> = Value::constant(0.9801605493000001);
-            let k74: Value<Real, F> = Value::constant(3.441367107206);
-            let k75: Value<Real, F> = Value::constant(0.432387830639104);
-            let k76: Value<Real, F> = Value::constant(0.01783952396289601);
-            let k77: Value<Real, F> = Value::constant(0.214);
-            let k78: Value<Real, F> = Value::constant(0.001765990275232464);
-            let k79: Value<Real, F> = Value::constant(0.001689571560531556);
-            let k80: Value<Real, F> = Value::constant(0.00018713819462921);
-            let k81: Value<Real, F> = Value::constant(0.00020751783443736984);
-            let k82: Value<Real, F> = Value::constant(0.004328104104196259);
-            let k83: Value<Real, F> = Value::constant(0.01102206876535063);
-            let k84: Value<Real, F> = Value::constant(0.00920049103512621);
-            let k85: Value<Real, F> = Value::constant(0.003288975154738541);
-            let k86: Value<Real, F> = Value::constant(0.0030304889466540603);
-            let k87: Value<Real, F> = Value::constant(0.007810710052552201);
-            let k88: Value<Real, F> = Value::constant(0.008754514243679169);
-            let k89: Value<Real, F> = Value::constant(0.27752814537092174);
-            let k90: Value<Real, F> = Value::constant(0.010975296213124512);
-            let k91: Value<Real, F> = Value::constant(0.00024382484190148615);
-            let k92: Value<Real, F> = Value::constant(0.046155764989863846);
-            let k93: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k94: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k95: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k96: Value<Real, F> = Value::constant(0.02052220364201634);
-            let k97: Value<Real, F> = Value::constant(1.0357790547533403);
-            let k98: Value<Real, F> = Value::constant(0.9896232897634765);
-            let k99: Value<Real, F> = Value::constant(0.0015378722058928);
-            let k100: Value<Real, F> = Value::constant(0.0004876496838029723);
-            let k101: Value<Real, F> = Value::constant(0.5550562907418435);
-            let k102: Value<Real, F> = Value::constant(0.0060609778933081206);
-            let k103: Value<Real, F> = Value::constant(0.02204413753070126);
-            let k104: Value<Real, F> = Value::constant(30.453575826852717);
-            let k105: Value<Real, F> = Value::constant(0.01993386669246);
-            let k106: Value<Real, F> = Value::constant(0.01593343553574208);
+            let k52: Value<Real, F> = Value::constant(0.00796671776787104);
+            let k53: Value<Real, F> = Value::constant(4.0);
+            let k54: Value<Real, F> = Value::constant(0.00484188755704246);
+            let k55: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k56: Value<Real, F> = Value::constant(9.81);
+            let k57: Value<Real, F> = Value::constant(0.000275214679872);
+            let k58: Value<Real, F> = Value::constant(0.00033463603120799997);
+            let k59: Value<Real, F> = Value::constant(0.003127439544);
+            let k60: Value<Real, F> = Value::constant(0.0008276968815179999);
+            let k61: Value<Real, F> = Value::constant(0.0006807226689119999);
+            let k62: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k63: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k64: Value<Real, F> = Value::constant(0.40429780355614714);
+            let k65: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k66: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k67: Value<Real, F> = Value::constant(0.107);
+            let k68: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k69: Value<Real, F> = Value::constant(2.4734242709313268);
+            let k70: Value<Real, F> = Value::constant(0.001208932934385);
+            let k71: Value<Real, F> = Value::constant(0.0055993270925625);
+            let k72: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k73: Value<Real, F> = Value::constant(0.00010375891721868493);
+            let k74: Value<Real, F> = Value::constant(0.040431622658625);
+            let k75: Value<Real, F> = Value::constant(0.1419563931722475);
+            let k76: Value<Real, F> = Value::constant(1.720683553603);
+            let k77: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k78: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k79: Value<Real, F> = Value::constant(0.0015152444733270304);
+            let k80: Value<Real, F> = Value::constant(0.216193915319552);
+            let k81: Value<Real, F> = Value::constant(0.008919761981448003);
+            let k82: Value<Real, F> = Value::constant(3.83030303030303);
+            let k83: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k84: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k85: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k86: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k87: Value<Real, F> = Value::constant(0.00012191242095074308);
+            let k88: Value<Real, F> = Value::constant(0.684157959872);
+            let k89: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k90: Value<Real, F> = Value::constant(0.0013614453378239999);
+            let k91: Value<Real, F> = Value::constant(0.000550429359744);
+            let k92: Value<Real, F> = Value::constant(0.027219646194675005);
+            let k93: Value<Real, F> = Value::constant(0.005678698209442501);
+            let k94: Value<Real, F> = Value::constant(0.9375000000000001);
+            let k95: Value<Real, F> = Value::constant(0.011357396418885002);
+            let k96: Value<Real, F> = Value::constant(0.013609823097337504);
+            let k97: Value<Real, F> = Value::constant(0.00241786586877);
+            let k98: Value<Real, F> = Value::constant(0.011198654185125);
+            let k99: Value<Real, F> = Value::constant(0.013609823097337503);
+            let k100: Value<Real, F> = Value::constant(0.08086324531725);
+            let k101: Value<Real, F> = Value::constant(0.283912786344495);
+            let k102: Value<Real, F> = Value::constant(0.0016553937630359998);
+            let k103: Value<Real, F> = Value::constant(0.001765990275232464);
+            let k104: Value<Real, F> = Value::constant(0.001689571560531556);
+            let k105: Value<Real, F> = Value::constant(0.030389507210667306);
+            let k106: Value<Real, F> = Value::constant(0.00018713819462921);
+            let k107: Value<Real, F> = Value::constant(1.215909090909091);
+            let k108: Value<Real, F> = Value::constant(0.007735484874000001);
+            let k109: Value<Real, F> = Value::constant(0.00020751783443736984);
+            let k110: Value<Real, F> = Value::constant(0.004328104104196259);
+            let k111: Value<Real, F> = Value::constant(0.01102206876535063);
+            let k112: Value<Real, F> = Value::constant(0.00920049103512621);
+            let k113: Value<Real, F> = Value::constant(0.003288975154738541);
+            let k114: Value<Real, F> = Value::constant(4.654545454545454);
+            let k115: Value<Real, F> = Value::constant(0.0030304889466540603);
+            let k116: Value<Real, F> = Value::constant(0.007810710052552201);
+            let k117: Value<Real, F> = Value::constant(0.27752814537092174);
+            let k118: Value<Real, F> = Value::constant(0.22168156342611425);
+            let k119: Value<Real, F> = Value::constant(0.013297019103287589);
+            let k120: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k121: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k122: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k123: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k124: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k125: Value<Real, F> = Value::constant(0.0015378722058928);
+            let k126: Value<Real, F> = Value::constant(0.005487648106562255);
+            let k127: Value<Real, F> = Value::constant(0.02052220364201634);
+            let k128: Value<Real, F> = Value::constant(0.0004876496838029723);
+            let k129: Value<Real, F> = Value::constant(0.015470969748);
+            let k130: Value<Real, F> = Value::constant(0.006254879087999999);
+            let k131: Value<Real, F> = Value::constant(0.32993510539000004);
+            let k132: Value<Real, F> = Value::constant(0.13766541113800002);
+            let k133: Value<Real, F> = Value::constant(0.029307465076);
+            let k134: Value<Real, F> = Value::constant(0.13574126285);
+            let k135: Value<Real, F> = Value::constant(0.5550562907418435);
+            let k136: Value<Real, F> = Value::constant(0.0060609778933081206);
+            let k137: Value<Real, F> = Value::constant(0.02204413753070126);
+            let k138: Value<Real, F> = Value::constant(30.453575826852717);
+            let k139: Value<Real, F> = Value::constant(0.01993386669246);
+            let k140: Value<Real, F> = Value::constant(0.01593343553574208);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -3513,1357 +3530,1300 @@ impl ::dh_model::Robot<7> for Panda {
             let x21 = c4 * x15 - s4 * x16;
             let x22 = c4 * x16 + s4 * x15;
             let x23 = k6 * x12 - x14 + k7 * (x7 - x20);
-            let x24 = c3 * x19;
-            let x25 = s3 * x19;
-            let x26 = x24 - s3 * x13;
-            let x27 = c3 * x13 + x25;
-            let x28 = k8 * x27 + c3 * x21 + s3 * x23;
-            let x29 = c2 * x28 - s2 * (k7 * x13 - x22);
-            let x30 = c7 * c7 - s7 * s7;
-            let x31 = c7 * s7;
-            let x32 = k9 * x31 + k10 * x30;
-            let x33 = x32 + k10;
-            let x34 = k11 * x2 + k10 - x32;
-            let x35 = x2 + k12;
-            let x36 = x3 + k13;
-            let x37 = k14 * x31 - k15 + k4 * x1 - k16 * x30;
-            let x38 = x5 + k17;
-            let x39 = x34 + k18;
-            let x40 = k19 * c6 - s6 * x35;
-            let x41 = k19 * s6 + c6 * x35;
-            let x42 = c6 * x37 - s6 * x38;
-            let x43 = c6 * x38 + s6 * x37;
+            let x24 = c3 * x19 - s3 * x13;
+            let x25 = c3 * x13 + s3 * x19;
+            let x26 = k8 * x25 + c3 * x21 + s3 * x23;
+            let x27 = c2 * x26 - s2 * (k7 * x13 - x22);
+            let x28 = c7 * c7 - s7 * s7;
+            let x29 = c7 * s7;
+            let x30 = k9 * x29 + k10 * x28;
+            let x31 = x30 + k10;
+            let x32 = k11 * x2 + k10 - x30;
+            let x33 = x2 + k12;
+            let x34 = x3 + k13;
+            let x35 = k14 * x29 - k15 + k4 * x1 - k16 * x28;
+            let x36 = x5 + k17;
+            let x37 = x32 + k18;
+            let x38 = k19 * c6 - s6 * x33;
+            let x39 = k19 * s6 + c6 * x33;
+            let x40 = c6 * x35 - s6 * x36;
+            let x41 = c6 * x36 + s6 * x35;
+            let x42 = c5 * x38;
+            let x43 = s5 * x38;
             let x44 = c5 * x40;
             let x45 = s5 * x40;
-            let x46 = c5 * x42;
-            let x47 = s5 * x42;
-            let x48 = x47 - c5 * x39;
-            let x49 = k6 * x45 - s5 * x39 - x46;
-            let x50 = x43 - k7 * x45;
-            let x51 = c4 * x44;
-            let x52 = s4 * x44;
-            let x53 = x51 - s4 * x41;
-            let x54 = c4 * x41 + x52;
-            let x55 = s4 * x50 + c4 * x49;
-            let x56 = s4 * x49 - c4 * x50;
-            let x57 = k6 * x44 + x48 + k7 * (x41 - x54);
-            let x58 = c3 * x53;
-            let x59 = s3 * x53;
-            let x60 = x58 - s3 * x45;
-            let x61 = c3 * x45 + x59;
-            let x62 = k8 * x61 + c3 * x55 + s3 * x57;
-            let x63 = c2 * x62 - s2 * (k7 * x45 - x56);
-            let x64 = c6 * c6 - s6 * s6;
-            let x65 = c6 * s6;
-            let x66 = k4 * x2 + k20 + k21 * x33;
-            let x67 = k11 * x2 + k22 - x33;
-            let x68 = x64 * x67;
-            let x69 = x65 * x36;
-            let x70 = k23 * x69 + k21 * x68;
-            let x71 = x66 - x70;
-            let x72 = x66 + x70;
-            let x73 = (x65 * x67).value();
-            let x74 = (x64 * x36).value();
-            let x75 = x73 - x74;
-            let x76 = x41 - k24;
-            let x77 = x1 + k25;
-            let x78 = x42 + k26;
-            let x79 = x73 + k27 - x74;
-            let x80 = x43 - k28;
-            let x81 = c5 * x77 + s5 * x76;
-            let x82 = s5 * x77 - c5 * x76;
-            let x83 = c5 * x79 - s5 * x80;
-            let x84 = k6 * x82 - x83;
-            let x85 = k7 * x82 + k29 + x72;
-            let x86 = k6 * x81 + c5 * x80 + s5 * x79;
-            let x87 = c4 * x81;
-            let x88 = s4 * x81;
-            let x89 = c4 * x84;
-            let x90 = s4 * x84;
-            let x91 = x89 - s4 * x85;
-            let x92 = c4 * x85 + x90;
-            let x93 = x86 - k7 * x88;
-            let x94 = c3 * x87;
-            let x95 = s3 * x87;
-            let x96 = x94 - s3 * x82;
-            let x97 = c3 * x82 + x95;
-            let x98 = k8 * x97 + s3 * x93 + c3 * x91;
-            let x99 = c2 * x98 - s2 * (k7 * x82 - x92);
-            let x100 = c5 * c5 - s5 * s5;
-            let x101 = c5 * s5;
-            let x102 = k21 * (x34 + x71) + k30;
-            let x103 = x39 - k31 - x71;
-            let x104 = x100 * x103;
-            let x105 = x101 * x78;
-            let x106 = k21 * x104 - k23 * x105;
-            let x107 = (x101 * x103).value();
-            let x108 = (x100 * x78).value();
-            let x109 = x108 + x107;
-            let x110 = k32 * x82 + k29 + x72;
-            let x111 = k33 * x40 - k32 * x82 - x102 - x106;
-            let x112 = x82 + k34;
-            let x113 = x40 - k35;
-            let x114 = k33 * x40 - k36 - x102 + x106;
-            let x115 = k7 * x40 - k37 - k6 * x82 + x83;
-            let x116 = k7 * x81 - k38 - x108 - x107;
-            let x117 = x86 - k39;
-            let x118 = c4 * x113 + s4 * x112;
-            let x119 = s4 * x113 - c4 * x112;
-            let x120 = s4 * x117 + c4 * x116;
-            let x121 = s4 * x116 - c4 * x117;
-            let x122 = x111 - k40 - k7 * x119;
-            let x123 = c3 * x118;
-            let x124 = s3 * x118;
-            let x125 = c3 * x120;
-            let x126 = s3 * x120;
-            let x127 = k8 * x124 + x125 + s3 * x122;
-            let x128 = s2 * x121 + c2 * x127;
-            let x129 = c4 * c4 - s4 * s4;
-            let x130 = c4 * s4;
-            let x131 = x110 - x114;
-            let x132 = x110 + x114;
-            let x133 = x129 * x132;
-            let x134 = x130 * x115;
-            let x135 = k21 * x133 - k23 * x134;
-            let x136 = k21 * x131 - x135;
-            let x137 = (x130 * x132).value();
-            let x138 = (x129 * x115).value();
-            let x139 = x138 + x137;
-            let x140 = x111 - k40 - k32 * x119;
-            let x141 = k32 * x119 + k21 * x131 + x135;
-            let x142 = x119 + k41;
-            let x143 = x81 + k42;
-            let x144 = k7 * x81 + k43 - x120;
-            let x145 = k7 * x118 - k44 - x138 - x137;
-            let x146 = x121 - k45;
-            let x147 = k8 * (s3 * x143 - c3 * x142) - s3 * x146 + c3 * x145;
-            let x148 = k46 * (c3 * x143 + s3 * x142) - k23 * (c3 * x146 + s3 * x145);
-            let x149 = c2 * x147;
-            let x150 = x149 + s2 * (x141 + k47);
-            let x151 = c3 * c3 - s3 * s3;
-            let x152 = c3 * s3;
-            let x153 = x140 + k48 + x136;
-            let x154 = (x151 * x153).value();
-            let x155 = x152 * x144;
-            let x156 = x152 * x153 - x151 * x144;
-            let x157 = c2 * c2 - s2 * s2;
-            let x158 = c2 * s2;
-            let x159 = x157 * (k23 * x147 + k49)
-                + x158
-                    * (k50 * x118 - k51 + x140 - k52 * x155 - x136 + k23 * x141 - x154);
-            let x160 = x156 + x158 * x148 - x157 * x156;
-            let x161 = x149 - s2 * (k52 * x155 + x154);
-            let x162 = s2 * (k8 * x123 - x126 + c3 * x122);
-            let x163 = s2 * (k8 * x96 + c3 * x93 - s3 * x91);
-            let x164 = s2 * (k8 * x60 + c3 * x57 - s3 * x55);
-            let x165 = s2 * (k8 * x26 + c3 * x23 - s3 * x21);
-            let x166 = k32 * x118 - k23 * x139;
-            let x167 = k7 * x118 + x139;
-            let x168 = k21 * (x151 * x166) - k23 * (x152 * x121);
-            let x169 = k46 * x119 + x167 - x168;
-            let x170 = k7 * x119 - k52 * x134 + x133;
-            let x171 = k8 * x123 + x126 + c3 * x170;
-            let x172 = k23 * (x158 * x171) + k21 * (x166 + x169 + x157 * (x166 - x169));
-            let x173 = k8 * x124 - x125 + s3 * x170;
-            let x174 = s2 * (x151 * x121 + x152 * x166) - c2 * x173;
-            let x175 = s2 * x171 + c2 * x166;
-            let x176 = s3 * x88;
-            let x177 = c2 * x91 + s2 * (k7 * x95 + k8 * x176 + c3 * x92);
-            let x178 = s3 * x54;
-            let x179 = c2 * x55 + s2 * (k7 * x59 + k8 * x178 + c3 * x56);
-            let x180 = s3 * x20;
-            let x181 = c2 * x21 + s2 * (k7 * x25 + k8 * x180 + c3 * x22);
-            let x182 = k46 * x119 + x167 + x168;
-            let x183 = c3 * x88;
-            let x184 = k7 * x94 + k8 * x183 - s3 * x92;
-            let x185 = c3 * x54;
-            let x186 = k7 * x58 + k8 * x185 - s3 * x56;
-            let x187 = c3 * x20;
-            let x188 = k7 * x24 + k8 * x187 - s3 * x22;
-            let x189 = k32 * x81 - k23 * x109;
-            let x190 = k7 * x81 + x109;
-            let x191 = k23 * (x130 * x86) + k21 * (x129 * x189);
-            let x192 = k32 * x87 - x190 - x191;
-            let x193 = x190 - x191;
-            let x194 = k32 * x87 - x189;
-            let x195 = x193 - x194;
-            let x196 = x194 + x193;
-            let x197 = k7 * x82 - k52 * x105 + x104;
-            let x198 = x90 + c4 * x197;
-            let x199 = k7 * x82 - x198;
-            let x200 = k21 * (x151 * x196) - k23 * (x152 * x199);
-            let x201 = k46 * x88 - k21 * x195 - x200;
-            let x202 = k7 * x88 + x129 * x86 - x130 * x189;
-            let x203 = x89 - s4 * x197;
-            let x204 = k8 * x96 - s3 * x203 + c3 * x202;
-            let x205 = k23 * (x158 * x204) + k21 * (x192 + x201 + x157 * (x192 - x201));
-            let x206 = k8 * x97 + c3 * x203 + s3 * x202;
-            let x207 = s2 * (x151 * x199 + x152 * x196) - c2 * x206;
-            let x208 = s2 * x204 + c2 * x192;
-            let x209 = k7 * x87 - x189;
-            let x210 = s2 * (k8 * x176 - c3 * x198 + s3 * x209) - c2 * x203;
-            let x211 = c4 * x82;
-            let x212 = k32 * x88 - k23 * (c4 * x86);
-            let x213 = k23 * x84 - k32 * (s4 * x82);
-            let x214 = k23 * (s4 * x86) - k32 * (x81 - x87);
-            let x215 = c4 * x45;
-            let x216 = s3 * x215 - c3 * x44;
-            let x217 = k6 * x44 + x48;
-            let x218 = k7 * x52 - c4 * x217;
-            let x219 = s4 * x45;
-            let x220 = x49 - k7 * x219;
-            let x221 = s4 * x217 - k7 * (x44 - x51);
-            let x222 = c2 * x221 + s2 * (k8 * x216 + s3 * x220 + c3 * x218);
-            let x223 = c4 * x13;
-            let x224 = s3 * x223 - c3 * x12;
-            let x225 = k6 * x12 - x14;
-            let x226 = k7 * x18 - c4 * x225;
-            let x227 = s4 * x13;
-            let x228 = x15 - k7 * x227;
-            let x229 = s4 * x225 - k7 * (x12 - x17);
-            let x230 = c2 * x229 + s2 * (k8 * x224 + s3 * x228 + c3 * x226);
-            let x231 = k46 * x88 - k21 * x195 + x200;
-            let x232 = k8 * x183 + s3 * x198 + c3 * x209;
-            let x233 = s3 * x44 + c3 * x215;
-            let x234 = k8 * x233 + c3 * x220 - s3 * x218;
-            let x235 = s3 * x12 + c3 * x223;
-            let x236 = k8 * x235 + c3 * x228 - s3 * x226;
-            let x237 = k32 * x44 + k23 * x75;
-            let x238 = x100 * x75 - k23 * (x101 * x43);
-            let x239 = k33 * x41 + x75 + x238;
-            let x240 = x237 - x239;
-            let x241 = x237 + x239;
-            let x242 = k52 * x69 + x68;
-            let x243 = x47 - c5 * x242;
-            let x244 = k7 * x41 - k6 * x44 + x243;
-            let x245 = k21 * (x129 * x241) - k23 * (x130 * x244);
-            let x246 = k32 * x53 - k21 * x240 - x245;
-            let x247 = k21 * x240 - x245;
-            let x248 = x75 + (k33 * x41 - k32 * x44) - x238;
-            let x249 = k32 * x53 + x248;
-            let x250 = x247 - x249;
-            let x251 = x249 + x247;
-            let x252 = k7 * x45 + x100 * x43 + k23 * (x101 * x75);
-            let x253 = k6 * x45 + x46 + s5 * x242;
-            let x254 = s4 * x253 + c4 * x252;
-            let x255 = k7 * x45 - x254;
-            let x256 = k21 * (x151 * x251) - k23 * (x152 * x255);
-            let x257 = k46 * x54 - k21 * x250 - x256;
-            let x258 = k7 * x54 - x129 * x244 - x130 * x241;
-            let x259 = s4 * x252 - c4 * x253;
-            let x260 = k8 * x60 + s3 * x259 + c3 * x258;
-            let x261 = k23 * (x158 * x260) + k21 * (x246 + x257 + x157 * (x246 - x257));
-            let x262 = k8 * x61 - c3 * x259 + s3 * x258;
-            let x263 = s2 * (x151 * x255 + x152 * x251) - c2 * x262;
-            let x264 = s2 * x260 + c2 * x246;
-            let x265 = k7 * x53 + x248;
-            let x266 = c2 * x259 + s2 * (k8 * x178 + s3 * x265 - c3 * x254);
-            let x267 = k6 * x44 - x243;
-            let x268 = k7 * x44 + k23 * x75;
-            let x269 = c4 * x267 - s4 * x268;
-            let x270 = k7 * x219 - x253;
-            let x271 = k7 * x44 - c4 * x268 - s4 * x267;
-            let x272 = s2 * (k8 * x216 - s3 * x270 - c3 * x269) - c2 * x271;
-            let x273 = c5 * x41;
-            let x274 = s4 * x40 + c4 * x273;
-            let x275 = s5 * x41;
-            let x276 = k33 * x275 - k23 * (c5 * x43);
-            let x277 = k32 * x275 + k23 * x42;
-            let x278 = c4 * x276 - s4 * x277;
-            let x279 = k32 * x40 - k33 * x273 - k23 * (s5 * x43);
-            let x280 = k32 * (s4 * x273 - c4 * x40) + x279;
-            let x281 = k32 * x275 - c4 * x277 - s4 * x276;
-            let x282 = c5 * x7;
-            let x283 = s4 * x6 + c4 * x282;
-            let x284 = s5 * x7;
-            let x285 = c3 * x284 + s3 * x283;
-            let x286 = k6 * x284 + c5 * x11;
-            let x287 = x10 - k7 * x284;
-            let x288 = s4 * x287 + c4 * x286;
-            let x289 = k7 * x6 - k6 * x282;
-            let x290 = x289 + s5 * x11;
-            let x291 = s4 * x282 - c4 * x6;
-            let x292 = k7 * x291 + x290;
-            let x293 = k7 * x284 + c4 * x287 - s4 * x286;
-            let x294 = c2 * x293 + s2 * (k8 * x285 - s3 * x292 + c3 * x288);
-            let x295 = k46 * x54 - k21 * x250 + x256;
-            let x296 = k8 * x185 + c3 * x265 + s3 * x254;
-            let x297 = k8 * x233 - c3 * x270 + s3 * x269;
-            let x298 = c3 * x283 - s3 * x284;
-            let x299 = k8 * x298 - c3 * x292 - s3 * x288;
-            let x300 = k53 * x31 + k11 * x1 - k9 * x30;
-            let x301 = k11 * x1 - k21 * x300;
-            let x302 = k21 * (x64 * x300) - k23 * (x65 * x5);
-            let x303 = x301 + x302;
-            let x304 = k32 * x12 - x303;
-            let x305 = x301 - x302;
-            let x306 = x300 + x305;
-            let x307 = x300 - x305;
-            let x308 = k4 * x2 - k54 * x31 - k14 * x30;
-            let x309 = x9 + c6 * x308;
-            let x310 = k23 * (x101 * x309) + k21 * (x100 * x307);
-            let x311 = k33 * x7 + k21 * x306 - x310;
-            let x312 = x304 - x311;
-            let x313 = x304 + x311;
-            let x314 = x5 * x64 + x65 * x300;
-            let x315 = x8 - s6 * x308;
-            let x316 = c5 * x314 - s5 * x315;
-            let x317 = k7 * x7 - k6 * x12 - x316;
-            let x318 = k21 * (x129 * x313) - k23 * (x130 * x317);
-            let x319 = k32 * x19 - k21 * x312 - x318;
-            let x320 = k21 * x312 - x318;
-            let x321 = k33 * x7 - k32 * x12 + k21 * x306 + x310;
-            let x322 = k32 * x19 + x321;
-            let x323 = x320 - x322;
-            let x324 = x322 + x320;
-            let x325 = k7 * x13 + x100 * x309 - x101 * x307;
-            let x326 = k6 * x13 + s5 * x314 + c5 * x315;
-            let x327 = s4 * x326 + c4 * x325;
-            let x328 = k7 * x13 - x327;
-            let x329 = k21 * (x151 * x324) - k23 * (x152 * x328);
-            let x330 = k46 * x20 - k21 * x323 - x329;
-            let x331 = k7 * x20 - x129 * x317 - x130 * x313;
-            let x332 = s4 * x325 - c4 * x326;
-            let x333 = k8 * x26 + s3 * x332 + c3 * x331;
-            let x334 = k23 * (x158 * x333) + k21 * (x319 + x330 + x157 * (x319 - x330));
-            let x335 = k8 * x27 - c3 * x332 + s3 * x331;
-            let x336 = s2 * (x151 * x328 + x152 * x324) - c2 * x335;
-            let x337 = s2 * x333 + c2 * x319;
-            let x338 = k7 * x19 + x321;
-            let x339 = c2 * x332 + s2 * (k8 * x180 - c3 * x327 + s3 * x338);
-            let x340 = k6 * x12 + x316;
-            let x341 = k7 * x12 - x303;
-            let x342 = c4 * x340 - s4 * x341;
-            let x343 = k7 * x227 - x326;
-            let x344 = k7 * x12 - s4 * x340 - c4 * x341;
-            let x345 = s2 * (k8 * x224 - s3 * x343 - c3 * x342) - c2 * x344;
-            let x346 = k6 * x284 + s5 * x300 - c5 * x309;
-            let x347 = k7 * x284 + x315;
-            let x348 = c4 * x346 - s4 * x347;
-            let x349 = x289 - c5 * x300 - s5 * x309;
-            let x350 = k7 * x291 + x349;
-            let x351 = k7 * x284 - c4 * x347 - s4 * x346;
-            let x352 = c2 * x351 + s2 * (k8 * x285 - s3 * x350 + c3 * x348);
-            let x353 = c6 * x2;
-            let x354 = c5 * x353 - s5 * x1;
-            let x355 = s6 * x2;
-            let x356 = c4 * x354 - s4 * x355;
-            let x357 = c5 * x1 + s5 * x353;
-            let x358 = k11 * x7 + k23 * (c6 * x5);
-            let x359 = k33 * x357 - k23 * (s5 * x3) + c5 * x358;
-            let x360 = k11 * x6 - k23 * (s6 * x5);
-            let x361 = k32 * x357 - x360;
-            let x362 = c4 * x359 - s4 * x361;
-            let x363 = k32 * x355 - k23 * (c5 * x3) + k33 * x354 - s5 * x358;
-            let x364 = x363 - k32 * (c4 * x355 + s4 * x354);
-            let x365 = k32 * x357 - c4 * x361 - s4 * x359;
-            let x366 = k46 * x20 - k21 * x323 + x329;
-            let x367 = k8 * x187 + s3 * x327 + c3 * x338;
-            let x368 = k8 * x235 - c3 * x343 + s3 * x342;
-            let x369 = k8 * x298 - c3 * x350 - s3 * x348;
-            let x370 = qd1 * x159;
-            let x371 = x150 - x161;
-            let x372 = x128 + x174;
-            let x373 = x99 + x207;
-            let x374 = x63 + x263;
-            let x375 = x29 + x336;
-            let x376 = qd1 * x160;
-            let x377 = x162 + x175;
-            let x378 = x163 + x208;
-            let x379 = x164 + x264;
-            let x380 = x165 + x337;
-            let x381 = qd1 * x172;
-            let x382 = x177 + x210;
-            let x383 = x179 + x266;
-            let x384 = x181 + x339;
-            let x385 = qd1 * x205;
-            let x386 = x222 + x272;
-            let x387 = x230 + x345;
-            let x388 = qd1 * x261;
-            let x389 = x294 + x352;
-            let x390 = qd1 * x334;
-            let x391 = x150 + x161;
-            let x392 = x128 - x174;
-            let x393 = x99 - x207;
-            let x394 = x63 - x263;
-            let x395 = x29 - x336;
-            let x396 = qd1 * x391;
-            let x397 = qd2 * x156;
-            let x398 = x127 + x173;
-            let x399 = x98 + x206;
-            let x400 = x62 + x262;
-            let x401 = x28 + x335;
-            let x402 = qd1 * x392;
-            let x403 = qd2 * x182;
-            let x404 = x184 + x232;
-            let x405 = x186 + x296;
-            let x406 = x188 + x367;
-            let x407 = qd1 * x393;
-            let x408 = qd2 * x231;
-            let x409 = x234 + x297;
-            let x410 = x236 + x368;
-            let x411 = qd1 * x394;
-            let x412 = qd2 * x295;
-            let x413 = x299 + x369;
-            let x414 = qd1 * x395;
-            let x415 = qd2 * x366;
-            let x416 = x162 - x175;
-            let x417 = x163 - x208;
-            let x418 = x164 - x264;
-            let x419 = x165 - x337;
-            let dtau_dqd31 = qd5 * x417 - qd6 * x418 - qd7 * x419 - qd4 * x416 + x376
-                - qd2 * x391;
-            let x420 = x127 - x173;
-            let x421 = x98 - x206;
-            let x422 = x62 - x262;
-            let x423 = x28 - x335;
-            let dtau_dqd33 = qd6 * x246 + qd7 * x319 - qd5 * x192 + qd4 * x166;
-            let x424 = qd1 * x416;
-            let x425 = qd2 * x420;
-            let x426 = qd3 * x166;
-            let x427 = x91 - x203;
-            let x428 = x55 + x259;
-            let x429 = x21 + x332;
-            let x430 = qd1 * x417;
-            let x431 = qd2 * x421;
-            let x432 = qd3 * x192;
-            let x433 = x221 - x271;
-            let x434 = x229 - x344;
-            let x435 = qd1 * x418;
-            let x436 = qd2 * x422;
-            let x437 = qd3 * x246;
-            let x438 = x293 + x351;
-            let x439 = qd1 * x419;
-            let x440 = qd2 * x423;
-            let x441 = qd3 * x319;
-            let x442 = x177 - x210;
-            let x443 = x179 - x266;
-            let x444 = x181 - x339;
-            let x445 = x184 - x232;
-            let x446 = x186 - x296;
-            let x447 = x188 - x367;
-            let dtau_dqd42 = qd6 * x446 + qd7 * x447 - qd5 * x445 - qd3 * x420 - x403
+            let x46 = x45 - c5 * x37;
+            let x47 = x44 + s5 * (x37 - k6 * x38);
+            let x48 = x41 - k7 * x43;
+            let x49 = c4 * x42;
+            let x50 = s4 * x42;
+            let x51 = x49 - s4 * x39;
+            let x52 = c4 * x39 + x50;
+            let x53 = c4 * x47 - s4 * x48;
+            let x54 = c4 * x48 + s4 * x47;
+            let x55 = k6 * x42 + x46 + k7 * (x39 - x52);
+            let x56 = c3 * x51 - s3 * x43;
+            let x57 = c3 * x43 + s3 * x51;
+            let x58 = k8 * x57 + s3 * x55 - c3 * x53;
+            let x59 = c2 * x58 - s2 * (k7 * x43 + x54);
+            let x60 = c6 * c6 - s6 * s6;
+            let x61 = c6 * s6;
+            let x62 = k4 * x2 + k20 + k21 * x31;
+            let x63 = k11 * x2 + k22 - x31;
+            let x64 = x60 * x63;
+            let x65 = x61 * x34;
+            let x66 = k23 * x65 + k21 * x64;
+            let x67 = x62 - x66;
+            let x68 = x62 + x66;
+            let x69 = (x61 * x63).value();
+            let x70 = (x60 * x34).value();
+            let x71 = x69 - x70;
+            let x72 = x39 - k24;
+            let x73 = x1 + k25;
+            let x74 = x40 + k26;
+            let x75 = x69 + k27 - x70;
+            let x76 = x41 - k28;
+            let x77 = c5 * x73 + s5 * x72;
+            let x78 = s5 * x73 - c5 * x72;
+            let x79 = c5 * x75 - s5 * x76;
+            let x80 = k6 * x78 - x79;
+            let x81 = k7 * x78 + k29 + x68;
+            let x82 = k6 * x77 + c5 * x76 + s5 * x75;
+            let x83 = c4 * x77;
+            let x84 = s4 * x77;
+            let x85 = c4 * x80;
+            let x86 = s4 * x80;
+            let x87 = x85 - s4 * x81;
+            let x88 = c4 * x81 + x86;
+            let x89 = x82 - k7 * x84;
+            let x90 = c3 * x83 - s3 * x78;
+            let x91 = c3 * x78 + s3 * x83;
+            let x92 = k8 * x91 + s3 * x89 + c3 * x87;
+            let x93 = c2 * x92 - s2 * (k7 * x78 - x88);
+            let x94 = c5 * c5 - s5 * s5;
+            let x95 = c5 * s5;
+            let x96 = k21 * (x32 + x67) + k30;
+            let x97 = x37 - k31 - x67;
+            let x98 = x94 * x97;
+            let x99 = x95 * x74;
+            let x100 = k21 * x98 - k23 * x99;
+            let x101 = (x95 * x97).value();
+            let x102 = (x94 * x74).value();
+            let x103 = x102 + x101;
+            let x104 = k32 * x78 + k29 + x68;
+            let x105 = k33 * x38 - k32 * x78 - x96 - x100;
+            let x106 = k34 * x78 + k35;
+            let x107 = k34 * x38 - k36;
+            let x108 = k33 * x38 - k37 - x96 + x100;
+            let x109 = k7 * x38 - k38 - k6 * x78 + x79;
+            let x110 = k7 * x77 - k39 - x102 - x101;
+            let x111 = x82 - k40;
+            let x112 = c4 * x107 + s4 * x106;
+            let x113 = s4 * x107 - c4 * x106;
+            let x114 = s4 * x111 + c4 * x110;
+            let x115 = s4 * x110 - c4 * x111;
+            let x116 = c3 * x114;
+            let x117 = s3 * x114;
+            let x118 = k21 * x112 - k41 - k42 * x113 + x105;
+            let x119 = x116 + s3 * x118;
+            let x120 = s2 * x115 + c2 * x119;
+            let x121 = c4 * c4 - s4 * s4;
+            let x122 = c4 * s4;
+            let x123 = x104 - x108;
+            let x124 = x104 + x108;
+            let x125 = x121 * x124;
+            let x126 = x122 * x109;
+            let x127 = k21 * x125 - k23 * x126;
+            let x128 = k21 * x123 - x127;
+            let x129 = x121 * x109 + x122 * x124;
+            let x130 = x105 - k41 - k43 * x113;
+            let x131 = k43 * x113 + k21 * x123 + x127;
+            let x132 = x113 + k44;
+            let x133 = k34 * x77 + k45;
+            let x134 = k32 * x77 + k46 - k23 * x114;
+            let x135 = k43 * x112 - k47 - k23 * x129;
+            let x136 = k23 * x115 - k48;
+            let x137 = s3 * x133 - c3 * x132 - s3 * x136 + c3 * x135;
+            let x138 = c3 * x133 + s3 * x132 - c3 * x136 - s3 * x135;
+            let x139 = c2 * x137;
+            let x140 = s2 * (x131 + k49) + k21 * x139;
+            let x141 = c3 * c3 - s3 * s3;
+            let x142 = c3 * s3;
+            let x143 = x130 + k50 + x128;
+            let x144 = (x141 * x143).value();
+            let x145 = x142 * x134;
+            let x146 = k23 * (x142 * x143) - x141 * x134;
+            let x147 = c2 * c2 - s2 * s2;
+            let x148 = c2 * s2;
+            let x149 = x148 * (x128 + k51 - x130 + x144 - k23 * (x112 - x145 + x131))
+                - x147 * (x137 + k52);
+            let x150 = x148 * x138 + k21 * (x146 - x147 * x146);
+            let x151 = k21 * x139 - s2 * (k23 * x145 + x144);
+            let x152 = s2 * (x117 - c3 * x118);
+            let x153 = s2 * (k8 * x90 + c3 * x89 - s3 * x87);
+            let x154 = s2 * (k8 * x56 + s3 * x53 + c3 * x55);
+            let x155 = s2 * (k8 * x24 + c3 * x23 - s3 * x21);
+            let x156 = k43 * x112 - k23 * x129;
+            let x157 = k42 * x112 + x129;
+            let x158 = k21 * (x141 * x156) - k23 * (x142 * x115);
+            let x159 = x113 + x157 - x158;
+            let x160 = k21 * x112 + k42 * x113 - k53 * x126 + x125;
+            let x161 = x117 + c3 * x160;
+            let x162 = k23 * (x148 * x161) + k21 * (x156 + x159 + x147 * (x156 - x159));
+            let x163 = x116 - s3 * x160;
+            let x164 = c2 * x163 + s2 * (x141 * x115 + x142 * x156);
+            let x165 = s2 * x161 + c2 * x156;
+            let x166 = x113 + k43 * x112;
+            let x167 = k7 * x83 + k8 * x84;
+            let x168 = c2 * x87 + s2 * (s3 * x167 + c3 * x88);
+            let x169 = k7 * x51 + k8 * x52;
+            let x170 = c2 * x53 + s2 * (c3 * x54 - s3 * x169);
+            let x171 = k7 * x19 + k8 * x20;
+            let x172 = c2 * x21 + s2 * (s3 * x171 + c3 * x22);
+            let x173 = x113 + x157 + x158;
+            let x174 = s3 * x88 - c3 * x167;
+            let x175 = c3 * x169 + s3 * x54;
+            let x176 = s3 * x22 - c3 * x171;
+            let x177 = k32 * x77 - k23 * x103;
+            let x178 = k7 * x77 + x103;
+            let x179 = k23 * (x122 * x82) + k21 * (x121 * x177);
+            let x180 = k32 * x83 - x178 - x179;
+            let x181 = x178 - x179;
+            let x182 = k32 * x83 - x177;
+            let x183 = x181 - x182;
+            let x184 = x182 + x181;
+            let x185 = k7 * x78 - k53 * x99 + x98;
+            let x186 = x86 + c4 * x185;
+            let x187 = k7 * x78 - x186;
+            let x188 = k21 * (x141 * x184) - k23 * (x142 * x187);
+            let x189 = k34 * x84 - k21 * x183 - x188;
+            let x190 = k7 * x84 + x121 * x82 - x122 * x177;
+            let x191 = x85 - s4 * x185;
+            let x192 = k8 * x90 - s3 * x191 + c3 * x190;
+            let x193 = k23 * (x148 * x192) + k21 * (x180 + x189 + x147 * (x180 - x189));
+            let x194 = k8 * x91 + c3 * x191 + s3 * x190;
+            let x195 = s2 * (x141 * x187 + x142 * x184) - c2 * x194;
+            let x196 = s2 * x192 + c2 * x180;
+            let x197 = k7 * x83 + k8 * x84 - x177;
+            let x198 = c2 * x191 + s2 * (c3 * x186 - s3 * x197);
+            let x199 = c4 * x78;
+            let x200 = k32 * x84 - k23 * (c4 * x82);
+            let x201 = k23 * x80 - k32 * (s4 * x78);
+            let x202 = k23 * (s4 * x82) - k32 * (x77 - x83);
+            let x203 = c4 * x43;
+            let x204 = s3 * x203 - c3 * x42;
+            let x205 = k6 * x42 + x46;
+            let x206 = k7 * x50 - c4 * x205;
+            let x207 = s4 * x43;
+            let x208 = k7 * x207 + x47;
+            let x209 = s4 * x205 - k7 * (x42 - x49);
+            let x210 = c2 * x209 + s2 * (k8 * x204 - s3 * x208 + c3 * x206);
+            let x211 = c4 * x13;
+            let x212 = s3 * x211 - c3 * x12;
+            let x213 = k6 * x12 - x14;
+            let x214 = k7 * x18 - c4 * x213;
+            let x215 = s4 * x13;
+            let x216 = x15 - k7 * x215;
+            let x217 = s4 * x213 - k7 * (x12 - x17);
+            let x218 = c2 * x217 + s2 * (k8 * x212 + s3 * x216 + c3 * x214);
+            let x219 = k34 * x84 - k21 * x183 + x188;
+            let x220 = s3 * x186 + c3 * x197;
+            let x221 = s3 * x42 + c3 * x203;
+            let x222 = k8 * x221 - c3 * x208 - s3 * x206;
+            let x223 = s3 * x12 + c3 * x211;
+            let x224 = k8 * x223 + c3 * x216 - s3 * x214;
+            let x225 = k32 * x42 + k23 * x71;
+            let x226 = x94 * x71 - k23 * (x95 * x41);
+            let x227 = k33 * x39 + x71 + x226;
+            let x228 = x225 - x227;
+            let x229 = x225 + x227;
+            let x230 = k53 * x65 + x64;
+            let x231 = x45 - c5 * x230;
+            let x232 = k7 * x39 - k6 * x42 + x231;
+            let x233 = k21 * (x121 * x229) - k23 * (x122 * x232);
+            let x234 = k32 * x51 - k21 * x228 - x233;
+            let x235 = k21 * x228 - x233;
+            let x236 = k33 * x39 - k32 * x42 + x71 - x226;
+            let x237 = k32 * x51 + x236;
+            let x238 = x235 - x237;
+            let x239 = x237 + x235;
+            let x240 = k7 * x43 + x94 * x41 + k23 * (x95 * x71);
+            let x241 = x44 + s5 * (k6 * x38 + x230);
+            let x242 = c4 * x240 + s4 * x241;
+            let x243 = k7 * x43 - x242;
+            let x244 = k21 * (x141 * x239) - k23 * (x142 * x243);
+            let x245 = k34 * x52 - k21 * x238 - x244;
+            let x246 = k7 * x52 - x121 * x232 - x122 * x229;
+            let x247 = s4 * x240 - c4 * x241;
+            let x248 = k8 * x56 + s3 * x247 + c3 * x246;
+            let x249 = k23 * (x148 * x248) + k21 * (x234 + x245 + x147 * (x234 - x245));
+            let x250 = k8 * x57 - c3 * x247 + s3 * x246;
+            let x251 = s2 * (x141 * x243 + x142 * x239) - c2 * x250;
+            let x252 = s2 * x248 + c2 * x234;
+            let x253 = k7 * x51 + k8 * x52 + x236;
+            let x254 = s2 * (c3 * x242 - s3 * x253) - c2 * x247;
+            let x255 = k6 * x42 - x231;
+            let x256 = k7 * x42 + k23 * x71;
+            let x257 = c4 * x255 - s4 * x256;
+            let x258 = k7 * x207 - x241;
+            let x259 = k7 * x42 - c4 * x256 - s4 * x255;
+            let x260 = s2 * (k8 * x204 - s3 * x258 - c3 * x257) - c2 * x259;
+            let x261 = c5 * x39;
+            let x262 = s4 * x38 + c4 * x261;
+            let x263 = s5 * x39;
+            let x264 = k33 * x263 - k23 * (c5 * x41);
+            let x265 = k32 * x263 + k23 * x40;
+            let x266 = c4 * x264 - s4 * x265;
+            let x267 = k32 * x38 - k33 * x261 - k23 * (s5 * x41);
+            let x268 = k32 * (s4 * x261 - c4 * x38) + x267;
+            let x269 = k32 * x263 - c4 * x265 - s4 * x264;
+            let x270 = c5 * x7;
+            let x271 = s4 * x6 + c4 * x270;
+            let x272 = s5 * x7;
+            let x273 = c3 * x272 + s3 * x271;
+            let x274 = k6 * x272 + c5 * x11;
+            let x275 = x10 - k7 * x272;
+            let x276 = s4 * x275 + c4 * x274;
+            let x277 = k7 * x6 - k6 * x270;
+            let x278 = x277 + s5 * x11;
+            let x279 = s4 * x270 - c4 * x6;
+            let x280 = k7 * x279 + x278;
+            let x281 = k7 * x272 + c4 * x275 - s4 * x274;
+            let x282 = c2 * x281 + s2 * (k8 * x273 - s3 * x280 + c3 * x276);
+            let x283 = k34 * x52 - k21 * x238 + x244;
+            let x284 = c3 * x253 + s3 * x242;
+            let x285 = k8 * x221 - c3 * x258 + s3 * x257;
+            let x286 = c3 * x271 - s3 * x272;
+            let x287 = k8 * x286 - c3 * x280 - s3 * x276;
+            let x288 = k54 * x29 + k11 * x1 - k9 * x28;
+            let x289 = k11 * x1 - k21 * x288;
+            let x290 = k21 * (x60 * x288) - k23 * (x61 * x5);
+            let x291 = x289 + x290;
+            let x292 = k32 * x12 - x291;
+            let x293 = x289 - x290;
+            let x294 = x288 + x293;
+            let x295 = x288 - x293;
+            let x296 = k4 * x2 - k55 * x29 - k14 * x28;
+            let x297 = x9 + c6 * x296;
+            let x298 = k23 * (x95 * x297) + k21 * (x94 * x295);
+            let x299 = k33 * x7 + k21 * x294 - x298;
+            let x300 = x292 - x299;
+            let x301 = x292 + x299;
+            let x302 = x5 * x60 + x61 * x288;
+            let x303 = x8 - s6 * x296;
+            let x304 = c5 * x302 - s5 * x303;
+            let x305 = k7 * x7 - k6 * x12 - x304;
+            let x306 = k21 * (x121 * x301) - k23 * (x122 * x305);
+            let x307 = k32 * x19 - k21 * x300 - x306;
+            let x308 = k21 * x300 - x306;
+            let x309 = k33 * x7 - k32 * x12 + k21 * x294 + x298;
+            let x310 = k32 * x19 + x309;
+            let x311 = x308 - x310;
+            let x312 = x310 + x308;
+            let x313 = k7 * x13 + x94 * x297 - x95 * x295;
+            let x314 = k6 * x13 + s5 * x302 + c5 * x303;
+            let x315 = s4 * x314 + c4 * x313;
+            let x316 = k7 * x13 - x315;
+            let x317 = k21 * (x141 * x312) - k23 * (x142 * x316);
+            let x318 = k34 * x20 - k21 * x311 - x317;
+            let x319 = k7 * x20 - x121 * x305 - x122 * x301;
+            let x320 = s4 * x313 - c4 * x314;
+            let x321 = k8 * x24 + s3 * x320 + c3 * x319;
+            let x322 = k23 * (x148 * x321) + k21 * (x307 + x318 + x147 * (x307 - x318));
+            let x323 = k8 * x25 - c3 * x320 + s3 * x319;
+            let x324 = s2 * (x141 * x316 + x142 * x312) - c2 * x323;
+            let x325 = s2 * x321 + c2 * x307;
+            let x326 = k7 * x19 + k8 * x20 + x309;
+            let x327 = s2 * (c3 * x315 - s3 * x326) - c2 * x320;
+            let x328 = k6 * x12 + x304;
+            let x329 = k7 * x12 - x291;
+            let x330 = c4 * x328 - s4 * x329;
+            let x331 = k7 * x215 - x314;
+            let x332 = k7 * x12 - s4 * x328 - c4 * x329;
+            let x333 = s2 * (k8 * x212 - s3 * x331 - c3 * x330) - c2 * x332;
+            let x334 = c5 * x297 - s5 * (k6 * x7 + x288);
+            let x335 = k7 * x272 + x303;
+            let x336 = s4 * x335 + c4 * x334;
+            let x337 = x277 - c5 * x288 - s5 * x297;
+            let x338 = k7 * x279 + x337;
+            let x339 = k7 * x272 - c4 * x335 + s4 * x334;
+            let x340 = c2 * x339 + s2 * (k8 * x273 - s3 * x338 - c3 * x336);
+            let x341 = c6 * x2;
+            let x342 = c5 * x341 - s5 * x1;
+            let x343 = s6 * x2;
+            let x344 = c4 * x342 - s4 * x343;
+            let x345 = c5 * x1 + s5 * x341;
+            let x346 = k11 * x7 + k23 * (c6 * x5);
+            let x347 = k33 * x345 - k23 * (s5 * x3) + c5 * x346;
+            let x348 = k11 * x6 - k23 * (s6 * x5);
+            let x349 = k32 * x345 - x348;
+            let x350 = c4 * x347 - s4 * x349;
+            let x351 = k32 * x343 - k23 * (c5 * x3) + k33 * x342 - s5 * x346;
+            let x352 = x351 - k32 * (c4 * x343 + s4 * x342);
+            let x353 = k32 * x345 - c4 * x349 - s4 * x347;
+            let x354 = k34 * x20 - k21 * x311 + x317;
+            let x355 = s3 * x315 + c3 * x326;
+            let x356 = k8 * x223 - c3 * x331 + s3 * x330;
+            let x357 = k8 * x286 - c3 * x338 + s3 * x336;
+            let x358 = qd1 * x149;
+            let x359 = x140 - x151;
+            let x360 = x120 + x164;
+            let x361 = x93 + x195;
+            let x362 = x59 + x251;
+            let x363 = x27 + x324;
+            let x364 = qd1 * x150;
+            let x365 = x152 - x165;
+            let x366 = x153 + x196;
+            let x367 = x154 + x252;
+            let x368 = x155 + x325;
+            let x369 = qd1 * x162;
+            let x370 = x168 - x198;
+            let x371 = x170 + x254;
+            let x372 = x172 - x327;
+            let x373 = qd1 * x193;
+            let x374 = x210 + x260;
+            let x375 = x218 + x333;
+            let x376 = qd1 * x249;
+            let x377 = x282 + x340;
+            let x378 = qd1 * x322;
+            let x379 = x140 + x151;
+            let x380 = x120 - x164;
+            let x381 = x93 - x195;
+            let x382 = x59 - x251;
+            let x383 = x27 - x324;
+            let x384 = qd1 * x379;
+            let x385 = qd2 * x146;
+            let x386 = x119 - x163;
+            let x387 = x92 + x194;
+            let x388 = x58 + x250;
+            let x389 = x26 + x323;
+            let x390 = qd1 * x380;
+            let x391 = qd2 * x173;
+            let x392 = x174 - x220;
+            let x393 = x175 + x284;
+            let x394 = x176 - x355;
+            let x395 = qd1 * x381;
+            let x396 = qd2 * x219;
+            let x397 = x222 + x285;
+            let x398 = x224 + x356;
+            let x399 = qd1 * x382;
+            let x400 = qd2 * x283;
+            let x401 = x287 + x357;
+            let x402 = qd1 * x383;
+            let x403 = qd2 * x354;
+            let x404 = x152 + x165;
+            let x405 = x153 - x196;
+            let x406 = x154 - x252;
+            let x407 = x155 - x325;
+            let dtau_dqd31 = qd5 * x405 - qd6 * x406 - qd7 * x407 + qd4 * x404
+                - qd2 * x379 + x364;
+            let x408 = x119 + x163;
+            let x409 = x92 - x194;
+            let x410 = x58 - x250;
+            let x411 = x26 - x323;
+            let dtau_dqd33 = qd6 * x234 + qd7 * x307 - qd5 * x180 + qd4 * x156;
+            let x412 = qd1 * x404;
+            let x413 = qd2 * x408;
+            let x414 = qd3 * x156;
+            let x415 = x87 - x191;
+            let x416 = x53 - x247;
+            let x417 = x21 + x320;
+            let x418 = qd1 * x405;
+            let x419 = qd2 * x409;
+            let x420 = qd3 * x180;
+            let x421 = x209 - x259;
+            let x422 = x217 - x332;
+            let x423 = qd1 * x406;
+            let x424 = qd2 * x410;
+            let x425 = qd3 * x234;
+            let x426 = x281 + x339;
+            let x427 = qd1 * x407;
+            let x428 = qd2 * x411;
+            let x429 = qd3 * x307;
+            let x430 = x168 + x198;
+            let x431 = x170 - x254;
+            let x432 = x172 + x327;
+            let x433 = x174 + x220;
+            let x434 = x175 - x284;
+            let x435 = x176 + x355;
+            let dtau_dqd42 = qd6 * x434 - qd7 * x435 + qd5 * x433 - qd3 * x408 - x391
+                + x390;
+            let x436 = x87 + x191;
+            let x437 = x53 + x247;
+            let x438 = x21 - x320;
+            let dtau_dqd43 = qd7 * x438 - qd6 * x437 - qd5 * x436 - x414 - x413 - x412;
+            let dtau_dqd44 = qd6 * x236 + qd7 * x309 + qd5 * x177;
+            let x439 = qd1 * x430;
+            let x440 = qd2 * x433;
+            let x441 = qd3 * x436;
+            let x442 = qd4 * x177;
+            let x443 = x47 - x241;
+            let x444 = x15 + x314;
+            let x445 = qd1 * x431;
+            let x446 = qd2 * x434;
+            let x447 = qd3 * x437;
+            let x448 = qd4 * x236;
+            let x449 = x278 + x337;
+            let x450 = qd1 * x432;
+            let x451 = qd2 * x435;
+            let x452 = qd3 * x438;
+            let x453 = qd4 * x309;
+            let x454 = x210 - x260;
+            let x455 = x218 - x333;
+            let dtau_dqd51 = qd7 * x455 + qd6 * x454 + qd4 * x430 - qd3 * x405
+                - qd2 * x381 + x373;
+            let x456 = x222 - x285;
+            let x457 = x224 - x356;
+            let x458 = x209 + x259;
+            let x459 = x217 + x332;
+            let x460 = x47 + x241;
+            let x461 = x15 - x314;
+            let dtau_dqd54 = qd6 * x460 - qd7 * x461 - x442 + x441 - x440 + x439;
+            let x462 = qd1 * x454;
+            let x463 = qd2 * x456;
+            let x464 = qd3 * x458;
+            let x465 = qd4 * x460;
+            let x466 = qd5 * x71;
+            let x467 = x10 - x303;
+            let x468 = qd1 * x455;
+            let x469 = qd2 * x457;
+            let x470 = qd3 * x459;
+            let x471 = qd4 * x461;
+            let x472 = qd5 * x291;
+            let x473 = x282 - x340;
+            let x474 = x287 - x357;
+            let dtau_dqd62 = qd7 * x474 - qd4 * x434 - qd5 * x456 - qd3 * x410 - x400
+                + x399;
+            let x475 = x281 - x339;
+            let dtau_dqd63 = qd7 * x475 + qd4 * x437 - qd5 * x458 - x425 - x424 + x423;
+            let x476 = x278 - x337;
+            let dtau_dqd64 = qd7 * x476 - x448 - qd5 * x460 + x447 - x446 + x445;
+            let x477 = x10 + x303;
+            let dtau_dqd66 = qd7 * x288;
+            let x478 = qd6 * x288 + qd5 * x477 + qd4 * x476 + qd3 * x475 + qd2 * x474
+                + qd1 * x473;
+            let dtau_dqd72 = -qd6 * x474 - qd5 * x457 + qd4 * x435 - qd3 * x411 - x403
                 + x402;
-            let x448 = x91 + x203;
-            let x449 = x55 - x259;
-            let x450 = x21 - x332;
-            let dtau_dqd43 = qd6 * x449 + qd7 * x450 - qd5 * x448 - x426 - x425 + x424;
-            let dtau_dqd44 = qd6 * x248 + qd7 * x321 + qd5 * x189;
-            let x451 = qd1 * x442;
-            let x452 = qd2 * x445;
-            let x453 = qd3 * x448;
-            let x454 = qd4 * x189;
-            let x455 = x49 + x253;
-            let x456 = x15 + x326;
-            let x457 = qd1 * x443;
-            let x458 = qd2 * x446;
-            let x459 = qd3 * x449;
-            let x460 = qd4 * x248;
-            let x461 = x290 + x349;
-            let x462 = qd1 * x444;
-            let x463 = qd2 * x447;
-            let x464 = qd3 * x450;
-            let x465 = qd4 * x321;
-            let x466 = x222 - x272;
-            let x467 = x230 - x345;
-            let dtau_dqd51 = qd7 * x467 + qd6 * x466 + qd4 * x442 - qd3 * x417
-                - qd2 * x393 + x385;
-            let x468 = x234 - x297;
-            let x469 = x236 - x368;
-            let x470 = x221 + x271;
-            let x471 = x229 + x344;
-            let x472 = x49 - x253;
-            let x473 = x15 - x326;
-            let dtau_dqd54 = -qd6 * x472 - qd7 * x473 - x454 + x453 + x452 + x451;
-            let x474 = qd1 * x466;
-            let x475 = qd2 * x468;
-            let x476 = qd3 * x470;
-            let x477 = qd4 * x472;
-            let x478 = qd5 * x75;
-            let x479 = x10 - x315;
-            let x480 = qd1 * x467;
-            let x481 = qd2 * x469;
-            let x482 = qd3 * x471;
-            let x483 = qd4 * x473;
-            let x484 = qd5 * x303;
-            let x485 = x294 - x352;
-            let x486 = x299 - x369;
-            let dtau_dqd62 = qd7 * x486 - qd4 * x446 - qd5 * x468 - qd3 * x422 - x412
-                + x411;
-            let x487 = x293 - x351;
-            let dtau_dqd63 = qd7 * x487 - qd4 * x449 - qd5 * x470 - x437 - x436 + x435;
-            let x488 = x290 - x349;
-            let x489 = x10 + x315;
-            let dtau_dqd66 = qd7 * x300;
-            let x490 = qd6 * x300 + qd5 * x489 + qd4 * x488 + qd3 * x487 + qd2 * x486
-                + qd1 * x485;
-            let dtau_dqd72 = -qd6 * x486 - qd5 * x469 - qd4 * x447 - qd3 * x423 - x415
-                + x414;
-            let dtau_dqd73 = -qd6 * x487 - qd5 * x471 - qd4 * x450 - x441 - x440 + x439;
-            let x491 = qd1 * s2;
-            let x492 = qd1 * c2;
-            let x493 = qdd1 * s2;
-            let x494 = qdd1 * c2;
-            let x495 = qd2 * x492;
-            let x496 = qd2 * x491;
-            let x497 = x493 + x495;
-            let x498 = x494 - x496;
-            let x499 = (x491 * x491).value();
-            let x500 = (x492 * x492).value();
-            let x501 = qd2 * qd2;
-            let x502 = (x491 * x492).value();
-            let x503 = qdd2 - x502;
-            let x504 = x496 - x498;
-            let x505 = x495 + x497;
-            let x506 = x499 - x500;
-            let x507 = k55 * s2 - k8 * x503;
-            let x508 = k55 * c2 - k8 * (x501 + x499);
-            let x509 = c3 * x491 - qd2 * s3;
-            let x510 = qd2 * c3 + s3 * x491;
-            let x511 = c3 * x507 - k8 * (s3 * x505);
-            let x512 = k8 * (c3 * x505) + s3 * x507;
-            let x513 = qd3 + x492;
-            let x514 = c3 * x497 - qdd2 * s3 - qd3 * x510;
-            let x515 = qdd2 * c3 + s3 * x497 + qd3 * x509;
-            let x516 = qdd3 + x498;
-            let x517 = (x509 * x509).value();
-            let x518 = (x510 * x510).value();
-            let x519 = (x513 * x513).value();
-            let x520 = (x509 * x510).value();
-            let x521 = (x513 * x509).value();
-            let x522 = (x513 * x510).value();
-            let x523 = x519 + x518;
-            let x524 = x516 + x520;
-            let x525 = x515 - x521;
-            let x526 = x516 - x520;
-            let x527 = x522 + x514;
-            let x528 = x521 + x515;
-            let x529 = x514 - x522;
-            let x530 = x517 - x518;
-            let x531 = k7 * x523 + x511;
-            let x532 = k7 * x526 + x512;
-            let x533 = x508 - k7 * x528;
-            let x534 = c4 * x509 - s4 * x513;
-            let x535 = c4 * x513 + s4 * x509;
-            let x536 = c4 * x531 - s4 * x533;
-            let x537 = s4 * x531 + c4 * x533;
-            let x538 = qd4 - x510;
-            let x539 = -s4 * x516 - qd4 * x535 + c4 * x514;
-            let x540 = c4 * x516 + qd4 * x534 + s4 * x514;
-            let x541 = qdd4 - x515;
-            let x542 = (x534 * x534).value();
-            let x543 = (x535 * x535).value();
-            let x544 = (x538 * x538).value();
-            let x545 = (x534 * x535).value();
-            let x546 = (x538 * x534).value();
-            let x547 = (x538 * x535).value();
-            let x548 = x544 + x543;
-            let x549 = x545 + x541;
-            let x550 = x540 - x546;
-            let x551 = x541 - x545;
-            let x552 = x544 + x542;
-            let x553 = x547 + x539;
-            let x554 = x546 + x540;
-            let x555 = x539 - x547;
-            let x556 = x542 - x543;
-            let x557 = k6 * x549 - k7 * x548 + x536;
-            let x558 = -k6 * x552 - k7 * x551 + x537;
-            let x559 = x532 + k6 * x555 - k7 * x554;
-            let x560 = s5 * x538 + c5 * x534;
-            let x561 = c5 * x538 - s5 * x534;
-            let x562 = c5 * x557 - s5 * x559;
-            let x563 = c5 * x559 + s5 * x557;
-            let x564 = qd5 + x535;
-            let x565 = s5 * x541 + qd5 * x561 + c5 * x539;
-            let x566 = c5 * x541 - qd5 * x560 - s5 * x539;
-            let x567 = qdd5 + x540;
-            let x568 = (x560 * x560).value();
-            let x569 = (x561 * x561).value();
-            let x570 = (x564 * x564).value();
-            let x571 = (x560 * x561).value();
-            let x572 = (x564 * x560).value();
-            let x573 = (x564 * x561).value();
-            let x574 = x567 - x571;
-            let x575 = x572 + x566;
-            let x576 = x571 + x567;
-            let x577 = x565 - x573;
-            let x578 = x566 - x572;
-            let x579 = x573 + x565;
-            let x580 = x568 - x569;
-            let x581 = c6 * x560 - s6 * x564;
-            let x582 = c6 * x564 + s6 * x560;
-            let x583 = c6 * x562 - s6 * x558;
-            let x584 = c6 * x558 + s6 * x562;
-            let x585 = qd6 + x561;
-            let x586 = -s6 * x567 - qd6 * x582 + c6 * x565;
-            let x587 = c6 * x567 + qd6 * x581 + s6 * x565;
-            let x588 = qdd6 + x566;
-            let x589 = (x581 * x581).value();
-            let x590 = (x582 * x582).value();
-            let x591 = (x585 * x585).value();
-            let x592 = (x581 * x582).value();
-            let x593 = (x585 * x581).value();
-            let x594 = (x585 * x582).value();
-            let x595 = x591 + x590;
-            let x596 = x592 + x588;
-            let x597 = x587 - x593;
-            let x598 = x588 - x592;
-            let x599 = x591 + x589;
-            let x600 = x594 + x586;
-            let x601 = x593 + x587;
-            let x602 = x586 - x594;
-            let x603 = x589 - x590;
-            let x604 = k4 * x595 - k56 * x596 + x583;
-            let x605 = k56 * x599 + k4 * x598 + x584;
-            let x606 = x563 + k4 * x601 - k56 * x602;
-            let x607 = c7 * x581 - s7 * x585;
-            let x608 = c7 * x585 + s7 * x581;
-            let x609 = s7 * x606 + c7 * x604;
-            let x610 = c7 * x606 - s7 * x604;
-            let x611 = qd7 - x582;
-            let x612 = -s7 * x588 - qd7 * x608 + c7 * x586;
-            let x613 = c7 * x588 + qd7 * x607 + s7 * x586;
-            let x614 = qdd7 - x587;
-            let x615 = (x607 * x607).value();
-            let x616 = (x608 * x608).value();
-            let x617 = (x611 * x611).value();
-            let x618 = (x607 * x608).value();
-            let x619 = (x611 * x607).value();
-            let x620 = (x611 * x608).value();
-            let x621 = x618 + x614;
-            let x622 = x613 - x619;
-            let x623 = x614 - x618;
-            let x624 = x620 + x612;
-            let x625 = x619 + x613;
-            let x626 = x612 - x620;
-            let x627 = k1 * (x617 + x616) - k0 * x621;
-            let x628 = k0 * (x617 + x615) + k1 * x623;
-            let x629 = k1 * x625 - k0 * x626;
-            let x630 = x615 - x616;
-            let x631 = k5 * x620 - k57 * (x616 - x617) - k14 * x612 - k58 * x623
-                - k16 * x625 + k0 * x605;
-            let x632 = k59 * x619 + k58 * (x615 - x617) - k57 * x621 + k16 * x626
-                + k1 * x605;
-            let x633 = c7 * x627;
-            let x634 = s7 * x628;
-            let x635 = s7 * x627;
-            let x636 = c7 * x628;
-            let x637 = x633 + x634;
-            let x638 = x635 - x636;
-            let x639 = c7 * x631;
-            let x640 = s7 * x632;
-            let x641 = s7 * x631;
-            let x642 = c7 * x632;
-            let x643 = k12 * x595 - k19 * x596 + x637;
-            let x644 = k19 * x599 + k12 * x598 + x629;
-            let x645 = k18 * x594 + k17 * (x590 - x591) + k60 * x586 - k15 * x598
-                + k13 * x601 + k19 * x563 + k56 * x638 + x639 - x640;
-            let x646 = k61 * x593 + k15 * (x589 - x591) + k17 * x596 - k14 * x618
-                + k16 * x630 - k13 * x602 - k5 * x614 + k12 * x563 + k57 * x622
-                - k58 * x624 + k4 * x638 + k0 * x609 + k1 * x610;
-            let x647 = c6 * x643;
-            let x648 = s6 * x644;
-            let x649 = s6 * x643;
-            let x650 = c6 * x644;
-            let x651 = c6 * x645;
-            let x652 = s6 * x646;
-            let x653 = s6 * x645;
-            let x654 = c6 * x646;
-            let x655 = k24 * (x570 + x569) - k25 * x574 - x648 - x647;
-            let x656 = k25 * (x570 + x568) + k24 * x576 + k19 * x602 - k12 * x601 - x638;
-            let x657 = k24 * x578 + k25 * x579 - x650 + x649;
-            let x658 = k28 * (x569 - x570) - k29 * x573 - k31 * x565 - k27 * x576
-                + k26 * x578 + k25 * x558 + x651 - x652;
-            let x659 = k62 * x572 + k27 * (x568 - x570) + k28 * x574 + k60 * x592
-                + k26 * x579 - k18 * x588 - k13 * x603 + k24 * x558 - k17 * x597
-                - k15 * x600 + k19 * x583 - k12 * x584 - k4 * x629 + k56 * x637 - x641
-                - x642;
-            let x660 = c5 * x655;
-            let x661 = s5 * x656;
-            let x662 = s5 * x655;
-            let x663 = c5 * x656;
-            let x664 = x661 + x660;
-            let x665 = x662 - x663;
-            let x666 = c5 * x658;
-            let x667 = s5 * x659;
-            let x668 = s5 * x658;
-            let x669 = c5 * x659;
-            let x670 = k34 * x548 - k35 * x549 + x664;
-            let x671 = k35 * x552 + k34 * x551 + x657;
-            let x672 = k34 * x554 - k35 * x555 - x665;
-            let x673 = k39 * (x543 - x544) - k40 * x547 + k35 * x532 + k36 * x539
-                - k38 * x551 - k37 * x554 + k6 * x665 + x667 - x666;
-            let x674 = k38 * (x542 - x544) - k63 * x546 + k34 * x532 + k39 * x549
-                + k31 * x571 + k37 * x555 + k26 * x580 - k29 * x567 + k28 * x575
-                - k27 * x577 + k24 * x563 - k25 * x562 - x653 + k7 * x665 - x654;
-            let x675 = c4 * x670;
-            let x676 = s4 * x671;
-            let x677 = s4 * x670;
-            let x678 = c4 * x671;
-            let x679 = c4 * x673;
-            let x680 = s4 * x674;
-            let x681 = s4 * x673;
-            let x682 = c4 * x674;
-            let x683 = k64 * x523 + k65 * x524 - k8 * (x676 + x675);
-            let x684 = k64 * x526 - k65 * (x519 + x517) - k8 * x672;
-            let x685 = k47 * x522 + k42 * x508 - k44 * x526 - k45 * (x518 - x519)
-                - k48 * x514 - k43 * x528 + x680 - x679;
-            let x686 = k41 * x508 - k66 * x521 + k45 * x524 - k44 * (x517 - x519)
-                + k36 * x545 + k40 * x541 + k37 * x556 - k43 * x529 - k39 * x550
-                - k38 * x553 + k35 * x536 - k34 * x537 - k6 * x664 - x669
-                + k7 * (x657 - x678 + x677) - x668;
-            let x687 = s3 * x683;
-            let x688 = c3 * x684;
-            let x689 = c3 * x685;
-            let x690 = s3 * x686;
-            let x691 = s4 * x510;
-            let x692 = c4 * x510;
-            let x693 = s6 * x563;
-            let x694 = c6 * x563;
-            let x695 = s3 * x492;
-            let x696 = (x695 * x510).value();
-            let x697 = (x491 * x513).value();
-            let x698 = x696 - x697;
-            let x699 = c3 * x492;
-            let x700 = x699 * x510 + x695 * x509;
-            let x701 = x497 - x700;
-            let x702 = c4 * x491 - s4 * x699;
-            let x703 = (x702 * x535).value();
-            let x704 = (x695 * x538).value();
-            let x705 = x704 + x703;
-            let x706 = qd3 * x699 + s3 * x498;
-            let x707 = s4 * x491 + c4 * x699;
-            let x708 = x707 * x535 - x702 * x534;
-            let x709 = x706 - x708;
-            let x710 = c5 * x695 + s5 * x707;
-            let x711 = (x710 * x561).value();
-            let x712 = (x702 * x564).value();
-            let x713 = c3 * x498 - qd3 * x695;
-            let x714 = c4 * x497 - qd4 * x707 - s4 * x713;
-            let x715 = c5 * x707 - s5 * x695;
-            let x716 = x715 * x561 - x710 * x560;
-            let x717 = x714 + x716;
-            let x718 = c6 * x702 - s6 * x715;
-            let x719 = (x718 * x582).value();
-            let x720 = (x710 * x585).value();
-            let x721 = x720 + x719;
-            let x722 = s4 * x497 + qd4 * x702 + c4 * x713;
-            let x723 = c5 * x706 + qd5 * x715 + s5 * x722;
-            let x724 = s6 * x702 + c6 * x715;
-            let x725 = x724 * x582 - x718 * x581;
-            let x726 = x723 - x725;
-            let x727 = c7 * x710 - s7 * x724;
-            let x728 = (x727 * x608).value();
-            let x729 = (x718 * x611).value();
-            let x730 = -s5 * x706 - qd5 * x710 + c5 * x722;
-            let x731 = c6 * x714 - qd6 * x724 - s6 * x730;
-            let x732 = s7 * x710 + c7 * x724;
-            let x733 = x732 * x608 - x727 * x607;
-            let x734 = x731 + x733;
-            let x735 = k67 * (x728 - x729) + k0 * x734;
-            let x736 = x731 - x733;
-            let x737 = (x732 * x607).value();
-            let x738 = k68 * (x729 + x737) + k1 * x736;
-            let x739 = c7 * x735 - s7 * x738;
-            let x740 = k69 * x721 - k19 * x726 + x739;
-            let x741 = x723 + x725;
-            let x742 = (x724 * x581).value();
-            let x743 = x720 - x742;
-            let x744 = s6 * x714 + qd6 * x718 + c6 * x730;
-            let x745 = c7 * x723 - qd7 * x732 - s7 * x744;
-            let x746 = x611 * x732 + x718 * x607;
-            let x747 = x745 - x746;
-            let x748 = s7 * x723 + qd7 * x727 + c7 * x744;
-            let x749 = x611 * x727 - x718 * x608;
-            let x750 = x748 + x749;
-            let x751 = k1 * x747 + k0 * x750;
-            let x752 = k70 * x743 + k12 * x741 + x751;
-            let x753 = k71 * (x712 + x711) - k25 * x717 - s6 * x752 - c6 * x740;
-            let x754 = x714 - x716;
-            let x755 = (x715 * x560).value();
-            let x756 = x585 * x724 - x710 * x581;
-            let x757 = x731 - x756;
-            let x758 = x585 * x718 + x710 * x582;
-            let x759 = x744 + x758;
-            let x760 = s7 * x735 + c7 * x738;
-            let x761 = k72 * (x712 - x755) + k24 * x754 - k12 * x757 - k19 * x759 - x760;
-            let x762 = s5 * x761 + c5 * x753;
-            let x763 = k73 * x705 - k35 * x709 + x762;
-            let x764 = x706 + x708;
-            let x765 = (x707 * x534).value();
-            let x766 = x704 - x765;
-            let x767 = x564 * x715 - x702 * x560;
-            let x768 = x723 + x767;
-            let x769 = x564 * x710 + x702 * x561;
-            let x770 = x730 - x769;
-            let x771 = k24 * x768 - k25 * x770 - c6 * x752 + s6 * x740;
-            let x772 = k74 * x766 + k34 * x764 + x771;
-            let x773 = k75 * x698 - k65 * x701 + k8 * (s4 * x772 + c4 * x763);
-            let x774 = x497 + x700;
-            let x775 = (x699 * x509).value();
-            let x776 = x538 * x707 - x695 * x534;
-            let x777 = x714 - x776;
-            let x778 = x538 * x702 + x695 * x535;
-            let x779 = x722 + x778;
-            let x780 = s5 * x753 - c5 * x761;
-            let x781 = k34 * x777 + k35 * x779 - x780;
-            let x782 = k64 * x774 - k76 * (x697 - x775) - k8 * x781;
-            let x783 = k55 * s2 + k46 * x502;
-            let x784 = x513 * x695 - x491 * x510;
-            let x785 = x513 * x699 - x491 * x509;
-            let x786 = x706 + x785;
-            let x787 = k55 * c2 - k8 * x506;
-            let x788 = k8 * (c3 * x504) - s3 * x787;
-            let x789 = k7 * x774 + x788;
-            let x790 = x783 + k7 * x786;
-            let x791 = c3 * x787 + k8 * (s3 * x504);
-            let x792 = k32 * x698 + x791;
-            let x793 = c4 * x790 - s4 * x792;
-            let x794 = k33 * x766 + k7 * x764 - x793;
-            let x795 = k7 * x777 - x789 + k6 * x779;
-            let x796 = c4 * x792 + s4 * x790;
-            let x797 = k32 * x705 - k6 * x709 + x796;
-            let x798 = c5 * x795 + s5 * x797;
-            let x799 = c5 * x797 - s5 * x795;
-            let x800 = c6 * x794 + s6 * x799;
-            let x801 = k77 * x743 + k4 * x741 - x800;
-            let x802 = k14 * x748 + k5 * x749 - k78 * (x729 + x728) + k58 * x736
-                - k16 * x747 + k0 * x801;
-            let x803 = k79 * (x729 - x737) - k59 * x746 + k57 * x734 - k16 * x750
-                + k1 * x801;
-            let x804 = k60 * x744 - k18 * x758 - k80 * (x719 - x720) + k15 * x741
-                - k13 * x757 + k19 * x798 + s7 * x803 - k56 * x760 - c7 * x802;
-            let x805 = c6 * x799 - s6 * x794;
-            let x806 = k11 * x721 - k56 * x726 - x805;
-            let x807 = k4 * x757 + k56 * x759 - x798;
-            let dtau_dq72 = k5 * x731 + k14 * x733 - k9 * (x728 + x737)
-                + k57 * (x745 + x746) + k58 * (x748 - x749)
-                + k0 * (s7 * x807 + c7 * x806) + k1 * (c7 * x807 - s7 * x806);
-            let x808 = -k61 * x756 - k81 * (x720 + x742) + k17 * x726 + k13 * x759
-                - k12 * x798 + k4 * x760 + dtau_dq72;
-            let x809 = k31 * x730 + k82 * (x711 - x712) - k29 * x769 + k26 * x768
-                - k27 * x754 - k25 * x794 - c6 * x804 - s6 * x808;
-            let x810 = k18 * x723 + k60 * x725 - k83 * (x719 + x742)
-                + k17 * (x731 + x756) - k15 * (x744 - x758) + k19 * x805 - k12 * x800
-                + k4 * x751 + c7 * x803 - k56 * x739 + s7 * x802;
-            let dtau_dq62 = -x810;
-            let x811 = -k62 * x767 - k84 * (x712 + x755) + k28 * x717 - k26 * x770
-                - k24 * x794 - x810;
-            let x812 = k36 * x722 + k40 * x778 - k85 * (x703 - x704) + k38 * x764
-                + k37 * x777 - k35 * x789 - k6 * x780 - s5 * x811 + c5 * x809;
-            let x813 = k29 * x714 + k31 * x716 + k86 * (x711 + x755)
-                - k28 * (x723 - x767) - k27 * (x730 + x769) + k24 * x798 - k25 * x799
-                + c6 * x808 - s6 * x804;
-            let dtau_dq52 = -x813;
-            let x814 = k63 * x776 - k87 * (x704 + x765) + k39 * x709 + k34 * x789
-                - k37 * x779 + k7 * x780 - x813;
-            let x815 = k42 * x783 + k48 * x713 + k88 * (x697 + x696) - k47 * x784
-                + k43 * x786 - k44 * x774 + s4 * x814 + c4 * x812;
-            let x816 = k40 * x706 - k36 * x708 - k89 * (x703 + x765)
-                + k38 * (x722 - x778) - k39 * (x714 + x776) - k34 * x793 - k35 * x796
-                + k7 * x771 - k6 * x762 - c5 * x811 - s5 * x809;
-            let dtau_dq42 = -x816;
-            let x817 = k41 * x783 + k66 * x785 + k90 * (x697 + x775) + k45 * x701
-                + k43 * (x713 - x784) + k7 * (s4 * x763 - c4 * x772) + x816;
-            let x818 = k47 * x497 - k48 * x700 - k91 * (x696 - x775)
-                + k45 * (x706 - x785) - k44 * (x713 + x784) + k41 * x788 - k42 * x791
-                - k7 * x781 - c4 * x814 + s4 * x812;
-            let dtau_dq32 = -x818;
+            let dtau_dqd73 = -qd6 * x475 - qd5 * x459 - qd4 * x438 - x429 - x428 + x427;
+            let x479 = qd1 * s2;
+            let x480 = qd1 * c2;
+            let x481 = qd2 * x480;
+            let x482 = qd2 * x479;
+            let x483 = qdd1 * s2 + x481;
+            let x484 = qdd1 * c2 - x482;
+            let x485 = (x479 * x479).value();
+            let x486 = (x480 * x480).value();
+            let x487 = qd2 * qd2;
+            let x488 = (x479 * x480).value();
+            let x489 = qdd2 - x488;
+            let x490 = x482 - x484;
+            let x491 = x481 + x483;
+            let x492 = x485 - x486;
+            let x493 = k56 * s2 - k8 * x489;
+            let x494 = k56 * c2 - k8 * (x487 + x485);
+            let x495 = c3 * x479 - qd2 * s3;
+            let x496 = qd2 * c3 + s3 * x479;
+            let x497 = c3 * x493 - k8 * (s3 * x491);
+            let x498 = k8 * (c3 * x491) + s3 * x493;
+            let x499 = qd3 + x480;
+            let x500 = c3 * x483 - qdd2 * s3 - qd3 * x496;
+            let x501 = qdd2 * c3 + s3 * x483 + qd3 * x495;
+            let x502 = qdd3 + x484;
+            let x503 = (x495 * x495).value();
+            let x504 = (x496 * x496).value();
+            let x505 = (x499 * x499).value();
+            let x506 = (x495 * x496).value();
+            let x507 = (x499 * x495).value();
+            let x508 = (x499 * x496).value();
+            let x509 = x505 + x504;
+            let x510 = x502 + x506;
+            let x511 = x501 - x507;
+            let x512 = x502 - x506;
+            let x513 = x508 + x500;
+            let x514 = x507 + x501;
+            let x515 = x500 - x508;
+            let x516 = x503 - x504;
+            let x517 = k7 * x509 + x497;
+            let x518 = k7 * x512 + x498;
+            let x519 = x494 - k7 * x514;
+            let x520 = c4 * x495 - s4 * x499;
+            let x521 = c4 * x499 + s4 * x495;
+            let x522 = c4 * x517 - s4 * x519;
+            let x523 = s4 * x517 + c4 * x519;
+            let x524 = qd4 - x496;
+            let x525 = -s4 * x502 - qd4 * x521 + c4 * x500;
+            let x526 = c4 * x502 + qd4 * x520 + s4 * x500;
+            let x527 = qdd4 - x501;
+            let x528 = (x520 * x520).value();
+            let x529 = (x521 * x521).value();
+            let x530 = (x524 * x524).value();
+            let x531 = (x520 * x521).value();
+            let x532 = (x524 * x520).value();
+            let x533 = (x524 * x521).value();
+            let x534 = x530 + x529;
+            let x535 = x531 + x527;
+            let x536 = x526 - x532;
+            let x537 = x527 - x531;
+            let x538 = x530 + x528;
+            let x539 = x533 + x525;
+            let x540 = x532 + x526;
+            let x541 = x525 - x533;
+            let x542 = x528 - x529;
+            let x543 = k6 * x535 - k7 * x534 + x522;
+            let x544 = -k6 * x538 - k7 * x537 + x523;
+            let x545 = x518 + k6 * x541 - k7 * x540;
+            let x546 = s5 * x524 + c5 * x520;
+            let x547 = c5 * x524 - s5 * x520;
+            let x548 = c5 * x543 - s5 * x545;
+            let x549 = c5 * x545 + s5 * x543;
+            let x550 = qd5 + x521;
+            let x551 = s5 * x527 + qd5 * x547 + c5 * x525;
+            let x552 = c5 * x527 - qd5 * x546 - s5 * x525;
+            let x553 = qdd5 + x526;
+            let x554 = (x546 * x546).value();
+            let x555 = (x547 * x547).value();
+            let x556 = (x550 * x550).value();
+            let x557 = (x546 * x547).value();
+            let x558 = (x550 * x546).value();
+            let x559 = (x550 * x547).value();
+            let x560 = x553 - x557;
+            let x561 = x558 + x552;
+            let x562 = x557 + x553;
+            let x563 = x551 - x559;
+            let x564 = x552 - x558;
+            let x565 = x559 + x551;
+            let x566 = x554 - x555;
+            let x567 = c6 * x546 - s6 * x550;
+            let x568 = c6 * x550 + s6 * x546;
+            let x569 = c6 * x548 - s6 * x544;
+            let x570 = c6 * x544 + s6 * x548;
+            let x571 = qd6 + x547;
+            let x572 = -s6 * x553 - qd6 * x568 + c6 * x551;
+            let x573 = c6 * x553 + qd6 * x567 + s6 * x551;
+            let x574 = qdd6 + x552;
+            let x575 = (x567 * x567).value();
+            let x576 = (x568 * x568).value();
+            let x577 = (x571 * x571).value();
+            let x578 = (x567 * x568).value();
+            let x579 = (x571 * x567).value();
+            let x580 = (x571 * x568).value();
+            let x581 = x577 + x576;
+            let x582 = x578 + x574;
+            let x583 = x573 - x579;
+            let x584 = x574 - x578;
+            let x585 = x577 + x575;
+            let x586 = x580 + x572;
+            let x587 = x579 + x573;
+            let x588 = x572 - x580;
+            let x589 = x575 - x576;
+            let x590 = k57 * x581 - k58 * x582 + k59 * x569;
+            let x591 = k60 * x585 + k61 * x584 + k1 * x570;
+            let x592 = k57 * x587 - k58 * x588 + k0 * x549;
+            let x593 = c7 * x567 - s7 * x571;
+            let x594 = c7 * x571 + s7 * x567;
+            let x595 = s7 * x592 + c7 * x590;
+            let x596 = c7 * x592 - s7 * x590;
+            let x597 = qd7 - x568;
+            let x598 = -s7 * x574 - qd7 * x594 + c7 * x572;
+            let x599 = c7 * x574 + qd7 * x593 + s7 * x572;
+            let x600 = qdd7 - x573;
+            let x601 = (x593 * x593).value();
+            let x602 = (x594 * x594).value();
+            let x603 = (x597 * x597).value();
+            let x604 = (x593 * x594).value();
+            let x605 = (x597 * x593).value();
+            let x606 = (x597 * x594).value();
+            let x607 = x604 + x600;
+            let x608 = x599 - x605;
+            let x609 = x600 - x604;
+            let x610 = x606 + x598;
+            let x611 = x605 + x599;
+            let x612 = x598 - x606;
+            let x613 = k1 * (x603 + x602) - k0 * x607;
+            let x614 = k0 * (x603 + x601) + k1 * x609;
+            let x615 = k1 * x611 - k0 * x612;
+            let x616 = x601 - x602;
+            let x617 = k5 * x606 - k62 * (x602 - x603) - k14 * x598 - k63 * x609
+                - k16 * x611 + k64 * x591;
+            let x618 = k65 * x605 + k63 * (x601 - x603) - k62 * x607 + k16 * x612 + x591;
+            let x619 = c7 * x613 + s7 * x614;
+            let x620 = s7 * x613 - c7 * x614;
+            let x621 = k12 * x581 - k19 * x582 + x619;
+            let x622 = k19 * x585 + k12 * x584 + x615;
+            let x623 = k18 * x580 + k17 * (x576 - x577) + k66 * x572 - k15 * x584
+                + k13 * x587 + k19 * x549 + k67 * x620 - s7 * x618 + c7 * x617;
+            let x624 = k68 * x579 + k15 * (x575 - x577) + k17 * x582 - k14 * x604
+                + k16 * x616 - k13 * x588 - k5 * x600 + k12 * x549 + k62 * x608
+                - k63 * x610 + k4 * x620 + x595 + k69 * x596;
+            let x625 = k24 * (x556 + x555) - k25 * x560 - s6 * x622 - c6 * x621;
+            let x626 = k25 * (x556 + x554) + k24 * x562 + k19 * x588 - k12 * x587 - x620;
+            let x627 = k70 * x564 + k71 * x565 + k7 * (s6 * x621 - c6 * x622);
+            let x628 = k28 * (x555 - x556) - k29 * x559 - k31 * x551 - k27 * x562
+                + k26 * x564 + k25 * x544 + c6 * x623 - s6 * x624;
+            let x629 = k72 * x558 + k27 * (x554 - x556) + k28 * x560 + k66 * x578
+                + k26 * x565 - k18 * x574 - k13 * x589 + k24 * x544 - k17 * x583
+                - k73 * x586 + k19 * x569 - k12 * x570 - k4 * x615 + k67 * x619
+                - c7 * x618 - s7 * x617;
+            let x630 = s5 * x626 + c5 * x625;
+            let x631 = s5 * x625 - c5 * x626;
+            let x632 = k74 * x534 - k75 * x535 + k7 * x630;
+            let x633 = k75 * x538 + k74 * x537 + x627;
+            let x634 = k74 * x540 - k75 * x541 - k7 * x631;
+            let x635 = k40 * (x529 - x530) - k41 * x533 + k76 * x518 + k37 * x525
+                - k39 * x537 - k38 * x540 + k6 * x631 + s5 * x629 - c5 * x628;
+            let x636 = k39 * (x528 - x530) - k77 * x532 + k78 * x518 + k40 * x535
+                + k31 * x557 + k38 * x541 + k79 * x566 - k29 * x553 + k28 * x561
+                - k27 * x563 + k24 * x549 - k25 * x548 - s6 * x623 + k7 * x631
+                - c6 * x624;
+            let x637 = k80 * x509 + k81 * x510 - k82 * (s4 * x633 + c4 * x632);
+            let x638 = k80 * x512 - k83 * (x505 + x503) - k82 * x634;
+            let x639 = k49 * x508 + k84 * x494 - k85 * x512 - k86 * (x504 - x505)
+                - k50 * x500 - k87 * x514 + s4 * x636 - c4 * x635;
+            let x640 = k88 * x494 - k89 * x507 + k86 * x510 - k85 * (x503 - x505)
+                + k37 * x531 + k41 * x527 + k38 * x542 - k87 * x515 - k40 * x536
+                - k39 * x539 + k76 * x522 - k78 * x523 + x627 - k6 * x630 - c4 * x633
+                + s4 * x632 - c5 * x629 - s5 * x628;
+            let x641 = s4 * x496;
+            let x642 = c4 * x496;
+            let x643 = s3 * x480;
+            let x644 = (x643 * x496).value();
+            let x645 = (x479 * x499).value();
+            let x646 = x644 - x645;
+            let x647 = c3 * x480;
+            let x648 = x647 * x496 + x643 * x495;
+            let x649 = c4 * x479 - s4 * x647;
+            let x650 = (x649 * x521).value();
+            let x651 = (x643 * x524).value();
+            let x652 = x651 + x650;
+            let x653 = qd3 * x647 + s3 * x484;
+            let x654 = s4 * x479 + c4 * x647;
+            let x655 = x654 * x521 - x649 * x520;
+            let x656 = x653 - x655;
+            let x657 = c5 * x643 + s5 * x654;
+            let x658 = (x657 * x547).value();
+            let x659 = (x649 * x550).value();
+            let x660 = c3 * x484 - qd3 * x643;
+            let x661 = c4 * x483 - qd4 * x654 - s4 * x660;
+            let x662 = c5 * x654 - s5 * x643;
+            let x663 = x662 * x547 - x657 * x546;
+            let x664 = x661 + x663;
+            let x665 = c6 * x649 - s6 * x662;
+            let x666 = (x665 * x568).value();
+            let x667 = (x657 * x571).value();
+            let x668 = x667 + x666;
+            let x669 = s4 * x483 + qd4 * x649 + c4 * x660;
+            let x670 = c5 * x653 + qd5 * x662 + s5 * x669;
+            let x671 = s6 * x649 + c6 * x662;
+            let x672 = x671 * x568 - x665 * x567;
+            let x673 = x670 - x672;
+            let x674 = c7 * x657 - s7 * x671;
+            let x675 = (x674 * x594).value();
+            let x676 = (x665 * x597).value();
+            let x677 = -s5 * x653 - qd5 * x657 + c5 * x669;
+            let x678 = c6 * x661 - qd6 * x671 - s6 * x677;
+            let x679 = s7 * x657 + c7 * x671;
+            let x680 = x679 * x594 - x674 * x593;
+            let x681 = x678 + x680;
+            let x682 = k90 * (x675 - x676) + k57 * x681;
+            let x683 = x678 - x680;
+            let x684 = (x679 * x593).value();
+            let x685 = k91 * (x676 + x684) + k61 * x683;
+            let x686 = c7 * x682 - s7 * x685;
+            let x687 = k92 * x668 - k93 * x673 + k94 * x686;
+            let x688 = x670 + x672;
+            let x689 = (x671 * x567).value();
+            let x690 = x667 - x689;
+            let x691 = s6 * x661 + qd6 * x665 + c6 * x677;
+            let x692 = c7 * x670 - qd7 * x679 - s7 * x691;
+            let x693 = x597 * x679 + x665 * x593;
+            let x694 = x692 - x693;
+            let x695 = s7 * x670 + qd7 * x674 + c7 * x691;
+            let x696 = x597 * x674 - x665 * x594;
+            let x697 = x695 + x696;
+            let x698 = k61 * x694 + k57 * x697;
+            let x699 = k95 * x690 + k96 * x688 + k94 * x698;
+            let x700 = k97 * (x659 + x658) - k71 * x664 - s6 * x699 - c6 * x687;
+            let x701 = x661 - x663;
+            let x702 = (x662 * x546).value();
+            let x703 = x571 * x671 - x657 * x567;
+            let x704 = x678 - x703;
+            let x705 = x571 * x665 + x657 * x568;
+            let x706 = x691 + x705;
+            let x707 = s7 * x682 + c7 * x685;
+            let x708 = k98 * (x659 - x702) + k70 * x701 - k99 * x704 - k93 * x706
+                - k94 * x707;
+            let x709 = s5 * x708 + c5 * x700;
+            let x710 = k100 * x652 - k75 * x656 + x709;
+            let x711 = x653 + x655;
+            let x712 = (x654 * x520).value();
+            let x713 = x651 - x712;
+            let x714 = x550 * x662 - x649 * x546;
+            let x715 = x670 + x714;
+            let x716 = x550 * x657 + x649 * x547;
+            let x717 = x677 - x716;
+            let x718 = k70 * x715 - k71 * x717 - c6 * x699 + s6 * x687;
+            let x719 = k101 * x713 + k74 * x711 + x718;
+            let x720 = x483 + x648;
+            let x721 = (x647 * x495).value();
+            let x722 = x524 * x654 - x643 * x520;
+            let x723 = x661 - x722;
+            let x724 = x524 * x649 + x643 * x521;
+            let x725 = x669 + x724;
+            let x726 = s5 * x700 - c5 * x708;
+            let x727 = k74 * x723 + k75 * x725 - x726;
+            let x728 = k56 * s2 + k34 * x488;
+            let x729 = x499 * x643 - x479 * x496;
+            let x730 = x499 * x647 - x479 * x495;
+            let x731 = x653 + x730;
+            let x732 = k56 * c2 - k8 * x492;
+            let x733 = k8 * (c3 * x490) - s3 * x732;
+            let x734 = k7 * x720 + x733;
+            let x735 = x728 + k7 * x731;
+            let x736 = c3 * x732 + k8 * (s3 * x490);
+            let x737 = k32 * x646 + x736;
+            let x738 = c4 * x735 - s4 * x737;
+            let x739 = k33 * x713 + k7 * x711 - x738;
+            let x740 = k7 * x723 - x734 + k6 * x725;
+            let x741 = c4 * x737 + s4 * x735;
+            let x742 = k32 * x652 - k6 * x656 + x741;
+            let x743 = c5 * x740 + s5 * x742;
+            let x744 = c5 * x742 - s5 * x740;
+            let x745 = c6 * x739 + s6 * x744;
+            let x746 = k102 * x690 + k61 * x688 - k1 * x745;
+            let x747 = k14 * x695 + k5 * x696 - k103 * (x676 + x675) + k63 * x683
+                - k16 * x694 + k64 * x746;
+            let x748 = k104 * (x676 - x684) - k65 * x693 + k62 * x681 - k16 * x697
+                + x746;
+            let x749 = k66 * x691 - k105 * x705 - k106 * (x666 - x667) + k15 * x688
+                - k13 * x704 + k19 * x743 + s7 * x748 - k107 * x707 - c7 * x747;
+            let x750 = c6 * x744 - s6 * x739;
+            let x751 = k90 * x668 - k60 * x673 - k108 * x750;
+            let x752 = k61 * x704 + k60 * x706 - k1 * x743;
+            let dtau_dq72 = k5 * x678 + k14 * x680 - k9 * (x675 + x684)
+                + k62 * (x692 + x693) + k63 * (x695 - x696) + c7 * x752 - s7 * x751
+                + k64 * (s7 * x752 + c7 * x751);
+            let x753 = -k68 * x703 - k109 * (x667 + x689) + k17 * x673 + k13 * x706
+                - k12 * x743 + x707 + dtau_dq72;
+            let x754 = k31 * x677 + k110 * (x658 - x659) - k29 * x716 + k26 * x715
+                - k27 * x701 - k25 * x739 - c6 * x749 - s6 * x753;
+            let x755 = k18 * x670 + k66 * x672 - k111 * (x666 + x689)
+                + k17 * (x678 + x703) - k15 * (x691 - x705) + x698 + k19 * x750
+                - k12 * x745 + c7 * x748 - k107 * x686 + s7 * x747;
+            let dtau_dq62 = -x755;
+            let x756 = -k72 * x714 - k112 * (x659 + x702) + k28 * x664 - k26 * x717
+                - k24 * x739 - x755;
+            let x757 = k37 * x669 + k41 * x724 - k113 * (x650 - x651) + k39 * x711
+                + k38 * x723 - k76 * x734 - s5 * x756 - k114 * x726 + c5 * x754;
+            let x758 = k29 * x661 + k31 * x663 + k115 * (x658 + x702)
+                - k28 * (x670 - x714) - k27 * (x677 + x716) + k24 * x743 - k25 * x744
+                + c6 * x753 - s6 * x749;
+            let dtau_dq52 = -x758;
+            let x759 = k77 * x722 - k116 * (x651 + x712) + k40 * x656 + k78 * x734
+                - k38 * x725 + x726 - x758;
+            let x760 = k41 * x653 - k37 * x655 - k117 * (x650 + x712)
+                + k39 * (x669 - x724) - k40 * (x661 + x722) - k78 * x738 - k76 * x741
+                + x718 - c5 * x756 - k114 * x709 - s5 * x754;
+            let dtau_dq42 = -x760;
+            let x761 = k84 * x728 + k50 * x660 + k45 * (x645 - x721)
+                + k48 * (x645 + x644) - k49 * x729 + k87 * x731 - k118 * x720
+                + k82 * x727 + s4 * x759 + c4 * x757;
+            let x762 = k44 * x646 - k88 * x728 - k89 * x730 - k47 * (x645 + x721)
+                - k119 * (x483 - x648) - k87 * (x660 - x729) + c4 * x719 - s4 * x710
+                - x760 + k82 * (s4 * x719 + c4 * x710);
+            let x763 = k49 * x483 - k50 * x648 - k46 * (x644 - x721)
+                + k86 * (x653 - x730) - k85 * (x660 + x729) + k88 * x733 - k84 * x736
+                - x727 - c4 * x759 + s4 * x757;
+            let dtau_dq32 = -x763;
             let dtau_dq12 = s2
-                * (k92 * x496 + k93 * x503 - k94 * (x499 - x501) + k95 * x505
-                    - k47 * x516 - k48 * x520 + k43 * x530 + k45 * x525 - k42 * x511
-                    - k41 * x512 - k44 * x527 + k7 * x672 + x682 + x681)
-                - c2 * (k92 * x495 - k96 * x502 + k93 * x506 - k95 * x504 + x818)
+                * (k120 * x482 + k121 * x484 + k122 * x489 - k123 * (x486 - x487)
+                    - x479 * (k124 * qd2 - k125 * x480) + k52 * x491 - k49 * x502
+                    - k50 * x506 + k87 * x516 + k86 * x511 - k84 * x497 - k88 * x498
+                    - k126 * x513 + x634 + c4 * x636 + s4 * x635 + c3 * x761 - s3 * x762)
                 + c2
-                    * (k97 * x495 + k98 * x497 - k94 * (qdd2 + x502)
-                        - k93 * (x500 - x501) + k95 * x504 + x688 - x687 - x690 - x689)
-                - s2
-                    * (k97 * x496 - k99 * x502 - k98 * x498 - k94 * x506 - k95 * x505
-                        + c3 * x782 + s3 * x773 - c3 * x815 - s3 * x817);
-            let x819 = (x691 * x535).value();
-            let x820 = (x509 * x538).value();
-            let x821 = x820 + x819;
-            let x822 = x692 * x535 + x691 * x534;
-            let x823 = x514 + x822;
-            let x824 = c5 * x509 - s5 * x692;
-            let x825 = (x824 * x561).value();
-            let x826 = (x691 * x564).value();
-            let x827 = qd4 * x692 + s4 * x515;
-            let x828 = s5 * x509 + c5 * x692;
-            let x829 = x828 * x561 + x824 * x560;
-            let x830 = x827 - x829;
-            let x831 = c6 * x691 + s6 * x828;
-            let x832 = (x831 * x582).value();
-            let x833 = (x824 * x585).value();
-            let x834 = x833 + x832;
-            let x835 = c4 * x515 - qd4 * x691;
-            let x836 = c5 * x514 - qd5 * x828 - s5 * x835;
-            let x837 = c6 * x828 - s6 * x691;
-            let x838 = x837 * x582 + x831 * x581;
-            let x839 = x836 + x838;
-            let x840 = c7 * x824 + s7 * x837;
-            let x841 = (x840 * x608).value();
-            let x842 = (x831 * x611).value();
-            let x843 = s5 * x514 + qd5 * x824 + c5 * x835;
-            let x844 = c6 * x827 + qd6 * x837 + s6 * x843;
-            let x845 = c7 * x837 - s7 * x824;
-            let x846 = x845 * x608 + x840 * x607;
-            let x847 = x844 - x846;
-            let x848 = k67 * (x841 - x842) + k0 * x847;
-            let x849 = x844 + x846;
-            let x850 = (x845 * x607).value();
-            let x851 = k68 * (x842 - x850) + k1 * x849;
-            let x852 = c7 * x848 - s7 * x851;
-            let x853 = k69 * x834 - k19 * x839 + x852;
-            let x854 = x836 - x838;
-            let x855 = (x837 * x581).value();
-            let x856 = x833 + x855;
-            let x857 = -s6 * x827 - qd6 * x831 + c6 * x843;
-            let x858 = c7 * x836 + qd7 * x845 + s7 * x857;
-            let x859 = x611 * x845 - x831 * x607;
-            let x860 = x859 + x858;
-            let x861 = -s7 * x836 - qd7 * x840 + c7 * x857;
-            let x862 = x611 * x840 - x831 * x608;
-            let x863 = x861 - x862;
-            let x864 = k1 * x860 - k0 * x863;
-            let x865 = k70 * x856 + k12 * x854 + x864;
-            let x866 = k71 * (x826 + x825) - k25 * x830 - s6 * x865 - c6 * x853;
-            let x867 = x827 + x829;
-            let x868 = (x828 * x560).value();
-            let x869 = x585 * x837 + x824 * x581;
-            let x870 = x869 + x844;
-            let x871 = x585 * x831 + x824 * x582;
-            let x872 = x857 - x871;
-            let x873 = s7 * x848 + c7 * x851;
-            let x874 = k72 * (x826 + x868) + k24 * x867 + k19 * x872 - k12 * x870 - x873;
-            let x875 = s5 * x874 + c5 * x866;
-            let x876 = k73 * x821 - k35 * x823 + x875;
-            let x877 = x514 - x822;
-            let x878 = (x692 * x534).value();
-            let x879 = x820 + x878;
-            let x880 = x564 * x828 + x691 * x560;
-            let x881 = x836 - x880;
-            let x882 = x564 * x824 + x691 * x561;
-            let x883 = x882 + x843;
-            let x884 = k24 * x881 + k25 * x883 - c6 * x865 + s6 * x853;
-            let x885 = k74 * x879 + k34 * x877 + x884;
-            let x886 = k75 * x520 + k65 * x530 + k8 * (s4 * x885 + c4 * x876);
-            let x887 = x538 * x692 + x509 * x534;
-            let x888 = x887 + x827;
-            let x889 = x538 * x691 + x509 * x535;
-            let x890 = x835 - x889;
-            let x891 = s5 * x866 - c5 * x874;
-            let x892 = k34 * x888 - k35 * x890 - x891;
-            let x893 = k76 * x520 - k64 * x530 + k8 * x892;
-            let x894 = x511 - k7 * x530;
-            let x895 = x512 - k32 * x520;
-            let x896 = k7 * (c4 * x529) + s4 * x895;
-            let x897 = k33 * x879 + k7 * x877 - x896;
-            let x898 = x894 + k7 * x888 - k6 * x890;
-            let x899 = c4 * x895 - k7 * (s4 * x529);
-            let x900 = k32 * x821 - k6 * x823 - x899;
-            let x901 = s5 * x900 + c5 * x898;
-            let x902 = c5 * x900 - s5 * x898;
-            let x903 = c6 * x897 + s6 * x902;
-            let x904 = k77 * x856 + k4 * x854 - x903;
-            let x905 = k5 * x862 - k78 * (x842 + x841) + k58 * x849 - k14 * x861
-                - k16 * x860 + k0 * x904;
-            let x906 = k59 * x859 + k79 * (x842 + x850) + k57 * x847 + k16 * x863
-                + k1 * x904;
-            let x907 = -k18 * x871 - k80 * (x832 - x833) + k15 * x854 - k60 * x857
-                - k13 * x870 + k19 * x901 - k56 * x873 + s7 * x906 - c7 * x905;
-            let x908 = c6 * x902 - s6 * x897;
-            let x909 = k11 * x834 - k56 * x839 - x908;
-            let x910 = k4 * x870 - k56 * x872 - x901;
-            let dtau_dq73 = k5 * x844 - k14 * x846 - k9 * (x841 - x850)
-                + k57 * (x858 - x859) - k58 * (x862 + x861)
-                + k0 * (s7 * x910 + c7 * x909) + k1 * (c7 * x910 - s7 * x909);
-            let x911 = k61 * x869 - k81 * (x833 - x855) + k17 * x839 - k13 * x872
-                - k12 * x901 + k4 * x873 + dtau_dq73;
-            let x912 = k29 * x882 - k82 * (x825 - x826) + k31 * x843 + k27 * x867
-                + k25 * x897 - k26 * x881 + c6 * x907 + s6 * x911;
-            let x913 = k18 * x836 - k60 * x838 - k83 * (x832 - x855)
-                + k17 * (x844 - x869) + k15 * (x871 + x857) + k19 * x908 - k12 * x903
-                + k4 * x864 - k56 * x852 + s7 * x905 + c7 * x906;
-            let dtau_dq63 = -x913;
-            let x914 = k62 * x880 - k84 * (x826 - x868) + k28 * x830 + k26 * x883
-                - k24 * x897 - x913;
-            let x915 = k85 * (x819 - x820) - k40 * x889 + k36 * x835 - k38 * x877
-                - k35 * x894 - k37 * x888 + k6 * x891 + s5 * x914 + c5 * x912;
-            let x916 = k29 * x827 + k86 * (x825 - x868) - k31 * x829
-                + k27 * (x843 - x882) - k28 * (x880 + x836) + k24 * x901 - k25 * x902
-                - s6 * x907 + c6 * x911;
-            let dtau_dq53 = -x916;
-            let x917 = -k63 * x887 - k87 * (x820 - x878) + k39 * x823 - k34 * x894
-                + k37 * x890 + k7 * x891 - x916;
-            let x918 = k47 * x521 - k88 * x520 + k44 * x530 + k48 * x515 - k43 * x529
-                - s4 * x917 + c4 * x915;
-            let x919 = k40 * x514 + k36 * x822 - k89 * (x819 - x878)
-                - k39 * (x827 - x887) - k38 * (x889 + x835) + k35 * x899 - k34 * x896
-                + k7 * x884 - k6 * x875 - c5 * x914 + s5 * x912;
-            let dtau_dq43 = -x919;
-            let x920 = k90 * x520 + k66 * x522 + k45 * x530 + k43 * x528
-                - k7 * (s4 * x876 - c4 * x885) - x919;
-            let dtau_dq33 = k100 * x520 + k48 * x530 + k41 * x511 - k42 * x512
-                - k44 * x525 - k45 * x527 + k7 * x892 + c4 * x917 + s4 * x915;
-            let dtau_dq13 = c2 * dtau_dq33
-                - s2
-                    * (s3 * x684 - c3 * x893 + c3 * x683 + s3 * x886 + c3 * x686
-                        + c3 * x918 + s3 * x920 - s3 * x685);
-            let x921 = s5 * x535;
-            let x922 = (x921 * x561).value();
-            let x923 = (x534 * x564).value();
-            let x924 = c5 * x535;
-            let x925 = x924 * x561 - x921 * x560;
-            let x926 = x539 + x925;
-            let x927 = c6 * x534 - s6 * x924;
-            let x928 = (x927 * x582).value();
-            let x929 = (x921 * x585).value();
-            let x930 = x929 + x928;
-            let x931 = qd5 * x924 + s5 * x540;
-            let x932 = s6 * x534 + c6 * x924;
-            let x933 = x932 * x582 - x927 * x581;
-            let x934 = x931 - x933;
-            let x935 = c7 * x921 - s7 * x932;
-            let x936 = (x935 * x608).value();
-            let x937 = (x927 * x611).value();
-            let x938 = c5 * x540 - qd5 * x921;
-            let x939 = c6 * x539 - qd6 * x932 - s6 * x938;
-            let x940 = s7 * x921 + c7 * x932;
-            let x941 = x940 * x608 - x935 * x607;
-            let x942 = x939 + x941;
-            let x943 = k67 * (x936 - x937) + k0 * x942;
-            let x944 = x939 - x941;
-            let x945 = (x940 * x607).value();
-            let x946 = k68 * (x937 + x945) + k1 * x944;
-            let x947 = c7 * x943 - s7 * x946;
-            let x948 = k69 * x930 - k19 * x934 + x947;
-            let x949 = x931 + x933;
-            let x950 = (x932 * x581).value();
-            let x951 = x929 - x950;
-            let x952 = s6 * x539 + qd6 * x927 + c6 * x938;
-            let x953 = c7 * x931 - qd7 * x940 - s7 * x952;
-            let x954 = x611 * x940 + x927 * x607;
-            let x955 = x953 - x954;
-            let x956 = s7 * x931 + qd7 * x935 + c7 * x952;
-            let x957 = x611 * x935 - x927 * x608;
-            let x958 = x957 + x956;
-            let x959 = k1 * x955 + k0 * x958;
-            let x960 = k70 * x951 + k12 * x949 + x959;
-            let x961 = k71 * (x923 + x922) - k25 * x926 - s6 * x960 - c6 * x948;
-            let x962 = x539 - x925;
-            let x963 = (x924 * x560).value();
-            let x964 = x585 * x932 - x921 * x581;
-            let x965 = x939 - x964;
-            let x966 = x585 * x927 + x921 * x582;
-            let x967 = x966 + x952;
-            let x968 = s7 * x943 + c7 * x946;
-            let x969 = k72 * (x923 - x963) + k24 * x962 - k12 * x965 - k19 * x967 - x968;
-            let x970 = s5 * x969 + c5 * x961;
-            let x971 = k73 * x545 - k35 * x556 + x970;
-            let x972 = x564 * x924 - x534 * x560;
-            let x973 = x972 + x931;
-            let x974 = x564 * x921 + x534 * x561;
-            let x975 = x938 - x974;
-            let x976 = k24 * x973 - k25 * x975 - c6 * x960 + s6 * x948;
-            let x977 = k74 * x545 + k34 * x556 - x976;
-            let x978 = s4 * x977 - x678 + x677 - c4 * x971;
-            let x979 = s5 * x961 - c5 * x969;
-            let x980 = k35 * x554 + k34 * x555 - x979;
-            let x981 = k33 * x545 + k7 * x556 + x536;
-            let x982 = k6 * x554 + k7 * x555;
-            let x983 = k32 * x545 - k6 * x556 + x537;
-            let x984 = c5 * x982 + s5 * x983;
-            let x985 = c5 * x983 - s5 * x982;
-            let x986 = c6 * x981 - s6 * x985;
-            let x987 = k77 * x951 + k4 * x949 + x986;
-            let x988 = k5 * x957 - k78 * (x937 + x936) + k58 * x944 + k14 * x956
-                - k16 * x955 + k0 * x987;
-            let x989 = k79 * (x937 - x945) - k59 * x954 + k57 * x942 - k16 * x958
-                + k1 * x987;
-            let x990 = -k18 * x966 - k80 * (x928 - x929) + k15 * x949 + k60 * x952
-                - k13 * x965 + k19 * x984 - k56 * x968 + s7 * x989 - c7 * x988;
-            let x991 = s6 * x981 + c6 * x985;
-            let x992 = k11 * x930 - k56 * x934 - x991;
-            let x993 = k4 * x965 + k56 * x967 - x984;
-            let x994 = k5 * x939 + k14 * x941 - k9 * (x936 + x945) + k57 * (x954 + x953)
-                + k58 * (x956 - x957) + k0 * (s7 * x993 + c7 * x992)
-                + k1 * (c7 * x993 - s7 * x992);
-            let dtau_dq74 = -x994;
-            let x995 = -k61 * x964 - k81 * (x929 + x950) + k17 * x934 + k13 * x967
-                - k12 * x984 + k4 * x968 + x994;
-            let x996 = k82 * (x922 - x923) - k29 * x974 + k31 * x938 - k27 * x962
-                + k26 * x973 + k25 * x981 - c6 * x990 - s6 * x995;
-            let dtau_dq64 = k18 * x931 + k60 * x933 - k83 * (x928 + x950)
-                + k17 * (x964 + x939) - k15 * (x952 - x966) + k12 * x986 + k19 * x991
-                + k4 * x959 - k56 * x947 + s7 * x988 + c7 * x989;
-            let x997 = -k62 * x972 - k84 * (x923 + x963) + k28 * x926 - k26 * x975
-                + k24 * x981 - dtau_dq64;
-            let x998 = k40 * x546 - k85 * x545 - k38 * x556 + k36 * x540 + k37 * x555
-                - k6 * x979 - s5 * x997 + c5 * x996;
-            let dtau_dq54 = k29 * x539 + k31 * x925 + k86 * (x922 + x963)
-                - k28 * (x931 - x972) - k27 * (x974 + x938) + k24 * x984 - k25 * x985
-                - s6 * x990 + c6 * x995;
-            let x999 = k87 * x545 - k63 * x547 - k39 * x556 + k37 * x554 - k7 * x979
-                + dtau_dq54;
-            let x1000 = x682 - s4 * x999 + c4 * x998 + x681;
-            let x1001 = k101 * x545 - k36 * x556 + k39 * x553 - k38 * x550 + k34 * x536
-                + k35 * x537 - k7 * x976 + k6 * x970 + c5 * x997 + s5 * x996;
-            let dtau_dq44 = -x1001;
-            let x1002 = k7 * (x676 + c4 * x977 + x675 + s4 * x971) - x1001;
-            let x1003 = k7 * x980 - x680 - c4 * x999 - s4 * x998 + x679;
-            let dtau_dq14 = -c2 * x1003
-                - s2 * (k8 * (c3 * x980 + s3 * x978) + s3 * x1002 + c3 * x1000);
-            let x1004 = s6 * x561;
-            let x1005 = (x1004 * x582).value();
-            let x1006 = (x560 * x585).value();
-            let x1007 = x1005 - x1006;
-            let x1008 = c6 * x561;
-            let x1009 = x1008 * x582 + x1004 * x581;
-            let x1010 = x565 - x1009;
-            let x1011 = c7 * x560 - s7 * x1008;
-            let x1012 = (x1011 * x608).value();
-            let x1013 = (x1004 * x611).value();
-            let x1014 = qd6 * x1008 + s6 * x566;
-            let x1015 = s7 * x560 + c7 * x1008;
-            let x1016 = x1015 * x608 - x1011 * x607;
-            let x1017 = x1014 - x1016;
-            let x1018 = k67 * (x1013 + x1012) - k0 * x1017;
-            let x1019 = x1014 + x1016;
-            let x1020 = (x1015 * x607).value();
-            let x1021 = k68 * (x1013 - x1020) + k1 * x1019;
-            let x1022 = c7 * x1018 + s7 * x1021;
-            let x1023 = k69 * x1007 + k19 * x1010 - x1022;
-            let x1024 = x565 + x1009;
-            let x1025 = (x1008 * x581).value();
-            let x1026 = x1006 - x1025;
-            let x1027 = c6 * x566 - qd6 * x1004;
-            let x1028 = c7 * x565 - qd7 * x1015 - s7 * x1027;
-            let x1029 = x611 * x1015 - x1004 * x607;
-            let x1030 = x1028 - x1029;
-            let x1031 = s7 * x565 + qd7 * x1011 + c7 * x1027;
-            let x1032 = x611 * x1011 + x1004 * x608;
-            let x1033 = x1032 + x1031;
-            let x1034 = k1 * x1030 + k0 * x1033;
-            let x1035 = k70 * x1026 + k12 * x1024 + x1034;
-            let x1036 = k71 * x571 + k25 * x580 - s6 * x1035 + c6 * x1023;
-            let x1037 = x585 * x1008 - x560 * x581;
-            let x1038 = x1037 + x1014;
-            let x1039 = x585 * x1004 - x560 * x582;
-            let x1040 = x1027 - x1039;
-            let x1041 = s7 * x1018 - c7 * x1021;
-            let x1042 = k72 * x571 - k24 * x580 + k19 * x1040 - k12 * x1038 + x1041;
-            let x1043 = -x663 - s5 * x1042 + x662 + c5 * x1036;
-            let x1044 = k25 * x578 - k24 * x579 + c6 * x1035 + s6 * x1023;
+                    * (k124 * x481 + k121 * x483 - k123 * (qdd2 + x488)
+                        - k122 * (x485 - x487) - x480 * (k120 * qd2 - k127 * x479)
+                        + k52 * x490 - x763 - s3 * (x637 + x640) + c3 * (x638 - x639));
+            let x764 = (x641 * x521).value();
+            let x765 = (x495 * x524).value();
+            let x766 = x765 + x764;
+            let x767 = x642 * x521 + x641 * x520;
+            let x768 = x500 + x767;
+            let x769 = c5 * x495 - s5 * x642;
+            let x770 = (x769 * x547).value();
+            let x771 = (x641 * x550).value();
+            let x772 = qd4 * x642 + s4 * x501;
+            let x773 = s5 * x495 + c5 * x642;
+            let x774 = x773 * x547 + x769 * x546;
+            let x775 = x772 - x774;
+            let x776 = c6 * x641 + s6 * x773;
+            let x777 = (x776 * x568).value();
+            let x778 = (x769 * x571).value();
+            let x779 = x778 + x777;
+            let x780 = c4 * x501 - qd4 * x641;
+            let x781 = c5 * x500 - qd5 * x773 - s5 * x780;
+            let x782 = c6 * x773 - s6 * x641;
+            let x783 = x782 * x568 + x776 * x567;
+            let x784 = x781 + x783;
+            let x785 = c7 * x769 + s7 * x782;
+            let x786 = (x785 * x594).value();
+            let x787 = (x776 * x597).value();
+            let x788 = s5 * x500 + qd5 * x769 + c5 * x780;
+            let x789 = c6 * x772 + qd6 * x782 + s6 * x788;
+            let x790 = c7 * x782 - s7 * x769;
+            let x791 = x790 * x594 + x785 * x593;
+            let x792 = x789 - x791;
+            let x793 = k90 * (x786 - x787) + k57 * x792;
+            let x794 = x789 + x791;
+            let x795 = (x790 * x593).value();
+            let x796 = k91 * (x787 - x795) + k61 * x794;
+            let x797 = c7 * x793 - s7 * x796;
+            let x798 = k92 * x779 - k93 * x784 + k94 * x797;
+            let x799 = x781 - x783;
+            let x800 = (x782 * x567).value();
+            let x801 = x778 + x800;
+            let x802 = -s6 * x772 - qd6 * x776 + c6 * x788;
+            let x803 = c7 * x781 + qd7 * x790 + s7 * x802;
+            let x804 = x597 * x790 - x776 * x593;
+            let x805 = x804 + x803;
+            let x806 = -s7 * x781 - qd7 * x785 + c7 * x802;
+            let x807 = x597 * x785 - x776 * x594;
+            let x808 = x806 - x807;
+            let x809 = k61 * x805 - k57 * x808;
+            let x810 = k95 * x801 + k96 * x799 + k94 * x809;
+            let x811 = k97 * (x771 + x770) - k71 * x775 - s6 * x810 - c6 * x798;
+            let x812 = x772 + x774;
+            let x813 = (x773 * x546).value();
+            let x814 = x571 * x782 + x769 * x567;
+            let x815 = x814 + x789;
+            let x816 = x571 * x776 + x769 * x568;
+            let x817 = x802 - x816;
+            let x818 = s7 * x793 + c7 * x796;
+            let x819 = k98 * (x771 + x813) + k70 * x812 + k93 * x817 - k99 * x815
+                - k94 * x818;
+            let x820 = s5 * x819 + c5 * x811;
+            let x821 = k100 * x766 - k75 * x768 + x820;
+            let x822 = x500 - x767;
+            let x823 = (x642 * x520).value();
+            let x824 = x765 + x823;
+            let x825 = x550 * x773 + x641 * x546;
+            let x826 = x781 - x825;
+            let x827 = x550 * x769 + x641 * x547;
+            let x828 = x827 + x788;
+            let x829 = k70 * x826 + k71 * x828 - c6 * x810 + s6 * x798;
+            let x830 = k101 * x824 + k74 * x822 + x829;
+            let x831 = x524 * x642 + x495 * x520;
+            let x832 = x831 + x772;
+            let x833 = x524 * x641 + x495 * x521;
+            let x834 = x780 - x833;
+            let x835 = s5 * x811 - c5 * x819;
+            let x836 = k74 * x832 - k75 * x834 - x835;
+            let x837 = x497 - k7 * x516;
+            let x838 = x498 - k32 * x506;
+            let x839 = k7 * (c4 * x515) + s4 * x838;
+            let x840 = k33 * x824 + k7 * x822 - x839;
+            let x841 = x837 + k7 * x832 - k6 * x834;
+            let x842 = c4 * x838 - k7 * (s4 * x515);
+            let x843 = k32 * x766 - k6 * x768 - x842;
+            let x844 = s5 * x843 + c5 * x841;
+            let x845 = c5 * x843 - s5 * x841;
+            let x846 = c6 * x840 + s6 * x845;
+            let x847 = k102 * x801 + k61 * x799 - k1 * x846;
+            let x848 = k5 * x807 - k103 * (x787 + x786) + k63 * x794 - k14 * x806
+                - k16 * x805 + k64 * x847;
+            let x849 = k65 * x804 + k104 * (x787 + x795) + k62 * x792 + k16 * x808
+                + x847;
+            let x850 = -k105 * x816 - k106 * (x777 - x778) + k15 * x799 - k66 * x802
+                - k13 * x815 + k19 * x844 - k107 * x818 + s7 * x849 - c7 * x848;
+            let x851 = c6 * x845 - s6 * x840;
+            let x852 = k90 * x779 - k60 * x784 - k108 * x851;
+            let x853 = k61 * x815 - k60 * x817 - k1 * x844;
+            let dtau_dq73 = k5 * x789 - k14 * x791 - k9 * (x786 - x795)
+                + k62 * (x803 - x804) - k63 * (x807 + x806) + c7 * x853 - s7 * x852
+                + k64 * (s7 * x853 + c7 * x852);
+            let x854 = k68 * x814 - k109 * (x778 - x800) + k17 * x784 - k13 * x817
+                - k12 * x844 + x818 + dtau_dq73;
+            let x855 = k29 * x827 - k110 * (x770 - x771) + k31 * x788 + k27 * x812
+                + k25 * x840 - k26 * x826 + c6 * x850 + s6 * x854;
+            let x856 = k18 * x781 - k66 * x783 - k111 * (x777 - x800)
+                + k17 * (x789 - x814) + k15 * (x816 + x802) + x809 + k19 * x851
+                - k12 * x846 - k107 * x797 + c7 * x849 + s7 * x848;
+            let dtau_dq63 = -x856;
+            let x857 = k72 * x825 - k112 * (x771 - x813) + k28 * x775 + k26 * x828
+                - k24 * x840 - x856;
+            let x858 = k113 * (x764 - x765) - k41 * x833 + k37 * x780 - k39 * x822
+                - k76 * x837 - k38 * x832 + k114 * x835 + s5 * x857 + c5 * x855;
+            let x859 = k29 * x772 + k115 * (x770 - x813) - k31 * x774
+                + k27 * (x788 - x827) - k28 * (x825 + x781) + k24 * x844 - k25 * x845
+                - s6 * x850 + c6 * x854;
+            let dtau_dq53 = -x859;
+            let x860 = -k77 * x831 - k116 * (x765 - x823) + k40 * x768 - k78 * x837
+                + k38 * x834 + x835 - x859;
+            let x861 = k41 * x500 + k37 * x767 - k117 * (x764 - x823)
+                - k40 * (x772 - x831) - k39 * (x833 + x780) + k76 * x842 - k78 * x839
+                + x829 - k114 * x820 - c5 * x857 + s5 * x855;
+            let dtau_dq43 = -x861;
+            let x862 = k118 * x516 - k45 * x506 - x495 * (k48 * x496 - k49 * x499)
+                + k50 * x501 - k87 * x515 - k82 * x836 - s4 * x860 + x637 + x640
+                + c4 * x858;
+            let x863 = k44 * x506 + k119 * x516 + x496 * (k89 * x499 + k47 * x495)
+                + k87 * x514 + c4 * x830 - s4 * x821 + x638
+                + k82 * (s4 * x830 + c4 * x821) - x861 - x639;
+            let dtau_dq33 = k128 * x506 + k50 * x516 + k88 * x497 - k84 * x498
+                - k85 * x511 - k86 * x513 + x836 + c4 * x860 + s4 * x858;
+            let dtau_dq13 = c2 * dtau_dq33 - s2 * (s3 * x863 + c3 * x862);
+            let x864 = s5 * x521;
+            let x865 = (x864 * x547).value();
+            let x866 = (x520 * x550).value();
+            let x867 = c5 * x521;
+            let x868 = x867 * x547 - x864 * x546;
+            let x869 = x525 + x868;
+            let x870 = c6 * x520 - s6 * x867;
+            let x871 = (x870 * x568).value();
+            let x872 = (x864 * x571).value();
+            let x873 = x872 + x871;
+            let x874 = qd5 * x867 + s5 * x526;
+            let x875 = s6 * x520 + c6 * x867;
+            let x876 = x875 * x568 - x870 * x567;
+            let x877 = x874 - x876;
+            let x878 = c7 * x864 - s7 * x875;
+            let x879 = (x878 * x594).value();
+            let x880 = (x870 * x597).value();
+            let x881 = c5 * x526 - qd5 * x864;
+            let x882 = c6 * x525 - qd6 * x875 - s6 * x881;
+            let x883 = s7 * x864 + c7 * x875;
+            let x884 = x883 * x594 - x878 * x593;
+            let x885 = x882 + x884;
+            let x886 = k129 * (x879 - x880) + k0 * x885;
+            let x887 = x882 - x884;
+            let x888 = (x883 * x593).value();
+            let x889 = k130 * (x880 + x888) + k1 * x887;
+            let x890 = c7 * x886 - s7 * x889;
+            let x891 = k131 * x873 - k19 * x877 + x890;
+            let x892 = x874 + x876;
+            let x893 = (x875 * x567).value();
+            let x894 = x872 - x893;
+            let x895 = s6 * x525 + qd6 * x870 + c6 * x881;
+            let x896 = c7 * x874 - qd7 * x883 - s7 * x895;
+            let x897 = x597 * x883 + x870 * x593;
+            let x898 = x896 - x897;
+            let x899 = s7 * x874 + qd7 * x878 + c7 * x895;
+            let x900 = x597 * x878 - x870 * x594;
+            let x901 = x900 + x899;
+            let x902 = k1 * x898 + k0 * x901;
+            let x903 = k132 * x894 + k12 * x892 + x902;
+            let x904 = k133 * (x866 + x865) - k25 * x869 - s6 * x903 - c6 * x891;
+            let x905 = x525 - x868;
+            let x906 = (x867 * x546).value();
+            let x907 = x571 * x875 - x864 * x567;
+            let x908 = x882 - x907;
+            let x909 = x571 * x870 + x864 * x568;
+            let x910 = x909 + x895;
+            let x911 = s7 * x886 + c7 * x889;
+            let x912 = k134 * (x866 - x906) + k24 * x905 - k12 * x908 - k19 * x910
+                - x911;
+            let x913 = s5 * x912 + c5 * x904;
+            let x914 = x550 * x867 - x520 * x546;
+            let x915 = x914 + x874;
+            let x916 = x550 * x864 + x520 * x547;
+            let x917 = x881 - x916;
+            let x918 = k70 * x915 - k71 * x917 + k7 * (s6 * x891 - c6 * x903);
+            let x919 = k100 * x531 - k75 * x542 + x633 + k7 * x913;
+            let x920 = k101 * x531 + k74 * x542 - x918 + x632;
+            let x921 = c4 * x919 - s4 * x920;
+            let x922 = s5 * x904 - c5 * x912;
+            let x923 = k76 * x540 + k78 * x541 - x922;
+            let x924 = k33 * x531 + k7 * x542 + x522;
+            let x925 = k6 * x540 + k7 * x541;
+            let x926 = k32 * x531 - k6 * x542 + x523;
+            let x927 = c5 * x925 + s5 * x926;
+            let x928 = c5 * x926 - s5 * x925;
+            let x929 = c6 * x924 - s6 * x928;
+            let x930 = k102 * x894 + k61 * x892 + k1 * x929;
+            let x931 = k5 * x900 - k103 * (x880 + x879) + k63 * x887 + k14 * x899
+                - k16 * x898 + k64 * x930;
+            let x932 = k104 * (x880 - x888) - k65 * x897 + k62 * x885 - k16 * x901
+                + x930;
+            let x933 = -k105 * x909 - k106 * (x871 - x872) + k15 * x892 + k66 * x895
+                - k13 * x908 + k19 * x927 - k67 * x911 + s7 * x932 - c7 * x931;
+            let x934 = s6 * x924 + c6 * x928;
+            let x935 = k90 * x873 - k60 * x877 - k108 * x934;
+            let x936 = k61 * x908 + k60 * x910 - k1 * x927;
+            let x937 = k5 * x882 + k14 * x884 - k9 * (x879 + x888) + k62 * (x897 + x896)
+                + k63 * (x899 - x900) + c7 * x936 - s7 * x935
+                + k64 * (s7 * x936 + c7 * x935);
+            let dtau_dq74 = -x937;
+            let x938 = -k68 * x907 - k109 * (x872 + x893) + k17 * x877 + k13 * x910
+                - k12 * x927 + k4 * x911 + x937;
+            let x939 = k110 * (x865 - x866) - k29 * x916 + k31 * x881 - k27 * x905
+                + k26 * x915 + k25 * x924 - c6 * x933 - s6 * x938;
+            let dtau_dq64 = k18 * x874 + k66 * x876 - k111 * (x871 + x893)
+                + k17 * (x907 + x882) - k15 * (x895 - x909) + k12 * x929 + k19 * x934
+                + k4 * x902 - k67 * x890 + c7 * x932 + s7 * x931;
+            let x940 = -k72 * x914 - k112 * (x866 + x906) + k28 * x869 - k26 * x917
+                + k24 * x924 - dtau_dq64;
+            let dtau_dq54 = k29 * x525 + k31 * x868 + k115 * (x865 + x906)
+                - k28 * (x874 - x914) - k27 * (x916 + x881) + k24 * x927 - k25 * x928
+                - s6 * x933 + c6 * x938;
+            let x941 = -k39 * x542 - x520 * (k113 * x521 - k41 * x524) + k37 * x526
+                + k38 * x541 - k6 * x922 - s5 * x940 + x636 + c5 * x939;
+            let x942 = x521 * (k116 * x520 - k77 * x524) - k40 * x542 + k38 * x540
+                - k7 * x922 + dtau_dq54 - x635;
+            let x943 = c4 * x941 - s4 * x942;
+            let x944 = k135 * x531 - k37 * x542 + k40 * x539 - k39 * x536 + k78 * x522
+                + k76 * x523 - x918 + k6 * x913 + c5 * x940 + s5 * x939;
+            let dtau_dq44 = -x944;
+            let x945 = c4 * x920 + s4 * x919 - x944;
+            let x946 = k7 * x923 - s4 * x941 - c4 * x942;
+            let dtau_dq14 = s2
+                * (k82 * (s3 * x921) - k8 * (c3 * x923) - s3 * x945 - c3 * x943)
+                - c2 * x946;
+            let x947 = s6 * x547;
+            let x948 = (x947 * x568).value();
+            let x949 = (x546 * x571).value();
+            let x950 = x948 - x949;
+            let x951 = c6 * x547;
+            let x952 = x951 * x568 + x947 * x567;
+            let x953 = x551 - x952;
+            let x954 = c7 * x546 - s7 * x951;
+            let x955 = (x954 * x594).value();
+            let x956 = (x947 * x597).value();
+            let x957 = qd6 * x951 + s6 * x552;
+            let x958 = s7 * x546 + c7 * x951;
+            let x959 = x958 * x594 - x954 * x593;
+            let x960 = x957 - x959;
+            let x961 = k129 * (x956 + x955) - k0 * x960;
+            let x962 = x957 + x959;
+            let x963 = (x958 * x593).value();
+            let x964 = k130 * (x956 - x963) + k1 * x962;
+            let x965 = c7 * x961 + s7 * x964;
+            let x966 = k131 * x950 + k19 * x953 - x965;
+            let x967 = x551 + x952;
+            let x968 = (x951 * x567).value();
+            let x969 = x949 - x968;
+            let x970 = c6 * x552 - qd6 * x947;
+            let x971 = c7 * x551 - qd7 * x958 - s7 * x970;
+            let x972 = x597 * x958 - x947 * x593;
+            let x973 = x971 - x972;
+            let x974 = s7 * x551 + qd7 * x954 + c7 * x970;
+            let x975 = x597 * x954 + x947 * x594;
+            let x976 = x975 + x974;
+            let x977 = k1 * x973 + k0 * x976;
+            let x978 = k132 * x969 + k12 * x967 + x977;
+            let x979 = x571 * x951 - x546 * x567;
+            let x980 = x979 + x957;
+            let x981 = x571 * x947 - x546 * x568;
+            let x982 = x970 - x981;
+            let x983 = s7 * x961 - c7 * x964;
+            let x984 = k133 * x557 + k25 * x566 - x626 - s6 * x978 + c6 * x966;
+            let x985 = k134 * x557 - k24 * x566 + k19 * x982 - k12 * x980 + x983 - x625;
+            let x986 = c5 * x984 - s5 * x985;
+            let x987 = k71 * x564 - k70 * x565 + k7 * (c6 * x978 + s6 * x966);
+            let x988 = k8 * (c4 * x986) - k82 * (s4 * x987);
+            let x989 = c5 * x985 + s5 * x984;
+            let x990 = k102 * x969 + k61 * x967 + k1 * (s6 * x549);
+            let x991 = k103 * (x955 - x956) - k5 * x975 + k63 * x962 - k14 * x974
+                + k16 * x973 - k64 * x990;
+            let x992 = k65 * x972 + k104 * (x956 + x963) + k62 * x960 + k16 * x976
+                - x990;
+            let x993 = k105 * x981 + k106 * (x949 + x948) + k15 * x967 + k66 * x970
+                + k13 * x980 + k19 * x548 - k67 * x983 - s7 * x992 + c7 * x991;
+            let x994 = -k90 * x950 - k60 * x953 + k1 * (c6 * x549);
+            let x995 = k61 * x980 - k60 * x982 + k1 * x548;
+            let x996 = k5 * x957 + k9 * (x955 + x963) - k14 * x959 - k62 * (x972 + x971)
+                - k63 * (x974 - x975) + c7 * x995 + s7 * x994
+                - k64 * (c7 * x994 - s7 * x995);
+            let dtau_dq75 = -x996;
+            let x997 = k68 * x979 + k109 * (x949 + x968) - k17 * x953 - k13 * x982
+                + k12 * x548 - k4 * x983 + x996;
+            let x998 = k18 * x551 + k66 * x952 + k111 * (x948 - x968)
+                - k17 * (x957 - x979) - k15 * (x981 + x970)
+                - (k19 * c6 - k12 * s6) * x549 + k4 * x977 - k67 * x965 - c7 * x992
+                - s7 * x991;
+            let dtau_dq65 = -x998;
+            let x999 = x546 * (k110 * x547 - k29 * x550) - k27 * x566 + k31 * x552
+                + k26 * x565 + s6 * x997 - c6 * x993 + x629;
+            let x1000 = k28 * x566 + x547 * (k72 * x550 + k112 * x546) + k26 * x564
+                + x998 + x628;
+            let x1001 = k6 * x989 - c5 * x999 - s5 * x1000;
+            let x1002 = k136 * x557 - k31 * x566 - k27 * x561 - k28 * x563 + k24 * x548
+                + k25 * x549 - s6 * x993 - c6 * x997;
+            let dtau_dq55 = -x1002;
+            let x1003 = k7 * x989 - x1002;
+            let x1004 = c4 * x1001 - s4 * x1003;
+            let dtau_dq45 = x987 + k6 * x986 + s5 * x999 - c5 * x1000;
+            let x1005 = c4 * x987 + k7 * (s4 * x986) - dtau_dq45;
+            let x1006 = k7 * x989 - c4 * x1003 - s4 * x1001;
+            let dtau_dq35 = -x1006;
+            let dtau_dq15 = -c2 * x1006
+                - s2 * (k8 * (c3 * x989) + s3 * x988 - s3 * x1005 + c3 * x1004);
+            let x1007 = s7 * x568;
+            let x1008 = (x1007 * x594).value();
+            let x1009 = (x567 * x597).value();
+            let x1010 = c7 * x568;
+            let x1011 = x1010 * x594 + x1007 * x593;
+            let x1012 = x572 + x1011;
+            let x1013 = k129 * (x1009 + x1008) - k0 * x1012;
+            let x1014 = x572 - x1011;
+            let x1015 = (x1010 * x593).value();
+            let x1016 = k130 * (x1009 + x1015) + k1 * x1014;
+            let x1017 = c7 * x1013 + s7 * x1016;
+            let x1018 = qd7 * x1010 + s7 * x573;
+            let x1019 = x597 * x1010 + x567 * x593;
+            let x1020 = x1019 + x1018;
+            let x1021 = c7 * x573 - qd7 * x1007;
+            let x1022 = x597 * x1007 + x567 * x594;
+            let x1023 = x1021 - x1022;
+            let x1024 = k1 * x1020 - k0 * x1023;
+            let x1025 = k131 * x578 - k19 * x589 + x622 - x1017;
+            let x1026 = k132 * x578 + k12 * x589 + x1024 + x621;
+            let x1027 = c6 * x1025 - s6 * x1026;
+            let x1028 = s7 * x1013 - c7 * x1016;
+            let x1029 = k19 * x587 + k12 * x588 - x1028;
+            let x1030 = s5 * x1029 + c5 * x1027;
+            let x1031 = c6 * x1026 + s6 * x1025;
+            let x1032 = c4 * x1030 - s4 * x1031;
+            let x1033 = s5 * x1027 - c5 * x1029;
+            let x1034 = -k102 * x578 - k61 * x589 + k1 * x569;
+            let x1035 = k103 * (x1008 - x1009) - k5 * x1022 + k63 * x1014 + k14 * x1021
+                + k16 * x1020 + k64 * x1034;
+            let x1036 = k104 * (x1009 - x1015) - k65 * x1019 + k62 * x1012 - k16 * x1023
+                + x1034;
+            let x1037 = k60 * x589 - k90 * x578 + k1 * x570;
+            let x1038 = k60 * x587 + k61 * x588;
+            let x1039 = k5 * x572 + k14 * x1011 + k9 * (x1008 - x1015)
+                + k63 * (x1022 + x1021) + c7 * x1038 - k62 * (x1018 - x1019) + s7 * x1037
+                - k64 * (c7 * x1037 - s7 * x1038);
+            let dtau_dq76 = -x1039;
+            let x1040 = -k15 * x589 - x567 * (k18 * x571 + k106 * x568) + k66 * x573
+                - k13 * x588 + k67 * x1028 + s7 * x1036 - c7 * x1035 + x624;
+            let x1041 = k17 * x589 - x568 * (k68 * x571 + k109 * x567) + k13 * x587
+                - k4 * x1028 + x623 + x1039;
+            let x1042 = s6 * x1041 + c6 * x1040;
+            let dtau_dq66 = -k137 * x578 - k66 * x589 + k17 * x586 - k15 * x583
+                + k12 * x569 + k19 * x570 - k4 * x1024 + k67 * x1017 + c7 * x1036
+                + s7 * x1035;
+            let x1043 = s5 * dtau_dq66 + k6 * x1033 - c5 * x1042;
+            let dtau_dq56 = c6 * x1041 - s6 * x1040;
+            let x1044 = k7 * x1033 + dtau_dq56;
             let x1045 = c4 * x1043 - s4 * x1044;
-            let x1046 = x661 - c5 * x1042 + x660 - s5 * x1036;
-            let x1047 = k77 * x1026 + k4 * x1024 + x693;
-            let x1048 = k78 * (x1012 - x1013) - k5 * x1032 + k58 * x1019 - k14 * x1031
-                + k16 * x1030 - k0 * x1047;
-            let x1049 = k59 * x1029 + k79 * (x1013 + x1020) + k57 * x1017 + k16 * x1033
-                - k1 * x1047;
-            let x1050 = k18 * x1039 + k80 * (x1006 + x1005) + k15 * x1024 + k60 * x1027
-                + k13 * x1038 + k19 * x562 - k56 * x1041 - s7 * x1049 + c7 * x1048;
-            let x1051 = -k11 * x1007 - k56 * x1010 + x694;
-            let x1052 = x562 + k4 * x1038 - k56 * x1040;
-            let x1053 = k5 * x1014 + k9 * (x1012 + x1020) - k14 * x1016
-                - k57 * (x1029 + x1028) - k58 * (x1031 - x1032)
-                + k1 * (c7 * x1052 + s7 * x1051) - k0 * (c7 * x1051 - s7 * x1052);
-            let dtau_dq75 = -x1053;
-            let x1054 = k61 * x1037 + k81 * (x1006 + x1025) - k17 * x1010 - k13 * x1040
-                + k12 * x562 - k4 * x1041 + x1053;
-            let x1055 = k82 * x571 - k29 * x572 - k27 * x580 + k31 * x566 + k26 * x579
-                + s6 * x1054 - c6 * x1050;
-            let x1056 = k18 * x565 + k60 * x1009 + k83 * (x1005 - x1025)
-                - k17 * (x1014 - x1037) - k15 * (x1039 + x1027) + k12 * x693 - k19 * x694
-                + k4 * x1034 - k56 * x1022 - c7 * x1049 - s7 * x1048;
-            let dtau_dq65 = -x1056;
-            let x1057 = k84 * x571 + k62 * x573 + k28 * x580 + k26 * x578 + x1056;
-            let x1058 = s5 * x1057 + k6 * x1046 + x669 + c5 * x1055 + x668;
-            let x1059 = k102 * x571 - k31 * x580 - k27 * x575 - k28 * x577 + k24 * x562
-                + k25 * x563 - s6 * x1050 - c6 * x1054;
-            let dtau_dq55 = -x1059;
-            let x1060 = k7 * x1046 + x1059;
-            let x1061 = c4 * x1058 - s4 * x1060;
-            let x1062 = c5 * x1057 - k7 * x1044 - k6 * x1043 - x667 - s5 * x1055 + x666;
-            let dtau_dq45 = -x1062;
-            let x1063 = k7 * (c4 * x1044 + s4 * x1043) + x1062;
-            let dtau_dq35 = k7 * x1046 - c4 * x1060 - s4 * x1058;
-            let dtau_dq15 = c2 * dtau_dq35
-                - s2 * (k8 * (s3 * x1045 - c3 * x1046) - s3 * x1063 - c3 * x1061);
-            let x1064 = s7 * x582;
-            let x1065 = (x1064 * x608).value();
-            let x1066 = (x581 * x611).value();
-            let x1067 = c7 * x582;
-            let x1068 = x1067 * x608 + x1064 * x607;
-            let x1069 = x586 + x1068;
-            let x1070 = k67 * (x1066 + x1065) - k0 * x1069;
-            let x1071 = x586 - x1068;
-            let x1072 = (x1067 * x607).value();
-            let x1073 = k68 * (x1066 + x1072) + k1 * x1071;
-            let x1074 = c7 * x1070 + s7 * x1073;
-            let x1075 = k69 * x592 - k19 * x603 - x1074;
-            let x1076 = qd7 * x1067 + s7 * x587;
-            let x1077 = x611 * x1067 + x581 * x607;
-            let x1078 = x1077 + x1076;
-            let x1079 = c7 * x587 - qd7 * x1064;
-            let x1080 = x611 * x1064 + x581 * x608;
-            let x1081 = x1079 - x1080;
-            let x1082 = k1 * x1078 - k0 * x1081;
-            let x1083 = k70 * x592 + k12 * x603 + x1082;
-            let x1084 = s6 * x1083 - x650 + x649 - c6 * x1075;
-            let x1085 = s7 * x1070 - c7 * x1073;
-            let x1086 = k19 * x601 + k12 * x602 - x1085;
-            let x1087 = c5 * x1084 - s5 * x1086;
-            let x1088 = x648 + c6 * x1083 + x647 + s6 * x1075;
-            let x1089 = s4 * x1088 + c4 * x1087;
-            let x1090 = c5 * x1086 + s5 * x1084;
-            let x1091 = -k77 * x592 - k4 * x603 + x583;
-            let x1092 = k78 * (x1065 - x1066) - k5 * x1080 + k58 * x1071 + k14 * x1079
-                + k16 * x1078 + k0 * x1091;
-            let x1093 = k79 * (x1066 - x1072) - k59 * x1077 + k57 * x1069 - k16 * x1081
-                + k1 * x1091;
-            let x1094 = -k80 * x592 - k18 * x593 - k15 * x603 + k60 * x587 - k13 * x602
-                + k56 * x1085 + s7 * x1093 - c7 * x1092;
-            let x1095 = k56 * x603 - k11 * x592 + x584;
-            let x1096 = k56 * x601 + k4 * x602;
-            let x1097 = k5 * x586 + k14 * x1068 + k9 * (x1065 - x1072)
-                + k58 * (x1080 + x1079) - k57 * (x1076 - x1077)
-                + k1 * (c7 * x1096 + s7 * x1095) - k0 * (c7 * x1095 - s7 * x1096);
-            let dtau_dq76 = -x1097;
-            let x1098 = k81 * x592 + k61 * x594 - k17 * x603 - k13 * x601 + k4 * x1085
-                - x1097;
-            let x1099 = x653 + c6 * x1094 - s6 * x1098 + x654;
-            let dtau_dq66 = -k103 * x592 - k60 * x603 + k17 * x600 - k15 * x597
-                + k12 * x583 + k19 * x584 - k4 * x1082 + k56 * x1074 + s7 * x1092
-                + c7 * x1093;
-            let x1100 = k6 * x1090 - s5 * dtau_dq66 + c5 * x1099;
-            let dtau_dq56 = x651 - s6 * x1094 - c6 * x1098 - x652;
-            let x1101 = k7 * x1090 - dtau_dq56;
-            let x1102 = c4 * x1100 - s4 * x1101;
-            let x1103 = -k7 * x1088 - c5 * dtau_dq66 + k6 * x1087 - s5 * x1099;
-            let dtau_dq46 = -x1103;
-            let x1104 = k7 * (s4 * x1087 - c4 * x1088) - x1103;
-            let dtau_dq36 = k7 * x1090 - c4 * x1101 - s4 * x1100;
-            let dtau_dq16 = c2 * dtau_dq36
-                + s2 * (k8 * (c3 * x1090 + s3 * x1089) - s3 * x1104 + c3 * x1102);
-            let x1105 = k67 * x618 - k0 * x630;
-            let x1106 = k68 * x618 + k1 * x630;
-            let x1107 = s7 * x1106 - c7 * x1105 + x635 - x636;
-            let x1108 = k0 * x625 + k1 * x626;
-            let x1109 = c6 * x1107 - s6 * x1108;
-            let x1110 = s7 * x1105 + c7 * x1106 + x633 + x634;
-            let x1111 = c5 * x1109 - s5 * x1110;
-            let x1112 = c6 * x1108 + s6 * x1107;
-            let x1113 = c4 * x1111 - s4 * x1112;
-            let x1114 = c5 * x1110 + s5 * x1109;
-            let x1115 = k5 * x619 - k78 * x618 + k58 * x630 + k14 * x613 - k16 * x626;
-            let x1116 = k79 * x618 + k59 * x620 + k57 * x630 + k16 * x625;
-            let x1117 = -c7 * x1115 - s7 * x1116 + x641 + x642 - k56 * x1110;
-            let dtau_dq77 = k54 * x618 + k14 * x630 - k58 * x622 - k57 * x624 + k1 * x609
-                - k0 * x610;
-            let x1118 = k4 * x1110 - dtau_dq77;
-            let x1119 = c6 * x1117 + s6 * x1118;
-            let dtau_dq67 = k4 * x1108 + s7 * x1115 - c7 * x1116 + x639 + k56 * x1107
-                - x640;
-            let x1120 = k6 * x1114 - s5 * dtau_dq67 + c5 * x1119;
-            let x1121 = s6 * x1117 - c6 * x1118;
-            let dtau_dq57 = -x1121;
-            let x1122 = k7 * x1114 + x1121;
-            let x1123 = c4 * x1120 - s4 * x1122;
-            let x1124 = k7 * x1112 + k6 * x1111 - c5 * dtau_dq67 - s5 * x1119;
-            let dtau_dq47 = -x1124;
-            let x1125 = k7 * (c4 * x1112 + s4 * x1111) - x1124;
-            let dtau_dq37 = k7 * x1114 - c4 * x1122 - s4 * x1120;
-            let dtau_dq17 = c2 * dtau_dq37
-                + s2 * (k8 * (c3 * x1114 + s3 * x1113) - s3 * x1125 + c3 * x1123);
-            let dtau_dq22 = -k104 * c2 - k105 * s2 + k93 * x493 - k94 * x494
-                - k106 * x502 + k98 * x506 + s3 * x782 - c3 * x773 + c3 * x817
-                - s3 * x815;
-            let dtau_dq23 = -x688 - s3 * x893 + x687 - c3 * x886 + x690 + s3 * x918
-                - c3 * x920 + x689;
-            let dtau_dq24 = -k8 * (c3 * x978 - s3 * x980) - c3 * x1002 + s3 * x1000;
-            let dtau_dq25 = c3 * x1063 - k8 * (s3 * x1046 + c3 * x1045) - s3 * x1061;
-            let dtau_dq26 = k8 * (c3 * x1089 - s3 * x1090) - c3 * x1104 - s3 * x1102;
-            let dtau_dq27 = k8 * (c3 * x1113 - s3 * x1114) - c3 * x1125 - s3 * x1123;
-            let dtau_dq34 = -x1003;
-            let dtau_dqd11 = -qd2 * x159 - qd3 * x160 + qd6 * x261 + qd4 * x172
-                + qd7 * x334 - qd5 * x205;
-            let dtau_dqd12 = qd6 * x374 + qd4 * x372 + qd7 * x375 - x370 - qd5 * x373
-                - qd3 * x371 - qd2 * (c2 * (k23 * x156 + k96) - s2 * (x148 + k99));
-            let dtau_dqd13 = qd6 * x379 + qd7 * x380 - qd5 * x378 + qd4 * x377
-                - qd3 * (s2 * x148) - x376 - qd2 * x371;
-            let dtau_dqd14 = -qd6 * x383
-                - qd4
-                    * (k23 * (c2 * x120)
-                        + s2 * (k32 * x124 + k46 * (s3 * x119) + k23 * (c3 * x121)))
-                - qd7 * x384 + qd5 * x382 + qd3 * x377 + qd2 * x372 + x381;
-            let dtau_dqd15 = -qd7 * x387 - qd6 * x386
+            let dtau_dq46 = k7 * x1031 + c5 * dtau_dq66 + k6 * x1030 + s5 * x1042;
+            let x1046 = k7 * (c4 * x1031 + s4 * x1030) - dtau_dq46;
+            let x1047 = k7 * x1033 - c4 * x1044 - s4 * x1043;
+            let dtau_dq36 = -x1047;
+            let dtau_dq16 = -c2 * x1047
+                - s2 * (k8 * (c3 * x1033 + s3 * x1032) - s3 * x1046 + c3 * x1045);
+            let x1048 = k129 * x604 - k0 * x616 + x614;
+            let x1049 = k130 * x604 + k1 * x616 + x613;
+            let x1050 = c7 * x1048 - s7 * x1049;
+            let x1051 = k0 * x611 + k1 * x612;
+            let x1052 = s6 * x1051 + c6 * x1050;
+            let x1053 = c7 * x1049 + s7 * x1048;
+            let x1054 = s5 * x1053 + c5 * x1052;
+            let x1055 = s6 * x1050 - c6 * x1051;
+            let x1056 = c4 * x1054 - s4 * x1055;
+            let x1057 = s5 * x1052 - c5 * x1053;
+            let x1058 = k63 * x616 - x593 * (k103 * x594 - k5 * x597) + k14 * x599
+                - k16 * x612 - x618;
+            let x1059 = k62 * x616 + x594 * (k65 * x597 + k104 * x593) + k16 * x611
+                - x617;
+            let x1060 = k67 * x1053 + c7 * x1058 + s7 * x1059;
+            let dtau_dq77 = k55 * x604 + k14 * x616 - k63 * x608 - k62 * x610 - x596
+                + k69 * x595;
+            let x1061 = k4 * x1053 - dtau_dq77;
+            let x1062 = c6 * x1060 - s6 * x1061;
+            let x1063 = k67 * x1050 - k4 * x1051 - s7 * x1058 + c7 * x1059;
+            let dtau_dq67 = -x1063;
+            let x1064 = k6 * x1057 - s5 * x1063 + c5 * x1062;
+            let dtau_dq57 = s6 * x1060 + c6 * x1061;
+            let x1065 = k7 * x1057 + dtau_dq57;
+            let x1066 = c4 * x1064 - s4 * x1065;
+            let dtau_dq47 = k7 * x1055 + k6 * x1054 - c5 * x1063 - s5 * x1062;
+            let x1067 = k7 * (c4 * x1055 + s4 * x1054) - dtau_dq47;
+            let x1068 = k7 * x1057 - c4 * x1065 - s4 * x1064;
+            let dtau_dq37 = -x1068;
+            let dtau_dq17 = -c2 * x1068
+                - s2 * (k8 * (c3 * x1057 + s3 * x1056) - s3 * x1067 + c3 * x1066);
+            let dtau_dq22 = -k138 * c2 - k139 * s2 - k140 * x488
+                - qdd1 * (k123 * c2 - k122 * s2) + k121 * x492 - c3 * x762 - s3 * x761;
+            let dtau_dq23 = s3 * x862 - c3 * x863;
+            let dtau_dq24 = k8 * (s3 * x923) + k82 * (c3 * x921) - c3 * x945 + s3 * x943;
+            let dtau_dq25 = k8 * (s3 * x989) - c3 * x988 + c3 * x1005 + s3 * x1004;
+            let dtau_dq26 = c3 * x1046 - k8 * (c3 * x1032 - s3 * x1033) + s3 * x1045;
+            let dtau_dq27 = c3 * x1067 - k8 * (c3 * x1056 - s3 * x1057) + s3 * x1066;
+            let dtau_dq34 = -x946;
+            let dtau_dqd11 = qd2 * x149 + qd6 * x249 - qd3 * x150 + qd4 * x162
+                + qd7 * x322 - qd5 * x193;
+            let dtau_dqd12 = qd6 * x362 + qd4 * x360 + qd7 * x363 - qd5 * x361 + x358
+                - qd3 * x359 - qd2 * (c2 * (x146 + k127) - s2 * (x138 + k125));
+            let dtau_dqd13 = qd6 * x367 + qd7 * x368 - qd5 * x366 - qd3 * (s2 * x138)
+                - qd4 * x365 - qd2 * x359 - x364;
+            let dtau_dqd14 = qd6 * x371
+                - qd4 * (k23 * (c2 * x114) + s2 * (s3 * x166 + k23 * (c3 * x115)))
+                - qd7 * x372 + qd5 * x370 - qd3 * x365 + qd2 * x360 + x369;
+            let dtau_dqd15 = -qd7 * x375 - qd6 * x374
                 + qd5
-                    * (c2 * x214
-                        + s2 * (k46 * (s3 * x211 - c3 * x81) + c3 * x212 + s3 * x213))
-                + qd4 * x382 - qd3 * x378 - qd2 * x373 - x385;
+                    * (c2 * x202
+                        + s2 * (k34 * (s3 * x199 - c3 * x77) + c3 * x200 + s3 * x201))
+                + qd4 * x370 - qd3 * x366 - qd2 * x361 - x373;
             let dtau_dqd16 = -qd6
-                * (c2 * x281
-                    + s2 * (k46 * (c3 * x275 + s3 * x274) - s3 * x280 + c3 * x278))
-                - qd7 * x389 - qd4 * x383 - qd5 * x386 + qd3 * x379 + qd2 * x374 + x388;
+                * (c2 * x269
+                    + s2 * (k34 * (c3 * x263 + s3 * x262) - s3 * x268 + c3 * x266))
+                - qd7 * x377 + qd4 * x371 - qd5 * x374 + qd3 * x367 + qd2 * x362 + x376;
             let dtau_dqd17 = -qd7
-                * (c2 * x365
-                    + s2 * (k46 * (c3 * x357 + s3 * x356) + s3 * x364 + c3 * x362))
-                - qd6 * x389 - qd5 * x387 - qd4 * x384 + qd3 * x380 + qd2 * x375 + x390;
-            let dtau_dqd21 = x370 - qd6 * x394 + qd5 * x393 - qd4 * x392 - qd7 * x395
-                + qd3 * x391;
-            let dtau_dqd22 = qd6 * x295 + k23 * (qd3 * x156) + qd4 * x182 + qd7 * x366
-                - qd5 * x231;
-            let dtau_dqd23 = qd5 * x399 - qd6 * x400 - qd7 * x401 - qd4 * x398
-                + k23 * (qd3 * x147 + x397) + x396;
-            let dtau_dqd24 = -qd6 * x405
-                - qd4 * (k32 * x123 + k46 * (c3 * x119) - k23 * (s3 * x121)) - qd7 * x406
-                + qd5 * x404 - qd3 * x398 + x403 - x402;
-            let dtau_dqd25 = -qd7 * x410 - qd6 * x409
-                + qd5 * (k46 * (s3 * x81 + c3 * x211) + c3 * x213 - s3 * x212)
-                + qd4 * x404 + qd3 * x399 - x408 + x407;
+                * (c2 * x353
+                    + s2 * (k34 * (c3 * x345 + s3 * x344) + s3 * x352 + c3 * x350))
+                - qd6 * x377 - qd5 * x375 - qd4 * x372 + qd3 * x368 + qd2 * x363 + x378;
+            let dtau_dqd21 = qd5 * x381 - qd6 * x382 - qd4 * x380 - qd7 * x383
+                + qd3 * x379 - x358;
+            let dtau_dqd22 = qd6 * x283 + qd3 * x146 + qd4 * x173 + qd7 * x354
+                - qd5 * x219;
+            let dtau_dqd23 = qd5 * x387 - qd6 * x388 - qd7 * x389 - qd4 * x386
+                + qd3 * x137 + x385 + x384;
+            let dtau_dqd24 = qd4 * (k23 * (s3 * x115) - c3 * x166) - qd6 * x393
+                + qd7 * x394 - qd5 * x392 - qd3 * x386 + x391 - x390;
+            let dtau_dqd25 = -qd7 * x398 - qd6 * x397
+                + qd5 * (k34 * (s3 * x77 + c3 * x199) + c3 * x201 - s3 * x200)
+                - qd4 * x392 + qd3 * x387 - x396 + x395;
             let dtau_dqd26 = -qd6
-                * (k46 * (c3 * x274 - s3 * x275) - c3 * x280 - s3 * x278) - qd7 * x413
-                - qd4 * x405 - qd5 * x409 - qd3 * x400 + x412 - x411;
+                * (k34 * (c3 * x262 - s3 * x263) - c3 * x268 - s3 * x266) - qd7 * x401
+                - qd4 * x393 - qd5 * x397 - qd3 * x388 + x400 - x399;
             let dtau_dqd27 = -qd7
-                * (k46 * (c3 * x356 - s3 * x357) + c3 * x364 - s3 * x362) - qd6 * x413
-                - qd5 * x410 - qd4 * x406 - qd3 * x401 + x415 - x414;
-            let dtau_dqd32 = qd6 * x422 + qd7 * x423 - qd5 * x421 + qd4 * x420
-                - k23 * x397 - x396;
-            let dtau_dqd34 = -qd6 * x428 - qd7 * x429 + qd5 * x427 - k23 * (qd4 * x120)
-                + x426 + x425 - x424;
-            let dtau_dqd35 = qd5 * x214 - qd6 * x433 - qd7 * x434 + qd4 * x427 - x432
-                - x431 + x430;
-            let dtau_dqd36 = -qd6 * x281 - qd7 * x438 - qd4 * x428 - qd5 * x433 + x437
-                + x436 - x435;
-            let dtau_dqd37 = -qd7 * x365 - qd6 * x438 - qd5 * x434 - qd4 * x429 + x441
+                * (k34 * (c3 * x344 - s3 * x345) + c3 * x352 - s3 * x350) - qd6 * x401
+                - qd5 * x398 + qd4 * x394 - qd3 * x389 + x403 - x402;
+            let dtau_dqd32 = qd6 * x410 + qd7 * x411 - qd5 * x409 + qd4 * x408 - x385
+                - x384;
+            let dtau_dqd34 = qd6 * x416 - qd7 * x417 + qd5 * x415 - k23 * (qd4 * x114)
+                + x414 + x413 + x412;
+            let dtau_dqd35 = qd5 * x202 - qd6 * x421 - qd7 * x422 + qd4 * x415 - x420
+                - x419 + x418;
+            let dtau_dqd36 = -qd6 * x269 - qd7 * x426 + qd4 * x416 - qd5 * x421 + x425
+                + x424 - x423;
+            let dtau_dqd37 = -qd7 * x353 - qd6 * x426 - qd5 * x422 - qd4 * x417 + x429
+                + x428 - x427;
+            let dtau_dqd41 = qd7 * x432 - qd6 * x431 - qd5 * x430 - qd3 * x404
+                + qd2 * x380 - x369;
+            let dtau_dqd45 = qd7 * x444 - qd6 * x443 - k23 * (qd5 * x80) + x442 - x441
                 + x440 - x439;
-            let dtau_dqd41 = qd6 * x443 + qd7 * x444 - qd5 * x442 + qd3 * x416
-                + qd2 * x392 - x381;
-            let dtau_dqd45 = qd6 * x455 + qd7 * x456 - k23 * (qd5 * x84) + x454 - x453
-                - x452 - x451;
-            let dtau_dqd46 = -qd6 * x279 - qd7 * x461 + x460 + qd5 * x455 + x459 + x458
-                + x457;
-            let dtau_dqd47 = qd7 * x363 - qd6 * x461 + qd5 * x456 + x465 + x464 + x463
+            let dtau_dqd46 = -qd6 * x267 - qd7 * x449 + x448 - qd5 * x443 - x447 + x446
+                - x445;
+            let dtau_dqd47 = qd7 * x351 - qd6 * x449 + qd5 * x444 + x453 + x452 - x451
+                + x450;
+            let dtau_dqd52 = qd7 * x457 + qd6 * x456 - qd4 * x433 + qd3 * x409 + x396
+                - x395;
+            let dtau_dqd53 = qd6 * x458 + qd7 * x459 + qd4 * x436 + x420 + x419 - x418;
+            let dtau_dqd55 = qd7 * x291 - k23 * (qd6 * x71);
+            let dtau_dqd56 = -qd7 * x467 - k23 * (x466 - qd6 * x40) + x465 + x464 + x463
                 + x462;
-            let dtau_dqd52 = qd7 * x469 + qd6 * x468 + qd4 * x445 + qd3 * x421 + x408
-                - x407;
-            let dtau_dqd53 = qd6 * x470 + qd7 * x471 + qd4 * x448 + x432 + x431 - x430;
-            let dtau_dqd55 = qd7 * x303 - k23 * (qd6 * x75);
-            let dtau_dqd56 = -qd7 * x479 - k23 * (x478 - qd6 * x42) - x477 + x476 + x475
-                + x474;
-            let dtau_dqd57 = -qd7 * x360 - qd6 * x479 + x484 - x483 + x482 + x481 + x480;
-            let dtau_dqd61 = qd7 * x485 - qd4 * x443 - qd5 * x466 + qd3 * x418
-                + qd2 * x394 - x388;
-            let dtau_dqd64 = qd7 * x488 + qd5 * x472 - x460 - x459 - x458 - x457;
-            let dtau_dqd65 = qd7 * x489 + k23 * x478 + x477 - x476 - x475 - x474;
-            let dtau_dqd67 = x490 - k23 * (qd7 * x3);
-            let dtau_dqd71 = -qd6 * x485 - qd5 * x467 - qd4 * x444 + qd3 * x419
-                + qd2 * x395 - x390;
-            let dtau_dqd74 = qd5 * x473 - qd6 * x488 - x465 - x464 - x463 - x462;
-            let dtau_dqd75 = -qd6 * x489 - x484 + x483 - x482 - x481 - x480;
-            let dtau_dqd76 = -x490;
+            let dtau_dqd57 = -qd7 * x348 - qd6 * x467 + x472 - x471 + x470 + x469 + x468;
+            let dtau_dqd61 = qd7 * x473 + qd4 * x431 - qd5 * x454 + qd3 * x406
+                + qd2 * x382 - x376;
+            let dtau_dqd65 = qd7 * x477 + k23 * x466 - x465 - x464 - x463 - x462;
+            let dtau_dqd67 = x478 - k23 * (qd7 * x3);
+            let dtau_dqd71 = -qd6 * x473 - qd5 * x455 - qd4 * x432 + qd3 * x407
+                + qd2 * x383 - x378;
+            let dtau_dqd74 = qd5 * x461 - qd6 * x476 - x453 - x452 + x451 - x450;
+            let dtau_dqd75 = -qd6 * x477 - x472 + x471 - x470 - x469 - x468;
+            let dtau_dqd76 = -x478;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -4990,7 +4950,7 @@ impl ::dh_model::Robot<7> for Panda {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 3082 additions, 3602 multiplications, 35 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 3037 additions, 3556 multiplications, 35 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -5061,141 +5021,149 @@ impl ::dh_model::Robot<7> for Panda {
             let k16: Value<Real, F> = Value::constant(0.000395108718315752);
             let k17: Value<Real, F> = Value::constant(0.000093569097314605);
             let k18: Value<Real, F> = Value::constant(0.030389507210667303);
-            let k19: Value<Real, F> = Value::constant(0.06883270556900001);
-            let k20: Value<Real, F> = Value::constant(0.002012764218426572);
-            let k21: Value<Real, F> = Value::constant(0.5);
-            let k22: Value<Real, F> = Value::constant(0.005793775497868747);
-            let k23: Value<Real, F> = Value::constant(2.0);
-            let k24: Value<Real, F> = Value::constant(0.001208932934385);
-            let k25: Value<Real, F> = Value::constant(0.0055993270925625);
-            let k26: Value<Real, F> = Value::constant(0.0015152444733270301);
-            let k27: Value<Real, F> = Value::constant(0.004600245517563105);
-            let k28: Value<Real, F> = Value::constant(0.0021640520520981297);
-            let k29: Value<Real, F> = Value::constant(4.654545454545454);
-            let k30: Value<Real, F> = Value::constant(0.02713315926393551);
-            let k31: Value<Real, F> = Value::constant(3.83030303030303);
-            let k32: Value<Real, F> = Value::constant(0.027310177172274692);
-            let k33: Value<Real, F> = Value::constant(0.02423084713388208);
-            let k34: Value<Real, F> = Value::constant(0.768);
-            let k35: Value<Real, F> = Value::constant(12.121212121212121);
-            let k36: Value<Real, F> = Value::constant(0.49008027465000004);
-            let k37: Value<Real, F> = Value::constant(1.720683553603);
-            let k38: Value<Real, F> = Value::constant(0.540829284939183);
-            let k39: Value<Real, F> = Value::constant(0.13876407268546087);
-            let k40: Value<Real, F> = Value::constant(0.0039053550262761003);
-            let k41: Value<Real, F> = Value::constant(0.0016444875773692705);
-            let k42: Value<Real, F> = Value::constant(0.6325240572528141);
-            let k43: Value<Real, F> = Value::constant(0.165);
-            let k44: Value<Real, F> = Value::constant(0.216193915319552);
-            let k45: Value<Real, F> = Value::constant(0.008919761981448004);
-            let k46: Value<Real, F> = Value::constant(0.00012191242095074308);
-            let k47: Value<Real, F> = Value::constant(0.005487648106562256);
-            let k48: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k19: Value<Real, F> = Value::constant(0.005678698209442501);
+            let k20: Value<Real, F> = Value::constant(0.06883270556900001);
+            let k21: Value<Real, F> = Value::constant(4.654545454545454);
+            let k22: Value<Real, F> = Value::constant(12.121212121212121);
+            let k23: Value<Real, F> = Value::constant(0.632);
+            let k24: Value<Real, F> = Value::constant(7.66060606060606);
+            let k25: Value<Real, F> = Value::constant(0.1305379746835443);
+            let k26: Value<Real, F> = Value::constant(3.83030303030303);
+            let k27: Value<Real, F> = Value::constant(0.002012764218426572);
+            let k28: Value<Real, F> = Value::constant(0.5);
+            let k29: Value<Real, F> = Value::constant(0.005793775497868747);
+            let k30: Value<Real, F> = Value::constant(2.0);
+            let k31: Value<Real, F> = Value::constant(0.001208932934385);
+            let k32: Value<Real, F> = Value::constant(0.0055993270925625);
+            let k33: Value<Real, F> = Value::constant(0.0015152444733270301);
+            let k34: Value<Real, F> = Value::constant(0.004600245517563105);
+            let k35: Value<Real, F> = Value::constant(0.0021640520520981297);
+            let k36: Value<Real, F> = Value::constant(0.02713315926393551);
+            let k37: Value<Real, F> = Value::constant(0.027310177172274692);
+            let k38: Value<Real, F> = Value::constant(0.02423084713388208);
+            let k39: Value<Real, F> = Value::constant(9.309090909090909);
+            let k40: Value<Real, F> = Value::constant(0.30973073357880004);
+            let k41: Value<Real, F> = Value::constant(1.0874720058770961);
+            let k42: Value<Real, F> = Value::constant(0.540829284939183);
+            let k43: Value<Real, F> = Value::constant(0.13876407268546087);
+            let k44: Value<Real, F> = Value::constant(0.0039053550262761003);
+            let k45: Value<Real, F> = Value::constant(0.0016444875773692705);
+            let k46: Value<Real, F> = Value::constant(0.6325240572528141);
+            let k47: Value<Real, F> = Value::constant(0.2610759493670886);
+            let k48: Value<Real, F> = Value::constant(0.00012191242095074308);
             let k49: Value<Real, F> = Value::constant(0.12445520614822148);
-            let k50: Value<Real, F> = Value::constant(0.005797932047583033);
-            let k51: Value<Real, F> = Value::constant(0.011595864095166067);
-            let k52: Value<Real, F> = Value::constant(0.632);
-            let k53: Value<Real, F> = Value::constant(0.9896232897634765);
-            let k54: Value<Real, F> = Value::constant(0.00796671776787104);
-            let k55: Value<Real, F> = Value::constant(0.01026110182100817);
-            let k56: Value<Real, F> = Value::constant(0.0007689361029464);
-            let k57: Value<Real, F> = Value::constant(1.0357790547533403);
-            let k58: Value<Real, F> = Value::constant(0.0373374484894064);
-            let k59: Value<Real, F> = Value::constant(0.000000000001);
-            let k60: Value<Real, F> = Value::constant(4.0);
-            let k61: Value<Real, F> = Value::constant(7.66060606060606);
-            let k62: Value<Real, F> = Value::constant(0.00484188755704246);
-            let k63: Value<Real, F> = Value::constant(0.001580434873263008);
-            let k64: Value<Real, F> = Value::constant(9.81);
-            let k65: Value<Real, F> = Value::constant(0.000275214679872);
-            let k66: Value<Real, F> = Value::constant(0.00033463603120799997);
-            let k67: Value<Real, F> = Value::constant(0.003127439544);
-            let k68: Value<Real, F> = Value::constant(0.0008276968815179999);
-            let k69: Value<Real, F> = Value::constant(0.0006807226689119999);
-            let k70: Value<Real, F> = Value::constant(0.000844785780265778);
-            let k71: Value<Real, F> = Value::constant(0.000882995137616232);
-            let k72: Value<Real, F> = Value::constant(0.40429780355614714);
-            let k73: Value<Real, F> = Value::constant(0.0024887081888397156);
-            let k74: Value<Real, F> = Value::constant(2.4734242709313268);
-            let k75: Value<Real, F> = Value::constant(0.0008841235305078014);
-            let k76: Value<Real, F> = Value::constant(0.107);
-            let k77: Value<Real, F> = Value::constant(0.031273630741175104);
-            let k78: Value<Real, F> = Value::constant(0.00010375891721868493);
-            let k79: Value<Real, F> = Value::constant(0.014653732538);
-            let k80: Value<Real, F> = Value::constant(0.067870631425);
-            let k81: Value<Real, F> = Value::constant(0.0029023121300534305);
-            let k82: Value<Real, F> = Value::constant(0.0015152444733270304);
-            let k83: Value<Real, F> = Value::constant(0.15486536678940002);
-            let k84: Value<Real, F> = Value::constant(0.543736002938548);
-            let k85: Value<Real, F> = Value::constant(0.5437360029385481);
-            let k86: Value<Real, F> = Value::constant(0.040431622658625);
-            let k87: Value<Real, F> = Value::constant(0.1419563931722475);
-            let k88: Value<Real, F> = Value::constant(0.0916947723136311);
-            let k89: Value<Real, F> = Value::constant(0.008919761981448003);
-            let k90: Value<Real, F> = Value::constant(0.028227094878000014);
-            let k91: Value<Real, F> = Value::constant(0.684157959872);
-            let k92: Value<Real, F> = Value::constant(0.11285934205305541);
-            let k93: Value<Real, F> = Value::constant(0.2610759493670886);
-            let k94: Value<Real, F> = Value::constant(0.005487648106562255);
-            let k95: Value<Real, F> = Value::constant(0.046155764989863846);
-            let k96: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k97: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
-            let k98: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
-            let k99: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
-            let k100: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
-            let k101: Value<Real, F> = Value::constant(
+            let k50: Value<Real, F> = Value::constant(0.22168156342611425);
+            let k51: Value<Real, F> = Value::constant(0.013297019103287589);
+            let k52: Value<Real, F> = Value::constant(0.005797932047583033);
+            let k53: Value<Real, F> = Value::constant(0.011595864095166067);
+            let k54: Value<Real, F> = Value::constant(0.9896232897634765);
+            let k55: Value<Real, F> = Value::constant(0.00796671776787104);
+            let k56: Value<Real, F> = Value::constant(0.01026110182100817);
+            let k57: Value<Real, F> = Value::constant(0.0007689361029464);
+            let k58: Value<Real, F> = Value::constant(1.0357790547533403);
+            let k59: Value<Real, F> = Value::constant(0.0373374484894064);
+            let k60: Value<Real, F> = Value::constant(0.000000000001);
+            let k61: Value<Real, F> = Value::constant(4.0);
+            let k62: Value<Real, F> = Value::constant(0.768);
+            let k63: Value<Real, F> = Value::constant(0.165);
+            let k64: Value<Real, F> = Value::constant(0.00484188755704246);
+            let k65: Value<Real, F> = Value::constant(0.001580434873263008);
+            let k66: Value<Real, F> = Value::constant(9.81);
+            let k67: Value<Real, F> = Value::constant(0.000275214679872);
+            let k68: Value<Real, F> = Value::constant(0.00033463603120799997);
+            let k69: Value<Real, F> = Value::constant(0.003127439544);
+            let k70: Value<Real, F> = Value::constant(0.0008276968815179999);
+            let k71: Value<Real, F> = Value::constant(0.0006807226689119999);
+            let k72: Value<Real, F> = Value::constant(0.000844785780265778);
+            let k73: Value<Real, F> = Value::constant(0.000882995137616232);
+            let k74: Value<Real, F> = Value::constant(0.40429780355614714);
+            let k75: Value<Real, F> = Value::constant(0.0024887081888397156);
+            let k76: Value<Real, F> = Value::constant(2.4734242709313268);
+            let k77: Value<Real, F> = Value::constant(0.0008841235305078014);
+            let k78: Value<Real, F> = Value::constant(0.107);
+            let k79: Value<Real, F> = Value::constant(0.031273630741175104);
+            let k80: Value<Real, F> = Value::constant(0.00010375891721868493);
+            let k81: Value<Real, F> = Value::constant(0.014653732538);
+            let k82: Value<Real, F> = Value::constant(0.067870631425);
+            let k83: Value<Real, F> = Value::constant(0.0029023121300534305);
+            let k84: Value<Real, F> = Value::constant(0.0015152444733270304);
+            let k85: Value<Real, F> = Value::constant(0.15486536678940002);
+            let k86: Value<Real, F> = Value::constant(0.543736002938548);
+            let k87: Value<Real, F> = Value::constant(0.5437360029385481);
+            let k88: Value<Real, F> = Value::constant(0.040431622658625);
+            let k89: Value<Real, F> = Value::constant(0.1419563931722475);
+            let k90: Value<Real, F> = Value::constant(1.720683553603);
+            let k91: Value<Real, F> = Value::constant(0.0916947723136311);
+            let k92: Value<Real, F> = Value::constant(0.49008027465000004);
+            let k93: Value<Real, F> = Value::constant(0.216193915319552);
+            let k94: Value<Real, F> = Value::constant(0.008919761981448003);
+            let k95: Value<Real, F> = Value::constant(0.008919761981448004);
+            let k96: Value<Real, F> = Value::constant(0.028227094878000014);
+            let k97: Value<Real, F> = Value::constant(0.005487648106562256);
+            let k98: Value<Real, F> = Value::constant(0.004377257121839584);
+            let k99: Value<Real, F> = Value::constant(0.684157959872);
+            let k100: Value<Real, F> = Value::constant(0.11285934205305541);
+            let k101: Value<Real, F> = Value::constant(0.005487648106562255);
+            let k102: Value<Real, F> = Value::constant(0.046155764989863846);
+            let k103: Value<Real, F> = Value::constant(2.0254023445168166);
+            let k104: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
+            let k105: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
+            let k106: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
+            let k107: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
+            let k108: Value<Real, F> = Value::constant(
                 0.0000000000000049096519673609456,
             );
-            let k102: Value<Real, F> = Value::constant(30.453575826852717);
-            let k103: Value<Real, F> = Value::constant(0.01993386669246);
-            let k104: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k105: Value<Real, F> = Value::constant(0.015470969748);
-            let k106: Value<Real, F> = Value::constant(0.006254879087999999);
-            let k107: Value<Real, F> = Value::constant(0.0013614453378239999);
-            let k108: Value<Real, F> = Value::constant(0.000550429359744);
-            let k109: Value<Real, F> = Value::constant(0.027219646194675005);
-            let k110: Value<Real, F> = Value::constant(0.005678698209442501);
-            let k111: Value<Real, F> = Value::constant(0.9375000000000001);
-            let k112: Value<Real, F> = Value::constant(0.011357396418885002);
-            let k113: Value<Real, F> = Value::constant(0.013609823097337504);
-            let k114: Value<Real, F> = Value::constant(0.00241786586877);
-            let k115: Value<Real, F> = Value::constant(0.011198654185125);
-            let k116: Value<Real, F> = Value::constant(0.013609823097337503);
-            let k117: Value<Real, F> = Value::constant(0.08086324531725);
-            let k118: Value<Real, F> = Value::constant(0.283912786344495);
-            let k119: Value<Real, F> = Value::constant(0.432387830639104);
-            let k120: Value<Real, F> = Value::constant(0.01783952396289601);
-            let k121: Value<Real, F> = Value::constant(0.0016553937630359998);
-            let k122: Value<Real, F> = Value::constant(0.001765990275232464);
-            let k123: Value<Real, F> = Value::constant(0.001689571560531556);
-            let k124: Value<Real, F> = Value::constant(0.030389507210667306);
-            let k125: Value<Real, F> = Value::constant(0.00018713819462921);
-            let k126: Value<Real, F> = Value::constant(1.215909090909091);
-            let k127: Value<Real, F> = Value::constant(0.007735484874000001);
-            let k128: Value<Real, F> = Value::constant(0.00020751783443736984);
-            let k129: Value<Real, F> = Value::constant(0.004328104104196259);
-            let k130: Value<Real, F> = Value::constant(0.01102206876535063);
-            let k131: Value<Real, F> = Value::constant(0.00920049103512621);
-            let k132: Value<Real, F> = Value::constant(0.003288975154738541);
-            let k133: Value<Real, F> = Value::constant(0.0030304889466540603);
-            let k134: Value<Real, F> = Value::constant(0.007810710052552201);
-            let k135: Value<Real, F> = Value::constant(0.008754514243679169);
-            let k136: Value<Real, F> = Value::constant(0.27752814537092174);
-            let k137: Value<Real, F> = Value::constant(0.010975296213124512);
-            let k138: Value<Real, F> = Value::constant(0.00024382484190148615);
-            let k139: Value<Real, F> = Value::constant(0.0004876496838029723);
-            let k140: Value<Real, F> = Value::constant(0.32993510539000004);
-            let k141: Value<Real, F> = Value::constant(0.13766541113800002);
-            let k142: Value<Real, F> = Value::constant(0.029307465076);
-            let k143: Value<Real, F> = Value::constant(0.13574126285);
-            let k144: Value<Real, F> = Value::constant(0.5550562907418435);
-            let k145: Value<Real, F> = Value::constant(0.0060609778933081206);
-            let k146: Value<Real, F> = Value::constant(0.0008841235305078013);
-            let k147: Value<Real, F> = Value::constant(0.02204413753070126);
-            let k148: Value<Real, F> = Value::constant(0.02052220364201634);
-            let k149: Value<Real, F> = Value::constant(0.0015378722058928);
-            let k150: Value<Real, F> = Value::constant(0.01593343553574208);
-            let k151: Value<Real, F> = Value::constant(1.0);
+            let k109: Value<Real, F> = Value::constant(30.453575826852717);
+            let k110: Value<Real, F> = Value::constant(0.01993386669246);
+            let k111: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k112: Value<Real, F> = Value::constant(0.0013614453378239999);
+            let k113: Value<Real, F> = Value::constant(0.000550429359744);
+            let k114: Value<Real, F> = Value::constant(0.027219646194675005);
+            let k115: Value<Real, F> = Value::constant(0.9375000000000001);
+            let k116: Value<Real, F> = Value::constant(0.011357396418885002);
+            let k117: Value<Real, F> = Value::constant(0.013609823097337504);
+            let k118: Value<Real, F> = Value::constant(0.00241786586877);
+            let k119: Value<Real, F> = Value::constant(0.011198654185125);
+            let k120: Value<Real, F> = Value::constant(0.013609823097337503);
+            let k121: Value<Real, F> = Value::constant(0.08086324531725);
+            let k122: Value<Real, F> = Value::constant(0.283912786344495);
+            let k123: Value<Real, F> = Value::constant(0.0016553937630359998);
+            let k124: Value<Real, F> = Value::constant(0.001765990275232464);
+            let k125: Value<Real, F> = Value::constant(0.001689571560531556);
+            let k126: Value<Real, F> = Value::constant(0.030389507210667306);
+            let k127: Value<Real, F> = Value::constant(0.00018713819462921);
+            let k128: Value<Real, F> = Value::constant(1.215909090909091);
+            let k129: Value<Real, F> = Value::constant(0.007735484874000001);
+            let k130: Value<Real, F> = Value::constant(0.00020751783443736984);
+            let k131: Value<Real, F> = Value::constant(0.004328104104196259);
+            let k132: Value<Real, F> = Value::constant(0.01102206876535063);
+            let k133: Value<Real, F> = Value::constant(0.00920049103512621);
+            let k134: Value<Real, F> = Value::constant(0.003288975154738541);
+            let k135: Value<Real, F> = Value::constant(0.0030304889466540603);
+            let k136: Value<Real, F> = Value::constant(0.007810710052552201);
+            let k137: Value<Real, F> = Value::constant(0.27752814537092174);
+            let k138: Value<Real, F> = Value::constant(0.01783952396289601);
+            let k139: Value<Real, F> = Value::constant(0.008754514243679169);
+            let k140: Value<Real, F> = Value::constant(0.013297019103287587);
+            let k141: Value<Real, F> = Value::constant(0.010975296213124512);
+            let k142: Value<Real, F> = Value::constant(0.432387830639104);
+            let k143: Value<Real, F> = Value::constant(0.013297019103287585);
+            let k144: Value<Real, F> = Value::constant(0.00024382484190148615);
+            let k145: Value<Real, F> = Value::constant(0.0004876496838029723);
+            let k146: Value<Real, F> = Value::constant(0.5550562907418435);
+            let k147: Value<Real, F> = Value::constant(0.015470969748);
+            let k148: Value<Real, F> = Value::constant(0.006254879087999999);
+            let k149: Value<Real, F> = Value::constant(0.32993510539000004);
+            let k150: Value<Real, F> = Value::constant(0.13766541113800002);
+            let k151: Value<Real, F> = Value::constant(0.029307465076);
+            let k152: Value<Real, F> = Value::constant(0.13574126285);
+            let k153: Value<Real, F> = Value::constant(0.0060609778933081206);
+            let k154: Value<Real, F> = Value::constant(0.0008841235305078013);
+            let k155: Value<Real, F> = Value::constant(0.02204413753070126);
+            let k156: Value<Real, F> = Value::constant(0.0015378722058928);
+            let k157: Value<Real, F> = Value::constant(0.02052220364201634);
+            let k158: Value<Real, F> = Value::constant(0.01593343553574208);
+            let k159: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -5229,1761 +5197,1715 @@ impl ::dh_model::Robot<7> for Panda {
             let x23 = c4 * x16 + s4 * x15;
             let x24 = x17 - k7 * x21;
             let x25 = k7 * x13 - x23;
-            let x26 = c3 * x20;
-            let x27 = s3 * x20;
-            let x28 = x26 - s3 * x13;
-            let x29 = c3 * x13 + x27;
-            let x30 = k8 * x29 + c3 * x22 + s3 * x24;
-            let x31 = k8 * x28 + c3 * x24 - s3 * x22;
-            let x32 = c2 * x30 - s2 * x25;
-            let x33 = c7 * c7 - s7 * s7;
-            let x34 = c7 * s7;
-            let x35 = k9 * x34 + k10 * x33;
-            let x36 = x35 + k10;
-            let x37 = k11 * x2 + k10 - x35;
-            let x38 = x2 + k12;
-            let x39 = x3 + k13;
-            let x40 = k14 * x34 - k15 + k4 * x1 - k16 * x33;
-            let x41 = x5 + k17;
-            let x42 = x37 + k18;
-            let x43 = k19 * c6 - s6 * x38;
-            let x44 = k19 * s6 + c6 * x38;
-            let x45 = c6 * x40 - s6 * x41;
-            let x46 = c6 * x41 + s6 * x40;
+            let x26 = c3 * x20 - s3 * x13;
+            let x27 = c3 * x13 + s3 * x20;
+            let x28 = k8 * x27 + c3 * x22 + s3 * x24;
+            let x29 = k8 * x26 + c3 * x24 - s3 * x22;
+            let x30 = c2 * x28 - s2 * x25;
+            let x31 = c7 * c7 - s7 * s7;
+            let x32 = c7 * s7;
+            let x33 = k9 * x32 + k10 * x31;
+            let x34 = x33 + k10;
+            let x35 = k11 * x2 + k10 - x33;
+            let x36 = x2 + k12;
+            let x37 = x3 + k13;
+            let x38 = k14 * x32 - k15 + k4 * x1 - k16 * x31;
+            let x39 = x5 + k17;
+            let x40 = x35 + k18;
+            let x41 = k19 * c6 - k7 * (s6 * x36);
+            let x42 = k20 * s6 + c6 * x36;
+            let x43 = c6 * x38 - s6 * x39;
+            let x44 = c6 * x39 + s6 * x38;
+            let x45 = c5 * x41;
+            let x46 = s5 * x41;
             let x47 = c5 * x43;
             let x48 = s5 * x43;
-            let x49 = c5 * x45;
-            let x50 = s5 * x45;
-            let x51 = x50 - c5 * x42;
-            let x52 = k6 * x48 - s5 * x42 - x49;
-            let x53 = x46 - k7 * x48;
-            let x54 = k7 * x44 + k6 * x47 + x51;
-            let x55 = c4 * x47;
-            let x56 = s4 * x47;
-            let x57 = x55 - s4 * x44;
-            let x58 = c4 * x44 + x56;
-            let x59 = s4 * x53 + c4 * x52;
-            let x60 = s4 * x52 - c4 * x53;
-            let x61 = x54 - k7 * x58;
-            let x62 = k7 * x48 - x60;
-            let x63 = c3 * x57;
-            let x64 = s3 * x57;
-            let x65 = x63 - s3 * x48;
-            let x66 = c3 * x48 + x64;
-            let x67 = k8 * x66 + c3 * x59 + s3 * x61;
-            let x68 = k8 * x65 + c3 * x61 - s3 * x59;
-            let x69 = c2 * x67 - s2 * x62;
-            let x70 = c6 * c6 - s6 * s6;
-            let x71 = c6 * s6;
-            let x72 = k4 * x2 + k20 + k21 * x36;
-            let x73 = k11 * x2 + k22 - x36;
-            let x74 = x70 * x73;
-            let x75 = x71 * x39;
-            let x76 = k23 * x75 + k21 * x74;
-            let x77 = x72 - x76;
-            let x78 = x72 + x76;
-            let x79 = (x71 * x73).value();
-            let x80 = (x70 * x39).value();
-            let x81 = x79 - x80;
-            let x82 = k7 * x44 - k24;
-            let x83 = k7 * x1 + k25;
-            let x84 = x45 + k26;
-            let x85 = x79 + k27 - x80;
-            let x86 = x46 - k28;
-            let x87 = c5 * x83 + s5 * x82;
-            let x88 = s5 * x83 - c5 * x82;
-            let x89 = c5 * x85 - s5 * x86;
-            let x90 = k29 * x88 - x89;
-            let x91 = x88 + k30 + x78;
-            let x92 = c5 * x86 + k29 * x87 + s5 * x85;
-            let x93 = c4 * x87;
-            let x94 = s4 * x87;
-            let x95 = c4 * x90;
-            let x96 = s4 * x90;
-            let x97 = x95 - s4 * x91;
-            let x98 = c4 * x91 + x96;
-            let x99 = x92 - x94;
-            let x100 = x88 - x98;
-            let x101 = c3 * x93;
-            let x102 = s3 * x93;
-            let x103 = x101 - s3 * x88;
-            let x104 = c3 * x88 + x102;
-            let x105 = k31 * x104 + s3 * x99 + c3 * x97;
-            let x106 = k31 * x103 + c3 * x99 - s3 * x97;
-            let x107 = c2 * x105 - s2 * x100;
-            let x108 = c5 * c5 - s5 * s5;
-            let x109 = c5 * s5;
-            let x110 = k21 * (x37 + x77) + k32;
-            let x111 = x42 - k33 - x77;
-            let x112 = x108 * x111;
-            let x113 = x109 * x84;
-            let x114 = k21 * x112 - k23 * x113;
-            let x115 = (x109 * x111).value();
-            let x116 = (x108 * x84).value();
-            let x117 = x116 + x115;
-            let x118 = x78 + k30 + k23 * x88;
-            let x119 = k34 * x43 - k23 * x88 - x110 - x114;
-            let x120 = k35 * x88 + k36;
-            let x121 = x43 - k37;
-            let x122 = k34 * x43 - k38 - x110 + x114;
-            let x123 = k7 * x43 - k39 - k29 * x88 + x89;
-            let x124 = x87 - k40 - x116 - x115;
-            let x125 = x92 - k41;
-            let x126 = c4 * x121 + s4 * x120;
-            let x127 = s4 * x121 - c4 * x120;
-            let x128 = c4 * x124 + s4 * x125;
-            let x129 = s4 * x124 - c4 * x125;
-            let x130 = x119 - k42 - k7 * x127;
-            let x131 = c3 * x126;
-            let x132 = s3 * x126;
-            let x133 = c3 * x128;
-            let x134 = s3 * x128;
-            let x135 = k8 * x132 + x133 + s3 * x130;
-            let x136 = k8 * x131 - x134 + c3 * x130;
-            let x137 = s2 * x129 + c2 * x135;
-            let x138 = c4 * c4 - s4 * s4;
-            let x139 = c4 * s4;
-            let x140 = x118 - x122;
-            let x141 = x118 + x122;
-            let x142 = x138 * x141;
-            let x143 = x139 * x123;
-            let x144 = k21 * x142 - k23 * x143;
-            let x145 = k21 * x140 - x144;
-            let x146 = (x139 * x141).value();
-            let x147 = (x138 * x123).value();
-            let x148 = x147 + x146;
-            let x149 = x119 - k42 - k43 * x127;
-            let x150 = k43 * x127 + k21 * x140 + x144;
-            let x151 = k8 * x127 + k44;
-            let x152 = k31 * x87 + k45;
-            let x153 = x87 + k46 - x128;
-            let x154 = k7 * x126 - k47 - x147 - x146;
-            let x155 = x129 - k48;
-            let x156 = x150 + k49;
-            let x157 = s3 * x152 - c3 * x151 - s3 * x155 + c3 * x154;
-            let x158 = c3 * x152 + s3 * x151 - c3 * x155 - s3 * x154;
-            let x159 = c2 * x157;
-            let x160 = x159 + s2 * x156;
-            let x161 = c3 * c3 - s3 * s3;
-            let x162 = c3 * s3;
-            let x163 = k21 * (x145 - x149) + k50;
-            let x164 = x149 + k51 + x145;
-            let x165 = x161 * x164;
-            let x166 = x162 * x153;
-            let x167 = k23 * x166 + k21 * x165;
-            let x168 = (x162 * x164).value();
-            let x169 = (x161 * x153).value();
-            let x170 = x168 - x169;
-            let x171 = k52 * x126 - k53 - x163 - x167;
-            let x172 = k23 * x157 + k54;
-            let x173 = x168 + k55 - x169;
-            let x174 = x158 + k56;
-            let x175 = k52 * x126 - k57 - x163 + x167;
-            let x176 = c2 * x173 - s2 * x174;
-            let x177 = c2 * c2 - s2 * s2;
-            let x178 = c2 * s2;
-            let x179 = x156 + x171;
-            let x180 = x178 * x172 - k58 - k21 * (x156 - x171 + x177 * x179);
-            let pivot1 = -x180;
-            if !(pivot1.get() > (-k59 * x180).get()) {
+            let x49 = x48 - c5 * x40;
+            let x50 = x47 + s5 * (x40 - k21 * x41);
+            let x51 = x44 - x46;
+            let x52 = k7 * x42 + k21 * x45 + x49;
+            let x53 = c4 * x45;
+            let x54 = s4 * x45;
+            let x55 = k22 * x53 - s4 * x42;
+            let x56 = k23 * (c4 * x42) + k24 * x54;
+            let x57 = c4 * x50 - s4 * x51;
+            let x58 = c4 * x51 + s4 * x50;
+            let x59 = x52 - k25 * x56;
+            let x60 = x46 + x58;
+            let x61 = k8 * (c3 * x55) - k26 * (s3 * x46);
+            let x62 = k26 * (c3 * x46) + k8 * (s3 * x55);
+            let x63 = x62 + s3 * x59 - c3 * x57;
+            let x64 = x61 + s3 * x57 + c3 * x59;
+            let x65 = c2 * x63 - s2 * x60;
+            let x66 = c6 * c6 - s6 * s6;
+            let x67 = c6 * s6;
+            let x68 = k4 * x2 + k27 + k28 * x34;
+            let x69 = k11 * x2 + k29 - x34;
+            let x70 = x66 * x69;
+            let x71 = x67 * x37;
+            let x72 = k30 * x71 + k28 * x70;
+            let x73 = x68 - x72;
+            let x74 = x68 + x72;
+            let x75 = (x67 * x69).value();
+            let x76 = (x66 * x37).value();
+            let x77 = x75 - x76;
+            let x78 = k7 * x42 - k31;
+            let x79 = k7 * x1 + k32;
+            let x80 = x43 + k33;
+            let x81 = x75 + k34 - x76;
+            let x82 = x44 - k35;
+            let x83 = c5 * x79 + s5 * x78;
+            let x84 = s5 * x79 - c5 * x78;
+            let x85 = c5 * x81 - s5 * x82;
+            let x86 = k21 * x84 - x85;
+            let x87 = x84 + k36 + x74;
+            let x88 = c5 * x82 + k21 * x83 + s5 * x81;
+            let x89 = c4 * x83;
+            let x90 = s4 * x83;
+            let x91 = c4 * x86;
+            let x92 = s4 * x86;
+            let x93 = x91 - s4 * x87;
+            let x94 = c4 * x87 + x92;
+            let x95 = x88 - x90;
+            let x96 = x84 - x94;
+            let x97 = c3 * x89 - s3 * x84;
+            let x98 = c3 * x84 + s3 * x89;
+            let x99 = k26 * x98 + s3 * x95 + c3 * x93;
+            let x100 = k26 * x97 + c3 * x95 - s3 * x93;
+            let x101 = c2 * x99 - s2 * x96;
+            let x102 = c5 * c5 - s5 * s5;
+            let x103 = c5 * s5;
+            let x104 = k28 * (x35 + x73) + k37;
+            let x105 = x40 - k38 - x73;
+            let x106 = x102 * x105;
+            let x107 = x103 * x80;
+            let x108 = k28 * x106 - k30 * x107;
+            let x109 = (x103 * x105).value();
+            let x110 = (x102 * x80).value();
+            let x111 = x110 + x109;
+            let x112 = x74 + k36 + k30 * x84;
+            let x113 = k39 * x41 - k30 * x84 - x104 - x108;
+            let x114 = k24 * x84 + k40;
+            let x115 = k24 * x41 - k41;
+            let x116 = k39 * x41 - k42 - x104 + x108;
+            let x117 = x41 - k43 - k21 * x84 + x85;
+            let x118 = x83 - k44 - x110 - x109;
+            let x119 = x88 - k45;
+            let x120 = c4 * x115 + s4 * x114;
+            let x121 = s4 * x115 - c4 * x114;
+            let x122 = c4 * x118 + s4 * x119;
+            let x123 = s4 * x118 - c4 * x119;
+            let x124 = c3 * x122;
+            let x125 = s3 * x122;
+            let x126 = k28 * x120 - k46 - k25 * x121 + x113;
+            let x127 = x124 + s3 * x126;
+            let x128 = x125 - c3 * x126;
+            let x129 = s2 * x123 + c2 * x127;
+            let x130 = c4 * c4 - s4 * s4;
+            let x131 = c4 * s4;
+            let x132 = x112 - x116;
+            let x133 = x112 + x116;
+            let x134 = x130 * x133;
+            let x135 = x131 * x117;
+            let x136 = k28 * x134 - k30 * x135;
+            let x137 = k28 * x132 - x136;
+            let x138 = (x131 * x133).value();
+            let x139 = (x130 * x117).value();
+            let x140 = x139 + x138;
+            let x141 = x113 - k46 - k47 * x121;
+            let x142 = k47 * x121 + k28 * x132 + x136;
+            let x143 = x83 + k48 - x122;
+            let x144 = x142 + k49;
+            let x145 = k25 * x120 - k50 - x139 - k28 * x121 - x138;
+            let x146 = k26 * x83 + k51 - x123;
+            let x147 = s3 * x146 + c3 * x145;
+            let x148 = c3 * x146 - s3 * x145;
+            let x149 = c2 * x147;
+            let x150 = x149 + s2 * x144;
+            let x151 = c3 * c3 - s3 * s3;
+            let x152 = c3 * s3;
+            let x153 = k28 * (x137 - x141) + k52;
+            let x154 = x141 + k53 + x137;
+            let x155 = x151 * x154;
+            let x156 = x152 * x143;
+            let x157 = k30 * x156 + k28 * x155;
+            let x158 = (x152 * x154).value();
+            let x159 = (x151 * x143).value();
+            let x160 = x158 - x159;
+            let x161 = x120 - k54 - x153 - x157;
+            let x162 = k30 * x147 + k55;
+            let x163 = x158 + k56 - x159;
+            let x164 = x148 + k57;
+            let x165 = x120 - k58 - x153 + x157;
+            let x166 = c2 * x163 - s2 * x164;
+            let x167 = c2 * c2 - s2 * s2;
+            let x168 = c2 * s2;
+            let x169 = x144 + x161;
+            let x170 = x168 * x162 - k59 - k28 * (x144 - x161 + x167 * x169);
+            let pivot1 = -x170;
+            if !(pivot1.get() > (-k60 * x170).get()) {
                 return ::core::option::Option::None;
             }
-            let x181 = x177 * x172 + k23 * (x178 * x179);
-            let x182 = k23 * (x178 * x158) + x170 - x177 * x170;
-            let x183 = x159 - s2 * (k60 * x166 + x165);
-            let x184 = s2 * x158;
-            let x185 = s2 * x136;
-            let x186 = s2 * x106;
-            let x187 = s2 * x68;
-            let x188 = s2 * x31;
-            let x189 = k43 * x126 - k23 * x148;
-            let x190 = k7 * x126 + x148;
-            let x191 = k21 * (x161 * x189) - k23 * (x162 * x129);
-            let x192 = k52 * x127 + x190 - x191;
-            let x193 = k7 * x127 - k60 * x143 + x142;
-            let x194 = k8 * x131 + x134 + c3 * x193;
-            let x195 = k23 * (x178 * x194) + k21 * (x189 + x192 + x177 * (x189 - x192));
-            let x196 = k8 * x132 - x133 + s3 * x193;
-            let x197 = s2 * (x161 * x129 + x162 * x189) - c2 * x196;
-            let x198 = s2 * x194 + c2 * x189;
-            let x199 = c2 * x128 + s2 * (k7 * x132 + k8 * (s3 * x127) + c3 * x129);
-            let x200 = s3 * x94;
-            let x201 = c2 * x97 + s2 * (x102 + k31 * x200 + c3 * x98);
-            let x202 = s3 * x58;
-            let x203 = c2 * x59 + s2 * (k7 * x64 + k8 * x202 + c3 * x60);
-            let x204 = s3 * x21;
-            let x205 = c2 * x22 + s2 * (k7 * x27 + k8 * x204 + c3 * x23);
-            let x206 = k52 * x127 + x190 + x191;
-            let x207 = k7 * x131 + k8 * (c3 * x127) - s3 * x129;
-            let x208 = c3 * x94;
-            let x209 = x101 + k31 * x208 - s3 * x98;
-            let x210 = c3 * x58;
-            let x211 = k7 * x63 + k8 * x210 - s3 * x60;
-            let x212 = c3 * x21;
-            let x213 = k7 * x26 + k8 * x212 - s3 * x23;
-            let x214 = x87 - x117;
-            let x215 = x87 + x117;
-            let x216 = k23 * (x139 * x92) + x138 * x214;
-            let x217 = k23 * x93 - x215 - x216;
-            let x218 = x215 - x216;
-            let x219 = x93 - x214;
-            let x220 = k21 * x218 - x219;
-            let x221 = k23 * x219 + x218;
-            let x222 = x88 - k60 * x113 + x112;
-            let x223 = x96 + c4 * x222;
-            let x224 = x88 - x223;
-            let x225 = k21 * (x161 * x221) - k23 * (x162 * x224);
-            let x226 = k61 * x94 - x220 - x225;
-            let x227 = x94 + x138 * x92 - k23 * (x139 * x214);
-            let x228 = x95 - s4 * x222;
-            let x229 = k31 * x103 - s3 * x228 + c3 * x227;
-            let x230 = k23 * (x178 * x229) + k21 * (x217 + x226 + x177 * (x217 - x226));
-            let x231 = k31 * x104 + c3 * x228 + s3 * x227;
-            let x232 = s2 * (x161 * x224 + x162 * x221) - c2 * x231;
-            let x233 = c2 * x217 + s2 * x229;
-            let x234 = x93 - k23 * x214;
-            let x235 = s2 * (k31 * x200 - c3 * x223 + s3 * x234) - c2 * x228;
-            let x236 = c4 * x88;
-            let x237 = x94 - c4 * x92;
-            let x238 = x90 - s4 * x88;
-            let x239 = x87 - x93 - s4 * x92;
-            let x240 = s2 * (k31 * (s3 * x236 - c3 * x87) + s3 * x238 + c3 * x237)
-                - c2 * x239;
-            let x241 = c4 * x48;
-            let x242 = s3 * x241 - c3 * x47;
-            let x243 = k6 * x47 + x51;
-            let x244 = k7 * x56 - c4 * x243;
-            let x245 = s4 * x48;
-            let x246 = x52 - k7 * x245;
-            let x247 = s4 * x243 - k7 * (x47 - x55);
-            let x248 = c2 * x247 + s2 * (k8 * x242 + s3 * x246 + c3 * x244);
-            let x249 = c4 * x13;
-            let x250 = s3 * x249 - c3 * x12;
-            let x251 = k6 * x12 - x14;
-            let x252 = k7 * x19 - c4 * x251;
-            let x253 = s4 * x13;
-            let x254 = x15 - k7 * x253;
-            let x255 = s4 * x251 - k7 * (x12 - x18);
-            let x256 = c2 * x255 + s2 * (k8 * x250 + s3 * x254 + c3 * x252);
-            let x257 = k61 * x94 - x220 + x225;
-            let x258 = k31 * x208 + s3 * x223 + c3 * x234;
-            let x259 = k31 * (s3 * x87 + c3 * x236) + c3 * x238 - s3 * x237;
-            let x260 = s3 * x47 + c3 * x241;
-            let x261 = k8 * x260 + c3 * x246 - s3 * x244;
-            let x262 = s3 * x12 + c3 * x249;
-            let x263 = k8 * x262 + c3 * x254 - s3 * x252;
-            let x264 = k43 * x47 + k23 * x81;
-            let x265 = x108 * x81 - k23 * (x109 * x46);
-            let x266 = k34 * x44 + x81 + x265;
-            let x267 = x264 - x266;
-            let x268 = x264 + x266;
-            let x269 = k60 * x75 + x74;
-            let x270 = x50 - c5 * x269;
-            let x271 = k7 * x44 - k6 * x47 + x270;
-            let x272 = k21 * (x138 * x268) - k23 * (x139 * x271);
-            let x273 = k43 * x57 - k21 * x267 - x272;
-            let x274 = k21 * x267 - x272;
-            let x275 = x81 + (k34 * x44 - k43 * x47) - x265;
-            let x276 = k43 * x57 + x275;
-            let x277 = x274 - x276;
-            let x278 = x276 + x274;
-            let x279 = k7 * x48 + x108 * x46 + k23 * (x109 * x81);
-            let x280 = k6 * x48 + x49 + s5 * x269;
-            let x281 = s4 * x280 + c4 * x279;
-            let x282 = k7 * x48 - x281;
-            let x283 = k21 * (x161 * x278) - k23 * (x162 * x282);
-            let x284 = k52 * x58 - k21 * x277 - x283;
-            let x285 = k7 * x58 - x138 * x271 - x139 * x268;
-            let x286 = s4 * x279 - c4 * x280;
-            let x287 = k8 * x65 + s3 * x286 + c3 * x285;
-            let x288 = k23 * (x178 * x287) + k21 * (x273 + x284 + x177 * (x273 - x284));
-            let x289 = k8 * x66 - c3 * x286 + s3 * x285;
-            let x290 = s2 * (x161 * x282 + x162 * x278) - c2 * x289;
-            let x291 = s2 * x287 + c2 * x273;
-            let x292 = k7 * x57 + x275;
-            let x293 = c2 * x286 + s2 * (k8 * x202 + s3 * x292 - c3 * x281);
-            let x294 = k6 * x47 - x270;
-            let x295 = k7 * x47 + k23 * x81;
-            let x296 = c4 * x294 - s4 * x295;
-            let x297 = k7 * x245 - x280;
-            let x298 = k7 * x47 - c4 * x295 - s4 * x294;
-            let x299 = s2 * (k8 * x242 - s3 * x297 - c3 * x296) - c2 * x298;
-            let x300 = c5 * x44;
-            let x301 = s4 * x43 + c4 * x300;
-            let x302 = s5 * x44;
-            let x303 = k6 * x302 - c5 * x46;
-            let x304 = x45 + k7 * x302;
-            let x305 = c4 * x303 - s4 * x304;
-            let x306 = k7 * x43 - k6 * x300 - s5 * x46;
-            let x307 = x306 + k7 * (s4 * x300 - c4 * x43);
-            let x308 = k7 * x302 - c4 * x304 - s4 * x303;
-            let x309 = c2 * x308
-                + s2 * (k8 * (c3 * x302 + s3 * x301) - s3 * x307 + c3 * x305);
-            let x310 = c5 * x7;
-            let x311 = s4 * x6 + c4 * x310;
-            let x312 = s5 * x7;
-            let x313 = c3 * x312 + s3 * x311;
-            let x314 = k6 * x312 + c5 * x11;
-            let x315 = x10 - k7 * x312;
-            let x316 = s4 * x315 + c4 * x314;
-            let x317 = k7 * x6 - k6 * x310;
-            let x318 = x317 + s5 * x11;
-            let x319 = s4 * x310 - c4 * x6;
-            let x320 = k7 * x319 + x318;
-            let x321 = k7 * x312 + c4 * x315 - s4 * x314;
-            let x322 = c2 * x321 + s2 * (k8 * x313 - s3 * x320 + c3 * x316);
-            let x323 = k52 * x58 - k21 * x277 + x283;
-            let x324 = k8 * x210 + c3 * x292 + s3 * x281;
-            let x325 = k8 * x260 - c3 * x297 + s3 * x296;
-            let x326 = k8 * (c3 * x301 - s3 * x302) - c3 * x307 - s3 * x305;
-            let x327 = c3 * x311 - s3 * x312;
-            let x328 = k8 * x327 - c3 * x320 - s3 * x316;
-            let x329 = k62 * x34 + k11 * x1 - k9 * x33;
-            let x330 = k11 * x1 - k21 * x329;
-            let x331 = k21 * (x70 * x329) - k23 * (x71 * x5);
-            let x332 = x330 + x331;
-            let x333 = k43 * x12 - x332;
-            let x334 = x330 - x331;
-            let x335 = x329 + x334;
-            let x336 = x329 - x334;
-            let x337 = k4 * x2 - k63 * x34 - k14 * x33;
-            let x338 = x9 + c6 * x337;
-            let x339 = k23 * (x109 * x338) + k21 * (x108 * x336);
-            let x340 = k34 * x7 + k21 * x335 - x339;
-            let x341 = x333 - x340;
-            let x342 = x333 + x340;
-            let x343 = x5 * x70 + x71 * x329;
-            let x344 = x8 - s6 * x337;
-            let x345 = c5 * x343 - s5 * x344;
-            let x346 = k7 * x7 - k6 * x12 - x345;
-            let x347 = k21 * (x138 * x342) - k23 * (x139 * x346);
-            let x348 = k43 * x20 - k21 * x341 - x347;
-            let x349 = k21 * x341 - x347;
-            let x350 = k34 * x7 - k43 * x12 + k21 * x335 + x339;
-            let x351 = k43 * x20 + x350;
-            let x352 = x349 - x351;
-            let x353 = x351 + x349;
-            let x354 = k7 * x13 + x108 * x338 - x109 * x336;
-            let x355 = k6 * x13 + s5 * x343 + c5 * x344;
-            let x356 = s4 * x355 + c4 * x354;
-            let x357 = k7 * x13 - x356;
-            let x358 = k21 * (x161 * x353) - k23 * (x162 * x357);
-            let x359 = k52 * x21 - k21 * x352 - x358;
-            let x360 = k7 * x21 - x138 * x346 - x139 * x342;
-            let x361 = s4 * x354 - c4 * x355;
-            let x362 = k8 * x28 + s3 * x361 + c3 * x360;
-            let x363 = k23 * (x178 * x362) + k21 * (x348 + x359 + x177 * (x348 - x359));
-            let x364 = k8 * x29 - c3 * x361 + s3 * x360;
-            let x365 = s2 * (x161 * x357 + x162 * x353) - c2 * x364;
-            let x366 = s2 * x362 + c2 * x348;
-            let x367 = k7 * x20 + x350;
-            let x368 = c2 * x361 + s2 * (k8 * x204 - c3 * x356 + s3 * x367);
-            let x369 = k6 * x12 + x345;
-            let x370 = k7 * x12 - x332;
-            let x371 = c4 * x369 - s4 * x370;
-            let x372 = k7 * x253 - x355;
-            let x373 = k7 * x12 - s4 * x369 - c4 * x370;
-            let x374 = s2 * (k8 * x250 - s3 * x372 - c3 * x371) - c2 * x373;
-            let x375 = k6 * x312 + s5 * x329 - c5 * x338;
-            let x376 = k7 * x312 + x344;
-            let x377 = c4 * x375 - s4 * x376;
-            let x378 = x317 - c5 * x329 - s5 * x338;
-            let x379 = k7 * x319 + x378;
-            let x380 = k7 * x312 - c4 * x376 - s4 * x375;
-            let x381 = c2 * x380 + s2 * (k8 * x313 - s3 * x379 + c3 * x377);
-            let x382 = c6 * x2;
-            let x383 = c5 * x382 - s5 * x1;
-            let x384 = s6 * x2;
-            let x385 = c4 * x383 - s4 * x384;
-            let x386 = c5 * x1 + s5 * x382;
-            let x387 = c6 * x5 + k4 * x7;
-            let x388 = k6 * x386 - s5 * x3 + c5 * x387;
-            let x389 = k4 * x6 - s6 * x5;
-            let x390 = k7 * x386 - x389;
-            let x391 = c4 * x388 - s4 * x390;
-            let x392 = k7 * x384 - c5 * x3 + k6 * x383 - s5 * x387;
-            let x393 = x392 - k7 * (c4 * x384 + s4 * x383);
-            let x394 = k7 * x386 - c4 * x390 - s4 * x388;
-            let x395 = c2 * x394
-                + s2 * (k8 * (c3 * x386 + s3 * x385) + s3 * x393 + c3 * x391);
-            let x396 = k52 * x21 - k21 * x352 + x358;
-            let x397 = k8 * x212 + s3 * x356 + c3 * x367;
-            let x398 = k8 * x262 - c3 * x372 + s3 * x371;
-            let x399 = k8 * x327 - c3 * x379 - s3 * x377;
-            let x400 = k8 * (c3 * x385 - s3 * x386) + c3 * x393 - s3 * x391;
-            let x401 = qd3 * x182 - qd6 * x288 + qd5 * x230 + qd2 * x181 - qd4 * x195
-                - qd7 * x363;
-            let x402 = qd1 * x181;
-            let x403 = x160 - x183;
-            let x404 = x137 + x197;
-            let x405 = x107 + x232;
-            let x406 = x69 + x290;
-            let x407 = x32 + x365;
-            let x408 = qd5 * x405 - qd6 * x406 - qd4 * x404 - qd7 * x407 + qd3 * x403
-                + k23 * (qd2 * x176) + x402;
-            let x409 = qd1 * x182;
-            let x410 = x185 + x198;
-            let x411 = x186 + x233;
-            let x412 = x187 + x291;
-            let x413 = x188 + x366;
-            let x414 = k23 * (qd3 * x184) - qd6 * x412 + qd5 * x411 - qd7 * x413
-                - qd4 * x410 + x409 + qd2 * x403;
-            let x415 = qd1 * x195;
-            let x416 = x201 + x235;
-            let x417 = x203 + x293;
-            let x418 = x205 + x368;
-            let x419 = -qd6 * x417 - k23 * (qd4 * x199) - qd7 * x418 + qd5 * x416
-                + qd3 * x410 + qd2 * x404 + x415;
-            let x420 = qd1 * x230;
-            let x421 = x248 + x299;
-            let x422 = x256 + x374;
-            let x423 = qd7 * x422 + qd6 * x421 - k23 * (qd5 * x240) - qd4 * x416
-                + qd3 * x411 + qd2 * x405 + x420;
-            let x424 = qd1 * x288;
-            let x425 = x322 + x381;
-            let x426 = -k23 * (qd6 * x309) - qd7 * x425 - qd4 * x417 - qd5 * x421
-                + qd3 * x412 + qd2 * x406 + x424;
-            let x427 = qd1 * x363;
-            let x428 = -k23 * (qd7 * x395) - qd6 * x425 - qd5 * x422 - qd4 * x418
-                + qd3 * x413 + qd2 * x407 + x427;
-            let x429 = x160 + x183;
-            let x430 = x137 - x197;
-            let x431 = x107 - x232;
-            let x432 = x69 - x290;
-            let x433 = x32 - x365;
-            let x434 = qd5 * x431 - qd6 * x432 - qd4 * x430 - qd7 * x433 + qd3 * x429
-                + x402;
-            let x435 = qd6 * x323 - qd5 * x257 + k23 * (qd3 * x170) + qd4 * x206
-                + qd7 * x396;
-            let x436 = qd1 * x429;
-            let x437 = qd2 * x170;
-            let x438 = x135 + x196;
-            let x439 = x105 + x231;
-            let x440 = x67 + x289;
-            let x441 = x30 + x364;
-            let x442 = qd5 * x439 - qd6 * x440 - qd7 * x441 - qd4 * x438
-                + k23 * (qd3 * x157 + x437) + x436;
-            let x443 = qd1 * x430;
-            let x444 = qd2 * x206;
-            let x445 = x209 + x258;
-            let x446 = x211 + x324;
-            let x447 = x213 + x397;
-            let x448 = qd6 * x446 + k23 * (qd4 * x207) + qd7 * x447 - qd5 * x445
-                + qd3 * x438 - x444 + x443;
-            let x449 = qd1 * x431;
-            let x450 = qd2 * x257;
-            let x451 = x261 + x325;
-            let x452 = x263 + x398;
-            let x453 = -qd7 * x452 - qd6 * x451 + k23 * (qd5 * x259) + qd4 * x445
-                + qd3 * x439 - x450 + x449;
-            let x454 = qd1 * x432;
-            let x455 = qd2 * x323;
-            let x456 = x328 + x399;
-            let x457 = k23 * (qd6 * x326) + qd7 * x456 + qd4 * x446 + qd5 * x451
-                + qd3 * x440 - x455 + x454;
-            let x458 = qd1 * x433;
-            let x459 = qd2 * x396;
-            let x460 = k23 * (qd7 * x400) + qd6 * x456 + qd5 * x452 + qd4 * x447
-                + qd3 * x441 - x459 + x458;
-            let x461 = x185 - x198;
-            let x462 = x186 - x233;
-            let x463 = x187 - x291;
-            let x464 = x188 - x366;
-            let x465 = qd5 * x462 - qd6 * x463 - qd7 * x464 - qd4 * x461 + x409
-                - qd2 * x429;
-            let x466 = x135 - x196;
-            let x467 = x105 - x231;
-            let x468 = x67 - x289;
-            let x469 = x30 - x364;
-            let x470 = qd5 * x467 - qd6 * x468 - qd7 * x469 - qd4 * x466 + k23 * x437
-                + x436;
-            let x471 = qd6 * x273 - qd5 * x217 + qd7 * x348 + qd4 * x189;
-            let x472 = qd1 * x461;
-            let x473 = qd2 * x466;
-            let x474 = qd3 * x189;
-            let x475 = x97 - x228;
-            let x476 = x59 + x286;
-            let x477 = x22 + x361;
-            let x478 = qd6 * x476 + qd7 * x477 + k23 * (qd4 * x128) - qd5 * x475 - x474
-                - x473 + x472;
-            let x479 = qd1 * x462;
-            let x480 = qd2 * x467;
-            let x481 = qd3 * x217;
-            let x482 = x247 - x298;
-            let x483 = x255 - x373;
-            let x484 = -qd6 * x482 - qd7 * x483 - k23 * (qd5 * x239) + qd4 * x475 - x481
-                - x480 + x479;
-            let x485 = qd1 * x463;
-            let x486 = qd2 * x468;
-            let x487 = qd3 * x273;
-            let x488 = x321 + x380;
-            let x489 = k23 * (qd6 * x308) + qd7 * x488 + qd4 * x476 + qd5 * x482 - x487
-                - x486 + x485;
-            let x490 = qd1 * x464;
-            let x491 = qd2 * x469;
-            let x492 = qd3 * x348;
-            let x493 = k23 * (qd7 * x394) + qd6 * x488 + qd5 * x483 + qd4 * x477 - x492
-                - x491 + x490;
-            let x494 = x201 - x235;
-            let x495 = x203 - x293;
-            let x496 = x205 - x368;
-            let x497 = -qd6 * x495 - qd7 * x496 + qd5 * x494 - qd3 * x461 - qd2 * x430
-                + x415;
-            let x498 = x209 - x258;
-            let x499 = x211 - x324;
-            let x500 = x213 - x397;
-            let x501 = qd6 * x499 + qd7 * x500 - qd5 * x498 - qd3 * x466 - x444 + x443;
-            let x502 = x97 + x228;
-            let x503 = x59 - x286;
-            let x504 = x22 - x361;
-            let x505 = qd6 * x503 + qd7 * x504 - qd5 * x502 - x474 - x473 + x472;
-            let x506 = qd6 * x275 + qd7 * x350 + k23 * (qd5 * x214);
-            let x507 = qd1 * x494;
-            let x508 = qd2 * x498;
-            let x509 = qd3 * x502;
-            let x510 = qd4 * x214;
-            let x511 = x52 + x280;
-            let x512 = x15 + x355;
-            let x513 = -qd6 * x511 - qd7 * x512 + x509 - k23 * (x510 - qd5 * x90) + x508
-                + x507;
-            let x514 = qd1 * x495;
-            let x515 = qd2 * x499;
-            let x516 = qd3 * x503;
-            let x517 = qd4 * x275;
-            let x518 = x318 + x378;
-            let x519 = -k23 * (qd6 * x306) - qd7 * x518 + x517 + qd5 * x511 + x516 + x515
-                + x514;
-            let x520 = qd1 * x496;
-            let x521 = qd2 * x500;
-            let x522 = qd3 * x504;
-            let x523 = qd4 * x350;
-            let x524 = k23 * (qd7 * x392) - qd6 * x518 + qd5 * x512 + x523 + x522 + x521
-                + x520;
-            let x525 = x248 - x299;
-            let x526 = x256 - x374;
-            let x527 = qd7 * x526 + qd6 * x525 + qd4 * x494 - qd3 * x462 - qd2 * x431
-                + x420;
-            let x528 = x261 - x325;
-            let x529 = x263 - x398;
-            let x530 = -qd7 * x529 - qd6 * x528 - qd4 * x498 - qd3 * x467 - x450 + x449;
-            let x531 = x247 + x298;
-            let x532 = x255 + x373;
-            let x533 = -qd6 * x531 - qd7 * x532 - qd4 * x502 - x481 - x480 + x479;
-            let x534 = x52 - x280;
-            let x535 = x15 - x355;
-            let x536 = -qd6 * x534 - qd7 * x535 - k23 * x510 + x509 + x508 + x507;
-            let x537 = k23 * (qd6 * x81) - qd7 * x332;
-            let x538 = qd1 * x525;
-            let x539 = qd2 * x528;
-            let x540 = qd3 * x531;
-            let x541 = qd4 * x534;
-            let x542 = qd5 * x81;
-            let x543 = x10 - x344;
-            let x544 = -qd7 * x543 - k23 * (x542 - qd6 * x45) - x541 + x540 + x539
-                + x538;
-            let x545 = qd1 * x526;
-            let x546 = qd2 * x529;
-            let x547 = qd3 * x532;
-            let x548 = qd4 * x535;
-            let x549 = qd5 * x332;
-            let x550 = -k23 * (qd7 * x389) - qd6 * x543 + x549 - x548 + x547 + x546
-                + x545;
-            let x551 = x322 - x381;
-            let x552 = qd4 * x495 - qd7 * x551 + qd5 * x525 - qd3 * x463 - qd2 * x432
+            let x171 = x167 * x162 + k30 * (x168 * x169);
+            let x172 = k30 * (x168 * x148) + x160 - x167 * x160;
+            let x173 = x149 - s2 * (k61 * x156 + x155);
+            let x174 = s2 * x148;
+            let x175 = s2 * x128;
+            let x176 = s2 * x100;
+            let x177 = s2 * x64;
+            let x178 = s2 * x29;
+            let x179 = k47 * x120 - k30 * x140;
+            let x180 = k25 * x120 + x140;
+            let x181 = k28 * (x151 * x179) - k30 * (x152 * x123);
+            let x182 = x121 + x180 - x181;
+            let x183 = k28 * x120 + k25 * x121 - k61 * x135 + x134;
+            let x184 = x125 + c3 * x183;
+            let x185 = k30 * (x168 * x184) + k28 * (x179 + x182 + x167 * (x179 - x182));
+            let x186 = x124 - s3 * x183;
+            let x187 = c2 * x186 + s2 * (x151 * x123 + x152 * x179);
+            let x188 = s2 * x184 + c2 * x179;
+            let x189 = k25 * x120 + k28 * x121;
+            let x190 = c2 * x122 + s2 * (c3 * x123 + s3 * x189);
+            let x191 = x89 + k26 * x90;
+            let x192 = c2 * x93 + s2 * (s3 * x191 + c3 * x94);
+            let x193 = k7 * x55 + k28 * x56;
+            let x194 = c2 * x57 + s2 * (c3 * x58 - s3 * x193);
+            let x195 = k7 * x20 + k8 * x21;
+            let x196 = c2 * x22 + s2 * (s3 * x195 + c3 * x23);
+            let x197 = x121 + x180 + x181;
+            let x198 = s3 * x123 - c3 * x189;
+            let x199 = s3 * x94 - c3 * x191;
+            let x200 = s3 * x58 + c3 * x193;
+            let x201 = s3 * x23 - c3 * x195;
+            let x202 = x83 - x111;
+            let x203 = x83 + x111;
+            let x204 = k30 * (x131 * x88) + x130 * x202;
+            let x205 = k30 * x89 - x203 - x204;
+            let x206 = x203 - x204;
+            let x207 = x89 - x202;
+            let x208 = k28 * x206 - x207;
+            let x209 = k30 * x207 + x206;
+            let x210 = x84 - k61 * x107 + x106;
+            let x211 = x92 + c4 * x210;
+            let x212 = x84 - x211;
+            let x213 = k28 * (x151 * x209) - k30 * (x152 * x212);
+            let x214 = k24 * x90 - x208 - x213;
+            let x215 = x90 + x130 * x88 - k30 * (x131 * x202);
+            let x216 = x91 - s4 * x210;
+            let x217 = k26 * x97 - s3 * x216 + c3 * x215;
+            let x218 = k30 * (x168 * x217) + k28 * (x205 + x214 + x167 * (x205 - x214));
+            let x219 = k26 * x98 + c3 * x216 + s3 * x215;
+            let x220 = s2 * (x151 * x212 + x152 * x209) - c2 * x219;
+            let x221 = c2 * x205 + s2 * x217;
+            let x222 = x89 + k26 * x90 - k30 * x202;
+            let x223 = c2 * x216 + s2 * (c3 * x211 - s3 * x222);
+            let x224 = c4 * x84;
+            let x225 = x90 - c4 * x88;
+            let x226 = x86 - s4 * x84;
+            let x227 = x83 - x89 - s4 * x88;
+            let x228 = s2 * (k26 * (s3 * x224 - c3 * x83) + s3 * x226 + c3 * x225)
+                - c2 * x227;
+            let x229 = c4 * x46;
+            let x230 = s3 * x229 - c3 * x45;
+            let x231 = k21 * x45 + x49;
+            let x232 = x54 - c4 * x231;
+            let x233 = s4 * x46;
+            let x234 = x233 + x50;
+            let x235 = x45 - x53 - s4 * x231;
+            let x236 = s2 * (k26 * x230 - s3 * x234 + c3 * x232) - c2 * x235;
+            let x237 = c4 * x13;
+            let x238 = s3 * x237 - c3 * x12;
+            let x239 = k6 * x12 - x14;
+            let x240 = k7 * x19 - c4 * x239;
+            let x241 = s4 * x13;
+            let x242 = x15 - k7 * x241;
+            let x243 = s4 * x239 - k7 * (x12 - x18);
+            let x244 = c2 * x243 + s2 * (k8 * x238 + s3 * x242 + c3 * x240);
+            let x245 = k24 * x90 - x208 + x213;
+            let x246 = s3 * x211 + c3 * x222;
+            let x247 = k26 * (s3 * x83 + c3 * x224) + c3 * x226 - s3 * x225;
+            let x248 = s3 * x45 + c3 * x229;
+            let x249 = k26 * x248 - c3 * x234 - s3 * x232;
+            let x250 = s3 * x12 + c3 * x237;
+            let x251 = k8 * x250 + c3 * x242 - s3 * x240;
+            let x252 = x45 + x77;
+            let x253 = x102 * x77 - k30 * (x103 * x44);
+            let x254 = k62 * x42 + x77 + x253;
+            let x255 = x252 - k28 * x254;
+            let x256 = k30 * x252 + x254;
+            let x257 = k61 * x71 + x70;
+            let x258 = x48 - c5 * x257;
+            let x259 = k7 * x42 - k21 * x45 + x258;
+            let x260 = k28 * (x130 * x256) - k30 * (x131 * x259);
+            let x261 = k63 * x55 - x255 - x260;
+            let x262 = x255 - x260;
+            let x263 = k62 * x42 + x77 - k30 * x45 - x253;
+            let x264 = k63 * x55 + x263;
+            let x265 = x262 - x264;
+            let x266 = x264 + x262;
+            let x267 = x46 + x102 * x44 + k30 * (x103 * x77);
+            let x268 = x47 + s5 * (k21 * x41 + x257);
+            let x269 = c4 * x267 + s4 * x268;
+            let x270 = x46 - x269;
+            let x271 = k28 * (x151 * x266) - k30 * (x152 * x270);
+            let x272 = x56 - k28 * x265 - x271;
+            let x273 = k25 * x56 - x130 * x259 - x131 * x256;
+            let x274 = s4 * x267 - c4 * x268;
+            let x275 = x61 + s3 * x274 + c3 * x273;
+            let x276 = k30 * (x168 * x275) + k28 * (x261 + x272 + x167 * (x261 - x272));
+            let x277 = x62 - c3 * x274 + s3 * x273;
+            let x278 = s2 * (x151 * x270 + x152 * x266) - c2 * x277;
+            let x279 = s2 * x275 + c2 * x261;
+            let x280 = k7 * x55 + k28 * x56 + x263;
+            let x281 = s2 * (c3 * x269 - s3 * x280) - c2 * x274;
+            let x282 = k21 * x45 - x258;
+            let x283 = x45 + k30 * x77;
+            let x284 = c4 * x282 - s4 * x283;
+            let x285 = x233 - x268;
+            let x286 = x45 - c4 * x283 - s4 * x282;
+            let x287 = s2 * (k26 * x230 - s3 * x285 - c3 * x284) - c2 * x286;
+            let x288 = c5 * x42;
+            let x289 = k8 * (c4 * x288) + k26 * (s4 * x41);
+            let x290 = s5 * x42;
+            let x291 = k6 * x290 - c5 * x44;
+            let x292 = x43 + k7 * x290;
+            let x293 = c4 * x291 - s4 * x292;
+            let x294 = x41 - k6 * x288 - s5 * x44;
+            let x295 = k7 * (s4 * x288) - c4 * x41 + x294;
+            let x296 = k7 * x290 - c4 * x292 - s4 * x291;
+            let x297 = c2 * x296
+                + s2 * (k8 * (c3 * x290) + s3 * x289 - s3 * x295 + c3 * x293);
+            let x298 = c5 * x7;
+            let x299 = s4 * x6 + c4 * x298;
+            let x300 = s5 * x7;
+            let x301 = c3 * x300 + s3 * x299;
+            let x302 = k6 * x300 + c5 * x11;
+            let x303 = x10 - k7 * x300;
+            let x304 = s4 * x303 + c4 * x302;
+            let x305 = k7 * x6 - k6 * x298;
+            let x306 = x305 + s5 * x11;
+            let x307 = s4 * x298 - c4 * x6;
+            let x308 = k7 * x307 + x306;
+            let x309 = k7 * x300 + c4 * x303 - s4 * x302;
+            let x310 = c2 * x309 + s2 * (k8 * x301 - s3 * x308 + c3 * x304);
+            let x311 = x56 - k28 * x265 + x271;
+            let x312 = s3 * x269 + c3 * x280;
+            let x313 = k26 * x248 - c3 * x285 + s3 * x284;
+            let x314 = c3 * x289 - k8 * (s3 * x290) - c3 * x295 - s3 * x293;
+            let x315 = c3 * x299 - s3 * x300;
+            let x316 = k8 * x315 - c3 * x308 - s3 * x304;
+            let x317 = k64 * x32 + k11 * x1 - k9 * x31;
+            let x318 = k11 * x1 - k28 * x317;
+            let x319 = k28 * (x66 * x317) - k30 * (x67 * x5);
+            let x320 = x318 + x319;
+            let x321 = k63 * x12 - x320;
+            let x322 = x318 - x319;
+            let x323 = x317 + x322;
+            let x324 = x317 - x322;
+            let x325 = k4 * x2 - k65 * x32 - k14 * x31;
+            let x326 = x9 + c6 * x325;
+            let x327 = k30 * (x103 * x326) + k28 * (x102 * x324);
+            let x328 = k62 * x7 + k28 * x323 - x327;
+            let x329 = x321 - x328;
+            let x330 = x321 + x328;
+            let x331 = x5 * x66 + x67 * x317;
+            let x332 = x8 - s6 * x325;
+            let x333 = c5 * x331 - s5 * x332;
+            let x334 = k7 * x7 - k6 * x12 - x333;
+            let x335 = k28 * (x130 * x330) - k30 * (x131 * x334);
+            let x336 = k63 * x20 - k28 * x329 - x335;
+            let x337 = k28 * x329 - x335;
+            let x338 = k62 * x7 - k63 * x12 + k28 * x323 + x327;
+            let x339 = k63 * x20 + x338;
+            let x340 = x337 - x339;
+            let x341 = x339 + x337;
+            let x342 = k7 * x13 + x102 * x326 - x103 * x324;
+            let x343 = k6 * x13 + s5 * x331 + c5 * x332;
+            let x344 = s4 * x343 + c4 * x342;
+            let x345 = k7 * x13 - x344;
+            let x346 = k28 * (x151 * x341) - k30 * (x152 * x345);
+            let x347 = k23 * x21 - k28 * x340 - x346;
+            let x348 = k7 * x21 - x130 * x334 - x131 * x330;
+            let x349 = s4 * x342 - c4 * x343;
+            let x350 = k8 * x26 + s3 * x349 + c3 * x348;
+            let x351 = k30 * (x168 * x350) + k28 * (x336 + x347 + x167 * (x336 - x347));
+            let x352 = k8 * x27 - c3 * x349 + s3 * x348;
+            let x353 = s2 * (x151 * x345 + x152 * x341) - c2 * x352;
+            let x354 = s2 * x350 + c2 * x336;
+            let x355 = k7 * x20 + k8 * x21 + x338;
+            let x356 = s2 * (c3 * x344 - s3 * x355) - c2 * x349;
+            let x357 = k6 * x12 + x333;
+            let x358 = k7 * x12 - x320;
+            let x359 = c4 * x357 - s4 * x358;
+            let x360 = k7 * x241 - x343;
+            let x361 = k7 * x12 - s4 * x357 - c4 * x358;
+            let x362 = s2 * (k8 * x238 - s3 * x360 - c3 * x359) - c2 * x361;
+            let x363 = c5 * x326 - s5 * (k6 * x7 + x317);
+            let x364 = k7 * x300 + x332;
+            let x365 = s4 * x364 + c4 * x363;
+            let x366 = x305 - c5 * x317 - s5 * x326;
+            let x367 = k7 * x307 + x366;
+            let x368 = k7 * x300 - c4 * x364 + s4 * x363;
+            let x369 = c2 * x368 + s2 * (k8 * x301 - s3 * x367 - c3 * x365);
+            let x370 = c6 * x2;
+            let x371 = c5 * x370 - s5 * x1;
+            let x372 = s6 * x2;
+            let x373 = c4 * x371 - s4 * x372;
+            let x374 = c5 * x1 + s5 * x370;
+            let x375 = c6 * x5 + k4 * x7;
+            let x376 = k6 * x374 - s5 * x3 + c5 * x375;
+            let x377 = k4 * x6 - s6 * x5;
+            let x378 = k7 * x374 - x377;
+            let x379 = c4 * x376 - s4 * x378;
+            let x380 = k7 * x372 - c5 * x3 + k6 * x371 - s5 * x375;
+            let x381 = x380 - k7 * (c4 * x372 + s4 * x371);
+            let x382 = k7 * x374 - c4 * x378 - s4 * x376;
+            let x383 = c2 * x382
+                + s2 * (k8 * (c3 * x374 + s3 * x373) + s3 * x381 + c3 * x379);
+            let x384 = k23 * x21 - k28 * x340 + x346;
+            let x385 = s3 * x344 + c3 * x355;
+            let x386 = k8 * x250 - c3 * x360 + s3 * x359;
+            let x387 = k8 * x315 - c3 * x367 + s3 * x365;
+            let x388 = k8 * (c3 * x373 - s3 * x374) + c3 * x381 - s3 * x379;
+            let x389 = qd3 * x172 - qd6 * x276 + qd5 * x218 + qd2 * x171 - qd4 * x185
+                - qd7 * x351;
+            let x390 = qd1 * x171;
+            let x391 = x150 - x173;
+            let x392 = x129 + x187;
+            let x393 = x101 + x220;
+            let x394 = x65 + x278;
+            let x395 = x30 + x353;
+            let x396 = qd5 * x393 - qd6 * x394 - qd4 * x392 - qd7 * x395 + qd3 * x391
+                + k30 * (qd2 * x166) + x390;
+            let x397 = qd1 * x172;
+            let x398 = x175 - x188;
+            let x399 = x176 + x221;
+            let x400 = x177 + x279;
+            let x401 = x178 + x354;
+            let x402 = k30 * (qd3 * x174) - qd6 * x400 + qd5 * x399 - qd7 * x401
+                + qd4 * x398 + x397 + qd2 * x391;
+            let x403 = qd1 * x185;
+            let x404 = x192 - x223;
+            let x405 = x194 + x281;
+            let x406 = x196 - x356;
+            let x407 = qd6 * x405 - k30 * (qd4 * x190) - qd7 * x406 + qd5 * x404
+                - qd3 * x398 + qd2 * x392 + x403;
+            let x408 = qd1 * x218;
+            let x409 = x236 + x287;
+            let x410 = x244 + x362;
+            let x411 = qd7 * x410 + qd6 * x409 - k30 * (qd5 * x228) - qd4 * x404
+                + qd3 * x399 + qd2 * x393 + x408;
+            let x412 = qd1 * x276;
+            let x413 = x310 + x369;
+            let x414 = -k30 * (qd6 * x297) - qd7 * x413 + qd4 * x405 - qd5 * x409
+                + qd3 * x400 + qd2 * x394 + x412;
+            let x415 = qd1 * x351;
+            let x416 = -k30 * (qd7 * x383) - qd6 * x413 - qd5 * x410 - qd4 * x406
+                + qd3 * x401 + qd2 * x395 + x415;
+            let x417 = x150 + x173;
+            let x418 = x129 - x187;
+            let x419 = x101 - x220;
+            let x420 = x65 - x278;
+            let x421 = x30 - x353;
+            let x422 = qd5 * x419 - qd6 * x420 - qd4 * x418 - qd7 * x421 + qd3 * x417
+                + x390;
+            let x423 = qd6 * x311 - qd5 * x245 + k30 * (qd3 * x160) + qd4 * x197
+                + qd7 * x384;
+            let x424 = qd1 * x417;
+            let x425 = qd2 * x160;
+            let x426 = x127 - x186;
+            let x427 = x99 + x219;
+            let x428 = x63 + x277;
+            let x429 = x28 + x352;
+            let x430 = qd5 * x427 - qd6 * x428 - qd7 * x429 - qd4 * x426
+                + k30 * (qd3 * x147 + x425) + x424;
+            let x431 = qd1 * x418;
+            let x432 = qd2 * x197;
+            let x433 = x199 - x246;
+            let x434 = x200 + x312;
+            let x435 = x201 - x385;
+            let x436 = qd6 * x434 - k30 * (qd4 * x198) - qd7 * x435 + qd5 * x433
+                + qd3 * x426 - x432 + x431;
+            let x437 = qd1 * x419;
+            let x438 = qd2 * x245;
+            let x439 = x249 + x313;
+            let x440 = x251 + x386;
+            let x441 = -qd7 * x440 - qd6 * x439 + k30 * (qd5 * x247) - qd4 * x433
+                + qd3 * x427 - x438 + x437;
+            let x442 = qd1 * x420;
+            let x443 = qd2 * x311;
+            let x444 = x316 + x387;
+            let x445 = k30 * (qd6 * x314) + qd7 * x444 + qd4 * x434 + qd5 * x439
+                + qd3 * x428 - x443 + x442;
+            let x446 = qd1 * x421;
+            let x447 = qd2 * x384;
+            let x448 = k30 * (qd7 * x388) + qd6 * x444 + qd5 * x440 - qd4 * x435
+                + qd3 * x429 - x447 + x446;
+            let x449 = x175 + x188;
+            let x450 = x176 - x221;
+            let x451 = x177 - x279;
+            let x452 = x178 - x354;
+            let x453 = qd5 * x450 - qd6 * x451 - qd7 * x452 + qd4 * x449 + x397
+                - qd2 * x417;
+            let x454 = x127 + x186;
+            let x455 = x99 - x219;
+            let x456 = x63 - x277;
+            let x457 = x28 - x352;
+            let x458 = qd5 * x455 - qd6 * x456 - qd7 * x457 - qd4 * x454 + k30 * x425
                 + x424;
-            let x553 = x328 - x399;
-            let x554 = qd7 * x553 - qd4 * x499 - qd5 * x528 - qd3 * x468 - x455 + x454;
-            let x555 = x321 - x380;
-            let x556 = qd7 * x555 - qd4 * x503 - qd5 * x531 - x487 - x486 + x485;
-            let x557 = x318 - x378;
-            let x558 = x517 - qd7 * x557 - qd5 * x534 + x516 + x515 + x514;
-            let x559 = x10 + x344;
-            let x560 = -qd7 * x559 - k23 * x542 - x541 + x540 + x539 + x538;
-            let x561 = qd7 * x329;
-            let x562 = qd6 * x329 + qd5 * x559 + qd4 * x557 + qd3 * x555 + qd2 * x553
-                + qd1 * x551;
-            let x563 = k23 * (qd7 * x3) - x562;
-            let x564 = qd6 * x551 + qd5 * x526 + qd4 * x496 - qd3 * x464 - qd2 * x433
-                + x427;
-            let x565 = -qd6 * x553 - qd5 * x529 - qd4 * x500 - qd3 * x469 - x459 + x458;
-            let x566 = -qd6 * x555 - qd5 * x532 - qd4 * x504 - x492 - x491 + x490;
-            let x567 = qd6 * x557 - qd5 * x535 + x523 + x522 + x521 + x520;
-            let x568 = qd6 * x559 + x549 - x548 + x547 + x546 + x545;
-            let x569 = qd1 * s2;
-            let x570 = qd1 * c2;
-            let x571 = qd2 * x570;
-            let x572 = qd2 * x569;
-            let x573 = (x569 * x569).value();
-            let x574 = (x570 * x570).value();
-            let x575 = qd2 * qd2;
-            let x576 = x569 * x570;
-            let x577 = x573 - x574;
-            let x578 = k64 * c2 - k8 * (x575 + x573);
-            let x579 = c3 * x569 - qd2 * s3;
-            let x580 = qd2 * c3 + s3 * x569;
-            let x581 = qd3 + x570;
+            let x459 = qd6 * x261 - qd5 * x205 + qd7 * x336 + qd4 * x179;
+            let x460 = qd1 * x449;
+            let x461 = qd2 * x454;
+            let x462 = qd3 * x179;
+            let x463 = x93 - x216;
+            let x464 = x57 - x274;
+            let x465 = x22 + x349;
+            let x466 = qd6 * x464 - qd7 * x465 + qd5 * x463 - k30 * (qd4 * x122) + x462
+                + x461 + x460;
+            let x467 = qd1 * x450;
+            let x468 = qd2 * x455;
+            let x469 = qd3 * x205;
+            let x470 = x235 + x286;
+            let x471 = x243 - x361;
+            let x472 = qd6 * x470 - qd7 * x471 - k30 * (qd5 * x227) + qd4 * x463 - x469
+                - x468 + x467;
+            let x473 = qd1 * x451;
+            let x474 = qd2 * x456;
+            let x475 = qd3 * x261;
+            let x476 = x309 + x368;
+            let x477 = k30 * (qd6 * x296) + qd7 * x476 - qd4 * x464 - qd5 * x470 - x475
+                - x474 + x473;
+            let x478 = qd1 * x452;
+            let x479 = qd2 * x457;
+            let x480 = qd3 * x336;
+            let x481 = k30 * (qd7 * x382) + qd6 * x476 + qd5 * x471 + qd4 * x465 - x480
+                - x479 + x478;
+            let x482 = x192 + x223;
+            let x483 = x194 - x281;
+            let x484 = x196 + x356;
+            let x485 = qd6 * x483 - qd7 * x484 + qd5 * x482 + qd3 * x449 - qd2 * x418
+                + x403;
+            let x486 = x199 + x246;
+            let x487 = x200 - x312;
+            let x488 = x201 + x385;
+            let x489 = qd6 * x487 - qd7 * x488 + qd5 * x486 - qd3 * x454 - x432 + x431;
+            let x490 = x93 + x216;
+            let x491 = x57 + x274;
+            let x492 = x22 - x349;
+            let x493 = qd6 * x491 - qd7 * x492 + qd5 * x490 + x462 + x461 + x460;
+            let x494 = qd6 * x263 + qd7 * x338 + k30 * (qd5 * x202);
+            let x495 = qd1 * x482;
+            let x496 = qd2 * x486;
+            let x497 = qd3 * x490;
+            let x498 = qd4 * x202;
+            let x499 = x50 - x268;
+            let x500 = x15 + x343;
+            let x501 = qd6 * x499 - qd7 * x500 + x497 - k30 * (x498 - qd5 * x86) - x496
+                + x495;
+            let x502 = qd1 * x483;
+            let x503 = qd2 * x487;
+            let x504 = qd3 * x491;
+            let x505 = qd4 * x263;
+            let x506 = x306 + x366;
+            let x507 = k30 * (qd6 * x294) + qd7 * x506 - x505 + qd5 * x499 + x504 - x503
+                + x502;
+            let x508 = qd1 * x484;
+            let x509 = qd2 * x488;
+            let x510 = qd3 * x492;
+            let x511 = qd4 * x338;
+            let x512 = k30 * (qd7 * x380) - qd6 * x506 + qd5 * x500 + x511 + x510 - x509
+                + x508;
+            let x513 = x236 - x287;
+            let x514 = x244 - x362;
+            let x515 = qd7 * x514 + qd6 * x513 + qd4 * x482 - qd3 * x450 - qd2 * x419
+                + x408;
+            let x516 = x249 - x313;
+            let x517 = x251 - x386;
+            let x518 = -qd7 * x517 - qd6 * x516 + qd4 * x486 - qd3 * x455 - x438 + x437;
+            let x519 = x235 - x286;
+            let x520 = x243 + x361;
+            let x521 = qd6 * x519 - qd7 * x520 - qd4 * x490 - x469 - x468 + x467;
+            let x522 = x50 + x268;
+            let x523 = x15 - x343;
+            let x524 = qd6 * x522 - qd7 * x523 - k30 * x498 + x497 - x496 + x495;
+            let x525 = k30 * (qd6 * x77) - qd7 * x320;
+            let x526 = qd1 * x513;
+            let x527 = qd2 * x516;
+            let x528 = qd3 * x519;
+            let x529 = qd4 * x522;
+            let x530 = qd5 * x77;
+            let x531 = x10 - x332;
+            let x532 = -qd7 * x531 - k30 * (x530 - qd6 * x43) + x529 - x528 + x527
+                + x526;
+            let x533 = qd1 * x514;
+            let x534 = qd2 * x517;
+            let x535 = qd3 * x520;
+            let x536 = qd4 * x523;
+            let x537 = qd5 * x320;
+            let x538 = -k30 * (qd7 * x377) - qd6 * x531 + x537 - x536 + x535 + x534
+                + x533;
+            let x539 = x310 - x369;
+            let x540 = qd5 * x513 - qd7 * x539 - qd4 * x483 - qd3 * x451 - qd2 * x420
+                + x412;
+            let x541 = x316 - x387;
+            let x542 = qd7 * x541 - qd4 * x487 - qd5 * x516 - qd3 * x456 - x443 + x442;
+            let x543 = x309 - x368;
+            let x544 = qd7 * x543 + qd4 * x491 + qd5 * x519 - x475 - x474 + x473;
+            let x545 = x306 - x366;
+            let x546 = qd7 * x545 - x505 - qd5 * x522 + x504 - x503 + x502;
+            let x547 = x10 + x332;
+            let x548 = -qd7 * x547 - k30 * x530 + x529 - x528 + x527 + x526;
+            let x549 = qd7 * x317;
+            let x550 = qd6 * x317 + qd5 * x547 + qd4 * x545 + qd3 * x543 + qd2 * x541
+                + qd1 * x539;
+            let x551 = k30 * (qd7 * x3) - x550;
+            let x552 = qd6 * x539 + qd5 * x514 + qd4 * x484 - qd3 * x452 - qd2 * x421
+                + x415;
+            let x553 = -qd6 * x541 - qd5 * x517 + qd4 * x488 - qd3 * x457 - x447 + x446;
+            let x554 = -qd6 * x543 - qd5 * x520 - qd4 * x492 - x480 - x479 + x478;
+            let x555 = qd6 * x545 - qd5 * x523 + x511 + x510 - x509 + x508;
+            let x556 = qd6 * x547 + x537 - x536 + x535 + x534 + x533;
+            let x557 = qd1 * s2;
+            let x558 = qd1 * c2;
+            let x559 = qd2 * x558;
+            let x560 = qd2 * x557;
+            let x561 = (x557 * x557).value();
+            let x562 = (x558 * x558).value();
+            let x563 = qd2 * qd2;
+            let x564 = x557 * x558;
+            let x565 = x561 - x562;
+            let x566 = k66 * c2 - k8 * (x563 + x561);
+            let x567 = c3 * x557 - qd2 * s3;
+            let x568 = qd2 * c3 + s3 * x557;
+            let x569 = qd3 + x558;
+            let x570 = (x567 * x567).value();
+            let x571 = (x568 * x568).value();
+            let x572 = (x569 * x569).value();
+            let x573 = (x567 * x568).value();
+            let x574 = (x569 * x567).value();
+            let x575 = (x569 * x568).value();
+            let x576 = x572 + x571;
+            let x577 = x570 - x571;
+            let x578 = c4 * x567 - s4 * x569;
+            let x579 = c4 * x569 + s4 * x567;
+            let x580 = qd4 - x568;
+            let x581 = (x578 * x578).value();
             let x582 = (x579 * x579).value();
             let x583 = (x580 * x580).value();
-            let x584 = (x581 * x581).value();
-            let x585 = (x579 * x580).value();
-            let x586 = (x581 * x579).value();
-            let x587 = (x581 * x580).value();
-            let x588 = x584 + x583;
-            let x589 = x582 - x583;
-            let x590 = c4 * x579 - s4 * x581;
-            let x591 = c4 * x581 + s4 * x579;
-            let x592 = qd4 - x580;
+            let x584 = (x578 * x579).value();
+            let x585 = (x580 * x578).value();
+            let x586 = (x580 * x579).value();
+            let x587 = x583 + x582;
+            let x588 = x583 + x581;
+            let x589 = x581 - x582;
+            let x590 = s5 * x580 + c5 * x578;
+            let x591 = c5 * x580 - s5 * x578;
+            let x592 = qd5 + x579;
             let x593 = (x590 * x590).value();
             let x594 = (x591 * x591).value();
             let x595 = (x592 * x592).value();
             let x596 = (x590 * x591).value();
             let x597 = (x592 * x590).value();
             let x598 = (x592 * x591).value();
-            let x599 = x595 + x594;
-            let x600 = x595 + x593;
-            let x601 = x593 - x594;
-            let x602 = s5 * x592 + c5 * x590;
-            let x603 = c5 * x592 - s5 * x590;
-            let x604 = qd5 + x591;
+            let x599 = x593 - x594;
+            let x600 = c6 * x590 - s6 * x592;
+            let x601 = c6 * x592 + s6 * x590;
+            let x602 = qd6 + x591;
+            let x603 = (x600 * x600).value();
+            let x604 = (x601 * x601).value();
             let x605 = (x602 * x602).value();
-            let x606 = (x603 * x603).value();
-            let x607 = (x604 * x604).value();
-            let x608 = (x602 * x603).value();
-            let x609 = (x604 * x602).value();
-            let x610 = (x604 * x603).value();
-            let x611 = x605 - x606;
-            let x612 = c6 * x602 - s6 * x604;
-            let x613 = c6 * x604 + s6 * x602;
-            let x614 = qd6 + x603;
+            let x606 = (x600 * x601).value();
+            let x607 = (x602 * x600).value();
+            let x608 = (x602 * x601).value();
+            let x609 = x605 + x604;
+            let x610 = x605 + x603;
+            let x611 = x603 - x604;
+            let x612 = c7 * x600 - s7 * x602;
+            let x613 = c7 * x602 + s7 * x600;
+            let x614 = qd7 - x601;
             let x615 = (x612 * x612).value();
             let x616 = (x613 * x613).value();
             let x617 = (x614 * x614).value();
             let x618 = (x612 * x613).value();
             let x619 = (x614 * x612).value();
             let x620 = (x614 * x613).value();
-            let x621 = x617 + x616;
-            let x622 = x617 + x615;
-            let x623 = x615 - x616;
-            let x624 = c7 * x612 - s7 * x614;
-            let x625 = c7 * x614 + s7 * x612;
-            let x626 = qd7 - x613;
-            let x627 = (x624 * x624).value();
-            let x628 = (x625 * x625).value();
-            let x629 = (x626 * x626).value();
-            let x630 = (x624 * x625).value();
-            let x631 = (x626 * x624).value();
-            let x632 = (x626 * x625).value();
-            let x633 = x627 - x628;
-            let x634 = k64 * s2 + k8 * x576;
-            let x635 = c3 * x571;
-            let x636 = s3 * x571;
-            let x637 = k52 * x636 - c3 * x634;
-            let x638 = k52 * x635 + s3 * x634;
-            let x639 = qd3 * x580 - x635;
-            let x640 = x636 + qd3 * x579;
-            let x641 = x572 - x585;
-            let x642 = x586 - x640;
-            let x643 = x572 + x585;
-            let x644 = x587 - x639;
-            let x645 = x586 + x640;
-            let x646 = x587 + x639;
-            let x647 = k7 * x588 - x637;
-            let x648 = x638 - k7 * x643;
-            let x649 = x578 - k7 * x645;
-            let x650 = c4 * x647 - s4 * x649;
-            let x651 = s4 * x647 + c4 * x649;
-            let x652 = qd4 * x591 - s4 * x572 + c4 * x639;
-            let x653 = qd4 * x590 - c4 * x572 - s4 * x639;
-            let x654 = x596 - x640;
-            let x655 = x597 - x653;
-            let x656 = x640 + x596;
-            let x657 = x598 - x652;
-            let x658 = x597 + x653;
-            let x659 = x598 + x652;
-            let x660 = k7 * x599 - k6 * x654 - x650;
-            let x661 = k6 * x600 - k7 * x656 - x651;
-            let x662 = x648 - k7 * x658 - k6 * x659;
-            let x663 = c5 * x660 + s5 * x662;
-            let x664 = c5 * x662 - s5 * x660;
-            let x665 = qd5 * x603 - s5 * x640 - c5 * x652;
-            let x666 = c5 * x640 + qd5 * x602 - s5 * x652;
-            let x667 = x608 - x653;
-            let x668 = x609 - x666;
-            let x669 = x608 + x653;
-            let x670 = x610 - x665;
-            let x671 = x609 + x666;
-            let x672 = x610 + x665;
-            let x673 = c6 * x663 - s6 * x661;
-            let x674 = c6 * x661 + s6 * x663;
-            let x675 = s6 * x653 + qd6 * x613 - c6 * x665;
-            let x676 = c6 * x653 + qd6 * x612 + s6 * x665;
-            let x677 = x618 - x666;
-            let x678 = x619 - x676;
-            let x679 = x618 + x666;
-            let x680 = x620 - x675;
-            let x681 = x619 + x676;
-            let x682 = x620 + x675;
-            let x683 = k65 * x621 - k66 * x677 - k67 * x673;
-            let x684 = k68 * x622 - k69 * x679 - k1 * x674;
-            let x685 = k65 * x681 + k66 * x682 + k0 * x664;
-            let x686 = s7 * x685 + c7 * x683;
-            let x687 = c7 * x685 - s7 * x683;
-            let x688 = qd7 * x625 - s7 * x666 + c7 * x675;
-            let x689 = qd7 * x624 - c7 * x666 - s7 * x675;
-            let x690 = x630 - x676;
-            let x691 = x631 - x689;
-            let x692 = x630 + x676;
-            let x693 = x632 - x688;
-            let x694 = x631 + x689;
-            let x695 = x632 + x688;
-            let x696 = k1 * (x629 + x628) - k0 * x690;
-            let x697 = k0 * (x629 + x627) - k1 * x692;
-            let x698 = k1 * x694 + k0 * x695;
-            let x699 = k5 * x632 + k70 * x692 - k71 * (x628 - x629) + k14 * x688
-                - k16 * x694 + k72 * x684;
-            let x700 = k73 * x631 + k70 * (x627 - x629) - k71 * x690 - k16 * x695 + x684;
-            let x701 = k14 * x630 - k5 * x676 - k16 * x633 + k71 * x691 + k70 * x693
-                - x686 - k74 * x687;
-            let x702 = c7 * x696;
-            let x703 = s7 * x697;
-            let x704 = s7 * x696;
-            let x705 = c7 * x697;
-            let x706 = x702 + x703;
-            let x707 = x704 - x705;
-            let x708 = c7 * x699;
-            let x709 = s7 * x700;
-            let x710 = s7 * x699;
-            let x711 = c7 * x700;
-            let x712 = k12 * x621 - k19 * x677 + x706;
-            let x713 = k19 * x622 - k12 * x679 + x698;
-            let x714 = k18 * x620 + k17 * (x616 - x617) + k15 * x679 - k75 * x675
-                + k13 * x681 + k19 * x664 + k76 * x707 - x709 + x708;
-            let x715 = k77 * x619 + k15 * (x615 - x617) + k17 * x677 + k13 * x682
-                + k12 * x664 + k4 * x707 - x701;
-            let x716 = k75 * x618 + k18 * x666 - k13 * x623 + k17 * x678 - k78 * x680
-                + k12 * x674 - k19 * x673 + k76 * x706 - k4 * x698 - x711 - x710;
-            let x717 = c6 * x712;
-            let x718 = s6 * x713;
-            let x719 = s6 * x712;
-            let x720 = c6 * x713;
-            let x721 = c6 * x714;
-            let x722 = s6 * x715;
-            let x723 = s6 * x714;
-            let x724 = c6 * x715;
-            let x725 = k79 * (x607 + x606) + k80 * x667 - x717 - x718;
-            let x726 = k80 * (x607 + x605) + k79 * x669 - k12 * x681 - k19 * x682 - x707;
-            let x727 = k24 * x671 - k25 * x672 - k7 * (x719 - x720);
-            let x728 = k30 * x610 + k27 * x669 - k28 * (x606 - x607) + k33 * x665
-                + k80 * x661 + k26 * x671 - x721 + x722;
-            let x729 = k81 * x609 + k27 * (x605 - x607) - k28 * x667 + k26 * x672
-                - k79 * x661 + x716;
-            let x730 = k33 * x608 - k30 * x653 + k82 * x611 + k28 * x668 + k27 * x670
-                + k80 * x663 + k79 * x664 - x723 - x724;
-            let x731 = c5 * x725;
-            let x732 = s5 * x726;
-            let x733 = s5 * x725;
-            let x734 = c5 * x726;
-            let x735 = x732 + x731;
-            let x736 = x733 - x734;
-            let x737 = c5 * x728;
-            let x738 = s5 * x729;
-            let x739 = s5 * x728;
-            let x740 = c5 * x729;
-            let x741 = k83 * x599 - k84 * x654 + k8 * x735;
-            let x742 = k85 * x600 - k83 * x656 - k31 * x727;
-            let x743 = k86 * x658 + k87 * x659 - k7 * x736;
-            let x744 = k42 * x598 - k41 * (x594 - x595) - k37 * x648 - k40 * x656
-                + k38 * x652 + k39 * x658 - k6 * x736 - x738 - x737;
-            let x745 = k88 * x597 - k40 * (x593 - x595) - k36 * x648 - k41 * x654
-                + k39 * x659 - k7 * x736 - x730;
-            let x746 = k38 * x596 - k42 * x640 + k39 * x601 + k41 * x655 - k40 * x657
-                + k37 * x650 - k36 * x651 - x727 - k6 * x735 - x740 + x739;
-            let x747 = s4 * x741 - c4 * x742;
-            let x748 = c4 * x744;
-            let x749 = s4 * x745;
-            let x750 = s4 * x744;
-            let x751 = c4 * x745;
-            let x752 = s4 * x742 + c4 * x741;
-            let x753 = k44 * x588 - k89 * x641 - x752;
-            let x754 = k45 * (x584 + x582) + k44 * x643 + k31 * x743;
-            let x755 = k49 * x587 + k90 * x578 + k51 * x639 + k47 * x643
-                - k48 * (x583 - x584) - k46 * x645 - x749 + x748;
-            let x756 = k91 * x578 - k92 * x586 - k47 * (x582 - x584) - k48 * x641
-                + k46 * x646 + x746 + k93 * x747;
-            let x757 = k49 * x572 - k51 * x585 + k46 * x589 + k90 * x637 - k91 * x638
-                - k48 * x642 - k94 * x644 + x743 - x751 - x750;
-            let x758 = c3 * x753;
-            let x759 = s3 * x754;
-            let x760 = s3 * x753;
-            let x761 = c3 * x754;
-            let x762 = c3 * x755;
-            let x763 = s3 * x756;
-            let x764 = s3 * x755;
-            let x765 = c3 * x756;
-            let x766 = k54 * x571 + k95 * x572 - k56 * x576 - k55 * (x573 - x575) + x757;
-            let x767 = k96 * x571 + k54 * x572 - k55 * x576 - k56 * (x574 - x575) - x761
-                - x760 - x762 - x763;
-            let x768 = tau1 + c2 * x766 - s2 * x767;
-            let x769 = (-c2 * x174 - s2 * x173) / pivot1;
-            let x770 = (c2 * x156 - s2 * x157) / pivot1;
-            let x771 = (s2 * x135 - c2 * x129) / pivot1;
-            let x772 = (-c2 * x100 - s2 * x105) / pivot1;
-            let x773 = (c2 * x62 + s2 * x67) / pivot1;
-            let x774 = (c2 * x25 + s2 * x30) / pivot1;
-            let x775 = x180 * x769;
-            let x776 = x175 - x769 * x775;
-            let pivot2 = -x776;
-            if !(pivot2.get() > (-k59 * x175).get()) {
+            let x621 = x615 - x616;
+            let x622 = k66 * s2 + k8 * x564;
+            let x623 = c3 * x559;
+            let x624 = s3 * x559;
+            let x625 = k23 * x624 - c3 * x622;
+            let x626 = k23 * x623 + s3 * x622;
+            let x627 = qd3 * x568 - x623;
+            let x628 = x624 + qd3 * x567;
+            let x629 = x560 - x573;
+            let x630 = x574 - x628;
+            let x631 = x560 + x573;
+            let x632 = x575 - x627;
+            let x633 = x574 + x628;
+            let x634 = x575 + x627;
+            let x635 = k7 * x576 - x625;
+            let x636 = x626 - k7 * x631;
+            let x637 = x566 - k7 * x633;
+            let x638 = c4 * x635 - s4 * x637;
+            let x639 = s4 * x635 + c4 * x637;
+            let x640 = qd4 * x579 - s4 * x560 + c4 * x627;
+            let x641 = qd4 * x578 - c4 * x560 - s4 * x627;
+            let x642 = x584 - x628;
+            let x643 = x585 - x641;
+            let x644 = x628 + x584;
+            let x645 = x586 - x640;
+            let x646 = x585 + x641;
+            let x647 = x586 + x640;
+            let x648 = k7 * x587 - k6 * x642 - x638;
+            let x649 = k6 * x588 - k7 * x644 - x639;
+            let x650 = x636 - k7 * x646 - k6 * x647;
+            let x651 = c5 * x648 + s5 * x650;
+            let x652 = c5 * x650 - s5 * x648;
+            let x653 = qd5 * x591 - s5 * x628 - c5 * x640;
+            let x654 = c5 * x628 + qd5 * x590 - s5 * x640;
+            let x655 = x596 - x641;
+            let x656 = x597 - x654;
+            let x657 = x596 + x641;
+            let x658 = x598 - x653;
+            let x659 = x597 + x654;
+            let x660 = x598 + x653;
+            let x661 = c6 * x651 - s6 * x649;
+            let x662 = c6 * x649 + s6 * x651;
+            let x663 = s6 * x641 + qd6 * x601 - c6 * x653;
+            let x664 = c6 * x641 + qd6 * x600 + s6 * x653;
+            let x665 = x606 - x654;
+            let x666 = x607 - x664;
+            let x667 = x606 + x654;
+            let x668 = x608 - x663;
+            let x669 = x607 + x664;
+            let x670 = x608 + x663;
+            let x671 = k67 * x609 - k68 * x665 - k69 * x661;
+            let x672 = k70 * x610 - k71 * x667 - k1 * x662;
+            let x673 = k67 * x669 + k68 * x670 + k0 * x652;
+            let x674 = s7 * x673 + c7 * x671;
+            let x675 = c7 * x673 - s7 * x671;
+            let x676 = qd7 * x613 - s7 * x654 + c7 * x663;
+            let x677 = qd7 * x612 - c7 * x654 - s7 * x663;
+            let x678 = x618 - x664;
+            let x679 = x619 - x677;
+            let x680 = x618 + x664;
+            let x681 = x620 - x676;
+            let x682 = x619 + x677;
+            let x683 = x620 + x676;
+            let x684 = k1 * (x617 + x616) - k0 * x678;
+            let x685 = k0 * (x617 + x615) - k1 * x680;
+            let x686 = k1 * x682 + k0 * x683;
+            let x687 = k5 * x620 + k72 * x680 - k73 * (x616 - x617) + k14 * x676
+                - k16 * x682 + k74 * x672;
+            let x688 = k75 * x619 + k72 * (x615 - x617) - k73 * x678 - k16 * x683 + x672;
+            let x689 = k14 * x618 - k5 * x664 - k16 * x621 + k73 * x679 + k72 * x681
+                - x674 - k76 * x675;
+            let x690 = c7 * x684 + s7 * x685;
+            let x691 = s7 * x684 - c7 * x685;
+            let x692 = k12 * x609 - k20 * x665 + x690;
+            let x693 = k20 * x610 - k12 * x667 + x686;
+            let x694 = k18 * x608 + k17 * (x604 - x605) + k15 * x667 - k77 * x663
+                + k13 * x669 + k20 * x652 + k78 * x691 - s7 * x688 + c7 * x687;
+            let x695 = k79 * x607 + k15 * (x603 - x605) + k17 * x665 + k13 * x670
+                + k12 * x652 + k4 * x691 - x689;
+            let x696 = k77 * x606 + k18 * x654 - k13 * x611 + k17 * x666 - k80 * x668
+                + k12 * x662 - k20 * x661 + k78 * x690 - k4 * x686 - c7 * x688
+                - s7 * x687;
+            let x697 = k81 * (x595 + x594) + k82 * x655 - c6 * x692 - s6 * x693;
+            let x698 = k82 * (x595 + x593) + k81 * x657 - k12 * x669 - k20 * x670 - x691;
+            let x699 = k31 * x659 - k32 * x660 - k7 * (s6 * x692 - c6 * x693);
+            let x700 = k36 * x598 + k34 * x657 - k35 * (x594 - x595) + k38 * x653
+                + k82 * x649 + k33 * x659 - c6 * x694 + s6 * x695;
+            let x701 = k83 * x597 + k34 * (x593 - x595) - k35 * x655 + k33 * x660
+                - k81 * x649 + x696;
+            let x702 = k38 * x596 - k36 * x641 + k84 * x599 + k35 * x656 + k34 * x658
+                + k82 * x651 + k81 * x652 - s6 * x694 - c6 * x695;
+            let x703 = s5 * x698 + c5 * x697;
+            let x704 = s5 * x697 - c5 * x698;
+            let x705 = k85 * x587 - k86 * x642 + k8 * x703;
+            let x706 = k87 * x588 - k85 * x644 - k26 * x699;
+            let x707 = k88 * x646 + k89 * x647 - k7 * x704;
+            let x708 = k46 * x586 - k45 * (x582 - x583) - k90 * x636 - k44 * x644
+                + k42 * x640 + k43 * x646 - k6 * x704 - s5 * x701 - c5 * x700;
+            let x709 = k91 * x585 - k44 * (x581 - x583) - k92 * x636 - k45 * x642
+                + k43 * x647 - k7 * x704 - x702;
+            let x710 = k42 * x584 - k46 * x628 + k43 * x589 + k45 * x643 - k44 * x645
+                + k90 * x638 - k92 * x639 - x699 - k6 * x703 - c5 * x701 + s5 * x700;
+            let x711 = s4 * x705 - c4 * x706;
+            let x712 = s4 * x706 + c4 * x705;
+            let x713 = k93 * x576 - k94 * x629 - x712;
+            let x714 = k95 * (x572 + x570) + k93 * x631 + k26 * x707;
+            let x715 = k49 * x575 + k96 * x566 + k53 * x627 + k97 * x631
+                - k98 * (x571 - x572) - k48 * x633 - s4 * x709 + c4 * x708;
+            let x716 = k99 * x566 - k100 * x574 - k97 * (x570 - x572) - k98 * x629
+                + k48 * x634 + x710 + k47 * x711;
+            let x717 = k49 * x560 - k53 * x573 + k48 * x577 + k96 * x625 - k99 * x626
+                - k98 * x630 - k101 * x632 + x707 - c4 * x709 - s4 * x708;
+            let x718 = k57 * x564 + k56 * (x561 - x563)
+                - qd2 * (k102 * x557 + k55 * x558) - x717;
+            let x719 = x714 + x715;
+            let x720 = x713 + x716;
+            let x721 = k56 * x564 + k57 * (x562 - x563)
+                - qd2 * (k55 * x557 + k103 * x558) + c3 * x719 + s3 * x720;
+            let x722 = tau1 - c2 * x718 + s2 * x721;
+            let x723 = (-c2 * x164 - s2 * x163) / pivot1;
+            let x724 = (c2 * x144 - s2 * x147) / pivot1;
+            let x725 = (s2 * x127 - c2 * x123) / pivot1;
+            let x726 = (-c2 * x96 - s2 * x99) / pivot1;
+            let x727 = (c2 * x60 + s2 * x63) / pivot1;
+            let x728 = (c2 * x25 + s2 * x28) / pivot1;
+            let x729 = x170 * x723;
+            let x730 = x165 - x723 * x729;
+            let pivot2 = -x730;
+            if !(pivot2.get() > (-k60 * x165).get()) {
                 return ::core::option::Option::None;
             }
-            let x777 = (x770 * x775 - x158) / pivot2;
-            let x778 = (x136 + x771 * x775) / pivot2;
-            let x779 = (x772 * x775 - x106) / pivot2;
-            let x780 = (x68 + x773 * x775) / pivot2;
-            let x781 = (x31 + x774 * x775) / pivot2;
-            let x782 = x180 * x770;
-            let x783 = x776 * x777;
-            let pivot3 = x150 + k49 + x770 * x782 + x777 * x783;
-            if !(pivot3.get() > (k59 * x150 + k97).get()) {
+            let x731 = (x724 * x729 - x148) / pivot2;
+            let x732 = (x725 * x729 - x128) / pivot2;
+            let x733 = (x726 * x729 - x100) / pivot2;
+            let x734 = (x64 + x727 * x729) / pivot2;
+            let x735 = (x29 + x728 * x729) / pivot2;
+            let x736 = x170 * x724;
+            let x737 = x730 * x731;
+            let pivot3 = x142 + k49 + x724 * x736 + x731 * x737;
+            if !(pivot3.get() > (k60 * x142 + k104).get()) {
                 return ::core::option::Option::None;
             }
-            let x784 = (x771 * x782 - x129 + x778 * x783) / pivot3;
-            let x785 = (x772 * x782 - x100 + x779 * x783) / pivot3;
-            let x786 = (x62 + x773 * x782 + x780 * x783) / pivot3;
-            let x787 = (x25 + x774 * x782 + x781 * x783) / pivot3;
-            let x788 = x180 * x771;
-            let x789 = x776 * x778;
-            let x790 = pivot3 * x784;
-            let x791 = x119 - k42 - x771 * x788 - x778 * x789 + x784 * x790;
-            let pivot4 = -x791;
-            if !(pivot4.get() > (-k59 * x119 + k98).get()) {
+            let x738 = (x725 * x736 - x123 + x732 * x737) / pivot3;
+            let x739 = (x726 * x736 - x96 + x733 * x737) / pivot3;
+            let x740 = (x60 + x727 * x736 + x734 * x737) / pivot3;
+            let x741 = (x25 + x728 * x736 + x735 * x737) / pivot3;
+            let x742 = x170 * x725;
+            let x743 = x730 * x732;
+            let x744 = pivot3 * x738;
+            let x745 = x113 - k46 - x725 * x742 - x732 * x743 + x738 * x744;
+            let pivot4 = -x745;
+            if !(pivot4.get() > (-k60 * x113 + k105).get()) {
                 return ::core::option::Option::None;
             }
-            let x792 = (x92 + x772 * x788 + x779 * x789 - x785 * x790) / pivot4;
-            let x793 = (x773 * x788 - x54 + x780 * x789 - x786 * x790) / pivot4;
-            let x794 = (x774 * x788 - x17 + x781 * x789 - x787 * x790) / pivot4;
-            let x795 = x180 * x772;
-            let x796 = x776 * x779;
-            let x797 = pivot3 * x785;
-            let x798 = x791 * x792;
-            let pivot5 = x78 + k30 + x772 * x795 + x779 * x796 - x785 * x797
-                + x792 * x798;
-            if !(pivot5.get() > (k59 * x78 + k99).get()) {
+            let x746 = (x88 + x726 * x742 + x733 * x743 - x739 * x744) / pivot4;
+            let x747 = (x727 * x742 - x52 + x734 * x743 - x740 * x744) / pivot4;
+            let x748 = (x728 * x742 - x17 + x735 * x743 - x741 * x744) / pivot4;
+            let x749 = x170 * x726;
+            let x750 = x730 * x733;
+            let x751 = pivot3 * x739;
+            let x752 = x745 * x746;
+            let pivot5 = x74 + k36 + x726 * x749 + x733 * x750 - x739 * x751
+                + x746 * x752;
+            if !(pivot5.get() > (k60 * x74 + k106).get()) {
                 return ::core::option::Option::None;
             }
-            let x799 = (x46 + x773 * x795 + x780 * x796 - x786 * x797 + x793 * x798)
+            let x753 = (x44 + x727 * x749 + x734 * x750 - x740 * x751 + x747 * x752)
                 / pivot5;
-            let x800 = (x774 * x795 - x11 + x781 * x796 - x787 * x797 + x794 * x798)
+            let x754 = (x728 * x749 - x11 + x735 * x750 - x741 * x751 + x748 * x752)
                 / pivot5;
-            let x801 = x180 * x773;
-            let x802 = x776 * x780;
-            let x803 = pivot3 * x786;
-            let x804 = x791 * x793;
-            let x805 = pivot5 * x799;
-            let pivot6 = x37 + k18 + x773 * x801 + x780 * x802 - x786 * x803
-                + x793 * x804 - x799 * x805;
-            if !(pivot6.get() > (k59 * x37 + k100).get()) {
+            let x755 = x170 * x727;
+            let x756 = x730 * x734;
+            let x757 = pivot3 * x740;
+            let x758 = x745 * x747;
+            let x759 = pivot5 * x753;
+            let pivot6 = x35 + k18 + x727 * x755 + x734 * x756 - x740 * x757
+                + x747 * x758 - x753 * x759;
+            if !(pivot6.get() > (k60 * x35 + k107).get()) {
                 return ::core::option::Option::None;
             }
-            let x806 = (x774 * x801 - x5 + x781 * x802 - x787 * x803 + x794 * x804
-                - x800 * x805) / pivot6;
-            let pivot7 = x774 * (x180 * x774) + k5 + x781 * (x776 * x781)
-                - x787 * (pivot3 * x787) + x794 * (x791 * x794) - x800 * (pivot5 * x800)
-                - x806 * (pivot6 * x806);
-            if !(pivot7.get() > k101.get()) {
+            let x760 = (x728 * x755 - x5 + x735 * x756 - x741 * x757 + x748 * x758
+                - x754 * x759) / pivot6;
+            let pivot7 = x728 * (x170 * x728) + k5 + x735 * (x730 * x735)
+                - x741 * (pivot3 * x741) + x748 * (x745 * x748) - x754 * (pivot5 * x754)
+                - x760 * (pivot6 * x760);
+            if !(pivot7.get() > k108.get()) {
                 return ::core::option::Option::None;
             }
-            let x807 = tau2 + k102 * s2 - k103 * c2 + k53 * x576 + k104 * x577 - x759
-                + x758 + x765 - x764 - x769 * x768;
-            let x808 = tau3 + x757 - x770 * x768 - x807 * x777;
-            let x809 = tau4 - x746 - x771 * x768 - x807 * x778 - x808 * x784;
-            let x810 = tau5 + x730 - x772 * x768 - x807 * x779 - x808 * x785
-                - x809 * x792;
-            let x811 = tau6 + x716 - x773 * x768 - x807 * x780 - x808 * x786
-                - x809 * x793 - x810 * x799;
-            let x812 = (tau7 - x701 - x774 * x768 - x807 * x781 - x808 * x787
-                - x809 * x794 - x810 * x800 - x811 * x806) / pivot7;
-            let x813 = x811 / pivot6 - x806 * x812;
-            let x814 = x810 / pivot5 - x800 * x812 - x799 * x813;
-            let x815 = x809 / pivot4 - x794 * x812 - x793 * x813 - x792 * x814;
-            let x816 = x808 / pivot3 - x787 * x812 - x786 * x813 - x785 * x814
-                - x784 * x815;
-            let x817 = x807 / pivot2 - x781 * x812 - x780 * x813 - x779 * x814
-                - x778 * x815 - x777 * x816;
-            let x818 = x768 / pivot1 - x774 * x812 - x773 * x813 - x772 * x814
-                - x771 * x815 - x770 * x816 - x769 * x817;
-            let x819 = s4 * x580;
-            let x820 = c4 * x580;
-            let x821 = s3 * x570;
-            let x822 = (x821 * x580).value();
-            let x823 = (x569 * x581).value();
-            let x824 = x822 - x823;
-            let x825 = c3 * x570;
-            let x826 = x825 * x580 + x821 * x579;
-            let x827 = c4 * x569 - s4 * x825;
-            let x828 = (x827 * x591).value();
-            let x829 = (x821 * x592).value();
-            let x830 = x829 + x828;
-            let x831 = s4 * x569 + c4 * x825;
-            let x832 = x831 * x591 - x827 * x590;
-            let x833 = c5 * x821 + s5 * x831;
-            let x834 = (x833 * x603).value();
-            let x835 = (x827 * x604).value();
-            let x836 = c5 * x831 - s5 * x821;
-            let x837 = x836 * x603 - x833 * x602;
-            let x838 = c6 * x827 - s6 * x836;
-            let x839 = (x838 * x613).value();
-            let x840 = (x833 * x614).value();
-            let x841 = x840 + x839;
-            let x842 = s6 * x827 + c6 * x836;
-            let x843 = x842 * x613 - x838 * x612;
-            let x844 = c7 * x833 - s7 * x842;
-            let x845 = (x844 * x625).value();
-            let x846 = (x838 * x626).value();
-            let x847 = s7 * x833 + c7 * x842;
-            let x848 = x847 * x625 - x844 * x624;
-            let x849 = (x847 * x624).value();
-            let x850 = (x842 * x612).value();
-            let x851 = x840 - x850;
-            let x852 = x626 * x847 + x838 * x624;
-            let x853 = x626 * x844 - x838 * x625;
-            let x854 = (x836 * x602).value();
-            let x855 = x614 * x842 - x833 * x612;
-            let x856 = x614 * x838 + x833 * x613;
-            let x857 = (x831 * x590).value();
-            let x858 = x829 - x857;
-            let x859 = x604 * x836 - x827 * x602;
-            let x860 = x604 * x833 + x827 * x603;
-            let x861 = (x825 * x579).value();
-            let x862 = x592 * x831 - x821 * x590;
-            let x863 = x592 * x827 + x821 * x591;
-            let x864 = k64 * s2 + k52 * x576;
-            let x865 = x581 * x821 - x569 * x580;
-            let x866 = x581 * x825 - x569 * x579;
-            let x867 = k64 * c2 - k8 * x577;
-            let x868 = (x819 * x591).value();
-            let x869 = (x579 * x592).value();
-            let x870 = x869 + x868;
-            let x871 = x820 * x591 + x819 * x590;
-            let x872 = c5 * x579 - s5 * x820;
-            let x873 = (x872 * x603).value();
-            let x874 = (x819 * x604).value();
-            let x875 = s5 * x579 + c5 * x820;
-            let x876 = x875 * x603 + x872 * x602;
-            let x877 = c6 * x819 + s6 * x875;
-            let x878 = (x877 * x613).value();
-            let x879 = (x872 * x614).value();
-            let x880 = x879 + x878;
-            let x881 = c6 * x875 - s6 * x819;
-            let x882 = x881 * x613 + x877 * x612;
-            let x883 = c7 * x872 + s7 * x881;
-            let x884 = (x883 * x625).value();
-            let x885 = (x877 * x626).value();
-            let x886 = c7 * x881 - s7 * x872;
-            let x887 = x886 * x625 + x883 * x624;
-            let x888 = (x886 * x624).value();
-            let x889 = (x881 * x612).value();
-            let x890 = x879 + x889;
-            let x891 = x626 * x886 - x877 * x624;
-            let x892 = x626 * x883 - x877 * x625;
-            let x893 = (x875 * x602).value();
-            let x894 = x614 * x881 + x872 * x612;
-            let x895 = x614 * x877 + x872 * x613;
-            let x896 = (x820 * x590).value();
-            let x897 = x869 + x896;
-            let x898 = x604 * x875 + x819 * x602;
-            let x899 = x604 * x872 + x819 * x603;
-            let x900 = x592 * x820 + x579 * x590;
-            let x901 = x592 * x819 + x579 * x591;
-            let x902 = s5 * x591;
-            let x903 = (x902 * x603).value();
-            let x904 = (x590 * x604).value();
-            let x905 = c5 * x591;
-            let x906 = x905 * x603 - x902 * x602;
-            let x907 = c6 * x590 - s6 * x905;
-            let x908 = (x907 * x613).value();
-            let x909 = (x902 * x614).value();
-            let x910 = x909 + x908;
-            let x911 = s6 * x590 + c6 * x905;
-            let x912 = x911 * x613 - x907 * x612;
-            let x913 = c7 * x902 - s7 * x911;
-            let x914 = (x913 * x625).value();
-            let x915 = (x907 * x626).value();
-            let x916 = s7 * x902 + c7 * x911;
-            let x917 = x916 * x625 - x913 * x624;
-            let x918 = (x916 * x624).value();
-            let x919 = (x911 * x612).value();
-            let x920 = x909 - x919;
-            let x921 = x626 * x916 + x907 * x624;
-            let x922 = x626 * x913 - x907 * x625;
-            let x923 = (x905 * x602).value();
-            let x924 = x614 * x911 - x902 * x612;
-            let x925 = x614 * x907 + x902 * x613;
-            let x926 = x604 * x905 - x590 * x602;
-            let x927 = x604 * x902 + x590 * x603;
-            let x928 = s6 * x603;
-            let x929 = (x928 * x613).value();
-            let x930 = (x602 * x614).value();
-            let x931 = x929 - x930;
-            let x932 = c6 * x603;
-            let x933 = x932 * x613 + x928 * x612;
-            let x934 = c7 * x602 - s7 * x932;
-            let x935 = (x934 * x625).value();
-            let x936 = (x928 * x626).value();
-            let x937 = s7 * x602 + c7 * x932;
-            let x938 = x937 * x625 - x934 * x624;
-            let x939 = (x937 * x624).value();
-            let x940 = (x932 * x612).value();
-            let x941 = x930 - x940;
-            let x942 = x626 * x937 - x928 * x624;
-            let x943 = x626 * x934 + x928 * x625;
-            let x944 = x614 * x932 - x602 * x612;
-            let x945 = x614 * x928 - x602 * x613;
-            let x946 = s7 * x613;
-            let x947 = (x946 * x625).value();
-            let x948 = (x612 * x626).value();
-            let x949 = c7 * x613;
-            let x950 = x949 * x625 + x946 * x624;
-            let x951 = (x949 * x624).value();
-            let x952 = x626 * x949 + x612 * x624;
-            let x953 = x626 * x946 + x612 * x625;
-            let x954 = k105 * x630 - k0 * x633;
-            let x955 = k106 * x630 + k1 * x633;
-            let x956 = x571 - x826;
-            let x957 = s3 * x572;
-            let x958 = qd3 * x825 - x957;
-            let x959 = x832 - x958;
-            let x960 = c3 * x572;
-            let x961 = qd3 * x821 + x960;
-            let x962 = qd4 * x831 - c4 * x571 - s4 * x961;
-            let x963 = x837 - x962;
-            let x964 = s4 * x571 + qd4 * x827 - c4 * x961;
-            let x965 = c5 * x958 + qd5 * x836 + s5 * x964;
-            let x966 = x843 - x965;
-            let x967 = s5 * x958 + qd5 * x833 - c5 * x964;
-            let x968 = c6 * x962 + qd6 * x842 - s6 * x967;
-            let x969 = x848 - x968;
-            let x970 = k107 * (x845 - x846) + k65 * x969;
-            let x971 = x968 + x848;
-            let x972 = k108 * (x846 + x849) - k69 * x971;
-            let x973 = c7 * x970 - s7 * x972;
-            let x974 = k109 * x841 + k110 * x966 + k111 * x973;
-            let x975 = x965 + x843;
-            let x976 = qd6 * x838 - s6 * x962 - c6 * x967;
-            let x977 = qd7 * x847 - c7 * x965 + s7 * x976;
-            let x978 = x852 + x977;
-            let x979 = s7 * x965 + qd7 * x844 + c7 * x976;
-            let x980 = x853 + x979;
-            let x981 = k69 * x978 - k65 * x980;
-            let x982 = k112 * x851 + k113 * x975 - k111 * x981;
-            let x983 = k114 * (x835 + x834) - k25 * x963 - s6 * x982 - c6 * x974;
-            let x984 = x962 + x837;
-            let x985 = x855 + x968;
-            let x986 = x856 + x976;
-            let x987 = s7 * x970 + c7 * x972;
-            let x988 = k115 * (x835 - x854) - k24 * x984 + k116 * x985 - k110 * x986
-                - k111 * x987;
-            let x989 = s5 * x988 + c5 * x983;
-            let x990 = k117 * x830 + k87 * x959 + x989;
-            let x991 = x958 + x832;
-            let x992 = x859 + x965;
-            let x993 = x860 + x967;
-            let x994 = k24 * x992 + k25 * x993 - c6 * x982 + s6 * x974;
-            let x995 = k118 * x858 + k86 * x991 + x994;
-            let x996 = k119 * x824 - k89 * x956 + k31 * (s4 * x995 + c4 * x990);
-            let x997 = x571 + x826;
-            let x998 = x862 + x962;
-            let x999 = x863 + x964;
-            let x1000 = s5 * x983 - c5 * x988;
-            let x1001 = k86 * x998 - k87 * x999 + x1000;
-            let x1002 = k120 * (x823 - x861) - k44 * x997 - k31 * x1001;
-            let x1003 = x958 + x866;
-            let x1004 = s3 * x867 - k52 * x960;
-            let x1005 = k7 * x997 - x1004;
-            let x1006 = x864 + k7 * x1003;
-            let x1007 = k52 * x957 + c3 * x867;
-            let x1008 = k43 * x824 + x1007;
-            let x1009 = c4 * x1006 - s4 * x1008;
-            let x1010 = k34 * x858 + k7 * x991 - x1009;
-            let x1011 = x1005 + k7 * x998 - k6 * x999;
-            let x1012 = c4 * x1008 + s4 * x1006;
-            let x1013 = k43 * x830 + k6 * x959 + x1012;
-            let x1014 = c5 * x1011 - s5 * x1013;
-            let x1015 = c5 * x1013 + s5 * x1011;
-            let x1016 = c6 * x1010 + s6 * x1015;
-            let x1017 = k121 * x851 + k69 * x975 - k1 * x1016;
-            let x1018 = k5 * x853 + k14 * x979 - k122 * (x846 + x845) + k16 * x978
-                - k70 * x971 + k72 * x1017;
-            let x1019 = k73 * x852 - k123 * (x846 - x849) + k16 * x980 - k71 * x969
-                - x1017;
-            let x1020 = k124 * x856 + k125 * (x839 - x840) - k75 * x976 - k15 * x975
-                - k13 * x985 + k19 * x1014 + k126 * x987 + s7 * x1019 + c7 * x1018;
-            let x1021 = c6 * x1015 - s6 * x1010;
-            let x1022 = k107 * x841 + k68 * x966 - k127 * x1021;
-            let x1023 = k69 * x985 - k68 * x986 - k1 * x1014;
-            let x1024 = k14 * x848 - k5 * x968 - k9 * (x845 + x849) + k71 * (x852 - x977)
-                - k70 * (x853 - x979) - c7 * x1023 - s7 * x1022
-                + k72 * (c7 * x1022 - s7 * x1023);
-            let x1025 = k77 * x855 + k128 * (x840 + x850) + k17 * x966 - k13 * x986
-                - k12 * x1014 - x987 - x1024;
-            let x1026 = k30 * x860 + k33 * x967 - k129 * (x834 - x835) - k27 * x984
-                - k26 * x992 + k80 * x1010 - c6 * x1020 - s6 * x1025;
-            let x1027 = k18 * x965 + k75 * x843 - k130 * (x839 + x850)
-                + k17 * (x855 - x968) + k15 * (x856 - x976) + k19 * x1021 - x981
-                - k12 * x1016 - k126 * x973 - c7 * x1019 + s7 * x1018;
-            let x1028 = k81 * x859 + k131 * (x835 + x854) - k28 * x963 - k26 * x993
-                + k79 * x1010 + x1027;
-            let x1029 = k42 * x863 + k38 * x964 - k132 * (x828 - x829) + k40 * x991
-                - k39 * x998 - k37 * x1005 + s5 * x1028 - k29 * x1000 - c5 * x1026;
-            let x1030 = k33 * x837 - k30 * x962 + k133 * (x834 + x854)
-                + k28 * (x859 - x965) - k27 * (x860 - x967) - k79 * x1014 - k80 * x1015
-                + s6 * x1020 - c6 * x1025;
-            let x1031 = k88 * x862 - k134 * (x829 + x857) + k36 * x1005 - k41 * x959
-                - k39 * x999 + x1000 - x1030;
-            let x1032 = k90 * x864 - k51 * x961 + k135 * (x823 + x822) - k49 * x865
-                + k46 * x1003 - k47 * x997 + s4 * x1031 + c4 * x1029;
-            let x1033 = k38 * x832 - k42 * x958 + k136 * (x828 + x857)
-                + k41 * (x862 - x962) + k40 * (x863 - x964) + k36 * x1009 + k37 * x1012
-                - x994 - c5 * x1028 + k29 * x989 - s5 * x1026;
-            let x1034 = k91 * x864 + k92 * x866 + k137 * (x823 + x861) + k48 * x956
-                - k46 * (x961 + x865) - c4 * x995 + s4 * x990 - x1033;
-            let x1035 = k49 * x571 - k51 * x826 - k138 * (x822 - x861)
-                - k48 * (x866 - x958) - k47 * (x865 - x961) - k91 * x1004 - k90 * x1007
-                + x1001 - c4 * x1031 + s4 * x1029;
-            let x1036 = x639 - x871;
-            let x1037 = qd4 * x820 + s4 * x640;
-            let x1038 = x876 - x1037;
-            let x1039 = qd4 * x819 - c4 * x640;
-            let x1040 = c5 * x639 + qd5 * x875 - s5 * x1039;
-            let x1041 = x882 - x1040;
-            let x1042 = qd5 * x872 - s5 * x639 - c5 * x1039;
-            let x1043 = c6 * x1037 + qd6 * x881 + s6 * x1042;
-            let x1044 = x887 - x1043;
-            let x1045 = k107 * (x884 - x885) - k65 * x1044;
-            let x1046 = x1043 + x887;
-            let x1047 = k108 * (x885 - x888) + k69 * x1046;
-            let x1048 = c7 * x1045 - s7 * x1047;
-            let x1049 = k109 * x880 - k110 * x1041 + k111 * x1048;
-            let x1050 = x1040 + x882;
-            let x1051 = s6 * x1037 + qd6 * x877 - c6 * x1042;
-            let x1052 = qd7 * x886 - c7 * x1040 - s7 * x1051;
-            let x1053 = x891 + x1052;
-            let x1054 = qd7 * x883 - s7 * x1040 + c7 * x1051;
-            let x1055 = x892 + x1054;
-            let x1056 = k69 * x1053 + k65 * x1055;
-            let x1057 = k112 * x890 - k113 * x1050 + k111 * x1056;
-            let x1058 = k114 * (x874 + x873) + k25 * x1038 - s6 * x1057 - c6 * x1049;
-            let x1059 = x1037 + x876;
-            let x1060 = x894 + x1043;
-            let x1061 = x895 + x1051;
-            let x1062 = s7 * x1045 + c7 * x1047;
-            let x1063 = k115 * (x874 + x893) + k24 * x1059 - k116 * x1060 - k110 * x1061
-                - k111 * x1062;
-            let x1064 = s5 * x1063 + c5 * x1058;
-            let x1065 = k117 * x870 + k87 * x1036 + x1064;
-            let x1066 = x639 + x871;
-            let x1067 = x898 + x1040;
-            let x1068 = x899 + x1042;
-            let x1069 = k24 * x1067 - k25 * x1068 + c6 * x1057 - s6 * x1049;
-            let x1070 = k118 * x897 - k86 * x1066 - x1069;
-            let x1071 = k119 * x585 + k45 * x589 + k31 * (s4 * x1070 + c4 * x1065);
-            let x1072 = x900 + x1037;
-            let x1073 = x901 + x1039;
-            let x1074 = s5 * x1058 - c5 * x1063;
-            let x1075 = k86 * x1072 + k87 * x1073 - x1074;
-            let x1076 = k120 * x585 - k44 * x589 + k31 * x1075;
-            let x1077 = k7 * x589 + x637;
-            let x1078 = k43 * x585 - x638;
-            let x1079 = k7 * (c4 * x646) + s4 * x1078;
-            let x1080 = k34 * x897 + x1079 - k7 * x1066;
-            let x1081 = k7 * x1072 - x1077 + k6 * x1073;
-            let x1082 = c4 * x1078 - k7 * (s4 * x646);
-            let x1083 = k43 * x870 + k6 * x1036 + x1082;
-            let x1084 = c5 * x1081 + s5 * x1083;
-            let x1085 = c5 * x1083 - s5 * x1081;
-            let x1086 = c6 * x1080 + s6 * x1085;
-            let x1087 = k121 * x890 - k69 * x1050 - k1 * x1086;
-            let x1088 = k5 * x892 + k14 * x1054 - k122 * (x885 + x884) + k70 * x1046
-                - k16 * x1053 + k72 * x1087;
-            let x1089 = k73 * x891 + k123 * (x885 + x888) - k71 * x1044 - k16 * x1055
-                + x1087;
-            let x1090 = k124 * x895 + k125 * (x878 - x879) - k75 * x1051 + k15 * x1050
-                + k13 * x1060 - k19 * x1084 + k126 * x1062 - s7 * x1089 + c7 * x1088;
-            let x1091 = c6 * x1085 - s6 * x1080;
-            let x1092 = k107 * x880 - k68 * x1041 - k127 * x1091;
-            let x1093 = k69 * x1060 + k68 * x1061 - k1 * x1084;
-            let x1094 = k14 * x887 - k5 * x1043 + k9 * (x884 - x888)
-                + k71 * (x891 - x1052) + k70 * (x892 - x1054) - c7 * x1093 + s7 * x1092
-                - k72 * (s7 * x1093 + c7 * x1092);
-            let x1095 = k77 * x894 - k128 * (x879 - x889) + k17 * x1041 + k13 * x1061
-                - k12 * x1084 + x1062 - x1094;
-            let x1096 = k30 * x899 + k33 * x1042 - k129 * (x873 - x874) + k27 * x1059
-                + k26 * x1067 + k80 * x1080 + s6 * x1095 - c6 * x1090;
-            let x1097 = k18 * x1040 + k75 * x882 + k130 * (x878 - x889)
-                + k17 * (x894 - x1043) - k15 * (x895 - x1051) + k12 * x1086 - x1056
-                - k19 * x1091 + k126 * x1048 - c7 * x1089 - s7 * x1088;
-            let x1098 = k81 * x898 - k131 * (x874 - x893) + k26 * x1068 - k28 * x1038
-                - k79 * x1080 + x1097;
-            let x1099 = k42 * x901 + k38 * x1039 - k132 * (x868 - x869) - k37 * x1077
-                + k39 * x1072 - k40 * x1066 - s5 * x1098 - k29 * x1074 - c5 * x1096;
-            let x1100 = k33 * x876 - k30 * x1037 - k133 * (x873 - x893)
-                + k28 * (x898 - x1040) + k27 * (x899 - x1042) + k80 * x1085 - k79 * x1084
-                - s6 * x1090 - c6 * x1095;
-            let x1101 = k88 * x900 + k134 * (x869 - x896) - k36 * x1077 + k41 * x1036
-                + k39 * x1073 - x1074 - x1100;
-            let x1102 = k135 * x585 - k49 * x586 - k47 * x589 - k51 * x640 - k46 * x646
-                - s4 * x1101 + c4 * x1099;
-            let x1103 = k42 * x639 + k136 * (x868 - x896) - k38 * x871
-                + k40 * (x901 - x1039) - k41 * (x900 - x1037) + k37 * x1082 - k36 * x1079
-                + x1069 + c5 * x1098 + k29 * x1064 - s5 * x1096;
-            let x1104 = k137 * x585 + k92 * x587 + k48 * x589 + k46 * x645 + c4 * x1070
-                - s4 * x1065 + x1103;
-            let x1105 = k139 * x585 + k51 * x589 + k47 * x642 - k91 * x637 - k90 * x638
-                - k48 * x644 + x1075 - c4 * x1101 - s4 * x1099;
-            let x1106 = x652 - x906;
-            let x1107 = qd5 * x905 + s5 * x653;
-            let x1108 = x912 - x1107;
-            let x1109 = qd5 * x902 - c5 * x653;
-            let x1110 = qd6 * x911 + c6 * x652 - s6 * x1109;
-            let x1111 = x917 - x1110;
-            let x1112 = k105 * (x914 - x915) + k0 * x1111;
-            let x1113 = x1110 + x917;
-            let x1114 = k106 * (x915 + x918) - k1 * x1113;
-            let x1115 = c7 * x1112 - s7 * x1114;
-            let x1116 = k140 * x910 + k19 * x1108 + x1115;
-            let x1117 = x1107 + x912;
-            let x1118 = qd6 * x907 - s6 * x652 - c6 * x1109;
-            let x1119 = qd7 * x916 - c7 * x1107 + s7 * x1118;
-            let x1120 = x921 + x1119;
-            let x1121 = qd7 * x913 + s7 * x1107 + c7 * x1118;
-            let x1122 = x922 + x1121;
-            let x1123 = k1 * x1120 - k0 * x1122;
-            let x1124 = k141 * x920 + k12 * x1117 - x1123;
-            let x1125 = k142 * (x904 + x903) + k80 * x1106 - s6 * x1124 - c6 * x1116;
-            let x1126 = x652 + x906;
-            let x1127 = x924 + x1110;
-            let x1128 = x925 + x1118;
-            let x1129 = s7 * x1112 + c7 * x1114;
-            let x1130 = k143 * (x904 - x923) - k79 * x1126 + k12 * x1127 - k19 * x1128
-                - x1129;
-            let x1131 = s5 * x1130 + c5 * x1125;
-            let x1132 = k117 * x596 - k87 * x601 + k7 * x1131;
-            let x1133 = x926 + x1107;
-            let x1134 = x927 + x1109;
-            let x1135 = k24 * x1133 + k25 * x1134 + k7 * (s6 * x1116 - c6 * x1124);
-            let x1136 = k118 * x596 + k86 * x601 - x1135;
-            let x1137 = x747 - k31 * (c4 * x1132 - s4 * x1136);
-            let x1138 = s5 * x1125 - c5 * x1130;
-            let x1139 = k37 * x658 - k36 * x659 - x1138;
-            let x1140 = k34 * x596 + k7 * x601 + x650;
-            let x1141 = k6 * x658 - k7 * x659;
-            let x1142 = k43 * x596 - k6 * x601 + x651;
-            let x1143 = c5 * x1141 + s5 * x1142;
-            let x1144 = c5 * x1142 - s5 * x1141;
-            let x1145 = c6 * x1140 - s6 * x1144;
-            let x1146 = k121 * x920 + k69 * x1117 + k1 * x1145;
-            let x1147 = k5 * x922 - k122 * (x915 + x914) + k14 * x1121 - k70 * x1113
-                + k16 * x1120 + k72 * x1146;
-            let x1148 = k73 * x921 - k123 * (x915 - x918) - k71 * x1111 + k16 * x1122
-                - x1146;
-            let x1149 = k124 * x925 + k125 * (x908 - x909) - k15 * x1117 - k75 * x1118
-                - k13 * x1127 - k19 * x1143 + k76 * x1129 + s7 * x1148 + c7 * x1147;
-            let x1150 = s6 * x1140 + c6 * x1144;
-            let x1151 = k107 * x910 + k68 * x1108 - k127 * x1150;
-            let x1152 = k69 * x1127 + k1 * x1143 - k68 * x1128;
-            let x1153 = k14 * x917 - k5 * x1110 - k9 * (x914 + x918)
-                + k71 * (x921 - x1119) - k70 * (x922 - x1121) - c7 * x1152 - s7 * x1151
-                + k72 * (c7 * x1151 - s7 * x1152);
-            let x1154 = k77 * x924 + k128 * (x909 + x919) + k17 * x1108 + k12 * x1143
-                - k13 * x1128 - k4 * x1129 - x1153;
-            let x1155 = k30 * x927 - k129 * (x903 - x904) + k33 * x1109 - k27 * x1126
-                - k26 * x1133 - k80 * x1140 - c6 * x1149 - s6 * x1154;
-            let x1156 = k18 * x1107 + k75 * x912 - k130 * (x908 + x919)
-                + k17 * (x924 - x1110) + k15 * (x925 - x1118) + k12 * x1145 + k19 * x1150
-                - k4 * x1123 - k76 * x1115 - c7 * x1148 + s7 * x1147;
-            let x1157 = k81 * x926 + k131 * (x904 + x923) + k28 * x1106 - k26 * x1134
-                - k79 * x1140 + x1156;
-            let x1158 = k132 * x596 - k42 * x597 + k40 * x601 - k38 * x653 + k39 * x659
-                + k6 * x1138 - s5 * x1157 + c5 * x1155;
-            let x1159 = k30 * x652 - k33 * x906 - k133 * (x903 + x923)
-                + k27 * (x927 - x1109) - k28 * (x926 - x1107) + k80 * x1144 - k79 * x1143
-                + c6 * x1154 - s6 * x1149;
-            let x1160 = k134 * x596 - k88 * x598 - k41 * x601 + k39 * x658 - k7 * x1138
-                - x1159;
-            let x1161 = x751 + s4 * x1160 + x750 + c4 * x1158;
-            let x1162 = k144 * x596 - k38 * x601 + k40 * x655 + k41 * x657 + k36 * x650
-                + k37 * x651 - x1135 + k6 * x1131 - c5 * x1157 - s5 * x1155;
-            let x1163 = c4 * x1136 + s4 * x1132 - x1162 + k93 * x752;
-            let x1164 = c4 * x1160 - k7 * x1139 - x749 + x748 - s4 * x1158;
-            let x1165 = x665 - x933;
-            let x1166 = qd6 * x932 - s6 * x666;
-            let x1167 = x938 - x1166;
-            let x1168 = k105 * (x936 + x935) + k0 * x1167;
-            let x1169 = x1166 + x938;
-            let x1170 = k106 * (x936 - x939) + k1 * x1169;
-            let x1171 = c7 * x1168 + s7 * x1170;
-            let x1172 = k140 * x931 + k19 * x1165 - x1171;
-            let x1173 = x665 + x933;
-            let x1174 = qd6 * x928 + c6 * x666;
-            let x1175 = qd7 * x937 - c7 * x665 - s7 * x1174;
-            let x1176 = x942 + x1175;
-            let x1177 = qd7 * x934 + s7 * x665 - c7 * x1174;
-            let x1178 = x943 + x1177;
-            let x1179 = k1 * x1176 - k0 * x1178;
-            let x1180 = k141 * x941 + k12 * x1173 - x1179;
-            let x1181 = k142 * x608 + k80 * x611 - s6 * x1180 + c6 * x1172;
-            let x1182 = x944 + x1166;
-            let x1183 = x945 + x1174;
-            let x1184 = s7 * x1168 - c7 * x1170;
-            let x1185 = k143 * x608 - k79 * x611 - k12 * x1182 - k19 * x1183 + x1184;
-            let x1186 = -x734 - s5 * x1185 + x733 + c5 * x1181;
-            let x1187 = k25 * x671 + k24 * x672 - k7 * (c6 * x1180 + s6 * x1172);
-            let x1188 = k31 * (s4 * x1187) + k8 * (c4 * x1186);
-            let x1189 = x732 - c5 * x1185 + x731 - s5 * x1181;
-            let x1190 = s6 * x664;
-            let x1191 = k121 * x941 + k69 * x1173 + k1 * x1190;
-            let x1192 = k5 * x943 - k122 * (x935 - x936) + k14 * x1177 - k70 * x1169
-                + k16 * x1176 + k72 * x1191;
-            let x1193 = k73 * x942 + k123 * (x936 + x939) - k71 * x1167 + k16 * x1178
-                - x1191;
-            let x1194 = -k124 * x945 - k125 * (x930 + x929) + k75 * x1174 - k15 * x1173
-                - k13 * x1182 + k19 * x663 + k76 * x1184 + s7 * x1193 + c7 * x1192;
-            let x1195 = c6 * x664;
-            let x1196 = k107 * x931 + k68 * x1165 - k1 * x1195;
-            let x1197 = -k69 * x1182 - k68 * x1183 + k1 * x663;
-            let x1198 = k14 * x938 - k5 * x1166 - k9 * (x935 + x939)
-                + k71 * (x942 - x1175) - k70 * (x943 - x1177) + c7 * x1197 + s7 * x1196
-                - k72 * (c7 * x1196 - s7 * x1197);
-            let x1199 = -k77 * x944 - k128 * (x930 + x940) + k17 * x1165 - k13 * x1183
-                + k12 * x663 + k4 * x1184 + x1198;
-            let x1200 = k129 * x608 - k30 * x609 - k27 * x611 - k33 * x666 + k26 * x672
-                + c6 * x1194 - s6 * x1199;
-            let x1201 = k18 * x665 + k75 * x933 + k130 * (x929 - x940)
-                + k17 * (x944 - x1166) - k15 * (x945 - x1174) + k12 * x1190 - k19 * x1195
-                - k4 * x1179 - k76 * x1171 - c7 * x1193 + s7 * x1192;
-            let x1202 = k131 * x608 + k81 * x610 + k28 * x611 - k26 * x671 + x1201;
-            let x1203 = -s5 * x1202 - x740 - k6 * x1189 + x739 - c5 * x1200;
-            let x1204 = k145 * x608 - k33 * x611 + k28 * x670 - k27 * x668 + k80 * x664
-                - k79 * x663 + s6 * x1194 + c6 * x1199;
-            let x1205 = k7 * x1189 + x1204;
-            let x1206 = s4 * x1205 + c4 * x1203;
-            let x1207 = -x1187 - c5 * x1202 + x738 + k6 * x1186 + x737 + s5 * x1200;
-            let x1208 = k7 * (s4 * x1186) - c4 * x1187 - x1207;
-            let x1209 = k7 * x1189 - c4 * x1205 + s4 * x1203;
-            let x1210 = x675 - x950;
-            let x1211 = k105 * (x948 + x947) + k0 * x1210;
-            let x1212 = x675 + x950;
-            let x1213 = k106 * (x948 + x951) - k1 * x1212;
-            let x1214 = c7 * x1211 + s7 * x1213;
-            let x1215 = k140 * x618 - k19 * x623 - x1214;
-            let x1216 = qd7 * x949 + s7 * x676;
-            let x1217 = x952 + x1216;
-            let x1218 = qd7 * x946 - c7 * x676;
-            let x1219 = x953 + x1218;
-            let x1220 = k1 * x1217 + k0 * x1219;
-            let x1221 = k141 * x618 + k12 * x623 + x1220;
-            let x1222 = x719 + s6 * x1221 - x720 - c6 * x1215;
-            let x1223 = s7 * x1211 - c7 * x1213;
-            let x1224 = k19 * x681 - k12 * x682 - x1223;
-            let x1225 = c5 * x1222 - s5 * x1224;
-            let x1226 = x717 + x718 + c6 * x1221 + s6 * x1215;
-            let x1227 = s4 * x1226 + c4 * x1225;
-            let x1228 = c5 * x1224 + s5 * x1222;
-            let x1229 = k121 * x618 + k69 * x623 + k1 * x673;
-            let x1230 = k5 * x953 - k122 * (x947 - x948) + k70 * x1212 + k14 * x1218
-                - k16 * x1217 + k72 * x1229;
-            let x1231 = k73 * x952 - k123 * (x948 - x951) + k71 * x1210 - k16 * x1219
-                + x1229;
-            let x1232 = k125 * x618 + k18 * x619 + k15 * x623 - k146 * x676 - k13 * x682
-                - k76 * x1223 + s7 * x1231 - c7 * x1230;
-            let x1233 = k107 * x618 - k68 * x623 + k1 * x674;
-            let x1234 = k68 * x681 - k69 * x682;
-            let x1235 = k5 * x675 - k14 * x950 - k9 * (x947 - x951)
-                - k71 * (x952 - x1216) - k70 * (x953 - x1218) - c7 * x1234 + s7 * x1233
-                - k72 * (s7 * x1234 + c7 * x1233);
-            let x1236 = k128 * x618 + k77 * x620 - k17 * x623 - k13 * x681 + k4 * x1223
-                + x1235;
-            let x1237 = x723 - c6 * x1232 + x724 - s6 * x1236;
-            let x1238 = k147 * x618 + k75 * x623 - k15 * x678 - k17 * x680 + k12 * x673
-                + k19 * x674 + k4 * x1220 - k76 * x1214 + c7 * x1231 + s7 * x1230;
-            let x1239 = s5 * x1238 + k6 * x1228 + c5 * x1237;
-            let x1240 = x721 + s6 * x1232 - x722 - c6 * x1236;
-            let x1241 = k7 * x1228 - x1240;
-            let x1242 = c4 * x1239 - s4 * x1241;
-            let x1243 = c5 * x1238 - k7 * x1226 + k6 * x1225 - s5 * x1237;
-            let x1244 = k7 * (s4 * x1225 - c4 * x1226) - x1243;
-            let x1245 = k7 * x1228 - c4 * x1241 - s4 * x1239;
-            let x1246 = x704 + s7 * x955 - x705 - c7 * x954;
-            let x1247 = k0 * x694 - k1 * x695;
-            let x1248 = c6 * x1246 - s6 * x1247;
-            let x1249 = x702 + x703 + s7 * x954 + c7 * x955;
-            let x1250 = c5 * x1248 - s5 * x1249;
-            let x1251 = c6 * x1247 + s6 * x1246;
-            let x1252 = c4 * x1250 - s4 * x1251;
-            let x1253 = c5 * x1249 + s5 * x1248;
-            let x1254 = k122 * x630 - k5 * x631 - k70 * x633 - k14 * x689 - k16 * x695;
-            let x1255 = k123 * x630 + k73 * x632 + k71 * x633 + k16 * x694;
-            let x1256 = c7 * x1254 - s7 * x1255 + x711 - k76 * x1249 + x710;
-            let x1257 = k63 * x630 + k14 * x633 + k70 * x691 - k71 * x693 - x687
-                + k74 * x686;
-            let x1258 = k4 * x1249 - x1257;
-            let x1259 = c6 * x1256 + s6 * x1258;
-            let x1260 = k4 * x1247 - s7 * x1254 - c7 * x1255 + k76 * x1246 - x709 + x708;
-            let x1261 = k6 * x1253 - s5 * x1260 + c5 * x1259;
-            let x1262 = s6 * x1256 - c6 * x1258;
-            let x1263 = k7 * x1253 + x1262;
-            let x1264 = c4 * x1261 - s4 * x1263;
-            let x1265 = k7 * x1251 + k6 * x1250 - c5 * x1260 - s5 * x1259;
-            let x1266 = k7 * (c4 * x1251 + s4 * x1250) - x1265;
-            let x1267 = k7 * x1253 - c4 * x1263 - s4 * x1261;
-            let x1268 = s2 * x766
-                - c2 * (k95 * x571 - k54 * x572 - k148 * x576 + k56 * x577 + x1035)
-                + c2 * x767
-                + s2
-                    * (k54 * x571 + k149 * x576 - k96 * x572 + k55 * x577 + c3 * x1002
-                        + s3 * x1034 + c3 * x1032 - s3 * x996) + x32 * x812 + x69 * x813
-                - x107 * x814 + x137 * x815 - x160 * x816 - x176 * x817 - x181 * x818;
-            let x1269 = k102 * c2 + k103 * s2 + k150 * x576 - k53 * x577 + s3 * x1002
-                - c3 * x1034 + c3 * x996 + s3 * x1032 + x176 * x818;
-            let x1270 = x1035 + x160 * x818;
-            let x1271 = x1033 + x137 * x818;
-            let x1272 = x1030 + x107 * x818;
-            let x1273 = x1027 - x69 * x818;
-            let x1274 = x1024 + x32 * x818;
-            let x1275 = s2
-                * (-x759 - c3 * x1076 + x758 + s3 * x1104 + x765 + s3 * x1071 - x764
-                    - c3 * x1102) - c2 * x1105 - x188 * x812 - x187 * x813 + x186 * x814
-                - x185 * x815 + x184 * x816 - x183 * x817 + x182 * x818;
-            let x1276 = x761 - s3 * x1076 + x760 - c3 * x1104 + x762 + x763 - c3 * x1071
-                - s3 * x1102 - x30 * x812 - x67 * x813 + x105 * x814 - x135 * x815
-                + x157 * x816 + k23 * (x170 * x817) + x183 * x818;
-            let x1277 = x1105 + x157 * x817 - x184 * x818;
-            let x1278 = x1103 - x135 * x817 + x185 * x818;
-            let x1279 = x1100 + x105 * x817 - x186 * x818;
-            let x1280 = x1097 - x67 * x817 + x187 * x818;
-            let x1281 = x1094 + x30 * x817 - x188 * x818;
-            let x1282 = s2 * (k8 * (c3 * x1139) + s3 * x1137 + s3 * x1163 - c3 * x1161)
-                - c2 * x1164 + x205 * x812 + x203 * x813 - x201 * x814 + x199 * x815
-                - x198 * x816 - x197 * x817 - x195 * x818;
-            let x1283 = c3 * x1137 - k8 * (s3 * x1139) + c3 * x1163 + s3 * x1161
-                + x213 * x812 + x211 * x813 - x209 * x814 + x207 * x815 + x196 * x816
-                - x206 * x817 - x197 * x818;
-            let x1284 = x1164 - x22 * x812 - x59 * x813 + x97 * x814 - x128 * x815
-                + x189 * x816 - x196 * x817 + x198 * x818;
-            let x1285 = x1162 + x128 * x816 + x207 * x817 + x199 * x818;
-            let x1286 = x1159 - x97 * x816 - x209 * x817 - x201 * x818;
-            let x1287 = x1156 - x59 * x816 - x211 * x817 - x203 * x818;
-            let x1288 = x1153 + x22 * x816 + x213 * x817 + x205 * x818;
-            let x1289 = s2 * (s3 * x1188 - k8 * (c3 * x1189) - s3 * x1208 + c3 * x1206)
-                - c2 * x1209 + x256 * x812 + x248 * x813 - x240 * x814 - x235 * x815
-                + x233 * x816 + x232 * x817 + x230 * x818;
-            let x1290 = k8 * (s3 * x1189) + c3 * x1188 - c3 * x1208 - s3 * x1206
-                + x263 * x812 + x261 * x813 - x259 * x814 - x258 * x815 - x231 * x816
-                + x257 * x817 + x232 * x818;
-            let x1291 = x1209 - x255 * x812 - x247 * x813 - x239 * x814 - x228 * x815
-                - x217 * x816 + x231 * x817 - x233 * x818;
-            let x1292 = x1207 + x15 * x812 + x52 * x813 - x90 * x814
-                + k23 * (x214 * x815) - x228 * x816 + x258 * x817 + x235 * x818;
-            let x1293 = x1204 + x90 * x815 + x239 * x816 - x259 * x817 - x240 * x818;
-            let x1294 = x1201 - x52 * x815 + x247 * x816 + x261 * x817 + x248 * x818;
-            let x1295 = x1198 + x15 * x815 - x255 * x816 - x263 * x817 - x256 * x818;
-            let x1296 = c2 * x1245
-                + s2 * (k8 * (c3 * x1228 + s3 * x1227) - s3 * x1244 + c3 * x1242)
-                - x322 * x812 - x309 * x813 - x299 * x814 - x293 * x815 + x291 * x816
-                + x290 * x817 + x288 * x818;
-            let x1297 = k8 * (c3 * x1227 - s3 * x1228) - c3 * x1244 - s3 * x1242
-                - x328 * x812 - x326 * x813 - x325 * x814 - x324 * x815 - x289 * x816
-                + x323 * x817 + x290 * x818;
-            let x1298 = x1245 - x321 * x812 - x308 * x813 + x298 * x814 - x286 * x815
-                + x273 * x816 - x289 * x817 + x291 * x818;
-            let x1299 = x1243 + x318 * x812 + x306 * x813 - x280 * x814 - x275 * x815
-                + x286 * x816 + x324 * x817 + x293 * x818;
-            let x1300 = x1240 - x10 * x812 + x45 * x813 - k23 * (x81 * x814)
-                + x280 * x815 + x298 * x816 - x325 * x817 - x299 * x818;
-            let x1301 = x1238 - x45 * x814 + x306 * x815 + x308 * x816 + x326 * x817
-                + x309 * x818;
-            let x1302 = x1235 - x10 * x814 - x318 * x815 - x321 * x816 - x328 * x817
-                - x322 * x818;
-            let x1303 = c2 * x1267
-                + s2 * (k8 * (c3 * x1253 + s3 * x1252) - s3 * x1266 + c3 * x1264)
-                - x395 * x812 - x381 * x813 - x374 * x814 - x368 * x815 + x366 * x816
-                + x365 * x817 + x363 * x818;
-            let x1304 = k8 * (c3 * x1252 - s3 * x1253) - c3 * x1266 - s3 * x1264
-                - x400 * x812 - x399 * x813 - x398 * x814 - x397 * x815 - x364 * x816
-                + x396 * x817 + x365 * x818;
-            let x1305 = x1267 - x394 * x812 - x380 * x813 + x373 * x814 - x361 * x815
-                + x348 * x816 - x364 * x817 + x366 * x818;
-            let x1306 = x1265 - x392 * x812 + x378 * x813 - x355 * x814 - x350 * x815
-                + x361 * x816 + x397 * x817 + x368 * x818;
-            let x1307 = x1262 + x389 * x812 - x344 * x813 - x332 * x814 - x355 * x815
-                - x373 * x816 + x398 * x817 + x374 * x818;
-            let x1308 = x1260 - x3 * x812 + x329 * x813 + x344 * x814 - x378 * x815
-                - x380 * x816 - x399 * x817 - x381 * x818;
-            let x1309 = x1257 - x3 * x813 - x389 * x814 + x392 * x815 - x394 * x816
-                - x400 * x817 - x395 * x818;
-            let x1310 = x770 - x769 * x777;
-            let x1311 = x771 - x769 * x778 - x1310 * x784;
-            let x1312 = x772 - x769 * x779 - x1310 * x785 - x1311 * x792;
-            let x1313 = x773 - x769 * x780 - x1310 * x786 - x1311 * x793 - x1312 * x799;
-            let x1314 = x774 - x769 * x781 - x1310 * x787 - x1311 * x794 - x1312 * x800
-                - x1313 * x806;
-            let x1315 = x778 - x777 * x784;
-            let x1316 = x779 - x777 * x785 - x1315 * x792;
-            let x1317 = x780 - x777 * x786 - x1315 * x793 - x1316 * x799;
-            let x1318 = x781 - x777 * x787 - x1315 * x794 - x1316 * x800 - x1317 * x806;
-            let x1319 = x785 - x784 * x792;
-            let x1320 = x786 - x784 * x793 - x1319 * x799;
-            let x1321 = x787 - x784 * x794 - x1319 * x800 - x1320 * x806;
-            let x1322 = x793 - x792 * x799;
-            let x1323 = x794 - x792 * x800 - x1322 * x806;
-            let x1324 = x800 - x799 * x806;
-            let x1325 = k151 / pivot2;
-            let x1326 = k151 / pivot3;
-            let x1327 = k151 / pivot4;
-            let x1328 = k151 / pivot5;
-            let x1329 = k151 / pivot6;
-            let minv77 = k151 / pivot7;
-            let minv11 = k151 / pivot1 + x769 * x769 * x1325 + x1310 * x1310 * x1326
-                + x1311 * x1311 * x1327 + x1312 * x1312 * x1328 + x1313 * x1313 * x1329
-                + x1314 * x1314 * minv77;
-            let x1330 = x769 * x1325 - x777 * x1310 * x1326 - x1311 * x1315 * x1327
-                - x1312 * x1316 * x1328 - x1313 * x1317 * x1329 - x1314 * x1318 * minv77;
-            let minv12 = -x1330;
-            let minv22 = x1325 + x777 * x777 * x1326 + x1315 * x1315 * x1327
-                + x1316 * x1316 * x1328 + x1317 * x1317 * x1329 + x1318 * x1318 * minv77;
-            let x1331 = x1310 * x1326 - x784 * x1311 * x1327 - x1312 * x1319 * x1328
-                - x1313 * x1320 * x1329 - x1314 * x1321 * minv77;
-            let minv13 = -x1331;
-            let x1332 = x777 * x1326 - x784 * x1315 * x1327 - x1316 * x1319 * x1328
-                - x1317 * x1320 * x1329 - x1318 * x1321 * minv77;
-            let minv23 = -x1332;
-            let minv33 = x1326 + x784 * x784 * x1327 + x1319 * x1319 * x1328
-                + x1320 * x1320 * x1329 + x1321 * x1321 * minv77;
-            let x1333 = x1311 * x1327 - x792 * x1312 * x1328 - x1313 * x1322 * x1329
-                - x1314 * x1323 * minv77;
-            let minv14 = -x1333;
-            let x1334 = x1315 * x1327 - x792 * x1316 * x1328 - x1317 * x1322 * x1329
-                - x1318 * x1323 * minv77;
-            let minv24 = -x1334;
-            let x1335 = x784 * x1327 - x792 * x1319 * x1328 - x1320 * x1322 * x1329
-                - x1321 * x1323 * minv77;
-            let minv34 = -x1335;
-            let minv44 = x1327 + x792 * x792 * x1328 + x1322 * x1322 * x1329
-                + x1323 * x1323 * minv77;
-            let x1336 = x1312 * x1328 - x799 * x1313 * x1329 - x1314 * x1324 * minv77;
-            let minv15 = -x1336;
-            let x1337 = x1316 * x1328 - x799 * x1317 * x1329 - x1318 * x1324 * minv77;
-            let minv25 = -x1337;
-            let x1338 = x1319 * x1328 - x799 * x1320 * x1329 - x1321 * x1324 * minv77;
-            let minv35 = -x1338;
-            let x1339 = x792 * x1328 - x799 * x1322 * x1329 - x1323 * x1324 * minv77;
-            let minv45 = -x1339;
-            let minv55 = x1328 + x799 * x799 * x1329 + x1324 * x1324 * minv77;
-            let x1340 = x1313 * x1329 - x806 * x1314 * minv77;
-            let minv16 = -x1340;
-            let x1341 = x1317 * x1329 - x806 * x1318 * minv77;
-            let minv26 = -x1341;
-            let x1342 = x1320 * x1329 - x806 * x1321 * minv77;
-            let minv36 = -x1342;
-            let x1343 = x1322 * x1329 - x806 * x1323 * minv77;
-            let minv46 = -x1343;
-            let x1344 = x799 * x1329 - x806 * x1324 * minv77;
-            let minv56 = -x1344;
-            let minv66 = x1329 + x806 * x806 * minv77;
-            let x1345 = x1314 * minv77;
-            let minv17 = -x1345;
-            let x1346 = x1318 * minv77;
-            let minv27 = -x1346;
-            let x1347 = x1321 * minv77;
-            let minv37 = -x1347;
-            let x1348 = x1323 * minv77;
-            let minv47 = -x1348;
-            let x1349 = x1324 * minv77;
-            let minv57 = -x1349;
-            let x1350 = x806 * minv77;
-            let minv67 = -x1350;
-            let dqdd_dq12 = x1333 * x1271 + x1345 * x1274 - minv11 * x1268
-                - x1330 * x1269 - x1331 * x1270 - x1336 * x1272 - x1340 * x1273;
-            let dqdd_dq13 = minv11 * x1275 + x1330 * x1276 + x1331 * x1277
-                + x1333 * x1278 + x1336 * x1279 + x1340 * x1280 - x1345 * x1281;
-            let dqdd_dq14 = minv11 * x1282 + x1331 * x1284 + x1340 * x1287
-                - x1330 * x1283 - x1333 * x1285 - x1336 * x1286 - x1345 * x1288;
-            let dqdd_dq15 = minv11 * x1289 + x1331 * x1291 + x1333 * x1292
-                + x1345 * x1295 - x1330 * x1290 - x1336 * x1293 - x1340 * x1294;
-            let dqdd_dq16 = x1330 * x1297 + x1331 * x1298 + x1336 * x1300 + x1345 * x1302
-                - minv11 * x1296 - x1333 * x1299 - x1340 * x1301;
-            let dqdd_dq17 = x1330 * x1304 + x1331 * x1305 + x1340 * x1308 + x1345 * x1309
-                - minv11 * x1303 - x1333 * x1306 - x1336 * x1307;
-            let dqdd_dq22 = x1330 * x1268 + minv22 * x1269 + x1334 * x1271
-                + x1346 * x1274 - x1332 * x1270 - x1337 * x1272 - x1341 * x1273;
-            let dqdd_dq23 = x1332 * x1277 + x1334 * x1278 + x1337 * x1279 + x1341 * x1280
-                - x1330 * x1275 - minv22 * x1276 - x1346 * x1281;
-            let dqdd_dq24 = minv22 * x1283 + x1332 * x1284 + x1341 * x1287
-                - x1330 * x1282 - x1334 * x1285 - x1337 * x1286 - x1346 * x1288;
-            let dqdd_dq25 = minv22 * x1290 + x1332 * x1291 + x1334 * x1292
-                + x1346 * x1295 - x1330 * x1289 - x1337 * x1293 - x1341 * x1294;
-            let dqdd_dq26 = x1330 * x1296 + x1332 * x1298 + x1337 * x1300 + x1346 * x1302
-                - minv22 * x1297 - x1334 * x1299 - x1341 * x1301;
-            let dqdd_dq27 = x1330 * x1303 + x1332 * x1305 + x1341 * x1308 + x1346 * x1309
-                - minv22 * x1304 - x1334 * x1306 - x1337 * x1307;
-            let dqdd_dq32 = x1331 * x1268 + minv33 * x1270 + x1335 * x1271
-                + x1347 * x1274 - x1332 * x1269 - x1338 * x1272 - x1342 * x1273;
-            let dqdd_dq33 = x1332 * x1276 + x1335 * x1278 + x1338 * x1279 + x1342 * x1280
-                - x1331 * x1275 - minv33 * x1277 - x1347 * x1281;
-            let dqdd_dq34 = x1342 * x1287 - x1331 * x1282 - x1332 * x1283
-                - minv33 * x1284 - x1335 * x1285 - x1338 * x1286 - x1347 * x1288;
-            let dqdd_dq35 = x1335 * x1292 + x1347 * x1295 - x1331 * x1289 - x1332 * x1290
-                - minv33 * x1291 - x1338 * x1293 - x1342 * x1294;
-            let dqdd_dq36 = x1331 * x1296 + x1332 * x1297 + x1338 * x1300 + x1347 * x1302
-                - minv33 * x1298 - x1335 * x1299 - x1342 * x1301;
-            let dqdd_dq37 = x1331 * x1303 + x1332 * x1304 + x1342 * x1308 + x1347 * x1309
-                - minv33 * x1305 - x1335 * x1306 - x1338 * x1307;
-            let dqdd_dq42 = x1333 * x1268 + x1348 * x1274 - x1334 * x1269 - x1335 * x1270
-                - minv44 * x1271 - x1339 * x1272 - x1343 * x1273;
-            let dqdd_dq43 = x1334 * x1276 + x1335 * x1277 + x1339 * x1279 + x1343 * x1280
-                - x1333 * x1275 - minv44 * x1278 - x1348 * x1281;
-            let dqdd_dq44 = x1335 * x1284 + minv44 * x1285 + x1343 * x1287
-                - x1333 * x1282 - x1334 * x1283 - x1339 * x1286 - x1348 * x1288;
-            let dqdd_dq45 = x1335 * x1291 + x1348 * x1295 - x1333 * x1289 - x1334 * x1290
-                - minv44 * x1292 - x1339 * x1293 - x1343 * x1294;
-            let dqdd_dq46 = x1333 * x1296 + x1334 * x1297 + x1335 * x1298
-                + minv44 * x1299 + x1339 * x1300 + x1348 * x1302 - x1343 * x1301;
-            let dqdd_dq47 = x1333 * x1303 + x1334 * x1304 + x1335 * x1305
-                + minv44 * x1306 + x1343 * x1308 + x1348 * x1309 - x1339 * x1307;
-            let dqdd_dq52 = x1336 * x1268 + x1339 * x1271 + minv55 * x1272
-                + x1349 * x1274 - x1337 * x1269 - x1338 * x1270 - x1344 * x1273;
-            let dqdd_dq53 = x1337 * x1276 + x1338 * x1277 + x1339 * x1278 + x1344 * x1280
-                - x1336 * x1275 - minv55 * x1279 - x1349 * x1281;
-            let dqdd_dq54 = x1338 * x1284 + minv55 * x1286 + x1344 * x1287
-                - x1336 * x1282 - x1337 * x1283 - x1339 * x1285 - x1349 * x1288;
-            let dqdd_dq55 = x1338 * x1291 + x1339 * x1292 + minv55 * x1293
-                + x1349 * x1295 - x1336 * x1289 - x1337 * x1290 - x1344 * x1294;
-            let dqdd_dq56 = x1336 * x1296 + x1337 * x1297 + x1338 * x1298 + x1349 * x1302
-                - x1339 * x1299 - minv55 * x1300 - x1344 * x1301;
-            let dqdd_dq57 = x1336 * x1303 + x1337 * x1304 + x1338 * x1305
-                + minv55 * x1307 + x1344 * x1308 + x1349 * x1309 - x1339 * x1306;
-            let dqdd_dq62 = x1340 * x1268 + x1343 * x1271 + minv66 * x1273
-                + x1350 * x1274 - x1341 * x1269 - x1342 * x1270 - x1344 * x1272;
-            let dqdd_dq63 = x1341 * x1276 + x1342 * x1277 + x1343 * x1278 + x1344 * x1279
-                - x1340 * x1275 - minv66 * x1280 - x1350 * x1281;
-            let dqdd_dq64 = x1342 * x1284 - x1340 * x1282 - x1341 * x1283 - x1343 * x1285
-                - x1344 * x1286 - minv66 * x1287 - x1350 * x1288;
-            let dqdd_dq65 = x1342 * x1291 + x1343 * x1292 + minv66 * x1294
-                + x1350 * x1295 - x1340 * x1289 - x1341 * x1290 - x1344 * x1293;
-            let dqdd_dq66 = x1340 * x1296 + x1341 * x1297 + x1342 * x1298 + x1344 * x1300
-                + minv66 * x1301 + x1350 * x1302 - x1343 * x1299;
-            let dqdd_dq67 = x1340 * x1303 + x1341 * x1304 + x1342 * x1305 + x1350 * x1309
-                - x1343 * x1306 - x1344 * x1307 - minv66 * x1308;
-            let dqdd_dq72 = x1345 * x1268 + x1348 * x1271 - x1346 * x1269 - x1347 * x1270
-                - x1349 * x1272 - x1350 * x1273 - minv77 * x1274;
-            let dqdd_dq73 = x1346 * x1276 + x1347 * x1277 + x1348 * x1278 + x1349 * x1279
-                + x1350 * x1280 + minv77 * x1281 - x1345 * x1275;
-            let dqdd_dq74 = x1347 * x1284 + x1350 * x1287 + minv77 * x1288
-                - x1345 * x1282 - x1346 * x1283 - x1348 * x1285 - x1349 * x1286;
-            let dqdd_dq75 = x1347 * x1291 + x1348 * x1292 - x1345 * x1289 - x1346 * x1290
-                - x1349 * x1293 - x1350 * x1294 - minv77 * x1295;
-            let dqdd_dq76 = x1345 * x1296 + x1346 * x1297 + x1347 * x1298 + x1349 * x1300
-                - x1348 * x1299 - x1350 * x1301 - minv77 * x1302;
-            let dqdd_dq77 = x1345 * x1303 + x1346 * x1304 + x1347 * x1305 + x1350 * x1308
-                - x1348 * x1306 - x1349 * x1307 - minv77 * x1309;
-            let dqdd_dqd11 = x401 * minv11 - x564 * x1345 + x434 * x1330 + x465 * x1331
-                + x527 * x1336 - x497 * x1333 - x552 * x1340;
-            let dqdd_dqd12 = x565 * x1345 + x408 * minv11 + x435 * x1330 + x501 * x1333
-                + x554 * x1340 - x470 * x1331 - x530 * x1336;
-            let dqdd_dqd13 = x566 * x1345 + x414 * minv11 + x442 * x1330 + x471 * x1331
-                + x505 * x1333 + x556 * x1340 - x533 * x1336;
-            let dqdd_dqd14 = x506 * x1333 - x567 * x1345 + x536 * x1336 - x419 * minv11
-                - x448 * x1330 - x478 * x1331 - x558 * x1340;
-            let dqdd_dqd15 = x423 * minv11 - x568 * x1345 + x453 * x1330 + x484 * x1331
-                - x513 * x1333 - x537 * x1336 - x560 * x1340;
-            let dqdd_dqd16 = x519 * x1333 - x562 * x1345 + x544 * x1336 + x561 * x1340
-                - x426 * minv11 - x457 * x1330 - x489 * x1331;
-            let dqdd_dqd17 = x524 * x1333 + x550 * x1336 - x428 * minv11 - x460 * x1330
-                - x493 * x1331 - x563 * x1340;
-            let dqdd_dqd21 = x465 * x1332 - x564 * x1346 + x527 * x1337 - x401 * x1330
-                - x434 * minv22 - x497 * x1334 - x552 * x1341;
-            let dqdd_dqd22 = x565 * x1346 + x501 * x1334 + x554 * x1341 - x408 * x1330
-                - x435 * minv22 - x470 * x1332 - x530 * x1337;
-            let dqdd_dqd23 = x566 * x1346 + x471 * x1332 + x505 * x1334 + x556 * x1341
-                - x414 * x1330 - x442 * minv22 - x533 * x1337;
-            let dqdd_dqd24 = x419 * x1330 - x567 * x1346 + x448 * minv22 + x506 * x1334
-                + x536 * x1337 - x478 * x1332 - x558 * x1341;
-            let dqdd_dqd25 = x484 * x1332 - x568 * x1346 - x423 * x1330 - x453 * minv22
-                - x513 * x1334 - x537 * x1337 - x560 * x1341;
-            let dqdd_dqd26 = x426 * x1330 - x562 * x1346 + x457 * minv22 + x519 * x1334
-                + x544 * x1337 + x561 * x1341 - x489 * x1332;
-            let dqdd_dqd27 = x428 * x1330 + x460 * minv22 + x524 * x1334 + x550 * x1337
-                - x493 * x1332 - x563 * x1341;
-            let dqdd_dqd31 = x434 * x1332 - x564 * x1347 + x527 * x1338 - x401 * x1331
-                - x465 * minv33 - x497 * x1335 - x552 * x1342;
-            let dqdd_dqd32 = x565 * x1347 + x435 * x1332 + x470 * minv33 + x501 * x1335
-                + x554 * x1342 - x408 * x1331 - x530 * x1338;
-            let dqdd_dqd33 = x566 * x1347 + x442 * x1332 + x505 * x1335 + x556 * x1342
-                - x414 * x1331 - x471 * minv33 - x533 * x1338;
-            let dqdd_dqd34 = x419 * x1331 - x567 * x1347 + x478 * minv33 + x506 * x1335
-                + x536 * x1338 - x448 * x1332 - x558 * x1342;
-            let dqdd_dqd35 = x453 * x1332 - x568 * x1347 - x423 * x1331 - x484 * minv33
-                - x513 * x1335 - x537 * x1338 - x560 * x1342;
-            let dqdd_dqd36 = x426 * x1331 - x562 * x1347 + x489 * minv33 + x519 * x1335
-                + x544 * x1338 + x561 * x1342 - x457 * x1332;
-            let dqdd_dqd37 = x428 * x1331 + x493 * minv33 + x524 * x1335 + x550 * x1338
-                - x460 * x1332 - x563 * x1342;
-            let dqdd_dqd41 = x434 * x1334 - x564 * x1348 + x465 * x1335 + x497 * minv44
-                + x527 * x1339 - x401 * x1333 - x552 * x1343;
-            let dqdd_dqd42 = x565 * x1348 + x435 * x1334 + x554 * x1343 - x408 * x1333
-                - x470 * x1335 - x501 * minv44 - x530 * x1339;
-            let dqdd_dqd43 = x566 * x1348 + x442 * x1334 + x471 * x1335 + x556 * x1343
-                - x414 * x1333 - x505 * minv44 - x533 * x1339;
-            let dqdd_dqd44 = x419 * x1333 - x567 * x1348 + x536 * x1339 - x448 * x1334
-                - x478 * x1335 - x506 * minv44 - x558 * x1343;
-            let dqdd_dqd45 = x453 * x1334 - x568 * x1348 + x484 * x1335 + x513 * minv44
-                - x423 * x1333 - x537 * x1339 - x560 * x1343;
-            let dqdd_dqd46 = x426 * x1333 - x562 * x1348 + x544 * x1339 + x561 * x1343
-                - x457 * x1334 - x489 * x1335 - x519 * minv44;
-            let dqdd_dqd47 = x428 * x1333 + x550 * x1339 - x460 * x1334 - x493 * x1335
-                - x524 * minv44 - x563 * x1343;
-            let dqdd_dqd51 = x434 * x1337 - x564 * x1349 + x465 * x1338 - x401 * x1336
-                - x497 * x1339 - x527 * minv55 - x552 * x1344;
-            let dqdd_dqd52 = x565 * x1349 + x435 * x1337 + x501 * x1339 + x530 * minv55
-                + x554 * x1344 - x408 * x1336 - x470 * x1338;
-            let dqdd_dqd53 = x566 * x1349 + x442 * x1337 + x471 * x1338 + x505 * x1339
-                + x533 * minv55 + x556 * x1344 - x414 * x1336;
-            let dqdd_dqd54 = x419 * x1336 - x567 * x1349 + x506 * x1339 - x448 * x1337
-                - x478 * x1338 - x536 * minv55 - x558 * x1344;
-            let dqdd_dqd55 = x453 * x1337 - x568 * x1349 + x484 * x1338 + x537 * minv55
-                - x423 * x1336 - x513 * x1339 - x560 * x1344;
-            let dqdd_dqd56 = x426 * x1336 - x562 * x1349 + x519 * x1339 + x561 * x1344
-                - x457 * x1337 - x489 * x1338 - x544 * minv55;
-            let dqdd_dqd57 = x428 * x1336 + x524 * x1339 - x460 * x1337 - x493 * x1338
-                - x550 * minv55 - x563 * x1344;
-            let dqdd_dqd61 = x434 * x1341 - x564 * x1350 + x465 * x1342 + x527 * x1344
-                + x552 * minv66 - x401 * x1340 - x497 * x1343;
-            let dqdd_dqd62 = x565 * x1350 + x435 * x1341 + x501 * x1343 - x408 * x1340
-                - x470 * x1342 - x530 * x1344 - x554 * minv66;
-            let dqdd_dqd63 = x566 * x1350 + x442 * x1341 + x471 * x1342 + x505 * x1343
-                - x414 * x1340 - x533 * x1344 - x556 * minv66;
-            let dqdd_dqd64 = x419 * x1340 - x567 * x1350 + x506 * x1343 + x536 * x1344
-                + x558 * minv66 - x448 * x1341 - x478 * x1342;
-            let dqdd_dqd65 = x453 * x1341 - x568 * x1350 + x484 * x1342 + x560 * minv66
-                - x423 * x1340 - x513 * x1343 - x537 * x1344;
-            let dqdd_dqd66 = x426 * x1340 - x562 * x1350 + x519 * x1343 + x544 * x1344
-                - x457 * x1341 - x489 * x1342 - x561 * minv66;
-            let dqdd_dqd67 = x428 * x1340 + x524 * x1343 + x550 * x1344 + x563 * minv66
-                - x460 * x1341 - x493 * x1342;
-            let dqdd_dqd71 = x564 * minv77 + x434 * x1346 + x465 * x1347 + x527 * x1349
-                - x401 * x1345 - x497 * x1348 - x552 * x1350;
-            let dqdd_dqd72 = x435 * x1346 - x565 * minv77 + x501 * x1348 + x554 * x1350
-                - x408 * x1345 - x470 * x1347 - x530 * x1349;
-            let dqdd_dqd73 = x442 * x1346 - x566 * minv77 + x471 * x1347 + x505 * x1348
-                + x556 * x1350 - x414 * x1345 - x533 * x1349;
-            let dqdd_dqd74 = x567 * minv77 + x419 * x1345 + x506 * x1348 + x536 * x1349
-                - x448 * x1346 - x478 * x1347 - x558 * x1350;
-            let dqdd_dqd75 = x568 * minv77 + x453 * x1346 + x484 * x1347 - x423 * x1345
-                - x513 * x1348 - x537 * x1349 - x560 * x1350;
-            let dqdd_dqd76 = x562 * minv77 + x426 * x1345 + x519 * x1348 + x544 * x1349
-                + x561 * x1350 - x457 * x1346 - x489 * x1347;
-            let dqdd_dqd77 = x428 * x1345 + x524 * x1348 + x550 * x1349 - x460 * x1346
-                - x493 * x1347 - x563 * x1350;
+            let x761 = tau2 + k109 * s2 - k110 * c2 + k54 * x564 + k111 * x565
+                + c3 * x720 - s3 * x719 - x723 * x722;
+            let x762 = tau3 + x717 - x724 * x722 - x761 * x731;
+            let x763 = tau4 - x710 - x725 * x722 - x761 * x732 - x762 * x738;
+            let x764 = tau5 + x702 - x726 * x722 - x761 * x733 - x762 * x739
+                - x763 * x746;
+            let x765 = tau6 + x696 - x727 * x722 - x761 * x734 - x762 * x740
+                - x763 * x747 - x764 * x753;
+            let x766 = (tau7 - x689 - x728 * x722 - x761 * x735 - x762 * x741
+                - x763 * x748 - x764 * x754 - x765 * x760) / pivot7;
+            let x767 = x765 / pivot6 - x760 * x766;
+            let x768 = x764 / pivot5 - x754 * x766 - x753 * x767;
+            let x769 = x763 / pivot4 - x748 * x766 - x747 * x767 - x746 * x768;
+            let x770 = x762 / pivot3 - x741 * x766 - x740 * x767 - x739 * x768
+                - x738 * x769;
+            let x771 = x761 / pivot2 - x735 * x766 - x734 * x767 - x733 * x768
+                - x732 * x769 - x731 * x770;
+            let x772 = x722 / pivot1 - x728 * x766 - x727 * x767 - x726 * x768
+                - x725 * x769 - x724 * x770 - x723 * x771;
+            let x773 = s4 * x568;
+            let x774 = c4 * x568;
+            let x775 = s3 * x558;
+            let x776 = (x775 * x568).value();
+            let x777 = (x557 * x569).value();
+            let x778 = x776 - x777;
+            let x779 = c3 * x558;
+            let x780 = x779 * x568 + x775 * x567;
+            let x781 = c4 * x557 - s4 * x779;
+            let x782 = (x781 * x579).value();
+            let x783 = (x775 * x580).value();
+            let x784 = x783 + x782;
+            let x785 = s4 * x557 + c4 * x779;
+            let x786 = x785 * x579 - x781 * x578;
+            let x787 = c5 * x775 + s5 * x785;
+            let x788 = (x787 * x591).value();
+            let x789 = (x781 * x592).value();
+            let x790 = c5 * x785 - s5 * x775;
+            let x791 = x790 * x591 - x787 * x590;
+            let x792 = c6 * x781 - s6 * x790;
+            let x793 = (x792 * x601).value();
+            let x794 = (x787 * x602).value();
+            let x795 = x794 + x793;
+            let x796 = s6 * x781 + c6 * x790;
+            let x797 = x796 * x601 - x792 * x600;
+            let x798 = c7 * x787 - s7 * x796;
+            let x799 = (x798 * x613).value();
+            let x800 = (x792 * x614).value();
+            let x801 = s7 * x787 + c7 * x796;
+            let x802 = x801 * x613 - x798 * x612;
+            let x803 = (x801 * x612).value();
+            let x804 = (x796 * x600).value();
+            let x805 = x794 - x804;
+            let x806 = x614 * x801 + x792 * x612;
+            let x807 = x614 * x798 - x792 * x613;
+            let x808 = (x790 * x590).value();
+            let x809 = x602 * x796 - x787 * x600;
+            let x810 = x602 * x792 + x787 * x601;
+            let x811 = (x785 * x578).value();
+            let x812 = x783 - x811;
+            let x813 = x592 * x790 - x781 * x590;
+            let x814 = x592 * x787 + x781 * x591;
+            let x815 = (x779 * x567).value();
+            let x816 = x580 * x785 - x775 * x578;
+            let x817 = x580 * x781 + x775 * x579;
+            let x818 = k66 * s2 + k23 * x564;
+            let x819 = x569 * x775 - x557 * x568;
+            let x820 = x569 * x779 - x557 * x567;
+            let x821 = k66 * c2 - k8 * x565;
+            let x822 = (x773 * x579).value();
+            let x823 = (x567 * x580).value();
+            let x824 = x823 + x822;
+            let x825 = x774 * x579 + x773 * x578;
+            let x826 = c5 * x567 - s5 * x774;
+            let x827 = (x826 * x591).value();
+            let x828 = (x773 * x592).value();
+            let x829 = s5 * x567 + c5 * x774;
+            let x830 = x829 * x591 + x826 * x590;
+            let x831 = c6 * x773 + s6 * x829;
+            let x832 = (x831 * x601).value();
+            let x833 = (x826 * x602).value();
+            let x834 = x833 + x832;
+            let x835 = c6 * x829 - s6 * x773;
+            let x836 = x835 * x601 + x831 * x600;
+            let x837 = c7 * x826 + s7 * x835;
+            let x838 = (x837 * x613).value();
+            let x839 = (x831 * x614).value();
+            let x840 = c7 * x835 - s7 * x826;
+            let x841 = x840 * x613 + x837 * x612;
+            let x842 = (x840 * x612).value();
+            let x843 = (x835 * x600).value();
+            let x844 = x833 + x843;
+            let x845 = x614 * x840 - x831 * x612;
+            let x846 = x614 * x837 - x831 * x613;
+            let x847 = (x829 * x590).value();
+            let x848 = x602 * x835 + x826 * x600;
+            let x849 = x602 * x831 + x826 * x601;
+            let x850 = (x774 * x578).value();
+            let x851 = x823 + x850;
+            let x852 = x592 * x829 + x773 * x590;
+            let x853 = x592 * x826 + x773 * x591;
+            let x854 = x580 * x774 + x567 * x578;
+            let x855 = x580 * x773 + x567 * x579;
+            let x856 = s5 * x579;
+            let x857 = (x856 * x591).value();
+            let x858 = (x578 * x592).value();
+            let x859 = c5 * x579;
+            let x860 = x859 * x591 - x856 * x590;
+            let x861 = c6 * x578 - s6 * x859;
+            let x862 = (x861 * x601).value();
+            let x863 = (x856 * x602).value();
+            let x864 = x863 + x862;
+            let x865 = s6 * x578 + c6 * x859;
+            let x866 = x865 * x601 - x861 * x600;
+            let x867 = c7 * x856 - s7 * x865;
+            let x868 = (x867 * x613).value();
+            let x869 = (x861 * x614).value();
+            let x870 = s7 * x856 + c7 * x865;
+            let x871 = x870 * x613 - x867 * x612;
+            let x872 = (x870 * x612).value();
+            let x873 = (x865 * x600).value();
+            let x874 = x863 - x873;
+            let x875 = x614 * x870 + x861 * x612;
+            let x876 = x614 * x867 - x861 * x613;
+            let x877 = (x859 * x590).value();
+            let x878 = x602 * x865 - x856 * x600;
+            let x879 = x602 * x861 + x856 * x601;
+            let x880 = x592 * x859 - x578 * x590;
+            let x881 = x592 * x856 + x578 * x591;
+            let x882 = s6 * x591;
+            let x883 = (x882 * x601).value();
+            let x884 = (x590 * x602).value();
+            let x885 = x883 - x884;
+            let x886 = c6 * x591;
+            let x887 = x886 * x601 + x882 * x600;
+            let x888 = c7 * x590 - s7 * x886;
+            let x889 = (x888 * x613).value();
+            let x890 = (x882 * x614).value();
+            let x891 = s7 * x590 + c7 * x886;
+            let x892 = x891 * x613 - x888 * x612;
+            let x893 = (x891 * x612).value();
+            let x894 = (x886 * x600).value();
+            let x895 = x884 - x894;
+            let x896 = x614 * x891 - x882 * x612;
+            let x897 = x614 * x888 + x882 * x613;
+            let x898 = x602 * x886 - x590 * x600;
+            let x899 = x602 * x882 - x590 * x601;
+            let x900 = s7 * x601;
+            let x901 = (x900 * x613).value();
+            let x902 = (x600 * x614).value();
+            let x903 = c7 * x601;
+            let x904 = x903 * x613 + x900 * x612;
+            let x905 = (x903 * x612).value();
+            let x906 = x614 * x903 + x600 * x612;
+            let x907 = x614 * x900 + x600 * x613;
+            let x908 = s3 * x560;
+            let x909 = qd3 * x779 - x908;
+            let x910 = x786 - x909;
+            let x911 = c3 * x560;
+            let x912 = qd3 * x775 + x911;
+            let x913 = qd4 * x785 - c4 * x559 - s4 * x912;
+            let x914 = x791 - x913;
+            let x915 = s4 * x559 + qd4 * x781 - c4 * x912;
+            let x916 = c5 * x909 + qd5 * x790 + s5 * x915;
+            let x917 = x797 - x916;
+            let x918 = s5 * x909 + qd5 * x787 - c5 * x915;
+            let x919 = c6 * x913 + qd6 * x796 - s6 * x918;
+            let x920 = x802 - x919;
+            let x921 = k112 * (x799 - x800) + k67 * x920;
+            let x922 = x919 + x802;
+            let x923 = k113 * (x800 + x803) - k71 * x922;
+            let x924 = c7 * x921 - s7 * x923;
+            let x925 = k114 * x795 + k19 * x917 + k115 * x924;
+            let x926 = x916 + x797;
+            let x927 = qd6 * x792 - s6 * x913 - c6 * x918;
+            let x928 = qd7 * x801 - c7 * x916 + s7 * x927;
+            let x929 = x806 + x928;
+            let x930 = s7 * x916 + qd7 * x798 + c7 * x927;
+            let x931 = x807 + x930;
+            let x932 = k71 * x929 - k67 * x931;
+            let x933 = k116 * x805 + k117 * x926 - k115 * x932;
+            let x934 = k118 * (x789 + x788) - k32 * x914 - s6 * x933 - c6 * x925;
+            let x935 = x913 + x791;
+            let x936 = x809 + x919;
+            let x937 = x810 + x927;
+            let x938 = s7 * x921 + c7 * x923;
+            let x939 = k119 * (x789 - x808) - k31 * x935 + k120 * x936 - k19 * x937
+                - k115 * x938;
+            let x940 = s5 * x939 + c5 * x934;
+            let x941 = k121 * x784 + k89 * x910 + x940;
+            let x942 = x909 + x786;
+            let x943 = x813 + x916;
+            let x944 = x814 + x918;
+            let x945 = k31 * x943 + k32 * x944 - c6 * x933 + s6 * x925;
+            let x946 = k122 * x812 + k88 * x942 + x945;
+            let x947 = x559 + x780;
+            let x948 = x816 + x913;
+            let x949 = x817 + x915;
+            let x950 = s5 * x934 - c5 * x939;
+            let x951 = k88 * x948 - k89 * x949 + x950;
+            let x952 = x909 + x820;
+            let x953 = s3 * x821 - k23 * x911;
+            let x954 = k7 * x947 - x953;
+            let x955 = x818 + k7 * x952;
+            let x956 = k23 * x908 + c3 * x821;
+            let x957 = k63 * x778 + x956;
+            let x958 = c4 * x955 - s4 * x957;
+            let x959 = k62 * x812 + k7 * x942 - x958;
+            let x960 = x954 + k7 * x948 - k6 * x949;
+            let x961 = c4 * x957 + s4 * x955;
+            let x962 = k63 * x784 + k6 * x910 + x961;
+            let x963 = c5 * x960 - s5 * x962;
+            let x964 = c5 * x962 + s5 * x960;
+            let x965 = c6 * x959 + s6 * x964;
+            let x966 = k123 * x805 + k71 * x926 - k1 * x965;
+            let x967 = k5 * x807 + k14 * x930 - k124 * (x800 + x799) + k16 * x929
+                - k72 * x922 + k74 * x966;
+            let x968 = k75 * x806 - k125 * (x800 - x803) + k16 * x931 - k73 * x920
+                - x966;
+            let x969 = k126 * x810 + k127 * (x793 - x794) - k77 * x927 - k15 * x926
+                - k13 * x936 + k20 * x963 + k128 * x938 + s7 * x968 + c7 * x967;
+            let x970 = c6 * x964 - s6 * x959;
+            let x971 = k112 * x795 + k70 * x917 - k129 * x970;
+            let x972 = k71 * x936 - k70 * x937 - k1 * x963;
+            let x973 = k14 * x802 - k5 * x919 - k9 * (x799 + x803) + k73 * (x806 - x928)
+                - k72 * (x807 - x930) - c7 * x972 - s7 * x971
+                + k74 * (c7 * x971 - s7 * x972);
+            let x974 = k79 * x809 + k130 * (x794 + x804) + k17 * x917 - k13 * x937
+                - k12 * x963 - x938 - x973;
+            let x975 = k36 * x814 + k38 * x918 - k131 * (x788 - x789) - k34 * x935
+                - k33 * x943 + k82 * x959 - c6 * x969 - s6 * x974;
+            let x976 = k18 * x916 + k77 * x797 - k132 * (x793 + x804)
+                + k17 * (x809 - x919) + k15 * (x810 - x927) + k20 * x970 - x932
+                - k12 * x965 - k128 * x924 - c7 * x968 + s7 * x967;
+            let x977 = k83 * x813 + k133 * (x789 + x808) - k35 * x914 - k33 * x944
+                + k81 * x959 + x976;
+            let x978 = k46 * x817 + k42 * x915 - k134 * (x782 - x783) + k44 * x942
+                - k43 * x948 - k90 * x954 + s5 * x977 - k21 * x950 - c5 * x975;
+            let x979 = k38 * x791 - k36 * x913 + k135 * (x788 + x808)
+                + k35 * (x813 - x916) - k34 * (x814 - x918) - k81 * x963 - k82 * x964
+                + s6 * x969 - c6 * x974;
+            let x980 = k91 * x816 - k136 * (x783 + x811) + k92 * x954 - k45 * x910
+                - k43 * x949 + x950 - x979;
+            let x981 = k42 * x786 - k46 * x909 + k137 * (x782 + x811)
+                + k45 * (x816 - x913) + k44 * (x817 - x915) + k92 * x958 + k90 * x961
+                - x945 - c5 * x977 + k21 * x940 - s5 * x975;
+            let x982 = k96 * x818 - k53 * x912 + k138 * (x777 - x815)
+                + k139 * (x777 + x776) - k49 * x819 + k48 * x952 - k50 * x947
+                - k26 * x951 + s4 * x980 + c4 * x978;
+            let x983 = k140 * x559 + k99 * x818 + k100 * x820 + k141 * (x777 + x815)
+                - k142 * x778 - k143 * x780 - k48 * (x912 + x819) - c4 * x946 + s4 * x941
+                - x981 - k26 * (s4 * x946 + c4 * x941);
+            let x984 = k49 * x559 - k53 * x780 - k144 * (x776 - x815)
+                - k98 * (x820 - x909) - k97 * (x819 - x912) - k99 * x953 - k96 * x956
+                + x951 - c4 * x980 + s4 * x978;
+            let x985 = x627 - x825;
+            let x986 = qd4 * x774 + s4 * x628;
+            let x987 = x830 - x986;
+            let x988 = qd4 * x773 - c4 * x628;
+            let x989 = c5 * x627 + qd5 * x829 - s5 * x988;
+            let x990 = x836 - x989;
+            let x991 = qd5 * x826 - s5 * x627 - c5 * x988;
+            let x992 = c6 * x986 + qd6 * x835 + s6 * x991;
+            let x993 = x841 - x992;
+            let x994 = k112 * (x838 - x839) - k67 * x993;
+            let x995 = x992 + x841;
+            let x996 = k113 * (x839 - x842) + k71 * x995;
+            let x997 = c7 * x994 - s7 * x996;
+            let x998 = k114 * x834 - k19 * x990 + k115 * x997;
+            let x999 = x989 + x836;
+            let x1000 = s6 * x986 + qd6 * x831 - c6 * x991;
+            let x1001 = qd7 * x840 - c7 * x989 - s7 * x1000;
+            let x1002 = x845 + x1001;
+            let x1003 = qd7 * x837 - s7 * x989 + c7 * x1000;
+            let x1004 = x846 + x1003;
+            let x1005 = k71 * x1002 + k67 * x1004;
+            let x1006 = k116 * x844 - k117 * x999 + k115 * x1005;
+            let x1007 = k118 * (x828 + x827) + k32 * x987 - s6 * x1006 - c6 * x998;
+            let x1008 = x986 + x830;
+            let x1009 = x848 + x992;
+            let x1010 = x849 + x1000;
+            let x1011 = s7 * x994 + c7 * x996;
+            let x1012 = k119 * (x828 + x847) + k31 * x1008 - k120 * x1009 - k19 * x1010
+                - k115 * x1011;
+            let x1013 = s5 * x1012 + c5 * x1007;
+            let x1014 = k121 * x824 + k89 * x985 + x1013;
+            let x1015 = x627 + x825;
+            let x1016 = x852 + x989;
+            let x1017 = x853 + x991;
+            let x1018 = k31 * x1016 - k32 * x1017 + c6 * x1006 - s6 * x998;
+            let x1019 = k122 * x851 - k88 * x1015 - x1018;
+            let x1020 = x854 + x986;
+            let x1021 = x855 + x988;
+            let x1022 = s5 * x1007 - c5 * x1012;
+            let x1023 = k88 * x1020 + k89 * x1021 - x1022;
+            let x1024 = k7 * x577 + x625;
+            let x1025 = k63 * x573 - x626;
+            let x1026 = k7 * (c4 * x634) + s4 * x1025;
+            let x1027 = k62 * x851 + x1026 - k7 * x1015;
+            let x1028 = k7 * x1020 - x1024 + k6 * x1021;
+            let x1029 = c4 * x1025 - k7 * (s4 * x634);
+            let x1030 = k63 * x824 + k6 * x985 + x1029;
+            let x1031 = c5 * x1028 + s5 * x1030;
+            let x1032 = c5 * x1030 - s5 * x1028;
+            let x1033 = c6 * x1027 + s6 * x1032;
+            let x1034 = k123 * x844 - k71 * x999 - k1 * x1033;
+            let x1035 = k5 * x846 + k14 * x1003 - k124 * (x839 + x838) + k72 * x995
+                - k16 * x1002 + k74 * x1034;
+            let x1036 = k75 * x845 + k125 * (x839 + x842) - k73 * x993 - k16 * x1004
+                + x1034;
+            let x1037 = k126 * x849 + k127 * (x832 - x833) - k77 * x1000 + k15 * x999
+                + k13 * x1009 - k20 * x1031 + k128 * x1011 - s7 * x1036 + c7 * x1035;
+            let x1038 = c6 * x1032 - s6 * x1027;
+            let x1039 = k112 * x834 - k70 * x990 - k129 * x1038;
+            let x1040 = k71 * x1009 + k70 * x1010 - k1 * x1031;
+            let x1041 = k14 * x841 - k5 * x992 + k9 * (x838 - x842)
+                + k73 * (x845 - x1001) + k72 * (x846 - x1003) - c7 * x1040 + s7 * x1039
+                - k74 * (s7 * x1040 + c7 * x1039);
+            let x1042 = k79 * x848 - k130 * (x833 - x843) + k17 * x990 + k13 * x1010
+                - k12 * x1031 + x1011 - x1041;
+            let x1043 = k36 * x853 + k38 * x991 - k131 * (x827 - x828) + k34 * x1008
+                + k33 * x1016 + k82 * x1027 + s6 * x1042 - c6 * x1037;
+            let x1044 = k18 * x989 + k77 * x836 + k132 * (x832 - x843)
+                + k17 * (x848 - x992) - k15 * (x849 - x1000) + k12 * x1033 - x1005
+                - k20 * x1038 + k128 * x997 - c7 * x1036 - s7 * x1035;
+            let x1045 = k83 * x852 - k133 * (x828 - x847) + k33 * x1017 - k35 * x987
+                - k81 * x1027 + x1044;
+            let x1046 = k46 * x855 + k42 * x988 - k134 * (x822 - x823) - k90 * x1024
+                + k43 * x1020 - k44 * x1015 - s5 * x1045 - k21 * x1022 - c5 * x1043;
+            let x1047 = k38 * x830 - k36 * x986 - k135 * (x827 - x847)
+                + k35 * (x852 - x989) + k34 * (x853 - x991) + k82 * x1032 - k81 * x1031
+                - s6 * x1037 - c6 * x1042;
+            let x1048 = k91 * x854 + k136 * (x823 - x850) - k92 * x1024 + k45 * x985
+                + k43 * x1021 - x1022 - x1047;
+            let x1049 = k46 * x627 + k137 * (x822 - x850) - k42 * x825
+                + k44 * (x855 - x988) - k45 * (x854 - x986) + k90 * x1029 - k92 * x1026
+                + x1018 + c5 * x1045 + k21 * x1013 - s5 * x1043;
+            let x1050 = k138 * x573 + x567 * (k139 * x568 - k49 * x569) - k50 * x577
+                - k53 * x628 - k48 * x634 + k26 * x1023 - s4 * x1048 + c4 * x1046 - x713
+                - x716;
+            let x1051 = k142 * x573 + k51 * x577 + x568 * (k100 * x569 + k141 * x567)
+                + k48 * x633 + c4 * x1019 - s4 * x1014 + x1049 - x714
+                + k26 * (s4 * x1019 + c4 * x1014) - x715;
+            let x1052 = k145 * x573 + k53 * x577 + k97 * x630 - k99 * x625 - k96 * x626
+                - k98 * x632 + x1023 - c4 * x1048 - s4 * x1046;
+            let x1053 = x640 - x860;
+            let x1054 = qd5 * x859 + s5 * x641;
+            let x1055 = x866 - x1054;
+            let x1056 = qd5 * x856 - c5 * x641;
+            let x1057 = qd6 * x865 + c6 * x640 - s6 * x1056;
+            let x1058 = x871 - x1057;
+            let x1059 = k112 * (x868 - x869) + k67 * x1058;
+            let x1060 = x1057 + x871;
+            let x1061 = k113 * (x869 + x872) - k71 * x1060;
+            let x1062 = c7 * x1059 - s7 * x1061;
+            let x1063 = k114 * x864 + k19 * x1055 + k115 * x1062;
+            let x1064 = x1054 + x866;
+            let x1065 = qd6 * x861 - s6 * x640 - c6 * x1056;
+            let x1066 = qd7 * x870 - c7 * x1054 + s7 * x1065;
+            let x1067 = x875 + x1066;
+            let x1068 = qd7 * x867 + s7 * x1054 + c7 * x1065;
+            let x1069 = x876 + x1068;
+            let x1070 = k71 * x1067 - k67 * x1069;
+            let x1071 = k116 * x874 + k117 * x1064 - k115 * x1070;
+            let x1072 = k118 * (x858 + x857) + k32 * x1053 - s6 * x1071 - c6 * x1063;
+            let x1073 = x640 + x860;
+            let x1074 = x878 + x1057;
+            let x1075 = x879 + x1065;
+            let x1076 = s7 * x1059 + c7 * x1061;
+            let x1077 = k119 * (x858 - x877) - k31 * x1073 + k120 * x1074 - k19 * x1075
+                - k115 * x1076;
+            let x1078 = s5 * x1077 + c5 * x1072;
+            let x1079 = k121 * x584 - k89 * x589 + x1078;
+            let x1080 = x880 + x1054;
+            let x1081 = x881 + x1056;
+            let x1082 = k31 * x1080 + k32 * x1081 - c6 * x1071 + s6 * x1063;
+            let x1083 = k122 * x584 + k88 * x589 - x1082;
+            let x1084 = s5 * x1072 - c5 * x1077;
+            let x1085 = k89 * x646 - k88 * x647 - x1084;
+            let x1086 = k62 * x584 + k7 * x589 + x638;
+            let x1087 = k6 * x646 - k7 * x647;
+            let x1088 = k63 * x584 - k6 * x589 + x639;
+            let x1089 = c5 * x1087 + s5 * x1088;
+            let x1090 = c5 * x1088 - s5 * x1087;
+            let x1091 = c6 * x1086 - s6 * x1090;
+            let x1092 = k123 * x874 + k71 * x1064 + k1 * x1091;
+            let x1093 = k5 * x876 - k124 * (x869 + x868) + k14 * x1068 - k72 * x1060
+                + k16 * x1067 + k74 * x1092;
+            let x1094 = k75 * x875 - k125 * (x869 - x872) - k73 * x1058 + k16 * x1069
+                - x1092;
+            let x1095 = k126 * x879 + k127 * (x862 - x863) - k15 * x1064 - k77 * x1065
+                - k13 * x1074 - k20 * x1089 + k128 * x1076 + s7 * x1094 + c7 * x1093;
+            let x1096 = s6 * x1086 + c6 * x1090;
+            let x1097 = k112 * x864 + k70 * x1055 - k129 * x1096;
+            let x1098 = k71 * x1074 + k1 * x1089 - k70 * x1075;
+            let x1099 = k14 * x871 - k5 * x1057 - k9 * (x868 + x872)
+                + k73 * (x875 - x1066) - k72 * (x876 - x1068) - c7 * x1098 - s7 * x1097
+                + k74 * (c7 * x1097 - s7 * x1098);
+            let x1100 = k79 * x878 + k130 * (x863 + x873) + k17 * x1055 + k12 * x1089
+                - k13 * x1075 - x1076 - x1099;
+            let x1101 = k36 * x881 - k131 * (x857 - x858) + k38 * x1056 - k34 * x1073
+                - k33 * x1080 - k82 * x1086 - c6 * x1095 - s6 * x1100;
+            let x1102 = k18 * x1054 + k77 * x866 - k132 * (x862 + x873)
+                + k17 * (x878 - x1057) + k15 * (x879 - x1065) + k12 * x1091 + k20 * x1096
+                - x1070 - k128 * x1062 - c7 * x1094 + s7 * x1093;
+            let x1103 = k83 * x880 + k133 * (x858 + x877) + k35 * x1053 - k33 * x1081
+                - k81 * x1086 + x1102;
+            let x1104 = k36 * x640 - k38 * x860 - k135 * (x857 + x877)
+                + k34 * (x881 - x1056) - k35 * (x880 - x1054) + k82 * x1090 - k81 * x1089
+                + c6 * x1100 - s6 * x1095;
+            let x1105 = k44 * x589 + x578 * (k134 * x579 - k46 * x580) - k42 * x641
+                + k43 * x647 - s5 * x1103 + k21 * x1084 + x709 + c5 * x1101;
+            let x1106 = k45 * x589 - x579 * (k136 * x578 - k91 * x580) - k43 * x646
+                + x1084 + x1104 - x708;
+            let x1107 = k146 * x584 - k42 * x589 + k44 * x643 + k45 * x645 + k92 * x638
+                + k90 * x639 - x1082 - c5 * x1103 + k21 * x1078 - s5 * x1101;
+            let x1108 = k26 * x1085 + s4 * x1106 - c4 * x1105;
+            let x1109 = c4 * x1083 + s4 * x1079 + x711 - x1107 + k47 * x712
+                - k26 * (c4 * x1079 - s4 * x1083);
+            let x1110 = x1085 + c4 * x1106 + s4 * x1105;
+            let x1111 = x653 - x887;
+            let x1112 = qd6 * x886 - s6 * x654;
+            let x1113 = x892 - x1112;
+            let x1114 = k147 * (x890 + x889) + k0 * x1113;
+            let x1115 = x1112 + x892;
+            let x1116 = k148 * (x890 - x893) + k1 * x1115;
+            let x1117 = c7 * x1114 + s7 * x1116;
+            let x1118 = k149 * x885 + k20 * x1111 - x1117;
+            let x1119 = x653 + x887;
+            let x1120 = qd6 * x882 + c6 * x654;
+            let x1121 = qd7 * x891 - c7 * x653 - s7 * x1120;
+            let x1122 = x896 + x1121;
+            let x1123 = qd7 * x888 + s7 * x653 - c7 * x1120;
+            let x1124 = x897 + x1123;
+            let x1125 = k1 * x1122 - k0 * x1124;
+            let x1126 = k150 * x895 + k12 * x1119 - x1125;
+            let x1127 = x898 + x1112;
+            let x1128 = x899 + x1120;
+            let x1129 = s7 * x1114 - c7 * x1116;
+            let x1130 = k151 * x596 + k82 * x599 - x698 - s6 * x1126 + c6 * x1118;
+            let x1131 = k152 * x596 - k81 * x599 - k12 * x1127 - k20 * x1128 + x1129
+                - x697;
+            let x1132 = c5 * x1130 - s5 * x1131;
+            let x1133 = k32 * x659 + k31 * x660 - k7 * (c6 * x1126 + s6 * x1118);
+            let x1134 = s5 * x1130 + c5 * x1131;
+            let x1135 = k123 * x895 + k71 * x1119 + k1 * (s6 * x652);
+            let x1136 = k5 * x897 - k124 * (x889 - x890) + k14 * x1123 - k72 * x1115
+                + k16 * x1122 + k74 * x1135;
+            let x1137 = k75 * x896 + k125 * (x890 + x893) - k73 * x1113 + k16 * x1124
+                - x1135;
+            let x1138 = -k126 * x899 - k127 * (x884 + x883) + k77 * x1120 - k15 * x1119
+                - k13 * x1127 + k20 * x651 + k78 * x1129 + s7 * x1137 + c7 * x1136;
+            let x1139 = k112 * x885 + k70 * x1111 - k1 * (c6 * x652);
+            let x1140 = -k71 * x1127 - k70 * x1128 + k1 * x651;
+            let x1141 = k14 * x892 - k5 * x1112 - k9 * (x889 + x893)
+                + k73 * (x896 - x1121) - k72 * (x897 - x1123) + c7 * x1140 + s7 * x1139
+                - k74 * (c7 * x1139 - s7 * x1140);
+            let x1142 = -k79 * x898 - k130 * (x884 + x894) + k17 * x1111 - k13 * x1128
+                + k12 * x651 + k4 * x1129 + x1141;
+            let x1143 = k18 * x653 + k77 * x887 + k132 * (x883 - x894)
+                + k17 * (x898 - x1112) - k15 * (x899 - x1120)
+                - (k20 * c6 - k12 * s6) * x652 - k4 * x1125 - k78 * x1117 - c7 * x1137
+                + s7 * x1136;
+            let x1144 = k34 * x599 - x590 * (k131 * x591 - k36 * x592) + k38 * x654
+                - k33 * x660 + s6 * x1142 - c6 * x1138 - x701;
+            let x1145 = k35 * x599 + x591 * (k83 * x592 + k133 * x590) - k33 * x659
+                + x1143 - x700;
+            let x1146 = k6 * x1134 + c5 * x1144 - s5 * x1145;
+            let x1147 = k153 * x596 - k38 * x599 + k35 * x658 - k34 * x656 + k82 * x652
+                - k81 * x651 + s6 * x1138 + c6 * x1142;
+            let x1148 = k7 * x1134 - x1147;
+            let x1149 = k6 * x1132 - x1133 - c5 * x1145 - s5 * x1144;
+            let x1150 = k8 * x1134 - s4 * x1148 + c4 * x1146;
+            let x1151 = c4 * x1133 + k26 * (s4 * x1133) + k8 * (c4 * x1132)
+                - k7 * (s4 * x1132) + x1149;
+            let x1152 = k7 * x1134 - c4 * x1148 - s4 * x1146;
+            let x1153 = x663 - x904;
+            let x1154 = k147 * (x902 + x901) + k0 * x1153;
+            let x1155 = x663 + x904;
+            let x1156 = k148 * (x902 + x905) - k1 * x1155;
+            let x1157 = c7 * x1154 + s7 * x1156;
+            let x1158 = qd7 * x903 + s7 * x664;
+            let x1159 = x906 + x1158;
+            let x1160 = qd7 * x900 - c7 * x664;
+            let x1161 = x907 + x1160;
+            let x1162 = k1 * x1159 + k0 * x1161;
+            let x1163 = k149 * x606 - k20 * x611 + x693 - x1157;
+            let x1164 = k150 * x606 + k12 * x611 + x1162 + x692;
+            let x1165 = c6 * x1163 - s6 * x1164;
+            let x1166 = s7 * x1154 - c7 * x1156;
+            let x1167 = k20 * x669 - k12 * x670 - x1166;
+            let x1168 = s5 * x1167 + c5 * x1165;
+            let x1169 = c6 * x1164 + s6 * x1163;
+            let x1170 = c4 * x1168 - s4 * x1169;
+            let x1171 = s5 * x1165 - c5 * x1167;
+            let x1172 = k123 * x606 + k71 * x611 + k1 * x661;
+            let x1173 = k5 * x907 - k124 * (x901 - x902) + k72 * x1155 + k14 * x1160
+                - k16 * x1159 + k74 * x1172;
+            let x1174 = k75 * x906 - k125 * (x902 - x905) + k73 * x1153 - k16 * x1161
+                + x1172;
+            let x1175 = k112 * x606 - k70 * x611 + k1 * x662;
+            let x1176 = k70 * x669 - k71 * x670;
+            let x1177 = k5 * x663 - k14 * x904 - k9 * (x901 - x905)
+                - k73 * (x906 - x1158) - k72 * (x907 - x1160) - c7 * x1176 + s7 * x1175
+                - k74 * (s7 * x1176 + c7 * x1175);
+            let x1178 = k15 * x611 + x600 * (k18 * x602 + k127 * x601) - k154 * x664
+                - k13 * x670 - k78 * x1166 + s7 * x1174 - c7 * x1173 - x695;
+            let x1179 = k17 * x611 - x601 * (k79 * x602 + k130 * x600) + k13 * x669
+                - k4 * x1166 + x694 - x1177;
+            let x1180 = c6 * x1178 - s6 * x1179;
+            let x1181 = k155 * x606 + k77 * x611 - k15 * x666 - k17 * x668 + k12 * x661
+                + k20 * x662 + k4 * x1162 - k78 * x1157 + c7 * x1174 + s7 * x1173;
+            let x1182 = k6 * x1171 - s5 * x1181 + c5 * x1180;
+            let x1183 = c6 * x1179 + s6 * x1178;
+            let x1184 = k7 * x1171 + x1183;
+            let x1185 = c4 * x1182 - s4 * x1184;
+            let x1186 = k7 * x1169 - c5 * x1181 + k6 * x1168 - s5 * x1180;
+            let x1187 = k7 * (c4 * x1169 + s4 * x1168) - x1186;
+            let x1188 = k7 * x1171 - c4 * x1184 - s4 * x1182;
+            let x1189 = k147 * x618 - k0 * x621 + x685;
+            let x1190 = k148 * x618 + k1 * x621 + x684;
+            let x1191 = c7 * x1189 - s7 * x1190;
+            let x1192 = k0 * x682 - k1 * x683;
+            let x1193 = s6 * x1192 + c6 * x1191;
+            let x1194 = c7 * x1190 + s7 * x1189;
+            let x1195 = s5 * x1194 + c5 * x1193;
+            let x1196 = s6 * x1191 - c6 * x1192;
+            let x1197 = c4 * x1195 - s4 * x1196;
+            let x1198 = s5 * x1193 - c5 * x1194;
+            let x1199 = k72 * x621 - x612 * (k124 * x613 - k5 * x614) + k14 * x677
+                + k16 * x683 - x688;
+            let x1200 = k73 * x621 + x613 * (k75 * x614 + k125 * x612) + k16 * x682
+                - x687;
+            let x1201 = k78 * x1194 + c7 * x1199 + s7 * x1200;
+            let x1202 = k65 * x618 + k14 * x621 + k72 * x679 - k73 * x681 - x675
+                + k76 * x674;
+            let x1203 = k4 * x1194 - x1202;
+            let x1204 = c6 * x1201 - s6 * x1203;
+            let x1205 = k78 * x1191 - k4 * x1192 - s7 * x1199 + c7 * x1200;
+            let x1206 = k6 * x1198 - s5 * x1205 + c5 * x1204;
+            let x1207 = s6 * x1201 + c6 * x1203;
+            let x1208 = k7 * x1198 + x1207;
+            let x1209 = c4 * x1206 - s4 * x1208;
+            let x1210 = k7 * x1196 + k6 * x1195 - c5 * x1205 - s5 * x1204;
+            let x1211 = k7 * (c4 * x1196 + s4 * x1195) - x1210;
+            let x1212 = k7 * x1198 - c4 * x1208 - s4 * x1206;
+            let x1213 = -s2
+                * (k156 * x564 + k56 * x565 - qd2 * (k103 * x557 - k55 * x558)
+                    + c3 * x982 + s3 * x983 - x718)
+                - c2
+                    * (k157 * x564 + qd2 * (k55 * x557 - k102 * x558) - k57 * x565 - x984
+                        - x721) - x30 * x766 - x65 * x767 + x101 * x768 - x129 * x769
+                + x150 * x770 + x166 * x771 + x171 * x772;
+            let x1214 = k109 * c2 + k110 * s2 + k158 * x564 - k54 * x565 + s3 * x982
+                - c3 * x983 + x166 * x772;
+            let x1215 = x984 + x150 * x772;
+            let x1216 = x981 + x129 * x772;
+            let x1217 = x979 + x101 * x772;
+            let x1218 = x976 - x65 * x772;
+            let x1219 = x973 + x30 * x772;
+            let x1220 = c2 * x1052 + s2 * (c3 * x1050 - s3 * x1051) + x178 * x766
+                + x177 * x767 - x176 * x768 - x175 * x769 - x174 * x770 + x173 * x771
+                - x172 * x772;
+            let x1221 = -c3 * x1051 - s3 * x1050 - x28 * x766 - x63 * x767 + x99 * x768
+                - x127 * x769 + x147 * x770 + k30 * (x160 * x771) + x173 * x772;
+            let x1222 = x1052 + x147 * x771 - x174 * x772;
+            let x1223 = x1049 - x127 * x771 - x175 * x772;
+            let x1224 = x1047 + x99 * x771 - x176 * x772;
+            let x1225 = x1044 - x63 * x771 + x177 * x772;
+            let x1226 = x1041 + x28 * x771 - x178 * x772;
+            let x1227 = c2 * x1110 + s2 * (c3 * x1108 + s3 * x1109) + x196 * x766
+                - x194 * x767 - x192 * x768 + x190 * x769 - x188 * x770 - x187 * x771
+                - x185 * x772;
+            let x1228 = s3 * x1108 - c3 * x1109 + x201 * x766 - x200 * x767 - x199 * x768
+                + x198 * x769 + x186 * x770 + x197 * x771 + x187 * x772;
+            let x1229 = x1110 + x22 * x766 - x57 * x767 - x93 * x768 + x122 * x769
+                - x179 * x770 - x186 * x771 - x188 * x772;
+            let x1230 = x1107 + x122 * x770 - x198 * x771 + x190 * x772;
+            let x1231 = x1104 - x93 * x770 + x199 * x771 - x192 * x772;
+            let x1232 = x1102 + x57 * x770 - x200 * x771 + x194 * x772;
+            let x1233 = x1099 + x22 * x770 - x201 * x771 + x196 * x772;
+            let x1234 = c2 * x1152 + s2 * (s3 * x1151 + c3 * x1150) + x244 * x766
+                + x236 * x767 - x228 * x768 + x223 * x769 + x221 * x770 + x220 * x771
+                + x218 * x772;
+            let x1235 = c3 * x1151 - s3 * x1150 + x251 * x766 + x249 * x767 - x247 * x768
+                - x246 * x769 - x219 * x770 + x245 * x771 + x220 * x772;
+            let x1236 = x1152 + x243 * x766 - x235 * x767 + x227 * x768 + x216 * x769
+                + x205 * x770 - x219 * x771 + x221 * x772;
+            let x1237 = x1149 + x15 * x766 - x50 * x767 - x86 * x768
+                + k30 * (x202 * x769) - x216 * x770 + x246 * x771 - x223 * x772;
+            let x1238 = x1147 + x86 * x769 + x227 * x770 - x247 * x771 - x228 * x772;
+            let x1239 = x1143 + x50 * x769 - x235 * x770 + x249 * x771 + x236 * x772;
+            let x1240 = x1141 + x15 * x769 - x243 * x770 - x251 * x771 - x244 * x772;
+            let x1241 = c2 * x1188
+                + s2 * (k8 * (c3 * x1171 + s3 * x1170) - s3 * x1187 + c3 * x1185)
+                + x310 * x766 + x297 * x767 + x287 * x768 - x281 * x769 - x279 * x770
+                - x278 * x771 - x276 * x772;
+            let x1242 = k8 * (c3 * x1170 - s3 * x1171) - c3 * x1187 - s3 * x1185
+                + x316 * x766 + x314 * x767 + x313 * x768 + x312 * x769 + x277 * x770
+                - x311 * x771 - x278 * x772;
+            let x1243 = x1188 + x309 * x766 + x296 * x767 - x286 * x768 + x274 * x769
+                - x261 * x770 + x277 * x771 - x279 * x772;
+            let x1244 = x1186 - x306 * x766 - x294 * x767 + x268 * x768 + x263 * x769
+                - x274 * x770 - x312 * x771 + x281 * x772;
+            let x1245 = x1183 - x10 * x766 + x43 * x767 - k30 * (x77 * x768)
+                + x268 * x769 + x286 * x770 - x313 * x771 - x287 * x772;
+            let x1246 = x1181 - x43 * x768 + x294 * x769 + x296 * x770 + x314 * x771
+                + x297 * x772;
+            let x1247 = x1177 - x10 * x768 - x306 * x769 - x309 * x770 - x316 * x771
+                - x310 * x772;
+            let x1248 = c2 * x1212
+                + s2 * (k8 * (c3 * x1198 + s3 * x1197) - s3 * x1211 + c3 * x1209)
+                + x383 * x766 + x369 * x767 + x362 * x768 - x356 * x769 - x354 * x770
+                - x353 * x771 - x351 * x772;
+            let x1249 = k8 * (c3 * x1197 - s3 * x1198) - c3 * x1211 - s3 * x1209
+                + x388 * x766 + x387 * x767 + x386 * x768 + x385 * x769 + x352 * x770
+                - x384 * x771 - x353 * x772;
+            let x1250 = x1212 + x382 * x766 + x368 * x767 - x361 * x768 + x349 * x769
+                - x336 * x770 + x352 * x771 - x354 * x772;
+            let x1251 = x1210 + x380 * x766 - x366 * x767 + x343 * x768 + x338 * x769
+                - x349 * x770 - x385 * x771 + x356 * x772;
+            let x1252 = x1207 - x377 * x766 + x332 * x767 + x320 * x768 + x343 * x769
+                + x361 * x770 - x386 * x771 - x362 * x772;
+            let x1253 = x1205 + x3 * x766 - x317 * x767 - x332 * x768 + x366 * x769
+                + x368 * x770 + x387 * x771 + x369 * x772;
+            let x1254 = x1202 - x3 * x767 - x377 * x768 + x380 * x769 - x382 * x770
+                - x388 * x771 - x383 * x772;
+            let x1255 = x724 - x723 * x731;
+            let x1256 = x725 - x723 * x732 - x1255 * x738;
+            let x1257 = x726 - x723 * x733 - x1255 * x739 - x1256 * x746;
+            let x1258 = x727 - x723 * x734 - x1255 * x740 - x1256 * x747 - x1257 * x753;
+            let x1259 = x728 - x723 * x735 - x1255 * x741 - x1256 * x748 - x1257 * x754
+                - x1258 * x760;
+            let x1260 = x732 - x731 * x738;
+            let x1261 = x733 - x731 * x739 - x1260 * x746;
+            let x1262 = x734 - x731 * x740 - x1260 * x747 - x1261 * x753;
+            let x1263 = x735 - x731 * x741 - x1260 * x748 - x1261 * x754 - x1262 * x760;
+            let x1264 = x739 - x738 * x746;
+            let x1265 = x740 - x738 * x747 - x1264 * x753;
+            let x1266 = x741 - x738 * x748 - x1264 * x754 - x1265 * x760;
+            let x1267 = x747 - x746 * x753;
+            let x1268 = x748 - x746 * x754 - x1267 * x760;
+            let x1269 = x754 - x753 * x760;
+            let x1270 = k159 / pivot2;
+            let x1271 = k159 / pivot3;
+            let x1272 = k159 / pivot4;
+            let x1273 = k159 / pivot5;
+            let x1274 = k159 / pivot6;
+            let minv77 = k159 / pivot7;
+            let minv11 = k159 / pivot1 + x723 * x723 * x1270 + x1255 * x1255 * x1271
+                + x1256 * x1256 * x1272 + x1257 * x1257 * x1273 + x1258 * x1258 * x1274
+                + x1259 * x1259 * minv77;
+            let x1275 = x723 * x1270 - x731 * x1255 * x1271 - x1256 * x1260 * x1272
+                - x1257 * x1261 * x1273 - x1258 * x1262 * x1274 - x1259 * x1263 * minv77;
+            let minv12 = -x1275;
+            let minv22 = x1270 + x731 * x731 * x1271 + x1260 * x1260 * x1272
+                + x1261 * x1261 * x1273 + x1262 * x1262 * x1274 + x1263 * x1263 * minv77;
+            let x1276 = x1255 * x1271 - x738 * x1256 * x1272 - x1257 * x1264 * x1273
+                - x1258 * x1265 * x1274 - x1259 * x1266 * minv77;
+            let minv13 = -x1276;
+            let x1277 = x731 * x1271 - x738 * x1260 * x1272 - x1261 * x1264 * x1273
+                - x1262 * x1265 * x1274 - x1263 * x1266 * minv77;
+            let minv23 = -x1277;
+            let minv33 = x1271 + x738 * x738 * x1272 + x1264 * x1264 * x1273
+                + x1265 * x1265 * x1274 + x1266 * x1266 * minv77;
+            let x1278 = x1256 * x1272 - x746 * x1257 * x1273 - x1258 * x1267 * x1274
+                - x1259 * x1268 * minv77;
+            let minv14 = -x1278;
+            let x1279 = x1260 * x1272 - x746 * x1261 * x1273 - x1262 * x1267 * x1274
+                - x1263 * x1268 * minv77;
+            let minv24 = -x1279;
+            let x1280 = x738 * x1272 - x746 * x1264 * x1273 - x1265 * x1267 * x1274
+                - x1266 * x1268 * minv77;
+            let minv34 = -x1280;
+            let minv44 = x1272 + x746 * x746 * x1273 + x1267 * x1267 * x1274
+                + x1268 * x1268 * minv77;
+            let x1281 = x1257 * x1273 - x753 * x1258 * x1274 - x1259 * x1269 * minv77;
+            let minv15 = -x1281;
+            let x1282 = x1261 * x1273 - x753 * x1262 * x1274 - x1263 * x1269 * minv77;
+            let minv25 = -x1282;
+            let x1283 = x1264 * x1273 - x753 * x1265 * x1274 - x1266 * x1269 * minv77;
+            let minv35 = -x1283;
+            let x1284 = x746 * x1273 - x753 * x1267 * x1274 - x1268 * x1269 * minv77;
+            let minv45 = -x1284;
+            let minv55 = x1273 + x753 * x753 * x1274 + x1269 * x1269 * minv77;
+            let x1285 = x1258 * x1274 - x760 * x1259 * minv77;
+            let minv16 = -x1285;
+            let x1286 = x1262 * x1274 - x760 * x1263 * minv77;
+            let minv26 = -x1286;
+            let x1287 = x1265 * x1274 - x760 * x1266 * minv77;
+            let minv36 = -x1287;
+            let x1288 = x1267 * x1274 - x760 * x1268 * minv77;
+            let minv46 = -x1288;
+            let x1289 = x753 * x1274 - x760 * x1269 * minv77;
+            let minv56 = -x1289;
+            let minv66 = x1274 + x760 * x760 * minv77;
+            let x1290 = x1259 * minv77;
+            let minv17 = -x1290;
+            let x1291 = x1263 * minv77;
+            let minv27 = -x1291;
+            let x1292 = x1266 * minv77;
+            let minv37 = -x1292;
+            let x1293 = x1268 * minv77;
+            let minv47 = -x1293;
+            let x1294 = x1269 * minv77;
+            let minv57 = -x1294;
+            let x1295 = x760 * minv77;
+            let minv67 = -x1295;
+            let dqdd_dq12 = minv11 * x1213 + x1278 * x1216 + x1290 * x1219
+                - x1275 * x1214 - x1276 * x1215 - x1281 * x1217 - x1285 * x1218;
+            let dqdd_dq13 = x1275 * x1221 + x1276 * x1222 + x1278 * x1223 + x1281 * x1224
+                + x1285 * x1225 - minv11 * x1220 - x1290 * x1226;
+            let dqdd_dq14 = minv11 * x1227 + x1275 * x1228 + x1285 * x1232
+                - x1276 * x1229 - x1278 * x1230 - x1281 * x1231 - x1290 * x1233;
+            let dqdd_dq15 = minv11 * x1234 + x1278 * x1237 + x1290 * x1240
+                - x1275 * x1235 - x1276 * x1236 - x1281 * x1238 - x1285 * x1239;
+            let dqdd_dq16 = minv11 * x1241 + x1278 * x1244 + x1281 * x1245
+                + x1290 * x1247 - x1275 * x1242 - x1276 * x1243 - x1285 * x1246;
+            let dqdd_dq17 = minv11 * x1248 + x1278 * x1251 + x1281 * x1252
+                + x1290 * x1254 - x1275 * x1249 - x1276 * x1250 - x1285 * x1253;
+            let dqdd_dq22 = minv22 * x1214 + x1279 * x1216 + x1291 * x1219
+                - x1275 * x1213 - x1277 * x1215 - x1282 * x1217 - x1286 * x1218;
+            let dqdd_dq23 = x1275 * x1220 + x1277 * x1222 + x1279 * x1223 + x1282 * x1224
+                + x1286 * x1225 - minv22 * x1221 - x1291 * x1226;
+            let dqdd_dq24 = x1286 * x1232 - x1275 * x1227 - minv22 * x1228
+                - x1277 * x1229 - x1279 * x1230 - x1282 * x1231 - x1291 * x1233;
+            let dqdd_dq25 = minv22 * x1235 + x1279 * x1237 + x1291 * x1240
+                - x1275 * x1234 - x1277 * x1236 - x1282 * x1238 - x1286 * x1239;
+            let dqdd_dq26 = minv22 * x1242 + x1279 * x1244 + x1282 * x1245
+                + x1291 * x1247 - x1275 * x1241 - x1277 * x1243 - x1286 * x1246;
+            let dqdd_dq27 = minv22 * x1249 + x1279 * x1251 + x1282 * x1252
+                + x1291 * x1254 - x1275 * x1248 - x1277 * x1250 - x1286 * x1253;
+            let dqdd_dq32 = minv33 * x1215 + x1280 * x1216 + x1292 * x1219
+                - x1276 * x1213 - x1277 * x1214 - x1283 * x1217 - x1287 * x1218;
+            let dqdd_dq33 = x1276 * x1220 + x1277 * x1221 + x1280 * x1223 + x1283 * x1224
+                + x1287 * x1225 - minv33 * x1222 - x1292 * x1226;
+            let dqdd_dq34 = x1277 * x1228 + minv33 * x1229 + x1287 * x1232
+                - x1276 * x1227 - x1280 * x1230 - x1283 * x1231 - x1292 * x1233;
+            let dqdd_dq35 = minv33 * x1236 + x1280 * x1237 + x1292 * x1240
+                - x1276 * x1234 - x1277 * x1235 - x1283 * x1238 - x1287 * x1239;
+            let dqdd_dq36 = minv33 * x1243 + x1280 * x1244 + x1283 * x1245
+                + x1292 * x1247 - x1276 * x1241 - x1277 * x1242 - x1287 * x1246;
+            let dqdd_dq37 = minv33 * x1250 + x1280 * x1251 + x1283 * x1252
+                + x1292 * x1254 - x1276 * x1248 - x1277 * x1249 - x1287 * x1253;
+            let dqdd_dq42 = x1293 * x1219 - x1278 * x1213 - x1279 * x1214 - x1280 * x1215
+                - minv44 * x1216 - x1284 * x1217 - x1288 * x1218;
+            let dqdd_dq43 = x1278 * x1220 + x1279 * x1221 + x1280 * x1222 + x1284 * x1224
+                + x1288 * x1225 - minv44 * x1223 - x1293 * x1226;
+            let dqdd_dq44 = x1279 * x1228 + minv44 * x1230 + x1288 * x1232
+                - x1278 * x1227 - x1280 * x1229 - x1284 * x1231 - x1293 * x1233;
+            let dqdd_dq45 = x1293 * x1240 - x1278 * x1234 - x1279 * x1235 - x1280 * x1236
+                - minv44 * x1237 - x1284 * x1238 - x1288 * x1239;
+            let dqdd_dq46 = x1284 * x1245 + x1293 * x1247 - x1278 * x1241 - x1279 * x1242
+                - x1280 * x1243 - minv44 * x1244 - x1288 * x1246;
+            let dqdd_dq47 = x1284 * x1252 + x1293 * x1254 - x1278 * x1248 - x1279 * x1249
+                - x1280 * x1250 - minv44 * x1251 - x1288 * x1253;
+            let dqdd_dq52 = x1284 * x1216 + minv55 * x1217 + x1294 * x1219
+                - x1281 * x1213 - x1282 * x1214 - x1283 * x1215 - x1289 * x1218;
+            let dqdd_dq53 = x1281 * x1220 + x1282 * x1221 + x1283 * x1222 + x1284 * x1223
+                + x1289 * x1225 - minv55 * x1224 - x1294 * x1226;
+            let dqdd_dq54 = x1282 * x1228 + minv55 * x1231 + x1289 * x1232
+                - x1281 * x1227 - x1283 * x1229 - x1284 * x1230 - x1294 * x1233;
+            let dqdd_dq55 = x1284 * x1237 + minv55 * x1238 + x1294 * x1240
+                - x1281 * x1234 - x1282 * x1235 - x1283 * x1236 - x1289 * x1239;
+            let dqdd_dq56 = x1284 * x1244 + x1294 * x1247 - x1281 * x1241 - x1282 * x1242
+                - x1283 * x1243 - minv55 * x1245 - x1289 * x1246;
+            let dqdd_dq57 = x1284 * x1251 + x1294 * x1254 - x1281 * x1248 - x1282 * x1249
+                - x1283 * x1250 - minv55 * x1252 - x1289 * x1253;
+            let dqdd_dq62 = x1288 * x1216 + minv66 * x1218 + x1295 * x1219
+                - x1285 * x1213 - x1286 * x1214 - x1287 * x1215 - x1289 * x1217;
+            let dqdd_dq63 = x1285 * x1220 + x1286 * x1221 + x1287 * x1222 + x1288 * x1223
+                + x1289 * x1224 - minv66 * x1225 - x1295 * x1226;
+            let dqdd_dq64 = x1286 * x1228 - x1285 * x1227 - x1287 * x1229 - x1288 * x1230
+                - x1289 * x1231 - minv66 * x1232 - x1295 * x1233;
+            let dqdd_dq65 = x1288 * x1237 + minv66 * x1239 + x1295 * x1240
+                - x1285 * x1234 - x1286 * x1235 - x1287 * x1236 - x1289 * x1238;
+            let dqdd_dq66 = x1288 * x1244 + x1289 * x1245 + minv66 * x1246
+                + x1295 * x1247 - x1285 * x1241 - x1286 * x1242 - x1287 * x1243;
+            let dqdd_dq67 = x1288 * x1251 + x1289 * x1252 + minv66 * x1253
+                + x1295 * x1254 - x1285 * x1248 - x1286 * x1249 - x1287 * x1250;
+            let dqdd_dq72 = x1293 * x1216 - x1290 * x1213 - x1291 * x1214 - x1292 * x1215
+                - x1294 * x1217 - x1295 * x1218 - minv77 * x1219;
+            let dqdd_dq73 = x1290 * x1220 + x1291 * x1221 + x1292 * x1222 + x1293 * x1223
+                + x1294 * x1224 + x1295 * x1225 + minv77 * x1226;
+            let dqdd_dq74 = x1291 * x1228 + x1295 * x1232 + minv77 * x1233
+                - x1290 * x1227 - x1292 * x1229 - x1293 * x1230 - x1294 * x1231;
+            let dqdd_dq75 = x1293 * x1237 - x1290 * x1234 - x1291 * x1235 - x1292 * x1236
+                - x1294 * x1238 - x1295 * x1239 - minv77 * x1240;
+            let dqdd_dq76 = x1293 * x1244 + x1294 * x1245 - x1290 * x1241 - x1291 * x1242
+                - x1292 * x1243 - x1295 * x1246 - minv77 * x1247;
+            let dqdd_dq77 = x1293 * x1251 + x1294 * x1252 - x1290 * x1248 - x1291 * x1249
+                - x1292 * x1250 - x1295 * x1253 - minv77 * x1254;
+            let dqdd_dqd11 = x389 * minv11 - x552 * x1290 + x422 * x1275 + x453 * x1276
+                + x515 * x1281 - x485 * x1278 - x540 * x1285;
+            let dqdd_dqd12 = x553 * x1290 + x396 * minv11 + x423 * x1275 + x489 * x1278
+                + x542 * x1285 - x458 * x1276 - x518 * x1281;
+            let dqdd_dqd13 = x554 * x1290 + x402 * minv11 + x430 * x1275 + x459 * x1276
+                + x544 * x1285 - x493 * x1278 - x521 * x1281;
+            let dqdd_dqd14 = x466 * x1276 - x555 * x1290 + x494 * x1278 + x524 * x1281
+                + x546 * x1285 - x407 * minv11 - x436 * x1275;
+            let dqdd_dqd15 = x411 * minv11 - x556 * x1290 + x441 * x1275 + x472 * x1276
+                - x501 * x1278 - x525 * x1281 - x548 * x1285;
+            let dqdd_dqd16 = x532 * x1281 - x550 * x1290 + x549 * x1285 - x414 * minv11
+                - x445 * x1275 - x477 * x1276 - x507 * x1278;
+            let dqdd_dqd17 = x512 * x1278 + x538 * x1281 - x416 * minv11 - x448 * x1275
+                - x481 * x1276 - x551 * x1285;
+            let dqdd_dqd21 = x453 * x1277 - x552 * x1291 + x515 * x1282 - x389 * x1275
+                - x422 * minv22 - x485 * x1279 - x540 * x1286;
+            let dqdd_dqd22 = x553 * x1291 + x489 * x1279 + x542 * x1286 - x396 * x1275
+                - x423 * minv22 - x458 * x1277 - x518 * x1282;
+            let dqdd_dqd23 = x554 * x1291 + x459 * x1277 + x544 * x1286 - x402 * x1275
+                - x430 * minv22 - x493 * x1279 - x521 * x1282;
+            let dqdd_dqd24 = x407 * x1275 - x555 * x1291 + x436 * minv22 + x466 * x1277
+                + x494 * x1279 + x524 * x1282 + x546 * x1286;
+            let dqdd_dqd25 = x472 * x1277 - x556 * x1291 - x411 * x1275 - x441 * minv22
+                - x501 * x1279 - x525 * x1282 - x548 * x1286;
+            let dqdd_dqd26 = x414 * x1275 - x550 * x1291 + x445 * minv22 + x532 * x1282
+                + x549 * x1286 - x477 * x1277 - x507 * x1279;
+            let dqdd_dqd27 = x416 * x1275 + x448 * minv22 + x512 * x1279 + x538 * x1282
+                - x481 * x1277 - x551 * x1286;
+            let dqdd_dqd31 = x422 * x1277 - x552 * x1292 + x515 * x1283 - x389 * x1276
+                - x453 * minv33 - x485 * x1280 - x540 * x1287;
+            let dqdd_dqd32 = x553 * x1292 + x423 * x1277 + x458 * minv33 + x489 * x1280
+                + x542 * x1287 - x396 * x1276 - x518 * x1283;
+            let dqdd_dqd33 = x554 * x1292 + x430 * x1277 + x544 * x1287 - x402 * x1276
+                - x459 * minv33 - x493 * x1280 - x521 * x1283;
+            let dqdd_dqd34 = x407 * x1276 - x555 * x1292 + x494 * x1280 + x524 * x1283
+                + x546 * x1287 - x436 * x1277 - x466 * minv33;
+            let dqdd_dqd35 = x441 * x1277 - x556 * x1292 - x411 * x1276 - x472 * minv33
+                - x501 * x1280 - x525 * x1283 - x548 * x1287;
+            let dqdd_dqd36 = x414 * x1276 - x550 * x1292 + x477 * minv33 + x532 * x1283
+                + x549 * x1287 - x445 * x1277 - x507 * x1280;
+            let dqdd_dqd37 = x416 * x1276 + x481 * minv33 + x512 * x1280 + x538 * x1283
+                - x448 * x1277 - x551 * x1287;
+            let dqdd_dqd41 = x422 * x1279 - x552 * x1293 + x453 * x1280 + x485 * minv44
+                + x515 * x1284 - x389 * x1278 - x540 * x1288;
+            let dqdd_dqd42 = x553 * x1293 + x423 * x1279 + x542 * x1288 - x396 * x1278
+                - x458 * x1280 - x489 * minv44 - x518 * x1284;
+            let dqdd_dqd43 = x554 * x1293 + x430 * x1279 + x459 * x1280 + x493 * minv44
+                + x544 * x1288 - x402 * x1278 - x521 * x1284;
+            let dqdd_dqd44 = x407 * x1278 - x555 * x1293 + x466 * x1280 + x524 * x1284
+                + x546 * x1288 - x436 * x1279 - x494 * minv44;
+            let dqdd_dqd45 = x441 * x1279 - x556 * x1293 + x472 * x1280 + x501 * minv44
+                - x411 * x1278 - x525 * x1284 - x548 * x1288;
+            let dqdd_dqd46 = x414 * x1278 - x550 * x1293 + x507 * minv44 + x532 * x1284
+                + x549 * x1288 - x445 * x1279 - x477 * x1280;
+            let dqdd_dqd47 = x416 * x1278 + x538 * x1284 - x448 * x1279 - x481 * x1280
+                - x512 * minv44 - x551 * x1288;
+            let dqdd_dqd51 = x422 * x1282 - x552 * x1294 + x453 * x1283 - x389 * x1281
+                - x485 * x1284 - x515 * minv55 - x540 * x1289;
+            let dqdd_dqd52 = x553 * x1294 + x423 * x1282 + x489 * x1284 + x518 * minv55
+                + x542 * x1289 - x396 * x1281 - x458 * x1283;
+            let dqdd_dqd53 = x554 * x1294 + x430 * x1282 + x459 * x1283 + x521 * minv55
+                + x544 * x1289 - x402 * x1281 - x493 * x1284;
+            let dqdd_dqd54 = x407 * x1281 - x555 * x1294 + x466 * x1283 + x494 * x1284
+                + x546 * x1289 - x436 * x1282 - x524 * minv55;
+            let dqdd_dqd55 = x441 * x1282 - x556 * x1294 + x472 * x1283 + x525 * minv55
+                - x411 * x1281 - x501 * x1284 - x548 * x1289;
+            let dqdd_dqd56 = x414 * x1281 - x550 * x1294 + x549 * x1289 - x445 * x1282
+                - x477 * x1283 - x507 * x1284 - x532 * minv55;
+            let dqdd_dqd57 = x416 * x1281 + x512 * x1284 - x448 * x1282 - x481 * x1283
+                - x538 * minv55 - x551 * x1289;
+            let dqdd_dqd61 = x422 * x1286 - x552 * x1295 + x453 * x1287 + x515 * x1289
+                + x540 * minv66 - x389 * x1285 - x485 * x1288;
+            let dqdd_dqd62 = x553 * x1295 + x423 * x1286 + x489 * x1288 - x396 * x1285
+                - x458 * x1287 - x518 * x1289 - x542 * minv66;
+            let dqdd_dqd63 = x554 * x1295 + x430 * x1286 + x459 * x1287 - x402 * x1285
+                - x493 * x1288 - x521 * x1289 - x544 * minv66;
+            let dqdd_dqd64 = x407 * x1285 - x555 * x1295 + x466 * x1287 + x494 * x1288
+                + x524 * x1289 - x436 * x1286 - x546 * minv66;
+            let dqdd_dqd65 = x441 * x1286 - x556 * x1295 + x472 * x1287 + x548 * minv66
+                - x411 * x1285 - x501 * x1288 - x525 * x1289;
+            let dqdd_dqd66 = x414 * x1285 - x550 * x1295 + x532 * x1289 - x445 * x1286
+                - x477 * x1287 - x507 * x1288 - x549 * minv66;
+            let dqdd_dqd67 = x416 * x1285 + x512 * x1288 + x538 * x1289 + x551 * minv66
+                - x448 * x1286 - x481 * x1287;
+            let dqdd_dqd71 = x552 * minv77 + x422 * x1291 + x453 * x1292 + x515 * x1294
+                - x389 * x1290 - x485 * x1293 - x540 * x1295;
+            let dqdd_dqd72 = x423 * x1291 - x553 * minv77 + x489 * x1293 + x542 * x1295
+                - x396 * x1290 - x458 * x1292 - x518 * x1294;
+            let dqdd_dqd73 = x430 * x1291 - x554 * minv77 + x459 * x1292 + x544 * x1295
+                - x402 * x1290 - x493 * x1293 - x521 * x1294;
+            let dqdd_dqd74 = x555 * minv77 + x407 * x1290 + x466 * x1292 + x494 * x1293
+                + x524 * x1294 + x546 * x1295 - x436 * x1291;
+            let dqdd_dqd75 = x556 * minv77 + x441 * x1291 + x472 * x1292 - x411 * x1290
+                - x501 * x1293 - x525 * x1294 - x548 * x1295;
+            let dqdd_dqd76 = x550 * minv77 + x414 * x1290 + x532 * x1294 + x549 * x1295
+                - x445 * x1291 - x477 * x1292 - x507 * x1293;
+            let dqdd_dqd77 = x416 * x1290 + x512 * x1293 + x538 * x1294 - x448 * x1291
+                - x481 * x1292 - x551 * x1295;
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -7378,7 +7300,7 @@ impl ::dh_model::Parameters<7, 98> for Panda {
             ],
         )
     }
-    /// Straight-line code: 684 additions, 1095 multiplications, 0 divisions, 0 square roots, 12 sines and cosines, 7 signs.
+    /// Straight-line code: 683 additions, 1095 multiplications, 0 divisions, 0 square roots, 12 sines and cosines, 7 signs.
     #[inline]
     fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -7708,237 +7630,232 @@ impl ::dh_model::Parameters<7, 98> for Panda {
             let x276 = s4 * x271 - k2 * (x266 - c4 * x266);
             let x277 = k2 * x72 - k3 * x270;
             let x278 = s4 * x72 + c4 * x270;
-            let x279 = c4 * x269;
-            let x280 = s4 * x269;
-            let x281 = k3 * x279 - k2 * x280;
-            let x282 = x277 + k2 * (s4 * x270 - c4 * x72);
-            let x283 = k3 * x280 - k2 * (x269 - x279);
-            let x284 = qd5.sign();
-            let x285 = s6 * x112;
-            let x286 = c6 * x112;
-            let x287 = c6 * x105 - x285;
-            let x288 = x286 + s6 * x105;
-            let x289 = s5 * x111;
-            let x290 = c5 * x111;
-            let x291 = c5 * x287 - x289;
-            let x292 = x290 + s5 * x287;
-            let x293 = c4 * x291 - s4 * x288;
-            let x294 = c4 * x288 + s4 * x291;
-            let x295 = c6 * x120 + s6 * x121;
-            let x296 = s6 * x120 - c6 * x121;
-            let x297 = s5 * x125 + c5 * x295;
-            let x298 = s5 * x295 - c5 * x125;
-            let x299 = c4 * x297 - s4 * x296;
-            let x300 = c4 * x296 + s4 * x297;
-            let x301 = c6 * x117;
-            let x302 = s6 * x117;
-            let x303 = s6 * x124 + x301;
-            let x304 = x302 - c6 * x124;
-            let x305 = c5 * x303 - s5 * x119;
-            let x306 = c5 * x119 + s5 * x303;
-            let x307 = c4 * x305 - s4 * x304;
-            let x308 = c4 * x304 + s4 * x305;
-            let x309 = c6 * x113;
-            let x310 = s6 * x113;
-            let x311 = x309 + s6 * x106;
-            let x312 = x310 - c6 * x106;
-            let x313 = x289 + c5 * x311;
-            let x314 = x290 - s5 * x311;
-            let x315 = c4 * x313 - s4 * x312;
-            let x316 = c4 * x312 + s4 * x313;
-            let x317 = s6 * x115;
-            let x318 = c6 * x115;
-            let x319 = c6 * x123 - x317;
-            let x320 = s6 * x123 + x318;
-            let x321 = s5 * x116 + c5 * x319;
-            let x322 = s5 * x319 - c5 * x116;
-            let x323 = c4 * x321 - s4 * x320;
-            let x324 = c4 * x320 + s4 * x321;
-            let x325 = x285 - x309;
-            let x326 = x286 + x310;
-            let x327 = c5 * x325 - s5 * x107;
-            let x328 = c5 * x107 + s5 * x325;
-            let x329 = s4 * x326 + c4 * x327;
-            let x330 = s4 * x327 - c4 * x326;
-            let x331 = c6 * x114 + x302;
-            let x332 = x301 - s6 * x114;
-            let x333 = s6 * x77;
-            let x334 = c6 * x77;
-            let x335 = s5 * x120 + c5 * x331;
-            let x336 = s5 * x331 - c5 * x120;
-            let x337 = k3 * x336 - c5 * x333 + s5 * x103;
-            let x338 = x334 + k2 * x336;
-            let x339 = k2 * x332 - s5 * x333 - k3 * x335 - c5 * x103;
-            let x340 = s4 * x332 + c4 * x335;
-            let x341 = c4 * x337 - s4 * x338;
-            let x342 = x339 + k2 * (s4 * x335 - c4 * x332);
-            let x343 = k2 * x336 - c4 * x338 - s4 * x337;
-            let x344 = x318 - s6 * x118;
-            let x345 = c6 * x118 + x317;
-            let x346 = s5 * x121 + c5 * x344;
-            let x347 = s5 * x344 - c5 * x121;
-            let x348 = k3 * x347 - c5 * x334 + s5 * x102;
-            let x349 = x333 - k2 * x347;
-            let x350 = k2 * x345 + s5 * x334 + k3 * x346 + c5 * x102;
-            let x351 = c4 * x346 - s4 * x345;
-            let x352 = s4 * x349 + c4 * x348;
-            let x353 = x350 - k2 * (c4 * x345 + s4 * x346);
-            let x354 = k2 * x347 + c4 * x349 - s4 * x348;
-            let x355 = c6 * x116 - s6 * x119;
-            let x356 = s6 * x116 + c6 * x119;
-            let x357 = c6 * x103 - s6 * x102;
-            let x358 = s6 * x103 + c6 * x102;
-            let x359 = c5 * x355 - s5 * x122;
-            let x360 = c5 * x122 + s5 * x355;
-            let x361 = k3 * x360 + c5 * x357;
-            let x362 = x358 + k2 * x360;
-            let x363 = k2 * x356 + k3 * x359 - s5 * x357;
-            let x364 = c4 * x359 - s4 * x356;
-            let x365 = c4 * x361 - s4 * x362;
-            let x366 = x363 - k2 * (c4 * x356 + s4 * x359);
-            let x367 = k2 * x360 - c4 * x362 - s4 * x361;
-            let x368 = x268 + c5 * x358;
-            let x369 = x267 - s5 * x358;
-            let x370 = k2 * x357 - k3 * x368;
-            let x371 = s4 * x357 + c4 * x368;
-            let x372 = c4 * x369;
-            let x373 = s4 * x369;
-            let x374 = k3 * x372 - k2 * x373;
-            let x375 = x370 + k2 * (s4 * x368 - c4 * x357);
-            let x376 = k3 * x373 - k2 * (x369 - x372);
-            let x377 = qd6.sign();
-            let x378 = s7 * x141;
-            let x379 = c7 * x141;
-            let x380 = c7 * x134 - x378;
-            let x381 = x379 + s7 * x134;
-            let x382 = s6 * x140;
-            let x383 = c6 * x140;
-            let x384 = c6 * x380 - x382;
-            let x385 = x383 + s6 * x380;
-            let x386 = s5 * x381 + c5 * x384;
-            let x387 = s5 * x384 - c5 * x381;
-            let x388 = c4 * x386 - s4 * x385;
-            let x389 = c4 * x385 + s4 * x386;
-            let x390 = c7 * x149 + s7 * x150;
-            let x391 = s7 * x149 - c7 * x150;
-            let x392 = s6 * x154 + c6 * x390;
-            let x393 = s6 * x390 - c6 * x154;
-            let x394 = s5 * x391 + c5 * x392;
-            let x395 = s5 * x392 - c5 * x391;
-            let x396 = c4 * x394 - s4 * x393;
-            let x397 = c4 * x393 + s4 * x394;
-            let x398 = c7 * x146;
-            let x399 = s7 * x146;
-            let x400 = s7 * x153 + x398;
-            let x401 = x399 - c7 * x153;
-            let x402 = c6 * x400 - s6 * x148;
-            let x403 = c6 * x148 + s6 * x400;
-            let x404 = s5 * x401 + c5 * x402;
-            let x405 = s5 * x402 - c5 * x401;
-            let x406 = c4 * x404 - s4 * x403;
-            let x407 = c4 * x403 + s4 * x404;
-            let x408 = c7 * x142;
-            let x409 = s7 * x142;
-            let x410 = x408 + s7 * x135;
-            let x411 = x409 - c7 * x135;
-            let x412 = x382 + c6 * x410;
-            let x413 = x383 - s6 * x410;
-            let x414 = s5 * x411 + c5 * x412;
-            let x415 = s5 * x412 - c5 * x411;
-            let x416 = s4 * x413 + c4 * x414;
-            let x417 = s4 * x414 - c4 * x413;
-            let x418 = s7 * x144;
-            let x419 = c7 * x144;
-            let x420 = c7 * x152 - x418;
-            let x421 = s7 * x152 + x419;
-            let x422 = s6 * x145 + c6 * x420;
-            let x423 = s6 * x420 - c6 * x145;
-            let x424 = s5 * x421 + c5 * x422;
-            let x425 = s5 * x422 - c5 * x421;
-            let x426 = c4 * x424 - s4 * x423;
-            let x427 = c4 * x423 + s4 * x424;
-            let x428 = x378 - x408;
-            let x429 = x379 + x409;
-            let x430 = c6 * x428 - s6 * x136;
-            let x431 = c6 * x136 + s6 * x428;
-            let x432 = c5 * x430 - s5 * x429;
-            let x433 = c5 * x429 + s5 * x430;
-            let x434 = c4 * x432 - s4 * x431;
-            let x435 = c4 * x431 + s4 * x432;
-            let x436 = c7 * x143 + x399;
-            let x437 = x398 - s7 * x143;
-            let x438 = s7 * x127;
-            let x439 = c7 * x127;
-            let x440 = k5 * x437 + x438;
-            let x441 = x132 - k4 * x437;
-            let x442 = k4 * x149 - k5 * x436 + x439;
-            let x443 = s6 * x149 + c6 * x436;
-            let x444 = s6 * x436 - c6 * x149;
-            let x445 = c6 * x440 + s6 * x441;
-            let x446 = s6 * x440 - c6 * x441;
-            let x447 = c5 * x443 - s5 * x437;
-            let x448 = c5 * x437 + s5 * x443;
-            let x449 = s5 * x442 + k3 * x448 - c5 * x445;
-            let x450 = x446 - k2 * x448;
-            let x451 = k2 * x444 + c5 * x442 + k3 * x447 + s5 * x445;
-            let x452 = c4 * x447 - s4 * x444;
-            let x453 = s4 * x450 + c4 * x449;
-            let x454 = x451 - k2 * (c4 * x444 + s4 * x447);
-            let x455 = k2 * x448 + c4 * x450 - s4 * x449;
-            let x456 = x419 - s7 * x147;
-            let x457 = c7 * x147 + x418;
-            let x458 = x439 - k5 * x457;
-            let x459 = x131 - k4 * x457;
-            let x460 = k4 * x150 - k5 * x456 - x438;
-            let x461 = s6 * x150 + c6 * x456;
-            let x462 = s6 * x456 - c6 * x150;
-            let x463 = c6 * x458 - s6 * x459;
-            let x464 = s6 * x458 + c6 * x459;
-            let x465 = s5 * x457 + c5 * x461;
-            let x466 = s5 * x461 - c5 * x457;
-            let x467 = s5 * x460 + k3 * x466 - c5 * x463;
-            let x468 = x464 - k2 * x466;
-            let x469 = k2 * x462 + c5 * x460 + k3 * x465 + s5 * x463;
-            let x470 = c4 * x465 - s4 * x462;
-            let x471 = s4 * x468 + c4 * x467;
-            let x472 = x469 - k2 * (c4 * x462 + s4 * x465);
-            let x473 = k2 * x466 + c4 * x468 - s4 * x467;
-            let x474 = c7 * x145 - s7 * x148;
-            let x475 = s7 * x145 + c7 * x148;
-            let x476 = c7 * x132 + s7 * x131;
-            let x477 = s7 * x132 - c7 * x131;
-            let x478 = k5 * x475 - x476;
-            let x479 = k4 * x151 + k5 * x474 + x477;
-            let x480 = c6 * x474 - s6 * x151;
-            let x481 = c6 * x151 + s6 * x474;
-            let x482 = c6 * x478 - k4 * (s6 * x475);
-            let x483 = k4 * (c6 * x475) + s6 * x478;
-            let x484 = s5 * x475 + c5 * x480;
-            let x485 = s5 * x480 - c5 * x475;
-            let x486 = k3 * x485 - s5 * x479 + c5 * x482;
-            let x487 = k2 * x485 + x483;
-            let x488 = k2 * x481 + k3 * x484 - c5 * x479 - s5 * x482;
-            let x489 = c4 * x484 - s4 * x481;
-            let x490 = c4 * x486 - s4 * x487;
-            let x491 = x488 - k2 * (c4 * x481 + s4 * x484);
-            let x492 = k2 * x485 - c4 * x487 - s4 * x486;
-            let x493 = k4 * x127 + k5 * x477;
-            let x494 = c6 * x477 - s6 * x127;
-            let x495 = c6 * x127 + s6 * x477;
-            let x496 = c6 * x476;
-            let x497 = s6 * x476;
-            let x498 = k5 * x496 - k4 * x497;
-            let x499 = k4 * x496 + k5 * x497;
-            let x500 = c5 * x494 - s5 * x476;
-            let x501 = c5 * x476 + s5 * x494;
-            let x502 = -s5 * x493 - c5 * x498 + k3 * x501;
-            let x503 = x499 - k2 * x501;
-            let x504 = k2 * x495 - c5 * x493 + s5 * x498 + k3 * x500;
-            let x505 = c4 * x500 - s4 * x495;
-            let x506 = c4 * x502 + s4 * x503;
-            let x507 = x504 - k2 * (c4 * x495 + s4 * x500);
-            let x508 = k2 * x501 + c4 * x503 - s4 * x502;
-            let x509 = qd7.sign();
+            let x279 = k3 * c4 - k2 * s4;
+            let x280 = x279 * x269;
+            let x281 = x277 + k2 * (s4 * x270 - c4 * x72);
+            let x282 = k3 * (s4 * x269) - k2 * (x269 - c4 * x269);
+            let x283 = qd5.sign();
+            let x284 = s6 * x112;
+            let x285 = c6 * x112;
+            let x286 = c6 * x105 - x284;
+            let x287 = x285 + s6 * x105;
+            let x288 = s5 * x111;
+            let x289 = c5 * x111;
+            let x290 = c5 * x286 - x288;
+            let x291 = x289 + s5 * x286;
+            let x292 = c4 * x290 - s4 * x287;
+            let x293 = c4 * x287 + s4 * x290;
+            let x294 = c6 * x120 + s6 * x121;
+            let x295 = s6 * x120 - c6 * x121;
+            let x296 = s5 * x125 + c5 * x294;
+            let x297 = s5 * x294 - c5 * x125;
+            let x298 = c4 * x296 - s4 * x295;
+            let x299 = c4 * x295 + s4 * x296;
+            let x300 = c6 * x117;
+            let x301 = s6 * x117;
+            let x302 = s6 * x124 + x300;
+            let x303 = x301 - c6 * x124;
+            let x304 = c5 * x302 - s5 * x119;
+            let x305 = c5 * x119 + s5 * x302;
+            let x306 = c4 * x304 - s4 * x303;
+            let x307 = c4 * x303 + s4 * x304;
+            let x308 = c6 * x113;
+            let x309 = s6 * x113;
+            let x310 = x308 + s6 * x106;
+            let x311 = x309 - c6 * x106;
+            let x312 = x288 + c5 * x310;
+            let x313 = x289 - s5 * x310;
+            let x314 = c4 * x312 - s4 * x311;
+            let x315 = c4 * x311 + s4 * x312;
+            let x316 = s6 * x115;
+            let x317 = c6 * x115;
+            let x318 = c6 * x123 - x316;
+            let x319 = s6 * x123 + x317;
+            let x320 = s5 * x116 + c5 * x318;
+            let x321 = s5 * x318 - c5 * x116;
+            let x322 = c4 * x320 - s4 * x319;
+            let x323 = c4 * x319 + s4 * x320;
+            let x324 = x284 - x308;
+            let x325 = x285 + x309;
+            let x326 = c5 * x324 - s5 * x107;
+            let x327 = c5 * x107 + s5 * x324;
+            let x328 = s4 * x325 + c4 * x326;
+            let x329 = s4 * x326 - c4 * x325;
+            let x330 = c6 * x114 + x301;
+            let x331 = x300 - s6 * x114;
+            let x332 = s6 * x77;
+            let x333 = c6 * x77;
+            let x334 = s5 * x120 + c5 * x330;
+            let x335 = s5 * x330 - c5 * x120;
+            let x336 = k3 * x335 - c5 * x332 + s5 * x103;
+            let x337 = x333 + k2 * x335;
+            let x338 = k2 * x331 - s5 * x332 - k3 * x334 - c5 * x103;
+            let x339 = s4 * x331 + c4 * x334;
+            let x340 = c4 * x336 - s4 * x337;
+            let x341 = x338 + k2 * (s4 * x334 - c4 * x331);
+            let x342 = k2 * x335 - c4 * x337 - s4 * x336;
+            let x343 = x317 - s6 * x118;
+            let x344 = c6 * x118 + x316;
+            let x345 = s5 * x121 + c5 * x343;
+            let x346 = s5 * x343 - c5 * x121;
+            let x347 = k3 * x346 - c5 * x333 + s5 * x102;
+            let x348 = x332 - k2 * x346;
+            let x349 = k2 * x344 + s5 * x333 + k3 * x345 + c5 * x102;
+            let x350 = c4 * x345 - s4 * x344;
+            let x351 = s4 * x348 + c4 * x347;
+            let x352 = x349 - k2 * (c4 * x344 + s4 * x345);
+            let x353 = k2 * x346 + c4 * x348 - s4 * x347;
+            let x354 = c6 * x116 - s6 * x119;
+            let x355 = s6 * x116 + c6 * x119;
+            let x356 = c6 * x103 - s6 * x102;
+            let x357 = s6 * x103 + c6 * x102;
+            let x358 = c5 * x354 - s5 * x122;
+            let x359 = c5 * x122 + s5 * x354;
+            let x360 = k3 * x359 + c5 * x356;
+            let x361 = x357 + k2 * x359;
+            let x362 = k2 * x355 + k3 * x358 - s5 * x356;
+            let x363 = c4 * x358 - s4 * x355;
+            let x364 = c4 * x360 - s4 * x361;
+            let x365 = x362 - k2 * (c4 * x355 + s4 * x358);
+            let x366 = k2 * x359 - c4 * x361 - s4 * x360;
+            let x367 = x268 + c5 * x357;
+            let x368 = x267 - s5 * x357;
+            let x369 = k2 * x356 - k3 * x367;
+            let x370 = s4 * x356 + c4 * x367;
+            let x371 = x279 * x368;
+            let x372 = x369 + k2 * (s4 * x367 - c4 * x356);
+            let x373 = k3 * (s4 * x368) - k2 * (x368 - c4 * x368);
+            let x374 = qd6.sign();
+            let x375 = s7 * x141;
+            let x376 = c7 * x141;
+            let x377 = c7 * x134 - x375;
+            let x378 = x376 + s7 * x134;
+            let x379 = s6 * x140;
+            let x380 = c6 * x140;
+            let x381 = c6 * x377 - x379;
+            let x382 = x380 + s6 * x377;
+            let x383 = s5 * x378 + c5 * x381;
+            let x384 = s5 * x381 - c5 * x378;
+            let x385 = c4 * x383 - s4 * x382;
+            let x386 = c4 * x382 + s4 * x383;
+            let x387 = c7 * x149 + s7 * x150;
+            let x388 = s7 * x149 - c7 * x150;
+            let x389 = s6 * x154 + c6 * x387;
+            let x390 = s6 * x387 - c6 * x154;
+            let x391 = s5 * x388 + c5 * x389;
+            let x392 = s5 * x389 - c5 * x388;
+            let x393 = c4 * x391 - s4 * x390;
+            let x394 = c4 * x390 + s4 * x391;
+            let x395 = c7 * x146;
+            let x396 = s7 * x146;
+            let x397 = s7 * x153 + x395;
+            let x398 = x396 - c7 * x153;
+            let x399 = c6 * x397 - s6 * x148;
+            let x400 = c6 * x148 + s6 * x397;
+            let x401 = s5 * x398 + c5 * x399;
+            let x402 = s5 * x399 - c5 * x398;
+            let x403 = c4 * x401 - s4 * x400;
+            let x404 = c4 * x400 + s4 * x401;
+            let x405 = c7 * x142;
+            let x406 = s7 * x142;
+            let x407 = x405 + s7 * x135;
+            let x408 = x406 - c7 * x135;
+            let x409 = x379 + c6 * x407;
+            let x410 = x380 - s6 * x407;
+            let x411 = s5 * x408 + c5 * x409;
+            let x412 = s5 * x409 - c5 * x408;
+            let x413 = s4 * x410 + c4 * x411;
+            let x414 = s4 * x411 - c4 * x410;
+            let x415 = s7 * x144;
+            let x416 = c7 * x144;
+            let x417 = c7 * x152 - x415;
+            let x418 = s7 * x152 + x416;
+            let x419 = s6 * x145 + c6 * x417;
+            let x420 = s6 * x417 - c6 * x145;
+            let x421 = s5 * x418 + c5 * x419;
+            let x422 = s5 * x419 - c5 * x418;
+            let x423 = c4 * x421 - s4 * x420;
+            let x424 = c4 * x420 + s4 * x421;
+            let x425 = x375 - x405;
+            let x426 = x376 + x406;
+            let x427 = c6 * x425 - s6 * x136;
+            let x428 = c6 * x136 + s6 * x425;
+            let x429 = c5 * x427 - s5 * x426;
+            let x430 = c5 * x426 + s5 * x427;
+            let x431 = c4 * x429 - s4 * x428;
+            let x432 = c4 * x428 + s4 * x429;
+            let x433 = c7 * x143 + x396;
+            let x434 = x395 - s7 * x143;
+            let x435 = s7 * x127;
+            let x436 = c7 * x127;
+            let x437 = k5 * x434 + x435;
+            let x438 = x132 - k4 * x434;
+            let x439 = k4 * x149 - k5 * x433 + x436;
+            let x440 = s6 * x149 + c6 * x433;
+            let x441 = s6 * x433 - c6 * x149;
+            let x442 = c6 * x437 + s6 * x438;
+            let x443 = s6 * x437 - c6 * x438;
+            let x444 = c5 * x440 - s5 * x434;
+            let x445 = c5 * x434 + s5 * x440;
+            let x446 = s5 * x439 + k3 * x445 - c5 * x442;
+            let x447 = x443 - k2 * x445;
+            let x448 = k2 * x441 + c5 * x439 + k3 * x444 + s5 * x442;
+            let x449 = c4 * x444 - s4 * x441;
+            let x450 = s4 * x447 + c4 * x446;
+            let x451 = x448 - k2 * (c4 * x441 + s4 * x444);
+            let x452 = k2 * x445 + c4 * x447 - s4 * x446;
+            let x453 = x416 - s7 * x147;
+            let x454 = c7 * x147 + x415;
+            let x455 = x436 - k5 * x454;
+            let x456 = x131 - k4 * x454;
+            let x457 = k4 * x150 - k5 * x453 - x435;
+            let x458 = s6 * x150 + c6 * x453;
+            let x459 = s6 * x453 - c6 * x150;
+            let x460 = c6 * x455 - s6 * x456;
+            let x461 = s6 * x455 + c6 * x456;
+            let x462 = s5 * x454 + c5 * x458;
+            let x463 = s5 * x458 - c5 * x454;
+            let x464 = s5 * x457 + k3 * x463 - c5 * x460;
+            let x465 = x461 - k2 * x463;
+            let x466 = k2 * x459 + c5 * x457 + k3 * x462 + s5 * x460;
+            let x467 = c4 * x462 - s4 * x459;
+            let x468 = s4 * x465 + c4 * x464;
+            let x469 = x466 - k2 * (c4 * x459 + s4 * x462);
+            let x470 = k2 * x463 + c4 * x465 - s4 * x464;
+            let x471 = c7 * x145 - s7 * x148;
+            let x472 = s7 * x145 + c7 * x148;
+            let x473 = c7 * x132 + s7 * x131;
+            let x474 = s7 * x132 - c7 * x131;
+            let x475 = k5 * x472 - x473;
+            let x476 = k4 * x151 + k5 * x471 + x474;
+            let x477 = c6 * x471 - s6 * x151;
+            let x478 = c6 * x151 + s6 * x471;
+            let x479 = c6 * x475 - k4 * (s6 * x472);
+            let x480 = k4 * (c6 * x472) + s6 * x475;
+            let x481 = s5 * x472 + c5 * x477;
+            let x482 = s5 * x477 - c5 * x472;
+            let x483 = k3 * x482 - s5 * x476 + c5 * x479;
+            let x484 = k2 * x482 + x480;
+            let x485 = k2 * x478 + k3 * x481 - c5 * x476 - s5 * x479;
+            let x486 = c4 * x481 - s4 * x478;
+            let x487 = c4 * x483 - s4 * x484;
+            let x488 = x485 - k2 * (c4 * x478 + s4 * x481);
+            let x489 = k2 * x482 - c4 * x484 - s4 * x483;
+            let x490 = k4 * x127 + k5 * x474;
+            let x491 = c6 * x474 - s6 * x127;
+            let x492 = c6 * x127 + s6 * x474;
+            let x493 = (k5 * c6 - k4 * s6) * x473;
+            let x494 = (k4 * c6 + k5 * s6) * x473;
+            let x495 = c5 * x491 - s5 * x473;
+            let x496 = c5 * x473 + s5 * x491;
+            let x497 = -c5 * x493 - s5 * x490 + k3 * x496;
+            let x498 = x494 - k2 * x496;
+            let x499 = s5 * x493 + k2 * x492 - c5 * x490 + k3 * x495;
+            let x500 = c4 * x495 - s4 * x492;
+            let x501 = c4 * x497 + s4 * x498;
+            let x502 = x499 - k2 * (c4 * x492 + s4 * x495);
+            let x503 = k2 * x496 + c4 * x498 - s4 * x497;
+            let x504 = qd7.sign();
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 7,
@@ -8023,52 +7940,52 @@ impl ::dh_model::Parameters<7, 98> for Panda {
                     (c2 * x276
                         - s2 * (k1 * (c3 * x266 + s3 * x273) + s3 * x275 + c3 * x274))
                         .get(),
-                    (-c2 * x283
-                        - s2 * (k1 * (s3 * x278 - c3 * x269) - c3 * x281 - s3 * x282))
+                    (-c2 * x282
+                        - s2 * (k1 * (s3 * x278 - c3 * x269) - c3 * x280 - s3 * x281))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (s2 * (c3 * x293 - s3 * x292) - c2 * x294).get(),
-                    (c2 * x300 - s2 * (c3 * x299 - s3 * x298)).get(),
-                    (c2 * x308 - s2 * (c3 * x307 - s3 * x306)).get(),
-                    (s2 * (s3 * x314 + c3 * x315) - c2 * x316).get(),
-                    (c2 * x324 - s2 * (c3 * x323 - s3 * x322)).get(),
-                    (s2 * (c3 * x329 - s3 * x328) - c2 * x330).get(),
-                    (-c2 * x343
-                        - s2 * (k1 * (c3 * x336 + s3 * x340) - s3 * x342 + c3 * x341))
+                    (s2 * (c3 * x292 - s3 * x291) - c2 * x293).get(),
+                    (c2 * x299 - s2 * (c3 * x298 - s3 * x297)).get(),
+                    (c2 * x307 - s2 * (c3 * x306 - s3 * x305)).get(),
+                    (s2 * (s3 * x313 + c3 * x314) - c2 * x315).get(),
+                    (c2 * x323 - s2 * (c3 * x322 - s3 * x321)).get(),
+                    (s2 * (c3 * x328 - s3 * x327) - c2 * x329).get(),
+                    (-c2 * x342
+                        - s2 * (k1 * (c3 * x335 + s3 * x339) - s3 * x341 + c3 * x340))
                         .get(),
-                    (-c2 * x354
-                        - s2 * (k1 * (c3 * x347 + s3 * x351) + s3 * x353 + c3 * x352))
+                    (-c2 * x353
+                        - s2 * (k1 * (c3 * x346 + s3 * x350) + s3 * x352 + c3 * x351))
                         .get(),
-                    (c2 * x367
-                        + s2 * (k1 * (c3 * x360 + s3 * x364) + s3 * x366 + c3 * x365))
+                    (c2 * x366
+                        + s2 * (k1 * (c3 * x359 + s3 * x363) + s3 * x365 + c3 * x364))
                         .get(),
-                    (-c2 * x376
-                        - s2 * (k1 * (s3 * x371 - c3 * x369) - c3 * x374 - s3 * x375))
+                    (-c2 * x373
+                        - s2 * (k1 * (s3 * x370 - c3 * x368) - c3 * x371 - s3 * x372))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (s2 * (c3 * x388 - s3 * x387) - c2 * x389).get(),
-                    (c2 * x397 - s2 * (c3 * x396 - s3 * x395)).get(),
-                    (c2 * x407 - s2 * (c3 * x406 - s3 * x405)).get(),
-                    (s2 * (c3 * x416 - s3 * x415) - c2 * x417).get(),
-                    (c2 * x427 - s2 * (c3 * x426 - s3 * x425)).get(),
-                    (s2 * (c3 * x434 - s3 * x433) - c2 * x435).get(),
-                    (-c2 * x455
-                        - s2 * (k1 * (c3 * x448 + s3 * x452) + s3 * x454 + c3 * x453))
+                    (s2 * (c3 * x385 - s3 * x384) - c2 * x386).get(),
+                    (c2 * x394 - s2 * (c3 * x393 - s3 * x392)).get(),
+                    (c2 * x404 - s2 * (c3 * x403 - s3 * x402)).get(),
+                    (s2 * (c3 * x413 - s3 * x412) - c2 * x414).get(),
+                    (c2 * x424 - s2 * (c3 * x423 - s3 * x422)).get(),
+                    (s2 * (c3 * x431 - s3 * x430) - c2 * x432).get(),
+                    (-c2 * x452
+                        - s2 * (k1 * (c3 * x445 + s3 * x449) + s3 * x451 + c3 * x450))
                         .get(),
-                    (-c2 * x473
-                        - s2 * (k1 * (c3 * x466 + s3 * x470) + s3 * x472 + c3 * x471))
+                    (-c2 * x470
+                        - s2 * (k1 * (c3 * x463 + s3 * x467) + s3 * x469 + c3 * x468))
                         .get(),
-                    (c2 * x492
-                        + s2 * (k1 * (c3 * x485 + s3 * x489) + s3 * x491 + c3 * x490))
+                    (c2 * x489
+                        + s2 * (k1 * (c3 * x482 + s3 * x486) + s3 * x488 + c3 * x487))
                         .get(),
-                    (c2 * x508
-                        + s2 * (k1 * (c3 * x501 + s3 * x505) + c3 * x506 + s3 * x507))
+                    (c2 * x503
+                        + s2 * (k1 * (c3 * x496 + s3 * x500) + c3 * x501 + s3 * x502))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -8139,35 +8056,35 @@ impl ::dh_model::Parameters<7, 98> for Panda {
                     (c3 * x254 - k1 * (s3 * x246 + c3 * x252) - s3 * x253).get(),
                     (-k1 * (c3 * x261 - s3 * x257) - c3 * x263 + s3 * x262).get(),
                     (-k1 * (c3 * x273 - s3 * x266) - c3 * x275 + s3 * x274).get(),
-                    (c3 * x282 - s3 * x281 - k1 * (s3 * x269 + c3 * x278)).get(),
+                    (c3 * x281 - s3 * x280 - k1 * (s3 * x269 + c3 * x278)).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-c3 * x292 - s3 * x293).get(),
-                    (c3 * x298 + s3 * x299).get(),
-                    (c3 * x306 + s3 * x307).get(),
-                    (c3 * x314 - s3 * x315).get(),
-                    (c3 * x322 + s3 * x323).get(),
-                    (-c3 * x328 - s3 * x329).get(),
-                    (c3 * x342 - k1 * (c3 * x340 - s3 * x336) + s3 * x341).get(),
-                    (-k1 * (c3 * x351 - s3 * x347) - c3 * x353 + s3 * x352).get(),
-                    (k1 * (c3 * x364 - s3 * x360) + c3 * x366 - s3 * x365).get(),
-                    (c3 * x375 - s3 * x374 - k1 * (s3 * x369 + c3 * x371)).get(),
+                    (-c3 * x291 - s3 * x292).get(),
+                    (c3 * x297 + s3 * x298).get(),
+                    (c3 * x305 + s3 * x306).get(),
+                    (c3 * x313 - s3 * x314).get(),
+                    (c3 * x321 + s3 * x322).get(),
+                    (-c3 * x327 - s3 * x328).get(),
+                    (c3 * x341 - k1 * (c3 * x339 - s3 * x335) + s3 * x340).get(),
+                    (-k1 * (c3 * x350 - s3 * x346) - c3 * x352 + s3 * x351).get(),
+                    (k1 * (c3 * x363 - s3 * x359) + c3 * x365 - s3 * x364).get(),
+                    (c3 * x372 - s3 * x371 - k1 * (s3 * x368 + c3 * x370)).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-c3 * x387 - s3 * x388).get(),
-                    (c3 * x395 + s3 * x396).get(),
-                    (c3 * x405 + s3 * x406).get(),
-                    (-c3 * x415 - s3 * x416).get(),
-                    (c3 * x425 + s3 * x426).get(),
-                    (-c3 * x433 - s3 * x434).get(),
-                    (-k1 * (c3 * x452 - s3 * x448) - c3 * x454 + s3 * x453).get(),
-                    (-k1 * (c3 * x470 - s3 * x466) - c3 * x472 + s3 * x471).get(),
-                    (k1 * (c3 * x489 - s3 * x485) + c3 * x491 - s3 * x490).get(),
-                    (k1 * (c3 * x505 - s3 * x501) + c3 * x507 - s3 * x506).get(),
+                    (-c3 * x384 - s3 * x385).get(),
+                    (c3 * x392 + s3 * x393).get(),
+                    (c3 * x402 + s3 * x403).get(),
+                    (-c3 * x412 - s3 * x413).get(),
+                    (c3 * x422 + s3 * x423).get(),
+                    (-c3 * x430 - s3 * x431).get(),
+                    (-k1 * (c3 * x449 - s3 * x445) - c3 * x451 + s3 * x450).get(),
+                    (-k1 * (c3 * x467 - s3 * x463) - c3 * x469 + s3 * x468).get(),
+                    (k1 * (c3 * x486 - s3 * x482) + c3 * x488 - s3 * x487).get(),
+                    (k1 * (c3 * x500 - s3 * x496) + c3 * x502 - s3 * x501).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -8237,35 +8154,35 @@ impl ::dh_model::Parameters<7, 98> for Panda {
                     x255.get(),
                     (-x264).get(),
                     x276.get(),
-                    (-x283).get(),
+                    (-x282).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-x294).get(),
-                    x300.get(),
-                    x308.get(),
-                    (-x316).get(),
-                    x324.get(),
-                    (-x330).get(),
-                    (-x343).get(),
-                    (-x354).get(),
-                    x367.get(),
-                    (-x376).get(),
+                    (-x293).get(),
+                    x299.get(),
+                    x307.get(),
+                    (-x315).get(),
+                    x323.get(),
+                    (-x329).get(),
+                    (-x342).get(),
+                    (-x353).get(),
+                    x366.get(),
+                    (-x373).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-x389).get(),
-                    x397.get(),
-                    x407.get(),
-                    (-x417).get(),
-                    x427.get(),
-                    (-x435).get(),
-                    (-x455).get(),
-                    (-x473).get(),
-                    x492.get(),
-                    x508.get(),
+                    (-x386).get(),
+                    x394.get(),
+                    x404.get(),
+                    (-x414).get(),
+                    x424.get(),
+                    (-x432).get(),
+                    (-x452).get(),
+                    (-x470).get(),
+                    x489.get(),
+                    x503.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -8340,30 +8257,30 @@ impl ::dh_model::Parameters<7, 98> for Panda {
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x292.get(),
-                    (-x298).get(),
-                    (-x306).get(),
-                    (-x314).get(),
-                    (-x322).get(),
-                    x328.get(),
-                    (-x339).get(),
-                    x350.get(),
-                    (-x363).get(),
-                    (-x370).get(),
+                    x291.get(),
+                    (-x297).get(),
+                    (-x305).get(),
+                    (-x313).get(),
+                    (-x321).get(),
+                    x327.get(),
+                    (-x338).get(),
+                    x349.get(),
+                    (-x362).get(),
+                    (-x369).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x387.get(),
-                    (-x395).get(),
-                    (-x405).get(),
-                    x415.get(),
-                    (-x425).get(),
-                    x433.get(),
-                    x451.get(),
-                    x469.get(),
-                    (-x488).get(),
-                    (-x504).get(),
+                    x384.get(),
+                    (-x392).get(),
+                    (-x402).get(),
+                    x412.get(),
+                    (-x422).get(),
+                    x430.get(),
+                    x448.get(),
+                    x466.get(),
+                    (-x485).get(),
+                    (-x499).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -8436,32 +8353,32 @@ impl ::dh_model::Parameters<7, 98> for Panda {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd5.get(),
                     qd5.get(),
-                    x284.get(),
-                    (x284 * x284).get(),
-                    (-x288).get(),
-                    x296.get(),
-                    x304.get(),
-                    (-x312).get(),
-                    x320.get(),
-                    x326.get(),
-                    x334.get(),
-                    (-x333).get(),
-                    (-x358).get(),
+                    x283.get(),
+                    (x283 * x283).get(),
+                    (-x287).get(),
+                    x295.get(),
+                    x303.get(),
+                    (-x311).get(),
+                    x319.get(),
+                    x325.get(),
+                    x333.get(),
+                    (-x332).get(),
+                    (-x357).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-x385).get(),
-                    x393.get(),
-                    x403.get(),
-                    x413.get(),
-                    x423.get(),
-                    (-x431).get(),
-                    (-x446).get(),
-                    (-x464).get(),
-                    (-x483).get(),
-                    x499.get(),
+                    (-x382).get(),
+                    x390.get(),
+                    x400.get(),
+                    x410.get(),
+                    x420.get(),
+                    (-x428).get(),
+                    (-x443).get(),
+                    (-x461).get(),
+                    (-x480).get(),
+                    x494.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -8548,18 +8465,18 @@ impl ::dh_model::Parameters<7, 98> for Panda {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd6.get(),
                     qd6.get(),
-                    x377.get(),
-                    (x377 * x377).get(),
-                    (-x381).get(),
-                    x391.get(),
-                    x401.get(),
-                    (-x411).get(),
-                    x421.get(),
-                    x429.get(),
-                    x442.get(),
-                    x460.get(),
-                    x479.get(),
-                    x493.get(),
+                    x374.get(),
+                    (x374 * x374).get(),
+                    (-x378).get(),
+                    x388.get(),
+                    x398.get(),
+                    (-x408).get(),
+                    x418.get(),
+                    x426.get(),
+                    x439.get(),
+                    x457.get(),
+                    x476.get(),
+                    x490.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -8660,8 +8577,8 @@ impl ::dh_model::Parameters<7, 98> for Panda {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd7.get(),
                     qd7.get(),
-                    x509.get(),
-                    (x509 * x509).get(),
+                    x504.get(),
+                    (x504 * x504).get(),
                 ],
             )
         }
@@ -10022,7 +9939,7 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 326 additions, 354 multiplications, 0 divisions, 0 square roots, 12 sines and cosines, 7 signs.
+    /// Straight-line code: 326 additions, 347 multiplications, 0 divisions, 0 square roots, 12 sines and cosines, 7 signs.
     #[inline]
     fn inverse_dynamics_with<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -10325,7 +10242,7 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             let x156 = -base19 * x24 - base15 * x28 - base16 * (x25 - x26)
                 + base17 * (x30 + x22) - base18 * (x23 - x29) - base20 * x20
                 - base21 * x19 - k2 * x148 + c4 * x150 + s4 * x149;
-            let tau1 = qdd1 * base1 + qd1 * base2 + base3 * x118 + base4 * (x118 * x118)
+            let tau1 = qdd1 * base1 + qd1 * base2 + x118 * (base3 + base4 * x118)
                 + c2
                     * ((base5 - base9) * x6 + base7 * (x9 - x11) - base8 * x13
                         + base6 * x14 - x156)
@@ -10333,20 +10250,20 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
                     * (base9 * x5 + base5 * x7 - base7 * (qdd2 + x12)
                         - base8 * (x10 - x11) - base6 * (x6 - x8)
                         - k1 * (s3 * x152 - c3 * x153) + c3 * x154 - s3 * x155);
-            let tau2 = qdd2 * base9 + qd2 * base12 + base13 * x119
-                + base14 * (x119 * x119) - base7 * x3 - base8 * x4 - base5 * x12
+            let tau2 = qdd2 * base9 + qd2 * base12 + x119 * (base13 + base14 * x119)
+                - base7 * x3 - base8 * x4 - base5 * x12
                 - k0 * (base10 * c2 - base11 * s2) + base6 * (x9 - x10)
                 - k1 * (s3 * x153 + c3 * x152) - s3 * x154 - c3 * x155;
-            let tau3 = qdd3 * base22 + qd3 * base23 + base24 * x120
-                + base25 * (x120 * x120) - x156;
-            let tau4 = qdd4 * base33 + qd4 * base34 + base35 * x121
-                + base36 * (x121 * x121) - x151;
-            let tau5 = qdd5 * base44 + qd5 * base45 + base46 * x122
-                + base47 * (x122 * x122) - x143;
-            let tau6 = qdd6 * base55 + qd6 * base56 + base57 * x123
-                + base58 * (x123 * x123) - x137;
-            let tau7 = qdd7 * base66 + qd7 * base67 + base68 * x124
-                + base69 * (x124 * x124) - x130;
+            let tau3 = qdd3 * base22 + qd3 * base23 + x120 * (base24 + base25 * x120)
+                - x156;
+            let tau4 = qdd4 * base33 + qd4 * base34 + x121 * (base35 + base36 * x121)
+                - x151;
+            let tau5 = qdd5 * base44 + qd5 * base45 + x122 * (base46 + base47 * x122)
+                - x143;
+            let tau6 = qdd6 * base55 + qd6 * base56 + x123 * (base57 + base58 * x123)
+                - x137;
+            let tau7 = qdd7 * base66 + qd7 * base67 + x124 * (base68 + base69 * x124)
+                - x130;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 7,
@@ -10462,7 +10379,7 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             || body::<Real, true>(q, base),
         )
     }
-    /// Straight-line code: 181 additions, 233 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 179 additions, 229 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -10596,85 +10513,86 @@ impl ::dh_model::BaseParameters<7, 98, 69> for Panda {
             let m56 = s6 * x32 + c6 * x33;
             let x38 = c5 * x35;
             let x39 = s5 * x35;
-            let x40 = k2 * x39 + s5 * x34 + c5 * x37;
-            let x41 = m56 + k3 * x39;
-            let m46 = k3 * x36 + k2 * x38 + c5 * x34 - s5 * x37;
-            let x42 = c4 * x38 - s4 * x36;
-            let x43 = c4 * x40 - s4 * x41;
-            let x44 = m46 - k3 * (c4 * x36 + s4 * x38);
-            let x45 = k3 * x39 - c4 * x41 - s4 * x40;
-            let m36 = -x45;
-            let m26 = s3 * x43 - k4 * (c3 * x42 - s3 * x39) - c3 * x44;
-            let m16 = -c2 * x45
-                - s2 * (k4 * (c3 * x39 + s3 * x42) + c3 * x43 + s3 * x44);
-            let x46 = x28 + x30;
-            let x47 = x28 - x30;
-            let x48 = k6 * (x4 * x31) + k5 * (x3 * x47);
-            let x49 = base42 - x36;
-            let x50 = base43 - x11;
-            let x51 = base37 + k5 * x46 - x48;
-            let x52 = base38 - x37;
-            let x53 = base39 + x3 * x31 - x4 * x47;
-            let x54 = base40 - m56;
-            let x55 = base41 + k5 * x46 + x48;
-            let x56 = c5 * x50 + s5 * x49;
-            let x57 = s5 * x50 - c5 * x49;
-            let x58 = c5 * x53 - s5 * x54;
-            let x59 = k2 * x57 + x58;
-            let x60 = k3 * x57 + x55;
-            let m45 = k2 * x56 - c5 * x54 - s5 * x53;
-            let x61 = c4 * x56;
-            let x62 = c4 * x59 - s4 * x60;
-            let x63 = m45 - k3 * (s4 * x56);
-            let x64 = k3 * x57 - s4 * x59 - c4 * x60;
-            let m35 = -x64;
-            let m25 = -k4 * (c3 * x61 - s3 * x57) - c3 * x63 + s3 * x62;
-            let m15 = -c2 * x64
-                - s2 * (k4 * (c3 * x57 + s3 * x61) + s3 * x63 + c3 * x62);
-            let x65 = x34 + x51;
-            let x66 = x34 - x51;
-            let x67 = k6 * (x6 * x52) + k5 * (x5 * x66);
-            let x68 = k8 * x57 + x55;
-            let x69 = base31 - x57;
-            let x70 = base32 + x35;
-            let x71 = base26 + k9 * x35 + k5 * x65 - x67;
-            let x72 = base27 + k3 * x35 + k2 * x57 + x58;
-            let x73 = base28 - k3 * x56 - x5 * x52 + x6 * x66;
-            let x74 = base29 + m45;
-            let x75 = base30 + (k9 * x35 + k8 * x57) + k5 * x65 + x67;
-            let x76 = c4 * x70 + s4 * x69;
-            let x77 = s4 * x70 - c4 * x69;
-            let x78 = c4 * x73 - s4 * x74;
-            let m34 = c4 * x74 + s4 * x73;
-            let x79 = x75 - k3 * x77;
-            let m24 = s3 * x78 - k4 * (c3 * x76) - c3 * x79;
-            let m14 = c2 * m34 - s2 * (k4 * (s3 * x76) + c3 * x78 + s3 * x79);
-            let x80 = x68 + x71;
-            let x81 = x68 - x71;
-            let x82 = k6 * (x8 * x72) + k5 * (x7 * x81);
-            let x83 = x75 - k8 * x77;
-            let x84 = base20 - x77;
-            let x85 = base21 + x56;
-            let x86 = base15 + k5 * x80 - x82;
-            let x87 = base16 - k3 * x56 - x78;
-            let x88 = base17 - k3 * x76 + x7 * x72 - x8 * x81;
-            let x89 = base18 - m34;
-            let x90 = base19 - k8 * x77 + k5 * x80 + x82;
-            let x91 = k4 * (s3 * x85 - c3 * x84) - s3 * x89 + c3 * x88;
-            let x92 = k4 * (c3 * x85 + s3 * x84) - c3 * x89 - s3 * x88;
-            let m23 = -x92;
-            let m13 = c2 * x90 - s2 * x91;
-            let x93 = x83 + x86;
-            let x94 = x83 - x86;
-            let x95 = k6 * (x10 * x87) + k5 * (x9 * x94);
-            let x96 = base5 + k10 * x76 + k5 * x93 - x95;
-            let m22 = base9 + k10 * x76 + k5 * x93 + x95;
-            let m12 = -c2 * (base8 + x92) - s2 * (base7 + x9 * x87 - x10 * x94);
-            let m11 = base1 + k6 * ((c2 * s2) * (base6 - x91))
-                + k5 * (x90 + x96 + (c2 * c2 - s2 * s2) * (x90 - x96));
-            let m33 = base22 + x90;
-            let m44 = base33 + x75;
-            let m55 = base44 + x55;
+            let x40 = x34 + k2 * x35;
+            let x41 = c5 * x37 + s5 * x40;
+            let x42 = m56 + k3 * x39;
+            let m46 = k3 * x36 + c5 * x40 - s5 * x37;
+            let x43 = c4 * x38 - s4 * x36;
+            let x44 = c4 * x41 - s4 * x42;
+            let x45 = m46 - k3 * (c4 * x36 + s4 * x38);
+            let x46 = k3 * x39 - c4 * x42 - s4 * x41;
+            let m36 = -x46;
+            let m26 = s3 * x44 - k4 * (c3 * x43 - s3 * x39) - c3 * x45;
+            let m16 = -c2 * x46
+                - s2 * (k4 * (c3 * x39 + s3 * x43) + c3 * x44 + s3 * x45);
+            let x47 = x28 + x30;
+            let x48 = x28 - x30;
+            let x49 = k6 * (x4 * x31) + k5 * (x3 * x48);
+            let x50 = base42 - x36;
+            let x51 = base43 - x11;
+            let x52 = base37 + k5 * x47 - x49;
+            let x53 = base38 - x37;
+            let x54 = base39 + x3 * x31 - x4 * x48;
+            let x55 = base40 - m56;
+            let x56 = base41 + k5 * x47 + x49;
+            let x57 = c5 * x51 + s5 * x50;
+            let x58 = s5 * x51 - c5 * x50;
+            let x59 = c5 * x54 - s5 * x55;
+            let x60 = k2 * x58 + x59;
+            let x61 = k3 * x58 + x56;
+            let m45 = k2 * x57 - c5 * x55 - s5 * x54;
+            let x62 = c4 * x57;
+            let x63 = c4 * x60 - s4 * x61;
+            let x64 = m45 - k3 * (s4 * x57);
+            let x65 = k3 * x58 - s4 * x60 - c4 * x61;
+            let m35 = -x65;
+            let m25 = -k4 * (c3 * x62 - s3 * x58) - c3 * x64 + s3 * x63;
+            let m15 = -c2 * x65
+                - s2 * (k4 * (c3 * x58 + s3 * x62) + s3 * x64 + c3 * x63);
+            let x66 = x34 + x52;
+            let x67 = x34 - x52;
+            let x68 = k6 * (x6 * x53) + k5 * (x5 * x67);
+            let x69 = k8 * x58 + x56;
+            let x70 = base31 - x58;
+            let x71 = base32 + x35;
+            let x72 = base26 + k9 * x35 + k5 * x66 - x68;
+            let x73 = base27 + k3 * x35 + k2 * x58 + x59;
+            let x74 = base28 - k3 * x57 - x5 * x53 + x6 * x67;
+            let x75 = base29 + m45;
+            let x76 = base30 + k9 * x35 + k8 * x58 + k5 * x66 + x68;
+            let x77 = c4 * x71 + s4 * x70;
+            let x78 = s4 * x71 - c4 * x70;
+            let x79 = c4 * x74 - s4 * x75;
+            let m34 = c4 * x75 + s4 * x74;
+            let x80 = k4 * x77 - k3 * x78 + x76;
+            let m24 = s3 * x79 - c3 * x80;
+            let m14 = c2 * m34 - s2 * (c3 * x79 + s3 * x80);
+            let x81 = x69 + x72;
+            let x82 = x69 - x72;
+            let x83 = k6 * (x8 * x73) + k5 * (x7 * x82);
+            let x84 = x76 - k8 * x78;
+            let x85 = base20 - x78;
+            let x86 = base21 + x57;
+            let x87 = base15 + k5 * x81 - x83;
+            let x88 = base16 - k3 * x57 - x79;
+            let x89 = base17 - k3 * x77 + x7 * x73 - x8 * x82;
+            let x90 = base18 - m34;
+            let x91 = base19 - k8 * x78 + k5 * x81 + x83;
+            let x92 = k4 * (s3 * x86 - c3 * x85) - s3 * x90 + c3 * x89;
+            let x93 = k4 * (c3 * x86 + s3 * x85) - c3 * x90 - s3 * x89;
+            let m23 = -x93;
+            let m13 = c2 * x91 - s2 * x92;
+            let x94 = x84 + x87;
+            let x95 = x84 - x87;
+            let x96 = k6 * (x10 * x88) + k5 * (x9 * x95);
+            let x97 = base5 + k10 * x77 + k5 * x94 - x96;
+            let m22 = base9 + k10 * x77 + k5 * x94 + x96;
+            let m12 = -c2 * (base8 + x93) - s2 * (base7 + x9 * x88 - x10 * x95);
+            let m11 = base1 + k6 * ((c2 * s2) * (base6 - x92))
+                + k5 * (x91 + x97 + (c2 * c2 - s2 * s2) * (x91 - x97));
+            let m33 = base22 + x91;
+            let m44 = base33 + x76;
+            let m55 = base44 + x56;
             let m66 = base55 + x34;
             let m77 = base63 + base66;
             ::dh_model::nalgebra::SMatrix::<

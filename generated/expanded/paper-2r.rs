@@ -467,7 +467,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 18 additions, 25 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 18 additions, 22 multiplications, 3 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -497,8 +497,8 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k3: Value<Real, F> = Value::constant(0.004395464795700001);
             let k4: Value<Real, F> = Value::constant(0.0000000000000043954647957);
             let k5: Value<Real, F> = Value::constant(0.073900692);
-            let k6: Value<Real, F> = Value::constant(0.00150664);
-            let k7: Value<Real, F> = Value::constant(0.018760644000000003);
+            let k6: Value<Real, F> = Value::constant(0.018760644000000003);
+            let k7: Value<Real, F> = Value::constant(0.00150664);
             let k8: Value<Real, F> = Value::constant(0.25386290022832264);
             let k9: Value<Real, F> = Value::constant(0.12366623340000002);
             let k10: Value<Real, F> = Value::constant(0.009849338100000004);
@@ -512,18 +512,17 @@ impl ::dh_model::Robot<2> for Paper2R {
             if !(pivot1.get() > (x1 + k4).get()) {
                 return ::core::option::Option::None;
             }
-            let x2 = k5 * s1 - k6 * (qd1 * qd1);
-            let x3 = qd1 + qd2;
-            let x4 = x3 * x3;
-            let x5 = k7 * (c1 * s2) + k5 * (c1 * c2) - s2 * x2 + k8 * (c2 * x2);
-            let x6 = tau1 - k9 * c1 - k10 * s1 + k6 * (x4 * s2) - k11 * (x4 * c2) - x5;
-            let x7 = (k12 * x1 + k13) / pivot1;
-            let pivot2 = -x7 * (pivot1 * x7) + k13;
+            let x2 = qd1 + qd2;
+            let x3 = c1 * (k5 * c2 + k6 * s2)
+                + (k5 * s1 - k7 * (qd1 * qd1)) * (k8 * c2 - s2);
+            let x4 = tau1 - k9 * c1 - k10 * s1 - (x2 * x2) * (k11 * c2 - k7 * s2) - x3;
+            let x5 = (k12 * x1 + k13) / pivot1;
+            let pivot2 = -x5 * (pivot1 * x5) + k13;
             if !(pivot2.get() > k14.get()) {
                 return ::core::option::Option::None;
             }
-            let qdd2 = (tau2 - x5 - x6 * x7) / pivot2;
-            let qdd1 = x6 / pivot1 - x7 * qdd2;
+            let qdd2 = (tau2 - x3 - x4 * x5) / pivot2;
+            let qdd1 = x4 / pivot1 - x5 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -540,7 +539,7 @@ impl ::dh_model::Robot<2> for Paper2R {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 6 additions, 13 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
+    /// Straight-line code: 6 additions, 11 multiplications, 0 divisions, 0 square roots, 2 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -553,16 +552,16 @@ impl ::dh_model::Robot<2> for Paper2R {
         let qd1: Value<Real, F> = Value(qd[0]);
         let qd2: Value<Real, F> = Value(qd[1]);
         let k0: Value<Real, F> = Value::constant(0.00059608623285);
-        let k1: Value<Real, F> = Value::constant(0.000801646165);
-        let k2: Value<Real, F> = Value::constant(0.0003824800000000001);
-        let k3: Value<Real, F> = Value::constant(0.00150664);
-        let k4: Value<Real, F> = Value::constant(0.0008000000000000001);
+        let k1: Value<Real, F> = Value::constant(0.0008000000000000001);
+        let k2: Value<Real, F> = Value::constant(0.000801646165);
+        let k3: Value<Real, F> = Value::constant(0.0003824800000000001);
+        let k4: Value<Real, F> = Value::constant(0.00150664);
         let (s2, c2) = q2.sin_cos();
         let x1 = qd1 + qd2;
         let x2 = qd1 * s2;
         let x3 = qd1 * c2;
-        let kinetic = k0 * (qd1 * qd1) + k1 * (x1 * x1) + k2 * (x1 * x2) + k3 * (x1 * x3)
-            + k4 * (x2 * x2 + x3 * x3);
+        let kinetic = k0 * (qd1 * qd1) + k1 * (x2 * x2 + x3 * x3)
+            + x1 * (k2 * x1 + k3 * x2 + k4 * x3);
         kinetic.get()
     }
     /// Straight-line code: 4 additions, 4 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.

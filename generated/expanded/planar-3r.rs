@@ -771,7 +771,7 @@ impl ::dh_model::Robot<3> for Planar3R {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 26 additions, 20 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 23 additions, 16 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -804,20 +804,17 @@ impl ::dh_model::Robot<3> for Planar3R {
             let x6 = s1 + s12 + s3;
             let x7 = qd3 * s3;
             let x8 = qd3 * c4;
-            let x9 = c12 + c4;
-            let x10 = s12 + s3;
+            let x9 = qd1 + qd2;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (-qd3 * (x8 + qd1 * c4 + qd2 * c4)
-                        - qd1 * (x8 + qd1 * x5 - qd2 * (c1 - x5))
-                        - qd2 * (x8 + qd1 * x9 + qd2 * x9))
+                    (-qd3 * (x8 + x9 * c4) - qd2 * (x8 + x9 * (c12 + c4))
+                        - qd1 * (x8 + qd1 * x5 - qd2 * (c1 - x5)))
                         .get(),
-                    (-qd3 * (x7 + qd1 * s3 + qd2 * s3)
-                        - qd1 * (x7 + qd1 * x6 - qd2 * (s1 - x6))
-                        - qd2 * (x7 + qd1 * x10 + qd2 * x10))
+                    (-qd3 * (x7 + x9 * s3) - qd2 * (x7 + x9 * (s12 + s3))
+                        - qd1 * (x7 + qd1 * x6 - qd2 * (s1 - x6)))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -1744,7 +1741,7 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 45 additions, 53 multiplications, 0 divisions, 0 square roots, 6 sines and cosines, 3 signs.
+    /// Straight-line code: 45 additions, 51 multiplications, 0 divisions, 0 square roots, 6 sines and cosines, 3 signs.
     #[inline]
     fn inverse_dynamics_with<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1802,37 +1799,35 @@ impl ::dh_model::BaseParameters<3, 42, 20> for Planar3R {
                 q2,
                 q3,
             ]);
-            let x1 = k0 * c1;
-            let x2 = k0 * s1;
-            let x3 = x2 - qd1 * qd1;
-            let x4 = qdd1 + x1;
-            let x5 = c2 * x3 + s2 * x4;
-            let x6 = c2 * x4 - s2 * x3;
-            let x7 = qd1 + qd2;
-            let x8 = qdd1 + qdd2;
-            let x9 = x7 * x7;
-            let x10 = x5 - x9;
-            let x11 = x8 + x6;
-            let x12 = qd3 + x7;
-            let x13 = qdd3 + x8;
-            let x14 = x12 * x12;
-            let x15 = qd1.sign();
-            let x16 = qd2.sign();
-            let x17 = qd3.sign();
-            let x18 = base16 * x13 + base15 * x14;
-            let x19 = base15 * x13 - base16 * x14;
-            let x20 = x13 * (base14 + k1 * base15) + base15 * (c3 * x11 - s3 * x10)
-                - base16 * (c3 * x10 + s3 * x11);
-            let x21 = x18 * s3 - x19 * c3;
-            let x22 = x8 * (base7 + k1 * base8) - x21 + base8 * x6 - base9 * x5 + x20;
-            let tau1 = qd1 * base4 + base5 * x15 + qdd1 * (base1 + k1 * base2)
-                + base6 * (x15 * x15) + base2 * x1 - base3 * x2
-                + c2 * (base8 * x8 - base9 * x9 - x21)
-                - s2 * (base9 * x8 + base8 * x9 + x18 * c3 + x19 * s3) + x22;
-            let tau2 = qdd2 * base10 + qd2 * base11 + base12 * x16 + base13 * (x16 * x16)
-                + x22;
-            let tau3 = qdd3 * base17 + qd3 * base18 + base19 * x17 + base20 * (x17 * x17)
+            let x1 = k0 * s1 - qd1 * qd1;
+            let x2 = qdd1 + k0 * c1;
+            let x3 = c2 * x1 + s2 * x2;
+            let x4 = c2 * x2 - s2 * x1;
+            let x5 = qd1 + qd2;
+            let x6 = qdd1 + qdd2;
+            let x7 = x5 * x5;
+            let x8 = x3 - x7;
+            let x9 = x6 + x4;
+            let x10 = qd3 + x5;
+            let x11 = qdd3 + x6;
+            let x12 = x10 * x10;
+            let x13 = qd1.sign();
+            let x14 = qd2.sign();
+            let x15 = qd3.sign();
+            let x16 = base16 * x11 + base15 * x12;
+            let x17 = base15 * x11 - base16 * x12;
+            let x18 = x11 * (base14 + k1 * base15) + base15 * (c3 * x9 - s3 * x8)
+                - base16 * (c3 * x8 + s3 * x9);
+            let x19 = x16 * s3 - x17 * c3;
+            let x20 = x6 * (base7 + k1 * base8) - x19 + base8 * x4 - base9 * x3 + x18;
+            let tau1 = qd1 * base4 + qdd1 * (base1 + k1 * base2)
+                + x13 * (base5 + base6 * x13) + k0 * (base2 * c1 - base3 * s1)
+                + c2 * (base8 * x6 - base9 * x7 - x19)
+                - s2 * (base9 * x6 + base8 * x7 + x16 * c3 + x17 * s3) + x20;
+            let tau2 = qdd2 * base10 + qd2 * base11 + x14 * (base12 + base13 * x14)
                 + x20;
+            let tau3 = qdd3 * base17 + qd3 * base18 + x15 * (base19 + base20 * x15)
+                + x18;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 3,

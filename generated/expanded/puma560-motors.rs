@@ -190,7 +190,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             tool: ::dh_model::Placement::IDENTITY,
         }
     }
-    /// Straight-line code: 26 additions, 48 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 25 additions, 48 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_kinematics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -227,27 +227,28 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x3 = c1 * s23;
             let x4 = s1 * c23;
             let x5 = s1 * s23;
-            let x6 = c4 * x2 - s1 * s4;
-            let x7 = c4 * s1 + s4 * x2;
-            let x8 = c1 * s4 + c4 * x4;
-            let x9 = s4 * x4 - c1 * c4;
-            let x10 = c4 * s23;
-            let x11 = s4 * s23;
-            let x12 = c5 * x6 - s5 * x3;
-            let x13 = c5 * x8 - s5 * x5;
-            let x14 = s5 * c23 + c5 * x10;
+            let x6 = c2 - s23;
+            let x7 = c4 * x2 - s1 * s4;
+            let x8 = c4 * s1 + s4 * x2;
+            let x9 = c1 * s4 + c4 * x4;
+            let x10 = s4 * x4 - c1 * c4;
+            let x11 = c4 * s23;
+            let x12 = s4 * s23;
+            let x13 = c5 * x7 - s5 * x3;
+            let x14 = c5 * x9 - s5 * x5;
+            let x15 = s5 * c23 + c5 * x11;
             ::dh_model::nalgebra::Matrix4::new(
-                (c6 * x12 - s6 * x7).get(),
-                (-c6 * x7 - s6 * x12).get(),
-                (-c5 * x3 - s5 * x6).get(),
-                (k0 * s1 + k1 * x2 + k2 * (c1 * c2 - x3)).get(),
-                (c6 * x13 - s6 * x9).get(),
-                (-c6 * x9 - s6 * x13).get(),
-                (-c5 * x5 - s5 * x8).get(),
-                (k1 * x4 - k0 * c1 + k2 * (c2 * s1 - x5)).get(),
-                (c6 * x14 - s6 * x11).get(),
-                (-c6 * x11 - s6 * x14).get(),
-                (c5 * c23 - s5 * x10).get(),
+                (c6 * x13 - s6 * x8).get(),
+                (-c6 * x8 - s6 * x13).get(),
+                (-c5 * x3 - s5 * x7).get(),
+                (k0 * s1 + k1 * x2 + k2 * (c1 * x6)).get(),
+                (c6 * x14 - s6 * x10).get(),
+                (-c6 * x10 - s6 * x14).get(),
+                (-c5 * x5 - s5 * x9).get(),
+                (k1 * x4 - k0 * c1 + k2 * (s1 * x6)).get(),
+                (c6 * x15 - s6 * x12).get(),
+                (-c6 * x12 - s6 * x15).get(),
+                (c5 * c23 - s5 * x11).get(),
                 (k1 * s23 + k3 + k2 * (s2 + c23)).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -264,7 +265,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 31 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 30 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn link_frames<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -308,21 +309,22 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x10 = s1 * c23;
             let x11 = s1 * s23;
             let x12 = -x11;
-            let x13 = x5 + k2 * x7 - k1 * x8;
-            let x14 = k2 * x10 - x6 - k1 * x11;
-            let x15 = k2 * s23 + k3 + k1 * (s2 + c23);
-            let x16 = c4 * x7 - s1 * s4;
-            let x17 = c4 * s1 + s4 * x7;
-            let x18 = c1 * s4 + c4 * x10;
-            let x19 = s4 * x10 - c1 * c4;
-            let x20 = c4 * s23;
-            let x21 = s4 * s23;
-            let x22 = c5 * x16 - s5 * x8;
-            let x23 = -c5 * x8 - s5 * x16;
-            let x24 = c5 * x18 - s5 * x11;
-            let x25 = -c5 * x11 - s5 * x18;
-            let x26 = s5 * c23 + c5 * x20;
-            let x27 = c5 * c23 - s5 * x20;
+            let x13 = k2 * c23 - k1 * s23;
+            let x14 = x5 + c1 * x13;
+            let x15 = s1 * x13 - x6;
+            let x16 = k2 * s23 + k3 + k1 * (s2 + c23);
+            let x17 = c4 * x7 - s1 * s4;
+            let x18 = c4 * s1 + s4 * x7;
+            let x19 = c1 * s4 + c4 * x10;
+            let x20 = s4 * x10 - c1 * c4;
+            let x21 = c4 * s23;
+            let x22 = s4 * s23;
+            let x23 = c5 * x17 - s5 * x8;
+            let x24 = -c5 * x8 - s5 * x17;
+            let x25 = c5 * x19 - s5 * x11;
+            let x26 = -c5 * x11 - s5 * x19;
+            let x27 = s5 * c23 + c5 * x21;
+            let x28 = c5 * c23 - s5 * x21;
             [
                 ::dh_model::nalgebra::Matrix4::new(
                     c1.get(),
@@ -379,54 +381,54 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                     ::dh_model::nalgebra::one::<Real>(),
                 ),
                 ::dh_model::nalgebra::Matrix4::new(
-                    x16.get(),
-                    x9.get(),
                     x17.get(),
-                    x13.get(),
+                    x9.get(),
                     x18.get(),
-                    x12.get(),
+                    x14.get(),
                     x19.get(),
-                    x14.get(),
+                    x12.get(),
                     x20.get(),
-                    c23.get(),
+                    x15.get(),
                     x21.get(),
-                    x15.get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::one::<Real>(),
-                ),
-                ::dh_model::nalgebra::Matrix4::new(
+                    c23.get(),
                     x22.get(),
-                    (-x17).get(),
-                    x23.get(),
-                    x13.get(),
-                    x24.get(),
-                    (-x19).get(),
-                    x25.get(),
-                    x14.get(),
-                    x26.get(),
-                    (-x21).get(),
-                    x27.get(),
-                    x15.get(),
+                    x16.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::one::<Real>(),
                 ),
                 ::dh_model::nalgebra::Matrix4::new(
-                    (c6 * x22 - s6 * x17).get(),
-                    (-c6 * x17 - s6 * x22).get(),
                     x23.get(),
-                    x13.get(),
-                    (c6 * x24 - s6 * x19).get(),
-                    (-c6 * x19 - s6 * x24).get(),
-                    x25.get(),
+                    (-x18).get(),
+                    x24.get(),
                     x14.get(),
-                    (c6 * x26 - s6 * x21).get(),
-                    (-c6 * x21 - s6 * x26).get(),
-                    x27.get(),
+                    x25.get(),
+                    (-x20).get(),
+                    x26.get(),
                     x15.get(),
+                    x27.get(),
+                    (-x22).get(),
+                    x28.get(),
+                    x16.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    (c6 * x23 - s6 * x18).get(),
+                    (-c6 * x18 - s6 * x23).get(),
+                    x24.get(),
+                    x14.get(),
+                    (c6 * x25 - s6 * x20).get(),
+                    (-c6 * x20 - s6 * x25).get(),
+                    x26.get(),
+                    x15.get(),
+                    (c6 * x27 - s6 * x22).get(),
+                    (-c6 * x22 - s6 * x27).get(),
+                    x28.get(),
+                    x16.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -443,7 +445,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 24 additions, 40 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 21 additions, 40 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn jacobian<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -463,8 +465,8 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
             let k0: Value<Real, F> = Value::constant(0.4318);
-            let k1: Value<Real, F> = Value::constant(0.15005);
-            let k2: Value<Real, F> = Value::constant(0.0203);
+            let k1: Value<Real, F> = Value::constant(0.0203);
+            let k2: Value<Real, F> = Value::constant(0.15005);
             let k3: Value<Real, F> = Value::constant(0.6718299999999999);
             let x1 = q2 + q3;
             let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
@@ -476,53 +478,54 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             ]);
             let x2 = k0 * c2;
             let x3 = -c1;
-            let x4 = k1 * s1 + c1 * x2;
-            let x5 = k1 * c1 - s1 * x2;
-            let x6 = c1 * c23;
-            let x7 = c1 * s23;
-            let x8 = s1 * c23;
-            let x9 = s1 * s23;
-            let x10 = x4 + k2 * x6 - k0 * x7;
-            let x11 = x5 + k0 * x9 - k2 * x8;
-            let x12 = k2 * s23 + k3 + k0 * (s2 + c23);
-            let x13 = x12 - k3;
-            let x14 = k0 * s2 + k3 - x12;
+            let x4 = c1 * c23;
+            let x5 = c1 * s23;
+            let x6 = s1 * c23;
+            let x7 = s1 * s23;
+            let x8 = k1 * c23 - k0 * s23;
+            let x9 = c1 * x8;
+            let x10 = k2 * s1 + c1 * x2 + x9;
+            let x11 = s1 * x8;
+            let x12 = k2 * c1 - s1 * x2 - x11;
+            let x13 = k1 * s23 + k3 + k0 * (s2 + c23);
+            let x14 = x13 - k3;
+            let x15 = k0 * s2 + k3 - x13;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
                 6,
             >::from_row_slice(
                 &[
-                    x11.get(),
-                    (-c1 * x13).get(),
-                    (c1 * x14).get(),
+                    x12.get(),
+                    (-c1 * x14).get(),
+                    (c1 * x15).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     x10.get(),
-                    (-s1 * x13).get(),
-                    (s1 * x14).get(),
+                    (-s1 * x14).get(),
+                    (s1 * x15).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (c1 * x10 - s1 * x11).get(),
-                    (s1 * (x5 - x11) - c1 * (x4 - x10)).get(),
+                    (c1 * x10 - s1 * x12).get(),
+                    (s1 * x11 + c1 * x9).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     s1.get(),
                     s1.get(),
+                    (-x5).get(),
+                    (c4 * s1 + s4 * x4).get(),
+                    (-c5 * x5 - s5 * (c4 * x4 - s1 * s4)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x3.get(),
+                    x3.get(),
                     (-x7).get(),
-                    (c4 * s1 + s4 * x6).get(),
-                    (-c5 * x7 - s5 * (c4 * x6 - s1 * s4)).get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    x3.get(),
-                    x3.get(),
-                    (-x9).get(),
-                    (s4 * x8 - c1 * c4).get(),
-                    (-c5 * x9 - s5 * (c1 * s4 + c4 * x8)).get(),
+                    (s4 * x6 - c1 * c4).get(),
+                    (-c5 * x7 - s5 * (c1 * s4 + c4 * x6)).get(),
                     ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -541,7 +544,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 33 additions, 58 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 30 additions, 58 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_kinematics_and_jacobian<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -570,8 +573,8 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let q5: Value<Real, F> = Value(q[4]);
             let q6: Value<Real, F> = Value(q[5]);
             let k0: Value<Real, F> = Value::constant(0.4318);
-            let k1: Value<Real, F> = Value::constant(0.15005);
-            let k2: Value<Real, F> = Value::constant(0.0203);
+            let k1: Value<Real, F> = Value::constant(0.0203);
+            let k2: Value<Real, F> = Value::constant(0.15005);
             let k3: Value<Real, F> = Value::constant(0.6718299999999999);
             let x1 = q2 + q3;
             let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::__private::sin_cos([
@@ -584,43 +587,44 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             ]);
             let x2 = k0 * c2;
             let x3 = -c1;
-            let x4 = k1 * s1 + c1 * x2;
-            let x5 = k1 * c1 - s1 * x2;
-            let x6 = c1 * c23;
-            let x7 = c1 * s23;
-            let x8 = s1 * c23;
-            let x9 = s1 * s23;
-            let x10 = x4 + k2 * x6 - k0 * x7;
-            let x11 = x5 + k0 * x9 - k2 * x8;
-            let x12 = k2 * s23 + k3 + k0 * (s2 + c23);
-            let x13 = c4 * x6 - s1 * s4;
-            let x14 = c4 * s1 + s4 * x6;
-            let x15 = c1 * s4 + c4 * x8;
-            let x16 = s4 * x8 - c1 * c4;
-            let x17 = c4 * s23;
-            let x18 = s4 * s23;
-            let x19 = c5 * x13 - s5 * x7;
-            let x20 = -c5 * x7 - s5 * x13;
-            let x21 = c5 * x15 - s5 * x9;
-            let x22 = -c5 * x9 - s5 * x15;
-            let x23 = s5 * c23 + c5 * x17;
-            let x24 = c5 * c23 - s5 * x17;
-            let x25 = x12 - k3;
-            let x26 = k0 * s2 + k3 - x12;
+            let x4 = c1 * c23;
+            let x5 = c1 * s23;
+            let x6 = s1 * c23;
+            let x7 = s1 * s23;
+            let x8 = k1 * c23 - k0 * s23;
+            let x9 = c1 * x8;
+            let x10 = k2 * s1 + c1 * x2 + x9;
+            let x11 = s1 * x8;
+            let x12 = k2 * c1 - s1 * x2 - x11;
+            let x13 = k1 * s23 + k3 + k0 * (s2 + c23);
+            let x14 = c4 * x4 - s1 * s4;
+            let x15 = c4 * s1 + s4 * x4;
+            let x16 = c1 * s4 + c4 * x6;
+            let x17 = s4 * x6 - c1 * c4;
+            let x18 = c4 * s23;
+            let x19 = s4 * s23;
+            let x20 = c5 * x14 - s5 * x5;
+            let x21 = -c5 * x5 - s5 * x14;
+            let x22 = c5 * x16 - s5 * x7;
+            let x23 = -c5 * x7 - s5 * x16;
+            let x24 = s5 * c23 + c5 * x18;
+            let x25 = c5 * c23 - s5 * x18;
+            let x26 = x13 - k3;
+            let x27 = k0 * s2 + k3 - x13;
             (
                 ::dh_model::nalgebra::Matrix4::new(
-                    (c6 * x19 - s6 * x14).get(),
-                    (-c6 * x14 - s6 * x19).get(),
-                    x20.get(),
+                    (c6 * x20 - s6 * x15).get(),
+                    (-c6 * x15 - s6 * x20).get(),
+                    x21.get(),
                     x10.get(),
-                    (c6 * x21 - s6 * x16).get(),
-                    (-c6 * x16 - s6 * x21).get(),
-                    x22.get(),
-                    (-x11).get(),
-                    (c6 * x23 - s6 * x18).get(),
-                    (-c6 * x18 - s6 * x23).get(),
-                    x24.get(),
-                    x12.get(),
+                    (c6 * x22 - s6 * x17).get(),
+                    (-c6 * x17 - s6 * x22).get(),
+                    x23.get(),
+                    (-x12).get(),
+                    (c6 * x24 - s6 * x19).get(),
+                    (-c6 * x19 - s6 * x24).get(),
+                    x25.get(),
+                    x13.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -632,42 +636,42 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                     6,
                 >::from_row_slice(
                     &[
-                        x11.get(),
-                        (-c1 * x25).get(),
-                        (c1 * x26).get(),
+                        x12.get(),
+                        (-c1 * x26).get(),
+                        (c1 * x27).get(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         x10.get(),
-                        (-s1 * x25).get(),
-                        (s1 * x26).get(),
+                        (-s1 * x26).get(),
+                        (s1 * x27).get(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
-                        (c1 * x10 - s1 * x11).get(),
-                        (s1 * (x5 - x11) - c1 * (x4 - x10)).get(),
+                        (c1 * x10 - s1 * x12).get(),
+                        (s1 * x11 + c1 * x9).get(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         s1.get(),
                         s1.get(),
+                        (-x5).get(),
+                        x15.get(),
+                        x21.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        x3.get(),
+                        x3.get(),
                         (-x7).get(),
-                        x14.get(),
-                        x20.get(),
-                        ::dh_model::nalgebra::zero::<Real>(),
-                        x3.get(),
-                        x3.get(),
-                        (-x9).get(),
-                        x16.get(),
-                        x22.get(),
+                        x17.get(),
+                        x23.get(),
                         ::dh_model::nalgebra::one::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         c23.get(),
-                        x18.get(),
-                        x24.get(),
+                        x19.get(),
+                        x25.get(),
                     ],
                 ),
             )
@@ -681,7 +685,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 83 additions, 111 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 81 additions, 108 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -756,43 +760,41 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x7 = c5 * c5 - s5 * s5;
             let x8 = c5 * s5;
             let x9 = k5 * x7 - k6;
-            let x10 = c4 * x8;
-            let x11 = k2 * x1 + k7 * x10;
-            let x12 = k3 * x1 + x9;
-            let x13 = k2 * x2 + k7 * (s4 * x8);
-            let m34 = -x13;
-            let x14 = s3 * x2;
-            let m24 = k2 * x14 - x13;
-            let m14 = -s2 * (k4 * x14 - c3 * x11 - s3 * x12)
-                - c2 * (k2 * x1 - k4 * (c3 * x2) - s3 * x11 + c3 * x12);
-            let x15 = k8 * x7 - k9;
-            let x16 = ((c4 * c4 - s4 * s4) * x15).value();
-            let x17 = k10 * c5 + k11 + k8 * x7 + x16;
-            let x18 = k3 * x2 + k12 * ((c4 * s4) * x15);
-            let x19 = k13 * x1 + x9;
-            let x20 = k10 * c5 + k11 - k13 * x1 + k8 * x7 - x16;
-            let x21 = k10 * x1 - k14;
-            let x22 = k10 * c5 + k15;
-            let x23 = k13 * c5 + k16 - k10 * x1 - k17 * x10;
-            let x24 = x13 + k18;
-            let x25 = c3 * x22 - s3 * x21;
-            let x26 = s3 * x22 + c3 * x21;
-            let x27 = c3 * x18 - s3 * x24;
-            let x28 = k19 * x25 + c3 * x24 + s3 * x18;
-            let m23 = x20 + k20 - k21 * x26;
-            let m13 = s2 * (k19 * x26 - x27) - c2 * x28;
-            let x29 = c3 * c3 - s3 * s3;
-            let x30 = c3 * s3;
-            let x31 = k21 * (x17 - x19) + k22;
-            let x32 = x19 + k23 + x17;
-            let x33 = x30 * x23 + k21 * (x29 * x32);
-            let x34 = k24 * x2 + x31 + x33;
-            let x35 = k24 * x2 - x26 + x31 - x33;
-            let m12 = -s2 * (k2 * x2 + k25 - k19 * x26 + x27) - c2 * (x28 + k26);
-            let m11 = k21 * (x34 + x35 - (c2 * c2 - s2 * s2) * (x34 - k27 - x35)) + k28
-                - (c2 * s2) * (x25 + k29 + x29 * x23 - k12 * (x30 * x32));
-            let m22 = x20 + k30 - x26;
-            let m33 = x20 + k31;
+            let x10 = k2 * s5 + k7 * x8;
+            let x11 = c4 * x10;
+            let x12 = s4 * x10;
+            let m34 = -x12;
+            let x13 = k3 * x1 - k4 * x2 + x9;
+            let m24 = k2 * (s3 * x2) - x12;
+            let m14 = s2 * (c3 * x11 + s3 * x13) - c2 * (k2 * x1 - s3 * x11 + c3 * x13);
+            let x14 = k8 * x7 - k9;
+            let x15 = ((c4 * c4 - s4 * s4) * x14).value();
+            let x16 = k10 * c5 + k11 + k8 * x7 + x15;
+            let x17 = k3 * x2 + k12 * ((c4 * s4) * x14);
+            let x18 = k13 * x1 + x9;
+            let x19 = k10 * c5 + k11 - k13 * x1 + k8 * x7 - x15;
+            let x20 = k10 * x1 - k14;
+            let x21 = k10 * c5 + k15;
+            let x22 = k13 * c5 + k16 - c4 * (k10 * s5 + k17 * x8);
+            let x23 = x12 + k18;
+            let x24 = c3 * x21 - s3 * x20;
+            let x25 = s3 * x21 + c3 * x20;
+            let x26 = c3 * x17 - s3 * x23;
+            let x27 = k19 * x24 + c3 * x23 + s3 * x17;
+            let m23 = x19 + k20 - k21 * x25;
+            let m13 = s2 * (k19 * x25 - x26) - c2 * x27;
+            let x28 = c3 * c3 - s3 * s3;
+            let x29 = c3 * s3;
+            let x30 = k21 * (x16 - x18) + k22;
+            let x31 = x18 + k23 + x16;
+            let x32 = x29 * x22 + k21 * (x28 * x31);
+            let x33 = k24 * x2 + x30 + x32;
+            let x34 = k24 * x2 - x25 + x30 - x32;
+            let m12 = -s2 * (k2 * x2 + k25 - k19 * x25 + x26) - c2 * (x27 + k26);
+            let m11 = k21 * (x33 + x34 - (c2 * c2 - s2 * s2) * (x33 - k27 - x34)) + k28
+                - (c2 * s2) * (x24 + k29 + x28 * x22 - k12 * (x29 * x31));
+            let m22 = x19 + k30 - x25;
+            let m33 = x19 + k31;
             let m44 = -x9 + k32;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
@@ -848,7 +850,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 272 additions, 337 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 257 additions, 333 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -881,30 +883,30 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k4: Value<Real, F> = Value::constant(0.00021607199999999996);
             let k5: Value<Real, F> = Value::constant(0.0012435839999999998);
             let k6: Value<Real, F> = Value::constant(0.00020216);
-            let k7: Value<Real, F> = Value::constant(0.5);
-            let k8: Value<Real, F> = Value::constant(0.00010108);
-            let k9: Value<Real, F> = Value::constant(0.0017410799999999999);
-            let k10: Value<Real, F> = Value::constant(0.00005054);
-            let k11: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k12: Value<Real, F> = Value::constant(0.00005846399999999999);
-            let k13: Value<Real, F> = Value::constant(2.0);
-            let k14: Value<Real, F> = Value::constant(0.0004321439999999999);
-            let k15: Value<Real, F> = Value::constant(0.0038075187499999994);
-            let k16: Value<Real, F> = Value::constant(0.1337440665);
-            let k17: Value<Real, F> = Value::constant(0.011273199);
-            let k18: Value<Real, F> = Value::constant(0.0047376);
-            let k19: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k20: Value<Real, F> = Value::constant(0.3239203855000001);
-            let k21: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k22: Value<Real, F> = Value::constant(0.00015162);
-            let k23: Value<Real, F> = Value::constant(5.755414861712763);
-            let k24: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k25: Value<Real, F> = Value::constant(4.0);
+            let k7: Value<Real, F> = Value::constant(0.0008705399999999999);
+            let k8: Value<Real, F> = Value::constant(0.00005054);
+            let k9: Value<Real, F> = Value::constant(0.5);
+            let k10: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k11: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k12: Value<Real, F> = Value::constant(2.0);
+            let k13: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k14: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k15: Value<Real, F> = Value::constant(0.1337440665);
+            let k16: Value<Real, F> = Value::constant(0.011273199);
+            let k17: Value<Real, F> = Value::constant(0.0047376);
+            let k18: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k19: Value<Real, F> = Value::constant(0.3239203855000001);
+            let k20: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k21: Value<Real, F> = Value::constant(0.00015162);
+            let k22: Value<Real, F> = Value::constant(5.755414861712763);
+            let k23: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k24: Value<Real, F> = Value::constant(4.0);
+            let k25: Value<Real, F> = Value::constant(2.8777074308563817);
             let k26: Value<Real, F> = Value::constant(0.0070992);
-            let k27: Value<Real, F> = Value::constant(2.8777074308563817);
-            let k28: Value<Real, F> = Value::constant(0.25);
-            let k29: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k30: Value<Real, F> = Value::constant(0.00040432);
+            let k27: Value<Real, F> = Value::constant(0.25);
+            let k28: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k29: Value<Real, F> = Value::constant(0.00040432);
+            let k30: Value<Real, F> = Value::constant(0.00010108);
             let k31: Value<Real, F> = Value::constant(0.9999999999999999);
             let k32: Value<Real, F> = Value::constant(0.6903913435);
             let k33: Value<Real, F> = Value::constant(0.023751);
@@ -917,202 +919,190 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x1 = k0 * qd6;
             let x2 = c4 * s5;
             let x3 = s4 * s5;
-            let x4 = c3 * x2;
-            let x5 = s3 * x2;
-            let x6 = c5 * s3 + x4;
-            let x7 = x5 - c3 * c5;
-            let x8 = c2 * x6 - s2 * x7;
-            let x9 = c4 * c5;
-            let x10 = c5 * s4;
-            let x11 = k1 * s4 + k2 * x10;
-            let x12 = c3 * x9;
-            let x13 = s3 * x9;
-            let x14 = x12 - s3 * s5;
-            let x15 = c3 * s5 + x13;
-            let x16 = s3 * x10;
-            let x17 = c3 * x10;
-            let x18 = s3 * x11 - k3 * x17;
-            let x19 = c2 * (k3 * x16 + k4 * x15 + c3 * x11);
-            let x20 = x19 + s2 * (k2 * x10 + k4 * x14 - x18);
-            let x21 = c5 * c5 - s5 * s5;
-            let x22 = c5 * s5;
-            let x23 = c4 * x22;
-            let x24 = k5 * x2 + k6 * x23;
-            let x25 = k3 * x2 + k7 * (k8 * x21 - k9);
-            let x26 = k5 * x3 + k6 * (s4 * x22);
-            let x27 = c3 * x3;
-            let x28 = s3 * x3;
-            let x29 = c3 * x24;
-            let x30 = s3 * x24;
-            let x31 = k7 * x30 - c3 * x25;
-            let x32 = c2 * (k4 * x28 - k7 * x29 - s3 * x25);
-            let x33 = x32 - s2 * (k2 * x2 - k4 * x27 - x31);
-            let x34 = c4 * c4 - s4 * s4;
-            let x35 = c4 * s4;
-            let x36 = k10 * x21 - k11;
-            let x37 = (x34 * x36).value();
-            let x38 = x35 * x36;
-            let x39 = k12 * x3 + k13 * x38;
-            let x40 = k14 * x2 - k15;
-            let x41 = k14 * c5 + k16;
-            let x42 = k12 * c5 + k17 - k5 * x2 - k6 * x23;
-            let x43 = x26 + k18;
-            let x44 = c3 * x41 - s3 * x40;
-            let x45 = s3 * x41 + c3 * x40;
-            let x46 = c3 * x39 - s3 * x43;
-            let x47 = x44 + c3 * x43 + s3 * x39;
-            let x48 = s2 * x47 + c2 * (x45 - x46);
-            let x49 = c3 * c3 - s3 * s3;
-            let x50 = c3 * s3;
-            let x51 = k19 * c5 + k20 + k21 * x2 + k22 * x21 + x37;
-            let x52 = (x49 * x51).value();
-            let x53 = x50 * x42;
-            let x54 = (x50 * x51).value();
-            let x55 = (x49 * x42).value();
-            let x56 = x54 - x55;
-            let x57 = c2 * c2 - s2 * s2;
-            let x58 = c2 * s2;
-            let x59 = x58 * (k23 * x45 - k24 + k25 * x53 + x52)
-                - x57 * (x55 + k26 + k27 * x44 - x54);
-            let x60 = k23 * x44 - k13 * x56;
-            let x61 = k7 * x56 - x58 * (k27 * x45 + k25 * x53 + x52)
-                + k28 * (x60 - x57 * (k13 * x56 - x60));
-            let x62 = x32 + s2 * (k4 * x27 + x31);
-            let x63 = x19 + s2 * (k4 * x14 - x18);
-            let x64 = k12 * x3 - k13 * x38;
-            let x65 = x49 * x39 - k13 * (x50 * x26);
-            let x66 = k29 * x2 + x64 - x65;
-            let x67 = k29 * x2 + k19 * x27 + x64 + x65;
-            let x68 = x58 * (k5 * x28 + x49 * x26 + k13 * (x50 * x39))
-                - k28 * (x66 + x67 - x57 * (x66 - x67));
-            let x69 = k3 * x2 + x37;
-            let x70 = k7 * x30 - c3 * x69;
-            let x71 = c2 * (k4 * x28 + k7 * x29 + s3 * x69);
-            let x72 = x71 + s2 * (k2 * x2 + k4 * x27 - x70);
-            let x73 = x71 + s2 * (k4 * x27 - x70);
-            let x74 = k1 * c4 + k2 * x9;
-            let x75 = k2 * x9 - k4 * x17;
-            let x76 = s2 * (k3 * x13 - k4 * x16 + c3 * x74)
-                - c2 * (k3 * x12 + x75 - s3 * x74);
-            let x77 = s2 * x27 + c2 * x28;
-            let x78 = k5 * x27 + x39;
-            let x79 = x11 - k2 * x16;
-            let x80 = (x22 * x34).value();
-            let x81 = k19 * s5 + k6 * (x22 + x80);
-            let x82 = k21 * x9 - k30 * x22;
-            let x83 = x82 + x81;
-            let x84 = x81 - x82;
-            let x85 = c4 * x21;
-            let x86 = k12 * s5 + k5 * x9 + k6 * x85;
-            let x87 = k13 * (x50 * x86) + k7 * (x49 * x84);
-            let x88 = k29 * x10 - k7 * x83 - x87;
-            let x89 = k29 * x10 - k19 * x14 - k7 * x83 + x87;
-            let x90 = x58 * (k5 * x15 + x49 * x86 - x50 * x84)
-                + k28 * (x88 + x89 - x57 * (x88 - x89));
-            let x91 = k3 * x10 - k6 * (x22 * x35);
-            let x92 = k2 * x10 + k8 * (s4 * x21);
-            let x93 = c3 * x91 - s3 * x92;
-            let x94 = c2 * (k4 * x15 - s3 * x91 - c3 * x92);
-            let x95 = s2 * (k2 * x10 - k4 * x14 + x93) - x94;
-            let x96 = x94 + s2 * (k4 * x14 - x93);
-            let x97 = k2 * x9 + k8 * x85;
-            let x98 = k3 * x9 - k6 * x22;
-            let x99 = s2 * (k4 * x16 - s3 * x98 - c3 * x97)
-                + c2 * (x75 + c3 * x98 - s3 * x97);
-            let x100 = s2 * x14 + c2 * x15;
-            let x101 = k5 * s5 + k12 * x9 + k8 * (x22 - x80);
-            let x102 = k5 * x14 + x101;
-            let x103 = k2 * x16 - x92;
-            let x104 = k12 * c5 + k5 * x2;
-            let cm11 = qd2 * x59 - qd3 * x61 - qd4 * x68 + qd5 * x90;
-            let x105 = qd1 * x59;
-            let x106 = qd3 * x48;
-            let x107 = x33 + x72;
-            let x108 = x20 - x95;
-            let x109 = x1 * x8;
-            let cm12 = x105 - k31 * x109 + qd5 * x108 + x106
-                - qd2 * (c2 * (k5 * x3 + k32 - x45 + x46) - s2 * (x47 + k33))
-                - qd4 * x107;
-            let x110 = qd1 * x61;
-            let x111 = x62 + x73;
-            let x112 = x63 + x96;
-            let cm13 = qd5 * x112 - k31 * x109 + x106 + qd2 * x48 - qd4 * x111 - x110;
-            let x113 = qd1 * x68;
-            let x114 = x76 - x99;
-            let x115 = (x1 * x77).value();
-            let cm14 = x115
+            let x4 = s3 * x2;
+            let x5 = c5 * s3 + c3 * x2;
+            let x6 = x4 - c3 * c5;
+            let x7 = c2 * x5 - s2 * x6;
+            let x8 = c4 * c5;
+            let x9 = c5 * s4;
+            let x10 = k1 * s4 + k2 * x9;
+            let x11 = c3 * x8;
+            let x12 = x11 - s3 * s5;
+            let x13 = c3 * s5 + s3 * x8;
+            let x14 = s3 * x9;
+            let x15 = c3 * x9;
+            let x16 = s3 * x10 - k3 * x15;
+            let x17 = c2 * (k3 * x14 + k4 * x13 + c3 * x10);
+            let x18 = x17 + s2 * (k2 * x9 + k4 * x12 - x16);
+            let x19 = c5 * c5 - s5 * s5;
+            let x20 = c5 * s5;
+            let x21 = k5 * s5 + k6 * x20;
+            let x22 = c4 * x21;
+            let x23 = k3 * x2 - k7 + k8 * x19;
+            let x24 = s4 * x21;
+            let x25 = c3 * x3;
+            let x26 = s3 * x3;
+            let x27 = c3 * x22;
+            let x28 = s3 * x22;
+            let x29 = k9 * x28 - c3 * x23;
+            let x30 = c2 * (k9 * x27 - s3 * (k4 * x3 - x23));
+            let x31 = x30 + s2 * (k2 * x2 - k4 * x25 - x29);
+            let x32 = c4 * c4 - s4 * s4;
+            let x33 = c4 * s4;
+            let x34 = k8 * x19 - k10;
+            let x35 = (x32 * x34).value();
+            let x36 = x33 * x34;
+            let x37 = k11 * x3 + k12 * x36;
+            let x38 = k13 * x2 - k14;
+            let x39 = k13 * c5 + k15;
+            let x40 = k11 * c5 + k16 - x22;
+            let x41 = x24 + k17;
+            let x42 = c3 * x39 - s3 * x38;
+            let x43 = s3 * x39 + c3 * x38;
+            let x44 = c3 * x37 - s3 * x41;
+            let x45 = x42 + c3 * x41 + s3 * x37;
+            let x46 = s2 * x45 + c2 * (x43 - x44);
+            let x47 = c3 * c3 - s3 * s3;
+            let x48 = c3 * s3;
+            let x49 = k18 * c5 + k19 + k20 * x2 + k21 * x19 + x35;
+            let x50 = (x47 * x49).value();
+            let x51 = x48 * x40;
+            let x52 = (x48 * x49).value();
+            let x53 = (x47 * x40).value();
+            let x54 = x52 - x53;
+            let x55 = c2 * c2 - s2 * s2;
+            let x56 = c2 * s2;
+            let x57 = x56 * (k22 * x43 - k23 + x50 + k24 * x51)
+                - x55 * (k25 * x42 + k26 + x53 - x52);
+            let x58 = k22 * x42 - k12 * x54;
+            let x59 = k9 * x54 - x56 * (k25 * x43 + x50 + k24 * x51)
+                + k27 * (x58 - x55 * (k12 * x54 - x58));
+            let x60 = x30 - s2 * (k4 * x25 + x29);
+            let x61 = x17 + s2 * (k4 * x12 - x16);
+            let x62 = k11 * x3 - k12 * x36;
+            let x63 = x47 * x37 - k12 * (x48 * x24);
+            let x64 = k28 * x2 + x62 - x63;
+            let x65 = k28 * x2 + k18 * x25 + x62 + x63;
+            let x66 = x56 * (k5 * x26 + x47 * x24 + k12 * (x48 * x37))
+                - k27 * (x64 + x65 - x55 * (x64 - x65));
+            let x67 = k3 * x2 + x35;
+            let x68 = k9 * x28 - c3 * x67;
+            let x69 = c2 * (k9 * x27 + s3 * (k4 * x3 + x67));
+            let x70 = s2 * (k2 * x2 + k4 * x25 - x68) + x69;
+            let x71 = x69 + s2 * (k4 * x25 - x68);
+            let x72 = k13 * x2 + k11 * x3;
+            let x73 = k1 * c4 + k2 * x8;
+            let x74 = k2 * x8 - k4 * x15;
+            let x75 = s2 * (c3 * x73 + s3 * (k3 * x8 - k4 * x9))
+                - c2 * (k3 * x11 + x74 - s3 * x73);
+            let x76 = s2 * x25 + c2 * x26;
+            let x77 = k5 * x25 + x37;
+            let x78 = x10 - k2 * x14;
+            let x79 = (x20 * x32).value();
+            let x80 = k18 * s5 + k6 * (x20 + x79);
+            let x81 = c5 * (k20 * c4 - k29 * s5);
+            let x82 = x81 + x80;
+            let x83 = x80 - x81;
+            let x84 = k11 * s5 + c4 * (k5 * c5 + k6 * x19);
+            let x85 = k12 * (x48 * x84) + k9 * (x47 * x83);
+            let x86 = k28 * x9 - k9 * x82 - x85;
+            let x87 = k28 * x9 - k18 * x12 - k9 * x82 + x85;
+            let x88 = x56 * (k5 * x13 + x47 * x84 - x48 * x83)
+                + k27 * (x86 + x87 - x55 * (x86 - x87));
+            let x89 = k3 * x9 - k6 * (x20 * x33);
+            let x90 = k2 * c5 + k30 * x19;
+            let x91 = s4 * x90;
+            let x92 = c3 * x89 - s3 * x91;
+            let x93 = c2 * (k4 * x13 - s3 * x89 - c3 * x91);
+            let x94 = s2 * (k2 * x9 - k4 * x12 + x92) - x93;
+            let x95 = x93 + s2 * (k4 * x12 - x92);
+            let x96 = c4 * x90;
+            let x97 = c5 * (k3 * c4 - k6 * s5);
+            let x98 = s2 * (c3 * x96 - s3 * (k4 * x9 - x97))
+                - c2 * (x74 + c3 * x97 - s3 * x96);
+            let x99 = s2 * x12 + c2 * x13;
+            let x100 = k5 * s5 + k11 * x8 + k30 * (x20 - x79);
+            let x101 = k5 * x12 + x100;
+            let x102 = k2 * x14 - x91;
+            let x103 = k11 * c5 + k5 * x2;
+            let cm11 = qd2 * x57 - qd3 * x59 - qd4 * x66 + qd5 * x88;
+            let x104 = qd1 * x57;
+            let x105 = x31 - x70;
+            let x106 = x18 - x94;
+            let x107 = x1 * x7;
+            let cm12 = x104 - k31 * x107 + qd5 * x106 + qd3 * x46 + qd4 * x105
+                - qd2 * (c2 * (k5 * x3 + k32 - x43 + x44) - s2 * (x45 + k33));
+            let x108 = qd1 * x59;
+            let x109 = x60 - x71;
+            let x110 = x61 + x95;
+            let x111 = qd2 + qd3;
+            let cm13 = qd5 * x110 - k31 * x107 + qd4 * x109 + x111 * x46 - x108;
+            let x112 = qd1 * x66;
+            let x113 = x75 + x98;
+            let x114 = (x1 * x76).value();
+            let cm14 = x114
                 - qd4
-                    * (s2 * (k14 * x5 + k12 * x28 + c3 * x26)
-                        - c2 * (k5 * x3 + k14 * x4 + k12 * x27 - s3 * x26)) + qd5 * x114
-                - qd2 * x107 - qd3 * x111 - x113;
-            let x116 = qd1 * x90;
-            let x117 = (x1 * x100).value();
-            let cm15 = -x117
+                    * (s2 * (s3 * x72 + c3 * x24) - c2 * (k5 * x3 + c3 * x72 - s3 * x24))
+                + qd5 * x113 + qd2 * x105 + qd3 * x109 - x112;
+            let x115 = qd1 * x88;
+            let x116 = (x1 * x99).value();
+            let cm15 = -x116
                 - qd5
-                    * (s2 * (k5 * x27 + k12 * x28 + k14 * x7)
-                        - c2 * (k12 * x27 + k14 * x6 + k5 * (x3 - x28))) + qd4 * x114
-                + qd2 * x108 + qd3 * x112 + x116;
-            let cm16 = -k0 * (qd2 * x8 - qd4 * x77 + qd3 * x8 + qd5 * x100);
-            let x118 = x33 - x72;
-            let x119 = x20 + x95;
-            let cm21 = k31 * x109 - x105 - qd5 * x119 + qd4 * x118;
-            let x120 = qd3 * x44;
-            let x121 = qd4 * x78;
-            let x122 = qd5 * x102;
-            let cm22 = -k27 * x120 - x122 + x121;
-            let x123 = qd2 * x44;
-            let cm23 = -x122 - k27 * (x120 + x123) + x121;
+                    * (s2 * (x3 * (k5 * c3 + k11 * s3) + k13 * x6)
+                        - c2 * (k11 * x25 + k13 * x5 + k5 * (x3 - x26))) + qd4 * x113
+                + qd2 * x106 + qd3 * x110 + x115;
+            let cm16 = k0 * (qd4 * x76 - qd5 * x99 - x111 * x7);
+            let x117 = x31 + x70;
+            let x118 = x18 + x94;
+            let cm21 = k31 * x107 - x104 - qd5 * x118 - qd4 * x117;
+            let x119 = qd4 * x77;
+            let x120 = qd5 * x101;
+            let cm22 = -k25 * (qd3 * x42) - x120 + x119;
+            let cm23 = -k25 * (x111 * x42) - x120 + x119;
+            let x121 = qd1 * x117;
+            let x122 = x78 - x102;
+            let x123 = (x1 * x2).value();
+            let cm24 = x123 + qd4 * (k5 * x4 - x22) - qd5 * x122 + x111 * x77 - x121;
             let x124 = qd1 * x118;
-            let x125 = qd2 * x78;
-            let x126 = x79 - x103;
-            let x127 = (x1 * x2).value();
-            let cm24 = x127 + qd4 * (k5 * x5 - x24) - qd5 * x126 + x125 + qd3 * x78
-                + x124;
-            let x128 = qd1 * x119;
-            let x129 = qd2 * x102;
-            let x130 = (x1 * x10).value();
-            let cm25 = x130 + qd5 * (k5 * x7 - x104) - x129 - qd3 * x102 - qd4 * x126
-                - x128;
-            let x131 = qd1 * x8;
-            let x132 = qd4 * x2;
-            let x133 = qd5 * x10;
-            let cm26 = k0 * (x132 + x133 + x131);
-            let x134 = x62 - x73;
-            let x135 = x63 - x96;
-            let cm31 = k31 * x109 - qd5 * x135 + qd4 * x134 + x110;
-            let cm33 = qd4 * x39 - qd5 * x101;
-            let cm32 = k27 * x123 + cm33;
-            let x136 = qd1 * x134;
-            let x137 = qd2 * x39;
-            let x138 = qd3 * x39;
-            let x139 = x11 + x92;
-            let cm34 = x127 - qd4 * x24 - qd5 * x139 + x137 + x138 + x136;
-            let x140 = qd1 * x135;
-            let x141 = qd2 * x101;
-            let x142 = qd3 * x101;
-            let cm35 = x130 - qd5 * x104 - x141 - x142 - qd4 * x139 - x140;
-            let x143 = x76 + x99;
-            let cm41 = -x115 - qd5 * x143 - qd2 * x118 - qd3 * x134 + x113;
-            let x144 = x79 + x103;
-            let cm42 = qd5 * x144 - x127 - x138 - x125 - x124;
-            let x145 = x11 - x92;
-            let cm43 = qd5 * x145 - x127 - x137 - x138 - x136;
-            let cm44 = k6 * (qd5 * x22);
-            let cm54 = x1 * s5 - k6 * (qd4 * x22) - qd3 * x145 - qd2 * x144 + qd1 * x143;
+            let x125 = (x1 * x9).value();
+            let cm25 = x125 + qd5 * (k5 * x6 - x103) - qd4 * x122 - x111 * x101 - x124;
+            let x126 = qd1 * x7;
+            let x127 = qd4 * x2;
+            let x128 = qd5 * x9;
+            let cm26 = k0 * (x127 + x128 + x126);
+            let x129 = x60 + x71;
+            let x130 = x61 - x95;
+            let cm31 = k31 * x107 - qd5 * x130 - qd4 * x129 + x108;
+            let cm33 = qd4 * x37 - qd5 * x100;
+            let cm32 = k25 * (qd2 * x42) + cm33;
+            let x131 = qd1 * x129;
+            let x132 = x10 + x91;
+            let x133 = (x111 * x37).value();
+            let cm34 = x123 - qd4 * x22 - qd5 * x132 + x133 - x131;
+            let x134 = qd1 * x130;
+            let x135 = (x111 * x100).value();
+            let cm35 = x125 - qd5 * x103 - qd4 * x132 - x135 - x134;
+            let x136 = x75 - x98;
+            let cm41 = -x114 - qd5 * x136 + qd2 * x117 + qd3 * x129 + x112;
+            let x137 = x78 + x102;
+            let cm42 = qd5 * x137 - x123 - qd3 * x37 - qd2 * x77 + x121;
+            let x138 = x10 - x91;
+            let cm43 = qd5 * x138 - x123 - x133 + x131;
+            let cm44 = k6 * (qd5 * x20);
+            let cm54 = x1 * s5 - k6 * (qd4 * x20) - qd3 * x138 - qd2 * x137 + qd1 * x136;
             let cm45 = -cm54;
-            let x146 = qd1 * x77;
-            let x147 = qd2 * x2;
-            let x148 = qd3 * x2;
-            let x149 = qd5 * s5;
-            let cm46 = -k0 * (x149 + x147 + x148 + x146);
-            let cm51 = x117 + qd4 * x143 + qd2 * x119 + qd3 * x135 - x116;
-            let cm52 = x142 - x130 + x129 - qd4 * x144 + x128;
-            let cm53 = x141 - x130 + x142 - qd4 * x145 + x140;
-            let x150 = qd4 * s5 - qd2 * x10 - qd3 * x10 + qd1 * x100;
-            let cm56 = k0 * x150;
-            let cm62 = -k0 * (-x132 - x133 + x131);
-            let cm64 = k0 * (x147 - x149 + x148 + x146);
-            let cm65 = -k0 * x150;
+            let x139 = qd1 * x76;
+            let x140 = qd5 * s5;
+            let x141 = (x111 * x2).value();
+            let cm46 = -k0 * (x140 + x141 + x139);
+            let cm51 = x116 + qd4 * x136 + qd2 * x118 + qd3 * x130 - x115;
+            let cm52 = qd3 * x100 - x125 + qd2 * x101 - qd4 * x137 + x124;
+            let cm53 = x135 - x125 - qd4 * x138 + x134;
+            let x142 = qd4 * s5 - x111 * x9 + qd1 * x99;
+            let cm56 = k0 * x142;
+            let cm62 = -k0 * (-x127 - x128 + x126);
+            let cm64 = k0 * (x141 - x140 + x139);
+            let cm65 = -k0 * x142;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -1441,7 +1431,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 293 additions, 384 multiplications, 21 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 291 additions, 384 multiplications, 21 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1482,13 +1472,13 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k3: Value<Real, F> = Value::constant(0.00010108);
             let k4: Value<Real, F> = Value::constant(0.0017410799999999999);
             let k5: Value<Real, F> = Value::constant(0.00020216);
-            let k6: Value<Real, F> = Value::constant(0.00005054);
-            let k7: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k8: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k9: Value<Real, F> = Value::constant(0.00054162);
-            let k10: Value<Real, F> = Value::constant(2.0);
-            let k11: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k12: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k6: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k7: Value<Real, F> = Value::constant(0.00005054);
+            let k8: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k9: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k10: Value<Real, F> = Value::constant(0.00054162);
+            let k11: Value<Real, F> = Value::constant(2.0);
+            let k12: Value<Real, F> = Value::constant(0.00011692799999999998);
             let k13: Value<Real, F> = Value::constant(0.0038075187499999994);
             let k14: Value<Real, F> = Value::constant(0.1337440665);
             let k15: Value<Real, F> = Value::constant(0.022546398);
@@ -1526,11 +1516,11 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k47: Value<Real, F> = Value::constant(5.8018217679508);
             let k48: Value<Real, F> = Value::constant(25.9836065);
             let k49: Value<Real, F> = Value::constant(1.2522219999999997);
-            let k50: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k50: Value<Real, F> = Value::constant(0.023751);
             let k51: Value<Real, F> = Value::constant(0.6903913435);
-            let k52: Value<Real, F> = Value::constant(0.023751);
+            let k52: Value<Real, F> = Value::constant(3.3499752040000006);
             let k53: Value<Real, F> = Value::constant(0.3474988420565076);
-            let k54: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k54: Value<Real, F> = Value::constant(0.1462527999999994);
             let k55: Value<Real, F> = Value::constant(4.072928847);
             let k56: Value<Real, F> = Value::constant(0.000000000004072928847);
             let k57: Value<Real, F> = Value::constant(2.8777074308563817);
@@ -1575,192 +1565,192 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x8 = c5 * c5 - s5 * s5;
             let x9 = c5 * s5;
             let x10 = k3 * x8 - k4;
-            let x11 = c4 * x9;
-            let x12 = k1 * x1 + k5 * x11;
-            let x13 = k2 * x1 + x10;
-            let x14 = k1 * x2 + k5 * (s4 * x9);
-            let x15 = s3 * x2;
-            let x16 = k6 * x8 - k7;
-            let x17 = ((c4 * c4 - s4 * s4) * x16).value();
-            let x18 = k8 * c5 + k9 + k6 * x8 + x17;
-            let x19 = k2 * x2 + k10 * ((c4 * s4) * x16);
-            let x20 = k11 * x1 + x10;
-            let x21 = k8 * c5 + k9 - k11 * x1 + k6 * x8 - x17;
-            let x22 = k12 * x1 - k13;
-            let x23 = k12 * c5 + k14;
-            let x24 = k11 * c5 + k15 - k8 * x1 - k16 * x11;
-            let x25 = x14 + k17;
-            let x26 = c3 * x23 - s3 * x22;
-            let x27 = s3 * x23 + c3 * x22;
-            let x28 = c3 * x19 - s3 * x25;
-            let x29 = x26 + c3 * x25 + s3 * x19;
-            let x30 = c3 * c3 - s3 * s3;
-            let x31 = c3 * s3;
-            let x32 = k18 * (x18 - x20) + k19;
-            let x33 = x20 + k20 + x18;
-            let x34 = x31 * x24 + k18 * (x30 * x33);
-            let x35 = k21 * x2 + x32 + x34;
-            let x36 = k21 * x2 - k22 * x27 + x32 - x34;
-            let x37 = x21 + k23 - k22 * x27;
-            let x38 = (c2 * s2) * (x30 * x24 + k24 + k22 * x26 - k10 * (x31 * x33)) + k25
-                - k18 * (x35 + x36 - (c2 * c2 - s2 * s2) * (x35 - k26 - x36));
-            let x39 = x38 - k27;
-            let pivot1 = -x39;
-            if !(pivot1.get() > (-k28 * x38 + k29).get()) {
+            let x11 = k1 * s5 + k5 * x9;
+            let x12 = c4 * x11;
+            let x13 = s4 * x11;
+            let x14 = k2 * x1 - k6 * x2 + x10;
+            let x15 = k7 * x8 - k8;
+            let x16 = ((c4 * c4 - s4 * s4) * x15).value();
+            let x17 = k9 * c5 + k10 + k7 * x8 + x16;
+            let x18 = k2 * x2 + k11 * ((c4 * s4) * x15);
+            let x19 = k12 * x1 + x10;
+            let x20 = k9 * c5 + k10 - k12 * x1 + k7 * x8 - x16;
+            let x21 = k6 * x1 - k13;
+            let x22 = k6 * c5 + k14;
+            let x23 = k12 * c5 + k15 - c4 * (k9 * s5 + k16 * x9);
+            let x24 = x13 + k17;
+            let x25 = c3 * x22 - s3 * x21;
+            let x26 = s3 * x22 + c3 * x21;
+            let x27 = c3 * x18 - s3 * x24;
+            let x28 = x25 + c3 * x24 + s3 * x18;
+            let x29 = c3 * c3 - s3 * s3;
+            let x30 = c3 * s3;
+            let x31 = k18 * (x17 - x19) + k19;
+            let x32 = x19 + k20 + x17;
+            let x33 = x30 * x23 + k18 * (x29 * x32);
+            let x34 = k21 * x2 + x31 + x33;
+            let x35 = k21 * x2 - k22 * x26 + x31 - x33;
+            let x36 = x20 + k23 - k22 * x26;
+            let x37 = (c2 * s2) * (k22 * x25 + k24 + x29 * x23 - k11 * (x30 * x32)) + k25
+                - k18 * (x34 + x35 - (c2 * c2 - s2 * s2) * (x34 - k26 - x35));
+            let x38 = x37 - k27;
+            let pivot1 = -x38;
+            if !(pivot1.get() > (-k28 * x37 + k29).get()) {
                 return ::core::option::Option::None;
             }
-            let x40 = x10 - k30;
-            let x41 = qd1 * s2;
-            let x42 = qd1 * c2;
-            let x43 = qd2 * x42;
-            let x44 = qd2 * x41;
+            let x39 = x10 - k30;
+            let x40 = qd1 * s2;
+            let x41 = qd1 * c2;
+            let x42 = qd2 * x41;
+            let x43 = qd2 * x40;
+            let x44 = (x40 * x40).value();
             let x45 = (x41 * x41).value();
-            let x46 = (x42 * x42).value();
-            let x47 = qd2 * qd2;
-            let x48 = x41 * x42;
-            let x49 = c3 * x41 + s3 * x42;
-            let x50 = c3 * x42 - s3 * x41;
-            let x51 = qd2 + qd3;
+            let x46 = qd2 * qd2;
+            let x47 = x40 * x41;
+            let x48 = c3 * x40 + s3 * x41;
+            let x49 = c3 * x41 - s3 * x40;
+            let x50 = qd2 + qd3;
+            let x51 = (x48 * x48).value();
             let x52 = (x49 * x49).value();
             let x53 = (x50 * x50).value();
-            let x54 = (x51 * x51).value();
-            let x55 = x49 * x50;
-            let x56 = (x51 * x49).value();
-            let x57 = x51 * x50;
-            let x58 = x54 + x53;
-            let x59 = x54 + x52;
-            let x60 = c4 * x49 - x51 * s4;
-            let x61 = x51 * c4 + s4 * x49;
-            let x62 = qd4 + x50;
-            let x63 = s5 * x62 + c5 * x60;
-            let x64 = c5 * x62 - s5 * x60;
-            let x65 = qd5 + x61;
-            let x66 = x63 * x64;
-            let x67 = x65 * x64;
-            let x68 = x65 * x65 + x63 * x63;
-            let x69 = qd6 + x64;
-            let x70 = x69 * (c6 * x63 - s6 * x65);
-            let x71 = x69 * (c6 * x65 + s6 * x63);
-            let x72 = qd1.sign();
-            let x73 = qd2.sign();
-            let x74 = qd3.sign();
-            let x75 = qd4.sign();
-            let x76 = qd5.sign();
-            let x77 = qd6.sign();
-            let x78 = k31 * x44 - k13 * (x45 + x46);
-            let x79 = k32 * s2 - k33 * (x47 + x46);
-            let x80 = k32 * c2 + k33 * x48;
-            let x81 = s3 * x80 + c3 * x79;
-            let x82 = c3 * x80 - s3 * x79;
-            let x83 = c3 * x43 - s3 * x44 + qd3 * x50;
-            let x84 = c3 * x44 + s3 * x43 + qd3 * x49;
-            let x85 = x56 + x84;
-            let x86 = x57 + x83;
-            let x87 = k1 * x55 - k2 * x58 + k34 * x81;
-            let x88 = k34 * x78 + k2 * x85 + k1 * x86;
-            let x89 = qd4 * x61 - c4 * x83;
-            let x90 = qd4 * x60 + s4 * x83;
-            let x91 = qd5 * x64 - s5 * x84 - c5 * x89;
-            let x92 = c5 * x84 + qd5 * x63 - s5 * x89;
-            let x93 = x66 - x90;
-            let x94 = x67 + x91;
-            let x95 = k0 * x67 + c4 * x88 + s4 * x87 + k35 * x91
-                - k36 * (c6 * x71 - s6 * x70);
-            let x96 = k37 * (x65 * x63) + k36 * x92;
-            let x97 = k35 * x66 - k0 * x90 + s5 * (k2 * x55 - k1 * x59 + k34 * x82)
-                + c5 * (c4 * x87 - s4 * x88) - k36 * (s6 * x71 + c6 * x70);
-            let x98 = s5 * x68 + c5 * x93;
-            let x99 = c5 * x68 - s5 * x93;
-            let x100 = k38 * (x62 * x61) + k39 * x89 - s5 * x96 - c5 * x95;
-            let x101 = k40 * (x62 * x60) - x97;
-            let x102 = k39 * (x60 * x61) - k38 * x84 - c5 * x96 + s5 * x95;
-            let x103 = c4 * x98 + s4 * x94;
-            let x104 = s4 * x98 - c4 * x94;
-            let x105 = k41 * x55 - k33 * x58 + k42 * x103;
-            let x106 = k33 * x55 - k41 * x59 - k1 * x99;
-            let x107 = k23 * x57 + k43 * x78 + k20 * x83 - k17 * (x53 - x54) + k44 * x85
-                - k1 * x104 + s4 * x101 - c4 * x100;
-            let x108 = k17 * x55 - k45 * x56 - x78 - k44 * x86 + k46 * x104 + x102;
-            let x109 = k20 * x55 + k44 * (x52 - x53) + k17 * (x56 - x84) - x82
-                + k43 * x81 + k2 * x99 + k1 * x103 - c4 * x101 - s4 * x100;
-            let x110 = c3 * x106 + s3 * x105;
-            let x111 = k47 * qd1 - tau1 + k48 * x72 - k49 * (x72 * x72)
-                + s2
-                    * (k50 * x43 + k24 * x44 - k51 * x48 - k52 * (x46 - x47) - k53 * x110
-                        - s3 * x108 + c3 * x107)
-                - c2
-                    * (k24 * x43 + k54 * x44 - k52 * x48 - k51 * (x45 - x47) + k33 * x85
-                        + k41 * x86 - k1 * x104 - k53 * (c3 * x105 - s3 * x106)
-                        - c3 * x108 - s3 * x107);
-            let x112 = (-s2 * (k1 * x2 + k51 - x27 + x28) - c2 * (x29 + k52)) / pivot1;
-            let x113 = (s2 * (x27 - x28) - c2 * x29) / pivot1;
-            let x114 = (-s2 * (k12 * x15 - c3 * x12 - s3 * x13)
-                - c2 * (k1 * x1 - k12 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
-            let x115 = (s2 * (k2 * (s3 * x4) + k12 * x7 + c3 * x5)
-                - c2 * (k1 * x4 + k2 * (c3 * x4) + k12 * (c3 * x3 - s3 * s5) - s3 * x5))
+            let x54 = x48 * x49;
+            let x55 = (x50 * x48).value();
+            let x56 = x50 * x49;
+            let x57 = x53 + x52;
+            let x58 = x53 + x51;
+            let x59 = c4 * x48 - x50 * s4;
+            let x60 = x50 * c4 + s4 * x48;
+            let x61 = qd4 + x49;
+            let x62 = s5 * x61 + c5 * x59;
+            let x63 = c5 * x61 - s5 * x59;
+            let x64 = qd5 + x60;
+            let x65 = x62 * x63;
+            let x66 = x64 * x63;
+            let x67 = x64 * x64 + x62 * x62;
+            let x68 = qd6 + x63;
+            let x69 = x68 * (c6 * x62 - s6 * x64);
+            let x70 = x68 * (c6 * x64 + s6 * x62);
+            let x71 = qd1.sign();
+            let x72 = qd2.sign();
+            let x73 = qd3.sign();
+            let x74 = qd4.sign();
+            let x75 = qd5.sign();
+            let x76 = qd6.sign();
+            let x77 = k31 * x43 - k13 * (x44 + x45);
+            let x78 = k32 * s2 - k33 * (x46 + x45);
+            let x79 = k32 * c2 + k33 * x47;
+            let x80 = s3 * x79 + c3 * x78;
+            let x81 = c3 * x79 - s3 * x78;
+            let x82 = c3 * x42 - s3 * x43 + qd3 * x49;
+            let x83 = c3 * x43 + s3 * x42 + qd3 * x48;
+            let x84 = x55 + x83;
+            let x85 = x56 + x82;
+            let x86 = k1 * x54 - k2 * x57 + k34 * x80;
+            let x87 = k34 * x77 + k2 * x84 + k1 * x85;
+            let x88 = qd4 * x60 - c4 * x82;
+            let x89 = qd4 * x59 + s4 * x82;
+            let x90 = qd5 * x63 - s5 * x83 - c5 * x88;
+            let x91 = c5 * x83 + qd5 * x62 - s5 * x88;
+            let x92 = x65 - x89;
+            let x93 = x66 + x90;
+            let x94 = k0 * x66 + c4 * x87 + s4 * x86 + k35 * x90
+                - k36 * (c6 * x70 - s6 * x69);
+            let x95 = k37 * (x64 * x62) + k36 * x91;
+            let x96 = k35 * x65 - k0 * x89 + s5 * (k2 * x54 - k1 * x58 + k34 * x81)
+                + c5 * (c4 * x86 - s4 * x87) - k36 * (s6 * x70 + c6 * x69);
+            let x97 = s5 * x67 + c5 * x92;
+            let x98 = c5 * x67 - s5 * x92;
+            let x99 = k38 * (x61 * x60) + k39 * x88 - s5 * x95 - c5 * x94;
+            let x100 = k40 * (x61 * x59) - x96;
+            let x101 = k39 * (x59 * x60) - k38 * x83 - c5 * x95 + s5 * x94;
+            let x102 = c4 * x97 + s4 * x93;
+            let x103 = s4 * x97 - c4 * x93;
+            let x104 = k41 * x54 - k33 * x57 + k42 * x102;
+            let x105 = k33 * x54 - k41 * x58 - k1 * x98;
+            let x106 = k23 * x56 + k43 * x77 + k20 * x82 - k17 * (x52 - x53) + k44 * x84
+                - k1 * x103 + s4 * x100 - c4 * x99;
+            let x107 = x77 - x48 * (k17 * x49 - k45 * x50) + k44 * x85 - k46 * x103
+                - x101;
+            let x108 = k20 * x54 + k44 * (x51 - x52) + k17 * (x55 - x83) - x81
+                + k43 * x80 + k2 * x98 + k1 * x102 - c4 * x100 - s4 * x99;
+            let x109 = c3 * x105 + s3 * x104;
+            let x110 = k47 * qd1 - tau1 + k48 * x71 - k49 * (x71 * x71)
+                + c2
+                    * (k50 * x47 + k51 * (x44 - x46) - qd2 * (k52 * x40 + k24 * x41)
+                        - k33 * x84 - k41 * x85 + k1 * x103
+                        + k53 * (c3 * x104 - s3 * x105) - c3 * x107 + s3 * x106)
+                - s2
+                    * (k51 * x47 + k50 * (x45 - x46) - qd2 * (k24 * x40 + k54 * x41)
+                        + k53 * x109 - s3 * x107 - c3 * x106);
+            let x111 = (-s2 * (k1 * x2 + k51 - x26 + x27) - c2 * (x28 + k50)) / pivot1;
+            let x112 = (s2 * (x26 - x27) - c2 * x28) / pivot1;
+            let x113 = (s2 * (c3 * x12 + s3 * x14)
+                - c2 * (k1 * x1 - s3 * x12 + c3 * x14)) / pivot1;
+            let x114 = (s2 * (k2 * (s3 * x4) + k6 * x7 + c3 * x5)
+                - c2 * (k1 * x4 + k2 * (c3 * x4) + k6 * (c3 * x3 - s3 * s5) - s3 * x5))
                 / pivot1;
-            let x116 = (-k36 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
+            let x115 = (-k36 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
                 / pivot1;
-            let x117 = x39 * x112;
-            let pivot2 = x37 + k55 + x112 * x117;
-            if !(pivot2.get() > (k28 * x37 + k56).get()) {
+            let x116 = x38 * x111;
+            let pivot2 = x36 + k55 + x111 * x116;
+            if !(pivot2.get() > (k28 * x36 + k56).get()) {
                 return ::core::option::Option::None;
             }
-            let x118 = (x21 + k23 - k57 * x27 + x113 * x117) / pivot2;
-            let x119 = (k1 * x15 - x14 + x114 * x117) / pivot2;
-            let x120 = (x6 - k1 * x7 + x115 * x117) / pivot2;
-            let x121 = (k36 * x2 + x116 * x117) / pivot2;
-            let x122 = x39 * x113;
-            let x123 = pivot2 * x118;
-            let pivot3 = x21 + k58 + x113 * x122 - x118 * x123;
-            if !(pivot3.get() > (k28 * x21 + k59).get()) {
+            let x117 = (x20 + k23 - k57 * x26 + x112 * x116) / pivot2;
+            let x118 = (k1 * (s3 * x2) - x13 + x113 * x116) / pivot2;
+            let x119 = (x6 - k1 * x7 + x114 * x116) / pivot2;
+            let x120 = (k36 * x2 + x115 * x116) / pivot2;
+            let x121 = x38 * x112;
+            let x122 = pivot2 * x117;
+            let pivot3 = x20 + k58 + x112 * x121 - x117 * x122;
+            if !(pivot3.get() > (k28 * x20 + k59).get()) {
                 return ::core::option::Option::None;
             }
-            let x124 = (x114 * x122 - x14 - x119 * x123) / pivot3;
-            let x125 = (x6 + x115 * x122 - x120 * x123) / pivot3;
-            let x126 = (k36 * x2 + x116 * x122 - x121 * x123) / pivot3;
-            let x127 = x39 * x114;
-            let x128 = pivot2 * x119;
-            let x129 = pivot3 * x124;
-            let x130 = x40 - x114 * x127 + x119 * x128 + x124 * x129;
-            let pivot4 = -x130;
-            if !(pivot4.get() > (-k28 * x40).get()) {
+            let x123 = (x113 * x121 - x13 - x118 * x122) / pivot3;
+            let x124 = (x6 + x114 * x121 - x119 * x122) / pivot3;
+            let x125 = (k36 * x2 + x115 * x121 - x120 * x122) / pivot3;
+            let x126 = x38 * x113;
+            let x127 = pivot2 * x118;
+            let x128 = pivot3 * x123;
+            let x129 = x39 - x113 * x126 + x118 * x127 + x123 * x128;
+            let pivot4 = -x129;
+            if !(pivot4.get() > (-k28 * x39).get()) {
                 return ::core::option::Option::None;
             }
-            let x131 = (x115 * x127 - x120 * x128 - x125 * x129) / pivot4;
-            let x132 = (k36 * c5 + x116 * x127 - x121 * x128 - x126 * x129) / pivot4;
-            let x133 = x39 * x115;
-            let x134 = pivot2 * x120;
-            let x135 = pivot3 * x125;
-            let x136 = x130 * x131;
-            let pivot5 = x115 * x133 + k60 - x120 * x134 - x125 * x135 + x131 * x136;
+            let x130 = (x114 * x126 - x119 * x127 - x124 * x128) / pivot4;
+            let x131 = (k36 * c5 + x115 * x126 - x120 * x127 - x125 * x128) / pivot4;
+            let x132 = x38 * x114;
+            let x133 = pivot2 * x119;
+            let x134 = pivot3 * x124;
+            let x135 = x129 * x130;
+            let pivot5 = x114 * x132 + k60 - x119 * x133 - x124 * x134 + x130 * x135;
             if !(pivot5.get() > k61.get()) {
                 return ::core::option::Option::None;
             }
-            let x137 = (x116 * x133 - x121 * x134 - x126 * x135 + x132 * x136) / pivot5;
-            let pivot6 = x116 * (x39 * x116) + k62 - x121 * (pivot2 * x121)
-                - x126 * (pivot3 * x126) + x132 * (x130 * x132) - x137 * (pivot5 * x137);
+            let x136 = (x115 * x132 - x120 * x133 - x125 * x134 + x131 * x135) / pivot5;
+            let pivot6 = x115 * (x38 * x115) + k62 - x120 * (pivot2 * x120)
+                - x125 * (pivot3 * x125) + x131 * (x129 * x131) - x136 * (pivot5 * x136);
             if !(pivot6.get() > k63.get()) {
                 return ::core::option::Option::None;
             }
-            let x138 = k64 * qd2 - tau2 + k65 * x73 + k66 * (x73 * x73) + k67 * c2
-                - k68 * s2 + k26 * x48 - k69 * (x45 - x46) + x110 - x109 - x112 * x111;
-            let x139 = k70 * qd3 - tau3 + k71 * x74 + k72 * (x74 * x74) - x109
-                - x113 * x111 - x138 * x118;
-            let x140 = k73 * qd4 - tau4 + k74 * x75 - k75 * (x75 * x75) + x102
-                - x114 * x111 - x138 * x119 - x139 * x124;
-            let x141 = k76 * qd5 - tau5 + k77 * x76 - k78 * (x76 * x76) - x97
-                - x115 * x111 - x138 * x120 - x139 * x125 - x140 * x131;
-            let qdd6 = (tau6 - k79 * qd6 - k80 * x77 + k81 * (x77 * x77) + k36 * x92
-                + x116 * x111 + x138 * x121 + x139 * x126 + x140 * x132 + x141 * x137)
+            let x137 = k64 * qd2 - tau2 + k65 * x72 + k66 * (x72 * x72) + k67 * c2
+                - k68 * s2 + k26 * x47 - k69 * (x44 - x45) + x109 - x108 - x111 * x110;
+            let x138 = k70 * qd3 - tau3 + k71 * x73 + k72 * (x73 * x73) - x108
+                - x112 * x110 - x137 * x117;
+            let x139 = k73 * qd4 - tau4 + k74 * x74 - k75 * (x74 * x74) + x101
+                - x113 * x110 - x137 * x118 - x138 * x123;
+            let x140 = k76 * qd5 - tau5 + k77 * x75 - k78 * (x75 * x75) - x96
+                - x114 * x110 - x137 * x119 - x138 * x124 - x139 * x130;
+            let qdd6 = (tau6 - k79 * qd6 - k80 * x76 + k81 * (x76 * x76) + k36 * x91
+                + x115 * x110 + x137 * x120 + x138 * x125 + x139 * x131 + x140 * x136)
                 / pivot6;
-            let qdd5 = (-x141) / pivot5 - x137 * qdd6;
-            let qdd4 = (-x140) / pivot4 - x132 * qdd6 - x131 * qdd5;
-            let qdd3 = (-x139) / pivot3 - x126 * qdd6 - x125 * qdd5 - x124 * qdd4;
-            let qdd2 = (-x138) / pivot2 - x121 * qdd6 - x120 * qdd5 - x119 * qdd4
-                - x118 * qdd3;
-            let qdd1 = (-x111) / pivot1 - x116 * qdd6 - x115 * qdd5 - x114 * qdd4
-                - x113 * qdd3 - x112 * qdd2;
+            let qdd5 = (-x140) / pivot5 - x136 * qdd6;
+            let qdd4 = (-x139) / pivot4 - x131 * qdd6 - x130 * qdd5;
+            let qdd3 = (-x138) / pivot3 - x125 * qdd6 - x124 * qdd5 - x123 * qdd4;
+            let qdd2 = (-x137) / pivot2 - x120 * qdd6 - x119 * qdd5 - x118 * qdd4
+                - x117 * qdd3;
+            let qdd1 = (-x110) / pivot1 - x115 * qdd6 - x114 * qdd5 - x113 * qdd4
+                - x112 * qdd3 - x111 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -1786,7 +1776,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 73 additions, 116 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 73 additions, 115 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1822,28 +1812,28 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k6: Value<Real, F> = Value::constant(0.09539531306184);
             let k7: Value<Real, F> = Value::constant(0.08535314582850001);
             let k8: Value<Real, F> = Value::constant(0.09703225283400002);
-            let k9: Value<Real, F> = Value::constant(0.1450848);
-            let k10: Value<Real, F> = Value::constant(0.00065);
-            let k11: Value<Real, F> = Value::constant(0.06767999999999999);
-            let k12: Value<Real, F> = Value::constant(0.336);
-            let k13: Value<Real, F> = Value::constant(0.0002);
-            let k14: Value<Real, F> = Value::constant(0.00104801);
+            let k9: Value<Real, F> = Value::constant(0.00065);
+            let k10: Value<Real, F> = Value::constant(0.06767999999999999);
+            let k11: Value<Real, F> = Value::constant(0.336);
+            let k12: Value<Real, F> = Value::constant(0.0002);
+            let k13: Value<Real, F> = Value::constant(0.00104801);
+            let k14: Value<Real, F> = Value::constant(0.1450848);
             let k15: Value<Real, F> = Value::constant(2.4);
             let k16: Value<Real, F> = Value::constant(0.18645124000000002);
             let k17: Value<Real, F> = Value::constant(0.00002);
             let k18: Value<Real, F> = Value::constant(0.00015);
-            let k19: Value<Real, F> = Value::constant(0.5);
-            let k20: Value<Real, F> = Value::constant(0.269178);
-            let k21: Value<Real, F> = Value::constant(0.0070992);
-            let k22: Value<Real, F> = Value::constant(1.0311851499999998);
-            let k23: Value<Real, F> = Value::constant(0.023751);
-            let k24: Value<Real, F> = Value::constant(1.50501635);
-            let k25: Value<Real, F> = Value::constant(0.620084);
-            let k26: Value<Real, F> = Value::constant(0.090474288);
-            let k27: Value<Real, F> = Value::constant(0.013454288);
-            let k28: Value<Real, F> = Value::constant(0.0047376);
-            let k29: Value<Real, F> = Value::constant(0.10951999999999999);
-            let k30: Value<Real, F> = Value::constant(0.015579999999999998);
+            let k19: Value<Real, F> = Value::constant(0.015579999999999998);
+            let k20: Value<Real, F> = Value::constant(0.5);
+            let k21: Value<Real, F> = Value::constant(0.090474288);
+            let k22: Value<Real, F> = Value::constant(0.620084);
+            let k23: Value<Real, F> = Value::constant(0.269178);
+            let k24: Value<Real, F> = Value::constant(0.023751);
+            let k25: Value<Real, F> = Value::constant(0.0070992);
+            let k26: Value<Real, F> = Value::constant(1.0311851499999998);
+            let k27: Value<Real, F> = Value::constant(1.50501635);
+            let k28: Value<Real, F> = Value::constant(0.013454288);
+            let k29: Value<Real, F> = Value::constant(0.0047376);
+            let k30: Value<Real, F> = Value::constant(0.10951999999999999);
             let k31: Value<Real, F> = Value::constant(0.41);
             let k32: Value<Real, F> = Value::constant(0.00012108);
             let k33: Value<Real, F> = Value::constant(0.17);
@@ -1887,17 +1877,16 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let x29 = c6 * x26 - s6 * x24;
             let x30 = c6 * x24 + s6 * x26;
             let kinetic = k3 * (qd1 * qd1) + k4 * (qd2 * qd2) + k5 * (qd3 * qd3)
-                + k6 * (qd4 * qd4) + k7 * (qd5 * qd5) + k8 * (qd6 * qd6) - k9 * (x2 * x5)
-                + k10 * (x10 * x10) + x18 * (k11 * x6 - k12 * x7) + k11 * (x5 * x19)
-                + k13 * (x13 * x13) + k14 * (x8 * x8 + x9 * x9)
+                + k6 * (qd4 * qd4) + k7 * (qd5 * qd5) + k8 * (qd6 * qd6)
+                + k9 * (x10 * x10) + x18 * (k10 * x6 - k11 * x7) + k12 * (x13 * x13)
+                + k13 * (x8 * x8 + x9 * x9) - x5 * (k14 * x2 - k10 * x19)
                 + k15 * (k16 * (x2 * x2) + x18 * x18 + x19 * x19) + k17 * (x16 * x16)
-                + k18 * (x11 * x11 + x12 * x12)
-                - k19
-                    * (x1 * (k20 * qd2 + k21 * x2 - k22 * x1)
-                        + x2 * (k23 * qd2 + k21 * x1 - k24 * x2)
-                        - qd2 * (k25 * qd2 - k20 * x1 - k23 * x2)
-                        - (k26 * (x5 * x5) + x6 * (k27 * x6 - k28 * x7)
-                            - x7 * (k28 * x6 - k29 * x7))) + k30 * (x9 * x23 - x8 * x24)
+                + k18 * (x11 * x11 + x12 * x12) + k19 * (x9 * x23 - x8 * x24)
+                + k20
+                    * (k21 * (x5 * x5) + qd2 * (k22 * qd2 - k23 * x1 - k24 * x2)
+                        - x1 * (k23 * qd2 + k25 * x2 - k26 * x1)
+                        - x2 * (k24 * qd2 + k25 * x1 - k27 * x2)
+                        + x6 * (k28 * x6 - k29 * x7) - x7 * (k29 * x6 - k30 * x7))
                 + k31 * (x21 * x21 + x23 * x23 + x25) + k32 * (x14 * x14 + x15 * x15)
                 + k33 * (x25 + x26 * x26 + x28) + k34 * (x15 * x29 - x14 * x30)
                 + k35 * (x28 + x29 * x29 + x30 * x30);
@@ -1954,7 +1943,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 80 additions, 142 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 67 additions, 136 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1993,67 +1982,61 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                 q5,
                 x1,
             ]);
-            let x2 = c1 * c23;
-            let x3 = c1 * s23;
-            let x4 = s1 * c23;
-            let x5 = s1 * s23;
-            let x6 = k0 * s23 + k1 + k2 * (s2 + c23);
-            let x7 = c4 * x2 - s1 * s4;
-            let x8 = c4 * s1 + s4 * x2;
-            let x9 = c1 * s4 + c4 * x4;
-            let x10 = s4 * x4 - c1 * c4;
-            let x11 = c4 * s23;
-            let x12 = x6 - k1;
-            let x13 = k2 * s2 + k1 - x6;
-            let x14 = k2 * x4 + k0 * x5;
-            let x15 = k2 * (s1 * s2) + x14;
-            let x16 = k0 * c23 - k2 * s23;
-            let x17 = k2 * c2 + x16;
-            let x18 = c1 * x16;
-            let x19 = qd3 * x18;
-            let x20 = k2 * x2 + k0 * x3;
-            let x21 = k2 * (c1 * s2) + x20;
-            let x22 = s1 * x16;
-            let x23 = qd3 * x22;
-            let x24 = s1 * x14 + c1 * x20;
-            let x25 = qd3 * x24;
-            let x26 = qd4 * x2 + qd5 * (s4 * x3) - qd6 * (s5 * (c4 * x3) - c5 * x2);
-            let x27 = qd4 * x4 + qd5 * (s4 * x5) - qd6 * (s5 * (c4 * x5) - c5 * x4);
-            let x28 = qd4 * s23 - qd5 * (s4 * c23) + qd6 * (c5 * s23 + s5 * (c4 * c23));
+            let x2 = c2 - s23;
+            let x3 = k0 * s23 + k1 + k2 * (s2 + c23);
+            let x4 = s1 * s4 - c1 * c4 * c23;
+            let x5 = c4 * s1 + c1 * s4 * c23;
+            let x6 = c1 * s4 + c4 * s1 * c23;
+            let x7 = c1 * c4 - s1 * s4 * c23;
+            let x8 = qd2 * (x3 - k1) - qd3 * (k2 * s2 + k1 - x3);
+            let x9 = qd2 + qd3;
+            let x10 = k2 * c23 + k0 * s23;
+            let x11 = s1 * x10;
+            let x12 = k2 * (s1 * s2) + x11;
+            let x13 = k0 * c23 - k2 * s23;
+            let x14 = qd3 * x13 + qd2 * (k2 * c2 + x13);
+            let x15 = x9 * x13;
+            let x16 = c1 * x10;
+            let x17 = k2 * (c1 * s2) + x16;
+            let x18 = s1 * x11 + c1 * x16;
+            let x19 = c4 * s5 * s23 - c5 * c23;
+            let x20 = qd4 * c23 + qd5 * s4 * s23;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (qd2 * (qd1 * x15 - x19 - qd2 * (c1 * x17))
-                        - qd3 * (x19 + qd2 * x18 - qd1 * x14)
+                    (qd3 * (qd1 * x11 - c1 * x15) + qd2 * (qd1 * x12 - c1 * x14)
                         - qd1
-                            * (qd1 * (k3 * s1 + k0 * x2 + k2 * (c1 * c2 - x3))
-                                + qd3 * (s1 * x13) - qd2 * (s1 * x12)))
+                            * (qd1 * (k3 * s1 + k0 * (c1 * c23) + k2 * (c1 * x2))
+                                - s1 * x8))
                         .get(),
-                    (-qd3 * (x23 + qd1 * x20 + qd2 * x22)
-                        - qd2 * (x23 + qd1 * x21 + qd2 * (s1 * x17))
+                    (-qd3 * (qd1 * x16 + s1 * x15) - qd2 * (qd1 * x17 + s1 * x14)
                         + qd1
-                            * (qd1 * (k3 * c1 - k0 * x4 - k2 * (c2 * s1 - x5))
-                                + qd3 * (c1 * x13) - qd2 * (c1 * x12)))
+                            * (qd1 * (k3 * c1 - k0 * (s1 * c23) - k2 * (s1 * x2))
+                                - c1 * x8))
                         .get(),
-                    (-qd3 * (x25 + qd2 * x24)
-                        - qd2 * (x25 + qd2 * (s1 * x15 + c1 * x21)))
+                    (-qd3 * (x9 * x18) - qd2 * (qd3 * x18 + qd2 * (s1 * x12 + c1 * x17)))
                         .get(),
-                    (qd4 * (qd5 * x7 + qd6 * (s5 * x8)) - qd2 * x26 - qd3 * x26
-                        - qd5 * (qd6 * (c5 * x7 - s5 * x3))
+                    (qd5 * qd6 * (c1 * s5 * s23 + c5 * x4)
+                        - qd4 * (qd5 * x4 - qd6 * s5 * x5)
+                        + x9 * (qd6 * (c1 * x19) - c1 * x20)
                         + qd1
-                            * (qd2 * c1 + qd3 * c1 + qd4 * x5 - qd5 * x10
-                                + qd6 * (c5 * x5 + s5 * x9)))
+                            * (x9 * c1 + qd4 * s1 * s23 + qd5 * x7
+                                + qd6 * (c5 * s1 * s23 + s5 * x6)))
                         .get(),
-                    (qd4 * (qd5 * x9 + qd6 * (s5 * x10)) - qd2 * x27 - qd3 * x27
-                        - qd5 * (qd6 * (c5 * x9 - s5 * x5))
+                    (qd4 * (qd5 * x6 - qd6 * s5 * x7)
+                        - qd5 * qd6 * (c5 * x6 - s1 * s5 * s23)
+                        + x9 * (qd6 * (s1 * x19) - s1 * x20)
                         + qd1
-                            * (qd2 * s1 + qd3 * s1 - qd4 * x3 + qd5 * x8
-                                - qd6 * (c5 * x3 + s5 * x7)))
+                            * (x9 * s1 - qd4 * c1 * s23 + qd5 * x5
+                                + qd6 * (s5 * x4 - c1 * c5 * s23)))
                         .get(),
-                    (qd4 * (qd5 * x11 + qd6 * (s5 * (s4 * s23)))
-                        - qd5 * (qd6 * (s5 * c23 + c5 * x11)) - qd2 * x28 - qd3 * x28)
+                    (qd4 * (s23 * (qd5 * c4 + qd6 * s4 * s5))
+                        - qd5 * qd6 * (s5 * c23 + c4 * c5 * s23)
+                        - x9
+                            * (qd4 * s23 - qd5 * s4 * c23
+                                + qd6 * (c5 * s23 + c4 * s5 * c23)))
                         .get(),
                 ],
             )
@@ -2125,7 +2108,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             ],
         )
     }
-    /// Straight-line code: 640 additions, 820 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 615 additions, 811 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2192,8 +2175,8 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k21: Value<Real, F> = Value::constant(2.0);
             let k22: Value<Real, F> = Value::constant(5.755414861712763);
             let k23: Value<Real, F> = Value::constant(3.203722404000001);
-            let k24: Value<Real, F> = Value::constant(0.0141984);
-            let k25: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k24: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k25: Value<Real, F> = Value::constant(0.0141984);
             let k26: Value<Real, F> = Value::constant(0.5);
             let k27: Value<Real, F> = Value::constant(0.00004);
             let k28: Value<Real, F> = Value::constant(1.380782687);
@@ -2229,26 +2212,25 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k58: Value<Real, F> = Value::constant(1.6018612020000005);
             let k59: Value<Real, F> = Value::constant(0.6903913435);
             let k60: Value<Real, F> = Value::constant(0.023751);
-            let k61: Value<Real, F> = Value::constant(0.0070992);
-            let k62: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k63: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k64: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k65: Value<Real, F> = Value::constant(0.00288);
-            let k66: Value<Real, F> = Value::constant(0.4318);
-            let k67: Value<Real, F> = Value::constant(0.15005);
-            let k68: Value<Real, F> = Value::constant(0.045092796);
-            let k69: Value<Real, F> = Value::constant(1.024164);
-            let k70: Value<Real, F> = Value::constant(37.2347379);
-            let k71: Value<Real, F> = Value::constant(0.0283968);
-            let k72: Value<Real, F> = Value::constant(8.81076388888889);
-            let k73: Value<Real, F> = Value::constant(309.4895833333334);
-            let k74: Value<Real, F> = Value::constant(0.0203);
-            let k75: Value<Real, F> = Value::constant(5.8018217679508);
-            let k76: Value<Real, F> = Value::constant(9.496868641825001);
-            let k77: Value<Real, F> = Value::constant(3.9804259903721997);
-            let k78: Value<Real, F> = Value::constant(0.41164522969715195);
-            let k79: Value<Real, F> = Value::constant(0.42728302093540005);
-            let k80: Value<Real, F> = Value::constant(0.2158232532732);
+            let k61: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k62: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k63: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k64: Value<Real, F> = Value::constant(0.00288);
+            let k65: Value<Real, F> = Value::constant(0.4318);
+            let k66: Value<Real, F> = Value::constant(0.15005);
+            let k67: Value<Real, F> = Value::constant(0.045092796);
+            let k68: Value<Real, F> = Value::constant(1.024164);
+            let k69: Value<Real, F> = Value::constant(37.2347379);
+            let k70: Value<Real, F> = Value::constant(0.0283968);
+            let k71: Value<Real, F> = Value::constant(8.81076388888889);
+            let k72: Value<Real, F> = Value::constant(309.4895833333334);
+            let k73: Value<Real, F> = Value::constant(0.0203);
+            let k74: Value<Real, F> = Value::constant(5.8018217679508);
+            let k75: Value<Real, F> = Value::constant(9.496868641825001);
+            let k76: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k77: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k78: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k79: Value<Real, F> = Value::constant(0.2158232532732);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2258,458 +2240,429 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             ]);
             let x1 = c4 * s5;
             let x2 = s4 * s5;
-            let x3 = c3 * x1;
-            let x4 = s3 * x1;
-            let x5 = c5 * s3 + x3;
-            let x6 = x4 - c3 * c5;
-            let x7 = c2 * x5 - s2 * x6;
-            let x8 = c4 * c5;
-            let x9 = c5 * s4;
-            let x10 = k0 * s4 + k1 * x9;
-            let x11 = c3 * x8;
-            let x12 = s3 * x8;
-            let x13 = x11 - s3 * s5;
-            let x14 = c3 * s5 + x12;
-            let x15 = s3 * x9;
-            let x16 = c3 * x9;
-            let x17 = s3 * x10 - k2 * x16;
-            let x18 = c2 * (k2 * x15 + k3 * x14 + c3 * x10);
-            let x19 = x18 + s2 * (k1 * x9 + k3 * x13 - x17);
-            let x20 = c5 * c5 - s5 * s5;
-            let x21 = c5 * s5;
-            let x22 = k4 * x20 - k5;
-            let x23 = c4 * x21;
-            let x24 = k1 * x1 + k6 * x23;
-            let x25 = k2 * x1 + x22;
-            let x26 = k7 * x2 + k8 * (s4 * x21);
-            let x27 = c3 * x2;
-            let x28 = s3 * x2;
-            let x29 = c3 * x24;
-            let x30 = s3 * x24;
-            let x31 = x30 - c3 * x25;
-            let x32 = c2 * (k3 * x28 - x29 - s3 * x25);
-            let x33 = x32 - s2 * (k1 * x1 - k3 * x27 - x31);
-            let x34 = c4 * c4 - s4 * s4;
-            let x35 = c4 * s4;
-            let x36 = k9 * x20 - k10;
-            let x37 = x34 * x36;
-            let x38 = x35 * x36;
-            let x39 = k11 * x2 + k12 * x38;
-            let x40 = k13 * x1 - k14;
-            let x41 = k13 * c5 + k15;
-            let x42 = k11 * c5 + k16 - k7 * x1 - k8 * x23;
-            let x43 = x26 + k17;
-            let x44 = c3 * x41 - s3 * x40;
-            let x45 = s3 * x41 + c3 * x40;
-            let x46 = c3 * x39 - s3 * x43;
-            let x47 = x44 + c3 * x43 + s3 * x39;
-            let x48 = s2 * x47 + c2 * (x45 - x46);
-            let x49 = c3 * c3 - s3 * s3;
-            let x50 = c3 * s3;
-            let x51 = k18 * c5 + k19 + k20 * x1 + k4 * x20 + k21 * (x22 + x37);
-            let x52 = (x49 * x51).value();
-            let x53 = x50 * x42;
-            let x54 = (x50 * x51).value();
-            let x55 = (x49 * x42).value();
-            let x56 = x54 - x55;
-            let x57 = c2 * c2 - s2 * s2;
-            let x58 = c2 * s2;
-            let x59 = x58 * (k22 * x45 - k23 + k12 * x53 + x52)
-                - x57 * (x55 + k24 + k25 * x44 - x54);
-            let x60 = k25 * x44 - x56;
-            let x61 = x58 * (k25 * x45 + k12 * x53 + x52)
-                - k26 * (x56 + x60 - x57 * (x56 - x60));
-            let x62 = x32 + s2 * (k3 * x27 + x31);
-            let x63 = x18 + s2 * (k3 * x13 - x17);
-            let x64 = k2 * x2 - k21 * x38;
-            let x65 = k26 * (x49 * x39) - x50 * x26;
-            let x66 = k13 * x1 + x64 - x65;
-            let x67 = k13 * x1 + k7 * x27 + x64 + x65;
-            let x68 = x58 * (k7 * x28 + x49 * x26 + k21 * (x50 * x39))
-                - k26 * (x66 + x67 - x57 * (x66 - x67));
-            let x69 = k2 * x1 + k21 * x37;
-            let x70 = x30 - c3 * x69;
-            let x71 = c2 * (k3 * x28 + x29 + s3 * x69);
-            let x72 = x71 + s2 * (k1 * x1 + k3 * x27 - x70);
-            let x73 = x71 + s2 * (k3 * x27 - x70);
-            let x74 = k0 * c4 + k1 * x8;
-            let x75 = k1 * x8 - k3 * x16;
-            let x76 = s2 * (k2 * x12 - k3 * x15 + c3 * x74)
-                - c2 * (k2 * x11 + x75 - s3 * x74);
-            let x77 = s2 * x27 + c2 * x28;
-            let x78 = k7 * x27 + x39;
-            let x79 = x10 - k1 * x15;
-            let x80 = (x21 * x34).value();
-            let x81 = k7 * s5 + k6 * (x21 + x80);
-            let x82 = k11 * x8 - k8 * x21;
-            let x83 = x82 + x81;
-            let x84 = x81 - x82;
-            let x85 = c4 * x20;
-            let x86 = k2 * s5 + k1 * x8 + k6 * x85;
-            let x87 = k21 * (x50 * x86) + k26 * (x49 * x84);
-            let x88 = k13 * x9 - k26 * x83 - x87;
-            let x89 = k13 * x9 - k7 * x13 - k26 * x83 + x87;
-            let x90 = x58 * (k7 * x14 - k21 * (x50 * x84 - x49 * x86))
-                + k26 * (x88 + x89 - x57 * (x88 - x89));
-            let x91 = k2 * x9 - k8 * (x21 * x35);
-            let x92 = k1 * x9 + k6 * (s4 * x20);
+            let x3 = s3 * x1;
+            let x4 = c5 * s3 + c3 * x1;
+            let x5 = x3 - c3 * c5;
+            let x6 = c2 * x4 - s2 * x5;
+            let x7 = c4 * c5;
+            let x8 = c5 * s4;
+            let x9 = k0 * s4 + k1 * x8;
+            let x10 = c3 * x7;
+            let x11 = x10 - s3 * s5;
+            let x12 = c3 * s5 + s3 * x7;
+            let x13 = s3 * x8;
+            let x14 = c3 * x8;
+            let x15 = s3 * x9 - k2 * x14;
+            let x16 = c2 * (k2 * x13 + k3 * x12 + c3 * x9);
+            let x17 = x16 + s2 * (k1 * x8 + k3 * x11 - x15);
+            let x18 = c5 * c5 - s5 * s5;
+            let x19 = c5 * s5;
+            let x20 = k4 * x18 - k5;
+            let x21 = c4 * (k1 * s5 + k6 * x19);
+            let x22 = k2 * x1 + x20;
+            let x23 = k7 * s5 + k8 * x19;
+            let x24 = s4 * x23;
+            let x25 = c3 * x2;
+            let x26 = s3 * x2;
+            let x27 = c3 * x21;
+            let x28 = s3 * x21;
+            let x29 = x28 - c3 * x22;
+            let x30 = c2 * (x27 - s3 * (k3 * x2 - x22));
+            let x31 = x30 + s2 * (k1 * x1 - k3 * x25 - x29);
+            let x32 = c4 * c4 - s4 * s4;
+            let x33 = c4 * s4;
+            let x34 = k9 * x18 - k10;
+            let x35 = x32 * x34;
+            let x36 = x33 * x34;
+            let x37 = k11 * x2 + k12 * x36;
+            let x38 = k13 * x1 - k14;
+            let x39 = k13 * c5 + k15;
+            let x40 = k11 * c5 + k16 - c4 * x23;
+            let x41 = x24 + k17;
+            let x42 = c3 * x39 - s3 * x38;
+            let x43 = s3 * x39 + c3 * x38;
+            let x44 = c3 * x37 - s3 * x41;
+            let x45 = x42 + c3 * x41 + s3 * x37;
+            let x46 = s2 * x45 + c2 * (x43 - x44);
+            let x47 = c3 * c3 - s3 * s3;
+            let x48 = c3 * s3;
+            let x49 = k18 * c5 + k19 + k20 * x1 + k4 * x18 + k21 * (x20 + x35);
+            let x50 = (x47 * x49).value();
+            let x51 = x48 * x40;
+            let x52 = (x48 * x49).value();
+            let x53 = (x47 * x40).value();
+            let x54 = x52 - x53;
+            let x55 = c2 * c2 - s2 * s2;
+            let x56 = c2 * s2;
+            let x57 = x56 * (k22 * x43 - k23 + k12 * x51 + x50)
+                - x55 * (k24 * x42 + k25 + x53 - x52);
+            let x58 = k24 * x42 - x54;
+            let x59 = x56 * (k24 * x43 + k12 * x51 + x50)
+                - k26 * (x54 + x58 - x55 * (x54 - x58));
+            let x60 = x30 - s2 * (k3 * x25 + x29);
+            let x61 = x16 + s2 * (k3 * x11 - x15);
+            let x62 = k2 * x2 - k21 * x36;
+            let x63 = k26 * (x47 * x37) - x48 * x24;
+            let x64 = k13 * x1 + x62 - x63;
+            let x65 = k13 * x1 + k7 * x25 + x62 + x63;
+            let x66 = x56 * (k7 * x26 + x47 * x24 + k21 * (x48 * x37))
+                - k26 * (x64 + x65 - x55 * (x64 - x65));
+            let x67 = k2 * x1 + k21 * x35;
+            let x68 = x28 - c3 * x67;
+            let x69 = c2 * (x27 + s3 * (k3 * x2 + x67));
+            let x70 = s2 * (k1 * x1 + k3 * x25 - x68) + x69;
+            let x71 = x69 + s2 * (k3 * x25 - x68);
+            let x72 = k13 * x1 + k11 * x2;
+            let x73 = k0 * c4 + k1 * x7;
+            let x74 = k1 * x7 - k3 * x14;
+            let x75 = s2 * (c3 * x73 + s3 * (k2 * x7 - k3 * x8))
+                - c2 * (k2 * x10 + x74 - s3 * x73);
+            let x76 = s2 * x25 + c2 * x26;
+            let x77 = k7 * x25 + x37;
+            let x78 = x9 - k1 * x13;
+            let x79 = (x19 * x32).value();
+            let x80 = k7 * s5 + k6 * (x19 + x79);
+            let x81 = c5 * (k11 * c4 - k8 * s5);
+            let x82 = x81 + x80;
+            let x83 = x80 - x81;
+            let x84 = k1 * c5 + k6 * x18;
+            let x85 = c4 * x84;
+            let x86 = k2 * s5 + x85;
+            let x87 = k21 * (x48 * x86) + k26 * (x47 * x83);
+            let x88 = k13 * x8 - k26 * x82 - x87;
+            let x89 = k13 * x8 - k7 * x11 - k26 * x82 + x87;
+            let x90 = x56 * (k7 * x12 - k21 * (x48 * x83 - x47 * x86))
+                + k26 * (x88 + x89 - x55 * (x88 - x89));
+            let x91 = k2 * x8 - k8 * (x19 * x33);
+            let x92 = s4 * x84;
             let x93 = c3 * x91 - s3 * x92;
-            let x94 = c2 * (k3 * x14 - s3 * x91 - c3 * x92);
-            let x95 = s2 * (k1 * x9 - k3 * x13 + x93) - x94;
-            let x96 = x94 + s2 * (k3 * x13 - x93);
-            let x97 = k1 * x8 + k6 * x85;
-            let x98 = k2 * x8 - k8 * x21;
-            let x99 = s2 * (k3 * x15 - s3 * x98 - c3 * x97)
-                + c2 * (x75 + c3 * x98 - s3 * x97);
-            let x100 = s2 * x13 + c2 * x14;
-            let x101 = k7 * s5 + k11 * x8 + k6 * (x21 - x80);
-            let x102 = k7 * x13 + x101;
-            let x103 = k1 * x15 - x92;
-            let x104 = k11 * c5 + k7 * x1;
-            let x105 = qd1 * x59;
-            let x106 = qd3 * x48;
-            let x107 = x33 + x72;
-            let x108 = x19 - x95;
-            let x109 = qd6 * x7;
-            let dtau_dqd12 = qd5 * x108 - k27 * x109 + x105 + x106
-                - qd2 * (c2 * (k7 * x2 + k28 - x45 + x46) - s2 * (x47 + k29))
-                - qd4 * x107;
-            let x110 = qd1 * x61;
-            let x111 = x62 + x73;
-            let x112 = x63 + x96;
-            let x113 = qd1 * x68;
-            let x114 = x76 - x99;
-            let x115 = qd6 * x77;
-            let x116 = qd1 * x90;
-            let x117 = qd6 * x100;
-            let x118 = x33 - x72;
-            let x119 = x19 + x95;
-            let x120 = qd3 * x44;
-            let x121 = qd4 * x78;
-            let x122 = qd5 * x102;
-            let x123 = qd2 * x44;
+            let x94 = c2 * (k3 * x12 - s3 * x91 - c3 * x92);
+            let x95 = s2 * (k1 * x8 - k3 * x11 + x93) - x94;
+            let x96 = x94 + s2 * (k3 * x11 - x93);
+            let x97 = c5 * (k2 * c4 - k8 * s5);
+            let x98 = s2 * (c3 * x85 - s3 * (k3 * x8 - x97))
+                - c2 * (x74 + c3 * x97 - s3 * x85);
+            let x99 = s2 * x11 + c2 * x12;
+            let x100 = k7 * s5 + k11 * x7 + k6 * (x19 - x79);
+            let x101 = k7 * x11 + x100;
+            let x102 = k1 * x13 - x92;
+            let x103 = k11 * c5 + k7 * x1;
+            let x104 = qd1 * x57;
+            let x105 = x31 - x70;
+            let x106 = x17 - x95;
+            let x107 = qd6 * x6;
+            let dtau_dqd12 = qd5 * x106 - k27 * x107 + x104 + qd3 * x46
+                - qd2 * (c2 * (k7 * x2 + k28 - x43 + x44) - s2 * (x45 + k29))
+                + qd4 * x105;
+            let x108 = qd1 * x59;
+            let x109 = x60 - x71;
+            let x110 = x61 + x96;
+            let x111 = qd1 * x66;
+            let x112 = x75 + x98;
+            let x113 = qd6 * x76;
+            let x114 = qd1 * x90;
+            let x115 = qd6 * x99;
+            let x116 = qd2 + qd3;
+            let dtau_dqd16 = k27 * (qd4 * x76 - qd5 * x99 - x116 * x6);
+            let x117 = x31 + x70;
+            let x118 = x17 + x95;
+            let x119 = qd4 * x77;
+            let x120 = qd5 * x101;
+            let x121 = qd1 * x117;
+            let x122 = x78 - x102;
+            let x123 = qd6 * x1;
             let x124 = qd1 * x118;
-            let x125 = qd2 * x78;
-            let x126 = x79 - x103;
-            let x127 = qd6 * x1;
-            let x128 = qd1 * x119;
-            let x129 = qd2 * x102;
-            let x130 = qd6 * x9;
-            let x131 = qd1 * x7;
-            let x132 = qd4 * x1;
-            let x133 = qd5 * x9;
-            let dtau_dqd26 = k27 * (x132 + x133 + x131);
-            let x134 = x62 - x73;
-            let x135 = x63 - x96;
-            let x136 = qd4 * x39;
-            let x137 = qd5 * x101;
-            let x138 = qd1 * x134;
-            let x139 = qd2 * x39;
-            let x140 = qd3 * x39;
-            let x141 = x10 + x92;
-            let x142 = qd1 * x135;
-            let x143 = qd2 * x101;
-            let x144 = qd3 * x101;
-            let x145 = x76 + x99;
-            let x146 = x79 + x103;
-            let x147 = x10 - x92;
-            let dtau_dqd54 = k27 * (qd6 * s5) - k8 * (qd4 * x21) - qd3 * x147
-                - qd2 * x146 + qd1 * x145;
+            let x125 = qd6 * x8;
+            let x126 = qd1 * x6;
+            let x127 = qd4 * x1;
+            let x128 = qd5 * x8;
+            let dtau_dqd26 = k27 * (x127 + x128 + x126);
+            let x129 = x60 + x71;
+            let x130 = x61 - x96;
+            let x131 = qd4 * x37;
+            let x132 = qd5 * x100;
+            let x133 = qd1 * x129;
+            let x134 = x9 + x92;
+            let x135 = qd1 * x130;
+            let x136 = x75 - x98;
+            let x137 = x78 + x102;
+            let x138 = x9 - x92;
+            let dtau_dqd54 = k27 * (qd6 * s5) - k8 * (qd4 * x19) - qd3 * x138
+                - qd2 * x137 + qd1 * x136;
             let dtau_dqd45 = -dtau_dqd54;
-            let x148 = qd1 * x77;
-            let x149 = qd2 * x1;
-            let x150 = qd3 * x1;
-            let x151 = qd5 * s5;
-            let x152 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x100;
-            let dtau_dqd56 = k27 * x152;
-            let dtau_dqd64 = k27 * (x149 - x151 + x150 + x148);
-            let x153 = qd1 * s2;
-            let x154 = qd1 * c2;
-            let x155 = qdd1 * s2;
-            let x156 = qdd1 * c2;
-            let x157 = qd2 * x154;
-            let x158 = qd2 * x153;
-            let x159 = x155 + x157;
-            let x160 = x156 - x158;
-            let x161 = (x153 * x153).value();
-            let x162 = (x154 * x154).value();
-            let x163 = qd2 * qd2;
-            let x164 = (x153 * x154).value();
-            let x165 = qdd2 + x164;
-            let x166 = x158 - x160;
-            let x167 = x157 + x159;
-            let x168 = x161 - x162;
-            let x169 = k30 * x166 - k31 * (x161 + x162);
-            let x170 = k32 * s2 + k3 * x156 - k1 * (x163 + x162);
-            let x171 = k32 * c2 - k3 * x155 + k1 * x165;
-            let x172 = c3 * x153 + s3 * x154;
-            let x173 = c3 * x154 - s3 * x153;
-            let x174 = c3 * x170 + s3 * x171;
-            let x175 = c3 * x171 - s3 * x170;
-            let x176 = qd2 + qd3;
-            let x177 = c3 * x159 + s3 * x160 + qd3 * x173;
-            let x178 = c3 * x160 - s3 * x159 - qd3 * x172;
-            let x179 = qdd2 + qdd3;
-            let x180 = (x172 * x172).value();
-            let x181 = (x173 * x173).value();
-            let x182 = (x176 * x176).value();
-            let x183 = (x172 * x173).value();
-            let x184 = x176 * x172;
-            let x185 = (x176 * x173).value();
-            let x186 = x182 + x181;
-            let x187 = x179 - x183;
-            let x188 = x179 + x183;
-            let x189 = x182 + x180;
-            let x190 = x178 - x184;
-            let x191 = x185 + x177;
-            let x192 = x180 - x181;
-            let x193 = -k2 * x186 - k33 * x187 + x174;
-            let x194 = k2 * x188 - k1 * x189 + x175;
-            let x195 = k34 * x169 + k1 * x191 - k35 * x190;
-            let x196 = c4 * x172 - x176 * s4;
-            let x197 = x176 * c4 + s4 * x172;
-            let x198 = c4 * x193 - s4 * x195;
-            let x199 = s4 * x193 + c4 * x195;
-            let x200 = qd4 + x173;
-            let x201 = -x179 * s4 - qd4 * x197 + c4 * x177;
-            let x202 = x179 * c4 + qd4 * x196 + s4 * x177;
-            let x203 = qdd4 + x178;
-            let x204 = x200 * x196;
-            let x205 = x200 * x197;
-            let x206 = s5 * x200 + c5 * x196;
-            let x207 = c5 * x200 - s5 * x196;
-            let x208 = qd5 + x197;
-            let x209 = s5 * x203 + qd5 * x207 + c5 * x201;
-            let x210 = c5 * x203 - qd5 * x206 - s5 * x201;
-            let x211 = qdd5 + x202;
-            let x212 = (x206 * x206).value();
-            let x213 = x206 * x207;
-            let x214 = x208 * x206;
-            let x215 = x208 * x207;
-            let x216 = x211 - x213;
-            let x217 = x208 * x208 + x212;
-            let x218 = x210 - x214;
-            let x219 = x215 + k36 * x209;
-            let x220 = x212 - x207 * x207;
-            let x221 = c6 * x206 - s6 * x208;
-            let x222 = c6 * x208 + s6 * x206;
-            let x223 = qd6 + x207;
-            let x224 = x223 * x221;
-            let x225 = x223 * x222;
-            let x226 = k0 * x215 + k37 * x209 + x199 - k27 * (c6 * x225 - s6 * x224);
-            let x227 = k38 * x214 - k27 * (qdd6 + x210);
-            let x228 = c5 * x216;
-            let x229 = s5 * x217;
-            let x230 = s5 * x216;
-            let x231 = c5 * x217;
-            let x232 = x228 - x229;
-            let x233 = c5 * x226;
-            let x234 = s5 * x227;
-            let x235 = s5 * x226;
-            let x236 = c5 * x227;
-            let x237 = k39 * x201 - k40 * x205 + x234 + x233;
-            let x238 = k41 * x204 - s5 * x194 - k37 * x213 + k0 * x211
-                + k27 * (s6 * x225 + c6 * x224) - c5 * x198;
-            let x239 = c4 * x232;
-            let x240 = s4 * x219;
-            let x241 = s4 * x232 + c4 * x219;
-            let x242 = c4 * x237;
-            let x243 = s4 * x238;
-            let x244 = k31 * x186 + k42 * x187 + k3 * (x239 - x240);
-            let x245 = k31 * x188 - k42 * x189 - k3 * (x231 + x230);
-            let x246 = k43 * x185 - k44 * (x181 - x182) + k45 * x169 + k46 * x177
-                - k47 * x190 + k1 * x241 + x243 + x242;
-            let x247 = k48 * x184 + x169 + k44 * x187 - k39 * (x196 * x197) + k47 * x191
-                - k40 * x203 + x236 + k49 * x241 - x235;
-            let x248 = s3 * x245 + c3 * x244;
-            let x249 = s3 * x244 - c3 * x245;
-            let x250 = c3 * x246;
-            let x251 = s3 * x247;
-            let x252 = s3 * x246;
-            let x253 = c3 * x247;
-            let x254 = c4 * x173;
-            let x255 = qd4 * x254 + s4 * x178;
-            let x256 = c5 * x254 - s5 * x172;
-            let x257 = c5 * x172 + s5 * x254;
-            let x258 = x256 * x207 - x257 * x206;
-            let x259 = x255 - x258;
-            let x260 = s4 * x173;
-            let x261 = x260 * x208 + x256 * x206;
-            let x262 = k1 * (c5 * x259) - k7 * (s5 * x261);
-            let x263 = c4 * x178 - qd4 * x260;
-            let x264 = -s5 * x177 - qd5 * x257 + c5 * x263;
-            let x265 = x208 * x257 - x260 * x207;
-            let x266 = x264 - x265;
-            let x267 = c4 * x262 - k1 * (s4 * x266);
-            let x268 = k14 * x183 - k42 * x192 - k50 * x267;
-            let x269 = k11 * (c5 * x261) + k2 * (s5 * x259);
-            let x270 = k15 * x183 + k51 * x192 + k52 * x269;
-            let x271 = s3 * x268 - c3 * x270;
-            let x272 = k1 * (c4 * x266) + s4 * x262;
-            let x273 = k17 * x183 - k43 * x184 + k46 * x178 + k47 * x191;
-            let x274 = k39 * x263 - k40 * (x200 * x260 - x172 * x197);
-            let x275 = k1 * x190 + k35 * x191;
-            let x276 = k1 * x167 + x275;
-            let x277 = k53 * c2 - k31 * x155 + k54 * x164;
-            let x278 = k53 * s2 + k31 * x156 + k30 * x168;
-            let x279 = c3 * x277 - s3 * x278;
-            let x280 = k11 * x183 - k1 * x192;
-            let x281 = x280 + k34 * x279;
-            let x282 = k37 * x264 - k0 * x265;
-            let x283 = x223 * (c6 * x260 + s6 * x256) - x257 * x222;
-            let x284 = x223 * (c6 * x256 - s6 * x260) - x257 * x221;
-            let x285 = c6 * x283 - s6 * x284;
-            let x286 = s4 * x281 + c4 * x276 + x282 - k27 * x285;
-            let x287 = c5 * x177 + qd5 * x256 + s5 * x263;
-            let x288 = k38 * (x208 * x256 + x260 * x206) + k27 * x287;
-            let x289 = s5 * x288;
-            let x290 = x274 + x289 + c5 * x286;
-            let x291 = x200 * x254 - x172 * x196;
-            let x292 = s3 * x277 + c3 * x278;
-            let x293 = k7 * x183 + k2 * x192;
-            let x294 = k0 * x255 - k37 * x258;
-            let x295 = s6 * x283 + c6 * x284;
-            let x296 = -s5 * (x293 + k34 * x292) - x294 + c5 * (c4 * x281 - s4 * x276)
-                - k27 * x295;
-            let dtau_dq52 = -x296;
-            let x297 = k41 * x291 - x296;
-            let x298 = k55 * x167 + x273 + x272 + s4 * x297 + c4 * x290;
-            let x299 = k48 * x185 + k44 * x192 + k47 * x190;
-            let x300 = k40 * x177 - k39 * (x254 * x197 + x260 * x196);
-            let x301 = c5 * x288;
-            let x302 = x300 + x301 - s5 * x286;
-            let dtau_dq42 = -x302;
-            let x303 = k30 * x167 + x299 + k56 * x272 + x302;
-            let x304 = k55 * x190 + k30 * x191 + x272;
-            let x305 = c3 * x268;
-            let x306 = s3 * x270;
+            let x139 = qd1 * x76;
+            let x140 = qd5 * s5;
+            let x141 = (x116 * x1).value();
+            let x142 = qd4 * s5 - x116 * x8 + qd1 * x99;
+            let dtau_dqd56 = k27 * x142;
+            let dtau_dqd64 = k27 * (x141 - x140 + x139);
+            let x143 = qd1 * s2;
+            let x144 = qd1 * c2;
+            let x145 = qdd1 * s2;
+            let x146 = qdd1 * c2;
+            let x147 = qd2 * x144;
+            let x148 = qd2 * x143;
+            let x149 = x145 + x147;
+            let x150 = x146 - x148;
+            let x151 = (x143 * x143).value();
+            let x152 = (x144 * x144).value();
+            let x153 = qd2 * qd2;
+            let x154 = (x143 * x144).value();
+            let x155 = qdd2 + x154;
+            let x156 = x148 - x150;
+            let x157 = x147 + x149;
+            let x158 = x151 - x152;
+            let x159 = k30 * x156 - k31 * (x151 + x152);
+            let x160 = k32 * s2 + k3 * x146 - k1 * (x153 + x152);
+            let x161 = k32 * c2 - k3 * x145 + k1 * x155;
+            let x162 = c3 * x143 + s3 * x144;
+            let x163 = c3 * x144 - s3 * x143;
+            let x164 = c3 * x160 + s3 * x161;
+            let x165 = c3 * x161 - s3 * x160;
+            let x166 = c3 * x149 + s3 * x150 + qd3 * x163;
+            let x167 = c3 * x150 - s3 * x149 - qd3 * x162;
+            let x168 = qdd2 + qdd3;
+            let x169 = (x162 * x162).value();
+            let x170 = (x163 * x163).value();
+            let x171 = (x116 * x116).value();
+            let x172 = (x162 * x163).value();
+            let x173 = x116 * x162;
+            let x174 = (x116 * x163).value();
+            let x175 = x171 + x170;
+            let x176 = x168 - x172;
+            let x177 = x168 + x172;
+            let x178 = x171 + x169;
+            let x179 = x167 - x173;
+            let x180 = x174 + x166;
+            let x181 = x169 - x170;
+            let x182 = -k2 * x175 - k33 * x176 + x164;
+            let x183 = k2 * x177 - k1 * x178 + x165;
+            let x184 = k34 * x159 + k1 * x180 - k35 * x179;
+            let x185 = c4 * x162 - x116 * s4;
+            let x186 = x116 * c4 + s4 * x162;
+            let x187 = c4 * x182 - s4 * x184;
+            let x188 = s4 * x182 + c4 * x184;
+            let x189 = qd4 + x163;
+            let x190 = -x168 * s4 - qd4 * x186 + c4 * x166;
+            let x191 = x168 * c4 + qd4 * x185 + s4 * x166;
+            let x192 = qdd4 + x167;
+            let x193 = x189 * x185;
+            let x194 = x189 * x186;
+            let x195 = s5 * x189 + c5 * x185;
+            let x196 = c5 * x189 - s5 * x185;
+            let x197 = qd5 + x186;
+            let x198 = s5 * x192 + qd5 * x196 + c5 * x190;
+            let x199 = c5 * x192 - qd5 * x195 - s5 * x190;
+            let x200 = qdd5 + x191;
+            let x201 = (x195 * x195).value();
+            let x202 = x195 * x196;
+            let x203 = x197 * x195;
+            let x204 = x197 * x196;
+            let x205 = x200 - x202;
+            let x206 = x197 * x197 + x201;
+            let x207 = x199 - x203;
+            let x208 = x204 + k36 * x198;
+            let x209 = x201 - x196 * x196;
+            let x210 = c6 * x195 - s6 * x197;
+            let x211 = c6 * x197 + s6 * x195;
+            let x212 = qd6 + x196;
+            let x213 = x212 * x210;
+            let x214 = x212 * x211;
+            let x215 = k0 * x204 + k37 * x198 + x188 - k27 * (c6 * x214 - s6 * x213);
+            let x216 = k38 * x203 - k27 * (qdd6 + x199);
+            let x217 = c5 * x205;
+            let x218 = s5 * x205;
+            let x219 = x217 - s5 * x206;
+            let x220 = k39 * x190 - k40 * x194 + s5 * x216 + c5 * x215;
+            let x221 = k41 * x193 - s5 * x183 - k37 * x202 + k0 * x200
+                + k27 * (s6 * x214 + c6 * x213) - c5 * x187;
+            let x222 = s4 * x208;
+            let x223 = s4 * x219 + c4 * x208;
+            let x224 = k31 * x175 + k42 * x176 + k3 * (c4 * x219 - x222);
+            let x225 = k31 * x177 - k42 * x178 - k3 * (c5 * x206 + x218);
+            let x226 = k43 * x174 - k44 * (x170 - x171) + k45 * x159 + k46 * x166
+                - k47 * x179 + k1 * x223 + s4 * x221 + c4 * x220;
+            let x227 = k48 * x173 + x159 + k44 * x176 - k39 * (x185 * x186) + k47 * x180
+                - k40 * x192 + c5 * x216 + k49 * x223 - s5 * x215;
+            let x228 = s3 * x225 + c3 * x224;
+            let x229 = s3 * x224 - c3 * x225;
+            let x230 = c4 * x163;
+            let x231 = qd4 * x230 + s4 * x167;
+            let x232 = c5 * x230 - s5 * x162;
+            let x233 = c5 * x162 + s5 * x230;
+            let x234 = x232 * x196 - x233 * x195;
+            let x235 = x231 - x234;
+            let x236 = s4 * x163;
+            let x237 = x236 * x197 + x232 * x195;
+            let x238 = k1 * (c5 * x235) - k7 * (s5 * x237);
+            let x239 = c4 * x167 - qd4 * x236;
+            let x240 = -s5 * x166 - qd5 * x233 + c5 * x239;
+            let x241 = x197 * x233 - x236 * x196;
+            let x242 = x240 - x241;
+            let x243 = c4 * x238 - k1 * (s4 * x242);
+            let x244 = k14 * x172 - k42 * x181 - k50 * x243;
+            let x245 = k11 * (c5 * x237) + k2 * (s5 * x235);
+            let x246 = k15 * x172 + k51 * x181 + k52 * x245;
+            let x247 = s3 * x244 - c3 * x246;
+            let x248 = k1 * (c4 * x242) + s4 * x238;
+            let x249 = k46 * x167 - x162 * (k43 * x116 - k17 * x163) + k47 * x180;
+            let x250 = k39 * x239 - k40 * (x189 * x236 - x162 * x186);
+            let x251 = k1 * x179 + k35 * x180;
+            let x252 = k1 * x157 + x251;
+            let x253 = k53 * c2 - k31 * x145 + k54 * x154;
+            let x254 = k53 * s2 + k31 * x146 + k30 * x158;
+            let x255 = c3 * x253 - s3 * x254;
+            let x256 = k11 * x172 - k1 * x181;
+            let x257 = x256 + k34 * x255;
+            let x258 = k37 * x240 - k0 * x241;
+            let x259 = x212 * (c6 * x236 + s6 * x232) - x233 * x211;
+            let x260 = x212 * (c6 * x232 - s6 * x236) - x233 * x210;
+            let x261 = c6 * x259 - s6 * x260;
+            let x262 = s4 * x257 + c4 * x252 + x258 - k27 * x261;
+            let x263 = c5 * x166 + qd5 * x232 + s5 * x239;
+            let x264 = k38 * (x197 * x232 + x236 * x195) + k27 * x263;
+            let x265 = s5 * x264;
+            let x266 = x250 + x265 + c5 * x262;
+            let x267 = x189 * x230 - x162 * x185;
+            let x268 = s3 * x253 + c3 * x254;
+            let x269 = k7 * x172 + k2 * x181;
+            let x270 = k0 * x231 - k37 * x234;
+            let x271 = s6 * x259 + c6 * x260;
+            let x272 = -s5 * (x269 + k34 * x268) - x270 + c5 * (c4 * x257 - s4 * x252)
+                - k27 * x271;
+            let dtau_dq52 = -x272;
+            let x273 = k41 * x267 - x272;
+            let x274 = k55 * x157 + x249 + x248 + s4 * x273 + c4 * x266;
+            let x275 = k48 * x174 + k44 * x181 + k47 * x179;
+            let x276 = k40 * x166 - k39 * (x230 * x186 + x236 * x185);
+            let x277 = c5 * x264;
+            let x278 = x276 + x277 - s5 * x262;
+            let dtau_dq42 = -x278;
+            let x279 = k30 * x157 + x275 + k56 * x248 + x278;
+            let x280 = k55 * x179 + k30 * x180 + x248;
             let dtau_dq12 = c2
-                * (k57 * x157 - k58 * x159 - k59 * x165 - k60 * (x162 - x163)
-                    + k61 * x166 + x249 + x251 + x250)
+                * (k57 * x147 - k58 * x149 - k59 * x155 - k60 * (x151 - x153)
+                    - x144 * (k61 * qd2 - k28 * x143) + k25 * x156 - x280 + x229
+                    + s3 * x227 + c3 * x226 + c3 * (x244 - x279) + s3 * (x246 + x274))
                 + s2
-                    * (k62 * x158 + k60 * (qdd2 - x164) - k59 * (x161 - x163)
-                        + k61 * x167 + k55 * x191 - k30 * x190 + k1 * x241 + x248 + x253
-                        - x252)
-                - c2
-                    * (k62 * x157 - k28 * x164 + k60 * x168 - k61 * x166 + x304 - x306
-                        - x305 + c3 * x303 - s3 * x298)
-                - s2
-                    * (k57 * x158 - k29 * x164 + k58 * x160 - k59 * x168 - k61 * x167
-                        + x271 - s3 * x303 - c3 * x298);
-            let x307 = x248 - x271;
-            let x308 = x175 + x280;
-            let x309 = s4 * x308 + c4 * x275 + x282 - k27 * x285;
-            let x310 = x274 + x289 + c5 * x309;
-            let dtau_dq53 = s5 * (x174 + x293) + x294 - c5 * (c4 * x308 - s4 * x275)
-                + k27 * x295;
-            let x311 = k41 * x291 + dtau_dq53;
-            let x312 = x273 + x272 + s4 * x311 + c4 * x310;
-            let x313 = x300 + x301 - s5 * x309;
-            let dtau_dq43 = -x313;
-            let x314 = x299 + k56 * x272 + x313;
-            let dtau_dq13 = c2
-                * (x306 - x304 + x249 + x251 + x305 + x250 - c3 * x314 + s3 * x312)
-                - s2 * (x252 - x253 - s3 * x314 - x307 - c3 * x312);
-            let x315 = c5 * x197;
-            let x316 = s5 * x197;
-            let x317 = x315 * x207 - x316 * x206;
-            let x318 = x201 + x317;
-            let x319 = x315 * x206 - x196 * x208;
-            let x320 = k63 * (s5 * x319) + k64 * (c5 * x318);
-            let x321 = c5 * x202 - qd5 * x316;
-            let x322 = x208 * x316 + x196 * x207;
-            let x323 = x321 - x322;
-            let x324 = c4 * x320 - k65 * (x241 - s4 * x323);
-            let x325 = k64 * (s5 * x318) - k63 * (c5 * x319);
-            let x326 = c3 * x325 + s3 * x324;
-            let x327 = k66 * (s4 * x320) + k1 * (x239 - c4 * x323 - x240);
-            let x328 = x223 * (c6 * x196 - s6 * x315) + x316 * x222;
-            let x329 = x223 * (s6 * x196 + c6 * x315) - x316 * x221;
-            let x330 = k0 * x322 - k37 * x321 + x198 - k27 * (c6 * x328 + s6 * x329);
-            let x331 = qd5 * x315 + s5 * x202;
-            let dtau_dq64 = k27 * x331;
-            let x332 = k38 * (x208 * x315 - x196 * x206) + k27 * x331;
-            let x333 = k40 * x204 + k39 * x202 + s5 * x332 - c5 * x330;
-            let dtau_dq54 = k0 * x201 + k37 * x317 + c5 * x199
-                + k27 * (s6 * x328 - c6 * x329);
-            let x334 = k41 * x205 - dtau_dq54;
-            let x335 = s4 * x237 - c4 * x238 + s4 * x334 - x327 + c4 * x333;
-            let dtau_dq44 = k39 * (x196 * x196 - x197 * x197) + c5 * x332 + s5 * x330;
-            let x336 = k56 * x327 - dtau_dq44;
-            let dtau_dq14 = s2 * (k67 * x326 + s3 * x336 - c3 * x335)
-                - c2 * (x327 + k67 * (c3 * x324 - s3 * x325) + c3 * x336 + s3 * x335);
-            let x337 = k63 * (s5 * x213) + k64 * (x231 - c5 * x220 + x230);
-            let x338 = k65 * (s4 * x218) + c4 * x337;
-            let x339 = k63 * (c5 * x213) + k64 * (s5 * x220 - x229 + x228);
-            let x340 = s3 * x338 - c3 * x339;
-            let x341 = k1 * (c4 * x218) - k66 * (s4 * x337);
-            let x342 = x223 * (s6 * x207) - x206 * x222;
-            let x343 = x223 * (c6 * x207) - x206 * x221;
-            let x344 = k37 * x210 - k0 * x214 - k27 * (c6 * x342 - s6 * x343);
-            let x345 = k38 * x215 + k27 * x209;
-            let x346 = -s5 * x345 - x236 + x235 - c5 * x344;
-            let x347 = c5 * x194 - k37 * x220 - s5 * x198
-                - k27 * (s6 * x342 + c6 * x343);
-            let dtau_dq55 = -x347;
-            let x348 = x341 - s4 * x347 - c4 * x346;
-            let dtau_dq45 = x234 - c5 * x345 + x233 + s5 * x344;
-            let x349 = k56 * x341 - dtau_dq45;
-            let dtau_dq15 = -s2 * (k67 * x340 - c3 * x348 - s3 * x349)
-                - c2 * (x341 - k67 * (s3 * x339 + c3 * x338) + c3 * x349 - s3 * x348);
-            let x350 = x267 - x269;
-            let x351 = k68 * x183 - k46 * x192 - k44 * (x177 - x185);
-            let x352 = x292 + k45 * x279 + x351 - x350 - c4 * x297 + s4 * x290;
-            let dtau_dq32 = -x352;
-            let dtau_dq22 = -k69 * c2 - k70 * s2 + k60 * x155 - k59 * x156 - k71 * x164
-                - k58 * x168 - x352 + k25 * x271;
-            let x353 = k72 * x174 + k73 * x175 + x351 - x350 - c4 * x311 + s4 * x310;
-            let dtau_dq33 = -x353;
-            let dtau_dq23 = -x353 - k25 * x307;
-            let x354 = k74 * x325 + x243 + x242 + c4 * x334 - k66 * x324 - s4 * x333;
-            let dtau_dq34 = -x354;
-            let dtau_dq24 = -k66 * x326 - x354;
-            let x355 = k74 * x339 + c4 * x347 + k66 * x338 - s4 * x346;
-            let dtau_dq35 = -x355;
-            let dtau_dq25 = k66 * x340 - x355;
-            let dtau_dq62 = -k27 * x287;
-            let dtau_dq65 = -k27 * x209;
-            let dtau_dqd11 = qd2 * x59 + k75 + qd3 * x61 + qd5 * x90 - qd4 * x68;
-            let dtau_dqd13 = qd5 * x112 - k27 * x109 + x106 + qd2 * x48 - qd4 * x111
-                + x110;
-            let dtau_dqd14 = k27 * x115
+                    * (k61 * x148 + k60 * (qdd2 - x154) - k58 * x150
+                        - k59 * (x152 - x153) - x143 * (k57 * qd2 - k29 * x144)
+                        + k25 * x157 + k55 * x180 - k30 * x179 + k1 * x223 + x228
+                        + c3 * x227 + s3 * x279 - s3 * x226 - x247 + c3 * x274);
+            let x281 = x228 - x247;
+            let x282 = x165 + x256;
+            let x283 = s4 * x282 + c4 * x251 + x258 - k27 * x261;
+            let x284 = x250 + x265 + c5 * x283;
+            let dtau_dq53 = s5 * (x164 + x269) + x270 - c5 * (c4 * x282 - s4 * x251)
+                + k27 * x271;
+            let x285 = k41 * x267 + dtau_dq53;
+            let x286 = x249 + x248 + s4 * x285 + c4 * x284;
+            let x287 = x276 + x277 - s5 * x283;
+            let dtau_dq43 = -x287;
+            let x288 = x275 + k56 * x248 + x287;
+            let dtau_dq13 = s2 * (x281 - s3 * (x226 - x288) + c3 * (x227 + x286))
+                + c2
+                    * (x229 - x280 + c3 * (x244 + x226 - x288)
+                        + s3 * (x246 + x227 + x286));
+            let x289 = c5 * x186;
+            let x290 = s5 * x186;
+            let x291 = x289 * x196 - x290 * x195;
+            let x292 = x190 + x291;
+            let x293 = x289 * x195 - x185 * x197;
+            let x294 = k62 * (s5 * x293) + k63 * (c5 * x292);
+            let x295 = c5 * x191 - qd5 * x290;
+            let x296 = x197 * x290 + x185 * x196;
+            let x297 = x295 - x296;
+            let x298 = c4 * x294 - k64 * (x223 - s4 * x297);
+            let x299 = k63 * (s5 * x292) - k62 * (c5 * x293);
+            let x300 = c3 * x299 + s3 * x298;
+            let x301 = k65 * (s4 * x294) - k1 * (x222 - c4 * (x219 - x297));
+            let x302 = x212 * (c6 * x185 - s6 * x289) + x290 * x211;
+            let x303 = x212 * (s6 * x185 + c6 * x289) - x290 * x210;
+            let x304 = k0 * x296 - k37 * x295 + x187 - k27 * (c6 * x302 + s6 * x303);
+            let x305 = qd5 * x289 + s5 * x191;
+            let dtau_dq64 = k27 * x305;
+            let x306 = k38 * (x197 * x289 - x185 * x195) + k27 * x305;
+            let dtau_dq54 = k0 * x190 + k37 * x291 + c5 * x188
+                + k27 * (s6 * x302 - c6 * x303);
+            let x307 = k40 * x193 + k39 * x191 + s5 * x306 - x221 - c5 * x304;
+            let x308 = k41 * x194 - dtau_dq54 + x220;
+            let x309 = x301 - c4 * x307 - s4 * x308;
+            let dtau_dq44 = k39 * (x185 * x185 - x186 * x186) + c5 * x306 + s5 * x304;
+            let x310 = k56 * x301 - dtau_dq44;
+            let dtau_dq14 = s2 * (k66 * x300 + s3 * x310 + c3 * x309)
+                - c2 * (x301 + k66 * (c3 * x298 - s3 * x299) + c3 * x310 - s3 * x309);
+            let x311 = x206 - x209;
+            let x312 = k62 * (s5 * x202) + k63 * (x218 + c5 * x311);
+            let x313 = k64 * (s4 * x207) + c4 * x312;
+            let x314 = k62 * (c5 * x202) + k63 * (x217 - s5 * x311);
+            let x315 = s3 * x313 - c3 * x314;
+            let x316 = k1 * (c4 * x207) - k65 * (s4 * x312);
+            let x317 = x212 * (s6 * x196) - x195 * x211;
+            let x318 = x212 * (c6 * x196) - x195 * x210;
+            let x319 = k37 * x199 - k0 * x203 + x216 - k27 * (c6 * x317 - s6 * x318);
+            let x320 = k38 * x204 + k27 * x198 - x215;
+            let x321 = c5 * x319 + s5 * x320;
+            let x322 = c5 * x183 - k37 * x209 - s5 * x187
+                - k27 * (s6 * x317 + c6 * x318);
+            let dtau_dq55 = -x322;
+            let x323 = x316 - s4 * x322 + c4 * x321;
+            let x324 = c5 * x320 - s5 * x319;
+            let dtau_dq45 = -x324;
+            let x325 = x324 + k56 * x316;
+            let dtau_dq15 = -s2 * (k66 * x315 - c3 * x323 - s3 * x325)
+                - c2 * (x316 - k66 * (s3 * x314 + c3 * x313) + c3 * x325 - s3 * x323);
+            let x326 = x243 - x245;
+            let x327 = k67 * x172 - k46 * x181 - k44 * (x166 - x174);
+            let x328 = x268 + k45 * x255 + x327 - x326 - c4 * x273 + s4 * x266;
+            let dtau_dq32 = -x328;
+            let dtau_dq22 = -k68 * c2 - k69 * s2 - k70 * x154
+                - qdd1 * (k59 * c2 - k60 * s2) - k58 * x158 - x328 + k24 * x247;
+            let x329 = k71 * x164 + k72 * x165 + x327 - x326 - c4 * x285 + s4 * x284;
+            let dtau_dq33 = -x329;
+            let dtau_dq23 = -x329 - k24 * x281;
+            let dtau_dq34 = k65 * x298 - k73 * x299 + s4 * x307 - c4 * x308;
+            let dtau_dq24 = dtau_dq34 - k65 * x300;
+            let x330 = k73 * x314 + c4 * x322 + k65 * x313 + s4 * x321;
+            let dtau_dq35 = -x330;
+            let dtau_dq25 = k65 * x315 - x330;
+            let dtau_dq62 = -k27 * x263;
+            let dtau_dq65 = -k27 * x198;
+            let dtau_dqd11 = qd2 * x57 + k74 + qd3 * x59 + qd5 * x90 - qd4 * x66;
+            let dtau_dqd13 = qd5 * x110 - k27 * x107 + x116 * x46 + qd4 * x109 + x108;
+            let dtau_dqd14 = k27 * x113
                 - qd4
-                    * (s2 * (k13 * x4 + k11 * x28 + c3 * x26)
-                        - c2 * (k7 * x2 + k13 * x3 + k11 * x27 - s3 * x26)) + qd5 * x114
-                - qd2 * x107 - qd3 * x111 - x113;
-            let dtau_dqd15 = -k27 * x117
+                    * (s2 * (s3 * x72 + c3 * x24) - c2 * (k7 * x2 + c3 * x72 - s3 * x24))
+                + qd5 * x112 + qd2 * x105 + qd3 * x109 - x111;
+            let dtau_dqd15 = -k27 * x115
                 - qd5
-                    * (s2 * (k7 * x27 + k11 * x28 + k13 * x6)
-                        - c2 * (k11 * x27 + k13 * x5 + k7 * (x2 - x28))) + qd4 * x114
-                + qd2 * x108 + qd3 * x112 + x116;
-            let dtau_dqd16 = -k27 * (qd2 * x7 - qd4 * x77 + qd3 * x7 + qd5 * x100);
-            let dtau_dqd21 = k27 * x109 - qd5 * x119 - x105 + qd4 * x118;
-            let dtau_dqd22 = -k25 * x120 + k76 - x122 + x121;
-            let dtau_dqd23 = -x122 - k25 * (x120 + x123) + x121;
-            let dtau_dqd24 = k27 * x127 + qd4 * (k7 * x4 - k21 * x24) - qd5 * x126 + x125
-                + qd3 * x78 + x124;
-            let dtau_dqd25 = k27 * x130 + qd5 * (k7 * x6 - x104) - x129 - qd3 * x102
-                - qd4 * x126 - x128;
-            let dtau_dqd31 = k27 * x109 - qd5 * x135 + qd4 * x134 - x110;
-            let dtau_dqd32 = k25 * x123 - x137 + x136;
-            let dtau_dqd33 = x136 + k77 - x137;
-            let dtau_dqd34 = k27 * x127 - k21 * (qd4 * x24) - qd5 * x141 + x139 + x140
-                + x138;
-            let dtau_dqd35 = k27 * x130 - qd5 * x104 - x143 - x144 - qd4 * x141 - x142;
-            let dtau_dqd41 = -k27 * x115 - qd5 * x145 - qd2 * x118 - qd3 * x134 + x113;
-            let dtau_dqd42 = qd5 * x146 - k27 * x127 - x140 - x125 - x124;
-            let dtau_dqd43 = qd5 * x147 - k27 * x127 - x139 - x140 - x138;
-            let dtau_dqd44 = k8 * (qd5 * x21) + k78;
-            let dtau_dqd46 = -k27 * (x151 + x149 + x150 + x148);
-            let dtau_dqd51 = k27 * x117 + qd4 * x145 + qd2 * x119 + qd3 * x135 - x116;
-            let dtau_dqd52 = x144 - k27 * x130 + x129 - qd4 * x146 + x128;
-            let dtau_dqd53 = x143 - k27 * x130 + x144 - qd4 * x147 + x142;
-            let dtau_dqd62 = -k27 * (-x132 - x133 + x131);
-            let dtau_dqd65 = -k27 * x152;
+                    * (s2 * (x2 * (k7 * c3 + k11 * s3) + k13 * x5)
+                        - c2 * (k11 * x25 + k13 * x4 + k7 * (x2 - x26))) + qd4 * x112
+                + qd2 * x106 + qd3 * x110 + x114;
+            let dtau_dqd21 = k27 * x107 - qd5 * x118 - x104 - qd4 * x117;
+            let dtau_dqd22 = -k24 * (qd3 * x42) + k75 - x120 + x119;
+            let dtau_dqd23 = -k24 * (x116 * x42) - x120 + x119;
+            let dtau_dqd24 = k27 * x123 + qd4 * (k7 * x3 - k21 * x21) - qd5 * x122
+                + x116 * x77 - x121;
+            let dtau_dqd25 = k27 * x125 + qd5 * (k7 * x5 - x103) - qd4 * x122
+                - x116 * x101 - x124;
+            let dtau_dqd31 = k27 * x107 - qd5 * x130 - qd4 * x129 - x108;
+            let dtau_dqd32 = k24 * (qd2 * x42) - x132 + x131;
+            let dtau_dqd33 = x131 + k76 - x132;
+            let x331 = (x116 * x37).value();
+            let dtau_dqd34 = k27 * x123 - k21 * (qd4 * x21) - qd5 * x134 + x331 - x133;
+            let x332 = (x116 * x100).value();
+            let dtau_dqd35 = k27 * x125 - qd5 * x103 - qd4 * x134 - x332 - x135;
+            let dtau_dqd41 = -k27 * x113 - qd5 * x136 + qd2 * x117 + qd3 * x129 + x111;
+            let dtau_dqd42 = qd5 * x137 - k27 * x123 - qd3 * x37 - qd2 * x77 + x121;
+            let dtau_dqd43 = qd5 * x138 - k27 * x123 - x331 + x133;
+            let dtau_dqd44 = k8 * (qd5 * x19) + k77;
+            let dtau_dqd46 = -k27 * (x140 + x141 + x139);
+            let dtau_dqd51 = k27 * x115 + qd4 * x136 + qd2 * x118 + qd3 * x130 - x114;
+            let dtau_dqd52 = qd3 * x100 - k27 * x125 + qd2 * x101 - qd4 * x137 + x124;
+            let dtau_dqd53 = x332 - k27 * x125 - qd4 * x138 + x135;
+            let dtau_dqd62 = -k27 * (-x127 - x128 + x126);
+            let dtau_dqd65 = -k27 * x142;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -2789,14 +2742,14 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                         dtau_dqd52.get(),
                         dtau_dqd53.get(),
                         dtau_dqd54.get(),
-                        k79.get(),
+                        k78.get(),
                         dtau_dqd56.get(),
                         dtau_dqd16.get(),
                         dtau_dqd62.get(),
                         dtau_dqd62.get(),
                         dtau_dqd64.get(),
                         dtau_dqd65.get(),
-                        k80.get(),
+                        k79.get(),
                     ],
                 ),
             )
@@ -2810,7 +2763,7 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 1200 additions, 1576 multiplications, 27 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 1177 additions, 1565 multiplications, 27 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2980,764 +2933,737 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             ]);
             let x1 = c4 * s5;
             let x2 = s4 * s5;
-            let x3 = c3 * x1;
-            let x4 = s3 * x1;
-            let x5 = c5 * s3 + x3;
-            let x6 = x4 - c3 * c5;
-            let x7 = c2 * x5 - s2 * x6;
-            let x8 = c4 * c5;
-            let x9 = c5 * s4;
-            let x10 = k0 * s4 + k1 * x9;
-            let x11 = k0 * c4 - k2 * s5 + k1 * x8;
-            let x12 = c3 * x8;
-            let x13 = s3 * x8;
-            let x14 = x12 - s3 * s5;
-            let x15 = c3 * s5 + x13;
-            let x16 = s3 * x9;
-            let x17 = c3 * x9;
-            let x18 = s3 * x10 - k2 * x17;
-            let x19 = k2 * x16 + k3 * x15 + c3 * x10;
-            let x20 = k1 * x9 + k3 * x14 - x18;
-            let x21 = c2 * x19;
-            let x22 = x21 + s2 * x20;
-            let x23 = c5 * c5 - s5 * s5;
-            let x24 = c5 * s5;
-            let x25 = k4 * x23 - k5;
-            let x26 = c4 * x24;
-            let x27 = k1 * x1 + k6 * x26;
-            let x28 = k2 * x1 + x25;
-            let x29 = k1 * x2 + k6 * (s4 * x24);
-            let x30 = c3 * x2;
-            let x31 = s3 * x2;
-            let x32 = c3 * x27;
-            let x33 = s3 * x27;
-            let x34 = x33 - c3 * x28;
-            let x35 = k3 * x31 - x32 - s3 * x28;
-            let x36 = k1 * x1 - k3 * x30 - x34;
-            let x37 = c2 * x35;
-            let x38 = x37 - s2 * x36;
-            let x39 = c4 * c4 - s4 * s4;
-            let x40 = c4 * s4;
-            let x41 = k7 * x23 - k8;
-            let x42 = (x39 * x41).value();
-            let x43 = x40 * x41;
-            let x44 = k9 * c5 + k10 + k7 * x23 + x42;
-            let x45 = k2 * x2 + k11 * x43;
-            let x46 = k12 * x1 + x25;
-            let x47 = k9 * c5 + k10 - k12 * x1 + k7 * x23 - x42;
-            let x48 = k13 * x1 - k14;
-            let x49 = k13 * c5 + k15;
-            let x50 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
-            let x51 = x29 + k17;
-            let x52 = c3 * x49 - s3 * x48;
-            let x53 = s3 * x49 + c3 * x48;
-            let x54 = c3 * x45 - s3 * x51;
-            let x55 = k18 * x53 - x54;
-            let x56 = k18 * x52 + c3 * x51 + s3 * x45;
-            let x57 = s2 * x56 + c2 * x55;
-            let x58 = c3 * c3 - s3 * s3;
-            let x59 = c3 * s3;
-            let x60 = x44 + k19 - x46;
-            let x61 = x46 + k19 + x44;
-            let x62 = x58 * x61;
-            let x63 = x59 * x50;
-            let x64 = k20 * x63 + x62;
-            let x65 = x59 * x61 - x58 * x50;
-            let x66 = k21 * x2 + x60 + x64;
-            let x67 = k21 * x2 - k22 * x53 + x60 - x64;
-            let x68 = x47 + k23 - k24 * x53;
-            let x69 = k24 * x52 + k25 - k11 * x65;
-            let x70 = k1 * x2 + k26 - k18 * x53 + x54;
-            let x71 = x56 + k27;
-            let x72 = c2 * x70 - s2 * x71;
-            let x73 = c2 * c2 - s2 * s2;
-            let x74 = c2 * s2;
-            let x75 = x66 - k28 - x67;
-            let x76 = x74 * x69 + k29 - k30 * (x66 + x67 - x73 * x75);
-            let x77 = x76 - k31;
-            let pivot1 = -x77;
-            if !(pivot1.get() > (-k32 * x76 + k33).get()) {
+            let x3 = s3 * x1;
+            let x4 = c5 * s3 + c3 * x1;
+            let x5 = x3 - c3 * c5;
+            let x6 = c2 * x4 - s2 * x5;
+            let x7 = c4 * c5;
+            let x8 = c5 * s4;
+            let x9 = k0 * s4 + k1 * x8;
+            let x10 = k0 * c4 - k2 * s5 + k1 * x7;
+            let x11 = c3 * x7;
+            let x12 = x11 - s3 * s5;
+            let x13 = c3 * s5 + s3 * x7;
+            let x14 = s3 * x8;
+            let x15 = c3 * x8;
+            let x16 = s3 * x9 - k2 * x15;
+            let x17 = k2 * x14 + k3 * x13 + c3 * x9;
+            let x18 = k1 * x8 + k3 * x12 - x16;
+            let x19 = c2 * x17;
+            let x20 = x19 + s2 * x18;
+            let x21 = c5 * c5 - s5 * s5;
+            let x22 = c5 * s5;
+            let x23 = k4 * x21 - k5;
+            let x24 = k1 * s5 + k6 * x22;
+            let x25 = c4 * x24;
+            let x26 = k2 * x1 + x23;
+            let x27 = s4 * x24;
+            let x28 = c3 * x2;
+            let x29 = s3 * x2;
+            let x30 = c3 * x25;
+            let x31 = s3 * x25;
+            let x32 = x31 - c3 * x26;
+            let x33 = x30 - s3 * (k3 * x2 - x26);
+            let x34 = k1 * x1 - k3 * x28 - x32;
+            let x35 = c2 * x33;
+            let x36 = x35 + s2 * x34;
+            let x37 = c4 * c4 - s4 * s4;
+            let x38 = c4 * s4;
+            let x39 = k7 * x21 - k8;
+            let x40 = (x37 * x39).value();
+            let x41 = x38 * x39;
+            let x42 = k9 * c5 + k10 + k7 * x21 + x40;
+            let x43 = k2 * x2 + k11 * x41;
+            let x44 = k12 * x1 + x23;
+            let x45 = k9 * c5 + k10 - k12 * x1 + k7 * x21 - x40;
+            let x46 = k13 * x1 - k14;
+            let x47 = k13 * c5 + k15;
+            let x48 = k2 * c5 + k16 - x25;
+            let x49 = x27 + k17;
+            let x50 = c3 * x47 - s3 * x46;
+            let x51 = s3 * x47 + c3 * x46;
+            let x52 = c3 * x43 - s3 * x49;
+            let x53 = k18 * x51 - x52;
+            let x54 = k18 * x50 + c3 * x49 + s3 * x43;
+            let x55 = s2 * x54 + c2 * x53;
+            let x56 = c3 * c3 - s3 * s3;
+            let x57 = c3 * s3;
+            let x58 = x42 + k19 - x44;
+            let x59 = x44 + k19 + x42;
+            let x60 = x56 * x59;
+            let x61 = x57 * x48;
+            let x62 = k20 * x61 + x60;
+            let x63 = x57 * x59 - x56 * x48;
+            let x64 = k21 * x2 + x58 + x62;
+            let x65 = k21 * x2 - k22 * x51 + x58 - x62;
+            let x66 = x45 + k23 - k24 * x51;
+            let x67 = k24 * x50 + k25 - k11 * x63;
+            let x68 = k1 * x2 + k26 - k18 * x51 + x52;
+            let x69 = x54 + k27;
+            let x70 = c2 * x68 - s2 * x69;
+            let x71 = c2 * c2 - s2 * s2;
+            let x72 = c2 * s2;
+            let x73 = x64 - k28 - x65;
+            let x74 = x72 * x67 + k29 - k30 * (x64 + x65 - x71 * x73);
+            let x75 = x74 - k31;
+            let pivot1 = -x75;
+            if !(pivot1.get() > (-k32 * x74 + k33).get()) {
                 return ::core::option::Option::None;
             }
-            let x78 = x25 - k34;
-            let x79 = x74 * x75 - x73 * x69;
-            let x80 = k24 * x52 - k11 * x65;
-            let x81 = x65 - x74 * (k24 * x53 + k35 * x63 + k11 * x62)
-                + k36 * (x80 - x73 * (k11 * x65 - x80));
-            let x82 = x37 + s2 * (k3 * x30 + x34);
-            let x83 = x21 + s2 * (k3 * x14 - x18);
-            let x84 = k12 * x2 + k20 * x43;
-            let x85 = k2 * x2 - k11 * x43;
-            let x86 = k36 * (x58 * x84) - k11 * (x59 * x29);
-            let x87 = k37 * x1 + x85 - x86;
-            let x88 = k37 * x1 + k9 * x30 + x85 + x86;
-            let x89 = x74 * (k9 * x31 + k11 * (x58 * x29 + x59 * x84))
-                - k36 * (x87 + x88 - x73 * (x87 - x88));
-            let x90 = k2 * x1 + k11 * x42;
-            let x91 = x33 - c3 * x90;
-            let x92 = c2 * (k3 * x31 + x32 + s3 * x90);
-            let x93 = x92 + s2 * (k1 * x1 + k3 * x30 - x91);
-            let x94 = x92 + s2 * (k3 * x30 - x91);
-            let x95 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
-                - c2 * (k1 * x2 + k3 * x3 + k2 * x30 - s3 * x29);
-            let x96 = k0 * c4 + k1 * x8;
-            let x97 = k1 * x8 - k3 * x17;
-            let x98 = s2 * (k2 * x13 - k3 * x16 + c3 * x96)
-                - c2 * (k2 * x12 + x97 - s3 * x96);
-            let x99 = s2 * x30 + c2 * x31;
-            let x100 = k9 * x30 + x84;
-            let x101 = k1 * x30 + x84;
-            let x102 = k1 * x4 - x27;
-            let x103 = x10 - k1 * x16;
-            let x104 = (x24 * x39).value();
-            let x105 = k9 * s5 + k6 * (x24 + x104);
-            let x106 = k12 * x8 - k38 * x24;
-            let x107 = x106 + x105;
-            let x108 = x105 - x106;
-            let x109 = c4 * x23;
-            let x110 = k2 * s5 + k1 * x8 + k6 * x109;
-            let x111 = k11 * (x59 * x110) + k36 * (x58 * x108);
-            let x112 = k37 * x9 - k36 * x107 - x111;
-            let x113 = k37 * x9 - k9 * x14 - k36 * x107 + x111;
-            let x114 = x74 * (k9 * x15 - k11 * (x59 * x108 - x58 * x110))
-                + k36 * (x112 + x113 - x73 * (x112 - x113));
-            let x115 = k2 * x9 - k38 * (x24 * x40);
-            let x116 = k1 * x9 + k6 * (s4 * x23);
+            let x76 = x23 - k34;
+            let x77 = x72 * x73 - x71 * x67;
+            let x78 = k24 * x50 - k11 * x63;
+            let x79 = x63 - x72 * (k24 * x51 + k35 * x61 + k11 * x60)
+                + k36 * (x78 - x71 * (k11 * x63 - x78));
+            let x80 = x35 - s2 * (k3 * x28 + x32);
+            let x81 = x19 + s2 * (k3 * x12 - x16);
+            let x82 = k12 * x2 + k20 * x41;
+            let x83 = k2 * x2 - k11 * x41;
+            let x84 = k36 * (x56 * x82) - k11 * (x57 * x27);
+            let x85 = k37 * x1 + x83 - x84;
+            let x86 = k37 * x1 + k9 * x28 + x83 + x84;
+            let x87 = x72 * (k9 * x29 + k11 * (x56 * x27 + x57 * x82))
+                - k36 * (x85 + x86 - x71 * (x85 - x86));
+            let x88 = k2 * x1 + k11 * x40;
+            let x89 = x31 - c3 * x88;
+            let x90 = c2 * (x30 + s3 * (k3 * x2 + x88));
+            let x91 = s2 * (k1 * x1 + k3 * x28 - x89) + x90;
+            let x92 = x90 + s2 * (k3 * x28 - x89);
+            let x93 = k3 * x1 + k2 * x2;
+            let x94 = s2 * (s3 * x93 + c3 * x27) - c2 * (k1 * x2 + c3 * x93 - s3 * x27);
+            let x95 = k0 * c4 + k1 * x7;
+            let x96 = k1 * x7 - k3 * x15;
+            let x97 = s2 * (c3 * x95 + s3 * (k2 * x7 - k3 * x8))
+                - c2 * (k2 * x11 + x96 - s3 * x95);
+            let x98 = s2 * x28 + c2 * x29;
+            let x99 = k9 * x28 + x82;
+            let x100 = k1 * x28 + x82;
+            let x101 = k1 * x3 - x25;
+            let x102 = x9 - k1 * x14;
+            let x103 = (x22 * x37).value();
+            let x104 = k9 * s5 + k6 * (x22 + x103);
+            let x105 = c5 * (k12 * c4 - k38 * s5);
+            let x106 = x105 + x104;
+            let x107 = x104 - x105;
+            let x108 = k1 * c5 + k6 * x21;
+            let x109 = c4 * x108;
+            let x110 = k2 * s5 + x109;
+            let x111 = k11 * (x57 * x110) + k36 * (x56 * x107);
+            let x112 = k37 * x8 - k36 * x106 - x111;
+            let x113 = k37 * x8 - k9 * x12 - k36 * x106 + x111;
+            let x114 = x72 * (k9 * x13 - k11 * (x57 * x107 - x56 * x110))
+                + k36 * (x112 + x113 - x71 * (x112 - x113));
+            let x115 = k2 * x8 - k38 * (x22 * x38);
+            let x116 = s4 * x108;
             let x117 = c3 * x115 - s3 * x116;
-            let x118 = c2 * (k3 * x15 - s3 * x115 - c3 * x116);
-            let x119 = s2 * (k1 * x9 - k3 * x14 + x117) - x118;
-            let x120 = x118 + s2 * (k3 * x14 - x117);
-            let x121 = k1 * x8 + k6 * x109;
-            let x122 = k2 * x8 - k38 * x24;
-            let x123 = s2 * (k3 * x16 - s3 * x122 - c3 * x121)
-                + c2 * (x97 + c3 * x122 - s3 * x121);
-            let x124 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
-                - c2 * (k2 * x30 + k3 * x5 + k1 * (x2 - x31));
-            let x125 = s2 * x14 + c2 * x15;
-            let x126 = k9 * s5 + k12 * x8 + k6 * (x24 - x104);
-            let x127 = k9 * x14 + x126;
-            let x128 = k1 * x14 + x126;
-            let x129 = k1 * x16 - x116;
-            let x130 = k2 * c5 + k1 * x1;
-            let x131 = k1 * x6 - x130;
-            let x132 = qd1 * x79;
-            let x133 = qd3 * x57;
-            let x134 = x38 + x93;
-            let x135 = x22 - x119;
-            let x136 = qd6 * x7;
-            let x137 = qd5 * x135 - k39 * x136 - qd4 * x134 + x132
-                - k11 * (qd2 * x72 - x133);
-            let x138 = qd1 * x81;
-            let x139 = x82 + x94;
-            let x140 = x83 + x120;
-            let x141 = k39 * x136 - qd5 * x140 + qd4 * x139 - k11 * (x133 + qd2 * x57)
-                + x138;
-            let x142 = qd1 * x89;
-            let x143 = x98 - x123;
-            let x144 = qd6 * x99;
-            let x145 = k11 * (qd4 * x95) - k39 * x144 - qd5 * x143 + qd2 * x134
-                + qd3 * x139 + x142;
-            let x146 = qd1 * x114;
-            let x147 = qd6 * x125;
-            let x148 = -k39 * x147 - k11 * (qd5 * x124) + qd4 * x143 + qd2 * x135
-                + qd3 * x140 + x146;
-            let x149 = qd2 * x7 - qd4 * x99 + qd3 * x7 + qd5 * x125;
-            let x150 = x38 - x93;
-            let x151 = x22 + x119;
-            let x152 = qd5 * x151 - k39 * x136 - qd4 * x150 + x132;
-            let x153 = qd3 * x52;
-            let x154 = qd2 * x52;
-            let x155 = k1 * x30 + x101;
-            let x156 = k1 * x14 + x128;
-            let x157 = -k24 * (x153 + x154) - qd5 * x156 + qd4 * x155;
-            let x158 = qd1 * x150;
-            let x159 = qd2 * x100;
-            let x160 = x103 - x129;
-            let x161 = qd6 * x1;
-            let x162 = k39 * x161 + k11 * (qd4 * x102) - qd5 * x160 + x159 + qd3 * x155
-                + x158;
-            let x163 = qd1 * x151;
-            let x164 = qd2 * x127;
-            let x165 = qd6 * x9;
-            let x166 = -k39 * x165 - k11 * (qd5 * x131) + x164 + qd4 * x160 + qd3 * x156
-                + x163;
-            let x167 = qd1 * x7;
-            let x168 = qd4 * x1;
-            let x169 = qd5 * x9;
-            let x170 = x168 + x169 + x167;
-            let x171 = x82 - x94;
-            let x172 = x83 - x120;
-            let x173 = k39 * x136 - qd5 * x172 + qd4 * x171 + x138;
-            let x174 = qd4 * x84;
-            let x175 = qd5 * x126;
-            let x176 = k24 * x154 - x175 + x174;
-            let x177 = qd1 * x171;
-            let x178 = qd2 * x84;
-            let x179 = qd3 * x84;
-            let x180 = x10 + x116;
-            let x181 = k39 * x161 - k11 * (qd4 * x27) - qd5 * x180 + x178 + x179 + x177;
-            let x182 = qd1 * x172;
-            let x183 = qd2 * x126;
-            let x184 = qd3 * x126;
-            let x185 = k39 * x165 - k11 * (qd5 * x130) - x183 - x184 - qd4 * x180 - x182;
-            let x186 = x98 + x123;
-            let x187 = -k39 * x144 - qd5 * x186 - qd2 * x150 - qd3 * x171 + x142;
-            let x188 = x103 + x129;
-            let x189 = k39 * x161 + x179 - qd5 * x188 + x159 + x158;
-            let x190 = x10 - x116;
-            let x191 = k39 * x161 - qd5 * x190 + x178 + x179 + x177;
-            let x192 = k39 * (qd6 * s5) - k38 * (qd4 * x24) - qd3 * x190 - qd2 * x188
-                + qd1 * x186;
-            let x193 = qd1 * x99;
-            let x194 = qd2 * x1;
-            let x195 = qd3 * x1;
-            let x196 = qd5 * s5;
-            let x197 = x196 + x194 + x195 + x193;
-            let x198 = -k39 * x147 - qd4 * x186 - qd2 * x151 - qd3 * x172 + x146;
-            let x199 = x184 - k39 * x165 + x164 - qd4 * x188 + x163;
-            let x200 = k39 * x165 + qd4 * x190 - x183 - x184 - x182;
-            let x201 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x125;
-            let x202 = -x168 - x169 + x167;
-            let x203 = x194 - x196 + x195 + x193;
-            let x204 = qd1 * s2;
-            let x205 = qd1 * c2;
-            let x206 = qd2 * x205;
-            let x207 = qd2 * x204;
-            let x208 = (x204 * x204).value();
-            let x209 = (x205 * x205).value();
-            let x210 = qd2 * qd2;
-            let x211 = x204 * x205;
-            let x212 = x208 - x209;
-            let x213 = c3 * x204 + s3 * x205;
-            let x214 = c3 * x205 - s3 * x204;
-            let x215 = qd2 + qd3;
-            let x216 = (x213 * x213).value();
-            let x217 = (x214 * x214).value();
-            let x218 = (x215 * x215).value();
-            let x219 = x213 * x214;
-            let x220 = (x215 * x213).value();
-            let x221 = (x215 * x214).value();
-            let x222 = x218 + x217;
-            let x223 = x218 + x216;
-            let x224 = x216 - x217;
-            let x225 = c4 * x213 - x215 * s4;
-            let x226 = x215 * c4 + s4 * x213;
-            let x227 = qd4 + x214;
-            let x228 = x227 * x225;
-            let x229 = x227 * x226;
-            let x230 = s5 * x227 + c5 * x225;
-            let x231 = c5 * x227 - s5 * x225;
-            let x232 = qd5 + x226;
-            let x233 = (x230 * x230).value();
-            let x234 = x230 * x231;
-            let x235 = x232 * x230;
-            let x236 = x232 * x231;
-            let x237 = x232 * x232 + x233;
-            let x238 = x233 - x231 * x231;
-            let x239 = c6 * x230 - s6 * x232;
-            let x240 = c6 * x232 + s6 * x230;
-            let x241 = qd6 + x231;
-            let x242 = x241 * x239;
-            let x243 = x241 * x240;
-            let x244 = s5 * x237;
-            let x245 = c5 * x237;
-            let x246 = qd1.sign();
-            let x247 = qd2.sign();
-            let x248 = qd3.sign();
-            let x249 = qd4.sign();
-            let x250 = qd5.sign();
-            let x251 = qd6.sign();
-            let x252 = k40 * x207 - k41 * (x208 + x209);
-            let x253 = k42 * s2 - k1 * (x210 + x209);
-            let x254 = k42 * c2 + k1 * x211;
-            let x255 = s3 * x254 + c3 * x253;
-            let x256 = c3 * x254 - s3 * x253;
-            let x257 = c3 * x206 - s3 * x207 + qd3 * x214;
-            let x258 = c3 * x207 + s3 * x206 + qd3 * x213;
-            let x259 = x220 + x258;
-            let x260 = x221 + x257;
-            let x261 = k1 * x219 - k2 * x222 + x255;
-            let x262 = k2 * x219 - k1 * x223 + x256;
-            let x263 = k43 * x252 + k44 * x259 + k1 * x260;
-            let x264 = c4 * x261 - s4 * x263;
-            let x265 = s4 * x261 + c4 * x263;
-            let x266 = qd4 * x226 - c4 * x257;
-            let x267 = qd4 * x225 + s4 * x257;
-            let x268 = qd5 * x231 - s5 * x258 - c5 * x266;
-            let x269 = c5 * x258 + qd5 * x230 - s5 * x266;
-            let x270 = x234 - x267;
-            let x271 = k1 * x235 + k45 * x269;
-            let x272 = k1 * x236 + k45 * x268;
-            let x273 = k0 * x236 + x265 + k46 * x268 - k39 * (c6 * x243 - s6 * x242);
-            let x274 = k47 * x235 + k39 * x269;
-            let x275 = k46 * x234 - k0 * x267 + s5 * x262 + c5 * x264
-                - k39 * (s6 * x243 + c6 * x242);
-            let x276 = c5 * x270;
-            let x277 = s5 * x270;
-            let x278 = x244 + x276;
-            let x279 = x245 - x277;
-            let x280 = c5 * x273;
-            let x281 = s5 * x274;
-            let x282 = s5 * x273;
-            let x283 = c5 * x274;
-            let x284 = k48 * x229 + k49 * x266 - x281 - x280;
-            let x285 = k50 * x228 - x275;
-            let x286 = k49 * (x225 * x226) - k48 * x258 - x283 + x282;
-            let x287 = c4 * x278;
-            let x288 = s4 * x272;
-            let x289 = k1 * x287 + x288;
-            let x290 = k1 * (s4 * x278) - c4 * x272;
-            let x291 = c4 * x284;
-            let x292 = s4 * x285;
-            let x293 = s4 * x284;
-            let x294 = c4 * x285;
-            let x295 = k51 * x219 - k41 * x222 + k52 * x289;
-            let x296 = k41 * x219 - k51 * x223 - k3 * x279;
-            let x297 = k23 * x221 + k53 * x252 + k19 * x257 - k17 * (x217 - x218)
-                + k16 * x259 - x290 + x292 - x291;
-            let x298 = k17 * x219 - k54 * x220 - x252 - k16 * x260 + k55 * x290 + x286;
-            let x299 = k19 * x219 + k16 * x224 + k17 * (x220 - x258) + k56 * x255
-                - k57 * x256 + k2 * x279 + x289 - x294 - x293;
-            let x300 = c3 * x295 - s3 * x296;
-            let x301 = c3 * x296 + s3 * x295;
-            let x302 = c3 * x297;
-            let x303 = s3 * x298;
-            let x304 = s3 * x297;
-            let x305 = c3 * x298;
-            let x306 = k58 * x206 + k25 * x207 - k26 * x211 - k27 * (x209 - x210) - x301
-                - x303 + x302;
-            let x307 = k25 * x206 + k59 * x207 - k27 * x211 - k26 * (x208 - x210)
-                + k60 * x259 + k61 * x260 - x290 - x300 - x305 - x304;
-            let x308 = k62 * qd1 - tau1 + k63 * x246 - k64 * (x246 * x246) + s2 * x306
-                - c2 * x307;
-            let x309 = (-s2 * x70 - c2 * x71) / pivot1;
-            let x310 = (s2 * x55 - c2 * x56) / pivot1;
-            let x311 = (-s2 * x35 - c2 * x36) / pivot1;
-            let x312 = (s2 * x19 - c2 * x20) / pivot1;
-            let x313 = (-k39 * (s2 * x5 + c2 * x6)) / pivot1;
-            let x314 = x77 * x309;
-            let pivot2 = x68 + k65 + x309 * x314;
-            if !(pivot2.get() > (k32 * x68 + k66).get()) {
+            let x118 = c2 * (k3 * x13 - s3 * x115 - c3 * x116);
+            let x119 = s2 * (k1 * x8 - k3 * x12 + x117) - x118;
+            let x120 = x118 + s2 * (k3 * x12 - x117);
+            let x121 = c5 * (k2 * c4 - k38 * s5);
+            let x122 = s2 * (c3 * x109 - s3 * (k3 * x8 - x121))
+                - c2 * (x96 + c3 * x121 - s3 * x109);
+            let x123 = s2 * (x2 * (k1 * c3 + k2 * s3) + k3 * x5)
+                - c2 * (k2 * x28 + k3 * x4 + k1 * (x2 - x29));
+            let x124 = s2 * x12 + c2 * x13;
+            let x125 = k9 * s5 + k12 * x7 + k6 * (x22 - x103);
+            let x126 = k9 * x12 + x125;
+            let x127 = k1 * x12 + x125;
+            let x128 = k1 * x14 - x116;
+            let x129 = k2 * c5 + k1 * x1;
+            let x130 = k1 * x5 - x129;
+            let x131 = qd1 * x77;
+            let x132 = x36 - x91;
+            let x133 = x20 - x119;
+            let x134 = qd6 * x6;
+            let x135 = qd5 * x133 - k39 * x134 + qd4 * x132 + x131
+                - k11 * (qd2 * x70 - qd3 * x55);
+            let x136 = qd1 * x79;
+            let x137 = x80 - x92;
+            let x138 = x81 + x120;
+            let x139 = qd2 + qd3;
+            let x140 = k39 * x134 - qd5 * x138 - qd4 * x137 - k11 * (x139 * x55) + x136;
+            let x141 = qd1 * x87;
+            let x142 = x97 + x122;
+            let x143 = qd6 * x98;
+            let x144 = k11 * (qd4 * x94) - k39 * x143 - qd5 * x142 - qd2 * x132
+                - qd3 * x137 + x141;
+            let x145 = qd1 * x114;
+            let x146 = qd6 * x124;
+            let x147 = -k39 * x146 - k11 * (qd5 * x123) + qd4 * x142 + qd2 * x133
+                + qd3 * x138 + x145;
+            let x148 = qd4 * x98 - qd5 * x124 - x139 * x6;
+            let x149 = x36 + x91;
+            let x150 = x20 + x119;
+            let x151 = qd5 * x150 - k39 * x134 + qd4 * x149 + x131;
+            let x152 = k1 * x28 + x100;
+            let x153 = k1 * x12 + x127;
+            let x154 = -k24 * (x139 * x50) - qd5 * x153 + qd4 * x152;
+            let x155 = qd1 * x149;
+            let x156 = qd2 * x99;
+            let x157 = x102 - x128;
+            let x158 = qd6 * x1;
+            let x159 = -k39 * x158 - k11 * (qd4 * x101) + qd5 * x157 - x156 - qd3 * x152
+                + x155;
+            let x160 = qd1 * x150;
+            let x161 = qd2 * x126;
+            let x162 = qd6 * x8;
+            let x163 = -k39 * x162 - k11 * (qd5 * x130) + x161 + qd4 * x157 + qd3 * x153
+                + x160;
+            let x164 = qd1 * x6;
+            let x165 = qd4 * x1;
+            let x166 = qd5 * x8;
+            let x167 = x165 + x166 + x164;
+            let x168 = x80 + x92;
+            let x169 = x81 - x120;
+            let x170 = k39 * x134 - qd5 * x169 - qd4 * x168 + x136;
+            let x171 = qd4 * x82;
+            let x172 = qd5 * x125;
+            let x173 = k24 * (qd2 * x50) - x172 + x171;
+            let x174 = qd1 * x168;
+            let x175 = x9 + x116;
+            let x176 = (x139 * x82).value();
+            let x177 = k39 * x158 - k11 * (qd4 * x25) - qd5 * x175 + x176 - x174;
+            let x178 = qd1 * x169;
+            let x179 = (x139 * x125).value();
+            let x180 = k39 * x162 - k11 * (qd5 * x129) - qd4 * x175 - x179 - x178;
+            let x181 = x97 - x122;
+            let x182 = -k39 * x143 - qd5 * x181 + qd2 * x149 + qd3 * x168 + x141;
+            let x183 = x102 + x128;
+            let x184 = qd5 * x183 - k39 * x158 - qd3 * x82 - x156 + x155;
+            let x185 = x9 - x116;
+            let x186 = k39 * x158 - qd5 * x185 + x176 - x174;
+            let x187 = k39 * (qd6 * s5) - k38 * (qd4 * x22) - qd3 * x185 - qd2 * x183
+                + qd1 * x181;
+            let x188 = qd1 * x98;
+            let x189 = qd5 * s5;
+            let x190 = (x139 * x1).value();
+            let x191 = x189 + x190 + x188;
+            let x192 = -k39 * x146 - qd4 * x181 - qd2 * x150 - qd3 * x169 + x145;
+            let x193 = qd3 * x125 - k39 * x162 + x161 - qd4 * x183 + x160;
+            let x194 = k39 * x162 + qd4 * x185 - x179 - x178;
+            let x195 = qd4 * s5 - x139 * x8 + qd1 * x124;
+            let x196 = -x165 - x166 + x164;
+            let x197 = x190 - x189 + x188;
+            let x198 = qd1 * s2;
+            let x199 = qd1 * c2;
+            let x200 = qd2 * x199;
+            let x201 = qd2 * x198;
+            let x202 = (x198 * x198).value();
+            let x203 = (x199 * x199).value();
+            let x204 = qd2 * qd2;
+            let x205 = x198 * x199;
+            let x206 = x202 - x203;
+            let x207 = c3 * x198 + s3 * x199;
+            let x208 = c3 * x199 - s3 * x198;
+            let x209 = (x207 * x207).value();
+            let x210 = (x208 * x208).value();
+            let x211 = (x139 * x139).value();
+            let x212 = x207 * x208;
+            let x213 = (x139 * x207).value();
+            let x214 = (x139 * x208).value();
+            let x215 = x211 + x210;
+            let x216 = x211 + x209;
+            let x217 = x209 - x210;
+            let x218 = c4 * x207 - x139 * s4;
+            let x219 = x139 * c4 + s4 * x207;
+            let x220 = qd4 + x208;
+            let x221 = x220 * x218;
+            let x222 = x220 * x219;
+            let x223 = s5 * x220 + c5 * x218;
+            let x224 = c5 * x220 - s5 * x218;
+            let x225 = qd5 + x219;
+            let x226 = (x223 * x223).value();
+            let x227 = x223 * x224;
+            let x228 = x225 * x223;
+            let x229 = x225 * x224;
+            let x230 = x225 * x225 + x226;
+            let x231 = x226 - x224 * x224;
+            let x232 = c6 * x223 - s6 * x225;
+            let x233 = c6 * x225 + s6 * x223;
+            let x234 = qd6 + x224;
+            let x235 = x234 * x232;
+            let x236 = x234 * x233;
+            let x237 = qd1.sign();
+            let x238 = qd2.sign();
+            let x239 = qd3.sign();
+            let x240 = qd4.sign();
+            let x241 = qd5.sign();
+            let x242 = qd6.sign();
+            let x243 = k40 * x201 - k41 * (x202 + x203);
+            let x244 = k42 * s2 - k1 * (x204 + x203);
+            let x245 = k42 * c2 + k1 * x205;
+            let x246 = s3 * x245 + c3 * x244;
+            let x247 = c3 * x245 - s3 * x244;
+            let x248 = c3 * x200 - s3 * x201 + qd3 * x208;
+            let x249 = c3 * x201 + s3 * x200 + qd3 * x207;
+            let x250 = x213 + x249;
+            let x251 = x214 + x248;
+            let x252 = k1 * x212 - k2 * x215 + x246;
+            let x253 = k2 * x212 - k1 * x216 + x247;
+            let x254 = k43 * x243 + k44 * x250 + k1 * x251;
+            let x255 = c4 * x252 - s4 * x254;
+            let x256 = s4 * x252 + c4 * x254;
+            let x257 = qd4 * x219 - c4 * x248;
+            let x258 = qd4 * x218 + s4 * x248;
+            let x259 = qd5 * x224 - s5 * x249 - c5 * x257;
+            let x260 = c5 * x249 + qd5 * x223 - s5 * x257;
+            let x261 = x227 - x258;
+            let x262 = k1 * x228 + k45 * x260;
+            let x263 = k1 * x229 + k45 * x259;
+            let x264 = k0 * x229 + x256 + k46 * x259 - k39 * (c6 * x236 - s6 * x235);
+            let x265 = k47 * x228 + k39 * x260;
+            let x266 = k46 * x227 - k0 * x258 + s5 * x253 + c5 * x255
+                - k39 * (s6 * x236 + c6 * x235);
+            let x267 = c5 * x261;
+            let x268 = s5 * x261;
+            let x269 = s5 * x230 + x267;
+            let x270 = c5 * x230 - x268;
+            let x271 = k48 * x222 + k49 * x257 - s5 * x265 - c5 * x264;
+            let x272 = k50 * x221 - x266;
+            let x273 = k49 * (x218 * x219) - k48 * x249 - c5 * x265 + s5 * x264;
+            let x274 = k1 * (c4 * x269) + s4 * x263;
+            let x275 = k1 * (s4 * x269) - c4 * x263;
+            let x276 = k51 * x212 - k41 * x215 + k52 * x274;
+            let x277 = k41 * x212 - k51 * x216 - k3 * x270;
+            let x278 = k23 * x214 + k53 * x243 + k19 * x248 - k17 * (x210 - x211)
+                + k16 * x250 - x275 + s4 * x272 - c4 * x271;
+            let x279 = x243 + x207 * (k54 * x139 - k17 * x208) + k16 * x251 - k55 * x275
+                - x273;
+            let x280 = k19 * x212 + k16 * x217 + k17 * (x213 - x249) + k56 * x246
+                - k57 * x247 + k2 * x270 + x274 - c4 * x272 - s4 * x271;
+            let x281 = c3 * x276 - s3 * x277;
+            let x282 = c3 * x277 + s3 * x276;
+            let x283 = k26 * x205 + k27 * (x203 - x204) - qd2 * (k25 * x198 + k58 * x199)
+                + x282 - s3 * x279 - c3 * x278;
+            let x284 = k27 * x205 + k26 * (x202 - x204) - qd2 * (k59 * x198 + k25 * x199)
+                - k60 * x250 - k61 * x251 + x275 + x281 - c3 * x279 + s3 * x278;
+            let x285 = k62 * qd1 - tau1 + k63 * x237 - k64 * (x237 * x237) + c2 * x284
+                - s2 * x283;
+            let x286 = (-s2 * x68 - c2 * x69) / pivot1;
+            let x287 = (s2 * x53 - c2 * x54) / pivot1;
+            let x288 = (s2 * x33 - c2 * x34) / pivot1;
+            let x289 = (s2 * x17 - c2 * x18) / pivot1;
+            let x290 = (-k39 * (s2 * x4 + c2 * x5)) / pivot1;
+            let x291 = x75 * x286;
+            let pivot2 = x66 + k65 + x286 * x291;
+            if !(pivot2.get() > (k32 * x66 + k66).get()) {
                 return ::core::option::Option::None;
             }
-            let x315 = (x47 + k23 - k67 * x53 + x310 * x314) / pivot2;
-            let x316 = (k1 * x31 - x29 + x311 * x314) / pivot2;
-            let x317 = (x11 - k1 * x15 + x312 * x314) / pivot2;
-            let x318 = (k39 * x2 + x313 * x314) / pivot2;
-            let x319 = x77 * x310;
-            let x320 = pivot2 * x315;
-            let pivot3 = x47 + k68 + x310 * x319 - x315 * x320;
-            if !(pivot3.get() > (k32 * x47 + k69).get()) {
+            let x292 = (x45 + k23 - k67 * x51 + x287 * x291) / pivot2;
+            let x293 = (k1 * x29 - x27 + x288 * x291) / pivot2;
+            let x294 = (x10 - k1 * x13 + x289 * x291) / pivot2;
+            let x295 = (k39 * x2 + x290 * x291) / pivot2;
+            let x296 = x75 * x287;
+            let x297 = pivot2 * x292;
+            let pivot3 = x45 + k68 + x287 * x296 - x292 * x297;
+            if !(pivot3.get() > (k32 * x45 + k69).get()) {
                 return ::core::option::Option::None;
             }
-            let x321 = (x311 * x319 - x29 - x316 * x320) / pivot3;
-            let x322 = (x11 + x312 * x319 - x317 * x320) / pivot3;
-            let x323 = (k39 * x2 + x313 * x319 - x318 * x320) / pivot3;
-            let x324 = x77 * x311;
-            let x325 = pivot2 * x316;
-            let x326 = pivot3 * x321;
-            let x327 = x78 - x311 * x324 + x316 * x325 + x321 * x326;
-            let pivot4 = -x327;
-            if !(pivot4.get() > (-k32 * x78).get()) {
+            let x298 = (x288 * x296 - x27 - x293 * x297) / pivot3;
+            let x299 = (x10 + x289 * x296 - x294 * x297) / pivot3;
+            let x300 = (k39 * x2 + x290 * x296 - x295 * x297) / pivot3;
+            let x301 = x75 * x288;
+            let x302 = pivot2 * x293;
+            let x303 = pivot3 * x298;
+            let x304 = x76 - x288 * x301 + x293 * x302 + x298 * x303;
+            let pivot4 = -x304;
+            if !(pivot4.get() > (-k32 * x76).get()) {
                 return ::core::option::Option::None;
             }
-            let x328 = (x312 * x324 - x317 * x325 - x322 * x326) / pivot4;
-            let x329 = (k39 * c5 + x313 * x324 - x318 * x325 - x323 * x326) / pivot4;
-            let x330 = x77 * x312;
-            let x331 = pivot2 * x317;
-            let x332 = pivot3 * x322;
-            let x333 = x327 * x328;
-            let pivot5 = x312 * x330 + k70 - x317 * x331 - x322 * x332 + x328 * x333;
+            let x305 = (x289 * x301 - x294 * x302 - x299 * x303) / pivot4;
+            let x306 = (k39 * c5 + x290 * x301 - x295 * x302 - x300 * x303) / pivot4;
+            let x307 = x75 * x289;
+            let x308 = pivot2 * x294;
+            let x309 = pivot3 * x299;
+            let x310 = x304 * x305;
+            let pivot5 = x289 * x307 + k70 - x294 * x308 - x299 * x309 + x305 * x310;
             if !(pivot5.get() > k71.get()) {
                 return ::core::option::Option::None;
             }
-            let x334 = (x313 * x330 - x318 * x331 - x323 * x332 + x329 * x333) / pivot5;
-            let pivot6 = x313 * (x77 * x313) + k72 - x318 * (pivot2 * x318)
-                - x323 * (pivot3 * x323) + x329 * (x327 * x329) - x334 * (pivot5 * x334);
+            let x311 = (x290 * x307 - x295 * x308 - x300 * x309 + x306 * x310) / pivot5;
+            let pivot6 = x290 * (x75 * x290) + k72 - x295 * (pivot2 * x295)
+                - x300 * (pivot3 * x300) + x306 * (x304 * x306) - x311 * (pivot5 * x311);
             if !(pivot6.get() > k73.get()) {
                 return ::core::option::Option::None;
             }
-            let x335 = k74 * qd2 - tau2 + k75 * x247 + k76 * (x247 * x247) + k77 * c2
-                - k78 * s2 + k79 * x211 - k80 * x212 - x299 + k81 * x301 - x309 * x308;
-            let x336 = k82 * qd3 - tau3 + k83 * x248 + k84 * (x248 * x248) - x299
-                - x310 * x308 - x335 * x315;
-            let x337 = k85 * qd4 - tau4 + k86 * x249 - k87 * (x249 * x249) + x286
-                - x311 * x308 - x335 * x316 - x336 * x321;
-            let x338 = k88 * qd5 - tau5 + k89 * x250 - k90 * (x250 * x250) - x275
-                - x312 * x308 - x335 * x317 - x336 * x322 - x337 * x328;
-            let x339 = (tau6 - k91 * qd6 - k92 * x251 + k93 * (x251 * x251) + k39 * x269
-                + x313 * x308 + x335 * x318 + x336 * x323 + x337 * x329 + x338 * x334)
+            let x312 = k74 * qd2 - tau2 + k75 * x238 + k76 * (x238 * x238) + k77 * c2
+                - k78 * s2 + k79 * x205 - k80 * x206 - x280 + k81 * x282 - x286 * x285;
+            let x313 = k82 * qd3 - tau3 + k83 * x239 + k84 * (x239 * x239) - x280
+                - x287 * x285 - x312 * x292;
+            let x314 = k85 * qd4 - tau4 + k86 * x240 - k87 * (x240 * x240) + x273
+                - x288 * x285 - x312 * x293 - x313 * x298;
+            let x315 = k88 * qd5 - tau5 + k89 * x241 - k90 * (x241 * x241) - x266
+                - x289 * x285 - x312 * x294 - x313 * x299 - x314 * x305;
+            let x316 = (tau6 - k91 * qd6 - k92 * x242 + k93 * (x242 * x242) + k39 * x260
+                + x290 * x285 + x312 * x295 + x313 * x300 + x314 * x306 + x315 * x311)
                 / pivot6;
-            let x340 = (-x338) / pivot5 - x334 * x339;
-            let x341 = (-x337) / pivot4 - x329 * x339 - x328 * x340;
-            let x342 = (-x336) / pivot3 - x323 * x339 - x322 * x340 - x321 * x341;
-            let x343 = (-x335) / pivot2 - x318 * x339 - x317 * x340 - x316 * x341
-                - x315 * x342;
-            let x344 = (-x308) / pivot1 - x313 * x339 - x312 * x340 - x311 * x341
-                - x310 * x342 - x309 * x343;
-            let x345 = k94 * s2 + k60 * x212;
-            let x346 = c4 * x214;
-            let x347 = c5 * x346 - s5 * x213;
-            let x348 = c5 * x213 + s5 * x346;
-            let x349 = x347 * x231 - x348 * x230;
-            let x350 = s4 * x214;
-            let x351 = x350 * x232 + x347 * x230;
-            let x352 = x232 * x348 - x350 * x231;
-            let x353 = k12 * x219 - k1 * x224;
-            let x354 = x241 * (c6 * x350 + s6 * x347) - x348 * x240;
-            let x355 = x241 * (c6 * x347 - s6 * x350) - x348 * x239;
-            let x356 = c6 * x354 - s6 * x355;
-            let x357 = x227 * x346 - x213 * x225;
-            let x358 = k9 * x219 + k2 * x224;
-            let x359 = s6 * x354 + c6 * x355;
-            let x360 = c5 * x226;
-            let x361 = s5 * x226;
-            let x362 = x360 * x231 - x361 * x230;
-            let x363 = x360 * x230 - x225 * x232;
-            let x364 = x232 * x361 + x225 * x231;
-            let x365 = x241 * (c6 * x225 - s6 * x360) + x361 * x240;
-            let x366 = x241 * (s6 * x225 + c6 * x360) - x361 * x239;
-            let x367 = x241 * (s6 * x231) - x230 * x240;
-            let x368 = x241 * (c6 * x231) - x230 * x239;
-            let x369 = qd4 * x346 - s4 * x258;
-            let x370 = x349 - x369;
-            let x371 = k9 * (s5 * x351) + k1 * (c5 * x370);
-            let x372 = qd4 * x350 + c4 * x258;
-            let x373 = s5 * x257 + qd5 * x348 + c5 * x372;
-            let x374 = x352 + x373;
-            let x375 = c4 * x371 - k1 * (s4 * x374);
-            let x376 = k95 * x219 - k51 * x224 + k96 * x375;
-            let x377 = k12 * (c5 * x351) - k2 * (s5 * x370);
-            let x378 = k97 * x219 + k98 * x224 + k99 * x377;
-            let x379 = s3 * x376 - c3 * x378;
-            let x380 = k1 * (c4 * x374) + s4 * x371;
-            let x381 = k100 * x219 - k23 * x220 - k19 * x258 + k16 * x260;
-            let x382 = k48 * (x227 * x350 - x213 * x226) + k49 * x372;
-            let x383 = k1 * x259 - k44 * x260;
-            let x384 = k9 * x206 - x383;
-            let x385 = k94 * c2 + k40 * x211;
-            let x386 = c3 * x385 - s3 * x345;
-            let x387 = x353 + k43 * x386;
-            let x388 = k0 * x352 + k46 * x373;
-            let x389 = -c4 * x384 - s4 * x387 + x388 + k39 * x356;
-            let x390 = c5 * x257 + qd5 * x347 - s5 * x372;
-            let x391 = k47 * (x232 * x347 + x350 * x230) + k39 * x390;
-            let x392 = s5 * x391;
-            let x393 = x382 - x392 + c5 * x389;
-            let x394 = s3 * x385 + c3 * x345;
-            let x395 = k46 * x349 - k0 * x369;
-            let x396 = s5 * (x358 + k43 * x394) - x395 - c5 * (c4 * x387 - s4 * x384)
-                + k39 * x359;
-            let x397 = k50 * x357 + x396;
-            let x398 = k101 * x206 + x381 - x380 + s4 * x397 - c4 * x393;
-            let x399 = k54 * x221 + k17 * x224 - k16 * x259;
-            let x400 = k48 * x257 - k49 * (x346 * x226 + x350 * x225);
-            let x401 = c5 * x391;
-            let x402 = x400 + x401 + s5 * x389;
-            let x403 = k40 * x206 + x399 - k102 * x380 + x402;
-            let x404 = k61 * x259 - k60 * x260 + x380;
-            let x405 = c3 * x376;
-            let x406 = s3 * x378;
-            let x407 = x300 + x379;
-            let x408 = x256 + x353;
-            let x409 = c4 * x383 - s4 * x408 + x388 + k39 * x356;
-            let x410 = x382 - x392 + c5 * x409;
-            let x411 = s5 * (x255 + x358) - x395 - c5 * (c4 * x408 + s4 * x383)
-                + k39 * x359;
-            let x412 = k50 * x357 + x411;
-            let x413 = x380 - x381 - s4 * x412 + c4 * x410;
-            let x414 = x400 + x401 + s5 * x409;
-            let x415 = k102 * x380 - x399 - x414;
-            let x416 = x266 - x362;
-            let x417 = k103 * (s5 * x363) - k13 * (c5 * x416);
-            let x418 = qd5 * x361 - c5 * x267;
-            let x419 = x364 + x418;
-            let x420 = c4 * x417 - k104 * (s4 * x419) + k105 * x290;
-            let x421 = k103 * (c5 * x363) + k13 * (s5 * x416);
-            let x422 = s3 * x420 - c3 * x421;
-            let x423 = x288 + k1 * (x287 - c4 * x419) - k67 * (s4 * x417);
-            let x424 = k0 * x364 + k46 * x418 + x264 - k39 * (c6 * x365 + s6 * x366);
-            let x425 = qd5 * x360 + s5 * x267;
-            let x426 = k47 * (x232 * x360 - x225 * x230) + k39 * x425;
-            let x427 = k48 * x228 + k49 * x267 + s5 * x426 - c5 * x424;
-            let x428 = k0 * x266 - k46 * x362 - c5 * x265
-                - k39 * (s6 * x365 - c6 * x366);
-            let x429 = k50 * x229 + x428;
-            let x430 = x294 - x423 + x293 - s4 * x429 - c4 * x427;
-            let x431 = k49 * (x225 * x225 - x226 * x226) + c5 * x426 + s5 * x424;
-            let x432 = k102 * x423 + x431;
-            let x433 = k103 * (s5 * x234) + k13 * (x245 - x277 - c5 * x238);
-            let x434 = c4 * x433 - k105 * (s4 * x271);
-            let x435 = k103 * (c5 * x234) - k13 * (x244 + x276 - s5 * x238);
-            let x436 = s3 * x434 - c3 * x435;
-            let x437 = c4 * x271 + k67 * (s4 * x433);
-            let x438 = k0 * x235 + k46 * x269 + k39 * (c6 * x367 - s6 * x368);
-            let x439 = k47 * x236 + k39 * x268;
-            let x440 = -x283 - s5 * x439 + x282 + c5 * x438;
-            let x441 = k46 * x238 - c5 * x262 + s5 * x264
-                + k39 * (s6 * x367 + c6 * x368);
-            let x442 = x437 - s4 * x441 + c4 * x440;
-            let x443 = x281 - c5 * x439 + x280 - s5 * x438;
-            let x444 = x443 + k102 * x437;
-            let x445 = x377 + x375;
-            let x446 = k106 * x219 - k19 * x224 + k17 * (x221 - x257);
-            let x447 = x394 + k53 * x386 + x446 + x445 - c4 * x397 - s4 * x393;
-            let x448 = k57 * x255 + k56 * x256 + x446 + x445 - c4 * x412 - s4 * x410;
-            let x449 = k107 * x421 - x292 + x291 + k67 * x420 - c4 * x429 + s4 * x427;
-            let x450 = k107 * x435 - c4 * x441 + k67 * x434 - s4 * x440;
-            let x451 = (x57 * x342).value();
-            let x452 = x7 * x339;
-            let x453 = c2 * x306 + s2 * x307
-                - c2
-                    * (k59 * x206 - k25 * x207 - k108 * x211 + k27 * x212 - x404 - x406
-                        - x405 + c3 * x403 - s3 * x398)
+            let x317 = (-x315) / pivot5 - x311 * x316;
+            let x318 = (-x314) / pivot4 - x306 * x316 - x305 * x317;
+            let x319 = (-x313) / pivot3 - x300 * x316 - x299 * x317 - x298 * x318;
+            let x320 = (-x312) / pivot2 - x295 * x316 - x294 * x317 - x293 * x318
+                - x292 * x319;
+            let x321 = (-x285) / pivot1 - x290 * x316 - x289 * x317 - x288 * x318
+                - x287 * x319 - x286 * x320;
+            let x322 = k94 * s2 + k60 * x206;
+            let x323 = c4 * x208;
+            let x324 = c5 * x323 - s5 * x207;
+            let x325 = c5 * x207 + s5 * x323;
+            let x326 = x324 * x224 - x325 * x223;
+            let x327 = s4 * x208;
+            let x328 = x327 * x225 + x324 * x223;
+            let x329 = x225 * x325 - x327 * x224;
+            let x330 = k12 * x212 - k1 * x217;
+            let x331 = x234 * (c6 * x327 + s6 * x324) - x325 * x233;
+            let x332 = x234 * (c6 * x324 - s6 * x327) - x325 * x232;
+            let x333 = c6 * x331 - s6 * x332;
+            let x334 = x220 * x323 - x207 * x218;
+            let x335 = k9 * x212 + k2 * x217;
+            let x336 = s6 * x331 + c6 * x332;
+            let x337 = c5 * x219;
+            let x338 = s5 * x219;
+            let x339 = x337 * x224 - x338 * x223;
+            let x340 = x337 * x223 - x218 * x225;
+            let x341 = x225 * x338 + x218 * x224;
+            let x342 = x234 * (c6 * x218 - s6 * x337) + x338 * x233;
+            let x343 = x234 * (s6 * x218 + c6 * x337) - x338 * x232;
+            let x344 = x234 * (s6 * x224) - x223 * x233;
+            let x345 = x234 * (c6 * x224) - x223 * x232;
+            let x346 = qd4 * x323 - s4 * x249;
+            let x347 = x326 - x346;
+            let x348 = k9 * (s5 * x328) + k1 * (c5 * x347);
+            let x349 = qd4 * x327 + c4 * x249;
+            let x350 = s5 * x248 + qd5 * x325 + c5 * x349;
+            let x351 = x329 + x350;
+            let x352 = c4 * x348 - k1 * (s4 * x351);
+            let x353 = k95 * x212 - k51 * x217 + k96 * x352;
+            let x354 = k12 * (c5 * x328) - k2 * (s5 * x347);
+            let x355 = k97 * x212 + k98 * x217 + k99 * x354;
+            let x356 = s3 * x353 - c3 * x355;
+            let x357 = k1 * (c4 * x351) + s4 * x348;
+            let x358 = k19 * x249 + x207 * (k23 * x139 - k100 * x208) - k16 * x251;
+            let x359 = k48 * (x220 * x327 - x207 * x219) + k49 * x349;
+            let x360 = k1 * x250 - k44 * x251;
+            let x361 = k9 * x200 - x360;
+            let x362 = k94 * c2 + k40 * x205;
+            let x363 = c3 * x362 - s3 * x322;
+            let x364 = x330 + k43 * x363;
+            let x365 = k0 * x329 + k46 * x350;
+            let x366 = -c4 * x361 - s4 * x364 + x365 + k39 * x333;
+            let x367 = c5 * x248 + qd5 * x324 - s5 * x349;
+            let x368 = k47 * (x225 * x324 + x327 * x223) + k39 * x367;
+            let x369 = s5 * x368;
+            let x370 = x359 - x369 + c5 * x366;
+            let x371 = s3 * x362 + c3 * x322;
+            let x372 = k46 * x326 - k0 * x346;
+            let x373 = s5 * (x335 + k43 * x371) - x372 - c5 * (c4 * x364 - s4 * x361)
+                + k39 * x336;
+            let x374 = k50 * x334 + x373;
+            let x375 = k101 * x200 - x358 - x357 + s4 * x374 - c4 * x370;
+            let x376 = k54 * x214 + k17 * x217 - k16 * x250;
+            let x377 = k48 * x248 - k49 * (x323 * x219 + x327 * x218);
+            let x378 = c5 * x368;
+            let x379 = x377 + x378 + s5 * x366;
+            let x380 = k40 * x200 + x376 - k102 * x357 + x379;
+            let x381 = k61 * x250 - k60 * x251 + x357;
+            let x382 = x281 + x356;
+            let x383 = x247 + x330;
+            let x384 = c4 * x360 - s4 * x383 + x365 + k39 * x333;
+            let x385 = x359 - x369 + c5 * x384;
+            let x386 = s5 * (x246 + x335) - x372 - c5 * (c4 * x383 + s4 * x360)
+                + k39 * x336;
+            let x387 = k50 * x334 + x386;
+            let x388 = x358 + x357 - s4 * x387 + c4 * x385;
+            let x389 = x377 + x378 + s5 * x384;
+            let x390 = k102 * x357 - x376 - x389;
+            let x391 = x257 - x339;
+            let x392 = k103 * (s5 * x340) - k13 * (c5 * x391);
+            let x393 = qd5 * x338 - c5 * x258;
+            let x394 = x341 + x393;
+            let x395 = c4 * x392 - k104 * (s4 * x394) + k105 * x275;
+            let x396 = k103 * (c5 * x340) + k13 * (s5 * x391);
+            let x397 = s3 * x395 - c3 * x396;
+            let x398 = k1 * (c4 * (x269 - x394)) + s4 * (x263 - k67 * x392);
+            let x399 = k0 * x341 + k46 * x393 + x255 - k39 * (c6 * x342 + s6 * x343);
+            let x400 = qd5 * x337 + s5 * x258;
+            let x401 = k47 * (x225 * x337 - x218 * x223) + k39 * x400;
+            let x402 = k0 * x257 - k46 * x339 - c5 * x256
+                - k39 * (s6 * x342 - c6 * x343);
+            let x403 = k48 * x221 + k49 * x258 + s5 * x401 - x272 - c5 * x399;
+            let x404 = k50 * x222 + x402 - x271;
+            let x405 = x398 + c4 * x403 + s4 * x404;
+            let x406 = k49 * (x218 * x218 - x219 * x219) + c5 * x401 + s5 * x399;
+            let x407 = x406 + k102 * x398;
+            let x408 = x230 - x231;
+            let x409 = k103 * (s5 * x227) - k13 * (x268 - c5 * x408);
+            let x410 = c4 * x409 - k105 * (s4 * x262);
+            let x411 = k103 * (c5 * x227) - k13 * (x267 + s5 * x408);
+            let x412 = s3 * x410 - c3 * x411;
+            let x413 = c4 * x262 + k67 * (s4 * x409);
+            let x414 = k46 * x228 + k6 * x260 + k39 * (c6 * x344 - s6 * x345);
+            let x415 = k47 * x229 + k39 * x259 - x264;
+            let x416 = c5 * x414 - s5 * x415;
+            let x417 = k46 * x231 - c5 * x253 + s5 * x255
+                + k39 * (s6 * x344 + c6 * x345);
+            let x418 = x413 - s4 * x417 + c4 * x416;
+            let x419 = c5 * x415 + s5 * x414;
+            let x420 = k102 * x413 - x419;
+            let x421 = x354 + x352;
+            let x422 = k106 * x212 - k19 * x217 + k17 * (x214 - x248);
+            let x423 = x371 + k53 * x363 + x422 + x421 - c4 * x374 - s4 * x370;
+            let x424 = k57 * x246 + k56 * x247 + x422 + x421 - c4 * x387 - s4 * x385;
+            let x425 = k107 * x396 + k67 * x395 + s4 * x403 - c4 * x404;
+            let x426 = k107 * x411 - c4 * x417 + k67 * x410 - s4 * x416;
+            let x427 = x6 * x316;
+            let x428 = c2
+                * (k108 * x205 + qd2 * (k25 * x198 - k59 * x199) - k27 * x206 + x381
+                    + c3 * (x353 - x380) + s3 * (x355 + x375) - x283)
                 + s2
-                    * (k25 * x206 + k109 * x211 - k58 * x207 + k26 * x212 + s3 * x403
-                        - x379 + c3 * x398) - k39 * x452 + x22 * x340 - x38 * x341 + x451
-                - x72 * x343 + x79 * x344;
-            let x454 = k78 * c2 + k77 * s2 + k110 * x211 + k79 * x212 + x447 - k81 * x379
-                + x72 * x344;
-            let x455 = (x57 * x344).value();
-            let x456 = x447 - x455;
-            let x457 = x402 + x38 * x344;
-            let x458 = x396 + x22 * x344;
-            let x459 = x390 + x7 * x344;
-            let x460 = s2 * (x305 + x304 + s3 * x415 + x407 + c3 * x413)
-                + c2 * (-x404 - x406 + x301 + x303 - x405 - x302 - c3 * x415 + s3 * x413)
-                + k39 * x452 - x83 * x340 + x82 * x341 - x451 - x57 * x343 + x81 * x344;
-            let x461 = x52 * x343;
-            let x462 = k81 * x407 - x448 + k1 * (x30 * x341 - x14 * x340)
-                - k67 * (x52 * x342) - k24 * x461 + x455;
-            let x463 = x448 + k67 * x461 - x455;
-            let x464 = x414 - k1 * (x30 * x343) + x82 * x344;
-            let x465 = x411 - k1 * (x14 * x343) + x83 * x344;
-            let x466 = s2 * (k18 * x422 - s3 * x432 + c3 * x430)
-                + c2 * (x423 + c3 * x432 - k18 * (s3 * x421 + c3 * x420) + s3 * x430)
-                + k39 * (x99 * x339) + x98 * x340 - x95 * x341 - x94 * x342 - x93 * x343
-                - x89 * x344;
-            let x467 = x1 * x339;
-            let x468 = k67 * x422 - x449 - k39 * x467 + x103 * x340 - x102 * x341
-                - x101 * x342 - x100 * x343 + x93 * x344;
-            let x469 = x449 + k39 * x467 - x10 * x340 - x27 * x341 + x84 * x342
-                + x101 * x343 - x94 * x344;
-            let x470 = x431 - x27 * x342 + x102 * x343 - x95 * x344;
-            let x471 = x428 + x10 * x342 + x103 * x343 - x98 * x344;
-            let x472 = x425 + x1 * x342 + x1 * x343 + x99 * x344;
-            let x473 = s2 * (k18 * x436 + c3 * x442 + s3 * x444)
-                - c2 * (x437 + k18 * (s3 * x435 + c3 * x434) + c3 * x444 - s3 * x442)
-                + k39 * (x125 * x339) + x124 * x340 + x123 * x341 - x120 * x342
-                + x119 * x343 - x114 * x344;
-            let x474 = x9 * x339;
-            let x475 = k67 * x436 - x450 + k39 * x474 + x131 * x340 + x129 * x341
-                - x128 * x342 - x127 * x343 - x119 * x344;
-            let x476 = x450 - k39 * x474 + x130 * x340 + x116 * x341 + x126 * x342
-                + x128 * x343 - x120 * x344;
-            let x477 = x443 - k39 * (s5 * x339) + k38 * (x24 * x341) - x116 * x342
-                + x129 * x343 - x123 * x344;
-            let x478 = x441 - x130 * x342 + x131 * x343 - x124 * x344;
-            let x479 = x268 + s5 * x341 - x9 * x342 - x9 * x343 + x125 * x344;
-            let x480 = x310 - x309 * x315;
-            let x481 = x311 - x309 * x316 - x480 * x321;
-            let x482 = x312 - x309 * x317 - x480 * x322 - x481 * x328;
-            let x483 = x313 - x309 * x318 - x480 * x323 - x481 * x329 - x482 * x334;
-            let x484 = x316 - x315 * x321;
-            let x485 = x317 - x315 * x322 - x484 * x328;
-            let x486 = x318 - x315 * x323 - x484 * x329 - x485 * x334;
-            let x487 = x322 - x321 * x328;
-            let x488 = x323 - x321 * x329 - x487 * x334;
-            let x489 = x329 - x328 * x334;
-            let x490 = k111 / pivot2;
-            let x491 = k111 / pivot3;
-            let x492 = k111 / pivot4;
-            let x493 = k111 / pivot5;
+                    * (k109 * x205 + k26 * x206 - qd2 * (k58 * x198 - k25 * x199)
+                        + s3 * x380 - x356 + c3 * x375 - x284) - k39 * x427 + x20 * x317
+                + x36 * x318 + x55 * x319 - x70 * x320 + x77 * x321;
+            let x429 = k78 * c2 + k77 * s2 + k110 * x205 + k79 * x206 + x423 - k81 * x356
+                + x70 * x321;
+            let x430 = (x55 * x321).value();
+            let x431 = x423 - x430;
+            let x432 = x379 - x36 * x321;
+            let x433 = x373 + x20 * x321;
+            let x434 = x367 + x6 * x321;
+            let x435 = x319 + x320;
+            let x436 = s2 * (x382 + s3 * (x278 + x390) - c3 * (x279 - x388))
+                + c2
+                    * (x282 - x381 - c3 * (x353 + x278 + x390)
+                        - s3 * (x355 + x279 - x388)) + k39 * x427 - x81 * x317
+                - x80 * x318 - x55 * x435 + x79 * x321;
+            let x437 = k81 * x382 - x424 + k1 * (x28 * x318 - x12 * x317) + x430
+                - x50 * (k67 * x319 + k24 * x320);
+            let x438 = x424 + k67 * (x50 * x320) - x430;
+            let x439 = x389 - k1 * (x28 * x320) - x80 * x321;
+            let x440 = x386 - k1 * (x12 * x320) + x81 * x321;
+            let x441 = s2 * (k18 * x397 - s3 * x407 - c3 * x405)
+                + c2 * (x398 - k18 * (s3 * x396 + c3 * x395) + c3 * x407 - s3 * x405)
+                + k39 * (x98 * x316) + x97 * x317 - x94 * x318 - x92 * x319 - x91 * x320
+                - x87 * x321;
+            let x442 = x1 * x316;
+            let x443 = k67 * x397 - x425 - k39 * x442 + x102 * x317 - x101 * x318
+                - x100 * x319 - x99 * x320 + x91 * x321;
+            let x444 = x425 + k39 * x442 - x9 * x317 - x25 * x318 + x82 * x319
+                + x100 * x320 - x92 * x321;
+            let x445 = x406 - x25 * x319 + x101 * x320 - x94 * x321;
+            let x446 = x402 + x9 * x319 + x102 * x320 - x97 * x321;
+            let x447 = x400 + x1 * x435 + x98 * x321;
+            let x448 = s2 * (k18 * x412 + c3 * x418 + s3 * x420)
+                - c2 * (x413 + k18 * (s3 * x411 + c3 * x410) + c3 * x420 - s3 * x418)
+                + k39 * (x124 * x316) + x123 * x317 - x122 * x318 - x120 * x319
+                + x119 * x320 - x114 * x321;
+            let x449 = x8 * x316;
+            let x450 = k67 * x412 - x426 + k39 * x449 + x130 * x317 + x128 * x318
+                - x127 * x319 - x126 * x320 - x119 * x321;
+            let x451 = x426 - k39 * x449 + x129 * x317 + x116 * x318 + x125 * x319
+                + x127 * x320 - x120 * x321;
+            let x452 = x419 + k39 * (s5 * x316) - k38 * (x22 * x318) + x116 * x319
+                - x128 * x320 - x122 * x321;
+            let x453 = x417 - x129 * x319 + x130 * x320 - x123 * x321;
+            let x454 = x259 + s5 * x318 - x8 * x435 + x124 * x321;
+            let x455 = x287 - x286 * x292;
+            let x456 = x288 - x286 * x293 - x455 * x298;
+            let x457 = x289 - x286 * x294 - x455 * x299 - x456 * x305;
+            let x458 = x290 - x286 * x295 - x455 * x300 - x456 * x306 - x457 * x311;
+            let x459 = x293 - x292 * x298;
+            let x460 = x294 - x292 * x299 - x459 * x305;
+            let x461 = x295 - x292 * x300 - x459 * x306 - x460 * x311;
+            let x462 = x299 - x298 * x305;
+            let x463 = x300 - x298 * x306 - x462 * x311;
+            let x464 = x306 - x305 * x311;
+            let x465 = k111 / pivot2;
+            let x466 = k111 / pivot3;
+            let x467 = k111 / pivot4;
+            let x468 = k111 / pivot5;
             let minv66 = k111 / pivot6;
-            let minv11 = k111 / pivot1 + x309 * x309 * x490 + x480 * x480 * x491
-                + x481 * x481 * x492 + x482 * x482 * x493 + x483 * x483 * minv66;
-            let x494 = x309 * x490 - x315 * x480 * x491 - x481 * x484 * x492
-                - x482 * x485 * x493 - x483 * x486 * minv66;
-            let minv12 = -x494;
-            let minv22 = x490 + x315 * x315 * x491 + x484 * x484 * x492
-                + x485 * x485 * x493 + x486 * x486 * minv66;
-            let x495 = x480 * x491 - x321 * x481 * x492 - x482 * x487 * x493
-                - x483 * x488 * minv66;
-            let minv13 = -x495;
-            let x496 = x315 * x491 - x321 * x484 * x492 - x485 * x487 * x493
-                - x486 * x488 * minv66;
-            let minv23 = -x496;
-            let minv33 = x491 + x321 * x321 * x492 + x487 * x487 * x493
-                + x488 * x488 * minv66;
-            let x497 = x481 * x492 - x328 * x482 * x493 - x483 * x489 * minv66;
-            let minv14 = -x497;
-            let x498 = x484 * x492 - x328 * x485 * x493 - x486 * x489 * minv66;
-            let minv24 = -x498;
-            let x499 = x321 * x492 - x328 * x487 * x493 - x488 * x489 * minv66;
-            let minv34 = -x499;
-            let minv44 = x492 + x328 * x328 * x493 + x489 * x489 * minv66;
-            let x500 = x482 * x493 - x334 * x483 * minv66;
-            let minv15 = -x500;
-            let x501 = x485 * x493 - x334 * x486 * minv66;
-            let minv25 = -x501;
-            let x502 = x487 * x493 - x334 * x488 * minv66;
-            let minv35 = -x502;
-            let x503 = x328 * x493 - x334 * x489 * minv66;
-            let minv45 = -x503;
-            let minv55 = x493 + x334 * x334 * minv66;
-            let x504 = x483 * minv66;
-            let minv16 = -x504;
-            let x505 = x486 * minv66;
-            let minv26 = -x505;
-            let x506 = x488 * minv66;
-            let minv36 = -x506;
-            let x507 = x489 * minv66;
-            let minv46 = -x507;
-            let x508 = x334 * minv66;
-            let minv56 = -x508;
-            let x509 = x504 * x459;
-            let dqdd_dq12 = x500 * x458 - minv11 * x453 - x494 * x454 - x495 * x456
-                - x497 * x457 - k39 * x509;
-            let dqdd_dq13 = minv11 * x460 + x494 * x462 + x500 * x465 - x495 * x463
-                - x497 * x464 - k39 * x509;
-            let dqdd_dq14 = x495 * x469 + x497 * x470 - minv11 * x466 - x494 * x468
-                - x500 * x471 + k39 * (x504 * x472);
-            let dqdd_dq15 = minv11 * x473 + x494 * x475 + x497 * x477 + x500 * x478
-                - x495 * x476 - k39 * (x504 * x479);
-            let x510 = x505 * x459;
-            let dqdd_dq22 = x494 * x453 + minv22 * x454 + x501 * x458 - x496 * x456
-                - x498 * x457 - k39 * x510;
-            let dqdd_dq23 = x501 * x465 - x494 * x460 - minv22 * x462 - x496 * x463
-                - x498 * x464 - k39 * x510;
-            let dqdd_dq24 = x494 * x466 + minv22 * x468 + x496 * x469 + x498 * x470
-                - x501 * x471 + k39 * (x505 * x472);
-            let dqdd_dq25 = x498 * x477 + x501 * x478 - x494 * x473 - minv22 * x475
-                - x496 * x476 - k39 * (x505 * x479);
-            let x511 = x506 * x459;
-            let dqdd_dq32 = x495 * x453 + minv33 * x456 + x502 * x458 - x496 * x454
-                - x499 * x457 - k39 * x511;
-            let dqdd_dq33 = x496 * x462 + minv33 * x463 + x502 * x465 - x495 * x460
-                - x499 * x464 - k39 * x511;
-            let dqdd_dq34 = x495 * x466 + x499 * x470 - x496 * x468 - minv33 * x469
-                - x502 * x471 + k39 * (x506 * x472);
-            let dqdd_dq35 = x496 * x475 + minv33 * x476 + x499 * x477 + x502 * x478
-                - x495 * x473 - k39 * (x506 * x479);
-            let x512 = x507 * x459;
-            let dqdd_dq42 = x497 * x453 + minv44 * x457 + x503 * x458 - x498 * x454
-                - x499 * x456 - k39 * x512;
-            let dqdd_dq43 = x498 * x462 + minv44 * x464 + x503 * x465 - x497 * x460
-                - x499 * x463 - k39 * x512;
-            let dqdd_dq44 = x497 * x466 + x499 * x469 - x498 * x468 - minv44 * x470
-                - x503 * x471 + k39 * (x507 * x472);
-            let dqdd_dq45 = x498 * x475 + x503 * x478 - x497 * x473 - x499 * x476
-                - minv44 * x477 - k39 * (x507 * x479);
-            let x513 = x508 * x459;
-            let dqdd_dq52 = x500 * x453 - x501 * x454 - x502 * x456 - x503 * x457
-                - minv55 * x458 - k39 * x513;
-            let dqdd_dq53 = x501 * x462 - x500 * x460 - x502 * x463 - x503 * x464
-                - minv55 * x465 - k39 * x513;
-            let dqdd_dq54 = x500 * x466 + x502 * x469 + x503 * x470 + minv55 * x471
-                - x501 * x468 + k39 * (x508 * x472);
-            let dqdd_dq55 = x501 * x475 + x503 * x477 - x500 * x473 - x502 * x476
-                - minv55 * x478 - k39 * (x508 * x479);
-            let x514 = minv66 * x459;
-            let dqdd_dq62 = x504 * x453 + x508 * x458 - x505 * x454 - x506 * x456
-                - x507 * x457 + k39 * x514;
-            let dqdd_dq63 = x505 * x462 + x508 * x465 - x504 * x460 - x506 * x463
-                - x507 * x464 + k39 * x514;
-            let dqdd_dq64 = x504 * x466 + x506 * x469 + x507 * x470 - x505 * x468
-                - x508 * x471 - k39 * (minv66 * x472);
-            let dqdd_dq65 = x505 * x475 + x507 * x477 + x508 * x478 - x504 * x473
-                - x506 * x476 + k39 * (minv66 * x479);
-            let x515 = qd2 * x79 + k62 + qd5 * x114 - qd3 * x81 - qd4 * x89;
-            let x516 = k24 * x153 - k74 + qd5 * x127 - qd4 * x100;
-            let x517 = x174 + k82 - x175;
-            let x518 = k38 * (qd5 * x24) + k85;
-            let x519 = x149 * x504;
-            let dqdd_dqd11 = x173 * x495 + x187 * x497 - x515 * minv11 - x152 * x494
-                - x198 * x500 - k39 * x519;
-            let x520 = x202 * x504;
-            let dqdd_dqd12 = x176 * x495 + x199 * x500 - x137 * minv11 - x516 * x494
-                - x189 * x497 - k39 * x520;
-            let dqdd_dqd13 = x141 * minv11 + x157 * x494 + x517 * x495 - k39 * x520
-                - x191 * x497 - x200 * x500;
-            let dqdd_dqd14 = x145 * minv11 + x162 * x494 + x181 * x495 + x518 * x497
-                + x192 * x500 + k39 * (x203 * x504);
-            let dqdd_dqd15 = k88 * x500 + x185 * x495 - x148 * minv11 - x166 * x494
-                - x192 * x497 - k39 * (x201 * x504);
-            let dqdd_dqd16 = k91 * x504
+            let minv11 = k111 / pivot1 + x286 * x286 * x465 + x455 * x455 * x466
+                + x456 * x456 * x467 + x457 * x457 * x468 + x458 * x458 * minv66;
+            let x469 = x286 * x465 - x292 * x455 * x466 - x456 * x459 * x467
+                - x457 * x460 * x468 - x458 * x461 * minv66;
+            let minv12 = -x469;
+            let minv22 = x465 + x292 * x292 * x466 + x459 * x459 * x467
+                + x460 * x460 * x468 + x461 * x461 * minv66;
+            let x470 = x455 * x466 - x298 * x456 * x467 - x457 * x462 * x468
+                - x458 * x463 * minv66;
+            let minv13 = -x470;
+            let x471 = x292 * x466 - x298 * x459 * x467 - x460 * x462 * x468
+                - x461 * x463 * minv66;
+            let minv23 = -x471;
+            let minv33 = x466 + x298 * x298 * x467 + x462 * x462 * x468
+                + x463 * x463 * minv66;
+            let x472 = x456 * x467 - x305 * x457 * x468 - x458 * x464 * minv66;
+            let minv14 = -x472;
+            let x473 = x459 * x467 - x305 * x460 * x468 - x461 * x464 * minv66;
+            let minv24 = -x473;
+            let x474 = x298 * x467 - x305 * x462 * x468 - x463 * x464 * minv66;
+            let minv34 = -x474;
+            let minv44 = x467 + x305 * x305 * x468 + x464 * x464 * minv66;
+            let x475 = x457 * x468 - x311 * x458 * minv66;
+            let minv15 = -x475;
+            let x476 = x460 * x468 - x311 * x461 * minv66;
+            let minv25 = -x476;
+            let x477 = x462 * x468 - x311 * x463 * minv66;
+            let minv35 = -x477;
+            let x478 = x305 * x468 - x311 * x464 * minv66;
+            let minv45 = -x478;
+            let minv55 = x468 + x311 * x311 * minv66;
+            let x479 = x458 * minv66;
+            let minv16 = -x479;
+            let x480 = x461 * minv66;
+            let minv26 = -x480;
+            let x481 = x463 * minv66;
+            let minv36 = -x481;
+            let x482 = x464 * minv66;
+            let minv46 = -x482;
+            let x483 = x311 * minv66;
+            let minv56 = -x483;
+            let x484 = x479 * x434;
+            let dqdd_dq12 = x475 * x433 - minv11 * x428 - x469 * x429 - x470 * x431
+                - x472 * x432 - k39 * x484;
+            let dqdd_dq13 = minv11 * x436 + x475 * x440 - x470 * x438 - x472 * x439
+                + x469 * x437 - k39 * x484;
+            let dqdd_dq14 = x470 * x444 + x472 * x445 - minv11 * x441 - x469 * x443
+                - x475 * x446 + k39 * (x479 * x447);
+            let dqdd_dq15 = minv11 * x448 + x469 * x450 + x475 * x453 - x470 * x451
+                - x472 * x452 - k39 * (x479 * x454);
+            let x485 = x480 * x434;
+            let dqdd_dq22 = x469 * x428 + minv22 * x429 + x476 * x433 - x471 * x431
+                - x473 * x432 - k39 * x485;
+            let dqdd_dq23 = x476 * x440 - x469 * x436 - x471 * x438 - x473 * x439
+                - k39 * x485 - minv22 * x437;
+            let dqdd_dq24 = x469 * x441 + minv22 * x443 + x471 * x444 + x473 * x445
+                - x476 * x446 + k39 * (x480 * x447);
+            let dqdd_dq25 = x476 * x453 - x469 * x448 - minv22 * x450 - x471 * x451
+                - x473 * x452 - k39 * (x480 * x454);
+            let x486 = x481 * x434;
+            let dqdd_dq32 = x470 * x428 + minv33 * x431 + x477 * x433 - x471 * x429
+                - x474 * x432 - k39 * x486;
+            let dqdd_dq33 = minv33 * x438 + x477 * x440 - x470 * x436 - x474 * x439
+                + x471 * x437 - k39 * x486;
+            let dqdd_dq34 = x470 * x441 + x474 * x445 - x471 * x443 - minv33 * x444
+                - x477 * x446 + k39 * (x481 * x447);
+            let dqdd_dq35 = x471 * x450 + minv33 * x451 + x477 * x453 - x470 * x448
+                - x474 * x452 - k39 * (x481 * x454);
+            let x487 = x482 * x434;
+            let dqdd_dq42 = x472 * x428 + minv44 * x432 + x478 * x433 - x473 * x429
+                - x474 * x431 - k39 * x487;
+            let dqdd_dq43 = minv44 * x439 + x478 * x440 - x472 * x436 - x474 * x438
+                + x473 * x437 - k39 * x487;
+            let dqdd_dq44 = x472 * x441 + x474 * x444 - x473 * x443 - minv44 * x445
+                - x478 * x446 + k39 * (x482 * x447);
+            let dqdd_dq45 = x473 * x450 + minv44 * x452 + x478 * x453 - x472 * x448
+                - x474 * x451 - k39 * (x482 * x454);
+            let x488 = x483 * x434;
+            let dqdd_dq52 = x475 * x428 - x476 * x429 - x477 * x431 - x478 * x432
+                - minv55 * x433 - k39 * x488;
+            let dqdd_dq53 = -x475 * x436 - x477 * x438 - x478 * x439 - minv55 * x440
+                + x476 * x437 - k39 * x488;
+            let dqdd_dq54 = x475 * x441 + x477 * x444 + x478 * x445 + minv55 * x446
+                - x476 * x443 + k39 * (x483 * x447);
+            let dqdd_dq55 = x476 * x450 - x475 * x448 - x477 * x451 - x478 * x452
+                - minv55 * x453 - k39 * (x483 * x454);
+            let x489 = minv66 * x434;
+            let dqdd_dq62 = x479 * x428 + x483 * x433 - x480 * x429 - x481 * x431
+                - x482 * x432 + k39 * x489;
+            let dqdd_dq63 = x483 * x440 - x479 * x436 - x481 * x438 - x482 * x439
+                + k39 * x489 + x480 * x437;
+            let dqdd_dq64 = x479 * x441 + x481 * x444 + x482 * x445 - x480 * x443
+                - x483 * x446 - k39 * (minv66 * x447);
+            let dqdd_dq65 = x480 * x450 + x483 * x453 - x479 * x448 - x481 * x451
+                - x482 * x452 + k39 * (minv66 * x454);
+            let x490 = qd2 * x77 + k62 + qd5 * x114 - qd3 * x79 - qd4 * x87;
+            let x491 = k24 * (qd3 * x50) - k74 + qd5 * x126 - qd4 * x99;
+            let x492 = x171 + k82 - x172;
+            let x493 = k38 * (qd5 * x22) + k85;
+            let x494 = x148 * x479;
+            let dqdd_dqd11 = x170 * x470 + x182 * x472 + k39 * x494 - x490 * minv11
+                - x151 * x469 - x192 * x475;
+            let x495 = x196 * x479;
+            let dqdd_dqd12 = x173 * x470 + x184 * x472 + x193 * x475 - x135 * minv11
+                - x491 * x469 - k39 * x495;
+            let dqdd_dqd13 = x140 * minv11 + x154 * x469 + x492 * x470 - k39 * x495
+                - x186 * x472 - x194 * x475;
+            let dqdd_dqd14 = x144 * minv11 + x177 * x470 + x493 * x472 + x187 * x475
+                + k39 * (x197 * x479) - x159 * x469;
+            let dqdd_dqd15 = k88 * x475 + x180 * x470 - x147 * minv11 - x163 * x469
+                - x187 * x472 - k39 * (x195 * x479);
+            let dqdd_dqd16 = k91 * x479
+                - k39
+                    * (x148 * minv11 + x191 * x472 - x195 * x475 - x167 * (x469 + x470));
+            let dqdd_dqd21 = x490 * x469 + x151 * minv22 + x170 * x471 + x182 * x473
+                + k39 * (x148 * x480) - x192 * x476;
+            let x496 = x196 * x480;
+            let dqdd_dqd22 = x135 * x469 + x491 * minv22 + x173 * x471 + x184 * x473
+                + x193 * x476 - k39 * x496;
+            let dqdd_dqd23 = x492 * x471 - k39 * x496 - x140 * x469 - x154 * minv22
+                - x186 * x473 - x194 * x476;
+            let dqdd_dqd24 = x159 * minv22 + x177 * x471 + x493 * x473 + x187 * x476
+                + k39 * (x197 * x480) - x144 * x469;
+            let dqdd_dqd25 = k88 * x476 + x147 * x469 + x163 * minv22 + x180 * x471
+                - x187 * x473 - k39 * (x195 * x480);
+            let dqdd_dqd26 = k91 * x480
                 + k39
-                    * (x149 * minv11 + x170 * x494 + x170 * x495 + x201 * x500
-                        - x197 * x497);
-            let dqdd_dqd21 = x515 * x494 + x152 * minv22 + x173 * x496 + x187 * x498
-                - x198 * x501 - k39 * (x149 * x505);
-            let x521 = x202 * x505;
-            let dqdd_dqd22 = x137 * x494 + x516 * minv22 + x176 * x496 + x199 * x501
-                - x189 * x498 - k39 * x521;
-            let dqdd_dqd23 = x517 * x496 - k39 * x521 - x141 * x494 - x157 * minv22
-                - x191 * x498 - x200 * x501;
-            let dqdd_dqd24 = x181 * x496 + x518 * x498 + x192 * x501
-                + k39 * (x203 * x505) - x145 * x494 - x162 * minv22;
-            let dqdd_dqd25 = k88 * x501 + x148 * x494 + x166 * minv22 + x185 * x496
-                - x192 * x498 - k39 * (x201 * x505);
-            let x522 = (x170 * x496).value();
-            let dqdd_dqd26 = k91 * x505
-                - k39 * (x149 * x494 + x170 * minv22 + x197 * x498 - x522 - x201 * x501);
-            let dqdd_dqd31 = x515 * x495 + x187 * x499 - x152 * x496 - x173 * minv33
-                - x198 * x502 - k39 * (x149 * x506);
-            let x523 = x202 * x506;
-            let dqdd_dqd32 = x137 * x495 + x199 * x502 - x516 * x496 - x176 * minv33
-                - x189 * x499 - k39 * x523;
-            let dqdd_dqd33 = x157 * x496 - k39 * x523 - x141 * x495 - x517 * minv33
-                - x191 * x499 - x200 * x502;
-            let dqdd_dqd34 = x162 * x496 + x518 * x499 + x192 * x502
-                + k39 * (x203 * x506) - x145 * x495 - x181 * minv33;
-            let dqdd_dqd35 = k88 * x502 + x148 * x495 - x166 * x496 - x185 * minv33
-                - x192 * x499 - k39 * (x201 * x506);
-            let dqdd_dqd36 = k91 * x506
-                + k39 * (x522 + x201 * x502 - x149 * x495 - x170 * minv33 - x197 * x499);
-            let dqdd_dqd41 = x515 * x497 + x173 * x499 - x152 * x498 - x187 * minv44
-                - x198 * x503 - k39 * (x149 * x507);
-            let x524 = x202 * x507;
-            let dqdd_dqd42 = x137 * x497 + x176 * x499 + x189 * minv44 + x199 * x503
-                - x516 * x498 - k39 * x524;
-            let dqdd_dqd43 = x157 * x498 + x517 * x499 + x191 * minv44 - k39 * x524
-                - x141 * x497 - x200 * x503;
-            let x525 = (x192 * x503).value();
-            let dqdd_dqd44 = x162 * x498 + x181 * x499 + x525 + k39 * (x203 * x507)
-                - x145 * x497 - x518 * minv44;
-            let dqdd_dqd45 = k88 * x503 + x148 * x497 + x185 * x499 + x192 * minv44
-                - x166 * x498 - k39 * (x201 * x507);
-            let dqdd_dqd46 = k91 * x507
-                - k39
-                    * (x149 * x497 - x170 * x498 - x170 * x499 - x197 * minv44
-                        - x201 * x503);
-            let dqdd_dqd51 = x515 * x500 + x173 * x502 + x187 * x503 + x198 * minv55
-                - x152 * x501 - k39 * (x149 * x508);
-            let x526 = x202 * x508;
-            let dqdd_dqd52 = x137 * x500 + x176 * x502 - x516 * x501 - x189 * x503
-                - x199 * minv55 - k39 * x526;
-            let dqdd_dqd53 = x157 * x501 + x517 * x502 + x200 * minv55 - k39 * x526
-                - x141 * x500 - x191 * x503;
-            let dqdd_dqd54 = x162 * x501 + x181 * x502 + x518 * x503
-                + k39 * (x203 * x508) - x145 * x500 - x192 * minv55;
-            let x527 = x201 * x508;
-            let dqdd_dqd55 = x148 * x500 + x185 * x502 - k88 * minv55 - x525
-                - x166 * x501 - k39 * x527;
-            let dqdd_dqd56 = k91 * x508
-                - k39
-                    * (x149 * x500 + x197 * x503 + x201 * minv55 - x170 * x501
-                        - x170 * x502);
-            let dqdd_dqd61 = x515 * x504 + x173 * x506 + x187 * x507
-                + k39 * (x149 * minv66) - x152 * x505 - x198 * x508;
-            let x528 = x202 * minv66;
-            let dqdd_dqd62 = x137 * x504 + x176 * x506 + x199 * x508 + k39 * x528
-                - x516 * x505 - x189 * x507;
-            let dqdd_dqd63 = k39 * x528 + x157 * x505 + x517 * x506 - x141 * x504
-                - x191 * x507 - x200 * x508;
-            let dqdd_dqd64 = x162 * x505 + x181 * x506 + x518 * x507 + x192 * x508
-                - x145 * x504 - k39 * (x203 * minv66);
-            let dqdd_dqd65 = k88 * x508 + x148 * x504 + x185 * x506
-                + k39 * (x201 * minv66) - x166 * x505 - x192 * x507;
-            let dqdd_dqd66 = -k91 * minv66
-                - k39 * (x519 + x197 * x507 - x527 - x170 * x505 - x170 * x506);
+                    * (x148 * x469 + x195 * x476 - x191 * x473 - x167 * (minv22 - x471));
+            let dqdd_dqd31 = x490 * x470 + x182 * x474 + k39 * (x148 * x481)
+                - x151 * x471 - x170 * minv33 - x192 * x477;
+            let x497 = x196 * x481;
+            let dqdd_dqd32 = x135 * x470 + x184 * x474 + x193 * x477 - x491 * x471
+                - x173 * minv33 - k39 * x497;
+            let dqdd_dqd33 = x154 * x471 - k39 * x497 - x140 * x470 - x492 * minv33
+                - x186 * x474 - x194 * x477;
+            let dqdd_dqd34 = x493 * x474 + x187 * x477 + k39 * (x197 * x481)
+                - x144 * x470 - x159 * x471 - x177 * minv33;
+            let dqdd_dqd35 = k88 * x477 + x147 * x470 - x163 * x471 - x180 * minv33
+                - x187 * x474 - k39 * (x195 * x481);
+            let dqdd_dqd36 = k91 * x481
+                + k39
+                    * (x148 * x470 + x195 * x477 - x191 * x474 + x167 * (x471 - minv33));
+            let dqdd_dqd41 = x490 * x472 + x170 * x474 + k39 * (x148 * x482)
+                - x151 * x473 - x182 * minv44 - x192 * x478;
+            let x498 = x196 * x482;
+            let dqdd_dqd42 = x135 * x472 + x173 * x474 + x193 * x478 - x491 * x473
+                - x184 * minv44 - k39 * x498;
+            let dqdd_dqd43 = x154 * x473 + x492 * x474 + x186 * minv44 - k39 * x498
+                - x140 * x472 - x194 * x478;
+            let x499 = (x187 * x478).value();
+            let dqdd_dqd44 = x177 * x474 + x499 + k39 * (x197 * x482) - x144 * x472
+                - x159 * x473 - x493 * minv44;
+            let dqdd_dqd45 = k88 * x478 + x147 * x472 + x180 * x474 + x187 * minv44
+                - x163 * x473 - k39 * (x195 * x482);
+            let dqdd_dqd46 = k91 * x482
+                + k39
+                    * (x148 * x472 + x191 * minv44 + x195 * x478 + x167 * (x473 + x474));
+            let dqdd_dqd51 = x490 * x475 + x170 * x477 + x182 * x478 + x192 * minv55
+                + k39 * (x148 * x483) - x151 * x476;
+            let x500 = x196 * x483;
+            let dqdd_dqd52 = x135 * x475 + x173 * x477 + x184 * x478 - x491 * x476
+                - x193 * minv55 - k39 * x500;
+            let dqdd_dqd53 = x154 * x476 + x492 * x477 + x194 * minv55 - k39 * x500
+                - x140 * x475 - x186 * x478;
+            let dqdd_dqd54 = x177 * x477 + x493 * x478 + k39 * (x197 * x483)
+                - x144 * x475 - x159 * x476 - x187 * minv55;
+            let x501 = x195 * x483;
+            let dqdd_dqd55 = x147 * x475 + x180 * x477 - k88 * minv55 - x499
+                - x163 * x476 - k39 * x501;
+            let dqdd_dqd56 = k91 * x483
+                + k39
+                    * (x148 * x475 - x191 * x478 - x195 * minv55 + x167 * (x476 + x477));
+            let dqdd_dqd61 = x490 * x479 + x170 * x481 + x182 * x482 - x151 * x480
+                - x192 * x483 - k39 * (x148 * minv66);
+            let x502 = x196 * minv66;
+            let dqdd_dqd62 = x135 * x479 + x173 * x481 + x184 * x482 + x193 * x483
+                + k39 * x502 - x491 * x480;
+            let dqdd_dqd63 = k39 * x502 + x154 * x480 + x492 * x481 - x140 * x479
+                - x186 * x482 - x194 * x483;
+            let dqdd_dqd64 = x177 * x481 + x493 * x482 + x187 * x483 - x144 * x479
+                - x159 * x480 - k39 * (x197 * minv66);
+            let dqdd_dqd65 = (k39 * x195 + k88 * x311) * minv66 + x147 * x479
+                + x180 * x481 - x163 * x480 - x187 * x482;
+            let dqdd_dqd66 = k39 * (x494 + x501 - x191 * x482 + x167 * (x480 + x481))
+                - k91 * minv66;
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -4065,7 +3991,7 @@ impl ::dh_model::Parameters<6, 84> for Puma560Motors {
             ],
         )
     }
-    /// Straight-line code: 515 additions, 794 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 513 additions, 793 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -4332,166 +4258,161 @@ impl ::dh_model::Parameters<6, 84> for Puma560Motors {
             let x214 = s3 * x209 - c3 * x71;
             let x215 = k3 * x48 - k0 * x205;
             let x216 = c3 * x48 + s3 * x205;
-            let x217 = c3 * x204;
-            let x218 = s3 * x204;
-            let x219 = s5 * x88;
-            let x220 = c5 * x88;
-            let x221 = c5 * x81 - x219;
-            let x222 = x220 + s5 * x81;
-            let x223 = s4 * x87;
-            let x224 = c4 * x87;
-            let x225 = c4 * x221 - x223;
-            let x226 = -x224 - s4 * x221;
-            let x227 = c5 * x93;
-            let x228 = s5 * x93;
-            let x229 = s5 * x100 + x227;
-            let x230 = x228 - c5 * x100;
-            let x231 = s4 * x95 + c4 * x229;
-            let x232 = s4 * x229 - c4 * x95;
-            let x233 = c5 * x96 - s5 * x97;
-            let x234 = s5 * x96 + c5 * x97;
-            let x235 = s4 * x101 + c4 * x233;
-            let x236 = c4 * x101 - s4 * x233;
-            let x237 = c5 * x89;
-            let x238 = s5 * x89;
-            let x239 = x219 + x237;
-            let x240 = x220 - x238;
-            let x241 = s4 * x83 + c4 * x239;
-            let x242 = c4 * x83 - s4 * x239;
-            let x243 = x133 - c5 * x99;
-            let x244 = s5 * x99 + x132;
-            let x245 = c4 * x243 - s4 * x92;
-            let x246 = -c4 * x92 - s4 * x243;
-            let x247 = x237 + s5 * x82;
-            let x248 = x238 - c5 * x82;
-            let x249 = x223 - c4 * x247;
-            let x250 = x224 + s4 * x247;
-            let x251 = c5 * x90 + x228;
-            let x252 = x227 - s5 * x90;
-            let x253 = s5 * x53;
-            let x254 = c5 * x53;
-            let x255 = s4 * x96 + c4 * x251;
-            let x256 = s4 * x251 - c4 * x96;
-            let x257 = c4 * x253 + k0 * x256 + s4 * x79;
-            let x258 = x254 + k3 * x256;
-            let x259 = k3 * x252 - s4 * x253 + k0 * x255 + c4 * x79;
-            let x260 = s3 * x255 - c3 * x252;
-            let x261 = c5 * x92 + s5 * x95;
-            let x262 = s5 * x92 - c5 * x95;
-            let x263 = c5 * x79;
-            let x264 = s5 * x79;
-            let x265 = x263 + s5 * x78;
-            let x266 = x264 - c5 * x78;
-            let x267 = c4 * x261 - s4 * x98;
-            let x268 = c4 * x98 + s4 * x261;
-            let x269 = k0 * x268 + c4 * x265;
-            let x270 = x266 - k3 * x268;
-            let x271 = k3 * x262 - k0 * x267 + s4 * x265;
-            let x272 = c3 * x262 + s3 * x267;
-            let x273 = x132 - s5 * x94;
-            let x274 = c5 * x94 + x133;
-            let x275 = s4 * x97 - c4 * x273;
-            let x276 = c4 * x97 + s4 * x273;
-            let x277 = c4 * x254 + k0 * x276 - s4 * x78;
-            let x278 = x253 - k3 * x276;
-            let x279 = k3 * x274 + s4 * x254 + k0 * x275 + c4 * x78;
-            let x280 = s3 * x275 - c3 * x274;
-            let x281 = x203 - c4 * x266;
-            let x282 = x202 + s4 * x266;
-            let x283 = k3 * x265 - k0 * x281;
-            let x284 = c3 * x265 + s3 * x281;
-            let x285 = c3 * x282;
-            let x286 = s3 * x282;
-            let x287 = x129 - c6 * x107;
-            let x288 = x131 + s6 * x107;
-            let x289 = s5 * x113;
-            let x290 = c5 * x113;
-            let x291 = x289 + c5 * x287;
-            let x292 = s5 * x287 - x290;
-            let x293 = s4 * x288 + c4 * x291;
-            let x294 = s4 * x291 - c4 * x288;
-            let x295 = c6 * x122 + s6 * x123;
-            let x296 = s6 * x122 - c6 * x123;
-            let x297 = s5 * x127 + c5 * x295;
-            let x298 = s5 * x295 - c5 * x127;
-            let x299 = c4 * x297 - s4 * x296;
-            let x300 = c4 * x296 + s4 * x297;
-            let x301 = c6 * x119;
-            let x302 = s6 * x119;
-            let x303 = s6 * x126 + x301;
-            let x304 = x302 - c6 * x126;
-            let x305 = c5 * x303 - s5 * x121;
-            let x306 = c5 * x121 + s5 * x303;
-            let x307 = c4 * x305 - s4 * x304;
-            let x308 = -c4 * x304 - s4 * x305;
-            let x309 = x128 + s6 * x108;
-            let x310 = x130 - c6 * x108;
-            let x311 = x289 + c5 * x309;
-            let x312 = x290 - s5 * x309;
-            let x313 = c4 * x311 - s4 * x310;
-            let x314 = -c4 * x310 - s4 * x311;
-            let x315 = s6 * x117;
-            let x316 = c6 * x117;
-            let x317 = c6 * x125 - x315;
-            let x318 = s6 * x125 + x316;
-            let x319 = s5 * x118 + c5 * x317;
-            let x320 = s5 * x317 - c5 * x118;
-            let x321 = c4 * x319 - s4 * x318;
-            let x322 = -c4 * x318 - s4 * x319;
-            let x323 = x128 - x129;
-            let x324 = x130 + x131;
-            let x325 = s5 * x109 + c5 * x323;
-            let x326 = s5 * x323 - c5 * x109;
-            let x327 = c4 * x325 - s4 * x324;
-            let x328 = c4 * x324 + s4 * x325;
-            let x329 = c6 * x116 + x302;
-            let x330 = x301 - s6 * x116;
-            let x331 = s6 * x79;
-            let x332 = c6 * x79;
-            let x333 = s5 * x122 + c5 * x329;
-            let x334 = s5 * x329 - c5 * x122;
-            let x335 = c5 * x331 + s5 * x105;
-            let x336 = s5 * x331 - c5 * x105;
-            let x337 = s4 * x330 + c4 * x333;
-            let x338 = s4 * x333 - c4 * x330;
-            let x339 = s4 * x332 + k0 * x338 + c4 * x335;
-            let x340 = x336 - k3 * x338;
-            let x341 = k3 * x334 - c4 * x332 + s4 * x335 - k0 * x337;
-            let x342 = c3 * x334 + s3 * x337;
-            let x343 = x316 - s6 * x120;
-            let x344 = c6 * x120 + x315;
-            let x345 = s5 * x123 + c5 * x343;
-            let x346 = s5 * x343 - c5 * x123;
-            let x347 = c5 * x332 + s5 * x104;
-            let x348 = s5 * x332 - c5 * x104;
-            let x349 = c4 * x345 - s4 * x344;
-            let x350 = c4 * x344 + s4 * x345;
-            let x351 = k0 * x350 - s4 * x331 + c4 * x347;
-            let x352 = x348 - k3 * x350;
-            let x353 = c4 * x331 + k3 * x346 + s4 * x347 - k0 * x349;
-            let x354 = c3 * x346 + s3 * x349;
-            let x355 = c6 * x118 - s6 * x121;
-            let x356 = s6 * x118 + c6 * x121;
-            let x357 = c6 * x105 - s6 * x104;
-            let x358 = s6 * x105 + c6 * x104;
-            let x359 = c5 * x355 - s5 * x124;
-            let x360 = c5 * x124 + s5 * x355;
-            let x361 = c5 * x357;
-            let x362 = s5 * x357;
-            let x363 = c4 * x359 - s4 * x356;
-            let x364 = c4 * x356 + s4 * x359;
-            let x365 = k0 * x364 - s4 * x358 + c4 * x361;
-            let x366 = x362 - k3 * x364;
-            let x367 = k3 * x360 + c4 * x358 + s4 * x361 - k0 * x363;
-            let x368 = c3 * x360 + s3 * x363;
-            let x369 = x264 - c5 * x358;
-            let x370 = x263 + s5 * x358;
-            let x371 = c4 * x369 - s4 * x357;
-            let x372 = c4 * x357 + s4 * x369;
-            let x373 = k3 * x370 + k0 * x371;
-            let x374 = s3 * x371 - c3 * x370;
-            let x375 = c3 * x372;
-            let x376 = s3 * x372;
+            let x217 = k0 * c3 + k3 * s3;
+            let x218 = s5 * x88;
+            let x219 = c5 * x88;
+            let x220 = c5 * x81 - x218;
+            let x221 = x219 + s5 * x81;
+            let x222 = s4 * x87;
+            let x223 = c4 * x87;
+            let x224 = c4 * x220 - x222;
+            let x225 = -x223 - s4 * x220;
+            let x226 = c5 * x93;
+            let x227 = s5 * x93;
+            let x228 = s5 * x100 + x226;
+            let x229 = x227 - c5 * x100;
+            let x230 = s4 * x95 + c4 * x228;
+            let x231 = s4 * x228 - c4 * x95;
+            let x232 = c5 * x96 - s5 * x97;
+            let x233 = s5 * x96 + c5 * x97;
+            let x234 = s4 * x101 + c4 * x232;
+            let x235 = c4 * x101 - s4 * x232;
+            let x236 = c5 * x89;
+            let x237 = s5 * x89;
+            let x238 = x218 + x236;
+            let x239 = x219 - x237;
+            let x240 = s4 * x83 + c4 * x238;
+            let x241 = c4 * x83 - s4 * x238;
+            let x242 = x133 - c5 * x99;
+            let x243 = s5 * x99 + x132;
+            let x244 = c4 * x242 - s4 * x92;
+            let x245 = -c4 * x92 - s4 * x242;
+            let x246 = x236 + s5 * x82;
+            let x247 = x237 - c5 * x82;
+            let x248 = x222 - c4 * x246;
+            let x249 = x223 + s4 * x246;
+            let x250 = c5 * x90 + x227;
+            let x251 = x226 - s5 * x90;
+            let x252 = s5 * x53;
+            let x253 = c5 * x53;
+            let x254 = s4 * x96 + c4 * x250;
+            let x255 = s4 * x250 - c4 * x96;
+            let x256 = c4 * x252 + k0 * x255 + s4 * x79;
+            let x257 = x253 + k3 * x255;
+            let x258 = k3 * x251 - s4 * x252 + k0 * x254 + c4 * x79;
+            let x259 = s3 * x254 - c3 * x251;
+            let x260 = c5 * x92 + s5 * x95;
+            let x261 = s5 * x92 - c5 * x95;
+            let x262 = c5 * x79;
+            let x263 = s5 * x79;
+            let x264 = x262 + s5 * x78;
+            let x265 = x263 - c5 * x78;
+            let x266 = c4 * x260 - s4 * x98;
+            let x267 = c4 * x98 + s4 * x260;
+            let x268 = k0 * x267 + c4 * x264;
+            let x269 = x265 - k3 * x267;
+            let x270 = k3 * x261 - k0 * x266 + s4 * x264;
+            let x271 = c3 * x261 + s3 * x266;
+            let x272 = x132 - s5 * x94;
+            let x273 = c5 * x94 + x133;
+            let x274 = s4 * x97 - c4 * x272;
+            let x275 = c4 * x97 + s4 * x272;
+            let x276 = c4 * x253 + k0 * x275 - s4 * x78;
+            let x277 = x252 - k3 * x275;
+            let x278 = k3 * x273 + s4 * x253 + k0 * x274 + c4 * x78;
+            let x279 = s3 * x274 - c3 * x273;
+            let x280 = x203 - c4 * x265;
+            let x281 = x202 + s4 * x265;
+            let x282 = k3 * x264 - k0 * x280;
+            let x283 = c3 * x264 + s3 * x280;
+            let x284 = x129 - c6 * x107;
+            let x285 = x131 + s6 * x107;
+            let x286 = s5 * x113;
+            let x287 = c5 * x113;
+            let x288 = x286 + c5 * x284;
+            let x289 = s5 * x284 - x287;
+            let x290 = s4 * x285 + c4 * x288;
+            let x291 = s4 * x288 - c4 * x285;
+            let x292 = c6 * x122 + s6 * x123;
+            let x293 = s6 * x122 - c6 * x123;
+            let x294 = s5 * x127 + c5 * x292;
+            let x295 = s5 * x292 - c5 * x127;
+            let x296 = c4 * x294 - s4 * x293;
+            let x297 = c4 * x293 + s4 * x294;
+            let x298 = c6 * x119;
+            let x299 = s6 * x119;
+            let x300 = s6 * x126 + x298;
+            let x301 = x299 - c6 * x126;
+            let x302 = c5 * x300 - s5 * x121;
+            let x303 = c5 * x121 + s5 * x300;
+            let x304 = c4 * x302 - s4 * x301;
+            let x305 = -c4 * x301 - s4 * x302;
+            let x306 = x128 + s6 * x108;
+            let x307 = x130 - c6 * x108;
+            let x308 = x286 + c5 * x306;
+            let x309 = x287 - s5 * x306;
+            let x310 = c4 * x308 - s4 * x307;
+            let x311 = -c4 * x307 - s4 * x308;
+            let x312 = s6 * x117;
+            let x313 = c6 * x117;
+            let x314 = c6 * x125 - x312;
+            let x315 = s6 * x125 + x313;
+            let x316 = s5 * x118 + c5 * x314;
+            let x317 = s5 * x314 - c5 * x118;
+            let x318 = c4 * x316 - s4 * x315;
+            let x319 = -c4 * x315 - s4 * x316;
+            let x320 = x128 - x129;
+            let x321 = x130 + x131;
+            let x322 = s5 * x109 + c5 * x320;
+            let x323 = s5 * x320 - c5 * x109;
+            let x324 = c4 * x322 - s4 * x321;
+            let x325 = c4 * x321 + s4 * x322;
+            let x326 = c6 * x116 + x299;
+            let x327 = x298 - s6 * x116;
+            let x328 = s6 * x79;
+            let x329 = c6 * x79;
+            let x330 = s5 * x122 + c5 * x326;
+            let x331 = s5 * x326 - c5 * x122;
+            let x332 = c5 * x328 + s5 * x105;
+            let x333 = s5 * x328 - c5 * x105;
+            let x334 = s4 * x327 + c4 * x330;
+            let x335 = s4 * x330 - c4 * x327;
+            let x336 = s4 * x329 + k0 * x335 + c4 * x332;
+            let x337 = x333 - k3 * x335;
+            let x338 = k3 * x331 - c4 * x329 + s4 * x332 - k0 * x334;
+            let x339 = c3 * x331 + s3 * x334;
+            let x340 = x313 - s6 * x120;
+            let x341 = c6 * x120 + x312;
+            let x342 = s5 * x123 + c5 * x340;
+            let x343 = s5 * x340 - c5 * x123;
+            let x344 = c5 * x329 + s5 * x104;
+            let x345 = s5 * x329 - c5 * x104;
+            let x346 = c4 * x342 - s4 * x341;
+            let x347 = c4 * x341 + s4 * x342;
+            let x348 = k0 * x347 - s4 * x328 + c4 * x344;
+            let x349 = x345 - k3 * x347;
+            let x350 = c4 * x328 + k3 * x343 + s4 * x344 - k0 * x346;
+            let x351 = c3 * x343 + s3 * x346;
+            let x352 = c6 * x118 - s6 * x121;
+            let x353 = s6 * x118 + c6 * x121;
+            let x354 = c6 * x105 - s6 * x104;
+            let x355 = s6 * x105 + c6 * x104;
+            let x356 = c5 * x352 - s5 * x124;
+            let x357 = c5 * x124 + s5 * x352;
+            let x358 = c5 * x354;
+            let x359 = s5 * x354;
+            let x360 = c4 * x356 - s4 * x353;
+            let x361 = c4 * x353 + s4 * x356;
+            let x362 = k0 * x361 - s4 * x355 + c4 * x358;
+            let x363 = x359 - k3 * x361;
+            let x364 = k3 * x357 + c4 * x355 + s4 * x358 - k0 * x360;
+            let x365 = c3 * x357 + s3 * x360;
+            let x366 = x263 - c5 * x355;
+            let x367 = x262 + s5 * x355;
+            let x368 = c4 * x366 - s4 * x354;
+            let x369 = c4 * x354 + s4 * x366;
+            let x370 = k3 * x367 + k0 * x368;
+            let x371 = s3 * x368 - c3 * x367;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -4572,66 +4493,68 @@ impl ::dh_model::Parameters<6, 84> for Puma560Motors {
                         * (k0 * x210 + k1 * (s3 * x71 + c3 * x209) - s3 * x211
                             + c3 * x212) - s2 * (k1 * x214 + c3 * x211 + s3 * x212))
                         .get(),
-                    (c2 * (k1 * (c3 * x205 - s3 * x48) - k3 * x217 - k0 * (x204 - x218))
-                        - s2 * (-k0 * x217 - k3 * x218 + k1 * x216))
+                    (c2
+                        * (k1 * (c3 * x205 - s3 * x48) - k3 * (c3 * x204)
+                            - k0 * (x204 - s3 * x204)) - s2 * (k1 * x216 - x217 * x204))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (s2 * (c3 * x225 - s3 * x222) + c2 * (c3 * x222 + s3 * x225)).get(),
-                    (-s2 * (c3 * x231 - s3 * x230) - c2 * (c3 * x230 + s3 * x231)).get(),
-                    (s2 * (c3 * x235 - s3 * x234) + c2 * (c3 * x234 + s3 * x235)).get(),
-                    (s2 * (s3 * x240 + c3 * x241) + c2 * (s3 * x241 - c3 * x240)).get(),
-                    (s2 * (s3 * x244 + c3 * x245) + c2 * (s3 * x245 - c3 * x244)).get(),
-                    (s2 * (s3 * x248 + c3 * x249) + c2 * (s3 * x249 - c3 * x248)).get(),
-                    (s2 * (k1 * x260 + s3 * x258 + c3 * x257)
+                    (s2 * (c3 * x224 - s3 * x221) + c2 * (c3 * x221 + s3 * x224)).get(),
+                    (-s2 * (c3 * x230 - s3 * x229) - c2 * (c3 * x229 + s3 * x230)).get(),
+                    (s2 * (c3 * x234 - s3 * x233) + c2 * (c3 * x233 + s3 * x234)).get(),
+                    (s2 * (s3 * x239 + c3 * x240) + c2 * (s3 * x240 - c3 * x239)).get(),
+                    (s2 * (s3 * x243 + c3 * x244) + c2 * (s3 * x244 - c3 * x243)).get(),
+                    (s2 * (s3 * x247 + c3 * x248) + c2 * (s3 * x248 - c3 * x247)).get(),
+                    (s2 * (k1 * x259 + s3 * x257 + c3 * x256)
                         - c2
-                            * (k0 * x256 + k1 * (s3 * x252 + c3 * x255) + c3 * x258
-                                - s3 * x257))
+                            * (k0 * x255 + k1 * (s3 * x251 + c3 * x254) + c3 * x257
+                                - s3 * x256))
                         .get(),
-                    (s2 * (k1 * x272 - s3 * x270 + c3 * x269)
+                    (s2 * (k1 * x271 - s3 * x269 + c3 * x268)
                         - c2
-                            * (k0 * x268 + k1 * (c3 * x267 - s3 * x262) - c3 * x270
-                                - s3 * x269))
+                            * (k0 * x267 + k1 * (c3 * x266 - s3 * x261) - c3 * x269
+                                - s3 * x268))
                         .get(),
-                    (-s2 * (k1 * x280 + s3 * x278 - c3 * x277)
+                    (-s2 * (k1 * x279 + s3 * x277 - c3 * x276)
                         - c2
-                            * (k0 * x276 - k1 * (s3 * x274 + c3 * x275) - c3 * x278
-                                - s3 * x277))
+                            * (k0 * x275 - k1 * (s3 * x273 + c3 * x274) - c3 * x277
+                                - s3 * x276))
                         .get(),
-                    (c2 * (k1 * (c3 * x281 - s3 * x265) - k3 * x285 - k0 * (x282 - x286))
-                        - s2 * (-k0 * x285 - k3 * x286 + k1 * x284))
+                    (c2
+                        * (k1 * (c3 * x280 - s3 * x264) - k3 * (c3 * x281)
+                            - k0 * (x281 - s3 * x281)) - s2 * (k1 * x283 - x217 * x281))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-s2 * (c3 * x293 - s3 * x292) - c2 * (c3 * x292 + s3 * x293)).get(),
-                    (-s2 * (c3 * x299 - s3 * x298) - c2 * (c3 * x298 + s3 * x299)).get(),
-                    (s2 * (c3 * x307 - s3 * x306) + c2 * (c3 * x306 + s3 * x307)).get(),
-                    (s2 * (s3 * x312 + c3 * x313) + c2 * (s3 * x313 - c3 * x312)).get(),
-                    (s2 * (c3 * x321 - s3 * x320) + c2 * (c3 * x320 + s3 * x321)).get(),
-                    (-s2 * (c3 * x327 - s3 * x326) - c2 * (c3 * x326 + s3 * x327)).get(),
-                    (s2 * (k1 * x342 - s3 * x340 + c3 * x339)
+                    (-s2 * (c3 * x290 - s3 * x289) - c2 * (c3 * x289 + s3 * x290)).get(),
+                    (-s2 * (c3 * x296 - s3 * x295) - c2 * (c3 * x295 + s3 * x296)).get(),
+                    (s2 * (c3 * x304 - s3 * x303) + c2 * (c3 * x303 + s3 * x304)).get(),
+                    (s2 * (s3 * x309 + c3 * x310) + c2 * (s3 * x310 - c3 * x309)).get(),
+                    (s2 * (c3 * x318 - s3 * x317) + c2 * (c3 * x317 + s3 * x318)).get(),
+                    (-s2 * (c3 * x324 - s3 * x323) - c2 * (c3 * x323 + s3 * x324)).get(),
+                    (s2 * (k1 * x339 - s3 * x337 + c3 * x336)
                         - c2
-                            * (k0 * x338 + k1 * (c3 * x337 - s3 * x334) - c3 * x340
-                                - s3 * x339))
+                            * (k0 * x335 + k1 * (c3 * x334 - s3 * x331) - c3 * x337
+                                - s3 * x336))
                         .get(),
-                    (s2 * (k1 * x354 - s3 * x352 + c3 * x351)
+                    (s2 * (k1 * x351 - s3 * x349 + c3 * x348)
                         - c2
-                            * (k0 * x350 + k1 * (c3 * x349 - s3 * x346) - c3 * x352
-                                - s3 * x351))
+                            * (k0 * x347 + k1 * (c3 * x346 - s3 * x343) - c3 * x349
+                                - s3 * x348))
                         .get(),
-                    (s2 * (k1 * x368 - s3 * x366 + c3 * x365)
+                    (s2 * (k1 * x365 - s3 * x363 + c3 * x362)
                         - c2
-                            * (k0 * x364 + k1 * (c3 * x363 - s3 * x360) - c3 * x366
-                                - s3 * x365))
+                            * (k0 * x361 + k1 * (c3 * x360 - s3 * x357) - c3 * x363
+                                - s3 * x362))
                         .get(),
-                    (s2 * (k0 * x375 + k3 * x376 + k1 * x374)
+                    (s2 * (x217 * x369 + k1 * x371)
                         - c2
-                            * (k3 * x375 + k1 * (s3 * x370 + c3 * x371)
-                                + k0 * (x372 - x376)))
+                            * (k3 * (c3 * x369) + k1 * (s3 * x367 + c3 * x368)
+                                + k0 * (x369 - s3 * x369)))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4693,30 +4616,30 @@ impl ::dh_model::Parameters<6, 84> for Puma560Motors {
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x226.get(),
-                    x232.get(),
-                    x236.get(),
-                    x242.get(),
-                    x246.get(),
-                    x250.get(),
-                    (x259 - k0 * x260).get(),
-                    (-x271 - k0 * x272).get(),
-                    (k0 * x280 - x279).get(),
-                    (x283 + k0 * x284).get(),
+                    x225.get(),
+                    x231.get(),
+                    x235.get(),
+                    x241.get(),
+                    x245.get(),
+                    x249.get(),
+                    (x258 - k0 * x259).get(),
+                    (-x270 - k0 * x271).get(),
+                    (k0 * x279 - x278).get(),
+                    (x282 + k0 * x283).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x294.get(),
-                    x300.get(),
-                    x308.get(),
-                    x314.get(),
-                    x322.get(),
-                    x328.get(),
-                    (-x341 - k0 * x342).get(),
-                    (-x353 - k0 * x354).get(),
-                    (-x367 - k0 * x368).get(),
-                    (x373 - k0 * x374).get(),
+                    x291.get(),
+                    x297.get(),
+                    x305.get(),
+                    x311.get(),
+                    x319.get(),
+                    x325.get(),
+                    (-x338 - k0 * x339).get(),
+                    (-x350 - k0 * x351).get(),
+                    (-x364 - k0 * x365).get(),
+                    (x370 - k0 * x371).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4777,30 +4700,30 @@ impl ::dh_model::Parameters<6, 84> for Puma560Motors {
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x226.get(),
-                    x232.get(),
-                    x236.get(),
-                    x242.get(),
-                    x246.get(),
-                    x250.get(),
-                    x259.get(),
-                    (-x271).get(),
-                    (-x279).get(),
-                    x283.get(),
+                    x225.get(),
+                    x231.get(),
+                    x235.get(),
+                    x241.get(),
+                    x245.get(),
+                    x249.get(),
+                    x258.get(),
+                    (-x270).get(),
+                    (-x278).get(),
+                    x282.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x294.get(),
-                    x300.get(),
-                    x308.get(),
-                    x314.get(),
-                    x322.get(),
-                    x328.get(),
-                    (-x341).get(),
-                    (-x353).get(),
-                    (-x367).get(),
-                    x373.get(),
+                    x291.get(),
+                    x297.get(),
+                    x305.get(),
+                    x311.get(),
+                    x319.get(),
+                    x325.get(),
+                    (-x338).get(),
+                    (-x350).get(),
+                    (-x364).get(),
+                    x370.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4861,29 +4784,29 @@ impl ::dh_model::Parameters<6, 84> for Puma560Motors {
                     qd4.get(),
                     x137.get(),
                     (x137 * x137).get(),
-                    x222.get(),
-                    (-x230).get(),
-                    x234.get(),
-                    (-x240).get(),
-                    (-x244).get(),
-                    (-x248).get(),
-                    (-x254).get(),
-                    x266.get(),
-                    x253.get(),
+                    x221.get(),
+                    (-x229).get(),
+                    x233.get(),
+                    (-x239).get(),
+                    (-x243).get(),
+                    (-x247).get(),
+                    (-x253).get(),
+                    x265.get(),
+                    x252.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-x292).get(),
-                    (-x298).get(),
-                    x306.get(),
-                    (-x312).get(),
-                    x320.get(),
-                    (-x326).get(),
-                    x336.get(),
-                    x348.get(),
-                    x362.get(),
+                    (-x289).get(),
+                    (-x295).get(),
+                    x303.get(),
+                    (-x309).get(),
+                    x317.get(),
+                    (-x323).get(),
+                    x333.get(),
+                    x345.get(),
+                    x359.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4959,15 +4882,15 @@ impl ::dh_model::Parameters<6, 84> for Puma560Motors {
                     qd5.get(),
                     x138.get(),
                     (x138 * x138).get(),
-                    (-x288).get(),
-                    x296.get(),
-                    (-x304).get(),
-                    (-x310).get(),
-                    (-x318).get(),
-                    x324.get(),
-                    x332.get(),
-                    (-x331).get(),
-                    (-x358).get(),
+                    (-x285).get(),
+                    x293.get(),
+                    (-x301).get(),
+                    (-x307).get(),
+                    (-x315).get(),
+                    x321.get(),
+                    x329.get(),
+                    (-x328).get(),
+                    (-x355).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -6111,7 +6034,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 273 additions, 298 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 273 additions, 291 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn inverse_dynamics_with<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -6359,12 +6282,12 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             let x123 = base18 * x31 - base16 * x34 - base19 * (x27 - x28) + base15 * x23
                 + base21 * x15 + x101 * x36 + s4 * x117 + k0 * x120 + c4 * x116;
             let x124 = (base15 - x102) * x30 + base16 * (x26 - x28) - base19 * x33
-                - base20 * x15 + x101 * x37 + k5 * (base20 * x24) + x118 - k3 * x120;
+                + x101 * x37 - base20 * (x15 - k5 * x24) + x118 - k3 * x120;
             let x125 = (base15 - k5 * base20) * x29 - x25 * x102 - x101 * (x26 - x27)
                 + base16 * (x23 - x31) + base19 * (x30 + x24) + base21 * x20
                 - base20 * x21 - k3 * x115 - c4 * x117 - k0 * x119 + s4 * x116;
             let x126 = s3 * x121 - c3 * x122;
-            let tau1 = qdd1 * base1 + qd1 * base2 + base3 * x93 + base4 * (x93 * x93)
+            let tau1 = qdd1 * base1 + qd1 * base2 + x93 * (base3 + base4 * x93)
                 + s2
                     * (base9 * x5 + base5 * x7 + base7 * x13 + base8 * (x10 - x11)
                         - x99 * x14 + k1 * x126 + c3 * x123 - s3 * x124)
@@ -6373,16 +6296,16 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
                         + x99 * (x5 + x7) + k4 * (base10 * x8)
                         + k0 * (base20 * x36 - base21 * x37 - x120) + s3 * x123
                         + c3 * x124 - k1 * (s3 * x122 + c3 * x121));
-            let tau2 = qd2 * base12 + base13 * x94 + qdd2 * x100 + base14 * (x94 * x94)
+            let tau2 = qd2 * base12 + qdd2 * x100 + x94 * (base13 + base14 * x94)
                 + base7 * x3 + base8 * x4 + k2 * (base10 * c2 - base11 * s2)
                 - (base5 - k4 * base10) * x12 + x99 * (x9 - x10) - x125 - k0 * x126;
-            let tau3 = qdd3 * base22 + qd3 * base23 + base24 * x95 + base25 * (x95 * x95)
+            let tau3 = qdd3 * base22 + qd3 * base23 + x95 * (base24 + base25 * x95)
                 - x125;
-            let tau4 = qdd4 * base33 + qd4 * base34 + base35 * x96 + base36 * (x96 * x96)
+            let tau4 = qdd4 * base33 + qd4 * base34 + x96 * (base35 + base36 * x96)
                 + x118;
-            let tau5 = qdd5 * base44 + qd5 * base45 + base46 * x97 + base47 * (x97 * x97)
+            let tau5 = qdd5 * base44 + qd5 * base45 + x97 * (base46 + base47 * x97)
                 - x112;
-            let tau6 = qdd6 * base55 + qd6 * base56 + base57 * x98 + base58 * (x98 * x98)
+            let tau6 = qdd6 * base55 + qd6 * base56 + x98 * (base57 + base58 * x98)
                 + x107;
             ::dh_model::nalgebra::SVector::<
                 Real,
@@ -6480,7 +6403,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             || body::<Real, true>(q, base),
         )
     }
-    /// Straight-line code: 142 additions, 175 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 140 additions, 172 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6597,44 +6520,43 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             let m45 = -x32;
             let x33 = c4 * x29;
             let x34 = s4 * x29;
-            let x35 = k0 * x34 + s4 * x28 - c4 * x31;
-            let x36 = x32 + k1 * x34;
-            let x37 = k1 * x30 - k0 * x33 - s4 * x31 - c4 * x28;
-            let m35 = -x37;
-            let x38 = c3 * x30 + s3 * x33;
-            let m25 = -k0 * x38 - x37;
-            let m15 = s2 * (k2 * x38 + s3 * x36 + c3 * x35)
-                - c2 * (k0 * x34 + k2 * (c3 * x33 - s3 * x30) + c3 * x36 - s3 * x35);
-            let x39 = base52 + x24;
-            let x40 = base52 - x24;
-            let x41 = k4 * (x4 * x25) + k3 * (x3 * x40);
-            let x42 = base31 - x30;
-            let x43 = base32 - x9;
-            let x44 = base26 + k3 * x39 - x41;
-            let x45 = base28 - x31;
-            let x46 = base27 + x3 * x25 - x4 * x40;
-            let x47 = base30 - x32;
-            let x48 = base29 + k3 * x39 + x41;
-            let x49 = c4 * x43 - s4 * x42;
-            let x50 = s4 * x43 + c4 * x42;
-            let x51 = s4 * x47 + c4 * x46;
-            let x52 = k0 * x50 - x51;
-            let x53 = k1 * x50 + x48;
-            let x54 = k0 * x49 - c4 * x47 + s4 * x46;
+            let x35 = x28 + k0 * x29;
+            let x36 = c4 * x31 - s4 * x35;
+            let x37 = x32 + k1 * x34;
+            let x38 = k1 * x30 - s4 * x31 - c4 * x35;
+            let m35 = -x38;
+            let x39 = c3 * x30 + s3 * x33;
+            let m25 = -x38 - k0 * x39;
+            let m15 = s2 * (k2 * x39 + s3 * x37 - c3 * x36)
+                - c2 * (k0 * x34 + k2 * (c3 * x33 - s3 * x30) + c3 * x37 + s3 * x36);
+            let x40 = base52 + x24;
+            let x41 = base52 - x24;
+            let x42 = k4 * (x4 * x25) + k3 * (x3 * x41);
+            let x43 = base31 - x30;
+            let x44 = base32 - x9;
+            let x45 = base26 + k3 * x40 - x42;
+            let x46 = base28 - x31;
+            let x47 = base27 + x3 * x25 - x4 * x41;
+            let x48 = base30 - x32;
+            let x49 = base29 + k3 * x40 + x42;
+            let x50 = c4 * x44 - s4 * x43;
+            let x51 = s4 * x44 + c4 * x43;
+            let x52 = s4 * x48 + c4 * x47;
+            let x53 = k0 * x51 - x52;
+            let x54 = k0 * x50 - c4 * x48 + s4 * x47;
             let m34 = -x54;
-            let x55 = s3 * x49;
-            let m24 = k0 * x55 - x54;
-            let m14 = c2 * (k0 * x50 + k2 * (c3 * x49) + c3 * x53 - s3 * x52)
-                - s2 * (k2 * x55 + c3 * x52 + s3 * x53);
-            let x56 = x28 + x44;
-            let x57 = x28 - x44;
-            let x58 = k3 * (x5 * x57) - k4 * (x6 * x45);
-            let x59 = base20 + x50;
+            let x55 = k2 * x50 + k1 * x51 + x49;
+            let m24 = k0 * (s3 * x50) - x54;
+            let m14 = c2 * (k0 * x51 + c3 * x55 - s3 * x53) - s2 * (c3 * x53 + s3 * x55);
+            let x56 = x28 + x45;
+            let x57 = x28 - x45;
+            let x58 = k3 * (x5 * x57) - k4 * (x6 * x46);
+            let x59 = base20 + x51;
             let x60 = base21 + x29;
             let x61 = base15 + k5 * x29 + k3 * x56 - x58;
-            let x62 = base17 - k1 * x60 - k0 * x50 + x51;
-            let x63 = base16 - x5 * x45 + k1 * x49 - x6 * x57;
-            let x64 = k6 * x59 + x48;
+            let x62 = base17 - k1 * x60 - k0 * x51 + x52;
+            let x63 = base16 - x5 * x46 + k1 * x50 - x6 * x57;
+            let x64 = k6 * x59 + x49;
             let x65 = base19 + x54;
             let x66 = base18 + k5 * x29 + k6 * x59 + k3 * x56 + x58;
             let x67 = c3 * x60 + s3 * x59;
@@ -6646,16 +6568,16 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
             let x71 = x64 + x61;
             let x72 = x61 - x64;
             let x73 = k3 * (x7 * x72) - k4 * (x8 * x62);
-            let x74 = base5 + k7 * x49 + k3 * x71 + x73;
+            let x74 = base5 + k7 * x50 + k3 * x71 + x73;
             let x75 = base10 - x68;
-            let x76 = k7 * x49 + k5 * x75 + k3 * x71 - x73;
+            let x76 = k7 * x50 + k5 * x75 + k3 * x71 - x73;
             let m22 = base9 + k5 * x75 + x66;
-            let m12 = s2 * (base7 - k0 * x49 + k2 * x68 - x69) + c2 * (base8 - x70);
+            let m12 = s2 * (base7 - k0 * x50 + k2 * x68 - x69) + c2 * (base8 - x70);
             let m11 = base1
                 + k4 * ((c2 * s2) * (base6 + x7 * x62 - k0 * (base11 + x67) + x8 * x72))
                 + k3 * (x74 + x76 - (c2 * c2 - s2 * s2) * (x74 - x76));
             let m33 = base22 + x66;
-            let m44 = base33 + x48;
+            let m44 = base33 + x49;
             let m55 = base44 + x28;
             let m66 = base52 + base55;
             ::dh_model::nalgebra::SMatrix::<

@@ -190,7 +190,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             tool: ::dh_model::Placement::IDENTITY,
         }
     }
-    /// Straight-line code: 26 additions, 48 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 25 additions, 48 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_kinematics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -227,27 +227,28 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x3 = c1 * s23;
             let x4 = s1 * c23;
             let x5 = s1 * s23;
-            let x6 = c4 * x2 - s1 * s4;
-            let x7 = c4 * s1 + s4 * x2;
-            let x8 = c1 * s4 + c4 * x4;
-            let x9 = s4 * x4 - c1 * c4;
-            let x10 = c4 * s23;
-            let x11 = s4 * s23;
-            let x12 = c5 * x6 - s5 * x3;
-            let x13 = c5 * x8 - s5 * x5;
-            let x14 = s5 * c23 + c5 * x10;
+            let x6 = c2 - s23;
+            let x7 = c4 * x2 - s1 * s4;
+            let x8 = c4 * s1 + s4 * x2;
+            let x9 = c1 * s4 + c4 * x4;
+            let x10 = s4 * x4 - c1 * c4;
+            let x11 = c4 * s23;
+            let x12 = s4 * s23;
+            let x13 = c5 * x7 - s5 * x3;
+            let x14 = c5 * x9 - s5 * x5;
+            let x15 = s5 * c23 + c5 * x11;
             ::dh_model::nalgebra::Matrix4::new(
-                (c6 * x12 - s6 * x7).get(),
-                (-c6 * x7 - s6 * x12).get(),
-                (-c5 * x3 - s5 * x6).get(),
-                (k0 * s1 + k1 * x2 + k2 * (c1 * c2 - x3)).get(),
-                (c6 * x13 - s6 * x9).get(),
-                (-c6 * x9 - s6 * x13).get(),
-                (-c5 * x5 - s5 * x8).get(),
-                (k1 * x4 - k0 * c1 + k2 * (c2 * s1 - x5)).get(),
-                (c6 * x14 - s6 * x11).get(),
-                (-c6 * x11 - s6 * x14).get(),
-                (c5 * c23 - s5 * x10).get(),
+                (c6 * x13 - s6 * x8).get(),
+                (-c6 * x8 - s6 * x13).get(),
+                (-c5 * x3 - s5 * x7).get(),
+                (k0 * s1 + k1 * x2 + k2 * (c1 * x6)).get(),
+                (c6 * x14 - s6 * x10).get(),
+                (-c6 * x10 - s6 * x14).get(),
+                (-c5 * x5 - s5 * x9).get(),
+                (k1 * x4 - k0 * c1 + k2 * (s1 * x6)).get(),
+                (c6 * x15 - s6 * x12).get(),
+                (-c6 * x12 - s6 * x15).get(),
+                (c5 * c23 - s5 * x11).get(),
                 (k1 * s23 + k3 + k2 * (s2 + c23)).get(),
                 ::dh_model::nalgebra::zero::<Real>(),
                 ::dh_model::nalgebra::zero::<Real>(),
@@ -264,7 +265,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 31 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 30 additions, 59 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn link_frames<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -308,21 +309,22 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x10 = s1 * c23;
             let x11 = s1 * s23;
             let x12 = -x11;
-            let x13 = x5 + k2 * x7 - k1 * x8;
-            let x14 = k2 * x10 - x6 - k1 * x11;
-            let x15 = k2 * s23 + k3 + k1 * (s2 + c23);
-            let x16 = c4 * x7 - s1 * s4;
-            let x17 = c4 * s1 + s4 * x7;
-            let x18 = c1 * s4 + c4 * x10;
-            let x19 = s4 * x10 - c1 * c4;
-            let x20 = c4 * s23;
-            let x21 = s4 * s23;
-            let x22 = c5 * x16 - s5 * x8;
-            let x23 = -c5 * x8 - s5 * x16;
-            let x24 = c5 * x18 - s5 * x11;
-            let x25 = -c5 * x11 - s5 * x18;
-            let x26 = s5 * c23 + c5 * x20;
-            let x27 = c5 * c23 - s5 * x20;
+            let x13 = k2 * c23 - k1 * s23;
+            let x14 = x5 + c1 * x13;
+            let x15 = s1 * x13 - x6;
+            let x16 = k2 * s23 + k3 + k1 * (s2 + c23);
+            let x17 = c4 * x7 - s1 * s4;
+            let x18 = c4 * s1 + s4 * x7;
+            let x19 = c1 * s4 + c4 * x10;
+            let x20 = s4 * x10 - c1 * c4;
+            let x21 = c4 * s23;
+            let x22 = s4 * s23;
+            let x23 = c5 * x17 - s5 * x8;
+            let x24 = -c5 * x8 - s5 * x17;
+            let x25 = c5 * x19 - s5 * x11;
+            let x26 = -c5 * x11 - s5 * x19;
+            let x27 = s5 * c23 + c5 * x21;
+            let x28 = c5 * c23 - s5 * x21;
             [
                 ::dh_model::nalgebra::Matrix4::new(
                     c1.get(),
@@ -379,54 +381,54 @@ impl ::dh_model::Robot<6> for Puma560 {
                     ::dh_model::nalgebra::one::<Real>(),
                 ),
                 ::dh_model::nalgebra::Matrix4::new(
-                    x16.get(),
-                    x9.get(),
                     x17.get(),
-                    x13.get(),
+                    x9.get(),
                     x18.get(),
-                    x12.get(),
+                    x14.get(),
                     x19.get(),
-                    x14.get(),
+                    x12.get(),
                     x20.get(),
-                    c23.get(),
+                    x15.get(),
                     x21.get(),
-                    x15.get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    ::dh_model::nalgebra::one::<Real>(),
-                ),
-                ::dh_model::nalgebra::Matrix4::new(
+                    c23.get(),
                     x22.get(),
-                    (-x17).get(),
-                    x23.get(),
-                    x13.get(),
-                    x24.get(),
-                    (-x19).get(),
-                    x25.get(),
-                    x14.get(),
-                    x26.get(),
-                    (-x21).get(),
-                    x27.get(),
-                    x15.get(),
+                    x16.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::one::<Real>(),
                 ),
                 ::dh_model::nalgebra::Matrix4::new(
-                    (c6 * x22 - s6 * x17).get(),
-                    (-c6 * x17 - s6 * x22).get(),
                     x23.get(),
-                    x13.get(),
-                    (c6 * x24 - s6 * x19).get(),
-                    (-c6 * x19 - s6 * x24).get(),
-                    x25.get(),
+                    (-x18).get(),
+                    x24.get(),
                     x14.get(),
-                    (c6 * x26 - s6 * x21).get(),
-                    (-c6 * x21 - s6 * x26).get(),
-                    x27.get(),
+                    x25.get(),
+                    (-x20).get(),
+                    x26.get(),
                     x15.get(),
+                    x27.get(),
+                    (-x22).get(),
+                    x28.get(),
+                    x16.get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    ::dh_model::nalgebra::one::<Real>(),
+                ),
+                ::dh_model::nalgebra::Matrix4::new(
+                    (c6 * x23 - s6 * x18).get(),
+                    (-c6 * x18 - s6 * x23).get(),
+                    x24.get(),
+                    x14.get(),
+                    (c6 * x25 - s6 * x20).get(),
+                    (-c6 * x20 - s6 * x25).get(),
+                    x26.get(),
+                    x15.get(),
+                    (c6 * x27 - s6 * x22).get(),
+                    (-c6 * x22 - s6 * x27).get(),
+                    x28.get(),
+                    x16.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -443,7 +445,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 24 additions, 40 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 21 additions, 40 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn jacobian<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -463,8 +465,8 @@ impl ::dh_model::Robot<6> for Puma560 {
             let q4: Value<Real, F> = Value(q[3]);
             let q5: Value<Real, F> = Value(q[4]);
             let k0: Value<Real, F> = Value::constant(0.4318);
-            let k1: Value<Real, F> = Value::constant(0.15005);
-            let k2: Value<Real, F> = Value::constant(0.0203);
+            let k1: Value<Real, F> = Value::constant(0.0203);
+            let k2: Value<Real, F> = Value::constant(0.15005);
             let k3: Value<Real, F> = Value::constant(0.6718299999999999);
             let x1 = q2 + q3;
             let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s23, c23)] = ::dh_model::__private::sin_cos([
@@ -476,53 +478,54 @@ impl ::dh_model::Robot<6> for Puma560 {
             ]);
             let x2 = k0 * c2;
             let x3 = -c1;
-            let x4 = k1 * s1 + c1 * x2;
-            let x5 = k1 * c1 - s1 * x2;
-            let x6 = c1 * c23;
-            let x7 = c1 * s23;
-            let x8 = s1 * c23;
-            let x9 = s1 * s23;
-            let x10 = x4 + k2 * x6 - k0 * x7;
-            let x11 = x5 + k0 * x9 - k2 * x8;
-            let x12 = k2 * s23 + k3 + k0 * (s2 + c23);
-            let x13 = x12 - k3;
-            let x14 = k0 * s2 + k3 - x12;
+            let x4 = c1 * c23;
+            let x5 = c1 * s23;
+            let x6 = s1 * c23;
+            let x7 = s1 * s23;
+            let x8 = k1 * c23 - k0 * s23;
+            let x9 = c1 * x8;
+            let x10 = k2 * s1 + c1 * x2 + x9;
+            let x11 = s1 * x8;
+            let x12 = k2 * c1 - s1 * x2 - x11;
+            let x13 = k1 * s23 + k3 + k0 * (s2 + c23);
+            let x14 = x13 - k3;
+            let x15 = k0 * s2 + k3 - x13;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
                 6,
             >::from_row_slice(
                 &[
-                    x11.get(),
-                    (-c1 * x13).get(),
-                    (c1 * x14).get(),
+                    x12.get(),
+                    (-c1 * x14).get(),
+                    (c1 * x15).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     x10.get(),
-                    (-s1 * x13).get(),
-                    (s1 * x14).get(),
+                    (-s1 * x14).get(),
+                    (s1 * x15).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (c1 * x10 - s1 * x11).get(),
-                    (s1 * (x5 - x11) - c1 * (x4 - x10)).get(),
+                    (c1 * x10 - s1 * x12).get(),
+                    (s1 * x11 + c1 * x9).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     s1.get(),
                     s1.get(),
+                    (-x5).get(),
+                    (c4 * s1 + s4 * x4).get(),
+                    (-c5 * x5 - s5 * (c4 * x4 - s1 * s4)).get(),
+                    ::dh_model::nalgebra::zero::<Real>(),
+                    x3.get(),
+                    x3.get(),
                     (-x7).get(),
-                    (c4 * s1 + s4 * x6).get(),
-                    (-c5 * x7 - s5 * (c4 * x6 - s1 * s4)).get(),
-                    ::dh_model::nalgebra::zero::<Real>(),
-                    x3.get(),
-                    x3.get(),
-                    (-x9).get(),
-                    (s4 * x8 - c1 * c4).get(),
-                    (-c5 * x9 - s5 * (c1 * s4 + c4 * x8)).get(),
+                    (s4 * x6 - c1 * c4).get(),
+                    (-c5 * x7 - s5 * (c1 * s4 + c4 * x6)).get(),
                     ::dh_model::nalgebra::one::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -541,7 +544,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 33 additions, 58 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
+    /// Straight-line code: 30 additions, 58 multiplications, 0 divisions, 0 square roots, 12 sines and cosines.
     #[inline]
     fn forward_kinematics_and_jacobian<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -570,8 +573,8 @@ impl ::dh_model::Robot<6> for Puma560 {
             let q5: Value<Real, F> = Value(q[4]);
             let q6: Value<Real, F> = Value(q[5]);
             let k0: Value<Real, F> = Value::constant(0.4318);
-            let k1: Value<Real, F> = Value::constant(0.15005);
-            let k2: Value<Real, F> = Value::constant(0.0203);
+            let k1: Value<Real, F> = Value::constant(0.0203);
+            let k2: Value<Real, F> = Value::constant(0.15005);
             let k3: Value<Real, F> = Value::constant(0.6718299999999999);
             let x1 = q2 + q3;
             let [(s1, c1), (s2, c2), (s4, c4), (s5, c5), (s6, c6), (s23, c23)] = ::dh_model::__private::sin_cos([
@@ -584,43 +587,44 @@ impl ::dh_model::Robot<6> for Puma560 {
             ]);
             let x2 = k0 * c2;
             let x3 = -c1;
-            let x4 = k1 * s1 + c1 * x2;
-            let x5 = k1 * c1 - s1 * x2;
-            let x6 = c1 * c23;
-            let x7 = c1 * s23;
-            let x8 = s1 * c23;
-            let x9 = s1 * s23;
-            let x10 = x4 + k2 * x6 - k0 * x7;
-            let x11 = x5 + k0 * x9 - k2 * x8;
-            let x12 = k2 * s23 + k3 + k0 * (s2 + c23);
-            let x13 = c4 * x6 - s1 * s4;
-            let x14 = c4 * s1 + s4 * x6;
-            let x15 = c1 * s4 + c4 * x8;
-            let x16 = s4 * x8 - c1 * c4;
-            let x17 = c4 * s23;
-            let x18 = s4 * s23;
-            let x19 = c5 * x13 - s5 * x7;
-            let x20 = -c5 * x7 - s5 * x13;
-            let x21 = c5 * x15 - s5 * x9;
-            let x22 = -c5 * x9 - s5 * x15;
-            let x23 = s5 * c23 + c5 * x17;
-            let x24 = c5 * c23 - s5 * x17;
-            let x25 = x12 - k3;
-            let x26 = k0 * s2 + k3 - x12;
+            let x4 = c1 * c23;
+            let x5 = c1 * s23;
+            let x6 = s1 * c23;
+            let x7 = s1 * s23;
+            let x8 = k1 * c23 - k0 * s23;
+            let x9 = c1 * x8;
+            let x10 = k2 * s1 + c1 * x2 + x9;
+            let x11 = s1 * x8;
+            let x12 = k2 * c1 - s1 * x2 - x11;
+            let x13 = k1 * s23 + k3 + k0 * (s2 + c23);
+            let x14 = c4 * x4 - s1 * s4;
+            let x15 = c4 * s1 + s4 * x4;
+            let x16 = c1 * s4 + c4 * x6;
+            let x17 = s4 * x6 - c1 * c4;
+            let x18 = c4 * s23;
+            let x19 = s4 * s23;
+            let x20 = c5 * x14 - s5 * x5;
+            let x21 = -c5 * x5 - s5 * x14;
+            let x22 = c5 * x16 - s5 * x7;
+            let x23 = -c5 * x7 - s5 * x16;
+            let x24 = s5 * c23 + c5 * x18;
+            let x25 = c5 * c23 - s5 * x18;
+            let x26 = x13 - k3;
+            let x27 = k0 * s2 + k3 - x13;
             (
                 ::dh_model::nalgebra::Matrix4::new(
-                    (c6 * x19 - s6 * x14).get(),
-                    (-c6 * x14 - s6 * x19).get(),
-                    x20.get(),
+                    (c6 * x20 - s6 * x15).get(),
+                    (-c6 * x15 - s6 * x20).get(),
+                    x21.get(),
                     x10.get(),
-                    (c6 * x21 - s6 * x16).get(),
-                    (-c6 * x16 - s6 * x21).get(),
-                    x22.get(),
-                    (-x11).get(),
-                    (c6 * x23 - s6 * x18).get(),
-                    (-c6 * x18 - s6 * x23).get(),
-                    x24.get(),
-                    x12.get(),
+                    (c6 * x22 - s6 * x17).get(),
+                    (-c6 * x17 - s6 * x22).get(),
+                    x23.get(),
+                    (-x12).get(),
+                    (c6 * x24 - s6 * x19).get(),
+                    (-c6 * x19 - s6 * x24).get(),
+                    x25.get(),
+                    x13.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -632,42 +636,42 @@ impl ::dh_model::Robot<6> for Puma560 {
                     6,
                 >::from_row_slice(
                     &[
-                        x11.get(),
-                        (-c1 * x25).get(),
-                        (c1 * x26).get(),
+                        x12.get(),
+                        (-c1 * x26).get(),
+                        (c1 * x27).get(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         x10.get(),
-                        (-s1 * x25).get(),
-                        (s1 * x26).get(),
+                        (-s1 * x26).get(),
+                        (s1 * x27).get(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
-                        (c1 * x10 - s1 * x11).get(),
-                        (s1 * (x5 - x11) - c1 * (x4 - x10)).get(),
+                        (c1 * x10 - s1 * x12).get(),
+                        (s1 * x11 + c1 * x9).get(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         s1.get(),
                         s1.get(),
+                        (-x5).get(),
+                        x15.get(),
+                        x21.get(),
+                        ::dh_model::nalgebra::zero::<Real>(),
+                        x3.get(),
+                        x3.get(),
                         (-x7).get(),
-                        x14.get(),
-                        x20.get(),
-                        ::dh_model::nalgebra::zero::<Real>(),
-                        x3.get(),
-                        x3.get(),
-                        (-x9).get(),
-                        x16.get(),
-                        x22.get(),
+                        x17.get(),
+                        x23.get(),
                         ::dh_model::nalgebra::one::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         ::dh_model::nalgebra::zero::<Real>(),
                         c23.get(),
-                        x18.get(),
-                        x24.get(),
+                        x19.get(),
+                        x25.get(),
                     ],
                 ),
             )
@@ -681,7 +685,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 82 additions, 111 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 80 additions, 108 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -753,43 +757,41 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x8 = c5 * s5;
             let x9 = k5 * x7 - k6;
             let m44 = -x9;
-            let x10 = c4 * x8;
-            let x11 = k2 * x1 + k7 * x10;
-            let x12 = k3 * x1 + x9;
-            let x13 = k2 * x2 + k7 * (s4 * x8);
-            let m34 = -x13;
-            let x14 = s3 * x2;
-            let m24 = k2 * x14 - x13;
-            let m14 = -s2 * (k4 * x14 - c3 * x11 - s3 * x12)
-                - c2 * (k2 * x1 - k4 * (c3 * x2) - s3 * x11 + c3 * x12);
-            let x15 = k8 * x7 - k9;
-            let x16 = ((c4 * c4 - s4 * s4) * x15).value();
-            let x17 = k10 * c5 + k11 + k8 * x7 + x16;
-            let x18 = k3 * x2 + k12 * ((c4 * s4) * x15);
-            let x19 = k13 * x1 + x9;
-            let x20 = k10 * c5 + k11 - k13 * x1 + k8 * x7 - x16;
-            let x21 = k10 * x1 - k14;
-            let x22 = k10 * c5 + k15;
-            let x23 = k13 * c5 + k16 - k10 * x1 - k17 * x10;
-            let x24 = x13 + k18;
-            let m33 = x20 + k19;
-            let x25 = c3 * x22 - s3 * x21;
-            let x26 = s3 * x22 + c3 * x21;
-            let x27 = c3 * x18 - s3 * x24;
-            let x28 = k20 * x25 + c3 * x24 + s3 * x18;
-            let m23 = x20 + k19 - k21 * x26;
-            let m13 = s2 * (k20 * x26 - x27) - c2 * x28;
-            let x29 = c3 * c3 - s3 * s3;
-            let x30 = c3 * s3;
-            let x31 = k21 * (x17 - x19) + k22;
-            let x32 = x19 + k23 + x17;
-            let x33 = x30 * x23 + k21 * (x29 * x32);
-            let x34 = k24 * x2 + x31 + x33;
-            let x35 = k24 * x2 - x26 + x31 - x33;
-            let m22 = x20 + k25 - x26;
-            let m12 = -s2 * (k2 * x2 + k26 - k20 * x26 + x27) - c2 * (x28 + k27);
-            let m11 = k21 * (x34 + x35 - (c2 * c2 - s2 * s2) * (x34 - k28 - x35)) + k29
-                - (c2 * s2) * (x25 + k30 + x29 * x23 - k12 * (x30 * x32));
+            let x10 = k2 * s5 + k7 * x8;
+            let x11 = c4 * x10;
+            let x12 = s4 * x10;
+            let m34 = -x12;
+            let x13 = k3 * x1 - k4 * x2 + x9;
+            let m24 = k2 * (s3 * x2) - x12;
+            let m14 = s2 * (c3 * x11 + s3 * x13) - c2 * (k2 * x1 - s3 * x11 + c3 * x13);
+            let x14 = k8 * x7 - k9;
+            let x15 = ((c4 * c4 - s4 * s4) * x14).value();
+            let x16 = k10 * c5 + k11 + k8 * x7 + x15;
+            let x17 = k3 * x2 + k12 * ((c4 * s4) * x14);
+            let x18 = k13 * x1 + x9;
+            let x19 = k10 * c5 + k11 - k13 * x1 + k8 * x7 - x15;
+            let x20 = k10 * x1 - k14;
+            let x21 = k10 * c5 + k15;
+            let x22 = k13 * c5 + k16 - c4 * (k10 * s5 + k17 * x8);
+            let x23 = x12 + k18;
+            let m33 = x19 + k19;
+            let x24 = c3 * x21 - s3 * x20;
+            let x25 = s3 * x21 + c3 * x20;
+            let x26 = c3 * x17 - s3 * x23;
+            let x27 = k20 * x24 + c3 * x23 + s3 * x17;
+            let m23 = x19 + k19 - k21 * x25;
+            let m13 = s2 * (k20 * x25 - x26) - c2 * x27;
+            let x28 = c3 * c3 - s3 * s3;
+            let x29 = c3 * s3;
+            let x30 = k21 * (x16 - x18) + k22;
+            let x31 = x18 + k23 + x16;
+            let x32 = x29 * x22 + k21 * (x28 * x31);
+            let x33 = k24 * x2 + x30 + x32;
+            let x34 = k24 * x2 - x25 + x30 - x32;
+            let m22 = x19 + k25 - x25;
+            let m12 = -s2 * (k2 * x2 + k26 - k20 * x25 + x26) - c2 * (x27 + k27);
+            let m11 = k21 * (x33 + x34 - (c2 * c2 - s2 * s2) * (x33 - k28 - x34)) + k29
+                - (c2 * s2) * (x24 + k30 + x28 * x22 - k12 * (x29 * x31));
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -844,7 +846,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 272 additions, 337 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 257 additions, 333 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -877,30 +879,30 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k4: Value<Real, F> = Value::constant(0.00021607199999999996);
             let k5: Value<Real, F> = Value::constant(0.0012435839999999998);
             let k6: Value<Real, F> = Value::constant(0.00020216);
-            let k7: Value<Real, F> = Value::constant(0.5);
-            let k8: Value<Real, F> = Value::constant(0.00010108);
-            let k9: Value<Real, F> = Value::constant(0.0017410799999999999);
-            let k10: Value<Real, F> = Value::constant(0.00005054);
-            let k11: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k12: Value<Real, F> = Value::constant(0.00005846399999999999);
-            let k13: Value<Real, F> = Value::constant(2.0);
-            let k14: Value<Real, F> = Value::constant(0.0004321439999999999);
-            let k15: Value<Real, F> = Value::constant(0.0038075187499999994);
-            let k16: Value<Real, F> = Value::constant(0.1337440665);
-            let k17: Value<Real, F> = Value::constant(0.011273199);
-            let k18: Value<Real, F> = Value::constant(0.0047376);
-            let k19: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k20: Value<Real, F> = Value::constant(0.3239203855000001);
-            let k21: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k22: Value<Real, F> = Value::constant(0.00015162);
-            let k23: Value<Real, F> = Value::constant(5.755414861712763);
-            let k24: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k25: Value<Real, F> = Value::constant(4.0);
+            let k7: Value<Real, F> = Value::constant(0.0008705399999999999);
+            let k8: Value<Real, F> = Value::constant(0.00005054);
+            let k9: Value<Real, F> = Value::constant(0.5);
+            let k10: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k11: Value<Real, F> = Value::constant(0.00005846399999999999);
+            let k12: Value<Real, F> = Value::constant(2.0);
+            let k13: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k14: Value<Real, F> = Value::constant(0.0038075187499999994);
+            let k15: Value<Real, F> = Value::constant(0.1337440665);
+            let k16: Value<Real, F> = Value::constant(0.011273199);
+            let k17: Value<Real, F> = Value::constant(0.0047376);
+            let k18: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k19: Value<Real, F> = Value::constant(0.3239203855000001);
+            let k20: Value<Real, F> = Value::constant(0.00011692799999999998);
+            let k21: Value<Real, F> = Value::constant(0.00015162);
+            let k22: Value<Real, F> = Value::constant(5.755414861712763);
+            let k23: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k24: Value<Real, F> = Value::constant(4.0);
+            let k25: Value<Real, F> = Value::constant(2.8777074308563817);
             let k26: Value<Real, F> = Value::constant(0.0070992);
-            let k27: Value<Real, F> = Value::constant(2.8777074308563817);
-            let k28: Value<Real, F> = Value::constant(0.25);
-            let k29: Value<Real, F> = Value::constant(0.0008642879999999998);
-            let k30: Value<Real, F> = Value::constant(0.00040432);
+            let k27: Value<Real, F> = Value::constant(0.25);
+            let k28: Value<Real, F> = Value::constant(0.0008642879999999998);
+            let k29: Value<Real, F> = Value::constant(0.00040432);
+            let k30: Value<Real, F> = Value::constant(0.00010108);
             let k31: Value<Real, F> = Value::constant(0.9999999999999999);
             let k32: Value<Real, F> = Value::constant(0.6903913435);
             let k33: Value<Real, F> = Value::constant(0.023751);
@@ -913,202 +915,190 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x1 = k0 * qd6;
             let x2 = c4 * s5;
             let x3 = s4 * s5;
-            let x4 = c3 * x2;
-            let x5 = s3 * x2;
-            let x6 = c5 * s3 + x4;
-            let x7 = x5 - c3 * c5;
-            let x8 = c2 * x6 - s2 * x7;
-            let x9 = c4 * c5;
-            let x10 = c5 * s4;
-            let x11 = k1 * s4 + k2 * x10;
-            let x12 = c3 * x9;
-            let x13 = s3 * x9;
-            let x14 = x12 - s3 * s5;
-            let x15 = c3 * s5 + x13;
-            let x16 = s3 * x10;
-            let x17 = c3 * x10;
-            let x18 = s3 * x11 - k3 * x17;
-            let x19 = c2 * (k3 * x16 + k4 * x15 + c3 * x11);
-            let x20 = x19 + s2 * (k2 * x10 + k4 * x14 - x18);
-            let x21 = c5 * c5 - s5 * s5;
-            let x22 = c5 * s5;
-            let x23 = c4 * x22;
-            let x24 = k5 * x2 + k6 * x23;
-            let x25 = k3 * x2 + k7 * (k8 * x21 - k9);
-            let x26 = k5 * x3 + k6 * (s4 * x22);
-            let x27 = c3 * x3;
-            let x28 = s3 * x3;
-            let x29 = c3 * x24;
-            let x30 = s3 * x24;
-            let x31 = k7 * x30 - c3 * x25;
-            let x32 = c2 * (k4 * x28 - k7 * x29 - s3 * x25);
-            let x33 = x32 - s2 * (k2 * x2 - k4 * x27 - x31);
-            let x34 = c4 * c4 - s4 * s4;
-            let x35 = c4 * s4;
-            let x36 = k10 * x21 - k11;
-            let x37 = (x34 * x36).value();
-            let x38 = x35 * x36;
-            let x39 = k12 * x3 + k13 * x38;
-            let x40 = k14 * x2 - k15;
-            let x41 = k14 * c5 + k16;
-            let x42 = k12 * c5 + k17 - k5 * x2 - k6 * x23;
-            let x43 = x26 + k18;
-            let x44 = c3 * x41 - s3 * x40;
-            let x45 = s3 * x41 + c3 * x40;
-            let x46 = c3 * x39 - s3 * x43;
-            let x47 = x44 + c3 * x43 + s3 * x39;
-            let x48 = s2 * x47 + c2 * (x45 - x46);
-            let x49 = c3 * c3 - s3 * s3;
-            let x50 = c3 * s3;
-            let x51 = k19 * c5 + k20 + k21 * x2 + k22 * x21 + x37;
-            let x52 = (x49 * x51).value();
-            let x53 = x50 * x42;
-            let x54 = (x50 * x51).value();
-            let x55 = (x49 * x42).value();
-            let x56 = x54 - x55;
-            let x57 = c2 * c2 - s2 * s2;
-            let x58 = c2 * s2;
-            let x59 = x58 * (k23 * x45 - k24 + k25 * x53 + x52)
-                - x57 * (x55 + k26 + k27 * x44 - x54);
-            let x60 = k23 * x44 - k13 * x56;
-            let x61 = k7 * x56 - x58 * (k27 * x45 + k25 * x53 + x52)
-                + k28 * (x60 - x57 * (k13 * x56 - x60));
-            let x62 = x32 + s2 * (k4 * x27 + x31);
-            let x63 = x19 + s2 * (k4 * x14 - x18);
-            let x64 = k12 * x3 - k13 * x38;
-            let x65 = x49 * x39 - k13 * (x50 * x26);
-            let x66 = k29 * x2 + x64 - x65;
-            let x67 = k29 * x2 + k19 * x27 + x64 + x65;
-            let x68 = x58 * (k5 * x28 + x49 * x26 + k13 * (x50 * x39))
-                - k28 * (x66 + x67 - x57 * (x66 - x67));
-            let x69 = k3 * x2 + x37;
-            let x70 = k7 * x30 - c3 * x69;
-            let x71 = c2 * (k4 * x28 + k7 * x29 + s3 * x69);
-            let x72 = x71 + s2 * (k2 * x2 + k4 * x27 - x70);
-            let x73 = x71 + s2 * (k4 * x27 - x70);
-            let x74 = k1 * c4 + k2 * x9;
-            let x75 = k2 * x9 - k4 * x17;
-            let x76 = s2 * (k3 * x13 - k4 * x16 + c3 * x74)
-                - c2 * (k3 * x12 + x75 - s3 * x74);
-            let x77 = s2 * x27 + c2 * x28;
-            let x78 = k5 * x27 + x39;
-            let x79 = x11 - k2 * x16;
-            let x80 = (x22 * x34).value();
-            let x81 = k19 * s5 + k6 * (x22 + x80);
-            let x82 = k21 * x9 - k30 * x22;
-            let x83 = x82 + x81;
-            let x84 = x81 - x82;
-            let x85 = c4 * x21;
-            let x86 = k12 * s5 + k5 * x9 + k6 * x85;
-            let x87 = k13 * (x50 * x86) + k7 * (x49 * x84);
-            let x88 = k29 * x10 - k7 * x83 - x87;
-            let x89 = k29 * x10 - k19 * x14 - k7 * x83 + x87;
-            let x90 = x58 * (k5 * x15 + x49 * x86 - x50 * x84)
-                + k28 * (x88 + x89 - x57 * (x88 - x89));
-            let x91 = k3 * x10 - k6 * (x22 * x35);
-            let x92 = k2 * x10 + k8 * (s4 * x21);
-            let x93 = c3 * x91 - s3 * x92;
-            let x94 = c2 * (k4 * x15 - s3 * x91 - c3 * x92);
-            let x95 = s2 * (k2 * x10 - k4 * x14 + x93) - x94;
-            let x96 = x94 + s2 * (k4 * x14 - x93);
-            let x97 = k2 * x9 + k8 * x85;
-            let x98 = k3 * x9 - k6 * x22;
-            let x99 = s2 * (k4 * x16 - s3 * x98 - c3 * x97)
-                + c2 * (x75 + c3 * x98 - s3 * x97);
-            let x100 = s2 * x14 + c2 * x15;
-            let x101 = k5 * s5 + k12 * x9 + k8 * (x22 - x80);
-            let x102 = k5 * x14 + x101;
-            let x103 = k2 * x16 - x92;
-            let x104 = k12 * c5 + k5 * x2;
-            let cm11 = qd2 * x59 - qd3 * x61 - qd4 * x68 + qd5 * x90;
-            let x105 = qd1 * x59;
-            let x106 = qd3 * x48;
-            let x107 = x33 + x72;
-            let x108 = x20 - x95;
-            let x109 = x1 * x8;
-            let cm12 = x105 - k31 * x109 + qd5 * x108 + x106
-                - qd2 * (c2 * (k5 * x3 + k32 - x45 + x46) - s2 * (x47 + k33))
-                - qd4 * x107;
-            let x110 = qd1 * x61;
-            let x111 = x62 + x73;
-            let x112 = x63 + x96;
-            let cm13 = qd5 * x112 - k31 * x109 + x106 + qd2 * x48 - qd4 * x111 - x110;
-            let x113 = qd1 * x68;
-            let x114 = x76 - x99;
-            let x115 = (x1 * x77).value();
-            let cm14 = x115
+            let x4 = s3 * x2;
+            let x5 = c5 * s3 + c3 * x2;
+            let x6 = x4 - c3 * c5;
+            let x7 = c2 * x5 - s2 * x6;
+            let x8 = c4 * c5;
+            let x9 = c5 * s4;
+            let x10 = k1 * s4 + k2 * x9;
+            let x11 = c3 * x8;
+            let x12 = x11 - s3 * s5;
+            let x13 = c3 * s5 + s3 * x8;
+            let x14 = s3 * x9;
+            let x15 = c3 * x9;
+            let x16 = s3 * x10 - k3 * x15;
+            let x17 = c2 * (k3 * x14 + k4 * x13 + c3 * x10);
+            let x18 = x17 + s2 * (k2 * x9 + k4 * x12 - x16);
+            let x19 = c5 * c5 - s5 * s5;
+            let x20 = c5 * s5;
+            let x21 = k5 * s5 + k6 * x20;
+            let x22 = c4 * x21;
+            let x23 = k3 * x2 - k7 + k8 * x19;
+            let x24 = s4 * x21;
+            let x25 = c3 * x3;
+            let x26 = s3 * x3;
+            let x27 = c3 * x22;
+            let x28 = s3 * x22;
+            let x29 = k9 * x28 - c3 * x23;
+            let x30 = c2 * (k9 * x27 - s3 * (k4 * x3 - x23));
+            let x31 = x30 + s2 * (k2 * x2 - k4 * x25 - x29);
+            let x32 = c4 * c4 - s4 * s4;
+            let x33 = c4 * s4;
+            let x34 = k8 * x19 - k10;
+            let x35 = (x32 * x34).value();
+            let x36 = x33 * x34;
+            let x37 = k11 * x3 + k12 * x36;
+            let x38 = k13 * x2 - k14;
+            let x39 = k13 * c5 + k15;
+            let x40 = k11 * c5 + k16 - x22;
+            let x41 = x24 + k17;
+            let x42 = c3 * x39 - s3 * x38;
+            let x43 = s3 * x39 + c3 * x38;
+            let x44 = c3 * x37 - s3 * x41;
+            let x45 = x42 + c3 * x41 + s3 * x37;
+            let x46 = s2 * x45 + c2 * (x43 - x44);
+            let x47 = c3 * c3 - s3 * s3;
+            let x48 = c3 * s3;
+            let x49 = k18 * c5 + k19 + k20 * x2 + k21 * x19 + x35;
+            let x50 = (x47 * x49).value();
+            let x51 = x48 * x40;
+            let x52 = (x48 * x49).value();
+            let x53 = (x47 * x40).value();
+            let x54 = x52 - x53;
+            let x55 = c2 * c2 - s2 * s2;
+            let x56 = c2 * s2;
+            let x57 = x56 * (k22 * x43 - k23 + x50 + k24 * x51)
+                - x55 * (k25 * x42 + k26 + x53 - x52);
+            let x58 = k22 * x42 - k12 * x54;
+            let x59 = k9 * x54 - x56 * (k25 * x43 + x50 + k24 * x51)
+                + k27 * (x58 - x55 * (k12 * x54 - x58));
+            let x60 = x30 - s2 * (k4 * x25 + x29);
+            let x61 = x17 + s2 * (k4 * x12 - x16);
+            let x62 = k11 * x3 - k12 * x36;
+            let x63 = x47 * x37 - k12 * (x48 * x24);
+            let x64 = k28 * x2 + x62 - x63;
+            let x65 = k28 * x2 + k18 * x25 + x62 + x63;
+            let x66 = x56 * (k5 * x26 + x47 * x24 + k12 * (x48 * x37))
+                - k27 * (x64 + x65 - x55 * (x64 - x65));
+            let x67 = k3 * x2 + x35;
+            let x68 = k9 * x28 - c3 * x67;
+            let x69 = c2 * (k9 * x27 + s3 * (k4 * x3 + x67));
+            let x70 = s2 * (k2 * x2 + k4 * x25 - x68) + x69;
+            let x71 = x69 + s2 * (k4 * x25 - x68);
+            let x72 = k13 * x2 + k11 * x3;
+            let x73 = k1 * c4 + k2 * x8;
+            let x74 = k2 * x8 - k4 * x15;
+            let x75 = s2 * (c3 * x73 + s3 * (k3 * x8 - k4 * x9))
+                - c2 * (k3 * x11 + x74 - s3 * x73);
+            let x76 = s2 * x25 + c2 * x26;
+            let x77 = k5 * x25 + x37;
+            let x78 = x10 - k2 * x14;
+            let x79 = (x20 * x32).value();
+            let x80 = k18 * s5 + k6 * (x20 + x79);
+            let x81 = c5 * (k20 * c4 - k29 * s5);
+            let x82 = x81 + x80;
+            let x83 = x80 - x81;
+            let x84 = k11 * s5 + c4 * (k5 * c5 + k6 * x19);
+            let x85 = k12 * (x48 * x84) + k9 * (x47 * x83);
+            let x86 = k28 * x9 - k9 * x82 - x85;
+            let x87 = k28 * x9 - k18 * x12 - k9 * x82 + x85;
+            let x88 = x56 * (k5 * x13 + x47 * x84 - x48 * x83)
+                + k27 * (x86 + x87 - x55 * (x86 - x87));
+            let x89 = k3 * x9 - k6 * (x20 * x33);
+            let x90 = k2 * c5 + k30 * x19;
+            let x91 = s4 * x90;
+            let x92 = c3 * x89 - s3 * x91;
+            let x93 = c2 * (k4 * x13 - s3 * x89 - c3 * x91);
+            let x94 = s2 * (k2 * x9 - k4 * x12 + x92) - x93;
+            let x95 = x93 + s2 * (k4 * x12 - x92);
+            let x96 = c4 * x90;
+            let x97 = c5 * (k3 * c4 - k6 * s5);
+            let x98 = s2 * (c3 * x96 - s3 * (k4 * x9 - x97))
+                - c2 * (x74 + c3 * x97 - s3 * x96);
+            let x99 = s2 * x12 + c2 * x13;
+            let x100 = k5 * s5 + k11 * x8 + k30 * (x20 - x79);
+            let x101 = k5 * x12 + x100;
+            let x102 = k2 * x14 - x91;
+            let x103 = k11 * c5 + k5 * x2;
+            let cm11 = qd2 * x57 - qd3 * x59 - qd4 * x66 + qd5 * x88;
+            let x104 = qd1 * x57;
+            let x105 = x31 - x70;
+            let x106 = x18 - x94;
+            let x107 = x1 * x7;
+            let cm12 = x104 - k31 * x107 + qd5 * x106 + qd3 * x46 + qd4 * x105
+                - qd2 * (c2 * (k5 * x3 + k32 - x43 + x44) - s2 * (x45 + k33));
+            let x108 = qd1 * x59;
+            let x109 = x60 - x71;
+            let x110 = x61 + x95;
+            let x111 = qd2 + qd3;
+            let cm13 = qd5 * x110 - k31 * x107 + qd4 * x109 + x111 * x46 - x108;
+            let x112 = qd1 * x66;
+            let x113 = x75 + x98;
+            let x114 = (x1 * x76).value();
+            let cm14 = x114
                 - qd4
-                    * (s2 * (k14 * x5 + k12 * x28 + c3 * x26)
-                        - c2 * (k5 * x3 + k14 * x4 + k12 * x27 - s3 * x26)) + qd5 * x114
-                - qd2 * x107 - qd3 * x111 - x113;
-            let x116 = qd1 * x90;
-            let x117 = (x1 * x100).value();
-            let cm15 = -x117
+                    * (s2 * (s3 * x72 + c3 * x24) - c2 * (k5 * x3 + c3 * x72 - s3 * x24))
+                + qd5 * x113 + qd2 * x105 + qd3 * x109 - x112;
+            let x115 = qd1 * x88;
+            let x116 = (x1 * x99).value();
+            let cm15 = -x116
                 - qd5
-                    * (s2 * (k5 * x27 + k12 * x28 + k14 * x7)
-                        - c2 * (k12 * x27 + k14 * x6 + k5 * (x3 - x28))) + qd4 * x114
-                + qd2 * x108 + qd3 * x112 + x116;
-            let cm16 = -k0 * (qd2 * x8 - qd4 * x77 + qd3 * x8 + qd5 * x100);
-            let x118 = x33 - x72;
-            let x119 = x20 + x95;
-            let cm21 = k31 * x109 - x105 - qd5 * x119 + qd4 * x118;
-            let x120 = qd3 * x44;
-            let x121 = qd4 * x78;
-            let x122 = qd5 * x102;
-            let cm22 = -k27 * x120 - x122 + x121;
-            let x123 = qd2 * x44;
-            let cm23 = -x122 - k27 * (x120 + x123) + x121;
+                    * (s2 * (x3 * (k5 * c3 + k11 * s3) + k13 * x6)
+                        - c2 * (k11 * x25 + k13 * x5 + k5 * (x3 - x26))) + qd4 * x113
+                + qd2 * x106 + qd3 * x110 + x115;
+            let cm16 = k0 * (qd4 * x76 - qd5 * x99 - x111 * x7);
+            let x117 = x31 + x70;
+            let x118 = x18 + x94;
+            let cm21 = k31 * x107 - x104 - qd5 * x118 - qd4 * x117;
+            let x119 = qd4 * x77;
+            let x120 = qd5 * x101;
+            let cm22 = -k25 * (qd3 * x42) - x120 + x119;
+            let cm23 = -k25 * (x111 * x42) - x120 + x119;
+            let x121 = qd1 * x117;
+            let x122 = x78 - x102;
+            let x123 = (x1 * x2).value();
+            let cm24 = x123 + qd4 * (k5 * x4 - x22) - qd5 * x122 + x111 * x77 - x121;
             let x124 = qd1 * x118;
-            let x125 = qd2 * x78;
-            let x126 = x79 - x103;
-            let x127 = (x1 * x2).value();
-            let cm24 = x127 + qd4 * (k5 * x5 - x24) - qd5 * x126 + x125 + qd3 * x78
-                + x124;
-            let x128 = qd1 * x119;
-            let x129 = qd2 * x102;
-            let x130 = (x1 * x10).value();
-            let cm25 = x130 + qd5 * (k5 * x7 - x104) - x129 - qd3 * x102 - qd4 * x126
-                - x128;
-            let x131 = qd1 * x8;
-            let x132 = qd4 * x2;
-            let x133 = qd5 * x10;
-            let cm26 = k0 * (x132 + x133 + x131);
-            let x134 = x62 - x73;
-            let x135 = x63 - x96;
-            let cm31 = k31 * x109 - qd5 * x135 + qd4 * x134 + x110;
-            let cm33 = qd4 * x39 - qd5 * x101;
-            let cm32 = k27 * x123 + cm33;
-            let x136 = qd1 * x134;
-            let x137 = qd2 * x39;
-            let x138 = qd3 * x39;
-            let x139 = x11 + x92;
-            let cm34 = x127 - qd4 * x24 - qd5 * x139 + x137 + x138 + x136;
-            let x140 = qd1 * x135;
-            let x141 = qd2 * x101;
-            let x142 = qd3 * x101;
-            let cm35 = x130 - qd5 * x104 - x141 - x142 - qd4 * x139 - x140;
-            let x143 = x76 + x99;
-            let cm41 = -x115 - qd5 * x143 - qd2 * x118 - qd3 * x134 + x113;
-            let x144 = x79 + x103;
-            let cm42 = qd5 * x144 - x127 - x138 - x125 - x124;
-            let x145 = x11 - x92;
-            let cm43 = qd5 * x145 - x127 - x137 - x138 - x136;
-            let cm44 = k6 * (qd5 * x22);
-            let cm54 = x1 * s5 - k6 * (qd4 * x22) - qd3 * x145 - qd2 * x144 + qd1 * x143;
+            let x125 = (x1 * x9).value();
+            let cm25 = x125 + qd5 * (k5 * x6 - x103) - qd4 * x122 - x111 * x101 - x124;
+            let x126 = qd1 * x7;
+            let x127 = qd4 * x2;
+            let x128 = qd5 * x9;
+            let cm26 = k0 * (x127 + x128 + x126);
+            let x129 = x60 + x71;
+            let x130 = x61 - x95;
+            let cm31 = k31 * x107 - qd5 * x130 - qd4 * x129 + x108;
+            let cm33 = qd4 * x37 - qd5 * x100;
+            let cm32 = k25 * (qd2 * x42) + cm33;
+            let x131 = qd1 * x129;
+            let x132 = x10 + x91;
+            let x133 = (x111 * x37).value();
+            let cm34 = x123 - qd4 * x22 - qd5 * x132 + x133 - x131;
+            let x134 = qd1 * x130;
+            let x135 = (x111 * x100).value();
+            let cm35 = x125 - qd5 * x103 - qd4 * x132 - x135 - x134;
+            let x136 = x75 - x98;
+            let cm41 = -x114 - qd5 * x136 + qd2 * x117 + qd3 * x129 + x112;
+            let x137 = x78 + x102;
+            let cm42 = qd5 * x137 - x123 - qd3 * x37 - qd2 * x77 + x121;
+            let x138 = x10 - x91;
+            let cm43 = qd5 * x138 - x123 - x133 + x131;
+            let cm44 = k6 * (qd5 * x20);
+            let cm54 = x1 * s5 - k6 * (qd4 * x20) - qd3 * x138 - qd2 * x137 + qd1 * x136;
             let cm45 = -cm54;
-            let x146 = qd1 * x77;
-            let x147 = qd2 * x2;
-            let x148 = qd3 * x2;
-            let x149 = qd5 * s5;
-            let cm46 = -k0 * (x149 + x147 + x148 + x146);
-            let cm51 = x117 + qd4 * x143 + qd2 * x119 + qd3 * x135 - x116;
-            let cm52 = x142 - x130 + x129 - qd4 * x144 + x128;
-            let cm53 = x141 - x130 + x142 - qd4 * x145 + x140;
-            let x150 = qd4 * s5 - qd2 * x10 - qd3 * x10 + qd1 * x100;
-            let cm56 = k0 * x150;
-            let cm62 = -k0 * (-x132 - x133 + x131);
-            let cm64 = k0 * (x147 - x149 + x148 + x146);
-            let cm65 = -k0 * x150;
+            let x139 = qd1 * x76;
+            let x140 = qd5 * s5;
+            let x141 = (x111 * x2).value();
+            let cm46 = -k0 * (x140 + x141 + x139);
+            let cm51 = x116 + qd4 * x136 + qd2 * x118 + qd3 * x130 - x115;
+            let cm52 = qd3 * x100 - x125 + qd2 * x101 - qd4 * x137 + x124;
+            let cm53 = x135 - x125 - qd4 * x138 + x134;
+            let x142 = qd4 * s5 - x111 * x9 + qd1 * x99;
+            let cm56 = k0 * x142;
+            let cm62 = -k0 * (-x127 - x128 + x126);
+            let cm64 = k0 * (x141 - x140 + x139);
+            let cm65 = -k0 * x142;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -1406,7 +1396,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 274 additions, 360 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 272 additions, 360 multiplications, 21 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1447,13 +1437,13 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k3: Value<Real, F> = Value::constant(0.00010108);
             let k4: Value<Real, F> = Value::constant(0.0017410799999999999);
             let k5: Value<Real, F> = Value::constant(0.00020216);
-            let k6: Value<Real, F> = Value::constant(0.00005054);
-            let k7: Value<Real, F> = Value::constant(0.00010054000000000004);
-            let k8: Value<Real, F> = Value::constant(0.0024871679999999997);
-            let k9: Value<Real, F> = Value::constant(0.00054162);
-            let k10: Value<Real, F> = Value::constant(2.0);
-            let k11: Value<Real, F> = Value::constant(0.00011692799999999998);
-            let k12: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k6: Value<Real, F> = Value::constant(0.0004321439999999999);
+            let k7: Value<Real, F> = Value::constant(0.00005054);
+            let k8: Value<Real, F> = Value::constant(0.00010054000000000004);
+            let k9: Value<Real, F> = Value::constant(0.0024871679999999997);
+            let k10: Value<Real, F> = Value::constant(0.00054162);
+            let k11: Value<Real, F> = Value::constant(2.0);
+            let k12: Value<Real, F> = Value::constant(0.00011692799999999998);
             let k13: Value<Real, F> = Value::constant(0.0038075187499999994);
             let k14: Value<Real, F> = Value::constant(0.1337440665);
             let k15: Value<Real, F> = Value::constant(0.022546398);
@@ -1487,11 +1477,11 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k43: Value<Real, F> = Value::constant(0.011273199);
             let k44: Value<Real, F> = Value::constant(0.03353022499999997);
             let k45: Value<Real, F> = Value::constant(0.000058463999999999995);
-            let k46: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k46: Value<Real, F> = Value::constant(0.6903913435);
             let k47: Value<Real, F> = Value::constant(0.023751);
-            let k48: Value<Real, F> = Value::constant(0.6903913435);
+            let k48: Value<Real, F> = Value::constant(0.1462527999999994);
             let k49: Value<Real, F> = Value::constant(0.3474988420565076);
-            let k50: Value<Real, F> = Value::constant(0.1462527999999994);
+            let k50: Value<Real, F> = Value::constant(3.3499752040000006);
             let k51: Value<Real, F> = Value::constant(1.748114002);
             let k52: Value<Real, F> = Value::constant(0.000000000001748114002);
             let k53: Value<Real, F> = Value::constant(2.8777074308563817);
@@ -1518,182 +1508,181 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x8 = c5 * c5 - s5 * s5;
             let x9 = c5 * s5;
             let x10 = k3 * x8 - k4;
-            let x11 = c4 * x9;
-            let x12 = k1 * x1 + k5 * x11;
-            let x13 = k2 * x1 + x10;
-            let x14 = k1 * x2 + k5 * (s4 * x9);
-            let x15 = s3 * x2;
-            let x16 = k6 * x8 - k7;
-            let x17 = ((c4 * c4 - s4 * s4) * x16).value();
-            let x18 = k8 * c5 + k9 + k6 * x8 + x17;
-            let x19 = k2 * x2 + k10 * ((c4 * s4) * x16);
-            let x20 = k11 * x1 + x10;
-            let x21 = k8 * c5 + k9 - k11 * x1 + k6 * x8 - x17;
-            let x22 = k12 * x1 - k13;
-            let x23 = k12 * c5 + k14;
-            let x24 = k11 * c5 + k15 - k8 * x1 - k16 * x11;
-            let x25 = x14 + k17;
-            let x26 = c3 * x23 - s3 * x22;
-            let x27 = s3 * x23 + c3 * x22;
-            let x28 = c3 * x19 - s3 * x25;
-            let x29 = x26 + c3 * x25 + s3 * x19;
-            let x30 = c3 * c3 - s3 * s3;
-            let x31 = c3 * s3;
-            let x32 = k18 * (x18 - x20) + k19;
-            let x33 = x20 + k20 + x18;
-            let x34 = x31 * x24 + k18 * (x30 * x33);
-            let x35 = k21 * x2 + x32 + x34;
-            let x36 = k21 * x2 - k22 * x27 + x32 - x34;
-            let x37 = x21 + k23 - k22 * x27;
-            let x38 = (c2 * s2) * (x30 * x24 + k24 + k22 * x26 - k10 * (x31 * x33)) + k25
-                - k18 * (x35 + x36 - (c2 * c2 - s2 * s2) * (x35 - k26 - x36));
-            let x39 = x38 - k27;
-            let pivot1 = -x39;
-            if !(pivot1.get() > (-k28 * x38 + k29).get()) {
+            let x11 = k1 * s5 + k5 * x9;
+            let x12 = c4 * x11;
+            let x13 = s4 * x11;
+            let x14 = k2 * x1 - k6 * x2 + x10;
+            let x15 = k7 * x8 - k8;
+            let x16 = ((c4 * c4 - s4 * s4) * x15).value();
+            let x17 = k9 * c5 + k10 + k7 * x8 + x16;
+            let x18 = k2 * x2 + k11 * ((c4 * s4) * x15);
+            let x19 = k12 * x1 + x10;
+            let x20 = k9 * c5 + k10 - k12 * x1 + k7 * x8 - x16;
+            let x21 = k6 * x1 - k13;
+            let x22 = k6 * c5 + k14;
+            let x23 = k12 * c5 + k15 - c4 * (k9 * s5 + k16 * x9);
+            let x24 = x13 + k17;
+            let x25 = c3 * x22 - s3 * x21;
+            let x26 = s3 * x22 + c3 * x21;
+            let x27 = c3 * x18 - s3 * x24;
+            let x28 = x25 + c3 * x24 + s3 * x18;
+            let x29 = c3 * c3 - s3 * s3;
+            let x30 = c3 * s3;
+            let x31 = k18 * (x17 - x19) + k19;
+            let x32 = x19 + k20 + x17;
+            let x33 = x30 * x23 + k18 * (x29 * x32);
+            let x34 = k21 * x2 + x31 + x33;
+            let x35 = k21 * x2 - k22 * x26 + x31 - x33;
+            let x36 = x20 + k23 - k22 * x26;
+            let x37 = (c2 * s2) * (k22 * x25 + k24 + x29 * x23 - k11 * (x30 * x32)) + k25
+                - k18 * (x34 + x35 - (c2 * c2 - s2 * s2) * (x34 - k26 - x35));
+            let x38 = x37 - k27;
+            let pivot1 = -x38;
+            if !(pivot1.get() > (-k28 * x37 + k29).get()) {
                 return ::core::option::Option::None;
             }
-            let x40 = qd1 * s2;
-            let x41 = qd1 * c2;
-            let x42 = qd2 * x41;
-            let x43 = qd2 * x40;
+            let x39 = qd1 * s2;
+            let x40 = qd1 * c2;
+            let x41 = qd2 * x40;
+            let x42 = qd2 * x39;
+            let x43 = (x39 * x39).value();
             let x44 = (x40 * x40).value();
-            let x45 = (x41 * x41).value();
-            let x46 = qd2 * qd2;
-            let x47 = x40 * x41;
-            let x48 = c3 * x40 + s3 * x41;
-            let x49 = c3 * x41 - s3 * x40;
-            let x50 = qd2 + qd3;
+            let x45 = qd2 * qd2;
+            let x46 = x39 * x40;
+            let x47 = c3 * x39 + s3 * x40;
+            let x48 = c3 * x40 - s3 * x39;
+            let x49 = qd2 + qd3;
+            let x50 = (x47 * x47).value();
             let x51 = (x48 * x48).value();
             let x52 = (x49 * x49).value();
-            let x53 = (x50 * x50).value();
-            let x54 = x48 * x49;
-            let x55 = (x50 * x48).value();
-            let x56 = x50 * x49;
-            let x57 = x53 + x52;
-            let x58 = x53 + x51;
-            let x59 = c4 * x48 - x50 * s4;
-            let x60 = x50 * c4 + s4 * x48;
-            let x61 = qd4 + x49;
-            let x62 = s5 * x61 + c5 * x59;
-            let x63 = c5 * x61 - s5 * x59;
-            let x64 = qd5 + x60;
-            let x65 = x62 * x63;
-            let x66 = x64 * x63;
-            let x67 = x64 * x64 + x62 * x62;
-            let x68 = qd6 + x63;
-            let x69 = x68 * (c6 * x62 - s6 * x64);
-            let x70 = x68 * (c6 * x64 + s6 * x62);
-            let x71 = k30 * x43 - k13 * (x44 + x45);
-            let x72 = k31 * s2 - k32 * (x46 + x45);
-            let x73 = k31 * c2 + k32 * x47;
-            let x74 = s3 * x73 + c3 * x72;
-            let x75 = c3 * x73 - s3 * x72;
-            let x76 = c3 * x42 - s3 * x43 + qd3 * x49;
-            let x77 = c3 * x43 + s3 * x42 + qd3 * x48;
-            let x78 = x55 + x77;
-            let x79 = x56 + x76;
-            let x80 = k1 * x54 - k2 * x57 + k33 * x74;
-            let x81 = k33 * x71 + k2 * x78 + k1 * x79;
-            let x82 = qd4 * x60 - c4 * x76;
-            let x83 = qd4 * x59 + s4 * x76;
-            let x84 = qd5 * x63 - s5 * x77 - c5 * x82;
-            let x85 = c5 * x77 + qd5 * x62 - s5 * x82;
-            let x86 = x65 - x83;
-            let x87 = x66 + x84;
-            let x88 = k0 * x66 + c4 * x81 + s4 * x80 + k34 * x84
-                - k35 * (c6 * x70 - s6 * x69);
-            let x89 = k36 * (x64 * x62) + k35 * x85;
-            let x90 = k34 * x65 - k0 * x83 + s5 * (k2 * x54 - k1 * x58 + k33 * x75)
-                + c5 * (c4 * x80 - s4 * x81) - k35 * (s6 * x70 + c6 * x69);
-            let x91 = s5 * x67 + c5 * x86;
-            let x92 = c5 * x67 - s5 * x86;
-            let x93 = k37 * (x61 * x60) + k38 * x82 - s5 * x89 - c5 * x88;
-            let x94 = k39 * (x61 * x59) - x90;
-            let x95 = k38 * (x59 * x60) - k37 * x77 - c5 * x89 + s5 * x88;
-            let x96 = c4 * x91 + s4 * x87;
-            let x97 = s4 * x91 - c4 * x87;
-            let x98 = k40 * x54 - k32 * x57 + k41 * x96;
-            let x99 = k32 * x54 - k40 * x58 - k1 * x92;
-            let x100 = k23 * x56 + k42 * x71 + k20 * x76 - k17 * (x52 - x53) + k43 * x78
-                - k1 * x97 + s4 * x94 - c4 * x93;
-            let x101 = k17 * x54 - k44 * x55 - x71 - k43 * x79 + k45 * x97 + x95;
-            let x102 = k20 * x54 + k43 * (x51 - x52) + k17 * (x55 - x77) - x75
-                + k42 * x74 + k2 * x92 + k1 * x96 - c4 * x94 - s4 * x93;
-            let x103 = c3 * x99 + s3 * x98;
-            let x104 = tau1
-                + c2
-                    * (k24 * x42 + k46 * x43 - k47 * x47 - k48 * (x44 - x46) + k32 * x78
-                        + k40 * x79 - k1 * x97 - k49 * (c3 * x98 - s3 * x99) - c3 * x101
-                        - s3 * x100)
-                - s2
-                    * (k50 * x42 + k24 * x43 - k48 * x47 - k47 * (x45 - x46) - k49 * x103
-                        - s3 * x101 + c3 * x100);
-            let x105 = (-s2 * (k1 * x2 + k48 - x27 + x28) - c2 * (x29 + k47)) / pivot1;
-            let x106 = (s2 * (x27 - x28) - c2 * x29) / pivot1;
-            let x107 = (-s2 * (k12 * x15 - c3 * x12 - s3 * x13)
-                - c2 * (k1 * x1 - k12 * (c3 * x2) - s3 * x12 + c3 * x13)) / pivot1;
-            let x108 = (s2 * (k2 * (s3 * x4) + k12 * x7 + c3 * x5)
-                - c2 * (k1 * x4 + k2 * (c3 * x4) + k12 * (c3 * x3 - s3 * s5) - s3 * x5))
+            let x53 = x47 * x48;
+            let x54 = (x49 * x47).value();
+            let x55 = x49 * x48;
+            let x56 = x52 + x51;
+            let x57 = x52 + x50;
+            let x58 = c4 * x47 - x49 * s4;
+            let x59 = x49 * c4 + s4 * x47;
+            let x60 = qd4 + x48;
+            let x61 = s5 * x60 + c5 * x58;
+            let x62 = c5 * x60 - s5 * x58;
+            let x63 = qd5 + x59;
+            let x64 = x61 * x62;
+            let x65 = x63 * x62;
+            let x66 = x63 * x63 + x61 * x61;
+            let x67 = qd6 + x62;
+            let x68 = x67 * (c6 * x61 - s6 * x63);
+            let x69 = x67 * (c6 * x63 + s6 * x61);
+            let x70 = k30 * x42 - k13 * (x43 + x44);
+            let x71 = k31 * s2 - k32 * (x45 + x44);
+            let x72 = k31 * c2 + k32 * x46;
+            let x73 = s3 * x72 + c3 * x71;
+            let x74 = c3 * x72 - s3 * x71;
+            let x75 = c3 * x41 - s3 * x42 + qd3 * x48;
+            let x76 = c3 * x42 + s3 * x41 + qd3 * x47;
+            let x77 = x54 + x76;
+            let x78 = x55 + x75;
+            let x79 = k1 * x53 - k2 * x56 + k33 * x73;
+            let x80 = k33 * x70 + k2 * x77 + k1 * x78;
+            let x81 = qd4 * x59 - c4 * x75;
+            let x82 = qd4 * x58 + s4 * x75;
+            let x83 = qd5 * x62 - s5 * x76 - c5 * x81;
+            let x84 = c5 * x76 + qd5 * x61 - s5 * x81;
+            let x85 = x64 - x82;
+            let x86 = x65 + x83;
+            let x87 = k0 * x65 + c4 * x80 + s4 * x79 + k34 * x83
+                - k35 * (c6 * x69 - s6 * x68);
+            let x88 = k36 * (x63 * x61) + k35 * x84;
+            let x89 = k34 * x64 - k0 * x82 + s5 * (k2 * x53 - k1 * x57 + k33 * x74)
+                + c5 * (c4 * x79 - s4 * x80) - k35 * (s6 * x69 + c6 * x68);
+            let x90 = s5 * x66 + c5 * x85;
+            let x91 = c5 * x66 - s5 * x85;
+            let x92 = k37 * (x60 * x59) + k38 * x81 - s5 * x88 - c5 * x87;
+            let x93 = k39 * (x60 * x58) - x89;
+            let x94 = k38 * (x58 * x59) - k37 * x76 - c5 * x88 + s5 * x87;
+            let x95 = c4 * x90 + s4 * x86;
+            let x96 = s4 * x90 - c4 * x86;
+            let x97 = k40 * x53 - k32 * x56 + k41 * x95;
+            let x98 = k32 * x53 - k40 * x57 - k1 * x91;
+            let x99 = k23 * x55 + k42 * x70 + k20 * x75 - k17 * (x51 - x52) + k43 * x77
+                - k1 * x96 + s4 * x93 - c4 * x92;
+            let x100 = x70 - x47 * (k17 * x48 - k44 * x49) + k43 * x78 - k45 * x96 - x94;
+            let x101 = k20 * x53 + k43 * (x50 - x51) + k17 * (x54 - x76) - x74
+                + k42 * x73 + k2 * x91 + k1 * x95 - c4 * x93 - s4 * x92;
+            let x102 = c3 * x98 + s3 * x97;
+            let x103 = tau1
+                + s2
+                    * (k46 * x46 + k47 * (x44 - x45) - qd2 * (k24 * x39 + k48 * x40)
+                        + k49 * x102 - s3 * x100 - c3 * x99)
+                - c2
+                    * (k47 * x46 + k46 * (x43 - x45) - qd2 * (k50 * x39 + k24 * x40)
+                        - k32 * x77 - k40 * x78 + k1 * x96 + k49 * (c3 * x97 - s3 * x98)
+                        - c3 * x100 + s3 * x99);
+            let x104 = (-s2 * (k1 * x2 + k46 - x26 + x27) - c2 * (x28 + k47)) / pivot1;
+            let x105 = (s2 * (x26 - x27) - c2 * x28) / pivot1;
+            let x106 = (s2 * (c3 * x12 + s3 * x14)
+                - c2 * (k1 * x1 - s3 * x12 + c3 * x14)) / pivot1;
+            let x107 = (s2 * (k2 * (s3 * x4) + k6 * x7 + c3 * x5)
+                - c2 * (k1 * x4 + k2 * (c3 * x4) + k6 * (c3 * x3 - s3 * s5) - s3 * x5))
                 / pivot1;
-            let x109 = (-k35 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
+            let x108 = (-k35 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
                 / pivot1;
-            let x110 = x39 * x105;
-            let pivot2 = x37 + k51 + x105 * x110;
-            if !(pivot2.get() > (k28 * x37 + k52).get()) {
+            let x109 = x38 * x104;
+            let pivot2 = x36 + k51 + x104 * x109;
+            if !(pivot2.get() > (k28 * x36 + k52).get()) {
                 return ::core::option::Option::None;
             }
-            let x111 = (x21 + k23 - k53 * x27 + x106 * x110) / pivot2;
-            let x112 = (k1 * x15 - x14 + x107 * x110) / pivot2;
-            let x113 = (x6 - k1 * x7 + x108 * x110) / pivot2;
-            let x114 = (k35 * x2 + x109 * x110) / pivot2;
-            let x115 = x39 * x106;
-            let x116 = pivot2 * x111;
-            let pivot3 = x21 + k23 + x106 * x115 - x111 * x116;
-            if !(pivot3.get() > (k28 * x21 + k54).get()) {
+            let x110 = (x20 + k23 - k53 * x26 + x105 * x109) / pivot2;
+            let x111 = (k1 * (s3 * x2) - x13 + x106 * x109) / pivot2;
+            let x112 = (x6 - k1 * x7 + x107 * x109) / pivot2;
+            let x113 = (k35 * x2 + x108 * x109) / pivot2;
+            let x114 = x38 * x105;
+            let x115 = pivot2 * x110;
+            let pivot3 = x20 + k23 + x105 * x114 - x110 * x115;
+            if !(pivot3.get() > (k28 * x20 + k54).get()) {
                 return ::core::option::Option::None;
             }
-            let x117 = (x107 * x115 - x14 - x112 * x116) / pivot3;
-            let x118 = (x6 + x108 * x115 - x113 * x116) / pivot3;
-            let x119 = (k35 * x2 + x109 * x115 - x114 * x116) / pivot3;
-            let x120 = x39 * x107;
-            let x121 = pivot2 * x112;
-            let x122 = pivot3 * x117;
-            let x123 = x10 - x107 * x120 + x112 * x121 + x117 * x122;
-            let pivot4 = -x123;
+            let x116 = (x106 * x114 - x13 - x111 * x115) / pivot3;
+            let x117 = (x6 + x107 * x114 - x112 * x115) / pivot3;
+            let x118 = (k35 * x2 + x108 * x114 - x113 * x115) / pivot3;
+            let x119 = x38 * x106;
+            let x120 = pivot2 * x111;
+            let x121 = pivot3 * x116;
+            let x122 = x10 - x106 * x119 + x111 * x120 + x116 * x121;
+            let pivot4 = -x122;
             if !(pivot4.get() > (-k28 * x10).get()) {
                 return ::core::option::Option::None;
             }
-            let x124 = (x108 * x120 - x113 * x121 - x118 * x122) / pivot4;
-            let x125 = (k35 * c5 + x109 * x120 - x114 * x121 - x119 * x122) / pivot4;
-            let x126 = x39 * x108;
-            let x127 = pivot2 * x113;
-            let x128 = pivot3 * x118;
-            let x129 = x123 * x124;
-            let pivot5 = x108 * x126 + k0 - x113 * x127 - x118 * x128 + x124 * x129;
+            let x123 = (x107 * x119 - x112 * x120 - x117 * x121) / pivot4;
+            let x124 = (k35 * c5 + x108 * x119 - x113 * x120 - x118 * x121) / pivot4;
+            let x125 = x38 * x107;
+            let x126 = pivot2 * x112;
+            let x127 = pivot3 * x117;
+            let x128 = x122 * x123;
+            let pivot5 = x107 * x125 + k0 - x112 * x126 - x117 * x127 + x123 * x128;
             if !(pivot5.get() > k55.get()) {
                 return ::core::option::Option::None;
             }
-            let x130 = (x109 * x126 - x114 * x127 - x119 * x128 + x125 * x129) / pivot5;
-            let pivot6 = x109 * (x39 * x109) + k35 - x114 * (pivot2 * x114)
-                - x119 * (pivot3 * x119) + x125 * (x123 * x125) - x130 * (pivot5 * x130);
+            let x129 = (x108 * x125 - x113 * x126 - x118 * x127 + x124 * x128) / pivot5;
+            let pivot6 = x108 * (x38 * x108) + k35 - x113 * (pivot2 * x113)
+                - x118 * (pivot3 * x118) + x124 * (x122 * x124) - x129 * (pivot5 * x129);
             if !(pivot6.get() > k56.get()) {
                 return ::core::option::Option::None;
             }
-            let x131 = tau2 + k57 * s2 - k58 * c2 - k26 * x47 + k59 * (x44 - x45) - x103
-                + x102 - x105 * x104;
-            let x132 = tau3 + x102 - x106 * x104 - x131 * x111;
-            let x133 = tau4 - x95 - x107 * x104 - x131 * x112 - x132 * x117;
-            let x134 = tau5 + x90 - x108 * x104 - x131 * x113 - x132 * x118
-                - x133 * x124;
-            let qdd6 = (tau6 + k35 * x85 - x109 * x104 - x131 * x114 - x132 * x119
-                - x133 * x125 - x134 * x130) / pivot6;
-            let qdd5 = x134 / pivot5 - x130 * qdd6;
-            let qdd4 = x133 / pivot4 - x125 * qdd6 - x124 * qdd5;
-            let qdd3 = x132 / pivot3 - x119 * qdd6 - x118 * qdd5 - x117 * qdd4;
-            let qdd2 = x131 / pivot2 - x114 * qdd6 - x113 * qdd5 - x112 * qdd4
-                - x111 * qdd3;
-            let qdd1 = x104 / pivot1 - x109 * qdd6 - x108 * qdd5 - x107 * qdd4
-                - x106 * qdd3 - x105 * qdd2;
+            let x130 = tau2 + k57 * s2 - k58 * c2 - k26 * x46 + k59 * (x43 - x44) - x102
+                + x101 - x104 * x103;
+            let x131 = tau3 + x101 - x105 * x103 - x130 * x110;
+            let x132 = tau4 - x94 - x106 * x103 - x130 * x111 - x131 * x116;
+            let x133 = tau5 + x89 - x107 * x103 - x130 * x112 - x131 * x117
+                - x132 * x123;
+            let qdd6 = (tau6 + k35 * x84 - x108 * x103 - x130 * x113 - x131 * x118
+                - x132 * x124 - x133 * x129) / pivot6;
+            let qdd5 = x133 / pivot5 - x129 * qdd6;
+            let qdd4 = x132 / pivot4 - x124 * qdd6 - x123 * qdd5;
+            let qdd3 = x131 / pivot3 - x118 * qdd6 - x117 * qdd5 - x116 * qdd4;
+            let qdd2 = x130 / pivot2 - x113 * qdd6 - x112 * qdd5 - x111 * qdd4
+                - x110 * qdd3;
+            let qdd1 = x103 / pivot1 - x108 * qdd6 - x107 * qdd5 - x106 * qdd4
+                - x105 * qdd3 - x104 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -1719,7 +1708,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 68 additions, 106 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 68 additions, 105 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1750,28 +1739,28 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k1: Value<Real, F> = Value::constant(0.15005);
             let k2: Value<Real, F> = Value::constant(0.0203);
             let k3: Value<Real, F> = Value::constant(0.175);
-            let k4: Value<Real, F> = Value::constant(0.1450848);
-            let k5: Value<Real, F> = Value::constant(0.00065);
-            let k6: Value<Real, F> = Value::constant(0.06767999999999999);
-            let k7: Value<Real, F> = Value::constant(0.336);
-            let k8: Value<Real, F> = Value::constant(0.0002);
-            let k9: Value<Real, F> = Value::constant(0.00104801);
+            let k4: Value<Real, F> = Value::constant(0.00065);
+            let k5: Value<Real, F> = Value::constant(0.06767999999999999);
+            let k6: Value<Real, F> = Value::constant(0.336);
+            let k7: Value<Real, F> = Value::constant(0.0002);
+            let k8: Value<Real, F> = Value::constant(0.00104801);
+            let k9: Value<Real, F> = Value::constant(0.1450848);
             let k10: Value<Real, F> = Value::constant(2.4);
             let k11: Value<Real, F> = Value::constant(0.18645124000000002);
             let k12: Value<Real, F> = Value::constant(0.00002);
             let k13: Value<Real, F> = Value::constant(0.00015);
-            let k14: Value<Real, F> = Value::constant(0.5);
-            let k15: Value<Real, F> = Value::constant(0.269178);
-            let k16: Value<Real, F> = Value::constant(0.0070992);
-            let k17: Value<Real, F> = Value::constant(1.0311851499999998);
-            let k18: Value<Real, F> = Value::constant(0.023751);
-            let k19: Value<Real, F> = Value::constant(1.50501635);
-            let k20: Value<Real, F> = Value::constant(0.620084);
-            let k21: Value<Real, F> = Value::constant(0.090474288);
-            let k22: Value<Real, F> = Value::constant(0.013454288);
-            let k23: Value<Real, F> = Value::constant(0.0047376);
-            let k24: Value<Real, F> = Value::constant(0.10951999999999999);
-            let k25: Value<Real, F> = Value::constant(0.015579999999999998);
+            let k14: Value<Real, F> = Value::constant(0.015579999999999998);
+            let k15: Value<Real, F> = Value::constant(0.5);
+            let k16: Value<Real, F> = Value::constant(0.090474288);
+            let k17: Value<Real, F> = Value::constant(0.620084);
+            let k18: Value<Real, F> = Value::constant(0.269178);
+            let k19: Value<Real, F> = Value::constant(0.023751);
+            let k20: Value<Real, F> = Value::constant(0.0070992);
+            let k21: Value<Real, F> = Value::constant(1.0311851499999998);
+            let k22: Value<Real, F> = Value::constant(1.50501635);
+            let k23: Value<Real, F> = Value::constant(0.013454288);
+            let k24: Value<Real, F> = Value::constant(0.0047376);
+            let k25: Value<Real, F> = Value::constant(0.10951999999999999);
             let k26: Value<Real, F> = Value::constant(0.41);
             let k27: Value<Real, F> = Value::constant(0.00012108);
             let k28: Value<Real, F> = Value::constant(0.17);
@@ -1814,17 +1803,15 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x28 = (x27 * x27).value();
             let x29 = c6 * x26 - s6 * x24;
             let x30 = c6 * x24 + s6 * x26;
-            let kinetic = k3 * (qd1 * qd1) - k4 * (x2 * x5) + k5 * (x10 * x10)
-                + x18 * (k6 * x6 - k7 * x7) + k6 * (x5 * x19) + k8 * (x13 * x13)
-                + k9 * (x8 * x8 + x9 * x9)
+            let kinetic = k3 * (qd1 * qd1) + k4 * (x10 * x10) + x18 * (k5 * x6 - k6 * x7)
+                + k7 * (x13 * x13) + k8 * (x8 * x8 + x9 * x9) - x5 * (k9 * x2 - k5 * x19)
                 + k10 * (k11 * (x2 * x2) + x18 * x18 + x19 * x19) + k12 * (x16 * x16)
-                + k13 * (x11 * x11 + x12 * x12)
-                - k14
-                    * (x1 * (k15 * qd2 + k16 * x2 - k17 * x1)
-                        + x2 * (k18 * qd2 + k16 * x1 - k19 * x2)
-                        - qd2 * (k20 * qd2 - k15 * x1 - k18 * x2)
-                        - (k21 * (x5 * x5) + x6 * (k22 * x6 - k23 * x7)
-                            - x7 * (k23 * x6 - k24 * x7))) + k25 * (x9 * x23 - x8 * x24)
+                + k13 * (x11 * x11 + x12 * x12) + k14 * (x9 * x23 - x8 * x24)
+                + k15
+                    * (k16 * (x5 * x5) + qd2 * (k17 * qd2 - k18 * x1 - k19 * x2)
+                        - x1 * (k18 * qd2 + k20 * x2 - k21 * x1)
+                        - x2 * (k19 * qd2 + k20 * x1 - k22 * x2)
+                        + x6 * (k23 * x6 - k24 * x7) - x7 * (k24 * x6 - k25 * x7))
                 + k26 * (x21 * x21 + x23 * x23 + x25) + k27 * (x14 * x14 + x15 * x15)
                 + k28 * (x25 + x26 * x26 + x28) + k29 * (x15 * x29 - x14 * x30)
                 + k30 * (x28 + x29 * x29 + x30 * x30);
@@ -1881,7 +1868,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 80 additions, 142 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 67 additions, 136 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1920,67 +1907,61 @@ impl ::dh_model::Robot<6> for Puma560 {
                 q5,
                 x1,
             ]);
-            let x2 = c1 * c23;
-            let x3 = c1 * s23;
-            let x4 = s1 * c23;
-            let x5 = s1 * s23;
-            let x6 = k0 * s23 + k1 + k2 * (s2 + c23);
-            let x7 = c4 * x2 - s1 * s4;
-            let x8 = c4 * s1 + s4 * x2;
-            let x9 = c1 * s4 + c4 * x4;
-            let x10 = s4 * x4 - c1 * c4;
-            let x11 = c4 * s23;
-            let x12 = x6 - k1;
-            let x13 = k2 * s2 + k1 - x6;
-            let x14 = k2 * x4 + k0 * x5;
-            let x15 = k2 * (s1 * s2) + x14;
-            let x16 = k0 * c23 - k2 * s23;
-            let x17 = k2 * c2 + x16;
-            let x18 = c1 * x16;
-            let x19 = qd3 * x18;
-            let x20 = k2 * x2 + k0 * x3;
-            let x21 = k2 * (c1 * s2) + x20;
-            let x22 = s1 * x16;
-            let x23 = qd3 * x22;
-            let x24 = s1 * x14 + c1 * x20;
-            let x25 = qd3 * x24;
-            let x26 = qd4 * x2 + qd5 * (s4 * x3) - qd6 * (s5 * (c4 * x3) - c5 * x2);
-            let x27 = qd4 * x4 + qd5 * (s4 * x5) - qd6 * (s5 * (c4 * x5) - c5 * x4);
-            let x28 = qd4 * s23 - qd5 * (s4 * c23) + qd6 * (c5 * s23 + s5 * (c4 * c23));
+            let x2 = c2 - s23;
+            let x3 = k0 * s23 + k1 + k2 * (s2 + c23);
+            let x4 = s1 * s4 - c1 * c4 * c23;
+            let x5 = c4 * s1 + c1 * s4 * c23;
+            let x6 = c1 * s4 + c4 * s1 * c23;
+            let x7 = c1 * c4 - s1 * s4 * c23;
+            let x8 = qd2 * (x3 - k1) - qd3 * (k2 * s2 + k1 - x3);
+            let x9 = qd2 + qd3;
+            let x10 = k2 * c23 + k0 * s23;
+            let x11 = s1 * x10;
+            let x12 = k2 * (s1 * s2) + x11;
+            let x13 = k0 * c23 - k2 * s23;
+            let x14 = qd3 * x13 + qd2 * (k2 * c2 + x13);
+            let x15 = x9 * x13;
+            let x16 = c1 * x10;
+            let x17 = k2 * (c1 * s2) + x16;
+            let x18 = s1 * x11 + c1 * x16;
+            let x19 = c4 * s5 * s23 - c5 * c23;
+            let x20 = qd4 * c23 + qd5 * s4 * s23;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (qd2 * (qd1 * x15 - x19 - qd2 * (c1 * x17))
-                        - qd3 * (x19 + qd2 * x18 - qd1 * x14)
+                    (qd3 * (qd1 * x11 - c1 * x15) + qd2 * (qd1 * x12 - c1 * x14)
                         - qd1
-                            * (qd1 * (k3 * s1 + k0 * x2 + k2 * (c1 * c2 - x3))
-                                + qd3 * (s1 * x13) - qd2 * (s1 * x12)))
+                            * (qd1 * (k3 * s1 + k0 * (c1 * c23) + k2 * (c1 * x2))
+                                - s1 * x8))
                         .get(),
-                    (-qd3 * (x23 + qd1 * x20 + qd2 * x22)
-                        - qd2 * (x23 + qd1 * x21 + qd2 * (s1 * x17))
+                    (-qd3 * (qd1 * x16 + s1 * x15) - qd2 * (qd1 * x17 + s1 * x14)
                         + qd1
-                            * (qd1 * (k3 * c1 - k0 * x4 - k2 * (c2 * s1 - x5))
-                                + qd3 * (c1 * x13) - qd2 * (c1 * x12)))
+                            * (qd1 * (k3 * c1 - k0 * (s1 * c23) - k2 * (s1 * x2))
+                                - c1 * x8))
                         .get(),
-                    (-qd3 * (x25 + qd2 * x24)
-                        - qd2 * (x25 + qd2 * (s1 * x15 + c1 * x21)))
+                    (-qd3 * (x9 * x18) - qd2 * (qd3 * x18 + qd2 * (s1 * x12 + c1 * x17)))
                         .get(),
-                    (qd4 * (qd5 * x7 + qd6 * (s5 * x8)) - qd2 * x26 - qd3 * x26
-                        - qd5 * (qd6 * (c5 * x7 - s5 * x3))
+                    (qd5 * qd6 * (c1 * s5 * s23 + c5 * x4)
+                        - qd4 * (qd5 * x4 - qd6 * s5 * x5)
+                        + x9 * (qd6 * (c1 * x19) - c1 * x20)
                         + qd1
-                            * (qd2 * c1 + qd3 * c1 + qd4 * x5 - qd5 * x10
-                                + qd6 * (c5 * x5 + s5 * x9)))
+                            * (x9 * c1 + qd4 * s1 * s23 + qd5 * x7
+                                + qd6 * (c5 * s1 * s23 + s5 * x6)))
                         .get(),
-                    (qd4 * (qd5 * x9 + qd6 * (s5 * x10)) - qd2 * x27 - qd3 * x27
-                        - qd5 * (qd6 * (c5 * x9 - s5 * x5))
+                    (qd4 * (qd5 * x6 - qd6 * s5 * x7)
+                        - qd5 * qd6 * (c5 * x6 - s1 * s5 * s23)
+                        + x9 * (qd6 * (s1 * x19) - s1 * x20)
                         + qd1
-                            * (qd2 * s1 + qd3 * s1 - qd4 * x3 + qd5 * x8
-                                - qd6 * (c5 * x3 + s5 * x7)))
+                            * (x9 * s1 - qd4 * c1 * s23 + qd5 * x5
+                                + qd6 * (s5 * x4 - c1 * c5 * s23)))
                         .get(),
-                    (qd4 * (qd5 * x11 + qd6 * (s5 * (s4 * s23)))
-                        - qd5 * (qd6 * (s5 * c23 + c5 * x11)) - qd2 * x28 - qd3 * x28)
+                    (qd4 * (s23 * (qd5 * c4 + qd6 * s4 * s5))
+                        - qd5 * qd6 * (s5 * c23 + c4 * c5 * s23)
+                        - x9
+                            * (qd4 * s23 - qd5 * s4 * c23
+                                + qd6 * (c5 * s23 + c4 * s5 * c23)))
                         .get(),
                 ],
             )
@@ -2016,7 +1997,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 635 additions, 820 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 610 additions, 811 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2083,8 +2064,8 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k21: Value<Real, F> = Value::constant(2.0);
             let k22: Value<Real, F> = Value::constant(5.755414861712763);
             let k23: Value<Real, F> = Value::constant(3.203722404000001);
-            let k24: Value<Real, F> = Value::constant(0.0141984);
-            let k25: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k24: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k25: Value<Real, F> = Value::constant(0.0141984);
             let k26: Value<Real, F> = Value::constant(0.5);
             let k27: Value<Real, F> = Value::constant(0.00004);
             let k28: Value<Real, F> = Value::constant(1.380782687);
@@ -2120,20 +2101,19 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k58: Value<Real, F> = Value::constant(1.6018612020000005);
             let k59: Value<Real, F> = Value::constant(0.6903913435);
             let k60: Value<Real, F> = Value::constant(0.023751);
-            let k61: Value<Real, F> = Value::constant(0.0070992);
-            let k62: Value<Real, F> = Value::constant(3.3499752040000006);
-            let k63: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k64: Value<Real, F> = Value::constant(0.0028799999999999997);
-            let k65: Value<Real, F> = Value::constant(0.00288);
-            let k66: Value<Real, F> = Value::constant(0.4318);
-            let k67: Value<Real, F> = Value::constant(0.15005);
-            let k68: Value<Real, F> = Value::constant(0.045092796);
-            let k69: Value<Real, F> = Value::constant(1.024164);
-            let k70: Value<Real, F> = Value::constant(37.2347379);
-            let k71: Value<Real, F> = Value::constant(0.0283968);
-            let k72: Value<Real, F> = Value::constant(8.81076388888889);
-            let k73: Value<Real, F> = Value::constant(309.4895833333334);
-            let k74: Value<Real, F> = Value::constant(0.0203);
+            let k61: Value<Real, F> = Value::constant(3.3499752040000006);
+            let k62: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k63: Value<Real, F> = Value::constant(0.0028799999999999997);
+            let k64: Value<Real, F> = Value::constant(0.00288);
+            let k65: Value<Real, F> = Value::constant(0.4318);
+            let k66: Value<Real, F> = Value::constant(0.15005);
+            let k67: Value<Real, F> = Value::constant(0.045092796);
+            let k68: Value<Real, F> = Value::constant(1.024164);
+            let k69: Value<Real, F> = Value::constant(37.2347379);
+            let k70: Value<Real, F> = Value::constant(0.0283968);
+            let k71: Value<Real, F> = Value::constant(8.81076388888889);
+            let k72: Value<Real, F> = Value::constant(309.4895833333334);
+            let k73: Value<Real, F> = Value::constant(0.0203);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2143,456 +2123,427 @@ impl ::dh_model::Robot<6> for Puma560 {
             ]);
             let x1 = c4 * s5;
             let x2 = s4 * s5;
-            let x3 = c3 * x1;
-            let x4 = s3 * x1;
-            let x5 = c5 * s3 + x3;
-            let x6 = x4 - c3 * c5;
-            let x7 = c2 * x5 - s2 * x6;
-            let x8 = c4 * c5;
-            let x9 = c5 * s4;
-            let x10 = k0 * s4 + k1 * x9;
-            let x11 = c3 * x8;
-            let x12 = s3 * x8;
-            let x13 = x11 - s3 * s5;
-            let x14 = c3 * s5 + x12;
-            let x15 = s3 * x9;
-            let x16 = c3 * x9;
-            let x17 = s3 * x10 - k2 * x16;
-            let x18 = c2 * (k2 * x15 + k3 * x14 + c3 * x10);
-            let x19 = x18 + s2 * (k1 * x9 + k3 * x13 - x17);
-            let x20 = c5 * c5 - s5 * s5;
-            let x21 = c5 * s5;
-            let x22 = k4 * x20 - k5;
-            let x23 = c4 * x21;
-            let x24 = k1 * x1 + k6 * x23;
-            let x25 = k2 * x1 + x22;
-            let x26 = k7 * x2 + k8 * (s4 * x21);
-            let x27 = c3 * x2;
-            let x28 = s3 * x2;
-            let x29 = c3 * x24;
-            let x30 = s3 * x24;
-            let x31 = x30 - c3 * x25;
-            let x32 = c2 * (k3 * x28 - x29 - s3 * x25);
-            let x33 = x32 - s2 * (k1 * x1 - k3 * x27 - x31);
-            let x34 = c4 * c4 - s4 * s4;
-            let x35 = c4 * s4;
-            let x36 = k9 * x20 - k10;
-            let x37 = x34 * x36;
-            let x38 = x35 * x36;
-            let x39 = k11 * x2 + k12 * x38;
-            let x40 = k13 * x1 - k14;
-            let x41 = k13 * c5 + k15;
-            let x42 = k11 * c5 + k16 - k7 * x1 - k8 * x23;
-            let x43 = x26 + k17;
-            let x44 = c3 * x41 - s3 * x40;
-            let x45 = s3 * x41 + c3 * x40;
-            let x46 = c3 * x39 - s3 * x43;
-            let x47 = x44 + c3 * x43 + s3 * x39;
-            let x48 = s2 * x47 + c2 * (x45 - x46);
-            let x49 = c3 * c3 - s3 * s3;
-            let x50 = c3 * s3;
-            let x51 = k18 * c5 + k19 + k20 * x1 + k4 * x20 + k21 * (x22 + x37);
-            let x52 = (x49 * x51).value();
-            let x53 = x50 * x42;
-            let x54 = (x50 * x51).value();
-            let x55 = (x49 * x42).value();
-            let x56 = x54 - x55;
-            let x57 = c2 * c2 - s2 * s2;
-            let x58 = c2 * s2;
-            let x59 = x58 * (k22 * x45 - k23 + k12 * x53 + x52)
-                - x57 * (x55 + k24 + k25 * x44 - x54);
-            let x60 = k25 * x44 - x56;
-            let x61 = x58 * (k25 * x45 + k12 * x53 + x52)
-                - k26 * (x56 + x60 - x57 * (x56 - x60));
-            let x62 = x32 + s2 * (k3 * x27 + x31);
-            let x63 = x18 + s2 * (k3 * x13 - x17);
-            let x64 = k2 * x2 - k21 * x38;
-            let x65 = k26 * (x49 * x39) - x50 * x26;
-            let x66 = k13 * x1 + x64 - x65;
-            let x67 = k13 * x1 + k7 * x27 + x64 + x65;
-            let x68 = x58 * (k7 * x28 + x49 * x26 + k21 * (x50 * x39))
-                - k26 * (x66 + x67 - x57 * (x66 - x67));
-            let x69 = k2 * x1 + k21 * x37;
-            let x70 = x30 - c3 * x69;
-            let x71 = c2 * (k3 * x28 + x29 + s3 * x69);
-            let x72 = x71 + s2 * (k1 * x1 + k3 * x27 - x70);
-            let x73 = x71 + s2 * (k3 * x27 - x70);
-            let x74 = k0 * c4 + k1 * x8;
-            let x75 = k1 * x8 - k3 * x16;
-            let x76 = s2 * (k2 * x12 - k3 * x15 + c3 * x74)
-                - c2 * (k2 * x11 + x75 - s3 * x74);
-            let x77 = s2 * x27 + c2 * x28;
-            let x78 = k7 * x27 + x39;
-            let x79 = x10 - k1 * x15;
-            let x80 = (x21 * x34).value();
-            let x81 = k7 * s5 + k6 * (x21 + x80);
-            let x82 = k11 * x8 - k8 * x21;
-            let x83 = x82 + x81;
-            let x84 = x81 - x82;
-            let x85 = c4 * x20;
-            let x86 = k2 * s5 + k1 * x8 + k6 * x85;
-            let x87 = k21 * (x50 * x86) + k26 * (x49 * x84);
-            let x88 = k13 * x9 - k26 * x83 - x87;
-            let x89 = k13 * x9 - k7 * x13 - k26 * x83 + x87;
-            let x90 = x58 * (k7 * x14 - k21 * (x50 * x84 - x49 * x86))
-                + k26 * (x88 + x89 - x57 * (x88 - x89));
-            let x91 = k2 * x9 - k8 * (x21 * x35);
-            let x92 = k1 * x9 + k6 * (s4 * x20);
+            let x3 = s3 * x1;
+            let x4 = c5 * s3 + c3 * x1;
+            let x5 = x3 - c3 * c5;
+            let x6 = c2 * x4 - s2 * x5;
+            let x7 = c4 * c5;
+            let x8 = c5 * s4;
+            let x9 = k0 * s4 + k1 * x8;
+            let x10 = c3 * x7;
+            let x11 = x10 - s3 * s5;
+            let x12 = c3 * s5 + s3 * x7;
+            let x13 = s3 * x8;
+            let x14 = c3 * x8;
+            let x15 = s3 * x9 - k2 * x14;
+            let x16 = c2 * (k2 * x13 + k3 * x12 + c3 * x9);
+            let x17 = x16 + s2 * (k1 * x8 + k3 * x11 - x15);
+            let x18 = c5 * c5 - s5 * s5;
+            let x19 = c5 * s5;
+            let x20 = k4 * x18 - k5;
+            let x21 = c4 * (k1 * s5 + k6 * x19);
+            let x22 = k2 * x1 + x20;
+            let x23 = k7 * s5 + k8 * x19;
+            let x24 = s4 * x23;
+            let x25 = c3 * x2;
+            let x26 = s3 * x2;
+            let x27 = c3 * x21;
+            let x28 = s3 * x21;
+            let x29 = x28 - c3 * x22;
+            let x30 = c2 * (x27 - s3 * (k3 * x2 - x22));
+            let x31 = x30 + s2 * (k1 * x1 - k3 * x25 - x29);
+            let x32 = c4 * c4 - s4 * s4;
+            let x33 = c4 * s4;
+            let x34 = k9 * x18 - k10;
+            let x35 = x32 * x34;
+            let x36 = x33 * x34;
+            let x37 = k11 * x2 + k12 * x36;
+            let x38 = k13 * x1 - k14;
+            let x39 = k13 * c5 + k15;
+            let x40 = k11 * c5 + k16 - c4 * x23;
+            let x41 = x24 + k17;
+            let x42 = c3 * x39 - s3 * x38;
+            let x43 = s3 * x39 + c3 * x38;
+            let x44 = c3 * x37 - s3 * x41;
+            let x45 = x42 + c3 * x41 + s3 * x37;
+            let x46 = s2 * x45 + c2 * (x43 - x44);
+            let x47 = c3 * c3 - s3 * s3;
+            let x48 = c3 * s3;
+            let x49 = k18 * c5 + k19 + k20 * x1 + k4 * x18 + k21 * (x20 + x35);
+            let x50 = (x47 * x49).value();
+            let x51 = x48 * x40;
+            let x52 = (x48 * x49).value();
+            let x53 = (x47 * x40).value();
+            let x54 = x52 - x53;
+            let x55 = c2 * c2 - s2 * s2;
+            let x56 = c2 * s2;
+            let x57 = x56 * (k22 * x43 - k23 + k12 * x51 + x50)
+                - x55 * (k24 * x42 + k25 + x53 - x52);
+            let x58 = k24 * x42 - x54;
+            let x59 = x56 * (k24 * x43 + k12 * x51 + x50)
+                - k26 * (x54 + x58 - x55 * (x54 - x58));
+            let x60 = x30 - s2 * (k3 * x25 + x29);
+            let x61 = x16 + s2 * (k3 * x11 - x15);
+            let x62 = k2 * x2 - k21 * x36;
+            let x63 = k26 * (x47 * x37) - x48 * x24;
+            let x64 = k13 * x1 + x62 - x63;
+            let x65 = k13 * x1 + k7 * x25 + x62 + x63;
+            let x66 = x56 * (k7 * x26 + x47 * x24 + k21 * (x48 * x37))
+                - k26 * (x64 + x65 - x55 * (x64 - x65));
+            let x67 = k2 * x1 + k21 * x35;
+            let x68 = x28 - c3 * x67;
+            let x69 = c2 * (x27 + s3 * (k3 * x2 + x67));
+            let x70 = s2 * (k1 * x1 + k3 * x25 - x68) + x69;
+            let x71 = x69 + s2 * (k3 * x25 - x68);
+            let x72 = k13 * x1 + k11 * x2;
+            let x73 = k0 * c4 + k1 * x7;
+            let x74 = k1 * x7 - k3 * x14;
+            let x75 = s2 * (c3 * x73 + s3 * (k2 * x7 - k3 * x8))
+                - c2 * (k2 * x10 + x74 - s3 * x73);
+            let x76 = s2 * x25 + c2 * x26;
+            let x77 = k7 * x25 + x37;
+            let x78 = x9 - k1 * x13;
+            let x79 = (x19 * x32).value();
+            let x80 = k7 * s5 + k6 * (x19 + x79);
+            let x81 = c5 * (k11 * c4 - k8 * s5);
+            let x82 = x81 + x80;
+            let x83 = x80 - x81;
+            let x84 = k1 * c5 + k6 * x18;
+            let x85 = c4 * x84;
+            let x86 = k2 * s5 + x85;
+            let x87 = k21 * (x48 * x86) + k26 * (x47 * x83);
+            let x88 = k13 * x8 - k26 * x82 - x87;
+            let x89 = k13 * x8 - k7 * x11 - k26 * x82 + x87;
+            let x90 = x56 * (k7 * x12 - k21 * (x48 * x83 - x47 * x86))
+                + k26 * (x88 + x89 - x55 * (x88 - x89));
+            let x91 = k2 * x8 - k8 * (x19 * x33);
+            let x92 = s4 * x84;
             let x93 = c3 * x91 - s3 * x92;
-            let x94 = c2 * (k3 * x14 - s3 * x91 - c3 * x92);
-            let x95 = s2 * (k1 * x9 - k3 * x13 + x93) - x94;
-            let x96 = x94 + s2 * (k3 * x13 - x93);
-            let x97 = k1 * x8 + k6 * x85;
-            let x98 = k2 * x8 - k8 * x21;
-            let x99 = s2 * (k3 * x15 - s3 * x98 - c3 * x97)
-                + c2 * (x75 + c3 * x98 - s3 * x97);
-            let x100 = s2 * x13 + c2 * x14;
-            let x101 = k7 * s5 + k11 * x8 + k6 * (x21 - x80);
-            let x102 = k7 * x13 + x101;
-            let x103 = k1 * x15 - x92;
-            let x104 = k11 * c5 + k7 * x1;
-            let x105 = qd1 * x59;
-            let x106 = qd3 * x48;
-            let x107 = x33 + x72;
-            let x108 = x19 - x95;
-            let x109 = qd6 * x7;
-            let dtau_dqd12 = qd5 * x108 - k27 * x109 + x105 + x106
-                - qd2 * (c2 * (k7 * x2 + k28 - x45 + x46) - s2 * (x47 + k29))
-                - qd4 * x107;
-            let x110 = qd1 * x61;
-            let x111 = x62 + x73;
-            let x112 = x63 + x96;
-            let x113 = qd1 * x68;
-            let x114 = x76 - x99;
-            let x115 = qd6 * x77;
-            let x116 = qd1 * x90;
-            let x117 = qd6 * x100;
-            let x118 = x33 - x72;
-            let x119 = x19 + x95;
-            let x120 = qd3 * x44;
-            let x121 = qd4 * x78;
-            let x122 = qd5 * x102;
-            let x123 = qd2 * x44;
+            let x94 = c2 * (k3 * x12 - s3 * x91 - c3 * x92);
+            let x95 = s2 * (k1 * x8 - k3 * x11 + x93) - x94;
+            let x96 = x94 + s2 * (k3 * x11 - x93);
+            let x97 = c5 * (k2 * c4 - k8 * s5);
+            let x98 = s2 * (c3 * x85 - s3 * (k3 * x8 - x97))
+                - c2 * (x74 + c3 * x97 - s3 * x85);
+            let x99 = s2 * x11 + c2 * x12;
+            let x100 = k7 * s5 + k11 * x7 + k6 * (x19 - x79);
+            let x101 = k7 * x11 + x100;
+            let x102 = k1 * x13 - x92;
+            let x103 = k11 * c5 + k7 * x1;
+            let x104 = qd1 * x57;
+            let x105 = x31 - x70;
+            let x106 = x17 - x95;
+            let x107 = qd6 * x6;
+            let dtau_dqd12 = qd5 * x106 - k27 * x107 + x104 + qd3 * x46
+                - qd2 * (c2 * (k7 * x2 + k28 - x43 + x44) - s2 * (x45 + k29))
+                + qd4 * x105;
+            let x108 = qd1 * x59;
+            let x109 = x60 - x71;
+            let x110 = x61 + x96;
+            let x111 = qd1 * x66;
+            let x112 = x75 + x98;
+            let x113 = qd6 * x76;
+            let x114 = qd1 * x90;
+            let x115 = qd6 * x99;
+            let x116 = qd2 + qd3;
+            let dtau_dqd16 = k27 * (qd4 * x76 - qd5 * x99 - x116 * x6);
+            let x117 = x31 + x70;
+            let x118 = x17 + x95;
+            let x119 = qd4 * x77;
+            let x120 = qd5 * x101;
+            let x121 = qd1 * x117;
+            let x122 = x78 - x102;
+            let x123 = qd6 * x1;
             let x124 = qd1 * x118;
-            let x125 = qd2 * x78;
-            let x126 = x79 - x103;
-            let x127 = qd6 * x1;
-            let x128 = qd1 * x119;
-            let x129 = qd2 * x102;
-            let x130 = qd6 * x9;
-            let x131 = qd1 * x7;
-            let x132 = qd4 * x1;
-            let x133 = qd5 * x9;
-            let dtau_dqd26 = k27 * (x132 + x133 + x131);
-            let x134 = x62 - x73;
-            let x135 = x63 - x96;
-            let dtau_dqd33 = qd4 * x39 - qd5 * x101;
-            let x136 = qd1 * x134;
-            let x137 = qd2 * x39;
-            let x138 = qd3 * x39;
-            let x139 = x10 + x92;
-            let x140 = qd1 * x135;
-            let x141 = qd2 * x101;
-            let x142 = qd3 * x101;
-            let x143 = x76 + x99;
-            let x144 = x79 + x103;
-            let x145 = x10 - x92;
-            let dtau_dqd44 = k8 * (qd5 * x21);
-            let dtau_dqd54 = k27 * (qd6 * s5) - k8 * (qd4 * x21) - qd3 * x145
-                - qd2 * x144 + qd1 * x143;
+            let x125 = qd6 * x8;
+            let x126 = qd1 * x6;
+            let x127 = qd4 * x1;
+            let x128 = qd5 * x8;
+            let dtau_dqd26 = k27 * (x127 + x128 + x126);
+            let x129 = x60 + x71;
+            let x130 = x61 - x96;
+            let dtau_dqd33 = qd4 * x37 - qd5 * x100;
+            let x131 = qd1 * x129;
+            let x132 = x9 + x92;
+            let x133 = qd1 * x130;
+            let x134 = x75 - x98;
+            let x135 = x78 + x102;
+            let x136 = x9 - x92;
+            let dtau_dqd44 = k8 * (qd5 * x19);
+            let dtau_dqd54 = k27 * (qd6 * s5) - k8 * (qd4 * x19) - qd3 * x136
+                - qd2 * x135 + qd1 * x134;
             let dtau_dqd45 = -dtau_dqd54;
-            let x146 = qd1 * x77;
-            let x147 = qd2 * x1;
-            let x148 = qd3 * x1;
-            let x149 = qd5 * s5;
-            let x150 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x100;
-            let dtau_dqd56 = k27 * x150;
-            let dtau_dqd64 = k27 * (x147 - x149 + x148 + x146);
-            let x151 = qd1 * s2;
-            let x152 = qd1 * c2;
-            let x153 = qdd1 * s2;
-            let x154 = qdd1 * c2;
-            let x155 = qd2 * x152;
-            let x156 = qd2 * x151;
-            let x157 = x153 + x155;
-            let x158 = x154 - x156;
-            let x159 = (x151 * x151).value();
-            let x160 = (x152 * x152).value();
-            let x161 = qd2 * qd2;
-            let x162 = (x151 * x152).value();
-            let x163 = qdd2 + x162;
-            let x164 = x156 - x158;
-            let x165 = x155 + x157;
-            let x166 = x159 - x160;
-            let x167 = k30 * x164 - k31 * (x159 + x160);
-            let x168 = k32 * s2 + k3 * x154 - k1 * (x161 + x160);
-            let x169 = k32 * c2 - k3 * x153 + k1 * x163;
-            let x170 = c3 * x151 + s3 * x152;
-            let x171 = c3 * x152 - s3 * x151;
-            let x172 = c3 * x168 + s3 * x169;
-            let x173 = c3 * x169 - s3 * x168;
-            let x174 = qd2 + qd3;
-            let x175 = c3 * x157 + s3 * x158 + qd3 * x171;
-            let x176 = c3 * x158 - s3 * x157 - qd3 * x170;
-            let x177 = qdd2 + qdd3;
-            let x178 = (x170 * x170).value();
-            let x179 = (x171 * x171).value();
-            let x180 = (x174 * x174).value();
-            let x181 = (x170 * x171).value();
-            let x182 = x174 * x170;
-            let x183 = (x174 * x171).value();
-            let x184 = x180 + x179;
-            let x185 = x177 - x181;
-            let x186 = x177 + x181;
-            let x187 = x180 + x178;
-            let x188 = x176 - x182;
-            let x189 = x183 + x175;
-            let x190 = x178 - x179;
-            let x191 = -k2 * x184 - k33 * x185 + x172;
-            let x192 = k2 * x186 - k1 * x187 + x173;
-            let x193 = k34 * x167 + k1 * x189 - k35 * x188;
-            let x194 = c4 * x170 - x174 * s4;
-            let x195 = x174 * c4 + s4 * x170;
-            let x196 = c4 * x191 - s4 * x193;
-            let x197 = s4 * x191 + c4 * x193;
-            let x198 = qd4 + x171;
-            let x199 = -x177 * s4 - qd4 * x195 + c4 * x175;
-            let x200 = x177 * c4 + qd4 * x194 + s4 * x175;
-            let x201 = qdd4 + x176;
-            let x202 = x198 * x194;
-            let x203 = x198 * x195;
-            let x204 = s5 * x198 + c5 * x194;
-            let x205 = c5 * x198 - s5 * x194;
-            let x206 = qd5 + x195;
-            let x207 = s5 * x201 + qd5 * x205 + c5 * x199;
-            let x208 = c5 * x201 - qd5 * x204 - s5 * x199;
-            let x209 = qdd5 + x200;
-            let x210 = (x204 * x204).value();
-            let x211 = x204 * x205;
-            let x212 = x206 * x204;
-            let x213 = x206 * x205;
-            let x214 = x209 - x211;
-            let x215 = x206 * x206 + x210;
-            let x216 = x208 - x212;
-            let x217 = x213 + k36 * x207;
-            let x218 = x210 - x205 * x205;
-            let x219 = c6 * x204 - s6 * x206;
-            let x220 = c6 * x206 + s6 * x204;
-            let x221 = qd6 + x205;
-            let x222 = x221 * x219;
-            let x223 = x221 * x220;
-            let x224 = k0 * x213 + k37 * x207 + x197 - k27 * (c6 * x223 - s6 * x222);
-            let x225 = k38 * x212 - k27 * (qdd6 + x208);
-            let x226 = c5 * x214;
-            let x227 = s5 * x215;
-            let x228 = s5 * x214;
-            let x229 = c5 * x215;
-            let x230 = x226 - x227;
-            let x231 = c5 * x224;
-            let x232 = s5 * x225;
-            let x233 = s5 * x224;
-            let x234 = c5 * x225;
-            let x235 = k39 * x199 - k40 * x203 + x232 + x231;
-            let x236 = k41 * x202 - s5 * x192 - k37 * x211 + k0 * x209
-                + k27 * (s6 * x223 + c6 * x222) - c5 * x196;
-            let x237 = c4 * x230;
-            let x238 = s4 * x217;
-            let x239 = s4 * x230 + c4 * x217;
-            let x240 = c4 * x235;
-            let x241 = s4 * x236;
-            let x242 = k31 * x184 + k42 * x185 + k3 * (x237 - x238);
-            let x243 = k31 * x186 - k42 * x187 - k3 * (x229 + x228);
-            let x244 = k43 * x183 - k44 * (x179 - x180) + k45 * x167 + k46 * x175
-                - k47 * x188 + k1 * x239 + x241 + x240;
-            let x245 = k48 * x182 + x167 + k44 * x185 - k39 * (x194 * x195) + k47 * x189
-                - k40 * x201 + x234 + k49 * x239 - x233;
-            let x246 = s3 * x243 + c3 * x242;
-            let x247 = s3 * x242 - c3 * x243;
-            let x248 = c3 * x244;
-            let x249 = s3 * x245;
-            let x250 = s3 * x244;
-            let x251 = c3 * x245;
-            let x252 = c4 * x171;
-            let x253 = qd4 * x252 + s4 * x176;
-            let x254 = c5 * x252 - s5 * x170;
-            let x255 = c5 * x170 + s5 * x252;
-            let x256 = x254 * x205 - x255 * x204;
-            let x257 = x253 - x256;
-            let x258 = s4 * x171;
-            let x259 = x258 * x206 + x254 * x204;
-            let x260 = k1 * (c5 * x257) - k7 * (s5 * x259);
-            let x261 = c4 * x176 - qd4 * x258;
-            let x262 = -s5 * x175 - qd5 * x255 + c5 * x261;
-            let x263 = x206 * x255 - x258 * x205;
-            let x264 = x262 - x263;
-            let x265 = c4 * x260 - k1 * (s4 * x264);
-            let x266 = k14 * x181 - k42 * x190 - k50 * x265;
-            let x267 = k11 * (c5 * x259) + k2 * (s5 * x257);
-            let x268 = k15 * x181 + k51 * x190 + k52 * x267;
-            let x269 = s3 * x266 - c3 * x268;
-            let x270 = k1 * (c4 * x264) + s4 * x260;
-            let x271 = k17 * x181 - k43 * x182 + k46 * x176 + k47 * x189;
-            let x272 = k39 * x261 - k40 * (x198 * x258 - x170 * x195);
-            let x273 = k1 * x188 + k35 * x189;
-            let x274 = k1 * x165 + x273;
-            let x275 = k53 * c2 - k31 * x153 + k54 * x162;
-            let x276 = k53 * s2 + k31 * x154 + k30 * x166;
-            let x277 = c3 * x275 - s3 * x276;
-            let x278 = k11 * x181 - k1 * x190;
-            let x279 = x278 + k34 * x277;
-            let x280 = k37 * x262 - k0 * x263;
-            let x281 = x221 * (c6 * x258 + s6 * x254) - x255 * x220;
-            let x282 = x221 * (c6 * x254 - s6 * x258) - x255 * x219;
-            let x283 = c6 * x281 - s6 * x282;
-            let x284 = s4 * x279 + c4 * x274 + x280 - k27 * x283;
-            let x285 = c5 * x175 + qd5 * x254 + s5 * x261;
-            let x286 = k38 * (x206 * x254 + x258 * x204) + k27 * x285;
-            let x287 = s5 * x286;
-            let x288 = x272 + x287 + c5 * x284;
-            let x289 = x198 * x252 - x170 * x194;
-            let x290 = s3 * x275 + c3 * x276;
-            let x291 = k7 * x181 + k2 * x190;
-            let x292 = k0 * x253 - k37 * x256;
-            let x293 = s6 * x281 + c6 * x282;
-            let x294 = -s5 * (x291 + k34 * x290) - x292 + c5 * (c4 * x279 - s4 * x274)
-                - k27 * x293;
-            let dtau_dq52 = -x294;
-            let x295 = k41 * x289 - x294;
-            let x296 = k55 * x165 + x271 + x270 + s4 * x295 + c4 * x288;
-            let x297 = k48 * x183 + k44 * x190 + k47 * x188;
-            let x298 = k40 * x175 - k39 * (x252 * x195 + x258 * x194);
-            let x299 = c5 * x286;
-            let x300 = x298 + x299 - s5 * x284;
-            let dtau_dq42 = -x300;
-            let x301 = k30 * x165 + x297 + k56 * x270 + x300;
-            let x302 = k55 * x188 + k30 * x189 + x270;
-            let x303 = c3 * x266;
-            let x304 = s3 * x268;
+            let x137 = qd1 * x76;
+            let x138 = qd5 * s5;
+            let x139 = (x116 * x1).value();
+            let x140 = qd4 * s5 - x116 * x8 + qd1 * x99;
+            let dtau_dqd56 = k27 * x140;
+            let dtau_dqd64 = k27 * (x139 - x138 + x137);
+            let x141 = qd1 * s2;
+            let x142 = qd1 * c2;
+            let x143 = qdd1 * s2;
+            let x144 = qdd1 * c2;
+            let x145 = qd2 * x142;
+            let x146 = qd2 * x141;
+            let x147 = x143 + x145;
+            let x148 = x144 - x146;
+            let x149 = (x141 * x141).value();
+            let x150 = (x142 * x142).value();
+            let x151 = qd2 * qd2;
+            let x152 = (x141 * x142).value();
+            let x153 = qdd2 + x152;
+            let x154 = x146 - x148;
+            let x155 = x145 + x147;
+            let x156 = x149 - x150;
+            let x157 = k30 * x154 - k31 * (x149 + x150);
+            let x158 = k32 * s2 + k3 * x144 - k1 * (x151 + x150);
+            let x159 = k32 * c2 - k3 * x143 + k1 * x153;
+            let x160 = c3 * x141 + s3 * x142;
+            let x161 = c3 * x142 - s3 * x141;
+            let x162 = c3 * x158 + s3 * x159;
+            let x163 = c3 * x159 - s3 * x158;
+            let x164 = c3 * x147 + s3 * x148 + qd3 * x161;
+            let x165 = c3 * x148 - s3 * x147 - qd3 * x160;
+            let x166 = qdd2 + qdd3;
+            let x167 = (x160 * x160).value();
+            let x168 = (x161 * x161).value();
+            let x169 = (x116 * x116).value();
+            let x170 = (x160 * x161).value();
+            let x171 = x116 * x160;
+            let x172 = (x116 * x161).value();
+            let x173 = x169 + x168;
+            let x174 = x166 - x170;
+            let x175 = x166 + x170;
+            let x176 = x169 + x167;
+            let x177 = x165 - x171;
+            let x178 = x172 + x164;
+            let x179 = x167 - x168;
+            let x180 = -k2 * x173 - k33 * x174 + x162;
+            let x181 = k2 * x175 - k1 * x176 + x163;
+            let x182 = k34 * x157 + k1 * x178 - k35 * x177;
+            let x183 = c4 * x160 - x116 * s4;
+            let x184 = x116 * c4 + s4 * x160;
+            let x185 = c4 * x180 - s4 * x182;
+            let x186 = s4 * x180 + c4 * x182;
+            let x187 = qd4 + x161;
+            let x188 = -x166 * s4 - qd4 * x184 + c4 * x164;
+            let x189 = x166 * c4 + qd4 * x183 + s4 * x164;
+            let x190 = qdd4 + x165;
+            let x191 = x187 * x183;
+            let x192 = x187 * x184;
+            let x193 = s5 * x187 + c5 * x183;
+            let x194 = c5 * x187 - s5 * x183;
+            let x195 = qd5 + x184;
+            let x196 = s5 * x190 + qd5 * x194 + c5 * x188;
+            let x197 = c5 * x190 - qd5 * x193 - s5 * x188;
+            let x198 = qdd5 + x189;
+            let x199 = (x193 * x193).value();
+            let x200 = x193 * x194;
+            let x201 = x195 * x193;
+            let x202 = x195 * x194;
+            let x203 = x198 - x200;
+            let x204 = x195 * x195 + x199;
+            let x205 = x197 - x201;
+            let x206 = x202 + k36 * x196;
+            let x207 = x199 - x194 * x194;
+            let x208 = c6 * x193 - s6 * x195;
+            let x209 = c6 * x195 + s6 * x193;
+            let x210 = qd6 + x194;
+            let x211 = x210 * x208;
+            let x212 = x210 * x209;
+            let x213 = k0 * x202 + k37 * x196 + x186 - k27 * (c6 * x212 - s6 * x211);
+            let x214 = k38 * x201 - k27 * (qdd6 + x197);
+            let x215 = c5 * x203;
+            let x216 = s5 * x203;
+            let x217 = x215 - s5 * x204;
+            let x218 = k39 * x188 - k40 * x192 + s5 * x214 + c5 * x213;
+            let x219 = k41 * x191 - s5 * x181 - k37 * x200 + k0 * x198
+                + k27 * (s6 * x212 + c6 * x211) - c5 * x185;
+            let x220 = s4 * x206;
+            let x221 = s4 * x217 + c4 * x206;
+            let x222 = k31 * x173 + k42 * x174 + k3 * (c4 * x217 - x220);
+            let x223 = k31 * x175 - k42 * x176 - k3 * (c5 * x204 + x216);
+            let x224 = k43 * x172 - k44 * (x168 - x169) + k45 * x157 + k46 * x164
+                - k47 * x177 + k1 * x221 + s4 * x219 + c4 * x218;
+            let x225 = k48 * x171 + x157 + k44 * x174 - k39 * (x183 * x184) + k47 * x178
+                - k40 * x190 + c5 * x214 + k49 * x221 - s5 * x213;
+            let x226 = s3 * x223 + c3 * x222;
+            let x227 = s3 * x222 - c3 * x223;
+            let x228 = c4 * x161;
+            let x229 = qd4 * x228 + s4 * x165;
+            let x230 = c5 * x228 - s5 * x160;
+            let x231 = c5 * x160 + s5 * x228;
+            let x232 = x230 * x194 - x231 * x193;
+            let x233 = x229 - x232;
+            let x234 = s4 * x161;
+            let x235 = x234 * x195 + x230 * x193;
+            let x236 = k1 * (c5 * x233) - k7 * (s5 * x235);
+            let x237 = c4 * x165 - qd4 * x234;
+            let x238 = -s5 * x164 - qd5 * x231 + c5 * x237;
+            let x239 = x195 * x231 - x234 * x194;
+            let x240 = x238 - x239;
+            let x241 = c4 * x236 - k1 * (s4 * x240);
+            let x242 = k14 * x170 - k42 * x179 - k50 * x241;
+            let x243 = k11 * (c5 * x235) + k2 * (s5 * x233);
+            let x244 = k15 * x170 + k51 * x179 + k52 * x243;
+            let x245 = s3 * x242 - c3 * x244;
+            let x246 = k1 * (c4 * x240) + s4 * x236;
+            let x247 = k46 * x165 - x160 * (k43 * x116 - k17 * x161) + k47 * x178;
+            let x248 = k39 * x237 - k40 * (x187 * x234 - x160 * x184);
+            let x249 = k1 * x177 + k35 * x178;
+            let x250 = k1 * x155 + x249;
+            let x251 = k53 * c2 - k31 * x143 + k54 * x152;
+            let x252 = k53 * s2 + k31 * x144 + k30 * x156;
+            let x253 = c3 * x251 - s3 * x252;
+            let x254 = k11 * x170 - k1 * x179;
+            let x255 = x254 + k34 * x253;
+            let x256 = k37 * x238 - k0 * x239;
+            let x257 = x210 * (c6 * x234 + s6 * x230) - x231 * x209;
+            let x258 = x210 * (c6 * x230 - s6 * x234) - x231 * x208;
+            let x259 = c6 * x257 - s6 * x258;
+            let x260 = s4 * x255 + c4 * x250 + x256 - k27 * x259;
+            let x261 = c5 * x164 + qd5 * x230 + s5 * x237;
+            let x262 = k38 * (x195 * x230 + x234 * x193) + k27 * x261;
+            let x263 = s5 * x262;
+            let x264 = x248 + x263 + c5 * x260;
+            let x265 = x187 * x228 - x160 * x183;
+            let x266 = s3 * x251 + c3 * x252;
+            let x267 = k7 * x170 + k2 * x179;
+            let x268 = k0 * x229 - k37 * x232;
+            let x269 = s6 * x257 + c6 * x258;
+            let x270 = -s5 * (x267 + k34 * x266) - x268 + c5 * (c4 * x255 - s4 * x250)
+                - k27 * x269;
+            let dtau_dq52 = -x270;
+            let x271 = k41 * x265 - x270;
+            let x272 = k55 * x155 + x247 + x246 + s4 * x271 + c4 * x264;
+            let x273 = k48 * x172 + k44 * x179 + k47 * x177;
+            let x274 = k40 * x164 - k39 * (x228 * x184 + x234 * x183);
+            let x275 = c5 * x262;
+            let x276 = x274 + x275 - s5 * x260;
+            let dtau_dq42 = -x276;
+            let x277 = k30 * x155 + x273 + k56 * x246 + x276;
+            let x278 = k55 * x177 + k30 * x178 + x246;
             let dtau_dq12 = c2
-                * (k57 * x155 - k58 * x157 - k59 * x163 - k60 * (x160 - x161)
-                    + k61 * x164 + x247 + x249 + x248)
+                * (k57 * x145 - k58 * x147 - k59 * x153 - k60 * (x149 - x151)
+                    - x142 * (k61 * qd2 - k28 * x141) + k25 * x154 - x278 + x227
+                    + s3 * x225 + c3 * x224 + c3 * (x242 - x277) + s3 * (x244 + x272))
                 + s2
-                    * (k62 * x156 + k60 * (qdd2 - x162) - k59 * (x159 - x161)
-                        + k61 * x165 + k55 * x189 - k30 * x188 + k1 * x239 + x246 + x251
-                        - x250)
-                - c2
-                    * (k62 * x155 - k28 * x162 + k60 * x166 - k61 * x164 + x302 - x304
-                        - x303 + c3 * x301 - s3 * x296)
-                - s2
-                    * (k57 * x156 - k29 * x162 + k58 * x158 - k59 * x166 - k61 * x165
-                        + x269 - s3 * x301 - c3 * x296);
-            let x305 = x246 - x269;
-            let x306 = x173 + x278;
-            let x307 = s4 * x306 + c4 * x273 + x280 - k27 * x283;
-            let x308 = x272 + x287 + c5 * x307;
-            let dtau_dq53 = s5 * (x172 + x291) + x292 - c5 * (c4 * x306 - s4 * x273)
-                + k27 * x293;
-            let x309 = k41 * x289 + dtau_dq53;
-            let x310 = x271 + x270 + s4 * x309 + c4 * x308;
-            let x311 = x298 + x299 - s5 * x307;
-            let dtau_dq43 = -x311;
-            let x312 = x297 + k56 * x270 + x311;
-            let dtau_dq13 = c2
-                * (x304 - x302 + x247 + x249 + x303 + x248 - c3 * x312 + s3 * x310)
-                - s2 * (x250 - x251 - s3 * x312 - x305 - c3 * x310);
-            let x313 = c5 * x195;
-            let x314 = s5 * x195;
-            let x315 = x313 * x205 - x314 * x204;
-            let x316 = x199 + x315;
-            let x317 = x313 * x204 - x194 * x206;
-            let x318 = k63 * (s5 * x317) + k64 * (c5 * x316);
-            let x319 = c5 * x200 - qd5 * x314;
-            let x320 = x206 * x314 + x194 * x205;
-            let x321 = x319 - x320;
-            let x322 = c4 * x318 - k65 * (x239 - s4 * x321);
-            let x323 = k64 * (s5 * x316) - k63 * (c5 * x317);
-            let x324 = c3 * x323 + s3 * x322;
-            let x325 = k66 * (s4 * x318) + k1 * (x237 - c4 * x321 - x238);
-            let x326 = x221 * (c6 * x194 - s6 * x313) + x314 * x220;
-            let x327 = x221 * (s6 * x194 + c6 * x313) - x314 * x219;
-            let x328 = k0 * x320 - k37 * x319 + x196 - k27 * (c6 * x326 + s6 * x327);
-            let x329 = qd5 * x313 + s5 * x200;
-            let dtau_dq64 = k27 * x329;
-            let x330 = k38 * (x206 * x313 - x194 * x204) + k27 * x329;
-            let x331 = k40 * x202 + k39 * x200 + s5 * x330 - c5 * x328;
-            let dtau_dq54 = k0 * x199 + k37 * x315 + c5 * x197
-                + k27 * (s6 * x326 - c6 * x327);
-            let x332 = k41 * x203 - dtau_dq54;
-            let x333 = s4 * x235 - c4 * x236 + s4 * x332 - x325 + c4 * x331;
-            let dtau_dq44 = k39 * (x194 * x194 - x195 * x195) + c5 * x330 + s5 * x328;
-            let x334 = k56 * x325 - dtau_dq44;
-            let dtau_dq14 = s2 * (k67 * x324 + s3 * x334 - c3 * x333)
-                - c2 * (x325 + k67 * (c3 * x322 - s3 * x323) + c3 * x334 + s3 * x333);
-            let x335 = k63 * (s5 * x211) + k64 * (x229 - c5 * x218 + x228);
-            let x336 = k65 * (s4 * x216) + c4 * x335;
-            let x337 = k63 * (c5 * x211) + k64 * (s5 * x218 - x227 + x226);
-            let x338 = s3 * x336 - c3 * x337;
-            let x339 = k1 * (c4 * x216) - k66 * (s4 * x335);
-            let x340 = x221 * (s6 * x205) - x204 * x220;
-            let x341 = x221 * (c6 * x205) - x204 * x219;
-            let x342 = k37 * x208 - k0 * x212 - k27 * (c6 * x340 - s6 * x341);
-            let x343 = k38 * x213 + k27 * x207;
-            let x344 = -s5 * x343 - x234 + x233 - c5 * x342;
-            let x345 = c5 * x192 - k37 * x218 - s5 * x196
-                - k27 * (s6 * x340 + c6 * x341);
-            let dtau_dq55 = -x345;
-            let x346 = x339 - s4 * x345 - c4 * x344;
-            let dtau_dq45 = x232 - c5 * x343 + x231 + s5 * x342;
-            let x347 = k56 * x339 - dtau_dq45;
-            let dtau_dq15 = -s2 * (k67 * x338 - c3 * x346 - s3 * x347)
-                - c2 * (x339 - k67 * (s3 * x337 + c3 * x336) + c3 * x347 - s3 * x346);
-            let x348 = x265 - x267;
-            let x349 = k68 * x181 - k46 * x190 - k44 * (x175 - x183);
-            let x350 = x290 + k45 * x277 + x349 - x348 - c4 * x295 + s4 * x288;
-            let dtau_dq32 = -x350;
-            let dtau_dq22 = -k69 * c2 - k70 * s2 + k60 * x153 - k59 * x154 - k71 * x162
-                - k58 * x166 - x350 + k25 * x269;
-            let x351 = k72 * x172 + k73 * x173 + x349 - x348 - c4 * x309 + s4 * x308;
-            let dtau_dq33 = -x351;
-            let dtau_dq23 = -x351 - k25 * x305;
-            let x352 = k74 * x323 + x241 + x240 + c4 * x332 - k66 * x322 - s4 * x331;
-            let dtau_dq34 = -x352;
-            let dtau_dq24 = -k66 * x324 - x352;
-            let x353 = k74 * x337 + c4 * x345 + k66 * x336 - s4 * x344;
-            let dtau_dq35 = -x353;
-            let dtau_dq25 = k66 * x338 - x353;
-            let dtau_dq62 = -k27 * x285;
-            let dtau_dq65 = -k27 * x207;
-            let dtau_dqd11 = qd2 * x59 + qd3 * x61 + qd5 * x90 - qd4 * x68;
-            let dtau_dqd13 = qd5 * x112 - k27 * x109 + x106 + qd2 * x48 - qd4 * x111
-                + x110;
-            let dtau_dqd14 = k27 * x115
+                    * (k61 * x146 + k60 * (qdd2 - x152) - k58 * x148
+                        - k59 * (x150 - x151) - x141 * (k57 * qd2 - k29 * x142)
+                        + k25 * x155 + k55 * x178 - k30 * x177 + k1 * x221 + x226
+                        + c3 * x225 + s3 * x277 - s3 * x224 - x245 + c3 * x272);
+            let x279 = x226 - x245;
+            let x280 = x163 + x254;
+            let x281 = s4 * x280 + c4 * x249 + x256 - k27 * x259;
+            let x282 = x248 + x263 + c5 * x281;
+            let dtau_dq53 = s5 * (x162 + x267) + x268 - c5 * (c4 * x280 - s4 * x249)
+                + k27 * x269;
+            let x283 = k41 * x265 + dtau_dq53;
+            let x284 = x247 + x246 + s4 * x283 + c4 * x282;
+            let x285 = x274 + x275 - s5 * x281;
+            let dtau_dq43 = -x285;
+            let x286 = x273 + k56 * x246 + x285;
+            let dtau_dq13 = s2 * (x279 - s3 * (x224 - x286) + c3 * (x225 + x284))
+                + c2
+                    * (x227 - x278 + c3 * (x242 + x224 - x286)
+                        + s3 * (x244 + x225 + x284));
+            let x287 = c5 * x184;
+            let x288 = s5 * x184;
+            let x289 = x287 * x194 - x288 * x193;
+            let x290 = x188 + x289;
+            let x291 = x287 * x193 - x183 * x195;
+            let x292 = k62 * (s5 * x291) + k63 * (c5 * x290);
+            let x293 = c5 * x189 - qd5 * x288;
+            let x294 = x195 * x288 + x183 * x194;
+            let x295 = x293 - x294;
+            let x296 = c4 * x292 - k64 * (x221 - s4 * x295);
+            let x297 = k63 * (s5 * x290) - k62 * (c5 * x291);
+            let x298 = c3 * x297 + s3 * x296;
+            let x299 = k65 * (s4 * x292) - k1 * (x220 - c4 * (x217 - x295));
+            let x300 = x210 * (c6 * x183 - s6 * x287) + x288 * x209;
+            let x301 = x210 * (s6 * x183 + c6 * x287) - x288 * x208;
+            let x302 = k0 * x294 - k37 * x293 + x185 - k27 * (c6 * x300 + s6 * x301);
+            let x303 = qd5 * x287 + s5 * x189;
+            let dtau_dq64 = k27 * x303;
+            let x304 = k38 * (x195 * x287 - x183 * x193) + k27 * x303;
+            let dtau_dq54 = k0 * x188 + k37 * x289 + c5 * x186
+                + k27 * (s6 * x300 - c6 * x301);
+            let x305 = k40 * x191 + k39 * x189 + s5 * x304 - x219 - c5 * x302;
+            let x306 = k41 * x192 - dtau_dq54 + x218;
+            let x307 = x299 - c4 * x305 - s4 * x306;
+            let dtau_dq44 = k39 * (x183 * x183 - x184 * x184) + c5 * x304 + s5 * x302;
+            let x308 = k56 * x299 - dtau_dq44;
+            let dtau_dq14 = s2 * (k66 * x298 + s3 * x308 + c3 * x307)
+                - c2 * (x299 + k66 * (c3 * x296 - s3 * x297) + c3 * x308 - s3 * x307);
+            let x309 = x204 - x207;
+            let x310 = k62 * (s5 * x200) + k63 * (x216 + c5 * x309);
+            let x311 = k64 * (s4 * x205) + c4 * x310;
+            let x312 = k62 * (c5 * x200) + k63 * (x215 - s5 * x309);
+            let x313 = s3 * x311 - c3 * x312;
+            let x314 = k1 * (c4 * x205) - k65 * (s4 * x310);
+            let x315 = x210 * (s6 * x194) - x193 * x209;
+            let x316 = x210 * (c6 * x194) - x193 * x208;
+            let x317 = k37 * x197 - k0 * x201 + x214 - k27 * (c6 * x315 - s6 * x316);
+            let x318 = k38 * x202 + k27 * x196 - x213;
+            let x319 = c5 * x317 + s5 * x318;
+            let x320 = c5 * x181 - k37 * x207 - s5 * x185
+                - k27 * (s6 * x315 + c6 * x316);
+            let dtau_dq55 = -x320;
+            let x321 = x314 - s4 * x320 + c4 * x319;
+            let x322 = c5 * x318 - s5 * x317;
+            let dtau_dq45 = -x322;
+            let x323 = x322 + k56 * x314;
+            let dtau_dq15 = -s2 * (k66 * x313 - c3 * x321 - s3 * x323)
+                - c2 * (x314 - k66 * (s3 * x312 + c3 * x311) + c3 * x323 - s3 * x321);
+            let x324 = x241 - x243;
+            let x325 = k67 * x170 - k46 * x179 - k44 * (x164 - x172);
+            let x326 = x266 + k45 * x253 + x325 - x324 - c4 * x271 + s4 * x264;
+            let dtau_dq32 = -x326;
+            let dtau_dq22 = -k68 * c2 - k69 * s2 - k70 * x152
+                - qdd1 * (k59 * c2 - k60 * s2) - k58 * x156 - x326 + k24 * x245;
+            let x327 = k71 * x162 + k72 * x163 + x325 - x324 - c4 * x283 + s4 * x282;
+            let dtau_dq33 = -x327;
+            let dtau_dq23 = -x327 - k24 * x279;
+            let dtau_dq34 = k65 * x296 - k73 * x297 + s4 * x305 - c4 * x306;
+            let dtau_dq24 = dtau_dq34 - k65 * x298;
+            let x328 = k73 * x312 + c4 * x320 + k65 * x311 + s4 * x319;
+            let dtau_dq35 = -x328;
+            let dtau_dq25 = k65 * x313 - x328;
+            let dtau_dq62 = -k27 * x261;
+            let dtau_dq65 = -k27 * x196;
+            let dtau_dqd11 = qd2 * x57 + qd3 * x59 + qd5 * x90 - qd4 * x66;
+            let dtau_dqd13 = qd5 * x110 - k27 * x107 + x116 * x46 + qd4 * x109 + x108;
+            let dtau_dqd14 = k27 * x113
                 - qd4
-                    * (s2 * (k13 * x4 + k11 * x28 + c3 * x26)
-                        - c2 * (k7 * x2 + k13 * x3 + k11 * x27 - s3 * x26)) + qd5 * x114
-                - qd2 * x107 - qd3 * x111 - x113;
-            let dtau_dqd15 = -k27 * x117
+                    * (s2 * (s3 * x72 + c3 * x24) - c2 * (k7 * x2 + c3 * x72 - s3 * x24))
+                + qd5 * x112 + qd2 * x105 + qd3 * x109 - x111;
+            let dtau_dqd15 = -k27 * x115
                 - qd5
-                    * (s2 * (k7 * x27 + k11 * x28 + k13 * x6)
-                        - c2 * (k11 * x27 + k13 * x5 + k7 * (x2 - x28))) + qd4 * x114
-                + qd2 * x108 + qd3 * x112 + x116;
-            let dtau_dqd16 = -k27 * (qd2 * x7 - qd4 * x77 + qd3 * x7 + qd5 * x100);
-            let dtau_dqd21 = k27 * x109 - qd5 * x119 - x105 + qd4 * x118;
-            let dtau_dqd22 = -k25 * x120 - x122 + x121;
-            let dtau_dqd23 = -x122 - k25 * (x120 + x123) + x121;
-            let dtau_dqd24 = k27 * x127 + qd4 * (k7 * x4 - k21 * x24) - qd5 * x126 + x125
-                + qd3 * x78 + x124;
-            let dtau_dqd25 = k27 * x130 + qd5 * (k7 * x6 - x104) - x129 - qd3 * x102
-                - qd4 * x126 - x128;
-            let dtau_dqd31 = k27 * x109 - qd5 * x135 + qd4 * x134 - x110;
-            let dtau_dqd32 = k25 * x123 + dtau_dqd33;
-            let dtau_dqd34 = k27 * x127 - k21 * (qd4 * x24) - qd5 * x139 + x137 + x138
-                + x136;
-            let dtau_dqd35 = k27 * x130 - qd5 * x104 - x141 - x142 - qd4 * x139 - x140;
-            let dtau_dqd41 = -k27 * x115 - qd5 * x143 - qd2 * x118 - qd3 * x134 + x113;
-            let dtau_dqd42 = qd5 * x144 - k27 * x127 - x138 - x125 - x124;
-            let dtau_dqd43 = qd5 * x145 - k27 * x127 - x137 - x138 - x136;
-            let dtau_dqd46 = -k27 * (x149 + x147 + x148 + x146);
-            let dtau_dqd51 = k27 * x117 + qd4 * x143 + qd2 * x119 + qd3 * x135 - x116;
-            let dtau_dqd52 = x142 - k27 * x130 + x129 - qd4 * x144 + x128;
-            let dtau_dqd53 = x141 - k27 * x130 + x142 - qd4 * x145 + x140;
-            let dtau_dqd62 = -k27 * (-x132 - x133 + x131);
-            let dtau_dqd65 = -k27 * x150;
+                    * (s2 * (x2 * (k7 * c3 + k11 * s3) + k13 * x5)
+                        - c2 * (k11 * x25 + k13 * x4 + k7 * (x2 - x26))) + qd4 * x112
+                + qd2 * x106 + qd3 * x110 + x114;
+            let dtau_dqd21 = k27 * x107 - qd5 * x118 - x104 - qd4 * x117;
+            let dtau_dqd22 = -k24 * (qd3 * x42) - x120 + x119;
+            let dtau_dqd23 = -k24 * (x116 * x42) - x120 + x119;
+            let dtau_dqd24 = k27 * x123 + qd4 * (k7 * x3 - k21 * x21) - qd5 * x122
+                + x116 * x77 - x121;
+            let dtau_dqd25 = k27 * x125 + qd5 * (k7 * x5 - x103) - qd4 * x122
+                - x116 * x101 - x124;
+            let dtau_dqd31 = k27 * x107 - qd5 * x130 - qd4 * x129 - x108;
+            let dtau_dqd32 = k24 * (qd2 * x42) + dtau_dqd33;
+            let x329 = (x116 * x37).value();
+            let dtau_dqd34 = k27 * x123 - k21 * (qd4 * x21) - qd5 * x132 + x329 - x131;
+            let x330 = (x116 * x100).value();
+            let dtau_dqd35 = k27 * x125 - qd5 * x103 - qd4 * x132 - x330 - x133;
+            let dtau_dqd41 = -k27 * x113 - qd5 * x134 + qd2 * x117 + qd3 * x129 + x111;
+            let dtau_dqd42 = qd5 * x135 - k27 * x123 - qd3 * x37 - qd2 * x77 + x121;
+            let dtau_dqd43 = qd5 * x136 - k27 * x123 - x329 + x131;
+            let dtau_dqd46 = -k27 * (x138 + x139 + x137);
+            let dtau_dqd51 = k27 * x115 + qd4 * x134 + qd2 * x118 + qd3 * x130 - x114;
+            let dtau_dqd52 = qd3 * x100 - k27 * x125 + qd2 * x101 - qd4 * x135 + x124;
+            let dtau_dqd53 = x330 - k27 * x125 - qd4 * x136 + x133;
+            let dtau_dqd62 = -k27 * (-x127 - x128 + x126);
+            let dtau_dqd65 = -k27 * x140;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -2693,7 +2644,7 @@ impl ::dh_model::Robot<6> for Puma560 {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 1164 additions, 1545 multiplications, 27 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 1141 additions, 1534 multiplications, 27 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2841,747 +2792,717 @@ impl ::dh_model::Robot<6> for Puma560 {
             ]);
             let x1 = c4 * s5;
             let x2 = s4 * s5;
-            let x3 = c3 * x1;
-            let x4 = s3 * x1;
-            let x5 = c5 * s3 + x3;
-            let x6 = x4 - c3 * c5;
-            let x7 = c2 * x5 - s2 * x6;
-            let x8 = c4 * c5;
-            let x9 = c5 * s4;
-            let x10 = k0 * s4 + k1 * x9;
-            let x11 = k0 * c4 - k2 * s5 + k1 * x8;
-            let x12 = c3 * x8;
-            let x13 = s3 * x8;
-            let x14 = x12 - s3 * s5;
-            let x15 = c3 * s5 + x13;
-            let x16 = s3 * x9;
-            let x17 = c3 * x9;
-            let x18 = s3 * x10 - k2 * x17;
-            let x19 = k2 * x16 + k3 * x15 + c3 * x10;
-            let x20 = k1 * x9 + k3 * x14 - x18;
-            let x21 = c2 * x19;
-            let x22 = x21 + s2 * x20;
-            let x23 = c5 * c5 - s5 * s5;
-            let x24 = c5 * s5;
-            let x25 = k4 * x23 - k5;
-            let x26 = c4 * x24;
-            let x27 = k1 * x1 + k6 * x26;
-            let x28 = k2 * x1 + x25;
-            let x29 = k1 * x2 + k6 * (s4 * x24);
-            let x30 = c3 * x2;
-            let x31 = s3 * x2;
-            let x32 = c3 * x27;
-            let x33 = s3 * x27;
-            let x34 = x33 - c3 * x28;
-            let x35 = k3 * x31 - x32 - s3 * x28;
-            let x36 = k1 * x1 - k3 * x30 - x34;
-            let x37 = c2 * x35;
-            let x38 = x37 - s2 * x36;
-            let x39 = c4 * c4 - s4 * s4;
-            let x40 = c4 * s4;
-            let x41 = k7 * x23 - k8;
-            let x42 = (x39 * x41).value();
-            let x43 = x40 * x41;
-            let x44 = k9 * c5 + k10 + k7 * x23 + x42;
-            let x45 = k2 * x2 + k11 * x43;
-            let x46 = k12 * x1 + x25;
-            let x47 = k9 * c5 + k10 - k12 * x1 + k7 * x23 - x42;
-            let x48 = k13 * x1 - k14;
-            let x49 = k13 * c5 + k15;
-            let x50 = k2 * c5 + k16 - k1 * x1 - k6 * x26;
-            let x51 = x29 + k17;
-            let x52 = c3 * x49 - s3 * x48;
-            let x53 = s3 * x49 + c3 * x48;
-            let x54 = c3 * x45 - s3 * x51;
-            let x55 = k18 * x53 - x54;
-            let x56 = k18 * x52 + c3 * x51 + s3 * x45;
-            let x57 = s2 * x56 + c2 * x55;
-            let x58 = c3 * c3 - s3 * s3;
-            let x59 = c3 * s3;
-            let x60 = x44 + k19 - x46;
-            let x61 = x46 + k19 + x44;
-            let x62 = x58 * x61;
-            let x63 = x59 * x50;
-            let x64 = k20 * x63 + x62;
-            let x65 = x59 * x61 - x58 * x50;
-            let x66 = k21 * x2 + x60 + x64;
-            let x67 = k21 * x2 - k22 * x53 + x60 - x64;
-            let x68 = x47 + k23 - k24 * x53;
-            let x69 = k24 * x52 + k25 - k11 * x65;
-            let x70 = k1 * x2 + k26 - k18 * x53 + x54;
-            let x71 = x56 + k27;
-            let x72 = c2 * x70 - s2 * x71;
-            let x73 = c2 * c2 - s2 * s2;
-            let x74 = c2 * s2;
-            let x75 = x66 - k28 - x67;
-            let x76 = x74 * x69 + k29 - k30 * (x66 + x67 - x73 * x75);
-            let x77 = x76 - k31;
-            let pivot1 = -x77;
-            if !(pivot1.get() > (-k32 * x76 + k33).get()) {
+            let x3 = s3 * x1;
+            let x4 = c5 * s3 + c3 * x1;
+            let x5 = x3 - c3 * c5;
+            let x6 = c2 * x4 - s2 * x5;
+            let x7 = c4 * c5;
+            let x8 = c5 * s4;
+            let x9 = k0 * s4 + k1 * x8;
+            let x10 = k0 * c4 - k2 * s5 + k1 * x7;
+            let x11 = c3 * x7;
+            let x12 = x11 - s3 * s5;
+            let x13 = c3 * s5 + s3 * x7;
+            let x14 = s3 * x8;
+            let x15 = c3 * x8;
+            let x16 = s3 * x9 - k2 * x15;
+            let x17 = k2 * x14 + k3 * x13 + c3 * x9;
+            let x18 = k1 * x8 + k3 * x12 - x16;
+            let x19 = c2 * x17;
+            let x20 = x19 + s2 * x18;
+            let x21 = c5 * c5 - s5 * s5;
+            let x22 = c5 * s5;
+            let x23 = k4 * x21 - k5;
+            let x24 = k1 * s5 + k6 * x22;
+            let x25 = c4 * x24;
+            let x26 = k2 * x1 + x23;
+            let x27 = s4 * x24;
+            let x28 = c3 * x2;
+            let x29 = s3 * x2;
+            let x30 = c3 * x25;
+            let x31 = s3 * x25;
+            let x32 = x31 - c3 * x26;
+            let x33 = x30 - s3 * (k3 * x2 - x26);
+            let x34 = k1 * x1 - k3 * x28 - x32;
+            let x35 = c2 * x33;
+            let x36 = x35 + s2 * x34;
+            let x37 = c4 * c4 - s4 * s4;
+            let x38 = c4 * s4;
+            let x39 = k7 * x21 - k8;
+            let x40 = (x37 * x39).value();
+            let x41 = x38 * x39;
+            let x42 = k9 * c5 + k10 + k7 * x21 + x40;
+            let x43 = k2 * x2 + k11 * x41;
+            let x44 = k12 * x1 + x23;
+            let x45 = k9 * c5 + k10 - k12 * x1 + k7 * x21 - x40;
+            let x46 = k13 * x1 - k14;
+            let x47 = k13 * c5 + k15;
+            let x48 = k2 * c5 + k16 - x25;
+            let x49 = x27 + k17;
+            let x50 = c3 * x47 - s3 * x46;
+            let x51 = s3 * x47 + c3 * x46;
+            let x52 = c3 * x43 - s3 * x49;
+            let x53 = k18 * x51 - x52;
+            let x54 = k18 * x50 + c3 * x49 + s3 * x43;
+            let x55 = s2 * x54 + c2 * x53;
+            let x56 = c3 * c3 - s3 * s3;
+            let x57 = c3 * s3;
+            let x58 = x42 + k19 - x44;
+            let x59 = x44 + k19 + x42;
+            let x60 = x56 * x59;
+            let x61 = x57 * x48;
+            let x62 = k20 * x61 + x60;
+            let x63 = x57 * x59 - x56 * x48;
+            let x64 = k21 * x2 + x58 + x62;
+            let x65 = k21 * x2 - k22 * x51 + x58 - x62;
+            let x66 = x45 + k23 - k24 * x51;
+            let x67 = k24 * x50 + k25 - k11 * x63;
+            let x68 = k1 * x2 + k26 - k18 * x51 + x52;
+            let x69 = x54 + k27;
+            let x70 = c2 * x68 - s2 * x69;
+            let x71 = c2 * c2 - s2 * s2;
+            let x72 = c2 * s2;
+            let x73 = x64 - k28 - x65;
+            let x74 = x72 * x67 + k29 - k30 * (x64 + x65 - x71 * x73);
+            let x75 = x74 - k31;
+            let pivot1 = -x75;
+            if !(pivot1.get() > (-k32 * x74 + k33).get()) {
                 return ::core::option::Option::None;
             }
-            let x78 = x74 * x75 - x73 * x69;
-            let x79 = k24 * x52 - k11 * x65;
-            let x80 = x65 - x74 * (k24 * x53 + k34 * x63 + k11 * x62)
-                + k35 * (x79 - x73 * (k11 * x65 - x79));
-            let x81 = x37 + s2 * (k3 * x30 + x34);
-            let x82 = x21 + s2 * (k3 * x14 - x18);
-            let x83 = k12 * x2 + k20 * x43;
-            let x84 = k2 * x2 - k11 * x43;
-            let x85 = k35 * (x58 * x83) - k11 * (x59 * x29);
-            let x86 = k36 * x1 + x84 - x85;
-            let x87 = k36 * x1 + k9 * x30 + x84 + x85;
-            let x88 = x74 * (k9 * x31 + k11 * (x58 * x29 + x59 * x83))
-                - k35 * (x86 + x87 - x73 * (x86 - x87));
-            let x89 = k2 * x1 + k11 * x42;
-            let x90 = x33 - c3 * x89;
-            let x91 = c2 * (k3 * x31 + x32 + s3 * x89);
-            let x92 = x91 + s2 * (k1 * x1 + k3 * x30 - x90);
-            let x93 = x91 + s2 * (k3 * x30 - x90);
-            let x94 = s2 * (k3 * x4 + k2 * x31 + c3 * x29)
-                - c2 * (k1 * x2 + k3 * x3 + k2 * x30 - s3 * x29);
-            let x95 = k0 * c4 + k1 * x8;
-            let x96 = k1 * x8 - k3 * x17;
-            let x97 = s2 * (k2 * x13 - k3 * x16 + c3 * x95)
-                - c2 * (k2 * x12 + x96 - s3 * x95);
-            let x98 = s2 * x30 + c2 * x31;
-            let x99 = k9 * x30 + x83;
-            let x100 = k1 * x30 + x83;
-            let x101 = k1 * x4 - x27;
-            let x102 = x10 - k1 * x16;
-            let x103 = (x24 * x39).value();
-            let x104 = k9 * s5 + k6 * (x24 + x103);
-            let x105 = k12 * x8 - k37 * x24;
-            let x106 = x105 + x104;
-            let x107 = x104 - x105;
-            let x108 = c4 * x23;
-            let x109 = k2 * s5 + k1 * x8 + k6 * x108;
-            let x110 = k11 * (x59 * x109) + k35 * (x58 * x107);
-            let x111 = k36 * x9 - k35 * x106 - x110;
-            let x112 = k36 * x9 - k9 * x14 - k35 * x106 + x110;
-            let x113 = x74 * (k9 * x15 - k11 * (x59 * x107 - x58 * x109))
-                + k35 * (x111 + x112 - x73 * (x111 - x112));
-            let x114 = k2 * x9 - k37 * (x24 * x40);
-            let x115 = k1 * x9 + k6 * (s4 * x23);
+            let x76 = x72 * x73 - x71 * x67;
+            let x77 = k24 * x50 - k11 * x63;
+            let x78 = x63 - x72 * (k24 * x51 + k34 * x61 + k11 * x60)
+                + k35 * (x77 - x71 * (k11 * x63 - x77));
+            let x79 = x35 - s2 * (k3 * x28 + x32);
+            let x80 = x19 + s2 * (k3 * x12 - x16);
+            let x81 = k12 * x2 + k20 * x41;
+            let x82 = k2 * x2 - k11 * x41;
+            let x83 = k35 * (x56 * x81) - k11 * (x57 * x27);
+            let x84 = k36 * x1 + x82 - x83;
+            let x85 = k36 * x1 + k9 * x28 + x82 + x83;
+            let x86 = x72 * (k9 * x29 + k11 * (x56 * x27 + x57 * x81))
+                - k35 * (x84 + x85 - x71 * (x84 - x85));
+            let x87 = k2 * x1 + k11 * x40;
+            let x88 = x31 - c3 * x87;
+            let x89 = c2 * (x30 + s3 * (k3 * x2 + x87));
+            let x90 = s2 * (k1 * x1 + k3 * x28 - x88) + x89;
+            let x91 = x89 + s2 * (k3 * x28 - x88);
+            let x92 = k3 * x1 + k2 * x2;
+            let x93 = s2 * (s3 * x92 + c3 * x27) - c2 * (k1 * x2 + c3 * x92 - s3 * x27);
+            let x94 = k0 * c4 + k1 * x7;
+            let x95 = k1 * x7 - k3 * x15;
+            let x96 = s2 * (c3 * x94 + s3 * (k2 * x7 - k3 * x8))
+                - c2 * (k2 * x11 + x95 - s3 * x94);
+            let x97 = s2 * x28 + c2 * x29;
+            let x98 = k9 * x28 + x81;
+            let x99 = k1 * x28 + x81;
+            let x100 = k1 * x3 - x25;
+            let x101 = x9 - k1 * x14;
+            let x102 = (x22 * x37).value();
+            let x103 = k9 * s5 + k6 * (x22 + x102);
+            let x104 = c5 * (k12 * c4 - k37 * s5);
+            let x105 = x104 + x103;
+            let x106 = x103 - x104;
+            let x107 = k1 * c5 + k6 * x21;
+            let x108 = c4 * x107;
+            let x109 = k2 * s5 + x108;
+            let x110 = k11 * (x57 * x109) + k35 * (x56 * x106);
+            let x111 = k36 * x8 - k35 * x105 - x110;
+            let x112 = k36 * x8 - k9 * x12 - k35 * x105 + x110;
+            let x113 = x72 * (k9 * x13 - k11 * (x57 * x106 - x56 * x109))
+                + k35 * (x111 + x112 - x71 * (x111 - x112));
+            let x114 = k2 * x8 - k37 * (x22 * x38);
+            let x115 = s4 * x107;
             let x116 = c3 * x114 - s3 * x115;
-            let x117 = c2 * (k3 * x15 - s3 * x114 - c3 * x115);
-            let x118 = s2 * (k1 * x9 - k3 * x14 + x116) - x117;
-            let x119 = x117 + s2 * (k3 * x14 - x116);
-            let x120 = k1 * x8 + k6 * x108;
-            let x121 = k2 * x8 - k37 * x24;
-            let x122 = s2 * (k3 * x16 - s3 * x121 - c3 * x120)
-                + c2 * (x96 + c3 * x121 - s3 * x120);
-            let x123 = s2 * (k1 * x30 + k2 * x31 + k3 * x6)
-                - c2 * (k2 * x30 + k3 * x5 + k1 * (x2 - x31));
-            let x124 = s2 * x14 + c2 * x15;
-            let x125 = k9 * s5 + k12 * x8 + k6 * (x24 - x103);
-            let x126 = k9 * x14 + x125;
-            let x127 = k1 * x14 + x125;
-            let x128 = k1 * x16 - x115;
-            let x129 = k2 * c5 + k1 * x1;
-            let x130 = k1 * x6 - x129;
-            let x131 = qd2 * x78 + qd5 * x113 - qd3 * x80 - qd4 * x88;
-            let x132 = qd1 * x78;
-            let x133 = qd3 * x57;
-            let x134 = x38 + x92;
-            let x135 = x22 - x118;
-            let x136 = qd6 * x7;
-            let x137 = qd5 * x135 - k38 * x136 - qd4 * x134 + x132
-                - k11 * (qd2 * x72 - x133);
-            let x138 = qd1 * x80;
-            let x139 = x81 + x93;
-            let x140 = x82 + x119;
-            let x141 = k38 * x136 - qd5 * x140 + qd4 * x139 - k11 * (x133 + qd2 * x57)
-                + x138;
-            let x142 = qd1 * x88;
-            let x143 = x97 - x122;
-            let x144 = qd6 * x98;
-            let x145 = k11 * (qd4 * x94) - k38 * x144 - qd5 * x143 + qd2 * x134
-                + qd3 * x139 + x142;
-            let x146 = qd1 * x113;
-            let x147 = qd6 * x124;
-            let x148 = -k38 * x147 - k11 * (qd5 * x123) + qd4 * x143 + qd2 * x135
-                + qd3 * x140 + x146;
-            let x149 = qd2 * x7 - qd4 * x98 + qd3 * x7 + qd5 * x124;
-            let x150 = x38 - x92;
-            let x151 = x22 + x118;
-            let x152 = qd5 * x151 - k38 * x136 - qd4 * x150 + x132;
-            let x153 = qd3 * x52;
-            let x154 = k24 * x153 + qd5 * x126 - qd4 * x99;
-            let x155 = qd2 * x52;
-            let x156 = k1 * x30 + x100;
-            let x157 = k1 * x14 + x127;
-            let x158 = -k24 * (x153 + x155) - qd5 * x157 + qd4 * x156;
-            let x159 = qd1 * x150;
-            let x160 = qd2 * x99;
-            let x161 = x102 - x128;
-            let x162 = qd6 * x1;
-            let x163 = k38 * x162 + k11 * (qd4 * x101) - qd5 * x161 + x160 + qd3 * x156
-                + x159;
-            let x164 = qd1 * x151;
-            let x165 = qd2 * x126;
-            let x166 = qd6 * x9;
-            let x167 = -k38 * x166 - k11 * (qd5 * x130) + x165 + qd4 * x161 + qd3 * x157
-                + x164;
-            let x168 = qd1 * x7;
-            let x169 = qd4 * x1;
-            let x170 = qd5 * x9;
-            let x171 = x169 + x170 + x168;
-            let x172 = x81 - x93;
-            let x173 = x82 - x119;
-            let x174 = k38 * x136 - qd5 * x173 + qd4 * x172 + x138;
-            let x175 = qd4 * x83 - qd5 * x125;
-            let x176 = k24 * x155 + x175;
-            let x177 = qd1 * x172;
-            let x178 = qd2 * x83;
-            let x179 = qd3 * x83;
-            let x180 = x10 + x115;
-            let x181 = k38 * x162 - k11 * (qd4 * x27) - qd5 * x180 + x178 + x179 + x177;
-            let x182 = qd1 * x173;
-            let x183 = qd2 * x125;
-            let x184 = qd3 * x125;
-            let x185 = k38 * x166 - k11 * (qd5 * x129) - x183 - x184 - qd4 * x180 - x182;
-            let x186 = x97 + x122;
-            let x187 = -k38 * x144 - qd5 * x186 - qd2 * x150 - qd3 * x172 + x142;
-            let x188 = x102 + x128;
-            let x189 = k38 * x162 + x179 - qd5 * x188 + x160 + x159;
-            let x190 = x10 - x115;
-            let x191 = k38 * x162 - qd5 * x190 + x178 + x179 + x177;
-            let x192 = qd5 * x24;
-            let x193 = k38 * (qd6 * s5) - k37 * (qd4 * x24) - qd3 * x190 - qd2 * x188
-                + qd1 * x186;
-            let x194 = qd1 * x98;
-            let x195 = qd2 * x1;
-            let x196 = qd3 * x1;
-            let x197 = qd5 * s5;
-            let x198 = x197 + x195 + x196 + x194;
-            let x199 = -k38 * x147 - qd4 * x186 - qd2 * x151 - qd3 * x173 + x146;
-            let x200 = x184 - k38 * x166 + x165 - qd4 * x188 + x164;
-            let x201 = k38 * x166 + qd4 * x190 - x183 - x184 - x182;
-            let x202 = qd4 * s5 - qd2 * x9 - qd3 * x9 + qd1 * x124;
-            let x203 = -x169 - x170 + x168;
-            let x204 = x195 - x197 + x196 + x194;
-            let x205 = qd1 * s2;
-            let x206 = qd1 * c2;
-            let x207 = qd2 * x206;
-            let x208 = qd2 * x205;
-            let x209 = (x205 * x205).value();
-            let x210 = (x206 * x206).value();
-            let x211 = qd2 * qd2;
-            let x212 = x205 * x206;
-            let x213 = x209 - x210;
-            let x214 = c3 * x205 + s3 * x206;
-            let x215 = c3 * x206 - s3 * x205;
-            let x216 = qd2 + qd3;
-            let x217 = (x214 * x214).value();
-            let x218 = (x215 * x215).value();
-            let x219 = (x216 * x216).value();
-            let x220 = x214 * x215;
-            let x221 = (x216 * x214).value();
-            let x222 = (x216 * x215).value();
-            let x223 = x219 + x218;
-            let x224 = x219 + x217;
-            let x225 = x217 - x218;
-            let x226 = c4 * x214 - x216 * s4;
-            let x227 = x216 * c4 + s4 * x214;
-            let x228 = qd4 + x215;
-            let x229 = x228 * x226;
-            let x230 = x228 * x227;
-            let x231 = s5 * x228 + c5 * x226;
-            let x232 = c5 * x228 - s5 * x226;
-            let x233 = qd5 + x227;
-            let x234 = (x231 * x231).value();
-            let x235 = x231 * x232;
-            let x236 = x233 * x231;
-            let x237 = x233 * x232;
-            let x238 = x233 * x233 + x234;
-            let x239 = x234 - x232 * x232;
-            let x240 = c6 * x231 - s6 * x233;
-            let x241 = c6 * x233 + s6 * x231;
-            let x242 = qd6 + x232;
-            let x243 = x242 * x240;
-            let x244 = x242 * x241;
-            let x245 = s5 * x238;
-            let x246 = c5 * x238;
-            let x247 = k39 * x208 - k40 * (x209 + x210);
-            let x248 = k41 * s2 - k1 * (x211 + x210);
-            let x249 = k41 * c2 + k1 * x212;
-            let x250 = s3 * x249 + c3 * x248;
-            let x251 = c3 * x249 - s3 * x248;
-            let x252 = c3 * x207 - s3 * x208 + qd3 * x215;
-            let x253 = c3 * x208 + s3 * x207 + qd3 * x214;
-            let x254 = x221 + x253;
-            let x255 = x222 + x252;
-            let x256 = k1 * x220 - k2 * x223 + x250;
-            let x257 = k2 * x220 - k1 * x224 + x251;
-            let x258 = k42 * x247 + k43 * x254 + k1 * x255;
-            let x259 = c4 * x256 - s4 * x258;
-            let x260 = s4 * x256 + c4 * x258;
-            let x261 = qd4 * x227 - c4 * x252;
-            let x262 = qd4 * x226 + s4 * x252;
-            let x263 = qd5 * x232 - s5 * x253 - c5 * x261;
-            let x264 = c5 * x253 + qd5 * x231 - s5 * x261;
-            let x265 = x235 - x262;
-            let x266 = k1 * x236 + k44 * x264;
-            let x267 = k1 * x237 + k44 * x263;
-            let x268 = k0 * x237 + x260 + k45 * x263 - k38 * (c6 * x244 - s6 * x243);
-            let x269 = k46 * x236 + k38 * x264;
-            let x270 = k45 * x235 - k0 * x262 + s5 * x257 + c5 * x259
-                - k38 * (s6 * x244 + c6 * x243);
-            let x271 = c5 * x265;
-            let x272 = s5 * x265;
-            let x273 = x245 + x271;
-            let x274 = x246 - x272;
-            let x275 = c5 * x268;
-            let x276 = s5 * x269;
-            let x277 = s5 * x268;
-            let x278 = c5 * x269;
-            let x279 = k47 * x230 + k48 * x261 - x276 - x275;
-            let x280 = k49 * x229 - x270;
-            let x281 = k48 * (x226 * x227) - k47 * x253 - x278 + x277;
-            let x282 = c4 * x273;
-            let x283 = s4 * x267;
-            let x284 = k1 * x282 + x283;
-            let x285 = k1 * (s4 * x273) - c4 * x267;
-            let x286 = c4 * x279;
-            let x287 = s4 * x280;
-            let x288 = s4 * x279;
-            let x289 = c4 * x280;
-            let x290 = k50 * x220 - k40 * x223 + k51 * x284;
-            let x291 = k40 * x220 - k50 * x224 - k3 * x274;
-            let x292 = k23 * x222 + k52 * x247 + k19 * x252 - k17 * (x218 - x219)
-                + k16 * x254 - x285 + x287 - x286;
-            let x293 = k17 * x220 - k53 * x221 - x247 - k16 * x255 + k54 * x285 + x281;
-            let x294 = k19 * x220 + k16 * x225 + k17 * (x221 - x253) + k55 * x250
-                - k56 * x251 + k2 * x274 + x284 - x289 - x288;
-            let x295 = c3 * x290 - s3 * x291;
-            let x296 = c3 * x291 + s3 * x290;
-            let x297 = c3 * x292;
-            let x298 = s3 * x293;
-            let x299 = s3 * x292;
-            let x300 = c3 * x293;
-            let x301 = k57 * x207 + k25 * x208 - k26 * x212 - k27 * (x210 - x211) - x296
-                - x298 + x297;
-            let x302 = k25 * x207 + k58 * x208 - k27 * x212 - k26 * (x209 - x211)
-                + k59 * x254 + k60 * x255 - x285 - x295 - x300 - x299;
-            let x303 = tau1 + c2 * x302 - s2 * x301;
-            let x304 = (-s2 * x70 - c2 * x71) / pivot1;
-            let x305 = (s2 * x55 - c2 * x56) / pivot1;
-            let x306 = (-s2 * x35 - c2 * x36) / pivot1;
-            let x307 = (s2 * x19 - c2 * x20) / pivot1;
-            let x308 = (-k38 * (s2 * x5 + c2 * x6)) / pivot1;
-            let x309 = x77 * x304;
-            let pivot2 = x68 + k61 + x304 * x309;
-            if !(pivot2.get() > (k32 * x68 + k62).get()) {
+            let x117 = c2 * (k3 * x13 - s3 * x114 - c3 * x115);
+            let x118 = s2 * (k1 * x8 - k3 * x12 + x116) - x117;
+            let x119 = x117 + s2 * (k3 * x12 - x116);
+            let x120 = c5 * (k2 * c4 - k37 * s5);
+            let x121 = s2 * (c3 * x108 - s3 * (k3 * x8 - x120))
+                - c2 * (x95 + c3 * x120 - s3 * x108);
+            let x122 = s2 * (x2 * (k1 * c3 + k2 * s3) + k3 * x5)
+                - c2 * (k2 * x28 + k3 * x4 + k1 * (x2 - x29));
+            let x123 = s2 * x12 + c2 * x13;
+            let x124 = k9 * s5 + k12 * x7 + k6 * (x22 - x102);
+            let x125 = k9 * x12 + x124;
+            let x126 = k1 * x12 + x124;
+            let x127 = k1 * x14 - x115;
+            let x128 = k2 * c5 + k1 * x1;
+            let x129 = k1 * x5 - x128;
+            let x130 = qd2 * x76 + qd5 * x113 - qd3 * x78 - qd4 * x86;
+            let x131 = qd1 * x76;
+            let x132 = x36 - x90;
+            let x133 = x20 - x118;
+            let x134 = qd6 * x6;
+            let x135 = qd5 * x133 - k38 * x134 + qd4 * x132 + x131
+                - k11 * (qd2 * x70 - qd3 * x55);
+            let x136 = qd1 * x78;
+            let x137 = x79 - x91;
+            let x138 = x80 + x119;
+            let x139 = qd2 + qd3;
+            let x140 = k38 * x134 - qd5 * x138 - qd4 * x137 - k11 * (x139 * x55) + x136;
+            let x141 = qd1 * x86;
+            let x142 = x96 + x121;
+            let x143 = qd6 * x97;
+            let x144 = k11 * (qd4 * x93) - k38 * x143 - qd5 * x142 - qd2 * x132
+                - qd3 * x137 + x141;
+            let x145 = qd1 * x113;
+            let x146 = qd6 * x123;
+            let x147 = -k38 * x146 - k11 * (qd5 * x122) + qd4 * x142 + qd2 * x133
+                + qd3 * x138 + x145;
+            let x148 = qd4 * x97 - qd5 * x123 - x139 * x6;
+            let x149 = x36 + x90;
+            let x150 = x20 + x118;
+            let x151 = qd5 * x150 - k38 * x134 + qd4 * x149 + x131;
+            let x152 = k24 * (qd3 * x50) + qd5 * x125 - qd4 * x98;
+            let x153 = k1 * x28 + x99;
+            let x154 = k1 * x12 + x126;
+            let x155 = -k24 * (x139 * x50) - qd5 * x154 + qd4 * x153;
+            let x156 = qd1 * x149;
+            let x157 = qd2 * x98;
+            let x158 = x101 - x127;
+            let x159 = qd6 * x1;
+            let x160 = -k38 * x159 - k11 * (qd4 * x100) + qd5 * x158 - x157 - qd3 * x153
+                + x156;
+            let x161 = qd1 * x150;
+            let x162 = qd2 * x125;
+            let x163 = qd6 * x8;
+            let x164 = -k38 * x163 - k11 * (qd5 * x129) + x162 + qd4 * x158 + qd3 * x154
+                + x161;
+            let x165 = qd1 * x6;
+            let x166 = qd4 * x1;
+            let x167 = qd5 * x8;
+            let x168 = x166 + x167 + x165;
+            let x169 = x79 + x91;
+            let x170 = x80 - x119;
+            let x171 = k38 * x134 - qd5 * x170 - qd4 * x169 + x136;
+            let x172 = qd4 * x81 - qd5 * x124;
+            let x173 = k24 * (qd2 * x50) + x172;
+            let x174 = qd1 * x169;
+            let x175 = x9 + x115;
+            let x176 = (x139 * x81).value();
+            let x177 = k38 * x159 - k11 * (qd4 * x25) - qd5 * x175 + x176 - x174;
+            let x178 = qd1 * x170;
+            let x179 = (x139 * x124).value();
+            let x180 = k38 * x163 - k11 * (qd5 * x128) - qd4 * x175 - x179 - x178;
+            let x181 = x96 - x121;
+            let x182 = -k38 * x143 - qd5 * x181 + qd2 * x149 + qd3 * x169 + x141;
+            let x183 = x101 + x127;
+            let x184 = qd5 * x183 - k38 * x159 - qd3 * x81 - x157 + x156;
+            let x185 = x9 - x115;
+            let x186 = k38 * x159 - qd5 * x185 + x176 - x174;
+            let x187 = qd5 * x22;
+            let x188 = k38 * (qd6 * s5) - k37 * (qd4 * x22) - qd3 * x185 - qd2 * x183
+                + qd1 * x181;
+            let x189 = qd1 * x97;
+            let x190 = qd5 * s5;
+            let x191 = (x139 * x1).value();
+            let x192 = x190 + x191 + x189;
+            let x193 = -k38 * x146 - qd4 * x181 - qd2 * x150 - qd3 * x170 + x145;
+            let x194 = qd3 * x124 - k38 * x163 + x162 - qd4 * x183 + x161;
+            let x195 = k38 * x163 + qd4 * x185 - x179 - x178;
+            let x196 = qd4 * s5 - x139 * x8 + qd1 * x123;
+            let x197 = -x166 - x167 + x165;
+            let x198 = x191 - x190 + x189;
+            let x199 = qd1 * s2;
+            let x200 = qd1 * c2;
+            let x201 = qd2 * x200;
+            let x202 = qd2 * x199;
+            let x203 = (x199 * x199).value();
+            let x204 = (x200 * x200).value();
+            let x205 = qd2 * qd2;
+            let x206 = x199 * x200;
+            let x207 = x203 - x204;
+            let x208 = c3 * x199 + s3 * x200;
+            let x209 = c3 * x200 - s3 * x199;
+            let x210 = (x208 * x208).value();
+            let x211 = (x209 * x209).value();
+            let x212 = (x139 * x139).value();
+            let x213 = x208 * x209;
+            let x214 = (x139 * x208).value();
+            let x215 = (x139 * x209).value();
+            let x216 = x212 + x211;
+            let x217 = x212 + x210;
+            let x218 = x210 - x211;
+            let x219 = c4 * x208 - x139 * s4;
+            let x220 = x139 * c4 + s4 * x208;
+            let x221 = qd4 + x209;
+            let x222 = x221 * x219;
+            let x223 = x221 * x220;
+            let x224 = s5 * x221 + c5 * x219;
+            let x225 = c5 * x221 - s5 * x219;
+            let x226 = qd5 + x220;
+            let x227 = (x224 * x224).value();
+            let x228 = x224 * x225;
+            let x229 = x226 * x224;
+            let x230 = x226 * x225;
+            let x231 = x226 * x226 + x227;
+            let x232 = x227 - x225 * x225;
+            let x233 = c6 * x224 - s6 * x226;
+            let x234 = c6 * x226 + s6 * x224;
+            let x235 = qd6 + x225;
+            let x236 = x235 * x233;
+            let x237 = x235 * x234;
+            let x238 = k39 * x202 - k40 * (x203 + x204);
+            let x239 = k41 * s2 - k1 * (x205 + x204);
+            let x240 = k41 * c2 + k1 * x206;
+            let x241 = s3 * x240 + c3 * x239;
+            let x242 = c3 * x240 - s3 * x239;
+            let x243 = c3 * x201 - s3 * x202 + qd3 * x209;
+            let x244 = c3 * x202 + s3 * x201 + qd3 * x208;
+            let x245 = x214 + x244;
+            let x246 = x215 + x243;
+            let x247 = k1 * x213 - k2 * x216 + x241;
+            let x248 = k2 * x213 - k1 * x217 + x242;
+            let x249 = k42 * x238 + k43 * x245 + k1 * x246;
+            let x250 = c4 * x247 - s4 * x249;
+            let x251 = s4 * x247 + c4 * x249;
+            let x252 = qd4 * x220 - c4 * x243;
+            let x253 = qd4 * x219 + s4 * x243;
+            let x254 = qd5 * x225 - s5 * x244 - c5 * x252;
+            let x255 = c5 * x244 + qd5 * x224 - s5 * x252;
+            let x256 = x228 - x253;
+            let x257 = k1 * x229 + k44 * x255;
+            let x258 = k1 * x230 + k44 * x254;
+            let x259 = k0 * x230 + x251 + k45 * x254 - k38 * (c6 * x237 - s6 * x236);
+            let x260 = k46 * x229 + k38 * x255;
+            let x261 = k45 * x228 - k0 * x253 + s5 * x248 + c5 * x250
+                - k38 * (s6 * x237 + c6 * x236);
+            let x262 = c5 * x256;
+            let x263 = s5 * x256;
+            let x264 = s5 * x231 + x262;
+            let x265 = c5 * x231 - x263;
+            let x266 = k47 * x223 + k48 * x252 - s5 * x260 - c5 * x259;
+            let x267 = k49 * x222 - x261;
+            let x268 = k48 * (x219 * x220) - k47 * x244 - c5 * x260 + s5 * x259;
+            let x269 = k1 * (c4 * x264) + s4 * x258;
+            let x270 = k1 * (s4 * x264) - c4 * x258;
+            let x271 = k50 * x213 - k40 * x216 + k51 * x269;
+            let x272 = k40 * x213 - k50 * x217 - k3 * x265;
+            let x273 = k23 * x215 + k52 * x238 + k19 * x243 - k17 * (x211 - x212)
+                + k16 * x245 - x270 + s4 * x267 - c4 * x266;
+            let x274 = x238 + x208 * (k53 * x139 - k17 * x209) + k16 * x246 - k54 * x270
+                - x268;
+            let x275 = k19 * x213 + k16 * x218 + k17 * (x214 - x244) + k55 * x241
+                - k56 * x242 + k2 * x265 + x269 - c4 * x267 - s4 * x266;
+            let x276 = c3 * x271 - s3 * x272;
+            let x277 = c3 * x272 + s3 * x271;
+            let x278 = k26 * x206 + k27 * (x204 - x205) - qd2 * (k25 * x199 + k57 * x200)
+                + x277 - s3 * x274 - c3 * x273;
+            let x279 = k27 * x206 + k26 * (x203 - x205) - qd2 * (k58 * x199 + k25 * x200)
+                - k59 * x245 - k60 * x246 + x270 + x276 - c3 * x274 + s3 * x273;
+            let x280 = tau1 + s2 * x278 - c2 * x279;
+            let x281 = (-s2 * x68 - c2 * x69) / pivot1;
+            let x282 = (s2 * x53 - c2 * x54) / pivot1;
+            let x283 = (s2 * x33 - c2 * x34) / pivot1;
+            let x284 = (s2 * x17 - c2 * x18) / pivot1;
+            let x285 = (-k38 * (s2 * x4 + c2 * x5)) / pivot1;
+            let x286 = x75 * x281;
+            let pivot2 = x66 + k61 + x281 * x286;
+            if !(pivot2.get() > (k32 * x66 + k62).get()) {
                 return ::core::option::Option::None;
             }
-            let x310 = (x47 + k23 - k63 * x53 + x305 * x309) / pivot2;
-            let x311 = (k1 * x31 - x29 + x306 * x309) / pivot2;
-            let x312 = (x11 - k1 * x15 + x307 * x309) / pivot2;
-            let x313 = (k38 * x2 + x308 * x309) / pivot2;
-            let x314 = x77 * x305;
-            let x315 = pivot2 * x310;
-            let pivot3 = x47 + k23 + x305 * x314 - x310 * x315;
-            if !(pivot3.get() > (k32 * x47 + k64).get()) {
+            let x287 = (x45 + k23 - k63 * x51 + x282 * x286) / pivot2;
+            let x288 = (k1 * x29 - x27 + x283 * x286) / pivot2;
+            let x289 = (x10 - k1 * x13 + x284 * x286) / pivot2;
+            let x290 = (k38 * x2 + x285 * x286) / pivot2;
+            let x291 = x75 * x282;
+            let x292 = pivot2 * x287;
+            let pivot3 = x45 + k23 + x282 * x291 - x287 * x292;
+            if !(pivot3.get() > (k32 * x45 + k64).get()) {
                 return ::core::option::Option::None;
             }
-            let x316 = (x306 * x314 - x29 - x311 * x315) / pivot3;
-            let x317 = (x11 + x307 * x314 - x312 * x315) / pivot3;
-            let x318 = (k38 * x2 + x308 * x314 - x313 * x315) / pivot3;
-            let x319 = x77 * x306;
-            let x320 = pivot2 * x311;
-            let x321 = pivot3 * x316;
-            let x322 = x25 - x306 * x319 + x311 * x320 + x316 * x321;
-            let pivot4 = -x322;
-            if !(pivot4.get() > (-k32 * x25).get()) {
+            let x293 = (x283 * x291 - x27 - x288 * x292) / pivot3;
+            let x294 = (x10 + x284 * x291 - x289 * x292) / pivot3;
+            let x295 = (k38 * x2 + x285 * x291 - x290 * x292) / pivot3;
+            let x296 = x75 * x283;
+            let x297 = pivot2 * x288;
+            let x298 = pivot3 * x293;
+            let x299 = x23 - x283 * x296 + x288 * x297 + x293 * x298;
+            let pivot4 = -x299;
+            if !(pivot4.get() > (-k32 * x23).get()) {
                 return ::core::option::Option::None;
             }
-            let x323 = (x307 * x319 - x312 * x320 - x317 * x321) / pivot4;
-            let x324 = (k38 * c5 + x308 * x319 - x313 * x320 - x318 * x321) / pivot4;
-            let x325 = x77 * x307;
-            let x326 = pivot2 * x312;
-            let x327 = pivot3 * x317;
-            let x328 = x322 * x323;
-            let pivot5 = x307 * x325 + k0 - x312 * x326 - x317 * x327 + x323 * x328;
+            let x300 = (x284 * x296 - x289 * x297 - x294 * x298) / pivot4;
+            let x301 = (k38 * c5 + x285 * x296 - x290 * x297 - x295 * x298) / pivot4;
+            let x302 = x75 * x284;
+            let x303 = pivot2 * x289;
+            let x304 = pivot3 * x294;
+            let x305 = x299 * x300;
+            let pivot5 = x284 * x302 + k0 - x289 * x303 - x294 * x304 + x300 * x305;
             if !(pivot5.get() > k65.get()) {
                 return ::core::option::Option::None;
             }
-            let x329 = (x308 * x325 - x313 * x326 - x318 * x327 + x324 * x328) / pivot5;
-            let pivot6 = x308 * (x77 * x308) + k38 - x313 * (pivot2 * x313)
-                - x318 * (pivot3 * x318) + x324 * (x322 * x324) - x329 * (pivot5 * x329);
+            let x306 = (x285 * x302 - x290 * x303 - x295 * x304 + x301 * x305) / pivot5;
+            let pivot6 = x285 * (x75 * x285) + k38 - x290 * (pivot2 * x290)
+                - x295 * (pivot3 * x295) + x301 * (x299 * x301) - x306 * (pivot5 * x306);
             if !(pivot6.get() > k66.get()) {
                 return ::core::option::Option::None;
             }
-            let x330 = tau2 + k67 * s2 - k68 * c2 - k69 * x212 + k70 * x213 + x294
-                - k71 * x296 - x304 * x303;
-            let x331 = tau3 + x294 - x305 * x303 - x330 * x310;
-            let x332 = tau4 - x281 - x306 * x303 - x330 * x311 - x331 * x316;
-            let x333 = tau5 + x270 - x307 * x303 - x330 * x312 - x331 * x317
-                - x332 * x323;
-            let x334 = (tau6 + k38 * x264 - x308 * x303 - x330 * x313 - x331 * x318
-                - x332 * x324 - x333 * x329) / pivot6;
-            let x335 = x333 / pivot5 - x329 * x334;
-            let x336 = x332 / pivot4 - x324 * x334 - x323 * x335;
-            let x337 = x331 / pivot3 - x318 * x334 - x317 * x335 - x316 * x336;
-            let x338 = x330 / pivot2 - x313 * x334 - x312 * x335 - x311 * x336
-                - x310 * x337;
-            let x339 = x303 / pivot1 - x308 * x334 - x307 * x335 - x306 * x336
-                - x305 * x337 - x304 * x338;
-            let x340 = k72 * s2 + k59 * x213;
-            let x341 = c4 * x215;
-            let x342 = c5 * x341 - s5 * x214;
-            let x343 = c5 * x214 + s5 * x341;
-            let x344 = x342 * x232 - x343 * x231;
-            let x345 = s4 * x215;
-            let x346 = x345 * x233 + x342 * x231;
-            let x347 = x233 * x343 - x345 * x232;
-            let x348 = k12 * x220 - k1 * x225;
-            let x349 = x242 * (c6 * x345 + s6 * x342) - x343 * x241;
-            let x350 = x242 * (c6 * x342 - s6 * x345) - x343 * x240;
-            let x351 = c6 * x349 - s6 * x350;
-            let x352 = x228 * x341 - x214 * x226;
-            let x353 = k9 * x220 + k2 * x225;
-            let x354 = s6 * x349 + c6 * x350;
-            let x355 = c5 * x227;
-            let x356 = s5 * x227;
-            let x357 = x355 * x232 - x356 * x231;
-            let x358 = x355 * x231 - x226 * x233;
-            let x359 = x233 * x356 + x226 * x232;
-            let x360 = x242 * (c6 * x226 - s6 * x355) + x356 * x241;
-            let x361 = x242 * (s6 * x226 + c6 * x355) - x356 * x240;
-            let x362 = x242 * (s6 * x232) - x231 * x241;
-            let x363 = x242 * (c6 * x232) - x231 * x240;
-            let x364 = qd4 * x341 - s4 * x253;
-            let x365 = x344 - x364;
-            let x366 = k9 * (s5 * x346) + k1 * (c5 * x365);
-            let x367 = qd4 * x345 + c4 * x253;
-            let x368 = s5 * x252 + qd5 * x343 + c5 * x367;
-            let x369 = x347 + x368;
-            let x370 = c4 * x366 - k1 * (s4 * x369);
-            let x371 = k73 * x220 - k50 * x225 + k74 * x370;
-            let x372 = k12 * (c5 * x346) - k2 * (s5 * x365);
-            let x373 = k75 * x220 + k76 * x225 + k77 * x372;
-            let x374 = s3 * x371 - c3 * x373;
-            let x375 = k1 * (c4 * x369) + s4 * x366;
-            let x376 = k78 * x220 - k23 * x221 - k19 * x253 + k16 * x255;
-            let x377 = k47 * (x228 * x345 - x214 * x227) + k48 * x367;
-            let x378 = k1 * x254 - k43 * x255;
-            let x379 = k9 * x207 - x378;
-            let x380 = k72 * c2 + k39 * x212;
-            let x381 = c3 * x380 - s3 * x340;
-            let x382 = x348 + k42 * x381;
-            let x383 = k0 * x347 + k45 * x368;
-            let x384 = -c4 * x379 - s4 * x382 + x383 + k38 * x351;
-            let x385 = c5 * x252 + qd5 * x342 - s5 * x367;
-            let x386 = k46 * (x233 * x342 + x345 * x231) + k38 * x385;
-            let x387 = s5 * x386;
-            let x388 = x377 - x387 + c5 * x384;
-            let x389 = s3 * x380 + c3 * x340;
-            let x390 = k45 * x344 - k0 * x364;
-            let x391 = s5 * (x353 + k42 * x389) - x390 - c5 * (c4 * x382 - s4 * x379)
-                + k38 * x354;
-            let x392 = k49 * x352 + x391;
-            let x393 = k79 * x207 + x376 - x375 + s4 * x392 - c4 * x388;
-            let x394 = k53 * x222 + k17 * x225 - k16 * x254;
-            let x395 = k47 * x252 - k48 * (x341 * x227 + x345 * x226);
-            let x396 = c5 * x386;
-            let x397 = x395 + x396 + s5 * x384;
-            let x398 = k39 * x207 + x394 - k80 * x375 + x397;
-            let x399 = k60 * x254 - k59 * x255 + x375;
-            let x400 = c3 * x371;
-            let x401 = s3 * x373;
-            let x402 = x295 + x374;
-            let x403 = x251 + x348;
-            let x404 = c4 * x378 - s4 * x403 + x383 + k38 * x351;
-            let x405 = x377 - x387 + c5 * x404;
-            let x406 = s5 * (x250 + x353) - x390 - c5 * (c4 * x403 + s4 * x378)
-                + k38 * x354;
-            let x407 = k49 * x352 + x406;
-            let x408 = x375 - x376 - s4 * x407 + c4 * x405;
-            let x409 = x395 + x396 + s5 * x404;
-            let x410 = k80 * x375 - x394 - x409;
-            let x411 = x261 - x357;
-            let x412 = k81 * (s5 * x358) - k13 * (c5 * x411);
-            let x413 = qd5 * x356 - c5 * x262;
-            let x414 = x359 + x413;
-            let x415 = c4 * x412 - k82 * (s4 * x414) + k83 * x285;
-            let x416 = k81 * (c5 * x358) + k13 * (s5 * x411);
-            let x417 = s3 * x415 - c3 * x416;
-            let x418 = x283 + k1 * (x282 - c4 * x414) - k63 * (s4 * x412);
-            let x419 = k0 * x359 + k45 * x413 + x259 - k38 * (c6 * x360 + s6 * x361);
-            let x420 = qd5 * x355 + s5 * x262;
-            let x421 = k46 * (x233 * x355 - x226 * x231) + k38 * x420;
-            let x422 = k47 * x229 + k48 * x262 + s5 * x421 - c5 * x419;
-            let x423 = k0 * x261 - k45 * x357 - c5 * x260
-                - k38 * (s6 * x360 - c6 * x361);
-            let x424 = k49 * x230 + x423;
-            let x425 = x289 - x418 + x288 - s4 * x424 - c4 * x422;
-            let x426 = k48 * (x226 * x226 - x227 * x227) + c5 * x421 + s5 * x419;
-            let x427 = k80 * x418 + x426;
-            let x428 = k81 * (s5 * x235) + k13 * (x246 - x272 - c5 * x239);
-            let x429 = c4 * x428 - k83 * (s4 * x266);
-            let x430 = k81 * (c5 * x235) - k13 * (x245 + x271 - s5 * x239);
-            let x431 = s3 * x429 - c3 * x430;
-            let x432 = c4 * x266 + k63 * (s4 * x428);
-            let x433 = k0 * x236 + k45 * x264 + k38 * (c6 * x362 - s6 * x363);
-            let x434 = k46 * x237 + k38 * x263;
-            let x435 = -x278 - s5 * x434 + x277 + c5 * x433;
-            let x436 = k45 * x239 - c5 * x257 + s5 * x259
-                + k38 * (s6 * x362 + c6 * x363);
-            let x437 = x432 - s4 * x436 + c4 * x435;
-            let x438 = x276 - c5 * x434 + x275 - s5 * x433;
-            let x439 = x438 + k80 * x432;
-            let x440 = x372 + x370;
-            let x441 = k84 * x220 - k19 * x225 + k17 * (x222 - x252);
-            let x442 = x389 + k52 * x381 + x441 + x440 - c4 * x392 - s4 * x388;
-            let x443 = k56 * x250 + k55 * x251 + x441 + x440 - c4 * x407 - s4 * x405;
-            let x444 = k85 * x416 - x287 + x286 + k63 * x415 - c4 * x424 + s4 * x422;
-            let x445 = k85 * x430 - c4 * x436 + k63 * x429 - s4 * x435;
-            let x446 = (x57 * x337).value();
-            let x447 = x7 * x334;
-            let x448 = c2 * x301 + s2 * x302
-                - c2
-                    * (k58 * x207 - k25 * x208 - k86 * x212 + k27 * x213 - x399 - x401
-                        - x400 + c3 * x398 - s3 * x393)
+            let x307 = tau2 + k67 * s2 - k68 * c2 - k69 * x206 + k70 * x207 + x275
+                - k71 * x277 - x281 * x280;
+            let x308 = tau3 + x275 - x282 * x280 - x307 * x287;
+            let x309 = tau4 - x268 - x283 * x280 - x307 * x288 - x308 * x293;
+            let x310 = tau5 + x261 - x284 * x280 - x307 * x289 - x308 * x294
+                - x309 * x300;
+            let x311 = (tau6 + k38 * x255 - x285 * x280 - x307 * x290 - x308 * x295
+                - x309 * x301 - x310 * x306) / pivot6;
+            let x312 = x310 / pivot5 - x306 * x311;
+            let x313 = x309 / pivot4 - x301 * x311 - x300 * x312;
+            let x314 = x308 / pivot3 - x295 * x311 - x294 * x312 - x293 * x313;
+            let x315 = x307 / pivot2 - x290 * x311 - x289 * x312 - x288 * x313
+                - x287 * x314;
+            let x316 = x280 / pivot1 - x285 * x311 - x284 * x312 - x283 * x313
+                - x282 * x314 - x281 * x315;
+            let x317 = k72 * s2 + k59 * x207;
+            let x318 = c4 * x209;
+            let x319 = c5 * x318 - s5 * x208;
+            let x320 = c5 * x208 + s5 * x318;
+            let x321 = x319 * x225 - x320 * x224;
+            let x322 = s4 * x209;
+            let x323 = x322 * x226 + x319 * x224;
+            let x324 = x226 * x320 - x322 * x225;
+            let x325 = k12 * x213 - k1 * x218;
+            let x326 = x235 * (c6 * x322 + s6 * x319) - x320 * x234;
+            let x327 = x235 * (c6 * x319 - s6 * x322) - x320 * x233;
+            let x328 = c6 * x326 - s6 * x327;
+            let x329 = x221 * x318 - x208 * x219;
+            let x330 = k9 * x213 + k2 * x218;
+            let x331 = s6 * x326 + c6 * x327;
+            let x332 = c5 * x220;
+            let x333 = s5 * x220;
+            let x334 = x332 * x225 - x333 * x224;
+            let x335 = x332 * x224 - x219 * x226;
+            let x336 = x226 * x333 + x219 * x225;
+            let x337 = x235 * (c6 * x219 - s6 * x332) + x333 * x234;
+            let x338 = x235 * (s6 * x219 + c6 * x332) - x333 * x233;
+            let x339 = x235 * (s6 * x225) - x224 * x234;
+            let x340 = x235 * (c6 * x225) - x224 * x233;
+            let x341 = qd4 * x318 - s4 * x244;
+            let x342 = x321 - x341;
+            let x343 = k9 * (s5 * x323) + k1 * (c5 * x342);
+            let x344 = qd4 * x322 + c4 * x244;
+            let x345 = s5 * x243 + qd5 * x320 + c5 * x344;
+            let x346 = x324 + x345;
+            let x347 = c4 * x343 - k1 * (s4 * x346);
+            let x348 = k73 * x213 - k50 * x218 + k74 * x347;
+            let x349 = k12 * (c5 * x323) - k2 * (s5 * x342);
+            let x350 = k75 * x213 + k76 * x218 + k77 * x349;
+            let x351 = s3 * x348 - c3 * x350;
+            let x352 = k1 * (c4 * x346) + s4 * x343;
+            let x353 = k19 * x244 + x208 * (k23 * x139 - k78 * x209) - k16 * x246;
+            let x354 = k47 * (x221 * x322 - x208 * x220) + k48 * x344;
+            let x355 = k1 * x245 - k43 * x246;
+            let x356 = k9 * x201 - x355;
+            let x357 = k72 * c2 + k39 * x206;
+            let x358 = c3 * x357 - s3 * x317;
+            let x359 = x325 + k42 * x358;
+            let x360 = k0 * x324 + k45 * x345;
+            let x361 = -c4 * x356 - s4 * x359 + x360 + k38 * x328;
+            let x362 = c5 * x243 + qd5 * x319 - s5 * x344;
+            let x363 = k46 * (x226 * x319 + x322 * x224) + k38 * x362;
+            let x364 = s5 * x363;
+            let x365 = x354 - x364 + c5 * x361;
+            let x366 = s3 * x357 + c3 * x317;
+            let x367 = k45 * x321 - k0 * x341;
+            let x368 = s5 * (x330 + k42 * x366) - x367 - c5 * (c4 * x359 - s4 * x356)
+                + k38 * x331;
+            let x369 = k49 * x329 + x368;
+            let x370 = k79 * x201 - x353 - x352 + s4 * x369 - c4 * x365;
+            let x371 = k53 * x215 + k17 * x218 - k16 * x245;
+            let x372 = k47 * x243 - k48 * (x318 * x220 + x322 * x219);
+            let x373 = c5 * x363;
+            let x374 = x372 + x373 + s5 * x361;
+            let x375 = k39 * x201 + x371 - k80 * x352 + x374;
+            let x376 = k60 * x245 - k59 * x246 + x352;
+            let x377 = x276 + x351;
+            let x378 = x242 + x325;
+            let x379 = c4 * x355 - s4 * x378 + x360 + k38 * x328;
+            let x380 = x354 - x364 + c5 * x379;
+            let x381 = s5 * (x241 + x330) - x367 - c5 * (c4 * x378 + s4 * x355)
+                + k38 * x331;
+            let x382 = k49 * x329 + x381;
+            let x383 = x353 + x352 - s4 * x382 + c4 * x380;
+            let x384 = x372 + x373 + s5 * x379;
+            let x385 = k80 * x352 - x371 - x384;
+            let x386 = x252 - x334;
+            let x387 = k81 * (s5 * x335) - k13 * (c5 * x386);
+            let x388 = qd5 * x333 - c5 * x253;
+            let x389 = x336 + x388;
+            let x390 = c4 * x387 - k82 * (s4 * x389) + k83 * x270;
+            let x391 = k81 * (c5 * x335) + k13 * (s5 * x386);
+            let x392 = s3 * x390 - c3 * x391;
+            let x393 = k1 * (c4 * (x264 - x389)) + s4 * (x258 - k63 * x387);
+            let x394 = k0 * x336 + k45 * x388 + x250 - k38 * (c6 * x337 + s6 * x338);
+            let x395 = qd5 * x332 + s5 * x253;
+            let x396 = k46 * (x226 * x332 - x219 * x224) + k38 * x395;
+            let x397 = k0 * x252 - k45 * x334 - c5 * x251
+                - k38 * (s6 * x337 - c6 * x338);
+            let x398 = k47 * x222 + k48 * x253 + s5 * x396 - x267 - c5 * x394;
+            let x399 = k49 * x223 + x397 - x266;
+            let x400 = x393 + c4 * x398 + s4 * x399;
+            let x401 = k48 * (x219 * x219 - x220 * x220) + c5 * x396 + s5 * x394;
+            let x402 = x401 + k80 * x393;
+            let x403 = x231 - x232;
+            let x404 = k81 * (s5 * x228) - k13 * (x263 - c5 * x403);
+            let x405 = c4 * x404 - k83 * (s4 * x257);
+            let x406 = k81 * (c5 * x228) - k13 * (x262 + s5 * x403);
+            let x407 = s3 * x405 - c3 * x406;
+            let x408 = c4 * x257 + k63 * (s4 * x404);
+            let x409 = k45 * x229 + k6 * x255 + k38 * (c6 * x339 - s6 * x340);
+            let x410 = k46 * x230 + k38 * x254 - x259;
+            let x411 = c5 * x409 - s5 * x410;
+            let x412 = k45 * x232 - c5 * x248 + s5 * x250
+                + k38 * (s6 * x339 + c6 * x340);
+            let x413 = x408 - s4 * x412 + c4 * x411;
+            let x414 = c5 * x410 + s5 * x409;
+            let x415 = k80 * x408 - x414;
+            let x416 = x349 + x347;
+            let x417 = k84 * x213 - k19 * x218 + k17 * (x215 - x243);
+            let x418 = x366 + k52 * x358 + x417 + x416 - c4 * x369 - s4 * x365;
+            let x419 = k56 * x241 + k55 * x242 + x417 + x416 - c4 * x382 - s4 * x380;
+            let x420 = k85 * x391 + k63 * x390 + s4 * x398 - c4 * x399;
+            let x421 = k85 * x406 - c4 * x412 + k63 * x405 - s4 * x411;
+            let x422 = x6 * x311;
+            let x423 = c2
+                * (k86 * x206 + qd2 * (k25 * x199 - k58 * x200) - k27 * x207 + x376
+                    + c3 * (x348 - x375) + s3 * (x350 + x370) - x278)
                 + s2
-                    * (k25 * x207 + k87 * x212 - k57 * x208 + k26 * x213 + s3 * x398
-                        - x374 + c3 * x393) - k38 * x447 + x22 * x335 - x38 * x336 + x446
-                - x72 * x338 + x78 * x339;
-            let x449 = k67 * c2 + k68 * s2 + k88 * x212 + k69 * x213 + x442 - k71 * x374
-                + x72 * x339;
-            let x450 = (x57 * x339).value();
-            let x451 = x442 - x450;
-            let x452 = x397 + x38 * x339;
-            let x453 = x391 + x22 * x339;
-            let x454 = x385 + x7 * x339;
-            let x455 = s2 * (x300 + x299 + s3 * x410 + x402 + c3 * x408)
-                + c2 * (-x399 - x401 + x296 + x298 - x400 - x297 - c3 * x410 + s3 * x408)
-                + k38 * x447 - x82 * x335 + x81 * x336 - x446 - x57 * x338 + x80 * x339;
-            let x456 = x52 * x338;
-            let x457 = k71 * x402 - x443 + k1 * (x30 * x336 - x14 * x335)
-                - k63 * (x52 * x337) - k24 * x456 + x450;
-            let x458 = x443 + k63 * x456 - x450;
-            let x459 = x409 - k1 * (x30 * x338) + x81 * x339;
-            let x460 = x406 - k1 * (x14 * x338) + x82 * x339;
-            let x461 = s2 * (k18 * x417 - s3 * x427 + c3 * x425)
-                + c2 * (x418 + c3 * x427 - k18 * (s3 * x416 + c3 * x415) + s3 * x425)
-                + k38 * (x98 * x334) + x97 * x335 - x94 * x336 - x93 * x337 - x92 * x338
-                - x88 * x339;
-            let x462 = x1 * x334;
-            let x463 = k63 * x417 - x444 - k38 * x462 + x102 * x335 - x101 * x336
-                - x100 * x337 - x99 * x338 + x92 * x339;
-            let x464 = x444 + k38 * x462 - x10 * x335 - x27 * x336 + x83 * x337
-                + x100 * x338 - x93 * x339;
-            let x465 = x426 - x27 * x337 + x101 * x338 - x94 * x339;
-            let x466 = x423 + x10 * x337 + x102 * x338 - x97 * x339;
-            let x467 = x420 + x1 * x337 + x1 * x338 + x98 * x339;
-            let x468 = s2 * (k18 * x431 + c3 * x437 + s3 * x439)
-                - c2 * (x432 + k18 * (s3 * x430 + c3 * x429) + c3 * x439 - s3 * x437)
-                + k38 * (x124 * x334) + x123 * x335 + x122 * x336 - x119 * x337
-                + x118 * x338 - x113 * x339;
-            let x469 = x9 * x334;
-            let x470 = k63 * x431 - x445 + k38 * x469 + x130 * x335 + x128 * x336
-                - x127 * x337 - x126 * x338 - x118 * x339;
-            let x471 = x445 - k38 * x469 + x129 * x335 + x115 * x336 + x125 * x337
-                + x127 * x338 - x119 * x339;
-            let x472 = x438 - k38 * (s5 * x334) + k37 * (x24 * x336) - x115 * x337
-                + x128 * x338 - x122 * x339;
-            let x473 = x436 - x129 * x337 + x130 * x338 - x123 * x339;
-            let x474 = x263 + s5 * x336 - x9 * x337 - x9 * x338 + x124 * x339;
-            let x475 = x305 - x304 * x310;
-            let x476 = x306 - x304 * x311 - x475 * x316;
-            let x477 = x307 - x304 * x312 - x475 * x317 - x476 * x323;
-            let x478 = x308 - x304 * x313 - x475 * x318 - x476 * x324 - x477 * x329;
-            let x479 = x311 - x310 * x316;
-            let x480 = x312 - x310 * x317 - x479 * x323;
-            let x481 = x313 - x310 * x318 - x479 * x324 - x480 * x329;
-            let x482 = x317 - x316 * x323;
-            let x483 = x318 - x316 * x324 - x482 * x329;
-            let x484 = x324 - x323 * x329;
-            let x485 = k89 / pivot2;
-            let x486 = k89 / pivot3;
-            let x487 = k89 / pivot4;
-            let x488 = k89 / pivot5;
+                    * (k87 * x206 + k26 * x207 - qd2 * (k57 * x199 - k25 * x200)
+                        + s3 * x375 - x351 + c3 * x370 - x279) - k38 * x422 + x20 * x312
+                + x36 * x313 + x55 * x314 - x70 * x315 + x76 * x316;
+            let x424 = k67 * c2 + k68 * s2 + k88 * x206 + k69 * x207 + x418 - k71 * x351
+                + x70 * x316;
+            let x425 = (x55 * x316).value();
+            let x426 = x418 - x425;
+            let x427 = x374 - x36 * x316;
+            let x428 = x368 + x20 * x316;
+            let x429 = x362 + x6 * x316;
+            let x430 = x314 + x315;
+            let x431 = s2 * (x377 + s3 * (x273 + x385) - c3 * (x274 - x383))
+                + c2
+                    * (x277 - x376 - c3 * (x348 + x273 + x385)
+                        - s3 * (x350 + x274 - x383)) + k38 * x422 - x80 * x312
+                - x79 * x313 - x55 * x430 + x78 * x316;
+            let x432 = k71 * x377 - x419 + k1 * (x28 * x313 - x12 * x312) + x425
+                - x50 * (k63 * x314 + k24 * x315);
+            let x433 = x419 + k63 * (x50 * x315) - x425;
+            let x434 = x384 - k1 * (x28 * x315) - x79 * x316;
+            let x435 = x381 - k1 * (x12 * x315) + x80 * x316;
+            let x436 = s2 * (k18 * x392 - s3 * x402 - c3 * x400)
+                + c2 * (x393 - k18 * (s3 * x391 + c3 * x390) + c3 * x402 - s3 * x400)
+                + k38 * (x97 * x311) + x96 * x312 - x93 * x313 - x91 * x314 - x90 * x315
+                - x86 * x316;
+            let x437 = x1 * x311;
+            let x438 = k63 * x392 - x420 - k38 * x437 + x101 * x312 - x100 * x313
+                - x99 * x314 - x98 * x315 + x90 * x316;
+            let x439 = x420 + k38 * x437 - x9 * x312 - x25 * x313 + x81 * x314
+                + x99 * x315 - x91 * x316;
+            let x440 = x401 - x25 * x314 + x100 * x315 - x93 * x316;
+            let x441 = x397 + x9 * x314 + x101 * x315 - x96 * x316;
+            let x442 = x395 + x1 * x430 + x97 * x316;
+            let x443 = s2 * (k18 * x407 + c3 * x413 + s3 * x415)
+                - c2 * (x408 + k18 * (s3 * x406 + c3 * x405) + c3 * x415 - s3 * x413)
+                + k38 * (x123 * x311) + x122 * x312 - x121 * x313 - x119 * x314
+                + x118 * x315 - x113 * x316;
+            let x444 = x8 * x311;
+            let x445 = k63 * x407 - x421 + k38 * x444 + x129 * x312 + x127 * x313
+                - x126 * x314 - x125 * x315 - x118 * x316;
+            let x446 = x421 - k38 * x444 + x128 * x312 + x115 * x313 + x124 * x314
+                + x126 * x315 - x119 * x316;
+            let x447 = x414 + k38 * (s5 * x311) - k37 * (x22 * x313) + x115 * x314
+                - x127 * x315 - x121 * x316;
+            let x448 = x412 - x128 * x314 + x129 * x315 - x122 * x316;
+            let x449 = x254 + s5 * x313 - x8 * x430 + x123 * x316;
+            let x450 = x282 - x281 * x287;
+            let x451 = x283 - x281 * x288 - x450 * x293;
+            let x452 = x284 - x281 * x289 - x450 * x294 - x451 * x300;
+            let x453 = x285 - x281 * x290 - x450 * x295 - x451 * x301 - x452 * x306;
+            let x454 = x288 - x287 * x293;
+            let x455 = x289 - x287 * x294 - x454 * x300;
+            let x456 = x290 - x287 * x295 - x454 * x301 - x455 * x306;
+            let x457 = x294 - x293 * x300;
+            let x458 = x295 - x293 * x301 - x457 * x306;
+            let x459 = x301 - x300 * x306;
+            let x460 = k89 / pivot2;
+            let x461 = k89 / pivot3;
+            let x462 = k89 / pivot4;
+            let x463 = k89 / pivot5;
             let minv66 = k89 / pivot6;
-            let minv11 = k89 / pivot1 + x304 * x304 * x485 + x475 * x475 * x486
-                + x476 * x476 * x487 + x477 * x477 * x488 + x478 * x478 * minv66;
-            let x489 = x304 * x485 - x310 * x475 * x486 - x476 * x479 * x487
-                - x477 * x480 * x488 - x478 * x481 * minv66;
-            let minv12 = -x489;
-            let minv22 = x485 + x310 * x310 * x486 + x479 * x479 * x487
-                + x480 * x480 * x488 + x481 * x481 * minv66;
-            let x490 = x475 * x486 - x316 * x476 * x487 - x477 * x482 * x488
-                - x478 * x483 * minv66;
-            let minv13 = -x490;
-            let x491 = x310 * x486 - x316 * x479 * x487 - x480 * x482 * x488
-                - x481 * x483 * minv66;
-            let minv23 = -x491;
-            let minv33 = x486 + x316 * x316 * x487 + x482 * x482 * x488
-                + x483 * x483 * minv66;
-            let x492 = x476 * x487 - x323 * x477 * x488 - x478 * x484 * minv66;
-            let minv14 = -x492;
-            let x493 = x479 * x487 - x323 * x480 * x488 - x481 * x484 * minv66;
-            let minv24 = -x493;
-            let x494 = x316 * x487 - x323 * x482 * x488 - x483 * x484 * minv66;
-            let minv34 = -x494;
-            let minv44 = x487 + x323 * x323 * x488 + x484 * x484 * minv66;
-            let x495 = x477 * x488 - x329 * x478 * minv66;
-            let minv15 = -x495;
-            let x496 = x480 * x488 - x329 * x481 * minv66;
-            let minv25 = -x496;
-            let x497 = x482 * x488 - x329 * x483 * minv66;
-            let minv35 = -x497;
-            let x498 = x323 * x488 - x329 * x484 * minv66;
-            let minv45 = -x498;
-            let minv55 = x488 + x329 * x329 * minv66;
-            let x499 = x478 * minv66;
-            let minv16 = -x499;
-            let x500 = x481 * minv66;
-            let minv26 = -x500;
-            let x501 = x483 * minv66;
-            let minv36 = -x501;
-            let x502 = x484 * minv66;
-            let minv46 = -x502;
-            let x503 = x329 * minv66;
-            let minv56 = -x503;
-            let x504 = x499 * x454;
-            let dqdd_dq12 = x495 * x453 - minv11 * x448 - x489 * x449 - x490 * x451
-                - x492 * x452 - k38 * x504;
-            let dqdd_dq13 = minv11 * x455 + x489 * x457 + x495 * x460 - x490 * x458
-                - x492 * x459 - k38 * x504;
-            let dqdd_dq14 = x490 * x464 + x492 * x465 - minv11 * x461 - x489 * x463
-                - x495 * x466 + k38 * (x499 * x467);
-            let dqdd_dq15 = minv11 * x468 + x489 * x470 + x492 * x472 + x495 * x473
-                - x490 * x471 - k38 * (x499 * x474);
-            let x505 = x500 * x454;
-            let dqdd_dq22 = x489 * x448 + minv22 * x449 + x496 * x453 - x491 * x451
-                - x493 * x452 - k38 * x505;
-            let dqdd_dq23 = x496 * x460 - x489 * x455 - minv22 * x457 - x491 * x458
-                - x493 * x459 - k38 * x505;
-            let dqdd_dq24 = x489 * x461 + minv22 * x463 + x491 * x464 + x493 * x465
-                - x496 * x466 + k38 * (x500 * x467);
-            let dqdd_dq25 = x493 * x472 + x496 * x473 - x489 * x468 - minv22 * x470
-                - x491 * x471 - k38 * (x500 * x474);
-            let x506 = x501 * x454;
-            let dqdd_dq32 = x490 * x448 + minv33 * x451 + x497 * x453 - x491 * x449
-                - x494 * x452 - k38 * x506;
-            let dqdd_dq33 = x491 * x457 + minv33 * x458 + x497 * x460 - x490 * x455
-                - x494 * x459 - k38 * x506;
-            let dqdd_dq34 = x490 * x461 + x494 * x465 - x491 * x463 - minv33 * x464
-                - x497 * x466 + k38 * (x501 * x467);
-            let dqdd_dq35 = x491 * x470 + minv33 * x471 + x494 * x472 + x497 * x473
-                - x490 * x468 - k38 * (x501 * x474);
-            let x507 = x502 * x454;
-            let dqdd_dq42 = x492 * x448 + minv44 * x452 + x498 * x453 - x493 * x449
-                - x494 * x451 - k38 * x507;
-            let dqdd_dq43 = x493 * x457 + minv44 * x459 + x498 * x460 - x492 * x455
-                - x494 * x458 - k38 * x507;
-            let dqdd_dq44 = x492 * x461 + x494 * x464 - x493 * x463 - minv44 * x465
-                - x498 * x466 + k38 * (x502 * x467);
-            let dqdd_dq45 = x493 * x470 + x498 * x473 - x492 * x468 - x494 * x471
-                - minv44 * x472 - k38 * (x502 * x474);
-            let x508 = x503 * x454;
-            let dqdd_dq52 = x495 * x448 - x496 * x449 - x497 * x451 - x498 * x452
-                - minv55 * x453 - k38 * x508;
-            let dqdd_dq53 = x496 * x457 - x495 * x455 - x497 * x458 - x498 * x459
-                - minv55 * x460 - k38 * x508;
-            let dqdd_dq54 = x495 * x461 + x497 * x464 + x498 * x465 + minv55 * x466
-                - x496 * x463 + k38 * (x503 * x467);
-            let dqdd_dq55 = x496 * x470 + x498 * x472 - x495 * x468 - x497 * x471
-                - minv55 * x473 - k38 * (x503 * x474);
-            let x509 = minv66 * x454;
-            let dqdd_dq62 = x499 * x448 + x503 * x453 - x500 * x449 - x501 * x451
-                - x502 * x452 + k38 * x509;
-            let dqdd_dq63 = x500 * x457 + x503 * x460 - x499 * x455 - x501 * x458
-                - x502 * x459 + k38 * x509;
-            let dqdd_dq64 = x499 * x461 + x501 * x464 + x502 * x465 - x500 * x463
-                - x503 * x466 - k38 * (minv66 * x467);
-            let dqdd_dq65 = x500 * x470 + x502 * x472 + x503 * x473 - x499 * x468
-                - x501 * x471 + k38 * (minv66 * x474);
-            let x510 = x149 * x499;
-            let dqdd_dqd11 = x174 * x490 + x187 * x492 - x131 * minv11 - x152 * x489
-                - x199 * x495 - k38 * x510;
-            let x511 = x203 * x499;
-            let dqdd_dqd12 = x176 * x490 + x200 * x495 - x137 * minv11 - x154 * x489
-                - x189 * x492 - k38 * x511;
-            let dqdd_dqd13 = x141 * minv11 + x158 * x489 + x175 * x490 - k38 * x511
-                - x191 * x492 - x201 * x495;
-            let dqdd_dqd14 = x145 * minv11 + x163 * x489 + x181 * x490 + x193 * x495
-                + k38 * (x204 * x499) + k37 * (x192 * x492);
-            let dqdd_dqd15 = x185 * x490 - x148 * minv11 - x167 * x489 - x193 * x492
-                - k38 * (x202 * x499);
-            let dqdd_dqd16 = k38
-                * (x149 * minv11 + x171 * x489 + x171 * x490 + x202 * x495
-                    - x198 * x492);
-            let dqdd_dqd21 = x131 * x489 + x152 * minv22 + x174 * x491 + x187 * x493
-                - x199 * x496 - k38 * (x149 * x500);
-            let x512 = x203 * x500;
-            let dqdd_dqd22 = x137 * x489 + x154 * minv22 + x176 * x491 + x200 * x496
-                - x189 * x493 - k38 * x512;
-            let dqdd_dqd23 = x175 * x491 - k38 * x512 - x141 * x489 - x158 * minv22
-                - x191 * x493 - x201 * x496;
-            let dqdd_dqd24 = x181 * x491 + x193 * x496 + k38 * (x204 * x500)
-                - x145 * x489 - x163 * minv22 + k37 * (x192 * x493);
-            let dqdd_dqd25 = x148 * x489 + x167 * minv22 + x185 * x491 - x193 * x493
-                - k38 * (x202 * x500);
-            let x513 = (x171 * x491).value();
-            let dqdd_dqd26 = -k38
-                * (x149 * x489 + x171 * minv22 + x198 * x493 - x513 - x202 * x496);
-            let dqdd_dqd31 = x131 * x490 + x187 * x494 - x152 * x491 - x174 * minv33
-                - x199 * x497 - k38 * (x149 * x501);
-            let x514 = x203 * x501;
-            let dqdd_dqd32 = x137 * x490 + x200 * x497 - x154 * x491 - x176 * minv33
-                - x189 * x494 - k38 * x514;
-            let dqdd_dqd33 = x158 * x491 - k38 * x514 - x141 * x490 - x175 * minv33
-                - x191 * x494 - x201 * x497;
-            let dqdd_dqd34 = x163 * x491 + x193 * x497 + k38 * (x204 * x501)
-                - x145 * x490 - x181 * minv33 + k37 * (x192 * x494);
-            let dqdd_dqd35 = x148 * x490 - x167 * x491 - x185 * minv33 - x193 * x494
-                - k38 * (x202 * x501);
+            let minv11 = k89 / pivot1 + x281 * x281 * x460 + x450 * x450 * x461
+                + x451 * x451 * x462 + x452 * x452 * x463 + x453 * x453 * minv66;
+            let x464 = x281 * x460 - x287 * x450 * x461 - x451 * x454 * x462
+                - x452 * x455 * x463 - x453 * x456 * minv66;
+            let minv12 = -x464;
+            let minv22 = x460 + x287 * x287 * x461 + x454 * x454 * x462
+                + x455 * x455 * x463 + x456 * x456 * minv66;
+            let x465 = x450 * x461 - x293 * x451 * x462 - x452 * x457 * x463
+                - x453 * x458 * minv66;
+            let minv13 = -x465;
+            let x466 = x287 * x461 - x293 * x454 * x462 - x455 * x457 * x463
+                - x456 * x458 * minv66;
+            let minv23 = -x466;
+            let minv33 = x461 + x293 * x293 * x462 + x457 * x457 * x463
+                + x458 * x458 * minv66;
+            let x467 = x451 * x462 - x300 * x452 * x463 - x453 * x459 * minv66;
+            let minv14 = -x467;
+            let x468 = x454 * x462 - x300 * x455 * x463 - x456 * x459 * minv66;
+            let minv24 = -x468;
+            let x469 = x293 * x462 - x300 * x457 * x463 - x458 * x459 * minv66;
+            let minv34 = -x469;
+            let minv44 = x462 + x300 * x300 * x463 + x459 * x459 * minv66;
+            let x470 = x452 * x463 - x306 * x453 * minv66;
+            let minv15 = -x470;
+            let x471 = x455 * x463 - x306 * x456 * minv66;
+            let minv25 = -x471;
+            let x472 = x457 * x463 - x306 * x458 * minv66;
+            let minv35 = -x472;
+            let x473 = x300 * x463 - x306 * x459 * minv66;
+            let minv45 = -x473;
+            let minv55 = x463 + x306 * x306 * minv66;
+            let x474 = x453 * minv66;
+            let minv16 = -x474;
+            let x475 = x456 * minv66;
+            let minv26 = -x475;
+            let x476 = x458 * minv66;
+            let minv36 = -x476;
+            let x477 = x459 * minv66;
+            let minv46 = -x477;
+            let x478 = x306 * minv66;
+            let minv56 = -x478;
+            let x479 = x474 * x429;
+            let dqdd_dq12 = x470 * x428 - minv11 * x423 - x464 * x424 - x465 * x426
+                - x467 * x427 - k38 * x479;
+            let dqdd_dq13 = minv11 * x431 + x470 * x435 - x465 * x433 - x467 * x434
+                + x464 * x432 - k38 * x479;
+            let dqdd_dq14 = x465 * x439 + x467 * x440 - minv11 * x436 - x464 * x438
+                - x470 * x441 + k38 * (x474 * x442);
+            let dqdd_dq15 = minv11 * x443 + x464 * x445 + x470 * x448 - x465 * x446
+                - x467 * x447 - k38 * (x474 * x449);
+            let x480 = x475 * x429;
+            let dqdd_dq22 = x464 * x423 + minv22 * x424 + x471 * x428 - x466 * x426
+                - x468 * x427 - k38 * x480;
+            let dqdd_dq23 = x471 * x435 - x464 * x431 - x466 * x433 - x468 * x434
+                - k38 * x480 - minv22 * x432;
+            let dqdd_dq24 = x464 * x436 + minv22 * x438 + x466 * x439 + x468 * x440
+                - x471 * x441 + k38 * (x475 * x442);
+            let dqdd_dq25 = x471 * x448 - x464 * x443 - minv22 * x445 - x466 * x446
+                - x468 * x447 - k38 * (x475 * x449);
+            let x481 = x476 * x429;
+            let dqdd_dq32 = x465 * x423 + minv33 * x426 + x472 * x428 - x466 * x424
+                - x469 * x427 - k38 * x481;
+            let dqdd_dq33 = minv33 * x433 + x472 * x435 - x465 * x431 - x469 * x434
+                + x466 * x432 - k38 * x481;
+            let dqdd_dq34 = x465 * x436 + x469 * x440 - x466 * x438 - minv33 * x439
+                - x472 * x441 + k38 * (x476 * x442);
+            let dqdd_dq35 = x466 * x445 + minv33 * x446 + x472 * x448 - x465 * x443
+                - x469 * x447 - k38 * (x476 * x449);
+            let x482 = x477 * x429;
+            let dqdd_dq42 = x467 * x423 + minv44 * x427 + x473 * x428 - x468 * x424
+                - x469 * x426 - k38 * x482;
+            let dqdd_dq43 = minv44 * x434 + x473 * x435 - x467 * x431 - x469 * x433
+                + x468 * x432 - k38 * x482;
+            let dqdd_dq44 = x467 * x436 + x469 * x439 - x468 * x438 - minv44 * x440
+                - x473 * x441 + k38 * (x477 * x442);
+            let dqdd_dq45 = x468 * x445 + minv44 * x447 + x473 * x448 - x467 * x443
+                - x469 * x446 - k38 * (x477 * x449);
+            let x483 = x478 * x429;
+            let dqdd_dq52 = x470 * x423 - x471 * x424 - x472 * x426 - x473 * x427
+                - minv55 * x428 - k38 * x483;
+            let dqdd_dq53 = -x470 * x431 - x472 * x433 - x473 * x434 - minv55 * x435
+                + x471 * x432 - k38 * x483;
+            let dqdd_dq54 = x470 * x436 + x472 * x439 + x473 * x440 + minv55 * x441
+                - x471 * x438 + k38 * (x478 * x442);
+            let dqdd_dq55 = x471 * x445 - x470 * x443 - x472 * x446 - x473 * x447
+                - minv55 * x448 - k38 * (x478 * x449);
+            let x484 = minv66 * x429;
+            let dqdd_dq62 = x474 * x423 + x478 * x428 - x475 * x424 - x476 * x426
+                - x477 * x427 + k38 * x484;
+            let dqdd_dq63 = x478 * x435 - x474 * x431 - x476 * x433 - x477 * x434
+                + k38 * x484 + x475 * x432;
+            let dqdd_dq64 = x474 * x436 + x476 * x439 + x477 * x440 - x475 * x438
+                - x478 * x441 - k38 * (minv66 * x442);
+            let dqdd_dq65 = x475 * x445 + x478 * x448 - x474 * x443 - x476 * x446
+                - x477 * x447 + k38 * (minv66 * x449);
+            let x485 = x148 * x474;
+            let dqdd_dqd11 = x171 * x465 + x182 * x467 + k38 * x485 - x130 * minv11
+                - x151 * x464 - x193 * x470;
+            let x486 = x197 * x474;
+            let dqdd_dqd12 = x173 * x465 + x184 * x467 + x194 * x470 - x135 * minv11
+                - x152 * x464 - k38 * x486;
+            let dqdd_dqd13 = x140 * minv11 + x155 * x464 + x172 * x465 - k38 * x486
+                - x186 * x467 - x195 * x470;
+            let dqdd_dqd14 = x144 * minv11 + x177 * x465 + x188 * x470
+                + k38 * (x198 * x474) - x160 * x464 + k37 * (x187 * x467);
+            let dqdd_dqd15 = x180 * x465 - x147 * minv11 - x164 * x464 - x188 * x467
+                - k38 * (x196 * x474);
+            let dqdd_dqd16 = -k38
+                * (x148 * minv11 + x192 * x467 - x196 * x470 - x168 * (x464 + x465));
+            let dqdd_dqd21 = x130 * x464 + x151 * minv22 + x171 * x466 + x182 * x468
+                + k38 * (x148 * x475) - x193 * x471;
+            let x487 = x197 * x475;
+            let dqdd_dqd22 = x135 * x464 + x152 * minv22 + x173 * x466 + x184 * x468
+                + x194 * x471 - k38 * x487;
+            let dqdd_dqd23 = x172 * x466 - k38 * x487 - x140 * x464 - x155 * minv22
+                - x186 * x468 - x195 * x471;
+            let dqdd_dqd24 = x160 * minv22 + x177 * x466 + x188 * x471
+                + k38 * (x198 * x475) - x144 * x464 + k37 * (x187 * x468);
+            let dqdd_dqd25 = x147 * x464 + x164 * minv22 + x180 * x466 - x188 * x468
+                - k38 * (x196 * x475);
+            let dqdd_dqd26 = k38
+                * (x148 * x464 + x196 * x471 - x192 * x468 - x168 * (minv22 - x466));
+            let dqdd_dqd31 = x130 * x465 + x182 * x469 + k38 * (x148 * x476)
+                - x151 * x466 - x171 * minv33 - x193 * x472;
+            let x488 = x197 * x476;
+            let dqdd_dqd32 = x135 * x465 + x184 * x469 + x194 * x472 - x152 * x466
+                - x173 * minv33 - k38 * x488;
+            let dqdd_dqd33 = x155 * x466 - k38 * x488 - x140 * x465 - x172 * minv33
+                - x186 * x469 - x195 * x472;
+            let dqdd_dqd34 = x188 * x472 + k38 * (x198 * x476) - x144 * x465
+                - x160 * x466 - x177 * minv33 + k37 * (x187 * x469);
+            let dqdd_dqd35 = x147 * x465 - x164 * x466 - x180 * minv33 - x188 * x469
+                - k38 * (x196 * x476);
             let dqdd_dqd36 = k38
-                * (x513 + x202 * x497 - x149 * x490 - x171 * minv33 - x198 * x494);
-            let dqdd_dqd41 = x131 * x492 + x174 * x494 - x152 * x493 - x187 * minv44
-                - x199 * x498 - k38 * (x149 * x502);
-            let x515 = x203 * x502;
-            let dqdd_dqd42 = x137 * x492 + x176 * x494 + x189 * minv44 + x200 * x498
-                - x154 * x493 - k38 * x515;
-            let dqdd_dqd43 = x158 * x493 + x175 * x494 + x191 * minv44 - k38 * x515
-                - x141 * x492 - x201 * x498;
-            let x516 = (x193 * x498).value();
-            let dqdd_dqd44 = x163 * x493 + x181 * x494 + x516 + k38 * (x204 * x502)
-                - x145 * x492 - k37 * (x192 * minv44);
-            let dqdd_dqd45 = x148 * x492 + x185 * x494 + x193 * minv44 - x167 * x493
-                - k38 * (x202 * x502);
-            let dqdd_dqd46 = -k38
-                * (x149 * x492 - x171 * x493 - x171 * x494 - x198 * minv44
-                    - x202 * x498);
-            let dqdd_dqd51 = x131 * x495 + x174 * x497 + x187 * x498 + x199 * minv55
-                - x152 * x496 - k38 * (x149 * x503);
-            let x517 = x203 * x503;
-            let dqdd_dqd52 = x137 * x495 + x176 * x497 - x154 * x496 - x189 * x498
-                - x200 * minv55 - k38 * x517;
-            let dqdd_dqd53 = x158 * x496 + x175 * x497 + x201 * minv55 - k38 * x517
-                - x141 * x495 - x191 * x498;
-            let dqdd_dqd54 = x163 * x496 + x181 * x497 + k38 * (x204 * x503)
-                - x145 * x495 - x193 * minv55 + k37 * (x192 * x498);
-            let x518 = x202 * x503;
-            let dqdd_dqd55 = x148 * x495 + x185 * x497 - x516 - x167 * x496 - k38 * x518;
-            let dqdd_dqd56 = -k38
-                * (x149 * x495 + x198 * x498 + x202 * minv55 - x171 * x496
-                    - x171 * x497);
-            let dqdd_dqd61 = x131 * x499 + x174 * x501 + x187 * x502
-                + k38 * (x149 * minv66) - x152 * x500 - x199 * x503;
-            let x519 = x203 * minv66;
-            let dqdd_dqd62 = x137 * x499 + x176 * x501 + x200 * x503 + k38 * x519
-                - x154 * x500 - x189 * x502;
-            let dqdd_dqd63 = k38 * x519 + x158 * x500 + x175 * x501 - x141 * x499
-                - x191 * x502 - x201 * x503;
-            let dqdd_dqd64 = x163 * x500 + x181 * x501 + x193 * x503 - x145 * x499
-                - k38 * (x204 * minv66) + k37 * (x192 * x502);
-            let dqdd_dqd65 = x148 * x499 + x185 * x501 + k38 * (x202 * minv66)
-                - x167 * x500 - x193 * x502;
-            let dqdd_dqd66 = -k38
-                * (x510 + x198 * x502 - x518 - x171 * x500 - x171 * x501);
+                * (x148 * x465 + x196 * x472 - x192 * x469 + x168 * (x466 - minv33));
+            let dqdd_dqd41 = x130 * x467 + x171 * x469 + k38 * (x148 * x477)
+                - x151 * x468 - x182 * minv44 - x193 * x473;
+            let x489 = x197 * x477;
+            let dqdd_dqd42 = x135 * x467 + x173 * x469 + x194 * x473 - x152 * x468
+                - x184 * minv44 - k38 * x489;
+            let dqdd_dqd43 = x155 * x468 + x172 * x469 + x186 * minv44 - k38 * x489
+                - x140 * x467 - x195 * x473;
+            let x490 = (x188 * x473).value();
+            let dqdd_dqd44 = x177 * x469 + x490 + k38 * (x198 * x477) - x144 * x467
+                - x160 * x468 - k37 * (x187 * minv44);
+            let dqdd_dqd45 = x147 * x467 + x180 * x469 + x188 * minv44 - x164 * x468
+                - k38 * (x196 * x477);
+            let dqdd_dqd46 = k38
+                * (x148 * x467 + x192 * minv44 + x196 * x473 + x168 * (x468 + x469));
+            let dqdd_dqd51 = x130 * x470 + x171 * x472 + x182 * x473 + x193 * minv55
+                + k38 * (x148 * x478) - x151 * x471;
+            let x491 = x197 * x478;
+            let dqdd_dqd52 = x135 * x470 + x173 * x472 + x184 * x473 - x152 * x471
+                - x194 * minv55 - k38 * x491;
+            let dqdd_dqd53 = x155 * x471 + x172 * x472 + x195 * minv55 - k38 * x491
+                - x140 * x470 - x186 * x473;
+            let dqdd_dqd54 = x177 * x472 + k38 * (x198 * x478) - x144 * x470
+                - x160 * x471 - x188 * minv55 + k37 * (x187 * x473);
+            let x492 = x196 * x478;
+            let dqdd_dqd55 = x147 * x470 + x180 * x472 - x490 - x164 * x471 - k38 * x492;
+            let dqdd_dqd56 = k38
+                * (x148 * x470 - x192 * x473 - x196 * minv55 + x168 * (x471 + x472));
+            let dqdd_dqd61 = x130 * x474 + x171 * x476 + x182 * x477 - x151 * x475
+                - x193 * x478 - k38 * (x148 * minv66);
+            let x493 = x197 * minv66;
+            let dqdd_dqd62 = x135 * x474 + x173 * x476 + x184 * x477 + x194 * x478
+                + k38 * x493 - x152 * x475;
+            let dqdd_dqd63 = k38 * x493 + x155 * x475 + x172 * x476 - x140 * x474
+                - x186 * x477 - x195 * x478;
+            let dqdd_dqd64 = x177 * x476 + x188 * x478 - x144 * x474 - x160 * x475
+                - k38 * (x198 * minv66) + k37 * (x187 * x477);
+            let dqdd_dqd65 = x147 * x474 + x180 * x476 + k38 * (x196 * minv66)
+                - x164 * x475 - x188 * x477;
+            let dqdd_dqd66 = k38 * (x485 + x492 - x192 * x477 + x168 * (x475 + x476));
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -3909,7 +3830,7 @@ impl ::dh_model::Parameters<6, 84> for Puma560 {
             ],
         )
     }
-    /// Straight-line code: 515 additions, 794 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 513 additions, 793 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -4173,169 +4094,164 @@ impl ::dh_model::Parameters<6, 84> for Puma560 {
             let x211 = s3 * x206 - c3 * x71;
             let x212 = k3 * x48 - k0 * x202;
             let x213 = c3 * x48 + s3 * x202;
-            let x214 = c3 * x201;
-            let x215 = s3 * x201;
-            let x216 = qd4.sign();
-            let x217 = s5 * x88;
-            let x218 = c5 * x88;
-            let x219 = c5 * x81 - x217;
-            let x220 = x218 + s5 * x81;
-            let x221 = s4 * x87;
-            let x222 = c4 * x87;
-            let x223 = c4 * x219 - x221;
-            let x224 = -x222 - s4 * x219;
-            let x225 = c5 * x93;
-            let x226 = s5 * x93;
-            let x227 = s5 * x100 + x225;
-            let x228 = x226 - c5 * x100;
-            let x229 = s4 * x95 + c4 * x227;
-            let x230 = s4 * x227 - c4 * x95;
-            let x231 = c5 * x96 - s5 * x97;
-            let x232 = s5 * x96 + c5 * x97;
-            let x233 = s4 * x101 + c4 * x231;
-            let x234 = c4 * x101 - s4 * x231;
-            let x235 = c5 * x89;
-            let x236 = s5 * x89;
-            let x237 = x217 + x235;
-            let x238 = x218 - x236;
-            let x239 = s4 * x83 + c4 * x237;
-            let x240 = c4 * x83 - s4 * x237;
-            let x241 = x133 - c5 * x99;
-            let x242 = s5 * x99 + x132;
-            let x243 = c4 * x241 - s4 * x92;
-            let x244 = -c4 * x92 - s4 * x241;
-            let x245 = x235 + s5 * x82;
-            let x246 = x236 - c5 * x82;
-            let x247 = x221 - c4 * x245;
-            let x248 = x222 + s4 * x245;
-            let x249 = c5 * x90 + x226;
-            let x250 = x225 - s5 * x90;
-            let x251 = s5 * x53;
-            let x252 = c5 * x53;
-            let x253 = s4 * x96 + c4 * x249;
-            let x254 = s4 * x249 - c4 * x96;
-            let x255 = c4 * x251 + k0 * x254 + s4 * x79;
-            let x256 = x252 + k3 * x254;
-            let x257 = k3 * x250 - s4 * x251 + k0 * x253 + c4 * x79;
-            let x258 = s3 * x253 - c3 * x250;
-            let x259 = c5 * x92 + s5 * x95;
-            let x260 = s5 * x92 - c5 * x95;
-            let x261 = c5 * x79;
-            let x262 = s5 * x79;
-            let x263 = x261 + s5 * x78;
-            let x264 = x262 - c5 * x78;
-            let x265 = c4 * x259 - s4 * x98;
-            let x266 = c4 * x98 + s4 * x259;
-            let x267 = k0 * x266 + c4 * x263;
-            let x268 = x264 - k3 * x266;
-            let x269 = k3 * x260 - k0 * x265 + s4 * x263;
-            let x270 = c3 * x260 + s3 * x265;
-            let x271 = x132 - s5 * x94;
-            let x272 = c5 * x94 + x133;
-            let x273 = s4 * x97 - c4 * x271;
-            let x274 = c4 * x97 + s4 * x271;
-            let x275 = c4 * x252 + k0 * x274 - s4 * x78;
-            let x276 = x251 - k3 * x274;
-            let x277 = k3 * x272 + s4 * x252 + k0 * x273 + c4 * x78;
-            let x278 = s3 * x273 - c3 * x272;
-            let x279 = x200 - c4 * x264;
-            let x280 = x199 + s4 * x264;
-            let x281 = k3 * x263 - k0 * x279;
-            let x282 = c3 * x263 + s3 * x279;
-            let x283 = c3 * x280;
-            let x284 = s3 * x280;
-            let x285 = qd5.sign();
-            let x286 = x129 - c6 * x107;
-            let x287 = x131 + s6 * x107;
-            let x288 = s5 * x113;
-            let x289 = c5 * x113;
-            let x290 = x288 + c5 * x286;
-            let x291 = s5 * x286 - x289;
-            let x292 = s4 * x287 + c4 * x290;
-            let x293 = s4 * x290 - c4 * x287;
-            let x294 = c6 * x122 + s6 * x123;
-            let x295 = s6 * x122 - c6 * x123;
-            let x296 = s5 * x127 + c5 * x294;
-            let x297 = s5 * x294 - c5 * x127;
-            let x298 = c4 * x296 - s4 * x295;
-            let x299 = c4 * x295 + s4 * x296;
-            let x300 = c6 * x119;
-            let x301 = s6 * x119;
-            let x302 = s6 * x126 + x300;
-            let x303 = x301 - c6 * x126;
-            let x304 = c5 * x302 - s5 * x121;
-            let x305 = c5 * x121 + s5 * x302;
-            let x306 = c4 * x304 - s4 * x303;
-            let x307 = -c4 * x303 - s4 * x304;
-            let x308 = x128 + s6 * x108;
-            let x309 = x130 - c6 * x108;
-            let x310 = x288 + c5 * x308;
-            let x311 = x289 - s5 * x308;
-            let x312 = c4 * x310 - s4 * x309;
-            let x313 = -c4 * x309 - s4 * x310;
-            let x314 = s6 * x117;
-            let x315 = c6 * x117;
-            let x316 = c6 * x125 - x314;
-            let x317 = s6 * x125 + x315;
-            let x318 = s5 * x118 + c5 * x316;
-            let x319 = s5 * x316 - c5 * x118;
-            let x320 = c4 * x318 - s4 * x317;
-            let x321 = -c4 * x317 - s4 * x318;
-            let x322 = x128 - x129;
-            let x323 = x130 + x131;
-            let x324 = s5 * x109 + c5 * x322;
-            let x325 = s5 * x322 - c5 * x109;
-            let x326 = c4 * x324 - s4 * x323;
-            let x327 = c4 * x323 + s4 * x324;
-            let x328 = c6 * x116 + x301;
-            let x329 = x300 - s6 * x116;
-            let x330 = s6 * x79;
-            let x331 = c6 * x79;
-            let x332 = s5 * x122 + c5 * x328;
-            let x333 = s5 * x328 - c5 * x122;
-            let x334 = c5 * x330 + s5 * x105;
-            let x335 = s5 * x330 - c5 * x105;
-            let x336 = s4 * x329 + c4 * x332;
-            let x337 = s4 * x332 - c4 * x329;
-            let x338 = s4 * x331 + k0 * x337 + c4 * x334;
-            let x339 = x335 - k3 * x337;
-            let x340 = k3 * x333 - c4 * x331 + s4 * x334 - k0 * x336;
-            let x341 = c3 * x333 + s3 * x336;
-            let x342 = x315 - s6 * x120;
-            let x343 = c6 * x120 + x314;
-            let x344 = s5 * x123 + c5 * x342;
-            let x345 = s5 * x342 - c5 * x123;
-            let x346 = c5 * x331 + s5 * x104;
-            let x347 = s5 * x331 - c5 * x104;
-            let x348 = c4 * x344 - s4 * x343;
-            let x349 = c4 * x343 + s4 * x344;
-            let x350 = k0 * x349 - s4 * x330 + c4 * x346;
-            let x351 = x347 - k3 * x349;
-            let x352 = c4 * x330 + k3 * x345 + s4 * x346 - k0 * x348;
-            let x353 = c3 * x345 + s3 * x348;
-            let x354 = c6 * x118 - s6 * x121;
-            let x355 = s6 * x118 + c6 * x121;
-            let x356 = c6 * x105 - s6 * x104;
-            let x357 = s6 * x105 + c6 * x104;
-            let x358 = c5 * x354 - s5 * x124;
-            let x359 = c5 * x124 + s5 * x354;
-            let x360 = c5 * x356;
-            let x361 = s5 * x356;
-            let x362 = c4 * x358 - s4 * x355;
-            let x363 = c4 * x355 + s4 * x358;
-            let x364 = k0 * x363 - s4 * x357 + c4 * x360;
-            let x365 = x361 - k3 * x363;
-            let x366 = k3 * x359 + c4 * x357 + s4 * x360 - k0 * x362;
-            let x367 = c3 * x359 + s3 * x362;
-            let x368 = x262 - c5 * x357;
-            let x369 = x261 + s5 * x357;
-            let x370 = c4 * x368 - s4 * x356;
-            let x371 = c4 * x356 + s4 * x368;
-            let x372 = k3 * x369 + k0 * x370;
-            let x373 = s3 * x370 - c3 * x369;
-            let x374 = c3 * x371;
-            let x375 = s3 * x371;
-            let x376 = qd6.sign();
+            let x214 = k0 * c3 + k3 * s3;
+            let x215 = qd4.sign();
+            let x216 = s5 * x88;
+            let x217 = c5 * x88;
+            let x218 = c5 * x81 - x216;
+            let x219 = x217 + s5 * x81;
+            let x220 = s4 * x87;
+            let x221 = c4 * x87;
+            let x222 = c4 * x218 - x220;
+            let x223 = -x221 - s4 * x218;
+            let x224 = c5 * x93;
+            let x225 = s5 * x93;
+            let x226 = s5 * x100 + x224;
+            let x227 = x225 - c5 * x100;
+            let x228 = s4 * x95 + c4 * x226;
+            let x229 = s4 * x226 - c4 * x95;
+            let x230 = c5 * x96 - s5 * x97;
+            let x231 = s5 * x96 + c5 * x97;
+            let x232 = s4 * x101 + c4 * x230;
+            let x233 = c4 * x101 - s4 * x230;
+            let x234 = c5 * x89;
+            let x235 = s5 * x89;
+            let x236 = x216 + x234;
+            let x237 = x217 - x235;
+            let x238 = s4 * x83 + c4 * x236;
+            let x239 = c4 * x83 - s4 * x236;
+            let x240 = x133 - c5 * x99;
+            let x241 = s5 * x99 + x132;
+            let x242 = c4 * x240 - s4 * x92;
+            let x243 = -c4 * x92 - s4 * x240;
+            let x244 = x234 + s5 * x82;
+            let x245 = x235 - c5 * x82;
+            let x246 = x220 - c4 * x244;
+            let x247 = x221 + s4 * x244;
+            let x248 = c5 * x90 + x225;
+            let x249 = x224 - s5 * x90;
+            let x250 = s5 * x53;
+            let x251 = c5 * x53;
+            let x252 = s4 * x96 + c4 * x248;
+            let x253 = s4 * x248 - c4 * x96;
+            let x254 = c4 * x250 + k0 * x253 + s4 * x79;
+            let x255 = x251 + k3 * x253;
+            let x256 = k3 * x249 - s4 * x250 + k0 * x252 + c4 * x79;
+            let x257 = s3 * x252 - c3 * x249;
+            let x258 = c5 * x92 + s5 * x95;
+            let x259 = s5 * x92 - c5 * x95;
+            let x260 = c5 * x79;
+            let x261 = s5 * x79;
+            let x262 = x260 + s5 * x78;
+            let x263 = x261 - c5 * x78;
+            let x264 = c4 * x258 - s4 * x98;
+            let x265 = c4 * x98 + s4 * x258;
+            let x266 = k0 * x265 + c4 * x262;
+            let x267 = x263 - k3 * x265;
+            let x268 = k3 * x259 - k0 * x264 + s4 * x262;
+            let x269 = c3 * x259 + s3 * x264;
+            let x270 = x132 - s5 * x94;
+            let x271 = c5 * x94 + x133;
+            let x272 = s4 * x97 - c4 * x270;
+            let x273 = c4 * x97 + s4 * x270;
+            let x274 = c4 * x251 + k0 * x273 - s4 * x78;
+            let x275 = x250 - k3 * x273;
+            let x276 = k3 * x271 + s4 * x251 + k0 * x272 + c4 * x78;
+            let x277 = s3 * x272 - c3 * x271;
+            let x278 = x200 - c4 * x263;
+            let x279 = x199 + s4 * x263;
+            let x280 = k3 * x262 - k0 * x278;
+            let x281 = c3 * x262 + s3 * x278;
+            let x282 = qd5.sign();
+            let x283 = x129 - c6 * x107;
+            let x284 = x131 + s6 * x107;
+            let x285 = s5 * x113;
+            let x286 = c5 * x113;
+            let x287 = x285 + c5 * x283;
+            let x288 = s5 * x283 - x286;
+            let x289 = s4 * x284 + c4 * x287;
+            let x290 = s4 * x287 - c4 * x284;
+            let x291 = c6 * x122 + s6 * x123;
+            let x292 = s6 * x122 - c6 * x123;
+            let x293 = s5 * x127 + c5 * x291;
+            let x294 = s5 * x291 - c5 * x127;
+            let x295 = c4 * x293 - s4 * x292;
+            let x296 = c4 * x292 + s4 * x293;
+            let x297 = c6 * x119;
+            let x298 = s6 * x119;
+            let x299 = s6 * x126 + x297;
+            let x300 = x298 - c6 * x126;
+            let x301 = c5 * x299 - s5 * x121;
+            let x302 = c5 * x121 + s5 * x299;
+            let x303 = c4 * x301 - s4 * x300;
+            let x304 = -c4 * x300 - s4 * x301;
+            let x305 = x128 + s6 * x108;
+            let x306 = x130 - c6 * x108;
+            let x307 = x285 + c5 * x305;
+            let x308 = x286 - s5 * x305;
+            let x309 = c4 * x307 - s4 * x306;
+            let x310 = -c4 * x306 - s4 * x307;
+            let x311 = s6 * x117;
+            let x312 = c6 * x117;
+            let x313 = c6 * x125 - x311;
+            let x314 = s6 * x125 + x312;
+            let x315 = s5 * x118 + c5 * x313;
+            let x316 = s5 * x313 - c5 * x118;
+            let x317 = c4 * x315 - s4 * x314;
+            let x318 = -c4 * x314 - s4 * x315;
+            let x319 = x128 - x129;
+            let x320 = x130 + x131;
+            let x321 = s5 * x109 + c5 * x319;
+            let x322 = s5 * x319 - c5 * x109;
+            let x323 = c4 * x321 - s4 * x320;
+            let x324 = c4 * x320 + s4 * x321;
+            let x325 = c6 * x116 + x298;
+            let x326 = x297 - s6 * x116;
+            let x327 = s6 * x79;
+            let x328 = c6 * x79;
+            let x329 = s5 * x122 + c5 * x325;
+            let x330 = s5 * x325 - c5 * x122;
+            let x331 = c5 * x327 + s5 * x105;
+            let x332 = s5 * x327 - c5 * x105;
+            let x333 = s4 * x326 + c4 * x329;
+            let x334 = s4 * x329 - c4 * x326;
+            let x335 = s4 * x328 + k0 * x334 + c4 * x331;
+            let x336 = x332 - k3 * x334;
+            let x337 = k3 * x330 - c4 * x328 + s4 * x331 - k0 * x333;
+            let x338 = c3 * x330 + s3 * x333;
+            let x339 = x312 - s6 * x120;
+            let x340 = c6 * x120 + x311;
+            let x341 = s5 * x123 + c5 * x339;
+            let x342 = s5 * x339 - c5 * x123;
+            let x343 = c5 * x328 + s5 * x104;
+            let x344 = s5 * x328 - c5 * x104;
+            let x345 = c4 * x341 - s4 * x340;
+            let x346 = c4 * x340 + s4 * x341;
+            let x347 = k0 * x346 - s4 * x327 + c4 * x343;
+            let x348 = x344 - k3 * x346;
+            let x349 = c4 * x327 + k3 * x342 + s4 * x343 - k0 * x345;
+            let x350 = c3 * x342 + s3 * x345;
+            let x351 = c6 * x118 - s6 * x121;
+            let x352 = s6 * x118 + c6 * x121;
+            let x353 = c6 * x105 - s6 * x104;
+            let x354 = s6 * x105 + c6 * x104;
+            let x355 = c5 * x351 - s5 * x124;
+            let x356 = c5 * x124 + s5 * x351;
+            let x357 = c5 * x353;
+            let x358 = s5 * x353;
+            let x359 = c4 * x355 - s4 * x352;
+            let x360 = c4 * x352 + s4 * x355;
+            let x361 = k0 * x360 - s4 * x354 + c4 * x357;
+            let x362 = x358 - k3 * x360;
+            let x363 = k3 * x356 + c4 * x354 + s4 * x357 - k0 * x359;
+            let x364 = c3 * x356 + s3 * x359;
+            let x365 = x261 - c5 * x354;
+            let x366 = x260 + s5 * x354;
+            let x367 = c4 * x365 - s4 * x353;
+            let x368 = c4 * x353 + s4 * x365;
+            let x369 = k3 * x366 + k0 * x367;
+            let x370 = s3 * x367 - c3 * x366;
+            let x371 = qd6.sign();
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -4416,66 +4332,68 @@ impl ::dh_model::Parameters<6, 84> for Puma560 {
                         * (k0 * x207 + k1 * (s3 * x71 + c3 * x206) - s3 * x208
                             + c3 * x209) - s2 * (k1 * x211 + c3 * x208 + s3 * x209))
                         .get(),
-                    (c2 * (k1 * (c3 * x202 - s3 * x48) - k3 * x214 - k0 * (x201 - x215))
-                        - s2 * (-k0 * x214 - k3 * x215 + k1 * x213))
+                    (c2
+                        * (k1 * (c3 * x202 - s3 * x48) - k3 * (c3 * x201)
+                            - k0 * (x201 - s3 * x201)) - s2 * (k1 * x213 - x214 * x201))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (s2 * (c3 * x223 - s3 * x220) + c2 * (c3 * x220 + s3 * x223)).get(),
-                    (-s2 * (c3 * x229 - s3 * x228) - c2 * (c3 * x228 + s3 * x229)).get(),
-                    (s2 * (c3 * x233 - s3 * x232) + c2 * (c3 * x232 + s3 * x233)).get(),
-                    (s2 * (s3 * x238 + c3 * x239) + c2 * (s3 * x239 - c3 * x238)).get(),
-                    (s2 * (s3 * x242 + c3 * x243) + c2 * (s3 * x243 - c3 * x242)).get(),
-                    (s2 * (s3 * x246 + c3 * x247) + c2 * (s3 * x247 - c3 * x246)).get(),
-                    (s2 * (k1 * x258 + s3 * x256 + c3 * x255)
+                    (s2 * (c3 * x222 - s3 * x219) + c2 * (c3 * x219 + s3 * x222)).get(),
+                    (-s2 * (c3 * x228 - s3 * x227) - c2 * (c3 * x227 + s3 * x228)).get(),
+                    (s2 * (c3 * x232 - s3 * x231) + c2 * (c3 * x231 + s3 * x232)).get(),
+                    (s2 * (s3 * x237 + c3 * x238) + c2 * (s3 * x238 - c3 * x237)).get(),
+                    (s2 * (s3 * x241 + c3 * x242) + c2 * (s3 * x242 - c3 * x241)).get(),
+                    (s2 * (s3 * x245 + c3 * x246) + c2 * (s3 * x246 - c3 * x245)).get(),
+                    (s2 * (k1 * x257 + s3 * x255 + c3 * x254)
                         - c2
-                            * (k0 * x254 + k1 * (s3 * x250 + c3 * x253) + c3 * x256
-                                - s3 * x255))
+                            * (k0 * x253 + k1 * (s3 * x249 + c3 * x252) + c3 * x255
+                                - s3 * x254))
                         .get(),
-                    (s2 * (k1 * x270 - s3 * x268 + c3 * x267)
+                    (s2 * (k1 * x269 - s3 * x267 + c3 * x266)
                         - c2
-                            * (k0 * x266 + k1 * (c3 * x265 - s3 * x260) - c3 * x268
-                                - s3 * x267))
+                            * (k0 * x265 + k1 * (c3 * x264 - s3 * x259) - c3 * x267
+                                - s3 * x266))
                         .get(),
-                    (-s2 * (k1 * x278 + s3 * x276 - c3 * x275)
+                    (-s2 * (k1 * x277 + s3 * x275 - c3 * x274)
                         - c2
-                            * (k0 * x274 - k1 * (s3 * x272 + c3 * x273) - c3 * x276
-                                - s3 * x275))
+                            * (k0 * x273 - k1 * (s3 * x271 + c3 * x272) - c3 * x275
+                                - s3 * x274))
                         .get(),
-                    (c2 * (k1 * (c3 * x279 - s3 * x263) - k3 * x283 - k0 * (x280 - x284))
-                        - s2 * (-k0 * x283 - k3 * x284 + k1 * x282))
+                    (c2
+                        * (k1 * (c3 * x278 - s3 * x262) - k3 * (c3 * x279)
+                            - k0 * (x279 - s3 * x279)) - s2 * (k1 * x281 - x214 * x279))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-s2 * (c3 * x292 - s3 * x291) - c2 * (c3 * x291 + s3 * x292)).get(),
-                    (-s2 * (c3 * x298 - s3 * x297) - c2 * (c3 * x297 + s3 * x298)).get(),
-                    (s2 * (c3 * x306 - s3 * x305) + c2 * (c3 * x305 + s3 * x306)).get(),
-                    (s2 * (s3 * x311 + c3 * x312) + c2 * (s3 * x312 - c3 * x311)).get(),
-                    (s2 * (c3 * x320 - s3 * x319) + c2 * (c3 * x319 + s3 * x320)).get(),
-                    (-s2 * (c3 * x326 - s3 * x325) - c2 * (c3 * x325 + s3 * x326)).get(),
-                    (s2 * (k1 * x341 - s3 * x339 + c3 * x338)
+                    (-s2 * (c3 * x289 - s3 * x288) - c2 * (c3 * x288 + s3 * x289)).get(),
+                    (-s2 * (c3 * x295 - s3 * x294) - c2 * (c3 * x294 + s3 * x295)).get(),
+                    (s2 * (c3 * x303 - s3 * x302) + c2 * (c3 * x302 + s3 * x303)).get(),
+                    (s2 * (s3 * x308 + c3 * x309) + c2 * (s3 * x309 - c3 * x308)).get(),
+                    (s2 * (c3 * x317 - s3 * x316) + c2 * (c3 * x316 + s3 * x317)).get(),
+                    (-s2 * (c3 * x323 - s3 * x322) - c2 * (c3 * x322 + s3 * x323)).get(),
+                    (s2 * (k1 * x338 - s3 * x336 + c3 * x335)
                         - c2
-                            * (k0 * x337 + k1 * (c3 * x336 - s3 * x333) - c3 * x339
-                                - s3 * x338))
+                            * (k0 * x334 + k1 * (c3 * x333 - s3 * x330) - c3 * x336
+                                - s3 * x335))
                         .get(),
-                    (s2 * (k1 * x353 - s3 * x351 + c3 * x350)
+                    (s2 * (k1 * x350 - s3 * x348 + c3 * x347)
                         - c2
-                            * (k0 * x349 + k1 * (c3 * x348 - s3 * x345) - c3 * x351
-                                - s3 * x350))
+                            * (k0 * x346 + k1 * (c3 * x345 - s3 * x342) - c3 * x348
+                                - s3 * x347))
                         .get(),
-                    (s2 * (k1 * x367 - s3 * x365 + c3 * x364)
+                    (s2 * (k1 * x364 - s3 * x362 + c3 * x361)
                         - c2
-                            * (k0 * x363 + k1 * (c3 * x362 - s3 * x359) - c3 * x365
-                                - s3 * x364))
+                            * (k0 * x360 + k1 * (c3 * x359 - s3 * x356) - c3 * x362
+                                - s3 * x361))
                         .get(),
-                    (s2 * (k0 * x374 + k3 * x375 + k1 * x373)
+                    (s2 * (x214 * x368 + k1 * x370)
                         - c2
-                            * (k3 * x374 + k1 * (s3 * x369 + c3 * x370)
-                                + k0 * (x371 - x375)))
+                            * (k3 * (c3 * x368) + k1 * (s3 * x366 + c3 * x367)
+                                + k0 * (x368 - s3 * x368)))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4537,30 +4455,30 @@ impl ::dh_model::Parameters<6, 84> for Puma560 {
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x224.get(),
-                    x230.get(),
-                    x234.get(),
-                    x240.get(),
-                    x244.get(),
-                    x248.get(),
-                    (x257 - k0 * x258).get(),
-                    (-x269 - k0 * x270).get(),
-                    (k0 * x278 - x277).get(),
-                    (x281 + k0 * x282).get(),
+                    x223.get(),
+                    x229.get(),
+                    x233.get(),
+                    x239.get(),
+                    x243.get(),
+                    x247.get(),
+                    (x256 - k0 * x257).get(),
+                    (-x268 - k0 * x269).get(),
+                    (k0 * x277 - x276).get(),
+                    (x280 + k0 * x281).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x293.get(),
-                    x299.get(),
-                    x307.get(),
-                    x313.get(),
-                    x321.get(),
-                    x327.get(),
-                    (-x340 - k0 * x341).get(),
-                    (-x352 - k0 * x353).get(),
-                    (-x366 - k0 * x367).get(),
-                    (x372 - k0 * x373).get(),
+                    x290.get(),
+                    x296.get(),
+                    x304.get(),
+                    x310.get(),
+                    x318.get(),
+                    x324.get(),
+                    (-x337 - k0 * x338).get(),
+                    (-x349 - k0 * x350).get(),
+                    (-x363 - k0 * x364).get(),
+                    (x369 - k0 * x370).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4621,30 +4539,30 @@ impl ::dh_model::Parameters<6, 84> for Puma560 {
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x224.get(),
-                    x230.get(),
-                    x234.get(),
-                    x240.get(),
-                    x244.get(),
-                    x248.get(),
-                    x257.get(),
-                    (-x269).get(),
-                    (-x277).get(),
-                    x281.get(),
+                    x223.get(),
+                    x229.get(),
+                    x233.get(),
+                    x239.get(),
+                    x243.get(),
+                    x247.get(),
+                    x256.get(),
+                    (-x268).get(),
+                    (-x276).get(),
+                    x280.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x293.get(),
-                    x299.get(),
-                    x307.get(),
-                    x313.get(),
-                    x321.get(),
-                    x327.get(),
-                    (-x340).get(),
-                    (-x352).get(),
-                    (-x366).get(),
-                    x372.get(),
+                    x290.get(),
+                    x296.get(),
+                    x304.get(),
+                    x310.get(),
+                    x318.get(),
+                    x324.get(),
+                    (-x337).get(),
+                    (-x349).get(),
+                    (-x363).get(),
+                    x369.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4703,31 +4621,31 @@ impl ::dh_model::Parameters<6, 84> for Puma560 {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd4.get(),
                     qd4.get(),
-                    x216.get(),
-                    (x216 * x216).get(),
-                    x220.get(),
-                    (-x228).get(),
-                    x232.get(),
-                    (-x238).get(),
-                    (-x242).get(),
-                    (-x246).get(),
-                    (-x252).get(),
-                    x264.get(),
-                    x251.get(),
+                    x215.get(),
+                    (x215 * x215).get(),
+                    x219.get(),
+                    (-x227).get(),
+                    x231.get(),
+                    (-x237).get(),
+                    (-x241).get(),
+                    (-x245).get(),
+                    (-x251).get(),
+                    x263.get(),
+                    x250.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-x291).get(),
-                    (-x297).get(),
-                    x305.get(),
-                    (-x311).get(),
-                    x319.get(),
-                    (-x325).get(),
-                    x335.get(),
-                    x347.get(),
-                    x361.get(),
+                    (-x288).get(),
+                    (-x294).get(),
+                    x302.get(),
+                    (-x308).get(),
+                    x316.get(),
+                    (-x322).get(),
+                    x332.get(),
+                    x344.get(),
+                    x358.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4801,17 +4719,17 @@ impl ::dh_model::Parameters<6, 84> for Puma560 {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd5.get(),
                     qd5.get(),
-                    x285.get(),
-                    (x285 * x285).get(),
-                    (-x287).get(),
-                    x295.get(),
-                    (-x303).get(),
-                    (-x309).get(),
-                    (-x317).get(),
-                    x323.get(),
-                    x331.get(),
-                    (-x330).get(),
-                    (-x357).get(),
+                    x282.get(),
+                    (x282 * x282).get(),
+                    (-x284).get(),
+                    x292.get(),
+                    (-x300).get(),
+                    (-x306).get(),
+                    (-x314).get(),
+                    x320.get(),
+                    x328.get(),
+                    (-x327).get(),
+                    (-x354).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4899,8 +4817,8 @@ impl ::dh_model::Parameters<6, 84> for Puma560 {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd6.get(),
                     qd6.get(),
-                    x376.get(),
-                    (x376 * x376).get(),
+                    x371.get(),
+                    (x371 * x371).get(),
                 ],
             )
         }
@@ -5955,7 +5873,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 273 additions, 298 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
+    /// Straight-line code: 273 additions, 291 multiplications, 0 divisions, 0 square roots, 10 sines and cosines, 6 signs.
     #[inline]
     fn inverse_dynamics_with<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -6203,12 +6121,12 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             let x123 = base18 * x31 - base16 * x34 - base19 * (x27 - x28) + base15 * x23
                 + base21 * x15 + x101 * x36 + s4 * x117 + k0 * x120 + c4 * x116;
             let x124 = (base15 - x102) * x30 + base16 * (x26 - x28) - base19 * x33
-                - base20 * x15 + x101 * x37 + k5 * (base20 * x24) + x118 - k3 * x120;
+                + x101 * x37 - base20 * (x15 - k5 * x24) + x118 - k3 * x120;
             let x125 = (base15 - k5 * base20) * x29 - x25 * x102 - x101 * (x26 - x27)
                 + base16 * (x23 - x31) + base19 * (x30 + x24) + base21 * x20
                 - base20 * x21 - k3 * x115 - c4 * x117 - k0 * x119 + s4 * x116;
             let x126 = s3 * x121 - c3 * x122;
-            let tau1 = qdd1 * base1 + qd1 * base2 + base3 * x93 + base4 * (x93 * x93)
+            let tau1 = qdd1 * base1 + qd1 * base2 + x93 * (base3 + base4 * x93)
                 + s2
                     * (base9 * x5 + base5 * x7 + base7 * x13 + base8 * (x10 - x11)
                         - x99 * x14 + k1 * x126 + c3 * x123 - s3 * x124)
@@ -6217,16 +6135,16 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
                         + x99 * (x5 + x7) + k4 * (base10 * x8)
                         + k0 * (base20 * x36 - base21 * x37 - x120) + s3 * x123
                         + c3 * x124 - k1 * (s3 * x122 + c3 * x121));
-            let tau2 = qd2 * base12 + base13 * x94 + qdd2 * x100 + base14 * (x94 * x94)
+            let tau2 = qd2 * base12 + qdd2 * x100 + x94 * (base13 + base14 * x94)
                 + base7 * x3 + base8 * x4 + k2 * (base10 * c2 - base11 * s2)
                 - (base5 - k4 * base10) * x12 + x99 * (x9 - x10) - x125 - k0 * x126;
-            let tau3 = qdd3 * base22 + qd3 * base23 + base24 * x95 + base25 * (x95 * x95)
+            let tau3 = qdd3 * base22 + qd3 * base23 + x95 * (base24 + base25 * x95)
                 - x125;
-            let tau4 = qdd4 * base33 + qd4 * base34 + base35 * x96 + base36 * (x96 * x96)
+            let tau4 = qdd4 * base33 + qd4 * base34 + x96 * (base35 + base36 * x96)
                 + x118;
-            let tau5 = qdd5 * base44 + qd5 * base45 + base46 * x97 + base47 * (x97 * x97)
+            let tau5 = qdd5 * base44 + qd5 * base45 + x97 * (base46 + base47 * x97)
                 - x112;
-            let tau6 = qdd6 * base55 + qd6 * base56 + base57 * x98 + base58 * (x98 * x98)
+            let tau6 = qdd6 * base55 + qd6 * base56 + x98 * (base57 + base58 * x98)
                 + x107;
             ::dh_model::nalgebra::SVector::<
                 Real,
@@ -6324,7 +6242,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             || body::<Real, true>(q, base),
         )
     }
-    /// Straight-line code: 142 additions, 175 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
+    /// Straight-line code: 140 additions, 172 multiplications, 0 divisions, 0 square roots, 10 sines and cosines.
     #[inline]
     fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6441,44 +6359,43 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             let m45 = -x32;
             let x33 = c4 * x29;
             let x34 = s4 * x29;
-            let x35 = k0 * x34 + s4 * x28 - c4 * x31;
-            let x36 = x32 + k1 * x34;
-            let x37 = k1 * x30 - k0 * x33 - s4 * x31 - c4 * x28;
-            let m35 = -x37;
-            let x38 = c3 * x30 + s3 * x33;
-            let m25 = -k0 * x38 - x37;
-            let m15 = s2 * (k2 * x38 + s3 * x36 + c3 * x35)
-                - c2 * (k0 * x34 + k2 * (c3 * x33 - s3 * x30) + c3 * x36 - s3 * x35);
-            let x39 = base52 + x24;
-            let x40 = base52 - x24;
-            let x41 = k4 * (x4 * x25) + k3 * (x3 * x40);
-            let x42 = base31 - x30;
-            let x43 = base32 - x9;
-            let x44 = base26 + k3 * x39 - x41;
-            let x45 = base28 - x31;
-            let x46 = base27 + x3 * x25 - x4 * x40;
-            let x47 = base30 - x32;
-            let x48 = base29 + k3 * x39 + x41;
-            let x49 = c4 * x43 - s4 * x42;
-            let x50 = s4 * x43 + c4 * x42;
-            let x51 = s4 * x47 + c4 * x46;
-            let x52 = k0 * x50 - x51;
-            let x53 = k1 * x50 + x48;
-            let x54 = k0 * x49 - c4 * x47 + s4 * x46;
+            let x35 = x28 + k0 * x29;
+            let x36 = c4 * x31 - s4 * x35;
+            let x37 = x32 + k1 * x34;
+            let x38 = k1 * x30 - s4 * x31 - c4 * x35;
+            let m35 = -x38;
+            let x39 = c3 * x30 + s3 * x33;
+            let m25 = -x38 - k0 * x39;
+            let m15 = s2 * (k2 * x39 + s3 * x37 - c3 * x36)
+                - c2 * (k0 * x34 + k2 * (c3 * x33 - s3 * x30) + c3 * x37 + s3 * x36);
+            let x40 = base52 + x24;
+            let x41 = base52 - x24;
+            let x42 = k4 * (x4 * x25) + k3 * (x3 * x41);
+            let x43 = base31 - x30;
+            let x44 = base32 - x9;
+            let x45 = base26 + k3 * x40 - x42;
+            let x46 = base28 - x31;
+            let x47 = base27 + x3 * x25 - x4 * x41;
+            let x48 = base30 - x32;
+            let x49 = base29 + k3 * x40 + x42;
+            let x50 = c4 * x44 - s4 * x43;
+            let x51 = s4 * x44 + c4 * x43;
+            let x52 = s4 * x48 + c4 * x47;
+            let x53 = k0 * x51 - x52;
+            let x54 = k0 * x50 - c4 * x48 + s4 * x47;
             let m34 = -x54;
-            let x55 = s3 * x49;
-            let m24 = k0 * x55 - x54;
-            let m14 = c2 * (k0 * x50 + k2 * (c3 * x49) + c3 * x53 - s3 * x52)
-                - s2 * (k2 * x55 + c3 * x52 + s3 * x53);
-            let x56 = x28 + x44;
-            let x57 = x28 - x44;
-            let x58 = k3 * (x5 * x57) - k4 * (x6 * x45);
-            let x59 = base20 + x50;
+            let x55 = k2 * x50 + k1 * x51 + x49;
+            let m24 = k0 * (s3 * x50) - x54;
+            let m14 = c2 * (k0 * x51 + c3 * x55 - s3 * x53) - s2 * (c3 * x53 + s3 * x55);
+            let x56 = x28 + x45;
+            let x57 = x28 - x45;
+            let x58 = k3 * (x5 * x57) - k4 * (x6 * x46);
+            let x59 = base20 + x51;
             let x60 = base21 + x29;
             let x61 = base15 + k5 * x29 + k3 * x56 - x58;
-            let x62 = base17 - k1 * x60 - k0 * x50 + x51;
-            let x63 = base16 - x5 * x45 + k1 * x49 - x6 * x57;
-            let x64 = k6 * x59 + x48;
+            let x62 = base17 - k1 * x60 - k0 * x51 + x52;
+            let x63 = base16 - x5 * x46 + k1 * x50 - x6 * x57;
+            let x64 = k6 * x59 + x49;
             let x65 = base19 + x54;
             let x66 = base18 + k5 * x29 + k6 * x59 + k3 * x56 + x58;
             let x67 = c3 * x60 + s3 * x59;
@@ -6490,16 +6407,16 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
             let x71 = x64 + x61;
             let x72 = x61 - x64;
             let x73 = k3 * (x7 * x72) - k4 * (x8 * x62);
-            let x74 = base5 + k7 * x49 + k3 * x71 + x73;
+            let x74 = base5 + k7 * x50 + k3 * x71 + x73;
             let x75 = base10 - x68;
-            let x76 = k7 * x49 + k5 * x75 + k3 * x71 - x73;
+            let x76 = k7 * x50 + k5 * x75 + k3 * x71 - x73;
             let m22 = base9 + k5 * x75 + x66;
-            let m12 = s2 * (base7 - k0 * x49 + k2 * x68 - x69) + c2 * (base8 - x70);
+            let m12 = s2 * (base7 - k0 * x50 + k2 * x68 - x69) + c2 * (base8 - x70);
             let m11 = base1
                 + k4 * ((c2 * s2) * (base6 + x7 * x62 - k0 * (base11 + x67) + x8 * x72))
                 + k3 * (x74 + x76 - (c2 * c2 - s2 * s2) * (x74 - x76));
             let m33 = base22 + x66;
-            let m44 = base33 + x48;
+            let m44 = base33 + x49;
             let m55 = base44 + x28;
             let m66 = base52 + base55;
             ::dh_model::nalgebra::SMatrix::<

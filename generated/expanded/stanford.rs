@@ -663,7 +663,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 62 additions, 89 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 61 additions, 86 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn mass_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -692,13 +692,13 @@ impl ::dh_model::Robot<6> for Stanford {
             let k8: Value<Real, F> = Value::constant(0.829929975);
             let k9: Value<Real, F> = Value::constant(0.29825999999999997);
             let k10: Value<Real, F> = Value::constant(1.2473128300000003);
-            let k11: Value<Real, F> = Value::constant(0.154);
-            let k12: Value<Real, F> = Value::constant(0.0203);
-            let k13: Value<Real, F> = Value::constant(0.31182820750000007);
-            let k14: Value<Real, F> = Value::constant(0.20754142750000004);
-            let k15: Value<Real, F> = Value::constant(0.5);
-            let k16: Value<Real, F> = Value::constant(0.15591410375000003);
-            let k17: Value<Real, F> = Value::constant(0.51873570125);
+            let k11: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k12: Value<Real, F> = Value::constant(0.31182820750000007);
+            let k13: Value<Real, F> = Value::constant(0.20754142750000004);
+            let k14: Value<Real, F> = Value::constant(0.5);
+            let k15: Value<Real, F> = Value::constant(0.15591410375000003);
+            let k16: Value<Real, F> = Value::constant(0.51873570125);
+            let k17: Value<Real, F> = Value::constant(0.0203);
             let k18: Value<Real, F> = Value::constant(0.13134099999999999);
             let k19: Value<Real, F> = Value::constant(27.49911);
             let k20: Value<Real, F> = Value::constant(90.10190038624998);
@@ -711,8 +711,9 @@ impl ::dh_model::Robot<6> for Stanford {
             let k27: Value<Real, F> = Value::constant(0.008000000000000007);
             let k28: Value<Real, F> = Value::constant(0.018);
             let k29: Value<Real, F> = Value::constant(0.558231933);
-            let k30: Value<Real, F> = Value::constant(0.308);
-            let k31: Value<Real, F> = Value::constant(4.639522714499999);
+            let k30: Value<Real, F> = Value::constant(0.154);
+            let k31: Value<Real, F> = Value::constant(0.308);
+            let k32: Value<Real, F> = Value::constant(4.639522714499999);
             let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -740,27 +741,27 @@ impl ::dh_model::Robot<6> for Stanford {
             let x10 = k10 * (c4 * x5) - s4 * x6;
             let x11 = k10 * (s4 * x5) + c4 * x6 + q3 * x8;
             let m24 = x10 - q3 * x9;
-            let m14 = k11 * (c2 * x9) + s2 * x11 - c2 * (x7 + k12 * x9);
+            let m14 = s2 * x11 - c2 * (x7 - k11 * x9);
             let x12 = c4 * c4 - s4 * s4;
             let x13 = c4 * s4;
-            let x14 = k13 * x4 - k14;
-            let x15 = k2 * (s5 * x13) + k15 * (x12 * x14);
-            let x16 = k16 * x4 + k17 - k12 * x9 - x15;
+            let x14 = k12 * x4 - k13;
+            let x15 = k2 * (s5 * x13) + k14 * (x12 * x14);
+            let x16 = k15 * x4 + k16 - k17 * x9 - x15;
             let x17 = x9 - k18;
             let x18 = k1 * c5 - k19;
-            let x19 = k16 * x4 + k20 + x15;
+            let x19 = k15 * x4 + k20 + x15;
             let m13 = -k21 * s2 - s2 * x17;
             let x20 = x16 + k22 + x19;
             let x21 = x16 + k22 - x19;
-            let x22 = k23 * (q3 * q3) + k24 * (q3 * x18);
+            let x22 = q3 * (k23 * q3 + k24 * x18);
             let x23 = x7 - k25 + k26 * x9;
             let x24 = x22 + k27 + x20 + x21;
             let m22 = x22 + k28 + x20 - x21;
             let m12 = c2 * (k5 * c5 - k29 + x10 - q3 * x17)
-                - k11 * (c2 * (k23 * q3 + x18) - s2 * x8)
-                - s2 * (k12 * x8 + k2 * (s5 * x12) - k24 * (x13 * x14));
-            let m11 = k30 * x9 + k31 + k24 * ((c2 * s2) * x11)
-                - k15 * (x23 - x24 + (c2 * c2 - s2 * s2) * (x23 + x24));
+                - k30 * (c2 * (k23 * q3 + x18) - s2 * x8)
+                - s2 * (k17 * x8 + k2 * (s5 * x12) - k24 * (x13 * x14));
+            let m11 = k31 * x9 + k32 + k24 * ((c2 * s2) * x11)
+                - k14 * (x23 - x24 + (c2 * c2 - s2 * s2) * (x23 + x24));
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -815,7 +816,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 181 additions, 253 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 177 additions, 252 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn coriolis_matrix<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -849,36 +850,36 @@ impl ::dh_model::Robot<6> for Stanford {
             let k5: Value<Real, F> = Value::constant(0.397215);
             let k6: Value<Real, F> = Value::constant(0.00106974);
             let k7: Value<Real, F> = Value::constant(0.005365440000000001);
-            let k8: Value<Real, F> = Value::constant(0.6236564150000001);
-            let k9: Value<Real, F> = Value::constant(0.829929975);
-            let k10: Value<Real, F> = Value::constant(0.29825999999999997);
-            let k11: Value<Real, F> = Value::constant(0.79443);
-            let k12: Value<Real, F> = Value::constant(1.2473128300000003);
-            let k13: Value<Real, F> = Value::constant(0.077);
-            let k14: Value<Real, F> = Value::constant(0.5);
-            let k15: Value<Real, F> = Value::constant(0.01015);
-            let k16: Value<Real, F> = Value::constant(0.31182820750000007);
-            let k17: Value<Real, F> = Value::constant(0.20754142750000004);
-            let k18: Value<Real, F> = Value::constant(0.13134099999999999);
-            let k19: Value<Real, F> = Value::constant(1.58886);
-            let k20: Value<Real, F> = Value::constant(54.99822);
-            let k21: Value<Real, F> = Value::constant(0.99638);
-            let k22: Value<Real, F> = Value::constant(6.470000000000001);
-            let k23: Value<Real, F> = Value::constant(180.20580077249997);
-            let k24: Value<Real, F> = Value::constant(0.00213948);
+            let k8: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k9: Value<Real, F> = Value::constant(0.79443);
+            let k10: Value<Real, F> = Value::constant(1.2473128300000003);
+            let k11: Value<Real, F> = Value::constant(0.5);
+            let k12: Value<Real, F> = Value::constant(0.6236564150000001);
+            let k13: Value<Real, F> = Value::constant(0.829929975);
+            let k14: Value<Real, F> = Value::constant(0.06684999999999999);
+            let k15: Value<Real, F> = Value::constant(0.31182820750000007);
+            let k16: Value<Real, F> = Value::constant(0.20754142750000004);
+            let k17: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k18: Value<Real, F> = Value::constant(1.58886);
+            let k19: Value<Real, F> = Value::constant(54.99822);
+            let k20: Value<Real, F> = Value::constant(0.99638);
+            let k21: Value<Real, F> = Value::constant(0.9354846225000002);
+            let k22: Value<Real, F> = Value::constant(179.37587079749997);
+            let k23: Value<Real, F> = Value::constant(0.00213948);
+            let k24: Value<Real, F> = Value::constant(6.470000000000001);
             let k25: Value<Real, F> = Value::constant(27.49911);
-            let k26: Value<Real, F> = Value::constant(0.14385);
-            let k27: Value<Real, F> = Value::constant(0.25);
-            let k28: Value<Real, F> = Value::constant(0.0406);
-            let k29: Value<Real, F> = Value::constant(2.0);
-            let k30: Value<Real, F> = Value::constant(0.053107645499999995);
-            let k31: Value<Real, F> = Value::constant(0.032253857999999996);
-            let k32: Value<Real, F> = Value::constant(2.4946256600000005);
-            let k33: Value<Real, F> = Value::constant(0.12234221999999999);
-            let k34: Value<Real, F> = Value::constant(0.154);
-            let k35: Value<Real, F> = Value::constant(0.016126928999999998);
-            let k36: Value<Real, F> = Value::constant(0.558231933);
-            let k37: Value<Real, F> = Value::constant(0.0203);
+            let k26: Value<Real, F> = Value::constant(0.01015);
+            let k27: Value<Real, F> = Value::constant(0.14385);
+            let k28: Value<Real, F> = Value::constant(0.25);
+            let k29: Value<Real, F> = Value::constant(0.0406);
+            let k30: Value<Real, F> = Value::constant(2.0);
+            let k31: Value<Real, F> = Value::constant(0.053107645499999995);
+            let k32: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k33: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k34: Value<Real, F> = Value::constant(0.12234221999999999);
+            let k35: Value<Real, F> = Value::constant(0.558231933);
+            let k36: Value<Real, F> = Value::constant(0.016126928999999998);
+            let k37: Value<Real, F> = Value::constant(0.077);
             let k38: Value<Real, F> = Value::constant(0.13369999999999999);
             let [(s2, c2), (s4, c4), (s5, c5)] = ::dh_model::__private::sin_cos([
                 q2,
@@ -900,136 +901,129 @@ impl ::dh_model::Robot<6> for Stanford {
             let x12 = c5 * c5 - s5 * s5;
             let x13 = c5 * s5;
             let x14 = k6 * c5 + k7;
-            let x15 = k8 * x12 - k9;
-            let x16 = k10 * c4 + k11 * x3;
-            let x17 = k10 * s4 - k11 * x2;
-            let x18 = k12 * (c4 * x13) - s4 * x14;
-            let x19 = k12 * (s4 * x13) + c4 * x14 + q3 * x16;
-            let x20 = x18 - q3 * x17;
-            let x21 = s2 * x17;
-            let x22 = c2 * x19;
-            let x23 = k13 * x21 - k14 * x22 - s2 * (k15 * x17 + k14 * x15);
-            let x24 = c4 * c4 - s4 * s4;
-            let x25 = c4 * s4;
-            let x26 = k16 * x12 - k17;
-            let x27 = (x24 * x26).value();
-            let x28 = s5 * x25;
-            let x29 = x25 * x26;
-            let x30 = s5 * x24;
-            let x31 = x17 - k18;
-            let x32 = k19 * c5 - k20;
-            let x33 = k21 * c2 + c2 * x31;
-            let x34 = s2 * x16;
-            let x35 = c2 * x16;
-            let x36 = c2 * c2 - s2 * s2;
-            let x37 = c2 * s2;
-            let x38 = x36 * x19
-                + x37
-                    * (k22 * (q3 * q3) + k23 + k16 * x12 + q3 * x32 - k24 * x28 + x15
-                        - x27);
-            let x39 = k22 * q3 - k25 + k11 * c5;
-            let x40 = x37 * x16 + k14 * (x39 - x36 * x39);
-            let x41 = s2 * x5;
-            let x42 = k15 * x16 + k2 * x30 - x29;
-            let x43 = k15 * x16 - x42;
-            let x44 = x42 + x43;
-            let x45 = x42 - x43;
-            let x46 = x44 + x45;
-            let x47 = k26 * x16 + x37 * x20 - k14 * x46
-                - k27 * (x36 * (k28 * x16 - k29 * x46));
-            let x48 = k13 * x21 + k14 * x22 - s2 * (k24 * x28 + k15 * x17 + x27);
-            let x49 = c2 * x5;
-            let x50 = k30 * x49 - s2 * (k1 * s4 + k2 * x2 + k5 * x9);
-            let x51 = s2 * x2;
-            let x52 = x44 - x45;
-            let x53 = x7 + k5 * x8;
-            let x54 = q3 * s5;
-            let x55 = k31 * x5 + k32 * x13;
-            let x56 = k16 * (x13 * x24) - k2 * (c5 * x25);
-            let x57 = k16 * x13 + x56;
-            let x58 = k4 * x5 - k16 * x13 + x56;
-            let x59 = x57 - x58;
-            let x60 = x57 + x58;
-            let x61 = k19 * x54 + k29 * (x59 - x60);
-            let x62 = k6 * x2 - k11 * x9 - k12 * (s4 * x12);
-            let x63 = k33 * x5 + x37 * x62 - k27 * (x55 - x61 + x36 * (x55 + x61));
-            let x64 = k2 * x3 + k8 * (c4 * x12);
-            let x65 = k3 * x10 - s2 * (k4 * x6 + k12 * (x13 * x25) + k2 * (c5 * x24))
-                - c2 * (k4 * s5 - k5 * x8 - x64);
-            let x66 = k3 * x49 - c2 * (k4 * x5 + k12 * x13) + k14 * (s2 * x62);
-            let x67 = k11 * x54 + x59 + x60;
-            let x68 = k5 * x8 + x64;
-            let cm11 = qd3 * x40 + qd2 * x38 + qd4 * x47 - qd5 * x63;
-            let x69 = qd1 * x38;
-            let x70 = x23 + x48;
-            let x71 = x11 + x65;
-            let x72 = (x1 * x4).value();
-            let cm12 = -x72 - qd3 * x33
+            let x15 = k8 * c4 + k9 * x3;
+            let x16 = k8 * s4 - k9 * x2;
+            let x17 = k10 * (c4 * x13) - s4 * x14;
+            let x18 = k10 * (s4 * x13) + c4 * x14 + q3 * x15;
+            let x19 = x17 - q3 * x16;
+            let x20 = c2 * x18;
+            let x21 = k11 * x20 + s2 * (k11 * (k12 * x12 - k13) - k14 * x16);
+            let x22 = c4 * c4 - s4 * s4;
+            let x23 = c4 * s4;
+            let x24 = k15 * x12 - k16;
+            let x25 = (x22 * x24).value();
+            let x26 = s5 * x23;
+            let x27 = x23 * x24;
+            let x28 = s5 * x22;
+            let x29 = x16 - k17;
+            let x30 = k18 * c5 - k19;
+            let x31 = k20 * c2 + c2 * x29;
+            let x32 = s2 * x15;
+            let x33 = c2 * c2 - s2 * s2;
+            let x34 = c2 * s2;
+            let x35 = x33 * x18
+                + x34 * (k21 * x12 + k22 - k23 * x26 + q3 * (k24 * q3 + x30) - x25);
+            let x36 = k24 * q3 - k25 + k9 * c5;
+            let x37 = x34 * x15 + k11 * (x36 - x33 * x36);
+            let x38 = s2 * x5;
+            let x39 = k26 * x15 + k2 * x28 - x27;
+            let x40 = k26 * x15 - x39;
+            let x41 = x39 + x40;
+            let x42 = x39 - x40;
+            let x43 = x41 + x42;
+            let x44 = k27 * x15 + x34 * x19 - k11 * x43
+                - k28 * (x33 * (k29 * x15 - k30 * x43));
+            let x45 = k11 * x20 + s2 * (k14 * x16 - k23 * x26 - x25);
+            let x46 = k31 * (c2 * x5) - s2 * (k1 * s4 + k2 * x2 + k5 * x9);
+            let x47 = s2 * x2;
+            let x48 = x41 - x42;
+            let x49 = x7 + k5 * x8;
+            let x50 = q3 * s5;
+            let x51 = c5 * (k32 * c4 + k33 * s5);
+            let x52 = k15 * (x13 * x22) - k2 * (c5 * x23);
+            let x53 = k15 * x13 + x52;
+            let x54 = c5 * (k4 * c4 - k15 * s5) + x52;
+            let x55 = x53 - x54;
+            let x56 = x53 + x54;
+            let x57 = k18 * x50 + k30 * (x55 - x56);
+            let x58 = k6 * x2 - k9 * x9 - k10 * (s4 * x12);
+            let x59 = k34 * x5 + x34 * x58 - k28 * (x51 - x57 + x33 * (x51 + x57));
+            let x60 = k2 * x3 + k12 * (c4 * x12);
+            let x61 = k3 * x10 - s2 * (k10 * (x13 * x23) + c5 * (k4 * s4 + k2 * x22))
+                - c2 * (k4 * s5 - k5 * x8 - x60);
+            let x62 = c2 * (k3 * x5 - c5 * (k4 * c4 + k10 * s5)) + k11 * (s2 * x58);
+            let x63 = k9 * x50 + x55 + x56;
+            let x64 = k5 * x8 + x60;
+            let cm11 = qd3 * x37 + qd2 * x35 + qd4 * x44 - qd5 * x59;
+            let x65 = qd1 * x35;
+            let x66 = x21 - x45;
+            let x67 = x11 + x61;
+            let x68 = (x1 * x4).value();
+            let cm12 = -x68 - qd3 * x31 + x65
                 + qd2
-                    * (s2 * (k21 * q3 + k13 * x32) + k34 * x35
-                        - s2 * (k35 * c5 - k36 + x18 - q3 * x31)
-                        - c2 * (k37 * x16 + k6 * x30 - k29 * x29)) + qd5 * x71 + x69
-                - qd4 * x70;
-            let x73 = qd1 * x40;
-            let cm13 = x73 - qd2 * x33;
-            let x74 = qd1 * x47;
-            let x75 = x50 + x66;
-            let x76 = (x1 * x51).value();
-            let cm14 = qd4 * (k38 * x35 + s2 * x20) - x76 - qd5 * x75 - qd2 * x70 + x74;
-            let x77 = qd1 * x63;
-            let x78 = (x1 * x10).value();
+                    * (s2 * (k20 * q3 + k35 - k36 * c5 + k37 * x30 - x17 + q3 * x29)
+                        + c2 * (k38 * x15 - k6 * x28 + k30 * x27)) + qd4 * x66
+                + qd5 * x67;
+            let x69 = qd1 * x37;
+            let cm13 = x69 - qd2 * x31;
+            let x70 = qd1 * x44;
+            let x71 = x46 + x62;
+            let x72 = (x1 * x47).value();
+            let cm14 = qd4 * (k38 * (c2 * x15) + s2 * x19) - x72 + qd2 * x66 - qd5 * x71
+                + x70;
+            let x73 = qd1 * x59;
+            let x74 = (x1 * x10).value();
             let cm15 = qd5
-                * (k33 * x4 + c2 * (k6 * s5 - k35 * x3)
-                    - s2 * (k35 * c5 - k6 * x6 - k11 * (q3 * x2))) - x78 + qd2 * x71
-                - qd4 * x75 - x77;
-            let cm16 = -k0 * (qd4 * x51 + qd2 * x4 + qd5 * x10);
-            let x79 = x23 - x48;
-            let x80 = x11 - x65;
-            let cm21 = x72 - qd5 * x80 + qd4 * x79 - x69;
-            let cm22 = qd3 * x39 - qd4 * x52 - qd5 * x67;
-            let cm23 = qd2 * x39;
-            let x81 = qd1 * x79;
-            let x82 = qd2 * x52;
-            let x83 = x53 + x68;
-            let x84 = (x1 * x3).value();
-            let cm24 = x84 - qd4 * x19 + qd5 * x83 - x82 + x81;
-            let x85 = qd1 * x80;
-            let x86 = qd2 * x67;
-            let x87 = (x1 * x5).value();
-            let cm25 = qd5 * (k6 * x5 - k11 * (q3 * x3)) - x87 + qd4 * x83 - x85 - x86;
-            let x88 = qd1 * x4;
-            let x89 = qd4 * x3;
-            let x90 = qd5 * x5;
-            let cm26 = k0 * (x89 - x90 + x88);
-            let cm31 = k11 * (qd5 * x41) - qd4 * x34 - x73;
-            let cm32 = -cm23 - k11 * (qd5 * x6) + qd4 * x17;
-            let cm43 = qd1 * x34 - qd2 * x17;
+                * (k34 * x4 + c2 * (k6 * s5 - k36 * x3)
+                    - s2 * (k36 * c5 - k6 * x6 - k9 * (q3 * x2))) - x74 - qd4 * x71
+                + qd2 * x67 - x73;
+            let cm16 = -k0 * (qd4 * x47 + qd2 * x4 + qd5 * x10);
+            let x75 = x21 + x45;
+            let x76 = x11 - x61;
+            let cm21 = x68 - x65 - qd4 * x75 - qd5 * x76;
+            let cm22 = qd3 * x36 - qd4 * x48 - qd5 * x63;
+            let cm23 = qd2 * x36;
+            let x77 = qd1 * x75;
+            let x78 = qd2 * x48;
+            let x79 = x49 + x64;
+            let x80 = (x1 * x3).value();
+            let cm24 = x80 - qd4 * x18 + qd5 * x79 - x77 - x78;
+            let x81 = qd1 * x76;
+            let x82 = qd2 * x63;
+            let x83 = (x1 * x5).value();
+            let cm25 = qd5 * (k6 * x5 - k9 * (q3 * x3)) - x83 + qd4 * x79 - x82 - x81;
+            let x84 = qd1 * x4;
+            let x85 = qd4 * x3;
+            let x86 = qd5 * x5;
+            let cm26 = k0 * (x85 - x86 + x84);
+            let cm31 = k9 * (qd5 * x38) - qd4 * x32 - x69;
+            let cm32 = -cm23 - k9 * (qd5 * x6) + qd4 * x16;
+            let cm43 = qd1 * x32 - qd2 * x16;
             let cm34 = -cm43;
-            let x91 = qd1 * x41;
-            let x92 = qd2 * x6;
-            let cm35 = k11 * (-qd5 * c5 - x92 + x91);
-            let x93 = x50 - x66;
-            let cm41 = x76 + qd3 * x34 + qd5 * x93 - qd2 * x79 - x74;
-            let x94 = x53 - x68;
-            let cm42 = -x84 - qd3 * x17 - qd5 * x94 + x82 - x81;
-            let cm44 = k12 * (qd5 * x13);
-            let x95 = qd4 * x13;
-            let x96 = qd5 * s5;
-            let x97 = x1 * s5;
-            let x98 = qd1 * x93 - qd2 * x94;
-            let cm45 = k6 * x96 - x97 + k12 * x95 + x98;
-            let x99 = qd1 * x51;
-            let x100 = qd2 * x3;
-            let cm46 = -k0 * (x96 + x100 - x99);
-            let cm51 = x78 - k11 * (qd3 * x41) + qd2 * x80 - qd4 * x93 + x77;
-            let cm52 = x87 + k11 * (qd3 * x6) + qd4 * x94 + x85 + x86;
-            let cm53 = -k11 * (x91 - x92);
-            let cm54 = x97 - k12 * x95 - x98;
-            let x101 = qd4 * s5 + qd2 * x5 + qd1 * x10;
-            let cm56 = k0 * x101;
-            let cm62 = -k0 * (x90 - x89 + x88);
-            let cm64 = -k0 * (x96 - x100 + x99);
-            let cm65 = -k0 * x101;
+            let x87 = qd1 * x38;
+            let x88 = qd2 * x6;
+            let cm35 = k9 * (-qd5 * c5 - x88 + x87);
+            let x89 = x46 - x62;
+            let cm41 = x72 + qd3 * x32 + qd2 * x75 + qd5 * x89 - x70;
+            let x90 = x49 - x64;
+            let cm42 = -x80 - qd3 * x16 - qd5 * x90 + x77 + x78;
+            let cm44 = k10 * (qd5 * x13);
+            let x91 = qd4 * x13;
+            let x92 = qd5 * s5;
+            let x93 = qd1 * x89 - qd2 * x90;
+            let cm45 = (k6 * qd5 - k0 * qd6) * s5 + k10 * x91 + x93;
+            let x94 = qd1 * x47;
+            let x95 = qd2 * x3;
+            let cm46 = -k0 * (x92 + x95 - x94);
+            let cm51 = x74 - k9 * (qd3 * x38) - qd4 * x89 + qd2 * x76 + x73;
+            let cm52 = x83 + k9 * (qd3 * x6) + qd4 * x90 + x82 + x81;
+            let cm53 = -k9 * (x87 - x88);
+            let cm54 = x1 * s5 - k10 * x91 - x93;
+            let x96 = qd4 * s5 + qd2 * x5 + qd1 * x10;
+            let cm56 = k0 * x96;
+            let cm62 = -k0 * (x86 - x85 + x84);
+            let cm64 = -k0 * (x92 - x95 + x94);
+            let cm65 = -k0 * x96;
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -1084,7 +1078,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd),
         )
     }
-    /// Straight-line code: 7 additions, 17 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
+    /// Straight-line code: 7 additions, 16 multiplications, 0 divisions, 0 square roots, 6 sines and cosines.
     #[inline]
     fn gravity_torques<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1113,14 +1107,12 @@ impl ::dh_model::Robot<6> for Stanford {
                 q5,
                 x1,
             ]);
-            let x2 = k1 * c5;
-            let x3 = k1 * s5;
-            let x4 = s2 * c4o;
+            let x2 = k1 * s5;
+            let x3 = s2 * c4o;
             let g3 = k2 * c2;
-            let g2 = k3 * s2 - (k2 * q3) * s2 - s2 * x2 + k4 * (c2 * s4o)
-                - x3 * (c2 * c4o);
-            let g4 = k4 * x4 + x3 * (s2 * s4o);
-            let g5 = -c2 * x3 - x2 * x4;
+            let g2 = k3 * s2 - s2 * (k2 * q3 + k1 * c5) + c2 * (k4 * s4o - x2 * c4o);
+            let g4 = k4 * x3 + s2 * x2 * s4o;
+            let g5 = -c2 * x2 - (k1 * c5) * x3;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
@@ -1301,7 +1293,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 222 additions, 307 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 219 additions, 299 multiplications, 21 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1350,40 +1342,44 @@ impl ::dh_model::Robot<6> for Stanford {
             let k11: Value<Real, F> = Value::constant(0.51873570125);
             let k12: Value<Real, F> = Value::constant(0.0203);
             let k13: Value<Real, F> = Value::constant(0.13134099999999999);
-            let k14: Value<Real, F> = Value::constant(27.49911);
-            let k15: Value<Real, F> = Value::constant(90.10190038624998);
-            let k16: Value<Real, F> = Value::constant(89.58449779614999);
-            let k17: Value<Real, F> = Value::constant(6.470000000000001);
-            let k18: Value<Real, F> = Value::constant(2.0);
+            let k14: Value<Real, F> = Value::constant(90.10190038624998);
+            let k15: Value<Real, F> = Value::constant(89.58449779614999);
+            let k16: Value<Real, F> = Value::constant(6.470000000000001);
+            let k17: Value<Real, F> = Value::constant(54.99822);
+            let k18: Value<Real, F> = Value::constant(1.58886);
             let k19: Value<Real, F> = Value::constant(0.008666222299989517);
             let k20: Value<Real, F> = Value::constant(0.0406);
             let k21: Value<Real, F> = Value::constant(0.008000000000000007);
             let k22: Value<Real, F> = Value::constant(0.018);
             let k23: Value<Real, F> = Value::constant(0.308);
             let k24: Value<Real, F> = Value::constant(0.11298949200000002);
-            let k25: Value<Real, F> = Value::constant(4.5265332224999995);
-            let k26: Value<Real, F> = Value::constant(0.000000000001);
-            let k27: Value<Real, F> = Value::constant(0.000000000004526533222499999);
-            let k28: Value<Real, F> = Value::constant(9.81);
-            let k29: Value<Real, F> = Value::constant(0.154);
-            let k30: Value<Real, F> = Value::constant(1.24501283);
-            let k31: Value<Real, F> = Value::constant(1.2476128300000002);
-            let k32: Value<Real, F> = Value::constant(0.0003);
-            let k33: Value<Real, F> = Value::constant(0.0026000000000001577);
-            let k34: Value<Real, F> = Value::constant(0.20597355999999994);
-            let k35: Value<Real, F> = Value::constant(0.01599999999998216);
-            let k36: Value<Real, F> = Value::constant(0.558231933);
-            let k37: Value<Real, F> = Value::constant(358.35265874);
-            let k38: Value<Real, F> = Value::constant(54.99822);
-            let k39: Value<Real, F> = Value::constant(0.99638);
-            let k40: Value<Real, F> = Value::constant(0.016126928999999998);
-            let k41: Value<Real, F> = Value::constant(0.12234221999999999);
-            let k42: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
-            let k43: Value<Real, F> = Value::constant(0.00000000000124501283);
-            let k44: Value<Real, F> = Value::constant(
+            let k25: Value<Real, F> = Value::constant(2.0);
+            let k26: Value<Real, F> = Value::constant(4.5265332224999995);
+            let k27: Value<Real, F> = Value::constant(0.000000000001);
+            let k28: Value<Real, F> = Value::constant(0.000000000004526533222499999);
+            let k29: Value<Real, F> = Value::constant(9.81);
+            let k30: Value<Real, F> = Value::constant(0.154);
+            let k31: Value<Real, F> = Value::constant(1.24501283);
+            let k32: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k33: Value<Real, F> = Value::constant(0.0003);
+            let k34: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k35: Value<Real, F> = Value::constant(0.20597355999999994);
+            let k36: Value<Real, F> = Value::constant(27.49911);
+            let k37: Value<Real, F> = Value::constant(0.01599999999998216);
+            let k38: Value<Real, F> = Value::constant(0.558231933);
+            let k39: Value<Real, F> = Value::constant(358.35265874);
+            let k40: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k41: Value<Real, F> = Value::constant(0.99638);
+            let k42: Value<Real, F> = Value::constant(3.676631007);
+            let k43: Value<Real, F> = Value::constant(0.10621529099999999);
+            let k44: Value<Real, F> = Value::constant(0.12234221999999999);
+            let k45: Value<Real, F> = Value::constant(0.016126928999999998);
+            let k46: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
+            let k47: Value<Real, F> = Value::constant(0.00000000000124501283);
+            let k48: Value<Real, F> = Value::constant(
                 0.00000000000000029999999999999994,
             );
-            let k45: Value<Real, F> = Value::constant(179.16832937);
+            let k49: Value<Real, F> = Value::constant(179.16832937);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -1407,145 +1403,143 @@ impl ::dh_model::Robot<6> for Stanford {
             let x15 = k0 * (s5 * x13) + k9 * (x12 * x14);
             let x16 = k10 * x4 + k11 - k12 * x9 - x15;
             let x17 = x9 - k13;
-            let x18 = k5 * c5 - k14;
-            let x19 = k10 * x4 + k15 + x15;
-            let x20 = x16 + k16 + x19;
-            let x21 = x16 + k16 - x19;
-            let x22 = k17 * (q3 * q3) + k18 * (q3 * x18);
-            let x23 = x7 - k19 + k20 * x9;
-            let x24 = x22 + k21 + x20 + x21;
-            let x25 = x22 + k22 + x20 - x21;
-            let x26 = k23 * x9 + k24 + k18 * ((c2 * s2) * x11)
-                - k9 * (x23 - x24 + (c2 * c2 - s2 * s2) * (x23 + x24));
-            let pivot1 = x26 + k25;
-            if !(pivot1.get() > (k26 * x26 + k27).get()) {
+            let x18 = k10 * x4 + k14 + x15;
+            let x19 = x16 + k15 + x18;
+            let x20 = x16 + k15 - x18;
+            let x21 = q3 * (k16 * q3 - k17 + k18 * c5);
+            let x22 = x7 - k19 + k20 * x9;
+            let x23 = x21 + k21 + x19 + x20;
+            let x24 = x21 + k22 + x19 - x20;
+            let x25 = k23 * x9 + k24 + k25 * ((c2 * s2) * x11)
+                - k9 * (x22 - x23 + (c2 * c2 - s2 * s2) * (x22 + x23));
+            let pivot1 = x25 + k26;
+            if !(pivot1.get() > (k27 * x25 + k28).get()) {
                 return ::core::option::Option::None;
             }
-            let x27 = qd1 * s2;
-            let x28 = qd1 * c2;
-            let x29 = qd2 * x28;
-            let x30 = qd2 * x27;
+            let x26 = qd1 * s2;
+            let x27 = qd1 * c2;
+            let x28 = qd2 * x27;
+            let x29 = qd2 * x26;
+            let x30 = (x26 * x26).value();
             let x31 = (x27 * x27).value();
-            let x32 = (x28 * x28).value();
-            let x33 = qd2 * qd2;
-            let x34 = x27 * x28;
-            let x35 = x33 + x31;
-            let x36 = x31 + x32;
-            let x37 = qd2 * c4 + s4 * x27;
-            let x38 = c4 * x27 - qd2 * s4;
-            let x39 = qd4 + x28;
-            let x40 = (x39 * x39).value();
-            let x41 = s5 * x39 + c5 * x37;
-            let x42 = c5 * x39 - s5 * x37;
-            let x43 = qd5 - x38;
-            let x44 = (x43 * x43).value();
-            let x45 = x41 * x42;
-            let x46 = x43 * x41;
-            let x47 = x43 * x42;
-            let x48 = x44 + x41 * x41;
-            let x49 = qd6 + x42;
-            let x50 = x49 * (c6 * x41 - s6 * x43);
-            let x51 = x49 * (c6 * x43 + s6 * x41);
-            let x52 = k28 * c2 - q3 * x35;
-            let x53 = k29 * (qd1 * qd1) - k18 * (qd3 * x27 + q3 * x29);
-            let x54 = k28 * s2 - k18 * (qd2 * qd3) + q3 * x34;
-            let x55 = k12 * x36 - x53;
-            let x56 = s4 * x54 + c4 * x55;
-            let x57 = s4 * x29 + qd4 * x38;
-            let x58 = qd4 * x37 - c4 * x29;
-            let x59 = x30 + x37 * x38;
-            let x60 = x39 * x38 + x57;
-            let x61 = qd5 * x42 - s5 * x30 + c5 * x57;
-            let x62 = c5 * x30 + qd5 * x41 + s5 * x57;
-            let x63 = x45 - x58;
-            let x64 = k30 * x47 - k0 * (x42 * x42 - x44) + k31 * x61
-                - k5 * (c4 * x54 - s4 * x55) - k32 * (c6 * x51 - s6 * x50);
-            let x65 = k33 * x46 + k0 * x63 - k32 * x62;
-            let x66 = k31 * x45 - k30 * x58 + k0 * (x46 - x62)
-                - k32 * (s6 * x51 + c6 * x50) + k5 * (s5 * x52 + c5 * x56);
-            let x67 = k4 * x59 - k5 * (s5 * x48 + c5 * x63);
-            let x68 = k4 * (x40 + x37 * x37) - k5 * (x47 + x61);
-            let x69 = k4 * x60 + k5 * (c5 * x48 - s5 * x63);
-            let x70 = k1 * (x38 * x38 - x40) - k4 * x52 + k34 * x60 - s5 * x65
-                + c5 * x64;
-            let x71 = k1 * x59 - x66;
-            let x72 = k1 * (x39 * x37 - x58) - k34 * x59 + k4 * x56 + c5 * x65
-                + s5 * x64;
-            let x73 = s4 * x67 - c4 * x68;
-            let x74 = k14 * x34 - k17 * x54 + x73;
-            let x75 = k14 * x35 + k17 * x52 - x69;
-            let x76 = tau1 + k29 * (s2 * x75 + c2 * x74)
-                + c2 * (k35 * x30 - k36 * x34 + k13 * x54 - x72 - k12 * x73)
+            let x32 = qd2 * qd2;
+            let x33 = x26 * x27;
+            let x34 = x32 + x30;
+            let x35 = x30 + x31;
+            let x36 = qd2 * c4 + s4 * x26;
+            let x37 = c4 * x26 - qd2 * s4;
+            let x38 = qd4 + x27;
+            let x39 = (x38 * x38).value();
+            let x40 = s5 * x38 + c5 * x36;
+            let x41 = c5 * x38 - s5 * x36;
+            let x42 = qd5 - x37;
+            let x43 = (x42 * x42).value();
+            let x44 = x40 * x41;
+            let x45 = x42 * x40;
+            let x46 = x42 * x41;
+            let x47 = x43 + x40 * x40;
+            let x48 = qd6 + x41;
+            let x49 = x48 * (c6 * x40 - s6 * x42);
+            let x50 = x48 * (c6 * x42 + s6 * x40);
+            let x51 = k29 * c2 - q3 * x34;
+            let x52 = k30 * (qd1 * qd1) - k25 * (qd3 * x26 + q3 * x28);
+            let x53 = k29 * s2 - k25 * (qd2 * qd3) + q3 * x33;
+            let x54 = k12 * x35 - x52;
+            let x55 = s4 * x53 + c4 * x54;
+            let x56 = s4 * x28 + qd4 * x37;
+            let x57 = qd4 * x36 - c4 * x28;
+            let x58 = x29 + x36 * x37;
+            let x59 = x38 * x37 + x56;
+            let x60 = qd5 * x41 - s5 * x29 + c5 * x56;
+            let x61 = c5 * x29 + qd5 * x40 + s5 * x56;
+            let x62 = x44 - x57;
+            let x63 = k31 * x46 - k0 * (x41 * x41 - x43) + k32 * x60
+                - k5 * (c4 * x53 - s4 * x54) - k33 * (c6 * x50 - s6 * x49);
+            let x64 = k34 * x45 + k0 * x62 - k33 * x61;
+            let x65 = k32 * x44 - k31 * x57 + k0 * (x45 - x61)
+                - k33 * (s6 * x50 + c6 * x49) + k5 * (s5 * x51 + c5 * x55);
+            let x66 = k4 * x58 - k5 * (s5 * x47 + c5 * x62);
+            let x67 = k4 * (x39 + x36 * x36) - k5 * (x46 + x60);
+            let x68 = k4 * x59 + k5 * (c5 * x47 - s5 * x62);
+            let x69 = k1 * (x37 * x37 - x39) - k4 * x51 + k35 * x59 - s5 * x64
+                + c5 * x63;
+            let x70 = k1 * x58 - x65;
+            let x71 = k1 * (x38 * x36 - x57) - k35 * x58 + k4 * x55 + c5 * x64
+                + s5 * x63;
+            let x72 = s4 * x66 - c4 * x67;
+            let x73 = k36 * x33 - k16 * x53 + x72;
+            let x74 = k36 * x34 + k16 * x51 - x68;
+            let x75 = tau1 + k30 * (s2 * x74 + c2 * x73)
+                + c2 * (k37 * x29 - k38 * x33 + k13 * x53 - x71 - k12 * x72)
                 - s2
-                    * (k37 * x29 - k36 * (x32 - x33) + k13 * x52 + k14 * x53 - k12 * x69
-                        + s4 * x70 - c4 * x71
+                    * (k39 * x28 - k38 * (x31 - x32) + k13 * x51 + k36 * x52 - k12 * x68
+                        + s4 * x69 - c4 * x70
                         - q3
-                            * (k38 * x29 - k13 * x36 + k17 * x53 + c4 * x67 + s4 * x68));
-            let x77 = (k29 * (s2 * x8) - c2 * (k39 * q3 + k29 * x18)
-                + c2 * (k40 * c5 - k36 + x10 - q3 * x17)
-                - s2 * (k12 * x8 + k0 * (s5 * x12) - k18 * (x13 * x14))) / pivot1;
-            let x78 = (-k39 * s2 - s2 * x17) / pivot1;
-            let x79 = (k29 * (c2 * x9) + s2 * x11 - c2 * (x7 + k12 * x9)) / pivot1;
-            let x80 = (-k41 * (c2 * x3 - s2 * s5) - c2 * (k0 * c5 - k40 * x3)
-                - s2 * (k30 * c4 + k40 * s5 - k0 * x2 + k5 * (q3 * (c4 * c5)))) / pivot1;
-            let x81 = (k32 * (c2 * c5 - s2 * x2)) / pivot1;
-            let x82 = pivot1 * x77;
-            let pivot2 = x25 - x77 * x82;
-            if !(pivot2.get() > (k26 * x25).get()) {
+                            * (k17 * x28 - k13 * x35 + k16 * x52 + c4 * x66 + s4 * x67));
+            let x76 = (s2 * (k40 * x8 - k0 * (s5 * x12) + k25 * (x13 * x14))
+                - c2 * (k41 * q3 - k42 + k43 * c5 - x10 + q3 * x17)) / pivot1;
+            let x77 = (-k41 * s2 - s2 * x17) / pivot1;
+            let x78 = (s2 * x11 - c2 * (x7 - k40 * x9)) / pivot1;
+            let x79 = (-k44 * (c2 * x3 - s2 * s5) - c2 * (k0 * c5 - k45 * x3)
+                - s2 * (k31 * c4 + k45 * s5 - k0 * x2 + k5 * (q3 * (c4 * c5)))) / pivot1;
+            let x80 = (k33 * (c2 * c5 - s2 * x2)) / pivot1;
+            let x81 = pivot1 * x76;
+            let pivot2 = x24 - x76 * x81;
+            if !(pivot2.get() > (k27 * x24).get()) {
                 return ::core::option::Option::None;
             }
-            let x83 = (-x8 - x78 * x82) / pivot2;
-            let x84 = (x10 - q3 * x9 - x79 * x82) / pivot2;
-            let x85 = (k30 * s4 + k0 * x1 + k5 * (q3 * x3) - x80 * x82) / pivot2;
-            let x86 = (-k32 * x1 - x81 * x82) / pivot2;
-            let x87 = pivot1 * x78;
-            let x88 = pivot2 * x83;
-            let x89 = x78 * x87 - k17 + x83 * x88;
-            let pivot3 = -x89;
-            if !(pivot3.get() > k42.get()) {
+            let x82 = (-x8 - x77 * x81) / pivot2;
+            let x83 = (x10 - q3 * x9 - x78 * x81) / pivot2;
+            let x84 = (k31 * s4 + k0 * x1 + k5 * (q3 * x3) - x79 * x81) / pivot2;
+            let x85 = (-k33 * x1 - x80 * x81) / pivot2;
+            let x86 = pivot1 * x77;
+            let x87 = pivot2 * x82;
+            let x88 = x77 * x86 - k16 + x82 * x87;
+            let pivot3 = -x88;
+            if !(pivot3.get() > k46.get()) {
                 return ::core::option::Option::None;
             }
-            let x90 = (-x79 * x87 - x84 * x88) / pivot3;
-            let x91 = (-k5 * s5 - x80 * x87 - x85 * x88) / pivot3;
-            let x92 = (-x81 * x87 - x86 * x88) / pivot3;
-            let x93 = pivot1 * x79;
-            let x94 = pivot2 * x84;
-            let x95 = x89 * x90;
-            let x96 = x7 + x79 * x93 + x84 * x94 - x90 * x95;
-            let pivot4 = -x96;
-            if !(pivot4.get() > (-k26 * x7).get()) {
+            let x89 = (-x78 * x86 - x83 * x87) / pivot3;
+            let x90 = (-k5 * s5 - x79 * x86 - x84 * x87) / pivot3;
+            let x91 = (-x80 * x86 - x85 * x87) / pivot3;
+            let x92 = pivot1 * x78;
+            let x93 = pivot2 * x83;
+            let x94 = x88 * x89;
+            let x95 = x7 + x78 * x92 + x83 * x93 - x89 * x94;
+            let pivot4 = -x95;
+            if !(pivot4.get() > (-k27 * x7).get()) {
                 return ::core::option::Option::None;
             }
-            let x97 = (-k0 * c5 - x80 * x93 - x85 * x94 + x91 * x95) / pivot4;
-            let x98 = (k32 * c5 - x81 * x93 - x86 * x94 + x92 * x95) / pivot4;
-            let x99 = pivot1 * x80;
-            let x100 = pivot2 * x85;
-            let x101 = x89 * x91;
-            let x102 = x96 * x97;
-            let x103 = x80 * x99 - k30 + x85 * x100 - x91 * x101 - x97 * x102;
-            let pivot5 = -x103;
-            if !(pivot5.get() > k43.get()) {
+            let x96 = (-k0 * c5 - x79 * x92 - x84 * x93 + x90 * x94) / pivot4;
+            let x97 = (k33 * c5 - x80 * x92 - x85 * x93 + x91 * x94) / pivot4;
+            let x98 = pivot1 * x79;
+            let x99 = pivot2 * x84;
+            let x100 = x88 * x90;
+            let x101 = x95 * x96;
+            let x102 = x79 * x98 - k31 + x84 * x99 - x90 * x100 - x96 * x101;
+            let pivot5 = -x102;
+            if !(pivot5.get() > k47.get()) {
                 return ::core::option::Option::None;
             }
-            let x104 = (-x81 * x99 - x86 * x100 + x92 * x101 + x98 * x102) / pivot5;
-            let pivot6 = -x81 * (pivot1 * x81) + k32 - x86 * (pivot2 * x86)
-                + x92 * (x89 * x92) + x98 * (x96 * x98) + x104 * (x103 * x104);
-            if !(pivot6.get() > k44.get()) {
+            let x103 = (-x80 * x98 - x85 * x99 + x91 * x100 + x97 * x101) / pivot5;
+            let pivot6 = -x80 * (pivot1 * x80) + k33 - x85 * (pivot2 * x85)
+                + x91 * (x88 * x91) + x97 * (x95 * x97) + x103 * (x102 * x103);
+            if !(pivot6.get() > k48.get()) {
                 return ::core::option::Option::None;
             }
-            let x105 = tau2 + k45 * x34 - k14 * x54 - c4 * x70 - s4 * x71 - q3 * x74
-                - x76 * x77;
-            let x106 = tau3 - x75 - x76 * x78 - x105 * x83;
-            let x107 = tau4 - x72 - x76 * x79 - x105 * x84 - x106 * x90;
-            let x108 = tau5 + x66 - x76 * x80 - x105 * x85 - x106 * x91 - x107 * x97;
-            let qdd6 = (tau6 + k32 * x62 - x76 * x81 - x105 * x86 - x106 * x92
-                - x107 * x98 - x108 * x104) / pivot6;
-            let qdd5 = x108 / pivot5 - x104 * qdd6;
-            let qdd4 = x107 / pivot4 - x98 * qdd6 - x97 * qdd5;
-            let qdd3 = x106 / pivot3 - x92 * qdd6 - x91 * qdd5 - x90 * qdd4;
-            let qdd2 = x105 / pivot2 - x86 * qdd6 - x85 * qdd5 - x84 * qdd4 - x83 * qdd3;
-            let qdd1 = x76 / pivot1 - x81 * qdd6 - x80 * qdd5 - x79 * qdd4 - x78 * qdd3
-                - x77 * qdd2;
+            let x104 = tau2 + k49 * x33 - k36 * x53 - c4 * x69 - s4 * x70 - q3 * x73
+                - x75 * x76;
+            let x105 = tau3 - x74 - x75 * x77 - x104 * x82;
+            let x106 = tau4 - x71 - x75 * x78 - x104 * x83 - x105 * x89;
+            let x107 = tau5 + x65 - x75 * x79 - x104 * x84 - x105 * x90 - x106 * x96;
+            let qdd6 = (tau6 + k33 * x61 - x75 * x80 - x104 * x85 - x105 * x91
+                - x106 * x97 - x107 * x103) / pivot6;
+            let qdd5 = x107 / pivot5 - x103 * qdd6;
+            let qdd4 = x106 / pivot4 - x97 * qdd6 - x96 * qdd5;
+            let qdd3 = x105 / pivot3 - x91 * qdd6 - x90 * qdd5 - x89 * qdd4;
+            let qdd2 = x104 / pivot2 - x85 * qdd6 - x84 * qdd5 - x83 * qdd4 - x82 * qdd3;
+            let qdd1 = x75 / pivot1 - x80 * qdd6 - x79 * qdd5 - x78 * qdd4 - x77 * qdd3
+                - x76 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -1571,7 +1565,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd, tau),
         )
     }
-    /// Straight-line code: 65 additions, 106 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 65 additions, 100 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn kinetic_energy<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1602,30 +1596,30 @@ impl ::dh_model::Robot<6> for Stanford {
             let k1: Value<Real, F> = Value::constant(0.0203);
             let k2: Value<Real, F> = Value::constant(0.18421661125);
             let k3: Value<Real, F> = Value::constant(0.009);
-            let k4: Value<Real, F> = Value::constant(91.66201981625);
-            let k5: Value<Real, F> = Value::constant(2.0790499999999996);
-            let k6: Value<Real, F> = Value::constant(27.39975);
-            let k7: Value<Real, F> = Value::constant(0.08627499999999999);
-            let k8: Value<Real, F> = Value::constant(0.0071452);
+            let k4: Value<Real, F> = Value::constant(2.0790499999999996);
+            let k5: Value<Real, F> = Value::constant(27.39975);
+            let k6: Value<Real, F> = Value::constant(0.08627499999999999);
+            let k7: Value<Real, F> = Value::constant(91.66201981625);
+            let k8: Value<Real, F> = Value::constant(2.125);
             let k9: Value<Real, F> = Value::constant(0.058320000000000004);
-            let k10: Value<Real, F> = Value::constant(0.10241497499999996);
-            let k11: Value<Real, F> = Value::constant(2.125);
-            let k12: Value<Real, F> = Value::constant(0.09936);
-            let k13: Value<Real, F> = Value::constant(0.00015);
-            let k14: Value<Real, F> = Value::constant(0.00189);
-            let k15: Value<Real, F> = Value::constant(0.35657999999999995);
-            let k16: Value<Real, F> = Value::constant(0.54);
-            let k17: Value<Real, F> = Value::constant(0.6223035800000001);
-            let k18: Value<Real, F> = Value::constant(0.5);
-            let k19: Value<Real, F> = Value::constant(179.15618824999999);
-            let k20: Value<Real, F> = Value::constant(0.5562149249999999);
-            let k21: Value<Real, F> = Value::constant(0.007751382499989518);
-            let k22: Value<Real, F> = Value::constant(0.005365440000000001);
-            let k23: Value<Real, F> = Value::constant(0.01014112);
-            let k24: Value<Real, F> = Value::constant(0.00414928);
-            let k25: Value<Real, F> = Value::constant(0.20182427999999994);
-            let k26: Value<Real, F> = Value::constant(0.00106974);
-            let k27: Value<Real, F> = Value::constant(0.0004056699999999882);
+            let k10: Value<Real, F> = Value::constant(0.09936);
+            let k11: Value<Real, F> = Value::constant(0.00015);
+            let k12: Value<Real, F> = Value::constant(0.35657999999999995);
+            let k13: Value<Real, F> = Value::constant(0.00189);
+            let k14: Value<Real, F> = Value::constant(0.0071452);
+            let k15: Value<Real, F> = Value::constant(0.54);
+            let k16: Value<Real, F> = Value::constant(0.6223035800000001);
+            let k17: Value<Real, F> = Value::constant(0.5);
+            let k18: Value<Real, F> = Value::constant(179.15618824999999);
+            let k19: Value<Real, F> = Value::constant(0.5562149249999999);
+            let k20: Value<Real, F> = Value::constant(0.007751382499989518);
+            let k21: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k22: Value<Real, F> = Value::constant(0.01014112);
+            let k23: Value<Real, F> = Value::constant(0.00414928);
+            let k24: Value<Real, F> = Value::constant(0.20182427999999994);
+            let k25: Value<Real, F> = Value::constant(0.00106974);
+            let k26: Value<Real, F> = Value::constant(0.0004056699999999882);
+            let k27: Value<Real, F> = Value::constant(0.10241497499999996);
             let k28: Value<Real, F> = Value::constant(0.315);
             let k29: Value<Real, F> = Value::constant(0.79254);
             let k30: Value<Real, F> = Value::constant(0.255);
@@ -1659,19 +1653,18 @@ impl ::dh_model::Robot<6> for Stanford {
             let x22 = (x21 * x21).value();
             let x23 = c6 * x20 - s6 * x18;
             let x24 = c6 * x18 + s6 * x20;
-            let kinetic = k2 * (qd1 * qd1) + k3 * (qd2 * qd2) + k4 * (x1 * x1)
-                + k5 * (x2 * x2) + x13 * (k6 * qd2 - k7 * x2) - k6 * (x1 * x12)
-                + k8 * (x3 * x3) + k7 * (x1 * x14) + k9 * (x3 * x16) + k10 * (x6 * x6)
-                + k11 * (x12 * x12 + x13 * x13 + x14 * x14) - (k9 * x5 + k12 * x4) * x17
-                + k13 * (x11 * x11) + k14 * (x6 * x18) - k12 * (x3 * x18)
-                + (k15 * x7 - k14 * x8) * x20 + k16 * (x16 * x16 + x17 * x17 + x19)
-                + k17 * (x9 * x9 + x10 * x10) - k15 * (x6 * x21)
-                + k18
-                    * (qd2 * (k19 * qd2 - k20 * x2) - x2 * (k20 * qd2 - k21 * x2)
-                        + (x4 * (k22 * x5 + k23 * x4) + x5 * (k24 * x5 + k22 * x4))
-                        + (x7 * (k25 * x7 - k26 * x8) - x8 * (k26 * x7 - k27 * x8)))
-                + k28 * (x19 + x20 * x20 + x22) - k29 * (x10 * x23 - x9 * x24)
-                + k30 * (x22 + x23 * x23 + x24 * x24);
+            let kinetic = k2 * (qd1 * qd1) + k3 * (qd2 * qd2) + k4 * (x2 * x2)
+                + x13 * (k5 * qd2 - k6 * x2) + x1 * (k7 * x1 - k5 * x12 + k6 * x14)
+                + k8 * (x12 * x12 + x13 * x13 + x14 * x14) - (k9 * x5 + k10 * x4) * x17
+                + k11 * (x11 * x11) + (k12 * x7 - k13 * x8) * x20
+                + x3 * (k14 * x3 + k9 * x16 - k10 * x18)
+                + k15 * (x16 * x16 + x17 * x17 + x19) + k16 * (x9 * x9 + x10 * x10)
+                + k17
+                    * (qd2 * (k18 * qd2 - k19 * x2) - x2 * (k19 * qd2 - k20 * x2)
+                        + x4 * (k21 * x5 + k22 * x4) + x5 * (k23 * x5 + k21 * x4)
+                        + x7 * (k24 * x7 - k25 * x8) - x8 * (k25 * x7 - k26 * x8))
+                + x6 * (k27 * x6 + k13 * x18 - k12 * x21) + k28 * (x19 + x20 * x20 + x22)
+                - k29 * (x10 * x23 - x9 * x24) + k30 * (x22 + x23 * x23 + x24 * x24);
             kinetic.get()
         }
         ::dh_model::__private::dispatch::<
@@ -1724,7 +1717,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q),
         )
     }
-    /// Straight-line code: 60 additions, 119 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 56 additions, 118 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -1752,8 +1745,7 @@ impl ::dh_model::Robot<6> for Stanford {
             let qd5: Value<Real, F> = Value(qd[4]);
             let qd6: Value<Real, F> = Value(qd[5]);
             let k0: Value<Real, F> = Value::constant(::core::f64::consts::FRAC_PI_2);
-            let k1: Value<Real, F> = Value::constant(0.0);
-            let k2: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k1: Value<Real, F> = Value::constant(0.13369999999999999);
             let x1 = q4 - k0;
             let [(s1, c1), (s2, c2), (s5, c5), (s4o, c4o)] = ::dh_model::__private::sin_cos([
                 q1,
@@ -1779,42 +1771,39 @@ impl ::dh_model::Robot<6> for Stanford {
                 6,
             >::from_column_slice(
                 &[
-                    (qd1 * (k1 - qd3 * x5 - qd2 * (s1 * x6) + qd1 * (k2 * s1 - q3 * x3))
-                        - qd3 * (qd1 * x5 - qd2 * x2)
-                        + qd2 * (k1 + qd3 * x2 - qd1 * x13 - qd2 * (c1 * x12)))
+                    (-qd3 * (qd1 * x5 - qd2 * x2)
+                        - qd2 * (qd2 * c1 * x12 - qd3 * x2 + qd1 * x13)
+                        + qd1 * (-qd3 * x5 - qd2 * s1 * x6 + qd1 * (k1 * s1 - q3 * x3)))
                         .get(),
                     (qd3 * (qd1 * x3 + qd2 * x4)
-                        + qd1
-                            * (k1 + qd3 * x3 + qd2 * (c1 * x6)
-                                - qd1 * (k2 * c1 + q3 * x5))
-                        - qd2 * (k1 - qd3 * x4 + qd2 * (s1 * x12) - qd1 * x14))
+                        + qd2 * (qd3 * x4 - qd2 * s1 * x12 + qd1 * x14)
+                        - qd1 * (-qd3 * x3 - qd2 * c1 * x6 + qd1 * (k1 * c1 + q3 * x5)))
                         .get(),
-                    (-qd3 * (qd2 * (s1 * x5 + c1 * x3))
-                        - qd2 * (qd3 * s2 + qd2 * (s1 * x13 + c1 * x14)))
+                    (-qd2
+                        * (qd3 * s2 + qd3 * (s1 * x5 + c1 * x3)
+                            + qd2 * (s1 * x13 + c1 * x14)))
                         .get(),
-                    (qd2
-                        * (qd4 * x2 + qd5 * (x3 * s4o)
-                            - qd6 * (s5 * (x3 * c4o) - c5 * x2))
-                        + qd5 * (qd6 * (c5 * x7 - s5 * x3))
-                        - qd4 * (qd5 * x7 + qd6 * (s5 * x8))
+                    (qd5 * qd6 * (c5 * x7 - s5 * x3) - qd4 * (qd5 * x7 + qd6 * s5 * x8)
+                        + qd2
+                            * (qd4 * x2 + qd5 * x3 * s4o
+                                + qd6 * (c5 * x2 - s5 * x3 * c4o))
                         - qd1
                             * (qd2 * c1 + qd4 * x5 - qd5 * x10
                                 + qd6 * (c5 * x5 + s5 * x9)))
                         .get(),
-                    (qd2
-                        * (qd4 * x4 + qd5 * (x5 * s4o)
-                            - qd6 * (s5 * (x5 * c4o) - c5 * x4))
-                        + qd5 * (qd6 * (c5 * x9 - s5 * x5))
-                        - qd4 * (qd5 * x9 + qd6 * (s5 * x10))
+                    (qd5 * qd6 * (c5 * x9 - s5 * x5) - qd4 * (qd5 * x9 + qd6 * s5 * x10)
+                        + qd2
+                            * (qd4 * x4 + qd5 * x5 * s4o
+                                + qd6 * (c5 * x4 - s5 * x5 * c4o))
                         - qd1
                             * (qd2 * s1 - qd4 * x3 + qd5 * x8
                                 - qd6 * (c5 * x3 + s5 * x7)))
                         .get(),
-                    (qd4 * (qd5 * x11 + qd6 * (s5 * (s2 * s4o)))
-                        - qd5 * (qd6 * (c2 * s5 + c5 * x11))
+                    (qd4 * (qd5 * x11 + qd6 * s2 * s5 * s4o)
+                        - qd5 * qd6 * (c2 * s5 + c5 * x11)
                         - qd2
-                            * (qd4 * s2 - qd5 * (c2 * s4o)
-                                + qd6 * (c5 * s2 + s5 * (c2 * c4o))))
+                            * (qd4 * s2 - qd5 * c2 * s4o
+                                + qd6 * (c5 * s2 + c2 * s5 * c4o)))
                         .get(),
                 ],
             )
@@ -1850,7 +1839,7 @@ impl ::dh_model::Robot<6> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 497 additions, 719 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 480 additions, 696 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn inverse_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1898,55 +1887,63 @@ impl ::dh_model::Robot<6> for Stanford {
             let k2: Value<Real, F> = Value::constant(0.12234221999999999);
             let k3: Value<Real, F> = Value::constant(0.016126928999999998);
             let k4: Value<Real, F> = Value::constant(0.79443);
-            let k5: Value<Real, F> = Value::constant(0.005365440000000001);
-            let k6: Value<Real, F> = Value::constant(0.6236564150000001);
-            let k7: Value<Real, F> = Value::constant(0.829929975);
-            let k8: Value<Real, F> = Value::constant(0.29825999999999997);
-            let k9: Value<Real, F> = Value::constant(2.4946256600000005);
-            let k10: Value<Real, F> = Value::constant(2.0);
-            let k11: Value<Real, F> = Value::constant(1.2473128300000003);
-            let k12: Value<Real, F> = Value::constant(0.154);
-            let k13: Value<Real, F> = Value::constant(0.0203);
-            let k14: Value<Real, F> = Value::constant(0.31182820750000007);
-            let k15: Value<Real, F> = Value::constant(0.20754142750000004);
-            let k16: Value<Real, F> = Value::constant(0.0406);
-            let k17: Value<Real, F> = Value::constant(0.00213948);
-            let k18: Value<Real, F> = Value::constant(4.0);
-            let k19: Value<Real, F> = Value::constant(0.26268199999999997);
-            let k20: Value<Real, F> = Value::constant(27.49911);
-            let k21: Value<Real, F> = Value::constant(1.99276);
+            let k5: Value<Real, F> = Value::constant(0.00213948);
+            let k6: Value<Real, F> = Value::constant(0.010730880000000002);
+            let k7: Value<Real, F> = Value::constant(0.6236564150000001);
+            let k8: Value<Real, F> = Value::constant(0.829929975);
+            let k9: Value<Real, F> = Value::constant(0.29825999999999997);
+            let k10: Value<Real, F> = Value::constant(0.5965199999999999);
+            let k11: Value<Real, F> = Value::constant(1.58886);
+            let k12: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k13: Value<Real, F> = Value::constant(2.0);
+            let k14: Value<Real, F> = Value::constant(0.06684999999999999);
+            let k15: Value<Real, F> = Value::constant(0.5);
+            let k16: Value<Real, F> = Value::constant(0.4150828550000001);
+            let k17: Value<Real, F> = Value::constant(0.0203);
+            let k18: Value<Real, F> = Value::constant(0.26268199999999997);
+            let k19: Value<Real, F> = Value::constant(1.99276);
+            let k20: Value<Real, F> = Value::constant(360.41160154499994);
+            let k21: Value<Real, F> = Value::constant(0.00427896);
             let k22: Value<Real, F> = Value::constant(12.940000000000001);
-            let k23: Value<Real, F> = Value::constant(360.41160154499994);
-            let k24: Value<Real, F> = Value::constant(0.00427896);
+            let k23: Value<Real, F> = Value::constant(3.17772);
+            let k24: Value<Real, F> = Value::constant(109.99644);
             let k25: Value<Real, F> = Value::constant(54.99822);
-            let k26: Value<Real, F> = Value::constant(1.58886);
-            let k27: Value<Real, F> = Value::constant(0.5);
-            let k28: Value<Real, F> = Value::constant(0.2877);
-            let k29: Value<Real, F> = Value::constant(0.25);
-            let k30: Value<Real, F> = Value::constant(0.10621529099999999);
-            let k31: Value<Real, F> = Value::constant(0.032253857999999996);
-            let k32: Value<Real, F> = Value::constant(0.24468443999999998);
-            let k33: Value<Real, F> = Value::constant(0.0003);
-            let k34: Value<Real, F> = Value::constant(0.308);
-            let k35: Value<Real, F> = Value::constant(1.116463866);
+            let k26: Value<Real, F> = Value::constant(0.2877);
+            let k27: Value<Real, F> = Value::constant(0.0406);
+            let k28: Value<Real, F> = Value::constant(0.10621529099999999);
+            let k29: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k30: Value<Real, F> = Value::constant(1.2473128300000003);
+            let k31: Value<Real, F> = Value::constant(0.24468443999999998);
+            let k32: Value<Real, F> = Value::constant(0.0003);
+            let k33: Value<Real, F> = Value::constant(7.353262014);
+            let k34: Value<Real, F> = Value::constant(0.21243058199999998);
+            let k35: Value<Real, F> = Value::constant(0.308);
             let k36: Value<Real, F> = Value::constant(9.81);
-            let k37: Value<Real, F> = Value::constant(1.2476128300000002);
-            let k38: Value<Real, F> = Value::constant(0.0026000000000001577);
-            let k39: Value<Real, F> = Value::constant(0.20597355999999994);
-            let k40: Value<Real, F> = Value::constant(0.13134099999999999);
-            let k41: Value<Real, F> = Value::constant(6.470000000000001);
-            let k42: Value<Real, F> = Value::constant(0.5965199999999999);
-            let k43: Value<Real, F> = Value::constant(0.010730880000000002);
-            let k44: Value<Real, F> = Value::constant(0.007333777699992643);
-            let k45: Value<Real, F> = Value::constant(0.558231933);
-            let k46: Value<Real, F> = Value::constant(0.008666222299989517);
-            let k47: Value<Real, F> = Value::constant(0.020226513999999998);
-            let k48: Value<Real, F> = Value::constant(4.23486294);
-            let k49: Value<Real, F> = Value::constant(0.99638);
-            let k50: Value<Real, F> = Value::constant(179.1756631477);
-            let k51: Value<Real, F> = Value::constant(179.1769955923);
+            let k37: Value<Real, F> = Value::constant(0.154);
+            let k38: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k39: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k40: Value<Real, F> = Value::constant(0.7944299999999999);
+            let k41: Value<Real, F> = Value::constant(0.005365440000000001);
+            let k42: Value<Real, F> = Value::constant(0.20597355999999994);
+            let k43: Value<Real, F> = Value::constant(27.49911);
+            let k44: Value<Real, F> = Value::constant(0.13134099999999999);
+            let k45: Value<Real, F> = Value::constant(6.470000000000001);
+            let k46: Value<Real, F> = Value::constant(49.26108374384238);
+            let k47: Value<Real, F> = Value::constant(6.048606299632255);
+            let k48: Value<Real, F> = Value::constant(0.006054677999999999);
+            let k49: Value<Real, F> = Value::constant(2.663548581774291);
+            let k50: Value<Real, F> = Value::constant(0.375438993995695);
+            let k51: Value<Real, F> = Value::constant(0.007333777699992643);
             let k52: Value<Real, F> = Value::constant(179.16832937);
-            let k53: Value<Real, F> = Value::constant(0.26739999999999997);
+            let k53: Value<Real, F> = Value::constant(0.558231933);
+            let k54: Value<Real, F> = Value::constant(179.1756631477);
+            let k55: Value<Real, F> = Value::constant(1.116463866);
+            let k56: Value<Real, F> = Value::constant(0.020226513999999998);
+            let k57: Value<Real, F> = Value::constant(4.23486294);
+            let k58: Value<Real, F> = Value::constant(0.8650390000000001);
+            let k59: Value<Real, F> = Value::constant(0.03987736199999999);
+            let k60: Value<Real, F> = Value::constant(0.99638);
+            let k61: Value<Real, F> = Value::constant(0.26739999999999997);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -1965,359 +1962,339 @@ impl ::dh_model::Robot<6> for Stanford {
             let x10 = k2 * x9 + s2 * (k1 * c5 - k3 * x5) - c2 * (k3 * s5 + x6 + k4 * x7);
             let x11 = c5 * c5 - s5 * s5;
             let x12 = c5 * s5;
-            let x13 = k1 * c5 + k5;
-            let x14 = k6 * x11 - k7;
-            let x15 = k8 * c4 + k4 * x2;
-            let x16 = k8 * s4 - k4 * x1;
-            let x17 = k9 * (c4 * x12) - k10 * (s4 * x13);
-            let x18 = k11 * (s4 * x12) + c4 * x13 + q3 * x15;
-            let x19 = x17 - k10 * (q3 * x16);
-            let x20 = s2 * x16;
-            let x21 = c2 * x18;
-            let x22 = k12 * x20 - x21 - s2 * (x14 + k13 * x16);
-            let x23 = c4 * c4 - s4 * s4;
-            let x24 = c4 * s4;
-            let x25 = k14 * x11 - k15;
-            let x26 = x23 * x25;
-            let x27 = s5 * x24;
-            let x28 = k16 * x15 + k17 * (s5 * x23) - k18 * (x24 * x25);
-            let x29 = k10 * x16 - k19;
-            let x30 = k4 * c5 - k20;
-            let x31 = k21 * c2 + c2 * x29;
-            let x32 = s2 * x15;
-            let x33 = c2 * x15;
-            let x34 = c2 * c2 - s2 * s2;
-            let x35 = c2 * s2;
-            let x36 = k10 * (x34 * x18)
-                + x35
-                    * (k22 * (q3 * q3) + k23 + k6 * x11 - k24 * x27 + k18 * (q3 * x30)
-                        + k10 * (x14 - x26));
-            let x37 = k22 * q3 - k25 + k26 * c5;
-            let x38 = k10 * (x35 * x15) + k27 * (x37 - x34 * x37);
-            let x39 = s2 * x4;
-            let x40 = k16 * x15 - x28;
-            let x41 = x28 + x40;
-            let x42 = x28 - x40;
-            let x43 = x41 + x42;
-            let x44 = k28 * x15 + x35 * x19 - k29 * x43
-                - k27 * (x34 * (k16 * x15 - k27 * x43));
-            let x45 = k12 * x20 + x21 - s2 * (k24 * x27 + k13 * x16 + k10 * x26);
-            let x46 = c2 * x4;
-            let x47 = k30 * x46 - s2 * (k0 * s4 + k1 * x1 + k4 * x8);
-            let x48 = s2 * x1;
-            let x49 = x41 - x42;
-            let x50 = x6 + k4 * x7;
-            let x51 = q3 * s5;
-            let x52 = k31 * x4 + k9 * x12;
-            let x53 = k6 * (x12 * x23) - k1 * (c5 * x24);
-            let x54 = k6 * x12 + x53;
-            let x55 = k3 * x4 - k6 * x12 + x53;
-            let x56 = x54 - x55;
-            let x57 = x54 + x55;
-            let x58 = k26 * x51 + x56 - x57;
-            let x59 = k1 * x1 - k4 * x8 - k11 * (s4 * x11);
-            let x60 = k32 * x4 + k10 * (x35 * x59)
-                - k27 * (x52 - x58 + x34 * (x52 + x58));
-            let x61 = k1 * x2 + k11 * (c4 * x11);
-            let x62 = k2 * x9 - s2 * (k3 * x5 + k9 * (x12 * x24) + k1 * (c5 * x23))
-                - c2 * (k3 * s5 - k4 * x7 - x61);
-            let x63 = k2 * x46 - c2 * (k3 * x4 + k9 * x12) + s2 * x59;
-            let x64 = k26 * x51 + x56 + x57;
-            let x65 = k4 * x7 + x61;
-            let x66 = qd1 * x36;
-            let x67 = x22 + x45;
-            let x68 = x10 + x62;
-            let x69 = qd6 * x3;
-            let dtau_dqd12 = -k33 * x69 - qd3 * x31 + qd5 * x68 + x66
+            let x13 = k5 * c5 + k6;
+            let x14 = k7 * x11 - k8;
+            let x15 = k9 * c4 + k4 * x2;
+            let x16 = k10 * s4 - k11 * x1;
+            let x17 = k12 * (c4 * x12) - s4 * x13;
+            let x18 = k12 * (s4 * x12) + c4 * x13 + k13 * (q3 * x15);
+            let x19 = x17 - q3 * x16;
+            let x20 = c2 * x18;
+            let x21 = s2 * (x14 - k14 * x16) + k15 * x20;
+            let x22 = c4 * c4 - s4 * s4;
+            let x23 = c4 * s4;
+            let x24 = k7 * x11 - k16;
+            let x25 = (x22 * x24).value();
+            let x26 = s5 * x23;
+            let x27 = k17 * x15 + k1 * (s5 * x22) - x23 * x24;
+            let x28 = x16 - k18;
+            let x29 = k19 * c2 + c2 * x28;
+            let x30 = s2 * x15;
+            let x31 = c2 * c2 - s2 * s2;
+            let x32 = c2 * s2;
+            let x33 = x31 * x18
+                + x32
+                    * (k7 * x11 + k20 - k21 * x26 + q3 * (k22 * q3 + (k23 * c5 - k24))
+                        + k13 * x14 - x25);
+            let x34 = k22 * q3 - k25 + k11 * c5;
+            let x35 = k13 * (x32 * x15) + k15 * (x34 - x31 * x34);
+            let x36 = s2 * x4;
+            let x37 = k17 * x15 - x27;
+            let x38 = x27 + x37;
+            let x39 = x27 - x37;
+            let x40 = x38 + x39;
+            let x41 = k26 * x15 + x32 * x19 - k15 * (x40 + x31 * (k27 * x15 - x40));
+            let x42 = s2 * (k14 * x16 - k21 * x26 - x25) + k15 * x20;
+            let x43 = k28 * (c2 * x4) - s2 * (k0 * s4 + k1 * x1 + k4 * x8);
+            let x44 = s2 * x1;
+            let x45 = x38 - x39;
+            let x46 = x6 + k4 * x7;
+            let x47 = q3 * s5;
+            let x48 = c5 * (k29 * c4 + k12 * s5);
+            let x49 = k7 * (x12 * x22) - k1 * (c5 * x23);
+            let x50 = k7 * x12 + x49;
+            let x51 = c5 * (k3 * c4 - k7 * s5) + x49;
+            let x52 = x50 - x51;
+            let x53 = x50 + x51;
+            let x54 = k11 * x47 + x52 - x53;
+            let x55 = k1 * x1 - k4 * x8 - k30 * (s4 * x11);
+            let x56 = k31 * x4 + k13 * (x32 * x55)
+                - k15 * (x48 - x54 + x31 * (x48 + x54));
+            let x57 = k1 * x2 + k30 * (c4 * x11);
+            let x58 = k2 * x9 - s2 * (k12 * (x12 * x23) + c5 * (k3 * s4 + k1 * x22))
+                - c2 * (k3 * s5 - k4 * x7 - x57);
+            let x59 = c2 * (k2 * x4 - c5 * (k3 * c4 + k12 * s5)) + s2 * x55;
+            let x60 = k11 * x47 + x52 + x53;
+            let x61 = k4 * x7 + x57;
+            let x62 = qd1 * x33;
+            let x63 = x21 - x42;
+            let x64 = x10 + x58;
+            let x65 = qd6 * x3;
+            let dtau_dqd12 = -k32 * x65 - qd3 * x29 + x62
                 + qd2
-                    * (s2 * (k21 * q3 + k34 * x30) + k34 * x33 - c2 * x28
-                        - s2 * (k31 * c5 - k35 + x17 - q3 * x29)) - qd4 * x67;
-            let x70 = qd1 * x38;
-            let x71 = qd1 * x44;
-            let x72 = x47 + x63;
-            let x73 = qd6 * x48;
-            let x74 = qd1 * x60;
-            let x75 = qd6 * x9;
-            let x76 = x22 - x45;
-            let x77 = x10 - x62;
-            let dtau_dqd23 = qd2 * x37;
-            let x78 = qd1 * x76;
-            let x79 = qd2 * x49;
-            let x80 = x50 + x65;
-            let x81 = qd6 * x2;
-            let x82 = qd1 * x77;
-            let x83 = qd2 * x64;
-            let x84 = qd6 * x4;
-            let x85 = qd1 * x3;
-            let x86 = qd4 * x2;
-            let x87 = qd5 * x4;
-            let dtau_dqd26 = k33 * (x86 - x87 + x85);
-            let x88 = qd1 * x32 - qd2 * x16;
-            let dtau_dqd43 = k10 * x88;
-            let x89 = qd1 * x39;
-            let x90 = qd2 * x5;
-            let dtau_dqd35 = k26 * (-qd5 * c5 - x90 + x89);
-            let x91 = x47 - x63;
-            let x92 = x50 - x65;
-            let dtau_dqd44 = k9 * (qd5 * x12);
-            let x93 = qd4 * x12;
-            let x94 = qd5 * s5;
-            let x95 = qd6 * s5;
-            let x96 = qd1 * x91 - qd2 * x92;
-            let x97 = qd1 * x48;
-            let x98 = qd2 * x2;
-            let x99 = qd4 * s5 + qd2 * x4 + qd1 * x9;
-            let dtau_dqd56 = k33 * x99;
-            let x100 = qd1 * s2;
-            let x101 = qd1 * c2;
-            let x102 = qdd1 * s2;
-            let x103 = qdd1 * c2;
-            let x104 = k36 * s2 + k12 * x103;
-            let x105 = k36 * c2 - k12 * x102;
-            let x106 = qd2 * x101;
-            let x107 = qd2 * x100;
-            let x108 = x102 + x106;
-            let x109 = x103 - x107;
-            let x110 = (x100 * x100).value();
-            let x111 = (x101 * x101).value();
-            let x112 = qd2 * qd2;
-            let x113 = x100 * x101;
-            let x114 = qdd2 - x113;
-            let x115 = x112 + x110;
-            let x116 = x107 - x109;
-            let x117 = x106 + x108;
-            let x118 = x110 + x111;
-            let x119 = x110 - x111;
-            let x120 = q3 * x114;
-            let x121 = q3 * x117;
-            let x122 = k12 * (qd1 * qd1) - k10 * (qd3 * x100) - x121;
-            let x123 = x104 - k10 * (qd2 * qd3) - x120;
-            let x124 = qdd3 + x105 - q3 * x115;
-            let x125 = k13 * x118 - x122;
-            let x126 = k13 * x103 - x123;
-            let x127 = k13 * x102 + x124;
-            let x128 = qd2 * c4 + s4 * x100;
-            let x129 = c4 * x100 - qd2 * s4;
-            let x130 = c4 * x125 - s4 * x126;
-            let x131 = c4 * x126 + s4 * x125;
-            let x132 = qd4 + x101;
-            let x133 = qdd2 * c4 + s4 * x108 + qd4 * x129;
-            let x134 = c4 * x108 - qdd2 * s4 - qd4 * x128;
-            let x135 = qdd4 + x109;
-            let x136 = (x128 * x128).value();
-            let x137 = (x129 * x129).value();
-            let x138 = (x132 * x132).value();
-            let x139 = x128 * x129;
-            let x140 = (x132 * x128).value();
-            let x141 = (x132 * x129).value();
-            let x142 = x135 - x139;
-            let x143 = x134 - x140;
-            let x144 = x141 + x133;
-            let x145 = x136 - x137;
-            let x146 = s5 * x132 + c5 * x128;
-            let x147 = c5 * x132 - s5 * x128;
-            let x148 = qd5 - x129;
-            let x149 = s5 * x135 + qd5 * x147 + c5 * x133;
-            let x150 = c5 * x135 - qd5 * x146 - s5 * x133;
-            let x151 = qdd5 - x134;
-            let x152 = (x146 * x146).value();
-            let x153 = (x147 * x147).value();
-            let x154 = (x148 * x148).value();
-            let x155 = x146 * x147;
-            let x156 = (x148 * x146).value();
-            let x157 = (x148 * x147).value();
-            let x158 = x151 - x155;
-            let x159 = x154 + x152;
-            let x160 = x150 - x156;
-            let x161 = x152 - x153;
-            let x162 = c6 * x146 - s6 * x148;
-            let x163 = c6 * x148 + s6 * x146;
-            let x164 = qd6 + x147;
-            let x165 = x164 * x162;
-            let x166 = x164 * x163;
-            let x167 = k0 * x157 - k1 * (x153 - x154) + k37 * x149 + k4 * x131
-                - k33 * (c6 * x166 - s6 * x165);
-            let x168 = k38 * x156 - k1 * x158 + k33 * (qdd6 + x150);
-            let x169 = c5 * x158;
-            let x170 = s5 * x159;
-            let x171 = s5 * x158;
-            let x172 = c5 * x159;
-            let x173 = c5 * x167;
-            let x174 = s5 * x168;
-            let x175 = s5 * x167;
-            let x176 = c5 * x168;
-            let x177 = k8 * x142 - k4 * (x169 - x170);
-            let x178 = k8 * (x138 + x136) - k4 * (x157 + x149);
-            let x179 = k8 * x144 + k4 * (x172 + x171);
-            let x180 = k8 * x127 - k5 * (x137 - x138) - k39 * x144 + x174 - x173;
-            let x181 = k5 * x142 + k37 * x155 - k0 * x151 + k1 * (x156 + x150)
-                - k33 * (s6 * x166 + c6 * x165) + k4 * (s5 * x127 + c5 * x130);
-            let x182 = c4 * x177;
-            let x183 = s4 * x178;
-            let x184 = s4 * x177;
-            let x185 = c4 * x178;
-            let x186 = x185 + x184;
-            let x187 = s4 * x180;
-            let x188 = c4 * x181;
-            let x189 = k20 * x117 - k40 * x118 + k41 * x122 + x183 - x182;
-            let x190 = k40 * x103 - k20 * x114 - k41 * x123 - x186;
-            let x191 = x105 - q3 * x119;
-            let x192 = s4 * x101;
-            let x193 = c4 * x101;
-            let x194 = x108 + x192 * x129 + x193 * x128;
-            let x195 = c4 * x109 - qd4 * x192;
-            let x196 = c5 * x192 - s5 * x100;
-            let x197 = c5 * x100 + s5 * x192;
-            let x198 = x196 * x147 - x197 * x146;
-            let x199 = x195 + x198;
-            let x200 = (x193 * x148).value();
-            let x201 = x196 * x146 - x200;
-            let x202 = k8 * x194 - k26 * (s5 * x201) - k4 * (c5 * x199);
-            let x203 = (x100 * x132).value();
-            let x204 = qd4 * x193 + s4 * x109;
-            let x205 = -s5 * x108 - qd5 * x197 + c5 * x204;
-            let x206 = x148 * x197 + x193 * x147;
-            let x207 = k42 * (x192 * x128 - x203) - k4 * (x205 - x206);
-            let x208 = s4 * x202 - c4 * x207;
-            let x209 = k40 * x102 + k20 * x119 + k41 * x191 - x208;
-            let x210 = x104 + k10 * (q3 * x113);
-            let x211 = x132 * x193 - x100 * x129 + x204;
-            let x212 = k8 * x211 + k26 * (c5 * x201) - k4 * (s5 * x199);
-            let dtau_dq32 = k40 * x103 + k25 * x113 - k41 * x210 - x212;
-            let x213 = q3 * x116 - k10 * (qd3 * x101);
-            let x214 = k13 * x103 - x210;
-            let x215 = k13 * x102 + x191;
-            let x216 = x164 * (c6 * x193 - s6 * x196) + x197 * x163;
-            let x217 = x164 * (s6 * x193 + c6 * x196) - x197 * x162;
-            let x218 = k37 * x205 - k0 * x206 - k17 * (x200 - x197 * x147)
-                - k4 * (c4 * x215 + s4 * x213) + k33 * (c6 * x216 + s6 * x217);
-            let x219 = x148 * x196 - x193 * x146;
-            let x220 = c5 * x108 + qd5 * x196 + s5 * x204;
-            let dtau_dq62 = -k33 * x220;
-            let x221 = k38 * x219 - k33 * x220 + k1 * x199;
-            let x222 = k43 * (x203 + x193 * x129) + k39 * x211 - k8 * x214 - s5 * x221
-                + c5 * x218;
-            let x223 = c4 * x213 - s4 * x215;
-            let x224 = k0 * x195 + k37 * x198 + k1 * (x219 - x220)
-                - k4 * (c5 * x223 - s5 * x214) + k33 * (s6 * x216 - c6 * x217);
-            let dtau_dq52 = -x224;
-            let x225 = k5 * x194 - x224;
-            let x226 = k39 * x194 - k5 * (x132 * x192 - x100 * x128 + x195) + k8 * x223
-                - c5 * x221 - s5 * x218;
-            let dtau_dq42 = -x226;
-            let dtau_dq12 = s2
-                * (k44 * x107 + k45 * x114 - k46 * x109 + k40 * x123 - k39 * x142
-                    - k5 * (x140 + x134) - k8 * x130 - x176 - x175 + k13 * x186)
-                - c2 * (k47 * x102 + k48 * x115 + k49 * x124 - k12 * x179)
+                    * (s2 * (k19 * q3 - k33 + k34 * c5 - x17 + q3 * x28)
+                        + c2 * (k35 * x15 - k13 * x27)) + qd4 * x63 + qd5 * x64;
+            let x66 = qd1 * x35;
+            let x67 = qd1 * x41;
+            let x68 = x43 + x59;
+            let x69 = qd6 * x44;
+            let x70 = qd1 * x56;
+            let x71 = qd6 * x9;
+            let x72 = x21 + x42;
+            let x73 = x10 - x58;
+            let dtau_dqd23 = qd2 * x34;
+            let x74 = qd1 * x72;
+            let x75 = qd2 * x45;
+            let x76 = x46 + x61;
+            let x77 = qd6 * x2;
+            let x78 = qd1 * x73;
+            let x79 = qd2 * x60;
+            let x80 = qd6 * x4;
+            let x81 = qd1 * x3;
+            let x82 = qd4 * x2;
+            let x83 = qd5 * x4;
+            let dtau_dqd26 = k32 * (x82 - x83 + x81);
+            let dtau_dqd43 = k13 * (qd1 * x30) - qd2 * x16;
+            let x84 = qd1 * x36;
+            let x85 = qd2 * x5;
+            let dtau_dqd35 = k11 * (-qd5 * c5 - x85 + x84);
+            let x86 = x43 - x59;
+            let x87 = x46 - x61;
+            let dtau_dqd44 = k12 * (qd5 * x12);
+            let x88 = qd4 * x12;
+            let x89 = qd5 * s5;
+            let x90 = qd1 * x86 - qd2 * x87;
+            let x91 = qd1 * x44;
+            let x92 = qd2 * x2;
+            let x93 = qd4 * s5 + qd2 * x4 + qd1 * x9;
+            let dtau_dqd56 = k32 * x93;
+            let x94 = qd1 * s2;
+            let x95 = qd1 * c2;
+            let x96 = qdd1 * s2;
+            let x97 = qdd1 * c2;
+            let x98 = k36 * s2 + k37 * x97;
+            let x99 = k36 * c2 - k37 * x96;
+            let x100 = qd2 * x95;
+            let x101 = qd2 * x94;
+            let x102 = x96 + x100;
+            let x103 = x97 - x101;
+            let x104 = (x94 * x94).value();
+            let x105 = (x95 * x95).value();
+            let x106 = qd2 * qd2;
+            let x107 = x94 * x95;
+            let x108 = qdd2 - x107;
+            let x109 = x106 + x104;
+            let x110 = x101 - x103;
+            let x111 = x100 + x102;
+            let x112 = x104 + x105;
+            let x113 = x104 - x105;
+            let x114 = q3 * x108;
+            let x115 = q3 * x111;
+            let x116 = k37 * (qd1 * qd1) - k13 * (qd3 * x94) - x115;
+            let x117 = x98 - k13 * (qd2 * qd3) - x114;
+            let x118 = qdd3 + x99 - q3 * x109;
+            let x119 = k17 * x112 - x116;
+            let x120 = k17 * x97 - x117;
+            let x121 = k17 * x96 + x118;
+            let x122 = qd2 * c4 + s4 * x94;
+            let x123 = c4 * x94 - qd2 * s4;
+            let x124 = c4 * x119 - s4 * x120;
+            let x125 = c4 * x120 + s4 * x119;
+            let x126 = qd4 + x95;
+            let x127 = qdd2 * c4 + s4 * x102 + qd4 * x123;
+            let x128 = c4 * x102 - qdd2 * s4 - qd4 * x122;
+            let x129 = qdd4 + x103;
+            let x130 = (x122 * x122).value();
+            let x131 = (x123 * x123).value();
+            let x132 = (x126 * x126).value();
+            let x133 = x122 * x123;
+            let x134 = (x126 * x122).value();
+            let x135 = (x126 * x123).value();
+            let x136 = x129 - x133;
+            let x137 = x128 - x134;
+            let x138 = x135 + x127;
+            let x139 = x130 - x131;
+            let x140 = s5 * x126 + c5 * x122;
+            let x141 = c5 * x126 - s5 * x122;
+            let x142 = qd5 - x123;
+            let x143 = s5 * x129 + qd5 * x141 + c5 * x127;
+            let x144 = c5 * x129 - qd5 * x140 - s5 * x127;
+            let x145 = qdd5 - x128;
+            let x146 = (x140 * x140).value();
+            let x147 = (x141 * x141).value();
+            let x148 = (x142 * x142).value();
+            let x149 = x140 * x141;
+            let x150 = (x142 * x140).value();
+            let x151 = x142 * x141;
+            let x152 = x145 - x149;
+            let x153 = x148 + x146;
+            let x154 = x144 - x150;
+            let x155 = x146 - x147;
+            let x156 = c6 * x140 - s6 * x142;
+            let x157 = c6 * x142 + s6 * x140;
+            let x158 = qd6 + x141;
+            let x159 = x158 * x156;
+            let x160 = x158 * x157;
+            let x161 = k0 * x151 - k1 * (x147 - x148) + k38 * x143 + k4 * x125
+                - k32 * (c6 * x160 - s6 * x159);
+            let x162 = k39 * x150 - k1 * x152 + k32 * (qdd6 + x144);
+            let x163 = c5 * x152;
+            let x164 = s5 * x152;
+            let x165 = k9 * x136 - k4 * (x163 - s5 * x153);
+            let x166 = k9 * (x132 + x130) - k4 * x151 - k40 * x143;
+            let x167 = k9 * x121 - k41 * (x131 - x132) - k42 * x138 + s5 * x162
+                - c5 * x161;
+            let x168 = k41 * x136 + k38 * x149 - k0 * x145 + k1 * (x150 + x144)
+                - k32 * (s6 * x160 + c6 * x159) + k4 * (s5 * x121 + c5 * x124);
+            let x169 = c4 * x166 + s4 * x165;
+            let x170 = k43 * x111 - k44 * x112 + k45 * x116 + s4 * x166 - c4 * x165;
+            let x171 = k44 * x97 - k43 * x108 - k45 * x117 - x169;
+            let x172 = x99 - q3 * x113;
+            let x173 = s4 * x95;
+            let x174 = c4 * x95;
+            let x175 = x102 + x173 * x123 + x174 * x122;
+            let x176 = c4 * x103 - qd4 * x173;
+            let x177 = c5 * x173 - s5 * x94;
+            let x178 = c5 * x94 + s5 * x173;
+            let x179 = x177 * x141 - x178 * x140;
+            let x180 = x176 + x179;
+            let x181 = (x174 * x142).value();
+            let x182 = x177 * x140 - x181;
+            let x183 = k9 * x175 - k11 * (s5 * x182) - k4 * (c5 * x180);
+            let x184 = (x94 * x126).value();
+            let x185 = qd4 * x174 + s4 * x103;
+            let x186 = -s5 * x102 - qd5 * x178 + c5 * x185;
+            let x187 = x142 * x178 + x174 * x141;
+            let x188 = k10 * (x173 * x122 - x184) - k40 * (x186 - x187);
+            let x189 = s4 * x183 - c4 * x188;
+            let x190 = k44 * x96 + k43 * x113 + k45 * x172 - x189;
+            let x191 = k44 * x98 + k18 * (q3 * x107);
+            let x192 = x126 * x174 - x94 * x123 + x185;
+            let x193 = k9 * x192 + k11 * (c5 * x182) - k4 * (s5 * x180);
+            let dtau_dq32 = k44 * x97 + k25 * x107 - k46 * x191 - x193;
+            let x194 = q3 * x110 - k13 * (qd3 * x95);
+            let x195 = k3 * x97 - k47 * x191;
+            let x196 = k48 * x96 + k9 * x172;
+            let x197 = x158 * (c6 * x174 - s6 * x177) + x178 * x157;
+            let x198 = x158 * (s6 * x174 + c6 * x177) - x178 * x156;
+            let x199 = k38 * x186 - k0 * x187 - k4 * (s4 * x194)
+                - k5 * (x181 - x178 * x141) - k49 * (c4 * x196)
+                + k32 * (c6 * x197 + s6 * x198);
+            let x200 = x142 * x177 - x174 * x140;
+            let x201 = c5 * x102 + qd5 * x177 + s5 * x185;
+            let dtau_dq62 = -k32 * x201;
+            let x202 = k39 * x200 - k32 * x201 + k1 * x180;
+            let x203 = k6 * (x184 + x174 * x123) + k42 * x192 - k50 * x195 - s5 * x202
+                + c5 * x199;
+            let x204 = k9 * (c4 * x194) - s4 * x196;
+            let x205 = k0 * x176 + k38 * x179 + s5 * x195 + k1 * (x200 - x201)
+                - k49 * (c5 * x204) + k32 * (s6 * x197 - c6 * x198);
+            let dtau_dq52 = -x205;
+            let x206 = k41 * x175 - x205;
+            let x207 = k42 * x175 - k41 * (x126 * x173 - x94 * x122 + x176) + x204
+                - c5 * x202 - s5 * x199;
+            let dtau_dq42 = -x207;
+            let dtau_dq12 = k37 * (c2 * x190 + s2 * (x171 - dtau_dq32))
+                + s2
+                    * (k51 * x101 + k52 * x103 + k53 * x108
+                        - x94 * (k54 * qd2 - k55 * x95) - x191 + k44 * x117 - k42 * x136
+                        + k43 * x194 - k41 * (x134 + x128) - k9 * x124 - c5 * x162
+                        - s5 * x161
+                        + q3 * (k43 * x110 - k45 * x194 - s4 * x188 - c4 * x183)
+                        - c4 * x206 + s4 * x203 + k17 * (x169 - x193))
                 - c2
-                    * (k44 * x106 + k46 * x108 + k45 * x119 + k40 * x191 - k13 * x208
-                        + x226)
-                + c2
-                    * (k50 * x106 + k51 * x108 - k45 * (x111 - x112) + k40 * x124
-                        + k20 * x122 - k13 * x179 + x188 - x187 - q3 * x189)
-                + k12 * (c2 * x209 - s2 * dtau_dq32 + s2 * x190)
+                    * (k56 * x96 + k57 * x109 + k53 * (x104 - x106) - k52 * x111
+                        + k58 * x118 + k44 * x172 - k43 * x116 - k59 * x138
+                        - k28 * (c5 * x153 + x164) - c4 * x168 - k17 * x189 + s4 * x167
+                        + q3 * x170 + x207);
+            let dtau_dq33 = -k45 * x109;
+            let x208 = c4 * x108 + s4 * x111;
+            let x209 = k9 * x109 + k4 * (c5 * x208);
+            let x210 = c4 * x111 - s4 * x108;
+            let x211 = c5 * x210 - s5 * x109;
+            let dtau_dq43 = k9 * x210 + k4 * (s5 * x208);
+            let dtau_dq13 = c2 * (k44 * x108 + dtau_dq43) - k60 * (c2 * x108 - s2 * x109)
                 - s2
-                    * (k50 * x107 - k35 * x113 - k51 * x109 + k40 * x210 - k20 * x213
-                        + k13 * x212
-                        - q3 * (k20 * x116 - k41 * x213 - s4 * x207 - c4 * x202)
-                        + c4 * x225 - s4 * x222);
-            let dtau_dq33 = -k41 * x115;
-            let x227 = c4 * x114 + s4 * x117;
-            let x228 = k8 * x115 + k4 * (c5 * x227);
-            let x229 = c4 * x117 - s4 * x114;
-            let x230 = c5 * x229 - s5 * x115;
-            let dtau_dq43 = k8 * x229 + k4 * (s5 * x227);
-            let dtau_dq13 = c2 * (k40 * x114 + dtau_dq43) - k49 * (c2 * x114 - s2 * x115)
+                    * (k44 * x109 + k43 * x111 - k45 * x115 - s4 * x209
+                        - k4 * (c4 * x211) + x170);
+            let x212 = c5 * x123;
+            let x213 = s5 * x123;
+            let x214 = x212 * x141 - x213 * x140;
+            let x215 = x127 - x214;
+            let x216 = (x122 * x142).value();
+            let x217 = x216 + x212 * x140;
+            let x218 = c5 * x128 - qd5 * x213;
+            let x219 = x142 * x213 - x122 * x141;
+            let x220 = k10 * x133 - k40 * (x218 - x219) + x165;
+            let x221 = k9 * x139 + k11 * (s5 * x217) - x166 - k4 * (c5 * x215);
+            let x222 = s4 * x221 + c4 * x220;
+            let x223 = k9 * x137 + k11 * (c5 * x217) + k4 * (s5 * x215);
+            let dtau_dq34 = -x223;
+            let x224 = x158 * (c6 * x122 + s6 * x212) - x213 * x157;
+            let x225 = x158 * (c6 * x212 - s6 * x122) - x213 * x156;
+            let x226 = k5 * (x216 + x213 * x141) - k0 * x219 + k38 * x218 + k4 * x124
+                - k32 * (c6 * x224 - s6 * x225);
+            let x227 = x142 * x212 + x122 * x140;
+            let x228 = qd5 * x212 + s5 * x128;
+            let dtau_dq64 = -k32 * x228;
+            let x229 = k1 * x215 - k39 * x227 + k32 * x228;
+            let dtau_dq54 = k0 * x127 - k38 * x214 - k1 * (x227 - x228)
+                + k4 * (c5 * x125) + k32 * (s6 * x224 + c6 * x225);
+            let x230 = k41 * x139 - dtau_dq54 - x167;
+            let x231 = k6 * x133 - k42 * x137 - s5 * x229 + x168 - c5 * x226;
+            let x232 = k41 * (x127 - x135) - k42 * x139 + k9 * x125 + c5 * x229
+                - s5 * x226;
+            let dtau_dq44 = -x232;
+            let dtau_dq14 = k37 * (s2 * x223 + c2 * x222) - c2 * (x232 + k17 * x222)
                 - s2
-                    * (k40 * x115 + k20 * x117 - k41 * x121 - s4 * x228
-                        - k4 * (c4 * x230) + x189);
-            let x231 = c5 * x129;
-            let x232 = s5 * x129;
-            let x233 = x231 * x147 - x232 * x146;
-            let x234 = x133 - x233;
-            let x235 = (x128 * x148).value();
-            let x236 = x235 + x231 * x146;
-            let x237 = k8 * x145 + k26 * (s5 * x236) - k4 * (c5 * x234);
-            let x238 = c5 * x134 - qd5 * x232;
-            let x239 = x148 * x232 - x128 * x147;
-            let x240 = k42 * x139 - k4 * (x238 - x239);
-            let x241 = s4 * x237 + c4 * x240 - x183 + x182;
-            let x242 = k8 * x143 + k26 * (c5 * x236) + k4 * (s5 * x234);
-            let dtau_dq34 = -x242;
-            let x243 = x164 * (c6 * x128 + s6 * x231) - x232 * x163;
-            let x244 = x164 * (c6 * x231 - s6 * x128) - x232 * x162;
-            let x245 = k17 * (x235 + x232 * x147) - k0 * x239 + k37 * x238 + k4 * x130
-                - k33 * (c6 * x243 - s6 * x244);
-            let x246 = x148 * x231 + x128 * x146;
-            let x247 = qd5 * x231 + s5 * x134;
-            let dtau_dq64 = -k33 * x247;
-            let x248 = k1 * x234 - k38 * x246 + k33 * x247;
-            let x249 = k43 * x139 - k39 * x143 - s5 * x248 - c5 * x245;
-            let dtau_dq54 = k0 * x133 - k37 * x233 - k1 * (x246 - x247)
-                + k4 * (c5 * x131) + k33 * (s6 * x243 + c6 * x244);
-            let x250 = k5 * x145 - dtau_dq54;
-            let x251 = k5 * (x133 - x141) - k39 * x145 + k8 * x131 + c5 * x248
-                - s5 * x245;
-            let dtau_dq44 = -x251;
-            let dtau_dq14 = k12 * (s2 * x242 + c2 * x241) - c2 * (x251 + k13 * x241)
+                    * (k17 * x223 + s4 * x231 - q3 * (c4 * x221 - s4 * x220)
+                        - c4 * x230);
+            let x233 = x153 - x155;
+            let x234 = k11 * (s5 * x149) + k4 * (x164 + c5 * x233);
+            let x235 = k4 * (c4 * x154) - s4 * x234;
+            let x236 = k11 * (c5 * x149) + k4 * (x163 - s5 * x233);
+            let dtau_dq35 = -x236;
+            let x237 = x158 * (s6 * x141) - x140 * x157;
+            let x238 = x158 * (c6 * x141) - x140 * x156;
+            let dtau_dq65 = -k32 * x143;
+            let x239 = x140 * (k5 * x141 - k0 * x142) + k38 * x144 - x162
+                - k32 * (c6 * x237 - s6 * x238);
+            let x240 = k1 * x155 - k39 * x151 + k32 * x143 - x161;
+            let x241 = c5 * x239 + s5 * x240;
+            let x242 = -k38 * x155 - k1 * (x143 - x151) + k4 * (c5 * x121 - s5 * x124)
+                - k32 * (s6 * x237 + c6 * x238);
+            let dtau_dq55 = -x242;
+            let x243 = c5 * x240 - s5 * x239;
+            let dtau_dq45 = -x243;
+            let dtau_dq15 = c2 * (k17 * x235 - x243) - k37 * (c2 * x235 - s2 * x236)
                 - s2
-                    * (k13 * x242 + s4 * x181 + c4 * x180 - c4 * x250
-                        + q3 * (x185 + s4 * x240 - c4 * x237 + x184) + s4 * x249);
-            let x252 = k26 * (s5 * x155) + k4 * (x172 - c5 * x161 + x171);
-            let x253 = k4 * (c4 * x160) - s4 * x252;
-            let x254 = k26 * (c5 * x155) + k4 * (s5 * x161 - x170 + x169);
-            let dtau_dq35 = -x254;
-            let x255 = x164 * (s6 * x147) - x146 * x163;
-            let x256 = x164 * (c6 * x147) - x146 * x162;
-            let x257 = k17 * x155 - k0 * x156 + k37 * x150
-                - k33 * (c6 * x255 - s6 * x256);
-            let dtau_dq65 = -k33 * x149;
-            let x258 = k1 * x161 - k38 * x157 + k33 * x149;
-            let x259 = x176 - s5 * x258 + x175 - c5 * x257;
-            let x260 = -k37 * x161 - k1 * (x149 - x157) + k4 * (c5 * x127 - s5 * x130)
-                - k33 * (s6 * x255 + c6 * x256);
-            let dtau_dq55 = -x260;
-            let dtau_dq45 = -c5 * x258 - x174 + x173 + s5 * x257;
-            let dtau_dq15 = c2 * (k13 * x253 + dtau_dq45) - k12 * (c2 * x253 - s2 * x254)
-                - s2
-                    * (k13 * x254 - q3 * (k4 * (s4 * x160) + c4 * x252) - c4 * x260
-                        + s4 * x259);
-            let dtau_dq22 = k45 * x102 + k52 * x119 + k20 * x191 + s4 * x225 - q3 * x209
-                + c4 * x222;
-            let dtau_dq23 = k41 * x120 - k20 * x114 + c4 * x228 - k4 * (s4 * x230)
-                + x190;
-            let dtau_dq24 = x187 - x188 - s4 * x250 - q3 * x241 - c4 * x249;
-            let dtau_dq25 = q3 * x253 - s4 * x260 - c4 * x259;
-            let dtau_dq53 = -k4 * x230;
-            let dtau_dqd11 = qd3 * x38 + qd2 * x36 - qd5 * x60 + qd4 * x44;
-            let dtau_dqd13 = x70 - qd2 * x31;
-            let dtau_dqd14 = qd4 * (k53 * x33 + s2 * x19) - k33 * x73 - qd5 * x72
-                - qd2 * x67 + x71;
+                    * (k17 * x236 - q3 * (k4 * (s4 * x154) + c4 * x234) - c4 * x242
+                        - s4 * x241);
+            let dtau_dq22 = k53 * x96 + k52 * x113 + k43 * x172 + s4 * x206 - q3 * x190
+                + c4 * x203;
+            let dtau_dq23 = k45 * x114 - k43 * x108 + c4 * x209 - k4 * (s4 * x211)
+                + x171;
+            let dtau_dq24 = -q3 * x222 - c4 * x231 - s4 * x230;
+            let dtau_dq25 = q3 * x235 - s4 * x242 + c4 * x241;
+            let dtau_dq53 = -k4 * x211;
+            let dtau_dqd11 = qd3 * x35 + qd2 * x33 + qd4 * x41 - qd5 * x56;
+            let dtau_dqd13 = x66 - qd2 * x29;
+            let dtau_dqd14 = qd4 * (k61 * (c2 * x15) + s2 * x19) - k32 * x69 - qd5 * x68
+                + qd2 * x63 + x67;
             let dtau_dqd15 = qd5
-                * (k32 * x3 + c2 * (k17 * s5 - k31 * x2)
-                    - s2 * (k31 * c5 - k17 * x5 - k26 * (q3 * x1))) - k33 * x75
-                - qd4 * x72 + qd2 * x68 - x74;
-            let dtau_dqd16 = -k33 * (qd4 * x48 + qd2 * x3 + qd5 * x9);
-            let dtau_dqd21 = k33 * x69 - qd5 * x77 + qd4 * x76 - x66;
-            let dtau_dqd22 = qd3 * x37 - qd5 * x64 - k27 * (qd4 * x49);
-            let dtau_dqd24 = k33 * x81 - k10 * (qd4 * x18) + qd5 * x80 + x78 - k27 * x79;
-            let dtau_dqd25 = qd5 * (k17 * x4 - k26 * (q3 * x2)) - k33 * x84 + qd4 * x80
-                - x82 - x83;
-            let dtau_dqd31 = k26 * (qd5 * x39) - k10 * (qd4 * x32) - x70;
-            let dtau_dqd32 = -dtau_dqd23 - k26 * (qd5 * x5) + k10 * (qd4 * x16);
-            let dtau_dqd34 = -k10 * x88;
-            let dtau_dqd41 = k33 * x73 + k10 * (qd3 * x32) + qd5 * x91 - qd2 * x76 - x71;
-            let dtau_dqd42 = -k33 * x81 - k10 * (qd3 * x16) - qd5 * x92 - x78
-                + k27 * x79;
-            let dtau_dqd45 = k17 * x94 - k33 * x95 + k9 * x93 + x96;
-            let dtau_dqd46 = -k33 * (x94 + x98 - x97);
-            let dtau_dqd51 = k33 * x75 - k26 * (qd3 * x39) - qd4 * x91 + qd2 * x77 + x74;
-            let dtau_dqd52 = k33 * x84 + k26 * (qd3 * x5) + qd4 * x92 + x82 + x83;
-            let dtau_dqd53 = -k26 * (x89 - x90);
-            let dtau_dqd54 = k33 * x95 - k9 * x93 - x96;
-            let dtau_dqd62 = -k33 * (x87 - x86 + x85);
-            let dtau_dqd64 = -k33 * (x94 - x98 + x97);
-            let dtau_dqd65 = -k33 * x99;
+                * (k31 * x3 + c2 * (k5 * s5 - k29 * x2)
+                    - s2 * (k29 * c5 - k5 * x5 - k11 * (q3 * x1))) - k32 * x71
+                - qd4 * x68 + qd2 * x64 - x70;
+            let dtau_dqd16 = -k32 * (qd4 * x44 + qd2 * x3 + qd5 * x9);
+            let dtau_dqd21 = k32 * x65 - x62 - qd4 * x72 - qd5 * x73;
+            let dtau_dqd22 = qd3 * x34 - qd4 * x45 - qd5 * x60;
+            let dtau_dqd24 = k32 * x77 - qd4 * x18 + qd5 * x76 - x75 - x74;
+            let dtau_dqd25 = qd5 * (k5 * x4 - k11 * (q3 * x2)) - k32 * x80 + qd4 * x76
+                - x79 - x78;
+            let dtau_dqd31 = k11 * (qd5 * x36) - k13 * (qd4 * x30) - x66;
+            let dtau_dqd32 = -dtau_dqd23 - k11 * (qd5 * x5) + qd4 * x16;
+            let dtau_dqd34 = -dtau_dqd43;
+            let dtau_dqd41 = k32 * x69 + k13 * (qd3 * x30) + qd5 * x86 + qd2 * x72 - x67;
+            let dtau_dqd42 = -k32 * x77 - qd3 * x16 - qd5 * x87 + x75 + x74;
+            let dtau_dqd45 = (k5 * qd5 - k32 * qd6) * s5 + k12 * x88 + x90;
+            let dtau_dqd46 = -k32 * (x89 + x92 - x91);
+            let dtau_dqd51 = k32 * x71 - k11 * (qd3 * x36) - qd4 * x86 + qd2 * x73 + x70;
+            let dtau_dqd52 = k32 * x80 + k11 * (qd3 * x5) + qd4 * x87 + x79 + x78;
+            let dtau_dqd53 = -k11 * (x84 - x85);
+            let dtau_dqd54 = k32 * (qd6 * s5) - k12 * x88 - x90;
+            let dtau_dqd62 = -k32 * (x83 - x82 + x81);
+            let dtau_dqd64 = -k32 * (x89 - x92 + x91);
+            let dtau_dqd65 = -k32 * x93;
             (
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -2418,7 +2395,7 @@ impl ::dh_model::Robot<6> for Stanford {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 966 additions, 1397 multiplications, 27 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 952 additions, 1388 multiplications, 27 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn forward_dynamics_derivatives<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -2477,50 +2454,50 @@ impl ::dh_model::Robot<6> for Stanford {
             let k7: Value<Real, F> = Value::constant(0.829929975);
             let k8: Value<Real, F> = Value::constant(0.29825999999999997);
             let k9: Value<Real, F> = Value::constant(1.2473128300000003);
-            let k10: Value<Real, F> = Value::constant(0.0203);
-            let k11: Value<Real, F> = Value::constant(0.154);
-            let k12: Value<Real, F> = Value::constant(0.31182820750000007);
-            let k13: Value<Real, F> = Value::constant(0.20754142750000004);
-            let k14: Value<Real, F> = Value::constant(0.5);
+            let k10: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k11: Value<Real, F> = Value::constant(0.31182820750000007);
+            let k12: Value<Real, F> = Value::constant(0.20754142750000004);
+            let k13: Value<Real, F> = Value::constant(0.5);
+            let k14: Value<Real, F> = Value::constant(0.0203);
             let k15: Value<Real, F> = Value::constant(2.0);
             let k16: Value<Real, F> = Value::constant(0.15591410375000003);
             let k17: Value<Real, F> = Value::constant(0.51873570125);
             let k18: Value<Real, F> = Value::constant(0.13134099999999999);
-            let k19: Value<Real, F> = Value::constant(1.58886);
-            let k20: Value<Real, F> = Value::constant(54.99822);
-            let k21: Value<Real, F> = Value::constant(90.10190038624998);
-            let k22: Value<Real, F> = Value::constant(0.99638);
-            let k23: Value<Real, F> = Value::constant(89.58449779614999);
-            let k24: Value<Real, F> = Value::constant(0.077);
-            let k25: Value<Real, F> = Value::constant(6.470000000000001);
-            let k26: Value<Real, F> = Value::constant(0.008666222299989517);
-            let k27: Value<Real, F> = Value::constant(0.0406);
-            let k28: Value<Real, F> = Value::constant(0.558231933);
-            let k29: Value<Real, F> = Value::constant(0.008000000000000007);
-            let k30: Value<Real, F> = Value::constant(0.018);
-            let k31: Value<Real, F> = Value::constant(0.308);
-            let k32: Value<Real, F> = Value::constant(0.11298949200000002);
-            let k33: Value<Real, F> = Value::constant(4.5265332224999995);
-            let k34: Value<Real, F> = Value::constant(0.000000000001);
-            let k35: Value<Real, F> = Value::constant(0.000000000004526533222499999);
-            let k36: Value<Real, F> = Value::constant(12.940000000000001);
-            let k37: Value<Real, F> = Value::constant(0.2877);
-            let k38: Value<Real, F> = Value::constant(0.00427896);
-            let k39: Value<Real, F> = Value::constant(0.13369999999999999);
-            let k40: Value<Real, F> = Value::constant(0.10621529099999999);
-            let k41: Value<Real, F> = Value::constant(0.032253857999999996);
-            let k42: Value<Real, F> = Value::constant(2.4946256600000005);
-            let k43: Value<Real, F> = Value::constant(0.24468443999999998);
-            let k44: Value<Real, F> = Value::constant(0.0003);
-            let k45: Value<Real, F> = Value::constant(0.00213948);
-            let k46: Value<Real, F> = Value::constant(9.81);
-            let k47: Value<Real, F> = Value::constant(0.7944299999999999);
-            let k48: Value<Real, F> = Value::constant(1.2476128300000002);
-            let k49: Value<Real, F> = Value::constant(0.0026000000000001577);
-            let k50: Value<Real, F> = Value::constant(0.0013465503568596353);
-            let k51: Value<Real, F> = Value::constant(0.20597355999999994);
-            let k52: Value<Real, F> = Value::constant(27.49911);
-            let k53: Value<Real, F> = Value::constant(0.01599999999998216);
+            let k19: Value<Real, F> = Value::constant(90.10190038624998);
+            let k20: Value<Real, F> = Value::constant(0.99638);
+            let k21: Value<Real, F> = Value::constant(89.58449779614999);
+            let k22: Value<Real, F> = Value::constant(6.470000000000001);
+            let k23: Value<Real, F> = Value::constant(1.58886);
+            let k24: Value<Real, F> = Value::constant(54.99822);
+            let k25: Value<Real, F> = Value::constant(0.008666222299989517);
+            let k26: Value<Real, F> = Value::constant(0.0406);
+            let k27: Value<Real, F> = Value::constant(0.008000000000000007);
+            let k28: Value<Real, F> = Value::constant(0.018);
+            let k29: Value<Real, F> = Value::constant(0.154);
+            let k30: Value<Real, F> = Value::constant(3.676631007);
+            let k31: Value<Real, F> = Value::constant(0.10621529099999999);
+            let k32: Value<Real, F> = Value::constant(0.308);
+            let k33: Value<Real, F> = Value::constant(0.11298949200000002);
+            let k34: Value<Real, F> = Value::constant(4.5265332224999995);
+            let k35: Value<Real, F> = Value::constant(0.000000000001);
+            let k36: Value<Real, F> = Value::constant(0.000000000004526533222499999);
+            let k37: Value<Real, F> = Value::constant(12.940000000000001);
+            let k38: Value<Real, F> = Value::constant(0.2877);
+            let k39: Value<Real, F> = Value::constant(0.00427896);
+            let k40: Value<Real, F> = Value::constant(0.032253857999999996);
+            let k41: Value<Real, F> = Value::constant(2.4946256600000005);
+            let k42: Value<Real, F> = Value::constant(0.24468443999999998);
+            let k43: Value<Real, F> = Value::constant(0.0003);
+            let k44: Value<Real, F> = Value::constant(0.00213948);
+            let k45: Value<Real, F> = Value::constant(9.81);
+            let k46: Value<Real, F> = Value::constant(0.7944299999999999);
+            let k47: Value<Real, F> = Value::constant(1.2476128300000002);
+            let k48: Value<Real, F> = Value::constant(0.0026000000000001577);
+            let k49: Value<Real, F> = Value::constant(0.0013465503568596353);
+            let k50: Value<Real, F> = Value::constant(0.20597355999999994);
+            let k51: Value<Real, F> = Value::constant(27.49911);
+            let k52: Value<Real, F> = Value::constant(0.01599999999998216);
+            let k53: Value<Real, F> = Value::constant(0.558231933);
             let k54: Value<Real, F> = Value::constant(358.35265874);
             let k55: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
             let k56: Value<Real, F> = Value::constant(0.00000000000124501283);
@@ -2564,610 +2541,590 @@ impl ::dh_model::Robot<6> for Stanford {
             let x18 = k8 * c4 + k3 * x2;
             let x19 = k8 * s4 - k3 * x1;
             let x20 = k9 * (c4 * x15) - s4 * x16;
-            let x21 = x17 + k10 * x19;
-            let x22 = k9 * (s4 * x15) + c4 * x16 + q3 * x18;
-            let x23 = x20 - q3 * x19;
-            let x24 = s2 * x19;
-            let x25 = c2 * x22;
-            let x26 = k11 * x24 - x25 - s2 * x21;
-            let x27 = c4 * c4 - s4 * s4;
-            let x28 = c4 * s4;
-            let x29 = k12 * x14 - k13;
-            let x30 = x27 * x29;
-            let x31 = s5 * x28;
-            let x32 = k1 * x31 + k14 * x30;
-            let x33 = k10 * x18 + k1 * (s5 * x27) - k15 * (x28 * x29);
-            let x34 = k16 * x14 + k17 - k10 * x19 - x32;
-            let x35 = x19 - k18;
-            let x36 = k19 * c5 - k20;
-            let x37 = k16 * x14 + k21 + x32;
-            let x38 = k22 * c2 + c2 * x35;
-            let x39 = x34 + k23 + x37;
-            let x40 = x34 + k23 - x37;
-            let x41 = k22 * q3 + k24 * x36;
-            let x42 = k25 * (q3 * q3) + q3 * x36;
-            let x43 = x17 - k26 + k27 * x19;
-            let x44 = k2 * c5 - k28 + x20 - q3 * x35;
-            let x45 = x42 + k29 + x39 + x40;
-            let x46 = x42 + k30 + x39 - x40;
-            let x47 = s2 * x18;
-            let x48 = c2 * x18;
-            let x49 = s2 * x41 + k11 * x48 - s2 * x44 - c2 * x33;
-            let x50 = c2 * c2 - s2 * s2;
-            let x51 = c2 * s2;
-            let x52 = x43 + x45;
-            let x53 = k31 * x19 + k32 + k15 * (x51 * x22)
-                - k14 * (x43 - x45 + x50 * x52);
-            let pivot1 = x53 + k33;
-            if !(pivot1.get() > (k34 * x53 + k35).get()) {
+            let x21 = k9 * (s4 * x15) + c4 * x16 + q3 * x18;
+            let x22 = x20 - q3 * x19;
+            let x23 = c2 * x21;
+            let x24 = x17 - k10 * x19;
+            let x25 = x23 + s2 * x24;
+            let x26 = c4 * c4 - s4 * s4;
+            let x27 = c4 * s4;
+            let x28 = k11 * x14 - k12;
+            let x29 = x26 * x28;
+            let x30 = s5 * x27;
+            let x31 = k1 * x30 + k13 * x29;
+            let x32 = k14 * x18 + k1 * (s5 * x26) - k15 * (x27 * x28);
+            let x33 = k16 * x14 + k17 - k14 * x19 - x31;
+            let x34 = x19 - k18;
+            let x35 = k16 * x14 + k19 + x31;
+            let x36 = k20 * c2 + c2 * x34;
+            let x37 = x33 + k21 + x35;
+            let x38 = x33 + k21 - x35;
+            let x39 = q3 * (k22 * q3 + (k23 * c5 - k24));
+            let x40 = x17 - k25 + k26 * x19;
+            let x41 = x39 + k27 + x37 + x38;
+            let x42 = x39 + k28 + x37 - x38;
+            let x43 = s2 * x18;
+            let x44 = k29 * x18 - x32;
+            let x45 = k20 * q3 - k30 + k31 * c5 - x20 + q3 * x34;
+            let x46 = s2 * x45 + c2 * x44;
+            let x47 = c2 * c2 - s2 * s2;
+            let x48 = c2 * s2;
+            let x49 = x40 + x41;
+            let x50 = k32 * x19 + k33 + k15 * (x48 * x21)
+                - k13 * (x40 - x41 + x47 * x49);
+            let pivot1 = x50 + k34;
+            if !(pivot1.get() > (k35 * x50 + k36).get()) {
                 return ::core::option::Option::None;
             }
-            let x54 = x50 * x22 + x51 * x52;
-            let x55 = k36 * q3 - k20 + k19 * c5;
-            let x56 = k15 * (x51 * x18) + k14 * (x55 - x50 * x55);
-            let x57 = s2 * x4;
-            let x58 = k10 * x18 - x33;
-            let x59 = x33 + x58;
-            let x60 = x33 - x58;
-            let x61 = x59 + x60;
-            let x62 = k37 * x18 + k15 * (x51 * x23)
-                - k14 * (x61 + x50 * (k27 * x18 - x61));
-            let x63 = k11 * x24 + x25 - s2 * (k38 * x31 + k10 * x19 + k15 * x30);
-            let x64 = k39 * x48 + s2 * x23;
-            let x65 = c2 * x4;
-            let x66 = k40 * x65 - s2 * x11;
-            let x67 = s2 * x1;
-            let x68 = x59 - x60;
-            let x69 = x6 + k3 * x8;
-            let x70 = q3 * s5;
-            let x71 = k41 * x4 + k42 * x15;
-            let x72 = k6 * (x15 * x27) - k1 * (c5 * x28);
-            let x73 = k6 * x15 + x72;
-            let x74 = k2 * x4 - k6 * x15 + x72;
-            let x75 = x73 - x74;
-            let x76 = x73 + x74;
-            let x77 = k19 * x70 + x75 - x76;
-            let x78 = k1 * x1 - k3 * x9 - k9 * (s4 * x14);
-            let x79 = k43 * x4 + k15 * (x51 * x78)
-                - k14 * (x71 - x77 + x50 * (x71 + x77));
-            let x80 = k1 * x2 + k9 * (c4 * x14);
-            let x81 = k4 * x12 - s2 * (k2 * x5 + k42 * (x15 * x28) + k1 * (c5 * x27))
-                - c2 * (k2 * s5 - k3 * x8 - x80);
-            let x82 = k4 * x65 - c2 * (k2 * x4 + k42 * x15) + s2 * x78;
-            let x83 = k4 * x3 + c2 * (k1 * s5 - k2 * x2)
+            let x51 = x47 * x21 + x48 * x49;
+            let x52 = k37 * q3 - k24 + k23 * c5;
+            let x53 = k15 * (x48 * x18) + k13 * (x52 - x47 * x52);
+            let x54 = s2 * x4;
+            let x55 = k14 * x18 - x32;
+            let x56 = x32 + x55;
+            let x57 = x32 - x55;
+            let x58 = x56 + x57;
+            let x59 = k38 * x18 + k15 * (x48 * x22)
+                - k13 * (x58 + x47 * (k26 * x18 - x58));
+            let x60 = x23 + s2 * (k10 * x19 - k39 * x30 - k15 * x29);
+            let x61 = k10 * (c2 * x18) + s2 * x22;
+            let x62 = k31 * (c2 * x4) - s2 * x11;
+            let x63 = s2 * x1;
+            let x64 = x56 - x57;
+            let x65 = x6 + k3 * x8;
+            let x66 = q3 * s5;
+            let x67 = c5 * (k40 * c4 + k41 * s5);
+            let x68 = k6 * (x15 * x26) - k1 * (c5 * x27);
+            let x69 = k6 * x15 + x68;
+            let x70 = c5 * (k2 * c4 - k6 * s5) + x68;
+            let x71 = x69 - x70;
+            let x72 = x69 + x70;
+            let x73 = k23 * x66 + x71 - x72;
+            let x74 = k1 * x1 - k3 * x9 - k9 * (s4 * x14);
+            let x75 = k42 * x4 + k15 * (x48 * x74)
+                - k13 * (x67 - x73 + x47 * (x67 + x73));
+            let x76 = k1 * x2 + k9 * (c4 * x14);
+            let x77 = k4 * x12 - s2 * (k41 * (x15 * x27) + c5 * (k2 * s4 + k1 * x26))
+                - c2 * (k2 * s5 - k3 * x8 - x76);
+            let x78 = c2 * (k4 * x4 - c5 * (k2 * c4 + k41 * s5)) + s2 * x74;
+            let x79 = k4 * x3 + c2 * (k1 * s5 - k2 * x2)
                 - s2 * (k2 * c5 - k1 * x5 - k3 * (q3 * x1));
-            let x84 = k19 * x70 + x75 + x76;
-            let x85 = k3 * x8 + x80;
-            let x86 = k1 * x4 - k3 * (q3 * x2);
-            let x87 = qd3 * x56 - qd5 * x79 + qd4 * x62 + k15 * (qd2 * x54);
-            let x88 = qd1 * x54;
-            let x89 = x26 + x63;
-            let x90 = x13 + x81;
-            let x91 = qd6 * x3;
-            let x92 = k44 * x91 - qd5 * x90 + qd4 * x89
-                - k15 * (qd2 * x49 - qd3 * x38 + x88);
-            let x93 = qd1 * x56;
-            let x94 = x93 - k15 * (qd2 * x38);
-            let x95 = qd1 * x62;
-            let x96 = x66 + x82;
-            let x97 = qd6 * x67;
-            let x98 = k15 * (qd4 * x64) - k44 * x97 - qd5 * x96 - qd2 * x89 + x95;
-            let x99 = qd1 * x79;
-            let x100 = qd6 * x12;
-            let x101 = k44 * x100 - k15 * (qd5 * x83) + qd4 * x96 - qd2 * x90 + x99;
-            let x102 = qd4 * x67 + qd2 * x3 + qd5 * x12;
-            let x103 = x26 - x63;
-            let x104 = x13 - x81;
-            let x105 = qd5 * x104 - k44 * x91 - qd4 * x103 + k15 * x88;
-            let x106 = qd3 * x55 - qd5 * x84 - qd4 * x68;
-            let x107 = qd2 * x55;
-            let x108 = qd1 * x103;
-            let x109 = qd2 * x68;
-            let x110 = x69 + x85;
-            let x111 = qd6 * x2;
-            let x112 = k44 * x111 - k15 * (qd4 * x22) + qd5 * x110 + x108 - x109;
-            let x113 = qd1 * x104;
-            let x114 = qd2 * x84;
-            let x115 = qd6 * x4;
-            let x116 = k44 * x115 - k15 * (qd5 * x86) - qd4 * x110 + x113 + x114;
-            let x117 = qd1 * x3;
-            let x118 = qd4 * x2;
-            let x119 = qd5 * x4;
-            let x120 = x118 - x119 + x117;
-            let x121 = k15 * (qd4 * x47) - k19 * (qd5 * x57) + x93;
-            let x122 = x107 + k19 * (qd5 * x5) - k15 * (qd4 * x19);
-            let x123 = qd1 * x47 - qd2 * x19;
-            let x124 = qd1 * x57;
-            let x125 = qd2 * x5;
-            let x126 = -qd5 * c5 - x125 + x124;
-            let x127 = x66 - x82;
-            let x128 = -k44 * x97 - k15 * (qd3 * x47) - qd5 * x127 + qd2 * x103 + x95;
-            let x129 = x69 - x85;
-            let x130 = k44 * x111 + k15 * (qd3 * x19) + qd5 * x129 + x108 - x109;
-            let x131 = qd5 * x15;
-            let x132 = qd4 * x15;
-            let x133 = qd5 * s5;
-            let x134 = qd6 * s5;
-            let x135 = qd1 * x127 - qd2 * x129;
-            let x136 = k45 * x133 - k44 * x134 + k42 * x132 + x135;
-            let x137 = qd1 * x67;
-            let x138 = qd2 * x2;
-            let x139 = x133 + x138 - x137;
-            let x140 = k44 * x100 - k19 * (qd3 * x57) - qd4 * x127 + qd2 * x104 + x99;
-            let x141 = k44 * x115 + k19 * (qd3 * x5) + qd4 * x129 + x113 + x114;
-            let x142 = x124 - x125;
-            let x143 = k42 * x132 - k44 * x134 + x135;
-            let x144 = qd4 * s5 + qd2 * x4 + qd1 * x12;
-            let x145 = x119 - x118 + x117;
-            let x146 = x133 - x138 + x137;
-            let x147 = qd1 * s2;
-            let x148 = qd1 * c2;
-            let x149 = qd2 * x148;
-            let x150 = qd2 * x147;
-            let x151 = (x147 * x147).value();
-            let x152 = (x148 * x148).value();
-            let x153 = qd2 * qd2;
-            let x154 = x147 * x148;
-            let x155 = x153 + x151;
-            let x156 = x151 + x152;
-            let x157 = x151 - x152;
-            let x158 = qd2 * c4 + s4 * x147;
-            let x159 = c4 * x147 - qd2 * s4;
-            let x160 = qd4 + x148;
-            let x161 = (x158 * x158).value();
-            let x162 = (x159 * x159).value();
-            let x163 = (x160 * x160).value();
-            let x164 = x158 * x159;
-            let x165 = (x160 * x158).value();
-            let x166 = (x160 * x159).value();
-            let x167 = x161 - x162;
-            let x168 = s5 * x160 + c5 * x158;
-            let x169 = c5 * x160 - s5 * x158;
-            let x170 = qd5 - x159;
-            let x171 = (x168 * x168).value();
-            let x172 = (x169 * x169).value();
-            let x173 = (x170 * x170).value();
-            let x174 = x168 * x169;
-            let x175 = (x170 * x168).value();
-            let x176 = x170 * x169;
-            let x177 = x173 + x171;
-            let x178 = x171 - x172;
-            let x179 = c6 * x168 - s6 * x170;
-            let x180 = c6 * x170 + s6 * x168;
-            let x181 = qd6 + x169;
-            let x182 = x181 * x179;
-            let x183 = x181 * x180;
-            let x184 = s5 * x177;
-            let x185 = c5 * x177;
-            let x186 = q3 * x154;
-            let x187 = q3 * x149;
-            let x188 = k46 * c2 - q3 * x155;
-            let x189 = k11 * (qd1 * qd1) - k15 * (qd3 * x147 + x187);
-            let x190 = k46 * s2 - k15 * (qd2 * qd3) + x186;
-            let x191 = k10 * x156 - x189;
-            let x192 = s4 * x149;
-            let x193 = c4 * x149;
-            let x194 = s4 * x190 + c4 * x191;
-            let x195 = c4 * x190 - s4 * x191;
-            let x196 = x192 + qd4 * x159;
-            let x197 = qd4 * x158 - x193;
-            let x198 = x150 + x164;
-            let x199 = x165 + x197;
-            let x200 = x166 + x196;
-            let x201 = qd5 * x169 - s5 * x150 + c5 * x196;
-            let x202 = c5 * x150 + qd5 * x168 + s5 * x196;
-            let x203 = k3 * x174 - k47 * x197;
-            let x204 = x175 + x202;
-            let x205 = k0 * x176 - k1 * (x172 - x173) + k48 * x201 - k3 * x195
-                - k44 * (c6 * x183 - s6 * x182);
-            let x206 = k49 * x175 + k50 * x203 - k44 * x202;
-            let x207 = k48 * x174 - k0 * x197 + k1 * (x175 - x202)
-                - k44 * (s6 * x183 + c6 * x182) + k3 * (s5 * x188 + c5 * x194);
-            let x208 = c5 * x203;
-            let x209 = s5 * x203;
-            let x210 = c5 * x205;
-            let x211 = s5 * x206;
-            let x212 = s5 * x205;
-            let x213 = c5 * x206;
-            let x214 = k3 * x184 - k8 * x198 + x208;
-            let x215 = k8 * (x163 + x161) - k3 * x176 - k47 * x201;
-            let x216 = k8 * x200 + k3 * x185 - x209;
-            let x217 = k5 * (x162 - x163) - k8 * x188 + k51 * x200 - x211 + x210;
-            let x218 = k5 * x198 - x207;
-            let x219 = k5 * (x165 - x197) - k51 * x198 + k8 * x194 + x213 + x212;
-            let x220 = c4 * x214;
-            let x221 = s4 * x215;
-            let x222 = s4 * x214;
-            let x223 = c4 * x215;
-            let x224 = x223 + x222;
-            let x225 = c4 * x217;
-            let x226 = s4 * x218;
-            let x227 = s4 * x217;
-            let x228 = c4 * x218;
-            let x229 = k20 * x149 - k18 * x156 + k25 * x189 + x221 - x220;
-            let x230 = k52 * x154 - k25 * x190 - x224;
-            let x231 = k52 * x155 + k25 * x188 - x216;
-            let x232 = k53 * x150 - k28 * x154 + k18 * x190 + k10 * x224 - x219;
-            let x233 = k54 * x149 - k28 * (x152 - x153) + k18 * x188 + k52 * x189
-                - k10 * x216 - q3 * x229 + x227 - x228;
-            let x234 = tau1 + k11 * (s2 * x231 + c2 * x230) + c2 * x232 - s2 * x233;
-            let x235 = (k11 * x47 - c2 * x41 + c2 * x44 - s2 * x33) / pivot1;
-            let x236 = (-k22 * s2 - s2 * x35) / pivot1;
-            let x237 = (k11 * (c2 * x19) + s2 * x22 - c2 * x21) / pivot1;
-            let x238 = (-k4 * (c2 * x5 - s2 * s5) - c2 * x7 - s2 * x10) / pivot1;
-            let x239 = (k44 * (c2 * c5 - s2 * x2)) / pivot1;
-            let x240 = pivot1 * x235;
-            let pivot2 = x46 - x235 * x240;
-            if !(pivot2.get() > (k34 * x46).get()) {
+            let x80 = k23 * x66 + x71 + x72;
+            let x81 = k3 * x8 + x76;
+            let x82 = k1 * x4 - k3 * (q3 * x2);
+            let x83 = qd3 * x53 - qd5 * x75 + qd4 * x59 + k15 * (qd2 * x51);
+            let x84 = qd1 * x51;
+            let x85 = x25 - x60;
+            let x86 = x13 + x77;
+            let x87 = qd6 * x3;
+            let x88 = qd4 * x85 - k43 * x87 + qd5 * x86
+                + k15 * (qd2 * x46 - qd3 * x36 + x84);
+            let x89 = qd1 * x53;
+            let x90 = x89 - k15 * (qd2 * x36);
+            let x91 = qd1 * x59;
+            let x92 = x62 + x78;
+            let x93 = qd6 * x63;
+            let x94 = k15 * (qd4 * x61) - k43 * x93 - qd5 * x92 + qd2 * x85 + x91;
+            let x95 = qd1 * x75;
+            let x96 = qd6 * x12;
+            let x97 = k43 * x96 - k15 * (qd5 * x79) + qd4 * x92 - qd2 * x86 + x95;
+            let x98 = qd4 * x63 + qd2 * x3 + qd5 * x12;
+            let x99 = x25 + x60;
+            let x100 = x13 - x77;
+            let x101 = qd4 * x99 - k43 * x87 + qd5 * x100 + k15 * x84;
+            let x102 = qd3 * x52 - qd5 * x80 - qd4 * x64;
+            let x103 = qd2 * x52;
+            let x104 = qd1 * x99;
+            let x105 = qd2 * x64;
+            let x106 = x65 + x81;
+            let x107 = qd6 * x2;
+            let x108 = k15 * (qd4 * x21) - k43 * x107 - qd5 * x106 + x104 + x105;
+            let x109 = qd1 * x100;
+            let x110 = qd2 * x80;
+            let x111 = qd6 * x4;
+            let x112 = k43 * x111 - k15 * (qd5 * x82) - qd4 * x106 + x110 + x109;
+            let x113 = qd1 * x3;
+            let x114 = qd4 * x2;
+            let x115 = qd5 * x4;
+            let x116 = x114 - x115 + x113;
+            let x117 = k15 * (qd4 * x43) - k23 * (qd5 * x54) + x89;
+            let x118 = x103 + k23 * (qd5 * x5) - k15 * (qd4 * x19);
+            let x119 = qd1 * x43 - qd2 * x19;
+            let x120 = qd1 * x54;
+            let x121 = qd2 * x5;
+            let x122 = -qd5 * c5 - x121 + x120;
+            let x123 = x62 - x78;
+            let x124 = -k43 * x93 - k15 * (qd3 * x43) - qd5 * x123 - qd2 * x99 + x91;
+            let x125 = x65 - x81;
+            let x126 = -k43 * x107 - k15 * (qd3 * x19) - qd5 * x125 + x104 + x105;
+            let x127 = qd5 * x15;
+            let x128 = qd4 * x15;
+            let x129 = qd5 * s5;
+            let x130 = qd1 * x123 - qd2 * x125;
+            let x131 = (k44 * qd5 - k43 * qd6) * s5 + k41 * x128 + x130;
+            let x132 = qd1 * x63;
+            let x133 = qd2 * x2;
+            let x134 = x129 + x133 - x132;
+            let x135 = k43 * x96 - k23 * (qd3 * x54) - qd4 * x123 + qd2 * x100 + x95;
+            let x136 = k43 * x111 + k23 * (qd3 * x5) + qd4 * x125 + x110 + x109;
+            let x137 = x120 - x121;
+            let x138 = k41 * x128 - k43 * (qd6 * s5) + x130;
+            let x139 = qd4 * s5 + qd2 * x4 + qd1 * x12;
+            let x140 = x115 - x114 + x113;
+            let x141 = x129 - x133 + x132;
+            let x142 = qd1 * s2;
+            let x143 = qd1 * c2;
+            let x144 = qd2 * x143;
+            let x145 = qd2 * x142;
+            let x146 = (x142 * x142).value();
+            let x147 = (x143 * x143).value();
+            let x148 = qd2 * qd2;
+            let x149 = x142 * x143;
+            let x150 = x148 + x146;
+            let x151 = x146 + x147;
+            let x152 = x146 - x147;
+            let x153 = qd2 * c4 + s4 * x142;
+            let x154 = c4 * x142 - qd2 * s4;
+            let x155 = qd4 + x143;
+            let x156 = (x153 * x153).value();
+            let x157 = (x154 * x154).value();
+            let x158 = (x155 * x155).value();
+            let x159 = x153 * x154;
+            let x160 = (x155 * x153).value();
+            let x161 = (x155 * x154).value();
+            let x162 = x156 - x157;
+            let x163 = s5 * x155 + c5 * x153;
+            let x164 = c5 * x155 - s5 * x153;
+            let x165 = qd5 - x154;
+            let x166 = (x163 * x163).value();
+            let x167 = (x164 * x164).value();
+            let x168 = (x165 * x165).value();
+            let x169 = x163 * x164;
+            let x170 = (x165 * x163).value();
+            let x171 = x165 * x164;
+            let x172 = x168 + x166;
+            let x173 = x166 - x167;
+            let x174 = c6 * x163 - s6 * x165;
+            let x175 = c6 * x165 + s6 * x163;
+            let x176 = qd6 + x164;
+            let x177 = x176 * x174;
+            let x178 = x176 * x175;
+            let x179 = q3 * x149;
+            let x180 = q3 * x144;
+            let x181 = k45 * c2 - q3 * x150;
+            let x182 = k29 * (qd1 * qd1) - k15 * (qd3 * x142 + x180);
+            let x183 = k45 * s2 - k15 * (qd2 * qd3) + x179;
+            let x184 = k14 * x151 - x182;
+            let x185 = s4 * x144;
+            let x186 = c4 * x144;
+            let x187 = s4 * x183 + c4 * x184;
+            let x188 = c4 * x183 - s4 * x184;
+            let x189 = x185 + qd4 * x154;
+            let x190 = qd4 * x153 - x186;
+            let x191 = x145 + x159;
+            let x192 = x160 + x190;
+            let x193 = x161 + x189;
+            let x194 = qd5 * x164 - s5 * x145 + c5 * x189;
+            let x195 = c5 * x145 + qd5 * x163 + s5 * x189;
+            let x196 = k3 * x169 - k46 * x190;
+            let x197 = x170 + x195;
+            let x198 = k0 * x171 - k1 * (x167 - x168) + k47 * x194 - k3 * x188
+                - k43 * (c6 * x178 - s6 * x177);
+            let x199 = k48 * x170 + k49 * x196 - k43 * x195;
+            let x200 = k47 * x169 - k0 * x190 + k1 * (x170 - x195)
+                - k43 * (s6 * x178 + c6 * x177) + k3 * (s5 * x181 + c5 * x187);
+            let x201 = k3 * (s5 * x172) - k8 * x191 + c5 * x196;
+            let x202 = k8 * (x158 + x156) - k3 * x171 - k46 * x194;
+            let x203 = k8 * x193 + k3 * (c5 * x172) - s5 * x196;
+            let x204 = k5 * (x157 - x158) - k8 * x181 + k50 * x193 - s5 * x199
+                + c5 * x198;
+            let x205 = k5 * x191 - x200;
+            let x206 = k5 * (x160 - x190) - k50 * x191 + k8 * x187 + c5 * x199
+                + s5 * x198;
+            let x207 = c4 * x202 + s4 * x201;
+            let x208 = k24 * x144 - k18 * x151 + k22 * x182 + s4 * x202 - c4 * x201;
+            let x209 = k51 * x149 - k22 * x183 - x207;
+            let x210 = k51 * x150 + k22 * x181 - x203;
+            let x211 = x142 * (k52 * qd2 - k53 * x143) + k18 * x183 + k14 * x207 - x206;
+            let x212 = k54 * x144 - k53 * (x147 - x148) + k18 * x181 + k51 * x182
+                - k14 * x203 - q3 * x208 + s4 * x204 - c4 * x205;
+            let x213 = tau1 + k29 * (s2 * x210 + c2 * x209) + c2 * x211 - s2 * x212;
+            let x214 = (s2 * x44 - c2 * x45) / pivot1;
+            let x215 = (-k20 * s2 - s2 * x34) / pivot1;
+            let x216 = (s2 * x21 - c2 * x24) / pivot1;
+            let x217 = (-k4 * (c2 * x5 - s2 * s5) - c2 * x7 - s2 * x10) / pivot1;
+            let x218 = (k43 * (c2 * c5 - s2 * x2)) / pivot1;
+            let x219 = pivot1 * x214;
+            let pivot2 = x42 - x214 * x219;
+            if !(pivot2.get() > (k35 * x42).get()) {
                 return ::core::option::Option::None;
             }
-            let x241 = (-x18 - x236 * x240) / pivot2;
-            let x242 = (x23 - x237 * x240) / pivot2;
-            let x243 = (x11 - x238 * x240) / pivot2;
-            let x244 = (-k44 * x1 - x239 * x240) / pivot2;
-            let x245 = pivot1 * x236;
-            let x246 = pivot2 * x241;
-            let x247 = x236 * x245 - k25 + x241 * x246;
-            let pivot3 = -x247;
+            let x220 = (-x18 - x215 * x219) / pivot2;
+            let x221 = (x22 - x216 * x219) / pivot2;
+            let x222 = (x11 - x217 * x219) / pivot2;
+            let x223 = (-k43 * x1 - x218 * x219) / pivot2;
+            let x224 = pivot1 * x215;
+            let x225 = pivot2 * x220;
+            let x226 = x215 * x224 - k22 + x220 * x225;
+            let pivot3 = -x226;
             if !(pivot3.get() > k55.get()) {
                 return ::core::option::Option::None;
             }
-            let x248 = (-x237 * x245 - x242 * x246) / pivot3;
-            let x249 = (-k3 * s5 - x238 * x245 - x243 * x246) / pivot3;
-            let x250 = (-x239 * x245 - x244 * x246) / pivot3;
-            let x251 = pivot1 * x237;
-            let x252 = pivot2 * x242;
-            let x253 = x247 * x248;
-            let x254 = x17 + x237 * x251 + x242 * x252 - x248 * x253;
-            let pivot4 = -x254;
-            if !(pivot4.get() > (-k34 * x17).get()) {
+            let x227 = (-x216 * x224 - x221 * x225) / pivot3;
+            let x228 = (-k3 * s5 - x217 * x224 - x222 * x225) / pivot3;
+            let x229 = (-x218 * x224 - x223 * x225) / pivot3;
+            let x230 = pivot1 * x216;
+            let x231 = pivot2 * x221;
+            let x232 = x226 * x227;
+            let x233 = x17 + x216 * x230 + x221 * x231 - x227 * x232;
+            let pivot4 = -x233;
+            if !(pivot4.get() > (-k35 * x17).get()) {
                 return ::core::option::Option::None;
             }
-            let x255 = (-k1 * c5 - x238 * x251 - x243 * x252 + x249 * x253) / pivot4;
-            let x256 = (k44 * c5 - x239 * x251 - x244 * x252 + x250 * x253) / pivot4;
-            let x257 = pivot1 * x238;
-            let x258 = pivot2 * x243;
-            let x259 = x247 * x249;
-            let x260 = x254 * x255;
-            let x261 = x238 * x257 - k0 + x243 * x258 - x249 * x259 - x255 * x260;
-            let pivot5 = -x261;
+            let x234 = (-k1 * c5 - x217 * x230 - x222 * x231 + x228 * x232) / pivot4;
+            let x235 = (k43 * c5 - x218 * x230 - x223 * x231 + x229 * x232) / pivot4;
+            let x236 = pivot1 * x217;
+            let x237 = pivot2 * x222;
+            let x238 = x226 * x228;
+            let x239 = x233 * x234;
+            let x240 = x217 * x236 - k0 + x222 * x237 - x228 * x238 - x234 * x239;
+            let pivot5 = -x240;
             if !(pivot5.get() > k56.get()) {
                 return ::core::option::Option::None;
             }
-            let x262 = (-x239 * x257 - x244 * x258 + x250 * x259 + x256 * x260) / pivot5;
-            let pivot6 = -x239 * (pivot1 * x239) + k44 - x244 * (pivot2 * x244)
-                + x250 * (x247 * x250) + x256 * (x254 * x256) + x262 * (x261 * x262);
+            let x241 = (-x218 * x236 - x223 * x237 + x229 * x238 + x235 * x239) / pivot5;
+            let pivot6 = -x218 * (pivot1 * x218) + k43 - x223 * (pivot2 * x223)
+                + x229 * (x226 * x229) + x235 * (x233 * x235) + x241 * (x240 * x241);
             if !(pivot6.get() > k57.get()) {
                 return ::core::option::Option::None;
             }
-            let x263 = tau2 + k58 * x154 - k52 * x190 - x225 - x226 - q3 * x230
-                - x234 * x235;
-            let x264 = tau3 - x231 - x234 * x236 - x263 * x241;
-            let x265 = tau4 - x219 - x234 * x237 - x263 * x242 - x264 * x248;
-            let x266 = tau5 + x207 - x234 * x238 - x263 * x243 - x264 * x249
-                - x265 * x255;
-            let x267 = (tau6 + k44 * x202 - x234 * x239 - x263 * x244 - x264 * x250
-                - x265 * x256 - x266 * x262) / pivot6;
-            let x268 = x266 / pivot5 - x262 * x267;
-            let x269 = x265 / pivot4 - x256 * x267 - x255 * x268;
-            let x270 = x264 / pivot3 - x250 * x267 - x249 * x268 - x248 * x269;
-            let x271 = x263 / pivot2 - x244 * x267 - x243 * x268 - x242 * x269
-                - x241 * x270;
-            let x272 = x234 / pivot1 - x239 * x267 - x238 * x268 - x237 * x269
-                - x236 * x270 - x235 * x271;
-            let x273 = s4 * x148;
-            let x274 = c4 * x148;
-            let x275 = c5 * x273 - s5 * x147;
-            let x276 = c5 * x147 + s5 * x273;
-            let x277 = x275 * x169 - x276 * x168;
-            let x278 = (x274 * x170).value();
-            let x279 = x275 * x168 - x278;
-            let x280 = (x147 * x160).value();
-            let x281 = x170 * x276 + x274 * x169;
-            let x282 = x181 * (c6 * x274 - s6 * x275) + x276 * x180;
-            let x283 = x181 * (s6 * x274 + c6 * x275) - x276 * x179;
-            let x284 = x170 * x275 - x274 * x168;
-            let x285 = c5 * x159;
-            let x286 = s5 * x159;
-            let x287 = x285 * x169 - x286 * x168;
-            let x288 = (x158 * x170).value();
-            let x289 = x288 + x285 * x168;
-            let x290 = x170 * x286 - x158 * x169;
-            let x291 = x181 * (c6 * x158 + s6 * x285) - x286 * x180;
-            let x292 = x181 * (c6 * x285 - s6 * x158) - x286 * x179;
-            let x293 = x170 * x285 + x158 * x168;
-            let x294 = x181 * (s6 * x169) - x168 * x180;
-            let x295 = x181 * (c6 * x169) - x168 * x179;
-            let x296 = k46 * c2 - q3 * x157;
-            let x297 = x149 + x273 * x159 + x274 * x158;
-            let x298 = qd4 * x273 + c4 * x150;
-            let x299 = x277 - x298;
-            let x300 = k19 * (s5 * x279) - k8 * x297 + k3 * (c5 * x299);
-            let x301 = qd4 * x274 - s4 * x150;
-            let x302 = s5 * x149 + qd5 * x276 - c5 * x301;
-            let x303 = k59 * (x273 * x158 - x280) + k47 * (x281 + x302);
-            let x304 = c4 * x303 + s4 * x300;
-            let x305 = k52 * x157 + k25 * x296 + x304;
-            let x306 = k60 * s2 + k61 * x186;
-            let x307 = x160 * x274 + x301 - x147 * x159;
-            let x308 = k8 * x307 + k19 * (c5 * x279) - k3 * (s5 * x299);
-            let x309 = k20 * x154 - k62 * x306 - x308;
-            let x310 = qd3 * x148 - q3 * x150;
-            let x311 = k3 * (c4 * x296) - k19 * (s4 * x310) + k0 * x281
-                + k45 * (x278 - x276 * x169) + k48 * x302
-                - k44 * (c6 * x282 + s6 * x283);
-            let x312 = c5 * x149 + qd5 * x275 + s5 * x301;
-            let x313 = k49 * x284 - k44 * x312 + k1 * x299;
-            let x314 = k63 * (x280 + x274 * x159) + k64 * x306 + k51 * x307 - s5 * x313
-                - c5 * x311;
-            let x315 = k59 * (c4 * x310) + k8 * (s4 * x296);
-            let x316 = -k0 * x298 - k65 * (s5 * x306) + k48 * x277 + k1 * (x284 - x312)
-                + k66 * (c5 * x315) + k44 * (s6 * x282 - c6 * x283);
-            let x317 = k5 * x297 - x316;
-            let x318 = k51 * x297 - k5 * (x160 * x273 - x147 * x158 - x298) - x315
-                - c5 * x313 + s5 * x311;
-            let x319 = k19 * x192 - k3 * (c4 * x154);
-            let x320 = k8 * x155 + c5 * x319;
-            let x321 = k59 * x193 + k8 * (s4 * x154);
-            let x322 = k3 * (s5 * x155) - k66 * (c5 * x321);
-            let x323 = x321 + s5 * x319;
-            let x324 = x196 - x287;
-            let x325 = k8 * x167 + k19 * (s5 * x289) - k3 * (c5 * x324);
-            let x326 = qd5 * x286 + c5 * x197;
-            let x327 = k59 * x164 + k47 * (x290 + x326);
-            let x328 = c4 * x327 - x221 + x220 + s4 * x325;
-            let x329 = k8 * x199 - k19 * (c5 * x289) - k3 * (s5 * x324);
-            let x330 = k45 * (x288 + x286 * x169) - k0 * x290 - k48 * x326 + k3 * x194
-                - k44 * (c6 * x291 - s6 * x292);
-            let x331 = qd5 * x285 - s5 * x197;
-            let x332 = k49 * x293 - k44 * x331 - k1 * x324;
-            let x333 = k63 * x164 + k51 * x199 + s5 * x332 - c5 * x330;
-            let x334 = k0 * x196 - k48 * x287 - k1 * (x293 - x331) - k3 * (c5 * x195)
-                + k44 * (s6 * x291 + c6 * x292);
-            let x335 = k5 * x167 - x334;
-            let x336 = k51 * x167 + k5 * (x166 - x196) + k8 * x195 + c5 * x332
-                + s5 * x330;
-            let x337 = x209 - k19 * (s5 * x174) - k3 * (x185 - c5 * x178);
-            let x338 = s4 * x337 - k3 * (c4 * x204);
-            let x339 = x208 - k19 * (c5 * x174) + k3 * (x184 - s5 * x178);
-            let x340 = k45 * x174 - k0 * x175 - k48 * x202
-                - k44 * (c6 * x294 - s6 * x295);
-            let x341 = k49 * x176 - k1 * x178 - k44 * x201;
-            let x342 = s5 * x341 + x213 + x212 - c5 * x340;
-            let x343 = k48 * x178 - k1 * (x176 - x201) + k44 * (s6 * x294 + c6 * x295)
-                - k3 * (c5 * x188 - s5 * x194);
-            let x344 = c5 * x341 - x211 + x210 + s5 * x340;
-            let x345 = s2 * x232
-                - c2 * (k53 * x149 + k28 * x157 + k18 * x296 + k10 * x304 + x318)
-                + c2 * x233 + k11 * (-c2 * x231 - s2 * x309 + s2 * x230 + c2 * x305)
+            let x242 = tau2 + k58 * x149 - k51 * x183 - c4 * x204 - s4 * x205 - q3 * x209
+                - x213 * x214;
+            let x243 = tau3 - x210 - x213 * x215 - x242 * x220;
+            let x244 = tau4 - x206 - x213 * x216 - x242 * x221 - x243 * x227;
+            let x245 = tau5 + x200 - x213 * x217 - x242 * x222 - x243 * x228
+                - x244 * x234;
+            let x246 = (tau6 + k43 * x195 - x213 * x218 - x242 * x223 - x243 * x229
+                - x244 * x235 - x245 * x241) / pivot6;
+            let x247 = x245 / pivot5 - x241 * x246;
+            let x248 = x244 / pivot4 - x235 * x246 - x234 * x247;
+            let x249 = x243 / pivot3 - x229 * x246 - x228 * x247 - x227 * x248;
+            let x250 = x242 / pivot2 - x223 * x246 - x222 * x247 - x221 * x248
+                - x220 * x249;
+            let x251 = x213 / pivot1 - x218 * x246 - x217 * x247 - x216 * x248
+                - x215 * x249 - x214 * x250;
+            let x252 = s4 * x143;
+            let x253 = c4 * x143;
+            let x254 = c5 * x252 - s5 * x142;
+            let x255 = c5 * x142 + s5 * x252;
+            let x256 = x254 * x164 - x255 * x163;
+            let x257 = (x253 * x165).value();
+            let x258 = x254 * x163 - x257;
+            let x259 = (x142 * x155).value();
+            let x260 = x165 * x255 + x253 * x164;
+            let x261 = x176 * (c6 * x253 - s6 * x254) + x255 * x175;
+            let x262 = x176 * (s6 * x253 + c6 * x254) - x255 * x174;
+            let x263 = x165 * x254 - x253 * x163;
+            let x264 = c5 * x154;
+            let x265 = s5 * x154;
+            let x266 = x264 * x164 - x265 * x163;
+            let x267 = (x153 * x165).value();
+            let x268 = x267 + x264 * x163;
+            let x269 = x165 * x265 - x153 * x164;
+            let x270 = x176 * (c6 * x153 + s6 * x264) - x265 * x175;
+            let x271 = x176 * (c6 * x264 - s6 * x153) - x265 * x174;
+            let x272 = x165 * x264 + x153 * x163;
+            let x273 = x176 * (s6 * x164) - x163 * x175;
+            let x274 = x176 * (c6 * x164) - x163 * x174;
+            let x275 = k45 * c2 - q3 * x152;
+            let x276 = x144 + x252 * x154 + x253 * x153;
+            let x277 = qd4 * x252 + c4 * x145;
+            let x278 = x256 - x277;
+            let x279 = k23 * (s5 * x258) - k8 * x276 + k3 * (c5 * x278);
+            let x280 = qd4 * x253 - s4 * x145;
+            let x281 = s5 * x144 + qd5 * x255 - c5 * x280;
+            let x282 = k59 * (x252 * x153 - x259) + k46 * (x260 + x281);
+            let x283 = c4 * x282 + s4 * x279;
+            let x284 = k51 * x152 + k22 * x275 + x283;
+            let x285 = k60 * s2 + k61 * x179;
+            let x286 = x155 * x253 + x280 - x142 * x154;
+            let x287 = k8 * x286 + k23 * (c5 * x258) - k3 * (s5 * x278);
+            let x288 = k24 * x149 - k62 * x285 - x287;
+            let x289 = qd3 * x143 - q3 * x145;
+            let x290 = k3 * (c4 * x275) - k23 * (s4 * x289) + k0 * x260
+                + k44 * (x257 - x255 * x164) + k47 * x281
+                - k43 * (c6 * x261 + s6 * x262);
+            let x291 = c5 * x144 + qd5 * x254 + s5 * x280;
+            let x292 = k48 * x263 - k43 * x291 + k1 * x278;
+            let x293 = k63 * (x259 + x253 * x154) + k64 * x285 + k50 * x286 - s5 * x292
+                - c5 * x290;
+            let x294 = k59 * (c4 * x289) + k8 * (s4 * x275);
+            let x295 = -k0 * x277 - k65 * (s5 * x285) + k47 * x256 + k1 * (x263 - x291)
+                + k66 * (c5 * x294) + k43 * (s6 * x261 - c6 * x262);
+            let x296 = k5 * x276 - x295;
+            let x297 = k50 * x276 - k5 * (x155 * x252 - x142 * x153 - x277) - x294
+                - c5 * x292 + s5 * x290;
+            let x298 = k23 * x185 - k3 * (c4 * x149);
+            let x299 = k8 * x150 + c5 * x298;
+            let x300 = k59 * x186 + k8 * (s4 * x149);
+            let x301 = k3 * (s5 * x150) - k66 * (c5 * x300);
+            let x302 = x300 + s5 * x298;
+            let x303 = x189 - x266;
+            let x304 = qd5 * x265 + c5 * x190;
+            let x305 = k59 * x159 + k46 * (x269 + x304) + x201;
+            let x306 = k8 * x162 + k23 * (s5 * x268) - x202 - k3 * (c5 * x303);
+            let x307 = c4 * x305 + s4 * x306;
+            let x308 = k8 * x192 - k23 * (c5 * x268) - k3 * (s5 * x303);
+            let x309 = k44 * (x267 + x265 * x164) - k0 * x269 - k47 * x304 + k3 * x187
+                - k43 * (c6 * x270 - s6 * x271);
+            let x310 = qd5 * x264 - s5 * x190;
+            let x311 = k48 * x272 - k43 * x310 - k1 * x303;
+            let x312 = k0 * x189 - k47 * x266 - k1 * (x272 - x310) - k3 * (c5 * x188)
+                + k43 * (s6 * x270 + c6 * x271);
+            let x313 = k5 * x162 - x312 + x204;
+            let x314 = k63 * x159 + k50 * x192 + s5 * x311 - x205 - c5 * x309;
+            let x315 = k50 * x162 + k5 * (x161 - x189) + k8 * x188 + c5 * x311
+                + s5 * x309;
+            let x316 = x172 - x173;
+            let x317 = k23 * x169 - x196;
+            let x318 = k3 * (c5 * x316) + s5 * x317;
+            let x319 = k3 * (c4 * x197) + s4 * x318;
+            let x320 = k3 * (s5 * x316) - c5 * x317;
+            let x321 = k47 * x195 - x163 * (k44 * x164 - k0 * x165) + x199
+                + k43 * (c6 * x273 - s6 * x274);
+            let x322 = k48 * x171 - k1 * x173 - k43 * x194 + x198;
+            let x323 = c5 * x321 + s5 * x322;
+            let x324 = k47 * x173 - k1 * (x171 - x194) + k43 * (s6 * x273 + c6 * x274)
+                - k3 * (c5 * x181 - s5 * x187);
+            let x325 = c5 * x322 - s5 * x321;
+            let x326 = k29 * (c2 * (x210 - x284) - s2 * (x209 - x288))
+                + c2 * (k52 * x144 + k53 * x152 + k18 * x275 + k14 * x283 + x297 - x212)
                 - s2
-                    * (k54 * x150 - k67 * x154 + x306 + k20 * x310 + k10 * x308
-                        - q3 * (k20 * x150 + k36 * x310 - s4 * x303 + c4 * x300)
-                        + c4 * x317 - s4 * x314) - k44 * (x3 * x267) + x13 * x268
-                - x26 * x269 - x38 * x270 + x49 * x271 + k15 * (x54 * x272);
-            let x346 = k58 * x157 + k52 * x296 + s4 * x317 - q3 * x305 + c4 * x314
-                + x49 * x272;
-            let x347 = (x38 * x272).value();
-            let x348 = x309 - x347;
-            let x349 = x318 + x26 * x272;
-            let x350 = x316 - x13 * x272;
-            let x351 = x312 + x3 * x272;
-            let x352 = k22 * (c2 * x154 + s2 * x155) - c2 * (k18 * x154 - x323)
+                    * (-x142 * (k54 * qd2 - k67 * x143) - x285 - k24 * x289 - k14 * x287
+                        + q3 * (k24 * x145 + k37 * x289 - s4 * x282 + c4 * x279)
+                        - c4 * x296 + x211 + s4 * x293) + k43 * (x3 * x246) - x13 * x247
+                - x25 * x248 + x36 * x249 - x46 * x250 - k15 * (x51 * x251);
+            let x327 = k58 * x152 + k51 * x275 + s4 * x296 - q3 * x284 + c4 * x293
+                + x46 * x251;
+            let x328 = (x36 * x251).value();
+            let x329 = x288 - x328;
+            let x330 = x297 - x25 * x251;
+            let x331 = x295 - x13 * x251;
+            let x332 = x291 + x3 * x251;
+            let x333 = k20 * (c2 * x149 + s2 * x150) - c2 * (k18 * x149 - x302)
                 - s2
-                    * (k20 * x149 + k18 * x155 - k36 * x187 - s4 * x320 + c4 * x322
-                        + x229) - k3 * (x57 * x268) + x47 * x269 - x38 * x271
-                + x56 * x272;
-            let x353 = k52 * x154 - k25 * x186 + c4 * x320 + s4 * x322 + x230
-                + k3 * (x5 * x268) - x19 * x269 + x55 * x271 - x347;
-            let x354 = (x47 * x272).value();
-            let x355 = (x19 * x271).value();
-            let x356 = x323 - x355 + x354;
-            let x357 = (x57 * x272).value();
-            let x358 = (x5 * x271).value();
-            let x359 = x322 - k3 * (x357 - x358);
-            let x360 = k11 * (c2 * x328 - s2 * x329) - c2 * (k10 * x328 - x336)
+                    * (k24 * x144 + k18 * x150 - k37 * x180 - s4 * x299 + c4 * x301
+                        + x208) - k3 * (x54 * x247) + x43 * x248 - x36 * x250
+                + x53 * x251;
+            let x334 = k51 * x149 - k22 * x179 + c4 * x299 + s4 * x301 + x209
+                + k3 * (x5 * x247) - x19 * x248 + x52 * x250 - x328;
+            let x335 = (x43 * x251).value();
+            let x336 = (x19 * x250).value();
+            let x337 = x302 - x336 + x335;
+            let x338 = (x54 * x251).value();
+            let x339 = (x5 * x250).value();
+            let x340 = x301 - k3 * (x338 - x339);
+            let x341 = k29 * (c2 * x307 - s2 * x308) - c2 * (k14 * x307 - x315)
                 + s2
-                    * (k10 * x329 + x225 + x226 + c4 * x335
-                        - q3 * (x223 + s4 * x327 + x222 - c4 * x325) - s4 * x333)
-                - k44 * (x67 * x267) - x66 * x268 + x64 * x269 - x47 * x270 - x63 * x271
-                + x62 * x272;
-            let x361 = x227 + q3 * x328 + s4 * x335 - x228 + c4 * x333
-                - k44 * (x2 * x267) - x69 * x268 + x22 * x269 - x19 * x270 + x68 * x271
-                + x63 * x272;
-            let x362 = x329 + x355 - x354;
-            let x363 = x336 - x22 * x271 + x64 * x272;
-            let x364 = x334 + x69 * x271 - x66 * x272;
-            let x365 = x331 - x2 * x271 + x67 * x272;
-            let x366 = k11 * (s2 * x339 + c2 * x338) - c2 * (k10 * x338 + x344)
-                - s2
-                    * (k10 * x339 - q3 * (k3 * (s4 * x204) + c4 * x337) - c4 * x343
-                        - s4 * x342) + k44 * (x12 * x267) - x83 * x268 + x82 * x269
-                - k3 * (x57 * x270) - x81 * x271 + x79 * x272;
-            let x367 = q3 * x338 + s4 * x343 - c4 * x342 - k44 * (x4 * x267) + x86 * x268
-                + x85 * x269 - k3 * (x5 * x270) - x84 * x271 + x81 * x272;
-            let x368 = x339 + k3 * (-c5 * x268 - x358 + x357);
-            let x369 = x344 - k44 * (s5 * x267) + k1 * (s5 * x268) + k42 * (x15 * x269)
-                + x85 * x271 - x82 * x272;
-            let x370 = s5 * x269;
-            let x371 = x343 + k1 * x370 - k3 * (c5 * x270) + x86 * x271 + x83 * x272;
-            let x372 = x201 + x370 + x4 * x271 + x12 * x272;
-            let x373 = x236 - x235 * x241;
-            let x374 = x237 - x235 * x242 - x373 * x248;
-            let x375 = x238 - x235 * x243 - x373 * x249 - x374 * x255;
-            let x376 = x239 - x235 * x244 - x373 * x250 - x374 * x256 - x375 * x262;
-            let x377 = x242 - x241 * x248;
-            let x378 = x243 - x241 * x249 - x377 * x255;
-            let x379 = x244 - x241 * x250 - x377 * x256 - x378 * x262;
-            let x380 = x249 - x248 * x255;
-            let x381 = x250 - x248 * x256 - x380 * x262;
-            let x382 = x256 - x255 * x262;
-            let x383 = k68 / pivot2;
-            let x384 = k68 / pivot3;
-            let x385 = k68 / pivot4;
-            let x386 = k68 / pivot5;
+                    * (k14 * x308 + q3 * (c4 * x306 - s4 * x305) + c4 * x313 - s4 * x314)
+                - k43 * (x63 * x246) - x62 * x247 + x61 * x248 - x43 * x249 - x60 * x250
+                + x59 * x251;
+            let x342 = q3 * x307 + s4 * x313 + c4 * x314 - k43 * (x2 * x246) - x65 * x247
+                + x21 * x248 - x19 * x249 + x64 * x250 + x60 * x251;
+            let x343 = x308 + x336 - x335;
+            let x344 = x315 - x21 * x250 + x61 * x251;
+            let x345 = x312 + x65 * x250 - x62 * x251;
+            let x346 = x310 - x2 * x250 + x63 * x251;
+            let x347 = k29 * (c2 * x319 - s2 * x320) - c2 * (k14 * x319 - x325)
+                + s2
+                    * (k14 * x320 + q3 * (c4 * x318 - k3 * (s4 * x197)) - c4 * x324
+                        - s4 * x323) - k43 * (x12 * x246) + x79 * x247 - x78 * x248
+                + k3 * (x54 * x249) + x77 * x250 - x75 * x251;
+            let x348 = q3 * x319 - s4 * x324 + c4 * x323 + k43 * (x4 * x246) - x82 * x247
+                - x81 * x248 + k3 * (x5 * x249) + x80 * x250 - x77 * x251;
+            let x349 = x320 + k3 * (-c5 * x247 - x339 + x338);
+            let x350 = x325 - s5 * (k43 * x246 - k1 * x247) + k41 * (x15 * x248)
+                + x81 * x250 - x78 * x251;
+            let x351 = s5 * x248;
+            let x352 = x324 + k1 * x351 - k3 * (c5 * x249) + x82 * x250 + x79 * x251;
+            let x353 = x194 + x351 + x4 * x250 + x12 * x251;
+            let x354 = x215 - x214 * x220;
+            let x355 = x216 - x214 * x221 - x354 * x227;
+            let x356 = x217 - x214 * x222 - x354 * x228 - x355 * x234;
+            let x357 = x218 - x214 * x223 - x354 * x229 - x355 * x235 - x356 * x241;
+            let x358 = x221 - x220 * x227;
+            let x359 = x222 - x220 * x228 - x358 * x234;
+            let x360 = x223 - x220 * x229 - x358 * x235 - x359 * x241;
+            let x361 = x228 - x227 * x234;
+            let x362 = x229 - x227 * x235 - x361 * x241;
+            let x363 = x235 - x234 * x241;
+            let x364 = k68 / pivot2;
+            let x365 = k68 / pivot3;
+            let x366 = k68 / pivot4;
+            let x367 = k68 / pivot5;
             let minv66 = k68 / pivot6;
-            let minv11 = k68 / pivot1 + x235 * x235 * x383 + x373 * x373 * x384
-                + x374 * x374 * x385 + x375 * x375 * x386 + x376 * x376 * minv66;
-            let x387 = x235 * x383 - x241 * x373 * x384 - x374 * x377 * x385
-                - x375 * x378 * x386 - x376 * x379 * minv66;
-            let minv12 = -x387;
-            let minv22 = x383 + x241 * x241 * x384 + x377 * x377 * x385
-                + x378 * x378 * x386 + x379 * x379 * minv66;
-            let x388 = x373 * x384 - x248 * x374 * x385 - x375 * x380 * x386
-                - x376 * x381 * minv66;
-            let minv13 = -x388;
-            let x389 = x241 * x384 - x248 * x377 * x385 - x378 * x380 * x386
-                - x379 * x381 * minv66;
-            let minv23 = -x389;
-            let minv33 = x384 + x248 * x248 * x385 + x380 * x380 * x386
-                + x381 * x381 * minv66;
-            let x390 = x374 * x385 - x255 * x375 * x386 - x376 * x382 * minv66;
-            let minv14 = -x390;
-            let x391 = x377 * x385 - x255 * x378 * x386 - x379 * x382 * minv66;
-            let minv24 = -x391;
-            let x392 = x248 * x385 - x255 * x380 * x386 - x381 * x382 * minv66;
-            let minv34 = -x392;
-            let minv44 = x385 + x255 * x255 * x386 + x382 * x382 * minv66;
-            let x393 = x375 * x386 - x262 * x376 * minv66;
-            let minv15 = -x393;
-            let x394 = x378 * x386 - x262 * x379 * minv66;
-            let minv25 = -x394;
-            let x395 = x380 * x386 - x262 * x381 * minv66;
-            let minv35 = -x395;
-            let x396 = x255 * x386 - x262 * x382 * minv66;
-            let minv45 = -x396;
-            let minv55 = x386 + x262 * x262 * minv66;
-            let x397 = x376 * minv66;
-            let minv16 = -x397;
-            let x398 = x379 * minv66;
-            let minv26 = -x398;
-            let x399 = x381 * minv66;
-            let minv36 = -x399;
-            let x400 = x382 * minv66;
-            let minv46 = -x400;
-            let x401 = x262 * minv66;
-            let minv56 = -x401;
-            let dqdd_dq12 = x387 * x346 + x388 * x348 - x390 * x349 - x393 * x350
-                - minv11 * x345 - k44 * (x397 * x351);
-            let dqdd_dq13 = x387 * x353 - k25 * (x155 * x388) + x390 * x356
-                - minv11 * x352 + x393 * x359;
-            let dqdd_dq14 = x388 * x362 + x390 * x363 + x393 * x364 - minv11 * x360
-                - x387 * x361 - k44 * (x397 * x365);
-            let dqdd_dq15 = minv11 * x366 + x387 * x367 + x390 * x369 + x393 * x371
-                - k44 * (x397 * x372) + x388 * x368;
-            let dqdd_dq22 = x389 * x348 - minv22 * x346 - x391 * x349 - x394 * x350
-                + x387 * x345 - k44 * (x398 * x351);
-            let dqdd_dq23 = x387 * x352 - k25 * (x155 * x389) + x391 * x356
-                - minv22 * x353 + x394 * x359;
-            let dqdd_dq24 = x387 * x360 + minv22 * x361 + x389 * x362 + x391 * x363
-                + x394 * x364 - k44 * (x398 * x365);
-            let dqdd_dq25 = x391 * x369 + x394 * x371 - x387 * x366 - minv22 * x367
-                - k44 * (x398 * x372) + x389 * x368;
-            let dqdd_dq32 = x389 * x346 - minv33 * x348 - x392 * x349 - x395 * x350
-                + x388 * x345 - k44 * (x399 * x351);
-            let dqdd_dq33 = k25 * (x155 * minv33) + x388 * x352 + x389 * x353
-                + x392 * x356 + x395 * x359;
-            let dqdd_dq34 = x388 * x360 + x392 * x363 + x395 * x364 - x389 * x361
-                - minv33 * x362 - k44 * (x399 * x365);
-            let dqdd_dq35 = x389 * x367 + x392 * x369 + x395 * x371 - x388 * x366
-                - k44 * (x399 * x372) - minv33 * x368;
-            let dqdd_dq42 = x391 * x346 + x392 * x348 + minv44 * x349 - x396 * x350
-                + x390 * x345 - k44 * (x400 * x351);
-            let dqdd_dq43 = x390 * x352 - k25 * (x155 * x392) + x391 * x353
-                - minv44 * x356 + x396 * x359;
-            let dqdd_dq44 = x390 * x360 + x392 * x362 + x396 * x364 - x391 * x361
-                - minv44 * x363 - k44 * (x400 * x365);
-            let dqdd_dq45 = x391 * x367 + x396 * x371 - x390 * x366 - minv44 * x369
-                - k44 * (x400 * x372) + x392 * x368;
-            let dqdd_dq52 = x394 * x346 + x395 * x348 + minv55 * x350 - x396 * x349
-                + x393 * x345 - k44 * (x401 * x351);
-            let dqdd_dq53 = x393 * x352 - k25 * (x155 * x395) + x394 * x353 + x396 * x356
-                - minv55 * x359;
-            let dqdd_dq54 = x393 * x360 + x395 * x362 + x396 * x363 - x394 * x361
-                - minv55 * x364 - k44 * (x401 * x365);
-            let dqdd_dq55 = x394 * x367 + x396 * x369 - x393 * x366 - minv55 * x371
-                - k44 * (x401 * x372) + x395 * x368;
-            let dqdd_dq62 = x398 * x346 + x399 * x348 - x400 * x349 - x401 * x350
-                + x397 * x345 + k44 * (minv66 * x351);
-            let dqdd_dq63 = x397 * x352 - k25 * (x155 * x399) + x398 * x353 + x400 * x356
-                + x401 * x359;
-            let dqdd_dq64 = x397 * x360 + x399 * x362 + x400 * x363 + x401 * x364
-                - x398 * x361 + k44 * (minv66 * x365);
-            let dqdd_dq65 = x398 * x367 + x400 * x369 + x401 * x371 - x397 * x366
-                + k44 * (minv66 * x372) + x399 * x368;
-            let x402 = x102 * x397;
-            let dqdd_dqd11 = x140 * x393 - x87 * minv11 - x105 * x387 - x121 * x388
-                - x128 * x390 - k44 * x402;
-            let dqdd_dqd12 = x92 * minv11 + x106 * x387 + x141 * x393 - x122 * x388
-                - x130 * x390 - k44 * (x145 * x397);
-            let dqdd_dqd13 = x107 * x387 - x94 * minv11 + k15 * (x123 * x390)
-                - k19 * (x142 * x393);
-            let dqdd_dqd14 = x112 * x387 - x98 * minv11 - x143 * x393
-                - k44 * (x146 * x397) + k42 * (x131 * x390) - k15 * (x123 * x388);
-            let dqdd_dqd15 = x101 * minv11 + x136 * x390 - x116 * x387
-                - k44 * (x144 * x397) + k19 * (x126 * x388);
-            let dqdd_dqd16 = k44
-                * (x102 * minv11 + x120 * x387 + x144 * x393 - x139 * x390);
-            let dqdd_dqd21 = x87 * x387 + x105 * minv22 + x140 * x394 - x121 * x389
-                - x128 * x391 - k44 * (x102 * x398);
-            let dqdd_dqd22 = x141 * x394 - x92 * x387 - x106 * minv22 - x122 * x389
-                - x130 * x391 - k44 * (x145 * x398);
-            let dqdd_dqd23 = x94 * x387 - x107 * minv22 + k15 * (x123 * x391)
-                - k19 * (x142 * x394);
-            let dqdd_dqd24 = x98 * x387 - x112 * minv22 - x143 * x394
-                - k44 * (x146 * x398) + k42 * (x131 * x391) - k15 * (x123 * x389);
-            let dqdd_dqd25 = x116 * minv22 + x136 * x391 - x101 * x387
-                - k44 * (x144 * x398) + k19 * (x126 * x389);
-            let dqdd_dqd26 = -k44
-                * (x102 * x387 + x120 * minv22 + x139 * x391 - x144 * x394);
-            let dqdd_dqd31 = x87 * x388 + x121 * minv33 + x140 * x395 - x105 * x389
-                - x128 * x392 - k44 * (x102 * x399);
-            let dqdd_dqd32 = x106 * x389 + x122 * minv33 + x141 * x395 - x92 * x388
-                - x130 * x392 - k44 * (x145 * x399);
-            let x403 = x123 * x392;
-            let dqdd_dqd33 = x94 * x388 + x107 * x389 + k15 * x403 - k19 * (x142 * x395);
-            let dqdd_dqd34 = x98 * x388 + x112 * x389 - x143 * x395 - k44 * (x146 * x399)
-                + k15 * (x123 * minv33) + k42 * (x131 * x392);
-            let dqdd_dqd35 = x136 * x392 - x101 * x388 - x116 * x389
-                - k44 * (x144 * x399) - k19 * (x126 * minv33);
-            let dqdd_dqd36 = -k44
-                * (x102 * x388 + x139 * x392 - x120 * x389 - x144 * x395);
-            let dqdd_dqd41 = x87 * x390 + x128 * minv44 + x140 * x396 - x105 * x391
-                - x121 * x392 - k44 * (x102 * x400);
-            let dqdd_dqd42 = x106 * x391 + x130 * minv44 + x141 * x396 - x92 * x390
-                - x122 * x392 - k44 * (x145 * x400);
-            let dqdd_dqd43 = x94 * x390 + x107 * x391 - k15 * (x123 * minv44)
-                - k19 * (x142 * x396);
-            let dqdd_dqd44 = x98 * x390 + x112 * x391 - x143 * x396 - k44 * (x146 * x400)
-                - k15 * x403 - k42 * (x131 * minv44);
-            let dqdd_dqd45 = -x101 * x390 - x116 * x391 - x136 * minv44
-                - k44 * (x144 * x400) + k19 * (x126 * x392);
-            let dqdd_dqd46 = -k44
-                * (x102 * x390 - x120 * x391 - x139 * minv44 - x144 * x396);
-            let dqdd_dqd51 = x87 * x393 - x105 * x394 - x121 * x395 - x128 * x396
-                - x140 * minv55 - k44 * (x102 * x401);
-            let dqdd_dqd52 = x106 * x394 - x92 * x393 - x122 * x395 - x130 * x396
-                - x141 * minv55 - k44 * (x145 * x401);
-            let dqdd_dqd53 = x94 * x393 + x107 * x394 + k15 * (x123 * x396)
-                + k19 * (x142 * minv55);
-            let dqdd_dqd54 = x98 * x393 + x112 * x394 + x143 * minv55
-                - k44 * (x146 * x401) + k42 * (x131 * x396) - k15 * (x123 * x395);
-            let x404 = x144 * x401;
-            let dqdd_dqd55 = x136 * x396 - x101 * x393 - x116 * x394 - k44 * x404
-                + k19 * (x126 * x395);
-            let dqdd_dqd56 = -k44
-                * (x102 * x393 + x139 * x396 + x144 * minv55 - x120 * x394);
-            let dqdd_dqd61 = x87 * x397 + x140 * x401 + k44 * (x102 * minv66)
-                - x105 * x398 - x121 * x399 - x128 * x400;
-            let dqdd_dqd62 = x106 * x398 + x141 * x401 + k44 * (x145 * minv66)
-                - x92 * x397 - x122 * x399 - x130 * x400;
-            let dqdd_dqd63 = x94 * x397 + x107 * x398 + k15 * (x123 * x400)
-                - k19 * (x142 * x401);
-            let dqdd_dqd64 = x98 * x397 + x112 * x398 + k44 * (x146 * minv66)
-                - x143 * x401 + k42 * (x131 * x400) - k15 * (x123 * x399);
-            let dqdd_dqd65 = x136 * x400 + k44 * (x144 * minv66) - x101 * x397
-                - x116 * x398 + k19 * (x126 * x399);
-            let dqdd_dqd66 = -k44 * (x402 + x139 * x400 - x404 - x120 * x398);
+            let minv11 = k68 / pivot1 + x214 * x214 * x364 + x354 * x354 * x365
+                + x355 * x355 * x366 + x356 * x356 * x367 + x357 * x357 * minv66;
+            let x368 = x214 * x364 - x220 * x354 * x365 - x355 * x358 * x366
+                - x356 * x359 * x367 - x357 * x360 * minv66;
+            let minv12 = -x368;
+            let minv22 = x364 + x220 * x220 * x365 + x358 * x358 * x366
+                + x359 * x359 * x367 + x360 * x360 * minv66;
+            let x369 = x354 * x365 - x227 * x355 * x366 - x356 * x361 * x367
+                - x357 * x362 * minv66;
+            let minv13 = -x369;
+            let x370 = x220 * x365 - x227 * x358 * x366 - x359 * x361 * x367
+                - x360 * x362 * minv66;
+            let minv23 = -x370;
+            let minv33 = x365 + x227 * x227 * x366 + x361 * x361 * x367
+                + x362 * x362 * minv66;
+            let x371 = x355 * x366 - x234 * x356 * x367 - x357 * x363 * minv66;
+            let minv14 = -x371;
+            let x372 = x358 * x366 - x234 * x359 * x367 - x360 * x363 * minv66;
+            let minv24 = -x372;
+            let x373 = x227 * x366 - x234 * x361 * x367 - x362 * x363 * minv66;
+            let minv34 = -x373;
+            let minv44 = x366 + x234 * x234 * x367 + x363 * x363 * minv66;
+            let x374 = x356 * x367 - x241 * x357 * minv66;
+            let minv15 = -x374;
+            let x375 = x359 * x367 - x241 * x360 * minv66;
+            let minv25 = -x375;
+            let x376 = x361 * x367 - x241 * x362 * minv66;
+            let minv35 = -x376;
+            let x377 = x234 * x367 - x241 * x363 * minv66;
+            let minv45 = -x377;
+            let minv55 = x367 + x241 * x241 * minv66;
+            let x378 = x357 * minv66;
+            let minv16 = -x378;
+            let x379 = x360 * minv66;
+            let minv26 = -x379;
+            let x380 = x362 * minv66;
+            let minv36 = -x380;
+            let x381 = x363 * minv66;
+            let minv46 = -x381;
+            let x382 = x241 * minv66;
+            let minv56 = -x382;
+            let dqdd_dq12 = x368 * x327 + x369 * x329 - x371 * x330 - x374 * x331
+                + minv11 * x326 - k43 * (x378 * x332);
+            let dqdd_dq13 = x368 * x334 - k22 * (x150 * x369) + x371 * x337
+                - minv11 * x333 + x374 * x340;
+            let dqdd_dq14 = x369 * x343 + x371 * x344 + x374 * x345 - minv11 * x341
+                - x368 * x342 - k43 * (x378 * x346);
+            let dqdd_dq15 = x371 * x350 + x374 * x352 - minv11 * x347 - x368 * x348
+                - k43 * (x378 * x353) + x369 * x349;
+            let dqdd_dq22 = x370 * x329 - minv22 * x327 - x372 * x330 - x375 * x331
+                - x368 * x326 - k43 * (x379 * x332);
+            let dqdd_dq23 = x368 * x333 - k22 * (x150 * x370) + x372 * x337
+                - minv22 * x334 + x375 * x340;
+            let dqdd_dq24 = x368 * x341 + minv22 * x342 + x370 * x343 + x372 * x344
+                + x375 * x345 - k43 * (x379 * x346);
+            let dqdd_dq25 = x368 * x347 + minv22 * x348 + x372 * x350 + x375 * x352
+                - k43 * (x379 * x353) + x370 * x349;
+            let dqdd_dq32 = x370 * x327 - minv33 * x329 - x373 * x330 - x376 * x331
+                - x369 * x326 - k43 * (x380 * x332);
+            let dqdd_dq33 = k22 * (x150 * minv33) + x369 * x333 + x370 * x334
+                + x373 * x337 + x376 * x340;
+            let dqdd_dq34 = x369 * x341 + x373 * x344 + x376 * x345 - x370 * x342
+                - minv33 * x343 - k43 * (x380 * x346);
+            let dqdd_dq35 = x369 * x347 + x373 * x350 + x376 * x352 - x370 * x348
+                - k43 * (x380 * x353) - minv33 * x349;
+            let dqdd_dq42 = x372 * x327 + x373 * x329 + minv44 * x330 - x377 * x331
+                - x371 * x326 - k43 * (x381 * x332);
+            let dqdd_dq43 = x371 * x333 - k22 * (x150 * x373) + x372 * x334
+                - minv44 * x337 + x377 * x340;
+            let dqdd_dq44 = x371 * x341 + x373 * x343 + x377 * x345 - x372 * x342
+                - minv44 * x344 - k43 * (x381 * x346);
+            let dqdd_dq45 = x371 * x347 + x377 * x352 - x372 * x348 - minv44 * x350
+                - k43 * (x381 * x353) + x373 * x349;
+            let dqdd_dq52 = x375 * x327 + x376 * x329 + minv55 * x331 - x377 * x330
+                - x374 * x326 - k43 * (x382 * x332);
+            let dqdd_dq53 = x374 * x333 - k22 * (x150 * x376) + x375 * x334 + x377 * x337
+                - minv55 * x340;
+            let dqdd_dq54 = x374 * x341 + x376 * x343 + x377 * x344 - x375 * x342
+                - minv55 * x345 - k43 * (x382 * x346);
+            let dqdd_dq55 = x374 * x347 + x377 * x350 - x375 * x348 - minv55 * x352
+                - k43 * (x382 * x353) + x376 * x349;
+            let dqdd_dq62 = x379 * x327 + x380 * x329 - x381 * x330 - x382 * x331
+                + k43 * (minv66 * x332) - x378 * x326;
+            let dqdd_dq63 = x378 * x333 - k22 * (x150 * x380) + x379 * x334 + x381 * x337
+                + x382 * x340;
+            let dqdd_dq64 = x378 * x341 + x380 * x343 + x381 * x344 + x382 * x345
+                - x379 * x342 + k43 * (minv66 * x346);
+            let dqdd_dq65 = x378 * x347 + x381 * x350 + x382 * x352 - x379 * x348
+                + k43 * (minv66 * x353) + x380 * x349;
+            let x383 = x98 * x378;
+            let dqdd_dqd11 = x135 * x374 - x83 * minv11 - x101 * x368 - x117 * x369
+                - x124 * x371 - k43 * x383;
+            let dqdd_dqd12 = x102 * x368 + x126 * x371 + x136 * x374 - x88 * minv11
+                - x118 * x369 - k43 * (x140 * x378);
+            let dqdd_dqd13 = x103 * x368 - x90 * minv11 + k15 * (x119 * x371)
+                - k23 * (x137 * x374);
+            let dqdd_dqd14 = -x94 * minv11 - x108 * x368 - x138 * x374
+                - k43 * (x141 * x378) + k41 * (x127 * x371) - k15 * (x119 * x369);
+            let dqdd_dqd15 = x97 * minv11 + x131 * x371 - x112 * x368
+                - k43 * (x139 * x378) + k23 * (x122 * x369);
+            let dqdd_dqd16 = k43
+                * (x98 * minv11 + x116 * x368 + x139 * x374 - x134 * x371);
+            let dqdd_dqd21 = x83 * x368 + x101 * minv22 + x135 * x375 - x117 * x370
+                - x124 * x372 - k43 * (x98 * x379);
+            let dqdd_dqd22 = x88 * x368 + x126 * x372 + x136 * x375 - x102 * minv22
+                - x118 * x370 - k43 * (x140 * x379);
+            let dqdd_dqd23 = x90 * x368 - x103 * minv22 + k15 * (x119 * x372)
+                - k23 * (x137 * x375);
+            let dqdd_dqd24 = x94 * x368 + x108 * minv22 - x138 * x375
+                - k43 * (x141 * x379) + k41 * (x127 * x372) - k15 * (x119 * x370);
+            let dqdd_dqd25 = x112 * minv22 + x131 * x372 - x97 * x368
+                - k43 * (x139 * x379) + k23 * (x122 * x370);
+            let dqdd_dqd26 = -k43
+                * (x98 * x368 + x116 * minv22 + x134 * x372 - x139 * x375);
+            let dqdd_dqd31 = x83 * x369 + x117 * minv33 + x135 * x376 - x101 * x370
+                - x124 * x373 - k43 * (x98 * x380);
+            let dqdd_dqd32 = x88 * x369 + x102 * x370 + x118 * minv33 + x126 * x373
+                + x136 * x376 - k43 * (x140 * x380);
+            let x384 = x119 * x373;
+            let dqdd_dqd33 = x90 * x369 + x103 * x370 + k15 * x384 - k23 * (x137 * x376);
+            let dqdd_dqd34 = x94 * x369 - x108 * x370 - x138 * x376 - k43 * (x141 * x380)
+                + k15 * (x119 * minv33) + k41 * (x127 * x373);
+            let dqdd_dqd35 = x131 * x373 - x97 * x369 - x112 * x370 - k43 * (x139 * x380)
+                - k23 * (x122 * minv33);
+            let dqdd_dqd36 = -k43
+                * (x98 * x369 + x134 * x373 - x116 * x370 - x139 * x376);
+            let dqdd_dqd41 = x83 * x371 + x124 * minv44 + x135 * x377 - x101 * x372
+                - x117 * x373 - k43 * (x98 * x381);
+            let dqdd_dqd42 = x88 * x371 + x102 * x372 + x136 * x377 - x118 * x373
+                - x126 * minv44 - k43 * (x140 * x381);
+            let dqdd_dqd43 = x90 * x371 + x103 * x372 - k15 * (x119 * minv44)
+                - k23 * (x137 * x377);
+            let dqdd_dqd44 = x94 * x371 - x108 * x372 - x138 * x377 - k43 * (x141 * x381)
+                - k15 * x384 - k41 * (x127 * minv44);
+            let dqdd_dqd45 = -x97 * x371 - x112 * x372 - x131 * minv44
+                - k43 * (x139 * x381) + k23 * (x122 * x373);
+            let dqdd_dqd46 = -k43
+                * (x98 * x371 - x116 * x372 - x134 * minv44 - x139 * x377);
+            let dqdd_dqd51 = x83 * x374 - x101 * x375 - x117 * x376 - x124 * x377
+                - x135 * minv55 - k43 * (x98 * x382);
+            let dqdd_dqd52 = x88 * x374 + x102 * x375 + x126 * x377 - x118 * x376
+                - x136 * minv55 - k43 * (x140 * x382);
+            let dqdd_dqd53 = x90 * x374 + x103 * x375 + k15 * (x119 * x377)
+                + k23 * (x137 * minv55);
+            let dqdd_dqd54 = x94 * x374 + x138 * minv55 - x108 * x375
+                - k43 * (x141 * x382) + k41 * (x127 * x377) - k15 * (x119 * x376);
+            let x385 = x139 * x382;
+            let dqdd_dqd55 = x131 * x377 - x97 * x374 - x112 * x375 - k43 * x385
+                + k23 * (x122 * x376);
+            let dqdd_dqd56 = -k43
+                * (x98 * x374 + x134 * x377 + x139 * minv55 - x116 * x375);
+            let dqdd_dqd61 = x83 * x378 + x135 * x382 + k43 * (x98 * minv66)
+                - x101 * x379 - x117 * x380 - x124 * x381;
+            let dqdd_dqd62 = x88 * x378 + x102 * x379 + x126 * x381 + x136 * x382
+                + k43 * (x140 * minv66) - x118 * x380;
+            let dqdd_dqd63 = x90 * x378 + x103 * x379 + k15 * (x119 * x381)
+                - k23 * (x137 * x382);
+            let dqdd_dqd64 = x94 * x378 + k43 * (x141 * minv66) - x108 * x379
+                - x138 * x382 + k41 * (x127 * x381) - k15 * (x119 * x380);
+            let dqdd_dqd65 = x131 * x381 + k43 * (x139 * minv66) - x97 * x378
+                - x112 * x379 + k23 * (x122 * x380);
+            let dqdd_dqd66 = -k43 * (x383 + x134 * x381 - x385 - x116 * x379);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,
@@ -3495,7 +3452,7 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
             ],
         )
     }
-    /// Straight-line code: 345 additions, 527 multiplications, 0 divisions, 0 square roots, 8 sines and cosines, 6 signs.
+    /// Straight-line code: 341 additions, 520 multiplications, 0 divisions, 0 square roots, 8 sines and cosines, 6 signs.
     #[inline]
     fn regressor<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -3677,123 +3634,122 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
             let x132 = s2 * x7 - c2 * x6;
             let x133 = x127 - s2 * x19;
             let x134 = qd2.sign();
-            let x135 = s2 * x33;
-            let x136 = qd3.sign();
-            let x137 = s4 * x46;
-            let x138 = c4 * x46;
-            let x139 = c2 * x45;
-            let x140 = c4 * x51;
-            let x141 = s4 * x51;
-            let x142 = c4 * x47;
-            let x143 = s4 * x47;
-            let x144 = s4 * x49;
-            let x145 = c4 * x49;
-            let x146 = x140 - s4 * x48;
-            let x147 = s4 * x33;
-            let x148 = c4 * x33;
-            let x149 = s4 * x50 - c4 * x53;
-            let x150 = c4 * x37;
-            let x151 = s4 * x37;
-            let x152 = x150 - s4 * x36;
-            let x153 = x151 + c4 * x36;
-            let x154 = x144 + c4 * x52;
-            let x155 = qd4.sign();
-            let x156 = s5 * x72;
-            let x157 = c5 * x72;
-            let x158 = c5 * x65 - x156;
-            let x159 = x157 + s5 * x65;
-            let x160 = s4 * x71;
-            let x161 = c4 * x71;
-            let x162 = c5 * x77;
-            let x163 = s5 * x77;
-            let x164 = s5 * x84 + x162;
-            let x165 = x163 - c5 * x84;
-            let x166 = c5 * x80 - s5 * x81;
-            let x167 = s5 * x80 + c5 * x81;
-            let x168 = c5 * x73;
-            let x169 = s5 * x73;
-            let x170 = x156 + x168;
-            let x171 = x157 - x169;
-            let x172 = x117 - c5 * x83;
-            let x173 = s5 * x83 + x116;
-            let x174 = x168 + s5 * x66;
-            let x175 = x169 - c5 * x66;
-            let x176 = c5 * x74 + x163;
-            let x177 = x162 - s5 * x74;
-            let x178 = s5 * x37;
-            let x179 = c5 * x37;
-            let x180 = s4 * x176 - c4 * x80;
-            let x181 = c5 * x76 + s5 * x79;
-            let x182 = s5 * x76 - c5 * x79;
-            let x183 = c5 * x63;
-            let x184 = s5 * x63;
-            let x185 = x183 + s5 * x62;
-            let x186 = x184 - c5 * x62;
-            let x187 = c4 * x82 + s4 * x181;
-            let x188 = x116 - s5 * x78;
-            let x189 = c5 * x78 + x117;
-            let x190 = c4 * x81 + s4 * x188;
-            let x191 = x150 + s4 * x186;
-            let x192 = qd5.sign();
-            let x193 = x113 - c6 * x91;
-            let x194 = x115 + s6 * x91;
-            let x195 = s5 * x97;
-            let x196 = c5 * x97;
-            let x197 = x195 + c5 * x193;
-            let x198 = s5 * x193 - x196;
-            let x199 = c6 * x106 + s6 * x107;
-            let x200 = s6 * x106 - c6 * x107;
-            let x201 = s5 * x111 + c5 * x199;
-            let x202 = s5 * x199 - c5 * x111;
-            let x203 = c6 * x103;
-            let x204 = s6 * x103;
-            let x205 = s6 * x110 + x203;
-            let x206 = x204 - c6 * x110;
-            let x207 = c5 * x205 - s5 * x105;
-            let x208 = c5 * x105 + s5 * x205;
-            let x209 = x112 + s6 * x92;
-            let x210 = x114 - c6 * x92;
-            let x211 = x195 + c5 * x209;
-            let x212 = x196 - s5 * x209;
-            let x213 = s6 * x101;
-            let x214 = c6 * x101;
-            let x215 = c6 * x109 - x213;
-            let x216 = s6 * x109 + x214;
-            let x217 = s5 * x102 + c5 * x215;
-            let x218 = s5 * x215 - c5 * x102;
-            let x219 = x112 - x113;
-            let x220 = x114 + x115;
-            let x221 = s5 * x93 + c5 * x219;
-            let x222 = s5 * x219 - c5 * x93;
-            let x223 = c6 * x100 + x204;
-            let x224 = x203 - s6 * x100;
-            let x225 = s6 * x63;
-            let x226 = c6 * x63;
-            let x227 = s5 * x106 + c5 * x223;
-            let x228 = s5 * x223 - c5 * x106;
-            let x229 = c5 * x225 + s5 * x89;
-            let x230 = s5 * x225 - c5 * x89;
-            let x231 = s4 * x227 - c4 * x224;
-            let x232 = x214 - s6 * x104;
-            let x233 = c6 * x104 + x213;
-            let x234 = s5 * x107 + c5 * x232;
-            let x235 = s5 * x232 - c5 * x107;
-            let x236 = c5 * x226 + s5 * x88;
-            let x237 = s5 * x226 - c5 * x88;
-            let x238 = c4 * x233 + s4 * x234;
-            let x239 = c6 * x102 - s6 * x105;
-            let x240 = s6 * x102 + c6 * x105;
-            let x241 = c6 * x89 - s6 * x88;
-            let x242 = s6 * x89 + c6 * x88;
-            let x243 = c5 * x239 - s5 * x108;
-            let x244 = c5 * x108 + s5 * x239;
-            let x245 = c5 * x241;
-            let x246 = s5 * x241;
-            let x247 = c4 * x240 + s4 * x243;
-            let x248 = x184 - c5 * x242;
-            let x249 = x183 + s5 * x242;
-            let x250 = c4 * x241 + s4 * x248;
-            let x251 = qd6.sign();
+            let x135 = qd3.sign();
+            let x136 = s4 * x46;
+            let x137 = c4 * x46;
+            let x138 = c2 * x45;
+            let x139 = c4 * x51;
+            let x140 = s4 * x51;
+            let x141 = c4 * x47;
+            let x142 = s4 * x47;
+            let x143 = s4 * x49;
+            let x144 = c4 * x49;
+            let x145 = x139 - s4 * x48;
+            let x146 = s4 * x33;
+            let x147 = c4 * x33;
+            let x148 = s4 * x50 - c4 * x53;
+            let x149 = c4 * x37;
+            let x150 = s4 * x37;
+            let x151 = x149 - s4 * x36;
+            let x152 = x150 + c4 * x36;
+            let x153 = x143 + c4 * x52;
+            let x154 = qd4.sign();
+            let x155 = s5 * x72;
+            let x156 = c5 * x72;
+            let x157 = c5 * x65 - x155;
+            let x158 = x156 + s5 * x65;
+            let x159 = s4 * x71;
+            let x160 = c4 * x71;
+            let x161 = c5 * x77;
+            let x162 = s5 * x77;
+            let x163 = s5 * x84 + x161;
+            let x164 = x162 - c5 * x84;
+            let x165 = c5 * x80 - s5 * x81;
+            let x166 = s5 * x80 + c5 * x81;
+            let x167 = c5 * x73;
+            let x168 = s5 * x73;
+            let x169 = x155 + x167;
+            let x170 = x156 - x168;
+            let x171 = x117 - c5 * x83;
+            let x172 = s5 * x83 + x116;
+            let x173 = x167 + s5 * x66;
+            let x174 = x168 - c5 * x66;
+            let x175 = c5 * x74 + x162;
+            let x176 = x161 - s5 * x74;
+            let x177 = s5 * x37;
+            let x178 = c5 * x37;
+            let x179 = s4 * x175 - c4 * x80;
+            let x180 = c5 * x76 + s5 * x79;
+            let x181 = s5 * x76 - c5 * x79;
+            let x182 = c5 * x63;
+            let x183 = s5 * x63;
+            let x184 = x182 + s5 * x62;
+            let x185 = x183 - c5 * x62;
+            let x186 = c4 * x82 + s4 * x180;
+            let x187 = x116 - s5 * x78;
+            let x188 = c5 * x78 + x117;
+            let x189 = c4 * x81 + s4 * x187;
+            let x190 = x149 + s4 * x185;
+            let x191 = qd5.sign();
+            let x192 = x113 - c6 * x91;
+            let x193 = x115 + s6 * x91;
+            let x194 = s5 * x97;
+            let x195 = c5 * x97;
+            let x196 = x194 + c5 * x192;
+            let x197 = s5 * x192 - x195;
+            let x198 = c6 * x106 + s6 * x107;
+            let x199 = s6 * x106 - c6 * x107;
+            let x200 = s5 * x111 + c5 * x198;
+            let x201 = s5 * x198 - c5 * x111;
+            let x202 = c6 * x103;
+            let x203 = s6 * x103;
+            let x204 = s6 * x110 + x202;
+            let x205 = x203 - c6 * x110;
+            let x206 = c5 * x204 - s5 * x105;
+            let x207 = c5 * x105 + s5 * x204;
+            let x208 = x112 + s6 * x92;
+            let x209 = x114 - c6 * x92;
+            let x210 = x194 + c5 * x208;
+            let x211 = x195 - s5 * x208;
+            let x212 = s6 * x101;
+            let x213 = c6 * x101;
+            let x214 = c6 * x109 - x212;
+            let x215 = s6 * x109 + x213;
+            let x216 = s5 * x102 + c5 * x214;
+            let x217 = s5 * x214 - c5 * x102;
+            let x218 = x112 - x113;
+            let x219 = x114 + x115;
+            let x220 = s5 * x93 + c5 * x218;
+            let x221 = s5 * x218 - c5 * x93;
+            let x222 = c6 * x100 + x203;
+            let x223 = x202 - s6 * x100;
+            let x224 = s6 * x63;
+            let x225 = c6 * x63;
+            let x226 = s5 * x106 + c5 * x222;
+            let x227 = s5 * x222 - c5 * x106;
+            let x228 = c5 * x224 + s5 * x89;
+            let x229 = s5 * x224 - c5 * x89;
+            let x230 = s4 * x226 - c4 * x223;
+            let x231 = x213 - s6 * x104;
+            let x232 = c6 * x104 + x212;
+            let x233 = s5 * x107 + c5 * x231;
+            let x234 = s5 * x231 - c5 * x107;
+            let x235 = c5 * x225 + s5 * x88;
+            let x236 = s5 * x225 - c5 * x88;
+            let x237 = c4 * x232 + s4 * x233;
+            let x238 = c6 * x102 - s6 * x105;
+            let x239 = s6 * x102 + c6 * x105;
+            let x240 = c6 * x89 - s6 * x88;
+            let x241 = s6 * x89 + c6 * x88;
+            let x242 = c5 * x238 - s5 * x108;
+            let x243 = c5 * x108 + s5 * x238;
+            let x244 = c5 * x240;
+            let x245 = s5 * x240;
+            let x246 = c4 * x239 + s4 * x242;
+            let x247 = x183 - c5 * x241;
+            let x248 = x182 + s5 * x241;
+            let x249 = c4 * x240 + s4 * x247;
+            let x250 = qd6.sign();
             ::dh_model::nalgebra::SMatrix::<
                 Real,
                 6,
@@ -3839,82 +3795,80 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     (k1 * x130 - s2 * (k3 * x18 + q3 * x20) + c2 * (k3 * x25 - x28))
                         .get(),
                     (k3 * x127 - k1 * x133 + s2 * (k3 * x24 + x27 - x28)).get(),
-                    (c2 * (k5 * x5 - k3 * x29) - k1 * (c2 * x32 + x135)
+                    (c2 * (k5 * x5 - k3 * x29) - k1 * (c2 * x32 + s2 * x33)
                         + s2 * (k5 * x4 + k3 * x30 + q3 * x31))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (s2 * (x138 + s4 * x39) - x139).get(),
-                    (s2 * (x141 - c4 * x58) + c2 * x53).get(),
+                    (s2 * (x137 + s4 * x39) - x138).get(),
+                    (s2 * (x140 - c4 * x58) + c2 * x53).get(),
                     (c2 * x59 + s2 * (s4 * x54 + c4 * x55)).get(),
-                    (c2 * x41 - s2 * (x138 - x143)).get(),
-                    (s2 * (s4 * x57 + x145) + c2 * x50).get(),
-                    (x139 - s2 * (x143 - c4 * x40)).get(),
-                    (s2 * (x148 + k3 * x54 + q3 * (x141 + c4 * x48))
-                        - k1 * (c2 * x146 + s2 * x54) + c2 * (k3 * x146 + x37))
+                    (c2 * x41 - s2 * (x137 - x142)).get(),
+                    (s2 * (s4 * x57 + x144) + c2 * x50).get(),
+                    (x138 - s2 * (x142 - c4 * x40)).get(),
+                    (s2 * (x147 + k3 * x54 + q3 * (x140 + c4 * x48))
+                        - k1 * (c2 * x145 + s2 * x54) + c2 * (k3 * x145 + x37))
                         .get(),
-                    (-k1 * (s2 * x56) - k6 * (c2 * x149)
-                        + s2 * (k3 * x56 - q3 * (c4 * x50 + s4 * x53) - x153))
+                    (-k6 * (c2 * x148)
+                        - s2 * (k6 * x56 + q3 * (c4 * x50 + s4 * x53) + x152))
                         .get(),
-                    (k1 * (c2 * x154 + s2 * x55) + c2 * (x36 - k3 * x154)
-                        - s2 * (x147 + k3 * x55 - q3 * (x145 - s4 * x52)))
+                    (k1 * (c2 * x153 + s2 * x55) + c2 * (x36 - k3 * x153)
+                        - s2 * (x146 + k3 * x55 - q3 * (x144 - s4 * x52)))
                         .get(),
-                    (-k1 * x135 - k6 * (c2 * x152) + s2 * (k3 * x33 + q3 * x153)).get(),
+                    (-k6 * (c2 * x151) - s2 * (k6 * x33 - q3 * x152)).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (c2 * x159 + s2 * (x161 + s4 * x158)).get(),
-                    (-c2 * x165 - s2 * (s4 * x164 - c4 * x79)).get(),
-                    (-c2 * x167 - s2 * (s4 * x166 - c4 * x85)).get(),
-                    (s2 * (s4 * x170 - c4 * x67) - c2 * x171).get(),
-                    (c2 * x173 - s2 * (c4 * x76 + s4 * x172)).get(),
-                    (-c2 * x175 - s2 * (x161 + s4 * x174)).get(),
-                    (k1 * (s2 * x177 + c2 * x180) + c2 * (x179 - k3 * x180)
+                    (c2 * x158 + s2 * (x160 + s4 * x157)).get(),
+                    (-c2 * x164 - s2 * (s4 * x163 - c4 * x79)).get(),
+                    (-c2 * x166 - s2 * (s4 * x165 - c4 * x85)).get(),
+                    (s2 * (s4 * x169 - c4 * x67) - c2 * x170).get(),
+                    (c2 * x172 - s2 * (c4 * x76 + s4 * x171)).get(),
+                    (-c2 * x174 - s2 * (x160 + s4 * x173)).get(),
+                    (k1 * (s2 * x176 + c2 * x179) + c2 * (x178 - k3 * x179)
                         - s2
-                            * (k3 * x177 + s4 * x178 - c4 * x63
-                                - q3 * (s4 * x80 + c4 * x176)))
+                            * (k3 * x176 + s4 * x177 - c4 * x63
+                                - q3 * (s4 * x80 + c4 * x175)))
                         .get(),
-                    (k1 * (c2 * x187 - s2 * x182) - c2 * (x186 + k3 * x187)
-                        + s2 * (k3 * x182 + q3 * (c4 * x181 - s4 * x82) - s4 * x185))
+                    (k1 * (c2 * x186 - s2 * x181) - c2 * (x185 + k3 * x186)
+                        + s2 * (k3 * x181 + q3 * (c4 * x180 - s4 * x82) - s4 * x184))
                         .get(),
-                    (c2 * (x178 + k3 * x190) - k1 * (c2 * x190 - s2 * x189)
+                    (c2 * (x177 + k3 * x189) - k1 * (c2 * x189 - s2 * x188)
                         - s2
-                            * (k3 * x189 - s4 * x179 - c4 * x62
-                                + q3 * (c4 * x188 - s4 * x81)))
+                            * (k3 * x188 - s4 * x178 - c4 * x62
+                                + q3 * (c4 * x187 - s4 * x81)))
                         .get(),
-                    (-k1 * (s2 * x185) - k6 * (c2 * x191)
-                        + s2 * (k3 * x185 + q3 * (x151 - c4 * x186)))
+                    (-k6 * (c2 * x190) - s2 * (k6 * x184 - q3 * (x150 - c4 * x185)))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-c2 * x198 - s2 * (s4 * x197 - c4 * x194)).get(),
-                    (-c2 * x202 - s2 * (c4 * x200 + s4 * x201)).get(),
-                    (-c2 * x208 - s2 * (c4 * x206 + s4 * x207)).get(),
-                    (s2 * (c4 * x210 + s4 * x211) - c2 * x212).get(),
-                    (-c2 * x218 - s2 * (c4 * x216 + s4 * x217)).get(),
-                    (-c2 * x222 - s2 * (c4 * x220 + s4 * x221)).get(),
-                    (k1 * (c2 * x231 - s2 * x228)
+                    (-c2 * x197 - s2 * (s4 * x196 - c4 * x193)).get(),
+                    (-c2 * x201 - s2 * (c4 * x199 + s4 * x200)).get(),
+                    (-c2 * x207 - s2 * (c4 * x205 + s4 * x206)).get(),
+                    (s2 * (c4 * x209 + s4 * x210) - c2 * x211).get(),
+                    (-c2 * x217 - s2 * (c4 * x215 + s4 * x216)).get(),
+                    (-c2 * x221 - s2 * (c4 * x219 + s4 * x220)).get(),
+                    (k1 * (c2 * x230 - s2 * x227)
                         + s2
-                            * (c4 * x226 + k3 * x228 - s4 * x229
-                                + q3 * (s4 * x224 + c4 * x227)) - c2 * (x230 + k3 * x231))
+                            * (c4 * x225 + k3 * x227 - s4 * x228
+                                + q3 * (s4 * x223 + c4 * x226)) - c2 * (x229 + k3 * x230))
                         .get(),
-                    (k1 * (c2 * x238 - s2 * x235)
+                    (k1 * (c2 * x237 - s2 * x234)
                         + s2
-                            * (k3 * x235 - c4 * x225 - s4 * x236
-                                + q3 * (c4 * x234 - s4 * x233)) - c2 * (x237 + k3 * x238))
+                            * (k3 * x234 - c4 * x224 - s4 * x235
+                                + q3 * (c4 * x233 - s4 * x232)) - c2 * (x236 + k3 * x237))
                         .get(),
-                    (c2 * (x246 + k3 * x247) - k1 * (c2 * x247 - s2 * x244)
+                    (c2 * (x245 + k3 * x246) - k1 * (c2 * x246 - s2 * x243)
                         - s2
-                            * (k3 * x244 - c4 * x242 - s4 * x245
-                                + q3 * (c4 * x243 - s4 * x240)))
+                            * (k3 * x243 - c4 * x241 - s4 * x244
+                                + q3 * (c4 * x242 - s4 * x239)))
                         .get(),
-                    (-k1 * (s2 * x249) - k6 * (c2 * x250)
-                        + s2 * (k3 * x249 - q3 * (c4 * x248 - s4 * x241)))
+                    (-k6 * (c2 * x249) - s2 * (k6 * x248 + q3 * (c4 * x247 - s4 * x240)))
                         .get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -3962,44 +3916,44 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (c4 * x39 - x137).get(),
-                    (x140 + s4 * x58).get(),
+                    (c4 * x39 - x136).get(),
+                    (x139 + s4 * x58).get(),
                     (c4 * x54 - s4 * x55).get(),
-                    (x137 + x142).get(),
-                    (c4 * x57 - x144).get(),
-                    (-x142 - s4 * x40).get(),
-                    (q3 * x146 - x147).get(),
-                    (q3 * x149 - x152).get(),
-                    (-x148 - q3 * x154).get(),
-                    (q3 * x152).get(),
+                    (x136 + x141).get(),
+                    (c4 * x57 - x143).get(),
+                    (-x141 - s4 * x40).get(),
+                    (q3 * x145 - x146).get(),
+                    (q3 * x148 - x151).get(),
+                    (-x147 - q3 * x153).get(),
+                    (q3 * x151).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (c4 * x158 - x160).get(),
-                    (-s4 * x79 - c4 * x164).get(),
-                    (-s4 * x85 - c4 * x166).get(),
-                    (s4 * x67 + c4 * x170).get(),
-                    (s4 * x76 - c4 * x172).get(),
-                    (x160 - c4 * x174).get(),
-                    (-c4 * x178 - s4 * x63 - q3 * x180).get(),
-                    (-c4 * x185 - q3 * x187).get(),
-                    (c4 * x179 - s4 * x62 + q3 * x190).get(),
-                    (q3 * x191).get(),
+                    (c4 * x157 - x159).get(),
+                    (-s4 * x79 - c4 * x163).get(),
+                    (-s4 * x85 - c4 * x165).get(),
+                    (s4 * x67 + c4 * x169).get(),
+                    (s4 * x76 - c4 * x171).get(),
+                    (x159 - c4 * x173).get(),
+                    (-c4 * x177 - s4 * x63 - q3 * x179).get(),
+                    (-c4 * x184 - q3 * x186).get(),
+                    (c4 * x178 - s4 * x62 + q3 * x189).get(),
+                    (q3 * x190).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-s4 * x194 - c4 * x197).get(),
-                    (s4 * x200 - c4 * x201).get(),
-                    (s4 * x206 - c4 * x207).get(),
-                    (c4 * x211 - s4 * x210).get(),
-                    (s4 * x216 - c4 * x217).get(),
-                    (s4 * x220 - c4 * x221).get(),
-                    (-s4 * x226 - c4 * x229 - q3 * x231).get(),
-                    (s4 * x225 - c4 * x236 - q3 * x238).get(),
-                    (c4 * x245 - s4 * x242 + q3 * x247).get(),
-                    (q3 * x250).get(),
+                    (-s4 * x193 - c4 * x196).get(),
+                    (s4 * x199 - c4 * x200).get(),
+                    (s4 * x205 - c4 * x206).get(),
+                    (c4 * x210 - s4 * x209).get(),
+                    (s4 * x215 - c4 * x216).get(),
+                    (s4 * x219 - c4 * x220).get(),
+                    (-s4 * x225 - c4 * x228 - q3 * x230).get(),
+                    (s4 * x224 - c4 * x235 - q3 * x237).get(),
+                    (c4 * x244 - s4 * x241 + q3 * x246).get(),
+                    (q3 * x249).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4044,8 +3998,8 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     x33.get(),
                     qdd3.get(),
                     qd3.get(),
-                    x136.get(),
-                    (x136 * x136).get(),
+                    x135.get(),
+                    (x135 * x135).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4066,10 +4020,10 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-x177).get(),
-                    x182.get(),
-                    (-x189).get(),
-                    x185.get(),
+                    (-x176).get(),
+                    x181.get(),
+                    (-x188).get(),
+                    x184.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4080,10 +4034,10 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    x228.get(),
-                    x235.get(),
-                    (-x244).get(),
-                    x249.get(),
+                    x227.get(),
+                    x234.get(),
+                    (-x243).get(),
+                    x248.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4142,31 +4096,31 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd4.get(),
                     qd4.get(),
-                    x155.get(),
-                    (x155 * x155).get(),
-                    x159.get(),
-                    (-x165).get(),
-                    (-x167).get(),
-                    (-x171).get(),
-                    x173.get(),
-                    (-x175).get(),
-                    x179.get(),
-                    (-x186).get(),
+                    x154.get(),
+                    (x154 * x154).get(),
+                    x158.get(),
+                    (-x164).get(),
+                    (-x166).get(),
+                    (-x170).get(),
+                    x172.get(),
+                    (-x174).get(),
                     x178.get(),
+                    (-x185).get(),
+                    x177.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
-                    (-x198).get(),
-                    (-x202).get(),
-                    (-x208).get(),
-                    (-x212).get(),
-                    (-x218).get(),
-                    (-x222).get(),
-                    (-x230).get(),
-                    (-x237).get(),
-                    x246.get(),
+                    (-x197).get(),
+                    (-x201).get(),
+                    (-x207).get(),
+                    (-x211).get(),
+                    (-x217).get(),
+                    (-x221).get(),
+                    (-x229).get(),
+                    (-x236).get(),
+                    x245.get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4240,17 +4194,17 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd5.get(),
                     qd5.get(),
-                    x192.get(),
-                    (x192 * x192).get(),
-                    (-x194).get(),
-                    x200.get(),
-                    x206.get(),
-                    (-x210).get(),
-                    x216.get(),
-                    x220.get(),
-                    (-x226).get(),
-                    x225.get(),
-                    (-x242).get(),
+                    x191.get(),
+                    (x191 * x191).get(),
+                    (-x193).get(),
+                    x199.get(),
+                    x205.get(),
+                    (-x209).get(),
+                    x215.get(),
+                    x219.get(),
+                    (-x225).get(),
+                    x224.get(),
+                    (-x241).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -4338,8 +4292,8 @@ impl ::dh_model::Parameters<6, 84> for Stanford {
                     ::dh_model::nalgebra::zero::<Real>(),
                     qdd6.get(),
                     qd6.get(),
-                    x251.get(),
-                    (x251 * x251).get(),
+                    x250.get(),
+                    (x250 * x250).get(),
                 ],
             )
         }
@@ -5162,7 +5116,7 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             || body::<Real, true>(q, qd, qdd),
         )
     }
-    /// Straight-line code: 250 additions, 274 multiplications, 0 divisions, 0 square roots, 8 sines and cosines, 6 signs.
+    /// Straight-line code: 250 additions, 265 multiplications, 0 divisions, 0 square roots, 8 sines and cosines, 6 signs.
     #[inline]
     fn inverse_dynamics_with<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -5392,32 +5346,32 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             let x109 = s4 * x103 - c4 * x104;
             let x110 = base16 * x16 - x90 * x5 - x91 + base18 * x26 + x109;
             let x111 = x90 * x4 - x92 - base17 * x19 + base18 * x27 + x105;
-            let tau1 = qdd1 * base1 + qd1 * base2 + base3 * x83 + base4 * (x83 * x83)
+            let tau1 = qdd1 * base1 + qd1 * base2 + x83 * (base3 + base4 * x83)
                 - c2
-                    * (k1 * (base10 * x1) - (base5 - base8) * x9 - x89 * x9 - base9 * x17
+                    * (k1 * (base10 * x1) - (base5 - base8 + x89) * x9 - base9 * x17
                         - base6 * x24 - x89 * x11 + base7 * x21 + x90 * x26
                         + base16 * x25 - x108 - k3 * (x91 + base16 * x24 - x109))
                 + k1
                     * (s2 * (base10 * x18 + base11 * x19 - x111)
                         + c2 * (base10 * x16 - base11 * x17 + x110))
                 + s2
-                    * (base8 * x8 - k1 * (base11 * x1) - x89 * x8 + base5 * x10
-                        + base9 * x23 + x89 * x10 - base6 * x18 + base7 * x20 + x90 * x27
+                    * ((base8 - x89) * x8 - k1 * (base11 * x1) + base9 * x23
+                        + (base5 + x89) * x10 - base6 * x18 + base7 * x20 + x90 * x27
                         - base17 * x25 + c4 * x107 - k3 * (x92 - base17 * x23 - x105)
                         - q3
                             * (base16 * x20 - x90 * x22 - base17 * x21 + base18 * x25
                                 - s4 * x104 - c4 * x103) + s4 * x106);
-            let tau2 = qdd2 * base8 + qd2 * base12 + base13 * x84 + base14 * (x84 * x84)
+            let tau2 = qdd2 * base8 + qd2 * base12 + x84 * (base13 + base14 * x84)
                 + base9 * x5 - base6 * x4 - base5 * x15 - base7 * (x12 - x13)
                 - base10 * x7 - base11 * x6 - k3 * (base16 * x4 - base17 * x5)
                 - base16 * x27 - base17 * x26 - s4 * x107 + c4 * x106 - q3 * x110;
-            let tau3 = qdd3 * base19 + qd3 * base20 + base21 * x85 + base22 * (x85 * x85)
+            let tau3 = qdd3 * base19 + qd3 * base20 + x85 * (base21 + base22 * x85)
                 + x111;
-            let tau4 = qdd4 * base30 + qd4 * base31 + base32 * x86 + base33 * (x86 * x86)
+            let tau4 = qdd4 * base30 + qd4 * base31 + x86 * (base32 + base33 * x86)
                 + x108;
-            let tau5 = qdd5 * base41 + qd5 * base42 + base43 * x87 + base44 * (x87 * x87)
+            let tau5 = qdd5 * base41 + qd5 * base42 + x87 * (base43 + base44 * x87)
                 - x102;
-            let tau6 = qdd6 * base52 + qd6 * base53 + base54 * x88 + base55 * (x88 * x88)
+            let tau6 = qdd6 * base52 + qd6 * base53 + x88 * (base54 + base55 * x88)
                 - x97;
             ::dh_model::nalgebra::SVector::<
                 Real,
@@ -5521,7 +5475,7 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             || body::<Real, true>(q, base),
         )
     }
-    /// Straight-line code: 115 additions, 133 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
+    /// Straight-line code: 114 additions, 127 multiplications, 0 divisions, 0 square roots, 8 sines and cosines.
     #[inline]
     fn mass_matrix_with<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -5585,9 +5539,10 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             let k3: Value<Real, F> = Value::constant(0.0203);
             let k4: Value<Real, F> = Value::constant(0.5);
             let k5: Value<Real, F> = Value::constant(2.0);
-            let k6: Value<Real, F> = Value::constant(0.25);
-            let k7: Value<Real, F> = Value::constant(0.023716);
-            let k8: Value<Real, F> = Value::constant(0.308);
+            let k6: Value<Real, F> = Value::constant(0.13369999999999999);
+            let k7: Value<Real, F> = Value::constant(0.25);
+            let k8: Value<Real, F> = Value::constant(0.023716);
+            let k9: Value<Real, F> = Value::constant(0.308);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -5631,7 +5586,7 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             let x26 = s4 * x22;
             let m25 = s4 * x21 + q3 * x26 - c4 * x24;
             let m15 = -k2 * (c2 * x26 - s2 * x23) - c2 * (x25 - k3 * x26)
-                - s2 * (k3 * x23 + s4 * x24 + c4 * x21 + q3 * (c4 * x22));
+                - s2 * (k3 * x23 + s4 * x24 + c4 * (x21 + q3 * x22));
             let x27 = base49 + x17;
             let x28 = base49 - x17;
             let x29 = k4 * (x3 * x28) - k5 * (x4 * x18);
@@ -5647,29 +5602,30 @@ impl ::dh_model::BaseParameters<6, 84, 55> for Stanford {
             let x39 = c4 * x34 - s4 * x35;
             let x40 = c4 * x35 + s4 * x34;
             let m24 = x39 - q3 * x38;
-            let m14 = k2 * (c2 * x38) + s2 * (q3 * x37 + x40) + c2 * (x36 - k3 * x38);
+            let m14 = s2 * (q3 * x37 + x40) + c2 * (k6 * x38 + x36);
             let x41 = x21 + x32;
             let x42 = x21 - x32;
-            let x43 = x6 * x33 + k6 * (x5 * x42);
-            let x44 = k6 * x41 - x43;
+            let x43 = x6 * x33 + k7 * (x5 * x42);
+            let x44 = k7 * x41 - x43;
             let x45 = base15 + k3 * base18 - x38;
             let x46 = base16 + x37;
             let x47 = base17 + x22;
-            let x48 = k4 * x7 - k3 * x38 + k6 * x41 + x43;
+            let x48 = k4 * x7 - k3 * x38 + k7 * x41 + x43;
             let m23 = -x46;
-            let m13 = s2 * x45 - k2 * (base18 * s2);
+            let m13 = -s2 * (k2 * base18 - x45);
             let x49 = x44 + x48;
             let x50 = x44 - x48;
-            let x51 = base18 * (q3 * q3) + k5 * (q3 * x47);
-            let x52 = x7 - k0 * x38 + x36;
-            let x53 = base5 + x51 + x49 - x50;
-            let m22 = base8 + x51 + x49 + x50;
+            let x51 = q3 * base18;
+            let x52 = q3 * (x51 + k5 * x47);
+            let x53 = x7 - k0 * x38 + x36;
+            let x54 = base5 + x52 + x49 - x50;
+            let m22 = base8 + x52 + x49 + x50;
             let m12 = c2 * (base9 + k3 * x47 + q3 * x45 + x39)
-                - k2 * (c2 * (base11 + q3 * base18 + x47) - s2 * (base10 + x46))
+                - k2 * (c2 * (base11 + x51 + x47) - s2 * (base10 + x46))
                 - s2 * (base6 - x5 * x33 + k3 * x46 + x6 * x42);
-            let m11 = base1 + k7 * base18 - k8 * x45
-                - k5 * ((c2 * s2) * (base7 - q3 * x46 - x40))
-                + k4 * (x52 + x53 + (c2 * c2 - s2 * s2) * (x52 - x53));
+            let m11 = base1 + k8 * base18 - k9 * x45
+                - k5 * (c2 * s2 * (base7 - q3 * x46 - x40))
+                + k4 * (x53 + x54 + (c2 * c2 - s2 * s2) * (x53 - x54));
             let m33 = base18 + base19;
             let m44 = base30 + x36;
             let m55 = base41 + x21;

@@ -453,7 +453,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         let _ = q;
         ::dh_model::nalgebra::zero::<Real>()
     }
-    /// Straight-line code: 9 additions, 10 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
+    /// Straight-line code: 8 additions, 10 multiplications, 0 divisions, 0 square roots, 4 sines and cosines.
     #[inline]
     fn jacobian_drift<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -475,15 +475,14 @@ impl ::dh_model::Robot<2> for TwoLink {
             let qd2: Value<Real, F> = Value(qd[1]);
             let x1 = q1 + q2;
             let [(s1, c1), (s12, c12)] = ::dh_model::__private::sin_cos([q1, x1]);
-            let x2 = qd2 * s12;
-            let x3 = qd2 * c12;
+            let x2 = qd1 + qd2;
             ::dh_model::nalgebra::SVector::<
                 Real,
                 6,
             >::from_column_slice(
                 &[
-                    (-qd2 * (x3 + qd1 * c12) - qd1 * (x3 + qd1 * (c1 + c12))).get(),
-                    (-qd2 * (x2 + qd1 * s12) - qd1 * (x2 + qd1 * (s1 + s12))).get(),
+                    (-qd2 * (x2 * c12) - qd1 * (qd2 * c12 + qd1 * (c1 + c12))).get(),
+                    (-qd2 * (x2 * s12) - qd1 * (qd2 * s12 + qd1 * (s1 + s12))).get(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
                     ::dh_model::nalgebra::zero::<Real>(),
@@ -928,7 +927,7 @@ impl ::dh_model::BaseParameters<2, 28, 11> for TwoLink {
             ],
         )
     }
-    /// Straight-line code: 19 additions, 26 multiplications, 0 divisions, 0 square roots, 2 sines and cosines, 2 signs.
+    /// Straight-line code: 19 additions, 24 multiplications, 0 divisions, 0 square roots, 2 sines and cosines, 2 signs.
     #[inline]
     fn inverse_dynamics_with<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -967,9 +966,9 @@ impl ::dh_model::BaseParameters<2, 28, 11> for TwoLink {
         let x6 = qd2.sign();
         let x7 = x3 * (base5 + k0 * base6) + base6 * (qdd1 * c2 + x1 * s2)
             + base7 * (x1 * c2 - qdd1 * s2);
-        let tau1 = qdd1 * base1 + qd1 * base2 + base3 * x5 + base4 * (x5 * x5)
+        let tau1 = qdd1 * base1 + qd1 * base2 + x5 * (base3 + base4 * x5)
             + (base6 * x3 - base7 * x4) * c2 - (base7 * x3 + base6 * x4) * s2 + x7;
-        let tau2 = qdd2 * base8 + qd2 * base9 + base10 * x6 + base11 * (x6 * x6) + x7;
+        let tau2 = qdd2 * base8 + qd2 * base9 + x6 * (base10 + base11 * x6) + x7;
         ::dh_model::nalgebra::SVector::<
             Real,
             2,

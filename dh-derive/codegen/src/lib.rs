@@ -106,7 +106,9 @@ impl Generated {
                         best = candidate;
                     }
                 }
-                best
+                // The cheapest derivation, then factored where that is cheaper still in
+                // every operation, so no count rises over the derivation chosen.
+                factored(&best).unwrap_or(best)
             })
             .collect();
         Generated {
@@ -254,36 +256,108 @@ fn function(
 /// taken only where it is cheaper still, so no count rises over it. (The chains with sums
 /// taking a shared number come last: their results are kept only where cheaper still.)
 fn cheapest_hoisting(compacted: (graph::Graph, Vec<graph::Id>)) -> (graph::Graph, Vec<graph::Id>) {
+    hoisting_by(compacted, &HOISTING_CHAINS)
+}
+
+/// One chain of hoisting: whether atoms take numbers, whether sums take the number most of
+/// their uses share, and the two ways of choosing the factor that takes a number, in order.
+type HoistingChain = (bool, bool, [graph::Taker; 2]);
+
+/// The chains [`cheapest_hoisting`] tries, in order.
+const HOISTING_CHAINS: [HoistingChain; 8] = {
     use graph::Taker::{First, MostUsed};
+    [
+        (false, false, [First, MostUsed]),
+        (false, false, [MostUsed, First]),
+        (true, false, [First, MostUsed]),
+        (true, false, [MostUsed, First]),
+        (false, true, [First, MostUsed]),
+        (false, true, [MostUsed, First]),
+        (true, true, [First, MostUsed]),
+        (true, true, [MostUsed, First]),
+    ]
+};
+
+/// The chains tried again on a factored graph ([`factored`]). On the eight bundled arms the
+/// other six spared one multiplication more in all (the Planar 3R's `inverse_dynamics_with`),
+/// and took three times as long.
+const REFACTORED_HOISTING_CHAINS: [HoistingChain; 2] = [HOISTING_CHAINS[0], HOISTING_CHAINS[4]];
+
+/// The cheapest of `chains` applied to `compacted` ([`cheapest_hoisting`]).
+fn hoisting_by(
+    compacted: (graph::Graph, Vec<graph::Id>),
+    chains: &[HoistingChain],
+) -> (graph::Graph, Vec<graph::Id>) {
     use graph::{Graph, Id};
     // Each graph kept with its count, so that no graph is counted twice.
     type Counted = ((Graph, Vec<Id>), OpCount);
     let cost = |g: &(Graph, Vec<Id>)| emit::count_nodes(&g.0, &g.1);
     let compacted_cost = cost(&compacted);
     let mut best: Option<Counted> = None;
-    for (scale_atoms, mixed) in [(false, false), (true, false), (false, true), (true, true)] {
-        for order in [[First, MostUsed], [MostUsed, First]] {
-            let mut current: Option<Counted> = None;
-            for taker in order {
-                let (from, from_cost) = current
-                    .as_ref()
-                    .map_or((&compacted, &compacted_cost), |(g, c)| (g, c));
-                let (hoisted, ids) = from.0.hoisted(&from.1, taker, scale_atoms, mixed);
-                let candidate = hoisted.compact(&ids);
-                let candidate_cost = cost(&candidate);
-                if tuning::cheaper(&candidate_cost, from_cost) {
-                    current = Some((candidate, candidate_cost));
-                }
+    for &(scale_atoms, mixed, order) in chains {
+        let mut current: Option<Counted> = None;
+        for taker in order {
+            let (from, from_cost) = current
+                .as_ref()
+                .map_or((&compacted, &compacted_cost), |(g, c)| (g, c));
+            let (hoisted, ids) = from.0.hoisted(&from.1, taker, scale_atoms, mixed);
+            let candidate = hoisted.compact(&ids);
+            let candidate_cost = cost(&candidate);
+            if tuning::cheaper(&candidate_cost, from_cost) {
+                current = Some((candidate, candidate_cost));
             }
-            if let Some(current) = current {
-                let so_far = best.as_ref().map_or(&compacted_cost, |(_, c)| c);
-                if tuning::cheaper(&current.1, so_far) {
-                    best = Some(current);
-                }
+        }
+        if let Some(current) = current {
+            let so_far = best.as_ref().map_or(&compacted_cost, |(_, c)| c);
+            if tuning::cheaper(&current.1, so_far) {
+                best = Some(current);
             }
         }
     }
     best.map_or(compacted, |(graph, _)| graph)
+}
+
+/// `function` with its sums' shared factors multiplied in once ([`graph::Graph::factored`]),
+/// where that leaves less to compute.
+fn factored(function: &Function) -> Option<Function> {
+    let roots = emit::roots(function);
+    let mut best: Option<((graph::Graph, Vec<graph::Id>), OpCount)> = None;
+    for (shared, nested) in [(false, false), (true, false), (false, true), (true, true)] {
+        let (graph, ids) = function.graph.factored(&roots, shared, nested);
+        let candidate = graph.compact(&ids);
+        let cost = emit::count_nodes(&candidate.0, &candidate.1);
+        if best
+            .as_ref()
+            .is_none_or(|b| tuning::cost(&cost) < tuning::cost(&b.1))
+        {
+            best = Some((candidate, cost));
+        }
+    }
+    let (factored, cost) = best?;
+    // Where no sum had a factor to share, the graph is the one hoisting already made.
+    if tuning::cost(&cost) >= tuning::cost(&emit::count(function)) {
+        return None;
+    }
+    let (graph, ids) = hoisting_by(factored, &REFACTORED_HOISTING_CHAINS);
+    let cheaper = tuning::cheaper(&emit::count_nodes(&graph, &ids), &emit::count(function));
+    let (outputs, guards) = ids.split_at(function.outputs.len());
+    cheaper.then(|| Function {
+        graph,
+        outputs: outputs.to_vec(),
+        guards: function
+            .guards
+            .iter()
+            .zip(guards.chunks(2))
+            .map(|(g, pair)| Guard {
+                value: pair[0],
+                floor: pair[1],
+                name: g.name.clone(),
+            })
+            .collect(),
+        method: function.method,
+        output_names: function.output_names.clone(),
+        shape: function.shape.clone(),
+    })
 }
 
 /// The `spec()` method's body: the validated description, SI units, as a literal.

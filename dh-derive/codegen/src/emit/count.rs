@@ -79,7 +79,7 @@ fn angles_among(graph: &Graph, nodes: &[Id]) -> usize {
 }
 
 /// What a function must compute: its outputs and its guards.
-pub(super) fn roots(function: &Function) -> Vec<Id> {
+pub(crate) fn roots(function: &Function) -> Vec<Id> {
     let mut roots = function.outputs.clone();
     roots.extend(function.guards.iter().flat_map(|g| [g.value, g.floor]));
     roots

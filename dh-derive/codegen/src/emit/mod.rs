@@ -19,6 +19,7 @@ mod schedule;
 mod tests;
 
 pub use body::{emit_body, emit_body_and_constants};
+pub(crate) use count::roots;
 pub use count::{OpCount, batches_trig, count, count_nodes, describe};
 pub use naming::{literal, matrix_names, parameter, vector_names};
 

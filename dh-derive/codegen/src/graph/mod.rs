@@ -7,13 +7,15 @@
 //!
 //! Sums are linear combinations `c0 + Σ c_k t_k` of distinct terms; a sum used as an operand of
 //! another sum is not flattened into it, so a partial sum shared by several expressions is
-//! computed once. Products are flattened (they are cheap and flattening finds more sharing).
+//! computed once. A product used as a factor of another stays one factor too
+//! (`(x y) z`); factoring ([`Graph::factored`]) opens those its term alone uses.
 
 use rustc_hash::FxHashMap;
 
 mod algebra;
 mod compact;
 mod derivative;
+mod factor;
 mod hoist;
 #[cfg(test)]
 mod tests;
@@ -128,7 +130,8 @@ pub enum Node {
         /// The constant part.
         constant: Num,
     },
-    /// A product of two or more non-constant, non-product factors, sorted, repeats kept.
+    /// A product of two or more non-constant factors, sorted, repeats kept; a factor may be
+    /// a product itself.
     Prod(Vec<Id>),
     /// `numerator / denominator`.
     Div(Id, Id),

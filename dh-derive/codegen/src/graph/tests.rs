@@ -555,3 +555,104 @@ fn input_lengths() {
         assert_eq!(kind.length(5, 9), want, "{kind:?}");
     }
 }
+
+/// Evaluates `outputs` of `g` at a few points of every input `q0..q2`, `qd0..qd2`.
+fn values_at_points(g: &Graph, outputs: &[Id]) -> Vec<f64> {
+    let mut all = Vec::new();
+    for point in [[0.3, -1.2, 2.1], [1.7, 0.4, -0.9], [-2.5, 1.1, 0.6]] {
+        all.extend(g.evaluate(outputs, &|v: Var| match v.kind {
+            VarKind::Qd => point[v.index] * 0.7 - 0.2,
+            _ => point[v.index],
+        }));
+    }
+    all
+}
+
+/// A factor that several products of one sum share is multiplied in once:
+/// `x a + x b + 2 x y z` is `x (a + b + 2 y z)`, 2 multiplications (and the coefficient's)
+/// where there were 4; a product another sum uses too is left whole unless asked, since it
+/// is computed anyway; the value is unchanged.
+#[test]
+fn a_factor_several_products_share_is_multiplied_in_once() {
+    use crate::emit::count_nodes;
+    let mut g = Graph::new();
+    let (x, y, z) = three_angles(&mut g);
+    let (a, b) = (g.var(VarKind::Qd, 0), g.var(VarKind::Qd, 1));
+    let (xa, xb, xy) = (g.mul(x, a), g.mul(x, b), g.mul(x, y));
+    let xyz = g.mul(xy, z);
+    assert!(
+        matches!(g.node(xyz), Node::Prod(f) if f.contains(&xy)),
+        "a product stays a factor: (x y) z"
+    );
+    let two_xyz = g.scale(2.0, xyz);
+    let s = g.sum(&[xa, xb, two_xyz]);
+    let (flat, ids) = g.compact(&[s]);
+    let before = count_nodes(&flat, &ids);
+    assert_eq!((before.add, before.mul), (2, 5));
+    let (factored, fids) = flat.factored(&ids, false, true);
+    let after = count_nodes(&factored, &fids);
+    assert_eq!((after.add, after.mul), (2, 3), "x (a + b + 2 y z)");
+    let (want, got) = (
+        values_at_points(&flat, &ids),
+        values_at_points(&factored, &fids),
+    );
+    for (w, v) in want.iter().zip(&got) {
+        assert!((w - v).abs() <= 1e-14 * w.abs().max(1.0), "{w} vs {v}");
+    }
+    // `x a` is an output too: computed anyway, it stays a term of the sum unless asked.
+    let t = g.add(xa, xb);
+    let (flat, ids) = g.compact(&[t, xa]);
+    let (kept, kids) = flat.factored(&ids, false, true);
+    assert_eq!(count_nodes(&kept, &kids).mul, 2);
+    let (taken, tids) = flat.factored(&ids, true, true);
+    assert_eq!(count_nodes(&taken, &tids).mul, 2, "x (a + b) beside x a");
+    assert!(matches!(taken.node(tids[0]), Node::Prod(_)));
+    assert_eq!(
+        values_at_points(&kept, &kids),
+        values_at_points(&flat, &ids)
+    );
+}
+
+/// Factoring goes on inside what it takes out (`x y a + x y b` is `x (y (a + b))`) and in
+/// what is left (`x a + x b + y c + y d`, both pairs), and keeps a scaled atom that hoisting
+/// made a shared factor whole, so that hoisting is not undone.
+#[test]
+fn factoring_recurses_and_keeps_scaled_atoms() {
+    use crate::emit::count_nodes;
+    let mut g = Graph::new();
+    let (x, y, z) = three_angles(&mut g);
+    let (a, b, c) = (
+        g.var(VarKind::Qd, 0),
+        g.var(VarKind::Qd, 1),
+        g.var(VarKind::Qd, 2),
+    );
+    let (xya, xyb) = (g.product(&[x, y, a]), g.product(&[x, y, b]));
+    let s = g.add(xya, xyb);
+    let (xa, xb, yc, yz) = (g.mul(x, a), g.mul(x, b), g.mul(y, c), g.mul(y, z));
+    let t = g.sum(&[xa, xb, yc, yz]);
+    let (flat, ids) = g.compact(&[s, t]);
+    assert_eq!(count_nodes(&flat, &ids).mul, 8);
+    let (factored, fids) = flat.factored(&ids, false, true);
+    assert_eq!(count_nodes(&factored, &fids).mul, 4);
+    let (want, got) = (
+        values_at_points(&flat, &ids),
+        values_at_points(&factored, &fids),
+    );
+    for (w, v) in want.iter().zip(&got) {
+        assert!((w - v).abs() <= 1e-14 * w.abs().max(1.0), "{w} vs {v}");
+    }
+    // `h = 3 s₁` shared by two products of one sum (as hoisting leaves it): `h a + h b`
+    // becomes `h (a + b)`, and `h` stays the one multiplication it was.
+    let mut g = Graph::new();
+    let (x, _, _) = three_angles(&mut g);
+    let (a, b) = (g.var(VarKind::Qd, 0), g.var(VarKind::Qd, 1));
+    let sx = g.sin(x);
+    let h = g.scale(3.0, sx);
+    let ha = g.product_keeping(&[h, a], |id| id == h);
+    let hb = g.product_keeping(&[h, b], |id| id == h);
+    let s = g.add(ha, hb);
+    let (flat, ids) = g.compact(&[s]);
+    assert_eq!(count_nodes(&flat, &ids).mul, 3);
+    let (factored, fids) = flat.factored(&ids, false, true);
+    assert_eq!(count_nodes(&factored, &fids).mul, 2, "h (a + b), h = 3 s₁");
+}
