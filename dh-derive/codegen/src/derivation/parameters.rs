@@ -181,6 +181,20 @@ fn with_inertial(joint: &Joint, p: [f64; 10]) -> Joint {
     }
 }
 
+/// The largest regrouping coefficient that is only rounding: each coefficient is `±1`, a
+/// sine or cosine of a twist, or one or two of the chain's lengths times those, so one that
+/// cancels to zero leaves a few ulps of `max(1, L)²`, with `L` the longest length: the
+/// Panda's `XXR3` kept 1.3e-17 of `M5`, `(a₅² + d₅²) − d₅² − a₄²` with `|a₄| = |a₅|`. A
+/// coefficient that small and not zero would need two lengths to differ by about 1e-14 m;
+/// it is taken to be the zero it rounds from.
+fn rounding_residue(joints: &[Joint]) -> f64 {
+    let longest = joints
+        .iter()
+        .flat_map(|j| [j.a, j.d, j.tool_a])
+        .fold(1.0f64, |l, x| l.max(x.abs()));
+    64.0 * f64::EPSILON * longest * longest
+}
+
 /// The inertial parameters of every joint frame (joint `i`'s frame `J_i`, about its origin),
 /// as the spec gives them and as the dynamics use them after regrouping, with each regrouped
 /// parameter's expression in the given ones.
@@ -191,7 +205,8 @@ pub struct InertialParameters {
     /// Per joint, the ten regrouped parameters.
     pub regrouped: Vec<[f64; 10]>,
     /// Per joint and parameter, the regrouped parameter as `Σ coefficient · original[joint][k]`:
-    /// `(joint, k, coefficient)`, zero coefficients left out.
+    /// `(joint, k, coefficient)`, zero coefficients left out, and those that are only
+    /// rounding (`rounding_residue`).
     pub regrouping: Vec<[Vec<(usize, usize, f64)>; 10]>,
 }
 
@@ -206,6 +221,7 @@ impl InertialParameters {
         let zero: Vec<Joint> = joints.iter().map(|j| with_inertial(j, [0.0; 10])).collect();
         let mut regrouping: Vec<[Vec<(usize, usize, f64)>; 10]> =
             (0..joints.len()).map(|_| Default::default()).collect();
+        let residue = rounding_residue(&joints);
         for j in 0..joints.len() {
             for k in 0..10 {
                 let mut unit = zero.clone();
@@ -214,7 +230,7 @@ impl InertialParameters {
                 unit[j] = with_inertial(&zero[j], p);
                 for (row, joint) in regroup(&unit).iter().enumerate() {
                     for (q, c) in inertial(joint).into_iter().enumerate() {
-                        if c != 0.0 {
+                        if c.abs() > residue {
                             regrouping[row][q].push((j, k, c));
                         }
                     }
@@ -233,6 +249,35 @@ impl InertialParameters {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    /// The Panda's `XXR3` is `XX3 − YY3 + YY4 − a₄² M4` (Khalil's rules by hand: joint 5's
+    /// mass reaches `YY4` as `a₅² + d₅² − d₅²` and `YY3` as `a₄²`, which cancel for
+    /// `|a₄| = |a₅|`), with no share of `M5`, `M6` or `M7`: the rounding left by that
+    /// cancellation is not listed as a term of it.
+    #[test]
+    fn a_coefficient_that_cancels_is_not_listed() {
+        let file = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../generated/robots/panda.toml"
+        );
+        let spec = RobotSpec::from_toml_file(file)
+            .unwrap()
+            .validated()
+            .unwrap();
+        let p = InertialParameters::new(&spec);
+        let mut xxr3 = p.regrouping[2][0].clone();
+        xxr3.sort_by_key(|&(j, k, _)| (j, k));
+        assert_eq!(
+            xxr3,
+            [
+                (2, 0, 1.0),
+                (2, 3, -1.0),
+                (3, 3, 1.0),
+                (3, 9, -0.0825 * 0.0825)
+            ],
+            "XXR3 = XX3 − YY3 + YY4 − a₄² M4"
+        );
+    }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
