@@ -131,3 +131,7 @@ pub(super) fn jacobian_in(g: &mut Graph, f: &[Id], kind: VarKind) -> Vec<Id> {
     }
     out
 }
+
+#[cfg(test)]
+#[path = "dynamics_derivatives_tests.rs"]
+mod tests;
