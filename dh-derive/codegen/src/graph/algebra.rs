@@ -279,6 +279,25 @@ impl Graph {
     }
 }
 
+impl Graph {
+    /// A number or an atom of another graph ([`is_atom`]), its operands mapped into this one by
+    /// `map`: how compaction, hoisting and factoring copy what they do not rebuild.
+    pub(super) fn copy_atom(&mut self, node: &Node, map: impl Fn(&Id) -> Id) -> Id {
+        match node {
+            Node::Const(c) => self.constant(c.get()),
+            Node::Var(v) => self.var(v.kind, v.index),
+            Node::Sin(a) => self.sin(map(a)),
+            Node::Cos(a) => self.cos(map(a)),
+            Node::Sqrt(a) => self.sqrt(map(a)),
+            Node::Sign(a) => self.sign(map(a)),
+            Node::Atan2(y, x) => self.atan2(map(y), map(x)),
+            Node::HalfTurn(a) => self.half_turn(map(a)),
+            Node::Div(a, b) => self.div(map(a), map(b)),
+            Node::Sum { .. } | Node::Prod(_) => unreachable!("sums and products are rebuilt"),
+        }
+    }
+}
+
 /// Whether a node is an atom: anything but a number, a sum or a product (an input, a sine, a
 /// square root, …).
 pub(super) fn is_atom(node: &Node) -> bool {

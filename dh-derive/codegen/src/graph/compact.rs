@@ -37,15 +37,6 @@ impl Graph {
         for &id in &nodes {
             let map = |x: &Id| images[x.0 as usize].expect("operands come first");
             let new = match self.node(id) {
-                Node::Const(c) => out.constant(c.get()),
-                Node::Var(v) => out.var(v.kind, v.index),
-                Node::Sin(a) => out.sin(map(a)),
-                Node::Cos(a) => out.cos(map(a)),
-                Node::Sqrt(a) => out.sqrt(map(a)),
-                Node::Sign(a) => out.sign(map(a)),
-                Node::Atan2(y, x) => out.atan2(map(y), map(x)),
-                Node::HalfTurn(a) => out.half_turn(map(a)),
-                Node::Div(a, b) => out.div(map(a), map(b)),
                 Node::Prod(f) => {
                     let kept: Vec<Id> = f.iter().filter(|x| shared_scaled(x)).map(map).collect();
                     let f: Vec<Id> = f.iter().map(map).collect();
@@ -96,6 +87,7 @@ impl Graph {
                     }
                     out.factored_sum(k, merged.into_terms())
                 }
+                atom => out.copy_atom(atom, map),
             };
             images[id.0 as usize] = Some(new);
         }

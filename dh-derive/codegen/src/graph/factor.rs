@@ -72,7 +72,11 @@ impl Graph {
                         .collect();
                     out.sum_of_products(constant.get(), terms)
                 }
-                node => out.copy_of(node, map),
+                Node::Prod(f) => {
+                    let f: Vec<Id> = f.iter().map(map).collect();
+                    out.product_of(&f)
+                }
+                atom => out.copy_atom(atom, map),
             };
             images[id.0 as usize] = Some(new);
         }
@@ -137,26 +141,6 @@ impl Graph {
             .filter(|&x| self.is_scaled_atom(x))
             .collect();
         self.product_keeping(items, |x| kept.contains(&x))
-    }
-
-    /// `node` of another graph with its operands mapped into this one by `map`; not a sum.
-    fn copy_of(&mut self, node: &Node, map: impl Fn(&Id) -> Id) -> Id {
-        match node {
-            Node::Const(c) => self.constant(c.get()),
-            Node::Var(v) => self.var(v.kind, v.index),
-            Node::Sin(a) => self.sin(map(a)),
-            Node::Cos(a) => self.cos(map(a)),
-            Node::Sqrt(a) => self.sqrt(map(a)),
-            Node::Sign(a) => self.sign(map(a)),
-            Node::Atan2(y, x) => self.atan2(map(y), map(x)),
-            Node::HalfTurn(a) => self.half_turn(map(a)),
-            Node::Div(a, b) => self.div(map(a), map(b)),
-            Node::Prod(f) => {
-                let f: Vec<Id> = f.iter().map(map).collect();
-                self.product_of(&f)
-            }
-            Node::Sum { .. } => unreachable!("sums are factored, not copied"),
-        }
     }
 }
 

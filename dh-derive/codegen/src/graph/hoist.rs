@@ -250,19 +250,7 @@ impl Graph {
                 // its own factor.
                 Node::Const(c) => out.constant(c.get()),
                 atom => {
-                    let plain = match atom {
-                        Node::Var(v) => out.var(v.kind, v.index),
-                        Node::Sin(a) => out.sin(op(*a)),
-                        Node::Cos(a) => out.cos(op(*a)),
-                        Node::Sqrt(a) => out.sqrt(op(*a)),
-                        Node::Sign(a) => out.sign(op(*a)),
-                        Node::Atan2(y, x) => out.atan2(op(*y), op(*x)),
-                        Node::HalfTurn(a) => out.half_turn(op(*a)),
-                        Node::Div(a, b) => out.div(op(*a), op(*b)),
-                        Node::Const(_) | Node::Sum { .. } | Node::Prod(_) => {
-                            unreachable!("matched above")
-                        }
-                    };
+                    let plain = out.copy_atom(atom, |x| op(*x));
                     out.scale(k, plain)
                 }
             };
