@@ -321,6 +321,7 @@ fn hoisting_by(
 /// where that leaves less to compute.
 fn factored(function: &Function) -> Option<Function> {
     let roots = emit::roots(function);
+    let unfactored = emit::count(function);
     let mut best: Option<((graph::Graph, Vec<graph::Id>), OpCount)> = None;
     for (shared, nested) in [(false, false), (true, false), (false, true), (true, true)] {
         let (graph, ids) = function.graph.factored(&roots, shared, nested);
@@ -335,11 +336,11 @@ fn factored(function: &Function) -> Option<Function> {
     }
     let (factored, cost) = best?;
     // Where no sum had a factor to share, the graph is the one hoisting already made.
-    if tuning::cost(&cost) >= tuning::cost(&emit::count(function)) {
+    if tuning::cost(&cost) >= tuning::cost(&unfactored) {
         return None;
     }
     let (graph, ids) = hoisting_by(factored, &REFACTORED_HOISTING_CHAINS);
-    let cheaper = tuning::cheaper(&emit::count_nodes(&graph, &ids), &emit::count(function));
+    let cheaper = tuning::cheaper(&emit::count_nodes(&graph, &ids), &unfactored);
     let (outputs, guards) = ids.split_at(function.outputs.len());
     cheaper.then(|| Function {
         graph,

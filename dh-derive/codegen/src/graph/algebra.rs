@@ -277,9 +277,7 @@ impl Graph {
             None => self.intern(Node::Cos(a)),
         }
     }
-}
 
-impl Graph {
     /// A number or an atom of another graph ([`is_atom`]), its operands mapped into this one by
     /// `map`: how compaction, hoisting and factoring copy what they do not rebuild.
     pub(super) fn copy_atom(&mut self, node: &Node, map: impl Fn(&Id) -> Id) -> Id {

@@ -23,8 +23,10 @@ impl Graph {
     /// ([`Graph::sum_of_products`]); returns it and the outputs' ids in it. Each output's
     /// value is unchanged up to rounding.
     ///
-    /// A product is taken apart only where the sum is its one use: one used elsewhere is
-    /// computed anyway, and it stays a factor as it is.
+    /// A product term is taken apart where the sum is its one use, and with
+    /// `shared_products` also where it is used elsewhere (it is computed anyway there, but its
+    /// factors may be shared here); with `nested`, the products nested in it are opened the
+    /// same way (`(x y) z` as `x y z`). Otherwise a product stays one factor.
     pub fn factored(
         &self,
         outputs: &[Id],
@@ -39,6 +41,9 @@ impl Graph {
         let mut out = Graph::new();
         // Each node's image in `out`, by id.
         let mut images: Vec<Option<Id>> = vec![None; self.nodes.len()];
+        let takes_apart = |x: Id| {
+            matches!(self.node(x), Node::Prod(_)) && (shared_products || users[x.0 as usize] == 1)
+        };
         for &id in &nodes {
             let map = |x: &Id| images[x.0 as usize].expect("operands come first");
             let new = match self.node(id) {
@@ -49,10 +54,6 @@ impl Graph {
                             let mut term = Term {
                                 factors: Vec::new(),
                                 coefficient: c.get(),
-                            };
-                            let takes_apart = |x: Id| {
-                                matches!(self.node(x), Node::Prod(_))
-                                    && (shared_products || users[x.0 as usize] == 1)
                             };
                             // The term's factors, through the products nested in it that
                             // it may take apart.
@@ -66,7 +67,6 @@ impl Graph {
                                 term.coefficient *= k;
                                 term.factors.extend(parts);
                             }
-                            term.factors.sort();
                             term
                         })
                         .collect();
