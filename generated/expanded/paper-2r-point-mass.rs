@@ -507,7 +507,7 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
         let k1: Value<Real, F> = Value::constant(0.0008258048);
         let k2: Value<Real, F> = Value::constant(0.000614321352);
         let k3: Value<Real, F> = Value::constant(0.0014245132799999998);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = qd1 * s2;
         let x2 = qd1 + qd2;
         let x3 = qd1 * c2;
@@ -1308,7 +1308,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
         let k0: Value<Real, F> = Value::constant(0.35052);
         let k1: Value<Real, F> = Value::constant(0.2032);
         let k2: Value<Real, F> = Value::constant(0.4064);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = base7 + k0 * base8;
         let x2 = base9 * s2 - base8 * c2;
         let m12 = x1 - k1 * x2;

@@ -336,7 +336,7 @@ impl ::dh_model::Robot<2> for Paper2R {
         let k2: Value<Real, F> = Value::constant(0.5);
         let k3: Value<Real, F> = Value::constant(0.00160329233);
         let k4: Value<Real, F> = Value::constant(0.004395464795700001);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = k0 * c2 + k1 * s2;
         let m12 = k2 * x1 + k3;
         let m11 = x1 + k4;
@@ -360,7 +360,7 @@ impl ::dh_model::Robot<2> for Paper2R {
         let qd2: Value<Real, F> = Value(qd[1]);
         let k0: Value<Real, F> = Value::constant(0.0003824800000000001);
         let k1: Value<Real, F> = Value::constant(0.00150664);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = k0 * c2 - k1 * s2;
         let cm11 = qd2 * x1;
         let x2 = qd1 * x1;
@@ -556,7 +556,7 @@ impl ::dh_model::Robot<2> for Paper2R {
         let k2: Value<Real, F> = Value::constant(0.000801646165);
         let k3: Value<Real, F> = Value::constant(0.0003824800000000001);
         let k4: Value<Real, F> = Value::constant(0.00150664);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = qd1 + qd2;
         let x2 = qd1 * s2;
         let x3 = qd1 * c2;
@@ -1392,7 +1392,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2R {
         let k0: Value<Real, F> = Value::constant(0.36);
         let k1: Value<Real, F> = Value::constant(0.2);
         let k2: Value<Real, F> = Value::constant(0.4);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = base7 + k0 * base8;
         let x2 = base9 * s2 - base8 * c2;
         let m12 = x1 - k1 * x2;

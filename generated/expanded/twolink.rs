@@ -368,7 +368,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         let k0: Value<Real, F> = Value::constant(0.25);
         let k1: Value<Real, F> = Value::constant(0.5);
         let k2: Value<Real, F> = Value::constant(1.25);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = qd1 + qd2;
         let x2 = qdd1 + qdd2;
         let tau2 = k0 * x2 + k1 * (qdd1 * c2 + (qd1 * qd1) * s2);
@@ -399,7 +399,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         let k3: Value<Real, F> = Value::constant(0.0000000000015);
         let k4: Value<Real, F> = Value::constant(0.25);
         let k5: Value<Real, F> = Value::constant(0.00000000000025);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = k0 * s2;
         let pivot1 = c2 + k1;
         if !(pivot1.get() > (k2 * c2 + k3).get()) {
@@ -436,7 +436,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         let qd2: Value<Real, F> = Value(qd[1]);
         let k0: Value<Real, F> = Value::constant(0.125);
         let k1: Value<Real, F> = Value::constant(0.5);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = qd1 * s2;
         let x2 = qd1 + qd2;
         let x3 = qd1 * c2;
@@ -535,7 +535,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         let qdd1: Value<Real, F> = Value(qdd[0]);
         let qdd2: Value<Real, F> = Value(qdd[1]);
         let k0: Value<Real, F> = Value::constant(0.5);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let dtau_dqd21 = qd1 * s2;
         let x1 = (qd1 * qd1) * c2 - qdd1 * s2;
         let x2 = qd1 + qd2;
@@ -601,7 +601,7 @@ impl ::dh_model::Robot<2> for TwoLink {
         let k4: Value<Real, F> = Value::constant(0.25);
         let k5: Value<Real, F> = Value::constant(0.00000000000025);
         let k6: Value<Real, F> = Value::constant(1.0);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let pivot1 = c2 + k0;
         if !(pivot1.get() > (k1 * c2 + k2).get()) {
             return ::core::option::Option::None;
@@ -748,7 +748,7 @@ impl ::dh_model::Parameters<2, 28> for TwoLink {
         let qdd1: Value<Real, F> = Value(qdd[0]);
         let qdd2: Value<Real, F> = Value(qdd[1]);
         let k0: Value<Real, F> = Value::constant(2.0);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = qd1 * qd1;
         let x2 = x1 * c2 - qdd1 * s2;
         let x3 = qdd1 * c2 + x1 * s2;
@@ -887,7 +887,7 @@ impl ::dh_model::BaseParameters<2, 28, 11> for TwoLink {
         let qdd1: Value<Real, F> = Value(qdd[0]);
         let qdd2: Value<Real, F> = Value(qdd[1]);
         let k0: Value<Real, F> = Value::constant(2.0);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = qd1 * qd1;
         let x2 = x1 * c2 - qdd1 * s2;
         let x3 = qd1 + qd2;
@@ -957,7 +957,7 @@ impl ::dh_model::BaseParameters<2, 28, 11> for TwoLink {
         let base10: Value<Real, F> = Value(base[9]);
         let base11: Value<Real, F> = Value(base[10]);
         let k0: Value<Real, F> = Value::constant(2.0);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = qd1 * qd1;
         let x2 = qd1 + qd2;
         let x3 = qdd1 + qdd2;
@@ -1009,7 +1009,7 @@ impl ::dh_model::BaseParameters<2, 28, 11> for TwoLink {
         let base7: Value<Real, F> = Value(base[6]);
         let base8: Value<Real, F> = Value(base[7]);
         let k0: Value<Real, F> = Value::constant(2.0);
-        let (s2, c2) = q2.sin_cos();
+        let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let x1 = base5 + k0 * base6;
         let x2 = base7 * s2 - base6 * c2;
         let m12 = x1 - x2;

@@ -707,7 +707,7 @@ fn method_tokens(f: &Function, dof: usize, base: usize, real: &TokenStream) -> T
         .collect();
     let ret = f.method.return_type(dof, base);
     let args: Vec<Ident> = inputs.iter().map(|&kind| emit::parameter(kind)).collect();
-    let inner = if !tuning::dispatched(&ops, emit::batches_trig(f)) {
+    let inner = if !tuning::dispatched(&ops, emit::several_angles(f)) {
         quote! {
             const F: bool = ::dh_model::__private::FUSED;
             #body

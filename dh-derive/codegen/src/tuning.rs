@@ -23,17 +23,18 @@ const DISPATCH: bool = true;
 /// they are written in the graph's canonical order.
 const ORDER_BY_READINESS: bool = true;
 
-/// Functions of fewer additions and multiplications than this, and without a batched
-/// `sin_cos`, run as the build targets, never through dispatch: its call costs about what
-/// fusing saves there. Bench: `verify/benches/dynamics.rs` (the TwoLink), and the same with
+/// Functions of fewer additions and multiplications than this, and with at most one angle, run
+/// as the build targets, never through dispatch: its call costs about what fusing saves there
+/// (one angle's sine and cosine taken by the kernel included: the TwoLink's inverse dynamics
+/// was as fast either way). Bench: `verify/benches/dynamics.rs` (the TwoLink), and the same with
 /// `DH_DISPATCH=0`; docs/performance.md, "Run-time dispatch".
 const DISPATCH_MIN_OPS: usize = 64;
 
 /// Whether a method with these counts is emitted through `::dh_model::__private::dispatch`:
-/// it is large, or it batches its sines and cosines (dispatched, the batch is the four-lane
-/// fused kernel instead of two unfused lanes, worth the call at any size).
-pub(crate) fn dispatched(ops: &OpCount, batches_trig: bool) -> bool {
-    DISPATCH && (ops.add + ops.mul >= DISPATCH_MIN_OPS || batches_trig)
+/// it is large, or it takes the sines and cosines of several angles (dispatched, their batch
+/// is the four-lane fused kernel instead of two unfused lanes, worth the call at any size).
+pub(crate) fn dispatched(ops: &OpCount, several_angles: bool) -> bool {
+    DISPATCH && (ops.add + ops.mul >= DISPATCH_MIN_OPS || several_angles)
 }
 
 /// The operations whose latencies order a sum's and a product's operands.

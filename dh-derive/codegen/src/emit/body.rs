@@ -301,9 +301,10 @@ fn bind_node(
     Some(statements)
 }
 
-/// The sines and cosines of every angle: the platform's own functions for one angle (as fast
-/// alone as the batched kernel), one batched `sin_cos` call for more. Each is bound as
-/// `s12`/`c12` after the joints its angle sums, or numbered where the angle is not a joint sum.
+/// The sines and cosines of every angle: one batched `sin_cos` call where
+/// [`batches_among`](super::count::batches_among) says so, else the platform's own function for
+/// the one sine or cosine. Each is bound as `s12`/`c12` after the joints its angle sums, or
+/// numbered where the angle is not a joint sum.
 fn trig_statement(
     em: &mut Emitter,
     names: &mut Names,
@@ -312,6 +313,8 @@ fn trig_statement(
     dof: usize,
 ) -> TokenStream {
     let graph = em.graph;
+    let nodes: Vec<Id> = reachable.iter().copied().collect();
+    let batched = super::count::batches_among(graph, &nodes);
     let mut pairs = Vec::new();
     let mut args = Vec::new();
     for &a in angles {
@@ -329,16 +332,15 @@ fn trig_statement(
         let cn = name_for("c", Node::Cos(a));
         pairs.push((sn, cn));
         // Alone it is the receiver of a method call; in the batch an array element.
-        args.push(if angles.len() == 1 {
+        args.push(if !batched {
             em.operand(a, Prec::Atom)
         } else {
             em.value_operand(a, Prec::Add)
         });
     }
     match (&pairs[..], &args[..]) {
-        ([(Some(sn), Some(cn))], [arg]) => quote!(let (#sn, #cn) = #arg.sin_cos();),
-        ([(Some(sn), None)], [arg]) => quote!(let #sn = #arg.sin();),
-        ([(None, Some(cn))], [arg]) => quote!(let #cn = #arg.cos();),
+        ([(Some(sn), None)], [arg]) if !batched => quote!(let #sn = #arg.sin();),
+        ([(None, Some(cn))], [arg]) if !batched => quote!(let #cn = #arg.cos();),
         _ => {
             let pairs = pairs.iter().map(|(s, c)| {
                 let s = s.as_ref().map_or_else(|| quote!(_), |s| quote!(#s));

@@ -20,7 +20,7 @@ mod tests;
 
 pub use body::{emit_body, emit_body_and_constants};
 pub(crate) use count::roots;
-pub use count::{OpCount, batches_trig, count, count_nodes, describe};
+pub use count::{OpCount, count, count_nodes, describe, several_angles};
 pub use naming::{literal, matrix_names, parameter, vector_names};
 
 use crate::Method;

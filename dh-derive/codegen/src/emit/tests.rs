@@ -99,6 +99,43 @@ fn only_sums_of_joint_angles_are_named_after_joints() {
     assert_eq!(naming::trig_name(&g, qd1, 2), None);
 }
 
+/// One angle's sine and cosine together go to the batched kernel (one reduction for both);
+/// a lone sine or cosine is the platform's call; two angles are one batch.
+#[test]
+fn an_angle_whose_sine_and_cosine_are_both_used_is_batched() {
+    let batched = "__private :: sin_cos ([";
+    let body = |sine: bool, cosine: bool, second: bool| {
+        let mut g = Graph::new();
+        let [q1, q2] = [0, 1].map(|i| g.var(VarKind::Q, i));
+        let mut outputs = Vec::new();
+        if sine {
+            outputs.push(g.sin(q1));
+        }
+        if cosine {
+            outputs.push(g.cos(q1));
+        }
+        if second {
+            outputs.push(g.cos(q2));
+        }
+        body_of(g, &outputs)
+    };
+    let both = body(true, true, false);
+    assert!(both.contains(batched), "{both}");
+    assert!(!both.contains(". sin_cos ()"), "{both}");
+    let sine = body(true, false, false);
+    assert!(
+        !sine.contains(batched) && sine.contains("q1 . sin ()"),
+        "{sine}"
+    );
+    let cosine = body(false, true, false);
+    assert!(
+        !cosine.contains(batched) && cosine.contains("q1 . cos ()"),
+        "{cosine}"
+    );
+    let two = body(true, false, true);
+    assert!(two.contains(batched), "{two}");
+}
+
 /// Arc tangents are batched into one call only where there are several and none feeds
 /// another node (the batch is computed after everything else).
 #[test]

@@ -15,9 +15,9 @@ fn ops(add: usize, mul: usize) -> OpCount {
 }
 
 /// "Functions under 64 operations with at most one angle are emitted without `dispatch`";
-/// any function that batches its sines and cosines is dispatched.
+/// any function with two or more angles is dispatched.
 #[test]
-fn dispatch_takes_large_functions_and_batched_trig() {
+fn dispatch_takes_large_functions_and_several_angles() {
     assert!(!dispatched(&ops(40, 23), false));
     assert!(dispatched(&ops(40, 24), false));
     assert!(dispatched(&ops(64, 0), false));
