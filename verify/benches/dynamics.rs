@@ -8,12 +8,19 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use dh_derive::DhRobot;
 use dh_generated::{Panda, Puma560, Puma560Motors, Stanford, TwoLink};
 use dh_model::nalgebra::SVector;
 use dh_model::{BaseParameters, NumericModel};
 
 mod common;
 use common::{STATES, states};
+
+/// The UR5 as `dh-verify import` writes it from example-robot-data's URDF (tip `tool0`), for
+/// #18's UR5-class row; `anchors/ur5_reference.py` gives both anchors the same arm.
+#[derive(DhRobot)]
+#[dh(spec = "benches/ur5.toml")]
+struct Ur5;
 
 fn bench_robot<const N: usize, const P: usize, const B: usize, R: BaseParameters<N, P, B>>(
     c: &mut Criterion,
@@ -146,6 +153,7 @@ fn dynamics(c: &mut Criterion) {
     bench_robot(c, Puma560Motors);
     bench_robot(c, Stanford);
     bench_robot(c, Panda);
+    bench_robot(c, Ur5);
 }
 
 criterion_group! {
