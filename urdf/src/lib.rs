@@ -37,6 +37,7 @@ mod frames;
 mod toml_out;
 mod tree;
 
+use std::f64::consts::FRAC_PI_2;
 use std::path::Path;
 
 use dh_model::nalgebra::{Matrix3, Matrix4, Vector3};
@@ -406,8 +407,8 @@ pub fn import(robot: &urdf_rs::Robot, options: &ImportOptions) -> Result<Importe
         convention: options.convention,
         gravity: options.gravity.into(),
         links,
-        base: placement(&base_frame),
-        tool: placement(&tool),
+        base: placement(&base_frame, "base", &mut notes),
+        tool: placement(&tool, "tool", &mut notes),
     };
     if let Err(problems) = spec.validate() {
         let lines: Vec<String> = problems
@@ -462,13 +463,45 @@ fn clean(v: f64) -> f64 {
     if v.abs() < 1e-15 { 0.0 } else { v }
 }
 
-/// A transform as a base or tool placement, with rounding of exact zeros and right angles
-/// made exact.
-fn placement(t: &Matrix4<f64>) -> Placement {
+/// A base or tool angle this close to a multiple of π/2 is that multiple: the tolerance to
+/// which the import takes two axes as parallel, so that a URDF's `1.57079632679` (π/2 to 11
+/// digits, 4.9e-12 short) is the right angle it means in a placement as it is between axes.
+/// Kept, the difference is a rotation by the small angle that costs the generated code
+/// multiplications by its sine (the UR5's tool: 9 of its FK + Jacobian's 84).
+const RIGHT_ANGLE: f64 = 1e-9;
+
+/// A transform as a base or tool placement (`what`), with rounding of exact zeros made exact
+/// and angles within [`RIGHT_ANGLE`] of a right angle made that right angle: noted where the
+/// difference is more than the transforms' rounding (1e-12).
+fn placement(t: &Matrix4<f64>, what: &str, notes: &mut Vec<String>) -> Placement {
     let p = Placement::from_transform(t);
+    let mut rpy = p.rpy.map(clean);
+    for (angle, name) in rpy.iter_mut().zip(["roll", "pitch", "yaw"]) {
+        let turns = (*angle / FRAC_PI_2).round();
+        let right = turns * FRAC_PI_2;
+        let off = *angle - right;
+        if off.abs() >= RIGHT_ANGLE {
+            continue;
+        }
+        if off.abs() >= 1e-12 {
+            let named = match turns as i64 {
+                0 => "0".to_string(),
+                1 => "π/2".to_string(),
+                -1 => "-π/2".to_string(),
+                2 => "π".to_string(),
+                -2 => "-π".to_string(),
+                k => format!("{k}π/2"),
+            };
+            notes.push(format!(
+                "the {what}'s {name} {angle:e} is taken as {named}: it is {off:.1e} rad from it, \
+                 within the {RIGHT_ANGLE:e} to which axes are taken parallel"
+            ));
+        }
+        *angle = clean(right);
+    }
     Placement {
         xyz: p.xyz.map(clean),
-        rpy: p.rpy.map(clean),
+        rpy,
     }
 }
 

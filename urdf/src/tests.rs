@@ -233,3 +233,47 @@ fn malformed_xml_is_an_error_not_a_panic() {
         assert!(!m.is_empty());
     }
 }
+
+/// A URDF's π/2 to 11 digits (`1.57079632679`, as the UR5's and many others' files write it)
+/// in the tool's placement is the right angle: written exact and noted, the pose still the
+/// URDF's to its own precision. An angle 1e-4 from a right angle is kept as written.
+#[test]
+fn a_tool_angle_within_1e_9_of_a_right_angle_is_that_right_angle() {
+    let arm = |tool_rpy: &str| {
+        chain(&[
+            ("j1", "revolute", "0 0 0.3", "0 0 0", "0 0 1", ""),
+            ("j2", "revolute", "0 0 0.2", "0 0 0", "0 1 0", ""),
+            ("t", "fixed", "0 0.08 0", tool_rpy, "1 0 0", ""),
+        ])
+    };
+    let is_right = |a: f64| a == (a / FRAC_PI_2).round() * FRAC_PI_2;
+    let text = arm("-1.57079632679 0 0");
+    let imported = import_str(&text, &ImportOptions::default()).unwrap();
+    let rpy = imported.spec.tool.rpy;
+    assert!(rpy.iter().all(|&a| is_right(a)), "{rpy:?}");
+    assert!(
+        imported
+            .notes
+            .iter()
+            .any(|n| n.starts_with("the tool's") && n.contains("4.9e-12 rad")),
+        "{:?}",
+        imported.notes
+    );
+    let model = NumericModel::new(&imported.spec).unwrap();
+    for q in [[0.3, -0.7], [1.2, 0.4]] {
+        let want = urdf_fk(&text, &q, "l3");
+        let got = model.forward_kinematics(&q);
+        assert!(
+            (got - want).abs().max() < 1e-10,
+            "q = {q:?}\n got {got}\nwant {want}"
+        );
+    }
+    let imported = import_str(&arm("-1.5707 0 0"), &ImportOptions::default()).unwrap();
+    let rpy = imported.spec.tool.rpy;
+    assert!(rpy.iter().any(|&a| !is_right(a)), "{rpy:?}");
+    assert!(
+        imported.notes.iter().all(|n| !n.starts_with("the tool's")),
+        "{:?}",
+        imported.notes
+    );
+}
