@@ -301,9 +301,10 @@ fn bind_node(
     Some(statements)
 }
 
-/// The sines and cosines of every angle: one batched `sin_cos` call where
-/// [`batches_among`](super::count::batches_among) says so, else the platform's own function for
-/// the one sine or cosine. Each is bound as `s12`/`c12` after the joints its angle sums, or
+/// The sines and cosines of every angle: one batched `sin_cos` call for several angles or for
+/// one angle's sine and cosine together, else the platform's own function for the one sine or
+/// cosine, as fast for it as the kernel computing both (docs/performance.md, "One angle's
+/// sine and cosine"). Each is bound as `s12`/`c12` after the joints its angle sums, or
 /// numbered where the angle is not a joint sum.
 fn trig_statement(
     em: &mut Emitter,
@@ -313,10 +314,7 @@ fn trig_statement(
     dof: usize,
 ) -> TokenStream {
     let graph = em.graph;
-    let nodes: Vec<Id> = reachable.iter().copied().collect();
-    let batched = super::count::batches_among(graph, &nodes);
     let mut pairs = Vec::new();
-    let mut args = Vec::new();
     for &a in angles {
         let suffix = trig_name(graph, a, dof);
         let mut name_for = |prefix: &str, wanted: Node| -> Option<Ident> {
@@ -331,17 +329,23 @@ fn trig_statement(
         let sn = name_for("s", Node::Sin(a));
         let cn = name_for("c", Node::Cos(a));
         pairs.push((sn, cn));
-        // Alone it is the receiver of a method call; in the batch an array element.
-        args.push(if !batched {
-            em.operand(a, Prec::Atom)
-        } else {
-            em.value_operand(a, Prec::Add)
-        });
     }
-    match (&pairs[..], &args[..]) {
-        ([(Some(sn), None)], [arg]) if !batched => quote!(let #sn = #arg.sin();),
-        ([(None, Some(cn))], [arg]) if !batched => quote!(let #cn = #arg.cos();),
+    match (&pairs[..], angles) {
+        // Alone, the angle is the receiver of a method call.
+        ([(Some(sn), None)], &[a]) => {
+            let arg = em.operand(a, Prec::Atom);
+            quote!(let #sn = #arg.sin();)
+        }
+        ([(None, Some(cn))], &[a]) => {
+            let arg = em.operand(a, Prec::Atom);
+            quote!(let #cn = #arg.cos();)
+        }
         _ => {
+            // In the batch, each angle is an array element.
+            let args: Vec<TokenStream> = angles
+                .iter()
+                .map(|&a| em.value_operand(a, Prec::Add))
+                .collect();
             let pairs = pairs.iter().map(|(s, c)| {
                 let s = s.as_ref().map_or_else(|| quote!(_), |s| quote!(#s));
                 let c = c.as_ref().map_or_else(|| quote!(_), |c| quote!(#c));

@@ -60,35 +60,10 @@ pub fn count_nodes(graph: &Graph, roots: &[Id]) -> OpCount {
 }
 
 /// Whether `function` takes the sines and cosines of more than one angle (in one batched
-/// `sin_cos` call, [`batches_among`]).
+/// `sin_cos` call).
 pub fn several_angles(function: &Function) -> bool {
     let graph = &function.graph;
     angles_among(graph, &graph.reachable(&roots(function))) > 1
-}
-
-/// Whether the sines and cosines among `nodes` are taken by the batched kernel: there is more
-/// than one angle, or one angle whose sine and cosine are both used. Only a lone sine or a lone
-/// cosine is left to the platform's function, which is as fast for it as the kernel computing
-/// both (`verify/benches/dynamics.rs`, the TwoLink's mass matrix and C; docs/performance.md,
-/// "One angle's sine and cosine").
-pub(crate) fn batches_among(graph: &Graph, nodes: &[Id]) -> bool {
-    let mut angles: FxHashSet<Id> = FxHashSet::default();
-    let mut sines: FxHashSet<Id> = FxHashSet::default();
-    let mut cosines: FxHashSet<Id> = FxHashSet::default();
-    for &id in nodes {
-        match graph.node(id) {
-            Node::Sin(a) => {
-                sines.insert(*a);
-                angles.insert(*a);
-            }
-            Node::Cos(a) => {
-                cosines.insert(*a);
-                angles.insert(*a);
-            }
-            _ => {}
-        }
-    }
-    angles.len() > 1 || sines.intersection(&cosines).next().is_some()
 }
 
 /// The number of angles whose sine or cosine one of `nodes` is.
