@@ -18,9 +18,10 @@
 //! with `π/2` and `π` split in two parts. The reductions are computed from `x` and `y` with a
 //! single division. Over four million points of every quadrant and magnitude (and ratios at
 //! each reduction's edge) it is within 1 ulp of glibc's `atan2`; the tests hold it to 2 ulp of
-//! the platform's. Where any pair has both values zero or one infinite
-//! (where `atan2` is defined by limits), every pair of the call goes to [`RealField::atan2`];
-//! a NaN gives NaN, as it must (a branch without a solution).
+//! the platform's. A pair with both values zero or one infinite (where `atan2` is defined by
+//! limits), or with the larger magnitude beyond a third of `f64::MAX` (where the reduction
+//! would overflow), goes to [`RealField::atan2`], the other pairs of the call staying with
+//! the kernel; a NaN gives NaN, as it must (a branch without a solution).
 
 use core::any::Any;
 
@@ -108,23 +109,29 @@ pub(crate) fn atan2_with<T: RealField + Copy, const K: usize, const F: bool>(
     out
 }
 
-/// [`atan2`] for `f64`: the kernel unless a pair is `(0, 0)` or has an infinity.
+/// [`atan2`] for `f64`: the kernel, and the platform for a pair that is `(0, 0)`, has an
+/// infinity or is too large for the kernel's reduction.
 ///
-/// The lanes find such a pair as they go, beside the kernel: the kernel's values are then
-/// dropped and every pair goes to the platform. (A test of each pair before the kernel, in
-/// scalar code, was an eighth of the instructions of the Puma's eight-branch closed form, and
-/// its call took 225 ns with it against 200 without.)
+/// The kernel gives NaN for such a pair (`0 / 0`, or the NaN it carries for the others), so
+/// the lanes test only their values for NaN as they go (one comparison a lane); where one is,
+/// each NaN value whose pair holds no NaN is taken from the platform, and a NaN whose pair
+/// holds one (a branch without a solution) stays. Testing the pairs instead, in the lanes,
+/// took nine operations a lane.
 #[inline(always)]
 fn atan2_f64<const K: usize, const F: bool>(ys: [f64; K], xs: [f64; K]) -> [f64; K] {
-    let (out, unusual) = kernel_lanes::<K, F>(ys, xs);
-    if unusual {
+    let (mut out, some_nan) = kernel_lanes::<K, F>(ys, xs);
+    if some_nan {
         core::hint::cold_path();
-        return core::array::from_fn(|k| ys[k].atan2(xs[k]));
+        for k in 0..K {
+            if out[k].is_nan() && !ys[k].is_nan() && !xs[k].is_nan() {
+                out[k] = ys[k].atan2(xs[k]);
+            }
+        }
     }
     out
 }
 
-/// The kernel on every pair, and whether some pair is [`unusual`].
+/// The kernel on every pair, and whether some value is NaN.
 #[inline(always)]
 fn kernel_lanes<const K: usize, const F: bool>(ys: [f64; K], xs: [f64; K]) -> ([f64; K], bool) {
     #[cfg(target_arch = "x86_64")]
@@ -149,15 +156,15 @@ fn kernel_lanes<const K: usize, const F: bool>(ys: [f64; K], xs: [f64; K]) -> ([
     #[cfg(not(target_arch = "x86_64"))]
     {
         let out = core::array::from_fn(|k| kernel(ys[k], xs[k]));
-        let unusual = (0..K).fold(false, |any, k| any | unusual(ys[k], xs[k]));
-        (out, unusual)
+        let some_nan = out.iter().any(|v: &f64| v.is_nan());
+        (out, some_nan)
     }
 }
 
 /// Whether `atan2(y, x)` is defined by a limit, which the kernel does not take: both zero, or
-/// either infinite. (A NaN is not: the kernel carries it.)
-#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
-#[inline(always)]
+/// either infinite. (A NaN is not: the kernel carries it.) The tests' classification of the
+/// pairs they try.
+#[cfg(test)]
 pub(crate) fn unusual(y: f64, x: f64) -> bool {
     let (ax, ay) = (x.abs(), y.abs());
     (ax == f64::INFINITY) | (ay == f64::INFINITY) | ((ax == 0.0) & (ay == 0.0))
@@ -178,8 +185,8 @@ fn unfused_out_of_line<const K: usize>(ys: [f64; K], xs: [f64; K]) -> ([f64; K],
 fn unfused_sse2<const K: usize>(ys: [f64; K], xs: [f64; K]) -> ([f64; K], bool) {
     let mut out = [0.0; K];
     // SAFETY: unfused, the kernel needs only SSE2, part of the x86-64 baseline.
-    let unusual = unsafe { x86::sse2::atan2_from::<K, false>(&ys, &xs, 0, &mut out) };
-    (out, unusual)
+    let some_nan = unsafe { x86::sse2::atan2_from::<K, false>(&ys, &xs, 0, &mut out) };
+    (out, some_nan)
 }
 
 /// `a` where `choose`, else `b`, by bit masks, as the lanes select.
@@ -216,9 +223,6 @@ pub(crate) fn kernel_by(y: f64, x: f64, madd: impl Fn(f64, f64, f64) -> f64) -> 
     // `max` (as the lanes compute them, for numbers) lose a NaN: `nan` carries it.
     let above = ay > ax;
     let (num, den) = (min(ax, ay), max(ax, ay));
-    // 0, or NaN where x or y is.
-    #[allow(clippy::eq_op)]
-    let nan = (x - x) + (y - y);
     // t = num / den in [0, 1], reduced into |t'| < 7/16 (fdlibm's first three ranges) from
     // num and den directly, with one division: t' = t, (2t − 1)/(2 + t) from 7/16,
     // (t − 1)/(t + 1) from 11/16.
@@ -226,6 +230,11 @@ pub(crate) fn kernel_by(y: f64, x: f64, madd: impl Fn(f64, f64, f64) -> f64) -> 
     let high = num >= 0.6875 * den;
     let n = select(high, num - den, select(middle, 2.0 * num - den, num));
     let d = select(high, num + den, select(middle, 2.0 * den + num, den));
+    // 0; NaN where x or y is NaN or infinite, or where `d` overflows (`den` beyond a third
+    // of the largest `f64`, where `n / d` would be a wrong number): the caller takes the
+    // platform's value for the last two.
+    #[allow(clippy::eq_op)]
+    let nan = ((x - x) + (y - y)) + (d - d);
     let t = n / d;
     // The result is B + s (atan(reduction) + t − t z P(z)), with B ∈ {0, π/2, π} and s = ±1
     // by the octant: `base` = B + s atan(reduction) as a high part and a low one (an exact

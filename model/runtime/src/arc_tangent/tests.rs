@@ -105,8 +105,8 @@ fn limits_go_to_the_platform_and_nan_stays_nan() {
 }
 
 /// A limit in any place of a batch, in the lanes of four, of two or in the last single one,
-/// sends the whole batch to the platform; a NaN beside a zero or an infinity is no limit
-/// there, and stays NaN.
+/// is the platform's value, and the other pairs keep the kernel's; a NaN beside a zero or an
+/// infinity is no limit there, and stays NaN.
 #[test]
 fn a_limit_anywhere_in_the_batch_is_found() {
     let limits = [
@@ -118,6 +118,7 @@ fn a_limit_anywhere_in_the_batch_is_found() {
     ];
     for (y, x) in limits {
         assert!(unusual(y, x), "({y}, {x})");
+        assert!(kernel(y, x).is_nan(), "the kernel's value at ({y}, {x})");
         for at in 0..11 {
             let (mut ys, mut xs) = pairs::<11>(5);
             (ys[at], xs[at]) = (y, x);
@@ -129,7 +130,11 @@ fn a_limit_anywhere_in_the_batch_is_found() {
             }
             let got = atan2(ys, xs);
             for k in 0..11 {
-                let want = ys[k].atan2(xs[k]);
+                let want = if k == at {
+                    ys[k].atan2(xs[k])
+                } else {
+                    kernel_of_build(ys[k], xs[k])
+                };
                 assert!(
                     got[k].to_bits() == want.to_bits() || got[k].is_nan() && want.is_nan(),
                     "limit ({y}, {x}) at {at}: pair {k}"
@@ -148,6 +153,48 @@ fn a_limit_anywhere_in_the_batch_is_found() {
     let got = atan2([0.0, 0.5, 0.25], [f64::NAN, 0.5, 1.0]);
     assert!(got[0].is_nan());
     assert_eq!(got[1], core::f64::consts::FRAC_PI_4);
+}
+
+/// Beyond a third of the largest `f64` the reduction's denominator can overflow, and `n / d`
+/// would be a wrong number (`atan2(1e308, 0.9e308)` came out π/4, not 0.838): every pair that
+/// large is within two ulp of the platform, in the batch and beside ordinary pairs (which keep
+/// the kernel's bits), and one whose denominator overflows is the platform's.
+#[test]
+fn pairs_too_large_for_the_reduction_are_the_platforms() {
+    let mut r = Xorshift(0x51_7cc1_b727_220a);
+    for _ in 0..2000 {
+        let big = |r: &mut Xorshift| {
+            let m = f64::MAX * (0.3 + 0.7 * r.next());
+            if r.next() < 0.5 { -m } else { m }
+        };
+        let (y, x) = match (r.next() * 3.0) as usize {
+            0 => (big(&mut r), big(&mut r)),
+            1 => (big(&mut r), big(&mut r) * 0.5),
+            _ => (big(&mut r) * 0.5, big(&mut r)),
+        };
+        let (mut ys, mut xs) = pairs::<7>(9);
+        (ys[3], xs[3]) = (y, x);
+        let got = atan2(ys, xs);
+        let want = y.atan2(x);
+        assert!(
+            got[3].is_sign_negative() == want.is_sign_negative() && ulps(got[3], want) <= 2,
+            "({y:e}, {x:e}): {} against {want}",
+            got[3]
+        );
+        assert_eq!(got[0].to_bits(), kernel_of_build(ys[0], xs[0]).to_bits());
+    }
+    assert!(kernel(1e308, 0.9e308).is_nan());
+    let [a] = atan2([1e308_f64], [0.9e308]);
+    assert_eq!(a.to_bits(), 1e308f64.atan2(0.9e308).to_bits());
+}
+
+/// The kernel as [`atan2`] runs it in this build: fused where the build has FMA.
+fn kernel_of_build(y: f64, x: f64) -> f64 {
+    if BUILD_FMA {
+        kernel_by(y, x, f64::mul_add)
+    } else {
+        kernel(y, x)
+    }
 }
 
 #[test]
@@ -192,8 +239,8 @@ fn sse2_lanes_give_the_scalar_kernel_bits() {
         let (ys, xs) = pairs::<7>(seed);
         let mut out = [0.0; 7];
         // SAFETY: unfused, SSE2 only: the x86-64 baseline.
-        let unusual = unsafe { x86::sse2::atan2_from::<7, false>(&ys, &xs, 0, &mut out) };
-        assert!(!unusual);
+        let some_nan = unsafe { x86::sse2::atan2_from::<7, false>(&ys, &xs, 0, &mut out) };
+        assert!(!some_nan);
         assert_bits(&out, &ys, &xs, false);
     }
 }
@@ -207,13 +254,13 @@ fn avx2_lanes_give_the_scalar_kernel_bits() {
     for seed in 1..200 {
         let (ys, xs) = pairs::<11>(seed);
         // SAFETY: AVX2 was detected above.
-        let (got, unusual) = unsafe { x86::avx2::atan2(ys, xs) };
-        assert!(!unusual);
+        let (got, some_nan) = unsafe { x86::avx2::atan2(ys, xs) };
+        assert!(!some_nan);
         assert_bits(&got, &ys, &xs, false);
         if std::is_x86_feature_detected!("fma") {
             // SAFETY: AVX2 and FMA were detected.
-            let (fused, unusual) = unsafe { x86::avx2::atan2_fma(ys, xs) };
-            assert!(!unusual);
+            let (fused, some_nan) = unsafe { x86::avx2::atan2_fma(ys, xs) };
+            assert!(!some_nan);
             assert_bits(&fused, &ys, &xs, true);
         }
     }

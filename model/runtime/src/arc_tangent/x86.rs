@@ -15,21 +15,15 @@ macro_rules! simd_kernel {
             unsafe { or_pd(and_pd(mask, a), andnot_pd(mask, b)) }
         }
 
-        /// The lanes where `(y, x)` is [`super::super::unusual`]: both zero, or either
-        /// infinite.
+        /// The lanes that hold a NaN: where the kernel met a NaN, `(0, 0)` or an infinity
+        /// (it gives NaN for each, see [`super::super::atan2_f64`]).
         ///
         /// # Safety
         /// Needs the module's instruction set.
         #[inline(always)]
-        unsafe fn unusual(y: V, x: V) -> V {
+        unsafe fn nan(v: V) -> V {
             // SAFETY: the caller guarantees the module's instruction set.
-            unsafe {
-                let sign = set1_pd(-0.0);
-                let (ax, ay) = (andnot_pd(sign, x), andnot_pd(sign, y));
-                let (zero, infinity) = (set1_pd(0.0), set1_pd(f64::INFINITY));
-                let infinite = or_pd(eq(ax, infinity), eq(ay, infinity));
-                or_pd(infinite, and_pd(eq(ax, zero), eq(ay, zero)))
-            }
+            unsafe { unordered(v, v) }
         }
 
         /// [`super::super::kernel_by`] on every lane of `(y, x)`.
@@ -51,7 +45,6 @@ macro_rules! simd_kernel {
                 let above = gt(ay, ax);
                 // min(a, b) is `a < b ? a : b`, max(a, b) `a > b ? a : b`, as the scalar's.
                 let (num, den) = (min_pd(ax, ay), max_pd(ax, ay));
-                let nan = add_pd(sub_pd(x, x), sub_pd(y, y));
                 let middle = ge(num, mul_pd(k(0.4375), den));
                 let high = ge(num, mul_pd(k(0.6875), den));
                 let two = k(2.0);
@@ -65,6 +58,7 @@ macro_rules! simd_kernel {
                     add_pd(num, den),
                     select(middle, add_pd(mul_pd(two, den), num), den),
                 );
+                let nan = add_pd(add_pd(sub_pd(x, x), sub_pd(y, y)), sub_pd(d, d));
                 let t = div_pd(n, d);
                 let range_hi = select(high, k(ATAN_ONE_HI), and_pd(middle, k(ATAN_HALF_HI)));
                 let range_lo = select(high, k(ATAN_ONE_LO), and_pd(middle, k(ATAN_HALF_LO)));
@@ -106,7 +100,7 @@ macro_rules! simd_kernel {
 pub(super) mod sse2 {
     use core::arch::x86_64::{
         __m128d as V, _mm_add_pd as add_pd, _mm_and_pd as and_pd, _mm_andnot_pd as andnot_pd,
-        _mm_cmpeq_pd, _mm_cmpge_pd, _mm_cmpgt_pd, _mm_cmplt_pd, _mm_cvtsd_f64,
+        _mm_cmpge_pd, _mm_cmpgt_pd, _mm_cmplt_pd, _mm_cmpunord_pd, _mm_cvtsd_f64,
         _mm_div_pd as div_pd, _mm_max_pd as max_pd, _mm_min_pd as min_pd, _mm_movemask_pd,
         _mm_mul_pd as mul_pd, _mm_or_pd as or_pd, _mm_set_pd, _mm_set1_pd as set1_pd,
         _mm_setzero_pd, _mm_sub_pd as sub_pd, _mm_unpackhi_pd, _mm_xor_pd as xor_pd,
@@ -134,14 +128,14 @@ pub(super) mod sse2 {
         unsafe { _mm_cmpge_pd(a, b) }
     }
 
-    /// The lanes where `a == b`.
+    /// The lanes where `a` or `b` is a NaN.
     ///
     /// # Safety
     /// SSE2, part of the x86-64 baseline.
     #[inline(always)]
-    unsafe fn eq(a: V, b: V) -> V {
+    unsafe fn unordered(a: V, b: V) -> V {
         // SAFETY: SSE2 is part of the x86-64 baseline.
-        unsafe { _mm_cmpeq_pd(a, b) }
+        unsafe { _mm_cmpunord_pd(a, b) }
     }
 
     /// The lanes where `a < b`.
@@ -157,7 +151,7 @@ pub(super) mod sse2 {
     simd_kernel!();
 
     /// Pairs `from..K`, two at a time, the second lane `(0, 1)` when one is left; fused
-    /// where `F`. Whether one of them is unusual.
+    /// where `F`. Whether one of their values is NaN.
     ///
     /// # Safety
     /// With `F`, the processor must have FMA. (SSE2 is part of the x86-64 baseline.)
@@ -181,8 +175,8 @@ pub(super) mod sse2 {
             // intrinsics touch no memory.
             unsafe {
                 let (y, x) = (_mm_set_pd(y1, ys[i]), _mm_set_pd(x1, xs[i]));
-                flagged = or_pd(flagged, unusual(y, x));
                 let v = kernel::<F>(y, x);
+                flagged = or_pd(flagged, nan(v));
                 out[i] = _mm_cvtsd_f64(v);
                 if i + 1 < K {
                     out[i + 1] = _mm_cvtsd_f64(_mm_unpackhi_pd(v, v));
@@ -201,7 +195,7 @@ pub(super) mod sse2 {
 #[cfg_attr(not(target_feature = "avx2"), allow(dead_code))]
 pub(super) mod avx2 {
     use core::arch::x86_64::{
-        __m256d as V, _CMP_EQ_OQ, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _mm256_add_pd as add_pd,
+        __m256d as V, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _CMP_UNORD_Q, _mm256_add_pd as add_pd,
         _mm256_and_pd as and_pd, _mm256_andnot_pd as andnot_pd, _mm256_cmp_pd,
         _mm256_div_pd as div_pd, _mm256_max_pd as max_pd, _mm256_min_pd as min_pd,
         _mm256_movemask_pd, _mm256_mul_pd as mul_pd, _mm256_or_pd as or_pd, _mm256_set_pd,
@@ -241,20 +235,20 @@ pub(super) mod avx2 {
         unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(a, b) }
     }
 
-    /// The lanes where `a == b`.
+    /// The lanes where `a` or `b` is a NaN.
     ///
     /// # Safety
     /// Needs AVX2.
     #[inline(always)]
-    unsafe fn eq(a: V, b: V) -> V {
+    unsafe fn unordered(a: V, b: V) -> V {
         // SAFETY: the caller guarantees AVX2.
-        unsafe { _mm256_cmp_pd::<_CMP_EQ_OQ>(a, b) }
+        unsafe { _mm256_cmp_pd::<_CMP_UNORD_Q>(a, b) }
     }
 
     simd_kernel!();
 
     /// Every pair: four at a time while more than two are left, the rest in SSE2; unfused.
-    /// Whether one of them is unusual.
+    /// Whether one of their values is NaN.
     ///
     /// # Safety
     /// The processor must have AVX2.
@@ -304,8 +298,9 @@ pub(super) mod avx2 {
             let r = unsafe {
                 let y = _mm256_set_pd(at(&ys, i + 3, 0.0), at(&ys, i + 2, 0.0), ys[i + 1], ys[i]);
                 let x = _mm256_set_pd(at(&xs, i + 3, 1.0), at(&xs, i + 2, 1.0), xs[i + 1], xs[i]);
-                flagged = or_pd(flagged, unusual(y, x));
-                kernel::<F>(y, x)
+                let v = kernel::<F>(y, x);
+                flagged = or_pd(flagged, nan(v));
+                v
             };
             let mut v = [0.0; 4];
             // SAFETY: a store to a four-element local array.
@@ -316,7 +311,7 @@ pub(super) mod avx2 {
         // SAFETY: as above.
         let rest = unsafe { super::sse2::atan2_from::<K, F>(&ys, &xs, i, &mut out) };
         // SAFETY: the caller guarantees AVX2.
-        let unusual = unsafe { _mm256_movemask_pd(flagged) != 0 } || rest;
-        (out, unusual)
+        let some_nan = unsafe { _mm256_movemask_pd(flagged) != 0 } || rest;
+        (out, some_nan)
     }
 }
