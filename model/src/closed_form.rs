@@ -43,6 +43,7 @@ impl<T: RealField + Copy, const N: usize> IkBranches<T, N> {
     /// square root of a negative number, a target off the plane of a planar arm), from the
     /// `K` candidates the generated code computes. Not for use outside generated code.
     #[doc(hidden)]
+    #[inline(always)]
     pub fn from_candidates<const K: usize>(candidates: [[T; N]; K], margins: [T; K]) -> Self {
         const { assert!(K <= MAX_BRANCHES, "at most MAX_BRANCHES candidates") };
         let mut out = IkBranches {
@@ -51,7 +52,16 @@ impl<T: RealField + Copy, const N: usize> IkBranches<T, N> {
             len: 0,
         };
         for (k, (q, margin)) in candidates.iter().zip(margins).enumerate() {
-            if margin >= T::zero() && q.iter().all(|v| v.is_finite()) {
+            // `v − v` is zero where `v` is finite and NaN where it is not, so the sum is finite
+            // exactly where every value is (and never overflows): one test a candidate where
+            // `all(is_finite)` tested and branched on each value (with the inlining, the Puma's
+            // eight-branch call went from about 205 to 175 ns).
+            #[allow(clippy::eq_op)]
+            let finite = q
+                .iter()
+                .fold(T::zero(), |sum, &v| sum + (v - v))
+                .is_finite();
+            if margin >= T::zero() && finite {
                 out.solutions[out.len] = SVector::from_column_slice(q);
                 out.branches[out.len] = k as u8;
                 out.len += 1;
@@ -187,4 +197,30 @@ pub trait ClosedFormPositionIk<const N: usize>: Robot<N> {
         position: &Vector3<T>,
         branch: usize,
     ) -> Option<SVector<T, N>>;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A candidate is kept exactly where its margin is not negative and every value is finite:
+    /// an infinity or a NaN anywhere drops it; values whose sum would overflow do not.
+    #[test]
+    fn candidates_with_an_infinity_a_nan_or_a_negative_margin_are_dropped() {
+        let (inf, nan) = (f64::INFINITY, f64::NAN);
+        let candidates = [
+            [0.1, -0.2, 0.3],
+            [0.1, inf, 0.3],
+            [nan, 0.0, 0.0],
+            [f64::MAX, f64::MAX, -0.0],
+            [0.0, 0.0, -inf],
+            [0.5, 0.5, 0.5],
+            [1.0, 2.0, 3.0],
+        ];
+        let margins = [0.0, 1.0, 1.0, 2.0, 1.0, -1e-300, 1.0];
+        let got = IkBranches::from_candidates(candidates, margins);
+        let kept: Vec<usize> = got.iter().map(|(k, _)| k).collect();
+        assert_eq!(kept, [0, 3, 6]);
+        assert_eq!(got.as_slice()[1], SVector::from([f64::MAX, f64::MAX, -0.0]));
+    }
 }
