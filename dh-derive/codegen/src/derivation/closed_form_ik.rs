@@ -30,6 +30,11 @@ use crate::vector::{V3, VectorAlgebra};
 /// times the arm's size meet.
 pub const AXIS_TOLERANCE: f64 = 1e-12;
 
+/// A component of the arm at zero within this of zero (times the arm's size for a point) is
+/// rounding, and zero: a few units in the last place of 1, a thousandth of
+/// [`AXIS_TOLERANCE`].
+const ROUNDING: f64 = 1e-15;
+
 /// A structure the derive solves in closed form.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Structure {
@@ -131,6 +136,26 @@ impl Model {
             ids.extend(r.iter().flatten());
         }
         let values = self.graph.evaluate(&ids, &|_| 0.0);
+        let size = 1.0
+            + (0..=self.dof)
+                .map(|k| norm([values[15 * k + 3], values[15 * k + 4], values[15 * k + 5]]))
+                .fold(0.0, f64::max);
+        // Directions and rotations are of unit scale, points of the arm's: a component within
+        // rounding of zero (`sin π = 1.2e-16` from a base or tool turned by a half turn) is
+        // zero, so that the derivation does not carry it as a term, nor miss the pairs of
+        // angles it would otherwise see as one another's negation or half turn.
+        let values: Vec<f64> = values
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| {
+                let scale = if (3..6).contains(&(k % 15)) {
+                    size
+                } else {
+                    1.0
+                };
+                unrounded(v, scale)
+            })
+            .collect();
         let chunk = |k: usize| &values[15 * k..15 * (k + 1)];
         let axes: Vec<Axis> = (0..self.dof)
             .map(|i| {
@@ -148,12 +173,6 @@ impl Model {
             [tool[12], tool[13], tool[14]],
         ];
         let position = [tool[3], tool[4], tool[5]];
-        let size = 1.0
-            + axes
-                .iter()
-                .map(|a| norm(a.p))
-                .chain([norm(position)])
-                .fold(0.0, f64::max);
         Some(Zero {
             axes,
             rotation,
@@ -232,6 +251,11 @@ fn structure(zero: &Zero) -> Option<(Structure, [f64; 3])> {
         }
         _ => None,
     }
+}
+
+/// `v`, or zero where it is within [`ROUNDING`] times `scale` of it.
+fn unrounded(v: f64, scale: f64) -> f64 {
+    if v.abs() <= ROUNDING * scale { 0.0 } else { v }
 }
 
 /// The point nearest both of two non-parallel lines (where they meet, if they do).

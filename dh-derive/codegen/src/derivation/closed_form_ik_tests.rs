@@ -473,3 +473,61 @@ fn a_wrist_near_its_singularity_is_solved() {
         }
     }
 }
+
+/// A base turned by a half turn about z, or a quarter turn about z or x, is exact: its
+/// rotation's rounding (`sin π = 1.2e-16`) is not carried into the closed form as terms. The
+/// UR5's table (whose constants are all far from zero) solves with no constant below 1e-12
+/// under each turn, with as many multiplications and arc tangents as unturned, and still
+/// reaches its targets. (A half turn about x still leaves one constant of 5.9e-18: the
+/// derivation's own products of the arm's points, such as the wrist centre's, are not
+/// cleaned.)
+#[test]
+fn a_base_turned_by_right_angles_costs_the_closed_form_nothing() {
+    use crate::graph::Node;
+    let ur5 = [
+        (0.0, PI / 2.0, 0.089159),
+        (-0.425, 0.0, 0.0),
+        (-0.39225, 0.0, 0.0),
+        (0.0, PI / 2.0, 0.10915),
+        (0.0, -PI / 2.0, 0.09465),
+        (0.0, 0.0, 0.0823),
+    ];
+    let cost = |rpy: [f64; 3]| {
+        let spec = six_joints("standard", ur5, rpy);
+        let mut model = Model::new(&spec);
+        let every = model.closed_form_ik(false).expect("three parallel axes");
+        let g = &model.graph;
+        let mut constants = Vec::new();
+        for id in g.reachable(&every.outputs) {
+            match g.node(id) {
+                Node::Const(c) => constants.push(c.get()),
+                Node::Sum { terms, constant } => {
+                    constants.push(constant.get());
+                    constants.extend(terms.iter().map(|t| t.1.get()));
+                }
+                _ => {}
+            }
+        }
+        let residue = constants.iter().find(|c| c.abs() > 0.0 && c.abs() < 1e-12);
+        assert!(
+            residue.is_none(),
+            "base rpy {rpy:?}: a constant {residue:?}"
+        );
+        check(
+            &spec,
+            &[0.3, -1.1, 0.7, 0.4, 1.2, -0.5],
+            Structure::ThreeParallel,
+        )
+        .unwrap_or_else(|e| panic!("base rpy {rpy:?}: {e}"));
+        crate::emit::count_nodes(g, &every.outputs)
+    };
+    let unturned = cost([0.0, 0.0, 0.0]);
+    for rpy in [[0.0, 0.0, PI], [0.0, 0.0, PI / 2.0], [PI / 2.0, 0.0, 0.0]] {
+        let turned = cost(rpy);
+        assert_eq!(
+            (turned.mul, turned.atan2),
+            (unturned.mul, unturned.atan2),
+            "base rpy {rpy:?}: {turned:?} against {unturned:?}"
+        );
+    }
+}
