@@ -382,19 +382,21 @@ fn modified_puma(wrist_offset: f64) -> RobotSpec {
     )
 }
 
+/// The UR5's standard DH rows `(a, α, d)`: three parallel axes.
+const UR5: [(f64, f64, f64); 6] = [
+    (0.0, PI / 2.0, 0.089159),
+    (-0.425, 0.0, 0.0),
+    (-0.39225, 0.0, 0.0),
+    (0.0, PI / 2.0, 0.10915),
+    (0.0, -PI / 2.0, 0.09465),
+    (0.0, 0.0, 0.0823),
+];
+
 /// The UR5's table (three parallel axes) with its parallel axes along each coordinate axis
 /// and along (1, 1, 1): the closed form measures joint 2 to 4's sum from a direction across
 /// those axes, which must exist whichever way they point.
 #[test]
 fn three_parallel_axes_along_any_direction_are_solved() {
-    let ur5 = [
-        (0.0, PI / 2.0, 0.089159),
-        (-0.425, 0.0, 0.0),
-        (-0.39225, 0.0, 0.0),
-        (0.0, PI / 2.0, 0.10915),
-        (0.0, -PI / 2.0, 0.09465),
-        (0.0, 0.0, 0.0823),
-    ];
     // At zero the parallel axes are along −y of the base; these turn them onto y, x, z and
     // (1, 1, 1) / √3.
     let diagonal = dh_model::nalgebra::Rotation3::rotation_between(
@@ -409,7 +411,7 @@ fn three_parallel_axes_along_any_direction_are_solved() {
         [PI / 2.0, 0.0, 0.0],
         [diagonal.0, diagonal.1, diagonal.2],
     ] {
-        let spec = six_joints("standard", ur5, rpy);
+        let spec = six_joints("standard", UR5, rpy);
         for q in [
             [0.3, -1.1, 0.7, 0.4, 1.2, -0.5],
             [-2.0, 0.5, -1.5, 2.5, -0.8, 1.9],
@@ -484,16 +486,8 @@ fn a_wrist_near_its_singularity_is_solved() {
 #[test]
 fn a_base_turned_by_right_angles_costs_the_closed_form_nothing() {
     use crate::graph::Node;
-    let ur5 = [
-        (0.0, PI / 2.0, 0.089159),
-        (-0.425, 0.0, 0.0),
-        (-0.39225, 0.0, 0.0),
-        (0.0, PI / 2.0, 0.10915),
-        (0.0, -PI / 2.0, 0.09465),
-        (0.0, 0.0, 0.0823),
-    ];
     let cost = |rpy: [f64; 3]| {
-        let spec = six_joints("standard", ur5, rpy);
+        let spec = six_joints("standard", UR5, rpy);
         let mut model = Model::new(&spec);
         let every = model.closed_form_ik(false).expect("three parallel axes");
         let g = &model.graph;
