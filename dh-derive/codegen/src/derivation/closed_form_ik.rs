@@ -136,33 +136,26 @@ impl Model {
             ids.extend(r.iter().flatten());
         }
         let values = self.graph.evaluate(&ids, &|_| 0.0);
+        let chunk = |k: usize| &values[15 * k..15 * (k + 1)];
         let size = 1.0
             + (0..=self.dof)
-                .map(|k| norm([values[15 * k + 3], values[15 * k + 4], values[15 * k + 5]]))
+                .map(|k| {
+                    let v = chunk(k);
+                    norm([v[3], v[4], v[5]])
+                })
                 .fold(0.0, f64::max);
         // Directions and rotations are of unit scale, points of the arm's: a component within
         // rounding of zero (`sin π = 1.2e-16` from a base or tool turned by a half turn) is
         // zero, so that the derivation does not carry it as a term, nor miss the pairs of
         // angles it would otherwise see as one another's negation or half turn.
-        let values: Vec<f64> = values
-            .iter()
-            .enumerate()
-            .map(|(k, &v)| {
-                let scale = if (3..6).contains(&(k % 15)) {
-                    size
-                } else {
-                    1.0
-                };
-                unrounded(v, scale)
-            })
-            .collect();
-        let chunk = |k: usize| &values[15 * k..15 * (k + 1)];
+        let unit = |v: f64| unrounded(v, 1.0);
+        let point = |v: f64| unrounded(v, size);
         let axes: Vec<Axis> = (0..self.dof)
             .map(|i| {
                 let v = chunk(i);
                 Axis {
-                    h: [v[0], v[1], v[2]],
-                    p: [v[3], v[4], v[5]],
+                    h: [v[0], v[1], v[2]].map(unit),
+                    p: [v[3], v[4], v[5]].map(point),
                 }
             })
             .collect();
@@ -171,8 +164,9 @@ impl Model {
             [tool[6], tool[7], tool[8]],
             [tool[9], tool[10], tool[11]],
             [tool[12], tool[13], tool[14]],
-        ];
-        let position = [tool[3], tool[4], tool[5]];
+        ]
+        .map(|row| row.map(unit));
+        let position = [tool[3], tool[4], tool[5]].map(point);
         Some(Zero {
             axes,
             rotation,
