@@ -350,6 +350,11 @@ pub fn import(robot: &urdf_rs::Robot, options: &ImportOptions) -> Result<Importe
             Convention::Standard => next_normal(&modified, i),
         };
         let prismatic = joint.joint_type == JointType::Prismatic;
+        // The row's turn about its axis: a revolute joint's offset, a prismatic one's θ.
+        let turn = |notes: &mut Vec<String>| {
+            let what = if prismatic { "θ" } else { "offset" };
+            right_angle(theta, &format!("joint `{}`'s {what}", joint.name), notes)
+        };
         let (body_com, body_inertia) = bodies[i].in_frame(&link_frame(i));
         // Rounding from the frame changes, below 1e-15 of the body's size, made exact zeros.
         let body_com = body_com.map(clean);
@@ -364,8 +369,12 @@ pub fn import(robot: &urdf_rs::Robot, options: &ImportOptions) -> Result<Importe
             a: clean(a),
             alpha: clean(alpha),
             d: if prismatic { 0.0 } else { clean(d) },
-            theta: if prismatic { clean(theta) } else { 0.0 },
-            offset: clean(if prismatic { d } else { theta }),
+            theta: if prismatic { turn(&mut notes) } else { 0.0 },
+            offset: if prismatic {
+                clean(d)
+            } else {
+                turn(&mut notes)
+            },
             mass: bodies[i].mass,
             com: body_com,
             inertia: body_inertia,
@@ -463,41 +472,55 @@ fn clean(v: f64) -> f64 {
     if v.abs() < 1e-15 { 0.0 } else { v }
 }
 
-/// A base or tool angle this close to a multiple of π/2 is that multiple: the tolerance to
-/// which the import takes two axes as parallel, so that a URDF's `1.57079632679` (π/2 to 11
-/// digits, 4.9e-12 short) is the right angle it means in a placement as it is between axes.
-/// Kept, the difference is a rotation by the small angle that costs the generated code
-/// multiplications by its sine (the UR5's tool: 9 of its FK + Jacobian's 84).
+/// A base or tool angle, or a row's offset, this close to a multiple of π/2 is that multiple:
+/// the tolerance to which the import takes two axes as parallel, so that a URDF's
+/// `1.57079632679` (π/2 to 11 digits, 4.9e-12 short) is the right angle it means in a
+/// placement and about a joint as it is between axes. Kept, the difference is a rotation by
+/// the small angle that costs the generated code multiplications by its sine (the UR5's tool:
+/// 9 of its FK + Jacobian's 84; its two offsets of π − 4.9e-12: 22 of its closed form's 305).
 const RIGHT_ANGLE: f64 = 1e-9;
 
+/// `angle` made the multiple of π/2 it is within [`RIGHT_ANGLE`] of, else as it is (rounding
+/// below 1e-15 made 0); noted, naming `what`, where it moves by more than the rounding of the
+/// transforms it comes from (1e-12).
+fn right_angle(angle: f64, what: &str, notes: &mut Vec<String>) -> f64 {
+    let turns = (angle / FRAC_PI_2).round();
+    let right = turns * FRAC_PI_2;
+    let off = angle - right;
+    if off.abs() >= RIGHT_ANGLE {
+        return clean(angle);
+    }
+    if off.abs() >= 1e-12 {
+        let named = match turns as i64 {
+            0 => "0".to_string(),
+            1 => "π/2".to_string(),
+            -1 => "-π/2".to_string(),
+            2 => "π".to_string(),
+            -2 => "-π".to_string(),
+            k => format!("{k}π/2"),
+        };
+        // Small angles in exponent form, others as decimals: both to the last digit.
+        let written = if angle.abs() < 1e-3 {
+            format!("{angle:e}")
+        } else {
+            format!("{angle}")
+        };
+        notes.push(format!(
+            "{what} {written} is taken as {named}: it is {:.1e} rad from it, \
+             within the {RIGHT_ANGLE:e} to which axes are taken parallel",
+            off.abs()
+        ));
+    }
+    clean(right)
+}
+
 /// A transform as a base or tool placement (`what`), with rounding of exact zeros made exact
-/// and angles within [`RIGHT_ANGLE`] of a right angle made that right angle: noted where the
-/// difference is more than the transforms' rounding (1e-12).
+/// and angles within [`RIGHT_ANGLE`] of a right angle made that right angle ([`right_angle`]).
 fn placement(t: &Matrix4<f64>, what: &str, notes: &mut Vec<String>) -> Placement {
     let p = Placement::from_transform(t);
-    let mut rpy = p.rpy.map(clean);
+    let mut rpy = p.rpy;
     for (angle, name) in rpy.iter_mut().zip(["roll", "pitch", "yaw"]) {
-        let turns = (*angle / FRAC_PI_2).round();
-        let right = turns * FRAC_PI_2;
-        let off = *angle - right;
-        if off.abs() >= RIGHT_ANGLE {
-            continue;
-        }
-        if off.abs() >= 1e-12 {
-            let named = match turns as i64 {
-                0 => "0".to_string(),
-                1 => "π/2".to_string(),
-                -1 => "-π/2".to_string(),
-                2 => "π".to_string(),
-                -2 => "-π".to_string(),
-                k => format!("{k}π/2"),
-            };
-            notes.push(format!(
-                "the {what}'s {name} {angle:e} is taken as {named}: it is {off:.1e} rad from it, \
-                 within the {RIGHT_ANGLE:e} to which axes are taken parallel"
-            ));
-        }
-        *angle = clean(right);
+        *angle = right_angle(*angle, &format!("the {what}'s {name}"), notes);
     }
     Placement {
         xyz: p.xyz.map(clean),

@@ -277,3 +277,50 @@ fn a_tool_angle_within_1e_9_of_a_right_angle_is_that_right_angle() {
         imported.notes
     );
 }
+
+/// The UR5's shoulder as its URDF writes it: a pitch of `1.57079632679` (π/2 to 11 digits)
+/// tilts the upper arm, so the DH offset of the next joint comes out 4.9e-12 short of π. It
+/// is written as π and noted, the arm still the URDF's to its own precision; a tilt of
+/// `1.5707` gives an offset that is kept as it comes.
+#[test]
+fn an_offset_within_1e_9_of_a_right_angle_is_that_right_angle() {
+    let arm = |pitch: &str| {
+        let tilt = format!("0 {pitch} 0");
+        chain(&[
+            ("j1", "revolute", "0 0 0.089", "0 0 0", "0 0 1", ""),
+            ("j2", "revolute", "0 0.136 0", &tilt, "0 1 0", ""),
+            ("j3", "revolute", "0 -0.12 0.425", "0 0 0", "0 1 0", ""),
+            ("j4", "revolute", "0 0 0.392", &tilt, "0 1 0", ""),
+        ])
+    };
+    let is_right = |a: f64| a == (a / FRAC_PI_2).round() * FRAC_PI_2;
+    let text = arm("1.57079632679");
+    let imported = import_str(&text, &ImportOptions::default()).unwrap();
+    let offsets: Vec<f64> = imported.spec.links.iter().map(|l| l.offset).collect();
+    assert!(offsets.iter().all(|&a| is_right(a)), "{offsets:?}");
+    let noted: Vec<&String> = imported
+        .notes
+        .iter()
+        .filter(|n| n.contains("'s offset") && n.contains("e-12 rad from it"))
+        .collect();
+    assert!(!noted.is_empty(), "{:?}", imported.notes);
+    let named = |n: &&String| n.contains("taken as π") || n.contains("taken as -π");
+    assert!(noted.iter().all(named), "{noted:?}");
+    let model = NumericModel::new(&imported.spec).unwrap();
+    for q in [[0.3, -0.7, 1.1, 0.2], [1.2, 0.4, -0.9, -1.5]] {
+        let want = urdf_fk(&text, &q, "l4");
+        let got = model.forward_kinematics(&q);
+        assert!(
+            (got - want).abs().max() < 1e-10,
+            "q = {q:?}\n got {got}\nwant {want}"
+        );
+    }
+    let imported = import_str(&arm("1.5707"), &ImportOptions::default()).unwrap();
+    let offsets: Vec<f64> = imported.spec.links.iter().map(|l| l.offset).collect();
+    assert!(offsets.iter().any(|&a| !is_right(a)), "{offsets:?}");
+    assert!(
+        imported.notes.iter().all(|n| !n.contains("'s offset")),
+        "{:?}",
+        imported.notes
+    );
+}
