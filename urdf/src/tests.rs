@@ -234,6 +234,20 @@ fn malformed_xml_is_an_error_not_a_panic() {
     }
 }
 
+/// The imported spec's pose of the tip at each `q` is the URDF's, to 1e-10: what taking an
+/// angle within 1e-9 of a right angle as that angle may cost.
+fn fk_is_the_urdfs<const N: usize>(text: &str, imported: &Imported, qs: &[[f64; N]], tip: &str) {
+    let model = NumericModel::new(&imported.spec).unwrap();
+    for q in qs {
+        let want = urdf_fk(text, q, tip);
+        let got = model.forward_kinematics(q);
+        assert!(
+            (got - want).abs().max() < 1e-10,
+            "q = {q:?}\n got {got}\nwant {want}"
+        );
+    }
+}
+
 /// A URDF's π/2 to 11 digits (`1.57079632679`, as the UR5's and many others' files write it)
 /// in the tool's placement is the right angle: written exact and noted, the pose still the
 /// URDF's to its own precision. An angle 1e-4 from a right angle is kept as written.
@@ -259,15 +273,7 @@ fn a_tool_angle_within_1e_9_of_a_right_angle_is_that_right_angle() {
         "{:?}",
         imported.notes
     );
-    let model = NumericModel::new(&imported.spec).unwrap();
-    for q in [[0.3, -0.7], [1.2, 0.4]] {
-        let want = urdf_fk(&text, &q, "l3");
-        let got = model.forward_kinematics(&q);
-        assert!(
-            (got - want).abs().max() < 1e-10,
-            "q = {q:?}\n got {got}\nwant {want}"
-        );
-    }
+    fk_is_the_urdfs(&text, &imported, &[[0.3, -0.7], [1.2, 0.4]], "l3");
     let imported = import_str(&arm("-1.5707 0 0"), &ImportOptions::default()).unwrap();
     let rpy = imported.spec.tool.rpy;
     assert!(rpy.iter().any(|&a| !is_right(a)), "{rpy:?}");
@@ -306,15 +312,8 @@ fn an_offset_within_1e_9_of_a_right_angle_is_that_right_angle() {
     assert!(!noted.is_empty(), "{:?}", imported.notes);
     let named = |n: &&String| n.contains("taken as π") || n.contains("taken as -π");
     assert!(noted.iter().all(named), "{noted:?}");
-    let model = NumericModel::new(&imported.spec).unwrap();
-    for q in [[0.3, -0.7, 1.1, 0.2], [1.2, 0.4, -0.9, -1.5]] {
-        let want = urdf_fk(&text, &q, "l4");
-        let got = model.forward_kinematics(&q);
-        assert!(
-            (got - want).abs().max() < 1e-10,
-            "q = {q:?}\n got {got}\nwant {want}"
-        );
-    }
+    let qs = [[0.3, -0.7, 1.1, 0.2], [1.2, 0.4, -0.9, -1.5]];
+    fk_is_the_urdfs(&text, &imported, &qs, "l4");
     let imported = import_str(&arm("1.5707"), &ImportOptions::default()).unwrap();
     let offsets: Vec<f64> = imported.spec.links.iter().map(|l| l.offset).collect();
     assert!(offsets.iter().any(|&a| !is_right(a)), "{offsets:?}");
