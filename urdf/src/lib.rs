@@ -351,10 +351,12 @@ pub fn import(robot: &urdf_rs::Robot, options: &ImportOptions) -> Result<Importe
         };
         let prismatic = joint.joint_type == JointType::Prismatic;
         // The row's turn about its axis: a revolute joint's offset, a prismatic one's θ.
-        let turn = |notes: &mut Vec<String>| {
-            let what = if prismatic { "θ" } else { "offset" };
-            right_angle(theta, &format!("joint `{}`'s {what}", joint.name), notes)
-        };
+        let what = if prismatic { "θ" } else { "offset" };
+        let turn = right_angle(
+            theta,
+            &format!("joint `{}`'s {what}", joint.name),
+            &mut notes,
+        );
         let (body_com, body_inertia) = bodies[i].in_frame(&link_frame(i));
         // Rounding from the frame changes, below 1e-15 of the body's size, made exact zeros.
         let body_com = body_com.map(clean);
@@ -369,12 +371,8 @@ pub fn import(robot: &urdf_rs::Robot, options: &ImportOptions) -> Result<Importe
             a: clean(a),
             alpha: clean(alpha),
             d: if prismatic { 0.0 } else { clean(d) },
-            theta: if prismatic { turn(&mut notes) } else { 0.0 },
-            offset: if prismatic {
-                clean(d)
-            } else {
-                turn(&mut notes)
-            },
+            theta: if prismatic { turn } else { 0.0 },
+            offset: if prismatic { clean(d) } else { turn },
             mass: bodies[i].mass,
             com: body_com,
             inertia: body_inertia,

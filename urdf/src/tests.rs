@@ -234,6 +234,11 @@ fn malformed_xml_is_an_error_not_a_panic() {
     }
 }
 
+/// Whether `a` is a multiple of π/2 exactly, as the import writes a right angle.
+fn is_right(a: f64) -> bool {
+    a == (a / FRAC_PI_2).round() * FRAC_PI_2
+}
+
 /// The imported spec's pose of the tip at each `q` is the URDF's, to 1e-10: what taking an
 /// angle within 1e-9 of a right angle as that angle may cost.
 fn fk_is_the_urdfs<const N: usize>(text: &str, imported: &Imported, qs: &[[f64; N]], tip: &str) {
@@ -260,7 +265,6 @@ fn a_tool_angle_within_1e_9_of_a_right_angle_is_that_right_angle() {
             ("t", "fixed", "0 0.08 0", tool_rpy, "1 0 0", ""),
         ])
     };
-    let is_right = |a: f64| a == (a / FRAC_PI_2).round() * FRAC_PI_2;
     let text = arm("-1.57079632679 0 0");
     let imported = import_str(&text, &ImportOptions::default()).unwrap();
     let rpy = imported.spec.tool.rpy;
@@ -299,7 +303,6 @@ fn an_offset_within_1e_9_of_a_right_angle_is_that_right_angle() {
             ("j4", "revolute", "0 0 0.392", &tilt, "0 1 0", ""),
         ])
     };
-    let is_right = |a: f64| a == (a / FRAC_PI_2).round() * FRAC_PI_2;
     let text = arm("1.57079632679");
     let imported = import_str(&text, &ImportOptions::default()).unwrap();
     let offsets: Vec<f64> = imported.spec.links.iter().map(|l| l.offset).collect();
