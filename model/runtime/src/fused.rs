@@ -128,23 +128,25 @@ impl<T: RealField + Copy, const F: bool> Value<T, F> {
         Value(self.0.sqrt())
     }
 
-    /// The sine.
+    /// The sine: for `f64` the kernel's ([`crate::trig::sin`]), fused where `F` and the
+    /// processor has FMA.
     #[inline(always)]
     pub fn sin(self) -> Self {
-        Value(self.0.sin())
+        Value(crate::trig::one_with::<T, F>(self.0, false))
     }
 
-    /// The cosine.
+    /// The cosine: for `f64` the kernel's ([`crate::trig::cos`]), fused where `F` and the
+    /// processor has FMA.
     #[inline(always)]
     pub fn cos(self) -> Self {
-        Value(self.0.cos())
+        Value(crate::trig::one_with::<T, F>(self.0, true))
     }
 
-    /// The sine and the cosine.
+    /// The sine and the cosine, as [`sin_cos`] gives them for one angle.
     #[inline(always)]
     pub fn sin_cos(self) -> (Self, Self) {
-        let (s, c) = self.0.sin_cos();
-        (Value(s), Value(c))
+        let [sc] = sin_cos([self]);
+        sc
     }
 
     /// The angle of the point `(x, self)`, in `(-π, π]`.
@@ -468,13 +470,23 @@ mod tests {
         for (w, p) in wrapped.iter().zip(&plain) {
             assert!(same(w.0.get(), p.0) && same(w.1.get(), p.1));
         }
-        let (s, c) = Value::<f64>(0.7_f64).sin_cos();
-        assert!(same(s.get(), 0.7_f64.sin()) && same(c.get(), 0.7_f64.cos()));
-        assert!(same(Value::<f64>(0.7_f64).sin().get(), 0.7_f64.sin()));
-        assert!(same(
-            (Value::<f64>(0.5_f64) * Value::<f64>(3.0)).cos().get(),
-            1.5_f64.cos()
-        ));
+        // One angle's methods give the batch's bits, fused or not, where the batch's kernel
+        // (not the platform's functions) computes them.
+        let x = -19.998_519_200_000_004_f64;
+        let [(s3, c3), _, _] = crate::trig::sin_cos_with::<f64, 3, false>([x, 0.1, 0.2]);
+        assert_ne!(
+            s3.to_bits(),
+            x.sin().to_bits(),
+            "the kernel and the platform differ here"
+        );
+        let (s, c) = Value::<f64, false>(x).sin_cos();
+        assert!(same(s.get(), s3) && same(c.get(), c3));
+        assert!(same(Value::<f64, false>(x).sin().get(), s3));
+        assert!(same(Value::<f64, false>(x).cos().get(), c3));
+        let [(s3, c3), _, _] = crate::trig::sin_cos_with::<f64, 3, true>([1.5, 0.1, 0.2]);
+        let p = Value::<f64, true>(0.5_f64) * Value::<f64, true>(3.0);
+        assert!(same(p.sin().get(), s3) && same(p.cos().get(), c3));
+        assert_eq!(Value::<f32>(0.7).sin().get(), 0.7_f32.sin());
         assert!(same(Value::<f64>::constant(9.81).get(), 9.81));
     }
 }

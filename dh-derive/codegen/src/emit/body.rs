@@ -302,9 +302,9 @@ fn bind_node(
 }
 
 /// The sines and cosines of every angle: one batched `sin_cos` call for several angles or for
-/// one angle's sine and cosine together, else the platform's own function for the one sine or
-/// cosine, as fast for it as the kernel computing both (docs/performance.md, "One angle's
-/// sine and cosine"). Each is bound as `s12`/`c12` after the joints its angle sums, or
+/// one angle's sine and cosine together, else `Value`'s `sin` or `cos` for the one sine or
+/// cosine, which for `f64` is the same kernel without the other's choice and sign
+/// (docs/performance.md, "One angle's sine and cosine" and "A lone sine or cosine"). Each is bound as `s12`/`c12` after the joints its angle sums, or
 /// numbered where the angle is not a joint sum.
 fn trig_statement(
     em: &mut Emitter,

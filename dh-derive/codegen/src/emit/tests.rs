@@ -100,7 +100,7 @@ fn only_sums_of_joint_angles_are_named_after_joints() {
 }
 
 /// One angle's sine and cosine together go to the batched kernel (one reduction for both);
-/// a lone sine or cosine is the platform's call; two angles are one batch.
+/// a lone sine or cosine is `Value`'s method; two angles are one batch.
 #[test]
 fn an_angle_whose_sine_and_cosine_are_both_used_is_batched() {
     let batched = "__private :: sin_cos ([";

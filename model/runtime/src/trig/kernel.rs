@@ -59,9 +59,29 @@ pub(super) fn kernel(x: f64) -> (f64, f64) {
 
 /// [`kernel`] with `madd(a, b, c)` for each `a * b + c`: the build's [`madd`], or (for tests of
 /// the fused lanes in any build) `f64::mul_add`.
-#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 #[inline(always)]
 pub(super) fn kernel_by(x: f64, madd: impl Fn(f64, f64, f64) -> f64) -> (f64, f64) {
+    let (sin_r, cos_r, quadrant) = reduced(x, madd);
+    // Quadrant n mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s).
+    (
+        quarter_turns(sin_r, cos_r, quadrant),
+        quarter_turns(sin_r, cos_r, quadrant.wrapping_add(1)),
+    )
+}
+
+/// The sine of `x`, or its cosine where `cosine`, alone: [`kernel_by`]'s value for it, bit for
+/// bit, from the same operations less the other's quadrant and sign.
+#[inline(always)]
+pub(super) fn one_by(x: f64, cosine: bool, madd: impl Fn(f64, f64, f64) -> f64) -> f64 {
+    let (sin_r, cos_r, quadrant) = reduced(x, madd);
+    // cos x = sin(x + π/2): one quadrant on.
+    quarter_turns(sin_r, cos_r, quadrant.wrapping_add(u64::from(cosine)))
+}
+
+/// `x = n π/2 + r`: `(sin r, cos r, n)`, `n` in the low bits (as the bits of the rounded
+/// quotient plus 1.5 · 2⁵², which are `n` modulo 2⁵¹).
+#[inline(always)]
+fn reduced(x: f64, madd: impl Fn(f64, f64, f64) -> f64) -> (f64, f64, u64) {
     // x = n π/2 + r, |r| ≤ π/4 (a little more at ties, which the polynomials still cover).
     let t = madd(x, INV_PIO2, TO_INT);
     let n = t - TO_INT;
@@ -90,14 +110,18 @@ pub(super) fn kernel_by(x: f64, madd: impl Fn(f64, f64, f64) -> f64) -> (f64, f6
         madd(w, madd(z, C4, C3), madd(z, C2, C1)),
     );
     let cos_r = one_minus_hz + madd(w, pc, e);
+    (sin_r, cos_r, quadrant)
+}
 
-    // Quadrant n mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s).
-    let odd = quadrant & 1 != 0;
-    let (a, b) = if odd { (cos_r, sin_r) } else { (sin_r, cos_r) };
-    let sin_sign = (quadrant & 2) << 62;
-    let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
-    (
-        f64::from_bits(a.to_bits() ^ sin_sign),
-        f64::from_bits(b.to_bits() ^ cos_sign),
-    )
+/// `sin(r + n π/2)` from `sin r` and `cos r`: `s`, `c`, `−s`, `−c` for `n` mod 4 = 0 … 3.
+#[inline(always)]
+fn quarter_turns(sin_r: f64, cos_r: f64, n: u64) -> f64 {
+    // A select of the bits, marked unpredictable. Of the values, the compiler branched to
+    // evaluate only the polynomial it takes, and random angles mispredict half the time; of
+    // the bits, it selects without a branch wherever it can (every target with FMA). In SSE2
+    // a lone sine or cosine still branches, which measured faster there than computing both
+    // polynomials unfused even on random angles (docs/performance.md, "A lone sine or
+    // cosine").
+    let v = core::hint::select_unpredictable(n & 1 != 0, cos_r.to_bits(), sin_r.to_bits());
+    f64::from_bits(v ^ ((n & 2) << 62))
 }

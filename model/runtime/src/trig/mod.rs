@@ -7,7 +7,8 @@
 //! function's angles together and, for `f64`, evaluates one branch-free kernel over all of them,
 //! inlined: four angles at a time in AVX2 where the build targets it (or the fused instance of
 //! generated code runs), else two at a time in SSE2 on x86-64 (every x86-64 processor has it),
-//! one at a time elsewhere. Any other scalar (`f32`, dual numbers, …) goes to its own
+//! one at a time elsewhere; one angle alone takes the scalar kernel, and [`sin`] and [`cos`]
+//! give one of its two values. Any other scalar (`f32`, dual numbers, …) goes to its own
 //! [`ComplexField::sin_cos`], unchanged.
 //!
 //! # Accuracy
@@ -110,6 +111,12 @@ fn sin_cos_f64_with<const K: usize, const F: bool>(angles: [f64; K]) -> [(f64, f
     }
     #[cfg(target_arch = "x86_64")]
     {
+        if K == 1 {
+            // One angle: the scalar kernel, the same bits as a lane's. A vector with its other
+            // lanes empty took more instructions (docs/performance.md, "A lone sine or
+            // cosine").
+            return angles.map(scalar_sin_cos::<F>);
+        }
         if F {
             if BUILD_FMA || detected_avx2_fma() {
                 // SAFETY: the processor has AVX2 and FMA, by the build's target or as detected.
@@ -136,6 +143,110 @@ fn sin_cos_f64_with<const K: usize, const F: bool>(angles: [f64; K]) -> [(f64, f
     {
         angles.map(kernel::kernel)
     }
+}
+
+/// The sine of one angle: for `f64` the kernel's, the same bits as [`sin_cos`]'s sine of it
+/// but without the cosine's sign and choice (about half the platform's time in a loop, where
+/// the platform's branches on the range mispredict: docs/performance.md, "A lone sine or
+/// cosine"); for any other scalar, [`ComplexField::sin`].
+///
+/// ```
+/// let x = 2.5_f64;
+/// assert_eq!(dh_runtime::trig::sin(x).to_bits(), dh_runtime::trig::sin_cos([x])[0].0.to_bits());
+/// ```
+#[inline(always)]
+pub fn sin<T: RealField + Copy>(x: T) -> T {
+    one_with::<T, BUILD_FMA>(x, false)
+}
+
+/// The cosine of one angle, as [`sin`] is the sine: the same bits as [`sin_cos`]'s cosine.
+///
+/// ```
+/// let x = -0.75_f64;
+/// assert_eq!(dh_runtime::trig::cos(x).to_bits(), dh_runtime::trig::sin_cos([x])[0].1.to_bits());
+/// ```
+#[inline(always)]
+pub fn cos<T: RealField + Copy>(x: T) -> T {
+    one_with::<T, BUILD_FMA>(x, true)
+}
+
+/// [`sin`], or [`cos`] where `cosine`, fused as [`sin_cos_with`] is where `F`.
+#[inline(always)]
+pub(crate) fn one_with<T: RealField + Copy, const F: bool>(x: T, cosine: bool) -> T {
+    if let Some(&a) = (&x as &dyn Any).downcast_ref::<f64>() {
+        let v = one_f64_with::<F>(a, cosine);
+        if let Some(&v) = (&v as &dyn Any).downcast_ref::<T>() {
+            return v;
+        }
+    }
+    if cosine { x.cos() } else { x.sin() }
+}
+
+#[inline(always)]
+fn one_f64_with<const F: bool>(x: f64, cosine: bool) -> f64 {
+    // False for a NaN, so NaN and the infinities take the platform's path.
+    let fast = x.abs() <= FAST_PATH_LIMIT;
+    if !fast {
+        core::hint::cold_path();
+        return if cosine {
+            ComplexField::cos(x)
+        } else {
+            ComplexField::sin(x)
+        };
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        scalar_one::<F>(x, cosine)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        kernel::one_by(x, cosine, kernel::madd)
+    }
+}
+
+/// `a * b + c` as a multiplication and an addition: the unfused kernel's.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn plain(a: f64, b: f64, c: f64) -> f64 {
+    a * b + c
+}
+
+/// The scalar kernel's sine and cosine, fused where `F` as [`sin_cos_f64_with`]'s lanes are.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn scalar_sin_cos<const F: bool>(x: f64) -> (f64, f64) {
+    if F {
+        if BUILD_FMA || detected_avx2_fma() {
+            // SAFETY: the processor has FMA, by the build's target or as detected.
+            return unsafe { x86::scalar::sin_cos_fma(x) };
+        }
+        return unfused_scalar_out_of_line(x);
+    }
+    kernel::kernel_by(x, plain)
+}
+
+/// The scalar kernel's sine, or its cosine where `cosine`, fused where `F`.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn scalar_one<const F: bool>(x: f64, cosine: bool) -> f64 {
+    if F {
+        if BUILD_FMA || detected_avx2_fma() {
+            // SAFETY: the processor has FMA, by the build's target or as detected.
+            return unsafe { x86::scalar::one_fma(x, cosine) };
+        }
+        let (s, c) = unfused_scalar_out_of_line(x);
+        return if cosine { c } else { s };
+    }
+    kernel::one_by(x, cosine, plain)
+}
+
+/// The unfused scalar kernel, out of line: for a call that asks to fuse on a processor
+/// without FMA, which generated code never makes (as [`unfused_out_of_line`]).
+#[cfg(target_arch = "x86_64")]
+#[cold]
+#[inline(never)]
+fn unfused_scalar_out_of_line(x: f64) -> (f64, f64) {
+    kernel::kernel_by(x, plain)
 }
 
 /// The unfused two-lane kernel, out of line: for a call that asks to fuse on a processor

@@ -22,6 +22,11 @@ fn ulps(got: f64, reference: f64) -> f64 {
 /// 2 ulp here bounds the kernel's own error to about 1.5 ulp.
 fn check(x: f64) {
     let [(s, c)] = sin_cos_f64([x]);
+    assert_eq!(
+        (sin(x).to_bits(), cos(x).to_bits()),
+        (s.to_bits(), c.to_bits()),
+        "{x:e}: alone, not the pair's bits"
+    );
     assert!(
         ulps(s, x.sin()) <= 2.0,
         "sin({x:e}) = {s:e}, std {:e}",
@@ -214,4 +219,85 @@ fn f64_goes_through_the_kernel() {
     let [(s, _)] = sin_cos([x]);
     assert_eq!(s.to_bits(), sin_cos_f64([x])[0].0.to_bits());
     assert_ne!(s.to_bits(), x.sin().to_bits());
+}
+
+/// One angle alone, its sine, its cosine or both, takes the scalar kernel: the same bits as
+/// the lanes give it among others (SSE2's pair, AVX2's four), fused and not, and as the scalar
+/// kernel itself.
+#[test]
+fn one_angle_alone_gives_the_lanes_bits() {
+    let can_fuse = cfg!(target_arch = "x86_64") && (BUILD_FMA || detected_avx2_fma_here());
+    let fused = |a: f64, b: f64, c: f64| if can_fuse { a.mul_add(b, c) } else { a * b + c };
+    let plain = |a: f64, b: f64, c: f64| a * b + c;
+    let mut state: u64 = 0xA54F_F53A_5F1D_36F1;
+    let mut angles: std::vec::Vec<f64> = (0..40_000)
+        .map(|i| (2.0 * uniform(&mut state) - 1.0) * [4.0, 40.0, 4.0e3, FAST_PATH_LIMIT][i % 4])
+        .collect();
+    // At and beside multiples of π/2 (the quadrant's edges), and signed zeros and tiny ones.
+    for k in -8..=8 {
+        let m = f64::from(k) * core::f64::consts::FRAC_PI_2;
+        angles.extend([m, m.next_up(), m.next_down()]);
+    }
+    angles.extend([0.0, -0.0, 1e-300, -5e-324]);
+    for &x in &angles {
+        let others = [x, 0.25, -1.0, 2.0, 3.5, -0.5, 0.125];
+        for (alone, among, madd) in [
+            (
+                [
+                    one_with::<f64, false>(x, false),
+                    one_with::<f64, false>(x, true),
+                ],
+                sin_cos_f64_with::<7, false>(others)[0],
+                &plain as &dyn Fn(f64, f64, f64) -> f64,
+            ),
+            (
+                [
+                    one_with::<f64, true>(x, false),
+                    one_with::<f64, true>(x, true),
+                ],
+                sin_cos_f64_with::<7, true>(others)[0],
+                &fused,
+            ),
+        ] {
+            let (s0, c0) = kernel_by(x, madd);
+            let bits = |v: [f64; 2]| v.map(f64::to_bits);
+            assert_eq!(bits(alone), bits([s0, c0]), "{x:e}");
+            assert_eq!(bits([among.0, among.1]), bits([s0, c0]), "{x:e}");
+        }
+        let [pair] = sin_cos_f64_with::<1, false>([x]);
+        assert_eq!(pair.0.to_bits(), one_with::<f64, false>(x, false).to_bits());
+        assert_eq!(pair.1.to_bits(), one_with::<f64, false>(x, true).to_bits());
+        let [pair] = sin_cos_f64_with::<1, true>([x]);
+        assert_eq!(pair.0.to_bits(), one_with::<f64, true>(x, false).to_bits());
+        assert_eq!(pair.1.to_bits(), one_with::<f64, true>(x, true).to_bits());
+    }
+    // The pair's two lanes among three angles (SSE2) give the same as the scalar, too.
+    let three = [0.7, -2.9, 11.0];
+    assert_kernel_by_bits(&three, &sin_cos_f64_with::<3, false>(three), plain);
+}
+
+/// Whether the processor running the tests fuses as a request to fuse does (false where the
+/// kernel's module is not for x86-64).
+fn detected_avx2_fma_here() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        detected_avx2_fma()
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+#[test]
+fn a_lone_sine_or_cosine_beyond_the_fast_range_is_the_platforms() {
+    for x in [1.0e7, -3.0e5, 1.0e300, f64::MAX] {
+        assert_eq!(sin(x).to_bits(), x.sin().to_bits(), "{x:e}");
+        assert_eq!(cos(x).to_bits(), x.cos().to_bits(), "{x:e}");
+    }
+    for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert!(sin(x).is_nan() && cos(x).is_nan(), "{x}");
+    }
+    assert!(sin(-0.0) == 0.0 && sin(-0.0).is_sign_negative() && cos(-0.0) == 1.0);
+    assert_eq!((sin(0.7_f32), cos(0.7_f32)), (0.7_f32.sin(), 0.7_f32.cos()));
 }

@@ -177,3 +177,43 @@ pub(super) mod avx2 {
         out
     }
 }
+
+/// The scalar kernel with fused multiply–adds: for one angle, where a vector's other lanes
+/// would be empty. The same bits as a fused lane.
+pub(super) mod scalar {
+    use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
+
+    use crate::trig::kernel::{kernel_by, one_by};
+
+    /// `a * b + c`, rounded once.
+    ///
+    /// # Safety
+    /// The processor must have FMA.
+    #[inline(always)]
+    unsafe fn fmadd(a: f64, b: f64, c: f64) -> f64 {
+        // SAFETY: the caller guarantees FMA; no memory is touched.
+        unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c))) }
+    }
+
+    /// The sine and cosine of `x`, fused.
+    ///
+    /// # Safety
+    /// The processor must have FMA.
+    #[inline]
+    #[target_feature(enable = "fma")]
+    pub(in crate::trig) unsafe fn sin_cos_fma(x: f64) -> (f64, f64) {
+        // SAFETY: this function's own requirement.
+        kernel_by(x, |a, b, c| unsafe { fmadd(a, b, c) })
+    }
+
+    /// The sine of `x`, or its cosine where `cosine`, fused.
+    ///
+    /// # Safety
+    /// The processor must have FMA.
+    #[inline]
+    #[target_feature(enable = "fma")]
+    pub(in crate::trig) unsafe fn one_fma(x: f64, cosine: bool) -> f64 {
+        // SAFETY: this function's own requirement.
+        one_by(x, cosine, |a, b, c| unsafe { fmadd(a, b, c) })
+    }
+}
