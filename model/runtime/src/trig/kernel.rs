@@ -117,11 +117,11 @@ fn reduced(x: f64, madd: impl Fn(f64, f64, f64) -> f64) -> (f64, f64, u64) {
 #[inline(always)]
 fn quarter_turns(sin_r: f64, cos_r: f64, n: u64) -> f64 {
     // A select of the bits, marked unpredictable. Of the values, the compiler branched to
-    // evaluate only the polynomial it takes, and random angles mispredict half the time; of
-    // the bits, it selects without a branch wherever it can (every target with FMA). In SSE2
-    // a lone sine or cosine still branches, which measured faster there than computing both
-    // polynomials unfused even on random angles (docs/performance.md, "A lone sine or
-    // cosine").
+    // evaluate only the polynomial it takes, and random angles mispredict half the time. Of
+    // the bits, it selects without a branch for a pair, and for a lone sine or cosine with
+    // AVX-512; for a lone one in SSE2 and AVX2 builds it still branches. In SSE2 that
+    // measured faster than masks that computed both polynomials, even on random angles
+    // (docs/performance.md, "A lone sine or cosine").
     let v = core::hint::select_unpredictable(n & 1 != 0, cos_r.to_bits(), sin_r.to_bits());
     f64::from_bits(v ^ ((n & 2) << 62))
 }
