@@ -26,7 +26,7 @@ const ORDER_BY_READINESS: bool = true;
 /// Functions of fewer additions and multiplications than this, and with at most one angle, run
 /// as the build targets, never through dispatch: its call costs about what fusing saves there
 /// (one angle's sine and cosine taken by the scalar kernel included: dispatched, on
-/// 2026-12-24, the TwoLink's inverse dynamics went from 7.4 to 8.1 ns and its M and C 7%
+/// 2026-12-24, the TwoLink's inverse dynamics went from 7.4 to 8.1 ns and its M and C 7-10%
 /// the other way). Bench: `verify/benches/dynamics.rs` (the TwoLink), and the same with
 /// `DH_DISPATCH=0`; docs/performance.md, "Run-time dispatch" and "A lone sine or cosine".
 const DISPATCH_MIN_OPS: usize = 64;
