@@ -69,15 +69,6 @@ pub(super) fn kernel_by(x: f64, madd: impl Fn(f64, f64, f64) -> f64) -> (f64, f6
     )
 }
 
-/// The sine of `x`, or its cosine where `cosine`, alone: [`kernel_by`]'s value for it, bit for
-/// bit, from the same operations less the other's quadrant and sign.
-#[inline(always)]
-pub(super) fn one_by(x: f64, cosine: bool, madd: impl Fn(f64, f64, f64) -> f64) -> f64 {
-    let (sin_r, cos_r, quadrant) = reduced(x, madd);
-    // cos x = sin(x + π/2): one quadrant on.
-    quarter_turns(sin_r, cos_r, quadrant.wrapping_add(u64::from(cosine)))
-}
-
 /// `x = n π/2 + r`: `(sin r, cos r, n)`, `n` in the low bits (as the bits of the rounded
 /// quotient plus 1.5 · 2⁵², which are `n` modulo 2⁵¹).
 #[inline(always)]

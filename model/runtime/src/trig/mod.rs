@@ -173,35 +173,10 @@ pub fn cos<T: RealField + Copy>(x: T) -> T {
 /// [`sin`], or [`cos`] where `cosine`, fused as [`sin_cos_with`] is where `F`.
 #[inline(always)]
 pub(crate) fn one_with<T: RealField + Copy, const F: bool>(x: T, cosine: bool) -> T {
-    if let Some(&a) = (&x as &dyn Any).downcast_ref::<f64>() {
-        let v = one_f64_with::<F>(a, cosine);
-        if let Some(&v) = (&v as &dyn Any).downcast_ref::<T>() {
-            return v;
-        }
-    }
-    if cosine { x.cos() } else { x.sin() }
-}
-
-#[inline(always)]
-fn one_f64_with<const F: bool>(x: f64, cosine: bool) -> f64 {
-    // False for a NaN, so NaN and the infinities take the platform's path.
-    let fast = x.abs() <= FAST_PATH_LIMIT;
-    if !fast {
-        core::hint::cold_path();
-        return if cosine {
-            ComplexField::cos(x)
-        } else {
-            ComplexField::sin(x)
-        };
-    }
-    #[cfg(target_arch = "x86_64")]
-    {
-        scalar_one::<F>(x, cosine)
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        kernel::one_by(x, cosine, kernel::madd)
-    }
+    // The pair's path, one value kept: inlined, the other value's choice and sign are dead
+    // code, so this is the lone computation.
+    let [(s, c)] = sin_cos_with::<T, 1, F>([x]);
+    if cosine { c } else { s }
 }
 
 /// `a * b + c` as a multiplication and an addition: the unfused kernel's.
@@ -223,21 +198,6 @@ fn scalar_sin_cos<const F: bool>(x: f64) -> (f64, f64) {
         return unfused_scalar_out_of_line(x);
     }
     kernel::kernel_by(x, plain)
-}
-
-/// The scalar kernel's sine, or its cosine where `cosine`, fused where `F`.
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-fn scalar_one<const F: bool>(x: f64, cosine: bool) -> f64 {
-    if F {
-        if BUILD_FMA || detected_avx2_fma() {
-            // SAFETY: the processor has FMA, by the build's target or as detected.
-            return unsafe { x86::scalar::one_fma(x, cosine) };
-        }
-        let (s, c) = unfused_scalar_out_of_line(x);
-        return if cosine { c } else { s };
-    }
-    kernel::one_by(x, cosine, plain)
 }
 
 /// The unfused scalar kernel, out of line: for a call that asks to fuse on a processor

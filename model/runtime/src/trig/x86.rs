@@ -183,7 +183,7 @@ pub(super) mod avx2 {
 pub(super) mod scalar {
     use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
 
-    use crate::trig::kernel::{kernel_by, one_by};
+    use crate::trig::kernel::kernel_by;
 
     /// `a * b + c`, rounded once.
     ///
@@ -204,16 +204,5 @@ pub(super) mod scalar {
     pub(in crate::trig) unsafe fn sin_cos_fma(x: f64) -> (f64, f64) {
         // SAFETY: this function's own requirement.
         kernel_by(x, |a, b, c| unsafe { fmadd(a, b, c) })
-    }
-
-    /// The sine of `x`, or its cosine where `cosine`, fused.
-    ///
-    /// # Safety
-    /// The processor must have FMA.
-    #[inline]
-    #[target_feature(enable = "fma")]
-    pub(in crate::trig) unsafe fn one_fma(x: f64, cosine: bool) -> f64 {
-        // SAFETY: this function's own requirement.
-        one_by(x, cosine, |a, b, c| unsafe { fmadd(a, b, c) })
     }
 }
