@@ -22,6 +22,11 @@ pub(crate) const BUILD_FMA: bool = cfg!(all(
     target_feature = "fma"
 ));
 
+/// Whether this build targets x86-64 processors with AVX-512 F: then the fused arc tangent
+/// kernel runs eight lanes, inlined.
+pub(crate) const BUILD_AVX512F: bool =
+    cfg!(all(target_arch = "x86_64", target_feature = "avx512f"));
+
 /// Whether the processor running this has AVX2 and FMA (always false without the `dispatch`
 /// feature, which detects them through `std`).
 #[cfg(target_arch = "x86_64")]
@@ -30,6 +35,22 @@ pub(crate) fn detected_avx2_fma() -> bool {
     #[cfg(feature = "dispatch")]
     {
         std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(feature = "dispatch"))]
+    {
+        false
+    }
+}
+
+/// Whether the processor running this has AVX-512 F (always false without the `dispatch`
+/// feature): then the fused arc tangent kernel runs eight lanes, in a call that is not inlined
+/// where the build does not target them.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn detected_avx512f() -> bool {
+    #[cfg(feature = "dispatch")]
+    {
+        std::is_x86_feature_detected!("avx512f")
     }
     #[cfg(not(feature = "dispatch"))]
     {

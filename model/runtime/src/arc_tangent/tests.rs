@@ -128,6 +128,12 @@ fn a_limit_anywhere_in_the_batch_is_found() {
                 let (_, found) = unsafe { x86::avx2::atan2(ys, xs) };
                 assert!(found, "AVX2: ({y}, {x}) at {at}");
             }
+            #[cfg(target_arch = "x86_64")]
+            if std::is_x86_feature_detected!("avx512f") {
+                // SAFETY: AVX-512 F was detected.
+                let (_, found) = unsafe { x86::avx512::atan2_fma(ys, xs) };
+                assert!(found, "AVX-512: ({y}, {x}) at {at}");
+            }
             let got = atan2(ys, xs);
             for k in 0..11 {
                 let want = if k == at {
@@ -263,6 +269,61 @@ fn avx2_lanes_give_the_scalar_kernel_bits() {
             assert!(!some_nan);
             assert_bits(&fused, &ys, &xs, true);
         }
+    }
+}
+
+/// Eight lanes, then AVX2's four and SSE2's two for what is left: every size from one block
+/// of eight (partly padded) to four, each lane with the fused scalar kernel's bits, and a
+/// limit or a NaN found in every place.
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn avx512_lanes_give_the_scalar_kernel_bits() {
+    if !std::is_x86_feature_detected!("avx512f") {
+        return;
+    }
+    fn sized<const K: usize>() {
+        for seed in 1..100 {
+            let (ys, xs) = pairs::<K>(seed);
+            // SAFETY: AVX-512 F was detected above.
+            let (got, some_nan) = unsafe { x86::avx512::atan2_fma(ys, xs) };
+            assert!(!some_nan, "{K} pairs");
+            assert_bits(&got, &ys, &xs, true);
+        }
+        for at in 0..K {
+            for (y, x) in [(0.0, 0.0), (f64::NAN, 1.0)] {
+                let (mut ys, mut xs) = pairs::<K>(7);
+                (ys[at], xs[at]) = (y, x);
+                // SAFETY: AVX-512 F was detected above.
+                let (_, found) = unsafe { x86::avx512::atan2_fma(ys, xs) };
+                assert!(found, "({y}, {x}) at {at} of {K}");
+            }
+        }
+    }
+    sized::<5>();
+    sized::<8>();
+    sized::<13>();
+    sized::<20>();
+    sized::<30>();
+}
+
+/// Asked to fuse, the batch takes the widest lanes this processor has (eight where it has
+/// AVX-512) and still gives the fused scalar kernel's bits, the limits the platform's.
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn the_fused_batch_is_the_fused_kernel() {
+    if !(BUILD_FMA || crate::cpu::detected_avx2_fma()) {
+        return;
+    }
+    let (mut ys, mut xs) = pairs::<20>(11);
+    (ys[9], xs[9]) = (0.0, -0.0);
+    let got = atan2_with::<f64, 20, true>(ys, xs);
+    for k in 0..20 {
+        let want = if k == 9 {
+            ys[k].atan2(xs[k])
+        } else {
+            kernel_by(ys[k], xs[k], f64::mul_add)
+        };
+        assert_eq!(got[k].to_bits(), want.to_bits(), "pair {k}");
     }
 }
 

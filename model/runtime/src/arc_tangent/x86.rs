@@ -284,10 +284,24 @@ pub(super) mod avx2 {
         ys: [f64; K],
         xs: [f64; K],
     ) -> ([f64; K], bool) {
-        let mut out = [0.0; K];
+        // SAFETY: the caller's guarantee.
+        unsafe { blocks_from::<K, F>(ys, xs, 0, [0.0; K]) }
+    }
+
+    /// Pairs `from..K` into `out`, as [`blocks`] takes them.
+    ///
+    /// # Safety
+    /// The processor must have AVX2, and FMA where `F`.
+    #[inline(always)]
+    pub(super) unsafe fn blocks_from<const K: usize, const F: bool>(
+        ys: [f64; K],
+        xs: [f64; K],
+        from: usize,
+        mut out: [f64; K],
+    ) -> ([f64; K], bool) {
         // SAFETY: the caller guarantees AVX2.
         let mut flagged = unsafe { _mm256_setzero_pd() };
-        let mut i = 0;
+        let mut i = from;
         // Lanes past the end take (0, 1).
         let at = |v: &[f64; K], j: usize, pad: f64| if j < K { v[j] } else { pad };
         while i + 2 < K {
@@ -313,5 +327,205 @@ pub(super) mod avx2 {
         // SAFETY: the caller guarantees AVX2.
         let some_nan = unsafe { _mm256_movemask_pd(flagged) != 0 } || rest;
         (out, some_nan)
+    }
+}
+
+/// The kernel eight lanes at a time, in AVX-512 F: for the fused kernel on a processor that has
+/// it, in a build for such processors and in the instance of generated code that `dispatch`
+/// runs. Its lanes give the bits of AVX2's (the scalar kernel's, fused), so that the processor
+/// does not change the results.
+///
+/// The kernel's body is the one of SSE2 and AVX2: a comparison gives a vector of all-ones and
+/// all-zeros lanes, as theirs do, and the compiler keeps most of them as mask registers.
+#[cfg_attr(
+    not(any(feature = "dispatch", target_feature = "avx512f")),
+    allow(dead_code)
+)]
+pub(super) mod avx512 {
+    use core::arch::x86_64::{
+        __m512d as V, __m512i, __mmask8, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _CMP_UNORD_Q,
+        _mm512_add_pd as add_pd, _mm512_and_si512, _mm512_andnot_si512, _mm512_castpd_si512,
+        _mm512_castsi512_pd, _mm512_cmp_pd_mask, _mm512_div_pd as div_pd, _mm512_fmadd_pd,
+        _mm512_maskz_mov_pd, _mm512_max_pd as max_pd, _mm512_min_pd as min_pd,
+        _mm512_mul_pd as mul_pd, _mm512_or_si512, _mm512_set_pd, _mm512_set1_epi64,
+        _mm512_set1_pd as set1_pd, _mm512_storeu_pd, _mm512_sub_pd as sub_pd,
+        _mm512_test_epi64_mask, _mm512_xor_si512,
+    };
+
+    /// `a * b + c` in each lane: one fused multiply–add where `F` (AVX-512 F has it).
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn madd<const F: bool>(a: V, b: V, c: V) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe {
+            if F {
+                _mm512_fmadd_pd(a, b, c)
+            } else {
+                add_pd(mul_pd(a, b), c)
+            }
+        }
+    }
+
+    /// A bitwise operation of AVX-512 F's integer lanes on two vectors of `f64`.
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn bits(a: V, b: V, op: unsafe fn(__m512i, __m512i) -> __m512i) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe { _mm512_castsi512_pd(op(_mm512_castpd_si512(a), _mm512_castpd_si512(b))) }
+    }
+
+    /// `a & b`. (AVX-512 F has no `and` of `f64` lanes; DQ does.)
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn and_pd(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe { bits(a, b, _mm512_and_si512) }
+    }
+
+    /// `!a & b`.
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn andnot_pd(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe { bits(a, b, _mm512_andnot_si512) }
+    }
+
+    /// `a | b`.
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn or_pd(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe { bits(a, b, _mm512_or_si512) }
+    }
+
+    /// `a ^ b`.
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn xor_pd(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe { bits(a, b, _mm512_xor_si512) }
+    }
+
+    /// A comparison's mask as lanes of all ones (true) and all zeros (false).
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn lanes(m: __mmask8) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe { _mm512_maskz_mov_pd(m, _mm512_castsi512_pd(_mm512_set1_epi64(-1))) }
+    }
+
+    /// The lanes where `a > b` (false for a NaN, as the scalar comparison).
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn gt(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe { lanes(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(a, b)) }
+    }
+
+    /// The lanes where `a >= b`.
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn ge(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe { lanes(_mm512_cmp_pd_mask::<_CMP_GE_OQ>(a, b)) }
+    }
+
+    /// The lanes where `a < b`.
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn lt(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe { lanes(_mm512_cmp_pd_mask::<_CMP_LT_OQ>(a, b)) }
+    }
+
+    /// The lanes where `a` or `b` is a NaN.
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn unordered(a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe { lanes(_mm512_cmp_pd_mask::<_CMP_UNORD_Q>(a, b)) }
+    }
+
+    simd_kernel!();
+
+    /// Every pair, fused: eight at a time while more than four are left, the rest as AVX2's
+    /// [`atan2_fma`](super::avx2::atan2_fma) takes them. Whether one of their values is NaN.
+    ///
+    /// In a build that does not target AVX-512 this is a call that is not inlined; the
+    /// Puma 560's closed form still gained by it (docs/performance.md, "Eight lanes for the
+    /// arc tangents").
+    ///
+    /// # Safety
+    /// The processor must have AVX-512 F.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    pub(in crate::arc_tangent) unsafe fn atan2_fma<const K: usize>(
+        ys: [f64; K],
+        xs: [f64; K],
+    ) -> ([f64; K], bool) {
+        let mut out = [0.0; K];
+        let mut some_nan = false;
+        let mut i = 0;
+        while i + 4 < K {
+            // SAFETY: the caller guarantees AVX-512 F.
+            some_nan |= unsafe { block(&ys, &xs, i, &mut out) };
+            i += 8;
+        }
+        // SAFETY: AVX-512 F's processors have AVX2 and FMA (the target features above).
+        let (out, rest_nan) = unsafe { super::avx2::blocks_from::<K, true>(ys, xs, i, out) };
+        (out, some_nan || rest_nan)
+    }
+
+    /// Pairs `i..i + 8` into `out` (lanes past the end take `(0, 1)`); whether one of their
+    /// values is NaN.
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn block<const K: usize>(
+        ys: &[f64; K],
+        xs: &[f64; K],
+        i: usize,
+        out: &mut [f64; K],
+    ) -> bool {
+        let at = |v: &[f64; K], j: usize, pad: f64| if j < K { v[j] } else { pad };
+        let y: [f64; 8] = core::array::from_fn(|l| at(ys, i + l, 0.0));
+        let x: [f64; 8] = core::array::from_fn(|l| at(xs, i + l, 1.0));
+        let mut r = [0.0; 8];
+        // SAFETY: the caller guarantees AVX-512 F; the store is to a local array of eight.
+        // As in AVX2, the lanes are set from values, not loaded from the arrays.
+        let flagged = unsafe {
+            let y = _mm512_set_pd(y[7], y[6], y[5], y[4], y[3], y[2], y[1], y[0]);
+            let x = _mm512_set_pd(x[7], x[6], x[5], x[4], x[3], x[2], x[1], x[0]);
+            let v = kernel::<true>(y, x);
+            _mm512_storeu_pd(r.as_mut_ptr(), v);
+            let n = _mm512_castpd_si512(nan(v));
+            _mm512_test_epi64_mask(n, n) != 0
+        };
+        let lanes = (K - i).min(8);
+        out[i..i + lanes].copy_from_slice(&r[..lanes]);
+        flagged
     }
 }
