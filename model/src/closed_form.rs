@@ -223,4 +223,27 @@ mod tests {
         assert_eq!(kept, [0, 3, 6]);
         assert_eq!(got.as_slice()[1], SVector::from([f64::MAX, f64::MAX, -0.0]));
     }
+
+    /// What a dropped candidate held leaves no trace: two results with the same branches are
+    /// equal (a NaN left behind would make a result unequal even to itself), and a result
+    /// with every candidate kept lists them all, in order.
+    #[test]
+    fn the_branches_kept_are_the_whole_result() {
+        let (x, y) = ([0.1, 0.2], [0.3, 0.4]);
+        let with_nan = IkBranches::from_candidates([x, y, [f64::NAN, 0.0]], [1.0; 3]);
+        let with_inf = IkBranches::from_candidates([x, y, [0.0, f64::INFINITY]], [1.0; 3]);
+        let negative = IkBranches::from_candidates([x, y, [0.5, 0.5]], [1.0, 1.0, -1.0]);
+        assert_eq!(with_nan, with_nan);
+        assert_eq!(with_nan, with_inf);
+        assert_eq!(with_nan, negative);
+        let dropped_first = IkBranches::from_candidates([[f64::NAN, 0.0], x, y], [1.0; 3]);
+        assert_eq!(dropped_first, dropped_first);
+        assert_eq!(
+            dropped_first.as_slice(),
+            [SVector::from(x), SVector::from(y)]
+        );
+        let all = IkBranches::from_candidates([x, y, [0.5, 0.5]], [1.0; 3]);
+        let kept: Vec<(usize, [f64; 2])> = all.iter().map(|(k, q)| (k, [q[0], q[1]])).collect();
+        assert_eq!(kept, [(0, x), (1, y), (2, [0.5, 0.5])]);
+    }
 }
