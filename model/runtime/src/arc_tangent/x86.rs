@@ -336,7 +336,8 @@ pub(super) mod avx2 {
 /// does not change the results.
 ///
 /// The kernel's body is the one of SSE2 and AVX2: a comparison gives a vector of all-ones and
-/// all-zeros lanes, as theirs do, and the compiler keeps most of them as mask registers.
+/// all-zeros lanes, as theirs do (`objdump` shows the compiler keeping some of them in mask
+/// registers and widening others to vectors: about 16 mask instructions a block of eight).
 pub(super) mod avx512 {
     use core::arch::x86_64::{
         __m512d as V, __m512i, __mmask8, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _CMP_UNORD_Q,
