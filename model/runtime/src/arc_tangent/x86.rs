@@ -1,8 +1,10 @@
-//! The kernel on x86-64's SIMD lanes: two in SSE2 (the baseline), four in AVX2. Each lane runs
-//! the scalar kernel's operations in its order, so it gives the scalar kernel's bits.
+//! The kernel on x86-64's SIMD lanes: two in SSE2 (the baseline), four in AVX2, eight in
+//! AVX-512. Each lane runs the scalar kernel's operations in its order, so it gives the scalar
+//! kernel's bits.
 
 /// The body of [`kernel_by`](super::kernel_by) over a SIMD vector, written once for SSE2 (two
-/// lanes) and AVX2 (four). The names it uses are imported at each use under the same aliases.
+/// lanes), AVX2 (four) and AVX-512 (eight). The names it uses are imported at each use under
+/// the same aliases; `simd_kernel!(with its own select)` leaves `select` to the module.
 macro_rules! simd_kernel {
     () => {
         /// `mask ? a : b`, lane by lane.
@@ -15,6 +17,9 @@ macro_rules! simd_kernel {
             unsafe { or_pd(and_pd(mask, a), andnot_pd(mask, b)) }
         }
 
+        simd_kernel!(with its own select);
+    };
+    (with its own select) => {
         /// The lanes that hold a NaN: where the kernel met a NaN, `(0, 0)` or an infinity
         /// (it gives NaN for each, see [`super::super::atan2_f64`]).
         ///
@@ -336,16 +341,17 @@ pub(super) mod avx2 {
 /// does not change the results.
 ///
 /// The kernel's body is the one of SSE2 and AVX2: a comparison gives a vector of all-ones and
-/// all-zeros lanes, as theirs do (`objdump` shows the compiler keeping some of them in mask
-/// registers and widening others to vectors: about 16 mask instructions a block of eight).
+/// all-zeros lanes, as theirs do. Only the select is this module's own, one blend under the
+/// comparison's mask register, which the compiler takes back from the lanes (and mostly folds
+/// into masked additions and subtractions).
 pub(super) mod avx512 {
     use core::arch::x86_64::{
         __m512d as V, __m512i, __mmask8, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _CMP_UNORD_Q,
         _mm512_add_pd as add_pd, _mm512_and_si512, _mm512_andnot_si512, _mm512_castpd_si512,
         _mm512_castsi512_pd, _mm512_cmp_pd_mask, _mm512_div_pd as div_pd, _mm512_fmadd_pd,
-        _mm512_maskz_mov_pd, _mm512_max_pd as max_pd, _mm512_min_pd as min_pd,
-        _mm512_mul_pd as mul_pd, _mm512_or_si512, _mm512_set_pd, _mm512_set1_epi64,
-        _mm512_set1_pd as set1_pd, _mm512_storeu_pd, _mm512_sub_pd as sub_pd,
+        _mm512_mask_blend_pd, _mm512_maskz_mov_pd, _mm512_max_pd as max_pd,
+        _mm512_min_pd as min_pd, _mm512_mul_pd as mul_pd, _mm512_or_si512, _mm512_set_pd,
+        _mm512_set1_epi64, _mm512_set1_pd as set1_pd, _mm512_storeu_pd, _mm512_sub_pd as sub_pd,
         _mm512_test_epi64_mask, _mm512_xor_si512,
     };
 
@@ -465,7 +471,21 @@ pub(super) mod avx512 {
         unsafe { lanes(_mm512_cmp_pd_mask::<_CMP_UNORD_Q>(a, b)) }
     }
 
-    simd_kernel!();
+    /// `mask ? a : b`, lane by lane, as one blend under the comparison's mask register (the
+    /// compiler takes the mask back from the lanes `lanes` made of it).
+    ///
+    /// # Safety
+    /// Needs AVX-512 F.
+    #[inline(always)]
+    unsafe fn select(mask: V, a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX-512 F.
+        unsafe {
+            let m = _mm512_castpd_si512(mask);
+            _mm512_mask_blend_pd(_mm512_test_epi64_mask(m, m), b, a)
+        }
+    }
+
+    simd_kernel!(with its own select);
 
     /// Every pair, fused: eight at a time while more than four are left, the rest as AVX2's
     /// [`atan2_fma`](super::avx2::atan2_fma) takes them. Whether one of their values is NaN.
