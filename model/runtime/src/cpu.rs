@@ -22,10 +22,13 @@ pub(crate) const BUILD_FMA: bool = cfg!(all(
     target_feature = "fma"
 ));
 
-/// Whether this build targets x86-64 processors with AVX-512 F: then the fused arc tangent
-/// kernel runs eight lanes, inlined.
-pub(crate) const BUILD_AVX512F: bool =
-    cfg!(all(target_arch = "x86_64", target_feature = "avx512f"));
+/// Whether this build targets x86-64 processors with AVX-512 F and DQ: then the fused arc
+/// tangent kernel runs eight lanes, inlined.
+pub(crate) const BUILD_AVX512: bool = cfg!(all(
+    target_arch = "x86_64",
+    target_feature = "avx512f",
+    target_feature = "avx512dq"
+));
 
 /// Whether the processor running this has AVX2 and FMA (always false without the `dispatch`
 /// feature, which detects them through `std`).
@@ -42,15 +45,15 @@ pub(crate) fn detected_avx2_fma() -> bool {
     }
 }
 
-/// Whether the processor running this has AVX-512 F (always false without the `dispatch`
-/// feature): then the fused arc tangent kernel runs eight lanes, in a call that is not inlined
-/// where the build does not target them.
+/// Whether the processor running this has AVX-512 F and DQ (always false without the
+/// `dispatch` feature): then the fused arc tangent kernel runs eight lanes, in a call that is
+/// not inlined where the build does not target them.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-pub(crate) fn detected_avx512f() -> bool {
+pub(crate) fn detected_avx512() -> bool {
     #[cfg(feature = "dispatch")]
     {
-        std::is_x86_feature_detected!("avx512f")
+        std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512dq")
     }
     #[cfg(not(feature = "dispatch"))]
     {

@@ -6,7 +6,7 @@
 //! together and, for `f64`, evaluates one branch-free kernel over all of them, inlined: four
 //! pairs at a time in AVX2 with fused multiply–adds where the processor has them (the
 //! instance of generated code that `dispatch` runs), eight at a time where it also has
-//! AVX-512 F (a call of its own unless the build targets it), else two at a time in SSE2 on
+//! AVX-512 F and DQ (a call of its own unless the build targets them), else two at a time in SSE2 on
 //! x86-64, one at a time elsewhere. Any other scalar (`f32`, dual numbers, …) goes to its own
 //! [`RealField::atan2`], unchanged. Every lane runs the scalar kernel's operations in its
 //! order, so it gives the scalar kernel's bits (fused or not).
@@ -28,7 +28,7 @@ use core::any::Any;
 
 use nalgebra::RealField;
 
-use crate::cpu::{BUILD_AVX512F, BUILD_FMA, detected_avx2_fma, detected_avx512f};
+use crate::cpu::{BUILD_AVX512, BUILD_FMA, detected_avx2_fma, detected_avx512};
 
 #[cfg(test)]
 mod tests;
@@ -138,8 +138,9 @@ fn kernel_lanes<const K: usize, const F: bool>(ys: [f64; K], xs: [f64; K]) -> ([
     #[cfg(target_arch = "x86_64")]
     {
         if F {
-            if BUILD_AVX512F || detected_avx512f() {
-                // SAFETY: the processor has AVX-512 F, by the build's target or as detected.
+            if BUILD_AVX512 || detected_avx512() {
+                // SAFETY: the processor has AVX-512 F and DQ, by the build's target or as
+                // detected.
                 return unsafe { x86::avx512::atan2_fma(ys, xs) };
             }
             if BUILD_FMA || detected_avx2_fma() {

@@ -129,8 +129,8 @@ fn a_limit_anywhere_in_the_batch_is_found() {
                 assert!(found, "AVX2: ({y}, {x}) at {at}");
             }
             #[cfg(target_arch = "x86_64")]
-            if std::is_x86_feature_detected!("avx512f") {
-                // SAFETY: AVX-512 F was detected.
+            if crate::cpu::detected_avx512() {
+                // SAFETY: AVX-512 F and DQ were detected.
                 let (_, found) = unsafe { x86::avx512::atan2_fma(ys, xs) };
                 assert!(found, "AVX-512: ({y}, {x}) at {at}");
             }
@@ -278,13 +278,13 @@ fn avx2_lanes_give_the_scalar_kernel_bits() {
 #[cfg(target_arch = "x86_64")]
 #[test]
 fn avx512_lanes_give_the_scalar_kernel_bits() {
-    if !std::is_x86_feature_detected!("avx512f") {
+    if !crate::cpu::detected_avx512() {
         return;
     }
     fn sized<const K: usize>() {
         for seed in 1..100 {
             let (ys, xs) = pairs::<K>(seed);
-            // SAFETY: AVX-512 F was detected above.
+            // SAFETY: AVX-512 F and DQ were detected above.
             let (got, some_nan) = unsafe { x86::avx512::atan2_fma(ys, xs) };
             assert!(!some_nan, "{K} pairs");
             assert_bits(&got, &ys, &xs, true);
@@ -293,7 +293,7 @@ fn avx512_lanes_give_the_scalar_kernel_bits() {
             for (y, x) in [(0.0, 0.0), (f64::NAN, 1.0)] {
                 let (mut ys, mut xs) = pairs::<K>(7);
                 (ys[at], xs[at]) = (y, x);
-                // SAFETY: AVX-512 F was detected above.
+                // SAFETY: AVX-512 F and DQ were detected above.
                 let (_, found) = unsafe { x86::avx512::atan2_fma(ys, xs) };
                 assert!(found, "({y}, {x}) at {at} of {K}");
             }

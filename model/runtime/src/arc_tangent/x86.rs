@@ -335,24 +335,25 @@ pub(super) mod avx2 {
     }
 }
 
-/// The kernel eight lanes at a time, in AVX-512 F: for the fused kernel on a processor that has
-/// it, in a build for such processors and in the instance of generated code that `dispatch`
-/// runs. Its lanes give the bits of AVX2's (the scalar kernel's, fused), so that the processor
-/// does not change the results.
+/// The kernel eight lanes at a time, in AVX-512 F and DQ: for the fused kernel on a processor
+/// that has them, in a build for such processors and in the instance of generated code that
+/// `dispatch` runs. Its lanes give the bits of AVX2's (the scalar kernel's, fused), so that the
+/// processor does not change the results.
 ///
 /// The kernel's body is the one of SSE2 and AVX2: a comparison gives a vector of all-ones and
-/// all-zeros lanes, as theirs do. Only the select is this module's own, one blend under the
+/// all-zeros lanes, as theirs do (DQ has the bitwise operations of `f64` lanes and the moves
+/// between masks and lanes). Only the select is this module's own, one blend under the
 /// comparison's mask register, which the compiler takes back from the lanes (and mostly folds
 /// into masked additions and subtractions).
 pub(super) mod avx512 {
     use core::arch::x86_64::{
-        __m512d as V, __m512i, __mmask8, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _CMP_UNORD_Q,
-        _mm512_add_pd as add_pd, _mm512_and_si512, _mm512_andnot_si512, _mm512_castpd_si512,
-        _mm512_castsi512_pd, _mm512_cmp_pd_mask, _mm512_div_pd as div_pd, _mm512_fmadd_pd,
-        _mm512_mask_blend_pd, _mm512_maskz_mov_pd, _mm512_max_pd as max_pd,
-        _mm512_min_pd as min_pd, _mm512_mul_pd as mul_pd, _mm512_or_si512, _mm512_set_pd,
-        _mm512_set1_epi64, _mm512_set1_pd as set1_pd, _mm512_storeu_pd, _mm512_sub_pd as sub_pd,
-        _mm512_test_epi64_mask, _mm512_xor_si512,
+        __m512d as V, __mmask8, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _CMP_UNORD_Q,
+        _mm512_add_pd as add_pd, _mm512_and_pd as and_pd, _mm512_andnot_pd as andnot_pd,
+        _mm512_castpd_si512, _mm512_castsi512_pd, _mm512_cmp_pd_mask, _mm512_div_pd as div_pd,
+        _mm512_fmadd_pd, _mm512_mask_blend_pd, _mm512_max_pd as max_pd, _mm512_min_pd as min_pd,
+        _mm512_movepi64_mask, _mm512_movm_epi64, _mm512_mul_pd as mul_pd, _mm512_or_pd as or_pd,
+        _mm512_set_pd, _mm512_set1_pd as set1_pd, _mm512_storeu_pd, _mm512_sub_pd as sub_pd,
+        _mm512_xor_pd as xor_pd,
     };
 
     /// `a * b + c` in each lane: one fused multiply–add where `F` (AVX-512 F has it).
@@ -371,118 +372,76 @@ pub(super) mod avx512 {
         }
     }
 
-    /// A bitwise operation of AVX-512 F's integer lanes on two vectors of `f64`.
-    ///
-    /// # Safety
-    /// Needs AVX-512 F.
-    #[inline(always)]
-    unsafe fn bits(a: V, b: V, op: unsafe fn(__m512i, __m512i) -> __m512i) -> V {
-        // SAFETY: the caller guarantees AVX-512 F.
-        unsafe { _mm512_castsi512_pd(op(_mm512_castpd_si512(a), _mm512_castpd_si512(b))) }
-    }
-
-    /// `a & b`. (AVX-512 F has no `and` of `f64` lanes; DQ does.)
-    ///
-    /// # Safety
-    /// Needs AVX-512 F.
-    #[inline(always)]
-    unsafe fn and_pd(a: V, b: V) -> V {
-        // SAFETY: the caller guarantees AVX-512 F.
-        unsafe { bits(a, b, _mm512_and_si512) }
-    }
-
-    /// `!a & b`.
-    ///
-    /// # Safety
-    /// Needs AVX-512 F.
-    #[inline(always)]
-    unsafe fn andnot_pd(a: V, b: V) -> V {
-        // SAFETY: the caller guarantees AVX-512 F.
-        unsafe { bits(a, b, _mm512_andnot_si512) }
-    }
-
-    /// `a | b`.
-    ///
-    /// # Safety
-    /// Needs AVX-512 F.
-    #[inline(always)]
-    unsafe fn or_pd(a: V, b: V) -> V {
-        // SAFETY: the caller guarantees AVX-512 F.
-        unsafe { bits(a, b, _mm512_or_si512) }
-    }
-
-    /// `a ^ b`.
-    ///
-    /// # Safety
-    /// Needs AVX-512 F.
-    #[inline(always)]
-    unsafe fn xor_pd(a: V, b: V) -> V {
-        // SAFETY: the caller guarantees AVX-512 F.
-        unsafe { bits(a, b, _mm512_xor_si512) }
-    }
-
     /// A comparison's mask as lanes of all ones (true) and all zeros (false).
     ///
     /// # Safety
-    /// Needs AVX-512 F.
+    /// Needs AVX-512 DQ.
     #[inline(always)]
     unsafe fn lanes(m: __mmask8) -> V {
-        // SAFETY: the caller guarantees AVX-512 F.
-        unsafe { _mm512_maskz_mov_pd(m, _mm512_castsi512_pd(_mm512_set1_epi64(-1))) }
+        // SAFETY: the caller guarantees AVX-512 DQ.
+        unsafe { _mm512_castsi512_pd(_mm512_movm_epi64(m)) }
+    }
+
+    /// The mask of the lanes whose sign bit is set: of [`lanes`]' lanes, the mask they came
+    /// from.
+    ///
+    /// # Safety
+    /// Needs AVX-512 DQ.
+    #[inline(always)]
+    unsafe fn mask(v: V) -> __mmask8 {
+        // SAFETY: the caller guarantees AVX-512 DQ.
+        unsafe { _mm512_movepi64_mask(_mm512_castpd_si512(v)) }
     }
 
     /// The lanes where `a > b` (false for a NaN, as the scalar comparison).
     ///
     /// # Safety
-    /// Needs AVX-512 F.
+    /// Needs AVX-512 F and DQ.
     #[inline(always)]
     unsafe fn gt(a: V, b: V) -> V {
-        // SAFETY: the caller guarantees AVX-512 F.
+        // SAFETY: the caller guarantees AVX-512 F and DQ.
         unsafe { lanes(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(a, b)) }
     }
 
     /// The lanes where `a >= b`.
     ///
     /// # Safety
-    /// Needs AVX-512 F.
+    /// Needs AVX-512 F and DQ.
     #[inline(always)]
     unsafe fn ge(a: V, b: V) -> V {
-        // SAFETY: the caller guarantees AVX-512 F.
+        // SAFETY: the caller guarantees AVX-512 F and DQ.
         unsafe { lanes(_mm512_cmp_pd_mask::<_CMP_GE_OQ>(a, b)) }
     }
 
     /// The lanes where `a < b`.
     ///
     /// # Safety
-    /// Needs AVX-512 F.
+    /// Needs AVX-512 F and DQ.
     #[inline(always)]
     unsafe fn lt(a: V, b: V) -> V {
-        // SAFETY: the caller guarantees AVX-512 F.
+        // SAFETY: the caller guarantees AVX-512 F and DQ.
         unsafe { lanes(_mm512_cmp_pd_mask::<_CMP_LT_OQ>(a, b)) }
     }
 
     /// The lanes where `a` or `b` is a NaN.
     ///
     /// # Safety
-    /// Needs AVX-512 F.
+    /// Needs AVX-512 F and DQ.
     #[inline(always)]
     unsafe fn unordered(a: V, b: V) -> V {
-        // SAFETY: the caller guarantees AVX-512 F.
+        // SAFETY: the caller guarantees AVX-512 F and DQ.
         unsafe { lanes(_mm512_cmp_pd_mask::<_CMP_UNORD_Q>(a, b)) }
     }
 
-    /// `mask ? a : b`, lane by lane, as one blend under the comparison's mask register (the
-    /// compiler takes the mask back from the lanes `lanes` made of it).
+    /// `m ? a : b`, lane by lane, as one blend under the comparison's mask register (the
+    /// compiler takes it back from the lanes `lanes` made of it).
     ///
     /// # Safety
-    /// Needs AVX-512 F.
+    /// Needs AVX-512 F and DQ.
     #[inline(always)]
-    unsafe fn select(mask: V, a: V, b: V) -> V {
-        // SAFETY: the caller guarantees AVX-512 F.
-        unsafe {
-            let m = _mm512_castpd_si512(mask);
-            _mm512_mask_blend_pd(_mm512_test_epi64_mask(m, m), b, a)
-        }
+    unsafe fn select(m: V, a: V, b: V) -> V {
+        // SAFETY: the caller guarantees AVX-512 F and DQ.
+        unsafe { _mm512_mask_blend_pd(mask(m), b, a) }
     }
 
     simd_kernel!(with its own select);
@@ -495,9 +454,9 @@ pub(super) mod avx512 {
     /// arc tangents").
     ///
     /// # Safety
-    /// The processor must have AVX-512 F.
+    /// The processor must have AVX-512 F and DQ.
     #[inline]
-    #[target_feature(enable = "avx512f,avx2,fma")]
+    #[target_feature(enable = "avx512f,avx512dq,avx2,fma")]
     pub(in crate::arc_tangent) unsafe fn atan2_fma<const K: usize>(
         ys: [f64; K],
         xs: [f64; K],
@@ -506,11 +465,11 @@ pub(super) mod avx512 {
         let mut some_nan = false;
         let mut i = 0;
         while i + 4 < K {
-            // SAFETY: the caller guarantees AVX-512 F.
+            // SAFETY: the caller guarantees AVX-512 F and DQ.
             some_nan |= unsafe { block(&ys, &xs, i, &mut out) };
             i += 8;
         }
-        // SAFETY: AVX-512 F's processors have AVX2 and FMA (the target features above).
+        // SAFETY: AVX-512's processors have AVX2 and FMA (the target features above).
         let (out, rest_nan) = unsafe { super::avx2::blocks_from::<K, true>(ys, xs, i, out) };
         (out, some_nan || rest_nan)
     }
@@ -519,7 +478,7 @@ pub(super) mod avx512 {
     /// values is NaN.
     ///
     /// # Safety
-    /// Needs AVX-512 F.
+    /// Needs AVX-512 F and DQ.
     #[inline(always)]
     unsafe fn block<const K: usize>(
         ys: &[f64; K],
@@ -531,15 +490,15 @@ pub(super) mod avx512 {
         let y: [f64; 8] = core::array::from_fn(|l| at(ys, i + l, 0.0));
         let x: [f64; 8] = core::array::from_fn(|l| at(xs, i + l, 1.0));
         let mut r = [0.0; 8];
-        // SAFETY: the caller guarantees AVX-512 F; the store is to a local array of eight.
+        // SAFETY: the caller guarantees AVX-512 F and DQ; the store is to a local array of
+        // eight.
         // As in AVX2, the lanes are set from values, not loaded from the arrays.
         let flagged = unsafe {
             let y = _mm512_set_pd(y[7], y[6], y[5], y[4], y[3], y[2], y[1], y[0]);
             let x = _mm512_set_pd(x[7], x[6], x[5], x[4], x[3], x[2], x[1], x[0]);
             let v = kernel::<true>(y, x);
             _mm512_storeu_pd(r.as_mut_ptr(), v);
-            let n = _mm512_castpd_si512(nan(v));
-            _mm512_test_epi64_mask(n, n) != 0
+            mask(nan(v)) != 0
         };
         let lanes = (K - i).min(8);
         out[i..i + lanes].copy_from_slice(&r[..lanes]);
