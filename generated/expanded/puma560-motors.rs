@@ -6667,14 +6667,14 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let pose34: Value<Real, F> = Value(pose[14]);
             let k0: Value<Real, F> = Value::constant(28.70189954322772);
             let k1: Value<Real, F> = Value::constant(0.6718299999999999);
-            let k2: Value<Real, F> = Value::constant(0.022515002499999996);
-            let k3: Value<Real, F> = Value::constant(1.0);
-            let k4: Value<Real, F> = Value::constant(0.15005);
-            let k5: Value<Real, F> = Value::constant(0.5);
-            let k6: Value<Real, F> = Value::constant(0.19791478625);
+            let k2: Value<Real, F> = Value::constant(0.5);
+            let k3: Value<Real, F> = Value::constant(0.19791478625);
+            let k4: Value<Real, F> = Value::constant(0.09322562);
+            let k5: Value<Real, F> = Value::constant(0.03690145731064745);
+            let k6: Value<Real, F> = Value::constant(0.022515002499999996);
             let k7: Value<Real, F> = Value::constant(0.034840899589029195);
-            let k8: Value<Real, F> = Value::constant(0.09322562);
-            let k9: Value<Real, F> = Value::constant(0.03690145731064745);
+            let k8: Value<Real, F> = Value::constant(1.0);
+            let k9: Value<Real, F> = Value::constant(0.15005);
             let k10: Value<Real, F> = Value::constant(0.004382769999999997);
             let k11: Value<Real, F> = Value::constant(0.0017348299754658238);
             let k12: Value<Real, F> = Value::constant(0.18645124);
@@ -6693,128 +6693,139 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let x8 = pose24 * pose24;
             let x9 = pose14 * pose14;
             let x10 = x8 + x9;
-            let x11 = (x10 - k2).sqrt();
-            let x12 = pose14 * x11;
-            let x13 = pose24 * x11;
-            let x14 = k3 / x10;
-            let x15 = x14 * (k4 * pose24 - x12);
-            let x16 = x14 * (k4 * pose14 + x13);
-            let x17 = x14 * (k4 * pose24 + x12);
-            let x18 = x14 * (k4 * pose14 - x13);
-            let x19 = x8 + x9 + x7 * x7;
-            let x20 = k5 * x19 - k6;
-            let x21 = (-x20 * x20 + k7).sqrt();
-            let x22 = k8 * x19 - k9;
-            let x23 = k10 * x19 - k11 + k12 * x21;
-            let x24 = k13 * x21 - x22;
-            let x25 = k10 * x19 - k11 - k12 * x21;
-            let x26 = x22 + k13 * x21;
+            let x11 = x8 + x9 + x7 * x7;
+            let x12 = k2 * x11 - k3;
+            let x13 = k4 * x11 - k5;
+            let [x14, x15] = ::dh_model::__private::sqrt([x10 - k6, -x12 * x12 + k7]);
+            let x16 = pose14 * x14;
+            let x17 = pose24 * x14;
+            let x18 = k8 / x10;
+            let x19 = x18 * (k9 * pose24 - x16);
+            let x20 = x18 * (k9 * pose14 + x17);
+            let x21 = x18 * (k9 * pose24 + x16);
+            let x22 = x18 * (k9 * pose14 - x17);
+            let x23 = k10 * x11 - k11 + k12 * x15;
+            let x24 = k13 * x15 - x13;
+            let x25 = k10 * x11 - k11 - k12 * x15;
+            let x26 = x13 + k13 * x15;
             let x27 = k14 * x23 + k15 * x24;
             let x28 = k15 * x23 + k16 - k14 * x24;
-            let x29 = (x11 * x28).value();
+            let x29 = (x14 * x28).value();
             let x30 = (x7 * x27).value();
             let x31 = x30 + x29;
-            let x32 = (x11 * x27).value();
+            let x32 = (x14 * x27).value();
             let x33 = (x7 * x28).value();
             let x34 = x32 - x33;
-            let x35 = k3 / (x31 * x31 + x34 * x34).sqrt();
-            let x36 = x31 * x35;
-            let x37 = x34 * x35;
-            let x38 = x23 * x36 + x24 * x37;
-            let x39 = x24 * x36 - x23 * x37;
-            let x40 = pose13 * x15 - pose23 * x16;
-            let x41 = pose23 * x15 + pose13 * x16;
-            let x42 = -x41;
-            let x43 = x40 * x38 - pose33 * x39;
-            let x44 = x15 * x39;
-            let x45 = x16 * x39;
-            let x46 = (x41 * x41).value();
-            let x47 = k14 * x25 - k15 * x26;
-            let x48 = k15 * x25 + k16 + k14 * x26;
-            let x49 = (x11 * x48).value();
-            let x50 = (x7 * x47).value();
-            let x51 = x50 + x49;
-            let x52 = (x11 * x47).value();
-            let x53 = (x7 * x48).value();
-            let x54 = x52 - x53;
-            let x55 = k3 / (x51 * x51 + x54 * x54).sqrt();
-            let x56 = x51 * x55;
-            let x57 = x54 * x55;
-            let x58 = x25 * x56 - x26 * x57;
-            let x59 = x26 * x56 + x25 * x57;
-            let x60 = x40 * x58 + pose33 * x59;
-            let x61 = x15 * x59;
-            let x62 = x16 * x59;
-            let x63 = x29 - x30;
-            let x64 = x32 + x33;
-            let x65 = k3 / (x63 * x63 + x64 * x64).sqrt();
-            let x66 = x63 * x65;
-            let x67 = x64 * x65;
-            let x68 = x23 * x66 + x24 * x67;
-            let x69 = x24 * x66 - x23 * x67;
-            let x70 = pose13 * x17 - pose23 * x18;
-            let x71 = pose23 * x17 + pose13 * x18;
-            let x72 = -x71;
-            let x73 = x70 * x68 - pose33 * x69;
-            let x74 = x17 * x69;
-            let x75 = x18 * x69;
-            let x76 = (x71 * x71).value();
-            let x77 = x49 - x50;
-            let x78 = x52 + x53;
-            let x79 = k3 / (x77 * x77 + x78 * x78).sqrt();
-            let x80 = x77 * x79;
-            let x81 = x78 * x79;
-            let x82 = x25 * x80 - x26 * x81;
-            let x83 = x26 * x80 + x25 * x81;
-            let x84 = x70 * x82 + pose33 * x83;
-            let x85 = x17 * x83;
-            let x86 = x18 * x83;
+            let x35 = pose13 * x19 - pose23 * x20;
+            let x36 = pose23 * x19 + pose13 * x20;
+            let x37 = -x36;
+            let x38 = (x36 * x36).value();
+            let x39 = k14 * x25 - k15 * x26;
+            let x40 = k15 * x25 + k16 + k14 * x26;
+            let x41 = (x14 * x40).value();
+            let x42 = (x7 * x39).value();
+            let x43 = x42 + x41;
+            let x44 = (x14 * x39).value();
+            let x45 = (x7 * x40).value();
+            let x46 = x44 - x45;
+            let x47 = x29 - x30;
+            let x48 = x32 + x33;
+            let x49 = pose13 * x21 - pose23 * x22;
+            let x50 = pose23 * x21 + pose13 * x22;
+            let x51 = -x50;
+            let x52 = (x50 * x50).value();
+            let x53 = x41 - x42;
+            let x54 = x44 + x45;
+            let [x55, x56, x57, x58] = ::dh_model::__private::sqrt([
+                x31 * x31 + x34 * x34,
+                x43 * x43 + x46 * x46,
+                x47 * x47 + x48 * x48,
+                x53 * x53 + x54 * x54,
+            ]);
+            let [x59, x60, x61, x62] = ::dh_model::__private::div(
+                [k8, k8, k8, k8],
+                [x55, x56, x57, x58],
+            );
+            let x63 = x31 * x59;
+            let x64 = x34 * x59;
+            let x65 = x23 * x63 + x24 * x64;
+            let x66 = x24 * x63 - x23 * x64;
+            let x67 = x35 * x65 - pose33 * x66;
+            let x68 = x19 * x66;
+            let x69 = x20 * x66;
+            let x70 = x43 * x60;
+            let x71 = x46 * x60;
+            let x72 = x25 * x70 - x26 * x71;
+            let x73 = x26 * x70 + x25 * x71;
+            let x74 = x35 * x72 + pose33 * x73;
+            let x75 = x19 * x73;
+            let x76 = x20 * x73;
+            let x77 = x47 * x61;
+            let x78 = x48 * x61;
+            let x79 = x23 * x77 + x24 * x78;
+            let x80 = x24 * x77 - x23 * x78;
+            let x81 = x49 * x79 - pose33 * x80;
+            let x82 = x21 * x80;
+            let x83 = x22 * x80;
+            let x84 = x53 * x62;
+            let x85 = x54 * x62;
+            let x86 = x25 * x84 - x26 * x85;
+            let x87 = x26 * x84 + x25 * x85;
+            let x88 = x49 * x86 + pose33 * x87;
+            let x89 = x21 * x87;
+            let x90 = x22 * x87;
+            let [x91, x92, x93, x94] = ::dh_model::__private::sqrt([
+                x38 + k17 * (x67 * x67),
+                x38 + k17 * (x74 * x74),
+                x52 + k17 * (x81 * x81),
+                x52 + k17 * (x88 * x88),
+            ]);
             let [atan1, atan2, atan3, atan4, atan5, atan6, atan7, atan8, atan9, atan10,
             atan11, atan12, atan13, atan14, atan15, atan16, atan17, atan18, atan19,
             atan20] = ::dh_model::__private::atan2(
                 [
-                    x16.value(),
+                    x20.value(),
                     (k0 * x24).value(),
                     -x34,
-                    -(x46 + k17 * (x43 * x43)).sqrt(),
-                    x42,
-                    x6 * x38 + x2 * x44 - x4 * x45,
+                    -x91,
+                    x37,
+                    x6 * x65 + x2 * x68 - x4 * x69,
                     (-k0 * x26).value(),
-                    -x54,
-                    -(x46 + k17 * (x60 * x60)).sqrt(),
-                    x42,
-                    x6 * x58 + x4 * x62 - x2 * x61,
-                    x18.value(),
-                    x64,
-                    -(x76 + k17 * (x73 * x73)).sqrt(),
-                    x72,
-                    x4 * x75 - x6 * x68 - x2 * x74,
-                    x78,
-                    -(x76 + k17 * (x84 * x84)).sqrt(),
-                    x72,
-                    x2 * x85 - x6 * x82 - x4 * x86,
+                    -x46,
+                    -x92,
+                    x37,
+                    x6 * x72 + x4 * x76 - x2 * x75,
+                    x22.value(),
+                    x48,
+                    -x93,
+                    x51,
+                    x4 * x83 - x6 * x79 - x2 * x82,
+                    x54,
+                    -x94,
+                    x51,
+                    x2 * x89 - x6 * x86 - x4 * x90,
                 ],
                 [
-                    (-x15).value(),
+                    (-x19).value(),
                     (k0 * x23).value(),
                     x31,
-                    (k0 * (pose33 * x38 + x40 * x39)).value(),
-                    (-k0 * x43).value(),
-                    x3 * x45 - x5 * x38 - x1 * x44,
+                    (k0 * (pose33 * x65 + x35 * x66)).value(),
+                    (-k0 * x67).value(),
+                    x3 * x69 - x5 * x65 - x1 * x68,
                     (k0 * x25).value(),
-                    x51,
-                    (k0 * (pose33 * x58 - x40 * x59)).value(),
-                    (-k0 * x60).value(),
-                    x1 * x61 - x5 * x58 - x3 * x62,
-                    (-x17).value(),
-                    -x63,
-                    (-k0 * (pose33 * x68 + x70 * x69)).value(),
-                    (k0 * x73).value(),
-                    x5 * x68 + x1 * x74 - x3 * x75,
-                    -x77,
-                    (-k0 * (pose33 * x82 - x70 * x83)).value(),
-                    (k0 * x84).value(),
-                    x5 * x82 + x3 * x86 - x1 * x85,
+                    x43,
+                    (k0 * (pose33 * x72 - x35 * x73)).value(),
+                    (-k0 * x74).value(),
+                    x1 * x75 - x5 * x72 - x3 * x76,
+                    (-x21).value(),
+                    -x47,
+                    (-k0 * (pose33 * x79 + x49 * x80)).value(),
+                    (k0 * x81).value(),
+                    x5 * x79 + x1 * x82 - x3 * x83,
+                    -x53,
+                    (-k0 * (pose33 * x86 - x49 * x87)).value(),
+                    (k0 * x88).value(),
+                    x5 * x86 + x3 * x90 - x1 * x89,
                 ],
             );
             ::dh_model::IkBranches::from_candidates(
@@ -6948,12 +6959,12 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
                 if (branch >> 2) & 1 == 0 { 1.0 } else { -1.0 },
             );
             let k0: Value<Real, F> = Value::constant(0.6718299999999999);
-            let k1: Value<Real, F> = Value::constant(0.022515002499999996);
-            let k2: Value<Real, F> = Value::constant(1.0);
-            let k3: Value<Real, F> = Value::constant(0.5);
-            let k4: Value<Real, F> = Value::constant(0.19791478625);
-            let k5: Value<Real, F> = Value::constant(0.15005);
-            let k6: Value<Real, F> = Value::constant(0.034840899589029195);
+            let k1: Value<Real, F> = Value::constant(0.5);
+            let k2: Value<Real, F> = Value::constant(0.19791478625);
+            let k3: Value<Real, F> = Value::constant(0.022515002499999996);
+            let k4: Value<Real, F> = Value::constant(0.034840899589029195);
+            let k5: Value<Real, F> = Value::constant(1.0);
+            let k6: Value<Real, F> = Value::constant(0.15005);
             let k7: Value<Real, F> = Value::constant(0.12579382426107208);
             let k8: Value<Real, F> = Value::constant(0.049792915680400285);
             let k9: Value<Real, F> = Value::constant(5.351504760190242);
@@ -6967,46 +6978,46 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let x2 = pose24 * pose24;
             let x3 = pose14 * pose14;
             let x4 = x2 + x3;
-            let x5 = (x4 - k1).sqrt();
-            let x6 = k2 / x4;
-            let x7 = x2 + x3 + x1 * x1;
-            let x8 = k3 * x7 - k4;
-            let x9 = x6 * (k5 * pose24 - beta3 * (pose14 * x5));
-            let x10 = x6 * (k5 * pose14 + beta3 * (pose24 * x5));
-            let x11 = beta3 * x5;
-            let x12 = beta2 * (-x8 * x8 + k6).sqrt();
-            let x13 = k7 * x7 - k8 + k9 * x12;
-            let x14 = k10 * x7 - k11 - k12 * x12;
-            let x15 = k13 * x13 - k14 * x14;
-            let x16 = k14 * x13 + k15 + k13 * x14;
-            let x17 = x1 * x15 + x11 * x16;
-            let x18 = x11 * x15 - x1 * x16;
-            let x19 = k2 / (x17 * x17 + x18 * x18).sqrt();
-            let x20 = x17 * x19;
-            let x21 = x18 * x19;
-            let x22 = x13 * x20 - x14 * x21;
-            let x23 = x14 * x20 + x13 * x21;
-            let x24 = pose13 * x9 - pose23 * x10;
-            let x25 = pose23 * x9 + pose13 * x10;
-            let x26 = x24 * x22 + pose33 * x23;
-            let x27 = x9 * x23;
-            let x28 = x10 * x23;
+            let x5 = x2 + x3 + x1 * x1;
+            let x6 = k1 * x5 - k2;
+            let [x7, x8] = ::dh_model::__private::sqrt([x4 - k3, -x6 * x6 + k4]);
+            let x9 = k5 / x4;
+            let x10 = x9 * (k6 * pose24 - beta3 * (pose14 * x7));
+            let x11 = x9 * (k6 * pose14 + beta3 * (pose24 * x7));
+            let x12 = beta3 * x7;
+            let x13 = beta2 * x8;
+            let x14 = k7 * x5 - k8 + k9 * x13;
+            let x15 = k10 * x5 - k11 - k12 * x13;
+            let x16 = k13 * x14 - k14 * x15;
+            let x17 = k14 * x14 + k15 + k13 * x15;
+            let x18 = x1 * x16 + x12 * x17;
+            let x19 = x12 * x16 - x1 * x17;
+            let x20 = pose13 * x10 - pose23 * x11;
+            let x21 = pose23 * x10 + pose13 * x11;
+            let x22 = k5 / (x18 * x18 + x19 * x19).sqrt();
+            let x23 = x18 * x22;
+            let x24 = x19 * x22;
+            let x25 = x14 * x23 - x15 * x24;
+            let x26 = x15 * x23 + x14 * x24;
+            let x27 = x20 * x25 + pose33 * x26;
+            let x28 = x10 * x26;
+            let x29 = x11 * x26;
             let [atan1, atan2, atan3, atan4, atan5, atan6] = ::dh_model::__private::atan2(
                 [
-                    x10.value(),
-                    -x14,
-                    -x18,
-                    (-beta1 * (x25 * x25 + x26 * x26).sqrt()).value(),
-                    (-beta1 * x25).value(),
-                    (-beta1 * (pose12 * x27 - pose32 * x22 - pose22 * x28)).value(),
+                    x11.value(),
+                    -x15,
+                    -x19,
+                    (-beta1 * (x21 * x21 + x27 * x27).sqrt()).value(),
+                    (-beta1 * x21).value(),
+                    (-beta1 * (pose12 * x28 - pose32 * x25 - pose22 * x29)).value(),
                 ],
                 [
-                    (-x9).value(),
-                    x13,
-                    x17,
-                    pose33 * x22 - x24 * x23,
-                    (-beta1 * x26).value(),
-                    (beta1 * (pose11 * x27 - pose31 * x22 - pose21 * x28)).value(),
+                    (-x10).value(),
+                    x14,
+                    x18,
+                    pose33 * x25 - x20 * x26,
+                    (-beta1 * x27).value(),
+                    (beta1 * (pose11 * x28 - pose31 * x25 - pose21 * x29)).value(),
                 ],
             );
             ::dh_model::closed_form::one_branch(

@@ -1,6 +1,7 @@
 //! What **dhrobot**'s generated code calls at run time, and nothing else: the batched sine and
-//! cosine kernel ([`trig`]), the batched arc tangent ([`arc_tangent`]), arithmetic that fuses each product into the addition that takes
-//! it, and the choice of the instance compiled for AVX2 and FMA ([`set_dispatch`]).
+//! cosine kernel ([`trig`]), the batched arc tangent ([`arc_tangent`]), square roots and
+//! quotients two lanes at a time, arithmetic that fuses each product into the addition that
+//! takes it, and the choice of the instance compiled for AVX2 and FMA ([`set_dispatch`]).
 //!
 //! `no_std`, and the only crate of the workspace with `unsafe` code (SIMD intrinsics and a
 //! function compiled for AVX2 and FMA). Generated code reaches it through
@@ -19,6 +20,7 @@ extern crate std;
 
 pub mod arc_tangent;
 mod cpu;
+mod divider;
 mod fused;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
@@ -32,5 +34,6 @@ pub use cpu::{dispatches, set_dispatch};
 #[doc(hidden)]
 pub mod __private {
     pub use crate::cpu::{FUSED, dispatch};
+    pub use crate::divider::{div, sqrt};
     pub use crate::fused::{Product, Value, atan2, sin_cos};
 }

@@ -7,6 +7,7 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use super::count::roots;
+use super::divider::Stages;
 use super::expr::{Emitter, Kind, Prec};
 use super::naming::{literal, parameter, trig_name, var_ident};
 use super::{Function, Shape};
@@ -48,24 +49,47 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
     }
     let before_trig: HashSet<Id> = graph.reachable(&angles).into_iter().collect();
     let (arc_tangents, turned) = batched_arc_tangents(graph, &nodes);
+    // A closed form's square roots and quotients that do not wait on one another, computed
+    // together stage by stage (see `divider`); guards and what the angles need stay alone.
+    let held: HashSet<Id> = before_trig
+        .iter()
+        .copied()
+        .chain(function.guards.iter().map(|g| g.value))
+        .collect();
+    let stages = Stages::of(graph, &nodes, &held, !arc_tangents.is_empty());
     let mut statements = Vec::new();
-    let bind = |em: &mut Emitter, names: &mut Names, statements: &mut Vec<_>, angles: bool| {
-        for &id in nodes.iter().filter(|id| {
-            before_trig.contains(id) == angles && !arc_tangents.contains(id) && !turned.contains(id)
-        }) {
+    let bind = |em: &mut Emitter,
+                names: &mut Names,
+                statements: &mut Vec<_>,
+                which: &dyn Fn(Id) -> bool| {
+        for &id in nodes
+            .iter()
+            .filter(|&&id| which(id) && !arc_tangents.contains(&id) && !turned.contains(&id))
+        {
             if let Some(s) = bind_node(em, names, function, &uses, &wanted, id) {
                 statements.extend(s);
             }
         }
     };
-    bind(&mut em, &mut names, &mut statements, true);
+    bind(&mut em, &mut names, &mut statements, &|id| {
+        before_trig.contains(&id)
+    });
     if !angles.is_empty() {
         let reachable: HashSet<Id> = nodes.iter().copied().collect();
         statements.push(trig_statement(
             &mut em, &mut names, &reachable, &angles, dof,
         ));
     }
-    bind(&mut em, &mut names, &mut statements, false);
+    for s in 0..stages.count() {
+        let batched = stages.statements(&mut em, s, |id| match wanted.get(&id) {
+            Some(n) => names.fresh(n.clone()),
+            None => names.numbered("x"),
+        });
+        statements.extend(batched);
+        bind(&mut em, &mut names, &mut statements, &|id| {
+            !before_trig.contains(&id) && stages.stage(id) == s && !stages.batched(id)
+        });
+    }
     if !arc_tangents.is_empty() {
         statements.push(atan2_statement(&mut em, &mut names, &arc_tangents));
         for &id in &turned {

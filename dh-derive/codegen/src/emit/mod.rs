@@ -9,9 +9,14 @@
 //! values that several sums take is rounded once instead (`.value()`; see `tuning::rounded_once`).
 //! So that the emitter knows where a `Value` is required (an angle of the batched `sin_cos`), it
 //! tracks each expression's kind.
+//!
+//! A closed form's transcendental work is batched: its arc tangents in one call, last, and its
+//! square roots and quotients that do not wait on one another in one call per stage
+//! (`divider`), so that they run in a SIMD kernel's lanes instead of one after another.
 
 mod body;
 mod count;
+mod divider;
 mod expr;
 mod naming;
 mod schedule;
