@@ -3,7 +3,7 @@
 //!
 //! A closed-form inverse kinematics waits on the processor's divider: the Puma 560's eight
 //! branches take 10 square roots and 5 divisions besides their arc tangents, and the divider
-//! starts a new one only every few cycles. It takes SSE2's two lanes in one operation. The
+//! starts a new one only every few cycles; SSE2's two lanes go through it as one. The
 //! stage of a node counts the square roots and divisions on its longest path from the inputs;
 //! the square roots of one stage (and the quotients of one) depend on none of one another, so
 //! each kind goes to `::dh_model::__private::sqrt` (or `div`) as one array, two lanes at a
