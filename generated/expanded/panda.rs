@@ -2321,16 +2321,14 @@ impl ::dh_model::Robot<7> for Panda {
             let k91: Value<Real, F> = Value::constant(0.0007689361029464);
             let k92: Value<Real, F> = Value::constant(0.01026110182100817);
             let k93: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k94: Value<Real, F> = Value::constant(30.453575826852717);
-            let k95: Value<Real, F> = Value::constant(0.01993386669246);
-            let k96: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k97: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
-            let k98: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
-            let k99: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
-            let k100: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
-            let k101: Value<Real, F> = Value::constant(
-                0.0000000000000049096519673609456,
-            );
+            let k94: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
+            let k95: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
+            let k96: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
+            let k97: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
+            let k98: Value<Real, F> = Value::constant(0.0000000000000049096519673609456);
+            let k99: Value<Real, F> = Value::constant(30.453575826852717);
+            let k100: Value<Real, F> = Value::constant(0.01993386669246);
+            let k101: Value<Real, F> = Value::constant(0.00398335888393552);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -2611,127 +2609,100 @@ impl ::dh_model::Robot<7> for Panda {
                 - s2
                     * (k93 * x106 + k50 * x107 - k92 * x111 - k91 * (x109 - x110)
                         - c3 * x239 - s3 * x240);
-            let [x242, x243, x244, x245, x246, x247, x248] = ::dh_model::__private::div(
-                [
-                    -c2 * (x95 + k91) - s2 * (x97 * x99 + k92 - x96 * x90),
-                    c2 * x91 - s2 * x94,
-                    s2 * (c3 * x79 + s3 * x81) - c2 * x80,
-                    -c2 * x63 - s2 * (k39 * (c3 * x55 + s3 * x60) + s3 * x62 + c3 * x61),
-                    c2 * x41 + s2 * (k39 * (c3 * x34 + s3 * x38) + c3 * x39 + s3 * x40),
-                    c2 * x18 + s2 * (k39 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16),
-                    x241,
-                ],
-                [pivot1, pivot1, pivot1, pivot1, pivot1, pivot1, pivot1],
-            );
-            let x249 = x103 * x242;
-            let x250 = x102 - x242 * x249;
-            let pivot2 = -x250;
+            let x242 = (-c2 * (x95 + k91) - s2 * (x97 * x99 + k92 - x96 * x90)) / pivot1;
+            let x243 = (c2 * x91 - s2 * x94) / pivot1;
+            let x244 = (s2 * (c3 * x79 + s3 * x81) - c2 * x80) / pivot1;
+            let x245 = (-c2 * x63
+                - s2 * (k39 * (c3 * x55 + s3 * x60) + s3 * x62 + c3 * x61)) / pivot1;
+            let x246 = (c2 * x41
+                + s2 * (k39 * (c3 * x34 + s3 * x38) + c3 * x39 + s3 * x40)) / pivot1;
+            let x247 = (c2 * x18
+                + s2 * (k39 * (c3 * x11 + s3 * x15) + s3 * x17 + c3 * x16)) / pivot1;
+            let x248 = x103 * x242;
+            let x249 = x102 - x242 * x248;
+            let pivot2 = -x249;
             if !(pivot2.get() > (-k52 * x102).get()) {
                 return ::core::option::Option::None;
             }
-            let x251 = x103 * x243;
-            let x252 = x103 * x244;
-            let x253 = x103 * x245;
-            let x254 = x103 * x246;
-            let x255 = tau2 + k94 * s2 - k95 * c2 + k48 * x111 + k96 * (x108 - x109)
+            let x250 = (x243 * x248 - x95) / pivot2;
+            let x251 = (c3 * x81 - s3 * x79 + x244 * x248) / pivot2;
+            let x252 = (-k39 * (c3 * x60 - s3 * x55) - c3 * x62 + s3 * x61 + x245 * x248)
+                / pivot2;
+            let x253 = (k39 * (c3 * x38 - s3 * x34) + c3 * x40 - s3 * x39 + x246 * x248)
+                / pivot2;
+            let x254 = (k39 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16 + x247 * x248)
+                / pivot2;
+            let x255 = x103 * x243;
+            let x256 = x249 * x250;
+            let pivot3 = x89 + k42 + x243 * x255 + x250 * x256;
+            if !(pivot3.get() > (k52 * x89 + k94).get()) {
+                return ::core::option::Option::None;
+            }
+            let x257 = (x244 * x255 - x80 + x251 * x256) / pivot3;
+            let x258 = (x245 * x255 - x63 + x252 * x256) / pivot3;
+            let x259 = (x41 + x246 * x255 + x253 * x256) / pivot3;
+            let x260 = (x18 + x247 * x255 + x254 * x256) / pivot3;
+            let x261 = x103 * x244;
+            let x262 = x249 * x251;
+            let x263 = pivot3 * x257;
+            let x264 = x70 - k40 - x244 * x261 - x251 * x262 + x257 * x263;
+            let pivot4 = -x264;
+            if !(pivot4.get() > (-k52 * x70 + k95).get()) {
+                return ::core::option::Option::None;
+            }
+            let x265 = (x59 + x245 * x261 + x252 * x262 - x258 * x263) / pivot4;
+            let x266 = (x246 * x261 - x37 + x253 * x262 - x259 * x263) / pivot4;
+            let x267 = (x247 * x261 - x14 + x254 * x262 - x260 * x263) / pivot4;
+            let x268 = x103 * x245;
+            let x269 = x249 * x252;
+            let x270 = pivot3 * x258;
+            let x271 = x264 * x265;
+            let pivot5 = x48 + k28 + x245 * x268 + x252 * x269 - x258 * x270
+                + x265 * x271;
+            if !(pivot5.get() > (k52 * x48 + k96).get()) {
+                return ::core::option::Option::None;
+            }
+            let x272 = (x32 + x246 * x268 + x253 * x269 - x259 * x270 + x266 * x271)
+                / pivot5;
+            let x273 = (x247 * x268 - x9 + x254 * x269 - x260 * x270 + x267 * x271)
+                / pivot5;
+            let x274 = x103 * x246;
+            let x275 = x249 * x253;
+            let x276 = pivot3 * x259;
+            let x277 = x264 * x266;
+            let x278 = pivot5 * x272;
+            let pivot6 = x23 + k17 + x246 * x274 + x253 * x275 - x259 * x276
+                + x266 * x277 - x272 * x278;
+            if !(pivot6.get() > (k52 * x23 + k97).get()) {
+                return ::core::option::Option::None;
+            }
+            let x279 = (x247 * x274 - x5 + x254 * x275 - x260 * x276 + x267 * x277
+                - x273 * x278) / pivot6;
+            let pivot7 = x247 * (x103 * x247) + k5 + x254 * (x249 * x254)
+                - x260 * (pivot3 * x260) + x267 * (x264 * x267) - x273 * (pivot5 * x273)
+                - x279 * (pivot6 * x279);
+            if !(pivot7.get() > k98.get()) {
+                return ::core::option::Option::None;
+            }
+            let x280 = tau2 + k99 * s2 - k100 * c2 + k48 * x111 + k101 * (x108 - x109)
                 + c3 * x240 - s3 * x239 - x242 * x241;
-            let [x256, x257, x258, x259, x260, x261] = ::dh_model::__private::div(
-                [
-                    x243 * x249 - x95,
-                    c3 * x81 - s3 * x79 + x244 * x249,
-                    -k39 * (c3 * x60 - s3 * x55) - c3 * x62 + s3 * x61 + x245 * x249,
-                    k39 * (c3 * x38 - s3 * x34) + c3 * x40 - s3 * x39 + x246 * x249,
-                    k39 * (c3 * x15 - s3 * x11) + c3 * x17 - s3 * x16 + x247 * x249,
-                    x255,
-                ],
-                [pivot2, pivot2, pivot2, pivot2, pivot2, pivot2],
-            );
-            let x262 = x250 * x256;
-            let pivot3 = x89 + k42 + x243 * x251 + x256 * x262;
-            if !(pivot3.get() > (k52 * x89 + k97).get()) {
-                return ::core::option::Option::None;
-            }
-            let x263 = x250 * x257;
-            let x264 = x250 * x258;
-            let x265 = x250 * x259;
-            let x266 = tau3 + x238 - x243 * x241 - x255 * x256;
-            let [x267, x268, x269, x270, x271] = ::dh_model::__private::div(
-                [
-                    x244 * x251 - x80 + x257 * x262,
-                    x245 * x251 - x63 + x258 * x262,
-                    x41 + x246 * x251 + x259 * x262,
-                    x18 + x247 * x251 + x260 * x262,
-                    x266,
-                ],
-                [pivot3, pivot3, pivot3, pivot3, pivot3],
-            );
-            let x272 = pivot3 * x267;
-            let x273 = x70 - k40 - x244 * x252 - x257 * x263 + x267 * x272;
-            let pivot4 = -x273;
-            if !(pivot4.get() > (-k52 * x70 + k98).get()) {
-                return ::core::option::Option::None;
-            }
-            let x274 = pivot3 * x268;
-            let x275 = pivot3 * x269;
-            let x276 = tau4 - x237 - x244 * x241 - x255 * x257 - x266 * x267;
-            let [x277, x278, x279, x280] = ::dh_model::__private::div(
-                [
-                    x59 + x245 * x252 + x258 * x263 - x268 * x272,
-                    x246 * x252 - x37 + x259 * x263 - x269 * x272,
-                    x247 * x252 - x14 + x260 * x263 - x270 * x272,
-                    x276,
-                ],
-                [pivot4, pivot4, pivot4, pivot4],
-            );
-            let x281 = x273 * x277;
-            let pivot5 = x48 + k28 + x245 * x253 + x258 * x264 - x268 * x274
-                + x277 * x281;
-            if !(pivot5.get() > (k52 * x48 + k99).get()) {
-                return ::core::option::Option::None;
-            }
-            let x282 = x273 * x278;
-            let x283 = tau5 + x229 - x245 * x241 - x255 * x258 - x266 * x268
-                - x276 * x277;
-            let [x284, x285, x286] = ::dh_model::__private::div(
-                [
-                    x32 + x246 * x253 + x259 * x264 - x269 * x274 + x278 * x281,
-                    x247 * x253 - x9 + x260 * x264 - x270 * x274 + x279 * x281,
-                    x283,
-                ],
-                [pivot5, pivot5, pivot5],
-            );
-            let x287 = pivot5 * x284;
-            let pivot6 = x23 + k17 + x246 * x254 + x259 * x265 - x269 * x275
-                + x278 * x282 - x284 * x287;
-            if !(pivot6.get() > (k52 * x23 + k100).get()) {
-                return ::core::option::Option::None;
-            }
-            let x288 = tau6 + x223 - x246 * x241 - x255 * x259 - x266 * x269
-                - x276 * x278 - x283 * x284;
-            let [x289, x290] = ::dh_model::__private::div(
-                [
-                    x247 * x254 - x5 + x260 * x265 - x270 * x275 + x279 * x282
-                        - x285 * x287,
-                    x288,
-                ],
-                [pivot6, pivot6],
-            );
-            let pivot7 = x247 * (x103 * x247) + k5 + x260 * (x250 * x260)
-                - x270 * (pivot3 * x270) + x279 * (x273 * x279) - x285 * (pivot5 * x285)
-                - x289 * (pivot6 * x289);
-            if !(pivot7.get() > k101.get()) {
-                return ::core::option::Option::None;
-            }
-            let qdd7 = (tau7 - x216 - x247 * x241 - x255 * x260 - x266 * x270
-                - x276 * x279 - x283 * x285 - x288 * x289) / pivot7;
-            let qdd6 = x290 - x289 * qdd7;
-            let qdd5 = x286 - x285 * qdd7 - x284 * qdd6;
-            let qdd4 = x280 - x279 * qdd7 - x278 * qdd6 - x277 * qdd5;
-            let qdd3 = x271 - x270 * qdd7 - x269 * qdd6 - x268 * qdd5 - x267 * qdd4;
-            let qdd2 = x261 - x260 * qdd7 - x259 * qdd6 - x258 * qdd5 - x257 * qdd4
-                - x256 * qdd3;
-            let qdd1 = x248 - x247 * qdd7 - x246 * qdd6 - x245 * qdd5 - x244 * qdd4
-                - x243 * qdd3 - x242 * qdd2;
+            let x281 = tau3 + x238 - x243 * x241 - x280 * x250;
+            let x282 = tau4 - x237 - x244 * x241 - x280 * x251 - x281 * x257;
+            let x283 = tau5 + x229 - x245 * x241 - x280 * x252 - x281 * x258
+                - x282 * x265;
+            let x284 = tau6 + x223 - x246 * x241 - x280 * x253 - x281 * x259
+                - x282 * x266 - x283 * x272;
+            let qdd7 = (tau7 - x216 - x247 * x241 - x280 * x254 - x281 * x260
+                - x282 * x267 - x283 * x273 - x284 * x279) / pivot7;
+            let qdd6 = x284 / pivot6 - x279 * qdd7;
+            let qdd5 = x283 / pivot5 - x273 * qdd7 - x272 * qdd6;
+            let qdd4 = x282 / pivot4 - x267 * qdd7 - x266 * qdd6 - x265 * qdd5;
+            let qdd3 = x281 / pivot3 - x260 * qdd7 - x259 * qdd6 - x258 * qdd5
+                - x257 * qdd4;
+            let qdd2 = x280 / pivot2 - x254 * qdd7 - x253 * qdd6 - x252 * qdd5
+                - x251 * qdd4 - x250 * qdd3;
+            let qdd1 = x241 / pivot1 - x247 * qdd7 - x246 * qdd6 - x245 * qdd5
+                - x244 * qdd4 - x243 * qdd3 - x242 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -5135,64 +5106,64 @@ impl ::dh_model::Robot<7> for Panda {
             let k101: Value<Real, F> = Value::constant(0.005487648106562255);
             let k102: Value<Real, F> = Value::constant(0.046155764989863846);
             let k103: Value<Real, F> = Value::constant(2.0254023445168166);
-            let k104: Value<Real, F> = Value::constant(0.0013614453378239999);
-            let k105: Value<Real, F> = Value::constant(0.000550429359744);
-            let k106: Value<Real, F> = Value::constant(0.027219646194675005);
-            let k107: Value<Real, F> = Value::constant(0.9375000000000001);
-            let k108: Value<Real, F> = Value::constant(0.011357396418885002);
-            let k109: Value<Real, F> = Value::constant(0.013609823097337504);
-            let k110: Value<Real, F> = Value::constant(0.00241786586877);
-            let k111: Value<Real, F> = Value::constant(0.011198654185125);
-            let k112: Value<Real, F> = Value::constant(0.013609823097337503);
-            let k113: Value<Real, F> = Value::constant(0.08086324531725);
-            let k114: Value<Real, F> = Value::constant(0.283912786344495);
-            let k115: Value<Real, F> = Value::constant(0.0016553937630359998);
-            let k116: Value<Real, F> = Value::constant(0.001765990275232464);
-            let k117: Value<Real, F> = Value::constant(0.001689571560531556);
-            let k118: Value<Real, F> = Value::constant(0.030389507210667306);
-            let k119: Value<Real, F> = Value::constant(0.00018713819462921);
-            let k120: Value<Real, F> = Value::constant(1.215909090909091);
-            let k121: Value<Real, F> = Value::constant(0.007735484874000001);
-            let k122: Value<Real, F> = Value::constant(0.00020751783443736984);
-            let k123: Value<Real, F> = Value::constant(0.004328104104196259);
-            let k124: Value<Real, F> = Value::constant(0.01102206876535063);
-            let k125: Value<Real, F> = Value::constant(0.00920049103512621);
-            let k126: Value<Real, F> = Value::constant(0.003288975154738541);
-            let k127: Value<Real, F> = Value::constant(0.0030304889466540603);
-            let k128: Value<Real, F> = Value::constant(0.007810710052552201);
-            let k129: Value<Real, F> = Value::constant(0.27752814537092174);
-            let k130: Value<Real, F> = Value::constant(0.01783952396289601);
-            let k131: Value<Real, F> = Value::constant(0.008754514243679169);
-            let k132: Value<Real, F> = Value::constant(0.013297019103287587);
-            let k133: Value<Real, F> = Value::constant(0.010975296213124512);
-            let k134: Value<Real, F> = Value::constant(0.432387830639104);
-            let k135: Value<Real, F> = Value::constant(0.013297019103287585);
-            let k136: Value<Real, F> = Value::constant(0.00024382484190148615);
-            let k137: Value<Real, F> = Value::constant(0.0004876496838029723);
-            let k138: Value<Real, F> = Value::constant(0.5550562907418435);
-            let k139: Value<Real, F> = Value::constant(0.015470969748);
-            let k140: Value<Real, F> = Value::constant(0.006254879087999999);
-            let k141: Value<Real, F> = Value::constant(0.32993510539000004);
-            let k142: Value<Real, F> = Value::constant(0.13766541113800002);
-            let k143: Value<Real, F> = Value::constant(0.029307465076);
-            let k144: Value<Real, F> = Value::constant(0.13574126285);
-            let k145: Value<Real, F> = Value::constant(0.0060609778933081206);
-            let k146: Value<Real, F> = Value::constant(0.0008841235305078013);
-            let k147: Value<Real, F> = Value::constant(0.02204413753070126);
-            let k148: Value<Real, F> = Value::constant(1.0);
-            let k149: Value<Real, F> = Value::constant(30.453575826852717);
-            let k150: Value<Real, F> = Value::constant(0.01993386669246);
-            let k151: Value<Real, F> = Value::constant(0.00398335888393552);
-            let k152: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
-            let k153: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
-            let k154: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
-            let k155: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
-            let k156: Value<Real, F> = Value::constant(
+            let k104: Value<Real, F> = Value::constant(0.00000000000012445520614822149);
+            let k105: Value<Real, F> = Value::constant(0.0000000000006325240572528142);
+            let k106: Value<Real, F> = Value::constant(0.00000000000002713315926393551);
+            let k107: Value<Real, F> = Value::constant(0.0000000000000303895072106673);
+            let k108: Value<Real, F> = Value::constant(
                 0.0000000000000049096519673609456,
             );
-            let k157: Value<Real, F> = Value::constant(0.0015378722058928);
-            let k158: Value<Real, F> = Value::constant(0.02052220364201634);
-            let k159: Value<Real, F> = Value::constant(0.01593343553574208);
+            let k109: Value<Real, F> = Value::constant(30.453575826852717);
+            let k110: Value<Real, F> = Value::constant(0.01993386669246);
+            let k111: Value<Real, F> = Value::constant(0.00398335888393552);
+            let k112: Value<Real, F> = Value::constant(0.0013614453378239999);
+            let k113: Value<Real, F> = Value::constant(0.000550429359744);
+            let k114: Value<Real, F> = Value::constant(0.027219646194675005);
+            let k115: Value<Real, F> = Value::constant(0.9375000000000001);
+            let k116: Value<Real, F> = Value::constant(0.011357396418885002);
+            let k117: Value<Real, F> = Value::constant(0.013609823097337504);
+            let k118: Value<Real, F> = Value::constant(0.00241786586877);
+            let k119: Value<Real, F> = Value::constant(0.011198654185125);
+            let k120: Value<Real, F> = Value::constant(0.013609823097337503);
+            let k121: Value<Real, F> = Value::constant(0.08086324531725);
+            let k122: Value<Real, F> = Value::constant(0.283912786344495);
+            let k123: Value<Real, F> = Value::constant(0.0016553937630359998);
+            let k124: Value<Real, F> = Value::constant(0.001765990275232464);
+            let k125: Value<Real, F> = Value::constant(0.001689571560531556);
+            let k126: Value<Real, F> = Value::constant(0.030389507210667306);
+            let k127: Value<Real, F> = Value::constant(0.00018713819462921);
+            let k128: Value<Real, F> = Value::constant(1.215909090909091);
+            let k129: Value<Real, F> = Value::constant(0.007735484874000001);
+            let k130: Value<Real, F> = Value::constant(0.00020751783443736984);
+            let k131: Value<Real, F> = Value::constant(0.004328104104196259);
+            let k132: Value<Real, F> = Value::constant(0.01102206876535063);
+            let k133: Value<Real, F> = Value::constant(0.00920049103512621);
+            let k134: Value<Real, F> = Value::constant(0.003288975154738541);
+            let k135: Value<Real, F> = Value::constant(0.0030304889466540603);
+            let k136: Value<Real, F> = Value::constant(0.007810710052552201);
+            let k137: Value<Real, F> = Value::constant(0.27752814537092174);
+            let k138: Value<Real, F> = Value::constant(0.01783952396289601);
+            let k139: Value<Real, F> = Value::constant(0.008754514243679169);
+            let k140: Value<Real, F> = Value::constant(0.013297019103287587);
+            let k141: Value<Real, F> = Value::constant(0.010975296213124512);
+            let k142: Value<Real, F> = Value::constant(0.432387830639104);
+            let k143: Value<Real, F> = Value::constant(0.013297019103287585);
+            let k144: Value<Real, F> = Value::constant(0.00024382484190148615);
+            let k145: Value<Real, F> = Value::constant(0.0004876496838029723);
+            let k146: Value<Real, F> = Value::constant(0.5550562907418435);
+            let k147: Value<Real, F> = Value::constant(0.015470969748);
+            let k148: Value<Real, F> = Value::constant(0.006254879087999999);
+            let k149: Value<Real, F> = Value::constant(0.32993510539000004);
+            let k150: Value<Real, F> = Value::constant(0.13766541113800002);
+            let k151: Value<Real, F> = Value::constant(0.029307465076);
+            let k152: Value<Real, F> = Value::constant(0.13574126285);
+            let k153: Value<Real, F> = Value::constant(0.0060609778933081206);
+            let k154: Value<Real, F> = Value::constant(0.0008841235305078013);
+            let k155: Value<Real, F> = Value::constant(0.02204413753070126);
+            let k156: Value<Real, F> = Value::constant(0.0015378722058928);
+            let k157: Value<Real, F> = Value::constant(0.02052220364201634);
+            let k158: Value<Real, F> = Value::constant(0.01593343553574208);
+            let k159: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6), (s7, c7)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -5977,1009 +5948,964 @@ impl ::dh_model::Robot<7> for Panda {
             let x721 = k56 * x564 + k57 * (x562 - x563)
                 - qd2 * (k55 * x557 + k103 * x558) + c3 * x719 + s3 * x720;
             let x722 = tau1 - c2 * x718 + s2 * x721;
-            let x723 = s4 * x568;
-            let x724 = c4 * x568;
-            let x725 = s3 * x558;
-            let x726 = (x725 * x568).value();
-            let x727 = (x557 * x569).value();
-            let x728 = x726 - x727;
-            let x729 = c3 * x558;
-            let x730 = x729 * x568 + x725 * x567;
-            let x731 = c4 * x557 - s4 * x729;
-            let x732 = (x731 * x579).value();
-            let x733 = (x725 * x580).value();
-            let x734 = x733 + x732;
-            let x735 = s4 * x557 + c4 * x729;
-            let x736 = x735 * x579 - x731 * x578;
-            let x737 = c5 * x725 + s5 * x735;
-            let x738 = (x737 * x591).value();
-            let x739 = (x731 * x592).value();
-            let x740 = c5 * x735 - s5 * x725;
-            let x741 = x740 * x591 - x737 * x590;
-            let x742 = c6 * x731 - s6 * x740;
-            let x743 = (x742 * x601).value();
-            let x744 = (x737 * x602).value();
-            let x745 = x744 + x743;
-            let x746 = s6 * x731 + c6 * x740;
-            let x747 = x746 * x601 - x742 * x600;
-            let x748 = c7 * x737 - s7 * x746;
-            let x749 = (x748 * x613).value();
-            let x750 = (x742 * x614).value();
-            let x751 = s7 * x737 + c7 * x746;
-            let x752 = x751 * x613 - x748 * x612;
-            let x753 = (x751 * x612).value();
-            let x754 = (x746 * x600).value();
-            let x755 = x744 - x754;
-            let x756 = x614 * x751 + x742 * x612;
-            let x757 = x614 * x748 - x742 * x613;
-            let x758 = (x740 * x590).value();
-            let x759 = x602 * x746 - x737 * x600;
-            let x760 = x602 * x742 + x737 * x601;
-            let x761 = (x735 * x578).value();
-            let x762 = x733 - x761;
-            let x763 = x592 * x740 - x731 * x590;
-            let x764 = x592 * x737 + x731 * x591;
-            let x765 = (x729 * x567).value();
-            let x766 = x580 * x735 - x725 * x578;
-            let x767 = x580 * x731 + x725 * x579;
-            let x768 = k66 * s2 + k23 * x564;
-            let x769 = x569 * x725 - x557 * x568;
-            let x770 = x569 * x729 - x557 * x567;
-            let x771 = k66 * c2 - k8 * x565;
-            let x772 = (x723 * x579).value();
-            let x773 = (x567 * x580).value();
-            let x774 = x773 + x772;
-            let x775 = x724 * x579 + x723 * x578;
-            let x776 = c5 * x567 - s5 * x724;
-            let x777 = (x776 * x591).value();
-            let x778 = (x723 * x592).value();
-            let x779 = s5 * x567 + c5 * x724;
-            let x780 = x779 * x591 + x776 * x590;
-            let x781 = c6 * x723 + s6 * x779;
-            let x782 = (x781 * x601).value();
-            let x783 = (x776 * x602).value();
-            let x784 = x783 + x782;
-            let x785 = c6 * x779 - s6 * x723;
-            let x786 = x785 * x601 + x781 * x600;
-            let x787 = c7 * x776 + s7 * x785;
-            let x788 = (x787 * x613).value();
-            let x789 = (x781 * x614).value();
-            let x790 = c7 * x785 - s7 * x776;
-            let x791 = x790 * x613 + x787 * x612;
-            let x792 = (x790 * x612).value();
-            let x793 = (x785 * x600).value();
-            let x794 = x783 + x793;
-            let x795 = x614 * x790 - x781 * x612;
-            let x796 = x614 * x787 - x781 * x613;
-            let x797 = (x779 * x590).value();
-            let x798 = x602 * x785 + x776 * x600;
-            let x799 = x602 * x781 + x776 * x601;
-            let x800 = (x724 * x578).value();
-            let x801 = x773 + x800;
-            let x802 = x592 * x779 + x723 * x590;
-            let x803 = x592 * x776 + x723 * x591;
-            let x804 = x580 * x724 + x567 * x578;
-            let x805 = x580 * x723 + x567 * x579;
-            let x806 = s5 * x579;
-            let x807 = (x806 * x591).value();
-            let x808 = (x578 * x592).value();
-            let x809 = c5 * x579;
-            let x810 = x809 * x591 - x806 * x590;
-            let x811 = c6 * x578 - s6 * x809;
-            let x812 = (x811 * x601).value();
-            let x813 = (x806 * x602).value();
-            let x814 = x813 + x812;
-            let x815 = s6 * x578 + c6 * x809;
-            let x816 = x815 * x601 - x811 * x600;
-            let x817 = c7 * x806 - s7 * x815;
-            let x818 = (x817 * x613).value();
-            let x819 = (x811 * x614).value();
-            let x820 = s7 * x806 + c7 * x815;
-            let x821 = x820 * x613 - x817 * x612;
-            let x822 = (x820 * x612).value();
-            let x823 = (x815 * x600).value();
-            let x824 = x813 - x823;
-            let x825 = x614 * x820 + x811 * x612;
-            let x826 = x614 * x817 - x811 * x613;
-            let x827 = (x809 * x590).value();
-            let x828 = x602 * x815 - x806 * x600;
-            let x829 = x602 * x811 + x806 * x601;
-            let x830 = x592 * x809 - x578 * x590;
-            let x831 = x592 * x806 + x578 * x591;
-            let x832 = s6 * x591;
-            let x833 = (x832 * x601).value();
-            let x834 = (x590 * x602).value();
-            let x835 = x833 - x834;
-            let x836 = c6 * x591;
-            let x837 = x836 * x601 + x832 * x600;
-            let x838 = c7 * x590 - s7 * x836;
-            let x839 = (x838 * x613).value();
-            let x840 = (x832 * x614).value();
-            let x841 = s7 * x590 + c7 * x836;
-            let x842 = x841 * x613 - x838 * x612;
-            let x843 = (x841 * x612).value();
-            let x844 = (x836 * x600).value();
-            let x845 = x834 - x844;
-            let x846 = x614 * x841 - x832 * x612;
-            let x847 = x614 * x838 + x832 * x613;
-            let x848 = x602 * x836 - x590 * x600;
-            let x849 = x602 * x832 - x590 * x601;
-            let x850 = s7 * x601;
-            let x851 = (x850 * x613).value();
-            let x852 = (x600 * x614).value();
-            let x853 = c7 * x601;
-            let x854 = x853 * x613 + x850 * x612;
-            let x855 = (x853 * x612).value();
-            let x856 = x614 * x853 + x600 * x612;
-            let x857 = x614 * x850 + x600 * x613;
-            let x858 = s3 * x560;
-            let x859 = qd3 * x729 - x858;
-            let x860 = x736 - x859;
-            let x861 = c3 * x560;
-            let x862 = qd3 * x725 + x861;
-            let x863 = qd4 * x735 - c4 * x559 - s4 * x862;
-            let x864 = x741 - x863;
-            let x865 = s4 * x559 + qd4 * x731 - c4 * x862;
-            let x866 = c5 * x859 + qd5 * x740 + s5 * x865;
-            let x867 = x747 - x866;
-            let x868 = s5 * x859 + qd5 * x737 - c5 * x865;
-            let x869 = c6 * x863 + qd6 * x746 - s6 * x868;
-            let x870 = x752 - x869;
-            let x871 = k104 * (x749 - x750) + k67 * x870;
-            let x872 = x869 + x752;
-            let x873 = k105 * (x750 + x753) - k71 * x872;
-            let x874 = c7 * x871 - s7 * x873;
-            let x875 = k106 * x745 + k19 * x867 + k107 * x874;
-            let x876 = x866 + x747;
-            let x877 = qd6 * x742 - s6 * x863 - c6 * x868;
-            let x878 = qd7 * x751 - c7 * x866 + s7 * x877;
-            let x879 = x756 + x878;
-            let x880 = s7 * x866 + qd7 * x748 + c7 * x877;
-            let x881 = x757 + x880;
-            let x882 = k71 * x879 - k67 * x881;
-            let x883 = k108 * x755 + k109 * x876 - k107 * x882;
-            let x884 = k110 * (x739 + x738) - k32 * x864 - s6 * x883 - c6 * x875;
-            let x885 = x863 + x741;
-            let x886 = x759 + x869;
-            let x887 = x760 + x877;
-            let x888 = s7 * x871 + c7 * x873;
-            let x889 = k111 * (x739 - x758) - k31 * x885 + k112 * x886 - k19 * x887
-                - k107 * x888;
-            let x890 = s5 * x889 + c5 * x884;
-            let x891 = k113 * x734 + k89 * x860 + x890;
-            let x892 = x859 + x736;
-            let x893 = x763 + x866;
-            let x894 = x764 + x868;
-            let x895 = k31 * x893 + k32 * x894 - c6 * x883 + s6 * x875;
-            let x896 = k114 * x762 + k88 * x892 + x895;
-            let x897 = x559 + x730;
-            let x898 = x766 + x863;
-            let x899 = x767 + x865;
-            let x900 = s5 * x884 - c5 * x889;
-            let x901 = k88 * x898 - k89 * x899 + x900;
-            let x902 = x859 + x770;
-            let x903 = s3 * x771 - k23 * x861;
-            let x904 = k7 * x897 - x903;
-            let x905 = x768 + k7 * x902;
-            let x906 = k23 * x858 + c3 * x771;
-            let x907 = k63 * x728 + x906;
-            let x908 = c4 * x905 - s4 * x907;
-            let x909 = k62 * x762 + k7 * x892 - x908;
-            let x910 = x904 + k7 * x898 - k6 * x899;
-            let x911 = c4 * x907 + s4 * x905;
-            let x912 = k63 * x734 + k6 * x860 + x911;
-            let x913 = c5 * x910 - s5 * x912;
-            let x914 = c5 * x912 + s5 * x910;
-            let x915 = c6 * x909 + s6 * x914;
-            let x916 = k115 * x755 + k71 * x876 - k1 * x915;
-            let x917 = k5 * x757 + k14 * x880 - k116 * (x750 + x749) + k16 * x879
-                - k72 * x872 + k74 * x916;
-            let x918 = k75 * x756 - k117 * (x750 - x753) + k16 * x881 - k73 * x870
-                - x916;
-            let x919 = k118 * x760 + k119 * (x743 - x744) - k77 * x877 - k15 * x876
-                - k13 * x886 + k20 * x913 + k120 * x888 + s7 * x918 + c7 * x917;
-            let x920 = c6 * x914 - s6 * x909;
-            let x921 = k104 * x745 + k70 * x867 - k121 * x920;
-            let x922 = k71 * x886 - k70 * x887 - k1 * x913;
-            let x923 = k14 * x752 - k5 * x869 - k9 * (x749 + x753) + k73 * (x756 - x878)
-                - k72 * (x757 - x880) - c7 * x922 - s7 * x921
-                + k74 * (c7 * x921 - s7 * x922);
-            let x924 = k79 * x759 + k122 * (x744 + x754) + k17 * x867 - k13 * x887
-                - k12 * x913 - x888 - x923;
-            let x925 = k36 * x764 + k38 * x868 - k123 * (x738 - x739) - k34 * x885
-                - k33 * x893 + k82 * x909 - c6 * x919 - s6 * x924;
-            let x926 = k18 * x866 + k77 * x747 - k124 * (x743 + x754)
-                + k17 * (x759 - x869) + k15 * (x760 - x877) + k20 * x920 - x882
-                - k12 * x915 - k120 * x874 - c7 * x918 + s7 * x917;
-            let x927 = k83 * x763 + k125 * (x739 + x758) - k35 * x864 - k33 * x894
-                + k81 * x909 + x926;
-            let x928 = k46 * x767 + k42 * x865 - k126 * (x732 - x733) + k44 * x892
-                - k43 * x898 - k90 * x904 + s5 * x927 - k21 * x900 - c5 * x925;
-            let x929 = k38 * x741 - k36 * x863 + k127 * (x738 + x758)
-                + k35 * (x763 - x866) - k34 * (x764 - x868) - k81 * x913 - k82 * x914
-                + s6 * x919 - c6 * x924;
-            let x930 = k91 * x766 - k128 * (x733 + x761) + k92 * x904 - k45 * x860
-                - k43 * x899 + x900 - x929;
-            let x931 = k42 * x736 - k46 * x859 + k129 * (x732 + x761)
-                + k45 * (x766 - x863) + k44 * (x767 - x865) + k92 * x908 + k90 * x911
-                - x895 - c5 * x927 + k21 * x890 - s5 * x925;
-            let x932 = k96 * x768 - k53 * x862 + k130 * (x727 - x765)
-                + k131 * (x727 + x726) - k49 * x769 + k48 * x902 - k50 * x897
-                - k26 * x901 + s4 * x930 + c4 * x928;
-            let x933 = k132 * x559 + k99 * x768 + k100 * x770 + k133 * (x727 + x765)
-                - k134 * x728 - k135 * x730 - k48 * (x862 + x769) - c4 * x896 + s4 * x891
-                - x931 - k26 * (s4 * x896 + c4 * x891);
-            let x934 = k49 * x559 - k53 * x730 - k136 * (x726 - x765)
-                - k98 * (x770 - x859) - k97 * (x769 - x862) - k99 * x903 - k96 * x906
-                + x901 - c4 * x930 + s4 * x928;
-            let x935 = x627 - x775;
-            let x936 = qd4 * x724 + s4 * x628;
-            let x937 = x780 - x936;
-            let x938 = qd4 * x723 - c4 * x628;
-            let x939 = c5 * x627 + qd5 * x779 - s5 * x938;
-            let x940 = x786 - x939;
-            let x941 = qd5 * x776 - s5 * x627 - c5 * x938;
-            let x942 = c6 * x936 + qd6 * x785 + s6 * x941;
-            let x943 = x791 - x942;
-            let x944 = k104 * (x788 - x789) - k67 * x943;
-            let x945 = x942 + x791;
-            let x946 = k105 * (x789 - x792) + k71 * x945;
-            let x947 = c7 * x944 - s7 * x946;
-            let x948 = k106 * x784 - k19 * x940 + k107 * x947;
-            let x949 = x939 + x786;
-            let x950 = s6 * x936 + qd6 * x781 - c6 * x941;
-            let x951 = qd7 * x790 - c7 * x939 - s7 * x950;
-            let x952 = x795 + x951;
-            let x953 = qd7 * x787 - s7 * x939 + c7 * x950;
-            let x954 = x796 + x953;
-            let x955 = k71 * x952 + k67 * x954;
-            let x956 = k108 * x794 - k109 * x949 + k107 * x955;
-            let x957 = k110 * (x778 + x777) + k32 * x937 - s6 * x956 - c6 * x948;
-            let x958 = x936 + x780;
-            let x959 = x798 + x942;
-            let x960 = x799 + x950;
-            let x961 = s7 * x944 + c7 * x946;
-            let x962 = k111 * (x778 + x797) + k31 * x958 - k112 * x959 - k19 * x960
-                - k107 * x961;
-            let x963 = s5 * x962 + c5 * x957;
-            let x964 = k113 * x774 + k89 * x935 + x963;
-            let x965 = x627 + x775;
-            let x966 = x802 + x939;
-            let x967 = x803 + x941;
-            let x968 = k31 * x966 - k32 * x967 + c6 * x956 - s6 * x948;
-            let x969 = k114 * x801 - k88 * x965 - x968;
-            let x970 = x804 + x936;
-            let x971 = x805 + x938;
-            let x972 = s5 * x957 - c5 * x962;
-            let x973 = k88 * x970 + k89 * x971 - x972;
-            let x974 = k7 * x577 + x625;
-            let x975 = k63 * x573 - x626;
-            let x976 = k7 * (c4 * x634) + s4 * x975;
-            let x977 = k62 * x801 + x976 - k7 * x965;
-            let x978 = k7 * x970 - x974 + k6 * x971;
-            let x979 = c4 * x975 - k7 * (s4 * x634);
-            let x980 = k63 * x774 + k6 * x935 + x979;
-            let x981 = c5 * x978 + s5 * x980;
-            let x982 = c5 * x980 - s5 * x978;
-            let x983 = c6 * x977 + s6 * x982;
-            let x984 = k115 * x794 - k71 * x949 - k1 * x983;
-            let x985 = k5 * x796 + k14 * x953 - k116 * (x789 + x788) + k72 * x945
-                - k16 * x952 + k74 * x984;
-            let x986 = k75 * x795 + k117 * (x789 + x792) - k73 * x943 - k16 * x954
-                + x984;
-            let x987 = k118 * x799 + k119 * (x782 - x783) - k77 * x950 + k15 * x949
-                + k13 * x959 - k20 * x981 + k120 * x961 - s7 * x986 + c7 * x985;
-            let x988 = c6 * x982 - s6 * x977;
-            let x989 = k104 * x784 - k70 * x940 - k121 * x988;
-            let x990 = k71 * x959 + k70 * x960 - k1 * x981;
-            let x991 = k14 * x791 - k5 * x942 + k9 * (x788 - x792) + k73 * (x795 - x951)
-                + k72 * (x796 - x953) - c7 * x990 + s7 * x989
-                - k74 * (s7 * x990 + c7 * x989);
-            let x992 = k79 * x798 - k122 * (x783 - x793) + k17 * x940 + k13 * x960
-                - k12 * x981 + x961 - x991;
-            let x993 = k36 * x803 + k38 * x941 - k123 * (x777 - x778) + k34 * x958
-                + k33 * x966 + k82 * x977 + s6 * x992 - c6 * x987;
-            let x994 = k18 * x939 + k77 * x786 + k124 * (x782 - x793)
-                + k17 * (x798 - x942) - k15 * (x799 - x950) + k12 * x983 - x955
-                - k20 * x988 + k120 * x947 - c7 * x986 - s7 * x985;
-            let x995 = k83 * x802 - k125 * (x778 - x797) + k33 * x967 - k35 * x937
-                - k81 * x977 + x994;
-            let x996 = k46 * x805 + k42 * x938 - k126 * (x772 - x773) - k90 * x974
-                + k43 * x970 - k44 * x965 - s5 * x995 - k21 * x972 - c5 * x993;
-            let x997 = k38 * x780 - k36 * x936 - k127 * (x777 - x797)
-                + k35 * (x802 - x939) + k34 * (x803 - x941) + k82 * x982 - k81 * x981
-                - s6 * x987 - c6 * x992;
-            let x998 = k91 * x804 + k128 * (x773 - x800) - k92 * x974 + k45 * x935
-                + k43 * x971 - x972 - x997;
-            let x999 = k46 * x627 + k129 * (x772 - x800) - k42 * x775
-                + k44 * (x805 - x938) - k45 * (x804 - x936) + k90 * x979 - k92 * x976
-                + x968 + c5 * x995 + k21 * x963 - s5 * x993;
-            let x1000 = k130 * x573 + x567 * (k131 * x568 - k49 * x569) - k50 * x577
-                - k53 * x628 - k48 * x634 + k26 * x973 - s4 * x998 + c4 * x996 - x713
-                - x716;
-            let x1001 = k134 * x573 + k51 * x577 + x568 * (k100 * x569 + k133 * x567)
-                + k48 * x633 + c4 * x969 - s4 * x964 + x999 - x714
-                + k26 * (s4 * x969 + c4 * x964) - x715;
-            let x1002 = k137 * x573 + k53 * x577 + k97 * x630 - k99 * x625 - k96 * x626
-                - k98 * x632 + x973 - c4 * x998 - s4 * x996;
-            let x1003 = x640 - x810;
-            let x1004 = qd5 * x809 + s5 * x641;
-            let x1005 = x816 - x1004;
-            let x1006 = qd5 * x806 - c5 * x641;
-            let x1007 = qd6 * x815 + c6 * x640 - s6 * x1006;
-            let x1008 = x821 - x1007;
-            let x1009 = k104 * (x818 - x819) + k67 * x1008;
-            let x1010 = x1007 + x821;
-            let x1011 = k105 * (x819 + x822) - k71 * x1010;
-            let x1012 = c7 * x1009 - s7 * x1011;
-            let x1013 = k106 * x814 + k19 * x1005 + k107 * x1012;
-            let x1014 = x1004 + x816;
-            let x1015 = qd6 * x811 - s6 * x640 - c6 * x1006;
-            let x1016 = qd7 * x820 - c7 * x1004 + s7 * x1015;
-            let x1017 = x825 + x1016;
-            let x1018 = qd7 * x817 + s7 * x1004 + c7 * x1015;
-            let x1019 = x826 + x1018;
-            let x1020 = k71 * x1017 - k67 * x1019;
-            let x1021 = k108 * x824 + k109 * x1014 - k107 * x1020;
-            let x1022 = k110 * (x808 + x807) + k32 * x1003 - s6 * x1021 - c6 * x1013;
-            let x1023 = x640 + x810;
-            let x1024 = x828 + x1007;
-            let x1025 = x829 + x1015;
-            let x1026 = s7 * x1009 + c7 * x1011;
-            let x1027 = k111 * (x808 - x827) - k31 * x1023 + k112 * x1024 - k19 * x1025
-                - k107 * x1026;
-            let x1028 = s5 * x1027 + c5 * x1022;
-            let x1029 = k113 * x584 - k89 * x589 + x1028;
-            let x1030 = x830 + x1004;
-            let x1031 = x831 + x1006;
-            let x1032 = k31 * x1030 + k32 * x1031 - c6 * x1021 + s6 * x1013;
-            let x1033 = k114 * x584 + k88 * x589 - x1032;
-            let x1034 = s5 * x1022 - c5 * x1027;
-            let x1035 = k89 * x646 - k88 * x647 - x1034;
-            let x1036 = k62 * x584 + k7 * x589 + x638;
-            let x1037 = k6 * x646 - k7 * x647;
-            let x1038 = k63 * x584 - k6 * x589 + x639;
-            let x1039 = c5 * x1037 + s5 * x1038;
-            let x1040 = c5 * x1038 - s5 * x1037;
-            let x1041 = c6 * x1036 - s6 * x1040;
-            let x1042 = k115 * x824 + k71 * x1014 + k1 * x1041;
-            let x1043 = k5 * x826 - k116 * (x819 + x818) + k14 * x1018 - k72 * x1010
-                + k16 * x1017 + k74 * x1042;
-            let x1044 = k75 * x825 - k117 * (x819 - x822) - k73 * x1008 + k16 * x1019
-                - x1042;
-            let x1045 = k118 * x829 + k119 * (x812 - x813) - k15 * x1014 - k77 * x1015
-                - k13 * x1024 - k20 * x1039 + k120 * x1026 + s7 * x1044 + c7 * x1043;
-            let x1046 = s6 * x1036 + c6 * x1040;
-            let x1047 = k104 * x814 + k70 * x1005 - k121 * x1046;
-            let x1048 = k71 * x1024 + k1 * x1039 - k70 * x1025;
-            let x1049 = k14 * x821 - k5 * x1007 - k9 * (x818 + x822)
-                + k73 * (x825 - x1016) - k72 * (x826 - x1018) - c7 * x1048 - s7 * x1047
-                + k74 * (c7 * x1047 - s7 * x1048);
-            let x1050 = k79 * x828 + k122 * (x813 + x823) + k17 * x1005 + k12 * x1039
-                - k13 * x1025 - x1026 - x1049;
-            let x1051 = k36 * x831 - k123 * (x807 - x808) + k38 * x1006 - k34 * x1023
-                - k33 * x1030 - k82 * x1036 - c6 * x1045 - s6 * x1050;
-            let x1052 = k18 * x1004 + k77 * x816 - k124 * (x812 + x823)
-                + k17 * (x828 - x1007) + k15 * (x829 - x1015) + k12 * x1041 + k20 * x1046
-                - x1020 - k120 * x1012 - c7 * x1044 + s7 * x1043;
-            let x1053 = k83 * x830 + k125 * (x808 + x827) + k35 * x1003 - k33 * x1031
-                - k81 * x1036 + x1052;
-            let x1054 = k36 * x640 - k38 * x810 - k127 * (x807 + x827)
-                + k34 * (x831 - x1006) - k35 * (x830 - x1004) + k82 * x1040 - k81 * x1039
-                + c6 * x1050 - s6 * x1045;
-            let x1055 = k44 * x589 + x578 * (k126 * x579 - k46 * x580) - k42 * x641
-                + k43 * x647 - s5 * x1053 + k21 * x1034 + x709 + c5 * x1051;
-            let x1056 = k45 * x589 - x579 * (k128 * x578 - k91 * x580) - k43 * x646
-                + x1034 + x1054 - x708;
-            let x1057 = k138 * x584 - k42 * x589 + k44 * x643 + k45 * x645 + k92 * x638
-                + k90 * x639 - x1032 - c5 * x1053 + k21 * x1028 - s5 * x1051;
-            let x1058 = k26 * x1035 + s4 * x1056 - c4 * x1055;
-            let x1059 = c4 * x1033 + s4 * x1029 + x711 - x1057 + k47 * x712
-                - k26 * (c4 * x1029 - s4 * x1033);
-            let x1060 = x1035 + c4 * x1056 + s4 * x1055;
-            let x1061 = x653 - x837;
-            let x1062 = qd6 * x836 - s6 * x654;
-            let x1063 = x842 - x1062;
-            let x1064 = k139 * (x840 + x839) + k0 * x1063;
-            let x1065 = x1062 + x842;
-            let x1066 = k140 * (x840 - x843) + k1 * x1065;
-            let x1067 = c7 * x1064 + s7 * x1066;
-            let x1068 = k141 * x835 + k20 * x1061 - x1067;
-            let x1069 = x653 + x837;
-            let x1070 = qd6 * x832 + c6 * x654;
-            let x1071 = qd7 * x841 - c7 * x653 - s7 * x1070;
-            let x1072 = x846 + x1071;
-            let x1073 = qd7 * x838 + s7 * x653 - c7 * x1070;
-            let x1074 = x847 + x1073;
-            let x1075 = k1 * x1072 - k0 * x1074;
-            let x1076 = k142 * x845 + k12 * x1069 - x1075;
-            let x1077 = x848 + x1062;
-            let x1078 = x849 + x1070;
-            let x1079 = s7 * x1064 - c7 * x1066;
-            let x1080 = k143 * x596 + k82 * x599 - x698 - s6 * x1076 + c6 * x1068;
-            let x1081 = k144 * x596 - k81 * x599 - k12 * x1077 - k20 * x1078 + x1079
-                - x697;
-            let x1082 = c5 * x1080 - s5 * x1081;
-            let x1083 = k32 * x659 + k31 * x660 - k7 * (c6 * x1076 + s6 * x1068);
-            let x1084 = s5 * x1080 + c5 * x1081;
-            let x1085 = k115 * x845 + k71 * x1069 + k1 * (s6 * x652);
-            let x1086 = k5 * x847 - k116 * (x839 - x840) + k14 * x1073 - k72 * x1065
-                + k16 * x1072 + k74 * x1085;
-            let x1087 = k75 * x846 + k117 * (x840 + x843) - k73 * x1063 + k16 * x1074
-                - x1085;
-            let x1088 = -k118 * x849 - k119 * (x834 + x833) + k77 * x1070 - k15 * x1069
-                - k13 * x1077 + k20 * x651 + k78 * x1079 + s7 * x1087 + c7 * x1086;
-            let x1089 = k104 * x835 + k70 * x1061 - k1 * (c6 * x652);
-            let x1090 = -k71 * x1077 - k70 * x1078 + k1 * x651;
-            let x1091 = k14 * x842 - k5 * x1062 - k9 * (x839 + x843)
-                + k73 * (x846 - x1071) - k72 * (x847 - x1073) + c7 * x1090 + s7 * x1089
-                - k74 * (c7 * x1089 - s7 * x1090);
-            let x1092 = -k79 * x848 - k122 * (x834 + x844) + k17 * x1061 - k13 * x1078
-                + k12 * x651 + k4 * x1079 + x1091;
-            let x1093 = k18 * x653 + k77 * x837 + k124 * (x833 - x844)
-                + k17 * (x848 - x1062) - k15 * (x849 - x1070)
-                - (k20 * c6 - k12 * s6) * x652 - k4 * x1075 - k78 * x1067 - c7 * x1087
-                + s7 * x1086;
-            let x1094 = k34 * x599 - x590 * (k123 * x591 - k36 * x592) + k38 * x654
-                - k33 * x660 + s6 * x1092 - c6 * x1088 - x701;
-            let x1095 = k35 * x599 + x591 * (k83 * x592 + k125 * x590) - k33 * x659
-                + x1093 - x700;
-            let x1096 = k6 * x1084 + c5 * x1094 - s5 * x1095;
-            let x1097 = k145 * x596 - k38 * x599 + k35 * x658 - k34 * x656 + k82 * x652
-                - k81 * x651 + s6 * x1088 + c6 * x1092;
-            let x1098 = k7 * x1084 - x1097;
-            let x1099 = k6 * x1082 - x1083 - c5 * x1095 - s5 * x1094;
-            let x1100 = k8 * x1084 - s4 * x1098 + c4 * x1096;
-            let x1101 = c4 * x1083 + k26 * (s4 * x1083) + k8 * (c4 * x1082)
-                - k7 * (s4 * x1082) + x1099;
-            let x1102 = k7 * x1084 - c4 * x1098 - s4 * x1096;
-            let x1103 = x663 - x854;
-            let x1104 = k139 * (x852 + x851) + k0 * x1103;
-            let x1105 = x663 + x854;
-            let x1106 = k140 * (x852 + x855) - k1 * x1105;
-            let x1107 = c7 * x1104 + s7 * x1106;
-            let x1108 = qd7 * x853 + s7 * x664;
-            let x1109 = x856 + x1108;
-            let x1110 = qd7 * x850 - c7 * x664;
-            let x1111 = x857 + x1110;
-            let x1112 = k1 * x1109 + k0 * x1111;
-            let x1113 = k141 * x606 - k20 * x611 + x693 - x1107;
-            let x1114 = k142 * x606 + k12 * x611 + x1112 + x692;
-            let x1115 = c6 * x1113 - s6 * x1114;
-            let x1116 = s7 * x1104 - c7 * x1106;
-            let x1117 = k20 * x669 - k12 * x670 - x1116;
-            let x1118 = s5 * x1117 + c5 * x1115;
-            let x1119 = c6 * x1114 + s6 * x1113;
-            let x1120 = c4 * x1118 - s4 * x1119;
-            let x1121 = s5 * x1115 - c5 * x1117;
-            let x1122 = k115 * x606 + k71 * x611 + k1 * x661;
-            let x1123 = k5 * x857 - k116 * (x851 - x852) + k72 * x1105 + k14 * x1110
-                - k16 * x1109 + k74 * x1122;
-            let x1124 = k75 * x856 - k117 * (x852 - x855) + k73 * x1103 - k16 * x1111
-                + x1122;
-            let x1125 = k104 * x606 - k70 * x611 + k1 * x662;
-            let x1126 = k70 * x669 - k71 * x670;
-            let x1127 = k5 * x663 - k14 * x854 - k9 * (x851 - x855)
-                - k73 * (x856 - x1108) - k72 * (x857 - x1110) - c7 * x1126 + s7 * x1125
-                - k74 * (s7 * x1126 + c7 * x1125);
-            let x1128 = k15 * x611 + x600 * (k18 * x602 + k119 * x601) - k146 * x664
-                - k13 * x670 - k78 * x1116 + s7 * x1124 - c7 * x1123 - x695;
-            let x1129 = k17 * x611 - x601 * (k79 * x602 + k122 * x600) + k13 * x669
-                - k4 * x1116 + x694 - x1127;
-            let x1130 = c6 * x1128 - s6 * x1129;
-            let x1131 = k147 * x606 + k77 * x611 - k15 * x666 - k17 * x668 + k12 * x661
-                + k20 * x662 + k4 * x1112 - k78 * x1107 + c7 * x1124 + s7 * x1123;
-            let x1132 = k6 * x1121 - s5 * x1131 + c5 * x1130;
-            let x1133 = c6 * x1129 + s6 * x1128;
-            let x1134 = k7 * x1121 + x1133;
-            let x1135 = c4 * x1132 - s4 * x1134;
-            let x1136 = k7 * x1119 - c5 * x1131 + k6 * x1118 - s5 * x1130;
-            let x1137 = k7 * (c4 * x1119 + s4 * x1118) - x1136;
-            let x1138 = k7 * x1121 - c4 * x1134 - s4 * x1132;
-            let x1139 = k139 * x618 - k0 * x621 + x685;
-            let x1140 = k140 * x618 + k1 * x621 + x684;
-            let x1141 = c7 * x1139 - s7 * x1140;
-            let x1142 = k0 * x682 - k1 * x683;
-            let x1143 = s6 * x1142 + c6 * x1141;
-            let x1144 = c7 * x1140 + s7 * x1139;
-            let x1145 = s5 * x1144 + c5 * x1143;
-            let x1146 = s6 * x1141 - c6 * x1142;
-            let x1147 = c4 * x1145 - s4 * x1146;
-            let x1148 = s5 * x1143 - c5 * x1144;
-            let x1149 = k72 * x621 - x612 * (k116 * x613 - k5 * x614) + k14 * x677
-                + k16 * x683 - x688;
-            let x1150 = k73 * x621 + x613 * (k75 * x614 + k117 * x612) + k16 * x682
-                - x687;
-            let x1151 = k78 * x1144 + c7 * x1149 + s7 * x1150;
-            let x1152 = k65 * x618 + k14 * x621 + k72 * x679 - k73 * x681 - x675
-                + k76 * x674;
-            let x1153 = k4 * x1144 - x1152;
-            let x1154 = c6 * x1151 - s6 * x1153;
-            let x1155 = k78 * x1141 - k4 * x1142 - s7 * x1149 + c7 * x1150;
-            let x1156 = k6 * x1148 - s5 * x1155 + c5 * x1154;
-            let x1157 = s6 * x1151 + c6 * x1153;
-            let x1158 = k7 * x1148 + x1157;
-            let x1159 = c4 * x1156 - s4 * x1158;
-            let x1160 = k7 * x1146 + k6 * x1145 - c5 * x1155 - s5 * x1154;
-            let x1161 = k7 * (c4 * x1146 + s4 * x1145) - x1160;
-            let x1162 = k7 * x1148 - c4 * x1158 - s4 * x1156;
-            let [x1163, x1164, x1165, x1166, x1167, x1168, x1169, x1170] = ::dh_model::__private::div(
-                [
-                    -c2 * x164 - s2 * x163,
-                    c2 * x144 - s2 * x147,
-                    s2 * x127 - c2 * x123,
-                    -c2 * x96 - s2 * x99,
-                    c2 * x60 + s2 * x63,
-                    c2 * x25 + s2 * x28,
-                    x722,
-                    k148,
-                ],
-                [pivot1, pivot1, pivot1, pivot1, pivot1, pivot1, pivot1, pivot1],
-            );
-            let x1171 = x170 * x1163;
-            let x1172 = x165 - x1163 * x1171;
-            let pivot2 = -x1172;
+            let x723 = (-c2 * x164 - s2 * x163) / pivot1;
+            let x724 = (c2 * x144 - s2 * x147) / pivot1;
+            let x725 = (s2 * x127 - c2 * x123) / pivot1;
+            let x726 = (-c2 * x96 - s2 * x99) / pivot1;
+            let x727 = (c2 * x60 + s2 * x63) / pivot1;
+            let x728 = (c2 * x25 + s2 * x28) / pivot1;
+            let x729 = x170 * x723;
+            let x730 = x165 - x723 * x729;
+            let pivot2 = -x730;
             if !(pivot2.get() > (-k60 * x165).get()) {
                 return ::core::option::Option::None;
             }
-            let x1173 = x170 * x1164;
-            let x1174 = x170 * x1165;
-            let x1175 = x170 * x1166;
-            let x1176 = x170 * x1167;
-            let x1177 = tau2 + k149 * s2 - k150 * c2 + k54 * x564 + k151 * x565
-                + c3 * x720 - s3 * x719 - x1163 * x722;
-            let [x1178, x1179, x1180, x1181, x1182, x1183, x1184] = ::dh_model::__private::div(
-                [
-                    x1164 * x1171 - x148,
-                    x1165 * x1171 - x128,
-                    x1166 * x1171 - x100,
-                    x64 + x1167 * x1171,
-                    x29 + x1168 * x1171,
-                    x1177,
-                    k148,
-                ],
-                [pivot2, pivot2, pivot2, pivot2, pivot2, pivot2, pivot2],
-            );
-            let x1185 = x1172 * x1178;
-            let pivot3 = x142 + k49 + x1164 * x1173 + x1178 * x1185;
-            if !(pivot3.get() > (k60 * x142 + k152).get()) {
+            let x731 = (x724 * x729 - x148) / pivot2;
+            let x732 = (x725 * x729 - x128) / pivot2;
+            let x733 = (x726 * x729 - x100) / pivot2;
+            let x734 = (x64 + x727 * x729) / pivot2;
+            let x735 = (x29 + x728 * x729) / pivot2;
+            let x736 = x170 * x724;
+            let x737 = x730 * x731;
+            let pivot3 = x142 + k49 + x724 * x736 + x731 * x737;
+            if !(pivot3.get() > (k60 * x142 + k104).get()) {
                 return ::core::option::Option::None;
             }
-            let x1186 = x1172 * x1179;
-            let x1187 = x1172 * x1180;
-            let x1188 = x1172 * x1181;
-            let x1189 = tau3 + x717 - x1164 * x722 - x1177 * x1178;
-            let x1190 = x1164 - x1163 * x1178;
-            let [x1191, x1192, x1193, x1194, x1195, x1196] = ::dh_model::__private::div(
-                [
-                    x1165 * x1173 - x123 + x1179 * x1185,
-                    x1166 * x1173 - x96 + x1180 * x1185,
-                    x60 + x1167 * x1173 + x1181 * x1185,
-                    x25 + x1168 * x1173 + x1182 * x1185,
-                    x1189,
-                    k148,
-                ],
-                [pivot3, pivot3, pivot3, pivot3, pivot3, pivot3],
-            );
-            let x1197 = pivot3 * x1191;
-            let x1198 = x113 - k46 - x1165 * x1174 - x1179 * x1186 + x1191 * x1197;
-            let pivot4 = -x1198;
-            if !(pivot4.get() > (-k60 * x113 + k153).get()) {
+            let x738 = (x725 * x736 - x123 + x732 * x737) / pivot3;
+            let x739 = (x726 * x736 - x96 + x733 * x737) / pivot3;
+            let x740 = (x60 + x727 * x736 + x734 * x737) / pivot3;
+            let x741 = (x25 + x728 * x736 + x735 * x737) / pivot3;
+            let x742 = x170 * x725;
+            let x743 = x730 * x732;
+            let x744 = pivot3 * x738;
+            let x745 = x113 - k46 - x725 * x742 - x732 * x743 + x738 * x744;
+            let pivot4 = -x745;
+            if !(pivot4.get() > (-k60 * x113 + k105).get()) {
                 return ::core::option::Option::None;
             }
-            let x1199 = pivot3 * x1192;
-            let x1200 = pivot3 * x1193;
-            let x1201 = tau4 - x710 - x1165 * x722 - x1177 * x1179 - x1189 * x1191;
-            let x1202 = x1165 - x1163 * x1179 - x1190 * x1191;
-            let x1203 = x1179 - x1178 * x1191;
-            let [x1204, x1205, x1206, x1207, x1208] = ::dh_model::__private::div(
-                [
-                    x88 + x1166 * x1174 + x1180 * x1186 - x1192 * x1197,
-                    x1167 * x1174 - x52 + x1181 * x1186 - x1193 * x1197,
-                    x1168 * x1174 - x17 + x1182 * x1186 - x1194 * x1197,
-                    x1201,
-                    k148,
-                ],
-                [pivot4, pivot4, pivot4, pivot4, pivot4],
-            );
-            let x1209 = x1198 * x1204;
-            let pivot5 = x74 + k36 + x1166 * x1175 + x1180 * x1187 - x1192 * x1199
-                + x1204 * x1209;
-            if !(pivot5.get() > (k60 * x74 + k154).get()) {
+            let x746 = (x88 + x726 * x742 + x733 * x743 - x739 * x744) / pivot4;
+            let x747 = (x727 * x742 - x52 + x734 * x743 - x740 * x744) / pivot4;
+            let x748 = (x728 * x742 - x17 + x735 * x743 - x741 * x744) / pivot4;
+            let x749 = x170 * x726;
+            let x750 = x730 * x733;
+            let x751 = pivot3 * x739;
+            let x752 = x745 * x746;
+            let pivot5 = x74 + k36 + x726 * x749 + x733 * x750 - x739 * x751
+                + x746 * x752;
+            if !(pivot5.get() > (k60 * x74 + k106).get()) {
                 return ::core::option::Option::None;
             }
-            let x1210 = x1198 * x1205;
-            let x1211 = tau5 + x702 - x1166 * x722 - x1177 * x1180 - x1189 * x1192
-                - x1201 * x1204;
-            let x1212 = x1166 - x1163 * x1180 - x1190 * x1192 - x1202 * x1204;
-            let x1213 = x1180 - x1178 * x1192 - x1203 * x1204;
-            let x1214 = x1192 - x1191 * x1204;
-            let [x1215, x1216, x1217, x1218] = ::dh_model::__private::div(
-                [
-                    x44 + x1167 * x1175 + x1181 * x1187 - x1193 * x1199 + x1205 * x1209,
-                    x1168 * x1175 - x11 + x1182 * x1187 - x1194 * x1199 + x1206 * x1209,
-                    x1211,
-                    k148,
-                ],
-                [pivot5, pivot5, pivot5, pivot5],
-            );
-            let x1219 = pivot5 * x1215;
-            let pivot6 = x35 + k18 + x1167 * x1176 + x1181 * x1188 - x1193 * x1200
-                + x1205 * x1210 - x1215 * x1219;
-            if !(pivot6.get() > (k60 * x35 + k155).get()) {
+            let x753 = (x44 + x727 * x749 + x734 * x750 - x740 * x751 + x747 * x752)
+                / pivot5;
+            let x754 = (x728 * x749 - x11 + x735 * x750 - x741 * x751 + x748 * x752)
+                / pivot5;
+            let x755 = x170 * x727;
+            let x756 = x730 * x734;
+            let x757 = pivot3 * x740;
+            let x758 = x745 * x747;
+            let x759 = pivot5 * x753;
+            let pivot6 = x35 + k18 + x727 * x755 + x734 * x756 - x740 * x757
+                + x747 * x758 - x753 * x759;
+            if !(pivot6.get() > (k60 * x35 + k107).get()) {
                 return ::core::option::Option::None;
             }
-            let x1220 = tau6 + x696 - x1167 * x722 - x1177 * x1181 - x1189 * x1193
-                - x1201 * x1205 - x1211 * x1215;
-            let x1221 = x1167 - x1163 * x1181 - x1190 * x1193 - x1202 * x1205
-                - x1212 * x1215;
-            let x1222 = x1181 - x1178 * x1193 - x1203 * x1205 - x1213 * x1215;
-            let x1223 = x1193 - x1191 * x1205 - x1214 * x1215;
-            let x1224 = x1205 - x1204 * x1215;
-            let [x1225, x1226, x1227] = ::dh_model::__private::div(
-                [
-                    x1168 * x1176 - x5 + x1182 * x1188 - x1194 * x1200 + x1206 * x1210
-                        - x1216 * x1219,
-                    x1220,
-                    k148,
-                ],
-                [pivot6, pivot6, pivot6],
-            );
-            let pivot7 = x1168 * (x170 * x1168) + k5 + x1182 * (x1172 * x1182)
-                - x1194 * (pivot3 * x1194) + x1206 * (x1198 * x1206)
-                - x1216 * (pivot5 * x1216) - x1225 * (pivot6 * x1225);
-            if !(pivot7.get() > k156.get()) {
+            let x760 = (x728 * x755 - x5 + x735 * x756 - x741 * x757 + x748 * x758
+                - x754 * x759) / pivot6;
+            let pivot7 = x728 * (x170 * x728) + k5 + x735 * (x730 * x735)
+                - x741 * (pivot3 * x741) + x748 * (x745 * x748) - x754 * (pivot5 * x754)
+                - x760 * (pivot6 * x760);
+            if !(pivot7.get() > k108.get()) {
                 return ::core::option::Option::None;
             }
-            let x1228 = x1168 - x1163 * x1182 - x1190 * x1194 - x1202 * x1206
-                - x1212 * x1216 - x1221 * x1225;
-            let x1229 = x1182 - x1178 * x1194 - x1203 * x1206 - x1213 * x1216
-                - x1222 * x1225;
-            let x1230 = x1194 - x1191 * x1206 - x1214 * x1216 - x1223 * x1225;
-            let x1231 = x1206 - x1204 * x1216 - x1224 * x1225;
-            let x1232 = x1216 - x1215 * x1225;
-            let [x1233, minv77] = ::dh_model::__private::div(
-                [
-                    tau7 - x689 - x1168 * x722 - x1177 * x1182 - x1189 * x1194
-                        - x1201 * x1206 - x1211 * x1216 - x1220 * x1225,
-                    k148,
-                ],
-                [pivot7, pivot7],
-            );
-            let x1234 = x1226 - x1225 * x1233;
-            let x1235 = x1217 - x1216 * x1233 - x1215 * x1234;
-            let x1236 = x1207 - x1206 * x1233 - x1205 * x1234 - x1204 * x1235;
-            let x1237 = x1195 - x1194 * x1233 - x1193 * x1234 - x1192 * x1235
-                - x1191 * x1236;
-            let x1238 = x1183 - x1182 * x1233 - x1181 * x1234 - x1180 * x1235
-                - x1179 * x1236 - x1178 * x1237;
-            let x1239 = x1169 - x1168 * x1233 - x1167 * x1234 - x1166 * x1235
-                - x1165 * x1236 - x1164 * x1237 - x1163 * x1238;
-            let x1240 = -s2
-                * (k157 * x564 + k56 * x565 - qd2 * (k103 * x557 - k55 * x558)
-                    + c3 * x932 + s3 * x933 - x718)
+            let x761 = tau2 + k109 * s2 - k110 * c2 + k54 * x564 + k111 * x565
+                + c3 * x720 - s3 * x719 - x723 * x722;
+            let x762 = tau3 + x717 - x724 * x722 - x761 * x731;
+            let x763 = tau4 - x710 - x725 * x722 - x761 * x732 - x762 * x738;
+            let x764 = tau5 + x702 - x726 * x722 - x761 * x733 - x762 * x739
+                - x763 * x746;
+            let x765 = tau6 + x696 - x727 * x722 - x761 * x734 - x762 * x740
+                - x763 * x747 - x764 * x753;
+            let x766 = (tau7 - x689 - x728 * x722 - x761 * x735 - x762 * x741
+                - x763 * x748 - x764 * x754 - x765 * x760) / pivot7;
+            let x767 = x765 / pivot6 - x760 * x766;
+            let x768 = x764 / pivot5 - x754 * x766 - x753 * x767;
+            let x769 = x763 / pivot4 - x748 * x766 - x747 * x767 - x746 * x768;
+            let x770 = x762 / pivot3 - x741 * x766 - x740 * x767 - x739 * x768
+                - x738 * x769;
+            let x771 = x761 / pivot2 - x735 * x766 - x734 * x767 - x733 * x768
+                - x732 * x769 - x731 * x770;
+            let x772 = x722 / pivot1 - x728 * x766 - x727 * x767 - x726 * x768
+                - x725 * x769 - x724 * x770 - x723 * x771;
+            let x773 = s4 * x568;
+            let x774 = c4 * x568;
+            let x775 = s3 * x558;
+            let x776 = (x775 * x568).value();
+            let x777 = (x557 * x569).value();
+            let x778 = x776 - x777;
+            let x779 = c3 * x558;
+            let x780 = x779 * x568 + x775 * x567;
+            let x781 = c4 * x557 - s4 * x779;
+            let x782 = (x781 * x579).value();
+            let x783 = (x775 * x580).value();
+            let x784 = x783 + x782;
+            let x785 = s4 * x557 + c4 * x779;
+            let x786 = x785 * x579 - x781 * x578;
+            let x787 = c5 * x775 + s5 * x785;
+            let x788 = (x787 * x591).value();
+            let x789 = (x781 * x592).value();
+            let x790 = c5 * x785 - s5 * x775;
+            let x791 = x790 * x591 - x787 * x590;
+            let x792 = c6 * x781 - s6 * x790;
+            let x793 = (x792 * x601).value();
+            let x794 = (x787 * x602).value();
+            let x795 = x794 + x793;
+            let x796 = s6 * x781 + c6 * x790;
+            let x797 = x796 * x601 - x792 * x600;
+            let x798 = c7 * x787 - s7 * x796;
+            let x799 = (x798 * x613).value();
+            let x800 = (x792 * x614).value();
+            let x801 = s7 * x787 + c7 * x796;
+            let x802 = x801 * x613 - x798 * x612;
+            let x803 = (x801 * x612).value();
+            let x804 = (x796 * x600).value();
+            let x805 = x794 - x804;
+            let x806 = x614 * x801 + x792 * x612;
+            let x807 = x614 * x798 - x792 * x613;
+            let x808 = (x790 * x590).value();
+            let x809 = x602 * x796 - x787 * x600;
+            let x810 = x602 * x792 + x787 * x601;
+            let x811 = (x785 * x578).value();
+            let x812 = x783 - x811;
+            let x813 = x592 * x790 - x781 * x590;
+            let x814 = x592 * x787 + x781 * x591;
+            let x815 = (x779 * x567).value();
+            let x816 = x580 * x785 - x775 * x578;
+            let x817 = x580 * x781 + x775 * x579;
+            let x818 = k66 * s2 + k23 * x564;
+            let x819 = x569 * x775 - x557 * x568;
+            let x820 = x569 * x779 - x557 * x567;
+            let x821 = k66 * c2 - k8 * x565;
+            let x822 = (x773 * x579).value();
+            let x823 = (x567 * x580).value();
+            let x824 = x823 + x822;
+            let x825 = x774 * x579 + x773 * x578;
+            let x826 = c5 * x567 - s5 * x774;
+            let x827 = (x826 * x591).value();
+            let x828 = (x773 * x592).value();
+            let x829 = s5 * x567 + c5 * x774;
+            let x830 = x829 * x591 + x826 * x590;
+            let x831 = c6 * x773 + s6 * x829;
+            let x832 = (x831 * x601).value();
+            let x833 = (x826 * x602).value();
+            let x834 = x833 + x832;
+            let x835 = c6 * x829 - s6 * x773;
+            let x836 = x835 * x601 + x831 * x600;
+            let x837 = c7 * x826 + s7 * x835;
+            let x838 = (x837 * x613).value();
+            let x839 = (x831 * x614).value();
+            let x840 = c7 * x835 - s7 * x826;
+            let x841 = x840 * x613 + x837 * x612;
+            let x842 = (x840 * x612).value();
+            let x843 = (x835 * x600).value();
+            let x844 = x833 + x843;
+            let x845 = x614 * x840 - x831 * x612;
+            let x846 = x614 * x837 - x831 * x613;
+            let x847 = (x829 * x590).value();
+            let x848 = x602 * x835 + x826 * x600;
+            let x849 = x602 * x831 + x826 * x601;
+            let x850 = (x774 * x578).value();
+            let x851 = x823 + x850;
+            let x852 = x592 * x829 + x773 * x590;
+            let x853 = x592 * x826 + x773 * x591;
+            let x854 = x580 * x774 + x567 * x578;
+            let x855 = x580 * x773 + x567 * x579;
+            let x856 = s5 * x579;
+            let x857 = (x856 * x591).value();
+            let x858 = (x578 * x592).value();
+            let x859 = c5 * x579;
+            let x860 = x859 * x591 - x856 * x590;
+            let x861 = c6 * x578 - s6 * x859;
+            let x862 = (x861 * x601).value();
+            let x863 = (x856 * x602).value();
+            let x864 = x863 + x862;
+            let x865 = s6 * x578 + c6 * x859;
+            let x866 = x865 * x601 - x861 * x600;
+            let x867 = c7 * x856 - s7 * x865;
+            let x868 = (x867 * x613).value();
+            let x869 = (x861 * x614).value();
+            let x870 = s7 * x856 + c7 * x865;
+            let x871 = x870 * x613 - x867 * x612;
+            let x872 = (x870 * x612).value();
+            let x873 = (x865 * x600).value();
+            let x874 = x863 - x873;
+            let x875 = x614 * x870 + x861 * x612;
+            let x876 = x614 * x867 - x861 * x613;
+            let x877 = (x859 * x590).value();
+            let x878 = x602 * x865 - x856 * x600;
+            let x879 = x602 * x861 + x856 * x601;
+            let x880 = x592 * x859 - x578 * x590;
+            let x881 = x592 * x856 + x578 * x591;
+            let x882 = s6 * x591;
+            let x883 = (x882 * x601).value();
+            let x884 = (x590 * x602).value();
+            let x885 = x883 - x884;
+            let x886 = c6 * x591;
+            let x887 = x886 * x601 + x882 * x600;
+            let x888 = c7 * x590 - s7 * x886;
+            let x889 = (x888 * x613).value();
+            let x890 = (x882 * x614).value();
+            let x891 = s7 * x590 + c7 * x886;
+            let x892 = x891 * x613 - x888 * x612;
+            let x893 = (x891 * x612).value();
+            let x894 = (x886 * x600).value();
+            let x895 = x884 - x894;
+            let x896 = x614 * x891 - x882 * x612;
+            let x897 = x614 * x888 + x882 * x613;
+            let x898 = x602 * x886 - x590 * x600;
+            let x899 = x602 * x882 - x590 * x601;
+            let x900 = s7 * x601;
+            let x901 = (x900 * x613).value();
+            let x902 = (x600 * x614).value();
+            let x903 = c7 * x601;
+            let x904 = x903 * x613 + x900 * x612;
+            let x905 = (x903 * x612).value();
+            let x906 = x614 * x903 + x600 * x612;
+            let x907 = x614 * x900 + x600 * x613;
+            let x908 = s3 * x560;
+            let x909 = qd3 * x779 - x908;
+            let x910 = x786 - x909;
+            let x911 = c3 * x560;
+            let x912 = qd3 * x775 + x911;
+            let x913 = qd4 * x785 - c4 * x559 - s4 * x912;
+            let x914 = x791 - x913;
+            let x915 = s4 * x559 + qd4 * x781 - c4 * x912;
+            let x916 = c5 * x909 + qd5 * x790 + s5 * x915;
+            let x917 = x797 - x916;
+            let x918 = s5 * x909 + qd5 * x787 - c5 * x915;
+            let x919 = c6 * x913 + qd6 * x796 - s6 * x918;
+            let x920 = x802 - x919;
+            let x921 = k112 * (x799 - x800) + k67 * x920;
+            let x922 = x919 + x802;
+            let x923 = k113 * (x800 + x803) - k71 * x922;
+            let x924 = c7 * x921 - s7 * x923;
+            let x925 = k114 * x795 + k19 * x917 + k115 * x924;
+            let x926 = x916 + x797;
+            let x927 = qd6 * x792 - s6 * x913 - c6 * x918;
+            let x928 = qd7 * x801 - c7 * x916 + s7 * x927;
+            let x929 = x806 + x928;
+            let x930 = s7 * x916 + qd7 * x798 + c7 * x927;
+            let x931 = x807 + x930;
+            let x932 = k71 * x929 - k67 * x931;
+            let x933 = k116 * x805 + k117 * x926 - k115 * x932;
+            let x934 = k118 * (x789 + x788) - k32 * x914 - s6 * x933 - c6 * x925;
+            let x935 = x913 + x791;
+            let x936 = x809 + x919;
+            let x937 = x810 + x927;
+            let x938 = s7 * x921 + c7 * x923;
+            let x939 = k119 * (x789 - x808) - k31 * x935 + k120 * x936 - k19 * x937
+                - k115 * x938;
+            let x940 = s5 * x939 + c5 * x934;
+            let x941 = k121 * x784 + k89 * x910 + x940;
+            let x942 = x909 + x786;
+            let x943 = x813 + x916;
+            let x944 = x814 + x918;
+            let x945 = k31 * x943 + k32 * x944 - c6 * x933 + s6 * x925;
+            let x946 = k122 * x812 + k88 * x942 + x945;
+            let x947 = x559 + x780;
+            let x948 = x816 + x913;
+            let x949 = x817 + x915;
+            let x950 = s5 * x934 - c5 * x939;
+            let x951 = k88 * x948 - k89 * x949 + x950;
+            let x952 = x909 + x820;
+            let x953 = s3 * x821 - k23 * x911;
+            let x954 = k7 * x947 - x953;
+            let x955 = x818 + k7 * x952;
+            let x956 = k23 * x908 + c3 * x821;
+            let x957 = k63 * x778 + x956;
+            let x958 = c4 * x955 - s4 * x957;
+            let x959 = k62 * x812 + k7 * x942 - x958;
+            let x960 = x954 + k7 * x948 - k6 * x949;
+            let x961 = c4 * x957 + s4 * x955;
+            let x962 = k63 * x784 + k6 * x910 + x961;
+            let x963 = c5 * x960 - s5 * x962;
+            let x964 = c5 * x962 + s5 * x960;
+            let x965 = c6 * x959 + s6 * x964;
+            let x966 = k123 * x805 + k71 * x926 - k1 * x965;
+            let x967 = k5 * x807 + k14 * x930 - k124 * (x800 + x799) + k16 * x929
+                - k72 * x922 + k74 * x966;
+            let x968 = k75 * x806 - k125 * (x800 - x803) + k16 * x931 - k73 * x920
+                - x966;
+            let x969 = k126 * x810 + k127 * (x793 - x794) - k77 * x927 - k15 * x926
+                - k13 * x936 + k20 * x963 + k128 * x938 + s7 * x968 + c7 * x967;
+            let x970 = c6 * x964 - s6 * x959;
+            let x971 = k112 * x795 + k70 * x917 - k129 * x970;
+            let x972 = k71 * x936 - k70 * x937 - k1 * x963;
+            let x973 = k14 * x802 - k5 * x919 - k9 * (x799 + x803) + k73 * (x806 - x928)
+                - k72 * (x807 - x930) - c7 * x972 - s7 * x971
+                + k74 * (c7 * x971 - s7 * x972);
+            let x974 = k79 * x809 + k130 * (x794 + x804) + k17 * x917 - k13 * x937
+                - k12 * x963 - x938 - x973;
+            let x975 = k36 * x814 + k38 * x918 - k131 * (x788 - x789) - k34 * x935
+                - k33 * x943 + k82 * x959 - c6 * x969 - s6 * x974;
+            let x976 = k18 * x916 + k77 * x797 - k132 * (x793 + x804)
+                + k17 * (x809 - x919) + k15 * (x810 - x927) + k20 * x970 - x932
+                - k12 * x965 - k128 * x924 - c7 * x968 + s7 * x967;
+            let x977 = k83 * x813 + k133 * (x789 + x808) - k35 * x914 - k33 * x944
+                + k81 * x959 + x976;
+            let x978 = k46 * x817 + k42 * x915 - k134 * (x782 - x783) + k44 * x942
+                - k43 * x948 - k90 * x954 + s5 * x977 - k21 * x950 - c5 * x975;
+            let x979 = k38 * x791 - k36 * x913 + k135 * (x788 + x808)
+                + k35 * (x813 - x916) - k34 * (x814 - x918) - k81 * x963 - k82 * x964
+                + s6 * x969 - c6 * x974;
+            let x980 = k91 * x816 - k136 * (x783 + x811) + k92 * x954 - k45 * x910
+                - k43 * x949 + x950 - x979;
+            let x981 = k42 * x786 - k46 * x909 + k137 * (x782 + x811)
+                + k45 * (x816 - x913) + k44 * (x817 - x915) + k92 * x958 + k90 * x961
+                - x945 - c5 * x977 + k21 * x940 - s5 * x975;
+            let x982 = k96 * x818 - k53 * x912 + k138 * (x777 - x815)
+                + k139 * (x777 + x776) - k49 * x819 + k48 * x952 - k50 * x947
+                - k26 * x951 + s4 * x980 + c4 * x978;
+            let x983 = k140 * x559 + k99 * x818 + k100 * x820 + k141 * (x777 + x815)
+                - k142 * x778 - k143 * x780 - k48 * (x912 + x819) - c4 * x946 + s4 * x941
+                - x981 - k26 * (s4 * x946 + c4 * x941);
+            let x984 = k49 * x559 - k53 * x780 - k144 * (x776 - x815)
+                - k98 * (x820 - x909) - k97 * (x819 - x912) - k99 * x953 - k96 * x956
+                + x951 - c4 * x980 + s4 * x978;
+            let x985 = x627 - x825;
+            let x986 = qd4 * x774 + s4 * x628;
+            let x987 = x830 - x986;
+            let x988 = qd4 * x773 - c4 * x628;
+            let x989 = c5 * x627 + qd5 * x829 - s5 * x988;
+            let x990 = x836 - x989;
+            let x991 = qd5 * x826 - s5 * x627 - c5 * x988;
+            let x992 = c6 * x986 + qd6 * x835 + s6 * x991;
+            let x993 = x841 - x992;
+            let x994 = k112 * (x838 - x839) - k67 * x993;
+            let x995 = x992 + x841;
+            let x996 = k113 * (x839 - x842) + k71 * x995;
+            let x997 = c7 * x994 - s7 * x996;
+            let x998 = k114 * x834 - k19 * x990 + k115 * x997;
+            let x999 = x989 + x836;
+            let x1000 = s6 * x986 + qd6 * x831 - c6 * x991;
+            let x1001 = qd7 * x840 - c7 * x989 - s7 * x1000;
+            let x1002 = x845 + x1001;
+            let x1003 = qd7 * x837 - s7 * x989 + c7 * x1000;
+            let x1004 = x846 + x1003;
+            let x1005 = k71 * x1002 + k67 * x1004;
+            let x1006 = k116 * x844 - k117 * x999 + k115 * x1005;
+            let x1007 = k118 * (x828 + x827) + k32 * x987 - s6 * x1006 - c6 * x998;
+            let x1008 = x986 + x830;
+            let x1009 = x848 + x992;
+            let x1010 = x849 + x1000;
+            let x1011 = s7 * x994 + c7 * x996;
+            let x1012 = k119 * (x828 + x847) + k31 * x1008 - k120 * x1009 - k19 * x1010
+                - k115 * x1011;
+            let x1013 = s5 * x1012 + c5 * x1007;
+            let x1014 = k121 * x824 + k89 * x985 + x1013;
+            let x1015 = x627 + x825;
+            let x1016 = x852 + x989;
+            let x1017 = x853 + x991;
+            let x1018 = k31 * x1016 - k32 * x1017 + c6 * x1006 - s6 * x998;
+            let x1019 = k122 * x851 - k88 * x1015 - x1018;
+            let x1020 = x854 + x986;
+            let x1021 = x855 + x988;
+            let x1022 = s5 * x1007 - c5 * x1012;
+            let x1023 = k88 * x1020 + k89 * x1021 - x1022;
+            let x1024 = k7 * x577 + x625;
+            let x1025 = k63 * x573 - x626;
+            let x1026 = k7 * (c4 * x634) + s4 * x1025;
+            let x1027 = k62 * x851 + x1026 - k7 * x1015;
+            let x1028 = k7 * x1020 - x1024 + k6 * x1021;
+            let x1029 = c4 * x1025 - k7 * (s4 * x634);
+            let x1030 = k63 * x824 + k6 * x985 + x1029;
+            let x1031 = c5 * x1028 + s5 * x1030;
+            let x1032 = c5 * x1030 - s5 * x1028;
+            let x1033 = c6 * x1027 + s6 * x1032;
+            let x1034 = k123 * x844 - k71 * x999 - k1 * x1033;
+            let x1035 = k5 * x846 + k14 * x1003 - k124 * (x839 + x838) + k72 * x995
+                - k16 * x1002 + k74 * x1034;
+            let x1036 = k75 * x845 + k125 * (x839 + x842) - k73 * x993 - k16 * x1004
+                + x1034;
+            let x1037 = k126 * x849 + k127 * (x832 - x833) - k77 * x1000 + k15 * x999
+                + k13 * x1009 - k20 * x1031 + k128 * x1011 - s7 * x1036 + c7 * x1035;
+            let x1038 = c6 * x1032 - s6 * x1027;
+            let x1039 = k112 * x834 - k70 * x990 - k129 * x1038;
+            let x1040 = k71 * x1009 + k70 * x1010 - k1 * x1031;
+            let x1041 = k14 * x841 - k5 * x992 + k9 * (x838 - x842)
+                + k73 * (x845 - x1001) + k72 * (x846 - x1003) - c7 * x1040 + s7 * x1039
+                - k74 * (s7 * x1040 + c7 * x1039);
+            let x1042 = k79 * x848 - k130 * (x833 - x843) + k17 * x990 + k13 * x1010
+                - k12 * x1031 + x1011 - x1041;
+            let x1043 = k36 * x853 + k38 * x991 - k131 * (x827 - x828) + k34 * x1008
+                + k33 * x1016 + k82 * x1027 + s6 * x1042 - c6 * x1037;
+            let x1044 = k18 * x989 + k77 * x836 + k132 * (x832 - x843)
+                + k17 * (x848 - x992) - k15 * (x849 - x1000) + k12 * x1033 - x1005
+                - k20 * x1038 + k128 * x997 - c7 * x1036 - s7 * x1035;
+            let x1045 = k83 * x852 - k133 * (x828 - x847) + k33 * x1017 - k35 * x987
+                - k81 * x1027 + x1044;
+            let x1046 = k46 * x855 + k42 * x988 - k134 * (x822 - x823) - k90 * x1024
+                + k43 * x1020 - k44 * x1015 - s5 * x1045 - k21 * x1022 - c5 * x1043;
+            let x1047 = k38 * x830 - k36 * x986 - k135 * (x827 - x847)
+                + k35 * (x852 - x989) + k34 * (x853 - x991) + k82 * x1032 - k81 * x1031
+                - s6 * x1037 - c6 * x1042;
+            let x1048 = k91 * x854 + k136 * (x823 - x850) - k92 * x1024 + k45 * x985
+                + k43 * x1021 - x1022 - x1047;
+            let x1049 = k46 * x627 + k137 * (x822 - x850) - k42 * x825
+                + k44 * (x855 - x988) - k45 * (x854 - x986) + k90 * x1029 - k92 * x1026
+                + x1018 + c5 * x1045 + k21 * x1013 - s5 * x1043;
+            let x1050 = k138 * x573 + x567 * (k139 * x568 - k49 * x569) - k50 * x577
+                - k53 * x628 - k48 * x634 + k26 * x1023 - s4 * x1048 + c4 * x1046 - x713
+                - x716;
+            let x1051 = k142 * x573 + k51 * x577 + x568 * (k100 * x569 + k141 * x567)
+                + k48 * x633 + c4 * x1019 - s4 * x1014 + x1049 - x714
+                + k26 * (s4 * x1019 + c4 * x1014) - x715;
+            let x1052 = k145 * x573 + k53 * x577 + k97 * x630 - k99 * x625 - k96 * x626
+                - k98 * x632 + x1023 - c4 * x1048 - s4 * x1046;
+            let x1053 = x640 - x860;
+            let x1054 = qd5 * x859 + s5 * x641;
+            let x1055 = x866 - x1054;
+            let x1056 = qd5 * x856 - c5 * x641;
+            let x1057 = qd6 * x865 + c6 * x640 - s6 * x1056;
+            let x1058 = x871 - x1057;
+            let x1059 = k112 * (x868 - x869) + k67 * x1058;
+            let x1060 = x1057 + x871;
+            let x1061 = k113 * (x869 + x872) - k71 * x1060;
+            let x1062 = c7 * x1059 - s7 * x1061;
+            let x1063 = k114 * x864 + k19 * x1055 + k115 * x1062;
+            let x1064 = x1054 + x866;
+            let x1065 = qd6 * x861 - s6 * x640 - c6 * x1056;
+            let x1066 = qd7 * x870 - c7 * x1054 + s7 * x1065;
+            let x1067 = x875 + x1066;
+            let x1068 = qd7 * x867 + s7 * x1054 + c7 * x1065;
+            let x1069 = x876 + x1068;
+            let x1070 = k71 * x1067 - k67 * x1069;
+            let x1071 = k116 * x874 + k117 * x1064 - k115 * x1070;
+            let x1072 = k118 * (x858 + x857) + k32 * x1053 - s6 * x1071 - c6 * x1063;
+            let x1073 = x640 + x860;
+            let x1074 = x878 + x1057;
+            let x1075 = x879 + x1065;
+            let x1076 = s7 * x1059 + c7 * x1061;
+            let x1077 = k119 * (x858 - x877) - k31 * x1073 + k120 * x1074 - k19 * x1075
+                - k115 * x1076;
+            let x1078 = s5 * x1077 + c5 * x1072;
+            let x1079 = k121 * x584 - k89 * x589 + x1078;
+            let x1080 = x880 + x1054;
+            let x1081 = x881 + x1056;
+            let x1082 = k31 * x1080 + k32 * x1081 - c6 * x1071 + s6 * x1063;
+            let x1083 = k122 * x584 + k88 * x589 - x1082;
+            let x1084 = s5 * x1072 - c5 * x1077;
+            let x1085 = k89 * x646 - k88 * x647 - x1084;
+            let x1086 = k62 * x584 + k7 * x589 + x638;
+            let x1087 = k6 * x646 - k7 * x647;
+            let x1088 = k63 * x584 - k6 * x589 + x639;
+            let x1089 = c5 * x1087 + s5 * x1088;
+            let x1090 = c5 * x1088 - s5 * x1087;
+            let x1091 = c6 * x1086 - s6 * x1090;
+            let x1092 = k123 * x874 + k71 * x1064 + k1 * x1091;
+            let x1093 = k5 * x876 - k124 * (x869 + x868) + k14 * x1068 - k72 * x1060
+                + k16 * x1067 + k74 * x1092;
+            let x1094 = k75 * x875 - k125 * (x869 - x872) - k73 * x1058 + k16 * x1069
+                - x1092;
+            let x1095 = k126 * x879 + k127 * (x862 - x863) - k15 * x1064 - k77 * x1065
+                - k13 * x1074 - k20 * x1089 + k128 * x1076 + s7 * x1094 + c7 * x1093;
+            let x1096 = s6 * x1086 + c6 * x1090;
+            let x1097 = k112 * x864 + k70 * x1055 - k129 * x1096;
+            let x1098 = k71 * x1074 + k1 * x1089 - k70 * x1075;
+            let x1099 = k14 * x871 - k5 * x1057 - k9 * (x868 + x872)
+                + k73 * (x875 - x1066) - k72 * (x876 - x1068) - c7 * x1098 - s7 * x1097
+                + k74 * (c7 * x1097 - s7 * x1098);
+            let x1100 = k79 * x878 + k130 * (x863 + x873) + k17 * x1055 + k12 * x1089
+                - k13 * x1075 - x1076 - x1099;
+            let x1101 = k36 * x881 - k131 * (x857 - x858) + k38 * x1056 - k34 * x1073
+                - k33 * x1080 - k82 * x1086 - c6 * x1095 - s6 * x1100;
+            let x1102 = k18 * x1054 + k77 * x866 - k132 * (x862 + x873)
+                + k17 * (x878 - x1057) + k15 * (x879 - x1065) + k12 * x1091 + k20 * x1096
+                - x1070 - k128 * x1062 - c7 * x1094 + s7 * x1093;
+            let x1103 = k83 * x880 + k133 * (x858 + x877) + k35 * x1053 - k33 * x1081
+                - k81 * x1086 + x1102;
+            let x1104 = k36 * x640 - k38 * x860 - k135 * (x857 + x877)
+                + k34 * (x881 - x1056) - k35 * (x880 - x1054) + k82 * x1090 - k81 * x1089
+                + c6 * x1100 - s6 * x1095;
+            let x1105 = k44 * x589 + x578 * (k134 * x579 - k46 * x580) - k42 * x641
+                + k43 * x647 - s5 * x1103 + k21 * x1084 + x709 + c5 * x1101;
+            let x1106 = k45 * x589 - x579 * (k136 * x578 - k91 * x580) - k43 * x646
+                + x1084 + x1104 - x708;
+            let x1107 = k146 * x584 - k42 * x589 + k44 * x643 + k45 * x645 + k92 * x638
+                + k90 * x639 - x1082 - c5 * x1103 + k21 * x1078 - s5 * x1101;
+            let x1108 = k26 * x1085 + s4 * x1106 - c4 * x1105;
+            let x1109 = c4 * x1083 + s4 * x1079 + x711 - x1107 + k47 * x712
+                - k26 * (c4 * x1079 - s4 * x1083);
+            let x1110 = x1085 + c4 * x1106 + s4 * x1105;
+            let x1111 = x653 - x887;
+            let x1112 = qd6 * x886 - s6 * x654;
+            let x1113 = x892 - x1112;
+            let x1114 = k147 * (x890 + x889) + k0 * x1113;
+            let x1115 = x1112 + x892;
+            let x1116 = k148 * (x890 - x893) + k1 * x1115;
+            let x1117 = c7 * x1114 + s7 * x1116;
+            let x1118 = k149 * x885 + k20 * x1111 - x1117;
+            let x1119 = x653 + x887;
+            let x1120 = qd6 * x882 + c6 * x654;
+            let x1121 = qd7 * x891 - c7 * x653 - s7 * x1120;
+            let x1122 = x896 + x1121;
+            let x1123 = qd7 * x888 + s7 * x653 - c7 * x1120;
+            let x1124 = x897 + x1123;
+            let x1125 = k1 * x1122 - k0 * x1124;
+            let x1126 = k150 * x895 + k12 * x1119 - x1125;
+            let x1127 = x898 + x1112;
+            let x1128 = x899 + x1120;
+            let x1129 = s7 * x1114 - c7 * x1116;
+            let x1130 = k151 * x596 + k82 * x599 - x698 - s6 * x1126 + c6 * x1118;
+            let x1131 = k152 * x596 - k81 * x599 - k12 * x1127 - k20 * x1128 + x1129
+                - x697;
+            let x1132 = c5 * x1130 - s5 * x1131;
+            let x1133 = k32 * x659 + k31 * x660 - k7 * (c6 * x1126 + s6 * x1118);
+            let x1134 = s5 * x1130 + c5 * x1131;
+            let x1135 = k123 * x895 + k71 * x1119 + k1 * (s6 * x652);
+            let x1136 = k5 * x897 - k124 * (x889 - x890) + k14 * x1123 - k72 * x1115
+                + k16 * x1122 + k74 * x1135;
+            let x1137 = k75 * x896 + k125 * (x890 + x893) - k73 * x1113 + k16 * x1124
+                - x1135;
+            let x1138 = -k126 * x899 - k127 * (x884 + x883) + k77 * x1120 - k15 * x1119
+                - k13 * x1127 + k20 * x651 + k78 * x1129 + s7 * x1137 + c7 * x1136;
+            let x1139 = k112 * x885 + k70 * x1111 - k1 * (c6 * x652);
+            let x1140 = -k71 * x1127 - k70 * x1128 + k1 * x651;
+            let x1141 = k14 * x892 - k5 * x1112 - k9 * (x889 + x893)
+                + k73 * (x896 - x1121) - k72 * (x897 - x1123) + c7 * x1140 + s7 * x1139
+                - k74 * (c7 * x1139 - s7 * x1140);
+            let x1142 = -k79 * x898 - k130 * (x884 + x894) + k17 * x1111 - k13 * x1128
+                + k12 * x651 + k4 * x1129 + x1141;
+            let x1143 = k18 * x653 + k77 * x887 + k132 * (x883 - x894)
+                + k17 * (x898 - x1112) - k15 * (x899 - x1120)
+                - (k20 * c6 - k12 * s6) * x652 - k4 * x1125 - k78 * x1117 - c7 * x1137
+                + s7 * x1136;
+            let x1144 = k34 * x599 - x590 * (k131 * x591 - k36 * x592) + k38 * x654
+                - k33 * x660 + s6 * x1142 - c6 * x1138 - x701;
+            let x1145 = k35 * x599 + x591 * (k83 * x592 + k133 * x590) - k33 * x659
+                + x1143 - x700;
+            let x1146 = k6 * x1134 + c5 * x1144 - s5 * x1145;
+            let x1147 = k153 * x596 - k38 * x599 + k35 * x658 - k34 * x656 + k82 * x652
+                - k81 * x651 + s6 * x1138 + c6 * x1142;
+            let x1148 = k7 * x1134 - x1147;
+            let x1149 = k6 * x1132 - x1133 - c5 * x1145 - s5 * x1144;
+            let x1150 = k8 * x1134 - s4 * x1148 + c4 * x1146;
+            let x1151 = c4 * x1133 + k26 * (s4 * x1133) + k8 * (c4 * x1132)
+                - k7 * (s4 * x1132) + x1149;
+            let x1152 = k7 * x1134 - c4 * x1148 - s4 * x1146;
+            let x1153 = x663 - x904;
+            let x1154 = k147 * (x902 + x901) + k0 * x1153;
+            let x1155 = x663 + x904;
+            let x1156 = k148 * (x902 + x905) - k1 * x1155;
+            let x1157 = c7 * x1154 + s7 * x1156;
+            let x1158 = qd7 * x903 + s7 * x664;
+            let x1159 = x906 + x1158;
+            let x1160 = qd7 * x900 - c7 * x664;
+            let x1161 = x907 + x1160;
+            let x1162 = k1 * x1159 + k0 * x1161;
+            let x1163 = k149 * x606 - k20 * x611 + x693 - x1157;
+            let x1164 = k150 * x606 + k12 * x611 + x1162 + x692;
+            let x1165 = c6 * x1163 - s6 * x1164;
+            let x1166 = s7 * x1154 - c7 * x1156;
+            let x1167 = k20 * x669 - k12 * x670 - x1166;
+            let x1168 = s5 * x1167 + c5 * x1165;
+            let x1169 = c6 * x1164 + s6 * x1163;
+            let x1170 = c4 * x1168 - s4 * x1169;
+            let x1171 = s5 * x1165 - c5 * x1167;
+            let x1172 = k123 * x606 + k71 * x611 + k1 * x661;
+            let x1173 = k5 * x907 - k124 * (x901 - x902) + k72 * x1155 + k14 * x1160
+                - k16 * x1159 + k74 * x1172;
+            let x1174 = k75 * x906 - k125 * (x902 - x905) + k73 * x1153 - k16 * x1161
+                + x1172;
+            let x1175 = k112 * x606 - k70 * x611 + k1 * x662;
+            let x1176 = k70 * x669 - k71 * x670;
+            let x1177 = k5 * x663 - k14 * x904 - k9 * (x901 - x905)
+                - k73 * (x906 - x1158) - k72 * (x907 - x1160) - c7 * x1176 + s7 * x1175
+                - k74 * (s7 * x1176 + c7 * x1175);
+            let x1178 = k15 * x611 + x600 * (k18 * x602 + k127 * x601) - k154 * x664
+                - k13 * x670 - k78 * x1166 + s7 * x1174 - c7 * x1173 - x695;
+            let x1179 = k17 * x611 - x601 * (k79 * x602 + k130 * x600) + k13 * x669
+                - k4 * x1166 + x694 - x1177;
+            let x1180 = c6 * x1178 - s6 * x1179;
+            let x1181 = k155 * x606 + k77 * x611 - k15 * x666 - k17 * x668 + k12 * x661
+                + k20 * x662 + k4 * x1162 - k78 * x1157 + c7 * x1174 + s7 * x1173;
+            let x1182 = k6 * x1171 - s5 * x1181 + c5 * x1180;
+            let x1183 = c6 * x1179 + s6 * x1178;
+            let x1184 = k7 * x1171 + x1183;
+            let x1185 = c4 * x1182 - s4 * x1184;
+            let x1186 = k7 * x1169 - c5 * x1181 + k6 * x1168 - s5 * x1180;
+            let x1187 = k7 * (c4 * x1169 + s4 * x1168) - x1186;
+            let x1188 = k7 * x1171 - c4 * x1184 - s4 * x1182;
+            let x1189 = k147 * x618 - k0 * x621 + x685;
+            let x1190 = k148 * x618 + k1 * x621 + x684;
+            let x1191 = c7 * x1189 - s7 * x1190;
+            let x1192 = k0 * x682 - k1 * x683;
+            let x1193 = s6 * x1192 + c6 * x1191;
+            let x1194 = c7 * x1190 + s7 * x1189;
+            let x1195 = s5 * x1194 + c5 * x1193;
+            let x1196 = s6 * x1191 - c6 * x1192;
+            let x1197 = c4 * x1195 - s4 * x1196;
+            let x1198 = s5 * x1193 - c5 * x1194;
+            let x1199 = k72 * x621 - x612 * (k124 * x613 - k5 * x614) + k14 * x677
+                + k16 * x683 - x688;
+            let x1200 = k73 * x621 + x613 * (k75 * x614 + k125 * x612) + k16 * x682
+                - x687;
+            let x1201 = k78 * x1194 + c7 * x1199 + s7 * x1200;
+            let x1202 = k65 * x618 + k14 * x621 + k72 * x679 - k73 * x681 - x675
+                + k76 * x674;
+            let x1203 = k4 * x1194 - x1202;
+            let x1204 = c6 * x1201 - s6 * x1203;
+            let x1205 = k78 * x1191 - k4 * x1192 - s7 * x1199 + c7 * x1200;
+            let x1206 = k6 * x1198 - s5 * x1205 + c5 * x1204;
+            let x1207 = s6 * x1201 + c6 * x1203;
+            let x1208 = k7 * x1198 + x1207;
+            let x1209 = c4 * x1206 - s4 * x1208;
+            let x1210 = k7 * x1196 + k6 * x1195 - c5 * x1205 - s5 * x1204;
+            let x1211 = k7 * (c4 * x1196 + s4 * x1195) - x1210;
+            let x1212 = k7 * x1198 - c4 * x1208 - s4 * x1206;
+            let x1213 = -s2
+                * (k156 * x564 + k56 * x565 - qd2 * (k103 * x557 - k55 * x558)
+                    + c3 * x982 + s3 * x983 - x718)
                 - c2
-                    * (k158 * x564 + qd2 * (k55 * x557 - k102 * x558) - k57 * x565 - x934
-                        - x721) - x30 * x1233 - x65 * x1234 + x101 * x1235 - x129 * x1236
-                + x150 * x1237 + x166 * x1238 + x171 * x1239;
-            let x1241 = k149 * c2 + k150 * s2 + k159 * x564 - k54 * x565 + s3 * x932
-                - c3 * x933 + x166 * x1239;
-            let x1242 = x934 + x150 * x1239;
-            let x1243 = x931 + x129 * x1239;
-            let x1244 = x929 + x101 * x1239;
-            let x1245 = x926 - x65 * x1239;
-            let x1246 = x923 + x30 * x1239;
-            let x1247 = c2 * x1002 + s2 * (c3 * x1000 - s3 * x1001) + x178 * x1233
-                + x177 * x1234 - x176 * x1235 - x175 * x1236 - x174 * x1237
-                + x173 * x1238 - x172 * x1239;
-            let x1248 = -c3 * x1001 - s3 * x1000 - x28 * x1233 - x63 * x1234
-                + x99 * x1235 - x127 * x1236 + x147 * x1237 + k30 * (x160 * x1238)
-                + x173 * x1239;
-            let x1249 = x1002 + x147 * x1238 - x174 * x1239;
-            let x1250 = x999 - x127 * x1238 - x175 * x1239;
-            let x1251 = x997 + x99 * x1238 - x176 * x1239;
-            let x1252 = x994 - x63 * x1238 + x177 * x1239;
-            let x1253 = x991 + x28 * x1238 - x178 * x1239;
-            let x1254 = c2 * x1060 + s2 * (c3 * x1058 + s3 * x1059) + x196 * x1233
-                - x194 * x1234 - x192 * x1235 + x190 * x1236 - x188 * x1237
-                - x187 * x1238 - x185 * x1239;
-            let x1255 = s3 * x1058 - c3 * x1059 + x201 * x1233 - x200 * x1234
-                - x199 * x1235 + x198 * x1236 + x186 * x1237 + x197 * x1238
-                + x187 * x1239;
-            let x1256 = x1060 + x22 * x1233 - x57 * x1234 - x93 * x1235 + x122 * x1236
-                - x179 * x1237 - x186 * x1238 - x188 * x1239;
-            let x1257 = x1057 + x122 * x1237 - x198 * x1238 + x190 * x1239;
-            let x1258 = x1054 - x93 * x1237 + x199 * x1238 - x192 * x1239;
-            let x1259 = x1052 + x57 * x1237 - x200 * x1238 + x194 * x1239;
-            let x1260 = x1049 + x22 * x1237 - x201 * x1238 + x196 * x1239;
-            let x1261 = c2 * x1102 + s2 * (s3 * x1101 + c3 * x1100) + x244 * x1233
-                + x236 * x1234 - x228 * x1235 + x223 * x1236 + x221 * x1237
-                + x220 * x1238 + x218 * x1239;
-            let x1262 = c3 * x1101 - s3 * x1100 + x251 * x1233 + x249 * x1234
-                - x247 * x1235 - x246 * x1236 - x219 * x1237 + x245 * x1238
-                + x220 * x1239;
-            let x1263 = x1102 + x243 * x1233 - x235 * x1234 + x227 * x1235 + x216 * x1236
-                + x205 * x1237 - x219 * x1238 + x221 * x1239;
-            let x1264 = x1099 + x15 * x1233 - x50 * x1234 - x86 * x1235
-                + k30 * (x202 * x1236) - x216 * x1237 + x246 * x1238 - x223 * x1239;
-            let x1265 = x1097 + x86 * x1236 + x227 * x1237 - x247 * x1238 - x228 * x1239;
-            let x1266 = x1093 + x50 * x1236 - x235 * x1237 + x249 * x1238 + x236 * x1239;
-            let x1267 = x1091 + x15 * x1236 - x243 * x1237 - x251 * x1238 - x244 * x1239;
-            let x1268 = c2 * x1138
-                + s2 * (k8 * (c3 * x1121 + s3 * x1120) - s3 * x1137 + c3 * x1135)
-                + x310 * x1233 + x297 * x1234 + x287 * x1235 - x281 * x1236
-                - x279 * x1237 - x278 * x1238 - x276 * x1239;
-            let x1269 = k8 * (c3 * x1120 - s3 * x1121) - c3 * x1137 - s3 * x1135
-                + x316 * x1233 + x314 * x1234 + x313 * x1235 + x312 * x1236
-                + x277 * x1237 - x311 * x1238 - x278 * x1239;
-            let x1270 = x1138 + x309 * x1233 + x296 * x1234 - x286 * x1235 + x274 * x1236
-                - x261 * x1237 + x277 * x1238 - x279 * x1239;
-            let x1271 = x1136 - x306 * x1233 - x294 * x1234 + x268 * x1235 + x263 * x1236
-                - x274 * x1237 - x312 * x1238 + x281 * x1239;
-            let x1272 = x1133 - x10 * x1233 + x43 * x1234 - k30 * (x77 * x1235)
-                + x268 * x1236 + x286 * x1237 - x313 * x1238 - x287 * x1239;
-            let x1273 = x1131 - x43 * x1235 + x294 * x1236 + x296 * x1237 + x314 * x1238
-                + x297 * x1239;
-            let x1274 = x1127 - x10 * x1235 - x306 * x1236 - x309 * x1237 - x316 * x1238
-                - x310 * x1239;
-            let x1275 = c2 * x1162
-                + s2 * (k8 * (c3 * x1148 + s3 * x1147) - s3 * x1161 + c3 * x1159)
-                + x383 * x1233 + x369 * x1234 + x362 * x1235 - x356 * x1236
-                - x354 * x1237 - x353 * x1238 - x351 * x1239;
-            let x1276 = k8 * (c3 * x1147 - s3 * x1148) - c3 * x1161 - s3 * x1159
-                + x388 * x1233 + x387 * x1234 + x386 * x1235 + x385 * x1236
-                + x352 * x1237 - x384 * x1238 - x353 * x1239;
-            let x1277 = x1162 + x382 * x1233 + x368 * x1234 - x361 * x1235 + x349 * x1236
-                - x336 * x1237 + x352 * x1238 - x354 * x1239;
-            let x1278 = x1160 + x380 * x1233 - x366 * x1234 + x343 * x1235 + x338 * x1236
-                - x349 * x1237 - x385 * x1238 + x356 * x1239;
-            let x1279 = x1157 - x377 * x1233 + x332 * x1234 + x320 * x1235 + x343 * x1236
-                + x361 * x1237 - x386 * x1238 - x362 * x1239;
-            let x1280 = x1155 + x3 * x1233 - x317 * x1234 - x332 * x1235 + x366 * x1236
-                + x368 * x1237 + x387 * x1238 + x369 * x1239;
-            let x1281 = x1152 - x3 * x1234 - x377 * x1235 + x380 * x1236 - x382 * x1237
-                - x388 * x1238 - x383 * x1239;
-            let minv11 = x1170 + x1163 * x1163 * x1184 + x1190 * x1190 * x1196
-                + x1202 * x1202 * x1208 + x1212 * x1212 * x1218 + x1221 * x1221 * x1227
-                + x1228 * x1228 * minv77;
-            let x1282 = x1163 * x1184 - x1178 * x1190 * x1196 - x1202 * x1203 * x1208
-                - x1212 * x1213 * x1218 - x1221 * x1222 * x1227 - x1228 * x1229 * minv77;
-            let minv12 = -x1282;
-            let minv22 = x1184 + x1178 * x1178 * x1196 + x1203 * x1203 * x1208
-                + x1213 * x1213 * x1218 + x1222 * x1222 * x1227 + x1229 * x1229 * minv77;
-            let x1283 = x1190 * x1196 - x1191 * x1202 * x1208 - x1212 * x1214 * x1218
-                - x1221 * x1223 * x1227 - x1228 * x1230 * minv77;
-            let minv13 = -x1283;
-            let x1284 = x1178 * x1196 - x1191 * x1203 * x1208 - x1213 * x1214 * x1218
-                - x1222 * x1223 * x1227 - x1229 * x1230 * minv77;
-            let minv23 = -x1284;
-            let minv33 = x1196 + x1191 * x1191 * x1208 + x1214 * x1214 * x1218
-                + x1223 * x1223 * x1227 + x1230 * x1230 * minv77;
-            let x1285 = x1202 * x1208 - x1204 * x1212 * x1218 - x1221 * x1224 * x1227
-                - x1228 * x1231 * minv77;
-            let minv14 = -x1285;
-            let x1286 = x1203 * x1208 - x1204 * x1213 * x1218 - x1222 * x1224 * x1227
-                - x1229 * x1231 * minv77;
-            let minv24 = -x1286;
-            let x1287 = x1191 * x1208 - x1204 * x1214 * x1218 - x1223 * x1224 * x1227
-                - x1230 * x1231 * minv77;
-            let minv34 = -x1287;
-            let minv44 = x1208 + x1204 * x1204 * x1218 + x1224 * x1224 * x1227
-                + x1231 * x1231 * minv77;
-            let x1288 = x1212 * x1218 - x1215 * x1221 * x1227 - x1228 * x1232 * minv77;
-            let minv15 = -x1288;
-            let x1289 = x1213 * x1218 - x1215 * x1222 * x1227 - x1229 * x1232 * minv77;
-            let minv25 = -x1289;
-            let x1290 = x1214 * x1218 - x1215 * x1223 * x1227 - x1230 * x1232 * minv77;
-            let minv35 = -x1290;
-            let x1291 = x1204 * x1218 - x1215 * x1224 * x1227 - x1231 * x1232 * minv77;
-            let minv45 = -x1291;
-            let minv55 = x1218 + x1215 * x1215 * x1227 + x1232 * x1232 * minv77;
-            let x1292 = x1221 * x1227 - x1225 * x1228 * minv77;
-            let minv16 = -x1292;
-            let x1293 = x1222 * x1227 - x1225 * x1229 * minv77;
-            let minv26 = -x1293;
-            let x1294 = x1223 * x1227 - x1225 * x1230 * minv77;
-            let minv36 = -x1294;
-            let x1295 = x1224 * x1227 - x1225 * x1231 * minv77;
-            let minv46 = -x1295;
-            let x1296 = x1215 * x1227 - x1225 * x1232 * minv77;
-            let minv56 = -x1296;
-            let minv66 = x1227 + x1225 * x1225 * minv77;
-            let x1297 = x1228 * minv77;
-            let minv17 = -x1297;
-            let x1298 = x1229 * minv77;
-            let minv27 = -x1298;
-            let x1299 = x1230 * minv77;
-            let minv37 = -x1299;
-            let x1300 = x1231 * minv77;
-            let minv47 = -x1300;
-            let x1301 = x1232 * minv77;
-            let minv57 = -x1301;
-            let x1302 = x1225 * minv77;
-            let minv67 = -x1302;
-            let dqdd_dq12 = minv11 * x1240 + x1285 * x1243 + x1297 * x1246
-                - x1282 * x1241 - x1283 * x1242 - x1288 * x1244 - x1292 * x1245;
-            let dqdd_dq13 = x1282 * x1248 + x1283 * x1249 + x1285 * x1250 + x1288 * x1251
-                + x1292 * x1252 - minv11 * x1247 - x1297 * x1253;
-            let dqdd_dq14 = minv11 * x1254 + x1282 * x1255 + x1292 * x1259
-                - x1283 * x1256 - x1285 * x1257 - x1288 * x1258 - x1297 * x1260;
-            let dqdd_dq15 = minv11 * x1261 + x1285 * x1264 + x1297 * x1267
-                - x1282 * x1262 - x1283 * x1263 - x1288 * x1265 - x1292 * x1266;
-            let dqdd_dq16 = minv11 * x1268 + x1285 * x1271 + x1288 * x1272
-                + x1297 * x1274 - x1282 * x1269 - x1283 * x1270 - x1292 * x1273;
-            let dqdd_dq17 = minv11 * x1275 + x1285 * x1278 + x1288 * x1279
-                + x1297 * x1281 - x1282 * x1276 - x1283 * x1277 - x1292 * x1280;
-            let dqdd_dq22 = minv22 * x1241 + x1286 * x1243 + x1298 * x1246
-                - x1282 * x1240 - x1284 * x1242 - x1289 * x1244 - x1293 * x1245;
-            let dqdd_dq23 = x1282 * x1247 + x1284 * x1249 + x1286 * x1250 + x1289 * x1251
-                + x1293 * x1252 - minv22 * x1248 - x1298 * x1253;
-            let dqdd_dq24 = x1293 * x1259 - x1282 * x1254 - minv22 * x1255
-                - x1284 * x1256 - x1286 * x1257 - x1289 * x1258 - x1298 * x1260;
-            let dqdd_dq25 = minv22 * x1262 + x1286 * x1264 + x1298 * x1267
-                - x1282 * x1261 - x1284 * x1263 - x1289 * x1265 - x1293 * x1266;
-            let dqdd_dq26 = minv22 * x1269 + x1286 * x1271 + x1289 * x1272
-                + x1298 * x1274 - x1282 * x1268 - x1284 * x1270 - x1293 * x1273;
-            let dqdd_dq27 = minv22 * x1276 + x1286 * x1278 + x1289 * x1279
-                + x1298 * x1281 - x1282 * x1275 - x1284 * x1277 - x1293 * x1280;
-            let dqdd_dq32 = minv33 * x1242 + x1287 * x1243 + x1299 * x1246
-                - x1283 * x1240 - x1284 * x1241 - x1290 * x1244 - x1294 * x1245;
-            let dqdd_dq33 = x1283 * x1247 + x1284 * x1248 + x1287 * x1250 + x1290 * x1251
-                + x1294 * x1252 - minv33 * x1249 - x1299 * x1253;
-            let dqdd_dq34 = x1284 * x1255 + minv33 * x1256 + x1294 * x1259
-                - x1283 * x1254 - x1287 * x1257 - x1290 * x1258 - x1299 * x1260;
-            let dqdd_dq35 = minv33 * x1263 + x1287 * x1264 + x1299 * x1267
-                - x1283 * x1261 - x1284 * x1262 - x1290 * x1265 - x1294 * x1266;
-            let dqdd_dq36 = minv33 * x1270 + x1287 * x1271 + x1290 * x1272
-                + x1299 * x1274 - x1283 * x1268 - x1284 * x1269 - x1294 * x1273;
-            let dqdd_dq37 = minv33 * x1277 + x1287 * x1278 + x1290 * x1279
-                + x1299 * x1281 - x1283 * x1275 - x1284 * x1276 - x1294 * x1280;
-            let dqdd_dq42 = x1300 * x1246 - x1285 * x1240 - x1286 * x1241 - x1287 * x1242
-                - minv44 * x1243 - x1291 * x1244 - x1295 * x1245;
-            let dqdd_dq43 = x1285 * x1247 + x1286 * x1248 + x1287 * x1249 + x1291 * x1251
-                + x1295 * x1252 - minv44 * x1250 - x1300 * x1253;
-            let dqdd_dq44 = x1286 * x1255 + minv44 * x1257 + x1295 * x1259
-                - x1285 * x1254 - x1287 * x1256 - x1291 * x1258 - x1300 * x1260;
-            let dqdd_dq45 = x1300 * x1267 - x1285 * x1261 - x1286 * x1262 - x1287 * x1263
-                - minv44 * x1264 - x1291 * x1265 - x1295 * x1266;
-            let dqdd_dq46 = x1291 * x1272 + x1300 * x1274 - x1285 * x1268 - x1286 * x1269
-                - x1287 * x1270 - minv44 * x1271 - x1295 * x1273;
-            let dqdd_dq47 = x1291 * x1279 + x1300 * x1281 - x1285 * x1275 - x1286 * x1276
-                - x1287 * x1277 - minv44 * x1278 - x1295 * x1280;
-            let dqdd_dq52 = x1291 * x1243 + minv55 * x1244 + x1301 * x1246
-                - x1288 * x1240 - x1289 * x1241 - x1290 * x1242 - x1296 * x1245;
-            let dqdd_dq53 = x1288 * x1247 + x1289 * x1248 + x1290 * x1249 + x1291 * x1250
-                + x1296 * x1252 - minv55 * x1251 - x1301 * x1253;
-            let dqdd_dq54 = x1289 * x1255 + minv55 * x1258 + x1296 * x1259
-                - x1288 * x1254 - x1290 * x1256 - x1291 * x1257 - x1301 * x1260;
-            let dqdd_dq55 = x1291 * x1264 + minv55 * x1265 + x1301 * x1267
-                - x1288 * x1261 - x1289 * x1262 - x1290 * x1263 - x1296 * x1266;
-            let dqdd_dq56 = x1291 * x1271 + x1301 * x1274 - x1288 * x1268 - x1289 * x1269
-                - x1290 * x1270 - minv55 * x1272 - x1296 * x1273;
-            let dqdd_dq57 = x1291 * x1278 + x1301 * x1281 - x1288 * x1275 - x1289 * x1276
-                - x1290 * x1277 - minv55 * x1279 - x1296 * x1280;
-            let dqdd_dq62 = x1295 * x1243 + minv66 * x1245 + x1302 * x1246
-                - x1292 * x1240 - x1293 * x1241 - x1294 * x1242 - x1296 * x1244;
-            let dqdd_dq63 = x1292 * x1247 + x1293 * x1248 + x1294 * x1249 + x1295 * x1250
-                + x1296 * x1251 - minv66 * x1252 - x1302 * x1253;
-            let dqdd_dq64 = x1293 * x1255 - x1292 * x1254 - x1294 * x1256 - x1295 * x1257
-                - x1296 * x1258 - minv66 * x1259 - x1302 * x1260;
-            let dqdd_dq65 = x1295 * x1264 + minv66 * x1266 + x1302 * x1267
-                - x1292 * x1261 - x1293 * x1262 - x1294 * x1263 - x1296 * x1265;
-            let dqdd_dq66 = x1295 * x1271 + x1296 * x1272 + minv66 * x1273
-                + x1302 * x1274 - x1292 * x1268 - x1293 * x1269 - x1294 * x1270;
-            let dqdd_dq67 = x1295 * x1278 + x1296 * x1279 + minv66 * x1280
-                + x1302 * x1281 - x1292 * x1275 - x1293 * x1276 - x1294 * x1277;
-            let dqdd_dq72 = x1300 * x1243 - x1297 * x1240 - x1298 * x1241 - x1299 * x1242
-                - x1301 * x1244 - x1302 * x1245 - minv77 * x1246;
-            let dqdd_dq73 = x1297 * x1247 + x1298 * x1248 + x1299 * x1249 + x1300 * x1250
-                + x1301 * x1251 + x1302 * x1252 + minv77 * x1253;
-            let dqdd_dq74 = x1298 * x1255 + x1302 * x1259 + minv77 * x1260
-                - x1297 * x1254 - x1299 * x1256 - x1300 * x1257 - x1301 * x1258;
-            let dqdd_dq75 = x1300 * x1264 - x1297 * x1261 - x1298 * x1262 - x1299 * x1263
-                - x1301 * x1265 - x1302 * x1266 - minv77 * x1267;
-            let dqdd_dq76 = x1300 * x1271 + x1301 * x1272 - x1297 * x1268 - x1298 * x1269
-                - x1299 * x1270 - x1302 * x1273 - minv77 * x1274;
-            let dqdd_dq77 = x1300 * x1278 + x1301 * x1279 - x1297 * x1275 - x1298 * x1276
-                - x1299 * x1277 - x1302 * x1280 - minv77 * x1281;
-            let dqdd_dqd11 = x389 * minv11 - x552 * x1297 + x422 * x1282 + x453 * x1283
-                + x515 * x1288 - x485 * x1285 - x540 * x1292;
-            let dqdd_dqd12 = x553 * x1297 + x396 * minv11 + x423 * x1282 + x489 * x1285
-                + x542 * x1292 - x458 * x1283 - x518 * x1288;
-            let dqdd_dqd13 = x554 * x1297 + x402 * minv11 + x430 * x1282 + x459 * x1283
-                + x544 * x1292 - x493 * x1285 - x521 * x1288;
-            let dqdd_dqd14 = x466 * x1283 - x555 * x1297 + x494 * x1285 + x524 * x1288
-                + x546 * x1292 - x407 * minv11 - x436 * x1282;
-            let dqdd_dqd15 = x411 * minv11 - x556 * x1297 + x441 * x1282 + x472 * x1283
-                - x501 * x1285 - x525 * x1288 - x548 * x1292;
-            let dqdd_dqd16 = x532 * x1288 - x550 * x1297 + x549 * x1292 - x414 * minv11
-                - x445 * x1282 - x477 * x1283 - x507 * x1285;
-            let dqdd_dqd17 = x512 * x1285 + x538 * x1288 - x416 * minv11 - x448 * x1282
-                - x481 * x1283 - x551 * x1292;
-            let dqdd_dqd21 = x453 * x1284 - x552 * x1298 + x515 * x1289 - x389 * x1282
-                - x422 * minv22 - x485 * x1286 - x540 * x1293;
-            let dqdd_dqd22 = x553 * x1298 + x489 * x1286 + x542 * x1293 - x396 * x1282
-                - x423 * minv22 - x458 * x1284 - x518 * x1289;
-            let dqdd_dqd23 = x554 * x1298 + x459 * x1284 + x544 * x1293 - x402 * x1282
-                - x430 * minv22 - x493 * x1286 - x521 * x1289;
-            let dqdd_dqd24 = x407 * x1282 - x555 * x1298 + x436 * minv22 + x466 * x1284
-                + x494 * x1286 + x524 * x1289 + x546 * x1293;
-            let dqdd_dqd25 = x472 * x1284 - x556 * x1298 - x411 * x1282 - x441 * minv22
-                - x501 * x1286 - x525 * x1289 - x548 * x1293;
-            let dqdd_dqd26 = x414 * x1282 - x550 * x1298 + x445 * minv22 + x532 * x1289
-                + x549 * x1293 - x477 * x1284 - x507 * x1286;
-            let dqdd_dqd27 = x416 * x1282 + x448 * minv22 + x512 * x1286 + x538 * x1289
-                - x481 * x1284 - x551 * x1293;
-            let dqdd_dqd31 = x422 * x1284 - x552 * x1299 + x515 * x1290 - x389 * x1283
-                - x453 * minv33 - x485 * x1287 - x540 * x1294;
-            let dqdd_dqd32 = x553 * x1299 + x423 * x1284 + x458 * minv33 + x489 * x1287
-                + x542 * x1294 - x396 * x1283 - x518 * x1290;
-            let dqdd_dqd33 = x554 * x1299 + x430 * x1284 + x544 * x1294 - x402 * x1283
-                - x459 * minv33 - x493 * x1287 - x521 * x1290;
-            let dqdd_dqd34 = x407 * x1283 - x555 * x1299 + x494 * x1287 + x524 * x1290
-                + x546 * x1294 - x436 * x1284 - x466 * minv33;
-            let dqdd_dqd35 = x441 * x1284 - x556 * x1299 - x411 * x1283 - x472 * minv33
-                - x501 * x1287 - x525 * x1290 - x548 * x1294;
-            let dqdd_dqd36 = x414 * x1283 - x550 * x1299 + x477 * minv33 + x532 * x1290
-                + x549 * x1294 - x445 * x1284 - x507 * x1287;
-            let dqdd_dqd37 = x416 * x1283 + x481 * minv33 + x512 * x1287 + x538 * x1290
-                - x448 * x1284 - x551 * x1294;
-            let dqdd_dqd41 = x422 * x1286 - x552 * x1300 + x453 * x1287 + x485 * minv44
-                + x515 * x1291 - x389 * x1285 - x540 * x1295;
-            let dqdd_dqd42 = x553 * x1300 + x423 * x1286 + x542 * x1295 - x396 * x1285
-                - x458 * x1287 - x489 * minv44 - x518 * x1291;
-            let dqdd_dqd43 = x554 * x1300 + x430 * x1286 + x459 * x1287 + x493 * minv44
-                + x544 * x1295 - x402 * x1285 - x521 * x1291;
-            let dqdd_dqd44 = x407 * x1285 - x555 * x1300 + x466 * x1287 + x524 * x1291
-                + x546 * x1295 - x436 * x1286 - x494 * minv44;
-            let dqdd_dqd45 = x441 * x1286 - x556 * x1300 + x472 * x1287 + x501 * minv44
-                - x411 * x1285 - x525 * x1291 - x548 * x1295;
-            let dqdd_dqd46 = x414 * x1285 - x550 * x1300 + x507 * minv44 + x532 * x1291
-                + x549 * x1295 - x445 * x1286 - x477 * x1287;
-            let dqdd_dqd47 = x416 * x1285 + x538 * x1291 - x448 * x1286 - x481 * x1287
-                - x512 * minv44 - x551 * x1295;
-            let dqdd_dqd51 = x422 * x1289 - x552 * x1301 + x453 * x1290 - x389 * x1288
-                - x485 * x1291 - x515 * minv55 - x540 * x1296;
-            let dqdd_dqd52 = x553 * x1301 + x423 * x1289 + x489 * x1291 + x518 * minv55
-                + x542 * x1296 - x396 * x1288 - x458 * x1290;
-            let dqdd_dqd53 = x554 * x1301 + x430 * x1289 + x459 * x1290 + x521 * minv55
-                + x544 * x1296 - x402 * x1288 - x493 * x1291;
-            let dqdd_dqd54 = x407 * x1288 - x555 * x1301 + x466 * x1290 + x494 * x1291
-                + x546 * x1296 - x436 * x1289 - x524 * minv55;
-            let dqdd_dqd55 = x441 * x1289 - x556 * x1301 + x472 * x1290 + x525 * minv55
-                - x411 * x1288 - x501 * x1291 - x548 * x1296;
-            let dqdd_dqd56 = x414 * x1288 - x550 * x1301 + x549 * x1296 - x445 * x1289
-                - x477 * x1290 - x507 * x1291 - x532 * minv55;
-            let dqdd_dqd57 = x416 * x1288 + x512 * x1291 - x448 * x1289 - x481 * x1290
-                - x538 * minv55 - x551 * x1296;
-            let dqdd_dqd61 = x422 * x1293 - x552 * x1302 + x453 * x1294 + x515 * x1296
-                + x540 * minv66 - x389 * x1292 - x485 * x1295;
-            let dqdd_dqd62 = x553 * x1302 + x423 * x1293 + x489 * x1295 - x396 * x1292
-                - x458 * x1294 - x518 * x1296 - x542 * minv66;
-            let dqdd_dqd63 = x554 * x1302 + x430 * x1293 + x459 * x1294 - x402 * x1292
-                - x493 * x1295 - x521 * x1296 - x544 * minv66;
-            let dqdd_dqd64 = x407 * x1292 - x555 * x1302 + x466 * x1294 + x494 * x1295
-                + x524 * x1296 - x436 * x1293 - x546 * minv66;
-            let dqdd_dqd65 = x441 * x1293 - x556 * x1302 + x472 * x1294 + x548 * minv66
-                - x411 * x1292 - x501 * x1295 - x525 * x1296;
-            let dqdd_dqd66 = x414 * x1292 - x550 * x1302 + x532 * x1296 - x445 * x1293
-                - x477 * x1294 - x507 * x1295 - x549 * minv66;
-            let dqdd_dqd67 = x416 * x1292 + x512 * x1295 + x538 * x1296 + x551 * minv66
-                - x448 * x1293 - x481 * x1294;
-            let dqdd_dqd71 = x552 * minv77 + x422 * x1298 + x453 * x1299 + x515 * x1301
-                - x389 * x1297 - x485 * x1300 - x540 * x1302;
-            let dqdd_dqd72 = x423 * x1298 - x553 * minv77 + x489 * x1300 + x542 * x1302
-                - x396 * x1297 - x458 * x1299 - x518 * x1301;
-            let dqdd_dqd73 = x430 * x1298 - x554 * minv77 + x459 * x1299 + x544 * x1302
-                - x402 * x1297 - x493 * x1300 - x521 * x1301;
-            let dqdd_dqd74 = x555 * minv77 + x407 * x1297 + x466 * x1299 + x494 * x1300
-                + x524 * x1301 + x546 * x1302 - x436 * x1298;
-            let dqdd_dqd75 = x556 * minv77 + x441 * x1298 + x472 * x1299 - x411 * x1297
-                - x501 * x1300 - x525 * x1301 - x548 * x1302;
-            let dqdd_dqd76 = x550 * minv77 + x414 * x1297 + x532 * x1301 + x549 * x1302
-                - x445 * x1298 - x477 * x1299 - x507 * x1300;
-            let dqdd_dqd77 = x416 * x1297 + x512 * x1300 + x538 * x1301 - x448 * x1298
-                - x481 * x1299 - x551 * x1302;
+                    * (k157 * x564 + qd2 * (k55 * x557 - k102 * x558) - k57 * x565 - x984
+                        - x721) - x30 * x766 - x65 * x767 + x101 * x768 - x129 * x769
+                + x150 * x770 + x166 * x771 + x171 * x772;
+            let x1214 = k109 * c2 + k110 * s2 + k158 * x564 - k54 * x565 + s3 * x982
+                - c3 * x983 + x166 * x772;
+            let x1215 = x984 + x150 * x772;
+            let x1216 = x981 + x129 * x772;
+            let x1217 = x979 + x101 * x772;
+            let x1218 = x976 - x65 * x772;
+            let x1219 = x973 + x30 * x772;
+            let x1220 = c2 * x1052 + s2 * (c3 * x1050 - s3 * x1051) + x178 * x766
+                + x177 * x767 - x176 * x768 - x175 * x769 - x174 * x770 + x173 * x771
+                - x172 * x772;
+            let x1221 = -c3 * x1051 - s3 * x1050 - x28 * x766 - x63 * x767 + x99 * x768
+                - x127 * x769 + x147 * x770 + k30 * (x160 * x771) + x173 * x772;
+            let x1222 = x1052 + x147 * x771 - x174 * x772;
+            let x1223 = x1049 - x127 * x771 - x175 * x772;
+            let x1224 = x1047 + x99 * x771 - x176 * x772;
+            let x1225 = x1044 - x63 * x771 + x177 * x772;
+            let x1226 = x1041 + x28 * x771 - x178 * x772;
+            let x1227 = c2 * x1110 + s2 * (c3 * x1108 + s3 * x1109) + x196 * x766
+                - x194 * x767 - x192 * x768 + x190 * x769 - x188 * x770 - x187 * x771
+                - x185 * x772;
+            let x1228 = s3 * x1108 - c3 * x1109 + x201 * x766 - x200 * x767 - x199 * x768
+                + x198 * x769 + x186 * x770 + x197 * x771 + x187 * x772;
+            let x1229 = x1110 + x22 * x766 - x57 * x767 - x93 * x768 + x122 * x769
+                - x179 * x770 - x186 * x771 - x188 * x772;
+            let x1230 = x1107 + x122 * x770 - x198 * x771 + x190 * x772;
+            let x1231 = x1104 - x93 * x770 + x199 * x771 - x192 * x772;
+            let x1232 = x1102 + x57 * x770 - x200 * x771 + x194 * x772;
+            let x1233 = x1099 + x22 * x770 - x201 * x771 + x196 * x772;
+            let x1234 = c2 * x1152 + s2 * (s3 * x1151 + c3 * x1150) + x244 * x766
+                + x236 * x767 - x228 * x768 + x223 * x769 + x221 * x770 + x220 * x771
+                + x218 * x772;
+            let x1235 = c3 * x1151 - s3 * x1150 + x251 * x766 + x249 * x767 - x247 * x768
+                - x246 * x769 - x219 * x770 + x245 * x771 + x220 * x772;
+            let x1236 = x1152 + x243 * x766 - x235 * x767 + x227 * x768 + x216 * x769
+                + x205 * x770 - x219 * x771 + x221 * x772;
+            let x1237 = x1149 + x15 * x766 - x50 * x767 - x86 * x768
+                + k30 * (x202 * x769) - x216 * x770 + x246 * x771 - x223 * x772;
+            let x1238 = x1147 + x86 * x769 + x227 * x770 - x247 * x771 - x228 * x772;
+            let x1239 = x1143 + x50 * x769 - x235 * x770 + x249 * x771 + x236 * x772;
+            let x1240 = x1141 + x15 * x769 - x243 * x770 - x251 * x771 - x244 * x772;
+            let x1241 = c2 * x1188
+                + s2 * (k8 * (c3 * x1171 + s3 * x1170) - s3 * x1187 + c3 * x1185)
+                + x310 * x766 + x297 * x767 + x287 * x768 - x281 * x769 - x279 * x770
+                - x278 * x771 - x276 * x772;
+            let x1242 = k8 * (c3 * x1170 - s3 * x1171) - c3 * x1187 - s3 * x1185
+                + x316 * x766 + x314 * x767 + x313 * x768 + x312 * x769 + x277 * x770
+                - x311 * x771 - x278 * x772;
+            let x1243 = x1188 + x309 * x766 + x296 * x767 - x286 * x768 + x274 * x769
+                - x261 * x770 + x277 * x771 - x279 * x772;
+            let x1244 = x1186 - x306 * x766 - x294 * x767 + x268 * x768 + x263 * x769
+                - x274 * x770 - x312 * x771 + x281 * x772;
+            let x1245 = x1183 - x10 * x766 + x43 * x767 - k30 * (x77 * x768)
+                + x268 * x769 + x286 * x770 - x313 * x771 - x287 * x772;
+            let x1246 = x1181 - x43 * x768 + x294 * x769 + x296 * x770 + x314 * x771
+                + x297 * x772;
+            let x1247 = x1177 - x10 * x768 - x306 * x769 - x309 * x770 - x316 * x771
+                - x310 * x772;
+            let x1248 = c2 * x1212
+                + s2 * (k8 * (c3 * x1198 + s3 * x1197) - s3 * x1211 + c3 * x1209)
+                + x383 * x766 + x369 * x767 + x362 * x768 - x356 * x769 - x354 * x770
+                - x353 * x771 - x351 * x772;
+            let x1249 = k8 * (c3 * x1197 - s3 * x1198) - c3 * x1211 - s3 * x1209
+                + x388 * x766 + x387 * x767 + x386 * x768 + x385 * x769 + x352 * x770
+                - x384 * x771 - x353 * x772;
+            let x1250 = x1212 + x382 * x766 + x368 * x767 - x361 * x768 + x349 * x769
+                - x336 * x770 + x352 * x771 - x354 * x772;
+            let x1251 = x1210 + x380 * x766 - x366 * x767 + x343 * x768 + x338 * x769
+                - x349 * x770 - x385 * x771 + x356 * x772;
+            let x1252 = x1207 - x377 * x766 + x332 * x767 + x320 * x768 + x343 * x769
+                + x361 * x770 - x386 * x771 - x362 * x772;
+            let x1253 = x1205 + x3 * x766 - x317 * x767 - x332 * x768 + x366 * x769
+                + x368 * x770 + x387 * x771 + x369 * x772;
+            let x1254 = x1202 - x3 * x767 - x377 * x768 + x380 * x769 - x382 * x770
+                - x388 * x771 - x383 * x772;
+            let x1255 = x724 - x723 * x731;
+            let x1256 = x725 - x723 * x732 - x1255 * x738;
+            let x1257 = x726 - x723 * x733 - x1255 * x739 - x1256 * x746;
+            let x1258 = x727 - x723 * x734 - x1255 * x740 - x1256 * x747 - x1257 * x753;
+            let x1259 = x728 - x723 * x735 - x1255 * x741 - x1256 * x748 - x1257 * x754
+                - x1258 * x760;
+            let x1260 = x732 - x731 * x738;
+            let x1261 = x733 - x731 * x739 - x1260 * x746;
+            let x1262 = x734 - x731 * x740 - x1260 * x747 - x1261 * x753;
+            let x1263 = x735 - x731 * x741 - x1260 * x748 - x1261 * x754 - x1262 * x760;
+            let x1264 = x739 - x738 * x746;
+            let x1265 = x740 - x738 * x747 - x1264 * x753;
+            let x1266 = x741 - x738 * x748 - x1264 * x754 - x1265 * x760;
+            let x1267 = x747 - x746 * x753;
+            let x1268 = x748 - x746 * x754 - x1267 * x760;
+            let x1269 = x754 - x753 * x760;
+            let x1270 = k159 / pivot2;
+            let x1271 = k159 / pivot3;
+            let x1272 = k159 / pivot4;
+            let x1273 = k159 / pivot5;
+            let x1274 = k159 / pivot6;
+            let minv77 = k159 / pivot7;
+            let minv11 = k159 / pivot1 + x723 * x723 * x1270 + x1255 * x1255 * x1271
+                + x1256 * x1256 * x1272 + x1257 * x1257 * x1273 + x1258 * x1258 * x1274
+                + x1259 * x1259 * minv77;
+            let x1275 = x723 * x1270 - x731 * x1255 * x1271 - x1256 * x1260 * x1272
+                - x1257 * x1261 * x1273 - x1258 * x1262 * x1274 - x1259 * x1263 * minv77;
+            let minv12 = -x1275;
+            let minv22 = x1270 + x731 * x731 * x1271 + x1260 * x1260 * x1272
+                + x1261 * x1261 * x1273 + x1262 * x1262 * x1274 + x1263 * x1263 * minv77;
+            let x1276 = x1255 * x1271 - x738 * x1256 * x1272 - x1257 * x1264 * x1273
+                - x1258 * x1265 * x1274 - x1259 * x1266 * minv77;
+            let minv13 = -x1276;
+            let x1277 = x731 * x1271 - x738 * x1260 * x1272 - x1261 * x1264 * x1273
+                - x1262 * x1265 * x1274 - x1263 * x1266 * minv77;
+            let minv23 = -x1277;
+            let minv33 = x1271 + x738 * x738 * x1272 + x1264 * x1264 * x1273
+                + x1265 * x1265 * x1274 + x1266 * x1266 * minv77;
+            let x1278 = x1256 * x1272 - x746 * x1257 * x1273 - x1258 * x1267 * x1274
+                - x1259 * x1268 * minv77;
+            let minv14 = -x1278;
+            let x1279 = x1260 * x1272 - x746 * x1261 * x1273 - x1262 * x1267 * x1274
+                - x1263 * x1268 * minv77;
+            let minv24 = -x1279;
+            let x1280 = x738 * x1272 - x746 * x1264 * x1273 - x1265 * x1267 * x1274
+                - x1266 * x1268 * minv77;
+            let minv34 = -x1280;
+            let minv44 = x1272 + x746 * x746 * x1273 + x1267 * x1267 * x1274
+                + x1268 * x1268 * minv77;
+            let x1281 = x1257 * x1273 - x753 * x1258 * x1274 - x1259 * x1269 * minv77;
+            let minv15 = -x1281;
+            let x1282 = x1261 * x1273 - x753 * x1262 * x1274 - x1263 * x1269 * minv77;
+            let minv25 = -x1282;
+            let x1283 = x1264 * x1273 - x753 * x1265 * x1274 - x1266 * x1269 * minv77;
+            let minv35 = -x1283;
+            let x1284 = x746 * x1273 - x753 * x1267 * x1274 - x1268 * x1269 * minv77;
+            let minv45 = -x1284;
+            let minv55 = x1273 + x753 * x753 * x1274 + x1269 * x1269 * minv77;
+            let x1285 = x1258 * x1274 - x760 * x1259 * minv77;
+            let minv16 = -x1285;
+            let x1286 = x1262 * x1274 - x760 * x1263 * minv77;
+            let minv26 = -x1286;
+            let x1287 = x1265 * x1274 - x760 * x1266 * minv77;
+            let minv36 = -x1287;
+            let x1288 = x1267 * x1274 - x760 * x1268 * minv77;
+            let minv46 = -x1288;
+            let x1289 = x753 * x1274 - x760 * x1269 * minv77;
+            let minv56 = -x1289;
+            let minv66 = x1274 + x760 * x760 * minv77;
+            let x1290 = x1259 * minv77;
+            let minv17 = -x1290;
+            let x1291 = x1263 * minv77;
+            let minv27 = -x1291;
+            let x1292 = x1266 * minv77;
+            let minv37 = -x1292;
+            let x1293 = x1268 * minv77;
+            let minv47 = -x1293;
+            let x1294 = x1269 * minv77;
+            let minv57 = -x1294;
+            let x1295 = x760 * minv77;
+            let minv67 = -x1295;
+            let dqdd_dq12 = minv11 * x1213 + x1278 * x1216 + x1290 * x1219
+                - x1275 * x1214 - x1276 * x1215 - x1281 * x1217 - x1285 * x1218;
+            let dqdd_dq13 = x1275 * x1221 + x1276 * x1222 + x1278 * x1223 + x1281 * x1224
+                + x1285 * x1225 - minv11 * x1220 - x1290 * x1226;
+            let dqdd_dq14 = minv11 * x1227 + x1275 * x1228 + x1285 * x1232
+                - x1276 * x1229 - x1278 * x1230 - x1281 * x1231 - x1290 * x1233;
+            let dqdd_dq15 = minv11 * x1234 + x1278 * x1237 + x1290 * x1240
+                - x1275 * x1235 - x1276 * x1236 - x1281 * x1238 - x1285 * x1239;
+            let dqdd_dq16 = minv11 * x1241 + x1278 * x1244 + x1281 * x1245
+                + x1290 * x1247 - x1275 * x1242 - x1276 * x1243 - x1285 * x1246;
+            let dqdd_dq17 = minv11 * x1248 + x1278 * x1251 + x1281 * x1252
+                + x1290 * x1254 - x1275 * x1249 - x1276 * x1250 - x1285 * x1253;
+            let dqdd_dq22 = minv22 * x1214 + x1279 * x1216 + x1291 * x1219
+                - x1275 * x1213 - x1277 * x1215 - x1282 * x1217 - x1286 * x1218;
+            let dqdd_dq23 = x1275 * x1220 + x1277 * x1222 + x1279 * x1223 + x1282 * x1224
+                + x1286 * x1225 - minv22 * x1221 - x1291 * x1226;
+            let dqdd_dq24 = x1286 * x1232 - x1275 * x1227 - minv22 * x1228
+                - x1277 * x1229 - x1279 * x1230 - x1282 * x1231 - x1291 * x1233;
+            let dqdd_dq25 = minv22 * x1235 + x1279 * x1237 + x1291 * x1240
+                - x1275 * x1234 - x1277 * x1236 - x1282 * x1238 - x1286 * x1239;
+            let dqdd_dq26 = minv22 * x1242 + x1279 * x1244 + x1282 * x1245
+                + x1291 * x1247 - x1275 * x1241 - x1277 * x1243 - x1286 * x1246;
+            let dqdd_dq27 = minv22 * x1249 + x1279 * x1251 + x1282 * x1252
+                + x1291 * x1254 - x1275 * x1248 - x1277 * x1250 - x1286 * x1253;
+            let dqdd_dq32 = minv33 * x1215 + x1280 * x1216 + x1292 * x1219
+                - x1276 * x1213 - x1277 * x1214 - x1283 * x1217 - x1287 * x1218;
+            let dqdd_dq33 = x1276 * x1220 + x1277 * x1221 + x1280 * x1223 + x1283 * x1224
+                + x1287 * x1225 - minv33 * x1222 - x1292 * x1226;
+            let dqdd_dq34 = x1277 * x1228 + minv33 * x1229 + x1287 * x1232
+                - x1276 * x1227 - x1280 * x1230 - x1283 * x1231 - x1292 * x1233;
+            let dqdd_dq35 = minv33 * x1236 + x1280 * x1237 + x1292 * x1240
+                - x1276 * x1234 - x1277 * x1235 - x1283 * x1238 - x1287 * x1239;
+            let dqdd_dq36 = minv33 * x1243 + x1280 * x1244 + x1283 * x1245
+                + x1292 * x1247 - x1276 * x1241 - x1277 * x1242 - x1287 * x1246;
+            let dqdd_dq37 = minv33 * x1250 + x1280 * x1251 + x1283 * x1252
+                + x1292 * x1254 - x1276 * x1248 - x1277 * x1249 - x1287 * x1253;
+            let dqdd_dq42 = x1293 * x1219 - x1278 * x1213 - x1279 * x1214 - x1280 * x1215
+                - minv44 * x1216 - x1284 * x1217 - x1288 * x1218;
+            let dqdd_dq43 = x1278 * x1220 + x1279 * x1221 + x1280 * x1222 + x1284 * x1224
+                + x1288 * x1225 - minv44 * x1223 - x1293 * x1226;
+            let dqdd_dq44 = x1279 * x1228 + minv44 * x1230 + x1288 * x1232
+                - x1278 * x1227 - x1280 * x1229 - x1284 * x1231 - x1293 * x1233;
+            let dqdd_dq45 = x1293 * x1240 - x1278 * x1234 - x1279 * x1235 - x1280 * x1236
+                - minv44 * x1237 - x1284 * x1238 - x1288 * x1239;
+            let dqdd_dq46 = x1284 * x1245 + x1293 * x1247 - x1278 * x1241 - x1279 * x1242
+                - x1280 * x1243 - minv44 * x1244 - x1288 * x1246;
+            let dqdd_dq47 = x1284 * x1252 + x1293 * x1254 - x1278 * x1248 - x1279 * x1249
+                - x1280 * x1250 - minv44 * x1251 - x1288 * x1253;
+            let dqdd_dq52 = x1284 * x1216 + minv55 * x1217 + x1294 * x1219
+                - x1281 * x1213 - x1282 * x1214 - x1283 * x1215 - x1289 * x1218;
+            let dqdd_dq53 = x1281 * x1220 + x1282 * x1221 + x1283 * x1222 + x1284 * x1223
+                + x1289 * x1225 - minv55 * x1224 - x1294 * x1226;
+            let dqdd_dq54 = x1282 * x1228 + minv55 * x1231 + x1289 * x1232
+                - x1281 * x1227 - x1283 * x1229 - x1284 * x1230 - x1294 * x1233;
+            let dqdd_dq55 = x1284 * x1237 + minv55 * x1238 + x1294 * x1240
+                - x1281 * x1234 - x1282 * x1235 - x1283 * x1236 - x1289 * x1239;
+            let dqdd_dq56 = x1284 * x1244 + x1294 * x1247 - x1281 * x1241 - x1282 * x1242
+                - x1283 * x1243 - minv55 * x1245 - x1289 * x1246;
+            let dqdd_dq57 = x1284 * x1251 + x1294 * x1254 - x1281 * x1248 - x1282 * x1249
+                - x1283 * x1250 - minv55 * x1252 - x1289 * x1253;
+            let dqdd_dq62 = x1288 * x1216 + minv66 * x1218 + x1295 * x1219
+                - x1285 * x1213 - x1286 * x1214 - x1287 * x1215 - x1289 * x1217;
+            let dqdd_dq63 = x1285 * x1220 + x1286 * x1221 + x1287 * x1222 + x1288 * x1223
+                + x1289 * x1224 - minv66 * x1225 - x1295 * x1226;
+            let dqdd_dq64 = x1286 * x1228 - x1285 * x1227 - x1287 * x1229 - x1288 * x1230
+                - x1289 * x1231 - minv66 * x1232 - x1295 * x1233;
+            let dqdd_dq65 = x1288 * x1237 + minv66 * x1239 + x1295 * x1240
+                - x1285 * x1234 - x1286 * x1235 - x1287 * x1236 - x1289 * x1238;
+            let dqdd_dq66 = x1288 * x1244 + x1289 * x1245 + minv66 * x1246
+                + x1295 * x1247 - x1285 * x1241 - x1286 * x1242 - x1287 * x1243;
+            let dqdd_dq67 = x1288 * x1251 + x1289 * x1252 + minv66 * x1253
+                + x1295 * x1254 - x1285 * x1248 - x1286 * x1249 - x1287 * x1250;
+            let dqdd_dq72 = x1293 * x1216 - x1290 * x1213 - x1291 * x1214 - x1292 * x1215
+                - x1294 * x1217 - x1295 * x1218 - minv77 * x1219;
+            let dqdd_dq73 = x1290 * x1220 + x1291 * x1221 + x1292 * x1222 + x1293 * x1223
+                + x1294 * x1224 + x1295 * x1225 + minv77 * x1226;
+            let dqdd_dq74 = x1291 * x1228 + x1295 * x1232 + minv77 * x1233
+                - x1290 * x1227 - x1292 * x1229 - x1293 * x1230 - x1294 * x1231;
+            let dqdd_dq75 = x1293 * x1237 - x1290 * x1234 - x1291 * x1235 - x1292 * x1236
+                - x1294 * x1238 - x1295 * x1239 - minv77 * x1240;
+            let dqdd_dq76 = x1293 * x1244 + x1294 * x1245 - x1290 * x1241 - x1291 * x1242
+                - x1292 * x1243 - x1295 * x1246 - minv77 * x1247;
+            let dqdd_dq77 = x1293 * x1251 + x1294 * x1252 - x1290 * x1248 - x1291 * x1249
+                - x1292 * x1250 - x1295 * x1253 - minv77 * x1254;
+            let dqdd_dqd11 = x389 * minv11 - x552 * x1290 + x422 * x1275 + x453 * x1276
+                + x515 * x1281 - x485 * x1278 - x540 * x1285;
+            let dqdd_dqd12 = x553 * x1290 + x396 * minv11 + x423 * x1275 + x489 * x1278
+                + x542 * x1285 - x458 * x1276 - x518 * x1281;
+            let dqdd_dqd13 = x554 * x1290 + x402 * minv11 + x430 * x1275 + x459 * x1276
+                + x544 * x1285 - x493 * x1278 - x521 * x1281;
+            let dqdd_dqd14 = x466 * x1276 - x555 * x1290 + x494 * x1278 + x524 * x1281
+                + x546 * x1285 - x407 * minv11 - x436 * x1275;
+            let dqdd_dqd15 = x411 * minv11 - x556 * x1290 + x441 * x1275 + x472 * x1276
+                - x501 * x1278 - x525 * x1281 - x548 * x1285;
+            let dqdd_dqd16 = x532 * x1281 - x550 * x1290 + x549 * x1285 - x414 * minv11
+                - x445 * x1275 - x477 * x1276 - x507 * x1278;
+            let dqdd_dqd17 = x512 * x1278 + x538 * x1281 - x416 * minv11 - x448 * x1275
+                - x481 * x1276 - x551 * x1285;
+            let dqdd_dqd21 = x453 * x1277 - x552 * x1291 + x515 * x1282 - x389 * x1275
+                - x422 * minv22 - x485 * x1279 - x540 * x1286;
+            let dqdd_dqd22 = x553 * x1291 + x489 * x1279 + x542 * x1286 - x396 * x1275
+                - x423 * minv22 - x458 * x1277 - x518 * x1282;
+            let dqdd_dqd23 = x554 * x1291 + x459 * x1277 + x544 * x1286 - x402 * x1275
+                - x430 * minv22 - x493 * x1279 - x521 * x1282;
+            let dqdd_dqd24 = x407 * x1275 - x555 * x1291 + x436 * minv22 + x466 * x1277
+                + x494 * x1279 + x524 * x1282 + x546 * x1286;
+            let dqdd_dqd25 = x472 * x1277 - x556 * x1291 - x411 * x1275 - x441 * minv22
+                - x501 * x1279 - x525 * x1282 - x548 * x1286;
+            let dqdd_dqd26 = x414 * x1275 - x550 * x1291 + x445 * minv22 + x532 * x1282
+                + x549 * x1286 - x477 * x1277 - x507 * x1279;
+            let dqdd_dqd27 = x416 * x1275 + x448 * minv22 + x512 * x1279 + x538 * x1282
+                - x481 * x1277 - x551 * x1286;
+            let dqdd_dqd31 = x422 * x1277 - x552 * x1292 + x515 * x1283 - x389 * x1276
+                - x453 * minv33 - x485 * x1280 - x540 * x1287;
+            let dqdd_dqd32 = x553 * x1292 + x423 * x1277 + x458 * minv33 + x489 * x1280
+                + x542 * x1287 - x396 * x1276 - x518 * x1283;
+            let dqdd_dqd33 = x554 * x1292 + x430 * x1277 + x544 * x1287 - x402 * x1276
+                - x459 * minv33 - x493 * x1280 - x521 * x1283;
+            let dqdd_dqd34 = x407 * x1276 - x555 * x1292 + x494 * x1280 + x524 * x1283
+                + x546 * x1287 - x436 * x1277 - x466 * minv33;
+            let dqdd_dqd35 = x441 * x1277 - x556 * x1292 - x411 * x1276 - x472 * minv33
+                - x501 * x1280 - x525 * x1283 - x548 * x1287;
+            let dqdd_dqd36 = x414 * x1276 - x550 * x1292 + x477 * minv33 + x532 * x1283
+                + x549 * x1287 - x445 * x1277 - x507 * x1280;
+            let dqdd_dqd37 = x416 * x1276 + x481 * minv33 + x512 * x1280 + x538 * x1283
+                - x448 * x1277 - x551 * x1287;
+            let dqdd_dqd41 = x422 * x1279 - x552 * x1293 + x453 * x1280 + x485 * minv44
+                + x515 * x1284 - x389 * x1278 - x540 * x1288;
+            let dqdd_dqd42 = x553 * x1293 + x423 * x1279 + x542 * x1288 - x396 * x1278
+                - x458 * x1280 - x489 * minv44 - x518 * x1284;
+            let dqdd_dqd43 = x554 * x1293 + x430 * x1279 + x459 * x1280 + x493 * minv44
+                + x544 * x1288 - x402 * x1278 - x521 * x1284;
+            let dqdd_dqd44 = x407 * x1278 - x555 * x1293 + x466 * x1280 + x524 * x1284
+                + x546 * x1288 - x436 * x1279 - x494 * minv44;
+            let dqdd_dqd45 = x441 * x1279 - x556 * x1293 + x472 * x1280 + x501 * minv44
+                - x411 * x1278 - x525 * x1284 - x548 * x1288;
+            let dqdd_dqd46 = x414 * x1278 - x550 * x1293 + x507 * minv44 + x532 * x1284
+                + x549 * x1288 - x445 * x1279 - x477 * x1280;
+            let dqdd_dqd47 = x416 * x1278 + x538 * x1284 - x448 * x1279 - x481 * x1280
+                - x512 * minv44 - x551 * x1288;
+            let dqdd_dqd51 = x422 * x1282 - x552 * x1294 + x453 * x1283 - x389 * x1281
+                - x485 * x1284 - x515 * minv55 - x540 * x1289;
+            let dqdd_dqd52 = x553 * x1294 + x423 * x1282 + x489 * x1284 + x518 * minv55
+                + x542 * x1289 - x396 * x1281 - x458 * x1283;
+            let dqdd_dqd53 = x554 * x1294 + x430 * x1282 + x459 * x1283 + x521 * minv55
+                + x544 * x1289 - x402 * x1281 - x493 * x1284;
+            let dqdd_dqd54 = x407 * x1281 - x555 * x1294 + x466 * x1283 + x494 * x1284
+                + x546 * x1289 - x436 * x1282 - x524 * minv55;
+            let dqdd_dqd55 = x441 * x1282 - x556 * x1294 + x472 * x1283 + x525 * minv55
+                - x411 * x1281 - x501 * x1284 - x548 * x1289;
+            let dqdd_dqd56 = x414 * x1281 - x550 * x1294 + x549 * x1289 - x445 * x1282
+                - x477 * x1283 - x507 * x1284 - x532 * minv55;
+            let dqdd_dqd57 = x416 * x1281 + x512 * x1284 - x448 * x1282 - x481 * x1283
+                - x538 * minv55 - x551 * x1289;
+            let dqdd_dqd61 = x422 * x1286 - x552 * x1295 + x453 * x1287 + x515 * x1289
+                + x540 * minv66 - x389 * x1285 - x485 * x1288;
+            let dqdd_dqd62 = x553 * x1295 + x423 * x1286 + x489 * x1288 - x396 * x1285
+                - x458 * x1287 - x518 * x1289 - x542 * minv66;
+            let dqdd_dqd63 = x554 * x1295 + x430 * x1286 + x459 * x1287 - x402 * x1285
+                - x493 * x1288 - x521 * x1289 - x544 * minv66;
+            let dqdd_dqd64 = x407 * x1285 - x555 * x1295 + x466 * x1287 + x494 * x1288
+                + x524 * x1289 - x436 * x1286 - x546 * minv66;
+            let dqdd_dqd65 = x441 * x1286 - x556 * x1295 + x472 * x1287 + x548 * minv66
+                - x411 * x1285 - x501 * x1288 - x525 * x1289;
+            let dqdd_dqd66 = x414 * x1285 - x550 * x1295 + x532 * x1289 - x445 * x1286
+                - x477 * x1287 - x507 * x1288 - x549 * minv66;
+            let dqdd_dqd67 = x416 * x1285 + x512 * x1288 + x538 * x1289 + x551 * minv66
+                - x448 * x1286 - x481 * x1287;
+            let dqdd_dqd71 = x552 * minv77 + x422 * x1291 + x453 * x1292 + x515 * x1294
+                - x389 * x1290 - x485 * x1293 - x540 * x1295;
+            let dqdd_dqd72 = x423 * x1291 - x553 * minv77 + x489 * x1293 + x542 * x1295
+                - x396 * x1290 - x458 * x1292 - x518 * x1294;
+            let dqdd_dqd73 = x430 * x1291 - x554 * minv77 + x459 * x1292 + x544 * x1295
+                - x402 * x1290 - x493 * x1293 - x521 * x1294;
+            let dqdd_dqd74 = x555 * minv77 + x407 * x1290 + x466 * x1292 + x494 * x1293
+                + x524 * x1294 + x546 * x1295 - x436 * x1291;
+            let dqdd_dqd75 = x556 * minv77 + x441 * x1291 + x472 * x1292 - x411 * x1290
+                - x501 * x1293 - x525 * x1294 - x548 * x1295;
+            let dqdd_dqd76 = x550 * minv77 + x414 * x1290 + x532 * x1294 + x549 * x1295
+                - x445 * x1291 - x477 * x1292 - x507 * x1293;
+            let dqdd_dqd77 = x416 * x1290 + x512 * x1293 + x538 * x1294 - x448 * x1291
+                - x481 * x1292 - x551 * x1295;
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

@@ -468,16 +468,13 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let x1 = qd1 + qd2;
             let x2 = k4 * (c2 * s1) + s2 * (k5 * (qd1 * qd1) + k4 * c1);
             let x3 = tau1 - k6 * s1 + k5 * ((x1 * x1) * s2) - x2;
-            let [x4, x5] = ::dh_model::__private::div(
-                [k5 * c2 + k7, x3],
-                [pivot1, pivot1],
-            );
+            let x4 = (k5 * c2 + k7) / pivot1;
             let pivot2 = -x4 * (pivot1 * x4) + k7;
             if !(pivot2.get() > k8.get()) {
                 return ::core::option::Option::None;
             }
             let qdd2 = (tau2 - x2 - x3 * x4) / pivot2;
-            let qdd1 = x5 - x4 * qdd2;
+            let qdd1 = x3 / pivot1 - x4 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -739,8 +736,8 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let k5: Value<Real, F> = Value::constant(0.068772024);
             let k6: Value<Real, F> = Value::constant(0.12159691200000002);
             let k7: Value<Real, F> = Value::constant(0.001228642704);
-            let k8: Value<Real, F> = Value::constant(1.0);
-            let k9: Value<Real, F> = Value::constant(0.000000000000001228642704);
+            let k8: Value<Real, F> = Value::constant(0.000000000000001228642704);
+            let k9: Value<Real, F> = Value::constant(1.0);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let pivot1 = k0 * c2 + k1;
             if !(pivot1.get() > (k2 * c2 + k3).get()) {
@@ -755,35 +752,30 @@ impl ::dh_model::Robot<2> for Paper2RPointMass {
             let x7 = k5 * x2 - c2 * x4;
             let x8 = k5 * (c2 * s1) + s2 * x4;
             let x9 = tau1 - k6 * s1 + k4 * (x6 * s2) - x8;
-            let x10 = k6 * c1 + k5 * x3;
-            let x11 = x5 * s2;
-            let x12 = x1 - x11;
-            let [x13, x14, x15] = ::dh_model::__private::div(
-                [k4 * c2 + k7, x9, k8],
-                [pivot1, pivot1, pivot1],
-            );
-            let pivot2 = -x13 * (pivot1 * x13) + k7;
-            if !(pivot2.get() > k9.get()) {
+            let x10 = (k4 * c2 + k7) / pivot1;
+            let pivot2 = -x10 * (pivot1 * x10) + k7;
+            if !(pivot2.get() > k8.get()) {
                 return ::core::option::Option::None;
             }
-            let [x16, minv22] = ::dh_model::__private::div(
-                [tau2 - x8 - x9 * x13, k8],
-                [pivot2, pivot2],
-            );
-            let x17 = s2 * (x14 - x13 * x16);
-            let x18 = x7 + k4 * (x6 * c2 + s2 * x16) + k0 * x17;
-            let x19 = x7 + k4 * x17;
-            let minv11 = x15 + x13 * x13 * minv22;
-            let x20 = x13 * minv22;
-            let minv12 = -x20;
-            let dqdd_dq11 = k5 * (x3 * x20) - x10 * minv11;
-            let dqdd_dq12 = minv11 * x18 - x20 * x19;
-            let dqdd_dq21 = x10 * x20 - k5 * (x3 * minv22);
-            let dqdd_dq22 = minv22 * x19 - x20 * x18;
-            let dqdd_dqd11 = -k0 * (x12 * minv11 - x1 * x20);
-            let dqdd_dqd12 = k0 * (x11 * minv11);
-            let dqdd_dqd21 = k0 * (x12 * x20 - x1 * minv22);
-            let dqdd_dqd22 = -k0 * (x11 * x20);
+            let x11 = (tau2 - x8 - x9 * x10) / pivot2;
+            let x12 = k6 * c1 + k5 * x3;
+            let x13 = x5 * s2;
+            let x14 = x1 - x13;
+            let x15 = s2 * (x9 / pivot1 - x10 * x11);
+            let x16 = x7 + k4 * (x6 * c2 + s2 * x11) + k0 * x15;
+            let x17 = x7 + k4 * x15;
+            let minv22 = k9 / pivot2;
+            let minv11 = k9 / pivot1 + x10 * x10 * minv22;
+            let x18 = x10 * minv22;
+            let minv12 = -x18;
+            let dqdd_dq11 = k5 * (x3 * x18) - x12 * minv11;
+            let dqdd_dq12 = minv11 * x16 - x18 * x17;
+            let dqdd_dq21 = x12 * x18 - k5 * (x3 * minv22);
+            let dqdd_dq22 = minv22 * x17 - x18 * x16;
+            let dqdd_dqd11 = -k0 * (x14 * minv11 - x1 * x18);
+            let dqdd_dqd12 = k0 * (x13 * minv11);
+            let dqdd_dqd21 = k0 * (x14 * x18 - x1 * minv22);
+            let dqdd_dqd22 = -k0 * (x13 * x18);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

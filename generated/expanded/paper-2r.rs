@@ -516,16 +516,13 @@ impl ::dh_model::Robot<2> for Paper2R {
             let x3 = c1 * (k5 * c2 + k6 * s2)
                 + (k5 * s1 - k7 * (qd1 * qd1)) * (k8 * c2 - s2);
             let x4 = tau1 - k9 * c1 - k10 * s1 - (x2 * x2) * (k11 * c2 - k7 * s2) - x3;
-            let [x5, x6] = ::dh_model::__private::div(
-                [k12 * x1 + k13, x4],
-                [pivot1, pivot1],
-            );
+            let x5 = (k12 * x1 + k13) / pivot1;
             let pivot2 = -x5 * (pivot1 * x5) + k13;
             if !(pivot2.get() > k14.get()) {
                 return ::core::option::Option::None;
             }
             let qdd2 = (tau2 - x3 - x4 * x5) / pivot2;
-            let qdd1 = x6 - x5 * qdd2;
+            let qdd1 = x4 / pivot1 - x5 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -810,10 +807,10 @@ impl ::dh_model::Robot<2> for Paper2R {
             let k14: Value<Real, F> = Value::constant(0.00150664);
             let k15: Value<Real, F> = Value::constant(500000000000.0);
             let k16: Value<Real, F> = Value::constant(0.00160329233);
-            let k17: Value<Real, F> = Value::constant(1.0);
-            let k18: Value<Real, F> = Value::constant(0.00000000000000160329233);
-            let k19: Value<Real, F> = Value::constant(0.2);
-            let k20: Value<Real, F> = Value::constant(0.4);
+            let k17: Value<Real, F> = Value::constant(0.00000000000000160329233);
+            let k18: Value<Real, F> = Value::constant(0.2);
+            let k19: Value<Real, F> = Value::constant(0.4);
+            let k20: Value<Real, F> = Value::constant(1.0);
             let [(s1, c1), (s2, c2)] = ::dh_model::__private::sin_cos([q1, q2]);
             let x1 = k0 * c2 - k1 * s2;
             let x2 = k2 * c2 + k3 * s2;
@@ -835,35 +832,30 @@ impl ::dh_model::Robot<2> for Paper2R {
             let x14 = x10 * c2;
             let x15 = x10 * s2;
             let x16 = tau1 - k12 * c1 - k13 * s1 + k14 * x15 - k8 * x14 - x13;
-            let x17 = k9 * (c2 * s1 + x6) - k7 * (x7 - s1 * s2);
-            let x18 = k13 * c1 - k12 * s1 - x17;
-            let x19 = x11 - x12;
-            let [x20, x21, x22] = ::dh_model::__private::div(
-                [k15 * x2 + k16, x16, k17],
-                [pivot1, pivot1, pivot1],
-            );
-            let pivot2 = -x20 * (pivot1 * x20) + k16;
-            if !(pivot2.get() > k18.get()) {
+            let x17 = (k15 * x2 + k16) / pivot1;
+            let pivot2 = -x17 * (pivot1 * x17) + k16;
+            if !(pivot2.get() > k17.get()) {
                 return ::core::option::Option::None;
             }
-            let [x23, minv22] = ::dh_model::__private::div(
-                [tau2 - x13 - x20 * x16, k17],
-                [pivot2, pivot2],
-            );
-            let x24 = x1 * (x21 - x20 * x23);
-            let x25 = k14 * x14 + k8 * x15 + x19 - k19 * (x1 * x23) - k20 * x24;
-            let x26 = x19 - k19 * x24;
-            let minv11 = x22 + x20 * x20 * minv22;
-            let x27 = x20 * minv22;
-            let minv12 = -x27;
-            let dqdd_dq11 = -x17 * x27 - x18 * minv11;
-            let dqdd_dq12 = minv11 * x25 - x27 * x26;
-            let dqdd_dq21 = x17 * minv22 + x18 * x27;
-            let dqdd_dq22 = minv22 * x26 - x27 * x25;
-            let dqdd_dqd11 = -k20 * (x4 * x27 + x3 * minv11);
-            let dqdd_dqd12 = -k20 * (x5 * minv11);
-            let dqdd_dqd21 = k20 * (x4 * minv22 + x3 * x27);
-            let dqdd_dqd22 = k20 * (x5 * x27);
+            let x18 = (tau2 - x13 - x17 * x16) / pivot2;
+            let x19 = k9 * (c2 * s1 + x6) - k7 * (x7 - s1 * s2);
+            let x20 = k13 * c1 - k12 * s1 - x19;
+            let x21 = x11 - x12;
+            let x22 = x1 * (x16 / pivot1 - x17 * x18);
+            let x23 = k14 * x14 + k8 * x15 + x21 - k18 * (x1 * x18) - k19 * x22;
+            let x24 = x21 - k18 * x22;
+            let minv22 = k20 / pivot2;
+            let minv11 = k20 / pivot1 + x17 * x17 * minv22;
+            let x25 = x17 * minv22;
+            let minv12 = -x25;
+            let dqdd_dq11 = -x19 * x25 - x20 * minv11;
+            let dqdd_dq12 = minv11 * x23 - x25 * x24;
+            let dqdd_dq21 = x19 * minv22 + x20 * x25;
+            let dqdd_dq22 = minv22 * x24 - x25 * x23;
+            let dqdd_dqd11 = -k19 * (x4 * x25 + x3 * minv11);
+            let dqdd_dqd12 = -k19 * (x5 * minv11);
+            let dqdd_dqd21 = k19 * (x4 * minv22 + x3 * x25);
+            let dqdd_dqd22 = k19 * (x5 * x25);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

@@ -659,27 +659,22 @@ impl ::dh_model::Robot<3> for Planar3R {
             let x12 = k1 * x10 - k0 * (x9 - x11);
             let x13 = tau1 - k7 * c1 + k0 * (c2 * x9) + s2 * (k1 * x6 + k0 * (x8 * c3))
                 - x12;
-            let [x14, x15, x16] = ::dh_model::__private::div(
-                [c3 + k1 - x2, k0 * (c3 - (x1 - c2 * c3)) + k8, x13],
-                [pivot1, pivot1, pivot1],
-            );
-            let x17 = pivot1 * x14;
-            let pivot2 = c3 + k1 - x14 * x17;
+            let x14 = (c3 + k1 - x2) / pivot1;
+            let x15 = (k0 * (c3 - (x1 - c2 * c3)) + k8) / pivot1;
+            let x16 = pivot1 * x14;
+            let pivot2 = c3 + k1 - x14 * x16;
             if !(pivot2.get() > (k4 * c3 + k9).get()) {
                 return ::core::option::Option::None;
             }
-            let x18 = tau2 - x12 - x13 * x14;
-            let [x19, x20] = ::dh_model::__private::div(
-                [k0 * c3 + k8 - x15 * x17, x18],
-                [pivot2, pivot2],
-            );
-            let pivot3 = -x15 * (pivot1 * x15) + k8 - x19 * (pivot2 * x19);
+            let x17 = (k0 * c3 + k8 - x15 * x16) / pivot2;
+            let pivot3 = -x15 * (pivot1 * x15) + k8 - x17 * (pivot2 * x17);
             if !(pivot3.get() > k10.get()) {
                 return ::core::option::Option::None;
             }
-            let qdd3 = (tau3 - k0 * x11 - x13 * x15 - x18 * x19) / pivot3;
-            let qdd2 = x20 - x19 * qdd3;
-            let qdd1 = x16 - x15 * qdd3 - x14 * qdd2;
+            let x18 = tau2 - x12 - x13 * x14;
+            let qdd3 = (tau3 - k0 * x11 - x13 * x15 - x18 * x17) / pivot3;
+            let qdd2 = x18 / pivot2 - x17 * qdd3;
+            let qdd1 = x13 / pivot1 - x15 * qdd3 - x14 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -1040,12 +1035,12 @@ impl ::dh_model::Robot<3> for Planar3R {
             let k5: Value<Real, F> = Value::constant(0.00000000000225);
             let k6: Value<Real, F> = Value::constant(9.81);
             let k7: Value<Real, F> = Value::constant(24.525000000000002);
-            let k8: Value<Real, F> = Value::constant(14.715);
-            let k9: Value<Real, F> = Value::constant(4.905);
-            let k10: Value<Real, F> = Value::constant(0.25);
-            let k11: Value<Real, F> = Value::constant(1.0);
-            let k12: Value<Real, F> = Value::constant(0.0000000000015);
-            let k13: Value<Real, F> = Value::constant(0.00000000000025);
+            let k8: Value<Real, F> = Value::constant(0.25);
+            let k9: Value<Real, F> = Value::constant(0.0000000000015);
+            let k10: Value<Real, F> = Value::constant(0.00000000000025);
+            let k11: Value<Real, F> = Value::constant(14.715);
+            let k12: Value<Real, F> = Value::constant(4.905);
+            let k13: Value<Real, F> = Value::constant(1.0);
             let [(s1, c1), (s2, c2), (s3, c3)] = ::dh_model::__private::sin_cos([
                 q1,
                 q2,
@@ -1099,71 +1094,65 @@ impl ::dh_model::Robot<3> for Planar3R {
             let x42 = k1 * x36 - k0 * (x34 - x40);
             let x43 = s2 * x34;
             let x44 = tau1 - k7 * c1 + k0 * (c2 * x34) + s2 * x41 - x42;
-            let x45 = k8 * x26 + k9 * x27;
-            let x46 = k7 * s1 + x45;
-            let x47 = x38 + c3 * x35;
-            let x48 = k1 * x35 + k0 * x47;
-            let x49 = x33 - x39;
-            let [x50, x51, x52, x53] = ::dh_model::__private::div(
-                [c3 + k1 - x6, k0 * (c3 + c2 * c3 - x2) + k10, x44, k11],
-                [pivot1, pivot1, pivot1, pivot1],
-            );
-            let x54 = pivot1 * x50;
-            let pivot2 = c3 + k1 - x50 * x54;
-            if !(pivot2.get() > (k4 * c3 + k12).get()) {
+            let x45 = (c3 + k1 - x6) / pivot1;
+            let x46 = (k0 * (c3 + c2 * c3 - x2) + k8) / pivot1;
+            let x47 = pivot1 * x45;
+            let pivot2 = c3 + k1 - x45 * x47;
+            if !(pivot2.get() > (k4 * c3 + k9).get()) {
                 return ::core::option::Option::None;
             }
-            let x55 = tau2 - x42 - x50 * x44;
-            let [x56, x57, x58] = ::dh_model::__private::div(
-                [k0 * c3 + k10 - x51 * x54, x55, k11],
-                [pivot2, pivot2, pivot2],
-            );
-            let pivot3 = -x51 * (pivot1 * x51) + k10 - x56 * (pivot2 * x56);
-            if !(pivot3.get() > k13.get()) {
+            let x48 = (k0 * c3 + k8 - x46 * x47) / pivot2;
+            let pivot3 = -x46 * (pivot1 * x46) + k8 - x48 * (pivot2 * x48);
+            if !(pivot3.get() > k10.get()) {
                 return ::core::option::Option::None;
             }
-            let x59 = x51 - x50 * x56;
-            let [x60, minv33] = ::dh_model::__private::div(
-                [tau3 - k0 * x40 - x51 * x44 - x55 * x56, k11],
-                [pivot3, pivot3],
-            );
-            let x61 = x57 - x56 * x60;
-            let x62 = x52 - x51 * x60 - x50 * x61;
-            let x63 = x5 * x62;
-            let x64 = c2 * x41 + x48 + x5 * x61 - k0 * (x43 - x3 * x60) + k2 * x63;
-            let x65 = x48 + x63;
-            let x66 = x47 + x3 * x62;
-            let x67 = (x8 * x62).value();
-            let x68 = x9 * x61 - k0 * (x43 - c2 * x33 - x49 - x8 * x60) + x67;
-            let x69 = s3 * x61;
-            let x70 = x69 + k0 * (x49 + s3 * x60) + x9 * x62;
-            let x71 = x39 - x69 - x67;
-            let minv11 = x53 + x50 * x50 * x58 + x59 * x59 * minv33;
-            let x72 = x50 * x58 - x56 * x59 * minv33;
-            let minv12 = -x72;
-            let minv22 = x58 + x56 * x56 * minv33;
-            let x73 = x59 * minv33;
-            let minv13 = -x73;
-            let x74 = x56 * minv33;
-            let minv23 = -x74;
-            let dqdd_dq11 = x46 * minv11 - x45 * x72 - k9 * (x27 * x73);
-            let dqdd_dq12 = minv11 * x64 - x72 * x65 - k0 * (x73 * x66);
-            let dqdd_dq13 = minv11 * x68 - x72 * x70 + k0 * (x73 * x71);
-            let dqdd_dq21 = x45 * minv22 - x46 * x72 - k9 * (x27 * x74);
-            let dqdd_dq22 = minv22 * x65 - x72 * x64 - k0 * (x74 * x66);
-            let dqdd_dq23 = minv22 * x70 - x72 * x68 + k0 * (x74 * x71);
-            let dqdd_dq31 = k9 * (x27 * minv33) - x46 * x73 - x45 * x74;
-            let dqdd_dq32 = k0 * (minv33 * x66) - x74 * x65 - x73 * x64;
-            let dqdd_dq33 = -x73 * x68 - x74 * x70 - k0 * (minv33 * x71);
-            let dqdd_dqd11 = x22 * x73 + x12 * minv11 + x18 * x72;
-            let dqdd_dqd12 = x23 * x73 + x14 * minv11 - x17 * x72;
-            let dqdd_dqd13 = x16 * minv11 - x21 * x72;
-            let dqdd_dqd21 = x22 * x74 - x12 * x72 - x18 * minv22;
-            let dqdd_dqd22 = x23 * x74 + x17 * minv22 - x14 * x72;
-            let dqdd_dqd23 = x21 * minv22 - x16 * x72;
-            let dqdd_dqd31 = x18 * x74 - x22 * minv33 - x12 * x73;
-            let dqdd_dqd32 = -x23 * minv33 - x14 * x73 - x17 * x74;
-            let dqdd_dqd33 = -x16 * x73 - x21 * x74;
+            let x49 = tau2 - x42 - x45 * x44;
+            let x50 = (tau3 - k0 * x40 - x46 * x44 - x49 * x48) / pivot3;
+            let x51 = x49 / pivot2 - x48 * x50;
+            let x52 = x44 / pivot1 - x46 * x50 - x45 * x51;
+            let x53 = k11 * x26 + k12 * x27;
+            let x54 = k7 * s1 + x53;
+            let x55 = x38 + c3 * x35;
+            let x56 = k1 * x35 + k0 * x55;
+            let x57 = x33 - x39;
+            let x58 = x5 * x52;
+            let x59 = c2 * x41 + x56 + x5 * x51 - k0 * (x43 - x3 * x50) + k2 * x58;
+            let x60 = x56 + x58;
+            let x61 = x55 + x3 * x52;
+            let x62 = (x8 * x52).value();
+            let x63 = x9 * x51 - k0 * (x43 - c2 * x33 - x57 - x8 * x50) + x62;
+            let x64 = s3 * x51;
+            let x65 = x64 + k0 * (x57 + s3 * x50) + x9 * x52;
+            let x66 = x39 - x64 - x62;
+            let x67 = x46 - x45 * x48;
+            let x68 = k13 / pivot2;
+            let minv33 = k13 / pivot3;
+            let minv11 = k13 / pivot1 + x45 * x45 * x68 + x67 * x67 * minv33;
+            let x69 = x45 * x68 - x48 * x67 * minv33;
+            let minv12 = -x69;
+            let minv22 = x68 + x48 * x48 * minv33;
+            let x70 = x67 * minv33;
+            let minv13 = -x70;
+            let x71 = x48 * minv33;
+            let minv23 = -x71;
+            let dqdd_dq11 = x54 * minv11 - x53 * x69 - k12 * (x27 * x70);
+            let dqdd_dq12 = minv11 * x59 - x69 * x60 - k0 * (x70 * x61);
+            let dqdd_dq13 = minv11 * x63 - x69 * x65 + k0 * (x70 * x66);
+            let dqdd_dq21 = x53 * minv22 - x54 * x69 - k12 * (x27 * x71);
+            let dqdd_dq22 = minv22 * x60 - x69 * x59 - k0 * (x71 * x61);
+            let dqdd_dq23 = minv22 * x65 - x69 * x63 + k0 * (x71 * x66);
+            let dqdd_dq31 = k12 * (x27 * minv33) - x54 * x70 - x53 * x71;
+            let dqdd_dq32 = k0 * (minv33 * x61) - x71 * x60 - x70 * x59;
+            let dqdd_dq33 = -x70 * x63 - x71 * x65 - k0 * (minv33 * x66);
+            let dqdd_dqd11 = x22 * x70 + x12 * minv11 + x18 * x69;
+            let dqdd_dqd12 = x23 * x70 + x14 * minv11 - x17 * x69;
+            let dqdd_dqd13 = x16 * minv11 - x21 * x69;
+            let dqdd_dqd21 = x22 * x71 - x12 * x69 - x18 * minv22;
+            let dqdd_dqd22 = x23 * x71 + x17 * minv22 - x14 * x69;
+            let dqdd_dqd23 = x21 * minv22 - x16 * x69;
+            let dqdd_dqd31 = x18 * x71 - x22 * minv33 - x12 * x70;
+            let dqdd_dqd32 = -x23 * minv33 - x14 * x70 - x17 * x71;
+            let dqdd_dqd33 = -x16 * x70 - x21 * x71;
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

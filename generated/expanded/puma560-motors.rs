@@ -1523,28 +1523,28 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k54: Value<Real, F> = Value::constant(0.1462527999999994);
             let k55: Value<Real, F> = Value::constant(4.072928847);
             let k56: Value<Real, F> = Value::constant(0.000000000004072928847);
-            let k57: Value<Real, F> = Value::constant(9.496868641825001);
-            let k58: Value<Real, F> = Value::constant(10.6197775);
-            let k59: Value<Real, F> = Value::constant(2.9649125000000005);
-            let k60: Value<Real, F> = Value::constant(37.2347379);
-            let k61: Value<Real, F> = Value::constant(1.024164);
-            let k62: Value<Real, F> = Value::constant(0.0070992);
-            let k63: Value<Real, F> = Value::constant(2.8777074308563817);
-            let k64: Value<Real, F> = Value::constant(0.9355234024379999);
-            let k65: Value<Real, F> = Value::constant(0.000000000000935523402438);
-            let k66: Value<Real, F> = Value::constant(3.9804259903721997);
-            let k67: Value<Real, F> = Value::constant(6.364196549999999);
-            let k68: Value<Real, F> = Value::constant(0.7250350500000002);
-            let k69: Value<Real, F> = Value::constant(0.41164522969715195);
-            let k70: Value<Real, F> = Value::constant(1.06831142);
-            let k71: Value<Real, F> = Value::constant(0.21670373999999998);
-            let k72: Value<Real, F> = Value::constant(0.17134845165700002);
-            let k73: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
-            let k74: Value<Real, F> = Value::constant(0.42728302093540005);
-            let k75: Value<Real, F> = Value::constant(0.85444524);
-            let k76: Value<Real, F> = Value::constant(0.18843826000000008);
-            let k77: Value<Real, F> = Value::constant(0.19410450566800005);
-            let k78: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
+            let k57: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k58: Value<Real, F> = Value::constant(0.9355234024379999);
+            let k59: Value<Real, F> = Value::constant(0.000000000000935523402438);
+            let k60: Value<Real, F> = Value::constant(0.17134845165700002);
+            let k61: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
+            let k62: Value<Real, F> = Value::constant(0.19410450566800005);
+            let k63: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
+            let k64: Value<Real, F> = Value::constant(9.496868641825001);
+            let k65: Value<Real, F> = Value::constant(10.6197775);
+            let k66: Value<Real, F> = Value::constant(2.9649125000000005);
+            let k67: Value<Real, F> = Value::constant(37.2347379);
+            let k68: Value<Real, F> = Value::constant(1.024164);
+            let k69: Value<Real, F> = Value::constant(0.0070992);
+            let k70: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k71: Value<Real, F> = Value::constant(6.364196549999999);
+            let k72: Value<Real, F> = Value::constant(0.7250350500000002);
+            let k73: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k74: Value<Real, F> = Value::constant(1.06831142);
+            let k75: Value<Real, F> = Value::constant(0.21670373999999998);
+            let k76: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k77: Value<Real, F> = Value::constant(0.85444524);
+            let k78: Value<Real, F> = Value::constant(0.18843826000000008);
             let k79: Value<Real, F> = Value::constant(0.2158232532732);
             let k80: Value<Real, F> = Value::constant(0.55443978);
             let k81: Value<Real, F> = Value::constant(0.25076322000000006);
@@ -1682,101 +1682,75 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                 - s2
                     * (k51 * x47 + k50 * (x45 - x46) - qd2 * (k24 * x40 + k54 * x41)
                         + k53 * x109 - s3 * x107 - c3 * x106);
-            let [x111, x112, x113, x114, x115, x116] = ::dh_model::__private::div(
-                [
-                    -s2 * (k1 * x2 + k51 - x26 + x27) - c2 * (x28 + k50),
-                    s2 * (x26 - x27) - c2 * x28,
-                    s2 * (c3 * x12 + s3 * x14) - c2 * (k1 * x1 - s3 * x12 + c3 * x14),
-                    s2 * (k2 * (s3 * x4) + k6 * x7 + c3 * x5)
-                        - c2
-                            * (k1 * x4 + k2 * (c3 * x4) + k6 * (c3 * x3 - s3 * s5)
-                                - s3 * x5),
-                    (-k36 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
-                        .value(),
-                    -x110,
-                ],
-                [pivot1, pivot1, pivot1, pivot1, pivot1, pivot1],
-            );
-            let x117 = x38 * x111;
-            let pivot2 = x36 + k55 + x111 * x117;
+            let x111 = (-s2 * (k1 * x2 + k51 - x26 + x27) - c2 * (x28 + k50)) / pivot1;
+            let x112 = (s2 * (x26 - x27) - c2 * x28) / pivot1;
+            let x113 = (s2 * (c3 * x12 + s3 * x14)
+                - c2 * (k1 * x1 - s3 * x12 + c3 * x14)) / pivot1;
+            let x114 = (s2 * (k2 * (s3 * x4) + k6 * x7 + c3 * x5)
+                - c2 * (k1 * x4 + k2 * (c3 * x4) + k6 * (c3 * x3 - s3 * s5) - s3 * x5))
+                / pivot1;
+            let x115 = (-k36 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
+                / pivot1;
+            let x116 = x38 * x111;
+            let pivot2 = x36 + k55 + x111 * x116;
             if !(pivot2.get() > (k28 * x36 + k56).get()) {
                 return ::core::option::Option::None;
             }
-            let x118 = x38 * x112;
-            let x119 = x38 * x113;
-            let x120 = x38 * x114;
-            let x121 = k57 * qd2 - tau2 + k58 * x72 + k59 * (x72 * x72) + k60 * c2
-                - k61 * s2 + k26 * x47 - k62 * (x44 - x45) + x109 - x108 - x111 * x110;
-            let [x122, x123, x124, x125, x126] = ::dh_model::__private::div(
-                [
-                    x20 + k23 - k63 * x26 + x112 * x117,
-                    k1 * (s3 * x2) - x13 + x113 * x117,
-                    x6 - k1 * x7 + x114 * x117,
-                    k36 * x2 + x115 * x117,
-                    -x121,
-                ],
-                [pivot2, pivot2, pivot2, pivot2, pivot2],
-            );
-            let x127 = pivot2 * x122;
-            let pivot3 = x20 + k64 + x112 * x118 - x122 * x127;
-            if !(pivot3.get() > (k28 * x20 + k65).get()) {
+            let x117 = (x20 + k23 - k57 * x26 + x112 * x116) / pivot2;
+            let x118 = (k1 * (s3 * x2) - x13 + x113 * x116) / pivot2;
+            let x119 = (x6 - k1 * x7 + x114 * x116) / pivot2;
+            let x120 = (k36 * x2 + x115 * x116) / pivot2;
+            let x121 = x38 * x112;
+            let x122 = pivot2 * x117;
+            let pivot3 = x20 + k58 + x112 * x121 - x117 * x122;
+            if !(pivot3.get() > (k28 * x20 + k59).get()) {
                 return ::core::option::Option::None;
             }
-            let x128 = pivot2 * x123;
-            let x129 = pivot2 * x124;
-            let x130 = k66 * qd3 - tau3 + k67 * x73 + k68 * (x73 * x73) - x108
-                - x112 * x110 - x121 * x122;
-            let [x131, x132, x133, x134] = ::dh_model::__private::div(
-                [
-                    x113 * x118 - x13 - x123 * x127,
-                    x6 + x114 * x118 - x124 * x127,
-                    k36 * x2 + x115 * x118 - x125 * x127,
-                    -x130,
-                ],
-                [pivot3, pivot3, pivot3, pivot3],
-            );
-            let x135 = pivot3 * x131;
-            let x136 = x39 - x113 * x119 + x123 * x128 + x131 * x135;
-            let pivot4 = -x136;
+            let x123 = (x113 * x121 - x13 - x118 * x122) / pivot3;
+            let x124 = (x6 + x114 * x121 - x119 * x122) / pivot3;
+            let x125 = (k36 * x2 + x115 * x121 - x120 * x122) / pivot3;
+            let x126 = x38 * x113;
+            let x127 = pivot2 * x118;
+            let x128 = pivot3 * x123;
+            let x129 = x39 - x113 * x126 + x118 * x127 + x123 * x128;
+            let pivot4 = -x129;
             if !(pivot4.get() > (-k28 * x39).get()) {
                 return ::core::option::Option::None;
             }
-            let x137 = pivot3 * x132;
-            let x138 = k69 * qd4 - tau4 + k70 * x74 - k71 * (x74 * x74) + x101
-                - x113 * x110 - x121 * x123 - x130 * x131;
-            let [x139, x140, x141] = ::dh_model::__private::div(
-                [
-                    x114 * x119 - x124 * x128 - x132 * x135,
-                    k36 * c5 + x115 * x119 - x125 * x128 - x133 * x135,
-                    -x138,
-                ],
-                [pivot4, pivot4, pivot4],
-            );
-            let x142 = x136 * x139;
-            let pivot5 = x114 * x120 + k72 - x124 * x129 - x132 * x137 + x139 * x142;
-            if !(pivot5.get() > k73.get()) {
+            let x130 = (x114 * x126 - x119 * x127 - x124 * x128) / pivot4;
+            let x131 = (k36 * c5 + x115 * x126 - x120 * x127 - x125 * x128) / pivot4;
+            let x132 = x38 * x114;
+            let x133 = pivot2 * x119;
+            let x134 = pivot3 * x124;
+            let x135 = x129 * x130;
+            let pivot5 = x114 * x132 + k60 - x119 * x133 - x124 * x134 + x130 * x135;
+            if !(pivot5.get() > k61.get()) {
                 return ::core::option::Option::None;
             }
-            let x143 = k74 * qd5 - tau5 + k75 * x75 - k76 * (x75 * x75) - x96
-                - x114 * x110 - x121 * x124 - x130 * x132 - x138 * x139;
-            let [x144, x145] = ::dh_model::__private::div(
-                [x115 * x120 - x125 * x129 - x133 * x137 + x140 * x142, -x143],
-                [pivot5, pivot5],
-            );
-            let pivot6 = x115 * (x38 * x115) + k77 - x125 * (pivot2 * x125)
-                - x133 * (pivot3 * x133) + x140 * (x136 * x140) - x144 * (pivot5 * x144);
-            if !(pivot6.get() > k78.get()) {
+            let x136 = (x115 * x132 - x120 * x133 - x125 * x134 + x131 * x135) / pivot5;
+            let pivot6 = x115 * (x38 * x115) + k62 - x120 * (pivot2 * x120)
+                - x125 * (pivot3 * x125) + x131 * (x129 * x131) - x136 * (pivot5 * x136);
+            if !(pivot6.get() > k63.get()) {
                 return ::core::option::Option::None;
             }
+            let x137 = k64 * qd2 - tau2 + k65 * x72 + k66 * (x72 * x72) + k67 * c2
+                - k68 * s2 + k26 * x47 - k69 * (x44 - x45) + x109 - x108 - x111 * x110;
+            let x138 = k70 * qd3 - tau3 + k71 * x73 + k72 * (x73 * x73) - x108
+                - x112 * x110 - x137 * x117;
+            let x139 = k73 * qd4 - tau4 + k74 * x74 - k75 * (x74 * x74) + x101
+                - x113 * x110 - x137 * x118 - x138 * x123;
+            let x140 = k76 * qd5 - tau5 + k77 * x75 - k78 * (x75 * x75) - x96
+                - x114 * x110 - x137 * x119 - x138 * x124 - x139 * x130;
             let qdd6 = (tau6 - k79 * qd6 - k80 * x76 + k81 * (x76 * x76) + k36 * x91
-                + x115 * x110 + x121 * x125 + x130 * x133 + x138 * x140 + x143 * x144)
+                + x115 * x110 + x137 * x120 + x138 * x125 + x139 * x131 + x140 * x136)
                 / pivot6;
-            let qdd5 = x145 - x144 * qdd6;
-            let qdd4 = x141 - x140 * qdd6 - x139 * qdd5;
-            let qdd3 = x134 - x133 * qdd6 - x132 * qdd5 - x131 * qdd4;
-            let qdd2 = x126 - x125 * qdd6 - x124 * qdd5 - x123 * qdd4 - x122 * qdd3;
-            let qdd1 = x116 - x115 * qdd6 - x114 * qdd5 - x113 * qdd4 - x112 * qdd3
-                - x111 * qdd2;
+            let qdd5 = (-x140) / pivot5 - x136 * qdd6;
+            let qdd4 = (-x139) / pivot4 - x131 * qdd6 - x130 * qdd5;
+            let qdd3 = (-x138) / pivot3 - x125 * qdd6 - x124 * qdd5 - x123 * qdd4;
+            let qdd2 = (-x137) / pivot2 - x120 * qdd6 - x119 * qdd5 - x118 * qdd4
+                - x117 * qdd3;
+            let qdd1 = (-x110) / pivot1 - x115 * qdd6 - x114 * qdd5 - x113 * qdd4
+                - x112 * qdd3 - x111 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -2903,53 +2877,53 @@ impl ::dh_model::Robot<6> for Puma560Motors {
             let k62: Value<Real, F> = Value::constant(5.8018217679508);
             let k63: Value<Real, F> = Value::constant(25.9836065);
             let k64: Value<Real, F> = Value::constant(1.2522219999999997);
-            let k65: Value<Real, F> = Value::constant(0.24892875);
-            let k66: Value<Real, F> = Value::constant(0.007615037499999999);
-            let k67: Value<Real, F> = Value::constant(0.3474988420565076);
-            let k68: Value<Real, F> = Value::constant(0.267488133);
-            let k69: Value<Real, F> = Value::constant(0.00380751875);
-            let k70: Value<Real, F> = Value::constant(7.391625615763547);
-            let k71: Value<Real, F> = Value::constant(0.0094752);
-            let k72: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k73: Value<Real, F> = Value::constant(0.047012505789717454);
-            let k74: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k75: Value<Real, F> = Value::constant(0.00288);
-            let k76: Value<Real, F> = Value::constant(2.315886984715146);
-            let k77: Value<Real, F> = Value::constant(0.4318);
-            let k78: Value<Real, F> = Value::constant(0.045092796);
-            let k79: Value<Real, F> = Value::constant(0.0203);
-            let k80: Value<Real, F> = Value::constant(9.496868641825001);
-            let k81: Value<Real, F> = Value::constant(3.9804259903721997);
-            let k82: Value<Real, F> = Value::constant(0.41164522969715195);
-            let k83: Value<Real, F> = Value::constant(1.0);
-            let k84: Value<Real, F> = Value::constant(4.072928847);
-            let k85: Value<Real, F> = Value::constant(0.000000000004072928847);
-            let k86: Value<Real, F> = Value::constant(10.6197775);
-            let k87: Value<Real, F> = Value::constant(2.9649125000000005);
-            let k88: Value<Real, F> = Value::constant(37.2347379);
-            let k89: Value<Real, F> = Value::constant(1.024164);
-            let k90: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k91: Value<Real, F> = Value::constant(0.0070992);
-            let k92: Value<Real, F> = Value::constant(2.8777074308563817);
-            let k93: Value<Real, F> = Value::constant(0.9355234024379999);
-            let k94: Value<Real, F> = Value::constant(0.000000000000935523402438);
-            let k95: Value<Real, F> = Value::constant(6.364196549999999);
-            let k96: Value<Real, F> = Value::constant(0.7250350500000002);
-            let k97: Value<Real, F> = Value::constant(1.06831142);
-            let k98: Value<Real, F> = Value::constant(0.21670373999999998);
-            let k99: Value<Real, F> = Value::constant(0.17134845165700002);
-            let k100: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
-            let k101: Value<Real, F> = Value::constant(0.42728302093540005);
-            let k102: Value<Real, F> = Value::constant(0.85444524);
-            let k103: Value<Real, F> = Value::constant(0.18843826000000008);
-            let k104: Value<Real, F> = Value::constant(0.19410450566800005);
-            let k105: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
-            let k106: Value<Real, F> = Value::constant(0.2158232532732);
-            let k107: Value<Real, F> = Value::constant(0.55443978);
-            let k108: Value<Real, F> = Value::constant(0.25076322000000006);
-            let k109: Value<Real, F> = Value::constant(1.380782687);
-            let k110: Value<Real, F> = Value::constant(0.047502);
-            let k111: Value<Real, F> = Value::constant(0.0283968);
+            let k65: Value<Real, F> = Value::constant(4.072928847);
+            let k66: Value<Real, F> = Value::constant(0.000000000004072928847);
+            let k67: Value<Real, F> = Value::constant(0.4318);
+            let k68: Value<Real, F> = Value::constant(0.9355234024379999);
+            let k69: Value<Real, F> = Value::constant(0.000000000000935523402438);
+            let k70: Value<Real, F> = Value::constant(0.17134845165700002);
+            let k71: Value<Real, F> = Value::constant(0.00000000000017134845165700002);
+            let k72: Value<Real, F> = Value::constant(0.19410450566800005);
+            let k73: Value<Real, F> = Value::constant(0.00000000000019410450566800006);
+            let k74: Value<Real, F> = Value::constant(9.496868641825001);
+            let k75: Value<Real, F> = Value::constant(10.6197775);
+            let k76: Value<Real, F> = Value::constant(2.9649125000000005);
+            let k77: Value<Real, F> = Value::constant(37.2347379);
+            let k78: Value<Real, F> = Value::constant(1.024164);
+            let k79: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k80: Value<Real, F> = Value::constant(0.0070992);
+            let k81: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k82: Value<Real, F> = Value::constant(3.9804259903721997);
+            let k83: Value<Real, F> = Value::constant(6.364196549999999);
+            let k84: Value<Real, F> = Value::constant(0.7250350500000002);
+            let k85: Value<Real, F> = Value::constant(0.41164522969715195);
+            let k86: Value<Real, F> = Value::constant(1.06831142);
+            let k87: Value<Real, F> = Value::constant(0.21670373999999998);
+            let k88: Value<Real, F> = Value::constant(0.42728302093540005);
+            let k89: Value<Real, F> = Value::constant(0.85444524);
+            let k90: Value<Real, F> = Value::constant(0.18843826000000008);
+            let k91: Value<Real, F> = Value::constant(0.2158232532732);
+            let k92: Value<Real, F> = Value::constant(0.55443978);
+            let k93: Value<Real, F> = Value::constant(0.25076322000000006);
+            let k94: Value<Real, F> = Value::constant(0.24892875);
+            let k95: Value<Real, F> = Value::constant(0.007615037499999999);
+            let k96: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k97: Value<Real, F> = Value::constant(0.267488133);
+            let k98: Value<Real, F> = Value::constant(0.00380751875);
+            let k99: Value<Real, F> = Value::constant(7.391625615763547);
+            let k100: Value<Real, F> = Value::constant(0.0094752);
+            let k101: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k102: Value<Real, F> = Value::constant(0.047012505789717454);
+            let k103: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k104: Value<Real, F> = Value::constant(0.00288);
+            let k105: Value<Real, F> = Value::constant(2.315886984715146);
+            let k106: Value<Real, F> = Value::constant(0.045092796);
+            let k107: Value<Real, F> = Value::constant(0.0203);
+            let k108: Value<Real, F> = Value::constant(1.380782687);
+            let k109: Value<Real, F> = Value::constant(0.047502);
+            let k110: Value<Real, F> = Value::constant(0.0283968);
+            let k111: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -3265,462 +3239,431 @@ impl ::dh_model::Robot<6> for Puma560Motors {
                 - k60 * x250 - k61 * x251 + x275 + x281 - c3 * x279 + s3 * x278;
             let x285 = k62 * qd1 - tau1 + k63 * x237 - k64 * (x237 * x237) + c2 * x284
                 - s2 * x283;
-            let x286 = k65 * s2 + k60 * x206;
-            let x287 = c4 * x208;
-            let x288 = c5 * x287 - s5 * x207;
-            let x289 = c5 * x207 + s5 * x287;
-            let x290 = x288 * x224 - x289 * x223;
-            let x291 = s4 * x208;
-            let x292 = x291 * x225 + x288 * x223;
-            let x293 = x225 * x289 - x291 * x224;
-            let x294 = k12 * x212 - k1 * x217;
-            let x295 = x234 * (c6 * x291 + s6 * x288) - x289 * x233;
-            let x296 = x234 * (c6 * x288 - s6 * x291) - x289 * x232;
-            let x297 = c6 * x295 - s6 * x296;
-            let x298 = x220 * x287 - x207 * x218;
-            let x299 = k9 * x212 + k2 * x217;
-            let x300 = s6 * x295 + c6 * x296;
-            let x301 = c5 * x219;
-            let x302 = s5 * x219;
-            let x303 = x301 * x224 - x302 * x223;
-            let x304 = x301 * x223 - x218 * x225;
-            let x305 = x225 * x302 + x218 * x224;
-            let x306 = x234 * (c6 * x218 - s6 * x301) + x302 * x233;
-            let x307 = x234 * (s6 * x218 + c6 * x301) - x302 * x232;
-            let x308 = x234 * (s6 * x224) - x223 * x233;
-            let x309 = x234 * (c6 * x224) - x223 * x232;
-            let x310 = qd4 * x287 - s4 * x249;
-            let x311 = x290 - x310;
-            let x312 = k9 * (s5 * x292) + k1 * (c5 * x311);
-            let x313 = qd4 * x291 + c4 * x249;
-            let x314 = s5 * x248 + qd5 * x289 + c5 * x313;
-            let x315 = x293 + x314;
-            let x316 = c4 * x312 - k1 * (s4 * x315);
-            let x317 = k66 * x212 - k51 * x217 + k67 * x316;
-            let x318 = k12 * (c5 * x292) - k2 * (s5 * x311);
-            let x319 = k68 * x212 + k69 * x217 + k70 * x318;
-            let x320 = s3 * x317 - c3 * x319;
-            let x321 = k1 * (c4 * x315) + s4 * x312;
-            let x322 = k19 * x249 + x207 * (k23 * x139 - k71 * x208) - k16 * x251;
-            let x323 = k48 * (x220 * x291 - x207 * x219) + k49 * x313;
-            let x324 = k1 * x250 - k44 * x251;
-            let x325 = k9 * x200 - x324;
-            let x326 = k65 * c2 + k40 * x205;
-            let x327 = c3 * x326 - s3 * x286;
-            let x328 = x294 + k43 * x327;
-            let x329 = k0 * x293 + k46 * x314;
-            let x330 = -c4 * x325 - s4 * x328 + x329 + k39 * x297;
-            let x331 = c5 * x248 + qd5 * x288 - s5 * x313;
-            let x332 = k47 * (x225 * x288 + x291 * x223) + k39 * x331;
-            let x333 = s5 * x332;
-            let x334 = x323 - x333 + c5 * x330;
-            let x335 = s3 * x326 + c3 * x286;
-            let x336 = k46 * x290 - k0 * x310;
-            let x337 = s5 * (x299 + k43 * x335) - x336 - c5 * (c4 * x328 - s4 * x325)
-                + k39 * x300;
-            let x338 = k50 * x298 + x337;
-            let x339 = k72 * x200 - x322 - x321 + s4 * x338 - c4 * x334;
-            let x340 = k54 * x214 + k17 * x217 - k16 * x250;
-            let x341 = k48 * x248 - k49 * (x287 * x219 + x291 * x218);
-            let x342 = c5 * x332;
-            let x343 = x341 + x342 + s5 * x330;
-            let x344 = k40 * x200 + x340 - k73 * x321 + x343;
-            let x345 = k61 * x250 - k60 * x251 + x321;
-            let x346 = x281 + x320;
-            let x347 = x247 + x294;
-            let x348 = c4 * x324 - s4 * x347 + x329 + k39 * x297;
-            let x349 = x323 - x333 + c5 * x348;
-            let x350 = s5 * (x246 + x299) - x336 - c5 * (c4 * x347 + s4 * x324)
-                + k39 * x300;
-            let x351 = k50 * x298 + x350;
-            let x352 = x322 + x321 - s4 * x351 + c4 * x349;
-            let x353 = x341 + x342 + s5 * x348;
-            let x354 = k73 * x321 - x340 - x353;
-            let x355 = x257 - x303;
-            let x356 = k74 * (s5 * x304) - k13 * (c5 * x355);
-            let x357 = qd5 * x302 - c5 * x258;
-            let x358 = x305 + x357;
-            let x359 = c4 * x356 - k75 * (s4 * x358) + k76 * x275;
-            let x360 = k74 * (c5 * x304) + k13 * (s5 * x355);
-            let x361 = s3 * x359 - c3 * x360;
-            let x362 = k1 * (c4 * (x269 - x358)) + s4 * (x263 - k77 * x356);
-            let x363 = k0 * x305 + k46 * x357 + x255 - k39 * (c6 * x306 + s6 * x307);
-            let x364 = qd5 * x301 + s5 * x258;
-            let x365 = k47 * (x225 * x301 - x218 * x223) + k39 * x364;
-            let x366 = k0 * x257 - k46 * x303 - c5 * x256
-                - k39 * (s6 * x306 - c6 * x307);
-            let x367 = k48 * x221 + k49 * x258 + s5 * x365 - x272 - c5 * x363;
-            let x368 = k50 * x222 + x366 - x271;
-            let x369 = x362 + c4 * x367 + s4 * x368;
-            let x370 = k49 * (x218 * x218 - x219 * x219) + c5 * x365 + s5 * x363;
-            let x371 = x370 + k73 * x362;
-            let x372 = x230 - x231;
-            let x373 = k74 * (s5 * x227) - k13 * (x268 - c5 * x372);
-            let x374 = c4 * x373 - k76 * (s4 * x262);
-            let x375 = k74 * (c5 * x227) - k13 * (x267 + s5 * x372);
-            let x376 = s3 * x374 - c3 * x375;
-            let x377 = c4 * x262 + k77 * (s4 * x373);
-            let x378 = k46 * x228 + k6 * x260 + k39 * (c6 * x308 - s6 * x309);
-            let x379 = k47 * x229 + k39 * x259 - x264;
-            let x380 = c5 * x378 - s5 * x379;
-            let x381 = k46 * x231 - c5 * x253 + s5 * x255
-                + k39 * (s6 * x308 + c6 * x309);
-            let x382 = x377 - s4 * x381 + c4 * x380;
-            let x383 = c5 * x379 + s5 * x378;
-            let x384 = k73 * x377 - x383;
-            let x385 = x318 + x316;
-            let x386 = k78 * x212 - k19 * x217 + k17 * (x214 - x248);
-            let x387 = x335 + k53 * x327 + x386 + x385 - c4 * x338 - s4 * x334;
-            let x388 = k57 * x246 + k56 * x247 + x386 + x385 - c4 * x351 - s4 * x349;
-            let x389 = k79 * x360 + k77 * x359 + s4 * x367 - c4 * x368;
-            let x390 = k79 * x375 - c4 * x381 + k77 * x374 - s4 * x380;
-            let x391 = qd2 * x77 + k62 + qd5 * x114 - qd3 * x79 - qd4 * x87;
-            let x392 = k24 * (qd3 * x50) - k80 + qd5 * x126 - qd4 * x99;
-            let x393 = x171 + k81 - x172;
-            let x394 = k38 * (qd5 * x22) + k82;
-            let [x395, x396, x397, x398, x399, x400, x401] = ::dh_model::__private::div(
-                [
-                    -s2 * x68 - c2 * x69,
-                    s2 * x53 - c2 * x54,
-                    s2 * x33 - c2 * x34,
-                    s2 * x17 - c2 * x18,
-                    (-k39 * (s2 * x4 + c2 * x5)).value(),
-                    -x285,
-                    k83,
-                ],
-                [pivot1, pivot1, pivot1, pivot1, pivot1, pivot1, pivot1],
-            );
-            let x402 = x75 * x395;
-            let pivot2 = x66 + k84 + x395 * x402;
-            if !(pivot2.get() > (k32 * x66 + k85).get()) {
+            let x286 = (-s2 * x68 - c2 * x69) / pivot1;
+            let x287 = (s2 * x53 - c2 * x54) / pivot1;
+            let x288 = (s2 * x33 - c2 * x34) / pivot1;
+            let x289 = (s2 * x17 - c2 * x18) / pivot1;
+            let x290 = (-k39 * (s2 * x4 + c2 * x5)) / pivot1;
+            let x291 = x75 * x286;
+            let pivot2 = x66 + k65 + x286 * x291;
+            if !(pivot2.get() > (k32 * x66 + k66).get()) {
                 return ::core::option::Option::None;
             }
-            let x403 = x75 * x396;
-            let x404 = x75 * x397;
-            let x405 = x75 * x398;
-            let x406 = k80 * qd2 - tau2 + k86 * x238 + k87 * (x238 * x238) + k88 * c2
-                - k89 * s2 + k90 * x205 - k91 * x206 - x280 + k92 * x282 - x395 * x285;
-            let [x407, x408, x409, x410, x411, x412] = ::dh_model::__private::div(
-                [
-                    x45 + k23 - k77 * x51 + x396 * x402,
-                    k1 * x29 - x27 + x397 * x402,
-                    x10 - k1 * x13 + x398 * x402,
-                    k39 * x2 + x399 * x402,
-                    -x406,
-                    k83,
-                ],
-                [pivot2, pivot2, pivot2, pivot2, pivot2, pivot2],
-            );
-            let x413 = pivot2 * x407;
-            let pivot3 = x45 + k93 + x396 * x403 - x407 * x413;
-            if !(pivot3.get() > (k32 * x45 + k94).get()) {
+            let x292 = (x45 + k23 - k67 * x51 + x287 * x291) / pivot2;
+            let x293 = (k1 * x29 - x27 + x288 * x291) / pivot2;
+            let x294 = (x10 - k1 * x13 + x289 * x291) / pivot2;
+            let x295 = (k39 * x2 + x290 * x291) / pivot2;
+            let x296 = x75 * x287;
+            let x297 = pivot2 * x292;
+            let pivot3 = x45 + k68 + x287 * x296 - x292 * x297;
+            if !(pivot3.get() > (k32 * x45 + k69).get()) {
                 return ::core::option::Option::None;
             }
-            let x414 = pivot2 * x408;
-            let x415 = pivot2 * x409;
-            let x416 = k81 * qd3 - tau3 + k95 * x239 + k96 * (x239 * x239) - x280
-                - x396 * x285 - x406 * x407;
-            let x417 = x396 - x395 * x407;
-            let [x418, x419, x420, x421, x422] = ::dh_model::__private::div(
-                [
-                    x397 * x403 - x27 - x408 * x413,
-                    x10 + x398 * x403 - x409 * x413,
-                    k39 * x2 + x399 * x403 - x410 * x413,
-                    -x416,
-                    k83,
-                ],
-                [pivot3, pivot3, pivot3, pivot3, pivot3],
-            );
-            let x423 = pivot3 * x418;
-            let x424 = x76 - x397 * x404 + x408 * x414 + x418 * x423;
-            let pivot4 = -x424;
+            let x298 = (x288 * x296 - x27 - x293 * x297) / pivot3;
+            let x299 = (x10 + x289 * x296 - x294 * x297) / pivot3;
+            let x300 = (k39 * x2 + x290 * x296 - x295 * x297) / pivot3;
+            let x301 = x75 * x288;
+            let x302 = pivot2 * x293;
+            let x303 = pivot3 * x298;
+            let x304 = x76 - x288 * x301 + x293 * x302 + x298 * x303;
+            let pivot4 = -x304;
             if !(pivot4.get() > (-k32 * x76).get()) {
                 return ::core::option::Option::None;
             }
-            let x425 = pivot3 * x419;
-            let x426 = k82 * qd4 - tau4 + k97 * x240 - k98 * (x240 * x240) + x273
-                - x397 * x285 - x406 * x408 - x416 * x418;
-            let x427 = x397 - x395 * x408 - x417 * x418;
-            let x428 = x408 - x407 * x418;
-            let [x429, x430, x431, x432] = ::dh_model::__private::div(
-                [
-                    x398 * x404 - x409 * x414 - x419 * x423,
-                    k39 * c5 + x399 * x404 - x410 * x414 - x420 * x423,
-                    -x426,
-                    k83,
-                ],
-                [pivot4, pivot4, pivot4, pivot4],
-            );
-            let x433 = x424 * x429;
-            let pivot5 = x398 * x405 + k99 - x409 * x415 - x419 * x425 + x429 * x433;
-            if !(pivot5.get() > k100.get()) {
+            let x305 = (x289 * x301 - x294 * x302 - x299 * x303) / pivot4;
+            let x306 = (k39 * c5 + x290 * x301 - x295 * x302 - x300 * x303) / pivot4;
+            let x307 = x75 * x289;
+            let x308 = pivot2 * x294;
+            let x309 = pivot3 * x299;
+            let x310 = x304 * x305;
+            let pivot5 = x289 * x307 + k70 - x294 * x308 - x299 * x309 + x305 * x310;
+            if !(pivot5.get() > k71.get()) {
                 return ::core::option::Option::None;
             }
-            let x434 = k101 * qd5 - tau5 + k102 * x241 - k103 * (x241 * x241) - x266
-                - x398 * x285 - x406 * x409 - x416 * x419 - x426 * x429;
-            let x435 = x398 - x395 * x409 - x417 * x419 - x427 * x429;
-            let x436 = x409 - x407 * x419 - x428 * x429;
-            let x437 = x419 - x418 * x429;
-            let [x438, x439, x440] = ::dh_model::__private::div(
-                [x399 * x405 - x410 * x415 - x420 * x425 + x430 * x433, -x434, k83],
-                [pivot5, pivot5, pivot5],
-            );
-            let pivot6 = x399 * (x75 * x399) + k104 - x410 * (pivot2 * x410)
-                - x420 * (pivot3 * x420) + x430 * (x424 * x430) - x438 * (pivot5 * x438);
-            if !(pivot6.get() > k105.get()) {
+            let x311 = (x290 * x307 - x295 * x308 - x300 * x309 + x306 * x310) / pivot5;
+            let pivot6 = x290 * (x75 * x290) + k72 - x295 * (pivot2 * x295)
+                - x300 * (pivot3 * x300) + x306 * (x304 * x306) - x311 * (pivot5 * x311);
+            if !(pivot6.get() > k73.get()) {
                 return ::core::option::Option::None;
             }
-            let x441 = x399 - x395 * x410 - x417 * x420 - x427 * x430 - x435 * x438;
-            let x442 = x410 - x407 * x420 - x428 * x430 - x436 * x438;
-            let x443 = x420 - x418 * x430 - x437 * x438;
-            let x444 = x430 - x429 * x438;
-            let [x445, minv66] = ::dh_model::__private::div(
-                [
-                    tau6 - k106 * qd6 - k107 * x242 + k108 * (x242 * x242) + k39 * x260
-                        + x399 * x285 + x406 * x410 + x416 * x420 + x426 * x430
-                        + x434 * x438,
-                    k83,
-                ],
-                [pivot6, pivot6],
-            );
-            let x446 = x439 - x438 * x445;
-            let x447 = x431 - x430 * x445 - x429 * x446;
-            let x448 = x421 - x420 * x445 - x419 * x446 - x418 * x447;
-            let x449 = x411 - x410 * x445 - x409 * x446 - x408 * x447 - x407 * x448;
-            let x450 = x400 - x399 * x445 - x398 * x446 - x397 * x447 - x396 * x448
-                - x395 * x449;
-            let x451 = x6 * x445;
-            let x452 = c2
-                * (k109 * x205 + qd2 * (k25 * x198 - k59 * x199) - k27 * x206 + x345
-                    + c3 * (x317 - x344) + s3 * (x319 + x339) - x283)
+            let x312 = k74 * qd2 - tau2 + k75 * x238 + k76 * (x238 * x238) + k77 * c2
+                - k78 * s2 + k79 * x205 - k80 * x206 - x280 + k81 * x282 - x286 * x285;
+            let x313 = k82 * qd3 - tau3 + k83 * x239 + k84 * (x239 * x239) - x280
+                - x287 * x285 - x312 * x292;
+            let x314 = k85 * qd4 - tau4 + k86 * x240 - k87 * (x240 * x240) + x273
+                - x288 * x285 - x312 * x293 - x313 * x298;
+            let x315 = k88 * qd5 - tau5 + k89 * x241 - k90 * (x241 * x241) - x266
+                - x289 * x285 - x312 * x294 - x313 * x299 - x314 * x305;
+            let x316 = (tau6 - k91 * qd6 - k92 * x242 + k93 * (x242 * x242) + k39 * x260
+                + x290 * x285 + x312 * x295 + x313 * x300 + x314 * x306 + x315 * x311)
+                / pivot6;
+            let x317 = (-x315) / pivot5 - x311 * x316;
+            let x318 = (-x314) / pivot4 - x306 * x316 - x305 * x317;
+            let x319 = (-x313) / pivot3 - x300 * x316 - x299 * x317 - x298 * x318;
+            let x320 = (-x312) / pivot2 - x295 * x316 - x294 * x317 - x293 * x318
+                - x292 * x319;
+            let x321 = (-x285) / pivot1 - x290 * x316 - x289 * x317 - x288 * x318
+                - x287 * x319 - x286 * x320;
+            let x322 = k94 * s2 + k60 * x206;
+            let x323 = c4 * x208;
+            let x324 = c5 * x323 - s5 * x207;
+            let x325 = c5 * x207 + s5 * x323;
+            let x326 = x324 * x224 - x325 * x223;
+            let x327 = s4 * x208;
+            let x328 = x327 * x225 + x324 * x223;
+            let x329 = x225 * x325 - x327 * x224;
+            let x330 = k12 * x212 - k1 * x217;
+            let x331 = x234 * (c6 * x327 + s6 * x324) - x325 * x233;
+            let x332 = x234 * (c6 * x324 - s6 * x327) - x325 * x232;
+            let x333 = c6 * x331 - s6 * x332;
+            let x334 = x220 * x323 - x207 * x218;
+            let x335 = k9 * x212 + k2 * x217;
+            let x336 = s6 * x331 + c6 * x332;
+            let x337 = c5 * x219;
+            let x338 = s5 * x219;
+            let x339 = x337 * x224 - x338 * x223;
+            let x340 = x337 * x223 - x218 * x225;
+            let x341 = x225 * x338 + x218 * x224;
+            let x342 = x234 * (c6 * x218 - s6 * x337) + x338 * x233;
+            let x343 = x234 * (s6 * x218 + c6 * x337) - x338 * x232;
+            let x344 = x234 * (s6 * x224) - x223 * x233;
+            let x345 = x234 * (c6 * x224) - x223 * x232;
+            let x346 = qd4 * x323 - s4 * x249;
+            let x347 = x326 - x346;
+            let x348 = k9 * (s5 * x328) + k1 * (c5 * x347);
+            let x349 = qd4 * x327 + c4 * x249;
+            let x350 = s5 * x248 + qd5 * x325 + c5 * x349;
+            let x351 = x329 + x350;
+            let x352 = c4 * x348 - k1 * (s4 * x351);
+            let x353 = k95 * x212 - k51 * x217 + k96 * x352;
+            let x354 = k12 * (c5 * x328) - k2 * (s5 * x347);
+            let x355 = k97 * x212 + k98 * x217 + k99 * x354;
+            let x356 = s3 * x353 - c3 * x355;
+            let x357 = k1 * (c4 * x351) + s4 * x348;
+            let x358 = k19 * x249 + x207 * (k23 * x139 - k100 * x208) - k16 * x251;
+            let x359 = k48 * (x220 * x327 - x207 * x219) + k49 * x349;
+            let x360 = k1 * x250 - k44 * x251;
+            let x361 = k9 * x200 - x360;
+            let x362 = k94 * c2 + k40 * x205;
+            let x363 = c3 * x362 - s3 * x322;
+            let x364 = x330 + k43 * x363;
+            let x365 = k0 * x329 + k46 * x350;
+            let x366 = -c4 * x361 - s4 * x364 + x365 + k39 * x333;
+            let x367 = c5 * x248 + qd5 * x324 - s5 * x349;
+            let x368 = k47 * (x225 * x324 + x327 * x223) + k39 * x367;
+            let x369 = s5 * x368;
+            let x370 = x359 - x369 + c5 * x366;
+            let x371 = s3 * x362 + c3 * x322;
+            let x372 = k46 * x326 - k0 * x346;
+            let x373 = s5 * (x335 + k43 * x371) - x372 - c5 * (c4 * x364 - s4 * x361)
+                + k39 * x336;
+            let x374 = k50 * x334 + x373;
+            let x375 = k101 * x200 - x358 - x357 + s4 * x374 - c4 * x370;
+            let x376 = k54 * x214 + k17 * x217 - k16 * x250;
+            let x377 = k48 * x248 - k49 * (x323 * x219 + x327 * x218);
+            let x378 = c5 * x368;
+            let x379 = x377 + x378 + s5 * x366;
+            let x380 = k40 * x200 + x376 - k102 * x357 + x379;
+            let x381 = k61 * x250 - k60 * x251 + x357;
+            let x382 = x281 + x356;
+            let x383 = x247 + x330;
+            let x384 = c4 * x360 - s4 * x383 + x365 + k39 * x333;
+            let x385 = x359 - x369 + c5 * x384;
+            let x386 = s5 * (x246 + x335) - x372 - c5 * (c4 * x383 + s4 * x360)
+                + k39 * x336;
+            let x387 = k50 * x334 + x386;
+            let x388 = x358 + x357 - s4 * x387 + c4 * x385;
+            let x389 = x377 + x378 + s5 * x384;
+            let x390 = k102 * x357 - x376 - x389;
+            let x391 = x257 - x339;
+            let x392 = k103 * (s5 * x340) - k13 * (c5 * x391);
+            let x393 = qd5 * x338 - c5 * x258;
+            let x394 = x341 + x393;
+            let x395 = c4 * x392 - k104 * (s4 * x394) + k105 * x275;
+            let x396 = k103 * (c5 * x340) + k13 * (s5 * x391);
+            let x397 = s3 * x395 - c3 * x396;
+            let x398 = k1 * (c4 * (x269 - x394)) + s4 * (x263 - k67 * x392);
+            let x399 = k0 * x341 + k46 * x393 + x255 - k39 * (c6 * x342 + s6 * x343);
+            let x400 = qd5 * x337 + s5 * x258;
+            let x401 = k47 * (x225 * x337 - x218 * x223) + k39 * x400;
+            let x402 = k0 * x257 - k46 * x339 - c5 * x256
+                - k39 * (s6 * x342 - c6 * x343);
+            let x403 = k48 * x221 + k49 * x258 + s5 * x401 - x272 - c5 * x399;
+            let x404 = k50 * x222 + x402 - x271;
+            let x405 = x398 + c4 * x403 + s4 * x404;
+            let x406 = k49 * (x218 * x218 - x219 * x219) + c5 * x401 + s5 * x399;
+            let x407 = x406 + k102 * x398;
+            let x408 = x230 - x231;
+            let x409 = k103 * (s5 * x227) - k13 * (x268 - c5 * x408);
+            let x410 = c4 * x409 - k105 * (s4 * x262);
+            let x411 = k103 * (c5 * x227) - k13 * (x267 + s5 * x408);
+            let x412 = s3 * x410 - c3 * x411;
+            let x413 = c4 * x262 + k67 * (s4 * x409);
+            let x414 = k46 * x228 + k6 * x260 + k39 * (c6 * x344 - s6 * x345);
+            let x415 = k47 * x229 + k39 * x259 - x264;
+            let x416 = c5 * x414 - s5 * x415;
+            let x417 = k46 * x231 - c5 * x253 + s5 * x255
+                + k39 * (s6 * x344 + c6 * x345);
+            let x418 = x413 - s4 * x417 + c4 * x416;
+            let x419 = c5 * x415 + s5 * x414;
+            let x420 = k102 * x413 - x419;
+            let x421 = x354 + x352;
+            let x422 = k106 * x212 - k19 * x217 + k17 * (x214 - x248);
+            let x423 = x371 + k53 * x363 + x422 + x421 - c4 * x374 - s4 * x370;
+            let x424 = k57 * x246 + k56 * x247 + x422 + x421 - c4 * x387 - s4 * x385;
+            let x425 = k107 * x396 + k67 * x395 + s4 * x403 - c4 * x404;
+            let x426 = k107 * x411 - c4 * x417 + k67 * x410 - s4 * x416;
+            let x427 = x6 * x316;
+            let x428 = c2
+                * (k108 * x205 + qd2 * (k25 * x198 - k59 * x199) - k27 * x206 + x381
+                    + c3 * (x353 - x380) + s3 * (x355 + x375) - x283)
                 + s2
-                    * (k110 * x205 + k26 * x206 - qd2 * (k58 * x198 - k25 * x199)
-                        + s3 * x344 - x320 + c3 * x339 - x284) - k39 * x451 + x20 * x446
-                + x36 * x447 + x55 * x448 - x70 * x449 + x77 * x450;
-            let x453 = k89 * c2 + k88 * s2 + k111 * x205 + k90 * x206 + x387 - k92 * x320
-                + x70 * x450;
-            let x454 = (x55 * x450).value();
-            let x455 = x387 - x454;
-            let x456 = x343 - x36 * x450;
-            let x457 = x337 + x20 * x450;
-            let x458 = x331 + x6 * x450;
-            let x459 = x448 + x449;
-            let x460 = s2 * (x346 + s3 * (x278 + x354) - c3 * (x279 - x352))
+                    * (k109 * x205 + k26 * x206 - qd2 * (k58 * x198 - k25 * x199)
+                        + s3 * x380 - x356 + c3 * x375 - x284) - k39 * x427 + x20 * x317
+                + x36 * x318 + x55 * x319 - x70 * x320 + x77 * x321;
+            let x429 = k78 * c2 + k77 * s2 + k110 * x205 + k79 * x206 + x423 - k81 * x356
+                + x70 * x321;
+            let x430 = (x55 * x321).value();
+            let x431 = x423 - x430;
+            let x432 = x379 - x36 * x321;
+            let x433 = x373 + x20 * x321;
+            let x434 = x367 + x6 * x321;
+            let x435 = x319 + x320;
+            let x436 = s2 * (x382 + s3 * (x278 + x390) - c3 * (x279 - x388))
                 + c2
-                    * (x282 - x345 - c3 * (x317 + x278 + x354)
-                        - s3 * (x319 + x279 - x352)) + k39 * x451 - x81 * x446
-                - x80 * x447 - x55 * x459 + x79 * x450;
-            let x461 = k92 * x346 - x388 + k1 * (x28 * x447 - x12 * x446) + x454
-                - x50 * (k77 * x448 + k24 * x449);
-            let x462 = x388 + k77 * (x50 * x449) - x454;
-            let x463 = x353 - k1 * (x28 * x449) - x80 * x450;
-            let x464 = x350 - k1 * (x12 * x449) + x81 * x450;
-            let x465 = s2 * (k18 * x361 - s3 * x371 - c3 * x369)
-                + c2 * (x362 - k18 * (s3 * x360 + c3 * x359) + c3 * x371 - s3 * x369)
-                + k39 * (x98 * x445) + x97 * x446 - x94 * x447 - x92 * x448 - x91 * x449
-                - x87 * x450;
-            let x466 = x1 * x445;
-            let x467 = k77 * x361 - x389 - k39 * x466 + x102 * x446 - x101 * x447
-                - x100 * x448 - x99 * x449 + x91 * x450;
-            let x468 = x389 + k39 * x466 - x9 * x446 - x25 * x447 + x82 * x448
-                + x100 * x449 - x92 * x450;
-            let x469 = x370 - x25 * x448 + x101 * x449 - x94 * x450;
-            let x470 = x366 + x9 * x448 + x102 * x449 - x97 * x450;
-            let x471 = x364 + x1 * x459 + x98 * x450;
-            let x472 = s2 * (k18 * x376 + c3 * x382 + s3 * x384)
-                - c2 * (x377 + k18 * (s3 * x375 + c3 * x374) + c3 * x384 - s3 * x382)
-                + k39 * (x124 * x445) + x123 * x446 - x122 * x447 - x120 * x448
-                + x119 * x449 - x114 * x450;
-            let x473 = x8 * x445;
-            let x474 = k77 * x376 - x390 + k39 * x473 + x130 * x446 + x128 * x447
-                - x127 * x448 - x126 * x449 - x119 * x450;
-            let x475 = x390 - k39 * x473 + x129 * x446 + x116 * x447 + x125 * x448
-                + x127 * x449 - x120 * x450;
-            let x476 = x383 + k39 * (s5 * x445) - k38 * (x22 * x447) + x116 * x448
-                - x128 * x449 - x122 * x450;
-            let x477 = x381 - x129 * x448 + x130 * x449 - x123 * x450;
-            let x478 = x259 + s5 * x447 - x8 * x459 + x124 * x450;
-            let minv11 = x401 + x395 * x395 * x412 + x417 * x417 * x422
-                + x427 * x427 * x432 + x435 * x435 * x440 + x441 * x441 * minv66;
-            let x479 = x395 * x412 - x407 * x417 * x422 - x427 * x428 * x432
-                - x435 * x436 * x440 - x441 * x442 * minv66;
-            let minv12 = -x479;
-            let minv22 = x412 + x407 * x407 * x422 + x428 * x428 * x432
-                + x436 * x436 * x440 + x442 * x442 * minv66;
-            let x480 = x417 * x422 - x418 * x427 * x432 - x435 * x437 * x440
-                - x441 * x443 * minv66;
-            let minv13 = -x480;
-            let x481 = x407 * x422 - x418 * x428 * x432 - x436 * x437 * x440
-                - x442 * x443 * minv66;
-            let minv23 = -x481;
-            let minv33 = x422 + x418 * x418 * x432 + x437 * x437 * x440
-                + x443 * x443 * minv66;
-            let x482 = x427 * x432 - x429 * x435 * x440 - x441 * x444 * minv66;
-            let minv14 = -x482;
-            let x483 = x428 * x432 - x429 * x436 * x440 - x442 * x444 * minv66;
-            let minv24 = -x483;
-            let x484 = x418 * x432 - x429 * x437 * x440 - x443 * x444 * minv66;
-            let minv34 = -x484;
-            let minv44 = x432 + x429 * x429 * x440 + x444 * x444 * minv66;
-            let x485 = x435 * x440 - x438 * x441 * minv66;
-            let minv15 = -x485;
-            let x486 = x436 * x440 - x438 * x442 * minv66;
-            let minv25 = -x486;
-            let x487 = x437 * x440 - x438 * x443 * minv66;
-            let minv35 = -x487;
-            let x488 = x429 * x440 - x438 * x444 * minv66;
-            let minv45 = -x488;
-            let minv55 = x440 + x438 * x438 * minv66;
-            let x489 = x441 * minv66;
-            let minv16 = -x489;
-            let x490 = x442 * minv66;
-            let minv26 = -x490;
-            let x491 = x443 * minv66;
-            let minv36 = -x491;
-            let x492 = x444 * minv66;
-            let minv46 = -x492;
-            let x493 = x438 * minv66;
-            let minv56 = -x493;
-            let x494 = x489 * x458;
-            let dqdd_dq12 = x485 * x457 - minv11 * x452 - x479 * x453 - x480 * x455
-                - x482 * x456 - k39 * x494;
-            let dqdd_dq13 = minv11 * x460 + x485 * x464 - x480 * x462 - x482 * x463
-                + x479 * x461 - k39 * x494;
-            let dqdd_dq14 = x480 * x468 + x482 * x469 - minv11 * x465 - x479 * x467
-                - x485 * x470 + k39 * (x489 * x471);
-            let dqdd_dq15 = minv11 * x472 + x479 * x474 + x485 * x477 - x480 * x475
-                - x482 * x476 - k39 * (x489 * x478);
-            let x495 = x490 * x458;
-            let dqdd_dq22 = x479 * x452 + minv22 * x453 + x486 * x457 - x481 * x455
-                - x483 * x456 - k39 * x495;
-            let dqdd_dq23 = x486 * x464 - x479 * x460 - x481 * x462 - x483 * x463
-                - k39 * x495 - minv22 * x461;
-            let dqdd_dq24 = x479 * x465 + minv22 * x467 + x481 * x468 + x483 * x469
-                - x486 * x470 + k39 * (x490 * x471);
-            let dqdd_dq25 = x486 * x477 - x479 * x472 - minv22 * x474 - x481 * x475
-                - x483 * x476 - k39 * (x490 * x478);
-            let x496 = x491 * x458;
-            let dqdd_dq32 = x480 * x452 + minv33 * x455 + x487 * x457 - x481 * x453
-                - x484 * x456 - k39 * x496;
-            let dqdd_dq33 = minv33 * x462 + x487 * x464 - x480 * x460 - x484 * x463
-                + x481 * x461 - k39 * x496;
-            let dqdd_dq34 = x480 * x465 + x484 * x469 - x481 * x467 - minv33 * x468
-                - x487 * x470 + k39 * (x491 * x471);
-            let dqdd_dq35 = x481 * x474 + minv33 * x475 + x487 * x477 - x480 * x472
-                - x484 * x476 - k39 * (x491 * x478);
-            let x497 = x492 * x458;
-            let dqdd_dq42 = x482 * x452 + minv44 * x456 + x488 * x457 - x483 * x453
-                - x484 * x455 - k39 * x497;
-            let dqdd_dq43 = minv44 * x463 + x488 * x464 - x482 * x460 - x484 * x462
-                + x483 * x461 - k39 * x497;
-            let dqdd_dq44 = x482 * x465 + x484 * x468 - x483 * x467 - minv44 * x469
-                - x488 * x470 + k39 * (x492 * x471);
-            let dqdd_dq45 = x483 * x474 + minv44 * x476 + x488 * x477 - x482 * x472
-                - x484 * x475 - k39 * (x492 * x478);
-            let x498 = x493 * x458;
-            let dqdd_dq52 = x485 * x452 - x486 * x453 - x487 * x455 - x488 * x456
-                - minv55 * x457 - k39 * x498;
-            let dqdd_dq53 = -x485 * x460 - x487 * x462 - x488 * x463 - minv55 * x464
-                + x486 * x461 - k39 * x498;
-            let dqdd_dq54 = x485 * x465 + x487 * x468 + x488 * x469 + minv55 * x470
-                - x486 * x467 + k39 * (x493 * x471);
-            let dqdd_dq55 = x486 * x474 - x485 * x472 - x487 * x475 - x488 * x476
-                - minv55 * x477 - k39 * (x493 * x478);
-            let x499 = minv66 * x458;
-            let dqdd_dq62 = x489 * x452 + x493 * x457 - x490 * x453 - x491 * x455
-                - x492 * x456 + k39 * x499;
-            let dqdd_dq63 = x493 * x464 - x489 * x460 - x491 * x462 - x492 * x463
-                + k39 * x499 + x490 * x461;
-            let dqdd_dq64 = x489 * x465 + x491 * x468 + x492 * x469 - x490 * x467
-                - x493 * x470 - k39 * (minv66 * x471);
-            let dqdd_dq65 = x490 * x474 + x493 * x477 - x489 * x472 - x491 * x475
-                - x492 * x476 + k39 * (minv66 * x478);
-            let x500 = x148 * x489;
-            let dqdd_dqd11 = x170 * x480 + x182 * x482 + k39 * x500 - x391 * minv11
-                - x151 * x479 - x192 * x485;
-            let x501 = x196 * x489;
-            let dqdd_dqd12 = x173 * x480 + x184 * x482 + x193 * x485 - x135 * minv11
-                - x392 * x479 - k39 * x501;
-            let dqdd_dqd13 = x140 * minv11 + x154 * x479 + x393 * x480 - k39 * x501
-                - x186 * x482 - x194 * x485;
-            let dqdd_dqd14 = x144 * minv11 + x177 * x480 + x394 * x482 + x187 * x485
-                + k39 * (x197 * x489) - x159 * x479;
-            let dqdd_dqd15 = k101 * x485 + x180 * x480 - x147 * minv11 - x163 * x479
-                - x187 * x482 - k39 * (x195 * x489);
-            let dqdd_dqd16 = k106 * x489
+                    * (x282 - x381 - c3 * (x353 + x278 + x390)
+                        - s3 * (x355 + x279 - x388)) + k39 * x427 - x81 * x317
+                - x80 * x318 - x55 * x435 + x79 * x321;
+            let x437 = k81 * x382 - x424 + k1 * (x28 * x318 - x12 * x317) + x430
+                - x50 * (k67 * x319 + k24 * x320);
+            let x438 = x424 + k67 * (x50 * x320) - x430;
+            let x439 = x389 - k1 * (x28 * x320) - x80 * x321;
+            let x440 = x386 - k1 * (x12 * x320) + x81 * x321;
+            let x441 = s2 * (k18 * x397 - s3 * x407 - c3 * x405)
+                + c2 * (x398 - k18 * (s3 * x396 + c3 * x395) + c3 * x407 - s3 * x405)
+                + k39 * (x98 * x316) + x97 * x317 - x94 * x318 - x92 * x319 - x91 * x320
+                - x87 * x321;
+            let x442 = x1 * x316;
+            let x443 = k67 * x397 - x425 - k39 * x442 + x102 * x317 - x101 * x318
+                - x100 * x319 - x99 * x320 + x91 * x321;
+            let x444 = x425 + k39 * x442 - x9 * x317 - x25 * x318 + x82 * x319
+                + x100 * x320 - x92 * x321;
+            let x445 = x406 - x25 * x319 + x101 * x320 - x94 * x321;
+            let x446 = x402 + x9 * x319 + x102 * x320 - x97 * x321;
+            let x447 = x400 + x1 * x435 + x98 * x321;
+            let x448 = s2 * (k18 * x412 + c3 * x418 + s3 * x420)
+                - c2 * (x413 + k18 * (s3 * x411 + c3 * x410) + c3 * x420 - s3 * x418)
+                + k39 * (x124 * x316) + x123 * x317 - x122 * x318 - x120 * x319
+                + x119 * x320 - x114 * x321;
+            let x449 = x8 * x316;
+            let x450 = k67 * x412 - x426 + k39 * x449 + x130 * x317 + x128 * x318
+                - x127 * x319 - x126 * x320 - x119 * x321;
+            let x451 = x426 - k39 * x449 + x129 * x317 + x116 * x318 + x125 * x319
+                + x127 * x320 - x120 * x321;
+            let x452 = x419 + k39 * (s5 * x316) - k38 * (x22 * x318) + x116 * x319
+                - x128 * x320 - x122 * x321;
+            let x453 = x417 - x129 * x319 + x130 * x320 - x123 * x321;
+            let x454 = x259 + s5 * x318 - x8 * x435 + x124 * x321;
+            let x455 = x287 - x286 * x292;
+            let x456 = x288 - x286 * x293 - x455 * x298;
+            let x457 = x289 - x286 * x294 - x455 * x299 - x456 * x305;
+            let x458 = x290 - x286 * x295 - x455 * x300 - x456 * x306 - x457 * x311;
+            let x459 = x293 - x292 * x298;
+            let x460 = x294 - x292 * x299 - x459 * x305;
+            let x461 = x295 - x292 * x300 - x459 * x306 - x460 * x311;
+            let x462 = x299 - x298 * x305;
+            let x463 = x300 - x298 * x306 - x462 * x311;
+            let x464 = x306 - x305 * x311;
+            let x465 = k111 / pivot2;
+            let x466 = k111 / pivot3;
+            let x467 = k111 / pivot4;
+            let x468 = k111 / pivot5;
+            let minv66 = k111 / pivot6;
+            let minv11 = k111 / pivot1 + x286 * x286 * x465 + x455 * x455 * x466
+                + x456 * x456 * x467 + x457 * x457 * x468 + x458 * x458 * minv66;
+            let x469 = x286 * x465 - x292 * x455 * x466 - x456 * x459 * x467
+                - x457 * x460 * x468 - x458 * x461 * minv66;
+            let minv12 = -x469;
+            let minv22 = x465 + x292 * x292 * x466 + x459 * x459 * x467
+                + x460 * x460 * x468 + x461 * x461 * minv66;
+            let x470 = x455 * x466 - x298 * x456 * x467 - x457 * x462 * x468
+                - x458 * x463 * minv66;
+            let minv13 = -x470;
+            let x471 = x292 * x466 - x298 * x459 * x467 - x460 * x462 * x468
+                - x461 * x463 * minv66;
+            let minv23 = -x471;
+            let minv33 = x466 + x298 * x298 * x467 + x462 * x462 * x468
+                + x463 * x463 * minv66;
+            let x472 = x456 * x467 - x305 * x457 * x468 - x458 * x464 * minv66;
+            let minv14 = -x472;
+            let x473 = x459 * x467 - x305 * x460 * x468 - x461 * x464 * minv66;
+            let minv24 = -x473;
+            let x474 = x298 * x467 - x305 * x462 * x468 - x463 * x464 * minv66;
+            let minv34 = -x474;
+            let minv44 = x467 + x305 * x305 * x468 + x464 * x464 * minv66;
+            let x475 = x457 * x468 - x311 * x458 * minv66;
+            let minv15 = -x475;
+            let x476 = x460 * x468 - x311 * x461 * minv66;
+            let minv25 = -x476;
+            let x477 = x462 * x468 - x311 * x463 * minv66;
+            let minv35 = -x477;
+            let x478 = x305 * x468 - x311 * x464 * minv66;
+            let minv45 = -x478;
+            let minv55 = x468 + x311 * x311 * minv66;
+            let x479 = x458 * minv66;
+            let minv16 = -x479;
+            let x480 = x461 * minv66;
+            let minv26 = -x480;
+            let x481 = x463 * minv66;
+            let minv36 = -x481;
+            let x482 = x464 * minv66;
+            let minv46 = -x482;
+            let x483 = x311 * minv66;
+            let minv56 = -x483;
+            let x484 = x479 * x434;
+            let dqdd_dq12 = x475 * x433 - minv11 * x428 - x469 * x429 - x470 * x431
+                - x472 * x432 - k39 * x484;
+            let dqdd_dq13 = minv11 * x436 + x475 * x440 - x470 * x438 - x472 * x439
+                + x469 * x437 - k39 * x484;
+            let dqdd_dq14 = x470 * x444 + x472 * x445 - minv11 * x441 - x469 * x443
+                - x475 * x446 + k39 * (x479 * x447);
+            let dqdd_dq15 = minv11 * x448 + x469 * x450 + x475 * x453 - x470 * x451
+                - x472 * x452 - k39 * (x479 * x454);
+            let x485 = x480 * x434;
+            let dqdd_dq22 = x469 * x428 + minv22 * x429 + x476 * x433 - x471 * x431
+                - x473 * x432 - k39 * x485;
+            let dqdd_dq23 = x476 * x440 - x469 * x436 - x471 * x438 - x473 * x439
+                - k39 * x485 - minv22 * x437;
+            let dqdd_dq24 = x469 * x441 + minv22 * x443 + x471 * x444 + x473 * x445
+                - x476 * x446 + k39 * (x480 * x447);
+            let dqdd_dq25 = x476 * x453 - x469 * x448 - minv22 * x450 - x471 * x451
+                - x473 * x452 - k39 * (x480 * x454);
+            let x486 = x481 * x434;
+            let dqdd_dq32 = x470 * x428 + minv33 * x431 + x477 * x433 - x471 * x429
+                - x474 * x432 - k39 * x486;
+            let dqdd_dq33 = minv33 * x438 + x477 * x440 - x470 * x436 - x474 * x439
+                + x471 * x437 - k39 * x486;
+            let dqdd_dq34 = x470 * x441 + x474 * x445 - x471 * x443 - minv33 * x444
+                - x477 * x446 + k39 * (x481 * x447);
+            let dqdd_dq35 = x471 * x450 + minv33 * x451 + x477 * x453 - x470 * x448
+                - x474 * x452 - k39 * (x481 * x454);
+            let x487 = x482 * x434;
+            let dqdd_dq42 = x472 * x428 + minv44 * x432 + x478 * x433 - x473 * x429
+                - x474 * x431 - k39 * x487;
+            let dqdd_dq43 = minv44 * x439 + x478 * x440 - x472 * x436 - x474 * x438
+                + x473 * x437 - k39 * x487;
+            let dqdd_dq44 = x472 * x441 + x474 * x444 - x473 * x443 - minv44 * x445
+                - x478 * x446 + k39 * (x482 * x447);
+            let dqdd_dq45 = x473 * x450 + minv44 * x452 + x478 * x453 - x472 * x448
+                - x474 * x451 - k39 * (x482 * x454);
+            let x488 = x483 * x434;
+            let dqdd_dq52 = x475 * x428 - x476 * x429 - x477 * x431 - x478 * x432
+                - minv55 * x433 - k39 * x488;
+            let dqdd_dq53 = -x475 * x436 - x477 * x438 - x478 * x439 - minv55 * x440
+                + x476 * x437 - k39 * x488;
+            let dqdd_dq54 = x475 * x441 + x477 * x444 + x478 * x445 + minv55 * x446
+                - x476 * x443 + k39 * (x483 * x447);
+            let dqdd_dq55 = x476 * x450 - x475 * x448 - x477 * x451 - x478 * x452
+                - minv55 * x453 - k39 * (x483 * x454);
+            let x489 = minv66 * x434;
+            let dqdd_dq62 = x479 * x428 + x483 * x433 - x480 * x429 - x481 * x431
+                - x482 * x432 + k39 * x489;
+            let dqdd_dq63 = x483 * x440 - x479 * x436 - x481 * x438 - x482 * x439
+                + k39 * x489 + x480 * x437;
+            let dqdd_dq64 = x479 * x441 + x481 * x444 + x482 * x445 - x480 * x443
+                - x483 * x446 - k39 * (minv66 * x447);
+            let dqdd_dq65 = x480 * x450 + x483 * x453 - x479 * x448 - x481 * x451
+                - x482 * x452 + k39 * (minv66 * x454);
+            let x490 = qd2 * x77 + k62 + qd5 * x114 - qd3 * x79 - qd4 * x87;
+            let x491 = k24 * (qd3 * x50) - k74 + qd5 * x126 - qd4 * x99;
+            let x492 = x171 + k82 - x172;
+            let x493 = k38 * (qd5 * x22) + k85;
+            let x494 = x148 * x479;
+            let dqdd_dqd11 = x170 * x470 + x182 * x472 + k39 * x494 - x490 * minv11
+                - x151 * x469 - x192 * x475;
+            let x495 = x196 * x479;
+            let dqdd_dqd12 = x173 * x470 + x184 * x472 + x193 * x475 - x135 * minv11
+                - x491 * x469 - k39 * x495;
+            let dqdd_dqd13 = x140 * minv11 + x154 * x469 + x492 * x470 - k39 * x495
+                - x186 * x472 - x194 * x475;
+            let dqdd_dqd14 = x144 * minv11 + x177 * x470 + x493 * x472 + x187 * x475
+                + k39 * (x197 * x479) - x159 * x469;
+            let dqdd_dqd15 = k88 * x475 + x180 * x470 - x147 * minv11 - x163 * x469
+                - x187 * x472 - k39 * (x195 * x479);
+            let dqdd_dqd16 = k91 * x479
                 - k39
-                    * (x148 * minv11 + x191 * x482 - x195 * x485 - x167 * (x479 + x480));
-            let dqdd_dqd21 = x391 * x479 + x151 * minv22 + x170 * x481 + x182 * x483
-                + k39 * (x148 * x490) - x192 * x486;
-            let x502 = x196 * x490;
-            let dqdd_dqd22 = x135 * x479 + x392 * minv22 + x173 * x481 + x184 * x483
-                + x193 * x486 - k39 * x502;
-            let dqdd_dqd23 = x393 * x481 - k39 * x502 - x140 * x479 - x154 * minv22
-                - x186 * x483 - x194 * x486;
-            let dqdd_dqd24 = x159 * minv22 + x177 * x481 + x394 * x483 + x187 * x486
-                + k39 * (x197 * x490) - x144 * x479;
-            let dqdd_dqd25 = k101 * x486 + x147 * x479 + x163 * minv22 + x180 * x481
-                - x187 * x483 - k39 * (x195 * x490);
-            let dqdd_dqd26 = k106 * x490
+                    * (x148 * minv11 + x191 * x472 - x195 * x475 - x167 * (x469 + x470));
+            let dqdd_dqd21 = x490 * x469 + x151 * minv22 + x170 * x471 + x182 * x473
+                + k39 * (x148 * x480) - x192 * x476;
+            let x496 = x196 * x480;
+            let dqdd_dqd22 = x135 * x469 + x491 * minv22 + x173 * x471 + x184 * x473
+                + x193 * x476 - k39 * x496;
+            let dqdd_dqd23 = x492 * x471 - k39 * x496 - x140 * x469 - x154 * minv22
+                - x186 * x473 - x194 * x476;
+            let dqdd_dqd24 = x159 * minv22 + x177 * x471 + x493 * x473 + x187 * x476
+                + k39 * (x197 * x480) - x144 * x469;
+            let dqdd_dqd25 = k88 * x476 + x147 * x469 + x163 * minv22 + x180 * x471
+                - x187 * x473 - k39 * (x195 * x480);
+            let dqdd_dqd26 = k91 * x480
                 + k39
-                    * (x148 * x479 + x195 * x486 - x191 * x483 - x167 * (minv22 - x481));
-            let dqdd_dqd31 = x391 * x480 + x182 * x484 + k39 * (x148 * x491)
-                - x151 * x481 - x170 * minv33 - x192 * x487;
-            let x503 = x196 * x491;
-            let dqdd_dqd32 = x135 * x480 + x184 * x484 + x193 * x487 - x392 * x481
-                - x173 * minv33 - k39 * x503;
-            let dqdd_dqd33 = x154 * x481 - k39 * x503 - x140 * x480 - x393 * minv33
-                - x186 * x484 - x194 * x487;
-            let dqdd_dqd34 = x394 * x484 + x187 * x487 + k39 * (x197 * x491)
-                - x144 * x480 - x159 * x481 - x177 * minv33;
-            let dqdd_dqd35 = k101 * x487 + x147 * x480 - x163 * x481 - x180 * minv33
-                - x187 * x484 - k39 * (x195 * x491);
-            let dqdd_dqd36 = k106 * x491
+                    * (x148 * x469 + x195 * x476 - x191 * x473 - x167 * (minv22 - x471));
+            let dqdd_dqd31 = x490 * x470 + x182 * x474 + k39 * (x148 * x481)
+                - x151 * x471 - x170 * minv33 - x192 * x477;
+            let x497 = x196 * x481;
+            let dqdd_dqd32 = x135 * x470 + x184 * x474 + x193 * x477 - x491 * x471
+                - x173 * minv33 - k39 * x497;
+            let dqdd_dqd33 = x154 * x471 - k39 * x497 - x140 * x470 - x492 * minv33
+                - x186 * x474 - x194 * x477;
+            let dqdd_dqd34 = x493 * x474 + x187 * x477 + k39 * (x197 * x481)
+                - x144 * x470 - x159 * x471 - x177 * minv33;
+            let dqdd_dqd35 = k88 * x477 + x147 * x470 - x163 * x471 - x180 * minv33
+                - x187 * x474 - k39 * (x195 * x481);
+            let dqdd_dqd36 = k91 * x481
                 + k39
-                    * (x148 * x480 + x195 * x487 - x191 * x484 + x167 * (x481 - minv33));
-            let dqdd_dqd41 = x391 * x482 + x170 * x484 + k39 * (x148 * x492)
-                - x151 * x483 - x182 * minv44 - x192 * x488;
-            let x504 = x196 * x492;
-            let dqdd_dqd42 = x135 * x482 + x173 * x484 + x193 * x488 - x392 * x483
-                - x184 * minv44 - k39 * x504;
-            let dqdd_dqd43 = x154 * x483 + x393 * x484 + x186 * minv44 - k39 * x504
-                - x140 * x482 - x194 * x488;
-            let x505 = (x187 * x488).value();
-            let dqdd_dqd44 = x177 * x484 + x505 + k39 * (x197 * x492) - x144 * x482
-                - x159 * x483 - x394 * minv44;
-            let dqdd_dqd45 = k101 * x488 + x147 * x482 + x180 * x484 + x187 * minv44
-                - x163 * x483 - k39 * (x195 * x492);
-            let dqdd_dqd46 = k106 * x492
+                    * (x148 * x470 + x195 * x477 - x191 * x474 + x167 * (x471 - minv33));
+            let dqdd_dqd41 = x490 * x472 + x170 * x474 + k39 * (x148 * x482)
+                - x151 * x473 - x182 * minv44 - x192 * x478;
+            let x498 = x196 * x482;
+            let dqdd_dqd42 = x135 * x472 + x173 * x474 + x193 * x478 - x491 * x473
+                - x184 * minv44 - k39 * x498;
+            let dqdd_dqd43 = x154 * x473 + x492 * x474 + x186 * minv44 - k39 * x498
+                - x140 * x472 - x194 * x478;
+            let x499 = (x187 * x478).value();
+            let dqdd_dqd44 = x177 * x474 + x499 + k39 * (x197 * x482) - x144 * x472
+                - x159 * x473 - x493 * minv44;
+            let dqdd_dqd45 = k88 * x478 + x147 * x472 + x180 * x474 + x187 * minv44
+                - x163 * x473 - k39 * (x195 * x482);
+            let dqdd_dqd46 = k91 * x482
                 + k39
-                    * (x148 * x482 + x191 * minv44 + x195 * x488 + x167 * (x483 + x484));
-            let dqdd_dqd51 = x391 * x485 + x170 * x487 + x182 * x488 + x192 * minv55
-                + k39 * (x148 * x493) - x151 * x486;
-            let x506 = x196 * x493;
-            let dqdd_dqd52 = x135 * x485 + x173 * x487 + x184 * x488 - x392 * x486
-                - x193 * minv55 - k39 * x506;
-            let dqdd_dqd53 = x154 * x486 + x393 * x487 + x194 * minv55 - k39 * x506
-                - x140 * x485 - x186 * x488;
-            let dqdd_dqd54 = x177 * x487 + x394 * x488 + k39 * (x197 * x493)
-                - x144 * x485 - x159 * x486 - x187 * minv55;
-            let x507 = x195 * x493;
-            let dqdd_dqd55 = x147 * x485 + x180 * x487 - k101 * minv55 - x505
-                - x163 * x486 - k39 * x507;
-            let dqdd_dqd56 = k106 * x493
+                    * (x148 * x472 + x191 * minv44 + x195 * x478 + x167 * (x473 + x474));
+            let dqdd_dqd51 = x490 * x475 + x170 * x477 + x182 * x478 + x192 * minv55
+                + k39 * (x148 * x483) - x151 * x476;
+            let x500 = x196 * x483;
+            let dqdd_dqd52 = x135 * x475 + x173 * x477 + x184 * x478 - x491 * x476
+                - x193 * minv55 - k39 * x500;
+            let dqdd_dqd53 = x154 * x476 + x492 * x477 + x194 * minv55 - k39 * x500
+                - x140 * x475 - x186 * x478;
+            let dqdd_dqd54 = x177 * x477 + x493 * x478 + k39 * (x197 * x483)
+                - x144 * x475 - x159 * x476 - x187 * minv55;
+            let x501 = x195 * x483;
+            let dqdd_dqd55 = x147 * x475 + x180 * x477 - k88 * minv55 - x499
+                - x163 * x476 - k39 * x501;
+            let dqdd_dqd56 = k91 * x483
                 + k39
-                    * (x148 * x485 - x191 * x488 - x195 * minv55 + x167 * (x486 + x487));
-            let dqdd_dqd61 = x391 * x489 + x170 * x491 + x182 * x492 - x151 * x490
-                - x192 * x493 - k39 * (x148 * minv66);
-            let x508 = x196 * minv66;
-            let dqdd_dqd62 = x135 * x489 + x173 * x491 + x184 * x492 + x193 * x493
-                + k39 * x508 - x392 * x490;
-            let dqdd_dqd63 = k39 * x508 + x154 * x490 + x393 * x491 - x140 * x489
-                - x186 * x492 - x194 * x493;
-            let dqdd_dqd64 = x177 * x491 + x394 * x492 + x187 * x493 - x144 * x489
-                - x159 * x490 - k39 * (x197 * minv66);
-            let dqdd_dqd65 = (k39 * x195 + k101 * x438) * minv66 + x147 * x489
-                + x180 * x491 - x163 * x490 - x187 * x492;
-            let dqdd_dqd66 = k39 * (x500 + x507 - x191 * x492 + x167 * (x490 + x491))
-                - k106 * minv66;
+                    * (x148 * x475 - x191 * x478 - x195 * minv55 + x167 * (x476 + x477));
+            let dqdd_dqd61 = x490 * x479 + x170 * x481 + x182 * x482 - x151 * x480
+                - x192 * x483 - k39 * (x148 * minv66);
+            let x502 = x196 * minv66;
+            let dqdd_dqd62 = x135 * x479 + x173 * x481 + x184 * x482 + x193 * x483
+                + k39 * x502 - x491 * x480;
+            let dqdd_dqd63 = k39 * x502 + x154 * x480 + x492 * x481 - x140 * x479
+                - x186 * x482 - x194 * x483;
+            let dqdd_dqd64 = x177 * x481 + x493 * x482 + x187 * x483 - x144 * x479
+                - x159 * x480 - k39 * (x197 * minv66);
+            let dqdd_dqd65 = (k39 * x195 + k88 * x311) * minv66 + x147 * x479
+                + x180 * x481 - x163 * x480 - x187 * x482;
+            let dqdd_dqd66 = k39 * (x494 + x501 - x191 * x482 + x167 * (x480 + x481))
+                - k91 * minv66;
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

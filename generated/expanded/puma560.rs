@@ -1484,13 +1484,13 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k50: Value<Real, F> = Value::constant(3.3499752040000006);
             let k51: Value<Real, F> = Value::constant(1.748114002);
             let k52: Value<Real, F> = Value::constant(0.000000000001748114002);
-            let k53: Value<Real, F> = Value::constant(1.024164);
-            let k54: Value<Real, F> = Value::constant(37.2347379);
-            let k55: Value<Real, F> = Value::constant(0.0070992);
-            let k56: Value<Real, F> = Value::constant(2.8777074308563817);
-            let k57: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
-            let k58: Value<Real, F> = Value::constant(0.00000000000000064216);
-            let k59: Value<Real, F> = Value::constant(0.00000000000000004);
+            let k53: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k54: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
+            let k55: Value<Real, F> = Value::constant(0.00000000000000064216);
+            let k56: Value<Real, F> = Value::constant(0.00000000000000004);
+            let k57: Value<Real, F> = Value::constant(1.024164);
+            let k58: Value<Real, F> = Value::constant(37.2347379);
+            let k59: Value<Real, F> = Value::constant(0.0070992);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -1617,98 +1617,72 @@ impl ::dh_model::Robot<6> for Puma560 {
                     * (k47 * x46 + k46 * (x43 - x45) - qd2 * (k50 * x39 + k24 * x40)
                         - k32 * x77 - k40 * x78 + k1 * x96 + k49 * (c3 * x97 - s3 * x98)
                         - c3 * x100 + s3 * x99);
-            let [x104, x105, x106, x107, x108, x109] = ::dh_model::__private::div(
-                [
-                    -s2 * (k1 * x2 + k46 - x26 + x27) - c2 * (x28 + k47),
-                    s2 * (x26 - x27) - c2 * x28,
-                    s2 * (c3 * x12 + s3 * x14) - c2 * (k1 * x1 - s3 * x12 + c3 * x14),
-                    s2 * (k2 * (s3 * x4) + k6 * x7 + c3 * x5)
-                        - c2
-                            * (k1 * x4 + k2 * (c3 * x4) + k6 * (c3 * x3 - s3 * s5)
-                                - s3 * x5),
-                    (-k35 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
-                        .value(),
-                    x103,
-                ],
-                [pivot1, pivot1, pivot1, pivot1, pivot1, pivot1],
-            );
-            let x110 = x38 * x104;
-            let pivot2 = x36 + k51 + x104 * x110;
+            let x104 = (-s2 * (k1 * x2 + k46 - x26 + x27) - c2 * (x28 + k47)) / pivot1;
+            let x105 = (s2 * (x26 - x27) - c2 * x28) / pivot1;
+            let x106 = (s2 * (c3 * x12 + s3 * x14)
+                - c2 * (k1 * x1 - s3 * x12 + c3 * x14)) / pivot1;
+            let x107 = (s2 * (k2 * (s3 * x4) + k6 * x7 + c3 * x5)
+                - c2 * (k1 * x4 + k2 * (c3 * x4) + k6 * (c3 * x3 - s3 * s5) - s3 * x5))
+                / pivot1;
+            let x108 = (-k35 * (s2 * (c5 * s3 + c3 * x1) + c2 * (s3 * x1 - c3 * c5)))
+                / pivot1;
+            let x109 = x38 * x104;
+            let pivot2 = x36 + k51 + x104 * x109;
             if !(pivot2.get() > (k28 * x36 + k52).get()) {
                 return ::core::option::Option::None;
             }
-            let x111 = x38 * x105;
-            let x112 = x38 * x106;
-            let x113 = x38 * x107;
-            let x114 = tau2 + k53 * s2 - k54 * c2 - k26 * x46 + k55 * (x43 - x44) - x102
-                + x101 - x104 * x103;
-            let [x115, x116, x117, x118, x119] = ::dh_model::__private::div(
-                [
-                    x20 + k23 - k56 * x26 + x105 * x110,
-                    k1 * (s3 * x2) - x13 + x106 * x110,
-                    x6 - k1 * x7 + x107 * x110,
-                    k35 * x2 + x108 * x110,
-                    x114,
-                ],
-                [pivot2, pivot2, pivot2, pivot2, pivot2],
-            );
-            let x120 = pivot2 * x115;
-            let pivot3 = x20 + k23 + x105 * x111 - x115 * x120;
-            if !(pivot3.get() > (k28 * x20 + k57).get()) {
+            let x110 = (x20 + k23 - k53 * x26 + x105 * x109) / pivot2;
+            let x111 = (k1 * (s3 * x2) - x13 + x106 * x109) / pivot2;
+            let x112 = (x6 - k1 * x7 + x107 * x109) / pivot2;
+            let x113 = (k35 * x2 + x108 * x109) / pivot2;
+            let x114 = x38 * x105;
+            let x115 = pivot2 * x110;
+            let pivot3 = x20 + k23 + x105 * x114 - x110 * x115;
+            if !(pivot3.get() > (k28 * x20 + k54).get()) {
                 return ::core::option::Option::None;
             }
-            let x121 = pivot2 * x116;
-            let x122 = pivot2 * x117;
-            let x123 = tau3 + x101 - x105 * x103 - x114 * x115;
-            let [x124, x125, x126, x127] = ::dh_model::__private::div(
-                [
-                    x106 * x111 - x13 - x116 * x120,
-                    x6 + x107 * x111 - x117 * x120,
-                    k35 * x2 + x108 * x111 - x118 * x120,
-                    x123,
-                ],
-                [pivot3, pivot3, pivot3, pivot3],
-            );
-            let x128 = pivot3 * x124;
-            let x129 = x10 - x106 * x112 + x116 * x121 + x124 * x128;
-            let pivot4 = -x129;
+            let x116 = (x106 * x114 - x13 - x111 * x115) / pivot3;
+            let x117 = (x6 + x107 * x114 - x112 * x115) / pivot3;
+            let x118 = (k35 * x2 + x108 * x114 - x113 * x115) / pivot3;
+            let x119 = x38 * x106;
+            let x120 = pivot2 * x111;
+            let x121 = pivot3 * x116;
+            let x122 = x10 - x106 * x119 + x111 * x120 + x116 * x121;
+            let pivot4 = -x122;
             if !(pivot4.get() > (-k28 * x10).get()) {
                 return ::core::option::Option::None;
             }
-            let x130 = pivot3 * x125;
-            let x131 = tau4 - x94 - x106 * x103 - x114 * x116 - x123 * x124;
-            let [x132, x133, x134] = ::dh_model::__private::div(
-                [
-                    x107 * x112 - x117 * x121 - x125 * x128,
-                    k35 * c5 + x108 * x112 - x118 * x121 - x126 * x128,
-                    x131,
-                ],
-                [pivot4, pivot4, pivot4],
-            );
-            let x135 = x129 * x132;
-            let pivot5 = x107 * x113 + k0 - x117 * x122 - x125 * x130 + x132 * x135;
-            if !(pivot5.get() > k58.get()) {
+            let x123 = (x107 * x119 - x112 * x120 - x117 * x121) / pivot4;
+            let x124 = (k35 * c5 + x108 * x119 - x113 * x120 - x118 * x121) / pivot4;
+            let x125 = x38 * x107;
+            let x126 = pivot2 * x112;
+            let x127 = pivot3 * x117;
+            let x128 = x122 * x123;
+            let pivot5 = x107 * x125 + k0 - x112 * x126 - x117 * x127 + x123 * x128;
+            if !(pivot5.get() > k55.get()) {
                 return ::core::option::Option::None;
             }
-            let x136 = tau5 + x89 - x107 * x103 - x114 * x117 - x123 * x125
-                - x131 * x132;
-            let [x137, x138] = ::dh_model::__private::div(
-                [x108 * x113 - x118 * x122 - x126 * x130 + x133 * x135, x136],
-                [pivot5, pivot5],
-            );
-            let pivot6 = x108 * (x38 * x108) + k35 - x118 * (pivot2 * x118)
-                - x126 * (pivot3 * x126) + x133 * (x129 * x133) - x137 * (pivot5 * x137);
-            if !(pivot6.get() > k59.get()) {
+            let x129 = (x108 * x125 - x113 * x126 - x118 * x127 + x124 * x128) / pivot5;
+            let pivot6 = x108 * (x38 * x108) + k35 - x113 * (pivot2 * x113)
+                - x118 * (pivot3 * x118) + x124 * (x122 * x124) - x129 * (pivot5 * x129);
+            if !(pivot6.get() > k56.get()) {
                 return ::core::option::Option::None;
             }
-            let qdd6 = (tau6 + k35 * x84 - x108 * x103 - x114 * x118 - x123 * x126
-                - x131 * x133 - x136 * x137) / pivot6;
-            let qdd5 = x138 - x137 * qdd6;
-            let qdd4 = x134 - x133 * qdd6 - x132 * qdd5;
-            let qdd3 = x127 - x126 * qdd6 - x125 * qdd5 - x124 * qdd4;
-            let qdd2 = x119 - x118 * qdd6 - x117 * qdd5 - x116 * qdd4 - x115 * qdd3;
-            let qdd1 = x109 - x108 * qdd6 - x107 * qdd5 - x106 * qdd4 - x105 * qdd3
-                - x104 * qdd2;
+            let x130 = tau2 + k57 * s2 - k58 * c2 - k26 * x46 + k59 * (x43 - x44) - x102
+                + x101 - x104 * x103;
+            let x131 = tau3 + x101 - x105 * x103 - x130 * x110;
+            let x132 = tau4 - x94 - x106 * x103 - x130 * x111 - x131 * x116;
+            let x133 = tau5 + x89 - x107 * x103 - x130 * x112 - x131 * x117
+                - x132 * x123;
+            let qdd6 = (tau6 + k35 * x84 - x108 * x103 - x130 * x113 - x131 * x118
+                - x132 * x124 - x133 * x129) / pivot6;
+            let qdd5 = x133 / pivot5 - x129 * qdd6;
+            let qdd4 = x132 / pivot4 - x124 * qdd6 - x123 * qdd5;
+            let qdd3 = x131 / pivot3 - x118 * qdd6 - x117 * qdd5 - x116 * qdd4;
+            let qdd2 = x130 / pivot2 - x113 * qdd6 - x112 * qdd5 - x111 * qdd4
+                - x110 * qdd3;
+            let qdd1 = x103 / pivot1 - x108 * qdd6 - x107 * qdd5 - x106 * qdd4
+                - x105 * qdd3 - x104 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
                     Real,
@@ -2780,35 +2754,35 @@ impl ::dh_model::Robot<6> for Puma560 {
             let k58: Value<Real, F> = Value::constant(3.3499752040000006);
             let k59: Value<Real, F> = Value::constant(0.010956925);
             let k60: Value<Real, F> = Value::constant(0.3848762940000001);
-            let k61: Value<Real, F> = Value::constant(0.24892875);
-            let k62: Value<Real, F> = Value::constant(0.007615037499999999);
-            let k63: Value<Real, F> = Value::constant(0.3474988420565076);
-            let k64: Value<Real, F> = Value::constant(0.267488133);
-            let k65: Value<Real, F> = Value::constant(0.00380751875);
-            let k66: Value<Real, F> = Value::constant(7.391625615763547);
-            let k67: Value<Real, F> = Value::constant(0.0094752);
-            let k68: Value<Real, F> = Value::constant(0.7697525880000002);
-            let k69: Value<Real, F> = Value::constant(0.047012505789717454);
-            let k70: Value<Real, F> = Value::constant(0.0057599999999999995);
-            let k71: Value<Real, F> = Value::constant(0.00288);
-            let k72: Value<Real, F> = Value::constant(2.315886984715146);
-            let k73: Value<Real, F> = Value::constant(0.4318);
-            let k74: Value<Real, F> = Value::constant(0.045092796);
-            let k75: Value<Real, F> = Value::constant(0.0203);
-            let k76: Value<Real, F> = Value::constant(1.0);
-            let k77: Value<Real, F> = Value::constant(1.748114002);
-            let k78: Value<Real, F> = Value::constant(0.000000000001748114002);
-            let k79: Value<Real, F> = Value::constant(1.024164);
-            let k80: Value<Real, F> = Value::constant(37.2347379);
-            let k81: Value<Real, F> = Value::constant(1.6018612020000005);
-            let k82: Value<Real, F> = Value::constant(0.0070992);
-            let k83: Value<Real, F> = Value::constant(2.8777074308563817);
-            let k84: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
-            let k85: Value<Real, F> = Value::constant(0.00000000000000064216);
-            let k86: Value<Real, F> = Value::constant(0.00000000000000004);
-            let k87: Value<Real, F> = Value::constant(1.380782687);
-            let k88: Value<Real, F> = Value::constant(0.047502);
-            let k89: Value<Real, F> = Value::constant(0.0283968);
+            let k61: Value<Real, F> = Value::constant(1.748114002);
+            let k62: Value<Real, F> = Value::constant(0.000000000001748114002);
+            let k63: Value<Real, F> = Value::constant(0.4318);
+            let k64: Value<Real, F> = Value::constant(0.00000000000035865007050000003);
+            let k65: Value<Real, F> = Value::constant(0.00000000000000064216);
+            let k66: Value<Real, F> = Value::constant(0.00000000000000004);
+            let k67: Value<Real, F> = Value::constant(1.024164);
+            let k68: Value<Real, F> = Value::constant(37.2347379);
+            let k69: Value<Real, F> = Value::constant(1.6018612020000005);
+            let k70: Value<Real, F> = Value::constant(0.0070992);
+            let k71: Value<Real, F> = Value::constant(2.8777074308563817);
+            let k72: Value<Real, F> = Value::constant(0.24892875);
+            let k73: Value<Real, F> = Value::constant(0.007615037499999999);
+            let k74: Value<Real, F> = Value::constant(0.3474988420565076);
+            let k75: Value<Real, F> = Value::constant(0.267488133);
+            let k76: Value<Real, F> = Value::constant(0.00380751875);
+            let k77: Value<Real, F> = Value::constant(7.391625615763547);
+            let k78: Value<Real, F> = Value::constant(0.0094752);
+            let k79: Value<Real, F> = Value::constant(0.7697525880000002);
+            let k80: Value<Real, F> = Value::constant(0.047012505789717454);
+            let k81: Value<Real, F> = Value::constant(0.0057599999999999995);
+            let k82: Value<Real, F> = Value::constant(0.00288);
+            let k83: Value<Real, F> = Value::constant(2.315886984715146);
+            let k84: Value<Real, F> = Value::constant(0.045092796);
+            let k85: Value<Real, F> = Value::constant(0.0203);
+            let k86: Value<Real, F> = Value::constant(1.380782687);
+            let k87: Value<Real, F> = Value::constant(0.047502);
+            let k88: Value<Real, F> = Value::constant(0.0283968);
+            let k89: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s3, c3), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q3,
@@ -3118,448 +3092,417 @@ impl ::dh_model::Robot<6> for Puma560 {
             let x279 = k27 * x206 + k26 * (x203 - x205) - qd2 * (k58 * x199 + k25 * x200)
                 - k59 * x245 - k60 * x246 + x270 + x276 - c3 * x274 + s3 * x273;
             let x280 = tau1 + s2 * x278 - c2 * x279;
-            let x281 = k61 * s2 + k59 * x207;
-            let x282 = c4 * x209;
-            let x283 = c5 * x282 - s5 * x208;
-            let x284 = c5 * x208 + s5 * x282;
-            let x285 = x283 * x225 - x284 * x224;
-            let x286 = s4 * x209;
-            let x287 = x286 * x226 + x283 * x224;
-            let x288 = x226 * x284 - x286 * x225;
-            let x289 = k12 * x213 - k1 * x218;
-            let x290 = x235 * (c6 * x286 + s6 * x283) - x284 * x234;
-            let x291 = x235 * (c6 * x283 - s6 * x286) - x284 * x233;
-            let x292 = c6 * x290 - s6 * x291;
-            let x293 = x221 * x282 - x208 * x219;
-            let x294 = k9 * x213 + k2 * x218;
-            let x295 = s6 * x290 + c6 * x291;
-            let x296 = c5 * x220;
-            let x297 = s5 * x220;
-            let x298 = x296 * x225 - x297 * x224;
-            let x299 = x296 * x224 - x219 * x226;
-            let x300 = x226 * x297 + x219 * x225;
-            let x301 = x235 * (c6 * x219 - s6 * x296) + x297 * x234;
-            let x302 = x235 * (s6 * x219 + c6 * x296) - x297 * x233;
-            let x303 = x235 * (s6 * x225) - x224 * x234;
-            let x304 = x235 * (c6 * x225) - x224 * x233;
-            let x305 = qd4 * x282 - s4 * x244;
-            let x306 = x285 - x305;
-            let x307 = k9 * (s5 * x287) + k1 * (c5 * x306);
-            let x308 = qd4 * x286 + c4 * x244;
-            let x309 = s5 * x243 + qd5 * x284 + c5 * x308;
-            let x310 = x288 + x309;
-            let x311 = c4 * x307 - k1 * (s4 * x310);
-            let x312 = k62 * x213 - k50 * x218 + k63 * x311;
-            let x313 = k12 * (c5 * x287) - k2 * (s5 * x306);
-            let x314 = k64 * x213 + k65 * x218 + k66 * x313;
-            let x315 = s3 * x312 - c3 * x314;
-            let x316 = k1 * (c4 * x310) + s4 * x307;
-            let x317 = k19 * x244 + x208 * (k23 * x139 - k67 * x209) - k16 * x246;
-            let x318 = k47 * (x221 * x286 - x208 * x220) + k48 * x308;
-            let x319 = k1 * x245 - k43 * x246;
-            let x320 = k9 * x201 - x319;
-            let x321 = k61 * c2 + k39 * x206;
-            let x322 = c3 * x321 - s3 * x281;
-            let x323 = x289 + k42 * x322;
-            let x324 = k0 * x288 + k45 * x309;
-            let x325 = -c4 * x320 - s4 * x323 + x324 + k38 * x292;
-            let x326 = c5 * x243 + qd5 * x283 - s5 * x308;
-            let x327 = k46 * (x226 * x283 + x286 * x224) + k38 * x326;
-            let x328 = s5 * x327;
-            let x329 = x318 - x328 + c5 * x325;
-            let x330 = s3 * x321 + c3 * x281;
-            let x331 = k45 * x285 - k0 * x305;
-            let x332 = s5 * (x294 + k42 * x330) - x331 - c5 * (c4 * x323 - s4 * x320)
-                + k38 * x295;
-            let x333 = k49 * x293 + x332;
-            let x334 = k68 * x201 - x317 - x316 + s4 * x333 - c4 * x329;
-            let x335 = k53 * x215 + k17 * x218 - k16 * x245;
-            let x336 = k47 * x243 - k48 * (x282 * x220 + x286 * x219);
-            let x337 = c5 * x327;
-            let x338 = x336 + x337 + s5 * x325;
-            let x339 = k39 * x201 + x335 - k69 * x316 + x338;
-            let x340 = k60 * x245 - k59 * x246 + x316;
-            let x341 = x276 + x315;
-            let x342 = x242 + x289;
-            let x343 = c4 * x319 - s4 * x342 + x324 + k38 * x292;
-            let x344 = x318 - x328 + c5 * x343;
-            let x345 = s5 * (x241 + x294) - x331 - c5 * (c4 * x342 + s4 * x319)
-                + k38 * x295;
-            let x346 = k49 * x293 + x345;
-            let x347 = x317 + x316 - s4 * x346 + c4 * x344;
-            let x348 = x336 + x337 + s5 * x343;
-            let x349 = k69 * x316 - x335 - x348;
-            let x350 = x252 - x298;
-            let x351 = k70 * (s5 * x299) - k13 * (c5 * x350);
-            let x352 = qd5 * x297 - c5 * x253;
-            let x353 = x300 + x352;
-            let x354 = c4 * x351 - k71 * (s4 * x353) + k72 * x270;
-            let x355 = k70 * (c5 * x299) + k13 * (s5 * x350);
-            let x356 = s3 * x354 - c3 * x355;
-            let x357 = k1 * (c4 * (x264 - x353)) + s4 * (x258 - k73 * x351);
-            let x358 = k0 * x300 + k45 * x352 + x250 - k38 * (c6 * x301 + s6 * x302);
-            let x359 = qd5 * x296 + s5 * x253;
-            let x360 = k46 * (x226 * x296 - x219 * x224) + k38 * x359;
-            let x361 = k0 * x252 - k45 * x298 - c5 * x251
-                - k38 * (s6 * x301 - c6 * x302);
-            let x362 = k47 * x222 + k48 * x253 + s5 * x360 - x267 - c5 * x358;
-            let x363 = k49 * x223 + x361 - x266;
-            let x364 = x357 + c4 * x362 + s4 * x363;
-            let x365 = k48 * (x219 * x219 - x220 * x220) + c5 * x360 + s5 * x358;
-            let x366 = x365 + k69 * x357;
-            let x367 = x231 - x232;
-            let x368 = k70 * (s5 * x228) - k13 * (x263 - c5 * x367);
-            let x369 = c4 * x368 - k72 * (s4 * x257);
-            let x370 = k70 * (c5 * x228) - k13 * (x262 + s5 * x367);
-            let x371 = s3 * x369 - c3 * x370;
-            let x372 = c4 * x257 + k73 * (s4 * x368);
-            let x373 = k45 * x229 + k6 * x255 + k38 * (c6 * x303 - s6 * x304);
-            let x374 = k46 * x230 + k38 * x254 - x259;
-            let x375 = c5 * x373 - s5 * x374;
-            let x376 = k45 * x232 - c5 * x248 + s5 * x250
-                + k38 * (s6 * x303 + c6 * x304);
-            let x377 = x372 - s4 * x376 + c4 * x375;
-            let x378 = c5 * x374 + s5 * x373;
-            let x379 = k69 * x372 - x378;
-            let x380 = x313 + x311;
-            let x381 = k74 * x213 - k19 * x218 + k17 * (x215 - x243);
-            let x382 = x330 + k52 * x322 + x381 + x380 - c4 * x333 - s4 * x329;
-            let x383 = k56 * x241 + k55 * x242 + x381 + x380 - c4 * x346 - s4 * x344;
-            let x384 = k75 * x355 + k73 * x354 + s4 * x362 - c4 * x363;
-            let x385 = k75 * x370 - c4 * x376 + k73 * x369 - s4 * x375;
-            let [x386, x387, x388, x389, x390, x391, x392] = ::dh_model::__private::div(
-                [
-                    -s2 * x68 - c2 * x69,
-                    s2 * x53 - c2 * x54,
-                    s2 * x33 - c2 * x34,
-                    s2 * x17 - c2 * x18,
-                    (-k38 * (s2 * x4 + c2 * x5)).value(),
-                    x280,
-                    k76,
-                ],
-                [pivot1, pivot1, pivot1, pivot1, pivot1, pivot1, pivot1],
-            );
-            let x393 = x75 * x386;
-            let pivot2 = x66 + k77 + x386 * x393;
-            if !(pivot2.get() > (k32 * x66 + k78).get()) {
+            let x281 = (-s2 * x68 - c2 * x69) / pivot1;
+            let x282 = (s2 * x53 - c2 * x54) / pivot1;
+            let x283 = (s2 * x33 - c2 * x34) / pivot1;
+            let x284 = (s2 * x17 - c2 * x18) / pivot1;
+            let x285 = (-k38 * (s2 * x4 + c2 * x5)) / pivot1;
+            let x286 = x75 * x281;
+            let pivot2 = x66 + k61 + x281 * x286;
+            if !(pivot2.get() > (k32 * x66 + k62).get()) {
                 return ::core::option::Option::None;
             }
-            let x394 = x75 * x387;
-            let x395 = x75 * x388;
-            let x396 = x75 * x389;
-            let x397 = tau2 + k79 * s2 - k80 * c2 - k81 * x206 + k82 * x207 + x275
-                - k83 * x277 - x386 * x280;
-            let [x398, x399, x400, x401, x402, x403] = ::dh_model::__private::div(
-                [
-                    x45 + k23 - k73 * x51 + x387 * x393,
-                    k1 * x29 - x27 + x388 * x393,
-                    x10 - k1 * x13 + x389 * x393,
-                    k38 * x2 + x390 * x393,
-                    x397,
-                    k76,
-                ],
-                [pivot2, pivot2, pivot2, pivot2, pivot2, pivot2],
-            );
-            let x404 = pivot2 * x398;
-            let pivot3 = x45 + k23 + x387 * x394 - x398 * x404;
-            if !(pivot3.get() > (k32 * x45 + k84).get()) {
+            let x287 = (x45 + k23 - k63 * x51 + x282 * x286) / pivot2;
+            let x288 = (k1 * x29 - x27 + x283 * x286) / pivot2;
+            let x289 = (x10 - k1 * x13 + x284 * x286) / pivot2;
+            let x290 = (k38 * x2 + x285 * x286) / pivot2;
+            let x291 = x75 * x282;
+            let x292 = pivot2 * x287;
+            let pivot3 = x45 + k23 + x282 * x291 - x287 * x292;
+            if !(pivot3.get() > (k32 * x45 + k64).get()) {
                 return ::core::option::Option::None;
             }
-            let x405 = pivot2 * x399;
-            let x406 = pivot2 * x400;
-            let x407 = tau3 + x275 - x387 * x280 - x397 * x398;
-            let x408 = x387 - x386 * x398;
-            let [x409, x410, x411, x412, x413] = ::dh_model::__private::div(
-                [
-                    x388 * x394 - x27 - x399 * x404,
-                    x10 + x389 * x394 - x400 * x404,
-                    k38 * x2 + x390 * x394 - x401 * x404,
-                    x407,
-                    k76,
-                ],
-                [pivot3, pivot3, pivot3, pivot3, pivot3],
-            );
-            let x414 = pivot3 * x409;
-            let x415 = x23 - x388 * x395 + x399 * x405 + x409 * x414;
-            let pivot4 = -x415;
+            let x293 = (x283 * x291 - x27 - x288 * x292) / pivot3;
+            let x294 = (x10 + x284 * x291 - x289 * x292) / pivot3;
+            let x295 = (k38 * x2 + x285 * x291 - x290 * x292) / pivot3;
+            let x296 = x75 * x283;
+            let x297 = pivot2 * x288;
+            let x298 = pivot3 * x293;
+            let x299 = x23 - x283 * x296 + x288 * x297 + x293 * x298;
+            let pivot4 = -x299;
             if !(pivot4.get() > (-k32 * x23).get()) {
                 return ::core::option::Option::None;
             }
-            let x416 = pivot3 * x410;
-            let x417 = tau4 - x268 - x388 * x280 - x397 * x399 - x407 * x409;
-            let x418 = x388 - x386 * x399 - x408 * x409;
-            let x419 = x399 - x398 * x409;
-            let [x420, x421, x422, x423] = ::dh_model::__private::div(
-                [
-                    x389 * x395 - x400 * x405 - x410 * x414,
-                    k38 * c5 + x390 * x395 - x401 * x405 - x411 * x414,
-                    x417,
-                    k76,
-                ],
-                [pivot4, pivot4, pivot4, pivot4],
-            );
-            let x424 = x415 * x420;
-            let pivot5 = x389 * x396 + k0 - x400 * x406 - x410 * x416 + x420 * x424;
-            if !(pivot5.get() > k85.get()) {
+            let x300 = (x284 * x296 - x289 * x297 - x294 * x298) / pivot4;
+            let x301 = (k38 * c5 + x285 * x296 - x290 * x297 - x295 * x298) / pivot4;
+            let x302 = x75 * x284;
+            let x303 = pivot2 * x289;
+            let x304 = pivot3 * x294;
+            let x305 = x299 * x300;
+            let pivot5 = x284 * x302 + k0 - x289 * x303 - x294 * x304 + x300 * x305;
+            if !(pivot5.get() > k65.get()) {
                 return ::core::option::Option::None;
             }
-            let x425 = tau5 + x261 - x389 * x280 - x397 * x400 - x407 * x410
-                - x417 * x420;
-            let x426 = x389 - x386 * x400 - x408 * x410 - x418 * x420;
-            let x427 = x400 - x398 * x410 - x419 * x420;
-            let x428 = x410 - x409 * x420;
-            let [x429, x430, x431] = ::dh_model::__private::div(
-                [x390 * x396 - x401 * x406 - x411 * x416 + x421 * x424, x425, k76],
-                [pivot5, pivot5, pivot5],
-            );
-            let pivot6 = x390 * (x75 * x390) + k38 - x401 * (pivot2 * x401)
-                - x411 * (pivot3 * x411) + x421 * (x415 * x421) - x429 * (pivot5 * x429);
-            if !(pivot6.get() > k86.get()) {
+            let x306 = (x285 * x302 - x290 * x303 - x295 * x304 + x301 * x305) / pivot5;
+            let pivot6 = x285 * (x75 * x285) + k38 - x290 * (pivot2 * x290)
+                - x295 * (pivot3 * x295) + x301 * (x299 * x301) - x306 * (pivot5 * x306);
+            if !(pivot6.get() > k66.get()) {
                 return ::core::option::Option::None;
             }
-            let x432 = x390 - x386 * x401 - x408 * x411 - x418 * x421 - x426 * x429;
-            let x433 = x401 - x398 * x411 - x419 * x421 - x427 * x429;
-            let x434 = x411 - x409 * x421 - x428 * x429;
-            let x435 = x421 - x420 * x429;
-            let [x436, minv66] = ::dh_model::__private::div(
-                [
-                    tau6 + k38 * x255 - x390 * x280 - x397 * x401 - x407 * x411
-                        - x417 * x421 - x425 * x429,
-                    k76,
-                ],
-                [pivot6, pivot6],
-            );
-            let x437 = x430 - x429 * x436;
-            let x438 = x422 - x421 * x436 - x420 * x437;
-            let x439 = x412 - x411 * x436 - x410 * x437 - x409 * x438;
-            let x440 = x402 - x401 * x436 - x400 * x437 - x399 * x438 - x398 * x439;
-            let x441 = x391 - x390 * x436 - x389 * x437 - x388 * x438 - x387 * x439
-                - x386 * x440;
-            let x442 = x6 * x436;
-            let x443 = c2
-                * (k87 * x206 + qd2 * (k25 * x199 - k58 * x200) - k27 * x207 + x340
-                    + c3 * (x312 - x339) + s3 * (x314 + x334) - x278)
+            let x307 = tau2 + k67 * s2 - k68 * c2 - k69 * x206 + k70 * x207 + x275
+                - k71 * x277 - x281 * x280;
+            let x308 = tau3 + x275 - x282 * x280 - x307 * x287;
+            let x309 = tau4 - x268 - x283 * x280 - x307 * x288 - x308 * x293;
+            let x310 = tau5 + x261 - x284 * x280 - x307 * x289 - x308 * x294
+                - x309 * x300;
+            let x311 = (tau6 + k38 * x255 - x285 * x280 - x307 * x290 - x308 * x295
+                - x309 * x301 - x310 * x306) / pivot6;
+            let x312 = x310 / pivot5 - x306 * x311;
+            let x313 = x309 / pivot4 - x301 * x311 - x300 * x312;
+            let x314 = x308 / pivot3 - x295 * x311 - x294 * x312 - x293 * x313;
+            let x315 = x307 / pivot2 - x290 * x311 - x289 * x312 - x288 * x313
+                - x287 * x314;
+            let x316 = x280 / pivot1 - x285 * x311 - x284 * x312 - x283 * x313
+                - x282 * x314 - x281 * x315;
+            let x317 = k72 * s2 + k59 * x207;
+            let x318 = c4 * x209;
+            let x319 = c5 * x318 - s5 * x208;
+            let x320 = c5 * x208 + s5 * x318;
+            let x321 = x319 * x225 - x320 * x224;
+            let x322 = s4 * x209;
+            let x323 = x322 * x226 + x319 * x224;
+            let x324 = x226 * x320 - x322 * x225;
+            let x325 = k12 * x213 - k1 * x218;
+            let x326 = x235 * (c6 * x322 + s6 * x319) - x320 * x234;
+            let x327 = x235 * (c6 * x319 - s6 * x322) - x320 * x233;
+            let x328 = c6 * x326 - s6 * x327;
+            let x329 = x221 * x318 - x208 * x219;
+            let x330 = k9 * x213 + k2 * x218;
+            let x331 = s6 * x326 + c6 * x327;
+            let x332 = c5 * x220;
+            let x333 = s5 * x220;
+            let x334 = x332 * x225 - x333 * x224;
+            let x335 = x332 * x224 - x219 * x226;
+            let x336 = x226 * x333 + x219 * x225;
+            let x337 = x235 * (c6 * x219 - s6 * x332) + x333 * x234;
+            let x338 = x235 * (s6 * x219 + c6 * x332) - x333 * x233;
+            let x339 = x235 * (s6 * x225) - x224 * x234;
+            let x340 = x235 * (c6 * x225) - x224 * x233;
+            let x341 = qd4 * x318 - s4 * x244;
+            let x342 = x321 - x341;
+            let x343 = k9 * (s5 * x323) + k1 * (c5 * x342);
+            let x344 = qd4 * x322 + c4 * x244;
+            let x345 = s5 * x243 + qd5 * x320 + c5 * x344;
+            let x346 = x324 + x345;
+            let x347 = c4 * x343 - k1 * (s4 * x346);
+            let x348 = k73 * x213 - k50 * x218 + k74 * x347;
+            let x349 = k12 * (c5 * x323) - k2 * (s5 * x342);
+            let x350 = k75 * x213 + k76 * x218 + k77 * x349;
+            let x351 = s3 * x348 - c3 * x350;
+            let x352 = k1 * (c4 * x346) + s4 * x343;
+            let x353 = k19 * x244 + x208 * (k23 * x139 - k78 * x209) - k16 * x246;
+            let x354 = k47 * (x221 * x322 - x208 * x220) + k48 * x344;
+            let x355 = k1 * x245 - k43 * x246;
+            let x356 = k9 * x201 - x355;
+            let x357 = k72 * c2 + k39 * x206;
+            let x358 = c3 * x357 - s3 * x317;
+            let x359 = x325 + k42 * x358;
+            let x360 = k0 * x324 + k45 * x345;
+            let x361 = -c4 * x356 - s4 * x359 + x360 + k38 * x328;
+            let x362 = c5 * x243 + qd5 * x319 - s5 * x344;
+            let x363 = k46 * (x226 * x319 + x322 * x224) + k38 * x362;
+            let x364 = s5 * x363;
+            let x365 = x354 - x364 + c5 * x361;
+            let x366 = s3 * x357 + c3 * x317;
+            let x367 = k45 * x321 - k0 * x341;
+            let x368 = s5 * (x330 + k42 * x366) - x367 - c5 * (c4 * x359 - s4 * x356)
+                + k38 * x331;
+            let x369 = k49 * x329 + x368;
+            let x370 = k79 * x201 - x353 - x352 + s4 * x369 - c4 * x365;
+            let x371 = k53 * x215 + k17 * x218 - k16 * x245;
+            let x372 = k47 * x243 - k48 * (x318 * x220 + x322 * x219);
+            let x373 = c5 * x363;
+            let x374 = x372 + x373 + s5 * x361;
+            let x375 = k39 * x201 + x371 - k80 * x352 + x374;
+            let x376 = k60 * x245 - k59 * x246 + x352;
+            let x377 = x276 + x351;
+            let x378 = x242 + x325;
+            let x379 = c4 * x355 - s4 * x378 + x360 + k38 * x328;
+            let x380 = x354 - x364 + c5 * x379;
+            let x381 = s5 * (x241 + x330) - x367 - c5 * (c4 * x378 + s4 * x355)
+                + k38 * x331;
+            let x382 = k49 * x329 + x381;
+            let x383 = x353 + x352 - s4 * x382 + c4 * x380;
+            let x384 = x372 + x373 + s5 * x379;
+            let x385 = k80 * x352 - x371 - x384;
+            let x386 = x252 - x334;
+            let x387 = k81 * (s5 * x335) - k13 * (c5 * x386);
+            let x388 = qd5 * x333 - c5 * x253;
+            let x389 = x336 + x388;
+            let x390 = c4 * x387 - k82 * (s4 * x389) + k83 * x270;
+            let x391 = k81 * (c5 * x335) + k13 * (s5 * x386);
+            let x392 = s3 * x390 - c3 * x391;
+            let x393 = k1 * (c4 * (x264 - x389)) + s4 * (x258 - k63 * x387);
+            let x394 = k0 * x336 + k45 * x388 + x250 - k38 * (c6 * x337 + s6 * x338);
+            let x395 = qd5 * x332 + s5 * x253;
+            let x396 = k46 * (x226 * x332 - x219 * x224) + k38 * x395;
+            let x397 = k0 * x252 - k45 * x334 - c5 * x251
+                - k38 * (s6 * x337 - c6 * x338);
+            let x398 = k47 * x222 + k48 * x253 + s5 * x396 - x267 - c5 * x394;
+            let x399 = k49 * x223 + x397 - x266;
+            let x400 = x393 + c4 * x398 + s4 * x399;
+            let x401 = k48 * (x219 * x219 - x220 * x220) + c5 * x396 + s5 * x394;
+            let x402 = x401 + k80 * x393;
+            let x403 = x231 - x232;
+            let x404 = k81 * (s5 * x228) - k13 * (x263 - c5 * x403);
+            let x405 = c4 * x404 - k83 * (s4 * x257);
+            let x406 = k81 * (c5 * x228) - k13 * (x262 + s5 * x403);
+            let x407 = s3 * x405 - c3 * x406;
+            let x408 = c4 * x257 + k63 * (s4 * x404);
+            let x409 = k45 * x229 + k6 * x255 + k38 * (c6 * x339 - s6 * x340);
+            let x410 = k46 * x230 + k38 * x254 - x259;
+            let x411 = c5 * x409 - s5 * x410;
+            let x412 = k45 * x232 - c5 * x248 + s5 * x250
+                + k38 * (s6 * x339 + c6 * x340);
+            let x413 = x408 - s4 * x412 + c4 * x411;
+            let x414 = c5 * x410 + s5 * x409;
+            let x415 = k80 * x408 - x414;
+            let x416 = x349 + x347;
+            let x417 = k84 * x213 - k19 * x218 + k17 * (x215 - x243);
+            let x418 = x366 + k52 * x358 + x417 + x416 - c4 * x369 - s4 * x365;
+            let x419 = k56 * x241 + k55 * x242 + x417 + x416 - c4 * x382 - s4 * x380;
+            let x420 = k85 * x391 + k63 * x390 + s4 * x398 - c4 * x399;
+            let x421 = k85 * x406 - c4 * x412 + k63 * x405 - s4 * x411;
+            let x422 = x6 * x311;
+            let x423 = c2
+                * (k86 * x206 + qd2 * (k25 * x199 - k58 * x200) - k27 * x207 + x376
+                    + c3 * (x348 - x375) + s3 * (x350 + x370) - x278)
                 + s2
-                    * (k88 * x206 + k26 * x207 - qd2 * (k57 * x199 - k25 * x200)
-                        + s3 * x339 - x315 + c3 * x334 - x279) - k38 * x442 + x20 * x437
-                + x36 * x438 + x55 * x439 - x70 * x440 + x76 * x441;
-            let x444 = k79 * c2 + k80 * s2 + k89 * x206 + k81 * x207 + x382 - k83 * x315
-                + x70 * x441;
-            let x445 = (x55 * x441).value();
-            let x446 = x382 - x445;
-            let x447 = x338 - x36 * x441;
-            let x448 = x332 + x20 * x441;
-            let x449 = x326 + x6 * x441;
-            let x450 = x439 + x440;
-            let x451 = s2 * (x341 + s3 * (x273 + x349) - c3 * (x274 - x347))
+                    * (k87 * x206 + k26 * x207 - qd2 * (k57 * x199 - k25 * x200)
+                        + s3 * x375 - x351 + c3 * x370 - x279) - k38 * x422 + x20 * x312
+                + x36 * x313 + x55 * x314 - x70 * x315 + x76 * x316;
+            let x424 = k67 * c2 + k68 * s2 + k88 * x206 + k69 * x207 + x418 - k71 * x351
+                + x70 * x316;
+            let x425 = (x55 * x316).value();
+            let x426 = x418 - x425;
+            let x427 = x374 - x36 * x316;
+            let x428 = x368 + x20 * x316;
+            let x429 = x362 + x6 * x316;
+            let x430 = x314 + x315;
+            let x431 = s2 * (x377 + s3 * (x273 + x385) - c3 * (x274 - x383))
                 + c2
-                    * (x277 - x340 - c3 * (x312 + x273 + x349)
-                        - s3 * (x314 + x274 - x347)) + k38 * x442 - x80 * x437
-                - x79 * x438 - x55 * x450 + x78 * x441;
-            let x452 = k83 * x341 - x383 + k1 * (x28 * x438 - x12 * x437) + x445
-                - x50 * (k73 * x439 + k24 * x440);
-            let x453 = x383 + k73 * (x50 * x440) - x445;
-            let x454 = x348 - k1 * (x28 * x440) - x79 * x441;
-            let x455 = x345 - k1 * (x12 * x440) + x80 * x441;
-            let x456 = s2 * (k18 * x356 - s3 * x366 - c3 * x364)
-                + c2 * (x357 - k18 * (s3 * x355 + c3 * x354) + c3 * x366 - s3 * x364)
-                + k38 * (x97 * x436) + x96 * x437 - x93 * x438 - x91 * x439 - x90 * x440
-                - x86 * x441;
-            let x457 = x1 * x436;
-            let x458 = k73 * x356 - x384 - k38 * x457 + x101 * x437 - x100 * x438
-                - x99 * x439 - x98 * x440 + x90 * x441;
-            let x459 = x384 + k38 * x457 - x9 * x437 - x25 * x438 + x81 * x439
-                + x99 * x440 - x91 * x441;
-            let x460 = x365 - x25 * x439 + x100 * x440 - x93 * x441;
-            let x461 = x361 + x9 * x439 + x101 * x440 - x96 * x441;
-            let x462 = x359 + x1 * x450 + x97 * x441;
-            let x463 = s2 * (k18 * x371 + c3 * x377 + s3 * x379)
-                - c2 * (x372 + k18 * (s3 * x370 + c3 * x369) + c3 * x379 - s3 * x377)
-                + k38 * (x123 * x436) + x122 * x437 - x121 * x438 - x119 * x439
-                + x118 * x440 - x113 * x441;
-            let x464 = x8 * x436;
-            let x465 = k73 * x371 - x385 + k38 * x464 + x129 * x437 + x127 * x438
-                - x126 * x439 - x125 * x440 - x118 * x441;
-            let x466 = x385 - k38 * x464 + x128 * x437 + x115 * x438 + x124 * x439
-                + x126 * x440 - x119 * x441;
-            let x467 = x378 + k38 * (s5 * x436) - k37 * (x22 * x438) + x115 * x439
-                - x127 * x440 - x121 * x441;
-            let x468 = x376 - x128 * x439 + x129 * x440 - x122 * x441;
-            let x469 = x254 + s5 * x438 - x8 * x450 + x123 * x441;
-            let minv11 = x392 + x386 * x386 * x403 + x408 * x408 * x413
-                + x418 * x418 * x423 + x426 * x426 * x431 + x432 * x432 * minv66;
-            let x470 = x386 * x403 - x398 * x408 * x413 - x418 * x419 * x423
-                - x426 * x427 * x431 - x432 * x433 * minv66;
-            let minv12 = -x470;
-            let minv22 = x403 + x398 * x398 * x413 + x419 * x419 * x423
-                + x427 * x427 * x431 + x433 * x433 * minv66;
-            let x471 = x408 * x413 - x409 * x418 * x423 - x426 * x428 * x431
-                - x432 * x434 * minv66;
-            let minv13 = -x471;
-            let x472 = x398 * x413 - x409 * x419 * x423 - x427 * x428 * x431
-                - x433 * x434 * minv66;
-            let minv23 = -x472;
-            let minv33 = x413 + x409 * x409 * x423 + x428 * x428 * x431
-                + x434 * x434 * minv66;
-            let x473 = x418 * x423 - x420 * x426 * x431 - x432 * x435 * minv66;
-            let minv14 = -x473;
-            let x474 = x419 * x423 - x420 * x427 * x431 - x433 * x435 * minv66;
-            let minv24 = -x474;
-            let x475 = x409 * x423 - x420 * x428 * x431 - x434 * x435 * minv66;
-            let minv34 = -x475;
-            let minv44 = x423 + x420 * x420 * x431 + x435 * x435 * minv66;
-            let x476 = x426 * x431 - x429 * x432 * minv66;
-            let minv15 = -x476;
-            let x477 = x427 * x431 - x429 * x433 * minv66;
-            let minv25 = -x477;
-            let x478 = x428 * x431 - x429 * x434 * minv66;
-            let minv35 = -x478;
-            let x479 = x420 * x431 - x429 * x435 * minv66;
-            let minv45 = -x479;
-            let minv55 = x431 + x429 * x429 * minv66;
-            let x480 = x432 * minv66;
-            let minv16 = -x480;
-            let x481 = x433 * minv66;
-            let minv26 = -x481;
-            let x482 = x434 * minv66;
-            let minv36 = -x482;
-            let x483 = x435 * minv66;
-            let minv46 = -x483;
-            let x484 = x429 * minv66;
-            let minv56 = -x484;
-            let x485 = x480 * x449;
-            let dqdd_dq12 = x476 * x448 - minv11 * x443 - x470 * x444 - x471 * x446
-                - x473 * x447 - k38 * x485;
-            let dqdd_dq13 = minv11 * x451 + x476 * x455 - x471 * x453 - x473 * x454
-                + x470 * x452 - k38 * x485;
-            let dqdd_dq14 = x471 * x459 + x473 * x460 - minv11 * x456 - x470 * x458
-                - x476 * x461 + k38 * (x480 * x462);
-            let dqdd_dq15 = minv11 * x463 + x470 * x465 + x476 * x468 - x471 * x466
-                - x473 * x467 - k38 * (x480 * x469);
-            let x486 = x481 * x449;
-            let dqdd_dq22 = x470 * x443 + minv22 * x444 + x477 * x448 - x472 * x446
-                - x474 * x447 - k38 * x486;
-            let dqdd_dq23 = x477 * x455 - x470 * x451 - x472 * x453 - x474 * x454
-                - k38 * x486 - minv22 * x452;
-            let dqdd_dq24 = x470 * x456 + minv22 * x458 + x472 * x459 + x474 * x460
-                - x477 * x461 + k38 * (x481 * x462);
-            let dqdd_dq25 = x477 * x468 - x470 * x463 - minv22 * x465 - x472 * x466
-                - x474 * x467 - k38 * (x481 * x469);
-            let x487 = x482 * x449;
-            let dqdd_dq32 = x471 * x443 + minv33 * x446 + x478 * x448 - x472 * x444
-                - x475 * x447 - k38 * x487;
-            let dqdd_dq33 = minv33 * x453 + x478 * x455 - x471 * x451 - x475 * x454
-                + x472 * x452 - k38 * x487;
-            let dqdd_dq34 = x471 * x456 + x475 * x460 - x472 * x458 - minv33 * x459
-                - x478 * x461 + k38 * (x482 * x462);
-            let dqdd_dq35 = x472 * x465 + minv33 * x466 + x478 * x468 - x471 * x463
-                - x475 * x467 - k38 * (x482 * x469);
-            let x488 = x483 * x449;
-            let dqdd_dq42 = x473 * x443 + minv44 * x447 + x479 * x448 - x474 * x444
-                - x475 * x446 - k38 * x488;
-            let dqdd_dq43 = minv44 * x454 + x479 * x455 - x473 * x451 - x475 * x453
-                + x474 * x452 - k38 * x488;
-            let dqdd_dq44 = x473 * x456 + x475 * x459 - x474 * x458 - minv44 * x460
-                - x479 * x461 + k38 * (x483 * x462);
-            let dqdd_dq45 = x474 * x465 + minv44 * x467 + x479 * x468 - x473 * x463
-                - x475 * x466 - k38 * (x483 * x469);
-            let x489 = x484 * x449;
-            let dqdd_dq52 = x476 * x443 - x477 * x444 - x478 * x446 - x479 * x447
-                - minv55 * x448 - k38 * x489;
-            let dqdd_dq53 = -x476 * x451 - x478 * x453 - x479 * x454 - minv55 * x455
-                + x477 * x452 - k38 * x489;
-            let dqdd_dq54 = x476 * x456 + x478 * x459 + x479 * x460 + minv55 * x461
-                - x477 * x458 + k38 * (x484 * x462);
-            let dqdd_dq55 = x477 * x465 - x476 * x463 - x478 * x466 - x479 * x467
-                - minv55 * x468 - k38 * (x484 * x469);
-            let x490 = minv66 * x449;
-            let dqdd_dq62 = x480 * x443 + x484 * x448 - x481 * x444 - x482 * x446
-                - x483 * x447 + k38 * x490;
-            let dqdd_dq63 = x484 * x455 - x480 * x451 - x482 * x453 - x483 * x454
-                + k38 * x490 + x481 * x452;
-            let dqdd_dq64 = x480 * x456 + x482 * x459 + x483 * x460 - x481 * x458
-                - x484 * x461 - k38 * (minv66 * x462);
-            let dqdd_dq65 = x481 * x465 + x484 * x468 - x480 * x463 - x482 * x466
-                - x483 * x467 + k38 * (minv66 * x469);
-            let x491 = x148 * x480;
-            let dqdd_dqd11 = x171 * x471 + x182 * x473 + k38 * x491 - x130 * minv11
-                - x151 * x470 - x193 * x476;
-            let x492 = x197 * x480;
-            let dqdd_dqd12 = x173 * x471 + x184 * x473 + x194 * x476 - x135 * minv11
-                - x152 * x470 - k38 * x492;
-            let dqdd_dqd13 = x140 * minv11 + x155 * x470 + x172 * x471 - k38 * x492
-                - x186 * x473 - x195 * x476;
-            let dqdd_dqd14 = x144 * minv11 + x177 * x471 + x188 * x476
-                + k38 * (x198 * x480) - x160 * x470 + k37 * (x187 * x473);
-            let dqdd_dqd15 = x180 * x471 - x147 * minv11 - x164 * x470 - x188 * x473
-                - k38 * (x196 * x480);
+                    * (x277 - x376 - c3 * (x348 + x273 + x385)
+                        - s3 * (x350 + x274 - x383)) + k38 * x422 - x80 * x312
+                - x79 * x313 - x55 * x430 + x78 * x316;
+            let x432 = k71 * x377 - x419 + k1 * (x28 * x313 - x12 * x312) + x425
+                - x50 * (k63 * x314 + k24 * x315);
+            let x433 = x419 + k63 * (x50 * x315) - x425;
+            let x434 = x384 - k1 * (x28 * x315) - x79 * x316;
+            let x435 = x381 - k1 * (x12 * x315) + x80 * x316;
+            let x436 = s2 * (k18 * x392 - s3 * x402 - c3 * x400)
+                + c2 * (x393 - k18 * (s3 * x391 + c3 * x390) + c3 * x402 - s3 * x400)
+                + k38 * (x97 * x311) + x96 * x312 - x93 * x313 - x91 * x314 - x90 * x315
+                - x86 * x316;
+            let x437 = x1 * x311;
+            let x438 = k63 * x392 - x420 - k38 * x437 + x101 * x312 - x100 * x313
+                - x99 * x314 - x98 * x315 + x90 * x316;
+            let x439 = x420 + k38 * x437 - x9 * x312 - x25 * x313 + x81 * x314
+                + x99 * x315 - x91 * x316;
+            let x440 = x401 - x25 * x314 + x100 * x315 - x93 * x316;
+            let x441 = x397 + x9 * x314 + x101 * x315 - x96 * x316;
+            let x442 = x395 + x1 * x430 + x97 * x316;
+            let x443 = s2 * (k18 * x407 + c3 * x413 + s3 * x415)
+                - c2 * (x408 + k18 * (s3 * x406 + c3 * x405) + c3 * x415 - s3 * x413)
+                + k38 * (x123 * x311) + x122 * x312 - x121 * x313 - x119 * x314
+                + x118 * x315 - x113 * x316;
+            let x444 = x8 * x311;
+            let x445 = k63 * x407 - x421 + k38 * x444 + x129 * x312 + x127 * x313
+                - x126 * x314 - x125 * x315 - x118 * x316;
+            let x446 = x421 - k38 * x444 + x128 * x312 + x115 * x313 + x124 * x314
+                + x126 * x315 - x119 * x316;
+            let x447 = x414 + k38 * (s5 * x311) - k37 * (x22 * x313) + x115 * x314
+                - x127 * x315 - x121 * x316;
+            let x448 = x412 - x128 * x314 + x129 * x315 - x122 * x316;
+            let x449 = x254 + s5 * x313 - x8 * x430 + x123 * x316;
+            let x450 = x282 - x281 * x287;
+            let x451 = x283 - x281 * x288 - x450 * x293;
+            let x452 = x284 - x281 * x289 - x450 * x294 - x451 * x300;
+            let x453 = x285 - x281 * x290 - x450 * x295 - x451 * x301 - x452 * x306;
+            let x454 = x288 - x287 * x293;
+            let x455 = x289 - x287 * x294 - x454 * x300;
+            let x456 = x290 - x287 * x295 - x454 * x301 - x455 * x306;
+            let x457 = x294 - x293 * x300;
+            let x458 = x295 - x293 * x301 - x457 * x306;
+            let x459 = x301 - x300 * x306;
+            let x460 = k89 / pivot2;
+            let x461 = k89 / pivot3;
+            let x462 = k89 / pivot4;
+            let x463 = k89 / pivot5;
+            let minv66 = k89 / pivot6;
+            let minv11 = k89 / pivot1 + x281 * x281 * x460 + x450 * x450 * x461
+                + x451 * x451 * x462 + x452 * x452 * x463 + x453 * x453 * minv66;
+            let x464 = x281 * x460 - x287 * x450 * x461 - x451 * x454 * x462
+                - x452 * x455 * x463 - x453 * x456 * minv66;
+            let minv12 = -x464;
+            let minv22 = x460 + x287 * x287 * x461 + x454 * x454 * x462
+                + x455 * x455 * x463 + x456 * x456 * minv66;
+            let x465 = x450 * x461 - x293 * x451 * x462 - x452 * x457 * x463
+                - x453 * x458 * minv66;
+            let minv13 = -x465;
+            let x466 = x287 * x461 - x293 * x454 * x462 - x455 * x457 * x463
+                - x456 * x458 * minv66;
+            let minv23 = -x466;
+            let minv33 = x461 + x293 * x293 * x462 + x457 * x457 * x463
+                + x458 * x458 * minv66;
+            let x467 = x451 * x462 - x300 * x452 * x463 - x453 * x459 * minv66;
+            let minv14 = -x467;
+            let x468 = x454 * x462 - x300 * x455 * x463 - x456 * x459 * minv66;
+            let minv24 = -x468;
+            let x469 = x293 * x462 - x300 * x457 * x463 - x458 * x459 * minv66;
+            let minv34 = -x469;
+            let minv44 = x462 + x300 * x300 * x463 + x459 * x459 * minv66;
+            let x470 = x452 * x463 - x306 * x453 * minv66;
+            let minv15 = -x470;
+            let x471 = x455 * x463 - x306 * x456 * minv66;
+            let minv25 = -x471;
+            let x472 = x457 * x463 - x306 * x458 * minv66;
+            let minv35 = -x472;
+            let x473 = x300 * x463 - x306 * x459 * minv66;
+            let minv45 = -x473;
+            let minv55 = x463 + x306 * x306 * minv66;
+            let x474 = x453 * minv66;
+            let minv16 = -x474;
+            let x475 = x456 * minv66;
+            let minv26 = -x475;
+            let x476 = x458 * minv66;
+            let minv36 = -x476;
+            let x477 = x459 * minv66;
+            let minv46 = -x477;
+            let x478 = x306 * minv66;
+            let minv56 = -x478;
+            let x479 = x474 * x429;
+            let dqdd_dq12 = x470 * x428 - minv11 * x423 - x464 * x424 - x465 * x426
+                - x467 * x427 - k38 * x479;
+            let dqdd_dq13 = minv11 * x431 + x470 * x435 - x465 * x433 - x467 * x434
+                + x464 * x432 - k38 * x479;
+            let dqdd_dq14 = x465 * x439 + x467 * x440 - minv11 * x436 - x464 * x438
+                - x470 * x441 + k38 * (x474 * x442);
+            let dqdd_dq15 = minv11 * x443 + x464 * x445 + x470 * x448 - x465 * x446
+                - x467 * x447 - k38 * (x474 * x449);
+            let x480 = x475 * x429;
+            let dqdd_dq22 = x464 * x423 + minv22 * x424 + x471 * x428 - x466 * x426
+                - x468 * x427 - k38 * x480;
+            let dqdd_dq23 = x471 * x435 - x464 * x431 - x466 * x433 - x468 * x434
+                - k38 * x480 - minv22 * x432;
+            let dqdd_dq24 = x464 * x436 + minv22 * x438 + x466 * x439 + x468 * x440
+                - x471 * x441 + k38 * (x475 * x442);
+            let dqdd_dq25 = x471 * x448 - x464 * x443 - minv22 * x445 - x466 * x446
+                - x468 * x447 - k38 * (x475 * x449);
+            let x481 = x476 * x429;
+            let dqdd_dq32 = x465 * x423 + minv33 * x426 + x472 * x428 - x466 * x424
+                - x469 * x427 - k38 * x481;
+            let dqdd_dq33 = minv33 * x433 + x472 * x435 - x465 * x431 - x469 * x434
+                + x466 * x432 - k38 * x481;
+            let dqdd_dq34 = x465 * x436 + x469 * x440 - x466 * x438 - minv33 * x439
+                - x472 * x441 + k38 * (x476 * x442);
+            let dqdd_dq35 = x466 * x445 + minv33 * x446 + x472 * x448 - x465 * x443
+                - x469 * x447 - k38 * (x476 * x449);
+            let x482 = x477 * x429;
+            let dqdd_dq42 = x467 * x423 + minv44 * x427 + x473 * x428 - x468 * x424
+                - x469 * x426 - k38 * x482;
+            let dqdd_dq43 = minv44 * x434 + x473 * x435 - x467 * x431 - x469 * x433
+                + x468 * x432 - k38 * x482;
+            let dqdd_dq44 = x467 * x436 + x469 * x439 - x468 * x438 - minv44 * x440
+                - x473 * x441 + k38 * (x477 * x442);
+            let dqdd_dq45 = x468 * x445 + minv44 * x447 + x473 * x448 - x467 * x443
+                - x469 * x446 - k38 * (x477 * x449);
+            let x483 = x478 * x429;
+            let dqdd_dq52 = x470 * x423 - x471 * x424 - x472 * x426 - x473 * x427
+                - minv55 * x428 - k38 * x483;
+            let dqdd_dq53 = -x470 * x431 - x472 * x433 - x473 * x434 - minv55 * x435
+                + x471 * x432 - k38 * x483;
+            let dqdd_dq54 = x470 * x436 + x472 * x439 + x473 * x440 + minv55 * x441
+                - x471 * x438 + k38 * (x478 * x442);
+            let dqdd_dq55 = x471 * x445 - x470 * x443 - x472 * x446 - x473 * x447
+                - minv55 * x448 - k38 * (x478 * x449);
+            let x484 = minv66 * x429;
+            let dqdd_dq62 = x474 * x423 + x478 * x428 - x475 * x424 - x476 * x426
+                - x477 * x427 + k38 * x484;
+            let dqdd_dq63 = x478 * x435 - x474 * x431 - x476 * x433 - x477 * x434
+                + k38 * x484 + x475 * x432;
+            let dqdd_dq64 = x474 * x436 + x476 * x439 + x477 * x440 - x475 * x438
+                - x478 * x441 - k38 * (minv66 * x442);
+            let dqdd_dq65 = x475 * x445 + x478 * x448 - x474 * x443 - x476 * x446
+                - x477 * x447 + k38 * (minv66 * x449);
+            let x485 = x148 * x474;
+            let dqdd_dqd11 = x171 * x465 + x182 * x467 + k38 * x485 - x130 * minv11
+                - x151 * x464 - x193 * x470;
+            let x486 = x197 * x474;
+            let dqdd_dqd12 = x173 * x465 + x184 * x467 + x194 * x470 - x135 * minv11
+                - x152 * x464 - k38 * x486;
+            let dqdd_dqd13 = x140 * minv11 + x155 * x464 + x172 * x465 - k38 * x486
+                - x186 * x467 - x195 * x470;
+            let dqdd_dqd14 = x144 * minv11 + x177 * x465 + x188 * x470
+                + k38 * (x198 * x474) - x160 * x464 + k37 * (x187 * x467);
+            let dqdd_dqd15 = x180 * x465 - x147 * minv11 - x164 * x464 - x188 * x467
+                - k38 * (x196 * x474);
             let dqdd_dqd16 = -k38
-                * (x148 * minv11 + x192 * x473 - x196 * x476 - x168 * (x470 + x471));
-            let dqdd_dqd21 = x130 * x470 + x151 * minv22 + x171 * x472 + x182 * x474
-                + k38 * (x148 * x481) - x193 * x477;
-            let x493 = x197 * x481;
-            let dqdd_dqd22 = x135 * x470 + x152 * minv22 + x173 * x472 + x184 * x474
-                + x194 * x477 - k38 * x493;
-            let dqdd_dqd23 = x172 * x472 - k38 * x493 - x140 * x470 - x155 * minv22
-                - x186 * x474 - x195 * x477;
-            let dqdd_dqd24 = x160 * minv22 + x177 * x472 + x188 * x477
-                + k38 * (x198 * x481) - x144 * x470 + k37 * (x187 * x474);
-            let dqdd_dqd25 = x147 * x470 + x164 * minv22 + x180 * x472 - x188 * x474
-                - k38 * (x196 * x481);
+                * (x148 * minv11 + x192 * x467 - x196 * x470 - x168 * (x464 + x465));
+            let dqdd_dqd21 = x130 * x464 + x151 * minv22 + x171 * x466 + x182 * x468
+                + k38 * (x148 * x475) - x193 * x471;
+            let x487 = x197 * x475;
+            let dqdd_dqd22 = x135 * x464 + x152 * minv22 + x173 * x466 + x184 * x468
+                + x194 * x471 - k38 * x487;
+            let dqdd_dqd23 = x172 * x466 - k38 * x487 - x140 * x464 - x155 * minv22
+                - x186 * x468 - x195 * x471;
+            let dqdd_dqd24 = x160 * minv22 + x177 * x466 + x188 * x471
+                + k38 * (x198 * x475) - x144 * x464 + k37 * (x187 * x468);
+            let dqdd_dqd25 = x147 * x464 + x164 * minv22 + x180 * x466 - x188 * x468
+                - k38 * (x196 * x475);
             let dqdd_dqd26 = k38
-                * (x148 * x470 + x196 * x477 - x192 * x474 - x168 * (minv22 - x472));
-            let dqdd_dqd31 = x130 * x471 + x182 * x475 + k38 * (x148 * x482)
-                - x151 * x472 - x171 * minv33 - x193 * x478;
-            let x494 = x197 * x482;
-            let dqdd_dqd32 = x135 * x471 + x184 * x475 + x194 * x478 - x152 * x472
-                - x173 * minv33 - k38 * x494;
-            let dqdd_dqd33 = x155 * x472 - k38 * x494 - x140 * x471 - x172 * minv33
-                - x186 * x475 - x195 * x478;
-            let dqdd_dqd34 = x188 * x478 + k38 * (x198 * x482) - x144 * x471
-                - x160 * x472 - x177 * minv33 + k37 * (x187 * x475);
-            let dqdd_dqd35 = x147 * x471 - x164 * x472 - x180 * minv33 - x188 * x475
-                - k38 * (x196 * x482);
+                * (x148 * x464 + x196 * x471 - x192 * x468 - x168 * (minv22 - x466));
+            let dqdd_dqd31 = x130 * x465 + x182 * x469 + k38 * (x148 * x476)
+                - x151 * x466 - x171 * minv33 - x193 * x472;
+            let x488 = x197 * x476;
+            let dqdd_dqd32 = x135 * x465 + x184 * x469 + x194 * x472 - x152 * x466
+                - x173 * minv33 - k38 * x488;
+            let dqdd_dqd33 = x155 * x466 - k38 * x488 - x140 * x465 - x172 * minv33
+                - x186 * x469 - x195 * x472;
+            let dqdd_dqd34 = x188 * x472 + k38 * (x198 * x476) - x144 * x465
+                - x160 * x466 - x177 * minv33 + k37 * (x187 * x469);
+            let dqdd_dqd35 = x147 * x465 - x164 * x466 - x180 * minv33 - x188 * x469
+                - k38 * (x196 * x476);
             let dqdd_dqd36 = k38
-                * (x148 * x471 + x196 * x478 - x192 * x475 + x168 * (x472 - minv33));
-            let dqdd_dqd41 = x130 * x473 + x171 * x475 + k38 * (x148 * x483)
-                - x151 * x474 - x182 * minv44 - x193 * x479;
-            let x495 = x197 * x483;
-            let dqdd_dqd42 = x135 * x473 + x173 * x475 + x194 * x479 - x152 * x474
-                - x184 * minv44 - k38 * x495;
-            let dqdd_dqd43 = x155 * x474 + x172 * x475 + x186 * minv44 - k38 * x495
-                - x140 * x473 - x195 * x479;
-            let x496 = (x188 * x479).value();
-            let dqdd_dqd44 = x177 * x475 + x496 + k38 * (x198 * x483) - x144 * x473
-                - x160 * x474 - k37 * (x187 * minv44);
-            let dqdd_dqd45 = x147 * x473 + x180 * x475 + x188 * minv44 - x164 * x474
-                - k38 * (x196 * x483);
+                * (x148 * x465 + x196 * x472 - x192 * x469 + x168 * (x466 - minv33));
+            let dqdd_dqd41 = x130 * x467 + x171 * x469 + k38 * (x148 * x477)
+                - x151 * x468 - x182 * minv44 - x193 * x473;
+            let x489 = x197 * x477;
+            let dqdd_dqd42 = x135 * x467 + x173 * x469 + x194 * x473 - x152 * x468
+                - x184 * minv44 - k38 * x489;
+            let dqdd_dqd43 = x155 * x468 + x172 * x469 + x186 * minv44 - k38 * x489
+                - x140 * x467 - x195 * x473;
+            let x490 = (x188 * x473).value();
+            let dqdd_dqd44 = x177 * x469 + x490 + k38 * (x198 * x477) - x144 * x467
+                - x160 * x468 - k37 * (x187 * minv44);
+            let dqdd_dqd45 = x147 * x467 + x180 * x469 + x188 * minv44 - x164 * x468
+                - k38 * (x196 * x477);
             let dqdd_dqd46 = k38
-                * (x148 * x473 + x192 * minv44 + x196 * x479 + x168 * (x474 + x475));
-            let dqdd_dqd51 = x130 * x476 + x171 * x478 + x182 * x479 + x193 * minv55
-                + k38 * (x148 * x484) - x151 * x477;
-            let x497 = x197 * x484;
-            let dqdd_dqd52 = x135 * x476 + x173 * x478 + x184 * x479 - x152 * x477
-                - x194 * minv55 - k38 * x497;
-            let dqdd_dqd53 = x155 * x477 + x172 * x478 + x195 * minv55 - k38 * x497
-                - x140 * x476 - x186 * x479;
-            let dqdd_dqd54 = x177 * x478 + k38 * (x198 * x484) - x144 * x476
-                - x160 * x477 - x188 * minv55 + k37 * (x187 * x479);
-            let x498 = x196 * x484;
-            let dqdd_dqd55 = x147 * x476 + x180 * x478 - x496 - x164 * x477 - k38 * x498;
+                * (x148 * x467 + x192 * minv44 + x196 * x473 + x168 * (x468 + x469));
+            let dqdd_dqd51 = x130 * x470 + x171 * x472 + x182 * x473 + x193 * minv55
+                + k38 * (x148 * x478) - x151 * x471;
+            let x491 = x197 * x478;
+            let dqdd_dqd52 = x135 * x470 + x173 * x472 + x184 * x473 - x152 * x471
+                - x194 * minv55 - k38 * x491;
+            let dqdd_dqd53 = x155 * x471 + x172 * x472 + x195 * minv55 - k38 * x491
+                - x140 * x470 - x186 * x473;
+            let dqdd_dqd54 = x177 * x472 + k38 * (x198 * x478) - x144 * x470
+                - x160 * x471 - x188 * minv55 + k37 * (x187 * x473);
+            let x492 = x196 * x478;
+            let dqdd_dqd55 = x147 * x470 + x180 * x472 - x490 - x164 * x471 - k38 * x492;
             let dqdd_dqd56 = k38
-                * (x148 * x476 - x192 * x479 - x196 * minv55 + x168 * (x477 + x478));
-            let dqdd_dqd61 = x130 * x480 + x171 * x482 + x182 * x483 - x151 * x481
-                - x193 * x484 - k38 * (x148 * minv66);
-            let x499 = x197 * minv66;
-            let dqdd_dqd62 = x135 * x480 + x173 * x482 + x184 * x483 + x194 * x484
-                + k38 * x499 - x152 * x481;
-            let dqdd_dqd63 = k38 * x499 + x155 * x481 + x172 * x482 - x140 * x480
-                - x186 * x483 - x195 * x484;
-            let dqdd_dqd64 = x177 * x482 + x188 * x484 - x144 * x480 - x160 * x481
-                - k38 * (x198 * minv66) + k37 * (x187 * x483);
-            let dqdd_dqd65 = x147 * x480 + x180 * x482 + k38 * (x196 * minv66)
-                - x164 * x481 - x188 * x483;
-            let dqdd_dqd66 = k38 * (x491 + x498 - x192 * x483 + x168 * (x481 + x482));
+                * (x148 * x470 - x192 * x473 - x196 * minv55 + x168 * (x471 + x472));
+            let dqdd_dqd61 = x130 * x474 + x171 * x476 + x182 * x477 - x151 * x475
+                - x193 * x478 - k38 * (x148 * minv66);
+            let x493 = x197 * minv66;
+            let dqdd_dqd62 = x135 * x474 + x173 * x476 + x184 * x477 + x194 * x478
+                + k38 * x493 - x152 * x475;
+            let dqdd_dqd63 = k38 * x493 + x155 * x475 + x172 * x476 - x140 * x474
+                - x186 * x477 - x195 * x478;
+            let dqdd_dqd64 = x177 * x476 + x188 * x478 - x144 * x474 - x160 * x475
+                - k38 * (x198 * minv66) + k37 * (x187 * x477);
+            let dqdd_dqd65 = x147 * x474 + x180 * x476 + k38 * (x196 * minv66)
+                - x164 * x475 - x188 * x477;
+            let dqdd_dqd66 = k38 * (x485 + x492 - x192 * x477 + x168 * (x475 + x476));
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

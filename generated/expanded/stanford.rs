@@ -1374,12 +1374,12 @@ impl ::dh_model::Robot<6> for Stanford {
             let k43: Value<Real, F> = Value::constant(0.10621529099999999);
             let k44: Value<Real, F> = Value::constant(0.12234221999999999);
             let k45: Value<Real, F> = Value::constant(0.016126928999999998);
-            let k46: Value<Real, F> = Value::constant(179.16832937);
-            let k47: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
-            let k48: Value<Real, F> = Value::constant(0.00000000000124501283);
-            let k49: Value<Real, F> = Value::constant(
+            let k46: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
+            let k47: Value<Real, F> = Value::constant(0.00000000000124501283);
+            let k48: Value<Real, F> = Value::constant(
                 0.00000000000000029999999999999994,
             );
+            let k49: Value<Real, F> = Value::constant(179.16832937);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -1476,96 +1476,69 @@ impl ::dh_model::Robot<6> for Stanford {
                         + s4 * x69 - c4 * x70
                         - q3
                             * (k17 * x28 - k13 * x35 + k16 * x52 + c4 * x66 + s4 * x67));
-            let [x76, x77, x78, x79, x80, x81] = ::dh_model::__private::div(
-                [
-                    s2 * (k40 * x8 - k0 * (s5 * x12) + k25 * (x13 * x14))
-                        - c2 * (k41 * q3 - k42 + k43 * c5 - x10 + q3 * x17),
-                    -k41 * s2 - s2 * x17,
-                    s2 * x11 - c2 * (x7 - k40 * x9),
-                    -k44 * (c2 * x3 - s2 * s5) - c2 * (k0 * c5 - k45 * x3)
-                        - s2 * (k31 * c4 + k45 * s5 - k0 * x2 + k5 * (q3 * (c4 * c5))),
-                    (k33 * (c2 * c5 - s2 * x2)).value(),
-                    x75,
-                ],
-                [pivot1, pivot1, pivot1, pivot1, pivot1, pivot1],
-            );
-            let x82 = pivot1 * x76;
-            let pivot2 = x24 - x76 * x82;
+            let x76 = (s2 * (k40 * x8 - k0 * (s5 * x12) + k25 * (x13 * x14))
+                - c2 * (k41 * q3 - k42 + k43 * c5 - x10 + q3 * x17)) / pivot1;
+            let x77 = (-k41 * s2 - s2 * x17) / pivot1;
+            let x78 = (s2 * x11 - c2 * (x7 - k40 * x9)) / pivot1;
+            let x79 = (-k44 * (c2 * x3 - s2 * s5) - c2 * (k0 * c5 - k45 * x3)
+                - s2 * (k31 * c4 + k45 * s5 - k0 * x2 + k5 * (q3 * (c4 * c5)))) / pivot1;
+            let x80 = (k33 * (c2 * c5 - s2 * x2)) / pivot1;
+            let x81 = pivot1 * x76;
+            let pivot2 = x24 - x76 * x81;
             if !(pivot2.get() > (k27 * x24).get()) {
                 return ::core::option::Option::None;
             }
-            let x83 = pivot1 * x77;
-            let x84 = pivot1 * x78;
-            let x85 = pivot1 * x79;
-            let x86 = tau2 + k46 * x33 - k36 * x53 - c4 * x69 - s4 * x70 - q3 * x73
-                - x75 * x76;
-            let [x87, x88, x89, x90, x91] = ::dh_model::__private::div(
-                [
-                    -x8 - x77 * x82,
-                    x10 - q3 * x9 - x78 * x82,
-                    k31 * s4 + k0 * x1 + k5 * (q3 * x3) - x79 * x82,
-                    -k33 * x1 - x80 * x82,
-                    x86,
-                ],
-                [pivot2, pivot2, pivot2, pivot2, pivot2],
-            );
-            let x92 = pivot2 * x87;
-            let x93 = x77 * x83 - k16 + x87 * x92;
-            let pivot3 = -x93;
-            if !(pivot3.get() > k47.get()) {
+            let x82 = (-x8 - x77 * x81) / pivot2;
+            let x83 = (x10 - q3 * x9 - x78 * x81) / pivot2;
+            let x84 = (k31 * s4 + k0 * x1 + k5 * (q3 * x3) - x79 * x81) / pivot2;
+            let x85 = (-k33 * x1 - x80 * x81) / pivot2;
+            let x86 = pivot1 * x77;
+            let x87 = pivot2 * x82;
+            let x88 = x77 * x86 - k16 + x82 * x87;
+            let pivot3 = -x88;
+            if !(pivot3.get() > k46.get()) {
                 return ::core::option::Option::None;
             }
-            let x94 = pivot2 * x88;
-            let x95 = pivot2 * x89;
-            let x96 = tau3 - x74 - x75 * x77 - x86 * x87;
-            let [x97, x98, x99, x100] = ::dh_model::__private::div(
-                [
-                    -x78 * x83 - x88 * x92,
-                    -k5 * s5 - x79 * x83 - x89 * x92,
-                    -x80 * x83 - x90 * x92,
-                    x96,
-                ],
-                [pivot3, pivot3, pivot3, pivot3],
-            );
-            let x101 = x93 * x97;
-            let x102 = x7 + x78 * x84 + x88 * x94 - x97 * x101;
-            let pivot4 = -x102;
+            let x89 = (-x78 * x86 - x83 * x87) / pivot3;
+            let x90 = (-k5 * s5 - x79 * x86 - x84 * x87) / pivot3;
+            let x91 = (-x80 * x86 - x85 * x87) / pivot3;
+            let x92 = pivot1 * x78;
+            let x93 = pivot2 * x83;
+            let x94 = x88 * x89;
+            let x95 = x7 + x78 * x92 + x83 * x93 - x89 * x94;
+            let pivot4 = -x95;
             if !(pivot4.get() > (-k27 * x7).get()) {
                 return ::core::option::Option::None;
             }
-            let x103 = x93 * x98;
-            let x104 = tau4 - x71 - x75 * x78 - x86 * x88 - x96 * x97;
-            let [x105, x106, x107] = ::dh_model::__private::div(
-                [
-                    -k0 * c5 - x79 * x84 - x89 * x94 + x98 * x101,
-                    k33 * c5 - x80 * x84 - x90 * x94 + x99 * x101,
-                    x104,
-                ],
-                [pivot4, pivot4, pivot4],
-            );
-            let x108 = x102 * x105;
-            let x109 = x79 * x85 - k31 + x89 * x95 - x98 * x103 - x105 * x108;
-            let pivot5 = -x109;
-            if !(pivot5.get() > k48.get()) {
+            let x96 = (-k0 * c5 - x79 * x92 - x84 * x93 + x90 * x94) / pivot4;
+            let x97 = (k33 * c5 - x80 * x92 - x85 * x93 + x91 * x94) / pivot4;
+            let x98 = pivot1 * x79;
+            let x99 = pivot2 * x84;
+            let x100 = x88 * x90;
+            let x101 = x95 * x96;
+            let x102 = x79 * x98 - k31 + x84 * x99 - x90 * x100 - x96 * x101;
+            let pivot5 = -x102;
+            if !(pivot5.get() > k47.get()) {
                 return ::core::option::Option::None;
             }
-            let x110 = tau5 + x65 - x75 * x79 - x86 * x89 - x96 * x98 - x104 * x105;
-            let [x111, x112] = ::dh_model::__private::div(
-                [-x80 * x85 - x90 * x95 + x99 * x103 + x106 * x108, x110],
-                [pivot5, pivot5],
-            );
-            let pivot6 = -x80 * (pivot1 * x80) + k33 - x90 * (pivot2 * x90)
-                + x99 * (x93 * x99) + x106 * (x102 * x106) + x111 * (x109 * x111);
-            if !(pivot6.get() > k49.get()) {
+            let x103 = (-x80 * x98 - x85 * x99 + x91 * x100 + x97 * x101) / pivot5;
+            let pivot6 = -x80 * (pivot1 * x80) + k33 - x85 * (pivot2 * x85)
+                + x91 * (x88 * x91) + x97 * (x95 * x97) + x103 * (x102 * x103);
+            if !(pivot6.get() > k48.get()) {
                 return ::core::option::Option::None;
             }
-            let qdd6 = (tau6 + k33 * x61 - x75 * x80 - x86 * x90 - x96 * x99
-                - x104 * x106 - x110 * x111) / pivot6;
-            let qdd5 = x112 - x111 * qdd6;
-            let qdd4 = x107 - x106 * qdd6 - x105 * qdd5;
-            let qdd3 = x100 - x99 * qdd6 - x98 * qdd5 - x97 * qdd4;
-            let qdd2 = x91 - x90 * qdd6 - x89 * qdd5 - x88 * qdd4 - x87 * qdd3;
-            let qdd1 = x81 - x80 * qdd6 - x79 * qdd5 - x78 * qdd4 - x77 * qdd3
+            let x104 = tau2 + k49 * x33 - k36 * x53 - c4 * x69 - s4 * x70 - q3 * x73
+                - x75 * x76;
+            let x105 = tau3 - x74 - x75 * x77 - x104 * x82;
+            let x106 = tau4 - x71 - x75 * x78 - x104 * x83 - x105 * x89;
+            let x107 = tau5 + x65 - x75 * x79 - x104 * x84 - x105 * x90 - x106 * x96;
+            let qdd6 = (tau6 + k33 * x61 - x75 * x80 - x104 * x85 - x105 * x91
+                - x106 * x97 - x107 * x103) / pivot6;
+            let qdd5 = x107 / pivot5 - x103 * qdd6;
+            let qdd4 = x106 / pivot4 - x97 * qdd6 - x96 * qdd5;
+            let qdd3 = x105 / pivot3 - x91 * qdd6 - x90 * qdd5 - x89 * qdd4;
+            let qdd2 = x104 / pivot2 - x85 * qdd6 - x84 * qdd5 - x83 * qdd4 - x82 * qdd3;
+            let qdd1 = x75 / pivot1 - x80 * qdd6 - x79 * qdd5 - x78 * qdd4 - x77 * qdd3
                 - x76 * qdd2;
             ::core::option::Option::Some(
                 ::dh_model::nalgebra::SVector::<
@@ -2526,22 +2499,22 @@ impl ::dh_model::Robot<6> for Stanford {
             let k52: Value<Real, F> = Value::constant(0.01599999999998216);
             let k53: Value<Real, F> = Value::constant(0.558231933);
             let k54: Value<Real, F> = Value::constant(358.35265874);
-            let k55: Value<Real, F> = Value::constant(0.5965199999999999);
-            let k56: Value<Real, F> = Value::constant(1.28845521);
-            let k57: Value<Real, F> = Value::constant(0.26268199999999997);
-            let k58: Value<Real, F> = Value::constant(49.26108374384238);
-            let k59: Value<Real, F> = Value::constant(0.010730880000000002);
-            let k60: Value<Real, F> = Value::constant(2.270882664209957);
-            let k61: Value<Real, F> = Value::constant(6.048606299632255);
-            let k62: Value<Real, F> = Value::constant(2.663548581774291);
-            let k63: Value<Real, F> = Value::constant(1.0);
-            let k64: Value<Real, F> = Value::constant(179.16832937);
-            let k65: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
-            let k66: Value<Real, F> = Value::constant(0.00000000000124501283);
-            let k67: Value<Real, F> = Value::constant(
+            let k55: Value<Real, F> = Value::constant(0.0000000000064700000000000005);
+            let k56: Value<Real, F> = Value::constant(0.00000000000124501283);
+            let k57: Value<Real, F> = Value::constant(
                 0.00000000000000029999999999999994,
             );
-            let k68: Value<Real, F> = Value::constant(1.116463866);
+            let k58: Value<Real, F> = Value::constant(179.16832937);
+            let k59: Value<Real, F> = Value::constant(0.5965199999999999);
+            let k60: Value<Real, F> = Value::constant(1.28845521);
+            let k61: Value<Real, F> = Value::constant(0.26268199999999997);
+            let k62: Value<Real, F> = Value::constant(49.26108374384238);
+            let k63: Value<Real, F> = Value::constant(0.010730880000000002);
+            let k64: Value<Real, F> = Value::constant(2.270882664209957);
+            let k65: Value<Real, F> = Value::constant(6.048606299632255);
+            let k66: Value<Real, F> = Value::constant(2.663548581774291);
+            let k67: Value<Real, F> = Value::constant(1.116463866);
+            let k68: Value<Real, F> = Value::constant(1.0);
             let [(s2, c2), (s4, c4), (s5, c5), (s6, c6)] = ::dh_model::__private::sin_cos([
                 q2,
                 q4,
@@ -2776,413 +2749,382 @@ impl ::dh_model::Robot<6> for Stanford {
             let x212 = k54 * x144 - k53 * (x147 - x148) + k18 * x181 + k51 * x182
                 - k14 * x203 - q3 * x208 + s4 * x204 - c4 * x205;
             let x213 = tau1 + k29 * (s2 * x210 + c2 * x209) + c2 * x211 - s2 * x212;
-            let x214 = s4 * x143;
-            let x215 = c4 * x143;
-            let x216 = c5 * x214 - s5 * x142;
-            let x217 = c5 * x142 + s5 * x214;
-            let x218 = x216 * x164 - x217 * x163;
-            let x219 = (x215 * x165).value();
-            let x220 = x216 * x163 - x219;
-            let x221 = (x142 * x155).value();
-            let x222 = x165 * x217 + x215 * x164;
-            let x223 = x176 * (c6 * x215 - s6 * x216) + x217 * x175;
-            let x224 = x176 * (s6 * x215 + c6 * x216) - x217 * x174;
-            let x225 = x165 * x216 - x215 * x163;
-            let x226 = c5 * x154;
-            let x227 = s5 * x154;
-            let x228 = x226 * x164 - x227 * x163;
-            let x229 = (x153 * x165).value();
-            let x230 = x229 + x226 * x163;
-            let x231 = x165 * x227 - x153 * x164;
-            let x232 = x176 * (c6 * x153 + s6 * x226) - x227 * x175;
-            let x233 = x176 * (c6 * x226 - s6 * x153) - x227 * x174;
-            let x234 = x165 * x226 + x153 * x163;
-            let x235 = x176 * (s6 * x164) - x163 * x175;
-            let x236 = x176 * (c6 * x164) - x163 * x174;
-            let x237 = k45 * c2 - q3 * x152;
-            let x238 = x144 + x214 * x154 + x215 * x153;
-            let x239 = qd4 * x214 + c4 * x145;
-            let x240 = x218 - x239;
-            let x241 = k23 * (s5 * x220) - k8 * x238 + k3 * (c5 * x240);
-            let x242 = qd4 * x215 - s4 * x145;
-            let x243 = s5 * x144 + qd5 * x217 - c5 * x242;
-            let x244 = k55 * (x214 * x153 - x221) + k46 * (x222 + x243);
-            let x245 = c4 * x244 + s4 * x241;
-            let x246 = k51 * x152 + k22 * x237 + x245;
-            let x247 = k56 * s2 + k57 * x179;
-            let x248 = x155 * x215 + x242 - x142 * x154;
-            let x249 = k8 * x248 + k23 * (c5 * x220) - k3 * (s5 * x240);
-            let x250 = k24 * x149 - k58 * x247 - x249;
-            let x251 = qd3 * x143 - q3 * x145;
-            let x252 = k3 * (c4 * x237) - k23 * (s4 * x251) + k0 * x222
-                + k44 * (x219 - x217 * x164) + k47 * x243
-                - k43 * (c6 * x223 + s6 * x224);
-            let x253 = c5 * x144 + qd5 * x216 + s5 * x242;
-            let x254 = k48 * x225 - k43 * x253 + k1 * x240;
-            let x255 = k59 * (x221 + x215 * x154) + k60 * x247 + k50 * x248 - s5 * x254
-                - c5 * x252;
-            let x256 = k55 * (c4 * x251) + k8 * (s4 * x237);
-            let x257 = -k0 * x239 - k61 * (s5 * x247) + k47 * x218 + k1 * (x225 - x253)
-                + k62 * (c5 * x256) + k43 * (s6 * x223 - c6 * x224);
-            let x258 = k5 * x238 - x257;
-            let x259 = k50 * x238 - k5 * (x155 * x214 - x142 * x153 - x239) - x256
-                - c5 * x254 + s5 * x252;
-            let x260 = k23 * x185 - k3 * (c4 * x149);
-            let x261 = k8 * x150 + c5 * x260;
-            let x262 = k55 * x186 + k8 * (s4 * x149);
-            let x263 = k3 * (s5 * x150) - k62 * (c5 * x262);
-            let x264 = x262 + s5 * x260;
-            let x265 = x189 - x228;
-            let x266 = qd5 * x227 + c5 * x190;
-            let x267 = k55 * x159 + k46 * (x231 + x266) + x201;
-            let x268 = k8 * x162 + k23 * (s5 * x230) - x202 - k3 * (c5 * x265);
-            let x269 = c4 * x267 + s4 * x268;
-            let x270 = k8 * x192 - k23 * (c5 * x230) - k3 * (s5 * x265);
-            let x271 = k44 * (x229 + x227 * x164) - k0 * x231 - k47 * x266 + k3 * x187
-                - k43 * (c6 * x232 - s6 * x233);
-            let x272 = qd5 * x226 - s5 * x190;
-            let x273 = k48 * x234 - k43 * x272 - k1 * x265;
-            let x274 = k0 * x189 - k47 * x228 - k1 * (x234 - x272) - k3 * (c5 * x188)
-                + k43 * (s6 * x232 + c6 * x233);
-            let x275 = k5 * x162 - x274 + x204;
-            let x276 = k59 * x159 + k50 * x192 + s5 * x273 - x205 - c5 * x271;
-            let x277 = k50 * x162 + k5 * (x161 - x189) + k8 * x188 + c5 * x273
-                + s5 * x271;
-            let x278 = x172 - x173;
-            let x279 = k23 * x169 - x196;
-            let x280 = k3 * (c5 * x278) + s5 * x279;
-            let x281 = k3 * (c4 * x197) + s4 * x280;
-            let x282 = k3 * (s5 * x278) - c5 * x279;
-            let x283 = k47 * x195 - x163 * (k44 * x164 - k0 * x165) + x199
-                + k43 * (c6 * x235 - s6 * x236);
-            let x284 = k48 * x171 - k1 * x173 - k43 * x194 + x198;
-            let x285 = c5 * x283 + s5 * x284;
-            let x286 = k47 * x173 - k1 * (x171 - x194) + k43 * (s6 * x235 + c6 * x236)
-                - k3 * (c5 * x181 - s5 * x187);
-            let x287 = c5 * x284 - s5 * x283;
-            let [x288, x289, x290, x291, x292, x293, x294] = ::dh_model::__private::div(
-                [
-                    s2 * x44 - c2 * x45,
-                    -k20 * s2 - s2 * x34,
-                    s2 * x21 - c2 * x24,
-                    -k4 * (c2 * x5 - s2 * s5) - c2 * x7 - s2 * x10,
-                    (k43 * (c2 * c5 - s2 * x2)).value(),
-                    x213,
-                    k63,
-                ],
-                [pivot1, pivot1, pivot1, pivot1, pivot1, pivot1, pivot1],
-            );
-            let x295 = pivot1 * x288;
-            let pivot2 = x42 - x288 * x295;
+            let x214 = (s2 * x44 - c2 * x45) / pivot1;
+            let x215 = (-k20 * s2 - s2 * x34) / pivot1;
+            let x216 = (s2 * x21 - c2 * x24) / pivot1;
+            let x217 = (-k4 * (c2 * x5 - s2 * s5) - c2 * x7 - s2 * x10) / pivot1;
+            let x218 = (k43 * (c2 * c5 - s2 * x2)) / pivot1;
+            let x219 = pivot1 * x214;
+            let pivot2 = x42 - x214 * x219;
             if !(pivot2.get() > (k35 * x42).get()) {
                 return ::core::option::Option::None;
             }
-            let x296 = pivot1 * x289;
-            let x297 = pivot1 * x290;
-            let x298 = pivot1 * x291;
-            let x299 = tau2 + k64 * x149 - k51 * x183 - c4 * x204 - s4 * x205 - q3 * x209
-                - x213 * x288;
-            let [x300, x301, x302, x303, x304, x305] = ::dh_model::__private::div(
-                [
-                    -x18 - x289 * x295,
-                    x22 - x290 * x295,
-                    x11 - x291 * x295,
-                    -k43 * x1 - x292 * x295,
-                    x299,
-                    k63,
-                ],
-                [pivot2, pivot2, pivot2, pivot2, pivot2, pivot2],
-            );
-            let x306 = pivot2 * x300;
-            let x307 = x289 * x296 - k22 + x300 * x306;
-            let pivot3 = -x307;
-            if !(pivot3.get() > k65.get()) {
+            let x220 = (-x18 - x215 * x219) / pivot2;
+            let x221 = (x22 - x216 * x219) / pivot2;
+            let x222 = (x11 - x217 * x219) / pivot2;
+            let x223 = (-k43 * x1 - x218 * x219) / pivot2;
+            let x224 = pivot1 * x215;
+            let x225 = pivot2 * x220;
+            let x226 = x215 * x224 - k22 + x220 * x225;
+            let pivot3 = -x226;
+            if !(pivot3.get() > k55.get()) {
                 return ::core::option::Option::None;
             }
-            let x308 = pivot2 * x301;
-            let x309 = pivot2 * x302;
-            let x310 = tau3 - x210 - x213 * x289 - x299 * x300;
-            let x311 = x289 - x288 * x300;
-            let [x312, x313, x314, x315, x316] = ::dh_model::__private::div(
-                [
-                    -x290 * x296 - x301 * x306,
-                    -k3 * s5 - x291 * x296 - x302 * x306,
-                    -x292 * x296 - x303 * x306,
-                    x310,
-                    k63,
-                ],
-                [pivot3, pivot3, pivot3, pivot3, pivot3],
-            );
-            let x317 = x307 * x312;
-            let x318 = x17 + x290 * x297 + x301 * x308 - x312 * x317;
-            let pivot4 = -x318;
+            let x227 = (-x216 * x224 - x221 * x225) / pivot3;
+            let x228 = (-k3 * s5 - x217 * x224 - x222 * x225) / pivot3;
+            let x229 = (-x218 * x224 - x223 * x225) / pivot3;
+            let x230 = pivot1 * x216;
+            let x231 = pivot2 * x221;
+            let x232 = x226 * x227;
+            let x233 = x17 + x216 * x230 + x221 * x231 - x227 * x232;
+            let pivot4 = -x233;
             if !(pivot4.get() > (-k35 * x17).get()) {
                 return ::core::option::Option::None;
             }
-            let x319 = x307 * x313;
-            let x320 = tau4 - x206 - x213 * x290 - x299 * x301 - x310 * x312;
-            let x321 = x290 - x288 * x301 - x311 * x312;
-            let x322 = x301 - x300 * x312;
-            let [x323, x324, x325, x326] = ::dh_model::__private::div(
-                [
-                    -k1 * c5 - x291 * x297 - x302 * x308 + x313 * x317,
-                    k43 * c5 - x292 * x297 - x303 * x308 + x314 * x317,
-                    x320,
-                    k63,
-                ],
-                [pivot4, pivot4, pivot4, pivot4],
-            );
-            let x327 = x318 * x323;
-            let x328 = x291 * x298 - k0 + x302 * x309 - x313 * x319 - x323 * x327;
-            let pivot5 = -x328;
-            if !(pivot5.get() > k66.get()) {
+            let x234 = (-k1 * c5 - x217 * x230 - x222 * x231 + x228 * x232) / pivot4;
+            let x235 = (k43 * c5 - x218 * x230 - x223 * x231 + x229 * x232) / pivot4;
+            let x236 = pivot1 * x217;
+            let x237 = pivot2 * x222;
+            let x238 = x226 * x228;
+            let x239 = x233 * x234;
+            let x240 = x217 * x236 - k0 + x222 * x237 - x228 * x238 - x234 * x239;
+            let pivot5 = -x240;
+            if !(pivot5.get() > k56.get()) {
                 return ::core::option::Option::None;
             }
-            let x329 = tau5 + x200 - x213 * x291 - x299 * x302 - x310 * x313
-                - x320 * x323;
-            let x330 = x291 - x288 * x302 - x311 * x313 - x321 * x323;
-            let x331 = x302 - x300 * x313 - x322 * x323;
-            let x332 = x313 - x312 * x323;
-            let [x333, x334, x335] = ::dh_model::__private::div(
-                [-x292 * x298 - x303 * x309 + x314 * x319 + x324 * x327, x329, k63],
-                [pivot5, pivot5, pivot5],
-            );
-            let pivot6 = -x292 * (pivot1 * x292) + k43 - x303 * (pivot2 * x303)
-                + x314 * (x307 * x314) + x324 * (x318 * x324) + x333 * (x328 * x333);
-            if !(pivot6.get() > k67.get()) {
+            let x241 = (-x218 * x236 - x223 * x237 + x229 * x238 + x235 * x239) / pivot5;
+            let pivot6 = -x218 * (pivot1 * x218) + k43 - x223 * (pivot2 * x223)
+                + x229 * (x226 * x229) + x235 * (x233 * x235) + x241 * (x240 * x241);
+            if !(pivot6.get() > k57.get()) {
                 return ::core::option::Option::None;
             }
-            let x336 = x292 - x288 * x303 - x311 * x314 - x321 * x324 - x330 * x333;
-            let x337 = x303 - x300 * x314 - x322 * x324 - x331 * x333;
-            let x338 = x314 - x312 * x324 - x332 * x333;
-            let x339 = x324 - x323 * x333;
-            let [x340, minv66] = ::dh_model::__private::div(
-                [
-                    tau6 + k43 * x195 - x213 * x292 - x299 * x303 - x310 * x314
-                        - x320 * x324 - x329 * x333,
-                    k63,
-                ],
-                [pivot6, pivot6],
-            );
-            let x341 = x334 - x333 * x340;
-            let x342 = x325 - x324 * x340 - x323 * x341;
-            let x343 = x315 - x314 * x340 - x313 * x341 - x312 * x342;
-            let x344 = x304 - x303 * x340 - x302 * x341 - x301 * x342 - x300 * x343;
-            let x345 = x293 - x292 * x340 - x291 * x341 - x290 * x342 - x289 * x343
-                - x288 * x344;
-            let x346 = k29 * (c2 * (x210 - x246) - s2 * (x209 - x250))
-                + c2 * (k52 * x144 + k53 * x152 + k18 * x237 + k14 * x245 + x259 - x212)
+            let x242 = tau2 + k58 * x149 - k51 * x183 - c4 * x204 - s4 * x205 - q3 * x209
+                - x213 * x214;
+            let x243 = tau3 - x210 - x213 * x215 - x242 * x220;
+            let x244 = tau4 - x206 - x213 * x216 - x242 * x221 - x243 * x227;
+            let x245 = tau5 + x200 - x213 * x217 - x242 * x222 - x243 * x228
+                - x244 * x234;
+            let x246 = (tau6 + k43 * x195 - x213 * x218 - x242 * x223 - x243 * x229
+                - x244 * x235 - x245 * x241) / pivot6;
+            let x247 = x245 / pivot5 - x241 * x246;
+            let x248 = x244 / pivot4 - x235 * x246 - x234 * x247;
+            let x249 = x243 / pivot3 - x229 * x246 - x228 * x247 - x227 * x248;
+            let x250 = x242 / pivot2 - x223 * x246 - x222 * x247 - x221 * x248
+                - x220 * x249;
+            let x251 = x213 / pivot1 - x218 * x246 - x217 * x247 - x216 * x248
+                - x215 * x249 - x214 * x250;
+            let x252 = s4 * x143;
+            let x253 = c4 * x143;
+            let x254 = c5 * x252 - s5 * x142;
+            let x255 = c5 * x142 + s5 * x252;
+            let x256 = x254 * x164 - x255 * x163;
+            let x257 = (x253 * x165).value();
+            let x258 = x254 * x163 - x257;
+            let x259 = (x142 * x155).value();
+            let x260 = x165 * x255 + x253 * x164;
+            let x261 = x176 * (c6 * x253 - s6 * x254) + x255 * x175;
+            let x262 = x176 * (s6 * x253 + c6 * x254) - x255 * x174;
+            let x263 = x165 * x254 - x253 * x163;
+            let x264 = c5 * x154;
+            let x265 = s5 * x154;
+            let x266 = x264 * x164 - x265 * x163;
+            let x267 = (x153 * x165).value();
+            let x268 = x267 + x264 * x163;
+            let x269 = x165 * x265 - x153 * x164;
+            let x270 = x176 * (c6 * x153 + s6 * x264) - x265 * x175;
+            let x271 = x176 * (c6 * x264 - s6 * x153) - x265 * x174;
+            let x272 = x165 * x264 + x153 * x163;
+            let x273 = x176 * (s6 * x164) - x163 * x175;
+            let x274 = x176 * (c6 * x164) - x163 * x174;
+            let x275 = k45 * c2 - q3 * x152;
+            let x276 = x144 + x252 * x154 + x253 * x153;
+            let x277 = qd4 * x252 + c4 * x145;
+            let x278 = x256 - x277;
+            let x279 = k23 * (s5 * x258) - k8 * x276 + k3 * (c5 * x278);
+            let x280 = qd4 * x253 - s4 * x145;
+            let x281 = s5 * x144 + qd5 * x255 - c5 * x280;
+            let x282 = k59 * (x252 * x153 - x259) + k46 * (x260 + x281);
+            let x283 = c4 * x282 + s4 * x279;
+            let x284 = k51 * x152 + k22 * x275 + x283;
+            let x285 = k60 * s2 + k61 * x179;
+            let x286 = x155 * x253 + x280 - x142 * x154;
+            let x287 = k8 * x286 + k23 * (c5 * x258) - k3 * (s5 * x278);
+            let x288 = k24 * x149 - k62 * x285 - x287;
+            let x289 = qd3 * x143 - q3 * x145;
+            let x290 = k3 * (c4 * x275) - k23 * (s4 * x289) + k0 * x260
+                + k44 * (x257 - x255 * x164) + k47 * x281
+                - k43 * (c6 * x261 + s6 * x262);
+            let x291 = c5 * x144 + qd5 * x254 + s5 * x280;
+            let x292 = k48 * x263 - k43 * x291 + k1 * x278;
+            let x293 = k63 * (x259 + x253 * x154) + k64 * x285 + k50 * x286 - s5 * x292
+                - c5 * x290;
+            let x294 = k59 * (c4 * x289) + k8 * (s4 * x275);
+            let x295 = -k0 * x277 - k65 * (s5 * x285) + k47 * x256 + k1 * (x263 - x291)
+                + k66 * (c5 * x294) + k43 * (s6 * x261 - c6 * x262);
+            let x296 = k5 * x276 - x295;
+            let x297 = k50 * x276 - k5 * (x155 * x252 - x142 * x153 - x277) - x294
+                - c5 * x292 + s5 * x290;
+            let x298 = k23 * x185 - k3 * (c4 * x149);
+            let x299 = k8 * x150 + c5 * x298;
+            let x300 = k59 * x186 + k8 * (s4 * x149);
+            let x301 = k3 * (s5 * x150) - k66 * (c5 * x300);
+            let x302 = x300 + s5 * x298;
+            let x303 = x189 - x266;
+            let x304 = qd5 * x265 + c5 * x190;
+            let x305 = k59 * x159 + k46 * (x269 + x304) + x201;
+            let x306 = k8 * x162 + k23 * (s5 * x268) - x202 - k3 * (c5 * x303);
+            let x307 = c4 * x305 + s4 * x306;
+            let x308 = k8 * x192 - k23 * (c5 * x268) - k3 * (s5 * x303);
+            let x309 = k44 * (x267 + x265 * x164) - k0 * x269 - k47 * x304 + k3 * x187
+                - k43 * (c6 * x270 - s6 * x271);
+            let x310 = qd5 * x264 - s5 * x190;
+            let x311 = k48 * x272 - k43 * x310 - k1 * x303;
+            let x312 = k0 * x189 - k47 * x266 - k1 * (x272 - x310) - k3 * (c5 * x188)
+                + k43 * (s6 * x270 + c6 * x271);
+            let x313 = k5 * x162 - x312 + x204;
+            let x314 = k63 * x159 + k50 * x192 + s5 * x311 - x205 - c5 * x309;
+            let x315 = k50 * x162 + k5 * (x161 - x189) + k8 * x188 + c5 * x311
+                + s5 * x309;
+            let x316 = x172 - x173;
+            let x317 = k23 * x169 - x196;
+            let x318 = k3 * (c5 * x316) + s5 * x317;
+            let x319 = k3 * (c4 * x197) + s4 * x318;
+            let x320 = k3 * (s5 * x316) - c5 * x317;
+            let x321 = k47 * x195 - x163 * (k44 * x164 - k0 * x165) + x199
+                + k43 * (c6 * x273 - s6 * x274);
+            let x322 = k48 * x171 - k1 * x173 - k43 * x194 + x198;
+            let x323 = c5 * x321 + s5 * x322;
+            let x324 = k47 * x173 - k1 * (x171 - x194) + k43 * (s6 * x273 + c6 * x274)
+                - k3 * (c5 * x181 - s5 * x187);
+            let x325 = c5 * x322 - s5 * x321;
+            let x326 = k29 * (c2 * (x210 - x284) - s2 * (x209 - x288))
+                + c2 * (k52 * x144 + k53 * x152 + k18 * x275 + k14 * x283 + x297 - x212)
                 - s2
-                    * (-x142 * (k54 * qd2 - k68 * x143) - x247 - k24 * x251 - k14 * x249
-                        + q3 * (k24 * x145 + k37 * x251 - s4 * x244 + c4 * x241)
-                        - c4 * x258 + x211 + s4 * x255) + k43 * (x3 * x340) - x13 * x341
-                - x25 * x342 + x36 * x343 - x46 * x344 - k15 * (x51 * x345);
-            let x347 = k64 * x152 + k51 * x237 + s4 * x258 - q3 * x246 + c4 * x255
-                + x46 * x345;
-            let x348 = (x36 * x345).value();
-            let x349 = x250 - x348;
-            let x350 = x259 - x25 * x345;
-            let x351 = x257 - x13 * x345;
-            let x352 = x253 + x3 * x345;
-            let x353 = k20 * (c2 * x149 + s2 * x150) - c2 * (k18 * x149 - x264)
+                    * (-x142 * (k54 * qd2 - k67 * x143) - x285 - k24 * x289 - k14 * x287
+                        + q3 * (k24 * x145 + k37 * x289 - s4 * x282 + c4 * x279)
+                        - c4 * x296 + x211 + s4 * x293) + k43 * (x3 * x246) - x13 * x247
+                - x25 * x248 + x36 * x249 - x46 * x250 - k15 * (x51 * x251);
+            let x327 = k58 * x152 + k51 * x275 + s4 * x296 - q3 * x284 + c4 * x293
+                + x46 * x251;
+            let x328 = (x36 * x251).value();
+            let x329 = x288 - x328;
+            let x330 = x297 - x25 * x251;
+            let x331 = x295 - x13 * x251;
+            let x332 = x291 + x3 * x251;
+            let x333 = k20 * (c2 * x149 + s2 * x150) - c2 * (k18 * x149 - x302)
                 - s2
-                    * (k24 * x144 + k18 * x150 - k37 * x180 - s4 * x261 + c4 * x263
-                        + x208) - k3 * (x54 * x341) + x43 * x342 - x36 * x344
-                + x53 * x345;
-            let x354 = k51 * x149 - k22 * x179 + c4 * x261 + s4 * x263 + x209
-                + k3 * (x5 * x341) - x19 * x342 + x52 * x344 - x348;
-            let x355 = (x43 * x345).value();
-            let x356 = (x19 * x344).value();
-            let x357 = x264 - x356 + x355;
-            let x358 = (x54 * x345).value();
-            let x359 = (x5 * x344).value();
-            let x360 = x263 - k3 * (x358 - x359);
-            let x361 = k29 * (c2 * x269 - s2 * x270) - c2 * (k14 * x269 - x277)
+                    * (k24 * x144 + k18 * x150 - k37 * x180 - s4 * x299 + c4 * x301
+                        + x208) - k3 * (x54 * x247) + x43 * x248 - x36 * x250
+                + x53 * x251;
+            let x334 = k51 * x149 - k22 * x179 + c4 * x299 + s4 * x301 + x209
+                + k3 * (x5 * x247) - x19 * x248 + x52 * x250 - x328;
+            let x335 = (x43 * x251).value();
+            let x336 = (x19 * x250).value();
+            let x337 = x302 - x336 + x335;
+            let x338 = (x54 * x251).value();
+            let x339 = (x5 * x250).value();
+            let x340 = x301 - k3 * (x338 - x339);
+            let x341 = k29 * (c2 * x307 - s2 * x308) - c2 * (k14 * x307 - x315)
                 + s2
-                    * (k14 * x270 + q3 * (c4 * x268 - s4 * x267) + c4 * x275 - s4 * x276)
-                - k43 * (x63 * x340) - x62 * x341 + x61 * x342 - x43 * x343 - x60 * x344
-                + x59 * x345;
-            let x362 = q3 * x269 + s4 * x275 + c4 * x276 - k43 * (x2 * x340) - x65 * x341
-                + x21 * x342 - x19 * x343 + x64 * x344 + x60 * x345;
-            let x363 = x270 + x356 - x355;
-            let x364 = x277 - x21 * x344 + x61 * x345;
-            let x365 = x274 + x65 * x344 - x62 * x345;
-            let x366 = x272 - x2 * x344 + x63 * x345;
-            let x367 = k29 * (c2 * x281 - s2 * x282) - c2 * (k14 * x281 - x287)
+                    * (k14 * x308 + q3 * (c4 * x306 - s4 * x305) + c4 * x313 - s4 * x314)
+                - k43 * (x63 * x246) - x62 * x247 + x61 * x248 - x43 * x249 - x60 * x250
+                + x59 * x251;
+            let x342 = q3 * x307 + s4 * x313 + c4 * x314 - k43 * (x2 * x246) - x65 * x247
+                + x21 * x248 - x19 * x249 + x64 * x250 + x60 * x251;
+            let x343 = x308 + x336 - x335;
+            let x344 = x315 - x21 * x250 + x61 * x251;
+            let x345 = x312 + x65 * x250 - x62 * x251;
+            let x346 = x310 - x2 * x250 + x63 * x251;
+            let x347 = k29 * (c2 * x319 - s2 * x320) - c2 * (k14 * x319 - x325)
                 + s2
-                    * (k14 * x282 + q3 * (c4 * x280 - k3 * (s4 * x197)) - c4 * x286
-                        - s4 * x285) - k43 * (x12 * x340) + x79 * x341 - x78 * x342
-                + k3 * (x54 * x343) + x77 * x344 - x75 * x345;
-            let x368 = q3 * x281 - s4 * x286 + c4 * x285 + k43 * (x4 * x340) - x82 * x341
-                - x81 * x342 + k3 * (x5 * x343) + x80 * x344 - x77 * x345;
-            let x369 = x282 + k3 * (-c5 * x341 - x359 + x358);
-            let x370 = x287 - s5 * (k43 * x340 - k1 * x341) + k41 * (x15 * x342)
-                + x81 * x344 - x78 * x345;
-            let x371 = s5 * x342;
-            let x372 = x286 + k1 * x371 - k3 * (c5 * x343) + x82 * x344 + x79 * x345;
-            let x373 = x194 + x371 + x4 * x344 + x12 * x345;
-            let minv11 = x294 + x288 * x288 * x305 + x311 * x311 * x316
-                + x321 * x321 * x326 + x330 * x330 * x335 + x336 * x336 * minv66;
-            let x374 = x288 * x305 - x300 * x311 * x316 - x321 * x322 * x326
-                - x330 * x331 * x335 - x336 * x337 * minv66;
-            let minv12 = -x374;
-            let minv22 = x305 + x300 * x300 * x316 + x322 * x322 * x326
-                + x331 * x331 * x335 + x337 * x337 * minv66;
-            let x375 = x311 * x316 - x312 * x321 * x326 - x330 * x332 * x335
-                - x336 * x338 * minv66;
-            let minv13 = -x375;
-            let x376 = x300 * x316 - x312 * x322 * x326 - x331 * x332 * x335
-                - x337 * x338 * minv66;
-            let minv23 = -x376;
-            let minv33 = x316 + x312 * x312 * x326 + x332 * x332 * x335
-                + x338 * x338 * minv66;
-            let x377 = x321 * x326 - x323 * x330 * x335 - x336 * x339 * minv66;
-            let minv14 = -x377;
-            let x378 = x322 * x326 - x323 * x331 * x335 - x337 * x339 * minv66;
-            let minv24 = -x378;
-            let x379 = x312 * x326 - x323 * x332 * x335 - x338 * x339 * minv66;
-            let minv34 = -x379;
-            let minv44 = x326 + x323 * x323 * x335 + x339 * x339 * minv66;
-            let x380 = x330 * x335 - x333 * x336 * minv66;
-            let minv15 = -x380;
-            let x381 = x331 * x335 - x333 * x337 * minv66;
-            let minv25 = -x381;
-            let x382 = x332 * x335 - x333 * x338 * minv66;
-            let minv35 = -x382;
-            let x383 = x323 * x335 - x333 * x339 * minv66;
-            let minv45 = -x383;
-            let minv55 = x335 + x333 * x333 * minv66;
-            let x384 = x336 * minv66;
-            let minv16 = -x384;
-            let x385 = x337 * minv66;
-            let minv26 = -x385;
-            let x386 = x338 * minv66;
-            let minv36 = -x386;
-            let x387 = x339 * minv66;
-            let minv46 = -x387;
-            let x388 = x333 * minv66;
-            let minv56 = -x388;
-            let dqdd_dq12 = x374 * x347 + x375 * x349 - x377 * x350 - x380 * x351
-                + minv11 * x346 - k43 * (x384 * x352);
-            let dqdd_dq13 = x374 * x354 - k22 * (x150 * x375) + x377 * x357
-                - minv11 * x353 + x380 * x360;
-            let dqdd_dq14 = x375 * x363 + x377 * x364 + x380 * x365 - minv11 * x361
-                - x374 * x362 - k43 * (x384 * x366);
-            let dqdd_dq15 = x377 * x370 + x380 * x372 - minv11 * x367 - x374 * x368
-                - k43 * (x384 * x373) + x375 * x369;
-            let dqdd_dq22 = x376 * x349 - minv22 * x347 - x378 * x350 - x381 * x351
-                - x374 * x346 - k43 * (x385 * x352);
-            let dqdd_dq23 = x374 * x353 - k22 * (x150 * x376) + x378 * x357
-                - minv22 * x354 + x381 * x360;
-            let dqdd_dq24 = x374 * x361 + minv22 * x362 + x376 * x363 + x378 * x364
-                + x381 * x365 - k43 * (x385 * x366);
-            let dqdd_dq25 = x374 * x367 + minv22 * x368 + x378 * x370 + x381 * x372
-                - k43 * (x385 * x373) + x376 * x369;
-            let dqdd_dq32 = x376 * x347 - minv33 * x349 - x379 * x350 - x382 * x351
-                - x375 * x346 - k43 * (x386 * x352);
-            let dqdd_dq33 = k22 * (x150 * minv33) + x375 * x353 + x376 * x354
-                + x379 * x357 + x382 * x360;
-            let dqdd_dq34 = x375 * x361 + x379 * x364 + x382 * x365 - x376 * x362
-                - minv33 * x363 - k43 * (x386 * x366);
-            let dqdd_dq35 = x375 * x367 + x379 * x370 + x382 * x372 - x376 * x368
-                - k43 * (x386 * x373) - minv33 * x369;
-            let dqdd_dq42 = x378 * x347 + x379 * x349 + minv44 * x350 - x383 * x351
-                - x377 * x346 - k43 * (x387 * x352);
-            let dqdd_dq43 = x377 * x353 - k22 * (x150 * x379) + x378 * x354
-                - minv44 * x357 + x383 * x360;
-            let dqdd_dq44 = x377 * x361 + x379 * x363 + x383 * x365 - x378 * x362
-                - minv44 * x364 - k43 * (x387 * x366);
-            let dqdd_dq45 = x377 * x367 + x383 * x372 - x378 * x368 - minv44 * x370
-                - k43 * (x387 * x373) + x379 * x369;
-            let dqdd_dq52 = x381 * x347 + x382 * x349 + minv55 * x351 - x383 * x350
-                - x380 * x346 - k43 * (x388 * x352);
-            let dqdd_dq53 = x380 * x353 - k22 * (x150 * x382) + x381 * x354 + x383 * x357
-                - minv55 * x360;
-            let dqdd_dq54 = x380 * x361 + x382 * x363 + x383 * x364 - x381 * x362
-                - minv55 * x365 - k43 * (x388 * x366);
-            let dqdd_dq55 = x380 * x367 + x383 * x370 - x381 * x368 - minv55 * x372
-                - k43 * (x388 * x373) + x382 * x369;
-            let dqdd_dq62 = x385 * x347 + x386 * x349 - x387 * x350 - x388 * x351
-                + k43 * (minv66 * x352) - x384 * x346;
-            let dqdd_dq63 = x384 * x353 - k22 * (x150 * x386) + x385 * x354 + x387 * x357
-                + x388 * x360;
-            let dqdd_dq64 = x384 * x361 + x386 * x363 + x387 * x364 + x388 * x365
-                - x385 * x362 + k43 * (minv66 * x366);
-            let dqdd_dq65 = x384 * x367 + x387 * x370 + x388 * x372 - x385 * x368
-                + k43 * (minv66 * x373) + x386 * x369;
-            let x389 = x98 * x384;
-            let dqdd_dqd11 = x135 * x380 - x83 * minv11 - x101 * x374 - x117 * x375
-                - x124 * x377 - k43 * x389;
-            let dqdd_dqd12 = x102 * x374 + x126 * x377 + x136 * x380 - x88 * minv11
-                - x118 * x375 - k43 * (x140 * x384);
-            let dqdd_dqd13 = x103 * x374 - x90 * minv11 + k15 * (x119 * x377)
-                - k23 * (x137 * x380);
-            let dqdd_dqd14 = -x94 * minv11 - x108 * x374 - x138 * x380
-                - k43 * (x141 * x384) + k41 * (x127 * x377) - k15 * (x119 * x375);
-            let dqdd_dqd15 = x97 * minv11 + x131 * x377 - x112 * x374
-                - k43 * (x139 * x384) + k23 * (x122 * x375);
+                    * (k14 * x320 + q3 * (c4 * x318 - k3 * (s4 * x197)) - c4 * x324
+                        - s4 * x323) - k43 * (x12 * x246) + x79 * x247 - x78 * x248
+                + k3 * (x54 * x249) + x77 * x250 - x75 * x251;
+            let x348 = q3 * x319 - s4 * x324 + c4 * x323 + k43 * (x4 * x246) - x82 * x247
+                - x81 * x248 + k3 * (x5 * x249) + x80 * x250 - x77 * x251;
+            let x349 = x320 + k3 * (-c5 * x247 - x339 + x338);
+            let x350 = x325 - s5 * (k43 * x246 - k1 * x247) + k41 * (x15 * x248)
+                + x81 * x250 - x78 * x251;
+            let x351 = s5 * x248;
+            let x352 = x324 + k1 * x351 - k3 * (c5 * x249) + x82 * x250 + x79 * x251;
+            let x353 = x194 + x351 + x4 * x250 + x12 * x251;
+            let x354 = x215 - x214 * x220;
+            let x355 = x216 - x214 * x221 - x354 * x227;
+            let x356 = x217 - x214 * x222 - x354 * x228 - x355 * x234;
+            let x357 = x218 - x214 * x223 - x354 * x229 - x355 * x235 - x356 * x241;
+            let x358 = x221 - x220 * x227;
+            let x359 = x222 - x220 * x228 - x358 * x234;
+            let x360 = x223 - x220 * x229 - x358 * x235 - x359 * x241;
+            let x361 = x228 - x227 * x234;
+            let x362 = x229 - x227 * x235 - x361 * x241;
+            let x363 = x235 - x234 * x241;
+            let x364 = k68 / pivot2;
+            let x365 = k68 / pivot3;
+            let x366 = k68 / pivot4;
+            let x367 = k68 / pivot5;
+            let minv66 = k68 / pivot6;
+            let minv11 = k68 / pivot1 + x214 * x214 * x364 + x354 * x354 * x365
+                + x355 * x355 * x366 + x356 * x356 * x367 + x357 * x357 * minv66;
+            let x368 = x214 * x364 - x220 * x354 * x365 - x355 * x358 * x366
+                - x356 * x359 * x367 - x357 * x360 * minv66;
+            let minv12 = -x368;
+            let minv22 = x364 + x220 * x220 * x365 + x358 * x358 * x366
+                + x359 * x359 * x367 + x360 * x360 * minv66;
+            let x369 = x354 * x365 - x227 * x355 * x366 - x356 * x361 * x367
+                - x357 * x362 * minv66;
+            let minv13 = -x369;
+            let x370 = x220 * x365 - x227 * x358 * x366 - x359 * x361 * x367
+                - x360 * x362 * minv66;
+            let minv23 = -x370;
+            let minv33 = x365 + x227 * x227 * x366 + x361 * x361 * x367
+                + x362 * x362 * minv66;
+            let x371 = x355 * x366 - x234 * x356 * x367 - x357 * x363 * minv66;
+            let minv14 = -x371;
+            let x372 = x358 * x366 - x234 * x359 * x367 - x360 * x363 * minv66;
+            let minv24 = -x372;
+            let x373 = x227 * x366 - x234 * x361 * x367 - x362 * x363 * minv66;
+            let minv34 = -x373;
+            let minv44 = x366 + x234 * x234 * x367 + x363 * x363 * minv66;
+            let x374 = x356 * x367 - x241 * x357 * minv66;
+            let minv15 = -x374;
+            let x375 = x359 * x367 - x241 * x360 * minv66;
+            let minv25 = -x375;
+            let x376 = x361 * x367 - x241 * x362 * minv66;
+            let minv35 = -x376;
+            let x377 = x234 * x367 - x241 * x363 * minv66;
+            let minv45 = -x377;
+            let minv55 = x367 + x241 * x241 * minv66;
+            let x378 = x357 * minv66;
+            let minv16 = -x378;
+            let x379 = x360 * minv66;
+            let minv26 = -x379;
+            let x380 = x362 * minv66;
+            let minv36 = -x380;
+            let x381 = x363 * minv66;
+            let minv46 = -x381;
+            let x382 = x241 * minv66;
+            let minv56 = -x382;
+            let dqdd_dq12 = x368 * x327 + x369 * x329 - x371 * x330 - x374 * x331
+                + minv11 * x326 - k43 * (x378 * x332);
+            let dqdd_dq13 = x368 * x334 - k22 * (x150 * x369) + x371 * x337
+                - minv11 * x333 + x374 * x340;
+            let dqdd_dq14 = x369 * x343 + x371 * x344 + x374 * x345 - minv11 * x341
+                - x368 * x342 - k43 * (x378 * x346);
+            let dqdd_dq15 = x371 * x350 + x374 * x352 - minv11 * x347 - x368 * x348
+                - k43 * (x378 * x353) + x369 * x349;
+            let dqdd_dq22 = x370 * x329 - minv22 * x327 - x372 * x330 - x375 * x331
+                - x368 * x326 - k43 * (x379 * x332);
+            let dqdd_dq23 = x368 * x333 - k22 * (x150 * x370) + x372 * x337
+                - minv22 * x334 + x375 * x340;
+            let dqdd_dq24 = x368 * x341 + minv22 * x342 + x370 * x343 + x372 * x344
+                + x375 * x345 - k43 * (x379 * x346);
+            let dqdd_dq25 = x368 * x347 + minv22 * x348 + x372 * x350 + x375 * x352
+                - k43 * (x379 * x353) + x370 * x349;
+            let dqdd_dq32 = x370 * x327 - minv33 * x329 - x373 * x330 - x376 * x331
+                - x369 * x326 - k43 * (x380 * x332);
+            let dqdd_dq33 = k22 * (x150 * minv33) + x369 * x333 + x370 * x334
+                + x373 * x337 + x376 * x340;
+            let dqdd_dq34 = x369 * x341 + x373 * x344 + x376 * x345 - x370 * x342
+                - minv33 * x343 - k43 * (x380 * x346);
+            let dqdd_dq35 = x369 * x347 + x373 * x350 + x376 * x352 - x370 * x348
+                - k43 * (x380 * x353) - minv33 * x349;
+            let dqdd_dq42 = x372 * x327 + x373 * x329 + minv44 * x330 - x377 * x331
+                - x371 * x326 - k43 * (x381 * x332);
+            let dqdd_dq43 = x371 * x333 - k22 * (x150 * x373) + x372 * x334
+                - minv44 * x337 + x377 * x340;
+            let dqdd_dq44 = x371 * x341 + x373 * x343 + x377 * x345 - x372 * x342
+                - minv44 * x344 - k43 * (x381 * x346);
+            let dqdd_dq45 = x371 * x347 + x377 * x352 - x372 * x348 - minv44 * x350
+                - k43 * (x381 * x353) + x373 * x349;
+            let dqdd_dq52 = x375 * x327 + x376 * x329 + minv55 * x331 - x377 * x330
+                - x374 * x326 - k43 * (x382 * x332);
+            let dqdd_dq53 = x374 * x333 - k22 * (x150 * x376) + x375 * x334 + x377 * x337
+                - minv55 * x340;
+            let dqdd_dq54 = x374 * x341 + x376 * x343 + x377 * x344 - x375 * x342
+                - minv55 * x345 - k43 * (x382 * x346);
+            let dqdd_dq55 = x374 * x347 + x377 * x350 - x375 * x348 - minv55 * x352
+                - k43 * (x382 * x353) + x376 * x349;
+            let dqdd_dq62 = x379 * x327 + x380 * x329 - x381 * x330 - x382 * x331
+                + k43 * (minv66 * x332) - x378 * x326;
+            let dqdd_dq63 = x378 * x333 - k22 * (x150 * x380) + x379 * x334 + x381 * x337
+                + x382 * x340;
+            let dqdd_dq64 = x378 * x341 + x380 * x343 + x381 * x344 + x382 * x345
+                - x379 * x342 + k43 * (minv66 * x346);
+            let dqdd_dq65 = x378 * x347 + x381 * x350 + x382 * x352 - x379 * x348
+                + k43 * (minv66 * x353) + x380 * x349;
+            let x383 = x98 * x378;
+            let dqdd_dqd11 = x135 * x374 - x83 * minv11 - x101 * x368 - x117 * x369
+                - x124 * x371 - k43 * x383;
+            let dqdd_dqd12 = x102 * x368 + x126 * x371 + x136 * x374 - x88 * minv11
+                - x118 * x369 - k43 * (x140 * x378);
+            let dqdd_dqd13 = x103 * x368 - x90 * minv11 + k15 * (x119 * x371)
+                - k23 * (x137 * x374);
+            let dqdd_dqd14 = -x94 * minv11 - x108 * x368 - x138 * x374
+                - k43 * (x141 * x378) + k41 * (x127 * x371) - k15 * (x119 * x369);
+            let dqdd_dqd15 = x97 * minv11 + x131 * x371 - x112 * x368
+                - k43 * (x139 * x378) + k23 * (x122 * x369);
             let dqdd_dqd16 = k43
-                * (x98 * minv11 + x116 * x374 + x139 * x380 - x134 * x377);
-            let dqdd_dqd21 = x83 * x374 + x101 * minv22 + x135 * x381 - x117 * x376
-                - x124 * x378 - k43 * (x98 * x385);
-            let dqdd_dqd22 = x88 * x374 + x126 * x378 + x136 * x381 - x102 * minv22
-                - x118 * x376 - k43 * (x140 * x385);
-            let dqdd_dqd23 = x90 * x374 - x103 * minv22 + k15 * (x119 * x378)
-                - k23 * (x137 * x381);
-            let dqdd_dqd24 = x94 * x374 + x108 * minv22 - x138 * x381
-                - k43 * (x141 * x385) + k41 * (x127 * x378) - k15 * (x119 * x376);
-            let dqdd_dqd25 = x112 * minv22 + x131 * x378 - x97 * x374
-                - k43 * (x139 * x385) + k23 * (x122 * x376);
+                * (x98 * minv11 + x116 * x368 + x139 * x374 - x134 * x371);
+            let dqdd_dqd21 = x83 * x368 + x101 * minv22 + x135 * x375 - x117 * x370
+                - x124 * x372 - k43 * (x98 * x379);
+            let dqdd_dqd22 = x88 * x368 + x126 * x372 + x136 * x375 - x102 * minv22
+                - x118 * x370 - k43 * (x140 * x379);
+            let dqdd_dqd23 = x90 * x368 - x103 * minv22 + k15 * (x119 * x372)
+                - k23 * (x137 * x375);
+            let dqdd_dqd24 = x94 * x368 + x108 * minv22 - x138 * x375
+                - k43 * (x141 * x379) + k41 * (x127 * x372) - k15 * (x119 * x370);
+            let dqdd_dqd25 = x112 * minv22 + x131 * x372 - x97 * x368
+                - k43 * (x139 * x379) + k23 * (x122 * x370);
             let dqdd_dqd26 = -k43
-                * (x98 * x374 + x116 * minv22 + x134 * x378 - x139 * x381);
-            let dqdd_dqd31 = x83 * x375 + x117 * minv33 + x135 * x382 - x101 * x376
-                - x124 * x379 - k43 * (x98 * x386);
-            let dqdd_dqd32 = x88 * x375 + x102 * x376 + x118 * minv33 + x126 * x379
-                + x136 * x382 - k43 * (x140 * x386);
-            let x390 = x119 * x379;
-            let dqdd_dqd33 = x90 * x375 + x103 * x376 + k15 * x390 - k23 * (x137 * x382);
-            let dqdd_dqd34 = x94 * x375 - x108 * x376 - x138 * x382 - k43 * (x141 * x386)
-                + k15 * (x119 * minv33) + k41 * (x127 * x379);
-            let dqdd_dqd35 = x131 * x379 - x97 * x375 - x112 * x376 - k43 * (x139 * x386)
+                * (x98 * x368 + x116 * minv22 + x134 * x372 - x139 * x375);
+            let dqdd_dqd31 = x83 * x369 + x117 * minv33 + x135 * x376 - x101 * x370
+                - x124 * x373 - k43 * (x98 * x380);
+            let dqdd_dqd32 = x88 * x369 + x102 * x370 + x118 * minv33 + x126 * x373
+                + x136 * x376 - k43 * (x140 * x380);
+            let x384 = x119 * x373;
+            let dqdd_dqd33 = x90 * x369 + x103 * x370 + k15 * x384 - k23 * (x137 * x376);
+            let dqdd_dqd34 = x94 * x369 - x108 * x370 - x138 * x376 - k43 * (x141 * x380)
+                + k15 * (x119 * minv33) + k41 * (x127 * x373);
+            let dqdd_dqd35 = x131 * x373 - x97 * x369 - x112 * x370 - k43 * (x139 * x380)
                 - k23 * (x122 * minv33);
             let dqdd_dqd36 = -k43
-                * (x98 * x375 + x134 * x379 - x116 * x376 - x139 * x382);
-            let dqdd_dqd41 = x83 * x377 + x124 * minv44 + x135 * x383 - x101 * x378
-                - x117 * x379 - k43 * (x98 * x387);
-            let dqdd_dqd42 = x88 * x377 + x102 * x378 + x136 * x383 - x118 * x379
-                - x126 * minv44 - k43 * (x140 * x387);
-            let dqdd_dqd43 = x90 * x377 + x103 * x378 - k15 * (x119 * minv44)
-                - k23 * (x137 * x383);
-            let dqdd_dqd44 = x94 * x377 - x108 * x378 - x138 * x383 - k43 * (x141 * x387)
-                - k15 * x390 - k41 * (x127 * minv44);
-            let dqdd_dqd45 = -x97 * x377 - x112 * x378 - x131 * minv44
-                - k43 * (x139 * x387) + k23 * (x122 * x379);
+                * (x98 * x369 + x134 * x373 - x116 * x370 - x139 * x376);
+            let dqdd_dqd41 = x83 * x371 + x124 * minv44 + x135 * x377 - x101 * x372
+                - x117 * x373 - k43 * (x98 * x381);
+            let dqdd_dqd42 = x88 * x371 + x102 * x372 + x136 * x377 - x118 * x373
+                - x126 * minv44 - k43 * (x140 * x381);
+            let dqdd_dqd43 = x90 * x371 + x103 * x372 - k15 * (x119 * minv44)
+                - k23 * (x137 * x377);
+            let dqdd_dqd44 = x94 * x371 - x108 * x372 - x138 * x377 - k43 * (x141 * x381)
+                - k15 * x384 - k41 * (x127 * minv44);
+            let dqdd_dqd45 = -x97 * x371 - x112 * x372 - x131 * minv44
+                - k43 * (x139 * x381) + k23 * (x122 * x373);
             let dqdd_dqd46 = -k43
-                * (x98 * x377 - x116 * x378 - x134 * minv44 - x139 * x383);
-            let dqdd_dqd51 = x83 * x380 - x101 * x381 - x117 * x382 - x124 * x383
-                - x135 * minv55 - k43 * (x98 * x388);
-            let dqdd_dqd52 = x88 * x380 + x102 * x381 + x126 * x383 - x118 * x382
-                - x136 * minv55 - k43 * (x140 * x388);
-            let dqdd_dqd53 = x90 * x380 + x103 * x381 + k15 * (x119 * x383)
+                * (x98 * x371 - x116 * x372 - x134 * minv44 - x139 * x377);
+            let dqdd_dqd51 = x83 * x374 - x101 * x375 - x117 * x376 - x124 * x377
+                - x135 * minv55 - k43 * (x98 * x382);
+            let dqdd_dqd52 = x88 * x374 + x102 * x375 + x126 * x377 - x118 * x376
+                - x136 * minv55 - k43 * (x140 * x382);
+            let dqdd_dqd53 = x90 * x374 + x103 * x375 + k15 * (x119 * x377)
                 + k23 * (x137 * minv55);
-            let dqdd_dqd54 = x94 * x380 + x138 * minv55 - x108 * x381
-                - k43 * (x141 * x388) + k41 * (x127 * x383) - k15 * (x119 * x382);
-            let x391 = x139 * x388;
-            let dqdd_dqd55 = x131 * x383 - x97 * x380 - x112 * x381 - k43 * x391
-                + k23 * (x122 * x382);
+            let dqdd_dqd54 = x94 * x374 + x138 * minv55 - x108 * x375
+                - k43 * (x141 * x382) + k41 * (x127 * x377) - k15 * (x119 * x376);
+            let x385 = x139 * x382;
+            let dqdd_dqd55 = x131 * x377 - x97 * x374 - x112 * x375 - k43 * x385
+                + k23 * (x122 * x376);
             let dqdd_dqd56 = -k43
-                * (x98 * x380 + x134 * x383 + x139 * minv55 - x116 * x381);
-            let dqdd_dqd61 = x83 * x384 + x135 * x388 + k43 * (x98 * minv66)
-                - x101 * x385 - x117 * x386 - x124 * x387;
-            let dqdd_dqd62 = x88 * x384 + x102 * x385 + x126 * x387 + x136 * x388
-                + k43 * (x140 * minv66) - x118 * x386;
-            let dqdd_dqd63 = x90 * x384 + x103 * x385 + k15 * (x119 * x387)
-                - k23 * (x137 * x388);
-            let dqdd_dqd64 = x94 * x384 + k43 * (x141 * minv66) - x108 * x385
-                - x138 * x388 + k41 * (x127 * x387) - k15 * (x119 * x386);
-            let dqdd_dqd65 = x131 * x387 + k43 * (x139 * minv66) - x97 * x384
-                - x112 * x385 + k23 * (x122 * x386);
-            let dqdd_dqd66 = -k43 * (x389 + x134 * x387 - x391 - x116 * x385);
+                * (x98 * x374 + x134 * x377 + x139 * minv55 - x116 * x375);
+            let dqdd_dqd61 = x83 * x378 + x135 * x382 + k43 * (x98 * minv66)
+                - x101 * x379 - x117 * x380 - x124 * x381;
+            let dqdd_dqd62 = x88 * x378 + x102 * x379 + x126 * x381 + x136 * x382
+                + k43 * (x140 * minv66) - x118 * x380;
+            let dqdd_dqd63 = x90 * x378 + x103 * x379 + k15 * (x119 * x381)
+                - k23 * (x137 * x382);
+            let dqdd_dqd64 = x94 * x378 + k43 * (x141 * minv66) - x108 * x379
+                - x138 * x382 + k41 * (x127 * x381) - k15 * (x119 * x380);
+            let dqdd_dqd65 = x131 * x381 + k43 * (x139 * minv66) - x97 * x378
+                - x112 * x379 + k23 * (x122 * x380);
+            let dqdd_dqd66 = -k43 * (x383 + x134 * x381 - x385 - x116 * x379);
             ::core::option::Option::Some((
                 ::dh_model::nalgebra::SMatrix::<
                     Real,

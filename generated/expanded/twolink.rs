@@ -408,13 +408,13 @@ impl ::dh_model::Robot<2> for TwoLink {
         let x2 = ((qd1 * qd1) * x1).value();
         let x3 = qd1 + qd2;
         let x4 = tau1 + (x3 * x3) * x1 - x2;
-        let [x5, x6] = ::dh_model::__private::div([k0 * c2 + k4, x4], [pivot1, pivot1]);
+        let x5 = (k0 * c2 + k4) / pivot1;
         let pivot2 = -x5 * (pivot1 * x5) + k4;
         if !(pivot2.get() > k5.get()) {
             return ::core::option::Option::None;
         }
         let qdd2 = (tau2 - x2 - x4 * x5) / pivot2;
-        let qdd1 = x6 - x5 * qdd2;
+        let qdd1 = x4 / pivot1 - x5 * qdd2;
         ::core::option::Option::Some(
             ::dh_model::nalgebra::SVector::<
                 Real,
@@ -599,8 +599,8 @@ impl ::dh_model::Robot<2> for TwoLink {
         let k2: Value<Real, F> = Value::constant(0.0000000000015);
         let k3: Value<Real, F> = Value::constant(0.5);
         let k4: Value<Real, F> = Value::constant(0.25);
-        let k5: Value<Real, F> = Value::constant(1.0);
-        let k6: Value<Real, F> = Value::constant(0.00000000000025);
+        let k5: Value<Real, F> = Value::constant(0.00000000000025);
+        let k6: Value<Real, F> = Value::constant(1.0);
         let [(s2, c2)] = ::dh_model::__private::sin_cos([q2]);
         let pivot1 = c2 + k0;
         if !(pivot1.get() > (k1 * c2 + k2).get()) {
@@ -613,32 +613,27 @@ impl ::dh_model::Robot<2> for TwoLink {
         let x5 = qd1 + qd2;
         let x6 = x5 * x5;
         let x7 = tau1 - k3 * (x4 - x6 * s2);
-        let x8 = x5 * s2;
-        let x9 = x1 - x8;
-        let [x10, x11, x12] = ::dh_model::__private::div(
-            [k3 * c2 + k4, x7, k5],
-            [pivot1, pivot1, pivot1],
-        );
-        let pivot2 = -x10 * (pivot1 * x10) + k4;
-        if !(pivot2.get() > k6.get()) {
+        let x8 = (k3 * c2 + k4) / pivot1;
+        let pivot2 = -x8 * (pivot1 * x8) + k4;
+        if !(pivot2.get() > k5.get()) {
             return ::core::option::Option::None;
         }
-        let [x13, minv22] = ::dh_model::__private::div(
-            [tau2 - k3 * x4 - x7 * x10, k5],
-            [pivot2, pivot2],
-        );
-        let x14 = s2 * (x11 - x10 * x13);
-        let x15 = x14 - k3 * (x3 - x6 * c2 - s2 * x13);
-        let x16 = x3 - x14;
-        let minv11 = x12 + x10 * x10 * minv22;
-        let x17 = x10 * minv22;
-        let minv12 = -x17;
-        let dqdd_dq12 = minv11 * x15 + k3 * (x17 * x16);
-        let dqdd_dq22 = -x17 * x15 - k3 * (minv22 * x16);
-        let dqdd_dqd11 = x1 * x17 - x9 * minv11;
-        let dqdd_dqd12 = x8 * minv11;
-        let dqdd_dqd21 = x9 * x17 - x1 * minv22;
-        let dqdd_dqd22 = -x8 * x17;
+        let x9 = (tau2 - k3 * x4 - x7 * x8) / pivot2;
+        let x10 = x5 * s2;
+        let x11 = x1 - x10;
+        let x12 = s2 * (x7 / pivot1 - x8 * x9);
+        let x13 = x12 - k3 * (x3 - x6 * c2 - s2 * x9);
+        let x14 = x3 - x12;
+        let minv22 = k6 / pivot2;
+        let minv11 = k6 / pivot1 + x8 * x8 * minv22;
+        let x15 = x8 * minv22;
+        let minv12 = -x15;
+        let dqdd_dq12 = minv11 * x13 + k3 * (x15 * x14);
+        let dqdd_dq22 = -x15 * x13 - k3 * (minv22 * x14);
+        let dqdd_dqd11 = x1 * x15 - x11 * minv11;
+        let dqdd_dqd12 = x10 * minv11;
+        let dqdd_dqd21 = x11 * x15 - x1 * minv22;
+        let dqdd_dqd22 = -x10 * x15;
         ::core::option::Option::Some((
             ::dh_model::nalgebra::SMatrix::<
                 Real,

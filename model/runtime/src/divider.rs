@@ -1,11 +1,10 @@
-//! Square roots and quotients that generated code computes together: those that do not wait
-//! on one another (dh-codegen's `emit/divider.rs` groups them), such as forward dynamics'
-//! divisions by one pivot and a closed form's norms.
+//! Square roots and quotients that generated code computes together: a closed form's that do
+//! not wait on one another (dh-codegen's `emit/divider.rs` groups them).
 //!
 //! Both run on the processor's divider, which starts a new operation only every few cycles;
-//! SSE2's two lanes go through it as one operation. Two lanes at a time, the Puma 560's
-//! eight-branch closed form took 6–10% less time and the Panda's forward dynamics derivatives
-//! about 18% less (docs/performance.md, "The divider two lanes at a time"). For `f64`
+//! SSE2's two lanes go through it as one operation. The Puma 560's eight branches, whose 10 square roots
+//! and 5 divisions waited on it one after another, took about 8–10% less time two lanes at a
+//! time (docs/performance.md, "The divider two lanes at a time"). For `f64`
 //! each lane is correctly rounded, as `f64::sqrt` and `/` are, so the results have the
 //! scalar operations' bits; any other scalar takes its own operations, one at a time.
 

@@ -49,14 +49,14 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
     }
     let before_trig: HashSet<Id> = graph.reachable(&angles).into_iter().collect();
     let (arc_tangents, turned) = batched_arc_tangents(graph, &nodes);
-    // Square roots and quotients that do not wait on one another, computed together stage by
-    // stage (see `divider`); guards and what the angles need stay alone.
+    // A closed form's square roots and quotients that do not wait on one another, computed
+    // together stage by stage (see `divider`); guards and what the angles need stay alone.
     let held: HashSet<Id> = before_trig
         .iter()
         .copied()
         .chain(function.guards.iter().map(|g| g.value))
         .collect();
-    let stages = Stages::of(graph, &nodes, &held);
+    let stages = Stages::of(graph, &nodes, &held, !arc_tangents.is_empty());
     let mut statements = Vec::new();
     let bind = |em: &mut Emitter,
                 names: &mut Names,

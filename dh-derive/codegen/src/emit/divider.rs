@@ -1,16 +1,14 @@
-//! The square roots and quotients of a function that do not wait on one another, each kind
-//! computed together in one call, stage by stage.
+//! The square roots and quotients of a closed form that do not wait on one another, each
+//! kind computed together in one call, stage by stage.
 //!
-//! Both run on the processor's divider, which starts a new one only every few cycles; SSE2's
-//! two lanes go through it as one. Forward dynamics divides by each pivot of `L D Lᵀ` several
-//! times (the Panda's derivatives take 35 divisions), and a closed-form inverse kinematics
-//! takes its square roots and divisions one after another (the Puma 560's eight branches, 10
-//! and 5 besides their arc tangents). The stage of a node counts the square roots and
-//! divisions on its longest path from the inputs; the square roots of one stage (and the
-//! quotients of one) depend on none of one another, so each kind goes to
-//! `::dh_model::__private::sqrt` (or `div`) as one array, two lanes at a time. For `f64` every
-//! lane is rounded as the scalar operation is (both are correctly rounded), so the bits do not
-//! change; any other scalar takes its own operations.
+//! A closed-form inverse kinematics waits on the processor's divider: the Puma 560's eight
+//! branches take 10 square roots and 5 divisions besides their arc tangents, and the divider
+//! starts a new one only every few cycles; SSE2's two lanes go through it as one. The
+//! stage of a node counts the square roots and divisions on its longest path from the inputs;
+//! the square roots of one stage (and the quotients of one) depend on none of one another, so
+//! each kind goes to `::dh_model::__private::sqrt` (or `div`) as one array, two lanes at a
+//! time. For `f64` every lane is rounded as the scalar operation is (both are correctly
+//! rounded), so the bits do not change; any other scalar takes its own operations.
 
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
@@ -33,11 +31,15 @@ pub(super) struct Stages {
 }
 
 impl Stages {
-    /// The stages of `nodes` (in topological order), where two square roots or two quotients
-    /// share a stage; else one stage, and nothing is batched (the nodes keep their order).
-    /// `held` are the nodes that are never batched: those evaluated before the sines and
-    /// cosines, and the guards (whose check follows their binding).
-    pub(super) fn of(graph: &Graph, nodes: &[Id], held: &HashSet<Id>) -> Stages {
+    /// The stages of `nodes` (in topological order), where `batch` (the function computes its
+    /// arc tangents together: a closed form) and two square roots or two quotients share a
+    /// stage; else one stage, and nothing is batched. `held` are the
+    /// nodes that are never batched: those evaluated before the sines and cosines, and the
+    /// guards.
+    pub(super) fn of(graph: &Graph, nodes: &[Id], held: &HashSet<Id>, batch: bool) -> Stages {
+        if !batch {
+            return Stages::default();
+        }
         let mut stage: HashMap<Id, usize> = HashMap::default();
         let mut roots: Vec<Vec<Id>> = Vec::new();
         let mut quotients: Vec<Vec<Id>> = Vec::new();

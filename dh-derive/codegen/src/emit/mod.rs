@@ -10,10 +10,9 @@
 //! So that the emitter knows where a `Value` is required (an angle of the batched `sin_cos`), it
 //! tracks each expression's kind.
 //!
-//! Slow operations are batched, so that they run in SIMD lanes instead of one after another:
-//! the sines and cosines in one call, first; a closed form's arc tangents in one call, last;
-//! and the square roots and quotients that do not wait on one another in one call per stage
-//! (`divider`).
+//! A closed form's transcendental work is batched: its arc tangents in one call, last, and its
+//! square roots and quotients that do not wait on one another in one call per stage
+//! (`divider`), so that they run in a SIMD kernel's lanes instead of one after another.
 
 mod body;
 mod count;

@@ -197,29 +197,31 @@ fn half_turns_and_negations_of_arc_tangents_follow_the_batch() {
     assert!(!used.contains(batched), "{used}");
 }
 
-/// Square roots that do not wait on one another are computed in one call, and so are
-/// quotients; one that waits on another is in a later batch, after it; a lone one is written
-/// inline. With no two of a kind in a stage, nothing moves.
+/// In a closed form (its arc tangents batched), square roots that do not wait on one another
+/// are computed in one call, and so are quotients; one that waits on another is in a later
+/// batch, after it; a lone one, and everything outside a closed form, is written inline.
 #[test]
-fn independent_roots_and_quotients_are_batched_by_stage() {
+fn a_closed_forms_independent_roots_and_quotients_are_batched_by_stage() {
     let roots = "__private :: sqrt ([";
     let quotients = "__private :: div ([";
-    let function = |both: bool| {
+    let closed_form = |arcs: bool| {
         let mut g = Graph::new();
         let [q1, q2, q3] = [0, 1, 2].map(|i| g.var(VarKind::Q, i));
         let (s1, s2) = (g.add(q1, q2), g.sub(q2, q3));
-        let r1 = g.sqrt(s1);
-        let r2 = if both { g.sqrt(s2) } else { s2 };
+        let (r1, r2) = (g.sqrt(s1), g.sqrt(s2));
         // Waits on both: a later stage.
         let s3 = g.add(r1, r2);
         let r3 = g.sqrt(s3);
         let one = g.constant(1.0);
-        let d1 = g.div(one, r1);
-        let d2 = if both { g.div(q3, r2) } else { g.mul(q3, r2) };
-        let outputs = vec![g.mul(d1, r3), g.mul(d2, q1)];
+        let (d1, d2) = (g.div(one, r1), g.div(q3, r2));
+        let outputs = if arcs {
+            vec![g.atan2(d1, r3), g.atan2(d2, q1)]
+        } else {
+            vec![g.mul(d1, r3), g.mul(d2, q1)]
+        };
         body_of(g, &outputs)
     };
-    let body = function(true);
+    let body = closed_form(true);
     let first = body.find(roots).unwrap_or_else(|| panic!("{body}"));
     assert_eq!(body.matches(roots).count(), 1, "{body}");
     assert!(
@@ -234,8 +236,11 @@ fn independent_roots_and_quotients_are_batched_by_stage() {
         .find("(x1 + x2) . sqrt ()")
         .unwrap_or_else(|| panic!("{body}"));
     assert!(third > first, "{body}");
-    let lone = function(false);
-    assert!(!lone.contains(roots) && !lone.contains(quotients), "{lone}");
+    let plain = closed_form(false);
+    assert!(
+        !plain.contains(roots) && !plain.contains(quotients),
+        "{plain}"
+    );
 }
 
 /// A division, a square root or an arc tangent is ready its latency after its operands, so a
