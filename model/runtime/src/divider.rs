@@ -2,11 +2,11 @@
 //! not wait on one another (dh-codegen's `emit/divider.rs` groups them).
 //!
 //! Both run on the processor's divider, which starts a new operation only every few cycles;
-//! SSE2's two lanes go through it as one operation. The Puma 560's eight branches, whose 10 square roots
-//! and 5 divisions waited on it one after another, took about 8–10% less time two lanes at a
-//! time (docs/performance.md, "The divider two lanes at a time"). For `f64`
-//! each lane is correctly rounded, as `f64::sqrt` and `/` are, so the results have the
-//! scalar operations' bits; any other scalar takes its own operations, one at a time.
+//! SSE2's two lanes go through it as one operation. The Puma 560's eight branches, whose 10
+//! square roots and 5 divisions waited on it one after another, took 6–10% less time two
+//! lanes at a time (docs/performance.md, "The divider two lanes at a time"). For `f64` each
+//! lane is correctly rounded, as `f64::sqrt` and `/` are, so the results have the scalar
+//! operations' bits; any other scalar takes its own operations, one at a time.
 
 use core::any::Any;
 
