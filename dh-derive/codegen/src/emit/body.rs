@@ -411,20 +411,11 @@ fn batched_arc_tangents(graph: &Graph, nodes: &[Id]) -> (Vec<Id>, Vec<Id>) {
 
 /// `let [atan1, …] = ::dh_model::__private::atan2([y, …], [x, …]);`, each bound under its name.
 fn atan2_statement(em: &mut Emitter, names: &mut Names, arcs: &[Id]) -> TokenStream {
-    let mut bound = Vec::new();
-    let mut ys = Vec::new();
-    let mut xs = Vec::new();
-    for &id in arcs {
-        let Node::Atan2(y, x) = *em.graph.node(id) else {
-            unreachable!("only arc tangents are batched");
-        };
-        ys.push(em.value_operand(y, Prec::Add));
-        xs.push(em.value_operand(x, Prec::Add));
-        let name = names.fresh(format!("atan{}", bound.len() + 1));
-        em.names.insert(id, name.clone());
-        bound.push(name);
-    }
-    quote!(let [#(#bound),*] = ::dh_model::__private::atan2([#(#ys),*], [#(#xs),*]);)
+    let mut count = 0;
+    em.batched_call(arcs, "atan2", |_| {
+        count += 1;
+        names.fresh(format!("atan{count}"))
+    })
 }
 
 /// The result in the method's shape, each output unwrapped with `.get()`.

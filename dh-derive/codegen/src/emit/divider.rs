@@ -13,15 +13,14 @@
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
 use proc_macro2::{Ident, TokenStream};
-use quote::quote;
 
-use super::expr::{Emitter, Prec};
+use super::expr::Emitter;
 use crate::graph::{Graph, Id, Node};
 
 /// A function's nodes by stage, and the square roots and quotients computed together.
 #[derive(Default)]
 pub(super) struct Stages {
-    /// Each node's stage, for every node emitted after the sines and cosines.
+    /// Each node's stage, for every node of the function (none where nothing is batched).
     stage: HashMap<Id, usize>,
     /// Per stage, the square roots then the quotients computed together (two or more of a
     /// kind; a lone one is written inline as before).
@@ -95,7 +94,7 @@ impl Stages {
         self.stage.values().max().map_or(1, |&s| s + 1)
     }
 
-    /// A node's stage (0 for one evaluated before the sines and cosines).
+    /// A node's stage (0 for every node where nothing is batched).
     pub(super) fn stage(&self, id: Id) -> usize {
         self.stage.get(&id).copied().unwrap_or(0)
     }
@@ -116,45 +115,10 @@ impl Stages {
         let Some((roots, quotients)) = self.batches.get(s) else {
             return Vec::new();
         };
-        let mut out = Vec::new();
-        if !roots.is_empty() {
-            let args: Vec<TokenStream> = roots
-                .iter()
-                .map(|&id| {
-                    let Node::Sqrt(a) = *em.graph.node(id) else {
-                        unreachable!("a batch of square roots");
-                    };
-                    em.value_operand(a, Prec::Add)
-                })
-                .collect();
-            let bound = bind(em, roots, &mut name);
-            out.push(quote!(let [#(#bound),*] = ::dh_model::__private::sqrt([#(#args),*]);));
-        }
-        if !quotients.is_empty() {
-            let (mut ns, mut ds) = (Vec::new(), Vec::new());
-            for &id in quotients {
-                let Node::Div(a, b) = *em.graph.node(id) else {
-                    unreachable!("a batch of quotients");
-                };
-                ns.push(em.value_operand(a, Prec::Add));
-                ds.push(em.value_operand(b, Prec::Add));
-            }
-            let bound = bind(em, quotients, &mut name);
-            out.push(quote!(
-                let [#(#bound),*] = ::dh_model::__private::div([#(#ns),*], [#(#ds),*]);
-            ));
-        }
-        out
+        [(roots, "sqrt"), (quotients, "div")]
+            .into_iter()
+            .filter(|(ids, _)| !ids.is_empty())
+            .map(|(ids, function)| em.batched_call(ids, function, &mut name))
+            .collect()
     }
-}
-
-/// Names the nodes of one batch, after their operands have been written.
-fn bind(em: &mut Emitter, ids: &[Id], name: &mut impl FnMut(Id) -> Ident) -> Vec<Ident> {
-    ids.iter()
-        .map(|&id| {
-            let n = name(id);
-            em.names.insert(id, n.clone());
-            n
-        })
-        .collect()
 }

@@ -82,6 +82,37 @@ impl<'g> Emitter<'g> {
         }
     }
 
+    /// `let [n1, n2, …] = ::dh_model::__private::function([a1, a2, …], [b1, b2, …]);`: one
+    /// call of the runtime for nodes of one kind (arc tangents, square roots, quotients), an
+    /// array for each operand, each node then bound under the name `name` gives it.
+    pub(super) fn batched_call(
+        &mut self,
+        ids: &[Id],
+        function: &str,
+        mut name: impl FnMut(Id) -> Ident,
+    ) -> TokenStream {
+        let mut args: Vec<Vec<TokenStream>> = Vec::new();
+        for &id in ids {
+            for (position, op) in self.graph.operands(id).enumerate() {
+                if args.len() <= position {
+                    args.push(Vec::new());
+                }
+                args[position].push(self.value_operand(op, Prec::Add));
+            }
+        }
+        let bound: Vec<Ident> = ids
+            .iter()
+            .map(|&id| {
+                let n = name(id);
+                self.names.insert(id, n.clone());
+                n
+            })
+            .collect();
+        let function = format_ident!("{}", function);
+        let args = args.iter().map(|a| quote!([#(#a),*]));
+        quote!(let [#(#bound),*] = ::dh_model::__private::#function(#(#args),*);)
+    }
+
     /// The expression of a node: its name if bound, else its operation written inline.
     pub(super) fn expr(&mut self, id: Id) -> (TokenStream, Prec, Kind) {
         if let Some(name) = self.names.get(&id) {
