@@ -14,7 +14,11 @@ fn no_std_build() {
     let output = Command::new(env!("CARGO"))
         .args(["build", "--quiet", "--manifest-path"])
         .arg(format!("{root}/generated/no-std-check/Cargo.toml"))
-        .env("CARGO_TARGET_DIR", format!("{root}/target/no-std-check"))
+        // Under the target directory in use, wherever it is, not the source tree's `target/`.
+        .env(
+            "CARGO_TARGET_DIR",
+            concat!(env!("CARGO_TARGET_TMPDIR"), "/no-std-check"),
+        )
         .output()
         .expect("cargo runs");
     assert!(
