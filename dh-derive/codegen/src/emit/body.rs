@@ -57,6 +57,12 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
         .chain(function.guards.iter().map(|g| g.value))
         .collect();
     let stages = Stages::of(graph, &nodes, &held, !arc_tangents.is_empty());
+    // The arc tangents by stage, the earliest first: the kernel takes them four or eight
+    // lanes at a time, so the lanes whose values are ready early run while the later square
+    // roots and quotients still wait on the divider, instead of each group waiting for its
+    // latest lane. (Where nothing is batched every stage is 0 and the order stays.)
+    let mut arc_tangents = arc_tangents;
+    arc_tangents.sort_by_key(|&id| stages.stage(id));
     let mut statements = Vec::new();
     let bind = |em: &mut Emitter,
                 names: &mut Names,

@@ -243,6 +243,32 @@ fn a_closed_forms_independent_roots_and_quotients_are_batched_by_stage() {
     );
 }
 
+/// A closed form's arc tangents are passed earliest stage first, whatever order the graph
+/// holds them in: the one that waits on two square roots comes after the one that waits on
+/// none, so the kernel's first lanes need not wait for the divider.
+#[test]
+fn a_closed_forms_arc_tangents_are_passed_earliest_stage_first() {
+    let mut g = Graph::new();
+    let [q1, q2, q3] = [0, 1, 2].map(|i| g.var(VarKind::Q, i));
+    let (s1, s2) = (g.add(q1, q2), g.sub(q2, q3));
+    let (r1, r2) = (g.sqrt(s1), g.sqrt(s2));
+    let late_sum = g.add(r1, r2);
+    let late_root = g.sqrt(late_sum);
+    // The late arc tangent first among the outputs (and in the graph), the early one after.
+    let late = g.atan2(late_root, q1);
+    let early = g.atan2(q2, q3);
+    let body = body_of(g, &[late, early]);
+    let call = body
+        .split("__private :: atan2 (")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no batched arc tangents: {body}"));
+    let (ys, xs) = (call.find("[q2 ,"), call.find("[q3 ,"));
+    assert!(
+        ys.is_some() && xs.is_some(),
+        "the early pair is not first: {body}"
+    );
+}
+
 /// A division, a square root or an arc tangent is ready its latency after its operands, so a
 /// sum writes a product ready before it first: the slow operation arrives last and waits for
 /// one addition.
