@@ -8,11 +8,10 @@
 //! lane is correctly rounded, as `f64::sqrt` and `/` are, so the results have the scalar
 //! operations' bits; any other scalar takes its own operations, one at a time.
 
-use core::any::Any;
-
 use nalgebra::{ComplexField, RealField};
 
 use crate::fused::Value;
+use crate::same_type::as_same;
 
 /// `xs[k].sqrt()` for each `k`.
 #[inline(always)]
@@ -20,9 +19,9 @@ pub fn sqrt<T: RealField + Copy, const K: usize, const F: bool>(
     xs: [Value<T, F>; K],
 ) -> [Value<T, F>; K] {
     let raw = xs.map(Value::get);
-    if let Some(x) = (&raw as &dyn Any).downcast_ref::<[f64; K]>() {
-        let out = lanes(*x, *x, |a, _| ComplexField::sqrt(a), Pair::sqrt);
-        if let Some(out) = (&out as &dyn Any).downcast_ref::<[T; K]>() {
+    if let Some(x) = as_same::<_, [f64; K]>(&raw) {
+        let out = lanes(x, x, |a, _| ComplexField::sqrt(a), Pair::sqrt);
+        if let Some(out) = as_same::<_, [T; K]>(&out) {
             return out.map(Value);
         }
     }
@@ -36,12 +35,9 @@ pub fn div<T: RealField + Copy, const K: usize, const F: bool>(
     ds: [Value<T, F>; K],
 ) -> [Value<T, F>; K] {
     let (n, d) = (ns.map(Value::get), ds.map(Value::get));
-    if let (Some(a), Some(b)) = (
-        (&n as &dyn Any).downcast_ref::<[f64; K]>(),
-        (&d as &dyn Any).downcast_ref::<[f64; K]>(),
-    ) {
-        let out = lanes(*a, *b, |a, b| a / b, Pair::div);
-        if let Some(out) = (&out as &dyn Any).downcast_ref::<[T; K]>() {
+    if let (Some(a), Some(b)) = (as_same::<_, [f64; K]>(&n), as_same::<_, [f64; K]>(&d)) {
+        let out = lanes(a, b, |a, b| a / b, Pair::div);
+        if let Some(out) = as_same::<_, [T; K]>(&out) {
             return out.map(Value);
         }
     }

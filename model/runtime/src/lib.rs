@@ -24,6 +24,7 @@ mod divider;
 mod fused;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
+mod same_type;
 #[cfg(test)]
 mod testing;
 pub mod trig;

@@ -24,7 +24,7 @@
 //! would overflow), goes to [`RealField::atan2`], the other pairs of the call staying with
 //! the kernel; a NaN gives NaN, as it must (a branch without a solution).
 
-use core::any::Any;
+use crate::same_type::as_same;
 
 use nalgebra::RealField;
 
@@ -94,13 +94,10 @@ pub(crate) fn atan2_with<T: RealField + Copy, const K: usize, const F: bool>(
     ys: [T; K],
     xs: [T; K],
 ) -> [T; K] {
-    if let (Some(y), Some(x)) = (
-        (&ys as &dyn Any).downcast_ref::<[f64; K]>(),
-        (&xs as &dyn Any).downcast_ref::<[f64; K]>(),
-    ) {
-        let out = atan2_f64::<K, F>(*y, *x);
-        if let Some(out) = (&out as &dyn Any).downcast_ref::<[T; K]>() {
-            return *out;
+    if let (Some(y), Some(x)) = (as_same::<_, [f64; K]>(&ys), as_same::<_, [f64; K]>(&xs)) {
+        let out = atan2_f64::<K, F>(y, x);
+        if let Some(out) = as_same::<_, [T; K]>(&out) {
+            return out;
         }
     }
     let mut out = ys;

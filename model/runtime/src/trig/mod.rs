@@ -38,7 +38,7 @@
 //! the same operations in the same order as the scalar kernel, so every lane gives the scalar
 //! kernel's bits (fused or not), and the unfused kernel gives the same bits on every platform.
 
-use core::any::Any;
+use crate::same_type::as_same;
 
 use nalgebra::{ComplexField, RealField};
 
@@ -87,10 +87,10 @@ pub(crate) fn sin_cos_f64<const K: usize>(angles: [f64; K]) -> [(f64, f64); K] {
 pub(crate) fn sin_cos_with<T: RealField + Copy, const K: usize, const F: bool>(
     angles: [T; K],
 ) -> [(T, T); K] {
-    if let Some(x) = (&angles as &dyn Any).downcast_ref::<[f64; K]>() {
-        let out = sin_cos_f64_with::<K, F>(*x);
-        if let Some(out) = (&out as &dyn Any).downcast_ref::<[(T, T); K]>() {
-            return *out;
+    if let Some(x) = as_same::<_, [f64; K]>(&angles) {
+        let out = sin_cos_f64_with::<K, F>(x);
+        if let Some(out) = as_same::<_, [(T, T); K]>(&out) {
+            return out;
         }
     }
     angles.map(|a| a.sin_cos())
