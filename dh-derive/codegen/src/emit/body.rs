@@ -48,7 +48,7 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
         }
     }
     let before_trig: HashSet<Id> = graph.reachable(&angles).into_iter().collect();
-    let (arc_tangents, turned) = batched_arc_tangents(graph, &nodes);
+    let (mut arc_tangents, turned) = batched_arc_tangents(graph, &nodes);
     // A closed form's square roots and quotients that do not wait on one another, computed
     // together stage by stage (see `divider`); guards and what the angles need stay alone.
     let held: HashSet<Id> = before_trig
@@ -61,7 +61,6 @@ pub fn emit_body_and_constants(function: &Function, dof: usize) -> (TokenStream,
     // lanes at a time, so the lanes whose values are ready early run while the later square
     // roots and quotients still wait on the divider, instead of each group waiting for its
     // latest lane. (Where nothing is batched every stage is 0 and the order stays.)
-    let mut arc_tangents = arc_tangents;
     arc_tangents.sort_by_key(|&id| stages.stage(id));
     let mut statements = Vec::new();
     let bind = |em: &mut Emitter,

@@ -7,9 +7,9 @@
 //! pairs at a time in AVX2 with fused multiply–adds where the processor has them (the
 //! instance of generated code that `dispatch` runs), eight at a time where it also has
 //! AVX-512 F and DQ (a call of its own unless the build targets them), else two at a time in
-//! SSE2 on x86-64, one at a time elsewhere. Any other scalar (`f32`, dual numbers, …) goes to its own
-//! [`RealField::atan2`], unchanged. Every lane runs the scalar kernel's operations in its
-//! order, so it gives the scalar kernel's bits (fused or not).
+//! SSE2 on x86-64, one at a time elsewhere. Any other scalar (`f32`, dual numbers, …) goes to
+//! its own [`RealField::atan2`], unchanged. Every lane runs the scalar kernel's operations in
+//! its order, so it gives the scalar kernel's bits (fused or not).
 //!
 //! # Accuracy
 //!
