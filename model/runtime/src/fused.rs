@@ -112,14 +112,15 @@ impl<T: RealField + Copy, const F: bool> Value<T, F> {
     /// The direction of Coulomb friction.
     #[inline(always)]
     pub fn sign(self) -> Self {
-        let zero = T::zero();
-        Value(if self.0 > zero {
-            T::one()
-        } else if self.0 < zero {
-            -T::one()
-        } else {
-            self.0 * zero
-        })
+        let (zero, one) = (T::zero(), T::one());
+        // Selects rather than nested branches, which the compiler kept as branches in SSE2
+        // and AVX2 code (a closed form's test for an exact singularity cost it 12% so):
+        // these it blends. A zero (of either sign) and a NaN are their own sign.
+        let above = if self.0 > zero { one } else { zero };
+        let below = if self.0 < zero { one } else { zero };
+        #[allow(clippy::eq_op)]
+        let own = self.0 == zero || self.0 != self.0;
+        Value(if own { self.0 } else { above - below })
     }
 
     /// The square root.
@@ -322,6 +323,36 @@ mod tests {
 
     fn same(x: f64, y: f64) -> bool {
         x.to_bits() == y.to_bits()
+    }
+
+    /// The sign is 1 above zero and −1 below (infinities included), a zero's own (either sign)
+    /// at zero and NaN for NaN, for `f64` and `f32`, as Coulomb friction and a closed form's
+    /// test for an exact singularity read it.
+    #[test]
+    fn the_sign_is_one_minus_one_or_the_numbers_own() {
+        let cases = [
+            (2.5f64, 1.0f64),
+            (1e-310, 1.0),
+            (f64::INFINITY, 1.0),
+            (-3.0, -1.0),
+            (-1e-310, -1.0),
+            (f64::NEG_INFINITY, -1.0),
+            (0.0, 0.0),
+            (-0.0, -0.0),
+        ];
+        for (x, want) in cases {
+            assert!(same(Value::<f64>(x).sign().0, want), "sign({x:e})");
+            // ±1e-310 is a zero of its sign in f32.
+            let (x, want) = (x as f32, want as f32);
+            let want = if x == 0.0 { x } else { want };
+            assert_eq!(
+                Value::<f32>(x).sign().0.to_bits(),
+                want.to_bits(),
+                "sign({x:e}), f32"
+            );
+        }
+        assert!(Value::<f64>(f64::NAN).sign().0.is_nan());
+        assert!(Value::<f32>(f32::NAN).sign().0.is_nan());
     }
 
     /// The half turn of `atan2(y, x)` is `atan2(-y, -x)` to an ulp of π in every quadrant and on
