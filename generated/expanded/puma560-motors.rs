@@ -6639,7 +6639,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
     const STRUCTURE: &'static str = "spherical wrist: axes 2 and 3 parallel, axes 4, 5 and 6 through one point";
-    /// Straight-line code: 84 additions, 154 multiplications, 5 divisions, 10 square roots, 0 sines and cosines, 20 arc tangents.
+    /// Straight-line code: 100 additions, 172 multiplications, 5 divisions, 10 square roots, 0 sines and cosines, 4 signs, 20 arc tangents.
     #[inline]
     fn closed_form_ik<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6665,167 +6665,164 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let pose14: Value<Real, F> = Value(pose[12]);
             let pose24: Value<Real, F> = Value(pose[13]);
             let pose34: Value<Real, F> = Value(pose[14]);
-            let k0: Value<Real, F> = Value::constant(28.70189954322772);
-            let k1: Value<Real, F> = Value::constant(0.6718299999999999);
-            let k2: Value<Real, F> = Value::constant(0.5);
-            let k3: Value<Real, F> = Value::constant(0.19791478625);
-            let k4: Value<Real, F> = Value::constant(0.09322562);
-            let k5: Value<Real, F> = Value::constant(0.03690145731064745);
-            let k6: Value<Real, F> = Value::constant(0.022515002499999996);
-            let k7: Value<Real, F> = Value::constant(0.034840899589029195);
-            let k8: Value<Real, F> = Value::constant(1.0);
-            let k9: Value<Real, F> = Value::constant(0.15005);
-            let k10: Value<Real, F> = Value::constant(0.004382769999999997);
-            let k11: Value<Real, F> = Value::constant(0.0017348299754658238);
-            let k12: Value<Real, F> = Value::constant(0.18645124);
-            let k13: Value<Real, F> = Value::constant(0.008765539999999994);
-            let k14: Value<Real, F> = Value::constant(12.39348022276573);
-            let k15: Value<Real, F> = Value::constant(0.5826485607275224);
-            let k16: Value<Real, F> = Value::constant(0.4318);
-            let k17: Value<Real, F> = Value::constant(823.7990373895357);
-            let x1 = k0 * pose11;
-            let x2 = k0 * pose12;
-            let x3 = k0 * pose21;
-            let x4 = k0 * pose22;
-            let x5 = k0 * pose31;
-            let x6 = k0 * pose32;
-            let x7 = pose34 - k1;
-            let x8 = pose24 * pose24;
-            let x9 = pose14 * pose14;
-            let x10 = x8 + x9;
-            let x11 = x8 + x9 + x7 * x7;
-            let x12 = k2 * x11 - k3;
-            let x13 = k4 * x11 - k5;
-            let [x14, x15] = ::dh_model::__private::sqrt([x10 - k6, -x12 * x12 + k7]);
-            let x16 = pose14 * x14;
-            let x17 = pose24 * x14;
-            let x18 = k8 / x10;
-            let x19 = x18 * (k9 * pose24 - x16);
-            let x20 = x18 * (k9 * pose14 + x17);
-            let x21 = x18 * (k9 * pose24 + x16);
-            let x22 = x18 * (k9 * pose14 - x17);
-            let x23 = k10 * x11 - k11 + k12 * x15;
-            let x24 = k13 * x15 - x13;
-            let x25 = k10 * x11 - k11 - k12 * x15;
-            let x26 = x13 + k13 * x15;
-            let x27 = k14 * x23 + k15 * x24;
-            let x28 = k15 * x23 + k16 - k14 * x24;
-            let x29 = (x14 * x28).value();
-            let x30 = (x7 * x27).value();
-            let x31 = x30 + x29;
-            let x32 = (x14 * x27).value();
-            let x33 = (x7 * x28).value();
-            let x34 = x32 - x33;
-            let x35 = pose13 * x19 - pose23 * x20;
-            let x36 = pose23 * x19 + pose13 * x20;
-            let x37 = -x36;
-            let x38 = (x36 * x36).value();
-            let x39 = k14 * x25 - k15 * x26;
-            let x40 = k15 * x25 + k16 + k14 * x26;
-            let x41 = (x14 * x40).value();
-            let x42 = (x7 * x39).value();
-            let x43 = x42 + x41;
-            let x44 = (x14 * x39).value();
-            let x45 = (x7 * x40).value();
-            let x46 = x44 - x45;
-            let x47 = x29 - x30;
-            let x48 = x32 + x33;
-            let x49 = pose13 * x21 - pose23 * x22;
-            let x50 = pose23 * x21 + pose13 * x22;
-            let x51 = -x50;
-            let x52 = (x50 * x50).value();
-            let x53 = x41 - x42;
-            let x54 = x44 + x45;
-            let [x55, x56, x57, x58] = ::dh_model::__private::sqrt([
-                x31 * x31 + x34 * x34,
-                x43 * x43 + x46 * x46,
-                x47 * x47 + x48 * x48,
-                x53 * x53 + x54 * x54,
+            let k0: Value<Real, F> = Value::constant(0.6718299999999999);
+            let k1: Value<Real, F> = Value::constant(0.5);
+            let k2: Value<Real, F> = Value::constant(0.19791478625);
+            let k3: Value<Real, F> = Value::constant(0.09322562);
+            let k4: Value<Real, F> = Value::constant(0.03690145731064745);
+            let k5: Value<Real, F> = Value::constant(0.022515002499999996);
+            let k6: Value<Real, F> = Value::constant(0.034840899589029195);
+            let k7: Value<Real, F> = Value::constant(1.0);
+            let k8: Value<Real, F> = Value::constant(0.15005);
+            let k9: Value<Real, F> = Value::constant(0.004382769999999997);
+            let k10: Value<Real, F> = Value::constant(0.0017348299754658238);
+            let k11: Value<Real, F> = Value::constant(0.18645124);
+            let k12: Value<Real, F> = Value::constant(0.008765539999999994);
+            let k13: Value<Real, F> = Value::constant(12.39348022276573);
+            let k14: Value<Real, F> = Value::constant(0.5826485607275224);
+            let k15: Value<Real, F> = Value::constant(0.4318);
+            let k16: Value<Real, F> = Value::constant(823.7990373895357);
+            let k17: Value<Real, F> = Value::constant(28.70189954322772);
+            let x1 = pose34 - k0;
+            let x2 = pose24 * pose24;
+            let x3 = pose14 * pose14;
+            let x4 = x2 + x3;
+            let x5 = x2 + x3 + x1 * x1;
+            let x6 = k1 * x5 - k2;
+            let x7 = k3 * x5 - k4;
+            let [x8, x9] = ::dh_model::__private::sqrt([x4 - k5, -x6 * x6 + k6]);
+            let x10 = pose14 * x8;
+            let x11 = pose24 * x8;
+            let x12 = k7 / x4;
+            let x13 = x12 * (k8 * pose24 - x10);
+            let x14 = x12 * (k8 * pose14 + x11);
+            let x15 = x12 * (k8 * pose24 + x10);
+            let x16 = x12 * (k8 * pose14 - x11);
+            let x17 = k9 * x5 - k10 + k11 * x9;
+            let x18 = k12 * x9 - x7;
+            let x19 = k9 * x5 - k10 - k11 * x9;
+            let x20 = x7 + k12 * x9;
+            let x21 = k13 * x17 + k14 * x18;
+            let x22 = k14 * x17 + k15 - k13 * x18;
+            let x23 = (x8 * x22).value();
+            let x24 = (x1 * x21).value();
+            let x25 = x24 + x23;
+            let x26 = (x8 * x21).value();
+            let x27 = (x1 * x22).value();
+            let x28 = x26 - x27;
+            let x29 = pose13 * x13 - pose23 * x14;
+            let x30 = pose23 * x13 + pose13 * x14;
+            let x31 = -x30;
+            let x32 = pose11 * x13 - pose21 * x14;
+            let x33 = pose21 * x13 + pose11 * x14;
+            let x34 = pose12 * x13 - pose22 * x14;
+            let x35 = pose22 * x13 + pose12 * x14;
+            let x36 = (x30 * x30).value();
+            let x37 = k13 * x19 - k14 * x20;
+            let x38 = k14 * x19 + k15 + k13 * x20;
+            let x39 = (x8 * x38).value();
+            let x40 = (x1 * x37).value();
+            let x41 = x40 + x39;
+            let x42 = (x8 * x37).value();
+            let x43 = (x1 * x38).value();
+            let x44 = x42 - x43;
+            let x45 = x23 - x24;
+            let x46 = x26 + x27;
+            let x47 = pose13 * x15 - pose23 * x16;
+            let x48 = pose23 * x15 + pose13 * x16;
+            let x49 = -x48;
+            let x50 = pose11 * x15 - pose21 * x16;
+            let x51 = pose21 * x15 + pose11 * x16;
+            let x52 = pose12 * x15 - pose22 * x16;
+            let x53 = pose22 * x15 + pose12 * x16;
+            let x54 = (x48 * x48).value();
+            let x55 = x39 - x40;
+            let x56 = x42 + x43;
+            let [x57, x58, x59, x60] = ::dh_model::__private::sqrt([
+                x25 * x25 + x28 * x28,
+                x41 * x41 + x44 * x44,
+                x45 * x45 + x46 * x46,
+                x55 * x55 + x56 * x56,
             ]);
-            let [x59, x60, x61, x62] = ::dh_model::__private::div(
-                [k8, k8, k8, k8],
-                [x55, x56, x57, x58],
+            let [x61, x62, x63, x64] = ::dh_model::__private::div(
+                [k7, k7, k7, k7],
+                [x57, x58, x59, x60],
             );
-            let x63 = x31 * x59;
-            let x64 = x34 * x59;
-            let x65 = x23 * x63 + x24 * x64;
-            let x66 = x24 * x63 - x23 * x64;
-            let x67 = x35 * x65 - pose33 * x66;
-            let x68 = x19 * x66;
-            let x69 = x20 * x66;
-            let x70 = x43 * x60;
-            let x71 = x46 * x60;
-            let x72 = x25 * x70 - x26 * x71;
-            let x73 = x26 * x70 + x25 * x71;
-            let x74 = x35 * x72 + pose33 * x73;
-            let x75 = x19 * x73;
-            let x76 = x20 * x73;
-            let x77 = x47 * x61;
-            let x78 = x48 * x61;
-            let x79 = x23 * x77 + x24 * x78;
-            let x80 = x24 * x77 - x23 * x78;
-            let x81 = x49 * x79 - pose33 * x80;
-            let x82 = x21 * x80;
-            let x83 = x22 * x80;
-            let x84 = x53 * x62;
-            let x85 = x54 * x62;
-            let x86 = x25 * x84 - x26 * x85;
-            let x87 = x26 * x84 + x25 * x85;
-            let x88 = x49 * x86 + pose33 * x87;
-            let x89 = x21 * x87;
-            let x90 = x22 * x87;
-            let [x91, x92, x93, x94] = ::dh_model::__private::sqrt([
-                x38 + k17 * (x67 * x67),
-                x38 + k17 * (x74 * x74),
-                x52 + k17 * (x81 * x81),
-                x52 + k17 * (x88 * x88),
-            ]);
+            let x65 = x25 * x61;
+            let x66 = x28 * x61;
+            let x67 = x17 * x65 + x18 * x66;
+            let x68 = x18 * x65 - x17 * x66;
+            let x69 = x29 * x67 - pose33 * x68;
+            let x70 = x36 + k16 * (x69 * x69);
+            let x71 = k17 * x69 - k7 + x70.sign();
+            let x72 = x41 * x62;
+            let x73 = x44 * x62;
+            let x74 = x19 * x72 - x20 * x73;
+            let x75 = x20 * x72 + x19 * x73;
+            let x76 = x29 * x74 + pose33 * x75;
+            let x77 = x36 + k16 * (x76 * x76);
+            let x78 = k17 * x76 - k7 + x77.sign();
+            let x79 = x45 * x63;
+            let x80 = x46 * x63;
+            let x81 = x17 * x79 + x18 * x80;
+            let x82 = x18 * x79 - x17 * x80;
+            let x83 = x47 * x81 - pose33 * x82;
+            let x84 = x54 + k16 * (x83 * x83);
+            let x85 = k17 * x83 + k7 - x84.sign();
+            let x86 = x55 * x64;
+            let x87 = x56 * x64;
+            let x88 = x19 * x86 - x20 * x87;
+            let x89 = x20 * x86 + x19 * x87;
+            let x90 = x47 * x88 + pose33 * x89;
+            let x91 = x54 + k16 * (x90 * x90);
+            let x92 = k17 * x90 + k7 - x91.sign();
+            let [x93, x94, x95, x96] = ::dh_model::__private::sqrt([x70, x77, x84, x91]);
             let [atan1, atan2, atan3, atan4, atan5, atan6, atan7, atan8, atan9, atan10,
             atan11, atan12, atan13, atan14, atan15, atan16, atan17, atan18, atan19,
             atan20] = ::dh_model::__private::atan2(
                 [
-                    x20.value(),
-                    (k0 * x24).value(),
-                    -x34,
-                    (-k0 * x26).value(),
-                    -x46,
-                    x22.value(),
-                    x48,
-                    x54,
-                    x37,
-                    x6 * x65 + x2 * x68 - x4 * x69,
-                    x37,
-                    x6 * x72 + x4 * x76 - x2 * x75,
-                    x51,
-                    x4 * x83 - x6 * x79 - x2 * x82,
-                    x51,
-                    x2 * x89 - x6 * x86 - x4 * x90,
-                    -x91,
-                    -x92,
+                    x14.value(),
+                    (k17 * x18).value(),
+                    -x28,
+                    (-k17 * x20).value(),
+                    -x44,
+                    x16.value(),
+                    x46,
+                    x56,
+                    x31,
+                    x33 * x71 - k17 * (x30 * (x32 * x67 - pose31 * x68)),
+                    x31,
+                    x33 * x78 - k17 * (x30 * (x32 * x74 + pose31 * x75)),
+                    x49,
+                    k17 * (x48 * (x50 * x81 - pose31 * x82)) - x51 * x85,
+                    x49,
+                    k17 * (x48 * (x50 * x88 + pose31 * x89)) - x51 * x92,
                     -x93,
                     -x94,
+                    -x95,
+                    -x96,
                 ],
                 [
-                    (-x19).value(),
-                    (k0 * x23).value(),
-                    x31,
-                    (k0 * x25).value(),
-                    x43,
-                    (-x21).value(),
-                    -x47,
-                    -x53,
-                    (-k0 * x67).value(),
-                    x3 * x69 - x5 * x65 - x1 * x68,
-                    (-k0 * x74).value(),
-                    x1 * x75 - x5 * x72 - x3 * x76,
-                    (k0 * x81).value(),
-                    x5 * x79 + x1 * x82 - x3 * x83,
-                    (k0 * x88).value(),
-                    x5 * x86 + x3 * x90 - x1 * x89,
-                    (k0 * (pose33 * x65 + x35 * x66)).value(),
-                    (k0 * (pose33 * x72 - x35 * x73)).value(),
-                    (-k0 * (pose33 * x79 + x49 * x80)).value(),
-                    (-k0 * (pose33 * x86 - x49 * x87)).value(),
+                    (-x13).value(),
+                    (k17 * x17).value(),
+                    x25,
+                    (k17 * x19).value(),
+                    x41,
+                    (-x15).value(),
+                    -x45,
+                    -x55,
+                    -x71,
+                    x35 * x71 - k17 * (x30 * (x34 * x67 - pose32 * x68)),
+                    -x78,
+                    x35 * x78 - k17 * (x30 * (x34 * x74 + pose32 * x75)),
+                    x85,
+                    k17 * (x48 * (x52 * x81 - pose32 * x82)) - x53 * x85,
+                    x92,
+                    k17 * (x48 * (x52 * x88 + pose32 * x89)) - x53 * x92,
+                    (k17 * (pose33 * x67 + x29 * x68)).value(),
+                    (k17 * (pose33 * x74 - x29 * x75)).value(),
+                    (-k17 * (pose33 * x81 + x47 * x82)).value(),
+                    (-k17 * (pose33 * x88 - x47 * x89)).value(),
                 ],
             );
             ::dh_model::IkBranches::from_candidates(
@@ -6916,7 +6913,7 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             || body::<Real, true>(pose),
         )
     }
-    /// Straight-line code: 30 additions, 58 multiplications, 2 divisions, 4 square roots, 0 sines and cosines, 6 arc tangents.
+    /// Straight-line code: 36 additions, 64 multiplications, 2 divisions, 4 square roots, 0 sines and cosines, 1 sign, 6 arc tangents.
     #[inline]
     fn closed_form_ik_branch<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -6994,30 +6991,33 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let x19 = x12 * x16 - x1 * x17;
             let x20 = pose13 * x10 - pose23 * x11;
             let x21 = pose23 * x10 + pose13 * x11;
-            let x22 = k5 / (x18 * x18 + x19 * x19).sqrt();
-            let x23 = x18 * x22;
-            let x24 = x19 * x22;
-            let x25 = x14 * x23 - x15 * x24;
-            let x26 = x15 * x23 + x14 * x24;
-            let x27 = x20 * x25 + pose33 * x26;
-            let x28 = x10 * x26;
-            let x29 = x11 * x26;
+            let x22 = beta1 * x21;
+            let x23 = k5 / (x18 * x18 + x19 * x19).sqrt();
+            let x24 = x18 * x23;
+            let x25 = x19 * x23;
+            let x26 = x14 * x24 - x15 * x25;
+            let x27 = x15 * x24 + x14 * x25;
+            let x28 = x20 * x26 + pose33 * x27;
+            let x29 = x21 * x21 + x28 * x28;
+            let x30 = beta1 * (x28 - k5 + x29.sign());
             let [atan1, atan2, atan3, atan4, atan5, atan6] = ::dh_model::__private::atan2(
                 [
                     x11.value(),
                     -x15,
                     -x19,
-                    (-beta1 * x21).value(),
-                    (-beta1 * (pose12 * x28 - pose32 * x25 - pose22 * x29)).value(),
-                    (-beta1 * (x21 * x21 + x27 * x27).sqrt()).value(),
+                    (-x22).value(),
+                    (pose21 * x10 + pose11 * x11) * x30
+                        - x22 * ((pose11 * x10 - pose21 * x11) * x26 + pose31 * x27),
+                    (-beta1 * x29.sqrt()).value(),
                 ],
                 [
                     (-x10).value(),
                     x14,
                     x18,
-                    (-beta1 * x27).value(),
-                    (beta1 * (pose11 * x28 - pose31 * x25 - pose21 * x29)).value(),
-                    pose33 * x25 - x20 * x26,
+                    (-x30).value(),
+                    (pose22 * x10 + pose12 * x11) * x30
+                        - x22 * ((pose12 * x10 - pose22 * x11) * x26 + pose32 * x27),
+                    pose33 * x26 - x20 * x27,
                 ],
             );
             ::dh_model::closed_form::one_branch(

@@ -80,6 +80,35 @@ fn puma_branches_reach_the_pose() {
     pose_round_trips(&Puma560Motors, 200);
 }
 
+/// At and near the wrist's singularity (`q₅` within 10⁻⁶ of 0 or π, where axes 4 and 6 line
+/// up): all eight branches, each reaching the pose to 1e-12. Joints 4 and 6 are each fixed
+/// there only to about `ε / |sin q₅|`, so the joint values need not be among the branches; the
+/// pose must be. (Joints 4 and 6 found apart missed it by up to 1.7 at `q₅ = 0`.)
+fn singular_round_trips<R: ClosedFormIk<6>>(robot: &R, cases: u64) {
+    let near = [0.0, 1e-12, -1e-9, 1e-6, PI, PI - 1e-9, -PI + 1e-12];
+    for k in 0..cases {
+        let mut q = random_q::<6>(k);
+        q[4] = near[k as usize % near.len()];
+        let pose = robot.forward_kinematics(&q);
+        let branches = robot.closed_form_ik(&pose);
+        assert_eq!(branches.len(), 8, "{}: q5 {}: {branches:?}", R::NAME, q[4]);
+        for (b, solution) in branches.iter() {
+            let err = largest_gap(&robot.forward_kinematics(solution), &pose);
+            assert!(
+                err <= 1e-12,
+                "{}: q = {q}: branch {b} off by {err:e}",
+                R::NAME
+            );
+        }
+    }
+}
+
+#[test]
+fn puma_branches_reach_the_pose_at_the_wrist_singularity() {
+    singular_round_trips(&Puma560, 700);
+    singular_round_trips(&Puma560Motors, 70);
+}
+
 /// Both elbow branches, each at the position to 1e-12 m, one of them the joint values.
 fn position_round_trips<R: ClosedFormPositionIk<2>>(robot: &R, cases: u64) {
     for k in 0..cases {

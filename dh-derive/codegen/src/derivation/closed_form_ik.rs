@@ -329,20 +329,13 @@ impl Turn {
 /// The angle about `h` taking `u` to `v` (both with the same component along `h`): the
 /// rotation, and the angle itself.
 fn one_rotation(g: &mut Graph, h: [f64; 3], u: V3, v: V3) -> (Turn, Id) {
-    let hv = g.v3(h);
-    // The parts across `h` first: where `u` and `v` lie close to `h` (a wrist near its
-    // singularity) they are small, and `u·v − (h·u)(h·v)` or `h·(u × v)` of the whole vectors
-    // would cancel to the rounding of 1, missing the pose by ε / sin²q₅ (0.25 at q₅ = 1e-8),
-    // while each part keeps its own digits. Along a coordinate axis the parts are components.
-    let mut across = |x: V3| {
-        let along = g.dot(hv, x);
-        let part = g.vscale(along, hv);
-        g.vsub(x, part)
-    };
-    let (u, v) = (across(u), across(v));
-    let x = g.dot(u, v);
-    let uxv = g.cross(u, v);
-    let y = g.dot(hv, uxv);
+    let pair = rotation_pair(g, h, u, v);
+    turn_of_pair(g, h, pair)
+}
+
+/// The rotation about `h` by the angle of `(x, y)` (any positive multiple of its cosine and
+/// sine), and the angle itself.
+fn turn_of_pair(g: &mut Graph, h: [f64; 3], (x, y): (Id, Id)) -> (Turn, Id) {
     let angle = g.atan2(y, x);
     let (xx, yy) = (g.mul(x, x), g.mul(y, y));
     let r2 = g.add(xx, yy);
@@ -358,6 +351,44 @@ fn one_rotation(g: &mut Graph, h: [f64; 3], u: V3, v: V3) -> (Turn, Id) {
     (turn, angle)
 }
 
+/// `(x, y)`, or `(1, 0)` where both are exactly zero (the angle 0, where any angle would do):
+/// for a joint that a singularity leaves unfixed, and whose angle a later joint is read
+/// against. `x` is otherwise unchanged, bit for bit.
+fn defined_at_zero(g: &mut Graph, (x, y): (Id, Id)) -> (Id, Id) {
+    let (xx, yy) = (g.mul(x, x), g.mul(y, y));
+    let r2 = g.add(xx, yy);
+    defined_where_zero(g, (x, y), r2)
+}
+
+/// [`defined_at_zero`] with `r2`, a number not below zero that is exactly zero where `x` and
+/// `y` are (and that may be ready before them).
+fn defined_where_zero(g: &mut Graph, (x, y): (Id, Id), r2: Id) -> (Id, Id) {
+    let some = g.sign(r2);
+    let one = g.constant(1.0);
+    let none = g.sub(one, some);
+    (g.add(x, none), y)
+}
+
+/// `(x, y)`, the cosine and sine of the angle about `h` taking `u` to `v`, both times the same
+/// positive number (the lengths of `u` and `v` across `h`): that angle is `atan2(y, x)`.
+fn rotation_pair(g: &mut Graph, h: [f64; 3], u: V3, v: V3) -> (Id, Id) {
+    let hv = g.v3(h);
+    // The parts across `h` first: where `u` and `v` lie close to `h` (a wrist near its
+    // singularity) they are small, and `u·v − (h·u)(h·v)` or `h·(u × v)` of the whole vectors
+    // would cancel to the rounding of 1, missing the pose by ε / sin²q₅ (0.25 at q₅ = 1e-8),
+    // while each part keeps its own digits. Along a coordinate axis the parts are components.
+    let mut across = |x: V3| {
+        let along = g.dot(hv, x);
+        let part = g.vscale(along, hv);
+        g.vsub(x, part)
+    };
+    let (u, v) = (across(u), across(v));
+    let x = g.dot(u, v);
+    let uxv = g.cross(u, v);
+    let y = g.dot(hv, uxv);
+    (x, y)
+}
+
 /// `√(a² + b² − c²)` (NaN where `c² > a² + b²`), the square root in the two solutions of
 /// `a cos θ + b sin θ = c`: each solution's `b cos θ − a sin θ` is `β` times it.
 fn linear_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
@@ -368,9 +399,14 @@ fn linear_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
 }
 
 /// The angles with `a cos θ + b sin θ = c` that the signs `betas` choose (+1 the first), as
-/// cosines and sines: NaN where `c² > a² + b²`.
-fn linear_equation(g: &mut Graph, a: Id, b: Id, c: Id, betas: &[Id]) -> Vec<(Id, Id)> {
-    let root = linear_root(g, a, b, c);
+/// cosines and sines: NaN where `c² > a² + b²`. `root` is `√(a² + b² − c²)`, as [`linear_root`] computes it or, where the caller has them,
+/// from numbers that keep their digits where it is small.
+fn linear_equation(
+    g: &mut Graph,
+    (a, b, c): (Id, Id, Id),
+    root: Id,
+    betas: &[Id],
+) -> Vec<(Id, Id)> {
     let (aa, bb) = (g.mul(a, a), g.mul(b, b));
     let r2 = g.add(aa, bb);
     let (ac, bc) = (g.mul(a, c), g.mul(b, c));
@@ -409,7 +445,8 @@ fn distance(
     let k = 0.5 * (dot(u_across, u_across) + dot(v_across, v_across) + along * along);
     let kc = g.constant(k);
     let c = add_scaled(g, kc, -0.5, distance2);
-    linear_equation(g, a, b, c, betas)
+    let root = linear_root(g, a, b, c);
+    linear_equation(g, (a, b, c), root, betas)
         .into_iter()
         .map(|(cos, sin)| Turn { h, cos, sin })
         .collect()
@@ -497,7 +534,7 @@ fn shoulder(g: &mut Graph, zero: &Zero, w: [f64; 3], p_w: V3, betas: &[Id]) -> V
     let n = norm(across);
     let e2 = scale(1.0 / n, across);
     let e3 = cross(a1.h, e2);
-    linear_equation(g, a, b, c, betas)
+    linear_equation(g, (a, b, c), root, betas)
         .into_iter()
         .zip(betas)
         .map(|((cos, sin), &beta)| {
@@ -592,11 +629,16 @@ fn spherical_wrist(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> 
             };
             let v6 = t1.apply_inverse(g, h6_moved);
             let v6 = t23.apply_inverse(g, v6);
-            let h4 = g.v3(a[3].h);
-            let u4 = t23.apply(g, h4);
-            let u4 = t1.apply(g, u4);
-            let u4 = moved_back(g, zero, &r_t, u4);
-            for [q4, q5, q6] in wrist(g, [a[3].h, a[4].h, a[5].h], v6, u4, choice.bit(0)) {
+            // R_w on the two directions across h6 that joint 6 is read from.
+            let mut in_wrist = |x: [f64; 3]| {
+                let x = moved(g, zero, &r_t, x);
+                let x = t1.apply_inverse(g, x);
+                t23.apply_inverse(g, x)
+            };
+            let [e1, e2] = across_last(a[4].h, a[5].h);
+            let turned = [in_wrist(e1), in_wrist(e2)];
+            let axes = [a[3].h, a[4].h, a[5].h];
+            for [q4, q5, q6] in wrist(g, axes, v6, turned, choice.bit(0)) {
                 branches.push([q1, q2, q3, q4, q5, q6]);
             }
         }
@@ -605,34 +647,33 @@ fn spherical_wrist(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> 
 }
 
 /// The wrist's joints 4 to 6 (axes `h` meeting at one point), each way the signs `betas`
-/// choose (+1 the first): `R4 R5 R6 = R_w`, given `v6 = R_w h6` and `u4 = R_wᵀ h4`.
+/// choose (+1 the first): `R4 R5 R6 = R_w`, given `v6 = R_w h6` and `turned = [R_w e1,
+/// R_w e2]` for the directions `e1 = h5 × h6 / |h5 × h6|` and `e2 = h6 × e1` across `h6`.
 ///
 /// `c = R5 h6 = R4ᵀ v6` keeps `h4·c = h4·v6`, `h5·c = h5·h6` and `|c| = 1`, so
 /// `c = α h4 + β h5 ± γ (h4 × h5)` (Paden–Kahan's second subproblem); then joint 5 takes h6 to
-/// `c` and joint 4 takes `c` to `v6`. Likewise `c' = R5ᵀ h4 = R6 u4` keeps `h6·c' = h6·u4 =
-/// h4·v6` and `h5·c' = h5·h4`, with `c'·(h6 × h5) = −c·(h4 × h5)`, so its third coefficient
-/// is γ's, scaled: joint 6 takes `u4` to `c'`. No rotation of the wrist is applied, so no
-/// angle needs its cosine and sine normalised: each is the `atan2` of one rotation.
-fn wrist(g: &mut Graph, h: [[f64; 3]; 3], v6: V3, u4: V3, betas: &[Id]) -> Vec<[Id; 3]> {
+/// `c` and joint 4 takes `c` to `v6`. Joint 6 is read against joint 4 ([`last_joint`]), not
+/// found apart: near the singularity, where axes 4 and 6 line up (`γ → 0`), joints 4 and 6
+/// are each fixed only to about `ε / γ` while their sum (or difference) is fixed well, and two
+/// angles found apart miss the pose by their independent errors (1.7 rad at `q₅ = 0`, where
+/// rounding leaves `γ` at 10⁻¹⁷). Read against joint 4, joint 6 takes up its error.
+fn wrist(g: &mut Graph, h: [[f64; 3]; 3], v6: V3, turned: [V3; 2], betas: &[Id]) -> Vec<[Id; 3]> {
     let [h4, h5, h6] = h;
     let h4v = g.v3(h4);
-    // h4·v6 = h6·u4: the one number of the target the coefficients need.
+    // h4·v6: the one number of the target the coefficients need.
     let d = g.dot(h4v, v6);
-    // c = α a + β b + γ (a × b) with a·c = a_c, b·c = b_c: the coefficients α, β.
-    let coefficients = |g: &mut Graph, a: [f64; 3], b: [f64; 3], a_c: Id, b_c: f64| {
-        let k = dot(a, b);
+    // c = α h4 + β h5 + γ (h4 × h5) with h4·c = d, h5·c = h5·h6: the coefficients α, β.
+    let k = dot(h4, h5);
+    let (alpha, beta) = {
+        let b_c = dot(h5, h6);
         let denominator = k * k - 1.0;
         let kb = g.constant(k * b_c / denominator);
-        let alpha = add_scaled(g, kb, -1.0 / denominator, a_c);
+        let alpha = add_scaled(g, kb, -1.0 / denominator, d);
         let b_only = g.constant(-b_c / denominator);
-        let beta = add_scaled(g, b_only, k / denominator, a_c);
+        let beta = add_scaled(g, b_only, k / denominator, d);
         (alpha, beta)
     };
-    let (alpha, beta) = coefficients(g, h4, h5, d, dot(h5, h6));
-    let (alpha6, beta6) = coefficients(g, h6, h5, d, dot(h5, h4));
-    let k = dot(h4, h5);
     let cross45 = cross(h4, h5);
-    let cross65 = cross(h6, h5);
     let perpendicular_axes = k == 0.0 && dot(h5, h6) == 0.0;
     let gamma2 = if perpendicular_axes {
         // Perpendicular axes, h6 across h5 (the common wrist): γ² = 1 − (h4·v6)², written as
@@ -641,48 +682,118 @@ fn wrist(g: &mut Graph, h: [[f64; 3]; 3], v6: V3, u4: V3, betas: &[Id]) -> Vec<[
         let across = g.cross(h4v, v6);
         length2(g, across)
     } else {
-        let (aa, bb, ab) = (g.mul(alpha, alpha), g.mul(beta, beta), g.mul(alpha, beta));
-        let one = g.constant(1.0);
-        let rest = g.sum(&[aa, bb]);
-        let rest = add_scaled(g, rest, 2.0 * k, ab);
-        let gamma2_num = g.sub(one, rest);
-        g.scale(1.0 / dot(cross45, cross45), gamma2_num)
+        oblique_gamma2(g, [h4, h5, h6], h4v, v6, d)
     };
     let gamma = g.sqrt(gamma2);
-    let ratio = -dot(cross45, cross45) / dot(cross65, cross65);
-    let combine = |g: &mut Graph, a: [f64; 3], b: [f64; 3], axb: [f64; 3], al, be, ga| -> V3 {
-        [0, 1, 2].map(|i| {
-            let x = g.scale(a[i], al);
-            let y = g.scale(b[i], be);
-            let z = g.scale(axb[i], ga);
-            g.sum(&[x, y, z])
-        })
-    };
+    // Joint 4 on the common wrist: the part of c across h4 is ±γ (h4 × h5), so joint 4 takes
+    // the direction h4 × h5 to v6, scaled by the sign and not by γ > 0 (it does not wait for
+    // γ's square root): one unnormalised cosine and sine for both ways, the second the
+    // first's negation. Exactly at the singularity (v6 = ±h4 to the last bit) that pair is
+    // (0, 0); joint 4 then takes the angle 0 (or π) and joint 6 the whole turn.
+    let common4 = perpendicular_axes.then(|| {
+        let d4 = g.v3(cross45);
+        let pair = rotation_pair(g, h4, d4, v6);
+        // γ² = |h4 × v6|² is zero exactly where v6's part across h4 is, and it is ready as
+        // soon as the pair is: the test costs joint 4 and joint 6 one addition of latency.
+        defined_where_zero(g, pair, gamma2)
+    });
+    let h5v = g.v3(h5);
     let mut out = Vec::new();
     for &sign in betas {
         let signed = g.mul(sign, gamma);
-        let c = combine(g, h4, h5, cross45, alpha, beta, signed);
+        let c = [0, 1, 2].map(|i| {
+            let x = g.scale(h4[i], alpha);
+            let y = g.scale(h5[i], beta);
+            let z = g.scale(cross45[i], signed);
+            g.sum(&[x, y, z])
+        });
         let h6v = g.v3(h6);
         let (_, q5) = one_rotation(g, h5, h6v, c);
-        // Joint 4 takes c to v6, and joint 6 takes u4 to c6; only their parts across the
-        // joint's axis count.
-        let (c4, c6) = if perpendicular_axes {
-            // The parts of c across h4 and of c6 across h6 are then ±γ (h4 × h5) and
-            // ∓γ (h6 × h5): joints 4 and 6 take their directions alone, scaled by the sign
-            // and not by γ > 0, so they do not wait for γ's square root. (At γ = 0 both ways
-            // give atan2(0, 0): joints 4 and 6 are not fixed there, only their sum.)
-            let d4 = g.v3(cross45);
-            let d6 = g.v3(scale(ratio, cross65));
-            (g.vscale(sign, d4), g.vscale(sign, d6))
-        } else {
-            let signed6 = g.scale(ratio, signed);
-            (c, combine(g, h6, h5, cross65, alpha6, beta6, signed6))
+        // R4 h5, or a positive multiple of it: what joint 6 is read against.
+        let (q4, h5_turned) = match common4 {
+            Some((x, y)) => {
+                let (x, y) = (g.mul(sign, x), g.mul(sign, y));
+                // With h5 across h4, R4 h5 = cos q4 h5 + sin q4 (h4 × h5): linear in the
+                // pair, so it needs no normalising.
+                let d4 = g.v3(cross45);
+                let along = g.vscale(x, h5v);
+                let turned4 = g.vscale(y, d4);
+                (g.atan2(y, x), g.vadd(along, turned4))
+            }
+            None => {
+                let pair = rotation_pair(g, h4, c, v6);
+                let pair = defined_at_zero(g, pair);
+                let (t4, q4) = turn_of_pair(g, h4, pair);
+                (q4, t4.apply(g, h5v))
+            }
         };
-        let (_, q4) = one_rotation(g, h4, c4, v6);
-        let (_, q6) = one_rotation(g, h6, u4, c6);
+        let q6 = last_joint(g, [h5, h6], h5_turned, turned);
         out.push([q4, q5, q6]);
     }
     out
+}
+
+/// γ² of an oblique wrist, `G / κ⁴`: `κ² = |h4 × h5|²` and `G = κ² σ² − e²` the Gram
+/// determinant of `h4`, `h5` and `c`, with `σ² = |h4 × v6|²` and `e = h5·h6 − k d`
+/// (`k = h4·h5`, `d = h4·v6`).
+///
+/// Where the wrist can line axis 6 up with axis 4 (`h5·h6 = k`, at `d = 1`; or against it,
+/// `h5·h6 = −k` at `d = −1`), `G` and `e` both vanish there, and `1 − α² − β² − 2kαβ`
+/// cancelled to the rounding of 1, so that γ came out with √ε of error and joint 5 with it
+/// (a wrist at `q₅ = 10⁻⁶` missed the pose by 10⁻¹⁰, and lost branches closer). Written as
+/// `e = (h5·h6 − k) + k σ² / (1 + d)` (or `(h5·h6 + k) − k σ² / (1 − d)`) from `σ²`, which
+/// keeps its digits, `G ≈ κ² σ²` is computed without cancelling.
+fn oblique_gamma2(g: &mut Graph, [h4, h5, h6]: [[f64; 3]; 3], h4v: V3, v6: V3, d: Id) -> Id {
+    let (k, m) = (dot(h4, h5), dot(h5, h6));
+    let kappa2 = dot(cross(h4, h5), cross(h4, h5));
+    let across = g.cross(h4v, v6);
+    let sigma2 = length2(g, across);
+    // Toward the alignment the wrist can reach: d = 1 where m is nearer k, else d = −1.
+    let (offset, toward) = if (m - k).abs() <= (m + k).abs() {
+        (m - k, 1.0)
+    } else {
+        (m + k, -1.0)
+    };
+    let one = g.constant(1.0);
+    let closeness = add_scaled(g, one, toward, d);
+    let ratio = g.div(sigma2, closeness);
+    let scaled = g.scale(toward * k, ratio);
+    let e = add_const(g, scaled, offset);
+    let (kappa_sigma2, ee) = (g.scale(kappa2, sigma2), g.mul(e, e));
+    let gram = g.sub(kappa_sigma2, ee);
+    g.scale(1.0 / (kappa2 * kappa2), gram)
+}
+
+/// The directions `e1 = h5 × h6 / |h5 × h6|` and `e2 = h6 × e1` across `h6`, from which
+/// [`last_joint`] reads joint 6.
+fn across_last(h5: [f64; 3], h6: [f64; 3]) -> [[f64; 3]; 2] {
+    let e1 = cross(h5, h6);
+    let e1 = scale(1.0 / norm(e1), e1);
+    [e1, cross(h6, e1)]
+}
+
+/// Joint 6 from `h5_turned = R4 h5` (or a positive multiple of it) and `turned = [R_w e1,
+/// R_w e2]` ([`across_last`]'s directions).
+///
+/// `R5 R6 = R4ᵀ R_w` and `R5` keeps `h5`, so `h5·(R6 e) = (R4 h5)·(R_w e)` for every `e`: with
+/// `s_i = (R4 h5)·(R_w e_i)`, `p = h5·e1` and `q = h5·e2`, `R6 e1 = cos q6 e1 + sin q6 e2` gives
+/// `s1 = p cos q6 + q sin q6` and `s2 = q cos q6 − p sin q6`, so `q6 = atan2(q s1 − p s2,
+/// p s1 + q s2)`. Joint 6 is then the one that makes the whole wrist `R_w` with the joint 4 it
+/// was read against, whatever error that one carries. (On the common wrist `p = 0`, `q = 1`.)
+fn last_joint(g: &mut Graph, [h5, h6]: [[f64; 3]; 2], h5_turned: V3, turned: [V3; 2]) -> Id {
+    let [e1, e2] = across_last(h5, h6);
+    let (p, q) = (dot(h5, e1), dot(h5, e2));
+    let s1 = g.dot(h5_turned, turned[0]);
+    let s2 = g.dot(h5_turned, turned[1]);
+    let sin = {
+        let (a, b) = (g.scale(q, s1), g.scale(p, s2));
+        g.sub(a, b)
+    };
+    let cos = {
+        let (a, b) = (g.scale(p, s1), g.scale(q, s2));
+        g.add(a, b)
+    };
+    g.atan2(sin, cos)
 }
 
 /// Six joints, axes 2 to 4 parallel, 5 and 6 meeting at `w`: joint 1 (two ways) from the
@@ -712,7 +823,17 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
         let ca = g.constant(dot(perpendicular(h5, h6), h2));
         let cb = g.constant(dot(cross(h5, h6), h2));
         let cc = add_const(g, d5, -k56);
-        for (cos5, sin5) in linear_equation(g, ca, cb, cc, choice.bit(1)) {
+        let root = if k56 == 0.0 && dot(h5, h2) == 0.0 && dot(h5, h6) == 0.0 {
+            // The common wrist (h5 across h2 and h6): a² + b² = 1 and c = (R_g h6)·(R1 h2), so
+            // √(1 − c²) is the length of (R_g h6) × (R1 h2), which keeps its digits where it
+            // is small (joint 5 near its singularity) instead of cancelling to √ε.
+            let across = g.cross(h6_moved, h2_moved);
+            let across2 = length2(g, across);
+            g.sqrt(across2)
+        } else {
+            linear_root(g, ca, cb, cc)
+        };
+        for (cos5, sin5) in linear_equation(g, (ca, cb, cc), root, choice.bit(1)) {
             let t5 = Turn {
                 h: h5,
                 cos: cos5,
@@ -722,6 +843,8 @@ fn three_parallel(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> D
             // R6 (R_gᵀ R1 h2) = R5ᵀ h2.
             let u = moved_back(g, zero, &r_t, h2_moved);
             let v = t5.apply_inverse(g, h2v);
+            // Near the singularity joint 6 is fixed only to about ε / |sin q₅|; the turn of
+            // joints 2 to 4 below is read against it and takes up its error.
             let (t6, q6) = one_rotation(g, h6, u, v);
             // R234 = R1ᵀ R_g R6ᵀ R5ᵀ, a turn about h2: where it takes x2.
             let x2v = g.v3(x2);

@@ -180,7 +180,12 @@ fn near_misses() -> Vec<(&'static str, BoxedStrategy<RobotSpec>)> {
 /// The closed form's branches for `target` (a pose's 16 entries, column-major, or a position):
 /// all at once, and each alone (the one-branch derivation, with the branch's signs as inputs);
 /// the two must agree.
-fn branches(spec: &RobotSpec, target: &[f64]) -> (Option<Structure>, Vec<Vec<f64>>) {
+/// A branch's joints as the graph of every branch gives them, and as the graph of that branch
+/// alone does.
+type TwoWays = (Vec<f64>, Vec<f64>);
+
+/// The structure, and each branch that reaches the target, both ways.
+fn branches(spec: &RobotSpec, target: &[f64]) -> (Option<Structure>, Vec<TwoWays>) {
     let mut model = Model::new(spec);
     let structure = model.closed_form_structure();
     let n = model.dof;
@@ -226,11 +231,7 @@ fn branches(spec: &RobotSpec, target: &[f64]) -> (Option<Structure>, Vec<Vec<f64
             "branch {b}: {q:?} alone {qa:?}"
         );
         if reaches(q, *m) {
-            // The two graphs hold the same formulas compacted apart, so they round apart, and
-            // the arc tangents amplify that where the target is near an axis: 1.4e-12 was seen
-            // on a planar arm with a base and a tool. Another branch is 0.1 rad off or more.
-            assert!(angle_gap(q, qa) < 1e-9, "branch {b}: {q:?} alone {qa:?}");
-            kept.push(q.to_vec());
+            kept.push((q.to_vec(), qa.to_vec()));
         }
     }
     (structure, kept)
@@ -256,8 +257,18 @@ fn check(spec: &RobotSpec, q: &[f64], want: Structure) -> Result<(), TestCaseErr
     } else {
         pose.as_slice().to_vec()
     };
-    let (structure, found) = branches(spec, &target);
+    let (structure, pairs) = branches(spec, &target);
     prop_assert_eq!(structure, Some(want));
+    for (b, (q, alone)) in pairs.iter().enumerate() {
+        // The two graphs hold the same formulas compacted apart, so they round apart, and
+        // the arc tangents amplify that where the target is near an axis: 1.4e-12 was seen
+        // on a planar arm with a base and a tool. Another branch is 0.1 rad off or more.
+        prop_assert!(
+            angle_gap(q, alone) < 1e-9,
+            "branch {b}: {q:?} alone {alone:?}"
+        );
+    }
+    let found: Vec<Vec<f64>> = pairs.into_iter().map(|(q, _)| q).collect();
     let entries = |m: &Matrix4<f64>| -> Vec<f64> {
         if position_only {
             m.fixed_view::<3, 1>(0, 3).iter().copied().collect()
@@ -451,26 +462,100 @@ fn axes_meet_within_the_tolerance_times_the_arm_size() {
     );
 }
 
-/// Near the wrist's singularity the closed form keeps the digits the problem has: joints 4
-/// and 6 are then fixed to about ε / |sin q₅| (their sum is well fixed, each alone is not),
-/// so the pose is reached to about that, within 1e-9 down to |q₅| = 1e-6. Angles taken from
-/// the whole vectors rather than their parts across the axis missed it by ε / sin²q₅ in the
-/// graph as derived (2e-7 at q₅ = 1e-5 and 3e-5 at 1e-6 on the modified-DH arm here; the
-/// bundled Puma's graph too, though not its emitted code, where compaction cancels them).
+/// At and near the wrist's singularity (axes 4 and 6 in line: `q₅ = 0` or `π` on these arms)
+/// every branch reaches the pose to 1e-12, through the graph of every branch and through each
+/// branch's own. Joints 4 and 6 are each fixed there only to about `ε / |sin q₅|`, their sum
+/// (or difference) well: joint 6 read against joint 4 carries joint 4's error, so the pose
+/// does not. Found apart, they missed it on the bundled Puma by 3e-11 at `q₅ = 1e-6`, 4e-8
+/// at 1e-9 and 1.7 at 0 (rounding leaves the wrist a hair off its singularity, and the two
+/// angles turn it by unrelated amounts); the UR5's joint 5, from `√(1 − c²)`, by √ε (1.4e-8 at
+/// 1e-9); an oblique wrist's γ by 6e-10 at 1e-6, losing branches closer. The exactly singular
+/// targets (a quarter turn of the last joint at zero) give the pair `(0, 0)` to joint 4.
 #[test]
-fn a_wrist_near_its_singularity_is_solved() {
-    let puma = modified_puma(0.0);
+fn wrists_at_and_near_their_singularity_reach_the_pose() {
     let bundled = RobotSpec::from_toml_file(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../generated/robots/puma560.toml"
     ))
     .unwrap();
-    for spec in [puma, bundled] {
-        for (k, q5) in [1e-5, -3e-6, 2e-6, 1e-6, -1e-6].into_iter().enumerate() {
-            let k = (k % 3) as f64;
-            let q = [0.2 + 0.5 * k, -0.7, 0.4, 1.1 - k, q5, -0.3];
-            if let Err(e) = check(&spec, &q, Structure::SphericalWrist) {
-                panic!("{:?}, q {q:?}: {e}", spec.convention);
+    let oblique = |alpha5: f64| {
+        let rows = [
+            (0.0, PI / 2.0, 0.5),
+            (0.43, 0.0, 0.0),
+            (0.02, PI / 2.0, 0.0),
+            (0.0, 1.0, 0.43),
+            (0.0, alpha5, 0.0),
+            (0.0, 0.0, 0.1),
+        ];
+        six_joints("standard", rows, [0.0; 3])
+    };
+    let arms = [
+        ("bundled Puma 560", bundled, Structure::SphericalWrist, true),
+        (
+            "modified-DH Puma",
+            modified_puma(0.0),
+            Structure::SphericalWrist,
+            true,
+        ),
+        (
+            "UR5",
+            six_joints("standard", UR5, [0.0; 3]),
+            Structure::ThreeParallel,
+            true,
+        ),
+        // h5·h6 = h4·h5: axis 6 lines up with axis 4 at q₅ = 0.
+        (
+            "oblique wrist",
+            oblique(-1.0),
+            Structure::SphericalWrist,
+            false,
+        ),
+        // h5·h6 = −h4·h5: axis 6 lines up against axis 4 at q₅ = 0.
+        (
+            "oblique wrist, against",
+            oblique(PI - 1.0),
+            Structure::SphericalWrist,
+            false,
+        ),
+    ];
+    let quarter = Matrix4::new(
+        0.0, -1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+    );
+    for (name, spec, structure, common) in arms {
+        let numeric = NumericModel::new(&spec).unwrap();
+        let mut targets = Vec::new();
+        // A common wrist lines its axes 4 and 6 up at q₅ = π too; an oblique one (whose axes
+        // there are in one plane, the two ways of joint 5 meeting) does not.
+        let near = [1e-3, 1e-6, -3e-9, 1e-12, 0.0, PI - 1e-9, PI];
+        for &q5 in &near[..if common { 7 } else { 5 }] {
+            for q in [
+                [0.3, -0.5, 0.7, 0.4, q5, 0.2],
+                [0.0, PI / 2.0, -PI / 2.0, 1.1, q5, -0.3],
+                // The UR5's home, but for the elbow: stretched straight (q₃ = 0) its two
+                // solutions meet, and rounding can leave no root (noted, not handled here).
+                [0.0, -PI / 2.0, 0.3, -PI / 2.0, q5, 0.0],
+            ] {
+                targets.push((format!("q {q:?}"), numeric.forward_kinematics(&q)));
+            }
+        }
+        let zero = numeric.forward_kinematics(&[0.0; 6]);
+        targets.push(("zero, last joint a quarter turn".into(), zero * quarter));
+        targets.push((
+            "zero, last joint a half turn".into(),
+            zero * quarter * quarter,
+        ));
+        for (what, pose) in targets {
+            let (found, pairs) = branches(&spec, pose.as_slice());
+            assert_eq!(found, Some(structure), "{name}");
+            assert!(!pairs.is_empty(), "{name}, {what}: no branch");
+            if common && structure == Structure::SphericalWrist && what.starts_with('q') {
+                assert_eq!(pairs.len(), 8, "{name}, {what}");
+            }
+            for (every, alone) in &pairs {
+                for q in [every, alone] {
+                    let err = (numeric.forward_kinematics(q) - pose).abs().max();
+                    assert!(err <= 1e-12, "{name}, {what}: {q:?} misses by {err:e}");
+                }
             }
         }
     }
@@ -523,5 +608,40 @@ fn a_base_turned_by_right_angles_costs_the_closed_form_nothing() {
             (unturned.mul, unturned.atan2),
             "base rpy {rpy:?}: {turned:?} against {unturned:?}"
         );
+    }
+}
+
+/// A common wrist exactly at its singularity (`v6 = h4` to the last bit, `R_w` a turn of
+/// 0.6 about `h4`): joint 4's pair is `(0, 0)`, which fixes nothing; joint 4 takes the angle
+/// 0 and joint 6 the whole turn. Without that, both took `atan2(0, 0) = 0` and missed the
+/// turn.
+#[test]
+fn a_common_wrist_exactly_at_its_singularity_takes_the_whole_turn_in_joint_6() {
+    use crate::graph::Graph;
+    use dh_model::nalgebra::{Rotation3, Vector3};
+    let mut g = Graph::default();
+    let input: Vec<_> = (0..9).map(|i| g.var(VarKind::Pose, i)).collect();
+    let v6 = [input[0], input[1], input[2]];
+    let turned = [
+        [input[3], input[4], input[5]],
+        [input[6], input[7], input[8]],
+    ];
+    let (z, y) = ([0.0, 0.0, 1.0], [0.0, 1.0, 0.0]);
+    let betas = [g.constant(1.0), g.constant(-1.0)];
+    let joints: Vec<_> = super::wrist(&mut g, [z, y, z], v6, turned, &betas)
+        .into_iter()
+        .flatten()
+        .collect();
+    let (c, s) = (0.6f64.cos(), 0.6f64.sin());
+    // R_w h6 = h4; R_w e1 and R_w e2 for e1 = h5 × h6 = x, e2 = h6 × e1 = y.
+    let values = [0.0, 0.0, 1.0, c, s, 0.0, -s, c, 0.0];
+    let q = g.evaluate(&joints, &|v: Var| values[v.index]);
+    let want = Rotation3::from_axis_angle(&Vector3::z_axis(), 0.6);
+    for b in q.chunks(3) {
+        let r = Rotation3::from_axis_angle(&Vector3::z_axis(), b[0])
+            * Rotation3::from_axis_angle(&Vector3::y_axis(), b[1])
+            * Rotation3::from_axis_angle(&Vector3::z_axis(), b[2]);
+        let err = (r.matrix() - want.matrix()).abs().max();
+        assert!(err < 1e-15, "{b:?} misses R_w by {err:e}");
     }
 }
