@@ -398,9 +398,47 @@ fn linear_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
     g.sqrt(disc)
 }
 
+/// [`linear_root`], with the square below zero by no more than `REACH_TOLERANCE (a² + b²)`
+/// taken as zero: where the equation's two solutions meet (an elbow stretched straight or
+/// folded), rounding puts the square on either side of zero, and a target the arm reaches
+/// would have had no solution about half the time (the UR5 stretched, `q₃ = 0` or `π`: 8 of
+/// 300 random poses got no branch, 132 lost some). Above zero the square is unchanged.
+fn reach_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
+    let (aa, bb, cc) = (g.mul(a, a), g.mul(b, b), g.mul(c, c));
+    let r2 = g.add(aa, bb);
+    let disc = g.sub(r2, cc);
+    // √max(disc, 0), times √1 within the tolerance and √−1 = NaN beyond it (out of reach).
+    // The second root runs beside the first (the square roots of a stage are computed
+    // together), so the test costs the elbow a sign, a multiply–add and a product.
+    let positive = g.sign(disc);
+    let half = g.scale(0.5, disc);
+    let half_signed = g.mul(half, positive);
+    let clamped = g.add(half, half_signed);
+    // disc + τ r², or where r² is a number (an elbow's) disc / (τ r²) + 1, so that no number
+    // of the size of the rounding enters the graph.
+    let slack = match g.as_const(r2) {
+        Some(r2) => {
+            let scaled = g.scale(1.0 / (REACH_TOLERANCE * r2), disc);
+            add_const(g, scaled, 1.0)
+        }
+        None => add_scaled(g, disc, REACH_TOLERANCE, r2),
+    };
+    let within = g.sign(slack);
+    let root = g.sqrt(clamped);
+    let reached = g.sqrt(within);
+    g.mul(root, reached)
+}
+
+/// How far below zero `a² + b² − c²` may be, relative to `a² + b²`, and still count as zero:
+/// a hundred times the rounding of the square (a few ε), so that a target out of the arm's
+/// reach by about 10⁻¹³ of its size (5·10⁻¹⁴ m on the Puma) is taken as reached; farther
+/// out it has no solution.
+const REACH_TOLERANCE: f64 = 1e-13;
+
 /// The angles with `a cos θ + b sin θ = c` that the signs `betas` choose (+1 the first), as
-/// cosines and sines: NaN where `c² > a² + b²`. `root` is `√(a² + b² − c²)`, as [`linear_root`] computes it or, where the caller has them,
-/// from numbers that keep their digits where it is small.
+/// cosines and sines: NaN where `c² > a² + b²`. `root` is `√(a² + b² − c²)`, as
+/// [`linear_root`] computes it or, where the caller has them, from numbers that keep their
+/// digits where it is small.
 fn linear_equation(
     g: &mut Graph,
     (a, b, c): (Id, Id, Id),
@@ -445,7 +483,7 @@ fn distance(
     let k = 0.5 * (dot(u_across, u_across) + dot(v_across, v_across) + along * along);
     let kc = g.constant(k);
     let c = add_scaled(g, kc, -0.5, distance2);
-    let root = linear_root(g, a, b, c);
+    let root = reach_root(g, a, b, c);
     linear_equation(g, (a, b, c), root, betas)
         .into_iter()
         .map(|(cos, sin)| Turn { h, cos, sin })

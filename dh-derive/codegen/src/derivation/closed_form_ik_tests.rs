@@ -645,3 +645,44 @@ fn a_common_wrist_exactly_at_its_singularity_takes_the_whole_turn_in_joint_6() {
         assert!(err < 1e-15, "{b:?} misses R_w by {err:e}");
     }
 }
+
+/// An elbow stretched straight or folded (the UR5's `q₃ = 0` or `π`; its home pose is
+/// stretched) keeps its branches: the two elbow solutions meet there, and rounding put the
+/// square under their root on either side of zero, so that 8 of these 300 poses had no
+/// branch and 30 more lost the one they came from. A target moved out of reach by 10⁻⁹ of
+/// its distance gets no wrong branch for it.
+#[test]
+fn an_elbow_stretched_straight_or_folded_keeps_its_branches() {
+    let ur5 = six_joints("standard", UR5, [0.0; 3]);
+    let numeric = NumericModel::new(&ur5).unwrap();
+    let mut state: u64 = 12345;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        ((state >> 11) as f64 / (1u64 << 53) as f64) * 6.0 - 3.0
+    };
+    for k in 0..300 {
+        let elbow = if k % 2 == 0 { 0.0 } else { PI };
+        let q = [next(), next(), elbow, next(), next(), next()];
+        let pose = numeric.forward_kinematics(&q);
+        let mut outside = pose;
+        for i in 0..3 {
+            outside[(i, 3)] *= 1.0 + 1e-9;
+        }
+        for (target, reachable) in [(pose, true), (outside, false)] {
+            let (_, pairs) = branches(&ur5, target.as_slice());
+            for (b, _) in &pairs {
+                let err = (numeric.forward_kinematics(b) - target).abs().max();
+                assert!(err <= 1e-12, "case {k}: {b:?} misses by {err:e}");
+            }
+            if reachable {
+                let nearest = pairs
+                    .iter()
+                    .map(|(b, _)| angle_gap(b, &q))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(nearest < 1e-6, "case {k}: q = {q:?} not among {pairs:?}");
+            }
+        }
+    }
+}
