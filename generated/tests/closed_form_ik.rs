@@ -48,22 +48,29 @@ fn largest_gap(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
     (a - b).abs().max()
 }
 
-/// `cases` random joint vectors: all eight branches found, each reaching the pose to 1e-12
-/// (every entry of the 4 × 4 pose), one of them the joint values themselves.
+/// The eight branches of the pose of `q`, each reaching it to 1e-12 (every entry of the 4 × 4
+/// pose).
+fn eight_branches_reach<R: ClosedFormIk<6>>(robot: &R, q: &SVector<f64, 6>) -> IkBranches<f64, 6> {
+    let pose = robot.forward_kinematics(q);
+    let branches = robot.closed_form_ik(&pose);
+    assert_eq!(branches.len(), 8, "{}: q = {q}: {branches:?}", R::NAME);
+    for (b, solution) in branches.iter() {
+        let err = largest_gap(&robot.forward_kinematics(solution), &pose);
+        assert!(
+            err <= 1e-12,
+            "{}: q = {q}: branch {b} off by {err:e}",
+            R::NAME
+        );
+    }
+    branches
+}
+
+/// `cases` random joint vectors: all eight branches found, each reaching the pose, one of them
+/// the joint values themselves.
 fn pose_round_trips<R: ClosedFormIk<6>>(robot: &R, cases: u64) {
     for k in 0..cases {
         let q = random_q::<6>(k);
-        let pose = robot.forward_kinematics(&q);
-        let branches = robot.closed_form_ik(&pose);
-        assert_eq!(branches.len(), 8, "{}: case {k}: {branches:?}", R::NAME);
-        for (b, solution) in branches.iter() {
-            let err = largest_gap(&robot.forward_kinematics(solution), &pose);
-            assert!(
-                err <= 1e-12,
-                "{}: case {k}: branch {b} off by {err:e}",
-                R::NAME
-            );
-        }
+        let branches = eight_branches_reach(robot, &q);
         let gap = nearest(&branches, &q);
         assert!(
             gap < 1e-9,
@@ -81,25 +88,15 @@ fn puma_branches_reach_the_pose() {
 }
 
 /// At and near the wrist's singularity (`q₅` within 10⁻⁶ of 0 or π, where axes 4 and 6 line
-/// up): all eight branches, each reaching the pose to 1e-12. Joints 4 and 6 are each fixed
-/// there only to about `ε / |sin q₅|`, so the joint values need not be among the branches; the
-/// pose must be. (Joints 4 and 6 found apart missed it by up to 1.7 at `q₅ = 0`.)
+/// up): all eight branches, each reaching the pose. Joints 4 and 6 are each fixed there only
+/// to about `ε / |sin q₅|`, so the joint values need not be among the branches; the pose must
+/// be. (Joints 4 and 6 found apart missed it by up to 1.7 at `q₅ = 0`.)
 fn singular_round_trips<R: ClosedFormIk<6>>(robot: &R, cases: u64) {
     let near = [0.0, 1e-12, -1e-9, 1e-6, PI, PI - 1e-9, -PI + 1e-12];
     for k in 0..cases {
         let mut q = random_q::<6>(k);
         q[4] = near[k as usize % near.len()];
-        let pose = robot.forward_kinematics(&q);
-        let branches = robot.closed_form_ik(&pose);
-        assert_eq!(branches.len(), 8, "{}: q5 {}: {branches:?}", R::NAME, q[4]);
-        for (b, solution) in branches.iter() {
-            let err = largest_gap(&robot.forward_kinematics(solution), &pose);
-            assert!(
-                err <= 1e-12,
-                "{}: q = {q}: branch {b} off by {err:e}",
-                R::NAME
-            );
-        }
+        eight_branches_reach(robot, &q);
     }
 }
 
