@@ -402,7 +402,8 @@ fn linear_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
 /// taken as zero: where the equation's two solutions meet (an elbow stretched straight or
 /// folded), rounding puts the square on either side of zero, and a target the arm reaches
 /// would have had no solution about half the time (the UR5 stretched, `q₃ = 0` or `π`: 8 of
-/// 300 random poses got no branch, 132 lost some). Above zero the square is unchanged.
+/// 300 random poses got no branch, 30 more lost the one they came from). Above zero the
+/// square is unchanged.
 fn reach_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
     let (aa, bb, cc) = (g.mul(a, a), g.mul(b, b), g.mul(c, c));
     let r2 = g.add(aa, bb);
@@ -430,9 +431,10 @@ fn reach_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
 }
 
 /// How far below zero `a² + b² − c²` may be, relative to `a² + b²`, and still count as zero:
-/// a hundred times the rounding of the square (a few ε), so that a target out of the arm's
-/// reach by about 10⁻¹³ of its size (5·10⁻¹⁴ m on the Puma) is taken as reached; farther
-/// out it has no solution.
+/// a hundred times the rounding of the square (a few ε). A target out of an elbow's reach by
+/// `δ` puts the square near `−2 r d δ` (`r` the constant `√(a² + b²)`, `d` the distance at
+/// full stretch), so one out by up to about 10⁻¹⁴ m on the Puma or the UR5 is taken as
+/// reached; farther out it has no solution.
 const REACH_TOLERANCE: f64 = 1e-13;
 
 /// The angles with `a cos θ + b sin θ = c` that the signs `betas` choose (+1 the first), as
@@ -693,8 +695,9 @@ fn spherical_wrist(g: &mut Graph, zero: &Zero, w: [f64; 3], choice: &Choice) -> 
 /// `c` and joint 4 takes `c` to `v6`. Joint 6 is read against joint 4 ([`last_joint`]), not
 /// found apart: near the singularity, where axes 4 and 6 line up (`γ → 0`), joints 4 and 6
 /// are each fixed only to about `ε / γ` while their sum (or difference) is fixed well, and two
-/// angles found apart miss the pose by their independent errors (1.7 rad at `q₅ = 0`, where
-/// rounding leaves `γ` at 10⁻¹⁷). Read against joint 4, joint 6 takes up its error.
+/// angles found apart miss the pose by their independent errors (entries of the rotation 1.7
+/// off at `q₅ = 0`, where rounding leaves `γ` at about 10⁻¹⁷). Read against joint 4, joint 6
+/// takes up its error.
 fn wrist(g: &mut Graph, h: [[f64; 3]; 3], v6: V3, turned: [V3; 2], betas: &[Id]) -> Vec<[Id; 3]> {
     let [h4, h5, h6] = h;
     let h4v = g.v3(h4);
