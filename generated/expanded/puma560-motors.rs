@@ -6639,7 +6639,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560Motors {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
     const STRUCTURE: &'static str = "spherical wrist: axes 2 and 3 parallel, axes 4, 5 and 6 through one point";
-    /// Straight-line code: 102 additions, 176 multiplications, 5 divisions, 11 square roots, 0 sines and cosines, 6 signs, 20 arc tangents.
+    /// Straight-line code: 106 additions, 181 multiplications, 5 divisions, 12 square roots, 0 sines and cosines, 8 signs, 20 arc tangents.
     #[inline]
     fn closed_form_ik<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6671,19 +6671,21 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let k3: Value<Real, F> = Value::constant(0.034840899589029195);
             let k4: Value<Real, F> = Value::constant(0.09322562);
             let k5: Value<Real, F> = Value::constant(0.03690145731064745);
-            let k6: Value<Real, F> = Value::constant(0.022515002499999996);
-            let k7: Value<Real, F> = Value::constant(287018995432277.25);
-            let k8: Value<Real, F> = Value::constant(1.0);
-            let k9: Value<Real, F> = Value::constant(0.15005);
-            let k10: Value<Real, F> = Value::constant(0.004382769999999997);
-            let k11: Value<Real, F> = Value::constant(0.0017348299754658238);
-            let k12: Value<Real, F> = Value::constant(0.18645124);
-            let k13: Value<Real, F> = Value::constant(0.008765539999999994);
-            let k14: Value<Real, F> = Value::constant(12.39348022276573);
-            let k15: Value<Real, F> = Value::constant(0.5826485607275224);
-            let k16: Value<Real, F> = Value::constant(0.4318);
-            let k17: Value<Real, F> = Value::constant(823.7990373895357);
-            let k18: Value<Real, F> = Value::constant(28.70189954322772);
+            let k6: Value<Real, F> = Value::constant(0.011257501249999998);
+            let k7: Value<Real, F> = Value::constant(0.022515002499999996);
+            let k8: Value<Real, F> = Value::constant(1.0000000000001);
+            let k9: Value<Real, F> = Value::constant(287018995432277.25);
+            let k10: Value<Real, F> = Value::constant(1.0);
+            let k11: Value<Real, F> = Value::constant(0.15005);
+            let k12: Value<Real, F> = Value::constant(0.004382769999999997);
+            let k13: Value<Real, F> = Value::constant(0.0017348299754658238);
+            let k14: Value<Real, F> = Value::constant(0.18645124);
+            let k15: Value<Real, F> = Value::constant(0.008765539999999994);
+            let k16: Value<Real, F> = Value::constant(12.39348022276573);
+            let k17: Value<Real, F> = Value::constant(0.5826485607275224);
+            let k18: Value<Real, F> = Value::constant(0.4318);
+            let k19: Value<Real, F> = Value::constant(823.7990373895357);
+            let k20: Value<Real, F> = Value::constant(28.70189954322772);
             let x1 = pose34 - k0;
             let x2 = pose24 * pose24;
             let x3 = pose14 * pose14;
@@ -6692,144 +6694,151 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let x6 = k1 * x5 - k2;
             let x7 = x6 * x6 - k3;
             let x8 = k4 * x5 - k5;
-            let [x9, x10, x11] = ::dh_model::__private::sqrt([
-                x4 - k6,
+            let [x9, x10, x11, x12] = ::dh_model::__private::sqrt([
+                k1 * x4 - k6 + (x4 - k7).sign() * (k1 * x4 - k6),
+                (k8 * x4 - k7).sign(),
                 (-k1 * (x7 + x7 * (-x7).sign())).value(),
-                (-k7 * x7 + k8).sign(),
+                (-k9 * x7 + k10).sign(),
             ]);
-            let x12 = pose14 * x9;
-            let x13 = pose24 * x9;
-            let x14 = k8 / x4;
-            let x15 = x14 * (k9 * pose24 - x12);
-            let x16 = x14 * (k9 * pose14 + x13);
-            let x17 = x14 * (k9 * pose24 + x12);
-            let x18 = x14 * (k9 * pose14 - x13);
-            let x19 = x11 * x10;
-            let x20 = k10 * x5 - k11 + k12 * x19;
-            let x21 = k13 * x19 - x8;
-            let x22 = k10 * x5 - k11 - k12 * x19;
-            let x23 = x8 + k13 * x19;
-            let x24 = k14 * x20 + k15 * x21;
-            let x25 = k15 * x20 + k16 - k14 * x21;
-            let x26 = (x9 * x25).value();
-            let x27 = (x1 * x24).value();
-            let x28 = x27 + x26;
-            let x29 = (x9 * x24).value();
-            let x30 = (x1 * x25).value();
-            let x31 = x29 - x30;
-            let x32 = pose13 * x15 - pose23 * x16;
-            let x33 = pose23 * x15 + pose13 * x16;
-            let x34 = -x33;
-            let x35 = pose11 * x15 - pose21 * x16;
-            let x36 = pose21 * x15 + pose11 * x16;
-            let x37 = pose12 * x15 - pose22 * x16;
-            let x38 = pose22 * x15 + pose12 * x16;
-            let x39 = (x33 * x33).value();
-            let x40 = k14 * x22 - k15 * x23;
-            let x41 = k15 * x22 + k16 + k14 * x23;
-            let x42 = (x9 * x41).value();
-            let x43 = (x1 * x40).value();
-            let x44 = x43 + x42;
-            let x45 = (x9 * x40).value();
-            let x46 = (x1 * x41).value();
-            let x47 = x45 - x46;
-            let x48 = x26 - x27;
-            let x49 = x29 + x30;
-            let x50 = pose13 * x17 - pose23 * x18;
-            let x51 = pose23 * x17 + pose13 * x18;
-            let x52 = -x51;
-            let x53 = pose11 * x17 - pose21 * x18;
-            let x54 = pose21 * x17 + pose11 * x18;
-            let x55 = pose12 * x17 - pose22 * x18;
-            let x56 = pose22 * x17 + pose12 * x18;
-            let x57 = (x51 * x51).value();
-            let x58 = x42 - x43;
-            let x59 = x45 + x46;
-            let [x60, x61, x62, x63] = ::dh_model::__private::sqrt([
-                x28 * x28 + x31 * x31,
-                x44 * x44 + x47 * x47,
-                x48 * x48 + x49 * x49,
-                x58 * x58 + x59 * x59,
+            let x13 = x10 * x9;
+            let x14 = pose14 * x13;
+            let x15 = pose24 * x13;
+            let x16 = k10 / x4;
+            let x17 = x16 * (k11 * pose24 - x14);
+            let x18 = x16 * (k11 * pose14 + x15);
+            let x19 = x16 * (k11 * pose24 + x14);
+            let x20 = x16 * (k11 * pose14 - x15);
+            let x21 = x12 * x11;
+            let x22 = k12 * x5 - k13 + k14 * x21;
+            let x23 = k15 * x21 - x8;
+            let x24 = k12 * x5 - k13 - k14 * x21;
+            let x25 = x8 + k15 * x21;
+            let x26 = k16 * x22 + k17 * x23;
+            let x27 = k17 * x22 + k18 - k16 * x23;
+            let x28 = (x13 * x27).value();
+            let x29 = (x1 * x26).value();
+            let x30 = x29 + x28;
+            let x31 = (x13 * x26).value();
+            let x32 = (x1 * x27).value();
+            let x33 = x31 - x32;
+            let x34 = pose13 * x17 - pose23 * x18;
+            let x35 = pose23 * x17 + pose13 * x18;
+            let x36 = -x35;
+            let x37 = pose11 * x17 - pose21 * x18;
+            let x38 = pose21 * x17 + pose11 * x18;
+            let x39 = pose12 * x17 - pose22 * x18;
+            let x40 = pose22 * x17 + pose12 * x18;
+            let x41 = (x35 * x35).value();
+            let x42 = k16 * x24 - k17 * x25;
+            let x43 = k17 * x24 + k18 + k16 * x25;
+            let x44 = (x13 * x43).value();
+            let x45 = (x1 * x42).value();
+            let x46 = x45 + x44;
+            let x47 = (x13 * x42).value();
+            let x48 = (x1 * x43).value();
+            let x49 = x47 - x48;
+            let x50 = x28 - x29;
+            let x51 = x31 + x32;
+            let x52 = pose13 * x19 - pose23 * x20;
+            let x53 = pose23 * x19 + pose13 * x20;
+            let x54 = -x53;
+            let x55 = pose11 * x19 - pose21 * x20;
+            let x56 = pose21 * x19 + pose11 * x20;
+            let x57 = pose12 * x19 - pose22 * x20;
+            let x58 = pose22 * x19 + pose12 * x20;
+            let x59 = (x53 * x53).value();
+            let x60 = x44 - x45;
+            let x61 = x47 + x48;
+            let [x62, x63, x64, x65] = ::dh_model::__private::sqrt([
+                x30 * x30 + x33 * x33,
+                x46 * x46 + x49 * x49,
+                x50 * x50 + x51 * x51,
+                x60 * x60 + x61 * x61,
             ]);
-            let [x64, x65, x66, x67] = ::dh_model::__private::div(
-                [k8, k8, k8, k8],
-                [x60, x61, x62, x63],
+            let [x66, x67, x68, x69] = ::dh_model::__private::div(
+                [k10, k10, k10, k10],
+                [x62, x63, x64, x65],
             );
-            let x68 = x28 * x64;
-            let x69 = x31 * x64;
-            let x70 = x20 * x68 + x21 * x69;
-            let x71 = x21 * x68 - x20 * x69;
-            let x72 = x32 * x70 - pose33 * x71;
-            let x73 = x39 + k17 * (x72 * x72);
-            let x74 = k18 * x72 - k8 + x73.sign();
-            let x75 = x44 * x65;
-            let x76 = x47 * x65;
-            let x77 = x22 * x75 - x23 * x76;
-            let x78 = x23 * x75 + x22 * x76;
-            let x79 = x32 * x77 + pose33 * x78;
-            let x80 = x39 + k17 * (x79 * x79);
-            let x81 = k18 * x79 - k8 + x80.sign();
-            let x82 = x48 * x66;
-            let x83 = x49 * x66;
-            let x84 = x20 * x82 + x21 * x83;
-            let x85 = x21 * x82 - x20 * x83;
-            let x86 = x50 * x84 - pose33 * x85;
-            let x87 = x57 + k17 * (x86 * x86);
-            let x88 = k18 * x86 + k8 - x87.sign();
-            let x89 = x58 * x67;
-            let x90 = x59 * x67;
-            let x91 = x22 * x89 - x23 * x90;
-            let x92 = x23 * x89 + x22 * x90;
-            let x93 = x50 * x91 + pose33 * x92;
-            let x94 = x57 + k17 * (x93 * x93);
-            let x95 = k18 * x93 + k8 - x94.sign();
-            let [x96, x97, x98, x99] = ::dh_model::__private::sqrt([x73, x80, x87, x94]);
+            let x70 = x30 * x66;
+            let x71 = x33 * x66;
+            let x72 = x22 * x70 + x23 * x71;
+            let x73 = x23 * x70 - x22 * x71;
+            let x74 = x34 * x72 - pose33 * x73;
+            let x75 = x41 + k19 * (x74 * x74);
+            let x76 = k20 * x74 - k10 + x75.sign();
+            let x77 = x46 * x67;
+            let x78 = x49 * x67;
+            let x79 = x24 * x77 - x25 * x78;
+            let x80 = x25 * x77 + x24 * x78;
+            let x81 = x34 * x79 + pose33 * x80;
+            let x82 = x41 + k19 * (x81 * x81);
+            let x83 = k20 * x81 - k10 + x82.sign();
+            let x84 = x50 * x68;
+            let x85 = x51 * x68;
+            let x86 = x22 * x84 + x23 * x85;
+            let x87 = x23 * x84 - x22 * x85;
+            let x88 = x52 * x86 - pose33 * x87;
+            let x89 = x59 + k19 * (x88 * x88);
+            let x90 = k20 * x88 + k10 - x89.sign();
+            let x91 = x60 * x69;
+            let x92 = x61 * x69;
+            let x93 = x24 * x91 - x25 * x92;
+            let x94 = x25 * x91 + x24 * x92;
+            let x95 = x52 * x93 + pose33 * x94;
+            let x96 = x59 + k19 * (x95 * x95);
+            let x97 = k20 * x95 + k10 - x96.sign();
+            let [x98, x99, x100, x101] = ::dh_model::__private::sqrt([
+                x75,
+                x82,
+                x89,
+                x96,
+            ]);
             let [atan1, atan2, atan3, atan4, atan5, atan6, atan7, atan8, atan9, atan10,
             atan11, atan12, atan13, atan14, atan15, atan16, atan17, atan18, atan19,
             atan20] = ::dh_model::__private::atan2(
                 [
-                    x16.value(),
-                    (k18 * x21).value(),
-                    -x31,
-                    (-k18 * x23).value(),
-                    -x47,
                     x18.value(),
-                    x49,
-                    x59,
-                    x34,
-                    x36 * x74 - k18 * (x33 * (x35 * x70 - pose31 * x71)),
-                    x34,
-                    x36 * x81 - k18 * (x33 * (x35 * x77 + pose31 * x78)),
-                    x52,
-                    k18 * (x51 * (x53 * x84 - pose31 * x85)) - x54 * x88,
-                    x52,
-                    k18 * (x51 * (x53 * x91 + pose31 * x92)) - x54 * x95,
-                    -x96,
-                    -x97,
+                    (k20 * x23).value(),
+                    -x33,
+                    (-k20 * x25).value(),
+                    -x49,
+                    x20.value(),
+                    x51,
+                    x61,
+                    x36,
+                    x38 * x76 - k20 * (x35 * (x37 * x72 - pose31 * x73)),
+                    x36,
+                    x38 * x83 - k20 * (x35 * (x37 * x79 + pose31 * x80)),
+                    x54,
+                    k20 * (x53 * (x55 * x86 - pose31 * x87)) - x56 * x90,
+                    x54,
+                    k20 * (x53 * (x55 * x93 + pose31 * x94)) - x56 * x97,
                     -x98,
                     -x99,
+                    -x100,
+                    -x101,
                 ],
                 [
-                    (-x15).value(),
-                    (k18 * x20).value(),
-                    x28,
-                    (k18 * x22).value(),
-                    x44,
                     (-x17).value(),
-                    -x48,
-                    -x58,
-                    -x74,
-                    x38 * x74 - k18 * (x33 * (x37 * x70 - pose32 * x71)),
-                    -x81,
-                    x38 * x81 - k18 * (x33 * (x37 * x77 + pose32 * x78)),
-                    x88,
-                    k18 * (x51 * (x55 * x84 - pose32 * x85)) - x56 * x88,
-                    x95,
-                    k18 * (x51 * (x55 * x91 + pose32 * x92)) - x56 * x95,
-                    (k18 * (pose33 * x70 + x32 * x71)).value(),
-                    (k18 * (pose33 * x77 - x32 * x78)).value(),
-                    (-k18 * (pose33 * x84 + x50 * x85)).value(),
-                    (-k18 * (pose33 * x91 - x50 * x92)).value(),
+                    (k20 * x22).value(),
+                    x30,
+                    (k20 * x24).value(),
+                    x46,
+                    (-x19).value(),
+                    -x50,
+                    -x60,
+                    -x76,
+                    x40 * x76 - k20 * (x35 * (x39 * x72 - pose32 * x73)),
+                    -x83,
+                    x40 * x83 - k20 * (x35 * (x39 * x79 + pose32 * x80)),
+                    x90,
+                    k20 * (x53 * (x57 * x86 - pose32 * x87)) - x58 * x90,
+                    x97,
+                    k20 * (x53 * (x57 * x93 + pose32 * x94)) - x58 * x97,
+                    (k20 * (pose33 * x72 + x34 * x73)).value(),
+                    (k20 * (pose33 * x79 - x34 * x80)).value(),
+                    (-k20 * (pose33 * x86 + x52 * x87)).value(),
+                    (-k20 * (pose33 * x93 - x52 * x94)).value(),
                 ],
             );
             ::dh_model::IkBranches::from_candidates(
@@ -6920,7 +6929,7 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             || body::<Real, true>(pose),
         )
     }
-    /// Straight-line code: 38 additions, 68 multiplications, 2 divisions, 5 square roots, 0 sines and cosines, 3 signs, 6 arc tangents.
+    /// Straight-line code: 42 additions, 73 multiplications, 2 divisions, 6 square roots, 0 sines and cosines, 5 signs, 6 arc tangents.
     #[inline]
     fn closed_form_ik_branch<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -6966,19 +6975,21 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let k1: Value<Real, F> = Value::constant(0.5);
             let k2: Value<Real, F> = Value::constant(0.19791478625);
             let k3: Value<Real, F> = Value::constant(0.034840899589029195);
-            let k4: Value<Real, F> = Value::constant(0.022515002499999996);
-            let k5: Value<Real, F> = Value::constant(287018995432277.25);
-            let k6: Value<Real, F> = Value::constant(1.0);
-            let k7: Value<Real, F> = Value::constant(0.15005);
-            let k8: Value<Real, F> = Value::constant(0.12579382426107208);
-            let k9: Value<Real, F> = Value::constant(0.049792915680400285);
-            let k10: Value<Real, F> = Value::constant(5.351504760190242);
-            let k11: Value<Real, F> = Value::constant(2.675752380095121);
-            let k12: Value<Real, F> = Value::constant(1.0591419207289092);
-            let k13: Value<Real, F> = Value::constant(0.25158764852214416);
-            let k14: Value<Real, F> = Value::constant(0.43179999999999996);
-            let k15: Value<Real, F> = Value::constant(0.020299999999999985);
-            let k16: Value<Real, F> = Value::constant(0.4318);
+            let k4: Value<Real, F> = Value::constant(0.011257501249999998);
+            let k5: Value<Real, F> = Value::constant(0.022515002499999996);
+            let k6: Value<Real, F> = Value::constant(1.0000000000001);
+            let k7: Value<Real, F> = Value::constant(287018995432277.25);
+            let k8: Value<Real, F> = Value::constant(1.0);
+            let k9: Value<Real, F> = Value::constant(0.15005);
+            let k10: Value<Real, F> = Value::constant(0.12579382426107208);
+            let k11: Value<Real, F> = Value::constant(0.049792915680400285);
+            let k12: Value<Real, F> = Value::constant(5.351504760190242);
+            let k13: Value<Real, F> = Value::constant(2.675752380095121);
+            let k14: Value<Real, F> = Value::constant(1.0591419207289092);
+            let k15: Value<Real, F> = Value::constant(0.25158764852214416);
+            let k16: Value<Real, F> = Value::constant(0.43179999999999996);
+            let k17: Value<Real, F> = Value::constant(0.020299999999999985);
+            let k18: Value<Real, F> = Value::constant(0.4318);
             let x1 = pose34 - k0;
             let x2 = pose24 * pose24;
             let x3 = pose14 * pose14;
@@ -6986,51 +6997,53 @@ impl ::dh_model::ClosedFormIk<6> for Puma560Motors {
             let x5 = x2 + x3 + x1 * x1;
             let x6 = k1 * x5 - k2;
             let x7 = x6 * x6 - k3;
-            let [x8, x9, x10] = ::dh_model::__private::sqrt([
-                x4 - k4,
+            let [x8, x9, x10, x11] = ::dh_model::__private::sqrt([
+                k1 * x4 - k4 + (x4 - k5).sign() * (k1 * x4 - k4),
+                (k6 * x4 - k5).sign(),
                 (-k1 * (x7 + x7 * (-x7).sign())).value(),
-                (-k5 * x7 + k6).sign(),
+                (-k7 * x7 + k8).sign(),
             ]);
-            let x11 = k6 / x4;
-            let x12 = x11 * (k7 * pose24 - beta3 * (pose14 * x8));
-            let x13 = x11 * (k7 * pose14 + beta3 * (pose24 * x8));
-            let x14 = beta3 * x8;
-            let x15 = beta2 * (x10 * x9);
-            let x16 = k8 * x5 - k9 + k10 * x15;
-            let x17 = k11 * x5 - k12 - k13 * x15;
-            let x18 = k14 * x16 - k15 * x17;
-            let x19 = k15 * x16 + k16 + k14 * x17;
-            let x20 = x1 * x18 + x14 * x19;
-            let x21 = x14 * x18 - x1 * x19;
-            let x22 = pose13 * x12 - pose23 * x13;
-            let x23 = pose23 * x12 + pose13 * x13;
-            let x24 = beta1 * x23;
-            let x25 = k6 / (x20 * x20 + x21 * x21).sqrt();
-            let x26 = x20 * x25;
-            let x27 = x21 * x25;
-            let x28 = x16 * x26 - x17 * x27;
-            let x29 = x17 * x26 + x16 * x27;
-            let x30 = x22 * x28 + pose33 * x29;
-            let x31 = x23 * x23 + x30 * x30;
-            let x32 = beta1 * (x30 - k6 + x31.sign());
+            let x12 = x9 * x8;
+            let x13 = k8 / x4;
+            let x14 = x13 * (k9 * pose24 - beta3 * (pose14 * x12));
+            let x15 = x13 * (k9 * pose14 + beta3 * (pose24 * x12));
+            let x16 = beta3 * x12;
+            let x17 = beta2 * (x11 * x10);
+            let x18 = k10 * x5 - k11 + k12 * x17;
+            let x19 = k13 * x5 - k14 - k15 * x17;
+            let x20 = k16 * x18 - k17 * x19;
+            let x21 = k17 * x18 + k18 + k16 * x19;
+            let x22 = x1 * x20 + x16 * x21;
+            let x23 = x16 * x20 - x1 * x21;
+            let x24 = pose13 * x14 - pose23 * x15;
+            let x25 = pose23 * x14 + pose13 * x15;
+            let x26 = beta1 * x25;
+            let x27 = k8 / (x22 * x22 + x23 * x23).sqrt();
+            let x28 = x22 * x27;
+            let x29 = x23 * x27;
+            let x30 = x18 * x28 - x19 * x29;
+            let x31 = x19 * x28 + x18 * x29;
+            let x32 = x24 * x30 + pose33 * x31;
+            let x33 = x25 * x25 + x32 * x32;
+            let x34 = beta1 * (x32 - k8 + x33.sign());
             let [atan1, atan2, atan3, atan4, atan5, atan6] = ::dh_model::__private::atan2(
                 [
-                    x13.value(),
-                    -x17,
-                    -x21,
-                    (-x24).value(),
-                    (pose21 * x12 + pose11 * x13) * x32
-                        - x24 * ((pose11 * x12 - pose21 * x13) * x28 + pose31 * x29),
-                    (-beta1 * x31.sqrt()).value(),
+                    x15.value(),
+                    -x19,
+                    -x23,
+                    (-x26).value(),
+                    (pose21 * x14 + pose11 * x15) * x34
+                        - x26 * ((pose11 * x14 - pose21 * x15) * x30 + pose31 * x31),
+                    (-beta1 * x33.sqrt()).value(),
                 ],
                 [
-                    (-x12).value(),
-                    x16,
-                    x20,
-                    (-x32).value(),
-                    (pose22 * x12 + pose12 * x13) * x32
-                        - x24 * ((pose12 * x12 - pose22 * x13) * x28 + pose32 * x29),
-                    pose33 * x28 - x22 * x29,
+                    (-x14).value(),
+                    x18,
+                    x22,
+                    (-x34).value(),
+                    (pose22 * x14 + pose12 * x15) * x34
+                        - x26 * ((pose12 * x14 - pose22 * x15) * x30 + pose32 * x31),
+                    pose33 * x30 - x24 * x31,
                 ],
             );
             ::dh_model::closed_form::one_branch(

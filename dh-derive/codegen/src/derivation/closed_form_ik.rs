@@ -400,10 +400,11 @@ fn linear_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
 
 /// [`linear_root`], with the square below zero by no more than `REACH_TOLERANCE (a² + b²)`
 /// taken as zero: where the equation's two solutions meet (an elbow stretched straight or
-/// folded), rounding puts the square on either side of zero, and a target the arm reaches
-/// would have had no solution about half the time (the UR5 stretched, `q₃ = 0` or `π`: 8 of
-/// 300 random poses got no branch, 30 more lost the one they came from). Above zero the
-/// square is unchanged.
+/// folded, the two shoulders), rounding puts the square on either side of zero, and a target
+/// the arm reaches would have had no solution about half the time (the UR5 stretched, `q₃ = 0`
+/// or `π`: 8 of 300 random poses got no branch, 30 more lost the one they came from; the
+/// Puma's wrist centre where its shoulders meet: 102 of 300 got none). Above zero the square
+/// is unchanged.
 fn reach_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
     let (aa, bb, cc) = (g.mul(a, a), g.mul(b, b), g.mul(c, c));
     let r2 = g.add(aa, bb);
@@ -433,8 +434,9 @@ fn reach_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
 /// How far below zero `a² + b² − c²` may be, relative to `a² + b²`, and still count as zero:
 /// a hundred times the rounding of the square (a few ε). A target out of an elbow's reach by
 /// `δ` puts the square near `−2 r d δ` (`r` the constant `√(a² + b²)`, `d` the distance at
-/// full stretch), so one out by up to about 10⁻¹⁴ m on the Puma or the UR5 is taken as
-/// reached; farther out it has no solution.
+/// full stretch), and a wrist centre inside the shoulder's circle (radius `c`) by `δ` near
+/// `−2 c δ`: so one out by up to about 10⁻¹⁴ m on the Puma or the UR5 is taken as reached;
+/// farther out it has no solution.
 const REACH_TOLERANCE: f64 = 1e-13;
 
 /// The angles with `a cos θ + b sin θ = c` that the signs `betas` choose (+1 the first), as
@@ -569,7 +571,9 @@ fn shoulder(g: &mut Graph, zero: &Zero, w: [f64; 3], p_w: V3, betas: &[Id]) -> V
     let u_along = g.dot(h1, u);
     let d = g.constant(dot(a2.h, sub(w, a1.p)));
     let c = add_scaled(g, d, -k, u_along);
-    let root = linear_root(g, a, b, c);
+    // The two shoulders meet where the wrist centre is on the circle the offset leaves
+    // about axis 1 (the Puma's wrist centre straight above its shoulder).
+    let root = reach_root(g, a, b, c);
     // Axes 1 and 2 are not parallel (the structure's condition), so |h2'| is not zero.
     let n = norm(across);
     let e2 = scale(1.0 / n, across);

@@ -686,3 +686,71 @@ fn an_elbow_stretched_straight_or_folded_keeps_its_branches() {
         }
     }
 }
+
+/// A wrist centre on the circle the shoulder's offset leaves about axis 1 (the bundled Puma's
+/// wrist straight above its shoulder, where its two shoulders meet) keeps its branches: the
+/// square under their root fell below zero by rounding, and 102 of these 300 poses had no
+/// branch. Every branch reaches the pose; the joint values are fixed there only to about √ε
+/// times the arm's leverage (2·10⁻⁵ at most here), so the nearest branch is held to 10⁻⁴. The same targets moved
+/// 10⁻⁹ of their distance toward axis 1, out of reach, get no wrong branch.
+#[test]
+fn a_wrist_centre_where_the_shoulders_meet_keeps_its_branches() {
+    let puma = RobotSpec::from_toml_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../generated/robots/puma560.toml"
+    ))
+    .unwrap();
+    let numeric = NumericModel::new(&puma).unwrap();
+    let mut state: u64 = 777;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        ((state >> 11) as f64 / (1u64 << 53) as f64) * 6.0 - 3.0
+    };
+    let mut cases = 0;
+    for k in 0..300 {
+        let (q1, q2, q4, q5, q6) = (next(), 0.5 * next(), next(), next(), next());
+        // With q1 = 0 the wrist centre (the tool's origin: d6 = 0) is over axis 1 where its
+        // x is zero: bisect q3 for it.
+        let x = |q3: f64| numeric.forward_kinematics(&[0.0, q2, q3, 0.0, 0.0, 0.0])[(0, 3)];
+        let step = 2.0 * PI / 64.0;
+        let Some(start) = (0..64)
+            .map(|i| -PI + step * i as f64)
+            .find(|&a| x(a).signum() != x(a + step).signum())
+        else {
+            continue;
+        };
+        let (mut lo, mut hi) = (start, start + step);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if x(mid).signum() == x(lo).signum() {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        cases += 1;
+        let q = [q1, q2, lo, q4, q5, q6];
+        let pose = numeric.forward_kinematics(&q);
+        let mut inside = pose;
+        for i in 0..2 {
+            inside[(i, 3)] *= 1.0 - 1e-9;
+        }
+        for (target, reachable) in [(pose, true), (inside, false)] {
+            let (_, pairs) = branches(&puma, target.as_slice());
+            for (b, _) in &pairs {
+                let err = (numeric.forward_kinematics(b) - target).abs().max();
+                assert!(err <= 1e-12, "case {k}: {b:?} misses by {err:e}");
+            }
+            if reachable {
+                let nearest = pairs
+                    .iter()
+                    .map(|(b, _)| angle_gap(b, &q))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(nearest < 1e-4, "case {k}: q = {q:?} not among {pairs:?}");
+            }
+        }
+    }
+    assert!(cases > 250, "only {cases} cases");
+}
