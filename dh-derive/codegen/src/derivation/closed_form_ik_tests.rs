@@ -646,6 +646,44 @@ fn a_common_wrist_exactly_at_its_singularity_takes_the_whole_turn_in_joint_6() {
     }
 }
 
+/// A deterministic sequence of angles in [−3, 3) from `seed` (xorshift).
+fn angles(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        ((state >> 11) as f64 / (1u64 << 53) as f64) * 6.0 - 3.0
+    }
+}
+
+/// The pose of `q`, at the edge of the arm's reach: every branch reaches it to 1e-12 and one
+/// is `q` to `near`; `outside`, the same target just out of reach, gets no branch that misses
+/// it.
+fn reached_at_the_edge(
+    spec: &RobotSpec,
+    numeric: &NumericModel,
+    q: &[f64],
+    outside: &Matrix4<f64>,
+    near: f64,
+) {
+    let pose = numeric.forward_kinematics(q);
+    for (target, reachable) in [(&pose, true), (outside, false)] {
+        let (_, pairs) = branches(spec, target.as_slice());
+        for (b, _) in &pairs {
+            let err = (numeric.forward_kinematics(b) - target).abs().max();
+            assert!(err <= 1e-12, "q = {q:?}: {b:?} misses by {err:e}");
+        }
+        if reachable {
+            let nearest = pairs
+                .iter()
+                .map(|(b, _)| angle_gap(b, q))
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest < near, "q = {q:?} not among {pairs:?}");
+        }
+    }
+}
+
 /// An elbow stretched straight or folded (the UR5's `q₃ = 0` or `π`; its home pose is
 /// stretched) keeps its branches: the two elbow solutions meet there, and rounding put the
 /// square under their root on either side of zero, so that 8 of these 300 poses had no
@@ -655,13 +693,7 @@ fn a_common_wrist_exactly_at_its_singularity_takes_the_whole_turn_in_joint_6() {
 fn an_elbow_stretched_straight_or_folded_keeps_its_branches() {
     let ur5 = six_joints("standard", UR5, [0.0; 3]);
     let numeric = NumericModel::new(&ur5).unwrap();
-    let mut state: u64 = 12345;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        ((state >> 11) as f64 / (1u64 << 53) as f64) * 6.0 - 3.0
-    };
+    let mut next = angles(12345);
     for k in 0..300 {
         let elbow = if k % 2 == 0 { 0.0 } else { PI };
         let q = [next(), next(), elbow, next(), next(), next()];
@@ -670,20 +702,7 @@ fn an_elbow_stretched_straight_or_folded_keeps_its_branches() {
         for i in 0..3 {
             outside[(i, 3)] *= 1.0 + 1e-9;
         }
-        for (target, reachable) in [(pose, true), (outside, false)] {
-            let (_, pairs) = branches(&ur5, target.as_slice());
-            for (b, _) in &pairs {
-                let err = (numeric.forward_kinematics(b) - target).abs().max();
-                assert!(err <= 1e-12, "case {k}: {b:?} misses by {err:e}");
-            }
-            if reachable {
-                let nearest = pairs
-                    .iter()
-                    .map(|(b, _)| angle_gap(b, &q))
-                    .fold(f64::INFINITY, f64::min);
-                assert!(nearest < 1e-6, "case {k}: q = {q:?} not among {pairs:?}");
-            }
-        }
+        reached_at_the_edge(&ur5, &numeric, &q, &outside, 1e-6);
     }
 }
 
@@ -701,15 +720,9 @@ fn a_wrist_centre_where_the_shoulders_meet_keeps_its_branches() {
     ))
     .unwrap();
     let numeric = NumericModel::new(&puma).unwrap();
-    let mut state: u64 = 777;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        ((state >> 11) as f64 / (1u64 << 53) as f64) * 6.0 - 3.0
-    };
+    let mut next = angles(777);
     let mut cases = 0;
-    for k in 0..300 {
+    for _ in 0..300 {
         let (q1, q2, q4, q5, q6) = (next(), 0.5 * next(), next(), next(), next());
         // With q1 = 0 the wrist centre (the tool's origin: d6 = 0) is over axis 1 where its
         // x is zero: bisect q3 for it.
@@ -737,20 +750,7 @@ fn a_wrist_centre_where_the_shoulders_meet_keeps_its_branches() {
         for i in 0..2 {
             inside[(i, 3)] *= 1.0 - 1e-9;
         }
-        for (target, reachable) in [(pose, true), (inside, false)] {
-            let (_, pairs) = branches(&puma, target.as_slice());
-            for (b, _) in &pairs {
-                let err = (numeric.forward_kinematics(b) - target).abs().max();
-                assert!(err <= 1e-12, "case {k}: {b:?} misses by {err:e}");
-            }
-            if reachable {
-                let nearest = pairs
-                    .iter()
-                    .map(|(b, _)| angle_gap(b, &q))
-                    .fold(f64::INFINITY, f64::min);
-                assert!(nearest < 1e-4, "case {k}: q = {q:?} not among {pairs:?}");
-            }
-        }
+        reached_at_the_edge(&puma, &numeric, &q, &inside, 1e-4);
     }
     assert!(cases > 250, "only {cases} cases");
 }
