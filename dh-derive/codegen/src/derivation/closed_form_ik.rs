@@ -392,10 +392,16 @@ fn rotation_pair(g: &mut Graph, h: [f64; 3], u: V3, v: V3) -> (Id, Id) {
 /// `√(a² + b² − c²)` (NaN where `c² > a² + b²`), the square root in the two solutions of
 /// `a cos θ + b sin θ = c`: each solution's `b cos θ − a sin θ` is `β` times it.
 fn linear_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
+    let (_, disc) = square_under_root(g, a, b, c);
+    g.sqrt(disc)
+}
+
+/// `(a² + b², a² + b² − c²)`: the square the roots of `a cos θ + b sin θ = c` take, with the
+/// `a² + b²` it is measured against.
+fn square_under_root(g: &mut Graph, a: Id, b: Id, c: Id) -> (Id, Id) {
     let (aa, bb, cc) = (g.mul(a, a), g.mul(b, b), g.mul(c, c));
     let r2 = g.add(aa, bb);
-    let disc = g.sub(r2, cc);
-    g.sqrt(disc)
+    (r2, g.sub(r2, cc))
 }
 
 /// [`linear_root`], with the square below zero by no more than `REACH_TOLERANCE (a² + b²)`
@@ -406,9 +412,7 @@ fn linear_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
 /// Puma's wrist centre where its shoulders meet: 102 of 300 got none). Above zero the square
 /// is unchanged.
 fn reach_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
-    let (aa, bb, cc) = (g.mul(a, a), g.mul(b, b), g.mul(c, c));
-    let r2 = g.add(aa, bb);
-    let disc = g.sub(r2, cc);
+    let (r2, disc) = square_under_root(g, a, b, c);
     // √max(disc, 0), times √1 within the tolerance and √−1 = NaN beyond it (out of reach).
     // The second root runs beside the first (the square roots of a stage are computed
     // together), so the test costs the elbow a sign, a multiply–add and a product.
@@ -735,8 +739,8 @@ fn wrist(g: &mut Graph, h: [[f64; 3]; 3], v6: V3, turned: [V3; 2], betas: &[Id])
     // γ's square root): one unnormalised cosine and sine for both ways, the second the
     // first's negation. Exactly at the singularity (v6 = ±h4 to the last bit) that pair is
     // (0, 0); joint 4 then takes the angle 0 (or π) and joint 6 the whole turn.
+    let d4 = g.v3(cross45);
     let common4 = perpendicular_axes.then(|| {
-        let d4 = g.v3(cross45);
         let pair = rotation_pair(g, h4, d4, v6);
         // γ² = |h4 × v6|² is zero exactly where v6's part across h4 is, and it is ready as
         // soon as the pair is: the test costs joint 4 and joint 6 one addition of latency.
@@ -760,7 +764,6 @@ fn wrist(g: &mut Graph, h: [[f64; 3]; 3], v6: V3, turned: [V3; 2], betas: &[Id])
                 let (x, y) = (g.mul(sign, x), g.mul(sign, y));
                 // With h5 across h4, R4 h5 = cos q4 h5 + sin q4 (h4 × h5): linear in the
                 // pair, so it needs no normalising.
-                let d4 = g.v3(cross45);
                 let along = g.vscale(x, h5v);
                 let turned4 = g.vscale(y, d4);
                 (g.atan2(y, x), g.vadd(along, turned4))
