@@ -37,6 +37,12 @@ use nalgebra::RealField;
 
 use crate::cpu::FUSED;
 
+/// How far below zero [`Value::clamped`] takes a square as zero, in machine epsilons of the
+/// scalar times the square's scale: a few hundred roundings of a sum of squares, 2⁻⁴³ of the
+/// scale in `f64` (so a target out of a Puma's or a UR5's reach by about 10⁻¹⁴ m counts as
+/// reached) and 2⁻¹⁴ in `f32`.
+pub const CLAMP_TOLERANCE: f64 = 512.0;
+
 /// A rounded value in generated arithmetic, fused into additions where `F` (by default, where
 /// [`FUSED`](crate::cpu::FUSED)) for `f64` and `f32`.
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
@@ -88,6 +94,20 @@ fn minus_product<T: RealField + Copy, const F: bool>(fuse: bool, c: T, p: Produc
     }
 }
 
+/// `T`'s machine epsilon. A number for `f64` and `f32`, where `default_epsilon` would be a
+/// call that is not inlined across crates without link-time optimisation, in the middle of
+/// generated code (it doubled a closed form's time so).
+#[inline(always)]
+fn epsilon<T: RealField + Copy>() -> T {
+    if TypeId::of::<T>() == TypeId::of::<f64>() {
+        nalgebra::convert(f64::EPSILON)
+    } else if TypeId::of::<T>() == TypeId::of::<f32>() {
+        nalgebra::convert(f64::from(f32::EPSILON))
+    } else {
+        T::default_epsilon()
+    }
+}
+
 impl<T: RealField + Copy, const F: bool> Value<T, F> {
     /// The wrapped value.
     #[inline(always)]
@@ -121,6 +141,27 @@ impl<T: RealField + Copy, const F: bool> Value<T, F> {
         #[allow(clippy::eq_op)]
         let own = self.0 == zero || self.0 != self.0;
         Value(if own { self.0 } else { above - below })
+    }
+
+    /// A square that rounding may have put just below zero, clamped: itself where it is not
+    /// below zero, zero where it is below by no more than [`CLAMP_TOLERANCE`] times `T`'s
+    /// machine epsilon times `scale` (the size of the numbers it was computed from, squared),
+    /// NaN where it is further below, or where it or `scale` is NaN.
+    ///
+    /// A closed form's elbow or shoulder has two solutions that meet where this square is zero
+    /// (the arm stretched straight, folded, or the wrist centre where the shoulders meet), and
+    /// a reachable target must not lose them to rounding; a target further out has none. Two
+    /// comparisons and two selects, no branch, where building it from [`Value::sign`] took two
+    /// signs, a product, a sum and a second square root on the solutions' critical path.
+    #[inline(always)]
+    pub fn clamped(self, scale: impl Into<Value<T, F>>) -> Self {
+        let zero = T::zero();
+        let tolerance = epsilon::<T>() * nalgebra::convert::<f64, T>(CLAMP_TOLERANCE);
+        let slack = self.0 + tolerance * scale.into().0;
+        // NaN < 0 is false, so a NaN square stays NaN; a NaN slack fails the second test.
+        let at_least_zero = if self.0 < zero { zero } else { self.0 };
+        let nan = nalgebra::convert::<f64, T>(f64::NAN);
+        Value(if slack >= zero { at_least_zero } else { nan })
     }
 
     /// The square root.
@@ -191,6 +232,12 @@ impl<T: RealField + Copy, const F: bool> Product<T, F> {
     #[inline(always)]
     pub fn sign(self) -> Value<T, F> {
         self.value().sign()
+    }
+
+    /// The product clamped as a square (see [`Value::clamped`]).
+    #[inline(always)]
+    pub fn clamped(self, scale: impl Into<Value<T, F>>) -> Value<T, F> {
+        self.value().clamped(scale)
     }
 
     /// The sine of the product.
@@ -353,6 +400,47 @@ mod tests {
         }
         assert!(Value::<f64>(f64::NAN).sign().0.is_nan());
         assert!(Value::<f32>(f32::NAN).sign().0.is_nan());
+    }
+
+    /// A clamped square keeps itself at or above zero, is zero within its tolerance below
+    /// (2⁻⁴³ of the scale in `f64`, 2⁻¹⁴ in `f32`) and NaN beyond it or for NaN, in both
+    /// scalars and both kinds of arithmetic.
+    #[test]
+    fn a_clamped_square_is_itself_zero_or_nan() {
+        fn check<T: RealField + Copy, const F: bool>(bound: f64) {
+            let clamp = |x: f64, scale: f64| -> f64 {
+                let got =
+                    Value::<T, F>(nalgebra::convert(x)).clamped(Value(nalgebra::convert(scale)));
+                nalgebra::try_convert(got.0).unwrap_or(f64::NAN)
+            };
+            let scale = 4.0;
+            for x in [0.0, 2f64.powi(-100), 0.25, 3.0, f64::INFINITY] {
+                assert_eq!(clamp(x, scale), x, "{x:e} stays");
+            }
+            let within = -bound * scale;
+            // (−0 stays −0, whose root is −0.)
+            for x in [-0.0, within / 1024.0, within / 2.0, within] {
+                assert_eq!(clamp(x, scale), 0.0, "{x:e} is zero");
+            }
+            for x in [
+                within * 1.01,
+                within * 4.0,
+                -1.0,
+                f64::NEG_INFINITY,
+                f64::NAN,
+            ] {
+                assert!(clamp(x, scale).is_nan(), "{x:e} is out of reach");
+            }
+            assert!(clamp(0.5, f64::NAN).is_nan(), "a NaN scale");
+        }
+        let bound = CLAMP_TOLERANCE * f64::EPSILON;
+        assert_eq!(bound, 2f64.powi(-43));
+        check::<f64, false>(bound);
+        check::<f64, true>(bound);
+        let bound = CLAMP_TOLERANCE * f64::from(f32::EPSILON);
+        assert_eq!(bound, 2f64.powi(-14));
+        check::<f32, false>(bound);
+        check::<f32, true>(bound);
     }
 
     /// The half turn of `atan2(y, x)` is `atan2(-y, -x)` to an ulp of π in every quadrant and on

@@ -36,5 +36,5 @@ pub use cpu::{dispatches, set_dispatch};
 pub mod __private {
     pub use crate::cpu::{FUSED, dispatch};
     pub use crate::divider::{div, sqrt};
-    pub use crate::fused::{Product, Value, atan2, sin_cos};
+    pub use crate::fused::{CLAMP_TOLERANCE, Product, Value, atan2, sin_cos};
 }
