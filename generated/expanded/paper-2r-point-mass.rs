@@ -1325,7 +1325,7 @@ impl ::dh_model::BaseParameters<2, 28, 13> for Paper2RPointMass {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormPositionIk<2> for Paper2RPointMass {
     const STRUCTURE: &'static str = "planar two-link: two revolute joints with parallel axes";
-    /// Straight-line code: 12 additions, 20 multiplications, 0 divisions, 2 square roots, 0 sines and cosines, 2 signs, 3 arc tangents.
+    /// Straight-line code: 10 additions, 16 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 1 sign, 3 arc tangents.
     #[inline]
     fn closed_form_position_ik<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1344,36 +1344,29 @@ impl ::dh_model::ClosedFormPositionIk<2> for Paper2RPointMass {
         let k3: Value<Real, F> = Value::constant(0.0012682738030602243);
         let k4: Value<Real, F> = Value::constant(2.4606299212598426);
         let k5: Value<Real, F> = Value::constant(0.02601912499999995);
-        let k6: Value<Real, F> = Value::constant(7884732757130952.0);
-        let k7: Value<Real, F> = Value::constant(1.0);
-        let k8: Value<Real, F> = Value::constant(28.079766304460144);
-        let k9: Value<Real, F> = Value::constant(14.039883152230072);
-        let k10: Value<Real, F> = Value::constant(1.0109601449275363);
-        let k11: Value<Real, F> = Value::constant(4.921259842519685);
+        let k6: Value<Real, F> = Value::constant(28.079766304460144);
+        let k7: Value<Real, F> = Value::constant(14.039883152230072);
+        let k8: Value<Real, F> = Value::constant(1.0109601449275363);
+        let k9: Value<Real, F> = Value::constant(4.921259842519685);
         let x1 = x * x + y * y;
         let x2 = -z * z + k0;
         let x3 = k1 * x1 - k2;
-        let x4 = x3 * x3 - k3;
+        let x4 = (-x3 * x3 + k3).clamped(k3).sqrt();
         let x5 = k4 * x1 + k5;
         let x6 = x * x5;
-        let x7 = y * x5;
-        let [x8, x9] = ::dh_model::__private::sqrt([
-            (-k1 * (x4 + x4 * (-x4).sign())).value(),
-            (-k6 * x4 + k7).sign(),
-        ]);
-        let x10 = x9 * x8;
-        let x11 = y * x10;
-        let x12 = x * x10;
+        let x7 = y * x4;
+        let x8 = y * x5;
+        let x9 = x * x4;
         let [atan1, atan2, atan3] = ::dh_model::__private::atan2(
-            [(k8 * x10).value(), x7 - k11 * x12, x7 + k11 * x12],
-            [k9 * x1 - k10, x6 + k11 * x11, x6 - k11 * x11],
+            [(k6 * x4).value(), x8 - k9 * x9, x8 + k9 * x9],
+            [k7 * x1 - k8, x6 + k9 * x7, x6 - k9 * x7],
         );
         ::dh_model::IkBranches::from_candidates(
             [[atan2.get(), atan1.get()], [atan3.get(), (-atan1).get()]],
             [x2.get(), x2.get()],
         )
     }
-    /// Straight-line code: 10 additions, 19 multiplications, 0 divisions, 2 square roots, 0 sines and cosines, 2 signs, 2 arc tangents.
+    /// Straight-line code: 8 additions, 15 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 1 sign, 2 arc tangents.
     #[inline]
     fn closed_form_position_ik_branch<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1395,32 +1388,25 @@ impl ::dh_model::ClosedFormPositionIk<2> for Paper2RPointMass {
         );
         let k0: Value<Real, F> = Value::constant(0.5);
         let k1: Value<Real, F> = Value::constant(0.03600315380000001);
-        let k2: Value<Real, F> = Value::constant(0.0012682738030602243);
-        let k3: Value<Real, F> = Value::constant(2.4606299212598426);
-        let k4: Value<Real, F> = Value::constant(0.02601912499999995);
-        let k5: Value<Real, F> = Value::constant(7884732757130952.0);
-        let k6: Value<Real, F> = Value::constant(1.0);
-        let k7: Value<Real, F> = Value::constant(28.079766304460144);
-        let k8: Value<Real, F> = Value::constant(14.039883152230072);
-        let k9: Value<Real, F> = Value::constant(1.0109601449275363);
-        let k10: Value<Real, F> = Value::constant(4.921259842519685);
-        let k11: Value<Real, F> = Value::constant(0.000000000000000001);
+        let k2: Value<Real, F> = Value::constant(2.4606299212598426);
+        let k3: Value<Real, F> = Value::constant(0.02601912499999995);
+        let k4: Value<Real, F> = Value::constant(0.0012682738030602243);
+        let k5: Value<Real, F> = Value::constant(28.079766304460144);
+        let k6: Value<Real, F> = Value::constant(14.039883152230072);
+        let k7: Value<Real, F> = Value::constant(1.0109601449275363);
+        let k8: Value<Real, F> = Value::constant(4.921259842519685);
+        let k9: Value<Real, F> = Value::constant(0.000000000000000001);
         let x1 = x * x + y * y;
         let x2 = k0 * x1 - k1;
-        let x3 = x2 * x2 - k2;
-        let x4 = k3 * x1 + k4;
-        let [x5, x6] = ::dh_model::__private::sqrt([
-            (-k0 * (x3 + x3 * (-x3).sign())).value(),
-            (-k5 * x3 + k6).sign(),
-        ]);
-        let x7 = beta1 * (x6 * x5);
+        let x3 = k2 * x1 + k3;
+        let x4 = beta1 * (-x2 * x2 + k4).clamped(k4).sqrt();
         let [atan1, atan2] = ::dh_model::__private::atan2(
-            [(k7 * x7).value(), y * x4 - k10 * (x * x7)],
-            [k8 * x1 - k9, x * x4 + k10 * (y * x7)],
+            [(k5 * x4).value(), y * x3 - k8 * (x * x4)],
+            [k6 * x1 - k7, x * x3 + k8 * (y * x4)],
         );
         ::dh_model::closed_form::one_branch(
             [atan2.get(), atan1.get()],
-            (-z * z + k11).get(),
+            (-z * z + k9).get(),
         )
     }
 }

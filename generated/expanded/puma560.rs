@@ -6478,7 +6478,7 @@ impl ::dh_model::BaseParameters<6, 84, 58> for Puma560 {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormIk<6> for Puma560 {
     const STRUCTURE: &'static str = "spherical wrist: axes 2 and 3 parallel, axes 4, 5 and 6 through one point";
-    /// Straight-line code: 106 additions, 181 multiplications, 5 divisions, 12 square roots, 0 sines and cosines, 8 signs, 20 arc tangents.
+    /// Straight-line code: 100 additions, 172 multiplications, 5 divisions, 10 square roots, 0 sines and cosines, 6 signs, 20 arc tangents.
     #[inline]
     fn closed_form_ik<Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy>(
         &self,
@@ -6507,177 +6507,164 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             let k0: Value<Real, F> = Value::constant(0.6718299999999999);
             let k1: Value<Real, F> = Value::constant(0.5);
             let k2: Value<Real, F> = Value::constant(0.19791478625);
-            let k3: Value<Real, F> = Value::constant(0.034840899589029195);
-            let k4: Value<Real, F> = Value::constant(0.09322562);
-            let k5: Value<Real, F> = Value::constant(0.03690145731064745);
-            let k6: Value<Real, F> = Value::constant(0.011257501249999998);
-            let k7: Value<Real, F> = Value::constant(0.022515002499999996);
-            let k8: Value<Real, F> = Value::constant(1.0000000000001);
-            let k9: Value<Real, F> = Value::constant(287018995432277.25);
-            let k10: Value<Real, F> = Value::constant(1.0);
-            let k11: Value<Real, F> = Value::constant(0.15005);
-            let k12: Value<Real, F> = Value::constant(0.004382769999999997);
-            let k13: Value<Real, F> = Value::constant(0.0017348299754658238);
-            let k14: Value<Real, F> = Value::constant(0.18645124);
-            let k15: Value<Real, F> = Value::constant(0.008765539999999994);
-            let k16: Value<Real, F> = Value::constant(12.39348022276573);
-            let k17: Value<Real, F> = Value::constant(0.5826485607275224);
-            let k18: Value<Real, F> = Value::constant(0.4318);
-            let k19: Value<Real, F> = Value::constant(823.7990373895357);
-            let k20: Value<Real, F> = Value::constant(28.70189954322772);
+            let k3: Value<Real, F> = Value::constant(0.09322562);
+            let k4: Value<Real, F> = Value::constant(0.03690145731064745);
+            let k5: Value<Real, F> = Value::constant(0.022515002499999996);
+            let k6: Value<Real, F> = Value::constant(0.034840899589029195);
+            let k7: Value<Real, F> = Value::constant(1.0);
+            let k8: Value<Real, F> = Value::constant(0.15005);
+            let k9: Value<Real, F> = Value::constant(0.004382769999999997);
+            let k10: Value<Real, F> = Value::constant(0.0017348299754658238);
+            let k11: Value<Real, F> = Value::constant(0.18645124);
+            let k12: Value<Real, F> = Value::constant(0.008765539999999994);
+            let k13: Value<Real, F> = Value::constant(12.39348022276573);
+            let k14: Value<Real, F> = Value::constant(0.5826485607275224);
+            let k15: Value<Real, F> = Value::constant(0.4318);
+            let k16: Value<Real, F> = Value::constant(823.7990373895357);
+            let k17: Value<Real, F> = Value::constant(28.70189954322772);
             let x1 = pose34 - k0;
             let x2 = pose24 * pose24;
             let x3 = pose14 * pose14;
             let x4 = x2 + x3;
             let x5 = x2 + x3 + x1 * x1;
             let x6 = k1 * x5 - k2;
-            let x7 = x6 * x6 - k3;
-            let x8 = k4 * x5 - k5;
-            let [x9, x10, x11, x12] = ::dh_model::__private::sqrt([
-                k1 * x4 - k6 + (x4 - k7).sign() * (k1 * x4 - k6),
-                (k8 * x4 - k7).sign(),
-                (-k1 * (x7 + x7 * (-x7).sign())).value(),
-                (-k9 * x7 + k10).sign(),
+            let x7 = k3 * x5 - k4;
+            let [x8, x9] = ::dh_model::__private::sqrt([
+                (x4 - k5).clamped(x4),
+                (-x6 * x6 + k6).clamped(k6),
             ]);
-            let x13 = x10 * x9;
-            let x14 = pose14 * x13;
-            let x15 = pose24 * x13;
-            let x16 = k10 / x4;
-            let x17 = x16 * (k11 * pose24 - x14);
-            let x18 = x16 * (k11 * pose14 + x15);
-            let x19 = x16 * (k11 * pose24 + x14);
-            let x20 = x16 * (k11 * pose14 - x15);
-            let x21 = x12 * x11;
-            let x22 = k12 * x5 - k13 + k14 * x21;
-            let x23 = k15 * x21 - x8;
-            let x24 = k12 * x5 - k13 - k14 * x21;
-            let x25 = x8 + k15 * x21;
-            let x26 = k16 * x22 + k17 * x23;
-            let x27 = k17 * x22 + k18 - k16 * x23;
-            let x28 = (x13 * x27).value();
-            let x29 = (x1 * x26).value();
-            let x30 = x29 + x28;
-            let x31 = (x13 * x26).value();
-            let x32 = (x1 * x27).value();
-            let x33 = x31 - x32;
-            let x34 = pose13 * x17 - pose23 * x18;
-            let x35 = pose23 * x17 + pose13 * x18;
-            let x36 = -x35;
-            let x37 = pose11 * x17 - pose21 * x18;
-            let x38 = pose21 * x17 + pose11 * x18;
-            let x39 = pose12 * x17 - pose22 * x18;
-            let x40 = pose22 * x17 + pose12 * x18;
-            let x41 = (x35 * x35).value();
-            let x42 = k16 * x24 - k17 * x25;
-            let x43 = k17 * x24 + k18 + k16 * x25;
-            let x44 = (x13 * x43).value();
-            let x45 = (x1 * x42).value();
-            let x46 = x45 + x44;
-            let x47 = (x13 * x42).value();
-            let x48 = (x1 * x43).value();
-            let x49 = x47 - x48;
-            let x50 = x28 - x29;
-            let x51 = x31 + x32;
-            let x52 = pose13 * x19 - pose23 * x20;
-            let x53 = pose23 * x19 + pose13 * x20;
-            let x54 = -x53;
-            let x55 = pose11 * x19 - pose21 * x20;
-            let x56 = pose21 * x19 + pose11 * x20;
-            let x57 = pose12 * x19 - pose22 * x20;
-            let x58 = pose22 * x19 + pose12 * x20;
-            let x59 = (x53 * x53).value();
-            let x60 = x44 - x45;
-            let x61 = x47 + x48;
-            let [x62, x63, x64, x65] = ::dh_model::__private::sqrt([
-                x30 * x30 + x33 * x33,
-                x46 * x46 + x49 * x49,
-                x50 * x50 + x51 * x51,
-                x60 * x60 + x61 * x61,
+            let x10 = pose14 * x8;
+            let x11 = pose24 * x8;
+            let x12 = k7 / x4;
+            let x13 = x12 * (k8 * pose24 - x10);
+            let x14 = x12 * (k8 * pose14 + x11);
+            let x15 = x12 * (k8 * pose24 + x10);
+            let x16 = x12 * (k8 * pose14 - x11);
+            let x17 = k9 * x5 - k10 + k11 * x9;
+            let x18 = k12 * x9 - x7;
+            let x19 = k9 * x5 - k10 - k11 * x9;
+            let x20 = x7 + k12 * x9;
+            let x21 = k13 * x17 + k14 * x18;
+            let x22 = k14 * x17 + k15 - k13 * x18;
+            let x23 = (x8 * x22).value();
+            let x24 = (x1 * x21).value();
+            let x25 = x24 + x23;
+            let x26 = (x8 * x21).value();
+            let x27 = (x1 * x22).value();
+            let x28 = x26 - x27;
+            let x29 = pose13 * x13 - pose23 * x14;
+            let x30 = pose23 * x13 + pose13 * x14;
+            let x31 = -x30;
+            let x32 = pose11 * x13 - pose21 * x14;
+            let x33 = pose21 * x13 + pose11 * x14;
+            let x34 = pose12 * x13 - pose22 * x14;
+            let x35 = pose22 * x13 + pose12 * x14;
+            let x36 = (x30 * x30).value();
+            let x37 = k13 * x19 - k14 * x20;
+            let x38 = k14 * x19 + k15 + k13 * x20;
+            let x39 = (x8 * x38).value();
+            let x40 = (x1 * x37).value();
+            let x41 = x40 + x39;
+            let x42 = (x8 * x37).value();
+            let x43 = (x1 * x38).value();
+            let x44 = x42 - x43;
+            let x45 = x23 - x24;
+            let x46 = x26 + x27;
+            let x47 = pose13 * x15 - pose23 * x16;
+            let x48 = pose23 * x15 + pose13 * x16;
+            let x49 = -x48;
+            let x50 = pose11 * x15 - pose21 * x16;
+            let x51 = pose21 * x15 + pose11 * x16;
+            let x52 = pose12 * x15 - pose22 * x16;
+            let x53 = pose22 * x15 + pose12 * x16;
+            let x54 = (x48 * x48).value();
+            let x55 = x39 - x40;
+            let x56 = x42 + x43;
+            let [x57, x58, x59, x60] = ::dh_model::__private::sqrt([
+                x25 * x25 + x28 * x28,
+                x41 * x41 + x44 * x44,
+                x45 * x45 + x46 * x46,
+                x55 * x55 + x56 * x56,
             ]);
-            let [x66, x67, x68, x69] = ::dh_model::__private::div(
-                [k10, k10, k10, k10],
-                [x62, x63, x64, x65],
+            let [x61, x62, x63, x64] = ::dh_model::__private::div(
+                [k7, k7, k7, k7],
+                [x57, x58, x59, x60],
             );
-            let x70 = x30 * x66;
-            let x71 = x33 * x66;
-            let x72 = x22 * x70 + x23 * x71;
-            let x73 = x23 * x70 - x22 * x71;
-            let x74 = x34 * x72 - pose33 * x73;
-            let x75 = x41 + k19 * (x74 * x74);
-            let x76 = k20 * x74 - k10 + x75.sign();
-            let x77 = x46 * x67;
-            let x78 = x49 * x67;
-            let x79 = x24 * x77 - x25 * x78;
-            let x80 = x25 * x77 + x24 * x78;
-            let x81 = x34 * x79 + pose33 * x80;
-            let x82 = x41 + k19 * (x81 * x81);
-            let x83 = k20 * x81 - k10 + x82.sign();
-            let x84 = x50 * x68;
-            let x85 = x51 * x68;
-            let x86 = x22 * x84 + x23 * x85;
-            let x87 = x23 * x84 - x22 * x85;
-            let x88 = x52 * x86 - pose33 * x87;
-            let x89 = x59 + k19 * (x88 * x88);
-            let x90 = k20 * x88 + k10 - x89.sign();
-            let x91 = x60 * x69;
-            let x92 = x61 * x69;
-            let x93 = x24 * x91 - x25 * x92;
-            let x94 = x25 * x91 + x24 * x92;
-            let x95 = x52 * x93 + pose33 * x94;
-            let x96 = x59 + k19 * (x95 * x95);
-            let x97 = k20 * x95 + k10 - x96.sign();
-            let [x98, x99, x100, x101] = ::dh_model::__private::sqrt([
-                x75,
-                x82,
-                x89,
-                x96,
-            ]);
+            let x65 = x25 * x61;
+            let x66 = x28 * x61;
+            let x67 = x17 * x65 + x18 * x66;
+            let x68 = x18 * x65 - x17 * x66;
+            let x69 = x29 * x67 - pose33 * x68;
+            let x70 = x36 + k16 * (x69 * x69);
+            let x71 = k17 * x69 - k7 + x70.sign();
+            let x72 = x41 * x62;
+            let x73 = x44 * x62;
+            let x74 = x19 * x72 - x20 * x73;
+            let x75 = x20 * x72 + x19 * x73;
+            let x76 = x29 * x74 + pose33 * x75;
+            let x77 = x36 + k16 * (x76 * x76);
+            let x78 = k17 * x76 - k7 + x77.sign();
+            let x79 = x45 * x63;
+            let x80 = x46 * x63;
+            let x81 = x17 * x79 + x18 * x80;
+            let x82 = x18 * x79 - x17 * x80;
+            let x83 = x47 * x81 - pose33 * x82;
+            let x84 = x54 + k16 * (x83 * x83);
+            let x85 = k17 * x83 + k7 - x84.sign();
+            let x86 = x55 * x64;
+            let x87 = x56 * x64;
+            let x88 = x19 * x86 - x20 * x87;
+            let x89 = x20 * x86 + x19 * x87;
+            let x90 = x47 * x88 + pose33 * x89;
+            let x91 = x54 + k16 * (x90 * x90);
+            let x92 = k17 * x90 + k7 - x91.sign();
+            let [x93, x94, x95, x96] = ::dh_model::__private::sqrt([x70, x77, x84, x91]);
             let [atan1, atan2, atan3, atan4, atan5, atan6, atan7, atan8, atan9, atan10,
             atan11, atan12, atan13, atan14, atan15, atan16, atan17, atan18, atan19,
             atan20] = ::dh_model::__private::atan2(
                 [
-                    x18.value(),
-                    (k20 * x23).value(),
-                    -x33,
-                    (-k20 * x25).value(),
-                    -x49,
-                    x20.value(),
-                    x51,
-                    x61,
-                    x36,
-                    x38 * x76 - k20 * (x35 * (x37 * x72 - pose31 * x73)),
-                    x36,
-                    x38 * x83 - k20 * (x35 * (x37 * x79 + pose31 * x80)),
-                    x54,
-                    k20 * (x53 * (x55 * x86 - pose31 * x87)) - x56 * x90,
-                    x54,
-                    k20 * (x53 * (x55 * x93 + pose31 * x94)) - x56 * x97,
-                    -x98,
-                    -x99,
-                    -x100,
-                    -x101,
+                    x14.value(),
+                    (k17 * x18).value(),
+                    -x28,
+                    (-k17 * x20).value(),
+                    -x44,
+                    x16.value(),
+                    x46,
+                    x56,
+                    x31,
+                    x33 * x71 - k17 * (x30 * (x32 * x67 - pose31 * x68)),
+                    x31,
+                    x33 * x78 - k17 * (x30 * (x32 * x74 + pose31 * x75)),
+                    x49,
+                    k17 * (x48 * (x50 * x81 - pose31 * x82)) - x51 * x85,
+                    x49,
+                    k17 * (x48 * (x50 * x88 + pose31 * x89)) - x51 * x92,
+                    -x93,
+                    -x94,
+                    -x95,
+                    -x96,
                 ],
                 [
-                    (-x17).value(),
-                    (k20 * x22).value(),
-                    x30,
-                    (k20 * x24).value(),
-                    x46,
-                    (-x19).value(),
-                    -x50,
-                    -x60,
-                    -x76,
-                    x40 * x76 - k20 * (x35 * (x39 * x72 - pose32 * x73)),
-                    -x83,
-                    x40 * x83 - k20 * (x35 * (x39 * x79 + pose32 * x80)),
-                    x90,
-                    k20 * (x53 * (x57 * x86 - pose32 * x87)) - x58 * x90,
-                    x97,
-                    k20 * (x53 * (x57 * x93 + pose32 * x94)) - x58 * x97,
-                    (k20 * (pose33 * x72 + x34 * x73)).value(),
-                    (k20 * (pose33 * x79 - x34 * x80)).value(),
-                    (-k20 * (pose33 * x86 + x52 * x87)).value(),
-                    (-k20 * (pose33 * x93 - x52 * x94)).value(),
+                    (-x13).value(),
+                    (k17 * x17).value(),
+                    x25,
+                    (k17 * x19).value(),
+                    x41,
+                    (-x15).value(),
+                    -x45,
+                    -x55,
+                    -x71,
+                    x35 * x71 - k17 * (x30 * (x34 * x67 - pose32 * x68)),
+                    -x78,
+                    x35 * x78 - k17 * (x30 * (x34 * x74 + pose32 * x75)),
+                    x85,
+                    k17 * (x48 * (x52 * x81 - pose32 * x82)) - x53 * x85,
+                    x92,
+                    k17 * (x48 * (x52 * x88 + pose32 * x89)) - x53 * x92,
+                    (k17 * (pose33 * x67 + x29 * x68)).value(),
+                    (k17 * (pose33 * x74 - x29 * x75)).value(),
+                    (-k17 * (pose33 * x81 + x47 * x82)).value(),
+                    (-k17 * (pose33 * x88 - x47 * x89)).value(),
                 ],
             );
             ::dh_model::IkBranches::from_candidates(
@@ -6768,7 +6755,7 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             || body::<Real, true>(pose),
         )
     }
-    /// Straight-line code: 42 additions, 73 multiplications, 2 divisions, 6 square roots, 0 sines and cosines, 5 signs, 6 arc tangents.
+    /// Straight-line code: 36 additions, 64 multiplications, 2 divisions, 4 square roots, 0 sines and cosines, 3 signs, 6 arc tangents.
     #[inline]
     fn closed_form_ik_branch<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -6813,76 +6800,69 @@ impl ::dh_model::ClosedFormIk<6> for Puma560 {
             let k0: Value<Real, F> = Value::constant(0.6718299999999999);
             let k1: Value<Real, F> = Value::constant(0.5);
             let k2: Value<Real, F> = Value::constant(0.19791478625);
-            let k3: Value<Real, F> = Value::constant(0.034840899589029195);
-            let k4: Value<Real, F> = Value::constant(0.011257501249999998);
-            let k5: Value<Real, F> = Value::constant(0.022515002499999996);
-            let k6: Value<Real, F> = Value::constant(1.0000000000001);
-            let k7: Value<Real, F> = Value::constant(287018995432277.25);
-            let k8: Value<Real, F> = Value::constant(1.0);
-            let k9: Value<Real, F> = Value::constant(0.15005);
-            let k10: Value<Real, F> = Value::constant(0.12579382426107208);
-            let k11: Value<Real, F> = Value::constant(0.049792915680400285);
-            let k12: Value<Real, F> = Value::constant(5.351504760190242);
-            let k13: Value<Real, F> = Value::constant(2.675752380095121);
-            let k14: Value<Real, F> = Value::constant(1.0591419207289092);
-            let k15: Value<Real, F> = Value::constant(0.25158764852214416);
-            let k16: Value<Real, F> = Value::constant(0.43179999999999996);
-            let k17: Value<Real, F> = Value::constant(0.020299999999999985);
-            let k18: Value<Real, F> = Value::constant(0.4318);
+            let k3: Value<Real, F> = Value::constant(0.022515002499999996);
+            let k4: Value<Real, F> = Value::constant(0.034840899589029195);
+            let k5: Value<Real, F> = Value::constant(1.0);
+            let k6: Value<Real, F> = Value::constant(0.15005);
+            let k7: Value<Real, F> = Value::constant(0.12579382426107208);
+            let k8: Value<Real, F> = Value::constant(0.049792915680400285);
+            let k9: Value<Real, F> = Value::constant(5.351504760190242);
+            let k10: Value<Real, F> = Value::constant(2.675752380095121);
+            let k11: Value<Real, F> = Value::constant(1.0591419207289092);
+            let k12: Value<Real, F> = Value::constant(0.25158764852214416);
+            let k13: Value<Real, F> = Value::constant(0.43179999999999996);
+            let k14: Value<Real, F> = Value::constant(0.020299999999999985);
+            let k15: Value<Real, F> = Value::constant(0.4318);
             let x1 = pose34 - k0;
             let x2 = pose24 * pose24;
             let x3 = pose14 * pose14;
             let x4 = x2 + x3;
             let x5 = x2 + x3 + x1 * x1;
             let x6 = k1 * x5 - k2;
-            let x7 = x6 * x6 - k3;
-            let [x8, x9, x10, x11] = ::dh_model::__private::sqrt([
-                k1 * x4 - k4 + (x4 - k5).sign() * (k1 * x4 - k4),
-                (k6 * x4 - k5).sign(),
-                (-k1 * (x7 + x7 * (-x7).sign())).value(),
-                (-k7 * x7 + k8).sign(),
+            let [x7, x8] = ::dh_model::__private::sqrt([
+                (x4 - k3).clamped(x4),
+                (-x6 * x6 + k4).clamped(k4),
             ]);
-            let x12 = x9 * x8;
-            let x13 = k8 / x4;
-            let x14 = x13 * (k9 * pose24 - beta3 * (pose14 * x12));
-            let x15 = x13 * (k9 * pose14 + beta3 * (pose24 * x12));
-            let x16 = beta3 * x12;
-            let x17 = beta2 * (x11 * x10);
-            let x18 = k10 * x5 - k11 + k12 * x17;
-            let x19 = k13 * x5 - k14 - k15 * x17;
-            let x20 = k16 * x18 - k17 * x19;
-            let x21 = k17 * x18 + k18 + k16 * x19;
-            let x22 = x1 * x20 + x16 * x21;
-            let x23 = x16 * x20 - x1 * x21;
-            let x24 = pose13 * x14 - pose23 * x15;
-            let x25 = pose23 * x14 + pose13 * x15;
-            let x26 = beta1 * x25;
-            let x27 = k8 / (x22 * x22 + x23 * x23).sqrt();
-            let x28 = x22 * x27;
-            let x29 = x23 * x27;
-            let x30 = x18 * x28 - x19 * x29;
-            let x31 = x19 * x28 + x18 * x29;
-            let x32 = x24 * x30 + pose33 * x31;
-            let x33 = x25 * x25 + x32 * x32;
-            let x34 = beta1 * (x32 - k8 + x33.sign());
+            let x9 = k5 / x4;
+            let x10 = x9 * (k6 * pose24 - beta3 * (pose14 * x7));
+            let x11 = x9 * (k6 * pose14 + beta3 * (pose24 * x7));
+            let x12 = beta3 * x7;
+            let x13 = beta2 * x8;
+            let x14 = k7 * x5 - k8 + k9 * x13;
+            let x15 = k10 * x5 - k11 - k12 * x13;
+            let x16 = k13 * x14 - k14 * x15;
+            let x17 = k14 * x14 + k15 + k13 * x15;
+            let x18 = x1 * x16 + x12 * x17;
+            let x19 = x12 * x16 - x1 * x17;
+            let x20 = pose13 * x10 - pose23 * x11;
+            let x21 = pose23 * x10 + pose13 * x11;
+            let x22 = beta1 * x21;
+            let x23 = k5 / (x18 * x18 + x19 * x19).sqrt();
+            let x24 = x18 * x23;
+            let x25 = x19 * x23;
+            let x26 = x14 * x24 - x15 * x25;
+            let x27 = x15 * x24 + x14 * x25;
+            let x28 = x20 * x26 + pose33 * x27;
+            let x29 = x21 * x21 + x28 * x28;
+            let x30 = beta1 * (x28 - k5 + x29.sign());
             let [atan1, atan2, atan3, atan4, atan5, atan6] = ::dh_model::__private::atan2(
                 [
-                    x15.value(),
+                    x11.value(),
+                    -x15,
                     -x19,
-                    -x23,
-                    (-x26).value(),
-                    (pose21 * x14 + pose11 * x15) * x34
-                        - x26 * ((pose11 * x14 - pose21 * x15) * x30 + pose31 * x31),
-                    (-beta1 * x33.sqrt()).value(),
+                    (-x22).value(),
+                    (pose21 * x10 + pose11 * x11) * x30
+                        - x22 * ((pose11 * x10 - pose21 * x11) * x26 + pose31 * x27),
+                    (-beta1 * x29.sqrt()).value(),
                 ],
                 [
-                    (-x14).value(),
+                    (-x10).value(),
+                    x14,
                     x18,
-                    x22,
-                    (-x34).value(),
-                    (pose22 * x14 + pose12 * x15) * x34
-                        - x26 * ((pose12 * x14 - pose22 * x15) * x30 + pose32 * x31),
-                    pose33 * x30 - x24 * x31,
+                    (-x30).value(),
+                    (pose22 * x10 + pose12 * x11) * x30
+                        - x22 * ((pose12 * x10 - pose22 * x11) * x26 + pose32 * x27),
+                    pose33 * x26 - x20 * x27,
                 ],
             );
             ::dh_model::closed_form::one_branch(

@@ -1026,7 +1026,7 @@ impl ::dh_model::BaseParameters<2, 28, 11> for TwoLink {
 #[allow(clippy::approx_constant)]
 impl ::dh_model::ClosedFormPositionIk<2> for TwoLink {
     const STRUCTURE: &'static str = "planar two-link: two revolute joints with parallel axes";
-    /// Straight-line code: 11 additions, 13 multiplications, 0 divisions, 2 square roots, 0 sines and cosines, 2 signs, 3 arc tangents.
+    /// Straight-line code: 9 additions, 9 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 1 sign, 3 arc tangents.
     #[inline]
     fn closed_form_position_ik<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1042,30 +1042,24 @@ impl ::dh_model::ClosedFormPositionIk<2> for TwoLink {
         let k0: Value<Real, F> = Value::constant(0.000000000000000001);
         let k1: Value<Real, F> = Value::constant(0.5);
         let k2: Value<Real, F> = Value::constant(1.0);
-        let k3: Value<Real, F> = Value::constant(10000000000000.0);
         let x1 = -z * z + k0;
         let x2 = k1 * (x * x + y * y) - k2;
-        let x3 = x2 * x2 - k2;
+        let x3 = (-x2 * x2 + k2).clamped(k2).sqrt();
         let x4 = x2 + k2;
         let x5 = x * x4;
-        let x6 = y * x4;
-        let [x7, x8] = ::dh_model::__private::sqrt([
-            (-k1 * (x3 + x3 * (-x3).sign())).value(),
-            (-k3 * x3 + k2).sign(),
-        ]);
-        let x9 = x8 * x7;
-        let x10 = y * x9;
-        let x11 = x * x9;
+        let x6 = y * x3;
+        let x7 = y * x4;
+        let x8 = x * x3;
         let [atan1, atan2, atan3] = ::dh_model::__private::atan2(
-            [x9.value(), x6 - x11, x6 + x11],
-            [x2, x5 + x10, x5 - x10],
+            [x3, x7 - x8, x7 + x8],
+            [x2, x5 + x6, x5 - x6],
         );
         ::dh_model::IkBranches::from_candidates(
             [[atan2.get(), atan1.get()], [atan3.get(), (-atan1).get()]],
             [x1.get(), x1.get()],
         )
     }
-    /// Straight-line code: 9 additions, 14 multiplications, 0 divisions, 2 square roots, 0 sines and cosines, 2 signs, 2 arc tangents.
+    /// Straight-line code: 7 additions, 10 multiplications, 0 divisions, 1 square roots, 0 sines and cosines, 1 sign, 2 arc tangents.
     #[inline]
     fn closed_form_position_ik_branch<
         Real: ::dh_model::nalgebra::RealField + ::core::marker::Copy,
@@ -1087,23 +1081,17 @@ impl ::dh_model::ClosedFormPositionIk<2> for TwoLink {
         );
         let k0: Value<Real, F> = Value::constant(0.5);
         let k1: Value<Real, F> = Value::constant(1.0);
-        let k2: Value<Real, F> = Value::constant(10000000000000.0);
-        let k3: Value<Real, F> = Value::constant(0.000000000000000001);
+        let k2: Value<Real, F> = Value::constant(0.000000000000000001);
         let x1 = k0 * (x * x + y * y) - k1;
-        let x2 = x1 * x1 - k1;
-        let x3 = x1 + k1;
-        let [x4, x5] = ::dh_model::__private::sqrt([
-            (-k0 * (x2 + x2 * (-x2).sign())).value(),
-            (-k2 * x2 + k1).sign(),
-        ]);
-        let x6 = beta1 * (x5 * x4);
+        let x2 = x1 + k1;
+        let x3 = beta1 * (-x1 * x1 + k1).clamped(k1).sqrt();
         let [atan1, atan2] = ::dh_model::__private::atan2(
-            [x6.value(), y * x3 - x * x6],
-            [x1, x * x3 + y * x6],
+            [x3.value(), y * x2 - x * x3],
+            [x1, x * x2 + y * x3],
         );
         ::dh_model::closed_form::one_branch(
             [atan2.get(), atan1.get()],
-            (-z * z + k3).get(),
+            (-z * z + k2).get(),
         )
     }
 }

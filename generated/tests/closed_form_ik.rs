@@ -106,6 +106,48 @@ fn puma_branches_reach_the_pose_at_the_wrist_singularity() {
     singular_round_trips(&Puma560Motors, 70);
 }
 
+/// The Puma's elbow angle with the arm stretched straight: where the wrist centre is farthest
+/// from the shoulder (joint 2's origin), found on the forward kinematics by a ternary search.
+fn puma_stretched_elbow() -> f64 {
+    let reach = |q3: f64| {
+        let pose = Puma560.forward_kinematics(&SVector::<f64, 6>::new(0.0, 0.0, q3, 0.0, 0.0, 0.0));
+        let shoulder = Puma560.link_frames(&SVector::<f64, 6>::zeros())[0];
+        (pose.fixed_view::<3, 1>(0, 3) - shoulder.fixed_view::<3, 1>(0, 3)).norm()
+    };
+    let coarse = (0..2000)
+        .map(|k| PI * (k as f64 / 1000.0 - 1.0))
+        .fold(0.0, |best, q| if reach(q) > reach(best) { q } else { best });
+    let (mut lo, mut hi) = (coarse - 0.01, coarse + 0.01);
+    for _ in 0..100 {
+        let (a, b) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+        if reach(a) < reach(b) { lo = a } else { hi = b }
+    }
+    (lo + hi) / 2.0
+}
+
+/// In `f32` too, every target gets its eight branches, each reaching the pose to 1e-4 (about
+/// 800 of `f32`'s ε; the worst seen is 3·10⁻⁵), with the elbow anywhere and stretched
+/// straight, where its two solutions meet. (With a tolerance of `f64`'s size for the square
+/// under the elbow's root, 10 977 of 20 000 stretched targets got no branch in `f32`.)
+#[test]
+fn puma_branches_reach_the_pose_in_f32_with_the_elbow_stretched() {
+    let straight = puma_stretched_elbow();
+    for k in 0..2000 {
+        let mut q = random_q::<6>(k);
+        if k % 2 == 1 {
+            q[2] = straight;
+        }
+        let pose = Puma560.forward_kinematics(&q);
+        let branches = Puma560.closed_form_ik(&pose.cast::<f32>());
+        assert_eq!(branches.len(), 8, "case {k}: q = {q}: {branches:?}");
+        for (b, solution) in branches.iter() {
+            let back = Puma560.forward_kinematics(&solution.cast::<f64>());
+            let err = largest_gap(&back, &pose);
+            assert!(err <= 1e-4, "case {k}: q = {q}: branch {b} off by {err:e}");
+        }
+    }
+}
+
 /// Both elbow branches, each at the position to 1e-12 m, one of them the joint values.
 fn position_round_trips<R: ClosedFormPositionIk<2>>(robot: &R, cases: u64) {
     for k in 0..cases {

@@ -7,7 +7,7 @@
 //! [`Tape`] does that once. It computes exactly what the graph walk computes, operation for
 //! operation, and a test holds the two equal.
 
-use crate::graph::{Graph, Id, Node, Var, VarKind, half_turn, sign};
+use crate::graph::{Graph, Id, Node, Var, VarKind, clamped, half_turn, sign};
 
 /// One instruction: its result goes to the next slot.
 #[derive(Debug, Clone, Copy)]
@@ -30,6 +30,7 @@ enum Op {
     Sign(u32),
     Atan2(u32, u32),
     HalfTurn(u32),
+    Clamped(u32, u32),
 }
 
 /// A function ready for repeated evaluation; see the module documentation.
@@ -89,6 +90,7 @@ impl Tape {
                 Node::Sign(a) => Op::Sign(at(&slot, *a)),
                 Node::Atan2(y, x) => Op::Atan2(at(&slot, *y), at(&slot, *x)),
                 Node::HalfTurn(a) => Op::HalfTurn(at(&slot, *a)),
+                Node::Clamped(a, b) => Op::Clamped(at(&slot, *a), at(&slot, *b)),
                 Node::Div(a, b) => Op::Div(at(&slot, *a), at(&slot, *b)),
                 Node::Sum { terms: t, constant } => {
                     let start = terms.len() as u32;
@@ -167,6 +169,7 @@ impl Tape {
                 Op::Sign(a) => sign(v(a)),
                 Op::Atan2(y, x) => v(y).atan2(v(x)),
                 Op::HalfTurn(a) => half_turn(v(a)),
+                Op::Clamped(a, b) => clamped(v(a), v(b)),
                 Op::Div(a, b) => v(a) / v(b),
                 // The same order of operations as the graph walk, so the results are equal.
                 Op::Sum {

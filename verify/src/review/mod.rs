@@ -114,7 +114,7 @@ pub fn page(stem: &str, ty: &str, spec: &ValidSpec, reference: Option<&Value>) -
     residuals_section(&mut md, spec, reference);
     let _ = writeln!(
         md,
-        "\n## Operation counts\n\nAs emitted (`dh-verify ops generated/robots/{stem}.toml`); negations are free, `trig` counts every sine and cosine, `atan2` every arc tangent.\n"
+        "\n## Operation counts\n\nAs emitted (`dh-verify ops generated/robots/{stem}.toml`); negations are free, `trig` counts every sine and cosine, `sign` every sign and every clamp of a square at zero, `atan2` every arc tangent.\n"
     );
     let _ = writeln!(
         md,

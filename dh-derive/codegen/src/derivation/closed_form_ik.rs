@@ -23,6 +23,8 @@
 use dh_model::JointKind;
 
 use super::{Derivation, Model};
+#[cfg(doc)]
+use crate::graph::Node;
 use crate::graph::{Graph, Id, VarKind};
 use crate::vector::{V3, VectorAlgebra};
 
@@ -404,44 +406,22 @@ fn square_under_root(g: &mut Graph, a: Id, b: Id, c: Id) -> (Id, Id) {
     (r2, g.sub(r2, cc))
 }
 
-/// [`linear_root`], with the square below zero by no more than `REACH_TOLERANCE (a² + b²)`
-/// taken as zero: where the equation's two solutions meet (an elbow stretched straight or
-/// folded, the two shoulders), rounding puts the square on either side of zero, and a target
-/// the arm reaches would have had no solution about half the time (the UR5 stretched, `q₃ = 0`
-/// or `π`: 8 of 300 random poses got no branch, 30 more lost the one they came from; the
-/// Puma's wrist centre where its shoulders meet: 102 of 300 got none). Above zero the square
-/// is unchanged.
+/// [`linear_root`], with the square below zero by no more than a few hundred roundings of
+/// `a² + b²` taken as zero ([`Node::Clamped`]): where the equation's two solutions meet (an
+/// elbow stretched straight or folded, the two shoulders), rounding puts the square on either
+/// side of zero, and a target the arm reaches would have had no solution about half the time
+/// (the UR5 stretched, `q₃ = 0` or `π`: 8 of 300 random poses got no branch, 30 more lost the
+/// one they came from; the Puma's wrist centre where its shoulders meet: 102 of 300 got none).
+/// Above zero the square is unchanged. The tolerance is the scalar's: in `f64` a target out of
+/// an elbow's reach by `δ` puts the square near `−2 r d δ` (`r` the constant `√(a² + b²)`, `d`
+/// the distance at full stretch), and a wrist centre inside the shoulder's circle (radius
+/// `c`) by `δ` near `−2 c δ`, so one out by up to about 10⁻¹⁴ m on the Puma or the UR5 is
+/// taken as reached; farther out it has no solution.
 fn reach_root(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
     let (r2, disc) = square_under_root(g, a, b, c);
-    // √max(disc, 0), times √1 within the tolerance and √−1 = NaN beyond it (out of reach).
-    // The second root runs beside the first (the square roots of a stage are computed
-    // together), so the test costs the elbow a sign, a multiply–add and a product.
-    let positive = g.sign(disc);
-    let half = g.scale(0.5, disc);
-    let half_signed = g.mul(half, positive);
-    let clamped = g.add(half, half_signed);
-    // disc + τ r², or where r² is a number (an elbow's) disc / (τ r²) + 1, so that no number
-    // of the size of the rounding enters the graph.
-    let slack = match g.as_const(r2) {
-        Some(r2) => {
-            let scaled = g.scale(1.0 / (REACH_TOLERANCE * r2), disc);
-            add_const(g, scaled, 1.0)
-        }
-        None => add_scaled(g, disc, REACH_TOLERANCE, r2),
-    };
-    let within = g.sign(slack);
-    let root = g.sqrt(clamped);
-    let reached = g.sqrt(within);
-    g.mul(root, reached)
+    let clamped = g.clamped(disc, r2);
+    g.sqrt(clamped)
 }
-
-/// How far below zero `a² + b² − c²` may be, relative to `a² + b²`, and still count as zero:
-/// a hundred times the rounding of the square (a few ε). A target out of an elbow's reach by
-/// `δ` puts the square near `−2 r d δ` (`r` the constant `√(a² + b²)`, `d` the distance at
-/// full stretch), and a wrist centre inside the shoulder's circle (radius `c`) by `δ` near
-/// `−2 c δ`: so one out by up to about 10⁻¹⁴ m on the Puma or the UR5 is taken as reached;
-/// farther out it has no solution.
-const REACH_TOLERANCE: f64 = 1e-13;
 
 /// The angles with `a cos θ + b sin θ = c` that the signs `betas` choose (+1 the first), as
 /// cosines and sines: NaN where `c² > a² + b²`. `root` is `√(a² + b² − c²)`, as

@@ -20,7 +20,8 @@ pub struct OpCount {
     pub sqrt: usize,
     /// Sines and cosines.
     pub trig: usize,
-    /// Signs (two comparisons each): the direction of Coulomb friction.
+    /// Signs and clamps (two comparisons each): the direction of Coulomb friction, and a
+    /// closed form's squares that rounding may put just below zero.
     pub sign: usize,
     /// Arc tangents (`atan2`): the angles of a closed-form inverse kinematics.
     pub atan2: usize,
@@ -40,7 +41,7 @@ pub fn count_nodes(graph: &Graph, roots: &[Id]) -> OpCount {
             Node::Const(_) | Node::Var(_) => {}
             Node::Sin(_) | Node::Cos(_) => ops.trig += 1,
             Node::Sqrt(_) => ops.sqrt += 1,
-            Node::Sign(_) => ops.sign += 1,
+            Node::Sign(_) | Node::Clamped(..) => ops.sign += 1,
             Node::Atan2(..) => ops.atan2 += 1,
             // A choice of sign, then an addition.
             Node::HalfTurn(_) => ops.add += 1,

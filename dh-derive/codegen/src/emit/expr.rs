@@ -151,6 +151,11 @@ impl<'g> Emitter<'g> {
                 let a = self.operand(a, Prec::Atom);
                 (quote!(#a.half_turn()), Prec::Atom, Kind::Value)
             }
+            Node::Clamped(a, b) => {
+                let a = self.operand(a, Prec::Atom);
+                let b = self.operand(b, Prec::Add);
+                (quote!(#a.clamped(#b)), Prec::Atom, Kind::Value)
+            }
             Node::Div(a, b) => {
                 let a = self.operand(a, Prec::Mul);
                 let b = self.operand(b, Prec::Atom);

@@ -20,6 +20,8 @@ impl<'g> Emitter<'g> {
             Node::Sign(a) | Node::HalfTurn(a) => self.ready(a) + latency(Op::Arith),
             Node::Atan2(y, x) => self.ready(y).max(self.ready(x)) + latency(Op::Trig),
             Node::Div(a, b) => self.ready(a).max(self.ready(b)) + latency(Op::Div),
+            // A comparison and a select on the square, the slack's beside it.
+            Node::Clamped(a, b) => self.ready(a).max(self.ready(b)) + 2 * latency(Op::Arith),
             Node::Prod(factors) => {
                 let times: Vec<u32> = self.by_readiness(&factors).iter().map(|f| f.1).collect();
                 chain(&times)

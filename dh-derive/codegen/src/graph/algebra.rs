@@ -215,8 +215,9 @@ impl Graph {
     /// `sqrt(a)`.
     pub fn sqrt(&mut self, a: Id) -> Id {
         match self.as_const(a) {
-            Some(v) => self.constant(v.sqrt()),
-            None => self.intern(Node::Sqrt(a)),
+            // A negative number's root is NaN, which no constant holds: it stays a node.
+            Some(v) if v >= 0.0 => self.constant(v.sqrt()),
+            _ => self.intern(Node::Sqrt(a)),
         }
     }
 
@@ -262,6 +263,19 @@ impl Graph {
         }
     }
 
+    /// `square` clamped at zero within its tolerance of `scale` ([`Node::Clamped`]).
+    pub fn clamped(&mut self, square: Id, scale: Id) -> Id {
+        let folded = match (self.as_const(square), self.as_const(scale)) {
+            (Some(a), Some(b)) => Some(super::clamped(a, b)),
+            _ => None,
+        };
+        match folded {
+            // Out of reach everywhere, NaN, which no constant holds: it stays a node.
+            Some(v) if !v.is_nan() => self.constant(v),
+            _ => self.intern(Node::Clamped(square, scale)),
+        }
+    }
+
     /// `sin(a)`.
     pub fn sin(&mut self, a: Id) -> Id {
         match self.as_const(a) {
@@ -290,6 +304,7 @@ impl Graph {
             Node::Sign(a) => self.sign(map(a)),
             Node::Atan2(y, x) => self.atan2(map(y), map(x)),
             Node::HalfTurn(a) => self.half_turn(map(a)),
+            Node::Clamped(a, b) => self.clamped(map(a), map(b)),
             Node::Div(a, b) => self.div(map(a), map(b)),
             Node::Sum { .. } | Node::Prod(_) => unreachable!("sums and products are rebuilt"),
         }

@@ -95,6 +95,17 @@ impl Graph {
                 self.div(numerator, r2)
             }
             Node::HalfTurn(a) => self.derivative(a, dir),
+            // The square's slope above zero and none below, where it is clamped (half of it at
+            // zero itself, where the two sides differ; none where the value is NaN either: no
+            // derivation differentiates a closed form, but every node has a derivative).
+            Node::Clamped(a, _) => {
+                let da = self.derivative(a, dir);
+                let side = self.sign(a);
+                let half_side = self.scale(0.5, side);
+                let half = self.constant(0.5);
+                let above = self.add(half_side, half);
+                self.mul(above, da)
+            }
         };
         self.derivatives.insert((id, dir), d);
         d

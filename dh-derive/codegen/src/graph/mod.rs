@@ -43,6 +43,14 @@ pub fn half_turn(a: f64) -> f64 {
     a - core::f64::consts::PI.copysign(a)
 }
 
+/// `square` clamped at zero within its tolerance of `scale` (see [`Node::Clamped`]), as the
+/// generated code computes it in `f64`.
+pub fn clamped(square: f64, scale: f64) -> f64 {
+    dh_model::__private::Value::<f64, false>(square)
+        .clamped(dh_model::__private::Value(scale))
+        .get()
+}
+
 /// A node's index in its graph.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Id(pub u32);
@@ -146,6 +154,12 @@ pub enum Node {
     /// from `atan2(y, x)` (a closed form's second wrist solution), one addition where the
     /// arc tangent would be a second.
     HalfTurn(Id),
+    /// `(square, scale)`: a square that rounding may have put just below zero, taken as zero
+    /// there. Itself where it is not below zero; zero where it is below by no more than a few
+    /// hundred roundings of `scale` (`dh_runtime`'s `CLAMP_TOLERANCE` machine epsilons of the
+    /// scalar, times `scale`); NaN further below, or where either is NaN. The square under a
+    /// closed form's root where its two solutions meet (an elbow stretched straight).
+    Clamped(Id, Id),
 }
 
 /// The arena.
@@ -229,6 +243,7 @@ impl Graph {
                 Node::Sign(a) => sign(values[a.0 as usize]),
                 Node::Atan2(y, x) => values[y.0 as usize].atan2(values[x.0 as usize]),
                 Node::HalfTurn(a) => half_turn(values[a.0 as usize]),
+                Node::Clamped(a, b) => clamped(values[a.0 as usize], values[b.0 as usize]),
             };
         }
         outputs.iter().map(|o| values[o.0 as usize]).collect()
@@ -270,7 +285,9 @@ impl Graph {
             }
             Node::Sum { terms, .. } => Operands::Terms(terms.iter()),
             Node::Prod(f) => Operands::Factors(f.iter()),
-            Node::Div(a, b) | Node::Atan2(a, b) => Operands::Fixed([*a, *b], 0..2),
+            Node::Div(a, b) | Node::Atan2(a, b) | Node::Clamped(a, b) => {
+                Operands::Fixed([*a, *b], 0..2)
+            }
         }
     }
 }

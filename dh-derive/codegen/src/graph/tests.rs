@@ -149,6 +149,84 @@ fn the_sign_is_zero_at_zero() {
     assert!(sign(f64::NAN).is_nan());
 }
 
+/// A clamped square, `x² − 1` against the scale 1: itself at or above zero, zero within 2⁻⁴³
+/// below, NaN beyond, the same folded, through the graph's evaluation and through the tape;
+/// its derivative the square's above zero, none below.
+#[test]
+fn a_clamped_square_is_itself_zero_or_nan_everywhere() {
+    let bound = 2f64.powi(-43);
+    let mut g = Graph::new();
+    let x = g.var(VarKind::Q, 0);
+    let (xx, one) = (g.mul(x, x), g.constant(1.0));
+    let square = g.sub(xx, one);
+    let clamped = g.clamped(square, one);
+    let slope = g.derivative(
+        clamped,
+        Direction::Partial(Var {
+            kind: VarKind::Q,
+            index: 0,
+        }),
+    );
+    let tape = crate::tape::Tape::new(&g, &[clamped, slope], &[VarKind::Q], &[1]);
+    let mut scratch = tape.scratch();
+    let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+    for (x0, want, want_slope) in [
+        (2.0, 3.0, 4.0),
+        (1.0, 0.0, 1.0),
+        ((1.0 - bound / 4.0f64).sqrt(), 0.0, 0.0),
+        (0.5, f64::NAN, 0.0),
+        (f64::NAN, f64::NAN, f64::NAN),
+    ] {
+        let values = g.evaluate(&[clamped, slope], &|_| x0);
+        let mut taped = [0.0; 2];
+        tape.evaluate(&[&[x0]], &mut scratch, &mut taped);
+        for (got, by) in [(values, "graph"), (taped.to_vec(), "tape")] {
+            assert!(same(got[0], want), "{by}: clamped at x = {x0}: {}", got[0]);
+            assert!(
+                same(got[1], want_slope),
+                "{by}: slope at x = {x0}: {}",
+                got[1]
+            );
+        }
+        let mut folded = Graph::new();
+        if x0.is_nan() {
+            continue;
+        }
+        let c = folded.constant(x0 * x0 - 1.0);
+        let unit = folded.constant(1.0);
+        let f = folded.clamped(c, unit);
+        let value = folded.evaluate(&[f], &|_| f64::NAN)[0];
+        assert!(same(value, want), "folded at {x0}: {value}");
+        // Folded to a number where it is one; NaN stays a node.
+        assert_eq!(
+            folded.as_const(f).is_some(),
+            !want.is_nan(),
+            "folded at {x0}"
+        );
+    }
+    // Just beyond the tolerance: no square, though the square is only 2⁻⁴² below zero.
+    assert!(clamped_value(-2.0 * bound).is_nan());
+    assert_eq!(clamped_value(-bound), 0.0);
+}
+
+/// The root of a negative number is NaN, which no constant can hold: it stays a node (folding
+/// it panicked).
+#[test]
+fn a_negative_numbers_root_stays_a_node() {
+    let mut g = Graph::new();
+    let minus_one = g.constant(-1.0);
+    let root = g.sqrt(minus_one);
+    assert_eq!(g.as_const(root), None);
+    assert!(g.evaluate(&[root], &|_| 0.0)[0].is_nan());
+    let four = g.constant(4.0);
+    let two = g.sqrt(four);
+    assert_eq!(g.as_const(two), Some(2.0));
+}
+
+fn clamped_value(square: f64) -> f64 {
+    super::clamped(square, 1.0)
+}
+
 #[test]
 fn right_angles_are_exact() {
     assert_eq!(exact_cos(std::f64::consts::FRAC_PI_2), 0.0);
